@@ -19,7 +19,7 @@ fn particle(name: &str) -> (System, kane_sym::Atom, kane_sym::Atom, kane_sym::Po
 fn speed_declared_twice() {
     let mut s = System::new("dup_speed").unwrap();
     let _ = s.speed("u1").unwrap();
-    assert_eq!(s.speed("u1").unwrap_err(), KaneError::DuplicateName("u1".into()));
+    assert!(matches!(s.speed("u1").unwrap_err(), KaneError::DuplicateName { name } if name == "u1"));
 }
 
 #[test]
@@ -40,7 +40,7 @@ fn unknown_symbol_in_a_load() {
 #[test]
 fn coordinate_without_kinematic_equation() {
     let (s, _, _, _) = particle("no_kde");
-    assert_eq!(derive(&s).unwrap_err(), KaneError::MissingKinematics("x".into()));
+    assert!(matches!(derive(&s).unwrap_err(), KaneError::MissingKinematics { coordinate } if coordinate == "x"));
 }
 
 #[test]
@@ -66,12 +66,12 @@ fn constraint_count_does_not_match_dependent_speeds() {
     s.kinematic(&x, u1).unwrap();
     s.kinematic(&y, u2).unwrap();
     let err = derive(&s).unwrap_err();
-    assert!(matches!(&err, KaneError::ConstraintMismatch(m) if m.contains("0 constraint equation(s) for 1 dependent speed(s)")), "{err}");
+    assert!(matches!(&err, KaneError::ConstraintMismatch { detail: m } if m.contains("0 constraint equation(s) for 1 dependent speed(s)")), "{err}");
 }
 
 #[test]
-fn structurally_singular_t() {
-    // A speed that moves no mass: A2 Q A2^T is singular everywhere.
+fn a_speed_that_moves_nothing_is_named() {
+    // u2 is the rate of y, and y appears in no position: nothing moves with it.
     let mut s = System::new("massless_speed").unwrap();
     let x = s.coordinate("x").unwrap();
     let y = s.coordinate("y").unwrap();
@@ -84,15 +84,83 @@ fn structurally_singular_t() {
     let o = s.origin();
     let p = s.point_at("P", o, Vector::unit(n, Axis::X) * &x).unwrap();
     s.particle("P", p, m).unwrap();
+    let err = derive(&s).unwrap_err();
+    assert!(matches!(&err, KaneError::UnusedSpeed { speed } if speed == "u2"), "{err}");
+}
+
+#[test]
+fn a_mass_matrix_singular_everywhere_is_caught_at_derivation() {
+    // Both speeds move the particle, but only their sum does: Q = m [[1, 1], [1, 1]].
+    let mut s = System::new("redundant_speeds").unwrap();
+    let (x, y) = (s.coordinate("x").unwrap(), s.coordinate("y").unwrap());
+    let (u1, u2) = (s.speed("u1").unwrap(), s.speed("u2").unwrap());
+    let m = s.parameter("m").unwrap();
+    s.kinematic(&x, u1).unwrap();
+    s.kinematic(&y, u2).unwrap();
+    let n = s.inertial_frame();
+    let p = s.point_at("P", s.origin(), Vector::unit(n, Axis::X) * &(&x + &y)).unwrap();
+    s.particle("P", p, m).unwrap();
+    let err = derive(&s).unwrap_err();
+    match &err {
+        KaneError::StructurallySingular { null_combination, .. } => assert_eq!(null_combination, "u1 - u2"),
+        e => panic!("wrong error {e}"),
+    }
+    assert!(err.to_string().contains("singular at every configuration"), "{err}");
+}
+
+#[test]
+fn four_angles_for_three_rotational_freedoms_are_singular_under_every_inversion() {
+    // One rigid body turned by four body-fixed rotations z, x, z, x (a gimbal with a massless
+    // extra ring): four speeds, three rotational freedoms. This used to derive silently (then
+    // fail at every call) or panic inside the symbolic engine under Inversion::Symbolic.
+    let mut s = System::new("gimbal_four").unwrap();
+    let qs: Vec<_> = ["a", "b", "c", "d"].iter().map(|n| s.coordinate(n).unwrap()).collect();
+    let us: Vec<_> = ["ua", "ub", "uc", "ud"].iter().map(|n| s.speed(n).unwrap()).collect();
+    for (q, u) in qs.iter().zip(&us) {
+        s.kinematic(q, u.clone()).unwrap();
+    }
+    let [m, ixx, iyy, izz] = ["m", "Ixx", "Iyy", "Izz"].map(|n| s.parameter(n).unwrap());
+    let n = s.inertial_frame();
+    let b = s.orient_body_fixed("B", n, [(Axis::Z, &qs[0]), (Axis::X, &qs[1]), (Axis::Z, &qs[2]), (Axis::X, &qs[3])]).unwrap();
+    let o = s.origin();
+    s.rigid_body("rotor", b, o, m, kane_sym::Inertia::principal(b, ixx, iyy, izz)).unwrap();
+    let err = derive(&s).unwrap_err();
+    assert!(matches!(&err, KaneError::StructurallySingular { .. }), "{err}");
+}
+
+#[test]
+fn no_panic_escapes_an_entry_point() {
+    // Whatever happens inside the symbolic engine comes out as an error; here the engine is
+    // asked (through the public API) for nothing unusual, so the guard must stay silent.
+    let (mut s, x, v, _) = particle("guarded");
+    s.kinematic(&x, v).unwrap();
     let eqs = derive(&s).unwrap();
-    assert!(matches!(eqs.solve(Inversion::Symbolic).unwrap_err(), KaneError::StructurallySingular(_)));
+    for how in [Inversion::Symbolic, Inversion::Numeric, Inversion::Auto] {
+        assert!(eqs.solve(how).is_ok());
+    }
 }
 
 #[test]
 fn bad_names_are_rejected() {
-    assert_eq!(System::new("not a name").unwrap_err(), KaneError::BadName("not a name".into()));
+    let err = System::new("not a name").unwrap_err();
+    assert!(matches!(&err, KaneError::BadName { name, .. } if name == "not a name"), "{err}");
+    assert!(err.to_string().contains("starting with a letter"), "the rule is in the message: {err}");
+    // A model name becomes a module name: no keywords.
+    assert!(matches!(System::new("type").unwrap_err(), KaneError::BadName { .. }));
     let mut s = System::new("bad_names").unwrap();
-    assert_eq!(s.coordinate("2x").unwrap_err(), KaneError::BadName("2x".into()));
+    assert!(matches!(s.coordinate("2x").unwrap_err(), KaneError::BadName { name, what: "coordinate" } if name == "2x"));
+    assert!(matches!(s.parameter("_k0").unwrap_err(), KaneError::BadName { .. }), "the generated code's own names start with `_`");
+    assert!(matches!(s.parameter("t").unwrap_err(), KaneError::ReservedName { .. }), "`t` is time");
+}
+
+#[test]
+fn names_an_engineer_picks_are_all_accepted() {
+    // Names that clash with Rust or with the generated code are accepted: the emitter renames
+    // the local variables that hold them (tests/names.rs compiles and runs such a model).
+    let mut s = System::new("engineer").unwrap();
+    for n in ["k1", "K1", "w", "p", "u", "q", "out", "rhs", "shift", "self", "type", "NQ", "u_dot", "Ok", "Model"] {
+        let _ = s.parameter(n).unwrap_or_else(|e| panic!("`{n}`: {e}"));
+    }
 }
 
 /// Asking for a closed form too large to build is an error naming the size, not an
@@ -102,7 +170,7 @@ fn symbolic_inversion_beyond_its_limit_is_refused() {
     let s = kane_sym::models::pendulum_cart(5).unwrap();
     let eqs = derive(&s).unwrap();
     let err = eqs.solve(Inversion::Symbolic).unwrap_err();
-    assert!(matches!(&err, KaneError::Unsupported(m) if m.contains("6 degrees of freedom")), "{err}");
+    assert!(matches!(&err, KaneError::Unsupported { what: m } if m.contains("6 degrees of freedom")), "{err}");
     // The limit itself still inverts (p = 4), and Auto still works for p = 6.
     assert!(derive(&kane_sym::models::pendulum_cart(3).unwrap()).unwrap().solve(Inversion::Symbolic).is_ok());
     assert!(eqs.solve(Inversion::Auto).is_ok());

@@ -26,7 +26,11 @@ fn u_dot(eqs: &Equations, q: &[f64], u: &[f64], params: &[(&str, f64)], inputs: 
 
 #[test]
 fn fixed_parameters_and_absent_inputs_change_nothing_but_the_arguments() {
-    let scene = Scene::new().fix("m0", 2, 1).fix("m1", 1, 2).fix("m2", 3, 4).fix("l1", 1, 1).fix("l2", 3, 2).fix("g", 981, 100).without_input("F");
+    let scene = || -> kane_sym::Result<Scene> {
+        // The same values as integers, fractions, decimal strings and f64s.
+        Ok(Scene::new().fix("m0", 2)?.fix("m1", (1, 2))?.fix("m2", "0.75")?.fix("l1", 1)?.fix("l2", 1.5)?.fix("g", 9.81)?.without_input("F"))
+    };
+    let scene = scene().unwrap();
     let general = equations(&Scene::new());
     let fixed = equations(&scene);
     assert!(fixed.parameters.is_empty() && fixed.inputs.is_empty(), "{:?} {:?}", fixed.parameters, fixed.inputs);
@@ -46,18 +50,24 @@ fn fixed_parameters_and_absent_inputs_change_nothing_but_the_arguments() {
 #[test]
 fn a_scene_names_what_does_not_exist() {
     let s = models::pendulum_cart(1).unwrap();
-    assert!(Scene::new().fix("mass", 1, 1).apply(&s).unwrap_err().to_string().contains("`mass` is not a parameter"));
+    assert!(Scene::new().fix("mass", 1).unwrap().apply(&s).unwrap_err().to_string().contains("`mass` is not a parameter"));
+    // Values that are not finite exact numbers are refused when they are given.
+    for err in [Scene::new().fix("g", f64::NAN), Scene::new().fix("g", "9,81"), Scene::new().fix("g", (1, 0))] {
+        let err = err.unwrap_err();
+        assert!(matches!(&err, kane_sym::KaneError::BadValue { name, .. } if name == "g"), "{err}");
+    }
+    assert!(matches!(Scene::new().fix("2g", 1).unwrap_err(), kane_sym::KaneError::BadName { .. }));
     assert!(Scene::new().without_input("G").apply(&s).unwrap_err().to_string().contains("`G` is not an input"));
 }
 
 #[test]
 fn scenes_cost_less() {
-    let mut scene = Scene::new().fix("g", 981, 100).without_input("F");
+    let mut scene = Scene::new().fix("g", (981, 100)).unwrap().without_input("F");
     for i in 0..=5 {
-        scene = scene.fix(&format!("m{i}"), 1, 1);
+        scene = scene.fix(&format!("m{i}"), 1).unwrap();
     }
     for i in 1..=5 {
-        scene = scene.fix(&format!("l{i}"), 1, 1);
+        scene = scene.fix(&format!("l{i}"), 1).unwrap();
     }
     let system = models::pendulum_cart(5).unwrap();
     let full = derive_and_emit(&system, &Options::default()).unwrap();

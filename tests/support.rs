@@ -1,5 +1,13 @@
 //! Helpers shared by kane's end-to-end tests.
 
+/// The modelling guide, `docs/modelling.md`: its Rust blocks run as this item's doctests.
+#[doc = include_str!("../docs/modelling.md")]
+pub mod modelling_guide {}
+
+/// The README: its build script runs as this item's doctest (the tour is `kane-sym/examples/tour.rs`).
+#[doc = include_str!("../README.md")]
+pub mod readme {}
+
 use kane_sym::{Atom, KaneEquations};
 
 /// Parse `src` as an expression in the model's symbols: `{name}` is replaced by the model's
@@ -92,6 +100,14 @@ pub fn compare_with_reference_by(model_name: &str, doc: &Value, script: &str, to
         for section in ["q_dot", "u_dot", "constraint_forces"] {
             let r = &reference["cases"][i][section];
             let parse = |v: &Value| v.as_str().unwrap().parse::<f64>().unwrap();
+            if section == "constraint_forces" && ours.get(section).is_none() {
+                // A model without constraints emits no constraint forces: the reference's must
+                // vanish (F^c = -F + Q u' + L = 0 identically when Q u' = F - L).
+                assert_eq!(model.n_independent(), model.speeds().len(), "{}: constraint forces missing", model.name());
+                let scale = reference["cases"][i]["u_dot"].as_object().unwrap().values().map(|v| parse(v).abs()).fold(1.0, f64::max);
+                assert!(r.as_object().unwrap().values().all(|v| parse(v).abs() <= 1e-40 * scale), "{}: reference F^c not zero", model.name());
+                continue;
+            }
             let scale = r.as_object().unwrap().values().map(|v| parse(v).abs()).fold(0.0, f64::max);
             for (name, v) in r.as_object().unwrap() {
                 let exact = parse(v);

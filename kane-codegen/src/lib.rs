@@ -12,6 +12,7 @@
 
 mod derivative;
 mod emit;
+mod names;
 mod equations;
 mod ir;
 mod products;
@@ -19,5 +20,6 @@ mod rational;
 
 pub use emit::{Config, EmitError, Emitted, MathBackend, OpCounts, emit, emit_with_counts};
 pub use equations::{Accelerations, Corrected, Equations};
+pub use names::{NAME_RULE, is_keyword, is_valid_name};
 pub use ir::{Func, Graph, Node, NodeId, Var, VarKind};
 pub use rational::{Precision, Rational, RationalError};

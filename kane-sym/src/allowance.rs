@@ -14,7 +14,7 @@ use std::fs::{File, OpenOptions};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-static LOCK: OnceLock<std::result::Result<File, String>> = OnceLock::new();
+static LOCK: OnceLock<std::result::Result<File, KaneError>> = OnceLock::new();
 
 /// The lock file: one per user, in the system's temporary directory.
 pub fn lock_path() -> PathBuf {
@@ -32,9 +32,9 @@ pub fn acquire() -> Result<()> {
             .truncate(false)
             .write(true)
             .open(&path)
-            .map_err(|e| format!("cannot open Symbolica lock file {}: {e}", path.display()))?;
-        file.lock().map_err(|e| format!("cannot lock {}: {e}", path.display()))?;
+            .map_err(|e| KaneError::io("opening Symbolica's lock file", &path, e))?;
+        file.lock().map_err(|e| KaneError::io("locking", &path, e))?;
         Ok(file)
     });
-    r.as_ref().map(|_| ()).map_err(|e| KaneError::Io(e.clone()))
+    r.as_ref().map(|_| ()).map_err(Clone::clone)
 }

@@ -97,7 +97,7 @@ impl Frames {
     }
 
     pub(crate) fn check(&self, f: Frame) -> Result<()> {
-        if f.0 < self.data.len() { Ok(()) } else { Err(KaneError::Undefined(format!("frame #{}", f.0))) }
+        if f.0 < self.data.len() { Ok(()) } else { Err(KaneError::undefined(format!("frame #{}", f.0))) }
     }
 
     /// The frame's name.

@@ -1,25 +1,46 @@
-//! Deriving and emitting in one call, for `build.rs` scripts and the `kane-derive` command.
+//! Deriving and emitting a model in one call, for `build.rs` scripts and the `kane-derive`
+//! command.
+//!
+//! A user's own system in a `build.rs` (kane-sym is the only build-dependency):
 //!
 //! ```no_run
 //! // build.rs
-//! fn main() {
-//!     kane_sym::generate::Generator::new()
-//!         .model("paper_ex3")
-//!         .out_dir(std::env::var("OUT_DIR").unwrap())
-//!         .generate()
-//!         .unwrap();
+//! use kane_sym::prelude::*;
+//!
+//! fn main() -> Result<(), KaneError> {
+//!     // A mass on a spring and a damper, pushed by a force.
+//!     let mut s = System::new("oscillator")?;
+//!     let x = s.coordinate("x")?;
+//!     let v = s.speed("v")?;
+//!     let [m, k1, c1] = [s.parameter("m")?, s.parameter("k1")?, s.parameter("c1")?];
+//!     let force = s.input("F")?;
+//!     s.kinematic(&x, v.clone())?;
+//!     let n = s.inertial_frame();
+//!     let p = s.point_at("P", s.origin(), Vector::unit(n, Axis::X) * &x)?;
+//!     s.particle("mass", p, m)?;
+//!     s.force(p, Vector::unit(n, Axis::X) * &(force - &k1 * &x - &c1 * &v))?;
+//!
+//!     let mut f32_code = Config::new();
+//!     f32_code.precision(Precision::F32);
+//!     Generator::new()
+//!         .system(s)                // writes $OUT_DIR/oscillator.rs
+//!         .variant("f32", f32_code) // and oscillator_f32.rs, from the same derivation
+//!         .generate()?;
+//!     println!("cargo::rerun-if-changed=build.rs");
+//!     Ok(())
 //! }
-//! // src/lib.rs:  mod paper_ex3 { include!(concat!(env!("OUT_DIR"), "/paper_ex3.rs")); }
+//! // src/lib.rs:  mod oscillator { include!(concat!(env!("OUT_DIR"), "/oscillator.rs")); }
 //! ```
 //!
 //! Files are written atomically (a temporary file in the same directory, then a rename), and
 //! only when their contents change, so a failed or concurrent run never leaves a half-written
-//! module and unchanged models do not trigger rebuilds.
+//! module and unchanged models do not trigger rebuilds. Every model is derived and emitted
+//! before the first file is written: an error in one leaves all files as they were.
 
 use crate::error::{KaneError, Result};
 use crate::kane::{self, Inversion};
 use crate::system::System;
-use kane_codegen::{Config, OpCounts};
+use kane_codegen::{Config, Equations, OpCounts};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -30,7 +51,7 @@ pub struct Options {
     pub scene: crate::Scene,
     /// How `u'` is obtained.
     pub inversion: Inversion,
-    /// Emit the generalized constraint forces.
+    /// Emit the generalized constraint forces (models with constraints only).
     pub constraint_forces: bool,
     /// Emit the linearization `x' = A x + B w` in the independent states.
     pub linearization: bool,
@@ -46,15 +67,25 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options { scene: crate::Scene::default(), inversion: Inversion::Auto, constraint_forces: true, linearization: false, energy: false, stabilization: false, codegen: Config::new() }
+        Options {
+            scene: crate::Scene::default(),
+            inversion: Inversion::Auto,
+            constraint_forces: true,
+            linearization: false,
+            energy: false,
+            stabilization: false,
+            codegen: Config::new(),
+        }
     }
 }
 
 /// The emitted module and what it cost.
 #[derive(Clone, Debug)]
 pub struct Generated {
-    /// Model name (and file stem).
+    /// Model name (and file stem, before a variant's suffix).
     pub name: String,
+    /// Where [`Generator::generate`] wrote it (empty from [`derive_and_emit`]).
+    pub path: PathBuf,
     /// The Rust source.
     pub source: String,
     /// Seconds spent deriving (Kane's method and solving for `u'`).
@@ -67,8 +98,18 @@ pub struct Generated {
     pub closed_form: bool,
 }
 
-/// Derive `system` and emit its module.
-pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> {
+/// A model derived, solved and lowered: ready to be emitted any number of times (f64 and
+/// f32, with and without a `Model` impl) without deriving it again.
+#[derive(Clone, Debug)]
+pub struct Derived {
+    equations: Equations,
+    derive_seconds: f64,
+    lower_seconds: f64,
+    closed_form: bool,
+}
+
+/// Derive `system` under `options` (its scene, inversion and outputs; not its `codegen`).
+pub fn derive(system: &System, options: &Options) -> Result<Derived> {
     let t0 = Instant::now();
     let scened;
     let system = if options.scene.fixed.is_empty() && options.scene.absent_inputs.is_empty() {
@@ -78,43 +119,79 @@ pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> 
         &scened
     };
     let eqs = kane::derive_with(system, options.energy)?;
-    let sol = eqs.solve_outputs(options.inversion, options.constraint_forces, options.stabilization)?;
+    let constraint_forces = options.constraint_forces && eqs.n_independent < eqs.n_speeds();
+    let sol = eqs.solve_outputs(options.inversion, constraint_forces, options.stabilization)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let mut ir = crate::lower::lower_with_energy(&eqs, &sol, options.constraint_forces, options.energy)?;
+    let mut equations = crate::lower::lower_with_energy(&eqs, &sol, constraint_forces, options.energy)?;
     if options.linearization {
-        ir.linearization = Some(eqs.dependent_coordinates()?);
+        equations.linearization = Some(eqs.dependent_coordinates()?);
     }
-    let emitted = kane_codegen::emit_with_counts(&ir, &options.codegen).map_err(|e| KaneError::Emit(e.to_string()))?;
-    Ok(Generated {
-        name: system.name().to_string(),
-        source: emitted.source,
-        derive_seconds,
-        emit_seconds: t1.elapsed().as_secs_f64(),
-        counts: emitted.counts,
-        closed_form: matches!(sol.u_dot, kane::Accelerations::Explicit(_)),
-    })
+    let closed_form = matches!(sol.u_dot, kane::Accelerations::Explicit(_));
+    Ok(Derived { equations, derive_seconds, lower_seconds: t1.elapsed().as_secs_f64(), closed_form })
 }
 
-/// Write `contents` to `path` atomically, leaving the file untouched if it already matches.
-pub fn write_atomic(path: &Path, contents: &str) -> Result<()> {
+impl Derived {
+    /// The code generator's view of the model.
+    pub fn equations(&self) -> &Equations {
+        &self.equations
+    }
+
+    /// Emit the module with `config`.
+    pub fn emit(&self, config: &Config) -> Result<Generated> {
+        let t = Instant::now();
+        let emitted = kane_codegen::emit_with_counts(&self.equations, config)
+            .map_err(|source| KaneError::Emit { model: self.equations.name.clone(), source })?;
+        Ok(Generated {
+            name: self.equations.name.clone(),
+            path: PathBuf::new(),
+            source: emitted.source,
+            derive_seconds: self.derive_seconds,
+            emit_seconds: self.lower_seconds + t.elapsed().as_secs_f64(),
+            counts: emitted.counts,
+            closed_form: self.closed_form,
+        })
+    }
+}
+
+/// Derive `system` and emit its module with `options.codegen`.
+pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> {
+    derive(system, options)?.emit(&options.codegen)
+}
+
+/// Write `contents` to `path` atomically, leaving the file untouched if it already matches;
+/// returns whether the file changed.
+pub fn write_atomic(path: &Path, contents: &str) -> Result<bool> {
     if std::fs::read_to_string(path).is_ok_and(|old| old == contents) {
-        return Ok(());
+        return Ok(false);
     }
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(|e| KaneError::Io(format!("creating {}: {e}", dir.display())))?;
+    std::fs::create_dir_all(dir).map_err(|e| KaneError::io("creating", dir, e))?;
     let tmp = dir.join(format!(".{}.{}.tmp", path.file_name().and_then(|n| n.to_str()).unwrap_or("kane"), std::process::id()));
-    std::fs::write(&tmp, contents).map_err(|e| KaneError::Io(format!("writing {}: {e}", tmp.display())))?;
+    std::fs::write(&tmp, contents).map_err(|e| KaneError::io("writing", &tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        KaneError::Io(format!("renaming onto {}: {e}", path.display()))
-    })
+        KaneError::io("renaming onto", path, e)
+    })?;
+    Ok(true)
 }
 
-/// A `build.rs`-friendly builder, in the style of `prost-build`.
+/// Where a model comes from.
+#[derive(Clone, Debug)]
+enum Source {
+    /// A zoo model by name ([`crate::models::by_module_name`]).
+    Zoo(String),
+    /// The user's own.
+    System(Box<System>),
+}
+
+/// A `build.rs`-friendly builder, in the style of `prost-build`: add systems (or zoo models
+/// by name), set options, then [`Generator::generate`] writes `<name>.rs` for each into
+/// `$OUT_DIR` (or [`Generator::out_dir`]).
 #[derive(Clone, Debug, Default)]
 pub struct Generator {
-    models: Vec<String>,
+    models: Vec<(Source, Option<Options>)>,
+    variants: Vec<(String, Config)>,
     out_dir: Option<PathBuf>,
     options: Options,
 }
@@ -124,12 +201,29 @@ impl Generator {
     pub fn new() -> Self {
         Self::default()
     }
-    /// Add a model of the zoo by name (see [`crate::models::NAMES`]).
-    pub fn model(&mut self, name: &str) -> &mut Self {
-        self.models.push(name.into());
+    /// Add a system of your own, written to `<its name>.rs` under the generator's options.
+    pub fn system(&mut self, system: System) -> &mut Self {
+        self.models.push((Source::System(Box::new(system)), None));
         self
     }
-    /// Where to write `<model>.rs` (default: `$OUT_DIR`).
+    /// Add a system with options of its own (its scene, outputs and code generation),
+    /// ignoring the generator's.
+    pub fn system_with(&mut self, system: System, options: Options) -> &mut Self {
+        self.models.push((Source::System(Box::new(system)), Some(options)));
+        self
+    }
+    /// Add a model of the zoo by name (see [`crate::models::NAMES`]).
+    pub fn model(&mut self, name: &str) -> &mut Self {
+        self.models.push((Source::Zoo(name.into()), None));
+        self
+    }
+    /// Also emit every model as `<name>_<suffix>.rs` with `config`, from the same derivation
+    /// (`.variant("f32", f32_config)`).
+    pub fn variant(&mut self, suffix: &str, config: Config) -> &mut Self {
+        self.variants.push((suffix.into(), config));
+        self
+    }
+    /// Where to write the files (default: `$OUT_DIR`).
     pub fn out_dir(&mut self, dir: impl Into<PathBuf>) -> &mut Self {
         self.out_dir = Some(dir.into());
         self
@@ -144,7 +238,7 @@ impl Generator {
         self.options.scene = scene;
         self
     }
-    /// Whether to emit constraint forces.
+    /// Whether to emit constraint forces (default: yes, for models with constraints).
     pub fn constraint_forces(&mut self, yes: bool) -> &mut Self {
         self.options.constraint_forces = yes;
         self
@@ -154,37 +248,69 @@ impl Generator {
         self.options.energy = yes;
         self
     }
-
     /// Emit `u_dot_corrected` for Baumgarte stabilization ([`Options::stabilization`]).
     pub fn stabilization(&mut self, yes: bool) -> &mut Self {
         self.options.stabilization = yes;
         self
     }
-
     /// Emit the linearization (`linearize`) as well.
     pub fn linearization(&mut self, yes: bool) -> &mut Self {
         self.options.linearization = yes;
         self
     }
-
-    /// Code generation settings.
+    /// Code generation settings of `<name>.rs`.
     pub fn codegen(&mut self, config: Config) -> &mut Self {
         self.options.codegen = config;
         self
     }
-    /// Derive, emit and write every model; returns what was generated.
+
+    /// Derive and emit every model and variant, then write them all; returns what was
+    /// written, in order. Nothing is written unless everything derived and emitted.
     pub fn generate(&self) -> Result<Vec<Generated>> {
         let dir = match &self.out_dir {
             Some(d) => d.clone(),
-            None => PathBuf::from(std::env::var_os("OUT_DIR").ok_or_else(|| KaneError::Io("OUT_DIR is not set; call out_dir()".into()))?),
+            None => PathBuf::from(std::env::var_os("OUT_DIR").ok_or(KaneError::NoOutDir)?),
         };
+        // Names first: an unknown zoo model or two files of one name are refused before any
+        // derivation.
+        let mut stems = std::collections::BTreeSet::new();
+        for (source, _) in &self.models {
+            let name = match source {
+                Source::Zoo(name) if crate::models::by_module_name(name).is_none() => {
+                    return Err(KaneError::UnknownModel { name: name.clone(), known: crate::models::NAMES.to_vec() });
+                }
+                Source::Zoo(name) => name.clone(),
+                Source::System(system) => system.name().to_string(),
+            };
+            for stem in std::iter::once(name.clone()).chain(self.variants.iter().map(|(suffix, _)| format!("{name}_{suffix}"))) {
+                if !stems.insert(stem.clone()) {
+                    return Err(KaneError::DuplicateName { name: format!("{stem}.rs") });
+                }
+            }
+        }
         let mut out = Vec::new();
-        for name in &self.models {
-            let system = crate::models::by_module_name(name)
-                .ok_or_else(|| KaneError::Undefined(format!("no model `{name}` in the zoo (known: {})", crate::models::NAMES.join(", "))))??;
-            let g = derive_and_emit(&system, &self.options)?;
-            write_atomic(&dir.join(format!("{name}.rs")), &g.source)?;
+        for (source, options) in &self.models {
+            let built;
+            let system = match source {
+                Source::Zoo(name) => {
+                    built = crate::models::by_module_name(name).expect("checked above")?;
+                    &built
+                }
+                Source::System(system) => system.as_ref(),
+            };
+            let options = options.as_ref().unwrap_or(&self.options);
+            let derived = derive(system, options)?;
+            let mut g = derived.emit(&options.codegen)?;
+            g.path = dir.join(format!("{}.rs", system.name()));
             out.push(g);
+            for (suffix, config) in &self.variants {
+                let mut g = derived.emit(config)?;
+                g.path = dir.join(format!("{}_{suffix}.rs", system.name()));
+                out.push(g);
+            }
+        }
+        for g in &out {
+            write_atomic(&g.path, &g.source)?;
         }
         Ok(out)
     }
@@ -219,8 +345,7 @@ pub fn refresh_runtime_models(dir: &Path) -> Result<Vec<PathBuf>> {
         let system = crate::models::by_module_name(name).expect("runtime models are zoo models")?;
         let g = derive_and_emit(&system, &runtime_model_options(name))?;
         let path = dir.join(format!("{name}.rs"));
-        if std::fs::read_to_string(&path).ok().as_deref() != Some(g.source.as_str()) {
-            write_atomic(&path, &g.source)?;
+        if write_atomic(&path, &g.source)? {
             changed.push(path);
         }
     }
@@ -270,19 +395,19 @@ pub struct BenchModel {
 /// except the head angle, no rear-wheel torque). Constraint forces are not asked for.
 pub fn bench_scene(name: &str) -> Option<crate::Scene> {
     if let Some(n) = name.strip_prefix("pendulum_cart_").and_then(|n| n.parse::<usize>().ok()) {
-        let mut scene = crate::Scene::new().fix("g", 981, 100).without_input("F");
+        let mut scene = crate::Scene::new().fix("g", (981, 100)).expect("a valid value").without_input("F");
         for i in 0..=n {
-            scene = scene.fix(&format!("m{i}"), 1, 1);
+            scene = scene.fix(&format!("m{i}"), 1).expect("a valid value");
         }
         for i in 1..=n {
-            scene = scene.fix(&format!("l{i}"), 1, 1);
+            scene = scene.fix(&format!("l{i}"), 1).expect("a valid value");
         }
         return Some(scene);
     }
     if name == "whipple_bicycle" {
         let mut scene = crate::Scene::new().without_input("T_thetaR");
         for (n, num, den) in crate::models::BENCHMARK_PARAMETERS {
-            scene = scene.fix(n, *num, *den);
+            scene = scene.fix(n, (*num, *den)).expect("the published values are valid");
         }
         return Some(scene);
     }
@@ -330,8 +455,7 @@ pub fn bench_models() -> Vec<BenchModel> {
 pub fn refresh_bench_models(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut changed = Vec::new();
     let mut write = |path: PathBuf, text: &str| -> Result<()> {
-        if std::fs::read_to_string(&path).ok().as_deref() != Some(text) {
-            write_atomic(&path, text)?;
+        if write_atomic(&path, text)? {
             changed.push(path);
         }
         Ok(())
@@ -357,12 +481,12 @@ pub fn refresh_bench_models(dir: &Path) -> Result<Vec<PathBuf>> {
     // which inversion is the "other" one) would stay behind, unreferenced: remove the
     // generated files that `mod.rs` no longer names, and only those.
     let kept: std::collections::BTreeSet<String> = models.iter().map(|m| format!("{}.rs", m.module)).chain(["mod.rs".to_string()]).collect();
-    for entry in std::fs::read_dir(dir).map_err(|e| KaneError::Io(format!("{}: {e}", dir.display())))? {
-        let path = entry.map_err(|e| KaneError::Io(format!("{}: {e}", dir.display())))?.path();
+    for entry in std::fs::read_dir(dir).map_err(|e| KaneError::io("listing", dir, e))? {
+        let path = entry.map_err(|e| KaneError::io("listing", dir, e))?.path();
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
         let generated = std::fs::read_to_string(&path).is_ok_and(|text| text.starts_with("// @generated"));
         if name.ends_with(".rs") && !kept.contains(&name) && generated {
-            std::fs::remove_file(&path).map_err(|e| KaneError::Io(format!("{}: {e}", path.display())))?;
+            std::fs::remove_file(&path).map_err(|e| KaneError::io("removing", &path, e))?;
             changed.push(path);
         }
     }

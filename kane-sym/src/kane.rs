@@ -143,7 +143,7 @@ pub fn derive(system: &System) -> Result<KaneEquations> {
 /// a use that does not ask for them does not pay for them (their simplification is a large
 /// part of a long chain's derivation).
 pub fn derive_with(system: &System, energy: bool) -> Result<KaneEquations> {
-    crate::simplify::with_level(system.simplification, || derive_at_level(system, energy))
+    crate::error::guarded("deriving the equations of motion", || crate::simplify::with_level(system.simplification, || derive_at_level(system, energy)))
 }
 
 fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> {
@@ -215,6 +215,9 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
     let mut f: Vec<Vec<Atom>> = vec![vec![]; n];
     let mut qm: Vec<Vec<Vec<Atom>>> = vec![vec![vec![]; n]; n];
     let mut l: Vec<Vec<Atom>> = vec![vec![]; n];
+    // Speeds that some velocity, angular velocity or constraint contains.
+    let mut moved = vec![false; n];
+    let mut mark = |partials: &[Vector]| partials.iter().enumerate().filter(|(_, v)| !v.is_zero()).for_each(|(k, _)| moved[k] = true);
 
     for load in &system.loads {
         match load {
@@ -222,6 +225,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
                 let ctx = format!("the velocity of point `{}`", system.points[point.0].name);
                 let v = velocity(system, &frames, *point, nf, &dt, &mut vel)?;
                 let vr = partials(&v, &ctx)?;
+                mark(&vr);
                 for k in 0..n {
                     f[k].push(frames.dot(&vr[k], force));
                 }
@@ -229,6 +233,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
             Load::Torque { frame, torque } => {
                 let w = frames.ang_vel(*frame, nf).map(simplify);
                 let wr = partials(&w, &format!("the angular velocity of frame `{}`", frames.name(*frame)))?;
+                mark(&wr);
                 for k in 0..n {
                     f[k].push(frames.dot(&wr[k], torque));
                 }
@@ -244,6 +249,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         let ctx = format!("the velocity of `{name}`");
         let v = velocity(system, &frames, point, nf, &dt, &mut vel)?;
         let vr = partials(&v, &ctx)?;
+        mark(&vr);
         // Acceleration without the u' terms: a = sum_s v_s u_s' + a_rem.
         let a_rem = dt_vector(&frames, &v, nf, &dt, false)?.map(simplify);
         batch(|ar| {
@@ -268,6 +274,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         if let Body::Rigid { frame, inertia, .. } = body {
             let w = frames.ang_vel(*frame, nf).map(simplify);
             let wr = partials(&w, &format!("the angular velocity of `{name}`"))?;
+            mark(&wr);
             let alpha_rem = dt_vector(&frames, &w, nf, &dt, false)?.map(simplify);
             let iw = dyadic_dot(&frames, inertia, &w);
             let torque_rem = dyadic_dot(&frames, inertia, &alpha_rem) + frames.cross(&w, &iw);
@@ -320,11 +327,9 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         }
     }
     if rows.len() != n - p {
-        return Err(KaneError::ConstraintMismatch(format!(
-            "{} constraint equation(s) for {} dependent speed(s); each dependent speed needs exactly one",
-            rows.len(),
-            n - p
-        )));
+        return Err(KaneError::ConstraintMismatch {
+            detail: format!("{} constraint equation(s) for {} dependent speed(s); each dependent speed needs exactly one", rows.len(), n - p),
+        });
     }
     let zero_speeds: HashMap<Symbol, Atom> = sy.speeds.iter().map(|(_, s)| (*s, Atom::num(0))).collect();
     let mut m_i = vec![vec![Atom::num(0); p]; n - p];
@@ -336,9 +341,13 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
             if sy.has_speed(&c) {
                 return Err(KaneError::NotLinearInSpeeds { context: format!("constraint `{g}`") });
             }
+            moved[s] |= !c.is_zero();
             if s < p { m_i[k][s] = c } else { m_d[k][s - p] = c }
         }
         g0[k][0] = -simplify(&substitute(g, &zero_speeds));
+    }
+    if let Some(k) = moved.iter().position(|m| !m) {
+        return Err(KaneError::UnusedSpeed { speed: sy.speeds[order[k]].0.clone() });
     }
     let (a, b) = if n == p {
         (vec![], vec![])
@@ -348,7 +357,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
             r.push(g[0].clone());
         }
         let x = linsolve::solve(m_d, rhs, &reference_configuration(sy)).ok_or_else(|| {
-            KaneError::ConstraintMismatch("the constraints cannot be solved for the dependent speeds (their coefficient matrix is singular)".into())
+            KaneError::ConstraintMismatch { detail: "the constraints cannot be solved for the dependent speeds (their coefficient matrix is singular)".into() }
         })?;
         let a: Vec<Vec<Atom>> = x.iter().map(|r| r[..p].to_vec()).collect();
         let b: Vec<Atom> = x.iter().map(|r| r[p].clone()).collect();
@@ -403,7 +412,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         None
     };
 
-    Ok(KaneEquations {
+    let eqs = KaneEquations {
         energy,
         name: system.name.clone(),
         title: system.title.clone(),
@@ -422,7 +431,9 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         l,
         position_residuals,
         velocity_residuals,
-    })
+    };
+    crate::regularity::check(&eqs)?;
+    Ok(eqs)
 }
 
 /// Every coordinate at zero: the configuration pivots of symbolic solves should not vanish at.
@@ -465,7 +476,7 @@ fn solve_kinematics(system: &System) -> Result<Vec<Atom>> {
     for k in &system.kinematics {
         if let Kinematic::CoordinateRate { q, rate } = k {
             if q_dot[*q].is_some() {
-                return Err(KaneError::BadKinematics(format!("coordinate `{}` has two kinematic equations", sy.coordinates[*q].0)));
+                return Err(KaneError::BadKinematics { detail: format!("coordinate `{}` has two kinematic equations", sy.coordinates[*q].0) });
             }
             q_dot[*q] = Some(rate.clone());
         }
@@ -482,10 +493,10 @@ fn solve_kinematics(system: &System) -> Result<Vec<Atom>> {
         })
         .collect();
     if defs.len() > unknown.len() {
-        return Err(KaneError::BadKinematics(format!("{} speed definitions for {} coordinates without a rate", defs.len(), unknown.len())));
+        return Err(KaneError::BadKinematics { detail: format!("{} speed definitions for {} coordinates without a rate", defs.len(), unknown.len()) });
     }
     if defs.len() < unknown.len() {
-        return Err(KaneError::MissingKinematics(sy.coordinates[unknown[defs.len()]].0.clone()));
+        return Err(KaneError::MissingKinematics { coordinate: sy.coordinates[unknown[defs.len()]].0.clone() });
     }
     if !defs.is_empty() {
         // u_i = Y q' + Z  =>  Y q' = u - Z.
@@ -497,7 +508,7 @@ fn solve_kinematics(system: &System) -> Result<Vec<Atom>> {
             for &i in &unknown {
                 let c = simplify(&e.derivative(sy.coordinate_rates[i]));
                 if unknown.iter().any(|&j| c.contains_symbol(sy.coordinate_rates[j])) {
-                    return Err(KaneError::BadKinematics(format!("the definition of `{}` is not linear in the coordinate rates", sy.speeds[*u].0)));
+                    return Err(KaneError::BadKinematics { detail: format!("the definition of `{}` is not linear in the coordinate rates", sy.speeds[*u].0) });
                 }
                 row.push(c);
             }
@@ -505,16 +516,16 @@ fn solve_kinematics(system: &System) -> Result<Vec<Atom>> {
             rhs.push(vec![Atom::var(sy.speeds[*u].1) - &substitute(e, &zero_rates)]);
         }
         let x = linsolve::solve(y, rhs, &reference_configuration(sy))
-            .ok_or_else(|| KaneError::BadKinematics("the speed definitions cannot be solved for the coordinate rates (C is singular)".into()))?;
+            .ok_or_else(|| KaneError::BadKinematics { detail: "the speed definitions cannot be solved for the coordinate rates (C is singular)".into() })?;
         for (k, &i) in unknown.iter().enumerate() {
             q_dot[i] = Some(x[k][0].clone());
         }
     }
     let mut out = Vec::with_capacity(nq);
     for (i, r) in q_dot.into_iter().enumerate() {
-        let r = r.ok_or_else(|| KaneError::MissingKinematics(sy.coordinates[i].0.clone()))?;
+        let r = r.ok_or_else(|| KaneError::MissingKinematics { coordinate: sy.coordinates[i].0.clone() })?;
         if sy.coordinate_rates.iter().any(|s| r.contains_symbol(*s)) {
-            return Err(KaneError::BadKinematics(format!("the rate of `{}` refers to coordinate rates", sy.coordinates[i].0)));
+            return Err(KaneError::BadKinematics { detail: format!("the rate of `{}` refers to coordinate rates", sy.coordinates[i].0) });
         }
         out.push(simplify(&r));
     }
@@ -576,11 +587,13 @@ impl KaneEquations {
             }
         };
         if chosen.len() != npos {
-            return Err(KaneError::ConstraintMismatch(format!(
-                "{} dependent coordinate(s) for {npos} configuration constraint(s) of `{}`; choose them with System::set_dependent_coordinates",
-                chosen.len(),
-                self.name
-            )));
+            return Err(KaneError::ConstraintMismatch {
+                detail: format!(
+                    "{} dependent coordinate(s) for {npos} configuration constraint(s) of `{}`; choose them with System::set_dependent_coordinates",
+                    chosen.len(),
+                    self.name
+                ),
+            });
         }
         Ok(chosen)
     }
@@ -651,7 +664,7 @@ impl KaneEquations {
     /// generated `u_dot_corrected`). Without constraints there is nothing to shift and
     /// `corrected` is ignored.
     pub fn solve_outputs(&self, how: Inversion, constraint_forces: bool, corrected: bool) -> Result<Solution> {
-        crate::simplify::with_level(self.simplification, || self.solve_at_level(how, constraint_forces, corrected))
+        crate::error::guarded("solving for u'", || crate::simplify::with_level(self.simplification, || self.solve_at_level(how, constraint_forces, corrected)))
     }
 
     /// The shift `shift_k` of the `k`-th acceleration-level constraint in
@@ -671,7 +684,7 @@ impl KaneEquations {
             Inversion::Numeric => false,
         };
         if symbolic && !structural && p > Inversion::SYMBOLIC_MAX_DOF {
-            return Err(KaneError::Unsupported(format!(
+            return Err(KaneError::unsupported(format!(
                 "symbolic inversion of {p} degrees of freedom: fully simplified closed forms past {} grow beyond memory; use Inversion::Auto or Inversion::Numeric (or Simplification::Structural)",
                 Inversion::SYMBOLIC_MAX_DOF
             )));
@@ -759,10 +772,7 @@ impl KaneEquations {
         // so a zero diagonal entry means a speed that moves no mass.
         let mut m_r = m_r;
         if let Some(k) = (0..p).find(|&k| m_r[k][k].is_zero()) {
-            return Err(KaneError::StructurallySingular(format!(
-                "the reduced inertia matrix A2 Q A2^T has a zero pivot at independent speed {}: does every independent speed move some mass?",
-                k + 1
-            )));
+            return Err(KaneError::StructurallySingular { matrix: "the reduced mass matrix A2 Q A2^T", null_combination: self.speed_names()[k].clone() });
         }
         // An off-diagonal entry can be zero only once the names are expanded (the sleigh's,
         // where `A` is a tangent): tested on the values, it decouples the blocks exactly

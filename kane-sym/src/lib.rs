@@ -13,6 +13,10 @@
 //! 4. [`lower()`] hands the result to `kane-codegen` as a Symbolica-free graph;
 //!    [`generate::Generator`] runs all of it for a `build.rs`.
 //!
+//! `use kane_sym::prelude::*;` brings what writing a model and a build script takes, so a
+//! user crate depends on kane-sym alone (not on Symbolica or kane-codegen). The guide is
+//! `docs/modelling.md`.
+//!
 //! Symbolica runs restricted without a license: one Symbolica thread per user, machine-wide.
 //! Keep every call into this crate on one thread; concurrent kane *processes* wait for each
 //! other (see [`allowance`]).
@@ -28,6 +32,9 @@ pub mod kane;
 mod linsolve;
 mod lower;
 pub mod models;
+mod number;
+pub mod prelude;
+mod regularity;
 mod scene;
 mod simplify;
 mod substitute;
@@ -38,7 +45,8 @@ mod vector;
 pub use error::{KaneError, Result};
 pub use frame::{Axis, Frame, Frames};
 pub use kane::{Inversion, KaneEquations, Solution};
-pub use lower::lower;
+pub use lower::{lower, lower_with_energy};
+pub use number::{IntoNumber, Number, number};
 pub use scene::Scene;
 pub use simplify::{Simplification, is_zero, simplify};
 pub use substitute::substitute;
@@ -47,3 +55,8 @@ pub use system::{Inertia, Point, System};
 pub use vector::Vector;
 /// Symbolica's expression type, re-exported so users need not depend on Symbolica directly.
 pub use symbolica::atom::Atom;
+/// The trait that gives [`Atom`] its methods (`sin`, `cos`, `sqrt`, `pow`, ...).
+pub use symbolica::atom::AtomCore;
+/// What a build script sets for the generated code, re-exported so kane-sym is its only
+/// build-dependency.
+pub use kane_codegen::{Config, MathBackend, Precision};

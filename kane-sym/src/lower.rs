@@ -20,16 +20,49 @@ struct Lowerer {
 }
 
 impl Lowerer {
+    /// A lowerer that knows the model's symbols as the code generator's variables (with the
+    /// constraint shifts when `corrected`).
+    fn for_equations(eqs: &KaneEquations, corrected: bool) -> Lowerer {
+        let s = &eqs.symbols;
+        let mut l = Lowerer { graph: Graph::new(), vars: HashMap::new(), defs: HashMap::new() };
+        let bind = |l: &mut Lowerer, sym: Symbol, kind: VarKind, index: usize, name: String| {
+            let v = Var { kind, index };
+            l.vars.insert(sym, v);
+            l.graph.name_var(v, name);
+        };
+        bind(&mut l, s.time, VarKind::Time, 0, "t".into());
+        for (i, (n, sym)) in s.coordinates.iter().enumerate() {
+            bind(&mut l, *sym, VarKind::Coordinate, i, n.clone());
+        }
+        for (k, &i) in eqs.order.iter().enumerate() {
+            let (n, sym) = &s.speeds[i];
+            bind(&mut l, *sym, VarKind::Speed, k, n.clone());
+            bind(&mut l, s.speed_rates[i], VarKind::Acceleration, k, format!("{n}_dot"));
+        }
+        for (i, (n, sym)) in s.parameters.iter().enumerate() {
+            bind(&mut l, *sym, VarKind::Parameter, i, n.clone());
+        }
+        for (i, (n, sym)) in s.inputs.iter().enumerate() {
+            bind(&mut l, *sym, VarKind::Input, i, n.clone());
+        }
+        if corrected {
+            for k in 0..eqs.n_speeds() - eqs.n_independent {
+                bind(&mut l, eqs.correction_symbol(k), VarKind::Correction, k, format!("shift_{k}"));
+            }
+        }
+        l
+    }
+
     fn rational(v: CoefficientView<'_>) -> Result<Rational> {
         match v {
             CoefficientView::Natural(n, d, 0, _) => {
-                Rational::new(n as i128, d as i128).map_err(|e| KaneError::Unsupported(format!("number {n}/{d}: {e}")))
+                Rational::new(n as i128, d as i128).map_err(|e| KaneError::unsupported(format!("number {n}/{d}: {e}")))
             }
-            CoefficientView::Natural(..) => Err(KaneError::Unsupported("complex numbers in equations of motion".into())),
-            CoefficientView::Float(..) => Err(KaneError::Unsupported(
-                "floating-point numbers in a model: write exact rationals (1/2, not 0.5) so literals stay exact".into(),
+            CoefficientView::Natural(..) => Err(KaneError::unsupported("complex numbers in equations of motion")),
+            CoefficientView::Float(..) => Err(KaneError::unsupported(
+                "floating-point numbers in a model: write exact numbers (kane_sym::number(0.5), or 1/2) so literals stay exact",
             )),
-            _ => Err(KaneError::Unsupported("a coefficient too large for 64-bit numerator and denominator".into())),
+            _ => Err(KaneError::unsupported("a coefficient too large for 64-bit numerator and denominator")),
         }
     }
 
@@ -63,10 +96,10 @@ impl Lowerer {
                 } else if s == Symbol::SQRT {
                     Func::Sqrt
                 } else {
-                    return Err(KaneError::Unsupported(format!("function `{}` has no code generator", s.get_name())));
+                    return Err(KaneError::unsupported(format!("function `{}` has no code generator", s.get_name())));
                 };
                 if f.get_nargs() != 1 {
-                    return Err(KaneError::Unsupported(format!("`{}` with {} arguments", s.get_name(), f.get_nargs())));
+                    return Err(KaneError::unsupported(format!("`{}` with {} arguments", s.get_name(), f.get_nargs())));
                 }
                 if matches!(func, Func::Sin | Func::Cos) {
                     if let Some((sin, cos)) = self.angle_sum(f.get(0))? {
@@ -84,7 +117,7 @@ impl Lowerer {
                         let r = Self::rational(n.get_coeff_view())?;
                         self.graph.pow_rational(base, r)
                     }
-                    _ => return Err(KaneError::Unsupported(format!("symbolic exponent in `{}`", p.as_view()))),
+                    _ => return Err(KaneError::unsupported(format!("symbolic exponent in `{}`", p.as_view()))),
                 }
             }
             AtomView::Mul(m) => {
@@ -170,33 +203,12 @@ impl Lowerer {
 /// The code generator's view of a solved model, with the energies when `with_energy` and the
 /// model defines them.
 pub fn lower_with_energy(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool, with_energy: bool) -> Result<Equations> {
+    crate::error::guarded("lowering to the code generator's graph", || lower_guarded(eqs, sol, with_constraint_forces, with_energy))
+}
+
+fn lower_guarded(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool, with_energy: bool) -> Result<Equations> {
     let s = &eqs.symbols;
-    let mut l = Lowerer { graph: Graph::new(), vars: HashMap::new(), defs: HashMap::new() };
-    let bind = |l: &mut Lowerer, sym: Symbol, kind: VarKind, index: usize, name: String| {
-        let v = Var { kind, index };
-        l.vars.insert(sym, v);
-        l.graph.name_var(v, name);
-    };
-    bind(&mut l, s.time, VarKind::Time, 0, "t".into());
-    for (i, (n, sym)) in s.coordinates.iter().enumerate() {
-        bind(&mut l, *sym, VarKind::Coordinate, i, n.clone());
-    }
-    for (k, &i) in eqs.order.iter().enumerate() {
-        let (n, sym) = &s.speeds[i];
-        bind(&mut l, *sym, VarKind::Speed, k, n.clone());
-        bind(&mut l, s.speed_rates[i], VarKind::Acceleration, k, format!("{n}_dot"));
-    }
-    for (i, (n, sym)) in s.parameters.iter().enumerate() {
-        bind(&mut l, *sym, VarKind::Parameter, i, n.clone());
-    }
-    for (i, (n, sym)) in s.inputs.iter().enumerate() {
-        bind(&mut l, *sym, VarKind::Input, i, n.clone());
-    }
-    if sol.corrected {
-        for k in 0..eqs.n_speeds() - eqs.n_independent {
-            bind(&mut l, eqs.correction_symbol(k), VarKind::Correction, k, format!("shift_{k}"));
-        }
-    }
+    let mut l = Lowerer::for_equations(eqs, sol.corrected);
     let q_dot = l.all(&eqs.q_dot)?;
     let mut u_dot_corrected = None;
     let (u_dot, constraint_forces) = match (&sol.compact, &sol.u_dot) {
@@ -254,6 +266,13 @@ pub fn lower_with_energy(eqs: &KaneEquations, sol: &Solution, with_constraint_fo
         linearization: None,
         energy,
     })
+}
+
+/// `atoms` as one graph over the model's variables (for numeric checks during derivation).
+pub(crate) fn lower_atoms(eqs: &KaneEquations, atoms: &[Atom]) -> Result<(Graph, Vec<NodeId>)> {
+    let mut l = Lowerer::for_equations(eqs, false);
+    let roots = l.all(atoms)?;
+    Ok((l.graph, roots))
 }
 
 /// The code generator's view of a solved model (no energies).

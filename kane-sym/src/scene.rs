@@ -1,11 +1,12 @@
 //! Scenes: one use of a model, so that only what it needs is derived and emitted.
 //!
 //! A scene fixes some parameters to exact numbers (folded into the equations before they are
-//! derived, so simplification sees them), declares some inputs absent (zero: dropped before
-//! derivation), and says whether constraint forces are wanted. Fixed parameters and absent
-//! inputs disappear from the generated functions' arguments.
+//! derived, so simplification sees them) and declares some inputs absent (zero: dropped before
+//! derivation). Fixed parameters and absent inputs disappear from the generated functions'
+//! arguments. Which outputs are emitted is the [`crate::generate::Options`]' business.
 
 use crate::error::{KaneError, Result};
+use crate::number::{IntoNumber, Number};
 use crate::substitute::substitute;
 use crate::system::{Body, Constraint, Kinematic, Load, PointMotion, System};
 use crate::vector::Vector;
@@ -15,8 +16,8 @@ use symbolica::atom::{Atom, Symbol};
 /// What one use of a model needs.
 #[derive(Clone, Debug, Default)]
 pub struct Scene {
-    /// Parameters fixed to exact rationals `(name, numerator, denominator)`.
-    pub fixed: Vec<(String, i64, i64)>,
+    /// Parameters fixed to exact numbers.
+    pub fixed: Vec<(String, Number)>,
     /// Inputs that are always zero.
     pub absent_inputs: Vec<String>,
 }
@@ -26,10 +27,23 @@ impl Scene {
     pub fn new() -> Self {
         Self::default()
     }
-    /// Fix parameter `name` to `num/den`.
-    pub fn fix(mut self, name: &str, num: i64, den: i64) -> Self {
-        self.fixed.push((name.into(), num, den));
-        self
+    /// Fix parameter `name` to an exact `value`: an integer, `(numerator, denominator)`, a
+    /// decimal string (`"9.80665"`) or an `f64` (the exact decimal it prints as: `0.1` is
+    /// 1/10). A value that is not a finite number, or a name that breaks the name rule, is
+    /// refused here; a name the model does not have is refused by [`Scene::apply`].
+    ///
+    /// ```
+    /// let scene = kane_sym::Scene::new().fix("g", 9.80665)?.fix("m", (3, 2))?.fix("l", "0.0731")?;
+    /// assert!(kane_sym::Scene::new().fix("g", f64::NAN).is_err());
+    /// # Ok::<(), kane_sym::KaneError>(())
+    /// ```
+    pub fn fix(mut self, name: &str, value: impl IntoNumber) -> Result<Self> {
+        if !kane_codegen::is_valid_name(name) {
+            return Err(KaneError::BadName { name: name.into(), what: "parameter" });
+        }
+        let n = value.into_number().map_err(|(value, why)| KaneError::BadValue { name: name.into(), value, why })?;
+        self.fixed.push((name.into(), n));
+        Ok(self)
     }
     /// Input `name` is always zero.
     pub fn without_input(mut self, name: &str) -> Self {
@@ -42,18 +56,16 @@ impl Scene {
     pub fn apply(&self, system: &System) -> Result<System> {
         let mut s = system.clone();
         let mut map: HashMap<Symbol, Atom> = HashMap::new();
-        for (name, num, den) in &self.fixed {
-            if *den == 0 {
-                return Err(KaneError::BadName(format!("parameter `{name}` fixed to {num}/0")));
-            }
-            let k = s.symbols.parameters.iter().position(|(n, _)| n == name).ok_or_else(|| KaneError::Undefined(format!("`{name}` is not a parameter of `{}`", s.name)))?;
+        let not_declared = |name: &str, role| KaneError::NotDeclared { name: name.into(), role, model: system.name.clone() };
+        for (name, value) in &self.fixed {
+            let k = s.symbols.parameters.iter().position(|(n, _)| n == name).ok_or_else(|| not_declared(name, "parameter"))?;
             let (_, sym) = s.symbols.parameters.remove(k);
-            map.insert(sym, Atom::num(*num) / Atom::num(*den));
+            map.insert(sym, value.to_atom());
         }
         for name in &self.absent_inputs {
-            let k = s.symbols.inputs.iter().position(|(n, _)| n == name).ok_or_else(|| KaneError::Undefined(format!("`{name}` is not an input of `{}`", s.name)))?;
+            let k = s.symbols.inputs.iter().position(|(n, _)| n == name).ok_or_else(|| not_declared(name, "input"))?;
             if s.symbols.prescribed.iter().any(|p| p.orders.contains(&s.symbols.inputs[k].1)) {
-                return Err(KaneError::Unsupported(format!("`{name}` is a prescribed function of time; it cannot be absent")));
+                return Err(KaneError::unsupported(format!("`{name}` is a prescribed function of time; it cannot be absent")));
             }
             let (_, sym) = s.symbols.inputs.remove(k);
             map.insert(sym, Atom::num(0));

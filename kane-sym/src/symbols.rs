@@ -52,16 +52,17 @@ pub struct Symbols {
     names: HashMap<String, Role>,
 }
 
-fn valid_name(name: &str) -> bool {
-    let mut c = name.chars();
-    c.next().is_some_and(|c| c.is_ascii_alphabetic()) && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+/// Check a model name: the one name rule, and not a Rust keyword (it names a module and a file).
+pub(crate) fn check_model_name(name: &str) -> Result<()> {
+    if !kane_codegen::is_valid_name(name) || kane_codegen::is_keyword(name) {
+        return Err(KaneError::BadName { name: name.into(), what: "model (not a Rust keyword)" });
+    }
+    Ok(())
 }
 
 impl Symbols {
     pub(crate) fn new(namespace: &str) -> Result<Self> {
-        if !valid_name(namespace) {
-            return Err(KaneError::BadName(namespace.into()));
-        }
+        check_model_name(namespace)?;
         let time = symbol!(format!("{namespace}::t"));
         let mut s = Symbols {
             namespace: namespace.into(),
@@ -81,12 +82,15 @@ impl Symbols {
         Ok(s)
     }
 
-    fn declare(&mut self, name: &str, role: Role) -> Result<Symbol> {
-        if !valid_name(name) {
-            return Err(KaneError::BadName(name.into()));
+    fn declare(&mut self, name: &str, role: Role, what: &'static str) -> Result<Symbol> {
+        if !kane_codegen::is_valid_name(name) {
+            return Err(KaneError::BadName { name: name.into(), what });
+        }
+        if name == "t" {
+            return Err(KaneError::ReservedName { name: name.into(), meaning: "the model's time" });
         }
         if self.names.contains_key(name) {
-            return Err(KaneError::DuplicateName(name.into()));
+            return Err(KaneError::DuplicateName { name: name.into() });
         }
         let sym = symbol!(format!("{}::{name}", self.namespace));
         self.names.insert(name.into(), role);
@@ -95,7 +99,7 @@ impl Symbols {
     }
 
     fn internal(&mut self, name: &str, role: Role) -> Symbol {
-        // Internal names carry a `__` so they can never clash with a user's name.
+        // Internal names start with `__`, which no valid name does.
         let sym = symbol!(format!("{}::{name}", self.namespace));
         self.roles.insert(sym, role);
         sym
@@ -108,8 +112,8 @@ impl Symbols {
 
     pub(crate) fn add_coordinate(&mut self, name: &str) -> Result<Symbol> {
         let i = self.coordinates.len();
-        let s = self.declare(name, Role::Coordinate(i))?;
-        let rate = self.internal(&format!("{name}__dot"), Role::CoordinateRate(i));
+        let s = self.declare(name, Role::Coordinate(i), "coordinate")?;
+        let rate = self.internal(&format!("__dot_{name}"), Role::CoordinateRate(i));
         self.coordinates.push((name.into(), s));
         self.coordinate_rates.push(rate);
         Ok(s)
@@ -117,8 +121,8 @@ impl Symbols {
 
     pub(crate) fn add_speed(&mut self, name: &str) -> Result<Symbol> {
         let i = self.speeds.len();
-        let s = self.declare(name, Role::Speed(i))?;
-        let rate = self.internal(&format!("{name}__dot"), Role::SpeedRate(i));
+        let s = self.declare(name, Role::Speed(i), "speed")?;
+        let rate = self.internal(&format!("__dot_{name}"), Role::SpeedRate(i));
         self.speeds.push((name.into(), s));
         self.speed_rates.push(rate);
         Ok(s)
@@ -126,14 +130,14 @@ impl Symbols {
 
     pub(crate) fn add_parameter(&mut self, name: &str) -> Result<Symbol> {
         let i = self.parameters.len();
-        let s = self.declare(name, Role::Parameter(i))?;
+        let s = self.declare(name, Role::Parameter(i), "parameter")?;
         self.parameters.push((name.into(), s));
         Ok(s)
     }
 
     pub(crate) fn add_input(&mut self, name: &str) -> Result<Symbol> {
         let i = self.inputs.len();
-        let s = self.declare(name, Role::Input(i))?;
+        let s = self.declare(name, Role::Input(i), "input")?;
         self.inputs.push((name.into(), s));
         Ok(s)
     }
@@ -211,13 +215,10 @@ impl Symbols {
         for p in &self.prescribed {
             for (k, s) in p.orders.iter().enumerate() {
                 if expr.contains_symbol(*s) {
-                    let next = p.orders.get(k + 1).ok_or_else(|| {
-                        KaneError::MissingDerivative(format!(
-                            "`{}` needs its derivative of order {} (declare more derivatives of the prescribed function)",
-                            self.name(*s),
-                            k + 1
-                        ))
-                    })?;
+                    let next = p
+                        .orders
+                        .get(k + 1)
+                        .ok_or_else(|| KaneError::MissingDerivative { input: self.name(p.orders[0]), order: k + 1 })?;
                     pairs.push((expr.derivative(*s), Atom::var(*next)));
                 }
             }

@@ -210,9 +210,9 @@ impl System {
                 .speeds
                 .iter()
                 .position(|(s, _)| s == n)
-                .ok_or_else(|| KaneError::Undefined(format!("`{n}` is not a speed of `{}`", self.name)))?;
+                .ok_or_else(|| KaneError::NotDeclared { name: (*n).into(), role: "speed", model: self.name.clone() })?;
             if dep.contains(&i) {
-                return Err(KaneError::DuplicateName((*n).into()));
+                return Err(KaneError::DuplicateName { name: (*n).into() });
             }
             dep.push(i);
         }
@@ -232,9 +232,9 @@ impl System {
                 .coordinates
                 .iter()
                 .position(|(s, _)| s == n)
-                .ok_or_else(|| KaneError::Undefined(format!("`{n}` is not a coordinate of `{}`", self.name)))?;
+                .ok_or_else(|| KaneError::NotDeclared { name: (*n).into(), role: "coordinate", model: self.name.clone() })?;
             if dep.contains(&i) {
-                return Err(KaneError::DuplicateName((*n).into()));
+                return Err(KaneError::DuplicateName { name: (*n).into() });
             }
             dep.push(i);
         }
@@ -244,9 +244,7 @@ impl System {
 
     /// Rename the model (the generated module), keeping its symbols.
     pub fn rename(&mut self, name: &str) -> Result<()> {
-        if !name.chars().next().is_some_and(|c| c.is_ascii_alphabetic()) || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-            return Err(KaneError::BadName(name.into()));
-        }
+        crate::symbols::check_model_name(name)?;
         self.name = name.into();
         Ok(())
     }
@@ -267,21 +265,21 @@ impl System {
         Ok(Atom::var(self.symbols.add_prescribed(name, derivatives)?))
     }
 
-    fn symbol_of(&self, a: &Atom, what: &str) -> Result<Symbol> {
-        a.get_symbol().filter(|s| self.symbols.role(*s).is_some()).ok_or_else(|| KaneError::Undefined(format!("{what} `{a}` is not a symbol of this model")))
+    fn symbol_of(&self, a: &Atom, what: &'static str) -> Result<Symbol> {
+        a.get_symbol().filter(|s| self.symbols.role(*s).is_some()).ok_or_else(|| KaneError::NotDeclared { name: a.to_string(), role: what, model: self.name.clone() })
     }
 
     fn coordinate_index(&self, q: &Atom) -> Result<usize> {
         match self.symbols.role(self.symbol_of(q, "coordinate")?) {
             Some(Role::Coordinate(i)) => Ok(i),
-            _ => Err(KaneError::Undefined(format!("`{q}` is not a coordinate"))),
+            _ => Err(KaneError::NotDeclared { name: q.to_string(), role: "coordinate", model: self.name.clone() }),
         }
     }
 
     fn speed_index(&self, u: &Atom) -> Result<usize> {
         match self.symbols.role(self.symbol_of(u, "speed")?) {
             Some(Role::Speed(i)) => Ok(i),
-            _ => Err(KaneError::Undefined(format!("`{u}` is not a speed"))),
+            _ => Err(KaneError::NotDeclared { name: u.to_string(), role: "speed", model: self.name.clone() }),
         }
     }
 
@@ -368,7 +366,7 @@ impl System {
     }
 
     fn check_point(&self, p: Point) -> Result<()> {
-        if p.0 < self.points.len() { Ok(()) } else { Err(KaneError::Undefined(format!("point #{}", p.0))) }
+        if p.0 < self.points.len() { Ok(()) } else { Err(KaneError::undefined(format!("point #{}", p.0))) }
     }
 
     /// A point located at `r` from point `from`.
@@ -400,8 +398,8 @@ impl System {
                     at = *from;
                 }
                 _ => {
-                    return Err(KaneError::Undefined(format!(
-                        "point `{}` is not located from point `{}`",
+                    return Err(KaneError::undefined(format!(
+                        "a location of point `{}` from point `{}`",
                         self.points[p.0].name, self.points[base.0].name
                     )));
                 }
@@ -478,7 +476,7 @@ impl System {
     pub fn configuration_constraint(&mut self, f: Atom) -> Result<()> {
         self.symbols.check_known(&f, "a configuration constraint")?;
         if self.symbols.has_speed(&f) {
-            return Err(KaneError::ConstraintMismatch(format!("configuration constraint `{f}` contains speeds; state it as a velocity constraint")));
+            return Err(KaneError::ConstraintMismatch { detail: format!("configuration constraint `{f}` contains speeds; state it as a velocity constraint") });
         }
         self.constraints.push(Constraint::Configuration(f));
         Ok(())

@@ -10,43 +10,71 @@
 //   position_jacobian: 0 adds, 6 muls, 0 divs, 3 sincos (9 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "four_bar_numeric";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 3;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 3;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 1;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 7;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 0;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 2;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 2;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q1", "q2", "q3"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u1", "u2", "u3"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["la", "lb", "lc", "ln", "m1", "m2", "g"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -66,7 +94,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -75,13 +104,14 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u1 = u[0];
     let u2 = u[1];
     let u3 = u[2];
-    out[0] = u1;
-    out[1] = u2;
-    out[2] = u3;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2;
+    _out[2] = u3;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -92,7 +122,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -114,55 +145,57 @@ pub fn linear_system(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k0 * k3;
-    let k5 = k1 * k2;
-    let (k6, k7) = ::libm::sincos(q2);
-    let k8 = k1 * k6;
-    let k9 = k7 * k0;
-    let k10 = k8 - k9;
-    let k11 = lb * k10;
-    let k12 = k7 * k2;
-    let k13 = k6 * k3 - k12;
-    let k14 = lc * k10;
-    let k15 = k7 * k3 + k6 * k2;
-    let k16 = m2 * k15;
-    let k17 = u1 * k6;
-    let k18 = k9 * k2;
-    let k19 = u1 * k0;
-    let k20 = k7 * k4;
-    let k21 = k1 * k20;
-    let k22 = u2 * k0;
-    let k23 = k8 * k2;
-    let k24 = k6 * k4;
-    let k25 = u3 * k6;
-    let k26 = la * u1;
-    let k27 = k8 * k3;
-    let k28 = k27 * k7;
-    let k29 = m2 * k13;
-    let k30 = u1 * k26 * k29;
-    let k31 = u2 * lb * u2 * k29;
-    let k32 = m1 * g;
-    let k33 = m2 * g;
-    t_matrix[0][0] = la * (-k4 + k5) / k11;
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = _k0 * _k3;
+    let _k5 = _k1 * _k2;
+    let (_k6, _k7) = ::libm::sincos(q2);
+    let _k8 = _k1 * _k6;
+    let _k9 = _k7 * _k0;
+    let _k10 = _k8 - _k9;
+    let _k11 = lb * _k10;
+    let _k12 = _k7 * _k2;
+    let _k13 = _k6 * _k3 - _k12;
+    let _k14 = lc * _k10;
+    let _k15 = _k7 * _k3 + _k6 * _k2;
+    let _k16 = m2 * _k15;
+    let _k17 = u1 * _k6;
+    let _k18 = _k9 * _k2;
+    let _k19 = u1 * _k0;
+    let _k20 = _k7 * _k4;
+    let _k21 = _k1 * _k20;
+    let _k22 = u2 * _k0;
+    let _k23 = _k8 * _k2;
+    let _k24 = _k6 * _k4;
+    let _k25 = u3 * _k6;
+    let _k26 = la * u1;
+    let _k27 = _k8 * _k3;
+    let _k28 = _k27 * _k7;
+    let _k29 = m2 * _k13;
+    let _k30 = u1 * _k26 * _k29;
+    let _k31 = u2 * lb * u2 * _k29;
+    let _k32 = m1 * g;
+    let _k33 = m2 * g;
+    t_matrix[0][0] = la * (-_k4 + _k5) / _k11;
     t_matrix[0][1] = 1.0;
     t_matrix[0][2] = 0.0;
-    t_matrix[1][0] = -(la * k13) / k14;
+    t_matrix[1][0] = -(la * _k13) / _k14;
     t_matrix[1][1] = 0.0;
     t_matrix[1][2] = 1.0;
     t_matrix[2][0] = la * la
-        * (-(m1 * k9) + m1 * k8 - k5 * k16 - m2 * k9 + m2 * k8 + k16 * k4) / k10;
-    t_matrix[2][1] = la * lb * m2 * (-k5 + k8 * k15 + k4 - k15 * k9) / k10;
+        * (-(m1 * _k9) + m1 * _k8 - _k5 * _k16 - m2 * _k9 + m2 * _k8 + _k16 * _k4)
+        / _k10;
+    t_matrix[2][1] = la * lb * m2 * (-_k5 + _k8 * _k15 + _k4 - _k15 * _k9) / _k10;
     t_matrix[2][2] = 0.0;
-    rhs[0] = -((-(k0 * k17 * k4) - k18 * k19 + u3 * k12 - u1 * k21 - u2 * k12 - k22 * k23
-        + k24 * k22 + u2 * k21 + k17 * k3 - k3 * k25 + k22 * k18 + k23 * k19) * k26)
-        / (k10 * k11);
-    rhs[1] = -((k18 * k25 - u2 * k5 + u2 * k4 + k23 * k17 + u1 * k28 - u1 * k4 + u3 * k5
-        + k24 * k17 - k24 * k25 - u3 * k28 - k18 * k17 - k23 * k25) * k26) / (k10 * k14);
+    rhs[0] = -((-(_k0 * _k17 * _k4) - _k18 * _k19 + u3 * _k12 - u1 * _k21 - u2 * _k12
+        - _k22 * _k23 + _k24 * _k22 + u2 * _k21 + _k17 * _k3 - _k3 * _k25 + _k22 * _k18
+        + _k23 * _k19) * _k26) / (_k10 * _k11);
+    rhs[1] = -((_k18 * _k25 - u2 * _k5 + u2 * _k4 + _k23 * _k17 + u1 * _k28 - u1 * _k4
+        + u3 * _k5 + _k24 * _k17 - _k24 * _k25 - u3 * _k28 - _k18 * _k17 - _k23 * _k25)
+        * _k26) / (_k10 * _k14);
     rhs[2] = -(la
-        * (-(k5 * k30) - k8 * k31 + k27 * k32 + k30 * k4 - k7 * k5 * k33 - k20 * k32
-            + k31 * k9 + k27 * k33)) / k10;
+        * (-(_k5 * _k30) - _k8 * _k31 + _k27 * _k32 + _k30 * _k4 - _k7 * _k5 * _k33
+            - _k20 * _k32 + _k31 * _k9 + _k27 * _k33)) / _k10;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
@@ -177,6 +210,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -185,17 +219,19 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    let rhs = *out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    let rhs = _out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -259,6 +295,7 @@ fn solve_spd<const N: usize>(
 /// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
 /// positive definite system solved by `L D L^T` ([`solve_spd`]).
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_reduced<const N: usize, const P: usize>(
     t: &[[f64; N]; N],
     rhs: &[f64; N],
@@ -310,7 +347,8 @@ fn solve_reduced<const N: usize, const P: usize>(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -320,14 +358,15 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
     for k in 0..N_VELOCITY_CONSTRAINTS {
-        out[k] += shift[k];
+        _out[k] += shift[k];
     }
-    let rhs = *out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
-    check_finite(out, "u_dot_corrected")
+    let rhs = _out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -343,7 +382,8 @@ pub fn u_dot_corrected(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -351,21 +391,22 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = la * k3;
-    let k5 = la * k2;
-    let (k6, k7) = ::libm::sincos(q2);
-    let k8 = k1 * k6 - k7 * k0;
-    out[0] = -(-(k0 * k4) + k1 * k5) / (lb * k8);
-    out[1] = (k6 * k4 - k7 * k5) / (lc * k8);
-    check_finite(out, "constraint_matrix")
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = la * _k3;
+    let _k5 = la * _k2;
+    let (_k6, _k7) = ::libm::sincos(q2);
+    let _k8 = _k1 * _k6 - _k7 * _k0;
+    _out[0] = -(-(_k0 * _k4) + _k1 * _k5) / (lb * _k8);
+    _out[1] = (_k6 * _k4 - _k7 * _k5) / (lc * _k8);
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -379,7 +420,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -387,6 +429,7 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -394,12 +437,12 @@ pub fn residual_position(
     let lb = p[1];
     let lc = p[2];
     let ln = p[3];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q3);
-    let (k4, k5) = ::libm::sincos(q1);
-    out[0] = -ln + lb * k1 - lc * k3 + la * k5;
-    out[1] = -(lc * k2) + la * k4 + lb * k0;
-    check_finite(out, "residual_position")
+    let (_k0, _k1) = ::libm::sincos(q2);
+    let (_k2, _k3) = ::libm::sincos(q3);
+    let (_k4, _k5) = ::libm::sincos(q1);
+    _out[0] = -ln + lb * _k1 - lc * _k3 + la * _k5;
+    _out[1] = -(lc * _k2) + la * _k4 + lb * _k0;
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -413,7 +456,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -422,6 +466,7 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -431,20 +476,20 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q2);
-    let k4 = k1 * k2;
-    let k5 = lb * u2;
-    let k6 = la * u1;
-    let (k7, k8) = ::libm::sincos(q1);
-    let k9 = k6 * k8;
-    let k10 = k3 * k0;
-    let k11 = k6 * k7;
-    let k12 = k4 - k10;
-    let k13 = lc * u3;
-    out[0] = (k4 * k5 - k0 * k9 - k5 * k10 + k1 * k11) / (lb * k12);
-    out[1] = (-(k2 * k9) + k3 * k11 - k10 * k13 + k4 * k13) / (lc * k12);
-    check_finite(out, "residual_velocity")
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let (_k2, _k3) = ::libm::sincos(q2);
+    let _k4 = _k1 * _k2;
+    let _k5 = lb * u2;
+    let _k6 = la * u1;
+    let (_k7, _k8) = ::libm::sincos(q1);
+    let _k9 = _k6 * _k8;
+    let _k10 = _k3 * _k0;
+    let _k11 = _k6 * _k7;
+    let _k12 = _k4 - _k10;
+    let _k13 = lc * u3;
+    _out[0] = (_k4 * _k5 - _k0 * _k9 - _k5 * _k10 + _k1 * _k11) / (lb * _k12);
+    _out[1] = (-(_k2 * _k9) + _k3 * _k11 - _k10 * _k13 + _k4 * _k13) / (lc * _k12);
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -456,7 +501,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -464,66 +510,81 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q1);
-    let (k2, k3) = ::libm::sincos(q2);
-    let (k4, k5) = ::libm::sincos(q3);
-    out[0] = -(la * k0);
-    out[1] = -(lb * k2);
-    out[2] = lc * k4;
-    out[3] = la * k1;
-    out[4] = lb * k3;
-    out[5] = -(lc * k5);
-    check_finite(out, "position_jacobian")
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let (_k2, _k3) = ::libm::sincos(q2);
+    let (_k4, _k5) = ::libm::sincos(q3);
+    _out[0] = -(la * _k0);
+    _out[1] = -(lb * _k2);
+    _out[2] = lc * _k4;
+    _out[3] = la * _k1;
+    _out[4] = lb * _k3;
+    _out[5] = -(lc * _k5);
+    commit(_out, out, "position_jacobian")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 6] = [0, 1, 2, 4, 5, 6];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 4] = [0, 1, 2, 3];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 150;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {

@@ -10,43 +10,71 @@
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "paper_ex1_numeric";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 3;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 3;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 2;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 2;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 3;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 1;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 1;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["r", "theta", "phi"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u1", "u2", "u3"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m", "c"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F_r", "F_theta", "F_phi"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -66,7 +94,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -75,15 +104,16 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let r = q[0];
     let phi = q[2];
     let u1 = u[0];
     let u2 = u[1];
     let u3 = u[2];
-    out[0] = u1;
-    out[1] = u2 / (r * ::libm::sin(phi));
-    out[2] = -u3 / r;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2 / (r * ::libm::sin(phi));
+    _out[2] = -u3 / r;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -94,7 +124,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -113,12 +144,12 @@ pub fn linear_system(
     let F_r = w[0];
     let F_theta = w[1];
     let F_phi = w[2];
-    let (k0, k1) = ::libm::sincos(phi);
-    let k2 = m * k0;
-    let k3 = u3 * k2;
-    let k4 = u2 * k2;
-    let k5 = r * k0;
-    let k6 = m * u2 * k1;
+    let (_k0, _k1) = ::libm::sincos(phi);
+    let _k2 = m * _k0;
+    let _k3 = u3 * _k2;
+    let _k4 = u2 * _k2;
+    let _k5 = r * _k0;
+    let _k6 = m * u2 * _k1;
     t_matrix[0][0] = -phi;
     t_matrix[0][1] = 0.0;
     t_matrix[0][2] = 1.0;
@@ -129,9 +160,9 @@ pub fn linear_system(
     t_matrix[2][1] = m;
     t_matrix[2][2] = 0.0;
     rhs[0] = -(u1 * u3) / r;
-    rhs[1] = (u3 * k3 + u2 * k4 - phi * u1 * k3 + F_r * k5 - phi * u2 * k6
-        + F_phi * phi * k5) / k5;
-    rhs[2] = (-(u1 * k4) + F_theta * k5 + u3 * k6) / k5;
+    rhs[1] = (u3 * _k3 + u2 * _k4 - phi * u1 * _k3 + F_r * _k5 - phi * u2 * _k6
+        + F_phi * phi * _k5) / _k5;
+    rhs[2] = (-(u1 * _k4) + F_theta * _k5 + u3 * _k6) / _k5;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
@@ -146,6 +177,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -154,17 +186,19 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    let rhs = *out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    let rhs = _out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -228,6 +262,7 @@ fn solve_spd<const N: usize>(
 /// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
 /// positive definite system solved by `L D L^T` ([`solve_spd`]).
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_reduced<const N: usize, const P: usize>(
     t: &[[f64; N]; N],
     rhs: &[f64; N],
@@ -279,7 +314,8 @@ fn solve_reduced<const N: usize, const P: usize>(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -289,14 +325,15 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
     for k in 0..N_VELOCITY_CONSTRAINTS {
-        out[k] += shift[k];
+        _out[k] += shift[k];
     }
-    let rhs = *out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
-    check_finite(out, "u_dot_corrected")
+    let rhs = _out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -312,7 +349,8 @@ pub fn u_dot_corrected(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -320,10 +358,11 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let phi = q[2];
-    out[0] = phi;
-    out[1] = 0.0;
-    check_finite(out, "constraint_matrix")
+    _out[0] = phi;
+    _out[1] = 0.0;
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -336,7 +375,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -344,11 +384,12 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
     let r = q[0];
     let phi = q[2];
     let c = p[1];
-    out[0] = r * phi - c;
-    check_finite(out, "residual_position")
+    _out[0] = r * phi - c;
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -361,7 +402,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -370,11 +412,12 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let phi = q[2];
     let u1 = u[0];
     let u3 = u[2];
-    out[0] = u3 - phi * u1;
-    check_finite(out, "residual_velocity")
+    _out[0] = u3 - phi * u1;
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -386,7 +429,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -394,56 +438,71 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
     let r = q[0];
     let phi = q[2];
-    out[0] = phi;
-    out[1] = 0.0;
-    out[2] = r;
-    check_finite(out, "position_jacobian")
+    _out[0] = phi;
+    _out[1] = 0.0;
+    _out[2] = r;
+    commit(_out, out, "position_jacobian")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 1] = [0];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 1] = [1];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 59;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {

@@ -10,43 +10,71 @@
 //   position_jacobian: 3 adds, 2 muls, 0 divs (5 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "paper_ex3_numeric";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 2;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 2;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 1;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 6;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 0;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 1;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 1;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["x", "y"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u1", "u2"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m", "K", "a", "b", "c", "x0"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -65,7 +93,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -74,11 +103,12 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u1 = u[0];
     let u2 = u[1];
-    out[0] = u1;
-    out[1] = u2;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -89,7 +119,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -108,13 +139,13 @@ pub fn linear_system(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = a * (x - x0);
-    let k1 = b * y;
-    t_matrix[0][0] = k0 / k1;
+    let _k0 = a * (x - x0);
+    let _k1 = b * y;
+    t_matrix[0][0] = _k0 / _k1;
     t_matrix[0][1] = 1.0;
     t_matrix[1][0] = m;
-    t_matrix[1][1] = -(m * k0) / k1;
-    rhs[0] = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * k1);
+    t_matrix[1][1] = -(m * _k0) / _k1;
+    rhs[0] = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * _k1);
     rhs[1] = -(K * (-(a * x) + b * x + a * x0)) / b;
 }
 
@@ -130,6 +161,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -138,17 +170,19 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    let rhs = *out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    let rhs = _out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -212,6 +246,7 @@ fn solve_spd<const N: usize>(
 /// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
 /// positive definite system solved by `L D L^T` ([`solve_spd`]).
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_reduced<const N: usize, const P: usize>(
     t: &[[f64; N]; N],
     rhs: &[f64; N],
@@ -263,7 +298,8 @@ fn solve_reduced<const N: usize, const P: usize>(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -273,14 +309,15 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
     for k in 0..N_VELOCITY_CONSTRAINTS {
-        out[k] += shift[k];
+        _out[k] += shift[k];
     }
-    let rhs = *out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
-    check_finite(out, "u_dot_corrected")
+    let rhs = _out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -295,7 +332,8 @@ pub fn u_dot_corrected(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -303,13 +341,14 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let x = q[0];
     let y = q[1];
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    out[0] = -(-(a * x0) + a * x) / (b * y);
-    check_finite(out, "constraint_matrix")
+    _out[0] = -(-(a * x0) + a * x) / (b * y);
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -322,7 +361,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -330,15 +370,16 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
     let x = q[0];
     let y = q[1];
     let a = p[2];
     let b = p[3];
     let c = p[4];
     let x0 = p[5];
-    let k0 = x - x0;
-    out[0] = b * y * y - c + a * k0 * k0;
-    check_finite(out, "residual_position")
+    let _k0 = x - x0;
+    _out[0] = b * y * y - c + a * _k0 * _k0;
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -351,7 +392,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -360,6 +402,7 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let x = q[0];
     let y = q[1];
     let u1 = u[0];
@@ -367,10 +410,10 @@ pub fn residual_velocity(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = b * y;
-    let k1 = a * u1;
-    out[0] = (u2 * k0 - x0 * k1 + x * k1) / k0;
-    check_finite(out, "residual_velocity")
+    let _k0 = b * y;
+    let _k1 = a * u1;
+    _out[0] = (u2 * _k0 - x0 * _k1 + x * _k1) / _k0;
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -382,7 +425,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -390,60 +434,75 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
     let x = q[0];
     let y = q[1];
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = a * (x - x0);
-    let k1 = b * y;
-    out[0] = k0 + k0;
-    out[1] = k1 + k1;
-    check_finite(out, "position_jacobian")
+    let _k0 = a * (x - x0);
+    let _k1 = b * y;
+    _out[0] = _k0 + _k0;
+    _out[1] = _k1 + _k1;
+    commit(_out, out, "position_jacobian")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 5] = [0, 1, 2, 3, 5];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 3] = [2, 3, 5];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 4] = [2, 3, 4, 5];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 3] = [2, 3, 5];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 3] = [2, 3, 5];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 30;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {

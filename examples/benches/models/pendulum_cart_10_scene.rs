@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 519 adds, 877 muls, 11 divs, 10 sincos (1417 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_10_scene";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 11;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 11;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 11;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 0;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 0;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -48,6 +53,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -63,13 +69,31 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -97,7 +121,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -106,6 +131,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -117,18 +143,18 @@ pub fn q_dot(
     let u8 = u[8];
     let u9 = u[9];
     let u10 = u[10];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -139,7 +165,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -169,279 +196,279 @@ pub fn linear_system(
     let u8 = u[8];
     let u9 = u[9];
     let u10 = u[10];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = -(10.0 * k0);
-    let (k3, k4) = ::libm::sincos(q2);
-    let k5 = -(9.0 * k3);
-    let (k6, k7) = ::libm::sincos(q3);
-    let k8 = -(8.0 * k6);
-    let (k9, k10) = ::libm::sincos(q4);
-    let k11 = -(7.0 * k9);
-    let (k12, k13) = ::libm::sincos(q5);
-    let k14 = -(6.0 * k12);
-    let (k15, k16) = ::libm::sincos(q6);
-    let k17 = -(5.0 * k15);
-    let (k18, k19) = ::libm::sincos(q7);
-    let k20 = -(4.0 * k18);
-    let (k21, k22) = ::libm::sincos(q8);
-    let k23 = -(3.0 * k21);
-    let (k24, k25) = ::libm::sincos(q9);
-    let k26 = -(2.0 * k24);
-    let (k27, k28) = ::libm::sincos(q10);
-    let k29 = -k27;
-    let k30 = 9.0 * (k4 * k1 + k3 * k0);
-    let k31 = 8.0 * (k6 * k0 + k7 * k1);
-    let k32 = 7.0 * (k10 * k1 + k0 * k9);
-    let k33 = 6.0 * (k13 * k1 + k0 * k12);
-    let k34 = 5.0 * (k15 * k0 + k16 * k1);
-    let k35 = 4.0 * (k18 * k0 + k19 * k1);
-    let k36 = 3.0 * (k0 * k21 + k22 * k1);
-    let k37 = 2.0 * (k0 * k24 + k25 * k1);
-    let k38 = k1 * k28 + k27 * k0;
-    let k39 = 8.0 * (k7 * k4 + k3 * k6);
-    let k40 = 7.0 * (k3 * k9 + k4 * k10);
-    let k41 = 6.0 * (k4 * k13 + k3 * k12);
-    let k42 = 5.0 * (k4 * k16 + k15 * k3);
-    let k43 = 4.0 * (k4 * k19 + k18 * k3);
-    let k44 = 3.0 * (k3 * k21 + k4 * k22);
-    let k45 = 2.0 * (k25 * k4 + k3 * k24);
-    let k46 = k4 * k28 + k3 * k27;
-    let k47 = 7.0 * (k7 * k10 + k6 * k9);
-    let k48 = 6.0 * (k6 * k12 + k7 * k13);
-    let k49 = 5.0 * (k15 * k6 + k7 * k16);
-    let k50 = 4.0 * (k18 * k6 + k7 * k19);
-    let k51 = 3.0 * (k6 * k21 + k7 * k22);
-    let k52 = 2.0 * (k6 * k24 + k25 * k7);
-    let k53 = k6 * k27 + k7 * k28;
-    let k54 = 6.0 * (k13 * k10 + k9 * k12);
-    let k55 = 5.0 * (k15 * k9 + k16 * k10);
-    let k56 = 4.0 * (k19 * k10 + k18 * k9);
-    let k57 = 3.0 * (k22 * k10 + k9 * k21);
-    let k58 = 2.0 * (k24 * k9 + k25 * k10);
-    let k59 = k27 * k9 + k10 * k28;
-    let k60 = 5.0 * (k15 * k12 + k13 * k16);
-    let k61 = 4.0 * (k19 * k13 + k18 * k12);
-    let k62 = 3.0 * (k22 * k13 + k12 * k21);
-    let k63 = 2.0 * (k24 * k12 + k25 * k13);
-    let k64 = k13 * k28 + k27 * k12;
-    let k65 = 4.0 * (k15 * k18 + k19 * k16);
-    let k66 = 3.0 * (k22 * k16 + k15 * k21);
-    let k67 = 2.0 * (k25 * k16 + k15 * k24);
-    let k68 = k16 * k28 + k15 * k27;
-    let k69 = 3.0 * (k22 * k19 + k18 * k21);
-    let k70 = 2.0 * (k18 * k24 + k25 * k19);
-    let k71 = k18 * k27 + k19 * k28;
-    let k72 = 2.0 * (k25 * k22 + k24 * k21);
-    let k73 = k22 * k28 + k27 * k21;
-    let k74 = k27 * k24 + k25 * k28;
-    let k75 = u6 * u6;
-    let k76 = u4 * u4;
-    let k77 = u10 * u10;
-    let k78 = u1 * u1;
-    let k79 = u5 * u5;
-    let k80 = u9 * u9;
-    let k81 = u7 * u7;
-    let k82 = u8 * u8;
-    let k83 = u3 * u3;
-    let k84 = u2 * u2;
-    let k85 = k24 * k1 - k25 * k0;
-    let k86 = -(k13 * k0) + k12 * k1;
-    let k87 = -(k16 * k0) + k15 * k1;
-    let k88 = -(k7 * k0) + k6 * k1;
-    let k89 = k27 * k1 - k0 * k28;
-    let k90 = -(k19 * k0) + k18 * k1;
-    let k91 = -(k22 * k0) + k21 * k1;
-    let k92 = k9 * k1 - k10 * k0;
-    let k93 = k3 * k1 - k4 * k0;
-    let k94 = -(k7 * k3) + k4 * k6;
-    let k95 = -(k3 * k28) + k4 * k27;
-    let k96 = k4 * k24 - k25 * k3;
-    let k97 = -(k3 * k16) + k4 * k15;
-    let k98 = k4 * k18 - k19 * k3;
-    let k99 = -(k22 * k3) + k4 * k21;
-    let k100 = -(k3 * k13) + k4 * k12;
-    let k101 = k4 * k9 - k3 * k10;
-    let k102 = k7 * k12 - k13 * k6;
-    let k103 = k7 * k9 - k6 * k10;
-    let k104 = -(k6 * k28) + k7 * k27;
-    let k105 = k7 * k24 - k25 * k6;
-    let k106 = k7 * k15 - k6 * k16;
-    let k107 = k7 * k21 - k22 * k6;
-    let k108 = k7 * k18 - k19 * k6;
-    let k109 = -(k9 * k28) + k10 * k27;
-    let k110 = k10 * k24 - k25 * k9;
-    let k111 = -(k13 * k9) + k10 * k12;
-    let k112 = k15 * k10 - k16 * k9;
-    let k113 = k10 * k21 - k22 * k9;
-    let k114 = -(k19 * k9) + k18 * k10;
-    let k115 = k13 * k27 - k12 * k28;
-    let k116 = -(k22 * k12) + k13 * k21;
-    let k117 = -(k16 * k12) + k15 * k13;
-    let k118 = -(k19 * k12) + k18 * k13;
-    let k119 = k13 * k24 - k25 * k12;
-    let k120 = k16 * k21 - k22 * k15;
-    let k121 = -(k15 * k19) + k18 * k16;
-    let k122 = -(k15 * k28) + k16 * k27;
-    let k123 = -(k25 * k15) + k16 * k24;
-    let k124 = -(k25 * k18) + k19 * k24;
-    let k125 = k19 * k21 - k22 * k18;
-    let k126 = -(k18 * k28) + k19 * k27;
-    let k127 = -(k25 * k21) + k22 * k24;
-    let k128 = k22 * k27 - k21 * k28;
-    let k129 = -(k24 * k28) + k25 * k27;
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = -(10.0 * _k0);
+    let (_k3, _k4) = ::libm::sincos(q2);
+    let _k5 = -(9.0 * _k3);
+    let (_k6, _k7) = ::libm::sincos(q3);
+    let _k8 = -(8.0 * _k6);
+    let (_k9, _k10) = ::libm::sincos(q4);
+    let _k11 = -(7.0 * _k9);
+    let (_k12, _k13) = ::libm::sincos(q5);
+    let _k14 = -(6.0 * _k12);
+    let (_k15, _k16) = ::libm::sincos(q6);
+    let _k17 = -(5.0 * _k15);
+    let (_k18, _k19) = ::libm::sincos(q7);
+    let _k20 = -(4.0 * _k18);
+    let (_k21, _k22) = ::libm::sincos(q8);
+    let _k23 = -(3.0 * _k21);
+    let (_k24, _k25) = ::libm::sincos(q9);
+    let _k26 = -(2.0 * _k24);
+    let (_k27, _k28) = ::libm::sincos(q10);
+    let _k29 = -_k27;
+    let _k30 = 9.0 * (_k4 * _k1 + _k3 * _k0);
+    let _k31 = 8.0 * (_k6 * _k0 + _k7 * _k1);
+    let _k32 = 7.0 * (_k10 * _k1 + _k0 * _k9);
+    let _k33 = 6.0 * (_k13 * _k1 + _k0 * _k12);
+    let _k34 = 5.0 * (_k15 * _k0 + _k16 * _k1);
+    let _k35 = 4.0 * (_k18 * _k0 + _k19 * _k1);
+    let _k36 = 3.0 * (_k0 * _k21 + _k22 * _k1);
+    let _k37 = 2.0 * (_k0 * _k24 + _k25 * _k1);
+    let _k38 = _k1 * _k28 + _k27 * _k0;
+    let _k39 = 8.0 * (_k7 * _k4 + _k3 * _k6);
+    let _k40 = 7.0 * (_k3 * _k9 + _k4 * _k10);
+    let _k41 = 6.0 * (_k4 * _k13 + _k3 * _k12);
+    let _k42 = 5.0 * (_k4 * _k16 + _k15 * _k3);
+    let _k43 = 4.0 * (_k4 * _k19 + _k18 * _k3);
+    let _k44 = 3.0 * (_k3 * _k21 + _k4 * _k22);
+    let _k45 = 2.0 * (_k25 * _k4 + _k3 * _k24);
+    let _k46 = _k4 * _k28 + _k3 * _k27;
+    let _k47 = 7.0 * (_k7 * _k10 + _k6 * _k9);
+    let _k48 = 6.0 * (_k6 * _k12 + _k7 * _k13);
+    let _k49 = 5.0 * (_k15 * _k6 + _k7 * _k16);
+    let _k50 = 4.0 * (_k18 * _k6 + _k7 * _k19);
+    let _k51 = 3.0 * (_k6 * _k21 + _k7 * _k22);
+    let _k52 = 2.0 * (_k6 * _k24 + _k25 * _k7);
+    let _k53 = _k6 * _k27 + _k7 * _k28;
+    let _k54 = 6.0 * (_k13 * _k10 + _k9 * _k12);
+    let _k55 = 5.0 * (_k15 * _k9 + _k16 * _k10);
+    let _k56 = 4.0 * (_k19 * _k10 + _k18 * _k9);
+    let _k57 = 3.0 * (_k22 * _k10 + _k9 * _k21);
+    let _k58 = 2.0 * (_k24 * _k9 + _k25 * _k10);
+    let _k59 = _k27 * _k9 + _k10 * _k28;
+    let _k60 = 5.0 * (_k15 * _k12 + _k13 * _k16);
+    let _k61 = 4.0 * (_k19 * _k13 + _k18 * _k12);
+    let _k62 = 3.0 * (_k22 * _k13 + _k12 * _k21);
+    let _k63 = 2.0 * (_k24 * _k12 + _k25 * _k13);
+    let _k64 = _k13 * _k28 + _k27 * _k12;
+    let _k65 = 4.0 * (_k15 * _k18 + _k19 * _k16);
+    let _k66 = 3.0 * (_k22 * _k16 + _k15 * _k21);
+    let _k67 = 2.0 * (_k25 * _k16 + _k15 * _k24);
+    let _k68 = _k16 * _k28 + _k15 * _k27;
+    let _k69 = 3.0 * (_k22 * _k19 + _k18 * _k21);
+    let _k70 = 2.0 * (_k18 * _k24 + _k25 * _k19);
+    let _k71 = _k18 * _k27 + _k19 * _k28;
+    let _k72 = 2.0 * (_k25 * _k22 + _k24 * _k21);
+    let _k73 = _k22 * _k28 + _k27 * _k21;
+    let _k74 = _k27 * _k24 + _k25 * _k28;
+    let _k75 = u6 * u6;
+    let _k76 = u4 * u4;
+    let _k77 = u10 * u10;
+    let _k78 = u1 * u1;
+    let _k79 = u5 * u5;
+    let _k80 = u9 * u9;
+    let _k81 = u7 * u7;
+    let _k82 = u8 * u8;
+    let _k83 = u3 * u3;
+    let _k84 = u2 * u2;
+    let _k85 = _k24 * _k1 - _k25 * _k0;
+    let _k86 = -(_k13 * _k0) + _k12 * _k1;
+    let _k87 = -(_k16 * _k0) + _k15 * _k1;
+    let _k88 = -(_k7 * _k0) + _k6 * _k1;
+    let _k89 = _k27 * _k1 - _k0 * _k28;
+    let _k90 = -(_k19 * _k0) + _k18 * _k1;
+    let _k91 = -(_k22 * _k0) + _k21 * _k1;
+    let _k92 = _k9 * _k1 - _k10 * _k0;
+    let _k93 = _k3 * _k1 - _k4 * _k0;
+    let _k94 = -(_k7 * _k3) + _k4 * _k6;
+    let _k95 = -(_k3 * _k28) + _k4 * _k27;
+    let _k96 = _k4 * _k24 - _k25 * _k3;
+    let _k97 = -(_k3 * _k16) + _k4 * _k15;
+    let _k98 = _k4 * _k18 - _k19 * _k3;
+    let _k99 = -(_k22 * _k3) + _k4 * _k21;
+    let _k100 = -(_k3 * _k13) + _k4 * _k12;
+    let _k101 = _k4 * _k9 - _k3 * _k10;
+    let _k102 = _k7 * _k12 - _k13 * _k6;
+    let _k103 = _k7 * _k9 - _k6 * _k10;
+    let _k104 = -(_k6 * _k28) + _k7 * _k27;
+    let _k105 = _k7 * _k24 - _k25 * _k6;
+    let _k106 = _k7 * _k15 - _k6 * _k16;
+    let _k107 = _k7 * _k21 - _k22 * _k6;
+    let _k108 = _k7 * _k18 - _k19 * _k6;
+    let _k109 = -(_k9 * _k28) + _k10 * _k27;
+    let _k110 = _k10 * _k24 - _k25 * _k9;
+    let _k111 = -(_k13 * _k9) + _k10 * _k12;
+    let _k112 = _k15 * _k10 - _k16 * _k9;
+    let _k113 = _k10 * _k21 - _k22 * _k9;
+    let _k114 = -(_k19 * _k9) + _k18 * _k10;
+    let _k115 = _k13 * _k27 - _k12 * _k28;
+    let _k116 = -(_k22 * _k12) + _k13 * _k21;
+    let _k117 = -(_k16 * _k12) + _k15 * _k13;
+    let _k118 = -(_k19 * _k12) + _k18 * _k13;
+    let _k119 = _k13 * _k24 - _k25 * _k12;
+    let _k120 = _k16 * _k21 - _k22 * _k15;
+    let _k121 = -(_k15 * _k19) + _k18 * _k16;
+    let _k122 = -(_k15 * _k28) + _k16 * _k27;
+    let _k123 = -(_k25 * _k15) + _k16 * _k24;
+    let _k124 = -(_k25 * _k18) + _k19 * _k24;
+    let _k125 = _k19 * _k21 - _k22 * _k18;
+    let _k126 = -(_k18 * _k28) + _k19 * _k27;
+    let _k127 = -(_k25 * _k21) + _k22 * _k24;
+    let _k128 = _k22 * _k27 - _k21 * _k28;
+    let _k129 = -(_k24 * _k28) + _k25 * _k27;
     t_matrix[0][0] = 11.0;
-    t_matrix[0][1] = k2;
-    t_matrix[0][2] = k5;
-    t_matrix[0][3] = k8;
-    t_matrix[0][4] = k11;
-    t_matrix[0][5] = k14;
-    t_matrix[0][6] = k17;
-    t_matrix[0][7] = k20;
-    t_matrix[0][8] = k23;
-    t_matrix[0][9] = k26;
-    t_matrix[0][10] = k29;
-    t_matrix[1][0] = k2;
+    t_matrix[0][1] = _k2;
+    t_matrix[0][2] = _k5;
+    t_matrix[0][3] = _k8;
+    t_matrix[0][4] = _k11;
+    t_matrix[0][5] = _k14;
+    t_matrix[0][6] = _k17;
+    t_matrix[0][7] = _k20;
+    t_matrix[0][8] = _k23;
+    t_matrix[0][9] = _k26;
+    t_matrix[0][10] = _k29;
+    t_matrix[1][0] = _k2;
     t_matrix[1][1] = 10.0;
-    t_matrix[1][2] = k30;
-    t_matrix[1][3] = k31;
-    t_matrix[1][4] = k32;
-    t_matrix[1][5] = k33;
-    t_matrix[1][6] = k34;
-    t_matrix[1][7] = k35;
-    t_matrix[1][8] = k36;
-    t_matrix[1][9] = k37;
-    t_matrix[1][10] = k38;
-    t_matrix[2][0] = k5;
-    t_matrix[2][1] = k30;
+    t_matrix[1][2] = _k30;
+    t_matrix[1][3] = _k31;
+    t_matrix[1][4] = _k32;
+    t_matrix[1][5] = _k33;
+    t_matrix[1][6] = _k34;
+    t_matrix[1][7] = _k35;
+    t_matrix[1][8] = _k36;
+    t_matrix[1][9] = _k37;
+    t_matrix[1][10] = _k38;
+    t_matrix[2][0] = _k5;
+    t_matrix[2][1] = _k30;
     t_matrix[2][2] = 9.0;
-    t_matrix[2][3] = k39;
-    t_matrix[2][4] = k40;
-    t_matrix[2][5] = k41;
-    t_matrix[2][6] = k42;
-    t_matrix[2][7] = k43;
-    t_matrix[2][8] = k44;
-    t_matrix[2][9] = k45;
-    t_matrix[2][10] = k46;
-    t_matrix[3][0] = k8;
-    t_matrix[3][1] = k31;
-    t_matrix[3][2] = k39;
+    t_matrix[2][3] = _k39;
+    t_matrix[2][4] = _k40;
+    t_matrix[2][5] = _k41;
+    t_matrix[2][6] = _k42;
+    t_matrix[2][7] = _k43;
+    t_matrix[2][8] = _k44;
+    t_matrix[2][9] = _k45;
+    t_matrix[2][10] = _k46;
+    t_matrix[3][0] = _k8;
+    t_matrix[3][1] = _k31;
+    t_matrix[3][2] = _k39;
     t_matrix[3][3] = 8.0;
-    t_matrix[3][4] = k47;
-    t_matrix[3][5] = k48;
-    t_matrix[3][6] = k49;
-    t_matrix[3][7] = k50;
-    t_matrix[3][8] = k51;
-    t_matrix[3][9] = k52;
-    t_matrix[3][10] = k53;
-    t_matrix[4][0] = k11;
-    t_matrix[4][1] = k32;
-    t_matrix[4][2] = k40;
-    t_matrix[4][3] = k47;
+    t_matrix[3][4] = _k47;
+    t_matrix[3][5] = _k48;
+    t_matrix[3][6] = _k49;
+    t_matrix[3][7] = _k50;
+    t_matrix[3][8] = _k51;
+    t_matrix[3][9] = _k52;
+    t_matrix[3][10] = _k53;
+    t_matrix[4][0] = _k11;
+    t_matrix[4][1] = _k32;
+    t_matrix[4][2] = _k40;
+    t_matrix[4][3] = _k47;
     t_matrix[4][4] = 7.0;
-    t_matrix[4][5] = k54;
-    t_matrix[4][6] = k55;
-    t_matrix[4][7] = k56;
-    t_matrix[4][8] = k57;
-    t_matrix[4][9] = k58;
-    t_matrix[4][10] = k59;
-    t_matrix[5][0] = k14;
-    t_matrix[5][1] = k33;
-    t_matrix[5][2] = k41;
-    t_matrix[5][3] = k48;
-    t_matrix[5][4] = k54;
+    t_matrix[4][5] = _k54;
+    t_matrix[4][6] = _k55;
+    t_matrix[4][7] = _k56;
+    t_matrix[4][8] = _k57;
+    t_matrix[4][9] = _k58;
+    t_matrix[4][10] = _k59;
+    t_matrix[5][0] = _k14;
+    t_matrix[5][1] = _k33;
+    t_matrix[5][2] = _k41;
+    t_matrix[5][3] = _k48;
+    t_matrix[5][4] = _k54;
     t_matrix[5][5] = 6.0;
-    t_matrix[5][6] = k60;
-    t_matrix[5][7] = k61;
-    t_matrix[5][8] = k62;
-    t_matrix[5][9] = k63;
-    t_matrix[5][10] = k64;
-    t_matrix[6][0] = k17;
-    t_matrix[6][1] = k34;
-    t_matrix[6][2] = k42;
-    t_matrix[6][3] = k49;
-    t_matrix[6][4] = k55;
-    t_matrix[6][5] = k60;
+    t_matrix[5][6] = _k60;
+    t_matrix[5][7] = _k61;
+    t_matrix[5][8] = _k62;
+    t_matrix[5][9] = _k63;
+    t_matrix[5][10] = _k64;
+    t_matrix[6][0] = _k17;
+    t_matrix[6][1] = _k34;
+    t_matrix[6][2] = _k42;
+    t_matrix[6][3] = _k49;
+    t_matrix[6][4] = _k55;
+    t_matrix[6][5] = _k60;
     t_matrix[6][6] = 5.0;
-    t_matrix[6][7] = k65;
-    t_matrix[6][8] = k66;
-    t_matrix[6][9] = k67;
-    t_matrix[6][10] = k68;
-    t_matrix[7][0] = k20;
-    t_matrix[7][1] = k35;
-    t_matrix[7][2] = k43;
-    t_matrix[7][3] = k50;
-    t_matrix[7][4] = k56;
-    t_matrix[7][5] = k61;
-    t_matrix[7][6] = k65;
+    t_matrix[6][7] = _k65;
+    t_matrix[6][8] = _k66;
+    t_matrix[6][9] = _k67;
+    t_matrix[6][10] = _k68;
+    t_matrix[7][0] = _k20;
+    t_matrix[7][1] = _k35;
+    t_matrix[7][2] = _k43;
+    t_matrix[7][3] = _k50;
+    t_matrix[7][4] = _k56;
+    t_matrix[7][5] = _k61;
+    t_matrix[7][6] = _k65;
     t_matrix[7][7] = 4.0;
-    t_matrix[7][8] = k69;
-    t_matrix[7][9] = k70;
-    t_matrix[7][10] = k71;
-    t_matrix[8][0] = k23;
-    t_matrix[8][1] = k36;
-    t_matrix[8][2] = k44;
-    t_matrix[8][3] = k51;
-    t_matrix[8][4] = k57;
-    t_matrix[8][5] = k62;
-    t_matrix[8][6] = k66;
-    t_matrix[8][7] = k69;
+    t_matrix[7][8] = _k69;
+    t_matrix[7][9] = _k70;
+    t_matrix[7][10] = _k71;
+    t_matrix[8][0] = _k23;
+    t_matrix[8][1] = _k36;
+    t_matrix[8][2] = _k44;
+    t_matrix[8][3] = _k51;
+    t_matrix[8][4] = _k57;
+    t_matrix[8][5] = _k62;
+    t_matrix[8][6] = _k66;
+    t_matrix[8][7] = _k69;
     t_matrix[8][8] = 3.0;
-    t_matrix[8][9] = k72;
-    t_matrix[8][10] = k73;
-    t_matrix[9][0] = k26;
-    t_matrix[9][1] = k37;
-    t_matrix[9][2] = k45;
-    t_matrix[9][3] = k52;
-    t_matrix[9][4] = k58;
-    t_matrix[9][5] = k63;
-    t_matrix[9][6] = k67;
-    t_matrix[9][7] = k70;
-    t_matrix[9][8] = k72;
+    t_matrix[8][9] = _k72;
+    t_matrix[8][10] = _k73;
+    t_matrix[9][0] = _k26;
+    t_matrix[9][1] = _k37;
+    t_matrix[9][2] = _k45;
+    t_matrix[9][3] = _k52;
+    t_matrix[9][4] = _k58;
+    t_matrix[9][5] = _k63;
+    t_matrix[9][6] = _k67;
+    t_matrix[9][7] = _k70;
+    t_matrix[9][8] = _k72;
     t_matrix[9][9] = 2.0;
-    t_matrix[9][10] = k74;
-    t_matrix[10][0] = k29;
-    t_matrix[10][1] = k38;
-    t_matrix[10][2] = k46;
-    t_matrix[10][3] = k53;
-    t_matrix[10][4] = k59;
-    t_matrix[10][5] = k64;
-    t_matrix[10][6] = k68;
-    t_matrix[10][7] = k71;
-    t_matrix[10][8] = k73;
-    t_matrix[10][9] = k74;
+    t_matrix[9][10] = _k74;
+    t_matrix[10][0] = _k29;
+    t_matrix[10][1] = _k38;
+    t_matrix[10][2] = _k46;
+    t_matrix[10][3] = _k53;
+    t_matrix[10][4] = _k59;
+    t_matrix[10][5] = _k64;
+    t_matrix[10][6] = _k68;
+    t_matrix[10][7] = _k71;
+    t_matrix[10][8] = _k73;
+    t_matrix[10][9] = _k74;
     t_matrix[10][10] = 1.0;
-    rhs[0] = 5.0 * k16 * k75 + 7.0 * k10 * k76 + k77 * k28 + 10.0 * k78 * k1
-        + 6.0 * k13 * k79 + 2.0 * k25 * k80 + 4.0 * k81 * k19 + 3.0 * k22 * k82
-        + 8.0 * k7 * k83 + 9.0 * k84 * k4;
-    rhs[1] = 2.0 * k85 * k80 + 6.0 * k86 * k79 + 5.0 * k87 * k75 + 8.0 * k83 * k88
-        + k89 * k77 + 4.0 * k90 * k81 + 3.0 * k82 * k91 + 7.0 * k92 * k76
-        + 9.0 * k84 * k93 - 98.1 * k1;
-    rhs[2] = -(9.0 * k78 * k93) + 8.0 * k83 * k94 + k95 * k77 + 2.0 * k80 * k96
-        + 5.0 * k97 * k75 + 4.0 * k81 * k98 + 3.0 * k99 * k82 + 6.0 * k79 * k100
-        + 7.0 * k101 * k76 - 88.29 * k4;
-    rhs[3] = -(8.0 * k84 * k94) - 78.48 * k7 + 6.0 * k102 * k79 + 7.0 * k103 * k76
-        - 8.0 * k88 * k78 + k104 * k77 + 2.0 * k105 * k80 + 5.0 * k106 * k75
-        + 3.0 * k82 * k107 + 4.0 * k108 * k81;
-    rhs[4] = k77 * k109 - 7.0 * k84 * k101 + 2.0 * k110 * k80 - 7.0 * k92 * k78
-        + 6.0 * k111 * k79 + 5.0 * k112 * k75 - 7.0 * k103 * k83 + 3.0 * k82 * k113
-        + 4.0 * k81 * k114 - 68.67 * k10;
-    rhs[5] = k115 * k77 - 6.0 * k83 * k102 + 3.0 * k116 * k82 - 6.0 * k111 * k76
-        + 5.0 * k117 * k75 - 6.0 * k84 * k100 - 6.0 * k86 * k78 + 4.0 * k81 * k118
-        - 58.86 * k13 + 2.0 * k119 * k80;
-    rhs[6] = 3.0 * k82 * k120 + 4.0 * k121 * k81 - 5.0 * k87 * k78 + k122 * k77
-        - 5.0 * k112 * k76 - 5.0 * k106 * k83 - 5.0 * k84 * k97 - 49.05 * k16
-        - 5.0 * k117 * k79 + 2.0 * k80 * k123;
-    rhs[7] = -(4.0 * k84 * k98) - 4.0 * k108 * k83 + 2.0 * k124 * k80 - 4.0 * k90 * k78
-        - 39.24 * k19 - 4.0 * k114 * k76 - 4.0 * k121 * k75 + 3.0 * k125 * k82
-        - 4.0 * k118 * k79 + k77 * k126;
-    rhs[8] = -(29.43 * k22) - 3.0 * k83 * k107 - 3.0 * k84 * k99 - 3.0 * k91 * k78
-        - 3.0 * k116 * k79 + 2.0 * k80 * k127 - 3.0 * k125 * k81 - 3.0 * k113 * k76
-        + k128 * k77 - 3.0 * k75 * k120;
-    rhs[9] = -(2.0 * k81 * k124) - 2.0 * k82 * k127 - 2.0 * k85 * k78 - 2.0 * k119 * k79
-        + k77 * k129 - 19.62 * k25 - 2.0 * k123 * k75 - 2.0 * k110 * k76
-        - 2.0 * k84 * k96 - 2.0 * k105 * k83;
-    rhs[10] = -(k84 * k95) - k128 * k82 - k115 * k79 - k122 * k75 - k89 * k78
-        - k80 * k129 - k81 * k126 - k104 * k83 - k109 * k76 - 9.81 * k28;
+    rhs[0] = 5.0 * _k16 * _k75 + 7.0 * _k10 * _k76 + _k77 * _k28 + 10.0 * _k78 * _k1
+        + 6.0 * _k13 * _k79 + 2.0 * _k25 * _k80 + 4.0 * _k81 * _k19 + 3.0 * _k22 * _k82
+        + 8.0 * _k7 * _k83 + 9.0 * _k84 * _k4;
+    rhs[1] = 2.0 * _k85 * _k80 + 6.0 * _k86 * _k79 + 5.0 * _k87 * _k75
+        + 8.0 * _k83 * _k88 + _k89 * _k77 + 4.0 * _k90 * _k81 + 3.0 * _k82 * _k91
+        + 7.0 * _k92 * _k76 + 9.0 * _k84 * _k93 - 98.1 * _k1;
+    rhs[2] = -(9.0 * _k78 * _k93) + 8.0 * _k83 * _k94 + _k95 * _k77 + 2.0 * _k80 * _k96
+        + 5.0 * _k97 * _k75 + 4.0 * _k81 * _k98 + 3.0 * _k99 * _k82 + 6.0 * _k79 * _k100
+        + 7.0 * _k101 * _k76 - 88.29 * _k4;
+    rhs[3] = -(8.0 * _k84 * _k94) - 78.48 * _k7 + 6.0 * _k102 * _k79 + 7.0 * _k103 * _k76
+        - 8.0 * _k88 * _k78 + _k104 * _k77 + 2.0 * _k105 * _k80 + 5.0 * _k106 * _k75
+        + 3.0 * _k82 * _k107 + 4.0 * _k108 * _k81;
+    rhs[4] = _k77 * _k109 - 7.0 * _k84 * _k101 + 2.0 * _k110 * _k80 - 7.0 * _k92 * _k78
+        + 6.0 * _k111 * _k79 + 5.0 * _k112 * _k75 - 7.0 * _k103 * _k83
+        + 3.0 * _k82 * _k113 + 4.0 * _k81 * _k114 - 68.67 * _k10;
+    rhs[5] = _k115 * _k77 - 6.0 * _k83 * _k102 + 3.0 * _k116 * _k82 - 6.0 * _k111 * _k76
+        + 5.0 * _k117 * _k75 - 6.0 * _k84 * _k100 - 6.0 * _k86 * _k78
+        + 4.0 * _k81 * _k118 - 58.86 * _k13 + 2.0 * _k119 * _k80;
+    rhs[6] = 3.0 * _k82 * _k120 + 4.0 * _k121 * _k81 - 5.0 * _k87 * _k78 + _k122 * _k77
+        - 5.0 * _k112 * _k76 - 5.0 * _k106 * _k83 - 5.0 * _k84 * _k97 - 49.05 * _k16
+        - 5.0 * _k117 * _k79 + 2.0 * _k80 * _k123;
+    rhs[7] = -(4.0 * _k84 * _k98) - 4.0 * _k108 * _k83 + 2.0 * _k124 * _k80
+        - 4.0 * _k90 * _k78 - 39.24 * _k19 - 4.0 * _k114 * _k76 - 4.0 * _k121 * _k75
+        + 3.0 * _k125 * _k82 - 4.0 * _k118 * _k79 + _k77 * _k126;
+    rhs[8] = -(29.43 * _k22) - 3.0 * _k83 * _k107 - 3.0 * _k84 * _k99 - 3.0 * _k91 * _k78
+        - 3.0 * _k116 * _k79 + 2.0 * _k80 * _k127 - 3.0 * _k125 * _k81
+        - 3.0 * _k113 * _k76 + _k128 * _k77 - 3.0 * _k75 * _k120;
+    rhs[9] = -(2.0 * _k81 * _k124) - 2.0 * _k82 * _k127 - 2.0 * _k85 * _k78
+        - 2.0 * _k119 * _k79 + _k77 * _k129 - 19.62 * _k25 - 2.0 * _k123 * _k75
+        - 2.0 * _k110 * _k76 - 2.0 * _k84 * _k96 - 2.0 * _k105 * _k83;
+    rhs[10] = -(_k84 * _k95) - _k128 * _k82 - _k115 * _k79 - _k122 * _k75 - _k89 * _k78
+        - _k80 * _k129 - _k81 * _k126 - _k104 * _k83 - _k109 * _k76 - 9.81 * _k28;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -456,6 +483,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -464,16 +492,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -532,134 +562,30 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 1417;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -706,26 +632,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -795,68 +721,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 715 adds, 1208 muls, 12 divs, 11 sincos (1946 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_11";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 12;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 12;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 12;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 24;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -49,6 +54,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -65,6 +71,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -93,10 +100,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -125,7 +149,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -134,6 +159,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -146,19 +172,19 @@ pub fn q_dot(
     let u9 = u[9];
     let u10 = u[10];
     let u11 = u[11];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    out[11] = u11;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    _out[11] = u11;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -169,7 +195,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -226,359 +253,371 @@ pub fn linear_system(
     let l11 = p[22];
     let g = p[23];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    let k3 = l1 * k2;
-    let k4 = -(k0 * k3);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    let k8 = l2 * k7;
-    let k9 = -(k5 * k8);
-    let (k10, k11) = ::libm::sincos(q3);
-    let k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    let k13 = l3 * k12;
-    let k14 = -(k10 * k13);
-    let k15 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11);
-    let (k16, k17) = ::libm::sincos(q4);
-    let k18 = -(k15 * k16);
-    let k19 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11);
-    let (k20, k21) = ::libm::sincos(q5);
-    let k22 = -(k19 * k20);
-    let (k23, k24) = ::libm::sincos(q6);
-    let k25 = l6 * (m6 + m7 + m8 + m9 + m10 + m11);
-    let k26 = -(k23 * k25);
-    let (k27, k28) = ::libm::sincos(q7);
-    let k29 = l7 * (m7 + m8 + m9 + m10 + m11);
-    let k30 = -(k27 * k29);
-    let k31 = l8 * (m8 + m9 + m10 + m11);
-    let (k32, k33) = ::libm::sincos(q8);
-    let k34 = -(k31 * k32);
-    let k35 = l9 * (m9 + m10 + m11);
-    let (k36, k37) = ::libm::sincos(q9);
-    let k38 = -(k35 * k36);
-    let (k39, k40) = ::libm::sincos(q10);
-    let k41 = l10 * (m10 + m11);
-    let k42 = -(k39 * k41);
-    let (k43, k44) = ::libm::sincos(q11);
-    let k45 = m11 * l11;
-    let k46 = -(k43 * k45);
-    let k47 = l1 * (k6 * k1 + k5 * k0) * k8;
-    let k48 = l1 * (k10 * k0 + k11 * k1) * k13;
-    let k49 = l1 * k15 * (k17 * k1 + k0 * k16);
-    let k50 = l1 * k19 * (k21 * k1 + k0 * k20);
-    let k51 = l1 * k25 * (k23 * k0 + k24 * k1);
-    let k52 = l1 * (k27 * k0 + k28 * k1) * k29;
-    let k53 = l1 * k31 * (k0 * k32 + k33 * k1);
-    let k54 = l1 * k35 * (k0 * k36 + k37 * k1);
-    let k55 = l1 * (k1 * k40 + k39 * k0) * k41;
-    let k56 = l1 * (k43 * k0 + k44 * k1) * k45;
-    let k57 = l2 * (k11 * k6 + k5 * k10) * k13;
-    let k58 = l2 * k15 * (k5 * k16 + k6 * k17);
-    let k59 = l2 * (k6 * k21 + k5 * k20) * k19;
-    let k60 = l2 * (k6 * k24 + k23 * k5) * k25;
-    let k61 = l2 * (k6 * k28 + k27 * k5) * k29;
-    let k62 = l2 * k31 * (k5 * k32 + k6 * k33);
-    let k63 = l2 * (k37 * k6 + k5 * k36) * k35;
-    let k64 = l2 * (k6 * k40 + k5 * k39) * k41;
-    let k65 = l2 * (k43 * k5 + k6 * k44) * k45;
-    let k66 = l3 * (k11 * k17 + k10 * k16) * k15;
-    let k67 = l3 * k19 * (k10 * k20 + k11 * k21);
-    let k68 = l3 * k25 * (k23 * k10 + k11 * k24);
-    let k69 = l3 * (k27 * k10 + k11 * k28) * k29;
-    let k70 = l3 * k31 * (k10 * k32 + k11 * k33);
-    let k71 = l3 * k35 * (k10 * k36 + k37 * k11);
-    let k72 = l3 * (k10 * k39 + k11 * k40) * k41;
-    let k73 = l3 * k45 * (k43 * k10 + k11 * k44);
-    let k74 = l4 * (k21 * k17 + k16 * k20) * k19;
-    let k75 = l4 * k25 * (k23 * k16 + k24 * k17);
-    let k76 = l4 * k29 * (k28 * k17 + k27 * k16);
-    let k77 = l4 * (k33 * k17 + k16 * k32) * k31;
-    let k78 = l4 * k35 * (k36 * k16 + k37 * k17);
-    let k79 = l4 * k41 * (k39 * k16 + k17 * k40);
-    let k80 = l4 * (k43 * k16 + k17 * k44) * k45;
-    let k81 = l5 * k25 * (k23 * k20 + k21 * k24);
-    let k82 = l5 * k29 * (k28 * k21 + k27 * k20);
-    let k83 = l5 * k31 * (k33 * k21 + k20 * k32);
-    let k84 = l5 * k35 * (k36 * k20 + k37 * k21);
-    let k85 = l5 * (k21 * k40 + k39 * k20) * k41;
-    let k86 = l5 * k45 * (k43 * k20 + k21 * k44);
-    let k87 = l6 * (k23 * k27 + k28 * k24) * k29;
-    let k88 = l6 * k31 * (k33 * k24 + k23 * k32);
-    let k89 = l6 * k35 * (k37 * k24 + k23 * k36);
-    let k90 = l6 * k41 * (k24 * k40 + k23 * k39);
-    let k91 = l6 * k45 * (k24 * k44 + k23 * k43);
-    let k92 = l7 * k31 * (k33 * k28 + k27 * k32);
-    let k93 = l7 * k35 * (k27 * k36 + k37 * k28);
-    let k94 = l7 * (k27 * k39 + k28 * k40) * k41;
-    let k95 = l7 * (k43 * k27 + k28 * k44) * k45;
-    let k96 = l8 * k35 * (k37 * k33 + k36 * k32);
-    let k97 = l8 * k41 * (k33 * k40 + k39 * k32);
-    let k98 = l8 * k45 * (k43 * k32 + k33 * k44);
-    let k99 = l9 * k41;
-    let k100 = (k39 * k36 + k37 * k40) * k99;
-    let k101 = l9 * k45;
-    let k102 = k101 * (k37 * k44 + k43 * k36);
-    let k103 = l10 * k45;
-    let k104 = (k43 * k39 + k44 * k40) * k103;
-    let k105 = u2 * l2 * u2;
-    let k106 = k7 * k105;
-    let k107 = u10 * u10;
-    let k108 = k107 * k41;
-    let k109 = u5 * u5;
-    let k110 = k19 * k109;
-    let k111 = l1 * u1 * u1;
-    let k112 = u7 * u7;
-    let k113 = k112 * k29;
-    let k114 = u9 * u9;
-    let k115 = k35 * k114;
-    let k116 = u6 * u6;
-    let k117 = k25 * k116;
-    let k118 = u4 * u4;
-    let k119 = k15 * k118;
-    let k120 = u8 * u8;
-    let k121 = k31 * k120;
-    let k122 = l3 * u3 * u3;
-    let k123 = k122 * k12;
-    let k124 = u11 * u11 * k45;
-    let k125 = k5 * k1 - k6 * k0;
-    let k126 = k36 * k1 - k37 * k0;
-    let k127 = -(k24 * k0) + k23 * k1;
-    let k128 = -(k33 * k0) + k32 * k1;
-    let k129 = k16 * k1 - k17 * k0;
-    let k130 = -(k0 * k44) + k43 * k1;
-    let k131 = -(k21 * k0) + k20 * k1;
-    let k132 = k39 * k1 - k0 * k40;
-    let k133 = -(k28 * k0) + k27 * k1;
-    let k134 = -(k11 * k0) + k10 * k1;
-    let k135 = -(k33 * k5) + k6 * k32;
-    let k136 = k6 * k27 - k28 * k5;
-    let k137 = -(k5 * k44) + k6 * k43;
-    let k138 = -(k5 * k40) + k6 * k39;
-    let k139 = k6 * k36 - k37 * k5;
-    let k140 = -(k5 * k21) + k6 * k20;
-    let k141 = -(k5 * k24) + k6 * k23;
-    let k142 = -(k11 * k5) + k6 * k10;
-    let k143 = k6 * k16 - k5 * k17;
-    let k144 = k11 * k32 - k33 * k10;
-    let k145 = k11 * k27 - k28 * k10;
-    let k146 = k11 * k43 - k10 * k44;
-    let k147 = k11 * k23 - k10 * k24;
-    let k148 = -(k10 * k40) + k11 * k39;
-    let k149 = k11 * k20 - k21 * k10;
-    let k150 = k11 * k36 - k37 * k10;
-    let k151 = k11 * k16 - k10 * k17;
-    let k152 = -(k28 * k16) + k27 * k17;
-    let k153 = -(k16 * k44) + k43 * k17;
-    let k154 = k17 * k36 - k37 * k16;
-    let k155 = k23 * k17 - k24 * k16;
-    let k156 = k17 * k32 - k33 * k16;
-    let k157 = -(k16 * k40) + k17 * k39;
-    let k158 = -(k21 * k16) + k17 * k20;
-    let k159 = -(k28 * k20) + k27 * k21;
-    let k160 = l4 * k118;
-    let k161 = k21 * k39 - k20 * k40;
-    let k162 = k21 * k36 - k37 * k20;
-    let k163 = -(k24 * k20) + k23 * k21;
-    let k164 = -(k44 * k20) + k43 * k21;
-    let k165 = -(k33 * k20) + k21 * k32;
-    let k166 = l5 * k109;
-    let k167 = -(k23 * k44) + k43 * k24;
-    let k168 = k24 * k32 - k33 * k23;
-    let k169 = -(k23 * k28) + k27 * k24;
-    let k170 = -(k37 * k23) + k24 * k36;
-    let k171 = -(k23 * k40) + k24 * k39;
-    let k172 = l6 * k116;
-    let k173 = -(k27 * k40) + k28 * k39;
-    let k174 = -(k37 * k27) + k28 * k36;
-    let k175 = k28 * k32 - k33 * k27;
-    let k176 = k43 * k28 - k27 * k44;
-    let k177 = -(k44 * k32) + k33 * k43;
-    let k178 = -(k37 * k32) + k33 * k36;
-    let k179 = l7 * k112;
-    let k180 = k33 * k39 - k32 * k40;
-    let k181 = -(k36 * k44) + k37 * k43;
-    let k182 = -(k36 * k40) + k37 * k39;
-    let k183 = l8 * k120;
-    let k184 = -(k39 * k44) + k43 * k40;
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let _k3 = l1 * _k2;
+    let _k4 = -(_k0 * _k3);
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let _k8 = l2 * _k7;
+    let _k9 = -(_k5 * _k8);
+    let (_k10, _k11) = ::libm::sincos(q3);
+    let _k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
+    let _k13 = l3 * _k12;
+    let _k14 = -(_k10 * _k13);
+    let _k15 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11);
+    let (_k16, _k17) = ::libm::sincos(q4);
+    let _k18 = -(_k15 * _k16);
+    let _k19 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11);
+    let (_k20, _k21) = ::libm::sincos(q5);
+    let _k22 = -(_k19 * _k20);
+    let (_k23, _k24) = ::libm::sincos(q6);
+    let _k25 = l6 * (m6 + m7 + m8 + m9 + m10 + m11);
+    let _k26 = -(_k23 * _k25);
+    let (_k27, _k28) = ::libm::sincos(q7);
+    let _k29 = l7 * (m7 + m8 + m9 + m10 + m11);
+    let _k30 = -(_k27 * _k29);
+    let _k31 = l8 * (m8 + m9 + m10 + m11);
+    let (_k32, _k33) = ::libm::sincos(q8);
+    let _k34 = -(_k31 * _k32);
+    let _k35 = l9 * (m9 + m10 + m11);
+    let (_k36, _k37) = ::libm::sincos(q9);
+    let _k38 = -(_k35 * _k36);
+    let (_k39, _k40) = ::libm::sincos(q10);
+    let _k41 = l10 * (m10 + m11);
+    let _k42 = -(_k39 * _k41);
+    let (_k43, _k44) = ::libm::sincos(q11);
+    let _k45 = m11 * l11;
+    let _k46 = -(_k43 * _k45);
+    let _k47 = l1 * (_k6 * _k1 + _k5 * _k0) * _k8;
+    let _k48 = l1 * (_k10 * _k0 + _k11 * _k1) * _k13;
+    let _k49 = l1 * _k15 * (_k17 * _k1 + _k0 * _k16);
+    let _k50 = l1 * _k19 * (_k21 * _k1 + _k0 * _k20);
+    let _k51 = l1 * _k25 * (_k23 * _k0 + _k24 * _k1);
+    let _k52 = l1 * (_k27 * _k0 + _k28 * _k1) * _k29;
+    let _k53 = l1 * _k31 * (_k0 * _k32 + _k33 * _k1);
+    let _k54 = l1 * _k35 * (_k0 * _k36 + _k37 * _k1);
+    let _k55 = l1 * (_k1 * _k40 + _k39 * _k0) * _k41;
+    let _k56 = l1 * (_k43 * _k0 + _k44 * _k1) * _k45;
+    let _k57 = l2 * (_k11 * _k6 + _k5 * _k10) * _k13;
+    let _k58 = l2 * _k15 * (_k5 * _k16 + _k6 * _k17);
+    let _k59 = l2 * (_k6 * _k21 + _k5 * _k20) * _k19;
+    let _k60 = l2 * (_k6 * _k24 + _k23 * _k5) * _k25;
+    let _k61 = l2 * (_k6 * _k28 + _k27 * _k5) * _k29;
+    let _k62 = l2 * _k31 * (_k5 * _k32 + _k6 * _k33);
+    let _k63 = l2 * (_k37 * _k6 + _k5 * _k36) * _k35;
+    let _k64 = l2 * (_k6 * _k40 + _k5 * _k39) * _k41;
+    let _k65 = l2 * (_k43 * _k5 + _k6 * _k44) * _k45;
+    let _k66 = l3 * (_k11 * _k17 + _k10 * _k16) * _k15;
+    let _k67 = l3 * _k19 * (_k10 * _k20 + _k11 * _k21);
+    let _k68 = l3 * _k25 * (_k23 * _k10 + _k11 * _k24);
+    let _k69 = l3 * (_k27 * _k10 + _k11 * _k28) * _k29;
+    let _k70 = l3 * _k31 * (_k10 * _k32 + _k11 * _k33);
+    let _k71 = l3 * _k35 * (_k10 * _k36 + _k37 * _k11);
+    let _k72 = l3 * (_k10 * _k39 + _k11 * _k40) * _k41;
+    let _k73 = l3 * _k45 * (_k43 * _k10 + _k11 * _k44);
+    let _k74 = l4 * (_k21 * _k17 + _k16 * _k20) * _k19;
+    let _k75 = l4 * _k25 * (_k23 * _k16 + _k24 * _k17);
+    let _k76 = l4 * _k29 * (_k28 * _k17 + _k27 * _k16);
+    let _k77 = l4 * (_k33 * _k17 + _k16 * _k32) * _k31;
+    let _k78 = l4 * _k35 * (_k36 * _k16 + _k37 * _k17);
+    let _k79 = l4 * _k41 * (_k39 * _k16 + _k17 * _k40);
+    let _k80 = l4 * (_k43 * _k16 + _k17 * _k44) * _k45;
+    let _k81 = l5 * _k25 * (_k23 * _k20 + _k21 * _k24);
+    let _k82 = l5 * _k29 * (_k28 * _k21 + _k27 * _k20);
+    let _k83 = l5 * _k31 * (_k33 * _k21 + _k20 * _k32);
+    let _k84 = l5 * _k35 * (_k36 * _k20 + _k37 * _k21);
+    let _k85 = l5 * (_k21 * _k40 + _k39 * _k20) * _k41;
+    let _k86 = l5 * _k45 * (_k43 * _k20 + _k21 * _k44);
+    let _k87 = l6 * (_k23 * _k27 + _k28 * _k24) * _k29;
+    let _k88 = l6 * _k31 * (_k33 * _k24 + _k23 * _k32);
+    let _k89 = l6 * _k35 * (_k37 * _k24 + _k23 * _k36);
+    let _k90 = l6 * _k41 * (_k24 * _k40 + _k23 * _k39);
+    let _k91 = l6 * _k45 * (_k24 * _k44 + _k23 * _k43);
+    let _k92 = l7 * _k31 * (_k33 * _k28 + _k27 * _k32);
+    let _k93 = l7 * _k35 * (_k27 * _k36 + _k37 * _k28);
+    let _k94 = l7 * (_k27 * _k39 + _k28 * _k40) * _k41;
+    let _k95 = l7 * (_k43 * _k27 + _k28 * _k44) * _k45;
+    let _k96 = l8 * _k35 * (_k37 * _k33 + _k36 * _k32);
+    let _k97 = l8 * _k41 * (_k33 * _k40 + _k39 * _k32);
+    let _k98 = l8 * _k45 * (_k43 * _k32 + _k33 * _k44);
+    let _k99 = l9 * _k41;
+    let _k100 = (_k39 * _k36 + _k37 * _k40) * _k99;
+    let _k101 = l9 * _k45;
+    let _k102 = _k101 * (_k37 * _k44 + _k43 * _k36);
+    let _k103 = l10 * _k45;
+    let _k104 = (_k43 * _k39 + _k44 * _k40) * _k103;
+    let _k105 = u2 * l2 * u2;
+    let _k106 = _k7 * _k105;
+    let _k107 = u10 * u10;
+    let _k108 = _k107 * _k41;
+    let _k109 = u5 * u5;
+    let _k110 = _k19 * _k109;
+    let _k111 = l1 * u1 * u1;
+    let _k112 = u7 * u7;
+    let _k113 = _k112 * _k29;
+    let _k114 = u9 * u9;
+    let _k115 = _k35 * _k114;
+    let _k116 = u6 * u6;
+    let _k117 = _k25 * _k116;
+    let _k118 = u4 * u4;
+    let _k119 = _k15 * _k118;
+    let _k120 = u8 * u8;
+    let _k121 = _k31 * _k120;
+    let _k122 = l3 * u3 * u3;
+    let _k123 = _k122 * _k12;
+    let _k124 = u11 * u11 * _k45;
+    let _k125 = _k5 * _k1 - _k6 * _k0;
+    let _k126 = _k36 * _k1 - _k37 * _k0;
+    let _k127 = -(_k24 * _k0) + _k23 * _k1;
+    let _k128 = -(_k33 * _k0) + _k32 * _k1;
+    let _k129 = _k16 * _k1 - _k17 * _k0;
+    let _k130 = -(_k0 * _k44) + _k43 * _k1;
+    let _k131 = -(_k21 * _k0) + _k20 * _k1;
+    let _k132 = _k39 * _k1 - _k0 * _k40;
+    let _k133 = -(_k28 * _k0) + _k27 * _k1;
+    let _k134 = -(_k11 * _k0) + _k10 * _k1;
+    let _k135 = -(_k33 * _k5) + _k6 * _k32;
+    let _k136 = _k6 * _k27 - _k28 * _k5;
+    let _k137 = -(_k5 * _k44) + _k6 * _k43;
+    let _k138 = -(_k5 * _k40) + _k6 * _k39;
+    let _k139 = _k6 * _k36 - _k37 * _k5;
+    let _k140 = -(_k5 * _k21) + _k6 * _k20;
+    let _k141 = -(_k5 * _k24) + _k6 * _k23;
+    let _k142 = -(_k11 * _k5) + _k6 * _k10;
+    let _k143 = _k6 * _k16 - _k5 * _k17;
+    let _k144 = _k11 * _k32 - _k33 * _k10;
+    let _k145 = _k11 * _k27 - _k28 * _k10;
+    let _k146 = _k11 * _k43 - _k10 * _k44;
+    let _k147 = _k11 * _k23 - _k10 * _k24;
+    let _k148 = -(_k10 * _k40) + _k11 * _k39;
+    let _k149 = _k11 * _k20 - _k21 * _k10;
+    let _k150 = _k11 * _k36 - _k37 * _k10;
+    let _k151 = _k11 * _k16 - _k10 * _k17;
+    let _k152 = -(_k28 * _k16) + _k27 * _k17;
+    let _k153 = -(_k16 * _k44) + _k43 * _k17;
+    let _k154 = _k17 * _k36 - _k37 * _k16;
+    let _k155 = _k23 * _k17 - _k24 * _k16;
+    let _k156 = _k17 * _k32 - _k33 * _k16;
+    let _k157 = -(_k16 * _k40) + _k17 * _k39;
+    let _k158 = -(_k21 * _k16) + _k17 * _k20;
+    let _k159 = -(_k28 * _k20) + _k27 * _k21;
+    let _k160 = l4 * _k118;
+    let _k161 = _k21 * _k39 - _k20 * _k40;
+    let _k162 = _k21 * _k36 - _k37 * _k20;
+    let _k163 = -(_k24 * _k20) + _k23 * _k21;
+    let _k164 = -(_k44 * _k20) + _k43 * _k21;
+    let _k165 = -(_k33 * _k20) + _k21 * _k32;
+    let _k166 = l5 * _k109;
+    let _k167 = -(_k23 * _k44) + _k43 * _k24;
+    let _k168 = _k24 * _k32 - _k33 * _k23;
+    let _k169 = -(_k23 * _k28) + _k27 * _k24;
+    let _k170 = -(_k37 * _k23) + _k24 * _k36;
+    let _k171 = -(_k23 * _k40) + _k24 * _k39;
+    let _k172 = l6 * _k116;
+    let _k173 = -(_k27 * _k40) + _k28 * _k39;
+    let _k174 = -(_k37 * _k27) + _k28 * _k36;
+    let _k175 = _k28 * _k32 - _k33 * _k27;
+    let _k176 = _k43 * _k28 - _k27 * _k44;
+    let _k177 = -(_k44 * _k32) + _k33 * _k43;
+    let _k178 = -(_k37 * _k32) + _k33 * _k36;
+    let _k179 = l7 * _k112;
+    let _k180 = _k33 * _k39 - _k32 * _k40;
+    let _k181 = -(_k36 * _k44) + _k37 * _k43;
+    let _k182 = -(_k36 * _k40) + _k37 * _k39;
+    let _k183 = l8 * _k120;
+    let _k184 = -(_k39 * _k44) + _k43 * _k40;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k14;
-    t_matrix[0][4] = k18;
-    t_matrix[0][5] = k22;
-    t_matrix[0][6] = k26;
-    t_matrix[0][7] = k30;
-    t_matrix[0][8] = k34;
-    t_matrix[0][9] = k38;
-    t_matrix[0][10] = k42;
-    t_matrix[0][11] = k46;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k3;
-    t_matrix[1][2] = k47;
-    t_matrix[1][3] = k48;
-    t_matrix[1][4] = k49;
-    t_matrix[1][5] = k50;
-    t_matrix[1][6] = k51;
-    t_matrix[1][7] = k52;
-    t_matrix[1][8] = k53;
-    t_matrix[1][9] = k54;
-    t_matrix[1][10] = k55;
-    t_matrix[1][11] = k56;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k47;
-    t_matrix[2][2] = l2 * k8;
-    t_matrix[2][3] = k57;
-    t_matrix[2][4] = k58;
-    t_matrix[2][5] = k59;
-    t_matrix[2][6] = k60;
-    t_matrix[2][7] = k61;
-    t_matrix[2][8] = k62;
-    t_matrix[2][9] = k63;
-    t_matrix[2][10] = k64;
-    t_matrix[2][11] = k65;
-    t_matrix[3][0] = k14;
-    t_matrix[3][1] = k48;
-    t_matrix[3][2] = k57;
-    t_matrix[3][3] = l3 * k13;
-    t_matrix[3][4] = k66;
-    t_matrix[3][5] = k67;
-    t_matrix[3][6] = k68;
-    t_matrix[3][7] = k69;
-    t_matrix[3][8] = k70;
-    t_matrix[3][9] = k71;
-    t_matrix[3][10] = k72;
-    t_matrix[3][11] = k73;
-    t_matrix[4][0] = k18;
-    t_matrix[4][1] = k49;
-    t_matrix[4][2] = k58;
-    t_matrix[4][3] = k66;
-    t_matrix[4][4] = l4 * k15;
-    t_matrix[4][5] = k74;
-    t_matrix[4][6] = k75;
-    t_matrix[4][7] = k76;
-    t_matrix[4][8] = k77;
-    t_matrix[4][9] = k78;
-    t_matrix[4][10] = k79;
-    t_matrix[4][11] = k80;
-    t_matrix[5][0] = k22;
-    t_matrix[5][1] = k50;
-    t_matrix[5][2] = k59;
-    t_matrix[5][3] = k67;
-    t_matrix[5][4] = k74;
-    t_matrix[5][5] = l5 * k19;
-    t_matrix[5][6] = k81;
-    t_matrix[5][7] = k82;
-    t_matrix[5][8] = k83;
-    t_matrix[5][9] = k84;
-    t_matrix[5][10] = k85;
-    t_matrix[5][11] = k86;
-    t_matrix[6][0] = k26;
-    t_matrix[6][1] = k51;
-    t_matrix[6][2] = k60;
-    t_matrix[6][3] = k68;
-    t_matrix[6][4] = k75;
-    t_matrix[6][5] = k81;
-    t_matrix[6][6] = l6 * k25;
-    t_matrix[6][7] = k87;
-    t_matrix[6][8] = k88;
-    t_matrix[6][9] = k89;
-    t_matrix[6][10] = k90;
-    t_matrix[6][11] = k91;
-    t_matrix[7][0] = k30;
-    t_matrix[7][1] = k52;
-    t_matrix[7][2] = k61;
-    t_matrix[7][3] = k69;
-    t_matrix[7][4] = k76;
-    t_matrix[7][5] = k82;
-    t_matrix[7][6] = k87;
-    t_matrix[7][7] = l7 * k29;
-    t_matrix[7][8] = k92;
-    t_matrix[7][9] = k93;
-    t_matrix[7][10] = k94;
-    t_matrix[7][11] = k95;
-    t_matrix[8][0] = k34;
-    t_matrix[8][1] = k53;
-    t_matrix[8][2] = k62;
-    t_matrix[8][3] = k70;
-    t_matrix[8][4] = k77;
-    t_matrix[8][5] = k83;
-    t_matrix[8][6] = k88;
-    t_matrix[8][7] = k92;
-    t_matrix[8][8] = l8 * k31;
-    t_matrix[8][9] = k96;
-    t_matrix[8][10] = k97;
-    t_matrix[8][11] = k98;
-    t_matrix[9][0] = k38;
-    t_matrix[9][1] = k54;
-    t_matrix[9][2] = k63;
-    t_matrix[9][3] = k71;
-    t_matrix[9][4] = k78;
-    t_matrix[9][5] = k84;
-    t_matrix[9][6] = k89;
-    t_matrix[9][7] = k93;
-    t_matrix[9][8] = k96;
-    t_matrix[9][9] = l9 * k35;
-    t_matrix[9][10] = k100;
-    t_matrix[9][11] = k102;
-    t_matrix[10][0] = k42;
-    t_matrix[10][1] = k55;
-    t_matrix[10][2] = k64;
-    t_matrix[10][3] = k72;
-    t_matrix[10][4] = k79;
-    t_matrix[10][5] = k85;
-    t_matrix[10][6] = k90;
-    t_matrix[10][7] = k94;
-    t_matrix[10][8] = k97;
-    t_matrix[10][9] = k100;
-    t_matrix[10][10] = l10 * k41;
-    t_matrix[10][11] = k104;
-    t_matrix[11][0] = k46;
-    t_matrix[11][1] = k56;
-    t_matrix[11][2] = k65;
-    t_matrix[11][3] = k73;
-    t_matrix[11][4] = k80;
-    t_matrix[11][5] = k86;
-    t_matrix[11][6] = k91;
-    t_matrix[11][7] = k95;
-    t_matrix[11][8] = k98;
-    t_matrix[11][9] = k102;
-    t_matrix[11][10] = k104;
-    t_matrix[11][11] = l11 * k45;
-    rhs[0] = F + k6 * k106 + k108 * k40 + k110 * k21 + k2 * k111 * k1 + k28 * k113
-        + k37 * k115 + k117 * k24 + k17 * k119 + k33 * k121 + k11 * k123 + k124 * k44;
-    rhs[1] = l1 * k106 * k125 + l1 * k126 * k115 + l1 * k117 * k127 + l1 * k121 * k128
-        - g * k1 * k3 + l1 * k129 * k119 + l1 * k124 * k130 + l1 * k110 * k131
-        + l1 * k108 * k132 + l1 * k133 * k113 + l1 * k123 * k134;
-    rhs[2] = l2 * k135 * k121 + l2 * k113 * k136 - g * k6 * k8 + l2 * k124 * k137
-        + l2 * k108 * k138 + l2 * k115 * k139 + l2 * k110 * k140 - k111 * k8 * k125
-        + l2 * k117 * k141 + l2 * k123 * k142 + l2 * k143 * k119;
-    rhs[3] = l3 * k121 * k144 + l3 * k145 * k113 + l3 * k124 * k146 + l3 * k147 * k117
-        + l3 * k108 * k148 + l3 * k110 * k149 + l3 * k150 * k115 + l3 * k151 * k119
-        - k13 * k105 * k142 - g * k11 * k13 - k13 * k111 * k134;
-    rhs[4] = l4 * k152 * k113 + l4 * k153 * k124 + l4 * k115 * k154 + l4 * k117 * k155
-        + l4 * k121 * k156 + l4 * k108 * k157 - k122 * k151 * k15 + l4 * k110 * k158
-        - k143 * k15 * k105 - g * k17 * k15 - k129 * k15 * k111;
-    rhs[5] = -(k19 * k131 * k111) + l5 * k159 * k113 - k19 * k105 * k140
-        - k160 * k158 * k19 + l5 * k108 * k161 + l5 * k162 * k115 - k122 * k149 * k19
-        - g * k21 * k19 + l5 * k117 * k163 + l5 * k124 * k164 + l5 * k121 * k165;
-    rhs[6] = -(k166 * k25 * k163) + l6 * k124 * k167 - k147 * k122 * k25
-        + l6 * k121 * k168 - k25 * k160 * k155 - k25 * k127 * k111 + l6 * k169 * k113
-        - k25 * k141 * k105 - g * k25 * k24 + l6 * k115 * k170 + l6 * k108 * k171;
-    rhs[7] = -(k133 * k29 * k111) - k166 * k159 * k29 - k169 * k172 * k29
-        - k160 * k152 * k29 - g * k28 * k29 + l7 * k108 * k173 - k29 * k136 * k105
-        - k145 * k122 * k29 + l7 * k174 * k115 + l7 * k175 * k121 + l7 * k176 * k124;
-    rhs[8] = -(k31 * k135 * k105) + l8 * k124 * k177 - g * k31 * k33 - k31 * k160 * k156
-        + l8 * k115 * k178 - k31 * k166 * k165 - k31 * k175 * k179 - k31 * k128 * k111
-        - k31 * k122 * k144 + l8 * k108 * k180 - k31 * k172 * k168;
-    rhs[9] = l9 * k124 * k181 + l9 * k108 * k182 - g * k37 * k35 - k35 * k105 * k139
-        - k122 * k35 * k150 - k35 * k160 * k154 - k166 * k35 * k162 - k35 * k126 * k111
-        - k35 * k172 * k170 - k35 * k179 * k174 - k183 * k35 * k178;
-    rhs[10] = -(g * k41 * k40) - k160 * k157 * k41 + l10 * k124 * k184
-        - k171 * k172 * k41 - k132 * k41 * k111 - k166 * k161 * k41 - k183 * k180 * k41
-        - k179 * k173 * k41 - k114 * k182 * k99 - k138 * k41 * k105 - k148 * k122 * k41;
-    rhs[11] = -(g * k45 * k44) - k114 * k181 * k101 - k176 * k179 * k45
-        - k153 * k160 * k45 - k130 * k111 * k45 - k122 * k146 * k45 - k167 * k172 * k45
-        - k183 * k177 * k45 - k166 * k164 * k45 - k137 * k45 * k105 - k103 * k184 * k107;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k14;
+    t_matrix[0][4] = _k18;
+    t_matrix[0][5] = _k22;
+    t_matrix[0][6] = _k26;
+    t_matrix[0][7] = _k30;
+    t_matrix[0][8] = _k34;
+    t_matrix[0][9] = _k38;
+    t_matrix[0][10] = _k42;
+    t_matrix[0][11] = _k46;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k3;
+    t_matrix[1][2] = _k47;
+    t_matrix[1][3] = _k48;
+    t_matrix[1][4] = _k49;
+    t_matrix[1][5] = _k50;
+    t_matrix[1][6] = _k51;
+    t_matrix[1][7] = _k52;
+    t_matrix[1][8] = _k53;
+    t_matrix[1][9] = _k54;
+    t_matrix[1][10] = _k55;
+    t_matrix[1][11] = _k56;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k47;
+    t_matrix[2][2] = l2 * _k8;
+    t_matrix[2][3] = _k57;
+    t_matrix[2][4] = _k58;
+    t_matrix[2][5] = _k59;
+    t_matrix[2][6] = _k60;
+    t_matrix[2][7] = _k61;
+    t_matrix[2][8] = _k62;
+    t_matrix[2][9] = _k63;
+    t_matrix[2][10] = _k64;
+    t_matrix[2][11] = _k65;
+    t_matrix[3][0] = _k14;
+    t_matrix[3][1] = _k48;
+    t_matrix[3][2] = _k57;
+    t_matrix[3][3] = l3 * _k13;
+    t_matrix[3][4] = _k66;
+    t_matrix[3][5] = _k67;
+    t_matrix[3][6] = _k68;
+    t_matrix[3][7] = _k69;
+    t_matrix[3][8] = _k70;
+    t_matrix[3][9] = _k71;
+    t_matrix[3][10] = _k72;
+    t_matrix[3][11] = _k73;
+    t_matrix[4][0] = _k18;
+    t_matrix[4][1] = _k49;
+    t_matrix[4][2] = _k58;
+    t_matrix[4][3] = _k66;
+    t_matrix[4][4] = l4 * _k15;
+    t_matrix[4][5] = _k74;
+    t_matrix[4][6] = _k75;
+    t_matrix[4][7] = _k76;
+    t_matrix[4][8] = _k77;
+    t_matrix[4][9] = _k78;
+    t_matrix[4][10] = _k79;
+    t_matrix[4][11] = _k80;
+    t_matrix[5][0] = _k22;
+    t_matrix[5][1] = _k50;
+    t_matrix[5][2] = _k59;
+    t_matrix[5][3] = _k67;
+    t_matrix[5][4] = _k74;
+    t_matrix[5][5] = l5 * _k19;
+    t_matrix[5][6] = _k81;
+    t_matrix[5][7] = _k82;
+    t_matrix[5][8] = _k83;
+    t_matrix[5][9] = _k84;
+    t_matrix[5][10] = _k85;
+    t_matrix[5][11] = _k86;
+    t_matrix[6][0] = _k26;
+    t_matrix[6][1] = _k51;
+    t_matrix[6][2] = _k60;
+    t_matrix[6][3] = _k68;
+    t_matrix[6][4] = _k75;
+    t_matrix[6][5] = _k81;
+    t_matrix[6][6] = l6 * _k25;
+    t_matrix[6][7] = _k87;
+    t_matrix[6][8] = _k88;
+    t_matrix[6][9] = _k89;
+    t_matrix[6][10] = _k90;
+    t_matrix[6][11] = _k91;
+    t_matrix[7][0] = _k30;
+    t_matrix[7][1] = _k52;
+    t_matrix[7][2] = _k61;
+    t_matrix[7][3] = _k69;
+    t_matrix[7][4] = _k76;
+    t_matrix[7][5] = _k82;
+    t_matrix[7][6] = _k87;
+    t_matrix[7][7] = l7 * _k29;
+    t_matrix[7][8] = _k92;
+    t_matrix[7][9] = _k93;
+    t_matrix[7][10] = _k94;
+    t_matrix[7][11] = _k95;
+    t_matrix[8][0] = _k34;
+    t_matrix[8][1] = _k53;
+    t_matrix[8][2] = _k62;
+    t_matrix[8][3] = _k70;
+    t_matrix[8][4] = _k77;
+    t_matrix[8][5] = _k83;
+    t_matrix[8][6] = _k88;
+    t_matrix[8][7] = _k92;
+    t_matrix[8][8] = l8 * _k31;
+    t_matrix[8][9] = _k96;
+    t_matrix[8][10] = _k97;
+    t_matrix[8][11] = _k98;
+    t_matrix[9][0] = _k38;
+    t_matrix[9][1] = _k54;
+    t_matrix[9][2] = _k63;
+    t_matrix[9][3] = _k71;
+    t_matrix[9][4] = _k78;
+    t_matrix[9][5] = _k84;
+    t_matrix[9][6] = _k89;
+    t_matrix[9][7] = _k93;
+    t_matrix[9][8] = _k96;
+    t_matrix[9][9] = l9 * _k35;
+    t_matrix[9][10] = _k100;
+    t_matrix[9][11] = _k102;
+    t_matrix[10][0] = _k42;
+    t_matrix[10][1] = _k55;
+    t_matrix[10][2] = _k64;
+    t_matrix[10][3] = _k72;
+    t_matrix[10][4] = _k79;
+    t_matrix[10][5] = _k85;
+    t_matrix[10][6] = _k90;
+    t_matrix[10][7] = _k94;
+    t_matrix[10][8] = _k97;
+    t_matrix[10][9] = _k100;
+    t_matrix[10][10] = l10 * _k41;
+    t_matrix[10][11] = _k104;
+    t_matrix[11][0] = _k46;
+    t_matrix[11][1] = _k56;
+    t_matrix[11][2] = _k65;
+    t_matrix[11][3] = _k73;
+    t_matrix[11][4] = _k80;
+    t_matrix[11][5] = _k86;
+    t_matrix[11][6] = _k91;
+    t_matrix[11][7] = _k95;
+    t_matrix[11][8] = _k98;
+    t_matrix[11][9] = _k102;
+    t_matrix[11][10] = _k104;
+    t_matrix[11][11] = l11 * _k45;
+    rhs[0] = F + _k6 * _k106 + _k108 * _k40 + _k110 * _k21 + _k2 * _k111 * _k1
+        + _k28 * _k113 + _k37 * _k115 + _k117 * _k24 + _k17 * _k119 + _k33 * _k121
+        + _k11 * _k123 + _k124 * _k44;
+    rhs[1] = l1 * _k106 * _k125 + l1 * _k126 * _k115 + l1 * _k117 * _k127
+        + l1 * _k121 * _k128 - g * _k1 * _k3 + l1 * _k129 * _k119 + l1 * _k124 * _k130
+        + l1 * _k110 * _k131 + l1 * _k108 * _k132 + l1 * _k133 * _k113
+        + l1 * _k123 * _k134;
+    rhs[2] = l2 * _k135 * _k121 + l2 * _k113 * _k136 - g * _k6 * _k8 + l2 * _k124 * _k137
+        + l2 * _k108 * _k138 + l2 * _k115 * _k139 + l2 * _k110 * _k140
+        - _k111 * _k8 * _k125 + l2 * _k117 * _k141 + l2 * _k123 * _k142
+        + l2 * _k143 * _k119;
+    rhs[3] = l3 * _k121 * _k144 + l3 * _k145 * _k113 + l3 * _k124 * _k146
+        + l3 * _k147 * _k117 + l3 * _k108 * _k148 + l3 * _k110 * _k149
+        + l3 * _k150 * _k115 + l3 * _k151 * _k119 - _k13 * _k105 * _k142
+        - g * _k11 * _k13 - _k13 * _k111 * _k134;
+    rhs[4] = l4 * _k152 * _k113 + l4 * _k153 * _k124 + l4 * _k115 * _k154
+        + l4 * _k117 * _k155 + l4 * _k121 * _k156 + l4 * _k108 * _k157
+        - _k122 * _k151 * _k15 + l4 * _k110 * _k158 - _k143 * _k15 * _k105
+        - g * _k17 * _k15 - _k129 * _k15 * _k111;
+    rhs[5] = -(_k19 * _k131 * _k111) + l5 * _k159 * _k113 - _k19 * _k105 * _k140
+        - _k160 * _k158 * _k19 + l5 * _k108 * _k161 + l5 * _k162 * _k115
+        - _k122 * _k149 * _k19 - g * _k21 * _k19 + l5 * _k117 * _k163
+        + l5 * _k124 * _k164 + l5 * _k121 * _k165;
+    rhs[6] = -(_k166 * _k25 * _k163) + l6 * _k124 * _k167 - _k147 * _k122 * _k25
+        + l6 * _k121 * _k168 - _k25 * _k160 * _k155 - _k25 * _k127 * _k111
+        + l6 * _k169 * _k113 - _k25 * _k141 * _k105 - g * _k25 * _k24
+        + l6 * _k115 * _k170 + l6 * _k108 * _k171;
+    rhs[7] = -(_k133 * _k29 * _k111) - _k166 * _k159 * _k29 - _k169 * _k172 * _k29
+        - _k160 * _k152 * _k29 - g * _k28 * _k29 + l7 * _k108 * _k173
+        - _k29 * _k136 * _k105 - _k145 * _k122 * _k29 + l7 * _k174 * _k115
+        + l7 * _k175 * _k121 + l7 * _k176 * _k124;
+    rhs[8] = -(_k31 * _k135 * _k105) + l8 * _k124 * _k177 - g * _k31 * _k33
+        - _k31 * _k160 * _k156 + l8 * _k115 * _k178 - _k31 * _k166 * _k165
+        - _k31 * _k175 * _k179 - _k31 * _k128 * _k111 - _k31 * _k122 * _k144
+        + l8 * _k108 * _k180 - _k31 * _k172 * _k168;
+    rhs[9] = l9 * _k124 * _k181 + l9 * _k108 * _k182 - g * _k37 * _k35
+        - _k35 * _k105 * _k139 - _k122 * _k35 * _k150 - _k35 * _k160 * _k154
+        - _k166 * _k35 * _k162 - _k35 * _k126 * _k111 - _k35 * _k172 * _k170
+        - _k35 * _k179 * _k174 - _k183 * _k35 * _k178;
+    rhs[10] = -(g * _k41 * _k40) - _k160 * _k157 * _k41 + l10 * _k124 * _k184
+        - _k171 * _k172 * _k41 - _k132 * _k41 * _k111 - _k166 * _k161 * _k41
+        - _k183 * _k180 * _k41 - _k179 * _k173 * _k41 - _k114 * _k182 * _k99
+        - _k138 * _k41 * _k105 - _k148 * _k122 * _k41;
+    rhs[11] = -(g * _k45 * _k44) - _k114 * _k181 * _k101 - _k176 * _k179 * _k45
+        - _k153 * _k160 * _k45 - _k130 * _k111 * _k45 - _k122 * _k146 * _k45
+        - _k167 * _k172 * _k45 - _k183 * _k177 * _k45 - _k166 * _k164 * _k45
+        - _k137 * _k45 * _k105 - _k103 * _k184 * _k107;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -593,6 +632,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -601,16 +641,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -669,136 +711,32 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 24] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 1946;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -845,26 +783,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -934,68 +872,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 874 adds, 1455 muls, 13 divs, 12 sincos (2354 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_12";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 13;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 13;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 13;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 26;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -50,6 +55,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -67,6 +73,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -97,10 +104,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -130,7 +154,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -139,6 +164,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -152,20 +178,20 @@ pub fn q_dot(
     let u10 = u[10];
     let u11 = u[11];
     let u12 = u[12];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    out[11] = u11;
-    out[12] = u12;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    _out[11] = u11;
+    _out[12] = u12;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -176,7 +202,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -237,420 +264,427 @@ pub fn linear_system(
     let l12 = p[24];
     let g = p[25];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    let k3 = l1 * k2;
-    let k4 = -(k0 * k3);
-    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    let k6 = l2 * k5;
-    let (k7, k8) = ::libm::sincos(q2);
-    let k9 = -(k6 * k7);
-    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    let k11 = l3 * k10;
-    let (k12, k13) = ::libm::sincos(q3);
-    let k14 = -(k11 * k12);
-    let k15 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12);
-    let (k16, k17) = ::libm::sincos(q4);
-    let k18 = -(k15 * k16);
-    let k19 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12);
-    let (k20, k21) = ::libm::sincos(q5);
-    let k22 = -(k19 * k20);
-    let k23 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12);
-    let (k24, k25) = ::libm::sincos(q6);
-    let k26 = -(k23 * k24);
-    let (k27, k28) = ::libm::sincos(q7);
-    let k29 = l7 * (m7 + m8 + m9 + m10 + m11 + m12);
-    let k30 = -(k27 * k29);
-    let k31 = l8 * (m8 + m9 + m10 + m11 + m12);
-    let (k32, k33) = ::libm::sincos(q8);
-    let k34 = -(k31 * k32);
-    let k35 = l9 * (m9 + m10 + m11 + m12);
-    let (k36, k37) = ::libm::sincos(q9);
-    let k38 = -(k35 * k36);
-    let k39 = l10 * (m10 + m11 + m12);
-    let (k40, k41) = ::libm::sincos(q10);
-    let k42 = -(k39 * k40);
-    let (k43, k44) = ::libm::sincos(q11);
-    let k45 = l11 * (m11 + m12);
-    let k46 = -(k43 * k45);
-    let (k47, k48) = ::libm::sincos(q12);
-    let k49 = m12 * l12;
-    let k50 = -(k47 * k49);
-    let k51 = l1 * (k8 * k1 + k7 * k0) * k6;
-    let k52 = l1 * k11 * (k12 * k0 + k13 * k1);
-    let k53 = l1 * k15 * (k17 * k1 + k0 * k16);
-    let k54 = l1 * k19 * (k21 * k1 + k0 * k20);
-    let k55 = l1 * k23 * (k24 * k0 + k25 * k1);
-    let k56 = l1 * (k27 * k0 + k28 * k1) * k29;
-    let k57 = l1 * k31 * (k0 * k32 + k33 * k1);
-    let k58 = l1 * k35 * (k0 * k36 + k37 * k1);
-    let k59 = l1 * (k1 * k41 + k40 * k0) * k39;
-    let k60 = l1 * (k43 * k0 + k44 * k1) * k45;
-    let k61 = l1 * (k48 * k1 + k47 * k0) * k49;
-    let k62 = l2 * (k13 * k8 + k7 * k12) * k11;
-    let k63 = l2 * k15 * (k7 * k16 + k8 * k17);
-    let k64 = l2 * (k8 * k21 + k7 * k20) * k19;
-    let k65 = l2 * k23 * (k8 * k25 + k24 * k7);
-    let k66 = l2 * (k8 * k28 + k27 * k7) * k29;
-    let k67 = l2 * k31 * (k7 * k32 + k8 * k33);
-    let k68 = l2 * (k37 * k8 + k7 * k36) * k35;
-    let k69 = l2 * (k8 * k41 + k7 * k40) * k39;
-    let k70 = l2 * (k43 * k7 + k8 * k44) * k45;
-    let k71 = l2 * (k7 * k47 + k8 * k48) * k49;
-    let k72 = l3 * (k13 * k17 + k12 * k16) * k15;
-    let k73 = l3 * k19 * (k12 * k20 + k13 * k21);
-    let k74 = l3 * k23 * (k24 * k12 + k13 * k25);
-    let k75 = l3 * (k27 * k12 + k13 * k28) * k29;
-    let k76 = l3 * k31 * (k12 * k32 + k13 * k33);
-    let k77 = l3 * k35 * (k12 * k36 + k37 * k13);
-    let k78 = l3 * (k12 * k40 + k13 * k41) * k39;
-    let k79 = l3 * k45 * (k43 * k12 + k13 * k44);
-    let k80 = l3 * (k12 * k47 + k13 * k48) * k49;
-    let k81 = l4 * (k21 * k17 + k16 * k20) * k19;
-    let k82 = l4 * k23 * (k24 * k16 + k25 * k17);
-    let k83 = l4 * (k28 * k17 + k27 * k16) * k29;
-    let k84 = l4 * (k33 * k17 + k16 * k32) * k31;
-    let k85 = l4 * k35 * (k36 * k16 + k37 * k17);
-    let k86 = l4 * k39 * (k40 * k16 + k17 * k41);
-    let k87 = l4 * (k43 * k16 + k17 * k44) * k45;
-    let k88 = l4 * (k48 * k17 + k47 * k16) * k49;
-    let k89 = l5 * k23 * (k24 * k20 + k21 * k25);
-    let k90 = l5 * k29 * (k28 * k21 + k27 * k20);
-    let k91 = l5 * k31 * (k33 * k21 + k20 * k32);
-    let k92 = l5 * k35 * (k36 * k20 + k37 * k21);
-    let k93 = l5 * k39 * (k21 * k41 + k40 * k20);
-    let k94 = l5 * k45 * (k43 * k20 + k21 * k44);
-    let k95 = l5 * (k47 * k20 + k21 * k48) * k49;
-    let k96 = l6 * (k24 * k27 + k28 * k25) * k29;
-    let k97 = l6 * (k33 * k25 + k24 * k32) * k31;
-    let k98 = l6 * k35 * (k37 * k25 + k24 * k36);
-    let k99 = l6 * k39 * (k25 * k41 + k24 * k40);
-    let k100 = l6 * k45 * (k25 * k44 + k24 * k43);
-    let k101 = l6 * k49 * (k48 * k25 + k24 * k47);
-    let k102 = l7 * k31 * (k33 * k28 + k27 * k32);
-    let k103 = l7 * k35 * (k27 * k36 + k37 * k28);
-    let k104 = l7 * k39 * (k27 * k40 + k28 * k41);
-    let k105 = l7 * k45 * (k43 * k27 + k28 * k44);
-    let k106 = l7 * (k27 * k47 + k28 * k48) * k49;
-    let k107 = l8 * (k37 * k33 + k36 * k32) * k35;
-    let k108 = l8 * k39 * (k33 * k41 + k40 * k32);
-    let k109 = l8 * k45 * (k43 * k32 + k33 * k44);
-    let k110 = l8 * (k47 * k32 + k33 * k48) * k49;
-    let k111 = l9 * (k40 * k36 + k37 * k41) * k39;
-    let k112 = l9 * k45 * (k37 * k44 + k43 * k36);
-    let k113 = l9 * (k47 * k36 + k37 * k48) * k49;
-    let k114 = l10 * (k43 * k40 + k44 * k41) * k45;
-    let k115 = l10 * (k47 * k40 + k48 * k41) * k49;
-    let k116 = l11 * k49;
-    let k117 = k116 * (k48 * k44 + k43 * k47);
-    let k118 = u10 * u10;
-    let k119 = k39 * k118;
-    let k120 = u11 * u11;
-    let k121 = k120 * k45;
-    let k122 = u8 * u8;
-    let k123 = k31 * k122;
-    let k124 = u7 * u7;
-    let k125 = k124 * k29;
-    let k126 = u4 * u4;
-    let k127 = k15 * k126;
-    let k128 = l3 * u3 * u3;
-    let k129 = k128 * k10;
-    let k130 = u2 * l2 * u2;
-    let k131 = k5 * k130;
-    let k132 = u12 * u12 * k49;
-    let k133 = u6 * u6;
-    let k134 = k23 * k133;
-    let k135 = l1 * u1 * u1;
-    let k136 = u5 * u5;
-    let k137 = k19 * k136;
-    let k138 = u9 * u9;
-    let k139 = k35 * k138;
-    let k140 = -(k21 * k0) + k20 * k1;
-    let k141 = -(k0 * k44) + k43 * k1;
-    let k142 = -(k25 * k0) + k24 * k1;
-    let k143 = k16 * k1 - k17 * k0;
-    let k144 = k47 * k1 - k48 * k0;
-    let k145 = -(k28 * k0) + k27 * k1;
-    let k146 = -(k33 * k0) + k32 * k1;
-    let k147 = -(k13 * k0) + k12 * k1;
-    let k148 = k36 * k1 - k37 * k0;
-    let k149 = k7 * k1 - k8 * k0;
-    let k150 = k40 * k1 - k0 * k41;
-    let k151 = -(k7 * k44) + k8 * k43;
-    let k152 = -(k33 * k7) + k8 * k32;
-    let k153 = -(k7 * k25) + k8 * k24;
-    let k154 = -(k7 * k21) + k8 * k20;
-    let k155 = k8 * k36 - k37 * k7;
-    let k156 = -(k13 * k7) + k8 * k12;
-    let k157 = k8 * k16 - k7 * k17;
-    let k158 = k8 * k27 - k28 * k7;
-    let k159 = -(k7 * k48) + k8 * k47;
-    let k160 = -(k7 * k41) + k8 * k40;
-    let k161 = k13 * k32 - k33 * k12;
-    let k162 = k13 * k36 - k37 * k12;
-    let k163 = -(k12 * k41) + k13 * k40;
-    let k164 = k13 * k43 - k12 * k44;
-    let k165 = k13 * k20 - k21 * k12;
-    let k166 = k13 * k16 - k12 * k17;
-    let k167 = k13 * k24 - k12 * k25;
-    let k168 = k13 * k27 - k28 * k12;
-    let k169 = -(k12 * k48) + k13 * k47;
-    let k170 = -(k28 * k16) + k27 * k17;
-    let k171 = k17 * k36 - k37 * k16;
-    let k172 = -(k16 * k44) + k43 * k17;
-    let k173 = k24 * k17 - k25 * k16;
-    let k174 = -(k21 * k16) + k17 * k20;
-    let k175 = k17 * k32 - k33 * k16;
-    let k176 = -(k48 * k16) + k47 * k17;
-    let k177 = -(k16 * k41) + k17 * k40;
-    let k178 = k21 * k47 - k48 * k20;
-    let k179 = -(k28 * k20) + k27 * k21;
-    let k180 = k21 * k40 - k20 * k41;
-    let k181 = k21 * k36 - k37 * k20;
-    let k182 = -(k44 * k20) + k43 * k21;
-    let k183 = l4 * k126;
-    let k184 = -(k33 * k20) + k21 * k32;
-    let k185 = -(k25 * k20) + k24 * k21;
-    let k186 = -(k37 * k24) + k25 * k36;
-    let k187 = -(k24 * k28) + k27 * k25;
-    let k188 = -(k24 * k41) + k25 * k40;
-    let k189 = l5 * k136;
-    let k190 = -(k24 * k44) + k43 * k25;
-    let k191 = k25 * k47 - k24 * k48;
-    let k192 = k25 * k32 - k33 * k24;
-    let k193 = k43 * k28 - k27 * k44;
-    let k194 = -(k27 * k41) + k28 * k40;
-    let k195 = -(k37 * k27) + k28 * k36;
-    let k196 = l6 * k133;
-    let k197 = -(k27 * k48) + k28 * k47;
-    let k198 = k28 * k32 - k33 * k27;
-    let k199 = k33 * k40 - k32 * k41;
-    let k200 = l7 * k124;
-    let k201 = -(k37 * k32) + k33 * k36;
-    let k202 = -(k48 * k32) + k33 * k47;
-    let k203 = -(k44 * k32) + k33 * k43;
-    let k204 = -(k36 * k44) + k37 * k43;
-    let k205 = k37 * k47 - k48 * k36;
-    let k206 = -(k36 * k41) + k37 * k40;
-    let k207 = l8 * k122;
-    let k208 = -(k48 * k40) + k47 * k41;
-    let k209 = l9 * k138;
-    let k210 = -(k40 * k44) + k43 * k41;
-    let k211 = l10 * k118;
-    let k212 = k47 * k44 - k43 * k48;
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
+    let _k3 = l1 * _k2;
+    let _k4 = -(_k0 * _k3);
+    let _k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
+    let _k6 = l2 * _k5;
+    let (_k7, _k8) = ::libm::sincos(q2);
+    let _k9 = -(_k6 * _k7);
+    let _k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
+    let _k11 = l3 * _k10;
+    let (_k12, _k13) = ::libm::sincos(q3);
+    let _k14 = -(_k11 * _k12);
+    let _k15 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12);
+    let (_k16, _k17) = ::libm::sincos(q4);
+    let _k18 = -(_k15 * _k16);
+    let _k19 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12);
+    let (_k20, _k21) = ::libm::sincos(q5);
+    let _k22 = -(_k19 * _k20);
+    let _k23 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12);
+    let (_k24, _k25) = ::libm::sincos(q6);
+    let _k26 = -(_k23 * _k24);
+    let (_k27, _k28) = ::libm::sincos(q7);
+    let _k29 = l7 * (m7 + m8 + m9 + m10 + m11 + m12);
+    let _k30 = -(_k27 * _k29);
+    let _k31 = l8 * (m8 + m9 + m10 + m11 + m12);
+    let (_k32, _k33) = ::libm::sincos(q8);
+    let _k34 = -(_k31 * _k32);
+    let _k35 = l9 * (m9 + m10 + m11 + m12);
+    let (_k36, _k37) = ::libm::sincos(q9);
+    let _k38 = -(_k35 * _k36);
+    let _k39 = l10 * (m10 + m11 + m12);
+    let (_k40, _k41) = ::libm::sincos(q10);
+    let _k42 = -(_k39 * _k40);
+    let (_k43, _k44) = ::libm::sincos(q11);
+    let _k45 = l11 * (m11 + m12);
+    let _k46 = -(_k43 * _k45);
+    let (_k47, _k48) = ::libm::sincos(q12);
+    let _k49 = m12 * l12;
+    let _k50 = -(_k47 * _k49);
+    let _k51 = l1 * (_k8 * _k1 + _k7 * _k0) * _k6;
+    let _k52 = l1 * _k11 * (_k12 * _k0 + _k13 * _k1);
+    let _k53 = l1 * _k15 * (_k17 * _k1 + _k0 * _k16);
+    let _k54 = l1 * _k19 * (_k21 * _k1 + _k0 * _k20);
+    let _k55 = l1 * _k23 * (_k24 * _k0 + _k25 * _k1);
+    let _k56 = l1 * (_k27 * _k0 + _k28 * _k1) * _k29;
+    let _k57 = l1 * _k31 * (_k0 * _k32 + _k33 * _k1);
+    let _k58 = l1 * _k35 * (_k0 * _k36 + _k37 * _k1);
+    let _k59 = l1 * (_k1 * _k41 + _k40 * _k0) * _k39;
+    let _k60 = l1 * (_k43 * _k0 + _k44 * _k1) * _k45;
+    let _k61 = l1 * (_k48 * _k1 + _k47 * _k0) * _k49;
+    let _k62 = l2 * (_k13 * _k8 + _k7 * _k12) * _k11;
+    let _k63 = l2 * _k15 * (_k7 * _k16 + _k8 * _k17);
+    let _k64 = l2 * (_k8 * _k21 + _k7 * _k20) * _k19;
+    let _k65 = l2 * _k23 * (_k8 * _k25 + _k24 * _k7);
+    let _k66 = l2 * (_k8 * _k28 + _k27 * _k7) * _k29;
+    let _k67 = l2 * _k31 * (_k7 * _k32 + _k8 * _k33);
+    let _k68 = l2 * (_k37 * _k8 + _k7 * _k36) * _k35;
+    let _k69 = l2 * (_k8 * _k41 + _k7 * _k40) * _k39;
+    let _k70 = l2 * (_k43 * _k7 + _k8 * _k44) * _k45;
+    let _k71 = l2 * (_k7 * _k47 + _k8 * _k48) * _k49;
+    let _k72 = l3 * (_k13 * _k17 + _k12 * _k16) * _k15;
+    let _k73 = l3 * _k19 * (_k12 * _k20 + _k13 * _k21);
+    let _k74 = l3 * _k23 * (_k24 * _k12 + _k13 * _k25);
+    let _k75 = l3 * (_k27 * _k12 + _k13 * _k28) * _k29;
+    let _k76 = l3 * _k31 * (_k12 * _k32 + _k13 * _k33);
+    let _k77 = l3 * _k35 * (_k12 * _k36 + _k37 * _k13);
+    let _k78 = l3 * (_k12 * _k40 + _k13 * _k41) * _k39;
+    let _k79 = l3 * _k45 * (_k43 * _k12 + _k13 * _k44);
+    let _k80 = l3 * (_k12 * _k47 + _k13 * _k48) * _k49;
+    let _k81 = l4 * (_k21 * _k17 + _k16 * _k20) * _k19;
+    let _k82 = l4 * _k23 * (_k24 * _k16 + _k25 * _k17);
+    let _k83 = l4 * (_k28 * _k17 + _k27 * _k16) * _k29;
+    let _k84 = l4 * (_k33 * _k17 + _k16 * _k32) * _k31;
+    let _k85 = l4 * _k35 * (_k36 * _k16 + _k37 * _k17);
+    let _k86 = l4 * _k39 * (_k40 * _k16 + _k17 * _k41);
+    let _k87 = l4 * (_k43 * _k16 + _k17 * _k44) * _k45;
+    let _k88 = l4 * (_k48 * _k17 + _k47 * _k16) * _k49;
+    let _k89 = l5 * _k23 * (_k24 * _k20 + _k21 * _k25);
+    let _k90 = l5 * _k29 * (_k28 * _k21 + _k27 * _k20);
+    let _k91 = l5 * _k31 * (_k33 * _k21 + _k20 * _k32);
+    let _k92 = l5 * _k35 * (_k36 * _k20 + _k37 * _k21);
+    let _k93 = l5 * _k39 * (_k21 * _k41 + _k40 * _k20);
+    let _k94 = l5 * _k45 * (_k43 * _k20 + _k21 * _k44);
+    let _k95 = l5 * (_k47 * _k20 + _k21 * _k48) * _k49;
+    let _k96 = l6 * (_k24 * _k27 + _k28 * _k25) * _k29;
+    let _k97 = l6 * (_k33 * _k25 + _k24 * _k32) * _k31;
+    let _k98 = l6 * _k35 * (_k37 * _k25 + _k24 * _k36);
+    let _k99 = l6 * _k39 * (_k25 * _k41 + _k24 * _k40);
+    let _k100 = l6 * _k45 * (_k25 * _k44 + _k24 * _k43);
+    let _k101 = l6 * _k49 * (_k48 * _k25 + _k24 * _k47);
+    let _k102 = l7 * _k31 * (_k33 * _k28 + _k27 * _k32);
+    let _k103 = l7 * _k35 * (_k27 * _k36 + _k37 * _k28);
+    let _k104 = l7 * _k39 * (_k27 * _k40 + _k28 * _k41);
+    let _k105 = l7 * _k45 * (_k43 * _k27 + _k28 * _k44);
+    let _k106 = l7 * (_k27 * _k47 + _k28 * _k48) * _k49;
+    let _k107 = l8 * (_k37 * _k33 + _k36 * _k32) * _k35;
+    let _k108 = l8 * _k39 * (_k33 * _k41 + _k40 * _k32);
+    let _k109 = l8 * _k45 * (_k43 * _k32 + _k33 * _k44);
+    let _k110 = l8 * (_k47 * _k32 + _k33 * _k48) * _k49;
+    let _k111 = l9 * (_k40 * _k36 + _k37 * _k41) * _k39;
+    let _k112 = l9 * _k45 * (_k37 * _k44 + _k43 * _k36);
+    let _k113 = l9 * (_k47 * _k36 + _k37 * _k48) * _k49;
+    let _k114 = l10 * (_k43 * _k40 + _k44 * _k41) * _k45;
+    let _k115 = l10 * (_k47 * _k40 + _k48 * _k41) * _k49;
+    let _k116 = l11 * _k49;
+    let _k117 = _k116 * (_k48 * _k44 + _k43 * _k47);
+    let _k118 = u10 * u10;
+    let _k119 = _k39 * _k118;
+    let _k120 = u11 * u11;
+    let _k121 = _k120 * _k45;
+    let _k122 = u8 * u8;
+    let _k123 = _k31 * _k122;
+    let _k124 = u7 * u7;
+    let _k125 = _k124 * _k29;
+    let _k126 = u4 * u4;
+    let _k127 = _k15 * _k126;
+    let _k128 = l3 * u3 * u3;
+    let _k129 = _k128 * _k10;
+    let _k130 = u2 * l2 * u2;
+    let _k131 = _k5 * _k130;
+    let _k132 = u12 * u12 * _k49;
+    let _k133 = u6 * u6;
+    let _k134 = _k23 * _k133;
+    let _k135 = l1 * u1 * u1;
+    let _k136 = u5 * u5;
+    let _k137 = _k19 * _k136;
+    let _k138 = u9 * u9;
+    let _k139 = _k35 * _k138;
+    let _k140 = -(_k21 * _k0) + _k20 * _k1;
+    let _k141 = -(_k0 * _k44) + _k43 * _k1;
+    let _k142 = -(_k25 * _k0) + _k24 * _k1;
+    let _k143 = _k16 * _k1 - _k17 * _k0;
+    let _k144 = _k47 * _k1 - _k48 * _k0;
+    let _k145 = -(_k28 * _k0) + _k27 * _k1;
+    let _k146 = -(_k33 * _k0) + _k32 * _k1;
+    let _k147 = -(_k13 * _k0) + _k12 * _k1;
+    let _k148 = _k36 * _k1 - _k37 * _k0;
+    let _k149 = _k7 * _k1 - _k8 * _k0;
+    let _k150 = _k40 * _k1 - _k0 * _k41;
+    let _k151 = -(_k7 * _k44) + _k8 * _k43;
+    let _k152 = -(_k33 * _k7) + _k8 * _k32;
+    let _k153 = -(_k7 * _k25) + _k8 * _k24;
+    let _k154 = -(_k7 * _k21) + _k8 * _k20;
+    let _k155 = _k8 * _k36 - _k37 * _k7;
+    let _k156 = -(_k13 * _k7) + _k8 * _k12;
+    let _k157 = _k8 * _k16 - _k7 * _k17;
+    let _k158 = _k8 * _k27 - _k28 * _k7;
+    let _k159 = -(_k7 * _k48) + _k8 * _k47;
+    let _k160 = -(_k7 * _k41) + _k8 * _k40;
+    let _k161 = _k13 * _k32 - _k33 * _k12;
+    let _k162 = _k13 * _k36 - _k37 * _k12;
+    let _k163 = -(_k12 * _k41) + _k13 * _k40;
+    let _k164 = _k13 * _k43 - _k12 * _k44;
+    let _k165 = _k13 * _k20 - _k21 * _k12;
+    let _k166 = _k13 * _k16 - _k12 * _k17;
+    let _k167 = _k13 * _k24 - _k12 * _k25;
+    let _k168 = _k13 * _k27 - _k28 * _k12;
+    let _k169 = -(_k12 * _k48) + _k13 * _k47;
+    let _k170 = -(_k28 * _k16) + _k27 * _k17;
+    let _k171 = _k17 * _k36 - _k37 * _k16;
+    let _k172 = -(_k16 * _k44) + _k43 * _k17;
+    let _k173 = _k24 * _k17 - _k25 * _k16;
+    let _k174 = -(_k21 * _k16) + _k17 * _k20;
+    let _k175 = _k17 * _k32 - _k33 * _k16;
+    let _k176 = -(_k48 * _k16) + _k47 * _k17;
+    let _k177 = -(_k16 * _k41) + _k17 * _k40;
+    let _k178 = _k21 * _k47 - _k48 * _k20;
+    let _k179 = -(_k28 * _k20) + _k27 * _k21;
+    let _k180 = _k21 * _k40 - _k20 * _k41;
+    let _k181 = _k21 * _k36 - _k37 * _k20;
+    let _k182 = -(_k44 * _k20) + _k43 * _k21;
+    let _k183 = l4 * _k126;
+    let _k184 = -(_k33 * _k20) + _k21 * _k32;
+    let _k185 = -(_k25 * _k20) + _k24 * _k21;
+    let _k186 = -(_k37 * _k24) + _k25 * _k36;
+    let _k187 = -(_k24 * _k28) + _k27 * _k25;
+    let _k188 = -(_k24 * _k41) + _k25 * _k40;
+    let _k189 = l5 * _k136;
+    let _k190 = -(_k24 * _k44) + _k43 * _k25;
+    let _k191 = _k25 * _k47 - _k24 * _k48;
+    let _k192 = _k25 * _k32 - _k33 * _k24;
+    let _k193 = _k43 * _k28 - _k27 * _k44;
+    let _k194 = -(_k27 * _k41) + _k28 * _k40;
+    let _k195 = -(_k37 * _k27) + _k28 * _k36;
+    let _k196 = l6 * _k133;
+    let _k197 = -(_k27 * _k48) + _k28 * _k47;
+    let _k198 = _k28 * _k32 - _k33 * _k27;
+    let _k199 = _k33 * _k40 - _k32 * _k41;
+    let _k200 = l7 * _k124;
+    let _k201 = -(_k37 * _k32) + _k33 * _k36;
+    let _k202 = -(_k48 * _k32) + _k33 * _k47;
+    let _k203 = -(_k44 * _k32) + _k33 * _k43;
+    let _k204 = -(_k36 * _k44) + _k37 * _k43;
+    let _k205 = _k37 * _k47 - _k48 * _k36;
+    let _k206 = -(_k36 * _k41) + _k37 * _k40;
+    let _k207 = l8 * _k122;
+    let _k208 = -(_k48 * _k40) + _k47 * _k41;
+    let _k209 = l9 * _k138;
+    let _k210 = -(_k40 * _k44) + _k43 * _k41;
+    let _k211 = l10 * _k118;
+    let _k212 = _k47 * _k44 - _k43 * _k48;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k14;
-    t_matrix[0][4] = k18;
-    t_matrix[0][5] = k22;
-    t_matrix[0][6] = k26;
-    t_matrix[0][7] = k30;
-    t_matrix[0][8] = k34;
-    t_matrix[0][9] = k38;
-    t_matrix[0][10] = k42;
-    t_matrix[0][11] = k46;
-    t_matrix[0][12] = k50;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k3;
-    t_matrix[1][2] = k51;
-    t_matrix[1][3] = k52;
-    t_matrix[1][4] = k53;
-    t_matrix[1][5] = k54;
-    t_matrix[1][6] = k55;
-    t_matrix[1][7] = k56;
-    t_matrix[1][8] = k57;
-    t_matrix[1][9] = k58;
-    t_matrix[1][10] = k59;
-    t_matrix[1][11] = k60;
-    t_matrix[1][12] = k61;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k51;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k62;
-    t_matrix[2][4] = k63;
-    t_matrix[2][5] = k64;
-    t_matrix[2][6] = k65;
-    t_matrix[2][7] = k66;
-    t_matrix[2][8] = k67;
-    t_matrix[2][9] = k68;
-    t_matrix[2][10] = k69;
-    t_matrix[2][11] = k70;
-    t_matrix[2][12] = k71;
-    t_matrix[3][0] = k14;
-    t_matrix[3][1] = k52;
-    t_matrix[3][2] = k62;
-    t_matrix[3][3] = l3 * k11;
-    t_matrix[3][4] = k72;
-    t_matrix[3][5] = k73;
-    t_matrix[3][6] = k74;
-    t_matrix[3][7] = k75;
-    t_matrix[3][8] = k76;
-    t_matrix[3][9] = k77;
-    t_matrix[3][10] = k78;
-    t_matrix[3][11] = k79;
-    t_matrix[3][12] = k80;
-    t_matrix[4][0] = k18;
-    t_matrix[4][1] = k53;
-    t_matrix[4][2] = k63;
-    t_matrix[4][3] = k72;
-    t_matrix[4][4] = l4 * k15;
-    t_matrix[4][5] = k81;
-    t_matrix[4][6] = k82;
-    t_matrix[4][7] = k83;
-    t_matrix[4][8] = k84;
-    t_matrix[4][9] = k85;
-    t_matrix[4][10] = k86;
-    t_matrix[4][11] = k87;
-    t_matrix[4][12] = k88;
-    t_matrix[5][0] = k22;
-    t_matrix[5][1] = k54;
-    t_matrix[5][2] = k64;
-    t_matrix[5][3] = k73;
-    t_matrix[5][4] = k81;
-    t_matrix[5][5] = l5 * k19;
-    t_matrix[5][6] = k89;
-    t_matrix[5][7] = k90;
-    t_matrix[5][8] = k91;
-    t_matrix[5][9] = k92;
-    t_matrix[5][10] = k93;
-    t_matrix[5][11] = k94;
-    t_matrix[5][12] = k95;
-    t_matrix[6][0] = k26;
-    t_matrix[6][1] = k55;
-    t_matrix[6][2] = k65;
-    t_matrix[6][3] = k74;
-    t_matrix[6][4] = k82;
-    t_matrix[6][5] = k89;
-    t_matrix[6][6] = l6 * k23;
-    t_matrix[6][7] = k96;
-    t_matrix[6][8] = k97;
-    t_matrix[6][9] = k98;
-    t_matrix[6][10] = k99;
-    t_matrix[6][11] = k100;
-    t_matrix[6][12] = k101;
-    t_matrix[7][0] = k30;
-    t_matrix[7][1] = k56;
-    t_matrix[7][2] = k66;
-    t_matrix[7][3] = k75;
-    t_matrix[7][4] = k83;
-    t_matrix[7][5] = k90;
-    t_matrix[7][6] = k96;
-    t_matrix[7][7] = l7 * k29;
-    t_matrix[7][8] = k102;
-    t_matrix[7][9] = k103;
-    t_matrix[7][10] = k104;
-    t_matrix[7][11] = k105;
-    t_matrix[7][12] = k106;
-    t_matrix[8][0] = k34;
-    t_matrix[8][1] = k57;
-    t_matrix[8][2] = k67;
-    t_matrix[8][3] = k76;
-    t_matrix[8][4] = k84;
-    t_matrix[8][5] = k91;
-    t_matrix[8][6] = k97;
-    t_matrix[8][7] = k102;
-    t_matrix[8][8] = l8 * k31;
-    t_matrix[8][9] = k107;
-    t_matrix[8][10] = k108;
-    t_matrix[8][11] = k109;
-    t_matrix[8][12] = k110;
-    t_matrix[9][0] = k38;
-    t_matrix[9][1] = k58;
-    t_matrix[9][2] = k68;
-    t_matrix[9][3] = k77;
-    t_matrix[9][4] = k85;
-    t_matrix[9][5] = k92;
-    t_matrix[9][6] = k98;
-    t_matrix[9][7] = k103;
-    t_matrix[9][8] = k107;
-    t_matrix[9][9] = l9 * k35;
-    t_matrix[9][10] = k111;
-    t_matrix[9][11] = k112;
-    t_matrix[9][12] = k113;
-    t_matrix[10][0] = k42;
-    t_matrix[10][1] = k59;
-    t_matrix[10][2] = k69;
-    t_matrix[10][3] = k78;
-    t_matrix[10][4] = k86;
-    t_matrix[10][5] = k93;
-    t_matrix[10][6] = k99;
-    t_matrix[10][7] = k104;
-    t_matrix[10][8] = k108;
-    t_matrix[10][9] = k111;
-    t_matrix[10][10] = l10 * k39;
-    t_matrix[10][11] = k114;
-    t_matrix[10][12] = k115;
-    t_matrix[11][0] = k46;
-    t_matrix[11][1] = k60;
-    t_matrix[11][2] = k70;
-    t_matrix[11][3] = k79;
-    t_matrix[11][4] = k87;
-    t_matrix[11][5] = k94;
-    t_matrix[11][6] = k100;
-    t_matrix[11][7] = k105;
-    t_matrix[11][8] = k109;
-    t_matrix[11][9] = k112;
-    t_matrix[11][10] = k114;
-    t_matrix[11][11] = l11 * k45;
-    t_matrix[11][12] = k117;
-    t_matrix[12][0] = k50;
-    t_matrix[12][1] = k61;
-    t_matrix[12][2] = k71;
-    t_matrix[12][3] = k80;
-    t_matrix[12][4] = k88;
-    t_matrix[12][5] = k95;
-    t_matrix[12][6] = k101;
-    t_matrix[12][7] = k106;
-    t_matrix[12][8] = k110;
-    t_matrix[12][9] = k113;
-    t_matrix[12][10] = k115;
-    t_matrix[12][11] = k117;
-    t_matrix[12][12] = l12 * k49;
-    rhs[0] = F + k119 * k41 + k44 * k121 + k33 * k123 + k125 * k28 + k17 * k127
-        + k13 * k129 + k131 * k8 + k48 * k132 + k134 * k25 + k2 * k135 * k1 + k21 * k137
-        + k37 * k139;
-    rhs[1] = l1 * k137 * k140 + l1 * k141 * k121 + l1 * k134 * k142 + l1 * k143 * k127
-        + l1 * k132 * k144 + l1 * k125 * k145 - g * k3 * k1 + l1 * k146 * k123
-        + l1 * k147 * k129 + l1 * k148 * k139 + l1 * k131 * k149 + l1 * k150 * k119;
-    rhs[2] = l2 * k151 * k121 + l2 * k152 * k123 - g * k8 * k6 + l2 * k134 * k153
-        - k6 * k135 * k149 + l2 * k137 * k154 + l2 * k139 * k155 + l2 * k129 * k156
-        + l2 * k157 * k127 + l2 * k125 * k158 + l2 * k159 * k132 + l2 * k160 * k119;
-    rhs[3] = -(k11 * k130 * k156) + l3 * k161 * k123 + l3 * k162 * k139
-        + l3 * k163 * k119 + l3 * k164 * k121 + l3 * k165 * k137 + l3 * k166 * k127
-        + l3 * k167 * k134 - g * k13 * k11 + l3 * k125 * k168 + l3 * k169 * k132
-        - k11 * k135 * k147;
-    rhs[4] = -(k128 * k166 * k15) + l4 * k125 * k170 - g * k17 * k15 - k143 * k15 * k135
-        + l4 * k171 * k139 + l4 * k172 * k121 + l4 * k134 * k173 + l4 * k174 * k137
-        + l4 * k123 * k175 + l4 * k176 * k132 + l4 * k119 * k177 - k157 * k15 * k130;
-    rhs[5] = l5 * k178 * k132 + l5 * k125 * k179 - g * k21 * k19 + l5 * k180 * k119
-        + l5 * k181 * k139 + l5 * k182 * k121 - k183 * k174 * k19 + l5 * k184 * k123
-        - k140 * k135 * k19 + l5 * k134 * k185 - k128 * k165 * k19 - k19 * k130 * k154;
-    rhs[6] = l6 * k186 * k139 - g * k23 * k25 + l6 * k125 * k187 + l6 * k188 * k119
-        - k167 * k23 * k128 - k23 * k153 * k130 - k189 * k23 * k185 + l6 * k190 * k121
-        + l6 * k132 * k191 - k23 * k183 * k173 + l6 * k123 * k192 - k23 * k142 * k135;
-    rhs[7] = l7 * k193 * k121 - k183 * k170 * k29 - k158 * k29 * k130 + l7 * k194 * k119
-        + l7 * k195 * k139 - k187 * k196 * k29 + l7 * k197 * k132 - k168 * k128 * k29
-        + l7 * k198 * k123 - g * k28 * k29 - k145 * k135 * k29 - k189 * k179 * k29;
-    rhs[8] = -(k31 * k146 * k135) - k31 * k183 * k175 - k31 * k128 * k161
-        + l8 * k199 * k119 - k31 * k198 * k200 + l8 * k139 * k201 - k31 * k152 * k130
-        - g * k31 * k33 - k189 * k31 * k184 + l8 * k202 * k132 + l8 * k203 * k121
-        - k31 * k196 * k192;
-    rhs[9] = l9 * k204 * k121 - k196 * k35 * k186 - k35 * k200 * k195 - k183 * k35 * k171
-        - k128 * k162 * k35 - k189 * k181 * k35 - g * k37 * k35 + l9 * k132 * k205
-        + l9 * k206 * k119 - k148 * k35 * k135 - k207 * k35 * k201 - k35 * k130 * k155;
-    rhs[10] = -(k163 * k128 * k39) - k160 * k39 * k130 - k188 * k196 * k39
-        - k189 * k39 * k180 - k39 * k200 * k194 + l10 * k132 * k208 - k39 * k206 * k209
-        - k183 * k39 * k177 + l10 * k210 * k121 - k207 * k199 * k39 - k150 * k39 * k135
-        - g * k39 * k41;
-    rhs[11] = -(k190 * k196 * k45) - k193 * k200 * k45 - k141 * k45 * k135
-        - k210 * k45 * k211 - k189 * k45 * k182 + l11 * k132 * k212 - k128 * k164 * k45
-        - k207 * k45 * k203 - g * k45 * k44 - k172 * k183 * k45 - k45 * k204 * k209
-        - k45 * k151 * k130;
-    rhs[12] = -(k200 * k197 * k49) - k176 * k183 * k49 - k159 * k49 * k130
-        - k120 * k116 * k212 - k208 * k49 * k211 - k189 * k178 * k49 - k209 * k205 * k49
-        - k128 * k169 * k49 - k135 * k144 * k49 - g * k48 * k49 - k196 * k191 * k49
-        - k207 * k202 * k49;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k14;
+    t_matrix[0][4] = _k18;
+    t_matrix[0][5] = _k22;
+    t_matrix[0][6] = _k26;
+    t_matrix[0][7] = _k30;
+    t_matrix[0][8] = _k34;
+    t_matrix[0][9] = _k38;
+    t_matrix[0][10] = _k42;
+    t_matrix[0][11] = _k46;
+    t_matrix[0][12] = _k50;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k3;
+    t_matrix[1][2] = _k51;
+    t_matrix[1][3] = _k52;
+    t_matrix[1][4] = _k53;
+    t_matrix[1][5] = _k54;
+    t_matrix[1][6] = _k55;
+    t_matrix[1][7] = _k56;
+    t_matrix[1][8] = _k57;
+    t_matrix[1][9] = _k58;
+    t_matrix[1][10] = _k59;
+    t_matrix[1][11] = _k60;
+    t_matrix[1][12] = _k61;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k51;
+    t_matrix[2][2] = l2 * _k6;
+    t_matrix[2][3] = _k62;
+    t_matrix[2][4] = _k63;
+    t_matrix[2][5] = _k64;
+    t_matrix[2][6] = _k65;
+    t_matrix[2][7] = _k66;
+    t_matrix[2][8] = _k67;
+    t_matrix[2][9] = _k68;
+    t_matrix[2][10] = _k69;
+    t_matrix[2][11] = _k70;
+    t_matrix[2][12] = _k71;
+    t_matrix[3][0] = _k14;
+    t_matrix[3][1] = _k52;
+    t_matrix[3][2] = _k62;
+    t_matrix[3][3] = l3 * _k11;
+    t_matrix[3][4] = _k72;
+    t_matrix[3][5] = _k73;
+    t_matrix[3][6] = _k74;
+    t_matrix[3][7] = _k75;
+    t_matrix[3][8] = _k76;
+    t_matrix[3][9] = _k77;
+    t_matrix[3][10] = _k78;
+    t_matrix[3][11] = _k79;
+    t_matrix[3][12] = _k80;
+    t_matrix[4][0] = _k18;
+    t_matrix[4][1] = _k53;
+    t_matrix[4][2] = _k63;
+    t_matrix[4][3] = _k72;
+    t_matrix[4][4] = l4 * _k15;
+    t_matrix[4][5] = _k81;
+    t_matrix[4][6] = _k82;
+    t_matrix[4][7] = _k83;
+    t_matrix[4][8] = _k84;
+    t_matrix[4][9] = _k85;
+    t_matrix[4][10] = _k86;
+    t_matrix[4][11] = _k87;
+    t_matrix[4][12] = _k88;
+    t_matrix[5][0] = _k22;
+    t_matrix[5][1] = _k54;
+    t_matrix[5][2] = _k64;
+    t_matrix[5][3] = _k73;
+    t_matrix[5][4] = _k81;
+    t_matrix[5][5] = l5 * _k19;
+    t_matrix[5][6] = _k89;
+    t_matrix[5][7] = _k90;
+    t_matrix[5][8] = _k91;
+    t_matrix[5][9] = _k92;
+    t_matrix[5][10] = _k93;
+    t_matrix[5][11] = _k94;
+    t_matrix[5][12] = _k95;
+    t_matrix[6][0] = _k26;
+    t_matrix[6][1] = _k55;
+    t_matrix[6][2] = _k65;
+    t_matrix[6][3] = _k74;
+    t_matrix[6][4] = _k82;
+    t_matrix[6][5] = _k89;
+    t_matrix[6][6] = l6 * _k23;
+    t_matrix[6][7] = _k96;
+    t_matrix[6][8] = _k97;
+    t_matrix[6][9] = _k98;
+    t_matrix[6][10] = _k99;
+    t_matrix[6][11] = _k100;
+    t_matrix[6][12] = _k101;
+    t_matrix[7][0] = _k30;
+    t_matrix[7][1] = _k56;
+    t_matrix[7][2] = _k66;
+    t_matrix[7][3] = _k75;
+    t_matrix[7][4] = _k83;
+    t_matrix[7][5] = _k90;
+    t_matrix[7][6] = _k96;
+    t_matrix[7][7] = l7 * _k29;
+    t_matrix[7][8] = _k102;
+    t_matrix[7][9] = _k103;
+    t_matrix[7][10] = _k104;
+    t_matrix[7][11] = _k105;
+    t_matrix[7][12] = _k106;
+    t_matrix[8][0] = _k34;
+    t_matrix[8][1] = _k57;
+    t_matrix[8][2] = _k67;
+    t_matrix[8][3] = _k76;
+    t_matrix[8][4] = _k84;
+    t_matrix[8][5] = _k91;
+    t_matrix[8][6] = _k97;
+    t_matrix[8][7] = _k102;
+    t_matrix[8][8] = l8 * _k31;
+    t_matrix[8][9] = _k107;
+    t_matrix[8][10] = _k108;
+    t_matrix[8][11] = _k109;
+    t_matrix[8][12] = _k110;
+    t_matrix[9][0] = _k38;
+    t_matrix[9][1] = _k58;
+    t_matrix[9][2] = _k68;
+    t_matrix[9][3] = _k77;
+    t_matrix[9][4] = _k85;
+    t_matrix[9][5] = _k92;
+    t_matrix[9][6] = _k98;
+    t_matrix[9][7] = _k103;
+    t_matrix[9][8] = _k107;
+    t_matrix[9][9] = l9 * _k35;
+    t_matrix[9][10] = _k111;
+    t_matrix[9][11] = _k112;
+    t_matrix[9][12] = _k113;
+    t_matrix[10][0] = _k42;
+    t_matrix[10][1] = _k59;
+    t_matrix[10][2] = _k69;
+    t_matrix[10][3] = _k78;
+    t_matrix[10][4] = _k86;
+    t_matrix[10][5] = _k93;
+    t_matrix[10][6] = _k99;
+    t_matrix[10][7] = _k104;
+    t_matrix[10][8] = _k108;
+    t_matrix[10][9] = _k111;
+    t_matrix[10][10] = l10 * _k39;
+    t_matrix[10][11] = _k114;
+    t_matrix[10][12] = _k115;
+    t_matrix[11][0] = _k46;
+    t_matrix[11][1] = _k60;
+    t_matrix[11][2] = _k70;
+    t_matrix[11][3] = _k79;
+    t_matrix[11][4] = _k87;
+    t_matrix[11][5] = _k94;
+    t_matrix[11][6] = _k100;
+    t_matrix[11][7] = _k105;
+    t_matrix[11][8] = _k109;
+    t_matrix[11][9] = _k112;
+    t_matrix[11][10] = _k114;
+    t_matrix[11][11] = l11 * _k45;
+    t_matrix[11][12] = _k117;
+    t_matrix[12][0] = _k50;
+    t_matrix[12][1] = _k61;
+    t_matrix[12][2] = _k71;
+    t_matrix[12][3] = _k80;
+    t_matrix[12][4] = _k88;
+    t_matrix[12][5] = _k95;
+    t_matrix[12][6] = _k101;
+    t_matrix[12][7] = _k106;
+    t_matrix[12][8] = _k110;
+    t_matrix[12][9] = _k113;
+    t_matrix[12][10] = _k115;
+    t_matrix[12][11] = _k117;
+    t_matrix[12][12] = l12 * _k49;
+    rhs[0] = F + _k119 * _k41 + _k44 * _k121 + _k33 * _k123 + _k125 * _k28 + _k17 * _k127
+        + _k13 * _k129 + _k131 * _k8 + _k48 * _k132 + _k134 * _k25 + _k2 * _k135 * _k1
+        + _k21 * _k137 + _k37 * _k139;
+    rhs[1] = l1 * _k137 * _k140 + l1 * _k141 * _k121 + l1 * _k134 * _k142
+        + l1 * _k143 * _k127 + l1 * _k132 * _k144 + l1 * _k125 * _k145 - g * _k3 * _k1
+        + l1 * _k146 * _k123 + l1 * _k147 * _k129 + l1 * _k148 * _k139
+        + l1 * _k131 * _k149 + l1 * _k150 * _k119;
+    rhs[2] = l2 * _k151 * _k121 + l2 * _k152 * _k123 - g * _k8 * _k6 + l2 * _k134 * _k153
+        - _k6 * _k135 * _k149 + l2 * _k137 * _k154 + l2 * _k139 * _k155
+        + l2 * _k129 * _k156 + l2 * _k157 * _k127 + l2 * _k125 * _k158
+        + l2 * _k159 * _k132 + l2 * _k160 * _k119;
+    rhs[3] = -(_k11 * _k130 * _k156) + l3 * _k161 * _k123 + l3 * _k162 * _k139
+        + l3 * _k163 * _k119 + l3 * _k164 * _k121 + l3 * _k165 * _k137
+        + l3 * _k166 * _k127 + l3 * _k167 * _k134 - g * _k13 * _k11 + l3 * _k125 * _k168
+        + l3 * _k169 * _k132 - _k11 * _k135 * _k147;
+    rhs[4] = -(_k128 * _k166 * _k15) + l4 * _k125 * _k170 - g * _k17 * _k15
+        - _k143 * _k15 * _k135 + l4 * _k171 * _k139 + l4 * _k172 * _k121
+        + l4 * _k134 * _k173 + l4 * _k174 * _k137 + l4 * _k123 * _k175
+        + l4 * _k176 * _k132 + l4 * _k119 * _k177 - _k157 * _k15 * _k130;
+    rhs[5] = l5 * _k178 * _k132 + l5 * _k125 * _k179 - g * _k21 * _k19
+        + l5 * _k180 * _k119 + l5 * _k181 * _k139 + l5 * _k182 * _k121
+        - _k183 * _k174 * _k19 + l5 * _k184 * _k123 - _k140 * _k135 * _k19
+        + l5 * _k134 * _k185 - _k128 * _k165 * _k19 - _k19 * _k130 * _k154;
+    rhs[6] = l6 * _k186 * _k139 - g * _k23 * _k25 + l6 * _k125 * _k187
+        + l6 * _k188 * _k119 - _k167 * _k23 * _k128 - _k23 * _k153 * _k130
+        - _k189 * _k23 * _k185 + l6 * _k190 * _k121 + l6 * _k132 * _k191
+        - _k23 * _k183 * _k173 + l6 * _k123 * _k192 - _k23 * _k142 * _k135;
+    rhs[7] = l7 * _k193 * _k121 - _k183 * _k170 * _k29 - _k158 * _k29 * _k130
+        + l7 * _k194 * _k119 + l7 * _k195 * _k139 - _k187 * _k196 * _k29
+        + l7 * _k197 * _k132 - _k168 * _k128 * _k29 + l7 * _k198 * _k123
+        - g * _k28 * _k29 - _k145 * _k135 * _k29 - _k189 * _k179 * _k29;
+    rhs[8] = -(_k31 * _k146 * _k135) - _k31 * _k183 * _k175 - _k31 * _k128 * _k161
+        + l8 * _k199 * _k119 - _k31 * _k198 * _k200 + l8 * _k139 * _k201
+        - _k31 * _k152 * _k130 - g * _k31 * _k33 - _k189 * _k31 * _k184
+        + l8 * _k202 * _k132 + l8 * _k203 * _k121 - _k31 * _k196 * _k192;
+    rhs[9] = l9 * _k204 * _k121 - _k196 * _k35 * _k186 - _k35 * _k200 * _k195
+        - _k183 * _k35 * _k171 - _k128 * _k162 * _k35 - _k189 * _k181 * _k35
+        - g * _k37 * _k35 + l9 * _k132 * _k205 + l9 * _k206 * _k119
+        - _k148 * _k35 * _k135 - _k207 * _k35 * _k201 - _k35 * _k130 * _k155;
+    rhs[10] = -(_k163 * _k128 * _k39) - _k160 * _k39 * _k130 - _k188 * _k196 * _k39
+        - _k189 * _k39 * _k180 - _k39 * _k200 * _k194 + l10 * _k132 * _k208
+        - _k39 * _k206 * _k209 - _k183 * _k39 * _k177 + l10 * _k210 * _k121
+        - _k207 * _k199 * _k39 - _k150 * _k39 * _k135 - g * _k39 * _k41;
+    rhs[11] = -(_k190 * _k196 * _k45) - _k193 * _k200 * _k45 - _k141 * _k45 * _k135
+        - _k210 * _k45 * _k211 - _k189 * _k45 * _k182 + l11 * _k132 * _k212
+        - _k128 * _k164 * _k45 - _k207 * _k45 * _k203 - g * _k45 * _k44
+        - _k172 * _k183 * _k45 - _k45 * _k204 * _k209 - _k45 * _k151 * _k130;
+    rhs[12] = -(_k200 * _k197 * _k49) - _k176 * _k183 * _k49 - _k159 * _k49 * _k130
+        - _k120 * _k116 * _k212 - _k208 * _k49 * _k211 - _k189 * _k178 * _k49
+        - _k209 * _k205 * _k49 - _k128 * _k169 * _k49 - _k135 * _k144 * _k49
+        - g * _k48 * _k49 - _k196 * _k191 * _k49 - _k207 * _k202 * _k49;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -665,6 +699,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -673,16 +708,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -741,137 +778,33 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 26] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 2354;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -918,26 +851,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -1007,68 +940,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 1053 adds, 1727 muls, 14 divs, 13 sincos (2807 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_13";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 14;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 14;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 14;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 28;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -51,6 +56,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -69,6 +75,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -101,10 +108,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -135,7 +159,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -144,6 +169,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -158,21 +184,21 @@ pub fn q_dot(
     let u11 = u[11];
     let u12 = u[12];
     let u13 = u[13];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    out[11] = u11;
-    out[12] = u12;
-    out[13] = u13;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    _out[11] = u11;
+    _out[12] = u12;
+    _out[13] = u13;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -183,7 +209,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -248,487 +275,496 @@ pub fn linear_system(
     let l13 = p[26];
     let g = p[27];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k3 = l1 * k2;
-    let k4 = -(k0 * k3);
-    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k6 = l2 * k5;
-    let (k7, k8) = ::libm::sincos(q2);
-    let k9 = -(k6 * k7);
-    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
-    let k11 = l3 * k10;
-    let (k12, k13) = ::libm::sincos(q3);
-    let k14 = -(k11 * k12);
-    let k15 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
-    let (k16, k17) = ::libm::sincos(q4);
-    let k18 = -(k15 * k16);
-    let k19 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
-    let (k20, k21) = ::libm::sincos(q5);
-    let k22 = -(k19 * k20);
-    let (k23, k24) = ::libm::sincos(q6);
-    let k25 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
-    let k26 = -(k23 * k25);
-    let (k27, k28) = ::libm::sincos(q7);
-    let k29 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13);
-    let k30 = -(k27 * k29);
-    let (k31, k32) = ::libm::sincos(q8);
-    let k33 = l8 * (m8 + m9 + m10 + m11 + m12 + m13);
-    let k34 = -(k31 * k33);
-    let k35 = l9 * (m9 + m10 + m11 + m12 + m13);
-    let (k36, k37) = ::libm::sincos(q9);
-    let k38 = -(k35 * k36);
-    let (k39, k40) = ::libm::sincos(q10);
-    let k41 = l10 * (m10 + m11 + m12 + m13);
-    let k42 = -(k39 * k41);
-    let (k43, k44) = ::libm::sincos(q11);
-    let k45 = l11 * (m11 + m12 + m13);
-    let k46 = -(k43 * k45);
-    let (k47, k48) = ::libm::sincos(q12);
-    let k49 = l12 * (m12 + m13);
-    let k50 = -(k47 * k49);
-    let k51 = m13 * l13;
-    let (k52, k53) = ::libm::sincos(q13);
-    let k54 = -(k51 * k52);
-    let k55 = l1 * k6 * (k8 * k1 + k7 * k0);
-    let k56 = l1 * (k12 * k0 + k13 * k1) * k11;
-    let k57 = l1 * k15 * (k17 * k1 + k0 * k16);
-    let k58 = l1 * k19 * (k21 * k1 + k0 * k20);
-    let k59 = l1 * k25 * (k23 * k0 + k24 * k1);
-    let k60 = l1 * (k27 * k0 + k28 * k1) * k29;
-    let k61 = l1 * (k0 * k31 + k32 * k1) * k33;
-    let k62 = l1 * k35 * (k0 * k36 + k37 * k1);
-    let k63 = l1 * (k1 * k40 + k39 * k0) * k41;
-    let k64 = l1 * (k43 * k0 + k44 * k1) * k45;
-    let k65 = l1 * k49 * (k48 * k1 + k47 * k0);
-    let k66 = l1 * k51 * (k53 * k1 + k52 * k0);
-    let k67 = l2 * (k13 * k8 + k7 * k12) * k11;
-    let k68 = l2 * k15 * (k7 * k16 + k8 * k17);
-    let k69 = l2 * (k8 * k21 + k7 * k20) * k19;
-    let k70 = l2 * (k8 * k24 + k23 * k7) * k25;
-    let k71 = l2 * (k8 * k28 + k27 * k7) * k29;
-    let k72 = l2 * (k7 * k31 + k8 * k32) * k33;
-    let k73 = l2 * (k37 * k8 + k7 * k36) * k35;
-    let k74 = l2 * (k8 * k40 + k7 * k39) * k41;
-    let k75 = l2 * (k43 * k7 + k8 * k44) * k45;
-    let k76 = l2 * k49 * (k7 * k47 + k8 * k48);
-    let k77 = l2 * (k52 * k7 + k8 * k53) * k51;
-    let k78 = l3 * (k13 * k17 + k12 * k16) * k15;
-    let k79 = l3 * k19 * (k12 * k20 + k13 * k21);
-    let k80 = l3 * k25 * (k23 * k12 + k13 * k24);
-    let k81 = l3 * (k27 * k12 + k13 * k28) * k29;
-    let k82 = l3 * k33 * (k12 * k31 + k13 * k32);
-    let k83 = l3 * k35 * (k12 * k36 + k37 * k13);
-    let k84 = l3 * (k12 * k39 + k13 * k40) * k41;
-    let k85 = l3 * k45 * (k43 * k12 + k13 * k44);
-    let k86 = l3 * k49 * (k12 * k47 + k13 * k48);
-    let k87 = l3 * k51 * (k52 * k12 + k13 * k53);
-    let k88 = l4 * (k21 * k17 + k16 * k20) * k19;
-    let k89 = l4 * k25 * (k23 * k16 + k24 * k17);
-    let k90 = l4 * k29 * (k28 * k17 + k27 * k16);
-    let k91 = l4 * (k32 * k17 + k16 * k31) * k33;
-    let k92 = l4 * k35 * (k36 * k16 + k37 * k17);
-    let k93 = l4 * (k39 * k16 + k17 * k40) * k41;
-    let k94 = l4 * (k43 * k16 + k17 * k44) * k45;
-    let k95 = l4 * k49 * (k48 * k17 + k47 * k16);
-    let k96 = l4 * (k52 * k16 + k53 * k17) * k51;
-    let k97 = l5 * k25 * (k23 * k20 + k21 * k24);
-    let k98 = l5 * k29 * (k28 * k21 + k27 * k20);
-    let k99 = l5 * (k32 * k21 + k20 * k31) * k33;
-    let k100 = l5 * k35 * (k36 * k20 + k37 * k21);
-    let k101 = l5 * (k21 * k40 + k39 * k20) * k41;
-    let k102 = l5 * k45 * (k43 * k20 + k21 * k44);
-    let k103 = l5 * k49 * (k47 * k20 + k21 * k48);
-    let k104 = l5 * k51 * (k21 * k53 + k52 * k20);
-    let k105 = l6 * (k23 * k27 + k28 * k24) * k29;
-    let k106 = l6 * (k32 * k24 + k23 * k31) * k33;
-    let k107 = l6 * k35 * (k37 * k24 + k23 * k36);
-    let k108 = l6 * (k24 * k40 + k23 * k39) * k41;
-    let k109 = l6 * k45 * (k24 * k44 + k23 * k43);
-    let k110 = l6 * k49 * (k48 * k24 + k23 * k47);
-    let k111 = l6 * (k53 * k24 + k23 * k52) * k51;
-    let k112 = l7 * (k32 * k28 + k27 * k31) * k33;
-    let k113 = l7 * k35 * (k27 * k36 + k37 * k28);
-    let k114 = l7 * (k27 * k39 + k28 * k40) * k41;
-    let k115 = l7 * (k43 * k27 + k28 * k44) * k45;
-    let k116 = l7 * (k27 * k47 + k28 * k48) * k49;
-    let k117 = l7 * k51 * (k27 * k52 + k28 * k53);
-    let k118 = l8 * (k37 * k32 + k36 * k31) * k35;
-    let k119 = l8 * (k32 * k40 + k39 * k31) * k41;
-    let k120 = l8 * k45 * (k43 * k31 + k32 * k44);
-    let k121 = l8 * (k47 * k31 + k32 * k48) * k49;
-    let k122 = l8 * k51 * (k52 * k31 + k32 * k53);
-    let k123 = l9 * (k39 * k36 + k37 * k40) * k41;
-    let k124 = l9 * k45 * (k37 * k44 + k43 * k36);
-    let k125 = l9 * k49 * (k47 * k36 + k37 * k48);
-    let k126 = l9 * k51 * (k37 * k53 + k52 * k36);
-    let k127 = l10 * (k43 * k39 + k44 * k40) * k45;
-    let k128 = l10 * (k47 * k39 + k48 * k40) * k49;
-    let k129 = l10 * k51 * (k53 * k40 + k52 * k39);
-    let k130 = l11 * k49 * (k48 * k44 + k43 * k47);
-    let k131 = l11 * k51 * (k43 * k52 + k53 * k44);
-    let k132 = l12 * k51 * (k52 * k47 + k53 * k48);
-    let k133 = u6 * u6;
-    let k134 = k25 * k133;
-    let k135 = l3 * u3 * u3;
-    let k136 = k135 * k10;
-    let k137 = u4 * u4;
-    let k138 = k15 * k137;
-    let k139 = u2 * l2 * u2;
-    let k140 = k139 * k5;
-    let k141 = u8 * u8;
-    let k142 = k141 * k33;
-    let k143 = u5 * u5;
-    let k144 = k19 * k143;
-    let k145 = u12 * u12;
-    let k146 = k49 * k145;
-    let k147 = u9 * u9;
-    let k148 = k35 * k147;
-    let k149 = u10 * u10;
-    let k150 = k149 * k41;
-    let k151 = u7 * u7;
-    let k152 = k151 * k29;
-    let k153 = u11 * u11;
-    let k154 = k153 * k45;
-    let k155 = u13 * u13 * k51;
-    let k156 = l1 * u1 * u1;
-    let k157 = k52 * k1 - k53 * k0;
-    let k158 = -(k24 * k0) + k23 * k1;
-    let k159 = k36 * k1 - k37 * k0;
-    let k160 = k16 * k1 - k17 * k0;
-    let k161 = -(k13 * k0) + k12 * k1;
-    let k162 = -(k0 * k44) + k43 * k1;
-    let k163 = k47 * k1 - k48 * k0;
-    let k164 = -(k28 * k0) + k27 * k1;
-    let k165 = k7 * k1 - k8 * k0;
-    let k166 = -(k32 * k0) + k31 * k1;
-    let k167 = -(k21 * k0) + k20 * k1;
-    let k168 = k39 * k1 - k0 * k40;
-    let k169 = k8 * k16 - k7 * k17;
-    let k170 = -(k13 * k7) + k8 * k12;
-    let k171 = -(k7 * k24) + k8 * k23;
-    let k172 = -(k32 * k7) + k8 * k31;
-    let k173 = -(k7 * k48) + k8 * k47;
-    let k174 = -(k7 * k44) + k8 * k43;
-    let k175 = -(k7 * k21) + k8 * k20;
-    let k176 = -(k7 * k53) + k8 * k52;
-    let k177 = k8 * k27 - k28 * k7;
-    let k178 = k8 * k36 - k37 * k7;
-    let k179 = -(k7 * k40) + k8 * k39;
-    let k180 = k13 * k31 - k32 * k12;
-    let k181 = k13 * k43 - k12 * k44;
-    let k182 = k13 * k23 - k12 * k24;
-    let k183 = k13 * k16 - k12 * k17;
-    let k184 = k13 * k20 - k21 * k12;
-    let k185 = -(k12 * k48) + k13 * k47;
-    let k186 = k13 * k27 - k28 * k12;
-    let k187 = k13 * k36 - k37 * k12;
-    let k188 = -(k12 * k40) + k13 * k39;
-    let k189 = -(k53 * k12) + k13 * k52;
-    let k190 = -(k16 * k44) + k43 * k17;
-    let k191 = -(k28 * k16) + k27 * k17;
-    let k192 = -(k48 * k16) + k47 * k17;
-    let k193 = k23 * k17 - k24 * k16;
-    let k194 = k52 * k17 - k53 * k16;
-    let k195 = k17 * k31 - k32 * k16;
-    let k196 = -(k16 * k40) + k17 * k39;
-    let k197 = -(k21 * k16) + k17 * k20;
-    let k198 = k17 * k36 - k37 * k16;
-    let k199 = -(k32 * k20) + k21 * k31;
-    let k200 = l4 * k137;
-    let k201 = -(k53 * k20) + k52 * k21;
-    let k202 = k21 * k47 - k48 * k20;
-    let k203 = k21 * k39 - k20 * k40;
-    let k204 = -(k28 * k20) + k27 * k21;
-    let k205 = k21 * k36 - k37 * k20;
-    let k206 = -(k44 * k20) + k43 * k21;
-    let k207 = -(k24 * k20) + k23 * k21;
-    let k208 = -(k23 * k40) + k24 * k39;
-    let k209 = -(k37 * k23) + k24 * k36;
-    let k210 = k24 * k31 - k32 * k23;
-    let k211 = l5 * k143;
-    let k212 = k24 * k47 - k23 * k48;
-    let k213 = -(k23 * k28) + k27 * k24;
-    let k214 = -(k23 * k44) + k43 * k24;
-    let k215 = -(k23 * k53) + k52 * k24;
-    let k216 = k43 * k28 - k27 * k44;
-    let k217 = k52 * k28 - k27 * k53;
-    let k218 = k28 * k31 - k32 * k27;
-    let k219 = -(k37 * k27) + k28 * k36;
-    let k220 = -(k27 * k40) + k28 * k39;
-    let k221 = l6 * k133;
-    let k222 = -(k27 * k48) + k28 * k47;
-    let k223 = -(k48 * k31) + k32 * k47;
-    let k224 = -(k53 * k31) + k32 * k52;
-    let k225 = l7 * k151;
-    let k226 = -(k37 * k31) + k32 * k36;
-    let k227 = k32 * k39 - k31 * k40;
-    let k228 = -(k44 * k31) + k32 * k43;
-    let k229 = k37 * k47 - k48 * k36;
-    let k230 = -(k36 * k44) + k37 * k43;
-    let k231 = l8 * k141;
-    let k232 = -(k36 * k40) + k37 * k39;
-    let k233 = -(k53 * k36) + k37 * k52;
-    let k234 = l9 * k147;
-    let k235 = -(k39 * k44) + k43 * k40;
-    let k236 = -(k48 * k39) + k47 * k40;
-    let k237 = -(k53 * k39) + k52 * k40;
-    let k238 = l11 * (k52 * k44 - k43 * k53);
-    let k239 = l10 * k149;
-    let k240 = l11 * (k47 * k44 - k43 * k48);
-    let k241 = l12 * (-(k53 * k47) + k52 * k48);
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let _k3 = l1 * _k2;
+    let _k4 = -(_k0 * _k3);
+    let _k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let _k6 = l2 * _k5;
+    let (_k7, _k8) = ::libm::sincos(q2);
+    let _k9 = -(_k6 * _k7);
+    let _k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13;
+    let _k11 = l3 * _k10;
+    let (_k12, _k13) = ::libm::sincos(q3);
+    let _k14 = -(_k11 * _k12);
+    let _k15 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
+    let (_k16, _k17) = ::libm::sincos(q4);
+    let _k18 = -(_k15 * _k16);
+    let _k19 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
+    let (_k20, _k21) = ::libm::sincos(q5);
+    let _k22 = -(_k19 * _k20);
+    let (_k23, _k24) = ::libm::sincos(q6);
+    let _k25 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13);
+    let _k26 = -(_k23 * _k25);
+    let (_k27, _k28) = ::libm::sincos(q7);
+    let _k29 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13);
+    let _k30 = -(_k27 * _k29);
+    let (_k31, _k32) = ::libm::sincos(q8);
+    let _k33 = l8 * (m8 + m9 + m10 + m11 + m12 + m13);
+    let _k34 = -(_k31 * _k33);
+    let _k35 = l9 * (m9 + m10 + m11 + m12 + m13);
+    let (_k36, _k37) = ::libm::sincos(q9);
+    let _k38 = -(_k35 * _k36);
+    let (_k39, _k40) = ::libm::sincos(q10);
+    let _k41 = l10 * (m10 + m11 + m12 + m13);
+    let _k42 = -(_k39 * _k41);
+    let (_k43, _k44) = ::libm::sincos(q11);
+    let _k45 = l11 * (m11 + m12 + m13);
+    let _k46 = -(_k43 * _k45);
+    let (_k47, _k48) = ::libm::sincos(q12);
+    let _k49 = l12 * (m12 + m13);
+    let _k50 = -(_k47 * _k49);
+    let _k51 = m13 * l13;
+    let (_k52, _k53) = ::libm::sincos(q13);
+    let _k54 = -(_k51 * _k52);
+    let _k55 = l1 * _k6 * (_k8 * _k1 + _k7 * _k0);
+    let _k56 = l1 * (_k12 * _k0 + _k13 * _k1) * _k11;
+    let _k57 = l1 * _k15 * (_k17 * _k1 + _k0 * _k16);
+    let _k58 = l1 * _k19 * (_k21 * _k1 + _k0 * _k20);
+    let _k59 = l1 * _k25 * (_k23 * _k0 + _k24 * _k1);
+    let _k60 = l1 * (_k27 * _k0 + _k28 * _k1) * _k29;
+    let _k61 = l1 * (_k0 * _k31 + _k32 * _k1) * _k33;
+    let _k62 = l1 * _k35 * (_k0 * _k36 + _k37 * _k1);
+    let _k63 = l1 * (_k1 * _k40 + _k39 * _k0) * _k41;
+    let _k64 = l1 * (_k43 * _k0 + _k44 * _k1) * _k45;
+    let _k65 = l1 * _k49 * (_k48 * _k1 + _k47 * _k0);
+    let _k66 = l1 * _k51 * (_k53 * _k1 + _k52 * _k0);
+    let _k67 = l2 * (_k13 * _k8 + _k7 * _k12) * _k11;
+    let _k68 = l2 * _k15 * (_k7 * _k16 + _k8 * _k17);
+    let _k69 = l2 * (_k8 * _k21 + _k7 * _k20) * _k19;
+    let _k70 = l2 * (_k8 * _k24 + _k23 * _k7) * _k25;
+    let _k71 = l2 * (_k8 * _k28 + _k27 * _k7) * _k29;
+    let _k72 = l2 * (_k7 * _k31 + _k8 * _k32) * _k33;
+    let _k73 = l2 * (_k37 * _k8 + _k7 * _k36) * _k35;
+    let _k74 = l2 * (_k8 * _k40 + _k7 * _k39) * _k41;
+    let _k75 = l2 * (_k43 * _k7 + _k8 * _k44) * _k45;
+    let _k76 = l2 * _k49 * (_k7 * _k47 + _k8 * _k48);
+    let _k77 = l2 * (_k52 * _k7 + _k8 * _k53) * _k51;
+    let _k78 = l3 * (_k13 * _k17 + _k12 * _k16) * _k15;
+    let _k79 = l3 * _k19 * (_k12 * _k20 + _k13 * _k21);
+    let _k80 = l3 * _k25 * (_k23 * _k12 + _k13 * _k24);
+    let _k81 = l3 * (_k27 * _k12 + _k13 * _k28) * _k29;
+    let _k82 = l3 * _k33 * (_k12 * _k31 + _k13 * _k32);
+    let _k83 = l3 * _k35 * (_k12 * _k36 + _k37 * _k13);
+    let _k84 = l3 * (_k12 * _k39 + _k13 * _k40) * _k41;
+    let _k85 = l3 * _k45 * (_k43 * _k12 + _k13 * _k44);
+    let _k86 = l3 * _k49 * (_k12 * _k47 + _k13 * _k48);
+    let _k87 = l3 * _k51 * (_k52 * _k12 + _k13 * _k53);
+    let _k88 = l4 * (_k21 * _k17 + _k16 * _k20) * _k19;
+    let _k89 = l4 * _k25 * (_k23 * _k16 + _k24 * _k17);
+    let _k90 = l4 * _k29 * (_k28 * _k17 + _k27 * _k16);
+    let _k91 = l4 * (_k32 * _k17 + _k16 * _k31) * _k33;
+    let _k92 = l4 * _k35 * (_k36 * _k16 + _k37 * _k17);
+    let _k93 = l4 * (_k39 * _k16 + _k17 * _k40) * _k41;
+    let _k94 = l4 * (_k43 * _k16 + _k17 * _k44) * _k45;
+    let _k95 = l4 * _k49 * (_k48 * _k17 + _k47 * _k16);
+    let _k96 = l4 * (_k52 * _k16 + _k53 * _k17) * _k51;
+    let _k97 = l5 * _k25 * (_k23 * _k20 + _k21 * _k24);
+    let _k98 = l5 * _k29 * (_k28 * _k21 + _k27 * _k20);
+    let _k99 = l5 * (_k32 * _k21 + _k20 * _k31) * _k33;
+    let _k100 = l5 * _k35 * (_k36 * _k20 + _k37 * _k21);
+    let _k101 = l5 * (_k21 * _k40 + _k39 * _k20) * _k41;
+    let _k102 = l5 * _k45 * (_k43 * _k20 + _k21 * _k44);
+    let _k103 = l5 * _k49 * (_k47 * _k20 + _k21 * _k48);
+    let _k104 = l5 * _k51 * (_k21 * _k53 + _k52 * _k20);
+    let _k105 = l6 * (_k23 * _k27 + _k28 * _k24) * _k29;
+    let _k106 = l6 * (_k32 * _k24 + _k23 * _k31) * _k33;
+    let _k107 = l6 * _k35 * (_k37 * _k24 + _k23 * _k36);
+    let _k108 = l6 * (_k24 * _k40 + _k23 * _k39) * _k41;
+    let _k109 = l6 * _k45 * (_k24 * _k44 + _k23 * _k43);
+    let _k110 = l6 * _k49 * (_k48 * _k24 + _k23 * _k47);
+    let _k111 = l6 * (_k53 * _k24 + _k23 * _k52) * _k51;
+    let _k112 = l7 * (_k32 * _k28 + _k27 * _k31) * _k33;
+    let _k113 = l7 * _k35 * (_k27 * _k36 + _k37 * _k28);
+    let _k114 = l7 * (_k27 * _k39 + _k28 * _k40) * _k41;
+    let _k115 = l7 * (_k43 * _k27 + _k28 * _k44) * _k45;
+    let _k116 = l7 * (_k27 * _k47 + _k28 * _k48) * _k49;
+    let _k117 = l7 * _k51 * (_k27 * _k52 + _k28 * _k53);
+    let _k118 = l8 * (_k37 * _k32 + _k36 * _k31) * _k35;
+    let _k119 = l8 * (_k32 * _k40 + _k39 * _k31) * _k41;
+    let _k120 = l8 * _k45 * (_k43 * _k31 + _k32 * _k44);
+    let _k121 = l8 * (_k47 * _k31 + _k32 * _k48) * _k49;
+    let _k122 = l8 * _k51 * (_k52 * _k31 + _k32 * _k53);
+    let _k123 = l9 * (_k39 * _k36 + _k37 * _k40) * _k41;
+    let _k124 = l9 * _k45 * (_k37 * _k44 + _k43 * _k36);
+    let _k125 = l9 * _k49 * (_k47 * _k36 + _k37 * _k48);
+    let _k126 = l9 * _k51 * (_k37 * _k53 + _k52 * _k36);
+    let _k127 = l10 * (_k43 * _k39 + _k44 * _k40) * _k45;
+    let _k128 = l10 * (_k47 * _k39 + _k48 * _k40) * _k49;
+    let _k129 = l10 * _k51 * (_k53 * _k40 + _k52 * _k39);
+    let _k130 = l11 * _k49 * (_k48 * _k44 + _k43 * _k47);
+    let _k131 = l11 * _k51 * (_k43 * _k52 + _k53 * _k44);
+    let _k132 = l12 * _k51 * (_k52 * _k47 + _k53 * _k48);
+    let _k133 = u6 * u6;
+    let _k134 = _k25 * _k133;
+    let _k135 = l3 * u3 * u3;
+    let _k136 = _k135 * _k10;
+    let _k137 = u4 * u4;
+    let _k138 = _k15 * _k137;
+    let _k139 = u2 * l2 * u2;
+    let _k140 = _k139 * _k5;
+    let _k141 = u8 * u8;
+    let _k142 = _k141 * _k33;
+    let _k143 = u5 * u5;
+    let _k144 = _k19 * _k143;
+    let _k145 = u12 * u12;
+    let _k146 = _k49 * _k145;
+    let _k147 = u9 * u9;
+    let _k148 = _k35 * _k147;
+    let _k149 = u10 * u10;
+    let _k150 = _k149 * _k41;
+    let _k151 = u7 * u7;
+    let _k152 = _k151 * _k29;
+    let _k153 = u11 * u11;
+    let _k154 = _k153 * _k45;
+    let _k155 = u13 * u13 * _k51;
+    let _k156 = l1 * u1 * u1;
+    let _k157 = _k52 * _k1 - _k53 * _k0;
+    let _k158 = -(_k24 * _k0) + _k23 * _k1;
+    let _k159 = _k36 * _k1 - _k37 * _k0;
+    let _k160 = _k16 * _k1 - _k17 * _k0;
+    let _k161 = -(_k13 * _k0) + _k12 * _k1;
+    let _k162 = -(_k0 * _k44) + _k43 * _k1;
+    let _k163 = _k47 * _k1 - _k48 * _k0;
+    let _k164 = -(_k28 * _k0) + _k27 * _k1;
+    let _k165 = _k7 * _k1 - _k8 * _k0;
+    let _k166 = -(_k32 * _k0) + _k31 * _k1;
+    let _k167 = -(_k21 * _k0) + _k20 * _k1;
+    let _k168 = _k39 * _k1 - _k0 * _k40;
+    let _k169 = _k8 * _k16 - _k7 * _k17;
+    let _k170 = -(_k13 * _k7) + _k8 * _k12;
+    let _k171 = -(_k7 * _k24) + _k8 * _k23;
+    let _k172 = -(_k32 * _k7) + _k8 * _k31;
+    let _k173 = -(_k7 * _k48) + _k8 * _k47;
+    let _k174 = -(_k7 * _k44) + _k8 * _k43;
+    let _k175 = -(_k7 * _k21) + _k8 * _k20;
+    let _k176 = -(_k7 * _k53) + _k8 * _k52;
+    let _k177 = _k8 * _k27 - _k28 * _k7;
+    let _k178 = _k8 * _k36 - _k37 * _k7;
+    let _k179 = -(_k7 * _k40) + _k8 * _k39;
+    let _k180 = _k13 * _k31 - _k32 * _k12;
+    let _k181 = _k13 * _k43 - _k12 * _k44;
+    let _k182 = _k13 * _k23 - _k12 * _k24;
+    let _k183 = _k13 * _k16 - _k12 * _k17;
+    let _k184 = _k13 * _k20 - _k21 * _k12;
+    let _k185 = -(_k12 * _k48) + _k13 * _k47;
+    let _k186 = _k13 * _k27 - _k28 * _k12;
+    let _k187 = _k13 * _k36 - _k37 * _k12;
+    let _k188 = -(_k12 * _k40) + _k13 * _k39;
+    let _k189 = -(_k53 * _k12) + _k13 * _k52;
+    let _k190 = -(_k16 * _k44) + _k43 * _k17;
+    let _k191 = -(_k28 * _k16) + _k27 * _k17;
+    let _k192 = -(_k48 * _k16) + _k47 * _k17;
+    let _k193 = _k23 * _k17 - _k24 * _k16;
+    let _k194 = _k52 * _k17 - _k53 * _k16;
+    let _k195 = _k17 * _k31 - _k32 * _k16;
+    let _k196 = -(_k16 * _k40) + _k17 * _k39;
+    let _k197 = -(_k21 * _k16) + _k17 * _k20;
+    let _k198 = _k17 * _k36 - _k37 * _k16;
+    let _k199 = -(_k32 * _k20) + _k21 * _k31;
+    let _k200 = l4 * _k137;
+    let _k201 = -(_k53 * _k20) + _k52 * _k21;
+    let _k202 = _k21 * _k47 - _k48 * _k20;
+    let _k203 = _k21 * _k39 - _k20 * _k40;
+    let _k204 = -(_k28 * _k20) + _k27 * _k21;
+    let _k205 = _k21 * _k36 - _k37 * _k20;
+    let _k206 = -(_k44 * _k20) + _k43 * _k21;
+    let _k207 = -(_k24 * _k20) + _k23 * _k21;
+    let _k208 = -(_k23 * _k40) + _k24 * _k39;
+    let _k209 = -(_k37 * _k23) + _k24 * _k36;
+    let _k210 = _k24 * _k31 - _k32 * _k23;
+    let _k211 = l5 * _k143;
+    let _k212 = _k24 * _k47 - _k23 * _k48;
+    let _k213 = -(_k23 * _k28) + _k27 * _k24;
+    let _k214 = -(_k23 * _k44) + _k43 * _k24;
+    let _k215 = -(_k23 * _k53) + _k52 * _k24;
+    let _k216 = _k43 * _k28 - _k27 * _k44;
+    let _k217 = _k52 * _k28 - _k27 * _k53;
+    let _k218 = _k28 * _k31 - _k32 * _k27;
+    let _k219 = -(_k37 * _k27) + _k28 * _k36;
+    let _k220 = -(_k27 * _k40) + _k28 * _k39;
+    let _k221 = l6 * _k133;
+    let _k222 = -(_k27 * _k48) + _k28 * _k47;
+    let _k223 = -(_k48 * _k31) + _k32 * _k47;
+    let _k224 = -(_k53 * _k31) + _k32 * _k52;
+    let _k225 = l7 * _k151;
+    let _k226 = -(_k37 * _k31) + _k32 * _k36;
+    let _k227 = _k32 * _k39 - _k31 * _k40;
+    let _k228 = -(_k44 * _k31) + _k32 * _k43;
+    let _k229 = _k37 * _k47 - _k48 * _k36;
+    let _k230 = -(_k36 * _k44) + _k37 * _k43;
+    let _k231 = l8 * _k141;
+    let _k232 = -(_k36 * _k40) + _k37 * _k39;
+    let _k233 = -(_k53 * _k36) + _k37 * _k52;
+    let _k234 = l9 * _k147;
+    let _k235 = -(_k39 * _k44) + _k43 * _k40;
+    let _k236 = -(_k48 * _k39) + _k47 * _k40;
+    let _k237 = -(_k53 * _k39) + _k52 * _k40;
+    let _k238 = l11 * (_k52 * _k44 - _k43 * _k53);
+    let _k239 = l10 * _k149;
+    let _k240 = l11 * (_k47 * _k44 - _k43 * _k48);
+    let _k241 = l12 * (-(_k53 * _k47) + _k52 * _k48);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k14;
-    t_matrix[0][4] = k18;
-    t_matrix[0][5] = k22;
-    t_matrix[0][6] = k26;
-    t_matrix[0][7] = k30;
-    t_matrix[0][8] = k34;
-    t_matrix[0][9] = k38;
-    t_matrix[0][10] = k42;
-    t_matrix[0][11] = k46;
-    t_matrix[0][12] = k50;
-    t_matrix[0][13] = k54;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k3;
-    t_matrix[1][2] = k55;
-    t_matrix[1][3] = k56;
-    t_matrix[1][4] = k57;
-    t_matrix[1][5] = k58;
-    t_matrix[1][6] = k59;
-    t_matrix[1][7] = k60;
-    t_matrix[1][8] = k61;
-    t_matrix[1][9] = k62;
-    t_matrix[1][10] = k63;
-    t_matrix[1][11] = k64;
-    t_matrix[1][12] = k65;
-    t_matrix[1][13] = k66;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k55;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k67;
-    t_matrix[2][4] = k68;
-    t_matrix[2][5] = k69;
-    t_matrix[2][6] = k70;
-    t_matrix[2][7] = k71;
-    t_matrix[2][8] = k72;
-    t_matrix[2][9] = k73;
-    t_matrix[2][10] = k74;
-    t_matrix[2][11] = k75;
-    t_matrix[2][12] = k76;
-    t_matrix[2][13] = k77;
-    t_matrix[3][0] = k14;
-    t_matrix[3][1] = k56;
-    t_matrix[3][2] = k67;
-    t_matrix[3][3] = l3 * k11;
-    t_matrix[3][4] = k78;
-    t_matrix[3][5] = k79;
-    t_matrix[3][6] = k80;
-    t_matrix[3][7] = k81;
-    t_matrix[3][8] = k82;
-    t_matrix[3][9] = k83;
-    t_matrix[3][10] = k84;
-    t_matrix[3][11] = k85;
-    t_matrix[3][12] = k86;
-    t_matrix[3][13] = k87;
-    t_matrix[4][0] = k18;
-    t_matrix[4][1] = k57;
-    t_matrix[4][2] = k68;
-    t_matrix[4][3] = k78;
-    t_matrix[4][4] = l4 * k15;
-    t_matrix[4][5] = k88;
-    t_matrix[4][6] = k89;
-    t_matrix[4][7] = k90;
-    t_matrix[4][8] = k91;
-    t_matrix[4][9] = k92;
-    t_matrix[4][10] = k93;
-    t_matrix[4][11] = k94;
-    t_matrix[4][12] = k95;
-    t_matrix[4][13] = k96;
-    t_matrix[5][0] = k22;
-    t_matrix[5][1] = k58;
-    t_matrix[5][2] = k69;
-    t_matrix[5][3] = k79;
-    t_matrix[5][4] = k88;
-    t_matrix[5][5] = l5 * k19;
-    t_matrix[5][6] = k97;
-    t_matrix[5][7] = k98;
-    t_matrix[5][8] = k99;
-    t_matrix[5][9] = k100;
-    t_matrix[5][10] = k101;
-    t_matrix[5][11] = k102;
-    t_matrix[5][12] = k103;
-    t_matrix[5][13] = k104;
-    t_matrix[6][0] = k26;
-    t_matrix[6][1] = k59;
-    t_matrix[6][2] = k70;
-    t_matrix[6][3] = k80;
-    t_matrix[6][4] = k89;
-    t_matrix[6][5] = k97;
-    t_matrix[6][6] = l6 * k25;
-    t_matrix[6][7] = k105;
-    t_matrix[6][8] = k106;
-    t_matrix[6][9] = k107;
-    t_matrix[6][10] = k108;
-    t_matrix[6][11] = k109;
-    t_matrix[6][12] = k110;
-    t_matrix[6][13] = k111;
-    t_matrix[7][0] = k30;
-    t_matrix[7][1] = k60;
-    t_matrix[7][2] = k71;
-    t_matrix[7][3] = k81;
-    t_matrix[7][4] = k90;
-    t_matrix[7][5] = k98;
-    t_matrix[7][6] = k105;
-    t_matrix[7][7] = l7 * k29;
-    t_matrix[7][8] = k112;
-    t_matrix[7][9] = k113;
-    t_matrix[7][10] = k114;
-    t_matrix[7][11] = k115;
-    t_matrix[7][12] = k116;
-    t_matrix[7][13] = k117;
-    t_matrix[8][0] = k34;
-    t_matrix[8][1] = k61;
-    t_matrix[8][2] = k72;
-    t_matrix[8][3] = k82;
-    t_matrix[8][4] = k91;
-    t_matrix[8][5] = k99;
-    t_matrix[8][6] = k106;
-    t_matrix[8][7] = k112;
-    t_matrix[8][8] = l8 * k33;
-    t_matrix[8][9] = k118;
-    t_matrix[8][10] = k119;
-    t_matrix[8][11] = k120;
-    t_matrix[8][12] = k121;
-    t_matrix[8][13] = k122;
-    t_matrix[9][0] = k38;
-    t_matrix[9][1] = k62;
-    t_matrix[9][2] = k73;
-    t_matrix[9][3] = k83;
-    t_matrix[9][4] = k92;
-    t_matrix[9][5] = k100;
-    t_matrix[9][6] = k107;
-    t_matrix[9][7] = k113;
-    t_matrix[9][8] = k118;
-    t_matrix[9][9] = l9 * k35;
-    t_matrix[9][10] = k123;
-    t_matrix[9][11] = k124;
-    t_matrix[9][12] = k125;
-    t_matrix[9][13] = k126;
-    t_matrix[10][0] = k42;
-    t_matrix[10][1] = k63;
-    t_matrix[10][2] = k74;
-    t_matrix[10][3] = k84;
-    t_matrix[10][4] = k93;
-    t_matrix[10][5] = k101;
-    t_matrix[10][6] = k108;
-    t_matrix[10][7] = k114;
-    t_matrix[10][8] = k119;
-    t_matrix[10][9] = k123;
-    t_matrix[10][10] = l10 * k41;
-    t_matrix[10][11] = k127;
-    t_matrix[10][12] = k128;
-    t_matrix[10][13] = k129;
-    t_matrix[11][0] = k46;
-    t_matrix[11][1] = k64;
-    t_matrix[11][2] = k75;
-    t_matrix[11][3] = k85;
-    t_matrix[11][4] = k94;
-    t_matrix[11][5] = k102;
-    t_matrix[11][6] = k109;
-    t_matrix[11][7] = k115;
-    t_matrix[11][8] = k120;
-    t_matrix[11][9] = k124;
-    t_matrix[11][10] = k127;
-    t_matrix[11][11] = l11 * k45;
-    t_matrix[11][12] = k130;
-    t_matrix[11][13] = k131;
-    t_matrix[12][0] = k50;
-    t_matrix[12][1] = k65;
-    t_matrix[12][2] = k76;
-    t_matrix[12][3] = k86;
-    t_matrix[12][4] = k95;
-    t_matrix[12][5] = k103;
-    t_matrix[12][6] = k110;
-    t_matrix[12][7] = k116;
-    t_matrix[12][8] = k121;
-    t_matrix[12][9] = k125;
-    t_matrix[12][10] = k128;
-    t_matrix[12][11] = k130;
-    t_matrix[12][12] = l12 * k49;
-    t_matrix[12][13] = k132;
-    t_matrix[13][0] = k54;
-    t_matrix[13][1] = k66;
-    t_matrix[13][2] = k77;
-    t_matrix[13][3] = k87;
-    t_matrix[13][4] = k96;
-    t_matrix[13][5] = k104;
-    t_matrix[13][6] = k111;
-    t_matrix[13][7] = k117;
-    t_matrix[13][8] = k122;
-    t_matrix[13][9] = k126;
-    t_matrix[13][10] = k129;
-    t_matrix[13][11] = k131;
-    t_matrix[13][12] = k132;
-    t_matrix[13][13] = l13 * k51;
-    rhs[0] = F + k24 * k134 + k13 * k136 + k138 * k17 + k8 * k140 + k32 * k142
-        + k21 * k144 + k146 * k48 + k37 * k148 + k150 * k40 + k152 * k28 + k154 * k44
-        + k155 * k53 + k2 * k156 * k1;
-    rhs[1] = l1 * k157 * k155 + l1 * k158 * k134 + l1 * k159 * k148 + l1 * k160 * k138
-        - g * k1 * k3 + l1 * k136 * k161 + l1 * k162 * k154 + l1 * k146 * k163
-        + l1 * k164 * k152 + l1 * k140 * k165 + l1 * k142 * k166 + l1 * k144 * k167
-        + l1 * k168 * k150;
-    rhs[2] = l2 * k138 * k169 - g * k8 * k6 - k6 * k156 * k165 + l2 * k136 * k170
-        + l2 * k171 * k134 + l2 * k172 * k142 + l2 * k146 * k173 + l2 * k154 * k174
-        + l2 * k144 * k175 + l2 * k155 * k176 + l2 * k152 * k177 + l2 * k148 * k178
-        + l2 * k179 * k150;
-    rhs[3] = -(k11 * k156 * k161) + l3 * k142 * k180 + l3 * k181 * k154
-        + l3 * k182 * k134 - k11 * k139 * k170 + l3 * k138 * k183 + l3 * k144 * k184
-        - g * k13 * k11 + l3 * k185 * k146 + l3 * k186 * k152 + l3 * k187 * k148
-        + l3 * k188 * k150 + l3 * k189 * k155;
-    rhs[4] = -(g * k15 * k17) + l4 * k190 * k154 + l4 * k152 * k191 + l4 * k192 * k146
-        + l4 * k134 * k193 - k160 * k15 * k156 - k15 * k169 * k139 + l4 * k194 * k155
-        - k135 * k15 * k183 + l4 * k142 * k195 + l4 * k196 * k150 + l4 * k197 * k144
-        + l4 * k198 * k148;
-    rhs[5] = -(k19 * k167 * k156) + l5 * k199 * k142 - k19 * k200 * k197
-        - k19 * k135 * k184 + l5 * k201 * k155 + l5 * k146 * k202 + l5 * k203 * k150
-        - g * k19 * k21 - k19 * k139 * k175 + l5 * k152 * k204 + l5 * k205 * k148
-        + l5 * k206 * k154 + l5 * k134 * k207;
-    rhs[6] = -(k182 * k135 * k25) + l6 * k208 * k150 + l6 * k209 * k148
-        + l6 * k142 * k210 - k25 * k200 * k193 - k25 * k171 * k139 - k211 * k25 * k207
-        + l6 * k146 * k212 + l6 * k213 * k152 + l6 * k214 * k154 - k25 * k158 * k156
-        - g * k25 * k24 + l6 * k215 * k155;
-    rhs[7] = -(g * k28 * k29) + l7 * k216 * k154 + l7 * k155 * k217 - k200 * k191 * k29
-        + l7 * k218 * k142 - k186 * k135 * k29 - k211 * k204 * k29 - k164 * k29 * k156
-        + l7 * k219 * k148 + l7 * k220 * k150 - k29 * k177 * k139 - k213 * k221 * k29
-        + l7 * k146 * k222;
-    rhs[8] = l8 * k146 * k223 - k211 * k199 * k33 + l8 * k155 * k224 - k200 * k195 * k33
-        - g * k32 * k33 - k218 * k225 * k33 + l8 * k148 * k226 + l8 * k227 * k150
-        - k221 * k33 * k210 - k135 * k180 * k33 - k172 * k33 * k139 - k166 * k156 * k33
-        + l8 * k228 * k154;
-    rhs[9] = -(k221 * k35 * k209) - k211 * k205 * k35 + l9 * k146 * k229
-        - k225 * k219 * k35 + l9 * k230 * k154 - k200 * k35 * k198 - k135 * k187 * k35
-        - k231 * k35 * k226 - k159 * k35 * k156 + l9 * k232 * k150 + l9 * k233 * k155
-        - k35 * k139 * k178 - g * k37 * k35;
-    rhs[10] = -(k168 * k156 * k41) - k188 * k135 * k41 - k231 * k227 * k41
-        - k225 * k220 * k41 - k232 * k234 * k41 + l10 * k235 * k154 - k179 * k139 * k41
-        - k208 * k221 * k41 - g * k41 * k40 - k200 * k196 * k41 + l10 * k146 * k236
-        + l10 * k155 * k237 - k211 * k203 * k41;
-    rhs[11] = k155 * k238 - k135 * k181 * k45 - k162 * k45 * k156 - k231 * k228 * k45
-        - k214 * k221 * k45 - k235 * k45 * k239 - k230 * k45 * k234 - k45 * k174 * k139
-        - k216 * k225 * k45 - k211 * k206 * k45 - g * k45 * k44 + k146 * k240
-        - k190 * k200 * k45;
-    rhs[12] = -(k231 * k223 * k49) - k153 * k49 * k240 - k211 * k49 * k202
-        - k221 * k49 * k212 - k225 * k49 * k222 - k192 * k200 * k49 + k155 * k241
-        - k173 * k49 * k139 - k49 * k156 * k163 - g * k48 * k49 - k135 * k185 * k49
-        - k49 * k234 * k229 - k49 * k236 * k239;
-    rhs[13] = -(k51 * k215 * k221) - k51 * k176 * k139 - k51 * k145 * k241
-        - k201 * k211 * k51 - k51 * k231 * k224 - g * k51 * k53 - k189 * k51 * k135
-        - k51 * k157 * k156 - k51 * k233 * k234 - k51 * k237 * k239 - k51 * k200 * k194
-        - k153 * k51 * k238 - k51 * k225 * k217;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k14;
+    t_matrix[0][4] = _k18;
+    t_matrix[0][5] = _k22;
+    t_matrix[0][6] = _k26;
+    t_matrix[0][7] = _k30;
+    t_matrix[0][8] = _k34;
+    t_matrix[0][9] = _k38;
+    t_matrix[0][10] = _k42;
+    t_matrix[0][11] = _k46;
+    t_matrix[0][12] = _k50;
+    t_matrix[0][13] = _k54;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k3;
+    t_matrix[1][2] = _k55;
+    t_matrix[1][3] = _k56;
+    t_matrix[1][4] = _k57;
+    t_matrix[1][5] = _k58;
+    t_matrix[1][6] = _k59;
+    t_matrix[1][7] = _k60;
+    t_matrix[1][8] = _k61;
+    t_matrix[1][9] = _k62;
+    t_matrix[1][10] = _k63;
+    t_matrix[1][11] = _k64;
+    t_matrix[1][12] = _k65;
+    t_matrix[1][13] = _k66;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k55;
+    t_matrix[2][2] = l2 * _k6;
+    t_matrix[2][3] = _k67;
+    t_matrix[2][4] = _k68;
+    t_matrix[2][5] = _k69;
+    t_matrix[2][6] = _k70;
+    t_matrix[2][7] = _k71;
+    t_matrix[2][8] = _k72;
+    t_matrix[2][9] = _k73;
+    t_matrix[2][10] = _k74;
+    t_matrix[2][11] = _k75;
+    t_matrix[2][12] = _k76;
+    t_matrix[2][13] = _k77;
+    t_matrix[3][0] = _k14;
+    t_matrix[3][1] = _k56;
+    t_matrix[3][2] = _k67;
+    t_matrix[3][3] = l3 * _k11;
+    t_matrix[3][4] = _k78;
+    t_matrix[3][5] = _k79;
+    t_matrix[3][6] = _k80;
+    t_matrix[3][7] = _k81;
+    t_matrix[3][8] = _k82;
+    t_matrix[3][9] = _k83;
+    t_matrix[3][10] = _k84;
+    t_matrix[3][11] = _k85;
+    t_matrix[3][12] = _k86;
+    t_matrix[3][13] = _k87;
+    t_matrix[4][0] = _k18;
+    t_matrix[4][1] = _k57;
+    t_matrix[4][2] = _k68;
+    t_matrix[4][3] = _k78;
+    t_matrix[4][4] = l4 * _k15;
+    t_matrix[4][5] = _k88;
+    t_matrix[4][6] = _k89;
+    t_matrix[4][7] = _k90;
+    t_matrix[4][8] = _k91;
+    t_matrix[4][9] = _k92;
+    t_matrix[4][10] = _k93;
+    t_matrix[4][11] = _k94;
+    t_matrix[4][12] = _k95;
+    t_matrix[4][13] = _k96;
+    t_matrix[5][0] = _k22;
+    t_matrix[5][1] = _k58;
+    t_matrix[5][2] = _k69;
+    t_matrix[5][3] = _k79;
+    t_matrix[5][4] = _k88;
+    t_matrix[5][5] = l5 * _k19;
+    t_matrix[5][6] = _k97;
+    t_matrix[5][7] = _k98;
+    t_matrix[5][8] = _k99;
+    t_matrix[5][9] = _k100;
+    t_matrix[5][10] = _k101;
+    t_matrix[5][11] = _k102;
+    t_matrix[5][12] = _k103;
+    t_matrix[5][13] = _k104;
+    t_matrix[6][0] = _k26;
+    t_matrix[6][1] = _k59;
+    t_matrix[6][2] = _k70;
+    t_matrix[6][3] = _k80;
+    t_matrix[6][4] = _k89;
+    t_matrix[6][5] = _k97;
+    t_matrix[6][6] = l6 * _k25;
+    t_matrix[6][7] = _k105;
+    t_matrix[6][8] = _k106;
+    t_matrix[6][9] = _k107;
+    t_matrix[6][10] = _k108;
+    t_matrix[6][11] = _k109;
+    t_matrix[6][12] = _k110;
+    t_matrix[6][13] = _k111;
+    t_matrix[7][0] = _k30;
+    t_matrix[7][1] = _k60;
+    t_matrix[7][2] = _k71;
+    t_matrix[7][3] = _k81;
+    t_matrix[7][4] = _k90;
+    t_matrix[7][5] = _k98;
+    t_matrix[7][6] = _k105;
+    t_matrix[7][7] = l7 * _k29;
+    t_matrix[7][8] = _k112;
+    t_matrix[7][9] = _k113;
+    t_matrix[7][10] = _k114;
+    t_matrix[7][11] = _k115;
+    t_matrix[7][12] = _k116;
+    t_matrix[7][13] = _k117;
+    t_matrix[8][0] = _k34;
+    t_matrix[8][1] = _k61;
+    t_matrix[8][2] = _k72;
+    t_matrix[8][3] = _k82;
+    t_matrix[8][4] = _k91;
+    t_matrix[8][5] = _k99;
+    t_matrix[8][6] = _k106;
+    t_matrix[8][7] = _k112;
+    t_matrix[8][8] = l8 * _k33;
+    t_matrix[8][9] = _k118;
+    t_matrix[8][10] = _k119;
+    t_matrix[8][11] = _k120;
+    t_matrix[8][12] = _k121;
+    t_matrix[8][13] = _k122;
+    t_matrix[9][0] = _k38;
+    t_matrix[9][1] = _k62;
+    t_matrix[9][2] = _k73;
+    t_matrix[9][3] = _k83;
+    t_matrix[9][4] = _k92;
+    t_matrix[9][5] = _k100;
+    t_matrix[9][6] = _k107;
+    t_matrix[9][7] = _k113;
+    t_matrix[9][8] = _k118;
+    t_matrix[9][9] = l9 * _k35;
+    t_matrix[9][10] = _k123;
+    t_matrix[9][11] = _k124;
+    t_matrix[9][12] = _k125;
+    t_matrix[9][13] = _k126;
+    t_matrix[10][0] = _k42;
+    t_matrix[10][1] = _k63;
+    t_matrix[10][2] = _k74;
+    t_matrix[10][3] = _k84;
+    t_matrix[10][4] = _k93;
+    t_matrix[10][5] = _k101;
+    t_matrix[10][6] = _k108;
+    t_matrix[10][7] = _k114;
+    t_matrix[10][8] = _k119;
+    t_matrix[10][9] = _k123;
+    t_matrix[10][10] = l10 * _k41;
+    t_matrix[10][11] = _k127;
+    t_matrix[10][12] = _k128;
+    t_matrix[10][13] = _k129;
+    t_matrix[11][0] = _k46;
+    t_matrix[11][1] = _k64;
+    t_matrix[11][2] = _k75;
+    t_matrix[11][3] = _k85;
+    t_matrix[11][4] = _k94;
+    t_matrix[11][5] = _k102;
+    t_matrix[11][6] = _k109;
+    t_matrix[11][7] = _k115;
+    t_matrix[11][8] = _k120;
+    t_matrix[11][9] = _k124;
+    t_matrix[11][10] = _k127;
+    t_matrix[11][11] = l11 * _k45;
+    t_matrix[11][12] = _k130;
+    t_matrix[11][13] = _k131;
+    t_matrix[12][0] = _k50;
+    t_matrix[12][1] = _k65;
+    t_matrix[12][2] = _k76;
+    t_matrix[12][3] = _k86;
+    t_matrix[12][4] = _k95;
+    t_matrix[12][5] = _k103;
+    t_matrix[12][6] = _k110;
+    t_matrix[12][7] = _k116;
+    t_matrix[12][8] = _k121;
+    t_matrix[12][9] = _k125;
+    t_matrix[12][10] = _k128;
+    t_matrix[12][11] = _k130;
+    t_matrix[12][12] = l12 * _k49;
+    t_matrix[12][13] = _k132;
+    t_matrix[13][0] = _k54;
+    t_matrix[13][1] = _k66;
+    t_matrix[13][2] = _k77;
+    t_matrix[13][3] = _k87;
+    t_matrix[13][4] = _k96;
+    t_matrix[13][5] = _k104;
+    t_matrix[13][6] = _k111;
+    t_matrix[13][7] = _k117;
+    t_matrix[13][8] = _k122;
+    t_matrix[13][9] = _k126;
+    t_matrix[13][10] = _k129;
+    t_matrix[13][11] = _k131;
+    t_matrix[13][12] = _k132;
+    t_matrix[13][13] = l13 * _k51;
+    rhs[0] = F + _k24 * _k134 + _k13 * _k136 + _k138 * _k17 + _k8 * _k140 + _k32 * _k142
+        + _k21 * _k144 + _k146 * _k48 + _k37 * _k148 + _k150 * _k40 + _k152 * _k28
+        + _k154 * _k44 + _k155 * _k53 + _k2 * _k156 * _k1;
+    rhs[1] = l1 * _k157 * _k155 + l1 * _k158 * _k134 + l1 * _k159 * _k148
+        + l1 * _k160 * _k138 - g * _k1 * _k3 + l1 * _k136 * _k161 + l1 * _k162 * _k154
+        + l1 * _k146 * _k163 + l1 * _k164 * _k152 + l1 * _k140 * _k165
+        + l1 * _k142 * _k166 + l1 * _k144 * _k167 + l1 * _k168 * _k150;
+    rhs[2] = l2 * _k138 * _k169 - g * _k8 * _k6 - _k6 * _k156 * _k165
+        + l2 * _k136 * _k170 + l2 * _k171 * _k134 + l2 * _k172 * _k142
+        + l2 * _k146 * _k173 + l2 * _k154 * _k174 + l2 * _k144 * _k175
+        + l2 * _k155 * _k176 + l2 * _k152 * _k177 + l2 * _k148 * _k178
+        + l2 * _k179 * _k150;
+    rhs[3] = -(_k11 * _k156 * _k161) + l3 * _k142 * _k180 + l3 * _k181 * _k154
+        + l3 * _k182 * _k134 - _k11 * _k139 * _k170 + l3 * _k138 * _k183
+        + l3 * _k144 * _k184 - g * _k13 * _k11 + l3 * _k185 * _k146 + l3 * _k186 * _k152
+        + l3 * _k187 * _k148 + l3 * _k188 * _k150 + l3 * _k189 * _k155;
+    rhs[4] = -(g * _k15 * _k17) + l4 * _k190 * _k154 + l4 * _k152 * _k191
+        + l4 * _k192 * _k146 + l4 * _k134 * _k193 - _k160 * _k15 * _k156
+        - _k15 * _k169 * _k139 + l4 * _k194 * _k155 - _k135 * _k15 * _k183
+        + l4 * _k142 * _k195 + l4 * _k196 * _k150 + l4 * _k197 * _k144
+        + l4 * _k198 * _k148;
+    rhs[5] = -(_k19 * _k167 * _k156) + l5 * _k199 * _k142 - _k19 * _k200 * _k197
+        - _k19 * _k135 * _k184 + l5 * _k201 * _k155 + l5 * _k146 * _k202
+        + l5 * _k203 * _k150 - g * _k19 * _k21 - _k19 * _k139 * _k175
+        + l5 * _k152 * _k204 + l5 * _k205 * _k148 + l5 * _k206 * _k154
+        + l5 * _k134 * _k207;
+    rhs[6] = -(_k182 * _k135 * _k25) + l6 * _k208 * _k150 + l6 * _k209 * _k148
+        + l6 * _k142 * _k210 - _k25 * _k200 * _k193 - _k25 * _k171 * _k139
+        - _k211 * _k25 * _k207 + l6 * _k146 * _k212 + l6 * _k213 * _k152
+        + l6 * _k214 * _k154 - _k25 * _k158 * _k156 - g * _k25 * _k24
+        + l6 * _k215 * _k155;
+    rhs[7] = -(g * _k28 * _k29) + l7 * _k216 * _k154 + l7 * _k155 * _k217
+        - _k200 * _k191 * _k29 + l7 * _k218 * _k142 - _k186 * _k135 * _k29
+        - _k211 * _k204 * _k29 - _k164 * _k29 * _k156 + l7 * _k219 * _k148
+        + l7 * _k220 * _k150 - _k29 * _k177 * _k139 - _k213 * _k221 * _k29
+        + l7 * _k146 * _k222;
+    rhs[8] = l8 * _k146 * _k223 - _k211 * _k199 * _k33 + l8 * _k155 * _k224
+        - _k200 * _k195 * _k33 - g * _k32 * _k33 - _k218 * _k225 * _k33
+        + l8 * _k148 * _k226 + l8 * _k227 * _k150 - _k221 * _k33 * _k210
+        - _k135 * _k180 * _k33 - _k172 * _k33 * _k139 - _k166 * _k156 * _k33
+        + l8 * _k228 * _k154;
+    rhs[9] = -(_k221 * _k35 * _k209) - _k211 * _k205 * _k35 + l9 * _k146 * _k229
+        - _k225 * _k219 * _k35 + l9 * _k230 * _k154 - _k200 * _k35 * _k198
+        - _k135 * _k187 * _k35 - _k231 * _k35 * _k226 - _k159 * _k35 * _k156
+        + l9 * _k232 * _k150 + l9 * _k233 * _k155 - _k35 * _k139 * _k178
+        - g * _k37 * _k35;
+    rhs[10] = -(_k168 * _k156 * _k41) - _k188 * _k135 * _k41 - _k231 * _k227 * _k41
+        - _k225 * _k220 * _k41 - _k232 * _k234 * _k41 + l10 * _k235 * _k154
+        - _k179 * _k139 * _k41 - _k208 * _k221 * _k41 - g * _k41 * _k40
+        - _k200 * _k196 * _k41 + l10 * _k146 * _k236 + l10 * _k155 * _k237
+        - _k211 * _k203 * _k41;
+    rhs[11] = _k155 * _k238 - _k135 * _k181 * _k45 - _k162 * _k45 * _k156
+        - _k231 * _k228 * _k45 - _k214 * _k221 * _k45 - _k235 * _k45 * _k239
+        - _k230 * _k45 * _k234 - _k45 * _k174 * _k139 - _k216 * _k225 * _k45
+        - _k211 * _k206 * _k45 - g * _k45 * _k44 + _k146 * _k240 - _k190 * _k200 * _k45;
+    rhs[12] = -(_k231 * _k223 * _k49) - _k153 * _k49 * _k240 - _k211 * _k49 * _k202
+        - _k221 * _k49 * _k212 - _k225 * _k49 * _k222 - _k192 * _k200 * _k49
+        + _k155 * _k241 - _k173 * _k49 * _k139 - _k49 * _k156 * _k163 - g * _k48 * _k49
+        - _k135 * _k185 * _k49 - _k49 * _k234 * _k229 - _k49 * _k236 * _k239;
+    rhs[13] = -(_k51 * _k215 * _k221) - _k51 * _k176 * _k139 - _k51 * _k145 * _k241
+        - _k201 * _k211 * _k51 - _k51 * _k231 * _k224 - g * _k51 * _k53
+        - _k189 * _k51 * _k135 - _k51 * _k157 * _k156 - _k51 * _k233 * _k234
+        - _k51 * _k237 * _k239 - _k51 * _k200 * _k194 - _k153 * _k51 * _k238
+        - _k51 * _k225 * _k217;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -743,6 +779,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -751,16 +788,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -819,137 +858,33 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 28] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25, 26, 27,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 2807;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -996,26 +931,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -1085,68 +1020,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

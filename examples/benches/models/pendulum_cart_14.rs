@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 1253 adds, 2028 muls, 15 divs, 14 sincos (3310 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_14";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 15;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 15;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 15;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 30;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -52,6 +57,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -71,6 +77,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -105,10 +112,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -140,7 +164,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -149,6 +174,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -164,22 +190,22 @@ pub fn q_dot(
     let u12 = u[12];
     let u13 = u[13];
     let u14 = u[14];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    out[11] = u11;
-    out[12] = u12;
-    out[13] = u13;
-    out[14] = u14;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    _out[11] = u11;
+    _out[12] = u12;
+    _out[13] = u13;
+    _out[14] = u14;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -190,7 +216,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -259,552 +286,566 @@ pub fn linear_system(
     let l14 = p[28];
     let g = p[29];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k3 = l1 * k2;
-    let k4 = -(k0 * k3);
-    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k6 = l2 * k5;
-    let (k7, k8) = ::libm::sincos(q2);
-    let k9 = -(k6 * k7);
-    let (k10, k11) = ::libm::sincos(q3);
-    let k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k13 = l3 * k12;
-    let k14 = -(k10 * k13);
-    let k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
-    let k16 = l4 * k15;
-    let (k17, k18) = ::libm::sincos(q4);
-    let k19 = -(k16 * k17);
-    let k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
-    let (k21, k22) = ::libm::sincos(q5);
-    let k23 = -(k20 * k21);
-    let k24 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
-    let (k25, k26) = ::libm::sincos(q6);
-    let k27 = -(k24 * k25);
-    let (k28, k29) = ::libm::sincos(q7);
-    let k30 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
-    let k31 = -(k28 * k30);
-    let (k32, k33) = ::libm::sincos(q8);
-    let k34 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14);
-    let k35 = -(k32 * k34);
-    let k36 = l9 * (m9 + m10 + m11 + m12 + m13 + m14);
-    let (k37, k38) = ::libm::sincos(q9);
-    let k39 = -(k36 * k37);
-    let k40 = l10 * (m10 + m11 + m12 + m13 + m14);
-    let (k41, k42) = ::libm::sincos(q10);
-    let k43 = -(k40 * k41);
-    let k44 = l11 * (m11 + m12 + m13 + m14);
-    let (k45, k46) = ::libm::sincos(q11);
-    let k47 = -(k44 * k45);
-    let (k48, k49) = ::libm::sincos(q12);
-    let k50 = l12 * (m12 + m13 + m14);
-    let k51 = -(k48 * k50);
-    let (k52, k53) = ::libm::sincos(q13);
-    let k54 = l13 * (m13 + m14);
-    let k55 = -(k52 * k54);
-    let k56 = m14 * l14;
-    let (k57, k58) = ::libm::sincos(q14);
-    let k59 = -(k56 * k57);
-    let k60 = l1 * (k8 * k1 + k7 * k0) * k6;
-    let k61 = l1 * (k10 * k0 + k11 * k1) * k13;
-    let k62 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k63 = l1 * k20 * (k22 * k1 + k0 * k21);
-    let k64 = l1 * k24 * (k25 * k0 + k26 * k1);
-    let k65 = l1 * (k28 * k0 + k29 * k1) * k30;
-    let k66 = l1 * (k0 * k32 + k33 * k1) * k34;
-    let k67 = l1 * k36 * (k0 * k37 + k38 * k1);
-    let k68 = l1 * k40 * (k1 * k42 + k41 * k0);
-    let k69 = l1 * (k45 * k0 + k46 * k1) * k44;
-    let k70 = l1 * k50 * (k49 * k1 + k48 * k0);
-    let k71 = l1 * k54 * (k53 * k1 + k52 * k0);
-    let k72 = l1 * k56 * (k58 * k1 + k0 * k57);
-    let k73 = l2 * (k11 * k8 + k7 * k10) * k13;
-    let k74 = l2 * k16 * (k7 * k17 + k8 * k18);
-    let k75 = l2 * (k8 * k22 + k7 * k21) * k20;
-    let k76 = l2 * k24 * (k8 * k26 + k25 * k7);
-    let k77 = l2 * (k8 * k29 + k28 * k7) * k30;
-    let k78 = l2 * (k7 * k32 + k8 * k33) * k34;
-    let k79 = l2 * (k38 * k8 + k7 * k37) * k36;
-    let k80 = l2 * k40 * (k8 * k42 + k7 * k41);
-    let k81 = l2 * (k45 * k7 + k8 * k46) * k44;
-    let k82 = l2 * (k7 * k48 + k8 * k49) * k50;
-    let k83 = l2 * (k52 * k7 + k8 * k53) * k54;
-    let k84 = l2 * (k7 * k57 + k8 * k58) * k56;
-    let k85 = l3 * k16 * (k11 * k18 + k10 * k17);
-    let k86 = l3 * k20 * (k10 * k21 + k11 * k22);
-    let k87 = l3 * k24 * (k25 * k10 + k11 * k26);
-    let k88 = l3 * (k28 * k10 + k11 * k29) * k30;
-    let k89 = l3 * k34 * (k10 * k32 + k11 * k33);
-    let k90 = l3 * k36 * (k10 * k37 + k38 * k11);
-    let k91 = l3 * k40 * (k10 * k41 + k11 * k42);
-    let k92 = l3 * k44 * (k45 * k10 + k11 * k46);
-    let k93 = l3 * k50 * (k10 * k48 + k11 * k49);
-    let k94 = l3 * k54 * (k52 * k10 + k11 * k53);
-    let k95 = l3 * k56 * (k10 * k57 + k11 * k58);
-    let k96 = l4 * (k22 * k18 + k17 * k21) * k20;
-    let k97 = l4 * k24 * (k25 * k17 + k26 * k18);
-    let k98 = l4 * (k29 * k18 + k28 * k17) * k30;
-    let k99 = l4 * (k33 * k18 + k17 * k32) * k34;
-    let k100 = l4 * k36 * (k37 * k17 + k38 * k18);
-    let k101 = l4 * k40 * (k41 * k17 + k18 * k42);
-    let k102 = l4 * k44 * (k45 * k17 + k18 * k46);
-    let k103 = l4 * (k49 * k18 + k48 * k17) * k50;
-    let k104 = l4 * (k52 * k17 + k53 * k18) * k54;
-    let k105 = l4 * k56 * (k18 * k58 + k17 * k57);
-    let k106 = l5 * k24 * (k25 * k21 + k22 * k26);
-    let k107 = l5 * k30 * (k29 * k22 + k28 * k21);
-    let k108 = l5 * (k33 * k22 + k21 * k32) * k34;
-    let k109 = l5 * k36 * (k37 * k21 + k38 * k22);
-    let k110 = l5 * k40 * (k22 * k42 + k41 * k21);
-    let k111 = l5 * k44 * (k45 * k21 + k22 * k46);
-    let k112 = l5 * k50 * (k48 * k21 + k22 * k49);
-    let k113 = l5 * (k22 * k53 + k52 * k21) * k54;
-    let k114 = l5 * k56 * (k21 * k57 + k22 * k58);
-    let k115 = l6 * (k25 * k28 + k29 * k26) * k30;
-    let k116 = l6 * (k33 * k26 + k25 * k32) * k34;
-    let k117 = l6 * k36 * (k38 * k26 + k25 * k37);
-    let k118 = l6 * k40 * (k26 * k42 + k25 * k41);
-    let k119 = l6 * k44 * (k26 * k46 + k25 * k45);
-    let k120 = l6 * k50 * (k49 * k26 + k25 * k48);
-    let k121 = l6 * (k53 * k26 + k25 * k52) * k54;
-    let k122 = l6 * (k26 * k58 + k25 * k57) * k56;
-    let k123 = l7 * (k33 * k29 + k28 * k32) * k34;
-    let k124 = l7 * k36 * (k28 * k37 + k38 * k29);
-    let k125 = l7 * k40 * (k28 * k41 + k29 * k42);
-    let k126 = l7 * k44 * (k45 * k28 + k29 * k46);
-    let k127 = l7 * (k28 * k48 + k29 * k49) * k50;
-    let k128 = l7 * (k28 * k52 + k29 * k53) * k54;
-    let k129 = l7 * (k29 * k58 + k28 * k57) * k56;
-    let k130 = l8 * (k38 * k33 + k37 * k32) * k36;
-    let k131 = l8 * k40 * (k33 * k42 + k41 * k32);
-    let k132 = l8 * k44 * (k45 * k32 + k33 * k46);
-    let k133 = l8 * (k48 * k32 + k33 * k49) * k50;
-    let k134 = l8 * k54 * (k52 * k32 + k33 * k53);
-    let k135 = l8 * k56 * (k33 * k58 + k32 * k57);
-    let k136 = l9 * (k41 * k37 + k38 * k42) * k40;
-    let k137 = l9 * k44 * (k38 * k46 + k45 * k37);
-    let k138 = l9 * k50 * (k48 * k37 + k38 * k49);
-    let k139 = l9 * k54 * (k38 * k53 + k52 * k37);
-    let k140 = l9 * (k38 * k58 + k37 * k57) * k56;
-    let k141 = l10 * (k45 * k41 + k46 * k42) * k44;
-    let k142 = l10 * (k48 * k41 + k49 * k42) * k50;
-    let k143 = l10 * k54 * (k53 * k42 + k52 * k41);
-    let k144 = l10 * k56 * (k41 * k57 + k58 * k42);
-    let k145 = l11 * k50 * (k49 * k46 + k45 * k48);
-    let k146 = l11 * k54 * (k45 * k52 + k53 * k46);
-    let k147 = l11 * (k58 * k46 + k45 * k57) * k56;
-    let k148 = l12 * k54 * (k52 * k48 + k53 * k49);
-    let k149 = l12 * k56 * (k48 * k57 + k49 * k58);
-    let k150 = l13 * k56 * (k52 * k57 + k53 * k58);
-    let k151 = l4 * u4 * u4;
-    let k152 = k151 * k15;
-    let k153 = u5 * u5;
-    let k154 = k20 * k153;
-    let k155 = l3 * u3 * u3;
-    let k156 = k155 * k12;
-    let k157 = u14 * u14 * k56;
-    let k158 = u9 * u9;
-    let k159 = k36 * k158;
-    let k160 = u13 * u13;
-    let k161 = k160 * k54;
-    let k162 = u7 * u7;
-    let k163 = k162 * k30;
-    let k164 = l1 * u1 * u1;
-    let k165 = u11 * u11;
-    let k166 = k165 * k44;
-    let k167 = u10 * u10;
-    let k168 = k40 * k167;
-    let k169 = u8 * u8;
-    let k170 = k169 * k34;
-    let k171 = u2 * l2 * u2;
-    let k172 = k5 * k171;
-    let k173 = u12 * u12;
-    let k174 = k50 * k173;
-    let k175 = u6 * u6;
-    let k176 = k24 * k175;
-    let k177 = -(k29 * k0) + k28 * k1;
-    let k178 = k52 * k1 - k53 * k0;
-    let k179 = -(k33 * k0) + k32 * k1;
-    let k180 = -(k22 * k0) + k21 * k1;
-    let k181 = k1 * k57 - k58 * k0;
-    let k182 = k7 * k1 - k8 * k0;
-    let k183 = k37 * k1 - k38 * k0;
-    let k184 = -(k0 * k46) + k45 * k1;
-    let k185 = k48 * k1 - k49 * k0;
-    let k186 = -(k26 * k0) + k25 * k1;
-    let k187 = k17 * k1 - k18 * k0;
-    let k188 = k41 * k1 - k0 * k42;
-    let k189 = -(k11 * k0) + k10 * k1;
-    let k190 = -(k7 * k49) + k8 * k48;
-    let k191 = -(k7 * k53) + k8 * k52;
-    let k192 = -(k33 * k7) + k8 * k32;
-    let k193 = k8 * k37 - k38 * k7;
-    let k194 = -(k7 * k22) + k8 * k21;
-    let k195 = k8 * k17 - k7 * k18;
-    let k196 = -(k7 * k42) + k8 * k41;
-    let k197 = k8 * k28 - k29 * k7;
-    let k198 = -(k11 * k7) + k8 * k10;
-    let k199 = -(k7 * k46) + k8 * k45;
-    let k200 = -(k7 * k26) + k8 * k25;
-    let k201 = k8 * k57 - k7 * k58;
-    let k202 = -(k10 * k49) + k11 * k48;
-    let k203 = k11 * k17 - k10 * k18;
-    let k204 = k11 * k28 - k29 * k10;
-    let k205 = -(k53 * k10) + k11 * k52;
-    let k206 = k11 * k25 - k10 * k26;
-    let k207 = -(k10 * k42) + k11 * k41;
-    let k208 = k11 * k57 - k10 * k58;
-    let k209 = k11 * k21 - k22 * k10;
-    let k210 = k11 * k45 - k10 * k46;
-    let k211 = k11 * k32 - k33 * k10;
-    let k212 = k11 * k37 - k38 * k10;
-    let k213 = -(k17 * k46) + k45 * k18;
-    let k214 = k25 * k18 - k26 * k17;
-    let k215 = k18 * k37 - k38 * k17;
-    let k216 = -(k22 * k17) + k18 * k21;
-    let k217 = -(k29 * k17) + k28 * k18;
-    let k218 = k18 * k32 - k33 * k17;
-    let k219 = -(k49 * k17) + k48 * k18;
-    let k220 = k18 * k57 - k58 * k17;
-    let k221 = -(k17 * k42) + k18 * k41;
-    let k222 = k52 * k18 - k53 * k17;
-    let k223 = -(k29 * k21) + k28 * k22;
-    let k224 = -(k46 * k21) + k45 * k22;
-    let k225 = k22 * k41 - k21 * k42;
-    let k226 = -(k58 * k21) + k22 * k57;
-    let k227 = -(k26 * k21) + k25 * k22;
-    let k228 = -(k33 * k21) + k22 * k32;
-    let k229 = -(k53 * k21) + k52 * k22;
-    let k230 = k22 * k37 - k38 * k21;
-    let k231 = k22 * k48 - k49 * k21;
-    let k232 = l5 * k153;
-    let k233 = -(k38 * k25) + k26 * k37;
-    let k234 = -(k25 * k46) + k45 * k26;
-    let k235 = -(k25 * k42) + k26 * k41;
-    let k236 = -(k25 * k29) + k28 * k26;
-    let k237 = k26 * k32 - k33 * k25;
-    let k238 = k26 * k48 - k25 * k49;
-    let k239 = k26 * k57 - k25 * k58;
-    let k240 = -(k25 * k53) + k52 * k26;
-    let k241 = -(k28 * k58) + k29 * k57;
-    let k242 = k52 * k29 - k28 * k53;
-    let k243 = -(k28 * k49) + k29 * k48;
-    let k244 = -(k28 * k42) + k29 * k41;
-    let k245 = k45 * k29 - k28 * k46;
-    let k246 = k29 * k32 - k33 * k28;
-    let k247 = -(k38 * k28) + k29 * k37;
-    let k248 = l6 * k175;
-    let k249 = -(k58 * k32) + k33 * k57;
-    let k250 = k33 * k41 - k32 * k42;
-    let k251 = -(k46 * k32) + k33 * k45;
-    let k252 = -(k49 * k32) + k33 * k48;
-    let k253 = -(k53 * k32) + k33 * k52;
-    let k254 = l7 * k162;
-    let k255 = -(k38 * k32) + k33 * k37;
-    let k256 = -(k53 * k37) + k38 * k52;
-    let k257 = k38 * k48 - k49 * k37;
-    let k258 = -(k37 * k46) + k38 * k45;
-    let k259 = l8 * k169;
-    let k260 = k38 * k57 - k58 * k37;
-    let k261 = -(k37 * k42) + k38 * k41;
-    let k262 = -(k41 * k46) + k45 * k42;
-    let k263 = k57 * k42 - k58 * k41;
-    let k264 = l9 * k158;
-    let k265 = -(k53 * k41) + k52 * k42;
-    let k266 = -(k49 * k41) + k48 * k42;
-    let k267 = k52 * k46 - k45 * k53;
-    let k268 = k48 * k46 - k45 * k49;
-    let k269 = k46 * k57 - k45 * k58;
-    let k270 = l10 * k167;
-    let k271 = l12 * (k49 * k57 - k48 * k58);
-    let k272 = l12 * (-(k53 * k48) + k52 * k49);
-    let k273 = l11 * k165;
-    let k274 = l13 * (k53 * k57 - k52 * k58);
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let _k3 = l1 * _k2;
+    let _k4 = -(_k0 * _k3);
+    let _k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let _k6 = l2 * _k5;
+    let (_k7, _k8) = ::libm::sincos(q2);
+    let _k9 = -(_k6 * _k7);
+    let (_k10, _k11) = ::libm::sincos(q3);
+    let _k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let _k13 = l3 * _k12;
+    let _k14 = -(_k10 * _k13);
+    let _k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14;
+    let _k16 = l4 * _k15;
+    let (_k17, _k18) = ::libm::sincos(q4);
+    let _k19 = -(_k16 * _k17);
+    let _k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
+    let (_k21, _k22) = ::libm::sincos(q5);
+    let _k23 = -(_k20 * _k21);
+    let _k24 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
+    let (_k25, _k26) = ::libm::sincos(q6);
+    let _k27 = -(_k24 * _k25);
+    let (_k28, _k29) = ::libm::sincos(q7);
+    let _k30 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14);
+    let _k31 = -(_k28 * _k30);
+    let (_k32, _k33) = ::libm::sincos(q8);
+    let _k34 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14);
+    let _k35 = -(_k32 * _k34);
+    let _k36 = l9 * (m9 + m10 + m11 + m12 + m13 + m14);
+    let (_k37, _k38) = ::libm::sincos(q9);
+    let _k39 = -(_k36 * _k37);
+    let _k40 = l10 * (m10 + m11 + m12 + m13 + m14);
+    let (_k41, _k42) = ::libm::sincos(q10);
+    let _k43 = -(_k40 * _k41);
+    let _k44 = l11 * (m11 + m12 + m13 + m14);
+    let (_k45, _k46) = ::libm::sincos(q11);
+    let _k47 = -(_k44 * _k45);
+    let (_k48, _k49) = ::libm::sincos(q12);
+    let _k50 = l12 * (m12 + m13 + m14);
+    let _k51 = -(_k48 * _k50);
+    let (_k52, _k53) = ::libm::sincos(q13);
+    let _k54 = l13 * (m13 + m14);
+    let _k55 = -(_k52 * _k54);
+    let _k56 = m14 * l14;
+    let (_k57, _k58) = ::libm::sincos(q14);
+    let _k59 = -(_k56 * _k57);
+    let _k60 = l1 * (_k8 * _k1 + _k7 * _k0) * _k6;
+    let _k61 = l1 * (_k10 * _k0 + _k11 * _k1) * _k13;
+    let _k62 = l1 * _k16 * (_k18 * _k1 + _k0 * _k17);
+    let _k63 = l1 * _k20 * (_k22 * _k1 + _k0 * _k21);
+    let _k64 = l1 * _k24 * (_k25 * _k0 + _k26 * _k1);
+    let _k65 = l1 * (_k28 * _k0 + _k29 * _k1) * _k30;
+    let _k66 = l1 * (_k0 * _k32 + _k33 * _k1) * _k34;
+    let _k67 = l1 * _k36 * (_k0 * _k37 + _k38 * _k1);
+    let _k68 = l1 * _k40 * (_k1 * _k42 + _k41 * _k0);
+    let _k69 = l1 * (_k45 * _k0 + _k46 * _k1) * _k44;
+    let _k70 = l1 * _k50 * (_k49 * _k1 + _k48 * _k0);
+    let _k71 = l1 * _k54 * (_k53 * _k1 + _k52 * _k0);
+    let _k72 = l1 * _k56 * (_k58 * _k1 + _k0 * _k57);
+    let _k73 = l2 * (_k11 * _k8 + _k7 * _k10) * _k13;
+    let _k74 = l2 * _k16 * (_k7 * _k17 + _k8 * _k18);
+    let _k75 = l2 * (_k8 * _k22 + _k7 * _k21) * _k20;
+    let _k76 = l2 * _k24 * (_k8 * _k26 + _k25 * _k7);
+    let _k77 = l2 * (_k8 * _k29 + _k28 * _k7) * _k30;
+    let _k78 = l2 * (_k7 * _k32 + _k8 * _k33) * _k34;
+    let _k79 = l2 * (_k38 * _k8 + _k7 * _k37) * _k36;
+    let _k80 = l2 * _k40 * (_k8 * _k42 + _k7 * _k41);
+    let _k81 = l2 * (_k45 * _k7 + _k8 * _k46) * _k44;
+    let _k82 = l2 * (_k7 * _k48 + _k8 * _k49) * _k50;
+    let _k83 = l2 * (_k52 * _k7 + _k8 * _k53) * _k54;
+    let _k84 = l2 * (_k7 * _k57 + _k8 * _k58) * _k56;
+    let _k85 = l3 * _k16 * (_k11 * _k18 + _k10 * _k17);
+    let _k86 = l3 * _k20 * (_k10 * _k21 + _k11 * _k22);
+    let _k87 = l3 * _k24 * (_k25 * _k10 + _k11 * _k26);
+    let _k88 = l3 * (_k28 * _k10 + _k11 * _k29) * _k30;
+    let _k89 = l3 * _k34 * (_k10 * _k32 + _k11 * _k33);
+    let _k90 = l3 * _k36 * (_k10 * _k37 + _k38 * _k11);
+    let _k91 = l3 * _k40 * (_k10 * _k41 + _k11 * _k42);
+    let _k92 = l3 * _k44 * (_k45 * _k10 + _k11 * _k46);
+    let _k93 = l3 * _k50 * (_k10 * _k48 + _k11 * _k49);
+    let _k94 = l3 * _k54 * (_k52 * _k10 + _k11 * _k53);
+    let _k95 = l3 * _k56 * (_k10 * _k57 + _k11 * _k58);
+    let _k96 = l4 * (_k22 * _k18 + _k17 * _k21) * _k20;
+    let _k97 = l4 * _k24 * (_k25 * _k17 + _k26 * _k18);
+    let _k98 = l4 * (_k29 * _k18 + _k28 * _k17) * _k30;
+    let _k99 = l4 * (_k33 * _k18 + _k17 * _k32) * _k34;
+    let _k100 = l4 * _k36 * (_k37 * _k17 + _k38 * _k18);
+    let _k101 = l4 * _k40 * (_k41 * _k17 + _k18 * _k42);
+    let _k102 = l4 * _k44 * (_k45 * _k17 + _k18 * _k46);
+    let _k103 = l4 * (_k49 * _k18 + _k48 * _k17) * _k50;
+    let _k104 = l4 * (_k52 * _k17 + _k53 * _k18) * _k54;
+    let _k105 = l4 * _k56 * (_k18 * _k58 + _k17 * _k57);
+    let _k106 = l5 * _k24 * (_k25 * _k21 + _k22 * _k26);
+    let _k107 = l5 * _k30 * (_k29 * _k22 + _k28 * _k21);
+    let _k108 = l5 * (_k33 * _k22 + _k21 * _k32) * _k34;
+    let _k109 = l5 * _k36 * (_k37 * _k21 + _k38 * _k22);
+    let _k110 = l5 * _k40 * (_k22 * _k42 + _k41 * _k21);
+    let _k111 = l5 * _k44 * (_k45 * _k21 + _k22 * _k46);
+    let _k112 = l5 * _k50 * (_k48 * _k21 + _k22 * _k49);
+    let _k113 = l5 * (_k22 * _k53 + _k52 * _k21) * _k54;
+    let _k114 = l5 * _k56 * (_k21 * _k57 + _k22 * _k58);
+    let _k115 = l6 * (_k25 * _k28 + _k29 * _k26) * _k30;
+    let _k116 = l6 * (_k33 * _k26 + _k25 * _k32) * _k34;
+    let _k117 = l6 * _k36 * (_k38 * _k26 + _k25 * _k37);
+    let _k118 = l6 * _k40 * (_k26 * _k42 + _k25 * _k41);
+    let _k119 = l6 * _k44 * (_k26 * _k46 + _k25 * _k45);
+    let _k120 = l6 * _k50 * (_k49 * _k26 + _k25 * _k48);
+    let _k121 = l6 * (_k53 * _k26 + _k25 * _k52) * _k54;
+    let _k122 = l6 * (_k26 * _k58 + _k25 * _k57) * _k56;
+    let _k123 = l7 * (_k33 * _k29 + _k28 * _k32) * _k34;
+    let _k124 = l7 * _k36 * (_k28 * _k37 + _k38 * _k29);
+    let _k125 = l7 * _k40 * (_k28 * _k41 + _k29 * _k42);
+    let _k126 = l7 * _k44 * (_k45 * _k28 + _k29 * _k46);
+    let _k127 = l7 * (_k28 * _k48 + _k29 * _k49) * _k50;
+    let _k128 = l7 * (_k28 * _k52 + _k29 * _k53) * _k54;
+    let _k129 = l7 * (_k29 * _k58 + _k28 * _k57) * _k56;
+    let _k130 = l8 * (_k38 * _k33 + _k37 * _k32) * _k36;
+    let _k131 = l8 * _k40 * (_k33 * _k42 + _k41 * _k32);
+    let _k132 = l8 * _k44 * (_k45 * _k32 + _k33 * _k46);
+    let _k133 = l8 * (_k48 * _k32 + _k33 * _k49) * _k50;
+    let _k134 = l8 * _k54 * (_k52 * _k32 + _k33 * _k53);
+    let _k135 = l8 * _k56 * (_k33 * _k58 + _k32 * _k57);
+    let _k136 = l9 * (_k41 * _k37 + _k38 * _k42) * _k40;
+    let _k137 = l9 * _k44 * (_k38 * _k46 + _k45 * _k37);
+    let _k138 = l9 * _k50 * (_k48 * _k37 + _k38 * _k49);
+    let _k139 = l9 * _k54 * (_k38 * _k53 + _k52 * _k37);
+    let _k140 = l9 * (_k38 * _k58 + _k37 * _k57) * _k56;
+    let _k141 = l10 * (_k45 * _k41 + _k46 * _k42) * _k44;
+    let _k142 = l10 * (_k48 * _k41 + _k49 * _k42) * _k50;
+    let _k143 = l10 * _k54 * (_k53 * _k42 + _k52 * _k41);
+    let _k144 = l10 * _k56 * (_k41 * _k57 + _k58 * _k42);
+    let _k145 = l11 * _k50 * (_k49 * _k46 + _k45 * _k48);
+    let _k146 = l11 * _k54 * (_k45 * _k52 + _k53 * _k46);
+    let _k147 = l11 * (_k58 * _k46 + _k45 * _k57) * _k56;
+    let _k148 = l12 * _k54 * (_k52 * _k48 + _k53 * _k49);
+    let _k149 = l12 * _k56 * (_k48 * _k57 + _k49 * _k58);
+    let _k150 = l13 * _k56 * (_k52 * _k57 + _k53 * _k58);
+    let _k151 = l4 * u4 * u4;
+    let _k152 = _k151 * _k15;
+    let _k153 = u5 * u5;
+    let _k154 = _k20 * _k153;
+    let _k155 = l3 * u3 * u3;
+    let _k156 = _k155 * _k12;
+    let _k157 = u14 * u14 * _k56;
+    let _k158 = u9 * u9;
+    let _k159 = _k36 * _k158;
+    let _k160 = u13 * u13;
+    let _k161 = _k160 * _k54;
+    let _k162 = u7 * u7;
+    let _k163 = _k162 * _k30;
+    let _k164 = l1 * u1 * u1;
+    let _k165 = u11 * u11;
+    let _k166 = _k165 * _k44;
+    let _k167 = u10 * u10;
+    let _k168 = _k40 * _k167;
+    let _k169 = u8 * u8;
+    let _k170 = _k169 * _k34;
+    let _k171 = u2 * l2 * u2;
+    let _k172 = _k5 * _k171;
+    let _k173 = u12 * u12;
+    let _k174 = _k50 * _k173;
+    let _k175 = u6 * u6;
+    let _k176 = _k24 * _k175;
+    let _k177 = -(_k29 * _k0) + _k28 * _k1;
+    let _k178 = _k52 * _k1 - _k53 * _k0;
+    let _k179 = -(_k33 * _k0) + _k32 * _k1;
+    let _k180 = -(_k22 * _k0) + _k21 * _k1;
+    let _k181 = _k1 * _k57 - _k58 * _k0;
+    let _k182 = _k7 * _k1 - _k8 * _k0;
+    let _k183 = _k37 * _k1 - _k38 * _k0;
+    let _k184 = -(_k0 * _k46) + _k45 * _k1;
+    let _k185 = _k48 * _k1 - _k49 * _k0;
+    let _k186 = -(_k26 * _k0) + _k25 * _k1;
+    let _k187 = _k17 * _k1 - _k18 * _k0;
+    let _k188 = _k41 * _k1 - _k0 * _k42;
+    let _k189 = -(_k11 * _k0) + _k10 * _k1;
+    let _k190 = -(_k7 * _k49) + _k8 * _k48;
+    let _k191 = -(_k7 * _k53) + _k8 * _k52;
+    let _k192 = -(_k33 * _k7) + _k8 * _k32;
+    let _k193 = _k8 * _k37 - _k38 * _k7;
+    let _k194 = -(_k7 * _k22) + _k8 * _k21;
+    let _k195 = _k8 * _k17 - _k7 * _k18;
+    let _k196 = -(_k7 * _k42) + _k8 * _k41;
+    let _k197 = _k8 * _k28 - _k29 * _k7;
+    let _k198 = -(_k11 * _k7) + _k8 * _k10;
+    let _k199 = -(_k7 * _k46) + _k8 * _k45;
+    let _k200 = -(_k7 * _k26) + _k8 * _k25;
+    let _k201 = _k8 * _k57 - _k7 * _k58;
+    let _k202 = -(_k10 * _k49) + _k11 * _k48;
+    let _k203 = _k11 * _k17 - _k10 * _k18;
+    let _k204 = _k11 * _k28 - _k29 * _k10;
+    let _k205 = -(_k53 * _k10) + _k11 * _k52;
+    let _k206 = _k11 * _k25 - _k10 * _k26;
+    let _k207 = -(_k10 * _k42) + _k11 * _k41;
+    let _k208 = _k11 * _k57 - _k10 * _k58;
+    let _k209 = _k11 * _k21 - _k22 * _k10;
+    let _k210 = _k11 * _k45 - _k10 * _k46;
+    let _k211 = _k11 * _k32 - _k33 * _k10;
+    let _k212 = _k11 * _k37 - _k38 * _k10;
+    let _k213 = -(_k17 * _k46) + _k45 * _k18;
+    let _k214 = _k25 * _k18 - _k26 * _k17;
+    let _k215 = _k18 * _k37 - _k38 * _k17;
+    let _k216 = -(_k22 * _k17) + _k18 * _k21;
+    let _k217 = -(_k29 * _k17) + _k28 * _k18;
+    let _k218 = _k18 * _k32 - _k33 * _k17;
+    let _k219 = -(_k49 * _k17) + _k48 * _k18;
+    let _k220 = _k18 * _k57 - _k58 * _k17;
+    let _k221 = -(_k17 * _k42) + _k18 * _k41;
+    let _k222 = _k52 * _k18 - _k53 * _k17;
+    let _k223 = -(_k29 * _k21) + _k28 * _k22;
+    let _k224 = -(_k46 * _k21) + _k45 * _k22;
+    let _k225 = _k22 * _k41 - _k21 * _k42;
+    let _k226 = -(_k58 * _k21) + _k22 * _k57;
+    let _k227 = -(_k26 * _k21) + _k25 * _k22;
+    let _k228 = -(_k33 * _k21) + _k22 * _k32;
+    let _k229 = -(_k53 * _k21) + _k52 * _k22;
+    let _k230 = _k22 * _k37 - _k38 * _k21;
+    let _k231 = _k22 * _k48 - _k49 * _k21;
+    let _k232 = l5 * _k153;
+    let _k233 = -(_k38 * _k25) + _k26 * _k37;
+    let _k234 = -(_k25 * _k46) + _k45 * _k26;
+    let _k235 = -(_k25 * _k42) + _k26 * _k41;
+    let _k236 = -(_k25 * _k29) + _k28 * _k26;
+    let _k237 = _k26 * _k32 - _k33 * _k25;
+    let _k238 = _k26 * _k48 - _k25 * _k49;
+    let _k239 = _k26 * _k57 - _k25 * _k58;
+    let _k240 = -(_k25 * _k53) + _k52 * _k26;
+    let _k241 = -(_k28 * _k58) + _k29 * _k57;
+    let _k242 = _k52 * _k29 - _k28 * _k53;
+    let _k243 = -(_k28 * _k49) + _k29 * _k48;
+    let _k244 = -(_k28 * _k42) + _k29 * _k41;
+    let _k245 = _k45 * _k29 - _k28 * _k46;
+    let _k246 = _k29 * _k32 - _k33 * _k28;
+    let _k247 = -(_k38 * _k28) + _k29 * _k37;
+    let _k248 = l6 * _k175;
+    let _k249 = -(_k58 * _k32) + _k33 * _k57;
+    let _k250 = _k33 * _k41 - _k32 * _k42;
+    let _k251 = -(_k46 * _k32) + _k33 * _k45;
+    let _k252 = -(_k49 * _k32) + _k33 * _k48;
+    let _k253 = -(_k53 * _k32) + _k33 * _k52;
+    let _k254 = l7 * _k162;
+    let _k255 = -(_k38 * _k32) + _k33 * _k37;
+    let _k256 = -(_k53 * _k37) + _k38 * _k52;
+    let _k257 = _k38 * _k48 - _k49 * _k37;
+    let _k258 = -(_k37 * _k46) + _k38 * _k45;
+    let _k259 = l8 * _k169;
+    let _k260 = _k38 * _k57 - _k58 * _k37;
+    let _k261 = -(_k37 * _k42) + _k38 * _k41;
+    let _k262 = -(_k41 * _k46) + _k45 * _k42;
+    let _k263 = _k57 * _k42 - _k58 * _k41;
+    let _k264 = l9 * _k158;
+    let _k265 = -(_k53 * _k41) + _k52 * _k42;
+    let _k266 = -(_k49 * _k41) + _k48 * _k42;
+    let _k267 = _k52 * _k46 - _k45 * _k53;
+    let _k268 = _k48 * _k46 - _k45 * _k49;
+    let _k269 = _k46 * _k57 - _k45 * _k58;
+    let _k270 = l10 * _k167;
+    let _k271 = l12 * (_k49 * _k57 - _k48 * _k58);
+    let _k272 = l12 * (-(_k53 * _k48) + _k52 * _k49);
+    let _k273 = l11 * _k165;
+    let _k274 = l13 * (_k53 * _k57 - _k52 * _k58);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k14;
-    t_matrix[0][4] = k19;
-    t_matrix[0][5] = k23;
-    t_matrix[0][6] = k27;
-    t_matrix[0][7] = k31;
-    t_matrix[0][8] = k35;
-    t_matrix[0][9] = k39;
-    t_matrix[0][10] = k43;
-    t_matrix[0][11] = k47;
-    t_matrix[0][12] = k51;
-    t_matrix[0][13] = k55;
-    t_matrix[0][14] = k59;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k3;
-    t_matrix[1][2] = k60;
-    t_matrix[1][3] = k61;
-    t_matrix[1][4] = k62;
-    t_matrix[1][5] = k63;
-    t_matrix[1][6] = k64;
-    t_matrix[1][7] = k65;
-    t_matrix[1][8] = k66;
-    t_matrix[1][9] = k67;
-    t_matrix[1][10] = k68;
-    t_matrix[1][11] = k69;
-    t_matrix[1][12] = k70;
-    t_matrix[1][13] = k71;
-    t_matrix[1][14] = k72;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k60;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k73;
-    t_matrix[2][4] = k74;
-    t_matrix[2][5] = k75;
-    t_matrix[2][6] = k76;
-    t_matrix[2][7] = k77;
-    t_matrix[2][8] = k78;
-    t_matrix[2][9] = k79;
-    t_matrix[2][10] = k80;
-    t_matrix[2][11] = k81;
-    t_matrix[2][12] = k82;
-    t_matrix[2][13] = k83;
-    t_matrix[2][14] = k84;
-    t_matrix[3][0] = k14;
-    t_matrix[3][1] = k61;
-    t_matrix[3][2] = k73;
-    t_matrix[3][3] = l3 * k13;
-    t_matrix[3][4] = k85;
-    t_matrix[3][5] = k86;
-    t_matrix[3][6] = k87;
-    t_matrix[3][7] = k88;
-    t_matrix[3][8] = k89;
-    t_matrix[3][9] = k90;
-    t_matrix[3][10] = k91;
-    t_matrix[3][11] = k92;
-    t_matrix[3][12] = k93;
-    t_matrix[3][13] = k94;
-    t_matrix[3][14] = k95;
-    t_matrix[4][0] = k19;
-    t_matrix[4][1] = k62;
-    t_matrix[4][2] = k74;
-    t_matrix[4][3] = k85;
-    t_matrix[4][4] = l4 * k16;
-    t_matrix[4][5] = k96;
-    t_matrix[4][6] = k97;
-    t_matrix[4][7] = k98;
-    t_matrix[4][8] = k99;
-    t_matrix[4][9] = k100;
-    t_matrix[4][10] = k101;
-    t_matrix[4][11] = k102;
-    t_matrix[4][12] = k103;
-    t_matrix[4][13] = k104;
-    t_matrix[4][14] = k105;
-    t_matrix[5][0] = k23;
-    t_matrix[5][1] = k63;
-    t_matrix[5][2] = k75;
-    t_matrix[5][3] = k86;
-    t_matrix[5][4] = k96;
-    t_matrix[5][5] = l5 * k20;
-    t_matrix[5][6] = k106;
-    t_matrix[5][7] = k107;
-    t_matrix[5][8] = k108;
-    t_matrix[5][9] = k109;
-    t_matrix[5][10] = k110;
-    t_matrix[5][11] = k111;
-    t_matrix[5][12] = k112;
-    t_matrix[5][13] = k113;
-    t_matrix[5][14] = k114;
-    t_matrix[6][0] = k27;
-    t_matrix[6][1] = k64;
-    t_matrix[6][2] = k76;
-    t_matrix[6][3] = k87;
-    t_matrix[6][4] = k97;
-    t_matrix[6][5] = k106;
-    t_matrix[6][6] = l6 * k24;
-    t_matrix[6][7] = k115;
-    t_matrix[6][8] = k116;
-    t_matrix[6][9] = k117;
-    t_matrix[6][10] = k118;
-    t_matrix[6][11] = k119;
-    t_matrix[6][12] = k120;
-    t_matrix[6][13] = k121;
-    t_matrix[6][14] = k122;
-    t_matrix[7][0] = k31;
-    t_matrix[7][1] = k65;
-    t_matrix[7][2] = k77;
-    t_matrix[7][3] = k88;
-    t_matrix[7][4] = k98;
-    t_matrix[7][5] = k107;
-    t_matrix[7][6] = k115;
-    t_matrix[7][7] = l7 * k30;
-    t_matrix[7][8] = k123;
-    t_matrix[7][9] = k124;
-    t_matrix[7][10] = k125;
-    t_matrix[7][11] = k126;
-    t_matrix[7][12] = k127;
-    t_matrix[7][13] = k128;
-    t_matrix[7][14] = k129;
-    t_matrix[8][0] = k35;
-    t_matrix[8][1] = k66;
-    t_matrix[8][2] = k78;
-    t_matrix[8][3] = k89;
-    t_matrix[8][4] = k99;
-    t_matrix[8][5] = k108;
-    t_matrix[8][6] = k116;
-    t_matrix[8][7] = k123;
-    t_matrix[8][8] = l8 * k34;
-    t_matrix[8][9] = k130;
-    t_matrix[8][10] = k131;
-    t_matrix[8][11] = k132;
-    t_matrix[8][12] = k133;
-    t_matrix[8][13] = k134;
-    t_matrix[8][14] = k135;
-    t_matrix[9][0] = k39;
-    t_matrix[9][1] = k67;
-    t_matrix[9][2] = k79;
-    t_matrix[9][3] = k90;
-    t_matrix[9][4] = k100;
-    t_matrix[9][5] = k109;
-    t_matrix[9][6] = k117;
-    t_matrix[9][7] = k124;
-    t_matrix[9][8] = k130;
-    t_matrix[9][9] = l9 * k36;
-    t_matrix[9][10] = k136;
-    t_matrix[9][11] = k137;
-    t_matrix[9][12] = k138;
-    t_matrix[9][13] = k139;
-    t_matrix[9][14] = k140;
-    t_matrix[10][0] = k43;
-    t_matrix[10][1] = k68;
-    t_matrix[10][2] = k80;
-    t_matrix[10][3] = k91;
-    t_matrix[10][4] = k101;
-    t_matrix[10][5] = k110;
-    t_matrix[10][6] = k118;
-    t_matrix[10][7] = k125;
-    t_matrix[10][8] = k131;
-    t_matrix[10][9] = k136;
-    t_matrix[10][10] = l10 * k40;
-    t_matrix[10][11] = k141;
-    t_matrix[10][12] = k142;
-    t_matrix[10][13] = k143;
-    t_matrix[10][14] = k144;
-    t_matrix[11][0] = k47;
-    t_matrix[11][1] = k69;
-    t_matrix[11][2] = k81;
-    t_matrix[11][3] = k92;
-    t_matrix[11][4] = k102;
-    t_matrix[11][5] = k111;
-    t_matrix[11][6] = k119;
-    t_matrix[11][7] = k126;
-    t_matrix[11][8] = k132;
-    t_matrix[11][9] = k137;
-    t_matrix[11][10] = k141;
-    t_matrix[11][11] = l11 * k44;
-    t_matrix[11][12] = k145;
-    t_matrix[11][13] = k146;
-    t_matrix[11][14] = k147;
-    t_matrix[12][0] = k51;
-    t_matrix[12][1] = k70;
-    t_matrix[12][2] = k82;
-    t_matrix[12][3] = k93;
-    t_matrix[12][4] = k103;
-    t_matrix[12][5] = k112;
-    t_matrix[12][6] = k120;
-    t_matrix[12][7] = k127;
-    t_matrix[12][8] = k133;
-    t_matrix[12][9] = k138;
-    t_matrix[12][10] = k142;
-    t_matrix[12][11] = k145;
-    t_matrix[12][12] = l12 * k50;
-    t_matrix[12][13] = k148;
-    t_matrix[12][14] = k149;
-    t_matrix[13][0] = k55;
-    t_matrix[13][1] = k71;
-    t_matrix[13][2] = k83;
-    t_matrix[13][3] = k94;
-    t_matrix[13][4] = k104;
-    t_matrix[13][5] = k113;
-    t_matrix[13][6] = k121;
-    t_matrix[13][7] = k128;
-    t_matrix[13][8] = k134;
-    t_matrix[13][9] = k139;
-    t_matrix[13][10] = k143;
-    t_matrix[13][11] = k146;
-    t_matrix[13][12] = k148;
-    t_matrix[13][13] = l13 * k54;
-    t_matrix[13][14] = k150;
-    t_matrix[14][0] = k59;
-    t_matrix[14][1] = k72;
-    t_matrix[14][2] = k84;
-    t_matrix[14][3] = k95;
-    t_matrix[14][4] = k105;
-    t_matrix[14][5] = k114;
-    t_matrix[14][6] = k122;
-    t_matrix[14][7] = k129;
-    t_matrix[14][8] = k135;
-    t_matrix[14][9] = k140;
-    t_matrix[14][10] = k144;
-    t_matrix[14][11] = k147;
-    t_matrix[14][12] = k149;
-    t_matrix[14][13] = k150;
-    t_matrix[14][14] = l14 * k56;
-    rhs[0] = F + k18 * k152 + k154 * k22 + k11 * k156 + k58 * k157 + k38 * k159
-        + k53 * k161 + k29 * k163 + k2 * k164 * k1 + k166 * k46 + k168 * k42 + k33 * k170
-        + k8 * k172 + k174 * k49 + k176 * k26;
-    rhs[1] = l1 * k177 * k163 + l1 * k178 * k161 + l1 * k170 * k179 + l1 * k154 * k180
-        + l1 * k181 * k157 + l1 * k172 * k182 - g * k3 * k1 + l1 * k183 * k159
-        + l1 * k184 * k166 + l1 * k174 * k185 + l1 * k186 * k176 + l1 * k187 * k152
-        + l1 * k188 * k168 + l1 * k156 * k189;
-    rhs[2] = l2 * k174 * k190 + l2 * k161 * k191 + l2 * k192 * k170 - k6 * k164 * k182
-        + l2 * k159 * k193 + l2 * k154 * k194 + l2 * k195 * k152 + l2 * k196 * k168
-        - g * k8 * k6 + l2 * k197 * k163 + l2 * k156 * k198 + l2 * k166 * k199
-        + l2 * k200 * k176 + l2 * k201 * k157;
-    rhs[3] = l3 * k174 * k202 - k13 * k164 * k189 + l3 * k203 * k152 - g * k11 * k13
-        + l3 * k204 * k163 + l3 * k205 * k161 + l3 * k206 * k176 + l3 * k207 * k168
-        + l3 * k157 * k208 + l3 * k154 * k209 - k13 * k171 * k198 + l3 * k210 * k166
-        + l3 * k170 * k211 + l3 * k212 * k159;
-    rhs[4] = -(g * k16 * k18) - k187 * k16 * k164 + l4 * k213 * k166 + l4 * k176 * k214
-        + l4 * k215 * k159 - k16 * k195 * k171 + l4 * k154 * k216 - k155 * k16 * k203
-        + l4 * k217 * k163 + l4 * k170 * k218 + l4 * k219 * k174 + l4 * k220 * k157
-        + l4 * k221 * k168 + l4 * k222 * k161;
-    rhs[5] = -(g * k22 * k20) - k151 * k216 * k20 + l5 * k223 * k163 + l5 * k224 * k166
-        + l5 * k225 * k168 - k20 * k180 * k164 - k155 * k20 * k209 + l5 * k157 * k226
-        - k20 * k171 * k194 + l5 * k176 * k227 + l5 * k228 * k170 + l5 * k229 * k161
-        + l5 * k230 * k159 + l5 * k174 * k231;
-    rhs[6] = -(k24 * k151 * k214) - k232 * k24 * k227 + l6 * k233 * k159
-        + l6 * k234 * k166 + l6 * k235 * k168 + l6 * k236 * k163 - k24 * k200 * k171
-        + l6 * k170 * k237 + l6 * k174 * k238 + l6 * k239 * k157 - g * k24 * k26
-        - k206 * k24 * k155 + l6 * k240 * k161 - k24 * k186 * k164;
-    rhs[7] = -(k177 * k164 * k30) - k151 * k217 * k30 - k232 * k223 * k30
-        - k197 * k171 * k30 - k204 * k155 * k30 - g * k29 * k30 + l7 * k157 * k241
-        + l7 * k161 * k242 + l7 * k174 * k243 + l7 * k244 * k168 + l7 * k245 * k166
-        + l7 * k246 * k170 + l7 * k247 * k159 - k236 * k248 * k30;
-    rhs[8] = -(k155 * k211 * k34) - k192 * k34 * k171 + l8 * k249 * k157
-        + l8 * k250 * k168 + l8 * k251 * k166 + l8 * k174 * k252 - g * k33 * k34
-        - k151 * k34 * k218 + l8 * k161 * k253 - k246 * k254 * k34 + l8 * k159 * k255
-        - k179 * k164 * k34 - k232 * k228 * k34 - k248 * k34 * k237;
-    rhs[9] = l9 * k256 * k161 + l9 * k174 * k257 + l9 * k258 * k166 - k183 * k36 * k164
-        - k36 * k171 * k193 - k155 * k212 * k36 - k232 * k230 * k36 - k151 * k36 * k215
-        - k259 * k36 * k255 - k248 * k36 * k233 + l9 * k260 * k157 - g * k38 * k36
-        + l9 * k261 * k168 - k254 * k247 * k36;
-    rhs[10] = -(g * k40 * k42) - k40 * k207 * k155 - k40 * k259 * k250
-        + l10 * k262 * k166 + l10 * k157 * k263 - k40 * k261 * k264 - k40 * k254 * k244
-        - k40 * k188 * k164 - k40 * k235 * k248 - k40 * k151 * k221 + l10 * k161 * k265
-        - k40 * k196 * k171 + l10 * k174 * k266 - k40 * k232 * k225;
-    rhs[11] = -(k213 * k44 * k151) + l11 * k161 * k267 - k44 * k259 * k251
-        - k232 * k44 * k224 + l11 * k174 * k268 - k44 * k184 * k164 + l11 * k269 * k157
-        - k44 * k262 * k270 - k44 * k234 * k248 - k44 * k155 * k210 - g * k44 * k46
-        - k245 * k44 * k254 - k44 * k199 * k171 - k44 * k258 * k264;
-    rhs[12] = -(k50 * k266 * k270) - k254 * k243 * k50 - k50 * k164 * k185
-        - g * k49 * k50 + k157 * k271 - k232 * k231 * k50 - k190 * k50 * k171
-        + k161 * k272 - k155 * k202 * k50 - k248 * k238 * k50 - k259 * k252 * k50
-        - k50 * k264 * k257 - k219 * k151 * k50 - k50 * k268 * k273;
-    rhs[13] = -(k254 * k54 * k242) - k229 * k232 * k54 - k54 * k265 * k270
-        - g * k53 * k54 - k205 * k155 * k54 - k54 * k173 * k272 - k256 * k54 * k264
-        - k178 * k54 * k164 - k151 * k222 * k54 - k240 * k248 * k54 + k274 * k157
-        - k259 * k54 * k253 - k54 * k191 * k171 - k54 * k267 * k273;
-    rhs[14] = -(k160 * k56 * k274) - k56 * k254 * k241 - k56 * k263 * k270
-        - k239 * k56 * k248 - k155 * k56 * k208 - k181 * k56 * k164 - k56 * k260 * k264
-        - k269 * k56 * k273 - k232 * k56 * k226 - k220 * k151 * k56 - g * k56 * k58
-        - k56 * k271 * k173 - k259 * k56 * k249 - k56 * k201 * k171;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k14;
+    t_matrix[0][4] = _k19;
+    t_matrix[0][5] = _k23;
+    t_matrix[0][6] = _k27;
+    t_matrix[0][7] = _k31;
+    t_matrix[0][8] = _k35;
+    t_matrix[0][9] = _k39;
+    t_matrix[0][10] = _k43;
+    t_matrix[0][11] = _k47;
+    t_matrix[0][12] = _k51;
+    t_matrix[0][13] = _k55;
+    t_matrix[0][14] = _k59;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k3;
+    t_matrix[1][2] = _k60;
+    t_matrix[1][3] = _k61;
+    t_matrix[1][4] = _k62;
+    t_matrix[1][5] = _k63;
+    t_matrix[1][6] = _k64;
+    t_matrix[1][7] = _k65;
+    t_matrix[1][8] = _k66;
+    t_matrix[1][9] = _k67;
+    t_matrix[1][10] = _k68;
+    t_matrix[1][11] = _k69;
+    t_matrix[1][12] = _k70;
+    t_matrix[1][13] = _k71;
+    t_matrix[1][14] = _k72;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k60;
+    t_matrix[2][2] = l2 * _k6;
+    t_matrix[2][3] = _k73;
+    t_matrix[2][4] = _k74;
+    t_matrix[2][5] = _k75;
+    t_matrix[2][6] = _k76;
+    t_matrix[2][7] = _k77;
+    t_matrix[2][8] = _k78;
+    t_matrix[2][9] = _k79;
+    t_matrix[2][10] = _k80;
+    t_matrix[2][11] = _k81;
+    t_matrix[2][12] = _k82;
+    t_matrix[2][13] = _k83;
+    t_matrix[2][14] = _k84;
+    t_matrix[3][0] = _k14;
+    t_matrix[3][1] = _k61;
+    t_matrix[3][2] = _k73;
+    t_matrix[3][3] = l3 * _k13;
+    t_matrix[3][4] = _k85;
+    t_matrix[3][5] = _k86;
+    t_matrix[3][6] = _k87;
+    t_matrix[3][7] = _k88;
+    t_matrix[3][8] = _k89;
+    t_matrix[3][9] = _k90;
+    t_matrix[3][10] = _k91;
+    t_matrix[3][11] = _k92;
+    t_matrix[3][12] = _k93;
+    t_matrix[3][13] = _k94;
+    t_matrix[3][14] = _k95;
+    t_matrix[4][0] = _k19;
+    t_matrix[4][1] = _k62;
+    t_matrix[4][2] = _k74;
+    t_matrix[4][3] = _k85;
+    t_matrix[4][4] = l4 * _k16;
+    t_matrix[4][5] = _k96;
+    t_matrix[4][6] = _k97;
+    t_matrix[4][7] = _k98;
+    t_matrix[4][8] = _k99;
+    t_matrix[4][9] = _k100;
+    t_matrix[4][10] = _k101;
+    t_matrix[4][11] = _k102;
+    t_matrix[4][12] = _k103;
+    t_matrix[4][13] = _k104;
+    t_matrix[4][14] = _k105;
+    t_matrix[5][0] = _k23;
+    t_matrix[5][1] = _k63;
+    t_matrix[5][2] = _k75;
+    t_matrix[5][3] = _k86;
+    t_matrix[5][4] = _k96;
+    t_matrix[5][5] = l5 * _k20;
+    t_matrix[5][6] = _k106;
+    t_matrix[5][7] = _k107;
+    t_matrix[5][8] = _k108;
+    t_matrix[5][9] = _k109;
+    t_matrix[5][10] = _k110;
+    t_matrix[5][11] = _k111;
+    t_matrix[5][12] = _k112;
+    t_matrix[5][13] = _k113;
+    t_matrix[5][14] = _k114;
+    t_matrix[6][0] = _k27;
+    t_matrix[6][1] = _k64;
+    t_matrix[6][2] = _k76;
+    t_matrix[6][3] = _k87;
+    t_matrix[6][4] = _k97;
+    t_matrix[6][5] = _k106;
+    t_matrix[6][6] = l6 * _k24;
+    t_matrix[6][7] = _k115;
+    t_matrix[6][8] = _k116;
+    t_matrix[6][9] = _k117;
+    t_matrix[6][10] = _k118;
+    t_matrix[6][11] = _k119;
+    t_matrix[6][12] = _k120;
+    t_matrix[6][13] = _k121;
+    t_matrix[6][14] = _k122;
+    t_matrix[7][0] = _k31;
+    t_matrix[7][1] = _k65;
+    t_matrix[7][2] = _k77;
+    t_matrix[7][3] = _k88;
+    t_matrix[7][4] = _k98;
+    t_matrix[7][5] = _k107;
+    t_matrix[7][6] = _k115;
+    t_matrix[7][7] = l7 * _k30;
+    t_matrix[7][8] = _k123;
+    t_matrix[7][9] = _k124;
+    t_matrix[7][10] = _k125;
+    t_matrix[7][11] = _k126;
+    t_matrix[7][12] = _k127;
+    t_matrix[7][13] = _k128;
+    t_matrix[7][14] = _k129;
+    t_matrix[8][0] = _k35;
+    t_matrix[8][1] = _k66;
+    t_matrix[8][2] = _k78;
+    t_matrix[8][3] = _k89;
+    t_matrix[8][4] = _k99;
+    t_matrix[8][5] = _k108;
+    t_matrix[8][6] = _k116;
+    t_matrix[8][7] = _k123;
+    t_matrix[8][8] = l8 * _k34;
+    t_matrix[8][9] = _k130;
+    t_matrix[8][10] = _k131;
+    t_matrix[8][11] = _k132;
+    t_matrix[8][12] = _k133;
+    t_matrix[8][13] = _k134;
+    t_matrix[8][14] = _k135;
+    t_matrix[9][0] = _k39;
+    t_matrix[9][1] = _k67;
+    t_matrix[9][2] = _k79;
+    t_matrix[9][3] = _k90;
+    t_matrix[9][4] = _k100;
+    t_matrix[9][5] = _k109;
+    t_matrix[9][6] = _k117;
+    t_matrix[9][7] = _k124;
+    t_matrix[9][8] = _k130;
+    t_matrix[9][9] = l9 * _k36;
+    t_matrix[9][10] = _k136;
+    t_matrix[9][11] = _k137;
+    t_matrix[9][12] = _k138;
+    t_matrix[9][13] = _k139;
+    t_matrix[9][14] = _k140;
+    t_matrix[10][0] = _k43;
+    t_matrix[10][1] = _k68;
+    t_matrix[10][2] = _k80;
+    t_matrix[10][3] = _k91;
+    t_matrix[10][4] = _k101;
+    t_matrix[10][5] = _k110;
+    t_matrix[10][6] = _k118;
+    t_matrix[10][7] = _k125;
+    t_matrix[10][8] = _k131;
+    t_matrix[10][9] = _k136;
+    t_matrix[10][10] = l10 * _k40;
+    t_matrix[10][11] = _k141;
+    t_matrix[10][12] = _k142;
+    t_matrix[10][13] = _k143;
+    t_matrix[10][14] = _k144;
+    t_matrix[11][0] = _k47;
+    t_matrix[11][1] = _k69;
+    t_matrix[11][2] = _k81;
+    t_matrix[11][3] = _k92;
+    t_matrix[11][4] = _k102;
+    t_matrix[11][5] = _k111;
+    t_matrix[11][6] = _k119;
+    t_matrix[11][7] = _k126;
+    t_matrix[11][8] = _k132;
+    t_matrix[11][9] = _k137;
+    t_matrix[11][10] = _k141;
+    t_matrix[11][11] = l11 * _k44;
+    t_matrix[11][12] = _k145;
+    t_matrix[11][13] = _k146;
+    t_matrix[11][14] = _k147;
+    t_matrix[12][0] = _k51;
+    t_matrix[12][1] = _k70;
+    t_matrix[12][2] = _k82;
+    t_matrix[12][3] = _k93;
+    t_matrix[12][4] = _k103;
+    t_matrix[12][5] = _k112;
+    t_matrix[12][6] = _k120;
+    t_matrix[12][7] = _k127;
+    t_matrix[12][8] = _k133;
+    t_matrix[12][9] = _k138;
+    t_matrix[12][10] = _k142;
+    t_matrix[12][11] = _k145;
+    t_matrix[12][12] = l12 * _k50;
+    t_matrix[12][13] = _k148;
+    t_matrix[12][14] = _k149;
+    t_matrix[13][0] = _k55;
+    t_matrix[13][1] = _k71;
+    t_matrix[13][2] = _k83;
+    t_matrix[13][3] = _k94;
+    t_matrix[13][4] = _k104;
+    t_matrix[13][5] = _k113;
+    t_matrix[13][6] = _k121;
+    t_matrix[13][7] = _k128;
+    t_matrix[13][8] = _k134;
+    t_matrix[13][9] = _k139;
+    t_matrix[13][10] = _k143;
+    t_matrix[13][11] = _k146;
+    t_matrix[13][12] = _k148;
+    t_matrix[13][13] = l13 * _k54;
+    t_matrix[13][14] = _k150;
+    t_matrix[14][0] = _k59;
+    t_matrix[14][1] = _k72;
+    t_matrix[14][2] = _k84;
+    t_matrix[14][3] = _k95;
+    t_matrix[14][4] = _k105;
+    t_matrix[14][5] = _k114;
+    t_matrix[14][6] = _k122;
+    t_matrix[14][7] = _k129;
+    t_matrix[14][8] = _k135;
+    t_matrix[14][9] = _k140;
+    t_matrix[14][10] = _k144;
+    t_matrix[14][11] = _k147;
+    t_matrix[14][12] = _k149;
+    t_matrix[14][13] = _k150;
+    t_matrix[14][14] = l14 * _k56;
+    rhs[0] = F + _k18 * _k152 + _k154 * _k22 + _k11 * _k156 + _k58 * _k157 + _k38 * _k159
+        + _k53 * _k161 + _k29 * _k163 + _k2 * _k164 * _k1 + _k166 * _k46 + _k168 * _k42
+        + _k33 * _k170 + _k8 * _k172 + _k174 * _k49 + _k176 * _k26;
+    rhs[1] = l1 * _k177 * _k163 + l1 * _k178 * _k161 + l1 * _k170 * _k179
+        + l1 * _k154 * _k180 + l1 * _k181 * _k157 + l1 * _k172 * _k182 - g * _k3 * _k1
+        + l1 * _k183 * _k159 + l1 * _k184 * _k166 + l1 * _k174 * _k185
+        + l1 * _k186 * _k176 + l1 * _k187 * _k152 + l1 * _k188 * _k168
+        + l1 * _k156 * _k189;
+    rhs[2] = l2 * _k174 * _k190 + l2 * _k161 * _k191 + l2 * _k192 * _k170
+        - _k6 * _k164 * _k182 + l2 * _k159 * _k193 + l2 * _k154 * _k194
+        + l2 * _k195 * _k152 + l2 * _k196 * _k168 - g * _k8 * _k6 + l2 * _k197 * _k163
+        + l2 * _k156 * _k198 + l2 * _k166 * _k199 + l2 * _k200 * _k176
+        + l2 * _k201 * _k157;
+    rhs[3] = l3 * _k174 * _k202 - _k13 * _k164 * _k189 + l3 * _k203 * _k152
+        - g * _k11 * _k13 + l3 * _k204 * _k163 + l3 * _k205 * _k161 + l3 * _k206 * _k176
+        + l3 * _k207 * _k168 + l3 * _k157 * _k208 + l3 * _k154 * _k209
+        - _k13 * _k171 * _k198 + l3 * _k210 * _k166 + l3 * _k170 * _k211
+        + l3 * _k212 * _k159;
+    rhs[4] = -(g * _k16 * _k18) - _k187 * _k16 * _k164 + l4 * _k213 * _k166
+        + l4 * _k176 * _k214 + l4 * _k215 * _k159 - _k16 * _k195 * _k171
+        + l4 * _k154 * _k216 - _k155 * _k16 * _k203 + l4 * _k217 * _k163
+        + l4 * _k170 * _k218 + l4 * _k219 * _k174 + l4 * _k220 * _k157
+        + l4 * _k221 * _k168 + l4 * _k222 * _k161;
+    rhs[5] = -(g * _k22 * _k20) - _k151 * _k216 * _k20 + l5 * _k223 * _k163
+        + l5 * _k224 * _k166 + l5 * _k225 * _k168 - _k20 * _k180 * _k164
+        - _k155 * _k20 * _k209 + l5 * _k157 * _k226 - _k20 * _k171 * _k194
+        + l5 * _k176 * _k227 + l5 * _k228 * _k170 + l5 * _k229 * _k161
+        + l5 * _k230 * _k159 + l5 * _k174 * _k231;
+    rhs[6] = -(_k24 * _k151 * _k214) - _k232 * _k24 * _k227 + l6 * _k233 * _k159
+        + l6 * _k234 * _k166 + l6 * _k235 * _k168 + l6 * _k236 * _k163
+        - _k24 * _k200 * _k171 + l6 * _k170 * _k237 + l6 * _k174 * _k238
+        + l6 * _k239 * _k157 - g * _k24 * _k26 - _k206 * _k24 * _k155
+        + l6 * _k240 * _k161 - _k24 * _k186 * _k164;
+    rhs[7] = -(_k177 * _k164 * _k30) - _k151 * _k217 * _k30 - _k232 * _k223 * _k30
+        - _k197 * _k171 * _k30 - _k204 * _k155 * _k30 - g * _k29 * _k30
+        + l7 * _k157 * _k241 + l7 * _k161 * _k242 + l7 * _k174 * _k243
+        + l7 * _k244 * _k168 + l7 * _k245 * _k166 + l7 * _k246 * _k170
+        + l7 * _k247 * _k159 - _k236 * _k248 * _k30;
+    rhs[8] = -(_k155 * _k211 * _k34) - _k192 * _k34 * _k171 + l8 * _k249 * _k157
+        + l8 * _k250 * _k168 + l8 * _k251 * _k166 + l8 * _k174 * _k252 - g * _k33 * _k34
+        - _k151 * _k34 * _k218 + l8 * _k161 * _k253 - _k246 * _k254 * _k34
+        + l8 * _k159 * _k255 - _k179 * _k164 * _k34 - _k232 * _k228 * _k34
+        - _k248 * _k34 * _k237;
+    rhs[9] = l9 * _k256 * _k161 + l9 * _k174 * _k257 + l9 * _k258 * _k166
+        - _k183 * _k36 * _k164 - _k36 * _k171 * _k193 - _k155 * _k212 * _k36
+        - _k232 * _k230 * _k36 - _k151 * _k36 * _k215 - _k259 * _k36 * _k255
+        - _k248 * _k36 * _k233 + l9 * _k260 * _k157 - g * _k38 * _k36
+        + l9 * _k261 * _k168 - _k254 * _k247 * _k36;
+    rhs[10] = -(g * _k40 * _k42) - _k40 * _k207 * _k155 - _k40 * _k259 * _k250
+        + l10 * _k262 * _k166 + l10 * _k157 * _k263 - _k40 * _k261 * _k264
+        - _k40 * _k254 * _k244 - _k40 * _k188 * _k164 - _k40 * _k235 * _k248
+        - _k40 * _k151 * _k221 + l10 * _k161 * _k265 - _k40 * _k196 * _k171
+        + l10 * _k174 * _k266 - _k40 * _k232 * _k225;
+    rhs[11] = -(_k213 * _k44 * _k151) + l11 * _k161 * _k267 - _k44 * _k259 * _k251
+        - _k232 * _k44 * _k224 + l11 * _k174 * _k268 - _k44 * _k184 * _k164
+        + l11 * _k269 * _k157 - _k44 * _k262 * _k270 - _k44 * _k234 * _k248
+        - _k44 * _k155 * _k210 - g * _k44 * _k46 - _k245 * _k44 * _k254
+        - _k44 * _k199 * _k171 - _k44 * _k258 * _k264;
+    rhs[12] = -(_k50 * _k266 * _k270) - _k254 * _k243 * _k50 - _k50 * _k164 * _k185
+        - g * _k49 * _k50 + _k157 * _k271 - _k232 * _k231 * _k50 - _k190 * _k50 * _k171
+        + _k161 * _k272 - _k155 * _k202 * _k50 - _k248 * _k238 * _k50
+        - _k259 * _k252 * _k50 - _k50 * _k264 * _k257 - _k219 * _k151 * _k50
+        - _k50 * _k268 * _k273;
+    rhs[13] = -(_k254 * _k54 * _k242) - _k229 * _k232 * _k54 - _k54 * _k265 * _k270
+        - g * _k53 * _k54 - _k205 * _k155 * _k54 - _k54 * _k173 * _k272
+        - _k256 * _k54 * _k264 - _k178 * _k54 * _k164 - _k151 * _k222 * _k54
+        - _k240 * _k248 * _k54 + _k274 * _k157 - _k259 * _k54 * _k253
+        - _k54 * _k191 * _k171 - _k54 * _k267 * _k273;
+    rhs[14] = -(_k160 * _k56 * _k274) - _k56 * _k254 * _k241 - _k56 * _k263 * _k270
+        - _k239 * _k56 * _k248 - _k155 * _k56 * _k208 - _k181 * _k56 * _k164
+        - _k56 * _k260 * _k264 - _k269 * _k56 * _k273 - _k232 * _k56 * _k226
+        - _k220 * _k151 * _k56 - g * _k56 * _k58 - _k56 * _k271 * _k173
+        - _k259 * _k56 * _k249 - _k56 * _k201 * _k171;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -819,6 +860,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -827,16 +869,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -895,137 +939,33 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 30] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25, 26, 27, 28, 29,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 3310;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -1072,26 +1012,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -1161,68 +1101,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

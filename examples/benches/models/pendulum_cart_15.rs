@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 1475 adds, 2358 muls, 16 divs, 15 sincos (3864 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_15";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 16;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 16;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 16;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 32;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -53,6 +58,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -73,6 +79,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -109,10 +116,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -145,7 +169,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -154,6 +179,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -170,23 +196,23 @@ pub fn q_dot(
     let u13 = u[13];
     let u14 = u[14];
     let u15 = u[15];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    out[11] = u11;
-    out[12] = u12;
-    out[13] = u13;
-    out[14] = u14;
-    out[15] = u15;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    _out[11] = u11;
+    _out[12] = u12;
+    _out[13] = u13;
+    _out[14] = u14;
+    _out[15] = u15;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -197,7 +223,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -270,623 +297,638 @@ pub fn linear_system(
     let l15 = p[30];
     let g = p[31];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15;
-    let k3 = l1 * k2;
-    let k4 = -(k0 * k3);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k8 = l2 * k7;
-    let k9 = -(k5 * k8);
-    let (k10, k11) = ::libm::sincos(q3);
-    let k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k13 = l3 * k12;
-    let k14 = -(k10 * k13);
-    let k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
-    let k16 = l4 * k15;
-    let (k17, k18) = ::libm::sincos(q4);
-    let k19 = -(k16 * k17);
-    let k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let (k21, k22) = ::libm::sincos(q5);
-    let k23 = -(k20 * k21);
-    let (k24, k25) = ::libm::sincos(q6);
-    let k26 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let k27 = -(k24 * k26);
-    let (k28, k29) = ::libm::sincos(q7);
-    let k30 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let k31 = -(k28 * k30);
-    let k32 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let (k33, k34) = ::libm::sincos(q8);
-    let k35 = -(k32 * k33);
-    let (k36, k37) = ::libm::sincos(q9);
-    let k38 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15);
-    let k39 = -(k36 * k38);
-    let (k40, k41) = ::libm::sincos(q10);
-    let k42 = l10 * (m10 + m11 + m12 + m13 + m14 + m15);
-    let k43 = -(k40 * k42);
-    let (k44, k45) = ::libm::sincos(q11);
-    let k46 = l11 * (m11 + m12 + m13 + m14 + m15);
-    let k47 = -(k44 * k46);
-    let (k48, k49) = ::libm::sincos(q12);
-    let k50 = l12 * (m12 + m13 + m14 + m15);
-    let k51 = -(k48 * k50);
-    let (k52, k53) = ::libm::sincos(q13);
-    let k54 = l13 * (m13 + m14 + m15);
-    let k55 = -(k52 * k54);
-    let k56 = l14 * (m14 + m15);
-    let (k57, k58) = ::libm::sincos(q14);
-    let k59 = -(k56 * k57);
-    let (k60, k61) = ::libm::sincos(q15);
-    let k62 = m15 * l15;
-    let k63 = -(k60 * k62);
-    let k64 = l1 * (k6 * k1 + k5 * k0) * k8;
-    let k65 = l1 * (k10 * k0 + k11 * k1) * k13;
-    let k66 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k67 = l1 * k20 * (k22 * k1 + k0 * k21);
-    let k68 = l1 * (k24 * k0 + k25 * k1) * k26;
-    let k69 = l1 * (k28 * k0 + k29 * k1) * k30;
-    let k70 = l1 * k32 * (k0 * k33 + k34 * k1);
-    let k71 = l1 * (k0 * k36 + k37 * k1) * k38;
-    let k72 = l1 * (k1 * k41 + k40 * k0) * k42;
-    let k73 = l1 * (k44 * k0 + k45 * k1) * k46;
-    let k74 = l1 * k50 * (k49 * k1 + k48 * k0);
-    let k75 = l1 * k54 * (k53 * k1 + k52 * k0);
-    let k76 = l1 * k56 * (k58 * k1 + k0 * k57);
-    let k77 = l1 * (k60 * k0 + k61 * k1) * k62;
-    let k78 = l2 * (k11 * k6 + k5 * k10) * k13;
-    let k79 = l2 * k16 * (k5 * k17 + k6 * k18);
-    let k80 = l2 * (k6 * k22 + k5 * k21) * k20;
-    let k81 = l2 * (k6 * k25 + k24 * k5) * k26;
-    let k82 = l2 * (k6 * k29 + k28 * k5) * k30;
-    let k83 = l2 * k32 * (k5 * k33 + k6 * k34);
-    let k84 = l2 * (k37 * k6 + k5 * k36) * k38;
-    let k85 = l2 * (k6 * k41 + k5 * k40) * k42;
-    let k86 = l2 * (k44 * k5 + k6 * k45) * k46;
-    let k87 = l2 * k50 * (k5 * k48 + k6 * k49);
-    let k88 = l2 * (k52 * k5 + k6 * k53) * k54;
-    let k89 = l2 * k56 * (k5 * k57 + k6 * k58);
-    let k90 = l2 * k62 * (k6 * k61 + k5 * k60);
-    let k91 = l3 * k16 * (k11 * k18 + k10 * k17);
-    let k92 = l3 * k20 * (k10 * k21 + k11 * k22);
-    let k93 = l3 * k26 * (k24 * k10 + k11 * k25);
-    let k94 = l3 * (k28 * k10 + k11 * k29) * k30;
-    let k95 = l3 * k32 * (k10 * k33 + k11 * k34);
-    let k96 = l3 * k38 * (k10 * k36 + k37 * k11);
-    let k97 = l3 * (k10 * k40 + k11 * k41) * k42;
-    let k98 = l3 * k46 * (k44 * k10 + k11 * k45);
-    let k99 = l3 * k50 * (k10 * k48 + k11 * k49);
-    let k100 = l3 * k54 * (k52 * k10 + k11 * k53);
-    let k101 = l3 * k56 * (k10 * k57 + k11 * k58);
-    let k102 = l3 * (k11 * k61 + k10 * k60) * k62;
-    let k103 = l4 * (k22 * k18 + k17 * k21) * k20;
-    let k104 = l4 * k26 * (k24 * k17 + k25 * k18);
-    let k105 = l4 * (k29 * k18 + k28 * k17) * k30;
-    let k106 = l4 * (k34 * k18 + k17 * k33) * k32;
-    let k107 = l4 * (k36 * k17 + k37 * k18) * k38;
-    let k108 = l4 * k42 * (k40 * k17 + k18 * k41);
-    let k109 = l4 * (k44 * k17 + k18 * k45) * k46;
-    let k110 = l4 * (k49 * k18 + k48 * k17) * k50;
-    let k111 = l4 * (k52 * k17 + k53 * k18) * k54;
-    let k112 = l4 * k56 * (k18 * k58 + k17 * k57);
-    let k113 = l4 * (k60 * k17 + k18 * k61) * k62;
-    let k114 = l5 * k26 * (k24 * k21 + k22 * k25);
-    let k115 = l5 * k30 * (k29 * k22 + k28 * k21);
-    let k116 = l5 * k32 * (k34 * k22 + k21 * k33);
-    let k117 = l5 * (k36 * k21 + k37 * k22) * k38;
-    let k118 = l5 * k42 * (k22 * k41 + k40 * k21);
-    let k119 = l5 * k46 * (k44 * k21 + k22 * k45);
-    let k120 = l5 * k50 * (k48 * k21 + k22 * k49);
-    let k121 = l5 * (k22 * k53 + k52 * k21) * k54;
-    let k122 = l5 * k56 * (k21 * k57 + k22 * k58);
-    let k123 = l5 * k62 * (k60 * k21 + k22 * k61);
-    let k124 = l6 * (k24 * k28 + k29 * k25) * k30;
-    let k125 = l6 * (k34 * k25 + k24 * k33) * k32;
-    let k126 = l6 * k38 * (k37 * k25 + k24 * k36);
-    let k127 = l6 * k42 * (k25 * k41 + k24 * k40);
-    let k128 = l6 * k46 * (k25 * k45 + k24 * k44);
-    let k129 = l6 * k50 * (k49 * k25 + k24 * k48);
-    let k130 = l6 * (k53 * k25 + k24 * k52) * k54;
-    let k131 = l6 * k56 * (k25 * k58 + k24 * k57);
-    let k132 = l6 * k62 * (k24 * k60 + k25 * k61);
-    let k133 = l7 * k32 * (k34 * k29 + k28 * k33);
-    let k134 = l7 * k38 * (k28 * k36 + k37 * k29);
-    let k135 = l7 * (k28 * k40 + k29 * k41) * k42;
-    let k136 = l7 * (k44 * k28 + k29 * k45) * k46;
-    let k137 = l7 * (k28 * k48 + k29 * k49) * k50;
-    let k138 = l7 * (k28 * k52 + k29 * k53) * k54;
-    let k139 = l7 * k56 * (k29 * k58 + k28 * k57);
-    let k140 = l7 * (k29 * k61 + k28 * k60) * k62;
-    let k141 = l8 * (k37 * k34 + k36 * k33) * k38;
-    let k142 = l8 * k42 * (k34 * k41 + k40 * k33);
-    let k143 = l8 * k46 * (k44 * k33 + k34 * k45);
-    let k144 = l8 * (k48 * k33 + k34 * k49) * k50;
-    let k145 = l8 * k54 * (k52 * k33 + k34 * k53);
-    let k146 = l8 * k56 * (k34 * k58 + k33 * k57);
-    let k147 = l8 * k62 * (k34 * k61 + k60 * k33);
-    let k148 = l9 * (k40 * k36 + k37 * k41) * k42;
-    let k149 = l9 * k46 * (k37 * k45 + k44 * k36);
-    let k150 = l9 * k50 * (k48 * k36 + k37 * k49);
-    let k151 = l9 * k54 * (k37 * k53 + k52 * k36);
-    let k152 = l9 * k56 * (k37 * k58 + k36 * k57);
-    let k153 = l9 * (k37 * k61 + k60 * k36) * k62;
-    let k154 = l10 * (k44 * k40 + k45 * k41) * k46;
-    let k155 = l10 * (k48 * k40 + k49 * k41) * k50;
-    let k156 = l10 * k54 * (k53 * k41 + k52 * k40);
-    let k157 = l10 * k56 * (k40 * k57 + k58 * k41);
-    let k158 = l10 * k62 * (k61 * k41 + k60 * k40);
-    let k159 = l11 * k50 * (k49 * k45 + k44 * k48);
-    let k160 = l11 * k54 * (k44 * k52 + k53 * k45);
-    let k161 = l11 * k56 * (k58 * k45 + k44 * k57);
-    let k162 = l11 * k62 * (k45 * k61 + k44 * k60);
-    let k163 = l12 * k54 * (k52 * k48 + k53 * k49);
-    let k164 = l12 * k56 * (k48 * k57 + k49 * k58);
-    let k165 = l12 * (k49 * k61 + k48 * k60) * k62;
-    let k166 = l13 * k56 * (k52 * k57 + k53 * k58);
-    let k167 = l13 * k62 * (k52 * k60 + k53 * k61);
-    let k168 = l14 * k62;
-    let k169 = (k60 * k57 + k58 * k61) * k168;
-    let k170 = u11 * u11;
-    let k171 = k170 * k46;
-    let k172 = l3 * u3 * u3;
-    let k173 = k172 * k12;
-    let k174 = u10 * u10;
-    let k175 = k174 * k42;
-    let k176 = l4 * u4 * u4;
-    let k177 = k15 * k176;
-    let k178 = u7 * u7;
-    let k179 = k178 * k30;
-    let k180 = u2 * l2 * u2;
-    let k181 = k7 * k180;
-    let k182 = u5 * u5;
-    let k183 = k20 * k182;
-    let k184 = u15 * u15 * k62;
-    let k185 = u8 * u8;
-    let k186 = k32 * k185;
-    let k187 = u13 * u13;
-    let k188 = k187 * k54;
-    let k189 = u6 * u6;
-    let k190 = k26 * k189;
-    let k191 = l1 * u1 * u1;
-    let k192 = u14 * u14;
-    let k193 = k56 * k192;
-    let k194 = u12 * u12;
-    let k195 = k50 * k194;
-    let k196 = u9 * u9;
-    let k197 = k196 * k38;
-    let k198 = k40 * k1 - k0 * k41;
-    let k199 = k36 * k1 - k37 * k0;
-    let k200 = k48 * k1 - k49 * k0;
-    let k201 = k5 * k1 - k6 * k0;
-    let k202 = -(k11 * k0) + k10 * k1;
-    let k203 = -(k0 * k61) + k60 * k1;
-    let k204 = -(k29 * k0) + k28 * k1;
-    let k205 = -(k34 * k0) + k33 * k1;
-    let k206 = k17 * k1 - k18 * k0;
-    let k207 = k52 * k1 - k53 * k0;
-    let k208 = -(k22 * k0) + k21 * k1;
-    let k209 = -(k0 * k45) + k44 * k1;
-    let k210 = k1 * k57 - k58 * k0;
-    let k211 = -(k25 * k0) + k24 * k1;
-    let k212 = k6 * k60 - k5 * k61;
-    let k213 = -(k5 * k41) + k6 * k40;
-    let k214 = k6 * k36 - k37 * k5;
-    let k215 = -(k5 * k49) + k6 * k48;
-    let k216 = -(k5 * k25) + k6 * k24;
-    let k217 = -(k5 * k45) + k6 * k44;
-    let k218 = k6 * k28 - k29 * k5;
-    let k219 = k6 * k57 - k5 * k58;
-    let k220 = -(k34 * k5) + k6 * k33;
-    let k221 = -(k5 * k53) + k6 * k52;
-    let k222 = k6 * k17 - k5 * k18;
-    let k223 = -(k5 * k22) + k6 * k21;
-    let k224 = -(k11 * k5) + k6 * k10;
-    let k225 = k11 * k36 - k37 * k10;
-    let k226 = k11 * k33 - k34 * k10;
-    let k227 = -(k10 * k49) + k11 * k48;
-    let k228 = k11 * k57 - k10 * k58;
-    let k229 = k11 * k44 - k10 * k45;
-    let k230 = k11 * k17 - k10 * k18;
-    let k231 = k11 * k24 - k10 * k25;
-    let k232 = -(k10 * k61) + k11 * k60;
-    let k233 = -(k10 * k41) + k11 * k40;
-    let k234 = k11 * k28 - k29 * k10;
-    let k235 = -(k53 * k10) + k11 * k52;
-    let k236 = k11 * k21 - k22 * k10;
-    let k237 = k52 * k18 - k53 * k17;
-    let k238 = k60 * k18 - k17 * k61;
-    let k239 = k18 * k36 - k37 * k17;
-    let k240 = -(k22 * k17) + k18 * k21;
-    let k241 = k24 * k18 - k25 * k17;
-    let k242 = k18 * k33 - k34 * k17;
-    let k243 = k18 * k57 - k58 * k17;
-    let k244 = -(k29 * k17) + k28 * k18;
-    let k245 = -(k17 * k41) + k18 * k40;
-    let k246 = -(k49 * k17) + k48 * k18;
-    let k247 = -(k17 * k45) + k44 * k18;
-    let k248 = -(k29 * k21) + k28 * k22;
-    let k249 = -(k25 * k21) + k24 * k22;
-    let k250 = k22 * k48 - k49 * k21;
-    let k251 = -(k53 * k21) + k52 * k22;
-    let k252 = k22 * k60 - k61 * k21;
-    let k253 = k22 * k36 - k37 * k21;
-    let k254 = -(k34 * k21) + k22 * k33;
-    let k255 = k22 * k40 - k21 * k41;
-    let k256 = -(k58 * k21) + k22 * k57;
-    let k257 = -(k45 * k21) + k44 * k22;
-    let k258 = -(k24 * k45) + k44 * k25;
-    let k259 = l5 * k182;
-    let k260 = -(k24 * k53) + k52 * k25;
-    let k261 = k25 * k48 - k24 * k49;
-    let k262 = k25 * k33 - k34 * k24;
-    let k263 = -(k37 * k24) + k25 * k36;
-    let k264 = -(k24 * k29) + k28 * k25;
-    let k265 = -(k24 * k41) + k25 * k40;
-    let k266 = k25 * k57 - k24 * k58;
-    let k267 = -(k24 * k61) + k25 * k60;
-    let k268 = k52 * k29 - k28 * k53;
-    let k269 = -(k28 * k49) + k29 * k48;
-    let k270 = k44 * k29 - k28 * k45;
-    let k271 = -(k28 * k41) + k29 * k40;
-    let k272 = -(k28 * k58) + k29 * k57;
-    let k273 = k29 * k33 - k34 * k28;
-    let k274 = k29 * k60 - k28 * k61;
-    let k275 = -(k37 * k28) + k29 * k36;
-    let k276 = l6 * k189;
-    let k277 = l7 * k178;
-    let k278 = -(k58 * k33) + k34 * k57;
-    let k279 = -(k53 * k33) + k34 * k52;
-    let k280 = -(k37 * k33) + k34 * k36;
-    let k281 = -(k49 * k33) + k34 * k48;
-    let k282 = k34 * k40 - k33 * k41;
-    let k283 = k34 * k60 - k61 * k33;
-    let k284 = -(k45 * k33) + k34 * k44;
-    let k285 = k37 * k57 - k58 * k36;
-    let k286 = -(k36 * k41) + k37 * k40;
-    let k287 = -(k36 * k45) + k37 * k44;
-    let k288 = -(k53 * k36) + k37 * k52;
-    let k289 = l8 * k185;
-    let k290 = k37 * k48 - k49 * k36;
-    let k291 = -(k36 * k61) + k37 * k60;
-    let k292 = -(k40 * k61) + k60 * k41;
-    let k293 = -(k49 * k40) + k48 * k41;
-    let k294 = l9 * k196;
-    let k295 = -(k53 * k40) + k52 * k41;
-    let k296 = -(k40 * k45) + k44 * k41;
-    let k297 = k57 * k41 - k58 * k40;
-    let k298 = l10 * k174;
-    let k299 = k52 * k45 - k44 * k53;
-    let k300 = k45 * k57 - k44 * k58;
-    let k301 = k60 * k45 - k44 * k61;
-    let k302 = k48 * k45 - k44 * k49;
-    let k303 = k49 * k60 - k48 * k61;
-    let k304 = -(k53 * k48) + k52 * k49;
-    let k305 = k49 * k57 - k48 * k58;
-    let k306 = l11 * k170;
-    let k307 = l12 * k194;
-    let k308 = l13 * (k53 * k60 - k52 * k61);
-    let k309 = l13 * (k53 * k57 - k52 * k58);
-    let k310 = -(k61 * k57) + k60 * k58;
+    let _k3 = l1 * _k2;
+    let _k4 = -(_k0 * _k3);
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let _k8 = l2 * _k7;
+    let _k9 = -(_k5 * _k8);
+    let (_k10, _k11) = ::libm::sincos(q3);
+    let _k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let _k13 = l3 * _k12;
+    let _k14 = -(_k10 * _k13);
+    let _k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15;
+    let _k16 = l4 * _k15;
+    let (_k17, _k18) = ::libm::sincos(q4);
+    let _k19 = -(_k16 * _k17);
+    let _k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
+    let (_k21, _k22) = ::libm::sincos(q5);
+    let _k23 = -(_k20 * _k21);
+    let (_k24, _k25) = ::libm::sincos(q6);
+    let _k26 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
+    let _k27 = -(_k24 * _k26);
+    let (_k28, _k29) = ::libm::sincos(q7);
+    let _k30 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
+    let _k31 = -(_k28 * _k30);
+    let _k32 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15);
+    let (_k33, _k34) = ::libm::sincos(q8);
+    let _k35 = -(_k32 * _k33);
+    let (_k36, _k37) = ::libm::sincos(q9);
+    let _k38 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15);
+    let _k39 = -(_k36 * _k38);
+    let (_k40, _k41) = ::libm::sincos(q10);
+    let _k42 = l10 * (m10 + m11 + m12 + m13 + m14 + m15);
+    let _k43 = -(_k40 * _k42);
+    let (_k44, _k45) = ::libm::sincos(q11);
+    let _k46 = l11 * (m11 + m12 + m13 + m14 + m15);
+    let _k47 = -(_k44 * _k46);
+    let (_k48, _k49) = ::libm::sincos(q12);
+    let _k50 = l12 * (m12 + m13 + m14 + m15);
+    let _k51 = -(_k48 * _k50);
+    let (_k52, _k53) = ::libm::sincos(q13);
+    let _k54 = l13 * (m13 + m14 + m15);
+    let _k55 = -(_k52 * _k54);
+    let _k56 = l14 * (m14 + m15);
+    let (_k57, _k58) = ::libm::sincos(q14);
+    let _k59 = -(_k56 * _k57);
+    let (_k60, _k61) = ::libm::sincos(q15);
+    let _k62 = m15 * l15;
+    let _k63 = -(_k60 * _k62);
+    let _k64 = l1 * (_k6 * _k1 + _k5 * _k0) * _k8;
+    let _k65 = l1 * (_k10 * _k0 + _k11 * _k1) * _k13;
+    let _k66 = l1 * _k16 * (_k18 * _k1 + _k0 * _k17);
+    let _k67 = l1 * _k20 * (_k22 * _k1 + _k0 * _k21);
+    let _k68 = l1 * (_k24 * _k0 + _k25 * _k1) * _k26;
+    let _k69 = l1 * (_k28 * _k0 + _k29 * _k1) * _k30;
+    let _k70 = l1 * _k32 * (_k0 * _k33 + _k34 * _k1);
+    let _k71 = l1 * (_k0 * _k36 + _k37 * _k1) * _k38;
+    let _k72 = l1 * (_k1 * _k41 + _k40 * _k0) * _k42;
+    let _k73 = l1 * (_k44 * _k0 + _k45 * _k1) * _k46;
+    let _k74 = l1 * _k50 * (_k49 * _k1 + _k48 * _k0);
+    let _k75 = l1 * _k54 * (_k53 * _k1 + _k52 * _k0);
+    let _k76 = l1 * _k56 * (_k58 * _k1 + _k0 * _k57);
+    let _k77 = l1 * (_k60 * _k0 + _k61 * _k1) * _k62;
+    let _k78 = l2 * (_k11 * _k6 + _k5 * _k10) * _k13;
+    let _k79 = l2 * _k16 * (_k5 * _k17 + _k6 * _k18);
+    let _k80 = l2 * (_k6 * _k22 + _k5 * _k21) * _k20;
+    let _k81 = l2 * (_k6 * _k25 + _k24 * _k5) * _k26;
+    let _k82 = l2 * (_k6 * _k29 + _k28 * _k5) * _k30;
+    let _k83 = l2 * _k32 * (_k5 * _k33 + _k6 * _k34);
+    let _k84 = l2 * (_k37 * _k6 + _k5 * _k36) * _k38;
+    let _k85 = l2 * (_k6 * _k41 + _k5 * _k40) * _k42;
+    let _k86 = l2 * (_k44 * _k5 + _k6 * _k45) * _k46;
+    let _k87 = l2 * _k50 * (_k5 * _k48 + _k6 * _k49);
+    let _k88 = l2 * (_k52 * _k5 + _k6 * _k53) * _k54;
+    let _k89 = l2 * _k56 * (_k5 * _k57 + _k6 * _k58);
+    let _k90 = l2 * _k62 * (_k6 * _k61 + _k5 * _k60);
+    let _k91 = l3 * _k16 * (_k11 * _k18 + _k10 * _k17);
+    let _k92 = l3 * _k20 * (_k10 * _k21 + _k11 * _k22);
+    let _k93 = l3 * _k26 * (_k24 * _k10 + _k11 * _k25);
+    let _k94 = l3 * (_k28 * _k10 + _k11 * _k29) * _k30;
+    let _k95 = l3 * _k32 * (_k10 * _k33 + _k11 * _k34);
+    let _k96 = l3 * _k38 * (_k10 * _k36 + _k37 * _k11);
+    let _k97 = l3 * (_k10 * _k40 + _k11 * _k41) * _k42;
+    let _k98 = l3 * _k46 * (_k44 * _k10 + _k11 * _k45);
+    let _k99 = l3 * _k50 * (_k10 * _k48 + _k11 * _k49);
+    let _k100 = l3 * _k54 * (_k52 * _k10 + _k11 * _k53);
+    let _k101 = l3 * _k56 * (_k10 * _k57 + _k11 * _k58);
+    let _k102 = l3 * (_k11 * _k61 + _k10 * _k60) * _k62;
+    let _k103 = l4 * (_k22 * _k18 + _k17 * _k21) * _k20;
+    let _k104 = l4 * _k26 * (_k24 * _k17 + _k25 * _k18);
+    let _k105 = l4 * (_k29 * _k18 + _k28 * _k17) * _k30;
+    let _k106 = l4 * (_k34 * _k18 + _k17 * _k33) * _k32;
+    let _k107 = l4 * (_k36 * _k17 + _k37 * _k18) * _k38;
+    let _k108 = l4 * _k42 * (_k40 * _k17 + _k18 * _k41);
+    let _k109 = l4 * (_k44 * _k17 + _k18 * _k45) * _k46;
+    let _k110 = l4 * (_k49 * _k18 + _k48 * _k17) * _k50;
+    let _k111 = l4 * (_k52 * _k17 + _k53 * _k18) * _k54;
+    let _k112 = l4 * _k56 * (_k18 * _k58 + _k17 * _k57);
+    let _k113 = l4 * (_k60 * _k17 + _k18 * _k61) * _k62;
+    let _k114 = l5 * _k26 * (_k24 * _k21 + _k22 * _k25);
+    let _k115 = l5 * _k30 * (_k29 * _k22 + _k28 * _k21);
+    let _k116 = l5 * _k32 * (_k34 * _k22 + _k21 * _k33);
+    let _k117 = l5 * (_k36 * _k21 + _k37 * _k22) * _k38;
+    let _k118 = l5 * _k42 * (_k22 * _k41 + _k40 * _k21);
+    let _k119 = l5 * _k46 * (_k44 * _k21 + _k22 * _k45);
+    let _k120 = l5 * _k50 * (_k48 * _k21 + _k22 * _k49);
+    let _k121 = l5 * (_k22 * _k53 + _k52 * _k21) * _k54;
+    let _k122 = l5 * _k56 * (_k21 * _k57 + _k22 * _k58);
+    let _k123 = l5 * _k62 * (_k60 * _k21 + _k22 * _k61);
+    let _k124 = l6 * (_k24 * _k28 + _k29 * _k25) * _k30;
+    let _k125 = l6 * (_k34 * _k25 + _k24 * _k33) * _k32;
+    let _k126 = l6 * _k38 * (_k37 * _k25 + _k24 * _k36);
+    let _k127 = l6 * _k42 * (_k25 * _k41 + _k24 * _k40);
+    let _k128 = l6 * _k46 * (_k25 * _k45 + _k24 * _k44);
+    let _k129 = l6 * _k50 * (_k49 * _k25 + _k24 * _k48);
+    let _k130 = l6 * (_k53 * _k25 + _k24 * _k52) * _k54;
+    let _k131 = l6 * _k56 * (_k25 * _k58 + _k24 * _k57);
+    let _k132 = l6 * _k62 * (_k24 * _k60 + _k25 * _k61);
+    let _k133 = l7 * _k32 * (_k34 * _k29 + _k28 * _k33);
+    let _k134 = l7 * _k38 * (_k28 * _k36 + _k37 * _k29);
+    let _k135 = l7 * (_k28 * _k40 + _k29 * _k41) * _k42;
+    let _k136 = l7 * (_k44 * _k28 + _k29 * _k45) * _k46;
+    let _k137 = l7 * (_k28 * _k48 + _k29 * _k49) * _k50;
+    let _k138 = l7 * (_k28 * _k52 + _k29 * _k53) * _k54;
+    let _k139 = l7 * _k56 * (_k29 * _k58 + _k28 * _k57);
+    let _k140 = l7 * (_k29 * _k61 + _k28 * _k60) * _k62;
+    let _k141 = l8 * (_k37 * _k34 + _k36 * _k33) * _k38;
+    let _k142 = l8 * _k42 * (_k34 * _k41 + _k40 * _k33);
+    let _k143 = l8 * _k46 * (_k44 * _k33 + _k34 * _k45);
+    let _k144 = l8 * (_k48 * _k33 + _k34 * _k49) * _k50;
+    let _k145 = l8 * _k54 * (_k52 * _k33 + _k34 * _k53);
+    let _k146 = l8 * _k56 * (_k34 * _k58 + _k33 * _k57);
+    let _k147 = l8 * _k62 * (_k34 * _k61 + _k60 * _k33);
+    let _k148 = l9 * (_k40 * _k36 + _k37 * _k41) * _k42;
+    let _k149 = l9 * _k46 * (_k37 * _k45 + _k44 * _k36);
+    let _k150 = l9 * _k50 * (_k48 * _k36 + _k37 * _k49);
+    let _k151 = l9 * _k54 * (_k37 * _k53 + _k52 * _k36);
+    let _k152 = l9 * _k56 * (_k37 * _k58 + _k36 * _k57);
+    let _k153 = l9 * (_k37 * _k61 + _k60 * _k36) * _k62;
+    let _k154 = l10 * (_k44 * _k40 + _k45 * _k41) * _k46;
+    let _k155 = l10 * (_k48 * _k40 + _k49 * _k41) * _k50;
+    let _k156 = l10 * _k54 * (_k53 * _k41 + _k52 * _k40);
+    let _k157 = l10 * _k56 * (_k40 * _k57 + _k58 * _k41);
+    let _k158 = l10 * _k62 * (_k61 * _k41 + _k60 * _k40);
+    let _k159 = l11 * _k50 * (_k49 * _k45 + _k44 * _k48);
+    let _k160 = l11 * _k54 * (_k44 * _k52 + _k53 * _k45);
+    let _k161 = l11 * _k56 * (_k58 * _k45 + _k44 * _k57);
+    let _k162 = l11 * _k62 * (_k45 * _k61 + _k44 * _k60);
+    let _k163 = l12 * _k54 * (_k52 * _k48 + _k53 * _k49);
+    let _k164 = l12 * _k56 * (_k48 * _k57 + _k49 * _k58);
+    let _k165 = l12 * (_k49 * _k61 + _k48 * _k60) * _k62;
+    let _k166 = l13 * _k56 * (_k52 * _k57 + _k53 * _k58);
+    let _k167 = l13 * _k62 * (_k52 * _k60 + _k53 * _k61);
+    let _k168 = l14 * _k62;
+    let _k169 = (_k60 * _k57 + _k58 * _k61) * _k168;
+    let _k170 = u11 * u11;
+    let _k171 = _k170 * _k46;
+    let _k172 = l3 * u3 * u3;
+    let _k173 = _k172 * _k12;
+    let _k174 = u10 * u10;
+    let _k175 = _k174 * _k42;
+    let _k176 = l4 * u4 * u4;
+    let _k177 = _k15 * _k176;
+    let _k178 = u7 * u7;
+    let _k179 = _k178 * _k30;
+    let _k180 = u2 * l2 * u2;
+    let _k181 = _k7 * _k180;
+    let _k182 = u5 * u5;
+    let _k183 = _k20 * _k182;
+    let _k184 = u15 * u15 * _k62;
+    let _k185 = u8 * u8;
+    let _k186 = _k32 * _k185;
+    let _k187 = u13 * u13;
+    let _k188 = _k187 * _k54;
+    let _k189 = u6 * u6;
+    let _k190 = _k26 * _k189;
+    let _k191 = l1 * u1 * u1;
+    let _k192 = u14 * u14;
+    let _k193 = _k56 * _k192;
+    let _k194 = u12 * u12;
+    let _k195 = _k50 * _k194;
+    let _k196 = u9 * u9;
+    let _k197 = _k196 * _k38;
+    let _k198 = _k40 * _k1 - _k0 * _k41;
+    let _k199 = _k36 * _k1 - _k37 * _k0;
+    let _k200 = _k48 * _k1 - _k49 * _k0;
+    let _k201 = _k5 * _k1 - _k6 * _k0;
+    let _k202 = -(_k11 * _k0) + _k10 * _k1;
+    let _k203 = -(_k0 * _k61) + _k60 * _k1;
+    let _k204 = -(_k29 * _k0) + _k28 * _k1;
+    let _k205 = -(_k34 * _k0) + _k33 * _k1;
+    let _k206 = _k17 * _k1 - _k18 * _k0;
+    let _k207 = _k52 * _k1 - _k53 * _k0;
+    let _k208 = -(_k22 * _k0) + _k21 * _k1;
+    let _k209 = -(_k0 * _k45) + _k44 * _k1;
+    let _k210 = _k1 * _k57 - _k58 * _k0;
+    let _k211 = -(_k25 * _k0) + _k24 * _k1;
+    let _k212 = _k6 * _k60 - _k5 * _k61;
+    let _k213 = -(_k5 * _k41) + _k6 * _k40;
+    let _k214 = _k6 * _k36 - _k37 * _k5;
+    let _k215 = -(_k5 * _k49) + _k6 * _k48;
+    let _k216 = -(_k5 * _k25) + _k6 * _k24;
+    let _k217 = -(_k5 * _k45) + _k6 * _k44;
+    let _k218 = _k6 * _k28 - _k29 * _k5;
+    let _k219 = _k6 * _k57 - _k5 * _k58;
+    let _k220 = -(_k34 * _k5) + _k6 * _k33;
+    let _k221 = -(_k5 * _k53) + _k6 * _k52;
+    let _k222 = _k6 * _k17 - _k5 * _k18;
+    let _k223 = -(_k5 * _k22) + _k6 * _k21;
+    let _k224 = -(_k11 * _k5) + _k6 * _k10;
+    let _k225 = _k11 * _k36 - _k37 * _k10;
+    let _k226 = _k11 * _k33 - _k34 * _k10;
+    let _k227 = -(_k10 * _k49) + _k11 * _k48;
+    let _k228 = _k11 * _k57 - _k10 * _k58;
+    let _k229 = _k11 * _k44 - _k10 * _k45;
+    let _k230 = _k11 * _k17 - _k10 * _k18;
+    let _k231 = _k11 * _k24 - _k10 * _k25;
+    let _k232 = -(_k10 * _k61) + _k11 * _k60;
+    let _k233 = -(_k10 * _k41) + _k11 * _k40;
+    let _k234 = _k11 * _k28 - _k29 * _k10;
+    let _k235 = -(_k53 * _k10) + _k11 * _k52;
+    let _k236 = _k11 * _k21 - _k22 * _k10;
+    let _k237 = _k52 * _k18 - _k53 * _k17;
+    let _k238 = _k60 * _k18 - _k17 * _k61;
+    let _k239 = _k18 * _k36 - _k37 * _k17;
+    let _k240 = -(_k22 * _k17) + _k18 * _k21;
+    let _k241 = _k24 * _k18 - _k25 * _k17;
+    let _k242 = _k18 * _k33 - _k34 * _k17;
+    let _k243 = _k18 * _k57 - _k58 * _k17;
+    let _k244 = -(_k29 * _k17) + _k28 * _k18;
+    let _k245 = -(_k17 * _k41) + _k18 * _k40;
+    let _k246 = -(_k49 * _k17) + _k48 * _k18;
+    let _k247 = -(_k17 * _k45) + _k44 * _k18;
+    let _k248 = -(_k29 * _k21) + _k28 * _k22;
+    let _k249 = -(_k25 * _k21) + _k24 * _k22;
+    let _k250 = _k22 * _k48 - _k49 * _k21;
+    let _k251 = -(_k53 * _k21) + _k52 * _k22;
+    let _k252 = _k22 * _k60 - _k61 * _k21;
+    let _k253 = _k22 * _k36 - _k37 * _k21;
+    let _k254 = -(_k34 * _k21) + _k22 * _k33;
+    let _k255 = _k22 * _k40 - _k21 * _k41;
+    let _k256 = -(_k58 * _k21) + _k22 * _k57;
+    let _k257 = -(_k45 * _k21) + _k44 * _k22;
+    let _k258 = -(_k24 * _k45) + _k44 * _k25;
+    let _k259 = l5 * _k182;
+    let _k260 = -(_k24 * _k53) + _k52 * _k25;
+    let _k261 = _k25 * _k48 - _k24 * _k49;
+    let _k262 = _k25 * _k33 - _k34 * _k24;
+    let _k263 = -(_k37 * _k24) + _k25 * _k36;
+    let _k264 = -(_k24 * _k29) + _k28 * _k25;
+    let _k265 = -(_k24 * _k41) + _k25 * _k40;
+    let _k266 = _k25 * _k57 - _k24 * _k58;
+    let _k267 = -(_k24 * _k61) + _k25 * _k60;
+    let _k268 = _k52 * _k29 - _k28 * _k53;
+    let _k269 = -(_k28 * _k49) + _k29 * _k48;
+    let _k270 = _k44 * _k29 - _k28 * _k45;
+    let _k271 = -(_k28 * _k41) + _k29 * _k40;
+    let _k272 = -(_k28 * _k58) + _k29 * _k57;
+    let _k273 = _k29 * _k33 - _k34 * _k28;
+    let _k274 = _k29 * _k60 - _k28 * _k61;
+    let _k275 = -(_k37 * _k28) + _k29 * _k36;
+    let _k276 = l6 * _k189;
+    let _k277 = l7 * _k178;
+    let _k278 = -(_k58 * _k33) + _k34 * _k57;
+    let _k279 = -(_k53 * _k33) + _k34 * _k52;
+    let _k280 = -(_k37 * _k33) + _k34 * _k36;
+    let _k281 = -(_k49 * _k33) + _k34 * _k48;
+    let _k282 = _k34 * _k40 - _k33 * _k41;
+    let _k283 = _k34 * _k60 - _k61 * _k33;
+    let _k284 = -(_k45 * _k33) + _k34 * _k44;
+    let _k285 = _k37 * _k57 - _k58 * _k36;
+    let _k286 = -(_k36 * _k41) + _k37 * _k40;
+    let _k287 = -(_k36 * _k45) + _k37 * _k44;
+    let _k288 = -(_k53 * _k36) + _k37 * _k52;
+    let _k289 = l8 * _k185;
+    let _k290 = _k37 * _k48 - _k49 * _k36;
+    let _k291 = -(_k36 * _k61) + _k37 * _k60;
+    let _k292 = -(_k40 * _k61) + _k60 * _k41;
+    let _k293 = -(_k49 * _k40) + _k48 * _k41;
+    let _k294 = l9 * _k196;
+    let _k295 = -(_k53 * _k40) + _k52 * _k41;
+    let _k296 = -(_k40 * _k45) + _k44 * _k41;
+    let _k297 = _k57 * _k41 - _k58 * _k40;
+    let _k298 = l10 * _k174;
+    let _k299 = _k52 * _k45 - _k44 * _k53;
+    let _k300 = _k45 * _k57 - _k44 * _k58;
+    let _k301 = _k60 * _k45 - _k44 * _k61;
+    let _k302 = _k48 * _k45 - _k44 * _k49;
+    let _k303 = _k49 * _k60 - _k48 * _k61;
+    let _k304 = -(_k53 * _k48) + _k52 * _k49;
+    let _k305 = _k49 * _k57 - _k48 * _k58;
+    let _k306 = l11 * _k170;
+    let _k307 = l12 * _k194;
+    let _k308 = l13 * (_k53 * _k60 - _k52 * _k61);
+    let _k309 = l13 * (_k53 * _k57 - _k52 * _k58);
+    let _k310 = -(_k61 * _k57) + _k60 * _k58;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k14;
-    t_matrix[0][4] = k19;
-    t_matrix[0][5] = k23;
-    t_matrix[0][6] = k27;
-    t_matrix[0][7] = k31;
-    t_matrix[0][8] = k35;
-    t_matrix[0][9] = k39;
-    t_matrix[0][10] = k43;
-    t_matrix[0][11] = k47;
-    t_matrix[0][12] = k51;
-    t_matrix[0][13] = k55;
-    t_matrix[0][14] = k59;
-    t_matrix[0][15] = k63;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k3;
-    t_matrix[1][2] = k64;
-    t_matrix[1][3] = k65;
-    t_matrix[1][4] = k66;
-    t_matrix[1][5] = k67;
-    t_matrix[1][6] = k68;
-    t_matrix[1][7] = k69;
-    t_matrix[1][8] = k70;
-    t_matrix[1][9] = k71;
-    t_matrix[1][10] = k72;
-    t_matrix[1][11] = k73;
-    t_matrix[1][12] = k74;
-    t_matrix[1][13] = k75;
-    t_matrix[1][14] = k76;
-    t_matrix[1][15] = k77;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k64;
-    t_matrix[2][2] = l2 * k8;
-    t_matrix[2][3] = k78;
-    t_matrix[2][4] = k79;
-    t_matrix[2][5] = k80;
-    t_matrix[2][6] = k81;
-    t_matrix[2][7] = k82;
-    t_matrix[2][8] = k83;
-    t_matrix[2][9] = k84;
-    t_matrix[2][10] = k85;
-    t_matrix[2][11] = k86;
-    t_matrix[2][12] = k87;
-    t_matrix[2][13] = k88;
-    t_matrix[2][14] = k89;
-    t_matrix[2][15] = k90;
-    t_matrix[3][0] = k14;
-    t_matrix[3][1] = k65;
-    t_matrix[3][2] = k78;
-    t_matrix[3][3] = l3 * k13;
-    t_matrix[3][4] = k91;
-    t_matrix[3][5] = k92;
-    t_matrix[3][6] = k93;
-    t_matrix[3][7] = k94;
-    t_matrix[3][8] = k95;
-    t_matrix[3][9] = k96;
-    t_matrix[3][10] = k97;
-    t_matrix[3][11] = k98;
-    t_matrix[3][12] = k99;
-    t_matrix[3][13] = k100;
-    t_matrix[3][14] = k101;
-    t_matrix[3][15] = k102;
-    t_matrix[4][0] = k19;
-    t_matrix[4][1] = k66;
-    t_matrix[4][2] = k79;
-    t_matrix[4][3] = k91;
-    t_matrix[4][4] = l4 * k16;
-    t_matrix[4][5] = k103;
-    t_matrix[4][6] = k104;
-    t_matrix[4][7] = k105;
-    t_matrix[4][8] = k106;
-    t_matrix[4][9] = k107;
-    t_matrix[4][10] = k108;
-    t_matrix[4][11] = k109;
-    t_matrix[4][12] = k110;
-    t_matrix[4][13] = k111;
-    t_matrix[4][14] = k112;
-    t_matrix[4][15] = k113;
-    t_matrix[5][0] = k23;
-    t_matrix[5][1] = k67;
-    t_matrix[5][2] = k80;
-    t_matrix[5][3] = k92;
-    t_matrix[5][4] = k103;
-    t_matrix[5][5] = l5 * k20;
-    t_matrix[5][6] = k114;
-    t_matrix[5][7] = k115;
-    t_matrix[5][8] = k116;
-    t_matrix[5][9] = k117;
-    t_matrix[5][10] = k118;
-    t_matrix[5][11] = k119;
-    t_matrix[5][12] = k120;
-    t_matrix[5][13] = k121;
-    t_matrix[5][14] = k122;
-    t_matrix[5][15] = k123;
-    t_matrix[6][0] = k27;
-    t_matrix[6][1] = k68;
-    t_matrix[6][2] = k81;
-    t_matrix[6][3] = k93;
-    t_matrix[6][4] = k104;
-    t_matrix[6][5] = k114;
-    t_matrix[6][6] = l6 * k26;
-    t_matrix[6][7] = k124;
-    t_matrix[6][8] = k125;
-    t_matrix[6][9] = k126;
-    t_matrix[6][10] = k127;
-    t_matrix[6][11] = k128;
-    t_matrix[6][12] = k129;
-    t_matrix[6][13] = k130;
-    t_matrix[6][14] = k131;
-    t_matrix[6][15] = k132;
-    t_matrix[7][0] = k31;
-    t_matrix[7][1] = k69;
-    t_matrix[7][2] = k82;
-    t_matrix[7][3] = k94;
-    t_matrix[7][4] = k105;
-    t_matrix[7][5] = k115;
-    t_matrix[7][6] = k124;
-    t_matrix[7][7] = l7 * k30;
-    t_matrix[7][8] = k133;
-    t_matrix[7][9] = k134;
-    t_matrix[7][10] = k135;
-    t_matrix[7][11] = k136;
-    t_matrix[7][12] = k137;
-    t_matrix[7][13] = k138;
-    t_matrix[7][14] = k139;
-    t_matrix[7][15] = k140;
-    t_matrix[8][0] = k35;
-    t_matrix[8][1] = k70;
-    t_matrix[8][2] = k83;
-    t_matrix[8][3] = k95;
-    t_matrix[8][4] = k106;
-    t_matrix[8][5] = k116;
-    t_matrix[8][6] = k125;
-    t_matrix[8][7] = k133;
-    t_matrix[8][8] = l8 * k32;
-    t_matrix[8][9] = k141;
-    t_matrix[8][10] = k142;
-    t_matrix[8][11] = k143;
-    t_matrix[8][12] = k144;
-    t_matrix[8][13] = k145;
-    t_matrix[8][14] = k146;
-    t_matrix[8][15] = k147;
-    t_matrix[9][0] = k39;
-    t_matrix[9][1] = k71;
-    t_matrix[9][2] = k84;
-    t_matrix[9][3] = k96;
-    t_matrix[9][4] = k107;
-    t_matrix[9][5] = k117;
-    t_matrix[9][6] = k126;
-    t_matrix[9][7] = k134;
-    t_matrix[9][8] = k141;
-    t_matrix[9][9] = l9 * k38;
-    t_matrix[9][10] = k148;
-    t_matrix[9][11] = k149;
-    t_matrix[9][12] = k150;
-    t_matrix[9][13] = k151;
-    t_matrix[9][14] = k152;
-    t_matrix[9][15] = k153;
-    t_matrix[10][0] = k43;
-    t_matrix[10][1] = k72;
-    t_matrix[10][2] = k85;
-    t_matrix[10][3] = k97;
-    t_matrix[10][4] = k108;
-    t_matrix[10][5] = k118;
-    t_matrix[10][6] = k127;
-    t_matrix[10][7] = k135;
-    t_matrix[10][8] = k142;
-    t_matrix[10][9] = k148;
-    t_matrix[10][10] = l10 * k42;
-    t_matrix[10][11] = k154;
-    t_matrix[10][12] = k155;
-    t_matrix[10][13] = k156;
-    t_matrix[10][14] = k157;
-    t_matrix[10][15] = k158;
-    t_matrix[11][0] = k47;
-    t_matrix[11][1] = k73;
-    t_matrix[11][2] = k86;
-    t_matrix[11][3] = k98;
-    t_matrix[11][4] = k109;
-    t_matrix[11][5] = k119;
-    t_matrix[11][6] = k128;
-    t_matrix[11][7] = k136;
-    t_matrix[11][8] = k143;
-    t_matrix[11][9] = k149;
-    t_matrix[11][10] = k154;
-    t_matrix[11][11] = l11 * k46;
-    t_matrix[11][12] = k159;
-    t_matrix[11][13] = k160;
-    t_matrix[11][14] = k161;
-    t_matrix[11][15] = k162;
-    t_matrix[12][0] = k51;
-    t_matrix[12][1] = k74;
-    t_matrix[12][2] = k87;
-    t_matrix[12][3] = k99;
-    t_matrix[12][4] = k110;
-    t_matrix[12][5] = k120;
-    t_matrix[12][6] = k129;
-    t_matrix[12][7] = k137;
-    t_matrix[12][8] = k144;
-    t_matrix[12][9] = k150;
-    t_matrix[12][10] = k155;
-    t_matrix[12][11] = k159;
-    t_matrix[12][12] = l12 * k50;
-    t_matrix[12][13] = k163;
-    t_matrix[12][14] = k164;
-    t_matrix[12][15] = k165;
-    t_matrix[13][0] = k55;
-    t_matrix[13][1] = k75;
-    t_matrix[13][2] = k88;
-    t_matrix[13][3] = k100;
-    t_matrix[13][4] = k111;
-    t_matrix[13][5] = k121;
-    t_matrix[13][6] = k130;
-    t_matrix[13][7] = k138;
-    t_matrix[13][8] = k145;
-    t_matrix[13][9] = k151;
-    t_matrix[13][10] = k156;
-    t_matrix[13][11] = k160;
-    t_matrix[13][12] = k163;
-    t_matrix[13][13] = l13 * k54;
-    t_matrix[13][14] = k166;
-    t_matrix[13][15] = k167;
-    t_matrix[14][0] = k59;
-    t_matrix[14][1] = k76;
-    t_matrix[14][2] = k89;
-    t_matrix[14][3] = k101;
-    t_matrix[14][4] = k112;
-    t_matrix[14][5] = k122;
-    t_matrix[14][6] = k131;
-    t_matrix[14][7] = k139;
-    t_matrix[14][8] = k146;
-    t_matrix[14][9] = k152;
-    t_matrix[14][10] = k157;
-    t_matrix[14][11] = k161;
-    t_matrix[14][12] = k164;
-    t_matrix[14][13] = k166;
-    t_matrix[14][14] = l14 * k56;
-    t_matrix[14][15] = k169;
-    t_matrix[15][0] = k63;
-    t_matrix[15][1] = k77;
-    t_matrix[15][2] = k90;
-    t_matrix[15][3] = k102;
-    t_matrix[15][4] = k113;
-    t_matrix[15][5] = k123;
-    t_matrix[15][6] = k132;
-    t_matrix[15][7] = k140;
-    t_matrix[15][8] = k147;
-    t_matrix[15][9] = k153;
-    t_matrix[15][10] = k158;
-    t_matrix[15][11] = k162;
-    t_matrix[15][12] = k165;
-    t_matrix[15][13] = k167;
-    t_matrix[15][14] = k169;
-    t_matrix[15][15] = l15 * k62;
-    rhs[0] = F + k171 * k45 + k11 * k173 + k175 * k41 + k18 * k177 + k179 * k29
-        + k6 * k181 + k183 * k22 + k184 * k61 + k34 * k186 + k53 * k188 + k190 * k25
-        + k2 * k191 * k1 + k193 * k58 + k49 * k195 + k37 * k197;
-    rhs[1] = l1 * k198 * k175 + l1 * k197 * k199 + l1 * k195 * k200 + l1 * k181 * k201
-        - g * k3 * k1 + l1 * k173 * k202 + l1 * k203 * k184 + l1 * k204 * k179
-        + l1 * k186 * k205 + l1 * k206 * k177 + l1 * k207 * k188 + l1 * k183 * k208
-        + l1 * k171 * k209 + l1 * k210 * k193 + l1 * k211 * k190;
-    rhs[2] = l2 * k212 * k184 + l2 * k213 * k175 + l2 * k197 * k214 - g * k6 * k8
-        - k191 * k8 * k201 + l2 * k215 * k195 + l2 * k216 * k190 + l2 * k171 * k217
-        + l2 * k179 * k218 + l2 * k193 * k219 + l2 * k220 * k186 + l2 * k188 * k221
-        + l2 * k222 * k177 + l2 * k183 * k223 + l2 * k173 * k224;
-    rhs[3] = -(g * k11 * k13) + l3 * k197 * k225 + l3 * k186 * k226 + l3 * k227 * k195
-        + l3 * k193 * k228 - k13 * k180 * k224 - k13 * k191 * k202 + l3 * k171 * k229
-        + l3 * k230 * k177 + l3 * k231 * k190 + l3 * k232 * k184 + l3 * k233 * k175
-        + l3 * k234 * k179 + l3 * k235 * k188 + l3 * k183 * k236;
-    rhs[4] = -(k206 * k16 * k191) + l4 * k237 * k188 + l4 * k238 * k184
-        + l4 * k197 * k239 + l4 * k183 * k240 + l4 * k190 * k241 + l4 * k186 * k242
-        - g * k16 * k18 + l4 * k243 * k193 + l4 * k179 * k244 + l4 * k175 * k245
-        - k16 * k172 * k230 + l4 * k246 * k195 - k16 * k222 * k180 + l4 * k247 * k171;
-    rhs[5] = l5 * k179 * k248 + l5 * k190 * k249 + l5 * k250 * k195 + l5 * k251 * k188
-        + l5 * k252 * k184 - k172 * k20 * k236 + l5 * k197 * k253 + l5 * k254 * k186
-        - k20 * k180 * k223 + l5 * k175 * k255 + l5 * k193 * k256 + l5 * k171 * k257
-        - k176 * k240 * k20 - k20 * k208 * k191 - g * k22 * k20;
-    rhs[6] = -(k216 * k26 * k180) + l6 * k171 * k258 - k259 * k26 * k249
-        - k231 * k172 * k26 + l6 * k260 * k188 - g * k26 * k25 + l6 * k261 * k195
-        + l6 * k186 * k262 - k211 * k26 * k191 + l6 * k197 * k263 + l6 * k264 * k179
-        + l6 * k265 * k175 + l6 * k266 * k193 - k176 * k26 * k241 + l6 * k184 * k267;
-    rhs[7] = l7 * k188 * k268 + l7 * k269 * k195 - k234 * k172 * k30 - g * k29 * k30
-        + l7 * k270 * k171 - k204 * k191 * k30 + l7 * k175 * k271 - k30 * k218 * k180
-        + l7 * k193 * k272 - k176 * k244 * k30 + l7 * k273 * k186 + l7 * k274 * k184
-        + l7 * k197 * k275 - k259 * k248 * k30 - k264 * k276 * k30;
-    rhs[8] = -(k32 * k273 * k277) - k32 * k172 * k226 + l8 * k193 * k278
-        + l8 * k188 * k279 - g * k32 * k34 - k32 * k276 * k262 - k32 * k176 * k242
-        + l8 * k197 * k280 - k259 * k32 * k254 - k32 * k205 * k191 + l8 * k281 * k195
-        - k32 * k220 * k180 + l8 * k282 * k175 + l8 * k283 * k184 + l8 * k171 * k284;
-    rhs[9] = -(k199 * k191 * k38) + l9 * k193 * k285 - k259 * k253 * k38
-        + l9 * k175 * k286 - k277 * k275 * k38 + l9 * k171 * k287 + l9 * k288 * k188
-        - k289 * k38 * k280 - k172 * k225 * k38 - k38 * k180 * k214 + l9 * k195 * k290
-        - k176 * k239 * k38 - g * k37 * k38 + l9 * k184 * k291 - k276 * k263 * k38;
-    rhs[10] = l10 * k292 * k184 + l10 * k195 * k293 - k265 * k276 * k42
-        - k42 * k286 * k294 - k289 * k282 * k42 - g * k42 * k41 - k259 * k255 * k42
-        - k277 * k271 * k42 + l10 * k188 * k295 + l10 * k171 * k296 - k233 * k172 * k42
-        - k213 * k42 * k180 - k176 * k42 * k245 - k198 * k42 * k191 + l10 * k193 * k297;
-    rhs[11] = -(g * k46 * k45) - k296 * k46 * k298 + l11 * k188 * k299
-        - k46 * k217 * k180 - k270 * k277 * k46 - k209 * k46 * k191 - k259 * k46 * k257
-        - k258 * k276 * k46 + l11 * k300 * k193 - k172 * k229 * k46 - k287 * k46 * k294
-        - k289 * k284 * k46 - k247 * k176 * k46 + l11 * k301 * k184 + l11 * k302 * k195;
-    rhs[12] = -(k289 * k281 * k50) + l12 * k303 * k184 + l12 * k304 * k188
-        + l12 * k193 * k305 - k50 * k191 * k200 - k50 * k293 * k298 - k215 * k50 * k180
-        - k172 * k227 * k50 - k259 * k250 * k50 - k246 * k176 * k50 - k277 * k269 * k50
-        - k50 * k302 * k306 - k50 * k294 * k290 - k276 * k50 * k261 - g * k49 * k50;
-    rhs[13] = -(k54 * k299 * k306) - k304 * k54 * k307 - k288 * k54 * k294
-        - k289 * k54 * k279 - k176 * k237 * k54 - k251 * k259 * k54 - k54 * k295 * k298
-        - k235 * k172 * k54 + k184 * k308 - k54 * k221 * k180 - k207 * k54 * k191
-        + k193 * k309 - g * k53 * k54 - k54 * k277 * k268 - k260 * k276 * k54;
-    rhs[14] = -(k56 * k219 * k180) - k56 * k259 * k256 - k56 * k210 * k191
-        - k56 * k285 * k294 + l14 * k184 * k310 - k56 * k243 * k176 - g * k56 * k58
-        - k56 * k172 * k228 - k56 * k277 * k272 - k56 * k307 * k305 - k56 * k187 * k309
-        - k56 * k266 * k276 - k56 * k289 * k278 - k56 * k297 * k298 - k300 * k56 * k306;
-    rhs[15] = -(k172 * k62 * k232) - k168 * k192 * k310 - k276 * k62 * k267
-        - k238 * k176 * k62 - k62 * k294 * k291 - k62 * k301 * k306 - k289 * k283 * k62
-        - k62 * k292 * k298 - k187 * k62 * k308 - g * k62 * k61 - k203 * k62 * k191
-        - k259 * k252 * k62 - k303 * k62 * k307 - k212 * k62 * k180 - k274 * k277 * k62;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k14;
+    t_matrix[0][4] = _k19;
+    t_matrix[0][5] = _k23;
+    t_matrix[0][6] = _k27;
+    t_matrix[0][7] = _k31;
+    t_matrix[0][8] = _k35;
+    t_matrix[0][9] = _k39;
+    t_matrix[0][10] = _k43;
+    t_matrix[0][11] = _k47;
+    t_matrix[0][12] = _k51;
+    t_matrix[0][13] = _k55;
+    t_matrix[0][14] = _k59;
+    t_matrix[0][15] = _k63;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k3;
+    t_matrix[1][2] = _k64;
+    t_matrix[1][3] = _k65;
+    t_matrix[1][4] = _k66;
+    t_matrix[1][5] = _k67;
+    t_matrix[1][6] = _k68;
+    t_matrix[1][7] = _k69;
+    t_matrix[1][8] = _k70;
+    t_matrix[1][9] = _k71;
+    t_matrix[1][10] = _k72;
+    t_matrix[1][11] = _k73;
+    t_matrix[1][12] = _k74;
+    t_matrix[1][13] = _k75;
+    t_matrix[1][14] = _k76;
+    t_matrix[1][15] = _k77;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k64;
+    t_matrix[2][2] = l2 * _k8;
+    t_matrix[2][3] = _k78;
+    t_matrix[2][4] = _k79;
+    t_matrix[2][5] = _k80;
+    t_matrix[2][6] = _k81;
+    t_matrix[2][7] = _k82;
+    t_matrix[2][8] = _k83;
+    t_matrix[2][9] = _k84;
+    t_matrix[2][10] = _k85;
+    t_matrix[2][11] = _k86;
+    t_matrix[2][12] = _k87;
+    t_matrix[2][13] = _k88;
+    t_matrix[2][14] = _k89;
+    t_matrix[2][15] = _k90;
+    t_matrix[3][0] = _k14;
+    t_matrix[3][1] = _k65;
+    t_matrix[3][2] = _k78;
+    t_matrix[3][3] = l3 * _k13;
+    t_matrix[3][4] = _k91;
+    t_matrix[3][5] = _k92;
+    t_matrix[3][6] = _k93;
+    t_matrix[3][7] = _k94;
+    t_matrix[3][8] = _k95;
+    t_matrix[3][9] = _k96;
+    t_matrix[3][10] = _k97;
+    t_matrix[3][11] = _k98;
+    t_matrix[3][12] = _k99;
+    t_matrix[3][13] = _k100;
+    t_matrix[3][14] = _k101;
+    t_matrix[3][15] = _k102;
+    t_matrix[4][0] = _k19;
+    t_matrix[4][1] = _k66;
+    t_matrix[4][2] = _k79;
+    t_matrix[4][3] = _k91;
+    t_matrix[4][4] = l4 * _k16;
+    t_matrix[4][5] = _k103;
+    t_matrix[4][6] = _k104;
+    t_matrix[4][7] = _k105;
+    t_matrix[4][8] = _k106;
+    t_matrix[4][9] = _k107;
+    t_matrix[4][10] = _k108;
+    t_matrix[4][11] = _k109;
+    t_matrix[4][12] = _k110;
+    t_matrix[4][13] = _k111;
+    t_matrix[4][14] = _k112;
+    t_matrix[4][15] = _k113;
+    t_matrix[5][0] = _k23;
+    t_matrix[5][1] = _k67;
+    t_matrix[5][2] = _k80;
+    t_matrix[5][3] = _k92;
+    t_matrix[5][4] = _k103;
+    t_matrix[5][5] = l5 * _k20;
+    t_matrix[5][6] = _k114;
+    t_matrix[5][7] = _k115;
+    t_matrix[5][8] = _k116;
+    t_matrix[5][9] = _k117;
+    t_matrix[5][10] = _k118;
+    t_matrix[5][11] = _k119;
+    t_matrix[5][12] = _k120;
+    t_matrix[5][13] = _k121;
+    t_matrix[5][14] = _k122;
+    t_matrix[5][15] = _k123;
+    t_matrix[6][0] = _k27;
+    t_matrix[6][1] = _k68;
+    t_matrix[6][2] = _k81;
+    t_matrix[6][3] = _k93;
+    t_matrix[6][4] = _k104;
+    t_matrix[6][5] = _k114;
+    t_matrix[6][6] = l6 * _k26;
+    t_matrix[6][7] = _k124;
+    t_matrix[6][8] = _k125;
+    t_matrix[6][9] = _k126;
+    t_matrix[6][10] = _k127;
+    t_matrix[6][11] = _k128;
+    t_matrix[6][12] = _k129;
+    t_matrix[6][13] = _k130;
+    t_matrix[6][14] = _k131;
+    t_matrix[6][15] = _k132;
+    t_matrix[7][0] = _k31;
+    t_matrix[7][1] = _k69;
+    t_matrix[7][2] = _k82;
+    t_matrix[7][3] = _k94;
+    t_matrix[7][4] = _k105;
+    t_matrix[7][5] = _k115;
+    t_matrix[7][6] = _k124;
+    t_matrix[7][7] = l7 * _k30;
+    t_matrix[7][8] = _k133;
+    t_matrix[7][9] = _k134;
+    t_matrix[7][10] = _k135;
+    t_matrix[7][11] = _k136;
+    t_matrix[7][12] = _k137;
+    t_matrix[7][13] = _k138;
+    t_matrix[7][14] = _k139;
+    t_matrix[7][15] = _k140;
+    t_matrix[8][0] = _k35;
+    t_matrix[8][1] = _k70;
+    t_matrix[8][2] = _k83;
+    t_matrix[8][3] = _k95;
+    t_matrix[8][4] = _k106;
+    t_matrix[8][5] = _k116;
+    t_matrix[8][6] = _k125;
+    t_matrix[8][7] = _k133;
+    t_matrix[8][8] = l8 * _k32;
+    t_matrix[8][9] = _k141;
+    t_matrix[8][10] = _k142;
+    t_matrix[8][11] = _k143;
+    t_matrix[8][12] = _k144;
+    t_matrix[8][13] = _k145;
+    t_matrix[8][14] = _k146;
+    t_matrix[8][15] = _k147;
+    t_matrix[9][0] = _k39;
+    t_matrix[9][1] = _k71;
+    t_matrix[9][2] = _k84;
+    t_matrix[9][3] = _k96;
+    t_matrix[9][4] = _k107;
+    t_matrix[9][5] = _k117;
+    t_matrix[9][6] = _k126;
+    t_matrix[9][7] = _k134;
+    t_matrix[9][8] = _k141;
+    t_matrix[9][9] = l9 * _k38;
+    t_matrix[9][10] = _k148;
+    t_matrix[9][11] = _k149;
+    t_matrix[9][12] = _k150;
+    t_matrix[9][13] = _k151;
+    t_matrix[9][14] = _k152;
+    t_matrix[9][15] = _k153;
+    t_matrix[10][0] = _k43;
+    t_matrix[10][1] = _k72;
+    t_matrix[10][2] = _k85;
+    t_matrix[10][3] = _k97;
+    t_matrix[10][4] = _k108;
+    t_matrix[10][5] = _k118;
+    t_matrix[10][6] = _k127;
+    t_matrix[10][7] = _k135;
+    t_matrix[10][8] = _k142;
+    t_matrix[10][9] = _k148;
+    t_matrix[10][10] = l10 * _k42;
+    t_matrix[10][11] = _k154;
+    t_matrix[10][12] = _k155;
+    t_matrix[10][13] = _k156;
+    t_matrix[10][14] = _k157;
+    t_matrix[10][15] = _k158;
+    t_matrix[11][0] = _k47;
+    t_matrix[11][1] = _k73;
+    t_matrix[11][2] = _k86;
+    t_matrix[11][3] = _k98;
+    t_matrix[11][4] = _k109;
+    t_matrix[11][5] = _k119;
+    t_matrix[11][6] = _k128;
+    t_matrix[11][7] = _k136;
+    t_matrix[11][8] = _k143;
+    t_matrix[11][9] = _k149;
+    t_matrix[11][10] = _k154;
+    t_matrix[11][11] = l11 * _k46;
+    t_matrix[11][12] = _k159;
+    t_matrix[11][13] = _k160;
+    t_matrix[11][14] = _k161;
+    t_matrix[11][15] = _k162;
+    t_matrix[12][0] = _k51;
+    t_matrix[12][1] = _k74;
+    t_matrix[12][2] = _k87;
+    t_matrix[12][3] = _k99;
+    t_matrix[12][4] = _k110;
+    t_matrix[12][5] = _k120;
+    t_matrix[12][6] = _k129;
+    t_matrix[12][7] = _k137;
+    t_matrix[12][8] = _k144;
+    t_matrix[12][9] = _k150;
+    t_matrix[12][10] = _k155;
+    t_matrix[12][11] = _k159;
+    t_matrix[12][12] = l12 * _k50;
+    t_matrix[12][13] = _k163;
+    t_matrix[12][14] = _k164;
+    t_matrix[12][15] = _k165;
+    t_matrix[13][0] = _k55;
+    t_matrix[13][1] = _k75;
+    t_matrix[13][2] = _k88;
+    t_matrix[13][3] = _k100;
+    t_matrix[13][4] = _k111;
+    t_matrix[13][5] = _k121;
+    t_matrix[13][6] = _k130;
+    t_matrix[13][7] = _k138;
+    t_matrix[13][8] = _k145;
+    t_matrix[13][9] = _k151;
+    t_matrix[13][10] = _k156;
+    t_matrix[13][11] = _k160;
+    t_matrix[13][12] = _k163;
+    t_matrix[13][13] = l13 * _k54;
+    t_matrix[13][14] = _k166;
+    t_matrix[13][15] = _k167;
+    t_matrix[14][0] = _k59;
+    t_matrix[14][1] = _k76;
+    t_matrix[14][2] = _k89;
+    t_matrix[14][3] = _k101;
+    t_matrix[14][4] = _k112;
+    t_matrix[14][5] = _k122;
+    t_matrix[14][6] = _k131;
+    t_matrix[14][7] = _k139;
+    t_matrix[14][8] = _k146;
+    t_matrix[14][9] = _k152;
+    t_matrix[14][10] = _k157;
+    t_matrix[14][11] = _k161;
+    t_matrix[14][12] = _k164;
+    t_matrix[14][13] = _k166;
+    t_matrix[14][14] = l14 * _k56;
+    t_matrix[14][15] = _k169;
+    t_matrix[15][0] = _k63;
+    t_matrix[15][1] = _k77;
+    t_matrix[15][2] = _k90;
+    t_matrix[15][3] = _k102;
+    t_matrix[15][4] = _k113;
+    t_matrix[15][5] = _k123;
+    t_matrix[15][6] = _k132;
+    t_matrix[15][7] = _k140;
+    t_matrix[15][8] = _k147;
+    t_matrix[15][9] = _k153;
+    t_matrix[15][10] = _k158;
+    t_matrix[15][11] = _k162;
+    t_matrix[15][12] = _k165;
+    t_matrix[15][13] = _k167;
+    t_matrix[15][14] = _k169;
+    t_matrix[15][15] = l15 * _k62;
+    rhs[0] = F + _k171 * _k45 + _k11 * _k173 + _k175 * _k41 + _k18 * _k177 + _k179 * _k29
+        + _k6 * _k181 + _k183 * _k22 + _k184 * _k61 + _k34 * _k186 + _k53 * _k188
+        + _k190 * _k25 + _k2 * _k191 * _k1 + _k193 * _k58 + _k49 * _k195 + _k37 * _k197;
+    rhs[1] = l1 * _k198 * _k175 + l1 * _k197 * _k199 + l1 * _k195 * _k200
+        + l1 * _k181 * _k201 - g * _k3 * _k1 + l1 * _k173 * _k202 + l1 * _k203 * _k184
+        + l1 * _k204 * _k179 + l1 * _k186 * _k205 + l1 * _k206 * _k177
+        + l1 * _k207 * _k188 + l1 * _k183 * _k208 + l1 * _k171 * _k209
+        + l1 * _k210 * _k193 + l1 * _k211 * _k190;
+    rhs[2] = l2 * _k212 * _k184 + l2 * _k213 * _k175 + l2 * _k197 * _k214 - g * _k6 * _k8
+        - _k191 * _k8 * _k201 + l2 * _k215 * _k195 + l2 * _k216 * _k190
+        + l2 * _k171 * _k217 + l2 * _k179 * _k218 + l2 * _k193 * _k219
+        + l2 * _k220 * _k186 + l2 * _k188 * _k221 + l2 * _k222 * _k177
+        + l2 * _k183 * _k223 + l2 * _k173 * _k224;
+    rhs[3] = -(g * _k11 * _k13) + l3 * _k197 * _k225 + l3 * _k186 * _k226
+        + l3 * _k227 * _k195 + l3 * _k193 * _k228 - _k13 * _k180 * _k224
+        - _k13 * _k191 * _k202 + l3 * _k171 * _k229 + l3 * _k230 * _k177
+        + l3 * _k231 * _k190 + l3 * _k232 * _k184 + l3 * _k233 * _k175
+        + l3 * _k234 * _k179 + l3 * _k235 * _k188 + l3 * _k183 * _k236;
+    rhs[4] = -(_k206 * _k16 * _k191) + l4 * _k237 * _k188 + l4 * _k238 * _k184
+        + l4 * _k197 * _k239 + l4 * _k183 * _k240 + l4 * _k190 * _k241
+        + l4 * _k186 * _k242 - g * _k16 * _k18 + l4 * _k243 * _k193 + l4 * _k179 * _k244
+        + l4 * _k175 * _k245 - _k16 * _k172 * _k230 + l4 * _k246 * _k195
+        - _k16 * _k222 * _k180 + l4 * _k247 * _k171;
+    rhs[5] = l5 * _k179 * _k248 + l5 * _k190 * _k249 + l5 * _k250 * _k195
+        + l5 * _k251 * _k188 + l5 * _k252 * _k184 - _k172 * _k20 * _k236
+        + l5 * _k197 * _k253 + l5 * _k254 * _k186 - _k20 * _k180 * _k223
+        + l5 * _k175 * _k255 + l5 * _k193 * _k256 + l5 * _k171 * _k257
+        - _k176 * _k240 * _k20 - _k20 * _k208 * _k191 - g * _k22 * _k20;
+    rhs[6] = -(_k216 * _k26 * _k180) + l6 * _k171 * _k258 - _k259 * _k26 * _k249
+        - _k231 * _k172 * _k26 + l6 * _k260 * _k188 - g * _k26 * _k25
+        + l6 * _k261 * _k195 + l6 * _k186 * _k262 - _k211 * _k26 * _k191
+        + l6 * _k197 * _k263 + l6 * _k264 * _k179 + l6 * _k265 * _k175
+        + l6 * _k266 * _k193 - _k176 * _k26 * _k241 + l6 * _k184 * _k267;
+    rhs[7] = l7 * _k188 * _k268 + l7 * _k269 * _k195 - _k234 * _k172 * _k30
+        - g * _k29 * _k30 + l7 * _k270 * _k171 - _k204 * _k191 * _k30
+        + l7 * _k175 * _k271 - _k30 * _k218 * _k180 + l7 * _k193 * _k272
+        - _k176 * _k244 * _k30 + l7 * _k273 * _k186 + l7 * _k274 * _k184
+        + l7 * _k197 * _k275 - _k259 * _k248 * _k30 - _k264 * _k276 * _k30;
+    rhs[8] = -(_k32 * _k273 * _k277) - _k32 * _k172 * _k226 + l8 * _k193 * _k278
+        + l8 * _k188 * _k279 - g * _k32 * _k34 - _k32 * _k276 * _k262
+        - _k32 * _k176 * _k242 + l8 * _k197 * _k280 - _k259 * _k32 * _k254
+        - _k32 * _k205 * _k191 + l8 * _k281 * _k195 - _k32 * _k220 * _k180
+        + l8 * _k282 * _k175 + l8 * _k283 * _k184 + l8 * _k171 * _k284;
+    rhs[9] = -(_k199 * _k191 * _k38) + l9 * _k193 * _k285 - _k259 * _k253 * _k38
+        + l9 * _k175 * _k286 - _k277 * _k275 * _k38 + l9 * _k171 * _k287
+        + l9 * _k288 * _k188 - _k289 * _k38 * _k280 - _k172 * _k225 * _k38
+        - _k38 * _k180 * _k214 + l9 * _k195 * _k290 - _k176 * _k239 * _k38
+        - g * _k37 * _k38 + l9 * _k184 * _k291 - _k276 * _k263 * _k38;
+    rhs[10] = l10 * _k292 * _k184 + l10 * _k195 * _k293 - _k265 * _k276 * _k42
+        - _k42 * _k286 * _k294 - _k289 * _k282 * _k42 - g * _k42 * _k41
+        - _k259 * _k255 * _k42 - _k277 * _k271 * _k42 + l10 * _k188 * _k295
+        + l10 * _k171 * _k296 - _k233 * _k172 * _k42 - _k213 * _k42 * _k180
+        - _k176 * _k42 * _k245 - _k198 * _k42 * _k191 + l10 * _k193 * _k297;
+    rhs[11] = -(g * _k46 * _k45) - _k296 * _k46 * _k298 + l11 * _k188 * _k299
+        - _k46 * _k217 * _k180 - _k270 * _k277 * _k46 - _k209 * _k46 * _k191
+        - _k259 * _k46 * _k257 - _k258 * _k276 * _k46 + l11 * _k300 * _k193
+        - _k172 * _k229 * _k46 - _k287 * _k46 * _k294 - _k289 * _k284 * _k46
+        - _k247 * _k176 * _k46 + l11 * _k301 * _k184 + l11 * _k302 * _k195;
+    rhs[12] = -(_k289 * _k281 * _k50) + l12 * _k303 * _k184 + l12 * _k304 * _k188
+        + l12 * _k193 * _k305 - _k50 * _k191 * _k200 - _k50 * _k293 * _k298
+        - _k215 * _k50 * _k180 - _k172 * _k227 * _k50 - _k259 * _k250 * _k50
+        - _k246 * _k176 * _k50 - _k277 * _k269 * _k50 - _k50 * _k302 * _k306
+        - _k50 * _k294 * _k290 - _k276 * _k50 * _k261 - g * _k49 * _k50;
+    rhs[13] = -(_k54 * _k299 * _k306) - _k304 * _k54 * _k307 - _k288 * _k54 * _k294
+        - _k289 * _k54 * _k279 - _k176 * _k237 * _k54 - _k251 * _k259 * _k54
+        - _k54 * _k295 * _k298 - _k235 * _k172 * _k54 + _k184 * _k308
+        - _k54 * _k221 * _k180 - _k207 * _k54 * _k191 + _k193 * _k309 - g * _k53 * _k54
+        - _k54 * _k277 * _k268 - _k260 * _k276 * _k54;
+    rhs[14] = -(_k56 * _k219 * _k180) - _k56 * _k259 * _k256 - _k56 * _k210 * _k191
+        - _k56 * _k285 * _k294 + l14 * _k184 * _k310 - _k56 * _k243 * _k176
+        - g * _k56 * _k58 - _k56 * _k172 * _k228 - _k56 * _k277 * _k272
+        - _k56 * _k307 * _k305 - _k56 * _k187 * _k309 - _k56 * _k266 * _k276
+        - _k56 * _k289 * _k278 - _k56 * _k297 * _k298 - _k300 * _k56 * _k306;
+    rhs[15] = -(_k172 * _k62 * _k232) - _k168 * _k192 * _k310 - _k276 * _k62 * _k267
+        - _k238 * _k176 * _k62 - _k62 * _k294 * _k291 - _k62 * _k301 * _k306
+        - _k289 * _k283 * _k62 - _k62 * _k292 * _k298 - _k187 * _k62 * _k308
+        - g * _k62 * _k61 - _k203 * _k62 * _k191 - _k259 * _k252 * _k62
+        - _k303 * _k62 * _k307 - _k212 * _k62 * _k180 - _k274 * _k277 * _k62;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -901,6 +943,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -909,16 +952,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -977,137 +1022,33 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 32] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25, 26, 27, 28, 29, 30, 31,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 3864;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -1154,26 +1095,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -1243,68 +1184,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 1720 adds, 2719 muls, 17 divs, 16 sincos (4472 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_16";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 17;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 17;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 17;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 34;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -54,6 +59,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -75,6 +81,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -113,10 +120,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -150,7 +174,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -159,6 +184,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -176,24 +202,24 @@ pub fn q_dot(
     let u14 = u[14];
     let u15 = u[15];
     let u16 = u[16];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    out[11] = u11;
-    out[12] = u12;
-    out[13] = u13;
-    out[14] = u14;
-    out[15] = u15;
-    out[16] = u16;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    _out[11] = u11;
+    _out[12] = u12;
+    _out[13] = u13;
+    _out[14] = u14;
+    _out[15] = u15;
+    _out[16] = u16;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -204,7 +230,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -281,703 +308,727 @@ pub fn linear_system(
     let l16 = p[32];
     let g = p[33];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16;
-    let k3 = l1 * k2;
-    let k4 = -(k0 * k3);
-    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let _k3 = l1 * _k2;
+    let _k4 = -(_k0 * _k3);
+    let _k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16;
-    let k6 = l2 * k5;
-    let (k7, k8) = ::libm::sincos(q2);
-    let k9 = -(k6 * k7);
-    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k11 = l3 * k10;
-    let (k12, k13) = ::libm::sincos(q3);
-    let k14 = -(k11 * k12);
-    let k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
-    let k16 = l4 * k15;
-    let (k17, k18) = ::libm::sincos(q4);
-    let k19 = -(k16 * k17);
-    let k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let (k21, k22) = ::libm::sincos(q5);
-    let k23 = -(k20 * k21);
-    let (k24, k25) = ::libm::sincos(q6);
-    let k26 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let k27 = -(k24 * k26);
-    let (k28, k29) = ::libm::sincos(q7);
-    let k30 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let k31 = -(k28 * k30);
-    let k32 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let (k33, k34) = ::libm::sincos(q8);
-    let k35 = -(k32 * k33);
-    let k36 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let (k37, k38) = ::libm::sincos(q9);
-    let k39 = -(k36 * k37);
-    let k40 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16);
-    let (k41, k42) = ::libm::sincos(q10);
-    let k43 = -(k40 * k41);
-    let (k44, k45) = ::libm::sincos(q11);
-    let k46 = l11 * (m11 + m12 + m13 + m14 + m15 + m16);
-    let k47 = -(k44 * k46);
-    let k48 = l12 * (m12 + m13 + m14 + m15 + m16);
-    let (k49, k50) = ::libm::sincos(q12);
-    let k51 = -(k48 * k49);
-    let k52 = l13 * (m13 + m14 + m15 + m16);
-    let (k53, k54) = ::libm::sincos(q13);
-    let k55 = -(k52 * k53);
-    let k56 = l14 * (m14 + m15 + m16);
-    let (k57, k58) = ::libm::sincos(q14);
-    let k59 = -(k56 * k57);
-    let k60 = l15 * (m15 + m16);
-    let (k61, k62) = ::libm::sincos(q15);
-    let k63 = -(k60 * k61);
-    let (k64, k65) = ::libm::sincos(q16);
-    let k66 = m16 * l16;
-    let k67 = -(k64 * k66);
-    let k68 = l1 * k6 * (k8 * k1 + k7 * k0);
-    let k69 = l1 * k11 * (k12 * k0 + k13 * k1);
-    let k70 = l1 * k16 * (k18 * k1 + k0 * k17);
-    let k71 = l1 * k20 * (k22 * k1 + k0 * k21);
-    let k72 = l1 * (k24 * k0 + k25 * k1) * k26;
-    let k73 = l1 * (k28 * k0 + k29 * k1) * k30;
-    let k74 = l1 * (k0 * k33 + k34 * k1) * k32;
-    let k75 = l1 * k36 * (k0 * k37 + k38 * k1);
-    let k76 = l1 * (k1 * k42 + k41 * k0) * k40;
-    let k77 = l1 * (k44 * k0 + k45 * k1) * k46;
-    let k78 = l1 * k48 * (k50 * k1 + k49 * k0);
-    let k79 = l1 * k52 * (k54 * k1 + k53 * k0);
-    let k80 = l1 * k56 * (k58 * k1 + k0 * k57);
-    let k81 = l1 * (k61 * k0 + k62 * k1) * k60;
-    let k82 = l1 * (k64 * k0 + k65 * k1) * k66;
-    let k83 = l2 * (k13 * k8 + k7 * k12) * k11;
-    let k84 = l2 * k16 * (k7 * k17 + k8 * k18);
-    let k85 = l2 * (k8 * k22 + k7 * k21) * k20;
-    let k86 = l2 * (k8 * k25 + k24 * k7) * k26;
-    let k87 = l2 * (k8 * k29 + k28 * k7) * k30;
-    let k88 = l2 * k32 * (k7 * k33 + k8 * k34);
-    let k89 = l2 * (k38 * k8 + k7 * k37) * k36;
-    let k90 = l2 * (k8 * k42 + k7 * k41) * k40;
-    let k91 = l2 * (k44 * k7 + k8 * k45) * k46;
-    let k92 = l2 * k48 * (k7 * k49 + k8 * k50);
-    let k93 = l2 * (k53 * k7 + k8 * k54) * k52;
-    let k94 = l2 * (k7 * k57 + k8 * k58) * k56;
-    let k95 = l2 * k60 * (k8 * k62 + k7 * k61);
-    let k96 = l2 * (k8 * k65 + k7 * k64) * k66;
-    let k97 = l3 * (k13 * k18 + k12 * k17) * k16;
-    let k98 = l3 * k20 * (k12 * k21 + k13 * k22);
-    let k99 = l3 * k26 * (k24 * k12 + k13 * k25);
-    let k100 = l3 * (k28 * k12 + k13 * k29) * k30;
-    let k101 = l3 * k32 * (k12 * k33 + k13 * k34);
-    let k102 = l3 * k36 * (k12 * k37 + k38 * k13);
-    let k103 = l3 * (k12 * k41 + k13 * k42) * k40;
-    let k104 = l3 * (k44 * k12 + k13 * k45) * k46;
-    let k105 = l3 * k48 * (k12 * k49 + k13 * k50);
-    let k106 = l3 * k52 * (k53 * k12 + k13 * k54);
-    let k107 = l3 * k56 * (k12 * k57 + k13 * k58);
-    let k108 = l3 * k60 * (k13 * k62 + k12 * k61);
-    let k109 = l3 * k66 * (k13 * k65 + k12 * k64);
-    let k110 = l4 * (k22 * k18 + k17 * k21) * k20;
-    let k111 = l4 * k26 * (k24 * k17 + k25 * k18);
-    let k112 = l4 * (k29 * k18 + k28 * k17) * k30;
-    let k113 = l4 * (k34 * k18 + k17 * k33) * k32;
-    let k114 = l4 * (k37 * k17 + k38 * k18) * k36;
-    let k115 = l4 * k40 * (k41 * k17 + k18 * k42);
-    let k116 = l4 * (k44 * k17 + k18 * k45) * k46;
-    let k117 = l4 * k48 * (k50 * k18 + k49 * k17);
-    let k118 = l4 * (k53 * k17 + k54 * k18) * k52;
-    let k119 = l4 * k56 * (k18 * k58 + k17 * k57);
-    let k120 = l4 * (k61 * k17 + k18 * k62) * k60;
-    let k121 = l4 * k66 * (k65 * k18 + k64 * k17);
-    let k122 = l5 * k26 * (k24 * k21 + k22 * k25);
-    let k123 = l5 * k30 * (k29 * k22 + k28 * k21);
-    let k124 = l5 * k32 * (k34 * k22 + k21 * k33);
-    let k125 = l5 * k36 * (k37 * k21 + k38 * k22);
-    let k126 = l5 * k40 * (k22 * k42 + k41 * k21);
-    let k127 = l5 * (k44 * k21 + k22 * k45) * k46;
-    let k128 = l5 * k48 * (k49 * k21 + k22 * k50);
-    let k129 = l5 * k52 * (k22 * k54 + k53 * k21);
-    let k130 = l5 * k56 * (k21 * k57 + k22 * k58);
-    let k131 = l5 * k60 * (k61 * k21 + k22 * k62);
-    let k132 = l5 * (k64 * k21 + k22 * k65) * k66;
-    let k133 = l6 * (k24 * k28 + k29 * k25) * k30;
-    let k134 = l6 * (k34 * k25 + k24 * k33) * k32;
-    let k135 = l6 * k36 * (k38 * k25 + k24 * k37);
-    let k136 = l6 * k40 * (k25 * k42 + k24 * k41);
-    let k137 = l6 * (k25 * k45 + k24 * k44) * k46;
-    let k138 = l6 * k48 * (k50 * k25 + k24 * k49);
-    let k139 = l6 * (k54 * k25 + k24 * k53) * k52;
-    let k140 = l6 * (k25 * k58 + k24 * k57) * k56;
-    let k141 = l6 * k60 * (k24 * k61 + k25 * k62);
-    let k142 = l6 * (k24 * k64 + k65 * k25) * k66;
-    let k143 = l7 * k32 * (k34 * k29 + k28 * k33);
-    let k144 = l7 * k36 * (k28 * k37 + k38 * k29);
-    let k145 = l7 * k40 * (k28 * k41 + k29 * k42);
-    let k146 = l7 * (k44 * k28 + k29 * k45) * k46;
-    let k147 = l7 * k48 * (k28 * k49 + k29 * k50);
-    let k148 = l7 * k52 * (k28 * k53 + k29 * k54);
-    let k149 = l7 * (k29 * k58 + k28 * k57) * k56;
-    let k150 = l7 * k60 * (k29 * k62 + k28 * k61);
-    let k151 = l7 * (k29 * k65 + k28 * k64) * k66;
-    let k152 = l8 * (k38 * k34 + k37 * k33) * k36;
-    let k153 = l8 * k40 * (k34 * k42 + k41 * k33);
-    let k154 = l8 * k46 * (k44 * k33 + k34 * k45);
-    let k155 = l8 * k48 * (k49 * k33 + k34 * k50);
-    let k156 = l8 * k52 * (k53 * k33 + k34 * k54);
-    let k157 = l8 * k56 * (k34 * k58 + k33 * k57);
-    let k158 = l8 * k60 * (k34 * k62 + k61 * k33);
-    let k159 = l8 * (k34 * k65 + k64 * k33) * k66;
-    let k160 = l9 * (k41 * k37 + k38 * k42) * k40;
-    let k161 = l9 * (k38 * k45 + k44 * k37) * k46;
-    let k162 = l9 * k48 * (k49 * k37 + k38 * k50);
-    let k163 = l9 * k52 * (k38 * k54 + k53 * k37);
-    let k164 = l9 * (k38 * k58 + k37 * k57) * k56;
-    let k165 = l9 * (k38 * k62 + k61 * k37) * k60;
-    let k166 = l9 * (k38 * k65 + k64 * k37) * k66;
-    let k167 = l10 * (k44 * k41 + k45 * k42) * k46;
-    let k168 = l10 * k48 * (k49 * k41 + k50 * k42);
-    let k169 = l10 * k52 * (k54 * k42 + k53 * k41);
-    let k170 = l10 * k56 * (k41 * k57 + k58 * k42);
-    let k171 = l10 * k60 * (k62 * k42 + k61 * k41);
-    let k172 = l10 * k66 * (k64 * k41 + k65 * k42);
-    let k173 = l11 * k48 * (k50 * k45 + k44 * k49);
-    let k174 = l11 * k52 * (k44 * k53 + k54 * k45);
-    let k175 = l11 * (k58 * k45 + k44 * k57) * k56;
-    let k176 = l11 * k60 * (k45 * k62 + k44 * k61);
-    let k177 = l11 * k66 * (k44 * k64 + k65 * k45);
-    let k178 = l12 * k52 * (k53 * k49 + k54 * k50);
-    let k179 = l12 * k56 * (k49 * k57 + k50 * k58);
-    let k180 = l12 * k60 * (k50 * k62 + k49 * k61);
-    let k181 = l12 * k66 * (k65 * k50 + k49 * k64);
-    let k182 = l13 * k56 * (k53 * k57 + k54 * k58);
-    let k183 = l13 * k60 * (k53 * k61 + k54 * k62);
-    let k184 = l13 * k66 * (k54 * k65 + k53 * k64);
-    let k185 = l14 * k60 * (k61 * k57 + k58 * k62);
-    let k186 = l14 * (k64 * k57 + k65 * k58) * k66;
-    let k187 = l15 * (k65 * k62 + k61 * k64) * k66;
-    let k188 = u8 * u8;
-    let k189 = k188 * k32;
-    let k190 = l1 * u1 * u1;
-    let k191 = u12 * u12;
-    let k192 = k48 * k191;
-    let k193 = u2 * l2 * u2;
-    let k194 = k5 * k193;
-    let k195 = u7 * u7;
-    let k196 = k195 * k30;
-    let k197 = u14 * u14;
-    let k198 = k197 * k56;
-    let k199 = u13 * u13;
-    let k200 = k52 * k199;
-    let k201 = u15 * u15;
-    let k202 = k60 * k201;
-    let k203 = u9 * u9;
-    let k204 = k203 * k36;
-    let k205 = u5 * u5;
-    let k206 = k20 * k205;
-    let k207 = u10 * u10;
-    let k208 = k40 * k207;
-    let k209 = u11 * u11;
-    let k210 = k209 * k46;
-    let k211 = u16 * u16 * k66;
-    let k212 = l3 * u3 * u3;
-    let k213 = k212 * k10;
-    let k214 = l4 * u4 * u4;
-    let k215 = k214 * k15;
-    let k216 = u6 * u6;
-    let k217 = k26 * k216;
-    let k218 = -(k65 * k0) + k64 * k1;
-    let k219 = k17 * k1 - k18 * k0;
-    let k220 = -(k25 * k0) + k24 * k1;
-    let k221 = k37 * k1 - k38 * k0;
-    let k222 = -(k29 * k0) + k28 * k1;
-    let k223 = k49 * k1 - k50 * k0;
-    let k224 = -(k13 * k0) + k12 * k1;
-    let k225 = k41 * k1 - k0 * k42;
-    let k226 = k7 * k1 - k8 * k0;
-    let k227 = -(k34 * k0) + k33 * k1;
-    let k228 = -(k0 * k45) + k44 * k1;
-    let k229 = -(k0 * k62) + k61 * k1;
-    let k230 = k1 * k57 - k58 * k0;
-    let k231 = k53 * k1 - k54 * k0;
-    let k232 = -(k22 * k0) + k21 * k1;
-    let k233 = -(k13 * k7) + k8 * k12;
-    let k234 = -(k7 * k45) + k8 * k44;
-    let k235 = -(k7 * k42) + k8 * k41;
-    let k236 = -(k7 * k22) + k8 * k21;
-    let k237 = k8 * k57 - k7 * k58;
-    let k238 = -(k7 * k50) + k8 * k49;
-    let k239 = k8 * k28 - k29 * k7;
-    let k240 = k8 * k64 - k7 * k65;
-    let k241 = k8 * k37 - k38 * k7;
-    let k242 = k8 * k17 - k7 * k18;
-    let k243 = -(k7 * k54) + k8 * k53;
-    let k244 = -(k7 * k25) + k8 * k24;
-    let k245 = k8 * k61 - k7 * k62;
-    let k246 = -(k34 * k7) + k8 * k33;
-    let k247 = k13 * k21 - k22 * k12;
-    let k248 = k13 * k24 - k12 * k25;
-    let k249 = -(k12 * k50) + k13 * k49;
-    let k250 = -(k12 * k42) + k13 * k41;
-    let k251 = k13 * k37 - k38 * k12;
-    let k252 = k13 * k33 - k34 * k12;
-    let k253 = k13 * k28 - k29 * k12;
-    let k254 = -(k65 * k12) + k13 * k64;
-    let k255 = -(k12 * k62) + k13 * k61;
-    let k256 = k13 * k57 - k12 * k58;
-    let k257 = -(k54 * k12) + k13 * k53;
-    let k258 = k13 * k17 - k12 * k18;
-    let k259 = k13 * k44 - k12 * k45;
-    let k260 = -(k22 * k17) + k18 * k21;
-    let k261 = -(k17 * k42) + k18 * k41;
-    let k262 = -(k29 * k17) + k28 * k18;
-    let k263 = k18 * k37 - k38 * k17;
-    let k264 = k18 * k57 - k58 * k17;
-    let k265 = k18 * k33 - k34 * k17;
-    let k266 = k61 * k18 - k17 * k62;
-    let k267 = -(k50 * k17) + k49 * k18;
-    let k268 = k64 * k18 - k65 * k17;
-    let k269 = k53 * k18 - k54 * k17;
-    let k270 = -(k17 * k45) + k44 * k18;
-    let k271 = k24 * k18 - k25 * k17;
-    let k272 = -(k45 * k21) + k44 * k22;
-    let k273 = k22 * k64 - k65 * k21;
-    let k274 = -(k58 * k21) + k22 * k57;
-    let k275 = k22 * k41 - k21 * k42;
-    let k276 = k22 * k37 - k38 * k21;
-    let k277 = k22 * k49 - k50 * k21;
-    let k278 = -(k29 * k21) + k28 * k22;
-    let k279 = -(k25 * k21) + k24 * k22;
-    let k280 = -(k34 * k21) + k22 * k33;
-    let k281 = k22 * k61 - k62 * k21;
-    let k282 = -(k54 * k21) + k53 * k22;
-    let k283 = -(k24 * k62) + k25 * k61;
-    let k284 = l5 * k205;
-    let k285 = -(k24 * k29) + k28 * k25;
-    let k286 = k25 * k57 - k24 * k58;
-    let k287 = -(k38 * k24) + k25 * k37;
-    let k288 = k25 * k64 - k24 * k65;
-    let k289 = -(k24 * k45) + k44 * k25;
-    let k290 = -(k24 * k54) + k53 * k25;
-    let k291 = k25 * k49 - k24 * k50;
-    let k292 = k25 * k33 - k34 * k24;
-    let k293 = -(k24 * k42) + k25 * k41;
-    let k294 = -(k28 * k50) + k29 * k49;
-    let k295 = k44 * k29 - k28 * k45;
-    let k296 = -(k28 * k58) + k29 * k57;
-    let k297 = -(k28 * k65) + k29 * k64;
-    let k298 = -(k38 * k28) + k29 * k37;
-    let k299 = -(k28 * k42) + k29 * k41;
-    let k300 = k29 * k33 - k34 * k28;
-    let k301 = k29 * k61 - k28 * k62;
-    let k302 = k53 * k29 - k28 * k54;
-    let k303 = l6 * k216;
-    let k304 = l7 * k195;
-    let k305 = -(k54 * k33) + k34 * k53;
-    let k306 = k34 * k61 - k62 * k33;
-    let k307 = k34 * k41 - k33 * k42;
-    let k308 = k34 * k64 - k65 * k33;
-    let k309 = -(k50 * k33) + k34 * k49;
-    let k310 = -(k38 * k33) + k34 * k37;
-    let k311 = -(k58 * k33) + k34 * k57;
-    let k312 = -(k45 * k33) + k34 * k44;
-    let k313 = k38 * k49 - k50 * k37;
-    let k314 = -(k37 * k45) + k38 * k44;
-    let k315 = -(k37 * k42) + k38 * k41;
-    let k316 = l8 * k188;
-    let k317 = -(k65 * k37) + k38 * k64;
-    let k318 = k38 * k57 - k58 * k37;
-    let k319 = -(k37 * k62) + k38 * k61;
-    let k320 = -(k54 * k37) + k38 * k53;
-    let k321 = -(k41 * k62) + k61 * k42;
-    let k322 = -(k50 * k41) + k49 * k42;
-    let k323 = k64 * k42 - k65 * k41;
-    let k324 = l9 * k203;
-    let k325 = -(k54 * k41) + k53 * k42;
-    let k326 = k57 * k42 - k58 * k41;
-    let k327 = -(k41 * k45) + k44 * k42;
-    let k328 = k45 * k57 - k44 * k58;
-    let k329 = l10 * k207;
-    let k330 = k61 * k45 - k44 * k62;
-    let k331 = k49 * k45 - k44 * k50;
-    let k332 = -(k44 * k65) + k64 * k45;
-    let k333 = k53 * k45 - k44 * k54;
-    let k334 = k50 * k57 - k49 * k58;
-    let k335 = k50 * k61 - k49 * k62;
-    let k336 = k50 * k64 - k65 * k49;
-    let k337 = -(k54 * k49) + k53 * k50;
-    let k338 = l11 * k209;
-    let k339 = k54 * k61 - k53 * k62;
-    let k340 = k54 * k64 - k53 * k65;
-    let k341 = k54 * k57 - k53 * k58;
-    let k342 = l12 * k191;
-    let k343 = -(k62 * k57) + k61 * k58;
-    let k344 = l13 * k199;
-    let k345 = -(k65 * k57) + k64 * k58;
-    let k346 = l15 * (-(k65 * k61) + k64 * k62);
-    let k347 = l14 * k197;
+    let _k6 = l2 * _k5;
+    let (_k7, _k8) = ::libm::sincos(q2);
+    let _k9 = -(_k6 * _k7);
+    let _k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+        + m16;
+    let _k11 = l3 * _k10;
+    let (_k12, _k13) = ::libm::sincos(q3);
+    let _k14 = -(_k11 * _k12);
+    let _k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16;
+    let _k16 = l4 * _k15;
+    let (_k17, _k18) = ::libm::sincos(q4);
+    let _k19 = -(_k16 * _k17);
+    let _k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let (_k21, _k22) = ::libm::sincos(q5);
+    let _k23 = -(_k20 * _k21);
+    let (_k24, _k25) = ::libm::sincos(q6);
+    let _k26 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let _k27 = -(_k24 * _k26);
+    let (_k28, _k29) = ::libm::sincos(q7);
+    let _k30 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let _k31 = -(_k28 * _k30);
+    let _k32 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let (_k33, _k34) = ::libm::sincos(q8);
+    let _k35 = -(_k32 * _k33);
+    let _k36 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let (_k37, _k38) = ::libm::sincos(q9);
+    let _k39 = -(_k36 * _k37);
+    let _k40 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16);
+    let (_k41, _k42) = ::libm::sincos(q10);
+    let _k43 = -(_k40 * _k41);
+    let (_k44, _k45) = ::libm::sincos(q11);
+    let _k46 = l11 * (m11 + m12 + m13 + m14 + m15 + m16);
+    let _k47 = -(_k44 * _k46);
+    let _k48 = l12 * (m12 + m13 + m14 + m15 + m16);
+    let (_k49, _k50) = ::libm::sincos(q12);
+    let _k51 = -(_k48 * _k49);
+    let _k52 = l13 * (m13 + m14 + m15 + m16);
+    let (_k53, _k54) = ::libm::sincos(q13);
+    let _k55 = -(_k52 * _k53);
+    let _k56 = l14 * (m14 + m15 + m16);
+    let (_k57, _k58) = ::libm::sincos(q14);
+    let _k59 = -(_k56 * _k57);
+    let _k60 = l15 * (m15 + m16);
+    let (_k61, _k62) = ::libm::sincos(q15);
+    let _k63 = -(_k60 * _k61);
+    let (_k64, _k65) = ::libm::sincos(q16);
+    let _k66 = m16 * l16;
+    let _k67 = -(_k64 * _k66);
+    let _k68 = l1 * _k6 * (_k8 * _k1 + _k7 * _k0);
+    let _k69 = l1 * _k11 * (_k12 * _k0 + _k13 * _k1);
+    let _k70 = l1 * _k16 * (_k18 * _k1 + _k0 * _k17);
+    let _k71 = l1 * _k20 * (_k22 * _k1 + _k0 * _k21);
+    let _k72 = l1 * (_k24 * _k0 + _k25 * _k1) * _k26;
+    let _k73 = l1 * (_k28 * _k0 + _k29 * _k1) * _k30;
+    let _k74 = l1 * (_k0 * _k33 + _k34 * _k1) * _k32;
+    let _k75 = l1 * _k36 * (_k0 * _k37 + _k38 * _k1);
+    let _k76 = l1 * (_k1 * _k42 + _k41 * _k0) * _k40;
+    let _k77 = l1 * (_k44 * _k0 + _k45 * _k1) * _k46;
+    let _k78 = l1 * _k48 * (_k50 * _k1 + _k49 * _k0);
+    let _k79 = l1 * _k52 * (_k54 * _k1 + _k53 * _k0);
+    let _k80 = l1 * _k56 * (_k58 * _k1 + _k0 * _k57);
+    let _k81 = l1 * (_k61 * _k0 + _k62 * _k1) * _k60;
+    let _k82 = l1 * (_k64 * _k0 + _k65 * _k1) * _k66;
+    let _k83 = l2 * (_k13 * _k8 + _k7 * _k12) * _k11;
+    let _k84 = l2 * _k16 * (_k7 * _k17 + _k8 * _k18);
+    let _k85 = l2 * (_k8 * _k22 + _k7 * _k21) * _k20;
+    let _k86 = l2 * (_k8 * _k25 + _k24 * _k7) * _k26;
+    let _k87 = l2 * (_k8 * _k29 + _k28 * _k7) * _k30;
+    let _k88 = l2 * _k32 * (_k7 * _k33 + _k8 * _k34);
+    let _k89 = l2 * (_k38 * _k8 + _k7 * _k37) * _k36;
+    let _k90 = l2 * (_k8 * _k42 + _k7 * _k41) * _k40;
+    let _k91 = l2 * (_k44 * _k7 + _k8 * _k45) * _k46;
+    let _k92 = l2 * _k48 * (_k7 * _k49 + _k8 * _k50);
+    let _k93 = l2 * (_k53 * _k7 + _k8 * _k54) * _k52;
+    let _k94 = l2 * (_k7 * _k57 + _k8 * _k58) * _k56;
+    let _k95 = l2 * _k60 * (_k8 * _k62 + _k7 * _k61);
+    let _k96 = l2 * (_k8 * _k65 + _k7 * _k64) * _k66;
+    let _k97 = l3 * (_k13 * _k18 + _k12 * _k17) * _k16;
+    let _k98 = l3 * _k20 * (_k12 * _k21 + _k13 * _k22);
+    let _k99 = l3 * _k26 * (_k24 * _k12 + _k13 * _k25);
+    let _k100 = l3 * (_k28 * _k12 + _k13 * _k29) * _k30;
+    let _k101 = l3 * _k32 * (_k12 * _k33 + _k13 * _k34);
+    let _k102 = l3 * _k36 * (_k12 * _k37 + _k38 * _k13);
+    let _k103 = l3 * (_k12 * _k41 + _k13 * _k42) * _k40;
+    let _k104 = l3 * (_k44 * _k12 + _k13 * _k45) * _k46;
+    let _k105 = l3 * _k48 * (_k12 * _k49 + _k13 * _k50);
+    let _k106 = l3 * _k52 * (_k53 * _k12 + _k13 * _k54);
+    let _k107 = l3 * _k56 * (_k12 * _k57 + _k13 * _k58);
+    let _k108 = l3 * _k60 * (_k13 * _k62 + _k12 * _k61);
+    let _k109 = l3 * _k66 * (_k13 * _k65 + _k12 * _k64);
+    let _k110 = l4 * (_k22 * _k18 + _k17 * _k21) * _k20;
+    let _k111 = l4 * _k26 * (_k24 * _k17 + _k25 * _k18);
+    let _k112 = l4 * (_k29 * _k18 + _k28 * _k17) * _k30;
+    let _k113 = l4 * (_k34 * _k18 + _k17 * _k33) * _k32;
+    let _k114 = l4 * (_k37 * _k17 + _k38 * _k18) * _k36;
+    let _k115 = l4 * _k40 * (_k41 * _k17 + _k18 * _k42);
+    let _k116 = l4 * (_k44 * _k17 + _k18 * _k45) * _k46;
+    let _k117 = l4 * _k48 * (_k50 * _k18 + _k49 * _k17);
+    let _k118 = l4 * (_k53 * _k17 + _k54 * _k18) * _k52;
+    let _k119 = l4 * _k56 * (_k18 * _k58 + _k17 * _k57);
+    let _k120 = l4 * (_k61 * _k17 + _k18 * _k62) * _k60;
+    let _k121 = l4 * _k66 * (_k65 * _k18 + _k64 * _k17);
+    let _k122 = l5 * _k26 * (_k24 * _k21 + _k22 * _k25);
+    let _k123 = l5 * _k30 * (_k29 * _k22 + _k28 * _k21);
+    let _k124 = l5 * _k32 * (_k34 * _k22 + _k21 * _k33);
+    let _k125 = l5 * _k36 * (_k37 * _k21 + _k38 * _k22);
+    let _k126 = l5 * _k40 * (_k22 * _k42 + _k41 * _k21);
+    let _k127 = l5 * (_k44 * _k21 + _k22 * _k45) * _k46;
+    let _k128 = l5 * _k48 * (_k49 * _k21 + _k22 * _k50);
+    let _k129 = l5 * _k52 * (_k22 * _k54 + _k53 * _k21);
+    let _k130 = l5 * _k56 * (_k21 * _k57 + _k22 * _k58);
+    let _k131 = l5 * _k60 * (_k61 * _k21 + _k22 * _k62);
+    let _k132 = l5 * (_k64 * _k21 + _k22 * _k65) * _k66;
+    let _k133 = l6 * (_k24 * _k28 + _k29 * _k25) * _k30;
+    let _k134 = l6 * (_k34 * _k25 + _k24 * _k33) * _k32;
+    let _k135 = l6 * _k36 * (_k38 * _k25 + _k24 * _k37);
+    let _k136 = l6 * _k40 * (_k25 * _k42 + _k24 * _k41);
+    let _k137 = l6 * (_k25 * _k45 + _k24 * _k44) * _k46;
+    let _k138 = l6 * _k48 * (_k50 * _k25 + _k24 * _k49);
+    let _k139 = l6 * (_k54 * _k25 + _k24 * _k53) * _k52;
+    let _k140 = l6 * (_k25 * _k58 + _k24 * _k57) * _k56;
+    let _k141 = l6 * _k60 * (_k24 * _k61 + _k25 * _k62);
+    let _k142 = l6 * (_k24 * _k64 + _k65 * _k25) * _k66;
+    let _k143 = l7 * _k32 * (_k34 * _k29 + _k28 * _k33);
+    let _k144 = l7 * _k36 * (_k28 * _k37 + _k38 * _k29);
+    let _k145 = l7 * _k40 * (_k28 * _k41 + _k29 * _k42);
+    let _k146 = l7 * (_k44 * _k28 + _k29 * _k45) * _k46;
+    let _k147 = l7 * _k48 * (_k28 * _k49 + _k29 * _k50);
+    let _k148 = l7 * _k52 * (_k28 * _k53 + _k29 * _k54);
+    let _k149 = l7 * (_k29 * _k58 + _k28 * _k57) * _k56;
+    let _k150 = l7 * _k60 * (_k29 * _k62 + _k28 * _k61);
+    let _k151 = l7 * (_k29 * _k65 + _k28 * _k64) * _k66;
+    let _k152 = l8 * (_k38 * _k34 + _k37 * _k33) * _k36;
+    let _k153 = l8 * _k40 * (_k34 * _k42 + _k41 * _k33);
+    let _k154 = l8 * _k46 * (_k44 * _k33 + _k34 * _k45);
+    let _k155 = l8 * _k48 * (_k49 * _k33 + _k34 * _k50);
+    let _k156 = l8 * _k52 * (_k53 * _k33 + _k34 * _k54);
+    let _k157 = l8 * _k56 * (_k34 * _k58 + _k33 * _k57);
+    let _k158 = l8 * _k60 * (_k34 * _k62 + _k61 * _k33);
+    let _k159 = l8 * (_k34 * _k65 + _k64 * _k33) * _k66;
+    let _k160 = l9 * (_k41 * _k37 + _k38 * _k42) * _k40;
+    let _k161 = l9 * (_k38 * _k45 + _k44 * _k37) * _k46;
+    let _k162 = l9 * _k48 * (_k49 * _k37 + _k38 * _k50);
+    let _k163 = l9 * _k52 * (_k38 * _k54 + _k53 * _k37);
+    let _k164 = l9 * (_k38 * _k58 + _k37 * _k57) * _k56;
+    let _k165 = l9 * (_k38 * _k62 + _k61 * _k37) * _k60;
+    let _k166 = l9 * (_k38 * _k65 + _k64 * _k37) * _k66;
+    let _k167 = l10 * (_k44 * _k41 + _k45 * _k42) * _k46;
+    let _k168 = l10 * _k48 * (_k49 * _k41 + _k50 * _k42);
+    let _k169 = l10 * _k52 * (_k54 * _k42 + _k53 * _k41);
+    let _k170 = l10 * _k56 * (_k41 * _k57 + _k58 * _k42);
+    let _k171 = l10 * _k60 * (_k62 * _k42 + _k61 * _k41);
+    let _k172 = l10 * _k66 * (_k64 * _k41 + _k65 * _k42);
+    let _k173 = l11 * _k48 * (_k50 * _k45 + _k44 * _k49);
+    let _k174 = l11 * _k52 * (_k44 * _k53 + _k54 * _k45);
+    let _k175 = l11 * (_k58 * _k45 + _k44 * _k57) * _k56;
+    let _k176 = l11 * _k60 * (_k45 * _k62 + _k44 * _k61);
+    let _k177 = l11 * _k66 * (_k44 * _k64 + _k65 * _k45);
+    let _k178 = l12 * _k52 * (_k53 * _k49 + _k54 * _k50);
+    let _k179 = l12 * _k56 * (_k49 * _k57 + _k50 * _k58);
+    let _k180 = l12 * _k60 * (_k50 * _k62 + _k49 * _k61);
+    let _k181 = l12 * _k66 * (_k65 * _k50 + _k49 * _k64);
+    let _k182 = l13 * _k56 * (_k53 * _k57 + _k54 * _k58);
+    let _k183 = l13 * _k60 * (_k53 * _k61 + _k54 * _k62);
+    let _k184 = l13 * _k66 * (_k54 * _k65 + _k53 * _k64);
+    let _k185 = l14 * _k60 * (_k61 * _k57 + _k58 * _k62);
+    let _k186 = l14 * (_k64 * _k57 + _k65 * _k58) * _k66;
+    let _k187 = l15 * (_k65 * _k62 + _k61 * _k64) * _k66;
+    let _k188 = u8 * u8;
+    let _k189 = _k188 * _k32;
+    let _k190 = l1 * u1 * u1;
+    let _k191 = u12 * u12;
+    let _k192 = _k48 * _k191;
+    let _k193 = u2 * l2 * u2;
+    let _k194 = _k5 * _k193;
+    let _k195 = u7 * u7;
+    let _k196 = _k195 * _k30;
+    let _k197 = u14 * u14;
+    let _k198 = _k197 * _k56;
+    let _k199 = u13 * u13;
+    let _k200 = _k52 * _k199;
+    let _k201 = u15 * u15;
+    let _k202 = _k60 * _k201;
+    let _k203 = u9 * u9;
+    let _k204 = _k203 * _k36;
+    let _k205 = u5 * u5;
+    let _k206 = _k20 * _k205;
+    let _k207 = u10 * u10;
+    let _k208 = _k40 * _k207;
+    let _k209 = u11 * u11;
+    let _k210 = _k209 * _k46;
+    let _k211 = u16 * u16 * _k66;
+    let _k212 = l3 * u3 * u3;
+    let _k213 = _k212 * _k10;
+    let _k214 = l4 * u4 * u4;
+    let _k215 = _k214 * _k15;
+    let _k216 = u6 * u6;
+    let _k217 = _k26 * _k216;
+    let _k218 = -(_k65 * _k0) + _k64 * _k1;
+    let _k219 = _k17 * _k1 - _k18 * _k0;
+    let _k220 = -(_k25 * _k0) + _k24 * _k1;
+    let _k221 = _k37 * _k1 - _k38 * _k0;
+    let _k222 = -(_k29 * _k0) + _k28 * _k1;
+    let _k223 = _k49 * _k1 - _k50 * _k0;
+    let _k224 = -(_k13 * _k0) + _k12 * _k1;
+    let _k225 = _k41 * _k1 - _k0 * _k42;
+    let _k226 = _k7 * _k1 - _k8 * _k0;
+    let _k227 = -(_k34 * _k0) + _k33 * _k1;
+    let _k228 = -(_k0 * _k45) + _k44 * _k1;
+    let _k229 = -(_k0 * _k62) + _k61 * _k1;
+    let _k230 = _k1 * _k57 - _k58 * _k0;
+    let _k231 = _k53 * _k1 - _k54 * _k0;
+    let _k232 = -(_k22 * _k0) + _k21 * _k1;
+    let _k233 = -(_k13 * _k7) + _k8 * _k12;
+    let _k234 = -(_k7 * _k45) + _k8 * _k44;
+    let _k235 = -(_k7 * _k42) + _k8 * _k41;
+    let _k236 = -(_k7 * _k22) + _k8 * _k21;
+    let _k237 = _k8 * _k57 - _k7 * _k58;
+    let _k238 = -(_k7 * _k50) + _k8 * _k49;
+    let _k239 = _k8 * _k28 - _k29 * _k7;
+    let _k240 = _k8 * _k64 - _k7 * _k65;
+    let _k241 = _k8 * _k37 - _k38 * _k7;
+    let _k242 = _k8 * _k17 - _k7 * _k18;
+    let _k243 = -(_k7 * _k54) + _k8 * _k53;
+    let _k244 = -(_k7 * _k25) + _k8 * _k24;
+    let _k245 = _k8 * _k61 - _k7 * _k62;
+    let _k246 = -(_k34 * _k7) + _k8 * _k33;
+    let _k247 = _k13 * _k21 - _k22 * _k12;
+    let _k248 = _k13 * _k24 - _k12 * _k25;
+    let _k249 = -(_k12 * _k50) + _k13 * _k49;
+    let _k250 = -(_k12 * _k42) + _k13 * _k41;
+    let _k251 = _k13 * _k37 - _k38 * _k12;
+    let _k252 = _k13 * _k33 - _k34 * _k12;
+    let _k253 = _k13 * _k28 - _k29 * _k12;
+    let _k254 = -(_k65 * _k12) + _k13 * _k64;
+    let _k255 = -(_k12 * _k62) + _k13 * _k61;
+    let _k256 = _k13 * _k57 - _k12 * _k58;
+    let _k257 = -(_k54 * _k12) + _k13 * _k53;
+    let _k258 = _k13 * _k17 - _k12 * _k18;
+    let _k259 = _k13 * _k44 - _k12 * _k45;
+    let _k260 = -(_k22 * _k17) + _k18 * _k21;
+    let _k261 = -(_k17 * _k42) + _k18 * _k41;
+    let _k262 = -(_k29 * _k17) + _k28 * _k18;
+    let _k263 = _k18 * _k37 - _k38 * _k17;
+    let _k264 = _k18 * _k57 - _k58 * _k17;
+    let _k265 = _k18 * _k33 - _k34 * _k17;
+    let _k266 = _k61 * _k18 - _k17 * _k62;
+    let _k267 = -(_k50 * _k17) + _k49 * _k18;
+    let _k268 = _k64 * _k18 - _k65 * _k17;
+    let _k269 = _k53 * _k18 - _k54 * _k17;
+    let _k270 = -(_k17 * _k45) + _k44 * _k18;
+    let _k271 = _k24 * _k18 - _k25 * _k17;
+    let _k272 = -(_k45 * _k21) + _k44 * _k22;
+    let _k273 = _k22 * _k64 - _k65 * _k21;
+    let _k274 = -(_k58 * _k21) + _k22 * _k57;
+    let _k275 = _k22 * _k41 - _k21 * _k42;
+    let _k276 = _k22 * _k37 - _k38 * _k21;
+    let _k277 = _k22 * _k49 - _k50 * _k21;
+    let _k278 = -(_k29 * _k21) + _k28 * _k22;
+    let _k279 = -(_k25 * _k21) + _k24 * _k22;
+    let _k280 = -(_k34 * _k21) + _k22 * _k33;
+    let _k281 = _k22 * _k61 - _k62 * _k21;
+    let _k282 = -(_k54 * _k21) + _k53 * _k22;
+    let _k283 = -(_k24 * _k62) + _k25 * _k61;
+    let _k284 = l5 * _k205;
+    let _k285 = -(_k24 * _k29) + _k28 * _k25;
+    let _k286 = _k25 * _k57 - _k24 * _k58;
+    let _k287 = -(_k38 * _k24) + _k25 * _k37;
+    let _k288 = _k25 * _k64 - _k24 * _k65;
+    let _k289 = -(_k24 * _k45) + _k44 * _k25;
+    let _k290 = -(_k24 * _k54) + _k53 * _k25;
+    let _k291 = _k25 * _k49 - _k24 * _k50;
+    let _k292 = _k25 * _k33 - _k34 * _k24;
+    let _k293 = -(_k24 * _k42) + _k25 * _k41;
+    let _k294 = -(_k28 * _k50) + _k29 * _k49;
+    let _k295 = _k44 * _k29 - _k28 * _k45;
+    let _k296 = -(_k28 * _k58) + _k29 * _k57;
+    let _k297 = -(_k28 * _k65) + _k29 * _k64;
+    let _k298 = -(_k38 * _k28) + _k29 * _k37;
+    let _k299 = -(_k28 * _k42) + _k29 * _k41;
+    let _k300 = _k29 * _k33 - _k34 * _k28;
+    let _k301 = _k29 * _k61 - _k28 * _k62;
+    let _k302 = _k53 * _k29 - _k28 * _k54;
+    let _k303 = l6 * _k216;
+    let _k304 = l7 * _k195;
+    let _k305 = -(_k54 * _k33) + _k34 * _k53;
+    let _k306 = _k34 * _k61 - _k62 * _k33;
+    let _k307 = _k34 * _k41 - _k33 * _k42;
+    let _k308 = _k34 * _k64 - _k65 * _k33;
+    let _k309 = -(_k50 * _k33) + _k34 * _k49;
+    let _k310 = -(_k38 * _k33) + _k34 * _k37;
+    let _k311 = -(_k58 * _k33) + _k34 * _k57;
+    let _k312 = -(_k45 * _k33) + _k34 * _k44;
+    let _k313 = _k38 * _k49 - _k50 * _k37;
+    let _k314 = -(_k37 * _k45) + _k38 * _k44;
+    let _k315 = -(_k37 * _k42) + _k38 * _k41;
+    let _k316 = l8 * _k188;
+    let _k317 = -(_k65 * _k37) + _k38 * _k64;
+    let _k318 = _k38 * _k57 - _k58 * _k37;
+    let _k319 = -(_k37 * _k62) + _k38 * _k61;
+    let _k320 = -(_k54 * _k37) + _k38 * _k53;
+    let _k321 = -(_k41 * _k62) + _k61 * _k42;
+    let _k322 = -(_k50 * _k41) + _k49 * _k42;
+    let _k323 = _k64 * _k42 - _k65 * _k41;
+    let _k324 = l9 * _k203;
+    let _k325 = -(_k54 * _k41) + _k53 * _k42;
+    let _k326 = _k57 * _k42 - _k58 * _k41;
+    let _k327 = -(_k41 * _k45) + _k44 * _k42;
+    let _k328 = _k45 * _k57 - _k44 * _k58;
+    let _k329 = l10 * _k207;
+    let _k330 = _k61 * _k45 - _k44 * _k62;
+    let _k331 = _k49 * _k45 - _k44 * _k50;
+    let _k332 = -(_k44 * _k65) + _k64 * _k45;
+    let _k333 = _k53 * _k45 - _k44 * _k54;
+    let _k334 = _k50 * _k57 - _k49 * _k58;
+    let _k335 = _k50 * _k61 - _k49 * _k62;
+    let _k336 = _k50 * _k64 - _k65 * _k49;
+    let _k337 = -(_k54 * _k49) + _k53 * _k50;
+    let _k338 = l11 * _k209;
+    let _k339 = _k54 * _k61 - _k53 * _k62;
+    let _k340 = _k54 * _k64 - _k53 * _k65;
+    let _k341 = _k54 * _k57 - _k53 * _k58;
+    let _k342 = l12 * _k191;
+    let _k343 = -(_k62 * _k57) + _k61 * _k58;
+    let _k344 = l13 * _k199;
+    let _k345 = -(_k65 * _k57) + _k64 * _k58;
+    let _k346 = l15 * (-(_k65 * _k61) + _k64 * _k62);
+    let _k347 = l14 * _k197;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16);
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k14;
-    t_matrix[0][4] = k19;
-    t_matrix[0][5] = k23;
-    t_matrix[0][6] = k27;
-    t_matrix[0][7] = k31;
-    t_matrix[0][8] = k35;
-    t_matrix[0][9] = k39;
-    t_matrix[0][10] = k43;
-    t_matrix[0][11] = k47;
-    t_matrix[0][12] = k51;
-    t_matrix[0][13] = k55;
-    t_matrix[0][14] = k59;
-    t_matrix[0][15] = k63;
-    t_matrix[0][16] = k67;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k3;
-    t_matrix[1][2] = k68;
-    t_matrix[1][3] = k69;
-    t_matrix[1][4] = k70;
-    t_matrix[1][5] = k71;
-    t_matrix[1][6] = k72;
-    t_matrix[1][7] = k73;
-    t_matrix[1][8] = k74;
-    t_matrix[1][9] = k75;
-    t_matrix[1][10] = k76;
-    t_matrix[1][11] = k77;
-    t_matrix[1][12] = k78;
-    t_matrix[1][13] = k79;
-    t_matrix[1][14] = k80;
-    t_matrix[1][15] = k81;
-    t_matrix[1][16] = k82;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k68;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k83;
-    t_matrix[2][4] = k84;
-    t_matrix[2][5] = k85;
-    t_matrix[2][6] = k86;
-    t_matrix[2][7] = k87;
-    t_matrix[2][8] = k88;
-    t_matrix[2][9] = k89;
-    t_matrix[2][10] = k90;
-    t_matrix[2][11] = k91;
-    t_matrix[2][12] = k92;
-    t_matrix[2][13] = k93;
-    t_matrix[2][14] = k94;
-    t_matrix[2][15] = k95;
-    t_matrix[2][16] = k96;
-    t_matrix[3][0] = k14;
-    t_matrix[3][1] = k69;
-    t_matrix[3][2] = k83;
-    t_matrix[3][3] = l3 * k11;
-    t_matrix[3][4] = k97;
-    t_matrix[3][5] = k98;
-    t_matrix[3][6] = k99;
-    t_matrix[3][7] = k100;
-    t_matrix[3][8] = k101;
-    t_matrix[3][9] = k102;
-    t_matrix[3][10] = k103;
-    t_matrix[3][11] = k104;
-    t_matrix[3][12] = k105;
-    t_matrix[3][13] = k106;
-    t_matrix[3][14] = k107;
-    t_matrix[3][15] = k108;
-    t_matrix[3][16] = k109;
-    t_matrix[4][0] = k19;
-    t_matrix[4][1] = k70;
-    t_matrix[4][2] = k84;
-    t_matrix[4][3] = k97;
-    t_matrix[4][4] = l4 * k16;
-    t_matrix[4][5] = k110;
-    t_matrix[4][6] = k111;
-    t_matrix[4][7] = k112;
-    t_matrix[4][8] = k113;
-    t_matrix[4][9] = k114;
-    t_matrix[4][10] = k115;
-    t_matrix[4][11] = k116;
-    t_matrix[4][12] = k117;
-    t_matrix[4][13] = k118;
-    t_matrix[4][14] = k119;
-    t_matrix[4][15] = k120;
-    t_matrix[4][16] = k121;
-    t_matrix[5][0] = k23;
-    t_matrix[5][1] = k71;
-    t_matrix[5][2] = k85;
-    t_matrix[5][3] = k98;
-    t_matrix[5][4] = k110;
-    t_matrix[5][5] = l5 * k20;
-    t_matrix[5][6] = k122;
-    t_matrix[5][7] = k123;
-    t_matrix[5][8] = k124;
-    t_matrix[5][9] = k125;
-    t_matrix[5][10] = k126;
-    t_matrix[5][11] = k127;
-    t_matrix[5][12] = k128;
-    t_matrix[5][13] = k129;
-    t_matrix[5][14] = k130;
-    t_matrix[5][15] = k131;
-    t_matrix[5][16] = k132;
-    t_matrix[6][0] = k27;
-    t_matrix[6][1] = k72;
-    t_matrix[6][2] = k86;
-    t_matrix[6][3] = k99;
-    t_matrix[6][4] = k111;
-    t_matrix[6][5] = k122;
-    t_matrix[6][6] = l6 * k26;
-    t_matrix[6][7] = k133;
-    t_matrix[6][8] = k134;
-    t_matrix[6][9] = k135;
-    t_matrix[6][10] = k136;
-    t_matrix[6][11] = k137;
-    t_matrix[6][12] = k138;
-    t_matrix[6][13] = k139;
-    t_matrix[6][14] = k140;
-    t_matrix[6][15] = k141;
-    t_matrix[6][16] = k142;
-    t_matrix[7][0] = k31;
-    t_matrix[7][1] = k73;
-    t_matrix[7][2] = k87;
-    t_matrix[7][3] = k100;
-    t_matrix[7][4] = k112;
-    t_matrix[7][5] = k123;
-    t_matrix[7][6] = k133;
-    t_matrix[7][7] = l7 * k30;
-    t_matrix[7][8] = k143;
-    t_matrix[7][9] = k144;
-    t_matrix[7][10] = k145;
-    t_matrix[7][11] = k146;
-    t_matrix[7][12] = k147;
-    t_matrix[7][13] = k148;
-    t_matrix[7][14] = k149;
-    t_matrix[7][15] = k150;
-    t_matrix[7][16] = k151;
-    t_matrix[8][0] = k35;
-    t_matrix[8][1] = k74;
-    t_matrix[8][2] = k88;
-    t_matrix[8][3] = k101;
-    t_matrix[8][4] = k113;
-    t_matrix[8][5] = k124;
-    t_matrix[8][6] = k134;
-    t_matrix[8][7] = k143;
-    t_matrix[8][8] = l8 * k32;
-    t_matrix[8][9] = k152;
-    t_matrix[8][10] = k153;
-    t_matrix[8][11] = k154;
-    t_matrix[8][12] = k155;
-    t_matrix[8][13] = k156;
-    t_matrix[8][14] = k157;
-    t_matrix[8][15] = k158;
-    t_matrix[8][16] = k159;
-    t_matrix[9][0] = k39;
-    t_matrix[9][1] = k75;
-    t_matrix[9][2] = k89;
-    t_matrix[9][3] = k102;
-    t_matrix[9][4] = k114;
-    t_matrix[9][5] = k125;
-    t_matrix[9][6] = k135;
-    t_matrix[9][7] = k144;
-    t_matrix[9][8] = k152;
-    t_matrix[9][9] = l9 * k36;
-    t_matrix[9][10] = k160;
-    t_matrix[9][11] = k161;
-    t_matrix[9][12] = k162;
-    t_matrix[9][13] = k163;
-    t_matrix[9][14] = k164;
-    t_matrix[9][15] = k165;
-    t_matrix[9][16] = k166;
-    t_matrix[10][0] = k43;
-    t_matrix[10][1] = k76;
-    t_matrix[10][2] = k90;
-    t_matrix[10][3] = k103;
-    t_matrix[10][4] = k115;
-    t_matrix[10][5] = k126;
-    t_matrix[10][6] = k136;
-    t_matrix[10][7] = k145;
-    t_matrix[10][8] = k153;
-    t_matrix[10][9] = k160;
-    t_matrix[10][10] = l10 * k40;
-    t_matrix[10][11] = k167;
-    t_matrix[10][12] = k168;
-    t_matrix[10][13] = k169;
-    t_matrix[10][14] = k170;
-    t_matrix[10][15] = k171;
-    t_matrix[10][16] = k172;
-    t_matrix[11][0] = k47;
-    t_matrix[11][1] = k77;
-    t_matrix[11][2] = k91;
-    t_matrix[11][3] = k104;
-    t_matrix[11][4] = k116;
-    t_matrix[11][5] = k127;
-    t_matrix[11][6] = k137;
-    t_matrix[11][7] = k146;
-    t_matrix[11][8] = k154;
-    t_matrix[11][9] = k161;
-    t_matrix[11][10] = k167;
-    t_matrix[11][11] = l11 * k46;
-    t_matrix[11][12] = k173;
-    t_matrix[11][13] = k174;
-    t_matrix[11][14] = k175;
-    t_matrix[11][15] = k176;
-    t_matrix[11][16] = k177;
-    t_matrix[12][0] = k51;
-    t_matrix[12][1] = k78;
-    t_matrix[12][2] = k92;
-    t_matrix[12][3] = k105;
-    t_matrix[12][4] = k117;
-    t_matrix[12][5] = k128;
-    t_matrix[12][6] = k138;
-    t_matrix[12][7] = k147;
-    t_matrix[12][8] = k155;
-    t_matrix[12][9] = k162;
-    t_matrix[12][10] = k168;
-    t_matrix[12][11] = k173;
-    t_matrix[12][12] = l12 * k48;
-    t_matrix[12][13] = k178;
-    t_matrix[12][14] = k179;
-    t_matrix[12][15] = k180;
-    t_matrix[12][16] = k181;
-    t_matrix[13][0] = k55;
-    t_matrix[13][1] = k79;
-    t_matrix[13][2] = k93;
-    t_matrix[13][3] = k106;
-    t_matrix[13][4] = k118;
-    t_matrix[13][5] = k129;
-    t_matrix[13][6] = k139;
-    t_matrix[13][7] = k148;
-    t_matrix[13][8] = k156;
-    t_matrix[13][9] = k163;
-    t_matrix[13][10] = k169;
-    t_matrix[13][11] = k174;
-    t_matrix[13][12] = k178;
-    t_matrix[13][13] = l13 * k52;
-    t_matrix[13][14] = k182;
-    t_matrix[13][15] = k183;
-    t_matrix[13][16] = k184;
-    t_matrix[14][0] = k59;
-    t_matrix[14][1] = k80;
-    t_matrix[14][2] = k94;
-    t_matrix[14][3] = k107;
-    t_matrix[14][4] = k119;
-    t_matrix[14][5] = k130;
-    t_matrix[14][6] = k140;
-    t_matrix[14][7] = k149;
-    t_matrix[14][8] = k157;
-    t_matrix[14][9] = k164;
-    t_matrix[14][10] = k170;
-    t_matrix[14][11] = k175;
-    t_matrix[14][12] = k179;
-    t_matrix[14][13] = k182;
-    t_matrix[14][14] = l14 * k56;
-    t_matrix[14][15] = k185;
-    t_matrix[14][16] = k186;
-    t_matrix[15][0] = k63;
-    t_matrix[15][1] = k81;
-    t_matrix[15][2] = k95;
-    t_matrix[15][3] = k108;
-    t_matrix[15][4] = k120;
-    t_matrix[15][5] = k131;
-    t_matrix[15][6] = k141;
-    t_matrix[15][7] = k150;
-    t_matrix[15][8] = k158;
-    t_matrix[15][9] = k165;
-    t_matrix[15][10] = k171;
-    t_matrix[15][11] = k176;
-    t_matrix[15][12] = k180;
-    t_matrix[15][13] = k183;
-    t_matrix[15][14] = k185;
-    t_matrix[15][15] = l15 * k60;
-    t_matrix[15][16] = k187;
-    t_matrix[16][0] = k67;
-    t_matrix[16][1] = k82;
-    t_matrix[16][2] = k96;
-    t_matrix[16][3] = k109;
-    t_matrix[16][4] = k121;
-    t_matrix[16][5] = k132;
-    t_matrix[16][6] = k142;
-    t_matrix[16][7] = k151;
-    t_matrix[16][8] = k159;
-    t_matrix[16][9] = k166;
-    t_matrix[16][10] = k172;
-    t_matrix[16][11] = k177;
-    t_matrix[16][12] = k181;
-    t_matrix[16][13] = k184;
-    t_matrix[16][14] = k186;
-    t_matrix[16][15] = k187;
-    t_matrix[16][16] = l16 * k66;
-    rhs[0] = (F + k34 * k189 + k190 * k2 * k1 + k192 * k50 + k8 * k194 + k196 * k29
-        + k58 * k198 + k200 * k54 + k202 * k62 + k38 * k204 + k22 * k206 + k208 * k42
-        + k210 * k45 + k65 * k211 + k13 * k213 + k215 * k18) + (k217 * k25);
-    rhs[1] = l1 * k218 * k211 + l1 * k219 * k215 + l1 * k217 * k220 + l1 * k204 * k221
-        + l1 * k196 * k222 + l1 * k192 * k223 + l1 * k213 * k224 + l1 * k225 * k208
-        + l1 * k194 * k226 + l1 * k227 * k189 + l1 * k210 * k228 + l1 * k229 * k202
-        + l1 * k230 * k198 + l1 * k231 * k200 + l1 * k232 * k206 - g * k3 * k1;
-    rhs[2] = l2 * k213 * k233 - k6 * k190 * k226 + l2 * k210 * k234 + l2 * k235 * k208
-        + l2 * k206 * k236 + l2 * k237 * k198 + l2 * k192 * k238 + l2 * k196 * k239
-        + l2 * k240 * k211 + l2 * k204 * k241 + l2 * k215 * k242 + l2 * k200 * k243
-        + l2 * k217 * k244 + l2 * k245 * k202 + l2 * k246 * k189 - g * k8 * k6;
-    rhs[3] = l3 * k247 * k206 + l3 * k248 * k217 + l3 * k192 * k249 + l3 * k250 * k208
-        + l3 * k204 * k251 + l3 * k252 * k189 - k11 * k193 * k233 - k11 * k190 * k224
-        + l3 * k196 * k253 + l3 * k254 * k211 - g * k13 * k11 + l3 * k202 * k255
-        + l3 * k256 * k198 + l3 * k257 * k200 + l3 * k215 * k258 + l3 * k210 * k259;
-    rhs[4] = l4 * k260 * k206 + l4 * k261 * k208 + l4 * k196 * k262 - g * k18 * k16
-        + l4 * k204 * k263 + l4 * k264 * k198 + l4 * k189 * k265 - k212 * k258 * k16
-        + l4 * k266 * k202 + l4 * k192 * k267 + l4 * k268 * k211 - k219 * k16 * k190
-        + l4 * k269 * k200 - k242 * k16 * k193 + l4 * k210 * k270 + l4 * k217 * k271;
-    rhs[5] = l5 * k210 * k272 - k212 * k20 * k247 - k214 * k260 * k20 + l5 * k211 * k273
-        + l5 * k198 * k274 + l5 * k275 * k208 - k20 * k232 * k190 + l5 * k204 * k276
-        + l5 * k192 * k277 + l5 * k196 * k278 + l5 * k217 * k279 - g * k22 * k20
-        - k20 * k193 * k236 + l5 * k280 * k189 + l5 * k281 * k202 + l5 * k282 * k200;
-    rhs[6] = l6 * k202 * k283 - k284 * k26 * k279 - k220 * k26 * k190 + l6 * k196 * k285
-        + l6 * k286 * k198 + l6 * k204 * k287 - k248 * k212 * k26 + l6 * k211 * k288
-        + l6 * k210 * k289 - k214 * k26 * k271 - g * k25 * k26 - k244 * k26 * k193
-        + l6 * k290 * k200 + l6 * k192 * k291 + l6 * k189 * k292 + l6 * k293 * k208;
-    rhs[7] = l7 * k192 * k294 - k214 * k262 * k30 + l7 * k295 * k210 + l7 * k198 * k296
-        + l7 * k297 * k211 + l7 * k204 * k298 - k222 * k30 * k190 - k30 * k239 * k193
-        + l7 * k299 * k208 + l7 * k300 * k189 + l7 * k301 * k202 - k284 * k278 * k30
-        + l7 * k200 * k302 - k285 * k303 * k30 - k253 * k212 * k30 - g * k29 * k30;
-    rhs[8] = -(k300 * k304 * k32) - k32 * k227 * k190 - k212 * k32 * k252
-        + l8 * k200 * k305 - k303 * k32 * k292 + l8 * k202 * k306 + l8 * k307 * k208
-        + l8 * k308 * k211 + l8 * k192 * k309 + l8 * k204 * k310 + l8 * k311 * k198
-        - g * k34 * k32 - k246 * k32 * k193 + l8 * k210 * k312 - k284 * k280 * k32
-        - k214 * k32 * k265;
-    rhs[9] = -(k214 * k263 * k36) + l9 * k192 * k313 - k221 * k36 * k190
-        + l9 * k210 * k314 - g * k38 * k36 + l9 * k315 * k208 - k304 * k298 * k36
-        - k36 * k193 * k241 - k284 * k276 * k36 - k212 * k251 * k36 - k316 * k36 * k310
-        + l9 * k317 * k211 + l9 * k318 * k198 - k303 * k287 * k36 + l9 * k202 * k319
-        + l9 * k320 * k200;
-    rhs[10] = -(k293 * k303 * k40) - k214 * k40 * k261 - k284 * k40 * k275
-        - k40 * k304 * k299 + l10 * k202 * k321 + l10 * k192 * k322 - k250 * k212 * k40
-        - k235 * k40 * k193 - g * k40 * k42 + l10 * k323 * k211 - k40 * k315 * k324
-        - k225 * k40 * k190 - k316 * k307 * k40 + l10 * k200 * k325 + l10 * k198 * k326
-        + l10 * k210 * k327;
-    rhs[11] = -(k316 * k312 * k46) - k295 * k304 * k46 - k234 * k193 * k46
-        + l11 * k328 * k198 - g * k45 * k46 - k289 * k303 * k46 - k314 * k324 * k46
-        - k212 * k259 * k46 - k228 * k190 * k46 - k284 * k272 * k46 - k327 * k46 * k329
-        - k270 * k214 * k46 + l11 * k202 * k330 + l11 * k192 * k331 + l11 * k332 * k211
-        + l11 * k200 * k333;
-    rhs[12] = -(k48 * k303 * k291) - k48 * k316 * k309 - k48 * k238 * k193
-        - k48 * k322 * k329 - k48 * k304 * k294 - k284 * k48 * k277 - g * k48 * k50
-        - k48 * k324 * k313 - k48 * k267 * k214 + l12 * k198 * k334 + l12 * k335 * k202
-        + l12 * k336 * k211 + l12 * k337 * k200 - k48 * k212 * k249 - k48 * k190 * k223
-        - k48 * k331 * k338;
-    rhs[13] = l13 * k202 * k339 - k282 * k284 * k52 - g * k52 * k54 + l13 * k340 * k211
-        - k52 * k243 * k193 + l13 * k341 * k198 - k257 * k212 * k52 - k52 * k337 * k342
-        - k52 * k325 * k329 - k52 * k304 * k302 - k52 * k290 * k303 - k231 * k52 * k190
-        - k52 * k214 * k269 - k52 * k333 * k338 - k52 * k320 * k324 - k316 * k52 * k305;
-    rhs[14] = l14 * k202 * k343 - k316 * k311 * k56 - g * k58 * k56 - k318 * k56 * k324
-        - k212 * k56 * k256 - k284 * k56 * k274 - k56 * k326 * k329 - k341 * k344 * k56
-        - k237 * k56 * k193 - k56 * k342 * k334 + l14 * k345 * k211 - k230 * k56 * k190
-        - k264 * k214 * k56 - k286 * k303 * k56 - k304 * k56 * k296 - k328 * k56 * k338;
-    rhs[15] = -(k60 * k321 * k329) - k284 * k60 * k281 + k211 * k346 - k60 * k344 * k339
-        - k60 * k245 * k193 - k60 * k347 * k343 - k60 * k335 * k342 - k60 * k229 * k190
-        - k60 * k324 * k319 - k60 * k316 * k306 - k60 * k212 * k255 - k60 * k266 * k214
-        - g * k60 * k62 - k60 * k330 * k338 - k60 * k303 * k283 - k301 * k60 * k304;
-    rhs[16] = -(k345 * k66 * k347) - k332 * k66 * k338 - g * k65 * k66
-        - k316 * k66 * k308 - k304 * k66 * k297 - k323 * k66 * k329 - k66 * k324 * k317
-        - k66 * k201 * k346 - k284 * k66 * k273 - k66 * k342 * k336 - k212 * k66 * k254
-        - k218 * k66 * k190 - k66 * k240 * k193 - k303 * k66 * k288 - k214 * k268 * k66
-        - k344 * k66 * k340;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k14;
+    t_matrix[0][4] = _k19;
+    t_matrix[0][5] = _k23;
+    t_matrix[0][6] = _k27;
+    t_matrix[0][7] = _k31;
+    t_matrix[0][8] = _k35;
+    t_matrix[0][9] = _k39;
+    t_matrix[0][10] = _k43;
+    t_matrix[0][11] = _k47;
+    t_matrix[0][12] = _k51;
+    t_matrix[0][13] = _k55;
+    t_matrix[0][14] = _k59;
+    t_matrix[0][15] = _k63;
+    t_matrix[0][16] = _k67;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k3;
+    t_matrix[1][2] = _k68;
+    t_matrix[1][3] = _k69;
+    t_matrix[1][4] = _k70;
+    t_matrix[1][5] = _k71;
+    t_matrix[1][6] = _k72;
+    t_matrix[1][7] = _k73;
+    t_matrix[1][8] = _k74;
+    t_matrix[1][9] = _k75;
+    t_matrix[1][10] = _k76;
+    t_matrix[1][11] = _k77;
+    t_matrix[1][12] = _k78;
+    t_matrix[1][13] = _k79;
+    t_matrix[1][14] = _k80;
+    t_matrix[1][15] = _k81;
+    t_matrix[1][16] = _k82;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k68;
+    t_matrix[2][2] = l2 * _k6;
+    t_matrix[2][3] = _k83;
+    t_matrix[2][4] = _k84;
+    t_matrix[2][5] = _k85;
+    t_matrix[2][6] = _k86;
+    t_matrix[2][7] = _k87;
+    t_matrix[2][8] = _k88;
+    t_matrix[2][9] = _k89;
+    t_matrix[2][10] = _k90;
+    t_matrix[2][11] = _k91;
+    t_matrix[2][12] = _k92;
+    t_matrix[2][13] = _k93;
+    t_matrix[2][14] = _k94;
+    t_matrix[2][15] = _k95;
+    t_matrix[2][16] = _k96;
+    t_matrix[3][0] = _k14;
+    t_matrix[3][1] = _k69;
+    t_matrix[3][2] = _k83;
+    t_matrix[3][3] = l3 * _k11;
+    t_matrix[3][4] = _k97;
+    t_matrix[3][5] = _k98;
+    t_matrix[3][6] = _k99;
+    t_matrix[3][7] = _k100;
+    t_matrix[3][8] = _k101;
+    t_matrix[3][9] = _k102;
+    t_matrix[3][10] = _k103;
+    t_matrix[3][11] = _k104;
+    t_matrix[3][12] = _k105;
+    t_matrix[3][13] = _k106;
+    t_matrix[3][14] = _k107;
+    t_matrix[3][15] = _k108;
+    t_matrix[3][16] = _k109;
+    t_matrix[4][0] = _k19;
+    t_matrix[4][1] = _k70;
+    t_matrix[4][2] = _k84;
+    t_matrix[4][3] = _k97;
+    t_matrix[4][4] = l4 * _k16;
+    t_matrix[4][5] = _k110;
+    t_matrix[4][6] = _k111;
+    t_matrix[4][7] = _k112;
+    t_matrix[4][8] = _k113;
+    t_matrix[4][9] = _k114;
+    t_matrix[4][10] = _k115;
+    t_matrix[4][11] = _k116;
+    t_matrix[4][12] = _k117;
+    t_matrix[4][13] = _k118;
+    t_matrix[4][14] = _k119;
+    t_matrix[4][15] = _k120;
+    t_matrix[4][16] = _k121;
+    t_matrix[5][0] = _k23;
+    t_matrix[5][1] = _k71;
+    t_matrix[5][2] = _k85;
+    t_matrix[5][3] = _k98;
+    t_matrix[5][4] = _k110;
+    t_matrix[5][5] = l5 * _k20;
+    t_matrix[5][6] = _k122;
+    t_matrix[5][7] = _k123;
+    t_matrix[5][8] = _k124;
+    t_matrix[5][9] = _k125;
+    t_matrix[5][10] = _k126;
+    t_matrix[5][11] = _k127;
+    t_matrix[5][12] = _k128;
+    t_matrix[5][13] = _k129;
+    t_matrix[5][14] = _k130;
+    t_matrix[5][15] = _k131;
+    t_matrix[5][16] = _k132;
+    t_matrix[6][0] = _k27;
+    t_matrix[6][1] = _k72;
+    t_matrix[6][2] = _k86;
+    t_matrix[6][3] = _k99;
+    t_matrix[6][4] = _k111;
+    t_matrix[6][5] = _k122;
+    t_matrix[6][6] = l6 * _k26;
+    t_matrix[6][7] = _k133;
+    t_matrix[6][8] = _k134;
+    t_matrix[6][9] = _k135;
+    t_matrix[6][10] = _k136;
+    t_matrix[6][11] = _k137;
+    t_matrix[6][12] = _k138;
+    t_matrix[6][13] = _k139;
+    t_matrix[6][14] = _k140;
+    t_matrix[6][15] = _k141;
+    t_matrix[6][16] = _k142;
+    t_matrix[7][0] = _k31;
+    t_matrix[7][1] = _k73;
+    t_matrix[7][2] = _k87;
+    t_matrix[7][3] = _k100;
+    t_matrix[7][4] = _k112;
+    t_matrix[7][5] = _k123;
+    t_matrix[7][6] = _k133;
+    t_matrix[7][7] = l7 * _k30;
+    t_matrix[7][8] = _k143;
+    t_matrix[7][9] = _k144;
+    t_matrix[7][10] = _k145;
+    t_matrix[7][11] = _k146;
+    t_matrix[7][12] = _k147;
+    t_matrix[7][13] = _k148;
+    t_matrix[7][14] = _k149;
+    t_matrix[7][15] = _k150;
+    t_matrix[7][16] = _k151;
+    t_matrix[8][0] = _k35;
+    t_matrix[8][1] = _k74;
+    t_matrix[8][2] = _k88;
+    t_matrix[8][3] = _k101;
+    t_matrix[8][4] = _k113;
+    t_matrix[8][5] = _k124;
+    t_matrix[8][6] = _k134;
+    t_matrix[8][7] = _k143;
+    t_matrix[8][8] = l8 * _k32;
+    t_matrix[8][9] = _k152;
+    t_matrix[8][10] = _k153;
+    t_matrix[8][11] = _k154;
+    t_matrix[8][12] = _k155;
+    t_matrix[8][13] = _k156;
+    t_matrix[8][14] = _k157;
+    t_matrix[8][15] = _k158;
+    t_matrix[8][16] = _k159;
+    t_matrix[9][0] = _k39;
+    t_matrix[9][1] = _k75;
+    t_matrix[9][2] = _k89;
+    t_matrix[9][3] = _k102;
+    t_matrix[9][4] = _k114;
+    t_matrix[9][5] = _k125;
+    t_matrix[9][6] = _k135;
+    t_matrix[9][7] = _k144;
+    t_matrix[9][8] = _k152;
+    t_matrix[9][9] = l9 * _k36;
+    t_matrix[9][10] = _k160;
+    t_matrix[9][11] = _k161;
+    t_matrix[9][12] = _k162;
+    t_matrix[9][13] = _k163;
+    t_matrix[9][14] = _k164;
+    t_matrix[9][15] = _k165;
+    t_matrix[9][16] = _k166;
+    t_matrix[10][0] = _k43;
+    t_matrix[10][1] = _k76;
+    t_matrix[10][2] = _k90;
+    t_matrix[10][3] = _k103;
+    t_matrix[10][4] = _k115;
+    t_matrix[10][5] = _k126;
+    t_matrix[10][6] = _k136;
+    t_matrix[10][7] = _k145;
+    t_matrix[10][8] = _k153;
+    t_matrix[10][9] = _k160;
+    t_matrix[10][10] = l10 * _k40;
+    t_matrix[10][11] = _k167;
+    t_matrix[10][12] = _k168;
+    t_matrix[10][13] = _k169;
+    t_matrix[10][14] = _k170;
+    t_matrix[10][15] = _k171;
+    t_matrix[10][16] = _k172;
+    t_matrix[11][0] = _k47;
+    t_matrix[11][1] = _k77;
+    t_matrix[11][2] = _k91;
+    t_matrix[11][3] = _k104;
+    t_matrix[11][4] = _k116;
+    t_matrix[11][5] = _k127;
+    t_matrix[11][6] = _k137;
+    t_matrix[11][7] = _k146;
+    t_matrix[11][8] = _k154;
+    t_matrix[11][9] = _k161;
+    t_matrix[11][10] = _k167;
+    t_matrix[11][11] = l11 * _k46;
+    t_matrix[11][12] = _k173;
+    t_matrix[11][13] = _k174;
+    t_matrix[11][14] = _k175;
+    t_matrix[11][15] = _k176;
+    t_matrix[11][16] = _k177;
+    t_matrix[12][0] = _k51;
+    t_matrix[12][1] = _k78;
+    t_matrix[12][2] = _k92;
+    t_matrix[12][3] = _k105;
+    t_matrix[12][4] = _k117;
+    t_matrix[12][5] = _k128;
+    t_matrix[12][6] = _k138;
+    t_matrix[12][7] = _k147;
+    t_matrix[12][8] = _k155;
+    t_matrix[12][9] = _k162;
+    t_matrix[12][10] = _k168;
+    t_matrix[12][11] = _k173;
+    t_matrix[12][12] = l12 * _k48;
+    t_matrix[12][13] = _k178;
+    t_matrix[12][14] = _k179;
+    t_matrix[12][15] = _k180;
+    t_matrix[12][16] = _k181;
+    t_matrix[13][0] = _k55;
+    t_matrix[13][1] = _k79;
+    t_matrix[13][2] = _k93;
+    t_matrix[13][3] = _k106;
+    t_matrix[13][4] = _k118;
+    t_matrix[13][5] = _k129;
+    t_matrix[13][6] = _k139;
+    t_matrix[13][7] = _k148;
+    t_matrix[13][8] = _k156;
+    t_matrix[13][9] = _k163;
+    t_matrix[13][10] = _k169;
+    t_matrix[13][11] = _k174;
+    t_matrix[13][12] = _k178;
+    t_matrix[13][13] = l13 * _k52;
+    t_matrix[13][14] = _k182;
+    t_matrix[13][15] = _k183;
+    t_matrix[13][16] = _k184;
+    t_matrix[14][0] = _k59;
+    t_matrix[14][1] = _k80;
+    t_matrix[14][2] = _k94;
+    t_matrix[14][3] = _k107;
+    t_matrix[14][4] = _k119;
+    t_matrix[14][5] = _k130;
+    t_matrix[14][6] = _k140;
+    t_matrix[14][7] = _k149;
+    t_matrix[14][8] = _k157;
+    t_matrix[14][9] = _k164;
+    t_matrix[14][10] = _k170;
+    t_matrix[14][11] = _k175;
+    t_matrix[14][12] = _k179;
+    t_matrix[14][13] = _k182;
+    t_matrix[14][14] = l14 * _k56;
+    t_matrix[14][15] = _k185;
+    t_matrix[14][16] = _k186;
+    t_matrix[15][0] = _k63;
+    t_matrix[15][1] = _k81;
+    t_matrix[15][2] = _k95;
+    t_matrix[15][3] = _k108;
+    t_matrix[15][4] = _k120;
+    t_matrix[15][5] = _k131;
+    t_matrix[15][6] = _k141;
+    t_matrix[15][7] = _k150;
+    t_matrix[15][8] = _k158;
+    t_matrix[15][9] = _k165;
+    t_matrix[15][10] = _k171;
+    t_matrix[15][11] = _k176;
+    t_matrix[15][12] = _k180;
+    t_matrix[15][13] = _k183;
+    t_matrix[15][14] = _k185;
+    t_matrix[15][15] = l15 * _k60;
+    t_matrix[15][16] = _k187;
+    t_matrix[16][0] = _k67;
+    t_matrix[16][1] = _k82;
+    t_matrix[16][2] = _k96;
+    t_matrix[16][3] = _k109;
+    t_matrix[16][4] = _k121;
+    t_matrix[16][5] = _k132;
+    t_matrix[16][6] = _k142;
+    t_matrix[16][7] = _k151;
+    t_matrix[16][8] = _k159;
+    t_matrix[16][9] = _k166;
+    t_matrix[16][10] = _k172;
+    t_matrix[16][11] = _k177;
+    t_matrix[16][12] = _k181;
+    t_matrix[16][13] = _k184;
+    t_matrix[16][14] = _k186;
+    t_matrix[16][15] = _k187;
+    t_matrix[16][16] = l16 * _k66;
+    rhs[0] = (F + _k34 * _k189 + _k190 * _k2 * _k1 + _k192 * _k50 + _k8 * _k194
+        + _k196 * _k29 + _k58 * _k198 + _k200 * _k54 + _k202 * _k62 + _k38 * _k204
+        + _k22 * _k206 + _k208 * _k42 + _k210 * _k45 + _k65 * _k211 + _k13 * _k213
+        + _k215 * _k18) + (_k217 * _k25);
+    rhs[1] = l1 * _k218 * _k211 + l1 * _k219 * _k215 + l1 * _k217 * _k220
+        + l1 * _k204 * _k221 + l1 * _k196 * _k222 + l1 * _k192 * _k223
+        + l1 * _k213 * _k224 + l1 * _k225 * _k208 + l1 * _k194 * _k226
+        + l1 * _k227 * _k189 + l1 * _k210 * _k228 + l1 * _k229 * _k202
+        + l1 * _k230 * _k198 + l1 * _k231 * _k200 + l1 * _k232 * _k206 - g * _k3 * _k1;
+    rhs[2] = l2 * _k213 * _k233 - _k6 * _k190 * _k226 + l2 * _k210 * _k234
+        + l2 * _k235 * _k208 + l2 * _k206 * _k236 + l2 * _k237 * _k198
+        + l2 * _k192 * _k238 + l2 * _k196 * _k239 + l2 * _k240 * _k211
+        + l2 * _k204 * _k241 + l2 * _k215 * _k242 + l2 * _k200 * _k243
+        + l2 * _k217 * _k244 + l2 * _k245 * _k202 + l2 * _k246 * _k189 - g * _k8 * _k6;
+    rhs[3] = l3 * _k247 * _k206 + l3 * _k248 * _k217 + l3 * _k192 * _k249
+        + l3 * _k250 * _k208 + l3 * _k204 * _k251 + l3 * _k252 * _k189
+        - _k11 * _k193 * _k233 - _k11 * _k190 * _k224 + l3 * _k196 * _k253
+        + l3 * _k254 * _k211 - g * _k13 * _k11 + l3 * _k202 * _k255 + l3 * _k256 * _k198
+        + l3 * _k257 * _k200 + l3 * _k215 * _k258 + l3 * _k210 * _k259;
+    rhs[4] = l4 * _k260 * _k206 + l4 * _k261 * _k208 + l4 * _k196 * _k262
+        - g * _k18 * _k16 + l4 * _k204 * _k263 + l4 * _k264 * _k198 + l4 * _k189 * _k265
+        - _k212 * _k258 * _k16 + l4 * _k266 * _k202 + l4 * _k192 * _k267
+        + l4 * _k268 * _k211 - _k219 * _k16 * _k190 + l4 * _k269 * _k200
+        - _k242 * _k16 * _k193 + l4 * _k210 * _k270 + l4 * _k217 * _k271;
+    rhs[5] = l5 * _k210 * _k272 - _k212 * _k20 * _k247 - _k214 * _k260 * _k20
+        + l5 * _k211 * _k273 + l5 * _k198 * _k274 + l5 * _k275 * _k208
+        - _k20 * _k232 * _k190 + l5 * _k204 * _k276 + l5 * _k192 * _k277
+        + l5 * _k196 * _k278 + l5 * _k217 * _k279 - g * _k22 * _k20
+        - _k20 * _k193 * _k236 + l5 * _k280 * _k189 + l5 * _k281 * _k202
+        + l5 * _k282 * _k200;
+    rhs[6] = l6 * _k202 * _k283 - _k284 * _k26 * _k279 - _k220 * _k26 * _k190
+        + l6 * _k196 * _k285 + l6 * _k286 * _k198 + l6 * _k204 * _k287
+        - _k248 * _k212 * _k26 + l6 * _k211 * _k288 + l6 * _k210 * _k289
+        - _k214 * _k26 * _k271 - g * _k25 * _k26 - _k244 * _k26 * _k193
+        + l6 * _k290 * _k200 + l6 * _k192 * _k291 + l6 * _k189 * _k292
+        + l6 * _k293 * _k208;
+    rhs[7] = l7 * _k192 * _k294 - _k214 * _k262 * _k30 + l7 * _k295 * _k210
+        + l7 * _k198 * _k296 + l7 * _k297 * _k211 + l7 * _k204 * _k298
+        - _k222 * _k30 * _k190 - _k30 * _k239 * _k193 + l7 * _k299 * _k208
+        + l7 * _k300 * _k189 + l7 * _k301 * _k202 - _k284 * _k278 * _k30
+        + l7 * _k200 * _k302 - _k285 * _k303 * _k30 - _k253 * _k212 * _k30
+        - g * _k29 * _k30;
+    rhs[8] = -(_k300 * _k304 * _k32) - _k32 * _k227 * _k190 - _k212 * _k32 * _k252
+        + l8 * _k200 * _k305 - _k303 * _k32 * _k292 + l8 * _k202 * _k306
+        + l8 * _k307 * _k208 + l8 * _k308 * _k211 + l8 * _k192 * _k309
+        + l8 * _k204 * _k310 + l8 * _k311 * _k198 - g * _k34 * _k32
+        - _k246 * _k32 * _k193 + l8 * _k210 * _k312 - _k284 * _k280 * _k32
+        - _k214 * _k32 * _k265;
+    rhs[9] = -(_k214 * _k263 * _k36) + l9 * _k192 * _k313 - _k221 * _k36 * _k190
+        + l9 * _k210 * _k314 - g * _k38 * _k36 + l9 * _k315 * _k208
+        - _k304 * _k298 * _k36 - _k36 * _k193 * _k241 - _k284 * _k276 * _k36
+        - _k212 * _k251 * _k36 - _k316 * _k36 * _k310 + l9 * _k317 * _k211
+        + l9 * _k318 * _k198 - _k303 * _k287 * _k36 + l9 * _k202 * _k319
+        + l9 * _k320 * _k200;
+    rhs[10] = -(_k293 * _k303 * _k40) - _k214 * _k40 * _k261 - _k284 * _k40 * _k275
+        - _k40 * _k304 * _k299 + l10 * _k202 * _k321 + l10 * _k192 * _k322
+        - _k250 * _k212 * _k40 - _k235 * _k40 * _k193 - g * _k40 * _k42
+        + l10 * _k323 * _k211 - _k40 * _k315 * _k324 - _k225 * _k40 * _k190
+        - _k316 * _k307 * _k40 + l10 * _k200 * _k325 + l10 * _k198 * _k326
+        + l10 * _k210 * _k327;
+    rhs[11] = -(_k316 * _k312 * _k46) - _k295 * _k304 * _k46 - _k234 * _k193 * _k46
+        + l11 * _k328 * _k198 - g * _k45 * _k46 - _k289 * _k303 * _k46
+        - _k314 * _k324 * _k46 - _k212 * _k259 * _k46 - _k228 * _k190 * _k46
+        - _k284 * _k272 * _k46 - _k327 * _k46 * _k329 - _k270 * _k214 * _k46
+        + l11 * _k202 * _k330 + l11 * _k192 * _k331 + l11 * _k332 * _k211
+        + l11 * _k200 * _k333;
+    rhs[12] = -(_k48 * _k303 * _k291) - _k48 * _k316 * _k309 - _k48 * _k238 * _k193
+        - _k48 * _k322 * _k329 - _k48 * _k304 * _k294 - _k284 * _k48 * _k277
+        - g * _k48 * _k50 - _k48 * _k324 * _k313 - _k48 * _k267 * _k214
+        + l12 * _k198 * _k334 + l12 * _k335 * _k202 + l12 * _k336 * _k211
+        + l12 * _k337 * _k200 - _k48 * _k212 * _k249 - _k48 * _k190 * _k223
+        - _k48 * _k331 * _k338;
+    rhs[13] = l13 * _k202 * _k339 - _k282 * _k284 * _k52 - g * _k52 * _k54
+        + l13 * _k340 * _k211 - _k52 * _k243 * _k193 + l13 * _k341 * _k198
+        - _k257 * _k212 * _k52 - _k52 * _k337 * _k342 - _k52 * _k325 * _k329
+        - _k52 * _k304 * _k302 - _k52 * _k290 * _k303 - _k231 * _k52 * _k190
+        - _k52 * _k214 * _k269 - _k52 * _k333 * _k338 - _k52 * _k320 * _k324
+        - _k316 * _k52 * _k305;
+    rhs[14] = l14 * _k202 * _k343 - _k316 * _k311 * _k56 - g * _k58 * _k56
+        - _k318 * _k56 * _k324 - _k212 * _k56 * _k256 - _k284 * _k56 * _k274
+        - _k56 * _k326 * _k329 - _k341 * _k344 * _k56 - _k237 * _k56 * _k193
+        - _k56 * _k342 * _k334 + l14 * _k345 * _k211 - _k230 * _k56 * _k190
+        - _k264 * _k214 * _k56 - _k286 * _k303 * _k56 - _k304 * _k56 * _k296
+        - _k328 * _k56 * _k338;
+    rhs[15] = -(_k60 * _k321 * _k329) - _k284 * _k60 * _k281 + _k211 * _k346
+        - _k60 * _k344 * _k339 - _k60 * _k245 * _k193 - _k60 * _k347 * _k343
+        - _k60 * _k335 * _k342 - _k60 * _k229 * _k190 - _k60 * _k324 * _k319
+        - _k60 * _k316 * _k306 - _k60 * _k212 * _k255 - _k60 * _k266 * _k214
+        - g * _k60 * _k62 - _k60 * _k330 * _k338 - _k60 * _k303 * _k283
+        - _k301 * _k60 * _k304;
+    rhs[16] = -(_k345 * _k66 * _k347) - _k332 * _k66 * _k338 - g * _k65 * _k66
+        - _k316 * _k66 * _k308 - _k304 * _k66 * _k297 - _k323 * _k66 * _k329
+        - _k66 * _k324 * _k317 - _k66 * _k201 * _k346 - _k284 * _k66 * _k273
+        - _k66 * _k342 * _k336 - _k212 * _k66 * _k254 - _k218 * _k66 * _k190
+        - _k66 * _k240 * _k193 - _k303 * _k66 * _k288 - _k214 * _k268 * _k66
+        - _k344 * _k66 * _k340;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -992,6 +1043,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -1000,16 +1052,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -1068,137 +1122,33 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 34] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25, 26, 27, 28, 29, 30, 31, 32, 33,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 4472;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -1245,26 +1195,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -1334,68 +1284,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

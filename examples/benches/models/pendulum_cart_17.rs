@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 1989 adds, 3110 muls, 18 divs, 17 sincos (5134 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_17";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 18;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 18;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 18;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 36;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -55,6 +60,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -77,6 +83,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -117,10 +124,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -155,7 +179,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -164,6 +189,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -182,25 +208,25 @@ pub fn q_dot(
     let u15 = u[15];
     let u16 = u[16];
     let u17 = u[17];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    out[11] = u11;
-    out[12] = u12;
-    out[13] = u13;
-    out[14] = u14;
-    out[15] = u15;
-    out[16] = u16;
-    out[17] = u17;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    _out[11] = u11;
+    _out[12] = u12;
+    _out[13] = u13;
+    _out[14] = u14;
+    _out[15] = u15;
+    _out[16] = u16;
+    _out[17] = u17;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -211,7 +237,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -292,793 +319,811 @@ pub fn linear_system(
     let l17 = p[34];
     let g = p[35];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17);
-    let k3 = l1 * k2;
-    let k4 = -(k0 * k3);
-    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let _k3 = l1 * _k2;
+    let _k4 = -(_k0 * _k3);
+    let _k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17;
-    let k6 = l2 * k5;
-    let (k7, k8) = ::libm::sincos(q2);
-    let k9 = -(k6 * k7);
-    let (k10, k11) = ::libm::sincos(q3);
-    let k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let _k6 = l2 * _k5;
+    let (_k7, _k8) = ::libm::sincos(q2);
+    let _k9 = -(_k6 * _k7);
+    let (_k10, _k11) = ::libm::sincos(q3);
+    let _k12 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17;
-    let k13 = l3 * k12;
-    let k14 = -(k10 * k13);
-    let (k15, k16) = ::libm::sincos(q4);
-    let k17 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let _k13 = l3 * _k12;
+    let _k14 = -(_k10 * _k13);
+    let (_k15, _k16) = ::libm::sincos(q4);
+    let _k17 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17;
-    let k18 = l4 * k17;
-    let k19 = -(k15 * k18);
-    let (k20, k21) = ::libm::sincos(q5);
-    let k22 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
-    let k23 = l5 * k22;
-    let k24 = -(k20 * k23);
-    let (k25, k26) = ::libm::sincos(q6);
-    let k27 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let k28 = -(k25 * k27);
-    let k29 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let (k30, k31) = ::libm::sincos(q7);
-    let k32 = -(k29 * k30);
-    let k33 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let (k34, k35) = ::libm::sincos(q8);
-    let k36 = -(k33 * k34);
-    let k37 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let (k38, k39) = ::libm::sincos(q9);
-    let k40 = -(k37 * k38);
-    let (k41, k42) = ::libm::sincos(q10);
-    let k43 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let k44 = -(k41 * k43);
-    let (k45, k46) = ::libm::sincos(q11);
-    let k47 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17);
-    let k48 = -(k45 * k47);
-    let k49 = l12 * (m12 + m13 + m14 + m15 + m16 + m17);
-    let (k50, k51) = ::libm::sincos(q12);
-    let k52 = -(k49 * k50);
-    let (k53, k54) = ::libm::sincos(q13);
-    let k55 = l13 * (m13 + m14 + m15 + m16 + m17);
-    let k56 = -(k53 * k55);
-    let k57 = l14 * (m14 + m15 + m16 + m17);
-    let (k58, k59) = ::libm::sincos(q14);
-    let k60 = -(k57 * k58);
-    let (k61, k62) = ::libm::sincos(q15);
-    let k63 = l15 * (m15 + m16 + m17);
-    let k64 = -(k61 * k63);
-    let k65 = l16 * (m16 + m17);
-    let (k66, k67) = ::libm::sincos(q16);
-    let k68 = -(k65 * k66);
-    let k69 = m17 * l17;
-    let (k70, k71) = ::libm::sincos(q17);
-    let k72 = -(k69 * k70);
-    let k73 = l1 * k6 * (k8 * k1 + k7 * k0);
-    let k74 = l1 * (k10 * k0 + k11 * k1) * k13;
-    let k75 = l1 * (k16 * k1 + k0 * k15) * k18;
-    let k76 = l1 * k23 * (k21 * k1 + k0 * k20);
-    let k77 = l1 * (k25 * k0 + k26 * k1) * k27;
-    let k78 = l1 * (k30 * k0 + k31 * k1) * k29;
-    let k79 = l1 * (k0 * k34 + k35 * k1) * k33;
-    let k80 = l1 * k37 * (k0 * k38 + k39 * k1);
-    let k81 = l1 * (k1 * k42 + k41 * k0) * k43;
-    let k82 = l1 * (k45 * k0 + k46 * k1) * k47;
-    let k83 = l1 * k49 * (k51 * k1 + k50 * k0);
-    let k84 = l1 * k55 * (k54 * k1 + k53 * k0);
-    let k85 = l1 * k57 * (k59 * k1 + k0 * k58);
-    let k86 = l1 * (k61 * k0 + k62 * k1) * k63;
-    let k87 = l1 * k65 * (k66 * k0 + k67 * k1);
-    let k88 = l1 * k69 * (k0 * k70 + k71 * k1);
-    let k89 = l2 * (k11 * k8 + k7 * k10) * k13;
-    let k90 = l2 * (k7 * k15 + k8 * k16) * k18;
-    let k91 = l2 * (k8 * k21 + k7 * k20) * k23;
-    let k92 = l2 * (k8 * k26 + k25 * k7) * k27;
-    let k93 = l2 * (k8 * k31 + k30 * k7) * k29;
-    let k94 = l2 * k33 * (k7 * k34 + k8 * k35);
-    let k95 = l2 * (k39 * k8 + k7 * k38) * k37;
-    let k96 = l2 * (k8 * k42 + k7 * k41) * k43;
-    let k97 = l2 * (k45 * k7 + k8 * k46) * k47;
-    let k98 = l2 * k49 * (k7 * k50 + k8 * k51);
-    let k99 = l2 * (k53 * k7 + k8 * k54) * k55;
-    let k100 = l2 * (k7 * k58 + k8 * k59) * k57;
-    let k101 = l2 * k63 * (k8 * k62 + k7 * k61);
-    let k102 = l2 * k65 * (k8 * k67 + k7 * k66);
-    let k103 = l2 * k69 * (k7 * k70 + k8 * k71);
-    let k104 = l3 * (k11 * k16 + k10 * k15) * k18;
-    let k105 = l3 * (k10 * k20 + k11 * k21) * k23;
-    let k106 = l3 * k27 * (k25 * k10 + k11 * k26);
-    let k107 = l3 * k29 * (k30 * k10 + k11 * k31);
-    let k108 = l3 * k33 * (k10 * k34 + k11 * k35);
-    let k109 = l3 * k37 * (k10 * k38 + k39 * k11);
-    let k110 = l3 * (k10 * k41 + k11 * k42) * k43;
-    let k111 = l3 * k47 * (k45 * k10 + k11 * k46);
-    let k112 = l3 * k49 * (k10 * k50 + k11 * k51);
-    let k113 = l3 * (k53 * k10 + k11 * k54) * k55;
-    let k114 = l3 * k57 * (k10 * k58 + k11 * k59);
-    let k115 = l3 * (k11 * k62 + k10 * k61) * k63;
-    let k116 = l3 * k65 * (k11 * k67 + k10 * k66);
-    let k117 = l3 * k69 * (k10 * k70 + k11 * k71);
-    let k118 = l4 * (k21 * k16 + k15 * k20) * k23;
-    let k119 = l4 * k27 * (k25 * k15 + k26 * k16);
-    let k120 = l4 * k29 * (k31 * k16 + k30 * k15);
-    let k121 = l4 * (k35 * k16 + k15 * k34) * k33;
-    let k122 = l4 * (k38 * k15 + k39 * k16) * k37;
-    let k123 = l4 * k43 * (k41 * k15 + k16 * k42);
-    let k124 = l4 * (k45 * k15 + k16 * k46) * k47;
-    let k125 = l4 * k49 * (k51 * k16 + k50 * k15);
-    let k126 = l4 * (k53 * k15 + k54 * k16) * k55;
-    let k127 = l4 * k57 * (k16 * k59 + k15 * k58);
-    let k128 = l4 * (k61 * k15 + k16 * k62) * k63;
-    let k129 = l4 * k65 * (k67 * k16 + k66 * k15);
-    let k130 = l4 * k69 * (k70 * k15 + k71 * k16);
-    let k131 = l5 * k27 * (k25 * k20 + k21 * k26);
-    let k132 = l5 * k29 * (k31 * k21 + k30 * k20);
-    let k133 = l5 * k33 * (k35 * k21 + k20 * k34);
-    let k134 = l5 * k37 * (k38 * k20 + k39 * k21);
-    let k135 = l5 * k43 * (k21 * k42 + k41 * k20);
-    let k136 = l5 * k47 * (k45 * k20 + k21 * k46);
-    let k137 = l5 * k49 * (k50 * k20 + k21 * k51);
-    let k138 = l5 * (k21 * k54 + k53 * k20) * k55;
-    let k139 = l5 * k57 * (k20 * k58 + k21 * k59);
-    let k140 = l5 * k63 * (k61 * k20 + k21 * k62);
-    let k141 = l5 * k65 * (k66 * k20 + k21 * k67);
-    let k142 = l5 * k69 * (k71 * k21 + k70 * k20);
-    let k143 = l6 * k29 * (k25 * k30 + k31 * k26);
-    let k144 = l6 * (k35 * k26 + k25 * k34) * k33;
-    let k145 = l6 * k37 * (k39 * k26 + k25 * k38);
-    let k146 = l6 * k43 * (k26 * k42 + k25 * k41);
-    let k147 = l6 * k47 * (k26 * k46 + k25 * k45);
-    let k148 = l6 * k49 * (k51 * k26 + k25 * k50);
-    let k149 = l6 * (k54 * k26 + k25 * k53) * k55;
-    let k150 = l6 * (k26 * k59 + k25 * k58) * k57;
-    let k151 = l6 * (k25 * k61 + k26 * k62) * k63;
-    let k152 = l6 * k65 * (k25 * k66 + k67 * k26);
-    let k153 = l6 * k69 * (k71 * k26 + k25 * k70);
-    let k154 = l7 * k33 * (k35 * k31 + k30 * k34);
-    let k155 = l7 * k37 * (k30 * k38 + k39 * k31);
-    let k156 = l7 * (k30 * k41 + k31 * k42) * k43;
-    let k157 = l7 * (k45 * k30 + k31 * k46) * k47;
-    let k158 = l7 * k49 * (k30 * k50 + k31 * k51);
-    let k159 = l7 * (k30 * k53 + k31 * k54) * k55;
-    let k160 = l7 * (k31 * k59 + k30 * k58) * k57;
-    let k161 = l7 * (k31 * k62 + k30 * k61) * k63;
-    let k162 = l7 * k65 * (k31 * k67 + k30 * k66);
-    let k163 = l7 * k69 * (k71 * k31 + k30 * k70);
-    let k164 = l8 * (k39 * k35 + k38 * k34) * k37;
-    let k165 = l8 * k43 * (k35 * k42 + k41 * k34);
-    let k166 = l8 * k47 * (k45 * k34 + k35 * k46);
-    let k167 = l8 * k49 * (k50 * k34 + k35 * k51);
-    let k168 = l8 * (k53 * k34 + k35 * k54) * k55;
-    let k169 = l8 * k57 * (k35 * k59 + k34 * k58);
-    let k170 = l8 * k63 * (k35 * k62 + k61 * k34);
-    let k171 = l8 * k65 * (k35 * k67 + k66 * k34);
-    let k172 = l8 * k69 * (k35 * k71 + k70 * k34);
-    let k173 = l9 * (k41 * k38 + k39 * k42) * k43;
-    let k174 = l9 * k47 * (k39 * k46 + k45 * k38);
-    let k175 = l9 * k49 * (k50 * k38 + k39 * k51);
-    let k176 = l9 * (k39 * k54 + k53 * k38) * k55;
-    let k177 = l9 * (k39 * k59 + k38 * k58) * k57;
-    let k178 = l9 * (k39 * k62 + k61 * k38) * k63;
-    let k179 = l9 * k65 * (k39 * k67 + k66 * k38);
-    let k180 = l9 * k69 * (k39 * k71 + k70 * k38);
-    let k181 = l10 * (k45 * k41 + k46 * k42) * k47;
-    let k182 = l10 * k49 * (k50 * k41 + k51 * k42);
-    let k183 = l10 * k55 * (k54 * k42 + k53 * k41);
-    let k184 = l10 * k57 * (k41 * k58 + k59 * k42);
-    let k185 = l10 * k63 * (k62 * k42 + k61 * k41);
-    let k186 = l10 * k65 * (k66 * k41 + k67 * k42);
-    let k187 = l10 * k69 * (k41 * k70 + k71 * k42);
-    let k188 = l11 * k49 * (k51 * k46 + k45 * k50);
-    let k189 = l11 * k55 * (k45 * k53 + k54 * k46);
-    let k190 = l11 * (k59 * k46 + k45 * k58) * k57;
-    let k191 = l11 * (k46 * k62 + k45 * k61) * k63;
-    let k192 = l11 * k65 * (k45 * k66 + k67 * k46);
-    let k193 = l11 * k69 * (k71 * k46 + k45 * k70);
-    let k194 = l12 * (k53 * k50 + k54 * k51) * k55;
-    let k195 = l12 * k57 * (k50 * k58 + k51 * k59);
-    let k196 = l12 * (k51 * k62 + k50 * k61) * k63;
-    let k197 = l12 * k65 * (k67 * k51 + k50 * k66);
-    let k198 = l12 * k69 * (k50 * k70 + k71 * k51);
-    let k199 = l13 * k57 * (k53 * k58 + k54 * k59);
-    let k200 = l13 * k63 * (k53 * k61 + k54 * k62);
-    let k201 = l13 * k65 * (k54 * k67 + k53 * k66);
-    let k202 = l13 * k69 * (k53 * k70 + k71 * k54);
-    let k203 = l14 * (k61 * k58 + k59 * k62) * k63;
-    let k204 = l14 * k65 * (k66 * k58 + k67 * k59);
-    let k205 = l14 * k69 * (k71 * k59 + k70 * k58);
-    let k206 = l15 * k65 * (k67 * k62 + k61 * k66);
-    let k207 = l15 * k69 * (k71 * k62 + k61 * k70);
-    let k208 = l16 * k69 * (k71 * k67 + k66 * k70);
-    let k209 = u7 * u7;
-    let k210 = k29 * k209;
-    let k211 = u14 * u14;
-    let k212 = k211 * k57;
-    let k213 = u15 * u15;
-    let k214 = k63 * k213;
-    let k215 = u17 * u17 * k69;
-    let k216 = l1 * u1 * u1;
-    let k217 = u11 * u11;
-    let k218 = k217 * k47;
-    let k219 = u12 * u12;
-    let k220 = k49 * k219;
-    let k221 = l5 * u5 * u5;
-    let k222 = k221 * k22;
-    let k223 = l3 * u3 * u3;
-    let k224 = k223 * k12;
-    let k225 = u2 * l2 * u2;
-    let k226 = k5 * k225;
-    let k227 = u8 * u8;
-    let k228 = k227 * k33;
-    let k229 = u10 * u10;
-    let k230 = k229 * k43;
-    let k231 = u13 * u13;
-    let k232 = k231 * k55;
-    let k233 = u9 * u9;
-    let k234 = k233 * k37;
-    let k235 = u16 * u16;
-    let k236 = k65 * k235;
-    let k237 = u6 * u6;
-    let k238 = k27 * k237;
-    let k239 = l4 * u4 * u4;
-    let k240 = k239 * k17;
-    let k241 = k38 * k1 - k39 * k0;
-    let k242 = k50 * k1 - k51 * k0;
-    let k243 = -(k35 * k0) + k34 * k1;
-    let k244 = -(k11 * k0) + k10 * k1;
-    let k245 = -(k0 * k46) + k45 * k1;
-    let k246 = k15 * k1 - k16 * k0;
-    let k247 = -(k67 * k0) + k66 * k1;
-    let k248 = -(k0 * k62) + k61 * k1;
-    let k249 = -(k31 * k0) + k30 * k1;
-    let k250 = -(k21 * k0) + k20 * k1;
-    let k251 = k53 * k1 - k54 * k0;
-    let k252 = k41 * k1 - k0 * k42;
-    let k253 = -(k26 * k0) + k25 * k1;
-    let k254 = k7 * k1 - k8 * k0;
-    let k255 = k70 * k1 - k71 * k0;
-    let k256 = k1 * k58 - k59 * k0;
-    let k257 = -(k7 * k46) + k8 * k45;
-    let k258 = -(k35 * k7) + k8 * k34;
-    let k259 = -(k7 * k26) + k8 * k25;
-    let k260 = -(k7 * k54) + k8 * k53;
-    let k261 = -(k7 * k51) + k8 * k50;
-    let k262 = k8 * k38 - k39 * k7;
-    let k263 = k8 * k61 - k7 * k62;
-    let k264 = -(k7 * k42) + k8 * k41;
-    let k265 = -(k7 * k21) + k8 * k20;
-    let k266 = k8 * k58 - k7 * k59;
-    let k267 = k8 * k15 - k7 * k16;
-    let k268 = k8 * k30 - k31 * k7;
-    let k269 = -(k11 * k7) + k8 * k10;
-    let k270 = k8 * k66 - k7 * k67;
-    let k271 = -(k71 * k7) + k8 * k70;
-    let k272 = -(k67 * k10) + k11 * k66;
-    let k273 = k11 * k25 - k10 * k26;
-    let k274 = k11 * k58 - k10 * k59;
-    let k275 = k11 * k30 - k31 * k10;
-    let k276 = -(k54 * k10) + k11 * k53;
-    let k277 = k11 * k45 - k10 * k46;
-    let k278 = k11 * k34 - k35 * k10;
-    let k279 = k11 * k15 - k10 * k16;
-    let k280 = k11 * k70 - k71 * k10;
-    let k281 = k11 * k38 - k39 * k10;
-    let k282 = k11 * k20 - k21 * k10;
-    let k283 = -(k10 * k62) + k11 * k61;
-    let k284 = -(k10 * k51) + k11 * k50;
-    let k285 = -(k10 * k42) + k11 * k41;
-    let k286 = -(k51 * k15) + k50 * k16;
-    let k287 = k66 * k16 - k67 * k15;
-    let k288 = k16 * k34 - k35 * k15;
-    let k289 = -(k15 * k42) + k16 * k41;
-    let k290 = -(k21 * k15) + k16 * k20;
-    let k291 = -(k71 * k15) + k16 * k70;
-    let k292 = k16 * k58 - k59 * k15;
-    let k293 = -(k15 * k46) + k45 * k16;
-    let k294 = k53 * k16 - k54 * k15;
-    let k295 = k16 * k38 - k39 * k15;
-    let k296 = k61 * k16 - k15 * k62;
-    let k297 = -(k31 * k15) + k30 * k16;
-    let k298 = k25 * k16 - k26 * k15;
-    let k299 = -(k35 * k20) + k21 * k34;
-    let k300 = k21 * k38 - k39 * k20;
-    let k301 = -(k26 * k20) + k25 * k21;
-    let k302 = k21 * k70 - k71 * k20;
-    let k303 = k21 * k41 - k20 * k42;
-    let k304 = k21 * k66 - k67 * k20;
-    let k305 = -(k59 * k20) + k21 * k58;
-    let k306 = -(k46 * k20) + k45 * k21;
-    let k307 = k21 * k50 - k51 * k20;
-    let k308 = -(k31 * k20) + k30 * k21;
-    let k309 = k21 * k61 - k62 * k20;
-    let k310 = -(k54 * k20) + k53 * k21;
-    let k311 = -(k25 * k46) + k45 * k26;
-    let k312 = k26 * k66 - k25 * k67;
-    let k313 = k26 * k58 - k25 * k59;
-    let k314 = -(k39 * k25) + k26 * k38;
-    let k315 = k26 * k50 - k25 * k51;
-    let k316 = -(k25 * k54) + k53 * k26;
-    let k317 = -(k25 * k31) + k30 * k26;
-    let k318 = k26 * k34 - k35 * k25;
-    let k319 = -(k25 * k62) + k26 * k61;
-    let k320 = -(k25 * k42) + k26 * k41;
-    let k321 = k26 * k70 - k25 * k71;
-    let k322 = k31 * k34 - k35 * k30;
-    let k323 = l6 * k237;
-    let k324 = k31 * k61 - k30 * k62;
-    let k325 = k53 * k31 - k30 * k54;
-    let k326 = -(k30 * k67) + k31 * k66;
-    let k327 = k45 * k31 - k30 * k46;
-    let k328 = -(k30 * k59) + k31 * k58;
-    let k329 = -(k30 * k51) + k31 * k50;
-    let k330 = k31 * k70 - k30 * k71;
-    let k331 = -(k39 * k30) + k31 * k38;
-    let k332 = -(k30 * k42) + k31 * k41;
-    let k333 = k35 * k41 - k34 * k42;
-    let k334 = k35 * k66 - k67 * k34;
-    let k335 = -(k39 * k34) + k35 * k38;
-    let k336 = -(k54 * k34) + k35 * k53;
-    let k337 = k35 * k61 - k62 * k34;
-    let k338 = -(k46 * k34) + k35 * k45;
-    let k339 = -(k51 * k34) + k35 * k50;
-    let k340 = -(k71 * k34) + k35 * k70;
-    let k341 = -(k59 * k34) + k35 * k58;
-    let k342 = l7 * k209;
-    let k343 = -(k67 * k38) + k39 * k66;
-    let k344 = k39 * k70 - k71 * k38;
-    let k345 = -(k38 * k62) + k39 * k61;
-    let k346 = l8 * k227;
-    let k347 = -(k38 * k42) + k39 * k41;
-    let k348 = -(k54 * k38) + k39 * k53;
-    let k349 = -(k38 * k46) + k39 * k45;
-    let k350 = k39 * k58 - k59 * k38;
-    let k351 = k39 * k50 - k51 * k38;
-    let k352 = -(k41 * k62) + k61 * k42;
-    let k353 = k66 * k42 - k67 * k41;
-    let k354 = -(k71 * k41) + k70 * k42;
-    let k355 = -(k41 * k46) + k45 * k42;
-    let k356 = k58 * k42 - k59 * k41;
-    let k357 = -(k54 * k41) + k53 * k42;
-    let k358 = l9 * k233;
-    let k359 = -(k51 * k41) + k50 * k42;
-    let k360 = -(k45 * k67) + k66 * k46;
-    let k361 = k46 * k58 - k45 * k59;
-    let k362 = l10 * k229;
-    let k363 = k70 * k46 - k45 * k71;
-    let k364 = k61 * k46 - k45 * k62;
-    let k365 = k53 * k46 - k45 * k54;
-    let k366 = k50 * k46 - k45 * k51;
-    let k367 = -(k54 * k50) + k53 * k51;
-    let k368 = l11 * k217;
-    let k369 = k51 * k61 - k50 * k62;
-    let k370 = k51 * k58 - k50 * k59;
-    let k371 = k51 * k66 - k67 * k50;
-    let k372 = -(k71 * k50) + k51 * k70;
-    let k373 = l12 * k219;
-    let k374 = k54 * k66 - k53 * k67;
-    let k375 = -(k53 * k71) + k54 * k70;
-    let k376 = k54 * k61 - k53 * k62;
-    let k377 = k54 * k58 - k53 * k59;
-    let k378 = k59 * k70 - k71 * k58;
-    let k379 = -(k62 * k58) + k61 * k59;
-    let k380 = l13 * k231;
-    let k381 = -(k67 * k58) + k66 * k59;
-    let k382 = k70 * k62 - k71 * k61;
-    let k383 = l14 * k211;
-    let k384 = -(k67 * k61) + k66 * k62;
-    let k385 = l16 * (-(k71 * k66) + k67 * k70);
-    let k386 = l15 * k213;
+    let _k18 = l4 * _k17;
+    let _k19 = -(_k15 * _k18);
+    let (_k20, _k21) = ::libm::sincos(q5);
+    let _k22 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17;
+    let _k23 = l5 * _k22;
+    let _k24 = -(_k20 * _k23);
+    let (_k25, _k26) = ::libm::sincos(q6);
+    let _k27 = l6 * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let _k28 = -(_k25 * _k27);
+    let _k29 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let (_k30, _k31) = ::libm::sincos(q7);
+    let _k32 = -(_k29 * _k30);
+    let _k33 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let (_k34, _k35) = ::libm::sincos(q8);
+    let _k36 = -(_k33 * _k34);
+    let _k37 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let (_k38, _k39) = ::libm::sincos(q9);
+    let _k40 = -(_k37 * _k38);
+    let (_k41, _k42) = ::libm::sincos(q10);
+    let _k43 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let _k44 = -(_k41 * _k43);
+    let (_k45, _k46) = ::libm::sincos(q11);
+    let _k47 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17);
+    let _k48 = -(_k45 * _k47);
+    let _k49 = l12 * (m12 + m13 + m14 + m15 + m16 + m17);
+    let (_k50, _k51) = ::libm::sincos(q12);
+    let _k52 = -(_k49 * _k50);
+    let (_k53, _k54) = ::libm::sincos(q13);
+    let _k55 = l13 * (m13 + m14 + m15 + m16 + m17);
+    let _k56 = -(_k53 * _k55);
+    let _k57 = l14 * (m14 + m15 + m16 + m17);
+    let (_k58, _k59) = ::libm::sincos(q14);
+    let _k60 = -(_k57 * _k58);
+    let (_k61, _k62) = ::libm::sincos(q15);
+    let _k63 = l15 * (m15 + m16 + m17);
+    let _k64 = -(_k61 * _k63);
+    let _k65 = l16 * (m16 + m17);
+    let (_k66, _k67) = ::libm::sincos(q16);
+    let _k68 = -(_k65 * _k66);
+    let _k69 = m17 * l17;
+    let (_k70, _k71) = ::libm::sincos(q17);
+    let _k72 = -(_k69 * _k70);
+    let _k73 = l1 * _k6 * (_k8 * _k1 + _k7 * _k0);
+    let _k74 = l1 * (_k10 * _k0 + _k11 * _k1) * _k13;
+    let _k75 = l1 * (_k16 * _k1 + _k0 * _k15) * _k18;
+    let _k76 = l1 * _k23 * (_k21 * _k1 + _k0 * _k20);
+    let _k77 = l1 * (_k25 * _k0 + _k26 * _k1) * _k27;
+    let _k78 = l1 * (_k30 * _k0 + _k31 * _k1) * _k29;
+    let _k79 = l1 * (_k0 * _k34 + _k35 * _k1) * _k33;
+    let _k80 = l1 * _k37 * (_k0 * _k38 + _k39 * _k1);
+    let _k81 = l1 * (_k1 * _k42 + _k41 * _k0) * _k43;
+    let _k82 = l1 * (_k45 * _k0 + _k46 * _k1) * _k47;
+    let _k83 = l1 * _k49 * (_k51 * _k1 + _k50 * _k0);
+    let _k84 = l1 * _k55 * (_k54 * _k1 + _k53 * _k0);
+    let _k85 = l1 * _k57 * (_k59 * _k1 + _k0 * _k58);
+    let _k86 = l1 * (_k61 * _k0 + _k62 * _k1) * _k63;
+    let _k87 = l1 * _k65 * (_k66 * _k0 + _k67 * _k1);
+    let _k88 = l1 * _k69 * (_k0 * _k70 + _k71 * _k1);
+    let _k89 = l2 * (_k11 * _k8 + _k7 * _k10) * _k13;
+    let _k90 = l2 * (_k7 * _k15 + _k8 * _k16) * _k18;
+    let _k91 = l2 * (_k8 * _k21 + _k7 * _k20) * _k23;
+    let _k92 = l2 * (_k8 * _k26 + _k25 * _k7) * _k27;
+    let _k93 = l2 * (_k8 * _k31 + _k30 * _k7) * _k29;
+    let _k94 = l2 * _k33 * (_k7 * _k34 + _k8 * _k35);
+    let _k95 = l2 * (_k39 * _k8 + _k7 * _k38) * _k37;
+    let _k96 = l2 * (_k8 * _k42 + _k7 * _k41) * _k43;
+    let _k97 = l2 * (_k45 * _k7 + _k8 * _k46) * _k47;
+    let _k98 = l2 * _k49 * (_k7 * _k50 + _k8 * _k51);
+    let _k99 = l2 * (_k53 * _k7 + _k8 * _k54) * _k55;
+    let _k100 = l2 * (_k7 * _k58 + _k8 * _k59) * _k57;
+    let _k101 = l2 * _k63 * (_k8 * _k62 + _k7 * _k61);
+    let _k102 = l2 * _k65 * (_k8 * _k67 + _k7 * _k66);
+    let _k103 = l2 * _k69 * (_k7 * _k70 + _k8 * _k71);
+    let _k104 = l3 * (_k11 * _k16 + _k10 * _k15) * _k18;
+    let _k105 = l3 * (_k10 * _k20 + _k11 * _k21) * _k23;
+    let _k106 = l3 * _k27 * (_k25 * _k10 + _k11 * _k26);
+    let _k107 = l3 * _k29 * (_k30 * _k10 + _k11 * _k31);
+    let _k108 = l3 * _k33 * (_k10 * _k34 + _k11 * _k35);
+    let _k109 = l3 * _k37 * (_k10 * _k38 + _k39 * _k11);
+    let _k110 = l3 * (_k10 * _k41 + _k11 * _k42) * _k43;
+    let _k111 = l3 * _k47 * (_k45 * _k10 + _k11 * _k46);
+    let _k112 = l3 * _k49 * (_k10 * _k50 + _k11 * _k51);
+    let _k113 = l3 * (_k53 * _k10 + _k11 * _k54) * _k55;
+    let _k114 = l3 * _k57 * (_k10 * _k58 + _k11 * _k59);
+    let _k115 = l3 * (_k11 * _k62 + _k10 * _k61) * _k63;
+    let _k116 = l3 * _k65 * (_k11 * _k67 + _k10 * _k66);
+    let _k117 = l3 * _k69 * (_k10 * _k70 + _k11 * _k71);
+    let _k118 = l4 * (_k21 * _k16 + _k15 * _k20) * _k23;
+    let _k119 = l4 * _k27 * (_k25 * _k15 + _k26 * _k16);
+    let _k120 = l4 * _k29 * (_k31 * _k16 + _k30 * _k15);
+    let _k121 = l4 * (_k35 * _k16 + _k15 * _k34) * _k33;
+    let _k122 = l4 * (_k38 * _k15 + _k39 * _k16) * _k37;
+    let _k123 = l4 * _k43 * (_k41 * _k15 + _k16 * _k42);
+    let _k124 = l4 * (_k45 * _k15 + _k16 * _k46) * _k47;
+    let _k125 = l4 * _k49 * (_k51 * _k16 + _k50 * _k15);
+    let _k126 = l4 * (_k53 * _k15 + _k54 * _k16) * _k55;
+    let _k127 = l4 * _k57 * (_k16 * _k59 + _k15 * _k58);
+    let _k128 = l4 * (_k61 * _k15 + _k16 * _k62) * _k63;
+    let _k129 = l4 * _k65 * (_k67 * _k16 + _k66 * _k15);
+    let _k130 = l4 * _k69 * (_k70 * _k15 + _k71 * _k16);
+    let _k131 = l5 * _k27 * (_k25 * _k20 + _k21 * _k26);
+    let _k132 = l5 * _k29 * (_k31 * _k21 + _k30 * _k20);
+    let _k133 = l5 * _k33 * (_k35 * _k21 + _k20 * _k34);
+    let _k134 = l5 * _k37 * (_k38 * _k20 + _k39 * _k21);
+    let _k135 = l5 * _k43 * (_k21 * _k42 + _k41 * _k20);
+    let _k136 = l5 * _k47 * (_k45 * _k20 + _k21 * _k46);
+    let _k137 = l5 * _k49 * (_k50 * _k20 + _k21 * _k51);
+    let _k138 = l5 * (_k21 * _k54 + _k53 * _k20) * _k55;
+    let _k139 = l5 * _k57 * (_k20 * _k58 + _k21 * _k59);
+    let _k140 = l5 * _k63 * (_k61 * _k20 + _k21 * _k62);
+    let _k141 = l5 * _k65 * (_k66 * _k20 + _k21 * _k67);
+    let _k142 = l5 * _k69 * (_k71 * _k21 + _k70 * _k20);
+    let _k143 = l6 * _k29 * (_k25 * _k30 + _k31 * _k26);
+    let _k144 = l6 * (_k35 * _k26 + _k25 * _k34) * _k33;
+    let _k145 = l6 * _k37 * (_k39 * _k26 + _k25 * _k38);
+    let _k146 = l6 * _k43 * (_k26 * _k42 + _k25 * _k41);
+    let _k147 = l6 * _k47 * (_k26 * _k46 + _k25 * _k45);
+    let _k148 = l6 * _k49 * (_k51 * _k26 + _k25 * _k50);
+    let _k149 = l6 * (_k54 * _k26 + _k25 * _k53) * _k55;
+    let _k150 = l6 * (_k26 * _k59 + _k25 * _k58) * _k57;
+    let _k151 = l6 * (_k25 * _k61 + _k26 * _k62) * _k63;
+    let _k152 = l6 * _k65 * (_k25 * _k66 + _k67 * _k26);
+    let _k153 = l6 * _k69 * (_k71 * _k26 + _k25 * _k70);
+    let _k154 = l7 * _k33 * (_k35 * _k31 + _k30 * _k34);
+    let _k155 = l7 * _k37 * (_k30 * _k38 + _k39 * _k31);
+    let _k156 = l7 * (_k30 * _k41 + _k31 * _k42) * _k43;
+    let _k157 = l7 * (_k45 * _k30 + _k31 * _k46) * _k47;
+    let _k158 = l7 * _k49 * (_k30 * _k50 + _k31 * _k51);
+    let _k159 = l7 * (_k30 * _k53 + _k31 * _k54) * _k55;
+    let _k160 = l7 * (_k31 * _k59 + _k30 * _k58) * _k57;
+    let _k161 = l7 * (_k31 * _k62 + _k30 * _k61) * _k63;
+    let _k162 = l7 * _k65 * (_k31 * _k67 + _k30 * _k66);
+    let _k163 = l7 * _k69 * (_k71 * _k31 + _k30 * _k70);
+    let _k164 = l8 * (_k39 * _k35 + _k38 * _k34) * _k37;
+    let _k165 = l8 * _k43 * (_k35 * _k42 + _k41 * _k34);
+    let _k166 = l8 * _k47 * (_k45 * _k34 + _k35 * _k46);
+    let _k167 = l8 * _k49 * (_k50 * _k34 + _k35 * _k51);
+    let _k168 = l8 * (_k53 * _k34 + _k35 * _k54) * _k55;
+    let _k169 = l8 * _k57 * (_k35 * _k59 + _k34 * _k58);
+    let _k170 = l8 * _k63 * (_k35 * _k62 + _k61 * _k34);
+    let _k171 = l8 * _k65 * (_k35 * _k67 + _k66 * _k34);
+    let _k172 = l8 * _k69 * (_k35 * _k71 + _k70 * _k34);
+    let _k173 = l9 * (_k41 * _k38 + _k39 * _k42) * _k43;
+    let _k174 = l9 * _k47 * (_k39 * _k46 + _k45 * _k38);
+    let _k175 = l9 * _k49 * (_k50 * _k38 + _k39 * _k51);
+    let _k176 = l9 * (_k39 * _k54 + _k53 * _k38) * _k55;
+    let _k177 = l9 * (_k39 * _k59 + _k38 * _k58) * _k57;
+    let _k178 = l9 * (_k39 * _k62 + _k61 * _k38) * _k63;
+    let _k179 = l9 * _k65 * (_k39 * _k67 + _k66 * _k38);
+    let _k180 = l9 * _k69 * (_k39 * _k71 + _k70 * _k38);
+    let _k181 = l10 * (_k45 * _k41 + _k46 * _k42) * _k47;
+    let _k182 = l10 * _k49 * (_k50 * _k41 + _k51 * _k42);
+    let _k183 = l10 * _k55 * (_k54 * _k42 + _k53 * _k41);
+    let _k184 = l10 * _k57 * (_k41 * _k58 + _k59 * _k42);
+    let _k185 = l10 * _k63 * (_k62 * _k42 + _k61 * _k41);
+    let _k186 = l10 * _k65 * (_k66 * _k41 + _k67 * _k42);
+    let _k187 = l10 * _k69 * (_k41 * _k70 + _k71 * _k42);
+    let _k188 = l11 * _k49 * (_k51 * _k46 + _k45 * _k50);
+    let _k189 = l11 * _k55 * (_k45 * _k53 + _k54 * _k46);
+    let _k190 = l11 * (_k59 * _k46 + _k45 * _k58) * _k57;
+    let _k191 = l11 * (_k46 * _k62 + _k45 * _k61) * _k63;
+    let _k192 = l11 * _k65 * (_k45 * _k66 + _k67 * _k46);
+    let _k193 = l11 * _k69 * (_k71 * _k46 + _k45 * _k70);
+    let _k194 = l12 * (_k53 * _k50 + _k54 * _k51) * _k55;
+    let _k195 = l12 * _k57 * (_k50 * _k58 + _k51 * _k59);
+    let _k196 = l12 * (_k51 * _k62 + _k50 * _k61) * _k63;
+    let _k197 = l12 * _k65 * (_k67 * _k51 + _k50 * _k66);
+    let _k198 = l12 * _k69 * (_k50 * _k70 + _k71 * _k51);
+    let _k199 = l13 * _k57 * (_k53 * _k58 + _k54 * _k59);
+    let _k200 = l13 * _k63 * (_k53 * _k61 + _k54 * _k62);
+    let _k201 = l13 * _k65 * (_k54 * _k67 + _k53 * _k66);
+    let _k202 = l13 * _k69 * (_k53 * _k70 + _k71 * _k54);
+    let _k203 = l14 * (_k61 * _k58 + _k59 * _k62) * _k63;
+    let _k204 = l14 * _k65 * (_k66 * _k58 + _k67 * _k59);
+    let _k205 = l14 * _k69 * (_k71 * _k59 + _k70 * _k58);
+    let _k206 = l15 * _k65 * (_k67 * _k62 + _k61 * _k66);
+    let _k207 = l15 * _k69 * (_k71 * _k62 + _k61 * _k70);
+    let _k208 = l16 * _k69 * (_k71 * _k67 + _k66 * _k70);
+    let _k209 = u7 * u7;
+    let _k210 = _k29 * _k209;
+    let _k211 = u14 * u14;
+    let _k212 = _k211 * _k57;
+    let _k213 = u15 * u15;
+    let _k214 = _k63 * _k213;
+    let _k215 = u17 * u17 * _k69;
+    let _k216 = l1 * u1 * u1;
+    let _k217 = u11 * u11;
+    let _k218 = _k217 * _k47;
+    let _k219 = u12 * u12;
+    let _k220 = _k49 * _k219;
+    let _k221 = l5 * u5 * u5;
+    let _k222 = _k221 * _k22;
+    let _k223 = l3 * u3 * u3;
+    let _k224 = _k223 * _k12;
+    let _k225 = u2 * l2 * u2;
+    let _k226 = _k5 * _k225;
+    let _k227 = u8 * u8;
+    let _k228 = _k227 * _k33;
+    let _k229 = u10 * u10;
+    let _k230 = _k229 * _k43;
+    let _k231 = u13 * u13;
+    let _k232 = _k231 * _k55;
+    let _k233 = u9 * u9;
+    let _k234 = _k233 * _k37;
+    let _k235 = u16 * u16;
+    let _k236 = _k65 * _k235;
+    let _k237 = u6 * u6;
+    let _k238 = _k27 * _k237;
+    let _k239 = l4 * u4 * u4;
+    let _k240 = _k239 * _k17;
+    let _k241 = _k38 * _k1 - _k39 * _k0;
+    let _k242 = _k50 * _k1 - _k51 * _k0;
+    let _k243 = -(_k35 * _k0) + _k34 * _k1;
+    let _k244 = -(_k11 * _k0) + _k10 * _k1;
+    let _k245 = -(_k0 * _k46) + _k45 * _k1;
+    let _k246 = _k15 * _k1 - _k16 * _k0;
+    let _k247 = -(_k67 * _k0) + _k66 * _k1;
+    let _k248 = -(_k0 * _k62) + _k61 * _k1;
+    let _k249 = -(_k31 * _k0) + _k30 * _k1;
+    let _k250 = -(_k21 * _k0) + _k20 * _k1;
+    let _k251 = _k53 * _k1 - _k54 * _k0;
+    let _k252 = _k41 * _k1 - _k0 * _k42;
+    let _k253 = -(_k26 * _k0) + _k25 * _k1;
+    let _k254 = _k7 * _k1 - _k8 * _k0;
+    let _k255 = _k70 * _k1 - _k71 * _k0;
+    let _k256 = _k1 * _k58 - _k59 * _k0;
+    let _k257 = -(_k7 * _k46) + _k8 * _k45;
+    let _k258 = -(_k35 * _k7) + _k8 * _k34;
+    let _k259 = -(_k7 * _k26) + _k8 * _k25;
+    let _k260 = -(_k7 * _k54) + _k8 * _k53;
+    let _k261 = -(_k7 * _k51) + _k8 * _k50;
+    let _k262 = _k8 * _k38 - _k39 * _k7;
+    let _k263 = _k8 * _k61 - _k7 * _k62;
+    let _k264 = -(_k7 * _k42) + _k8 * _k41;
+    let _k265 = -(_k7 * _k21) + _k8 * _k20;
+    let _k266 = _k8 * _k58 - _k7 * _k59;
+    let _k267 = _k8 * _k15 - _k7 * _k16;
+    let _k268 = _k8 * _k30 - _k31 * _k7;
+    let _k269 = -(_k11 * _k7) + _k8 * _k10;
+    let _k270 = _k8 * _k66 - _k7 * _k67;
+    let _k271 = -(_k71 * _k7) + _k8 * _k70;
+    let _k272 = -(_k67 * _k10) + _k11 * _k66;
+    let _k273 = _k11 * _k25 - _k10 * _k26;
+    let _k274 = _k11 * _k58 - _k10 * _k59;
+    let _k275 = _k11 * _k30 - _k31 * _k10;
+    let _k276 = -(_k54 * _k10) + _k11 * _k53;
+    let _k277 = _k11 * _k45 - _k10 * _k46;
+    let _k278 = _k11 * _k34 - _k35 * _k10;
+    let _k279 = _k11 * _k15 - _k10 * _k16;
+    let _k280 = _k11 * _k70 - _k71 * _k10;
+    let _k281 = _k11 * _k38 - _k39 * _k10;
+    let _k282 = _k11 * _k20 - _k21 * _k10;
+    let _k283 = -(_k10 * _k62) + _k11 * _k61;
+    let _k284 = -(_k10 * _k51) + _k11 * _k50;
+    let _k285 = -(_k10 * _k42) + _k11 * _k41;
+    let _k286 = -(_k51 * _k15) + _k50 * _k16;
+    let _k287 = _k66 * _k16 - _k67 * _k15;
+    let _k288 = _k16 * _k34 - _k35 * _k15;
+    let _k289 = -(_k15 * _k42) + _k16 * _k41;
+    let _k290 = -(_k21 * _k15) + _k16 * _k20;
+    let _k291 = -(_k71 * _k15) + _k16 * _k70;
+    let _k292 = _k16 * _k58 - _k59 * _k15;
+    let _k293 = -(_k15 * _k46) + _k45 * _k16;
+    let _k294 = _k53 * _k16 - _k54 * _k15;
+    let _k295 = _k16 * _k38 - _k39 * _k15;
+    let _k296 = _k61 * _k16 - _k15 * _k62;
+    let _k297 = -(_k31 * _k15) + _k30 * _k16;
+    let _k298 = _k25 * _k16 - _k26 * _k15;
+    let _k299 = -(_k35 * _k20) + _k21 * _k34;
+    let _k300 = _k21 * _k38 - _k39 * _k20;
+    let _k301 = -(_k26 * _k20) + _k25 * _k21;
+    let _k302 = _k21 * _k70 - _k71 * _k20;
+    let _k303 = _k21 * _k41 - _k20 * _k42;
+    let _k304 = _k21 * _k66 - _k67 * _k20;
+    let _k305 = -(_k59 * _k20) + _k21 * _k58;
+    let _k306 = -(_k46 * _k20) + _k45 * _k21;
+    let _k307 = _k21 * _k50 - _k51 * _k20;
+    let _k308 = -(_k31 * _k20) + _k30 * _k21;
+    let _k309 = _k21 * _k61 - _k62 * _k20;
+    let _k310 = -(_k54 * _k20) + _k53 * _k21;
+    let _k311 = -(_k25 * _k46) + _k45 * _k26;
+    let _k312 = _k26 * _k66 - _k25 * _k67;
+    let _k313 = _k26 * _k58 - _k25 * _k59;
+    let _k314 = -(_k39 * _k25) + _k26 * _k38;
+    let _k315 = _k26 * _k50 - _k25 * _k51;
+    let _k316 = -(_k25 * _k54) + _k53 * _k26;
+    let _k317 = -(_k25 * _k31) + _k30 * _k26;
+    let _k318 = _k26 * _k34 - _k35 * _k25;
+    let _k319 = -(_k25 * _k62) + _k26 * _k61;
+    let _k320 = -(_k25 * _k42) + _k26 * _k41;
+    let _k321 = _k26 * _k70 - _k25 * _k71;
+    let _k322 = _k31 * _k34 - _k35 * _k30;
+    let _k323 = l6 * _k237;
+    let _k324 = _k31 * _k61 - _k30 * _k62;
+    let _k325 = _k53 * _k31 - _k30 * _k54;
+    let _k326 = -(_k30 * _k67) + _k31 * _k66;
+    let _k327 = _k45 * _k31 - _k30 * _k46;
+    let _k328 = -(_k30 * _k59) + _k31 * _k58;
+    let _k329 = -(_k30 * _k51) + _k31 * _k50;
+    let _k330 = _k31 * _k70 - _k30 * _k71;
+    let _k331 = -(_k39 * _k30) + _k31 * _k38;
+    let _k332 = -(_k30 * _k42) + _k31 * _k41;
+    let _k333 = _k35 * _k41 - _k34 * _k42;
+    let _k334 = _k35 * _k66 - _k67 * _k34;
+    let _k335 = -(_k39 * _k34) + _k35 * _k38;
+    let _k336 = -(_k54 * _k34) + _k35 * _k53;
+    let _k337 = _k35 * _k61 - _k62 * _k34;
+    let _k338 = -(_k46 * _k34) + _k35 * _k45;
+    let _k339 = -(_k51 * _k34) + _k35 * _k50;
+    let _k340 = -(_k71 * _k34) + _k35 * _k70;
+    let _k341 = -(_k59 * _k34) + _k35 * _k58;
+    let _k342 = l7 * _k209;
+    let _k343 = -(_k67 * _k38) + _k39 * _k66;
+    let _k344 = _k39 * _k70 - _k71 * _k38;
+    let _k345 = -(_k38 * _k62) + _k39 * _k61;
+    let _k346 = l8 * _k227;
+    let _k347 = -(_k38 * _k42) + _k39 * _k41;
+    let _k348 = -(_k54 * _k38) + _k39 * _k53;
+    let _k349 = -(_k38 * _k46) + _k39 * _k45;
+    let _k350 = _k39 * _k58 - _k59 * _k38;
+    let _k351 = _k39 * _k50 - _k51 * _k38;
+    let _k352 = -(_k41 * _k62) + _k61 * _k42;
+    let _k353 = _k66 * _k42 - _k67 * _k41;
+    let _k354 = -(_k71 * _k41) + _k70 * _k42;
+    let _k355 = -(_k41 * _k46) + _k45 * _k42;
+    let _k356 = _k58 * _k42 - _k59 * _k41;
+    let _k357 = -(_k54 * _k41) + _k53 * _k42;
+    let _k358 = l9 * _k233;
+    let _k359 = -(_k51 * _k41) + _k50 * _k42;
+    let _k360 = -(_k45 * _k67) + _k66 * _k46;
+    let _k361 = _k46 * _k58 - _k45 * _k59;
+    let _k362 = l10 * _k229;
+    let _k363 = _k70 * _k46 - _k45 * _k71;
+    let _k364 = _k61 * _k46 - _k45 * _k62;
+    let _k365 = _k53 * _k46 - _k45 * _k54;
+    let _k366 = _k50 * _k46 - _k45 * _k51;
+    let _k367 = -(_k54 * _k50) + _k53 * _k51;
+    let _k368 = l11 * _k217;
+    let _k369 = _k51 * _k61 - _k50 * _k62;
+    let _k370 = _k51 * _k58 - _k50 * _k59;
+    let _k371 = _k51 * _k66 - _k67 * _k50;
+    let _k372 = -(_k71 * _k50) + _k51 * _k70;
+    let _k373 = l12 * _k219;
+    let _k374 = _k54 * _k66 - _k53 * _k67;
+    let _k375 = -(_k53 * _k71) + _k54 * _k70;
+    let _k376 = _k54 * _k61 - _k53 * _k62;
+    let _k377 = _k54 * _k58 - _k53 * _k59;
+    let _k378 = _k59 * _k70 - _k71 * _k58;
+    let _k379 = -(_k62 * _k58) + _k61 * _k59;
+    let _k380 = l13 * _k231;
+    let _k381 = -(_k67 * _k58) + _k66 * _k59;
+    let _k382 = _k70 * _k62 - _k71 * _k61;
+    let _k383 = l14 * _k211;
+    let _k384 = -(_k67 * _k61) + _k66 * _k62;
+    let _k385 = l16 * (-(_k71 * _k66) + _k67 * _k70);
+    let _k386 = l15 * _k213;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17);
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k14;
-    t_matrix[0][4] = k19;
-    t_matrix[0][5] = k24;
-    t_matrix[0][6] = k28;
-    t_matrix[0][7] = k32;
-    t_matrix[0][8] = k36;
-    t_matrix[0][9] = k40;
-    t_matrix[0][10] = k44;
-    t_matrix[0][11] = k48;
-    t_matrix[0][12] = k52;
-    t_matrix[0][13] = k56;
-    t_matrix[0][14] = k60;
-    t_matrix[0][15] = k64;
-    t_matrix[0][16] = k68;
-    t_matrix[0][17] = k72;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k3;
-    t_matrix[1][2] = k73;
-    t_matrix[1][3] = k74;
-    t_matrix[1][4] = k75;
-    t_matrix[1][5] = k76;
-    t_matrix[1][6] = k77;
-    t_matrix[1][7] = k78;
-    t_matrix[1][8] = k79;
-    t_matrix[1][9] = k80;
-    t_matrix[1][10] = k81;
-    t_matrix[1][11] = k82;
-    t_matrix[1][12] = k83;
-    t_matrix[1][13] = k84;
-    t_matrix[1][14] = k85;
-    t_matrix[1][15] = k86;
-    t_matrix[1][16] = k87;
-    t_matrix[1][17] = k88;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k73;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k89;
-    t_matrix[2][4] = k90;
-    t_matrix[2][5] = k91;
-    t_matrix[2][6] = k92;
-    t_matrix[2][7] = k93;
-    t_matrix[2][8] = k94;
-    t_matrix[2][9] = k95;
-    t_matrix[2][10] = k96;
-    t_matrix[2][11] = k97;
-    t_matrix[2][12] = k98;
-    t_matrix[2][13] = k99;
-    t_matrix[2][14] = k100;
-    t_matrix[2][15] = k101;
-    t_matrix[2][16] = k102;
-    t_matrix[2][17] = k103;
-    t_matrix[3][0] = k14;
-    t_matrix[3][1] = k74;
-    t_matrix[3][2] = k89;
-    t_matrix[3][3] = l3 * k13;
-    t_matrix[3][4] = k104;
-    t_matrix[3][5] = k105;
-    t_matrix[3][6] = k106;
-    t_matrix[3][7] = k107;
-    t_matrix[3][8] = k108;
-    t_matrix[3][9] = k109;
-    t_matrix[3][10] = k110;
-    t_matrix[3][11] = k111;
-    t_matrix[3][12] = k112;
-    t_matrix[3][13] = k113;
-    t_matrix[3][14] = k114;
-    t_matrix[3][15] = k115;
-    t_matrix[3][16] = k116;
-    t_matrix[3][17] = k117;
-    t_matrix[4][0] = k19;
-    t_matrix[4][1] = k75;
-    t_matrix[4][2] = k90;
-    t_matrix[4][3] = k104;
-    t_matrix[4][4] = l4 * k18;
-    t_matrix[4][5] = k118;
-    t_matrix[4][6] = k119;
-    t_matrix[4][7] = k120;
-    t_matrix[4][8] = k121;
-    t_matrix[4][9] = k122;
-    t_matrix[4][10] = k123;
-    t_matrix[4][11] = k124;
-    t_matrix[4][12] = k125;
-    t_matrix[4][13] = k126;
-    t_matrix[4][14] = k127;
-    t_matrix[4][15] = k128;
-    t_matrix[4][16] = k129;
-    t_matrix[4][17] = k130;
-    t_matrix[5][0] = k24;
-    t_matrix[5][1] = k76;
-    t_matrix[5][2] = k91;
-    t_matrix[5][3] = k105;
-    t_matrix[5][4] = k118;
-    t_matrix[5][5] = l5 * k23;
-    t_matrix[5][6] = k131;
-    t_matrix[5][7] = k132;
-    t_matrix[5][8] = k133;
-    t_matrix[5][9] = k134;
-    t_matrix[5][10] = k135;
-    t_matrix[5][11] = k136;
-    t_matrix[5][12] = k137;
-    t_matrix[5][13] = k138;
-    t_matrix[5][14] = k139;
-    t_matrix[5][15] = k140;
-    t_matrix[5][16] = k141;
-    t_matrix[5][17] = k142;
-    t_matrix[6][0] = k28;
-    t_matrix[6][1] = k77;
-    t_matrix[6][2] = k92;
-    t_matrix[6][3] = k106;
-    t_matrix[6][4] = k119;
-    t_matrix[6][5] = k131;
-    t_matrix[6][6] = l6 * k27;
-    t_matrix[6][7] = k143;
-    t_matrix[6][8] = k144;
-    t_matrix[6][9] = k145;
-    t_matrix[6][10] = k146;
-    t_matrix[6][11] = k147;
-    t_matrix[6][12] = k148;
-    t_matrix[6][13] = k149;
-    t_matrix[6][14] = k150;
-    t_matrix[6][15] = k151;
-    t_matrix[6][16] = k152;
-    t_matrix[6][17] = k153;
-    t_matrix[7][0] = k32;
-    t_matrix[7][1] = k78;
-    t_matrix[7][2] = k93;
-    t_matrix[7][3] = k107;
-    t_matrix[7][4] = k120;
-    t_matrix[7][5] = k132;
-    t_matrix[7][6] = k143;
-    t_matrix[7][7] = l7 * k29;
-    t_matrix[7][8] = k154;
-    t_matrix[7][9] = k155;
-    t_matrix[7][10] = k156;
-    t_matrix[7][11] = k157;
-    t_matrix[7][12] = k158;
-    t_matrix[7][13] = k159;
-    t_matrix[7][14] = k160;
-    t_matrix[7][15] = k161;
-    t_matrix[7][16] = k162;
-    t_matrix[7][17] = k163;
-    t_matrix[8][0] = k36;
-    t_matrix[8][1] = k79;
-    t_matrix[8][2] = k94;
-    t_matrix[8][3] = k108;
-    t_matrix[8][4] = k121;
-    t_matrix[8][5] = k133;
-    t_matrix[8][6] = k144;
-    t_matrix[8][7] = k154;
-    t_matrix[8][8] = l8 * k33;
-    t_matrix[8][9] = k164;
-    t_matrix[8][10] = k165;
-    t_matrix[8][11] = k166;
-    t_matrix[8][12] = k167;
-    t_matrix[8][13] = k168;
-    t_matrix[8][14] = k169;
-    t_matrix[8][15] = k170;
-    t_matrix[8][16] = k171;
-    t_matrix[8][17] = k172;
-    t_matrix[9][0] = k40;
-    t_matrix[9][1] = k80;
-    t_matrix[9][2] = k95;
-    t_matrix[9][3] = k109;
-    t_matrix[9][4] = k122;
-    t_matrix[9][5] = k134;
-    t_matrix[9][6] = k145;
-    t_matrix[9][7] = k155;
-    t_matrix[9][8] = k164;
-    t_matrix[9][9] = l9 * k37;
-    t_matrix[9][10] = k173;
-    t_matrix[9][11] = k174;
-    t_matrix[9][12] = k175;
-    t_matrix[9][13] = k176;
-    t_matrix[9][14] = k177;
-    t_matrix[9][15] = k178;
-    t_matrix[9][16] = k179;
-    t_matrix[9][17] = k180;
-    t_matrix[10][0] = k44;
-    t_matrix[10][1] = k81;
-    t_matrix[10][2] = k96;
-    t_matrix[10][3] = k110;
-    t_matrix[10][4] = k123;
-    t_matrix[10][5] = k135;
-    t_matrix[10][6] = k146;
-    t_matrix[10][7] = k156;
-    t_matrix[10][8] = k165;
-    t_matrix[10][9] = k173;
-    t_matrix[10][10] = l10 * k43;
-    t_matrix[10][11] = k181;
-    t_matrix[10][12] = k182;
-    t_matrix[10][13] = k183;
-    t_matrix[10][14] = k184;
-    t_matrix[10][15] = k185;
-    t_matrix[10][16] = k186;
-    t_matrix[10][17] = k187;
-    t_matrix[11][0] = k48;
-    t_matrix[11][1] = k82;
-    t_matrix[11][2] = k97;
-    t_matrix[11][3] = k111;
-    t_matrix[11][4] = k124;
-    t_matrix[11][5] = k136;
-    t_matrix[11][6] = k147;
-    t_matrix[11][7] = k157;
-    t_matrix[11][8] = k166;
-    t_matrix[11][9] = k174;
-    t_matrix[11][10] = k181;
-    t_matrix[11][11] = l11 * k47;
-    t_matrix[11][12] = k188;
-    t_matrix[11][13] = k189;
-    t_matrix[11][14] = k190;
-    t_matrix[11][15] = k191;
-    t_matrix[11][16] = k192;
-    t_matrix[11][17] = k193;
-    t_matrix[12][0] = k52;
-    t_matrix[12][1] = k83;
-    t_matrix[12][2] = k98;
-    t_matrix[12][3] = k112;
-    t_matrix[12][4] = k125;
-    t_matrix[12][5] = k137;
-    t_matrix[12][6] = k148;
-    t_matrix[12][7] = k158;
-    t_matrix[12][8] = k167;
-    t_matrix[12][9] = k175;
-    t_matrix[12][10] = k182;
-    t_matrix[12][11] = k188;
-    t_matrix[12][12] = l12 * k49;
-    t_matrix[12][13] = k194;
-    t_matrix[12][14] = k195;
-    t_matrix[12][15] = k196;
-    t_matrix[12][16] = k197;
-    t_matrix[12][17] = k198;
-    t_matrix[13][0] = k56;
-    t_matrix[13][1] = k84;
-    t_matrix[13][2] = k99;
-    t_matrix[13][3] = k113;
-    t_matrix[13][4] = k126;
-    t_matrix[13][5] = k138;
-    t_matrix[13][6] = k149;
-    t_matrix[13][7] = k159;
-    t_matrix[13][8] = k168;
-    t_matrix[13][9] = k176;
-    t_matrix[13][10] = k183;
-    t_matrix[13][11] = k189;
-    t_matrix[13][12] = k194;
-    t_matrix[13][13] = l13 * k55;
-    t_matrix[13][14] = k199;
-    t_matrix[13][15] = k200;
-    t_matrix[13][16] = k201;
-    t_matrix[13][17] = k202;
-    t_matrix[14][0] = k60;
-    t_matrix[14][1] = k85;
-    t_matrix[14][2] = k100;
-    t_matrix[14][3] = k114;
-    t_matrix[14][4] = k127;
-    t_matrix[14][5] = k139;
-    t_matrix[14][6] = k150;
-    t_matrix[14][7] = k160;
-    t_matrix[14][8] = k169;
-    t_matrix[14][9] = k177;
-    t_matrix[14][10] = k184;
-    t_matrix[14][11] = k190;
-    t_matrix[14][12] = k195;
-    t_matrix[14][13] = k199;
-    t_matrix[14][14] = l14 * k57;
-    t_matrix[14][15] = k203;
-    t_matrix[14][16] = k204;
-    t_matrix[14][17] = k205;
-    t_matrix[15][0] = k64;
-    t_matrix[15][1] = k86;
-    t_matrix[15][2] = k101;
-    t_matrix[15][3] = k115;
-    t_matrix[15][4] = k128;
-    t_matrix[15][5] = k140;
-    t_matrix[15][6] = k151;
-    t_matrix[15][7] = k161;
-    t_matrix[15][8] = k170;
-    t_matrix[15][9] = k178;
-    t_matrix[15][10] = k185;
-    t_matrix[15][11] = k191;
-    t_matrix[15][12] = k196;
-    t_matrix[15][13] = k200;
-    t_matrix[15][14] = k203;
-    t_matrix[15][15] = l15 * k63;
-    t_matrix[15][16] = k206;
-    t_matrix[15][17] = k207;
-    t_matrix[16][0] = k68;
-    t_matrix[16][1] = k87;
-    t_matrix[16][2] = k102;
-    t_matrix[16][3] = k116;
-    t_matrix[16][4] = k129;
-    t_matrix[16][5] = k141;
-    t_matrix[16][6] = k152;
-    t_matrix[16][7] = k162;
-    t_matrix[16][8] = k171;
-    t_matrix[16][9] = k179;
-    t_matrix[16][10] = k186;
-    t_matrix[16][11] = k192;
-    t_matrix[16][12] = k197;
-    t_matrix[16][13] = k201;
-    t_matrix[16][14] = k204;
-    t_matrix[16][15] = k206;
-    t_matrix[16][16] = l16 * k65;
-    t_matrix[16][17] = k208;
-    t_matrix[17][0] = k72;
-    t_matrix[17][1] = k88;
-    t_matrix[17][2] = k103;
-    t_matrix[17][3] = k117;
-    t_matrix[17][4] = k130;
-    t_matrix[17][5] = k142;
-    t_matrix[17][6] = k153;
-    t_matrix[17][7] = k163;
-    t_matrix[17][8] = k172;
-    t_matrix[17][9] = k180;
-    t_matrix[17][10] = k187;
-    t_matrix[17][11] = k193;
-    t_matrix[17][12] = k198;
-    t_matrix[17][13] = k202;
-    t_matrix[17][14] = k205;
-    t_matrix[17][15] = k207;
-    t_matrix[17][16] = k208;
-    t_matrix[17][17] = l17 * k69;
-    rhs[0] = (F + k31 * k210 + k212 * k59 + k214 * k62 + k71 * k215 + k216 * k1 * k2
-        + k218 * k46 + k220 * k51 + k222 * k21 + k11 * k224 + k8 * k226 + k35 * k228
-        + k230 * k42 + k54 * k232 + k39 * k234 + k67 * k236) + (k26 * k238 + k240 * k16);
-    rhs[1] = (l1 * k241 * k234 + l1 * k220 * k242 + l1 * k243 * k228 + l1 * k224 * k244
-        + l1 * k218 * k245 + l1 * k246 * k240 + l1 * k247 * k236 + l1 * k248 * k214
-        + l1 * k249 * k210 + l1 * k222 * k250 + l1 * k251 * k232 + l1 * k252 * k230
-        + l1 * k253 * k238 + l1 * k226 * k254 + l1 * k215 * k255 - g * k3 * k1)
-        + (l1 * k256 * k212);
-    rhs[2] = (l2 * k218 * k257 - k6 * k216 * k254 + l2 * k258 * k228 + l2 * k259 * k238
-        + l2 * k232 * k260 + l2 * k220 * k261 + l2 * k234 * k262 + l2 * k263 * k214
-        + l2 * k264 * k230 + l2 * k222 * k265 + l2 * k212 * k266 + l2 * k240 * k267
-        + l2 * k210 * k268 + l2 * k224 * k269 + l2 * k270 * k236 + l2 * k271 * k215)
-        + (-(g * k6 * k8));
-    rhs[3] = (-(k13 * k216 * k244) + l3 * k272 * k236 - g * k11 * k13 + l3 * k273 * k238
-        + l3 * k212 * k274 + l3 * k275 * k210 + l3 * k276 * k232 + l3 * k218 * k277
-        - k13 * k225 * k269 + l3 * k278 * k228 + l3 * k240 * k279 + l3 * k215 * k280
-        + l3 * k281 * k234 + l3 * k222 * k282 + l3 * k214 * k283 + l3 * k220 * k284)
-        + (l3 * k285 * k230);
-    rhs[4] = (l4 * k286 * k220 + l4 * k287 * k236 - k246 * k216 * k18 - g * k16 * k18
-        + l4 * k288 * k228 + l4 * k289 * k230 + l4 * k222 * k290 + l4 * k291 * k215
-        + l4 * k292 * k212 - k267 * k225 * k18 + l4 * k293 * k218 + l4 * k294 * k232
-        + l4 * k234 * k295 + l4 * k296 * k214 + l4 * k210 * k297 + l4 * k298 * k238)
-        + (-(k223 * k279 * k18));
-    rhs[5] = (l5 * k299 * k228 - k23 * k225 * k265 + l5 * k300 * k234 + l5 * k301 * k238
-        + l5 * k215 * k302 + l5 * k303 * k230 - k223 * k282 * k23 + l5 * k236 * k304
-        + l5 * k212 * k305 + l5 * k218 * k306 + l5 * k220 * k307 - k239 * k290 * k23
-        - g * k21 * k23 - k250 * k216 * k23 + l5 * k210 * k308 + l5 * k309 * k214)
-        + (l5 * k310 * k232);
-    rhs[6] = (-(k253 * k27 * k216) + l6 * k218 * k311 + l6 * k236 * k312
-        + l6 * k212 * k313 + l6 * k234 * k314 + l6 * k220 * k315 + l6 * k316 * k232
-        - k221 * k301 * k27 + l6 * k317 * k210 - g * k26 * k27 + l6 * k228 * k318
-        - k239 * k298 * k27 + l6 * k214 * k319 - k259 * k27 * k225 - k273 * k223 * k27
-        + l6 * k320 * k230) + (l6 * k321 * k215);
-    rhs[7] = (l7 * k322 * k228 - k317 * k29 * k323 - g * k29 * k31 + l7 * k324 * k214
-        + l7 * k232 * k325 + l7 * k326 * k236 + l7 * k327 * k218 + l7 * k212 * k328
-        - k221 * k29 * k308 + l7 * k220 * k329 - k275 * k223 * k29 + l7 * k330 * k215
-        + l7 * k234 * k331 - k29 * k268 * k225 + l7 * k332 * k230 - k29 * k249 * k216)
-        + (-(k29 * k239 * k297));
-    rhs[8] = (l8 * k333 * k230 - k223 * k33 * k278 - k323 * k33 * k318
-        - k258 * k33 * k225 - k33 * k243 * k216 + l8 * k334 * k236 + l8 * k234 * k335
-        - g * k35 * k33 + l8 * k232 * k336 - k221 * k299 * k33 + l8 * k214 * k337
-        + l8 * k218 * k338 - k239 * k33 * k288 + l8 * k220 * k339 + l8 * k340 * k215
-        + l8 * k212 * k341) + (-(k322 * k342 * k33));
-    rhs[9] = (-(k221 * k300 * k37) - k342 * k331 * k37 - k223 * k281 * k37
-        - g * k39 * k37 + l9 * k236 * k343 + l9 * k215 * k344 - k37 * k225 * k262
-        + l9 * k214 * k345 - k346 * k37 * k335 + l9 * k347 * k230 - k239 * k295 * k37
-        - k241 * k37 * k216 + l9 * k348 * k232 + l9 * k218 * k349 - k323 * k37 * k314
-        + l9 * k212 * k350) + (l9 * k220 * k351);
-    rhs[10] = (-(k285 * k223 * k43) + l10 * k214 * k352 - k342 * k43 * k332
-        + l10 * k353 * k236 + l10 * k354 * k215 + l10 * k355 * k218 - k320 * k323 * k43
-        - g * k43 * k42 - k239 * k43 * k289 - k252 * k43 * k216 - k264 * k43 * k225
-        + l10 * k212 * k356 - k221 * k303 * k43 + l10 * k232 * k357 - k43 * k347 * k358
-        + l10 * k220 * k359) + (-(k346 * k333 * k43));
-    rhs[11] = (l11 * k360 * k236 + l11 * k361 * k212 - k47 * k257 * k225
-        - k355 * k47 * k362 + l11 * k215 * k363 + l11 * k214 * k364 - k223 * k277 * k47
-        - k346 * k338 * k47 - k311 * k323 * k47 - k245 * k47 * k216 - k293 * k239 * k47
-        - k221 * k306 * k47 - g * k47 * k46 - k349 * k47 * k358 + l11 * k365 * k232
-        - k327 * k342 * k47) + (l11 * k220 * k366);
-    rhs[12] = (-(k49 * k346 * k339) + l12 * k367 * k232 - k49 * k261 * k225
-        - k49 * k366 * k368 - k49 * k323 * k315 + l12 * k369 * k214 - g * k49 * k51
-        - k49 * k286 * k239 - k221 * k49 * k307 - k49 * k216 * k242 - k49 * k342 * k329
-        + l12 * k212 * k370 + l12 * k236 * k371 - k49 * k359 * k362 - k49 * k358 * k351
-        + l12 * k215 * k372) + (-(k49 * k223 * k284));
-    rhs[13] = (-(g * k54 * k55) - k367 * k373 * k55 - k310 * k221 * k55
-        - k316 * k323 * k55 - k55 * k260 * k225 + l13 * k374 * k236 - k55 * k357 * k362
-        - k239 * k294 * k55 + l13 * k375 * k215 - k346 * k55 * k336 - k348 * k358 * k55
-        - k365 * k55 * k368 - k276 * k223 * k55 - k342 * k55 * k325 + l13 * k214 * k376
-        - k251 * k216 * k55) + (l13 * k212 * k377);
-    rhs[14] = (-(k292 * k239 * k57) - g * k59 * k57 - k266 * k57 * k225
-        - k373 * k57 * k370 + l14 * k215 * k378 - k346 * k341 * k57 - k221 * k57 * k305
-        - k342 * k57 * k328 - k350 * k57 * k358 - k223 * k57 * k274 + l14 * k214 * k379
-        - k361 * k57 * k368 - k313 * k323 * k57 - k256 * k57 * k216 - k57 * k356 * k362
-        - k377 * k380 * k57) + (l14 * k381 * k236);
-    rhs[15] = (-(k380 * k63 * k376) - k369 * k63 * k373 - k323 * k63 * k319
-        - k263 * k63 * k225 - k221 * k309 * k63 - k296 * k239 * k63 - k223 * k283 * k63
-        - g * k63 * k62 + l15 * k382 * k215 - k324 * k342 * k63 - k248 * k63 * k216
-        - k63 * k383 * k379 - k352 * k63 * k362 - k346 * k337 * k63 + l15 * k384 * k236
-        - k63 * k358 * k345) + (-(k364 * k63 * k368));
-    rhs[16] = (k215 * k385 - k65 * k223 * k272 - k65 * k381 * k383 - k65 * k342 * k326
-        - k65 * k373 * k371 - k65 * k247 * k216 - g * k65 * k67 - k65 * k239 * k287
-        - k65 * k346 * k334 - k65 * k384 * k386 - k65 * k270 * k225 - k65 * k358 * k343
-        - k65 * k353 * k362 - k221 * k65 * k304 - k65 * k360 * k368 - k65 * k380 * k374)
-        + (-(k65 * k323 * k312));
-    rhs[17] = (-(k69 * k382 * k386) - k69 * k368 * k363 - k69 * k221 * k302
-        - k69 * k378 * k383 - k69 * k223 * k280 - g * k69 * k71 - k69 * k354 * k362
-        - k69 * k375 * k380 - k69 * k291 * k239 - k69 * k358 * k344 - k69 * k323 * k321
-        - k69 * k346 * k340 - k69 * k235 * k385 - k69 * k330 * k342 - k69 * k373 * k372
-        - k69 * k271 * k225) + (-(k69 * k216 * k255));
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k14;
+    t_matrix[0][4] = _k19;
+    t_matrix[0][5] = _k24;
+    t_matrix[0][6] = _k28;
+    t_matrix[0][7] = _k32;
+    t_matrix[0][8] = _k36;
+    t_matrix[0][9] = _k40;
+    t_matrix[0][10] = _k44;
+    t_matrix[0][11] = _k48;
+    t_matrix[0][12] = _k52;
+    t_matrix[0][13] = _k56;
+    t_matrix[0][14] = _k60;
+    t_matrix[0][15] = _k64;
+    t_matrix[0][16] = _k68;
+    t_matrix[0][17] = _k72;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k3;
+    t_matrix[1][2] = _k73;
+    t_matrix[1][3] = _k74;
+    t_matrix[1][4] = _k75;
+    t_matrix[1][5] = _k76;
+    t_matrix[1][6] = _k77;
+    t_matrix[1][7] = _k78;
+    t_matrix[1][8] = _k79;
+    t_matrix[1][9] = _k80;
+    t_matrix[1][10] = _k81;
+    t_matrix[1][11] = _k82;
+    t_matrix[1][12] = _k83;
+    t_matrix[1][13] = _k84;
+    t_matrix[1][14] = _k85;
+    t_matrix[1][15] = _k86;
+    t_matrix[1][16] = _k87;
+    t_matrix[1][17] = _k88;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k73;
+    t_matrix[2][2] = l2 * _k6;
+    t_matrix[2][3] = _k89;
+    t_matrix[2][4] = _k90;
+    t_matrix[2][5] = _k91;
+    t_matrix[2][6] = _k92;
+    t_matrix[2][7] = _k93;
+    t_matrix[2][8] = _k94;
+    t_matrix[2][9] = _k95;
+    t_matrix[2][10] = _k96;
+    t_matrix[2][11] = _k97;
+    t_matrix[2][12] = _k98;
+    t_matrix[2][13] = _k99;
+    t_matrix[2][14] = _k100;
+    t_matrix[2][15] = _k101;
+    t_matrix[2][16] = _k102;
+    t_matrix[2][17] = _k103;
+    t_matrix[3][0] = _k14;
+    t_matrix[3][1] = _k74;
+    t_matrix[3][2] = _k89;
+    t_matrix[3][3] = l3 * _k13;
+    t_matrix[3][4] = _k104;
+    t_matrix[3][5] = _k105;
+    t_matrix[3][6] = _k106;
+    t_matrix[3][7] = _k107;
+    t_matrix[3][8] = _k108;
+    t_matrix[3][9] = _k109;
+    t_matrix[3][10] = _k110;
+    t_matrix[3][11] = _k111;
+    t_matrix[3][12] = _k112;
+    t_matrix[3][13] = _k113;
+    t_matrix[3][14] = _k114;
+    t_matrix[3][15] = _k115;
+    t_matrix[3][16] = _k116;
+    t_matrix[3][17] = _k117;
+    t_matrix[4][0] = _k19;
+    t_matrix[4][1] = _k75;
+    t_matrix[4][2] = _k90;
+    t_matrix[4][3] = _k104;
+    t_matrix[4][4] = l4 * _k18;
+    t_matrix[4][5] = _k118;
+    t_matrix[4][6] = _k119;
+    t_matrix[4][7] = _k120;
+    t_matrix[4][8] = _k121;
+    t_matrix[4][9] = _k122;
+    t_matrix[4][10] = _k123;
+    t_matrix[4][11] = _k124;
+    t_matrix[4][12] = _k125;
+    t_matrix[4][13] = _k126;
+    t_matrix[4][14] = _k127;
+    t_matrix[4][15] = _k128;
+    t_matrix[4][16] = _k129;
+    t_matrix[4][17] = _k130;
+    t_matrix[5][0] = _k24;
+    t_matrix[5][1] = _k76;
+    t_matrix[5][2] = _k91;
+    t_matrix[5][3] = _k105;
+    t_matrix[5][4] = _k118;
+    t_matrix[5][5] = l5 * _k23;
+    t_matrix[5][6] = _k131;
+    t_matrix[5][7] = _k132;
+    t_matrix[5][8] = _k133;
+    t_matrix[5][9] = _k134;
+    t_matrix[5][10] = _k135;
+    t_matrix[5][11] = _k136;
+    t_matrix[5][12] = _k137;
+    t_matrix[5][13] = _k138;
+    t_matrix[5][14] = _k139;
+    t_matrix[5][15] = _k140;
+    t_matrix[5][16] = _k141;
+    t_matrix[5][17] = _k142;
+    t_matrix[6][0] = _k28;
+    t_matrix[6][1] = _k77;
+    t_matrix[6][2] = _k92;
+    t_matrix[6][3] = _k106;
+    t_matrix[6][4] = _k119;
+    t_matrix[6][5] = _k131;
+    t_matrix[6][6] = l6 * _k27;
+    t_matrix[6][7] = _k143;
+    t_matrix[6][8] = _k144;
+    t_matrix[6][9] = _k145;
+    t_matrix[6][10] = _k146;
+    t_matrix[6][11] = _k147;
+    t_matrix[6][12] = _k148;
+    t_matrix[6][13] = _k149;
+    t_matrix[6][14] = _k150;
+    t_matrix[6][15] = _k151;
+    t_matrix[6][16] = _k152;
+    t_matrix[6][17] = _k153;
+    t_matrix[7][0] = _k32;
+    t_matrix[7][1] = _k78;
+    t_matrix[7][2] = _k93;
+    t_matrix[7][3] = _k107;
+    t_matrix[7][4] = _k120;
+    t_matrix[7][5] = _k132;
+    t_matrix[7][6] = _k143;
+    t_matrix[7][7] = l7 * _k29;
+    t_matrix[7][8] = _k154;
+    t_matrix[7][9] = _k155;
+    t_matrix[7][10] = _k156;
+    t_matrix[7][11] = _k157;
+    t_matrix[7][12] = _k158;
+    t_matrix[7][13] = _k159;
+    t_matrix[7][14] = _k160;
+    t_matrix[7][15] = _k161;
+    t_matrix[7][16] = _k162;
+    t_matrix[7][17] = _k163;
+    t_matrix[8][0] = _k36;
+    t_matrix[8][1] = _k79;
+    t_matrix[8][2] = _k94;
+    t_matrix[8][3] = _k108;
+    t_matrix[8][4] = _k121;
+    t_matrix[8][5] = _k133;
+    t_matrix[8][6] = _k144;
+    t_matrix[8][7] = _k154;
+    t_matrix[8][8] = l8 * _k33;
+    t_matrix[8][9] = _k164;
+    t_matrix[8][10] = _k165;
+    t_matrix[8][11] = _k166;
+    t_matrix[8][12] = _k167;
+    t_matrix[8][13] = _k168;
+    t_matrix[8][14] = _k169;
+    t_matrix[8][15] = _k170;
+    t_matrix[8][16] = _k171;
+    t_matrix[8][17] = _k172;
+    t_matrix[9][0] = _k40;
+    t_matrix[9][1] = _k80;
+    t_matrix[9][2] = _k95;
+    t_matrix[9][3] = _k109;
+    t_matrix[9][4] = _k122;
+    t_matrix[9][5] = _k134;
+    t_matrix[9][6] = _k145;
+    t_matrix[9][7] = _k155;
+    t_matrix[9][8] = _k164;
+    t_matrix[9][9] = l9 * _k37;
+    t_matrix[9][10] = _k173;
+    t_matrix[9][11] = _k174;
+    t_matrix[9][12] = _k175;
+    t_matrix[9][13] = _k176;
+    t_matrix[9][14] = _k177;
+    t_matrix[9][15] = _k178;
+    t_matrix[9][16] = _k179;
+    t_matrix[9][17] = _k180;
+    t_matrix[10][0] = _k44;
+    t_matrix[10][1] = _k81;
+    t_matrix[10][2] = _k96;
+    t_matrix[10][3] = _k110;
+    t_matrix[10][4] = _k123;
+    t_matrix[10][5] = _k135;
+    t_matrix[10][6] = _k146;
+    t_matrix[10][7] = _k156;
+    t_matrix[10][8] = _k165;
+    t_matrix[10][9] = _k173;
+    t_matrix[10][10] = l10 * _k43;
+    t_matrix[10][11] = _k181;
+    t_matrix[10][12] = _k182;
+    t_matrix[10][13] = _k183;
+    t_matrix[10][14] = _k184;
+    t_matrix[10][15] = _k185;
+    t_matrix[10][16] = _k186;
+    t_matrix[10][17] = _k187;
+    t_matrix[11][0] = _k48;
+    t_matrix[11][1] = _k82;
+    t_matrix[11][2] = _k97;
+    t_matrix[11][3] = _k111;
+    t_matrix[11][4] = _k124;
+    t_matrix[11][5] = _k136;
+    t_matrix[11][6] = _k147;
+    t_matrix[11][7] = _k157;
+    t_matrix[11][8] = _k166;
+    t_matrix[11][9] = _k174;
+    t_matrix[11][10] = _k181;
+    t_matrix[11][11] = l11 * _k47;
+    t_matrix[11][12] = _k188;
+    t_matrix[11][13] = _k189;
+    t_matrix[11][14] = _k190;
+    t_matrix[11][15] = _k191;
+    t_matrix[11][16] = _k192;
+    t_matrix[11][17] = _k193;
+    t_matrix[12][0] = _k52;
+    t_matrix[12][1] = _k83;
+    t_matrix[12][2] = _k98;
+    t_matrix[12][3] = _k112;
+    t_matrix[12][4] = _k125;
+    t_matrix[12][5] = _k137;
+    t_matrix[12][6] = _k148;
+    t_matrix[12][7] = _k158;
+    t_matrix[12][8] = _k167;
+    t_matrix[12][9] = _k175;
+    t_matrix[12][10] = _k182;
+    t_matrix[12][11] = _k188;
+    t_matrix[12][12] = l12 * _k49;
+    t_matrix[12][13] = _k194;
+    t_matrix[12][14] = _k195;
+    t_matrix[12][15] = _k196;
+    t_matrix[12][16] = _k197;
+    t_matrix[12][17] = _k198;
+    t_matrix[13][0] = _k56;
+    t_matrix[13][1] = _k84;
+    t_matrix[13][2] = _k99;
+    t_matrix[13][3] = _k113;
+    t_matrix[13][4] = _k126;
+    t_matrix[13][5] = _k138;
+    t_matrix[13][6] = _k149;
+    t_matrix[13][7] = _k159;
+    t_matrix[13][8] = _k168;
+    t_matrix[13][9] = _k176;
+    t_matrix[13][10] = _k183;
+    t_matrix[13][11] = _k189;
+    t_matrix[13][12] = _k194;
+    t_matrix[13][13] = l13 * _k55;
+    t_matrix[13][14] = _k199;
+    t_matrix[13][15] = _k200;
+    t_matrix[13][16] = _k201;
+    t_matrix[13][17] = _k202;
+    t_matrix[14][0] = _k60;
+    t_matrix[14][1] = _k85;
+    t_matrix[14][2] = _k100;
+    t_matrix[14][3] = _k114;
+    t_matrix[14][4] = _k127;
+    t_matrix[14][5] = _k139;
+    t_matrix[14][6] = _k150;
+    t_matrix[14][7] = _k160;
+    t_matrix[14][8] = _k169;
+    t_matrix[14][9] = _k177;
+    t_matrix[14][10] = _k184;
+    t_matrix[14][11] = _k190;
+    t_matrix[14][12] = _k195;
+    t_matrix[14][13] = _k199;
+    t_matrix[14][14] = l14 * _k57;
+    t_matrix[14][15] = _k203;
+    t_matrix[14][16] = _k204;
+    t_matrix[14][17] = _k205;
+    t_matrix[15][0] = _k64;
+    t_matrix[15][1] = _k86;
+    t_matrix[15][2] = _k101;
+    t_matrix[15][3] = _k115;
+    t_matrix[15][4] = _k128;
+    t_matrix[15][5] = _k140;
+    t_matrix[15][6] = _k151;
+    t_matrix[15][7] = _k161;
+    t_matrix[15][8] = _k170;
+    t_matrix[15][9] = _k178;
+    t_matrix[15][10] = _k185;
+    t_matrix[15][11] = _k191;
+    t_matrix[15][12] = _k196;
+    t_matrix[15][13] = _k200;
+    t_matrix[15][14] = _k203;
+    t_matrix[15][15] = l15 * _k63;
+    t_matrix[15][16] = _k206;
+    t_matrix[15][17] = _k207;
+    t_matrix[16][0] = _k68;
+    t_matrix[16][1] = _k87;
+    t_matrix[16][2] = _k102;
+    t_matrix[16][3] = _k116;
+    t_matrix[16][4] = _k129;
+    t_matrix[16][5] = _k141;
+    t_matrix[16][6] = _k152;
+    t_matrix[16][7] = _k162;
+    t_matrix[16][8] = _k171;
+    t_matrix[16][9] = _k179;
+    t_matrix[16][10] = _k186;
+    t_matrix[16][11] = _k192;
+    t_matrix[16][12] = _k197;
+    t_matrix[16][13] = _k201;
+    t_matrix[16][14] = _k204;
+    t_matrix[16][15] = _k206;
+    t_matrix[16][16] = l16 * _k65;
+    t_matrix[16][17] = _k208;
+    t_matrix[17][0] = _k72;
+    t_matrix[17][1] = _k88;
+    t_matrix[17][2] = _k103;
+    t_matrix[17][3] = _k117;
+    t_matrix[17][4] = _k130;
+    t_matrix[17][5] = _k142;
+    t_matrix[17][6] = _k153;
+    t_matrix[17][7] = _k163;
+    t_matrix[17][8] = _k172;
+    t_matrix[17][9] = _k180;
+    t_matrix[17][10] = _k187;
+    t_matrix[17][11] = _k193;
+    t_matrix[17][12] = _k198;
+    t_matrix[17][13] = _k202;
+    t_matrix[17][14] = _k205;
+    t_matrix[17][15] = _k207;
+    t_matrix[17][16] = _k208;
+    t_matrix[17][17] = l17 * _k69;
+    rhs[0] = (F + _k31 * _k210 + _k212 * _k59 + _k214 * _k62 + _k71 * _k215
+        + _k216 * _k1 * _k2 + _k218 * _k46 + _k220 * _k51 + _k222 * _k21 + _k11 * _k224
+        + _k8 * _k226 + _k35 * _k228 + _k230 * _k42 + _k54 * _k232 + _k39 * _k234
+        + _k67 * _k236) + (_k26 * _k238 + _k240 * _k16);
+    rhs[1] = (l1 * _k241 * _k234 + l1 * _k220 * _k242 + l1 * _k243 * _k228
+        + l1 * _k224 * _k244 + l1 * _k218 * _k245 + l1 * _k246 * _k240
+        + l1 * _k247 * _k236 + l1 * _k248 * _k214 + l1 * _k249 * _k210
+        + l1 * _k222 * _k250 + l1 * _k251 * _k232 + l1 * _k252 * _k230
+        + l1 * _k253 * _k238 + l1 * _k226 * _k254 + l1 * _k215 * _k255 - g * _k3 * _k1)
+        + (l1 * _k256 * _k212);
+    rhs[2] = (l2 * _k218 * _k257 - _k6 * _k216 * _k254 + l2 * _k258 * _k228
+        + l2 * _k259 * _k238 + l2 * _k232 * _k260 + l2 * _k220 * _k261
+        + l2 * _k234 * _k262 + l2 * _k263 * _k214 + l2 * _k264 * _k230
+        + l2 * _k222 * _k265 + l2 * _k212 * _k266 + l2 * _k240 * _k267
+        + l2 * _k210 * _k268 + l2 * _k224 * _k269 + l2 * _k270 * _k236
+        + l2 * _k271 * _k215) + (-(g * _k6 * _k8));
+    rhs[3] = (-(_k13 * _k216 * _k244) + l3 * _k272 * _k236 - g * _k11 * _k13
+        + l3 * _k273 * _k238 + l3 * _k212 * _k274 + l3 * _k275 * _k210
+        + l3 * _k276 * _k232 + l3 * _k218 * _k277 - _k13 * _k225 * _k269
+        + l3 * _k278 * _k228 + l3 * _k240 * _k279 + l3 * _k215 * _k280
+        + l3 * _k281 * _k234 + l3 * _k222 * _k282 + l3 * _k214 * _k283
+        + l3 * _k220 * _k284) + (l3 * _k285 * _k230);
+    rhs[4] = (l4 * _k286 * _k220 + l4 * _k287 * _k236 - _k246 * _k216 * _k18
+        - g * _k16 * _k18 + l4 * _k288 * _k228 + l4 * _k289 * _k230 + l4 * _k222 * _k290
+        + l4 * _k291 * _k215 + l4 * _k292 * _k212 - _k267 * _k225 * _k18
+        + l4 * _k293 * _k218 + l4 * _k294 * _k232 + l4 * _k234 * _k295
+        + l4 * _k296 * _k214 + l4 * _k210 * _k297 + l4 * _k298 * _k238)
+        + (-(_k223 * _k279 * _k18));
+    rhs[5] = (l5 * _k299 * _k228 - _k23 * _k225 * _k265 + l5 * _k300 * _k234
+        + l5 * _k301 * _k238 + l5 * _k215 * _k302 + l5 * _k303 * _k230
+        - _k223 * _k282 * _k23 + l5 * _k236 * _k304 + l5 * _k212 * _k305
+        + l5 * _k218 * _k306 + l5 * _k220 * _k307 - _k239 * _k290 * _k23
+        - g * _k21 * _k23 - _k250 * _k216 * _k23 + l5 * _k210 * _k308
+        + l5 * _k309 * _k214) + (l5 * _k310 * _k232);
+    rhs[6] = (-(_k253 * _k27 * _k216) + l6 * _k218 * _k311 + l6 * _k236 * _k312
+        + l6 * _k212 * _k313 + l6 * _k234 * _k314 + l6 * _k220 * _k315
+        + l6 * _k316 * _k232 - _k221 * _k301 * _k27 + l6 * _k317 * _k210
+        - g * _k26 * _k27 + l6 * _k228 * _k318 - _k239 * _k298 * _k27
+        + l6 * _k214 * _k319 - _k259 * _k27 * _k225 - _k273 * _k223 * _k27
+        + l6 * _k320 * _k230) + (l6 * _k321 * _k215);
+    rhs[7] = (l7 * _k322 * _k228 - _k317 * _k29 * _k323 - g * _k29 * _k31
+        + l7 * _k324 * _k214 + l7 * _k232 * _k325 + l7 * _k326 * _k236
+        + l7 * _k327 * _k218 + l7 * _k212 * _k328 - _k221 * _k29 * _k308
+        + l7 * _k220 * _k329 - _k275 * _k223 * _k29 + l7 * _k330 * _k215
+        + l7 * _k234 * _k331 - _k29 * _k268 * _k225 + l7 * _k332 * _k230
+        - _k29 * _k249 * _k216) + (-(_k29 * _k239 * _k297));
+    rhs[8] = (l8 * _k333 * _k230 - _k223 * _k33 * _k278 - _k323 * _k33 * _k318
+        - _k258 * _k33 * _k225 - _k33 * _k243 * _k216 + l8 * _k334 * _k236
+        + l8 * _k234 * _k335 - g * _k35 * _k33 + l8 * _k232 * _k336
+        - _k221 * _k299 * _k33 + l8 * _k214 * _k337 + l8 * _k218 * _k338
+        - _k239 * _k33 * _k288 + l8 * _k220 * _k339 + l8 * _k340 * _k215
+        + l8 * _k212 * _k341) + (-(_k322 * _k342 * _k33));
+    rhs[9] = (-(_k221 * _k300 * _k37) - _k342 * _k331 * _k37 - _k223 * _k281 * _k37
+        - g * _k39 * _k37 + l9 * _k236 * _k343 + l9 * _k215 * _k344
+        - _k37 * _k225 * _k262 + l9 * _k214 * _k345 - _k346 * _k37 * _k335
+        + l9 * _k347 * _k230 - _k239 * _k295 * _k37 - _k241 * _k37 * _k216
+        + l9 * _k348 * _k232 + l9 * _k218 * _k349 - _k323 * _k37 * _k314
+        + l9 * _k212 * _k350) + (l9 * _k220 * _k351);
+    rhs[10] = (-(_k285 * _k223 * _k43) + l10 * _k214 * _k352 - _k342 * _k43 * _k332
+        + l10 * _k353 * _k236 + l10 * _k354 * _k215 + l10 * _k355 * _k218
+        - _k320 * _k323 * _k43 - g * _k43 * _k42 - _k239 * _k43 * _k289
+        - _k252 * _k43 * _k216 - _k264 * _k43 * _k225 + l10 * _k212 * _k356
+        - _k221 * _k303 * _k43 + l10 * _k232 * _k357 - _k43 * _k347 * _k358
+        + l10 * _k220 * _k359) + (-(_k346 * _k333 * _k43));
+    rhs[11] = (l11 * _k360 * _k236 + l11 * _k361 * _k212 - _k47 * _k257 * _k225
+        - _k355 * _k47 * _k362 + l11 * _k215 * _k363 + l11 * _k214 * _k364
+        - _k223 * _k277 * _k47 - _k346 * _k338 * _k47 - _k311 * _k323 * _k47
+        - _k245 * _k47 * _k216 - _k293 * _k239 * _k47 - _k221 * _k306 * _k47
+        - g * _k47 * _k46 - _k349 * _k47 * _k358 + l11 * _k365 * _k232
+        - _k327 * _k342 * _k47) + (l11 * _k220 * _k366);
+    rhs[12] = (-(_k49 * _k346 * _k339) + l12 * _k367 * _k232 - _k49 * _k261 * _k225
+        - _k49 * _k366 * _k368 - _k49 * _k323 * _k315 + l12 * _k369 * _k214
+        - g * _k49 * _k51 - _k49 * _k286 * _k239 - _k221 * _k49 * _k307
+        - _k49 * _k216 * _k242 - _k49 * _k342 * _k329 + l12 * _k212 * _k370
+        + l12 * _k236 * _k371 - _k49 * _k359 * _k362 - _k49 * _k358 * _k351
+        + l12 * _k215 * _k372) + (-(_k49 * _k223 * _k284));
+    rhs[13] = (-(g * _k54 * _k55) - _k367 * _k373 * _k55 - _k310 * _k221 * _k55
+        - _k316 * _k323 * _k55 - _k55 * _k260 * _k225 + l13 * _k374 * _k236
+        - _k55 * _k357 * _k362 - _k239 * _k294 * _k55 + l13 * _k375 * _k215
+        - _k346 * _k55 * _k336 - _k348 * _k358 * _k55 - _k365 * _k55 * _k368
+        - _k276 * _k223 * _k55 - _k342 * _k55 * _k325 + l13 * _k214 * _k376
+        - _k251 * _k216 * _k55) + (l13 * _k212 * _k377);
+    rhs[14] = (-(_k292 * _k239 * _k57) - g * _k59 * _k57 - _k266 * _k57 * _k225
+        - _k373 * _k57 * _k370 + l14 * _k215 * _k378 - _k346 * _k341 * _k57
+        - _k221 * _k57 * _k305 - _k342 * _k57 * _k328 - _k350 * _k57 * _k358
+        - _k223 * _k57 * _k274 + l14 * _k214 * _k379 - _k361 * _k57 * _k368
+        - _k313 * _k323 * _k57 - _k256 * _k57 * _k216 - _k57 * _k356 * _k362
+        - _k377 * _k380 * _k57) + (l14 * _k381 * _k236);
+    rhs[15] = (-(_k380 * _k63 * _k376) - _k369 * _k63 * _k373 - _k323 * _k63 * _k319
+        - _k263 * _k63 * _k225 - _k221 * _k309 * _k63 - _k296 * _k239 * _k63
+        - _k223 * _k283 * _k63 - g * _k63 * _k62 + l15 * _k382 * _k215
+        - _k324 * _k342 * _k63 - _k248 * _k63 * _k216 - _k63 * _k383 * _k379
+        - _k352 * _k63 * _k362 - _k346 * _k337 * _k63 + l15 * _k384 * _k236
+        - _k63 * _k358 * _k345) + (-(_k364 * _k63 * _k368));
+    rhs[16] = (_k215 * _k385 - _k65 * _k223 * _k272 - _k65 * _k381 * _k383
+        - _k65 * _k342 * _k326 - _k65 * _k373 * _k371 - _k65 * _k247 * _k216
+        - g * _k65 * _k67 - _k65 * _k239 * _k287 - _k65 * _k346 * _k334
+        - _k65 * _k384 * _k386 - _k65 * _k270 * _k225 - _k65 * _k358 * _k343
+        - _k65 * _k353 * _k362 - _k221 * _k65 * _k304 - _k65 * _k360 * _k368
+        - _k65 * _k380 * _k374) + (-(_k65 * _k323 * _k312));
+    rhs[17] = (-(_k69 * _k382 * _k386) - _k69 * _k368 * _k363 - _k69 * _k221 * _k302
+        - _k69 * _k378 * _k383 - _k69 * _k223 * _k280 - g * _k69 * _k71
+        - _k69 * _k354 * _k362 - _k69 * _k375 * _k380 - _k69 * _k291 * _k239
+        - _k69 * _k358 * _k344 - _k69 * _k323 * _k321 - _k69 * _k346 * _k340
+        - _k69 * _k235 * _k385 - _k69 * _k330 * _k342 - _k69 * _k373 * _k372
+        - _k69 * _k271 * _k225) + (-(_k69 * _k216 * _k255));
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1093,6 +1138,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -1101,16 +1147,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -1169,137 +1217,33 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 36] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 5134;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -1346,26 +1290,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -1435,68 +1379,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

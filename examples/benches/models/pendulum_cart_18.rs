@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 2283 adds, 3532 muls, 19 divs, 18 sincos (5852 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_18";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 19;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 19;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 19;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 38;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -56,6 +61,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -79,6 +85,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -121,10 +128,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -160,7 +184,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -169,6 +194,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -188,26 +214,26 @@ pub fn q_dot(
     let u16 = u[16];
     let u17 = u[17];
     let u18 = u[18];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    out[11] = u11;
-    out[12] = u12;
-    out[13] = u13;
-    out[14] = u14;
-    out[15] = u15;
-    out[16] = u16;
-    out[17] = u17;
-    out[18] = u18;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    _out[11] = u11;
+    _out[12] = u12;
+    _out[13] = u13;
+    _out[14] = u14;
+    _out[15] = u15;
+    _out[16] = u16;
+    _out[17] = u17;
+    _out[18] = u18;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -218,7 +244,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -303,878 +330,896 @@ pub fn linear_system(
     let l18 = p[36];
     let g = p[37];
     let F = w[0];
-    let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let _k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17 + m18);
-    let k1 = l1 * k0;
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = -(k1 * k2);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let _k1 = l1 * _k0;
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = -(_k1 * _k2);
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17) + (m18);
-    let k8 = l2 * k7;
-    let k9 = -(k5 * k8);
-    let k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let _k8 = l2 * _k7;
+    let _k9 = -(_k5 * _k8);
+    let _k10 = m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17 + m18;
-    let k11 = l3 * k10;
-    let (k12, k13) = ::libm::sincos(q3);
-    let k14 = -(k11 * k12);
-    let (k15, k16) = ::libm::sincos(q4);
-    let k17 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+    let _k11 = l3 * _k10;
+    let (_k12, _k13) = ::libm::sincos(q3);
+    let _k14 = -(_k11 * _k12);
+    let (_k15, _k16) = ::libm::sincos(q4);
+    let _k17 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+        + m17 + m18;
+    let _k18 = l4 * _k17;
+    let _k19 = -(_k15 * _k18);
+    let _k20 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18;
-    let k18 = l4 * k17;
-    let k19 = -(k15 * k18);
-    let k20 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
-        + m18;
-    let k21 = l5 * k20;
-    let (k22, k23) = ::libm::sincos(q5);
-    let k24 = -(k21 * k22);
-    let (k25, k26) = ::libm::sincos(q6);
-    let k27 = l6
+    let _k21 = l5 * _k20;
+    let (_k22, _k23) = ::libm::sincos(q5);
+    let _k24 = -(_k21 * _k22);
+    let (_k25, _k26) = ::libm::sincos(q6);
+    let _k27 = l6
         * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let k28 = -(k25 * k27);
-    let (k29, k30) = ::libm::sincos(q7);
-    let k31 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let k32 = -(k29 * k31);
-    let k33 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let (k34, k35) = ::libm::sincos(q8);
-    let k36 = -(k33 * k34);
-    let k37 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let (k38, k39) = ::libm::sincos(q9);
-    let k40 = -(k37 * k38);
-    let (k41, k42) = ::libm::sincos(q10);
-    let k43 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let k44 = -(k41 * k43);
-    let k45 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let (k46, k47) = ::libm::sincos(q11);
-    let k48 = -(k45 * k46);
-    let k49 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18);
-    let (k50, k51) = ::libm::sincos(q12);
-    let k52 = -(k49 * k50);
-    let k53 = l13 * (m13 + m14 + m15 + m16 + m17 + m18);
-    let (k54, k55) = ::libm::sincos(q13);
-    let k56 = -(k53 * k54);
-    let (k57, k58) = ::libm::sincos(q14);
-    let k59 = l14 * (m14 + m15 + m16 + m17 + m18);
-    let k60 = -(k57 * k59);
-    let (k61, k62) = ::libm::sincos(q15);
-    let k63 = l15 * (m15 + m16 + m17 + m18);
-    let k64 = -(k61 * k63);
-    let k65 = l16 * (m16 + m17 + m18);
-    let (k66, k67) = ::libm::sincos(q16);
-    let k68 = -(k65 * k66);
-    let k69 = l17 * (m17 + m18);
-    let (k70, k71) = ::libm::sincos(q17);
-    let k72 = -(k69 * k70);
-    let k73 = m18 * l18;
-    let (k74, k75) = ::libm::sincos(q18);
-    let k76 = -(k73 * k74);
-    let k77 = l1 * (k6 * k3 + k5 * k2) * k8;
-    let k78 = l1 * k11 * (k12 * k2 + k13 * k3);
-    let k79 = l1 * k18 * (k16 * k3 + k2 * k15);
-    let k80 = l1 * k21 * (k23 * k3 + k2 * k22);
-    let k81 = l1 * (k25 * k2 + k26 * k3) * k27;
-    let k82 = l1 * (k29 * k2 + k30 * k3) * k31;
-    let k83 = l1 * k33 * (k2 * k34 + k35 * k3);
-    let k84 = l1 * k37 * (k2 * k38 + k39 * k3);
-    let k85 = l1 * (k3 * k42 + k41 * k2) * k43;
-    let k86 = l1 * k45 * (k46 * k2 + k47 * k3);
-    let k87 = l1 * k49 * (k51 * k3 + k50 * k2);
-    let k88 = l1 * k53 * (k55 * k3 + k54 * k2);
-    let k89 = l1 * k59 * (k58 * k3 + k2 * k57);
-    let k90 = l1 * (k61 * k2 + k62 * k3) * k63;
-    let k91 = l1 * k65 * (k66 * k2 + k67 * k3);
-    let k92 = l1 * (k2 * k70 + k71 * k3) * k69;
-    let k93 = l1 * k73 * (k2 * k74 + k75 * k3);
-    let k94 = l2 * (k13 * k6 + k5 * k12) * k11;
-    let k95 = l2 * (k5 * k15 + k6 * k16) * k18;
-    let k96 = l2 * (k6 * k23 + k5 * k22) * k21;
-    let k97 = l2 * (k6 * k26 + k25 * k5) * k27;
-    let k98 = l2 * (k6 * k30 + k29 * k5) * k31;
-    let k99 = l2 * k33 * (k5 * k34 + k6 * k35);
-    let k100 = l2 * (k39 * k6 + k5 * k38) * k37;
-    let k101 = l2 * (k6 * k42 + k5 * k41) * k43;
-    let k102 = l2 * k45 * (k46 * k5 + k6 * k47);
-    let k103 = l2 * k49 * (k5 * k50 + k6 * k51);
-    let k104 = l2 * k53 * (k54 * k5 + k6 * k55);
-    let k105 = l2 * (k5 * k57 + k6 * k58) * k59;
-    let k106 = l2 * k63 * (k6 * k62 + k5 * k61);
-    let k107 = l2 * (k6 * k67 + k5 * k66) * k65;
-    let k108 = l2 * k69 * (k5 * k70 + k6 * k71);
-    let k109 = l2 * k73 * (k6 * k75 + k5 * k74);
-    let k110 = l3 * (k13 * k16 + k12 * k15) * k18;
-    let k111 = l3 * k21 * (k12 * k22 + k13 * k23);
-    let k112 = l3 * k27 * (k25 * k12 + k13 * k26);
-    let k113 = l3 * (k29 * k12 + k13 * k30) * k31;
-    let k114 = l3 * k33 * (k12 * k34 + k13 * k35);
-    let k115 = l3 * k37 * (k12 * k38 + k39 * k13);
-    let k116 = l3 * (k12 * k41 + k13 * k42) * k43;
-    let k117 = l3 * k45 * (k46 * k12 + k13 * k47);
-    let k118 = l3 * k49 * (k12 * k50 + k13 * k51);
-    let k119 = l3 * k53 * (k54 * k12 + k13 * k55);
-    let k120 = l3 * (k12 * k57 + k13 * k58) * k59;
-    let k121 = l3 * (k13 * k62 + k12 * k61) * k63;
-    let k122 = l3 * k65 * (k13 * k67 + k12 * k66);
-    let k123 = l3 * k69 * (k12 * k70 + k13 * k71);
-    let k124 = l3 * k73 * (k12 * k74 + k13 * k75);
-    let k125 = l4 * (k23 * k16 + k15 * k22) * k21;
-    let k126 = l4 * k27 * (k25 * k15 + k26 * k16);
-    let k127 = l4 * (k30 * k16 + k29 * k15) * k31;
-    let k128 = l4 * (k35 * k16 + k15 * k34) * k33;
-    let k129 = l4 * k37 * (k38 * k15 + k39 * k16);
-    let k130 = l4 * k43 * (k41 * k15 + k16 * k42);
-    let k131 = l4 * k45 * (k46 * k15 + k16 * k47);
-    let k132 = l4 * k49 * (k51 * k16 + k50 * k15);
-    let k133 = l4 * k53 * (k54 * k15 + k55 * k16);
-    let k134 = l4 * (k16 * k58 + k15 * k57) * k59;
-    let k135 = l4 * (k61 * k15 + k16 * k62) * k63;
-    let k136 = l4 * k65 * (k67 * k16 + k66 * k15);
-    let k137 = l4 * (k70 * k15 + k71 * k16) * k69;
-    let k138 = l4 * k73 * (k74 * k15 + k16 * k75);
-    let k139 = l5 * k27 * (k25 * k22 + k23 * k26);
-    let k140 = l5 * k31 * (k30 * k23 + k29 * k22);
-    let k141 = l5 * k33 * (k35 * k23 + k22 * k34);
-    let k142 = l5 * k37 * (k38 * k22 + k39 * k23);
-    let k143 = l5 * (k23 * k42 + k41 * k22) * k43;
-    let k144 = l5 * k45 * (k46 * k22 + k23 * k47);
-    let k145 = l5 * k49 * (k50 * k22 + k23 * k51);
-    let k146 = l5 * k53 * (k23 * k55 + k54 * k22);
-    let k147 = l5 * (k22 * k57 + k23 * k58) * k59;
-    let k148 = l5 * k63 * (k61 * k22 + k23 * k62);
-    let k149 = l5 * (k66 * k22 + k23 * k67) * k65;
-    let k150 = l5 * (k71 * k23 + k70 * k22) * k69;
-    let k151 = l5 * k73 * (k74 * k22 + k23 * k75);
-    let k152 = l6 * (k25 * k29 + k30 * k26) * k31;
-    let k153 = l6 * (k35 * k26 + k25 * k34) * k33;
-    let k154 = l6 * k37 * (k39 * k26 + k25 * k38);
-    let k155 = l6 * k43 * (k26 * k42 + k25 * k41);
-    let k156 = l6 * k45 * (k26 * k47 + k25 * k46);
-    let k157 = l6 * k49 * (k51 * k26 + k25 * k50);
-    let k158 = l6 * (k55 * k26 + k25 * k54) * k53;
-    let k159 = l6 * (k26 * k58 + k25 * k57) * k59;
-    let k160 = l6 * (k25 * k61 + k26 * k62) * k63;
-    let k161 = l6 * (k25 * k66 + k67 * k26) * k65;
-    let k162 = l6 * (k71 * k26 + k25 * k70) * k69;
-    let k163 = l6 * (k25 * k74 + k26 * k75) * k73;
-    let k164 = l7 * k33 * (k35 * k30 + k29 * k34);
-    let k165 = l7 * k37 * (k29 * k38 + k39 * k30);
-    let k166 = l7 * (k29 * k41 + k30 * k42) * k43;
-    let k167 = l7 * k45 * (k46 * k29 + k30 * k47);
-    let k168 = l7 * k49 * (k29 * k50 + k30 * k51);
-    let k169 = l7 * k53 * (k29 * k54 + k30 * k55);
-    let k170 = l7 * (k30 * k58 + k29 * k57) * k59;
-    let k171 = l7 * (k30 * k62 + k29 * k61) * k63;
-    let k172 = l7 * k65 * (k30 * k67 + k29 * k66);
-    let k173 = l7 * (k71 * k30 + k29 * k70) * k69;
-    let k174 = l7 * (k29 * k74 + k30 * k75) * k73;
-    let k175 = l8 * k37 * (k39 * k35 + k38 * k34);
-    let k176 = l8 * k43 * (k35 * k42 + k41 * k34);
-    let k177 = l8 * k45 * (k46 * k34 + k35 * k47);
-    let k178 = l8 * (k50 * k34 + k35 * k51) * k49;
-    let k179 = l8 * k53 * (k54 * k34 + k35 * k55);
-    let k180 = l8 * (k35 * k58 + k34 * k57) * k59;
-    let k181 = l8 * (k35 * k62 + k61 * k34) * k63;
-    let k182 = l8 * k65 * (k35 * k67 + k66 * k34);
-    let k183 = l8 * (k35 * k71 + k70 * k34) * k69;
-    let k184 = l8 * k73 * (k74 * k34 + k35 * k75);
-    let k185 = l9 * (k41 * k38 + k39 * k42) * k43;
-    let k186 = l9 * k45 * (k39 * k47 + k46 * k38);
-    let k187 = l9 * k49 * (k50 * k38 + k39 * k51);
-    let k188 = l9 * k53 * (k39 * k55 + k54 * k38);
-    let k189 = l9 * (k39 * k58 + k38 * k57) * k59;
-    let k190 = l9 * (k39 * k62 + k61 * k38) * k63;
-    let k191 = l9 * k65 * (k39 * k67 + k66 * k38);
-    let k192 = l9 * k69 * (k39 * k71 + k70 * k38);
-    let k193 = l9 * k73 * (k39 * k75 + k74 * k38);
-    let k194 = l10 * k45 * (k46 * k41 + k47 * k42);
-    let k195 = l10 * k49 * (k50 * k41 + k51 * k42);
-    let k196 = l10 * k53 * (k55 * k42 + k54 * k41);
-    let k197 = l10 * (k41 * k57 + k58 * k42) * k59;
-    let k198 = l10 * k63 * (k62 * k42 + k61 * k41);
-    let k199 = l10 * k65 * (k66 * k41 + k67 * k42);
-    let k200 = l10 * k69 * (k41 * k70 + k71 * k42);
-    let k201 = l10 * (k75 * k42 + k41 * k74) * k73;
-    let k202 = l11 * k49 * (k51 * k47 + k46 * k50);
-    let k203 = l11 * k53 * (k46 * k54 + k55 * k47);
-    let k204 = l11 * (k58 * k47 + k46 * k57) * k59;
-    let k205 = l11 * (k47 * k62 + k46 * k61) * k63;
-    let k206 = l11 * k65 * (k46 * k66 + k67 * k47);
-    let k207 = l11 * k69 * (k71 * k47 + k46 * k70);
-    let k208 = l11 * k73 * (k46 * k74 + k47 * k75);
-    let k209 = l12 * k53 * (k54 * k50 + k55 * k51);
-    let k210 = l12 * (k50 * k57 + k51 * k58) * k59;
-    let k211 = l12 * (k51 * k62 + k50 * k61) * k63;
-    let k212 = l12 * k65 * (k67 * k51 + k50 * k66);
-    let k213 = l12 * k69 * (k50 * k70 + k71 * k51);
-    let k214 = l12 * k73 * (k51 * k75 + k50 * k74);
-    let k215 = l13 * (k54 * k57 + k55 * k58) * k59;
-    let k216 = l13 * (k54 * k61 + k55 * k62) * k63;
-    let k217 = l13 * k65 * (k55 * k67 + k54 * k66);
-    let k218 = l13 * k69 * (k54 * k70 + k71 * k55);
-    let k219 = l13 * k73 * (k55 * k75 + k54 * k74);
-    let k220 = l14 * (k61 * k57 + k58 * k62) * k63;
-    let k221 = l14 * k65 * (k66 * k57 + k67 * k58);
-    let k222 = l14 * k69 * (k71 * k58 + k70 * k57);
-    let k223 = l14 * k73 * (k58 * k75 + k74 * k57);
-    let k224 = l15 * (k67 * k62 + k61 * k66) * k65;
-    let k225 = l15 * (k71 * k62 + k61 * k70) * k69;
-    let k226 = l15 * k73 * (k75 * k62 + k61 * k74);
-    let k227 = l16 * k69;
-    let k228 = k227 * (k71 * k67 + k66 * k70);
-    let k229 = l16 * k73 * (k67 * k75 + k66 * k74);
-    let k230 = l17 * k73 * (k71 * k75 + k74 * k70);
-    let k231 = l5 * u5 * u5;
-    let k232 = k231 * k20;
-    let k233 = l3 * u3 * u3;
-    let k234 = k233 * k10;
-    let k235 = u12 * u12;
-    let k236 = k49 * k235;
-    let k237 = u14 * u14;
-    let k238 = k237 * k59;
-    let k239 = u13 * u13;
-    let k240 = k53 * k239;
-    let k241 = l1 * u1 * u1;
-    let k242 = u10 * u10;
-    let k243 = k242 * k43;
-    let k244 = u16 * u16;
-    let k245 = k244 * k65;
-    let k246 = u2 * l2 * u2;
-    let k247 = k7 * k246;
-    let k248 = u9 * u9;
-    let k249 = k37 * k248;
-    let k250 = u8 * u8;
-    let k251 = k33 * k250;
-    let k252 = k73 * u18 * u18;
-    let k253 = l4 * u4 * u4;
-    let k254 = k253 * k17;
-    let k255 = u6 * u6;
-    let k256 = k27 * k255;
-    let k257 = u11 * u11;
-    let k258 = k257 * k45;
-    let k259 = u17 * u17;
-    let k260 = k259 * k69;
-    let k261 = u7 * u7;
-    let k262 = k261 * k31;
-    let k263 = u15 * u15;
-    let k264 = k63 * k263;
-    let k265 = k50 * k3 - k51 * k2;
-    let k266 = k41 * k3 - k2 * k42;
-    let k267 = k5 * k3 - k6 * k2;
-    let k268 = -(k67 * k2) + k66 * k3;
-    let k269 = k15 * k3 - k16 * k2;
-    let k270 = k3 * k57 - k58 * k2;
-    let k271 = k70 * k3 - k71 * k2;
-    let k272 = -(k35 * k2) + k34 * k3;
-    let k273 = -(k2 * k62) + k61 * k3;
-    let k274 = k38 * k3 - k39 * k2;
-    let k275 = -(k2 * k47) + k46 * k3;
-    let k276 = -(k2 * k75) + k74 * k3;
-    let k277 = -(k26 * k2) + k25 * k3;
-    let k278 = -(k30 * k2) + k29 * k3;
-    let k279 = -(k23 * k2) + k22 * k3;
-    let k280 = k54 * k3 - k55 * k2;
-    let k281 = -(k13 * k2) + k12 * k3;
-    let k282 = k6 * k57 - k5 * k58;
-    let k283 = k6 * k15 - k5 * k16;
-    let k284 = -(k5 * k51) + k6 * k50;
-    let k285 = k6 * k29 - k30 * k5;
-    let k286 = k6 * k66 - k5 * k67;
-    let k287 = k6 * k61 - k5 * k62;
-    let k288 = k6 * k74 - k5 * k75;
-    let k289 = -(k5 * k23) + k6 * k22;
-    let k290 = -(k71 * k5) + k6 * k70;
-    let k291 = -(k5 * k42) + k6 * k41;
-    let k292 = -(k5 * k55) + k6 * k54;
-    let k293 = -(k35 * k5) + k6 * k34;
-    let k294 = -(k13 * k5) + k6 * k12;
-    let k295 = -(k5 * k47) + k6 * k46;
-    let k296 = -(k5 * k26) + k6 * k25;
-    let k297 = k6 * k38 - k39 * k5;
-    let k298 = k13 * k22 - k23 * k12;
-    let k299 = k13 * k38 - k39 * k12;
-    let k300 = k13 * k15 - k12 * k16;
-    let k301 = -(k12 * k62) + k13 * k61;
-    let k302 = -(k67 * k12) + k13 * k66;
-    let k303 = k13 * k25 - k12 * k26;
-    let k304 = -(k12 * k51) + k13 * k50;
-    let k305 = k13 * k34 - k35 * k12;
-    let k306 = k13 * k29 - k30 * k12;
-    let k307 = k13 * k74 - k12 * k75;
-    let k308 = k13 * k70 - k71 * k12;
-    let k309 = k13 * k46 - k12 * k47;
-    let k310 = -(k55 * k12) + k13 * k54;
-    let k311 = k13 * k57 - k12 * k58;
-    let k312 = -(k12 * k42) + k13 * k41;
-    let k313 = k54 * k16 - k55 * k15;
-    let k314 = k16 * k38 - k39 * k15;
-    let k315 = -(k15 * k42) + k16 * k41;
-    let k316 = k25 * k16 - k26 * k15;
-    let k317 = k61 * k16 - k15 * k62;
-    let k318 = -(k23 * k15) + k16 * k22;
-    let k319 = -(k30 * k15) + k29 * k16;
-    let k320 = -(k15 * k75) + k16 * k74;
-    let k321 = k16 * k34 - k35 * k15;
-    let k322 = -(k71 * k15) + k16 * k70;
-    let k323 = k66 * k16 - k67 * k15;
-    let k324 = -(k15 * k47) + k46 * k16;
-    let k325 = k16 * k57 - k58 * k15;
-    let k326 = -(k51 * k15) + k50 * k16;
-    let k327 = -(k58 * k22) + k23 * k57;
-    let k328 = k23 * k41 - k22 * k42;
-    let k329 = k23 * k50 - k51 * k22;
-    let k330 = k23 * k74 - k75 * k22;
-    let k331 = -(k47 * k22) + k46 * k23;
-    let k332 = k23 * k70 - k71 * k22;
-    let k333 = -(k30 * k22) + k29 * k23;
-    let k334 = k23 * k38 - k39 * k22;
-    let k335 = k23 * k66 - k67 * k22;
-    let k336 = -(k55 * k22) + k54 * k23;
-    let k337 = -(k35 * k22) + k23 * k34;
-    let k338 = k23 * k61 - k62 * k22;
-    let k339 = -(k26 * k22) + k25 * k23;
-    let k340 = -(k25 * k62) + k26 * k61;
-    let k341 = -(k39 * k25) + k26 * k38;
-    let k342 = k26 * k50 - k25 * k51;
-    let k343 = -(k25 * k42) + k26 * k41;
-    let k344 = k26 * k70 - k25 * k71;
-    let k345 = k26 * k57 - k25 * k58;
-    let k346 = k26 * k74 - k25 * k75;
-    let k347 = k26 * k66 - k25 * k67;
-    let k348 = k26 * k34 - k35 * k25;
-    let k349 = -(k25 * k55) + k54 * k26;
-    let k350 = -(k25 * k47) + k46 * k26;
-    let k351 = -(k25 * k30) + k29 * k26;
-    let k352 = k54 * k30 - k29 * k55;
-    let k353 = k30 * k34 - k35 * k29;
-    let k354 = l6 * k255;
-    let k355 = -(k29 * k51) + k30 * k50;
-    let k356 = -(k29 * k67) + k30 * k66;
-    let k357 = -(k39 * k29) + k30 * k38;
-    let k358 = -(k29 * k42) + k30 * k41;
-    let k359 = -(k29 * k58) + k30 * k57;
-    let k360 = k46 * k30 - k29 * k47;
-    let k361 = k30 * k61 - k29 * k62;
-    let k362 = -(k29 * k75) + k30 * k74;
-    let k363 = k30 * k70 - k29 * k71;
-    let k364 = k35 * k74 - k75 * k34;
-    let k365 = -(k58 * k34) + k35 * k57;
-    let k366 = -(k71 * k34) + k35 * k70;
-    let k367 = -(k39 * k34) + k35 * k38;
-    let k368 = l7 * k261;
-    let k369 = -(k51 * k34) + k35 * k50;
-    let k370 = -(k47 * k34) + k35 * k46;
-    let k371 = k35 * k66 - k67 * k34;
-    let k372 = k35 * k61 - k62 * k34;
-    let k373 = -(k55 * k34) + k35 * k54;
-    let k374 = k35 * k41 - k34 * k42;
-    let k375 = -(k38 * k75) + k39 * k74;
-    let k376 = k39 * k70 - k71 * k38;
-    let k377 = -(k38 * k42) + k39 * k41;
-    let k378 = -(k55 * k38) + k39 * k54;
-    let k379 = k39 * k57 - k58 * k38;
-    let k380 = -(k38 * k47) + k39 * k46;
-    let k381 = -(k67 * k38) + k39 * k66;
-    let k382 = -(k38 * k62) + k39 * k61;
-    let k383 = k39 * k50 - k51 * k38;
-    let k384 = l8 * k250;
-    let k385 = l9 * k248;
-    let k386 = -(k51 * k41) + k50 * k42;
-    let k387 = -(k41 * k47) + k46 * k42;
-    let k388 = k74 * k42 - k41 * k75;
-    let k389 = k66 * k42 - k67 * k41;
-    let k390 = -(k55 * k41) + k54 * k42;
-    let k391 = -(k41 * k62) + k61 * k42;
-    let k392 = k57 * k42 - k58 * k41;
-    let k393 = -(k71 * k41) + k70 * k42;
-    let k394 = k50 * k47 - k46 * k51;
-    let k395 = k54 * k47 - k46 * k55;
-    let k396 = k47 * k57 - k46 * k58;
-    let k397 = k61 * k47 - k46 * k62;
-    let k398 = -(k46 * k67) + k66 * k47;
-    let k399 = l10 * k242;
-    let k400 = k70 * k47 - k46 * k71;
-    let k401 = -(k46 * k75) + k74 * k47;
-    let k402 = k51 * k57 - k50 * k58;
-    let k403 = k51 * k61 - k50 * k62;
-    let k404 = k51 * k66 - k67 * k50;
-    let k405 = -(k55 * k50) + k54 * k51;
-    let k406 = l11 * k257;
-    let k407 = -(k71 * k50) + k51 * k70;
-    let k408 = -(k50 * k75) + k51 * k74;
-    let k409 = k55 * k61 - k54 * k62;
-    let k410 = k55 * k74 - k54 * k75;
-    let k411 = k55 * k57 - k54 * k58;
-    let k412 = k55 * k66 - k54 * k67;
-    let k413 = -(k54 * k71) + k55 * k70;
-    let k414 = l12 * k235;
-    let k415 = -(k75 * k57) + k58 * k74;
-    let k416 = -(k62 * k57) + k61 * k58;
-    let k417 = l13 * k239;
-    let k418 = -(k67 * k57) + k66 * k58;
-    let k419 = k58 * k70 - k71 * k57;
-    let k420 = l14 * k237;
-    let k421 = k70 * k62 - k71 * k61;
-    let k422 = -(k61 * k75) + k74 * k62;
-    let k423 = -(k67 * k61) + k66 * k62;
-    let k424 = -(k71 * k66) + k67 * k70;
-    let k425 = l16 * (k67 * k74 - k66 * k75);
-    let k426 = l15 * k263;
-    let k427 = l17 * (k71 * k74 - k70 * k75);
+    let _k28 = -(_k25 * _k27);
+    let (_k29, _k30) = ::libm::sincos(q7);
+    let _k31 = l7 * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let _k32 = -(_k29 * _k31);
+    let _k33 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let (_k34, _k35) = ::libm::sincos(q8);
+    let _k36 = -(_k33 * _k34);
+    let _k37 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let (_k38, _k39) = ::libm::sincos(q9);
+    let _k40 = -(_k37 * _k38);
+    let (_k41, _k42) = ::libm::sincos(q10);
+    let _k43 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let _k44 = -(_k41 * _k43);
+    let _k45 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let (_k46, _k47) = ::libm::sincos(q11);
+    let _k48 = -(_k45 * _k46);
+    let _k49 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18);
+    let (_k50, _k51) = ::libm::sincos(q12);
+    let _k52 = -(_k49 * _k50);
+    let _k53 = l13 * (m13 + m14 + m15 + m16 + m17 + m18);
+    let (_k54, _k55) = ::libm::sincos(q13);
+    let _k56 = -(_k53 * _k54);
+    let (_k57, _k58) = ::libm::sincos(q14);
+    let _k59 = l14 * (m14 + m15 + m16 + m17 + m18);
+    let _k60 = -(_k57 * _k59);
+    let (_k61, _k62) = ::libm::sincos(q15);
+    let _k63 = l15 * (m15 + m16 + m17 + m18);
+    let _k64 = -(_k61 * _k63);
+    let _k65 = l16 * (m16 + m17 + m18);
+    let (_k66, _k67) = ::libm::sincos(q16);
+    let _k68 = -(_k65 * _k66);
+    let _k69 = l17 * (m17 + m18);
+    let (_k70, _k71) = ::libm::sincos(q17);
+    let _k72 = -(_k69 * _k70);
+    let _k73 = m18 * l18;
+    let (_k74, _k75) = ::libm::sincos(q18);
+    let _k76 = -(_k73 * _k74);
+    let _k77 = l1 * (_k6 * _k3 + _k5 * _k2) * _k8;
+    let _k78 = l1 * _k11 * (_k12 * _k2 + _k13 * _k3);
+    let _k79 = l1 * _k18 * (_k16 * _k3 + _k2 * _k15);
+    let _k80 = l1 * _k21 * (_k23 * _k3 + _k2 * _k22);
+    let _k81 = l1 * (_k25 * _k2 + _k26 * _k3) * _k27;
+    let _k82 = l1 * (_k29 * _k2 + _k30 * _k3) * _k31;
+    let _k83 = l1 * _k33 * (_k2 * _k34 + _k35 * _k3);
+    let _k84 = l1 * _k37 * (_k2 * _k38 + _k39 * _k3);
+    let _k85 = l1 * (_k3 * _k42 + _k41 * _k2) * _k43;
+    let _k86 = l1 * _k45 * (_k46 * _k2 + _k47 * _k3);
+    let _k87 = l1 * _k49 * (_k51 * _k3 + _k50 * _k2);
+    let _k88 = l1 * _k53 * (_k55 * _k3 + _k54 * _k2);
+    let _k89 = l1 * _k59 * (_k58 * _k3 + _k2 * _k57);
+    let _k90 = l1 * (_k61 * _k2 + _k62 * _k3) * _k63;
+    let _k91 = l1 * _k65 * (_k66 * _k2 + _k67 * _k3);
+    let _k92 = l1 * (_k2 * _k70 + _k71 * _k3) * _k69;
+    let _k93 = l1 * _k73 * (_k2 * _k74 + _k75 * _k3);
+    let _k94 = l2 * (_k13 * _k6 + _k5 * _k12) * _k11;
+    let _k95 = l2 * (_k5 * _k15 + _k6 * _k16) * _k18;
+    let _k96 = l2 * (_k6 * _k23 + _k5 * _k22) * _k21;
+    let _k97 = l2 * (_k6 * _k26 + _k25 * _k5) * _k27;
+    let _k98 = l2 * (_k6 * _k30 + _k29 * _k5) * _k31;
+    let _k99 = l2 * _k33 * (_k5 * _k34 + _k6 * _k35);
+    let _k100 = l2 * (_k39 * _k6 + _k5 * _k38) * _k37;
+    let _k101 = l2 * (_k6 * _k42 + _k5 * _k41) * _k43;
+    let _k102 = l2 * _k45 * (_k46 * _k5 + _k6 * _k47);
+    let _k103 = l2 * _k49 * (_k5 * _k50 + _k6 * _k51);
+    let _k104 = l2 * _k53 * (_k54 * _k5 + _k6 * _k55);
+    let _k105 = l2 * (_k5 * _k57 + _k6 * _k58) * _k59;
+    let _k106 = l2 * _k63 * (_k6 * _k62 + _k5 * _k61);
+    let _k107 = l2 * (_k6 * _k67 + _k5 * _k66) * _k65;
+    let _k108 = l2 * _k69 * (_k5 * _k70 + _k6 * _k71);
+    let _k109 = l2 * _k73 * (_k6 * _k75 + _k5 * _k74);
+    let _k110 = l3 * (_k13 * _k16 + _k12 * _k15) * _k18;
+    let _k111 = l3 * _k21 * (_k12 * _k22 + _k13 * _k23);
+    let _k112 = l3 * _k27 * (_k25 * _k12 + _k13 * _k26);
+    let _k113 = l3 * (_k29 * _k12 + _k13 * _k30) * _k31;
+    let _k114 = l3 * _k33 * (_k12 * _k34 + _k13 * _k35);
+    let _k115 = l3 * _k37 * (_k12 * _k38 + _k39 * _k13);
+    let _k116 = l3 * (_k12 * _k41 + _k13 * _k42) * _k43;
+    let _k117 = l3 * _k45 * (_k46 * _k12 + _k13 * _k47);
+    let _k118 = l3 * _k49 * (_k12 * _k50 + _k13 * _k51);
+    let _k119 = l3 * _k53 * (_k54 * _k12 + _k13 * _k55);
+    let _k120 = l3 * (_k12 * _k57 + _k13 * _k58) * _k59;
+    let _k121 = l3 * (_k13 * _k62 + _k12 * _k61) * _k63;
+    let _k122 = l3 * _k65 * (_k13 * _k67 + _k12 * _k66);
+    let _k123 = l3 * _k69 * (_k12 * _k70 + _k13 * _k71);
+    let _k124 = l3 * _k73 * (_k12 * _k74 + _k13 * _k75);
+    let _k125 = l4 * (_k23 * _k16 + _k15 * _k22) * _k21;
+    let _k126 = l4 * _k27 * (_k25 * _k15 + _k26 * _k16);
+    let _k127 = l4 * (_k30 * _k16 + _k29 * _k15) * _k31;
+    let _k128 = l4 * (_k35 * _k16 + _k15 * _k34) * _k33;
+    let _k129 = l4 * _k37 * (_k38 * _k15 + _k39 * _k16);
+    let _k130 = l4 * _k43 * (_k41 * _k15 + _k16 * _k42);
+    let _k131 = l4 * _k45 * (_k46 * _k15 + _k16 * _k47);
+    let _k132 = l4 * _k49 * (_k51 * _k16 + _k50 * _k15);
+    let _k133 = l4 * _k53 * (_k54 * _k15 + _k55 * _k16);
+    let _k134 = l4 * (_k16 * _k58 + _k15 * _k57) * _k59;
+    let _k135 = l4 * (_k61 * _k15 + _k16 * _k62) * _k63;
+    let _k136 = l4 * _k65 * (_k67 * _k16 + _k66 * _k15);
+    let _k137 = l4 * (_k70 * _k15 + _k71 * _k16) * _k69;
+    let _k138 = l4 * _k73 * (_k74 * _k15 + _k16 * _k75);
+    let _k139 = l5 * _k27 * (_k25 * _k22 + _k23 * _k26);
+    let _k140 = l5 * _k31 * (_k30 * _k23 + _k29 * _k22);
+    let _k141 = l5 * _k33 * (_k35 * _k23 + _k22 * _k34);
+    let _k142 = l5 * _k37 * (_k38 * _k22 + _k39 * _k23);
+    let _k143 = l5 * (_k23 * _k42 + _k41 * _k22) * _k43;
+    let _k144 = l5 * _k45 * (_k46 * _k22 + _k23 * _k47);
+    let _k145 = l5 * _k49 * (_k50 * _k22 + _k23 * _k51);
+    let _k146 = l5 * _k53 * (_k23 * _k55 + _k54 * _k22);
+    let _k147 = l5 * (_k22 * _k57 + _k23 * _k58) * _k59;
+    let _k148 = l5 * _k63 * (_k61 * _k22 + _k23 * _k62);
+    let _k149 = l5 * (_k66 * _k22 + _k23 * _k67) * _k65;
+    let _k150 = l5 * (_k71 * _k23 + _k70 * _k22) * _k69;
+    let _k151 = l5 * _k73 * (_k74 * _k22 + _k23 * _k75);
+    let _k152 = l6 * (_k25 * _k29 + _k30 * _k26) * _k31;
+    let _k153 = l6 * (_k35 * _k26 + _k25 * _k34) * _k33;
+    let _k154 = l6 * _k37 * (_k39 * _k26 + _k25 * _k38);
+    let _k155 = l6 * _k43 * (_k26 * _k42 + _k25 * _k41);
+    let _k156 = l6 * _k45 * (_k26 * _k47 + _k25 * _k46);
+    let _k157 = l6 * _k49 * (_k51 * _k26 + _k25 * _k50);
+    let _k158 = l6 * (_k55 * _k26 + _k25 * _k54) * _k53;
+    let _k159 = l6 * (_k26 * _k58 + _k25 * _k57) * _k59;
+    let _k160 = l6 * (_k25 * _k61 + _k26 * _k62) * _k63;
+    let _k161 = l6 * (_k25 * _k66 + _k67 * _k26) * _k65;
+    let _k162 = l6 * (_k71 * _k26 + _k25 * _k70) * _k69;
+    let _k163 = l6 * (_k25 * _k74 + _k26 * _k75) * _k73;
+    let _k164 = l7 * _k33 * (_k35 * _k30 + _k29 * _k34);
+    let _k165 = l7 * _k37 * (_k29 * _k38 + _k39 * _k30);
+    let _k166 = l7 * (_k29 * _k41 + _k30 * _k42) * _k43;
+    let _k167 = l7 * _k45 * (_k46 * _k29 + _k30 * _k47);
+    let _k168 = l7 * _k49 * (_k29 * _k50 + _k30 * _k51);
+    let _k169 = l7 * _k53 * (_k29 * _k54 + _k30 * _k55);
+    let _k170 = l7 * (_k30 * _k58 + _k29 * _k57) * _k59;
+    let _k171 = l7 * (_k30 * _k62 + _k29 * _k61) * _k63;
+    let _k172 = l7 * _k65 * (_k30 * _k67 + _k29 * _k66);
+    let _k173 = l7 * (_k71 * _k30 + _k29 * _k70) * _k69;
+    let _k174 = l7 * (_k29 * _k74 + _k30 * _k75) * _k73;
+    let _k175 = l8 * _k37 * (_k39 * _k35 + _k38 * _k34);
+    let _k176 = l8 * _k43 * (_k35 * _k42 + _k41 * _k34);
+    let _k177 = l8 * _k45 * (_k46 * _k34 + _k35 * _k47);
+    let _k178 = l8 * (_k50 * _k34 + _k35 * _k51) * _k49;
+    let _k179 = l8 * _k53 * (_k54 * _k34 + _k35 * _k55);
+    let _k180 = l8 * (_k35 * _k58 + _k34 * _k57) * _k59;
+    let _k181 = l8 * (_k35 * _k62 + _k61 * _k34) * _k63;
+    let _k182 = l8 * _k65 * (_k35 * _k67 + _k66 * _k34);
+    let _k183 = l8 * (_k35 * _k71 + _k70 * _k34) * _k69;
+    let _k184 = l8 * _k73 * (_k74 * _k34 + _k35 * _k75);
+    let _k185 = l9 * (_k41 * _k38 + _k39 * _k42) * _k43;
+    let _k186 = l9 * _k45 * (_k39 * _k47 + _k46 * _k38);
+    let _k187 = l9 * _k49 * (_k50 * _k38 + _k39 * _k51);
+    let _k188 = l9 * _k53 * (_k39 * _k55 + _k54 * _k38);
+    let _k189 = l9 * (_k39 * _k58 + _k38 * _k57) * _k59;
+    let _k190 = l9 * (_k39 * _k62 + _k61 * _k38) * _k63;
+    let _k191 = l9 * _k65 * (_k39 * _k67 + _k66 * _k38);
+    let _k192 = l9 * _k69 * (_k39 * _k71 + _k70 * _k38);
+    let _k193 = l9 * _k73 * (_k39 * _k75 + _k74 * _k38);
+    let _k194 = l10 * _k45 * (_k46 * _k41 + _k47 * _k42);
+    let _k195 = l10 * _k49 * (_k50 * _k41 + _k51 * _k42);
+    let _k196 = l10 * _k53 * (_k55 * _k42 + _k54 * _k41);
+    let _k197 = l10 * (_k41 * _k57 + _k58 * _k42) * _k59;
+    let _k198 = l10 * _k63 * (_k62 * _k42 + _k61 * _k41);
+    let _k199 = l10 * _k65 * (_k66 * _k41 + _k67 * _k42);
+    let _k200 = l10 * _k69 * (_k41 * _k70 + _k71 * _k42);
+    let _k201 = l10 * (_k75 * _k42 + _k41 * _k74) * _k73;
+    let _k202 = l11 * _k49 * (_k51 * _k47 + _k46 * _k50);
+    let _k203 = l11 * _k53 * (_k46 * _k54 + _k55 * _k47);
+    let _k204 = l11 * (_k58 * _k47 + _k46 * _k57) * _k59;
+    let _k205 = l11 * (_k47 * _k62 + _k46 * _k61) * _k63;
+    let _k206 = l11 * _k65 * (_k46 * _k66 + _k67 * _k47);
+    let _k207 = l11 * _k69 * (_k71 * _k47 + _k46 * _k70);
+    let _k208 = l11 * _k73 * (_k46 * _k74 + _k47 * _k75);
+    let _k209 = l12 * _k53 * (_k54 * _k50 + _k55 * _k51);
+    let _k210 = l12 * (_k50 * _k57 + _k51 * _k58) * _k59;
+    let _k211 = l12 * (_k51 * _k62 + _k50 * _k61) * _k63;
+    let _k212 = l12 * _k65 * (_k67 * _k51 + _k50 * _k66);
+    let _k213 = l12 * _k69 * (_k50 * _k70 + _k71 * _k51);
+    let _k214 = l12 * _k73 * (_k51 * _k75 + _k50 * _k74);
+    let _k215 = l13 * (_k54 * _k57 + _k55 * _k58) * _k59;
+    let _k216 = l13 * (_k54 * _k61 + _k55 * _k62) * _k63;
+    let _k217 = l13 * _k65 * (_k55 * _k67 + _k54 * _k66);
+    let _k218 = l13 * _k69 * (_k54 * _k70 + _k71 * _k55);
+    let _k219 = l13 * _k73 * (_k55 * _k75 + _k54 * _k74);
+    let _k220 = l14 * (_k61 * _k57 + _k58 * _k62) * _k63;
+    let _k221 = l14 * _k65 * (_k66 * _k57 + _k67 * _k58);
+    let _k222 = l14 * _k69 * (_k71 * _k58 + _k70 * _k57);
+    let _k223 = l14 * _k73 * (_k58 * _k75 + _k74 * _k57);
+    let _k224 = l15 * (_k67 * _k62 + _k61 * _k66) * _k65;
+    let _k225 = l15 * (_k71 * _k62 + _k61 * _k70) * _k69;
+    let _k226 = l15 * _k73 * (_k75 * _k62 + _k61 * _k74);
+    let _k227 = l16 * _k69;
+    let _k228 = _k227 * (_k71 * _k67 + _k66 * _k70);
+    let _k229 = l16 * _k73 * (_k67 * _k75 + _k66 * _k74);
+    let _k230 = l17 * _k73 * (_k71 * _k75 + _k74 * _k70);
+    let _k231 = l5 * u5 * u5;
+    let _k232 = _k231 * _k20;
+    let _k233 = l3 * u3 * u3;
+    let _k234 = _k233 * _k10;
+    let _k235 = u12 * u12;
+    let _k236 = _k49 * _k235;
+    let _k237 = u14 * u14;
+    let _k238 = _k237 * _k59;
+    let _k239 = u13 * u13;
+    let _k240 = _k53 * _k239;
+    let _k241 = l1 * u1 * u1;
+    let _k242 = u10 * u10;
+    let _k243 = _k242 * _k43;
+    let _k244 = u16 * u16;
+    let _k245 = _k244 * _k65;
+    let _k246 = u2 * l2 * u2;
+    let _k247 = _k7 * _k246;
+    let _k248 = u9 * u9;
+    let _k249 = _k37 * _k248;
+    let _k250 = u8 * u8;
+    let _k251 = _k33 * _k250;
+    let _k252 = _k73 * u18 * u18;
+    let _k253 = l4 * u4 * u4;
+    let _k254 = _k253 * _k17;
+    let _k255 = u6 * u6;
+    let _k256 = _k27 * _k255;
+    let _k257 = u11 * u11;
+    let _k258 = _k257 * _k45;
+    let _k259 = u17 * u17;
+    let _k260 = _k259 * _k69;
+    let _k261 = u7 * u7;
+    let _k262 = _k261 * _k31;
+    let _k263 = u15 * u15;
+    let _k264 = _k63 * _k263;
+    let _k265 = _k50 * _k3 - _k51 * _k2;
+    let _k266 = _k41 * _k3 - _k2 * _k42;
+    let _k267 = _k5 * _k3 - _k6 * _k2;
+    let _k268 = -(_k67 * _k2) + _k66 * _k3;
+    let _k269 = _k15 * _k3 - _k16 * _k2;
+    let _k270 = _k3 * _k57 - _k58 * _k2;
+    let _k271 = _k70 * _k3 - _k71 * _k2;
+    let _k272 = -(_k35 * _k2) + _k34 * _k3;
+    let _k273 = -(_k2 * _k62) + _k61 * _k3;
+    let _k274 = _k38 * _k3 - _k39 * _k2;
+    let _k275 = -(_k2 * _k47) + _k46 * _k3;
+    let _k276 = -(_k2 * _k75) + _k74 * _k3;
+    let _k277 = -(_k26 * _k2) + _k25 * _k3;
+    let _k278 = -(_k30 * _k2) + _k29 * _k3;
+    let _k279 = -(_k23 * _k2) + _k22 * _k3;
+    let _k280 = _k54 * _k3 - _k55 * _k2;
+    let _k281 = -(_k13 * _k2) + _k12 * _k3;
+    let _k282 = _k6 * _k57 - _k5 * _k58;
+    let _k283 = _k6 * _k15 - _k5 * _k16;
+    let _k284 = -(_k5 * _k51) + _k6 * _k50;
+    let _k285 = _k6 * _k29 - _k30 * _k5;
+    let _k286 = _k6 * _k66 - _k5 * _k67;
+    let _k287 = _k6 * _k61 - _k5 * _k62;
+    let _k288 = _k6 * _k74 - _k5 * _k75;
+    let _k289 = -(_k5 * _k23) + _k6 * _k22;
+    let _k290 = -(_k71 * _k5) + _k6 * _k70;
+    let _k291 = -(_k5 * _k42) + _k6 * _k41;
+    let _k292 = -(_k5 * _k55) + _k6 * _k54;
+    let _k293 = -(_k35 * _k5) + _k6 * _k34;
+    let _k294 = -(_k13 * _k5) + _k6 * _k12;
+    let _k295 = -(_k5 * _k47) + _k6 * _k46;
+    let _k296 = -(_k5 * _k26) + _k6 * _k25;
+    let _k297 = _k6 * _k38 - _k39 * _k5;
+    let _k298 = _k13 * _k22 - _k23 * _k12;
+    let _k299 = _k13 * _k38 - _k39 * _k12;
+    let _k300 = _k13 * _k15 - _k12 * _k16;
+    let _k301 = -(_k12 * _k62) + _k13 * _k61;
+    let _k302 = -(_k67 * _k12) + _k13 * _k66;
+    let _k303 = _k13 * _k25 - _k12 * _k26;
+    let _k304 = -(_k12 * _k51) + _k13 * _k50;
+    let _k305 = _k13 * _k34 - _k35 * _k12;
+    let _k306 = _k13 * _k29 - _k30 * _k12;
+    let _k307 = _k13 * _k74 - _k12 * _k75;
+    let _k308 = _k13 * _k70 - _k71 * _k12;
+    let _k309 = _k13 * _k46 - _k12 * _k47;
+    let _k310 = -(_k55 * _k12) + _k13 * _k54;
+    let _k311 = _k13 * _k57 - _k12 * _k58;
+    let _k312 = -(_k12 * _k42) + _k13 * _k41;
+    let _k313 = _k54 * _k16 - _k55 * _k15;
+    let _k314 = _k16 * _k38 - _k39 * _k15;
+    let _k315 = -(_k15 * _k42) + _k16 * _k41;
+    let _k316 = _k25 * _k16 - _k26 * _k15;
+    let _k317 = _k61 * _k16 - _k15 * _k62;
+    let _k318 = -(_k23 * _k15) + _k16 * _k22;
+    let _k319 = -(_k30 * _k15) + _k29 * _k16;
+    let _k320 = -(_k15 * _k75) + _k16 * _k74;
+    let _k321 = _k16 * _k34 - _k35 * _k15;
+    let _k322 = -(_k71 * _k15) + _k16 * _k70;
+    let _k323 = _k66 * _k16 - _k67 * _k15;
+    let _k324 = -(_k15 * _k47) + _k46 * _k16;
+    let _k325 = _k16 * _k57 - _k58 * _k15;
+    let _k326 = -(_k51 * _k15) + _k50 * _k16;
+    let _k327 = -(_k58 * _k22) + _k23 * _k57;
+    let _k328 = _k23 * _k41 - _k22 * _k42;
+    let _k329 = _k23 * _k50 - _k51 * _k22;
+    let _k330 = _k23 * _k74 - _k75 * _k22;
+    let _k331 = -(_k47 * _k22) + _k46 * _k23;
+    let _k332 = _k23 * _k70 - _k71 * _k22;
+    let _k333 = -(_k30 * _k22) + _k29 * _k23;
+    let _k334 = _k23 * _k38 - _k39 * _k22;
+    let _k335 = _k23 * _k66 - _k67 * _k22;
+    let _k336 = -(_k55 * _k22) + _k54 * _k23;
+    let _k337 = -(_k35 * _k22) + _k23 * _k34;
+    let _k338 = _k23 * _k61 - _k62 * _k22;
+    let _k339 = -(_k26 * _k22) + _k25 * _k23;
+    let _k340 = -(_k25 * _k62) + _k26 * _k61;
+    let _k341 = -(_k39 * _k25) + _k26 * _k38;
+    let _k342 = _k26 * _k50 - _k25 * _k51;
+    let _k343 = -(_k25 * _k42) + _k26 * _k41;
+    let _k344 = _k26 * _k70 - _k25 * _k71;
+    let _k345 = _k26 * _k57 - _k25 * _k58;
+    let _k346 = _k26 * _k74 - _k25 * _k75;
+    let _k347 = _k26 * _k66 - _k25 * _k67;
+    let _k348 = _k26 * _k34 - _k35 * _k25;
+    let _k349 = -(_k25 * _k55) + _k54 * _k26;
+    let _k350 = -(_k25 * _k47) + _k46 * _k26;
+    let _k351 = -(_k25 * _k30) + _k29 * _k26;
+    let _k352 = _k54 * _k30 - _k29 * _k55;
+    let _k353 = _k30 * _k34 - _k35 * _k29;
+    let _k354 = l6 * _k255;
+    let _k355 = -(_k29 * _k51) + _k30 * _k50;
+    let _k356 = -(_k29 * _k67) + _k30 * _k66;
+    let _k357 = -(_k39 * _k29) + _k30 * _k38;
+    let _k358 = -(_k29 * _k42) + _k30 * _k41;
+    let _k359 = -(_k29 * _k58) + _k30 * _k57;
+    let _k360 = _k46 * _k30 - _k29 * _k47;
+    let _k361 = _k30 * _k61 - _k29 * _k62;
+    let _k362 = -(_k29 * _k75) + _k30 * _k74;
+    let _k363 = _k30 * _k70 - _k29 * _k71;
+    let _k364 = _k35 * _k74 - _k75 * _k34;
+    let _k365 = -(_k58 * _k34) + _k35 * _k57;
+    let _k366 = -(_k71 * _k34) + _k35 * _k70;
+    let _k367 = -(_k39 * _k34) + _k35 * _k38;
+    let _k368 = l7 * _k261;
+    let _k369 = -(_k51 * _k34) + _k35 * _k50;
+    let _k370 = -(_k47 * _k34) + _k35 * _k46;
+    let _k371 = _k35 * _k66 - _k67 * _k34;
+    let _k372 = _k35 * _k61 - _k62 * _k34;
+    let _k373 = -(_k55 * _k34) + _k35 * _k54;
+    let _k374 = _k35 * _k41 - _k34 * _k42;
+    let _k375 = -(_k38 * _k75) + _k39 * _k74;
+    let _k376 = _k39 * _k70 - _k71 * _k38;
+    let _k377 = -(_k38 * _k42) + _k39 * _k41;
+    let _k378 = -(_k55 * _k38) + _k39 * _k54;
+    let _k379 = _k39 * _k57 - _k58 * _k38;
+    let _k380 = -(_k38 * _k47) + _k39 * _k46;
+    let _k381 = -(_k67 * _k38) + _k39 * _k66;
+    let _k382 = -(_k38 * _k62) + _k39 * _k61;
+    let _k383 = _k39 * _k50 - _k51 * _k38;
+    let _k384 = l8 * _k250;
+    let _k385 = l9 * _k248;
+    let _k386 = -(_k51 * _k41) + _k50 * _k42;
+    let _k387 = -(_k41 * _k47) + _k46 * _k42;
+    let _k388 = _k74 * _k42 - _k41 * _k75;
+    let _k389 = _k66 * _k42 - _k67 * _k41;
+    let _k390 = -(_k55 * _k41) + _k54 * _k42;
+    let _k391 = -(_k41 * _k62) + _k61 * _k42;
+    let _k392 = _k57 * _k42 - _k58 * _k41;
+    let _k393 = -(_k71 * _k41) + _k70 * _k42;
+    let _k394 = _k50 * _k47 - _k46 * _k51;
+    let _k395 = _k54 * _k47 - _k46 * _k55;
+    let _k396 = _k47 * _k57 - _k46 * _k58;
+    let _k397 = _k61 * _k47 - _k46 * _k62;
+    let _k398 = -(_k46 * _k67) + _k66 * _k47;
+    let _k399 = l10 * _k242;
+    let _k400 = _k70 * _k47 - _k46 * _k71;
+    let _k401 = -(_k46 * _k75) + _k74 * _k47;
+    let _k402 = _k51 * _k57 - _k50 * _k58;
+    let _k403 = _k51 * _k61 - _k50 * _k62;
+    let _k404 = _k51 * _k66 - _k67 * _k50;
+    let _k405 = -(_k55 * _k50) + _k54 * _k51;
+    let _k406 = l11 * _k257;
+    let _k407 = -(_k71 * _k50) + _k51 * _k70;
+    let _k408 = -(_k50 * _k75) + _k51 * _k74;
+    let _k409 = _k55 * _k61 - _k54 * _k62;
+    let _k410 = _k55 * _k74 - _k54 * _k75;
+    let _k411 = _k55 * _k57 - _k54 * _k58;
+    let _k412 = _k55 * _k66 - _k54 * _k67;
+    let _k413 = -(_k54 * _k71) + _k55 * _k70;
+    let _k414 = l12 * _k235;
+    let _k415 = -(_k75 * _k57) + _k58 * _k74;
+    let _k416 = -(_k62 * _k57) + _k61 * _k58;
+    let _k417 = l13 * _k239;
+    let _k418 = -(_k67 * _k57) + _k66 * _k58;
+    let _k419 = _k58 * _k70 - _k71 * _k57;
+    let _k420 = l14 * _k237;
+    let _k421 = _k70 * _k62 - _k71 * _k61;
+    let _k422 = -(_k61 * _k75) + _k74 * _k62;
+    let _k423 = -(_k67 * _k61) + _k66 * _k62;
+    let _k424 = -(_k71 * _k66) + _k67 * _k70;
+    let _k425 = l16 * (_k67 * _k74 - _k66 * _k75);
+    let _k426 = l15 * _k263;
+    let _k427 = l17 * (_k71 * _k74 - _k70 * _k75);
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18);
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k14;
-    t_matrix[0][4] = k19;
-    t_matrix[0][5] = k24;
-    t_matrix[0][6] = k28;
-    t_matrix[0][7] = k32;
-    t_matrix[0][8] = k36;
-    t_matrix[0][9] = k40;
-    t_matrix[0][10] = k44;
-    t_matrix[0][11] = k48;
-    t_matrix[0][12] = k52;
-    t_matrix[0][13] = k56;
-    t_matrix[0][14] = k60;
-    t_matrix[0][15] = k64;
-    t_matrix[0][16] = k68;
-    t_matrix[0][17] = k72;
-    t_matrix[0][18] = k76;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k1;
-    t_matrix[1][2] = k77;
-    t_matrix[1][3] = k78;
-    t_matrix[1][4] = k79;
-    t_matrix[1][5] = k80;
-    t_matrix[1][6] = k81;
-    t_matrix[1][7] = k82;
-    t_matrix[1][8] = k83;
-    t_matrix[1][9] = k84;
-    t_matrix[1][10] = k85;
-    t_matrix[1][11] = k86;
-    t_matrix[1][12] = k87;
-    t_matrix[1][13] = k88;
-    t_matrix[1][14] = k89;
-    t_matrix[1][15] = k90;
-    t_matrix[1][16] = k91;
-    t_matrix[1][17] = k92;
-    t_matrix[1][18] = k93;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k77;
-    t_matrix[2][2] = l2 * k8;
-    t_matrix[2][3] = k94;
-    t_matrix[2][4] = k95;
-    t_matrix[2][5] = k96;
-    t_matrix[2][6] = k97;
-    t_matrix[2][7] = k98;
-    t_matrix[2][8] = k99;
-    t_matrix[2][9] = k100;
-    t_matrix[2][10] = k101;
-    t_matrix[2][11] = k102;
-    t_matrix[2][12] = k103;
-    t_matrix[2][13] = k104;
-    t_matrix[2][14] = k105;
-    t_matrix[2][15] = k106;
-    t_matrix[2][16] = k107;
-    t_matrix[2][17] = k108;
-    t_matrix[2][18] = k109;
-    t_matrix[3][0] = k14;
-    t_matrix[3][1] = k78;
-    t_matrix[3][2] = k94;
-    t_matrix[3][3] = l3 * k11;
-    t_matrix[3][4] = k110;
-    t_matrix[3][5] = k111;
-    t_matrix[3][6] = k112;
-    t_matrix[3][7] = k113;
-    t_matrix[3][8] = k114;
-    t_matrix[3][9] = k115;
-    t_matrix[3][10] = k116;
-    t_matrix[3][11] = k117;
-    t_matrix[3][12] = k118;
-    t_matrix[3][13] = k119;
-    t_matrix[3][14] = k120;
-    t_matrix[3][15] = k121;
-    t_matrix[3][16] = k122;
-    t_matrix[3][17] = k123;
-    t_matrix[3][18] = k124;
-    t_matrix[4][0] = k19;
-    t_matrix[4][1] = k79;
-    t_matrix[4][2] = k95;
-    t_matrix[4][3] = k110;
-    t_matrix[4][4] = l4 * k18;
-    t_matrix[4][5] = k125;
-    t_matrix[4][6] = k126;
-    t_matrix[4][7] = k127;
-    t_matrix[4][8] = k128;
-    t_matrix[4][9] = k129;
-    t_matrix[4][10] = k130;
-    t_matrix[4][11] = k131;
-    t_matrix[4][12] = k132;
-    t_matrix[4][13] = k133;
-    t_matrix[4][14] = k134;
-    t_matrix[4][15] = k135;
-    t_matrix[4][16] = k136;
-    t_matrix[4][17] = k137;
-    t_matrix[4][18] = k138;
-    t_matrix[5][0] = k24;
-    t_matrix[5][1] = k80;
-    t_matrix[5][2] = k96;
-    t_matrix[5][3] = k111;
-    t_matrix[5][4] = k125;
-    t_matrix[5][5] = l5 * k21;
-    t_matrix[5][6] = k139;
-    t_matrix[5][7] = k140;
-    t_matrix[5][8] = k141;
-    t_matrix[5][9] = k142;
-    t_matrix[5][10] = k143;
-    t_matrix[5][11] = k144;
-    t_matrix[5][12] = k145;
-    t_matrix[5][13] = k146;
-    t_matrix[5][14] = k147;
-    t_matrix[5][15] = k148;
-    t_matrix[5][16] = k149;
-    t_matrix[5][17] = k150;
-    t_matrix[5][18] = k151;
-    t_matrix[6][0] = k28;
-    t_matrix[6][1] = k81;
-    t_matrix[6][2] = k97;
-    t_matrix[6][3] = k112;
-    t_matrix[6][4] = k126;
-    t_matrix[6][5] = k139;
-    t_matrix[6][6] = l6 * k27;
-    t_matrix[6][7] = k152;
-    t_matrix[6][8] = k153;
-    t_matrix[6][9] = k154;
-    t_matrix[6][10] = k155;
-    t_matrix[6][11] = k156;
-    t_matrix[6][12] = k157;
-    t_matrix[6][13] = k158;
-    t_matrix[6][14] = k159;
-    t_matrix[6][15] = k160;
-    t_matrix[6][16] = k161;
-    t_matrix[6][17] = k162;
-    t_matrix[6][18] = k163;
-    t_matrix[7][0] = k32;
-    t_matrix[7][1] = k82;
-    t_matrix[7][2] = k98;
-    t_matrix[7][3] = k113;
-    t_matrix[7][4] = k127;
-    t_matrix[7][5] = k140;
-    t_matrix[7][6] = k152;
-    t_matrix[7][7] = l7 * k31;
-    t_matrix[7][8] = k164;
-    t_matrix[7][9] = k165;
-    t_matrix[7][10] = k166;
-    t_matrix[7][11] = k167;
-    t_matrix[7][12] = k168;
-    t_matrix[7][13] = k169;
-    t_matrix[7][14] = k170;
-    t_matrix[7][15] = k171;
-    t_matrix[7][16] = k172;
-    t_matrix[7][17] = k173;
-    t_matrix[7][18] = k174;
-    t_matrix[8][0] = k36;
-    t_matrix[8][1] = k83;
-    t_matrix[8][2] = k99;
-    t_matrix[8][3] = k114;
-    t_matrix[8][4] = k128;
-    t_matrix[8][5] = k141;
-    t_matrix[8][6] = k153;
-    t_matrix[8][7] = k164;
-    t_matrix[8][8] = l8 * k33;
-    t_matrix[8][9] = k175;
-    t_matrix[8][10] = k176;
-    t_matrix[8][11] = k177;
-    t_matrix[8][12] = k178;
-    t_matrix[8][13] = k179;
-    t_matrix[8][14] = k180;
-    t_matrix[8][15] = k181;
-    t_matrix[8][16] = k182;
-    t_matrix[8][17] = k183;
-    t_matrix[8][18] = k184;
-    t_matrix[9][0] = k40;
-    t_matrix[9][1] = k84;
-    t_matrix[9][2] = k100;
-    t_matrix[9][3] = k115;
-    t_matrix[9][4] = k129;
-    t_matrix[9][5] = k142;
-    t_matrix[9][6] = k154;
-    t_matrix[9][7] = k165;
-    t_matrix[9][8] = k175;
-    t_matrix[9][9] = l9 * k37;
-    t_matrix[9][10] = k185;
-    t_matrix[9][11] = k186;
-    t_matrix[9][12] = k187;
-    t_matrix[9][13] = k188;
-    t_matrix[9][14] = k189;
-    t_matrix[9][15] = k190;
-    t_matrix[9][16] = k191;
-    t_matrix[9][17] = k192;
-    t_matrix[9][18] = k193;
-    t_matrix[10][0] = k44;
-    t_matrix[10][1] = k85;
-    t_matrix[10][2] = k101;
-    t_matrix[10][3] = k116;
-    t_matrix[10][4] = k130;
-    t_matrix[10][5] = k143;
-    t_matrix[10][6] = k155;
-    t_matrix[10][7] = k166;
-    t_matrix[10][8] = k176;
-    t_matrix[10][9] = k185;
-    t_matrix[10][10] = l10 * k43;
-    t_matrix[10][11] = k194;
-    t_matrix[10][12] = k195;
-    t_matrix[10][13] = k196;
-    t_matrix[10][14] = k197;
-    t_matrix[10][15] = k198;
-    t_matrix[10][16] = k199;
-    t_matrix[10][17] = k200;
-    t_matrix[10][18] = k201;
-    t_matrix[11][0] = k48;
-    t_matrix[11][1] = k86;
-    t_matrix[11][2] = k102;
-    t_matrix[11][3] = k117;
-    t_matrix[11][4] = k131;
-    t_matrix[11][5] = k144;
-    t_matrix[11][6] = k156;
-    t_matrix[11][7] = k167;
-    t_matrix[11][8] = k177;
-    t_matrix[11][9] = k186;
-    t_matrix[11][10] = k194;
-    t_matrix[11][11] = l11 * k45;
-    t_matrix[11][12] = k202;
-    t_matrix[11][13] = k203;
-    t_matrix[11][14] = k204;
-    t_matrix[11][15] = k205;
-    t_matrix[11][16] = k206;
-    t_matrix[11][17] = k207;
-    t_matrix[11][18] = k208;
-    t_matrix[12][0] = k52;
-    t_matrix[12][1] = k87;
-    t_matrix[12][2] = k103;
-    t_matrix[12][3] = k118;
-    t_matrix[12][4] = k132;
-    t_matrix[12][5] = k145;
-    t_matrix[12][6] = k157;
-    t_matrix[12][7] = k168;
-    t_matrix[12][8] = k178;
-    t_matrix[12][9] = k187;
-    t_matrix[12][10] = k195;
-    t_matrix[12][11] = k202;
-    t_matrix[12][12] = l12 * k49;
-    t_matrix[12][13] = k209;
-    t_matrix[12][14] = k210;
-    t_matrix[12][15] = k211;
-    t_matrix[12][16] = k212;
-    t_matrix[12][17] = k213;
-    t_matrix[12][18] = k214;
-    t_matrix[13][0] = k56;
-    t_matrix[13][1] = k88;
-    t_matrix[13][2] = k104;
-    t_matrix[13][3] = k119;
-    t_matrix[13][4] = k133;
-    t_matrix[13][5] = k146;
-    t_matrix[13][6] = k158;
-    t_matrix[13][7] = k169;
-    t_matrix[13][8] = k179;
-    t_matrix[13][9] = k188;
-    t_matrix[13][10] = k196;
-    t_matrix[13][11] = k203;
-    t_matrix[13][12] = k209;
-    t_matrix[13][13] = l13 * k53;
-    t_matrix[13][14] = k215;
-    t_matrix[13][15] = k216;
-    t_matrix[13][16] = k217;
-    t_matrix[13][17] = k218;
-    t_matrix[13][18] = k219;
-    t_matrix[14][0] = k60;
-    t_matrix[14][1] = k89;
-    t_matrix[14][2] = k105;
-    t_matrix[14][3] = k120;
-    t_matrix[14][4] = k134;
-    t_matrix[14][5] = k147;
-    t_matrix[14][6] = k159;
-    t_matrix[14][7] = k170;
-    t_matrix[14][8] = k180;
-    t_matrix[14][9] = k189;
-    t_matrix[14][10] = k197;
-    t_matrix[14][11] = k204;
-    t_matrix[14][12] = k210;
-    t_matrix[14][13] = k215;
-    t_matrix[14][14] = l14 * k59;
-    t_matrix[14][15] = k220;
-    t_matrix[14][16] = k221;
-    t_matrix[14][17] = k222;
-    t_matrix[14][18] = k223;
-    t_matrix[15][0] = k64;
-    t_matrix[15][1] = k90;
-    t_matrix[15][2] = k106;
-    t_matrix[15][3] = k121;
-    t_matrix[15][4] = k135;
-    t_matrix[15][5] = k148;
-    t_matrix[15][6] = k160;
-    t_matrix[15][7] = k171;
-    t_matrix[15][8] = k181;
-    t_matrix[15][9] = k190;
-    t_matrix[15][10] = k198;
-    t_matrix[15][11] = k205;
-    t_matrix[15][12] = k211;
-    t_matrix[15][13] = k216;
-    t_matrix[15][14] = k220;
-    t_matrix[15][15] = l15 * k63;
-    t_matrix[15][16] = k224;
-    t_matrix[15][17] = k225;
-    t_matrix[15][18] = k226;
-    t_matrix[16][0] = k68;
-    t_matrix[16][1] = k91;
-    t_matrix[16][2] = k107;
-    t_matrix[16][3] = k122;
-    t_matrix[16][4] = k136;
-    t_matrix[16][5] = k149;
-    t_matrix[16][6] = k161;
-    t_matrix[16][7] = k172;
-    t_matrix[16][8] = k182;
-    t_matrix[16][9] = k191;
-    t_matrix[16][10] = k199;
-    t_matrix[16][11] = k206;
-    t_matrix[16][12] = k212;
-    t_matrix[16][13] = k217;
-    t_matrix[16][14] = k221;
-    t_matrix[16][15] = k224;
-    t_matrix[16][16] = l16 * k65;
-    t_matrix[16][17] = k228;
-    t_matrix[16][18] = k229;
-    t_matrix[17][0] = k72;
-    t_matrix[17][1] = k92;
-    t_matrix[17][2] = k108;
-    t_matrix[17][3] = k123;
-    t_matrix[17][4] = k137;
-    t_matrix[17][5] = k150;
-    t_matrix[17][6] = k162;
-    t_matrix[17][7] = k173;
-    t_matrix[17][8] = k183;
-    t_matrix[17][9] = k192;
-    t_matrix[17][10] = k200;
-    t_matrix[17][11] = k207;
-    t_matrix[17][12] = k213;
-    t_matrix[17][13] = k218;
-    t_matrix[17][14] = k222;
-    t_matrix[17][15] = k225;
-    t_matrix[17][16] = k228;
-    t_matrix[17][17] = l17 * k69;
-    t_matrix[17][18] = k230;
-    t_matrix[18][0] = k76;
-    t_matrix[18][1] = k93;
-    t_matrix[18][2] = k109;
-    t_matrix[18][3] = k124;
-    t_matrix[18][4] = k138;
-    t_matrix[18][5] = k151;
-    t_matrix[18][6] = k163;
-    t_matrix[18][7] = k174;
-    t_matrix[18][8] = k184;
-    t_matrix[18][9] = k193;
-    t_matrix[18][10] = k201;
-    t_matrix[18][11] = k208;
-    t_matrix[18][12] = k214;
-    t_matrix[18][13] = k219;
-    t_matrix[18][14] = k223;
-    t_matrix[18][15] = k226;
-    t_matrix[18][16] = k229;
-    t_matrix[18][17] = k230;
-    t_matrix[18][18] = l18 * k73;
-    rhs[0] = (F + k232 * k23 + k13 * k234 + k51 * k236 + k238 * k58 + k55 * k240
-        + k0 * k241 * k3 + k243 * k42 + k245 * k67 + k6 * k247 + k39 * k249 + k35 * k251
-        + k75 * k252 + k254 * k16 + k26 * k256 + k258 * k47)
-        + (k71 * k260 + k30 * k262 + k264 * k62);
-    rhs[1] = (l1 * k236 * k265 + l1 * k266 * k243 + l1 * k247 * k267 + l1 * k245 * k268
-        + l1 * k269 * k254 + l1 * k270 * k238 + l1 * k271 * k260 + l1 * k272 * k251
-        + l1 * k273 * k264 + l1 * k274 * k249 + l1 * k275 * k258 - g * k1 * k3
-        + l1 * k276 * k252 + l1 * k277 * k256 + l1 * k278 * k262 + l1 * k232 * k279)
-        + (l1 * k280 * k240 + l1 * k281 * k234);
-    rhs[2] = (l2 * k238 * k282 - k241 * k8 * k267 + l2 * k254 * k283 + l2 * k284 * k236
-        + l2 * k262 * k285 + l2 * k245 * k286 + l2 * k287 * k264 + l2 * k288 * k252
-        + l2 * k232 * k289 + l2 * k290 * k260 + l2 * k291 * k243 + l2 * k240 * k292
-        - g * k6 * k8 + l2 * k293 * k251 + l2 * k294 * k234 + l2 * k258 * k295)
-        + (l2 * k296 * k256 + l2 * k249 * k297);
-    rhs[3] = (l3 * k232 * k298 + l3 * k249 * k299 + l3 * k254 * k300 - g * k13 * k11
-        + l3 * k264 * k301 + l3 * k245 * k302 + l3 * k303 * k256 + l3 * k304 * k236
-        - k11 * k241 * k281 + l3 * k305 * k251 + l3 * k306 * k262 + l3 * k307 * k252
-        + l3 * k308 * k260 - k11 * k246 * k294 + l3 * k309 * k258 + l3 * k310 * k240)
-        + (l3 * k238 * k311 + l3 * k312 * k243);
-    rhs[4] = (l4 * k313 * k240 - g * k16 * k18 + l4 * k249 * k314 + l4 * k243 * k315
-        + l4 * k316 * k256 + l4 * k317 * k264 + l4 * k232 * k318 - k283 * k18 * k246
-        + l4 * k319 * k262 + l4 * k320 * k252 + l4 * k251 * k321 - k269 * k241 * k18
-        + l4 * k322 * k260 - k233 * k300 * k18 + l4 * k245 * k323 + l4 * k324 * k258)
-        + (l4 * k325 * k238 + l4 * k326 * k236);
-    rhs[5] = (-(k21 * k279 * k241) + l5 * k238 * k327 + l5 * k328 * k243
-        + l5 * k329 * k236 + l5 * k330 * k252 + l5 * k331 * k258 + l5 * k332 * k260
-        + l5 * k333 * k262 + l5 * k249 * k334 + l5 * k245 * k335 + l5 * k336 * k240
-        - k21 * k233 * k298 - k21 * k253 * k318 + l5 * k337 * k251 + l5 * k338 * k264
-        + l5 * k339 * k256) + (-(k21 * k246 * k289) - g * k21 * k23);
-    rhs[6] = (l6 * k264 * k340 + l6 * k249 * k341 + l6 * k342 * k236 + l6 * k343 * k243
-        + l6 * k344 * k260 + l6 * k238 * k345 - k296 * k27 * k246 + l6 * k346 * k252
-        - k277 * k27 * k241 - k253 * k27 * k316 + l6 * k245 * k347 - k303 * k233 * k27
-        - k231 * k27 * k339 + l6 * k251 * k348 - g * k27 * k26 + l6 * k349 * k240)
-        + (l6 * k350 * k258 + l6 * k351 * k262);
-    rhs[7] = (l7 * k240 * k352 + l7 * k353 * k251 - k351 * k354 * k31 - k231 * k333 * k31
-        + l7 * k355 * k236 + l7 * k245 * k356 - k306 * k233 * k31 + l7 * k249 * k357
-        + l7 * k358 * k243 + l7 * k238 * k359 + l7 * k360 * k258 - k31 * k285 * k246
-        - k253 * k319 * k31 + l7 * k361 * k264 - k278 * k31 * k241 - g * k30 * k31)
-        + (l7 * k362 * k252 + l7 * k363 * k260);
-    rhs[8] = (-(k33 * k233 * k305) - k33 * k253 * k321 + l8 * k364 * k252
-        + l8 * k238 * k365 + l8 * k366 * k260 - g * k35 * k33 + l8 * k249 * k367
-        - k353 * k33 * k368 - k33 * k354 * k348 + l8 * k369 * k236 - k33 * k272 * k241
-        - k231 * k33 * k337 - k293 * k33 * k246 + l8 * k370 * k258 + l8 * k245 * k371
-        + l8 * k264 * k372) + (l8 * k240 * k373 + l8 * k374 * k243);
-    rhs[9] = (l9 * k375 * k252 - k233 * k37 * k299 - g * k39 * k37 - k253 * k37 * k314
-        - k37 * k368 * k357 + l9 * k376 * k260 + l9 * k377 * k243 + l9 * k378 * k240
-        + l9 * k238 * k379 - k274 * k37 * k241 + l9 * k380 * k258 + l9 * k245 * k381
-        - k37 * k246 * k297 + l9 * k264 * k382 + l9 * k236 * k383 - k37 * k354 * k341)
-        + (-(k231 * k334 * k37) - k384 * k37 * k367);
-    rhs[10] = (-(k266 * k241 * k43) - k377 * k385 * k43 + l10 * k236 * k386
-        - k253 * k315 * k43 + l10 * k387 * k258 + l10 * k388 * k252 - g * k43 * k42
-        + l10 * k245 * k389 + l10 * k240 * k390 - k384 * k374 * k43 - k312 * k233 * k43
-        + l10 * k264 * k391 - k343 * k354 * k43 - k368 * k358 * k43 + l10 * k238 * k392
-        + l10 * k393 * k260) + (-(k291 * k43 * k246) - k231 * k328 * k43);
-    rhs[11] = (l11 * k394 * k236 + l11 * k240 * k395 - k45 * k384 * k370
-        - k45 * k380 * k385 - k45 * k233 * k309 - k45 * k275 * k241 + l11 * k396 * k238
-        - k45 * k350 * k354 + l11 * k264 * k397 - k45 * k295 * k246 - k45 * k360 * k368
-        + l11 * k245 * k398 - k45 * k387 * k399 - g * k45 * k47 - k45 * k231 * k331
-        + l11 * k400 * k260) + (l11 * k401 * k252 - k45 * k324 * k253);
-    rhs[12] = (l12 * k238 * k402 - k49 * k385 * k383 + l12 * k403 * k264
-        - k49 * k368 * k355 + l12 * k245 * k404 - k49 * k386 * k399 - k49 * k354 * k342
-        + l12 * k405 * k240 - g * k49 * k51 - k233 * k49 * k304 - k231 * k49 * k329
-        - k49 * k241 * k265 - k49 * k394 * k406 - k326 * k253 * k49 - k49 * k284 * k246
-        + l12 * k407 * k260) + (-(k384 * k49 * k369) + l12 * k408 * k252);
-    rhs[13] = (-(k53 * k368 * k352) - g * k53 * k55 - k53 * k280 * k241
-        + l13 * k264 * k409 - k53 * k395 * k406 - k53 * k292 * k246 + l13 * k410 * k252
-        - k53 * k253 * k313 + l13 * k238 * k411 - k53 * k384 * k373 + l13 * k245 * k412
-        + l13 * k413 * k260 - k53 * k378 * k385 - k53 * k405 * k414 - k53 * k390 * k399
-        - k53 * k349 * k354) + (-(k53 * k310 * k233) - k53 * k336 * k231);
-    rhs[14] = (-(k325 * k253 * k59) + l14 * k415 * k252 - k368 * k359 * k59
-        + l14 * k264 * k416 - k270 * k241 * k59 - k384 * k365 * k59 - k379 * k385 * k59
-        - k396 * k406 * k59 - k411 * k417 * k59 - g * k58 * k59 + l14 * k245 * k418
-        - k345 * k354 * k59 - k233 * k311 * k59 - k392 * k59 * k399 + l14 * k419 * k260
-        - k231 * k327 * k59) + (-(k282 * k246 * k59) - k414 * k402 * k59);
-    rhs[15] = (-(k397 * k63 * k406) - k420 * k63 * k416 - k63 * k385 * k382
-        - k403 * k414 * k63 - k391 * k63 * k399 - k231 * k338 * k63 - k317 * k253 * k63
-        - k233 * k301 * k63 - k417 * k63 * k409 - k287 * k63 * k246 - k273 * k63 * k241
-        + l15 * k421 * k260 - k384 * k372 * k63 + l15 * k422 * k252 - k361 * k368 * k63
-        + l15 * k245 * k423) + (-(g * k63 * k62) - k354 * k63 * k340);
-    rhs[16] = (-(k65 * k417 * k412) - k233 * k65 * k302 - k65 * k385 * k381
-        - k65 * k354 * k347 - k268 * k65 * k241 + l16 * k424 * k260 - k389 * k65 * k399
-        - k231 * k65 * k335 - k65 * k368 * k356 - g * k65 * k67 + k425 * k252
-        - k253 * k65 * k323 - k65 * k423 * k426 - k384 * k65 * k371 - k65 * k414 * k404
-        - k398 * k65 * k406) + (-(k65 * k418 * k420) - k65 * k286 * k246);
-    rhs[17] = (-(k384 * k366 * k69) + k427 * k252 - k354 * k344 * k69 - k421 * k69 * k426
-        - k69 * k385 * k376 - k424 * k244 * k227 - k290 * k69 * k246 - k69 * k406 * k400
-        - k393 * k69 * k399 - k363 * k368 * k69 - k413 * k417 * k69 - k419 * k420 * k69
-        - k69 * k241 * k271 - k233 * k69 * k308 - g * k71 * k69 - k231 * k332 * k69)
-        + (-(k69 * k414 * k407) - k322 * k253 * k69);
-    rhs[18] = (-(k73 * k241 * k276) - k73 * k388 * k399 - k73 * k233 * k307
-        - k73 * k288 * k246 - k73 * k420 * k415 - k259 * k73 * k427 - k73 * k406 * k401
-        - k231 * k73 * k330 - g * k73 * k75 - k73 * k384 * k364 - k73 * k244 * k425
-        - k73 * k320 * k253 - k346 * k73 * k354 - k73 * k414 * k408 - k73 * k375 * k385
-        - k73 * k422 * k426) + (-(k73 * k368 * k362) - k73 * k417 * k410);
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k14;
+    t_matrix[0][4] = _k19;
+    t_matrix[0][5] = _k24;
+    t_matrix[0][6] = _k28;
+    t_matrix[0][7] = _k32;
+    t_matrix[0][8] = _k36;
+    t_matrix[0][9] = _k40;
+    t_matrix[0][10] = _k44;
+    t_matrix[0][11] = _k48;
+    t_matrix[0][12] = _k52;
+    t_matrix[0][13] = _k56;
+    t_matrix[0][14] = _k60;
+    t_matrix[0][15] = _k64;
+    t_matrix[0][16] = _k68;
+    t_matrix[0][17] = _k72;
+    t_matrix[0][18] = _k76;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k1;
+    t_matrix[1][2] = _k77;
+    t_matrix[1][3] = _k78;
+    t_matrix[1][4] = _k79;
+    t_matrix[1][5] = _k80;
+    t_matrix[1][6] = _k81;
+    t_matrix[1][7] = _k82;
+    t_matrix[1][8] = _k83;
+    t_matrix[1][9] = _k84;
+    t_matrix[1][10] = _k85;
+    t_matrix[1][11] = _k86;
+    t_matrix[1][12] = _k87;
+    t_matrix[1][13] = _k88;
+    t_matrix[1][14] = _k89;
+    t_matrix[1][15] = _k90;
+    t_matrix[1][16] = _k91;
+    t_matrix[1][17] = _k92;
+    t_matrix[1][18] = _k93;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k77;
+    t_matrix[2][2] = l2 * _k8;
+    t_matrix[2][3] = _k94;
+    t_matrix[2][4] = _k95;
+    t_matrix[2][5] = _k96;
+    t_matrix[2][6] = _k97;
+    t_matrix[2][7] = _k98;
+    t_matrix[2][8] = _k99;
+    t_matrix[2][9] = _k100;
+    t_matrix[2][10] = _k101;
+    t_matrix[2][11] = _k102;
+    t_matrix[2][12] = _k103;
+    t_matrix[2][13] = _k104;
+    t_matrix[2][14] = _k105;
+    t_matrix[2][15] = _k106;
+    t_matrix[2][16] = _k107;
+    t_matrix[2][17] = _k108;
+    t_matrix[2][18] = _k109;
+    t_matrix[3][0] = _k14;
+    t_matrix[3][1] = _k78;
+    t_matrix[3][2] = _k94;
+    t_matrix[3][3] = l3 * _k11;
+    t_matrix[3][4] = _k110;
+    t_matrix[3][5] = _k111;
+    t_matrix[3][6] = _k112;
+    t_matrix[3][7] = _k113;
+    t_matrix[3][8] = _k114;
+    t_matrix[3][9] = _k115;
+    t_matrix[3][10] = _k116;
+    t_matrix[3][11] = _k117;
+    t_matrix[3][12] = _k118;
+    t_matrix[3][13] = _k119;
+    t_matrix[3][14] = _k120;
+    t_matrix[3][15] = _k121;
+    t_matrix[3][16] = _k122;
+    t_matrix[3][17] = _k123;
+    t_matrix[3][18] = _k124;
+    t_matrix[4][0] = _k19;
+    t_matrix[4][1] = _k79;
+    t_matrix[4][2] = _k95;
+    t_matrix[4][3] = _k110;
+    t_matrix[4][4] = l4 * _k18;
+    t_matrix[4][5] = _k125;
+    t_matrix[4][6] = _k126;
+    t_matrix[4][7] = _k127;
+    t_matrix[4][8] = _k128;
+    t_matrix[4][9] = _k129;
+    t_matrix[4][10] = _k130;
+    t_matrix[4][11] = _k131;
+    t_matrix[4][12] = _k132;
+    t_matrix[4][13] = _k133;
+    t_matrix[4][14] = _k134;
+    t_matrix[4][15] = _k135;
+    t_matrix[4][16] = _k136;
+    t_matrix[4][17] = _k137;
+    t_matrix[4][18] = _k138;
+    t_matrix[5][0] = _k24;
+    t_matrix[5][1] = _k80;
+    t_matrix[5][2] = _k96;
+    t_matrix[5][3] = _k111;
+    t_matrix[5][4] = _k125;
+    t_matrix[5][5] = l5 * _k21;
+    t_matrix[5][6] = _k139;
+    t_matrix[5][7] = _k140;
+    t_matrix[5][8] = _k141;
+    t_matrix[5][9] = _k142;
+    t_matrix[5][10] = _k143;
+    t_matrix[5][11] = _k144;
+    t_matrix[5][12] = _k145;
+    t_matrix[5][13] = _k146;
+    t_matrix[5][14] = _k147;
+    t_matrix[5][15] = _k148;
+    t_matrix[5][16] = _k149;
+    t_matrix[5][17] = _k150;
+    t_matrix[5][18] = _k151;
+    t_matrix[6][0] = _k28;
+    t_matrix[6][1] = _k81;
+    t_matrix[6][2] = _k97;
+    t_matrix[6][3] = _k112;
+    t_matrix[6][4] = _k126;
+    t_matrix[6][5] = _k139;
+    t_matrix[6][6] = l6 * _k27;
+    t_matrix[6][7] = _k152;
+    t_matrix[6][8] = _k153;
+    t_matrix[6][9] = _k154;
+    t_matrix[6][10] = _k155;
+    t_matrix[6][11] = _k156;
+    t_matrix[6][12] = _k157;
+    t_matrix[6][13] = _k158;
+    t_matrix[6][14] = _k159;
+    t_matrix[6][15] = _k160;
+    t_matrix[6][16] = _k161;
+    t_matrix[6][17] = _k162;
+    t_matrix[6][18] = _k163;
+    t_matrix[7][0] = _k32;
+    t_matrix[7][1] = _k82;
+    t_matrix[7][2] = _k98;
+    t_matrix[7][3] = _k113;
+    t_matrix[7][4] = _k127;
+    t_matrix[7][5] = _k140;
+    t_matrix[7][6] = _k152;
+    t_matrix[7][7] = l7 * _k31;
+    t_matrix[7][8] = _k164;
+    t_matrix[7][9] = _k165;
+    t_matrix[7][10] = _k166;
+    t_matrix[7][11] = _k167;
+    t_matrix[7][12] = _k168;
+    t_matrix[7][13] = _k169;
+    t_matrix[7][14] = _k170;
+    t_matrix[7][15] = _k171;
+    t_matrix[7][16] = _k172;
+    t_matrix[7][17] = _k173;
+    t_matrix[7][18] = _k174;
+    t_matrix[8][0] = _k36;
+    t_matrix[8][1] = _k83;
+    t_matrix[8][2] = _k99;
+    t_matrix[8][3] = _k114;
+    t_matrix[8][4] = _k128;
+    t_matrix[8][5] = _k141;
+    t_matrix[8][6] = _k153;
+    t_matrix[8][7] = _k164;
+    t_matrix[8][8] = l8 * _k33;
+    t_matrix[8][9] = _k175;
+    t_matrix[8][10] = _k176;
+    t_matrix[8][11] = _k177;
+    t_matrix[8][12] = _k178;
+    t_matrix[8][13] = _k179;
+    t_matrix[8][14] = _k180;
+    t_matrix[8][15] = _k181;
+    t_matrix[8][16] = _k182;
+    t_matrix[8][17] = _k183;
+    t_matrix[8][18] = _k184;
+    t_matrix[9][0] = _k40;
+    t_matrix[9][1] = _k84;
+    t_matrix[9][2] = _k100;
+    t_matrix[9][3] = _k115;
+    t_matrix[9][4] = _k129;
+    t_matrix[9][5] = _k142;
+    t_matrix[9][6] = _k154;
+    t_matrix[9][7] = _k165;
+    t_matrix[9][8] = _k175;
+    t_matrix[9][9] = l9 * _k37;
+    t_matrix[9][10] = _k185;
+    t_matrix[9][11] = _k186;
+    t_matrix[9][12] = _k187;
+    t_matrix[9][13] = _k188;
+    t_matrix[9][14] = _k189;
+    t_matrix[9][15] = _k190;
+    t_matrix[9][16] = _k191;
+    t_matrix[9][17] = _k192;
+    t_matrix[9][18] = _k193;
+    t_matrix[10][0] = _k44;
+    t_matrix[10][1] = _k85;
+    t_matrix[10][2] = _k101;
+    t_matrix[10][3] = _k116;
+    t_matrix[10][4] = _k130;
+    t_matrix[10][5] = _k143;
+    t_matrix[10][6] = _k155;
+    t_matrix[10][7] = _k166;
+    t_matrix[10][8] = _k176;
+    t_matrix[10][9] = _k185;
+    t_matrix[10][10] = l10 * _k43;
+    t_matrix[10][11] = _k194;
+    t_matrix[10][12] = _k195;
+    t_matrix[10][13] = _k196;
+    t_matrix[10][14] = _k197;
+    t_matrix[10][15] = _k198;
+    t_matrix[10][16] = _k199;
+    t_matrix[10][17] = _k200;
+    t_matrix[10][18] = _k201;
+    t_matrix[11][0] = _k48;
+    t_matrix[11][1] = _k86;
+    t_matrix[11][2] = _k102;
+    t_matrix[11][3] = _k117;
+    t_matrix[11][4] = _k131;
+    t_matrix[11][5] = _k144;
+    t_matrix[11][6] = _k156;
+    t_matrix[11][7] = _k167;
+    t_matrix[11][8] = _k177;
+    t_matrix[11][9] = _k186;
+    t_matrix[11][10] = _k194;
+    t_matrix[11][11] = l11 * _k45;
+    t_matrix[11][12] = _k202;
+    t_matrix[11][13] = _k203;
+    t_matrix[11][14] = _k204;
+    t_matrix[11][15] = _k205;
+    t_matrix[11][16] = _k206;
+    t_matrix[11][17] = _k207;
+    t_matrix[11][18] = _k208;
+    t_matrix[12][0] = _k52;
+    t_matrix[12][1] = _k87;
+    t_matrix[12][2] = _k103;
+    t_matrix[12][3] = _k118;
+    t_matrix[12][4] = _k132;
+    t_matrix[12][5] = _k145;
+    t_matrix[12][6] = _k157;
+    t_matrix[12][7] = _k168;
+    t_matrix[12][8] = _k178;
+    t_matrix[12][9] = _k187;
+    t_matrix[12][10] = _k195;
+    t_matrix[12][11] = _k202;
+    t_matrix[12][12] = l12 * _k49;
+    t_matrix[12][13] = _k209;
+    t_matrix[12][14] = _k210;
+    t_matrix[12][15] = _k211;
+    t_matrix[12][16] = _k212;
+    t_matrix[12][17] = _k213;
+    t_matrix[12][18] = _k214;
+    t_matrix[13][0] = _k56;
+    t_matrix[13][1] = _k88;
+    t_matrix[13][2] = _k104;
+    t_matrix[13][3] = _k119;
+    t_matrix[13][4] = _k133;
+    t_matrix[13][5] = _k146;
+    t_matrix[13][6] = _k158;
+    t_matrix[13][7] = _k169;
+    t_matrix[13][8] = _k179;
+    t_matrix[13][9] = _k188;
+    t_matrix[13][10] = _k196;
+    t_matrix[13][11] = _k203;
+    t_matrix[13][12] = _k209;
+    t_matrix[13][13] = l13 * _k53;
+    t_matrix[13][14] = _k215;
+    t_matrix[13][15] = _k216;
+    t_matrix[13][16] = _k217;
+    t_matrix[13][17] = _k218;
+    t_matrix[13][18] = _k219;
+    t_matrix[14][0] = _k60;
+    t_matrix[14][1] = _k89;
+    t_matrix[14][2] = _k105;
+    t_matrix[14][3] = _k120;
+    t_matrix[14][4] = _k134;
+    t_matrix[14][5] = _k147;
+    t_matrix[14][6] = _k159;
+    t_matrix[14][7] = _k170;
+    t_matrix[14][8] = _k180;
+    t_matrix[14][9] = _k189;
+    t_matrix[14][10] = _k197;
+    t_matrix[14][11] = _k204;
+    t_matrix[14][12] = _k210;
+    t_matrix[14][13] = _k215;
+    t_matrix[14][14] = l14 * _k59;
+    t_matrix[14][15] = _k220;
+    t_matrix[14][16] = _k221;
+    t_matrix[14][17] = _k222;
+    t_matrix[14][18] = _k223;
+    t_matrix[15][0] = _k64;
+    t_matrix[15][1] = _k90;
+    t_matrix[15][2] = _k106;
+    t_matrix[15][3] = _k121;
+    t_matrix[15][4] = _k135;
+    t_matrix[15][5] = _k148;
+    t_matrix[15][6] = _k160;
+    t_matrix[15][7] = _k171;
+    t_matrix[15][8] = _k181;
+    t_matrix[15][9] = _k190;
+    t_matrix[15][10] = _k198;
+    t_matrix[15][11] = _k205;
+    t_matrix[15][12] = _k211;
+    t_matrix[15][13] = _k216;
+    t_matrix[15][14] = _k220;
+    t_matrix[15][15] = l15 * _k63;
+    t_matrix[15][16] = _k224;
+    t_matrix[15][17] = _k225;
+    t_matrix[15][18] = _k226;
+    t_matrix[16][0] = _k68;
+    t_matrix[16][1] = _k91;
+    t_matrix[16][2] = _k107;
+    t_matrix[16][3] = _k122;
+    t_matrix[16][4] = _k136;
+    t_matrix[16][5] = _k149;
+    t_matrix[16][6] = _k161;
+    t_matrix[16][7] = _k172;
+    t_matrix[16][8] = _k182;
+    t_matrix[16][9] = _k191;
+    t_matrix[16][10] = _k199;
+    t_matrix[16][11] = _k206;
+    t_matrix[16][12] = _k212;
+    t_matrix[16][13] = _k217;
+    t_matrix[16][14] = _k221;
+    t_matrix[16][15] = _k224;
+    t_matrix[16][16] = l16 * _k65;
+    t_matrix[16][17] = _k228;
+    t_matrix[16][18] = _k229;
+    t_matrix[17][0] = _k72;
+    t_matrix[17][1] = _k92;
+    t_matrix[17][2] = _k108;
+    t_matrix[17][3] = _k123;
+    t_matrix[17][4] = _k137;
+    t_matrix[17][5] = _k150;
+    t_matrix[17][6] = _k162;
+    t_matrix[17][7] = _k173;
+    t_matrix[17][8] = _k183;
+    t_matrix[17][9] = _k192;
+    t_matrix[17][10] = _k200;
+    t_matrix[17][11] = _k207;
+    t_matrix[17][12] = _k213;
+    t_matrix[17][13] = _k218;
+    t_matrix[17][14] = _k222;
+    t_matrix[17][15] = _k225;
+    t_matrix[17][16] = _k228;
+    t_matrix[17][17] = l17 * _k69;
+    t_matrix[17][18] = _k230;
+    t_matrix[18][0] = _k76;
+    t_matrix[18][1] = _k93;
+    t_matrix[18][2] = _k109;
+    t_matrix[18][3] = _k124;
+    t_matrix[18][4] = _k138;
+    t_matrix[18][5] = _k151;
+    t_matrix[18][6] = _k163;
+    t_matrix[18][7] = _k174;
+    t_matrix[18][8] = _k184;
+    t_matrix[18][9] = _k193;
+    t_matrix[18][10] = _k201;
+    t_matrix[18][11] = _k208;
+    t_matrix[18][12] = _k214;
+    t_matrix[18][13] = _k219;
+    t_matrix[18][14] = _k223;
+    t_matrix[18][15] = _k226;
+    t_matrix[18][16] = _k229;
+    t_matrix[18][17] = _k230;
+    t_matrix[18][18] = l18 * _k73;
+    rhs[0] = (F + _k232 * _k23 + _k13 * _k234 + _k51 * _k236 + _k238 * _k58
+        + _k55 * _k240 + _k0 * _k241 * _k3 + _k243 * _k42 + _k245 * _k67 + _k6 * _k247
+        + _k39 * _k249 + _k35 * _k251 + _k75 * _k252 + _k254 * _k16 + _k26 * _k256
+        + _k258 * _k47) + (_k71 * _k260 + _k30 * _k262 + _k264 * _k62);
+    rhs[1] = (l1 * _k236 * _k265 + l1 * _k266 * _k243 + l1 * _k247 * _k267
+        + l1 * _k245 * _k268 + l1 * _k269 * _k254 + l1 * _k270 * _k238
+        + l1 * _k271 * _k260 + l1 * _k272 * _k251 + l1 * _k273 * _k264
+        + l1 * _k274 * _k249 + l1 * _k275 * _k258 - g * _k1 * _k3 + l1 * _k276 * _k252
+        + l1 * _k277 * _k256 + l1 * _k278 * _k262 + l1 * _k232 * _k279)
+        + (l1 * _k280 * _k240 + l1 * _k281 * _k234);
+    rhs[2] = (l2 * _k238 * _k282 - _k241 * _k8 * _k267 + l2 * _k254 * _k283
+        + l2 * _k284 * _k236 + l2 * _k262 * _k285 + l2 * _k245 * _k286
+        + l2 * _k287 * _k264 + l2 * _k288 * _k252 + l2 * _k232 * _k289
+        + l2 * _k290 * _k260 + l2 * _k291 * _k243 + l2 * _k240 * _k292 - g * _k6 * _k8
+        + l2 * _k293 * _k251 + l2 * _k294 * _k234 + l2 * _k258 * _k295)
+        + (l2 * _k296 * _k256 + l2 * _k249 * _k297);
+    rhs[3] = (l3 * _k232 * _k298 + l3 * _k249 * _k299 + l3 * _k254 * _k300
+        - g * _k13 * _k11 + l3 * _k264 * _k301 + l3 * _k245 * _k302 + l3 * _k303 * _k256
+        + l3 * _k304 * _k236 - _k11 * _k241 * _k281 + l3 * _k305 * _k251
+        + l3 * _k306 * _k262 + l3 * _k307 * _k252 + l3 * _k308 * _k260
+        - _k11 * _k246 * _k294 + l3 * _k309 * _k258 + l3 * _k310 * _k240)
+        + (l3 * _k238 * _k311 + l3 * _k312 * _k243);
+    rhs[4] = (l4 * _k313 * _k240 - g * _k16 * _k18 + l4 * _k249 * _k314
+        + l4 * _k243 * _k315 + l4 * _k316 * _k256 + l4 * _k317 * _k264
+        + l4 * _k232 * _k318 - _k283 * _k18 * _k246 + l4 * _k319 * _k262
+        + l4 * _k320 * _k252 + l4 * _k251 * _k321 - _k269 * _k241 * _k18
+        + l4 * _k322 * _k260 - _k233 * _k300 * _k18 + l4 * _k245 * _k323
+        + l4 * _k324 * _k258) + (l4 * _k325 * _k238 + l4 * _k326 * _k236);
+    rhs[5] = (-(_k21 * _k279 * _k241) + l5 * _k238 * _k327 + l5 * _k328 * _k243
+        + l5 * _k329 * _k236 + l5 * _k330 * _k252 + l5 * _k331 * _k258
+        + l5 * _k332 * _k260 + l5 * _k333 * _k262 + l5 * _k249 * _k334
+        + l5 * _k245 * _k335 + l5 * _k336 * _k240 - _k21 * _k233 * _k298
+        - _k21 * _k253 * _k318 + l5 * _k337 * _k251 + l5 * _k338 * _k264
+        + l5 * _k339 * _k256) + (-(_k21 * _k246 * _k289) - g * _k21 * _k23);
+    rhs[6] = (l6 * _k264 * _k340 + l6 * _k249 * _k341 + l6 * _k342 * _k236
+        + l6 * _k343 * _k243 + l6 * _k344 * _k260 + l6 * _k238 * _k345
+        - _k296 * _k27 * _k246 + l6 * _k346 * _k252 - _k277 * _k27 * _k241
+        - _k253 * _k27 * _k316 + l6 * _k245 * _k347 - _k303 * _k233 * _k27
+        - _k231 * _k27 * _k339 + l6 * _k251 * _k348 - g * _k27 * _k26
+        + l6 * _k349 * _k240) + (l6 * _k350 * _k258 + l6 * _k351 * _k262);
+    rhs[7] = (l7 * _k240 * _k352 + l7 * _k353 * _k251 - _k351 * _k354 * _k31
+        - _k231 * _k333 * _k31 + l7 * _k355 * _k236 + l7 * _k245 * _k356
+        - _k306 * _k233 * _k31 + l7 * _k249 * _k357 + l7 * _k358 * _k243
+        + l7 * _k238 * _k359 + l7 * _k360 * _k258 - _k31 * _k285 * _k246
+        - _k253 * _k319 * _k31 + l7 * _k361 * _k264 - _k278 * _k31 * _k241
+        - g * _k30 * _k31) + (l7 * _k362 * _k252 + l7 * _k363 * _k260);
+    rhs[8] = (-(_k33 * _k233 * _k305) - _k33 * _k253 * _k321 + l8 * _k364 * _k252
+        + l8 * _k238 * _k365 + l8 * _k366 * _k260 - g * _k35 * _k33 + l8 * _k249 * _k367
+        - _k353 * _k33 * _k368 - _k33 * _k354 * _k348 + l8 * _k369 * _k236
+        - _k33 * _k272 * _k241 - _k231 * _k33 * _k337 - _k293 * _k33 * _k246
+        + l8 * _k370 * _k258 + l8 * _k245 * _k371 + l8 * _k264 * _k372)
+        + (l8 * _k240 * _k373 + l8 * _k374 * _k243);
+    rhs[9] = (l9 * _k375 * _k252 - _k233 * _k37 * _k299 - g * _k39 * _k37
+        - _k253 * _k37 * _k314 - _k37 * _k368 * _k357 + l9 * _k376 * _k260
+        + l9 * _k377 * _k243 + l9 * _k378 * _k240 + l9 * _k238 * _k379
+        - _k274 * _k37 * _k241 + l9 * _k380 * _k258 + l9 * _k245 * _k381
+        - _k37 * _k246 * _k297 + l9 * _k264 * _k382 + l9 * _k236 * _k383
+        - _k37 * _k354 * _k341) + (-(_k231 * _k334 * _k37) - _k384 * _k37 * _k367);
+    rhs[10] = (-(_k266 * _k241 * _k43) - _k377 * _k385 * _k43 + l10 * _k236 * _k386
+        - _k253 * _k315 * _k43 + l10 * _k387 * _k258 + l10 * _k388 * _k252
+        - g * _k43 * _k42 + l10 * _k245 * _k389 + l10 * _k240 * _k390
+        - _k384 * _k374 * _k43 - _k312 * _k233 * _k43 + l10 * _k264 * _k391
+        - _k343 * _k354 * _k43 - _k368 * _k358 * _k43 + l10 * _k238 * _k392
+        + l10 * _k393 * _k260) + (-(_k291 * _k43 * _k246) - _k231 * _k328 * _k43);
+    rhs[11] = (l11 * _k394 * _k236 + l11 * _k240 * _k395 - _k45 * _k384 * _k370
+        - _k45 * _k380 * _k385 - _k45 * _k233 * _k309 - _k45 * _k275 * _k241
+        + l11 * _k396 * _k238 - _k45 * _k350 * _k354 + l11 * _k264 * _k397
+        - _k45 * _k295 * _k246 - _k45 * _k360 * _k368 + l11 * _k245 * _k398
+        - _k45 * _k387 * _k399 - g * _k45 * _k47 - _k45 * _k231 * _k331
+        + l11 * _k400 * _k260) + (l11 * _k401 * _k252 - _k45 * _k324 * _k253);
+    rhs[12] = (l12 * _k238 * _k402 - _k49 * _k385 * _k383 + l12 * _k403 * _k264
+        - _k49 * _k368 * _k355 + l12 * _k245 * _k404 - _k49 * _k386 * _k399
+        - _k49 * _k354 * _k342 + l12 * _k405 * _k240 - g * _k49 * _k51
+        - _k233 * _k49 * _k304 - _k231 * _k49 * _k329 - _k49 * _k241 * _k265
+        - _k49 * _k394 * _k406 - _k326 * _k253 * _k49 - _k49 * _k284 * _k246
+        + l12 * _k407 * _k260) + (-(_k384 * _k49 * _k369) + l12 * _k408 * _k252);
+    rhs[13] = (-(_k53 * _k368 * _k352) - g * _k53 * _k55 - _k53 * _k280 * _k241
+        + l13 * _k264 * _k409 - _k53 * _k395 * _k406 - _k53 * _k292 * _k246
+        + l13 * _k410 * _k252 - _k53 * _k253 * _k313 + l13 * _k238 * _k411
+        - _k53 * _k384 * _k373 + l13 * _k245 * _k412 + l13 * _k413 * _k260
+        - _k53 * _k378 * _k385 - _k53 * _k405 * _k414 - _k53 * _k390 * _k399
+        - _k53 * _k349 * _k354) + (-(_k53 * _k310 * _k233) - _k53 * _k336 * _k231);
+    rhs[14] = (-(_k325 * _k253 * _k59) + l14 * _k415 * _k252 - _k368 * _k359 * _k59
+        + l14 * _k264 * _k416 - _k270 * _k241 * _k59 - _k384 * _k365 * _k59
+        - _k379 * _k385 * _k59 - _k396 * _k406 * _k59 - _k411 * _k417 * _k59
+        - g * _k58 * _k59 + l14 * _k245 * _k418 - _k345 * _k354 * _k59
+        - _k233 * _k311 * _k59 - _k392 * _k59 * _k399 + l14 * _k419 * _k260
+        - _k231 * _k327 * _k59) + (-(_k282 * _k246 * _k59) - _k414 * _k402 * _k59);
+    rhs[15] = (-(_k397 * _k63 * _k406) - _k420 * _k63 * _k416 - _k63 * _k385 * _k382
+        - _k403 * _k414 * _k63 - _k391 * _k63 * _k399 - _k231 * _k338 * _k63
+        - _k317 * _k253 * _k63 - _k233 * _k301 * _k63 - _k417 * _k63 * _k409
+        - _k287 * _k63 * _k246 - _k273 * _k63 * _k241 + l15 * _k421 * _k260
+        - _k384 * _k372 * _k63 + l15 * _k422 * _k252 - _k361 * _k368 * _k63
+        + l15 * _k245 * _k423) + (-(g * _k63 * _k62) - _k354 * _k63 * _k340);
+    rhs[16] = (-(_k65 * _k417 * _k412) - _k233 * _k65 * _k302 - _k65 * _k385 * _k381
+        - _k65 * _k354 * _k347 - _k268 * _k65 * _k241 + l16 * _k424 * _k260
+        - _k389 * _k65 * _k399 - _k231 * _k65 * _k335 - _k65 * _k368 * _k356
+        - g * _k65 * _k67 + _k425 * _k252 - _k253 * _k65 * _k323 - _k65 * _k423 * _k426
+        - _k384 * _k65 * _k371 - _k65 * _k414 * _k404 - _k398 * _k65 * _k406)
+        + (-(_k65 * _k418 * _k420) - _k65 * _k286 * _k246);
+    rhs[17] = (-(_k384 * _k366 * _k69) + _k427 * _k252 - _k354 * _k344 * _k69
+        - _k421 * _k69 * _k426 - _k69 * _k385 * _k376 - _k424 * _k244 * _k227
+        - _k290 * _k69 * _k246 - _k69 * _k406 * _k400 - _k393 * _k69 * _k399
+        - _k363 * _k368 * _k69 - _k413 * _k417 * _k69 - _k419 * _k420 * _k69
+        - _k69 * _k241 * _k271 - _k233 * _k69 * _k308 - g * _k71 * _k69
+        - _k231 * _k332 * _k69) + (-(_k69 * _k414 * _k407) - _k322 * _k253 * _k69);
+    rhs[18] = (-(_k73 * _k241 * _k276) - _k73 * _k388 * _k399 - _k73 * _k233 * _k307
+        - _k73 * _k288 * _k246 - _k73 * _k420 * _k415 - _k259 * _k73 * _k427
+        - _k73 * _k406 * _k401 - _k231 * _k73 * _k330 - g * _k73 * _k75
+        - _k73 * _k384 * _k364 - _k73 * _k244 * _k425 - _k73 * _k320 * _k253
+        - _k346 * _k73 * _k354 - _k73 * _k414 * _k408 - _k73 * _k375 * _k385
+        - _k73 * _k422 * _k426) + (-(_k73 * _k368 * _k362) - _k73 * _k417 * _k410);
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1189,6 +1234,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -1197,16 +1243,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -1265,137 +1313,33 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 38] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 5852;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -1442,26 +1386,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -1531,68 +1475,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 2603 adds, 3988 muls, 20 divs, 19 sincos (6630 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_19";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 20;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 20;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 20;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 40;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -57,6 +62,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -81,6 +87,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -125,10 +132,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -165,7 +189,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -174,6 +199,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -194,27 +220,27 @@ pub fn q_dot(
     let u17 = u[17];
     let u18 = u[18];
     let u19 = u[19];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    out[11] = u11;
-    out[12] = u12;
-    out[13] = u13;
-    out[14] = u14;
-    out[15] = u15;
-    out[16] = u16;
-    out[17] = u17;
-    out[18] = u18;
-    out[19] = u19;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    _out[11] = u11;
+    _out[12] = u12;
+    _out[13] = u13;
+    _out[14] = u14;
+    _out[15] = u15;
+    _out[16] = u16;
+    _out[17] = u17;
+    _out[18] = u18;
+    _out[19] = u19;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -225,7 +251,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -314,975 +341,1002 @@ pub fn linear_system(
     let l19 = p[38];
     let g = p[39];
     let F = w[0];
-    let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let _k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17 + m18 + m19);
-    let k1 = l1 * k0;
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = -(k1 * k2);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let _k1 = l1 * _k0;
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = -(_k1 * _k2);
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17) + (m18 + m19);
-    let k8 = l2 * k7;
-    let k9 = -(k5 * k8);
-    let k10 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
-        + m17 + m18) + (m19);
-    let k11 = l3 * k10;
-    let (k12, k13) = ::libm::sincos(q3);
-    let k14 = -(k11 * k12);
-    let k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+    let _k8 = l2 * _k7;
+    let _k9 = -(_k5 * _k8);
+    let _k10 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+        + m16 + m17 + m18) + (m19);
+    let _k11 = l3 * _k10;
+    let (_k12, _k13) = ::libm::sincos(q3);
+    let _k14 = -(_k11 * _k12);
+    let _k15 = m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+        + m17 + m18 + m19;
+    let _k16 = l4 * _k15;
+    let (_k17, _k18) = ::libm::sincos(q4);
+    let _k19 = -(_k16 * _k17);
+    let _k20 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18 + m19;
-    let k16 = l4 * k15;
-    let (k17, k18) = ::libm::sincos(q4);
-    let k19 = -(k16 * k17);
-    let k20 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
-        + m18 + m19;
-    let k21 = l5 * k20;
-    let (k22, k23) = ::libm::sincos(q5);
-    let k24 = -(k21 * k22);
-    let (k25, k26) = ::libm::sincos(q6);
-    let k27 = l6
+    let _k21 = l5 * _k20;
+    let (_k22, _k23) = ::libm::sincos(q5);
+    let _k24 = -(_k21 * _k22);
+    let (_k25, _k26) = ::libm::sincos(q6);
+    let _k27 = l6
         * (m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
             + m19);
-    let k28 = -(k25 * k27);
-    let (k29, k30) = ::libm::sincos(q7);
-    let k31 = l7
+    let _k28 = -(_k25 * _k27);
+    let (_k29, _k30) = ::libm::sincos(q7);
+    let _k31 = l7
         * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let k32 = -(k29 * k31);
-    let k33 = l8 * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let (k34, k35) = ::libm::sincos(q8);
-    let k36 = -(k33 * k34);
-    let (k37, k38) = ::libm::sincos(q9);
-    let k39 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let k40 = -(k37 * k39);
-    let (k41, k42) = ::libm::sincos(q10);
-    let k43 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let k44 = -(k41 * k43);
-    let (k45, k46) = ::libm::sincos(q11);
-    let k47 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let k48 = -(k45 * k47);
-    let k49 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let (k50, k51) = ::libm::sincos(q12);
-    let k52 = -(k49 * k50);
-    let (k53, k54) = ::libm::sincos(q13);
-    let k55 = l13 * (m13 + m14 + m15 + m16 + m17 + m18 + m19);
-    let k56 = -(k53 * k55);
-    let k57 = l14 * (m14 + m15 + m16 + m17 + m18 + m19);
-    let (k58, k59) = ::libm::sincos(q14);
-    let k60 = -(k57 * k58);
-    let (k61, k62) = ::libm::sincos(q15);
-    let k63 = l15 * (m15 + m16 + m17 + m18 + m19);
-    let k64 = -(k61 * k63);
-    let k65 = l16 * (m16 + m17 + m18 + m19);
-    let (k66, k67) = ::libm::sincos(q16);
-    let k68 = -(k65 * k66);
-    let k69 = l17 * (m17 + m18 + m19);
-    let (k70, k71) = ::libm::sincos(q17);
-    let k72 = -(k69 * k70);
-    let k73 = l18 * (m18 + m19);
-    let (k74, k75) = ::libm::sincos(q18);
-    let k76 = -(k73 * k74);
-    let (k77, k78) = ::libm::sincos(q19);
-    let k79 = m19 * l19;
-    let k80 = -(k77 * k79);
-    let k81 = l1 * (k6 * k3 + k5 * k2) * k8;
-    let k82 = l1 * k11 * (k12 * k2 + k13 * k3);
-    let k83 = l1 * k16 * (k18 * k3 + k2 * k17);
-    let k84 = l1 * k21 * (k23 * k3 + k2 * k22);
-    let k85 = l1 * (k25 * k2 + k26 * k3) * k27;
-    let k86 = l1 * (k29 * k2 + k30 * k3) * k31;
-    let k87 = l1 * k33 * (k2 * k34 + k35 * k3);
-    let k88 = l1 * (k2 * k37 + k38 * k3) * k39;
-    let k89 = l1 * (k3 * k42 + k41 * k2) * k43;
-    let k90 = l1 * (k45 * k2 + k46 * k3) * k47;
-    let k91 = l1 * k49 * (k51 * k3 + k50 * k2);
-    let k92 = l1 * k55 * (k54 * k3 + k53 * k2);
-    let k93 = l1 * k57 * (k59 * k3 + k2 * k58);
-    let k94 = l1 * (k61 * k2 + k62 * k3) * k63;
-    let k95 = l1 * k65 * (k66 * k2 + k67 * k3);
-    let k96 = l1 * (k2 * k70 + k71 * k3) * k69;
-    let k97 = l1 * k73 * (k2 * k74 + k75 * k3);
-    let k98 = l1 * (k77 * k2 + k78 * k3) * k79;
-    let k99 = l2 * (k13 * k6 + k5 * k12) * k11;
-    let k100 = l2 * k16 * (k5 * k17 + k6 * k18);
-    let k101 = l2 * (k6 * k23 + k5 * k22) * k21;
-    let k102 = l2 * (k6 * k26 + k25 * k5) * k27;
-    let k103 = l2 * (k6 * k30 + k29 * k5) * k31;
-    let k104 = l2 * k33 * (k5 * k34 + k6 * k35);
-    let k105 = l2 * (k38 * k6 + k5 * k37) * k39;
-    let k106 = l2 * (k6 * k42 + k5 * k41) * k43;
-    let k107 = l2 * (k45 * k5 + k6 * k46) * k47;
-    let k108 = l2 * k49 * (k5 * k50 + k6 * k51);
-    let k109 = l2 * (k53 * k5 + k6 * k54) * k55;
-    let k110 = l2 * (k5 * k58 + k6 * k59) * k57;
-    let k111 = l2 * k63 * (k6 * k62 + k5 * k61);
-    let k112 = l2 * (k6 * k67 + k5 * k66) * k65;
-    let k113 = l2 * k69 * (k5 * k70 + k6 * k71);
-    let k114 = l2 * (k6 * k75 + k5 * k74) * k73;
-    let k115 = l2 * k79 * (k6 * k78 + k77 * k5);
-    let k116 = l3 * k16 * (k13 * k18 + k12 * k17);
-    let k117 = l3 * k21 * (k12 * k22 + k13 * k23);
-    let k118 = l3 * k27 * (k25 * k12 + k13 * k26);
-    let k119 = l3 * (k29 * k12 + k13 * k30) * k31;
-    let k120 = l3 * k33 * (k12 * k34 + k13 * k35);
-    let k121 = l3 * k39 * (k12 * k37 + k38 * k13);
-    let k122 = l3 * (k12 * k41 + k13 * k42) * k43;
-    let k123 = l3 * k47 * (k45 * k12 + k13 * k46);
-    let k124 = l3 * k49 * (k12 * k50 + k13 * k51);
-    let k125 = l3 * k55 * (k53 * k12 + k13 * k54);
-    let k126 = l3 * k57 * (k12 * k58 + k13 * k59);
-    let k127 = l3 * (k13 * k62 + k12 * k61) * k63;
-    let k128 = l3 * k65 * (k13 * k67 + k12 * k66);
-    let k129 = l3 * k69 * (k12 * k70 + k13 * k71);
-    let k130 = l3 * k73 * (k12 * k74 + k13 * k75);
-    let k131 = l3 * k79 * (k13 * k78 + k77 * k12);
-    let k132 = l4 * (k23 * k18 + k17 * k22) * k21;
-    let k133 = l4 * k27 * (k25 * k17 + k26 * k18);
-    let k134 = l4 * k31 * (k30 * k18 + k29 * k17);
-    let k135 = l4 * (k35 * k18 + k17 * k34) * k33;
-    let k136 = l4 * (k37 * k17 + k38 * k18) * k39;
-    let k137 = l4 * k43 * (k41 * k17 + k18 * k42);
-    let k138 = l4 * (k45 * k17 + k18 * k46) * k47;
-    let k139 = l4 * k49 * (k51 * k18 + k50 * k17);
-    let k140 = l4 * (k53 * k17 + k54 * k18) * k55;
-    let k141 = l4 * k57 * (k18 * k59 + k17 * k58);
-    let k142 = l4 * (k61 * k17 + k18 * k62) * k63;
-    let k143 = l4 * k65 * (k67 * k18 + k66 * k17);
-    let k144 = l4 * (k70 * k17 + k71 * k18) * k69;
-    let k145 = l4 * k73 * (k74 * k17 + k18 * k75);
-    let k146 = l4 * (k18 * k78 + k77 * k17) * k79;
-    let k147 = l5 * k27 * (k25 * k22 + k23 * k26);
-    let k148 = l5 * k31 * (k30 * k23 + k29 * k22);
-    let k149 = l5 * k33 * (k35 * k23 + k22 * k34);
-    let k150 = l5 * (k37 * k22 + k38 * k23) * k39;
-    let k151 = l5 * k43 * (k23 * k42 + k41 * k22);
-    let k152 = l5 * (k45 * k22 + k23 * k46) * k47;
-    let k153 = l5 * k49 * (k50 * k22 + k23 * k51);
-    let k154 = l5 * (k23 * k54 + k53 * k22) * k55;
-    let k155 = l5 * k57 * (k22 * k58 + k23 * k59);
-    let k156 = l5 * k63 * (k61 * k22 + k23 * k62);
-    let k157 = l5 * (k66 * k22 + k23 * k67) * k65;
-    let k158 = l5 * (k71 * k23 + k70 * k22) * k69;
-    let k159 = l5 * k73 * (k74 * k22 + k23 * k75);
-    let k160 = l5 * k79 * (k23 * k78 + k77 * k22);
-    let k161 = l6 * (k25 * k29 + k30 * k26) * k31;
-    let k162 = l6 * (k35 * k26 + k25 * k34) * k33;
-    let k163 = l6 * k39 * (k38 * k26 + k25 * k37);
-    let k164 = l6 * k43 * (k26 * k42 + k25 * k41);
-    let k165 = l6 * (k26 * k46 + k25 * k45) * k47;
-    let k166 = l6 * k49 * (k51 * k26 + k25 * k50);
-    let k167 = l6 * (k54 * k26 + k25 * k53) * k55;
-    let k168 = l6 * (k26 * k59 + k25 * k58) * k57;
-    let k169 = l6 * (k25 * k61 + k26 * k62) * k63;
-    let k170 = l6 * (k25 * k66 + k67 * k26) * k65;
-    let k171 = l6 * (k71 * k26 + k25 * k70) * k69;
-    let k172 = l6 * (k25 * k74 + k26 * k75) * k73;
-    let k173 = l6 * (k77 * k25 + k26 * k78) * k79;
-    let k174 = l7 * k33 * (k35 * k30 + k29 * k34);
-    let k175 = l7 * k39 * (k29 * k37 + k38 * k30);
-    let k176 = l7 * (k29 * k41 + k30 * k42) * k43;
-    let k177 = l7 * (k45 * k29 + k30 * k46) * k47;
-    let k178 = l7 * k49 * (k29 * k50 + k30 * k51);
-    let k179 = l7 * (k29 * k53 + k30 * k54) * k55;
-    let k180 = l7 * (k30 * k59 + k29 * k58) * k57;
-    let k181 = l7 * (k30 * k62 + k29 * k61) * k63;
-    let k182 = l7 * k65 * (k30 * k67 + k29 * k66);
-    let k183 = l7 * k69 * (k71 * k30 + k29 * k70);
-    let k184 = l7 * (k29 * k74 + k30 * k75) * k73;
-    let k185 = l7 * (k77 * k29 + k30 * k78) * k79;
-    let k186 = l8 * (k38 * k35 + k37 * k34) * k39;
-    let k187 = l8 * k43 * (k35 * k42 + k41 * k34);
-    let k188 = l8 * k47 * (k45 * k34 + k35 * k46);
-    let k189 = l8 * k49 * (k50 * k34 + k35 * k51);
-    let k190 = l8 * k55 * (k53 * k34 + k35 * k54);
-    let k191 = l8 * k57 * (k35 * k59 + k34 * k58);
-    let k192 = l8 * (k35 * k62 + k61 * k34) * k63;
-    let k193 = l8 * k65 * (k35 * k67 + k66 * k34);
-    let k194 = l8 * (k35 * k71 + k70 * k34) * k69;
-    let k195 = l8 * k73 * (k74 * k34 + k35 * k75);
-    let k196 = l8 * (k35 * k78 + k77 * k34) * k79;
-    let k197 = l9 * (k41 * k37 + k38 * k42) * k43;
-    let k198 = l9 * (k38 * k46 + k45 * k37) * k47;
-    let k199 = l9 * k49 * (k50 * k37 + k38 * k51);
-    let k200 = l9 * (k38 * k54 + k53 * k37) * k55;
-    let k201 = l9 * (k38 * k59 + k37 * k58) * k57;
-    let k202 = l9 * (k38 * k62 + k61 * k37) * k63;
-    let k203 = l9 * k65 * (k38 * k67 + k66 * k37);
-    let k204 = l9 * k69 * (k38 * k71 + k70 * k37);
-    let k205 = l9 * k73 * (k38 * k75 + k74 * k37);
-    let k206 = l9 * k79 * (k77 * k37 + k38 * k78);
-    let k207 = l10 * (k45 * k41 + k46 * k42) * k47;
-    let k208 = l10 * k49 * (k50 * k41 + k51 * k42);
-    let k209 = l10 * k55 * (k54 * k42 + k53 * k41);
-    let k210 = l10 * k57 * (k41 * k58 + k59 * k42);
-    let k211 = l10 * k63 * (k62 * k42 + k61 * k41);
-    let k212 = l10 * k65 * (k66 * k41 + k67 * k42);
-    let k213 = l10 * k69 * (k41 * k70 + k71 * k42);
-    let k214 = l10 * (k75 * k42 + k41 * k74) * k73;
-    let k215 = l10 * k79 * (k78 * k42 + k77 * k41);
-    let k216 = l11 * k49 * (k51 * k46 + k45 * k50);
-    let k217 = l11 * k55 * (k45 * k53 + k54 * k46);
-    let k218 = l11 * (k59 * k46 + k45 * k58) * k57;
-    let k219 = l11 * (k46 * k62 + k45 * k61) * k63;
-    let k220 = l11 * k65 * (k45 * k66 + k67 * k46);
-    let k221 = l11 * k69 * (k71 * k46 + k45 * k70);
-    let k222 = l11 * (k45 * k74 + k46 * k75) * k73;
-    let k223 = l11 * (k77 * k45 + k78 * k46) * k79;
-    let k224 = l12 * k55 * (k53 * k50 + k54 * k51);
-    let k225 = l12 * k57 * (k50 * k58 + k51 * k59);
-    let k226 = l12 * (k51 * k62 + k50 * k61) * k63;
-    let k227 = l12 * k65 * (k67 * k51 + k50 * k66);
-    let k228 = l12 * k69 * (k50 * k70 + k71 * k51);
-    let k229 = l12 * k73 * (k51 * k75 + k50 * k74);
-    let k230 = l12 * k79 * (k77 * k50 + k51 * k78);
-    let k231 = l13 * k57 * (k53 * k58 + k54 * k59);
-    let k232 = l13 * (k53 * k61 + k54 * k62) * k63;
-    let k233 = l13 * k65 * (k54 * k67 + k53 * k66);
-    let k234 = l13 * k69 * (k53 * k70 + k71 * k54);
-    let k235 = l13 * k73 * (k54 * k75 + k53 * k74);
-    let k236 = l13 * (k54 * k78 + k77 * k53) * k79;
-    let k237 = l14 * (k61 * k58 + k59 * k62) * k63;
-    let k238 = l14 * k65 * (k66 * k58 + k67 * k59);
-    let k239 = l14 * k69 * (k71 * k59 + k70 * k58);
-    let k240 = l14 * k73 * (k59 * k75 + k74 * k58);
-    let k241 = l14 * (k77 * k58 + k59 * k78) * k79;
-    let k242 = l15 * (k67 * k62 + k61 * k66) * k65;
-    let k243 = l15 * (k71 * k62 + k61 * k70) * k69;
-    let k244 = l15 * k73 * (k75 * k62 + k61 * k74);
-    let k245 = l15 * k79 * (k77 * k61 + k78 * k62);
-    let k246 = l16 * k69 * (k71 * k67 + k66 * k70);
-    let k247 = l16 * (k67 * k75 + k66 * k74) * k73;
-    let k248 = l16 * (k67 * k78 + k77 * k66) * k79;
-    let k249 = l17 * (k71 * k75 + k74 * k70) * k73;
-    let k250 = l17 * k79;
-    let k251 = k250 * (k71 * k78 + k77 * k70);
-    let k252 = l18 * (k78 * k75 + k77 * k74) * k79;
-    let k253 = u2 * l2 * u2;
-    let k254 = k7 * k253;
-    let k255 = u8 * u8;
-    let k256 = k33 * k255;
-    let k257 = u18 * u18;
-    let k258 = k73 * k257;
-    let k259 = u12 * u12;
-    let k260 = k49 * k259;
-    let k261 = u11 * u11;
-    let k262 = k261 * k47;
-    let k263 = u6 * u6;
-    let k264 = k27 * k263;
-    let k265 = l4 * u4 * u4;
-    let k266 = k265 * k15;
-    let k267 = u7 * u7;
-    let k268 = k267 * k31;
-    let k269 = u14 * u14;
-    let k270 = k57 * k269;
-    let k271 = u15 * u15;
-    let k272 = k63 * k271;
-    let k273 = l3 * u3 * u3;
-    let k274 = k273 * k10;
-    let k275 = k79 * u19 * u19;
-    let k276 = u17 * u17;
-    let k277 = k276 * k69;
-    let k278 = u10 * u10;
-    let k279 = k278 * k43;
-    let k280 = l5 * u5 * u5;
-    let k281 = k280 * k20;
-    let k282 = u9 * u9;
-    let k283 = k282 * k39;
-    let k284 = l1 * u1 * u1;
-    let k285 = u13 * u13;
-    let k286 = k285 * k55;
-    let k287 = u16 * u16;
-    let k288 = k65 * k287;
-    let k289 = k3 * k58 - k59 * k2;
-    let k290 = -(k78 * k2) + k77 * k3;
-    let k291 = k37 * k3 - k38 * k2;
-    let k292 = -(k13 * k2) + k12 * k3;
-    let k293 = -(k2 * k62) + k61 * k3;
-    let k294 = -(k67 * k2) + k66 * k3;
-    let k295 = k53 * k3 - k54 * k2;
-    let k296 = -(k2 * k75) + k74 * k3;
-    let k297 = k17 * k3 - k18 * k2;
-    let k298 = k41 * k3 - k2 * k42;
-    let k299 = k50 * k3 - k51 * k2;
-    let k300 = -(k26 * k2) + k25 * k3;
-    let k301 = -(k35 * k2) + k34 * k3;
-    let k302 = -(k30 * k2) + k29 * k3;
-    let k303 = -(k2 * k46) + k45 * k3;
-    let k304 = k5 * k3 - k6 * k2;
-    let k305 = k70 * k3 - k71 * k2;
-    let k306 = -(k23 * k2) + k22 * k3;
-    let k307 = -(k71 * k5) + k6 * k70;
-    let k308 = -(k5 * k26) + k6 * k25;
-    let k309 = k6 * k37 - k38 * k5;
-    let k310 = k6 * k77 - k5 * k78;
-    let k311 = -(k5 * k51) + k6 * k50;
-    let k312 = k6 * k74 - k5 * k75;
-    let k313 = -(k5 * k46) + k6 * k45;
-    let k314 = -(k35 * k5) + k6 * k34;
-    let k315 = k6 * k58 - k5 * k59;
-    let k316 = k6 * k29 - k30 * k5;
-    let k317 = -(k5 * k23) + k6 * k22;
-    let k318 = k6 * k17 - k5 * k18;
-    let k319 = k6 * k61 - k5 * k62;
-    let k320 = -(k13 * k5) + k6 * k12;
-    let k321 = -(k5 * k54) + k6 * k53;
-    let k322 = k6 * k66 - k5 * k67;
-    let k323 = -(k5 * k42) + k6 * k41;
-    let k324 = k13 * k17 - k12 * k18;
-    let k325 = k13 * k25 - k12 * k26;
-    let k326 = -(k12 * k62) + k13 * k61;
-    let k327 = k13 * k29 - k30 * k12;
-    let k328 = k13 * k70 - k71 * k12;
-    let k329 = -(k67 * k12) + k13 * k66;
-    let k330 = k13 * k45 - k12 * k46;
-    let k331 = k13 * k22 - k23 * k12;
-    let k332 = k13 * k77 - k12 * k78;
-    let k333 = -(k54 * k12) + k13 * k53;
-    let k334 = k13 * k34 - k35 * k12;
-    let k335 = k13 * k37 - k38 * k12;
-    let k336 = k13 * k58 - k12 * k59;
-    let k337 = -(k12 * k51) + k13 * k50;
-    let k338 = -(k12 * k42) + k13 * k41;
-    let k339 = k13 * k74 - k12 * k75;
-    let k340 = k25 * k18 - k26 * k17;
-    let k341 = k77 * k18 - k78 * k17;
-    let k342 = k66 * k18 - k67 * k17;
-    let k343 = k18 * k58 - k59 * k17;
-    let k344 = -(k17 * k42) + k18 * k41;
-    let k345 = -(k17 * k46) + k45 * k18;
-    let k346 = k53 * k18 - k54 * k17;
-    let k347 = k18 * k37 - k38 * k17;
-    let k348 = -(k71 * k17) + k18 * k70;
-    let k349 = -(k51 * k17) + k50 * k18;
-    let k350 = k61 * k18 - k17 * k62;
-    let k351 = -(k30 * k17) + k29 * k18;
-    let k352 = -(k17 * k75) + k18 * k74;
-    let k353 = k18 * k34 - k35 * k17;
-    let k354 = -(k23 * k17) + k18 * k22;
-    let k355 = k23 * k70 - k71 * k22;
-    let k356 = k77 * k23 - k78 * k22;
-    let k357 = k23 * k50 - k51 * k22;
-    let k358 = k23 * k61 - k62 * k22;
-    let k359 = k23 * k37 - k38 * k22;
-    let k360 = k23 * k74 - k75 * k22;
-    let k361 = -(k35 * k22) + k23 * k34;
-    let k362 = -(k46 * k22) + k45 * k23;
-    let k363 = k23 * k41 - k22 * k42;
-    let k364 = -(k59 * k22) + k23 * k58;
-    let k365 = k23 * k66 - k67 * k22;
-    let k366 = -(k26 * k22) + k25 * k23;
-    let k367 = -(k54 * k22) + k53 * k23;
-    let k368 = -(k30 * k22) + k29 * k23;
-    let k369 = -(k25 * k42) + k26 * k41;
-    let k370 = k26 * k58 - k25 * k59;
-    let k371 = -(k25 * k62) + k26 * k61;
-    let k372 = -(k25 * k30) + k29 * k26;
-    let k373 = -(k38 * k25) + k26 * k37;
-    let k374 = -(k25 * k78) + k77 * k26;
-    let k375 = k26 * k66 - k25 * k67;
-    let k376 = k26 * k74 - k25 * k75;
-    let k377 = k26 * k70 - k25 * k71;
-    let k378 = k26 * k34 - k35 * k25;
-    let k379 = -(k25 * k46) + k45 * k26;
-    let k380 = k26 * k50 - k25 * k51;
-    let k381 = -(k25 * k54) + k53 * k26;
-    let k382 = k30 * k70 - k29 * k71;
-    let k383 = k30 * k61 - k29 * k62;
-    let k384 = -(k29 * k59) + k30 * k58;
-    let k385 = k45 * k30 - k29 * k46;
-    let k386 = -(k29 * k67) + k30 * k66;
-    let k387 = k30 * k34 - k35 * k29;
-    let k388 = -(k38 * k29) + k30 * k37;
-    let k389 = k53 * k30 - k29 * k54;
-    let k390 = -(k29 * k75) + k30 * k74;
-    let k391 = k77 * k30 - k29 * k78;
-    let k392 = -(k29 * k42) + k30 * k41;
-    let k393 = -(k29 * k51) + k30 * k50;
-    let k394 = l6 * k263;
-    let k395 = k35 * k61 - k62 * k34;
-    let k396 = k35 * k66 - k67 * k34;
-    let k397 = l7 * k267;
-    let k398 = -(k54 * k34) + k35 * k53;
-    let k399 = k35 * k77 - k78 * k34;
-    let k400 = -(k59 * k34) + k35 * k58;
-    let k401 = -(k46 * k34) + k35 * k45;
-    let k402 = -(k38 * k34) + k35 * k37;
-    let k403 = k35 * k41 - k34 * k42;
-    let k404 = -(k71 * k34) + k35 * k70;
-    let k405 = -(k51 * k34) + k35 * k50;
-    let k406 = k35 * k74 - k75 * k34;
-    let k407 = -(k54 * k37) + k38 * k53;
-    let k408 = -(k37 * k75) + k38 * k74;
-    let k409 = -(k37 * k42) + k38 * k41;
-    let k410 = -(k67 * k37) + k38 * k66;
-    let k411 = -(k37 * k46) + k38 * k45;
-    let k412 = k38 * k50 - k51 * k37;
-    let k413 = k38 * k58 - k59 * k37;
-    let k414 = k38 * k70 - k71 * k37;
-    let k415 = l8 * k255;
-    let k416 = -(k37 * k62) + k38 * k61;
-    let k417 = -(k78 * k37) + k38 * k77;
-    let k418 = k66 * k42 - k67 * k41;
-    let k419 = -(k41 * k46) + k45 * k42;
-    let k420 = l9 * k282;
-    let k421 = k77 * k42 - k41 * k78;
-    let k422 = -(k71 * k41) + k70 * k42;
-    let k423 = k74 * k42 - k41 * k75;
-    let k424 = -(k51 * k41) + k50 * k42;
-    let k425 = -(k41 * k62) + k61 * k42;
-    let k426 = k58 * k42 - k59 * k41;
-    let k427 = -(k54 * k41) + k53 * k42;
-    let k428 = k53 * k46 - k45 * k54;
-    let k429 = -(k45 * k78) + k77 * k46;
-    let k430 = k70 * k46 - k45 * k71;
-    let k431 = -(k45 * k75) + k74 * k46;
-    let k432 = l10 * k278;
-    let k433 = -(k45 * k67) + k66 * k46;
-    let k434 = k61 * k46 - k45 * k62;
-    let k435 = k50 * k46 - k45 * k51;
-    let k436 = k46 * k58 - k45 * k59;
-    let k437 = k51 * k66 - k67 * k50;
-    let k438 = -(k50 * k78) + k77 * k51;
-    let k439 = -(k50 * k75) + k51 * k74;
-    let k440 = -(k71 * k50) + k51 * k70;
-    let k441 = k51 * k61 - k50 * k62;
-    let k442 = l11 * k261;
-    let k443 = -(k54 * k50) + k53 * k51;
-    let k444 = k51 * k58 - k50 * k59;
-    let k445 = k54 * k66 - k53 * k67;
-    let k446 = k54 * k58 - k53 * k59;
-    let k447 = k54 * k74 - k53 * k75;
-    let k448 = k77 * k54 - k53 * k78;
-    let k449 = k54 * k61 - k53 * k62;
-    let k450 = -(k53 * k71) + k54 * k70;
-    let k451 = l12 * k259;
-    let k452 = -(k67 * k58) + k66 * k59;
-    let k453 = l13 * k285;
-    let k454 = -(k75 * k58) + k59 * k74;
-    let k455 = k59 * k70 - k71 * k58;
-    let k456 = -(k78 * k58) + k77 * k59;
-    let k457 = -(k62 * k58) + k61 * k59;
-    let k458 = k70 * k62 - k71 * k61;
-    let k459 = l14 * k269;
-    let k460 = -(k61 * k78) + k77 * k62;
-    let k461 = -(k61 * k75) + k74 * k62;
-    let k462 = -(k67 * k61) + k66 * k62;
-    let k463 = -(k71 * k66) + k67 * k70;
-    let k464 = k67 * k74 - k66 * k75;
-    let k465 = l15 * k271;
-    let k466 = k77 * k67 - k66 * k78;
-    let k467 = l17 * (k71 * k74 - k70 * k75);
-    let k468 = -(k78 * k70) + k77 * k71;
-    let k469 = l16 * k287;
-    let k470 = l18 * (k77 * k75 - k78 * k74);
+    let _k32 = -(_k29 * _k31);
+    let _k33 = l8
+        * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let (_k34, _k35) = ::libm::sincos(q8);
+    let _k36 = -(_k33 * _k34);
+    let (_k37, _k38) = ::libm::sincos(q9);
+    let _k39 = l9 * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let _k40 = -(_k37 * _k39);
+    let (_k41, _k42) = ::libm::sincos(q10);
+    let _k43 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let _k44 = -(_k41 * _k43);
+    let (_k45, _k46) = ::libm::sincos(q11);
+    let _k47 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let _k48 = -(_k45 * _k47);
+    let _k49 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let (_k50, _k51) = ::libm::sincos(q12);
+    let _k52 = -(_k49 * _k50);
+    let (_k53, _k54) = ::libm::sincos(q13);
+    let _k55 = l13 * (m13 + m14 + m15 + m16 + m17 + m18 + m19);
+    let _k56 = -(_k53 * _k55);
+    let _k57 = l14 * (m14 + m15 + m16 + m17 + m18 + m19);
+    let (_k58, _k59) = ::libm::sincos(q14);
+    let _k60 = -(_k57 * _k58);
+    let (_k61, _k62) = ::libm::sincos(q15);
+    let _k63 = l15 * (m15 + m16 + m17 + m18 + m19);
+    let _k64 = -(_k61 * _k63);
+    let _k65 = l16 * (m16 + m17 + m18 + m19);
+    let (_k66, _k67) = ::libm::sincos(q16);
+    let _k68 = -(_k65 * _k66);
+    let _k69 = l17 * (m17 + m18 + m19);
+    let (_k70, _k71) = ::libm::sincos(q17);
+    let _k72 = -(_k69 * _k70);
+    let _k73 = l18 * (m18 + m19);
+    let (_k74, _k75) = ::libm::sincos(q18);
+    let _k76 = -(_k73 * _k74);
+    let (_k77, _k78) = ::libm::sincos(q19);
+    let _k79 = m19 * l19;
+    let _k80 = -(_k77 * _k79);
+    let _k81 = l1 * (_k6 * _k3 + _k5 * _k2) * _k8;
+    let _k82 = l1 * _k11 * (_k12 * _k2 + _k13 * _k3);
+    let _k83 = l1 * _k16 * (_k18 * _k3 + _k2 * _k17);
+    let _k84 = l1 * _k21 * (_k23 * _k3 + _k2 * _k22);
+    let _k85 = l1 * (_k25 * _k2 + _k26 * _k3) * _k27;
+    let _k86 = l1 * (_k29 * _k2 + _k30 * _k3) * _k31;
+    let _k87 = l1 * _k33 * (_k2 * _k34 + _k35 * _k3);
+    let _k88 = l1 * (_k2 * _k37 + _k38 * _k3) * _k39;
+    let _k89 = l1 * (_k3 * _k42 + _k41 * _k2) * _k43;
+    let _k90 = l1 * (_k45 * _k2 + _k46 * _k3) * _k47;
+    let _k91 = l1 * _k49 * (_k51 * _k3 + _k50 * _k2);
+    let _k92 = l1 * _k55 * (_k54 * _k3 + _k53 * _k2);
+    let _k93 = l1 * _k57 * (_k59 * _k3 + _k2 * _k58);
+    let _k94 = l1 * (_k61 * _k2 + _k62 * _k3) * _k63;
+    let _k95 = l1 * _k65 * (_k66 * _k2 + _k67 * _k3);
+    let _k96 = l1 * (_k2 * _k70 + _k71 * _k3) * _k69;
+    let _k97 = l1 * _k73 * (_k2 * _k74 + _k75 * _k3);
+    let _k98 = l1 * (_k77 * _k2 + _k78 * _k3) * _k79;
+    let _k99 = l2 * (_k13 * _k6 + _k5 * _k12) * _k11;
+    let _k100 = l2 * _k16 * (_k5 * _k17 + _k6 * _k18);
+    let _k101 = l2 * (_k6 * _k23 + _k5 * _k22) * _k21;
+    let _k102 = l2 * (_k6 * _k26 + _k25 * _k5) * _k27;
+    let _k103 = l2 * (_k6 * _k30 + _k29 * _k5) * _k31;
+    let _k104 = l2 * _k33 * (_k5 * _k34 + _k6 * _k35);
+    let _k105 = l2 * (_k38 * _k6 + _k5 * _k37) * _k39;
+    let _k106 = l2 * (_k6 * _k42 + _k5 * _k41) * _k43;
+    let _k107 = l2 * (_k45 * _k5 + _k6 * _k46) * _k47;
+    let _k108 = l2 * _k49 * (_k5 * _k50 + _k6 * _k51);
+    let _k109 = l2 * (_k53 * _k5 + _k6 * _k54) * _k55;
+    let _k110 = l2 * (_k5 * _k58 + _k6 * _k59) * _k57;
+    let _k111 = l2 * _k63 * (_k6 * _k62 + _k5 * _k61);
+    let _k112 = l2 * (_k6 * _k67 + _k5 * _k66) * _k65;
+    let _k113 = l2 * _k69 * (_k5 * _k70 + _k6 * _k71);
+    let _k114 = l2 * (_k6 * _k75 + _k5 * _k74) * _k73;
+    let _k115 = l2 * _k79 * (_k6 * _k78 + _k77 * _k5);
+    let _k116 = l3 * _k16 * (_k13 * _k18 + _k12 * _k17);
+    let _k117 = l3 * _k21 * (_k12 * _k22 + _k13 * _k23);
+    let _k118 = l3 * _k27 * (_k25 * _k12 + _k13 * _k26);
+    let _k119 = l3 * (_k29 * _k12 + _k13 * _k30) * _k31;
+    let _k120 = l3 * _k33 * (_k12 * _k34 + _k13 * _k35);
+    let _k121 = l3 * _k39 * (_k12 * _k37 + _k38 * _k13);
+    let _k122 = l3 * (_k12 * _k41 + _k13 * _k42) * _k43;
+    let _k123 = l3 * _k47 * (_k45 * _k12 + _k13 * _k46);
+    let _k124 = l3 * _k49 * (_k12 * _k50 + _k13 * _k51);
+    let _k125 = l3 * _k55 * (_k53 * _k12 + _k13 * _k54);
+    let _k126 = l3 * _k57 * (_k12 * _k58 + _k13 * _k59);
+    let _k127 = l3 * (_k13 * _k62 + _k12 * _k61) * _k63;
+    let _k128 = l3 * _k65 * (_k13 * _k67 + _k12 * _k66);
+    let _k129 = l3 * _k69 * (_k12 * _k70 + _k13 * _k71);
+    let _k130 = l3 * _k73 * (_k12 * _k74 + _k13 * _k75);
+    let _k131 = l3 * _k79 * (_k13 * _k78 + _k77 * _k12);
+    let _k132 = l4 * (_k23 * _k18 + _k17 * _k22) * _k21;
+    let _k133 = l4 * _k27 * (_k25 * _k17 + _k26 * _k18);
+    let _k134 = l4 * _k31 * (_k30 * _k18 + _k29 * _k17);
+    let _k135 = l4 * (_k35 * _k18 + _k17 * _k34) * _k33;
+    let _k136 = l4 * (_k37 * _k17 + _k38 * _k18) * _k39;
+    let _k137 = l4 * _k43 * (_k41 * _k17 + _k18 * _k42);
+    let _k138 = l4 * (_k45 * _k17 + _k18 * _k46) * _k47;
+    let _k139 = l4 * _k49 * (_k51 * _k18 + _k50 * _k17);
+    let _k140 = l4 * (_k53 * _k17 + _k54 * _k18) * _k55;
+    let _k141 = l4 * _k57 * (_k18 * _k59 + _k17 * _k58);
+    let _k142 = l4 * (_k61 * _k17 + _k18 * _k62) * _k63;
+    let _k143 = l4 * _k65 * (_k67 * _k18 + _k66 * _k17);
+    let _k144 = l4 * (_k70 * _k17 + _k71 * _k18) * _k69;
+    let _k145 = l4 * _k73 * (_k74 * _k17 + _k18 * _k75);
+    let _k146 = l4 * (_k18 * _k78 + _k77 * _k17) * _k79;
+    let _k147 = l5 * _k27 * (_k25 * _k22 + _k23 * _k26);
+    let _k148 = l5 * _k31 * (_k30 * _k23 + _k29 * _k22);
+    let _k149 = l5 * _k33 * (_k35 * _k23 + _k22 * _k34);
+    let _k150 = l5 * (_k37 * _k22 + _k38 * _k23) * _k39;
+    let _k151 = l5 * _k43 * (_k23 * _k42 + _k41 * _k22);
+    let _k152 = l5 * (_k45 * _k22 + _k23 * _k46) * _k47;
+    let _k153 = l5 * _k49 * (_k50 * _k22 + _k23 * _k51);
+    let _k154 = l5 * (_k23 * _k54 + _k53 * _k22) * _k55;
+    let _k155 = l5 * _k57 * (_k22 * _k58 + _k23 * _k59);
+    let _k156 = l5 * _k63 * (_k61 * _k22 + _k23 * _k62);
+    let _k157 = l5 * (_k66 * _k22 + _k23 * _k67) * _k65;
+    let _k158 = l5 * (_k71 * _k23 + _k70 * _k22) * _k69;
+    let _k159 = l5 * _k73 * (_k74 * _k22 + _k23 * _k75);
+    let _k160 = l5 * _k79 * (_k23 * _k78 + _k77 * _k22);
+    let _k161 = l6 * (_k25 * _k29 + _k30 * _k26) * _k31;
+    let _k162 = l6 * (_k35 * _k26 + _k25 * _k34) * _k33;
+    let _k163 = l6 * _k39 * (_k38 * _k26 + _k25 * _k37);
+    let _k164 = l6 * _k43 * (_k26 * _k42 + _k25 * _k41);
+    let _k165 = l6 * (_k26 * _k46 + _k25 * _k45) * _k47;
+    let _k166 = l6 * _k49 * (_k51 * _k26 + _k25 * _k50);
+    let _k167 = l6 * (_k54 * _k26 + _k25 * _k53) * _k55;
+    let _k168 = l6 * (_k26 * _k59 + _k25 * _k58) * _k57;
+    let _k169 = l6 * (_k25 * _k61 + _k26 * _k62) * _k63;
+    let _k170 = l6 * (_k25 * _k66 + _k67 * _k26) * _k65;
+    let _k171 = l6 * (_k71 * _k26 + _k25 * _k70) * _k69;
+    let _k172 = l6 * (_k25 * _k74 + _k26 * _k75) * _k73;
+    let _k173 = l6 * (_k77 * _k25 + _k26 * _k78) * _k79;
+    let _k174 = l7 * _k33 * (_k35 * _k30 + _k29 * _k34);
+    let _k175 = l7 * _k39 * (_k29 * _k37 + _k38 * _k30);
+    let _k176 = l7 * (_k29 * _k41 + _k30 * _k42) * _k43;
+    let _k177 = l7 * (_k45 * _k29 + _k30 * _k46) * _k47;
+    let _k178 = l7 * _k49 * (_k29 * _k50 + _k30 * _k51);
+    let _k179 = l7 * (_k29 * _k53 + _k30 * _k54) * _k55;
+    let _k180 = l7 * (_k30 * _k59 + _k29 * _k58) * _k57;
+    let _k181 = l7 * (_k30 * _k62 + _k29 * _k61) * _k63;
+    let _k182 = l7 * _k65 * (_k30 * _k67 + _k29 * _k66);
+    let _k183 = l7 * _k69 * (_k71 * _k30 + _k29 * _k70);
+    let _k184 = l7 * (_k29 * _k74 + _k30 * _k75) * _k73;
+    let _k185 = l7 * (_k77 * _k29 + _k30 * _k78) * _k79;
+    let _k186 = l8 * (_k38 * _k35 + _k37 * _k34) * _k39;
+    let _k187 = l8 * _k43 * (_k35 * _k42 + _k41 * _k34);
+    let _k188 = l8 * _k47 * (_k45 * _k34 + _k35 * _k46);
+    let _k189 = l8 * _k49 * (_k50 * _k34 + _k35 * _k51);
+    let _k190 = l8 * _k55 * (_k53 * _k34 + _k35 * _k54);
+    let _k191 = l8 * _k57 * (_k35 * _k59 + _k34 * _k58);
+    let _k192 = l8 * (_k35 * _k62 + _k61 * _k34) * _k63;
+    let _k193 = l8 * _k65 * (_k35 * _k67 + _k66 * _k34);
+    let _k194 = l8 * (_k35 * _k71 + _k70 * _k34) * _k69;
+    let _k195 = l8 * _k73 * (_k74 * _k34 + _k35 * _k75);
+    let _k196 = l8 * (_k35 * _k78 + _k77 * _k34) * _k79;
+    let _k197 = l9 * (_k41 * _k37 + _k38 * _k42) * _k43;
+    let _k198 = l9 * (_k38 * _k46 + _k45 * _k37) * _k47;
+    let _k199 = l9 * _k49 * (_k50 * _k37 + _k38 * _k51);
+    let _k200 = l9 * (_k38 * _k54 + _k53 * _k37) * _k55;
+    let _k201 = l9 * (_k38 * _k59 + _k37 * _k58) * _k57;
+    let _k202 = l9 * (_k38 * _k62 + _k61 * _k37) * _k63;
+    let _k203 = l9 * _k65 * (_k38 * _k67 + _k66 * _k37);
+    let _k204 = l9 * _k69 * (_k38 * _k71 + _k70 * _k37);
+    let _k205 = l9 * _k73 * (_k38 * _k75 + _k74 * _k37);
+    let _k206 = l9 * _k79 * (_k77 * _k37 + _k38 * _k78);
+    let _k207 = l10 * (_k45 * _k41 + _k46 * _k42) * _k47;
+    let _k208 = l10 * _k49 * (_k50 * _k41 + _k51 * _k42);
+    let _k209 = l10 * _k55 * (_k54 * _k42 + _k53 * _k41);
+    let _k210 = l10 * _k57 * (_k41 * _k58 + _k59 * _k42);
+    let _k211 = l10 * _k63 * (_k62 * _k42 + _k61 * _k41);
+    let _k212 = l10 * _k65 * (_k66 * _k41 + _k67 * _k42);
+    let _k213 = l10 * _k69 * (_k41 * _k70 + _k71 * _k42);
+    let _k214 = l10 * (_k75 * _k42 + _k41 * _k74) * _k73;
+    let _k215 = l10 * _k79 * (_k78 * _k42 + _k77 * _k41);
+    let _k216 = l11 * _k49 * (_k51 * _k46 + _k45 * _k50);
+    let _k217 = l11 * _k55 * (_k45 * _k53 + _k54 * _k46);
+    let _k218 = l11 * (_k59 * _k46 + _k45 * _k58) * _k57;
+    let _k219 = l11 * (_k46 * _k62 + _k45 * _k61) * _k63;
+    let _k220 = l11 * _k65 * (_k45 * _k66 + _k67 * _k46);
+    let _k221 = l11 * _k69 * (_k71 * _k46 + _k45 * _k70);
+    let _k222 = l11 * (_k45 * _k74 + _k46 * _k75) * _k73;
+    let _k223 = l11 * (_k77 * _k45 + _k78 * _k46) * _k79;
+    let _k224 = l12 * _k55 * (_k53 * _k50 + _k54 * _k51);
+    let _k225 = l12 * _k57 * (_k50 * _k58 + _k51 * _k59);
+    let _k226 = l12 * (_k51 * _k62 + _k50 * _k61) * _k63;
+    let _k227 = l12 * _k65 * (_k67 * _k51 + _k50 * _k66);
+    let _k228 = l12 * _k69 * (_k50 * _k70 + _k71 * _k51);
+    let _k229 = l12 * _k73 * (_k51 * _k75 + _k50 * _k74);
+    let _k230 = l12 * _k79 * (_k77 * _k50 + _k51 * _k78);
+    let _k231 = l13 * _k57 * (_k53 * _k58 + _k54 * _k59);
+    let _k232 = l13 * (_k53 * _k61 + _k54 * _k62) * _k63;
+    let _k233 = l13 * _k65 * (_k54 * _k67 + _k53 * _k66);
+    let _k234 = l13 * _k69 * (_k53 * _k70 + _k71 * _k54);
+    let _k235 = l13 * _k73 * (_k54 * _k75 + _k53 * _k74);
+    let _k236 = l13 * (_k54 * _k78 + _k77 * _k53) * _k79;
+    let _k237 = l14 * (_k61 * _k58 + _k59 * _k62) * _k63;
+    let _k238 = l14 * _k65 * (_k66 * _k58 + _k67 * _k59);
+    let _k239 = l14 * _k69 * (_k71 * _k59 + _k70 * _k58);
+    let _k240 = l14 * _k73 * (_k59 * _k75 + _k74 * _k58);
+    let _k241 = l14 * (_k77 * _k58 + _k59 * _k78) * _k79;
+    let _k242 = l15 * (_k67 * _k62 + _k61 * _k66) * _k65;
+    let _k243 = l15 * (_k71 * _k62 + _k61 * _k70) * _k69;
+    let _k244 = l15 * _k73 * (_k75 * _k62 + _k61 * _k74);
+    let _k245 = l15 * _k79 * (_k77 * _k61 + _k78 * _k62);
+    let _k246 = l16 * _k69 * (_k71 * _k67 + _k66 * _k70);
+    let _k247 = l16 * (_k67 * _k75 + _k66 * _k74) * _k73;
+    let _k248 = l16 * (_k67 * _k78 + _k77 * _k66) * _k79;
+    let _k249 = l17 * (_k71 * _k75 + _k74 * _k70) * _k73;
+    let _k250 = l17 * _k79;
+    let _k251 = _k250 * (_k71 * _k78 + _k77 * _k70);
+    let _k252 = l18 * (_k78 * _k75 + _k77 * _k74) * _k79;
+    let _k253 = u2 * l2 * u2;
+    let _k254 = _k7 * _k253;
+    let _k255 = u8 * u8;
+    let _k256 = _k33 * _k255;
+    let _k257 = u18 * u18;
+    let _k258 = _k73 * _k257;
+    let _k259 = u12 * u12;
+    let _k260 = _k49 * _k259;
+    let _k261 = u11 * u11;
+    let _k262 = _k261 * _k47;
+    let _k263 = u6 * u6;
+    let _k264 = _k27 * _k263;
+    let _k265 = l4 * u4 * u4;
+    let _k266 = _k265 * _k15;
+    let _k267 = u7 * u7;
+    let _k268 = _k267 * _k31;
+    let _k269 = u14 * u14;
+    let _k270 = _k57 * _k269;
+    let _k271 = u15 * u15;
+    let _k272 = _k63 * _k271;
+    let _k273 = l3 * u3 * u3;
+    let _k274 = _k273 * _k10;
+    let _k275 = _k79 * u19 * u19;
+    let _k276 = u17 * u17;
+    let _k277 = _k276 * _k69;
+    let _k278 = u10 * u10;
+    let _k279 = _k278 * _k43;
+    let _k280 = l5 * u5 * u5;
+    let _k281 = _k280 * _k20;
+    let _k282 = u9 * u9;
+    let _k283 = _k282 * _k39;
+    let _k284 = l1 * u1 * u1;
+    let _k285 = u13 * u13;
+    let _k286 = _k285 * _k55;
+    let _k287 = u16 * u16;
+    let _k288 = _k65 * _k287;
+    let _k289 = _k3 * _k58 - _k59 * _k2;
+    let _k290 = -(_k78 * _k2) + _k77 * _k3;
+    let _k291 = _k37 * _k3 - _k38 * _k2;
+    let _k292 = -(_k13 * _k2) + _k12 * _k3;
+    let _k293 = -(_k2 * _k62) + _k61 * _k3;
+    let _k294 = -(_k67 * _k2) + _k66 * _k3;
+    let _k295 = _k53 * _k3 - _k54 * _k2;
+    let _k296 = -(_k2 * _k75) + _k74 * _k3;
+    let _k297 = _k17 * _k3 - _k18 * _k2;
+    let _k298 = _k41 * _k3 - _k2 * _k42;
+    let _k299 = _k50 * _k3 - _k51 * _k2;
+    let _k300 = -(_k26 * _k2) + _k25 * _k3;
+    let _k301 = -(_k35 * _k2) + _k34 * _k3;
+    let _k302 = -(_k30 * _k2) + _k29 * _k3;
+    let _k303 = -(_k2 * _k46) + _k45 * _k3;
+    let _k304 = _k5 * _k3 - _k6 * _k2;
+    let _k305 = _k70 * _k3 - _k71 * _k2;
+    let _k306 = -(_k23 * _k2) + _k22 * _k3;
+    let _k307 = -(_k71 * _k5) + _k6 * _k70;
+    let _k308 = -(_k5 * _k26) + _k6 * _k25;
+    let _k309 = _k6 * _k37 - _k38 * _k5;
+    let _k310 = _k6 * _k77 - _k5 * _k78;
+    let _k311 = -(_k5 * _k51) + _k6 * _k50;
+    let _k312 = _k6 * _k74 - _k5 * _k75;
+    let _k313 = -(_k5 * _k46) + _k6 * _k45;
+    let _k314 = -(_k35 * _k5) + _k6 * _k34;
+    let _k315 = _k6 * _k58 - _k5 * _k59;
+    let _k316 = _k6 * _k29 - _k30 * _k5;
+    let _k317 = -(_k5 * _k23) + _k6 * _k22;
+    let _k318 = _k6 * _k17 - _k5 * _k18;
+    let _k319 = _k6 * _k61 - _k5 * _k62;
+    let _k320 = -(_k13 * _k5) + _k6 * _k12;
+    let _k321 = -(_k5 * _k54) + _k6 * _k53;
+    let _k322 = _k6 * _k66 - _k5 * _k67;
+    let _k323 = -(_k5 * _k42) + _k6 * _k41;
+    let _k324 = _k13 * _k17 - _k12 * _k18;
+    let _k325 = _k13 * _k25 - _k12 * _k26;
+    let _k326 = -(_k12 * _k62) + _k13 * _k61;
+    let _k327 = _k13 * _k29 - _k30 * _k12;
+    let _k328 = _k13 * _k70 - _k71 * _k12;
+    let _k329 = -(_k67 * _k12) + _k13 * _k66;
+    let _k330 = _k13 * _k45 - _k12 * _k46;
+    let _k331 = _k13 * _k22 - _k23 * _k12;
+    let _k332 = _k13 * _k77 - _k12 * _k78;
+    let _k333 = -(_k54 * _k12) + _k13 * _k53;
+    let _k334 = _k13 * _k34 - _k35 * _k12;
+    let _k335 = _k13 * _k37 - _k38 * _k12;
+    let _k336 = _k13 * _k58 - _k12 * _k59;
+    let _k337 = -(_k12 * _k51) + _k13 * _k50;
+    let _k338 = -(_k12 * _k42) + _k13 * _k41;
+    let _k339 = _k13 * _k74 - _k12 * _k75;
+    let _k340 = _k25 * _k18 - _k26 * _k17;
+    let _k341 = _k77 * _k18 - _k78 * _k17;
+    let _k342 = _k66 * _k18 - _k67 * _k17;
+    let _k343 = _k18 * _k58 - _k59 * _k17;
+    let _k344 = -(_k17 * _k42) + _k18 * _k41;
+    let _k345 = -(_k17 * _k46) + _k45 * _k18;
+    let _k346 = _k53 * _k18 - _k54 * _k17;
+    let _k347 = _k18 * _k37 - _k38 * _k17;
+    let _k348 = -(_k71 * _k17) + _k18 * _k70;
+    let _k349 = -(_k51 * _k17) + _k50 * _k18;
+    let _k350 = _k61 * _k18 - _k17 * _k62;
+    let _k351 = -(_k30 * _k17) + _k29 * _k18;
+    let _k352 = -(_k17 * _k75) + _k18 * _k74;
+    let _k353 = _k18 * _k34 - _k35 * _k17;
+    let _k354 = -(_k23 * _k17) + _k18 * _k22;
+    let _k355 = _k23 * _k70 - _k71 * _k22;
+    let _k356 = _k77 * _k23 - _k78 * _k22;
+    let _k357 = _k23 * _k50 - _k51 * _k22;
+    let _k358 = _k23 * _k61 - _k62 * _k22;
+    let _k359 = _k23 * _k37 - _k38 * _k22;
+    let _k360 = _k23 * _k74 - _k75 * _k22;
+    let _k361 = -(_k35 * _k22) + _k23 * _k34;
+    let _k362 = -(_k46 * _k22) + _k45 * _k23;
+    let _k363 = _k23 * _k41 - _k22 * _k42;
+    let _k364 = -(_k59 * _k22) + _k23 * _k58;
+    let _k365 = _k23 * _k66 - _k67 * _k22;
+    let _k366 = -(_k26 * _k22) + _k25 * _k23;
+    let _k367 = -(_k54 * _k22) + _k53 * _k23;
+    let _k368 = -(_k30 * _k22) + _k29 * _k23;
+    let _k369 = -(_k25 * _k42) + _k26 * _k41;
+    let _k370 = _k26 * _k58 - _k25 * _k59;
+    let _k371 = -(_k25 * _k62) + _k26 * _k61;
+    let _k372 = -(_k25 * _k30) + _k29 * _k26;
+    let _k373 = -(_k38 * _k25) + _k26 * _k37;
+    let _k374 = -(_k25 * _k78) + _k77 * _k26;
+    let _k375 = _k26 * _k66 - _k25 * _k67;
+    let _k376 = _k26 * _k74 - _k25 * _k75;
+    let _k377 = _k26 * _k70 - _k25 * _k71;
+    let _k378 = _k26 * _k34 - _k35 * _k25;
+    let _k379 = -(_k25 * _k46) + _k45 * _k26;
+    let _k380 = _k26 * _k50 - _k25 * _k51;
+    let _k381 = -(_k25 * _k54) + _k53 * _k26;
+    let _k382 = _k30 * _k70 - _k29 * _k71;
+    let _k383 = _k30 * _k61 - _k29 * _k62;
+    let _k384 = -(_k29 * _k59) + _k30 * _k58;
+    let _k385 = _k45 * _k30 - _k29 * _k46;
+    let _k386 = -(_k29 * _k67) + _k30 * _k66;
+    let _k387 = _k30 * _k34 - _k35 * _k29;
+    let _k388 = -(_k38 * _k29) + _k30 * _k37;
+    let _k389 = _k53 * _k30 - _k29 * _k54;
+    let _k390 = -(_k29 * _k75) + _k30 * _k74;
+    let _k391 = _k77 * _k30 - _k29 * _k78;
+    let _k392 = -(_k29 * _k42) + _k30 * _k41;
+    let _k393 = -(_k29 * _k51) + _k30 * _k50;
+    let _k394 = l6 * _k263;
+    let _k395 = _k35 * _k61 - _k62 * _k34;
+    let _k396 = _k35 * _k66 - _k67 * _k34;
+    let _k397 = l7 * _k267;
+    let _k398 = -(_k54 * _k34) + _k35 * _k53;
+    let _k399 = _k35 * _k77 - _k78 * _k34;
+    let _k400 = -(_k59 * _k34) + _k35 * _k58;
+    let _k401 = -(_k46 * _k34) + _k35 * _k45;
+    let _k402 = -(_k38 * _k34) + _k35 * _k37;
+    let _k403 = _k35 * _k41 - _k34 * _k42;
+    let _k404 = -(_k71 * _k34) + _k35 * _k70;
+    let _k405 = -(_k51 * _k34) + _k35 * _k50;
+    let _k406 = _k35 * _k74 - _k75 * _k34;
+    let _k407 = -(_k54 * _k37) + _k38 * _k53;
+    let _k408 = -(_k37 * _k75) + _k38 * _k74;
+    let _k409 = -(_k37 * _k42) + _k38 * _k41;
+    let _k410 = -(_k67 * _k37) + _k38 * _k66;
+    let _k411 = -(_k37 * _k46) + _k38 * _k45;
+    let _k412 = _k38 * _k50 - _k51 * _k37;
+    let _k413 = _k38 * _k58 - _k59 * _k37;
+    let _k414 = _k38 * _k70 - _k71 * _k37;
+    let _k415 = l8 * _k255;
+    let _k416 = -(_k37 * _k62) + _k38 * _k61;
+    let _k417 = -(_k78 * _k37) + _k38 * _k77;
+    let _k418 = _k66 * _k42 - _k67 * _k41;
+    let _k419 = -(_k41 * _k46) + _k45 * _k42;
+    let _k420 = l9 * _k282;
+    let _k421 = _k77 * _k42 - _k41 * _k78;
+    let _k422 = -(_k71 * _k41) + _k70 * _k42;
+    let _k423 = _k74 * _k42 - _k41 * _k75;
+    let _k424 = -(_k51 * _k41) + _k50 * _k42;
+    let _k425 = -(_k41 * _k62) + _k61 * _k42;
+    let _k426 = _k58 * _k42 - _k59 * _k41;
+    let _k427 = -(_k54 * _k41) + _k53 * _k42;
+    let _k428 = _k53 * _k46 - _k45 * _k54;
+    let _k429 = -(_k45 * _k78) + _k77 * _k46;
+    let _k430 = _k70 * _k46 - _k45 * _k71;
+    let _k431 = -(_k45 * _k75) + _k74 * _k46;
+    let _k432 = l10 * _k278;
+    let _k433 = -(_k45 * _k67) + _k66 * _k46;
+    let _k434 = _k61 * _k46 - _k45 * _k62;
+    let _k435 = _k50 * _k46 - _k45 * _k51;
+    let _k436 = _k46 * _k58 - _k45 * _k59;
+    let _k437 = _k51 * _k66 - _k67 * _k50;
+    let _k438 = -(_k50 * _k78) + _k77 * _k51;
+    let _k439 = -(_k50 * _k75) + _k51 * _k74;
+    let _k440 = -(_k71 * _k50) + _k51 * _k70;
+    let _k441 = _k51 * _k61 - _k50 * _k62;
+    let _k442 = l11 * _k261;
+    let _k443 = -(_k54 * _k50) + _k53 * _k51;
+    let _k444 = _k51 * _k58 - _k50 * _k59;
+    let _k445 = _k54 * _k66 - _k53 * _k67;
+    let _k446 = _k54 * _k58 - _k53 * _k59;
+    let _k447 = _k54 * _k74 - _k53 * _k75;
+    let _k448 = _k77 * _k54 - _k53 * _k78;
+    let _k449 = _k54 * _k61 - _k53 * _k62;
+    let _k450 = -(_k53 * _k71) + _k54 * _k70;
+    let _k451 = l12 * _k259;
+    let _k452 = -(_k67 * _k58) + _k66 * _k59;
+    let _k453 = l13 * _k285;
+    let _k454 = -(_k75 * _k58) + _k59 * _k74;
+    let _k455 = _k59 * _k70 - _k71 * _k58;
+    let _k456 = -(_k78 * _k58) + _k77 * _k59;
+    let _k457 = -(_k62 * _k58) + _k61 * _k59;
+    let _k458 = _k70 * _k62 - _k71 * _k61;
+    let _k459 = l14 * _k269;
+    let _k460 = -(_k61 * _k78) + _k77 * _k62;
+    let _k461 = -(_k61 * _k75) + _k74 * _k62;
+    let _k462 = -(_k67 * _k61) + _k66 * _k62;
+    let _k463 = -(_k71 * _k66) + _k67 * _k70;
+    let _k464 = _k67 * _k74 - _k66 * _k75;
+    let _k465 = l15 * _k271;
+    let _k466 = _k77 * _k67 - _k66 * _k78;
+    let _k467 = l17 * (_k71 * _k74 - _k70 * _k75);
+    let _k468 = -(_k78 * _k70) + _k77 * _k71;
+    let _k469 = l16 * _k287;
+    let _k470 = l18 * (_k77 * _k75 - _k78 * _k74);
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18 + m19);
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k14;
-    t_matrix[0][4] = k19;
-    t_matrix[0][5] = k24;
-    t_matrix[0][6] = k28;
-    t_matrix[0][7] = k32;
-    t_matrix[0][8] = k36;
-    t_matrix[0][9] = k40;
-    t_matrix[0][10] = k44;
-    t_matrix[0][11] = k48;
-    t_matrix[0][12] = k52;
-    t_matrix[0][13] = k56;
-    t_matrix[0][14] = k60;
-    t_matrix[0][15] = k64;
-    t_matrix[0][16] = k68;
-    t_matrix[0][17] = k72;
-    t_matrix[0][18] = k76;
-    t_matrix[0][19] = k80;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k1;
-    t_matrix[1][2] = k81;
-    t_matrix[1][3] = k82;
-    t_matrix[1][4] = k83;
-    t_matrix[1][5] = k84;
-    t_matrix[1][6] = k85;
-    t_matrix[1][7] = k86;
-    t_matrix[1][8] = k87;
-    t_matrix[1][9] = k88;
-    t_matrix[1][10] = k89;
-    t_matrix[1][11] = k90;
-    t_matrix[1][12] = k91;
-    t_matrix[1][13] = k92;
-    t_matrix[1][14] = k93;
-    t_matrix[1][15] = k94;
-    t_matrix[1][16] = k95;
-    t_matrix[1][17] = k96;
-    t_matrix[1][18] = k97;
-    t_matrix[1][19] = k98;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k81;
-    t_matrix[2][2] = l2 * k8;
-    t_matrix[2][3] = k99;
-    t_matrix[2][4] = k100;
-    t_matrix[2][5] = k101;
-    t_matrix[2][6] = k102;
-    t_matrix[2][7] = k103;
-    t_matrix[2][8] = k104;
-    t_matrix[2][9] = k105;
-    t_matrix[2][10] = k106;
-    t_matrix[2][11] = k107;
-    t_matrix[2][12] = k108;
-    t_matrix[2][13] = k109;
-    t_matrix[2][14] = k110;
-    t_matrix[2][15] = k111;
-    t_matrix[2][16] = k112;
-    t_matrix[2][17] = k113;
-    t_matrix[2][18] = k114;
-    t_matrix[2][19] = k115;
-    t_matrix[3][0] = k14;
-    t_matrix[3][1] = k82;
-    t_matrix[3][2] = k99;
-    t_matrix[3][3] = l3 * k11;
-    t_matrix[3][4] = k116;
-    t_matrix[3][5] = k117;
-    t_matrix[3][6] = k118;
-    t_matrix[3][7] = k119;
-    t_matrix[3][8] = k120;
-    t_matrix[3][9] = k121;
-    t_matrix[3][10] = k122;
-    t_matrix[3][11] = k123;
-    t_matrix[3][12] = k124;
-    t_matrix[3][13] = k125;
-    t_matrix[3][14] = k126;
-    t_matrix[3][15] = k127;
-    t_matrix[3][16] = k128;
-    t_matrix[3][17] = k129;
-    t_matrix[3][18] = k130;
-    t_matrix[3][19] = k131;
-    t_matrix[4][0] = k19;
-    t_matrix[4][1] = k83;
-    t_matrix[4][2] = k100;
-    t_matrix[4][3] = k116;
-    t_matrix[4][4] = l4 * k16;
-    t_matrix[4][5] = k132;
-    t_matrix[4][6] = k133;
-    t_matrix[4][7] = k134;
-    t_matrix[4][8] = k135;
-    t_matrix[4][9] = k136;
-    t_matrix[4][10] = k137;
-    t_matrix[4][11] = k138;
-    t_matrix[4][12] = k139;
-    t_matrix[4][13] = k140;
-    t_matrix[4][14] = k141;
-    t_matrix[4][15] = k142;
-    t_matrix[4][16] = k143;
-    t_matrix[4][17] = k144;
-    t_matrix[4][18] = k145;
-    t_matrix[4][19] = k146;
-    t_matrix[5][0] = k24;
-    t_matrix[5][1] = k84;
-    t_matrix[5][2] = k101;
-    t_matrix[5][3] = k117;
-    t_matrix[5][4] = k132;
-    t_matrix[5][5] = l5 * k21;
-    t_matrix[5][6] = k147;
-    t_matrix[5][7] = k148;
-    t_matrix[5][8] = k149;
-    t_matrix[5][9] = k150;
-    t_matrix[5][10] = k151;
-    t_matrix[5][11] = k152;
-    t_matrix[5][12] = k153;
-    t_matrix[5][13] = k154;
-    t_matrix[5][14] = k155;
-    t_matrix[5][15] = k156;
-    t_matrix[5][16] = k157;
-    t_matrix[5][17] = k158;
-    t_matrix[5][18] = k159;
-    t_matrix[5][19] = k160;
-    t_matrix[6][0] = k28;
-    t_matrix[6][1] = k85;
-    t_matrix[6][2] = k102;
-    t_matrix[6][3] = k118;
-    t_matrix[6][4] = k133;
-    t_matrix[6][5] = k147;
-    t_matrix[6][6] = l6 * k27;
-    t_matrix[6][7] = k161;
-    t_matrix[6][8] = k162;
-    t_matrix[6][9] = k163;
-    t_matrix[6][10] = k164;
-    t_matrix[6][11] = k165;
-    t_matrix[6][12] = k166;
-    t_matrix[6][13] = k167;
-    t_matrix[6][14] = k168;
-    t_matrix[6][15] = k169;
-    t_matrix[6][16] = k170;
-    t_matrix[6][17] = k171;
-    t_matrix[6][18] = k172;
-    t_matrix[6][19] = k173;
-    t_matrix[7][0] = k32;
-    t_matrix[7][1] = k86;
-    t_matrix[7][2] = k103;
-    t_matrix[7][3] = k119;
-    t_matrix[7][4] = k134;
-    t_matrix[7][5] = k148;
-    t_matrix[7][6] = k161;
-    t_matrix[7][7] = l7 * k31;
-    t_matrix[7][8] = k174;
-    t_matrix[7][9] = k175;
-    t_matrix[7][10] = k176;
-    t_matrix[7][11] = k177;
-    t_matrix[7][12] = k178;
-    t_matrix[7][13] = k179;
-    t_matrix[7][14] = k180;
-    t_matrix[7][15] = k181;
-    t_matrix[7][16] = k182;
-    t_matrix[7][17] = k183;
-    t_matrix[7][18] = k184;
-    t_matrix[7][19] = k185;
-    t_matrix[8][0] = k36;
-    t_matrix[8][1] = k87;
-    t_matrix[8][2] = k104;
-    t_matrix[8][3] = k120;
-    t_matrix[8][4] = k135;
-    t_matrix[8][5] = k149;
-    t_matrix[8][6] = k162;
-    t_matrix[8][7] = k174;
-    t_matrix[8][8] = l8 * k33;
-    t_matrix[8][9] = k186;
-    t_matrix[8][10] = k187;
-    t_matrix[8][11] = k188;
-    t_matrix[8][12] = k189;
-    t_matrix[8][13] = k190;
-    t_matrix[8][14] = k191;
-    t_matrix[8][15] = k192;
-    t_matrix[8][16] = k193;
-    t_matrix[8][17] = k194;
-    t_matrix[8][18] = k195;
-    t_matrix[8][19] = k196;
-    t_matrix[9][0] = k40;
-    t_matrix[9][1] = k88;
-    t_matrix[9][2] = k105;
-    t_matrix[9][3] = k121;
-    t_matrix[9][4] = k136;
-    t_matrix[9][5] = k150;
-    t_matrix[9][6] = k163;
-    t_matrix[9][7] = k175;
-    t_matrix[9][8] = k186;
-    t_matrix[9][9] = l9 * k39;
-    t_matrix[9][10] = k197;
-    t_matrix[9][11] = k198;
-    t_matrix[9][12] = k199;
-    t_matrix[9][13] = k200;
-    t_matrix[9][14] = k201;
-    t_matrix[9][15] = k202;
-    t_matrix[9][16] = k203;
-    t_matrix[9][17] = k204;
-    t_matrix[9][18] = k205;
-    t_matrix[9][19] = k206;
-    t_matrix[10][0] = k44;
-    t_matrix[10][1] = k89;
-    t_matrix[10][2] = k106;
-    t_matrix[10][3] = k122;
-    t_matrix[10][4] = k137;
-    t_matrix[10][5] = k151;
-    t_matrix[10][6] = k164;
-    t_matrix[10][7] = k176;
-    t_matrix[10][8] = k187;
-    t_matrix[10][9] = k197;
-    t_matrix[10][10] = l10 * k43;
-    t_matrix[10][11] = k207;
-    t_matrix[10][12] = k208;
-    t_matrix[10][13] = k209;
-    t_matrix[10][14] = k210;
-    t_matrix[10][15] = k211;
-    t_matrix[10][16] = k212;
-    t_matrix[10][17] = k213;
-    t_matrix[10][18] = k214;
-    t_matrix[10][19] = k215;
-    t_matrix[11][0] = k48;
-    t_matrix[11][1] = k90;
-    t_matrix[11][2] = k107;
-    t_matrix[11][3] = k123;
-    t_matrix[11][4] = k138;
-    t_matrix[11][5] = k152;
-    t_matrix[11][6] = k165;
-    t_matrix[11][7] = k177;
-    t_matrix[11][8] = k188;
-    t_matrix[11][9] = k198;
-    t_matrix[11][10] = k207;
-    t_matrix[11][11] = l11 * k47;
-    t_matrix[11][12] = k216;
-    t_matrix[11][13] = k217;
-    t_matrix[11][14] = k218;
-    t_matrix[11][15] = k219;
-    t_matrix[11][16] = k220;
-    t_matrix[11][17] = k221;
-    t_matrix[11][18] = k222;
-    t_matrix[11][19] = k223;
-    t_matrix[12][0] = k52;
-    t_matrix[12][1] = k91;
-    t_matrix[12][2] = k108;
-    t_matrix[12][3] = k124;
-    t_matrix[12][4] = k139;
-    t_matrix[12][5] = k153;
-    t_matrix[12][6] = k166;
-    t_matrix[12][7] = k178;
-    t_matrix[12][8] = k189;
-    t_matrix[12][9] = k199;
-    t_matrix[12][10] = k208;
-    t_matrix[12][11] = k216;
-    t_matrix[12][12] = l12 * k49;
-    t_matrix[12][13] = k224;
-    t_matrix[12][14] = k225;
-    t_matrix[12][15] = k226;
-    t_matrix[12][16] = k227;
-    t_matrix[12][17] = k228;
-    t_matrix[12][18] = k229;
-    t_matrix[12][19] = k230;
-    t_matrix[13][0] = k56;
-    t_matrix[13][1] = k92;
-    t_matrix[13][2] = k109;
-    t_matrix[13][3] = k125;
-    t_matrix[13][4] = k140;
-    t_matrix[13][5] = k154;
-    t_matrix[13][6] = k167;
-    t_matrix[13][7] = k179;
-    t_matrix[13][8] = k190;
-    t_matrix[13][9] = k200;
-    t_matrix[13][10] = k209;
-    t_matrix[13][11] = k217;
-    t_matrix[13][12] = k224;
-    t_matrix[13][13] = l13 * k55;
-    t_matrix[13][14] = k231;
-    t_matrix[13][15] = k232;
-    t_matrix[13][16] = k233;
-    t_matrix[13][17] = k234;
-    t_matrix[13][18] = k235;
-    t_matrix[13][19] = k236;
-    t_matrix[14][0] = k60;
-    t_matrix[14][1] = k93;
-    t_matrix[14][2] = k110;
-    t_matrix[14][3] = k126;
-    t_matrix[14][4] = k141;
-    t_matrix[14][5] = k155;
-    t_matrix[14][6] = k168;
-    t_matrix[14][7] = k180;
-    t_matrix[14][8] = k191;
-    t_matrix[14][9] = k201;
-    t_matrix[14][10] = k210;
-    t_matrix[14][11] = k218;
-    t_matrix[14][12] = k225;
-    t_matrix[14][13] = k231;
-    t_matrix[14][14] = l14 * k57;
-    t_matrix[14][15] = k237;
-    t_matrix[14][16] = k238;
-    t_matrix[14][17] = k239;
-    t_matrix[14][18] = k240;
-    t_matrix[14][19] = k241;
-    t_matrix[15][0] = k64;
-    t_matrix[15][1] = k94;
-    t_matrix[15][2] = k111;
-    t_matrix[15][3] = k127;
-    t_matrix[15][4] = k142;
-    t_matrix[15][5] = k156;
-    t_matrix[15][6] = k169;
-    t_matrix[15][7] = k181;
-    t_matrix[15][8] = k192;
-    t_matrix[15][9] = k202;
-    t_matrix[15][10] = k211;
-    t_matrix[15][11] = k219;
-    t_matrix[15][12] = k226;
-    t_matrix[15][13] = k232;
-    t_matrix[15][14] = k237;
-    t_matrix[15][15] = l15 * k63;
-    t_matrix[15][16] = k242;
-    t_matrix[15][17] = k243;
-    t_matrix[15][18] = k244;
-    t_matrix[15][19] = k245;
-    t_matrix[16][0] = k68;
-    t_matrix[16][1] = k95;
-    t_matrix[16][2] = k112;
-    t_matrix[16][3] = k128;
-    t_matrix[16][4] = k143;
-    t_matrix[16][5] = k157;
-    t_matrix[16][6] = k170;
-    t_matrix[16][7] = k182;
-    t_matrix[16][8] = k193;
-    t_matrix[16][9] = k203;
-    t_matrix[16][10] = k212;
-    t_matrix[16][11] = k220;
-    t_matrix[16][12] = k227;
-    t_matrix[16][13] = k233;
-    t_matrix[16][14] = k238;
-    t_matrix[16][15] = k242;
-    t_matrix[16][16] = l16 * k65;
-    t_matrix[16][17] = k246;
-    t_matrix[16][18] = k247;
-    t_matrix[16][19] = k248;
-    t_matrix[17][0] = k72;
-    t_matrix[17][1] = k96;
-    t_matrix[17][2] = k113;
-    t_matrix[17][3] = k129;
-    t_matrix[17][4] = k144;
-    t_matrix[17][5] = k158;
-    t_matrix[17][6] = k171;
-    t_matrix[17][7] = k183;
-    t_matrix[17][8] = k194;
-    t_matrix[17][9] = k204;
-    t_matrix[17][10] = k213;
-    t_matrix[17][11] = k221;
-    t_matrix[17][12] = k228;
-    t_matrix[17][13] = k234;
-    t_matrix[17][14] = k239;
-    t_matrix[17][15] = k243;
-    t_matrix[17][16] = k246;
-    t_matrix[17][17] = l17 * k69;
-    t_matrix[17][18] = k249;
-    t_matrix[17][19] = k251;
-    t_matrix[18][0] = k76;
-    t_matrix[18][1] = k97;
-    t_matrix[18][2] = k114;
-    t_matrix[18][3] = k130;
-    t_matrix[18][4] = k145;
-    t_matrix[18][5] = k159;
-    t_matrix[18][6] = k172;
-    t_matrix[18][7] = k184;
-    t_matrix[18][8] = k195;
-    t_matrix[18][9] = k205;
-    t_matrix[18][10] = k214;
-    t_matrix[18][11] = k222;
-    t_matrix[18][12] = k229;
-    t_matrix[18][13] = k235;
-    t_matrix[18][14] = k240;
-    t_matrix[18][15] = k244;
-    t_matrix[18][16] = k247;
-    t_matrix[18][17] = k249;
-    t_matrix[18][18] = l18 * k73;
-    t_matrix[18][19] = k252;
-    t_matrix[19][0] = k80;
-    t_matrix[19][1] = k98;
-    t_matrix[19][2] = k115;
-    t_matrix[19][3] = k131;
-    t_matrix[19][4] = k146;
-    t_matrix[19][5] = k160;
-    t_matrix[19][6] = k173;
-    t_matrix[19][7] = k185;
-    t_matrix[19][8] = k196;
-    t_matrix[19][9] = k206;
-    t_matrix[19][10] = k215;
-    t_matrix[19][11] = k223;
-    t_matrix[19][12] = k230;
-    t_matrix[19][13] = k236;
-    t_matrix[19][14] = k241;
-    t_matrix[19][15] = k245;
-    t_matrix[19][16] = k248;
-    t_matrix[19][17] = k251;
-    t_matrix[19][18] = k252;
-    t_matrix[19][19] = l19 * k79;
-    rhs[0] = (F + k6 * k254 + k35 * k256 + k75 * k258 + k51 * k260 + k262 * k46
-        + k26 * k264 + k266 * k18 + k30 * k268 + k270 * k59 + k62 * k272 + k13 * k274
-        + k275 * k78 + k71 * k277 + k279 * k42 + k23 * k281)
-        + (k38 * k283 + k284 * k0 * k3 + k54 * k286 + k67 * k288);
-    rhs[1] = (l1 * k289 * k270 + l1 * k275 * k290 + l1 * k291 * k283 + l1 * k274 * k292
-        + l1 * k293 * k272 + l1 * k294 * k288 + l1 * k295 * k286 + l1 * k296 * k258
-        + l1 * k297 * k266 + l1 * k298 * k279 - g * k1 * k3 + l1 * k260 * k299
-        + l1 * k300 * k264 + l1 * k301 * k256 + l1 * k302 * k268 + l1 * k303 * k262)
-        + (l1 * k254 * k304 + l1 * k277 * k305 + l1 * k306 * k281);
-    rhs[2] = (l2 * k307 * k277 + l2 * k308 * k264 + l2 * k283 * k309 + l2 * k310 * k275
-        + l2 * k311 * k260 - g * k6 * k8 + l2 * k258 * k312 + l2 * k262 * k313
-        + l2 * k314 * k256 + l2 * k270 * k315 + l2 * k268 * k316 + l2 * k281 * k317
-        + l2 * k266 * k318 + l2 * k319 * k272 + l2 * k274 * k320 - k284 * k304 * k8)
-        + (l2 * k286 * k321 + l2 * k288 * k322 + l2 * k323 * k279);
-    rhs[3] = (l3 * k266 * k324 + l3 * k325 * k264 - k11 * k253 * k320 + l3 * k326 * k272
-        - k11 * k284 * k292 + l3 * k327 * k268 + l3 * k277 * k328 + l3 * k288 * k329
-        + l3 * k330 * k262 + l3 * k331 * k281 + l3 * k275 * k332 + l3 * k333 * k286
-        + l3 * k334 * k256 + l3 * k335 * k283 + l3 * k270 * k336 + l3 * k337 * k260)
-        + (l3 * k338 * k279 + l3 * k339 * k258 - g * k13 * k11);
-    rhs[4] = (l4 * k340 * k264 + l4 * k275 * k341 - g * k16 * k18 + l4 * k342 * k288
-        + l4 * k343 * k270 + l4 * k344 * k279 + l4 * k345 * k262 + l4 * k346 * k286
-        + l4 * k347 * k283 + l4 * k348 * k277 - k16 * k318 * k253 - k16 * k273 * k324
-        + l4 * k349 * k260 + l4 * k350 * k272 + l4 * k351 * k268 + l4 * k352 * k258)
-        + (l4 * k256 * k353 + l4 * k354 * k281 - k297 * k16 * k284);
-    rhs[5] = (l5 * k355 * k277 + l5 * k275 * k356 - g * k23 * k21 + l5 * k357 * k260
-        - k265 * k354 * k21 + l5 * k358 * k272 + l5 * k359 * k283 + l5 * k360 * k258
-        - k306 * k284 * k21 - k273 * k331 * k21 + l5 * k361 * k256 + l5 * k362 * k262
-        - k21 * k253 * k317 + l5 * k363 * k279 + l5 * k270 * k364 + l5 * k288 * k365)
-        + (l5 * k366 * k264 + l5 * k367 * k286 + l5 * k368 * k268);
-    rhs[6] = (l6 * k369 * k279 - k280 * k27 * k366 - k265 * k27 * k340 + l6 * k270 * k370
-        - g * k26 * k27 + l6 * k371 * k272 + l6 * k372 * k268 + l6 * k373 * k283
-        + l6 * k275 * k374 + l6 * k288 * k375 + l6 * k376 * k258 + l6 * k377 * k277
-        - k300 * k27 * k284 + l6 * k256 * k378 + l6 * k379 * k262 - k308 * k27 * k253)
-        + (l6 * k380 * k260 - k325 * k273 * k27 + l6 * k381 * k286);
-    rhs[7] = (-(g * k30 * k31) - k280 * k31 * k368 + l7 * k382 * k277 + l7 * k383 * k272
-        + l7 * k270 * k384 + l7 * k385 * k262 + l7 * k288 * k386 + l7 * k387 * k256
-        + l7 * k388 * k283 - k327 * k273 * k31 + l7 * k286 * k389 + l7 * k390 * k258
-        - k302 * k31 * k284 + l7 * k275 * k391 + l7 * k392 * k279 - k265 * k351 * k31)
-        + (l7 * k393 * k260 - k372 * k394 * k31 - k31 * k316 * k253);
-    rhs[8] = (l8 * k395 * k272 - k280 * k33 * k361 - k33 * k394 * k378 + l8 * k288 * k396
-        - g * k35 * k33 - k33 * k387 * k397 + l8 * k286 * k398 - k314 * k33 * k253
-        - k33 * k265 * k353 + l8 * k275 * k399 - k33 * k301 * k284 + l8 * k270 * k400
-        - k33 * k273 * k334 + l8 * k401 * k262 + l8 * k283 * k402 + l8 * k403 * k279)
-        + (l8 * k404 * k277 + l8 * k405 * k260 + l8 * k406 * k258);
-    rhs[9] = (l9 * k407 * k286 + l9 * k408 * k258 - k291 * k284 * k39 - k273 * k335 * k39
-        + l9 * k409 * k279 - k394 * k373 * k39 + l9 * k288 * k410 - k397 * k388 * k39
-        + l9 * k411 * k262 - g * k38 * k39 - k265 * k347 * k39 + l9 * k260 * k412
-        - k280 * k359 * k39 + l9 * k270 * k413 + l9 * k277 * k414 - k39 * k253 * k309)
-        + (-(k415 * k39 * k402) + l9 * k416 * k272 + l9 * k275 * k417);
-    rhs[10] = (-(g * k43 * k42) + l10 * k418 * k288 + l10 * k419 * k262
-        - k369 * k394 * k43 - k43 * k409 * k420 - k298 * k43 * k284 + l10 * k421 * k275
-        + l10 * k422 * k277 + l10 * k423 * k258 - k397 * k392 * k43 - k280 * k363 * k43
-        + l10 * k260 * k424 - k338 * k273 * k43 - k265 * k43 * k344 + l10 * k425 * k272
-        + l10 * k270 * k426)
-        + (-(k415 * k403 * k43) + l10 * k286 * k427 - k323 * k43 * k253);
-    rhs[11] = (l11 * k286 * k428 + l11 * k275 * k429 - k411 * k420 * k47
-        - k345 * k265 * k47 + l11 * k277 * k430 - k313 * k47 * k253 - k303 * k284 * k47
-        - k379 * k394 * k47 - k415 * k401 * k47 - k280 * k362 * k47 - k385 * k397 * k47
-        + l11 * k431 * k258 - g * k46 * k47 - k419 * k47 * k432 + l11 * k433 * k288
-        + l11 * k434 * k272)
-        + (l11 * k260 * k435 + l11 * k436 * k270 - k273 * k330 * k47);
-    rhs[12] = (-(k49 * k415 * k405) - k49 * k420 * k412 - g * k49 * k51
-        - k49 * k397 * k393 + l12 * k288 * k437 + l12 * k438 * k275 - k49 * k349 * k265
-        + l12 * k439 * k258 + l12 * k277 * k440 + l12 * k441 * k272 - k49 * k435 * k442
-        - k49 * k394 * k380 + l12 * k443 * k286 - k49 * k424 * k432 + l12 * k270 * k444
-        - k49 * k280 * k357)
-        + (-(k49 * k273 * k337) - k49 * k311 * k253 - k49 * k284 * k299);
-    rhs[13] = (-(k55 * k428 * k442) - k333 * k273 * k55 + l13 * k288 * k445
-        - k415 * k55 * k398 - k407 * k55 * k420 - k55 * k321 * k253 - k397 * k55 * k389
-        + l13 * k270 * k446 + l13 * k258 * k447 + l13 * k448 * k275 - k295 * k55 * k284
-        - k265 * k346 * k55 - k55 * k427 * k432 + l13 * k449 * k272 - g * k54 * k55
-        + l13 * k450 * k277)
-        + (-(k443 * k55 * k451) - k367 * k280 * k55 - k381 * k394 * k55);
-    rhs[14] = (l14 * k288 * k452 - k446 * k453 * k57 - k415 * k400 * k57
-        - k57 * k451 * k444 - g * k59 * k57 - k273 * k57 * k336 - k57 * k426 * k432
-        - k370 * k394 * k57 - k436 * k57 * k442 - k343 * k265 * k57 - k315 * k57 * k253
-        - k280 * k57 * k364 + l14 * k454 * k258 + l14 * k455 * k277 + l14 * k275 * k456
-        - k413 * k57 * k420)
-        + (-(k289 * k57 * k284) + l14 * k272 * k457 - k397 * k57 * k384);
-    rhs[15] = (-(k350 * k265 * k63) - k420 * k416 * k63 - k280 * k358 * k63
-        + l15 * k458 * k277 - k459 * k63 * k457 - k273 * k326 * k63 - k394 * k371 * k63
-        - k319 * k63 * k253 - k441 * k451 * k63 + l15 * k275 * k460 + l15 * k461 * k258
-        - k425 * k63 * k432 - k383 * k397 * k63 - k293 * k284 * k63 - g * k63 * k62
-        + l15 * k288 * k462)
-        + (-(k453 * k63 * k449) - k434 * k63 * k442 - k415 * k395 * k63);
-    rhs[16] = (-(g * k65 * k67) - k65 * k322 * k253 - k265 * k65 * k342
-        - k65 * k397 * k386 - k65 * k294 * k284 - k65 * k452 * k459 - k273 * k65 * k329
-        - k65 * k453 * k445 - k65 * k420 * k410 - k415 * k65 * k396 + l16 * k463 * k277
-        + l16 * k464 * k258 - k65 * k462 * k465 - k280 * k65 * k365 - k433 * k65 * k442
-        - k418 * k65 * k432)
-        + (-(k65 * k451 * k437) + l16 * k275 * k466 - k65 * k394 * k375);
-    rhs[17] = (-(k348 * k265 * k69) - k450 * k453 * k69 + k467 * k258 - k394 * k377 * k69
-        + l17 * k275 * k468 - g * k71 * k69 - k280 * k69 * k355 - k69 * k455 * k459
-        - k382 * k397 * k69 - k307 * k69 * k253 - k463 * k469 * k69 - k422 * k69 * k432
-        - k69 * k420 * k414 - k458 * k69 * k465 - k69 * k451 * k440 - k69 * k442 * k430)
-        + (-(k273 * k69 * k328) - k69 * k284 * k305 - k415 * k404 * k69);
-    rhs[18] = (-(g * k73 * k75) - k73 * k312 * k253 - k453 * k73 * k447
-        - k276 * k73 * k467 - k469 * k73 * k464 - k73 * k459 * k454 + k275 * k470
-        - k352 * k265 * k73 - k397 * k73 * k390 - k408 * k73 * k420 - k415 * k73 * k406
-        - k73 * k461 * k465 - k273 * k339 * k73 - k423 * k73 * k432 - k73 * k284 * k296
-        - k73 * k451 * k439)
-        + (-(k280 * k360 * k73) - k73 * k442 * k431 - k376 * k394 * k73);
-    rhs[19] = (-(k79 * k429 * k442) - k79 * k470 * k257 - k280 * k356 * k79
-        - k469 * k466 * k79 - k276 * k250 * k468 - k438 * k79 * k451 - k394 * k79 * k374
-        - k265 * k79 * k341 - k421 * k79 * k432 - k79 * k420 * k417 - k273 * k332 * k79
-        - k448 * k453 * k79 - k397 * k79 * k391 - k79 * k290 * k284 - k459 * k79 * k456
-        - k460 * k79 * k465)
-        + (-(k415 * k399 * k79) - k310 * k79 * k253 - g * k78 * k79);
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k14;
+    t_matrix[0][4] = _k19;
+    t_matrix[0][5] = _k24;
+    t_matrix[0][6] = _k28;
+    t_matrix[0][7] = _k32;
+    t_matrix[0][8] = _k36;
+    t_matrix[0][9] = _k40;
+    t_matrix[0][10] = _k44;
+    t_matrix[0][11] = _k48;
+    t_matrix[0][12] = _k52;
+    t_matrix[0][13] = _k56;
+    t_matrix[0][14] = _k60;
+    t_matrix[0][15] = _k64;
+    t_matrix[0][16] = _k68;
+    t_matrix[0][17] = _k72;
+    t_matrix[0][18] = _k76;
+    t_matrix[0][19] = _k80;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k1;
+    t_matrix[1][2] = _k81;
+    t_matrix[1][3] = _k82;
+    t_matrix[1][4] = _k83;
+    t_matrix[1][5] = _k84;
+    t_matrix[1][6] = _k85;
+    t_matrix[1][7] = _k86;
+    t_matrix[1][8] = _k87;
+    t_matrix[1][9] = _k88;
+    t_matrix[1][10] = _k89;
+    t_matrix[1][11] = _k90;
+    t_matrix[1][12] = _k91;
+    t_matrix[1][13] = _k92;
+    t_matrix[1][14] = _k93;
+    t_matrix[1][15] = _k94;
+    t_matrix[1][16] = _k95;
+    t_matrix[1][17] = _k96;
+    t_matrix[1][18] = _k97;
+    t_matrix[1][19] = _k98;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k81;
+    t_matrix[2][2] = l2 * _k8;
+    t_matrix[2][3] = _k99;
+    t_matrix[2][4] = _k100;
+    t_matrix[2][5] = _k101;
+    t_matrix[2][6] = _k102;
+    t_matrix[2][7] = _k103;
+    t_matrix[2][8] = _k104;
+    t_matrix[2][9] = _k105;
+    t_matrix[2][10] = _k106;
+    t_matrix[2][11] = _k107;
+    t_matrix[2][12] = _k108;
+    t_matrix[2][13] = _k109;
+    t_matrix[2][14] = _k110;
+    t_matrix[2][15] = _k111;
+    t_matrix[2][16] = _k112;
+    t_matrix[2][17] = _k113;
+    t_matrix[2][18] = _k114;
+    t_matrix[2][19] = _k115;
+    t_matrix[3][0] = _k14;
+    t_matrix[3][1] = _k82;
+    t_matrix[3][2] = _k99;
+    t_matrix[3][3] = l3 * _k11;
+    t_matrix[3][4] = _k116;
+    t_matrix[3][5] = _k117;
+    t_matrix[3][6] = _k118;
+    t_matrix[3][7] = _k119;
+    t_matrix[3][8] = _k120;
+    t_matrix[3][9] = _k121;
+    t_matrix[3][10] = _k122;
+    t_matrix[3][11] = _k123;
+    t_matrix[3][12] = _k124;
+    t_matrix[3][13] = _k125;
+    t_matrix[3][14] = _k126;
+    t_matrix[3][15] = _k127;
+    t_matrix[3][16] = _k128;
+    t_matrix[3][17] = _k129;
+    t_matrix[3][18] = _k130;
+    t_matrix[3][19] = _k131;
+    t_matrix[4][0] = _k19;
+    t_matrix[4][1] = _k83;
+    t_matrix[4][2] = _k100;
+    t_matrix[4][3] = _k116;
+    t_matrix[4][4] = l4 * _k16;
+    t_matrix[4][5] = _k132;
+    t_matrix[4][6] = _k133;
+    t_matrix[4][7] = _k134;
+    t_matrix[4][8] = _k135;
+    t_matrix[4][9] = _k136;
+    t_matrix[4][10] = _k137;
+    t_matrix[4][11] = _k138;
+    t_matrix[4][12] = _k139;
+    t_matrix[4][13] = _k140;
+    t_matrix[4][14] = _k141;
+    t_matrix[4][15] = _k142;
+    t_matrix[4][16] = _k143;
+    t_matrix[4][17] = _k144;
+    t_matrix[4][18] = _k145;
+    t_matrix[4][19] = _k146;
+    t_matrix[5][0] = _k24;
+    t_matrix[5][1] = _k84;
+    t_matrix[5][2] = _k101;
+    t_matrix[5][3] = _k117;
+    t_matrix[5][4] = _k132;
+    t_matrix[5][5] = l5 * _k21;
+    t_matrix[5][6] = _k147;
+    t_matrix[5][7] = _k148;
+    t_matrix[5][8] = _k149;
+    t_matrix[5][9] = _k150;
+    t_matrix[5][10] = _k151;
+    t_matrix[5][11] = _k152;
+    t_matrix[5][12] = _k153;
+    t_matrix[5][13] = _k154;
+    t_matrix[5][14] = _k155;
+    t_matrix[5][15] = _k156;
+    t_matrix[5][16] = _k157;
+    t_matrix[5][17] = _k158;
+    t_matrix[5][18] = _k159;
+    t_matrix[5][19] = _k160;
+    t_matrix[6][0] = _k28;
+    t_matrix[6][1] = _k85;
+    t_matrix[6][2] = _k102;
+    t_matrix[6][3] = _k118;
+    t_matrix[6][4] = _k133;
+    t_matrix[6][5] = _k147;
+    t_matrix[6][6] = l6 * _k27;
+    t_matrix[6][7] = _k161;
+    t_matrix[6][8] = _k162;
+    t_matrix[6][9] = _k163;
+    t_matrix[6][10] = _k164;
+    t_matrix[6][11] = _k165;
+    t_matrix[6][12] = _k166;
+    t_matrix[6][13] = _k167;
+    t_matrix[6][14] = _k168;
+    t_matrix[6][15] = _k169;
+    t_matrix[6][16] = _k170;
+    t_matrix[6][17] = _k171;
+    t_matrix[6][18] = _k172;
+    t_matrix[6][19] = _k173;
+    t_matrix[7][0] = _k32;
+    t_matrix[7][1] = _k86;
+    t_matrix[7][2] = _k103;
+    t_matrix[7][3] = _k119;
+    t_matrix[7][4] = _k134;
+    t_matrix[7][5] = _k148;
+    t_matrix[7][6] = _k161;
+    t_matrix[7][7] = l7 * _k31;
+    t_matrix[7][8] = _k174;
+    t_matrix[7][9] = _k175;
+    t_matrix[7][10] = _k176;
+    t_matrix[7][11] = _k177;
+    t_matrix[7][12] = _k178;
+    t_matrix[7][13] = _k179;
+    t_matrix[7][14] = _k180;
+    t_matrix[7][15] = _k181;
+    t_matrix[7][16] = _k182;
+    t_matrix[7][17] = _k183;
+    t_matrix[7][18] = _k184;
+    t_matrix[7][19] = _k185;
+    t_matrix[8][0] = _k36;
+    t_matrix[8][1] = _k87;
+    t_matrix[8][2] = _k104;
+    t_matrix[8][3] = _k120;
+    t_matrix[8][4] = _k135;
+    t_matrix[8][5] = _k149;
+    t_matrix[8][6] = _k162;
+    t_matrix[8][7] = _k174;
+    t_matrix[8][8] = l8 * _k33;
+    t_matrix[8][9] = _k186;
+    t_matrix[8][10] = _k187;
+    t_matrix[8][11] = _k188;
+    t_matrix[8][12] = _k189;
+    t_matrix[8][13] = _k190;
+    t_matrix[8][14] = _k191;
+    t_matrix[8][15] = _k192;
+    t_matrix[8][16] = _k193;
+    t_matrix[8][17] = _k194;
+    t_matrix[8][18] = _k195;
+    t_matrix[8][19] = _k196;
+    t_matrix[9][0] = _k40;
+    t_matrix[9][1] = _k88;
+    t_matrix[9][2] = _k105;
+    t_matrix[9][3] = _k121;
+    t_matrix[9][4] = _k136;
+    t_matrix[9][5] = _k150;
+    t_matrix[9][6] = _k163;
+    t_matrix[9][7] = _k175;
+    t_matrix[9][8] = _k186;
+    t_matrix[9][9] = l9 * _k39;
+    t_matrix[9][10] = _k197;
+    t_matrix[9][11] = _k198;
+    t_matrix[9][12] = _k199;
+    t_matrix[9][13] = _k200;
+    t_matrix[9][14] = _k201;
+    t_matrix[9][15] = _k202;
+    t_matrix[9][16] = _k203;
+    t_matrix[9][17] = _k204;
+    t_matrix[9][18] = _k205;
+    t_matrix[9][19] = _k206;
+    t_matrix[10][0] = _k44;
+    t_matrix[10][1] = _k89;
+    t_matrix[10][2] = _k106;
+    t_matrix[10][3] = _k122;
+    t_matrix[10][4] = _k137;
+    t_matrix[10][5] = _k151;
+    t_matrix[10][6] = _k164;
+    t_matrix[10][7] = _k176;
+    t_matrix[10][8] = _k187;
+    t_matrix[10][9] = _k197;
+    t_matrix[10][10] = l10 * _k43;
+    t_matrix[10][11] = _k207;
+    t_matrix[10][12] = _k208;
+    t_matrix[10][13] = _k209;
+    t_matrix[10][14] = _k210;
+    t_matrix[10][15] = _k211;
+    t_matrix[10][16] = _k212;
+    t_matrix[10][17] = _k213;
+    t_matrix[10][18] = _k214;
+    t_matrix[10][19] = _k215;
+    t_matrix[11][0] = _k48;
+    t_matrix[11][1] = _k90;
+    t_matrix[11][2] = _k107;
+    t_matrix[11][3] = _k123;
+    t_matrix[11][4] = _k138;
+    t_matrix[11][5] = _k152;
+    t_matrix[11][6] = _k165;
+    t_matrix[11][7] = _k177;
+    t_matrix[11][8] = _k188;
+    t_matrix[11][9] = _k198;
+    t_matrix[11][10] = _k207;
+    t_matrix[11][11] = l11 * _k47;
+    t_matrix[11][12] = _k216;
+    t_matrix[11][13] = _k217;
+    t_matrix[11][14] = _k218;
+    t_matrix[11][15] = _k219;
+    t_matrix[11][16] = _k220;
+    t_matrix[11][17] = _k221;
+    t_matrix[11][18] = _k222;
+    t_matrix[11][19] = _k223;
+    t_matrix[12][0] = _k52;
+    t_matrix[12][1] = _k91;
+    t_matrix[12][2] = _k108;
+    t_matrix[12][3] = _k124;
+    t_matrix[12][4] = _k139;
+    t_matrix[12][5] = _k153;
+    t_matrix[12][6] = _k166;
+    t_matrix[12][7] = _k178;
+    t_matrix[12][8] = _k189;
+    t_matrix[12][9] = _k199;
+    t_matrix[12][10] = _k208;
+    t_matrix[12][11] = _k216;
+    t_matrix[12][12] = l12 * _k49;
+    t_matrix[12][13] = _k224;
+    t_matrix[12][14] = _k225;
+    t_matrix[12][15] = _k226;
+    t_matrix[12][16] = _k227;
+    t_matrix[12][17] = _k228;
+    t_matrix[12][18] = _k229;
+    t_matrix[12][19] = _k230;
+    t_matrix[13][0] = _k56;
+    t_matrix[13][1] = _k92;
+    t_matrix[13][2] = _k109;
+    t_matrix[13][3] = _k125;
+    t_matrix[13][4] = _k140;
+    t_matrix[13][5] = _k154;
+    t_matrix[13][6] = _k167;
+    t_matrix[13][7] = _k179;
+    t_matrix[13][8] = _k190;
+    t_matrix[13][9] = _k200;
+    t_matrix[13][10] = _k209;
+    t_matrix[13][11] = _k217;
+    t_matrix[13][12] = _k224;
+    t_matrix[13][13] = l13 * _k55;
+    t_matrix[13][14] = _k231;
+    t_matrix[13][15] = _k232;
+    t_matrix[13][16] = _k233;
+    t_matrix[13][17] = _k234;
+    t_matrix[13][18] = _k235;
+    t_matrix[13][19] = _k236;
+    t_matrix[14][0] = _k60;
+    t_matrix[14][1] = _k93;
+    t_matrix[14][2] = _k110;
+    t_matrix[14][3] = _k126;
+    t_matrix[14][4] = _k141;
+    t_matrix[14][5] = _k155;
+    t_matrix[14][6] = _k168;
+    t_matrix[14][7] = _k180;
+    t_matrix[14][8] = _k191;
+    t_matrix[14][9] = _k201;
+    t_matrix[14][10] = _k210;
+    t_matrix[14][11] = _k218;
+    t_matrix[14][12] = _k225;
+    t_matrix[14][13] = _k231;
+    t_matrix[14][14] = l14 * _k57;
+    t_matrix[14][15] = _k237;
+    t_matrix[14][16] = _k238;
+    t_matrix[14][17] = _k239;
+    t_matrix[14][18] = _k240;
+    t_matrix[14][19] = _k241;
+    t_matrix[15][0] = _k64;
+    t_matrix[15][1] = _k94;
+    t_matrix[15][2] = _k111;
+    t_matrix[15][3] = _k127;
+    t_matrix[15][4] = _k142;
+    t_matrix[15][5] = _k156;
+    t_matrix[15][6] = _k169;
+    t_matrix[15][7] = _k181;
+    t_matrix[15][8] = _k192;
+    t_matrix[15][9] = _k202;
+    t_matrix[15][10] = _k211;
+    t_matrix[15][11] = _k219;
+    t_matrix[15][12] = _k226;
+    t_matrix[15][13] = _k232;
+    t_matrix[15][14] = _k237;
+    t_matrix[15][15] = l15 * _k63;
+    t_matrix[15][16] = _k242;
+    t_matrix[15][17] = _k243;
+    t_matrix[15][18] = _k244;
+    t_matrix[15][19] = _k245;
+    t_matrix[16][0] = _k68;
+    t_matrix[16][1] = _k95;
+    t_matrix[16][2] = _k112;
+    t_matrix[16][3] = _k128;
+    t_matrix[16][4] = _k143;
+    t_matrix[16][5] = _k157;
+    t_matrix[16][6] = _k170;
+    t_matrix[16][7] = _k182;
+    t_matrix[16][8] = _k193;
+    t_matrix[16][9] = _k203;
+    t_matrix[16][10] = _k212;
+    t_matrix[16][11] = _k220;
+    t_matrix[16][12] = _k227;
+    t_matrix[16][13] = _k233;
+    t_matrix[16][14] = _k238;
+    t_matrix[16][15] = _k242;
+    t_matrix[16][16] = l16 * _k65;
+    t_matrix[16][17] = _k246;
+    t_matrix[16][18] = _k247;
+    t_matrix[16][19] = _k248;
+    t_matrix[17][0] = _k72;
+    t_matrix[17][1] = _k96;
+    t_matrix[17][2] = _k113;
+    t_matrix[17][3] = _k129;
+    t_matrix[17][4] = _k144;
+    t_matrix[17][5] = _k158;
+    t_matrix[17][6] = _k171;
+    t_matrix[17][7] = _k183;
+    t_matrix[17][8] = _k194;
+    t_matrix[17][9] = _k204;
+    t_matrix[17][10] = _k213;
+    t_matrix[17][11] = _k221;
+    t_matrix[17][12] = _k228;
+    t_matrix[17][13] = _k234;
+    t_matrix[17][14] = _k239;
+    t_matrix[17][15] = _k243;
+    t_matrix[17][16] = _k246;
+    t_matrix[17][17] = l17 * _k69;
+    t_matrix[17][18] = _k249;
+    t_matrix[17][19] = _k251;
+    t_matrix[18][0] = _k76;
+    t_matrix[18][1] = _k97;
+    t_matrix[18][2] = _k114;
+    t_matrix[18][3] = _k130;
+    t_matrix[18][4] = _k145;
+    t_matrix[18][5] = _k159;
+    t_matrix[18][6] = _k172;
+    t_matrix[18][7] = _k184;
+    t_matrix[18][8] = _k195;
+    t_matrix[18][9] = _k205;
+    t_matrix[18][10] = _k214;
+    t_matrix[18][11] = _k222;
+    t_matrix[18][12] = _k229;
+    t_matrix[18][13] = _k235;
+    t_matrix[18][14] = _k240;
+    t_matrix[18][15] = _k244;
+    t_matrix[18][16] = _k247;
+    t_matrix[18][17] = _k249;
+    t_matrix[18][18] = l18 * _k73;
+    t_matrix[18][19] = _k252;
+    t_matrix[19][0] = _k80;
+    t_matrix[19][1] = _k98;
+    t_matrix[19][2] = _k115;
+    t_matrix[19][3] = _k131;
+    t_matrix[19][4] = _k146;
+    t_matrix[19][5] = _k160;
+    t_matrix[19][6] = _k173;
+    t_matrix[19][7] = _k185;
+    t_matrix[19][8] = _k196;
+    t_matrix[19][9] = _k206;
+    t_matrix[19][10] = _k215;
+    t_matrix[19][11] = _k223;
+    t_matrix[19][12] = _k230;
+    t_matrix[19][13] = _k236;
+    t_matrix[19][14] = _k241;
+    t_matrix[19][15] = _k245;
+    t_matrix[19][16] = _k248;
+    t_matrix[19][17] = _k251;
+    t_matrix[19][18] = _k252;
+    t_matrix[19][19] = l19 * _k79;
+    rhs[0] = (F + _k6 * _k254 + _k35 * _k256 + _k75 * _k258 + _k51 * _k260 + _k262 * _k46
+        + _k26 * _k264 + _k266 * _k18 + _k30 * _k268 + _k270 * _k59 + _k62 * _k272
+        + _k13 * _k274 + _k275 * _k78 + _k71 * _k277 + _k279 * _k42 + _k23 * _k281)
+        + (_k38 * _k283 + _k284 * _k0 * _k3 + _k54 * _k286 + _k67 * _k288);
+    rhs[1] = (l1 * _k289 * _k270 + l1 * _k275 * _k290 + l1 * _k291 * _k283
+        + l1 * _k274 * _k292 + l1 * _k293 * _k272 + l1 * _k294 * _k288
+        + l1 * _k295 * _k286 + l1 * _k296 * _k258 + l1 * _k297 * _k266
+        + l1 * _k298 * _k279 - g * _k1 * _k3 + l1 * _k260 * _k299 + l1 * _k300 * _k264
+        + l1 * _k301 * _k256 + l1 * _k302 * _k268 + l1 * _k303 * _k262)
+        + (l1 * _k254 * _k304 + l1 * _k277 * _k305 + l1 * _k306 * _k281);
+    rhs[2] = (l2 * _k307 * _k277 + l2 * _k308 * _k264 + l2 * _k283 * _k309
+        + l2 * _k310 * _k275 + l2 * _k311 * _k260 - g * _k6 * _k8 + l2 * _k258 * _k312
+        + l2 * _k262 * _k313 + l2 * _k314 * _k256 + l2 * _k270 * _k315
+        + l2 * _k268 * _k316 + l2 * _k281 * _k317 + l2 * _k266 * _k318
+        + l2 * _k319 * _k272 + l2 * _k274 * _k320 - _k284 * _k304 * _k8)
+        + (l2 * _k286 * _k321 + l2 * _k288 * _k322 + l2 * _k323 * _k279);
+    rhs[3] = (l3 * _k266 * _k324 + l3 * _k325 * _k264 - _k11 * _k253 * _k320
+        + l3 * _k326 * _k272 - _k11 * _k284 * _k292 + l3 * _k327 * _k268
+        + l3 * _k277 * _k328 + l3 * _k288 * _k329 + l3 * _k330 * _k262
+        + l3 * _k331 * _k281 + l3 * _k275 * _k332 + l3 * _k333 * _k286
+        + l3 * _k334 * _k256 + l3 * _k335 * _k283 + l3 * _k270 * _k336
+        + l3 * _k337 * _k260)
+        + (l3 * _k338 * _k279 + l3 * _k339 * _k258 - g * _k13 * _k11);
+    rhs[4] = (l4 * _k340 * _k264 + l4 * _k275 * _k341 - g * _k16 * _k18
+        + l4 * _k342 * _k288 + l4 * _k343 * _k270 + l4 * _k344 * _k279
+        + l4 * _k345 * _k262 + l4 * _k346 * _k286 + l4 * _k347 * _k283
+        + l4 * _k348 * _k277 - _k16 * _k318 * _k253 - _k16 * _k273 * _k324
+        + l4 * _k349 * _k260 + l4 * _k350 * _k272 + l4 * _k351 * _k268
+        + l4 * _k352 * _k258)
+        + (l4 * _k256 * _k353 + l4 * _k354 * _k281 - _k297 * _k16 * _k284);
+    rhs[5] = (l5 * _k355 * _k277 + l5 * _k275 * _k356 - g * _k23 * _k21
+        + l5 * _k357 * _k260 - _k265 * _k354 * _k21 + l5 * _k358 * _k272
+        + l5 * _k359 * _k283 + l5 * _k360 * _k258 - _k306 * _k284 * _k21
+        - _k273 * _k331 * _k21 + l5 * _k361 * _k256 + l5 * _k362 * _k262
+        - _k21 * _k253 * _k317 + l5 * _k363 * _k279 + l5 * _k270 * _k364
+        + l5 * _k288 * _k365)
+        + (l5 * _k366 * _k264 + l5 * _k367 * _k286 + l5 * _k368 * _k268);
+    rhs[6] = (l6 * _k369 * _k279 - _k280 * _k27 * _k366 - _k265 * _k27 * _k340
+        + l6 * _k270 * _k370 - g * _k26 * _k27 + l6 * _k371 * _k272 + l6 * _k372 * _k268
+        + l6 * _k373 * _k283 + l6 * _k275 * _k374 + l6 * _k288 * _k375
+        + l6 * _k376 * _k258 + l6 * _k377 * _k277 - _k300 * _k27 * _k284
+        + l6 * _k256 * _k378 + l6 * _k379 * _k262 - _k308 * _k27 * _k253)
+        + (l6 * _k380 * _k260 - _k325 * _k273 * _k27 + l6 * _k381 * _k286);
+    rhs[7] = (-(g * _k30 * _k31) - _k280 * _k31 * _k368 + l7 * _k382 * _k277
+        + l7 * _k383 * _k272 + l7 * _k270 * _k384 + l7 * _k385 * _k262
+        + l7 * _k288 * _k386 + l7 * _k387 * _k256 + l7 * _k388 * _k283
+        - _k327 * _k273 * _k31 + l7 * _k286 * _k389 + l7 * _k390 * _k258
+        - _k302 * _k31 * _k284 + l7 * _k275 * _k391 + l7 * _k392 * _k279
+        - _k265 * _k351 * _k31)
+        + (l7 * _k393 * _k260 - _k372 * _k394 * _k31 - _k31 * _k316 * _k253);
+    rhs[8] = (l8 * _k395 * _k272 - _k280 * _k33 * _k361 - _k33 * _k394 * _k378
+        + l8 * _k288 * _k396 - g * _k35 * _k33 - _k33 * _k387 * _k397
+        + l8 * _k286 * _k398 - _k314 * _k33 * _k253 - _k33 * _k265 * _k353
+        + l8 * _k275 * _k399 - _k33 * _k301 * _k284 + l8 * _k270 * _k400
+        - _k33 * _k273 * _k334 + l8 * _k401 * _k262 + l8 * _k283 * _k402
+        + l8 * _k403 * _k279)
+        + (l8 * _k404 * _k277 + l8 * _k405 * _k260 + l8 * _k406 * _k258);
+    rhs[9] = (l9 * _k407 * _k286 + l9 * _k408 * _k258 - _k291 * _k284 * _k39
+        - _k273 * _k335 * _k39 + l9 * _k409 * _k279 - _k394 * _k373 * _k39
+        + l9 * _k288 * _k410 - _k397 * _k388 * _k39 + l9 * _k411 * _k262
+        - g * _k38 * _k39 - _k265 * _k347 * _k39 + l9 * _k260 * _k412
+        - _k280 * _k359 * _k39 + l9 * _k270 * _k413 + l9 * _k277 * _k414
+        - _k39 * _k253 * _k309)
+        + (-(_k415 * _k39 * _k402) + l9 * _k416 * _k272 + l9 * _k275 * _k417);
+    rhs[10] = (-(g * _k43 * _k42) + l10 * _k418 * _k288 + l10 * _k419 * _k262
+        - _k369 * _k394 * _k43 - _k43 * _k409 * _k420 - _k298 * _k43 * _k284
+        + l10 * _k421 * _k275 + l10 * _k422 * _k277 + l10 * _k423 * _k258
+        - _k397 * _k392 * _k43 - _k280 * _k363 * _k43 + l10 * _k260 * _k424
+        - _k338 * _k273 * _k43 - _k265 * _k43 * _k344 + l10 * _k425 * _k272
+        + l10 * _k270 * _k426)
+        + (-(_k415 * _k403 * _k43) + l10 * _k286 * _k427 - _k323 * _k43 * _k253);
+    rhs[11] = (l11 * _k286 * _k428 + l11 * _k275 * _k429 - _k411 * _k420 * _k47
+        - _k345 * _k265 * _k47 + l11 * _k277 * _k430 - _k313 * _k47 * _k253
+        - _k303 * _k284 * _k47 - _k379 * _k394 * _k47 - _k415 * _k401 * _k47
+        - _k280 * _k362 * _k47 - _k385 * _k397 * _k47 + l11 * _k431 * _k258
+        - g * _k46 * _k47 - _k419 * _k47 * _k432 + l11 * _k433 * _k288
+        + l11 * _k434 * _k272)
+        + (l11 * _k260 * _k435 + l11 * _k436 * _k270 - _k273 * _k330 * _k47);
+    rhs[12] = (-(_k49 * _k415 * _k405) - _k49 * _k420 * _k412 - g * _k49 * _k51
+        - _k49 * _k397 * _k393 + l12 * _k288 * _k437 + l12 * _k438 * _k275
+        - _k49 * _k349 * _k265 + l12 * _k439 * _k258 + l12 * _k277 * _k440
+        + l12 * _k441 * _k272 - _k49 * _k435 * _k442 - _k49 * _k394 * _k380
+        + l12 * _k443 * _k286 - _k49 * _k424 * _k432 + l12 * _k270 * _k444
+        - _k49 * _k280 * _k357)
+        + (-(_k49 * _k273 * _k337) - _k49 * _k311 * _k253 - _k49 * _k284 * _k299);
+    rhs[13] = (-(_k55 * _k428 * _k442) - _k333 * _k273 * _k55 + l13 * _k288 * _k445
+        - _k415 * _k55 * _k398 - _k407 * _k55 * _k420 - _k55 * _k321 * _k253
+        - _k397 * _k55 * _k389 + l13 * _k270 * _k446 + l13 * _k258 * _k447
+        + l13 * _k448 * _k275 - _k295 * _k55 * _k284 - _k265 * _k346 * _k55
+        - _k55 * _k427 * _k432 + l13 * _k449 * _k272 - g * _k54 * _k55
+        + l13 * _k450 * _k277)
+        + (-(_k443 * _k55 * _k451) - _k367 * _k280 * _k55 - _k381 * _k394 * _k55);
+    rhs[14] = (l14 * _k288 * _k452 - _k446 * _k453 * _k57 - _k415 * _k400 * _k57
+        - _k57 * _k451 * _k444 - g * _k59 * _k57 - _k273 * _k57 * _k336
+        - _k57 * _k426 * _k432 - _k370 * _k394 * _k57 - _k436 * _k57 * _k442
+        - _k343 * _k265 * _k57 - _k315 * _k57 * _k253 - _k280 * _k57 * _k364
+        + l14 * _k454 * _k258 + l14 * _k455 * _k277 + l14 * _k275 * _k456
+        - _k413 * _k57 * _k420)
+        + (-(_k289 * _k57 * _k284) + l14 * _k272 * _k457 - _k397 * _k57 * _k384);
+    rhs[15] = (-(_k350 * _k265 * _k63) - _k420 * _k416 * _k63 - _k280 * _k358 * _k63
+        + l15 * _k458 * _k277 - _k459 * _k63 * _k457 - _k273 * _k326 * _k63
+        - _k394 * _k371 * _k63 - _k319 * _k63 * _k253 - _k441 * _k451 * _k63
+        + l15 * _k275 * _k460 + l15 * _k461 * _k258 - _k425 * _k63 * _k432
+        - _k383 * _k397 * _k63 - _k293 * _k284 * _k63 - g * _k63 * _k62
+        + l15 * _k288 * _k462)
+        + (-(_k453 * _k63 * _k449) - _k434 * _k63 * _k442 - _k415 * _k395 * _k63);
+    rhs[16] = (-(g * _k65 * _k67) - _k65 * _k322 * _k253 - _k265 * _k65 * _k342
+        - _k65 * _k397 * _k386 - _k65 * _k294 * _k284 - _k65 * _k452 * _k459
+        - _k273 * _k65 * _k329 - _k65 * _k453 * _k445 - _k65 * _k420 * _k410
+        - _k415 * _k65 * _k396 + l16 * _k463 * _k277 + l16 * _k464 * _k258
+        - _k65 * _k462 * _k465 - _k280 * _k65 * _k365 - _k433 * _k65 * _k442
+        - _k418 * _k65 * _k432)
+        + (-(_k65 * _k451 * _k437) + l16 * _k275 * _k466 - _k65 * _k394 * _k375);
+    rhs[17] = (-(_k348 * _k265 * _k69) - _k450 * _k453 * _k69 + _k467 * _k258
+        - _k394 * _k377 * _k69 + l17 * _k275 * _k468 - g * _k71 * _k69
+        - _k280 * _k69 * _k355 - _k69 * _k455 * _k459 - _k382 * _k397 * _k69
+        - _k307 * _k69 * _k253 - _k463 * _k469 * _k69 - _k422 * _k69 * _k432
+        - _k69 * _k420 * _k414 - _k458 * _k69 * _k465 - _k69 * _k451 * _k440
+        - _k69 * _k442 * _k430)
+        + (-(_k273 * _k69 * _k328) - _k69 * _k284 * _k305 - _k415 * _k404 * _k69);
+    rhs[18] = (-(g * _k73 * _k75) - _k73 * _k312 * _k253 - _k453 * _k73 * _k447
+        - _k276 * _k73 * _k467 - _k469 * _k73 * _k464 - _k73 * _k459 * _k454
+        + _k275 * _k470 - _k352 * _k265 * _k73 - _k397 * _k73 * _k390
+        - _k408 * _k73 * _k420 - _k415 * _k73 * _k406 - _k73 * _k461 * _k465
+        - _k273 * _k339 * _k73 - _k423 * _k73 * _k432 - _k73 * _k284 * _k296
+        - _k73 * _k451 * _k439)
+        + (-(_k280 * _k360 * _k73) - _k73 * _k442 * _k431 - _k376 * _k394 * _k73);
+    rhs[19] = (-(_k79 * _k429 * _k442) - _k79 * _k470 * _k257 - _k280 * _k356 * _k79
+        - _k469 * _k466 * _k79 - _k276 * _k250 * _k468 - _k438 * _k79 * _k451
+        - _k394 * _k79 * _k374 - _k265 * _k79 * _k341 - _k421 * _k79 * _k432
+        - _k79 * _k420 * _k417 - _k273 * _k332 * _k79 - _k448 * _k453 * _k79
+        - _k397 * _k79 * _k391 - _k79 * _k290 * _k284 - _k459 * _k79 * _k456
+        - _k460 * _k79 * _k465)
+        + (-(_k415 * _k399 * _k79) - _k310 * _k79 * _k253 - g * _k78 * _k79);
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1297,6 +1351,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -1305,16 +1360,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -1373,137 +1430,33 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 40] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 6630;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -1550,26 +1503,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -1639,68 +1592,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

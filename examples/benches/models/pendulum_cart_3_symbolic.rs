@@ -3,49 +3,73 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot: 60 adds, 103 muls, 10 divs, 3 sincos (176 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_3_symbolic";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 4;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 4;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 4;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 8;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q0", "q1", "q2", "q3"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u0", "u1", "u2", "u3"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m0", "m1", "m2", "m3", "l1", "l2", "l3", "g"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -66,7 +90,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -75,15 +100,16 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
     let u3 = u[3];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -104,7 +130,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -113,6 +140,7 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[1];
     let q2 = q[2];
     let q3 = q[3];
@@ -128,196 +156,95 @@ pub fn u_dot(
     let l3 = p[6];
     let g = p[7];
     let F = w[0];
-    let k0 = l2 * (m2 + m3);
-    let (k1, k2) = ::libm::sincos(q2);
-    let k3 = k0 * k1;
-    let k4 = l1 * (m1 + m2 + m3);
-    let (k5, k6) = ::libm::sincos(q1);
-    let k7 = k4 * k5;
-    let k8 = m0 + m1 + m2 + m3;
-    let k9 = -k7 / k8;
-    let k10 = -(l1 * k4) - k9 * k7;
-    let k11 = k3 * k10;
-    let k12 = -(l1 * (k2 * k6 + k1 * k5) * k0);
-    let k13 = -k3 / k8;
-    let k14 = -k10;
-    let k15 = -(k12 - k13 * k7) / k14;
-    let (k16, k17) = ::libm::sincos(q3);
-    let k18 = m3 * l3;
-    let k19 = u3 * u3 * k18;
-    let k20 = l1 * u1 * u1;
-    let k21 = k20 * k6;
-    let k22 = u2 * l2 * u2;
-    let k23 = m3 * k22;
-    let k24 = m2 * k22;
-    let k25 = F + k17 * k19 + m3 * k21 + m1 * k21 + k2 * k23 + m2 * k21 + k2 * k24;
-    let k26 = k1 * k6 - k2 * k5;
-    let k27 = g * k6;
-    let k28 = -(k17 * k5) + k16 * k6;
-    let k29 = k25 * k9
-        + l1 * (-(k23 * k26) + m1 * k27 + m3 * k27 + m2 * k27 - k28 * k19 - k26 * k24);
-    let k30 = g * k2;
-    let k31 = k20 * k26;
-    let k32 = -(k17 * k1) + k2 * k16;
-    let k33 = -(k15 * k29) + k25 * k13
-        + l2 * (m3 * k30 + m2 * k31 + m2 * k30 - k19 * k32 + m3 * k31);
-    let k34 = k18 * k16;
-    let k35 = -k34 / k8;
-    let k36 = -(l1 * (k16 * k5 + k17 * k6) * k18);
-    let k37 = -(-(k35 * k7) + k36) / k14;
-    let k38 = k12 - k3 * k9;
-    let k39 = -(l2 * (k17 * k2 + k1 * k16) * k18);
-    let k40 = -(k15 * k38) - l2 * k0 - k3 * k13;
-    let k41 = -(-(k37 * k38) + k39 - k3 * k35) / -k40;
-    let k42 = -(k33 * k41) - k37 * k29 + k18 * (g * k17 + k20 * k28 + k22 * k32)
-        + k25 * k35;
-    let k43 = -(k34 * k9) + k36;
-    let k44 = -(k15 * k43) - k34 * k13 + k39;
-    let k45 = k42 * k44;
-    let k46 = k42 * k40;
-    let k47 = k43 * k46;
-    let k48 = k38 * k7;
-    let k49 = -(k44 * k41) - l3 * k18 - k34 * k35 - k37 * k43;
-    let k50 = k49 * k40;
-    let k51 = k50 * k10;
-    let k52 = k49 * k33;
-    let k53 = k29 * k50;
-    out[0] = (k11 * k45 + k47 * k7 - k48 * k45 - k51 * k25 - k52 * k11 - k34 * k46 * k10
-        - k53 * k7 + k48 * k52) / -(k51 * k8);
-    out[1] = (k47 - k53 + k38 * k52 - k38 * k45) / -k51;
-    out[2] = (k52 - k45) / k50;
-    out[3] = -k42 / -k49;
-    check_finite(out, "u_dot")
-}
-
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
+    let _k0 = l2 * (m2 + m3);
+    let (_k1, _k2) = ::libm::sincos(q2);
+    let _k3 = _k0 * _k1;
+    let _k4 = l1 * (m1 + m2 + m3);
+    let (_k5, _k6) = ::libm::sincos(q1);
+    let _k7 = _k4 * _k5;
+    let _k8 = m0 + m1 + m2 + m3;
+    let _k9 = -_k7 / _k8;
+    let _k10 = -(l1 * _k4) - _k9 * _k7;
+    let _k11 = _k3 * _k10;
+    let _k12 = -(l1 * (_k2 * _k6 + _k1 * _k5) * _k0);
+    let _k13 = -_k3 / _k8;
+    let _k14 = -_k10;
+    let _k15 = -(_k12 - _k13 * _k7) / _k14;
+    let (_k16, _k17) = ::libm::sincos(q3);
+    let _k18 = m3 * l3;
+    let _k19 = u3 * u3 * _k18;
+    let _k20 = l1 * u1 * u1;
+    let _k21 = _k20 * _k6;
+    let _k22 = u2 * l2 * u2;
+    let _k23 = m3 * _k22;
+    let _k24 = m2 * _k22;
+    let _k25 = F + _k17 * _k19 + m3 * _k21 + m1 * _k21 + _k2 * _k23 + m2 * _k21
+        + _k2 * _k24;
+    let _k26 = _k1 * _k6 - _k2 * _k5;
+    let _k27 = g * _k6;
+    let _k28 = -(_k17 * _k5) + _k16 * _k6;
+    let _k29 = _k25 * _k9
+        + l1
+            * (-(_k23 * _k26) + m1 * _k27 + m3 * _k27 + m2 * _k27 - _k28 * _k19
+                - _k26 * _k24);
+    let _k30 = g * _k2;
+    let _k31 = _k20 * _k26;
+    let _k32 = -(_k17 * _k1) + _k2 * _k16;
+    let _k33 = -(_k15 * _k29) + _k25 * _k13
+        + l2 * (m3 * _k30 + m2 * _k31 + m2 * _k30 - _k19 * _k32 + m3 * _k31);
+    let _k34 = _k18 * _k16;
+    let _k35 = -_k34 / _k8;
+    let _k36 = -(l1 * (_k16 * _k5 + _k17 * _k6) * _k18);
+    let _k37 = -(-(_k35 * _k7) + _k36) / _k14;
+    let _k38 = _k12 - _k3 * _k9;
+    let _k39 = -(l2 * (_k17 * _k2 + _k1 * _k16) * _k18);
+    let _k40 = -(_k15 * _k38) - l2 * _k0 - _k3 * _k13;
+    let _k41 = -(-(_k37 * _k38) + _k39 - _k3 * _k35) / -_k40;
+    let _k42 = -(_k33 * _k41) - _k37 * _k29
+        + _k18 * (g * _k17 + _k20 * _k28 + _k22 * _k32) + _k25 * _k35;
+    let _k43 = -(_k34 * _k9) + _k36;
+    let _k44 = -(_k15 * _k43) - _k34 * _k13 + _k39;
+    let _k45 = _k42 * _k44;
+    let _k46 = _k42 * _k40;
+    let _k47 = _k43 * _k46;
+    let _k48 = _k38 * _k7;
+    let _k49 = -(_k44 * _k41) - l3 * _k18 - _k34 * _k35 - _k37 * _k43;
+    let _k50 = _k49 * _k40;
+    let _k51 = _k50 * _k10;
+    let _k52 = _k49 * _k33;
+    let _k53 = _k29 * _k50;
+    _out[0] = (_k11 * _k45 + _k47 * _k7 - _k48 * _k45 - _k51 * _k25 - _k52 * _k11
+        - _k34 * _k46 * _k10 - _k53 * _k7 + _k48 * _k52) / -(_k51 * _k8);
+    _out[1] = (_k47 - _k53 + _k38 * _k52 - _k38 * _k45) / -_k51;
+    _out[2] = (_k52 - _k45) / _k50;
+    _out[3] = -_k42 / -_k49;
+    commit(_out, out, "u_dot")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 176;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -364,26 +291,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -453,68 +380,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

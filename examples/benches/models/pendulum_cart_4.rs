@@ -3,42 +3,49 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 78 adds, 155 muls, 5 divs, 4 sincos (242 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_4";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 5;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 5;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 5;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 10;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q0", "q1", "q2", "q3", "q4"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u0", "u1", "u2", "u3", "u4"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -53,10 +60,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -78,7 +102,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -87,17 +112,18 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
     let u3 = u[3];
     let u4 = u[4];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -108,7 +134,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -137,69 +164,70 @@ pub fn linear_system(
     let l4 = p[8];
     let g = p[9];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4;
-    let k1 = l1 * k0;
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = -(k1 * k2);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = l2 * (m2 + m3 + m4);
-    let k8 = -(k5 * k7);
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = l3 * (m3 + m4);
-    let k12 = -(k9 * k11);
-    let k13 = m4 * l4;
-    let (k14, k15) = ::libm::sincos(q4);
-    let k16 = -(k13 * k14);
-    let k17 = l1 * k7;
-    let k18 = k17 * (k6 * k3 + k5 * k2);
-    let k19 = l1 * (k9 * k2 + k10 * k3) * k11;
-    let k20 = l1 * k13 * (k15 * k3 + k2 * k14);
-    let k21 = l2 * k11;
-    let k22 = (k10 * k6 + k5 * k9) * k21;
-    let k23 = l2 * k13 * (k5 * k14 + k6 * k15);
-    let k24 = l3 * k13 * (k10 * k15 + k9 * k14);
-    let k25 = u2 * u2;
-    let k26 = k6 * k7;
-    let k27 = k13 * u4 * u4;
-    let k28 = u3 * u3;
-    let k29 = k10 * k11;
-    let k30 = l1 * u1 * u1;
-    let k31 = k14 * k3 - k15 * k2;
-    let k32 = (-(k10 * k2) + k9 * k3) * k11;
-    let k33 = k5 * k3 - k6 * k2;
-    let k34 = (-(k10 * k5) + k6 * k9) * k21;
-    let k35 = l2 * (k6 * k14 - k5 * k15);
-    let k36 = l3 * (k10 * k14 - k9 * k15);
+    let _k0 = m1 + m2 + m3 + m4;
+    let _k1 = l1 * _k0;
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = -(_k1 * _k2);
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = l2 * (m2 + m3 + m4);
+    let _k8 = -(_k5 * _k7);
+    let (_k9, _k10) = ::libm::sincos(q3);
+    let _k11 = l3 * (m3 + m4);
+    let _k12 = -(_k9 * _k11);
+    let _k13 = m4 * l4;
+    let (_k14, _k15) = ::libm::sincos(q4);
+    let _k16 = -(_k13 * _k14);
+    let _k17 = l1 * _k7;
+    let _k18 = _k17 * (_k6 * _k3 + _k5 * _k2);
+    let _k19 = l1 * (_k9 * _k2 + _k10 * _k3) * _k11;
+    let _k20 = l1 * _k13 * (_k15 * _k3 + _k2 * _k14);
+    let _k21 = l2 * _k11;
+    let _k22 = (_k10 * _k6 + _k5 * _k9) * _k21;
+    let _k23 = l2 * _k13 * (_k5 * _k14 + _k6 * _k15);
+    let _k24 = l3 * _k13 * (_k10 * _k15 + _k9 * _k14);
+    let _k25 = u2 * u2;
+    let _k26 = _k6 * _k7;
+    let _k27 = _k13 * u4 * u4;
+    let _k28 = u3 * u3;
+    let _k29 = _k10 * _k11;
+    let _k30 = l1 * u1 * u1;
+    let _k31 = _k14 * _k3 - _k15 * _k2;
+    let _k32 = (-(_k10 * _k2) + _k9 * _k3) * _k11;
+    let _k33 = _k5 * _k3 - _k6 * _k2;
+    let _k34 = (-(_k10 * _k5) + _k6 * _k9) * _k21;
+    let _k35 = l2 * (_k6 * _k14 - _k5 * _k15);
+    let _k36 = l3 * (_k10 * _k14 - _k9 * _k15);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k8;
-    t_matrix[0][3] = k12;
-    t_matrix[0][4] = k16;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k1;
-    t_matrix[1][2] = k18;
-    t_matrix[1][3] = k19;
-    t_matrix[1][4] = k20;
-    t_matrix[2][0] = k8;
-    t_matrix[2][1] = k18;
-    t_matrix[2][2] = l2 * k7;
-    t_matrix[2][3] = k22;
-    t_matrix[2][4] = k23;
-    t_matrix[3][0] = k12;
-    t_matrix[3][1] = k19;
-    t_matrix[3][2] = k22;
-    t_matrix[3][3] = l3 * k11;
-    t_matrix[3][4] = k24;
-    t_matrix[4][0] = k16;
-    t_matrix[4][1] = k20;
-    t_matrix[4][2] = k23;
-    t_matrix[4][3] = k24;
-    t_matrix[4][4] = l4 * k13;
-    rhs[0] = F + k25 * k26 + k15 * k27 + k28 * k29 + k30 * k0 * k3;
-    rhs[1] = l1 * k31 * k27 + l1 * k28 * k32 + k25 * k17 * k33 - g * k1 * k3;
-    rhs[2] = k34 * k28 - k7 * k30 * k33 + k27 * k35 - g * k26;
-    rhs[3] = k27 * k36 - k30 * k32 - k25 * k34 - g * k29;
-    rhs[4] = -(g * k13 * k15) - k31 * k13 * k30 - k13 * k25 * k35 - k13 * k28 * k36;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k8;
+    t_matrix[0][3] = _k12;
+    t_matrix[0][4] = _k16;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k1;
+    t_matrix[1][2] = _k18;
+    t_matrix[1][3] = _k19;
+    t_matrix[1][4] = _k20;
+    t_matrix[2][0] = _k8;
+    t_matrix[2][1] = _k18;
+    t_matrix[2][2] = l2 * _k7;
+    t_matrix[2][3] = _k22;
+    t_matrix[2][4] = _k23;
+    t_matrix[3][0] = _k12;
+    t_matrix[3][1] = _k19;
+    t_matrix[3][2] = _k22;
+    t_matrix[3][3] = l3 * _k11;
+    t_matrix[3][4] = _k24;
+    t_matrix[4][0] = _k16;
+    t_matrix[4][1] = _k20;
+    t_matrix[4][2] = _k23;
+    t_matrix[4][3] = _k24;
+    t_matrix[4][4] = l4 * _k13;
+    rhs[0] = F + _k25 * _k26 + _k15 * _k27 + _k28 * _k29 + _k30 * _k0 * _k3;
+    rhs[1] = l1 * _k31 * _k27 + l1 * _k28 * _k32 + _k25 * _k17 * _k33 - g * _k1 * _k3;
+    rhs[2] = _k34 * _k28 - _k7 * _k30 * _k33 + _k27 * _k35 - g * _k26;
+    rhs[3] = _k27 * _k36 - _k30 * _k32 - _k25 * _k34 - g * _k29;
+    rhs[4] = -(g * _k13 * _k15) - _k31 * _k13 * _k30 - _k13 * _k25 * _k35
+        - _k13 * _k28 * _k36;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -214,6 +242,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -222,16 +251,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -290,134 +321,30 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 10] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 242;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -464,26 +391,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -553,68 +480,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

@@ -3,42 +3,49 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 185 adds, 347 muls, 7 divs, 6 sincos (545 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_6";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 7;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 7;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 7;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 14;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q0", "q1", "q2", "q3", "q4", "q5", "q6"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u0", "u1", "u2", "u3", "u4", "u5", "u6"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -57,10 +64,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -84,7 +108,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -93,6 +118,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -100,14 +126,14 @@ pub fn q_dot(
     let u4 = u[4];
     let u5 = u[5];
     let u6 = u[6];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -118,7 +144,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -155,132 +182,132 @@ pub fn linear_system(
     let l6 = p[12];
     let g = p[13];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 + m2 + m3 + m4 + m5 + m6;
-    let k3 = l1 * k2;
-    let k4 = -(k0 * k3);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = l2 * (m2 + m3 + m4 + m5 + m6);
-    let k8 = -(k5 * k7);
-    let k9 = l3 * (m3 + m4 + m5 + m6);
-    let (k10, k11) = ::libm::sincos(q3);
-    let k12 = -(k9 * k10);
-    let k13 = l4 * (m4 + m5 + m6);
-    let (k14, k15) = ::libm::sincos(q4);
-    let k16 = -(k13 * k14);
-    let k17 = l5 * (m5 + m6);
-    let (k18, k19) = ::libm::sincos(q5);
-    let k20 = -(k17 * k18);
-    let (k21, k22) = ::libm::sincos(q6);
-    let k23 = m6 * l6;
-    let k24 = -(k21 * k23);
-    let k25 = l1 * (k6 * k1 + k5 * k0) * k7;
-    let k26 = l1 * k9 * (k10 * k0 + k11 * k1);
-    let k27 = l1 * k13 * (k15 * k1 + k0 * k14);
-    let k28 = l1 * k17 * (k19 * k1 + k0 * k18);
-    let k29 = l1 * (k21 * k0 + k22 * k1) * k23;
-    let k30 = l2 * k9 * (k11 * k6 + k5 * k10);
-    let k31 = l2 * k13 * (k5 * k14 + k6 * k15);
-    let k32 = l2 * (k6 * k19 + k5 * k18) * k17;
-    let k33 = l2 * (k6 * k22 + k21 * k5) * k23;
-    let k34 = l3 * (k11 * k15 + k10 * k14) * k13;
-    let k35 = l3 * k17 * (k10 * k18 + k11 * k19);
-    let k36 = l3 * k23 * (k21 * k10 + k11 * k22);
-    let k37 = l4 * k17;
-    let k38 = (k19 * k15 + k14 * k18) * k37;
-    let k39 = l4 * k23 * (k21 * k14 + k22 * k15);
-    let k40 = l5 * k23;
-    let k41 = k40 * (k21 * k18 + k19 * k22);
-    let k42 = k23 * u6 * u6;
-    let k43 = u3 * u3;
-    let k44 = k9 * k43;
-    let k45 = u5 * u5;
-    let k46 = k17 * k45;
-    let k47 = l1 * u1 * u1;
-    let k48 = u2 * u2;
-    let k49 = k6 * k7;
-    let k50 = u4 * u4;
-    let k51 = k13 * k50;
-    let k52 = -(k11 * k0) + k10 * k1;
-    let k53 = k7 * (k5 * k1 - k6 * k0);
-    let k54 = -(k22 * k0) + k21 * k1;
-    let k55 = -(k19 * k0) + k18 * k1;
-    let k56 = k14 * k1 - k15 * k0;
-    let k57 = k6 * k14 - k5 * k15;
-    let k58 = -(k5 * k22) + k6 * k21;
-    let k59 = -(k11 * k5) + k6 * k10;
-    let k60 = -(k5 * k19) + k6 * k18;
-    let k61 = k11 * k21 - k10 * k22;
-    let k62 = k11 * k18 - k19 * k10;
-    let k63 = k11 * k14 - k10 * k15;
-    let k64 = l2 * k48;
-    let k65 = -(k19 * k14) + k15 * k18;
-    let k66 = l3 * k43;
-    let k67 = l4 * (k21 * k15 - k22 * k14);
-    let k68 = -(k22 * k18) + k21 * k19;
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = m1 + m2 + m3 + m4 + m5 + m6;
+    let _k3 = l1 * _k2;
+    let _k4 = -(_k0 * _k3);
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = l2 * (m2 + m3 + m4 + m5 + m6);
+    let _k8 = -(_k5 * _k7);
+    let _k9 = l3 * (m3 + m4 + m5 + m6);
+    let (_k10, _k11) = ::libm::sincos(q3);
+    let _k12 = -(_k9 * _k10);
+    let _k13 = l4 * (m4 + m5 + m6);
+    let (_k14, _k15) = ::libm::sincos(q4);
+    let _k16 = -(_k13 * _k14);
+    let _k17 = l5 * (m5 + m6);
+    let (_k18, _k19) = ::libm::sincos(q5);
+    let _k20 = -(_k17 * _k18);
+    let (_k21, _k22) = ::libm::sincos(q6);
+    let _k23 = m6 * l6;
+    let _k24 = -(_k21 * _k23);
+    let _k25 = l1 * (_k6 * _k1 + _k5 * _k0) * _k7;
+    let _k26 = l1 * _k9 * (_k10 * _k0 + _k11 * _k1);
+    let _k27 = l1 * _k13 * (_k15 * _k1 + _k0 * _k14);
+    let _k28 = l1 * _k17 * (_k19 * _k1 + _k0 * _k18);
+    let _k29 = l1 * (_k21 * _k0 + _k22 * _k1) * _k23;
+    let _k30 = l2 * _k9 * (_k11 * _k6 + _k5 * _k10);
+    let _k31 = l2 * _k13 * (_k5 * _k14 + _k6 * _k15);
+    let _k32 = l2 * (_k6 * _k19 + _k5 * _k18) * _k17;
+    let _k33 = l2 * (_k6 * _k22 + _k21 * _k5) * _k23;
+    let _k34 = l3 * (_k11 * _k15 + _k10 * _k14) * _k13;
+    let _k35 = l3 * _k17 * (_k10 * _k18 + _k11 * _k19);
+    let _k36 = l3 * _k23 * (_k21 * _k10 + _k11 * _k22);
+    let _k37 = l4 * _k17;
+    let _k38 = (_k19 * _k15 + _k14 * _k18) * _k37;
+    let _k39 = l4 * _k23 * (_k21 * _k14 + _k22 * _k15);
+    let _k40 = l5 * _k23;
+    let _k41 = _k40 * (_k21 * _k18 + _k19 * _k22);
+    let _k42 = _k23 * u6 * u6;
+    let _k43 = u3 * u3;
+    let _k44 = _k9 * _k43;
+    let _k45 = u5 * u5;
+    let _k46 = _k17 * _k45;
+    let _k47 = l1 * u1 * u1;
+    let _k48 = u2 * u2;
+    let _k49 = _k6 * _k7;
+    let _k50 = u4 * u4;
+    let _k51 = _k13 * _k50;
+    let _k52 = -(_k11 * _k0) + _k10 * _k1;
+    let _k53 = _k7 * (_k5 * _k1 - _k6 * _k0);
+    let _k54 = -(_k22 * _k0) + _k21 * _k1;
+    let _k55 = -(_k19 * _k0) + _k18 * _k1;
+    let _k56 = _k14 * _k1 - _k15 * _k0;
+    let _k57 = _k6 * _k14 - _k5 * _k15;
+    let _k58 = -(_k5 * _k22) + _k6 * _k21;
+    let _k59 = -(_k11 * _k5) + _k6 * _k10;
+    let _k60 = -(_k5 * _k19) + _k6 * _k18;
+    let _k61 = _k11 * _k21 - _k10 * _k22;
+    let _k62 = _k11 * _k18 - _k19 * _k10;
+    let _k63 = _k11 * _k14 - _k10 * _k15;
+    let _k64 = l2 * _k48;
+    let _k65 = -(_k19 * _k14) + _k15 * _k18;
+    let _k66 = l3 * _k43;
+    let _k67 = l4 * (_k21 * _k15 - _k22 * _k14);
+    let _k68 = -(_k22 * _k18) + _k21 * _k19;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k8;
-    t_matrix[0][3] = k12;
-    t_matrix[0][4] = k16;
-    t_matrix[0][5] = k20;
-    t_matrix[0][6] = k24;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k3;
-    t_matrix[1][2] = k25;
-    t_matrix[1][3] = k26;
-    t_matrix[1][4] = k27;
-    t_matrix[1][5] = k28;
-    t_matrix[1][6] = k29;
-    t_matrix[2][0] = k8;
-    t_matrix[2][1] = k25;
-    t_matrix[2][2] = l2 * k7;
-    t_matrix[2][3] = k30;
-    t_matrix[2][4] = k31;
-    t_matrix[2][5] = k32;
-    t_matrix[2][6] = k33;
-    t_matrix[3][0] = k12;
-    t_matrix[3][1] = k26;
-    t_matrix[3][2] = k30;
-    t_matrix[3][3] = l3 * k9;
-    t_matrix[3][4] = k34;
-    t_matrix[3][5] = k35;
-    t_matrix[3][6] = k36;
-    t_matrix[4][0] = k16;
-    t_matrix[4][1] = k27;
-    t_matrix[4][2] = k31;
-    t_matrix[4][3] = k34;
-    t_matrix[4][4] = l4 * k13;
-    t_matrix[4][5] = k38;
-    t_matrix[4][6] = k39;
-    t_matrix[5][0] = k20;
-    t_matrix[5][1] = k28;
-    t_matrix[5][2] = k32;
-    t_matrix[5][3] = k35;
-    t_matrix[5][4] = k38;
-    t_matrix[5][5] = l5 * k17;
-    t_matrix[5][6] = k41;
-    t_matrix[6][0] = k24;
-    t_matrix[6][1] = k29;
-    t_matrix[6][2] = k33;
-    t_matrix[6][3] = k36;
-    t_matrix[6][4] = k39;
-    t_matrix[6][5] = k41;
-    t_matrix[6][6] = l6 * k23;
-    rhs[0] = F + k22 * k42 + k11 * k44 + k19 * k46 + k2 * k47 * k1 + k48 * k49
-        + k15 * k51;
-    rhs[1] = l1 * k44 * k52 + l1 * k48 * k53 + l1 * k54 * k42 - g * k3 * k1
-        + l1 * k46 * k55 + l1 * k56 * k51;
-    rhs[2] = l2 * k57 * k51 + l2 * k58 * k42 + l2 * k44 * k59 - k47 * k53 - g * k49
-        + l2 * k46 * k60;
-    rhs[3] = l3 * k61 * k42 + l3 * k46 * k62 - k9 * k47 * k52 + l3 * k63 * k51
-        - g * k9 * k11 - k9 * k64 * k59;
-    rhs[4] = -(g * k13 * k15) - k56 * k13 * k47 + l4 * k65 * k46 - k66 * k13 * k63
-        + k42 * k67 - k13 * k57 * k64;
-    rhs[5] = -(k17 * k55 * k47) - k65 * k37 * k50 - k17 * k64 * k60 - k17 * k66 * k62
-        - g * k17 * k19 + l5 * k68 * k42;
-    rhs[6] = -(g * k22 * k23) - k58 * k23 * k64 - k23 * k67 * k50 - k61 * k66 * k23
-        - k68 * k40 * k45 - k54 * k23 * k47;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k8;
+    t_matrix[0][3] = _k12;
+    t_matrix[0][4] = _k16;
+    t_matrix[0][5] = _k20;
+    t_matrix[0][6] = _k24;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k3;
+    t_matrix[1][2] = _k25;
+    t_matrix[1][3] = _k26;
+    t_matrix[1][4] = _k27;
+    t_matrix[1][5] = _k28;
+    t_matrix[1][6] = _k29;
+    t_matrix[2][0] = _k8;
+    t_matrix[2][1] = _k25;
+    t_matrix[2][2] = l2 * _k7;
+    t_matrix[2][3] = _k30;
+    t_matrix[2][4] = _k31;
+    t_matrix[2][5] = _k32;
+    t_matrix[2][6] = _k33;
+    t_matrix[3][0] = _k12;
+    t_matrix[3][1] = _k26;
+    t_matrix[3][2] = _k30;
+    t_matrix[3][3] = l3 * _k9;
+    t_matrix[3][4] = _k34;
+    t_matrix[3][5] = _k35;
+    t_matrix[3][6] = _k36;
+    t_matrix[4][0] = _k16;
+    t_matrix[4][1] = _k27;
+    t_matrix[4][2] = _k31;
+    t_matrix[4][3] = _k34;
+    t_matrix[4][4] = l4 * _k13;
+    t_matrix[4][5] = _k38;
+    t_matrix[4][6] = _k39;
+    t_matrix[5][0] = _k20;
+    t_matrix[5][1] = _k28;
+    t_matrix[5][2] = _k32;
+    t_matrix[5][3] = _k35;
+    t_matrix[5][4] = _k38;
+    t_matrix[5][5] = l5 * _k17;
+    t_matrix[5][6] = _k41;
+    t_matrix[6][0] = _k24;
+    t_matrix[6][1] = _k29;
+    t_matrix[6][2] = _k33;
+    t_matrix[6][3] = _k36;
+    t_matrix[6][4] = _k39;
+    t_matrix[6][5] = _k41;
+    t_matrix[6][6] = l6 * _k23;
+    rhs[0] = F + _k22 * _k42 + _k11 * _k44 + _k19 * _k46 + _k2 * _k47 * _k1 + _k48 * _k49
+        + _k15 * _k51;
+    rhs[1] = l1 * _k44 * _k52 + l1 * _k48 * _k53 + l1 * _k54 * _k42 - g * _k3 * _k1
+        + l1 * _k46 * _k55 + l1 * _k56 * _k51;
+    rhs[2] = l2 * _k57 * _k51 + l2 * _k58 * _k42 + l2 * _k44 * _k59 - _k47 * _k53
+        - g * _k49 + l2 * _k46 * _k60;
+    rhs[3] = l3 * _k61 * _k42 + l3 * _k46 * _k62 - _k9 * _k47 * _k52 + l3 * _k63 * _k51
+        - g * _k9 * _k11 - _k9 * _k64 * _k59;
+    rhs[4] = -(g * _k13 * _k15) - _k56 * _k13 * _k47 + l4 * _k65 * _k46
+        - _k66 * _k13 * _k63 + _k42 * _k67 - _k13 * _k57 * _k64;
+    rhs[5] = -(_k17 * _k55 * _k47) - _k65 * _k37 * _k50 - _k17 * _k64 * _k60
+        - _k17 * _k66 * _k62 - g * _k17 * _k19 + l5 * _k68 * _k42;
+    rhs[6] = -(g * _k22 * _k23) - _k58 * _k23 * _k64 - _k23 * _k67 * _k50
+        - _k61 * _k66 * _k23 - _k68 * _k40 * _k45 - _k54 * _k23 * _k47;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -295,6 +322,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -303,16 +331,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -371,134 +401,30 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 14] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 545;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -545,26 +471,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -634,68 +560,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

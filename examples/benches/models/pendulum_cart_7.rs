@@ -3,42 +3,49 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 259 adds, 474 muls, 8 divs, 7 sincos (748 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_7";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 8;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 8;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 8;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 16;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q0", "q1", "q2", "q3", "q4", "q5", "q6", "q7"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u0", "u1", "u2", "u3", "u4", "u5", "u6", "u7"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -59,10 +66,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -87,7 +111,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -96,6 +121,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -104,15 +130,15 @@ pub fn q_dot(
     let u5 = u[5];
     let u6 = u[6];
     let u7 = u[7];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -123,7 +149,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -164,167 +191,168 @@ pub fn linear_system(
     let l7 = p[14];
     let g = p[15];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7;
-    let k3 = l1 * k2;
-    let k4 = -(k0 * k3);
-    let k5 = m2 + m3 + m4 + m5 + m6 + m7;
-    let k6 = l2 * k5;
-    let (k7, k8) = ::libm::sincos(q2);
-    let k9 = -(k6 * k7);
-    let k10 = l3 * (m3 + m4 + m5 + m6 + m7);
-    let (k11, k12) = ::libm::sincos(q3);
-    let k13 = -(k10 * k11);
-    let k14 = l4 * (m4 + m5 + m6 + m7);
-    let (k15, k16) = ::libm::sincos(q4);
-    let k17 = -(k14 * k15);
-    let k18 = l5 * (m5 + m6 + m7);
-    let (k19, k20) = ::libm::sincos(q5);
-    let k21 = -(k18 * k19);
-    let (k22, k23) = ::libm::sincos(q6);
-    let k24 = l6 * (m6 + m7);
-    let k25 = -(k22 * k24);
-    let k26 = m7 * l7;
-    let (k27, k28) = ::libm::sincos(q7);
-    let k29 = -(k26 * k27);
-    let k30 = l1 * (k8 * k1 + k7 * k0) * k6;
-    let k31 = l1 * k10 * (k11 * k0 + k12 * k1);
-    let k32 = l1 * k14 * (k16 * k1 + k0 * k15);
-    let k33 = l1 * k18 * (k20 * k1 + k0 * k19);
-    let k34 = l1 * (k22 * k0 + k23 * k1) * k24;
-    let k35 = l1 * (k27 * k0 + k28 * k1) * k26;
-    let k36 = l2 * k10 * (k12 * k8 + k7 * k11);
-    let k37 = l2 * k14 * (k7 * k15 + k8 * k16);
-    let k38 = l2 * (k8 * k20 + k7 * k19) * k18;
-    let k39 = l2 * (k8 * k23 + k22 * k7) * k24;
-    let k40 = l2 * (k8 * k28 + k27 * k7) * k26;
-    let k41 = l3 * (k12 * k16 + k11 * k15) * k14;
-    let k42 = l3 * (k11 * k19 + k12 * k20) * k18;
-    let k43 = l3 * k24 * (k22 * k11 + k12 * k23);
-    let k44 = l3 * k26 * (k27 * k11 + k12 * k28);
-    let k45 = l4 * (k20 * k16 + k15 * k19) * k18;
-    let k46 = l4 * k24 * (k22 * k15 + k23 * k16);
-    let k47 = l4 * k26 * (k28 * k16 + k27 * k15);
-    let k48 = l5 * k24;
-    let k49 = k48 * (k22 * k19 + k20 * k23);
-    let k50 = l5 * k26 * (k28 * k20 + k27 * k19);
-    let k51 = l6 * k26;
-    let k52 = (k22 * k27 + k28 * k23) * k51;
-    let k53 = k26 * u7 * u7;
-    let k54 = u4 * u4;
-    let k55 = k14 * k54;
-    let k56 = u2 * l2 * u2;
-    let k57 = k5 * k56;
-    let k58 = l1 * u1 * u1;
-    let k59 = u6 * u6;
-    let k60 = k24 * k59;
-    let k61 = u3 * u3;
-    let k62 = k10 * k61;
-    let k63 = u5 * u5;
-    let k64 = k18 * k63;
-    let k65 = k7 * k1 - k8 * k0;
-    let k66 = -(k12 * k0) + k11 * k1;
-    let k67 = k15 * k1 - k16 * k0;
-    let k68 = -(k20 * k0) + k19 * k1;
-    let k69 = -(k23 * k0) + k22 * k1;
-    let k70 = -(k28 * k0) + k27 * k1;
-    let k71 = k8 * k27 - k28 * k7;
-    let k72 = -(k12 * k7) + k8 * k11;
-    let k73 = -(k7 * k23) + k8 * k22;
-    let k74 = k8 * k15 - k7 * k16;
-    let k75 = -(k7 * k20) + k8 * k19;
-    let k76 = k12 * k19 - k20 * k11;
-    let k77 = k12 * k22 - k11 * k23;
-    let k78 = k12 * k15 - k11 * k16;
-    let k79 = k12 * k27 - k28 * k11;
-    let k80 = k22 * k16 - k23 * k15;
-    let k81 = l3 * k61;
-    let k82 = -(k28 * k15) + k27 * k16;
-    let k83 = -(k20 * k15) + k16 * k19;
-    let k84 = l5 * (-(k28 * k19) + k27 * k20);
-    let k85 = -(k23 * k19) + k22 * k20;
-    let k86 = l4 * k54;
-    let k87 = -(k22 * k28) + k27 * k23;
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7;
+    let _k3 = l1 * _k2;
+    let _k4 = -(_k0 * _k3);
+    let _k5 = m2 + m3 + m4 + m5 + m6 + m7;
+    let _k6 = l2 * _k5;
+    let (_k7, _k8) = ::libm::sincos(q2);
+    let _k9 = -(_k6 * _k7);
+    let _k10 = l3 * (m3 + m4 + m5 + m6 + m7);
+    let (_k11, _k12) = ::libm::sincos(q3);
+    let _k13 = -(_k10 * _k11);
+    let _k14 = l4 * (m4 + m5 + m6 + m7);
+    let (_k15, _k16) = ::libm::sincos(q4);
+    let _k17 = -(_k14 * _k15);
+    let _k18 = l5 * (m5 + m6 + m7);
+    let (_k19, _k20) = ::libm::sincos(q5);
+    let _k21 = -(_k18 * _k19);
+    let (_k22, _k23) = ::libm::sincos(q6);
+    let _k24 = l6 * (m6 + m7);
+    let _k25 = -(_k22 * _k24);
+    let _k26 = m7 * l7;
+    let (_k27, _k28) = ::libm::sincos(q7);
+    let _k29 = -(_k26 * _k27);
+    let _k30 = l1 * (_k8 * _k1 + _k7 * _k0) * _k6;
+    let _k31 = l1 * _k10 * (_k11 * _k0 + _k12 * _k1);
+    let _k32 = l1 * _k14 * (_k16 * _k1 + _k0 * _k15);
+    let _k33 = l1 * _k18 * (_k20 * _k1 + _k0 * _k19);
+    let _k34 = l1 * (_k22 * _k0 + _k23 * _k1) * _k24;
+    let _k35 = l1 * (_k27 * _k0 + _k28 * _k1) * _k26;
+    let _k36 = l2 * _k10 * (_k12 * _k8 + _k7 * _k11);
+    let _k37 = l2 * _k14 * (_k7 * _k15 + _k8 * _k16);
+    let _k38 = l2 * (_k8 * _k20 + _k7 * _k19) * _k18;
+    let _k39 = l2 * (_k8 * _k23 + _k22 * _k7) * _k24;
+    let _k40 = l2 * (_k8 * _k28 + _k27 * _k7) * _k26;
+    let _k41 = l3 * (_k12 * _k16 + _k11 * _k15) * _k14;
+    let _k42 = l3 * (_k11 * _k19 + _k12 * _k20) * _k18;
+    let _k43 = l3 * _k24 * (_k22 * _k11 + _k12 * _k23);
+    let _k44 = l3 * _k26 * (_k27 * _k11 + _k12 * _k28);
+    let _k45 = l4 * (_k20 * _k16 + _k15 * _k19) * _k18;
+    let _k46 = l4 * _k24 * (_k22 * _k15 + _k23 * _k16);
+    let _k47 = l4 * _k26 * (_k28 * _k16 + _k27 * _k15);
+    let _k48 = l5 * _k24;
+    let _k49 = _k48 * (_k22 * _k19 + _k20 * _k23);
+    let _k50 = l5 * _k26 * (_k28 * _k20 + _k27 * _k19);
+    let _k51 = l6 * _k26;
+    let _k52 = (_k22 * _k27 + _k28 * _k23) * _k51;
+    let _k53 = _k26 * u7 * u7;
+    let _k54 = u4 * u4;
+    let _k55 = _k14 * _k54;
+    let _k56 = u2 * l2 * u2;
+    let _k57 = _k5 * _k56;
+    let _k58 = l1 * u1 * u1;
+    let _k59 = u6 * u6;
+    let _k60 = _k24 * _k59;
+    let _k61 = u3 * u3;
+    let _k62 = _k10 * _k61;
+    let _k63 = u5 * u5;
+    let _k64 = _k18 * _k63;
+    let _k65 = _k7 * _k1 - _k8 * _k0;
+    let _k66 = -(_k12 * _k0) + _k11 * _k1;
+    let _k67 = _k15 * _k1 - _k16 * _k0;
+    let _k68 = -(_k20 * _k0) + _k19 * _k1;
+    let _k69 = -(_k23 * _k0) + _k22 * _k1;
+    let _k70 = -(_k28 * _k0) + _k27 * _k1;
+    let _k71 = _k8 * _k27 - _k28 * _k7;
+    let _k72 = -(_k12 * _k7) + _k8 * _k11;
+    let _k73 = -(_k7 * _k23) + _k8 * _k22;
+    let _k74 = _k8 * _k15 - _k7 * _k16;
+    let _k75 = -(_k7 * _k20) + _k8 * _k19;
+    let _k76 = _k12 * _k19 - _k20 * _k11;
+    let _k77 = _k12 * _k22 - _k11 * _k23;
+    let _k78 = _k12 * _k15 - _k11 * _k16;
+    let _k79 = _k12 * _k27 - _k28 * _k11;
+    let _k80 = _k22 * _k16 - _k23 * _k15;
+    let _k81 = l3 * _k61;
+    let _k82 = -(_k28 * _k15) + _k27 * _k16;
+    let _k83 = -(_k20 * _k15) + _k16 * _k19;
+    let _k84 = l5 * (-(_k28 * _k19) + _k27 * _k20);
+    let _k85 = -(_k23 * _k19) + _k22 * _k20;
+    let _k86 = l4 * _k54;
+    let _k87 = -(_k22 * _k28) + _k27 * _k23;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k13;
-    t_matrix[0][4] = k17;
-    t_matrix[0][5] = k21;
-    t_matrix[0][6] = k25;
-    t_matrix[0][7] = k29;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k3;
-    t_matrix[1][2] = k30;
-    t_matrix[1][3] = k31;
-    t_matrix[1][4] = k32;
-    t_matrix[1][5] = k33;
-    t_matrix[1][6] = k34;
-    t_matrix[1][7] = k35;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k30;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k36;
-    t_matrix[2][4] = k37;
-    t_matrix[2][5] = k38;
-    t_matrix[2][6] = k39;
-    t_matrix[2][7] = k40;
-    t_matrix[3][0] = k13;
-    t_matrix[3][1] = k31;
-    t_matrix[3][2] = k36;
-    t_matrix[3][3] = l3 * k10;
-    t_matrix[3][4] = k41;
-    t_matrix[3][5] = k42;
-    t_matrix[3][6] = k43;
-    t_matrix[3][7] = k44;
-    t_matrix[4][0] = k17;
-    t_matrix[4][1] = k32;
-    t_matrix[4][2] = k37;
-    t_matrix[4][3] = k41;
-    t_matrix[4][4] = l4 * k14;
-    t_matrix[4][5] = k45;
-    t_matrix[4][6] = k46;
-    t_matrix[4][7] = k47;
-    t_matrix[5][0] = k21;
-    t_matrix[5][1] = k33;
-    t_matrix[5][2] = k38;
-    t_matrix[5][3] = k42;
-    t_matrix[5][4] = k45;
-    t_matrix[5][5] = l5 * k18;
-    t_matrix[5][6] = k49;
-    t_matrix[5][7] = k50;
-    t_matrix[6][0] = k25;
-    t_matrix[6][1] = k34;
-    t_matrix[6][2] = k39;
-    t_matrix[6][3] = k43;
-    t_matrix[6][4] = k46;
-    t_matrix[6][5] = k49;
-    t_matrix[6][6] = l6 * k24;
-    t_matrix[6][7] = k52;
-    t_matrix[7][0] = k29;
-    t_matrix[7][1] = k35;
-    t_matrix[7][2] = k40;
-    t_matrix[7][3] = k44;
-    t_matrix[7][4] = k47;
-    t_matrix[7][5] = k50;
-    t_matrix[7][6] = k52;
-    t_matrix[7][7] = l7 * k26;
-    rhs[0] = F + k28 * k53 + k55 * k16 + k8 * k57 + k2 * k58 * k1 + k60 * k23 + k12 * k62
-        + k20 * k64;
-    rhs[1] = l1 * k57 * k65 + l1 * k62 * k66 + l1 * k67 * k55 + l1 * k68 * k64
-        - g * k1 * k3 + l1 * k60 * k69 + l1 * k70 * k53;
-    rhs[2] = -(g * k8 * k6) + l2 * k53 * k71 + l2 * k62 * k72 - k6 * k58 * k65
-        + l2 * k60 * k73 + l2 * k55 * k74 + l2 * k64 * k75;
-    rhs[3] = l3 * k76 * k64 + l3 * k77 * k60 + l3 * k55 * k78 + l3 * k79 * k53
-        - k10 * k58 * k66 - k10 * k56 * k72 - g * k10 * k12;
-    rhs[4] = -(k67 * k14 * k58) - k74 * k14 * k56 - g * k16 * k14 + l4 * k60 * k80
-        - k81 * k78 * k14 + l4 * k82 * k53 + l4 * k83 * k64;
-    rhs[5] = -(k81 * k76 * k18) + k53 * k84 - k18 * k56 * k75 - g * k20 * k18
-        + l5 * k60 * k85 - k86 * k83 * k18 - k68 * k58 * k18;
-    rhs[6] = -(g * k24 * k23) - k86 * k24 * k80 - k73 * k24 * k56 - k69 * k24 * k58
-        + l6 * k87 * k53 - k48 * k85 * k63 - k77 * k81 * k24;
-    rhs[7] = -(k26 * k70 * k58) - k26 * k84 * k63 - k79 * k81 * k26 - k26 * k86 * k82
-        - g * k26 * k28 - k26 * k71 * k56 - k87 * k59 * k51;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k13;
+    t_matrix[0][4] = _k17;
+    t_matrix[0][5] = _k21;
+    t_matrix[0][6] = _k25;
+    t_matrix[0][7] = _k29;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k3;
+    t_matrix[1][2] = _k30;
+    t_matrix[1][3] = _k31;
+    t_matrix[1][4] = _k32;
+    t_matrix[1][5] = _k33;
+    t_matrix[1][6] = _k34;
+    t_matrix[1][7] = _k35;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k30;
+    t_matrix[2][2] = l2 * _k6;
+    t_matrix[2][3] = _k36;
+    t_matrix[2][4] = _k37;
+    t_matrix[2][5] = _k38;
+    t_matrix[2][6] = _k39;
+    t_matrix[2][7] = _k40;
+    t_matrix[3][0] = _k13;
+    t_matrix[3][1] = _k31;
+    t_matrix[3][2] = _k36;
+    t_matrix[3][3] = l3 * _k10;
+    t_matrix[3][4] = _k41;
+    t_matrix[3][5] = _k42;
+    t_matrix[3][6] = _k43;
+    t_matrix[3][7] = _k44;
+    t_matrix[4][0] = _k17;
+    t_matrix[4][1] = _k32;
+    t_matrix[4][2] = _k37;
+    t_matrix[4][3] = _k41;
+    t_matrix[4][4] = l4 * _k14;
+    t_matrix[4][5] = _k45;
+    t_matrix[4][6] = _k46;
+    t_matrix[4][7] = _k47;
+    t_matrix[5][0] = _k21;
+    t_matrix[5][1] = _k33;
+    t_matrix[5][2] = _k38;
+    t_matrix[5][3] = _k42;
+    t_matrix[5][4] = _k45;
+    t_matrix[5][5] = l5 * _k18;
+    t_matrix[5][6] = _k49;
+    t_matrix[5][7] = _k50;
+    t_matrix[6][0] = _k25;
+    t_matrix[6][1] = _k34;
+    t_matrix[6][2] = _k39;
+    t_matrix[6][3] = _k43;
+    t_matrix[6][4] = _k46;
+    t_matrix[6][5] = _k49;
+    t_matrix[6][6] = l6 * _k24;
+    t_matrix[6][7] = _k52;
+    t_matrix[7][0] = _k29;
+    t_matrix[7][1] = _k35;
+    t_matrix[7][2] = _k40;
+    t_matrix[7][3] = _k44;
+    t_matrix[7][4] = _k47;
+    t_matrix[7][5] = _k50;
+    t_matrix[7][6] = _k52;
+    t_matrix[7][7] = l7 * _k26;
+    rhs[0] = F + _k28 * _k53 + _k55 * _k16 + _k8 * _k57 + _k2 * _k58 * _k1 + _k60 * _k23
+        + _k12 * _k62 + _k20 * _k64;
+    rhs[1] = l1 * _k57 * _k65 + l1 * _k62 * _k66 + l1 * _k67 * _k55 + l1 * _k68 * _k64
+        - g * _k1 * _k3 + l1 * _k60 * _k69 + l1 * _k70 * _k53;
+    rhs[2] = -(g * _k8 * _k6) + l2 * _k53 * _k71 + l2 * _k62 * _k72 - _k6 * _k58 * _k65
+        + l2 * _k60 * _k73 + l2 * _k55 * _k74 + l2 * _k64 * _k75;
+    rhs[3] = l3 * _k76 * _k64 + l3 * _k77 * _k60 + l3 * _k55 * _k78 + l3 * _k79 * _k53
+        - _k10 * _k58 * _k66 - _k10 * _k56 * _k72 - g * _k10 * _k12;
+    rhs[4] = -(_k67 * _k14 * _k58) - _k74 * _k14 * _k56 - g * _k16 * _k14
+        + l4 * _k60 * _k80 - _k81 * _k78 * _k14 + l4 * _k82 * _k53 + l4 * _k83 * _k64;
+    rhs[5] = -(_k81 * _k76 * _k18) + _k53 * _k84 - _k18 * _k56 * _k75 - g * _k20 * _k18
+        + l5 * _k60 * _k85 - _k86 * _k83 * _k18 - _k68 * _k58 * _k18;
+    rhs[6] = -(g * _k24 * _k23) - _k86 * _k24 * _k80 - _k73 * _k24 * _k56
+        - _k69 * _k24 * _k58 + l6 * _k87 * _k53 - _k48 * _k85 * _k63
+        - _k77 * _k81 * _k24;
+    rhs[7] = -(_k26 * _k70 * _k58) - _k26 * _k84 * _k63 - _k79 * _k81 * _k26
+        - _k26 * _k86 * _k82 - g * _k26 * _k28 - _k26 * _k71 * _k56 - _k87 * _k59 * _k51;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -339,6 +367,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -347,16 +376,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -415,136 +446,32 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 16] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 748;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -591,26 +518,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -680,68 +607,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

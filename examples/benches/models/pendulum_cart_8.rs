@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 348 adds, 622 muls, 9 divs, 8 sincos (987 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_8";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 9;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 9;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 9;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 18;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -46,9 +51,11 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u0", "u1", "u2", "u3", "u4", "u5", "u6", "u7", "u8"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -71,10 +78,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -100,7 +124,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -109,6 +134,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -118,16 +144,16 @@ pub fn q_dot(
     let u6 = u[6];
     let u7 = u[7];
     let u8 = u[8];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -138,7 +164,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -183,204 +210,208 @@ pub fn linear_system(
     let l8 = p[16];
     let g = p[17];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8;
-    let k1 = l1 * k0;
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = -(k1 * k2);
-    let k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8;
-    let k6 = l2 * k5;
-    let (k7, k8) = ::libm::sincos(q2);
-    let k9 = -(k6 * k7);
-    let (k10, k11) = ::libm::sincos(q3);
-    let k12 = l3 * (m3 + m4 + m5 + m6 + m7 + m8);
-    let k13 = -(k10 * k12);
-    let k14 = l4 * (m4 + m5 + m6 + m7 + m8);
-    let (k15, k16) = ::libm::sincos(q4);
-    let k17 = -(k14 * k15);
-    let k18 = l5 * (m5 + m6 + m7 + m8);
-    let (k19, k20) = ::libm::sincos(q5);
-    let k21 = -(k18 * k19);
-    let k22 = l6 * (m6 + m7 + m8);
-    let (k23, k24) = ::libm::sincos(q6);
-    let k25 = -(k22 * k23);
-    let k26 = l7 * (m7 + m8);
-    let (k27, k28) = ::libm::sincos(q7);
-    let k29 = -(k26 * k27);
-    let k30 = m8 * l8;
-    let (k31, k32) = ::libm::sincos(q8);
-    let k33 = -(k30 * k31);
-    let k34 = l1 * k6 * (k8 * k3 + k7 * k2);
-    let k35 = l1 * (k10 * k2 + k11 * k3) * k12;
-    let k36 = l1 * k14 * (k16 * k3 + k2 * k15);
-    let k37 = l1 * k18 * (k20 * k3 + k2 * k19);
-    let k38 = l1 * k22 * (k23 * k2 + k24 * k3);
-    let k39 = l1 * k26 * (k27 * k2 + k28 * k3);
-    let k40 = l1 * (k2 * k31 + k32 * k3) * k30;
-    let k41 = l2 * (k11 * k8 + k7 * k10) * k12;
-    let k42 = l2 * k14 * (k7 * k15 + k8 * k16);
-    let k43 = l2 * (k8 * k20 + k7 * k19) * k18;
-    let k44 = l2 * k22 * (k8 * k24 + k23 * k7);
-    let k45 = l2 * k26 * (k8 * k28 + k27 * k7);
-    let k46 = l2 * (k7 * k31 + k8 * k32) * k30;
-    let k47 = l3 * (k11 * k16 + k10 * k15) * k14;
-    let k48 = l3 * k18 * (k10 * k19 + k11 * k20);
-    let k49 = l3 * k22 * (k23 * k10 + k11 * k24);
-    let k50 = l3 * k26 * (k27 * k10 + k11 * k28);
-    let k51 = l3 * k30 * (k10 * k31 + k11 * k32);
-    let k52 = l4 * (k20 * k16 + k15 * k19) * k18;
-    let k53 = l4 * k22 * (k23 * k15 + k24 * k16);
-    let k54 = l4 * k26 * (k28 * k16 + k27 * k15);
-    let k55 = l4 * (k32 * k16 + k15 * k31) * k30;
-    let k56 = l5 * k22 * (k23 * k19 + k20 * k24);
-    let k57 = l5 * k26 * (k28 * k20 + k27 * k19);
-    let k58 = l5 * (k32 * k20 + k19 * k31) * k30;
-    let k59 = l6 * k26 * (k23 * k27 + k28 * k24);
-    let k60 = l6 * (k32 * k24 + k23 * k31) * k30;
-    let k61 = l7 * (k32 * k28 + k27 * k31) * k30;
-    let k62 = u4 * u4;
-    let k63 = k14 * k62;
-    let k64 = u8 * u8 * k30;
-    let k65 = u2 * l2 * u2;
-    let k66 = k5 * k65;
-    let k67 = l1 * u1 * u1;
-    let k68 = u6 * u6;
-    let k69 = k22 * k68;
-    let k70 = u3 * u3;
-    let k71 = k70 * k12;
-    let k72 = u5 * u5;
-    let k73 = k18 * k72;
-    let k74 = u7 * u7;
-    let k75 = k26 * k74;
-    let k76 = k15 * k3 - k16 * k2;
-    let k77 = -(k32 * k2) + k31 * k3;
-    let k78 = -(k20 * k2) + k19 * k3;
-    let k79 = k7 * k3 - k8 * k2;
-    let k80 = -(k11 * k2) + k10 * k3;
-    let k81 = -(k28 * k2) + k27 * k3;
-    let k82 = -(k24 * k2) + k23 * k3;
-    let k83 = -(k7 * k20) + k8 * k19;
-    let k84 = k8 * k15 - k7 * k16;
-    let k85 = -(k7 * k24) + k8 * k23;
-    let k86 = -(k32 * k7) + k8 * k31;
-    let k87 = k8 * k27 - k28 * k7;
-    let k88 = -(k11 * k7) + k8 * k10;
-    let k89 = k11 * k23 - k10 * k24;
-    let k90 = k11 * k31 - k32 * k10;
-    let k91 = k11 * k15 - k10 * k16;
-    let k92 = k11 * k19 - k20 * k10;
-    let k93 = k11 * k27 - k28 * k10;
-    let k94 = k23 * k16 - k24 * k15;
-    let k95 = -(k20 * k15) + k16 * k19;
-    let k96 = l3 * k70;
-    let k97 = -(k28 * k15) + k27 * k16;
-    let k98 = k16 * k31 - k32 * k15;
-    let k99 = l4 * k62;
-    let k100 = -(k32 * k19) + k20 * k31;
-    let k101 = -(k24 * k19) + k23 * k20;
-    let k102 = -(k28 * k19) + k27 * k20;
-    let k103 = l6 * (-(k23 * k28) + k27 * k24);
-    let k104 = l6 * (k24 * k31 - k32 * k23);
-    let k105 = l5 * k72;
-    let k106 = l7 * (k28 * k31 - k32 * k27);
+    let _k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8;
+    let _k1 = l1 * _k0;
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = -(_k1 * _k2);
+    let _k5 = m2 + m3 + m4 + m5 + m6 + m7 + m8;
+    let _k6 = l2 * _k5;
+    let (_k7, _k8) = ::libm::sincos(q2);
+    let _k9 = -(_k6 * _k7);
+    let (_k10, _k11) = ::libm::sincos(q3);
+    let _k12 = l3 * (m3 + m4 + m5 + m6 + m7 + m8);
+    let _k13 = -(_k10 * _k12);
+    let _k14 = l4 * (m4 + m5 + m6 + m7 + m8);
+    let (_k15, _k16) = ::libm::sincos(q4);
+    let _k17 = -(_k14 * _k15);
+    let _k18 = l5 * (m5 + m6 + m7 + m8);
+    let (_k19, _k20) = ::libm::sincos(q5);
+    let _k21 = -(_k18 * _k19);
+    let _k22 = l6 * (m6 + m7 + m8);
+    let (_k23, _k24) = ::libm::sincos(q6);
+    let _k25 = -(_k22 * _k23);
+    let _k26 = l7 * (m7 + m8);
+    let (_k27, _k28) = ::libm::sincos(q7);
+    let _k29 = -(_k26 * _k27);
+    let _k30 = m8 * l8;
+    let (_k31, _k32) = ::libm::sincos(q8);
+    let _k33 = -(_k30 * _k31);
+    let _k34 = l1 * _k6 * (_k8 * _k3 + _k7 * _k2);
+    let _k35 = l1 * (_k10 * _k2 + _k11 * _k3) * _k12;
+    let _k36 = l1 * _k14 * (_k16 * _k3 + _k2 * _k15);
+    let _k37 = l1 * _k18 * (_k20 * _k3 + _k2 * _k19);
+    let _k38 = l1 * _k22 * (_k23 * _k2 + _k24 * _k3);
+    let _k39 = l1 * _k26 * (_k27 * _k2 + _k28 * _k3);
+    let _k40 = l1 * (_k2 * _k31 + _k32 * _k3) * _k30;
+    let _k41 = l2 * (_k11 * _k8 + _k7 * _k10) * _k12;
+    let _k42 = l2 * _k14 * (_k7 * _k15 + _k8 * _k16);
+    let _k43 = l2 * (_k8 * _k20 + _k7 * _k19) * _k18;
+    let _k44 = l2 * _k22 * (_k8 * _k24 + _k23 * _k7);
+    let _k45 = l2 * _k26 * (_k8 * _k28 + _k27 * _k7);
+    let _k46 = l2 * (_k7 * _k31 + _k8 * _k32) * _k30;
+    let _k47 = l3 * (_k11 * _k16 + _k10 * _k15) * _k14;
+    let _k48 = l3 * _k18 * (_k10 * _k19 + _k11 * _k20);
+    let _k49 = l3 * _k22 * (_k23 * _k10 + _k11 * _k24);
+    let _k50 = l3 * _k26 * (_k27 * _k10 + _k11 * _k28);
+    let _k51 = l3 * _k30 * (_k10 * _k31 + _k11 * _k32);
+    let _k52 = l4 * (_k20 * _k16 + _k15 * _k19) * _k18;
+    let _k53 = l4 * _k22 * (_k23 * _k15 + _k24 * _k16);
+    let _k54 = l4 * _k26 * (_k28 * _k16 + _k27 * _k15);
+    let _k55 = l4 * (_k32 * _k16 + _k15 * _k31) * _k30;
+    let _k56 = l5 * _k22 * (_k23 * _k19 + _k20 * _k24);
+    let _k57 = l5 * _k26 * (_k28 * _k20 + _k27 * _k19);
+    let _k58 = l5 * (_k32 * _k20 + _k19 * _k31) * _k30;
+    let _k59 = l6 * _k26 * (_k23 * _k27 + _k28 * _k24);
+    let _k60 = l6 * (_k32 * _k24 + _k23 * _k31) * _k30;
+    let _k61 = l7 * (_k32 * _k28 + _k27 * _k31) * _k30;
+    let _k62 = u4 * u4;
+    let _k63 = _k14 * _k62;
+    let _k64 = u8 * u8 * _k30;
+    let _k65 = u2 * l2 * u2;
+    let _k66 = _k5 * _k65;
+    let _k67 = l1 * u1 * u1;
+    let _k68 = u6 * u6;
+    let _k69 = _k22 * _k68;
+    let _k70 = u3 * u3;
+    let _k71 = _k70 * _k12;
+    let _k72 = u5 * u5;
+    let _k73 = _k18 * _k72;
+    let _k74 = u7 * u7;
+    let _k75 = _k26 * _k74;
+    let _k76 = _k15 * _k3 - _k16 * _k2;
+    let _k77 = -(_k32 * _k2) + _k31 * _k3;
+    let _k78 = -(_k20 * _k2) + _k19 * _k3;
+    let _k79 = _k7 * _k3 - _k8 * _k2;
+    let _k80 = -(_k11 * _k2) + _k10 * _k3;
+    let _k81 = -(_k28 * _k2) + _k27 * _k3;
+    let _k82 = -(_k24 * _k2) + _k23 * _k3;
+    let _k83 = -(_k7 * _k20) + _k8 * _k19;
+    let _k84 = _k8 * _k15 - _k7 * _k16;
+    let _k85 = -(_k7 * _k24) + _k8 * _k23;
+    let _k86 = -(_k32 * _k7) + _k8 * _k31;
+    let _k87 = _k8 * _k27 - _k28 * _k7;
+    let _k88 = -(_k11 * _k7) + _k8 * _k10;
+    let _k89 = _k11 * _k23 - _k10 * _k24;
+    let _k90 = _k11 * _k31 - _k32 * _k10;
+    let _k91 = _k11 * _k15 - _k10 * _k16;
+    let _k92 = _k11 * _k19 - _k20 * _k10;
+    let _k93 = _k11 * _k27 - _k28 * _k10;
+    let _k94 = _k23 * _k16 - _k24 * _k15;
+    let _k95 = -(_k20 * _k15) + _k16 * _k19;
+    let _k96 = l3 * _k70;
+    let _k97 = -(_k28 * _k15) + _k27 * _k16;
+    let _k98 = _k16 * _k31 - _k32 * _k15;
+    let _k99 = l4 * _k62;
+    let _k100 = -(_k32 * _k19) + _k20 * _k31;
+    let _k101 = -(_k24 * _k19) + _k23 * _k20;
+    let _k102 = -(_k28 * _k19) + _k27 * _k20;
+    let _k103 = l6 * (-(_k23 * _k28) + _k27 * _k24);
+    let _k104 = l6 * (_k24 * _k31 - _k32 * _k23);
+    let _k105 = l5 * _k72;
+    let _k106 = l7 * (_k28 * _k31 - _k32 * _k27);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k13;
-    t_matrix[0][4] = k17;
-    t_matrix[0][5] = k21;
-    t_matrix[0][6] = k25;
-    t_matrix[0][7] = k29;
-    t_matrix[0][8] = k33;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k1;
-    t_matrix[1][2] = k34;
-    t_matrix[1][3] = k35;
-    t_matrix[1][4] = k36;
-    t_matrix[1][5] = k37;
-    t_matrix[1][6] = k38;
-    t_matrix[1][7] = k39;
-    t_matrix[1][8] = k40;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k34;
-    t_matrix[2][2] = l2 * k6;
-    t_matrix[2][3] = k41;
-    t_matrix[2][4] = k42;
-    t_matrix[2][5] = k43;
-    t_matrix[2][6] = k44;
-    t_matrix[2][7] = k45;
-    t_matrix[2][8] = k46;
-    t_matrix[3][0] = k13;
-    t_matrix[3][1] = k35;
-    t_matrix[3][2] = k41;
-    t_matrix[3][3] = l3 * k12;
-    t_matrix[3][4] = k47;
-    t_matrix[3][5] = k48;
-    t_matrix[3][6] = k49;
-    t_matrix[3][7] = k50;
-    t_matrix[3][8] = k51;
-    t_matrix[4][0] = k17;
-    t_matrix[4][1] = k36;
-    t_matrix[4][2] = k42;
-    t_matrix[4][3] = k47;
-    t_matrix[4][4] = l4 * k14;
-    t_matrix[4][5] = k52;
-    t_matrix[4][6] = k53;
-    t_matrix[4][7] = k54;
-    t_matrix[4][8] = k55;
-    t_matrix[5][0] = k21;
-    t_matrix[5][1] = k37;
-    t_matrix[5][2] = k43;
-    t_matrix[5][3] = k48;
-    t_matrix[5][4] = k52;
-    t_matrix[5][5] = l5 * k18;
-    t_matrix[5][6] = k56;
-    t_matrix[5][7] = k57;
-    t_matrix[5][8] = k58;
-    t_matrix[6][0] = k25;
-    t_matrix[6][1] = k38;
-    t_matrix[6][2] = k44;
-    t_matrix[6][3] = k49;
-    t_matrix[6][4] = k53;
-    t_matrix[6][5] = k56;
-    t_matrix[6][6] = l6 * k22;
-    t_matrix[6][7] = k59;
-    t_matrix[6][8] = k60;
-    t_matrix[7][0] = k29;
-    t_matrix[7][1] = k39;
-    t_matrix[7][2] = k45;
-    t_matrix[7][3] = k50;
-    t_matrix[7][4] = k54;
-    t_matrix[7][5] = k57;
-    t_matrix[7][6] = k59;
-    t_matrix[7][7] = l7 * k26;
-    t_matrix[7][8] = k61;
-    t_matrix[8][0] = k33;
-    t_matrix[8][1] = k40;
-    t_matrix[8][2] = k46;
-    t_matrix[8][3] = k51;
-    t_matrix[8][4] = k55;
-    t_matrix[8][5] = k58;
-    t_matrix[8][6] = k60;
-    t_matrix[8][7] = k61;
-    t_matrix[8][8] = l8 * k30;
-    rhs[0] = F + k16 * k63 + k32 * k64 + k8 * k66 + k67 * k0 * k3 + k69 * k24 + k11 * k71
-        + k20 * k73 + k28 * k75;
-    rhs[1] = l1 * k76 * k63 - g * k1 * k3 + l1 * k64 * k77 + l1 * k78 * k73
-        + l1 * k79 * k66 + l1 * k71 * k80 + l1 * k81 * k75 + l1 * k69 * k82;
-    rhs[2] = l2 * k73 * k83 + l2 * k84 * k63 + l2 * k69 * k85 + l2 * k86 * k64
-        - k6 * k67 * k79 + l2 * k75 * k87 - g * k8 * k6 + l2 * k71 * k88;
-    rhs[3] = l3 * k89 * k69 - k12 * k65 * k88 - k12 * k67 * k80 - g * k11 * k12
-        + l3 * k64 * k90 + l3 * k91 * k63 + l3 * k92 * k73 + l3 * k93 * k75;
-    rhs[4] = l4 * k69 * k94 - g * k16 * k14 - k84 * k14 * k65 + l4 * k95 * k73
-        - k96 * k91 * k14 + l4 * k75 * k97 - k76 * k14 * k67 + l4 * k64 * k98;
-    rhs[5] = -(k18 * k65 * k83) - k99 * k95 * k18 - g * k20 * k18 + l5 * k100 * k64
-        + l5 * k69 * k101 + l5 * k75 * k102 - k96 * k92 * k18 - k18 * k78 * k67;
-    rhs[6] = k103 * k75 - k89 * k22 * k96 - k22 * k85 * k65 + k104 * k64 - g * k22 * k24
-        - k22 * k82 * k67 - k22 * k99 * k94 - k105 * k22 * k101;
-    rhs[7] = -(k26 * k103 * k68) + k64 * k106 - k26 * k99 * k97 - k26 * k93 * k96
-        - k26 * k105 * k102 - k26 * k81 * k67 - k26 * k87 * k65 - g * k26 * k28;
-    rhs[8] = -(k99 * k30 * k98) - k104 * k30 * k68 - k77 * k67 * k30 - k74 * k106 * k30
-        - k96 * k90 * k30 - k105 * k100 * k30 - k86 * k30 * k65 - g * k32 * k30;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k13;
+    t_matrix[0][4] = _k17;
+    t_matrix[0][5] = _k21;
+    t_matrix[0][6] = _k25;
+    t_matrix[0][7] = _k29;
+    t_matrix[0][8] = _k33;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k1;
+    t_matrix[1][2] = _k34;
+    t_matrix[1][3] = _k35;
+    t_matrix[1][4] = _k36;
+    t_matrix[1][5] = _k37;
+    t_matrix[1][6] = _k38;
+    t_matrix[1][7] = _k39;
+    t_matrix[1][8] = _k40;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k34;
+    t_matrix[2][2] = l2 * _k6;
+    t_matrix[2][3] = _k41;
+    t_matrix[2][4] = _k42;
+    t_matrix[2][5] = _k43;
+    t_matrix[2][6] = _k44;
+    t_matrix[2][7] = _k45;
+    t_matrix[2][8] = _k46;
+    t_matrix[3][0] = _k13;
+    t_matrix[3][1] = _k35;
+    t_matrix[3][2] = _k41;
+    t_matrix[3][3] = l3 * _k12;
+    t_matrix[3][4] = _k47;
+    t_matrix[3][5] = _k48;
+    t_matrix[3][6] = _k49;
+    t_matrix[3][7] = _k50;
+    t_matrix[3][8] = _k51;
+    t_matrix[4][0] = _k17;
+    t_matrix[4][1] = _k36;
+    t_matrix[4][2] = _k42;
+    t_matrix[4][3] = _k47;
+    t_matrix[4][4] = l4 * _k14;
+    t_matrix[4][5] = _k52;
+    t_matrix[4][6] = _k53;
+    t_matrix[4][7] = _k54;
+    t_matrix[4][8] = _k55;
+    t_matrix[5][0] = _k21;
+    t_matrix[5][1] = _k37;
+    t_matrix[5][2] = _k43;
+    t_matrix[5][3] = _k48;
+    t_matrix[5][4] = _k52;
+    t_matrix[5][5] = l5 * _k18;
+    t_matrix[5][6] = _k56;
+    t_matrix[5][7] = _k57;
+    t_matrix[5][8] = _k58;
+    t_matrix[6][0] = _k25;
+    t_matrix[6][1] = _k38;
+    t_matrix[6][2] = _k44;
+    t_matrix[6][3] = _k49;
+    t_matrix[6][4] = _k53;
+    t_matrix[6][5] = _k56;
+    t_matrix[6][6] = l6 * _k22;
+    t_matrix[6][7] = _k59;
+    t_matrix[6][8] = _k60;
+    t_matrix[7][0] = _k29;
+    t_matrix[7][1] = _k39;
+    t_matrix[7][2] = _k45;
+    t_matrix[7][3] = _k50;
+    t_matrix[7][4] = _k54;
+    t_matrix[7][5] = _k57;
+    t_matrix[7][6] = _k59;
+    t_matrix[7][7] = l7 * _k26;
+    t_matrix[7][8] = _k61;
+    t_matrix[8][0] = _k33;
+    t_matrix[8][1] = _k40;
+    t_matrix[8][2] = _k46;
+    t_matrix[8][3] = _k51;
+    t_matrix[8][4] = _k55;
+    t_matrix[8][5] = _k58;
+    t_matrix[8][6] = _k60;
+    t_matrix[8][7] = _k61;
+    t_matrix[8][8] = l8 * _k30;
+    rhs[0] = F + _k16 * _k63 + _k32 * _k64 + _k8 * _k66 + _k67 * _k0 * _k3 + _k69 * _k24
+        + _k11 * _k71 + _k20 * _k73 + _k28 * _k75;
+    rhs[1] = l1 * _k76 * _k63 - g * _k1 * _k3 + l1 * _k64 * _k77 + l1 * _k78 * _k73
+        + l1 * _k79 * _k66 + l1 * _k71 * _k80 + l1 * _k81 * _k75 + l1 * _k69 * _k82;
+    rhs[2] = l2 * _k73 * _k83 + l2 * _k84 * _k63 + l2 * _k69 * _k85 + l2 * _k86 * _k64
+        - _k6 * _k67 * _k79 + l2 * _k75 * _k87 - g * _k8 * _k6 + l2 * _k71 * _k88;
+    rhs[3] = l3 * _k89 * _k69 - _k12 * _k65 * _k88 - _k12 * _k67 * _k80 - g * _k11 * _k12
+        + l3 * _k64 * _k90 + l3 * _k91 * _k63 + l3 * _k92 * _k73 + l3 * _k93 * _k75;
+    rhs[4] = l4 * _k69 * _k94 - g * _k16 * _k14 - _k84 * _k14 * _k65 + l4 * _k95 * _k73
+        - _k96 * _k91 * _k14 + l4 * _k75 * _k97 - _k76 * _k14 * _k67 + l4 * _k64 * _k98;
+    rhs[5] = -(_k18 * _k65 * _k83) - _k99 * _k95 * _k18 - g * _k20 * _k18
+        + l5 * _k100 * _k64 + l5 * _k69 * _k101 + l5 * _k75 * _k102 - _k96 * _k92 * _k18
+        - _k18 * _k78 * _k67;
+    rhs[6] = _k103 * _k75 - _k89 * _k22 * _k96 - _k22 * _k85 * _k65 + _k104 * _k64
+        - g * _k22 * _k24 - _k22 * _k82 * _k67 - _k22 * _k99 * _k94
+        - _k105 * _k22 * _k101;
+    rhs[7] = -(_k26 * _k103 * _k68) + _k64 * _k106 - _k26 * _k99 * _k97
+        - _k26 * _k93 * _k96 - _k26 * _k105 * _k102 - _k26 * _k81 * _k67
+        - _k26 * _k87 * _k65 - g * _k26 * _k28;
+    rhs[8] = -(_k99 * _k30 * _k98) - _k104 * _k30 * _k68 - _k77 * _k67 * _k30
+        - _k74 * _k106 * _k30 - _k96 * _k90 * _k30 - _k105 * _k100 * _k30
+        - _k86 * _k30 * _k65 - g * _k32 * _k30;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -395,6 +426,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -403,16 +435,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -471,136 +505,32 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 18] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 987;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -647,26 +577,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -736,68 +666,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

@@ -3,36 +3,41 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 453 adds, 793 muls, 10 divs, 9 sincos (1265 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_9";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 10;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 10;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 10;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 20;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -47,6 +52,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -61,6 +67,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -85,10 +92,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -115,7 +139,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -124,6 +149,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -134,17 +160,17 @@ pub fn q_dot(
     let u7 = u[7];
     let u8 = u[8];
     let u9 = u[9];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -155,7 +181,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -204,257 +231,257 @@ pub fn linear_system(
     let l9 = p[18];
     let g = p[19];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
-    let k3 = l1 * k2;
-    let k4 = -(k0 * k3);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
-    let k8 = l2 * k7;
-    let k9 = -(k5 * k8);
-    let (k10, k11) = ::libm::sincos(q3);
-    let k12 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9);
-    let k13 = -(k10 * k12);
-    let k14 = l4 * (m4 + m5 + m6 + m7 + m8 + m9);
-    let (k15, k16) = ::libm::sincos(q4);
-    let k17 = -(k14 * k15);
-    let k18 = l5 * (m5 + m6 + m7 + m8 + m9);
-    let (k19, k20) = ::libm::sincos(q5);
-    let k21 = -(k18 * k19);
-    let (k22, k23) = ::libm::sincos(q6);
-    let k24 = l6 * (m6 + m7 + m8 + m9);
-    let k25 = -(k22 * k24);
-    let (k26, k27) = ::libm::sincos(q7);
-    let k28 = l7 * (m7 + m8 + m9);
-    let k29 = -(k26 * k28);
-    let k30 = l8 * (m8 + m9);
-    let (k31, k32) = ::libm::sincos(q8);
-    let k33 = -(k30 * k31);
-    let k34 = m9 * l9;
-    let (k35, k36) = ::libm::sincos(q9);
-    let k37 = -(k34 * k35);
-    let k38 = l1 * (k6 * k1 + k5 * k0) * k8;
-    let k39 = l1 * (k10 * k0 + k11 * k1) * k12;
-    let k40 = l1 * k14 * (k16 * k1 + k0 * k15);
-    let k41 = l1 * k18 * (k20 * k1 + k0 * k19);
-    let k42 = l1 * k24 * (k22 * k0 + k23 * k1);
-    let k43 = l1 * (k26 * k0 + k27 * k1) * k28;
-    let k44 = l1 * k30 * (k0 * k31 + k32 * k1);
-    let k45 = l1 * k34 * (k0 * k35 + k36 * k1);
-    let k46 = l2 * (k11 * k6 + k5 * k10) * k12;
-    let k47 = l2 * k14 * (k5 * k15 + k6 * k16);
-    let k48 = l2 * (k6 * k20 + k5 * k19) * k18;
-    let k49 = l2 * (k6 * k23 + k22 * k5) * k24;
-    let k50 = l2 * (k6 * k27 + k26 * k5) * k28;
-    let k51 = l2 * k30 * (k5 * k31 + k6 * k32);
-    let k52 = l2 * (k36 * k6 + k5 * k35) * k34;
-    let k53 = l3 * k14 * (k11 * k16 + k10 * k15);
-    let k54 = l3 * k18 * (k10 * k19 + k11 * k20);
-    let k55 = l3 * k24 * (k22 * k10 + k11 * k23);
-    let k56 = l3 * (k26 * k10 + k11 * k27) * k28;
-    let k57 = l3 * k30 * (k10 * k31 + k11 * k32);
-    let k58 = l3 * k34 * (k10 * k35 + k36 * k11);
-    let k59 = l4 * (k20 * k16 + k15 * k19) * k18;
-    let k60 = l4 * k24 * (k22 * k15 + k23 * k16);
-    let k61 = l4 * (k27 * k16 + k26 * k15) * k28;
-    let k62 = l4 * (k32 * k16 + k15 * k31) * k30;
-    let k63 = l4 * (k35 * k15 + k36 * k16) * k34;
-    let k64 = l5 * k24 * (k22 * k19 + k20 * k23);
-    let k65 = l5 * k28 * (k27 * k20 + k26 * k19);
-    let k66 = l5 * k30 * (k32 * k20 + k19 * k31);
-    let k67 = l5 * k34 * (k35 * k19 + k36 * k20);
-    let k68 = l6 * (k22 * k26 + k27 * k23) * k28;
-    let k69 = l6 * (k32 * k23 + k22 * k31) * k30;
-    let k70 = l6 * k34 * (k36 * k23 + k22 * k35);
-    let k71 = l7 * k30;
-    let k72 = k71 * (k32 * k27 + k26 * k31);
-    let k73 = l7 * k34 * (k26 * k35 + k36 * k27);
-    let k74 = l8 * (k36 * k32 + k35 * k31) * k34;
-    let k75 = l1 * u1 * u1;
-    let k76 = u3 * u3;
-    let k77 = k76 * k12;
-    let k78 = u7 * u7;
-    let k79 = k78 * k28;
-    let k80 = u9 * u9 * k34;
-    let k81 = u8 * u8;
-    let k82 = k30 * k81;
-    let k83 = u4 * u4;
-    let k84 = k14 * k83;
-    let k85 = u6 * u6;
-    let k86 = k24 * k85;
-    let k87 = u5 * u5;
-    let k88 = k18 * k87;
-    let k89 = u2 * l2 * u2;
-    let k90 = k7 * k89;
-    let k91 = -(k32 * k0) + k31 * k1;
-    let k92 = -(k27 * k0) + k26 * k1;
-    let k93 = -(k23 * k0) + k22 * k1;
-    let k94 = k15 * k1 - k16 * k0;
-    let k95 = -(k20 * k0) + k19 * k1;
-    let k96 = k5 * k1 - k6 * k0;
-    let k97 = k35 * k1 - k36 * k0;
-    let k98 = -(k11 * k0) + k10 * k1;
-    let k99 = -(k11 * k5) + k6 * k10;
-    let k100 = k6 * k15 - k5 * k16;
-    let k101 = -(k5 * k20) + k6 * k19;
-    let k102 = -(k32 * k5) + k6 * k31;
-    let k103 = k6 * k35 - k36 * k5;
-    let k104 = -(k5 * k23) + k6 * k22;
-    let k105 = k6 * k26 - k27 * k5;
-    let k106 = k11 * k26 - k27 * k10;
-    let k107 = k11 * k35 - k36 * k10;
-    let k108 = k11 * k15 - k10 * k16;
-    let k109 = k11 * k31 - k32 * k10;
-    let k110 = k11 * k22 - k10 * k23;
-    let k111 = k11 * k19 - k20 * k10;
-    let k112 = k16 * k35 - k36 * k15;
-    let k113 = k16 * k31 - k32 * k15;
-    let k114 = k22 * k16 - k23 * k15;
-    let k115 = -(k20 * k15) + k16 * k19;
-    let k116 = -(k27 * k15) + k26 * k16;
-    let k117 = l3 * k76;
-    let k118 = -(k32 * k19) + k20 * k31;
-    let k119 = -(k23 * k19) + k22 * k20;
-    let k120 = l4 * k83;
-    let k121 = -(k27 * k19) + k26 * k20;
-    let k122 = k20 * k35 - k36 * k19;
-    let k123 = -(k22 * k27) + k26 * k23;
-    let k124 = k23 * k31 - k32 * k22;
-    let k125 = l5 * k87;
-    let k126 = -(k36 * k22) + k23 * k35;
-    let k127 = l6 * k85;
-    let k128 = l7 * (-(k36 * k26) + k27 * k35);
-    let k129 = k27 * k31 - k32 * k26;
-    let k130 = l8 * (-(k36 * k31) + k32 * k35);
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
+    let _k3 = l1 * _k2;
+    let _k4 = -(_k0 * _k3);
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
+    let _k8 = l2 * _k7;
+    let _k9 = -(_k5 * _k8);
+    let (_k10, _k11) = ::libm::sincos(q3);
+    let _k12 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9);
+    let _k13 = -(_k10 * _k12);
+    let _k14 = l4 * (m4 + m5 + m6 + m7 + m8 + m9);
+    let (_k15, _k16) = ::libm::sincos(q4);
+    let _k17 = -(_k14 * _k15);
+    let _k18 = l5 * (m5 + m6 + m7 + m8 + m9);
+    let (_k19, _k20) = ::libm::sincos(q5);
+    let _k21 = -(_k18 * _k19);
+    let (_k22, _k23) = ::libm::sincos(q6);
+    let _k24 = l6 * (m6 + m7 + m8 + m9);
+    let _k25 = -(_k22 * _k24);
+    let (_k26, _k27) = ::libm::sincos(q7);
+    let _k28 = l7 * (m7 + m8 + m9);
+    let _k29 = -(_k26 * _k28);
+    let _k30 = l8 * (m8 + m9);
+    let (_k31, _k32) = ::libm::sincos(q8);
+    let _k33 = -(_k30 * _k31);
+    let _k34 = m9 * l9;
+    let (_k35, _k36) = ::libm::sincos(q9);
+    let _k37 = -(_k34 * _k35);
+    let _k38 = l1 * (_k6 * _k1 + _k5 * _k0) * _k8;
+    let _k39 = l1 * (_k10 * _k0 + _k11 * _k1) * _k12;
+    let _k40 = l1 * _k14 * (_k16 * _k1 + _k0 * _k15);
+    let _k41 = l1 * _k18 * (_k20 * _k1 + _k0 * _k19);
+    let _k42 = l1 * _k24 * (_k22 * _k0 + _k23 * _k1);
+    let _k43 = l1 * (_k26 * _k0 + _k27 * _k1) * _k28;
+    let _k44 = l1 * _k30 * (_k0 * _k31 + _k32 * _k1);
+    let _k45 = l1 * _k34 * (_k0 * _k35 + _k36 * _k1);
+    let _k46 = l2 * (_k11 * _k6 + _k5 * _k10) * _k12;
+    let _k47 = l2 * _k14 * (_k5 * _k15 + _k6 * _k16);
+    let _k48 = l2 * (_k6 * _k20 + _k5 * _k19) * _k18;
+    let _k49 = l2 * (_k6 * _k23 + _k22 * _k5) * _k24;
+    let _k50 = l2 * (_k6 * _k27 + _k26 * _k5) * _k28;
+    let _k51 = l2 * _k30 * (_k5 * _k31 + _k6 * _k32);
+    let _k52 = l2 * (_k36 * _k6 + _k5 * _k35) * _k34;
+    let _k53 = l3 * _k14 * (_k11 * _k16 + _k10 * _k15);
+    let _k54 = l3 * _k18 * (_k10 * _k19 + _k11 * _k20);
+    let _k55 = l3 * _k24 * (_k22 * _k10 + _k11 * _k23);
+    let _k56 = l3 * (_k26 * _k10 + _k11 * _k27) * _k28;
+    let _k57 = l3 * _k30 * (_k10 * _k31 + _k11 * _k32);
+    let _k58 = l3 * _k34 * (_k10 * _k35 + _k36 * _k11);
+    let _k59 = l4 * (_k20 * _k16 + _k15 * _k19) * _k18;
+    let _k60 = l4 * _k24 * (_k22 * _k15 + _k23 * _k16);
+    let _k61 = l4 * (_k27 * _k16 + _k26 * _k15) * _k28;
+    let _k62 = l4 * (_k32 * _k16 + _k15 * _k31) * _k30;
+    let _k63 = l4 * (_k35 * _k15 + _k36 * _k16) * _k34;
+    let _k64 = l5 * _k24 * (_k22 * _k19 + _k20 * _k23);
+    let _k65 = l5 * _k28 * (_k27 * _k20 + _k26 * _k19);
+    let _k66 = l5 * _k30 * (_k32 * _k20 + _k19 * _k31);
+    let _k67 = l5 * _k34 * (_k35 * _k19 + _k36 * _k20);
+    let _k68 = l6 * (_k22 * _k26 + _k27 * _k23) * _k28;
+    let _k69 = l6 * (_k32 * _k23 + _k22 * _k31) * _k30;
+    let _k70 = l6 * _k34 * (_k36 * _k23 + _k22 * _k35);
+    let _k71 = l7 * _k30;
+    let _k72 = _k71 * (_k32 * _k27 + _k26 * _k31);
+    let _k73 = l7 * _k34 * (_k26 * _k35 + _k36 * _k27);
+    let _k74 = l8 * (_k36 * _k32 + _k35 * _k31) * _k34;
+    let _k75 = l1 * u1 * u1;
+    let _k76 = u3 * u3;
+    let _k77 = _k76 * _k12;
+    let _k78 = u7 * u7;
+    let _k79 = _k78 * _k28;
+    let _k80 = u9 * u9 * _k34;
+    let _k81 = u8 * u8;
+    let _k82 = _k30 * _k81;
+    let _k83 = u4 * u4;
+    let _k84 = _k14 * _k83;
+    let _k85 = u6 * u6;
+    let _k86 = _k24 * _k85;
+    let _k87 = u5 * u5;
+    let _k88 = _k18 * _k87;
+    let _k89 = u2 * l2 * u2;
+    let _k90 = _k7 * _k89;
+    let _k91 = -(_k32 * _k0) + _k31 * _k1;
+    let _k92 = -(_k27 * _k0) + _k26 * _k1;
+    let _k93 = -(_k23 * _k0) + _k22 * _k1;
+    let _k94 = _k15 * _k1 - _k16 * _k0;
+    let _k95 = -(_k20 * _k0) + _k19 * _k1;
+    let _k96 = _k5 * _k1 - _k6 * _k0;
+    let _k97 = _k35 * _k1 - _k36 * _k0;
+    let _k98 = -(_k11 * _k0) + _k10 * _k1;
+    let _k99 = -(_k11 * _k5) + _k6 * _k10;
+    let _k100 = _k6 * _k15 - _k5 * _k16;
+    let _k101 = -(_k5 * _k20) + _k6 * _k19;
+    let _k102 = -(_k32 * _k5) + _k6 * _k31;
+    let _k103 = _k6 * _k35 - _k36 * _k5;
+    let _k104 = -(_k5 * _k23) + _k6 * _k22;
+    let _k105 = _k6 * _k26 - _k27 * _k5;
+    let _k106 = _k11 * _k26 - _k27 * _k10;
+    let _k107 = _k11 * _k35 - _k36 * _k10;
+    let _k108 = _k11 * _k15 - _k10 * _k16;
+    let _k109 = _k11 * _k31 - _k32 * _k10;
+    let _k110 = _k11 * _k22 - _k10 * _k23;
+    let _k111 = _k11 * _k19 - _k20 * _k10;
+    let _k112 = _k16 * _k35 - _k36 * _k15;
+    let _k113 = _k16 * _k31 - _k32 * _k15;
+    let _k114 = _k22 * _k16 - _k23 * _k15;
+    let _k115 = -(_k20 * _k15) + _k16 * _k19;
+    let _k116 = -(_k27 * _k15) + _k26 * _k16;
+    let _k117 = l3 * _k76;
+    let _k118 = -(_k32 * _k19) + _k20 * _k31;
+    let _k119 = -(_k23 * _k19) + _k22 * _k20;
+    let _k120 = l4 * _k83;
+    let _k121 = -(_k27 * _k19) + _k26 * _k20;
+    let _k122 = _k20 * _k35 - _k36 * _k19;
+    let _k123 = -(_k22 * _k27) + _k26 * _k23;
+    let _k124 = _k23 * _k31 - _k32 * _k22;
+    let _k125 = l5 * _k87;
+    let _k126 = -(_k36 * _k22) + _k23 * _k35;
+    let _k127 = l6 * _k85;
+    let _k128 = l7 * (-(_k36 * _k26) + _k27 * _k35);
+    let _k129 = _k27 * _k31 - _k32 * _k26;
+    let _k130 = l8 * (-(_k36 * _k31) + _k32 * _k35);
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k13;
-    t_matrix[0][4] = k17;
-    t_matrix[0][5] = k21;
-    t_matrix[0][6] = k25;
-    t_matrix[0][7] = k29;
-    t_matrix[0][8] = k33;
-    t_matrix[0][9] = k37;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k3;
-    t_matrix[1][2] = k38;
-    t_matrix[1][3] = k39;
-    t_matrix[1][4] = k40;
-    t_matrix[1][5] = k41;
-    t_matrix[1][6] = k42;
-    t_matrix[1][7] = k43;
-    t_matrix[1][8] = k44;
-    t_matrix[1][9] = k45;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k38;
-    t_matrix[2][2] = l2 * k8;
-    t_matrix[2][3] = k46;
-    t_matrix[2][4] = k47;
-    t_matrix[2][5] = k48;
-    t_matrix[2][6] = k49;
-    t_matrix[2][7] = k50;
-    t_matrix[2][8] = k51;
-    t_matrix[2][9] = k52;
-    t_matrix[3][0] = k13;
-    t_matrix[3][1] = k39;
-    t_matrix[3][2] = k46;
-    t_matrix[3][3] = l3 * k12;
-    t_matrix[3][4] = k53;
-    t_matrix[3][5] = k54;
-    t_matrix[3][6] = k55;
-    t_matrix[3][7] = k56;
-    t_matrix[3][8] = k57;
-    t_matrix[3][9] = k58;
-    t_matrix[4][0] = k17;
-    t_matrix[4][1] = k40;
-    t_matrix[4][2] = k47;
-    t_matrix[4][3] = k53;
-    t_matrix[4][4] = l4 * k14;
-    t_matrix[4][5] = k59;
-    t_matrix[4][6] = k60;
-    t_matrix[4][7] = k61;
-    t_matrix[4][8] = k62;
-    t_matrix[4][9] = k63;
-    t_matrix[5][0] = k21;
-    t_matrix[5][1] = k41;
-    t_matrix[5][2] = k48;
-    t_matrix[5][3] = k54;
-    t_matrix[5][4] = k59;
-    t_matrix[5][5] = l5 * k18;
-    t_matrix[5][6] = k64;
-    t_matrix[5][7] = k65;
-    t_matrix[5][8] = k66;
-    t_matrix[5][9] = k67;
-    t_matrix[6][0] = k25;
-    t_matrix[6][1] = k42;
-    t_matrix[6][2] = k49;
-    t_matrix[6][3] = k55;
-    t_matrix[6][4] = k60;
-    t_matrix[6][5] = k64;
-    t_matrix[6][6] = l6 * k24;
-    t_matrix[6][7] = k68;
-    t_matrix[6][8] = k69;
-    t_matrix[6][9] = k70;
-    t_matrix[7][0] = k29;
-    t_matrix[7][1] = k43;
-    t_matrix[7][2] = k50;
-    t_matrix[7][3] = k56;
-    t_matrix[7][4] = k61;
-    t_matrix[7][5] = k65;
-    t_matrix[7][6] = k68;
-    t_matrix[7][7] = l7 * k28;
-    t_matrix[7][8] = k72;
-    t_matrix[7][9] = k73;
-    t_matrix[8][0] = k33;
-    t_matrix[8][1] = k44;
-    t_matrix[8][2] = k51;
-    t_matrix[8][3] = k57;
-    t_matrix[8][4] = k62;
-    t_matrix[8][5] = k66;
-    t_matrix[8][6] = k69;
-    t_matrix[8][7] = k72;
-    t_matrix[8][8] = l8 * k30;
-    t_matrix[8][9] = k74;
-    t_matrix[9][0] = k37;
-    t_matrix[9][1] = k45;
-    t_matrix[9][2] = k52;
-    t_matrix[9][3] = k58;
-    t_matrix[9][4] = k63;
-    t_matrix[9][5] = k67;
-    t_matrix[9][6] = k70;
-    t_matrix[9][7] = k73;
-    t_matrix[9][8] = k74;
-    t_matrix[9][9] = l9 * k34;
-    rhs[0] = F + k75 * k2 * k1 + k11 * k77 + k27 * k79 + k36 * k80 + k32 * k82
-        + k16 * k84 + k23 * k86 + k20 * k88 + k6 * k90;
-    rhs[1] = l1 * k82 * k91 + l1 * k92 * k79 + l1 * k93 * k86 + l1 * k94 * k84
-        - g * k3 * k1 + l1 * k88 * k95 + l1 * k90 * k96 + l1 * k80 * k97
-        + l1 * k77 * k98;
-    rhs[2] = -(k75 * k96 * k8) + l2 * k77 * k99 + l2 * k100 * k84 + l2 * k88 * k101
-        - g * k6 * k8 + l2 * k102 * k82 + l2 * k80 * k103 + l2 * k104 * k86
-        + l2 * k105 * k79;
-    rhs[3] = l3 * k106 * k79 - k75 * k98 * k12 + l3 * k80 * k107 + l3 * k108 * k84
-        - g * k11 * k12 + l3 * k82 * k109 + l3 * k110 * k86 + l3 * k88 * k111
-        - k89 * k99 * k12;
-    rhs[4] = l4 * k80 * k112 - k14 * k100 * k89 - g * k14 * k16 + l4 * k82 * k113
-        - k94 * k14 * k75 + l4 * k114 * k86 + l4 * k115 * k88 + l4 * k116 * k79
-        - k14 * k117 * k108;
-    rhs[5] = l5 * k82 * k118 + l5 * k119 * k86 - k18 * k117 * k111 - k18 * k120 * k115
-        + l5 * k121 * k79 - g * k18 * k20 + l5 * k80 * k122 - k18 * k95 * k75
-        - k18 * k89 * k101;
-    rhs[6] = -(k24 * k120 * k114) - k24 * k93 * k75 - k110 * k24 * k117 + l6 * k123 * k79
-        + l6 * k82 * k124 - k24 * k104 * k89 - k125 * k24 * k119 + l6 * k80 * k126
-        - g * k24 * k23;
-    rhs[7] = -(k92 * k75 * k28) - k123 * k127 * k28 - g * k27 * k28 + k80 * k128
-        - k28 * k105 * k89 - k120 * k116 * k28 - k106 * k117 * k28 + l7 * k129 * k82
-        - k125 * k121 * k28;
-    rhs[8] = -(g * k32 * k30) - k102 * k30 * k89 - k30 * k91 * k75 + k80 * k130
-        - k120 * k30 * k113 - k125 * k30 * k118 - k30 * k127 * k124 - k129 * k78 * k71
-        - k117 * k30 * k109;
-    rhs[9] = -(k120 * k112 * k34) - k81 * k34 * k130 - k78 * k34 * k128
-        - k34 * k89 * k103 - k117 * k107 * k34 - k125 * k122 * k34 - k97 * k34 * k75
-        - g * k36 * k34 - k127 * k126 * k34;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k13;
+    t_matrix[0][4] = _k17;
+    t_matrix[0][5] = _k21;
+    t_matrix[0][6] = _k25;
+    t_matrix[0][7] = _k29;
+    t_matrix[0][8] = _k33;
+    t_matrix[0][9] = _k37;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k3;
+    t_matrix[1][2] = _k38;
+    t_matrix[1][3] = _k39;
+    t_matrix[1][4] = _k40;
+    t_matrix[1][5] = _k41;
+    t_matrix[1][6] = _k42;
+    t_matrix[1][7] = _k43;
+    t_matrix[1][8] = _k44;
+    t_matrix[1][9] = _k45;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k38;
+    t_matrix[2][2] = l2 * _k8;
+    t_matrix[2][3] = _k46;
+    t_matrix[2][4] = _k47;
+    t_matrix[2][5] = _k48;
+    t_matrix[2][6] = _k49;
+    t_matrix[2][7] = _k50;
+    t_matrix[2][8] = _k51;
+    t_matrix[2][9] = _k52;
+    t_matrix[3][0] = _k13;
+    t_matrix[3][1] = _k39;
+    t_matrix[3][2] = _k46;
+    t_matrix[3][3] = l3 * _k12;
+    t_matrix[3][4] = _k53;
+    t_matrix[3][5] = _k54;
+    t_matrix[3][6] = _k55;
+    t_matrix[3][7] = _k56;
+    t_matrix[3][8] = _k57;
+    t_matrix[3][9] = _k58;
+    t_matrix[4][0] = _k17;
+    t_matrix[4][1] = _k40;
+    t_matrix[4][2] = _k47;
+    t_matrix[4][3] = _k53;
+    t_matrix[4][4] = l4 * _k14;
+    t_matrix[4][5] = _k59;
+    t_matrix[4][6] = _k60;
+    t_matrix[4][7] = _k61;
+    t_matrix[4][8] = _k62;
+    t_matrix[4][9] = _k63;
+    t_matrix[5][0] = _k21;
+    t_matrix[5][1] = _k41;
+    t_matrix[5][2] = _k48;
+    t_matrix[5][3] = _k54;
+    t_matrix[5][4] = _k59;
+    t_matrix[5][5] = l5 * _k18;
+    t_matrix[5][6] = _k64;
+    t_matrix[5][7] = _k65;
+    t_matrix[5][8] = _k66;
+    t_matrix[5][9] = _k67;
+    t_matrix[6][0] = _k25;
+    t_matrix[6][1] = _k42;
+    t_matrix[6][2] = _k49;
+    t_matrix[6][3] = _k55;
+    t_matrix[6][4] = _k60;
+    t_matrix[6][5] = _k64;
+    t_matrix[6][6] = l6 * _k24;
+    t_matrix[6][7] = _k68;
+    t_matrix[6][8] = _k69;
+    t_matrix[6][9] = _k70;
+    t_matrix[7][0] = _k29;
+    t_matrix[7][1] = _k43;
+    t_matrix[7][2] = _k50;
+    t_matrix[7][3] = _k56;
+    t_matrix[7][4] = _k61;
+    t_matrix[7][5] = _k65;
+    t_matrix[7][6] = _k68;
+    t_matrix[7][7] = l7 * _k28;
+    t_matrix[7][8] = _k72;
+    t_matrix[7][9] = _k73;
+    t_matrix[8][0] = _k33;
+    t_matrix[8][1] = _k44;
+    t_matrix[8][2] = _k51;
+    t_matrix[8][3] = _k57;
+    t_matrix[8][4] = _k62;
+    t_matrix[8][5] = _k66;
+    t_matrix[8][6] = _k69;
+    t_matrix[8][7] = _k72;
+    t_matrix[8][8] = l8 * _k30;
+    t_matrix[8][9] = _k74;
+    t_matrix[9][0] = _k37;
+    t_matrix[9][1] = _k45;
+    t_matrix[9][2] = _k52;
+    t_matrix[9][3] = _k58;
+    t_matrix[9][4] = _k63;
+    t_matrix[9][5] = _k67;
+    t_matrix[9][6] = _k70;
+    t_matrix[9][7] = _k73;
+    t_matrix[9][8] = _k74;
+    t_matrix[9][9] = l9 * _k34;
+    rhs[0] = F + _k75 * _k2 * _k1 + _k11 * _k77 + _k27 * _k79 + _k36 * _k80 + _k32 * _k82
+        + _k16 * _k84 + _k23 * _k86 + _k20 * _k88 + _k6 * _k90;
+    rhs[1] = l1 * _k82 * _k91 + l1 * _k92 * _k79 + l1 * _k93 * _k86 + l1 * _k94 * _k84
+        - g * _k3 * _k1 + l1 * _k88 * _k95 + l1 * _k90 * _k96 + l1 * _k80 * _k97
+        + l1 * _k77 * _k98;
+    rhs[2] = -(_k75 * _k96 * _k8) + l2 * _k77 * _k99 + l2 * _k100 * _k84
+        + l2 * _k88 * _k101 - g * _k6 * _k8 + l2 * _k102 * _k82 + l2 * _k80 * _k103
+        + l2 * _k104 * _k86 + l2 * _k105 * _k79;
+    rhs[3] = l3 * _k106 * _k79 - _k75 * _k98 * _k12 + l3 * _k80 * _k107
+        + l3 * _k108 * _k84 - g * _k11 * _k12 + l3 * _k82 * _k109 + l3 * _k110 * _k86
+        + l3 * _k88 * _k111 - _k89 * _k99 * _k12;
+    rhs[4] = l4 * _k80 * _k112 - _k14 * _k100 * _k89 - g * _k14 * _k16
+        + l4 * _k82 * _k113 - _k94 * _k14 * _k75 + l4 * _k114 * _k86 + l4 * _k115 * _k88
+        + l4 * _k116 * _k79 - _k14 * _k117 * _k108;
+    rhs[5] = l5 * _k82 * _k118 + l5 * _k119 * _k86 - _k18 * _k117 * _k111
+        - _k18 * _k120 * _k115 + l5 * _k121 * _k79 - g * _k18 * _k20 + l5 * _k80 * _k122
+        - _k18 * _k95 * _k75 - _k18 * _k89 * _k101;
+    rhs[6] = -(_k24 * _k120 * _k114) - _k24 * _k93 * _k75 - _k110 * _k24 * _k117
+        + l6 * _k123 * _k79 + l6 * _k82 * _k124 - _k24 * _k104 * _k89
+        - _k125 * _k24 * _k119 + l6 * _k80 * _k126 - g * _k24 * _k23;
+    rhs[7] = -(_k92 * _k75 * _k28) - _k123 * _k127 * _k28 - g * _k27 * _k28
+        + _k80 * _k128 - _k28 * _k105 * _k89 - _k120 * _k116 * _k28
+        - _k106 * _k117 * _k28 + l7 * _k129 * _k82 - _k125 * _k121 * _k28;
+    rhs[8] = -(g * _k32 * _k30) - _k102 * _k30 * _k89 - _k30 * _k91 * _k75 + _k80 * _k130
+        - _k120 * _k30 * _k113 - _k125 * _k30 * _k118 - _k30 * _k127 * _k124
+        - _k129 * _k78 * _k71 - _k117 * _k30 * _k109;
+    rhs[9] = -(_k120 * _k112 * _k34) - _k81 * _k34 * _k130 - _k78 * _k34 * _k128
+        - _k34 * _k89 * _k103 - _k117 * _k107 * _k34 - _k125 * _k122 * _k34
+        - _k97 * _k34 * _k75 - g * _k36 * _k34 - _k127 * _k126 * _k34;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -469,6 +496,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -477,16 +505,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -545,136 +575,32 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 20] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 1265;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {
@@ -721,26 +647,26 @@ impl kane_runtime::Model for Model {
             }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualPosition => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ResidualVelocity => {
                 kane_runtime::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::PositionJacobian => {
                 kane_runtime::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             kane_runtime::Output::ConstraintForces => {
@@ -810,68 +736,43 @@ impl kane_runtime::Model for Model {
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
 }

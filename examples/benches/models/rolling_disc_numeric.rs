@@ -10,43 +10,71 @@
 //   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "rolling_disc_numeric";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 5;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 5;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 3;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 3;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 0;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 2;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q1", "q2", "q3", "q4", "q5"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u1", "u2", "u3", "u4", "u5"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m", "r", "g"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -68,7 +96,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -77,17 +106,18 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u1 = u[0];
     let u2 = u[1];
     let u3 = u[2];
     let u4 = u[3];
     let u5 = u[4];
-    out[0] = u1;
-    out[1] = u2;
-    out[2] = u3;
-    out[3] = u4;
-    out[4] = u5;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2;
+    _out[2] = u3;
+    _out[3] = u4;
+    _out[4] = u5;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -98,7 +128,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -116,50 +147,50 @@ pub fn linear_system(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let (k0, k1) = ::libm::sincos(q1);
-    let k2 = r * k1;
-    let k3 = r * k0;
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = m * r;
-    let k7 = r * k6;
-    let k8 = k4 * k7;
-    let k9 = k4 * k6;
-    let k10 = k0 * k6;
-    let k11 = k6 * k1;
-    let k12 = u1 * u3;
-    let k13 = k5 * k7;
-    let k14 = u1 * k13;
-    let k15 = k4 * k14;
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let _k2 = r * _k1;
+    let _k3 = r * _k0;
+    let (_k4, _k5) = ::libm::sincos(q2);
+    let _k6 = m * r;
+    let _k7 = r * _k6;
+    let _k8 = _k4 * _k7;
+    let _k9 = _k4 * _k6;
+    let _k10 = _k0 * _k6;
+    let _k11 = _k6 * _k1;
+    let _k12 = u1 * u3;
+    let _k13 = _k5 * _k7;
+    let _k14 = u1 * _k13;
+    let _k15 = _k4 * _k14;
     t_matrix[0][0] = 0.0;
     t_matrix[0][1] = 0.0;
-    t_matrix[0][2] = -k2;
+    t_matrix[0][2] = -_k2;
     t_matrix[0][3] = 1.0;
     t_matrix[0][4] = 0.0;
     t_matrix[1][0] = 0.0;
     t_matrix[1][1] = 0.0;
-    t_matrix[1][2] = -k3;
+    t_matrix[1][2] = -_k3;
     t_matrix[1][3] = 0.0;
     t_matrix[1][4] = 1.0;
-    t_matrix[2][0] = (0.25 + 1.25 * k4 * k4) * k7;
+    t_matrix[2][0] = (0.25 + 1.25 * _k4 * _k4) * _k7;
     t_matrix[2][1] = 0.0;
-    t_matrix[2][2] = 0.5 * k8;
-    t_matrix[2][3] = k9 * k1;
-    t_matrix[2][4] = k9 * k0;
+    t_matrix[2][2] = 0.5 * _k8;
+    t_matrix[2][3] = _k9 * _k1;
+    t_matrix[2][4] = _k9 * _k0;
     t_matrix[3][0] = 0.0;
-    t_matrix[3][1] = 1.25 * k7;
+    t_matrix[3][1] = 1.25 * _k7;
     t_matrix[3][2] = 0.0;
-    t_matrix[3][3] = k5 * k10;
-    t_matrix[3][4] = -(k5 * k11);
-    t_matrix[4][0] = 1.5 * k8;
+    t_matrix[3][3] = _k5 * _k10;
+    t_matrix[3][4] = -(_k5 * _k11);
+    t_matrix[4][0] = 1.5 * _k8;
     t_matrix[4][1] = 0.0;
-    t_matrix[4][2] = 0.5 * k7;
-    t_matrix[4][3] = k11;
-    t_matrix[4][4] = k10;
-    rhs[0] = -(k3 * k12);
-    rhs[1] = k12 * k2;
-    rhs[2] = -(0.5 * u2 * u3 * k13) - 2.5 * u2 * k15;
-    rhs[3] = g * k9 + 1.25 * u1 * k15 + 0.5 * u3 * k14;
-    rhs[4] = -(2.5 * u2 * k14);
+    t_matrix[4][2] = 0.5 * _k7;
+    t_matrix[4][3] = _k11;
+    t_matrix[4][4] = _k10;
+    rhs[0] = -(_k3 * _k12);
+    rhs[1] = _k12 * _k2;
+    rhs[2] = -(0.5 * u2 * u3 * _k13) - 2.5 * u2 * _k15;
+    rhs[3] = g * _k9 + 1.25 * u1 * _k15 + 0.5 * u3 * _k14;
+    rhs[4] = -(2.5 * u2 * _k14);
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
@@ -174,6 +205,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -182,17 +214,19 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    let rhs = *out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    let rhs = _out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -256,6 +290,7 @@ fn solve_spd<const N: usize>(
 /// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
 /// positive definite system solved by `L D L^T` ([`solve_spd`]).
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_reduced<const N: usize, const P: usize>(
     t: &[[f64; N]; N],
     rhs: &[f64; N],
@@ -307,7 +342,8 @@ fn solve_reduced<const N: usize, const P: usize>(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -317,14 +353,15 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
     for k in 0..N_VELOCITY_CONSTRAINTS {
-        out[k] += shift[k];
+        _out[k] += shift[k];
     }
-    let rhs = *out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
-    check_finite(out, "u_dot_corrected")
+    let rhs = _out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -344,7 +381,8 @@ pub fn u_dot_corrected(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -352,16 +390,17 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let q1 = q[0];
     let r = p[1];
-    let (k0, k1) = ::libm::sincos(q1);
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = r * k1;
-    out[3] = 0.0;
-    out[4] = 0.0;
-    out[5] = r * k0;
-    check_finite(out, "constraint_matrix")
+    let (_k0, _k1) = ::libm::sincos(q1);
+    _out[0] = 0.0;
+    _out[1] = 0.0;
+    _out[2] = r * _k1;
+    _out[3] = 0.0;
+    _out[4] = 0.0;
+    _out[5] = r * _k0;
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -374,7 +413,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -382,7 +422,8 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -396,7 +437,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -405,16 +447,17 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let q1 = q[0];
     let u3 = u[2];
     let u4 = u[3];
     let u5 = u[4];
     let r = p[1];
-    let k0 = r * u3;
-    let (k1, k2) = ::libm::sincos(q1);
-    out[0] = u4 - k0 * k2;
-    out[1] = u5 - k1 * k0;
-    check_finite(out, "residual_velocity")
+    let _k0 = r * u3;
+    let (_k1, _k2) = ::libm::sincos(q1);
+    _out[0] = u4 - _k0 * _k2;
+    _out[1] = u5 - _k1 * _k0;
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -426,7 +469,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -434,51 +478,66 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
+    commit(_out, out, "position_jacobian")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 1] = [1];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 1] = [1];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 135;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {

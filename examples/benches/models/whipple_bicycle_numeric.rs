@@ -2,38 +2,47 @@
 // Model `whipple_bicycle_numeric`: Whipple bicycle (Meijaard et al. 2007 benchmark): rolling wheels, rigid rear and front frames
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 2340 adds, 3150 muls, 711 divs, 2 pow, 7 sincos, 1 sqrt (6211 total)
-//   u_dot_corrected: 2345 adds, 3150 muls, 711 divs, 2 pow, 7 sincos, 1 sqrt (6216 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 2340 adds, 3160 muls, 711 divs, 2 pow, 7 sincos, 1 sqrt (6221 total)
+//   u_dot_corrected: 2345 adds, 3160 muls, 711 divs, 2 pow, 7 sincos, 1 sqrt (6226 total)
 //   constraint_matrix: 241 adds, 355 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (670 total)
 //   residual_position: 25 adds, 35 muls, 2 divs, 4 sincos, 1 sqrt (67 total)
 //   residual_velocity: 255 adds, 369 muls, 65 divs, 1 pow, 7 sincos, 1 sqrt (698 total)
 //   position_jacobian: 59 adds, 89 muls, 9 divs, 4 sincos, 1 sqrt (162 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "whipple_bicycle_numeric";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 8;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 8;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 3;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 26;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 3;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 1;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 5;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "x",
     "y",
@@ -46,6 +55,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u_phi",
     "u_delta",
@@ -58,8 +68,9 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
-    "wheelbase",
+    "w",
     "c",
     "lambda",
     "g",
@@ -88,10 +99,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["T_phi", "T_delta", "T_thetaR"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -116,7 +144,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -125,6 +154,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u_phi = u[0];
     let u_delta = u[1];
     let u_thetaR = u[2];
@@ -133,15 +163,15 @@ pub fn q_dot(
     let u_psi = u[5];
     let u_theta = u[6];
     let u_thetaF = u[7];
-    out[0] = u_x;
-    out[1] = u_y;
-    out[2] = u_psi;
-    out[3] = u_phi;
-    out[4] = u_theta;
-    out[5] = u_delta;
-    out[6] = u_thetaR;
-    out[7] = u_thetaF;
-    check_finite(out, "q_dot")
+    _out[0] = u_x;
+    _out[1] = u_y;
+    _out[2] = u_psi;
+    _out[3] = u_phi;
+    _out[4] = u_theta;
+    _out[5] = u_delta;
+    _out[6] = u_thetaR;
+    _out[7] = u_thetaF;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -152,7 +182,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -174,7 +205,7 @@ pub fn linear_system(
     let u_psi = u[5];
     let u_theta = u[6];
     let u_thetaF = u[7];
-    let wheelbase = p[0];
+    let w_ = p[0];
     let c = p[1];
     let lambda = p[2];
     let g = p[3];
@@ -203,1797 +234,1897 @@ pub fn linear_system(
     let T_phi = w[0];
     let T_delta = w[1];
     let T_thetaR = w[2];
-    let (k0, k1) = ::libm::sincos(thetaF);
-    let (k2, k3) = ::libm::sincos(lambda);
-    let (k4, k5) = ::libm::sincos(delta);
-    let k6 = k2 * k5;
-    let k7 = k0 * k3 + k6 * k1;
-    let (k8, k9) = ::libm::sincos(theta);
-    let k10 = k5 * k3;
-    let k11 = -(k2 * k0) + k1 * k10;
-    let k12 = -(k7 * k8) + k9 * k11;
-    let (k13, k14) = ::libm::sincos(psi);
-    let (k15, k16) = ::libm::sincos(phi);
-    let k17 = k11 * k8 + k9 * k7;
-    let k18 = k1 * k4;
-    let k19 = k15 * k17 + k16 * k18;
-    let k20 = k12 * k13 + k14 * k19;
-    let k21 = k2 * k1 + k0 * k10;
-    let k22 = k21 * k8;
-    let k23 = k6 * k0;
-    let k24 = k3 * k1;
-    let k25 = -k23 + k24;
-    let k26 = -k22 + k9 * k25;
-    let k27 = k16 * k26;
-    let k28 = k0 * k4;
-    let k29 = k15 * k28;
-    let k30 = k27 + k29;
-    let k31 = k16 * k28;
-    let k32 = -(k15 * k26) + k31;
-    let k33 = k9 * k21;
-    let k34 = k33 + k8 * k25;
-    let k35 = k14 * k32 + k34 * k13;
-    let k36 = k15 * k18 - k16 * k17;
-    let k37 = k20 * k30 - k35 * k36;
-    let (k38, k39) = ::libm::sincos(thetaR);
-    let k40 = k9 * k38 + k39 * k8;
-    let k41 = k15 * k14;
-    let k42 = k39 * k9;
-    let k43 = k38 * k8;
-    let k44 = k42 - k43;
-    let k45 = k41 * k44;
-    let k46 = -k45;
-    let k47 = k40 * k13;
-    let k48 = k46 + k47;
-    let k49 = k40 * k48;
-    let k50 = k44 * k13 + k41 * k40;
-    let k51 = k44 * k50;
-    let k52 = k15 * k51;
-    let k53 = k44 * k40;
-    let k54 = k53 - k53;
-    let k55 = k16 * k54;
-    let k56 = k16 * k14;
-    let k57 = k55 * k56;
-    let k58 = k15 * k13;
-    let k59 = k15 * k49 + k52 - k57 - k58;
-    let k60 = rR * k59;
-    let k61 = k14 * k9 - k58 * k8;
-    let k62 = c * k2 + rF * k3;
-    let k63 = k3 * k62;
-    let k64 = -k63;
-    let k65 = rR + k64;
-    let k66 = k15 * k65;
-    let k67 = k61 * k66;
-    let k68 = rR * k15;
-    let k69 = k14 * k68;
-    let k70 = -k69;
-    let k71 = k2 * k62;
-    let k72 = -k71;
-    let k73 = wheelbase + c + k72;
-    let k74 = k15 * k73;
-    let k75 = k14 * k8 + k9 * k58;
-    let k76 = -(k74 * k75);
-    let k77 = k3 * k9;
-    let k78 = k2 * k8;
-    let k79 = k77 - k78;
-    let k80 = k3 * k8 + k2 * k9;
-    let k81 = k80 * k14;
-    let k82 = k79 * k58 + k81;
-    let k83 = rF + k64;
-    let k84 = k2 * k83;
-    let k85 = -k73;
-    let k86 = wheelbase + k85;
-    let k87 = k3 * k86;
-    let k88 = k84 + k87;
-    let k89 = k5 * k15;
-    let k90 = k80 * k4;
-    let k91 = k90 * k16;
-    let k92 = k89 + k91;
-    let k93 = k88 * k92;
-    let k94 = -(k82 * k93);
-    let k95 = k16 * k8;
-    let k96 = k3 * k4;
-    let k97 = k2 * k4;
-    let k98 = k16 * k9;
-    let k99 = k89 + k95 * k96 + k97 * k98;
-    let k100 = -k99;
-    let k101 = k89 + k91 + k100 - k92;
-    let k102 = k101 * k36;
-    let k103 = -(k32 * k13) + k14 * k34;
-    let k104 = rF * k103;
-    let k105 = k99 * k99;
-    let k106 = -k105;
-    let k107 = 1.0 + k106;
-    let k108 = ::libm::sqrt(k107);
-    let k109 = k79 * k16;
-    let k110 = k88 * k109;
-    let k111 = -(k2 * k86) + k3 * k83;
-    let k112 = k15 * k4;
-    let k113 = k80 * k5;
-    let k114 = k16 * k113;
-    let k115 = k112 - k114;
-    let k116 = k111 * k115;
-    let k117 = k110 + k116;
-    let k118 = k78 - k77;
-    let k119 = k118 * k4;
-    let k120 = k119 * k14;
-    let k121 = k5 * k16;
-    let k122 = -(k90 * k15) + k121;
-    let k123 = k120 - k122 * k13;
-    let k124 = k117 * k123;
-    let k125 = k89 + k91 + k100;
-    let k126 = k89 - k125 + k91;
-    let k127 = rF * k30;
-    let k128 = k126 * k127;
-    let k129 = k14 * k12 - k19 * k13;
-    let k130 = k16 * k4;
-    let k131 = k15 * k113 + k130;
-    let k132 = k131 * k13;
-    let k133 = k79 * k5;
-    let k134 = -k132 + k14 * k133;
-    let k135 = k111 * k134;
-    let k136 = -(k135 * k92);
-    let k137 = wheelbase + c;
-    let k138 = k9 * k137;
-    let k139 = rR * k8;
-    let k140 = -(k63 * k8) + k138 - k71 * k9 + k139;
-    let k141 = k16 * k140;
-    let k142 = k16 * k13;
-    let k143 = -(k141 * k142);
-    let k144 = k67 + k70 + k76 + k94 + k102 * k104 / k108 + k124 + k128 * k129 / k108
-        + k136 + k143;
-    let k145 = k128 * k20;
-    let k146 = k8 * k13;
-    let k147 = k41 * k9;
-    let k148 = k146 - k147;
-    let k149 = -(k148 * k74);
-    let k150 = k119 * k13;
-    let k151 = k150 + k122 * k14;
-    let k152 = k151 * k117;
-    let k153 = k41 * k79;
-    let k154 = k80 * k13;
-    let k155 = -k153 + k154;
-    let k156 = -(k155 * k93);
-    let k157 = k41 * k8 + k9 * k13;
-    let k158 = k157 * k66;
-    let k159 = rF * k35;
-    let k160 = k102 * k159;
-    let k161 = k141 * k56;
-    let k162 = k14 * k131;
-    let k163 = k162 + k133 * k13;
-    let k164 = k111 * k163;
-    let k165 = k92 * k164;
-    let k166 = -k165;
-    let k167 = k68 * k13;
-    let k168 = -k167;
-    let k169 = k145 / k108 + k149 + k152 + k156 + k158 + k160 / k108 + k161 + k166
-        + k168;
-    let k170 = -(k40 * k58) + k44 * k14;
-    let k171 = k44 * k170;
-    let k172 = k14 * k40;
-    let k173 = k44 * k58;
-    let k174 = k172 + k173;
-    let k175 = k40 * k174;
-    let k176 = k15 * k171 + k15 * k175 - k41 + k55 * k142;
-    let k177 = rR * k176;
-    let k178 = -(k14 * k60) - k144 * k13 + k14 * k169 + k177 * k13;
-    let k179 = k178 * k13;
-    let k180 = k178 * k14;
-    let k181 = -(k103 * k36) + k30 * k129;
-    let k182 = k14 * k144 + k169 * k13 - k60 * k13 - k14 * k177;
-    let k183 = k14 * k37 - k181 * k13;
-    let k184 = k182 * k183;
-    let k185 = k37 * k179 + k180 * k181 - k184;
-    let k186 = k15 * k8;
-    let k187 = k3 * k10;
-    let k188 = k2 * k10;
-    let k189 = k15 * k9;
-    let k190 = k2 * k2;
-    let k191 = k2 * k3;
-    let k192 = k118 * k62;
-    let k193 = k3 * k3;
-    let k194 = k6 * k2;
-    let k195 = -(k96 * k186) + k121 - k97 * k189;
-    let k196 = rF * k99;
-    let k197 = k195 * k196;
-    let k198 = ::libm::pow(k107, 1.5);
-    let k199 = k105 * k196;
-    let k200 = -(k9 * k68)
-        + (k186 * k187 + k188 * k189 + k186 * k190 + k96 * k16 - k191 * k189) * k86
-        + k186 * k137 - k192 * k15
-        - (-(k193 * k189) - k16 * k97 + k186 * k191 - k186 * k188 - k194 * k189) * k83
-        + k197 / k198 + -(k195 * k199) / k198 + -(2.0 * k197) / k108 + k68;
-    let k201 = k185 * k200;
-    let k202 = k157 * k65;
-    let k203 = k111 * k4;
-    let k204 = k151 * k203;
-    let k205 = k125 * k28;
-    let k206 = -k205 + k5 * k30;
-    let k207 = rF * k20;
-    let k208 = k206 * k207 / k108;
-    let k209 = k88 * k155;
-    let k210 = -(k5 * k209);
-    let k211 = rF * k4;
-    let k212 = k0 * k36;
-    let k213 = k1 * k30;
-    let k214 = k211 * (k212 - k213);
-    let k215 = k151 * k214 / k108;
-    let k216 = k125 * k18;
-    let k217 = k5 * k36;
-    let k218 = k216 - k217;
-    let k219 = k218 * k159 / k108;
-    let k220 = k111 * k5;
-    let k221 = -(k220 * k163);
-    let k222 = -(k148 * k73);
-    let k223 = k202 + k204 + k208 + k210 + k215 + k219 + k221 + k222;
-    let k224 = k171 + k175;
-    let k225 = k224 * k13;
-    let k226 = k88 * k82;
-    let k227 = -(k5 * k226);
-    let k228 = k61 * k65;
-    let k229 = k203 * k123;
-    let k230 = -(k220 * k134);
-    let k231 = -(k73 * k75);
-    let k232 = rF * k129;
-    let k233 = k227 + k214 * k123 / k108 + k228 + k229 + k104 * k218 / k108 + k230 + k231
-        + k206 * k232 / k108;
-    let k234 = k51 + k49;
-    let k235 = rR * k234;
-    let k236 = k14 * k223 + rR * k225 - k233 * k13 - k14 * k235;
-    let k237 = k176 * k236;
-    let k238 = -k237 + k178 * k171 + k178 * k175;
-    let k239 = 1.0 - (k40 * k40 + k44 * k44);
-    let k240 = rR * k56;
-    let k241 = k14 * k240;
-    let k242 = k239 * k241;
-    let k243 = -(k119 * k209);
-    let k244 = k63 * k9;
-    let k245 = rR * k9;
-    let k246 = -k245;
-    let k247 = k71 * k8;
-    let k248 = -k247;
-    let k249 = k8 * k137;
-    let k250 = k244 + k246 + k248 + k249;
-    let k251 = k250 * k56;
-    let k252 = k80 * k88;
-    let k253 = k252 + k79 * k220;
-    let k254 = k151 * k253;
-    let k255 = rF * k151;
-    let k256 = -(k30 * k12) + k36 * k34;
-    let k257 = k255 * k256 / k108;
-    let k258 = -(k119 * k164);
-    let k259 = k119 * k36;
-    let k260 = k125 * k12;
-    let k261 = -k259 + k260;
-    let k262 = k261 * k159 / k108;
-    let k263 = k125 * k34;
-    let k264 = -k263 + k119 * k30;
-    let k265 = k264 * k207 / k108;
-    let k266 = k240 + k243 + k251 + k254 + k257 + k258 + k262 + k265;
-    let k267 = rF * k123;
-    let k268 = rR * k142;
-    let k269 = -k268;
-    let k270 = k267 * k256 / k108 + k253 * k123 + k104 * k261 / k108 - k142 * k250 + k269
-        - k119 * k135 - k119 * k226 + k264 * k232 / k108;
-    let k271 = k266 * k14 - k270 * k13;
-    let k272 = k239 * k13;
-    let k273 = k272 * k268;
-    let k274 = k242 - k271 + k273;
-    let k275 = k9 * k188;
-    let k276 = k9 * k191;
-    let k277 = -k276;
-    let k278 = k193 * k8;
-    let k279 = k194 * k8;
-    let k280 = k9 * k187;
-    let k281 = k190 * k9;
-    let k282 = k191 * k8;
-    let k283 = k188 * k8;
-    let k284 = k79 * k4;
-    let k285 = k196 * k284;
-    let k286 = k80 * k62;
-    let k287 = -k139 - k83 * (k275 + k277 - k278 - k279)
-        + (-k280 - k281 - k282 + k283) * k86 + -(k199 * k284) / k198 + k285 / k198 - k138
-        + -(2.0 * k285) / k108 + k286;
-    let k288 = k16 * k287;
-    let k289 = k185 * k288;
-    let k290 = k274 * k289;
-    let k291 = k176 * k290;
-    let k292 = k180 * k224;
-    let k293 = k236 * k182;
-    let k294 = -(k235 * k179) - rR * k292 - k293 + k233 * k180 + k223 * k179;
-    let k295 = k182 * k288;
-    let k296 = k274 * k295;
-    let k297 = k178 * k288;
-    let k298 = k294 * k200 - k296 - k297 * (k14 * k270 + k266 * k13);
-    let k299 = k298 * k183;
-    let k300 = k176 * k299;
-    let k301 = k178 * k185;
-    let k302 = k301 * k288;
-    let k303 = k142 * k302;
-    let k304 = k201 * k238 - k291 + k300 + k303 * k239;
-    let k305 = rF * k1;
-    let k306 = k125 * k305;
-    let k307 = rF * k0;
-    let k308 = k125 * k307;
-    let k309 = k1 * k36 + k0 * k30;
-    let k310 = -(k20 * k306) / k108 + k151 * k88 + -(k35 * k308) / k108
-        + k255 * k309 / k108;
-    let k311 = -(k306 * k129) / k108 + -(k103 * k308) / k108 + k88 * k123
-        + k267 * k309 / k108;
-    let k312 = k310 * k14 - k311 * k13;
-    let k313 = k312 * k289;
-    let k314 = -k112;
-    let k315 = k314 + k6 * k98 + k95 * k10;
-    let k316 = rF * k315;
-    let k317 = k315 * k99;
-    let k318 = k317 * k196;
-    let k319 = (k316 / k198 + k84 + -k318 / k198 + k87 + -(2.0 * k316) / k108) * k99;
-    let k320 = k185 * k319;
-    let k321 = k295 * k312;
-    let k322 = k321 + k294 * k319 - k297 * (k310 * k13 + k14 * k311);
-    let k323 = k183 * k322;
-    let k324 = k176 * k323;
-    let k325 = k176 * k313 + k320 * k238 + k324;
-    let k326 = k14 * k234;
-    let k327 = k326 - k225;
-    let k328 = k182 * k327;
-    let k329 = k292 - k328 + k179 * k234;
-    let k330 = k183 * k329;
-    let k331 = k330 * k177;
-    let k332 = k327 * k185;
-    let k333 = k331 - k177 * k332 - k301 * k224;
-    let k334 = k59 * k290;
-    let k335 = k56 * k302;
-    let k336 = k236 * k59;
-    let k337 = k178 * k49 - k336 + k178 * k51;
-    let k338 = k59 * k299;
-    let k339 = -k334 - k239 * k335 + k201 * k337 + k338;
-    let k340 = k323 * k59;
-    let k341 = k320 * k337 + k340 + k59 * k313;
-    let k342 = k330 * k60;
-    let k343 = -(k60 * k332) - k301 * k234 + k342;
-    let k344 = -(k271 * k289) + k242 * k289 + k273 * k289 - k299 + k236 * k201;
-    let k345 = -k313 - k323 + k236 * k320;
-    let k346 = k326 * k185 - k225 * k185 - k330;
-    let k347 = rR * k346;
-    let k348 = rF * k289;
-    let k349 = rR * k329;
-    let k350 = rF * k185;
-    let k351 = rR * rF;
-    let k352 = k339 * k351;
-    let k353 = k119 * k203;
-    let k354 = rR + k244 + k246 + k248 + k249 - k353 + k5 * k253;
-    let k355 = mF * k354;
-    let k356 = rR * mR;
-    let k357 = k88 * k79;
-    let k358 = k118 * k220;
-    let k359 = -(k118 * k357) + k80 * k358 + k80 * k253;
-    let k360 = mF * k359;
-    let k361 = k360 * k4;
-    let k362 = k41 * k361;
-    let k363 = xH + k85;
-    let k364 = k2 * k363;
-    let k365 = zH + k63;
-    let k366 = k3 * k365;
-    let k367 = k364 + k366;
-    let k368 = k367 * k4;
-    let k369 = k119 * k368;
-    let k370 = k3 * k363 - k2 * k365;
-    let k371 = -(k133 * k367) + k80 * k370;
-    let k372 = rR + k369 + k244 + k5 * k371 + k246 + k248 + k249;
-    let k373 = mH * k372;
-    let k374 = k79 * k370;
-    let k375 = -(k118 * k374) - k118 * k113 * k367 + k80 * k371;
-    let k376 = mH * k375;
-    let k377 = k376 * k4;
-    let k378 = rR + zB;
-    let k379 = k9 * k378;
-    let k380 = xB * k8;
-    let k381 = rR - k379 + k380;
-    let k382 = mB * k381;
-    let k383 = k355 * k56 + k356 * k56 - k362 + k56 * k373 - k41 * k377 + k56 * k382;
-    let k384 = k301 * k200;
-    let k385 = IFxx * k133;
-    let k386 = IHxz * k2;
-    let k387 = IHxx * k3 - k386;
-    let k388 = k188 - k191;
-    let k389 = k190 + k187;
-    let k390 = -(k388 * k8) + k9 * k389;
-    let k391 = k387 * k390;
-    let k392 = IHxz * k3;
-    let k393 = -(IHzz * k2) + k392;
-    let k394 = k194 + k193;
-    let k395 = -k188 + k191;
-    let k396 = k394 * k8 + k9 * k395;
-    let k397 = k118 * k5;
-    let k398 = k9 * k73;
-    let k399 = k65 * k8;
-    let k400 = k5 * k367;
-    let k401 = k398 + k399 + k370 * k133 + k113 * k400 + k90 * k368;
-    let k402 = k88 * k133;
-    let k403 = k398 - k90 * k203 + k402 - k220 * k113 + k399;
-    let k404 = (k385 + k391 + k393 * k396 + IFyy * k397 - k376 * k401 + IHyy * k397
-        - k360 * k403) * k211;
-    let k405 = rF * k302;
-    let k406 = k405 * k4;
-    let k407 = IRxx * k9;
-    let k408 = k405 * k9;
-    let k409 = k118 * k406;
-    let k410 = IHyy * k119;
-    let k411 = IFxx * k405;
-    let k412 = k411 * k133;
-    let k413 = IFyy * k119;
-    let k414 = rF * k344;
-    let k415 = IBxz * k8;
-    let k416 = IBzz * k9 - k415;
-    let k417 = k95 * k416;
-    let k418 = IFxx * k115;
-    let k419 = k410 * k92;
-    let k420 = k378 * k8 + xB * k9;
-    let k421 = k16 * k420;
-    let k422 = IFyy * k92;
-    let k423 = k119 * k422;
-    let k424 = k15 * k97;
-    let k425 = -(k395 * k8) + k9 * k394;
-    let k426 = -k424 + k16 * k425;
-    let k427 = k389 * k8 + k9 * k388;
-    let k428 = k96 * k15;
-    let k429 = -(k427 * k16) + k428;
-    let k430 = IHxz * k426 + IHxx * k429;
-    let k431 = -(k63 * k95);
-    let k432 = -(k71 * k98);
-    let k433 = rR * k95;
-    let k434 = k98 * k137;
-    let k435 = -(k203 * k92);
-    let k436 = k5 * k117;
-    let k437 = k431 + k432 + k433 + k434 + k435 + k436;
-    let k438 = k437 * k355;
-    let k439 = k92 * k367;
-    let k440 = k109 * k370;
-    let k441 = -(k115 * k367);
-    let k442 = k440 + k441;
-    let k443 = k73 * k189;
-    let k444 = -k443;
-    let k445 = k370 * k92;
-    let k446 = k186 * k65;
-    let k447 = -k446;
-    let k448 = -(k439 * k113) + k90 * k442 + k444 - k79 * k445 + k447;
-    let k449 = k220 * k92;
-    let k450 = k79 * k93;
-    let k451 = k90 * k117 + k444 + k80 * k449 - k450 + k447;
-    let k452 = IFxx * k109;
-    let k453 = k368 * k92;
-    let k454 = k5 * k442;
-    let k455 = k431 + k432 + k433 + k434 + k453 + k454;
-    let k456 = k455 * k373;
-    let k457 = IHxz * k429 + IHzz * k426;
-    let k458 = IBxz * k9;
-    let k459 = k458 - IBxx * k8;
-    let k460 = k98 * k459;
-    let k461 = k417 + k133 * k418 + k419 + k421 * k382 + k423 + k430 * k390 + k438
-        + k448 * k377 + k451 * k361 + k80 * k452 + k456 + k396 * k457 + k460;
-    let k462 = k405 * k382;
-    let k463 = k361 * k58;
-    let k464 = -(k355 * k142) - k142 * k382 + k463 + k377 * k58 - k142 * k373
-        - k142 * k356;
-    let k465 = k304 * k351;
-    let k466 = k405 * k396;
-    let k467 = IFyy * k178;
-    let k468 = k467 * k298;
-    let k469 = k80 * k411;
-    let k470 = IRxx * k8;
-    let k471 = k405 * k8;
-    let k472 = k405 * k390;
-    let k473 = ((k352 * k383 / k108 + -(k384 * k404) / k108 + k359 * k406 * k361 / k108
-        + k407 * k408 / k108 + k409 * k410 / k108 + k355 * k405 * k354 / k108
-        + rR * k405 * k356 / k108 + k412 * k79 * k5 / k108 + k375 * k406 * k377 / k108
-        + k409 * k413 / k108 + k414 * k461 / k108 + k462 * k381 / k108
-        + k464 * k465 / k108 + (IHxz * k390 + IHzz * k396) * k466 / k108 + k119 * k468
-        + (IBxx * k9 + k415) * k408 / k108)
-        + (k80 * k469 / k108 + k405 * k372 * k373 / k108 + k470 * k471 / k108
-            + k472 * (IHxz * k396 + IHxx * k390) / k108
-            + (k458 + IBzz * k8) * k471 / k108)) * k108;
-    let k474 = k386 + IHzz * k3;
-    let k475 = k474 * k302;
-    let k476 = mF * k88;
-    let k477 = mH * k370;
-    let k478 = k476 + k477;
-    let k479 = rR * k478;
-    let k480 = k151 * k479;
-    let k481 = k392 + IHxx * k2;
-    let k482 = k302 * k481;
-    let k483 = IFxx * k302;
-    let k484 = k476 * k302;
-    let k485 = k90 * k4;
-    let k486 = k302 * k477;
-    let k487 = k2 * k387;
-    let k488 = k3 * k65;
-    let k489 = k2 * k73;
-    let k490 = k476 * (k488 - k111 + k489);
-    let k491 = (k488 + k364 + k489 + k366) * k477;
-    let k492 = (k3 * k393 + k487 - k490 - k491) * k4;
-    let k493 = -(k97 * k74);
-    let k494 = -(k119 * k68);
-    let k495 = -(k96 * k66);
-    let k496 = k5 * k141;
-    let k497 = k476 * (k493 + k110 + k494 + k495 + k116 + k496);
-    let k498 = k477 * (k493 + k494 + k440 + k441 + k495 + k496);
-    let k499 = k3 * k457;
-    let k500 = k2 * k430;
-    let k501 = k497 + k498 + k499 + k452 + k500;
-    let k502 = k479 * k123;
-    let k503 = k61 * k378;
-    let k504 = k5 * k370;
-    let k505 = mB * (-(xB * k75) + k503) + mF * (k227 + k228 + k229 + k230 + k231)
-        + mH * (k400 * k134 + k228 - k368 * k123 + k231 - k82 * k504);
-    let k506 = mR + mB + mH + mF;
-    let k507 = rR * k506;
-    let k508 = k377 * k302;
-    let k509 = xB * k15;
-    let k510 = mF * (k67 + k70 + k76 + k94 + k124 + k136 + k143) - mR * k69
-        + mH * (k67 + k70 - k82 * k445 + k442 * k123 + k76 + k439 * k134 + k143)
-        + mB * (k70 + k15 * k503 - k142 * k421 - k75 * k509);
-    let k511 = k157 * k378;
-    let k512 = -(mR * k167) + mB * (k15 * k511 + k421 * k56 + k168 - k148 * k509)
-        + mF * (k149 + k152 + k156 + k158 + k161 + k166 + k168)
-        + mH * (k149 + k151 * k442 + k158 + k439 * k163 - k445 * k155 + k161 + k168);
-    let k513 = mB * (-(xB * k148) + k511) + mF * (k202 + k204 + k210 + k221 + k222)
-        + mH * (k202 - k504 * k155 + k400 * k163 - k151 * k368 + k222);
-    let k514 = rF * k301;
-    let k515 = k200 * k514;
-    let k516 = k189 * k65;
-    let k517 = -k68;
-    let k518 = -(k186 * k73);
-    let k519 = k439 * k133 + k516 - k80 * k445 + k119 * k442 + k517 + k518;
-    let k520 = mH * k519;
-    let k521 = k9 * k65;
-    let k522 = -(k73 * k8);
-    let k523 = mB * k15;
-    let k524 = -k380;
-    let k525 = k379 - rR + k524;
-    let k526 = k523 * k525;
-    let k527 = k420 * k523;
-    let k528 = k527 * k420;
-    let k529 = mH * k448;
-    let k530 = k393 * k4;
-    let k531 = -(k80 * k93) + k516 - k449 * k79 + k517 + k119 * k117 + k518;
-    let k532 = mF * k531;
-    let k533 = IByy * k15;
-    let k534 = k387 * k4;
-    let k535 = IHyy * k5;
-    let k536 = mF * k451;
-    let k537 = IRyy * k15;
-    let k538 = k520 * (k521 + k522 - k369 - k113 * k370 + k400 * k133)
-        + k526 * (k379 + k524) + k528 - k401 * k529 + k530 * k426
-        + k532 * (k521 + k353 - k220 * k133 + k522 - k88 * k113) + k418 * k4 + k533
-        + k534 * k429 + k535 * k92 + k5 * k422 - k403 * k536 + k537;
-    let k539 = k376 * k406;
-    let k540 = k360 * k406;
-    let k541 = k95 * k16;
-    let k542 = mH * (k141 + k453 + k454);
-    let k543 = k356 * k68;
-    let k544 = IHyy * k92;
-    let k545 = k16 * k98;
-    let k546 = mF * (k141 + k435 + k436);
-    let k547 = mB * k421;
-    let k548 = (k470 * k541 + k15 * k526 * k525 + k455 * k542 + k15 * k543 + k418 * k115
-        + k15 * k537 + k544 * k92 - k541 * k459 + k416 * k545 + k407 * k545 + k426 * k457
-        + k520 * k519 + k429 * k430 + k437 * k546 + k422 * k92 + k531 * k532)
-        + (k79 * k16 * k452 + k451 * k536 + k547 * k16 * k420 + k448 * k529 + k15 * k533
-            + k15 * k528);
-    let k549 = ((k421 * k462 / k108 + -(k515 * k538) / k108 + k405 * k438 / k108
-        + k109 * k469 / k108 + k352 * k512 / k108 + k465 * k510 / k108
-        + k405 * k423 / k108 + k466 * k457 / k108 + k405 * k456 / k108
-        + k448 * k539 / k108 + k451 * k540 / k108 + k472 * k430 / k108
-        + k414 * k548 / k108 + k405 * k417 / k108 + k412 * k115 / k108
-        + k405 * k460 / k108) + (k468 * k92 + k405 * k419 / k108)) * k108 / k405;
-    let k550 = k405 * k5;
-    let k551 = rR - k6 * k88 - k96 * k203 - k220 * k10 + k64;
-    let k552 = mF * k551;
-    let k553 = wheelbase + c + k6 * k400 + k97 * k368 + k72 + k370 * k10;
-    let k554 = mH * k553;
-    let k555 = wheelbase + c - k203 * k97 + k72 + k88 * k10 - k6 * k220;
-    let k556 = mF * k555;
-    let k557 = xB * mB;
-    let k558 = mB * k378;
-    let k559 = rR + k96 * k368 - k6 * k370 + k400 * k10 + k64;
-    let k560 = mH * k559;
-    let k561 = IFxx * k4;
-    let k562 = IRyy + IByy + k552 * k551 - k97 * k530 + k553 * k554 + k556 * k555
-        + xB * k557 + k558 * k378 + IFyy * k5 * k5 + k560 * k559 + k534 * k96 + k535 * k5
-        + k4 * k561;
-    let k563 = k406 * k393;
-    let k564 = IFyy * k108;
-    let k565 = k341 * k351;
-    let k566 = k90 * k406;
-    let k567 = k325 * k351;
-    let k568 = rF * k345;
-    let k569 = k467 * k322;
-    let k570 = k301 * k319;
-    let k571 = k319 * k514;
-    let k572 = rR * k108;
-    let k573 = rF * k346;
-    let k574 = k349 * k467;
-    let k575 = k343 * k351;
-    let k576 = k346 * k351;
-    let k577 = k333 * k351;
-    let k578 = u_psi * k288;
-    let k579 = k119 * k88;
-    let k580 = k153 - k154;
-    let k581 = -(k579 * k580 + k240 + k251 + k254 + k257 + k258 + k262 + k265) + k240
-        + k243 + k251 + k254 + k257 + k258 + k262 + k265;
-    let k582 = k581 * k13;
-    let k583 = k185 * k302;
-    let k584 = k582 * k583;
-    let k585 = k147 - k146;
-    let k586 = -(k585 * k74);
-    let k587 = -(k580 * k93);
-    let k588 = k40 * (-k47 + k45);
-    let k589 = k57 - k52 + k58 + k15 * k588;
-    let k590 = rR * k589;
-    let k591 = (k60
-        - (-k161 + -k160 / k108 + k165 - k158 - k152 + -k145 / k108 + k586 + k167 + k587)
-        + k590 - k169) * k13;
-    let k592 = k591 * k185;
-    let k593 = k178 * k178;
-    let k594 = k585 * k73;
-    let k595 = k588 - k51;
-    let k596 = rR * k595;
-    let k597 = k88 * k5;
-    let k598 = k597 * k580;
-    let k599 = k202 + k204 + k208 + k215 + k235 + k594 + k219 + k221 + k596 + k598
-        - k223;
-    let k600 = k179 * k599;
-    let k601 = k236 * k178;
-    let k602 = k593 * k44;
-    let k603 = k593 * k588 - k176 * k600 - k601 * k589 + k237 * k591 - k50 * k602;
-    let k604 = k185 * k185;
-    let k605 = k200 * k604;
-    let k606 = k178 * k239;
-    let k607 = k606 * k583;
-    let k608 = -k590 + k149 + k156 + k586 + k587 - k60;
-    let k609 = k180 * k608;
-    let k610 = -(k609 * k183) + k591 * k184;
-    let k611 = k301 * k299;
-    let k612 = k609 * k288;
-    let k613 = k593 * k14;
-    let k614 = k178 * k182;
-    let k615 = k599 * k13;
-    let k616 = k223 * k613 + k591 * k293
-        - (k202 + k204 + k208 + k215 + k594 + k219 + k221 + k598) * k613 - k596 * k613
-        - k614 * k615 - k601 * k14 * k608 - k235 * k613;
-    let k617 = k614 * k288;
-    let k618 = -(k274 * k612) + k616 * k200 - k581 * k288 * k613 - k617 * k582
-        + k591 * k296;
-    let k619 = k185 * k183;
-    let k620 = k176 * k619;
-    let k621 = k274 * k583;
-    let k622 = k620 * k298;
-    let k623 = -k42 + k43;
-    let k624 = k623 * k58;
-    let k625 = k624 - k172;
-    let k626 = k15 * k625 + k15 * k174;
-    let k627 = k47 + k41 * k623;
-    let k628 = -(k15 * k627) + k15 * k48;
-    let k629 = k626 * k13 - k14 * k628;
-    let k630 = k629 * k185;
-    let k631 = k630 * k290;
-    let k632 = k14 * k626 + k628 * k13;
-    let k633 = k274 * k297;
-    let k634 = k46 - k627 + k47;
-    let k635 = k634 * k14;
-    let k636 = k624 + k173;
-    let k637 = k636 * k13;
-    let k638 = -k635 + k637;
-    let k639 = k636 * k613;
-    let k640 = k593 * k13;
-    let k641 = k634 * k640;
-    let k642 = k629 * k293 - k638 * k614 - k639 - k641 + k601 * k632;
-    let k643 = k629 * k296 + k632 * k633 + k200 * k642;
-    let k644 = k177 * k619;
-    let k645 = k178 * k638;
-    let k646 = k236 * k629;
-    let k647 = -(k645 * k177) + k177 * k646 + k593 * k174 - k601 * k626 + k593 * k625;
-    let k648 = k629 * k644;
-    let k649 = k632 * k178;
-    let k650 = k629 * k182 + k649;
-    let k651 = k650 * k183;
-    let k652 = k299 * k651;
-    let k653 = u_thetaR * k44;
-    let k654 = k288 * k653;
-    let k655 = k287 * k185;
-    let k656 = k302 * k655;
-    let k657 = k606 * k656;
-    let k658 = k15 * k142;
-    let k659 = rF * k195;
-    let k660 = k16 * k284;
-    let k661 = k659 * k660;
-    let k662 = k119 * k15;
-    let k663 = k195 * k99;
-    let k664 = k663 * k196;
-    let k665 = k660 * k664;
-    let k666 = k105 * k105;
-    let k667 = ::libm::pow(k107, 2.5);
-    let k668 = k662 * k196;
-    let k669 = -k283;
-    let k670 = k661 / k198 + -(k662 * k199) / k198 + -(2.0 * k661) / k108 + k189 * k137
-        + -(5.0 * k665) / k198 + -(3.0 * k661 * k666) / k667 + 3.0 * k665 / k667
-        + k668 / k198 + k8 * k68 - k15 * k83 * (k278 - k275 + k276 + k279)
-        + k15 * (k281 + k280 + k282 + k669) * k86 - k15 * k286 + -(2.0 * k668) / k108;
-    let k671 = k301 * k185;
-    let k672 = k671 * k200;
-    let k673 = k670 * k672;
-    let k674 = k30 * k99;
-    let k675 = k195 * k674;
-    let k676 = k36 * k99;
-    let k677 = k195 * k676;
-    let k678 = -(k103 * k19) / k108 + k129 * k675 / k198 + -(k103 * k677) / k198
-        + k129 * k32 / k108;
-    let k679 = -(k35 * k677) / k198 + -(k35 * k19) / k108 + k20 * k32 / k108
-        + k20 * k675 / k198;
-    let k680 = -(k678 * k13) + k14 * k679;
-    let k681 = k680 * k302;
-    let k682 = k681 * k298;
-    let k683 = k659 * k195;
-    let k684 = rF * k666 / k198;
-    let k685 = k99 * k196;
-    let k686 = -k685 / k198;
-    let k687 = 2.0 * k685 / k108;
-    let k688 = k195 * k664;
-    let k689 = rR * k98;
-    let k690 = k683 / k198 + k684 + k686 - k192 * k16
-        - (k95 * k191 - k98 * k193 - k194 * k98 + k424 - k95 * k188) * k83
-        + -(2.0 * k683) / k108 + k687 + rR * k16 + -(3.0 * k666 * k683) / k667
-        + -(5.0 * k688) / k198 - k689 + k95 * k137
-        + (k98 * k188 - k191 * k98 - k428 + k95 * k187 + k95 * k190) * k86
-        + 3.0 * k688 / k667;
-    let k691 = k690 * k583;
-    let k692 = k16 * k16 * k656;
-    let k693 = k53 * k58;
-    let k694 = -k693 + k171 + k693 - k14 - 2.0 * k54 * k58 + k175;
-    let k695 = k692 * k694;
-    let k696 = k14 * k127;
-    let k697 = k677 * k34 / k198 + k19 * k34 / k108 + -(k32 * k12) / k108
-        + -(k675 * k12) / k198;
-    let k698 = k14 * k92;
-    let k699 = -(k663 * k99) / k198 + -k195 / k108 + k122 / k108 + k663 * k92 / k198;
-    let k700 = k119 * k675 / k198 - k699 * k34 + k119 * k32 / k108;
-    let k701 = k79 * k579;
-    let k702 = rF * k36;
-    let k703 = k14 * k702;
-    let k704 = -(k119 * k19) / k108 + k699 * k12 + -(k119 * k677) / k198;
-    let k705 = rF * k256;
-    let k706 = k116 * k120 + -(k696 * k261) / k108 + k697 * k255 + k70 - k698 * k253
-        + k207 * k700 + k56 * k701 + -(k264 * k703) / k108 - k41 * k250 + k704 * k159
-        + -(k705 * k698) / k108;
-    let k707 = k14 * k706;
-    let k708 = k69 * k239;
-    let k709 = k702 * k13;
-    let k710 = k92 * k13;
-    let k711 = k127 * k13;
-    let k712 = k264 * k709 / k108 + k232 * k700 + k250 * k58 - k142 * k701 + k253 * k710
-        + k705 * k710 / k108 + k267 * k697 + k104 * k704 - k150 * k116 + k167
-        + k711 * k261 / k108;
-    let k713 = -(k712 * k13);
-    let k714 = k707 + k14 * k708 + k167 * k272 + k713;
-    let k715 = k16 * k656;
-    let k716 = k714 * k715;
-    let k717 = k53 * k41;
-    let k718 = -k717 - k13 + k717 + k51 + k49 + 2.0 * k41 * k54;
-    let k719 = -(k111 * k131) + k15 * k357;
-    let k720 = k32 * k92 / k108 + -(k125 * k32) / k108 + k675 * k92 / k198 - k699 * k30
-        + k122 * k30 / k108;
-    let k721 = -(k19 * k92) / k108 + k125 * k19 / k108 + k699 * k36
-        + -(k122 * k36) / k108 + -(k677 * k92) / k198;
-    let k722 = k16 * k73;
-    let k723 = k36 * k13;
-    let k724 = -(k142 * k446) - k122 * k226 - k719 * k123 - k122 * k135 + k16 * k228
-        + k102 * k711 / k108 + k720 * k232 + k104 * k721 - k240 - k710 * k116
-        - k75 * k722 - k142 * k443 - k450 * k142 + k128 * k723 / k108 + k117 * k710
-        + 2.0 * k140 * k658;
-    let k725 = k15 * k56;
-    let k726 = k14 * k36;
-    let k727 = k159 * k721 - k151 * k719 + k698 * k116 - 2.0 * k725 * k140 + k202 * k16
-        + k56 * k443 + k269 - k122 * k164 - k698 * k117 + -(k102 * k696) / k108
-        + k446 * k56 + k450 * k56 + k207 * k720 - k122 * k209 + -(k726 * k128) / k108
-        - k148 * k722;
-    let k728 = -(k718 * k240) + k694 * k268 - k724 * k13 + k727 * k14;
-    let k729 = k288 * k728;
-    let k730 = k16 * k728;
-    let k731 = k176 * k655;
-    let k732 = k731 * k290;
-    let k733 = -(k718 * k268) - k240 * k694 + k727 * k13 + k724 * k14;
-    let k734 = k733 * k178;
-    let k735 = k678 * k613 + -(k734 * k183) / k108 + k679 * k640 - k614 * k680
-        + k728 * k184 / k108;
-    let k736 = k735 * k288;
-    let k737 = k5 * k675 / k198 - k28 * k699 + k5 * k32 / k108;
-    let k738 = (-(k1 * k675) / k198 + k0 * k19 / k108 + -(k1 * k32) / k108
-        + k677 * k0 / k198) * k211;
-    let k739 = k220 * k115;
-    let k740 = -(k5 * k677) / k198 + k18 * k699 + -(k5 * k19) / k108;
-    let k741 = k398 * k56 + -(k206 * k703) / k108 + k737 * k207 + k151 * k738
-        + k14 * k739 + k402 * k56 + k740 * k159 + -(k698 * k214) / k108
-        + -(k696 * k218) / k108 + k56 * k399 - k203 * k698;
-    let k742 = k710 * k214 / k108 - k142 * k399 - k739 * k13 + k711 * k218 / k108
-        + k206 * k709 / k108 + k123 * k738 + k737 * k232 - k142 * k402 - k398 * k142
-        + k740 * k104 + k203 * k710;
-    let k743 = k54 * k13 * k268 + k14 * k741 + k54 * k241 - k742 * k13;
-    let k744 = k176 * k178;
-    let k745 = k40 * k602;
-    let k746 = k142 * k745;
-    let k747 = k16 * k694;
-    let k748 = (-(k743 * k744) + k237 * k728 + k746 - k601 * k747 - k746) * k289;
-    let k749 = k287 * k288;
-    let k750 = k16 * k749;
-    let k751 = k274 * k750;
-    let k752 = k750 * k614;
-    let k753 = k178 * k294;
-    let k754 = k753 * k670;
-    let k755 = k288
-        * (-(k733 * k601) + k742 * k613 - k743 * k614 + k741 * k640 + k293 * k728);
-    let k756 = k690 * k288;
-    let k757 = k182 * k728;
-    let k758 = k593 * k750;
-    let k759 = -(k751 * k734) + k752 * k714 - k754 * k200 + k755 * k200 + k756 * k753
-        + k751 * k757 - k758 * (k14 * k712 + k706 * k13);
-    let k760 = k299 * k302;
-    let k761 = u_thetaF * k288;
-    let k762 = k176 * k761;
-    let k763 = rF * k619;
-    let k764 = k593 * k288;
-    let k765 = k23 - k24;
-    let k766 = k765 * k8 - k33;
-    let k767 = k9 * k765 + k22;
-    let k768 = k15 * k767 + k31;
-    let k769 = k14 * k766 + k768 * k13;
-    let k770 = -k260;
-    let k771 = k770 + k259;
-    let k772 = k16 * k767;
-    let k773 = -k29 + k772;
-    let k774 = k773 * k34 - k30 * k766;
-    let k775 = -(k119 * k773) + k125 * k766;
-    let k776 = k264 * k769 + k129 * k261 + k771 * k129 + k774 * k123 + k103 * k775;
-    let k777 = k766 * k13 - k14 * k768;
-    let k778 = k20 * k261 + k20 * k771 + k35 * k775 + k151 * k774 + k777 * k264;
-    let k779 = k126 * k30;
-    let k780 = k35 * k773;
-    let k781 = k126 * k36;
-    let k782 = k777 * k779 + k102 * k20 + k780 * k101 + k20 * k781;
-    let k783 = k103 * k773;
-    let k784 = k129 * k781 + k102 * k129 + k783 * k101 + k769 * k779;
-    let k785 = k14 * k782 - k784 * k13;
-    let k786 = k782 * k13 + k14 * k784;
-    let k787 = -(k776 * k13) + k14 * k778;
-    let k788 = k205 + k5 * k773;
-    let k789 = -k216 + k217;
-    let k790 = k27 + k772;
-    let k791 = k28 * k790;
-    let k792 = -(k103 * k788) + k206 * k769 + k129 * k218 + k129 * k789 + k791 * k123;
-    let k793 = k20 * k218 + k777 * k206 + k151 * k791 + k20 * k789 - k35 * k788;
-    let k794 = -(k792 * k13) + k793 * k14;
-    let k795 = k293 * k785 + k792 * k613 - k794 * k614 - k601 * k786 + k793 * k640;
-    let k796 = -(k764 * (k776 * k14 + k778 * k13)) + k296 * k785 - k633 * k786
-        + k617 * k787 + k200 * k795;
-    let k797 = k763 * k796;
-    let k798 = rF * (k236 * k785 - k178 * k794);
-    let k799 = rF * k785;
-    let k800 = k185 * k799;
-    let k801 = k769 * k30 - k783;
-    let k802 = k777 * k30 - k780;
-    let k803 = -(k801 * k13) + k802 * k14;
-    let k804 = k178 * k786;
-    let k805 = k799 * k184 / k108 + k801 * k613 - k614 * k803
-        + -(rF * k804 * k183) / k108 + k802 * k640;
-    let k806 = k805 * k299;
-    let k807 = k301 * k803;
-    let k808 = k807 * k298;
-    let k809 = k405 * k185;
-    let k810 = k787 * k809;
-    let k811 = k619 * k799;
-    let k812 = k797 / k108 + k605 * k798 / k108 + k800 * k290 / k108 - k806 + k808
-        + k810 / k108 + -(k811 * k298) / k108;
-    let k813 = u_theta * k16;
-    let k814 = k211 * k99;
-    let k815 = k79 * k660;
-    let k816 = k814 * k815 * k99;
-    let k817 = k815 * k211;
-    let k818 = k80 * k814;
-    let k819 = 3.0 * k816 / k667 + (k275 + k277 + k187 * k8 + k190 * k8) * k86
-        + k817 / k198 + -k818 / k198 + -(5.0 * k816) / k198
-        - (k282 - k9 * k193 - k9 * k194 + k669) * k83 + -(3.0 * k666 * k817) / k667
-        + -(2.0 * k817) / k108 + k246 + k249 + 2.0 * k818 / k108 - k192
-        + k105 * k818 / k198;
-    let k820 = k819 * k672;
-    let k821 = k201 * k655;
-    let k822 = rR * k44;
-    let k823 = k12 * k58 + k14 * k17;
-    let k824 = rF * k823;
-    let k825 = k14 * k26 - k34 * k58;
-    let k826 = rF * k825;
-    let k827 = k82 * k4;
-    let k828 = k5 * k220;
-    let k829 = k118 * k58 - k81;
-    let k830 = k674 * k284;
-    let k831 = k676 * k284;
-    let k832 = k16
-        * (-(k830 * k1) / k198 + k0 * k831 / k198 + -(k0 * k12) / k108 + k1 * k34 / k108)
-        * k211;
-    let k833 = k16 * k232;
-    let k834 = k106 / k198 + k99 * k92 / k198;
-    let k835 = k834 * k284;
-    let k836 = k830 * k5 / k198 + -(k5 * k34) / k108 - k835 * k28;
-    let k837 = -(k80 * k58) + k79 * k14;
-    let k838 = k835 * k18 + -(k5 * k831) / k198 + k5 * k12 / k108;
-    let k839 = k16 * k104;
-    let k840 = -(k206 * k824) / k108 - k61 * k73 + k826 * k218 / k108
-        + k827 * k214 / k108 - k828 * k829 - k75 * k65 + k832 * k123 + k203 * k827
-        + k833 * k836 - k837 * k597 + k838 * k839;
-    let k841 = k118 * k41 + k154;
-    let k842 = k16 * k159;
-    let k843 = -(k41 * k12) + k13 * k17;
-    let k844 = rF * k843;
-    let k845 = k41 * k34 + k26 * k13;
-    let k846 = rF * k845;
-    let k847 = k155 * k4;
-    let k848 = k79 * k13 + k80 * k41;
-    let k849 = k16 * k207;
-    let k850 = k151 * k832 + k828 * k841 + k838 * k842 - k157 * k73
-        + -(k206 * k844) / k108 + k846 * k218 / k108 + k203 * k847 - k597 * k848
-        + k847 * k214 / k108 + k849 * k836 + k585 * k65;
-    let k851 = k637 * k822 - k840 * k13 - k635 * k822 + k14 * k850;
-    let k852 = k44 * k626;
-    let k853 = -(k34 * k92) / k108 + k30 * k284 / k108 + k830 * k92 / k198 + k263 / k108
-        - k835 * k30;
-    let k854 = (k247 + k245 - k244 - k249) * k16;
-    let k855 = k12 * k92 / k108 + k835 * k36 + k770 / k108 + -(k831 * k92) / k198
-        + -(k36 * k284) / k108;
-    let k856 = k16 * (-k358 + k252);
-    let k857 = -(k61 * k74) - k837 * k93 + k833 * k853 - k226 * k660 - k449 * k829
-        + k117 * k827 + -(k823 * k128) / k108 - k75 * k66 - k142 * k854 - k660 * k135
-        + k855 * k839 + k102 * k826 / k108 - k856 * k123;
-    let k858 = k849 * k853 - k660 * k164 - k660 * k209 + k585 * k66 - k157 * k74
-        + k449 * k841 - k848 * k93 + k102 * k846 / k108 + k56 * k854
-        + -(k128 * k843) / k108 - k151 * k856 + k847 * k117 + k855 * k842;
-    let k859 = k822 * k628;
-    let k860 = k822 * k626;
-    let k861 = -(k857 * k13) + k858 * k14 - k14 * k859 + k860 * k13;
-    let k862 = -(k851 * k744) + k625 * k602 - k601 * k852 + k237 * k861 + k174 * k602;
-    let k863 = k301 * k287;
-    let k864 = k863 * k299;
-    let k865 = k660 * k674;
-    let k866 = k16 * k34;
-    let k867 = k16 * k12;
-    let k868 = k660 * k676;
-    let k869 = -(k823 * k30) / k108 + k865 * k129 / k198 + -(k129 * k866) / k108
-        + k103 * k867 / k108 + -(k36 * k825) / k108 + -(k103 * k868) / k198;
-    let k870 = -(k35 * k868) / k198 + -(k20 * k866) / k108 + -(k845 * k36) / k108
-        + k35 * k867 / k108 + k20 * k865 / k198 + -(k30 * k843) / k108;
-    let k871 = -(k869 * k13) + k870 * k14;
-    let k872 = k858 * k13 + k14 * k857 - k14 * k860 - k859 * k13;
-    let k873 = k178 * k872;
-    let k874 = -(k614 * k871) + -(k873 * k183) / k108 + k861 * k184 / k108 + k869 * k613
-        + k870 * k640;
-    let k875 = k874 * k287;
-    let k876 = k30 * k17 / k108 + -(k865 * k12) / k198 + k36 * k26 / k108
-        + k868 * k34 / k198;
-    let k877 = k660 * k834;
-    let k878 = -(k90 * k36) / k108 + -(k125 * k17) / k108 + -(k119 * k868) / k198
-        + k119 * k867 / k108 + k877 * k12;
-    let k879 = k119 * k220;
-    let k880 = k211 * k256;
-    let k881 = -(k80 * k220) + k357;
-    let k882 = k119 * k865 / k198 + -(k119 * k866) / k108 + -(k125 * k26) / k108
-        - k877 * k34 + k90 * k30 / k108;
-    let k883 = k267 * k876 - k90 * k226 + k878 * k104 - k837 * k579
-        + -(k264 * k824) / k108 + k826 * k261 / k108 - k879 * k829 + k880 * k82 / k108
-        - k142 * k140 + k881 * k123 + k253 * k827 + k882 * k232 - k90 * k135;
-    let k884 = k841 * k879 + k140 * k56 + k847 * k253 + k878 * k159 + k151 * k881
-        - k90 * k209 + -(k264 * k844) / k108 - k848 * k579 + k846 * k261 / k108
-        + k880 * k155 / k108 - k90 * k164 + k882 * k207 + k876 * k255;
-    let k885 = -(k883 * k13) + k14 * k884;
-    let k886 = k176 * k656;
-    let k887 = k852 * k656;
-    let k888 = k861 * k287;
-    let k889 = k863 * k871;
-    let k890 = k889 * k298;
-    let k891 = k287 * k671;
-    let k892 = k891 * k670;
-    let k893 = k287 * k753;
-    let k894 = k287
-        * (-(k822 * k639) + k861 * k293 + k840 * k613 - k601 * k872 + k640 * k850
-            - k641 * k822 - k614 * k851);
-    let k895 = k614 * k749;
-    let k896 = k861 * k182;
-    let k897 = k274 * k749;
-    let k898 = k593 * k749;
-    let k899 = k753 * k819;
-    let k900 = k670 * k893 + k894 * k200 + k885 * k895 + k896 * k897
-        - (k883 * k14 + k884 * k13) * k898 - k899 * k200 - k873 * k897;
-    let k901 = k315 * k674;
-    let k902 = k0 * k92;
-    let k903 = k114 + k314;
-    let k904 = -(k99 * k317) / k198 + k903 / k108 + k317 * k92 / k198 + -k315 / k108;
-    let k905 = k901 * k92 / k198 + k902 * k92 / k108 - k904 * k30 + k903 * k30 / k108
-        + -(k125 * k902) / k108;
-    let k906 = k151 * k307;
-    let k907 = k1 * k92;
-    let k908 = k315 * k676;
-    let k909 = -(k903 * k36) / k108 + k904 * k36 + k125 * k907 / k108
-        + -(k907 * k92) / k108 + -(k908 * k92) / k198;
-    let k910 = k397 * k13 - k162;
-    let k911 = k151 * k305;
-    let k912 = k905 * k207 - k903 * k209 + k102 * k906 / k108 + k909 * k159 + k117 * k910
-        + k911 * k779 / k108 - k903 * k164;
-    let k913 = k123 * k305;
-    let k914 = k307 * k123;
-    let k915 = k14 * k397 + k132;
-    let k916 = k779 * k913 / k108 + k909 * k104 + k102 * k914 / k108 - k903 * k135
-        + k915 * k117 - k903 * k226 + k905 * k232;
-    let k917 = k14 * k912 - k916 * k13;
-    let k918 = k5 * k196;
-    let k919 = k814 * k317;
-    let k920 = k315 * k211;
-    let k921 = k666 * k315;
-    let k922 = k79
-        * (-(k5 * k199) / k198 + k96 * k86 + -(2.0 * k918) / k108 + 3.0 * k919 / k667
-            + k920 / k198 + -(5.0 * k919) / k198 + k97 * k83 + -(2.0 * k920) / k108
-            + -(3.0 * k211 * k921) / k667 + k918 / k198);
-    let k923 = k672 * k922;
-    let k924 = k659 * k315;
-    let k925 = k195 * k318;
-    let k926 = k6 * k189 + k186 * k10 + k130;
-    let k927 = k926 * k196;
-    let k928 = -(3.0 * k659 * k921) / k667 + k195 * k84 + k195 * k87 + k924 / k198
-        + -(2.0 * k924) / k108 + 3.0 * k925 / k667 + k926 * k199 / k198
-        + 2.0 * k927 / k108 + -k927 / k198 + -(5.0 * k925) / k198;
-    let k929 = k928 * k891;
-    let k930 = k20 * k901 / k198 + k20 * k902 / k108 + -(k151 * k212) / k108
-        + -(k35 * k908) / k198 + -(k35 * k907) / k108 + k151 * k213 / k108;
-    let k931 = k213 * k123 / k108 + -(k212 * k123) / k108 + -(k103 * k908) / k198
-        + k129 * k901 / k198 + -(k103 * k907) / k108 + k902 * k129 / k108;
-    let k932 = k14 * k930 - k931 * k13;
-    let k933 = k916 * k14 + k912 * k13;
-    let k934 = k178 * k933;
-    let k935 = -(k932 * k614) + -(k934 * k183) / k108 + k640 * k930 + k931 * k613
-        + k917 * k184 / k108;
-    let k936 = k935 * k287;
-    let k937 = k287 * k917;
-    let k938 = k932 * k863;
-    let k939 = k938 * k298;
-    let k940 = k182 * k917;
-    let k941 = k5 * k125;
-    let k942 = -(k5 * k907) / k108 + k1 * k941 / k108 + -(k5 * k908) / k198 + k904 * k18
-        + k36 * k4 / k108;
-    let k943 = k5 * k212 / k108 + k28 * k908 / k198 + -(k5 * k213) / k108
-        + -(k18 * k901) / k198;
-    let k944 = k226 * k4;
-    let k945 = k5 * k902 / k108 + k5 * k901 / k198 + -(k0 * k941) / k108
-        + -(k30 * k4) / k108 - k904 * k28;
-    let k946 = k915 * k203 + k942 * k104 + k267 * k943 + k944 + k945 * k232 + k203 * k134
-        + k206 * k913 / k108 + k915 * k214 / k108 + k218 * k914 / k108;
-    let k947 = k209 * k4;
-    let k948 = k911 * k206 / k108 + k943 * k255 + k203 * k163 + k207 * k945 + k203 * k910
-        + k906 * k218 / k108 + k942 * k159 + k947 + k910 * k214 / k108;
-    let k949 = -(k946 * k13) + k14 * k948;
-    let k950 = k287
-        * (-(k614 * k949) + k946 * k613 - k601 * k933 + k293 * k917 + k948 * k640);
-    let k951 = k907 * k34 / k108 + -(k901 * k12) / k198 + k119 * k212 / k108
-        + -(k119 * k213) / k108 + k34 * k908 / k198 + -(k902 * k12) / k108;
-    let k952 = k119 * k125;
-    let k953 = -(k904 * k34) + k30 * k397 / k108 + k119 * k901 / k198
-        + -(k0 * k952) / k108 + k119 * k902 / k108;
-    let k954 = k1 * k952 / k108 + k904 * k12 + -(k119 * k907) / k108
-        + -(k119 * k908) / k198 + -(k397 * k36) / k108;
-    let k955 = k906 * k261 / k108 - k358 * k163 + k951 * k255 + k705 * k910 / k108
-        - k397 * k209 + k253 * k910 + k953 * k207 + k954 * k159 + k911 * k264 / k108;
-    let k956 = k953 * k232 + k915 * k705 / k108 - k226 * k397 + k951 * k267 - k358 * k134
-        + k954 * k104 + k261 * k914 / k108 + k915 * k253 + k264 * k913 / k108;
-    let k957 = k14 * k955 - k956 * k13;
-    let k958 = k753 * k922;
-    let k959 = k940 * k897 + k200 * k950 + k957 * k895 - k958 * k200
-        - (k956 * k14 + k955 * k13) * k898 - k934 * k897 + k928 * k893;
-    let k960 = k236 * k917 - k178 * k949;
-    let k961 = k201 * k960;
-    let k962 = u_delta * k16;
-    let k963 = k578
-        * (-(k176 * k584) + k592 * k291 + k603 * k605 + k56 * k607 - k610 * k300
-            + k611 * k589 + k618 * k620 - k621 * k589 - k622 * k591) / k108
-        + (k177 * k631 + k643 * k644 + k647 * k605 - k648 * k298 + k626 * k611
-            - k652 * k177 - k621 * k626) * k654 / k108
+    let (_k0, _k1) = ::libm::sincos(theta);
+    let (_k2, _k3) = ::libm::sincos(thetaR);
+    let _k4 = _k1 * _k2 + _k3 * _k0;
+    let _k5 = _k3 * _k1;
+    let _k6 = _k2 * _k0;
+    let _k7 = _k5 - _k6;
+    let _k8 = 1.0 - (_k4 * _k4 + _k7 * _k7);
+    let (_k9, _k10) = ::libm::sincos(phi);
+    let (_k11, _k12) = ::libm::sincos(psi);
+    let _k13 = _k10 * _k11;
+    let _k14 = _k9 * _k12;
+    let _k15 = _k14 * _k7;
+    let _k16 = -_k15;
+    let _k17 = _k4 * _k11;
+    let _k18 = _k16 + _k17;
+    let _k19 = _k4 * _k18;
+    let _k20 = _k7 * _k11 + _k14 * _k4;
+    let _k21 = _k7 * _k20;
+    let _k22 = _k9 * _k21;
+    let _k23 = _k7 * _k4;
+    let _k24 = _k23 - _k23;
+    let _k25 = _k10 * _k24;
+    let _k26 = _k10 * _k12;
+    let _k27 = _k25 * _k26;
+    let _k28 = _k9 * _k11;
+    let _k29 = _k9 * _k19 + _k22 - _k27 - _k28;
+    let _k30 = rR * _k29;
+    let (_k31, _k32) = ::libm::sincos(delta);
+    let _k33 = _k32 * _k9;
+    let (_k34, _k35) = ::libm::sincos(lambda);
+    let _k36 = _k35 * _k0 + _k34 * _k1;
+    let _k37 = _k36 * _k31;
+    let _k38 = _k37 * _k10;
+    let _k39 = _k10 * _k0;
+    let _k40 = _k35 * _k31;
+    let _k41 = _k34 * _k31;
+    let _k42 = _k10 * _k1;
+    let _k43 = _k33 + _k39 * _k40 + _k41 * _k42;
+    let _k44 = -_k43;
+    let _k45 = _k33 + _k38 + _k44;
+    let _k46 = _k33 - _k45 + _k38;
+    let (_k47, _k48) = ::libm::sincos(thetaF);
+    let _k49 = _k32 * _k35;
+    let _k50 = _k34 * _k48 + _k47 * _k49;
+    let _k51 = _k50 * _k0;
+    let _k52 = _k34 * _k32;
+    let _k53 = _k52 * _k47;
+    let _k54 = _k35 * _k48;
+    let _k55 = -_k53 + _k54;
+    let _k56 = -_k51 + _k1 * _k55;
+    let _k57 = _k10 * _k56;
+    let _k58 = _k47 * _k31;
+    let _k59 = _k9 * _k58;
+    let _k60 = _k57 + _k59;
+    let _k61 = rF * _k60;
+    let _k62 = _k46 * _k61;
+    let _k63 = _k47 * _k35 + _k52 * _k48;
+    let _k64 = -(_k34 * _k47) + _k48 * _k49;
+    let _k65 = -(_k63 * _k0) + _k1 * _k64;
+    let _k66 = _k64 * _k0 + _k1 * _k63;
+    let _k67 = _k48 * _k31;
+    let _k68 = _k9 * _k66 + _k10 * _k67;
+    let _k69 = _k65 * _k11 + _k12 * _k68;
+    let _k70 = _k62 * _k69;
+    let _k71 = _k43 * _k43;
+    let _k72 = -_k71;
+    let _k73 = 1.0 + _k72;
+    let _k74 = ::libm::sqrt(_k73);
+    let _k75 = c * _k34 + rF * _k35;
+    let _k76 = _k35 * _k75;
+    let _k77 = w_ + c;
+    let _k78 = _k77 * _k1;
+    let _k79 = _k34 * _k75;
+    let _k80 = rR * _k0;
+    let _k81 = -(_k76 * _k0) + _k78 - _k79 * _k1 + _k80;
+    let _k82 = _k10 * _k81;
+    let _k83 = _k82 * _k26;
+    let _k84 = _k34 * _k0;
+    let _k85 = _k35 * _k1;
+    let _k86 = _k84 - _k85;
+    let _k87 = _k86 * _k31;
+    let _k88 = _k87 * _k11;
+    let _k89 = _k32 * _k10;
+    let _k90 = -(_k37 * _k9) + _k89;
+    let _k91 = _k88 + _k90 * _k12;
+    let _k92 = -_k76;
+    let _k93 = rF + _k92;
+    let _k94 = _k34 * _k93;
+    let _k95 = -_k79;
+    let _k96 = w_ + c + _k95;
+    let _k97 = -_k96;
+    let _k98 = w_ + _k97;
+    let _k99 = _k98 * _k35;
+    let _k100 = _k94 + _k99;
+    let _k101 = _k85 - _k84;
+    let _k102 = _k101 * _k10;
+    let _k103 = _k100 * _k102;
+    let _k104 = _k35 * _k93 - _k34 * _k98;
+    let _k105 = _k9 * _k31;
+    let _k106 = _k36 * _k32;
+    let _k107 = _k10 * _k106;
+    let _k108 = _k105 - _k107;
+    let _k109 = _k104 * _k108;
+    let _k110 = _k103 + _k109;
+    let _k111 = _k91 * _k110;
+    let _k112 = _k14 * _k101;
+    let _k113 = _k36 * _k11;
+    let _k114 = -_k112 + _k113;
+    let _k115 = _k33 + _k38;
+    let _k116 = _k100 * _k115;
+    let _k117 = -(_k114 * _k116);
+    let _k118 = _k14 * _k0 + _k1 * _k11;
+    let _k119 = rR + _k92;
+    let _k120 = _k9 * _k119;
+    let _k121 = _k118 * _k120;
+    let _k122 = _k9 * _k96;
+    let _k123 = _k0 * _k11;
+    let _k124 = _k14 * _k1;
+    let _k125 = _k123 - _k124;
+    let _k126 = -(_k122 * _k125);
+    let _k127 = _k10 * _k31;
+    let _k128 = _k9 * _k106 + _k127;
+    let _k129 = _k12 * _k128;
+    let _k130 = _k101 * _k32;
+    let _k131 = _k129 + _k130 * _k11;
+    let _k132 = _k104 * _k131;
+    let _k133 = _k132 * _k115;
+    let _k134 = -_k133;
+    let _k135 = _k33 + _k38 + _k44 - _k115;
+    let _k136 = _k9 * _k67 - _k10 * _k66;
+    let _k137 = _k135 * _k136;
+    let _k138 = _k10 * _k58;
+    let _k139 = -(_k9 * _k56) + _k138;
+    let _k140 = _k1 * _k50;
+    let _k141 = _k140 + _k0 * _k55;
+    let _k142 = _k12 * _k139 + _k141 * _k11;
+    let _k143 = rF * _k142;
+    let _k144 = _k137 * _k143;
+    let _k145 = rR * _k9;
+    let _k146 = _k145 * _k11;
+    let _k147 = -_k146;
+    let _k148 = _k70 / _k74 + _k83 + _k111 + _k117 + _k121 + _k126 + _k134 + _k144 / _k74
+        + _k147;
+    let _k149 = _k87 * _k12;
+    let _k150 = _k149 - _k90 * _k11;
+    let _k151 = _k110 * _k150;
+    let _k152 = _k12 * _k1 - _k28 * _k0;
+    let _k153 = _k152 * _k120;
+    let _k154 = _k12 * _k145;
+    let _k155 = -_k154;
+    let _k156 = -(_k82 * _k13);
+    let _k157 = -(_k139 * _k11) + _k12 * _k141;
+    let _k158 = rF * _k157;
+    let _k159 = _k36 * _k12;
+    let _k160 = _k101 * _k28 + _k159;
+    let _k161 = -(_k160 * _k116);
+    let _k162 = _k12 * _k0 + _k1 * _k28;
+    let _k163 = -(_k122 * _k162);
+    let _k164 = _k128 * _k11;
+    let _k165 = -_k164 + _k12 * _k130;
+    let _k166 = _k104 * _k165;
+    let _k167 = -(_k166 * _k115);
+    let _k168 = _k12 * _k65 - _k68 * _k11;
+    let _k169 = _k151 + _k153 + _k155 + _k156 + _k137 * _k158 / _k74 + _k161 + _k163
+        + _k167 + _k62 * _k168 / _k74;
+    let _k170 = -(_k4 * _k28) + _k7 * _k12;
+    let _k171 = _k7 * _k170;
+    let _k172 = _k12 * _k4;
+    let _k173 = _k7 * _k28;
+    let _k174 = _k172 + _k173;
+    let _k175 = _k4 * _k174;
+    let _k176 = _k9 * _k171 + _k9 * _k175 - _k14 + _k25 * _k13;
+    let _k177 = rR * _k176;
+    let _k178 = -(_k12 * _k30) + _k148 * _k12 - _k169 * _k11 + _k177 * _k11;
+    let _k179 = _k148 * _k11 - _k30 * _k11 - _k12 * _k177 + _k12 * _k169;
+    let _k180 = _k69 * _k60 - _k142 * _k136;
+    let _k181 = -(_k157 * _k136) + _k60 * _k168;
+    let _k182 = _k12 * _k180 - _k181 * _k11;
+    let _k183 = _k179 * _k182;
+    let _k184 = _k178 * _k12;
+    let _k185 = _k178 * _k11;
+    let _k186 = -_k183 + _k184 * _k181 + _k185 * _k180;
+    let _k187 = _k178 * _k186;
+    let _k188 = _k34 * _k49;
+    let _k189 = _k1 * _k188;
+    let _k190 = _k34 * _k35;
+    let _k191 = _k1 * _k190;
+    let _k192 = -_k191;
+    let _k193 = _k35 * _k35;
+    let _k194 = _k193 * _k0;
+    let _k195 = _k52 * _k34;
+    let _k196 = _k195 * _k0;
+    let _k197 = rF * _k43;
+    let _k198 = _k71 * _k197;
+    let _k199 = _k101 * _k31;
+    let _k200 = ::libm::pow(_k73, 1.5);
+    let _k201 = _k35 * _k49;
+    let _k202 = _k1 * _k201;
+    let _k203 = _k34 * _k34;
+    let _k204 = _k203 * _k1;
+    let _k205 = _k190 * _k0;
+    let _k206 = _k188 * _k0;
+    let _k207 = _k197 * _k199;
+    let _k208 = _k36 * _k75;
+    let _k209 = -_k80 - _k93 * (_k189 + _k192 - _k194 - _k196) + -(_k198 * _k199) / _k200
+        + _k98 * (-_k202 - _k204 - _k205 + _k206) + _k207 / _k200 - _k78
+        + -(2.0 * _k207) / _k74 + _k208;
+    let _k210 = _k10 * _k209;
+    let _k211 = _k187 * _k210;
+    let _k212 = _k13 * _k211;
+    let _k213 = _k178 * _k210;
+    let _k214 = rF * _k150;
+    let _k215 = -(_k60 * _k65) + _k136 * _k141;
+    let _k216 = _k87 * _k136;
+    let _k217 = _k45 * _k65;
+    let _k218 = -_k216 + _k217;
+    let _k219 = _k100 * _k160;
+    let _k220 = _k76 * _k1;
+    let _k221 = _k77 * _k0;
+    let _k222 = rR * _k1;
+    let _k223 = -_k222;
+    let _k224 = _k79 * _k0;
+    let _k225 = -_k224;
+    let _k226 = _k220 + _k221 + _k223 + _k225;
+    let _k227 = rR * _k13;
+    let _k228 = -_k227;
+    let _k229 = _k36 * _k100;
+    let _k230 = _k104 * _k32;
+    let _k231 = _k229 + _k101 * _k230;
+    let _k232 = _k45 * _k141;
+    let _k233 = -_k232 + _k87 * _k60;
+    let _k234 = rF * _k168;
+    let _k235 = _k214 * _k215 / _k74 + _k158 * _k218 / _k74 - _k87 * _k219 - _k13 * _k226
+        + _k228 + _k231 * _k150 - _k87 * _k166 + _k233 * _k234 / _k74;
+    let _k236 = _k226 * _k26;
+    let _k237 = rR * _k26;
+    let _k238 = _k91 * _k231;
+    let _k239 = rF * _k91;
+    let _k240 = _k239 * _k215 / _k74;
+    let _k241 = -(_k87 * _k132);
+    let _k242 = _k218 * _k143 / _k74;
+    let _k243 = _k100 * _k114;
+    let _k244 = -(_k87 * _k243);
+    let _k245 = rF * _k69;
+    let _k246 = _k233 * _k245 / _k74;
+    let _k247 = _k236 + _k237 + _k238 + _k240 + _k241 + _k242 + _k244 + _k246;
+    let _k248 = _k12 * _k237;
+    let _k249 = _k8 * _k248;
+    let _k250 = _k8 * _k11;
+    let _k251 = _k250 * _k227;
+    let _k252 = _k12 * _k247 - _k235 * _k11;
+    let _k253 = _k249 + _k251 - _k252;
+    let _k254 = _k179 * _k210;
+    let _k255 = _k253 * _k254;
+    let _k256 = _k86 * _k75;
+    let _k257 = _k9 * _k1;
+    let _k258 = _k9 * _k0;
+    let _k259 = -(_k40 * _k258) + _k89 - _k41 * _k257;
+    let _k260 = _k259 * _k197;
+    let _k261 = -(_k1 * _k145) - _k256 * _k9
+        - (-(_k193 * _k257) - _k10 * _k41 + _k258 * _k190 - _k258 * _k188
+            - _k195 * _k257) * _k93
+        + _k98
+            * (_k258 * _k201 + _k188 * _k257 + _k258 * _k203 + _k40 * _k10
+                - _k190 * _k257) + _k260 / _k200 + -(_k259 * _k198) / _k200
+        + _k77 * _k258 + -(2.0 * _k260) / _k74 + _k145;
+    let _k262 = _k162 * _k96;
+    let _k263 = -_k262;
+    let _k264 = rF * _k31;
+    let _k265 = _k47 * _k136;
+    let _k266 = _k48 * _k60;
+    let _k267 = _k264 * (_k265 - _k266);
+    let _k268 = -(_k230 * _k165);
+    let _k269 = _k152 * _k119;
+    let _k270 = -(_k219 * _k32);
+    let _k271 = _k45 * _k67;
+    let _k272 = _k32 * _k136;
+    let _k273 = _k271 - _k272;
+    let _k274 = _k104 * _k31;
+    let _k275 = _k150 * _k274;
+    let _k276 = _k45 * _k58;
+    let _k277 = -_k276 + _k32 * _k60;
+    let _k278 = _k263 + _k267 * _k150 / _k74 + _k268 + _k269 + _k270
+        + _k158 * _k273 / _k74 + _k275 + _k277 * _k234 / _k74;
+    let _k279 = _k171 + _k175;
+    let _k280 = _k184 * _k279;
+    let _k281 = _k21 + _k19;
+    let _k282 = rR * _k281;
+    let _k283 = _k125 * _k96;
+    let _k284 = -_k283;
+    let _k285 = _k118 * _k119;
+    let _k286 = _k277 * _k245 / _k74;
+    let _k287 = -(_k32 * _k243);
+    let _k288 = _k91 * _k267 / _k74;
+    let _k289 = _k273 * _k143 / _k74;
+    let _k290 = _k91 * _k274;
+    let _k291 = -(_k230 * _k131);
+    let _k292 = _k284 + _k285 + _k286 + _k287 + _k288 + _k289 + _k290 + _k291;
+    let _k293 = _k279 * _k11;
+    let _k294 = -(_k278 * _k11) + rR * _k293 + _k12 * _k292 - _k12 * _k282;
+    let _k295 = _k179 * _k294;
+    let _k296 = _k184 * _k278 - rR * _k280 - _k185 * _k282 + _k185 * _k292 - _k295;
+    let _k297 = -(_k213 * (_k12 * _k235 + _k247 * _k11)) - _k255 + _k261 * _k296;
+    let _k298 = _k297 * _k182;
+    let _k299 = _k176 * _k298;
+    let _k300 = _k253 * _k176;
+    let _k301 = _k210 * _k186;
+    let _k302 = _k176 * _k294;
+    let _k303 = -_k302 + _k178 * _k175 + _k178 * _k171;
+    let _k304 = _k186 * _k261;
+    let _k305 = _k8 * _k212 + _k299 - _k300 * _k301 + _k303 * _k304;
+    let _k306 = rF * _k48;
+    let _k307 = _k45 * _k306;
+    let _k308 = rF * _k47;
+    let _k309 = _k45 * _k308;
+    let _k310 = _k48 * _k136 + _k47 * _k60;
+    let _k311 = -(_k69 * _k307) / _k74 + _k91 * _k100 + -(_k142 * _k309) / _k74
+        + _k239 * _k310 / _k74;
+    let _k312 = -(_k307 * _k168) / _k74 + _k100 * _k150 + -(_k157 * _k309) / _k74
+        + _k214 * _k310 / _k74;
+    let _k313 = _k12 * _k311 - _k312 * _k11;
+    let _k314 = _k313 * _k254;
+    let _k315 = -_k105;
+    let _k316 = _k315 + _k52 * _k42 + _k39 * _k49;
+    let _k317 = rF * _k316;
+    let _k318 = _k316 * _k43;
+    let _k319 = _k318 * _k197;
+    let _k320 = _k43
+        * (_k317 / _k200 + _k94 + -_k319 / _k200 + _k99 + -(2.0 * _k317) / _k74);
+    let _k321 = _k314 - _k213 * (_k311 * _k11 + _k12 * _k312) + _k296 * _k320;
+    let _k322 = _k321 * _k182;
+    let _k323 = _k176 * _k322;
+    let _k324 = _k186 * _k320;
+    let _k325 = _k176 * _k313;
+    let _k326 = _k323 + _k324 * _k303 + _k325 * _k301;
+    let _k327 = _k12 * _k281;
+    let _k328 = _k327 - _k293;
+    let _k329 = _k328 * _k186;
+    let _k330 = _k179 * _k328;
+    let _k331 = _k185 * _k281 + _k280 - _k330;
+    let _k332 = _k331 * _k182;
+    let _k333 = _k332 * _k177;
+    let _k334 = -(_k177 * _k329) - _k187 * _k279 + _k333;
+    let _k335 = _k26 * _k211;
+    let _k336 = _k29 * _k298;
+    let _k337 = _k253 * _k29;
+    let _k338 = _k29 * _k294;
+    let _k339 = _k178 * _k19 - _k338 + _k178 * _k21;
+    let _k340 = -(_k335 * _k8) + _k336 - _k337 * _k301 + _k304 * _k339;
+    let _k341 = _k29 * _k313;
+    let _k342 = _k29 * _k322;
+    let _k343 = _k341 * _k301 + _k342 + _k324 * _k339;
+    let _k344 = _k332 * _k30;
+    let _k345 = -(_k30 * _k329) - _k187 * _k281 + _k344;
+    let _k346 = _k304 * _k294 + _k249 * _k301 + _k251 * _k301 - _k298 - _k301 * _k252;
+    let _k347 = -(_k313 * _k301) - _k322 + _k324 * _k294;
+    let _k348 = -_k332 + _k327 * _k186 - _k293 * _k186;
+    let _k349 = rF * _k301;
+    let _k350 = rR * _k331;
+    let _k351 = rF * _k186;
+    let _k352 = _k100 * _k101;
+    let _k353 = _k86 * _k230;
+    let _k354 = -(_k86 * _k352) + _k36 * _k353 + _k36 * _k231;
+    let _k355 = rF * _k211;
+    let _k356 = _k355 * _k31;
+    let _k357 = _k354 * _k356;
+    let _k358 = mF * _k354;
+    let _k359 = _k358 * _k31;
+    let _k360 = _k188 - _k190;
+    let _k361 = _k203 + _k201;
+    let _k362 = -(_k360 * _k0) + _k1 * _k361;
+    let _k363 = _k355 * _k362;
+    let _k364 = _k195 + _k193;
+    let _k365 = -_k188 + _k190;
+    let _k366 = _k364 * _k0 + _k1 * _k365;
+    let _k367 = _k87 * _k274;
+    let _k368 = rR - _k367 + _k220 + _k221 + _k223 + _k225 + _k32 * _k231;
+    let _k369 = mF * _k368;
+    let _k370 = -(_k76 * _k39);
+    let _k371 = _k77 * _k42;
+    let _k372 = _k32 * _k110;
+    let _k373 = -(_k115 * _k274);
+    let _k374 = -(_k79 * _k42);
+    let _k375 = rR * _k39;
+    let _k376 = _k370 + _k371 + _k372 + _k373 + _k374 + _k375;
+    let _k377 = xH + _k97;
+    let _k378 = _k34 * _k377;
+    let _k379 = zH + _k76;
+    let _k380 = _k35 * _k379;
+    let _k381 = _k378 + _k380;
+    let _k382 = _k35 * _k377 - _k34 * _k379;
+    let _k383 = -(_k381 * _k130) + _k36 * _k382;
+    let _k384 = _k101 * _k382;
+    let _k385 = _k36 * _k383 - _k86 * _k106 * _k381 - _k86 * _k384;
+    let _k386 = mH * _k385;
+    let _k387 = _k386 * _k31;
+    let _k388 = -(_k381 * _k108);
+    let _k389 = _k102 * _k382;
+    let _k390 = _k388 + _k389;
+    let _k391 = _k257 * _k96;
+    let _k392 = -_k391;
+    let _k393 = _k382 * _k115;
+    let _k394 = _k381 * _k115;
+    let _k395 = _k258 * _k119;
+    let _k396 = -_k395;
+    let _k397 = _k37 * _k390 + _k392 - _k101 * _k393 - _k394 * _k106 + _k396;
+    let _k398 = _k32 * _k390;
+    let _k399 = _k381 * _k31;
+    let _k400 = _k115 * _k399;
+    let _k401 = _k370 + _k371 + _k398 + _k374 + _k375 + _k400;
+    let _k402 = _k87 * _k399;
+    let _k403 = rR + _k220 + _k402 + _k221 + _k223 + _k225 + _k32 * _k383;
+    let _k404 = mH * _k403;
+    let _k405 = IBxz * _k0;
+    let _k406 = IBzz * _k1 - _k405;
+    let _k407 = _k39 * _k406;
+    let _k408 = IFxx * _k108;
+    let _k409 = IHyy * _k87;
+    let _k410 = _k409 * _k115;
+    let _k411 = rR + zB;
+    let _k412 = _k411 * _k0 + xB * _k1;
+    let _k413 = _k10 * _k412;
+    let _k414 = _k1 * _k411;
+    let _k415 = xB * _k0;
+    let _k416 = rR - _k414 + _k415;
+    let _k417 = mB * _k416;
+    let _k418 = IFyy * _k115;
+    let _k419 = _k87 * _k418;
+    let _k420 = _k9 * _k41;
+    let _k421 = -(_k365 * _k0) + _k1 * _k364;
+    let _k422 = -_k420 + _k10 * _k421;
+    let _k423 = _k361 * _k0 + _k1 * _k360;
+    let _k424 = _k40 * _k9;
+    let _k425 = -(_k423 * _k10) + _k424;
+    let _k426 = IHxz * _k422 + IHxx * _k425;
+    let _k427 = IFxx * _k102;
+    let _k428 = IHxz * _k425 + IHzz * _k422;
+    let _k429 = IBxz * _k1;
+    let _k430 = _k429 - IBxx * _k0;
+    let _k431 = _k42 * _k430;
+    let _k432 = _k101 * _k116;
+    let _k433 = _k230 * _k115;
+    let _k434 = -_k432 + _k36 * _k433 + _k37 * _k110 + _k392 + _k396;
+    let _k435 = _k369 * _k376 + _k387 * _k397 + _k401 * _k404 + _k407 + _k130 * _k408
+        + _k410 + _k413 * _k417 + _k419 + _k426 * _k362 + _k36 * _k427 + _k366 * _k428
+        + _k431 + _k434 * _k359;
+    let _k436 = rF * _k346;
+    let _k437 = _k355 * _k417;
+    let _k438 = _k355 * _k369;
+    let _k439 = _k355 * _k404;
+    let _k440 = rR * rF;
+    let _k441 = _k305 * _k440;
+    let _k442 = _k387 * _k28;
+    let _k443 = rR * mR;
+    let _k444 = -(_k13 * _k417) - _k13 * _k404 + _k442 - _k13 * _k369 + _k28 * _k359
+        - _k13 * _k443;
+    let _k445 = IFxx * _k130;
+    let _k446 = IHxz * _k34;
+    let _k447 = IHxx * _k35 - _k446;
+    let _k448 = _k32 * _k381;
+    let _k449 = _k119 * _k0;
+    let _k450 = _k1 * _k96;
+    let _k451 = _k106 * _k448 + _k382 * _k130 + _k37 * _k399 + _k449 + _k450;
+    let _k452 = IHxz * _k35;
+    let _k453 = -(IHzz * _k34) + _k452;
+    let _k454 = _k453 * _k366;
+    let _k455 = _k86 * _k32;
+    let _k456 = _k100 * _k130;
+    let _k457 = -(_k230 * _k106) - _k37 * _k274 + _k456 + _k449 + _k450;
+    let _k458 = _k264
+        * (_k445 + _k447 * _k362 - _k451 * _k386 + _k454 + IFyy * _k455 + IHyy * _k455
+            - _k358 * _k457);
+    let _k459 = _k187 * _k261;
+    let _k460 = _k355 * _k366;
+    let _k461 = IFxx * _k355;
+    let _k462 = _k130 * _k461;
+    let _k463 = _k355 * _k0;
+    let _k464 = IRxx * _k0;
+    let _k465 = _k86 * _k356;
+    let _k466 = _k36 * _k461;
+    let _k467 = IFyy * _k87;
+    let _k468 = IRxx * _k1;
+    let _k469 = _k355 * _k1;
+    let _k470 = _k340 * _k440;
+    let _k471 = _k14 * _k387;
+    let _k472 = -_k471 + _k369 * _k26 + _k26 * _k404 + _k443 * _k26 - _k14 * _k359
+        + _k26 * _k417;
+    let _k473 = IFyy * _k178;
+    let _k474 = _k87 * _k473;
+    let _k475 = ((_k357 * _k359 / _k74 + _k363 * (IHxz * _k366 + IHxx * _k362) / _k74
+        + _k435 * _k436 / _k74 + _k437 * _k416 / _k74 + _k438 * _k368 / _k74
+        + _k439 * _k403 / _k74 + _k441 * _k444 / _k74 + -(_k458 * _k459) / _k74
+        + (IHxz * _k362 + IHzz * _k366) * _k460 / _k74 + _k101 * _k32 * _k462 / _k74
+        + _k463 * _k464 / _k74 + _k465 * _k409 / _k74 + _k36 * _k466 / _k74
+        + _k465 * _k467 / _k74 + (_k429 + IBzz * _k0) * _k463 / _k74
+        + _k468 * _k469 / _k74)
+        + ((IBxx * _k1 + _k405) * _k469 / _k74 + _k470 * _k472 / _k74
+            + rR * _k355 * _k443 / _k74 + _k474 * _k297 + _k387 * _k385 * _k356 / _k74))
+        * _k74;
+    let _k476 = mF * _k100;
+    let _k477 = _k476 * _k211;
+    let _k478 = IFxx * _k211;
+    let _k479 = mH * _k382;
+    let _k480 = _k476 + _k479;
+    let _k481 = rR * _k480;
+    let _k482 = _k91 * _k481;
+    let _k483 = _k481 * _k150;
+    let _k484 = _k452 + IHxx * _k34;
+    let _k485 = _k211 * _k484;
+    let _k486 = _k446 + IHzz * _k35;
+    let _k487 = _k211 * _k486;
+    let _k488 = _k35 * _k119;
+    let _k489 = _k34 * _k96;
+    let _k490 = _k488 + _k378 + _k489 + _k380;
+    let _k491 = _k35 * _k453;
+    let _k492 = _k476 * (_k488 - _k104 + _k489);
+    let _k493 = (-(_k490 * _k479) + _k491 + _k34 * _k447 - _k492) * _k31;
+    let _k494 = _k479 * _k211;
+    let _k495 = -(_k87 * _k145);
+    let _k496 = -(_k41 * _k122);
+    let _k497 = -(_k40 * _k120);
+    let _k498 = _k82 * _k32;
+    let _k499 = _k476 * (_k495 + _k496 + _k103 + _k497 + _k498 + _k109);
+    let _k500 = _k479 * (_k388 + _k495 + _k496 + _k389 + _k497 + _k498);
+    let _k501 = _k35 * _k428;
+    let _k502 = _k34 * _k426;
+    let _k503 = _k499 + _k500 + _k501 + _k427 + _k502;
+    let _k504 = _k37 * _k385;
+    let _k505 = _k211 * _k359;
+    let _k506 = mR + mB + mH + mF;
+    let _k507 = rR * _k506;
+    let _k508 = _k152 * _k411;
+    let _k509 = _k32 * _k382;
+    let _k510 = mF * (_k263 + _k268 + _k269 + _k270 + _k275)
+        + mB * (-(xB * _k162) + _k508)
+        + mH * (_k263 + _k269 - _k509 * _k160 + _k165 * _k448 - _k150 * _k399);
+    let _k511 = xB * _k9;
+    let _k512 = mF * (_k151 + _k153 + _k155 + _k156 + _k161 + _k163 + _k167)
+        + mH
+            * (_k153 + _k155 - _k160 * _k393 + _k390 * _k150 + _k156 + _k394 * _k165
+                + _k163) - mR * _k154
+        + mB * (_k155 + _k9 * _k508 - _k13 * _k413 - _k162 * _k511);
+    let _k513 = _k118 * _k411;
+    let _k514 = mH
+        * (_k83 + _k394 * _k131 + _k121 + _k91 * _k390 + _k126 - _k114 * _k393 + _k147)
+        + mF * (_k83 + _k111 + _k117 + _k121 + _k126 + _k134 + _k147) - mR * _k146
+        + mB * (_k9 * _k513 + _k413 * _k26 + _k147 - _k125 * _k511);
+    let _k515 = mB * (-(xB * _k125) + _k513)
+        + mF * (_k284 + _k285 + _k287 + _k290 + _k291)
+        + mH * (_k284 + _k285 + _k131 * _k448 - _k91 * _k399 - _k509 * _k114);
+    let _k516 = mH * (_k82 + _k398 + _k400);
+    let _k517 = _k39 * _k10;
+    let _k518 = mB * _k9;
+    let _k519 = -_k415;
+    let _k520 = _k414 - rR + _k519;
+    let _k521 = _k518 * _k520;
+    let _k522 = _k257 * _k119;
+    let _k523 = -(_k258 * _k96);
+    let _k524 = -_k145;
+    let _k525 = _k394 * _k130 + _k522 + _k87 * _k390 + _k523 + _k524 - _k36 * _k393;
+    let _k526 = mH * _k525;
+    let _k527 = _k443 * _k145;
+    let _k528 = IRyy * _k9;
+    let _k529 = IHyy * _k115;
+    let _k530 = _k10 * _k42;
+    let _k531 = mF * (_k372 + _k82 + _k373);
+    let _k532 = mF * _k434;
+    let _k533 = -(_k101 * _k433) + _k522 - _k36 * _k116 + _k523 + _k524 + _k87 * _k110;
+    let _k534 = mF * _k533;
+    let _k535 = mB * _k413;
+    let _k536 = mH * _k397;
+    let _k537 = IByy * _k9;
+    let _k538 = _k412 * _k518;
+    let _k539 = _k538 * _k412;
+    let _k540 = (_k401 * _k516 + _k464 * _k517 + _k9 * _k521 * _k520 + _k526 * _k525
+        + _k9 * _k527 + _k408 * _k108 + _k9 * _k528 + _k529 * _k115 - _k517 * _k430
+        + _k406 * _k530 + _k376 * _k531 + _k532 * _k434 + _k533 * _k534 + _k468 * _k530
+        + _k422 * _k428 + _k425 * _k426)
+        + (_k418 * _k115 + _k101 * _k10 * _k427 + _k535 * _k10 * _k412 + _k397 * _k536
+            + _k9 * _k537 + _k9 * _k539);
+    let _k541 = rF * _k187;
+    let _k542 = _k541 * _k261;
+    let _k543 = _k453 * _k31;
+    let _k544 = _k1 * _k119;
+    let _k545 = -(_k96 * _k0);
+    let _k546 = _k447 * _k31;
+    let _k547 = IHyy * _k32;
+    let _k548 = _k521 * (_k414 + _k519) + _k539 + _k543 * _k422
+        + _k526 * (-_k402 + _k544 - _k106 * _k382 + _k130 * _k448 + _k545) + _k408 * _k31
+        + _k537 - _k451 * _k536 + _k546 * _k425
+        + (_k367 + _k544 - _k230 * _k130 + _k545 - _k100 * _k106) * _k534 + _k547 * _k115
+        - _k532 * _k457 + _k32 * _k418 + _k528;
+    let _k549 = _k356 * _k386;
+    let _k550 = _k356 * _k358;
+    let _k551 = _k473 * _k115;
+    let _k552 = ((_k355 * _k407 / _k74 + _k438 * _k376 / _k74 + _k540 * _k436 / _k74
+        + _k462 * _k108 / _k74 + -(_k542 * _k548) / _k74 + _k466 * _k102 / _k74
+        + _k355 * _k431 / _k74 + _k549 * _k397 / _k74 + _k441 * _k512 / _k74
+        + _k470 * _k514 / _k74 + _k460 * _k428 / _k74 + _k550 * _k434 / _k74
+        + _k401 * _k439 / _k74 + _k355 * _k410 / _k74 + _k363 * _k426 / _k74
+        + _k355 * _k419 / _k74) + (_k551 * _k297 + _k413 * _k437 / _k74)) * _k74 / _k355;
+    let _k553 = _k447 * _k356;
+    let _k554 = _k32 * _k473;
+    let _k555 = _k32 * _k355;
+    let _k556 = rR - _k52 * _k100 - _k230 * _k49 - _k40 * _k274 + _k92;
+    let _k557 = mF * _k556;
+    let _k558 = w_ + c + _k41 * _k399 + _k52 * _k448 + _k382 * _k49 + _k95;
+    let _k559 = mH * _k558;
+    let _k560 = xB * mB;
+    let _k561 = rR + _k40 * _k399 + _k49 * _k448 + _k92 - _k52 * _k382;
+    let _k562 = mH * _k561;
+    let _k563 = w_ + c - _k52 * _k230 + _k95 - _k41 * _k274 + _k100 * _k49;
+    let _k564 = mF * _k563;
+    let _k565 = mB * _k411;
+    let _k566 = IFxx * _k31;
+    let _k567 = IRyy + IByy - _k41 * _k543 + _k556 * _k557 + _k558 * _k559 + xB * _k560
+        + _k562 * _k561 + _k564 * _k563 + _k565 * _k411 + IFyy * _k32 * _k32
+        + _k546 * _k40 + _k547 * _k32 + _k31 * _k566;
+    let _k568 = IFyy * _k74;
+    let _k569 = _k356 * _k479;
+    let _k570 = rF * _k347;
+    let _k571 = _k326 * _k440;
+    let _k572 = _k343 * _k440;
+    let _k573 = _k187 * _k320;
+    let _k574 = _k541 * _k320;
+    let _k575 = rR * _k74;
+    let _k576 = rF * _k348;
+    let _k577 = _k345 * _k440;
+    let _k578 = _k348 * _k440;
+    let _k579 = _k334 * _k440;
+    let _k580 = _k107 + _k315;
+    let _k581 = _k60 * _k43;
+    let _k582 = _k316 * _k581;
+    let _k583 = _k47 * _k115;
+    let _k584 = -(_k43 * _k318) / _k200 + _k580 / _k74 + _k318 * _k115 / _k200
+        + -_k316 / _k74;
+    let _k585 = _k582 * _k115 / _k200 + _k583 * _k115 / _k74 - _k584 * _k60
+        + _k580 * _k60 / _k74 + -(_k45 * _k583) / _k74;
+    let _k586 = _k91 * _k308;
+    let _k587 = _k455 * _k11 - _k129;
+    let _k588 = _k48 * _k115;
+    let _k589 = _k136 * _k43;
+    let _k590 = _k316 * _k589;
+    let _k591 = -(_k580 * _k136) / _k74 + _k584 * _k136 + _k45 * _k588 / _k74
+        + -(_k588 * _k115) / _k74 + -(_k590 * _k115) / _k200;
+    let _k592 = _k91 * _k306;
+    let _k593 = _k46 * _k60;
+    let _k594 = -(_k580 * _k243) + _k585 * _k245 + _k137 * _k586 / _k74 + _k110 * _k587
+        - _k580 * _k132 + _k591 * _k143 + _k592 * _k593 / _k74;
+    let _k595 = _k150 * _k306;
+    let _k596 = _k12 * _k455 + _k164;
+    let _k597 = _k308 * _k150;
+    let _k598 = _k593 * _k595 / _k74 + _k596 * _k110 + _k591 * _k158
+        + _k137 * _k597 / _k74 - _k580 * _k166 - _k580 * _k219 + _k585 * _k234;
+    let _k599 = _k12 * _k594 - _k598 * _k11;
+    let _k600 = _k179 * _k599;
+    let _k601 = _k12 * _k598 + _k594 * _k11;
+    let _k602 = _k178 * _k601;
+    let _k603 = _k600 - _k602;
+    let _k604 = _k186 * _k182;
+    let _k605 = _k328 * _k603 * _k604;
+    let _k606 = _k186 * _k186;
+    let _k607 = _k606 * _k328;
+    let _k608 = _k69 * _k582 / _k200 + _k69 * _k583 / _k74 + -(_k91 * _k265) / _k74
+        + -(_k142 * _k590) / _k200 + -(_k142 * _k588) / _k74 + _k91 * _k266 / _k74;
+    let _k609 = _k266 * _k150 / _k74 + -(_k265 * _k150) / _k74 + -(_k157 * _k590) / _k200
+        + _k168 * _k582 / _k200 + -(_k157 * _k588) / _k74 + _k583 * _k168 / _k74;
+    let _k610 = _k12 * _k608 - _k609 * _k11;
+    let _k611 = _k187 * _k331;
+    let _k612 = _k610 * _k611;
+    let _k613 = _k179 * _k178;
+    let _k614 = _k178 * _k178;
+    let _k615 = _k614 * _k11;
+    let _k616 = _k614 * _k12;
+    let _k617 = -(_k610 * _k613) + _k599 * _k183 / _k74 + _k608 * _k615
+        + -(_k602 * _k182) / _k74 + _k609 * _k616;
+    let _k618 = _k332 * _k617;
+    let _k619 = u_delta
+        * (_k605 / _k74 + _k599 * _k607 / _k74 + -(_k599 * _k331 * _k604) / _k74 + _k612
+            - _k618);
+    let _k620 = _k53 - _k54;
+    let _k621 = _k620 * _k0 - _k140;
+    let _k622 = _k1 * _k620 + _k51;
+    let _k623 = _k9 * _k622 + _k138;
+    let _k624 = _k621 * _k11 - _k12 * _k623;
+    let _k625 = _k10 * _k622;
+    let _k626 = -_k59 + _k625;
+    let _k627 = _k142 * _k626;
+    let _k628 = _k46 * _k136;
+    let _k629 = _k624 * _k593 + _k137 * _k69 + _k627 * _k135 + _k69 * _k628;
+    let _k630 = _k157 * _k626;
+    let _k631 = _k12 * _k621 + _k623 * _k11;
+    let _k632 = _k168 * _k628 + _k137 * _k168 + _k630 * _k135 + _k631 * _k593;
+    let _k633 = _k12 * _k629 - _k632 * _k11;
+    let _k634 = _k629 * _k11 + _k12 * _k632;
+    let _k635 = _k178 * _k634;
+    let _k636 = _k179 * _k633 - _k635;
+    let _k637 = rF * _k604;
+    let _k638 = _k328 * _k636 * _k637;
+    let _k639 = _k631 * _k60 - _k630;
+    let _k640 = _k624 * _k60 - _k627;
+    let _k641 = -(_k639 * _k11) + _k640 * _k12;
+    let _k642 = _k641 * _k611;
+    let _k643 = rF * _k633;
+    let _k644 = _k643 * _k604;
+    let _k645 = _k616 * _k639 + -(rF * _k182 * _k635) / _k74 + _k183 * _k643 / _k74
+        - _k613 * _k641 + _k640 * _k615;
+    let _k646 = _k332 * _k645;
+    let _k647 = u_thetaF
+        * (_k638 / _k74 + _k642 + _k607 * _k643 / _k74 + -(_k644 * _k331) / _k74
+            - _k646);
+    let _k648 = rR * _k7;
+    let _k649 = -_k5 + _k6;
+    let _k650 = _k649 * _k28;
+    let _k651 = _k650 - _k172;
+    let _k652 = _k9 * _k651 + _k9 * _k174;
+    let _k653 = _k648 * _k652;
+    let _k654 = _k332 * _k187;
+    let _k655 = _k65 * _k28 + _k12 * _k66;
+    let _k656 = _k10 * _k199;
+    let _k657 = _k656 * _k581;
+    let _k658 = _k10 * _k141;
+    let _k659 = _k10 * _k65;
+    let _k660 = _k12 * _k56 - _k141 * _k28;
+    let _k661 = _k656 * _k589;
+    let _k662 = -(_k655 * _k60) / _k74 + _k657 * _k168 / _k200 + -(_k168 * _k658) / _k74
+        + _k157 * _k659 / _k74 + -(_k136 * _k660) / _k74 + -(_k157 * _k661) / _k200;
+    let _k663 = _k14 * _k141 + _k56 * _k11;
+    let _k664 = -(_k14 * _k65) + _k11 * _k66;
+    let _k665 = -(_k142 * _k661) / _k200 + -(_k69 * _k658) / _k74
+        + -(_k663 * _k136) / _k74 + _k142 * _k659 / _k74 + _k69 * _k657 / _k200
+        + -(_k60 * _k664) / _k74;
+    let _k666 = -(_k662 * _k11) + _k665 * _k12;
+    let _k667 = _k666 * _k611;
+    let _k668 = _k177 * _k604;
+    let _k669 = _k650 + _k173;
+    let _k670 = _k669 * _k616;
+    let _k671 = _k10 * _k245;
+    let _k672 = _k581 * _k199;
+    let _k673 = _k72 / _k200 + _k43 * _k115 / _k200;
+    let _k674 = _k673 * _k199;
+    let _k675 = -(_k141 * _k115) / _k74 + _k60 * _k199 / _k74 + _k672 * _k115 / _k200
+        + _k232 / _k74 - _k674 * _k60;
+    let _k676 = _k229 - _k353;
+    let _k677 = _k91 * _k10;
+    let _k678 = _k124 - _k123;
+    let _k679 = _k101 * _k11 + _k36 * _k14;
+    let _k680 = rF * _k663;
+    let _k681 = (-_k221 + _k224 + _k222 - _k220) * _k10;
+    let _k682 = _k114 * _k31;
+    let _k683 = _k86 * _k14 + _k113;
+    let _k684 = -_k217;
+    let _k685 = _k589 * _k199;
+    let _k686 = _k65 * _k115 / _k74 + _k674 * _k136 + _k684 / _k74
+        + -(_k685 * _k115) / _k200 + -(_k136 * _k199) / _k74;
+    let _k687 = _k10 * _k143;
+    let _k688 = _k671 * _k675 - _k656 * _k243 - _k676 * _k677 - _k122 * _k118
+        + _k678 * _k120 - _k679 * _k116 + _k137 * _k680 / _k74 + _k26 * _k681
+        + -(_k62 * _k664) / _k74 + _k682 * _k110 + _k683 * _k433 - _k656 * _k132
+        + _k686 * _k687;
+    let _k689 = _k10 * _k234;
+    let _k690 = _k160 * _k31;
+    let _k691 = _k10 * _k150;
+    let _k692 = _k86 * _k28 - _k159;
+    let _k693 = -(_k36 * _k28) + _k101 * _k12;
+    let _k694 = _k10 * _k158;
+    let _k695 = rF * _k660;
+    let _k696 = _k689 * _k675 + _k110 * _k690 - _k691 * _k676 - _k219 * _k656
+        - _k433 * _k692 - _k122 * _k152 - _k166 * _k656 + -(_k655 * _k62) / _k74
+        - _k162 * _k120 - _k13 * _k681 - _k693 * _k116 + _k686 * _k694
+        + _k137 * _k695 / _k74;
+    let _k697 = _k17 + _k14 * _k649;
+    let _k698 = -(_k9 * _k697) + _k9 * _k18;
+    let _k699 = _k648 * _k698;
+    let _k700 = _k12 * _k688 - _k696 * _k11 - _k12 * _k699 + _k653 * _k11;
+    let _k701 = -(_k12 * _k653) + _k696 * _k12 + _k688 * _k11 - _k699 * _k11;
+    let _k702 = _k178 * _k701;
+    let _k703 = _k16 - _k697 + _k17;
+    let _k704 = _k703 * _k615;
+    let _k705 = _k669 * _k11;
+    let _k706 = _k703 * _k12;
+    let _k707 = -_k705 + _k706;
+    let _k708 = _k613 * _k707;
+    let _k709 = _k670 * _k7 + _k700 * _k330 - _k328 * _k702 + _k7 * _k704 - _k7 * _k708;
+    let _k710 = _k187 * _k186;
+    let _k711 = _k710 * _k707;
+    let _k712 = _k177 * _k711;
+    let _k713 = _k607 * _k177;
+    let _k714 = _k700 * _k183 / _k74 - _k613 * _k666 + _k665 * _k615 + _k662 * _k616
+        + -(_k702 * _k182) / _k74;
+    let _k715 = _k178 * _k710;
+    let _k716 = _k669 * _k715;
+    let _k717 = _k710 * _k328;
+    let _k718 = _k668 * _k331;
+    let _k719 = _k12 * _k652 + _k698 * _k11;
+    let _k720 = _k178 * _k719;
+    let _k721 = _k652 * _k11 - _k12 * _k698;
+    let _k722 = _k720 + _k179 * _k721;
+    let _k723 = _k182 * _k722;
+    let _k724 = _k723 * _k177;
+    let _k725 = rR * _k332;
+    let _k726 = rR * _k721;
+    let _k727 = -_k708 + _k670 + _k726 * _k330 + _k704 + rR * _k328 * _k720;
+    let _k728 = _k187 * _k725;
+    let _k729 = _k721 * _k668;
+    let _k730 = rR * _k717;
+    let _k731 = u_thetaR * _k7;
+    let _k732 = _k4 * (-_k17 + _k15);
+    let _k733 = _k27 - _k22 + _k28 + _k9 * _k732;
+    let _k734 = rR * _k733;
+    let _k735 = -(_k678 * _k122);
+    let _k736 = _k112 - _k113;
+    let _k737 = -(_k736 * _k116);
+    let _k738 = _k11
+        * (-_k148 + _k30 + _k734
+            - (_k735 - _k83 + -_k144 / _k74 - _k111 - _k121 + -_k70 / _k74 + _k737
+                + _k146 + _k133));
+    let _k739 = -_k734 + _k735 + _k117 + _k126 + _k737 - _k30;
+    let _k740 = _k184 * _k739;
+    let _k741 = _k183 * _k738 - _k740 * _k182;
+    let _k742 = _k710 * _k11;
+    let _k743 = _k732 + _k19;
+    let _k744 = _k742 * _k743;
+    let _k745 = _k732 - _k21;
+    let _k746 = _k616 * _k281 + _k613 * _k743 * _k11 + _k738 * _k330 + _k745 * _k616
+        - _k740 * _k328;
+    let _k747 = _k23 * _k14;
+    let _k748 = -_k747 - _k11 + _k747 + _k21 + _k19 + 2.0 * _k14 * _k24;
+    let _k749 = _k9 * _k13;
+    let _k750 = _k61 * _k11;
+    let _k751 = _k259 * _k581;
+    let _k752 = _k259 * _k43;
+    let _k753 = -(_k752 * _k43) / _k200 + -_k259 / _k74 + _k90 / _k74
+        + _k752 * _k115 / _k200;
+    let _k754 = _k139 * _k115 / _k74 + -(_k45 * _k139) / _k74 + _k751 * _k115 / _k200
+        - _k753 * _k60 + _k90 * _k60 / _k74;
+    let _k755 = _k115 * _k11;
+    let _k756 = _k259 * _k589;
+    let _k757 = -(_k68 * _k115) / _k74 + _k45 * _k68 / _k74 + _k753 * _k136
+        + -(_k90 * _k136) / _k74 + -(_k756 * _k115) / _k200;
+    let _k758 = -(_k104 * _k128) + _k9 * _k352;
+    let _k759 = _k136 * _k11;
+    let _k760 = -(_k90 * _k219) - _k13 * _k395 - _k13 * _k432 + _k10 * _k269
+        + 2.0 * _k81 * _k749 + _k137 * _k750 / _k74 + _k754 * _k234 - _k755 * _k109
+        + _k158 * _k757 - _k237 - _k13 * _k391 - _k90 * _k166 - _k758 * _k150
+        - _k10 * _k262 + _k62 * _k759 / _k74 + _k755 * _k110;
+    let _k761 = _k23 * _k28;
+    let _k762 = -_k761 + _k171 + _k761 - _k12 - 2.0 * _k24 * _k28 + _k175;
+    let _k763 = _k9 * _k26;
+    let _k764 = _k12 * _k61;
+    let _k765 = _k12 * _k115;
+    let _k766 = _k12 * _k136;
+    let _k767 = _k143 * _k757 - 2.0 * _k763 * _k81 + _k432 * _k26 + _k285 * _k10
+        + _k26 * _k391 - _k90 * _k243 + _k228 + -(_k137 * _k764) / _k74 + _k395 * _k26
+        - _k91 * _k758 - _k10 * _k283 - _k90 * _k132 - _k765 * _k110 + _k765 * _k109
+        + _k245 * _k754 + -(_k766 * _k62) / _k74;
+    let _k768 = -(_k748 * _k237) - _k760 * _k11 + _k762 * _k227 + _k12 * _k767;
+    let _k769 = _k24 * _k715;
+    let _k770 = -(_k142 * _k756) / _k200 + -(_k142 * _k68) / _k74 + _k69 * _k139 / _k74
+        + _k69 * _k751 / _k200;
+    let _k771 = -(_k157 * _k68) / _k74 + _k168 * _k751 / _k200 + -(_k157 * _k756) / _k200
+        + _k168 * _k139 / _k74;
+    let _k772 = -(_k771 * _k11) + _k12 * _k770;
+    let _k773 = _k767 * _k11 - _k748 * _k227 - _k237 * _k762 + _k760 * _k12;
+    let _k774 = _k178 * _k773;
+    let _k775 = _k770 * _k615 - _k613 * _k772 + -(_k774 * _k182) / _k74
+        + _k183 * _k768 / _k74 + _k771 * _k616;
+    let _k776 = _k611 * _k772;
+    let _k777 = _k25 * (_k12 * _k12 + _k11 * _k11);
+    let _k778 = _k613 * _k777 + _k768 * _k330 - _k328 * _k774;
+    let _k779 = _k10 * _k762;
+    let _k780 = _k710 * _k777;
+    let _k781 = _k209 * _k210;
+    let _k782 = _k781 * _k10;
+    let _k783 = u_thetaR * _k782;
+    let _k784 = _k209 * _k186;
+    let _k785 = _k784 * _k211;
+    let _k786 = _k176 * _k785;
+    let _k787 = _k588 * _k48 / _k74 + _k47 * _k582 / _k200 + _k48 * _k590 / _k200
+        + _k47 * _k583 / _k74;
+    let _k788 = _k168 * _k306;
+    let _k789 = _k47 * _k309;
+    let _k790 = _k307 * _k48;
+    let _k791 = _k157 * _k308;
+    let _k792 = rF * _k310;
+    let _k793 = _k214 * _k787 - _k584 * _k788 + -(_k789 * _k150) / _k74 + _k596 * _k100
+        + -(_k790 * _k150) / _k74 - _k584 * _k791 + _k596 * _k792 / _k74;
+    let _k794 = _k142 * _k308;
+    let _k795 = _k69 * _k306;
+    let _k796 = _k100 * _k587 + -(_k91 * _k790) / _k74 + _k787 * _k239 - _k584 * _k794
+        + _k792 * _k587 / _k74 - _k584 * _k795 + -(_k91 * _k789) / _k74;
+    let _k797 = -(_k793 * _k11) + _k796 * _k12;
+    let _k798 = _k209 * _k617;
+    let _k799 = _k187 * _k784;
+    let _k800 = _k71 * _k71;
+    let _k801 = rF * _k800 / _k200;
+    let _k802 = _k43 * _k197;
+    let _k803 = -_k802 / _k200;
+    let _k804 = _k316 * _k319;
+    let _k805 = 2.0 * _k802 / _k74;
+    let _k806 = ::libm::pow(_k73, 2.5);
+    let _k807 = _k800 * _k316;
+    let _k808 = _k317 * _k316;
+    let _k809 = _k801 + _k803 + -(5.0 * _k804) / _k200 + _k805 + 3.0 * _k804 / _k806
+        + -(3.0 * _k317 * _k807) / _k806 + _k808 / _k200 + -(2.0 * _k808) / _k74
+        + _k316 * _k99 + _k316 * _k94;
+    let _k810 = _k799 * _k809;
+    let _k811 = _k209 * _k187;
+    let _k812 = _k811 * _k321;
+    let _k813 = _k610 * _k812;
+    let _k814 = _k784 * _k301;
+    let _k815 = _k814 * _k325;
+    let _k816 = _k176 * _k604;
+    let _k817 = _k781 * _k613;
+    let _k818 = _k32 * _k265 / _k74 + _k58 * _k590 / _k200 + -(_k32 * _k266) / _k74
+        + -(_k67 * _k582) / _k200;
+    let _k819 = _k32 * _k45;
+    let _k820 = _k32 * _k583 / _k74 + _k32 * _k582 / _k200 + -(_k47 * _k819) / _k74
+        + -(_k60 * _k31) / _k74 - _k584 * _k58;
+    let _k821 = -(_k32 * _k588) / _k74 + _k48 * _k819 / _k74 + -(_k32 * _k590) / _k200
+        + _k584 * _k67 + _k136 * _k31 / _k74;
+    let _k822 = _k243 * _k31;
+    let _k823 = _k592 * _k277 / _k74 + _k818 * _k239 + _k131 * _k274 + _k245 * _k820
+        + _k586 * _k273 / _k74 + _k587 * _k274 + _k821 * _k143 + _k822
+        + _k587 * _k267 / _k74;
+    let _k824 = _k219 * _k31;
+    let _k825 = _k821 * _k158 + _k165 * _k274 + _k596 * _k274 + _k214 * _k818
+        + _k820 * _k234 + _k824 + _k277 * _k595 / _k74 + _k596 * _k267 / _k74
+        + _k273 * _k597 / _k74;
+    let _k826 = -(_k825 * _k11) + _k12 * _k823;
+    let _k827 = _k178 * _k294;
+    let _k828 = _k823 * _k615 - _k613 * _k826 - _k827 * _k601 + _k599 * _k295
+        + _k825 * _k616;
+    let _k829 = _k209 * _k320;
+    let _k830 = _k781 * _k614;
+    let _k831 = _k178 * _k296;
+    let _k832 = _k831 * _k320;
+    let _k833 = _k32 * _k197;
+    let _k834 = _k264 * _k43;
+    let _k835 = _k834 * _k318;
+    let _k836 = _k316 * _k264;
+    let _k837 = _k101
+        * (-(_k32 * _k198) / _k200 + -(2.0 * _k833) / _k74 + _k40 * _k98
+            + 3.0 * _k835 / _k806 + _k836 / _k200 + -(5.0 * _k835) / _k200 + _k41 * _k93
+            + -(2.0 * _k836) / _k74 + -(3.0 * _k264 * _k807) / _k806 + _k833 / _k200);
+    let _k838 = _k781 * _k313;
+    let _k839 = _k209 * _k831;
+    let _k840 = _k817 * _k797 + _k828 * _k829 - (_k12 * _k793 + _k796 * _k11) * _k830
+        - _k832 * _k837 - _k838 * _k600 + _k809 * _k839 + _k838 * _k602;
+    let _k841 = _k303 * _k837;
+    let _k842 = _k710 * _k320;
+    let _k843 = _k186 * _k784;
+    let _k844 = _k843 * _k320;
+    let _k845 = -(_k178 * _k826) + _k599 * _k294;
+    let _k846 = _k176 * _k845;
+    let _k847 = _k816 * _k321;
+    let _k848 = _k209 * _k847;
+    let _k849 = u_delta * _k10;
+    let _k850 = u_psi * _k210;
+    let _k851 = _k186 * _k301;
+    let _k852 = _k851 * _k738;
+    let _k853 = _k186 * _k211;
+    let _k854 = _k853 * _k313;
+    let _k855 = _k678 * _k96;
+    let _k856 = rR * _k745;
+    let _k857 = _k100 * _k32;
+    let _k858 = _k857 * _k736;
+    let _k859 = _k285 + _k286 + _k855 + _k288 + _k282 + _k289 + _k290 + _k856 + _k291
+        - _k292 + _k858;
+    let _k860 = _k859 * _k11;
+    let _k861 = -(_k860 * _k613) + _k295 * _k738
+        - (_k285 + _k286 + _k855 + _k288 + _k289 + _k290 + _k291 + _k858) * _k616
+        - _k827 * _k12 * _k739 + _k292 * _k616 - _k282 * _k616 - _k616 * _k856;
+    let _k862 = _k740 * _k210;
+    let _k863 = _k861 * _k320 + _k313 * _k862 - _k314 * _k738;
+    let _k864 = _k187 * _k322;
+    let _k865 = _k606 * _k320;
+    let _k866 = _k185 * _k859;
+    let _k867 = _k614 * _k7;
+    let _k868 = _k302 * _k738 - _k176 * _k866 - _k827 * _k733 + _k614 * _k732
+        - _k867 * _k20;
+    let _k869 = u_theta * _k10;
+    let _k870 = _k714 * _k209;
+    let _k871 = _k666 * _k812;
+    let _k872 = _k101 * _k656;
+    let _k873 = _k834 * _k872 * _k43;
+    let _k874 = _k872 * _k264;
+    let _k875 = _k36 * _k834;
+    let _k876 = -_k206;
+    let _k877 = 3.0 * _k873 / _k806 + _k874 / _k200 + -_k875 / _k200
+        + _k98 * (_k189 + _k192 + _k201 * _k0 + _k203 * _k0) + -(5.0 * _k873) / _k200
+        - (_k205 - _k1 * _k193 - _k1 * _k195 + _k876) * _k93 + _k221
+        + -(3.0 * _k800 * _k874) / _k806 + -(2.0 * _k874) / _k74 + _k223
+        + 2.0 * _k875 / _k74 - _k256 + _k71 * _k875 / _k200;
+    let _k878 = _k303 * _k877;
+    let _k879 = _k7 * _k652;
+    let _k880 = _k879 * _k785;
+    let _k881 = rF * _k655;
+    let _k882 = _k264
+        * (-(_k672 * _k48) / _k200 + _k47 * _k685 / _k200 + -(_k47 * _k65) / _k74
+            + _k48 * _k141 / _k74);
+    let _k883 = _k672 * _k32 / _k200 + -(_k32 * _k141) / _k74 - _k674 * _k58;
+    let _k884 = _k674 * _k67 + -(_k32 * _k685) / _k200 + _k32 * _k65 / _k74;
+    let _k885 = _k230 * _k692;
+    let _k886 = -(_k277 * _k881) / _k74 + _k695 * _k273 / _k74 + _k690 * _k274
+        + _k690 * _k267 / _k74 - _k162 * _k119 - _k152 * _k96 - _k693 * _k857
+        + _k691 * _k882 + _k689 * _k883 + _k884 * _k694 - _k32 * _k885;
+    let _k887 = _k230 * _k683;
+    let _k888 = rF * _k664;
+    let _k889 = _k32 * _k887 + _k884 * _k687 - _k857 * _k679 + -(_k277 * _k888) / _k74
+        + _k882 * _k677 + _k680 * _k273 / _k74 + _k682 * _k274 + _k682 * _k267 / _k74
+        + _k671 * _k883 - _k118 * _k96 + _k678 * _k119;
+    let _k890 = _k705 * _k648 - _k886 * _k11 - _k706 * _k648 + _k12 * _k889;
+    let _k891 = _k178 * _k176;
+    let _k892 = _k867 * _k651 + _k700 * _k302 - _k879 * _k827 + _k867 * _k174
+        - _k890 * _k891;
+    let _k893 = _k264 * _k310;
+    let _k894 = _k656 * _k673;
+    let _k895 = _k10
+        * (_k685 * _k48 / _k200 + -(_k48 * _k65) / _k74 + _k672 * _k47 / _k200
+            + -(_k47 * _k141) / _k74);
+    let _k896 = _k307 * _k664 / _k74 + _k114 * _k893 / _k74 + -(_k309 * _k663) / _k74
+        - _k894 * _k795 - _k894 * _k794 + _k822 + _k895 * _k239;
+    let _k897 = -(_k894 * _k788) + _k824 + _k160 * _k893 / _k74 + _k214 * _k895
+        + -(_k309 * _k660) / _k74 + _k655 * _k307 / _k74 - _k894 * _k791;
+    let _k898 = _k12 * _k896 - _k897 * _k11;
+    let _k899 = _k811 * _k879;
+    let _k900 = _k210 * _k831;
+    let _k901 = -(_k827 * _k701) + _k889 * _k615 - _k670 * _k648 + _k700 * _k295
+        - _k704 * _k648 + _k616 * _k886 - _k613 * _k890;
+    let _k902 = _k179 * _k700;
+    let _k903 = _k838 * _k702 + _k900 * _k837 + _k901 * _k829
+        - (_k12 * _k897 + _k896 * _k11) * _k830 - _k838 * _k902 - _k832 * _k877
+        + _k817 * _k898;
+    let _k904 = _k721 * _k294;
+    let _k905 = -_k706 + _k705;
+    let _k906 = _k178 * _k905;
+    let _k907 = _k177 * _k904 + _k614 * _k174 - _k827 * _k652 - _k906 * _k177
+        + _k614 * _k651;
+    let _k908 = _k721 * _k851;
+    let _k909 = _k177 * _k908;
+    let _k910 = _k721 * _k295 - _k704 - _k670 + _k719 * _k827 - _k613 * _k905;
+    let _k911 = _k213 * _k313;
+    let _k912 = _k320 * _k910 - _k719 * _k911 - _k314 * _k721;
+    let _k913 = _k210 * _k731;
+    let _k914 = _k355 * _k186;
+    let _k915 = _k57 + _k625;
+    let _k916 = -(_k631 * _k45) - _k157 * _k45 + _k915 * _k150;
+    let _k917 = _k91 * _k915 - _k142 * _k45 - _k624 * _k45;
+    let _k918 = (-(_k916 * _k11) + _k12 * _k917) * _k48;
+    let _k919 = _k914 * _k918;
+    let _k920 = _k322 * _k645;
+    let _k921 = _k276 + _k32 * _k626;
+    let _k922 = -_k271 + _k272;
+    let _k923 = _k58 * _k915;
+    let _k924 = -(_k157 * _k921) + _k277 * _k631 + _k168 * _k273 + _k168 * _k922
+        + _k923 * _k150;
+    let _k925 = _k69 * _k273 + _k624 * _k277 + _k91 * _k923 + _k69 * _k922
+        - _k142 * _k921;
+    let _k926 = -(_k924 * _k11) + _k925 * _k12;
+    let _k927 = rF * (-(_k178 * _k926) + _k633 * _k294);
+    let _k928 = _k613 * _k210;
+    let _k929 = -(_k613 * _k926) - _k827 * _k634 + _k925 * _k615 + _k295 * _k633
+        + _k616 * _k924;
+    let _k930 = _k614 * _k210;
+    let _k931 = _k928 * _k918 + _k929 * _k320
+        - _k930 * _k48 * (_k917 * _k11 + _k916 * _k12) - _k314 * _k633 + _k911 * _k634;
+    let _k932 = _k931 * _k637;
+    let _k933 = _k851 * _k643;
+    let _k934 = _k187 * _k641;
+    let _k935 = _k934 * _k321;
+    let _k936 = _k919 / _k74 - _k920 + _k865 * _k927 / _k74 + _k932 / _k74
+        + -(_k313 * _k933) / _k74 + _k935 + -(_k321 * _k644) / _k74;
+    let _k937 = u_thetaF * _k210;
+    let _k938 = _k176 * _k937;
+    let _k939 = _k613 * _k782;
+    let _k940 = _k48 * _k68 / _k74 + _k47 * _k751 / _k200 + _k47 * _k139 / _k74
+        + _k756 * _k48 / _k200;
+    let _k941 = _k309 * _k60;
+    let _k942 = -(_k753 * _k788) + -(_k759 * _k307) / _k74 - _k791 * _k753 + _k116 * _k11
+        + _k792 * _k755 / _k74 + _k214 * _k940 + -(_k941 * _k11) / _k74;
+    let _k943 = -(_k795 * _k753) + -(_k765 * _k792) / _k74 - _k12 * _k116
+        + _k766 * _k307 / _k74 + _k239 * _k940 + _k12 * _k941 / _k74 - _k794 * _k753;
+    let _k944 = -(_k942 * _k11) + _k12 * _k943;
+    let _k945 = rF * _k136;
+    let _k946 = _k945 * _k11;
+    let _k947 = (-(_k48 * _k751) / _k200 + _k47 * _k68 / _k74 + -(_k48 * _k139) / _k74
+        + _k756 * _k47 / _k200) * _k264;
+    let _k948 = _k32 * _k751 / _k200 - _k58 * _k753 + _k32 * _k139 / _k74;
+    let _k949 = _k230 * _k108;
+    let _k950 = -(_k32 * _k756) / _k200 + _k67 * _k753 + -(_k32 * _k68) / _k74;
+    let _k951 = _k755 * _k267 / _k74 - _k13 * _k449 + _k750 * _k273 / _k74
+        + _k277 * _k946 / _k74 + _k150 * _k947 - _k13 * _k456 + _k948 * _k234
+        - _k949 * _k11 + _k755 * _k274 - _k13 * _k450 + _k950 * _k158;
+    let _k952 = _k12 * _k945;
+    let _k953 = _k26 * _k450 + _k949 * _k12 + -(_k277 * _k952) / _k74 + _k948 * _k245
+        + _k91 * _k947 + _k950 * _k143 + -(_k765 * _k267) / _k74
+        + -(_k764 * _k273) / _k74 + _k26 * _k449 - _k765 * _k274 + _k26 * _k456;
+    let _k954 = _k24 * _k11 * _k227 - _k951 * _k11 + _k12 * _k953 + _k24 * _k248;
+    let _k955 = _k210
+        * (_k295 * _k768 - _k827 * _k773 - _k613 * _k954 + _k615 * _k953
+            + _k951 * _k616);
+    let _k956 = rF * _k259;
+    let _k957 = _k956 * _k316;
+    let _k958 = _k259 * _k319;
+    let _k959 = _k52 * _k257 + _k258 * _k49 + _k127;
+    let _k960 = _k959 * _k197;
+    let _k961 = -(3.0 * _k956 * _k807) / _k806 + _k259 * _k94 + _k957 / _k200
+        + -(2.0 * _k957) / _k74 + 3.0 * _k958 / _k806 + _k259 * _k99
+        + _k959 * _k198 / _k200 + 2.0 * _k960 / _k74 + -_k960 / _k200
+        + -(5.0 * _k958) / _k200;
+    let _k962 = _k956 * _k656;
+    let _k963 = _k87 * _k9;
+    let _k964 = _k752 * _k197;
+    let _k965 = _k656 * _k964;
+    let _k966 = _k963 * _k197;
+    let _k967 = _k962 / _k200 + _k98 * _k9 * (_k204 + _k202 + _k205 + _k876)
+        + -(_k963 * _k198) / _k200 + -(2.0 * _k962) / _k74 + -(5.0 * _k965) / _k200
+        + -(3.0 * _k962 * _k800) / _k806 + 3.0 * _k965 / _k806 + _k966 / _k200
+        + _k0 * _k145 - _k9 * _k93 * (_k194 - _k189 + _k191 + _k196) + _k77 * _k257
+        - _k9 * _k208 + -(2.0 * _k966) / _k74;
+    let _k968 = _k179 * _k768;
+    let _k969 = _k782 * _k313;
+    let _k970 = _k614 * _k782;
+    let _k971 = _k939 * _k944 + _k955 * _k320 + _k900 * _k961 - _k832 * _k967
+        - _k968 * _k969 - _k970 * (_k12 * _k942 + _k943 * _k11) + _k969 * _k774;
+    let _k972 = _k210 * _k768;
+    let _k973 = _k211 * _k322;
+    let _k974 = _k10 * _k785;
+    let _k975 = _k974 * _k944;
+    let _k976 = _k211 * _k772;
+    let _k977 = _k321 * _k976;
+    let _k978 = _k303 * _k967;
+    let _k979 = _k10 * _k10 * _k785;
+    let _k980 = _k979 * _k313;
+    let _k981 = _k10 * _k768;
+    let _k982 = _k853 * _k961;
+    let _k983 = _k851 * _k320;
+    let _k984 = _k867 * _k4;
+    let _k985 = _k984 * _k13;
+    let _k986 = -(_k891 * _k954) - _k827 * _k779 + _k985 + _k302 * _k768 - _k985;
+    let _k987 = _k775 * _k210;
+    let _k988 = u_delta
+        * ((_k786 * _k797 / _k74 - _k323 * _k798 + _k303 * _k810 / _k74 + _k176 * _k813
+            + -(_k599 * _k815) / _k74 + _k816 * _k840 / _k74 + -(_k841 * _k842) / _k74
+            + _k844 * _k846 / _k74 + -(_k599 * _k848) / _k74) * _k849
+            + _k850
+                * (-(_k325 * _k852) + _k854 * _k733 + _k816 * _k863 - _k738 * _k847
+                    + _k864 * _k733 - _k741 * _k323 + _k865 * _k868) / _k74
+            + _k869
+                * (-(_k323 * _k870) + _k176 * _k871 + -(_k878 * _k842) / _k74
+                    + -(_k700 * _k848) / _k74 + _k313 * _k880 / _k74
+                    + _k841 * _k853 / _k74 + _k892 * _k844 / _k74
+                    + -(_k815 * _k700) / _k74 + _k786 * _k898 / _k74
+                    + _k899 * _k322 / _k74 + _k903 * _k816 / _k74)
+            + (_k865 * _k907 - _k313 * _k909 + _k854 * _k652 - _k321 * _k729
+                + _k912 * _k668 - _k322 * _k724 + _k864 * _k652) * _k913 / _k74
+            + _k936 * _k938 / _k74
+            + u_phi
+                * (_k816 * _k971 / _k74 + -(_k972 * _k847) / _k74 + _k973 * _k779 / _k74
+                    + _k176 * _k975 / _k74 + _k977 * _k176 + -(_k842 * _k978) / _k74
+                    + _k762 * _k980 / _k74 + -(_k981 * _k815) / _k74
+                    + _k303 * _k982 / _k74 + _k983 * _k986 / _k74 - _k323 * _k987));
+    let _k989 = _k253 * _k853;
+    let _k990 = _k187 * _k298;
+    let _k991 = _k606 * _k261;
+    let _k992 = _k253 * _k213;
+    let _k993 = _k719 * _k992 + _k261 * _k910 + _k721 * _k255;
+    let _k994 = _k934 * _k297;
+    let _k995 = _k645 * _k298;
+    let _k996 = _k684 + _k216;
+    let _k997 = _k626 * _k141 - _k60 * _k621;
+    let _k998 = -(_k87 * _k626) + _k45 * _k621;
+    let _k999 = _k233 * _k631 + _k168 * _k218 + _k996 * _k168 + _k997 * _k150
+        + _k157 * _k998;
+    let _k1000 = _k69 * _k218 + _k69 * _k996 + _k142 * _k998 + _k91 * _k997
+        + _k624 * _k233;
+    let _k1001 = -(_k999 * _k11) + _k12 * _k1000;
+    let _k1002 = _k914 * _k1001;
+    let _k1003 = _k929 * _k261 + _k255 * _k633 - _k992 * _k634 + _k928 * _k1001
+        - _k930 * (_k999 * _k12 + _k1000 * _k11);
+    let _k1004 = _k1003 * _k637;
+    let _k1005 = _k994 - _k995 + -(_k644 * _k297) / _k74 + _k1002 / _k74 + _k1004 / _k74
+        + _k253 * _k933 / _k74 + _k927 * _k991 / _k74;
+    let _k1006 = _k300 * _k814;
+    let _k1007 = _k261 * _k843;
+    let _k1008 = _k87 * _k100;
+    let _k1009 = -(_k37 * _k136) / _k74 + -(_k45 * _k66) / _k74 + -(_k87 * _k661) / _k200
+        + _k87 * _k659 / _k74 + _k894 * _k65;
+    let _k1010 = -(_k36 * _k230) + _k352;
+    let _k1011 = _k264 * _k215;
+    let _k1012 = _k87 * _k657 / _k200 + -(_k87 * _k658) / _k74 + -(_k45 * _k56) / _k74
+        - _k894 * _k141 + _k37 * _k60 / _k74;
+    let _k1013 = _k60 * _k66 / _k74 + -(_k657 * _k65) / _k200 + _k136 * _k56 / _k74
+        + _k661 * _k141 / _k200;
+    let _k1014 = -(_k679 * _k1008) + _k87 * _k887 + _k1009 * _k143 + _k682 * _k231
+        + -(_k233 * _k888) / _k74 + _k91 * _k1010 + _k680 * _k218 / _k74
+        + _k1011 * _k114 / _k74 + _k26 * _k81 + _k1012 * _k245 - _k37 * _k132
+        + _k1013 * _k239 - _k37 * _k243;
+    let _k1015 = _k214 * _k1013 + _k1009 * _k158 + -(_k233 * _k881) / _k74 - _k87 * _k885
+        - _k37 * _k219 - _k37 * _k166 + _k695 * _k218 / _k74 + _k1010 * _k150
+        - _k13 * _k81 + _k1011 * _k160 / _k74 + _k231 * _k690 - _k693 * _k1008
+        + _k1012 * _k234;
+    let _k1016 = _k12 * _k1014 - _k1015 * _k11;
+    let _k1017 = _k811 * _k297;
+    let _k1018 = _k666 * _k1017;
+    let _k1019 = _k816 * _k297;
+    let _k1020 = _k209 * _k1019;
+    let _k1021 = _k209 * _k261;
+    let _k1022 = _k781 * _k253;
+    let _k1023 = _k261 * _k831;
+    let _k1024 = _k901 * _k1021 + _k1022 * _k902 + _k1016 * _k817 - _k1023 * _k877
+        + _k839 * _k967 - _k830 * (_k12 * _k1015 + _k1014 * _k11) - _k1022 * _k702;
+    let _k1025 = _k710 * _k261;
+    let _k1026 = _k236
+        - (_k236 + _k736 * _k1008 + _k237 + _k238 + _k240 + _k241 + _k242 + _k246)
+        + _k237 + _k238 + _k240 + _k241 + _k242 + _k244 + _k246;
+    let _k1027 = _k1026 * _k11;
+    let _k1028 = _k853 * _k1027;
+    let _k1029 = _k8 * _k178 * _k853;
+    let _k1030 = -(_k1026 * _k210 * _k616) + _k261 * _k861 - _k928 * _k1027
+        + _k738 * _k255 - _k253 * _k862;
+    let _k1031 = _k87 * _k45;
+    let _k1032 = -(_k584 * _k141) + _k60 * _k455 / _k74 + _k87 * _k582 / _k200
+        + -(_k47 * _k1031) / _k74 + _k87 * _k583 / _k74;
+    let _k1033 = rF * _k215;
+    let _k1034 = _k588 * _k141 / _k74 + -(_k582 * _k65) / _k200 + _k87 * _k265 / _k74
+        + -(_k87 * _k266) / _k74 + _k141 * _k590 / _k200 + -(_k583 * _k65) / _k74;
+    let _k1035 = _k48 * _k1031 / _k74 + _k584 * _k65 + -(_k87 * _k588) / _k74
+        + -(_k87 * _k590) / _k200 + -(_k455 * _k136) / _k74;
+    let _k1036 = _k1032 * _k234 + _k596 * _k1033 / _k74 + _k1034 * _k214 - _k219 * _k455
+        + _k596 * _k231 + _k1035 * _k158 - _k353 * _k165 + _k218 * _k597 / _k74
+        + _k233 * _k595 / _k74;
+    let _k1037 = -(_k455 * _k243) - _k353 * _k131 + _k586 * _k218 / _k74 + _k1034 * _k239
+        + _k1033 * _k587 / _k74 + _k231 * _k587 + _k1032 * _k245 + _k1035 * _k143
+        + _k592 * _k233 / _k74;
+    let _k1038 = _k12 * _k1037 - _k1036 * _k11;
+    let _k1039 = -(_k830 * (_k12 * _k1036 + _k1037 * _k11)) + _k600 * _k1022
+        + _k961 * _k839 - _k1022 * _k602 - _k1023 * _k837 + _k817 * _k1038
+        + _k828 * _k1021;
+    let _k1040 = _k610 * _k1017;
+    let _k1041 = _k799 * _k961;
+    let _k1042 = _k976 * _k297;
+    let _k1043 = _k785 * _k8;
+    let _k1044 = _k178 * _k1043;
+    let _k1045 = _k851 * _k261;
+    let _k1046 = _k211 * _k298;
+    let _k1047 = _k253 * _k782;
+    let _k1048 = _k956 * _k259;
+    let _k1049 = _k259 * _k964;
+    let _k1050 = rR * _k42;
+    let _k1051 = _k1048 / _k200 + _k801 + _k803 - _k256 * _k10
+        - (_k39 * _k190 - _k42 * _k193 - _k195 * _k42 + _k420 - _k39 * _k188) * _k93
+        + -(2.0 * _k1048) / _k74 + _k805 + rR * _k10 + -(3.0 * _k800 * _k1048) / _k806
+        + _k98 * (_k42 * _k188 - _k190 * _k42 - _k424 + _k39 * _k201 + _k39 * _k203)
+        + -(5.0 * _k1049) / _k200 - _k1050 + _k39 * _k77 + 3.0 * _k1049 / _k806;
+    let _k1052 = _k756 * _k141 / _k200 + _k68 * _k141 / _k74 + -(_k139 * _k65) / _k74
+        + -(_k751 * _k65) / _k200;
+    let _k1053 = _k87 * _k751 / _k200 - _k753 * _k141 + _k87 * _k139 / _k74;
+    let _k1054 = _k87 * _k352;
+    let _k1055 = -(_k87 * _k68) / _k74 + _k753 * _k65 + -(_k87 * _k756) / _k200;
+    let _k1056 = -(_k764 * _k218) / _k74 + _k1052 * _k239 + _k155 + _k245 * _k1053
+        - _k765 * _k231 - _k14 * _k226 + -(_k233 * _k952) / _k74 + _k149 * _k109
+        + _k1054 * _k26 + _k1055 * _k143 + -(_k1033 * _k765) / _k74;
+    let _k1057 = _k12 * _k1056;
+    let _k1058 = _k233 * _k946 / _k74 + _k234 * _k1053 - _k13 * _k1054 + _k231 * _k755
+        + _k1033 * _k755 / _k74 + _k214 * _k1052 - _k88 * _k109 + _k158 * _k1055
+        + _k226 * _k28 + _k146 + _k750 * _k218 / _k74;
+    let _k1059 = -(_k1058 * _k11);
+    let _k1060 = _k1057 + _k1059 + _k12 * _k154 * _k8 + _k146 * _k250;
+    let _k1061 = -(_k1023 * _k967) + _k261 * _k955 + _k968 * _k1047 + _k900 * _k1051
+        + _k939 * _k1060 - _k970 * (_k1056 * _k11 + _k1058 * _k12) - _k1047 * _k774;
+    let _k1062 = _k853 * _k1051;
+    let _k1063 = _k974 * _k1060;
+    let _k1064 = _k253 * _k979;
+    let _k1065 = (-(_k989 * _k652) + _k990 * _k652 + _k253 * _k909 - _k729 * _k297
+        + _k907 * _k991 + _k668 * _k993 - _k298 * _k724) * _k913 / _k74
+        + _k1005 * _k938 / _k74
+        + _k869
+            * (_k700 * _k1006 / _k74 + _k892 * _k1007 / _k74 + _k1016 * _k786 / _k74
+                + _k899 * _k298 / _k74 + _k176 * _k1018 + _k799 * _k978 / _k74
+                + -(_k1020 * _k700) / _k74 - _k870 * _k299 + _k1024 * _k816 / _k74
+                + -(_k253 * _k880) / _k74 + -(_k878 * _k1025) / _k74)
+        + _k850
+            * (_k868 * _k991 - _k176 * _k1028 - _k738 * _k1019 + _k26 * _k1029
+                - _k989 * _k733 + _k990 * _k733 + _k816 * _k1030 - _k741 * _k299
+                + _k300 * _k852) / _k74
+        + (-(_k798 * _k299) + _k1039 * _k816 / _k74 + _k176 * _k1040
+            + _k1038 * _k786 / _k74 + _k1007 * _k846 / _k74 + _k303 * _k1041 / _k74
+            + -(_k1020 * _k599) / _k74 + _k599 * _k1006 / _k74
+            + -(_k841 * _k1025) / _k74) * _k849
         + u_phi
-            * (-(k657 * k658) / k108 + -(k673 * k238) / k108 + k682 * k176
-                + k691 * k238 / k108 + -(k274 * k695) / k108 + k176 * k716 / k108
-                + -(k622 * k729) / k108 + k730 * k732 / k108 - k736 * k300
-                + k748 * k201 / k108 + k759 * k620 / k108 + k747 * k760 / k108)
-        + k762 * k812 / k108
-        + k813
-            * (-(k820 * k238) / k108 + k821 * k862 / k108 + k864 * k852 / k108
-                - k875 * k300 + k885 * k886 / k108 + -(k274 * k887) / k108
-                + -(k622 * k888) / k108 + k176 * k890 + k892 * k238 / k108
-                + k900 * k620 / k108 + k732 * k861 / k108)
-        + (k732 * k917 / k108 + -(k238 * k923) / k108 + k929 * k238 / k108 - k936 * k300
-            + -(k622 * k937) / k108 + k176 * k939 + k959 * k620 / k108
-            + k961 * k731 / k108 + k957 * k886 / k108) * k962;
-    let k964 = k863 * k323;
-    let k965 = k922 * k583;
-    let k966 = k889 * k322;
-    let k967 = k749 * k312;
-    let k968 = k211 * k309;
-    let k969 = k20 * k305;
-    let k970 = k35 * k307;
-    let k971 = k16
-        * (k831 * k1 / k198 + -(k1 * k12) / k108 + k830 * k0 / k198
-            + -(k0 * k34) / k108);
-    let k972 = k306 * k843 / k108 + k155 * k968 / k108 + k947 + -(k308 * k845) / k108
-        - k877 * k969 - k877 * k970 + k971 * k255;
-    let k973 = k129 * k305;
-    let k974 = k103 * k307;
-    let k975 = -(k877 * k973) + k944 + k82 * k968 / k108 + k267 * k971
-        + -(k308 * k825) / k108 + k823 * k306 / k108 - k877 * k974;
-    let k976 = k972 * k14 - k975 * k13;
-    let k977 = k958 * k288 + k894 * k319 - k967 * k896 + k976 * k895 - k899 * k319
-        - k898 * (k972 * k13 + k975 * k14) + k873 * k967;
-    let k978 = k320 * k655;
-    let k979 = k620 * k322;
-    let k980 = k313 * k731;
-    let k981 = k671 * k319;
-    let k982 = k981 * k238;
-    let k983 = k938 * k322;
-    let k984 = k315 * k318;
-    let k985 = k316 * k315;
-    let k986 = k684 + k686 + k315 * k87 + -(5.0 * k984) / k198 + k687 + 3.0 * k984 / k667
-        + -(3.0 * k316 * k921) / k667 + k985 / k198 + -(2.0 * k985) / k108 + k315 * k84;
-    let k987 = k986 * k891;
-    let k988 = k320 * k960;
-    let k989 = k306 * k1;
-    let k990 = k907 * k1 / k108 + k0 * k901 / k198 + k1 * k908 / k198 + k0 * k902 / k108;
-    let k991 = rF * k309;
-    let k992 = k0 * k308;
-    let k993 = -(k151 * k989) / k108 + k990 * k255 - k904 * k970 + k88 * k910
-        + k991 * k910 / k108 - k904 * k969 + -(k151 * k992) / k108;
-    let k994 = k267 * k990 + k915 * k88 - k904 * k973 + -(k992 * k123) / k108
-        + -(k989 * k123) / k108 - k904 * k974 + k915 * k991 / k108;
-    let k995 = k14 * k993 - k994 * k13;
-    let k996 = -((k993 * k13 + k14 * k994) * k898) + k995 * k895 + k986 * k893
-        - k958 * k319 + k319 * k950 - k940 * k967 + k967 * k934;
-    let k997 = k323 * k301;
-    let k998 = k312 * k583;
-    let k999 = k323 * k651;
-    let k1000 = k297 * k312;
-    let k1001 = -(k629 * k321) + k319 * k642 - k632 * k1000;
-    let k1002 = k313 * k630;
-    let k1003 = k319 * k604;
-    let k1004 = k807 * k322;
-    let k1005 = k323 * k805;
-    let k1006 = -(k769 * k125) - k103 * k125 + k790 * k123;
-    let k1007 = k151 * k790 - k35 * k125 - k777 * k125;
-    let k1008 = (-(k1006 * k13) + k14 * k1007) * k1;
-    let k1009 = k809 * k1008;
-    let k1010 = k617 * k1008 - k321 * k785 + k1000 * k786 + k319 * k795
-        - k1 * k764 * (k1007 * k13 + k1006 * k14);
-    let k1011 = k763 * k1010;
-    let k1012 = k1004 - k1005 + -(k811 * k322) / k108 + k1009 / k108 + k1011 / k108
-        + -(k800 * k313) / k108 + k1003 * k798 / k108;
-    let k1013 = k612 * k312 - k321 * k591 + k616 * k319;
-    let k1014 = k592 * k313;
-    let k1015 = k681 * k322;
-    let k1016 = k750 * k312;
-    let k1017 = k1 * k19 / k108 + k0 * k675 / k198 + k0 * k32 / k108 + k677 * k1 / k198;
-    let k1018 = k308 * k30;
-    let k1019 = k93 * k13 - k699 * k973 + -(k723 * k306) / k108 - k974 * k699
-        + k991 * k710 / k108 + k267 * k1017 + -(k1018 * k13) / k108;
-    let k1020 = -(k969 * k699) + -(k698 * k991) / k108 + k726 * k306 / k108 - k14 * k93
-        + k255 * k1017 + k14 * k1018 / k108 - k970 * k699;
-    let k1021 = -(k1019 * k13) + k14 * k1020;
-    let k1022 = k928 * k288;
-    let k1023 = -(k1016 * k757) - k754 * k319 + k755 * k319 + k1016 * k734 + k752 * k1021
-        - (k1020 * k13 + k14 * k1019) * k758 + k753 * k1022;
-    let k1024 = k323 * k302;
-    let k1025 = k715 * k1021;
-    let k1026 = k928 * k583;
-    let k1027 = u_delta
-        * (k813
-            * (k852 * k964 / k108 + k238 * k965 / k108 + k176 * k966 + k887 * k312 / k108
-                + k977 * k620 / k108 - k875 * k324 + k976 * k886 / k108
-                + k978 * k862 / k108 + -(k979 * k888) / k108 + -(k861 * k980) / k108
-                + -(k982 * k819) / k108)
-            + k962
-                * (k176 * k983 + k987 * k238 / k108 + -(k917 * k980) / k108
-                    + k988 * k731 / k108 + k995 * k886 / k108 + -(k982 * k922) / k108
-                    + k996 * k620 / k108 - k936 * k324 + -(k979 * k937) / k108)
-            + (k626 * k997 + k626 * k998 - k177 * k999 + k1001 * k644 - k1002 * k177
-                + k1003 * k647 - k648 * k322) * k654 / k108 + k762 * k1012 / k108
-            + k578
-                * (k997 * k589 + k589 * k998 + k620 * k1013 - k610 * k324 - k979 * k591
-                    - k1014 * k176 + k603 * k1003) / k108
-            + u_phi
-                * (k1015 * k176 + -(k979 * k729) / k108 + -(k730 * k980) / k108
-                    + k1023 * k620 / k108 + k748 * k320 / k108 + k1024 * k747 / k108
-                    + k176 * k1025 / k108 + k312 * k695 / k108 - k736 * k324
-                    + k1026 * k238 / k108 + -(k982 * k670) / k108));
-    let k1028 = rR * k629;
-    let k1029 = -k637 + k635;
-    let k1030 = k1029 * k614;
-    let k1031 = k641 + k1028 * k328 - k1030 + rR * k327 * k649 + k639;
-    let k1032 = k327 * k604;
-    let k1033 = k177 * k1032;
-    let k1034 = k1029 * k671;
-    let k1035 = k1034 * k177;
-    let k1036 = rR * k330;
-    let k1037 = k1036 * k651;
-    let k1038 = k178 * k671;
-    let k1039 = k1038 * k636;
-    let k1040 = k301 * k1036;
-    let k1041 = k327 * k671;
-    let k1042 = rR * k1041;
-    let k1043 = k55 * (k14 * k14 + k13 * k13);
-    let k1044 = k671 * k1043;
-    let k1045 = k301 * k329;
-    let k1046 = k1045 * k680;
-    let k1047 = k644 * k329;
-    let k1048 = k328 * k728 + k614 * k1043 - k327 * k734;
-    let k1049 = k54 * k142;
-    let k1050 = (k182 * k785 - k804) * k327;
-    let k1051 = k763 * k1050;
-    let k1052 = k1045 * k803;
-    let k1053 = k330 * k805;
-    let k1054 = u_thetaF
-        * (k1032 * k799 / k108 + -(k811 * k329) / k108 + k1051 / k108 + k1052 - k1053);
-    let k1055 = k1045 * k871;
-    let k1056 = k44 * k639 + k861 * k328 - k873 * k327 - k1030 * k44 + k641 * k44;
-    let k1057 = k330 * k301;
-    let k1058 = k588 + k49;
-    let k1059 = -(k327 * k609) + k591 * k328 + k595 * k613 + k234 * k613
-        + k614 * k1058 * k13;
-    let k1060 = k671 * k13;
-    let k1061 = k1060 * k1058;
-    let k1062 = k940 - k934;
-    let k1063 = k619 * k327 * k1062;
-    let k1064 = k932 * k1045;
-    let k1065 = k330 * k935;
-    let k1066 = u_delta
-        * (k1063 / k108 + k1064 + -(k619 * k917 * k329) / k108 - k1065
-            + k1032 * k917 / k108);
-    let k1067 = u_thetaR * k750;
-    let k1068 = u_phi * k963 + k1027
-        + ((k644 * k1031 + k1028 * k1033 - k1035 - k177 * k1037 - k1039 + k626 * k1040
-            - k648 * k349 - k1042 * k626) * k653 / k108
-            + u_phi
-                * (-(k735 * k331) + -(k1042 * k747) / k108 + k177 * k1044 / k108
-                    + k177 * k1046 + -(k1047 * k728) / k108 + k644 * k1048 / k108
-                    + -(k1038 * k1049) / k108 + k1040 * k747 / k108
-                    + k728 * k1033 / k108) + k1054 * k177 / k108
-            + u_theta
-                * (-(k861 * k1047) / k108 + -(k1035 * k44) / k108
-                    + -(k860 * k1041) / k108 - k331 * k874 + k1055 * k177
-                    + k1056 * k644 / k108 + k861 * k1033 / k108 + -(k44 * k1039) / k108
-                    + k860 * k1057 / k108)
-            + u_psi
-                * (k1059 * k644 + k177 * k1061 - k591 * k1047 - k331 * k610
-                    - k1042 * k589 - k1038 * k595 + k591 * k1033 + k1040 * k589) / k108
-            + k177 * k1066) * k1067;
-    let k1069 = k178 * k715;
-    let k1070 = k60 * k619;
-    let k1071 = k1070 * k329;
-    let k1072 = k60 * k1032;
-    let k1073 = k1034 * k60;
-    let k1074 = k629 * k1070;
-    let k1075 = k634 * k1038;
-    let k1076 = k718 * k16;
-    let k1077 = k54 * k56;
-    let k1078 = k59 * k761;
-    let k1079 = k59 * k619;
-    let k1080 = k336 * k591 - k59 * k600 + k170 * k602 - k601 * k176 + k593 * k175;
-    let k1081 = k1079 * k298;
-    let k1082 = -(k601 * k628) + k60 * k646 - k593 * k627 - k645 * k60 + k593 * k48;
-    let k1083 = k59 * k655;
-    let k1084 = k59 * k656;
-    let k1085 = k1083 * k290;
-    let k1086 = k44 * k628;
-    let k1087 = k1086 * k656;
-    let k1088 = k178 * k59;
-    let k1089 = -(k601 * k1086) + k336 * k861 - k627 * k602 - k1088 * k851 + k48 * k602;
-    let k1090 = k56 * k745;
-    let k1091 = (-(k601 * k1076) + k1090 - k1088 * k743 + k336 * k728 - k1090) * k289;
-    let k1092 = k718 * k692;
-    let k1093 = k1078 * k812 / k108
-        + k578
-            * (k1079 * k618 - k610 * k338 - k584 * k59 + k605 * k1080 - k1081 * k591
-                + k301 * k300 + k592 * k334 - k176 * k621 + k142 * k607) / k108
-        + (-(k652 * k60) + k605 * k1082 - k1074 * k298 + k643 * k1070 - k621 * k628
-            + k611 * k628 + k60 * k631) * k654 / k108
-        + (k1079 * k959 / k108 + k59 * k939 + k929 * k337 / k108 + -(k923 * k337) / k108
-            + k1083 * k961 / k108 + -(k1081 * k937) / k108 - k936 * k338
-            + k957 * k1084 / k108 + k1085 * k917 / k108) * k962
-        + k813
-            * (k864 * k1086 / k108 - k875 * k338 + k885 * k1084 / k108 + k59 * k890
-                + -(k1081 * k888) / k108 + -(k274 * k1087) / k108 + k1079 * k900 / k108
-                + k892 * k337 / k108 + k821 * k1089 / k108 + k861 * k1085 / k108
-                + -(k820 * k337) / k108)
-        + u_phi
-            * (k59 * k716 / k108 + k730 * k1085 / k108 + k682 * k59
-                + -(k1081 * k729) / k108 + k201 * k1091 / k108 + k1079 * k759 / k108
-                + k691 * k337 / k108 - k736 * k338 + k725 * k657 / k108
-                + -(k274 * k1092) / k108 + k1076 * k760 / k108 + -(k673 * k337) / k108);
-    let k1094 = k1079 * k322;
-    let k1095 = k313 * k1083;
-    let k1096 = k981 * k337;
-    let k1097 = u_delta
-        * (k578
-            * (k1003 * k1080 + k1079 * k1013 + k176 * k998 - k610 * k340 - k1014 * k59
-                + k301 * k324 - k591 * k1094) / k108
-            + u_phi
-                * (k320 * k1091 / k108 - k736 * k340 + k1079 * k1023 / k108 + k1015 * k59
-                    + -(k730 * k1095) / k108 + k1024 * k1076 / k108 + k1026 * k337 / k108
-                    + k1092 * k312 / k108 + -(k670 * k1096) / k108
-                    + -(k1094 * k729) / k108 + k1025 * k59 / k108)
-            + (k988 * k1083 / k108 - k340 * k936 + k1079 * k996 / k108
-                + -(k1096 * k922) / k108 + -(k1095 * k917) / k108 + k987 * k337 / k108
-                + -(k937 * k1094) / k108 + k983 * k59 + k1084 * k995 / k108) * k962
-            + (-(k1002 * k60) + k1001 * k1070 + k997 * k628 + k1003 * k1082 + k628 * k998
-                - k1074 * k322 - k60 * k999) * k654 / k108 + k1012 * k1078 / k108
-            + (k1086 * k964 / k108 + -(k819 * k1096) / k108 + k59 * k966
-                + k1079 * k977 / k108 + -(k1095 * k861) / k108 + k1084 * k976 / k108
-                + k965 * k337 / k108 - k875 * k340 + k978 * k1089 / k108
-                + k1087 * k312 / k108 + -(k888 * k1094) / k108) * k813);
-    let k1098 = k1067
-        * (u_psi
-            * (k331 * k301 + k60 * k1061 - k177 * k1041 - k1071 * k591 - k610 * k342
-                + k591 * k1072 - k1038 * k224 + k1059 * k1070) / k108
-            + k1054 * k60 / k108
-            + (-k1073 - k1074 * k349 + k1040 * k628 + k1031 * k1070 - k60 * k1037
-                + k1028 * k1072 - k1042 * k628 - k1075) * k653 / k108 + k60 * k1066
-            + u_theta
-                * (k861 * k1072 / k108 + k859 * k1057 / k108 + -(k1075 * k44) / k108
-                    - k874 * k342 + -(k859 * k1041) / k108 + -(k1071 * k861) / k108
-                    + k1055 * k60 + -(k44 * k1073) / k108 + k1056 * k1070 / k108)
-            + u_phi
-                * (-(k1042 * k1076) / k108 + k1076 * k1040 / k108 + k1038 * k1077 / k108
-                    - k735 * k342 + -(k1071 * k728) / k108 + k1072 * k728 / k108
-                    + k1044 * k60 / k108 + k60 * k1046 + k1048 * k1070 / k108))
-        + u_phi * k1093 + k1097;
-    let k1099 = k185 * k346;
-    let k1100 = k635 * k671;
-    let k1101 = k1060 * k636;
-    let k1102 = rR * k1067;
-    let k1103 = rF * k794;
-    let k1104 = k287 * k981;
-    let k1105 = k917 * k655;
-    let k1106 = k236 * k981;
-    let k1107 = k743 * k583;
-    let k1108 = k728 * k289;
-    let k1109 = u_thetaR * k822 * k288;
-    let k1110 = k861 * k655;
-    let k1111 = k287 * k672;
-    let k1112 = (-(k959 * k619) / k108 + k236 * k929 / k108 + -(k1105 * k344) / k108
-        + -(k957 * k656) / k108 + k299 * k936 + -(k236 * k923) / k108 - k939
-        + k1111 * k949 / k108) * k962
-        + u_phi
-            * (k200 * k1107 / k108 + -(k142 * k239 * k656 * k167) / k108 - k682
-                + -(k1108 * k344) / k108 + -(k56 * k656 * k708) / k108
-                + -(k236 * k673) / k108 + -(k715 * (k707 + k713)) / k108
-                + -(k759 * k619) / k108 + k236 * k691 / k108 + k736 * k299)
-        + (-k810 / k108 + k1103 * k672 / k108 + -(k800 * k344) / k108 + k806 - k808
-            + -k797 / k108) * k761 / k108
-        + k578 * (-(k592 * k344) + k584 + k610 * k299 - k619 * k618 + k615 * k672) / k108
-        + (-(k1110 * k344) / k108 + k236 * k892 / k108 + k875 * k299
-            + k1111 * k851 / k108 + -(k236 * k820) / k108 + -(k619 * k900) / k108 - k890
-            + -(k656 * k885) / k108) * k813
-        + (k652 + k638 * k672 - k630 * k344 - k619 * k643) * k1109 / k108;
-    let k1113 = (u_theta
-        * (-(k1099 * k861) / k108 + k44 * k1100 / k108 + -(k1056 * k619) / k108 - k1055
-            + -(k44 * k1101) / k108 + k330 * k874)
-        + u_thetaF * (-k1051 / k108 + -(k800 * k346) / k108 + k1053 - k1052) / k108
+            * (_k1042 * _k176 + -(_k749 * _k1044) / _k74 + _k1045 * _k986 / _k74
+                + _k779 * _k1046 / _k74 + _k1061 * _k816 / _k74 + _k981 * _k1006 / _k74
+                + _k303 * _k1062 / _k74 - _k987 * _k299 + -(_k978 * _k1025) / _k74
+                + _k1063 * _k176 / _k74 + -(_k972 * _k1019) / _k74
+                + -(_k762 * _k1064) / _k74);
+    let _k1066 = (_k177 * _k619 + _k177 * _k647 / _k74
+        + u_theta
+            * (_k653 * _k654 / _k74 + _k177 * _k667 + _k668 * _k709 / _k74
+                + -(_k7 * _k712) / _k74 + _k713 * _k700 / _k74 - _k714 * _k333
+                + -(_k716 * _k7) / _k74 + -(_k717 * _k653) / _k74
+                + -(_k700 * _k718) / _k74)
+        + (-(_k724 * _k725) + _k726 * _k713 + _k668 * _k727 - _k716 + _k728 * _k652
+            - _k350 * _k729 - _k712 - _k652 * _k730) * _k731 / _k74
         + u_psi
-            * (-(k1060 * k234) + k330 * k610 - k1060 * k595 - k592 * k346 - k1059 * k619)
-            / k108 + k653 * (-k1101 + k1100 + k1037 - k347 * k630 - k619 * k1031) / k108
-        + u_delta * (-(k1099 * k917) / k108 + -k1063 / k108 - k1064 + k1065)
+            * (-(_k741 * _k333) - _k718 * _k738 + _k713 * _k738 + _k744 * _k177
+                - _k745 * _k715 + _k668 * _k746 + _k728 * _k733 - _k733 * _k730) / _k74
         + u_phi
-            * (-(k619 * k1048) / k108 + k735 * k330 + -(k1060 * k1049) / k108
-                + -(k1077 * k14 * k671) / k108 + -(k1099 * k728) / k108 - k1046)) * k1102
-        + u_delta
-            * ((k1005 + -(k345 * k800) / k108 + -k1009 / k108 + k981 * k1103 / k108
-                - k1004 + -k1011 / k108) * k761 / k108
-                + (k323 * k936 - k983 + k236 * k987 / k108 + k1104 * k949 / k108
-                    + -(k345 * k1105) / k108 + -(k1106 * k922) / k108
-                    + -(k656 * k995) / k108 + -(k619 * k996) / k108) * k962
-                + u_phi
-                    * (-k1015 + -(k619 * k1023) / k108 + k319 * k1107 / k108
-                        + k323 * k736 + -(k345 * k1108) / k108 + -(k670 * k1106) / k108
-                        + -k1025 / k108 + k236 * k1026 / k108)
-                + k578 * (-(k592 * k345) + k981 * k615 + k610 * k323 - k619 * k1013)
-                    / k108
-                + (-(k345 * k630) + k638 * k981 - k1001 * k619 + k999) * k1109 / k108
-                + k813
-                    * (-(k345 * k1110) / k108 + k1104 * k851 / k108 - k966
-                        + -(k977 * k619) / k108 + -(k656 * k976) / k108
-                        + -(k819 * k1106) / k108 + k236 * k965 / k108 + k323 * k875))
-        + u_phi * k1112;
-    let k1114 = k107
-        * (u_delta
-            * ((k350 * k1010 / k108 - k805 * k322) * k761 / k108
-                + (-(k936 * k322) + k185 * k996 / k108) * k962
-                + u_phi * (-(k736 * k322) + k1023 * k185 / k108)
-                + k578 * (-(k610 * k322) + k185 * k1013) / k108
-                + k813 * (-(k875 * k322) + k977 * k185 / k108)
-                + k1109 * (-(k650 * k323) + k1001 * k185) / k108)
-            + (u_delta * (k332 * k1062 / k108 - k935 * k329)
-                + u_psi * (k1059 * k185 - k610 * k329) / k108
-                + u_theta * (k1056 * k185 / k108 - k874 * k329)
-                + u_phi * (-(k735 * k329) + k185 * k1048 / k108)
-                + (-(k650 * k1036) + k185 * k1031) * k653 / k108
-                + u_thetaF * (k350 * k1050 / k108 - k805 * k329) / k108) * k1102
+            * (-(_k718 * _k768) / _k74 + _k713 * _k768 / _k74 + -(_k13 * _k769) / _k74
+                - _k775 * _k333 + _k177 * _k776 + _k668 * _k778 / _k74
+                + _k728 * _k779 / _k74 + -(_k779 * _k730) / _k74 + _k177 * _k780 / _k74))
+        * _k783 + _k988 + u_phi * _k1065;
+    let _k1067 = _k178 * _k974;
+    let _k1068 = _k29 * _k937;
+    let _k1069 = _k814 * _k29;
+    let _k1070 = _k253 * _k1069;
+    let _k1071 = _k339 * _k1025;
+    let _k1072 = _k29 * _k785;
+    let _k1073 = _k29 * _k604;
+    let _k1074 = _k209 * _k1073;
+    let _k1075 = _k1074 * _k297;
+    let _k1076 = _k845 * _k29;
+    let _k1077 = _k7 * _k698;
+    let _k1078 = _k785 * _k1077;
+    let _k1079 = _k811 * _k1077;
+    let _k1080 = _k178 * _k29;
+    let _k1081 = _k867 * _k18 - _k827 * _k1077 - _k890 * _k1080 + _k700 * _k338
+        - _k867 * _k697;
+    let _k1082 = _k30 * _k604;
+    let _k1083 = _k721 * _k1082;
+    let _k1084 = _k30 * _k908;
+    let _k1085 = _k723 * _k30;
+    let _k1086 = -(_k827 * _k698) - _k906 * _k30 - _k614 * _k697 + _k614 * _k18
+        + _k30 * _k904;
+    let _k1087 = _k297 * _k1073;
+    let _k1088 = _k614 * _k175 + _k738 * _k338 + _k867 * _k170 - _k29 * _k866
+        - _k176 * _k827;
+    let _k1089 = _k748 * _k10;
+    let _k1090 = _k984 * _k26;
+    let _k1091 = -(_k827 * _k1089) - _k1080 * _k954 + _k1090 - _k1090 + _k338 * _k768;
+    let _k1092 = _k1005 * _k1068 / _k74
+        + (_k1041 * _k339 / _k74 - _k798 * _k336 + _k599 * _k1070 / _k74
+            + -(_k1071 * _k837) / _k74 + _k1038 * _k1072 / _k74
+            + -(_k599 * _k1075) / _k74 + _k1039 * _k1073 / _k74 + _k1040 * _k29
+            + _k1076 * _k1007 / _k74) * _k849
+        + (_k700 * _k1070 / _k74 + _k1024 * _k1073 / _k74 + _k1018 * _k29
+            + -(_k253 * _k1078) / _k74 + -(_k700 * _k1075) / _k74 + _k1079 * _k298 / _k74
+            + _k1081 * _k1007 / _k74 + -(_k1071 * _k877) / _k74
+            + _k799 * _k339 * _k967 / _k74 - _k870 * _k336 + _k1016 * _k1072 / _k74)
+            * _k869
+        + (-(_k1083 * _k297) + _k253 * _k1084 - _k1085 * _k298 - _k989 * _k698
+            + _k990 * _k698 + _k991 * _k1086 + _k1082 * _k993) * _k913 / _k74
+        + _k850
+            * (_k337 * _k852 + _k187 * _k299 - _k1028 * _k29 + _k13 * _k1029
+                - _k738 * _k1087 + _k1088 * _k991 - _k300 * _k853 + _k1030 * _k1073
+                - _k741 * _k336) / _k74
+        + u_phi
+            * (_k1063 * _k29 / _k74 + _k1062 * _k339 / _k74 + -(_k1071 * _k967) / _k74
+                + -(_k748 * _k1064) / _k74 + -(_k972 * _k1087) / _k74
+                + _k981 * _k1070 / _k74 + _k763 * _k1044 / _k74 + _k1042 * _k29
+                + _k1045 * _k1091 / _k74 + _k1061 * _k1073 / _k74
+                + _k1089 * _k1046 / _k74 - _k987 * _k336);
+    let _k1093 = _k607 * _k30;
+    let _k1094 = _k1082 * _k331;
+    let _k1095 = _k703 * _k715;
+    let _k1096 = _k30 * _k711;
+    let _k1097 = _k321 * _k1074;
+    let _k1098 = _k313 * _k1069;
+    let _k1099 = _k842 * _k339;
+    let _k1100 = _k321 * _k1073;
+    let _k1101 = u_delta
+        * (_k936 * _k1068 / _k74
+            + (-(_k1097 * _k700) / _k74 + _k853 * _k339 * _k837 / _k74
+                + _k898 * _k1072 / _k74 + _k313 * _k1078 / _k74 + _k1079 * _k322 / _k74
+                + _k903 * _k1073 / _k74 + _k1081 * _k844 / _k74 + _k871 * _k29
+                + -(_k700 * _k1098) / _k74 + -(_k877 * _k1099) / _k74 - _k870 * _k342)
+                * _k869
+            + (_k840 * _k1073 / _k74 + _k1076 * _k844 / _k74 + -(_k599 * _k1097) / _k74
+                + _k810 * _k339 / _k74 - _k798 * _k342 + -(_k1099 * _k837) / _k74
+                + -(_k599 * _k1098) / _k74 + _k29 * _k813 + _k1072 * _k797 / _k74)
+                * _k849
+            + (-(_k1085 * _k322) + _k912 * _k1082 - _k1083 * _k321 + _k864 * _k698
+                - _k313 * _k1084 + _k854 * _k698 + _k865 * _k1086) * _k913 / _k74
+            + _k850
+                * (_k325 * _k853 - _k738 * _k1100 - _k741 * _k342 + _k323 * _k187
+                    + _k865 * _k1088 - _k852 * _k341 + _k863 * _k1073) / _k74
             + u_phi
-                * ((-(k805 * k298) + k796 * k350 / k108) * k761 / k108
-                    + (k643 * k185 - k650 * k299) * k1109 / k108
-                    + u_phi * (-(k736 * k298) + k759 * k185 / k108)
-                    + (-(k936 * k298) + k959 * k185 / k108) * k962
-                    + (-(k875 * k298) + k185 * k900 / k108) * k813
-                    + k578 * (-(k610 * k298) + k185 * k618) / k108))
-        / (k405 * k16 * k655);
-    let k1115 = g * mF;
-    let k1116 = u_phi * u_psi;
-    let k1117 = k16 * k1116;
-    let k1118 = u_phi * k8 + u_psi * k98;
-    let k1119 = u_theta * k1118;
-    let k1120 = u_theta * k4;
-    let k1121 = u_psi * k115 + u_phi * k133 + k1120;
-    let k1122 = k15 * k1116;
-    let k1123 = u_phi * k9 - u_psi * k95;
-    let k1124 = u_theta * k1123;
-    let k1125 = k5 * k1117 + k96 * k1119 - u_delta * k1121 - k90 * k1122 + k97 * k1124;
-    let k1126 = u_theta * k5;
-    let k1127 = u_psi * k92;
-    let k1128 = u_phi * k119;
-    let k1129 = k1126 + k1127 + k1128;
-    let k1130 = u_delta * k1129;
-    let k1131 = -(u_delta * k0) + u_psi * k36 + u_theta * k18 + u_phi * k12;
-    let k1132 = u_thetaF * k0;
-    let k1133 = u_thetaF * k1;
-    let k1134 = u_psi * k30 + u_delta * k1 + u_phi * k34 + u_theta * k28;
-    let k1135 = k1130 + k113 * k1122 + k1131 * k1132 + k1117 * k4 - k1133 * k1134
-        - k6 * k1124 - k1119 * k10;
-    let k1136 = -(k189 * k1116);
-    let k1137 = u_thetaR * k39;
-    let k1138 = u_psi * k16;
-    let k1139 = u_phi * k44 - k1138 * k40;
-    let k1140 = k44 * k1138 + u_phi * k40;
-    let k1141 = u_thetaR * k38;
-    let k1142 = k1136 + k1124 + k1137 * k1139 + k1140 * k1141;
-    let k1143 = u_phi * k80;
-    let k1144 = k79 * k1138;
-    let k1145 = u_delta + k1143 + k1144;
-    let k1146 = k0 * k1121 + k1145 * k1;
-    let k1147 = u_thetaF + k1126 + k1127 + k1128;
-    let k1148 = (-(IFyy * k1134) + IFxx * k1146) * k1147;
-    let k1149 = rR * k1117;
-    let k1150 = -(2.0 * k1149);
-    let k1151 = u_psi * k15;
-    let k1152 = u_theta + k1151;
-    let k1153 = k1152 * k1152;
-    let k1154 = -(k1153 * k378);
-    let k1155 = -(k1123 * k378) + xB * k1118;
-    let k1156 = k1155 * k1123;
-    let k1157 = -(xB * k1117);
-    let k1158 = k1154 + k1156 + k1157;
-    let k1159 = k378 * k1117;
-    let k1160 = -(k1155 * k1118);
-    let k1161 = -(xB * k1153);
-    let k1162 = k1159 + k1160 + k1161;
-    let k1163 = IByy * k1117;
-    let k1164 = IBxz * k1118 + IBxx * k1123;
-    let k1165 = k1118 * k1164;
-    let k1166 = IBzz * k1118 + IBxz * k1123;
-    let k1167 = -(k1123 * k1166);
-    let k1168 = u_delta * k3 + u_psi * k426 + u_phi * k396 - u_theta * k97;
-    let k1169 = u_phi * k390 + u_psi * k429 + u_delta * k2 + u_theta * k96;
-    let k1170 = IHxz * k1168 + IHxx * k1169;
-    let k1171 = IHzz * k1168 + IHxz * k1169;
-    let k1172 = k3 * k1170 - k2 * k1171;
-    let k1173 = k1129 * (IHyy * k1121 - k1172);
-    let k1174 = u_phi * k79 - k80 * k1138;
-    let k1175 = -k1143 + k118 * k1138;
-    let k1176 = u_theta * (k370 * k1174 - k1175 * k400);
-    let k1177 = -(k1130 * k367);
-    let k1178 = k1129 * k1121;
-    let k1179 = k370 * k1178;
-    let k1180 = k1129 * k1145;
-    let k1181 = k1180 * k367;
-    let k1182 = -((k131 * k367 + k15 * k374) * k1116);
-    let k1183 = k1176 + k1177 + k1179 + k1181 + k1182;
-    let k1184 = u_delta * (u_phi * k397 - k1120 + u_psi * k903);
-    let k1185 = k1145 * k370 - k1121 * k367;
-    let k1186 = k122 * k1116;
-    let k1187 = k1129 * k1129;
-    let k1188 = u_theta * (k1143 + k1144);
-    let k1189 = k1184 * k367 - k1145 * k1185 + k1186 * k367 - k370 * k1187
-        + k1188 * k368;
-    let k1190 = -(k1153 * k65);
-    let k1191 = k63 * k1123 - rR * k1123 - k71 * k1118 + k1118 * k137;
-    let k1192 = k1123 * k1191;
-    let k1193 = -(k73 * k1117);
-    let k1194 = k1190 + k1192 + k1193;
-    let k1195 = k9 * k1194;
-    let k1196 = u_phi * u_phi;
-    let k1197 = rR * k1196;
-    let k1198 = u_psi * k1151;
-    let k1199 = k1198 * k68;
-    let k1200 = -(k1153 * k73);
-    let k1201 = -(k1118 * k1191);
-    let k1202 = k65 * k1117;
-    let k1203 = k1200 + k1201 + k1202;
-    let k1204 = -(k1203 * k8);
-    let k1205 = k1188 * k4;
-    let k1206 = -(k370 * k1186) + k1185 * k1121 - k370 * k1205 - k1184 * k370
-        - k1187 * k367;
-    let k1207 = k90 * k1183 - k113 * k1189 + k1195 + k1197 + k1199 + k1204 + k79 * k1206;
-    let k1208 = k1 * k1121 - k0 * k1145;
-    let k1209 = IFxx * k1208;
-    let k1210 = (IFyy * k1131 - k1209) * k1147;
-    let k1211 = k186 * k1116;
-    let k1212 = -k1119;
-    let k1213 = k1211 + k1212;
-    let k1214 = k1123 * k1152;
-    let k1215 = k1136 + k1124;
-    let k1216 = -(k1152 * k1164) + IBxz * k1213 + IByy * k1214 + IBzz * k1215;
-    let k1217 = k1130 * k3 + k427 * k1122 + k96 * k1117 - k1124 * k388 - k1119 * k389;
-    let k1218 = -(k1119 * k395) + k394 * k1124 - k2 * k1130 - k425 * k1122 - k97 * k1117;
-    let k1219 = IHxx * k1217 + IHxz * k1218;
-    let k1220 = k1194 * k8;
-    let k1221 = k88 * k1145 + k111 * k1121;
-    let k1222 = k1145 * k1221 + k88 * k1187 + k111 * k1184 + k111 * k1186 + k203 * k1188;
-    let k1223 = k9 * k1203;
-    let k1224 = -(k88 * k1205) + k111 * k1187 + k1121 * k1221 - k88 * k1184
-        - k88 * k1186;
-    let k1225 = k88 * k1178;
-    let k1226 = k1130 * k111;
-    let k1227 = -(k719 * k1116);
-    let k1228 = -(k111 * k1180);
-    let k1229 = u_theta * (k220 * k1175 + k88 * k1174);
-    let k1230 = k1225 + k1226 + k1227 + k1228 + k1229;
-    let k1231 = k1118 * k1152;
-    let k1232 = k65 * k1231;
-    let k1233 = -(k1122 * k140);
-    let k1234 = k1214 * k73;
-    let k1235 = u_psi * k1138;
-    let k1236 = k1235 * k68;
-    let k1237 = -k1236;
-    let k1238 = u_theta * (-(k63 * k1118) + rR * k1118 - k71 * k1123 + k1123 * k137);
-    let k1239 = k1232 + k5 * k1183 + k1189 * k4 + k1233 + k1234 + k1237 + k1238;
-    let k1240 = u_theta * (xB * k1123 + k1118 * k378);
-    let k1241 = -(k420 * k1122);
-    let k1242 = xB * k1214;
-    let k1243 = k378 * k1231;
-    let k1244 = k1240 + k1241 + k1242 + k1237 + k1243;
-    let k1245 = k1146 * k1131;
-    let k1246 = IFxx * (-k1245 + k1208 * k1134);
-    let k1247 = k39 * k1118 + k1123 * k38;
-    let k1248 = -(IRyy * k1140) + IRxx * k1247;
-    let k1249 = u_thetaR + u_theta + k1151;
-    let k1250 = k40 * k1249;
-    let k1251 = -(k79 * k1122) + k1133 * k1131 + k3 * k1124 + k1134 * k1132 - k2 * k1119;
-    let k1252 = k2 * k1170;
-    let k1253 = k3 * k1171;
-    let k1254 = (-(IHyy * k1145) + k1252 + k1253) * k1129;
-    let k1255 = k1145 * k1172 - (k1252 + k1253) * k1121;
-    let k1256 = k39 * k1123 - k1118 * k38;
-    let k1257 = IRxx * k1256;
-    let k1258 = IRyy * k1139 - k1257;
-    let k1259 = k44 * k1249;
-    let k1260 = k79 * k1224 + k1195 + k1197 + k1199 + k113 * k1222 + k1204 + k90 * k1230;
-    let k1261 = IBxx * k1213 + IBxz * k1215 - IByy * k1231 + k1166 * k1152;
-    let k1262 = k1232 + k1233 + k5 * k1230 + k1234 + k1237 + k1238 - k1222 * k4;
-    let k1263 = IHzz * k1218 + IHxz * k1217;
-    let k1264 = k1139 * k1247;
-    let k1265 = -(k1140 * k1137) + k1211 + k1212 + k1141 * k1139;
-    let k1266 = (k1125 * k422 + k1135 * k418 + IRxx * k1142 * k98 + k36 * k1148
-        + k526 * (k1150 + k1158 * k8 + k9 * k1162) + (k1163 + k1165 + k1167) * k15
-        + 2.0 * k543 * k1117 + k109 * k1173 + k1117 * k537 + k1207 * k529 + k1210 * k30
-        + k1216 * k98 + k429 * k1219
-        + (k1220 - k1222 * k133 + k1223 + k1150 + k80 * k1224 + k119 * k1230) * k532
-        + k542 * k1239 + k547 * k1244)
-        + (-(k527 * (k1197 + k1158 * k9 + k1199 - k1162 * k8))
-            + k520 * (k1220 + k1223 + k1189 * k133 + k80 * k1206 + k1150 + k119 * k1183)
-            + k1246 * k92 - k16 * k1248 * k1250 + k1251 * k452 + k1125 * k544
-            + k1254 * k115 + k1255 * k92 + k1258 * k16 * k1259 + k1260 * k536
-            - k95 * k1261 + k546 * k1262 + k1263 * k426
-            + IRxx * k15 * (k1140 * k1256 - k1264) - IRxx * k95 * k1265);
-    let k1267 = g * k16;
-    let k1268 = k437 * k15 * k1115 - k1266 + k1267 * k529 + g * mH * k455 * k15
-        + k1267 * k536;
-    let k1269 = g * k405;
-    let k1270 = k1269 * k15;
-    let k1271 = k15 * k1198 + k1196;
-    let k1272 = rR * k1271;
-    let k1273 = -(k1272 * k8);
-    let k1274 = -(2.0 * k689 * k1116);
-    let k1275 = g * k98;
-    let k1276 = IFyy * k1125;
-    let k1277 = -(IRxx * k1264);
-    let k1278 = k1140 * k1257;
-    let k1279 = IRyy * k1117;
-    let k1280 = k9 * k1272;
-    let k1281 = -(2.0 * k433 * k1116);
-    let k1282 = g * k95;
-    let k1283 = (k552
-        * (k1273 + k1200 + k1274 + k1201 + k2 * k1224 - k1222 * k10 + k1202
-            - k96 * k1230) + k1275 * k554 + k5 * k1276 + k1277 + k1278 + k1279
-        - k556
-            * (k3 * k1224 + k1190 + k6 * k1222 + k97 * k1230 + k1192 + k1193 + k1280
-                + k1281) + k560 * k1282 + k535 * k1125 + k1163 + k95 * k551 * k1115
-        + k98 * k1115 * k555 + k558 * k1282 + k1165 + k1254 * k4
-        - (k97 * k1183 + k1190 - k6 * k1189 + k1206 * k3 + k1192 + k1193 + k1280 + k1281)
-            * k554)
-        + (k558 * (k1159 + k1273 + k1160 + k1274 + k1161) + k5 * k1255 + k5 * k1246
-            + k1135 * k561 - k97 * k1263 + k1167 + k18 * k1148
-            - (k1154 + k1156 + k1157 + k1280 + k1281) * k557 + k1210 * k28
-            + k560
-                * (k1273 + k1200 - k96 * k1183 + k1274 + k2 * k1206 + k1201 + k1202
-                    + k1189 * k10) + k1275 * k557 + k96 * k1219);
-    let k1284 = IFxx * k1251;
-    let k1285 = -(k69 * k1271);
-    let k1286 = -(k56 * k1236);
-    let k1287 = k1240 + k1241 + k1242 + k1243;
-    let k1288 = -(2.0 * k1116 * k268);
-    let k1289 = k157 * k1203;
-    let k1290 = k1232 + k1233 + k1234 + k1238;
-    let k1291 = k56 * k1290;
-    let k1292 = k148 * k1194;
-    let k1293 = mB * (k1285 + k1158 * k148 + k157 * k1162 + k1286 + k1287 * k56 + k1288)
-        + k356 * (-(2.0 * k142 * k1116) - k725 * k1235 - k41 * k1271)
+                * (-(_k972 * _k1100) / _k74 + _k983 * _k1091 / _k74 - _k987 * _k342
+                    + _k1089 * _k973 / _k74 + _k971 * _k1073 / _k74
+                    + -(_k981 * _k1098) / _k74 + -(_k1099 * _k967) / _k74
+                    + _k982 * _k339 / _k74 + _k29 * _k975 / _k74 + _k748 * _k980 / _k74
+                    + _k977 * _k29));
+    let _k1102 = u_phi * _k1092
+        + (u_psi
+            * (-(_k741 * _k344) - _k279 * _k715 - _k177 * _k717 + _k187 * _k333
+                + _k738 * _k1093 + _k746 * _k1082 - _k738 * _k1094 + _k744 * _k30) / _k74
+            + u_phi
+                * (_k768 * _k1093 / _k74 + _k769 * _k26 / _k74 + -(_k768 * _k1094) / _k74
+                    + -(_k1089 * _k730) / _k74 + _k30 * _k780 / _k74
+                    + _k1082 * _k778 / _k74 - _k775 * _k344 + _k728 * _k1089 / _k74
+                    + _k776 * _k30) + _k30 * _k619 + _k30 * _k647 / _k74
+            + (_k728 * _k698 - _k1095 - _k1096 - _k350 * _k1083 + _k727 * _k1082
+                - _k1085 * _k725 + _k726 * _k1093 - _k698 * _k730) * _k731 / _k74
+            + u_theta
+                * (_k699 * _k654 / _k74 - _k714 * _k344 + _k30 * _k667
+                    + -(_k7 * _k1095) / _k74 + _k700 * _k1093 / _k74
+                    + -(_k700 * _k1094) / _k74 + -(_k7 * _k1096) / _k74
+                    + _k1082 * _k709 / _k74 + -(_k717 * _k699) / _k74)) * _k783 + _k1101;
+    let _k1103 = _k186 * _k348;
+    let _k1104 = _k669 * _k742;
+    let _k1105 = _k710 * _k706;
+    let _k1106 = rR * _k783;
+    let _k1107 = _k853 * _k954;
+    let _k1108 = _k768 * _k301;
+    let _k1109 = _k967 * _k294;
+    let _k1110 = _k186 * _k346;
+    let _k1111 = rF * _k926;
+    let _k1112 = _k877 * _k294;
+    let _k1113 = _k700 * _k784;
+    let _k1114 = _k799 * _k261;
+    let _k1115 = _k210 * u_thetaR * _k648;
+    let _k1116 = _k837 * _k294;
+    let _k1117 = _k599 * _k784;
+    let _k1118 = u_phi
+        * (_k261 * _k1107 / _k74 + _k1062 * _k294 / _k74 + -(_k1108 * _k346) / _k74
+            - _k1042 + -(_k1109 * _k1025) / _k74 + _k987 * _k298
+            + -(_k1061 * _k604) / _k74 + -(_k154 * _k1043 * _k26) / _k74
+            + -(_k13 * _k1043 * _k146) / _k74 + -((_k1057 + _k1059) * _k974) / _k74)
+        + _k937
+            * (-_k1002 / _k74 + -_k1004 / _k74 + _k995 + -(_k1110 * _k643) / _k74
+                + _k1111 * _k1025 / _k74 - _k994) / _k74
+        + _k869
+            * (-(_k1016 * _k785) / _k74 + -(_k1112 * _k1025) / _k74
+                + -(_k1024 * _k604) / _k74 - _k1018 + _k870 * _k298
+                + -(_k1113 * _k346) / _k74 + _k799 * _k1109 / _k74
+                + _k1114 * _k890 / _k74)
+        + (-(_k993 * _k604) + _k905 * _k1025 - _k721 * _k1110 + _k723 * _k298) * _k1115
+            / _k74
+        + (-(_k785 * _k1038) / _k74 + -(_k1039 * _k604) / _k74 + _k1114 * _k826 / _k74
+            + _k798 * _k298 - _k1040 + -(_k1025 * _k1116) / _k74
+            + -(_k1117 * _k346) / _k74 + _k1041 * _k294 / _k74) * _k849
+        + _k850
+            * (_k1028 - _k1030 * _k604 - _k1110 * _k738 + _k860 * _k1025 + _k741 * _k298)
+            / _k74;
+    let _k1119 = _k186 * _k347;
+    let _k1120 = _k799 * _k320;
+    let _k1121 = (u_phi
+        * (-(_k768 * _k1103) / _k74 + -(_k604 * _k778) / _k74 + _k332 * _k775 - _k776
+            + -(_k710 * _k24 * _k12 * _k26) / _k74 + -(_k24 * _k13 * _k742) / _k74)
+        + u_psi
+            * (-(_k742 * _k281) - _k746 * _k604 + _k741 * _k332 - _k745 * _k742
+                - _k738 * _k1103) / _k74
+        + u_theta
+            * (-(_k700 * _k1103) / _k74 + -(_k1104 * _k7) / _k74
+                + -(_k709 * _k604) / _k74 + _k332 * _k714 - _k667 + _k7 * _k1105 / _k74)
+        + _k731 * (-(_k726 * _k1103) - _k727 * _k604 + _k1105 + _k723 * _k725 - _k1104)
+            / _k74
+        + u_thetaF * (-(_k1103 * _k643) / _k74 - _k642 + _k646 + -_k638 / _k74) / _k74
+        + u_delta * (-(_k599 * _k1103) / _k74 + -_k605 / _k74 + _k618 - _k612)) * _k1106
+        + u_phi * _k1118
+        + u_delta
+            * (_k850 * (_k860 * _k842 - _k863 * _k604 - _k738 * _k1119 + _k741 * _k322)
+                / _k74
+                + _k937
+                    * (-_k919 / _k74 + _k920 + _k1111 * _k842 / _k74 + -_k932 / _k74
+                        + -(_k1119 * _k643) / _k74 - _k935) / _k74
+                + _k869
+                    * (_k853 * _k1116 / _k74 + -(_k1113 * _k347) / _k74 + _k870 * _k322
+                        - _k871 + _k890 * _k1120 / _k74 + -(_k785 * _k898) / _k74
+                        + -(_k1112 * _k842) / _k74 + -(_k903 * _k604) / _k74)
+                + _k1115
+                    * (_k723 * _k322 - _k721 * _k1119 - _k912 * _k604 + _k905 * _k842)
+                    / _k74
+                + u_phi
+                    * (-_k975 / _k74 + -(_k1108 * _k347) / _k74 + _k982 * _k294 / _k74
+                        + _k1107 * _k320 / _k74 - _k977 + -(_k971 * _k604) / _k74
+                        + _k987 * _k322 + -(_k842 * _k1109) / _k74)
+                + (-_k813 + -(_k842 * _k1116) / _k74 + _k798 * _k322
+                    + -(_k785 * _k797) / _k74 + -(_k1117 * _k347) / _k74
+                    + _k810 * _k294 / _k74 + -(_k840 * _k604) / _k74
+                    + _k826 * _k1120 / _k74) * _k849);
+    let _k1122 = (u_delta
+        * (_k1115 * (_k912 * _k186 - _k322 * _k722) / _k74
+            + _k869 * (_k903 * _k186 / _k74 - _k321 * _k870)
+            + _k937 * (_k351 * _k931 / _k74 - _k321 * _k645) / _k74
+            + u_phi * (_k186 * _k971 / _k74 - _k987 * _k321)
+            + _k849 * (_k186 * _k840 / _k74 - _k798 * _k321)
+            + _k850 * (-(_k741 * _k321) + _k186 * _k863) / _k74)
+        + (u_delta * (-(_k617 * _k331) + _k603 * _k329 / _k74)
+            + u_theta * (-(_k714 * _k331) + _k186 * _k709 / _k74)
+            + (_k727 * _k186 - _k722 * _k725) * _k731 / _k74
+            + u_phi * (_k186 * _k778 / _k74 - _k775 * _k331)
+            + u_thetaF * (-(_k645 * _k331) + rF * _k636 * _k329 / _k74) / _k74
+            + u_psi * (_k746 * _k186 - _k741 * _k331) / _k74) * _k1106
+        + u_phi
+            * (_k869 * (_k1024 * _k186 / _k74 - _k870 * _k297)
+                + _k1115 * (-(_k298 * _k722) + _k186 * _k993) / _k74
+                + (_k1039 * _k186 / _k74 - _k798 * _k297) * _k849
+                + (_k1003 * _k351 / _k74 - _k297 * _k645) * _k937 / _k74
+                + _k850 * (-(_k741 * _k297) + _k186 * _k1030) / _k74
+                + u_phi * (-(_k987 * _k297) + _k1061 * _k186 / _k74))) * _k73
+        / (_k355 * _k10 * _k784);
+    let _k1123 = u_phi * u_psi;
+    let _k1124 = _k10 * _k1123;
+    let _k1125 = u_phi * _k0 + u_psi * _k42;
+    let _k1126 = u_theta * _k1125;
+    let _k1127 = u_theta * _k31;
+    let _k1128 = u_psi * _k108 + u_phi * _k130 + _k1127;
+    let _k1129 = _k9 * _k1123;
+    let _k1130 = u_phi * _k1 - u_psi * _k39;
+    let _k1131 = u_theta * _k1130;
+    let _k1132 = _k32 * _k1124 + _k40 * _k1126 - u_delta * _k1128 - _k37 * _k1129
+        + _k41 * _k1131;
+    let _k1133 = IFyy * _k1132;
+    let _k1134 = u_psi * _k9;
+    let _k1135 = u_theta + _k1134;
+    let _k1136 = _k1135 * _k1135;
+    let _k1137 = -(_k1136 * _k119);
+    let _k1138 = u_phi * _k36;
+    let _k1139 = u_psi * _k10;
+    let _k1140 = _k101 * _k1139;
+    let _k1141 = u_delta + _k1138 + _k1140;
+    let _k1142 = _k104 * _k1128 + _k100 * _k1141;
+    let _k1143 = u_delta * (u_phi * _k455 - _k1127 + u_psi * _k580);
+    let _k1144 = u_theta * (_k1138 + _k1140);
+    let _k1145 = _k90 * _k1123;
+    let _k1146 = u_theta * _k32;
+    let _k1147 = u_psi * _k115;
+    let _k1148 = u_phi * _k87;
+    let _k1149 = _k1146 + _k1147 + _k1148;
+    let _k1150 = _k1149 * _k1149;
+    let _k1151 = _k1141 * _k1142 + _k104 * _k1143 + _k1144 * _k274 + _k104 * _k1145
+        + _k100 * _k1150;
+    let _k1152 = _k76 * _k1130 - rR * _k1130 + _k77 * _k1125 - _k79 * _k1125;
+    let _k1153 = _k1152 * _k1130;
+    let _k1154 = u_delta * _k1149;
+    let _k1155 = _k104 * _k1154;
+    let _k1156 = _k1149 * _k1141;
+    let _k1157 = -(_k104 * _k1156);
+    let _k1158 = -(_k758 * _k1123);
+    let _k1159 = _k1149 * _k1128;
+    let _k1160 = _k100 * _k1159;
+    let _k1161 = -_k1138 + _k86 * _k1139;
+    let _k1162 = u_phi * _k101 - _k36 * _k1139;
+    let _k1163 = u_theta * (_k230 * _k1161 + _k100 * _k1162);
+    let _k1164 = _k1155 + _k1157 + _k1158 + _k1160 + _k1163;
+    let _k1165 = _k1144 * _k31;
+    let _k1166 = -(_k100 * _k1165) - _k100 * _k1145 + _k1128 * _k1142 - _k100 * _k1143
+        + _k104 * _k1150;
+    let _k1167 = u_psi * _k1134;
+    let _k1168 = u_phi * u_phi;
+    let _k1169 = _k9 * _k1167 + _k1168;
+    let _k1170 = rR * _k1169;
+    let _k1171 = _k1 * _k1170;
+    let _k1172 = -(_k96 * _k1124);
+    let _k1173 = -(2.0 * _k375 * _k1123);
+    let _k1174 = u_phi * _k7 - _k1139 * _k4;
+    let _k1175 = _k3 * _k1125 + _k1130 * _k2;
+    let _k1176 = _k1174 * _k1175;
+    let _k1177 = -(IRxx * _k1176);
+    let _k1178 = _k7 * _k1139 + u_phi * _k4;
+    let _k1179 = _k3 * _k1130 - _k1125 * _k2;
+    let _k1180 = IRxx * _k1179;
+    let _k1181 = _k1178 * _k1180;
+    let _k1182 = IRyy * _k1124;
+    let _k1183 = IByy * _k1124;
+    let _k1184 = -((_k381 * _k128 + _k9 * _k384) * _k1123);
+    let _k1185 = _k1156 * _k381;
+    let _k1186 = _k382 * _k1159;
+    let _k1187 = -(_k1154 * _k381);
+    let _k1188 = u_theta * (-(_k1161 * _k448) + _k382 * _k1162);
+    let _k1189 = _k1184 + _k1185 + _k1186 + _k1187 + _k1188;
+    let _k1190 = -(_k1152 * _k1125);
+    let _k1191 = -(_k381 * _k1128) + _k382 * _k1141;
+    let _k1192 = _k1144 * _k399 - _k382 * _k1150 + _k1143 * _k381 + _k381 * _k1145
+        - _k1141 * _k1191;
+    let _k1193 = -(_k1170 * _k0);
+    let _k1194 = -(2.0 * _k1050 * _k1123);
+    let _k1195 = -(_k1136 * _k96);
+    let _k1196 = _k119 * _k1124;
+    let _k1197 = -(_k1143 * _k382) - _k382 * _k1145 + _k1191 * _k1128 - _k381 * _k1150
+        - _k382 * _k1165;
+    let _k1198 = g * _k39;
+    let _k1199 = IBxz * _k1125 + IBxx * _k1130;
+    let _k1200 = _k1125 * _k1199;
+    let _k1201 = u_delta * _k35 + u_psi * _k422 + u_phi * _k366 - u_theta * _k41;
+    let _k1202 = u_phi * _k362 + u_psi * _k425 + u_delta * _k34 + u_theta * _k40;
+    let _k1203 = IHxz * _k1201 + IHxx * _k1202;
+    let _k1204 = _k34 * _k1203;
+    let _k1205 = IHzz * _k1201 + IHxz * _k1202;
+    let _k1206 = _k35 * _k1205;
+    let _k1207 = (-(IHyy * _k1141) + _k1204 + _k1206) * _k1149;
+    let _k1208 = _k411 * _k1124;
+    let _k1209 = -(_k1130 * _k411) + xB * _k1125;
+    let _k1210 = -(_k1209 * _k1125);
+    let _k1211 = -(xB * _k1136);
+    let _k1212 = g * _k42;
+    let _k1213 = _k35 * _k1203 - _k34 * _k1205;
+    let _k1214 = _k1141 * _k1213 - (_k1204 + _k1206) * _k1128;
+    let _k1215 = _k47 * _k1128 + _k1141 * _k48;
+    let _k1216 = -(u_delta * _k47) + u_psi * _k136 + u_theta * _k67 + u_phi * _k65;
+    let _k1217 = _k1215 * _k1216;
+    let _k1218 = _k48 * _k1128 - _k47 * _k1141;
+    let _k1219 = u_psi * _k60 + u_delta * _k48 + u_phi * _k141 + u_theta * _k58;
+    let _k1220 = IFxx * (-_k1217 + _k1218 * _k1219);
+    let _k1221 = u_thetaF * _k47;
+    let _k1222 = u_thetaF * _k48;
+    let _k1223 = _k1154 + _k106 * _k1129 + _k1216 * _k1221 + _k1124 * _k31
+        - _k1222 * _k1219 - _k52 * _k1131 - _k1126 * _k49;
+    let _k1224 = -(_k1126 * _k365) + _k364 * _k1131 - _k34 * _k1154 - _k421 * _k1129
+        - _k41 * _k1124;
+    let _k1225 = _k1154 * _k35 + _k423 * _k1129 + _k40 * _k1124 - _k1131 * _k360
+        - _k1126 * _k361;
+    let _k1226 = IHzz * _k1224 + IHxz * _k1225;
+    let _k1227 = IBzz * _k1125 + IBxz * _k1130;
+    let _k1228 = -(_k1130 * _k1227);
+    let _k1229 = u_thetaF + _k1146 + _k1147 + _k1148;
+    let _k1230 = (-(IFyy * _k1219) + IFxx * _k1215) * _k1229;
+    let _k1231 = -(_k1136 * _k411);
+    let _k1232 = _k1209 * _k1130;
+    let _k1233 = -(xB * _k1124);
+    let _k1234 = IFxx * _k1218;
+    let _k1235 = (IFyy * _k1216 - _k1234) * _k1229;
+    let _k1236 = IHxx * _k1225 + IHxz * _k1224;
+    let _k1237 = (_k32 * _k1133
+        - _k564
+            * (_k1137 + _k52 * _k1151 + _k1153 + _k41 * _k1164 + _k1166 * _k35 + _k1171
+                + _k1172 + _k1173) + _k1177 + _k1181 + _k1182 + _k547 * _k1132 + _k1183
+        + (-(_k40 * _k1189) + _k1190 + _k49 * _k1192 + _k1193 + _k1194 + _k1195 + _k1196
+            + _k34 * _k1197) * _k562
+        + _k557
+            * (_k1190 + _k1193 + _k1194 + _k1195 + _k1196 + _k1166 * _k34 - _k40 * _k1164
+                - _k1151 * _k49) + _k565 * _k1198 + _k1200 + _k1207 * _k31
+        + _k562 * _k1198 + _k565 * (_k1208 + _k1193 + _k1210 + _k1194 + _k1211)
+        - (_k1137 + _k1153 - _k52 * _k1192 + _k35 * _k1197 + _k1171 + _k1172
+            + _k41 * _k1189 + _k1173) * _k559 + _k1212 * _k559)
+        + (_k32 * _k1214 + _k32 * _k1220 + _k1223 * _k566 - _k41 * _k1226 + _k1228
+            + _k67 * _k1230 - (_k1231 + _k1232 + _k1233 + _k1171 + _k1173) * _k560
+            + _k557 * _k1198 + _k564 * _k1212 + _k1235 * _k58 + _k1212 * _k560
+            + _k40 * _k1236);
+    let _k1238 = g * _k355;
+    let _k1239 = _k9 * _k1238;
+    let _k1240 = _k178 * (_k1234 * _k1219 - IFxx * _k1217 + _k1133);
+    let _k1241 = _k1125 * _k1135;
+    let _k1242 = _k119 * _k1241;
+    let _k1243 = u_theta * (_k77 * _k1130 - _k76 * _k1125 + rR * _k1125 - _k79 * _k1130);
+    let _k1244 = _k1130 * _k1135;
+    let _k1245 = _k1244 * _k96;
+    let _k1246 = -(_k1129 * _k81);
+    let _k1247 = _k1242 + _k1243 + _k1245 + _k1246;
+    let _k1248 = _k26 * _k1247;
+    let _k1249 = -(_k154 * _k1169);
+    let _k1250 = u_psi * _k1139;
+    let _k1251 = _k1250 * _k145;
+    let _k1252 = -(_k26 * _k1251);
+    let _k1253 = _k1137 + _k1153 + _k1172;
+    let _k1254 = _k1253 * _k125;
+    let _k1255 = -(2.0 * _k1123 * _k227);
+    let _k1256 = _k1190 + _k1195 + _k1196;
+    let _k1257 = _k1256 * _k118;
+    let _k1258 = _k1231 + _k1232 + _k1233;
+    let _k1259 = _k1208 + _k1210 + _k1211;
+    let _k1260 = u_theta * (xB * _k1130 + _k1125 * _k411);
+    let _k1261 = -(_k412 * _k1129);
+    let _k1262 = xB * _k1244;
+    let _k1263 = _k411 * _k1241;
+    let _k1264 = _k1260 + _k1261 + _k1262 + _k1263;
+    let _k1265 = mH
+        * (_k1248 + _k91 * _k1189 + _k1249 + _k1252 + _k131 * _k1192 + _k1254 + _k1255
+            + _k1257 + _k114 * _k1197)
+        + mB
+            * (_k1249 + _k1258 * _k125 + _k118 * _k1259 + _k1252 + _k1264 * _k26
+                + _k1255)
         + mF
-            * (k151 * k1230 + k1289 + k1291 + k1285 + k1292 + k1286 + k1224 * k155
-                + k1288 - k1222 * k163)
-        + mH
-            * (k1289 + k1291 + k1285 + k1292 + k1286 + k1189 * k163 + k151 * k1183
-                + k1206 * k155 + k1288);
-    let k1294 = k178 * (k1209 * k1134 - IFxx * k1245 + k1276);
-    let k1295 = -(2.0 * k240 * k1116);
-    let k1296 = k167 * k1271;
-    let k1297 = k142 * k1236;
-    let k1298 = -(k142 * k1290);
-    let k1299 = k61 * k1203;
-    let k1300 = k1194 * k75;
-    let k1301 = mB * (k1295 + k1158 * k75 + k1296 + k1297 - k142 * k1287 + k61 * k1162)
+            * (_k1248 + _k91 * _k1164 + _k1249 - _k1151 * _k131 + _k1252 + _k1254
+                + _k1166 * _k114 + _k1255 + _k1257)
+        + _k443 * (-(2.0 * _k13 * _k1123) - _k763 * _k1250 - _k14 * _k1169);
+    let _k1266 = g * _k10;
+    let _k1267 = -(IRyy * _k1178) + IRxx * _k1175;
+    let _k1268 = u_thetaR + u_theta + _k1134;
+    let _k1269 = _k7 * _k1268;
+    let _k1270 = _k258 * _k1123;
+    let _k1271 = -_k1126;
+    let _k1272 = _k1270 + _k1271;
+    let _k1273 = -(_k257 * _k1123);
+    let _k1274 = _k1273 + _k1131;
+    let _k1275 = IBxx * _k1272 + IBxz * _k1274 - IByy * _k1241 + _k1227 * _k1135;
+    let _k1276 = -_k1251;
+    let _k1277 = _k1242 + _k1243 + _k1245 - _k1151 * _k31 + _k1246 + _k1276
+        + _k32 * _k1164;
+    let _k1278 = IRyy * _k1174 - _k1180;
+    let _k1279 = _k4 * _k1268;
+    let _k1280 = rR * _k1168;
+    let _k1281 = -(_k1256 * _k0);
+    let _k1282 = _k1253 * _k1;
+    let _k1283 = _k1167 * _k145;
+    let _k1284 = _k106 * _k1151 + _k1166 * _k101 + _k1280 + _k1281 + _k1282 + _k1283
+        + _k37 * _k1164;
+    let _k1285 = u_thetaR * _k3;
+    let _k1286 = u_thetaR * _k2;
+    let _k1287 = -(_k1178 * _k1285) + _k1270 + _k1271 + _k1286 * _k1174;
+    let _k1288 = _k1260 + _k1261 + _k1262 + _k1276 + _k1263;
+    let _k1289 = _k1242 + _k1243 + _k1245 + _k32 * _k1189 + _k1246 + _k1276
+        + _k31 * _k1192;
+    let _k1290 = -(_k1135 * _k1199) + IBxz * _k1272 + IByy * _k1244 + IBzz * _k1274;
+    let _k1291 = -(_k106 * _k1192) + _k1280 + _k37 * _k1189 + _k1281 + _k1282 + _k1283
+        + _k101 * _k1197;
+    let _k1292 = -(_k101 * _k1129) + _k1222 * _k1216 + _k35 * _k1131 + _k1219 * _k1221
+        - _k34 * _k1126;
+    let _k1293 = IFxx * _k1292;
+    let _k1294 = _k1149 * (IHyy * _k1128 - _k1213);
+    let _k1295 = _k1273 + _k1131 + _k1285 * _k1174 + _k1178 * _k1286;
+    let _k1296 = g * _k9;
+    let _k1297 = rR * _k1124;
+    let _k1298 = -(2.0 * _k1297);
+    let _k1299 = _k1256 * _k1;
+    let _k1300 = _k1253 * _k0;
+    let _k1301 = (_k1132 * _k418 + _k1223 * _k408 + IRxx * _k1295 * _k42 + _k516 * _k1289
+        + _k136 * _k1230 + _k1291 * _k536 + _k1277 * _k531
+        + _k521 * (_k1298 + _k1258 * _k0 + _k1 * _k1259)
+        + (_k1183 + _k1200 + _k1228) * _k9 + 2.0 * _k527 * _k1124 + _k102 * _k1294
+        + _k1124 * _k528
+        + (_k87 * _k1189 + _k1299 + _k1298 + _k130 * _k1192 + _k1300 + _k36 * _k1197)
+            * _k526 + _k1235 * _k60 + _k1290 * _k42 + _k425 * _k1236)
+        + (_k532 * _k1284 + _k535 * _k1288
+            - _k538 * (_k1280 + _k1258 * _k1 + _k1283 - _k1259 * _k0) + _k1220 * _k115
+            - _k10 * _k1267 * _k1279 + _k1292 * _k427 + _k1132 * _k529 + _k1207 * _k108
+            + _k1214 * _k115 + _k1278 * _k10 * _k1269 - _k39 * _k1275 + _k1226 * _k422
+            + IRxx * _k9 * (_k1178 * _k1179 - _k1176)
+            + (_k1166 * _k36 + _k1299 + _k1298 + _k1300 + _k87 * _k1164 - _k130 * _k1151)
+                * _k534 - IRxx * _k39 * _k1287);
+    let _k1302 = mH * _k1296 * _k401 + _k532 * _k1266 + mF * _k1296 * _k376 - _k1301
+        + _k1266 * _k536;
+    let _k1303 = -(2.0 * _k237 * _k1123);
+    let _k1304 = _k146 * _k1169;
+    let _k1305 = _k13 * _k1251;
+    let _k1306 = _k1256 * _k152;
+    let _k1307 = -(_k13 * _k1247);
+    let _k1308 = _k1253 * _k162;
+    let _k1309 = mB
+        * (_k1303 + _k1258 * _k162 + _k1304 + _k1305 - _k13 * _k1264 + _k152 * _k1259)
         + mF
-            * (k1295 - k1222 * k134 + k1298 + k82 * k1224 + k1299 + k1300 + k1230 * k123
-                + k1296 + k1297)
-        + (-(2.0 * k56 * k1116) + k1235 * k658 + k1271 * k58) * k356
+            * (_k1303 + _k1306 + _k1307 + _k1304 - _k1151 * _k165 + _k1308 + _k1305
+                + _k1164 * _k150 + _k1166 * _k160)
+        + (-(2.0 * _k26 * _k1123) + _k1250 * _k749 + _k1169 * _k28) * _k443
         + mH
-            * (k1295 + k1298 + k1299 + k1183 * k123 + k1300 + k1296 + k1206 * k82 + k1297
-                + k1189 * k134);
-    let k1302 = k414 * k1268 / k108 + k540 * k1267 / k108 + mR * k1269 * k68 / k108
-        + k355 * k1270 / k108 + k1270 * k373 / k108 + k515 * k1283 / k108
-        + -(k405
-            * ((k373 * k1239 + k1248 * k1259 + k9 * k1261 + k1135 * k385 + k1207 * k377
-                + k1258 * k1250 + k119 * k1246 + k1254 * k133 + k1148 * k12 + k1210 * k34
-                + k407 * k1265 + k390 * k1219 + k119 * k1255 + k1260 * k361
-                + k382 * k1244 + k1263 * k396)
-                + (k119 * k1276 + k1125 * k410 + k1216 * k8 + k355 * k1262 - k356 * k1236
-                    + k80 * k1284 + k80 * k1173 + k470 * k1142))) / k108
-        + k539 * k1267 / k108 + -(k1293 * k352) / k108 + k1270 * k382 / k108
-        + T_phi * k405 / k108 - k298 * k1294 + -(k465 * k1301) / k108;
-    let k1303 = k1269 * k92;
-    let k1304 = -(k96 * k1203);
-    let k1305 = -(k5 * k1236);
-    let k1306 = -(2.0 * k119 * k1149);
-    let k1307 = k5 * k1290;
-    let k1308 = k97 * k1194;
-    let k1309 = k90 * k1272;
-    let k1310 = -(k405
-        * (k1284 - k1129 * k1172 + k1210 * k1 - k0 * k1148
-            + (k1176 + k1177 + k1179 + k1304 + k1181 + k1305 + k1306 + k1307 + k1308
-                + k1182 + k1309) * k477 + IHyy * k1178 + k2 * k1219 + k3 * k1263
-            + k476
-                * (k1225 + k1226 + k1304 + k1227 + k1305 + k1306 + k1228 + k1307 + k1308
-                    + k1229 + k1309)));
-    t_matrix[0][0] = -(rR * k304) / k302;
-    t_matrix[0][1] = -(rR * k325) / k302;
-    t_matrix[0][2] = -(rR * k333) / k301;
+            * (_k1303 + _k1189 * _k150 + _k1306 + _k160 * _k1197 + _k1307 + _k1304
+                + _k1308 + _k1305 + _k165 * _k1192);
+    let _k1310 = _k1237 * _k542 / _k74 + _k1239 * _k417 / _k74 - _k1240 * _k297
+        + -(_k470 * _k1265) / _k74 + _k549 * _k1266 / _k74 + T_phi * _k355 / _k74
+        + _k1239 * _k404 / _k74 + _k550 * _k1266 / _k74
+        + -(((_k1267 * _k1269 + _k1 * _k1275 + _k1223 * _k445 + _k1277 * _k369
+            + _k1278 * _k1279 + _k87 * _k1220 + _k1207 * _k130 + _k1230 * _k65
+            + _k1284 * _k359 + _k1235 * _k141 + _k468 * _k1287 + _k362 * _k1236
+            + _k87 * _k1214 + _k417 * _k1288 + _k1226 * _k366 + _k87 * _k1133)
+            + (_k1132 * _k409 + _k404 * _k1289 + _k1290 * _k0 + _k387 * _k1291
+                - _k443 * _k1251 + _k36 * _k1293 + _k36 * _k1294 + _k464 * _k1295))
+            * _k355) / _k74 + mR * _k1238 * _k145 / _k74 + _k369 * _k1239 / _k74
+        + _k1302 * _k436 / _k74 + -(_k441 * _k1309) / _k74;
+    let _k1311 = _k1238 * _k115;
+    let _k1312 = -(_k40 * _k1256);
+    let _k1313 = _k41 * _k1253;
+    let _k1314 = _k32 * _k1247;
+    let _k1315 = -(_k32 * _k1251);
+    let _k1316 = -(2.0 * _k87 * _k1297);
+    let _k1317 = _k37 * _k1170;
+    let _k1318 = -(_k355
+        * (_k1293 - _k1149 * _k1213 + _k1235 * _k48 - _k47 * _k1230
+            + _k476
+                * (_k1312 + _k1155 + _k1313 + _k1314 + _k1157 + _k1315 + _k1316 + _k1158
+                    + _k1317 + _k1160 + _k1163) + IHyy * _k1159 + _k34 * _k1236
+            + (_k1184 + _k1312 + _k1185 + _k1313 + _k1314 + _k1186 + _k1187 + _k1188
+                + _k1315 + _k1316 + _k1317) * _k479 + _k35 * _k1226));
+    t_matrix[0][0] = -(rR * _k305) / _k211;
+    t_matrix[0][1] = -(rR * _k326) / _k211;
+    t_matrix[0][2] = -(rR * _k334) / _k187;
     t_matrix[0][3] = 1.0;
     t_matrix[0][4] = 0.0;
     t_matrix[0][5] = 0.0;
     t_matrix[0][6] = 0.0;
     t_matrix[0][7] = 0.0;
-    t_matrix[1][0] = -(rR * k339) / k302;
-    t_matrix[1][1] = -(rR * k341) / k302;
-    t_matrix[1][2] = -(rR * k343) / k301;
+    t_matrix[1][0] = -(rR * _k340) / _k211;
+    t_matrix[1][1] = -(rR * _k343) / _k211;
+    t_matrix[1][2] = -(rR * _k345) / _k187;
     t_matrix[1][3] = 0.0;
     t_matrix[1][4] = 1.0;
     t_matrix[1][5] = 0.0;
     t_matrix[1][6] = 0.0;
     t_matrix[1][7] = 0.0;
-    t_matrix[2][0] = -k344 / k302;
-    t_matrix[2][1] = -k345 / k302;
-    t_matrix[2][2] = -k347 / k301;
+    t_matrix[2][0] = -_k346 / _k211;
+    t_matrix[2][1] = -_k347 / _k211;
+    t_matrix[2][2] = -(rR * _k348) / _k187;
     t_matrix[2][3] = 0.0;
     t_matrix[2][4] = 0.0;
     t_matrix[2][5] = 1.0;
     t_matrix[2][6] = 0.0;
     t_matrix[2][7] = 0.0;
-    t_matrix[3][0] = k200 / k288;
-    t_matrix[3][1] = k319 / k288;
+    t_matrix[3][0] = _k261 / _k210;
+    t_matrix[3][1] = _k320 / _k210;
     t_matrix[3][2] = 0.0;
     t_matrix[3][3] = 0.0;
     t_matrix[3][4] = 0.0;
     t_matrix[3][5] = 0.0;
     t_matrix[3][6] = 1.0;
     t_matrix[3][7] = 0.0;
-    t_matrix[4][0] = -(k298 * k108) / k348;
-    t_matrix[4][1] = -(k322 * k108) / k348;
-    t_matrix[4][2] = -(k349 * k108) / k350;
+    t_matrix[4][0] = -(_k297 * _k74) / _k349;
+    t_matrix[4][1] = -(_k321 * _k74) / _k349;
+    t_matrix[4][2] = -(_k350 * _k74) / _k351;
     t_matrix[4][3] = 0.0;
     t_matrix[4][4] = 0.0;
     t_matrix[4][5] = 0.0;
     t_matrix[4][6] = 0.0;
     t_matrix[4][7] = 1.0;
-    t_matrix[5][0] = k473 / k405;
-    t_matrix[5][1] = (k475 * k396 + k480 * k339 + k390 * k482 + k80 * k483
-        + k484 * k5 * k354 + k375 * k485 * k486 + k484 * k485 * k359 - k384 * k492
-        + k501 * k344 + k304 * k502 + k5 * k486 * k372) / k302;
-    t_matrix[5][2] = IRyy * (-k384 + k15 * k344) / k302;
-    t_matrix[5][3] = (-(k303 * k373) - k303 * k382 - k355 * k303 - k384 * k505
-        - k303 * k356 + k304 * k507 + k508 * k58 + k510 * k344 + k463 * k302) / k302;
-    t_matrix[5][4] = (k382 * k335 - k41 * k508 + k507 * k339 - k362 * k302 + k356 * k335
-        + k512 * k344 + k355 * k335 - k384 * k513 + k335 * k373) / k302;
-    t_matrix[5][5] = k549;
-    t_matrix[5][6] = (-(k540 * k403) / k108 + k550 * k410 / k108 + -(k539 * k401) / k108
-        + k391 * k406 / k108 + k538 * k414 / k108 + -(k515 * k562) / k108
-        + k352 * k513 / k108 + k5 * k411 * k284 / k108 + k550 * k413 / k108
-        + k505 * k465 / k108 + k5 * k468 + k563 * k396 / k108) * k108 / k405;
-    t_matrix[5][7] = k564
-        * (k119 * k405 / k108 + -(k515 * k5) / k108 + k178 * k298 + k414 * k92 / k108)
-        / k405;
-    t_matrix[6][0] = (k565 * k383 / k108 + k375 * k566 * k477 / k108 + k464 * k567 / k108
-        + k472 * k481 / k108 + k476 * k566 * k359 / k108 + k461 * k568 / k108
-        + k550 * k476 * k354 / k108 + k466 * k474 / k108 + k550 * k372 * k477 / k108
-        + k119 * k569 + k469 / k108 + -(k404 * k570) / k108) * k108 / k405;
-    t_matrix[6][1] = (k341 * k480 + k345 * k501 + k475 * k3 + k486 * k370 - k492 * k570
-        + k325 * k502 + k484 * k88 + k483 + k2 * k482) / k302;
-    t_matrix[6][2] = IRyy * (-k570 + k345 * k15) / k302;
-    t_matrix[6][3] = (k486 * k123 + k345 * k510 + k325 * k507 + k484 * k123
-        - k505 * k570) / k302;
-    t_matrix[6][4] = (-(k513 * k570) + k345 * k512 + k341 * k507 + k151 * k484
-        + k151 * k486) / k302;
-    t_matrix[6][5] = (k405 * k500 / k108 + k405 * k498 / k108 + k109 * k411 / k108
-        + k510 * k567 / k108 + k548 * k568 / k108 + k565 * k512 / k108
-        + k405 * k497 / k108 + k569 * k92 + -(k538 * k571) / k108 + k405 * k499 / k108)
-        * k108 / k405;
-    t_matrix[6][6] = (-(k406 * k490) / k108 + -(k562 * k571) / k108 + k487 * k406 / k108
-        + k5 * k569 + k505 * k567 / k108 + -(k491 * k406) / k108 + k538 * k568 / k108
-        + k565 * k513 / k108 + k563 * k3 / k108) * k108 / k405;
-    t_matrix[6][7] = k564 * (k178 * k322 + k568 * k92 / k108 + -(k571 * k5) / k108)
-        / k405;
-    t_matrix[7][0] = k572
-        * (rF * k464 * k333 / k108 + rF * k383 * k343 / k108 + k119 * k467 * k329
-            + k461 * k573 / k108) / k514;
-    t_matrix[7][1] = rR * (k151 * k478 * k343 + k333 * k478 * k123 + k501 * k346) / k301;
-    t_matrix[7][2] = IRyy * (k301 + k346 * k68) / k301;
-    t_matrix[7][3] = rR * (k333 * k506 + k346 * k510) / k301;
-    t_matrix[7][4] = rR * (k343 * k506 + k346 * k512) / k301;
-    t_matrix[7][5] = (k574 * k92 + k514 * k537 / k108 + k575 * k512 / k108
-        + k548 * k576 / k108 + k577 * k510 / k108) * k108 / k514;
-    t_matrix[7][6] = (k575 * k513 / k108 + k574 * k5 + IRyy * k514 / k108
-        + k538 * k576 / k108 + k577 * k505 / k108) * k108 / k514;
-    t_matrix[7][7] = IFyy * (k178 * k329 + k573 * k92 / k108) * k572 / k514;
-    rhs[0] = k572 * k1068 / k1069;
-    rhs[1] = k572 * k1098 / k1069;
-    rhs[2] = k1113 * k108 / k1069;
+    t_matrix[5][0] = _k475 / _k355;
+    t_matrix[5][1] = (_k37 * _k354 * _k477 * _k31 + _k36 * _k478 + _k340 * _k482
+        + _k305 * _k483 + _k362 * _k485 + _k32 * _k477 * _k368 + _k487 * _k366
+        - _k459 * _k493 + _k32 * _k494 * _k403 + _k346 * _k503 + _k494 * _k504 * _k31)
+        / _k211;
+    t_matrix[5][2] = IRyy * (-_k459 + _k9 * _k346) / _k211;
+    t_matrix[5][3] = (-(_k369 * _k212) - _k404 * _k212 + _k505 * _k28 + _k442 * _k211
+        - _k443 * _k212 - _k417 * _k212 + _k305 * _k507 - _k510 * _k459 + _k346 * _k512)
+        / _k211;
+    t_matrix[5][4] = (_k346 * _k514 - _k515 * _k459 + _k335 * _k417 + _k507 * _k340
+        + _k335 * _k369 - _k14 * _k505 + _k335 * _k404 - _k211 * _k471 + _k335 * _k443)
+        / _k211;
+    t_matrix[5][5] = _k552;
+    t_matrix[5][6] = (_k436 * _k548 / _k74 + _k362 * _k553 / _k74
+        + _k32 * _k461 * _k199 / _k74 + -(_k550 * _k457) / _k74 + _k454 * _k356 / _k74
+        + _k470 * _k515 / _k74 + _k554 * _k297 + -(_k549 * _k451) / _k74
+        + _k441 * _k510 / _k74 + _k555 * _k409 / _k74 + _k467 * _k555 / _k74
+        + -(_k567 * _k542) / _k74) * _k74 / _k355;
+    t_matrix[5][7] = _k568
+        * (_k178 * _k297 + _k436 * _k115 / _k74 + _k87 * _k355 / _k74
+            + -(_k32 * _k542) / _k74) / _k355;
+    t_matrix[6][0] = (_k363 * _k484 / _k74 + _k476 * _k555 * _k368 / _k74
+        + _k569 * _k504 / _k74 + _k555 * _k479 * _k403 / _k74 + _k486 * _k460 / _k74
+        + _k435 * _k570 / _k74 + _k466 / _k74 + _k444 * _k571 / _k74
+        + _k476 * _k37 * _k357 / _k74 + _k474 * _k321 + _k572 * _k472 / _k74
+        + -(_k573 * _k458) / _k74) * _k74 / _k355;
+    t_matrix[6][1] = (-(_k573 * _k493) + _k478 + _k343 * _k482 + _k100 * _k477
+        + _k503 * _k347 + _k35 * _k487 + _k483 * _k326 + _k34 * _k485 + _k382 * _k494)
+        / _k211;
+    t_matrix[6][2] = IRyy * (_k9 * _k347 - _k573) / _k211;
+    t_matrix[6][3] = (_k347 * _k512 + _k494 * _k150 + _k507 * _k326 + _k477 * _k150
+        - _k573 * _k510) / _k211;
+    t_matrix[6][4] = (_k347 * _k514 - _k515 * _k573 + _k343 * _k507 + _k91 * _k477
+        + _k91 * _k494) / _k211;
+    t_matrix[6][5] = (_k102 * _k461 / _k74 + _k571 * _k512 / _k74
+        + -(_k574 * _k548) / _k74 + _k551 * _k321 + _k355 * _k500 / _k74
+        + _k355 * _k501 / _k74 + _k355 * _k502 / _k74 + _k570 * _k540 / _k74
+        + _k572 * _k514 / _k74 + _k499 * _k355 / _k74) * _k74 / _k355;
+    t_matrix[6][6] = (_k571 * _k510 / _k74 + _k554 * _k321 + _k34 * _k553 / _k74
+        + _k515 * _k572 / _k74 + _k491 * _k356 / _k74 + _k570 * _k548 / _k74
+        + -(_k356 * _k492) / _k74 + -(_k567 * _k574) / _k74 + -(_k569 * _k490) / _k74)
+        * _k74 / _k355;
+    t_matrix[6][7] = _k568
+        * (_k570 * _k115 / _k74 + -(_k32 * _k574) / _k74 + _k178 * _k321) / _k355;
+    t_matrix[7][0] = _k575
+        * (rF * _k345 * _k472 / _k74 + _k435 * _k576 / _k74 + _k474 * _k331
+            + rF * _k444 * _k334 / _k74) / _k541;
+    t_matrix[7][1] = rR * (_k334 * _k480 * _k150 + _k91 * _k345 * _k480 + _k503 * _k348)
+        / _k187;
+    t_matrix[7][2] = IRyy * (_k187 + _k348 * _k145) / _k187;
+    t_matrix[7][3] = rR * (_k348 * _k512 + _k334 * _k506) / _k187;
+    t_matrix[7][4] = rR * (_k345 * _k506 + _k348 * _k514) / _k187;
+    t_matrix[7][5] = (_k350 * _k551 + _k541 * _k528 / _k74 + _k577 * _k514 / _k74
+        + _k540 * _k578 / _k74 + _k579 * _k512 / _k74) * _k74 / _k541;
+    t_matrix[7][6] = (_k515 * _k577 / _k74 + IRyy * _k541 / _k74 + _k350 * _k554
+        + _k510 * _k579 / _k74 + _k578 * _k548 / _k74) * _k74 / _k541;
+    t_matrix[7][7] = IFyy * (_k178 * _k331 + _k576 * _k115 / _k74) * _k575 / _k541;
+    rhs[0] = _k1066 * _k575 / _k1067;
+    rhs[1] = _k575 * _k1102 / _k1067;
+    rhs[2] = _k1121 * _k74 / _k1067;
     rhs[3] = (u_delta
-        * ((k319 * k922 - k986 * k287) * k962 + (k819 * k319 - k288 * k922) * k813
-            + u_phi * (-k1022 + k670 * k319))
+        * (u_phi * (-(_k210 * _k961) + _k967 * _k320)
+            + (_k837 * _k320 - _k209 * _k809) * _k849
+            + _k869 * (_k877 * _k320 - _k210 * _k837))
         + u_phi
-            * (u_phi * (k670 * k200 - k756) + (-(k287 * k670) + k819 * k200) * k813
-                + (-(k928 * k287) + k200 * k922) * k962)) / k750;
-    rhs[4] = k1114;
-    rhs[5] = k1302 * k108 / k405;
-    rhs[6] = (-(k565 * k1293) / k108 + k571 * k1283 / k108 + k1303 * k477 / k108
-        + k568 * k1268 / k108 - k1294 * k322 + k476 * k1303 / k108
-        + -(k1301 * k567) / k108 + T_delta * k405 / k108 + k1310 / k108) * k108 / k405;
-    rhs[7] = (-(k577 * k1301) / k108 + -(k1293 * k575) / k108 + T_thetaR * k514 / k108
-        + -((k1277 + k1278 + k1279) * k514) / k108 + k576 * k1268 / k108 - k349 * k1294)
-        * k108 / k514;
+            * ((-(_k209 * _k961) + _k261 * _k837) * _k849
+                + u_phi * (_k261 * _k967 - _k210 * _k1051)
+                + _k869 * (-(_k209 * _k967) + _k877 * _k261))) / _k782;
+    rhs[4] = _k1122;
+    rhs[5] = _k1310 * _k74 / _k355;
+    rhs[6] = (_k1311 * _k479 / _k74 + _k1237 * _k574 / _k74 - _k321 * _k1240
+        + _k1302 * _k570 / _k74 + T_delta * _k355 / _k74 + _k476 * _k1311 / _k74
+        + -(_k571 * _k1309) / _k74 + -(_k1265 * _k572) / _k74 + _k1318 / _k74) * _k74
+        / _k355;
+    rhs[7] = (-(_k579 * _k1309) / _k74 + -(_k541 * (_k1177 + _k1181 + _k1182)) / _k74
+        - _k350 * _k1240 + _k1302 * _k578 / _k74 + T_thetaR * _k541 / _k74
+        + -(_k1265 * _k577) / _k74) * _k74 / _k541;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
@@ -2008,6 +2139,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -2016,17 +2148,19 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    let rhs = *out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    let rhs = _out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -2090,6 +2224,7 @@ fn solve_spd<const N: usize>(
 /// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
 /// positive definite system solved by `L D L^T` ([`solve_spd`]).
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_reduced<const N: usize, const P: usize>(
     t: &[[f64; N]; N],
     rhs: &[f64; N],
@@ -2141,7 +2276,8 @@ fn solve_reduced<const N: usize, const P: usize>(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -2151,14 +2287,15 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
     for k in 0..N_VELOCITY_CONSTRAINTS {
-        out[k] += shift[k];
+        _out[k] += shift[k];
     }
-    let rhs = *out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
-    check_finite(out, "u_dot_corrected")
+    let rhs = _out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -2187,7 +2324,8 @@ pub fn u_dot_corrected(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -2195,230 +2333,236 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let psi = q[2];
     let phi = q[3];
     let theta = q[4];
     let delta = q[5];
     let thetaR = q[6];
     let thetaF = q[7];
-    let wheelbase = p[0];
+    let w_ = p[0];
     let c = p[1];
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let (k0, k1) = ::libm::sincos(phi);
-    let (k2, k3) = ::libm::sincos(psi);
-    let k4 = k1 * k2;
-    let (k5, k6) = ::libm::sincos(theta);
-    let (k7, k8) = ::libm::sincos(thetaR);
-    let k9 = k6 * k7;
-    let k10 = k8 * k5;
-    let k11 = k9 + k10;
-    let k12 = k8 * k6 - k7 * k5;
-    let k13 = rR * k12;
-    let k14 = k1 * k13;
-    let k15 = -k9 - k10;
-    let k16 = -(k11 * k14) - k15 * k14;
-    let k17 = rR * k0;
-    let k18 = -(k3 * k17);
-    let k19 = k12 * k17;
-    let k20 = k0 * k2;
-    let k21 = k15 * k20 + k12 * k3;
-    let k22 = k3 * k11 + k12 * k20;
-    let k23 = k11 * k17;
-    let k24 = -(k4 * k16) + k18 + k19 * k21 + k22 * k23;
-    let (k25, k26) = ::libm::sincos(thetaF);
-    let (k27, k28) = ::libm::sincos(delta);
-    let k29 = k1 * k27;
-    let (k30, k31) = ::libm::sincos(lambda);
-    let k32 = k28 * k31;
-    let k33 = -(k30 * k25) + k26 * k32;
-    let k34 = k30 * k28;
-    let k35 = -(k25 * k31) - k34 * k26;
-    let k36 = -(k33 * k5) + k35 * k6;
-    let k37 = k26 * k29 - k0 * k36;
-    let k38 = k35 * k5 + k6 * k33;
-    let k39 = k37 * k3 + k38 * k2;
-    let k40 = k30 * k26 + k25 * k32;
-    let k41 = -(k34 * k25) + k31 * k26;
-    let k42 = -(k40 * k5) + k6 * k41;
-    let k43 = k0 * k27;
-    let k44 = k1 * k42 + k43 * k25;
-    let k45 = rF * k44;
-    let k46 = k28 * k0;
-    let k47 = k30 * k6;
-    let k48 = k47 * k29;
-    let k49 = k31 * k5;
-    let k50 = k49 * k29;
-    let k51 = k46 + k48 + k50;
-    let k52 = k51 * k51;
-    let k53 = 1.0 - k52;
-    let k54 = ::libm::sqrt(k53);
-    let k55 = k43 * k26 + k1 * k36;
-    let k56 = rF * k55;
-    let k57 = k25 * k29 - k0 * k42;
-    let k58 = k6 * k40 + k5 * k41;
-    let k59 = k3 * k57 + k58 * k2;
-    let k60 = k39 * k45 / k54 + -(k56 * k59) / k54;
-    let k61 = -(k37 * k2) + k3 * k38;
-    let k62 = k3 * k58 - k57 * k2;
-    let k63 = k45 * k61 / k54 + -(k56 * k62) / k54;
-    let k64 = k3 * k60 - k63 * k2;
-    let k65 = k30 * k5;
-    let k66 = k31 * k6;
-    let k67 = k65 * k27 - k66 * k27;
-    let k68 = rF * k51;
-    let k69 = k47 * k27 + k49 * k27;
-    let k70 = k1 * k69 + k46;
-    let k71 = -k68 / k54 + rF * k70 / k54;
-    let k72 = -(k67 * k56) / k54 + k71 * k38;
-    let k73 = k66 - k65;
-    let k74 = k49 + k47;
-    let k75 = -(rF * k31) - c * k30;
-    let k76 = k31 * k75;
-    let k77 = -rF - k76;
-    let k78 = k30 * k75;
-    let k79 = wheelbase - (wheelbase + c + k78);
-    let k80 = -(k30 * k77) + k79 * k31;
-    let k81 = (k73 * k20 + k74 * k3) * k80;
-    let k82 = -(rR * k4);
-    let k83 = -(k38 * k45) / k54 + k58 * k56 / k54;
-    let k84 = k28 * k1;
-    let k85 = -(k0 * k69) + k84;
-    let k86 = k3 * k67 - k85 * k2;
-    let k87 = -(k71 * k58) + k67 * k45 / k54;
-    let k88 = -(k65 * k28) + k6 * k32;
-    let k89 = k79 * k30 + k31 * k77;
-    let k90 = -(k88 * k89) + k74 * k80;
-    let k91 = wheelbase + c;
-    let k92 = k5 * k91;
-    let k93 = k65 * k75 - k66 * k75 - rR * k6 + k92;
-    let k94 = -(k49 * k28) - k28 * k47;
-    let k95 = -(k0 * k94) + k29;
-    let k96 = (k88 * k3 - k95 * k2) * k89;
-    let k97 = k72 * k62 - k67 * k81 + k82 + k83 * k86 + k87 * k61 + k90 * k86 - k93 * k4
-        + k67 * k96;
-    let k98 = k0 * k3;
-    let k99 = k80 * (-(k98 * k73) + k74 * k2);
-    let k100 = k67 * k2 + k3 * k85;
-    let k101 = k1 * k3;
-    let k102 = rR * k101;
-    let k103 = (k88 * k2 + k95 * k3) * k89;
-    let k104 = -(k99 * k67) + k83 * k100 + k102 + k103 * k67 + k90 * k100 + k93 * k101
-        + k87 * k39 + k72 * k59;
-    let k105 = -(-(k97 * k2) + k3 * k104);
-    let k106 = rR * k11;
-    let k107 = -(k106 * k11) - k12 * k13;
-    let k108 = -(k4 * k107) + k82;
-    let k109 = -(k108 * k2);
-    let k110 = k107 * k101 + k102;
-    let k111 = k110 * k3;
-    let k112 = k105 + k109 + k111;
-    let k113 = k30 * k0;
-    let k114 = -(k113 * k75) - k0 * k91;
-    let k115 = k5 * k2 - k98 * k6;
-    let k116 = k0 * k31;
-    let k117 = k116 * k75 + k17;
-    let k118 = k98 * k5 + k6 * k2;
-    let k119 = -((k43 + k1 * k94) * k89) + k73 * k1 * k80;
-    let k120 = k71 * k55 + -(k56 * k70) / k54;
-    let k121 = rR * k1 * k5;
-    let k122 = k1 * k6 * k91;
-    let k123 = k1 * k47;
-    let k124 = k49 * k1;
-    let k125 = k121 + k122 + k123 * k75 + k124 * k75;
-    let k126 = k45 * k70 / k54 - k44 * k71;
-    let k127 = -(k17 * k2);
-    let k128 = k114 * k115 + k117 * k118 + k119 * k100 + k120 * k59 + k103 * k70
-        + k101 * k125 + k39 * k126 - k99 * k70 + k127;
-    let k129 = k12 * k2 - k98 * k15;
-    let k130 = -(k98 * k12) + k11 * k2;
-    let k131 = k101 * k16 + k19 * k129 + k130 * k23 + k127;
-    let k132 = k3 * k5 + k6 * k20;
-    let k133 = k3 * k6 - k20 * k5;
-    let k134 = k18 - k4 * k125 - k81 * k70 + k120 * k62 + k114 * k132 + k61 * k126
-        + k86 * k119 + k96 * k70 + k133 * k117;
-    let k135 = k128 * k2 - k131 * k2 - k3 * k24 + k134 * k3;
-    let k136 = k24 * k2 - k134 * k2 - k3 * k131 + k3 * k128;
-    let k137 = k129 * k13;
-    let k138 = k106 * k130;
-    let k139 = k137 + k138;
-    let k140 = k139 * k2;
-    let k141 = k21 * k13;
-    let k142 = k106 * k22;
-    let k143 = k141 + k142;
-    let k144 = k3 * k143;
-    let k145 = k89 * k27;
-    let k146 = rR + k76;
-    let k147 = -(k26 * k45 * k27) / k54 + k25 * k56 * k27 / k54;
-    let k148 = k71 * k26;
-    let k149 = k148 * k27 + -(k28 * k56) / k54;
-    let k150 = k71 * k25;
-    let k151 = k28 * k45 / k54 - k150 * k27;
-    let k152 = -k91 - k78;
-    let k153 = -(k145 * k86) + k146 * k133 + k86 * k147 + k149 * k62 + k151 * k61
-        + k132 * k152 + k28 * k96 - k28 * k81;
-    let k154 = k28 * k103 - k145 * k100 + k147 * k100 + k115 * k152 + k151 * k39
-        + k149 * k59 - k28 * k99 + k146 * k118;
-    let k155 = k3 * k139;
-    let k156 = k143 * k2;
-    let k157 = -(k153 * k2) + k154 * k3 - k155 + k156;
-    let k158 = -k140 - k144 + -(k157 * k135) / k136 + k3 * k153 + k154 * k2;
-    let k159 = k68 * k52;
-    let k160 = -(k43 * k47) + k84 - k43 * k49;
-    let k161 = ::libm::pow(k53, 1.5);
-    let k162 = k34 * k0;
-    let k163 = k68 * k160;
-    let k164 = k0 * k32;
-    let k165 = -(k6 * k17) + (k65 * k0 - k0 * k66) * k75 + -(k159 * k160) / k161
-        + (-(k49 * k162) - k30 * k29 + k49 * k113 - k116 * k66 - k47 * k162) * k77
-        + -(2.0 * k163) / k54 + k163 / k161
-        + k79 * (-(k116 * k47) + k31 * k29 + k164 * k47 + k65 * k113 + k49 * k164) + k17
-        + k0 * k92;
-    let k166 = k66 * k29 - k65 * k29;
-    let k167 = k68 * k166;
-    let k168 = (-k124 - k123) * k75
-        + k79 * (k34 * k124 - k30 * k124 - k1 * k66 * k32 - k30 * k123)
-        + (k123 * k32 - k34 * k65 * k1 - k31 * k124 - k31 * k123) * k77
-        + -(2.0 * k167) / k54 + -(k159 * k166) / k161 + k167 / k161 - k121 - k122;
-    let k169 = -(k112 * k135) / k136 + k158 * k165 / k168 + k110 * k2
-        - (k97 * k3 + k104 * k2) + k3 * k108;
-    let k170 = k64 * k169;
-    let k171 = -(k64 * k135) / k136 + k60 * k2 + k63 * k3;
-    let k172 = k136 * k171;
-    let k173 = k141 + k142 + -(k24 * k157) / k136;
-    let k174 = k28 * k123 - k43 + k28 * k124;
-    let k175 = k174 * k68;
-    let k176 = (-(k30 * k48) - k162 - k30 * k50) * k77
-        + k79 * (k31 * k50 + k164 + k31 * k48) + -(k159 * k174) / k161 + k175 / k161
-        + -(2.0 * k175) / k54;
-    let k177 = k25 * k45 / k54 + k26 * k56 / k54;
-    let k178 = k177 * k86 - k150 * k62 - k148 * k61 + k86 * k80;
-    let k179 = k80 * k100 + k177 * k100 - k148 * k39 - k150 * k59;
-    let k180 = -(k178 * k2) + k3 * k179;
-    let k181 = k176 * k158 / k168 + k180 * k135 / k136 - (k3 * k178 + k179 * k2);
-    let k182 = k181 * k64;
-    let k183 = -k156;
-    let k184 = k183 + k155;
-    let k185 = -(k184 * k135) / k136 + k140 + k144;
-    let k186 = k185 * k64;
-    let k187 = k137 + k138 + -(k157 * k131) / k136;
-    out[0] = k24 * k170 / k172 - k108 + k173 * k165 / k168 + -(k112 * k24) / k136;
-    out[1] = k182 * k24 / k172 + k173 * k176 / k168 + k24 * k180 / k136;
-    out[2] = k24 * k186 / k172 + -(k24 * k184) / k136 - k143;
-    out[3] = k170 * k131 / k172 + -(k112 * k131) / k136 + k187 * k165 / k168 - k110;
-    out[4] = k176 * k187 / k168 + k182 * k131 / k172 + k180 * k131 / k136;
-    out[5] = -(k184 * k131) / k136 + k186 * k131 / k172 - k139;
-    out[6] = (k105 + k109 + k157 * k165 / k168 + -k170 / k171 + k111) / k136;
-    out[7] = (-k182 / k171 + k176 * k157 / k168 - k180) / k136;
-    out[8] = (-k186 / k171 + k183 + k155) / k136;
-    out[9] = -k165 / k168;
-    out[10] = -k176 / k168;
-    out[11] = 0.0;
-    out[12] = k169 / k171;
-    out[13] = k181 / k171;
-    out[14] = k185 / k171;
-    check_finite(out, "constraint_matrix")
+    let (_k0, _k1) = ::libm::sincos(phi);
+    let (_k2, _k3) = ::libm::sincos(psi);
+    let _k4 = _k1 * _k2;
+    let (_k5, _k6) = ::libm::sincos(theta);
+    let (_k7, _k8) = ::libm::sincos(thetaR);
+    let _k9 = _k6 * _k7;
+    let _k10 = _k8 * _k5;
+    let _k11 = _k9 + _k10;
+    let _k12 = _k8 * _k6 - _k7 * _k5;
+    let _k13 = rR * _k12;
+    let _k14 = _k1 * _k13;
+    let _k15 = -_k9 - _k10;
+    let _k16 = -(_k11 * _k14) - _k15 * _k14;
+    let _k17 = rR * _k0;
+    let _k18 = -(_k3 * _k17);
+    let _k19 = _k12 * _k17;
+    let _k20 = _k0 * _k2;
+    let _k21 = _k15 * _k20 + _k12 * _k3;
+    let _k22 = _k3 * _k11 + _k12 * _k20;
+    let _k23 = _k11 * _k17;
+    let _k24 = -(_k4 * _k16) + _k18 + _k19 * _k21 + _k22 * _k23;
+    let (_k25, _k26) = ::libm::sincos(lambda);
+    let _k27 = _k25 * _k5;
+    let (_k28, _k29) = ::libm::sincos(delta);
+    let _k30 = _k26 * _k6;
+    let _k31 = _k27 * _k28 - _k30 * _k28;
+    let _k32 = _k0 * _k28;
+    let (_k33, _k34) = ::libm::sincos(thetaF);
+    let _k35 = _k29 * _k26;
+    let _k36 = -(_k25 * _k33) + _k34 * _k35;
+    let _k37 = _k25 * _k29;
+    let _k38 = -(_k33 * _k26) - _k37 * _k34;
+    let _k39 = -(_k36 * _k5) + _k38 * _k6;
+    let _k40 = _k32 * _k34 + _k1 * _k39;
+    let _k41 = rF * _k40;
+    let _k42 = _k29 * _k0;
+    let _k43 = _k25 * _k6;
+    let _k44 = _k1 * _k28;
+    let _k45 = _k43 * _k44;
+    let _k46 = _k26 * _k5;
+    let _k47 = _k46 * _k44;
+    let _k48 = _k42 + _k45 + _k47;
+    let _k49 = _k48 * _k48;
+    let _k50 = 1.0 - _k49;
+    let _k51 = ::libm::sqrt(_k50);
+    let _k52 = rF * _k48;
+    let _k53 = _k43 * _k28 + _k46 * _k28;
+    let _k54 = _k1 * _k53 + _k42;
+    let _k55 = -_k52 / _k51 + rF * _k54 / _k51;
+    let _k56 = _k38 * _k5 + _k6 * _k36;
+    let _k57 = -(_k31 * _k41) / _k51 + _k55 * _k56;
+    let _k58 = _k25 * _k34 + _k33 * _k35;
+    let _k59 = -(_k37 * _k33) + _k26 * _k34;
+    let _k60 = _k6 * _k58 + _k5 * _k59;
+    let _k61 = -(_k58 * _k5) + _k6 * _k59;
+    let _k62 = _k33 * _k44 - _k0 * _k61;
+    let _k63 = _k3 * _k60 - _k62 * _k2;
+    let _k64 = -(rF * _k26) - c * _k25;
+    let _k65 = _k26 * _k64;
+    let _k66 = -rF - _k65;
+    let _k67 = _k25 * _k64;
+    let _k68 = w_ - (w_ + c + _k67);
+    let _k69 = -(_k25 * _k66) + _k26 * _k68;
+    let _k70 = _k30 - _k27;
+    let _k71 = _k46 + _k43;
+    let _k72 = _k69 * (_k70 * _k20 + _k71 * _k3);
+    let _k73 = -(_k27 * _k29) + _k6 * _k35;
+    let _k74 = -(_k46 * _k29) - _k29 * _k43;
+    let _k75 = -(_k0 * _k74) + _k44;
+    let _k76 = _k25 * _k68 + _k26 * _k66;
+    let _k77 = (_k73 * _k3 - _k75 * _k2) * _k76;
+    let _k78 = w_ + c;
+    let _k79 = _k78 * _k5;
+    let _k80 = _k27 * _k64 - _k30 * _k64 + _k79 - rR * _k6;
+    let _k81 = _k71 * _k69 - _k73 * _k76;
+    let _k82 = _k29 * _k1;
+    let _k83 = -(_k0 * _k53) + _k82;
+    let _k84 = _k3 * _k31 - _k83 * _k2;
+    let _k85 = -(rR * _k4);
+    let _k86 = _k1 * _k61 + _k32 * _k33;
+    let _k87 = rF * _k86;
+    let _k88 = -(_k56 * _k87) / _k51 + _k60 * _k41 / _k51;
+    let _k89 = -(_k55 * _k60) + _k31 * _k87 / _k51;
+    let _k90 = _k34 * _k44 - _k0 * _k39;
+    let _k91 = -(_k90 * _k2) + _k3 * _k56;
+    let _k92 = _k57 * _k63 - _k72 * _k31 + _k77 * _k31 - _k4 * _k80 + _k81 * _k84 + _k85
+        + _k88 * _k84 + _k89 * _k91;
+    let _k93 = _k31 * _k2 + _k3 * _k83;
+    let _k94 = _k0 * _k3;
+    let _k95 = _k69 * (-(_k94 * _k70) + _k71 * _k2);
+    let _k96 = _k1 * _k3;
+    let _k97 = rR * _k96;
+    let _k98 = _k90 * _k3 + _k56 * _k2;
+    let _k99 = _k3 * _k62 + _k60 * _k2;
+    let _k100 = (_k73 * _k2 + _k75 * _k3) * _k76;
+    let _k101 = _k88 * _k93 - _k95 * _k31 + _k80 * _k96 + _k97 + _k89 * _k98
+        + _k57 * _k99 + _k81 * _k93 + _k100 * _k31;
+    let _k102 = _k52 * _k49;
+    let _k103 = -(_k32 * _k43) + _k82 - _k32 * _k46;
+    let _k104 = ::libm::pow(_k50, 1.5);
+    let _k105 = _k37 * _k0;
+    let _k106 = _k25 * _k0;
+    let _k107 = _k0 * _k26;
+    let _k108 = _k52 * _k103;
+    let _k109 = _k0 * _k35;
+    let _k110 = -(_k6 * _k17) + (_k27 * _k0 - _k0 * _k30) * _k64 + _k0 * _k79
+        + -(_k102 * _k103) / _k104
+        + (-(_k46 * _k105) - _k25 * _k44 + _k46 * _k106 - _k107 * _k30 - _k43 * _k105)
+            * _k66 + -(2.0 * _k108) / _k51 + _k108 / _k104 + _k17
+        + (-(_k107 * _k43) + _k26 * _k44 + _k109 * _k43 + _k27 * _k106 + _k46 * _k109)
+            * _k68;
+    let _k111 = _k12 * _k2 - _k94 * _k15;
+    let _k112 = _k111 * _k13;
+    let _k113 = rR * _k11;
+    let _k114 = -(_k94 * _k12) + _k11 * _k2;
+    let _k115 = _k113 * _k114;
+    let _k116 = _k112 + _k115;
+    let _k117 = _k116 * _k2;
+    let _k118 = _k21 * _k13;
+    let _k119 = _k113 * _k22;
+    let _k120 = _k118 + _k119;
+    let _k121 = _k3 * _k120;
+    let _k122 = _k5 * _k2 - _k94 * _k6;
+    let _k123 = -_k78 - _k67;
+    let _k124 = -(_k34 * _k87 * _k28) / _k51 + _k33 * _k41 * _k28 / _k51;
+    let _k125 = _k76 * _k28;
+    let _k126 = _k55 * _k33;
+    let _k127 = _k29 * _k87 / _k51 - _k126 * _k28;
+    let _k128 = _k55 * _k34;
+    let _k129 = _k128 * _k28 + -(_k29 * _k41) / _k51;
+    let _k130 = rR + _k65;
+    let _k131 = _k94 * _k5 + _k6 * _k2;
+    let _k132 = _k122 * _k123 + _k124 * _k93 - _k29 * _k95 - _k125 * _k93 + _k127 * _k98
+        + _k129 * _k99 + _k29 * _k100 + _k130 * _k131;
+    let _k133 = _k3 * _k116;
+    let _k134 = _k120 * _k2;
+    let _k135 = _k3 * _k6 - _k20 * _k5;
+    let _k136 = _k3 * _k5 + _k6 * _k20;
+    let _k137 = _k130 * _k135 + _k84 * _k124 + _k29 * _k77 + _k129 * _k63 - _k125 * _k84
+        + _k123 * _k136 - _k72 * _k29 + _k127 * _k91;
+    let _k138 = _k3 * _k132 - _k133 + _k134 - _k137 * _k2;
+    let _k139 = _k107 * _k64 + _k17;
+    let _k140 = _k55 * _k40 + -(_k41 * _k54) / _k51;
+    let _k141 = -(_k106 * _k64) - _k78 * _k0;
+    let _k142 = _k87 * _k54 / _k51 - _k86 * _k55;
+    let _k143 = -(_k17 * _k2);
+    let _k144 = _k70 * _k1 * _k69 - (_k32 + _k1 * _k74) * _k76;
+    let _k145 = rR * _k1 * _k5;
+    let _k146 = _k78 * _k1 * _k6;
+    let _k147 = _k1 * _k43;
+    let _k148 = _k46 * _k1;
+    let _k149 = _k145 + _k146 + _k147 * _k64 + _k148 * _k64;
+    let _k150 = _k139 * _k131 + _k100 * _k54 + _k140 * _k99 - _k95 * _k54 + _k122 * _k141
+        + _k98 * _k142 + _k143 + _k144 * _k93 + _k96 * _k149;
+    let _k151 = _k96 * _k16 + _k19 * _k111 + _k114 * _k23 + _k143;
+    let _k152 = _k18 + _k140 * _k63 + _k84 * _k144 + _k91 * _k142 - _k4 * _k149
+        + _k77 * _k54 + _k135 * _k139 - _k72 * _k54 + _k141 * _k136;
+    let _k153 = _k150 * _k2 - _k151 * _k2 - _k3 * _k24 + _k3 * _k152;
+    let _k154 = _k150 * _k3 + _k24 * _k2 - _k3 * _k151 - _k152 * _k2;
+    let _k155 = -_k117 - _k121 + -(_k138 * _k153) / _k154 + _k3 * _k137 + _k132 * _k2;
+    let _k156 = _k30 * _k44 - _k27 * _k44;
+    let _k157 = _k52 * _k156;
+    let _k158 = (-_k148 - _k147) * _k64
+        + (_k147 * _k35 - _k37 * _k27 * _k1 - _k26 * _k148 - _k26 * _k147) * _k66
+        + -(2.0 * _k157) / _k51
+        + (_k37 * _k148 - _k25 * _k148 - _k1 * _k30 * _k35 - _k25 * _k147) * _k68
+        + -(_k102 * _k156) / _k104 - _k146 + _k157 / _k104 - _k145;
+    let _k159 = -(_k113 * _k11) - _k12 * _k13;
+    let _k160 = -(_k4 * _k159) + _k85;
+    let _k161 = -(_k160 * _k2);
+    let _k162 = -(-(_k92 * _k2) + _k3 * _k101);
+    let _k163 = _k159 * _k96 + _k97;
+    let _k164 = _k163 * _k3;
+    let _k165 = _k161 + _k162 + _k164;
+    let _k166 = -(_k92 * _k3 + _k101 * _k2) + _k110 * _k155 / _k158
+        + -(_k165 * _k153) / _k154 + _k163 * _k2 + _k3 * _k160;
+    let _k167 = _k98 * _k87 / _k51 + -(_k41 * _k99) / _k51;
+    let _k168 = _k87 * _k91 / _k51 + -(_k41 * _k63) / _k51;
+    let _k169 = _k3 * _k167 - _k168 * _k2;
+    let _k170 = _k166 * _k169;
+    let _k171 = -(_k169 * _k153) / _k154 + _k167 * _k2 + _k168 * _k3;
+    let _k172 = _k154 * _k171;
+    let _k173 = -(_k24 * _k138) / _k154 + _k118 + _k119;
+    let _k174 = _k33 * _k87 / _k51 + _k34 * _k41 / _k51;
+    let _k175 = _k174 * _k93 - _k128 * _k98 + _k69 * _k93 - _k126 * _k99;
+    let _k176 = _k174 * _k84 - _k126 * _k63 - _k128 * _k91 + _k69 * _k84;
+    let _k177 = _k3 * _k175 - _k176 * _k2;
+    let _k178 = _k29 * _k147 - _k32 + _k29 * _k148;
+    let _k179 = _k178 * _k52;
+    let _k180 = (-(_k25 * _k45) - _k105 - _k25 * _k47) * _k66
+        + (_k26 * _k47 + _k109 + _k26 * _k45) * _k68 + -(_k102 * _k178) / _k104
+        + _k179 / _k104 + -(2.0 * _k179) / _k51;
+    let _k181 = _k180 * _k155 / _k158 + _k177 * _k153 / _k154
+        - (_k3 * _k176 + _k2 * _k175);
+    let _k182 = _k181 * _k169;
+    let _k183 = -_k134;
+    let _k184 = _k183 + _k133;
+    let _k185 = _k117 + -(_k184 * _k153) / _k154 + _k121;
+    let _k186 = _k169 * _k185;
+    let _k187 = -(_k138 * _k151) / _k154 + _k112 + _k115;
+    _out[0] = _k24 * _k170 / _k172 + _k110 * _k173 / _k158 - _k160
+        + -(_k24 * _k165) / _k154;
+    _out[1] = _k24 * _k177 / _k154 + _k24 * _k182 / _k172 + _k173 * _k180 / _k158;
+    _out[2] = -(_k24 * _k184) / _k154 + _k186 * _k24 / _k172 - _k120;
+    _out[3] = _k110 * _k187 / _k158 - _k163 + _k170 * _k151 / _k172
+        + -(_k151 * _k165) / _k154;
+    _out[4] = _k187 * _k180 / _k158 + _k182 * _k151 / _k172 + _k151 * _k177 / _k154;
+    _out[5] = _k186 * _k151 / _k172 + -(_k184 * _k151) / _k154 - _k116;
+    _out[6] = (_k161 + _k110 * _k138 / _k158 + _k162 + -_k170 / _k171 + _k164) / _k154;
+    _out[7] = (-_k182 / _k171 - _k177 + _k138 * _k180 / _k158) / _k154;
+    _out[8] = (-_k186 / _k171 + _k183 + _k133) / _k154;
+    _out[9] = -_k110 / _k158;
+    _out[10] = -_k180 / _k158;
+    _out[11] = 0.0;
+    _out[12] = _k166 / _k171;
+    _out[13] = _k181 / _k171;
+    _out[14] = _k185 / _k171;
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -2431,7 +2575,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -2439,39 +2584,41 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
     let phi = q[3];
     let theta = q[4];
     let delta = q[5];
-    let wheelbase = p[0];
+    let w_ = p[0];
     let c = p[1];
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let (k0, k1) = ::libm::sincos(phi);
-    let (k2, k3) = ::libm::sincos(lambda);
-    let (k4, k5) = ::libm::sincos(theta);
-    let k6 = k3 * k5;
-    let k7 = k1 * k6;
-    let k8 = k2 * k1;
-    let k9 = k8 * k4;
-    let k10 = -(rF * k3) - c * k2;
-    let k11 = rR * k1;
-    let k12 = k1 * k4;
-    let k13 = k12 * k3;
-    let (k14, k15) = ::libm::sincos(delta);
-    let k16 = k15 * k3;
-    let k17 = k6 * k8;
-    let k18 = k0 * k14;
-    let k19 = k5 * k8;
-    let k20 = k15 * k0 + k19 * k14 + k13 * k14;
-    let k21 = k20 * k20;
-    let k22 = ::libm::sqrt(1.0 - k21);
-    out[0] = (k7 - k9) * k10 + k11 * k5
-        + (wheelbase - (wheelbase + c + k2 * k10))
-            * (-(k13 * k16) + k17 - k2 * k9 - k17 * k15 + k18 * k3) - k11
-        - k12 * (wheelbase + c) + -(rF * k21) / k22 + rF / k22
-        + (k9 * k16 - k3 * k9 + k3 * k7 + k2 * k15 * k19 - k2 * k18) * (-rF - k3 * k10);
-    check_finite(out, "residual_position")
+    let (_k0, _k1) = ::libm::sincos(phi);
+    let (_k2, _k3) = ::libm::sincos(lambda);
+    let (_k4, _k5) = ::libm::sincos(theta);
+    let _k6 = _k3 * _k5;
+    let _k7 = _k1 * _k6;
+    let _k8 = _k2 * _k1;
+    let _k9 = _k8 * _k4;
+    let _k10 = -(rF * _k3) - c * _k2;
+    let _k11 = rR * _k1;
+    let _k12 = _k1 * _k4;
+    let _k13 = _k12 * _k3;
+    let (_k14, _k15) = ::libm::sincos(delta);
+    let _k16 = _k15 * _k3;
+    let _k17 = _k6 * _k8;
+    let _k18 = _k0 * _k14;
+    let _k19 = _k5 * _k8;
+    let _k20 = _k15 * _k0 + _k19 * _k14 + _k13 * _k14;
+    let _k21 = _k20 * _k20;
+    let _k22 = ::libm::sqrt(1.0 - _k21);
+    _out[0] = (_k7 - _k9) * _k10 + _k11 * _k5 - _k11 - _k12 * (w_ + c)
+        + (w_ - (w_ + c + _k2 * _k10))
+            * (-(_k13 * _k16) + _k17 - _k2 * _k9 - _k17 * _k15 + _k18 * _k3)
+        + -(rF * _k21) / _k22 + rF / _k22
+        + (_k9 * _k16 - _k3 * _k9 + _k3 * _k7 + _k2 * _k15 * _k19 - _k2 * _k18)
+            * (-rF - _k3 * _k10);
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -2488,7 +2635,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -2497,6 +2645,7 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let psi = q[2];
     let phi = q[3];
     let theta = q[4];
@@ -2511,223 +2660,232 @@ pub fn residual_velocity(
     let u_psi = u[5];
     let u_theta = u[6];
     let u_thetaF = u[7];
-    let wheelbase = p[0];
+    let w_ = p[0];
     let c = p[1];
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let (k0, k1) = ::libm::sincos(phi);
-    let (k2, k3) = ::libm::sincos(psi);
-    let k4 = k1 * k2;
-    let (k5, k6) = ::libm::sincos(theta);
-    let (k7, k8) = ::libm::sincos(thetaR);
-    let k9 = k6 * k7;
-    let k10 = k8 * k5;
-    let k11 = k9 + k10;
-    let k12 = k8 * k6 - k7 * k5;
-    let k13 = rR * k12;
-    let k14 = k1 * k13;
-    let k15 = -k9 - k10;
-    let k16 = -(k11 * k14) - k15 * k14;
-    let k17 = rR * k0;
-    let k18 = -(k3 * k17);
-    let k19 = k12 * k17;
-    let k20 = k0 * k2;
-    let k21 = k15 * k20 + k12 * k3;
-    let k22 = k3 * k11 + k12 * k20;
-    let k23 = k11 * k17;
-    let k24 = -(k4 * k16) + k18 + k19 * k21 + k22 * k23;
-    let k25 = k21 * k13;
-    let k26 = rR * k11;
-    let k27 = k26 * k22;
-    let k28 = k25 + k27;
-    let k29 = k28 * k2;
-    let k30 = -k29;
-    let k31 = k0 * k3;
-    let k32 = k12 * k2 - k31 * k15;
-    let k33 = k32 * k13;
-    let k34 = -(k31 * k12) + k11 * k2;
-    let k35 = k26 * k34;
-    let k36 = k33 + k35;
-    let k37 = k3 * k36;
-    let k38 = k30 + k37;
-    let (k39, k40) = ::libm::sincos(lambda);
-    let k41 = k39 * k0;
-    let k42 = -(rF * k40) - c * k39;
-    let k43 = wheelbase + c;
-    let k44 = -(k41 * k42) - k0 * k43;
-    let k45 = k5 * k2 - k31 * k6;
-    let k46 = k0 * k40;
-    let k47 = k46 * k42 + k17;
-    let k48 = k31 * k5 + k6 * k2;
-    let (k49, k50) = ::libm::sincos(delta);
-    let k51 = k0 * k49;
-    let k52 = k40 * k5;
-    let k53 = k39 * k6;
-    let k54 = -(k52 * k50) - k50 * k53;
-    let k55 = k39 * k42;
-    let k56 = wheelbase - (wheelbase + c + k55);
-    let k57 = k40 * k42;
-    let k58 = -rF - k57;
-    let k59 = k56 * k39 + k40 * k58;
-    let k60 = k40 * k6;
-    let k61 = k39 * k5;
-    let k62 = k60 - k61;
-    let k63 = -(k39 * k58) + k56 * k40;
-    let k64 = -((k51 + k1 * k54) * k59) + k62 * k1 * k63;
-    let k65 = k61 * k49 - k60 * k49;
-    let k66 = k53 * k49 + k52 * k49;
-    let k67 = k50 * k1;
-    let k68 = -(k0 * k66) + k67;
-    let k69 = k65 * k2 + k3 * k68;
-    let k70 = k50 * k0;
-    let k71 = k1 * k49;
-    let k72 = k53 * k71;
-    let k73 = k52 * k71;
-    let k74 = k70 + k72 + k73;
-    let k75 = rF * k74;
-    let k76 = k74 * k74;
-    let k77 = 1.0 - k76;
-    let k78 = ::libm::sqrt(k77);
-    let k79 = k1 * k66 + k70;
-    let k80 = -k75 / k78 + rF * k79 / k78;
-    let (k81, k82) = ::libm::sincos(thetaF);
-    let k83 = k50 * k40;
-    let k84 = -(k39 * k81) + k82 * k83;
-    let k85 = k39 * k50;
-    let k86 = -(k81 * k40) - k85 * k82;
-    let k87 = -(k84 * k5) + k86 * k6;
-    let k88 = k51 * k82 + k1 * k87;
-    let k89 = rF * k88;
-    let k90 = k80 * k88 + -(k89 * k79) / k78;
-    let k91 = k39 * k82 + k81 * k83;
-    let k92 = -(k85 * k81) + k40 * k82;
-    let k93 = -(k91 * k5) + k6 * k92;
-    let k94 = k81 * k71 - k0 * k93;
-    let k95 = k6 * k91 + k5 * k92;
-    let k96 = k3 * k94 + k95 * k2;
-    let k97 = -(k61 * k50) + k6 * k83;
-    let k98 = -(k0 * k54) + k71;
-    let k99 = (k97 * k2 + k98 * k3) * k59;
-    let k100 = k1 * k3;
-    let k101 = rR * k1 * k5;
-    let k102 = k1 * k6 * k43;
-    let k103 = k1 * k53;
-    let k104 = k52 * k1;
-    let k105 = k101 + k102 + k103 * k42 + k104 * k42;
-    let k106 = k82 * k71 - k0 * k87;
-    let k107 = k86 * k5 + k6 * k84;
-    let k108 = k106 * k3 + k107 * k2;
-    let k109 = k1 * k93 + k51 * k81;
-    let k110 = rF * k109;
-    let k111 = k110 * k79 / k78 - k109 * k80;
-    let k112 = k52 + k53;
-    let k113 = k63 * (-(k31 * k62) + k112 * k2);
-    let k114 = -(k17 * k2);
-    let k115 = k44 * k45 + k47 * k48 + k64 * k69 + k90 * k96 + k99 * k79 + k100 * k105
-        + k108 * k111 - k113 * k79 + k114;
-    let k116 = k100 * k16 + k19 * k32 + k34 * k23 + k114;
-    let k117 = (k62 * k20 + k112 * k3) * k63;
-    let k118 = k3 * k95 - k94 * k2;
-    let k119 = k3 * k5 + k6 * k20;
-    let k120 = -(k106 * k2) + k3 * k107;
-    let k121 = k3 * k65 - k68 * k2;
-    let k122 = (k97 * k3 - k98 * k2) * k59;
-    let k123 = k3 * k6 - k20 * k5;
-    let k124 = k18 - k4 * k105 - k117 * k79 + k90 * k118 + k44 * k119 + k120 * k111
-        + k121 * k64 + k122 * k79 + k123 * k47;
-    let k125 = k115 * k2 - k116 * k2 - k3 * k24 + k124 * k3;
-    let k126 = k24 * k2 - k124 * k2 - k3 * k116 + k3 * k115;
-    let k127 = k36 * k2;
-    let k128 = k3 * k28;
-    let k129 = -(k38 * k125) / k126 + k127 + k128;
-    let k130 = k108 * k110 / k78 + -(k89 * k96) / k78;
-    let k131 = k110 * k120 / k78 + -(k89 * k118) / k78;
-    let k132 = k3 * k130 - k131 * k2;
-    let k133 = k129 * k132;
-    let k134 = -(k132 * k125) / k126 + k130 * k2 + k131 * k3;
-    let k135 = k126 * k134;
-    let k136 = k85 * k0;
-    let k137 = k0 * k83;
-    let k138 = k75 * k76;
-    let k139 = k50 * k103 - k51 + k50 * k104;
-    let k140 = ::libm::pow(k77, 1.5);
-    let k141 = k139 * k75;
-    let k142 = (-(k39 * k72) - k136 - k39 * k73) * k58
-        + k56 * (k40 * k73 + k137 + k40 * k72) + -(k138 * k139) / k140 + k141 / k140
-        + -(2.0 * k141) / k78;
-    let k143 = k59 * k49;
-    let k144 = rR + k57;
-    let k145 = -(k82 * k110 * k49) / k78 + k81 * k89 * k49 / k78;
-    let k146 = k80 * k82;
-    let k147 = k146 * k49 + -(k50 * k89) / k78;
-    let k148 = k80 * k81;
-    let k149 = k50 * k110 / k78 - k148 * k49;
-    let k150 = -k43 - k55;
-    let k151 = -(k143 * k121) + k144 * k123 + k121 * k145 + k147 * k118 + k149 * k120
-        + k119 * k150 + k50 * k122 - k50 * k117;
-    let k152 = k50 * k99 - k143 * k69 + k145 * k69 + k45 * k150 + k149 * k108
-        + k147 * k96 - k50 * k113 + k144 * k48;
-    let k153 = -(k151 * k2) + k152 * k3 - k37 + k29;
-    let k154 = -k127 - k128 + -(k153 * k125) / k126 + k3 * k151 + k152 * k2;
-    let k155 = k60 * k71 - k61 * k71;
-    let k156 = k75 * k155;
-    let k157 = (-k104 - k103) * k42
-        + k56 * (k85 * k104 - k39 * k104 - k1 * k60 * k83 - k39 * k103)
-        + (k103 * k83 - k85 * k61 * k1 - k40 * k104 - k40 * k103) * k58
-        + -(2.0 * k156) / k78 + -(k138 * k155) / k140 + k156 / k140 - k101 - k102;
-    let k158 = k81 * k110 / k78 + k82 * k89 / k78;
-    let k159 = k158 * k121 - k148 * k118 - k146 * k120 + k121 * k63;
-    let k160 = k63 * k69 + k158 * k69 - k146 * k108 - k148 * k96;
-    let k161 = -(k159 * k2) + k3 * k160;
-    let k162 = k142 * k154 / k157 + k161 * k125 / k126 - (k3 * k159 + k160 * k2);
-    let k163 = k162 * k132;
-    let k164 = k25 + k27 + -(k24 * k153) / k126;
-    let k165 = -(k65 * k89) / k78 + k80 * k107;
-    let k166 = -(rR * k4);
-    let k167 = -(k107 * k110) / k78 + k95 * k89 / k78;
-    let k168 = -(k80 * k95) + k65 * k110 / k78;
-    let k169 = -(k97 * k59) + k112 * k63;
-    let k170 = k5 * k43;
-    let k171 = k61 * k42 - k60 * k42 - rR * k6 + k170;
-    let k172 = k165 * k118 - k65 * k117 + k166 + k167 * k121 + k168 * k120 + k169 * k121
-        - k171 * k4 + k65 * k122;
-    let k173 = rR * k100;
-    let k174 = -(k113 * k65) + k167 * k69 + k173 + k99 * k65 + k169 * k69 + k171 * k100
-        + k168 * k108 + k165 * k96;
-    let k175 = -(-(k172 * k2) + k3 * k174);
-    let k176 = -(k26 * k11) - k12 * k13;
-    let k177 = -(k4 * k176) + k166;
-    let k178 = -(k177 * k2);
-    let k179 = k176 * k100 + k173;
-    let k180 = k179 * k3;
-    let k181 = k175 + k178 + k180;
-    let k182 = -(k51 * k53) + k67 - k51 * k52;
-    let k183 = k75 * k182;
-    let k184 = -(k6 * k17) + (k61 * k0 - k0 * k60) * k42 + -(k138 * k182) / k140
-        + (-(k52 * k136) - k39 * k71 + k52 * k41 - k46 * k60 - k53 * k136) * k58
-        + -(2.0 * k183) / k78 + k183 / k140
-        + k56 * (-(k46 * k53) + k40 * k71 + k137 * k53 + k61 * k41 + k52 * k137) + k17
-        + k0 * k170;
-    let k185 = -(k181 * k125) / k126 + k154 * k184 / k157 + k179 * k2
-        - (k172 * k3 + k174 * k2) + k3 * k177;
-    let k186 = k132 * k185;
-    let k187 = k33 + k35 + -(k153 * k116) / k126;
-    out[0] = u_x - u_thetaR * (k24 * k133 / k135 + -(k24 * k38) / k126 - k28)
-        - u_delta * (k163 * k24 / k135 + k164 * k142 / k157 + k24 * k161 / k126)
-        - u_phi * (k24 * k186 / k135 - k177 + k164 * k184 / k157 + -(k181 * k24) / k126);
-    out[1] = u_y - u_thetaR * (-(k38 * k116) / k126 + k133 * k116 / k135 - k36)
+    let (_k0, _k1) = ::libm::sincos(phi);
+    let (_k2, _k3) = ::libm::sincos(psi);
+    let _k4 = _k1 * _k2;
+    let (_k5, _k6) = ::libm::sincos(theta);
+    let (_k7, _k8) = ::libm::sincos(thetaR);
+    let _k9 = _k6 * _k7;
+    let _k10 = _k8 * _k5;
+    let _k11 = _k9 + _k10;
+    let _k12 = _k8 * _k6 - _k7 * _k5;
+    let _k13 = rR * _k12;
+    let _k14 = _k1 * _k13;
+    let _k15 = -_k9 - _k10;
+    let _k16 = -(_k11 * _k14) - _k15 * _k14;
+    let _k17 = rR * _k0;
+    let _k18 = -(_k3 * _k17);
+    let _k19 = _k12 * _k17;
+    let _k20 = _k0 * _k2;
+    let _k21 = _k15 * _k20 + _k12 * _k3;
+    let _k22 = _k3 * _k11 + _k12 * _k20;
+    let _k23 = _k11 * _k17;
+    let _k24 = -(_k4 * _k16) + _k18 + _k19 * _k21 + _k22 * _k23;
+    let _k25 = _k21 * _k13;
+    let _k26 = rR * _k11;
+    let _k27 = _k26 * _k22;
+    let _k28 = _k25 + _k27;
+    let _k29 = _k28 * _k2;
+    let _k30 = -_k29;
+    let _k31 = _k0 * _k3;
+    let _k32 = _k12 * _k2 - _k31 * _k15;
+    let _k33 = _k32 * _k13;
+    let _k34 = -(_k31 * _k12) + _k11 * _k2;
+    let _k35 = _k26 * _k34;
+    let _k36 = _k33 + _k35;
+    let _k37 = _k3 * _k36;
+    let _k38 = _k30 + _k37;
+    let (_k39, _k40) = ::libm::sincos(lambda);
+    let _k41 = _k0 * _k40;
+    let _k42 = -(rF * _k40) - c * _k39;
+    let _k43 = _k41 * _k42 + _k17;
+    let _k44 = _k31 * _k5 + _k6 * _k2;
+    let _k45 = _k39 * _k5;
+    let (_k46, _k47) = ::libm::sincos(delta);
+    let _k48 = _k47 * _k40;
+    let _k49 = -(_k45 * _k47) + _k6 * _k48;
+    let _k50 = _k40 * _k5;
+    let _k51 = _k39 * _k6;
+    let _k52 = -(_k50 * _k47) - _k47 * _k51;
+    let _k53 = _k1 * _k46;
+    let _k54 = -(_k0 * _k52) + _k53;
+    let _k55 = _k39 * _k42;
+    let _k56 = w_ - (w_ + c + _k55);
+    let _k57 = _k40 * _k42;
+    let _k58 = -rF - _k57;
+    let _k59 = _k39 * _k56 + _k40 * _k58;
+    let _k60 = (_k49 * _k2 + _k54 * _k3) * _k59;
+    let _k61 = _k51 * _k46 + _k50 * _k46;
+    let _k62 = _k47 * _k0;
+    let _k63 = _k1 * _k61 + _k62;
+    let _k64 = _k51 * _k53;
+    let _k65 = _k50 * _k53;
+    let _k66 = _k62 + _k64 + _k65;
+    let _k67 = rF * _k66;
+    let _k68 = _k66 * _k66;
+    let _k69 = 1.0 - _k68;
+    let _k70 = ::libm::sqrt(_k69);
+    let _k71 = -_k67 / _k70 + rF * _k63 / _k70;
+    let _k72 = _k0 * _k46;
+    let (_k73, _k74) = ::libm::sincos(thetaF);
+    let _k75 = -(_k39 * _k73) + _k74 * _k48;
+    let _k76 = _k39 * _k47;
+    let _k77 = -(_k73 * _k40) - _k76 * _k74;
+    let _k78 = -(_k75 * _k5) + _k77 * _k6;
+    let _k79 = _k72 * _k74 + _k1 * _k78;
+    let _k80 = rF * _k79;
+    let _k81 = _k71 * _k79 + -(_k80 * _k63) / _k70;
+    let _k82 = _k39 * _k74 + _k73 * _k48;
+    let _k83 = -(_k76 * _k73) + _k40 * _k74;
+    let _k84 = -(_k82 * _k5) + _k6 * _k83;
+    let _k85 = _k73 * _k53 - _k0 * _k84;
+    let _k86 = _k6 * _k82 + _k5 * _k83;
+    let _k87 = _k3 * _k85 + _k86 * _k2;
+    let _k88 = -(_k39 * _k58) + _k40 * _k56;
+    let _k89 = _k40 * _k6;
+    let _k90 = _k89 - _k45;
+    let _k91 = _k50 + _k51;
+    let _k92 = _k88 * (-(_k31 * _k90) + _k91 * _k2);
+    let _k93 = _k5 * _k2 - _k31 * _k6;
+    let _k94 = _k39 * _k0;
+    let _k95 = w_ + c;
+    let _k96 = -(_k94 * _k42) - _k95 * _k0;
+    let _k97 = _k74 * _k53 - _k0 * _k78;
+    let _k98 = _k77 * _k5 + _k6 * _k75;
+    let _k99 = _k97 * _k3 + _k98 * _k2;
+    let _k100 = _k1 * _k84 + _k72 * _k73;
+    let _k101 = rF * _k100;
+    let _k102 = _k101 * _k63 / _k70 - _k100 * _k71;
+    let _k103 = -(_k17 * _k2);
+    let _k104 = _k90 * _k1 * _k88 - (_k72 + _k1 * _k52) * _k59;
+    let _k105 = _k45 * _k46 - _k89 * _k46;
+    let _k106 = _k47 * _k1;
+    let _k107 = -(_k0 * _k61) + _k106;
+    let _k108 = _k105 * _k2 + _k3 * _k107;
+    let _k109 = _k1 * _k3;
+    let _k110 = rR * _k1 * _k5;
+    let _k111 = _k95 * _k1 * _k6;
+    let _k112 = _k1 * _k51;
+    let _k113 = _k50 * _k1;
+    let _k114 = _k110 + _k111 + _k112 * _k42 + _k113 * _k42;
+    let _k115 = _k43 * _k44 + _k60 * _k63 + _k81 * _k87 - _k92 * _k63 + _k93 * _k96
+        + _k99 * _k102 + _k103 + _k104 * _k108 + _k109 * _k114;
+    let _k116 = _k109 * _k16 + _k19 * _k32 + _k34 * _k23 + _k103;
+    let _k117 = _k3 * _k86 - _k85 * _k2;
+    let _k118 = _k3 * _k105 - _k107 * _k2;
+    let _k119 = -(_k97 * _k2) + _k3 * _k98;
+    let _k120 = (_k49 * _k3 - _k54 * _k2) * _k59;
+    let _k121 = _k3 * _k6 - _k20 * _k5;
+    let _k122 = _k88 * (_k90 * _k20 + _k91 * _k3);
+    let _k123 = _k3 * _k5 + _k6 * _k20;
+    let _k124 = _k18 + _k81 * _k117 + _k118 * _k104 + _k119 * _k102 - _k4 * _k114
+        + _k120 * _k63 + _k121 * _k43 - _k122 * _k63 + _k96 * _k123;
+    let _k125 = _k115 * _k3 + _k24 * _k2 - _k3 * _k116 - _k124 * _k2;
+    let _k126 = _k99 * _k101 / _k70 + -(_k80 * _k87) / _k70;
+    let _k127 = _k101 * _k119 / _k70 + -(_k80 * _k117) / _k70;
+    let _k128 = _k3 * _k126 - _k127 * _k2;
+    let _k129 = _k36 * _k2;
+    let _k130 = _k115 * _k2 - _k116 * _k2 - _k3 * _k24 + _k3 * _k124;
+    let _k131 = _k3 * _k28;
+    let _k132 = _k129 + -(_k38 * _k130) / _k125 + _k131;
+    let _k133 = _k128 * _k132;
+    let _k134 = -(_k128 * _k130) / _k125 + _k126 * _k2 + _k127 * _k3;
+    let _k135 = _k125 * _k134;
+    let _k136 = -(_k105 * _k80) / _k70 + _k71 * _k98;
+    let _k137 = _k95 * _k5;
+    let _k138 = _k45 * _k42 - _k89 * _k42 + _k137 - rR * _k6;
+    let _k139 = _k91 * _k88 - _k49 * _k59;
+    let _k140 = -(rR * _k4);
+    let _k141 = -(_k98 * _k101) / _k70 + _k86 * _k80 / _k70;
+    let _k142 = -(_k71 * _k86) + _k105 * _k101 / _k70;
+    let _k143 = _k136 * _k117 - _k122 * _k105 + _k120 * _k105 - _k4 * _k138
+        + _k139 * _k118 + _k140 + _k141 * _k118 + _k142 * _k119;
+    let _k144 = rR * _k109;
+    let _k145 = _k141 * _k108 - _k92 * _k105 + _k138 * _k109 + _k144 + _k142 * _k99
+        + _k136 * _k87 + _k139 * _k108 + _k60 * _k105;
+    let _k146 = _k67 * _k68;
+    let _k147 = -(_k72 * _k51) + _k106 - _k72 * _k50;
+    let _k148 = ::libm::pow(_k69, 1.5);
+    let _k149 = _k76 * _k0;
+    let _k150 = _k67 * _k147;
+    let _k151 = _k0 * _k48;
+    let _k152 = -(_k6 * _k17) + (_k45 * _k0 - _k0 * _k89) * _k42 + _k0 * _k137
+        + -(_k146 * _k147) / _k148
+        + (-(_k50 * _k149) - _k39 * _k53 + _k50 * _k94 - _k41 * _k89 - _k51 * _k149)
+            * _k58 + -(2.0 * _k150) / _k70 + _k150 / _k148 + _k17
+        + (-(_k41 * _k51) + _k40 * _k53 + _k151 * _k51 + _k45 * _k94 + _k50 * _k151)
+            * _k56;
+    let _k153 = -_k95 - _k55;
+    let _k154 = -(_k74 * _k101 * _k46) / _k70 + _k73 * _k80 * _k46 / _k70;
+    let _k155 = _k59 * _k46;
+    let _k156 = _k71 * _k73;
+    let _k157 = _k47 * _k101 / _k70 - _k156 * _k46;
+    let _k158 = _k71 * _k74;
+    let _k159 = _k158 * _k46 + -(_k47 * _k80) / _k70;
+    let _k160 = rR + _k57;
+    let _k161 = _k93 * _k153 + _k154 * _k108 - _k47 * _k92 - _k155 * _k108 + _k157 * _k99
+        + _k159 * _k87 + _k47 * _k60 + _k160 * _k44;
+    let _k162 = _k160 * _k121 + _k118 * _k154 + _k47 * _k120 + _k159 * _k117
+        - _k155 * _k118 + _k153 * _k123 - _k122 * _k47 + _k157 * _k119;
+    let _k163 = _k3 * _k161 - _k37 + _k29 - _k162 * _k2;
+    let _k164 = -_k129 - _k131 + -(_k163 * _k130) / _k125 + _k3 * _k162 + _k161 * _k2;
+    let _k165 = _k89 * _k53 - _k45 * _k53;
+    let _k166 = _k67 * _k165;
+    let _k167 = (-_k113 - _k112) * _k42
+        + (_k112 * _k48 - _k76 * _k45 * _k1 - _k40 * _k113 - _k40 * _k112) * _k58
+        + -(2.0 * _k166) / _k70
+        + (_k76 * _k113 - _k39 * _k113 - _k1 * _k89 * _k48 - _k39 * _k112) * _k56
+        + -(_k146 * _k165) / _k148 - _k111 + _k166 / _k148 - _k110;
+    let _k168 = -(_k26 * _k11) - _k12 * _k13;
+    let _k169 = -(_k4 * _k168) + _k140;
+    let _k170 = -(_k169 * _k2);
+    let _k171 = -(-(_k143 * _k2) + _k3 * _k145);
+    let _k172 = _k168 * _k109 + _k144;
+    let _k173 = _k172 * _k3;
+    let _k174 = _k170 + _k171 + _k173;
+    let _k175 = -(_k143 * _k3 + _k145 * _k2) + _k152 * _k164 / _k167
+        + -(_k174 * _k130) / _k125 + _k172 * _k2 + _k3 * _k169;
+    let _k176 = _k175 * _k128;
+    let _k177 = -(_k24 * _k163) / _k125 + _k25 + _k27;
+    let _k178 = _k73 * _k101 / _k70 + _k74 * _k80 / _k70;
+    let _k179 = _k178 * _k108 - _k158 * _k99 + _k88 * _k108 - _k156 * _k87;
+    let _k180 = _k178 * _k118 - _k156 * _k117 - _k158 * _k119 + _k88 * _k118;
+    let _k181 = _k3 * _k179 - _k180 * _k2;
+    let _k182 = _k47 * _k112 - _k72 + _k47 * _k113;
+    let _k183 = _k182 * _k67;
+    let _k184 = (-(_k39 * _k64) - _k149 - _k39 * _k65) * _k58
+        + (_k40 * _k65 + _k151 + _k40 * _k64) * _k56 + -(_k146 * _k182) / _k148
+        + _k183 / _k148 + -(2.0 * _k183) / _k70;
+    let _k185 = _k184 * _k164 / _k167 + _k181 * _k130 / _k125
+        - (_k3 * _k180 + _k2 * _k179);
+    let _k186 = _k185 * _k128;
+    let _k187 = -(_k163 * _k116) / _k125 + _k33 + _k35;
+    _out[0] = u_x - u_thetaR * (-(_k24 * _k38) / _k125 + _k133 * _k24 / _k135 - _k28)
         - u_phi
-            * (k186 * k116 / k135 + -(k181 * k116) / k126 + k187 * k184 / k157 - k179)
-        - u_delta * (k142 * k187 / k157 + k163 * k116 / k135 + k161 * k116 / k126);
-    out[2] = u_psi
-        + -(u_phi * (k175 + k178 + k153 * k184 / k157 + -k186 / k134 + k180)) / k126
-        + -(u_delta * (-k163 / k134 + k142 * k153 / k157 - k161)) / k126
-        + -(u_thetaR * (-k133 / k134 + k30 + k37)) / k126;
-    out[3] = u_theta + u_phi * k184 / k157 + u_delta * k142 / k157;
-    out[4] = u_thetaF + -(u_delta * k162) / k134 + -(u_thetaR * k129) / k134
-        + -(u_phi * k185) / k134;
-    check_finite(out, "residual_velocity")
+            * (_k24 * _k176 / _k135 + _k152 * _k177 / _k167 - _k169
+                + -(_k24 * _k174) / _k125)
+        - u_delta
+            * (_k24 * _k181 / _k125 + _k24 * _k186 / _k135 + _k177 * _k184 / _k167);
+    _out[1] = u_y
+        - u_delta
+            * (_k187 * _k184 / _k167 + _k186 * _k116 / _k135 + _k116 * _k181 / _k125)
+        - u_phi
+            * (_k152 * _k187 / _k167 - _k172 + _k176 * _k116 / _k135
+                + -(_k116 * _k174) / _k125)
+        - u_thetaR * (_k133 * _k116 / _k135 + -(_k38 * _k116) / _k125 - _k36);
+    _out[2] = u_psi + -(u_thetaR * (-_k133 / _k134 + _k30 + _k37)) / _k125
+        + -(u_phi * (_k170 + _k152 * _k163 / _k167 + _k171 + -_k176 / _k134 + _k173))
+            / _k125
+        + -(u_delta * (-_k186 / _k134 - _k181 + _k163 * _k184 / _k167)) / _k125;
+    _out[3] = u_theta + u_phi * _k152 / _k167 + u_delta * _k184 / _k167;
+    _out[4] = u_thetaF + -(u_phi * _k175) / _k134 + -(u_delta * _k185) / _k134
+        + -(u_thetaR * _k132) / _k134;
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -2739,7 +2897,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -2747,120 +2906,136 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
     let phi = q[3];
     let theta = q[4];
     let delta = q[5];
-    let wheelbase = p[0];
+    let w_ = p[0];
     let c = p[1];
     let lambda = p[2];
     let rR = p[4];
     let rF = p[22];
-    let (k0, k1) = ::libm::sincos(theta);
-    let (k2, k3) = ::libm::sincos(phi);
-    let k4 = rR * k2;
-    let (k5, k6) = ::libm::sincos(lambda);
-    let k7 = k5 * k3;
-    let (k8, k9) = ::libm::sincos(delta);
-    let k10 = k7 * k8;
-    let k11 = k6 * k0;
-    let k12 = k11 * k3;
-    let k13 = k10 * k1 + k9 * k2 + k12 * k8;
-    let k14 = k5 * k2;
-    let k15 = k11 * k2;
-    let k16 = -(k14 * k1 * k8) + k9 * k3 - k15 * k8;
-    let k17 = k13 * k16;
-    let k18 = k17 + k17;
-    let k19 = ::libm::sqrt(1.0 - k13 * k13);
-    let k20 = 1.0 / (2.0 * k19);
-    let k21 = k20 * (rF / k19);
-    let k22 = k6 * k1;
-    let k23 = k2 * k22;
-    let k24 = k14 * k0;
-    let k25 = -(rF * k6) - c * k5;
-    let k26 = wheelbase - (wheelbase + c + k5 * k25);
-    let k27 = k3 * k8;
-    let k28 = k9 * k14;
-    let k29 = k9 * k6;
-    let k30 = wheelbase + c;
-    let k31 = k5 * k1;
-    let k32 = -rF - k6 * k25;
-    let k33 = rF * k13;
-    let k34 = k33 * k16;
-    let k35 = k20 * (-(k33 * k13) / k19);
-    let k36 = k9 * k7;
-    let k37 = k6 * k12;
-    let k38 = -(k10 * k0) + k22 * k27;
-    let k39 = k38 * k13;
-    let k40 = k39 + k39;
-    let k41 = k33 * k38;
-    let k42 = -(k2 * k8) + k36 * k1 + k9 * k12;
-    let k43 = k13 * k42;
-    let k44 = k43 + k43;
-    let k45 = k33 * k42;
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = 0.0;
-    out[3] = -(k1 * k4) + k18 * k21 / k19 + (-k23 + k24) * k25
-        + k26 * (-(k14 * k22) + k5 * k24 + k6 * k27 + k22 * k28 + k15 * k29)
-        + k2 * k0 * k30 + k4
-        + (-(k31 * k28) - k6 * k23 + k11 * k14 - k11 * k28 - k10) * k32
-        + (-(k34 + k34) + k35 * k18) / k19;
-    out[4] = k32 * (-(k36 * k5 * k0) - k37 + k36 * k22 - k22 * k7)
-        + (-k12 - k1 * k7) * k25 + (k35 * k40 - (k41 + k41)) / k19
-        + k26 * (k36 * k11 - k11 * k7 - k3 * k22 * k29 - k31 * k7) + k21 * k40 / k19
-        - rR * k3 * k0 - k3 * k1 * k30;
-    out[5] = (-k28 - k10 * k11 - k10 * k31) * k32 + k21 * k44 / k19
-        + (-(k45 + k45) + k35 * k44) / k19 + k26 * (k10 * k22 + k8 * k37 + k2 * k29);
-    out[6] = 0.0;
-    out[7] = 0.0;
-    check_finite(out, "position_jacobian")
+    let (_k0, _k1) = ::libm::sincos(theta);
+    let (_k2, _k3) = ::libm::sincos(phi);
+    let _k4 = rR * _k2;
+    let (_k5, _k6) = ::libm::sincos(lambda);
+    let _k7 = -(rF * _k6) - c * _k5;
+    let _k8 = w_ - (w_ + c + _k5 * _k7);
+    let _k9 = _k5 * _k2;
+    let _k10 = _k6 * _k1;
+    let _k11 = _k9 * _k0;
+    let (_k12, _k13) = ::libm::sincos(delta);
+    let _k14 = _k3 * _k12;
+    let _k15 = _k13 * _k9;
+    let _k16 = _k6 * _k0;
+    let _k17 = _k16 * _k2;
+    let _k18 = _k13 * _k6;
+    let _k19 = w_ + c;
+    let _k20 = _k5 * _k3;
+    let _k21 = _k20 * _k12;
+    let _k22 = _k16 * _k3;
+    let _k23 = _k21 * _k1 + _k13 * _k2 + _k22 * _k12;
+    let _k24 = -(_k9 * _k1 * _k12) + _k13 * _k3 - _k17 * _k12;
+    let _k25 = _k23 * _k24;
+    let _k26 = _k25 + _k25;
+    let _k27 = ::libm::sqrt(1.0 - _k23 * _k23);
+    let _k28 = 1.0 / (2.0 * _k27);
+    let _k29 = _k28 * (rF / _k27);
+    let _k30 = _k2 * _k10;
+    let _k31 = _k5 * _k1;
+    let _k32 = -rF - _k6 * _k7;
+    let _k33 = rF * _k23;
+    let _k34 = _k33 * _k24;
+    let _k35 = _k28 * (-(_k33 * _k23) / _k27);
+    let _k36 = _k13 * _k20;
+    let _k37 = _k6 * _k22;
+    let _k38 = -(_k21 * _k0) + _k10 * _k14;
+    let _k39 = _k38 * _k23;
+    let _k40 = _k39 + _k39;
+    let _k41 = _k33 * _k38;
+    let _k42 = -(_k2 * _k12) + _k36 * _k1 + _k13 * _k22;
+    let _k43 = _k23 * _k42;
+    let _k44 = _k43 + _k43;
+    let _k45 = _k33 * _k42;
+    _out[0] = 0.0;
+    _out[1] = 0.0;
+    _out[2] = 0.0;
+    _out[3] = -(_k1 * _k4)
+        + _k8 * (-(_k9 * _k10) + _k5 * _k11 + _k6 * _k14 + _k10 * _k15 + _k17 * _k18)
+        + _k19 * _k2 * _k0 + _k26 * _k29 / _k27 + (-_k30 + _k11) * _k7 + _k4
+        + (-(_k31 * _k15) - _k6 * _k30 + _k16 * _k9 - _k16 * _k15 - _k21) * _k32
+        + (-(_k34 + _k34) + _k35 * _k26) / _k27;
+    _out[4] = _k32 * (-(_k36 * _k5 * _k0) - _k37 + _k36 * _k10 - _k10 * _k20)
+        + (-_k22 - _k1 * _k20) * _k7 + (_k35 * _k40 - (_k41 + _k41)) / _k27
+        - _k19 * _k3 * _k1 + _k29 * _k40 / _k27 - rR * _k3 * _k0
+        + (_k36 * _k16 - _k16 * _k20 - _k3 * _k10 * _k18 - _k31 * _k20) * _k8;
+    _out[5] = (-_k15 - _k21 * _k16 - _k21 * _k31) * _k32 + _k29 * _k44 / _k27
+        + (-(_k45 + _k45) + _k35 * _k44) / _k27
+        + _k8 * (_k21 * _k10 + _k12 * _k37 + _k2 * _k18);
+    _out[6] = 0.0;
+    _out[7] = 0.0;
+    commit(_out, out, "position_jacobian")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 26] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 5] = [0, 1, 2, 4, 22];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 5] = [0, 1, 2, 4, 22];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 5] = [0, 1, 2, 4, 22];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 5] = [0, 1, 2, 4, 22];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
-pub const U_DOT_OPS: usize = 6211;
+#[allow(dead_code)]
+pub const U_DOT_OPS: usize = 6221;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {

@@ -9,30 +9,39 @@
 //   position_jacobian: 54 adds, 89 muls, 9 divs, 4 sincos, 1 sqrt (157 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "whipple_bicycle_scene";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 8;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 8;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 3;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 1;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 2;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 1;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 5;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "x",
     "y",
@@ -45,6 +54,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u_phi",
     "u_delta",
@@ -57,13 +67,31 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["lambda"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["T_phi", "T_delta"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use kane_runtime::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -88,7 +116,8 @@ use kane_runtime::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -97,6 +126,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u_phi = u[0];
     let u_delta = u[1];
     let u_thetaR = u[2];
@@ -105,15 +135,15 @@ pub fn q_dot(
     let u_psi = u[5];
     let u_theta = u[6];
     let u_thetaF = u[7];
-    out[0] = u_x;
-    out[1] = u_y;
-    out[2] = u_psi;
-    out[3] = u_phi;
-    out[4] = u_theta;
-    out[5] = u_delta;
-    out[6] = u_thetaR;
-    out[7] = u_thetaF;
-    check_finite(out, "q_dot")
+    _out[0] = u_x;
+    _out[1] = u_y;
+    _out[2] = u_psi;
+    _out[3] = u_phi;
+    _out[4] = u_theta;
+    _out[5] = u_delta;
+    _out[6] = u_thetaR;
+    _out[7] = u_thetaF;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -138,7 +168,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -147,6 +178,7 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let psi = q[2];
     let phi = q[3];
     let theta = q[4];
@@ -162,1739 +194,1833 @@ pub fn u_dot(
     let lambda = p[0];
     let T_phi = w[0];
     let T_delta = w[1];
-    let (k0, k1) = ::libm::sincos(phi);
-    let (k2, k3) = ::libm::sincos(lambda);
-    let k4 = -(0.35 * k3) - 0.08 * k2;
-    let k5 = k2 * k4;
-    let k6 = -(1.1 + k5);
-    let k7 = 1.02 + k6;
-    let k8 = k3 * k4;
-    let k9 = -k8;
-    let k10 = -0.35 + k9;
-    let k11 = k7 * k2 + k3 * k10;
-    let (k12, k13) = ::libm::sincos(delta);
-    let k14 = k2 * k12;
-    let (k15, k16) = ::libm::sincos(theta);
-    let k17 = k14 * k15;
-    let k18 = k3 * k12;
-    let k19 = k18 * k16;
-    let k20 = k17 - k19;
-    let k21 = k11 * k20;
-    let k22 = k13 * k3;
-    let k23 = k22 * k15;
-    let k24 = k2 * k13;
-    let k25 = k24 * k16;
-    let k26 = -k23 - k25;
-    let k27 = k21 * k26;
-    let k28 = k7 * k3 - k2 * k10;
-    let k29 = k3 * k16 - k2 * k15;
-    let k30 = k28 * k29;
-    let k31 = k30 * k20;
-    let k32 = k14 * k16;
-    let k33 = k18 * k15;
-    let k34 = k32 + k33;
-    let k35 = k3 * k15;
-    let k36 = k2 * k16;
-    let k37 = k35 + k36;
-    let k38 = k24 * k15;
-    let k39 = k16 * k22;
-    let k40 = -k38 + k39;
-    let k41 = k37 * k28 - k11 * k40;
-    let k42 = k34 * k41;
-    let k43 = k27 - k31 + k42;
-    let k44 = 29.43 * k1 * k43;
-    let k45 = k5 * k15;
-    let k46 = -(0.3 * k16);
-    let k47 = -(k8 * k16);
-    let k48 = -0.7 + k9;
-    let k49 = 0.9 + k6;
-    let k50 = k3 * k48 + k2 * k49;
-    let k51 = k50 * k12;
-    let k52 = k20 * k51;
-    let k53 = k3 * k49 - k2 * k48;
-    let k54 = k37 * k53 - k40 * k50;
-    let k55 = k13 * k54;
-    let k56 = 1.1 * k15;
-    let k57 = 0.3 + k45 + k46 + k47 + k52 + k55 + k56;
-    let k58 = 39.24 * k0 * k57;
-    let k59 = k13 * k41;
-    let k60 = k11 * k12;
-    let k61 = k20 * k60;
-    let k62 = 0.3 + k45 + k46 + k47 + k59 + k61 + k56;
-    let k63 = 29.43 * k0 * k62;
-    let k64 = k0 * k15;
-    let k65 = k13 * k1;
-    let k66 = k0 * k16;
-    let k67 = -(k18 * k64) + k65 - k14 * k66;
-    let k68 = k13 * k0;
-    let k69 = k1 * k15;
-    let k70 = k69 * k18;
-    let k71 = k1 * k16;
-    let k72 = k14 * k71;
-    let k73 = k68 + k70 + k72;
-    let k74 = k67 * k73;
-    let k75 = k73 * k73;
-    let k76 = 1.0 - k75;
-    let k77 = ::libm::pow(k76, 1.5);
-    let k78 = 0.3 * k0;
-    let k79 = k3 * k66;
-    let k80 = k2 * k64;
-    let k81 = -(0.3 * k66);
-    let k82 = k2 * k66;
-    let k83 = k82 * k3;
-    let k84 = k82 * k22;
-    let k85 = k64 * k3;
-    let k86 = ::libm::sqrt(k76);
-    let k87 = k2 * k85;
-    let k88 = -(k22 * k80);
-    let k89 = k73 * k75;
-    let k90 = 0.35 * k74 / k77 + k78 + k4 * (-k79 + k80) + k81
-        + k7 * (-k83 + k84 + k85 * k22 + k2 * k80 + k18 * k1) + -(0.7 * k74) / k86
-        + (k87 - k1 * k14 - k3 * k79 - k24 * k82 + k88) * k10 + -(0.35 * k89 * k67) / k77
-        + 1.1 * k64;
-    let (k91, k92) = ::libm::sincos(psi);
-    let k93 = k1 * k91;
-    let (k94, k95) = ::libm::sincos(thetaR);
-    let k96 = k95 * k16;
-    let k97 = k94 * k15;
-    let k98 = k96 - k97;
-    let k99 = k98 * k1;
-    let k100 = k16 * k94;
-    let k101 = k95 * k15;
-    let k102 = -k100 - k101;
-    let k103 = k100 + k101;
-    let k104 = -(0.3 * k99 * k102) - 0.3 * k99 * k103;
-    let k105 = k0 * k91;
-    let k106 = k92 * k103 + k98 * k105;
-    let k107 = k103 * k106;
-    let k108 = k98 * k0;
-    let k109 = k102 * k105 + k98 * k92;
-    let k110 = k0 * k92;
-    let k111 = -(0.3 * k110);
-    let k112 = -(k93 * k104) + 0.3 * k0 * k107 + 0.3 * k108 * k109 + k111;
-    let k113 = k64 * k92;
-    let k114 = k16 * k91;
-    let k115 = k113 + k114;
-    let k116 = 0.3 + k8;
-    let k117 = k115 * k116;
-    let k118 = k1 * k12;
-    let k119 = -(k0 * k26) + k118;
-    let k120 = k92 * k119;
-    let k121 = k40 * k91;
-    let k122 = k120 + k121;
-    let k123 = k13 * k11;
-    let k124 = k122 * k123;
-    let (k125, k126) = ::libm::sincos(thetaF);
-    let k127 = k2 * k126;
-    let k128 = k125 * k22;
-    let k129 = k127 + k128;
-    let k130 = k24 * k125;
-    let k131 = k3 * k126;
-    let k132 = -k130 + k131;
-    let k133 = -(k129 * k15) + k16 * k132;
-    let k134 = k125 * k12;
-    let k135 = k1 * k134;
-    let k136 = -(k0 * k133) + k135;
-    let k137 = k92 * k136;
-    let k138 = k16 * k129;
-    let k139 = k15 * k132;
-    let k140 = k138 + k139;
-    let k141 = k140 * k91;
-    let k142 = k137 + k141;
-    let k143 = k126 * k12;
-    let k144 = k1 * k34;
-    let k145 = k68 + k144;
-    let k146 = 0.35 * k145 / k86 + -(0.35 * k73) / k86;
-    let k147 = k143 * k146;
-    let k148 = k0 * k143;
-    let k149 = -(k2 * k125) + k126 * k22;
-    let k150 = -(k125 * k3) - k24 * k126;
-    let k151 = -(k149 * k15) + k150 * k16;
-    let k152 = k1 * k151;
-    let k153 = k148 + k152;
-    let k154 = k13 * k153;
-    let k155 = k147 + -(0.35 * k154) / k86;
-    let k156 = k15 * k91;
-    let k157 = k92 * k66;
-    let k158 = k156 - k157;
-    let k159 = -k5;
-    let k160 = -1.1 + k159;
-    let k161 = k158 * k160;
-    let k162 = k1 * k133;
-    let k163 = k0 * k134;
-    let k164 = k162 + k163;
-    let k165 = -(0.35 * k143 * k164) / k86 + 0.35 * k153 * k134 / k86;
-    let k166 = k20 * k91;
-    let k167 = k65 - k0 * k34;
-    let k168 = k167 * k92;
-    let k169 = k166 + k168;
-    let k170 = -(k134 * k146);
-    let k171 = k170 + 0.35 * k13 * k164 / k86;
-    let k172 = k150 * k15;
-    let k173 = k16 * k149;
-    let k174 = k172 + k173;
-    let k175 = k174 * k91;
-    let k176 = -(k0 * k151) + k1 * k143;
-    let k177 = k176 * k92;
-    let k178 = k175 + k177;
-    let k179 = k110 * k29;
-    let k180 = k37 * k91;
-    let k181 = -k179 + k180;
-    let k182 = k28 * k181;
-    let k183 = -(k13 * k182);
-    let k184 = -(k60 * k169);
-    let k185 = k117 + k124 + k142 * k155 + k161 + k165 * k169 + k171 * k178 + k183
-        + k184;
-    let k186 = k185 * k92;
-    let k187 = k92 * k40 - k119 * k91;
-    let k188 = k123 * k187;
-    let k189 = -(k136 * k91) + k92 * k140;
-    let k190 = k92 * k15;
-    let k191 = k66 * k91;
-    let k192 = k190 + k191;
-    let k193 = k160 * k192;
-    let k194 = k92 * k16 - k64 * k91;
-    let k195 = k194 * k116;
-    let k196 = -(k167 * k91) + k92 * k20;
-    let k197 = -(k60 * k196);
-    let k198 = k29 * k105 + k37 * k92;
-    let k199 = k28 * k198;
-    let k200 = -(k13 * k199);
-    let k201 = k92 * k174 - k176 * k91;
-    let k202 = k188 + k189 * k155 + k193 + k195 + k197 + k200 + k201 * k171
-        + k165 * k196;
-    let k203 = 0.3 * k98 * k109;
-    let k204 = 0.3 * k107;
-    let k205 = k203 + k204;
-    let k206 = k205 * k91;
-    let k207 = k110 * k98;
-    let k208 = k103 * k91;
-    let k209 = -k207 + k208;
-    let k210 = k103 * k209;
-    let k211 = 0.3 * k210;
-    let k212 = k98 * k91;
-    let k213 = k110 * k102;
-    let k214 = k212 - k213;
-    let k215 = 0.3 * k98 * k214;
-    let k216 = k211 + k215;
-    let k217 = k92 * k216;
-    let k218 = -k217;
-    let k219 = k186 - k202 * k91 + k206 + k218;
-    let k220 = k112 * k219;
-    let k221 = k69 * k8;
-    let k222 = 0.3 * k69;
-    let k223 = k5 * k71;
-    let k224 = 1.1 * k71;
-    let k225 = k221 + k222 + k223 + k224;
-    let k226 = -(k93 * k225);
-    let k227 = 0.35 * k164 * k145 / k86 - k164 * k146;
-    let k228 = k11 * k145;
-    let k229 = k187 * k228;
-    let k230 = -(k199 * k145);
-    let k231 = -(k0 * k5) - 1.1 * k0;
-    let k232 = k231 * k192;
-    let k233 = k153 * k145;
-    let k234 = k153 * k146;
-    let k235 = -(0.35 * k233) / k86 + k234;
-    let k236 = k78 + k8 * k0;
-    let k237 = k194 * k236;
-    let k238 = k30 * k1;
-    let k239 = k0 * k12;
-    let k240 = k1 * k26;
-    let k241 = k239 + k240;
-    let k242 = -(k11 * k241);
-    let k243 = k238 + k242;
-    let k244 = k243 * k196;
-    let k245 = k226 + k201 * k227 + k229 + k230 + k232 + k235 * k189 + k237 + k244
-        + k111;
-    let k246 = k1 * k92;
-    let k247 = k246 * k104;
-    let k248 = -(0.3 * k105);
-    let k249 = k247 + 0.3 * k108 * k214 + 0.3 * k0 * k210 + k248;
-    let k250 = -(k249 * k92);
-    let k251 = k122 * k228;
-    let k252 = -(k145 * k182);
-    let k253 = k115 * k236;
-    let k254 = k246 * k225;
-    let k255 = k231 * k158;
-    let k256 = k243 * k169;
-    let k257 = k251 + k252 + k253 + k178 * k227 + k248 + k254 + k255 + k235 * k142
-        + k256;
-    let k258 = k257 * k92;
-    let k259 = -(k245 * k91) + k112 * k91 + k250 + k258;
-    let k260 = -k220 / k259;
-    let k261 = k260 + k203 + k204;
-    let k262 = k18 * k71 - k69 * k14;
-    let k263 = k73 * k262;
-    let k264 = k69 * k3;
-    let k265 = k2 * k71;
-    let k266 = k69 * k2;
-    let k267 = k266 * k22;
-    let k268 = k3 * k266;
-    let k269 = k3 * k71;
-    let k270 = k22 * k265;
-    let k271 = -(k3 * k265);
-    let k272 = -(0.3 * k69) + 0.35 * k263 / k77 + k4 * (-k264 - k265)
-        + k7 * (k267 - k268 - k2 * k265 - k22 * k269) + -(0.35 * k89 * k262) / k77
-        + -(0.7 * k263) / k86 - 1.1 * k71 + (k270 - k24 * k266 + k271 - k3 * k264) * k10;
-    let k273 = -(0.3 * k93);
-    let k274 = -(0.3 * k98 * k98) - 0.3 * k103 * k103;
-    let k275 = k273 - k93 * k274;
-    let k276 = k185 * k91;
-    let k277 = k205 * k92;
-    let k278 = k257 * k91;
-    let k279 = k249 * k91;
-    let k280 = -(k112 * k92) + k92 * k245 + k278 - k279;
-    let k281 = k219 * k280;
-    let k282 = k216 * k91;
-    let k283 = -k282;
-    let k284 = k276 - k277 + -k281 / k259 + k92 * k202 + k283;
-    let k285 = 0.35 * k164 * k20 / k86 - k146 * k140;
-    let k286 = 0.35 * k153 * k140 / k86 + -(0.35 * k174 * k164) / k86;
-    let k287 = 0.3 * k246;
-    let k288 = k174 * k146;
-    let k289 = k153 * k20;
-    let k290 = k288 + -(0.35 * k289) / k86;
-    let k291 = k45 + k46 + k47 + k56;
-    let k292 = k291 * k246;
-    let k293 = k285 * k178 + k286 * k169 - k20 * k182 + k287 + k122 * k21 + k142 * k290
-        + k292 + k169 * k41;
-    let k294 = k92 * k293;
-    let k295 = k196 * k41 - k199 * k20 + k286 * k196 + k273 + k21 * k187 + k201 * k285
-        + k189 * k290 - k291 * k93;
-    let k296 = -(k294 - k295 * k91);
-    let k297 = k246 * k274;
-    let k298 = k287 + k297;
-    let k299 = k298 * k92;
-    let k300 = -(k275 * k91);
-    let k301 = k296 + k299 + k300;
-    let k302 = k301 * k280;
-    let k303 = k293 * k91;
-    let k304 = k298 * k91;
-    let k305 = k275 * k92 + k90 * k284 / k272 + -k302 / k259 - (k303 + k92 * k295)
-        + k304;
-    let k306 = -(0.35 * k189 * k153) / k86 + 0.35 * k201 * k164 / k86;
-    let k307 = -(0.35 * k142 * k153) / k86 + 0.35 * k178 * k164 / k86;
-    let k308 = k307 * k92;
-    let k309 = -(k306 * k91) + k308;
-    let k310 = k112 * k309;
-    let k311 = k305 * k310;
-    let k312 = k309 * k280;
-    let k313 = k307 * k91;
-    let k314 = -k312 / k259 + k313 + k92 * k306;
-    let k315 = k259 * k314;
-    let k316 = k311 / k315;
-    let k317 = k112 * k301;
-    let k318 = -k317 / k259;
-    let k319 = -k275;
-    let k320 = k90 * k261 / k272 + k316 + k318 + k319;
-    let k321 = u_psi * k0;
-    let k322 = 0.3 * u_psi * k0 * k321;
-    let k323 = 0.3 * u_phi * u_phi;
-    let k324 = k322 + k323;
-    let k325 = k324 * k105;
-    let k326 = u_psi * k1;
-    let k327 = u_delta + u_phi * k37 + k29 * k326;
-    let k328 = u_theta * k13;
-    let k329 = u_psi * k145;
-    let k330 = u_phi * k20;
-    let k331 = k328 + k329 + k330;
-    let k332 = k327 * k331;
-    let k333 = k332 * k50;
-    let k334 = u_phi * (-(k29 * k321 * k53) - u_psi * k119 * k50);
-    let k335 = u_theta * k12;
-    let k336 = u_psi * k241 + u_phi * k40 + k335;
-    let k337 = k336 * k331;
-    let k338 = k53 * k337;
-    let k339 = u_delta * k331;
-    let k340 = -(k339 * k50);
-    let k341 = -k39 + k38;
-    let k342 = k326 * k341 + u_phi * k26;
-    let k343 = -k36 - k35;
-    let k344 = u_phi * k29 + k343 * k326;
-    let k345 = u_theta * (-(k342 * k50) + k344 * k53);
-    let k346 = k333 + k334 + k338 + k340 + k345;
-    let k347 = u_psi * k66;
-    let k348 = k8 * k64;
-    let k349 = u_psi * k64;
-    let k350 = u_phi * (-(k5 * k347) - u_psi * k348 - 0.3 * k349 - 1.1 * k347);
-    let k351 = u_phi * k16 - u_psi * k69;
-    let k352 = u_phi * k15;
-    let k353 = u_psi * k71;
-    let k354 = -k352 - k353;
-    let k355 = u_theta * (1.1 * k351 + k351 * k5 - k8 * k354 - 0.3 * k354);
-    let k356 = u_theta + k321;
-    let k357 = -(k5 * k356) - 1.1 * k356;
-    let k358 = -(k351 * k357);
-    let k359 = 0.3 * k356 + k8 * k356;
-    let k360 = k352 + k353;
-    let k361 = k359 * k360;
-    let k362 = k350 + k355 + k358 + k361;
-    let k363 = -(k362 * k93);
-    let k364 = u_phi * u_psi;
-    let k365 = -(0.6 * k246 * k364);
-    let k366 = -(k336 * k50) + k327 * k53;
-    let k367 = k331 * k331;
-    let k368 = -k17 + k19;
-    let k369 = u_theta * (k326 * k368 + u_phi * k34);
-    let k370 = k25 + k23;
-    let k371 = -k239;
-    let k372 = k370 * k1 + k371;
-    let k373 = u_delta * (-k335 + u_phi * k341 + u_psi * k372);
-    let k374 = k167 * k364;
-    let k375 = k336 * k366 - k367 * k50 - k369 * k53 - k53 * k373 - k53 * k374;
-    let k376 = k326 * k321;
-    let k377 = 0.3 * k93 * k376;
-    let k378 = -(k327 * k366) + k374 * k50 + k373 * k50 - k53 * k367 + k369 * k50;
-    let k379 = u_phi * (k8 * k326 + 0.3 * k326);
-    let k380 = k356 * k357;
-    let k381 = k360 * k5 + 1.1 * k360 - 0.3 * k351 - k8 * k351;
-    let k382 = -(k360 * k381);
-    let k383 = k379 + k380 + k382;
-    let k384 = k194 * k383;
-    let k385 = k351 * k381;
-    let k386 = u_phi * (-(1.1 * k326) - k326 * k5);
-    let k387 = -(k359 * k356);
-    let k388 = k385 + k386 + k387;
-    let k389 = k388 * k192;
-    let k390 = -(k11 * k336) + k28 * k327;
-    let k391 = k11 * k374 + k369 * k11 - k28 * k367 - k327 * k390 + k11 * k373;
-    let k392 = -(k28 * k373) + k390 * k336 - k28 * k374 - k369 * k28 - k11 * k367;
-    let k393 = k11 * k119;
-    let k394 = u_phi * (-(u_psi * k393) - k30 * k321);
-    let k395 = -(k339 * k11);
-    let k396 = k28 * k337;
-    let k397 = k332 * k11;
-    let k398 = u_theta * (-(k342 * k11) + k28 * k344);
-    let k399 = k394 + k395 + k396 + k397 + k398;
-    let k400 = k356 * k356;
-    let k401 = -(0.3 * k400);
-    let k402 = k1 * k364;
-    let k403 = -(0.6 * k402);
-    let k404 = 0.6 * k351 + 0.3 * k360;
-    let k405 = -(k360 * k404);
-    let k406 = k401 + k403 + k405;
-    let k407 = 0.6 * k400;
-    let k408 = k351 * k404;
-    let k409 = -(0.3 * k402);
-    let k410 = k407 + k408 + k409;
-    let k411 = u_theta * (0.3 * k351 + 0.6 * k354);
-    let k412 = k360 * k356;
-    let k413 = -(0.6 * k412);
-    let k414 = u_phi * (0.6 * k349 - 0.3 * k347);
-    let k415 = k351 * k356;
-    let k416 = 0.3 * k415;
-    let k417 = k411 + k413 + k414 + k416;
-    let k418 = 4.0
-        * (k325 + k346 * k196 + k363 + k365 + k375 * k198 + k377 + k378 * k187 + k384
-            + k389)
+    let (_k0, _k1) = ::libm::sincos(phi);
+    let (_k2, _k3) = ::libm::sincos(lambda);
+    let _k4 = -(0.35 * _k3) - 0.08 * _k2;
+    let _k5 = _k2 * _k4;
+    let _k6 = -(1.1 + _k5);
+    let _k7 = 1.02 + _k6;
+    let _k8 = _k3 * _k4;
+    let _k9 = -_k8;
+    let _k10 = -0.35 + _k9;
+    let _k11 = _k7 * _k2 + _k3 * _k10;
+    let (_k12, _k13) = ::libm::sincos(delta);
+    let _k14 = _k2 * _k12;
+    let (_k15, _k16) = ::libm::sincos(theta);
+    let _k17 = _k14 * _k15;
+    let _k18 = _k3 * _k12;
+    let _k19 = _k18 * _k16;
+    let _k20 = _k17 - _k19;
+    let _k21 = _k11 * _k20;
+    let _k22 = _k13 * _k3;
+    let _k23 = _k22 * _k15;
+    let _k24 = _k2 * _k13;
+    let _k25 = _k24 * _k16;
+    let _k26 = -_k23 - _k25;
+    let _k27 = _k21 * _k26;
+    let _k28 = _k7 * _k3 - _k2 * _k10;
+    let _k29 = _k3 * _k16 - _k2 * _k15;
+    let _k30 = _k28 * _k29;
+    let _k31 = _k30 * _k20;
+    let _k32 = _k14 * _k16;
+    let _k33 = _k18 * _k15;
+    let _k34 = _k32 + _k33;
+    let _k35 = _k3 * _k15;
+    let _k36 = _k2 * _k16;
+    let _k37 = _k35 + _k36;
+    let _k38 = _k24 * _k15;
+    let _k39 = _k16 * _k22;
+    let _k40 = -_k38 + _k39;
+    let _k41 = _k37 * _k28 - _k11 * _k40;
+    let _k42 = _k34 * _k41;
+    let _k43 = _k27 - _k31 + _k42;
+    let _k44 = 29.43 * _k1 * _k43;
+    let _k45 = _k5 * _k15;
+    let _k46 = -(0.3 * _k16);
+    let _k47 = -(_k8 * _k16);
+    let _k48 = -0.7 + _k9;
+    let _k49 = 0.9 + _k6;
+    let _k50 = _k3 * _k48 + _k2 * _k49;
+    let _k51 = _k50 * _k12;
+    let _k52 = _k20 * _k51;
+    let _k53 = _k3 * _k49 - _k2 * _k48;
+    let _k54 = _k37 * _k53 - _k40 * _k50;
+    let _k55 = _k13 * _k54;
+    let _k56 = 1.1 * _k15;
+    let _k57 = 0.3 + _k45 + _k46 + _k47 + _k52 + _k55 + _k56;
+    let _k58 = 39.24 * _k0 * _k57;
+    let _k59 = _k13 * _k41;
+    let _k60 = _k11 * _k12;
+    let _k61 = _k20 * _k60;
+    let _k62 = 0.3 + _k45 + _k46 + _k47 + _k59 + _k61 + _k56;
+    let _k63 = 29.43 * _k0 * _k62;
+    let _k64 = _k0 * _k15;
+    let _k65 = _k13 * _k1;
+    let _k66 = _k0 * _k16;
+    let _k67 = -(_k18 * _k64) + _k65 - _k14 * _k66;
+    let _k68 = _k13 * _k0;
+    let _k69 = _k1 * _k15;
+    let _k70 = _k69 * _k18;
+    let _k71 = _k1 * _k16;
+    let _k72 = _k14 * _k71;
+    let _k73 = _k68 + _k70 + _k72;
+    let _k74 = _k67 * _k73;
+    let _k75 = _k73 * _k73;
+    let _k76 = 1.0 - _k75;
+    let _k77 = ::libm::pow(_k76, 1.5);
+    let _k78 = 0.3 * _k0;
+    let _k79 = _k3 * _k66;
+    let _k80 = _k2 * _k64;
+    let _k81 = -(0.3 * _k66);
+    let _k82 = _k2 * _k66;
+    let _k83 = _k82 * _k3;
+    let _k84 = _k82 * _k22;
+    let _k85 = _k64 * _k3;
+    let _k86 = ::libm::sqrt(_k76);
+    let _k87 = _k2 * _k85;
+    let _k88 = -(_k22 * _k80);
+    let _k89 = _k73 * _k75;
+    let _k90 = 0.35 * _k74 / _k77 + _k78 + _k4 * (-_k79 + _k80) + _k81
+        + _k7 * (-_k83 + _k84 + _k85 * _k22 + _k2 * _k80 + _k18 * _k1)
+        + -(0.7 * _k74) / _k86
+        + (_k87 - _k1 * _k14 - _k3 * _k79 - _k24 * _k82 + _k88) * _k10
+        + -(0.35 * _k89 * _k67) / _k77 + 1.1 * _k64;
+    let (_k91, _k92) = ::libm::sincos(psi);
+    let _k93 = _k1 * _k91;
+    let (_k94, _k95) = ::libm::sincos(thetaR);
+    let _k96 = _k95 * _k16;
+    let _k97 = _k94 * _k15;
+    let _k98 = _k96 - _k97;
+    let _k99 = _k98 * _k1;
+    let _k100 = _k16 * _k94;
+    let _k101 = _k95 * _k15;
+    let _k102 = -_k100 - _k101;
+    let _k103 = _k100 + _k101;
+    let _k104 = -(0.3 * _k99 * _k102) - 0.3 * _k99 * _k103;
+    let _k105 = _k0 * _k91;
+    let _k106 = _k92 * _k103 + _k98 * _k105;
+    let _k107 = _k103 * _k106;
+    let _k108 = _k98 * _k0;
+    let _k109 = _k102 * _k105 + _k98 * _k92;
+    let _k110 = _k0 * _k92;
+    let _k111 = -(0.3 * _k110);
+    let _k112 = -(_k93 * _k104) + 0.3 * _k0 * _k107 + 0.3 * _k108 * _k109 + _k111;
+    let _k113 = _k64 * _k92;
+    let _k114 = _k16 * _k91;
+    let _k115 = _k113 + _k114;
+    let _k116 = 0.3 + _k8;
+    let _k117 = _k115 * _k116;
+    let _k118 = _k1 * _k12;
+    let _k119 = -(_k0 * _k26) + _k118;
+    let _k120 = _k92 * _k119;
+    let _k121 = _k40 * _k91;
+    let _k122 = _k120 + _k121;
+    let _k123 = _k13 * _k11;
+    let _k124 = _k122 * _k123;
+    let (_k125, _k126) = ::libm::sincos(thetaF);
+    let _k127 = _k2 * _k126;
+    let _k128 = _k125 * _k22;
+    let _k129 = _k127 + _k128;
+    let _k130 = _k24 * _k125;
+    let _k131 = _k3 * _k126;
+    let _k132 = -_k130 + _k131;
+    let _k133 = -(_k129 * _k15) + _k16 * _k132;
+    let _k134 = _k125 * _k12;
+    let _k135 = _k1 * _k134;
+    let _k136 = -(_k0 * _k133) + _k135;
+    let _k137 = _k92 * _k136;
+    let _k138 = _k16 * _k129;
+    let _k139 = _k15 * _k132;
+    let _k140 = _k138 + _k139;
+    let _k141 = _k140 * _k91;
+    let _k142 = _k137 + _k141;
+    let _k143 = _k126 * _k12;
+    let _k144 = _k1 * _k34;
+    let _k145 = _k68 + _k144;
+    let _k146 = 0.35 * _k145 / _k86 + -(0.35 * _k73) / _k86;
+    let _k147 = _k143 * _k146;
+    let _k148 = _k0 * _k143;
+    let _k149 = -(_k2 * _k125) + _k126 * _k22;
+    let _k150 = -(_k125 * _k3) - _k24 * _k126;
+    let _k151 = -(_k149 * _k15) + _k150 * _k16;
+    let _k152 = _k1 * _k151;
+    let _k153 = _k148 + _k152;
+    let _k154 = _k13 * _k153;
+    let _k155 = _k147 + -(0.35 * _k154) / _k86;
+    let _k156 = _k15 * _k91;
+    let _k157 = _k92 * _k66;
+    let _k158 = _k156 - _k157;
+    let _k159 = -_k5;
+    let _k160 = -1.1 + _k159;
+    let _k161 = _k158 * _k160;
+    let _k162 = _k1 * _k133;
+    let _k163 = _k0 * _k134;
+    let _k164 = _k162 + _k163;
+    let _k165 = -(0.35 * _k143 * _k164) / _k86 + 0.35 * _k153 * _k134 / _k86;
+    let _k166 = _k20 * _k91;
+    let _k167 = _k65 - _k0 * _k34;
+    let _k168 = _k167 * _k92;
+    let _k169 = _k166 + _k168;
+    let _k170 = -(_k134 * _k146);
+    let _k171 = _k170 + 0.35 * _k13 * _k164 / _k86;
+    let _k172 = _k150 * _k15;
+    let _k173 = _k16 * _k149;
+    let _k174 = _k172 + _k173;
+    let _k175 = _k174 * _k91;
+    let _k176 = -(_k0 * _k151) + _k1 * _k143;
+    let _k177 = _k176 * _k92;
+    let _k178 = _k175 + _k177;
+    let _k179 = _k110 * _k29;
+    let _k180 = _k37 * _k91;
+    let _k181 = -_k179 + _k180;
+    let _k182 = _k28 * _k181;
+    let _k183 = -(_k13 * _k182);
+    let _k184 = -(_k60 * _k169);
+    let _k185 = _k117 + _k124 + _k142 * _k155 + _k161 + _k165 * _k169 + _k171 * _k178
+        + _k183 + _k184;
+    let _k186 = _k185 * _k92;
+    let _k187 = _k92 * _k40 - _k119 * _k91;
+    let _k188 = _k123 * _k187;
+    let _k189 = -(_k136 * _k91) + _k92 * _k140;
+    let _k190 = _k92 * _k15;
+    let _k191 = _k66 * _k91;
+    let _k192 = _k190 + _k191;
+    let _k193 = _k160 * _k192;
+    let _k194 = _k92 * _k16 - _k64 * _k91;
+    let _k195 = _k194 * _k116;
+    let _k196 = -(_k167 * _k91) + _k92 * _k20;
+    let _k197 = -(_k60 * _k196);
+    let _k198 = _k29 * _k105 + _k37 * _k92;
+    let _k199 = _k28 * _k198;
+    let _k200 = -(_k13 * _k199);
+    let _k201 = _k92 * _k174 - _k176 * _k91;
+    let _k202 = _k188 + _k189 * _k155 + _k193 + _k195 + _k197 + _k200 + _k201 * _k171
+        + _k165 * _k196;
+    let _k203 = 0.3 * _k98 * _k109;
+    let _k204 = 0.3 * _k107;
+    let _k205 = _k203 + _k204;
+    let _k206 = _k205 * _k91;
+    let _k207 = _k110 * _k98;
+    let _k208 = _k103 * _k91;
+    let _k209 = -_k207 + _k208;
+    let _k210 = _k103 * _k209;
+    let _k211 = 0.3 * _k210;
+    let _k212 = _k98 * _k91;
+    let _k213 = _k110 * _k102;
+    let _k214 = _k212 - _k213;
+    let _k215 = 0.3 * _k98 * _k214;
+    let _k216 = _k211 + _k215;
+    let _k217 = _k92 * _k216;
+    let _k218 = -_k217;
+    let _k219 = _k186 - _k202 * _k91 + _k206 + _k218;
+    let _k220 = _k112 * _k219;
+    let _k221 = _k69 * _k8;
+    let _k222 = 0.3 * _k69;
+    let _k223 = _k5 * _k71;
+    let _k224 = 1.1 * _k71;
+    let _k225 = _k221 + _k222 + _k223 + _k224;
+    let _k226 = -(_k93 * _k225);
+    let _k227 = 0.35 * _k164 * _k145 / _k86 - _k164 * _k146;
+    let _k228 = _k11 * _k145;
+    let _k229 = _k187 * _k228;
+    let _k230 = -(_k199 * _k145);
+    let _k231 = -(_k0 * _k5) - 1.1 * _k0;
+    let _k232 = _k231 * _k192;
+    let _k233 = _k153 * _k145;
+    let _k234 = _k153 * _k146;
+    let _k235 = -(0.35 * _k233) / _k86 + _k234;
+    let _k236 = _k78 + _k8 * _k0;
+    let _k237 = _k194 * _k236;
+    let _k238 = _k30 * _k1;
+    let _k239 = _k0 * _k12;
+    let _k240 = _k1 * _k26;
+    let _k241 = _k239 + _k240;
+    let _k242 = -(_k11 * _k241);
+    let _k243 = _k238 + _k242;
+    let _k244 = _k243 * _k196;
+    let _k245 = _k226 + _k201 * _k227 + _k229 + _k230 + _k232 + _k235 * _k189 + _k237
+        + _k244 + _k111;
+    let _k246 = _k1 * _k92;
+    let _k247 = _k246 * _k104;
+    let _k248 = -(0.3 * _k105);
+    let _k249 = _k247 + 0.3 * _k108 * _k214 + 0.3 * _k0 * _k210 + _k248;
+    let _k250 = -(_k249 * _k92);
+    let _k251 = _k122 * _k228;
+    let _k252 = -(_k145 * _k182);
+    let _k253 = _k115 * _k236;
+    let _k254 = _k246 * _k225;
+    let _k255 = _k231 * _k158;
+    let _k256 = _k243 * _k169;
+    let _k257 = _k251 + _k252 + _k253 + _k178 * _k227 + _k248 + _k254 + _k255
+        + _k235 * _k142 + _k256;
+    let _k258 = _k257 * _k92;
+    let _k259 = -(_k245 * _k91) + _k112 * _k91 + _k250 + _k258;
+    let _k260 = -_k220 / _k259;
+    let _k261 = _k260 + _k203 + _k204;
+    let _k262 = _k18 * _k71 - _k69 * _k14;
+    let _k263 = _k73 * _k262;
+    let _k264 = _k69 * _k3;
+    let _k265 = _k2 * _k71;
+    let _k266 = _k69 * _k2;
+    let _k267 = _k266 * _k22;
+    let _k268 = _k3 * _k266;
+    let _k269 = _k3 * _k71;
+    let _k270 = _k22 * _k265;
+    let _k271 = -(_k3 * _k265);
+    let _k272 = -(0.3 * _k69) + 0.35 * _k263 / _k77 + _k4 * (-_k264 - _k265)
+        + _k7 * (_k267 - _k268 - _k2 * _k265 - _k22 * _k269)
+        + -(0.35 * _k89 * _k262) / _k77 + -(0.7 * _k263) / _k86 - 1.1 * _k71
+        + (_k270 - _k24 * _k266 + _k271 - _k3 * _k264) * _k10;
+    let _k273 = -(0.3 * _k93);
+    let _k274 = -(0.3 * _k98 * _k98) - 0.3 * _k103 * _k103;
+    let _k275 = _k273 - _k93 * _k274;
+    let _k276 = _k185 * _k91;
+    let _k277 = _k205 * _k92;
+    let _k278 = _k257 * _k91;
+    let _k279 = _k249 * _k91;
+    let _k280 = -(_k112 * _k92) + _k92 * _k245 + _k278 - _k279;
+    let _k281 = _k219 * _k280;
+    let _k282 = _k216 * _k91;
+    let _k283 = -_k282;
+    let _k284 = _k276 - _k277 + -_k281 / _k259 + _k92 * _k202 + _k283;
+    let _k285 = 0.35 * _k164 * _k20 / _k86 - _k146 * _k140;
+    let _k286 = 0.35 * _k153 * _k140 / _k86 + -(0.35 * _k174 * _k164) / _k86;
+    let _k287 = 0.3 * _k246;
+    let _k288 = _k174 * _k146;
+    let _k289 = _k153 * _k20;
+    let _k290 = _k288 + -(0.35 * _k289) / _k86;
+    let _k291 = _k45 + _k46 + _k47 + _k56;
+    let _k292 = _k291 * _k246;
+    let _k293 = _k285 * _k178 + _k286 * _k169 - _k20 * _k182 + _k287 + _k122 * _k21
+        + _k142 * _k290 + _k292 + _k169 * _k41;
+    let _k294 = _k92 * _k293;
+    let _k295 = _k196 * _k41 - _k199 * _k20 + _k286 * _k196 + _k273 + _k21 * _k187
+        + _k201 * _k285 + _k189 * _k290 - _k291 * _k93;
+    let _k296 = -(_k294 - _k295 * _k91);
+    let _k297 = _k246 * _k274;
+    let _k298 = _k287 + _k297;
+    let _k299 = _k298 * _k92;
+    let _k300 = -(_k275 * _k91);
+    let _k301 = _k296 + _k299 + _k300;
+    let _k302 = _k301 * _k280;
+    let _k303 = _k293 * _k91;
+    let _k304 = _k298 * _k91;
+    let _k305 = _k275 * _k92 + _k90 * _k284 / _k272 + -_k302 / _k259
+        - (_k303 + _k92 * _k295) + _k304;
+    let _k306 = -(0.35 * _k189 * _k153) / _k86 + 0.35 * _k201 * _k164 / _k86;
+    let _k307 = -(0.35 * _k142 * _k153) / _k86 + 0.35 * _k178 * _k164 / _k86;
+    let _k308 = _k307 * _k92;
+    let _k309 = -(_k306 * _k91) + _k308;
+    let _k310 = _k112 * _k309;
+    let _k311 = _k305 * _k310;
+    let _k312 = _k309 * _k280;
+    let _k313 = _k307 * _k91;
+    let _k314 = -_k312 / _k259 + _k313 + _k92 * _k306;
+    let _k315 = _k259 * _k314;
+    let _k316 = _k311 / _k315;
+    let _k317 = _k112 * _k301;
+    let _k318 = -_k317 / _k259;
+    let _k319 = -_k275;
+    let _k320 = _k90 * _k261 / _k272 + _k316 + _k318 + _k319;
+    let _k321 = u_psi * _k0;
+    let _k322 = 0.3 * u_psi * _k0 * _k321;
+    let _k323 = 0.3 * u_phi * u_phi;
+    let _k324 = _k322 + _k323;
+    let _k325 = _k324 * _k105;
+    let _k326 = u_psi * _k1;
+    let _k327 = u_delta + u_phi * _k37 + _k29 * _k326;
+    let _k328 = u_theta * _k13;
+    let _k329 = u_psi * _k145;
+    let _k330 = u_phi * _k20;
+    let _k331 = _k328 + _k329 + _k330;
+    let _k332 = _k327 * _k331;
+    let _k333 = _k332 * _k50;
+    let _k334 = u_phi * (-(_k29 * _k321 * _k53) - u_psi * _k119 * _k50);
+    let _k335 = u_theta * _k12;
+    let _k336 = u_psi * _k241 + u_phi * _k40 + _k335;
+    let _k337 = _k336 * _k331;
+    let _k338 = _k53 * _k337;
+    let _k339 = u_delta * _k331;
+    let _k340 = -(_k339 * _k50);
+    let _k341 = -_k39 + _k38;
+    let _k342 = _k326 * _k341 + u_phi * _k26;
+    let _k343 = -_k36 - _k35;
+    let _k344 = u_phi * _k29 + _k343 * _k326;
+    let _k345 = u_theta * (-(_k342 * _k50) + _k344 * _k53);
+    let _k346 = _k333 + _k334 + _k338 + _k340 + _k345;
+    let _k347 = u_psi * _k66;
+    let _k348 = _k8 * _k64;
+    let _k349 = u_psi * _k64;
+    let _k350 = u_phi * (-(_k5 * _k347) - u_psi * _k348 - 0.3 * _k349 - 1.1 * _k347);
+    let _k351 = u_phi * _k16 - u_psi * _k69;
+    let _k352 = u_phi * _k15;
+    let _k353 = u_psi * _k71;
+    let _k354 = -_k352 - _k353;
+    let _k355 = u_theta * (1.1 * _k351 + _k351 * _k5 - _k8 * _k354 - 0.3 * _k354);
+    let _k356 = u_theta + _k321;
+    let _k357 = -(_k5 * _k356) - 1.1 * _k356;
+    let _k358 = -(_k351 * _k357);
+    let _k359 = 0.3 * _k356 + _k8 * _k356;
+    let _k360 = _k352 + _k353;
+    let _k361 = _k359 * _k360;
+    let _k362 = _k350 + _k355 + _k358 + _k361;
+    let _k363 = -(_k362 * _k93);
+    let _k364 = u_phi * u_psi;
+    let _k365 = -(0.6 * _k246 * _k364);
+    let _k366 = -(_k336 * _k50) + _k327 * _k53;
+    let _k367 = _k331 * _k331;
+    let _k368 = -_k17 + _k19;
+    let _k369 = u_theta * (_k326 * _k368 + u_phi * _k34);
+    let _k370 = _k25 + _k23;
+    let _k371 = -_k239;
+    let _k372 = _k370 * _k1 + _k371;
+    let _k373 = u_delta * (-_k335 + u_phi * _k341 + u_psi * _k372);
+    let _k374 = _k167 * _k364;
+    let _k375 = _k336 * _k366 - _k367 * _k50 - _k369 * _k53 - _k53 * _k373
+        - _k53 * _k374;
+    let _k376 = _k326 * _k321;
+    let _k377 = 0.3 * _k93 * _k376;
+    let _k378 = -(_k327 * _k366) + _k374 * _k50 + _k373 * _k50 - _k53 * _k367
+        + _k369 * _k50;
+    let _k379 = u_phi * (_k8 * _k326 + 0.3 * _k326);
+    let _k380 = _k356 * _k357;
+    let _k381 = _k360 * _k5 + 1.1 * _k360 - 0.3 * _k351 - _k8 * _k351;
+    let _k382 = -(_k360 * _k381);
+    let _k383 = _k379 + _k380 + _k382;
+    let _k384 = _k194 * _k383;
+    let _k385 = _k351 * _k381;
+    let _k386 = u_phi * (-(1.1 * _k326) - _k326 * _k5);
+    let _k387 = -(_k359 * _k356);
+    let _k388 = _k385 + _k386 + _k387;
+    let _k389 = _k388 * _k192;
+    let _k390 = -(_k11 * _k336) + _k28 * _k327;
+    let _k391 = _k11 * _k374 + _k369 * _k11 - _k28 * _k367 - _k327 * _k390
+        + _k11 * _k373;
+    let _k392 = -(_k28 * _k373) + _k390 * _k336 - _k28 * _k374 - _k369 * _k28
+        - _k11 * _k367;
+    let _k393 = _k11 * _k119;
+    let _k394 = u_phi * (-(u_psi * _k393) - _k30 * _k321);
+    let _k395 = -(_k339 * _k11);
+    let _k396 = _k28 * _k337;
+    let _k397 = _k332 * _k11;
+    let _k398 = u_theta * (-(_k342 * _k11) + _k28 * _k344);
+    let _k399 = _k394 + _k395 + _k396 + _k397 + _k398;
+    let _k400 = _k356 * _k356;
+    let _k401 = -(0.3 * _k400);
+    let _k402 = _k1 * _k364;
+    let _k403 = -(0.6 * _k402);
+    let _k404 = 0.6 * _k351 + 0.3 * _k360;
+    let _k405 = -(_k360 * _k404);
+    let _k406 = _k401 + _k403 + _k405;
+    let _k407 = 0.6 * _k400;
+    let _k408 = _k351 * _k404;
+    let _k409 = -(0.3 * _k402);
+    let _k410 = _k407 + _k408 + _k409;
+    let _k411 = u_theta * (0.3 * _k351 + 0.6 * _k354);
+    let _k412 = _k360 * _k356;
+    let _k413 = -(0.6 * _k412);
+    let _k414 = u_phi * (0.6 * _k349 - 0.3 * _k347);
+    let _k415 = _k351 * _k356;
+    let _k416 = 0.3 * _k415;
+    let _k417 = _k411 + _k413 + _k414 + _k416;
+    let _k418 = 4.0
+        * (_k325 + _k346 * _k196 + _k363 + _k365 + _k375 * _k198 + _k377 + _k378 * _k187
+            + _k384 + _k389)
         + 3.0
-            * (k325 + k187 * k391 + k363 + k365 + k198 * k392 + k399 * k196 + k377 + k384
-                + k389) + 2.0 * (k325 + k365 + k377)
-        + 85.0 * (k325 + k365 + k194 * k406 + k377 + k410 * k192 - k93 * k417);
-    let k419 = -(k320 * k418);
-    let k420 = k305 * k309;
-    let k421 = k296 + -k420 / k314 + k299 + k300 + k219 * k90 / k272;
-    let k422 = k421 / k259;
-    let k423 = k81 + 0.6 * k64;
-    let k424 = -(k50 * k241);
-    let k425 = k29 * k1;
-    let k426 = k425 * k53;
-    let k427 = k424 + k426;
-    let k428 = k13 * k427;
-    let k429 = k51 * k145;
-    let k430 = k221 + k428 + k222 + k223 + k224 + k429;
-    let k431 = 0.0603 * k95 * k351 - 0.0603 * k360 * k94;
-    let k432 = u_thetaR + u_theta + k321;
-    let k433 = u_phi * k98 + k326 * k102;
-    let k434 = -(k431 * k432) + 0.12 * k432 * k433;
-    let k435 = 2.4 * k351 + 2.8 * k360;
-    let k436 = k64 * k364;
-    let k437 = u_theta * k360;
-    let k438 = -k437;
-    let k439 = k436 + k438;
-    let k440 = -(k66 * k364);
-    let k441 = u_theta * k351;
-    let k442 = k440 + k441;
-    let k443 = k435 * k356 - 11.0 * k412 + 9.2 * k439 + 2.4 * k442;
-    let k444 = k34 * k427;
-    let k445 = k231 * k16;
-    let k446 = k236 * k15;
-    let k447 = k53 * k145;
-    let k448 = k447 * k29;
-    let k449 = k145 * k50;
-    let k450 = k449 * k26;
-    let k451 = 4.0 * k444 + 4.0 * k445 - 4.0 * k446 - 4.0 * k448 + 4.0 * k450;
-    let k452 = -(k383 * k15);
-    let k453 = k16 * k388;
-    let k454 = k452 + k378 * k26 + k29 * k375 + k453 + k34 * k346 + k322 + k323;
-    let k455 = 0.3 * k71;
-    let k456 = -(0.6 * k69) + k455;
-    let k457 = -(0.3 * k376);
-    let k458 = k411 + k413 + k457 + k414 + k416;
-    let k459 = 0.1405 * k126 * k336 - 0.1405 * k125 * k327;
-    let k460 = u_thetaF + k328 + k329 + k330;
-    let k461 = u_phi * k174 - u_delta * k125 + u_psi * k153 + u_theta * k143;
-    let k462 = -(k459 * k460) + 0.28 * k460 * k461;
-    let k463 = k2 * k2 + k3 * k22;
-    let k464 = -(k2 * k22) + k2 * k3;
-    let k465 = k16 * k464;
-    let k466 = -(k463 * k15) + k465;
-    let k467 = k18 * k0;
-    let k468 = k466 * k1 + k467;
-    let k469 = k24 * k2 + k3 * k3;
-    let k470 = k464 * k15;
-    let k471 = -k470 + k16 * k469;
-    let k472 = k0 * k364;
-    let k473 = -(k437 * k464) + k469 * k441 - k471 * k472 - k2 * k339 - k14 * k402;
-    let k474 = k339 * k3 + k18 * k402 + k441 * k464 - k466 * k472 - k437 * k463;
-    let k475 = -(0.00756 * k473) + 0.05892 * k474;
-    let k476 = u_thetaF * k125;
-    let k477 = u_thetaF * k126;
-    let k478 = u_psi * k164 + u_delta * k126 + u_phi * k140 + u_theta * k134;
-    let k479 = k339 - k472 * k26 + k461 * k476 + k402 * k12 - k477 * k478 - k24 * k441
-        - k437 * k22;
-    let k480 = k459 * k478;
-    let k481 = 0.1405 * k125 * k336 + 0.1405 * k327 * k126;
-    let k482 = -(k481 * k461);
-    let k483 = k480 + k482;
-    let k484 = k40 * k228;
-    let k485 = k243 * k20;
-    let k486 = k231 * k15;
-    let k487 = k16 * k236;
-    let k488 = k28 * k145;
-    let k489 = k37 * k488;
-    let k490 = -(0.9 * k0) + 3.0 * k484 + 3.0 * k485 + 3.0 * k486 + 3.0 * k487
-        - 3.0 * k489;
-    let k491 = k388 * k15;
-    let k492 = k16 * k383;
-    let k493 = k20 * k399 + k403 + k37 * k392 + k491 + k40 * k391 + k492;
-    let k494 = u_thetaR * k433;
-    let k495 = k98 * k326 + u_phi * k103;
-    let k496 = u_thetaR * k495;
-    let k497 = k494 * k95 + k440 + k94 * k496 + k441;
-    let k498 = 0.0603 * k351 * k94 + 0.0603 * k95 * k360;
-    let k499 = -(0.12 * k495 * k432) + k498 * k432;
-    let k500 = k20 * k346 + k403 + k491 + k378 * k40 + k492 + k37 * k375;
-    let k501 = k37 * k447;
-    let k502 = k40 * k449;
-    let k503 = k20 * k427;
-    let k504 = 4.0 * k487 - 1.2 * k0 - 4.0 * k501 + 4.0 * k502 + 4.0 * k486 + 4.0 * k503;
-    let k505 = 2.4 * k360 + 9.2 * k351;
-    let k506 = k360 * k505;
-    let k507 = -(k435 * k351);
-    let k508 = k378 * k12 + k350 + k13 * k346 + k355 + k457 + k358 + k361;
-    let k509 = 4.0 * k429 + 4.0 * k225 + 4.0 * k428;
-    let k510 = 51.0 * k64 - 25.5 * k66;
-    let k511 = k436 + k438 + k494 * k94 - k95 * k496;
-    let k512 = 2.8 * k442 + 2.4 * k439 + 11.0 * k415 - k356 * k505;
-    let k513 = k13 * k402 - k34 * k472 - u_delta * k336 + k18 * k437 + k14 * k441;
-    let k514 = k26 * k228;
-    let k515 = k30 * k145;
-    let k516 = k34 * k243;
-    let k517 = -(3.0 * k446) + 3.0 * k514 + 3.0 * k445 - 3.0 * k515 + 3.0 * k516;
-    let k518 = k34 * k399 + k452 + k391 * k26 + k29 * k392 + k453 + k322 + k323;
-    let k519 = k0 * k14;
-    let k520 = -k519 + k1 * k471;
-    let k521 = k469 * k15 + k465;
-    let k522 = u_delta * k3 + u_psi * k520 + u_phi * k521 - u_theta * k14;
-    let k523 = k470 + k16 * k463;
-    let k524 = u_phi * k523 + u_delta * k2 + u_theta * k18 + u_psi * k468;
-    let k525 = -(0.00756 * k522) + 0.05892 * k524;
-    let k526 = -(0.00756 * k524) + 0.00708 * k522;
-    let k527 = k525 * k3 - k2 * k526;
-    let k528 = k2 * k525 + k3 * k526;
-    let k529 = k527 * k327 - k336 * k528;
-    let k530 = 0.06 * k337;
-    let k531 = -(k527 * k331);
-    let k532 = k530 + k531;
-    let k533 = k495 * k431;
-    let k534 = -(k498 * k433);
-    let k535 = 0.00708 * k473 - 0.00756 * k474;
-    let k536 = -(25.5 * k64) - 51.0 * k66 - 25.5 * k0;
-    let k537 = k331 * k528 - 0.06 * k332;
-    let k538 = -(0.28 * k460 * k478) + k481 * k460;
-    let k539 = k145 * k60;
-    let k540 = k13 * k243;
-    let k541 = 3.0 * k539 + 3.0 * k540 + 3.0 * k225;
-    let k542 = k350 + k13 * k399 + k391 * k12 + k355 + k457 + k358 + k361;
-    let k543 = -(k29 * k472) + k477 * k461 + k3 * k441 + k478 * k476 - k2 * k437;
-    let k544 = (k99 * k434 - k443 * k69 + k451 * k454 + 85.0 * k456 * k458 + k462 * k164
-        + k468 * k475 + 0.1405 * k479 * k241 + k145 * k483 + k490 * k493
-        + 0.0603 * k497 * k71 + k1 * k499 * k102 + k500 * k504
-        + (k506 + k507 + 11.0 * k402) * k0 + k508 * k509
-        + k510 * (-(k406 * k15) + k16 * k410 + k322 + k323) - 0.0603 * k511 * k69)
-        + (k512 * k71 + 0.34 * k145 * k513 + k517 * k518 + k529 * k145 + k425 * k532
-            + k0 * (k533 + k534) + k520 * k535 + k536 * (k403 + k15 * k410 + k16 * k406)
-            + k537 * k241 + k153 * k538 + k541 * k542 + 0.48 * k0 * k402
-            + 0.1405 * k425 * k543);
-    let k545 = -k446;
-    let k546 = -k448 + k545 + k445 + k450 + k444;
-    let k547 = k545 + k445 + k516 + k514 - k515;
-    let k548 = k221 + k540 + k222 + k223 + k224 + k539;
-    let k549 = 833.85 * k1 * k423 + 39.24 * k0 * k430 - k544 + 39.24 * k1 * k546
-        + 833.85 * k0 * k456 + 29.43 * k1 * k547 + 29.43 * k548 * k0;
-    let k550 = k422 * k549;
-    let k551 = k53 * k20;
-    let k552 = k29 * k551;
-    let k553 = k20 * k50;
-    let k554 = k553 * k26;
-    let k555 = k54 * k34;
-    let k556 = -(4.0 * k552) + 4.0 * k554 + 4.0 * k555;
-    let k557 = 0.9 + 3.0 * k291 + 3.0 * k61 + 3.0 * k59;
-    let k558 = 3.0 * k42 + 3.0 * k27 - 3.0 * k31;
-    let k559 = k37 * k551;
-    let k560 = k553 * k40;
-    let k561 = k54 * k20;
-    let k562 = -(4.0 * k559) + 4.0 * k560 + 4.0 * k561;
-    let k563 = 0.6 * k16;
-    let k564 = 0.3 * k15;
-    let k565 = 25.5 + 85.0 * (k563 + k564);
-    let k566 = k40 * k21;
-    let k567 = k28 * k20;
-    let k568 = k37 * k567;
-    let k569 = k20 * k41;
-    let k570 = 3.0 * k566 - 3.0 * k568 + 3.0 * k569;
-    let k571 = 1.2 + 4.0 * k291 + 4.0 * k55 + 4.0 * k52;
-    let k572 = -((k174 * k538 + 0.1405 * k37 * k543 + k454 * k556 + k20 * k483
-        + k443 * k16 + k557 * k542 + k40 * k537 + k518 * k558 + 0.34 * k20 * k513
-        + k37 * k532 + k562 * k500 + k565 * k458 + k512 * k15 + k475 * k523 + k570 * k493
-        - 0.18 * k376)
-        + (0.0603 * k511 * k16 + k521 * k535 + 0.1405 * k479 * k40 + k462 * k140
-            + 0.0603 * k497 * k15 + k571 * k508 + k98 * k499 + k529 * k20
-            + k103 * k434));
-    let k573 = -k205;
-    let k574 = -k206;
-    let k575 = k574 + k217;
-    let k576 = k575 * k280;
-    let k577 = k282 + k277 + -k576 / k259;
-    let k578 = k310 * k577;
-    let k579 = k578 / k315;
-    let k580 = k112 * k575;
-    let k581 = -k580 / k259;
-    let k582 = k573 + k579 + k581;
-    let k583 = k28 * k196;
-    let k584 = 3.0 * k583;
-    let k585 = 4.0 * k53 * k196;
-    let k586 = k584 + k585;
-    let k587 = k309 * k577;
-    let k588 = -k587 / k314 + k574 + k217;
-    let k589 = k588 / k259;
-    let k590 = k577 / k314;
-    let k591 = 0.28 * k589 * k145 + 0.28 * k590;
-    let k592 = k14 * k269;
-    let k593 = k371 + k24 * k71 + k69 * k22;
-    let k594 = k593 * k73;
-    let k595 = -(k14 * k264);
-    let k596 = k7 * (k18 * k264 + k0 * k22 + k592) + 0.35 * k594 / k77
-        + -(0.7 * k594) / k86 + -(0.35 * k89 * k593) / k77
-        + k10 * (-(k14 * k265) + k595 - k24 * k0);
-    let k597 = k125 * k146;
-    let k598 = k126 * k146;
-    let k599 = 0.35 * k153 * k126 / k86 + 0.35 * k125 * k164 / k86;
-    let k600 = k583 - k189 * k597 - k598 * k201 + k599 * k196;
-    let k601 = k28 * k169;
-    let k602 = k599 * k169 + k601 - k598 * k178 - k142 * k597;
-    let k603 = k602 * k91;
-    let k604 = k602 * k92;
-    let k605 = -(k600 * k91) + k604;
-    let k606 = k605 * k280;
-    let k607 = k596 * k284 / k272 - (k600 * k92 + k603) + k606 / k259;
-    let k608 = k607 / k314;
-    let k609 = -k596 / k272;
-    let k610 = k249 * k575;
-    let k611 = k249 * k309;
-    let k612 = k611 * k577;
-    let k613 = -k216 + -k610 / k259 + k612 / k315;
-    let k614 = k13 * k53;
-    let k615 = k13 * k50;
-    let k616 = 4.0 * (k117 - k614 * k181 - k51 * k169 + k161 + k122 * k615)
-        + 85.0 * (-(0.3 * k158) - 0.6 * k115) + 3.0 * (k117 + k124 + k161 + k183 + k184);
-    let k617 = k160 * k15;
-    let k618 = k16 * k116;
-    let k619 = k28 * k13;
-    let k620 = -k61 + k617 + k618 - k37 * k619 + k123 * k40;
-    let k621 = -(k37 * k614) + k40 * k615 + k617 - k52 + k618;
-    let k622 = -(0.00708 * k14) - 0.00756 * k18;
-    let k623 = k16 * k160;
-    let k624 = -(k116 * k15);
-    let k625 = k615 * k26 + k623 + k624 - k29 * k614 - k34 * k51;
-    let k626 = 0.00756 * k14 + 0.05892 * k18;
-    let k627 = k30 * k13;
-    let k628 = -k627 + k623 - k34 * k60 + k624 + k123 * k26;
-    let k629 = k536 * (-(0.3 * k15) - 0.6 * k16) + 0.1405 * k241 * k12 + k490 * k620
-        + k621 * k504 + k622 * k520 + k451 * k625 + 11.12 * k0 + k510 * (k46 + 0.6 * k15)
-        + k468 * k626 + k517 * k628 + 0.34 * k13 * k145;
-    let k630 = 85.0 * (-(0.3 * k192) - 0.6 * k194)
-        + 4.0 * (k193 + k195 - k51 * k196 - k198 * k614 + k615 * k187)
-        + 3.0 * (k188 + k193 + k195 + k197 + k200);
-    let k631 = 0.12 + k613 * k616 + 0.28 * k13 * k590 + k589 * k629 + k630 * k582;
-    let k632 = 4.0 * k53 * k169;
-    let k633 = 3.0 * k601;
-    let k634 = k632 + k633;
-    let k635 = k310 * k607;
-    let k636 = k635 / k315;
-    let k637 = k112 * k605;
-    let k638 = k637 / k259;
-    let k639 = k636 + k596 * k261 / k272 + k638;
-    let k640 = 4.0
-        * (k226 - k447 * k198 + k232 + k449 * k187 + k237 + k427 * k196 + k111)
-        - 0.6 * k110 + 3.0 * (k226 + k229 + k230 + k232 + k237 + k244 + k111)
-        + 85.0 * (-(k93 * k456) - 0.6 * k0 * k194 - 0.3 * k0 * k192 + k111);
-    let k641 = k640 * k589 + 94.0 * k582;
-    let k642 = k249 * k605;
-    let k643 = k611 * k607;
-    let k644 = k249 * k219;
-    let k645 = -k644 / k259 + k211 + k215;
-    let k646 = k642 / k259 + k643 / k315 + k596 * k645 / k272;
-    let k647 = -(0.6 * k105)
-        + 85.0 * (k456 * k246 - 0.6 * k0 * k115 + k248 - 0.3 * k0 * k158)
-        + 3.0 * (k251 + k252 + k253 + k248 + k254 + k255 + k256)
-        + 4.0 * (-(k447 * k181) + k253 + k122 * k449 + k427 * k169 + k248 + k254 + k255);
-    let k648 = k589 * k647 + 94.0 * k613;
-    let k649 = k570 * k91;
-    let k650 = -k90 / k272;
-    let k651 = k562 * k91;
-    let k652 = 0.6 * k246;
-    let k653 = -(k110 * k556);
-    let k654 = k565 * k246;
-    let k655 = k305 * k611;
-    let k656 = k249 * k301;
-    let k657 = k655 / k315 - k298 + -k656 / k259 + k645 * k90 / k272;
-    let k658 = k571 * k246;
-    let k659 = -(k110 * k558);
-    let k660 = k557 * k246;
-    let k661 = k649 + k422 * k647 + k616 * k650 + k651 + k652 + k653 + k654 + 94.0 * k657
-        + k658 + k659 + k660;
-    let k662 = k34 * k53 * k556;
-    let k663 = k28 * k34 * k558;
-    let k664 = k562 * k551;
-    let k665 = -(k571 * k93);
-    let k666 = -(k93 * k565);
-    let k667 = k570 * k92;
-    let k668 = k562 * k92;
-    let k669 = k556 * k105;
-    let k670 = -(k93 * k557);
-    let k671 = -(0.6 * k93);
-    let k672 = k558 * k105;
-    let k673 = k665 + k666 + k667 + k668 + k669 + k670 + k671 + k630 * k650 + 94.0 * k320
-        + k672 + k640 * k422;
-    let k674 = k571 * k614;
-    let k675 = k24 * k615;
-    let k676 = k14 * k51;
-    let k677 = k53 * k22;
-    let k678 = -(4.0 * k675) - 4.0 * k676 - 4.0 * k677 + 4.0 * k160;
-    let k679 = -1.1 + k159 - k675 - k677 - k676;
-    let k680 = k14 * k60;
-    let k681 = k28 * k22;
-    let k682 = k24 * k123;
-    let k683 = -(3.0 * k680) + 3.0 * k160 - 3.0 * k681 - 3.0 * k682;
-    let k684 = -1.1 - k680 + k159 - k681 - k682;
-    let k685 = k615 * k22;
-    let k686 = k18 * k51;
-    let k687 = k24 * k53;
-    let k688 = 0.3 + k8 + k685 + k686 - k687;
-    let k689 = -(4.0 * k687) + 4.0 * k116 + 4.0 * k686 + 4.0 * k685;
-    let k690 = k18 * k60;
-    let k691 = k24 * k28;
-    let k692 = k123 * k22;
-    let k693 = 0.3 + k690 + k8 - k691 + k692;
-    let k694 = 3.0 * k116 + 3.0 * k692 - 3.0 * k691 + 3.0 * k690;
-    let k695 = 49.37 + k678 * k679 + k683 * k684 + 0.34 * k13 * k13 + k688 * k689
-        - k622 * k14 + k693 * k694 + 0.1405 * k12 * k12 + k18 * k626;
-    let k696 = k622 * k521;
-    let k697 = 0.1405 * k40 * k12;
-    let k698 = k562 * k621;
-    let k699 = k625 * k556;
-    let k700 = k558 * k628;
-    let k701 = k305 / k314;
-    let k702 = k626 * k523;
-    let k703 = 0.34 * k13 * k20;
-    let k704 = k570 * k620;
-    let k705 = k695 * k650 + k696 + k422 * k629 + k697 + k698 + k699 + k700
-        + 0.28 * k701 * k13 + k616 * k657 + k702 + k703 + k630 * k320 + k704;
-    let k706 = k570 * k567;
-    let k707 = 0.1405 * k37;
-    let k708 = k557 * k619;
-    let k709 = -(0.00756 * k2) + 0.00708 * k3;
-    let k710 = k709 * k521;
-    let k711 = k14 * k160;
-    let k712 = -(k18 * k116);
-    let k713 = 4.0 * (k711 + k712 - k51) * k53;
-    let k714 = k622 * k3;
-    let k715 = k2 * k626;
-    let k716 = 3.0 * k28 * (-k60 + k711 + k712);
-    let k717 = k713 + k714 + k715 + k716;
-    let k718 = 0.1405 * k425;
-    let k719 = -(0.3 * k0 * k20);
-    let k720 = -(k18 * k236);
-    let k721 = k13 * k225;
-    let k722 = k231 * k14;
-    let k723 = 3.0 * k28 * (k238 + k719 + k720 + k721 + k722 + k242);
-    let k724 = -(0.00756 * k520) + 0.05892 * k468;
-    let k725 = k2 * k724;
-    let k726 = 0.00708 * k520 - 0.00756 * k468;
-    let k727 = k3 * k726;
-    let k728 = 4.0 * (k719 + k424 + k720 + k721 + k722 + k426) * k53;
-    let k729 = k718 + k723 + k725 + k727 + k728;
-    let k730 = 0.28 * k13 * k650 + 0.28 * k701 + 0.28 * k20 + 0.28 * k422 * k145;
-    let k731 = 0.05892 * k2 - 0.00756 * k3;
-    let k732 = k731 * k523;
-    let k733 = 2.8 * k71 - 2.4 * k69;
-    let k734 = 2.4 * k71 - 9.2 * k69;
-    let k735 = -(0.3 * k64);
-    let k736 = -(0.3 * k0);
-    let k737 = -k489 + k487 + k484 + k485 + k486 + k736;
-    let k738 = k487 + k486 + k503 + k502 - k501 + k736;
-    let k739 = (k733 * k71 - k69 * k734 + 11.3 * k0 * k0
-        + k536 * (k735 - 0.6 * k66 + k736) + k451 * k546 + k724 * k468
-        + 0.1405 * k241 * k241 + 0.0603 * k1 * k16 * k71 + 0.0603 * k69 * k1 * k15
-        + k490 * k737 + k509 * k430 + 0.34 * k145 * k145 + 0.1405 * k29 * k425 * k1
-        + k738 * k504 + 85.0 * k456 * k456 + k510 * k423)
-        + (k517 * k547 + k520 * k726 + k548 * k541);
-    let k740 = k456 * k565;
-    let k741 = k570 * k737;
-    let k742 = k734 * k16;
-    let k743 = k547 * k558;
-    let k744 = k548 * k557;
-    let k745 = k724 * k523;
-    let k746 = k733 * k15;
-    let k747 = k571 * k430;
-    let k748 = 0.34 * k20 * k145;
-    let k749 = 0.1405 * k40 * k241;
-    let k750 = k521 * k726;
-    let k751 = k562 * k738;
-    let k752 = 0.1405 * k37 * k425;
-    let k753 = k556 * k546;
-    let k754 = (k422 * k739 + k740 + k741 + k742 + k743 + k647 * k657 + k640 * k320
-        + k744 + k745 + k746 + k747 + k650 * k629 + k748 + k749 + 0.28 * k701 * k145
-        + k750) + (k751 + k752 + k753);
-    let k755 = k309 * k607;
-    let k756 = -k605 + k596 * k219 / k272 + -k755 / k314;
-    let k757 = k756 / k259;
-    let k758 = (k661 * k646 + k662 + k320 * k586 + k663 + k664 + k639 * k673 + k674
-        + k705 * k609 + k706 + k634 * k657 + k707 + k708 + k710 + k650 * k717
-        + k422 * k729 + k730 * k608) + (k732 + k754 * k757);
-    let k759 = k740 + k741 + k742 + k743 + k744 + k745 + k746 + k747 + k748 + k749 + k750
-        + k751 + k752 + k753;
-    let k760 = k665 + k666 + k667 + k668 + k669 + k670 + k671 + k672;
-    let k761 = 0.28 * k590 * k145 + k613 * k647 + k589 * k739 + k640 * k582 + 0.12 * k0;
-    let k762 = k649 + k651 + k652 + k653 + k654 + k658 + k659 + k660;
-    let k763 = k554 + k555 - k552;
-    let k764 = 0.3 + k563 + k564;
-    let k765 = k696 + k697 + k698 + k699 + k700 + k702 + k703 + k704;
-    let k766 = (0.18 + k557 * k62 + k571 * k57 + k762 * k657
-        + k16 * (2.4 * k15 + 9.2 * k16) + k422 * k759 + k661 * k657 + k558 * k43
-        + k521 * (0.00708 * k521 - 0.00756 * k523) + 0.1405 * k40 * k40
-        + (2.4 * k16 + 2.8 * k15) * k15 + 0.1405 * k37 * k37 + k754 * k422
-        + (-(0.00756 * k521) + 0.05892 * k523) * k523 + k701 * k730 + k760 * k320)
-        + (0.0603 * k16 * k16 + k562 * (k561 - k559 + k560) + k763 * k556 + k565 * k764
-            + 0.0603 * k15 * k15 + k673 * k320 + 0.28 * k701 * k20 + k765 * k650
-            + 0.34 * k20 * k20 + k705 * k650 + k570 * (k569 - k568 + k566));
-    let k767 = (k631 * k650 + k759 * k589 + k701 * k591 + k641 * k320 + k648 * k657
-        + 0.28 * k590 * k20 + k760 * k582 + k761 * k422 + k613 * k762) / k766;
-    let k768 = k584 + k640 * k757 + 94.0 * k639 + k585 + k630 * k609;
-    let k769 = k646 * k647 + k757 * k739 + k639 * k640 + k718 + k723 + k725 + k727
-        + 0.28 * k145 * k608 + k609 * k629 + k728;
-    let k770 = 0.28 * k13 * k609 + 0.28 * k145 * k757 + 0.28 * k608;
-    let k771 = k757 * k647 + k632 + k633 + k609 * k616 + 94.0 * k646;
-    let k772 = k646 * k616 + k713 + k639 * k630 + k757 * k629 + k714 + k715 + k609 * k695
-        + 0.28 * k13 * k608 + k716;
-    let k773 = ((k646 * k762 + k662 + k768 * k320 + k663 + k664 + k422 * k769 + k674
-        + k706 + k701 * k770 + k759 * k757 + 0.28 * k20 * k608 + k707 + k708 + k710
-        + k765 * k609 + k771 * k657) + (k650 * k772 + k760 * k639 + k732)) / k766;
-    let k774 = 0.1405 - k758 * k773 + k646 * k771 + k639 * k768 + k2 * k731 + k770 * k608
-        + k769 * k757 + 4.0 * k53 * k53 + k646 * k634 + k609 * k772 + 3.0 * k28 * k28
-        + k729 * k757 + k3 * k709 + k609 * k717 + k639 * k586;
-    let k775 = (k582 * k586 + k591 * k608 + k609 * k631 + k613 * k634 + k639 * k641
-        + k646 * k648 - k758 * k767 + k761 * k757 + k729 * k589) / k774;
-    let k776 = -k96 + k97;
-    let k777 = -(0.3 * k99 * k776) - 0.3 * k99 * k98;
-    let k778 = k776 * k105 + k92 * k102;
-    let k779 = -(k93 * k777) + 0.3 * k108 * k778 + 0.3 * k108 * k106;
-    let k780 = k779 * k91;
-    let k781 = k343 * k105 + k29 * k92;
-    let k782 = k105 * k368 + k92 * k34;
-    let k783 = -k139 - k138;
-    let k784 = k1 * k783;
-    let k785 = k1 * k368;
-    let k786 = k73 * k145;
-    let k787 = 0.35 * k785 / k86 + 0.35 * k786 * k262 / k77 + -(0.35 * k262) / k86
-        + -(0.35 * k75 * k262) / k77;
-    let k788 = k164 * k73;
-    let k789 = k788 * k262;
-    let k790 = 0.35 * k784 * k145 / k86 + 0.35 * k164 * k785 / k86 - k784 * k146
-        - k164 * k787 + 0.35 * k789 * k145 / k77;
-    let k791 = -k172 - k173;
-    let k792 = k92 * k151 + k791 * k105;
-    let k793 = k28 * k1 * k343 - k1 * k11 * k341;
-    let k794 = k341 * k105 + k92 * k26;
-    let k795 = k791 * k1;
-    let k796 = k153 * k73;
-    let k797 = k796 * k262;
-    let k798 = k146 * k795 + -(0.35 * k145 * k797) / k77 + -(0.35 * k145 * k795) / k86
-        + k153 * k787 + -(0.35 * k153 * k785) / k86;
-    let k799 = k11 * k187;
-    let k800 = k92 * k133 + k783 * k105;
-    let k801 = -(1.1 * k69) - k69 * k5 + k455 + k8 * k71;
-    let k802 = -k191 - k190;
-    let k803 = -(k781 * k488) + k782 * k243 + k201 * k790 + k792 * k227 + k793 * k196
-        + k794 * k228 + k189 * k798 + k785 * k799 + k231 * k194 + k235 * k800
-        - k199 * k785 - k93 * k801 + k236 * k802;
-    let k804 = k122 * k11;
-    let k805 = k26 * k91 - k110 * k341;
-    let k806 = -(k791 * k110) + k151 * k91;
-    let k807 = k29 * k91 - k110 * k343;
-    let k808 = -k156 + k157;
-    let k809 = -(k110 * k368) + k34 * k91;
-    let k810 = -(k110 * k783) + k133 * k91;
-    let k811 = k804 * k785 + k231 * k115 + k805 * k228 + k793 * k169 + k227 * k806
-        - k807 * k488 + k142 * k798 + k808 * k236 + k809 * k243 + k246 * k801
-        - k785 * k182 + k178 * k790 + k235 * k810;
-    let k812 = -(k110 * k776) + k102 * k91;
-    let k813 = 0.3 * k108 * k209 + k777 * k246 + 0.3 * k108 * k812;
-    let k814 = -(k92 * k813);
-    let k815 = k780 - k803 * k91 + k92 * k811 + k814;
-    let k816 = k259 * k259;
-    let k817 = -(0.35 * k142 * k795) / k86 + 0.35 * k164 * k806 / k86
-        + -(0.35 * k142 * k797) / k77 + -(0.35 * k153 * k810) / k86
-        + 0.35 * k178 * k784 / k86 + 0.35 * k789 * k178 / k77;
-    let k818 = 0.35 * k789 * k201 / k77 + -(0.35 * k189 * k797) / k77
-        + -(0.35 * k189 * k795) / k86 + 0.35 * k164 * k792 / k86
-        + -(0.35 * k153 * k800) / k86 + 0.35 * k201 * k784 / k86;
-    let k819 = -(k818 * k91) + k92 * k817;
-    let k820 = -(k779 * k92);
-    let k821 = -(k813 * k91);
-    let k822 = k820 + k811 * k91 + k821 + k803 * k92;
-    let k823 = k815 * k312 / k816 + k91 * k817 + k92 * k818 + -(k819 * k280) / k259
-        + -(k822 * k309) / k259;
-    let k824 = k315 * k314;
-    let k825 = -(k779 * k301) / k259;
-    let k826 = -(k18 * k66) + k14 * k64;
-    let k827 = k826 * k73;
-    let k828 = k67 * k262;
-    let k829 = k75 * k828;
-    let k830 = ::libm::pow(k76, 2.5);
-    let k831 = k75 * k75;
-    let k832 = -(0.7 * k827) / k86 + -(1.75 * k829) / k77
-        + k10 * (k83 + k24 * k80 + k85 * k3 - k84) + 0.35 * k827 / k77
-        + k7 * (k87 + k79 * k22 + k2 * k82 + k88) + -(0.35 * k89 * k826) / k77
-        + 1.1 * k66 + 1.05 * k829 / k830 + -(1.05 * k831 * k828) / k830 + 0.3 * k64
-        + 0.35 * k828 / k77 + -(0.7 * k828) / k86 + k4 * (k85 + k82);
-    let k833 = 0.35 * k784 * k20 / k86 - k146 * k133 + 0.35 * k789 * k20 / k77
-        + 0.35 * k34 * k164 / k86 - k140 * k787;
-    let k834 = k8 * k15 + k564 + k16 * k5 + 1.1 * k16;
-    let k835 = -(0.35 * k174 * k784) / k86 + 0.35 * k140 * k797 / k77
-        + -(0.35 * k789 * k174) / k77 + 0.35 * k140 * k795 / k86
-        + 0.35 * k153 * k133 / k86 + -(0.35 * k151 * k164) / k86;
-    let k836 = -(0.35 * k153 * k34) / k86 + -(0.35 * k20 * k795) / k86
-        + -(0.35 * k20 * k797) / k77 + k151 * k146 + k174 * k787;
-    let k837 = k30 - k11 * k26;
-    let k838 = k34 * k799 + k782 * k41 + k285 * k792 + k800 * k290 + k201 * k833
-        - k34 * k199 - k93 * k834 + k782 * k286 + k794 * k21 + k196 * k835 - k781 * k567
-        + k189 * k836 + k196 * k837;
-    let k839 = k142 * k836 + k837 * k169 + k285 * k806 - k807 * k567 + k810 * k290
-        + k809 * k41 + k178 * k833 - k34 * k182 + k835 * k169 + k34 * k804 + k834 * k246
-        + k21 * k805 + k809 * k286;
-    let k840 = 0.3 * k98 * k778;
-    let k841 = 0.3 * k98 * k106;
-    let k842 = k840 + k841;
-    let k843 = k842 * k91;
-    let k844 = 0.3 * k98 * k812;
-    let k845 = 0.3 * k98 * k209;
-    let k846 = k844 + k845;
-    let k847 = k92 * k846;
-    let k848 = -k847;
-    let k849 = 0.35 * k134 * k795 / k86 + -(0.35 * k143 * k784) / k86
-        + -(0.35 * k789 * k143) / k77 + 0.35 * k134 * k797 / k77;
-    let k850 = -(k134 * k787) + 0.35 * k13 * k784 / k86 + 0.35 * k789 * k13 / k77;
-    let k851 = -(0.35 * k13 * k795) / k86 + k143 * k787 + -(0.35 * k13 * k797) / k77;
-    let k852 = k123 * k805 + k810 * k155 + k115 * k160 + k165 * k809 + k171 * k806
-        - k807 * k619 + k849 * k169 - k809 * k60 + k808 * k116 + k178 * k850
-        + k142 * k851;
-    let k853 = k171 * k792 + k800 * k155 - k781 * k619 + k194 * k160 + k189 * k851
-        + k201 * k850 - k782 * k60 + k116 * k802 + k794 * k123 + k196 * k849
-        + k165 * k782;
-    let k854 = k843 + k848 + k92 * k852 - k853 * k91;
-    let k855 = k92 * k842;
-    let k856 = -k855;
-    let k857 = k846 * k91;
-    let k858 = -k857;
-    let k859 = -(k854 * k280) / k259 + k852 * k91 + -(k822 * k219) / k259 + k856
-        + k815 * k281 / k816 + k858 + k853 * k92;
-    let k860 = -k70;
-    let k861 = -k72;
-    let k862 = k860 + k861;
-    let k863 = k862 * k73;
-    let k864 = k262 * k262;
-    let k865 = k4 * (-k269 + k266);
-    let k866 = 1.1 * k69;
-    let k867 = k75 * k864;
-    let k868 = -(k24 * k265);
-    let k869 = -k267;
-    let k870 = -(k3 * k269);
-    let k871 = -(0.3 * k71);
-    let k872 = k2 * k266;
-    let k873 = k264 * k22;
-    let k874 = -(0.7 * k863) / k86 + -(1.05 * k831 * k864) / k830 + k865
-        + 0.35 * k864 / k77 + k866 + -(1.75 * k867) / k77
-        + (k868 + k869 + k268 + k870) * k10 + 0.35 * k863 / k77 + k871
-        + 1.05 * k867 / k830 + -(0.35 * k89 * k862) / k77
-        + k7 * (k270 + k872 + k873 + k271) + -(0.7 * k864) / k86;
-    let k875 = k874 * k90;
-    let k876 = k272 * k272;
-    let k877 = k839 * k92 - k838 * k91;
-    let k878 = k832 * k284 / k272 + k815 * k302 / k816 - (k92 * k838 + k839 * k91)
-        + k859 * k90 / k272 + -(k875 * k284) / k876 + k877 * k280 / k259
-        + -(k822 * k301) / k259;
-    let k879 = k259 * k315;
-    let k880 = k305 * k112;
-    let k881 = k779 * k420 / k315;
-    let k882 = -(k779 * k219) / k259;
-    let k883 = k815 * k220 / k816 + -(k112 * k854) / k259 + k882 + k840 + k841;
-    let k884 = -k137 - k141;
-    let k885 = -k177 - k175;
-    let k886 = -(0.35 * k153 * k884) / k86 + 0.35 * k164 * k885 / k86;
-    let k887 = -k313 - k886 * k91;
-    let k888 = k213 - k212;
-    let k889 = 0.3 * k105;
-    let k890 = k103 * (-k208 + k207);
-    let k891 = 0.3 * k108 * k888 + k889 + 0.3 * k0 * k890 - k247;
-    let k892 = -k114 - k113;
-    let k893 = -k121 - k120;
-    let k894 = -k168 - k166;
-    let k895 = k179 - k180;
-    let k896 = k892 * k236 + k893 * k228 + k894 * k243 + k235 * k884 + k231 * k808 + k889
-        - k254 + k227 * k885 - k895 * k488;
-    let k897 = k279 + k891 * k91 - k896 * k91 - k278;
-    let k898 = -k304;
-    let k899 = -(0.3 * k246);
-    let k900 = -k292 + k894 * k286 + k894 * k41 + k285 * k885 + k21 * k893 + k884 * k290
-        - k567 * k895 + k899;
-    let k901 = -(-k303 - k900 * k91);
-    let k902 = -k297 + k899;
-    let k903 = -(k902 * k91);
-    let k904 = k898 + k901 + k903;
-    let k905 = 0.3 * k890;
-    let k906 = 0.3 * k98 * k888;
-    let k907 = k905 + k906;
-    let k908 = k907 * k91;
-    let k909 = k171 * k885 + k808 * k160 + k884 * k155 + k892 * k116 - k894 * k60
-        + k894 * k165 + k123 * k893 - k619 * k895;
-    let k910 = k282 + k908 - k276 - k909 * k91;
-    let k911 = -(k891 * k219) / k259 + k897 * k220 / k816 + -(k112 * k910) / k259 + k905
-        + k906;
-    let k912 = -(k891 * k92) + k92 * k896 + k250 + k258;
-    let k913 = k907 * k92;
-    let k914 = -(k910 * k280) / k259 + -(k219 * k912) / k259 + k897 * k281 / k816 + k186
-        - k913 + k92 * k909 + k218;
-    let k915 = -(k280 * k904) / k259 + -(k301 * k912) / k259 + k897 * k302 / k816
-        - (k294 + k900 * k92) + k914 * k90 / k272 + k299 + k92 * k902;
-    let k916 = -(k887 * k280) / k259 + k897 * k312 / k816 + k308 + k92 * k886
-        + -(k309 * k912) / k259;
-    let k917 = k843 + k848;
-    let k918 = k780 + k814;
-    let k919 = -(k112 * k917) / k259 + k882 + k840 + k841 + k220 * k918 / k816;
-    let k920 = k820 + k821;
-    let k921 = k312 * k918 / k816 + -(k309 * k920) / k259;
-    let k922 = -(k917 * k280) / k259 + -(k219 * k920) / k259 + k856 + k858
-        + k281 * k918 / k816;
-    let k923 = -(k301 * k920) / k259 + k922 * k90 / k272 + k302 * k918 / k816;
-    let k924 = k108 * k103;
-    let k925 = k108 * k102;
-    let k926 = 0.3 * k924 + 0.3 * k925;
-    let k927 = k246 * k926 - 0.3 * k925 * k246 + 0.3 * k99 * k214 + k273
-        + 0.3 * k1 * k210 - k110 * k104 - 0.3 * k924 * k246;
-    let k928 = 0.3 * k93 * k924 + k105 * k104 - k93 * k926 + 0.3 * k99 * k109
-        + 0.3 * k1 * k107 + 0.3 * k93 * k925 + k899;
-    let k929 = -k163;
-    let k930 = k929 - k162;
-    let k931 = k930 * k92;
-    let k932 = 0.3 * k1;
-    let k933 = k8 * k1 + k932;
-    let k934 = 0.35 * k167 / k86 + -(0.35 * k67) / k86 + -(0.35 * k67 * k75) / k77
-        + 0.35 * k786 * k67 / k77;
-    let k935 = k796 * k67;
-    let k936 = k176 * k146 + -(0.35 * k176 * k145) / k86 + -(0.35 * k167 * k153) / k86
-        + k153 * k934 + -(0.35 * k145 * k935) / k77;
-    let k937 = k69 * k92;
-    let k938 = k231 * k71;
-    let k939 = k67 * k788;
-    let k940 = -(k146 * k136) + 0.35 * k939 * k145 / k77 + 0.35 * k145 * k136 / k86
-        + 0.35 * k167 * k164 / k86 - k164 * k934;
-    let k941 = -k348 + k735 - 1.1 * k66 - k5 * k66;
-    let k942 = k371 - k240;
-    let k943 = k92 * k942;
-    let k944 = -(k1 * k5) - 1.1 * k1;
-    let k945 = -k393 - k30 * k0;
-    let k946 = -k68;
-    let k947 = k946 - k144;
-    let k948 = k92 * k947;
-    let k949 = -k152 - k148;
-    let k950 = k949 * k92;
-    let k951 = (k235 * k931 + k515 * k246 + k167 * k804 + k933 * k115 + k142 * k936
-        + k937 * k236 - k92 * k938 + k178 * k940 + k273 + k246 * k941 - k110 * k225
-        + k943 * k228 + k158 * k944 + k945 * k169 + k948 * k243 + k950 * k227)
-        + (-(k167 * k182));
-    let k952 = k947 * k91;
-    let k953 = k69 * k91;
-    let k954 = k942 * k91;
-    let k955 = k930 * k91;
-    let k956 = k949 * k91;
-    let k957 = (-(k515 * k93) + k945 * k196 - k243 * k952 + k201 * k940 + k192 * k944
-        + k105 * k225 + k938 * k91 + k167 * k799 - k953 * k236 + k933 * k194
-        + k189 * k936 - k93 * k941 - k954 * k228 - k235 * k955 + k899 - k956 * k227)
-        + (-(k167 * k199));
-    let k958 = -(k927 * k91) - k92 * k928 + k951 * k91 + k92 * k957;
-    let k959 = -(k92 * k927) + k928 * k91 + k92 * k951 - k957 * k91;
-    let k960 = -(0.35 * k189 * k176) / k86 + 0.35 * k201 * k136 / k86
-        + 0.35 * k153 * k955 / k86 + -(0.35 * k956 * k164) / k86
-        + 0.35 * k201 * k939 / k77 + -(0.35 * k189 * k935) / k77;
-    let k961 = 0.35 * k178 * k136 / k86 + -(0.35 * k142 * k176) / k86
-        + 0.35 * k950 * k164 / k86 + -(0.35 * k142 * k935) / k77
-        + -(0.35 * k153 * k931) / k86 + 0.35 * k178 * k939 / k77;
-    let k962 = -(k960 * k91) + k92 * k961;
-    let k963 = -(k309 * k958) / k259 + k959 * k312 / k816 + -(k962 * k280) / k259
-        + k961 * k91 + k92 * k960;
-    let k964 = k98 * k102;
-    let k965 = 0.3 * k93 * k964;
-    let k966 = k98 * k103;
-    let k967 = 0.3 * k966 * k93;
-    let k968 = k965 + k967;
-    let k969 = k968 * k91;
-    let k970 = -(0.3 * k246 * k964);
-    let k971 = -(0.3 * k966 * k246);
-    let k972 = k970 + k971;
-    let k973 = k92 * k972;
-    let k974 = 0.35 * k13 * k136 / k86 - k134 * k934 + 0.35 * k13 * k939 / k77;
-    let k975 = k143 * k934 + -(0.35 * k13 * k935) / k77 + -(0.35 * k13 * k176) / k86;
-    let k976 = -(0.35 * k143 * k939) / k77 + -(0.35 * k143 * k136) / k86
-        + 0.35 * k134 * k935 / k77 + 0.35 * k176 * k134 / k86;
-    let k977 = k71 * k160;
-    let k978 = k943 * k123 + k974 * k178 + k142 * k975 + k627 * k246 + k976 * k169
-        + k931 * k155 - k948 * k60 + k937 * k116 + k171 * k950 - k92 * k977
-        + k948 * k165;
-    let k979 = k201 * k974 - k953 * k116 - k955 * k155 - k93 * k627 + k60 * k952
-        + k189 * k975 + k976 * k196 - k956 * k171 + k977 * k91 - k165 * k952
-        - k123 * k954;
-    let k980 = k969 - k973 + k92 * k978 - k979 * k91;
-    let k981 = k965 + -(k980 * k112) / k259 + k967 + -(k219 * k928) / k259
-        + k959 * k220 / k816;
-    let k982 = k832 * k90;
-    let k983 = k274 * k105 + k889;
-    let k984 = k174 * k934 + -(0.35 * k20 * k935) / k77 + -(0.35 * k176 * k20) / k86;
-    let k985 = 0.35 * k176 * k140 / k86 + -(0.35 * k174 * k939) / k77
-        + -(0.35 * k174 * k136) / k86 + 0.35 * k140 * k935 / k77;
-    let k986 = -(k934 * k140) + 0.35 * k939 * k20 / k77 + 0.35 * k20 * k136 / k86;
-    let k987 = k189 * k984 + k985 * k196 - k954 * k21 - k93 * k31 + k889 - k952 * k41
-        + k291 * k105 - k286 * k952 - k955 * k290 - k956 * k285 + k201 * k986;
-    let k988 = k948 * k286 + k246 * k31 + k142 * k984 + k950 * k285 + k931 * k290
-        + k986 * k178 + k948 * k41 + k943 * k21 - k291 * k110 + k985 * k169 + k111;
-    let k989 = -(-(k987 * k91) + k92 * k988);
-    let k990 = -(k110 * k274) + k111;
-    let k991 = k92 * k990;
-    let k992 = -(k983 * k91);
-    let k993 = k989 + k991 + k992;
-    let k994 = k92 * k968;
-    let k995 = k972 * k91;
-    let k996 = k959 * k281 / k816 - k994 + k979 * k92 + k978 * k91 - k995
-        + -(k219 * k958) / k259 + -(k980 * k280) / k259;
-    let k997 = -k467;
-    let k998 = k860 + k946 + k861;
-    let k999 = k998 * k73;
-    let k1000 = 0.35 * k999 / k77;
-    let k1001 = k67 * k67;
-    let k1002 = k1001 * k75;
-    let k1003 = -(0.35 * k89 * k998) / k77;
-    let k1004 = -(0.7 * k999) / k86;
-    let k1005 = k7 * (k270 + k872 + k997 + k873 + k271) + k865 + k1000 + k866
-        + 1.05 * k1002 / k830 + (k868 + k869 + k519 + k268 + k870) * k10
-        + -(1.75 * k1002) / k77 + k932 + k871 + -(1.05 * k1001 * k831) / k830
-        + -(0.7 * k1001) / k86 + 0.35 * k1001 / k77 + k1003 + k1004;
-    let k1006 = k92 * k983 + -(k301 * k958) / k259 + -(k993 * k280) / k259
-        + -(k982 * k284) / k876 + k996 * k90 / k272 - (k92 * k987 + k988 * k91)
-        + k959 * k302 / k816 + k990 * k91 + k1005 * k284 / k272;
-    let k1007 = k593 * k788;
-    let k1008 = k125 * k17 - k125 * k19;
-    let k1009 = k32 * k125 + k125 * k33;
-    let k1010 = k13 * k125;
-    let k1011 = -(k0 * k1009) + k1 * k1010;
-    let k1012 = k92 * k1008 - k1011 * k91;
-    let k1013 = k796 * k593;
-    let k1014 = k126 * k33 + k32 * k126;
-    let k1015 = k13 * k126;
-    let k1016 = k1 * k1014 + k0 * k1015;
-    let k1017 = k1 * k1009 + k0 * k1010;
-    let k1018 = k126 * k17 - k126 * k19;
-    let k1019 = k1 * k1015 - k0 * k1014;
-    let k1020 = k92 * k1018 - k1019 * k91;
-    let k1021 = 0.35 * k201 * k1007 / k77 + -(0.35 * k1012 * k153) / k86
-        + -(0.35 * k189 * k1013) / k77 + -(0.35 * k189 * k1016) / k86
-        + 0.35 * k201 * k1017 / k86 + 0.35 * k164 * k1020 / k86;
-    let k1022 = k92 * k1019 + k1018 * k91;
-    let k1023 = k1008 * k91 + k1011 * k92;
-    let k1024 = 0.35 * k178 * k1007 / k77 + -(0.35 * k142 * k1013) / k77
-        + 0.35 * k164 * k1022 / k86 + -(0.35 * k142 * k1016) / k86
-        + 0.35 * k1017 * k178 / k86 + -(0.35 * k153 * k1023) / k86;
-    let k1025 = -(k1021 * k91) + k1024 * k92;
-    let k1026 = k593 * k262;
-    let k1027 = -(k24 * k69) + k71 * k22;
-    let k1028 = k73 * k1027;
-    let k1029 = k831 * k593;
-    let k1030 = k593 * k75;
-    let k1031 = k262 * k1030;
-    let k1032 = -(0.7 * k1026) / k86 + -(0.7 * k1028) / k86
-        + -(1.05 * k1029 * k262) / k830 + 0.35 * k1026 / k77 + 0.35 * k1028 / k77
-        + (k14 * k266 - k592) * k10 + k7 * (k18 * k269 + k595) + -(1.75 * k1031) / k77
-        + -(0.35 * k89 * k1027) / k77 + 1.05 * k1031 / k830;
-    let k1033 = k1032 * k90;
-    let k1034 = 0.35 * k134 * k1013 / k77 + -(0.35 * k164 * k1015) / k86
-        + -(0.35 * k143 * k1007) / k77 + 0.35 * k153 * k1010 / k86
-        + 0.35 * k1016 * k134 / k86 + -(0.35 * k143 * k1017) / k86;
-    let k1035 = -k118;
-    let k1036 = k1035 - k370 * k0;
-    let k1037 = -(k1036 * k91) + k92 * k341;
-    let k1038 = 0.35 * k593 * k786 / k77 + 0.35 * k372 / k86 + -(0.35 * k1030) / k77
-        + -(0.35 * k593) / k86;
-    let k1039 = -(k13 * k597) + 0.35 * k13 * k1007 / k77 + -(0.35 * k164 * k12) / k86
-        + 0.35 * k13 * k1017 / k86 - k134 * k1038;
-    let k1040 = k598 * k13 + 0.35 * k153 * k12 / k86 + -(0.35 * k13 * k1013) / k77
-        + k143 * k1038 + -(0.35 * k1016 * k13) / k86;
-    let k1041 = k196 * k1034 + k171 * k1020 - k1037 * k60 + k165 * k1037 + k201 * k1039
-        + k189 * k1040 + k199 * k12 + k1012 * k155 - k60 * k187;
-    let k1042 = k92 * k1036 + k341 * k91;
-    let k1043 = k178 * k1039 + k155 * k1023 + k165 * k1042 - k122 * k60 + k169 * k1034
-        - k60 * k1042 + k182 * k12 + k171 * k1022 + k142 * k1040;
-    let k1044 = -(k1041 * k91) + k92 * k1043;
-    let k1045 = -(0.35 * k372 * k153) / k86 + -(0.35 * k1016 * k145) / k86
-        + -(0.35 * k1013 * k145) / k77 + k1016 * k146 + k153 * k1038;
-    let k1046 = 0.35 * k145 * k1007 / k77 + 0.35 * k372 * k164 / k86 - k164 * k1038
-        + 0.35 * k1017 * k145 / k86 - k1017 * k146;
-    let k1047 = k227 * k1022 + k235 * k1023 + k142 * k1045 + k1046 * k178 - k372 * k182
-        + k372 * k804 + k243 * k1042;
-    let k1048 = k243 * k1037 + k372 * k799 + k235 * k1012 + k189 * k1045 + k201 * k1046
-        - k372 * k199 + k1020 * k227;
-    let k1049 = k92 * k1047 - k1048 * k91;
-    let k1050 = -(k1044 * k112) / k259 + k1049 * k220 / k816;
-    let k1051 = 0.35 * k1016 * k140 / k86 + 0.35 * k153 * k1008 / k86
-        + -(0.35 * k164 * k1018) / k86 + -(0.35 * k174 * k1017) / k86
-        + -(0.35 * k174 * k1007) / k77 + 0.35 * k1013 * k140 / k77;
-    let k1052 = -(0.35 * k1013 * k20) / k77 + -(0.35 * k153 * k341) / k86 + k174 * k1038
-        + k146 * k1018 + -(0.35 * k1016 * k20) / k86;
-    let k1053 = 0.35 * k164 * k341 / k86 + 0.35 * k1017 * k20 / k86 - k146 * k1008
-        + 0.35 * k20 * k1007 / k77 - k140 * k1038;
-    let k1054 = -(k341 * k182) + k1051 * k169 + k285 * k1022 + k142 * k1052
-        + k290 * k1023 + k804 * k341 + k178 * k1053 + k286 * k1042 + k1042 * k41;
-    let k1055 = k196 * k1051 + k286 * k1037 + k285 * k1020 + k201 * k1053 + k1012 * k290
-        - k199 * k341 + k341 * k799 + k1037 * k41 + k189 * k1052;
-    let k1056 = -(k1055 * k91) + k92 * k1054;
-    let k1057 = k1048 * k92 + k1047 * k91;
-    let k1058 = k593 * k67;
-    let k1059 = k67 * k1030;
-    let k1060 = -(k64 * k22) - k24 * k66 + k1035;
-    let k1061 = k73 * k1060;
-    let k1062 = k7 * (k1 * k22 - k14 * k79 - k18 * k85) + -(0.7 * k1058) / k86
-        + -(1.05 * k67 * k1029) / k830 + -(1.75 * k1059) / k77
-        + -(0.35 * k89 * k1060) / k77 + 0.35 * k1058 / k77
-        + k10 * (k14 * k82 - k24 * k1 + k85 * k14) + 1.05 * k1059 / k830
-        + -(0.7 * k1061) / k86 + 0.35 * k1061 / k77;
-    let k1063 = k1062 * k284 / k272;
-    let k1064 = k92 * k1041 + k1049 * k281 / k816 + -(k1057 * k219) / k259 + k1043 * k91
-        + -(k1044 * k280) / k259;
-    let k1065 = k1049 * k302 / k816 - (k1054 * k91 + k92 * k1055) + k1056 * k280 / k259
-        + -(k1033 * k284) / k876 + -(k1057 * k301) / k259 + k1063 + k1064 * k90 / k272;
-    let k1066 = k1062 * k261 / k272;
-    let k1067 = k92 * k1021 + -(k1025 * k280) / k259 + k1024 * k91 + k1049 * k312 / k816
-        + -(k1057 * k309) / k259;
-    let k1068 = -k127 - k128;
-    let k1069 = k130 - k131;
-    let k1070 = -(k1068 * k15) + k16 * k1069;
-    let k1071 = k1070 * k1 + k929;
-    let k1072 = k146 * k1071 + -(0.35 * k145 * k1071) / k86;
-    let k1073 = 0.35 * k233 / k86 - k234;
-    let k1074 = k1068 * k16 + k1069 * k15;
-    let k1075 = -k135 - k1070 * k0;
-    let k1076 = k1074 * k92 - k1075 * k91;
-    let k1077 = k189 * k1072 + k235 * k201 + k201 * k1073 + k1076 * k227;
-    let k1078 = k92 * k1075 + k1074 * k91;
-    let k1079 = k142 * k1072 + k178 * k1073 + k235 * k178 + k227 * k1078;
-    let k1080 = -(k1077 * k91) + k92 * k1079;
-    let k1081 = -(0.35 * k142 * k1071) / k86 + 0.35 * k164 * k1078 / k86;
-    let k1082 = -(0.35 * k189 * k1071) / k86 + 0.35 * k1076 * k164 / k86;
-    let k1083 = k92 * k1081 - k1082 * k91;
-    let k1084 = k1074 * k146 + -(0.35 * k20 * k1071) / k86;
-    let k1085 = -(0.35 * k1074 * k164) / k86 + 0.35 * k140 * k1071 / k86;
-    let k1086 = 0.35 * k289 / k86 - k288;
-    let k1087 = k189 * k1084 + k1085 * k196 + k201 * k1086 + k1076 * k285 + k201 * k290;
-    let k1088 = k1086 * k178 + k1085 * k169 + k178 * k290 + k285 * k1078 + k142 * k1084;
-    let k1089 = -(k1087 * k91) + k92 * k1088;
-    let k1090 = k1077 * k92 + k1079 * k91;
-    let k1091 = k170 + -(0.35 * k13 * k1071) / k86;
-    let k1092 = 0.35 * k134 * k164 / k86 + 0.35 * k134 * k1071 / k86;
-    let k1093 = -k147 + 0.35 * k154 / k86;
-    let k1094 = k142 * k1091 + k1092 * k169 + k178 * k1093 + k178 * k155 + k171 * k1078;
-    let k1095 = k189 * k1091 + k201 * k155 + k201 * k1093 + k171 * k1076 + k1092 * k196;
-    let k1096 = k92 * k1094 - k1095 * k91;
-    let k1097 = -(k1096 * k280) / k259 + -(k219 * k1090) / k259 + k1080 * k281 / k816
-        + k1095 * k92 + k1094 * k91;
-    let k1098 = k1089 * k280 / k259 + k1080 * k302 / k816 + -(k301 * k1090) / k259
-        + k90 * k1097 / k272 - (k92 * k1087 + k1088 * k91);
-    let k1099 = k1080 * k220 / k816 + -(k112 * k1096) / k259;
-    let k1100 = k1080 * k312 / k816 + k92 * k1082 + k1081 * k91 + -(k309 * k1090) / k259
-        + -(k1083 * k280) / k259;
-    let k1101 = u_theta
-        * (-(k311 * k823) / k824 + k825 + k310 * k878 / k315 + k112 * k877 / k259
-            + k317 * k815 / k816 + -(k875 * k261) / k876 + -(k311 * k815) / k879
-            + k880 * k819 / k315 + k832 * k261 / k272 + k881 + k883 * k90 / k272)
-        + u_psi
-            * (k880 * k887 / k315 + -(k311 * k897) / k879 + -(k112 * k904) / k259
-                + -(k891 * k301) / k259 - k902 + k911 * k90 / k272 + k891 * k420 / k315
-                + k915 * k310 / k315 + -(k311 * k916) / k824 + k897 * k317 / k816)
-        + u_thetaR
-            * (k825 + k919 * k90 / k272 + -(k311 * k921) / k824 + k317 * k918 / k816
-                + -(k311 * k918) / k879 + k310 * k923 / k315 + k881)
-        + u_phi
-            * (-(k311 * k963) / k824 + k959 * k317 / k816 + k981 * k90 / k272
-                + -(k982 * k261) / k876 + k310 * k1006 / k315 + k1005 * k261 / k272
-                + k928 * k420 / k315 + -(k311 * k959) / k879 + k962 * k880 / k315
-                + -(k928 * k301) / k259 - k983 + -(k112 * k993) / k259)
-        + u_delta
-            * (k880 * k1025 / k315 + -(k1033 * k261) / k876 + k1050 * k90 / k272
-                + k310 * k1065 / k315 + k112 * k1056 / k259 + k1049 * k317 / k816 + k1066
-                + -(k311 * k1049) / k879 + -(k311 * k1067) / k824)
-        + u_thetaF
-            * (-(k311 * k1080) / k879 + k880 * k1083 / k315 + k310 * k1098 / k315
-                + k1099 * k90 / k272 + k112 * k1089 / k259 + k317 * k1080 / k816
-                + -(k311 * k1100) / k824);
-    let k1102 = u_phi * k1101;
-    let k1103 = -k969;
-    let k1104 = k973 + k1103;
-    let k1105 = k112 * k577;
-    let k1106 = -(k1104 * k280) / k259 + -(k575 * k958) / k259 + k994 + k995
-        + k959 * k576 / k816;
-    let k1107 = -k843;
-    let k1108 = k1107 + k847;
-    let k1109 = -(k112 * k1108) / k259;
-    let k1110 = -(k280 * k1108) / k259;
-    let k1111 = k855 + k857 + -(k575 * k822) / k259 + k815 * k576 / k816 + k1110;
-    let k1112 = -k842;
-    let k1113 = -(k779 * k575) / k259;
-    let k1114 = k779 * k587 / k315;
-    let k1115 = k1049 * k576 / k816 + -(k1057 * k575) / k259;
-    let k1116 = -(k575 * k1090) / k259 + k1080 * k576 / k816;
-    let k1117 = -k908;
-    let k1118 = k1117 + k283;
-    let k1119 = -(k575 * k912) / k259 + k897 * k576 / k816 + -(k1118 * k280) / k259
-        + k217 + k913;
-    let k1120 = k855 + k857 + k576 * k918 / k816 + -(k575 * k920) / k259 + k1110;
-    let k1121 = u_thetaR
-        * (u_phi
-            * (-(k963 * k578) / k824 + -(k959 * k578) / k879 + k959 * k580 / k816
-                + -(k112 * k1104) / k259 + k962 * k1105 / k315 - k968
-                + -(k575 * k928) / k259 + k1106 * k310 / k315 + k587 * k928 / k315)
-            + u_theta
-                * (k1109 + -(k578 * k815) / k879 + k580 * k815 / k816
-                    + k310 * k1111 / k315 + k1112 + -(k578 * k823) / k824
-                    + k819 * k1105 / k315 + k1113 + k1114)
-            + u_delta
-                * (k1025 * k1105 / k315 + k1049 * k580 / k816 + -(k1067 * k578) / k824
-                    + k310 * k1115 / k315 + -(k1049 * k578) / k879)
-            + u_thetaF
-                * (k1083 * k1105 / k315 + -(k578 * k1080) / k879 + -(k578 * k1100) / k824
-                    + k580 * k1080 / k816 + k1116 * k310 / k315)
-            + u_psi
-                * (-k907 + k1119 * k310 / k315 + k891 * k587 / k315 + k897 * k580 / k816
-                    + -(k891 * k575) / k259 + -(k897 * k578) / k879
-                    + -(k578 * k916) / k824 + -(k112 * k1118) / k259
-                    + k887 * k1105 / k315)
-            + u_thetaR
-                * (k310 * k1120 / k315 + -(k578 * k918) / k879 + k1109
-                    + k580 * k918 / k816 + -(k578 * k921) / k824 + k1112 + k1113
-                    + k1114));
-    let k1122 = k605 * k920 / k259 + -(k606 * k918) / k816 + k596 * k922 / k272;
-    let k1123 = k779 * k605 / k259;
-    let k1124 = k779 * k755 / k315;
-    let k1125 = 0.35 * k125 * k1007 / k77 + 0.35 * k125 * k1017 / k86
-        + 0.35 * k1016 * k126 / k86 + 0.35 * k126 * k1013 / k77;
-    let k1126 = k189 * k125;
-    let k1127 = k201 * k126;
-    let k1128 = -(k598 * k1020) + k1125 * k196 - k1126 * k1038 - k1012 * k597
-        + k28 * k1037 - k1127 * k1038 + k599 * k1037;
-    let k1129 = k142 * k125;
-    let k1130 = k126 * k178;
-    let k1131 = -(k598 * k1022) + k28 * k1042 - k1129 * k1038 + k1125 * k169
-        - k1038 * k1130 - k597 * k1023 + k599 * k1042;
-    let k1132 = -(k1128 * k91) + k1131 * k92;
-    let k1133 = k593 * k593;
-    let k1134 = k593 * k1030;
-    let k1135 = -(0.7 * k1133) / k86 + k1000 + k7 * (k270 + k997 + k873)
-        + -(1.75 * k1134) / k77 + 0.35 * k1133 / k77 + 1.05 * k1134 / k830 + k1003
-        + -(1.05 * k593 * k1029) / k830 + k1004 + k10 * (k868 + k869 + k519);
-    let k1136 = k596 * k1032;
-    let k1137 = -(k92 * k1128 + k1131 * k91) + k1132 * k280 / k259 + k1135 * k284 / k272
-        + -(k1136 * k284) / k876 + k1057 * k605 / k259 + -(k1049 * k606) / k816
-        + k596 * k1064 / k272;
-    let k1138 = k112 * k607;
-    let k1139 = 0.35 * k125 * k784 / k86 + 0.35 * k789 * k125 / k77
-        + 0.35 * k126 * k797 / k77 + 0.35 * k126 * k795 / k86;
-    let k1140 = -(k1129 * k787) + k809 * k599 + k1139 * k169 - k598 * k806 + k28 * k809
-        - k810 * k597 - k1130 * k787;
-    let k1141 = -(k1126 * k787) + k28 * k782 + k599 * k782 - k1127 * k787 - k597 * k800
-        + k1139 * k196 - k598 * k792;
-    let k1142 = k92 * k1140 - k1141 * k91;
-    let k1143 = k596 * k874;
-    let k1144 = -(k1140 * k91 + k92 * k1141) + k596 * k859 / k272
-        + -(k1143 * k284) / k876 + k822 * k605 / k259 + k1032 * k284 / k272
-        + k1142 * k280 / k259 + -(k606 * k815) / k816;
-    let k1145 = -(k884 * k597) - k598 * k885 + k894 * k599 + k28 * k894;
-    let k1146 = -(k1145 * k91) - k603;
-    let k1147 = -(k604 + k92 * k1145) + k605 * k912 / k259 + -(k897 * k606) / k816
-        + k596 * k914 / k272 + k1146 * k280 / k259;
-    let k1148 = 0.35 * k125 * k136 / k86 + 0.35 * k125 * k939 / k77
-        + 0.35 * k176 * k126 / k86 + 0.35 * k126 * k935 / k77;
-    let k1149 = -(k1129 * k934) - k598 * k950 - k934 * k1130 - k597 * k931 + k948 * k599
-        + k1148 * k169 + k28 * k948;
-    let k1150 = -(k1127 * k934) - k1126 * k934 + k955 * k597 + k956 * k598 - k599 * k952
-        - k28 * k952 + k1148 * k196;
-    let k1151 = k92 * k1149 - k1150 * k91;
-    let k1152 = k596 * k832;
-    let k1153 = -(k1149 * k91 + k92 * k1150) + k1151 * k280 / k259 + k605 * k958 / k259
-        + -(k1152 * k284) / k876 + k596 * k996 / k272 + -(k959 * k606) / k816 + k1063;
-    let k1154 = 0.35 * k126 * k164 / k86 + 0.35 * k126 * k1071 / k86;
-    let k1155 = k1154 * k196 - k598 * k1076 - k598 * k189;
-    let k1156 = k1154 * k169 - k598 * k142 - k598 * k1078;
-    let k1157 = -(k1155 * k91) + k1156 * k92;
-    let k1158 = -(k1156 * k91 + k92 * k1155) + k1090 * k605 / k259 + k596 * k1097 / k272
-        + k1157 * k280 / k259 + -(k606 * k1080) / k816;
-    let k1159 = u_delta
-        * (u_thetaR
-            * (k596 * k919 / k272 + k310 * k1122 / k315 + -(k635 * k921) / k824 + k1123
-                + k1124 + -(k635 * k918) / k879 + -(k637 * k918) / k816)
-            + u_delta
-                * (k310 * k1137 / k315 + -(k1049 * k637) / k816 + k1135 * k261 / k272
-                    + -(k1136 * k261) / k876 + -(k1067 * k635) / k824
-                    + k112 * k1132 / k259 + k1025 * k1138 / k315 + -(k635 * k1049) / k879
-                    + k596 * k1050 / k272)
-            + u_theta
-                * (-(k635 * k823) / k824 + -(k815 * k637) / k816 + -(k635 * k815) / k879
-                    + k1032 * k261 / k272 + k112 * k1142 / k259 + k1123
-                    + k310 * k1144 / k315 + k819 * k1138 / k315 + k1124
-                    + k883 * k596 / k272 + -(k1143 * k261) / k876)
-            + u_psi
-                * (k887 * k1138 / k315 + -(k635 * k897) / k879 + -(k897 * k637) / k816
-                    + k596 * k911 / k272 + k1147 * k310 / k315 + k1146 * k112 / k259
-                    + k891 * k755 / k315 + k891 * k605 / k259 + -(k635 * k916) / k824)
-            + u_phi
-                * (-(k635 * k963) / k824 + k310 * k1153 / k315 + -(k635 * k959) / k879
-                    + k112 * k1151 / k259 + k928 * k755 / k315 + -(k959 * k637) / k816
-                    + -(k1152 * k261) / k876 + k928 * k605 / k259 + k1066
-                    + k596 * k981 / k272 + k962 * k1138 / k315)
-            + u_thetaF
-                * (k596 * k1099 / k272 + k112 * k1157 / k259 + -(k1080 * k637) / k816
-                    + -(k635 * k1100) / k824 + k1158 * k310 / k315
-                    + -(k635 * k1080) / k879 + k1083 * k1138 / k315));
-    let k1160 = k1102 + k1121 + k1159;
-    let k1161 = -k1062 / k272;
-    let k1162 = u_delta
-        * (u_delta * (k1136 / k876 + -k1135 / k272) + u_phi * (k1161 + k1152 / k876)
-            + u_theta * (k1143 / k876 + -k1032 / k272));
-    let k1163 = u_phi
-        * (u_phi * (-k1005 / k272 + k982 / k876) + u_delta * (k1033 / k876 + k1161)
-            + u_theta * (-k832 / k272 + k875 / k876));
-    let k1164 = k1162 + k1163;
-    let k1165 = k249 * k577;
-    let k1166 = -(k249 * k1108) / k259;
-    let k1167 = -k846;
-    let k1168 = -(k575 * k813) / k259;
-    let k1169 = k587 * k813 / k315;
-    let k1170 = u_thetaR
-        * (u_thetaF
-            * (-(k1080 * k612) / k879 + -(k1100 * k612) / k824 + k1083 * k1165 / k315
-                + k1080 * k610 / k816 + k1116 * k611 / k315)
-            + u_theta
-                * (k1166 + k1167 + -(k815 * k612) / k879 + k1168 + k815 * k610 / k816
-                    + k819 * k1165 / k315 + k1169 + -(k823 * k612) / k824
-                    + k1111 * k611 / k315)
-            + u_phi
-                * (-(k575 * k927) / k259 + -(k249 * k1104) / k259 + -(k959 * k612) / k879
-                    - k972 + k1106 * k611 / k315 + k959 * k610 / k816
-                    + -(k963 * k612) / k824 + k962 * k1165 / k315 + k587 * k927 / k315)
-            + u_thetaR
-                * (k918 * k610 / k816 + -(k612 * k918) / k879 + k1166 + k1167
-                    + -(k612 * k921) / k824 + k1168 + k611 * k1120 / k315 + k1169)
-            + u_delta
-                * (-(k1067 * k612) / k824 + -(k1049 * k612) / k879 + k1025 * k1165 / k315
-                    + k1049 * k610 / k816 + k1115 * k611 / k315)
-            + u_psi
-                * (k897 * k610 / k816 + k573 + k887 * k1165 / k315 + k1119 * k611 / k315
-                    + -(k897 * k612) / k879 + k579 + -(k249 * k1118) / k259 + k581
-                    + -(k612 * k916) / k824));
-    let k1171 = k249 * k607;
-    let k1172 = -(k249 * k1096) / k259 + k1080 * k644 / k816;
-    let k1173 = k1049 * k644 / k816 + -(k1044 * k249) / k259;
-    let k1174 = k959 * k644 / k816 + -(k219 * k927) / k259 + k970 + -(k980 * k249) / k259
-        + k971;
-    let k1175 = k1062 * k645 / k272;
-    let k1176 = k605 * k813 / k259;
-    let k1177 = k813 * k755 / k315;
-    let k1178 = -(k219 * k813) / k259;
-    let k1179 = k644 * k918 / k816 + k844 + k1178 + k845 + -(k249 * k917) / k259;
-    let k1180 = -(k249 * k910) / k259 + k897 * k644 / k816 + k260 + k203 + k204;
-    let k1181 = k844 + -(k249 * k854) / k259 + k1178 + k815 * k644 / k816 + k845;
-    let k1182 = u_delta
-        * (u_thetaF
-            * (-(k643 * k1100) / k824 + -(k643 * k1080) / k879 + k249 * k1157 / k259
-                + k1158 * k611 / k315 + k1083 * k1171 / k315 + k596 * k1172 / k272
-                + -(k642 * k1080) / k816)
-            + u_delta
-                * (k1171 * k1025 / k315 + k1135 * k645 / k272 + -(k645 * k1136) / k876
-                    + k596 * k1173 / k272 + -(k642 * k1049) / k816
-                    + -(k643 * k1049) / k879 + -(k1067 * k643) / k824
-                    + k611 * k1137 / k315 + k249 * k1132 / k259)
-            + u_phi
-                * (k611 * k1153 / k315 + k249 * k1151 / k259 + k596 * k1174 / k272
-                    + -(k643 * k959) / k879 + -(k642 * k959) / k816 + k1175
-                    + -(k643 * k963) / k824 + k962 * k1171 / k315
-                    + -(k645 * k1152) / k876 + k605 * k927 / k259 + k927 * k755 / k315)
-            + u_thetaR
-                * (-(k643 * k921) / k824 + k1176 + -(k643 * k918) / k879 + k1177
-                    + k596 * k1179 / k272 + k611 * k1122 / k315 + -(k642 * k918) / k816)
-            + u_psi
-                * (-(k642 * k897) / k816 + -(k897 * k643) / k879 + k1147 * k611 / k315
-                    + k636 + k596 * k1180 / k272 + k1146 * k249 / k259
-                    + -(k643 * k916) / k824 + k887 * k1171 / k315 + k638)
-            + u_theta
-                * (k645 * k1032 / k272 + -(k1143 * k645) / k876 + -(k642 * k815) / k816
-                    + k1176 + -(k643 * k815) / k879 + -(k643 * k823) / k824
-                    + k249 * k1142 / k259 + k611 * k1144 / k315 + k1177
-                    + k819 * k1171 / k315 + k596 * k1181 / k272));
-    let k1183 = k305 * k249;
-    let k1184 = k813 * k420 / k315;
-    let k1185 = -(k301 * k813) / k259;
-    let k1186 = u_phi
-        * (k1174 * k90 / k272 + k962 * k1183 / k315 + -(k655 * k959) / k879
-            + -(k249 * k993) / k259 + k959 * k656 / k816 + k927 * k420 / k315
-            + -(k301 * k927) / k259 - k990 + k611 * k1006 / k315 + -(k645 * k982) / k876
-            + -(k655 * k963) / k824 + k1005 * k645 / k272)
-        + u_thetaF
-            * (k1172 * k90 / k272 + k249 * k1089 / k259 + -(k655 * k1080) / k879
-                + -(k655 * k1100) / k824 + k611 * k1098 / k315 + k1080 * k656 / k816
-                + k1083 * k1183 / k315)
-        + u_psi
-            * (k915 * k611 / k315 + k897 * k656 / k816 + -(k249 * k904) / k259
-                + k887 * k1183 / k315 + k316 + k318 + -(k655 * k897) / k879
-                + -(k655 * k916) / k824 + k319 + k1180 * k90 / k272)
-        + u_delta
-            * (k1049 * k656 / k816 + k1175 + k611 * k1065 / k315 + k1025 * k1183 / k315
-                + k249 * k1056 / k259 + -(k655 * k1049) / k879 + -(k1033 * k645) / k876
-                + k1173 * k90 / k272 + -(k655 * k1067) / k824)
-        + u_thetaR
-            * (-(k655 * k921) / k824 + k1184 + k923 * k611 / k315 + -(k655 * k918) / k879
-                + k1179 * k90 / k272 + k656 * k918 / k816 + k1185)
-        + u_theta
-            * (-(k875 * k645) / k876 + k815 * k656 / k816 + k1184 + k819 * k1183 / k315
-                + -(k655 * k823) / k824 + k645 * k832 / k272 + k611 * k878 / k315
-                + -(k655 * k815) / k879 + k249 * k877 / k259 + k1181 * k90 / k272
-                + k1185);
-    let k1187 = u_phi * k1186;
-    let k1188 = k1170 + k1182 + k1187;
-    let k1189 = k314 * k314;
-    let k1190 = u_thetaR
-        * (u_thetaR
-            * (-(k588 * k918) / k816
-                + (k1107 + k587 * k921 / k1189 + k847 + -(k309 * k1120) / k314) / k259)
-            + u_theta
-                * (-(k588 * k815) / k816
-                    + (-(k819 * k577) / k314 + -(k309 * k1111) / k314 + k1107 + k847
-                        + k587 * k823 / k1189) / k259)
-            + u_psi
-                * (-(k588 * k897) / k816
-                    + (-(k1119 * k309) / k314 + k587 * k916 / k1189
-                        + -(k887 * k577) / k314 + k1117 + k283) / k259)
-            + u_thetaF
-                * (-(k588 * k1080) / k816
-                    + (-(k1116 * k309) / k314 + k587 * k1100 / k1189
-                        + -(k1083 * k577) / k314) / k259)
-            + u_delta
-                * ((-(k309 * k1115) / k314 + -(k1025 * k577) / k314
-                    + k1067 * k587 / k1189) / k259 + -(k588 * k1049) / k816)
-            + u_phi
-                * (-(k588 * k959) / k816
-                    + (k587 * k963 / k1189 + k973 + -(k1106 * k309) / k314 + k1103
-                        + -(k962 * k577) / k314) / k259));
-    let k1191 = k1062 * k219 / k272;
-    let k1192 = u_delta
-        * (u_theta
-            * (-(k815 * k756) / k816
-                + (k823 * k755 / k1189 + -(k1143 * k219) / k876 + k596 * k854 / k272
-                    + k1032 * k219 / k272 + -(k819 * k607) / k314
-                    + -(k309 * k1144) / k314 - k1142) / k259)
-            + u_delta
-                * ((-(k309 * k1137) / k314 + -(k1025 * k607) / k314 + k1135 * k219 / k272
-                    + k1067 * k755 / k1189 + -(k219 * k1136) / k876 + k1044 * k596 / k272
-                    - k1132) / k259 + -(k1049 * k756) / k816)
-            + u_thetaF
-                * ((-(k1083 * k607) / k314 + k596 * k1096 / k272 - k1157
-                    + -(k1158 * k309) / k314 + k1100 * k755 / k1189) / k259
-                    + -(k1080 * k756) / k816)
-            + u_phi
-                * ((-(k309 * k1153) / k314 - k1151 + -(k962 * k607) / k314
-                    + k963 * k755 / k1189 + k1191 + -(k219 * k1152) / k876
-                    + k980 * k596 / k272) / k259 + -(k959 * k756) / k816)
-            + u_thetaR
-                * (-(k756 * k918) / k816
-                    + (k921 * k755 / k1189 + -(k309 * k1122) / k314 + k596 * k917 / k272)
-                        / k259)
-            + u_psi
-                * (-(k897 * k756) / k816
-                    + (k916 * k755 / k1189 + -(k1147 * k309) / k314 + k596 * k910 / k272
-                        - k1146 + -(k887 * k607) / k314) / k259));
-    let k1193 = u_thetaF
-        * ((-k1089 + -(k305 * k1083) / k314 + k1100 * k420 / k1189
-            + -(k309 * k1098) / k314 + k1096 * k90 / k272) / k259
-            + -(k421 * k1080) / k816)
-        + u_thetaR
-            * ((k420 * k921 / k1189 + -(k309 * k923) / k314 + k917 * k90 / k272) / k259
-                + -(k421 * k918) / k816)
-        + u_theta
-            * (-(k421 * k815) / k816
-                + (k219 * k832 / k272 + -(k875 * k219) / k876 + -(k305 * k819) / k314
-                    - k877 + -(k309 * k878) / k314 + k854 * k90 / k272
-                    + k823 * k420 / k1189) / k259)
-        + u_phi
-            * ((k1005 * k219 / k272 + -(k219 * k982) / k876 + k989
-                + -(k309 * k1006) / k314 + k991 + k963 * k420 / k1189
-                + -(k962 * k305) / k314 + k980 * k90 / k272 + k992) / k259
-                + -(k421 * k959) / k816)
-        + u_delta
-            * ((k1044 * k90 / k272 + k1067 * k420 / k1189 - k1056
-                + -(k305 * k1025) / k314 + k1191 + -(k309 * k1065) / k314
-                + -(k1033 * k219) / k876) / k259 + -(k421 * k1049) / k816)
-        + u_psi
-            * ((-(k887 * k305) / k314 + k898 + k901 + k916 * k420 / k1189
-                + k910 * k90 / k272 + k903 + -(k915 * k309) / k314) / k259
-                + -(k897 * k421) / k816);
-    let k1194 = u_phi * k1193;
-    let k1195 = k1190 + k1192 + k1194;
-    let k1196 = u_phi
-        * (u_delta * (-(k305 * k1067) / k1189 + k1065 / k314)
-            + u_thetaR * (-(k305 * k921) / k1189 + k923 / k314)
-            + u_psi * (-(k305 * k916) / k1189 + k915 / k314)
-            + u_phi * (k1006 / k314 + -(k305 * k963) / k1189)
-            + u_thetaF * (-(k305 * k1100) / k1189 + k1098 / k314)
-            + u_theta * (-(k305 * k823) / k1189 + k878 / k314));
-    let k1197 = u_thetaR
-        * (u_psi * (-(k577 * k916) / k1189 + k1119 / k314)
-            + u_delta * (-(k1067 * k577) / k1189 + k1115 / k314)
-            + u_thetaF * (k1116 / k314 + -(k1100 * k577) / k1189)
-            + u_thetaR * (-(k577 * k921) / k1189 + k1120 / k314)
-            + u_theta * (k1111 / k314 + -(k823 * k577) / k1189)
-            + u_phi * (-(k963 * k577) / k1189 + k1106 / k314));
-    let k1198 = u_delta
-        * (u_theta * (k1144 / k314 + -(k823 * k607) / k1189)
-            + u_delta * (-(k1067 * k607) / k1189 + k1137 / k314)
-            + u_phi * (-(k963 * k607) / k1189 + k1153 / k314)
-            + u_thetaF * (k1158 / k314 + -(k1100 * k607) / k1189)
-            + u_thetaR * (k1122 / k314 + -(k921 * k607) / k1189)
-            + u_psi * (k1147 / k314 + -(k916 * k607) / k1189));
-    let k1199 = k1196 + k1197 + k1198;
-    let k1200 = -(k673 * k1160 + k705 * k1164 + k661 * k1188 + k754 * k1195
-        + k730 * k1199);
-    let k1201 = k480 + 0.28 * k513 + k482;
-    let k1202 = -(k701 * k1201);
-    let k1203 = -(k324 * k15);
-    let k1204 = -(0.6 * k71 * k364);
-    let k1205 = -(0.6 * k69 * k364);
-    let k1206 = k16 * k324;
-    let k1207 = (k689
-        * (-(k18 * k346) + k378 * k22 + k379 + k2 * k375 + k380 + k1203 + k382 + k1204)
-        + 11.12 * k402 + k13 * k529 - 25.5 * (k407 + k408 + k1205 + k1206 + k409)
-        + k537 * k12 + k506
-        + (-(k24 * k391) + k1205 + k3 * k392 + k385 + k14 * k399 + k386 + k1206 + k387)
-            * k683 + k507
-        + k694
-            * (k379 + k2 * k392 - k18 * k399 + k380 + k1203 + k382 + k391 * k22 + k1204)
-        + k533 - k14 * k535 + 0.34 * k13 * k513 + k18 * k475 + 0.1405 * k479 * k12
-        + k143 * k538
-        + k678
-            * (-(k24 * k378) + k1205 + k385 + k386 + k1206 + k387 + k3 * k375
-                + k14 * k346))
-        + (k13 * k483 + k534 - 51.0 * (k401 + k403 + k405 + k1203 + k1204)
-            + k462 * k134);
-    let k1208 = -(39.24 * k69 * k688) - 29.43 * k69 * k693 - 250.155 * k71
-        + 39.24 * k71 * k679 + 500.31 * k69 - k1207 + 29.43 * k71 * k684;
-    let k1209 = k1208 * k650;
-    let k1210 = k158 * k388;
-    let k1211 = k362 * k246;
-    let k1212 = -(k110 * k324);
-    let k1213 = -(0.3 * k246 * k376);
-    let k1214 = -(0.6 * k93 * k364);
-    let k1215 = k115 * k383;
-    let k1216 = 3.0
-        * (k1210 + k1211 + k1212 + k181 * k392 + k1213 + k122 * k391 + k1214 + k1215
-            + k399 * k169) + 2.0 * (k1212 + k1213 + k1214)
+            * (_k325 + _k187 * _k391 + _k363 + _k365 + _k198 * _k392 + _k399 * _k196
+                + _k377 + _k384 + _k389) + 2.0 * (_k325 + _k365 + _k377)
+        + 85.0 * (_k325 + _k365 + _k194 * _k406 + _k377 + _k410 * _k192 - _k93 * _k417);
+    let _k419 = -(_k320 * _k418);
+    let _k420 = _k305 * _k309;
+    let _k421 = _k296 + -_k420 / _k314 + _k299 + _k300 + _k219 * _k90 / _k272;
+    let _k422 = _k421 / _k259;
+    let _k423 = _k81 + 0.6 * _k64;
+    let _k424 = -(_k50 * _k241);
+    let _k425 = _k29 * _k1;
+    let _k426 = _k425 * _k53;
+    let _k427 = _k424 + _k426;
+    let _k428 = _k13 * _k427;
+    let _k429 = _k51 * _k145;
+    let _k430 = _k221 + _k428 + _k222 + _k223 + _k224 + _k429;
+    let _k431 = 0.0603 * _k95 * _k351 - 0.0603 * _k360 * _k94;
+    let _k432 = u_thetaR + u_theta + _k321;
+    let _k433 = u_phi * _k98 + _k326 * _k102;
+    let _k434 = -(_k431 * _k432) + 0.12 * _k432 * _k433;
+    let _k435 = 2.4 * _k351 + 2.8 * _k360;
+    let _k436 = _k64 * _k364;
+    let _k437 = u_theta * _k360;
+    let _k438 = -_k437;
+    let _k439 = _k436 + _k438;
+    let _k440 = -(_k66 * _k364);
+    let _k441 = u_theta * _k351;
+    let _k442 = _k440 + _k441;
+    let _k443 = _k435 * _k356 - 11.0 * _k412 + 9.2 * _k439 + 2.4 * _k442;
+    let _k444 = _k34 * _k427;
+    let _k445 = _k231 * _k16;
+    let _k446 = _k236 * _k15;
+    let _k447 = _k53 * _k145;
+    let _k448 = _k447 * _k29;
+    let _k449 = _k145 * _k50;
+    let _k450 = _k449 * _k26;
+    let _k451 = 4.0 * _k444 + 4.0 * _k445 - 4.0 * _k446 - 4.0 * _k448 + 4.0 * _k450;
+    let _k452 = -(_k383 * _k15);
+    let _k453 = _k16 * _k388;
+    let _k454 = _k452 + _k378 * _k26 + _k29 * _k375 + _k453 + _k34 * _k346 + _k322
+        + _k323;
+    let _k455 = 0.3 * _k71;
+    let _k456 = -(0.6 * _k69) + _k455;
+    let _k457 = -(0.3 * _k376);
+    let _k458 = _k411 + _k413 + _k457 + _k414 + _k416;
+    let _k459 = 0.1405 * _k126 * _k336 - 0.1405 * _k125 * _k327;
+    let _k460 = u_thetaF + _k328 + _k329 + _k330;
+    let _k461 = u_phi * _k174 - u_delta * _k125 + u_psi * _k153 + u_theta * _k143;
+    let _k462 = -(_k459 * _k460) + 0.28 * _k460 * _k461;
+    let _k463 = _k2 * _k2 + _k3 * _k22;
+    let _k464 = -(_k2 * _k22) + _k2 * _k3;
+    let _k465 = _k16 * _k464;
+    let _k466 = -(_k463 * _k15) + _k465;
+    let _k467 = _k18 * _k0;
+    let _k468 = _k466 * _k1 + _k467;
+    let _k469 = _k24 * _k2 + _k3 * _k3;
+    let _k470 = _k464 * _k15;
+    let _k471 = -_k470 + _k16 * _k469;
+    let _k472 = _k0 * _k364;
+    let _k473 = -(_k437 * _k464) + _k469 * _k441 - _k471 * _k472 - _k2 * _k339
+        - _k14 * _k402;
+    let _k474 = _k339 * _k3 + _k18 * _k402 + _k441 * _k464 - _k466 * _k472
+        - _k437 * _k463;
+    let _k475 = -(0.00756 * _k473) + 0.05892 * _k474;
+    let _k476 = u_thetaF * _k125;
+    let _k477 = u_thetaF * _k126;
+    let _k478 = u_psi * _k164 + u_delta * _k126 + u_phi * _k140 + u_theta * _k134;
+    let _k479 = _k339 - _k472 * _k26 + _k461 * _k476 + _k402 * _k12 - _k477 * _k478
+        - _k24 * _k441 - _k437 * _k22;
+    let _k480 = _k459 * _k478;
+    let _k481 = 0.1405 * _k125 * _k336 + 0.1405 * _k327 * _k126;
+    let _k482 = -(_k481 * _k461);
+    let _k483 = _k480 + _k482;
+    let _k484 = _k40 * _k228;
+    let _k485 = _k243 * _k20;
+    let _k486 = _k231 * _k15;
+    let _k487 = _k16 * _k236;
+    let _k488 = _k28 * _k145;
+    let _k489 = _k37 * _k488;
+    let _k490 = -(0.9 * _k0) + 3.0 * _k484 + 3.0 * _k485 + 3.0 * _k486 + 3.0 * _k487
+        - 3.0 * _k489;
+    let _k491 = _k388 * _k15;
+    let _k492 = _k16 * _k383;
+    let _k493 = _k20 * _k399 + _k403 + _k37 * _k392 + _k491 + _k40 * _k391 + _k492;
+    let _k494 = u_thetaR * _k433;
+    let _k495 = _k98 * _k326 + u_phi * _k103;
+    let _k496 = u_thetaR * _k495;
+    let _k497 = _k494 * _k95 + _k440 + _k94 * _k496 + _k441;
+    let _k498 = 0.0603 * _k351 * _k94 + 0.0603 * _k95 * _k360;
+    let _k499 = -(0.12 * _k495 * _k432) + _k498 * _k432;
+    let _k500 = _k20 * _k346 + _k403 + _k491 + _k378 * _k40 + _k492 + _k37 * _k375;
+    let _k501 = _k37 * _k447;
+    let _k502 = _k40 * _k449;
+    let _k503 = _k20 * _k427;
+    let _k504 = 4.0 * _k487 - 1.2 * _k0 - 4.0 * _k501 + 4.0 * _k502 + 4.0 * _k486
+        + 4.0 * _k503;
+    let _k505 = 2.4 * _k360 + 9.2 * _k351;
+    let _k506 = _k360 * _k505;
+    let _k507 = -(_k435 * _k351);
+    let _k508 = _k378 * _k12 + _k350 + _k13 * _k346 + _k355 + _k457 + _k358 + _k361;
+    let _k509 = 4.0 * _k429 + 4.0 * _k225 + 4.0 * _k428;
+    let _k510 = 51.0 * _k64 - 25.5 * _k66;
+    let _k511 = _k436 + _k438 + _k494 * _k94 - _k95 * _k496;
+    let _k512 = 2.8 * _k442 + 2.4 * _k439 + 11.0 * _k415 - _k356 * _k505;
+    let _k513 = _k13 * _k402 - _k34 * _k472 - u_delta * _k336 + _k18 * _k437
+        + _k14 * _k441;
+    let _k514 = _k26 * _k228;
+    let _k515 = _k30 * _k145;
+    let _k516 = _k34 * _k243;
+    let _k517 = -(3.0 * _k446) + 3.0 * _k514 + 3.0 * _k445 - 3.0 * _k515 + 3.0 * _k516;
+    let _k518 = _k34 * _k399 + _k452 + _k391 * _k26 + _k29 * _k392 + _k453 + _k322
+        + _k323;
+    let _k519 = _k0 * _k14;
+    let _k520 = -_k519 + _k1 * _k471;
+    let _k521 = _k469 * _k15 + _k465;
+    let _k522 = u_delta * _k3 + u_psi * _k520 + u_phi * _k521 - u_theta * _k14;
+    let _k523 = _k470 + _k16 * _k463;
+    let _k524 = u_phi * _k523 + u_delta * _k2 + u_theta * _k18 + u_psi * _k468;
+    let _k525 = -(0.00756 * _k522) + 0.05892 * _k524;
+    let _k526 = -(0.00756 * _k524) + 0.00708 * _k522;
+    let _k527 = _k525 * _k3 - _k2 * _k526;
+    let _k528 = _k2 * _k525 + _k3 * _k526;
+    let _k529 = _k527 * _k327 - _k336 * _k528;
+    let _k530 = 0.06 * _k337;
+    let _k531 = -(_k527 * _k331);
+    let _k532 = _k530 + _k531;
+    let _k533 = _k495 * _k431;
+    let _k534 = -(_k498 * _k433);
+    let _k535 = 0.00708 * _k473 - 0.00756 * _k474;
+    let _k536 = -(25.5 * _k64) - 51.0 * _k66 - 25.5 * _k0;
+    let _k537 = _k331 * _k528 - 0.06 * _k332;
+    let _k538 = -(0.28 * _k460 * _k478) + _k481 * _k460;
+    let _k539 = _k145 * _k60;
+    let _k540 = _k13 * _k243;
+    let _k541 = 3.0 * _k539 + 3.0 * _k540 + 3.0 * _k225;
+    let _k542 = _k350 + _k13 * _k399 + _k391 * _k12 + _k355 + _k457 + _k358 + _k361;
+    let _k543 = -(_k29 * _k472) + _k477 * _k461 + _k3 * _k441 + _k478 * _k476
+        - _k2 * _k437;
+    let _k544 = (_k99 * _k434 - _k443 * _k69 + _k451 * _k454 + 85.0 * _k456 * _k458
+        + _k462 * _k164 + _k468 * _k475 + 0.1405 * _k479 * _k241 + _k145 * _k483
+        + _k490 * _k493 + 0.0603 * _k497 * _k71 + _k1 * _k499 * _k102 + _k500 * _k504
+        + (_k506 + _k507 + 11.0 * _k402) * _k0 + _k508 * _k509
+        + _k510 * (-(_k406 * _k15) + _k16 * _k410 + _k322 + _k323)
+        - 0.0603 * _k511 * _k69)
+        + (_k512 * _k71 + 0.34 * _k145 * _k513 + _k517 * _k518 + _k529 * _k145
+            + _k425 * _k532 + _k0 * (_k533 + _k534) + _k520 * _k535
+            + _k536 * (_k403 + _k15 * _k410 + _k16 * _k406) + _k537 * _k241
+            + _k153 * _k538 + _k541 * _k542 + 0.48 * _k0 * _k402
+            + 0.1405 * _k425 * _k543);
+    let _k545 = -_k446;
+    let _k546 = -_k448 + _k545 + _k445 + _k450 + _k444;
+    let _k547 = _k545 + _k445 + _k516 + _k514 - _k515;
+    let _k548 = _k221 + _k540 + _k222 + _k223 + _k224 + _k539;
+    let _k549 = 833.85 * _k1 * _k423 + 39.24 * _k0 * _k430 - _k544 + 39.24 * _k1 * _k546
+        + 833.85 * _k0 * _k456 + 29.43 * _k1 * _k547 + 29.43 * _k548 * _k0;
+    let _k550 = _k422 * _k549;
+    let _k551 = _k53 * _k20;
+    let _k552 = _k29 * _k551;
+    let _k553 = _k20 * _k50;
+    let _k554 = _k553 * _k26;
+    let _k555 = _k54 * _k34;
+    let _k556 = -(4.0 * _k552) + 4.0 * _k554 + 4.0 * _k555;
+    let _k557 = 0.9 + 3.0 * _k291 + 3.0 * _k61 + 3.0 * _k59;
+    let _k558 = 3.0 * _k42 + 3.0 * _k27 - 3.0 * _k31;
+    let _k559 = _k37 * _k551;
+    let _k560 = _k553 * _k40;
+    let _k561 = _k54 * _k20;
+    let _k562 = -(4.0 * _k559) + 4.0 * _k560 + 4.0 * _k561;
+    let _k563 = 0.6 * _k16;
+    let _k564 = 0.3 * _k15;
+    let _k565 = 25.5 + 85.0 * (_k563 + _k564);
+    let _k566 = _k40 * _k21;
+    let _k567 = _k28 * _k20;
+    let _k568 = _k37 * _k567;
+    let _k569 = _k20 * _k41;
+    let _k570 = 3.0 * _k566 - 3.0 * _k568 + 3.0 * _k569;
+    let _k571 = 1.2 + 4.0 * _k291 + 4.0 * _k55 + 4.0 * _k52;
+    let _k572 = -((_k174 * _k538 + 0.1405 * _k37 * _k543 + _k454 * _k556 + _k20 * _k483
+        + _k443 * _k16 + _k557 * _k542 + _k40 * _k537 + _k518 * _k558
+        + 0.34 * _k20 * _k513 + _k37 * _k532 + _k562 * _k500 + _k565 * _k458
+        + _k512 * _k15 + _k475 * _k523 + _k570 * _k493 - 0.18 * _k376)
+        + (0.0603 * _k511 * _k16 + _k521 * _k535 + 0.1405 * _k479 * _k40 + _k462 * _k140
+            + 0.0603 * _k497 * _k15 + _k571 * _k508 + _k98 * _k499 + _k529 * _k20
+            + _k103 * _k434));
+    let _k573 = -_k205;
+    let _k574 = -_k206;
+    let _k575 = _k574 + _k217;
+    let _k576 = _k575 * _k280;
+    let _k577 = _k282 + _k277 + -_k576 / _k259;
+    let _k578 = _k310 * _k577;
+    let _k579 = _k578 / _k315;
+    let _k580 = _k112 * _k575;
+    let _k581 = -_k580 / _k259;
+    let _k582 = _k573 + _k579 + _k581;
+    let _k583 = _k28 * _k196;
+    let _k584 = 3.0 * _k583;
+    let _k585 = 4.0 * _k53 * _k196;
+    let _k586 = _k584 + _k585;
+    let _k587 = _k309 * _k577;
+    let _k588 = -_k587 / _k314 + _k574 + _k217;
+    let _k589 = _k588 / _k259;
+    let _k590 = _k577 / _k314;
+    let _k591 = 0.28 * _k589 * _k145 + 0.28 * _k590;
+    let _k592 = _k14 * _k269;
+    let _k593 = _k371 + _k24 * _k71 + _k69 * _k22;
+    let _k594 = _k593 * _k73;
+    let _k595 = -(_k14 * _k264);
+    let _k596 = _k7 * (_k18 * _k264 + _k0 * _k22 + _k592) + 0.35 * _k594 / _k77
+        + -(0.7 * _k594) / _k86 + -(0.35 * _k89 * _k593) / _k77
+        + _k10 * (-(_k14 * _k265) + _k595 - _k24 * _k0);
+    let _k597 = _k125 * _k146;
+    let _k598 = _k126 * _k146;
+    let _k599 = 0.35 * _k153 * _k126 / _k86 + 0.35 * _k125 * _k164 / _k86;
+    let _k600 = _k583 - _k189 * _k597 - _k598 * _k201 + _k599 * _k196;
+    let _k601 = _k28 * _k169;
+    let _k602 = _k599 * _k169 + _k601 - _k598 * _k178 - _k142 * _k597;
+    let _k603 = _k602 * _k91;
+    let _k604 = _k602 * _k92;
+    let _k605 = -(_k600 * _k91) + _k604;
+    let _k606 = _k605 * _k280;
+    let _k607 = _k596 * _k284 / _k272 - (_k600 * _k92 + _k603) + _k606 / _k259;
+    let _k608 = _k607 / _k314;
+    let _k609 = -_k596 / _k272;
+    let _k610 = _k249 * _k575;
+    let _k611 = _k249 * _k309;
+    let _k612 = _k611 * _k577;
+    let _k613 = -_k216 + -_k610 / _k259 + _k612 / _k315;
+    let _k614 = _k13 * _k53;
+    let _k615 = _k13 * _k50;
+    let _k616 = 4.0 * (_k117 - _k614 * _k181 - _k51 * _k169 + _k161 + _k122 * _k615)
+        + 85.0 * (-(0.3 * _k158) - 0.6 * _k115)
+        + 3.0 * (_k117 + _k124 + _k161 + _k183 + _k184);
+    let _k617 = _k160 * _k15;
+    let _k618 = _k16 * _k116;
+    let _k619 = _k28 * _k13;
+    let _k620 = -_k61 + _k617 + _k618 - _k37 * _k619 + _k123 * _k40;
+    let _k621 = -(_k37 * _k614) + _k40 * _k615 + _k617 - _k52 + _k618;
+    let _k622 = -(0.00708 * _k14) - 0.00756 * _k18;
+    let _k623 = _k16 * _k160;
+    let _k624 = -(_k116 * _k15);
+    let _k625 = _k615 * _k26 + _k623 + _k624 - _k29 * _k614 - _k34 * _k51;
+    let _k626 = 0.00756 * _k14 + 0.05892 * _k18;
+    let _k627 = _k30 * _k13;
+    let _k628 = -_k627 + _k623 - _k34 * _k60 + _k624 + _k123 * _k26;
+    let _k629 = _k536 * (-(0.3 * _k15) - 0.6 * _k16) + 0.1405 * _k241 * _k12
+        + _k490 * _k620 + _k621 * _k504 + _k622 * _k520 + _k451 * _k625 + 11.12 * _k0
+        + _k510 * (_k46 + 0.6 * _k15) + _k468 * _k626 + _k517 * _k628
+        + 0.34 * _k13 * _k145;
+    let _k630 = 85.0 * (-(0.3 * _k192) - 0.6 * _k194)
+        + 4.0 * (_k193 + _k195 - _k51 * _k196 - _k198 * _k614 + _k615 * _k187)
+        + 3.0 * (_k188 + _k193 + _k195 + _k197 + _k200);
+    let _k631 = 0.12 + _k613 * _k616 + 0.28 * _k13 * _k590 + _k589 * _k629
+        + _k630 * _k582;
+    let _k632 = 4.0 * _k53 * _k169;
+    let _k633 = 3.0 * _k601;
+    let _k634 = _k632 + _k633;
+    let _k635 = _k310 * _k607;
+    let _k636 = _k635 / _k315;
+    let _k637 = _k112 * _k605;
+    let _k638 = _k637 / _k259;
+    let _k639 = _k636 + _k596 * _k261 / _k272 + _k638;
+    let _k640 = 4.0
+        * (_k226 - _k447 * _k198 + _k232 + _k449 * _k187 + _k237 + _k427 * _k196 + _k111)
+        - 0.6 * _k110 + 3.0 * (_k226 + _k229 + _k230 + _k232 + _k237 + _k244 + _k111)
+        + 85.0 * (-(_k93 * _k456) - 0.6 * _k0 * _k194 - 0.3 * _k0 * _k192 + _k111);
+    let _k641 = _k640 * _k589 + 94.0 * _k582;
+    let _k642 = _k249 * _k605;
+    let _k643 = _k611 * _k607;
+    let _k644 = _k249 * _k219;
+    let _k645 = -_k644 / _k259 + _k211 + _k215;
+    let _k646 = _k642 / _k259 + _k643 / _k315 + _k596 * _k645 / _k272;
+    let _k647 = -(0.6 * _k105)
+        + 85.0 * (_k456 * _k246 - 0.6 * _k0 * _k115 + _k248 - 0.3 * _k0 * _k158)
+        + 3.0 * (_k251 + _k252 + _k253 + _k248 + _k254 + _k255 + _k256)
         + 4.0
-            * (k1210 + k122 * k378 + k346 * k169 + k1211 + k1212 + k1213 + k1214 + k1215
-                + k375 * k181)
-        + 85.0 * (k158 * k410 + k246 * k417 + k1212 + k115 * k406 + k1213 + k1214);
-    let k1217 = -(k1216 * k657);
-    let k1218 = 833.85 * k0 * k764;
-    let k1219 = 39.24 * k1 * k763;
-    let k1220 = 5.886 * k0;
-    let k1221 = T_phi + k44 + k58 + k63 + k419 + k550 + k572 + k1200 + k1202 + k1209
-        + k1217 + k1218 + k1219 + k1220;
-    let k1222 = -(k1221 * k773);
-    let k1223 = 29.43 * k488;
-    let k1224 = -(k646 * k1216);
-    let k1225 = k609 * k1208;
-    let k1226 = -(k1188 * k771 + k769 * k1195 + k770 * k1199 + k1164 * k772
-        + k768 * k1160);
-    let k1227 = -(k1201 * k608);
-    let k1228 = -(0.6 * k20 * k402);
-    let k1229 = k362 * k13;
-    let k1230 = k34 * k324;
-    let k1231 = -(0.3 * k13 * k376);
-    let k1232 = k14 * k388;
-    let k1233 = -(k18 * k383);
-    let k1234 = -(k530 + k3 * k535 - k125 * k538 + k531 + k462 * k126 + k2 * k475
-        + 4.0 * k53
-            * (k333 + k1228 + k1229 + k334 + k338 + k1230 + k1231 + k340 + k345 + k1232
-                + k1233)
-        + 3.0 * k28
-            * (k1228 + k1229 + k394 + k1230 + k1231 + k395 + k396 + k1232 + k1233 + k397
-                + k398) + 0.1405 * k543);
-    let k1235 = 39.24 * k447;
-    let k1236 = -(k639 * k418);
-    let k1237 = k757 * k549;
-    let k1238 = -(k533 + 0.12 * k402 + k534)
-        - k775
-            * (T_delta + k1222 + k1223 + k1224 + k1225 + k1226 + k1227 + k1234 + k1235
-                + k1236 + k1237) - k613 * k1216
-        - (k591 * k1199 + k1160 * k641 + k761 * k1195 + k1164 * k631 + k1188 * k648)
-        - k582 * k418 - k1221 * k767 + k589 * k549 - k590 * k1201;
-    let k1239 = k673 * k582 + 0.12 * k0 * k422 + k754 * k589 + 0.12 * k650 + k661 * k613
-        + k730 * k590;
-    let k1240 = k613 * k771 + 0.12 * k0 * k757 + k769 * k589 + k768 * k582 + 0.12 * k609
-        - k1239 * k773 + k770 * k590;
-    let k1241 = 0.12 - k1239 * k767 + 0.12 * k0 * k589 + k761 * k589 + k591 * k590
-        + k613 * k648 - k775 * k1240 + k582 * k641;
-    let k1242 = T_delta + k1222 + k1223 + -(k1238 * k1240) / k1241 + k1224 + k1225
-        + k1226 + k1227 + k1234 + k1235 + k1236 + k1237;
-    let k1243 = T_phi + k44 + k58 + k63 + k419 + k550 + k572 + -(k1238 * k1239) / k1241
-        + k1200 + k1202 + k1209 + -(k1242 * k758) / k774 + k1217 + k1218 + k1219 + k1220;
-    out[0] = k1243 / k766;
-    out[1] = k1242 / k774;
-    out[2] = k1238 / k1241;
-    out[3] = k1238 * k582 / k1241 + k1102 + k1121 + k1243 * k320 / k766
-        + k639 * k1242 / k774 + k1159;
-    out[4] = k1170 + k646 * k1242 / k774 + k1182 + k1187 + k1238 * k613 / k1241
-        + k1243 * k657 / k766;
-    out[5] = k1190 + k1238 * k589 / k1241 + k757 * k1242 / k774 + k1192
-        + k422 * k1243 / k766 + k1194;
-    out[6] = k1162 + k1243 * k650 / k766 + k1163 + k609 * k1242 / k774;
-    out[7] = k701 * k1243 / k766 + k1238 * k590 / k1241 + k1196 + k1242 * k608 / k774
-        + k1197 + k1198;
-    check_finite(out, "u_dot")
+            * (-(_k447 * _k181) + _k253 + _k122 * _k449 + _k427 * _k169 + _k248 + _k254
+                + _k255);
+    let _k648 = _k589 * _k647 + 94.0 * _k613;
+    let _k649 = _k570 * _k91;
+    let _k650 = -_k90 / _k272;
+    let _k651 = _k562 * _k91;
+    let _k652 = 0.6 * _k246;
+    let _k653 = -(_k110 * _k556);
+    let _k654 = _k565 * _k246;
+    let _k655 = _k305 * _k611;
+    let _k656 = _k249 * _k301;
+    let _k657 = _k655 / _k315 - _k298 + -_k656 / _k259 + _k645 * _k90 / _k272;
+    let _k658 = _k571 * _k246;
+    let _k659 = -(_k110 * _k558);
+    let _k660 = _k557 * _k246;
+    let _k661 = _k649 + _k422 * _k647 + _k616 * _k650 + _k651 + _k652 + _k653 + _k654
+        + 94.0 * _k657 + _k658 + _k659 + _k660;
+    let _k662 = _k34 * _k53 * _k556;
+    let _k663 = _k28 * _k34 * _k558;
+    let _k664 = _k562 * _k551;
+    let _k665 = -(_k571 * _k93);
+    let _k666 = -(_k93 * _k565);
+    let _k667 = _k570 * _k92;
+    let _k668 = _k562 * _k92;
+    let _k669 = _k556 * _k105;
+    let _k670 = -(_k93 * _k557);
+    let _k671 = -(0.6 * _k93);
+    let _k672 = _k558 * _k105;
+    let _k673 = _k665 + _k666 + _k667 + _k668 + _k669 + _k670 + _k671 + _k630 * _k650
+        + 94.0 * _k320 + _k672 + _k640 * _k422;
+    let _k674 = _k571 * _k614;
+    let _k675 = _k24 * _k615;
+    let _k676 = _k14 * _k51;
+    let _k677 = _k53 * _k22;
+    let _k678 = -(4.0 * _k675) - 4.0 * _k676 - 4.0 * _k677 + 4.0 * _k160;
+    let _k679 = -1.1 + _k159 - _k675 - _k677 - _k676;
+    let _k680 = _k14 * _k60;
+    let _k681 = _k28 * _k22;
+    let _k682 = _k24 * _k123;
+    let _k683 = -(3.0 * _k680) + 3.0 * _k160 - 3.0 * _k681 - 3.0 * _k682;
+    let _k684 = -1.1 - _k680 + _k159 - _k681 - _k682;
+    let _k685 = _k615 * _k22;
+    let _k686 = _k18 * _k51;
+    let _k687 = _k24 * _k53;
+    let _k688 = 0.3 + _k8 + _k685 + _k686 - _k687;
+    let _k689 = -(4.0 * _k687) + 4.0 * _k116 + 4.0 * _k686 + 4.0 * _k685;
+    let _k690 = _k18 * _k60;
+    let _k691 = _k24 * _k28;
+    let _k692 = _k123 * _k22;
+    let _k693 = 0.3 + _k690 + _k8 - _k691 + _k692;
+    let _k694 = 3.0 * _k116 + 3.0 * _k692 - 3.0 * _k691 + 3.0 * _k690;
+    let _k695 = 49.37 + _k678 * _k679 + _k683 * _k684 + 0.34 * _k13 * _k13
+        + _k688 * _k689 - _k622 * _k14 + _k693 * _k694 + 0.1405 * _k12 * _k12
+        + _k18 * _k626;
+    let _k696 = _k622 * _k521;
+    let _k697 = 0.1405 * _k40 * _k12;
+    let _k698 = _k562 * _k621;
+    let _k699 = _k625 * _k556;
+    let _k700 = _k558 * _k628;
+    let _k701 = _k305 / _k314;
+    let _k702 = _k626 * _k523;
+    let _k703 = 0.34 * _k13 * _k20;
+    let _k704 = _k570 * _k620;
+    let _k705 = _k695 * _k650 + _k696 + _k422 * _k629 + _k697 + _k698 + _k699 + _k700
+        + 0.28 * _k701 * _k13 + _k616 * _k657 + _k702 + _k703 + _k630 * _k320 + _k704;
+    let _k706 = _k570 * _k567;
+    let _k707 = 0.1405 * _k37;
+    let _k708 = _k557 * _k619;
+    let _k709 = -(0.00756 * _k2) + 0.00708 * _k3;
+    let _k710 = _k709 * _k521;
+    let _k711 = _k14 * _k160;
+    let _k712 = -(_k18 * _k116);
+    let _k713 = 4.0 * (_k711 + _k712 - _k51) * _k53;
+    let _k714 = _k622 * _k3;
+    let _k715 = _k2 * _k626;
+    let _k716 = 3.0 * _k28 * (-_k60 + _k711 + _k712);
+    let _k717 = _k713 + _k714 + _k715 + _k716;
+    let _k718 = 0.1405 * _k425;
+    let _k719 = -(0.3 * _k0 * _k20);
+    let _k720 = -(_k18 * _k236);
+    let _k721 = _k13 * _k225;
+    let _k722 = _k231 * _k14;
+    let _k723 = 3.0 * _k28 * (_k238 + _k719 + _k720 + _k721 + _k722 + _k242);
+    let _k724 = -(0.00756 * _k520) + 0.05892 * _k468;
+    let _k725 = _k2 * _k724;
+    let _k726 = 0.00708 * _k520 - 0.00756 * _k468;
+    let _k727 = _k3 * _k726;
+    let _k728 = 4.0 * (_k719 + _k424 + _k720 + _k721 + _k722 + _k426) * _k53;
+    let _k729 = _k718 + _k723 + _k725 + _k727 + _k728;
+    let _k730 = 0.28 * _k13 * _k650 + 0.28 * _k701 + 0.28 * _k20 + 0.28 * _k422 * _k145;
+    let _k731 = 0.05892 * _k2 - 0.00756 * _k3;
+    let _k732 = _k731 * _k523;
+    let _k733 = 2.8 * _k71 - 2.4 * _k69;
+    let _k734 = 2.4 * _k71 - 9.2 * _k69;
+    let _k735 = -(0.3 * _k64);
+    let _k736 = -(0.3 * _k0);
+    let _k737 = -_k489 + _k487 + _k484 + _k485 + _k486 + _k736;
+    let _k738 = _k487 + _k486 + _k503 + _k502 - _k501 + _k736;
+    let _k739 = (_k733 * _k71 - _k69 * _k734 + 11.3 * _k0 * _k0
+        + _k536 * (_k735 - 0.6 * _k66 + _k736) + _k451 * _k546 + _k724 * _k468
+        + 0.1405 * _k241 * _k241 + 0.0603 * _k1 * _k16 * _k71
+        + 0.0603 * _k69 * _k1 * _k15 + _k490 * _k737 + _k509 * _k430
+        + 0.34 * _k145 * _k145 + 0.1405 * _k29 * _k425 * _k1 + _k738 * _k504
+        + 85.0 * _k456 * _k456 + _k510 * _k423)
+        + (_k517 * _k547 + _k520 * _k726 + _k548 * _k541);
+    let _k740 = _k456 * _k565;
+    let _k741 = _k570 * _k737;
+    let _k742 = _k734 * _k16;
+    let _k743 = _k547 * _k558;
+    let _k744 = _k548 * _k557;
+    let _k745 = _k724 * _k523;
+    let _k746 = _k733 * _k15;
+    let _k747 = _k571 * _k430;
+    let _k748 = 0.34 * _k20 * _k145;
+    let _k749 = 0.1405 * _k40 * _k241;
+    let _k750 = _k521 * _k726;
+    let _k751 = _k562 * _k738;
+    let _k752 = 0.1405 * _k37 * _k425;
+    let _k753 = _k556 * _k546;
+    let _k754 = (_k422 * _k739 + _k740 + _k741 + _k742 + _k743 + _k647 * _k657
+        + _k640 * _k320 + _k744 + _k745 + _k746 + _k747 + _k650 * _k629 + _k748 + _k749
+        + 0.28 * _k701 * _k145 + _k750) + (_k751 + _k752 + _k753);
+    let _k755 = _k309 * _k607;
+    let _k756 = -_k605 + _k596 * _k219 / _k272 + -_k755 / _k314;
+    let _k757 = _k756 / _k259;
+    let _k758 = (_k661 * _k646 + _k662 + _k320 * _k586 + _k663 + _k664 + _k639 * _k673
+        + _k674 + _k705 * _k609 + _k706 + _k634 * _k657 + _k707 + _k708 + _k710
+        + _k650 * _k717 + _k422 * _k729 + _k730 * _k608) + (_k732 + _k754 * _k757);
+    let _k759 = _k740 + _k741 + _k742 + _k743 + _k744 + _k745 + _k746 + _k747 + _k748
+        + _k749 + _k750 + _k751 + _k752 + _k753;
+    let _k760 = _k665 + _k666 + _k667 + _k668 + _k669 + _k670 + _k671 + _k672;
+    let _k761 = 0.28 * _k590 * _k145 + _k613 * _k647 + _k589 * _k739 + _k640 * _k582
+        + 0.12 * _k0;
+    let _k762 = _k649 + _k651 + _k652 + _k653 + _k654 + _k658 + _k659 + _k660;
+    let _k763 = _k554 + _k555 - _k552;
+    let _k764 = 0.3 + _k563 + _k564;
+    let _k765 = _k696 + _k697 + _k698 + _k699 + _k700 + _k702 + _k703 + _k704;
+    let _k766 = (0.18 + _k557 * _k62 + _k571 * _k57 + _k762 * _k657
+        + _k16 * (2.4 * _k15 + 9.2 * _k16) + _k422 * _k759 + _k661 * _k657 + _k558 * _k43
+        + _k521 * (0.00708 * _k521 - 0.00756 * _k523) + 0.1405 * _k40 * _k40
+        + (2.4 * _k16 + 2.8 * _k15) * _k15 + 0.1405 * _k37 * _k37 + _k754 * _k422
+        + (-(0.00756 * _k521) + 0.05892 * _k523) * _k523 + _k701 * _k730 + _k760 * _k320)
+        + (0.0603 * _k16 * _k16 + _k562 * (_k561 - _k559 + _k560) + _k763 * _k556
+            + _k565 * _k764 + 0.0603 * _k15 * _k15 + _k673 * _k320 + 0.28 * _k701 * _k20
+            + _k765 * _k650 + 0.34 * _k20 * _k20 + _k705 * _k650
+            + _k570 * (_k569 - _k568 + _k566));
+    let _k767 = (_k631 * _k650 + _k759 * _k589 + _k701 * _k591 + _k641 * _k320
+        + _k648 * _k657 + 0.28 * _k590 * _k20 + _k760 * _k582 + _k761 * _k422
+        + _k613 * _k762) / _k766;
+    let _k768 = _k584 + _k640 * _k757 + 94.0 * _k639 + _k585 + _k630 * _k609;
+    let _k769 = _k646 * _k647 + _k757 * _k739 + _k639 * _k640 + _k718 + _k723 + _k725
+        + _k727 + 0.28 * _k145 * _k608 + _k609 * _k629 + _k728;
+    let _k770 = 0.28 * _k13 * _k609 + 0.28 * _k145 * _k757 + 0.28 * _k608;
+    let _k771 = _k757 * _k647 + _k632 + _k633 + _k609 * _k616 + 94.0 * _k646;
+    let _k772 = _k646 * _k616 + _k713 + _k639 * _k630 + _k757 * _k629 + _k714 + _k715
+        + _k609 * _k695 + 0.28 * _k13 * _k608 + _k716;
+    let _k773 = ((_k646 * _k762 + _k662 + _k768 * _k320 + _k663 + _k664 + _k422 * _k769
+        + _k674 + _k706 + _k701 * _k770 + _k759 * _k757 + 0.28 * _k20 * _k608 + _k707
+        + _k708 + _k710 + _k765 * _k609 + _k771 * _k657)
+        + (_k650 * _k772 + _k760 * _k639 + _k732)) / _k766;
+    let _k774 = 0.1405 - _k758 * _k773 + _k646 * _k771 + _k639 * _k768 + _k2 * _k731
+        + _k770 * _k608 + _k769 * _k757 + 4.0 * _k53 * _k53 + _k646 * _k634
+        + _k609 * _k772 + 3.0 * _k28 * _k28 + _k729 * _k757 + _k3 * _k709 + _k609 * _k717
+        + _k639 * _k586;
+    let _k775 = (_k582 * _k586 + _k591 * _k608 + _k609 * _k631 + _k613 * _k634
+        + _k639 * _k641 + _k646 * _k648 - _k758 * _k767 + _k761 * _k757 + _k729 * _k589)
+        / _k774;
+    let _k776 = -_k96 + _k97;
+    let _k777 = -(0.3 * _k99 * _k776) - 0.3 * _k99 * _k98;
+    let _k778 = _k776 * _k105 + _k92 * _k102;
+    let _k779 = -(_k93 * _k777) + 0.3 * _k108 * _k778 + 0.3 * _k108 * _k106;
+    let _k780 = _k779 * _k91;
+    let _k781 = _k343 * _k105 + _k29 * _k92;
+    let _k782 = _k105 * _k368 + _k92 * _k34;
+    let _k783 = -_k139 - _k138;
+    let _k784 = _k1 * _k783;
+    let _k785 = _k1 * _k368;
+    let _k786 = _k73 * _k145;
+    let _k787 = 0.35 * _k785 / _k86 + 0.35 * _k786 * _k262 / _k77
+        + -(0.35 * _k262) / _k86 + -(0.35 * _k75 * _k262) / _k77;
+    let _k788 = _k164 * _k73;
+    let _k789 = _k788 * _k262;
+    let _k790 = 0.35 * _k784 * _k145 / _k86 + 0.35 * _k164 * _k785 / _k86 - _k784 * _k146
+        - _k164 * _k787 + 0.35 * _k789 * _k145 / _k77;
+    let _k791 = -_k172 - _k173;
+    let _k792 = _k92 * _k151 + _k791 * _k105;
+    let _k793 = _k28 * _k1 * _k343 - _k1 * _k11 * _k341;
+    let _k794 = _k341 * _k105 + _k92 * _k26;
+    let _k795 = _k791 * _k1;
+    let _k796 = _k153 * _k73;
+    let _k797 = _k796 * _k262;
+    let _k798 = _k146 * _k795 + -(0.35 * _k145 * _k797) / _k77
+        + -(0.35 * _k145 * _k795) / _k86 + _k153 * _k787
+        + -(0.35 * _k153 * _k785) / _k86;
+    let _k799 = _k11 * _k187;
+    let _k800 = _k92 * _k133 + _k783 * _k105;
+    let _k801 = -(1.1 * _k69) - _k69 * _k5 + _k455 + _k8 * _k71;
+    let _k802 = -_k191 - _k190;
+    let _k803 = -(_k781 * _k488) + _k782 * _k243 + _k201 * _k790 + _k792 * _k227
+        + _k793 * _k196 + _k794 * _k228 + _k189 * _k798 + _k785 * _k799 + _k231 * _k194
+        + _k235 * _k800 - _k199 * _k785 - _k93 * _k801 + _k236 * _k802;
+    let _k804 = _k122 * _k11;
+    let _k805 = _k26 * _k91 - _k110 * _k341;
+    let _k806 = -(_k791 * _k110) + _k151 * _k91;
+    let _k807 = _k29 * _k91 - _k110 * _k343;
+    let _k808 = -_k156 + _k157;
+    let _k809 = -(_k110 * _k368) + _k34 * _k91;
+    let _k810 = -(_k110 * _k783) + _k133 * _k91;
+    let _k811 = _k804 * _k785 + _k231 * _k115 + _k805 * _k228 + _k793 * _k169
+        + _k227 * _k806 - _k807 * _k488 + _k142 * _k798 + _k808 * _k236 + _k809 * _k243
+        + _k246 * _k801 - _k785 * _k182 + _k178 * _k790 + _k235 * _k810;
+    let _k812 = -(_k110 * _k776) + _k102 * _k91;
+    let _k813 = 0.3 * _k108 * _k209 + _k777 * _k246 + 0.3 * _k108 * _k812;
+    let _k814 = -(_k92 * _k813);
+    let _k815 = _k780 - _k803 * _k91 + _k92 * _k811 + _k814;
+    let _k816 = _k259 * _k259;
+    let _k817 = -(0.35 * _k142 * _k795) / _k86 + 0.35 * _k164 * _k806 / _k86
+        + -(0.35 * _k142 * _k797) / _k77 + -(0.35 * _k153 * _k810) / _k86
+        + 0.35 * _k178 * _k784 / _k86 + 0.35 * _k789 * _k178 / _k77;
+    let _k818 = 0.35 * _k789 * _k201 / _k77 + -(0.35 * _k189 * _k797) / _k77
+        + -(0.35 * _k189 * _k795) / _k86 + 0.35 * _k164 * _k792 / _k86
+        + -(0.35 * _k153 * _k800) / _k86 + 0.35 * _k201 * _k784 / _k86;
+    let _k819 = -(_k818 * _k91) + _k92 * _k817;
+    let _k820 = -(_k779 * _k92);
+    let _k821 = -(_k813 * _k91);
+    let _k822 = _k820 + _k811 * _k91 + _k821 + _k803 * _k92;
+    let _k823 = _k815 * _k312 / _k816 + _k91 * _k817 + _k92 * _k818
+        + -(_k819 * _k280) / _k259 + -(_k822 * _k309) / _k259;
+    let _k824 = _k315 * _k314;
+    let _k825 = -(_k779 * _k301) / _k259;
+    let _k826 = -(_k18 * _k66) + _k14 * _k64;
+    let _k827 = _k826 * _k73;
+    let _k828 = _k67 * _k262;
+    let _k829 = _k75 * _k828;
+    let _k830 = ::libm::pow(_k76, 2.5);
+    let _k831 = _k75 * _k75;
+    let _k832 = -(0.7 * _k827) / _k86 + -(1.75 * _k829) / _k77
+        + _k10 * (_k83 + _k24 * _k80 + _k85 * _k3 - _k84) + 0.35 * _k827 / _k77
+        + _k7 * (_k87 + _k79 * _k22 + _k2 * _k82 + _k88) + -(0.35 * _k89 * _k826) / _k77
+        + 1.1 * _k66 + 1.05 * _k829 / _k830 + -(1.05 * _k831 * _k828) / _k830
+        + 0.3 * _k64 + 0.35 * _k828 / _k77 + -(0.7 * _k828) / _k86 + _k4 * (_k85 + _k82);
+    let _k833 = 0.35 * _k784 * _k20 / _k86 - _k146 * _k133 + 0.35 * _k789 * _k20 / _k77
+        + 0.35 * _k34 * _k164 / _k86 - _k140 * _k787;
+    let _k834 = _k8 * _k15 + _k564 + _k16 * _k5 + 1.1 * _k16;
+    let _k835 = -(0.35 * _k174 * _k784) / _k86 + 0.35 * _k140 * _k797 / _k77
+        + -(0.35 * _k789 * _k174) / _k77 + 0.35 * _k140 * _k795 / _k86
+        + 0.35 * _k153 * _k133 / _k86 + -(0.35 * _k151 * _k164) / _k86;
+    let _k836 = -(0.35 * _k153 * _k34) / _k86 + -(0.35 * _k20 * _k795) / _k86
+        + -(0.35 * _k20 * _k797) / _k77 + _k151 * _k146 + _k174 * _k787;
+    let _k837 = _k30 - _k11 * _k26;
+    let _k838 = _k34 * _k799 + _k782 * _k41 + _k285 * _k792 + _k800 * _k290
+        + _k201 * _k833 - _k34 * _k199 - _k93 * _k834 + _k782 * _k286 + _k794 * _k21
+        + _k196 * _k835 - _k781 * _k567 + _k189 * _k836 + _k196 * _k837;
+    let _k839 = _k142 * _k836 + _k837 * _k169 + _k285 * _k806 - _k807 * _k567
+        + _k810 * _k290 + _k809 * _k41 + _k178 * _k833 - _k34 * _k182 + _k835 * _k169
+        + _k34 * _k804 + _k834 * _k246 + _k21 * _k805 + _k809 * _k286;
+    let _k840 = 0.3 * _k98 * _k778;
+    let _k841 = 0.3 * _k98 * _k106;
+    let _k842 = _k840 + _k841;
+    let _k843 = _k842 * _k91;
+    let _k844 = 0.3 * _k98 * _k812;
+    let _k845 = 0.3 * _k98 * _k209;
+    let _k846 = _k844 + _k845;
+    let _k847 = _k92 * _k846;
+    let _k848 = -_k847;
+    let _k849 = 0.35 * _k134 * _k795 / _k86 + -(0.35 * _k143 * _k784) / _k86
+        + -(0.35 * _k789 * _k143) / _k77 + 0.35 * _k134 * _k797 / _k77;
+    let _k850 = -(_k134 * _k787) + 0.35 * _k13 * _k784 / _k86
+        + 0.35 * _k789 * _k13 / _k77;
+    let _k851 = -(0.35 * _k13 * _k795) / _k86 + _k143 * _k787
+        + -(0.35 * _k13 * _k797) / _k77;
+    let _k852 = _k123 * _k805 + _k810 * _k155 + _k115 * _k160 + _k165 * _k809
+        + _k171 * _k806 - _k807 * _k619 + _k849 * _k169 - _k809 * _k60 + _k808 * _k116
+        + _k178 * _k850 + _k142 * _k851;
+    let _k853 = _k171 * _k792 + _k800 * _k155 - _k781 * _k619 + _k194 * _k160
+        + _k189 * _k851 + _k201 * _k850 - _k782 * _k60 + _k116 * _k802 + _k794 * _k123
+        + _k196 * _k849 + _k165 * _k782;
+    let _k854 = _k843 + _k848 + _k92 * _k852 - _k853 * _k91;
+    let _k855 = _k92 * _k842;
+    let _k856 = -_k855;
+    let _k857 = _k846 * _k91;
+    let _k858 = -_k857;
+    let _k859 = -(_k854 * _k280) / _k259 + _k852 * _k91 + -(_k822 * _k219) / _k259
+        + _k856 + _k815 * _k281 / _k816 + _k858 + _k853 * _k92;
+    let _k860 = -_k70;
+    let _k861 = -_k72;
+    let _k862 = _k860 + _k861;
+    let _k863 = _k862 * _k73;
+    let _k864 = _k262 * _k262;
+    let _k865 = _k4 * (-_k269 + _k266);
+    let _k866 = 1.1 * _k69;
+    let _k867 = _k75 * _k864;
+    let _k868 = -(_k24 * _k265);
+    let _k869 = -_k267;
+    let _k870 = -(_k3 * _k269);
+    let _k871 = -(0.3 * _k71);
+    let _k872 = _k2 * _k266;
+    let _k873 = _k264 * _k22;
+    let _k874 = -(0.7 * _k863) / _k86 + -(1.05 * _k831 * _k864) / _k830 + _k865
+        + 0.35 * _k864 / _k77 + _k866 + -(1.75 * _k867) / _k77
+        + (_k868 + _k869 + _k268 + _k870) * _k10 + 0.35 * _k863 / _k77 + _k871
+        + 1.05 * _k867 / _k830 + -(0.35 * _k89 * _k862) / _k77
+        + _k7 * (_k270 + _k872 + _k873 + _k271) + -(0.7 * _k864) / _k86;
+    let _k875 = _k874 * _k90;
+    let _k876 = _k272 * _k272;
+    let _k877 = _k839 * _k92 - _k838 * _k91;
+    let _k878 = _k832 * _k284 / _k272 + _k815 * _k302 / _k816
+        - (_k92 * _k838 + _k839 * _k91) + _k859 * _k90 / _k272 + -(_k875 * _k284) / _k876
+        + _k877 * _k280 / _k259 + -(_k822 * _k301) / _k259;
+    let _k879 = _k259 * _k315;
+    let _k880 = _k305 * _k112;
+    let _k881 = _k779 * _k420 / _k315;
+    let _k882 = -(_k779 * _k219) / _k259;
+    let _k883 = _k815 * _k220 / _k816 + -(_k112 * _k854) / _k259 + _k882 + _k840 + _k841;
+    let _k884 = -_k137 - _k141;
+    let _k885 = -_k177 - _k175;
+    let _k886 = -(0.35 * _k153 * _k884) / _k86 + 0.35 * _k164 * _k885 / _k86;
+    let _k887 = -_k313 - _k886 * _k91;
+    let _k888 = _k213 - _k212;
+    let _k889 = 0.3 * _k105;
+    let _k890 = _k103 * (-_k208 + _k207);
+    let _k891 = 0.3 * _k108 * _k888 + _k889 + 0.3 * _k0 * _k890 - _k247;
+    let _k892 = -_k114 - _k113;
+    let _k893 = -_k121 - _k120;
+    let _k894 = -_k168 - _k166;
+    let _k895 = _k179 - _k180;
+    let _k896 = _k892 * _k236 + _k893 * _k228 + _k894 * _k243 + _k235 * _k884
+        + _k231 * _k808 + _k889 - _k254 + _k227 * _k885 - _k895 * _k488;
+    let _k897 = _k279 + _k891 * _k91 - _k896 * _k91 - _k278;
+    let _k898 = -_k304;
+    let _k899 = -(0.3 * _k246);
+    let _k900 = -_k292 + _k894 * _k286 + _k894 * _k41 + _k285 * _k885 + _k21 * _k893
+        + _k884 * _k290 - _k567 * _k895 + _k899;
+    let _k901 = -(-_k303 - _k900 * _k91);
+    let _k902 = -_k297 + _k899;
+    let _k903 = -(_k902 * _k91);
+    let _k904 = _k898 + _k901 + _k903;
+    let _k905 = 0.3 * _k890;
+    let _k906 = 0.3 * _k98 * _k888;
+    let _k907 = _k905 + _k906;
+    let _k908 = _k907 * _k91;
+    let _k909 = _k171 * _k885 + _k808 * _k160 + _k884 * _k155 + _k892 * _k116
+        - _k894 * _k60 + _k894 * _k165 + _k123 * _k893 - _k619 * _k895;
+    let _k910 = _k282 + _k908 - _k276 - _k909 * _k91;
+    let _k911 = -(_k891 * _k219) / _k259 + _k897 * _k220 / _k816
+        + -(_k112 * _k910) / _k259 + _k905 + _k906;
+    let _k912 = -(_k891 * _k92) + _k92 * _k896 + _k250 + _k258;
+    let _k913 = _k907 * _k92;
+    let _k914 = -(_k910 * _k280) / _k259 + -(_k219 * _k912) / _k259
+        + _k897 * _k281 / _k816 + _k186 - _k913 + _k92 * _k909 + _k218;
+    let _k915 = -(_k280 * _k904) / _k259 + -(_k301 * _k912) / _k259
+        + _k897 * _k302 / _k816 - (_k294 + _k900 * _k92) + _k914 * _k90 / _k272 + _k299
+        + _k92 * _k902;
+    let _k916 = -(_k887 * _k280) / _k259 + _k897 * _k312 / _k816 + _k308 + _k92 * _k886
+        + -(_k309 * _k912) / _k259;
+    let _k917 = _k843 + _k848;
+    let _k918 = _k780 + _k814;
+    let _k919 = -(_k112 * _k917) / _k259 + _k882 + _k840 + _k841 + _k220 * _k918 / _k816;
+    let _k920 = _k820 + _k821;
+    let _k921 = _k312 * _k918 / _k816 + -(_k309 * _k920) / _k259;
+    let _k922 = -(_k917 * _k280) / _k259 + -(_k219 * _k920) / _k259 + _k856 + _k858
+        + _k281 * _k918 / _k816;
+    let _k923 = -(_k301 * _k920) / _k259 + _k922 * _k90 / _k272 + _k302 * _k918 / _k816;
+    let _k924 = _k108 * _k103;
+    let _k925 = _k108 * _k102;
+    let _k926 = 0.3 * _k924 + 0.3 * _k925;
+    let _k927 = _k246 * _k926 - 0.3 * _k925 * _k246 + 0.3 * _k99 * _k214 + _k273
+        + 0.3 * _k1 * _k210 - _k110 * _k104 - 0.3 * _k924 * _k246;
+    let _k928 = 0.3 * _k93 * _k924 + _k105 * _k104 - _k93 * _k926 + 0.3 * _k99 * _k109
+        + 0.3 * _k1 * _k107 + 0.3 * _k93 * _k925 + _k899;
+    let _k929 = -_k163;
+    let _k930 = _k929 - _k162;
+    let _k931 = _k930 * _k92;
+    let _k932 = 0.3 * _k1;
+    let _k933 = _k8 * _k1 + _k932;
+    let _k934 = 0.35 * _k167 / _k86 + -(0.35 * _k67) / _k86
+        + -(0.35 * _k67 * _k75) / _k77 + 0.35 * _k786 * _k67 / _k77;
+    let _k935 = _k796 * _k67;
+    let _k936 = _k176 * _k146 + -(0.35 * _k176 * _k145) / _k86
+        + -(0.35 * _k167 * _k153) / _k86 + _k153 * _k934
+        + -(0.35 * _k145 * _k935) / _k77;
+    let _k937 = _k69 * _k92;
+    let _k938 = _k231 * _k71;
+    let _k939 = _k67 * _k788;
+    let _k940 = -(_k146 * _k136) + 0.35 * _k939 * _k145 / _k77
+        + 0.35 * _k145 * _k136 / _k86 + 0.35 * _k167 * _k164 / _k86 - _k164 * _k934;
+    let _k941 = -_k348 + _k735 - 1.1 * _k66 - _k5 * _k66;
+    let _k942 = _k371 - _k240;
+    let _k943 = _k92 * _k942;
+    let _k944 = -(_k1 * _k5) - 1.1 * _k1;
+    let _k945 = -_k393 - _k30 * _k0;
+    let _k946 = -_k68;
+    let _k947 = _k946 - _k144;
+    let _k948 = _k92 * _k947;
+    let _k949 = -_k152 - _k148;
+    let _k950 = _k949 * _k92;
+    let _k951 = (_k235 * _k931 + _k515 * _k246 + _k167 * _k804 + _k933 * _k115
+        + _k142 * _k936 + _k937 * _k236 - _k92 * _k938 + _k178 * _k940 + _k273
+        + _k246 * _k941 - _k110 * _k225 + _k943 * _k228 + _k158 * _k944 + _k945 * _k169
+        + _k948 * _k243 + _k950 * _k227) + (-(_k167 * _k182));
+    let _k952 = _k947 * _k91;
+    let _k953 = _k69 * _k91;
+    let _k954 = _k942 * _k91;
+    let _k955 = _k930 * _k91;
+    let _k956 = _k949 * _k91;
+    let _k957 = (-(_k515 * _k93) + _k945 * _k196 - _k243 * _k952 + _k201 * _k940
+        + _k192 * _k944 + _k105 * _k225 + _k938 * _k91 + _k167 * _k799 - _k953 * _k236
+        + _k933 * _k194 + _k189 * _k936 - _k93 * _k941 - _k954 * _k228 - _k235 * _k955
+        + _k899 - _k956 * _k227) + (-(_k167 * _k199));
+    let _k958 = -(_k927 * _k91) - _k92 * _k928 + _k951 * _k91 + _k92 * _k957;
+    let _k959 = -(_k92 * _k927) + _k928 * _k91 + _k92 * _k951 - _k957 * _k91;
+    let _k960 = -(0.35 * _k189 * _k176) / _k86 + 0.35 * _k201 * _k136 / _k86
+        + 0.35 * _k153 * _k955 / _k86 + -(0.35 * _k956 * _k164) / _k86
+        + 0.35 * _k201 * _k939 / _k77 + -(0.35 * _k189 * _k935) / _k77;
+    let _k961 = 0.35 * _k178 * _k136 / _k86 + -(0.35 * _k142 * _k176) / _k86
+        + 0.35 * _k950 * _k164 / _k86 + -(0.35 * _k142 * _k935) / _k77
+        + -(0.35 * _k153 * _k931) / _k86 + 0.35 * _k178 * _k939 / _k77;
+    let _k962 = -(_k960 * _k91) + _k92 * _k961;
+    let _k963 = -(_k309 * _k958) / _k259 + _k959 * _k312 / _k816
+        + -(_k962 * _k280) / _k259 + _k961 * _k91 + _k92 * _k960;
+    let _k964 = _k98 * _k102;
+    let _k965 = 0.3 * _k93 * _k964;
+    let _k966 = _k98 * _k103;
+    let _k967 = 0.3 * _k966 * _k93;
+    let _k968 = _k965 + _k967;
+    let _k969 = _k968 * _k91;
+    let _k970 = -(0.3 * _k246 * _k964);
+    let _k971 = -(0.3 * _k966 * _k246);
+    let _k972 = _k970 + _k971;
+    let _k973 = _k92 * _k972;
+    let _k974 = 0.35 * _k13 * _k136 / _k86 - _k134 * _k934 + 0.35 * _k13 * _k939 / _k77;
+    let _k975 = _k143 * _k934 + -(0.35 * _k13 * _k935) / _k77
+        + -(0.35 * _k13 * _k176) / _k86;
+    let _k976 = -(0.35 * _k143 * _k939) / _k77 + -(0.35 * _k143 * _k136) / _k86
+        + 0.35 * _k134 * _k935 / _k77 + 0.35 * _k176 * _k134 / _k86;
+    let _k977 = _k71 * _k160;
+    let _k978 = _k943 * _k123 + _k974 * _k178 + _k142 * _k975 + _k627 * _k246
+        + _k976 * _k169 + _k931 * _k155 - _k948 * _k60 + _k937 * _k116 + _k171 * _k950
+        - _k92 * _k977 + _k948 * _k165;
+    let _k979 = _k201 * _k974 - _k953 * _k116 - _k955 * _k155 - _k93 * _k627
+        + _k60 * _k952 + _k189 * _k975 + _k976 * _k196 - _k956 * _k171 + _k977 * _k91
+        - _k165 * _k952 - _k123 * _k954;
+    let _k980 = _k969 - _k973 + _k92 * _k978 - _k979 * _k91;
+    let _k981 = _k965 + -(_k980 * _k112) / _k259 + _k967 + -(_k219 * _k928) / _k259
+        + _k959 * _k220 / _k816;
+    let _k982 = _k832 * _k90;
+    let _k983 = _k274 * _k105 + _k889;
+    let _k984 = _k174 * _k934 + -(0.35 * _k20 * _k935) / _k77
+        + -(0.35 * _k176 * _k20) / _k86;
+    let _k985 = 0.35 * _k176 * _k140 / _k86 + -(0.35 * _k174 * _k939) / _k77
+        + -(0.35 * _k174 * _k136) / _k86 + 0.35 * _k140 * _k935 / _k77;
+    let _k986 = -(_k934 * _k140) + 0.35 * _k939 * _k20 / _k77
+        + 0.35 * _k20 * _k136 / _k86;
+    let _k987 = _k189 * _k984 + _k985 * _k196 - _k954 * _k21 - _k93 * _k31 + _k889
+        - _k952 * _k41 + _k291 * _k105 - _k286 * _k952 - _k955 * _k290 - _k956 * _k285
+        + _k201 * _k986;
+    let _k988 = _k948 * _k286 + _k246 * _k31 + _k142 * _k984 + _k950 * _k285
+        + _k931 * _k290 + _k986 * _k178 + _k948 * _k41 + _k943 * _k21 - _k291 * _k110
+        + _k985 * _k169 + _k111;
+    let _k989 = -(-(_k987 * _k91) + _k92 * _k988);
+    let _k990 = -(_k110 * _k274) + _k111;
+    let _k991 = _k92 * _k990;
+    let _k992 = -(_k983 * _k91);
+    let _k993 = _k989 + _k991 + _k992;
+    let _k994 = _k92 * _k968;
+    let _k995 = _k972 * _k91;
+    let _k996 = _k959 * _k281 / _k816 - _k994 + _k979 * _k92 + _k978 * _k91 - _k995
+        + -(_k219 * _k958) / _k259 + -(_k980 * _k280) / _k259;
+    let _k997 = -_k467;
+    let _k998 = _k860 + _k946 + _k861;
+    let _k999 = _k998 * _k73;
+    let _k1000 = 0.35 * _k999 / _k77;
+    let _k1001 = _k67 * _k67;
+    let _k1002 = _k1001 * _k75;
+    let _k1003 = -(0.35 * _k89 * _k998) / _k77;
+    let _k1004 = -(0.7 * _k999) / _k86;
+    let _k1005 = _k7 * (_k270 + _k872 + _k997 + _k873 + _k271) + _k865 + _k1000 + _k866
+        + 1.05 * _k1002 / _k830 + (_k868 + _k869 + _k519 + _k268 + _k870) * _k10
+        + -(1.75 * _k1002) / _k77 + _k932 + _k871 + -(1.05 * _k1001 * _k831) / _k830
+        + -(0.7 * _k1001) / _k86 + 0.35 * _k1001 / _k77 + _k1003 + _k1004;
+    let _k1006 = _k92 * _k983 + -(_k301 * _k958) / _k259 + -(_k993 * _k280) / _k259
+        + -(_k982 * _k284) / _k876 + _k996 * _k90 / _k272 - (_k92 * _k987 + _k988 * _k91)
+        + _k959 * _k302 / _k816 + _k990 * _k91 + _k1005 * _k284 / _k272;
+    let _k1007 = _k593 * _k788;
+    let _k1008 = _k125 * _k17 - _k125 * _k19;
+    let _k1009 = _k32 * _k125 + _k125 * _k33;
+    let _k1010 = _k13 * _k125;
+    let _k1011 = -(_k0 * _k1009) + _k1 * _k1010;
+    let _k1012 = _k92 * _k1008 - _k1011 * _k91;
+    let _k1013 = _k796 * _k593;
+    let _k1014 = _k126 * _k33 + _k32 * _k126;
+    let _k1015 = _k13 * _k126;
+    let _k1016 = _k1 * _k1014 + _k0 * _k1015;
+    let _k1017 = _k1 * _k1009 + _k0 * _k1010;
+    let _k1018 = _k126 * _k17 - _k126 * _k19;
+    let _k1019 = _k1 * _k1015 - _k0 * _k1014;
+    let _k1020 = _k92 * _k1018 - _k1019 * _k91;
+    let _k1021 = 0.35 * _k201 * _k1007 / _k77 + -(0.35 * _k1012 * _k153) / _k86
+        + -(0.35 * _k189 * _k1013) / _k77 + -(0.35 * _k189 * _k1016) / _k86
+        + 0.35 * _k201 * _k1017 / _k86 + 0.35 * _k164 * _k1020 / _k86;
+    let _k1022 = _k92 * _k1019 + _k1018 * _k91;
+    let _k1023 = _k1008 * _k91 + _k1011 * _k92;
+    let _k1024 = 0.35 * _k178 * _k1007 / _k77 + -(0.35 * _k142 * _k1013) / _k77
+        + 0.35 * _k164 * _k1022 / _k86 + -(0.35 * _k142 * _k1016) / _k86
+        + 0.35 * _k1017 * _k178 / _k86 + -(0.35 * _k153 * _k1023) / _k86;
+    let _k1025 = -(_k1021 * _k91) + _k1024 * _k92;
+    let _k1026 = _k593 * _k262;
+    let _k1027 = -(_k24 * _k69) + _k71 * _k22;
+    let _k1028 = _k73 * _k1027;
+    let _k1029 = _k831 * _k593;
+    let _k1030 = _k593 * _k75;
+    let _k1031 = _k262 * _k1030;
+    let _k1032 = -(0.7 * _k1026) / _k86 + -(0.7 * _k1028) / _k86
+        + -(1.05 * _k1029 * _k262) / _k830 + 0.35 * _k1026 / _k77 + 0.35 * _k1028 / _k77
+        + (_k14 * _k266 - _k592) * _k10 + _k7 * (_k18 * _k269 + _k595)
+        + -(1.75 * _k1031) / _k77 + -(0.35 * _k89 * _k1027) / _k77
+        + 1.05 * _k1031 / _k830;
+    let _k1033 = _k1032 * _k90;
+    let _k1034 = 0.35 * _k134 * _k1013 / _k77 + -(0.35 * _k164 * _k1015) / _k86
+        + -(0.35 * _k143 * _k1007) / _k77 + 0.35 * _k153 * _k1010 / _k86
+        + 0.35 * _k1016 * _k134 / _k86 + -(0.35 * _k143 * _k1017) / _k86;
+    let _k1035 = -_k118;
+    let _k1036 = _k1035 - _k370 * _k0;
+    let _k1037 = -(_k1036 * _k91) + _k92 * _k341;
+    let _k1038 = 0.35 * _k593 * _k786 / _k77 + 0.35 * _k372 / _k86
+        + -(0.35 * _k1030) / _k77 + -(0.35 * _k593) / _k86;
+    let _k1039 = -(_k13 * _k597) + 0.35 * _k13 * _k1007 / _k77
+        + -(0.35 * _k164 * _k12) / _k86 + 0.35 * _k13 * _k1017 / _k86 - _k134 * _k1038;
+    let _k1040 = _k598 * _k13 + 0.35 * _k153 * _k12 / _k86
+        + -(0.35 * _k13 * _k1013) / _k77 + _k143 * _k1038
+        + -(0.35 * _k1016 * _k13) / _k86;
+    let _k1041 = _k196 * _k1034 + _k171 * _k1020 - _k1037 * _k60 + _k165 * _k1037
+        + _k201 * _k1039 + _k189 * _k1040 + _k199 * _k12 + _k1012 * _k155 - _k60 * _k187;
+    let _k1042 = _k92 * _k1036 + _k341 * _k91;
+    let _k1043 = _k178 * _k1039 + _k155 * _k1023 + _k165 * _k1042 - _k122 * _k60
+        + _k169 * _k1034 - _k60 * _k1042 + _k182 * _k12 + _k171 * _k1022
+        + _k142 * _k1040;
+    let _k1044 = -(_k1041 * _k91) + _k92 * _k1043;
+    let _k1045 = -(0.35 * _k372 * _k153) / _k86 + -(0.35 * _k1016 * _k145) / _k86
+        + -(0.35 * _k1013 * _k145) / _k77 + _k1016 * _k146 + _k153 * _k1038;
+    let _k1046 = 0.35 * _k145 * _k1007 / _k77 + 0.35 * _k372 * _k164 / _k86
+        - _k164 * _k1038 + 0.35 * _k1017 * _k145 / _k86 - _k1017 * _k146;
+    let _k1047 = _k227 * _k1022 + _k235 * _k1023 + _k142 * _k1045 + _k1046 * _k178
+        - _k372 * _k182 + _k372 * _k804 + _k243 * _k1042;
+    let _k1048 = _k243 * _k1037 + _k372 * _k799 + _k235 * _k1012 + _k189 * _k1045
+        + _k201 * _k1046 - _k372 * _k199 + _k1020 * _k227;
+    let _k1049 = _k92 * _k1047 - _k1048 * _k91;
+    let _k1050 = -(_k1044 * _k112) / _k259 + _k1049 * _k220 / _k816;
+    let _k1051 = 0.35 * _k1016 * _k140 / _k86 + 0.35 * _k153 * _k1008 / _k86
+        + -(0.35 * _k164 * _k1018) / _k86 + -(0.35 * _k174 * _k1017) / _k86
+        + -(0.35 * _k174 * _k1007) / _k77 + 0.35 * _k1013 * _k140 / _k77;
+    let _k1052 = -(0.35 * _k1013 * _k20) / _k77 + -(0.35 * _k153 * _k341) / _k86
+        + _k174 * _k1038 + _k146 * _k1018 + -(0.35 * _k1016 * _k20) / _k86;
+    let _k1053 = 0.35 * _k164 * _k341 / _k86 + 0.35 * _k1017 * _k20 / _k86
+        - _k146 * _k1008 + 0.35 * _k20 * _k1007 / _k77 - _k140 * _k1038;
+    let _k1054 = -(_k341 * _k182) + _k1051 * _k169 + _k285 * _k1022 + _k142 * _k1052
+        + _k290 * _k1023 + _k804 * _k341 + _k178 * _k1053 + _k286 * _k1042
+        + _k1042 * _k41;
+    let _k1055 = _k196 * _k1051 + _k286 * _k1037 + _k285 * _k1020 + _k201 * _k1053
+        + _k1012 * _k290 - _k199 * _k341 + _k341 * _k799 + _k1037 * _k41
+        + _k189 * _k1052;
+    let _k1056 = -(_k1055 * _k91) + _k92 * _k1054;
+    let _k1057 = _k1048 * _k92 + _k1047 * _k91;
+    let _k1058 = _k593 * _k67;
+    let _k1059 = _k67 * _k1030;
+    let _k1060 = -(_k64 * _k22) - _k24 * _k66 + _k1035;
+    let _k1061 = _k73 * _k1060;
+    let _k1062 = _k7 * (_k1 * _k22 - _k14 * _k79 - _k18 * _k85) + -(0.7 * _k1058) / _k86
+        + -(1.05 * _k67 * _k1029) / _k830 + -(1.75 * _k1059) / _k77
+        + -(0.35 * _k89 * _k1060) / _k77 + 0.35 * _k1058 / _k77
+        + _k10 * (_k14 * _k82 - _k24 * _k1 + _k85 * _k14) + 1.05 * _k1059 / _k830
+        + -(0.7 * _k1061) / _k86 + 0.35 * _k1061 / _k77;
+    let _k1063 = _k1062 * _k284 / _k272;
+    let _k1064 = _k92 * _k1041 + _k1049 * _k281 / _k816 + -(_k1057 * _k219) / _k259
+        + _k1043 * _k91 + -(_k1044 * _k280) / _k259;
+    let _k1065 = _k1049 * _k302 / _k816 - (_k1054 * _k91 + _k92 * _k1055)
+        + _k1056 * _k280 / _k259 + -(_k1033 * _k284) / _k876 + -(_k1057 * _k301) / _k259
+        + _k1063 + _k1064 * _k90 / _k272;
+    let _k1066 = _k1062 * _k261 / _k272;
+    let _k1067 = _k92 * _k1021 + -(_k1025 * _k280) / _k259 + _k1024 * _k91
+        + _k1049 * _k312 / _k816 + -(_k1057 * _k309) / _k259;
+    let _k1068 = -_k127 - _k128;
+    let _k1069 = _k130 - _k131;
+    let _k1070 = -(_k1068 * _k15) + _k16 * _k1069;
+    let _k1071 = _k1070 * _k1 + _k929;
+    let _k1072 = _k146 * _k1071 + -(0.35 * _k145 * _k1071) / _k86;
+    let _k1073 = 0.35 * _k233 / _k86 - _k234;
+    let _k1074 = _k1068 * _k16 + _k1069 * _k15;
+    let _k1075 = -_k135 - _k1070 * _k0;
+    let _k1076 = _k1074 * _k92 - _k1075 * _k91;
+    let _k1077 = _k189 * _k1072 + _k235 * _k201 + _k201 * _k1073 + _k1076 * _k227;
+    let _k1078 = _k92 * _k1075 + _k1074 * _k91;
+    let _k1079 = _k142 * _k1072 + _k178 * _k1073 + _k235 * _k178 + _k227 * _k1078;
+    let _k1080 = -(_k1077 * _k91) + _k92 * _k1079;
+    let _k1081 = -(0.35 * _k142 * _k1071) / _k86 + 0.35 * _k164 * _k1078 / _k86;
+    let _k1082 = -(0.35 * _k189 * _k1071) / _k86 + 0.35 * _k1076 * _k164 / _k86;
+    let _k1083 = _k92 * _k1081 - _k1082 * _k91;
+    let _k1084 = _k1074 * _k146 + -(0.35 * _k20 * _k1071) / _k86;
+    let _k1085 = -(0.35 * _k1074 * _k164) / _k86 + 0.35 * _k140 * _k1071 / _k86;
+    let _k1086 = 0.35 * _k289 / _k86 - _k288;
+    let _k1087 = _k189 * _k1084 + _k1085 * _k196 + _k201 * _k1086 + _k1076 * _k285
+        + _k201 * _k290;
+    let _k1088 = _k1086 * _k178 + _k1085 * _k169 + _k178 * _k290 + _k285 * _k1078
+        + _k142 * _k1084;
+    let _k1089 = -(_k1087 * _k91) + _k92 * _k1088;
+    let _k1090 = _k1077 * _k92 + _k1079 * _k91;
+    let _k1091 = _k170 + -(0.35 * _k13 * _k1071) / _k86;
+    let _k1092 = 0.35 * _k134 * _k164 / _k86 + 0.35 * _k134 * _k1071 / _k86;
+    let _k1093 = -_k147 + 0.35 * _k154 / _k86;
+    let _k1094 = _k142 * _k1091 + _k1092 * _k169 + _k178 * _k1093 + _k178 * _k155
+        + _k171 * _k1078;
+    let _k1095 = _k189 * _k1091 + _k201 * _k155 + _k201 * _k1093 + _k171 * _k1076
+        + _k1092 * _k196;
+    let _k1096 = _k92 * _k1094 - _k1095 * _k91;
+    let _k1097 = -(_k1096 * _k280) / _k259 + -(_k219 * _k1090) / _k259
+        + _k1080 * _k281 / _k816 + _k1095 * _k92 + _k1094 * _k91;
+    let _k1098 = _k1089 * _k280 / _k259 + _k1080 * _k302 / _k816
+        + -(_k301 * _k1090) / _k259 + _k90 * _k1097 / _k272
+        - (_k92 * _k1087 + _k1088 * _k91);
+    let _k1099 = _k1080 * _k220 / _k816 + -(_k112 * _k1096) / _k259;
+    let _k1100 = _k1080 * _k312 / _k816 + _k92 * _k1082 + _k1081 * _k91
+        + -(_k309 * _k1090) / _k259 + -(_k1083 * _k280) / _k259;
+    let _k1101 = u_theta
+        * (-(_k311 * _k823) / _k824 + _k825 + _k310 * _k878 / _k315
+            + _k112 * _k877 / _k259 + _k317 * _k815 / _k816 + -(_k875 * _k261) / _k876
+            + -(_k311 * _k815) / _k879 + _k880 * _k819 / _k315 + _k832 * _k261 / _k272
+            + _k881 + _k883 * _k90 / _k272)
+        + u_psi
+            * (_k880 * _k887 / _k315 + -(_k311 * _k897) / _k879
+                + -(_k112 * _k904) / _k259 + -(_k891 * _k301) / _k259 - _k902
+                + _k911 * _k90 / _k272 + _k891 * _k420 / _k315 + _k915 * _k310 / _k315
+                + -(_k311 * _k916) / _k824 + _k897 * _k317 / _k816)
+        + u_thetaR
+            * (_k825 + _k919 * _k90 / _k272 + -(_k311 * _k921) / _k824
+                + _k317 * _k918 / _k816 + -(_k311 * _k918) / _k879
+                + _k310 * _k923 / _k315 + _k881)
+        + u_phi
+            * (-(_k311 * _k963) / _k824 + _k959 * _k317 / _k816 + _k981 * _k90 / _k272
+                + -(_k982 * _k261) / _k876 + _k310 * _k1006 / _k315
+                + _k1005 * _k261 / _k272 + _k928 * _k420 / _k315
+                + -(_k311 * _k959) / _k879 + _k962 * _k880 / _k315
+                + -(_k928 * _k301) / _k259 - _k983 + -(_k112 * _k993) / _k259)
+        + u_delta
+            * (_k880 * _k1025 / _k315 + -(_k1033 * _k261) / _k876 + _k1050 * _k90 / _k272
+                + _k310 * _k1065 / _k315 + _k112 * _k1056 / _k259
+                + _k1049 * _k317 / _k816 + _k1066 + -(_k311 * _k1049) / _k879
+                + -(_k311 * _k1067) / _k824)
+        + u_thetaF
+            * (-(_k311 * _k1080) / _k879 + _k880 * _k1083 / _k315
+                + _k310 * _k1098 / _k315 + _k1099 * _k90 / _k272 + _k112 * _k1089 / _k259
+                + _k317 * _k1080 / _k816 + -(_k311 * _k1100) / _k824);
+    let _k1102 = u_phi * _k1101;
+    let _k1103 = -_k969;
+    let _k1104 = _k973 + _k1103;
+    let _k1105 = _k112 * _k577;
+    let _k1106 = -(_k1104 * _k280) / _k259 + -(_k575 * _k958) / _k259 + _k994 + _k995
+        + _k959 * _k576 / _k816;
+    let _k1107 = -_k843;
+    let _k1108 = _k1107 + _k847;
+    let _k1109 = -(_k112 * _k1108) / _k259;
+    let _k1110 = -(_k280 * _k1108) / _k259;
+    let _k1111 = _k855 + _k857 + -(_k575 * _k822) / _k259 + _k815 * _k576 / _k816
+        + _k1110;
+    let _k1112 = -_k842;
+    let _k1113 = -(_k779 * _k575) / _k259;
+    let _k1114 = _k779 * _k587 / _k315;
+    let _k1115 = _k1049 * _k576 / _k816 + -(_k1057 * _k575) / _k259;
+    let _k1116 = -(_k575 * _k1090) / _k259 + _k1080 * _k576 / _k816;
+    let _k1117 = -_k908;
+    let _k1118 = _k1117 + _k283;
+    let _k1119 = -(_k575 * _k912) / _k259 + _k897 * _k576 / _k816
+        + -(_k1118 * _k280) / _k259 + _k217 + _k913;
+    let _k1120 = _k855 + _k857 + _k576 * _k918 / _k816 + -(_k575 * _k920) / _k259
+        + _k1110;
+    let _k1121 = u_thetaR
+        * (u_phi
+            * (-(_k963 * _k578) / _k824 + -(_k959 * _k578) / _k879
+                + _k959 * _k580 / _k816 + -(_k112 * _k1104) / _k259
+                + _k962 * _k1105 / _k315 - _k968 + -(_k575 * _k928) / _k259
+                + _k1106 * _k310 / _k315 + _k587 * _k928 / _k315)
+            + u_theta
+                * (_k1109 + -(_k578 * _k815) / _k879 + _k580 * _k815 / _k816
+                    + _k310 * _k1111 / _k315 + _k1112 + -(_k578 * _k823) / _k824
+                    + _k819 * _k1105 / _k315 + _k1113 + _k1114)
+            + u_delta
+                * (_k1025 * _k1105 / _k315 + _k1049 * _k580 / _k816
+                    + -(_k1067 * _k578) / _k824 + _k310 * _k1115 / _k315
+                    + -(_k1049 * _k578) / _k879)
+            + u_thetaF
+                * (_k1083 * _k1105 / _k315 + -(_k578 * _k1080) / _k879
+                    + -(_k578 * _k1100) / _k824 + _k580 * _k1080 / _k816
+                    + _k1116 * _k310 / _k315)
+            + u_psi
+                * (-_k907 + _k1119 * _k310 / _k315 + _k891 * _k587 / _k315
+                    + _k897 * _k580 / _k816 + -(_k891 * _k575) / _k259
+                    + -(_k897 * _k578) / _k879 + -(_k578 * _k916) / _k824
+                    + -(_k112 * _k1118) / _k259 + _k887 * _k1105 / _k315)
+            + u_thetaR
+                * (_k310 * _k1120 / _k315 + -(_k578 * _k918) / _k879 + _k1109
+                    + _k580 * _k918 / _k816 + -(_k578 * _k921) / _k824 + _k1112 + _k1113
+                    + _k1114));
+    let _k1122 = _k605 * _k920 / _k259 + -(_k606 * _k918) / _k816
+        + _k596 * _k922 / _k272;
+    let _k1123 = _k779 * _k605 / _k259;
+    let _k1124 = _k779 * _k755 / _k315;
+    let _k1125 = 0.35 * _k125 * _k1007 / _k77 + 0.35 * _k125 * _k1017 / _k86
+        + 0.35 * _k1016 * _k126 / _k86 + 0.35 * _k126 * _k1013 / _k77;
+    let _k1126 = _k189 * _k125;
+    let _k1127 = _k201 * _k126;
+    let _k1128 = -(_k598 * _k1020) + _k1125 * _k196 - _k1126 * _k1038 - _k1012 * _k597
+        + _k28 * _k1037 - _k1127 * _k1038 + _k599 * _k1037;
+    let _k1129 = _k142 * _k125;
+    let _k1130 = _k126 * _k178;
+    let _k1131 = -(_k598 * _k1022) + _k28 * _k1042 - _k1129 * _k1038 + _k1125 * _k169
+        - _k1038 * _k1130 - _k597 * _k1023 + _k599 * _k1042;
+    let _k1132 = -(_k1128 * _k91) + _k1131 * _k92;
+    let _k1133 = _k593 * _k593;
+    let _k1134 = _k593 * _k1030;
+    let _k1135 = -(0.7 * _k1133) / _k86 + _k1000 + _k7 * (_k270 + _k997 + _k873)
+        + -(1.75 * _k1134) / _k77 + 0.35 * _k1133 / _k77 + 1.05 * _k1134 / _k830 + _k1003
+        + -(1.05 * _k593 * _k1029) / _k830 + _k1004 + _k10 * (_k868 + _k869 + _k519);
+    let _k1136 = _k596 * _k1032;
+    let _k1137 = -(_k92 * _k1128 + _k1131 * _k91) + _k1132 * _k280 / _k259
+        + _k1135 * _k284 / _k272 + -(_k1136 * _k284) / _k876 + _k1057 * _k605 / _k259
+        + -(_k1049 * _k606) / _k816 + _k596 * _k1064 / _k272;
+    let _k1138 = _k112 * _k607;
+    let _k1139 = 0.35 * _k125 * _k784 / _k86 + 0.35 * _k789 * _k125 / _k77
+        + 0.35 * _k126 * _k797 / _k77 + 0.35 * _k126 * _k795 / _k86;
+    let _k1140 = -(_k1129 * _k787) + _k809 * _k599 + _k1139 * _k169 - _k598 * _k806
+        + _k28 * _k809 - _k810 * _k597 - _k1130 * _k787;
+    let _k1141 = -(_k1126 * _k787) + _k28 * _k782 + _k599 * _k782 - _k1127 * _k787
+        - _k597 * _k800 + _k1139 * _k196 - _k598 * _k792;
+    let _k1142 = _k92 * _k1140 - _k1141 * _k91;
+    let _k1143 = _k596 * _k874;
+    let _k1144 = -(_k1140 * _k91 + _k92 * _k1141) + _k596 * _k859 / _k272
+        + -(_k1143 * _k284) / _k876 + _k822 * _k605 / _k259 + _k1032 * _k284 / _k272
+        + _k1142 * _k280 / _k259 + -(_k606 * _k815) / _k816;
+    let _k1145 = -(_k884 * _k597) - _k598 * _k885 + _k894 * _k599 + _k28 * _k894;
+    let _k1146 = -(_k1145 * _k91) - _k603;
+    let _k1147 = -(_k604 + _k92 * _k1145) + _k605 * _k912 / _k259
+        + -(_k897 * _k606) / _k816 + _k596 * _k914 / _k272 + _k1146 * _k280 / _k259;
+    let _k1148 = 0.35 * _k125 * _k136 / _k86 + 0.35 * _k125 * _k939 / _k77
+        + 0.35 * _k176 * _k126 / _k86 + 0.35 * _k126 * _k935 / _k77;
+    let _k1149 = -(_k1129 * _k934) - _k598 * _k950 - _k934 * _k1130 - _k597 * _k931
+        + _k948 * _k599 + _k1148 * _k169 + _k28 * _k948;
+    let _k1150 = -(_k1127 * _k934) - _k1126 * _k934 + _k955 * _k597 + _k956 * _k598
+        - _k599 * _k952 - _k28 * _k952 + _k1148 * _k196;
+    let _k1151 = _k92 * _k1149 - _k1150 * _k91;
+    let _k1152 = _k596 * _k832;
+    let _k1153 = -(_k1149 * _k91 + _k92 * _k1150) + _k1151 * _k280 / _k259
+        + _k605 * _k958 / _k259 + -(_k1152 * _k284) / _k876 + _k596 * _k996 / _k272
+        + -(_k959 * _k606) / _k816 + _k1063;
+    let _k1154 = 0.35 * _k126 * _k164 / _k86 + 0.35 * _k126 * _k1071 / _k86;
+    let _k1155 = _k1154 * _k196 - _k598 * _k1076 - _k598 * _k189;
+    let _k1156 = _k1154 * _k169 - _k598 * _k142 - _k598 * _k1078;
+    let _k1157 = -(_k1155 * _k91) + _k1156 * _k92;
+    let _k1158 = -(_k1156 * _k91 + _k92 * _k1155) + _k1090 * _k605 / _k259
+        + _k596 * _k1097 / _k272 + _k1157 * _k280 / _k259 + -(_k606 * _k1080) / _k816;
+    let _k1159 = u_delta
+        * (u_thetaR
+            * (_k596 * _k919 / _k272 + _k310 * _k1122 / _k315 + -(_k635 * _k921) / _k824
+                + _k1123 + _k1124 + -(_k635 * _k918) / _k879 + -(_k637 * _k918) / _k816)
+            + u_delta
+                * (_k310 * _k1137 / _k315 + -(_k1049 * _k637) / _k816
+                    + _k1135 * _k261 / _k272 + -(_k1136 * _k261) / _k876
+                    + -(_k1067 * _k635) / _k824 + _k112 * _k1132 / _k259
+                    + _k1025 * _k1138 / _k315 + -(_k635 * _k1049) / _k879
+                    + _k596 * _k1050 / _k272)
+            + u_theta
+                * (-(_k635 * _k823) / _k824 + -(_k815 * _k637) / _k816
+                    + -(_k635 * _k815) / _k879 + _k1032 * _k261 / _k272
+                    + _k112 * _k1142 / _k259 + _k1123 + _k310 * _k1144 / _k315
+                    + _k819 * _k1138 / _k315 + _k1124 + _k883 * _k596 / _k272
+                    + -(_k1143 * _k261) / _k876)
+            + u_psi
+                * (_k887 * _k1138 / _k315 + -(_k635 * _k897) / _k879
+                    + -(_k897 * _k637) / _k816 + _k596 * _k911 / _k272
+                    + _k1147 * _k310 / _k315 + _k1146 * _k112 / _k259
+                    + _k891 * _k755 / _k315 + _k891 * _k605 / _k259
+                    + -(_k635 * _k916) / _k824)
+            + u_phi
+                * (-(_k635 * _k963) / _k824 + _k310 * _k1153 / _k315
+                    + -(_k635 * _k959) / _k879 + _k112 * _k1151 / _k259
+                    + _k928 * _k755 / _k315 + -(_k959 * _k637) / _k816
+                    + -(_k1152 * _k261) / _k876 + _k928 * _k605 / _k259 + _k1066
+                    + _k596 * _k981 / _k272 + _k962 * _k1138 / _k315)
+            + u_thetaF
+                * (_k596 * _k1099 / _k272 + _k112 * _k1157 / _k259
+                    + -(_k1080 * _k637) / _k816 + -(_k635 * _k1100) / _k824
+                    + _k1158 * _k310 / _k315 + -(_k635 * _k1080) / _k879
+                    + _k1083 * _k1138 / _k315));
+    let _k1160 = _k1102 + _k1121 + _k1159;
+    let _k1161 = -_k1062 / _k272;
+    let _k1162 = u_delta
+        * (u_delta * (_k1136 / _k876 + -_k1135 / _k272)
+            + u_phi * (_k1161 + _k1152 / _k876)
+            + u_theta * (_k1143 / _k876 + -_k1032 / _k272));
+    let _k1163 = u_phi
+        * (u_phi * (-_k1005 / _k272 + _k982 / _k876)
+            + u_delta * (_k1033 / _k876 + _k1161)
+            + u_theta * (-_k832 / _k272 + _k875 / _k876));
+    let _k1164 = _k1162 + _k1163;
+    let _k1165 = _k249 * _k577;
+    let _k1166 = -(_k249 * _k1108) / _k259;
+    let _k1167 = -_k846;
+    let _k1168 = -(_k575 * _k813) / _k259;
+    let _k1169 = _k587 * _k813 / _k315;
+    let _k1170 = u_thetaR
+        * (u_thetaF
+            * (-(_k1080 * _k612) / _k879 + -(_k1100 * _k612) / _k824
+                + _k1083 * _k1165 / _k315 + _k1080 * _k610 / _k816
+                + _k1116 * _k611 / _k315)
+            + u_theta
+                * (_k1166 + _k1167 + -(_k815 * _k612) / _k879 + _k1168
+                    + _k815 * _k610 / _k816 + _k819 * _k1165 / _k315 + _k1169
+                    + -(_k823 * _k612) / _k824 + _k1111 * _k611 / _k315)
+            + u_phi
+                * (-(_k575 * _k927) / _k259 + -(_k249 * _k1104) / _k259
+                    + -(_k959 * _k612) / _k879 - _k972 + _k1106 * _k611 / _k315
+                    + _k959 * _k610 / _k816 + -(_k963 * _k612) / _k824
+                    + _k962 * _k1165 / _k315 + _k587 * _k927 / _k315)
+            + u_thetaR
+                * (_k918 * _k610 / _k816 + -(_k612 * _k918) / _k879 + _k1166 + _k1167
+                    + -(_k612 * _k921) / _k824 + _k1168 + _k611 * _k1120 / _k315
+                    + _k1169)
+            + u_delta
+                * (-(_k1067 * _k612) / _k824 + -(_k1049 * _k612) / _k879
+                    + _k1025 * _k1165 / _k315 + _k1049 * _k610 / _k816
+                    + _k1115 * _k611 / _k315)
+            + u_psi
+                * (_k897 * _k610 / _k816 + _k573 + _k887 * _k1165 / _k315
+                    + _k1119 * _k611 / _k315 + -(_k897 * _k612) / _k879 + _k579
+                    + -(_k249 * _k1118) / _k259 + _k581 + -(_k612 * _k916) / _k824));
+    let _k1171 = _k249 * _k607;
+    let _k1172 = -(_k249 * _k1096) / _k259 + _k1080 * _k644 / _k816;
+    let _k1173 = _k1049 * _k644 / _k816 + -(_k1044 * _k249) / _k259;
+    let _k1174 = _k959 * _k644 / _k816 + -(_k219 * _k927) / _k259 + _k970
+        + -(_k980 * _k249) / _k259 + _k971;
+    let _k1175 = _k1062 * _k645 / _k272;
+    let _k1176 = _k605 * _k813 / _k259;
+    let _k1177 = _k813 * _k755 / _k315;
+    let _k1178 = -(_k219 * _k813) / _k259;
+    let _k1179 = _k644 * _k918 / _k816 + _k844 + _k1178 + _k845
+        + -(_k249 * _k917) / _k259;
+    let _k1180 = -(_k249 * _k910) / _k259 + _k897 * _k644 / _k816 + _k260 + _k203
+        + _k204;
+    let _k1181 = _k844 + -(_k249 * _k854) / _k259 + _k1178 + _k815 * _k644 / _k816
+        + _k845;
+    let _k1182 = u_delta
+        * (u_thetaF
+            * (-(_k643 * _k1100) / _k824 + -(_k643 * _k1080) / _k879
+                + _k249 * _k1157 / _k259 + _k1158 * _k611 / _k315
+                + _k1083 * _k1171 / _k315 + _k596 * _k1172 / _k272
+                + -(_k642 * _k1080) / _k816)
+            + u_delta
+                * (_k1171 * _k1025 / _k315 + _k1135 * _k645 / _k272
+                    + -(_k645 * _k1136) / _k876 + _k596 * _k1173 / _k272
+                    + -(_k642 * _k1049) / _k816 + -(_k643 * _k1049) / _k879
+                    + -(_k1067 * _k643) / _k824 + _k611 * _k1137 / _k315
+                    + _k249 * _k1132 / _k259)
+            + u_phi
+                * (_k611 * _k1153 / _k315 + _k249 * _k1151 / _k259
+                    + _k596 * _k1174 / _k272 + -(_k643 * _k959) / _k879
+                    + -(_k642 * _k959) / _k816 + _k1175 + -(_k643 * _k963) / _k824
+                    + _k962 * _k1171 / _k315 + -(_k645 * _k1152) / _k876
+                    + _k605 * _k927 / _k259 + _k927 * _k755 / _k315)
+            + u_thetaR
+                * (-(_k643 * _k921) / _k824 + _k1176 + -(_k643 * _k918) / _k879 + _k1177
+                    + _k596 * _k1179 / _k272 + _k611 * _k1122 / _k315
+                    + -(_k642 * _k918) / _k816)
+            + u_psi
+                * (-(_k642 * _k897) / _k816 + -(_k897 * _k643) / _k879
+                    + _k1147 * _k611 / _k315 + _k636 + _k596 * _k1180 / _k272
+                    + _k1146 * _k249 / _k259 + -(_k643 * _k916) / _k824
+                    + _k887 * _k1171 / _k315 + _k638)
+            + u_theta
+                * (_k645 * _k1032 / _k272 + -(_k1143 * _k645) / _k876
+                    + -(_k642 * _k815) / _k816 + _k1176 + -(_k643 * _k815) / _k879
+                    + -(_k643 * _k823) / _k824 + _k249 * _k1142 / _k259
+                    + _k611 * _k1144 / _k315 + _k1177 + _k819 * _k1171 / _k315
+                    + _k596 * _k1181 / _k272));
+    let _k1183 = _k305 * _k249;
+    let _k1184 = _k813 * _k420 / _k315;
+    let _k1185 = -(_k301 * _k813) / _k259;
+    let _k1186 = u_phi
+        * (_k1174 * _k90 / _k272 + _k962 * _k1183 / _k315 + -(_k655 * _k959) / _k879
+            + -(_k249 * _k993) / _k259 + _k959 * _k656 / _k816 + _k927 * _k420 / _k315
+            + -(_k301 * _k927) / _k259 - _k990 + _k611 * _k1006 / _k315
+            + -(_k645 * _k982) / _k876 + -(_k655 * _k963) / _k824
+            + _k1005 * _k645 / _k272)
+        + u_thetaF
+            * (_k1172 * _k90 / _k272 + _k249 * _k1089 / _k259 + -(_k655 * _k1080) / _k879
+                + -(_k655 * _k1100) / _k824 + _k611 * _k1098 / _k315
+                + _k1080 * _k656 / _k816 + _k1083 * _k1183 / _k315)
+        + u_psi
+            * (_k915 * _k611 / _k315 + _k897 * _k656 / _k816 + -(_k249 * _k904) / _k259
+                + _k887 * _k1183 / _k315 + _k316 + _k318 + -(_k655 * _k897) / _k879
+                + -(_k655 * _k916) / _k824 + _k319 + _k1180 * _k90 / _k272)
+        + u_delta
+            * (_k1049 * _k656 / _k816 + _k1175 + _k611 * _k1065 / _k315
+                + _k1025 * _k1183 / _k315 + _k249 * _k1056 / _k259
+                + -(_k655 * _k1049) / _k879 + -(_k1033 * _k645) / _k876
+                + _k1173 * _k90 / _k272 + -(_k655 * _k1067) / _k824)
+        + u_thetaR
+            * (-(_k655 * _k921) / _k824 + _k1184 + _k923 * _k611 / _k315
+                + -(_k655 * _k918) / _k879 + _k1179 * _k90 / _k272
+                + _k656 * _k918 / _k816 + _k1185)
+        + u_theta
+            * (-(_k875 * _k645) / _k876 + _k815 * _k656 / _k816 + _k1184
+                + _k819 * _k1183 / _k315 + -(_k655 * _k823) / _k824
+                + _k645 * _k832 / _k272 + _k611 * _k878 / _k315
+                + -(_k655 * _k815) / _k879 + _k249 * _k877 / _k259
+                + _k1181 * _k90 / _k272 + _k1185);
+    let _k1187 = u_phi * _k1186;
+    let _k1188 = _k1170 + _k1182 + _k1187;
+    let _k1189 = _k314 * _k314;
+    let _k1190 = u_thetaR
+        * (u_thetaR
+            * (-(_k588 * _k918) / _k816
+                + (_k1107 + _k587 * _k921 / _k1189 + _k847 + -(_k309 * _k1120) / _k314)
+                    / _k259)
+            + u_theta
+                * (-(_k588 * _k815) / _k816
+                    + (-(_k819 * _k577) / _k314 + -(_k309 * _k1111) / _k314 + _k1107
+                        + _k847 + _k587 * _k823 / _k1189) / _k259)
+            + u_psi
+                * (-(_k588 * _k897) / _k816
+                    + (-(_k1119 * _k309) / _k314 + _k587 * _k916 / _k1189
+                        + -(_k887 * _k577) / _k314 + _k1117 + _k283) / _k259)
+            + u_thetaF
+                * (-(_k588 * _k1080) / _k816
+                    + (-(_k1116 * _k309) / _k314 + _k587 * _k1100 / _k1189
+                        + -(_k1083 * _k577) / _k314) / _k259)
+            + u_delta
+                * ((-(_k309 * _k1115) / _k314 + -(_k1025 * _k577) / _k314
+                    + _k1067 * _k587 / _k1189) / _k259 + -(_k588 * _k1049) / _k816)
+            + u_phi
+                * (-(_k588 * _k959) / _k816
+                    + (_k587 * _k963 / _k1189 + _k973 + -(_k1106 * _k309) / _k314
+                        + _k1103 + -(_k962 * _k577) / _k314) / _k259));
+    let _k1191 = _k1062 * _k219 / _k272;
+    let _k1192 = u_delta
+        * (u_theta
+            * (-(_k815 * _k756) / _k816
+                + (_k823 * _k755 / _k1189 + -(_k1143 * _k219) / _k876
+                    + _k596 * _k854 / _k272 + _k1032 * _k219 / _k272
+                    + -(_k819 * _k607) / _k314 + -(_k309 * _k1144) / _k314 - _k1142)
+                    / _k259)
+            + u_delta
+                * ((-(_k309 * _k1137) / _k314 + -(_k1025 * _k607) / _k314
+                    + _k1135 * _k219 / _k272 + _k1067 * _k755 / _k1189
+                    + -(_k219 * _k1136) / _k876 + _k1044 * _k596 / _k272 - _k1132)
+                    / _k259 + -(_k1049 * _k756) / _k816)
+            + u_thetaF
+                * ((-(_k1083 * _k607) / _k314 + _k596 * _k1096 / _k272 - _k1157
+                    + -(_k1158 * _k309) / _k314 + _k1100 * _k755 / _k1189) / _k259
+                    + -(_k1080 * _k756) / _k816)
+            + u_phi
+                * ((-(_k309 * _k1153) / _k314 - _k1151 + -(_k962 * _k607) / _k314
+                    + _k963 * _k755 / _k1189 + _k1191 + -(_k219 * _k1152) / _k876
+                    + _k980 * _k596 / _k272) / _k259 + -(_k959 * _k756) / _k816)
+            + u_thetaR
+                * (-(_k756 * _k918) / _k816
+                    + (_k921 * _k755 / _k1189 + -(_k309 * _k1122) / _k314
+                        + _k596 * _k917 / _k272) / _k259)
+            + u_psi
+                * (-(_k897 * _k756) / _k816
+                    + (_k916 * _k755 / _k1189 + -(_k1147 * _k309) / _k314
+                        + _k596 * _k910 / _k272 - _k1146 + -(_k887 * _k607) / _k314)
+                        / _k259));
+    let _k1193 = u_thetaF
+        * ((-_k1089 + -(_k305 * _k1083) / _k314 + _k1100 * _k420 / _k1189
+            + -(_k309 * _k1098) / _k314 + _k1096 * _k90 / _k272) / _k259
+            + -(_k421 * _k1080) / _k816)
+        + u_thetaR
+            * ((_k420 * _k921 / _k1189 + -(_k309 * _k923) / _k314 + _k917 * _k90 / _k272)
+                / _k259 + -(_k421 * _k918) / _k816)
+        + u_theta
+            * (-(_k421 * _k815) / _k816
+                + (_k219 * _k832 / _k272 + -(_k875 * _k219) / _k876
+                    + -(_k305 * _k819) / _k314 - _k877 + -(_k309 * _k878) / _k314
+                    + _k854 * _k90 / _k272 + _k823 * _k420 / _k1189) / _k259)
+        + u_phi
+            * ((_k1005 * _k219 / _k272 + -(_k219 * _k982) / _k876 + _k989
+                + -(_k309 * _k1006) / _k314 + _k991 + _k963 * _k420 / _k1189
+                + -(_k962 * _k305) / _k314 + _k980 * _k90 / _k272 + _k992) / _k259
+                + -(_k421 * _k959) / _k816)
+        + u_delta
+            * ((_k1044 * _k90 / _k272 + _k1067 * _k420 / _k1189 - _k1056
+                + -(_k305 * _k1025) / _k314 + _k1191 + -(_k309 * _k1065) / _k314
+                + -(_k1033 * _k219) / _k876) / _k259 + -(_k421 * _k1049) / _k816)
+        + u_psi
+            * ((-(_k887 * _k305) / _k314 + _k898 + _k901 + _k916 * _k420 / _k1189
+                + _k910 * _k90 / _k272 + _k903 + -(_k915 * _k309) / _k314) / _k259
+                + -(_k897 * _k421) / _k816);
+    let _k1194 = u_phi * _k1193;
+    let _k1195 = _k1190 + _k1192 + _k1194;
+    let _k1196 = u_phi
+        * (u_delta * (-(_k305 * _k1067) / _k1189 + _k1065 / _k314)
+            + u_thetaR * (-(_k305 * _k921) / _k1189 + _k923 / _k314)
+            + u_psi * (-(_k305 * _k916) / _k1189 + _k915 / _k314)
+            + u_phi * (_k1006 / _k314 + -(_k305 * _k963) / _k1189)
+            + u_thetaF * (-(_k305 * _k1100) / _k1189 + _k1098 / _k314)
+            + u_theta * (-(_k305 * _k823) / _k1189 + _k878 / _k314));
+    let _k1197 = u_thetaR
+        * (u_psi * (-(_k577 * _k916) / _k1189 + _k1119 / _k314)
+            + u_delta * (-(_k1067 * _k577) / _k1189 + _k1115 / _k314)
+            + u_thetaF * (_k1116 / _k314 + -(_k1100 * _k577) / _k1189)
+            + u_thetaR * (-(_k577 * _k921) / _k1189 + _k1120 / _k314)
+            + u_theta * (_k1111 / _k314 + -(_k823 * _k577) / _k1189)
+            + u_phi * (-(_k963 * _k577) / _k1189 + _k1106 / _k314));
+    let _k1198 = u_delta
+        * (u_theta * (_k1144 / _k314 + -(_k823 * _k607) / _k1189)
+            + u_delta * (-(_k1067 * _k607) / _k1189 + _k1137 / _k314)
+            + u_phi * (-(_k963 * _k607) / _k1189 + _k1153 / _k314)
+            + u_thetaF * (_k1158 / _k314 + -(_k1100 * _k607) / _k1189)
+            + u_thetaR * (_k1122 / _k314 + -(_k921 * _k607) / _k1189)
+            + u_psi * (_k1147 / _k314 + -(_k916 * _k607) / _k1189));
+    let _k1199 = _k1196 + _k1197 + _k1198;
+    let _k1200 = -(_k673 * _k1160 + _k705 * _k1164 + _k661 * _k1188 + _k754 * _k1195
+        + _k730 * _k1199);
+    let _k1201 = _k480 + 0.28 * _k513 + _k482;
+    let _k1202 = -(_k701 * _k1201);
+    let _k1203 = -(_k324 * _k15);
+    let _k1204 = -(0.6 * _k71 * _k364);
+    let _k1205 = -(0.6 * _k69 * _k364);
+    let _k1206 = _k16 * _k324;
+    let _k1207 = (_k689
+        * (-(_k18 * _k346) + _k378 * _k22 + _k379 + _k2 * _k375 + _k380 + _k1203 + _k382
+            + _k1204) + 11.12 * _k402 + _k13 * _k529
+        - 25.5 * (_k407 + _k408 + _k1205 + _k1206 + _k409) + _k537 * _k12 + _k506
+        + (-(_k24 * _k391) + _k1205 + _k3 * _k392 + _k385 + _k14 * _k399 + _k386 + _k1206
+            + _k387) * _k683 + _k507
+        + _k694
+            * (_k379 + _k2 * _k392 - _k18 * _k399 + _k380 + _k1203 + _k382 + _k391 * _k22
+                + _k1204) + _k533 - _k14 * _k535 + 0.34 * _k13 * _k513 + _k18 * _k475
+        + 0.1405 * _k479 * _k12 + _k143 * _k538
+        + _k678
+            * (-(_k24 * _k378) + _k1205 + _k385 + _k386 + _k1206 + _k387 + _k3 * _k375
+                + _k14 * _k346))
+        + (_k13 * _k483 + _k534 - 51.0 * (_k401 + _k403 + _k405 + _k1203 + _k1204)
+            + _k462 * _k134);
+    let _k1208 = -(39.24 * _k69 * _k688) - 29.43 * _k69 * _k693 - 250.155 * _k71
+        + 39.24 * _k71 * _k679 + 500.31 * _k69 - _k1207 + 29.43 * _k71 * _k684;
+    let _k1209 = _k1208 * _k650;
+    let _k1210 = _k158 * _k388;
+    let _k1211 = _k362 * _k246;
+    let _k1212 = -(_k110 * _k324);
+    let _k1213 = -(0.3 * _k246 * _k376);
+    let _k1214 = -(0.6 * _k93 * _k364);
+    let _k1215 = _k115 * _k383;
+    let _k1216 = 3.0
+        * (_k1210 + _k1211 + _k1212 + _k181 * _k392 + _k1213 + _k122 * _k391 + _k1214
+            + _k1215 + _k399 * _k169) + 2.0 * (_k1212 + _k1213 + _k1214)
+        + 4.0
+            * (_k1210 + _k122 * _k378 + _k346 * _k169 + _k1211 + _k1212 + _k1213 + _k1214
+                + _k1215 + _k375 * _k181)
+        + 85.0
+            * (_k158 * _k410 + _k246 * _k417 + _k1212 + _k115 * _k406 + _k1213 + _k1214);
+    let _k1217 = -(_k1216 * _k657);
+    let _k1218 = 833.85 * _k0 * _k764;
+    let _k1219 = 39.24 * _k1 * _k763;
+    let _k1220 = 5.886 * _k0;
+    let _k1221 = T_phi + _k44 + _k58 + _k63 + _k419 + _k550 + _k572 + _k1200 + _k1202
+        + _k1209 + _k1217 + _k1218 + _k1219 + _k1220;
+    let _k1222 = -(_k1221 * _k773);
+    let _k1223 = 29.43 * _k488;
+    let _k1224 = -(_k646 * _k1216);
+    let _k1225 = _k609 * _k1208;
+    let _k1226 = -(_k1188 * _k771 + _k769 * _k1195 + _k770 * _k1199 + _k1164 * _k772
+        + _k768 * _k1160);
+    let _k1227 = -(_k1201 * _k608);
+    let _k1228 = -(0.6 * _k20 * _k402);
+    let _k1229 = _k362 * _k13;
+    let _k1230 = _k34 * _k324;
+    let _k1231 = -(0.3 * _k13 * _k376);
+    let _k1232 = _k14 * _k388;
+    let _k1233 = -(_k18 * _k383);
+    let _k1234 = -(_k530 + _k3 * _k535 - _k125 * _k538 + _k531 + _k462 * _k126
+        + _k2 * _k475
+        + 4.0 * _k53
+            * (_k333 + _k1228 + _k1229 + _k334 + _k338 + _k1230 + _k1231 + _k340 + _k345
+                + _k1232 + _k1233)
+        + 3.0 * _k28
+            * (_k1228 + _k1229 + _k394 + _k1230 + _k1231 + _k395 + _k396 + _k1232
+                + _k1233 + _k397 + _k398) + 0.1405 * _k543);
+    let _k1235 = 39.24 * _k447;
+    let _k1236 = -(_k639 * _k418);
+    let _k1237 = _k757 * _k549;
+    let _k1238 = -(_k533 + 0.12 * _k402 + _k534)
+        - _k775
+            * (T_delta + _k1222 + _k1223 + _k1224 + _k1225 + _k1226 + _k1227 + _k1234
+                + _k1235 + _k1236 + _k1237) - _k613 * _k1216
+        - (_k591 * _k1199 + _k1160 * _k641 + _k761 * _k1195 + _k1164 * _k631
+            + _k1188 * _k648) - _k582 * _k418 - _k1221 * _k767 + _k589 * _k549
+        - _k590 * _k1201;
+    let _k1239 = _k673 * _k582 + 0.12 * _k0 * _k422 + _k754 * _k589 + 0.12 * _k650
+        + _k661 * _k613 + _k730 * _k590;
+    let _k1240 = _k613 * _k771 + 0.12 * _k0 * _k757 + _k769 * _k589 + _k768 * _k582
+        + 0.12 * _k609 - _k1239 * _k773 + _k770 * _k590;
+    let _k1241 = 0.12 - _k1239 * _k767 + 0.12 * _k0 * _k589 + _k761 * _k589
+        + _k591 * _k590 + _k613 * _k648 - _k775 * _k1240 + _k582 * _k641;
+    let _k1242 = T_delta + _k1222 + _k1223 + -(_k1238 * _k1240) / _k1241 + _k1224
+        + _k1225 + _k1226 + _k1227 + _k1234 + _k1235 + _k1236 + _k1237;
+    let _k1243 = T_phi + _k44 + _k58 + _k63 + _k419 + _k550 + _k572
+        + -(_k1238 * _k1239) / _k1241 + _k1200 + _k1202 + _k1209
+        + -(_k1242 * _k758) / _k774 + _k1217 + _k1218 + _k1219 + _k1220;
+    _out[0] = _k1243 / _k766;
+    _out[1] = _k1242 / _k774;
+    _out[2] = _k1238 / _k1241;
+    _out[3] = _k1238 * _k582 / _k1241 + _k1102 + _k1121 + _k1243 * _k320 / _k766
+        + _k639 * _k1242 / _k774 + _k1159;
+    _out[4] = _k1170 + _k646 * _k1242 / _k774 + _k1182 + _k1187 + _k1238 * _k613 / _k1241
+        + _k1243 * _k657 / _k766;
+    _out[5] = _k1190 + _k1238 * _k589 / _k1241 + _k757 * _k1242 / _k774 + _k1192
+        + _k422 * _k1243 / _k766 + _k1194;
+    _out[6] = _k1162 + _k1243 * _k650 / _k766 + _k1163 + _k609 * _k1242 / _k774;
+    _out[7] = _k701 * _k1243 / _k766 + _k1238 * _k590 / _k1241 + _k1196
+        + _k1242 * _k608 / _k774 + _k1197 + _k1198;
+    commit(_out, out, "u_dot")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -1923,7 +2049,8 @@ pub fn u_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -1931,6 +2058,7 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let psi = q[2];
     let phi = q[3];
     let theta = q[4];
@@ -1938,211 +2066,217 @@ pub fn constraint_matrix(
     let thetaR = q[6];
     let thetaF = q[7];
     let lambda = p[0];
-    let (k0, k1) = ::libm::sincos(psi);
-    let (k2, k3) = ::libm::sincos(thetaF);
-    let (k4, k5) = ::libm::sincos(lambda);
-    let (k6, k7) = ::libm::sincos(delta);
-    let k8 = k4 * k7;
-    let k9 = -(k2 * k5) - k8 * k3;
-    let (k10, k11) = ::libm::sincos(theta);
-    let k12 = k7 * k5;
-    let k13 = -(k4 * k2) + k3 * k12;
-    let k14 = k9 * k10 + k11 * k13;
-    let (k15, k16) = ::libm::sincos(phi);
-    let k17 = k4 * k11;
-    let k18 = k5 * k10;
-    let k19 = k17 * k6 + k18 * k6;
-    let k20 = k7 * k15;
-    let k21 = k16 * k19 + k20;
-    let k22 = k16 * k6;
-    let k23 = k17 * k22;
-    let k24 = k18 * k22;
-    let k25 = k20 + k23 + k24;
-    let k26 = k25 * k25;
-    let k27 = 1.0 - k26;
-    let k28 = ::libm::sqrt(k27);
-    let k29 = 0.35 * k21 / k28 + -(0.35 * k25) / k28;
-    let k30 = k15 * k6;
-    let k31 = -(k13 * k10) + k9 * k11;
-    let k32 = k30 * k3 + k16 * k31;
-    let k33 = k4 * k10;
-    let k34 = k5 * k11;
-    let k35 = k33 * k6 - k34 * k6;
-    let k36 = k14 * k29 + -(0.35 * k32 * k35) / k28;
-    let k37 = k4 * k3 + k2 * k12;
-    let k38 = -(k8 * k2) + k5 * k3;
-    let k39 = -(k37 * k10) + k11 * k38;
-    let k40 = k2 * k22 - k15 * k39;
-    let k41 = k11 * k37 + k10 * k38;
-    let k42 = k1 * k40 + k41 * k0;
-    let k43 = k16 * k1;
-    let k44 = 0.3 * k43;
-    let k45 = -(k33 * k7) + k11 * k12;
-    let k46 = -(0.35 * k5) - 0.08 * k4;
-    let k47 = k4 * k46;
-    let k48 = 1.02 - (1.1 + k47);
-    let k49 = k5 * k46;
-    let k50 = -0.35 - k49;
-    let k51 = k48 * k4 + k5 * k50;
-    let k52 = k18 + k17;
-    let k53 = k48 * k5 - k4 * k50;
-    let k54 = -(k45 * k51) + k52 * k53;
-    let k55 = k7 * k16;
-    let k56 = -(k15 * k19) + k55;
-    let k57 = k35 * k0 + k1 * k56;
-    let k58 = k16 * k39 + k30 * k2;
-    let k59 = -(0.35 * k58 * k14) / k28 + 0.35 * k32 * k41 / k28;
-    let k60 = -(k18 * k7) - k7 * k17;
-    let k61 = -(k15 * k60) + k22;
-    let k62 = (k45 * k0 + k61 * k1) * k51;
-    let k63 = k3 * k22 - k15 * k31;
-    let k64 = k63 * k1 + k14 * k0;
-    let k65 = -(k29 * k41) + 0.35 * k58 * k35 / k28;
-    let k66 = k15 * k1;
-    let k67 = k34 - k33;
-    let k68 = k53 * (-(k66 * k67) + k52 * k0);
-    let k69 = -(0.3 * k11) - k46 * k34 + k33 * k46 + 1.1 * k10;
-    let k70 = k36 * k42 + k44 + k54 * k57 + k59 * k57 + k35 * k62 + k64 * k65 - k35 * k68
-        + k69 * k43;
-    let k71 = -(k63 * k0) + k1 * k14;
-    let k72 = k1 * k41 - k40 * k0;
-    let k73 = k16 * k0;
-    let k74 = -(0.3 * k73);
-    let k75 = k1 * k35 - k56 * k0;
-    let k76 = (k45 * k1 - k61 * k0) * k51;
-    let k77 = k15 * k0;
-    let k78 = k53 * (k67 * k77 + k52 * k1);
-    let k79 = k71 * k65 + k36 * k72 + k74 - k73 * k69 + k75 * k54 + k59 * k75 + k76 * k35
-        - k78 * k35;
-    let k80 = -(k1 * k70 - k79 * k0);
-    let (k81, k82) = ::libm::sincos(thetaR);
-    let k83 = k82 * k11 - k81 * k10;
-    let k84 = k11 * k81;
-    let k85 = k82 * k10;
-    let k86 = k84 + k85;
-    let k87 = -(0.3 * k83 * k83) - 0.3 * k86 * k86;
-    let k88 = k44 + k43 * k87;
-    let k89 = k88 * k1;
-    let k90 = k74 - k73 * k87;
-    let k91 = -(k90 * k0);
-    let k92 = k80 + k89 + k91;
-    let k93 = k83 * k16;
-    let k94 = -k84 - k85;
-    let k95 = -(0.3 * k93 * k94) - 0.3 * k93 * k86;
-    let k96 = k86 * (k1 * k86 + k83 * k77);
-    let k97 = k83 * (k94 * k77 + k83 * k1);
-    let k98 = -(0.3 * k66);
-    let k99 = -(k73 * k95) + 0.3 * k15 * k96 + 0.3 * k15 * k97 + k98;
-    let k100 = k86 * (-(k66 * k83) + k86 * k0);
-    let k101 = k83 * (k83 * k0 - k66 * k94);
-    let k102 = -(0.3 * k77);
-    let k103 = k43 * k95 + 0.3 * k15 * k100 + 0.3 * k15 * k101 + k102;
-    let k104 = k10 * k0 - k66 * k11;
-    let k105 = k4 * k15;
-    let k106 = -(1.1 * k15) - k105 * k46;
-    let k107 = k53 * k67 * k16 - (k30 + k16 * k60) * k51;
-    let k108 = k16 * k17;
-    let k109 = k16 * k10;
-    let k110 = k18 * k16;
-    let k111 = k16 * k11;
-    let k112 = k46 * k108 + 0.3 * k109 + k46 * k110 + 1.1 * k111;
-    let k113 = k32 * k29 + -(0.35 * k32 * k21) / k28;
-    let k114 = k66 * k10 + k11 * k0;
-    let k115 = 0.3 * k15;
-    let k116 = k15 * k5;
-    let k117 = k115 + k116 * k46;
-    let k118 = 0.35 * k58 * k21 / k28 - k58 * k29;
-    let k119 = k104 * k106 + k107 * k57 + k62 * k21 + k112 * k43 + k113 * k42 + k102
-        + k114 * k117 + k118 * k64 - k68 * k21;
-    let k120 = k1 * k11 - k77 * k10;
-    let k121 = k1 * k10 + k11 * k77;
-    let k122 = k118 * k71 - k78 * k21 + k120 * k117 + k106 * k121 + k76 * k21
-        + k113 * k72 - k112 * k73 + k107 * k75 + k98;
-    let k123 = -(k1 * k103) + k1 * k119 + k99 * k0 - k122 * k0;
-    let k124 = 0.35 * k58 * k71 / k28 + -(0.35 * k32 * k72) / k28;
-    let k125 = -(0.35 * k32 * k42) / k28 + 0.35 * k58 * k64 / k28;
-    let k126 = -(k124 * k0) + k1 * k125;
-    let k127 = 0.3 + k49;
-    let k128 = k51 * k6;
-    let k129 = k2 * k29;
-    let k130 = -(k129 * k6) + 0.35 * k58 * k7 / k28;
-    let k131 = -1.1 - k47;
-    let k132 = 0.35 * k2 * k32 * k6 / k28 + -(0.35 * k58 * k3 * k6) / k28;
-    let k133 = k3 * k29;
-    let k134 = -(0.35 * k7 * k32) / k28 + k133 * k6;
-    let k135 = k114 * k127 - k128 * k57 + k64 * k130 + k7 * k62 + k104 * k131
-        + k57 * k132 - k7 * k68 + k134 * k42;
-    let k136 = 0.3 * k97;
-    let k137 = 0.3 * k96;
-    let k138 = k136 + k137;
-    let k139 = k138 * k1;
-    let k140 = k75 * k132 + k134 * k72 - k75 * k128 + k7 * k76 + k121 * k131 + k71 * k130
-        - k7 * k78 + k120 * k127;
-    let k141 = -(k99 * k1) + k1 * k122 + k119 * k0 - k103 * k0;
-    let k142 = k138 * k0;
-    let k143 = 0.3 * k100;
-    let k144 = 0.3 * k101;
-    let k145 = k143 + k144;
-    let k146 = k1 * k145;
-    let k147 = k142 - k146 + k1 * k135 - k140 * k0;
-    let k148 = k145 * k0;
-    let k149 = k135 * k0 - k139 + k1 * k140 + -(k141 * k147) / k123 - k148;
-    let k150 = -(k30 * k17) + k55 - k30 * k18;
-    let k151 = k25 * k150;
-    let k152 = ::libm::pow(k27, 1.5);
-    let k153 = k15 * k12;
-    let k154 = k25 * k26;
-    let k155 = k8 * k15;
-    let k156 = 0.35 * k151 / k152 + k115 - 0.3 * k15 * k11
-        + k48 * (-(k116 * k17) + k5 * k22 + k153 * k17 + k33 * k105 + k18 * k153)
-        + -(0.35 * k150 * k154) / k152 + -(0.7 * k151) / k28
-        + (k33 * k15 - k15 * k34) * k46 + 1.1 * k15 * k10
-        + k50 * (-(k18 * k155) - k4 * k22 + k18 * k105 - k116 * k34 - k17 * k155);
-    let k157 = k34 * k22 - k33 * k22;
-    let k158 = k25 * k157;
-    let k159 = -(0.35 * k154 * k157) / k152 - 0.3 * k109
-        + k48 * (k8 * k110 - k4 * k110 - k16 * k34 * k12 - k4 * k108)
-        + (-k110 - k108) * k46
-        + (k108 * k12 - k8 * k33 * k16 - k5 * k110 - k5 * k108) * k50 - 1.1 * k111
-        + -(0.7 * k158) / k28 + 0.35 * k158 / k152;
-    let k160 = -(k70 * k0 + k1 * k79) + k90 * k1 + k149 * k156 / k159
-        + -(k92 * k141) / k123 + k88 * k0;
-    let k161 = k126 * k160;
-    let k162 = k124 * k1 + k125 * k0 + -(k126 * k141) / k123;
-    let k163 = k123 * k162;
-    let k164 = k136 + k137 + -(k99 * k147) / k123;
-    let k165 = 0.35 * k58 * k2 / k28 + 0.35 * k3 * k32 / k28;
-    let k166 = -(k64 * k133) + k165 * k57 - k129 * k42 + k53 * k57;
-    let k167 = -(k129 * k72) + k53 * k75 + k165 * k75 - k133 * k71;
-    let k168 = k166 * k1 - k167 * k0;
-    let k169 = k7 * k108 - k30 + k7 * k110;
-    let k170 = k169 * k25;
-    let k171 = 0.35 * k170 / k152 + k50 * (-(k4 * k23) - k155 - k4 * k24)
-        + -(0.7 * k170) / k28 + k48 * (k5 * k24 + k153 + k5 * k23)
-        + -(0.35 * k169 * k154) / k152;
-    let k172 = k141 * k168 / k123 + k149 * k171 / k159 - (k1 * k167 + k166 * k0);
-    let k173 = k126 * k172;
-    let k174 = -k142;
-    let k175 = k174 + k146;
-    let k176 = k148 + -(k175 * k141) / k123 + k139;
-    let k177 = k126 * k176;
-    let k178 = -(k103 * k147) / k123 + k143 + k144;
-    out[0] = -(k92 * k99) / k123 - k90 + k99 * k161 / k163 + k164 * k156 / k159;
-    out[1] = k99 * k168 / k123 + k164 * k171 / k159 + k99 * k173 / k163;
-    out[2] = k99 * k177 / k163 - k138 + -(k99 * k175) / k123;
-    out[3] = k161 * k103 / k163 - k88 + -(k92 * k103) / k123 + k178 * k156 / k159;
-    out[4] = k103 * k168 / k123 + k178 * k171 / k159 + k103 * k173 / k163;
-    out[5] = -k145 + -(k175 * k103) / k123 + k177 * k103 / k163;
-    out[6] = (k147 * k156 / k159 + -k161 / k162 + k80 + k89 + k91) / k123;
-    out[7] = (-k168 + k171 * k147 / k159 + -k173 / k162) / k123;
-    out[8] = (-k177 / k162 + k174 + k146) / k123;
-    out[9] = -k156 / k159;
-    out[10] = -k171 / k159;
-    out[11] = 0.0;
-    out[12] = k160 / k162;
-    out[13] = k172 / k162;
-    out[14] = k176 / k162;
-    check_finite(out, "constraint_matrix")
+    let (_k0, _k1) = ::libm::sincos(psi);
+    let (_k2, _k3) = ::libm::sincos(thetaF);
+    let (_k4, _k5) = ::libm::sincos(lambda);
+    let (_k6, _k7) = ::libm::sincos(delta);
+    let _k8 = _k4 * _k7;
+    let _k9 = -(_k2 * _k5) - _k8 * _k3;
+    let (_k10, _k11) = ::libm::sincos(theta);
+    let _k12 = _k7 * _k5;
+    let _k13 = -(_k4 * _k2) + _k3 * _k12;
+    let _k14 = _k9 * _k10 + _k11 * _k13;
+    let (_k15, _k16) = ::libm::sincos(phi);
+    let _k17 = _k4 * _k11;
+    let _k18 = _k5 * _k10;
+    let _k19 = _k17 * _k6 + _k18 * _k6;
+    let _k20 = _k7 * _k15;
+    let _k21 = _k16 * _k19 + _k20;
+    let _k22 = _k16 * _k6;
+    let _k23 = _k17 * _k22;
+    let _k24 = _k18 * _k22;
+    let _k25 = _k20 + _k23 + _k24;
+    let _k26 = _k25 * _k25;
+    let _k27 = 1.0 - _k26;
+    let _k28 = ::libm::sqrt(_k27);
+    let _k29 = 0.35 * _k21 / _k28 + -(0.35 * _k25) / _k28;
+    let _k30 = _k15 * _k6;
+    let _k31 = -(_k13 * _k10) + _k9 * _k11;
+    let _k32 = _k30 * _k3 + _k16 * _k31;
+    let _k33 = _k4 * _k10;
+    let _k34 = _k5 * _k11;
+    let _k35 = _k33 * _k6 - _k34 * _k6;
+    let _k36 = _k14 * _k29 + -(0.35 * _k32 * _k35) / _k28;
+    let _k37 = _k4 * _k3 + _k2 * _k12;
+    let _k38 = -(_k8 * _k2) + _k5 * _k3;
+    let _k39 = -(_k37 * _k10) + _k11 * _k38;
+    let _k40 = _k2 * _k22 - _k15 * _k39;
+    let _k41 = _k11 * _k37 + _k10 * _k38;
+    let _k42 = _k1 * _k40 + _k41 * _k0;
+    let _k43 = _k16 * _k1;
+    let _k44 = 0.3 * _k43;
+    let _k45 = -(_k33 * _k7) + _k11 * _k12;
+    let _k46 = -(0.35 * _k5) - 0.08 * _k4;
+    let _k47 = _k4 * _k46;
+    let _k48 = 1.02 - (1.1 + _k47);
+    let _k49 = _k5 * _k46;
+    let _k50 = -0.35 - _k49;
+    let _k51 = _k48 * _k4 + _k5 * _k50;
+    let _k52 = _k18 + _k17;
+    let _k53 = _k48 * _k5 - _k4 * _k50;
+    let _k54 = -(_k45 * _k51) + _k52 * _k53;
+    let _k55 = _k7 * _k16;
+    let _k56 = -(_k15 * _k19) + _k55;
+    let _k57 = _k35 * _k0 + _k1 * _k56;
+    let _k58 = _k16 * _k39 + _k30 * _k2;
+    let _k59 = -(0.35 * _k58 * _k14) / _k28 + 0.35 * _k32 * _k41 / _k28;
+    let _k60 = -(_k18 * _k7) - _k7 * _k17;
+    let _k61 = -(_k15 * _k60) + _k22;
+    let _k62 = (_k45 * _k0 + _k61 * _k1) * _k51;
+    let _k63 = _k3 * _k22 - _k15 * _k31;
+    let _k64 = _k63 * _k1 + _k14 * _k0;
+    let _k65 = -(_k29 * _k41) + 0.35 * _k58 * _k35 / _k28;
+    let _k66 = _k15 * _k1;
+    let _k67 = _k34 - _k33;
+    let _k68 = _k53 * (-(_k66 * _k67) + _k52 * _k0);
+    let _k69 = -(0.3 * _k11) - _k46 * _k34 + _k33 * _k46 + 1.1 * _k10;
+    let _k70 = _k36 * _k42 + _k44 + _k54 * _k57 + _k59 * _k57 + _k35 * _k62 + _k64 * _k65
+        - _k35 * _k68 + _k69 * _k43;
+    let _k71 = -(_k63 * _k0) + _k1 * _k14;
+    let _k72 = _k1 * _k41 - _k40 * _k0;
+    let _k73 = _k16 * _k0;
+    let _k74 = -(0.3 * _k73);
+    let _k75 = _k1 * _k35 - _k56 * _k0;
+    let _k76 = (_k45 * _k1 - _k61 * _k0) * _k51;
+    let _k77 = _k15 * _k0;
+    let _k78 = _k53 * (_k67 * _k77 + _k52 * _k1);
+    let _k79 = _k71 * _k65 + _k36 * _k72 + _k74 - _k73 * _k69 + _k75 * _k54 + _k59 * _k75
+        + _k76 * _k35 - _k78 * _k35;
+    let _k80 = -(_k1 * _k70 - _k79 * _k0);
+    let (_k81, _k82) = ::libm::sincos(thetaR);
+    let _k83 = _k82 * _k11 - _k81 * _k10;
+    let _k84 = _k11 * _k81;
+    let _k85 = _k82 * _k10;
+    let _k86 = _k84 + _k85;
+    let _k87 = -(0.3 * _k83 * _k83) - 0.3 * _k86 * _k86;
+    let _k88 = _k44 + _k43 * _k87;
+    let _k89 = _k88 * _k1;
+    let _k90 = _k74 - _k73 * _k87;
+    let _k91 = -(_k90 * _k0);
+    let _k92 = _k80 + _k89 + _k91;
+    let _k93 = _k83 * _k16;
+    let _k94 = -_k84 - _k85;
+    let _k95 = -(0.3 * _k93 * _k94) - 0.3 * _k93 * _k86;
+    let _k96 = _k86 * (_k1 * _k86 + _k83 * _k77);
+    let _k97 = _k83 * (_k94 * _k77 + _k83 * _k1);
+    let _k98 = -(0.3 * _k66);
+    let _k99 = -(_k73 * _k95) + 0.3 * _k15 * _k96 + 0.3 * _k15 * _k97 + _k98;
+    let _k100 = _k86 * (-(_k66 * _k83) + _k86 * _k0);
+    let _k101 = _k83 * (_k83 * _k0 - _k66 * _k94);
+    let _k102 = -(0.3 * _k77);
+    let _k103 = _k43 * _k95 + 0.3 * _k15 * _k100 + 0.3 * _k15 * _k101 + _k102;
+    let _k104 = _k10 * _k0 - _k66 * _k11;
+    let _k105 = _k4 * _k15;
+    let _k106 = -(1.1 * _k15) - _k105 * _k46;
+    let _k107 = _k53 * _k67 * _k16 - (_k30 + _k16 * _k60) * _k51;
+    let _k108 = _k16 * _k17;
+    let _k109 = _k16 * _k10;
+    let _k110 = _k18 * _k16;
+    let _k111 = _k16 * _k11;
+    let _k112 = _k46 * _k108 + 0.3 * _k109 + _k46 * _k110 + 1.1 * _k111;
+    let _k113 = _k32 * _k29 + -(0.35 * _k32 * _k21) / _k28;
+    let _k114 = _k66 * _k10 + _k11 * _k0;
+    let _k115 = 0.3 * _k15;
+    let _k116 = _k15 * _k5;
+    let _k117 = _k115 + _k116 * _k46;
+    let _k118 = 0.35 * _k58 * _k21 / _k28 - _k58 * _k29;
+    let _k119 = _k104 * _k106 + _k107 * _k57 + _k62 * _k21 + _k112 * _k43 + _k113 * _k42
+        + _k102 + _k114 * _k117 + _k118 * _k64 - _k68 * _k21;
+    let _k120 = _k1 * _k11 - _k77 * _k10;
+    let _k121 = _k1 * _k10 + _k11 * _k77;
+    let _k122 = _k118 * _k71 - _k78 * _k21 + _k120 * _k117 + _k106 * _k121 + _k76 * _k21
+        + _k113 * _k72 - _k112 * _k73 + _k107 * _k75 + _k98;
+    let _k123 = -(_k1 * _k103) + _k1 * _k119 + _k99 * _k0 - _k122 * _k0;
+    let _k124 = 0.35 * _k58 * _k71 / _k28 + -(0.35 * _k32 * _k72) / _k28;
+    let _k125 = -(0.35 * _k32 * _k42) / _k28 + 0.35 * _k58 * _k64 / _k28;
+    let _k126 = -(_k124 * _k0) + _k1 * _k125;
+    let _k127 = 0.3 + _k49;
+    let _k128 = _k51 * _k6;
+    let _k129 = _k2 * _k29;
+    let _k130 = -(_k129 * _k6) + 0.35 * _k58 * _k7 / _k28;
+    let _k131 = -1.1 - _k47;
+    let _k132 = 0.35 * _k2 * _k32 * _k6 / _k28 + -(0.35 * _k58 * _k3 * _k6) / _k28;
+    let _k133 = _k3 * _k29;
+    let _k134 = -(0.35 * _k7 * _k32) / _k28 + _k133 * _k6;
+    let _k135 = _k114 * _k127 - _k128 * _k57 + _k64 * _k130 + _k7 * _k62 + _k104 * _k131
+        + _k57 * _k132 - _k7 * _k68 + _k134 * _k42;
+    let _k136 = 0.3 * _k97;
+    let _k137 = 0.3 * _k96;
+    let _k138 = _k136 + _k137;
+    let _k139 = _k138 * _k1;
+    let _k140 = _k75 * _k132 + _k134 * _k72 - _k75 * _k128 + _k7 * _k76 + _k121 * _k131
+        + _k71 * _k130 - _k7 * _k78 + _k120 * _k127;
+    let _k141 = -(_k99 * _k1) + _k1 * _k122 + _k119 * _k0 - _k103 * _k0;
+    let _k142 = _k138 * _k0;
+    let _k143 = 0.3 * _k100;
+    let _k144 = 0.3 * _k101;
+    let _k145 = _k143 + _k144;
+    let _k146 = _k1 * _k145;
+    let _k147 = _k142 - _k146 + _k1 * _k135 - _k140 * _k0;
+    let _k148 = _k145 * _k0;
+    let _k149 = _k135 * _k0 - _k139 + _k1 * _k140 + -(_k141 * _k147) / _k123 - _k148;
+    let _k150 = -(_k30 * _k17) + _k55 - _k30 * _k18;
+    let _k151 = _k25 * _k150;
+    let _k152 = ::libm::pow(_k27, 1.5);
+    let _k153 = _k15 * _k12;
+    let _k154 = _k25 * _k26;
+    let _k155 = _k8 * _k15;
+    let _k156 = 0.35 * _k151 / _k152 + _k115 - 0.3 * _k15 * _k11
+        + _k48
+            * (-(_k116 * _k17) + _k5 * _k22 + _k153 * _k17 + _k33 * _k105 + _k18 * _k153)
+        + -(0.35 * _k150 * _k154) / _k152 + -(0.7 * _k151) / _k28
+        + (_k33 * _k15 - _k15 * _k34) * _k46 + 1.1 * _k15 * _k10
+        + _k50
+            * (-(_k18 * _k155) - _k4 * _k22 + _k18 * _k105 - _k116 * _k34
+                - _k17 * _k155);
+    let _k157 = _k34 * _k22 - _k33 * _k22;
+    let _k158 = _k25 * _k157;
+    let _k159 = -(0.35 * _k154 * _k157) / _k152 - 0.3 * _k109
+        + _k48 * (_k8 * _k110 - _k4 * _k110 - _k16 * _k34 * _k12 - _k4 * _k108)
+        + (-_k110 - _k108) * _k46
+        + (_k108 * _k12 - _k8 * _k33 * _k16 - _k5 * _k110 - _k5 * _k108) * _k50
+        - 1.1 * _k111 + -(0.7 * _k158) / _k28 + 0.35 * _k158 / _k152;
+    let _k160 = -(_k70 * _k0 + _k1 * _k79) + _k90 * _k1 + _k149 * _k156 / _k159
+        + -(_k92 * _k141) / _k123 + _k88 * _k0;
+    let _k161 = _k126 * _k160;
+    let _k162 = _k124 * _k1 + _k125 * _k0 + -(_k126 * _k141) / _k123;
+    let _k163 = _k123 * _k162;
+    let _k164 = _k136 + _k137 + -(_k99 * _k147) / _k123;
+    let _k165 = 0.35 * _k58 * _k2 / _k28 + 0.35 * _k3 * _k32 / _k28;
+    let _k166 = -(_k64 * _k133) + _k165 * _k57 - _k129 * _k42 + _k53 * _k57;
+    let _k167 = -(_k129 * _k72) + _k53 * _k75 + _k165 * _k75 - _k133 * _k71;
+    let _k168 = _k166 * _k1 - _k167 * _k0;
+    let _k169 = _k7 * _k108 - _k30 + _k7 * _k110;
+    let _k170 = _k169 * _k25;
+    let _k171 = 0.35 * _k170 / _k152 + _k50 * (-(_k4 * _k23) - _k155 - _k4 * _k24)
+        + -(0.7 * _k170) / _k28 + _k48 * (_k5 * _k24 + _k153 + _k5 * _k23)
+        + -(0.35 * _k169 * _k154) / _k152;
+    let _k172 = _k141 * _k168 / _k123 + _k149 * _k171 / _k159
+        - (_k1 * _k167 + _k166 * _k0);
+    let _k173 = _k126 * _k172;
+    let _k174 = -_k142;
+    let _k175 = _k174 + _k146;
+    let _k176 = _k148 + -(_k175 * _k141) / _k123 + _k139;
+    let _k177 = _k126 * _k176;
+    let _k178 = -(_k103 * _k147) / _k123 + _k143 + _k144;
+    _out[0] = -(_k92 * _k99) / _k123 - _k90 + _k99 * _k161 / _k163
+        + _k164 * _k156 / _k159;
+    _out[1] = _k99 * _k168 / _k123 + _k164 * _k171 / _k159 + _k99 * _k173 / _k163;
+    _out[2] = _k99 * _k177 / _k163 - _k138 + -(_k99 * _k175) / _k123;
+    _out[3] = _k161 * _k103 / _k163 - _k88 + -(_k92 * _k103) / _k123
+        + _k178 * _k156 / _k159;
+    _out[4] = _k103 * _k168 / _k123 + _k178 * _k171 / _k159 + _k103 * _k173 / _k163;
+    _out[5] = -_k145 + -(_k175 * _k103) / _k123 + _k177 * _k103 / _k163;
+    _out[6] = (_k147 * _k156 / _k159 + -_k161 / _k162 + _k80 + _k89 + _k91) / _k123;
+    _out[7] = (-_k168 + _k171 * _k147 / _k159 + -_k173 / _k162) / _k123;
+    _out[8] = (-_k177 / _k162 + _k174 + _k146) / _k123;
+    _out[9] = -_k156 / _k159;
+    _out[10] = -_k171 / _k159;
+    _out[11] = 0.0;
+    _out[12] = _k160 / _k162;
+    _out[13] = _k172 / _k162;
+    _out[14] = _k176 / _k162;
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -2155,7 +2289,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -2163,34 +2298,36 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
     let phi = q[3];
     let theta = q[4];
     let delta = q[5];
     let lambda = p[0];
-    let (k0, k1) = ::libm::sincos(phi);
-    let (k2, k3) = ::libm::sincos(theta);
-    let k4 = k1 * k2;
-    let (k5, k6) = ::libm::sincos(lambda);
-    let k7 = -(0.35 * k6) - 0.08 * k5;
-    let k8 = k5 * k1;
-    let k9 = k8 * k2;
-    let (k10, k11) = ::libm::sincos(delta);
-    let k12 = k11 * k6;
-    let k13 = k6 * k3;
-    let k14 = k1 * k13;
-    let k15 = k3 * k8;
-    let k16 = k0 * k10;
-    let k17 = k4 * k6;
-    let k18 = k13 * k8;
-    let k19 = k11 * k0 + k15 * k10 + k17 * k10;
-    let k20 = k19 * k19;
-    let k21 = ::libm::sqrt(1.0 - k20);
-    out[0] = -(1.1 * k4) - 0.3 * k1
-        + (-0.35 - k6 * k7) * (k9 * k12 - k6 * k9 + k6 * k14 + k5 * k11 * k15 - k5 * k16)
-        + (1.02 - (1.1 + k5 * k7))
-            * (-(k17 * k12) + k18 - k5 * k9 - k18 * k11 + k16 * k6) + k7 * (k14 - k9)
-        + 0.35 / k21 + 0.3 * k1 * k3 + -(0.35 * k20) / k21;
-    check_finite(out, "residual_position")
+    let (_k0, _k1) = ::libm::sincos(phi);
+    let (_k2, _k3) = ::libm::sincos(theta);
+    let _k4 = _k1 * _k2;
+    let (_k5, _k6) = ::libm::sincos(lambda);
+    let _k7 = -(0.35 * _k6) - 0.08 * _k5;
+    let _k8 = _k5 * _k1;
+    let _k9 = _k8 * _k2;
+    let (_k10, _k11) = ::libm::sincos(delta);
+    let _k12 = _k11 * _k6;
+    let _k13 = _k6 * _k3;
+    let _k14 = _k1 * _k13;
+    let _k15 = _k3 * _k8;
+    let _k16 = _k0 * _k10;
+    let _k17 = _k4 * _k6;
+    let _k18 = _k13 * _k8;
+    let _k19 = _k11 * _k0 + _k15 * _k10 + _k17 * _k10;
+    let _k20 = _k19 * _k19;
+    let _k21 = ::libm::sqrt(1.0 - _k20);
+    _out[0] = -(1.1 * _k4) - 0.3 * _k1
+        + (-0.35 - _k6 * _k7)
+            * (_k9 * _k12 - _k6 * _k9 + _k6 * _k14 + _k5 * _k11 * _k15 - _k5 * _k16)
+        + (1.02 - (1.1 + _k5 * _k7))
+            * (-(_k17 * _k12) + _k18 - _k5 * _k9 - _k18 * _k11 + _k16 * _k6)
+        + _k7 * (_k14 - _k9) + 0.35 / _k21 + 0.3 * _k1 * _k3 + -(0.35 * _k20) / _k21;
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -2207,7 +2344,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -2216,6 +2354,7 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let psi = q[2];
     let phi = q[3];
     let theta = q[4];
@@ -2231,207 +2370,217 @@ pub fn residual_velocity(
     let u_theta = u[6];
     let u_thetaF = u[7];
     let lambda = p[0];
-    let (k0, k1) = ::libm::sincos(phi);
-    let (k2, k3) = ::libm::sincos(psi);
-    let k4 = k1 * k2;
-    let (k5, k6) = ::libm::sincos(thetaR);
-    let (k7, k8) = ::libm::sincos(theta);
-    let k9 = k6 * k8 - k5 * k7;
-    let k10 = k9 * k1;
-    let k11 = k8 * k5;
-    let k12 = k6 * k7;
-    let k13 = -k11 - k12;
-    let k14 = k11 + k12;
-    let k15 = -(0.3 * k10 * k13) - 0.3 * k10 * k14;
-    let k16 = k0 * k2;
-    let k17 = k14 * (k3 * k14 + k9 * k16);
-    let k18 = k9 * (k13 * k16 + k9 * k3);
-    let k19 = k0 * k3;
-    let k20 = -(0.3 * k19);
-    let k21 = -(k4 * k15) + 0.3 * k0 * k17 + 0.3 * k0 * k18 + k20;
-    let (k22, k23) = ::libm::sincos(thetaF);
-    let (k24, k25) = ::libm::sincos(delta);
-    let k26 = k1 * k24;
-    let (k27, k28) = ::libm::sincos(lambda);
-    let k29 = k25 * k28;
-    let k30 = -(k27 * k22) + k23 * k29;
-    let k31 = k27 * k25;
-    let k32 = -(k22 * k28) - k31 * k23;
-    let k33 = -(k30 * k7) + k32 * k8;
-    let k34 = k23 * k26 - k0 * k33;
-    let k35 = k32 * k7 + k8 * k30;
-    let k36 = k34 * k3 + k35 * k2;
-    let k37 = k27 * k8;
-    let k38 = k28 * k7;
-    let k39 = k37 * k24 + k38 * k24;
-    let k40 = k25 * k0;
-    let k41 = k1 * k39 + k40;
-    let k42 = k37 * k26;
-    let k43 = k38 * k26;
-    let k44 = k40 + k42 + k43;
-    let k45 = k44 * k44;
-    let k46 = 1.0 - k45;
-    let k47 = ::libm::sqrt(k46);
-    let k48 = 0.35 * k41 / k47 + -(0.35 * k44) / k47;
-    let k49 = k23 * k48;
-    let k50 = k27 * k23 + k22 * k29;
-    let k51 = -(k31 * k22) + k28 * k23;
-    let k52 = -(k50 * k7) + k8 * k51;
-    let k53 = k0 * k24;
-    let k54 = k1 * k52 + k53 * k22;
-    let k55 = k53 * k23 + k1 * k33;
-    let k56 = 0.35 * k54 * k22 / k47 + 0.35 * k23 * k55 / k47;
-    let k57 = k27 * k7;
-    let k58 = k28 * k8;
-    let k59 = k57 * k24 - k58 * k24;
-    let k60 = k25 * k1;
-    let k61 = -(k0 * k39) + k60;
-    let k62 = k59 * k2 + k3 * k61;
-    let k63 = k22 * k48;
-    let k64 = k22 * k26 - k0 * k52;
-    let k65 = k8 * k50 + k7 * k51;
-    let k66 = k3 * k64 + k65 * k2;
-    let k67 = -(0.35 * k28) - 0.08 * k27;
-    let k68 = k27 * k67;
-    let k69 = 1.02 - (1.1 + k68);
-    let k70 = k28 * k67;
-    let k71 = -0.35 - k70;
-    let k72 = k69 * k28 - k27 * k71;
-    let k73 = -(k36 * k49) + k56 * k62 - k63 * k66 + k72 * k62;
-    let k74 = k3 * k65 - k64 * k2;
-    let k75 = k3 * k59 - k61 * k2;
-    let k76 = -(k34 * k2) + k3 * k35;
-    let k77 = -(k63 * k74) + k72 * k75 + k56 * k75 - k49 * k76;
-    let k78 = k73 * k3 - k77 * k2;
-    let k79 = k1 * k3;
-    let k80 = k14 * (-(k19 * k9) + k14 * k2);
-    let k81 = k9 * (k9 * k2 - k19 * k13);
-    let k82 = -(0.3 * k16);
-    let k83 = k79 * k15 + 0.3 * k0 * k80 + 0.3 * k0 * k81 + k82;
-    let k84 = k7 * k2 - k19 * k8;
-    let k85 = k27 * k0;
-    let k86 = -(1.1 * k0) - k85 * k67;
-    let k87 = k58 - k57;
-    let k88 = -(k38 * k25) - k25 * k37;
-    let k89 = k69 * k27 + k28 * k71;
-    let k90 = k72 * k87 * k1 - (k53 + k1 * k88) * k89;
-    let k91 = -(k57 * k25) + k8 * k29;
-    let k92 = -(k0 * k88) + k26;
-    let k93 = (k91 * k2 + k92 * k3) * k89;
-    let k94 = k1 * k37;
-    let k95 = k1 * k7;
-    let k96 = k38 * k1;
-    let k97 = k1 * k8;
-    let k98 = k67 * k94 + 0.3 * k95 + k67 * k96 + 1.1 * k97;
-    let k99 = k55 * k48 + -(0.35 * k55 * k41) / k47;
-    let k100 = k19 * k7 + k8 * k2;
-    let k101 = 0.3 * k0;
-    let k102 = k0 * k28;
-    let k103 = k101 + k102 * k67;
-    let k104 = 0.35 * k54 * k41 / k47 - k54 * k48;
-    let k105 = k38 + k37;
-    let k106 = k72 * (-(k19 * k87) + k105 * k2);
-    let k107 = k84 * k86 + k90 * k62 + k93 * k41 + k98 * k79 + k99 * k66 + k82
-        + k100 * k103 + k104 * k36 - k106 * k41;
-    let k108 = k72 * (k87 * k16 + k105 * k3);
-    let k109 = k3 * k8 - k16 * k7;
-    let k110 = k3 * k7 + k8 * k16;
-    let k111 = (k91 * k3 - k92 * k2) * k89;
-    let k112 = k104 * k76 - k108 * k41 + k109 * k103 + k86 * k110 + k111 * k41
-        + k99 * k74 - k98 * k4 + k90 * k75 + k20;
-    let k113 = -(k3 * k83) + k3 * k107 + k21 * k2 - k112 * k2;
-    let k114 = 0.3 * k18;
-    let k115 = 0.3 * k17;
-    let k116 = k114 + k115;
-    let k117 = k116 * k2;
-    let k118 = 0.3 * k80;
-    let k119 = 0.3 * k81;
-    let k120 = k118 + k119;
-    let k121 = k3 * k120;
-    let k122 = 0.3 + k70;
-    let k123 = k89 * k24;
-    let k124 = -(k63 * k24) + 0.35 * k54 * k25 / k47;
-    let k125 = -1.1 - k68;
-    let k126 = 0.35 * k22 * k55 * k24 / k47 + -(0.35 * k54 * k23 * k24) / k47;
-    let k127 = -(0.35 * k25 * k55) / k47 + k49 * k24;
-    let k128 = k100 * k122 - k123 * k62 + k36 * k124 + k25 * k93 + k84 * k125
-        + k62 * k126 - k25 * k106 + k127 * k66;
-    let k129 = k75 * k126 + k127 * k74 - k75 * k123 + k25 * k111 + k110 * k125
-        + k76 * k124 - k25 * k108 + k109 * k122;
-    let k130 = k117 - k121 + k3 * k128 - k129 * k2;
-    let k131 = k114 + k115 + -(k21 * k130) / k113;
-    let k132 = k25 * k94 - k53 + k25 * k96;
-    let k133 = k132 * k44;
-    let k134 = ::libm::pow(k46, 1.5);
-    let k135 = k31 * k0;
-    let k136 = k0 * k29;
-    let k137 = k44 * k45;
-    let k138 = 0.35 * k133 / k134 + k71 * (-(k27 * k42) - k135 - k27 * k43)
-        + -(0.7 * k133) / k47 + k69 * (k28 * k43 + k136 + k28 * k42)
-        + -(0.35 * k132 * k137) / k134;
-    let k139 = k58 * k26 - k57 * k26;
-    let k140 = k44 * k139;
-    let k141 = -(0.35 * k137 * k139) / k134 - 0.3 * k95
-        + k69 * (k31 * k96 - k27 * k96 - k1 * k58 * k29 - k27 * k94) + (-k96 - k94) * k67
-        + (k94 * k29 - k31 * k57 * k1 - k28 * k96 - k28 * k94) * k71 - 1.1 * k97
-        + -(0.7 * k140) / k47 + 0.35 * k140 / k134;
-    let k142 = 0.35 * k54 * k76 / k47 + -(0.35 * k55 * k74) / k47;
-    let k143 = -(0.35 * k55 * k66) / k47 + 0.35 * k54 * k36 / k47;
-    let k144 = -(k142 * k2) + k3 * k143;
-    let k145 = -(k21 * k3) + k3 * k112 + k107 * k2 - k83 * k2;
-    let k146 = k116 * k3;
-    let k147 = k120 * k2;
-    let k148 = k128 * k2 - k146 + k3 * k129 + -(k145 * k130) / k113 - k147;
-    let k149 = k145 * k78 / k113 + k148 * k138 / k141 - (k3 * k77 + k73 * k2);
-    let k150 = k144 * k149;
-    let k151 = k142 * k3 + k143 * k2 + -(k144 * k145) / k113;
-    let k152 = k113 * k151;
-    let k153 = -k117;
-    let k154 = k153 + k121;
-    let k155 = k147 + -(k154 * k145) / k113 + k146;
-    let k156 = k144 * k155;
-    let k157 = k35 * k48 + -(0.35 * k55 * k59) / k47;
-    let k158 = 0.3 * k79;
-    let k159 = -(k91 * k89) + k105 * k72;
-    let k160 = -(0.35 * k54 * k35) / k47 + 0.35 * k55 * k65 / k47;
-    let k161 = -(k48 * k65) + 0.35 * k54 * k59 / k47;
-    let k162 = -(0.3 * k8) - k67 * k58 + k57 * k67 + 1.1 * k7;
-    let k163 = k157 * k66 + k158 + k159 * k62 + k160 * k62 + k59 * k93 + k36 * k161
-        - k59 * k106 + k162 * k79;
-    let k164 = -(0.3 * k4);
-    let k165 = k76 * k161 + k157 * k74 + k164 - k4 * k162 + k75 * k159 + k160 * k75
-        + k111 * k59 - k108 * k59;
-    let k166 = -(k3 * k163 - k165 * k2);
-    let k167 = -(0.3 * k9 * k9) - 0.3 * k14 * k14;
-    let k168 = k158 + k79 * k167;
-    let k169 = k168 * k3;
-    let k170 = k164 - k4 * k167;
-    let k171 = -(k170 * k2);
-    let k172 = k166 + k169 + k171;
-    let k173 = -(k53 * k37) + k60 - k53 * k38;
-    let k174 = k44 * k173;
-    let k175 = 0.35 * k174 / k134 + k101 - 0.3 * k0 * k8
-        + k69 * (-(k102 * k37) + k28 * k26 + k136 * k37 + k57 * k85 + k38 * k136)
-        + -(0.35 * k173 * k137) / k134 + -(0.7 * k174) / k47
-        + (k57 * k0 - k0 * k58) * k67 + 1.1 * k0 * k7
-        + k71 * (-(k38 * k135) - k27 * k26 + k38 * k85 - k102 * k58 - k37 * k135);
-    let k176 = -(k163 * k2 + k3 * k165) + k170 * k3 + k148 * k175 / k141
-        + -(k172 * k145) / k113 + k168 * k2;
-    let k177 = k144 * k176;
-    let k178 = -(k83 * k130) / k113 + k118 + k119;
-    out[0] = u_x - u_delta * (k21 * k78 / k113 + k131 * k138 / k141 + k21 * k150 / k152)
-        - u_thetaR * (k21 * k156 / k152 - k116 + -(k21 * k154) / k113)
-        - u_phi * (-(k172 * k21) / k113 - k170 + k21 * k177 / k152 + k131 * k175 / k141);
-    out[1] = u_y - u_thetaR * (-k120 + -(k154 * k83) / k113 + k156 * k83 / k152)
-        - u_phi * (k177 * k83 / k152 - k168 + -(k172 * k83) / k113 + k178 * k175 / k141)
-        - u_delta * (k83 * k78 / k113 + k178 * k138 / k141 + k83 * k150 / k152);
-    out[2] = u_psi + -(u_thetaR * (-k156 / k151 + k153 + k121)) / k113
-        + -(u_phi * (k130 * k175 / k141 + -k177 / k151 + k166 + k169 + k171)) / k113
-        + -(u_delta * (-k78 + k138 * k130 / k141 + -k150 / k151)) / k113;
-    out[3] = u_theta + u_delta * k138 / k141 + u_phi * k175 / k141;
-    out[4] = u_thetaF + -(u_thetaR * k155) / k151 + -(u_phi * k176) / k151
-        + -(u_delta * k149) / k151;
-    check_finite(out, "residual_velocity")
+    let (_k0, _k1) = ::libm::sincos(phi);
+    let (_k2, _k3) = ::libm::sincos(psi);
+    let _k4 = _k1 * _k2;
+    let (_k5, _k6) = ::libm::sincos(thetaR);
+    let (_k7, _k8) = ::libm::sincos(theta);
+    let _k9 = _k6 * _k8 - _k5 * _k7;
+    let _k10 = _k9 * _k1;
+    let _k11 = _k8 * _k5;
+    let _k12 = _k6 * _k7;
+    let _k13 = -_k11 - _k12;
+    let _k14 = _k11 + _k12;
+    let _k15 = -(0.3 * _k10 * _k13) - 0.3 * _k10 * _k14;
+    let _k16 = _k0 * _k2;
+    let _k17 = _k14 * (_k3 * _k14 + _k9 * _k16);
+    let _k18 = _k9 * (_k13 * _k16 + _k9 * _k3);
+    let _k19 = _k0 * _k3;
+    let _k20 = -(0.3 * _k19);
+    let _k21 = -(_k4 * _k15) + 0.3 * _k0 * _k17 + 0.3 * _k0 * _k18 + _k20;
+    let (_k22, _k23) = ::libm::sincos(thetaF);
+    let (_k24, _k25) = ::libm::sincos(delta);
+    let _k26 = _k1 * _k24;
+    let (_k27, _k28) = ::libm::sincos(lambda);
+    let _k29 = _k25 * _k28;
+    let _k30 = -(_k27 * _k22) + _k23 * _k29;
+    let _k31 = _k27 * _k25;
+    let _k32 = -(_k22 * _k28) - _k31 * _k23;
+    let _k33 = -(_k30 * _k7) + _k32 * _k8;
+    let _k34 = _k23 * _k26 - _k0 * _k33;
+    let _k35 = _k32 * _k7 + _k8 * _k30;
+    let _k36 = _k34 * _k3 + _k35 * _k2;
+    let _k37 = _k27 * _k8;
+    let _k38 = _k28 * _k7;
+    let _k39 = _k37 * _k24 + _k38 * _k24;
+    let _k40 = _k25 * _k0;
+    let _k41 = _k1 * _k39 + _k40;
+    let _k42 = _k37 * _k26;
+    let _k43 = _k38 * _k26;
+    let _k44 = _k40 + _k42 + _k43;
+    let _k45 = _k44 * _k44;
+    let _k46 = 1.0 - _k45;
+    let _k47 = ::libm::sqrt(_k46);
+    let _k48 = 0.35 * _k41 / _k47 + -(0.35 * _k44) / _k47;
+    let _k49 = _k23 * _k48;
+    let _k50 = _k27 * _k23 + _k22 * _k29;
+    let _k51 = -(_k31 * _k22) + _k28 * _k23;
+    let _k52 = -(_k50 * _k7) + _k8 * _k51;
+    let _k53 = _k0 * _k24;
+    let _k54 = _k1 * _k52 + _k53 * _k22;
+    let _k55 = _k53 * _k23 + _k1 * _k33;
+    let _k56 = 0.35 * _k54 * _k22 / _k47 + 0.35 * _k23 * _k55 / _k47;
+    let _k57 = _k27 * _k7;
+    let _k58 = _k28 * _k8;
+    let _k59 = _k57 * _k24 - _k58 * _k24;
+    let _k60 = _k25 * _k1;
+    let _k61 = -(_k0 * _k39) + _k60;
+    let _k62 = _k59 * _k2 + _k3 * _k61;
+    let _k63 = _k22 * _k48;
+    let _k64 = _k22 * _k26 - _k0 * _k52;
+    let _k65 = _k8 * _k50 + _k7 * _k51;
+    let _k66 = _k3 * _k64 + _k65 * _k2;
+    let _k67 = -(0.35 * _k28) - 0.08 * _k27;
+    let _k68 = _k27 * _k67;
+    let _k69 = 1.02 - (1.1 + _k68);
+    let _k70 = _k28 * _k67;
+    let _k71 = -0.35 - _k70;
+    let _k72 = _k69 * _k28 - _k27 * _k71;
+    let _k73 = -(_k36 * _k49) + _k56 * _k62 - _k63 * _k66 + _k72 * _k62;
+    let _k74 = _k3 * _k65 - _k64 * _k2;
+    let _k75 = _k3 * _k59 - _k61 * _k2;
+    let _k76 = -(_k34 * _k2) + _k3 * _k35;
+    let _k77 = -(_k63 * _k74) + _k72 * _k75 + _k56 * _k75 - _k49 * _k76;
+    let _k78 = _k73 * _k3 - _k77 * _k2;
+    let _k79 = _k1 * _k3;
+    let _k80 = _k14 * (-(_k19 * _k9) + _k14 * _k2);
+    let _k81 = _k9 * (_k9 * _k2 - _k19 * _k13);
+    let _k82 = -(0.3 * _k16);
+    let _k83 = _k79 * _k15 + 0.3 * _k0 * _k80 + 0.3 * _k0 * _k81 + _k82;
+    let _k84 = _k7 * _k2 - _k19 * _k8;
+    let _k85 = _k27 * _k0;
+    let _k86 = -(1.1 * _k0) - _k85 * _k67;
+    let _k87 = _k58 - _k57;
+    let _k88 = -(_k38 * _k25) - _k25 * _k37;
+    let _k89 = _k69 * _k27 + _k28 * _k71;
+    let _k90 = _k72 * _k87 * _k1 - (_k53 + _k1 * _k88) * _k89;
+    let _k91 = -(_k57 * _k25) + _k8 * _k29;
+    let _k92 = -(_k0 * _k88) + _k26;
+    let _k93 = (_k91 * _k2 + _k92 * _k3) * _k89;
+    let _k94 = _k1 * _k37;
+    let _k95 = _k1 * _k7;
+    let _k96 = _k38 * _k1;
+    let _k97 = _k1 * _k8;
+    let _k98 = _k67 * _k94 + 0.3 * _k95 + _k67 * _k96 + 1.1 * _k97;
+    let _k99 = _k55 * _k48 + -(0.35 * _k55 * _k41) / _k47;
+    let _k100 = _k19 * _k7 + _k8 * _k2;
+    let _k101 = 0.3 * _k0;
+    let _k102 = _k0 * _k28;
+    let _k103 = _k101 + _k102 * _k67;
+    let _k104 = 0.35 * _k54 * _k41 / _k47 - _k54 * _k48;
+    let _k105 = _k38 + _k37;
+    let _k106 = _k72 * (-(_k19 * _k87) + _k105 * _k2);
+    let _k107 = _k84 * _k86 + _k90 * _k62 + _k93 * _k41 + _k98 * _k79 + _k99 * _k66
+        + _k82 + _k100 * _k103 + _k104 * _k36 - _k106 * _k41;
+    let _k108 = _k72 * (_k87 * _k16 + _k105 * _k3);
+    let _k109 = _k3 * _k8 - _k16 * _k7;
+    let _k110 = _k3 * _k7 + _k8 * _k16;
+    let _k111 = (_k91 * _k3 - _k92 * _k2) * _k89;
+    let _k112 = _k104 * _k76 - _k108 * _k41 + _k109 * _k103 + _k86 * _k110 + _k111 * _k41
+        + _k99 * _k74 - _k98 * _k4 + _k90 * _k75 + _k20;
+    let _k113 = -(_k3 * _k83) + _k3 * _k107 + _k21 * _k2 - _k112 * _k2;
+    let _k114 = 0.3 * _k18;
+    let _k115 = 0.3 * _k17;
+    let _k116 = _k114 + _k115;
+    let _k117 = _k116 * _k2;
+    let _k118 = 0.3 * _k80;
+    let _k119 = 0.3 * _k81;
+    let _k120 = _k118 + _k119;
+    let _k121 = _k3 * _k120;
+    let _k122 = 0.3 + _k70;
+    let _k123 = _k89 * _k24;
+    let _k124 = -(_k63 * _k24) + 0.35 * _k54 * _k25 / _k47;
+    let _k125 = -1.1 - _k68;
+    let _k126 = 0.35 * _k22 * _k55 * _k24 / _k47 + -(0.35 * _k54 * _k23 * _k24) / _k47;
+    let _k127 = -(0.35 * _k25 * _k55) / _k47 + _k49 * _k24;
+    let _k128 = _k100 * _k122 - _k123 * _k62 + _k36 * _k124 + _k25 * _k93 + _k84 * _k125
+        + _k62 * _k126 - _k25 * _k106 + _k127 * _k66;
+    let _k129 = _k75 * _k126 + _k127 * _k74 - _k75 * _k123 + _k25 * _k111 + _k110 * _k125
+        + _k76 * _k124 - _k25 * _k108 + _k109 * _k122;
+    let _k130 = _k117 - _k121 + _k3 * _k128 - _k129 * _k2;
+    let _k131 = _k114 + _k115 + -(_k21 * _k130) / _k113;
+    let _k132 = _k25 * _k94 - _k53 + _k25 * _k96;
+    let _k133 = _k132 * _k44;
+    let _k134 = ::libm::pow(_k46, 1.5);
+    let _k135 = _k31 * _k0;
+    let _k136 = _k0 * _k29;
+    let _k137 = _k44 * _k45;
+    let _k138 = 0.35 * _k133 / _k134 + _k71 * (-(_k27 * _k42) - _k135 - _k27 * _k43)
+        + -(0.7 * _k133) / _k47 + _k69 * (_k28 * _k43 + _k136 + _k28 * _k42)
+        + -(0.35 * _k132 * _k137) / _k134;
+    let _k139 = _k58 * _k26 - _k57 * _k26;
+    let _k140 = _k44 * _k139;
+    let _k141 = -(0.35 * _k137 * _k139) / _k134 - 0.3 * _k95
+        + _k69 * (_k31 * _k96 - _k27 * _k96 - _k1 * _k58 * _k29 - _k27 * _k94)
+        + (-_k96 - _k94) * _k67
+        + (_k94 * _k29 - _k31 * _k57 * _k1 - _k28 * _k96 - _k28 * _k94) * _k71
+        - 1.1 * _k97 + -(0.7 * _k140) / _k47 + 0.35 * _k140 / _k134;
+    let _k142 = 0.35 * _k54 * _k76 / _k47 + -(0.35 * _k55 * _k74) / _k47;
+    let _k143 = -(0.35 * _k55 * _k66) / _k47 + 0.35 * _k54 * _k36 / _k47;
+    let _k144 = -(_k142 * _k2) + _k3 * _k143;
+    let _k145 = -(_k21 * _k3) + _k3 * _k112 + _k107 * _k2 - _k83 * _k2;
+    let _k146 = _k116 * _k3;
+    let _k147 = _k120 * _k2;
+    let _k148 = _k128 * _k2 - _k146 + _k3 * _k129 + -(_k145 * _k130) / _k113 - _k147;
+    let _k149 = _k145 * _k78 / _k113 + _k148 * _k138 / _k141 - (_k3 * _k77 + _k73 * _k2);
+    let _k150 = _k144 * _k149;
+    let _k151 = _k142 * _k3 + _k143 * _k2 + -(_k144 * _k145) / _k113;
+    let _k152 = _k113 * _k151;
+    let _k153 = -_k117;
+    let _k154 = _k153 + _k121;
+    let _k155 = _k147 + -(_k154 * _k145) / _k113 + _k146;
+    let _k156 = _k144 * _k155;
+    let _k157 = _k35 * _k48 + -(0.35 * _k55 * _k59) / _k47;
+    let _k158 = 0.3 * _k79;
+    let _k159 = -(_k91 * _k89) + _k105 * _k72;
+    let _k160 = -(0.35 * _k54 * _k35) / _k47 + 0.35 * _k55 * _k65 / _k47;
+    let _k161 = -(_k48 * _k65) + 0.35 * _k54 * _k59 / _k47;
+    let _k162 = -(0.3 * _k8) - _k67 * _k58 + _k57 * _k67 + 1.1 * _k7;
+    let _k163 = _k157 * _k66 + _k158 + _k159 * _k62 + _k160 * _k62 + _k59 * _k93
+        + _k36 * _k161 - _k59 * _k106 + _k162 * _k79;
+    let _k164 = -(0.3 * _k4);
+    let _k165 = _k76 * _k161 + _k157 * _k74 + _k164 - _k4 * _k162 + _k75 * _k159
+        + _k160 * _k75 + _k111 * _k59 - _k108 * _k59;
+    let _k166 = -(_k3 * _k163 - _k165 * _k2);
+    let _k167 = -(0.3 * _k9 * _k9) - 0.3 * _k14 * _k14;
+    let _k168 = _k158 + _k79 * _k167;
+    let _k169 = _k168 * _k3;
+    let _k170 = _k164 - _k4 * _k167;
+    let _k171 = -(_k170 * _k2);
+    let _k172 = _k166 + _k169 + _k171;
+    let _k173 = -(_k53 * _k37) + _k60 - _k53 * _k38;
+    let _k174 = _k44 * _k173;
+    let _k175 = 0.35 * _k174 / _k134 + _k101 - 0.3 * _k0 * _k8
+        + _k69
+            * (-(_k102 * _k37) + _k28 * _k26 + _k136 * _k37 + _k57 * _k85 + _k38 * _k136)
+        + -(0.35 * _k173 * _k137) / _k134 + -(0.7 * _k174) / _k47
+        + (_k57 * _k0 - _k0 * _k58) * _k67 + 1.1 * _k0 * _k7
+        + _k71
+            * (-(_k38 * _k135) - _k27 * _k26 + _k38 * _k85 - _k102 * _k58
+                - _k37 * _k135);
+    let _k176 = -(_k163 * _k2 + _k3 * _k165) + _k170 * _k3 + _k148 * _k175 / _k141
+        + -(_k172 * _k145) / _k113 + _k168 * _k2;
+    let _k177 = _k144 * _k176;
+    let _k178 = -(_k83 * _k130) / _k113 + _k118 + _k119;
+    _out[0] = u_x
+        - u_delta * (_k21 * _k78 / _k113 + _k131 * _k138 / _k141 + _k21 * _k150 / _k152)
+        - u_thetaR * (_k21 * _k156 / _k152 - _k116 + -(_k21 * _k154) / _k113)
+        - u_phi
+            * (-(_k172 * _k21) / _k113 - _k170 + _k21 * _k177 / _k152
+                + _k131 * _k175 / _k141);
+    _out[1] = u_y - u_thetaR * (-_k120 + -(_k154 * _k83) / _k113 + _k156 * _k83 / _k152)
+        - u_phi
+            * (_k177 * _k83 / _k152 - _k168 + -(_k172 * _k83) / _k113
+                + _k178 * _k175 / _k141)
+        - u_delta * (_k83 * _k78 / _k113 + _k178 * _k138 / _k141 + _k83 * _k150 / _k152);
+    _out[2] = u_psi + -(u_thetaR * (-_k156 / _k151 + _k153 + _k121)) / _k113
+        + -(u_phi * (_k130 * _k175 / _k141 + -_k177 / _k151 + _k166 + _k169 + _k171))
+            / _k113
+        + -(u_delta * (-_k78 + _k138 * _k130 / _k141 + -_k150 / _k151)) / _k113;
+    _out[3] = u_theta + u_delta * _k138 / _k141 + u_phi * _k175 / _k141;
+    _out[4] = u_thetaF + -(u_thetaR * _k155) / _k151 + -(u_phi * _k176) / _k151
+        + -(u_delta * _k149) / _k151;
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -2443,7 +2592,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -2451,104 +2601,121 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
     let phi = q[3];
     let theta = q[4];
     let delta = q[5];
     let lambda = p[0];
-    let (k0, k1) = ::libm::sincos(lambda);
-    let k2 = -(0.35 * k1) - 0.08 * k0;
-    let k3 = -0.35 - k1 * k2;
-    let (k4, k5) = ::libm::sincos(theta);
-    let k6 = k0 * k5;
-    let (k7, k8) = ::libm::sincos(delta);
-    let (k9, k10) = ::libm::sincos(phi);
-    let k11 = k0 * k9;
-    let k12 = k8 * k11;
-    let k13 = k1 * k5;
-    let k14 = k9 * k13;
-    let k15 = k1 * k4;
-    let k16 = k0 * k10;
-    let k17 = k16 * k7;
-    let k18 = 1.02 - (1.1 + k0 * k2);
-    let k19 = k11 * k4;
-    let k20 = k10 * k7;
-    let k21 = k15 * k9;
-    let k22 = k8 * k1;
-    let k23 = k15 * k10;
-    let k24 = k17 * k5 + k8 * k9 + k23 * k7;
-    let k25 = k24 * (-(k11 * k5 * k7) + k8 * k10 - k21 * k7);
-    let k26 = k25 + k25;
-    let k27 = k24 * k24;
-    let k28 = ::libm::sqrt(1.0 - k27);
-    let k29 = 1.0 / (2.0 * k28);
-    let k30 = k29 * (0.35 / k28);
-    let k31 = -(0.35 * k27) / k28 * k29;
-    let k32 = k8 * k16;
-    let k33 = k1 * k23;
-    let k34 = (-(k17 * k4) + k13 * k20) * k24;
-    let k35 = k34 + k34;
-    let k36 = k24 * (-(k9 * k7) + k32 * k5 + k8 * k23);
-    let k37 = k36 + k36;
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = 0.0;
-    out[3] = k3 * (-(k6 * k12) - k1 * k14 + k15 * k11 - k15 * k12 - k17)
-        + k18 * (-(k11 * k13) + k0 * k19 + k1 * k20 + k13 * k12 + k21 * k22) + 0.3 * k9
-        - 0.3 * k9 * k5 + (-k14 + k19) * k2 + k26 * k30 / k28
-        + (-(0.35 * k26) + k26 * k31) / k28 + 1.1 * k9 * k4;
-    out[4] = -(0.3 * k10 * k4) + k3 * (-(k32 * k0 * k4) - k33 + k32 * k13 - k13 * k16)
-        + k2 * (-k23 - k5 * k16) + (k35 * k31 - 0.35 * k35) / k28
-        + k18 * (k32 * k15 - k15 * k16 - k10 * k13 * k22 - k6 * k16) + k35 * k30 / k28
-        - 1.1 * k10 * k5;
-    out[5] = k18 * (k17 * k13 + k7 * k33 + k9 * k22) + (-k12 - k17 * k15 - k17 * k6) * k3
-        + (k31 * k37 - 0.35 * k37) / k28 + k30 * k37 / k28;
-    out[6] = 0.0;
-    out[7] = 0.0;
-    check_finite(out, "position_jacobian")
+    let (_k0, _k1) = ::libm::sincos(lambda);
+    let _k2 = -(0.35 * _k1) - 0.08 * _k0;
+    let _k3 = -0.35 - _k1 * _k2;
+    let (_k4, _k5) = ::libm::sincos(theta);
+    let _k6 = _k0 * _k5;
+    let (_k7, _k8) = ::libm::sincos(delta);
+    let (_k9, _k10) = ::libm::sincos(phi);
+    let _k11 = _k0 * _k9;
+    let _k12 = _k8 * _k11;
+    let _k13 = _k1 * _k5;
+    let _k14 = _k9 * _k13;
+    let _k15 = _k1 * _k4;
+    let _k16 = _k0 * _k10;
+    let _k17 = _k16 * _k7;
+    let _k18 = 1.02 - (1.1 + _k0 * _k2);
+    let _k19 = _k11 * _k4;
+    let _k20 = _k10 * _k7;
+    let _k21 = _k15 * _k9;
+    let _k22 = _k8 * _k1;
+    let _k23 = _k15 * _k10;
+    let _k24 = _k17 * _k5 + _k8 * _k9 + _k23 * _k7;
+    let _k25 = _k24 * (-(_k11 * _k5 * _k7) + _k8 * _k10 - _k21 * _k7);
+    let _k26 = _k25 + _k25;
+    let _k27 = _k24 * _k24;
+    let _k28 = ::libm::sqrt(1.0 - _k27);
+    let _k29 = 1.0 / (2.0 * _k28);
+    let _k30 = _k29 * (0.35 / _k28);
+    let _k31 = -(0.35 * _k27) / _k28 * _k29;
+    let _k32 = _k8 * _k16;
+    let _k33 = _k1 * _k23;
+    let _k34 = (-(_k17 * _k4) + _k13 * _k20) * _k24;
+    let _k35 = _k34 + _k34;
+    let _k36 = _k24 * (-(_k9 * _k7) + _k32 * _k5 + _k8 * _k23);
+    let _k37 = _k36 + _k36;
+    _out[0] = 0.0;
+    _out[1] = 0.0;
+    _out[2] = 0.0;
+    _out[3] = _k3 * (-(_k6 * _k12) - _k1 * _k14 + _k15 * _k11 - _k15 * _k12 - _k17)
+        + _k18 * (-(_k11 * _k13) + _k0 * _k19 + _k1 * _k20 + _k13 * _k12 + _k21 * _k22)
+        + 0.3 * _k9 - 0.3 * _k9 * _k5 + (-_k14 + _k19) * _k2 + _k26 * _k30 / _k28
+        + (-(0.35 * _k26) + _k26 * _k31) / _k28 + 1.1 * _k9 * _k4;
+    _out[4] = -(0.3 * _k10 * _k4)
+        + _k3 * (-(_k32 * _k0 * _k4) - _k33 + _k32 * _k13 - _k13 * _k16)
+        + _k2 * (-_k23 - _k5 * _k16) + (_k35 * _k31 - 0.35 * _k35) / _k28
+        + _k18 * (_k32 * _k15 - _k15 * _k16 - _k10 * _k13 * _k22 - _k6 * _k16)
+        + _k35 * _k30 / _k28 - 1.1 * _k10 * _k5;
+    _out[5] = _k18 * (_k17 * _k13 + _k7 * _k33 + _k9 * _k22)
+        + (-_k12 - _k17 * _k15 - _k17 * _k6) * _k3 + (_k31 * _k37 - 0.35 * _k37) / _k28
+        + _k30 * _k37 / _k28;
+    _out[6] = 0.0;
+    _out[7] = 0.0;
+    commit(_out, out, "position_jacobian")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 1] = [0];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 2] = [0, 1];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 1] = [0];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 1] = [0];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 1] = [0];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 1] = [0];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 6585;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl kane_runtime::Model for Model {

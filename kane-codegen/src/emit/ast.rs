@@ -22,6 +22,14 @@ fn span() -> Span {
 }
 
 /// The identifier `name` as an expression (`q1`, `k7`).
+/// The identifier `name`, raw for `r#type`.
+fn rust_ident(name: &str) -> syn::Ident {
+    match name.strip_prefix("r#") {
+        Some(raw) => syn::Ident::new_raw(raw, span()),
+        None => syn::Ident::new(name, span()),
+    }
+}
+
 pub(crate) fn ident(name: &str) -> Expr {
     path(false, &[name])
 }
@@ -30,7 +38,7 @@ pub(crate) fn ident(name: &str) -> Expr {
 pub(crate) fn path(leading: bool, segments: &[&str]) -> Expr {
     let mut p = syn::Path { leading_colon: leading.then(Default::default), segments: Punctuated::new() };
     for s in segments {
-        p.segments.push(syn::PathSegment::from(syn::Ident::new(s, span())));
+        p.segments.push(syn::PathSegment::from(rust_ident(s)));
     }
     Expr::Path(syn::ExprPath { attrs: vec![], qself: None, path: p })
 }
@@ -117,7 +125,7 @@ pub(crate) fn binary(left: Expr, op: Op, right: Expr) -> Expr {
 /// `let name = value;`, or `let (a, b) = value;` for two names.
 pub(crate) fn let_stmt(names: &[&str], value: Expr) -> Stmt {
     let pat_ident = |n: &str| {
-        syn::Pat::Ident(syn::PatIdent { attrs: vec![], by_ref: None, mutability: None, ident: syn::Ident::new(n, span()), subpat: None })
+        syn::Pat::Ident(syn::PatIdent { attrs: vec![], by_ref: None, mutability: None, ident: rust_ident(n), subpat: None })
     };
     let pat = match names {
         [one] => pat_ident(one),

@@ -33,7 +33,7 @@ pub(crate) struct Body {
 pub(crate) const MAX_LETS: usize = 2000;
 
 /// The array that holds the temporaries of a large body.
-pub(crate) const TEMP_ARRAY: &str = "kk";
+pub(crate) const TEMP_ARRAY: &str = "_kk";
 
 /// The deepest expression printed inline before a temporary is introduced.
 const MAX_INLINE_DEPTH: usize = 24;

@@ -12,20 +12,11 @@ use quote::{format_ident, quote};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
-const RESERVED: &[&str] = &["t", "q", "u", "p", "w", "shift", "out", "u_dot", "t_matrix", "rhs", super::expr::TEMP_ARRAY];
-const KEYWORDS: &[&str] = &[
-    "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if", "impl", "in",
-    "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct", "super",
-    "trait", "true", "type", "unsafe", "use", "where", "while", "async", "await", "dyn", "abstract", "become", "box",
-    "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try", "gen",
-];
-const TEMP_PREFIX: &str = "k";
+const TEMP_PREFIX: &str = "_k";
 
-fn check_ident(name: &str) -> Result<(), EmitError> {
-    let mut chars = name.chars();
-    let ok_start = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
-    if !ok_start || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') || KEYWORDS.contains(&name) {
-        return Err(EmitError::BadName(format!("`{name}` is not a Rust identifier")));
+fn check_model_name(name: &str) -> Result<(), EmitError> {
+    if !crate::names::is_valid_name(name) || crate::names::is_keyword(name) {
+        return Err(EmitError::BadName(format!("model name `{name}`: use {} (not a Rust keyword)", crate::names::NAME_RULE)));
     }
     Ok(())
 }
@@ -160,7 +151,7 @@ pub struct Emitted {
 
 /// [`emit`], also returning operation counts.
 pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitError> {
-    check_ident(&eqs.name)?;
+    check_model_name(&eqs.name)?;
     if cfg.runtime_path.is_some() && cfg.precision != Precision::F64 {
         return Err(EmitError::Unsupported("a kane_runtime::Model impl needs f64 code".into()));
     }
@@ -172,38 +163,34 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         return Err(EmitError::Shape(format!("{} independent speeds out of {nu}", eqs.n_independent)));
     }
 
-    // Identifiers for every variable, checked for validity and clashes.
+    // Identifiers for every variable: the user's names, renamed where Rust or the module needs
+    // the identifier (`names.rs`); the shifts are the module's own, so they start with `_`.
     let mut idents: HashMap<Var, String> = HashMap::new();
-    let mut seen: HashMap<String, String> = HashMap::new();
-    let mut add = |var: Var, name: String, what: &str| -> Result<(), EmitError> {
-        check_ident(&name)?;
-        let is_temp = name.strip_prefix(TEMP_PREFIX).is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()));
-        if (var.kind != VarKind::Time && RESERVED.contains(&name.as_str())) || is_temp {
-            return Err(EmitError::NameClash(format!("{what} `{name}` is a name the generated code reserves")));
+    let mut taken = std::collections::HashSet::new();
+    let mut add = |var: Var, name: &str, what: &str| -> Result<(), EmitError> {
+        if !crate::names::is_valid_name(name) {
+            return Err(EmitError::BadName(format!("{what} `{name}`: use {}", crate::names::NAME_RULE)));
         }
-        if let Some(prev) = seen.insert(name.clone(), what.to_string()) {
-            return Err(EmitError::NameClash(format!("{what} and {prev} are both `{name}`")));
-        }
-        idents.insert(var, name);
+        idents.insert(var, crate::names::local_ident(name, &mut taken));
         Ok(())
     };
-    add(Var { kind: VarKind::Time, index: 0 }, "t".into(), "time")?;
-    for (i, n) in eqs.coordinates.iter().enumerate() {
-        add(Var { kind: VarKind::Coordinate, index: i }, n.clone(), "coordinate")?;
+    let declared = [(VarKind::Coordinate, &eqs.coordinates, "coordinate"), (VarKind::Speed, &eqs.speeds, "speed"), (VarKind::Parameter, &eqs.parameters, "parameter"), (VarKind::Input, &eqs.inputs, "input")];
+    let mut seen: HashMap<&str, &str> = HashMap::new();
+    for (kind, names, what) in declared {
+        for (i, n) in names.iter().enumerate() {
+            if let Some(prev) = seen.insert(n, what) {
+                return Err(EmitError::NameClash(format!("{what} and {prev} are both `{n}`")));
+            }
+            add(Var { kind, index: i }, n, what)?;
+        }
     }
     for (i, n) in eqs.speeds.iter().enumerate() {
-        add(Var { kind: VarKind::Speed, index: i }, n.clone(), "speed")?;
-        add(Var { kind: VarKind::Acceleration, index: i }, format!("{n}_dot"), "acceleration")?;
+        add(Var { kind: VarKind::Acceleration, index: i }, &format!("{n}_dot"), "acceleration")?;
     }
-    for (i, n) in eqs.parameters.iter().enumerate() {
-        add(Var { kind: VarKind::Parameter, index: i }, n.clone(), "parameter")?;
-    }
-    for (i, n) in eqs.inputs.iter().enumerate() {
-        add(Var { kind: VarKind::Input, index: i }, n.clone(), "input")?;
-    }
+    idents.insert(Var { kind: VarKind::Time, index: 0 }, "t".into());
     if eqs.u_dot_corrected.is_some() {
         for k in 0..nu - eqs.n_independent {
-            add(Var { kind: VarKind::Correction, index: k }, format!("shift_{k}"), "constraint shift")?;
+            idents.insert(Var { kind: VarKind::Correction, index: k }, format!("_shift_{k}"));
         }
     }
 
@@ -276,8 +263,30 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
                 /// The model was generated without this output.
                 NotGenerated { output: &'static str },
             }
+
+            impl core::fmt::Display for EvalError {
+                fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                    match self {
+                        EvalError::NonFinite { output, index } => write!(f, "{output}[{index}] is not finite (singular configuration or non-finite input)"),
+                        EvalError::Singular { pivot } => write!(f, "T is singular at this state (zero pivot at step {pivot}): a toggle position?"),
+                        EvalError::Dimension { argument, expected, found } => write!(f, "`{argument}` has length {found}, the model needs {expected}"),
+                        EvalError::NotGenerated { output } => write!(f, "the model was generated without `{output}`"),
+                    }
+                }
+            }
+
+            impl core::error::Error for EvalError {}
         }),
     }
+    items.extend(quote! {
+        /// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+        #[inline]
+        fn commit<const N: usize>(values: [#ty; N], out: &mut [#ty; N], output: &'static str) -> Result<(), EvalError> {
+            check_finite(&values, output)?;
+            *out = values;
+            Ok(())
+        }
+    });
     if let Some(rt) = &rt {
         items.extend(quote! {
             use #rt::support::{check_finite, fixed, fixed_mut};
@@ -303,18 +312,19 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
 
     // q' = C u + D
     let mut f = func(&eqs.q_dot)?;
-    let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
+    let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
     let d = docs(&format!(
         "Kinematic differential equations `q' = C(q, t) u + D(q, t)`.\n\n{}{args_doc}{errors_doc}",
         doc_list(eqs, &eqs.q_dot, &eqs.coordinates.iter().map(|c| format!("{c}'")).collect::<Vec<_>>())
     ));
     items.extend(quote! {
         #d
-        #[allow(unused_variables, non_snake_case, clippy::all)]
+        #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
         pub fn q_dot(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NQ]) -> Result<(), EvalError> {
+            let mut _out = [0.0; NQ];
             #lets
             #assign
-            check_finite(out, "q_dot")
+            commit(_out, out, "q_dot")
         }
     });
     counts.push(("q_dot", f.body.counts.clone()));
@@ -329,18 +339,19 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
                 return Err(EmitError::Shape(format!("{} accelerations for {nu} speeds", roots.len())));
             }
             let mut f = func(roots)?;
-            let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
+            let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
             let d = docs(&format!(
                 "Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).\n\n{}{args_doc}{errors_doc}",
                 doc_list(eqs, roots, &udot_names)
             ));
             items.extend(quote! {
                 #d
-                #[allow(unused_variables, non_snake_case, clippy::all)]
+                #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
                 pub fn u_dot(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NU]) -> Result<(), EvalError> {
+                    let mut _out = [0.0; NU];
                     #lets
                     #assign
-                    check_finite(out, "u_dot")
+                    commit(_out, out, "u_dot")
                 }
             });
             counts.push(("u_dot", f.body.counts.clone()));
@@ -368,7 +379,7 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             ));
             items.extend(quote! {
                 #d
-                #[allow(unused_variables, non_snake_case, clippy::all)]
+                #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
                 pub fn linear_system(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], t_matrix: &mut [[#ty; NU]; NU], rhs: &mut [#ty; NU]) {
                     #lets
                     #assign
@@ -383,13 +394,13 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             // LDL^T (`solve_reduced`), instead of an n x n LU.
             let spd = eqs.n_independent == nu;
             let (how, solver) = if spd {
-                ("LDL^T factorization of the symmetric positive definite `T = Q`", quote!(solve_spd(&mut t_matrix, out)?;))
+                ("LDL^T factorization of the symmetric positive definite `T = Q`", quote!(solve_spd(&mut t_matrix, &mut _out)?;))
             } else {
                 (
                     "the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`",
                     quote! {
-                        let rhs = *out;
-                        solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
+                        let rhs = _out;
+                        solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
                     },
                 )
             };
@@ -399,10 +410,11 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             items.extend(quote! {
                 #d
                 pub fn u_dot(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NU]) -> Result<(), EvalError> {
+                    let mut _out = [0.0; NU];
                     let mut t_matrix = [[0.0; NU]; NU];
-                    linear_system(t, q, u, p, w, &mut t_matrix, out);
+                    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
                     #solver
-                    check_finite(out, "u_dot")
+                    commit(_out, out, "u_dot")
                 }
             });
             let mut c = f.body.counts.clone();
@@ -452,26 +464,27 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
                     return Err(EmitError::Shape(format!("{} corrected accelerations for {nu} speeds", roots.len())));
                 }
                 let mut f = func(roots)?;
-                let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
-                (quote! { #lets #assign }, f.body.counts.clone())
+                let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
+                (quote! { let mut _out = [0.0; NU]; #lets #assign }, f.body.counts.clone())
             }
             (Corrected::ShiftedRhs, Accelerations::Linear { .. }) => {
                 let solver = if eqs.n_independent == nu {
-                    quote!(solve_spd(&mut t_matrix, out)?;)
+                    quote!(solve_spd(&mut t_matrix, &mut _out)?;)
                 } else {
                     quote! {
-                        let rhs = *out;
-                        solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, out)?;
+                        let rhs = _out;
+                        solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
                     }
                 };
                 let mut c = counts.iter().find(|(n, _)| n.starts_with("u_dot")).map(|(_, c)| c.clone()).unwrap_or_default();
                 c.adds += nu - eqs.n_independent;
                 (
                     quote! {
+                        let mut _out = [0.0; NU];
                         let mut t_matrix = [[0.0; NU]; NU];
-                        linear_system(t, q, u, p, w, &mut t_matrix, out);
+                        linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
                         for k in 0..N_VELOCITY_CONSTRAINTS {
-                            out[k] += shift[k];
+                            _out[k] += shift[k];
                         }
                         #solver
                     },
@@ -482,10 +495,10 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         };
         items.extend(quote! {
             #d
-            #[allow(unused_variables, non_snake_case, clippy::all)]
+            #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
             pub fn u_dot_corrected(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], shift: &[#ty; N_VELOCITY_CONSTRAINTS], out: &mut [#ty; NU]) -> Result<(), EvalError> {
                 #body
-                check_finite(out, "u_dot_corrected")
+                commit(_out, out, "u_dot_corrected")
             }
         });
         counts.push(("u_dot_corrected", c));
@@ -497,7 +510,7 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             return Err(EmitError::Shape(format!("{} constraint forces for {nu} speeds", fc.len())));
         }
         let mut f = func(fc)?;
-        let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
+        let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
         let names: Vec<String> = eqs.speeds.iter().map(|s| format!("F^c_{s}")).collect();
         let d = docs(&format!(
             "Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has\na closed form it is already substituted and `u_dot` is not read; otherwise pass the\naccelerations from [`u_dot`].\n\n{}{args_doc}- `u_dot`: accelerations, in the order of [`SPEEDS`]\n{errors_doc}",
@@ -505,25 +518,28 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         ));
         items.extend(quote! {
             #d
-            #[allow(unused_variables, non_snake_case, clippy::all)]
+            #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
             pub fn constraint_forces(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], u_dot: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NU]) -> Result<(), EvalError> {
+                let mut _out = [0.0; NU];
                 #lets
                 #assign
-                check_finite(out, "constraint_forces")
+                commit(_out, out, "constraint_forces")
             }
         });
         counts.push(("constraint_forces", f.body.counts.clone()));
         uses.push(("constraint_forces", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
 
+    // Without constraints there is nothing to constrain: no A, residuals or Jacobian.
+    let constrained = eqs.n_independent < nu;
     // The constraint matrix A (partition conditioning).
-    {
+    if constrained {
         let (nd, ni) = (nu - eqs.n_independent, eqs.n_independent);
         if eqs.constraint_matrix.len() != nd * ni {
             return Err(EmitError::Shape(format!("A has {} entries for {nd} x {ni}", eqs.constraint_matrix.len())));
         }
         let mut f = func(&eqs.constraint_matrix)?;
-        let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
+        let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
         let names: Vec<String> = (0..nd * ni).map(|k| format!("A[{}][{}]", k / ni.max(1), k % ni.max(1))).collect();
         let d = docs(&format!(
             "The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent\nspeed). Its entries grow without bound near a toggle position of this choice of\nindependent speeds; a runtime can switch to a better-conditioned partition.\n\n{}{args_doc}",
@@ -531,11 +547,12 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         ));
         items.extend(quote! {
             #d
-            #[allow(unused_variables, non_snake_case, clippy::all)]
+            #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
             pub fn constraint_matrix(t: #ty, q: &[#ty; NQ], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT]) -> Result<(), EvalError> {
+                let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
                 #lets
                 #assign
-                check_finite(out, "constraint_matrix")
+                commit(_out, out, "constraint_matrix")
             }
         });
         counts.push(("constraint_matrix", f.body.counts.clone()));
@@ -546,10 +563,13 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     for (fname, roots, what, sig) in [
         ("residual_position", &eqs.residual_position, "Configuration-constraint residuals `f(q, t)`: zero on an exact motion.", false),
         ("residual_velocity", &eqs.residual_velocity, "Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.", true),
-    ] {
+    ]
+    .into_iter()
+    .filter(|_| constrained)
+    {
         let n = roots.len();
         let mut f = func(roots)?;
-        let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
+        let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
         let names: Vec<String> = (0..n).map(|i| format!("{fname}[{i}]")).collect();
         let d = docs(&format!("{what}\n\n{}{args_doc}", doc_list(eqs, roots, &names)));
         let ident = format_ident!("{fname}");
@@ -557,11 +577,12 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         let constn = format_ident!("{}", if fname == "residual_position" { "N_POSITION_CONSTRAINTS" } else { "N_VELOCITY_CONSTRAINTS" });
         items.extend(quote! {
             #d
-            #[allow(unused_variables, non_snake_case, clippy::all)]
+            #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
             pub fn #ident(t: #ty, q: &[#ty; NQ], #sig p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; #constn]) -> Result<(), EvalError> {
+                let mut _out = [0.0; #constn];
                 #lets
                 #assign
-                check_finite(out, #fname)
+                commit(_out, out, #fname)
             }
         });
         counts.push((fname, f.body.counts.clone()));
@@ -569,7 +590,7 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     }
 
     // The configuration constraints' Jacobian (for projection onto the manifold).
-    {
+    if constrained {
         let mut g = eqs.graph.clone();
         let mut roots = Vec::with_capacity(eqs.residual_position.len() * nq);
         let d: Vec<Vec<NodeId>> = (0..nq).map(|i| g.derivatives(&eqs.residual_position, Var { kind: VarKind::Coordinate, index: i })).collect();
@@ -577,17 +598,18 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             roots.extend((0..nq).map(|i| d[i][r]));
         }
         let mut f = func_in(&g, &roots)?;
-        let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
+        let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
         let d = docs(&format!(
             "`df/dq` of the configuration constraints, row-major (constraint, coordinate): exact\nderivatives of [`residual_position`], for projecting a state back onto the constraints.\n{args_doc}"
         ));
         items.extend(quote! {
             #d
-            #[allow(unused_variables, non_snake_case, clippy::all)]
+            #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
             pub fn position_jacobian(t: #ty, q: &[#ty; NQ], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; N_POSITION_CONSTRAINTS * NQ]) -> Result<(), EvalError> {
+                let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
                 #lets
                 #assign
-                check_finite(out, "position_jacobian")
+                commit(_out, out, "position_jacobian")
             }
         });
         counts.push(("position_jacobian", f.body.counts.clone()));
@@ -597,18 +619,19 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     // Energies.
     if let Some(e) = &eqs.energy {
         let mut f = func(e)?;
-        let (lets, assign) = (f.lets(&idents, &splices), f.assign("out", &splices));
+        let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
         let d = docs(&format!(
             "Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an\nexact motion (every other load vanishes then), so its drift measures integration error.\n\n{}{args_doc}{errors_doc}",
             doc_list(eqs, e, &["T".to_string(), "V".to_string()])
         ));
         items.extend(quote! {
             #d
-            #[allow(unused_variables, non_snake_case, clippy::all)]
+            #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
             pub fn energy(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; 2]) -> Result<(), EvalError> {
+                let mut _out = [0.0; 2];
                 #lets
                 #assign
-                check_finite(out, "energy")
+                commit(_out, out, "energy")
             }
         });
         counts.push(("energy", f.body.counts.clone()));
@@ -657,6 +680,7 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
 
     let mut file: syn::File = syn::parse2(items).map_err(|e| EmitError::Unsupported(format!("emitted tokens do not parse: {e}")))?;
     splices.fill(&mut file).map_err(EmitError::Unsupported)?;
+    quiet(&mut file);
     let mut out = String::new();
     writeln!(out, "// @generated by `{}` (kane-codegen {}). Do not edit by hand.", cfg.command, env!("CARGO_PKG_VERSION")).unwrap();
     writeln!(out, "// Model `{}`: {}", eqs.name, eqs.title).unwrap();
@@ -669,6 +693,22 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     Ok(Emitted { source: out, counts: counts.into_iter().map(|(n, c)| (n.to_string(), c)).collect() })
 }
 
+
+/// `#[allow(dead_code)]` on every item (`unused_imports` on imports): a binary crate that
+/// includes the module and calls one function gets no warnings about the rest.
+fn quiet(file: &mut syn::File) {
+    for item in &mut file.items {
+        let (attrs, lint): (&mut Vec<syn::Attribute>, TokenStream) = match item {
+            syn::Item::Use(u) => (&mut u.attrs, quote!(unused_imports)),
+            syn::Item::Const(c) => (&mut c.attrs, quote!(dead_code)),
+            syn::Item::Fn(f) => (&mut f.attrs, quote!(dead_code)),
+            syn::Item::Enum(e) => (&mut e.attrs, quote!(dead_code)),
+            syn::Item::Struct(s) => (&mut s.attrs, quote!(dead_code)),
+            _ => continue,
+        };
+        attrs.push(syn::parse_quote!(#[allow(#lint)]));
+    }
+}
 
 /// The LDL^T solve of a symmetric positive definite `T` (unconstrained systems, `T = Q`).
 fn spd_solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
@@ -811,6 +851,38 @@ fn solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
 
 fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<usize>)]) -> TokenStream {
     let has_fc = eqs.constraint_forces.is_some();
+    // Without constraints the constraint functions are not emitted; the outputs are empty.
+    let constraint_items = if eqs.n_independent < eqs.speeds.len() {
+        quote! {
+            fn constraint_matrix(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                constraint_matrix(t, fixed(q, "q")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
+            }
+            fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                residual_position(t, fixed(q, "q")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
+            }
+            fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                residual_velocity(t, fixed(q, "q")?, fixed(u, "u")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
+            }
+            fn position_jacobian(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                position_jacobian(t, fixed(q, "q")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
+            }
+        }
+    } else {
+        quote! {
+            fn constraint_matrix(&self, _t: f64, _q: &[f64], _p: &[f64], _w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                fixed_mut::<0>(out, "out").map(|_| ())
+            }
+            fn residual_position(&self, _t: f64, _q: &[f64], _p: &[f64], _w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                fixed_mut::<0>(out, "out").map(|_| ())
+            }
+            fn residual_velocity(&self, _t: f64, _q: &[f64], _u: &[f64], _p: &[f64], _w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                fixed_mut::<0>(out, "out").map(|_| ())
+            }
+            fn position_jacobian(&self, _t: f64, _q: &[f64], _p: &[f64], _w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+                fixed_mut::<0>(out, "out").map(|_| ())
+            }
+        }
+    };
     let fc_body = if has_fc {
         quote! {
             constraint_forces(t, fixed(q, "q")?, fixed(u, "u")?, fixed(u_dot, "u_dot")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
@@ -830,6 +902,16 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
     // Not generated: the arguments go unread.
     let fc_attr = if has_fc { quote!() } else { quote!(#[allow(unused_variables)]) };
     let fc_arm = if has_fc { quote!() } else { quote!(#rt::Output::ConstraintForces => #rt::Uses { parameters: &[], inputs: &[] },) };
+    let emitted: Vec<&str> = uses.iter().map(|(f, _, _)| *f).collect();
+    let empty_arms = [
+        ("constraint_matrix", quote!(ConstraintMatrix)),
+        ("residual_position", quote!(ResidualPosition)),
+        ("residual_velocity", quote!(ResidualVelocity)),
+        ("position_jacobian", quote!(PositionJacobian)),
+    ]
+    .into_iter()
+    .filter(|(f, _)| !emitted.contains(f))
+    .map(|(_, v)| quote!(#rt::Output::#v => #rt::Uses { parameters: &[], inputs: &[] },));
     let energy_items = if eqs.energy.is_some() {
         quote! {
             fn has_energy(&self) -> bool { true }
@@ -890,6 +972,7 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
             fn uses(&self, output: #rt::Output) -> #rt::Uses {
                 match output {
                     #(#arms)*
+                    #(#empty_arms)*
                     #fc_arm
                     #energy_arm
                 }
@@ -904,18 +987,7 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
             fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], u_dot: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
                 #fc_body
             }
-            fn constraint_matrix(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
-                constraint_matrix(t, fixed(q, "q")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
-            }
-            fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
-                residual_position(t, fixed(q, "q")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
-            }
-            fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
-                residual_velocity(t, fixed(q, "q")?, fixed(u, "u")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
-            }
-            fn position_jacobian(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
-                position_jacobian(t, fixed(q, "q")?, fixed(p, "p")?, fixed(w, "w")?, fixed_mut(out, "out")?)
-            }
+            #constraint_items
             #lin_items
             #energy_items
             #corrected_items

@@ -13,43 +13,71 @@
 //   linearize (Jacobians, before the elimination): 34 adds, 50 muls, 21 divs, 1 sincos (106 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "chaplygin_sleigh";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 3;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 3;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 2;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 3;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 0;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 1;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["x", "y", "theta"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u1", "u3", "u2"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m", "I", "a"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -69,7 +97,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -78,13 +107,14 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u1 = u[0];
     let u3 = u[1];
     let u2 = u[2];
-    out[0] = u1;
-    out[1] = u2;
-    out[2] = u3;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2;
+    _out[2] = u3;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -104,7 +134,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -113,25 +144,26 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let theta = q[2];
     let u1 = u[0];
     let u3 = u[1];
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = m * a;
-    let k1 = k0 * u3 * u3;
-    let (k2, k3) = ::libm::sincos(theta);
-    let k4 = k2 / k3;
-    let k5 = k1 * k4;
-    let k6 = k5 * k2;
-    let k7 = -(u1 * u3) / ((1.0 + k2) * (-1.0 + k2));
-    let k8 = m * k7;
-    let k9 = m * (1.0 + k4 * k4);
-    out[0] = -(-k6 - k1 * k3 + k4 * k8) / k9;
-    out[1] = -(k3 * k0 * k7) / (I + a * k0);
-    out[2] = (k3 * k5 + k6 * k4 + k8) / k9;
-    check_finite(out, "u_dot")
+    let _k0 = m * a;
+    let _k1 = _k0 * u3 * u3;
+    let (_k2, _k3) = ::libm::sincos(theta);
+    let _k4 = _k2 / _k3;
+    let _k5 = _k1 * _k4;
+    let _k6 = _k5 * _k2;
+    let _k7 = -(u1 * u3) / ((1.0 + _k2) * (-1.0 + _k2));
+    let _k8 = m * _k7;
+    let _k9 = m * (1.0 + _k4 * _k4);
+    _out[0] = -(-_k6 - _k1 * _k3 + _k4 * _k8) / _k9;
+    _out[1] = -(_k3 * _k0 * _k7) / (I + a * _k0);
+    _out[2] = (_k3 * _k5 + _k6 * _k4 + _k8) / _k9;
+    commit(_out, out, "u_dot")
 }
 
 /// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
@@ -150,7 +182,8 @@ pub fn u_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -160,28 +193,29 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let theta = q[2];
     let u1 = u[0];
     let u3 = u[1];
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let shift_0 = shift[0];
-    let (k0, k1) = ::libm::sincos(theta);
-    let k2 = k0 / k1;
-    let k3 = m * shift_0;
-    let k4 = m * a;
-    let k5 = u3 * u3;
-    let k6 = k5 * k2;
-    let k7 = k4 * k6 * k0;
-    let k8 = k1 * k4;
-    let k9 = -(u1 * u3) / ((1.0 + k0) * (-1.0 + k0));
-    let k10 = m * k9;
-    let k11 = m * (1.0 + k2 * k2);
-    out[0] = -(k2 * k3 - k7 - k5 * k8 + k2 * k10) / k11;
-    out[1] = -(shift_0 * k8 + k8 * k9) / (I + a * k4);
-    out[2] = (k2 * k7 + k6 * k8 + k3 + k10) / k11;
-    check_finite(out, "u_dot_corrected")
+    let _shift_0 = shift[0];
+    let (_k0, _k1) = ::libm::sincos(theta);
+    let _k2 = _k0 / _k1;
+    let _k3 = m * _shift_0;
+    let _k4 = m * a;
+    let _k5 = u3 * u3;
+    let _k6 = _k5 * _k2;
+    let _k7 = _k4 * _k6 * _k0;
+    let _k8 = _k1 * _k4;
+    let _k9 = -(u1 * u3) / ((1.0 + _k0) * (-1.0 + _k0));
+    let _k10 = m * _k9;
+    let _k11 = m * (1.0 + _k2 * _k2);
+    _out[0] = -(_k2 * _k3 - _k7 - _k5 * _k8 + _k2 * _k10) / _k11;
+    _out[1] = -(_shift_0 * _k8 + _k8 * _k9) / (I + a * _k4);
+    _out[2] = (_k2 * _k7 + _k6 * _k8 + _k3 + _k10) / _k11;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -204,7 +238,8 @@ pub fn u_dot_corrected(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_forces(
     t: f64,
     q: &[f64; NQ],
@@ -214,32 +249,33 @@ pub fn constraint_forces(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let theta = q[2];
     let u1 = u[0];
     let u3 = u[1];
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let (k0, k1) = ::libm::sincos(theta);
-    let k2 = k0 / k1;
-    let k3 = k2 * k2;
-    let k4 = m * a;
-    let k5 = k1 * k4;
-    let k6 = -(u1 * u3) / ((1.0 + k0) * (-1.0 + k0));
-    let k7 = m * k6;
-    let k8 = k5 * k7 * a * k0;
-    let k9 = I + a * k4;
-    let k10 = k9 * k2;
-    let k11 = u3 * u3;
-    let k12 = k10 * k11;
-    let k13 = k12 * k5;
-    let k14 = k4 * k0;
-    let k15 = k9 * (1.0 + k3);
-    let k16 = k5 * k6 * k5;
-    out[0] = -(-(k3 * k8) + k2 * k13 + k10 * k7 - k12 * k14 - k8) / k15;
-    out[1] = 0.0;
-    out[2] = (-(k3 * k16) - k16 + k9 * k7 + k13 - k14 * k11 * k9) / k15;
-    check_finite(out, "constraint_forces")
+    let (_k0, _k1) = ::libm::sincos(theta);
+    let _k2 = _k0 / _k1;
+    let _k3 = _k2 * _k2;
+    let _k4 = m * a;
+    let _k5 = _k1 * _k4;
+    let _k6 = -(u1 * u3) / ((1.0 + _k0) * (-1.0 + _k0));
+    let _k7 = m * _k6;
+    let _k8 = _k5 * _k7 * a * _k0;
+    let _k9 = I + a * _k4;
+    let _k10 = _k9 * _k2;
+    let _k11 = u3 * u3;
+    let _k12 = _k10 * _k11;
+    let _k13 = _k12 * _k5;
+    let _k14 = _k4 * _k0;
+    let _k15 = _k9 * (1.0 + _k3);
+    let _k16 = _k5 * _k6 * _k5;
+    _out[0] = -(-(_k3 * _k8) + _k2 * _k13 + _k10 * _k7 - _k12 * _k14 - _k8) / _k15;
+    _out[1] = 0.0;
+    _out[2] = (-(_k3 * _k16) - _k16 + _k9 * _k7 + _k13 - _k14 * _k11 * _k9) / _k15;
+    commit(_out, out, "constraint_forces")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -255,7 +291,8 @@ pub fn constraint_forces(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -263,11 +300,12 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let theta = q[2];
-    let (k0, k1) = ::libm::sincos(theta);
-    out[0] = k0 / k1;
-    out[1] = 0.0;
-    check_finite(out, "constraint_matrix")
+    let (_k0, _k1) = ::libm::sincos(theta);
+    _out[0] = _k0 / _k1;
+    _out[1] = 0.0;
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -280,7 +318,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -288,7 +327,8 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -301,7 +341,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -310,12 +351,13 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let theta = q[2];
     let u1 = u[0];
     let u2 = u[2];
-    let (k0, k1) = ::libm::sincos(theta);
-    out[0] = -(u1 * k0 - u2 * k1) / k1;
-    check_finite(out, "residual_velocity")
+    let (_k0, _k1) = ::libm::sincos(theta);
+    _out[0] = -(u1 * _k0 - u2 * _k1) / _k1;
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -327,7 +369,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -335,7 +378,8 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
+    commit(_out, out, "position_jacobian")
 }
 
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
@@ -355,7 +399,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -364,6 +409,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let theta = q[2];
     let u1 = u[0];
     let u3 = u[1];
@@ -371,17 +417,18 @@ pub fn energy(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = a * m * u3;
-    let (k1, k2) = ::libm::sincos(theta);
-    out[0] = 0.5 * I * u3 * u3 + 0.5 * m * u2 * u2 + 0.5 * m * u1 * u1 - u1 * k0 * k1
-        + u2 * k2 * k0 + 0.5 * a * u3 * k0;
-    out[1] = 0.0;
-    check_finite(out, "energy")
+    let _k0 = a * m * u3;
+    let (_k1, _k2) = ::libm::sincos(theta);
+    _out[0] = 0.5 * I * u3 * u3 + 0.5 * m * u2 * u2 + 0.5 * m * u1 * u1 - u1 * _k0 * _k1
+        + u2 * _k2 * _k0 + 0.5 * a * u3 * _k0;
+    _out[1] = 0.0;
+    commit(_out, out, "energy")
 }
 
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
 /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -433,28 +480,44 @@ fn solve<const N: usize>(
 }
 
 /// Number of independent states `x = [q_I; u_I]` of [`linearize`].
+#[allow(dead_code)]
 pub const N_STATES: usize = NQ - N_POSITION_CONSTRAINTS + N_INDEPENDENT;
 
 /// The states of [`linearize`], in order: independent coordinates, then independent speeds.
+#[allow(dead_code)]
 pub const STATES: [&str; N_STATES] = ["x", "y", "theta", "u1", "u3"];
 
 /// The coordinates the configuration constraints eliminate (indices into `q`).
+#[allow(dead_code)]
 pub const DEPENDENT_COORDINATES: [usize; N_POSITION_CONSTRAINTS] = [];
 
 /// The coordinates that are states of [`linearize`] (indices into `q`).
+#[allow(dead_code)]
 pub const INDEPENDENT_COORDINATES: [usize; NQ - N_POSITION_CONSTRAINTS] = [0, 1, 2];
+
+#[allow(dead_code)]
 const N_JACOBIAN: usize = 42;
+
+#[allow(dead_code)]
 const NX: usize = 6;
+
+#[allow(dead_code)]
 const O_U: usize = 18;
+
+#[allow(dead_code)]
 const O_G: usize = 36;
+
+#[allow(dead_code)]
 const O_R: usize = 36;
 
+#[allow(dead_code)]
 #[allow(dead_code)]
 const O_T: usize = 42;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
 /// velocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.
 #[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 fn linearize_jacobians(
     t: f64,
     q: &[f64; NQ],
@@ -470,37 +533,37 @@ fn linearize_jacobians(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let (k0, k1) = ::libm::sincos(theta);
-    let k2 = k0 / k1;
-    let k3 = k2 * k0;
-    let k4 = (k1 + k3) / k1;
-    let k5 = 1.0 + k0;
-    let k6 = -1.0 + k0;
-    let k7 = k5 * k6;
-    let k8 = -(u1 * u3) / k7;
-    let k9 = m * k8;
-    let k10 = m * a;
-    let k11 = u3 * k10;
-    let k12 = u3 * k11;
-    let k13 = k1 * k12;
-    let k14 = k13 * k2;
-    let k15 = k12 * k0;
-    let k16 = m * k2;
-    let k17 = -((k1 * k5 + k1 * k6) * k8) / k7;
-    let k18 = k4 * k2;
-    let k19 = m * (k18 + k18);
-    let k20 = k3 * k12;
-    let k21 = -k20;
-    let k22 = m * (1.0 + k2 * k2);
-    let k23 = -u3 / k7;
-    let k24 = k1 * k11;
-    let k25 = k11 * k3;
-    let k26 = -u1 / k7;
-    let k27 = k1 * k10;
-    let k28 = I + a * k10;
-    let k29 = k4 * k20;
-    let k30 = k24 * k2;
-    let k31 = k25 * k2;
+    let (_k0, _k1) = ::libm::sincos(theta);
+    let _k2 = _k0 / _k1;
+    let _k3 = _k2 * _k0;
+    let _k4 = (_k1 + _k3) / _k1;
+    let _k5 = 1.0 + _k0;
+    let _k6 = -1.0 + _k0;
+    let _k7 = _k5 * _k6;
+    let _k8 = -(u1 * u3) / _k7;
+    let _k9 = m * _k8;
+    let _k10 = m * a;
+    let _k11 = u3 * _k10;
+    let _k12 = u3 * _k11;
+    let _k13 = _k1 * _k12;
+    let _k14 = _k13 * _k2;
+    let _k15 = _k12 * _k0;
+    let _k16 = m * _k2;
+    let _k17 = -((_k1 * _k5 + _k1 * _k6) * _k8) / _k7;
+    let _k18 = _k4 * _k2;
+    let _k19 = m * (_k18 + _k18);
+    let _k20 = _k3 * _k12;
+    let _k21 = -_k20;
+    let _k22 = m * (1.0 + _k2 * _k2);
+    let _k23 = -u3 / _k7;
+    let _k24 = _k1 * _k11;
+    let _k25 = _k11 * _k3;
+    let _k26 = -u1 / _k7;
+    let _k27 = _k1 * _k10;
+    let _k28 = I + a * _k10;
+    let _k29 = _k4 * _k20;
+    let _k30 = _k24 * _k2;
+    let _k31 = _k25 * _k2;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -521,30 +584,30 @@ fn linearize_jacobians(
     out[17] = 0.0;
     out[18] = 0.0;
     out[19] = 0.0;
-    out[20] = (-(k4 * k9 - (k14 + k4 * k15) + k15 + k16 * k17)
-        - k19 * (-(-k13 + k16 * k8 + k21) / k22)) / k22;
-    out[21] = -(k16 * k23) / k22;
-    out[22] = -(-(k24 + k24) - (k25 + k25) + k26 * k16) / k22;
+    out[20] = (-(_k4 * _k9 - (_k14 + _k4 * _k15) + _k15 + _k16 * _k17)
+        - _k19 * (-(-_k13 + _k16 * _k8 + _k21) / _k22)) / _k22;
+    out[21] = -(_k16 * _k23) / _k22;
+    out[22] = -(-(_k24 + _k24) - (_k25 + _k25) + _k26 * _k16) / _k22;
     out[23] = 0.0;
     out[24] = 0.0;
     out[25] = 0.0;
-    out[26] = -(k17 * k27 - k10 * k8 * k0) / k28;
-    out[27] = -(k23 * k27) / k28;
-    out[28] = -(k26 * k27) / k28;
+    out[26] = -(_k17 * _k27 - _k10 * _k8 * _k0) / _k28;
+    out[27] = -(_k23 * _k27) / _k28;
+    out[28] = -(_k26 * _k27) / _k28;
     out[29] = 0.0;
     out[30] = 0.0;
     out[31] = 0.0;
-    out[32] = (k4 * k13 + k14 * k2 + k29 + k29 + m * k17
-        - k19 * ((k14 + k20 * k2 + k9) / k22) + k21) / k22;
-    out[33] = m * k23 / k22;
-    out[34] = (m * k26 + k30 + k30 + k31 + k31) / k22;
+    out[32] = (_k4 * _k13 + _k14 * _k2 + _k29 + _k29 + m * _k17
+        - _k19 * ((_k14 + _k20 * _k2 + _k9) / _k22) + _k21) / _k22;
+    out[33] = m * _k23 / _k22;
+    out[34] = (m * _k26 + _k30 + _k30 + _k31 + _k31) / _k22;
     out[35] = 0.0;
     out[36] = 0.0;
     out[37] = 0.0;
-    out[38] = (-(u1 * k0 - u2 * k1) / k1 * k0 - (u1 * k1 + u2 * k0)) / k1;
-    out[39] = -k0 / k1;
+    out[38] = (-(u1 * _k0 - u2 * _k1) / _k1 * _k0 - (u1 * _k1 + u2 * _k0)) / _k1;
+    out[39] = -_k0 / _k1;
     out[40] = 0.0;
-    out[41] = k1 / k1;
+    out[41] = _k1 / _k1;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -569,6 +632,7 @@ fn linearize_jacobians(
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
 /// The Jacobian body costs 106 operations before the elimination.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 pub fn linearize(
     t: f64,
     q: &[f64; NQ],
@@ -667,59 +731,77 @@ pub fn linearize(
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 31;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {

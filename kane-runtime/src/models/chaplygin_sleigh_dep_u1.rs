@@ -12,43 +12,71 @@
 //   energy: 5 adds, 18 muls, 0 divs, 1 sincos (24 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "chaplygin_sleigh_dep_u1";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 3;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 3;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 2;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 3;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 0;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 1;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["x", "y", "theta"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u3", "u2", "u1"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m", "I", "a"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -68,7 +96,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -77,13 +106,14 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u3 = u[0];
     let u2 = u[1];
     let u1 = u[2];
-    out[0] = u1;
-    out[1] = u2;
-    out[2] = u3;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2;
+    _out[2] = u3;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -103,7 +133,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -112,25 +143,26 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let theta = q[2];
     let u3 = u[0];
     let u2 = u[1];
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = m * a;
-    let (k1, k2) = ::libm::sincos(theta);
-    let k3 = -(u3 * u2) / (k1 * k1);
-    let k4 = k2 / k1;
-    let k5 = m * k3;
-    let k6 = k0 * u3 * u3;
-    let k7 = k6 * k4;
-    let k8 = k7 * k2;
-    let k9 = m * (1.0 + k4 * k4);
-    out[0] = k0 * k3 * k1 / (I + a * k0);
-    out[1] = -(k4 * k5 - k8 - k6 * k1) / k9;
-    out[2] = (k4 * k8 + k5 + k7 * k1) / k9;
-    check_finite(out, "u_dot")
+    let _k0 = m * a;
+    let (_k1, _k2) = ::libm::sincos(theta);
+    let _k3 = -(u3 * u2) / (_k1 * _k1);
+    let _k4 = _k2 / _k1;
+    let _k5 = m * _k3;
+    let _k6 = _k0 * u3 * u3;
+    let _k7 = _k6 * _k4;
+    let _k8 = _k7 * _k2;
+    let _k9 = m * (1.0 + _k4 * _k4);
+    _out[0] = _k0 * _k3 * _k1 / (I + a * _k0);
+    _out[1] = -(_k4 * _k5 - _k8 - _k6 * _k1) / _k9;
+    _out[2] = (_k4 * _k8 + _k5 + _k7 * _k1) / _k9;
+    commit(_out, out, "u_dot")
 }
 
 /// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
@@ -149,7 +181,8 @@ pub fn u_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -159,28 +192,29 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let theta = q[2];
     let u3 = u[0];
     let u2 = u[1];
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let shift_0 = shift[0];
-    let k0 = m * a;
-    let (k1, k2) = ::libm::sincos(theta);
-    let k3 = k0 * k1;
-    let k4 = -(u3 * u2) / (k1 * k1);
-    let k5 = u3 * u3;
-    let k6 = k2 / k1;
-    let k7 = k6 * k5;
-    let k8 = k2 * k0 * k7;
-    let k9 = m * k4;
-    let k10 = m * shift_0;
-    let k11 = m * (1.0 + k6 * k6);
-    out[0] = -(-(k3 * k4) - shift_0 * k3) / (I + a * k0);
-    out[1] = -(-(k3 * k5) - k8 + k6 * k9 + k6 * k10) / k11;
-    out[2] = (k6 * k8 + k9 + k3 * k7 + k10) / k11;
-    check_finite(out, "u_dot_corrected")
+    let _shift_0 = shift[0];
+    let _k0 = m * a;
+    let (_k1, _k2) = ::libm::sincos(theta);
+    let _k3 = _k0 * _k1;
+    let _k4 = -(u3 * u2) / (_k1 * _k1);
+    let _k5 = u3 * u3;
+    let _k6 = _k2 / _k1;
+    let _k7 = _k6 * _k5;
+    let _k8 = _k2 * _k0 * _k7;
+    let _k9 = m * _k4;
+    let _k10 = m * _shift_0;
+    let _k11 = m * (1.0 + _k6 * _k6);
+    _out[0] = -(-(_k3 * _k4) - _shift_0 * _k3) / (I + a * _k0);
+    _out[1] = -(-(_k3 * _k5) - _k8 + _k6 * _k9 + _k6 * _k10) / _k11;
+    _out[2] = (_k6 * _k8 + _k9 + _k3 * _k7 + _k10) / _k11;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -203,7 +237,8 @@ pub fn u_dot_corrected(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_forces(
     t: f64,
     q: &[f64; NQ],
@@ -213,33 +248,34 @@ pub fn constraint_forces(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let theta = q[2];
     let u3 = u[0];
     let u2 = u[1];
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let (k0, k1) = ::libm::sincos(theta);
-    let k2 = m * a;
-    let k3 = k1 * k2;
-    let k4 = u3 * u3;
-    let k5 = k1 / k0;
-    let k6 = I + a * k2;
-    let k7 = k5 * k6;
-    let k8 = k4 * k7;
-    let k9 = k2 * k0;
-    let k10 = k9 * k8;
-    let k11 = -(u3 * u2) / (k0 * k0);
-    let k12 = m * k11;
-    let k13 = k9 * k1 * a * k12;
-    let k14 = k5 * k5;
-    let k15 = k6 * (1.0 + k14);
-    let k16 = -k9;
-    let k17 = k11 * k16 * k16;
-    out[0] = 0.0;
-    out[1] = -(-(k3 * k8) + k5 * k10 - k13 - k14 * k13 + k12 * k7) / k15;
-    out[2] = (k6 * k12 + k10 - k14 * k17 - k4 * k6 * k3 - k17) / k15;
-    check_finite(out, "constraint_forces")
+    let (_k0, _k1) = ::libm::sincos(theta);
+    let _k2 = m * a;
+    let _k3 = _k1 * _k2;
+    let _k4 = u3 * u3;
+    let _k5 = _k1 / _k0;
+    let _k6 = I + a * _k2;
+    let _k7 = _k5 * _k6;
+    let _k8 = _k4 * _k7;
+    let _k9 = _k2 * _k0;
+    let _k10 = _k9 * _k8;
+    let _k11 = -(u3 * u2) / (_k0 * _k0);
+    let _k12 = m * _k11;
+    let _k13 = _k9 * _k1 * a * _k12;
+    let _k14 = _k5 * _k5;
+    let _k15 = _k6 * (1.0 + _k14);
+    let _k16 = -_k9;
+    let _k17 = _k11 * _k16 * _k16;
+    _out[0] = 0.0;
+    _out[1] = -(-(_k3 * _k8) + _k5 * _k10 - _k13 - _k14 * _k13 + _k12 * _k7) / _k15;
+    _out[2] = (_k6 * _k12 + _k10 - _k14 * _k17 - _k4 * _k6 * _k3 - _k17) / _k15;
+    commit(_out, out, "constraint_forces")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -255,7 +291,8 @@ pub fn constraint_forces(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -263,11 +300,12 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let theta = q[2];
-    let (k0, k1) = ::libm::sincos(theta);
-    out[0] = 0.0;
-    out[1] = k1 / k0;
-    check_finite(out, "constraint_matrix")
+    let (_k0, _k1) = ::libm::sincos(theta);
+    _out[0] = 0.0;
+    _out[1] = _k1 / _k0;
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -280,7 +318,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -288,7 +327,8 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -301,7 +341,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -310,12 +351,13 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let theta = q[2];
     let u2 = u[1];
     let u1 = u[2];
-    let (k0, k1) = ::libm::sincos(theta);
-    out[0] = (u1 * k0 - u2 * k1) / k0;
-    check_finite(out, "residual_velocity")
+    let (_k0, _k1) = ::libm::sincos(theta);
+    _out[0] = (u1 * _k0 - u2 * _k1) / _k0;
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -327,7 +369,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -335,7 +378,8 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
+    commit(_out, out, "position_jacobian")
 }
 
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
@@ -355,7 +399,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -364,6 +409,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let theta = q[2];
     let u3 = u[0];
     let u2 = u[1];
@@ -371,68 +417,86 @@ pub fn energy(
     let m = p[0];
     let I = p[1];
     let a = p[2];
-    let k0 = a * m * u3;
-    let (k1, k2) = ::libm::sincos(theta);
-    out[0] = 0.5 * I * u3 * u3 + 0.5 * m * u2 * u2 + 0.5 * m * u1 * u1 - u1 * k0 * k1
-        + u2 * k2 * k0 + 0.5 * a * u3 * k0;
-    out[1] = 0.0;
-    check_finite(out, "energy")
+    let _k0 = a * m * u3;
+    let (_k1, _k2) = ::libm::sincos(theta);
+    _out[0] = 0.5 * I * u3 * u3 + 0.5 * m * u2 * u2 + 0.5 * m * u1 * u1 - u1 * _k0 * _k1
+        + u2 * _k2 * _k0 + 0.5 * a * u3 * _k0;
+    _out[1] = 0.0;
+    commit(_out, out, "energy")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 29;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {

@@ -13,43 +13,71 @@
 //   linearize (Jacobians, before the elimination): 306 adds, 376 muls, 55 divs, 3 sincos (740 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "four_bar";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 3;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 3;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 1;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 7;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 0;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 2;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 2;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q1", "q2", "q3"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u1", "u2", "u3"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["la", "lb", "lc", "ln", "m1", "m2", "g"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -69,7 +97,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -78,13 +107,14 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u1 = u[0];
     let u2 = u[1];
     let u3 = u[2];
-    out[0] = u1;
-    out[1] = u2;
-    out[2] = u3;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2;
+    _out[2] = u3;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -104,7 +134,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -113,6 +144,7 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -125,53 +157,55 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = lb * m2;
-    let (k1, k2) = ::libm::sincos(q3);
-    let (k3, k4) = ::libm::sincos(q2);
-    let k5 = k2 * k4;
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = k1 * k7;
-    let k9 = k5 * k8;
-    let k10 = k4 * k6;
-    let k11 = k10 * k1;
-    let k12 = k2 * k6;
-    let k13 = k12 * k3;
-    let k14 = u2 * k1;
-    let k15 = u1 * k3;
-    let k16 = k1 * k15;
-    let k17 = k3 * k8;
-    let k18 = k15 * k7;
-    let k19 = u3 * k3;
-    let k20 = k7 * k19;
-    let k21 = la * u1;
-    let k22 = k2 * k3 - k4 * k1;
-    let k23 = lb * k22;
-    let k24 = -((-(u1 * k9) + u3 * k10 - u1 * k1 * k11 - k13 * k14 - u2 * k10 + u2 * k9
-        - k16 * k8 + k17 * k14 + k18 - k20 + k14 * k11 + k16 * k12) * k21) / (k22 * k23);
-    let k25 = la * (k4 * k7 + k3 * k6);
-    let k26 = k0 * k24 * k25;
-    let k27 = k3 * k7 - k10;
-    let k28 = -(la * (-k8 + k12)) / k23;
-    let k29 = k0 * k28;
-    let k30 = (u1 * k21 * k27 + g * k4) * k29;
-    let k31 = g * k7;
-    let k32 = la * (-(u2 * u2 * k0 * k27) + m1 * k31 + m2 * k31);
-    let k33 = lb * k29;
-    let k34 = k24 * k33;
-    let k35 = k25 * k29;
-    let k36 = la * la * (m1 + m2);
-    let k37 = k28 * k33;
-    let k38 = 2.0 * k35 + k36 + k37;
-    let k39 = lc * k22;
-    let k40 = -(k21
-        * (-(u2 * k12) + u2 * k8 - k15 * k11 + k5 * k18 - u1 * k8 + k13 * k15 + u3 * k12
-            - k5 * k20 + k17 * k15 - k17 * k19 + k11 * k19 - k13 * k19)) / (k22 * k39);
-    let k41 = la * k27 / k39;
-    out[0] = -(k26 + k30 + k32 + k34) / k38;
-    out[1] = (-(k32 * k28) - k30 * k28 + k24 * k36 + k24 * k35) / k38;
-    out[2] = (2.0 * k40 * k35 + k40 * k37 - k26 * k41 - k41 * k30 - k41 * k32 - k41 * k34
-        + k40 * k36) / k38;
-    check_finite(out, "u_dot")
+    let _k0 = lb * m2;
+    let (_k1, _k2) = ::libm::sincos(q3);
+    let (_k3, _k4) = ::libm::sincos(q2);
+    let _k5 = _k2 * _k4;
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = _k1 * _k7;
+    let _k9 = _k5 * _k8;
+    let _k10 = _k4 * _k6;
+    let _k11 = _k10 * _k1;
+    let _k12 = _k2 * _k6;
+    let _k13 = _k12 * _k3;
+    let _k14 = u2 * _k1;
+    let _k15 = u1 * _k3;
+    let _k16 = _k1 * _k15;
+    let _k17 = _k3 * _k8;
+    let _k18 = _k15 * _k7;
+    let _k19 = u3 * _k3;
+    let _k20 = _k7 * _k19;
+    let _k21 = la * u1;
+    let _k22 = _k2 * _k3 - _k4 * _k1;
+    let _k23 = lb * _k22;
+    let _k24 = -((-(u1 * _k9) + u3 * _k10 - u1 * _k1 * _k11 - _k13 * _k14 - u2 * _k10
+        + u2 * _k9 - _k16 * _k8 + _k17 * _k14 + _k18 - _k20 + _k14 * _k11 + _k16 * _k12)
+        * _k21) / (_k22 * _k23);
+    let _k25 = la * (_k4 * _k7 + _k3 * _k6);
+    let _k26 = _k0 * _k24 * _k25;
+    let _k27 = _k3 * _k7 - _k10;
+    let _k28 = -(la * (-_k8 + _k12)) / _k23;
+    let _k29 = _k0 * _k28;
+    let _k30 = (u1 * _k21 * _k27 + g * _k4) * _k29;
+    let _k31 = g * _k7;
+    let _k32 = la * (-(u2 * u2 * _k0 * _k27) + m1 * _k31 + m2 * _k31);
+    let _k33 = lb * _k29;
+    let _k34 = _k24 * _k33;
+    let _k35 = _k25 * _k29;
+    let _k36 = la * la * (m1 + m2);
+    let _k37 = _k28 * _k33;
+    let _k38 = 2.0 * _k35 + _k36 + _k37;
+    let _k39 = lc * _k22;
+    let _k40 = -(_k21
+        * (-(u2 * _k12) + u2 * _k8 - _k15 * _k11 + _k5 * _k18 - u1 * _k8 + _k13 * _k15
+            + u3 * _k12 - _k5 * _k20 + _k17 * _k15 - _k17 * _k19 + _k11 * _k19
+            - _k13 * _k19)) / (_k22 * _k39);
+    let _k41 = la * _k27 / _k39;
+    _out[0] = -(_k26 + _k30 + _k32 + _k34) / _k38;
+    _out[1] = (-(_k32 * _k28) - _k30 * _k28 + _k24 * _k36 + _k24 * _k35) / _k38;
+    _out[2] = (2.0 * _k40 * _k35 + _k40 * _k37 - _k26 * _k41 - _k41 * _k30 - _k41 * _k32
+        - _k41 * _k34 + _k40 * _k36) / _k38;
+    commit(_out, out, "u_dot")
 }
 
 /// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
@@ -190,7 +224,8 @@ pub fn u_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -200,6 +235,7 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -212,60 +248,62 @@ pub fn u_dot_corrected(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let shift_0 = shift[0];
-    let shift_1 = shift[1];
-    let k0 = lb * m2;
-    let (k1, k2) = ::libm::sincos(q3);
-    let (k3, k4) = ::libm::sincos(q1);
-    let k5 = k1 * k4;
-    let k6 = k2 * k3;
-    let (k7, k8) = ::libm::sincos(q2);
-    let k9 = k2 * k7 - k8 * k1;
-    let k10 = lb * k9;
-    let k11 = -(la * (-k5 + k6)) / k10;
-    let k12 = k0 * k11;
-    let k13 = lb * k12;
-    let k14 = shift_0 * k13;
-    let k15 = la * u1;
-    let k16 = k8 * k3;
-    let k17 = k7 * k4 - k16;
-    let k18 = (u1 * k15 * k17 + g * k8) * k12;
-    let k19 = g * k4;
-    let k20 = la * (-(u2 * u2 * k0 * k17) + m1 * k19 + m2 * k19);
-    let k21 = k2 * k8;
-    let k22 = k21 * k5;
-    let k23 = k16 * k1;
-    let k24 = k6 * k7;
-    let k25 = u2 * k1;
-    let k26 = u1 * k7;
-    let k27 = k1 * k26;
-    let k28 = k7 * k5;
-    let k29 = k26 * k4;
-    let k30 = u3 * k7;
-    let k31 = k4 * k30;
-    let k32 = -((-(u1 * k22) + u3 * k16 - u1 * k1 * k23 - k24 * k25 - u2 * k16 + u2 * k22
-        - k27 * k5 + k28 * k25 + k29 - k31 + k25 * k23 + k27 * k6) * k15) / (k9 * k10);
-    let k33 = k32 * k13;
-    let k34 = la * (k8 * k4 + k7 * k3);
-    let k35 = k0 * k34;
-    let k36 = shift_0 * k35;
-    let k37 = k35 * k32;
-    let k38 = k34 * k12;
-    let k39 = la * la * (m1 + m2);
-    let k40 = k11 * k13;
-    let k41 = 2.0 * k38 + k39 + k40;
-    let k42 = lc * k9;
-    let k43 = -(k15
-        * (-(u2 * k6) + u2 * k5 - k26 * k23 + k21 * k29 - u1 * k5 + k24 * k26 + u3 * k6
-            - k21 * k31 + k28 * k26 - k28 * k30 + k23 * k30 - k24 * k30)) / (k9 * k42);
-    let k44 = la * k17 / k42;
-    out[0] = -(k14 + k18 + k20 + k33 + k36 + k37) / k41;
-    out[1] = (shift_0 * k38 - k20 * k11 + shift_0 * k39 - k18 * k11 + k32 * k39
-        + k32 * k38) / k41;
-    out[2] = (2.0 * k43 * k38 + shift_1 * k39 + k43 * k40 - k44 * k36 - k44 * k18
-        - k44 * k20 + shift_1 * k40 - k44 * k37 - k44 * k33 + 2.0 * shift_1 * k38
-        - k14 * k44 + k43 * k39) / k41;
-    check_finite(out, "u_dot_corrected")
+    let _shift_0 = shift[0];
+    let _shift_1 = shift[1];
+    let _k0 = lb * m2;
+    let (_k1, _k2) = ::libm::sincos(q3);
+    let (_k3, _k4) = ::libm::sincos(q1);
+    let _k5 = _k1 * _k4;
+    let _k6 = _k2 * _k3;
+    let (_k7, _k8) = ::libm::sincos(q2);
+    let _k9 = _k2 * _k7 - _k8 * _k1;
+    let _k10 = lb * _k9;
+    let _k11 = -(la * (-_k5 + _k6)) / _k10;
+    let _k12 = _k0 * _k11;
+    let _k13 = lb * _k12;
+    let _k14 = _shift_0 * _k13;
+    let _k15 = la * u1;
+    let _k16 = _k8 * _k3;
+    let _k17 = _k7 * _k4 - _k16;
+    let _k18 = (u1 * _k15 * _k17 + g * _k8) * _k12;
+    let _k19 = g * _k4;
+    let _k20 = la * (-(u2 * u2 * _k0 * _k17) + m1 * _k19 + m2 * _k19);
+    let _k21 = _k2 * _k8;
+    let _k22 = _k21 * _k5;
+    let _k23 = _k16 * _k1;
+    let _k24 = _k6 * _k7;
+    let _k25 = u2 * _k1;
+    let _k26 = u1 * _k7;
+    let _k27 = _k1 * _k26;
+    let _k28 = _k7 * _k5;
+    let _k29 = _k26 * _k4;
+    let _k30 = u3 * _k7;
+    let _k31 = _k4 * _k30;
+    let _k32 = -((-(u1 * _k22) + u3 * _k16 - u1 * _k1 * _k23 - _k24 * _k25 - u2 * _k16
+        + u2 * _k22 - _k27 * _k5 + _k28 * _k25 + _k29 - _k31 + _k25 * _k23 + _k27 * _k6)
+        * _k15) / (_k9 * _k10);
+    let _k33 = _k32 * _k13;
+    let _k34 = la * (_k8 * _k4 + _k7 * _k3);
+    let _k35 = _k0 * _k34;
+    let _k36 = _shift_0 * _k35;
+    let _k37 = _k35 * _k32;
+    let _k38 = _k34 * _k12;
+    let _k39 = la * la * (m1 + m2);
+    let _k40 = _k11 * _k13;
+    let _k41 = 2.0 * _k38 + _k39 + _k40;
+    let _k42 = lc * _k9;
+    let _k43 = -(_k15
+        * (-(u2 * _k6) + u2 * _k5 - _k26 * _k23 + _k21 * _k29 - u1 * _k5 + _k24 * _k26
+            + u3 * _k6 - _k21 * _k31 + _k28 * _k26 - _k28 * _k30 + _k23 * _k30
+            - _k24 * _k30)) / (_k9 * _k42);
+    let _k44 = la * _k17 / _k42;
+    _out[0] = -(_k14 + _k18 + _k20 + _k33 + _k36 + _k37) / _k41;
+    _out[1] = (_shift_0 * _k38 - _k20 * _k11 + _shift_0 * _k39 - _k18 * _k11
+        + _k32 * _k39 + _k32 * _k38) / _k41;
+    _out[2] = (2.0 * _k43 * _k38 + _shift_1 * _k39 + _k43 * _k40 - _k44 * _k36
+        - _k44 * _k18 - _k44 * _k20 + _shift_1 * _k40 - _k44 * _k37 - _k44 * _k33
+        + 2.0 * _shift_1 * _k38 - _k14 * _k44 + _k43 * _k39) / _k41;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -288,7 +326,8 @@ pub fn u_dot_corrected(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_forces(
     t: f64,
     q: &[f64; NQ],
@@ -298,6 +337,7 @@ pub fn constraint_forces(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -309,50 +349,51 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k1 * k2;
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = k5 * k0;
-    let k8 = k4 * k7;
-    let k9 = k0 * k3;
-    let k10 = k6 * k1 * k9;
-    let k11 = k9 * k7;
-    let k12 = k6 * k2;
-    let k13 = u2 * k12;
-    let k14 = k0 * k0;
-    let k15 = k5 * k3;
-    let k16 = la * u1;
-    let k17 = k1 * k5 - k6 * k0;
-    let k18 = lb * k17;
-    let k19 = -((u1 * k8 - u1 * k10 - u1 * k11 + u3 * k12 + u2 * k10 - k13 + k14 * k13
-        - u2 * k8 + u1 * k15 - u3 * k15 + u2 * k11 - u1 * k12 * k14) * k16)
-        / (k17 * k18);
-    let k20 = la * (m1 + m2);
-    let k21 = k19 * k20;
-    let k22 = lb * m2;
-    let k23 = la * k22;
-    let k24 = -(la * (-k9 + k4)) / k18;
-    let k25 = k23 * k24;
-    let k26 = lb * k25;
-    let k27 = k15 - k12;
-    let k28 = g * k3;
-    let k29 = -(u2 * u2 * k22 * k27) + m1 * k28 + m2 * k28;
-    let k30 = k29 * k26;
-    let k31 = u1 * k16 * k27 + g * k6;
-    let k32 = k31 * k20;
-    let k33 = la * k29;
-    let k34 = k6 * k3 + k5 * k2;
-    let k35 = k34 * k25;
-    let k36 = k34 * k26 * m2 * k31;
-    let k37 = k34 * k23;
-    let k38 = k37 * k37 * k19;
-    let k39 = 2.0 * k35 + lb * k22 * k24 * k24 + la * k20;
-    out[0] = (-(k21 * k26) + k24 * k30 - k25 * k32 + k33 * k35 - k36 * k24 + k24 * k38)
-        / k39;
-    out[1] = -(-(k23 * k32) + k38 + k33 * k37 - k36 + k30 - lb * k23 * k21) / k39;
-    out[2] = 0.0;
-    check_finite(out, "constraint_forces")
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = _k1 * _k2;
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = _k5 * _k0;
+    let _k8 = _k4 * _k7;
+    let _k9 = _k0 * _k3;
+    let _k10 = _k6 * _k1 * _k9;
+    let _k11 = _k9 * _k7;
+    let _k12 = _k6 * _k2;
+    let _k13 = u2 * _k12;
+    let _k14 = _k0 * _k0;
+    let _k15 = _k5 * _k3;
+    let _k16 = la * u1;
+    let _k17 = _k1 * _k5 - _k6 * _k0;
+    let _k18 = lb * _k17;
+    let _k19 = -((u1 * _k8 - u1 * _k10 - u1 * _k11 + u3 * _k12 + u2 * _k10 - _k13
+        + _k14 * _k13 - u2 * _k8 + u1 * _k15 - u3 * _k15 + u2 * _k11 - u1 * _k12 * _k14)
+        * _k16) / (_k17 * _k18);
+    let _k20 = la * (m1 + m2);
+    let _k21 = _k19 * _k20;
+    let _k22 = lb * m2;
+    let _k23 = la * _k22;
+    let _k24 = -(la * (-_k9 + _k4)) / _k18;
+    let _k25 = _k23 * _k24;
+    let _k26 = lb * _k25;
+    let _k27 = _k15 - _k12;
+    let _k28 = g * _k3;
+    let _k29 = -(u2 * u2 * _k22 * _k27) + m1 * _k28 + m2 * _k28;
+    let _k30 = _k29 * _k26;
+    let _k31 = u1 * _k16 * _k27 + g * _k6;
+    let _k32 = _k31 * _k20;
+    let _k33 = la * _k29;
+    let _k34 = _k6 * _k3 + _k5 * _k2;
+    let _k35 = _k34 * _k25;
+    let _k36 = _k34 * _k26 * m2 * _k31;
+    let _k37 = _k34 * _k23;
+    let _k38 = _k37 * _k37 * _k19;
+    let _k39 = 2.0 * _k35 + lb * _k22 * _k24 * _k24 + la * _k20;
+    _out[0] = (-(_k21 * _k26) + _k24 * _k30 - _k25 * _k32 + _k33 * _k35 - _k36 * _k24
+        + _k24 * _k38) / _k39;
+    _out[1] = -(-(_k23 * _k32) + _k38 + _k33 * _k37 - _k36 + _k30 - lb * _k23 * _k21)
+        / _k39;
+    _out[2] = 0.0;
+    commit(_out, out, "constraint_forces")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -368,7 +409,8 @@ pub fn constraint_forces(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -376,21 +418,22 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = la * k3;
-    let k5 = la * k2;
-    let (k6, k7) = ::libm::sincos(q2);
-    let k8 = k1 * k6 - k7 * k0;
-    out[0] = -(-(k0 * k4) + k1 * k5) / (lb * k8);
-    out[1] = (k6 * k4 - k7 * k5) / (lc * k8);
-    check_finite(out, "constraint_matrix")
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = la * _k3;
+    let _k5 = la * _k2;
+    let (_k6, _k7) = ::libm::sincos(q2);
+    let _k8 = _k1 * _k6 - _k7 * _k0;
+    _out[0] = -(-(_k0 * _k4) + _k1 * _k5) / (lb * _k8);
+    _out[1] = (_k6 * _k4 - _k7 * _k5) / (lc * _k8);
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -404,7 +447,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -412,6 +456,7 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -419,12 +464,12 @@ pub fn residual_position(
     let lb = p[1];
     let lc = p[2];
     let ln = p[3];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q3);
-    let (k4, k5) = ::libm::sincos(q1);
-    out[0] = -ln + lb * k1 - lc * k3 + la * k5;
-    out[1] = -(lc * k2) + la * k4 + lb * k0;
-    check_finite(out, "residual_position")
+    let (_k0, _k1) = ::libm::sincos(q2);
+    let (_k2, _k3) = ::libm::sincos(q3);
+    let (_k4, _k5) = ::libm::sincos(q1);
+    _out[0] = -ln + lb * _k1 - lc * _k3 + la * _k5;
+    _out[1] = -(lc * _k2) + la * _k4 + lb * _k0;
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -438,7 +483,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -447,6 +493,7 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -456,20 +503,20 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q2);
-    let k4 = k1 * k2;
-    let k5 = lb * u2;
-    let k6 = la * u1;
-    let (k7, k8) = ::libm::sincos(q1);
-    let k9 = k6 * k8;
-    let k10 = k3 * k0;
-    let k11 = k6 * k7;
-    let k12 = k4 - k10;
-    let k13 = lc * u3;
-    out[0] = (k4 * k5 - k0 * k9 - k5 * k10 + k1 * k11) / (lb * k12);
-    out[1] = (-(k2 * k9) + k3 * k11 - k10 * k13 + k4 * k13) / (lc * k12);
-    check_finite(out, "residual_velocity")
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let (_k2, _k3) = ::libm::sincos(q2);
+    let _k4 = _k1 * _k2;
+    let _k5 = lb * u2;
+    let _k6 = la * u1;
+    let (_k7, _k8) = ::libm::sincos(q1);
+    let _k9 = _k6 * _k8;
+    let _k10 = _k3 * _k0;
+    let _k11 = _k6 * _k7;
+    let _k12 = _k4 - _k10;
+    let _k13 = lc * u3;
+    _out[0] = (_k4 * _k5 - _k0 * _k9 - _k5 * _k10 + _k1 * _k11) / (lb * _k12);
+    _out[1] = (-(_k2 * _k9) + _k3 * _k11 - _k10 * _k13 + _k4 * _k13) / (lc * _k12);
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -481,7 +528,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -489,22 +537,23 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q1);
-    let (k2, k3) = ::libm::sincos(q2);
-    let (k4, k5) = ::libm::sincos(q3);
-    out[0] = -(la * k0);
-    out[1] = -(lb * k2);
-    out[2] = lc * k4;
-    out[3] = la * k1;
-    out[4] = lb * k3;
-    out[5] = -(lc * k5);
-    check_finite(out, "position_jacobian")
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let (_k2, _k3) = ::libm::sincos(q2);
+    let (_k4, _k5) = ::libm::sincos(q3);
+    _out[0] = -(la * _k0);
+    _out[1] = -(lb * _k2);
+    _out[2] = lc * _k4;
+    _out[3] = la * _k1;
+    _out[4] = lb * _k3;
+    _out[5] = -(lc * _k5);
+    commit(_out, out, "position_jacobian")
 }
 
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
@@ -524,7 +573,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -533,6 +583,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let q1 = q[0];
     let q2 = q[1];
     let u1 = u[0];
@@ -542,24 +593,25 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = lb * m2;
-    let k1 = lb * u2;
-    let k2 = la * u1;
-    let k3 = la * m1;
-    let (k4, k5) = ::libm::sincos(q2);
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = la * m2;
-    let k9 = u1 * k8;
-    let k10 = g * k6;
-    out[0] = 0.5 * u2 * k0 * k1 + 0.5 * u1 * k2 * k3 + k1 * (k5 * k7 + k4 * k6) * k9
-        + 0.5 * k2 * k9;
-    out[1] = k10 * k8 + g * k0 * k4 + k10 * k3;
-    check_finite(out, "energy")
+    let _k0 = lb * m2;
+    let _k1 = lb * u2;
+    let _k2 = la * u1;
+    let _k3 = la * m1;
+    let (_k4, _k5) = ::libm::sincos(q2);
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = la * m2;
+    let _k9 = u1 * _k8;
+    let _k10 = g * _k6;
+    _out[0] = 0.5 * u2 * _k0 * _k1 + 0.5 * u1 * _k2 * _k3
+        + _k1 * (_k5 * _k7 + _k4 * _k6) * _k9 + 0.5 * _k2 * _k9;
+    _out[1] = _k10 * _k8 + g * _k0 * _k4 + _k10 * _k3;
+    commit(_out, out, "energy")
 }
 
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
 /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -611,28 +663,44 @@ fn solve<const N: usize>(
 }
 
 /// Number of independent states `x = [q_I; u_I]` of [`linearize`].
+#[allow(dead_code)]
 pub const N_STATES: usize = NQ - N_POSITION_CONSTRAINTS + N_INDEPENDENT;
 
 /// The states of [`linearize`], in order: independent coordinates, then independent speeds.
+#[allow(dead_code)]
 pub const STATES: [&str; N_STATES] = ["q1", "u1"];
 
 /// The coordinates the configuration constraints eliminate (indices into `q`).
+#[allow(dead_code)]
 pub const DEPENDENT_COORDINATES: [usize; N_POSITION_CONSTRAINTS] = [1, 2];
 
 /// The coordinates that are states of [`linearize`] (indices into `q`).
+#[allow(dead_code)]
 pub const INDEPENDENT_COORDINATES: [usize; NQ - N_POSITION_CONSTRAINTS] = [0];
+
+#[allow(dead_code)]
 const N_JACOBIAN: usize = 54;
+
+#[allow(dead_code)]
 const NX: usize = 6;
+
+#[allow(dead_code)]
 const O_U: usize = 18;
+
+#[allow(dead_code)]
 const O_G: usize = 36;
+
+#[allow(dead_code)]
 const O_R: usize = 42;
 
+#[allow(dead_code)]
 #[allow(dead_code)]
 const O_T: usize = 54;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
 /// velocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.
 #[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 fn linearize_jacobians(
     t: f64,
     q: &[f64; NQ],
@@ -653,199 +721,200 @@ fn linearize_jacobians(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = la * u1;
-    let k1 = u1 * k0;
-    let k2 = lb * m2;
-    let (k3, k4) = ::libm::sincos(q3);
-    let (k5, k6) = ::libm::sincos(q1);
-    let k7 = k3 * k6;
-    let k8 = -k7;
-    let k9 = k4 * k5;
-    let (k10, k11) = ::libm::sincos(q2);
-    let k12 = k4 * k10;
-    let k13 = k11 * k3;
-    let k14 = k12 - k13;
-    let k15 = lb * k14;
-    let k16 = -(la * (k8 + k9)) / k15;
-    let k17 = k2 * k16;
-    let k18 = k10 * k5;
-    let k19 = k11 * k6;
-    let k20 = -k18 - k19;
-    let k21 = k1 * k17 * k20;
-    let k22 = m2 * g;
-    let k23 = m1 * g;
-    let k24 = u2 * u2;
-    let k25 = la * (-(k5 * k22) - k23 * k5 - k20 * k24 * k2);
-    let k26 = k3 * k5;
-    let k27 = k4 * k6;
-    let k28 = -(la * (k26 + k27)) / k15;
-    let k29 = k10 * k6;
-    let k30 = k11 * k5;
-    let k31 = -k30;
-    let k32 = k29 + k31;
-    let k33 = k1 * k32 + g * k11;
-    let k34 = k2 * k33;
-    let k35 = u2 * k13;
-    let k36 = k10 * k3;
-    let k37 = u1 * k36;
-    let k38 = u2 * k36;
-    let k39 = u1 * k10;
-    let k40 = k39 * k6;
-    let k41 = u3 * k10;
-    let k42 = k6 * k41;
-    let k43 = u1 * k13;
-    let k44 = k26 * k35 + k27 * k35 + u3 * k30 + k37 * k9 - u2 * k30 + k38 * k7 + k40
-        - k42 - k43 * k27 - k37 * k7 - k26 * k43 - k38 * k9;
-    let k45 = k14 * k15;
-    let k46 = -(k0 * k44) / k45;
-    let k47 = k2 * k46;
-    let k48 = lb * k47;
-    let k49 = la * (k19 + k18);
-    let k50 = k2 * k49;
-    let k51 = -(k38 * k26);
-    let k52 = k26 * k37;
-    let k53 = k38 * k27;
-    let k54 = -k53;
-    let k55 = k37 * k27;
-    let k56 = k9 * k35;
-    let k57 = -k56;
-    let k58 = k5 * k41;
-    let k59 = u3 * k19;
-    let k60 = k9 * k43;
-    let k61 = -(k43 * k7);
-    let k62 = k7 * k35;
-    let k63 = -(k0
-        * (k51 + k52 + k54 + k55 + k57 + k58 - u2 * k19 + k59 - k5 * k39 + k60 + k61
-            + k62)) / k45;
-    let k64 = lb * k17;
-    let k65 = la * k32;
-    let k66 = k47 * k65;
-    let k67 = k46 * k64;
-    let k68 = k2 * k32;
-    let k69 = la * (k22 * k6 + k23 * k6 - k24 * k68);
-    let k70 = k33 * k17;
-    let k71 = k50 * k46;
-    let k72 = k49 * k17;
-    let k73 = la * la * (m1 + m2);
-    let k74 = k16 * k64;
-    let k75 = 2.0 * k72 + k73 + k74;
-    let k76 = -(k67 + k69 + k70 + k71) / k75;
-    let k77 = k28 * k64;
-    let k78 = k65 * k17;
-    let k79 = k77 + k77 + 2.0 * (k78 + k50 * k28);
-    let k80 = k30 - k29;
-    let k81 = la * k80;
-    let k82 = k47 * k81;
-    let k83 = k4 * k11;
-    let k84 = k83 + k36;
-    let k85 = k84 * k15;
-    let k86 = (-((k85 + k85) * k46)
-        - k0
-            * (u1 * k19 + k51 + k52 + k54 + k55 + u2 * k18 - k59 - k58 + k57 + k60 + k61
-                + k62)) / k45;
-    let k87 = lb * k16;
-    let k88 = -(k84 * k87) / k15;
-    let k89 = (-(g * k10) + u1 * u1 * k49) * k17;
-    let k90 = k81 * k17;
-    let k91 = k88 * k64;
-    let k92 = 2.0 * (k90 + k50 * k88) + k91 + k91;
-    let k93 = u2 * k4;
-    let k94 = k11 * k27;
-    let k95 = u2 * k12;
-    let k96 = k9 * k39;
-    let k97 = -k36 - k83;
-    let k98 = k15 * k97;
-    let k99 = (-(k0
-        * (-(k55 + k55) - (k60 + k60) - k62 - k52 + k93 * k94 - (k51 + k9 * k95) + k53
-            + k53 + k96 * k4 - (u1 * k4 * k94 + k61) + k56 + k56)) - (k98 + k98) * k46)
-        / k45;
-    let k100 = (-(la * (-k27 - k26)) - k87 * k97) / k15;
-    let k101 = k100 * k64;
-    let k102 = 2.0 * k100 * k50 + k101 + k101;
-    let k103 = k0 * k32;
-    let k104 = (k103 + k103) * k17;
-    let k105 = k9 * k36;
-    let k106 = k7 * k36;
-    let k107 = k13 * k27;
-    let k108 = k26 * k13;
-    let k109 = -(la * k44 + k0 * (k105 + k29 - k106 - k107 - k108)) / k45;
-    let k110 = u2 * k68;
-    let k111 = la * (k110 + k110);
-    let k112 = -(k0 * (k31 + k106 - k105 + k107 + k108)) / k45;
-    let k113 = -(k0 * k80) / k45;
-    let k114 = k28 * k70;
-    let k115 = (k72 * k46 + k73 * k46 - k69 * k16 - k16 * k70) / k75;
-    let k116 = k88 * k70;
-    let k117 = k100 * k70;
-    let k118 = k10 * k27;
-    let k119 = -(k118 * k41);
-    let k120 = k9 * k41;
-    let k121 = k11 * k120;
-    let k122 = k19 * k37;
-    let k123 = -k122;
-    let k124 = k39 * k118;
-    let k125 = k5 * k36;
-    let k126 = k125 * k41;
-    let k127 = u2 * k26;
-    let k128 = -(k39 * k125);
-    let k129 = u2 * k27;
-    let k130 = k96 * k11;
-    let k131 = -k130;
-    let k132 = u3 * k36;
-    let k133 = k19 * k132;
-    let k134 = lc * k14;
-    let k135 = k14 * k134;
-    let k136 = -((k119 + k121 + k123 + u1 * k26 + k124 + k126 - k127 + k128 - k129 + k131
-        + k133 + u3 * k27) * k0) / k135;
-    let k137 = la * k20 / k134;
-    let k138 = k65 / k134;
-    let k139 = k50 * k138;
-    let k140 = -(u2 * k9) + u2 * k7 - u1 * k7 - k42 * k36 - k94 * k41 + k39 * k94
-        + u3 * k9 + k96 * k10 - k30 * k37 + k40 * k36 - k120 * k10 + k30 * k132;
-    let k141 = -(k140 * k0) / k135;
-    let k142 = k50 * k141;
-    let k143 = k138 * k64;
-    let k144 = k138 * k48;
-    let k145 = k141 * k64;
-    let k146 = k28 * k145;
-    let k147 = (-(k138 * k69) - k139 * k46 - k143 * k46 + 2.0 * k141 * k72 + k141 * k74
-        + k73 * k141 - k138 * k70) / k75;
-    let k148 = k138 * k34;
-    let k149 = k134 * k84;
-    let k150 = u3 * k13;
-    let k151 = k11 * k94;
-    let k152 = (-((k149 + k149) * k141)
-        - (k30 * k150 - (k121 + k121) - (k30 * k43 + k128) - (k119 + u3 * k151)
-            + u1 * k151 - k124 + k122 + k122 + k130 + k130 - (k133 + k133) - k126) * k0)
-        / k135;
-    let k153 = lc * k138;
-    let k154 = (k49 - k84 * k153) / k134;
-    let k155 = k88 * k145;
-    let k156 = k100 * k145;
-    let k157 = k134 * k97;
-    let k158 = (-(k0
-        * (k119 + k121 - u3 * k26 + k123 + k124 + k126 + k128 + k131 + k129 + k127 + k133
-            - u1 * k27)) - (k157 + k157) * k141) / k135;
-    let k159 = -(k153 * k97) / k134;
-    let k160 = k10 * k94;
-    let k161 = k29 * k36;
-    let k162 = k9 * k10 * k10;
-    let k163 = k30 * k36;
-    let k164 = -(la * k140 + k0 * (k8 + k160 + k161 + k162 - k163)) / k135;
-    let k165 = -(k0 * (-k9 + k7)) / k135;
-    let k166 = -((-k162 + k9 - k161 + k163 - k160) * k0) / k135;
-    let k167 = lb * k11;
-    let k168 = lc * k4;
-    let k169 = k26 * k0;
-    let k170 = k0 * k27;
-    let k171 = lb * ((lb * k95 + k9 * k0 - lb * k35 - k0 * k7) / k15);
-    let k172 = lb * k38;
-    let k173 = k93 * k167;
-    let k174 = k18 * k0;
-    let k175 = k19 * k0;
-    let k176 = lc * k132;
-    let k177 = lc * ((k30 * k0 - lc * k150 - k0 * k29 + k168 * k41) / k134);
-    let k178 = u3 * k168 * k11;
+    let _k0 = la * u1;
+    let _k1 = u1 * _k0;
+    let _k2 = lb * m2;
+    let (_k3, _k4) = ::libm::sincos(q3);
+    let (_k5, _k6) = ::libm::sincos(q1);
+    let _k7 = _k3 * _k6;
+    let _k8 = -_k7;
+    let _k9 = _k4 * _k5;
+    let (_k10, _k11) = ::libm::sincos(q2);
+    let _k12 = _k4 * _k10;
+    let _k13 = _k11 * _k3;
+    let _k14 = _k12 - _k13;
+    let _k15 = lb * _k14;
+    let _k16 = -(la * (_k8 + _k9)) / _k15;
+    let _k17 = _k2 * _k16;
+    let _k18 = _k10 * _k5;
+    let _k19 = _k11 * _k6;
+    let _k20 = -_k18 - _k19;
+    let _k21 = _k1 * _k17 * _k20;
+    let _k22 = m2 * g;
+    let _k23 = m1 * g;
+    let _k24 = u2 * u2;
+    let _k25 = la * (-(_k5 * _k22) - _k23 * _k5 - _k20 * _k24 * _k2);
+    let _k26 = _k3 * _k5;
+    let _k27 = _k4 * _k6;
+    let _k28 = -(la * (_k26 + _k27)) / _k15;
+    let _k29 = _k10 * _k6;
+    let _k30 = _k11 * _k5;
+    let _k31 = -_k30;
+    let _k32 = _k29 + _k31;
+    let _k33 = _k1 * _k32 + g * _k11;
+    let _k34 = _k2 * _k33;
+    let _k35 = u2 * _k13;
+    let _k36 = _k10 * _k3;
+    let _k37 = u1 * _k36;
+    let _k38 = u2 * _k36;
+    let _k39 = u1 * _k10;
+    let _k40 = _k39 * _k6;
+    let _k41 = u3 * _k10;
+    let _k42 = _k6 * _k41;
+    let _k43 = u1 * _k13;
+    let _k44 = _k26 * _k35 + _k27 * _k35 + u3 * _k30 + _k37 * _k9 - u2 * _k30
+        + _k38 * _k7 + _k40 - _k42 - _k43 * _k27 - _k37 * _k7 - _k26 * _k43 - _k38 * _k9;
+    let _k45 = _k14 * _k15;
+    let _k46 = -(_k0 * _k44) / _k45;
+    let _k47 = _k2 * _k46;
+    let _k48 = lb * _k47;
+    let _k49 = la * (_k19 + _k18);
+    let _k50 = _k2 * _k49;
+    let _k51 = -(_k38 * _k26);
+    let _k52 = _k26 * _k37;
+    let _k53 = _k38 * _k27;
+    let _k54 = -_k53;
+    let _k55 = _k37 * _k27;
+    let _k56 = _k9 * _k35;
+    let _k57 = -_k56;
+    let _k58 = _k5 * _k41;
+    let _k59 = u3 * _k19;
+    let _k60 = _k9 * _k43;
+    let _k61 = -(_k43 * _k7);
+    let _k62 = _k7 * _k35;
+    let _k63 = -(_k0
+        * (_k51 + _k52 + _k54 + _k55 + _k57 + _k58 - u2 * _k19 + _k59 - _k5 * _k39 + _k60
+            + _k61 + _k62)) / _k45;
+    let _k64 = lb * _k17;
+    let _k65 = la * _k32;
+    let _k66 = _k47 * _k65;
+    let _k67 = _k46 * _k64;
+    let _k68 = _k2 * _k32;
+    let _k69 = la * (_k22 * _k6 + _k23 * _k6 - _k24 * _k68);
+    let _k70 = _k33 * _k17;
+    let _k71 = _k50 * _k46;
+    let _k72 = _k49 * _k17;
+    let _k73 = la * la * (m1 + m2);
+    let _k74 = _k16 * _k64;
+    let _k75 = 2.0 * _k72 + _k73 + _k74;
+    let _k76 = -(_k67 + _k69 + _k70 + _k71) / _k75;
+    let _k77 = _k28 * _k64;
+    let _k78 = _k65 * _k17;
+    let _k79 = _k77 + _k77 + 2.0 * (_k78 + _k50 * _k28);
+    let _k80 = _k30 - _k29;
+    let _k81 = la * _k80;
+    let _k82 = _k47 * _k81;
+    let _k83 = _k4 * _k11;
+    let _k84 = _k83 + _k36;
+    let _k85 = _k84 * _k15;
+    let _k86 = (-((_k85 + _k85) * _k46)
+        - _k0
+            * (u1 * _k19 + _k51 + _k52 + _k54 + _k55 + u2 * _k18 - _k59 - _k58 + _k57
+                + _k60 + _k61 + _k62)) / _k45;
+    let _k87 = lb * _k16;
+    let _k88 = -(_k84 * _k87) / _k15;
+    let _k89 = (-(g * _k10) + u1 * u1 * _k49) * _k17;
+    let _k90 = _k81 * _k17;
+    let _k91 = _k88 * _k64;
+    let _k92 = 2.0 * (_k90 + _k50 * _k88) + _k91 + _k91;
+    let _k93 = u2 * _k4;
+    let _k94 = _k11 * _k27;
+    let _k95 = u2 * _k12;
+    let _k96 = _k9 * _k39;
+    let _k97 = -_k36 - _k83;
+    let _k98 = _k15 * _k97;
+    let _k99 = (-(_k0
+        * (-(_k55 + _k55) - (_k60 + _k60) - _k62 - _k52 + _k93 * _k94
+            - (_k51 + _k9 * _k95) + _k53 + _k53 + _k96 * _k4 - (u1 * _k4 * _k94 + _k61)
+            + _k56 + _k56)) - (_k98 + _k98) * _k46) / _k45;
+    let _k100 = (-(la * (-_k27 - _k26)) - _k87 * _k97) / _k15;
+    let _k101 = _k100 * _k64;
+    let _k102 = 2.0 * _k100 * _k50 + _k101 + _k101;
+    let _k103 = _k0 * _k32;
+    let _k104 = (_k103 + _k103) * _k17;
+    let _k105 = _k9 * _k36;
+    let _k106 = _k7 * _k36;
+    let _k107 = _k13 * _k27;
+    let _k108 = _k26 * _k13;
+    let _k109 = -(la * _k44 + _k0 * (_k105 + _k29 - _k106 - _k107 - _k108)) / _k45;
+    let _k110 = u2 * _k68;
+    let _k111 = la * (_k110 + _k110);
+    let _k112 = -(_k0 * (_k31 + _k106 - _k105 + _k107 + _k108)) / _k45;
+    let _k113 = -(_k0 * _k80) / _k45;
+    let _k114 = _k28 * _k70;
+    let _k115 = (_k72 * _k46 + _k73 * _k46 - _k69 * _k16 - _k16 * _k70) / _k75;
+    let _k116 = _k88 * _k70;
+    let _k117 = _k100 * _k70;
+    let _k118 = _k10 * _k27;
+    let _k119 = -(_k118 * _k41);
+    let _k120 = _k9 * _k41;
+    let _k121 = _k11 * _k120;
+    let _k122 = _k19 * _k37;
+    let _k123 = -_k122;
+    let _k124 = _k39 * _k118;
+    let _k125 = _k5 * _k36;
+    let _k126 = _k125 * _k41;
+    let _k127 = u2 * _k26;
+    let _k128 = -(_k39 * _k125);
+    let _k129 = u2 * _k27;
+    let _k130 = _k96 * _k11;
+    let _k131 = -_k130;
+    let _k132 = u3 * _k36;
+    let _k133 = _k19 * _k132;
+    let _k134 = lc * _k14;
+    let _k135 = _k14 * _k134;
+    let _k136 = -((_k119 + _k121 + _k123 + u1 * _k26 + _k124 + _k126 - _k127 + _k128
+        - _k129 + _k131 + _k133 + u3 * _k27) * _k0) / _k135;
+    let _k137 = la * _k20 / _k134;
+    let _k138 = _k65 / _k134;
+    let _k139 = _k50 * _k138;
+    let _k140 = -(u2 * _k9) + u2 * _k7 - u1 * _k7 - _k42 * _k36 - _k94 * _k41
+        + _k39 * _k94 + u3 * _k9 + _k96 * _k10 - _k30 * _k37 + _k40 * _k36 - _k120 * _k10
+        + _k30 * _k132;
+    let _k141 = -(_k140 * _k0) / _k135;
+    let _k142 = _k50 * _k141;
+    let _k143 = _k138 * _k64;
+    let _k144 = _k138 * _k48;
+    let _k145 = _k141 * _k64;
+    let _k146 = _k28 * _k145;
+    let _k147 = (-(_k138 * _k69) - _k139 * _k46 - _k143 * _k46 + 2.0 * _k141 * _k72
+        + _k141 * _k74 + _k73 * _k141 - _k138 * _k70) / _k75;
+    let _k148 = _k138 * _k34;
+    let _k149 = _k134 * _k84;
+    let _k150 = u3 * _k13;
+    let _k151 = _k11 * _k94;
+    let _k152 = (-((_k149 + _k149) * _k141)
+        - (_k30 * _k150 - (_k121 + _k121) - (_k30 * _k43 + _k128) - (_k119 + u3 * _k151)
+            + u1 * _k151 - _k124 + _k122 + _k122 + _k130 + _k130 - (_k133 + _k133)
+            - _k126) * _k0) / _k135;
+    let _k153 = lc * _k138;
+    let _k154 = (_k49 - _k84 * _k153) / _k134;
+    let _k155 = _k88 * _k145;
+    let _k156 = _k100 * _k145;
+    let _k157 = _k134 * _k97;
+    let _k158 = (-(_k0
+        * (_k119 + _k121 - u3 * _k26 + _k123 + _k124 + _k126 + _k128 + _k131 + _k129
+            + _k127 + _k133 - u1 * _k27)) - (_k157 + _k157) * _k141) / _k135;
+    let _k159 = -(_k153 * _k97) / _k134;
+    let _k160 = _k10 * _k94;
+    let _k161 = _k29 * _k36;
+    let _k162 = _k9 * _k10 * _k10;
+    let _k163 = _k30 * _k36;
+    let _k164 = -(la * _k140 + _k0 * (_k8 + _k160 + _k161 + _k162 - _k163)) / _k135;
+    let _k165 = -(_k0 * (-_k9 + _k7)) / _k135;
+    let _k166 = -((-_k162 + _k9 - _k161 + _k163 - _k160) * _k0) / _k135;
+    let _k167 = lb * _k11;
+    let _k168 = lc * _k4;
+    let _k169 = _k26 * _k0;
+    let _k170 = _k0 * _k27;
+    let _k171 = lb * ((lb * _k95 + _k9 * _k0 - lb * _k35 - _k0 * _k7) / _k15);
+    let _k172 = lb * _k38;
+    let _k173 = _k93 * _k167;
+    let _k174 = _k18 * _k0;
+    let _k175 = _k19 * _k0;
+    let _k176 = lc * _k132;
+    let _k177 = lc * ((_k30 * _k0 - lc * _k150 - _k0 * _k29 + _k168 * _k41) / _k134);
+    let _k178 = u3 * _k168 * _k11;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -864,60 +933,63 @@ fn linearize_jacobians(
     out[15] = 0.0;
     out[16] = 0.0;
     out[17] = 1.0;
-    out[18] = (-(k21 + k25 + k28 * k34 + k28 * k48 + k50 * k63 + k63 * k64 + k66)
-        - k76 * k79) / k75;
-    out[19] = (-(k82 + k50 * k86 + k48 * k88 + k86 * k64 + k88 * k34 + k89 - k50 * k24)
-        - k76 * k92) / k75;
-    out[20] = (-(k99 * k64 + k50 * k99 + k100 * k34 + k100 * k48) - k102 * k76) / k75;
-    out[21] = -(k104 + k109 * k50 + k109 * k64) / k75;
-    out[22] = -(-k111 + k50 * k112 + k112 * k64) / k75;
-    out[23] = -(k50 * k113 + k113 * k64) / k75;
-    out[24] = (-(k25 * k16 + k28 * k69) + k72 * k63 + k78 * k46
-        - (k21 * k16 + k114 + k114) + k73 * k63 - k115 * k79 + k28 * k71) / k75;
-    out[25] = (k88 * k71 - (k69 * k88 - k24 * k72) - (k16 * k89 + k116 + k116)
-        + k86 * k72 + k90 * k46 - k92 * k115 + k73 * k86) / k75;
-    out[26] = (-(k100 * k69) - k102 * k115 + k100 * k71 + k99 * k72 + k99 * k73
-        - (k117 + k117)) / k75;
-    out[27] = (-(k16 * k104) + k109 * k72 + k109 * k73) / k75;
-    out[28] = (k111 * k16 + k112 * k73 + k112 * k72) / k75;
-    out[29] = (k113 * k73 + k113 * k72) / k75;
-    out[30] = (k136 * k73 - (k137 * k71 + k138 * k66 + k139 * k63)
-        + 2.0 * (k136 * k72 + k78 * k141 + k142 * k28)
-        - (k143 * k63 + k28 * k144 + k67 * k137) + k146 + k146 + k136 * k74
-        - (k25 * k138 + k69 * k137) - k147 * k79
-        - (k137 * k70 + k28 * k148 + k21 * k138)) / k75;
-    out[31] = (k152 * k74 - (k143 * k86 + k154 * k67 + k144 * k88)
-        - (k88 * k148 + k138 * k89 + k154 * k70) - (-(k24 * k139) + k154 * k69)
-        - (k82 * k138 + k139 * k86 + k154 * k71)
-        + 2.0 * (k152 * k72 + k142 * k88 + k90 * k141) + k155 + k155 - k147 * k92
-        + k152 * k73) / k75;
-    out[32] = (-(k102 * k147) + k156 + k156 + 2.0 * (k158 * k72 + k100 * k142)
-        - (k99 * k143 + k159 * k67 + k100 * k144) + k158 * k74 + k73 * k158 - k159 * k69
-        - (k159 * k71 + k139 * k99) - (k159 * k70 + k100 * k148)) / k75;
-    out[33] = (-(k109 * k139) + k164 * k73 - k138 * k104 + 2.0 * k164 * k72 - k109 * k143
-        + k164 * k74) / k75;
-    out[34] = (k73 * k165 - k112 * k139 + 2.0 * k72 * k165 + k138 * k111 - k112 * k143
-        + k165 * k74) / k75;
-    out[35] = (k166 * k73 - k113 * k143 + k166 * k74 + 2.0 * k166 * k72 - k113 * k139)
-        / k75;
-    out[36] = -(la * k5);
-    out[37] = -(lb * k10);
-    out[38] = lc * k3;
-    out[39] = la * k6;
-    out[40] = k167;
-    out[41] = -k168;
-    out[42] = (k169 + k170) / k15;
-    out[43] = (-(k84 * k171) + k172 + k173) / k15;
-    out[44] = (-k172 - k173 - k171 * k97 - k170 - k169) / k15;
-    out[45] = (la * k9 - la * k7) / k15;
-    out[46] = (-(lb * k13) + lb * k12) / k15;
+    out[18] = (-(_k21 + _k25 + _k28 * _k34 + _k28 * _k48 + _k50 * _k63 + _k63 * _k64
+        + _k66) - _k76 * _k79) / _k75;
+    out[19] = (-(_k82 + _k50 * _k86 + _k48 * _k88 + _k86 * _k64 + _k88 * _k34 + _k89
+        - _k50 * _k24) - _k76 * _k92) / _k75;
+    out[20] = (-(_k99 * _k64 + _k50 * _k99 + _k100 * _k34 + _k100 * _k48) - _k102 * _k76)
+        / _k75;
+    out[21] = -(_k104 + _k109 * _k50 + _k109 * _k64) / _k75;
+    out[22] = -(-_k111 + _k50 * _k112 + _k112 * _k64) / _k75;
+    out[23] = -(_k50 * _k113 + _k113 * _k64) / _k75;
+    out[24] = (-(_k25 * _k16 + _k28 * _k69) + _k72 * _k63 + _k78 * _k46
+        - (_k21 * _k16 + _k114 + _k114) + _k73 * _k63 - _k115 * _k79 + _k28 * _k71)
+        / _k75;
+    out[25] = (_k88 * _k71 - (_k69 * _k88 - _k24 * _k72) - (_k16 * _k89 + _k116 + _k116)
+        + _k86 * _k72 + _k90 * _k46 - _k92 * _k115 + _k73 * _k86) / _k75;
+    out[26] = (-(_k100 * _k69) - _k102 * _k115 + _k100 * _k71 + _k99 * _k72 + _k99 * _k73
+        - (_k117 + _k117)) / _k75;
+    out[27] = (-(_k16 * _k104) + _k109 * _k72 + _k109 * _k73) / _k75;
+    out[28] = (_k111 * _k16 + _k112 * _k73 + _k112 * _k72) / _k75;
+    out[29] = (_k113 * _k73 + _k113 * _k72) / _k75;
+    out[30] = (_k136 * _k73 - (_k137 * _k71 + _k138 * _k66 + _k139 * _k63)
+        + 2.0 * (_k136 * _k72 + _k78 * _k141 + _k142 * _k28)
+        - (_k143 * _k63 + _k28 * _k144 + _k67 * _k137) + _k146 + _k146 + _k136 * _k74
+        - (_k25 * _k138 + _k69 * _k137) - _k147 * _k79
+        - (_k137 * _k70 + _k28 * _k148 + _k21 * _k138)) / _k75;
+    out[31] = (_k152 * _k74 - (_k143 * _k86 + _k154 * _k67 + _k144 * _k88)
+        - (_k88 * _k148 + _k138 * _k89 + _k154 * _k70) - (-(_k24 * _k139) + _k154 * _k69)
+        - (_k82 * _k138 + _k139 * _k86 + _k154 * _k71)
+        + 2.0 * (_k152 * _k72 + _k142 * _k88 + _k90 * _k141) + _k155 + _k155
+        - _k147 * _k92 + _k152 * _k73) / _k75;
+    out[32] = (-(_k102 * _k147) + _k156 + _k156 + 2.0 * (_k158 * _k72 + _k100 * _k142)
+        - (_k99 * _k143 + _k159 * _k67 + _k100 * _k144) + _k158 * _k74 + _k73 * _k158
+        - _k159 * _k69 - (_k159 * _k71 + _k139 * _k99) - (_k159 * _k70 + _k100 * _k148))
+        / _k75;
+    out[33] = (-(_k109 * _k139) + _k164 * _k73 - _k138 * _k104 + 2.0 * _k164 * _k72
+        - _k109 * _k143 + _k164 * _k74) / _k75;
+    out[34] = (_k73 * _k165 - _k112 * _k139 + 2.0 * _k72 * _k165 + _k138 * _k111
+        - _k112 * _k143 + _k165 * _k74) / _k75;
+    out[35] = (_k166 * _k73 - _k113 * _k143 + _k166 * _k74 + 2.0 * _k166 * _k72
+        - _k113 * _k139) / _k75;
+    out[36] = -(la * _k5);
+    out[37] = -(lb * _k10);
+    out[38] = lc * _k3;
+    out[39] = la * _k6;
+    out[40] = _k167;
+    out[41] = -_k168;
+    out[42] = (_k169 + _k170) / _k15;
+    out[43] = (-(_k84 * _k171) + _k172 + _k173) / _k15;
+    out[44] = (-_k172 - _k173 - _k171 * _k97 - _k170 - _k169) / _k15;
+    out[45] = (la * _k9 - la * _k7) / _k15;
+    out[46] = (-(lb * _k13) + lb * _k12) / _k15;
     out[47] = 0.0;
-    out[48] = (k174 + k175) / k134;
-    out[49] = (k176 - k84 * k177 - k175 - k174 + k178) / k134;
-    out[50] = (-k178 - k176 - k177 * k97) / k134;
-    out[51] = (la * k30 - la * k29) / k134;
+    out[48] = (_k174 + _k175) / _k134;
+    out[49] = (_k176 - _k84 * _k177 - _k175 - _k174 + _k178) / _k134;
+    out[50] = (-_k178 - _k176 - _k177 * _k97) / _k134;
+    out[51] = (la * _k30 - la * _k29) / _k134;
     out[52] = 0.0;
-    out[53] = (-(lc * k13) + lc * k12) / k134;
+    out[53] = (-(lc * _k13) + lc * _k12) / _k134;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -942,6 +1014,7 @@ fn linearize_jacobians(
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
 /// The Jacobian body costs 740 operations before the elimination.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 pub fn linearize(
     t: f64,
     q: &[f64; NQ],
@@ -1040,59 +1113,77 @@ pub fn linearize(
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 6] = [0, 1, 2, 4, 5, 6];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 5] = [0, 1, 4, 5, 6];
 
 /// Indices of the inputs [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 4] = [0, 1, 2, 3];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 5] = [0, 1, 4, 5, 6];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 140;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {

@@ -12,43 +12,71 @@
 //   energy: 6 adds, 23 muls, 0 divs, 2 sincos (31 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "four_bar_dep_u1_u2";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 3;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 3;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 1;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 7;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 0;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 2;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 2;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q1", "q2", "q3"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u3", "u1", "u2"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["la", "lb", "lc", "ln", "m1", "m2", "g"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -68,7 +96,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -77,13 +106,14 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u3 = u[0];
     let u1 = u[1];
     let u2 = u[2];
-    out[0] = u1;
-    out[1] = u2;
-    out[2] = u3;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2;
+    _out[2] = u3;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -103,7 +133,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -112,6 +143,7 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -124,63 +156,65 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q2);
-    let k4 = k3 * k0;
-    let (k5, k6) = ::libm::sincos(q1);
-    let k7 = k3 * k5;
-    let k8 = k2 * k6;
-    let k9 = k7 - k8;
-    let k10 = la * k9;
-    let k11 = lc * (-(k1 * k2) + k4) / k10;
-    let k12 = la * k11;
-    let k13 = lb * m2;
-    let k14 = k8 - k7;
-    let k15 = g * k6;
-    let k16 = k12 * (-(u2 * u2 * k13 * k14) + m1 * k15 + m2 * k15);
-    let k17 = k0 * k6;
-    let k18 = k1 * k5;
-    let k19 = lb * k9;
-    let k20 = lc * (-k17 + k18) / k19;
-    let k21 = k20 * k13;
-    let k22 = (g * k3 + la * u1 * u1 * k14) * k21;
-    let k23 = k12 * la * (m1 + m2);
-    let k24 = k4 * k5;
-    let k25 = u1 * k2;
-    let k26 = k2 * k25;
-    let k27 = u2 * k18;
-    let k28 = k3 * k6;
-    let k29 = k1 * k25;
-    let k30 = u3 * k18;
-    let k31 = u3 * k2;
-    let k32 = k17 * k31;
-    let k33 = k1 * k31;
-    let k34 = k18 * k31;
-    let k35 = u2 * k17;
-    let k36 = lc * u3;
-    let k37 = -((u1 * k17 + k24 * k25 - k18 * k26 + k27 - k28 * k29 - k30 + k2 * k32
-        - k24 * k31 + k28 * k33 + k34 * k2 - k35 - k17 * k26) * k36) / (k10 * k9);
-    let k38 = k23 * k37;
-    let k39 = k2 * k5;
-    let k40 = k28 + k39;
-    let k41 = k40 * k12;
-    let k42 = k24 * k5;
-    let k43 = -((-(k39 * k27) - k33 + k29 - u2 * k42 + k35 * k39 - k5 * k32 - k28 * k27
-        - u1 * k4 + u3 * k42 + k34 * k5 + k28 * k30 + u2 * k4) * k36) / (k19 * k9);
-    let k44 = k13 * k41 * k43;
-    let k45 = k21 * k37;
-    let k46 = la * k40;
-    let k47 = k43 * k21;
-    let k48 = lb * k47;
-    let k49 = k11 * k23;
-    let k50 = k49 + lb * k20 * k21 + 2.0 * k41 * k21;
-    let k51 = k20 * k45;
-    out[0] = -(k16 + k22 + k38 + k44 + k45 * k46 + k48) / k50;
-    out[1] = -(k11 * k44 - lb * k51 - k45 * k41 + k11 * k48 + k22 * k11 + k16 * k11)
-        / k50;
-    out[2] = (-(k51 * k46) - k20 * k38 - k16 * k20 + k49 * k43 - k22 * k20 + k47 * k41)
-        / k50;
-    check_finite(out, "u_dot")
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let (_k2, _k3) = ::libm::sincos(q2);
+    let _k4 = _k3 * _k0;
+    let (_k5, _k6) = ::libm::sincos(q1);
+    let _k7 = _k3 * _k5;
+    let _k8 = _k2 * _k6;
+    let _k9 = _k7 - _k8;
+    let _k10 = la * _k9;
+    let _k11 = lc * (-(_k1 * _k2) + _k4) / _k10;
+    let _k12 = la * _k11;
+    let _k13 = lb * m2;
+    let _k14 = _k8 - _k7;
+    let _k15 = g * _k6;
+    let _k16 = _k12 * (-(u2 * u2 * _k13 * _k14) + m1 * _k15 + m2 * _k15);
+    let _k17 = _k0 * _k6;
+    let _k18 = _k1 * _k5;
+    let _k19 = lb * _k9;
+    let _k20 = lc * (-_k17 + _k18) / _k19;
+    let _k21 = _k20 * _k13;
+    let _k22 = (g * _k3 + la * u1 * u1 * _k14) * _k21;
+    let _k23 = _k12 * la * (m1 + m2);
+    let _k24 = _k4 * _k5;
+    let _k25 = u1 * _k2;
+    let _k26 = _k2 * _k25;
+    let _k27 = u2 * _k18;
+    let _k28 = _k3 * _k6;
+    let _k29 = _k1 * _k25;
+    let _k30 = u3 * _k18;
+    let _k31 = u3 * _k2;
+    let _k32 = _k17 * _k31;
+    let _k33 = _k1 * _k31;
+    let _k34 = _k18 * _k31;
+    let _k35 = u2 * _k17;
+    let _k36 = lc * u3;
+    let _k37 = -((u1 * _k17 + _k24 * _k25 - _k18 * _k26 + _k27 - _k28 * _k29 - _k30
+        + _k2 * _k32 - _k24 * _k31 + _k28 * _k33 + _k34 * _k2 - _k35 - _k17 * _k26)
+        * _k36) / (_k10 * _k9);
+    let _k38 = _k23 * _k37;
+    let _k39 = _k2 * _k5;
+    let _k40 = _k28 + _k39;
+    let _k41 = _k40 * _k12;
+    let _k42 = _k24 * _k5;
+    let _k43 = -((-(_k39 * _k27) - _k33 + _k29 - u2 * _k42 + _k35 * _k39 - _k5 * _k32
+        - _k28 * _k27 - u1 * _k4 + u3 * _k42 + _k34 * _k5 + _k28 * _k30 + u2 * _k4)
+        * _k36) / (_k19 * _k9);
+    let _k44 = _k13 * _k41 * _k43;
+    let _k45 = _k21 * _k37;
+    let _k46 = la * _k40;
+    let _k47 = _k43 * _k21;
+    let _k48 = lb * _k47;
+    let _k49 = _k11 * _k23;
+    let _k50 = _k49 + lb * _k20 * _k21 + 2.0 * _k41 * _k21;
+    let _k51 = _k20 * _k45;
+    _out[0] = -(_k16 + _k22 + _k38 + _k44 + _k45 * _k46 + _k48) / _k50;
+    _out[1] = -(_k11 * _k44 - lb * _k51 - _k45 * _k41 + _k11 * _k48 + _k22 * _k11
+        + _k16 * _k11) / _k50;
+    _out[2] = (-(_k51 * _k46) - _k20 * _k38 - _k16 * _k20 + _k49 * _k43 - _k22 * _k20
+        + _k47 * _k41) / _k50;
+    commit(_out, out, "u_dot")
 }
 
 /// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
@@ -199,7 +233,8 @@ pub fn u_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -209,6 +244,7 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -221,69 +257,73 @@ pub fn u_dot_corrected(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let shift_0 = shift[0];
-    let shift_1 = shift[1];
-    let k0 = lb * m2;
-    let (k1, k2) = ::libm::sincos(q2);
-    let (k3, k4) = ::libm::sincos(q1);
-    let k5 = k2 * k4;
-    let k6 = k1 * k3;
-    let k7 = k5 + k6;
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = k2 * k8;
-    let k11 = k2 * k3;
-    let k12 = k1 * k4;
-    let k13 = k11 - k12;
-    let k14 = la * k13;
-    let k15 = lc * (-(k9 * k1) + k10) / k14;
-    let k16 = la * k15;
-    let k17 = k7 * k16;
-    let k18 = k0 * k17;
-    let k19 = shift_1 * k18;
-    let k20 = k12 - k11;
-    let k21 = g * k4;
-    let k22 = k16 * (-(u2 * u2 * k0 * k20) + m1 * k21 + m2 * k21);
-    let k23 = k8 * k4;
-    let k24 = k9 * k3;
-    let k25 = lb * k13;
-    let k26 = lc * (-k23 + k24) / k25;
-    let k27 = k26 * k0;
-    let k28 = (g * k2 + la * u1 * u1 * k20) * k27;
-    let k29 = la * k7 * k27;
-    let k30 = k10 * k3;
-    let k31 = u1 * k1;
-    let k32 = k1 * k31;
-    let k33 = u2 * k24;
-    let k34 = k9 * k31;
-    let k35 = u3 * k24;
-    let k36 = u3 * k1;
-    let k37 = k23 * k36;
-    let k38 = k9 * k36;
-    let k39 = k24 * k36;
-    let k40 = u2 * k23;
-    let k41 = lc * u3;
-    let k42 = -((u1 * k23 + k30 * k31 - k24 * k32 + k33 - k5 * k34 - k35 + k1 * k37
-        - k30 * k36 + k5 * k38 + k39 * k1 - k40 - k23 * k32) * k41) / (k14 * k13);
-    let k43 = k16 * la * (m1 + m2);
-    let k44 = k30 * k3;
-    let k45 = -((-(k6 * k33) - k38 + k34 - u2 * k44 + k40 * k6 - k3 * k37 - k5 * k33
-        - u1 * k10 + u3 * k44 + k39 * k3 + k5 * k35 + u2 * k10) * k41) / (k25 * k13);
-    let k46 = lb * k27;
-    let k47 = k45 * k46;
-    let k48 = k18 * k45;
-    let k49 = shift_1 * k46;
-    let k50 = k15 * k43;
-    let k51 = k17 * k27;
-    let k52 = k26 * k46 + k50 + 2.0 * k51;
-    let k53 = shift_0 * k26;
-    let k54 = k26 * k42;
-    out[0] = -(k19 + k22 + k28 + shift_0 * k29 + k29 * k42 + k43 * k42 + k47
-        + shift_0 * k43 + k48 + k49) / k52;
-    out[1] = -(-(k53 * k46) + k15 * k47 + k15 * k48 + k15 * k49 + k19 * k15 - k54 * k46
-        - k51 * k42 - shift_0 * k51 + k28 * k15 + k22 * k15) / k52;
-    out[2] = (shift_1 * k50 - k22 * k26 - k53 * k43 + k50 * k45 + shift_1 * k51
-        - k28 * k26 - k54 * k43 + k45 * k51 - k54 * k29 - k53 * k29) / k52;
-    check_finite(out, "u_dot_corrected")
+    let _shift_0 = shift[0];
+    let _shift_1 = shift[1];
+    let _k0 = lb * m2;
+    let (_k1, _k2) = ::libm::sincos(q2);
+    let (_k3, _k4) = ::libm::sincos(q1);
+    let _k5 = _k2 * _k4;
+    let _k6 = _k1 * _k3;
+    let _k7 = _k5 + _k6;
+    let (_k8, _k9) = ::libm::sincos(q3);
+    let _k10 = _k2 * _k8;
+    let _k11 = _k2 * _k3;
+    let _k12 = _k1 * _k4;
+    let _k13 = _k11 - _k12;
+    let _k14 = la * _k13;
+    let _k15 = lc * (-(_k9 * _k1) + _k10) / _k14;
+    let _k16 = la * _k15;
+    let _k17 = _k7 * _k16;
+    let _k18 = _k0 * _k17;
+    let _k19 = _shift_1 * _k18;
+    let _k20 = _k12 - _k11;
+    let _k21 = g * _k4;
+    let _k22 = _k16 * (-(u2 * u2 * _k0 * _k20) + m1 * _k21 + m2 * _k21);
+    let _k23 = _k8 * _k4;
+    let _k24 = _k9 * _k3;
+    let _k25 = lb * _k13;
+    let _k26 = lc * (-_k23 + _k24) / _k25;
+    let _k27 = _k26 * _k0;
+    let _k28 = (g * _k2 + la * u1 * u1 * _k20) * _k27;
+    let _k29 = la * _k7 * _k27;
+    let _k30 = _k10 * _k3;
+    let _k31 = u1 * _k1;
+    let _k32 = _k1 * _k31;
+    let _k33 = u2 * _k24;
+    let _k34 = _k9 * _k31;
+    let _k35 = u3 * _k24;
+    let _k36 = u3 * _k1;
+    let _k37 = _k23 * _k36;
+    let _k38 = _k9 * _k36;
+    let _k39 = _k24 * _k36;
+    let _k40 = u2 * _k23;
+    let _k41 = lc * u3;
+    let _k42 = -((u1 * _k23 + _k30 * _k31 - _k24 * _k32 + _k33 - _k5 * _k34 - _k35
+        + _k1 * _k37 - _k30 * _k36 + _k5 * _k38 + _k39 * _k1 - _k40 - _k23 * _k32)
+        * _k41) / (_k14 * _k13);
+    let _k43 = _k16 * la * (m1 + m2);
+    let _k44 = _k30 * _k3;
+    let _k45 = -((-(_k6 * _k33) - _k38 + _k34 - u2 * _k44 + _k40 * _k6 - _k3 * _k37
+        - _k5 * _k33 - u1 * _k10 + u3 * _k44 + _k39 * _k3 + _k5 * _k35 + u2 * _k10)
+        * _k41) / (_k25 * _k13);
+    let _k46 = lb * _k27;
+    let _k47 = _k45 * _k46;
+    let _k48 = _k18 * _k45;
+    let _k49 = _shift_1 * _k46;
+    let _k50 = _k15 * _k43;
+    let _k51 = _k17 * _k27;
+    let _k52 = _k26 * _k46 + _k50 + 2.0 * _k51;
+    let _k53 = _shift_0 * _k26;
+    let _k54 = _k26 * _k42;
+    _out[0] = -(_k19 + _k22 + _k28 + _shift_0 * _k29 + _k29 * _k42 + _k43 * _k42 + _k47
+        + _shift_0 * _k43 + _k48 + _k49) / _k52;
+    _out[1] = -(-(_k53 * _k46) + _k15 * _k47 + _k15 * _k48 + _k15 * _k49 + _k19 * _k15
+        - _k54 * _k46 - _k51 * _k42 - _shift_0 * _k51 + _k28 * _k15 + _k22 * _k15)
+        / _k52;
+    _out[2] = (_shift_1 * _k50 - _k22 * _k26 - _k53 * _k43 + _k50 * _k45
+        + _shift_1 * _k51 - _k28 * _k26 - _k54 * _k43 + _k45 * _k51 - _k54 * _k29
+        - _k53 * _k29) / _k52;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -306,7 +346,8 @@ pub fn u_dot_corrected(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_forces(
     t: f64,
     q: &[f64; NQ],
@@ -316,6 +357,7 @@ pub fn constraint_forces(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -328,68 +370,72 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k0 * k3;
-    let k5 = k1 * k2;
-    let (k6, k7) = ::libm::sincos(q2);
-    let k8 = k7 * k2;
-    let k9 = k6 * k3;
-    let k10 = k8 - k9;
-    let k11 = lb * k10;
-    let k12 = lc * (-k4 + k5) / k11;
-    let k13 = k7 * k3;
-    let k14 = k6 * k2;
-    let k15 = k13 + k14;
-    let k16 = k7 * k0;
-    let k17 = la * k10;
-    let k18 = lc * (-(k1 * k6) + k16) / k17;
-    let k19 = lb * m2;
-    let k20 = la * k19;
-    let k21 = k18 * k20;
-    let k22 = k15 * k21;
-    let k23 = k9 - k8;
-    let k24 = g * k3;
-    let k25 = -(u2 * u2 * k19 * k23) + m1 * k24 + m2 * k24;
-    let k26 = k22 * k25;
-    let k27 = lb * k12;
-    let k28 = k27 * k12;
-    let k29 = k28 * k20;
-    let k30 = u2 * k5;
-    let k31 = u3 * k6;
-    let k32 = k1 * k31;
-    let k33 = u1 * k6;
-    let k34 = k1 * k33;
-    let k35 = k16 * k2;
-    let k36 = k35 * k2;
-    let k37 = u2 * k4;
-    let k38 = k4 * k31;
-    let k39 = k5 * k31;
-    let k40 = u3 * k5;
-    let k41 = lc * u3;
-    let k42 = -((-(k14 * k30) - k32 + k34 - u2 * k36 + k37 * k14 - k2 * k38 - k13 * k30
-        - u1 * k16 + u3 * k36 + k39 * k2 + k13 * k40 + u2 * k16) * k41) / (k11 * k10);
-    let k43 = la * (m1 + m2);
-    let k44 = k43 * k21;
-    let k45 = k42 * k44;
-    let k46 = g * k7 + la * u1 * u1 * k23;
-    let k47 = m2 * k46;
-    let k48 = k44 * k46;
-    let k49 = k15 * k20;
-    let k50 = k49 * k49;
-    let k51 = k6 * k33;
-    let k52 = -((u1 * k4 + k35 * k33 - k5 * k51 + k30 - k13 * k34 - k40 + k6 * k38
-        - k35 * k31 + k13 * k32 + k39 * k6 - k37 - k4 * k51) * k41) / (k17 * k10);
-    let k53 = k50 * k18;
-    let k54 = k12 * k53;
-    let k55 = la * k18;
-    let k56 = k55 * k18 * k43 + 2.0 * k22 * k12 + k19 * k28;
-    out[0] = 0.0;
-    out[1] = (la * k12 * k26 + k29 * k25 - k27 * k45 - k29 * k15 * k47 - k12 * k48
-        - k12 * k12 * k50 * k52 + k42 * k54 + k29 * k43 * k52) / k56;
-    out[2] = -(k55 * k26 + k27 * k25 * k21 - k54 * k52 - k48 * k18 + k18 * k42 * k53
-        - lb * k18 * k45 + k27 * k44 * k52 - k27 * k22 * k47) / k56;
-    check_finite(out, "constraint_forces")
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = _k0 * _k3;
+    let _k5 = _k1 * _k2;
+    let (_k6, _k7) = ::libm::sincos(q2);
+    let _k8 = _k7 * _k2;
+    let _k9 = _k6 * _k3;
+    let _k10 = _k8 - _k9;
+    let _k11 = lb * _k10;
+    let _k12 = lc * (-_k4 + _k5) / _k11;
+    let _k13 = _k7 * _k3;
+    let _k14 = _k6 * _k2;
+    let _k15 = _k13 + _k14;
+    let _k16 = _k7 * _k0;
+    let _k17 = la * _k10;
+    let _k18 = lc * (-(_k1 * _k6) + _k16) / _k17;
+    let _k19 = lb * m2;
+    let _k20 = la * _k19;
+    let _k21 = _k18 * _k20;
+    let _k22 = _k15 * _k21;
+    let _k23 = _k9 - _k8;
+    let _k24 = g * _k3;
+    let _k25 = -(u2 * u2 * _k19 * _k23) + m1 * _k24 + m2 * _k24;
+    let _k26 = _k22 * _k25;
+    let _k27 = lb * _k12;
+    let _k28 = _k27 * _k12;
+    let _k29 = _k28 * _k20;
+    let _k30 = u2 * _k5;
+    let _k31 = u3 * _k6;
+    let _k32 = _k1 * _k31;
+    let _k33 = u1 * _k6;
+    let _k34 = _k1 * _k33;
+    let _k35 = _k16 * _k2;
+    let _k36 = _k35 * _k2;
+    let _k37 = u2 * _k4;
+    let _k38 = _k4 * _k31;
+    let _k39 = _k5 * _k31;
+    let _k40 = u3 * _k5;
+    let _k41 = lc * u3;
+    let _k42 = -((-(_k14 * _k30) - _k32 + _k34 - u2 * _k36 + _k37 * _k14 - _k2 * _k38
+        - _k13 * _k30 - u1 * _k16 + u3 * _k36 + _k39 * _k2 + _k13 * _k40 + u2 * _k16)
+        * _k41) / (_k11 * _k10);
+    let _k43 = la * (m1 + m2);
+    let _k44 = _k43 * _k21;
+    let _k45 = _k42 * _k44;
+    let _k46 = g * _k7 + la * u1 * u1 * _k23;
+    let _k47 = m2 * _k46;
+    let _k48 = _k44 * _k46;
+    let _k49 = _k15 * _k20;
+    let _k50 = _k49 * _k49;
+    let _k51 = _k6 * _k33;
+    let _k52 = -((u1 * _k4 + _k35 * _k33 - _k5 * _k51 + _k30 - _k13 * _k34 - _k40
+        + _k6 * _k38 - _k35 * _k31 + _k13 * _k32 + _k39 * _k6 - _k37 - _k4 * _k51)
+        * _k41) / (_k17 * _k10);
+    let _k53 = _k50 * _k18;
+    let _k54 = _k12 * _k53;
+    let _k55 = la * _k18;
+    let _k56 = _k55 * _k18 * _k43 + 2.0 * _k22 * _k12 + _k19 * _k28;
+    _out[0] = 0.0;
+    _out[1] = (la * _k12 * _k26 + _k29 * _k25 - _k27 * _k45 - _k29 * _k15 * _k47
+        - _k12 * _k48 - _k12 * _k12 * _k50 * _k52 + _k42 * _k54 + _k29 * _k43 * _k52)
+        / _k56;
+    _out[2] = -(_k55 * _k26 + _k27 * _k25 * _k21 - _k54 * _k52 - _k48 * _k18
+        + _k18 * _k42 * _k53 - lb * _k18 * _k45 + _k27 * _k44 * _k52
+        - _k27 * _k22 * _k47) / _k56;
+    commit(_out, out, "constraint_forces")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -405,7 +451,8 @@ pub fn constraint_forces(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -413,21 +460,22 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q3);
-    let k2 = lc * k1;
-    let (k3, k4) = ::libm::sincos(q2);
-    let k5 = lc * k0;
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = k4 * k6 - k3 * k7;
-    out[0] = (-(k2 * k3) + k4 * k5) / (la * k8);
-    out[1] = (k2 * k6 - k5 * k7) / (lb * k8);
-    check_finite(out, "constraint_matrix")
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let _k2 = lc * _k1;
+    let (_k3, _k4) = ::libm::sincos(q2);
+    let _k5 = lc * _k0;
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = _k4 * _k6 - _k3 * _k7;
+    _out[0] = (-(_k2 * _k3) + _k4 * _k5) / (la * _k8);
+    _out[1] = (_k2 * _k6 - _k5 * _k7) / (lb * _k8);
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -441,7 +489,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -449,6 +498,7 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -456,12 +506,12 @@ pub fn residual_position(
     let lb = p[1];
     let lc = p[2];
     let ln = p[3];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q3);
-    let (k4, k5) = ::libm::sincos(q1);
-    out[0] = -ln + lb * k1 - lc * k3 + la * k5;
-    out[1] = -(lc * k2) + la * k4 + lb * k0;
-    check_finite(out, "residual_position")
+    let (_k0, _k1) = ::libm::sincos(q2);
+    let (_k2, _k3) = ::libm::sincos(q3);
+    let (_k4, _k5) = ::libm::sincos(q1);
+    _out[0] = -ln + lb * _k1 - lc * _k3 + la * _k5;
+    _out[1] = -(lc * _k2) + la * _k4 + lb * _k0;
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -475,7 +525,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -484,6 +535,7 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -493,20 +545,20 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q3);
-    let k4 = lc * u3;
-    let k5 = k2 * k4;
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = k1 * k6;
-    let k9 = la * u1;
-    let k10 = k0 * k7;
-    let k11 = k3 * k4;
-    let k12 = k8 - k10;
-    let k13 = lb * u2;
-    out[0] = (-(k1 * k5) + k8 * k9 - k9 * k10 + k0 * k11) / (la * k12);
-    out[1] = (k8 * k13 + k7 * k5 - k11 * k6 - k13 * k10) / (lb * k12);
-    check_finite(out, "residual_velocity")
+    let (_k0, _k1) = ::libm::sincos(q2);
+    let (_k2, _k3) = ::libm::sincos(q3);
+    let _k4 = lc * u3;
+    let _k5 = _k2 * _k4;
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = _k1 * _k6;
+    let _k9 = la * u1;
+    let _k10 = _k0 * _k7;
+    let _k11 = _k3 * _k4;
+    let _k12 = _k8 - _k10;
+    let _k13 = lb * u2;
+    _out[0] = (-(_k1 * _k5) + _k8 * _k9 - _k9 * _k10 + _k0 * _k11) / (la * _k12);
+    _out[1] = (_k8 * _k13 + _k7 * _k5 - _k11 * _k6 - _k13 * _k10) / (lb * _k12);
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -518,7 +570,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -526,22 +579,23 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q1);
-    let (k2, k3) = ::libm::sincos(q2);
-    let (k4, k5) = ::libm::sincos(q3);
-    out[0] = -(la * k0);
-    out[1] = -(lb * k2);
-    out[2] = lc * k4;
-    out[3] = la * k1;
-    out[4] = lb * k3;
-    out[5] = -(lc * k5);
-    check_finite(out, "position_jacobian")
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let (_k2, _k3) = ::libm::sincos(q2);
+    let (_k4, _k5) = ::libm::sincos(q3);
+    _out[0] = -(la * _k0);
+    _out[1] = -(lb * _k2);
+    _out[2] = lc * _k4;
+    _out[3] = la * _k1;
+    _out[4] = lb * _k3;
+    _out[5] = -(lc * _k5);
+    commit(_out, out, "position_jacobian")
 }
 
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
@@ -561,7 +615,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -570,6 +625,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let q1 = q[0];
     let q2 = q[1];
     let u1 = u[1];
@@ -579,75 +635,93 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = lb * m2;
-    let k1 = lb * u2;
-    let k2 = la * u1;
-    let k3 = la * m1;
-    let (k4, k5) = ::libm::sincos(q2);
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = la * m2;
-    let k9 = u1 * k8;
-    let k10 = g * k6;
-    out[0] = 0.5 * u2 * k0 * k1 + 0.5 * u1 * k2 * k3 + k1 * (k5 * k7 + k4 * k6) * k9
-        + 0.5 * k2 * k9;
-    out[1] = k10 * k8 + g * k0 * k4 + k10 * k3;
-    check_finite(out, "energy")
+    let _k0 = lb * m2;
+    let _k1 = lb * u2;
+    let _k2 = la * u1;
+    let _k3 = la * m1;
+    let (_k4, _k5) = ::libm::sincos(q2);
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = la * m2;
+    let _k9 = u1 * _k8;
+    let _k10 = g * _k6;
+    _out[0] = 0.5 * u2 * _k0 * _k1 + 0.5 * u1 * _k2 * _k3
+        + _k1 * (_k5 * _k7 + _k4 * _k6) * _k9 + 0.5 * _k2 * _k9;
+    _out[1] = _k10 * _k8 + g * _k0 * _k4 + _k10 * _k3;
+    commit(_out, out, "energy")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 6] = [0, 1, 2, 4, 5, 6];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 6] = [0, 1, 2, 4, 5, 6];
 
 /// Indices of the inputs [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 4] = [0, 1, 2, 3];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 5] = [0, 1, 4, 5, 6];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 150;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {

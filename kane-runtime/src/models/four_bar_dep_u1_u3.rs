@@ -12,43 +12,71 @@
 //   energy: 6 adds, 23 muls, 0 divs, 2 sincos (31 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "four_bar_dep_u1_u3";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 3;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 3;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 1;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 7;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 0;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 2;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 2;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q1", "q2", "q3"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u2", "u1", "u3"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["la", "lb", "lc", "ln", "m1", "m2", "g"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -68,7 +96,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -77,13 +106,14 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u2 = u[0];
     let u1 = u[1];
     let u3 = u[2];
-    out[0] = u1;
-    out[1] = u2;
-    out[2] = u3;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2;
+    _out[2] = u3;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -103,7 +133,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -112,6 +143,7 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -124,58 +156,59 @@ pub fn u_dot(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = lb * u2;
-    let (k1, k2) = ::libm::sincos(q3);
-    let (k3, k4) = ::libm::sincos(q1);
-    let k5 = k2 * k3;
-    let (k6, k7) = ::libm::sincos(q2);
-    let k8 = k5 * k6;
-    let k9 = k8 * k1;
-    let k10 = k2 * k4;
-    let k11 = k7 * k1;
-    let k12 = u2 * k11;
-    let k13 = u1 * k11;
-    let k14 = k6 * k4;
-    let k15 = k14 * k1;
-    let k16 = k1 * k15;
-    let k17 = u2 * k3;
-    let k18 = k17 * k11;
-    let k19 = u3 * k3;
-    let k20 = -(k1 * k4) + k5;
-    let k21 = k20 * k20;
-    let k22 = k0
-        * (-(u2 * k9) + k10 * k12 - k1 * k3 * k13 - u1 * k16 + u2 * k16 + k1 * k18
-            + u1 * k14 - u3 * k14 - k13 * k10 - k7 * k17 + k7 * k19 + u1 * k9)
-        / (la * k21);
-    let k23 = k2 * k6;
-    let k24 = -(lb * (k23 - k11)) / (la * k20);
-    let k25 = la * k24;
-    let k26 = k25 * la * (m1 + m2);
-    let k27 = k22 * k26;
-    let k28 = lb * m2;
-    let k29 = k7 * k3;
-    let k30 = k14 - k29;
-    let k31 = k28 * (g * k7 + la * u1 * u1 * k30);
-    let k32 = g * k4;
-    let k33 = k25 * (-(u2 * u2 * k28 * k30) + m1 * k32 + m2 * k32);
-    let k34 = k7 * k4;
-    let k35 = k28 * (k34 + k6 * k3);
-    let k36 = k22 * k35;
-    let k37 = la * k36;
-    let k38 = lb * k28;
-    let k39 = k25 * k35;
-    let k40 = k26 * k24;
-    let k41 = k38 + 2.0 * k39 + k40;
-    let k42 = lb * (k29 - k14) / (lc * k20);
-    let k43 = k34 * k5;
-    let k44 = -(k0
-        * (-k12 + k3 * k18 + k19 * k15 + k8 * k17 - k17 * k15 + u2 * k43 - k8 * k19
-            + u3 * k23 + k13 - u3 * k43 - u1 * k23 - k19 * k11 * k3)) / (lc * k21);
-    out[0] = -(k27 + k31 + k33 + k37) / k41;
-    out[1] = (-(k33 * k24) - k31 * k24 + k38 * k22 + k25 * k36) / k41;
-    out[2] = (-(k33 * k42) + k38 * k44 - k42 * k37 + k44 * k40 - k27 * k42
-        + 2.0 * k39 * k44 - k31 * k42) / k41;
-    check_finite(out, "u_dot")
+    let _k0 = lb * u2;
+    let (_k1, _k2) = ::libm::sincos(q3);
+    let (_k3, _k4) = ::libm::sincos(q1);
+    let _k5 = _k2 * _k3;
+    let (_k6, _k7) = ::libm::sincos(q2);
+    let _k8 = _k5 * _k6;
+    let _k9 = _k8 * _k1;
+    let _k10 = _k2 * _k4;
+    let _k11 = _k7 * _k1;
+    let _k12 = u2 * _k11;
+    let _k13 = u1 * _k11;
+    let _k14 = _k6 * _k4;
+    let _k15 = _k14 * _k1;
+    let _k16 = _k1 * _k15;
+    let _k17 = u2 * _k3;
+    let _k18 = _k17 * _k11;
+    let _k19 = u3 * _k3;
+    let _k20 = -(_k1 * _k4) + _k5;
+    let _k21 = _k20 * _k20;
+    let _k22 = _k0
+        * (-(u2 * _k9) + _k10 * _k12 - _k1 * _k3 * _k13 - u1 * _k16 + u2 * _k16
+            + _k1 * _k18 + u1 * _k14 - u3 * _k14 - _k13 * _k10 - _k7 * _k17 + _k7 * _k19
+            + u1 * _k9) / (la * _k21);
+    let _k23 = _k2 * _k6;
+    let _k24 = -(lb * (_k23 - _k11)) / (la * _k20);
+    let _k25 = la * _k24;
+    let _k26 = _k25 * la * (m1 + m2);
+    let _k27 = _k22 * _k26;
+    let _k28 = lb * m2;
+    let _k29 = _k7 * _k3;
+    let _k30 = _k14 - _k29;
+    let _k31 = _k28 * (g * _k7 + la * u1 * u1 * _k30);
+    let _k32 = g * _k4;
+    let _k33 = _k25 * (-(u2 * u2 * _k28 * _k30) + m1 * _k32 + m2 * _k32);
+    let _k34 = _k7 * _k4;
+    let _k35 = _k28 * (_k34 + _k6 * _k3);
+    let _k36 = _k22 * _k35;
+    let _k37 = la * _k36;
+    let _k38 = lb * _k28;
+    let _k39 = _k25 * _k35;
+    let _k40 = _k26 * _k24;
+    let _k41 = _k38 + 2.0 * _k39 + _k40;
+    let _k42 = lb * (_k29 - _k14) / (lc * _k20);
+    let _k43 = _k34 * _k5;
+    let _k44 = -(_k0
+        * (-_k12 + _k3 * _k18 + _k19 * _k15 + _k8 * _k17 - _k17 * _k15 + u2 * _k43
+            - _k8 * _k19 + u3 * _k23 + _k13 - u3 * _k43 - u1 * _k23 - _k19 * _k11 * _k3))
+        / (lc * _k21);
+    _out[0] = -(_k27 + _k31 + _k33 + _k37) / _k41;
+    _out[1] = (-(_k33 * _k24) - _k31 * _k24 + _k38 * _k22 + _k25 * _k36) / _k41;
+    _out[2] = (-(_k33 * _k42) + _k38 * _k44 - _k42 * _k37 + _k44 * _k40 - _k27 * _k42
+        + 2.0 * _k39 * _k44 - _k31 * _k42) / _k41;
+    commit(_out, out, "u_dot")
 }
 
 /// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
@@ -194,7 +227,8 @@ pub fn u_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -204,6 +238,7 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -216,63 +251,64 @@ pub fn u_dot_corrected(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let shift_0 = shift[0];
-    let shift_1 = shift[1];
-    let k0 = lb * u2;
-    let (k1, k2) = ::libm::sincos(q3);
-    let (k3, k4) = ::libm::sincos(q1);
-    let k5 = k2 * k3;
-    let (k6, k7) = ::libm::sincos(q2);
-    let k8 = k5 * k6;
-    let k9 = k8 * k1;
-    let k10 = k2 * k4;
-    let k11 = k7 * k1;
-    let k12 = u2 * k11;
-    let k13 = u1 * k11;
-    let k14 = k6 * k4;
-    let k15 = k14 * k1;
-    let k16 = k1 * k15;
-    let k17 = u2 * k3;
-    let k18 = k17 * k11;
-    let k19 = u3 * k3;
-    let k20 = -(k1 * k4) + k5;
-    let k21 = k20 * k20;
-    let k22 = k0
-        * (-(u2 * k9) + k10 * k12 - k1 * k3 * k13 - u1 * k16 + u2 * k16 + k1 * k18
-            + u1 * k14 - u3 * k14 - k13 * k10 - k7 * k17 + k7 * k19 + u1 * k9)
-        / (la * k21);
-    let k23 = k2 * k6;
-    let k24 = -(lb * (k23 - k11)) / (la * k20);
-    let k25 = la * k24;
-    let k26 = k25 * la * (m1 + m2);
-    let k27 = k22 * k26;
-    let k28 = lb * m2;
-    let k29 = k7 * k4;
-    let k30 = k28 * (k29 + k6 * k3);
-    let k31 = la * k30;
-    let k32 = k7 * k3;
-    let k33 = k14 - k32;
-    let k34 = k28 * (g * k7 + la * u1 * u1 * k33);
-    let k35 = shift_0 * k26;
-    let k36 = g * k4;
-    let k37 = k25 * (-(u2 * u2 * k28 * k33) + m1 * k36 + m2 * k36);
-    let k38 = lb * k28;
-    let k39 = k25 * k30;
-    let k40 = k26 * k24;
-    let k41 = k38 + 2.0 * k39 + k40;
-    let k42 = lb * (k32 - k14) / (lc * k20);
-    let k43 = k29 * k5;
-    let k44 = -(k0
-        * (-k12 + k3 * k18 + k19 * k15 + k8 * k17 - k17 * k15 + u2 * k43 - k8 * k19
-            + u3 * k23 + k13 - u3 * k43 - u1 * k23 - k19 * k11 * k3)) / (lc * k21);
-    let k45 = k31 * k42;
-    out[0] = -(k27 + shift_0 * k31 + k34 + k35 + k37 + k31 * k22) / k41;
-    out[1] = (-(k37 * k24) - k34 * k24 + shift_0 * k39 + k38 * k22 + shift_0 * k38
-        + k39 * k22) / k41;
-    out[2] = (-(k37 * k42) + k38 * k44 - shift_0 * k45 + shift_1 * k40 + k44 * k40
-        - k35 * k42 + 2.0 * shift_1 * k39 - k27 * k42 - k22 * k45 + shift_1 * k38
-        + 2.0 * k39 * k44 - k34 * k42) / k41;
-    check_finite(out, "u_dot_corrected")
+    let _shift_0 = shift[0];
+    let _shift_1 = shift[1];
+    let _k0 = lb * u2;
+    let (_k1, _k2) = ::libm::sincos(q3);
+    let (_k3, _k4) = ::libm::sincos(q1);
+    let _k5 = _k2 * _k3;
+    let (_k6, _k7) = ::libm::sincos(q2);
+    let _k8 = _k5 * _k6;
+    let _k9 = _k8 * _k1;
+    let _k10 = _k2 * _k4;
+    let _k11 = _k7 * _k1;
+    let _k12 = u2 * _k11;
+    let _k13 = u1 * _k11;
+    let _k14 = _k6 * _k4;
+    let _k15 = _k14 * _k1;
+    let _k16 = _k1 * _k15;
+    let _k17 = u2 * _k3;
+    let _k18 = _k17 * _k11;
+    let _k19 = u3 * _k3;
+    let _k20 = -(_k1 * _k4) + _k5;
+    let _k21 = _k20 * _k20;
+    let _k22 = _k0
+        * (-(u2 * _k9) + _k10 * _k12 - _k1 * _k3 * _k13 - u1 * _k16 + u2 * _k16
+            + _k1 * _k18 + u1 * _k14 - u3 * _k14 - _k13 * _k10 - _k7 * _k17 + _k7 * _k19
+            + u1 * _k9) / (la * _k21);
+    let _k23 = _k2 * _k6;
+    let _k24 = -(lb * (_k23 - _k11)) / (la * _k20);
+    let _k25 = la * _k24;
+    let _k26 = _k25 * la * (m1 + m2);
+    let _k27 = _k22 * _k26;
+    let _k28 = lb * m2;
+    let _k29 = _k7 * _k4;
+    let _k30 = _k28 * (_k29 + _k6 * _k3);
+    let _k31 = la * _k30;
+    let _k32 = _k7 * _k3;
+    let _k33 = _k14 - _k32;
+    let _k34 = _k28 * (g * _k7 + la * u1 * u1 * _k33);
+    let _k35 = _shift_0 * _k26;
+    let _k36 = g * _k4;
+    let _k37 = _k25 * (-(u2 * u2 * _k28 * _k33) + m1 * _k36 + m2 * _k36);
+    let _k38 = lb * _k28;
+    let _k39 = _k25 * _k30;
+    let _k40 = _k26 * _k24;
+    let _k41 = _k38 + 2.0 * _k39 + _k40;
+    let _k42 = lb * (_k32 - _k14) / (lc * _k20);
+    let _k43 = _k29 * _k5;
+    let _k44 = -(_k0
+        * (-_k12 + _k3 * _k18 + _k19 * _k15 + _k8 * _k17 - _k17 * _k15 + u2 * _k43
+            - _k8 * _k19 + u3 * _k23 + _k13 - u3 * _k43 - u1 * _k23 - _k19 * _k11 * _k3))
+        / (lc * _k21);
+    let _k45 = _k31 * _k42;
+    _out[0] = -(_k27 + _shift_0 * _k31 + _k34 + _k35 + _k37 + _k31 * _k22) / _k41;
+    _out[1] = (-(_k37 * _k24) - _k34 * _k24 + _shift_0 * _k39 + _k38 * _k22
+        + _shift_0 * _k38 + _k39 * _k22) / _k41;
+    _out[2] = (-(_k37 * _k42) + _k38 * _k44 - _shift_0 * _k45 + _shift_1 * _k40
+        + _k44 * _k40 - _k35 * _k42 + 2.0 * _shift_1 * _k39 - _k27 * _k42 - _k22 * _k45
+        + _shift_1 * _k38 + 2.0 * _k39 * _k44 - _k34 * _k42) / _k41;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -295,7 +331,8 @@ pub fn u_dot_corrected(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_forces(
     t: f64,
     q: &[f64; NQ],
@@ -305,6 +342,7 @@ pub fn constraint_forces(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -316,48 +354,50 @@ pub fn constraint_forces(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k1 * k3 + k0 * k2;
-    let k5 = lb * m2;
-    let k6 = la * k5;
-    let k7 = k4 * k6;
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = k9 * k2;
-    let k11 = k0 * k8;
-    let k12 = k10 * k11;
-    let k13 = k8 * k3;
-    let k14 = k1 * k9 * k13;
-    let k15 = k13 * k11;
-    let k16 = k1 * k2;
-    let k17 = u2 * k16;
-    let k18 = k8 * k8;
-    let k19 = k0 * k3;
-    let k20 = -k13 + k10;
-    let k21 = la * k20;
-    let k22 = lb * u2
-        * (u1 * k12 - u1 * k14 - u1 * k15 + u3 * k16 + u2 * k14 - k17 + k18 * k17
-            - u2 * k12 + u1 * k19 - u3 * k19 + u2 * k15 - u1 * k16 * k18) / (k21 * k20);
-    let k23 = k7 * k7 * k22;
-    let k24 = -(lb * (k9 * k0 - k1 * k8)) / k21;
-    let k25 = k6 * k24;
-    let k26 = la * (m1 + m2);
-    let k27 = k25 * k26;
-    let k28 = k19 - k16;
-    let k29 = g * k1 + la * u1 * u1 * k28;
-    let k30 = k27 * k29;
-    let k31 = g * k3;
-    let k32 = -(u2 * u2 * k5 * k28) + m1 * k31 + m2 * k31;
-    let k33 = k4 * k25;
-    let k34 = m2 * k29;
-    let k35 = la * k33 * k32;
-    let k36 = lb * k5 + la * k26 * k24 * k24 + 2.0 * k33;
-    let k37 = lb * k6;
-    out[0] = (k23 * k24 + k30 * k24 - lb * k32 * k25 + lb * k33 * k34 - k35 * k24
-        - lb * k27 * k22) / k36;
-    out[1] = -(-k35 - k37 * k26 * k22 + k30 + k23 + k4 * k37 * k34 - k37 * k32) / k36;
-    out[2] = 0.0;
-    check_finite(out, "constraint_forces")
+    let (_k0, _k1) = ::libm::sincos(q2);
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = _k1 * _k3 + _k0 * _k2;
+    let _k5 = lb * m2;
+    let _k6 = la * _k5;
+    let _k7 = _k4 * _k6;
+    let (_k8, _k9) = ::libm::sincos(q3);
+    let _k10 = _k9 * _k2;
+    let _k11 = _k0 * _k8;
+    let _k12 = _k10 * _k11;
+    let _k13 = _k8 * _k3;
+    let _k14 = _k1 * _k9 * _k13;
+    let _k15 = _k13 * _k11;
+    let _k16 = _k1 * _k2;
+    let _k17 = u2 * _k16;
+    let _k18 = _k8 * _k8;
+    let _k19 = _k0 * _k3;
+    let _k20 = -_k13 + _k10;
+    let _k21 = la * _k20;
+    let _k22 = lb * u2
+        * (u1 * _k12 - u1 * _k14 - u1 * _k15 + u3 * _k16 + u2 * _k14 - _k17 + _k18 * _k17
+            - u2 * _k12 + u1 * _k19 - u3 * _k19 + u2 * _k15 - u1 * _k16 * _k18)
+        / (_k21 * _k20);
+    let _k23 = _k7 * _k7 * _k22;
+    let _k24 = -(lb * (_k9 * _k0 - _k1 * _k8)) / _k21;
+    let _k25 = _k6 * _k24;
+    let _k26 = la * (m1 + m2);
+    let _k27 = _k25 * _k26;
+    let _k28 = _k19 - _k16;
+    let _k29 = g * _k1 + la * u1 * u1 * _k28;
+    let _k30 = _k27 * _k29;
+    let _k31 = g * _k3;
+    let _k32 = -(u2 * u2 * _k5 * _k28) + m1 * _k31 + m2 * _k31;
+    let _k33 = _k4 * _k25;
+    let _k34 = m2 * _k29;
+    let _k35 = la * _k33 * _k32;
+    let _k36 = lb * _k5 + la * _k26 * _k24 * _k24 + 2.0 * _k33;
+    let _k37 = lb * _k6;
+    _out[0] = (_k23 * _k24 + _k30 * _k24 - lb * _k32 * _k25 + lb * _k33 * _k34
+        - _k35 * _k24 - lb * _k27 * _k22) / _k36;
+    _out[1] = -(-_k35 - _k37 * _k26 * _k22 + _k30 + _k23 + _k4 * _k37 * _k34
+        - _k37 * _k32) / _k36;
+    _out[2] = 0.0;
+    commit(_out, out, "constraint_forces")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -373,7 +413,8 @@ pub fn constraint_forces(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -381,21 +422,22 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q2);
-    let k4 = lb * k3;
-    let k5 = lb * k2;
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = -(k0 * k7) + k1 * k6;
-    out[0] = -(-(k0 * k4) + k1 * k5) / (la * k8);
-    out[1] = (-(k5 * k7) + k6 * k4) / (lc * k8);
-    check_finite(out, "constraint_matrix")
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let (_k2, _k3) = ::libm::sincos(q2);
+    let _k4 = lb * _k3;
+    let _k5 = lb * _k2;
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = -(_k0 * _k7) + _k1 * _k6;
+    _out[0] = -(-(_k0 * _k4) + _k1 * _k5) / (la * _k8);
+    _out[1] = (-(_k5 * _k7) + _k6 * _k4) / (lc * _k8);
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -409,7 +451,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -417,6 +460,7 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -424,12 +468,12 @@ pub fn residual_position(
     let lb = p[1];
     let lc = p[2];
     let ln = p[3];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q3);
-    let (k4, k5) = ::libm::sincos(q1);
-    out[0] = -ln + lb * k1 - lc * k3 + la * k5;
-    out[1] = -(lc * k2) + la * k4 + lb * k0;
-    check_finite(out, "residual_position")
+    let (_k0, _k1) = ::libm::sincos(q2);
+    let (_k2, _k3) = ::libm::sincos(q3);
+    let (_k4, _k5) = ::libm::sincos(q1);
+    _out[0] = -ln + lb * _k1 - lc * _k3 + la * _k5;
+    _out[1] = -(lc * _k2) + la * _k4 + lb * _k0;
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -443,7 +487,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -452,6 +497,7 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -461,20 +507,20 @@ pub fn residual_velocity(
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q3);
-    let (k2, k3) = ::libm::sincos(q2);
-    let k4 = lb * u2;
-    let k5 = k3 * k4;
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = k1 * k6;
-    let k9 = la * u1;
-    let k10 = k4 * k2;
-    let k11 = k0 * k7;
-    let k12 = -k11 + k8;
-    let k13 = lc * u3;
-    out[0] = (-(k0 * k5) + k8 * k9 + k1 * k10 - k9 * k11) / (la * k12);
-    out[1] = (k7 * k10 + k8 * k13 - k5 * k6 - k13 * k11) / (lc * k12);
-    check_finite(out, "residual_velocity")
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let (_k2, _k3) = ::libm::sincos(q2);
+    let _k4 = lb * u2;
+    let _k5 = _k3 * _k4;
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = _k1 * _k6;
+    let _k9 = la * u1;
+    let _k10 = _k4 * _k2;
+    let _k11 = _k0 * _k7;
+    let _k12 = -_k11 + _k8;
+    let _k13 = lc * u3;
+    _out[0] = (-(_k0 * _k5) + _k8 * _k9 + _k1 * _k10 - _k9 * _k11) / (la * _k12);
+    _out[1] = (_k7 * _k10 + _k8 * _k13 - _k5 * _k6 - _k13 * _k11) / (lc * _k12);
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -486,7 +532,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -494,22 +541,23 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
     let la = p[0];
     let lb = p[1];
     let lc = p[2];
-    let (k0, k1) = ::libm::sincos(q1);
-    let (k2, k3) = ::libm::sincos(q2);
-    let (k4, k5) = ::libm::sincos(q3);
-    out[0] = -(la * k0);
-    out[1] = -(lb * k2);
-    out[2] = lc * k4;
-    out[3] = la * k1;
-    out[4] = lb * k3;
-    out[5] = -(lc * k5);
-    check_finite(out, "position_jacobian")
+    let (_k0, _k1) = ::libm::sincos(q1);
+    let (_k2, _k3) = ::libm::sincos(q2);
+    let (_k4, _k5) = ::libm::sincos(q3);
+    _out[0] = -(la * _k0);
+    _out[1] = -(lb * _k2);
+    _out[2] = lc * _k4;
+    _out[3] = la * _k1;
+    _out[4] = lb * _k3;
+    _out[5] = -(lc * _k5);
+    commit(_out, out, "position_jacobian")
 }
 
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
@@ -529,7 +577,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -538,6 +587,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let q1 = q[0];
     let q2 = q[1];
     let u2 = u[0];
@@ -547,75 +597,93 @@ pub fn energy(
     let m1 = p[4];
     let m2 = p[5];
     let g = p[6];
-    let k0 = lb * m2;
-    let k1 = lb * u2;
-    let k2 = la * u1;
-    let k3 = la * m1;
-    let (k4, k5) = ::libm::sincos(q2);
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = la * m2;
-    let k9 = u1 * k8;
-    let k10 = g * k6;
-    out[0] = 0.5 * u2 * k0 * k1 + 0.5 * u1 * k2 * k3 + k1 * (k5 * k7 + k4 * k6) * k9
-        + 0.5 * k2 * k9;
-    out[1] = k10 * k8 + g * k0 * k4 + k10 * k3;
-    check_finite(out, "energy")
+    let _k0 = lb * m2;
+    let _k1 = lb * u2;
+    let _k2 = la * u1;
+    let _k3 = la * m1;
+    let (_k4, _k5) = ::libm::sincos(q2);
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = la * m2;
+    let _k9 = u1 * _k8;
+    let _k10 = g * _k6;
+    _out[0] = 0.5 * u2 * _k0 * _k1 + 0.5 * u1 * _k2 * _k3
+        + _k1 * (_k5 * _k7 + _k4 * _k6) * _k9 + 0.5 * _k2 * _k9;
+    _out[1] = _k10 * _k8 + g * _k0 * _k4 + _k10 * _k3;
+    commit(_out, out, "energy")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 6] = [0, 1, 2, 4, 5, 6];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 5] = [0, 1, 4, 5, 6];
 
 /// Indices of the inputs [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 4] = [0, 1, 2, 3];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 5] = [0, 1, 4, 5, 6];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 144;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {

@@ -12,43 +12,71 @@
 //   energy: 2 adds, 9 muls, 0 divs (11 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "paper_ex1";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 3;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 3;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 2;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 2;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 3;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 1;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 1;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["r", "theta", "phi"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u1", "u2", "u3"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m", "c"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F_r", "F_theta", "F_phi"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -68,7 +96,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -77,15 +106,16 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let r = q[0];
     let phi = q[2];
     let u1 = u[0];
     let u2 = u[1];
     let u3 = u[2];
-    out[0] = u1;
-    out[1] = u2 / (r * ::libm::sin(phi));
-    out[2] = -u3 / r;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2 / (r * ::libm::sin(phi));
+    _out[2] = -u3 / r;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -105,7 +135,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -114,6 +145,7 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let r = q[0];
     let phi = q[2];
     let u1 = u[0];
@@ -123,21 +155,21 @@ pub fn u_dot(
     let F_r = w[0];
     let F_theta = w[1];
     let F_phi = w[2];
-    let k0 = m * (-(u1 * u3) / r);
-    let (k1, k2) = ::libm::sincos(phi);
-    let k3 = m * u2;
-    let k4 = k2 * k3;
-    let k5 = r * k1;
-    let k6 = u1 * k1;
-    let k7 = m * u3;
-    let k8 = (-(u2 * k4) + F_phi * k5 - k6 * k7) / k5;
-    let k9 = (u2 * k3 + F_r * r + u3 * k7) / r;
-    let k10 = phi * phi;
-    let k11 = m * (1.0 + k10);
-    out[0] = -(phi * k0 - phi * k8 - k9) / k11;
-    out[1] = (u3 * k4 + F_theta * k5 - k6 * k3) / k5 / m;
-    out[2] = (k8 * k10 + phi * k9 + k0) / k11;
-    check_finite(out, "u_dot")
+    let _k0 = m * (-(u1 * u3) / r);
+    let (_k1, _k2) = ::libm::sincos(phi);
+    let _k3 = m * u2;
+    let _k4 = _k2 * _k3;
+    let _k5 = r * _k1;
+    let _k6 = u1 * _k1;
+    let _k7 = m * u3;
+    let _k8 = (-(u2 * _k4) + F_phi * _k5 - _k6 * _k7) / _k5;
+    let _k9 = (u2 * _k3 + F_r * r + u3 * _k7) / r;
+    let _k10 = phi * phi;
+    let _k11 = m * (1.0 + _k10);
+    _out[0] = -(phi * _k0 - phi * _k8 - _k9) / _k11;
+    _out[1] = (u3 * _k4 + F_theta * _k5 - _k6 * _k3) / _k5 / m;
+    _out[2] = (_k8 * _k10 + phi * _k9 + _k0) / _k11;
+    commit(_out, out, "u_dot")
 }
 
 /// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
@@ -156,7 +188,8 @@ pub fn u_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -166,6 +199,7 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let r = q[0];
     let phi = q[2];
     let u1 = u[0];
@@ -175,23 +209,23 @@ pub fn u_dot_corrected(
     let F_r = w[0];
     let F_theta = w[1];
     let F_phi = w[2];
-    let shift_0 = shift[0];
-    let k0 = m * shift_0;
-    let k1 = m * (-(u1 * u3) / r);
-    let (k2, k3) = ::libm::sincos(phi);
-    let k4 = m * u2;
-    let k5 = k3 * k4;
-    let k6 = r * k2;
-    let k7 = u1 * k2;
-    let k8 = m * u3;
-    let k9 = (-(u2 * k5) + F_phi * k6 - k7 * k8) / k6;
-    let k10 = (u2 * k4 + F_r * r + u3 * k8) / r;
-    let k11 = phi * phi;
-    let k12 = m * (1.0 + k11);
-    out[0] = -(phi * k0 + phi * k1 - phi * k9 - k10) / k12;
-    out[1] = (u3 * k5 + F_theta * k6 - k7 * k4) / k6 / m;
-    out[2] = (k9 * k11 + phi * k10 + k1 + k0) / k12;
-    check_finite(out, "u_dot_corrected")
+    let _shift_0 = shift[0];
+    let _k0 = m * _shift_0;
+    let _k1 = m * (-(u1 * u3) / r);
+    let (_k2, _k3) = ::libm::sincos(phi);
+    let _k4 = m * u2;
+    let _k5 = _k3 * _k4;
+    let _k6 = r * _k2;
+    let _k7 = u1 * _k2;
+    let _k8 = m * u3;
+    let _k9 = (-(u2 * _k5) + F_phi * _k6 - _k7 * _k8) / _k6;
+    let _k10 = (u2 * _k4 + F_r * r + u3 * _k8) / r;
+    let _k11 = phi * phi;
+    let _k12 = m * (1.0 + _k11);
+    _out[0] = -(phi * _k0 + phi * _k1 - phi * _k9 - _k10) / _k12;
+    _out[1] = (u3 * _k5 + F_theta * _k6 - _k7 * _k4) / _k6 / m;
+    _out[2] = (_k9 * _k11 + phi * _k10 + _k1 + _k0) / _k12;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -214,7 +248,8 @@ pub fn u_dot_corrected(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_forces(
     t: f64,
     q: &[f64; NQ],
@@ -224,6 +259,7 @@ pub fn constraint_forces(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let r = q[0];
     let phi = q[2];
     let u1 = u[0];
@@ -232,19 +268,19 @@ pub fn constraint_forces(
     let m = p[0];
     let F_r = w[0];
     let F_phi = w[2];
-    let k0 = m * (-(u1 * u3) / r);
-    let (k1, k2) = ::libm::sincos(phi);
-    let k3 = m * u3;
-    let k4 = r * k1;
-    let k5 = m * u2 * u2;
-    let k6 = (-(u1 * k1 * k3) + F_phi * k4 - k2 * k5) / k4;
-    let k7 = (F_r * r + k5 + u3 * k3) / r;
-    let k8 = phi * phi;
-    let k9 = 1.0 + k8;
-    out[0] = -(phi * k0 - phi * k6 + k7 * k8) / k9;
-    out[1] = 0.0;
-    out[2] = (-k6 + k0 + phi * k7) / k9;
-    check_finite(out, "constraint_forces")
+    let _k0 = m * (-(u1 * u3) / r);
+    let (_k1, _k2) = ::libm::sincos(phi);
+    let _k3 = m * u3;
+    let _k4 = r * _k1;
+    let _k5 = m * u2 * u2;
+    let _k6 = (-(u1 * _k1 * _k3) + F_phi * _k4 - _k2 * _k5) / _k4;
+    let _k7 = (F_r * r + _k5 + u3 * _k3) / r;
+    let _k8 = phi * phi;
+    let _k9 = 1.0 + _k8;
+    _out[0] = -(phi * _k0 - phi * _k6 + _k7 * _k8) / _k9;
+    _out[1] = 0.0;
+    _out[2] = (-_k6 + _k0 + phi * _k7) / _k9;
+    commit(_out, out, "constraint_forces")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -260,7 +296,8 @@ pub fn constraint_forces(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -268,10 +305,11 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let phi = q[2];
-    out[0] = phi;
-    out[1] = 0.0;
-    check_finite(out, "constraint_matrix")
+    _out[0] = phi;
+    _out[1] = 0.0;
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -284,7 +322,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -292,11 +331,12 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
     let r = q[0];
     let phi = q[2];
     let c = p[1];
-    out[0] = r * phi - c;
-    check_finite(out, "residual_position")
+    _out[0] = r * phi - c;
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -309,7 +349,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -318,11 +359,12 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let phi = q[2];
     let u1 = u[0];
     let u3 = u[2];
-    out[0] = u3 - phi * u1;
-    check_finite(out, "residual_velocity")
+    _out[0] = u3 - phi * u1;
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -334,7 +376,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -342,12 +385,13 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
     let r = q[0];
     let phi = q[2];
-    out[0] = phi;
-    out[1] = 0.0;
-    out[2] = r;
-    check_finite(out, "position_jacobian")
+    _out[0] = phi;
+    _out[1] = 0.0;
+    _out[2] = r;
+    commit(_out, out, "position_jacobian")
 }
 
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
@@ -367,7 +411,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -376,69 +421,88 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let u1 = u[0];
     let u2 = u[1];
     let u3 = u[2];
     let m = p[0];
-    out[0] = 0.5 * m * u2 * u2 + 0.5 * m * u1 * u1 + 0.5 * m * u3 * u3;
-    out[1] = 0.0;
-    check_finite(out, "energy")
+    _out[0] = 0.5 * m * u2 * u2 + 0.5 * m * u1 * u1 + 0.5 * m * u3 * u3;
+    _out[1] = 0.0;
+    commit(_out, out, "energy")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 1] = [0];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the parameters [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 1] = [0];
 
 /// Indices of the inputs [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 2] = [0, 2];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 1] = [1];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 1] = [0];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 41;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {

@@ -12,43 +12,71 @@
 //   linearize (Jacobians, before the elimination): 37 adds, 58 muls, 23 divs (118 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "paper_ex3";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 2;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 2;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 1;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 6;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 0;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 1;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 1;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["x", "y"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u1", "u2"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m", "K", "a", "b", "c", "x0"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -67,7 +95,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -76,11 +105,12 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u1 = u[0];
     let u2 = u[1];
-    out[0] = u1;
-    out[1] = u2;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -99,7 +129,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -108,6 +139,7 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let x = q[0];
     let y = q[1];
     let u1 = u[0];
@@ -117,15 +149,15 @@ pub fn u_dot(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = b * y;
-    let k1 = -(a * (x - x0)) / k0;
-    let k2 = K * k1;
-    let k3 = y * k2;
-    let k4 = m * (-(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * k0));
-    let k5 = m * (1.0 + k1 * k1);
-    out[0] = -(k3 + k4 * k1 + K * x) / k5;
-    out[1] = (-(k3 * k1) + k4 - x * k2) / k5;
-    check_finite(out, "u_dot")
+    let _k0 = b * y;
+    let _k1 = -(a * (x - x0)) / _k0;
+    let _k2 = K * _k1;
+    let _k3 = y * _k2;
+    let _k4 = m * (-(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * _k0));
+    let _k5 = m * (1.0 + _k1 * _k1);
+    _out[0] = -(_k3 + _k4 * _k1 + K * x) / _k5;
+    _out[1] = (-(_k3 * _k1) + _k4 - x * _k2) / _k5;
+    commit(_out, out, "u_dot")
 }
 
 /// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
@@ -144,7 +176,8 @@ pub fn u_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -154,6 +187,7 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let x = q[0];
     let y = q[1];
     let u1 = u[0];
@@ -163,17 +197,17 @@ pub fn u_dot_corrected(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let shift_0 = shift[0];
-    let k0 = b * y;
-    let k1 = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * k0);
-    let k2 = -(a * (x - x0)) / k0;
-    let k3 = m * k2;
-    let k4 = K * k2;
-    let k5 = y * k4;
-    let k6 = m * (1.0 + k2 * k2);
-    out[0] = -(k1 * k3 + shift_0 * k3 + k5 + K * x) / k6;
-    out[1] = (-(k5 * k2) + m * k1 - x * k4 + m * shift_0) / k6;
-    check_finite(out, "u_dot_corrected")
+    let _shift_0 = shift[0];
+    let _k0 = b * y;
+    let _k1 = -(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * _k0);
+    let _k2 = -(a * (x - x0)) / _k0;
+    let _k3 = m * _k2;
+    let _k4 = K * _k2;
+    let _k5 = y * _k4;
+    let _k6 = m * (1.0 + _k2 * _k2);
+    _out[0] = -(_k1 * _k3 + _shift_0 * _k3 + _k5 + K * x) / _k6;
+    _out[1] = (-(_k5 * _k2) + m * _k1 - x * _k4 + m * _shift_0) / _k6;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -195,7 +229,8 @@ pub fn u_dot_corrected(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_forces(
     t: f64,
     q: &[f64; NQ],
@@ -205,6 +240,7 @@ pub fn constraint_forces(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let x = q[0];
     let y = q[1];
     let u1 = u[0];
@@ -214,15 +250,15 @@ pub fn constraint_forces(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = b * y;
-    let k1 = -(a * (x - x0)) / k0;
-    let k2 = K * k1;
-    let k3 = x * k2;
-    let k4 = m * (-(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * k0));
-    let k5 = 1.0 + k1 * k1;
-    out[0] = -(y * k2 - k3 * k1 + k4 * k1) / k5;
-    out[1] = (K * y + k4 - k3) / k5;
-    check_finite(out, "constraint_forces")
+    let _k0 = b * y;
+    let _k1 = -(a * (x - x0)) / _k0;
+    let _k2 = K * _k1;
+    let _k3 = x * _k2;
+    let _k4 = m * (-(a * u1 * (x0 * u2 - x * u2 + y * u1)) / (y * _k0));
+    let _k5 = 1.0 + _k1 * _k1;
+    _out[0] = -(y * _k2 - _k3 * _k1 + _k4 * _k1) / _k5;
+    _out[1] = (K * y + _k4 - _k3) / _k5;
+    commit(_out, out, "constraint_forces")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -237,7 +273,8 @@ pub fn constraint_forces(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -245,13 +282,14 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let x = q[0];
     let y = q[1];
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    out[0] = -(-(a * x0) + a * x) / (b * y);
-    check_finite(out, "constraint_matrix")
+    _out[0] = -(-(a * x0) + a * x) / (b * y);
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -264,7 +302,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -272,15 +311,16 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
     let x = q[0];
     let y = q[1];
     let a = p[2];
     let b = p[3];
     let c = p[4];
     let x0 = p[5];
-    let k0 = x - x0;
-    out[0] = b * y * y - c + a * k0 * k0;
-    check_finite(out, "residual_position")
+    let _k0 = x - x0;
+    _out[0] = b * y * y - c + a * _k0 * _k0;
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -293,7 +333,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -302,6 +343,7 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let x = q[0];
     let y = q[1];
     let u1 = u[0];
@@ -309,10 +351,10 @@ pub fn residual_velocity(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = b * y;
-    let k1 = a * u1;
-    out[0] = (u2 * k0 - x0 * k1 + x * k1) / k0;
-    check_finite(out, "residual_velocity")
+    let _k0 = b * y;
+    let _k1 = a * u1;
+    _out[0] = (u2 * _k0 - x0 * _k1 + x * _k1) / _k0;
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -324,7 +366,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -332,21 +375,23 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
     let x = q[0];
     let y = q[1];
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = a * (x - x0);
-    let k1 = b * y;
-    out[0] = k0 + k0;
-    out[1] = k1 + k1;
-    check_finite(out, "position_jacobian")
+    let _k0 = a * (x - x0);
+    let _k1 = b * y;
+    _out[0] = _k0 + _k0;
+    _out[1] = _k1 + _k1;
+    commit(_out, out, "position_jacobian")
 }
 
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
 /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -398,28 +443,44 @@ fn solve<const N: usize>(
 }
 
 /// Number of independent states `x = [q_I; u_I]` of [`linearize`].
+#[allow(dead_code)]
 pub const N_STATES: usize = NQ - N_POSITION_CONSTRAINTS + N_INDEPENDENT;
 
 /// The states of [`linearize`], in order: independent coordinates, then independent speeds.
+#[allow(dead_code)]
 pub const STATES: [&str; N_STATES] = ["x", "u1"];
 
 /// The coordinates the configuration constraints eliminate (indices into `q`).
+#[allow(dead_code)]
 pub const DEPENDENT_COORDINATES: [usize; N_POSITION_CONSTRAINTS] = [1];
 
 /// The coordinates that are states of [`linearize`] (indices into `q`).
+#[allow(dead_code)]
 pub const INDEPENDENT_COORDINATES: [usize; NQ - N_POSITION_CONSTRAINTS] = [0];
+
+#[allow(dead_code)]
 const N_JACOBIAN: usize = 22;
+
+#[allow(dead_code)]
 const NX: usize = 4;
+
+#[allow(dead_code)]
 const O_U: usize = 8;
+
+#[allow(dead_code)]
 const O_G: usize = 16;
+
+#[allow(dead_code)]
 const O_R: usize = 18;
 
+#[allow(dead_code)]
 #[allow(dead_code)]
 const O_T: usize = 22;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
 /// velocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.
 #[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 fn linearize_jacobians(
     t: f64,
     q: &[f64; NQ],
@@ -437,35 +498,35 @@ fn linearize_jacobians(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    let k0 = a * (x - x0);
-    let k1 = b * y;
-    let k2 = -k0 / k1;
-    let k3 = K * k2;
-    let k4 = y * k3;
-    let k5 = x0 * u2 - x * u2 + y * u1;
-    let k6 = a * u1;
-    let k7 = y * k1;
-    let k8 = -(k5 * k6) / k7;
-    let k9 = m * k2;
-    let k10 = K * x;
-    let k11 = m * (1.0 + k2 * k2);
-    let k12 = -(k4 + k8 * k9 + k10) / k11;
-    let k13 = -a / k1;
-    let k14 = k13 * k2;
-    let k15 = m * (k14 + k14);
-    let k16 = m * k8;
-    let k17 = u2 * k6 / k7;
-    let k18 = K * y;
-    let k19 = -(b * k2) / k1;
-    let k20 = k1 + k1;
-    let k21 = (-(k20 * k8) - u1 * k6) / k7;
-    let k22 = k19 * k2;
-    let k23 = m * (k22 + k22);
-    let k24 = -(y * k6 + a * k5) / k7;
-    let k25 = -((x0 - x) * k6) / k7;
-    let k26 = (-(k4 * k2) + k16 - x * k3) / k11;
-    let k27 = k13 * k4;
-    let k28 = k19 * k4;
+    let _k0 = a * (x - x0);
+    let _k1 = b * y;
+    let _k2 = -_k0 / _k1;
+    let _k3 = K * _k2;
+    let _k4 = y * _k3;
+    let _k5 = x0 * u2 - x * u2 + y * u1;
+    let _k6 = a * u1;
+    let _k7 = y * _k1;
+    let _k8 = -(_k5 * _k6) / _k7;
+    let _k9 = m * _k2;
+    let _k10 = K * x;
+    let _k11 = m * (1.0 + _k2 * _k2);
+    let _k12 = -(_k4 + _k8 * _k9 + _k10) / _k11;
+    let _k13 = -a / _k1;
+    let _k14 = _k13 * _k2;
+    let _k15 = m * (_k14 + _k14);
+    let _k16 = m * _k8;
+    let _k17 = u2 * _k6 / _k7;
+    let _k18 = K * y;
+    let _k19 = -(b * _k2) / _k1;
+    let _k20 = _k1 + _k1;
+    let _k21 = (-(_k20 * _k8) - u1 * _k6) / _k7;
+    let _k22 = _k19 * _k2;
+    let _k23 = m * (_k22 + _k22);
+    let _k24 = -(y * _k6 + a * _k5) / _k7;
+    let _k25 = -((x0 - x) * _k6) / _k7;
+    let _k26 = (-(_k4 * _k2) + _k16 - x * _k3) / _k11;
+    let _k27 = _k13 * _k4;
+    let _k28 = _k19 * _k4;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 1.0;
@@ -474,20 +535,21 @@ fn linearize_jacobians(
     out[5] = 0.0;
     out[6] = 0.0;
     out[7] = 1.0;
-    out[8] = (-(k12 * k15) - (K + k13 * k16 + k17 * k9 + k13 * k18)) / k11;
-    out[9] = (-(k19 * k18 + k3 + k19 * k16 + k21 * k9) - k23 * k12) / k11;
-    out[10] = -(k24 * k9) / k11;
-    out[11] = -(k25 * k9) / k11;
-    out[12] = (-(k26 * k15) - (k27 + k27) + m * k17 - (k3 + k13 * k10)) / k11;
-    out[13] = (-(k19 * k10) - (k28 + k28 + k3 * k2) - k23 * k26 + m * k21) / k11;
-    out[14] = m * k24 / k11;
-    out[15] = m * k25 / k11;
-    out[16] = k0 + k0;
-    out[17] = k20;
-    out[18] = k6 / k1;
-    out[19] = (b * u2 - b * ((u2 * k1 - x0 * k6 + x * k6) / k1)) / k1;
-    out[20] = (-(a * x0) + a * x) / k1;
-    out[21] = k1 / k1;
+    out[8] = (-(_k12 * _k15) - (K + _k13 * _k16 + _k17 * _k9 + _k13 * _k18)) / _k11;
+    out[9] = (-(_k19 * _k18 + _k3 + _k19 * _k16 + _k21 * _k9) - _k23 * _k12) / _k11;
+    out[10] = -(_k24 * _k9) / _k11;
+    out[11] = -(_k25 * _k9) / _k11;
+    out[12] = (-(_k26 * _k15) - (_k27 + _k27) + m * _k17 - (_k3 + _k13 * _k10)) / _k11;
+    out[13] = (-(_k19 * _k10) - (_k28 + _k28 + _k3 * _k2) - _k23 * _k26 + m * _k21)
+        / _k11;
+    out[14] = m * _k24 / _k11;
+    out[15] = m * _k25 / _k11;
+    out[16] = _k0 + _k0;
+    out[17] = _k20;
+    out[18] = _k6 / _k1;
+    out[19] = (b * u2 - b * ((u2 * _k1 - x0 * _k6 + x * _k6) / _k1)) / _k1;
+    out[20] = (-(a * x0) + a * x) / _k1;
+    out[21] = _k1 / _k1;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -512,6 +574,7 @@ fn linearize_jacobians(
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
 /// The Jacobian body costs 118 operations before the elimination.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 pub fn linearize(
     t: f64,
     q: &[f64; NQ],
@@ -610,53 +673,69 @@ pub fn linearize(
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 5] = [0, 1, 2, 3, 5];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 5] = [0, 1, 2, 3, 5];
 
 /// Indices of the inputs [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 3] = [2, 3, 5];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 4] = [2, 3, 4, 5];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 3] = [2, 3, 5];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 3] = [2, 3, 5];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 29;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {

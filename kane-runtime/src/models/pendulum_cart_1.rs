@@ -3,52 +3,75 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot: 5 adds, 16 muls, 2 divs, 1 sincos (24 total)
-//   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 //   energy: 3 adds, 14 muls, 0 divs, 1 sin (18 total)
 //   linearize (Jacobians, before the elimination): 13 adds, 30 muls, 8 divs, 1 sincos (52 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_1";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 2;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 2;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 2;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 4;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q0", "q1"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u0", "u1"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m0", "m1", "l1", "g"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -67,7 +90,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -76,11 +100,12 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
-    out[0] = u0;
-    out[1] = u1;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -99,7 +124,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -108,6 +134,7 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[1];
     let u1 = u[1];
     let m0 = p[0];
@@ -115,137 +142,17 @@ pub fn u_dot(
     let l1 = p[2];
     let g = p[3];
     let F = w[0];
-    let k0 = m1 * l1;
-    let (k1, k2) = ::libm::sincos(q1);
-    let k3 = k0 * k2;
-    let k4 = F + u1 * u1 * k3;
-    let k5 = l1 * k0;
-    let k6 = m1 * k5 * k1;
-    let k7 = m0 + m1;
-    let k8 = k7 * k5 - k6 * k1;
-    out[0] = (k4 * k5 - g * k6 * k2) / k8;
-    out[1] = (-(g * k7 * k3) + k4 * k1 * k0) / k8;
-    check_finite(out, "u_dot")
-}
-
-/// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
-/// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
-/// accelerations from [`u_dot`].
-///
-/// - `F^c_u0 = 0`
-/// - `F^c_u1 = 0`
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-/// - `u_dot`: accelerations, in the order of [`SPEEDS`]
-///
-/// # Errors
-/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
-/// configurations (a toggle position, a division by a coordinate that is zero) or when an
-/// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_forces(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    u_dot: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; NU],
-) -> Result<(), EvalError> {
-    out[0] = 0.0;
-    out[1] = 0.0;
-    check_finite(out, "constraint_forces")
-}
-
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
+    let _k0 = m1 * l1;
+    let (_k1, _k2) = ::libm::sincos(q1);
+    let _k3 = _k0 * _k2;
+    let _k4 = F + u1 * u1 * _k3;
+    let _k5 = l1 * _k0;
+    let _k6 = m1 * _k5 * _k1;
+    let _k7 = m0 + m1;
+    let _k8 = _k7 * _k5 - _k6 * _k1;
+    _out[0] = (_k4 * _k5 - g * _k6 * _k2) / _k8;
+    _out[1] = (-(g * _k7 * _k3) + _k4 * _k1 * _k0) / _k8;
+    commit(_out, out, "u_dot")
 }
 
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
@@ -265,7 +172,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -274,6 +182,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let q1 = q[1];
     let u0 = u[0];
     let u1 = u[1];
@@ -281,17 +190,18 @@ pub fn energy(
     let m1 = p[1];
     let l1 = p[2];
     let g = p[3];
-    let k0 = u0 * u0;
-    let k1 = m1 * l1;
-    let k2 = ::libm::sin(q1) * k1;
-    out[0] = 0.5 * m1 * k0 - u0 * u1 * k2 + 0.5 * m0 * k0 + 0.5 * l1 * u1 * u1 * k1;
-    out[1] = g * k2;
-    check_finite(out, "energy")
+    let _k0 = u0 * u0;
+    let _k1 = m1 * l1;
+    let _k2 = ::libm::sin(q1) * _k1;
+    _out[0] = 0.5 * m1 * _k0 - u0 * u1 * _k2 + 0.5 * m0 * _k0 + 0.5 * l1 * u1 * u1 * _k1;
+    _out[1] = g * _k2;
+    commit(_out, out, "energy")
 }
 
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
 /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -343,28 +253,44 @@ fn solve<const N: usize>(
 }
 
 /// Number of independent states `x = [q_I; u_I]` of [`linearize`].
+#[allow(dead_code)]
 pub const N_STATES: usize = NQ - N_POSITION_CONSTRAINTS + N_INDEPENDENT;
 
 /// The states of [`linearize`], in order: independent coordinates, then independent speeds.
+#[allow(dead_code)]
 pub const STATES: [&str; N_STATES] = ["q0", "q1", "u0", "u1"];
 
 /// The coordinates the configuration constraints eliminate (indices into `q`).
+#[allow(dead_code)]
 pub const DEPENDENT_COORDINATES: [usize; N_POSITION_CONSTRAINTS] = [];
 
 /// The coordinates that are states of [`linearize`] (indices into `q`).
+#[allow(dead_code)]
 pub const INDEPENDENT_COORDINATES: [usize; NQ - N_POSITION_CONSTRAINTS] = [0, 1];
+
+#[allow(dead_code)]
 const N_JACOBIAN: usize = 20;
+
+#[allow(dead_code)]
 const NX: usize = 5;
+
+#[allow(dead_code)]
 const O_U: usize = 10;
+
+#[allow(dead_code)]
 const O_G: usize = 20;
+
+#[allow(dead_code)]
 const O_R: usize = 20;
 
+#[allow(dead_code)]
 #[allow(dead_code)]
 const O_T: usize = 20;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
 /// velocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.
 #[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 fn linearize_jacobians(
     t: f64,
     q: &[f64; NQ],
@@ -380,24 +306,24 @@ fn linearize_jacobians(
     let l1 = p[2];
     let g = p[3];
     let F = w[0];
-    let k0 = m1 * l1;
-    let k1 = l1 * k0;
-    let k2 = m1 * k1;
-    let (k3, k4) = ::libm::sincos(q1);
-    let k5 = k2 * k3;
-    let k6 = u1 * u1;
-    let k7 = k5 * k4;
-    let k8 = k7 + k7;
-    let k9 = k0 * k4;
-    let k10 = F + k6 * k9;
-    let k11 = g * k4;
-    let k12 = m0 + m1;
-    let k13 = k5 * k3;
-    let k14 = k12 * k1 - k13;
-    let k15 = u1 * k9;
-    let k16 = k15 + k15;
-    let k17 = g * k12;
-    let k18 = k3 * k0;
+    let _k0 = m1 * l1;
+    let _k1 = l1 * _k0;
+    let _k2 = m1 * _k1;
+    let (_k3, _k4) = ::libm::sincos(q1);
+    let _k5 = _k2 * _k3;
+    let _k6 = u1 * u1;
+    let _k7 = _k5 * _k4;
+    let _k8 = _k7 + _k7;
+    let _k9 = _k0 * _k4;
+    let _k10 = F + _k6 * _k9;
+    let _k11 = g * _k4;
+    let _k12 = m0 + m1;
+    let _k13 = _k5 * _k3;
+    let _k14 = _k12 * _k1 - _k13;
+    let _k15 = u1 * _k9;
+    let _k16 = _k15 + _k15;
+    let _k17 = g * _k12;
+    let _k18 = _k3 * _k0;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 1.0;
@@ -409,17 +335,17 @@ fn linearize_jacobians(
     out[8] = 1.0;
     out[9] = 0.0;
     out[10] = 0.0;
-    out[11] = (-(l1 * k5 * k6) + k8 * ((k10 * k1 - k5 * k11) / k14)
-        - (-(g * k13) + k2 * k11 * k4)) / k14;
+    out[11] = (-(l1 * _k5 * _k6) + _k8 * ((_k10 * _k1 - _k5 * _k11) / _k14)
+        - (-(g * _k13) + _k2 * _k11 * _k4)) / _k14;
     out[12] = 0.0;
-    out[13] = k16 * k1 / k14;
-    out[14] = k1 / k14;
+    out[13] = _k16 * _k1 / _k14;
+    out[14] = _k1 / _k14;
     out[15] = 0.0;
-    out[16] = (-(k13 * k6) + k10 * k9 + k8 * ((-(k17 * k9) + k18 * k10) / k14)
-        + k17 * k18) / k14;
+    out[16] = (-(_k13 * _k6) + _k10 * _k9 + _k8 * ((-(_k17 * _k9) + _k18 * _k10) / _k14)
+        + _k17 * _k18) / _k14;
     out[17] = 0.0;
-    out[18] = k16 * k18 / k14;
-    out[19] = k18 / k14;
+    out[18] = _k16 * _k18 / _k14;
+    out[19] = _k18 / _k14;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -444,6 +370,7 @@ fn linearize_jacobians(
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
 /// The Jacobian body costs 52 operations before the elimination.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 pub fn linearize(
     t: f64,
     q: &[f64; NQ],
@@ -542,59 +469,37 @@ pub fn linearize(
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 4] = [0, 1, 2, 3];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
 
-/// Indices of the parameters [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
-
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 4] = [0, 1, 2, 3];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 24;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {
@@ -623,7 +528,7 @@ impl crate::Model for Model {
         N_POSITION_CONSTRAINTS
     }
     fn has_constraint_forces(&self) -> bool {
-        true
+        false
     }
     fn uses(&self, output: crate::Output) -> crate::Uses {
         match output {
@@ -639,40 +544,40 @@ impl crate::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
-            crate::Output::ConstraintForces => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_FORCES_PARAMETERS,
-                    inputs: &CONSTRAINT_FORCES_INPUTS,
-                }
-            }
-            crate::Output::ConstraintMatrix => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
-                }
-            }
-            crate::Output::ResidualPosition => {
-                crate::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
-                }
-            }
-            crate::Output::ResidualVelocity => {
-                crate::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
-                }
-            }
-            crate::Output::PositionJacobian => {
-                crate::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
-                }
-            }
             crate::Output::Energy => {
                 crate::Uses {
                     parameters: &ENERGY_PARAMETERS,
                     inputs: &ENERGY_INPUTS,
+                }
+            }
+            crate::Output::ConstraintMatrix => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualPosition => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualVelocity => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ConstraintForces => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
         }
@@ -713,6 +618,7 @@ impl crate::Model for Model {
             fixed_mut(out, "out")?,
         )
     }
+    #[allow(unused_variables)]
     fn constraint_forces(
         &self,
         t: f64,
@@ -723,81 +629,50 @@ impl crate::Model for Model {
         w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_forces(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(u_dot, "u_dot")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        Err(EvalError::NotGenerated {
+            output: "constraint_forces",
+        })
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn states(&self) -> &'static [&'static str] {
         &STATES

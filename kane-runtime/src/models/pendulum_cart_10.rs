@@ -3,38 +3,42 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 575 adds, 988 muls, 11 divs, 10 sincos (1584 total)
-//   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 //   energy: 504 adds, 699 muls, 0 divs, 10 sincos (1213 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_10";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 11;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 11;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 11;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 22;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -50,6 +54,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -65,6 +70,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -91,10 +97,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -122,7 +145,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -131,6 +155,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -142,18 +167,18 @@ pub fn q_dot(
     let u8 = u[8];
     let u9 = u[9];
     let u10 = u[10];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -164,7 +189,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -217,307 +243,314 @@ pub fn linear_system(
     let l10 = p[20];
     let g = p[21];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k1 = l1 * k0;
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = -(k1 * k2);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    let k8 = l2 * k7;
-    let k9 = -(k5 * k8);
-    let (k10, k11) = ::libm::sincos(q3);
-    let k12 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10);
-    let k13 = -(k10 * k12);
-    let (k14, k15) = ::libm::sincos(q4);
-    let k16 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10);
-    let k17 = -(k14 * k16);
-    let (k18, k19) = ::libm::sincos(q5);
-    let k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10);
-    let k21 = -(k18 * k20);
-    let (k22, k23) = ::libm::sincos(q6);
-    let k24 = l6 * (m6 + m7 + m8 + m9 + m10);
-    let k25 = -(k22 * k24);
-    let (k26, k27) = ::libm::sincos(q7);
-    let k28 = l7 * (m7 + m8 + m9 + m10);
-    let k29 = -(k26 * k28);
-    let k30 = l8 * (m8 + m9 + m10);
-    let (k31, k32) = ::libm::sincos(q8);
-    let k33 = -(k30 * k31);
-    let k34 = l9 * (m9 + m10);
-    let (k35, k36) = ::libm::sincos(q9);
-    let k37 = -(k34 * k35);
-    let (k38, k39) = ::libm::sincos(q10);
-    let k40 = m10 * l10;
-    let k41 = -(k38 * k40);
-    let k42 = l1 * (k6 * k3 + k5 * k2) * k8;
-    let k43 = l1 * (k10 * k2 + k11 * k3) * k12;
-    let k44 = l1 * (k15 * k3 + k2 * k14) * k16;
-    let k45 = l1 * k20 * (k19 * k3 + k2 * k18);
-    let k46 = l1 * (k22 * k2 + k23 * k3) * k24;
-    let k47 = l1 * (k26 * k2 + k27 * k3) * k28;
-    let k48 = l1 * k30 * (k2 * k31 + k32 * k3);
-    let k49 = l1 * k34 * (k2 * k35 + k36 * k3);
-    let k50 = l1 * (k3 * k39 + k38 * k2) * k40;
-    let k51 = l2 * (k11 * k6 + k5 * k10) * k12;
-    let k52 = l2 * (k5 * k14 + k6 * k15) * k16;
-    let k53 = l2 * (k6 * k19 + k5 * k18) * k20;
-    let k54 = l2 * (k6 * k23 + k22 * k5) * k24;
-    let k55 = l2 * (k6 * k27 + k26 * k5) * k28;
-    let k56 = l2 * k30 * (k5 * k31 + k6 * k32);
-    let k57 = l2 * (k36 * k6 + k5 * k35) * k34;
-    let k58 = l2 * (k6 * k39 + k5 * k38) * k40;
-    let k59 = l3 * (k11 * k15 + k10 * k14) * k16;
-    let k60 = l3 * (k10 * k18 + k11 * k19) * k20;
-    let k61 = l3 * (k22 * k10 + k11 * k23) * k24;
-    let k62 = l3 * (k26 * k10 + k11 * k27) * k28;
-    let k63 = l3 * k30 * (k10 * k31 + k11 * k32);
-    let k64 = l3 * k34 * (k10 * k35 + k36 * k11);
-    let k65 = l3 * (k10 * k38 + k11 * k39) * k40;
-    let k66 = l4 * (k19 * k15 + k14 * k18) * k20;
-    let k67 = l4 * (k22 * k14 + k23 * k15) * k24;
-    let k68 = l4 * (k27 * k15 + k26 * k14) * k28;
-    let k69 = l4 * (k32 * k15 + k14 * k31) * k30;
-    let k70 = l4 * (k35 * k14 + k36 * k15) * k34;
-    let k71 = l4 * k40 * (k38 * k14 + k15 * k39);
-    let k72 = l5 * (k22 * k18 + k19 * k23) * k24;
-    let k73 = l5 * k28 * (k27 * k19 + k26 * k18);
-    let k74 = l5 * k30 * (k32 * k19 + k18 * k31);
-    let k75 = l5 * k34 * (k35 * k18 + k36 * k19);
-    let k76 = l5 * k40 * (k19 * k39 + k38 * k18);
-    let k77 = l6 * (k22 * k26 + k27 * k23) * k28;
-    let k78 = l6 * (k32 * k23 + k22 * k31) * k30;
-    let k79 = l6 * k34 * (k36 * k23 + k22 * k35);
-    let k80 = l6 * k40 * (k23 * k39 + k22 * k38);
-    let k81 = l7 * k30 * (k32 * k27 + k26 * k31);
-    let k82 = l7 * k34 * (k26 * k35 + k36 * k27);
-    let k83 = l7 * (k26 * k38 + k27 * k39) * k40;
-    let k84 = l8 * k34;
-    let k85 = (k36 * k32 + k35 * k31) * k84;
-    let k86 = l8 * k40;
-    let k87 = (k32 * k39 + k38 * k31) * k86;
-    let k88 = l9 * k40;
-    let k89 = (k38 * k35 + k36 * k39) * k88;
-    let k90 = u10 * u10 * k40;
-    let k91 = u6 * u6;
-    let k92 = k91 * k24;
-    let k93 = u4 * u4;
-    let k94 = k16 * k93;
-    let k95 = u5 * u5;
-    let k96 = k20 * k95;
-    let k97 = u8 * u8;
-    let k98 = k30 * k97;
-    let k99 = u3 * u3;
-    let k100 = k99 * k12;
-    let k101 = u9 * u9;
-    let k102 = k101 * k34;
-    let k103 = u7 * u7;
-    let k104 = k103 * k28;
-    let k105 = u2 * l2 * u2;
-    let k106 = k7 * k105;
-    let k107 = l1 * u1 * u1;
-    let k108 = -(k11 * k2) + k10 * k3;
-    let k109 = -(k19 * k2) + k18 * k3;
-    let k110 = -(k27 * k2) + k26 * k3;
-    let k111 = k35 * k3 - k36 * k2;
-    let k112 = k38 * k3 - k2 * k39;
-    let k113 = k14 * k3 - k15 * k2;
-    let k114 = k5 * k3 - k6 * k2;
-    let k115 = -(k32 * k2) + k31 * k3;
-    let k116 = -(k23 * k2) + k22 * k3;
-    let k117 = -(k11 * k5) + k6 * k10;
-    let k118 = k6 * k14 - k5 * k15;
-    let k119 = -(k32 * k5) + k6 * k31;
-    let k120 = -(k5 * k23) + k6 * k22;
-    let k121 = -(k5 * k19) + k6 * k18;
-    let k122 = k6 * k26 - k27 * k5;
-    let k123 = k6 * k35 - k36 * k5;
-    let k124 = -(k5 * k39) + k6 * k38;
-    let k125 = k11 * k18 - k19 * k10;
-    let k126 = k11 * k31 - k32 * k10;
-    let k127 = -(k10 * k39) + k11 * k38;
-    let k128 = k11 * k22 - k10 * k23;
-    let k129 = k11 * k26 - k27 * k10;
-    let k130 = k11 * k14 - k10 * k15;
-    let k131 = k11 * k35 - k36 * k10;
-    let k132 = -(k19 * k14) + k15 * k18;
-    let k133 = k15 * k31 - k32 * k14;
-    let k134 = k15 * k35 - k36 * k14;
-    let k135 = -(k27 * k14) + k26 * k15;
-    let k136 = k22 * k15 - k23 * k14;
-    let k137 = -(k14 * k39) + k15 * k38;
-    let k138 = l3 * k99;
-    let k139 = -(k32 * k18) + k19 * k31;
-    let k140 = k19 * k35 - k36 * k18;
-    let k141 = -(k27 * k18) + k26 * k19;
-    let k142 = -(k23 * k18) + k22 * k19;
-    let k143 = k19 * k38 - k18 * k39;
-    let k144 = l4 * k93;
-    let k145 = -(k22 * k27) + k26 * k23;
-    let k146 = k23 * k31 - k32 * k22;
-    let k147 = -(k36 * k22) + k23 * k35;
-    let k148 = l5 * k95;
-    let k149 = -(k22 * k39) + k23 * k38;
-    let k150 = l6 * k91;
-    let k151 = -(k26 * k39) + k27 * k38;
-    let k152 = -(k36 * k26) + k27 * k35;
-    let k153 = k27 * k31 - k32 * k26;
-    let k154 = -(k36 * k31) + k32 * k35;
-    let k155 = l7 * k103;
-    let k156 = k32 * k38 - k31 * k39;
-    let k157 = -(k35 * k39) + k36 * k38;
+    let _k0 = m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
+    let _k1 = l1 * _k0;
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = -(_k1 * _k2);
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
+    let _k8 = l2 * _k7;
+    let _k9 = -(_k5 * _k8);
+    let (_k10, _k11) = ::libm::sincos(q3);
+    let _k12 = l3 * (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10);
+    let _k13 = -(_k10 * _k12);
+    let (_k14, _k15) = ::libm::sincos(q4);
+    let _k16 = l4 * (m4 + m5 + m6 + m7 + m8 + m9 + m10);
+    let _k17 = -(_k14 * _k16);
+    let (_k18, _k19) = ::libm::sincos(q5);
+    let _k20 = l5 * (m5 + m6 + m7 + m8 + m9 + m10);
+    let _k21 = -(_k18 * _k20);
+    let (_k22, _k23) = ::libm::sincos(q6);
+    let _k24 = l6 * (m6 + m7 + m8 + m9 + m10);
+    let _k25 = -(_k22 * _k24);
+    let (_k26, _k27) = ::libm::sincos(q7);
+    let _k28 = l7 * (m7 + m8 + m9 + m10);
+    let _k29 = -(_k26 * _k28);
+    let _k30 = l8 * (m8 + m9 + m10);
+    let (_k31, _k32) = ::libm::sincos(q8);
+    let _k33 = -(_k30 * _k31);
+    let _k34 = l9 * (m9 + m10);
+    let (_k35, _k36) = ::libm::sincos(q9);
+    let _k37 = -(_k34 * _k35);
+    let (_k38, _k39) = ::libm::sincos(q10);
+    let _k40 = m10 * l10;
+    let _k41 = -(_k38 * _k40);
+    let _k42 = l1 * (_k6 * _k3 + _k5 * _k2) * _k8;
+    let _k43 = l1 * (_k10 * _k2 + _k11 * _k3) * _k12;
+    let _k44 = l1 * (_k15 * _k3 + _k2 * _k14) * _k16;
+    let _k45 = l1 * _k20 * (_k19 * _k3 + _k2 * _k18);
+    let _k46 = l1 * (_k22 * _k2 + _k23 * _k3) * _k24;
+    let _k47 = l1 * (_k26 * _k2 + _k27 * _k3) * _k28;
+    let _k48 = l1 * _k30 * (_k2 * _k31 + _k32 * _k3);
+    let _k49 = l1 * _k34 * (_k2 * _k35 + _k36 * _k3);
+    let _k50 = l1 * (_k3 * _k39 + _k38 * _k2) * _k40;
+    let _k51 = l2 * (_k11 * _k6 + _k5 * _k10) * _k12;
+    let _k52 = l2 * (_k5 * _k14 + _k6 * _k15) * _k16;
+    let _k53 = l2 * (_k6 * _k19 + _k5 * _k18) * _k20;
+    let _k54 = l2 * (_k6 * _k23 + _k22 * _k5) * _k24;
+    let _k55 = l2 * (_k6 * _k27 + _k26 * _k5) * _k28;
+    let _k56 = l2 * _k30 * (_k5 * _k31 + _k6 * _k32);
+    let _k57 = l2 * (_k36 * _k6 + _k5 * _k35) * _k34;
+    let _k58 = l2 * (_k6 * _k39 + _k5 * _k38) * _k40;
+    let _k59 = l3 * (_k11 * _k15 + _k10 * _k14) * _k16;
+    let _k60 = l3 * (_k10 * _k18 + _k11 * _k19) * _k20;
+    let _k61 = l3 * (_k22 * _k10 + _k11 * _k23) * _k24;
+    let _k62 = l3 * (_k26 * _k10 + _k11 * _k27) * _k28;
+    let _k63 = l3 * _k30 * (_k10 * _k31 + _k11 * _k32);
+    let _k64 = l3 * _k34 * (_k10 * _k35 + _k36 * _k11);
+    let _k65 = l3 * (_k10 * _k38 + _k11 * _k39) * _k40;
+    let _k66 = l4 * (_k19 * _k15 + _k14 * _k18) * _k20;
+    let _k67 = l4 * (_k22 * _k14 + _k23 * _k15) * _k24;
+    let _k68 = l4 * (_k27 * _k15 + _k26 * _k14) * _k28;
+    let _k69 = l4 * (_k32 * _k15 + _k14 * _k31) * _k30;
+    let _k70 = l4 * (_k35 * _k14 + _k36 * _k15) * _k34;
+    let _k71 = l4 * _k40 * (_k38 * _k14 + _k15 * _k39);
+    let _k72 = l5 * (_k22 * _k18 + _k19 * _k23) * _k24;
+    let _k73 = l5 * _k28 * (_k27 * _k19 + _k26 * _k18);
+    let _k74 = l5 * _k30 * (_k32 * _k19 + _k18 * _k31);
+    let _k75 = l5 * _k34 * (_k35 * _k18 + _k36 * _k19);
+    let _k76 = l5 * _k40 * (_k19 * _k39 + _k38 * _k18);
+    let _k77 = l6 * (_k22 * _k26 + _k27 * _k23) * _k28;
+    let _k78 = l6 * (_k32 * _k23 + _k22 * _k31) * _k30;
+    let _k79 = l6 * _k34 * (_k36 * _k23 + _k22 * _k35);
+    let _k80 = l6 * _k40 * (_k23 * _k39 + _k22 * _k38);
+    let _k81 = l7 * _k30 * (_k32 * _k27 + _k26 * _k31);
+    let _k82 = l7 * _k34 * (_k26 * _k35 + _k36 * _k27);
+    let _k83 = l7 * (_k26 * _k38 + _k27 * _k39) * _k40;
+    let _k84 = l8 * _k34;
+    let _k85 = (_k36 * _k32 + _k35 * _k31) * _k84;
+    let _k86 = l8 * _k40;
+    let _k87 = (_k32 * _k39 + _k38 * _k31) * _k86;
+    let _k88 = l9 * _k40;
+    let _k89 = (_k38 * _k35 + _k36 * _k39) * _k88;
+    let _k90 = u10 * u10 * _k40;
+    let _k91 = u6 * u6;
+    let _k92 = _k91 * _k24;
+    let _k93 = u4 * u4;
+    let _k94 = _k16 * _k93;
+    let _k95 = u5 * u5;
+    let _k96 = _k20 * _k95;
+    let _k97 = u8 * u8;
+    let _k98 = _k30 * _k97;
+    let _k99 = u3 * u3;
+    let _k100 = _k99 * _k12;
+    let _k101 = u9 * u9;
+    let _k102 = _k101 * _k34;
+    let _k103 = u7 * u7;
+    let _k104 = _k103 * _k28;
+    let _k105 = u2 * l2 * u2;
+    let _k106 = _k7 * _k105;
+    let _k107 = l1 * u1 * u1;
+    let _k108 = -(_k11 * _k2) + _k10 * _k3;
+    let _k109 = -(_k19 * _k2) + _k18 * _k3;
+    let _k110 = -(_k27 * _k2) + _k26 * _k3;
+    let _k111 = _k35 * _k3 - _k36 * _k2;
+    let _k112 = _k38 * _k3 - _k2 * _k39;
+    let _k113 = _k14 * _k3 - _k15 * _k2;
+    let _k114 = _k5 * _k3 - _k6 * _k2;
+    let _k115 = -(_k32 * _k2) + _k31 * _k3;
+    let _k116 = -(_k23 * _k2) + _k22 * _k3;
+    let _k117 = -(_k11 * _k5) + _k6 * _k10;
+    let _k118 = _k6 * _k14 - _k5 * _k15;
+    let _k119 = -(_k32 * _k5) + _k6 * _k31;
+    let _k120 = -(_k5 * _k23) + _k6 * _k22;
+    let _k121 = -(_k5 * _k19) + _k6 * _k18;
+    let _k122 = _k6 * _k26 - _k27 * _k5;
+    let _k123 = _k6 * _k35 - _k36 * _k5;
+    let _k124 = -(_k5 * _k39) + _k6 * _k38;
+    let _k125 = _k11 * _k18 - _k19 * _k10;
+    let _k126 = _k11 * _k31 - _k32 * _k10;
+    let _k127 = -(_k10 * _k39) + _k11 * _k38;
+    let _k128 = _k11 * _k22 - _k10 * _k23;
+    let _k129 = _k11 * _k26 - _k27 * _k10;
+    let _k130 = _k11 * _k14 - _k10 * _k15;
+    let _k131 = _k11 * _k35 - _k36 * _k10;
+    let _k132 = -(_k19 * _k14) + _k15 * _k18;
+    let _k133 = _k15 * _k31 - _k32 * _k14;
+    let _k134 = _k15 * _k35 - _k36 * _k14;
+    let _k135 = -(_k27 * _k14) + _k26 * _k15;
+    let _k136 = _k22 * _k15 - _k23 * _k14;
+    let _k137 = -(_k14 * _k39) + _k15 * _k38;
+    let _k138 = l3 * _k99;
+    let _k139 = -(_k32 * _k18) + _k19 * _k31;
+    let _k140 = _k19 * _k35 - _k36 * _k18;
+    let _k141 = -(_k27 * _k18) + _k26 * _k19;
+    let _k142 = -(_k23 * _k18) + _k22 * _k19;
+    let _k143 = _k19 * _k38 - _k18 * _k39;
+    let _k144 = l4 * _k93;
+    let _k145 = -(_k22 * _k27) + _k26 * _k23;
+    let _k146 = _k23 * _k31 - _k32 * _k22;
+    let _k147 = -(_k36 * _k22) + _k23 * _k35;
+    let _k148 = l5 * _k95;
+    let _k149 = -(_k22 * _k39) + _k23 * _k38;
+    let _k150 = l6 * _k91;
+    let _k151 = -(_k26 * _k39) + _k27 * _k38;
+    let _k152 = -(_k36 * _k26) + _k27 * _k35;
+    let _k153 = _k27 * _k31 - _k32 * _k26;
+    let _k154 = -(_k36 * _k31) + _k32 * _k35;
+    let _k155 = l7 * _k103;
+    let _k156 = _k32 * _k38 - _k31 * _k39;
+    let _k157 = -(_k35 * _k39) + _k36 * _k38;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k13;
-    t_matrix[0][4] = k17;
-    t_matrix[0][5] = k21;
-    t_matrix[0][6] = k25;
-    t_matrix[0][7] = k29;
-    t_matrix[0][8] = k33;
-    t_matrix[0][9] = k37;
-    t_matrix[0][10] = k41;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k1;
-    t_matrix[1][2] = k42;
-    t_matrix[1][3] = k43;
-    t_matrix[1][4] = k44;
-    t_matrix[1][5] = k45;
-    t_matrix[1][6] = k46;
-    t_matrix[1][7] = k47;
-    t_matrix[1][8] = k48;
-    t_matrix[1][9] = k49;
-    t_matrix[1][10] = k50;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k42;
-    t_matrix[2][2] = l2 * k8;
-    t_matrix[2][3] = k51;
-    t_matrix[2][4] = k52;
-    t_matrix[2][5] = k53;
-    t_matrix[2][6] = k54;
-    t_matrix[2][7] = k55;
-    t_matrix[2][8] = k56;
-    t_matrix[2][9] = k57;
-    t_matrix[2][10] = k58;
-    t_matrix[3][0] = k13;
-    t_matrix[3][1] = k43;
-    t_matrix[3][2] = k51;
-    t_matrix[3][3] = l3 * k12;
-    t_matrix[3][4] = k59;
-    t_matrix[3][5] = k60;
-    t_matrix[3][6] = k61;
-    t_matrix[3][7] = k62;
-    t_matrix[3][8] = k63;
-    t_matrix[3][9] = k64;
-    t_matrix[3][10] = k65;
-    t_matrix[4][0] = k17;
-    t_matrix[4][1] = k44;
-    t_matrix[4][2] = k52;
-    t_matrix[4][3] = k59;
-    t_matrix[4][4] = l4 * k16;
-    t_matrix[4][5] = k66;
-    t_matrix[4][6] = k67;
-    t_matrix[4][7] = k68;
-    t_matrix[4][8] = k69;
-    t_matrix[4][9] = k70;
-    t_matrix[4][10] = k71;
-    t_matrix[5][0] = k21;
-    t_matrix[5][1] = k45;
-    t_matrix[5][2] = k53;
-    t_matrix[5][3] = k60;
-    t_matrix[5][4] = k66;
-    t_matrix[5][5] = l5 * k20;
-    t_matrix[5][6] = k72;
-    t_matrix[5][7] = k73;
-    t_matrix[5][8] = k74;
-    t_matrix[5][9] = k75;
-    t_matrix[5][10] = k76;
-    t_matrix[6][0] = k25;
-    t_matrix[6][1] = k46;
-    t_matrix[6][2] = k54;
-    t_matrix[6][3] = k61;
-    t_matrix[6][4] = k67;
-    t_matrix[6][5] = k72;
-    t_matrix[6][6] = l6 * k24;
-    t_matrix[6][7] = k77;
-    t_matrix[6][8] = k78;
-    t_matrix[6][9] = k79;
-    t_matrix[6][10] = k80;
-    t_matrix[7][0] = k29;
-    t_matrix[7][1] = k47;
-    t_matrix[7][2] = k55;
-    t_matrix[7][3] = k62;
-    t_matrix[7][4] = k68;
-    t_matrix[7][5] = k73;
-    t_matrix[7][6] = k77;
-    t_matrix[7][7] = l7 * k28;
-    t_matrix[7][8] = k81;
-    t_matrix[7][9] = k82;
-    t_matrix[7][10] = k83;
-    t_matrix[8][0] = k33;
-    t_matrix[8][1] = k48;
-    t_matrix[8][2] = k56;
-    t_matrix[8][3] = k63;
-    t_matrix[8][4] = k69;
-    t_matrix[8][5] = k74;
-    t_matrix[8][6] = k78;
-    t_matrix[8][7] = k81;
-    t_matrix[8][8] = l8 * k30;
-    t_matrix[8][9] = k85;
-    t_matrix[8][10] = k87;
-    t_matrix[9][0] = k37;
-    t_matrix[9][1] = k49;
-    t_matrix[9][2] = k57;
-    t_matrix[9][3] = k64;
-    t_matrix[9][4] = k70;
-    t_matrix[9][5] = k75;
-    t_matrix[9][6] = k79;
-    t_matrix[9][7] = k82;
-    t_matrix[9][8] = k85;
-    t_matrix[9][9] = l9 * k34;
-    t_matrix[9][10] = k89;
-    t_matrix[10][0] = k41;
-    t_matrix[10][1] = k50;
-    t_matrix[10][2] = k58;
-    t_matrix[10][3] = k65;
-    t_matrix[10][4] = k71;
-    t_matrix[10][5] = k76;
-    t_matrix[10][6] = k80;
-    t_matrix[10][7] = k83;
-    t_matrix[10][8] = k87;
-    t_matrix[10][9] = k89;
-    t_matrix[10][10] = l10 * k40;
-    rhs[0] = F + k39 * k90 + k92 * k23 + k94 * k15 + k19 * k96 + k32 * k98 + k11 * k100
-        + k36 * k102 + k104 * k27 + k6 * k106 + k0 * k107 * k3;
-    rhs[1] = l1 * k108 * k100 + l1 * k96 * k109 + l1 * k104 * k110 + l1 * k111 * k102
-        - g * k1 * k3 + l1 * k112 * k90 + l1 * k113 * k94 + l1 * k106 * k114
-        + l1 * k98 * k115 + l1 * k116 * k92;
-    rhs[2] = l2 * k117 * k100 - g * k6 * k8 + l2 * k94 * k118 + l2 * k119 * k98
-        + l2 * k120 * k92 + l2 * k96 * k121 - k107 * k114 * k8 + l2 * k104 * k122
-        + l2 * k102 * k123 + l2 * k124 * k90;
-    rhs[3] = l3 * k125 * k96 + l3 * k98 * k126 + l3 * k127 * k90 + l3 * k128 * k92
-        + l3 * k104 * k129 - k12 * k107 * k108 - k12 * k105 * k117 - g * k11 * k12
-        + l3 * k94 * k130 + l3 * k131 * k102;
-    rhs[4] = -(g * k15 * k16) + l4 * k132 * k96 + l4 * k98 * k133 - k118 * k16 * k105
-        + l4 * k134 * k102 + l4 * k104 * k135 + l4 * k92 * k136 + l4 * k137 * k90
-        - k113 * k107 * k16 - k138 * k130 * k16;
-    rhs[5] = -(k20 * k105 * k121) - k109 * k107 * k20 + l5 * k98 * k139
-        + l5 * k140 * k102 + l5 * k104 * k141 + l5 * k92 * k142 - g * k19 * k20
-        + l5 * k143 * k90 - k138 * k125 * k20 - k144 * k132 * k20;
-    rhs[6] = -(k120 * k105 * k24) - g * k23 * k24 + l6 * k104 * k145 + l6 * k98 * k146
-        + l6 * k147 * k102 - k148 * k142 * k24 - k128 * k138 * k24 - k144 * k136 * k24
-        + l6 * k149 * k90 - k116 * k107 * k24;
-    rhs[7] = -(k145 * k150 * k28) - k144 * k135 * k28 - k110 * k107 * k28
-        - k122 * k105 * k28 - k148 * k141 * k28 + l7 * k151 * k90 - g * k27 * k28
-        + l7 * k152 * k102 - k129 * k138 * k28 + l7 * k153 * k98;
-    rhs[8] = l8 * k102 * k154 - k148 * k30 * k139 - k153 * k30 * k155 + l8 * k156 * k90
-        - k30 * k150 * k146 - g * k32 * k30 - k30 * k115 * k107 - k138 * k30 * k126
-        - k119 * k30 * k105 - k144 * k30 * k133;
-    rhs[9] = -(k111 * k34 * k107) - g * k36 * k34 - k148 * k140 * k34 - k34 * k105 * k123
-        - k144 * k134 * k34 + l9 * k157 * k90 - k150 * k147 * k34 - k155 * k152 * k34
-        - k97 * k84 * k154 - k138 * k131 * k34;
-    rhs[10] = -(k127 * k138 * k40) - k144 * k40 * k137 - k124 * k40 * k105
-        - k112 * k40 * k107 - k148 * k143 * k40 - k88 * k101 * k157 - k155 * k151 * k40
-        - g * k40 * k39 - k156 * k97 * k86 - k149 * k150 * k40;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k13;
+    t_matrix[0][4] = _k17;
+    t_matrix[0][5] = _k21;
+    t_matrix[0][6] = _k25;
+    t_matrix[0][7] = _k29;
+    t_matrix[0][8] = _k33;
+    t_matrix[0][9] = _k37;
+    t_matrix[0][10] = _k41;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k1;
+    t_matrix[1][2] = _k42;
+    t_matrix[1][3] = _k43;
+    t_matrix[1][4] = _k44;
+    t_matrix[1][5] = _k45;
+    t_matrix[1][6] = _k46;
+    t_matrix[1][7] = _k47;
+    t_matrix[1][8] = _k48;
+    t_matrix[1][9] = _k49;
+    t_matrix[1][10] = _k50;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k42;
+    t_matrix[2][2] = l2 * _k8;
+    t_matrix[2][3] = _k51;
+    t_matrix[2][4] = _k52;
+    t_matrix[2][5] = _k53;
+    t_matrix[2][6] = _k54;
+    t_matrix[2][7] = _k55;
+    t_matrix[2][8] = _k56;
+    t_matrix[2][9] = _k57;
+    t_matrix[2][10] = _k58;
+    t_matrix[3][0] = _k13;
+    t_matrix[3][1] = _k43;
+    t_matrix[3][2] = _k51;
+    t_matrix[3][3] = l3 * _k12;
+    t_matrix[3][4] = _k59;
+    t_matrix[3][5] = _k60;
+    t_matrix[3][6] = _k61;
+    t_matrix[3][7] = _k62;
+    t_matrix[3][8] = _k63;
+    t_matrix[3][9] = _k64;
+    t_matrix[3][10] = _k65;
+    t_matrix[4][0] = _k17;
+    t_matrix[4][1] = _k44;
+    t_matrix[4][2] = _k52;
+    t_matrix[4][3] = _k59;
+    t_matrix[4][4] = l4 * _k16;
+    t_matrix[4][5] = _k66;
+    t_matrix[4][6] = _k67;
+    t_matrix[4][7] = _k68;
+    t_matrix[4][8] = _k69;
+    t_matrix[4][9] = _k70;
+    t_matrix[4][10] = _k71;
+    t_matrix[5][0] = _k21;
+    t_matrix[5][1] = _k45;
+    t_matrix[5][2] = _k53;
+    t_matrix[5][3] = _k60;
+    t_matrix[5][4] = _k66;
+    t_matrix[5][5] = l5 * _k20;
+    t_matrix[5][6] = _k72;
+    t_matrix[5][7] = _k73;
+    t_matrix[5][8] = _k74;
+    t_matrix[5][9] = _k75;
+    t_matrix[5][10] = _k76;
+    t_matrix[6][0] = _k25;
+    t_matrix[6][1] = _k46;
+    t_matrix[6][2] = _k54;
+    t_matrix[6][3] = _k61;
+    t_matrix[6][4] = _k67;
+    t_matrix[6][5] = _k72;
+    t_matrix[6][6] = l6 * _k24;
+    t_matrix[6][7] = _k77;
+    t_matrix[6][8] = _k78;
+    t_matrix[6][9] = _k79;
+    t_matrix[6][10] = _k80;
+    t_matrix[7][0] = _k29;
+    t_matrix[7][1] = _k47;
+    t_matrix[7][2] = _k55;
+    t_matrix[7][3] = _k62;
+    t_matrix[7][4] = _k68;
+    t_matrix[7][5] = _k73;
+    t_matrix[7][6] = _k77;
+    t_matrix[7][7] = l7 * _k28;
+    t_matrix[7][8] = _k81;
+    t_matrix[7][9] = _k82;
+    t_matrix[7][10] = _k83;
+    t_matrix[8][0] = _k33;
+    t_matrix[8][1] = _k48;
+    t_matrix[8][2] = _k56;
+    t_matrix[8][3] = _k63;
+    t_matrix[8][4] = _k69;
+    t_matrix[8][5] = _k74;
+    t_matrix[8][6] = _k78;
+    t_matrix[8][7] = _k81;
+    t_matrix[8][8] = l8 * _k30;
+    t_matrix[8][9] = _k85;
+    t_matrix[8][10] = _k87;
+    t_matrix[9][0] = _k37;
+    t_matrix[9][1] = _k49;
+    t_matrix[9][2] = _k57;
+    t_matrix[9][3] = _k64;
+    t_matrix[9][4] = _k70;
+    t_matrix[9][5] = _k75;
+    t_matrix[9][6] = _k79;
+    t_matrix[9][7] = _k82;
+    t_matrix[9][8] = _k85;
+    t_matrix[9][9] = l9 * _k34;
+    t_matrix[9][10] = _k89;
+    t_matrix[10][0] = _k41;
+    t_matrix[10][1] = _k50;
+    t_matrix[10][2] = _k58;
+    t_matrix[10][3] = _k65;
+    t_matrix[10][4] = _k71;
+    t_matrix[10][5] = _k76;
+    t_matrix[10][6] = _k80;
+    t_matrix[10][7] = _k83;
+    t_matrix[10][8] = _k87;
+    t_matrix[10][9] = _k89;
+    t_matrix[10][10] = l10 * _k40;
+    rhs[0] = F + _k39 * _k90 + _k92 * _k23 + _k94 * _k15 + _k19 * _k96 + _k32 * _k98
+        + _k11 * _k100 + _k36 * _k102 + _k104 * _k27 + _k6 * _k106 + _k0 * _k107 * _k3;
+    rhs[1] = l1 * _k108 * _k100 + l1 * _k96 * _k109 + l1 * _k104 * _k110
+        + l1 * _k111 * _k102 - g * _k1 * _k3 + l1 * _k112 * _k90 + l1 * _k113 * _k94
+        + l1 * _k106 * _k114 + l1 * _k98 * _k115 + l1 * _k116 * _k92;
+    rhs[2] = l2 * _k117 * _k100 - g * _k6 * _k8 + l2 * _k94 * _k118 + l2 * _k119 * _k98
+        + l2 * _k120 * _k92 + l2 * _k96 * _k121 - _k107 * _k114 * _k8
+        + l2 * _k104 * _k122 + l2 * _k102 * _k123 + l2 * _k124 * _k90;
+    rhs[3] = l3 * _k125 * _k96 + l3 * _k98 * _k126 + l3 * _k127 * _k90
+        + l3 * _k128 * _k92 + l3 * _k104 * _k129 - _k12 * _k107 * _k108
+        - _k12 * _k105 * _k117 - g * _k11 * _k12 + l3 * _k94 * _k130
+        + l3 * _k131 * _k102;
+    rhs[4] = -(g * _k15 * _k16) + l4 * _k132 * _k96 + l4 * _k98 * _k133
+        - _k118 * _k16 * _k105 + l4 * _k134 * _k102 + l4 * _k104 * _k135
+        + l4 * _k92 * _k136 + l4 * _k137 * _k90 - _k113 * _k107 * _k16
+        - _k138 * _k130 * _k16;
+    rhs[5] = -(_k20 * _k105 * _k121) - _k109 * _k107 * _k20 + l5 * _k98 * _k139
+        + l5 * _k140 * _k102 + l5 * _k104 * _k141 + l5 * _k92 * _k142 - g * _k19 * _k20
+        + l5 * _k143 * _k90 - _k138 * _k125 * _k20 - _k144 * _k132 * _k20;
+    rhs[6] = -(_k120 * _k105 * _k24) - g * _k23 * _k24 + l6 * _k104 * _k145
+        + l6 * _k98 * _k146 + l6 * _k147 * _k102 - _k148 * _k142 * _k24
+        - _k128 * _k138 * _k24 - _k144 * _k136 * _k24 + l6 * _k149 * _k90
+        - _k116 * _k107 * _k24;
+    rhs[7] = -(_k145 * _k150 * _k28) - _k144 * _k135 * _k28 - _k110 * _k107 * _k28
+        - _k122 * _k105 * _k28 - _k148 * _k141 * _k28 + l7 * _k151 * _k90
+        - g * _k27 * _k28 + l7 * _k152 * _k102 - _k129 * _k138 * _k28
+        + l7 * _k153 * _k98;
+    rhs[8] = l8 * _k102 * _k154 - _k148 * _k30 * _k139 - _k153 * _k30 * _k155
+        + l8 * _k156 * _k90 - _k30 * _k150 * _k146 - g * _k32 * _k30
+        - _k30 * _k115 * _k107 - _k138 * _k30 * _k126 - _k119 * _k30 * _k105
+        - _k144 * _k30 * _k133;
+    rhs[9] = -(_k111 * _k34 * _k107) - g * _k36 * _k34 - _k148 * _k140 * _k34
+        - _k34 * _k105 * _k123 - _k144 * _k134 * _k34 + l9 * _k157 * _k90
+        - _k150 * _k147 * _k34 - _k155 * _k152 * _k34 - _k97 * _k84 * _k154
+        - _k138 * _k131 * _k34;
+    rhs[10] = -(_k127 * _k138 * _k40) - _k144 * _k40 * _k137 - _k124 * _k40 * _k105
+        - _k112 * _k40 * _k107 - _k148 * _k143 * _k40 - _k88 * _k101 * _k157
+        - _k155 * _k151 * _k40 - g * _k40 * _k39 - _k156 * _k97 * _k86
+        - _k149 * _k150 * _k40;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -532,6 +565,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -540,16 +574,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -608,144 +644,6 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
-/// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
-/// accelerations from [`u_dot`].
-///
-/// - `F^c_u0 = 0`
-/// - `F^c_u1 = 0`
-/// - `F^c_u2 = 0`
-/// - `F^c_u3 = 0`
-/// - `F^c_u4 = 0`
-/// - `F^c_u5 = 0`
-/// - `F^c_u6 = 0`
-/// - `F^c_u7 = 0`
-/// - `F^c_u8 = 0`
-/// - `F^c_u9 = 0`
-/// - `F^c_u10 = 0`
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-/// - `u_dot`: accelerations, in the order of [`SPEEDS`]
-///
-/// # Errors
-/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
-/// configurations (a toggle position, a division by a coordinate that is zero) or when an
-/// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_forces(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    u_dot: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; NU],
-) -> Result<(), EvalError> {
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = 0.0;
-    out[3] = 0.0;
-    out[4] = 0.0;
-    out[5] = 0.0;
-    out[6] = 0.0;
-    out[7] = 0.0;
-    out[8] = 0.0;
-    out[9] = 0.0;
-    out[10] = 0.0;
-    check_finite(out, "constraint_forces")
-}
-
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
@@ -763,7 +661,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -772,6 +671,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let q1 = q[1];
     let q2 = q[2];
     let q3 = q[3];
@@ -815,280 +715,274 @@ pub fn energy(
     let l9 = p[19];
     let l10 = p[20];
     let g = p[21];
-    let k0 = l1 * u1;
-    let k1 = u1 * l1 * k0;
-    let k2 = l5 * u5;
-    let (k3, k4) = ::libm::sincos(q5);
-    let k5 = k2 * k3;
-    let (k6, k7) = ::libm::sincos(q2);
-    let k8 = l2 * u2;
-    let k9 = k6 * k8;
-    let k10 = k5 * k9;
-    let k11 = k7 * k8;
-    let k12 = l9 * u9;
-    let (k13, k14) = ::libm::sincos(q9);
-    let k15 = k12 * k14;
-    let k16 = m9 * k15;
-    let (k17, k18) = ::libm::sincos(q7);
-    let k19 = l7 * u7;
-    let k20 = k18 * k19;
-    let k21 = m8 * k20;
-    let k22 = l6 * u6;
-    let (k23, k24) = ::libm::sincos(q6);
-    let k25 = k22 * k24;
-    let k26 = u0 * u0;
-    let k27 = m10 * l10;
-    let k28 = u10 * k27;
-    let (k29, k30) = ::libm::sincos(q10);
-    let k31 = k28 * k30;
-    let k32 = l4 * u4;
-    let (k33, k34) = ::libm::sincos(q4);
-    let k35 = k32 * k33;
-    let (k36, k37) = ::libm::sincos(q1);
-    let k38 = k0 * k36;
-    let k39 = k35 * k38;
-    let k40 = k28 * k29;
-    let (k41, k42) = ::libm::sincos(q3);
-    let k43 = l3 * u3;
-    let k44 = k41 * k43;
-    let k45 = m9 * k25;
-    let k46 = k42 * k43;
-    let k47 = u0 * k38;
-    let k48 = l7 * u7 * k19;
-    let k49 = m7 * k20;
-    let k50 = l8 * u8;
-    let k51 = u8 * l8 * k50;
-    let k52 = u0 * k44;
-    let k53 = k44 * k38;
-    let (k54, k55) = ::libm::sincos(q8);
-    let k56 = k55 * k50;
-    let k57 = m9 * k56;
-    let k58 = k50 * k54;
-    let k59 = k17 * k19;
-    let k60 = m10 * k59;
-    let k61 = k32 * k34;
-    let k62 = k46 * k61;
-    let k63 = k4 * k2;
-    let k64 = m9 * k63;
-    let k65 = k23 * k22;
-    let k66 = m9 * k65;
-    let k67 = k12 * k13;
-    let k68 = m9 * k67;
-    let k69 = m7 * k65;
-    let k70 = m6 * k65;
-    let k71 = m8 * k63;
-    let k72 = k0 * k37;
-    let k73 = k72 * k61;
-    let k74 = u0 * k9;
-    let k75 = m6 * k25;
-    let k76 = k72 * k46;
-    let k77 = m9 * k20;
-    let k78 = k11 * k46;
-    let k79 = k44 * k35;
-    let k80 = l5 * u5 * k2;
-    let k81 = l2 * u2 * k8;
-    let k82 = k35 * k9;
-    let k83 = m7 * k25;
-    let k84 = u6 * l6 * k22;
-    let k85 = k11 * k72;
-    let k86 = k9 * k38;
-    let k87 = m10 * k58;
-    let k88 = m10 * k25;
-    let k89 = m8 * k56;
-    let k90 = u0 * k35;
-    let k91 = u4 * l4 * k32;
-    let k92 = m8 * k59;
-    let k93 = m8 * k25;
-    let k94 = m8 * k44;
-    let k95 = m10 * k67;
-    let k96 = u3 * l3 * k43;
-    let k97 = m5 * k63;
-    let k98 = m8 * k58;
-    let k99 = m9 * k59;
-    let k100 = k44 * k9;
-    let k101 = m10 * k65;
-    let k102 = m7 * k59;
-    let k103 = m10 * k35;
-    let k104 = k5 * k38;
-    let k105 = m7 * k63;
-    let k106 = m8 * k65;
-    let k107 = m9 * k58;
-    let k108 = m10 * k20;
-    let k109 = k5 * k44;
-    let k110 = m10 * k15;
-    let k111 = m10 * k63;
-    let k112 = k11 * k61;
-    let k113 = k5 * k35;
-    let k114 = u0 * k5;
-    let k115 = u9 * l9 * k12;
-    let k116 = m6 * k63;
-    let k117 = m10 * k56;
-    let k118 = g * l1 * k36;
-    let k119 = g * l9 * k13;
-    let k120 = l6 * g * k23;
-    let k121 = g * l2 * k6;
-    let k122 = g * l4 * k33;
-    let k123 = g * l3 * k41;
-    let k124 = g * l5 * k3;
-    let k125 = k17 * l7 * g;
-    let k126 = l8 * g * k54;
-    out[0] = (0.5 * m10 * k1 + m9 * k10 + k11 * k16 + k21 * k25 + 0.5 * m3 * k26
-        + k31 * k20 + m5 * k39 + 0.5 * m1 * k26 + 0.5 * m7 * k26 + k40 * k44 + k45 * k46
-        - m6 * k47 + 0.5 * m7 * k48 + k49 * k11 + 0.5 * m10 * k51 - m7 * k52)
-        + (m9 * k53 + k57 * k11 + k58 * k60 + m4 * k62 + k11 * k64 + k66 * k38 - u0 * k68
-            + k69 * k59 + k9 * k70 + k71 * k72 + k72 * k45 + m8 * k73 - m7 * k74
-            + 0.5 * m9 * k48 + k75 * k46 + m3 * k76)
-        + (k77 * k46 + m4 * k78 + m4 * k79 + m7 * k76 + 0.5 * m5 * k80 + m8 * k76
-            + 0.5 * m10 * k81 + m5 * k10 + k5 * k70 + m4 * k73 + m9 * k82 + k83 * k20
-            - u0 * k40 - m8 * k74 + 0.5 * m8 * k84 + k56 * k77)
-        + (m8 * k85 + m3 * k86 + k44 * k87 + k72 * k88 + k57 * k63 + k89 * k61 + m6 * k53
-            - m7 * k90 + 0.5 * m9 * k91 + k92 * k38 + m2 * k85 + k93 * k61 + k40 * k38
-            + k35 * k68 + 0.5 * m4 * k81 + k94 * k58)
-        + (k9 * k95 + k44 * k69 + k46 * k31 + 0.5 * m4 * k91 + m6 * k73 + k72 * k75
-            + k87 * k9 + 0.5 * m10 * k96 + m9 * k39 + m7 * k73 + k72 * k97 + k38 * k98
-            + k72 * k89 + k66 * k35 + k44 * k99 + 0.5 * m10 * k80)
-        + (0.5 * m10 * k48 + m5 * k100 + k5 * k101 + k72 * k31 + k40 * k58 + m8 * k78
-            - u0 * k102 + k11 * k89 + k103 * k67 + k60 * k38 + k72 * k64 + 0.5 * m8 * k80
-            + m9 * k79 + 0.5 * m7 * k1 + m9 * k100 + 0.5 * m4 * k1)
-        + (k11 * k97 + k57 * k61 + 0.5 * m9 * k81 + 0.5 * m8 * k48 + m10 * k104
-            + k49 * k63 + k25 * k89 + 0.5 * m4 * k26 + k83 * k46 + m4 * k53
-            + 0.5 * m7 * k81 + m5 * k86 + k105 * k61 - m5 * k90 + k105 * k72 - m4 * k90)
-        + (k69 * k35 + 0.5 * m8 * k51 + k11 * k45 + m7 * k100 + 0.5 * m2 * k26 - m9 * k74
-            + k66 * k44 + k71 * k11 + k87 * k65 + m8 * k104 + k46 * k97 - m4 * k47
-            + k101 * k44 + k5 * k106 + k40 * k65 - u0 * k60)
-        + (-(u0 * k99) + k9 * k98 + 0.5 * m6 * k84 + m5 * k76 + k65 * k95 + k16 * k46
-            + 0.5 * m5 * k81 + k107 * k67 + k94 * k59 + m7 * k79 + k83 * k11 - m10 * k47
-            + 0.5 * m7 * k80 + m6 * k79 + 0.5 * m7 * k96 + k108 * k25)
-        + (-(m6 * k52) + k99 * k65 + m9 * k73 + k107 * k44 + m6 * k100 + k83 * k63
-            - u0 * k94 + m9 * k76 + m6 * k82 + m6 * k76 + m5 * k109 + k5 * k66
-            + k108 * k61 + m7 * k39 + m5 * k104 + m9 * k85)
-        + (k21 * k63 + k5 * k68 + k35 * k102 + k99 * k38 + k107 * k35 + k9 * k60
-            + k58 * k106 + k69 * k9 + k71 * k25 + m10 * k10 - u0 * k103 + k25 * k64
-            + 0.5 * m8 * k91 + m6 * k10 + k110 * k61 + k110 * k46)
-        + (k44 * k68 + k44 * k70 + k105 * k46 + m4 * k100 + k88 * k61 + k111 * k20
-            + m10 * k112 + m8 * k113 + k111 * k25 + m9 * k78 + k5 * k102 + k101 * k38
-            + k95 * k38 + k35 * k70 + k88 * k46 + m9 * k109)
-        + (k111 * k56 + m4 * k76 + k57 * k72 + 0.5 * m6 * k80 + m6 * k39 - u0 * k92
-            - u0 * k70 - m10 * k114 + k21 * k61 + m10 * k76 + 0.5 * l10 * u10 * k28
-            + 0.5 * m9 * k84 + k45 * k61 - m10 * k74 + k66 * k9 + m6 * k78)
-        + (k108 * k46 + 0.5 * m8 * k1 + k107 * k9 + m5 * k73 - u0 * k87 + k107 * k59
-            + m7 * k53 + k68 * k9 + 0.5 * m8 * k81 + k83 * k72 + 0.5 * m9 * k1
-            + m9 * k104 + k11 * k77 + k75 * k63 + k9 * k102 + k44 * k103)
-        + (m4 * k86 + k5 * k103 + 0.5 * m9 * k80 + k44 * k60 + m7 * k85 + k93 * k46
-            + k49 * k61 + 0.5 * m9 * k115 + k101 * k9 + k70 * k38 + k72 * k116
-            + k40 * k35 + 0.5 * m10 * k26 + 0.5 * m5 * k96 + k111 * k72 + 0.5 * m1 * k1)
-        + (k5 * k92 + k77 * k61 + k35 * k98 + k107 * k38 - m9 * k52 + m6 * k109
-            + k116 * k61 + m7 * k112 + k11 * k75 + k40 * k59 + 0.5 * m4 * k96 + m7 * k62
-            + k89 * k63 + k97 * k61 + m10 * k85 + 0.5 * m6 * k81)
-        + (k111 * k61 + k99 * k67 + 0.5 * m10 * k115 - m6 * k90 + 0.5 * m5 * k26
-            - u0 * k98 + k25 * k77 + m5 * k113 + m8 * k62 + m6 * k62 + k9 * k106
-            + 0.5 * m3 * k81 + k64 * k15 - u0 * k106 + m7 * k113 + 0.5 * m6 * k26)
-        + (m7 * k10 + m7 * k104 + k57 * k46 + m3 * k100 + k49 * k46 + m6 * k86
-            + k103 * k59 + m9 * k113 + m10 * k53 + k21 * k46 + m3 * k53 - m3 * k47
-            + k46 * k116 + 0.5 * m5 * k1 + m6 * k112 + m10 * k73)
-        + (m4 * k39 + m6 * k104 + k5 * k99 + k83 * k61 + m5 * k112 + k11 * k110
-            + k103 * k38 + k16 * k61 + k68 * k65 + 0.5 * m2 * k1 + m7 * k109
-            + 0.5 * m9 * k96 + m3 * k78 + 0.5 * m9 * k51 - m9 * k114 + k87 * k38)
-        + (-(u0 * k69) + m8 * k86 + 0.5 * m3 * k1 - m3 * k74 + k68 * k38 + 0.5 * m3 * k96
-            + k92 * k58 + m8 * k112 + m6 * k85 + k103 * k9 + m5 * k85 + k11 * k31
-            + 0.5 * m2 * k81 + 0.5 * m5 * k91 + k93 * k11 - m8 * k47)
-        + (m5 * k62 + k69 * k38 - u0 * k95 + k111 * k46 + m4 * k112 + m7 * k78 + k94 * k9
-            + k71 * k61 + k5 * k107 + m8 * k10 + k25 * k31 - m1 * k47 + k110 * k20
-            - u0 * k107 - m6 * k114 + k31 * k15)
-        + (k40 * k9 + k75 * k61 + k45 * k15 + 0.5 * m8 * k96 + k57 * k15 + k103 * k65
-            + k56 * k31 + k44 * k102 + k46 * k89 + 0.5 * m9 * k26 + k93 * k72 + k77 * k15
-            + m2 * k86 + k5 * k40 + k11 * k21 + k5 * k60)
-        + (k46 * k117 + m4 * k82 - m5 * k47 + 0.5 * m6 * k96 + k31 * k63 + k92 * k35
-            + m10 * k86 + k49 * k72 + k111 * k15 - m5 * k74 + m7 * k86 - m4 * k74
-            + m8 * k82 + m5 * k53 + k56 * k21 + k99 * k35)
-        + (k56 * k110 + m9 * k62 - m2 * k74 + 0.5 * m0 * k26 - m7 * k114 + 0.5 * m6 * k1
-            + m10 * k109 + k40 * k67 + k25 * k117 - m8 * k114 + k102 * k38 + k87 * k67
-            + m5 * k79 + k5 * k95 + k103 * k58 - m5 * k114)
-        + (k71 * k46 + k107 * k65 + 0.5 * m6 * k91 + k5 * k98 + k108 * k11 + k61 * k117
-            + k105 * k11 + k60 * k67 + 0.5 * m10 * k84 + k5 * k87 + k72 * k117 - m7 * k47
-            + k108 * k72 + m10 * k100 + k44 * k95 + m8 * k39)
-        + (-(m3 * k52) + m10 * k78 + m6 * k113 + k25 * k110 - m9 * k47 - u0 * k66
-            + k94 * k65 + k77 * k63 + k92 * k9 + k72 * k21 + k38 * k106 + k92 * k65
-            - m2 * k47 - m4 * k52 + m5 * k82 - m10 * k52)
-        + (k72 * k110 + m7 * k82 + k57 * k25 + k94 * k38 + 0.5 * m7 * k84 + k99 * k9
-            - m8 * k90 + m10 * k62 - m5 * k52 + m4 * k85 + k64 * k61 + m9 * k86
-            + k35 * k106 + 0.5 * m8 * k26 - u0 * k101 + k20 * k117)
-        + (k11 * k116 + k94 * k35 + m9 * k112 - m6 * k74 + k11 * k117 + k5 * k94
-            + k72 * k77 + k64 * k46 + m3 * k85 + 0.5 * m7 * k91 + 0.5 * m10 * k91
-            + k11 * k88 - m9 * k90 + k5 * k69 + k31 * k61 + k111 * k11)
-        + (m5 * k78 + k72 * k16 + k65 * k60);
-    out[1] = (m1 * k118 + m6 * k118 + m10 * k119 + m5 * k118 + m7 * k120 + m9 * k121
-        + m9 * k119 + m5 * k122 + m3 * k123 + m8 * k123 + m2 * k121 + m9 * k124
-        + m7 * k122 + m6 * k124 + m8 * k122 + m8 * k125)
-        + (m5 * k123 + m10 * k126 + m7 * k123 + m7 * k125 + m8 * k126 + m10 * k120
-            + m4 * k122 + m5 * k121 + m6 * k122 + m9 * k123 + m5 * k124 + m4 * k121
-            + m9 * k122 + m9 * k125 + m10 * k124 + m10 * k125)
-        + (m9 * k126 + m10 * k123 + g * k29 * k27 + m3 * k121 + m8 * k118 + m8 * k120
-            + m7 * k121 + m6 * k123 + m4 * k123 + m8 * k121 + m10 * k118 + m3 * k118
-            + m10 * k122 + m2 * k118 + m7 * k118 + m10 * k121)
-        + (m6 * k120 + m6 * k121 + m4 * k118 + m9 * k118 + m7 * k124 + m9 * k120
-            + m8 * k124);
-    check_finite(out, "energy")
+    let _k0 = l1 * u1;
+    let _k1 = u1 * l1 * _k0;
+    let _k2 = l5 * u5;
+    let (_k3, _k4) = ::libm::sincos(q5);
+    let _k5 = _k2 * _k3;
+    let (_k6, _k7) = ::libm::sincos(q2);
+    let _k8 = l2 * u2;
+    let _k9 = _k6 * _k8;
+    let _k10 = _k5 * _k9;
+    let _k11 = _k7 * _k8;
+    let _k12 = l9 * u9;
+    let (_k13, _k14) = ::libm::sincos(q9);
+    let _k15 = _k12 * _k14;
+    let _k16 = m9 * _k15;
+    let (_k17, _k18) = ::libm::sincos(q7);
+    let _k19 = l7 * u7;
+    let _k20 = _k18 * _k19;
+    let _k21 = m8 * _k20;
+    let _k22 = l6 * u6;
+    let (_k23, _k24) = ::libm::sincos(q6);
+    let _k25 = _k22 * _k24;
+    let _k26 = u0 * u0;
+    let _k27 = m10 * l10;
+    let _k28 = u10 * _k27;
+    let (_k29, _k30) = ::libm::sincos(q10);
+    let _k31 = _k28 * _k30;
+    let _k32 = l4 * u4;
+    let (_k33, _k34) = ::libm::sincos(q4);
+    let _k35 = _k32 * _k33;
+    let (_k36, _k37) = ::libm::sincos(q1);
+    let _k38 = _k0 * _k36;
+    let _k39 = _k35 * _k38;
+    let _k40 = _k28 * _k29;
+    let (_k41, _k42) = ::libm::sincos(q3);
+    let _k43 = l3 * u3;
+    let _k44 = _k41 * _k43;
+    let _k45 = m9 * _k25;
+    let _k46 = _k42 * _k43;
+    let _k47 = u0 * _k38;
+    let _k48 = l7 * u7 * _k19;
+    let _k49 = m7 * _k20;
+    let _k50 = l8 * u8;
+    let _k51 = u8 * l8 * _k50;
+    let _k52 = u0 * _k44;
+    let _k53 = _k44 * _k38;
+    let (_k54, _k55) = ::libm::sincos(q8);
+    let _k56 = _k55 * _k50;
+    let _k57 = m9 * _k56;
+    let _k58 = _k50 * _k54;
+    let _k59 = _k17 * _k19;
+    let _k60 = m10 * _k59;
+    let _k61 = _k32 * _k34;
+    let _k62 = _k46 * _k61;
+    let _k63 = _k4 * _k2;
+    let _k64 = m9 * _k63;
+    let _k65 = _k23 * _k22;
+    let _k66 = m9 * _k65;
+    let _k67 = _k12 * _k13;
+    let _k68 = m9 * _k67;
+    let _k69 = m7 * _k65;
+    let _k70 = m6 * _k65;
+    let _k71 = m8 * _k63;
+    let _k72 = _k0 * _k37;
+    let _k73 = _k72 * _k61;
+    let _k74 = u0 * _k9;
+    let _k75 = m6 * _k25;
+    let _k76 = _k72 * _k46;
+    let _k77 = m9 * _k20;
+    let _k78 = _k11 * _k46;
+    let _k79 = _k44 * _k35;
+    let _k80 = l5 * u5 * _k2;
+    let _k81 = l2 * u2 * _k8;
+    let _k82 = _k35 * _k9;
+    let _k83 = m7 * _k25;
+    let _k84 = u6 * l6 * _k22;
+    let _k85 = _k11 * _k72;
+    let _k86 = _k9 * _k38;
+    let _k87 = m10 * _k58;
+    let _k88 = m10 * _k25;
+    let _k89 = m8 * _k56;
+    let _k90 = u0 * _k35;
+    let _k91 = u4 * l4 * _k32;
+    let _k92 = m8 * _k59;
+    let _k93 = m8 * _k25;
+    let _k94 = m8 * _k44;
+    let _k95 = m10 * _k67;
+    let _k96 = u3 * l3 * _k43;
+    let _k97 = m5 * _k63;
+    let _k98 = m8 * _k58;
+    let _k99 = m9 * _k59;
+    let _k100 = _k44 * _k9;
+    let _k101 = m10 * _k65;
+    let _k102 = m7 * _k59;
+    let _k103 = m10 * _k35;
+    let _k104 = _k5 * _k38;
+    let _k105 = m7 * _k63;
+    let _k106 = m8 * _k65;
+    let _k107 = m9 * _k58;
+    let _k108 = m10 * _k20;
+    let _k109 = _k5 * _k44;
+    let _k110 = m10 * _k15;
+    let _k111 = m10 * _k63;
+    let _k112 = _k11 * _k61;
+    let _k113 = _k5 * _k35;
+    let _k114 = u0 * _k5;
+    let _k115 = u9 * l9 * _k12;
+    let _k116 = m6 * _k63;
+    let _k117 = m10 * _k56;
+    let _k118 = g * l1 * _k36;
+    let _k119 = g * l9 * _k13;
+    let _k120 = l6 * g * _k23;
+    let _k121 = g * l2 * _k6;
+    let _k122 = g * l4 * _k33;
+    let _k123 = g * l3 * _k41;
+    let _k124 = g * l5 * _k3;
+    let _k125 = _k17 * l7 * g;
+    let _k126 = l8 * g * _k54;
+    _out[0] = (0.5 * m10 * _k1 + m9 * _k10 + _k11 * _k16 + _k21 * _k25 + 0.5 * m3 * _k26
+        + _k31 * _k20 + m5 * _k39 + 0.5 * m1 * _k26 + 0.5 * m7 * _k26 + _k40 * _k44
+        + _k45 * _k46 - m6 * _k47 + 0.5 * m7 * _k48 + _k49 * _k11 + 0.5 * m10 * _k51
+        - m7 * _k52)
+        + (m9 * _k53 + _k57 * _k11 + _k58 * _k60 + m4 * _k62 + _k11 * _k64 + _k66 * _k38
+            - u0 * _k68 + _k69 * _k59 + _k9 * _k70 + _k71 * _k72 + _k72 * _k45
+            + m8 * _k73 - m7 * _k74 + 0.5 * m9 * _k48 + _k75 * _k46 + m3 * _k76)
+        + (_k77 * _k46 + m4 * _k78 + m4 * _k79 + m7 * _k76 + 0.5 * m5 * _k80 + m8 * _k76
+            + 0.5 * m10 * _k81 + m5 * _k10 + _k5 * _k70 + m4 * _k73 + m9 * _k82
+            + _k83 * _k20 - u0 * _k40 - m8 * _k74 + 0.5 * m8 * _k84 + _k56 * _k77)
+        + (m8 * _k85 + m3 * _k86 + _k44 * _k87 + _k72 * _k88 + _k57 * _k63 + _k89 * _k61
+            + m6 * _k53 - m7 * _k90 + 0.5 * m9 * _k91 + _k92 * _k38 + m2 * _k85
+            + _k93 * _k61 + _k40 * _k38 + _k35 * _k68 + 0.5 * m4 * _k81 + _k94 * _k58)
+        + (_k9 * _k95 + _k44 * _k69 + _k46 * _k31 + 0.5 * m4 * _k91 + m6 * _k73
+            + _k72 * _k75 + _k87 * _k9 + 0.5 * m10 * _k96 + m9 * _k39 + m7 * _k73
+            + _k72 * _k97 + _k38 * _k98 + _k72 * _k89 + _k66 * _k35 + _k44 * _k99
+            + 0.5 * m10 * _k80)
+        + (0.5 * m10 * _k48 + m5 * _k100 + _k5 * _k101 + _k72 * _k31 + _k40 * _k58
+            + m8 * _k78 - u0 * _k102 + _k11 * _k89 + _k103 * _k67 + _k60 * _k38
+            + _k72 * _k64 + 0.5 * m8 * _k80 + m9 * _k79 + 0.5 * m7 * _k1 + m9 * _k100
+            + 0.5 * m4 * _k1)
+        + (_k11 * _k97 + _k57 * _k61 + 0.5 * m9 * _k81 + 0.5 * m8 * _k48 + m10 * _k104
+            + _k49 * _k63 + _k25 * _k89 + 0.5 * m4 * _k26 + _k83 * _k46 + m4 * _k53
+            + 0.5 * m7 * _k81 + m5 * _k86 + _k105 * _k61 - m5 * _k90 + _k105 * _k72
+            - m4 * _k90)
+        + (_k69 * _k35 + 0.5 * m8 * _k51 + _k11 * _k45 + m7 * _k100 + 0.5 * m2 * _k26
+            - m9 * _k74 + _k66 * _k44 + _k71 * _k11 + _k87 * _k65 + m8 * _k104
+            + _k46 * _k97 - m4 * _k47 + _k101 * _k44 + _k5 * _k106 + _k40 * _k65
+            - u0 * _k60)
+        + (-(u0 * _k99) + _k9 * _k98 + 0.5 * m6 * _k84 + m5 * _k76 + _k65 * _k95
+            + _k16 * _k46 + 0.5 * m5 * _k81 + _k107 * _k67 + _k94 * _k59 + m7 * _k79
+            + _k83 * _k11 - m10 * _k47 + 0.5 * m7 * _k80 + m6 * _k79 + 0.5 * m7 * _k96
+            + _k108 * _k25)
+        + (-(m6 * _k52) + _k99 * _k65 + m9 * _k73 + _k107 * _k44 + m6 * _k100
+            + _k83 * _k63 - u0 * _k94 + m9 * _k76 + m6 * _k82 + m6 * _k76 + m5 * _k109
+            + _k5 * _k66 + _k108 * _k61 + m7 * _k39 + m5 * _k104 + m9 * _k85)
+        + (_k21 * _k63 + _k5 * _k68 + _k35 * _k102 + _k99 * _k38 + _k107 * _k35
+            + _k9 * _k60 + _k58 * _k106 + _k69 * _k9 + _k71 * _k25 + m10 * _k10
+            - u0 * _k103 + _k25 * _k64 + 0.5 * m8 * _k91 + m6 * _k10 + _k110 * _k61
+            + _k110 * _k46)
+        + (_k44 * _k68 + _k44 * _k70 + _k105 * _k46 + m4 * _k100 + _k88 * _k61
+            + _k111 * _k20 + m10 * _k112 + m8 * _k113 + _k111 * _k25 + m9 * _k78
+            + _k5 * _k102 + _k101 * _k38 + _k95 * _k38 + _k35 * _k70 + _k88 * _k46
+            + m9 * _k109)
+        + (_k111 * _k56 + m4 * _k76 + _k57 * _k72 + 0.5 * m6 * _k80 + m6 * _k39
+            - u0 * _k92 - u0 * _k70 - m10 * _k114 + _k21 * _k61 + m10 * _k76
+            + 0.5 * l10 * u10 * _k28 + 0.5 * m9 * _k84 + _k45 * _k61 - m10 * _k74
+            + _k66 * _k9 + m6 * _k78)
+        + (_k108 * _k46 + 0.5 * m8 * _k1 + _k107 * _k9 + m5 * _k73 - u0 * _k87
+            + _k107 * _k59 + m7 * _k53 + _k68 * _k9 + 0.5 * m8 * _k81 + _k83 * _k72
+            + 0.5 * m9 * _k1 + m9 * _k104 + _k11 * _k77 + _k75 * _k63 + _k9 * _k102
+            + _k44 * _k103)
+        + (m4 * _k86 + _k5 * _k103 + 0.5 * m9 * _k80 + _k44 * _k60 + m7 * _k85
+            + _k93 * _k46 + _k49 * _k61 + 0.5 * m9 * _k115 + _k101 * _k9 + _k70 * _k38
+            + _k72 * _k116 + _k40 * _k35 + 0.5 * m10 * _k26 + 0.5 * m5 * _k96
+            + _k111 * _k72 + 0.5 * m1 * _k1)
+        + (_k5 * _k92 + _k77 * _k61 + _k35 * _k98 + _k107 * _k38 - m9 * _k52 + m6 * _k109
+            + _k116 * _k61 + m7 * _k112 + _k11 * _k75 + _k40 * _k59 + 0.5 * m4 * _k96
+            + m7 * _k62 + _k89 * _k63 + _k97 * _k61 + m10 * _k85 + 0.5 * m6 * _k81)
+        + (_k111 * _k61 + _k99 * _k67 + 0.5 * m10 * _k115 - m6 * _k90 + 0.5 * m5 * _k26
+            - u0 * _k98 + _k25 * _k77 + m5 * _k113 + m8 * _k62 + m6 * _k62 + _k9 * _k106
+            + 0.5 * m3 * _k81 + _k64 * _k15 - u0 * _k106 + m7 * _k113 + 0.5 * m6 * _k26)
+        + (m7 * _k10 + m7 * _k104 + _k57 * _k46 + m3 * _k100 + _k49 * _k46 + m6 * _k86
+            + _k103 * _k59 + m9 * _k113 + m10 * _k53 + _k21 * _k46 + m3 * _k53
+            - m3 * _k47 + _k46 * _k116 + 0.5 * m5 * _k1 + m6 * _k112 + m10 * _k73)
+        + (m4 * _k39 + m6 * _k104 + _k5 * _k99 + _k83 * _k61 + m5 * _k112 + _k11 * _k110
+            + _k103 * _k38 + _k16 * _k61 + _k68 * _k65 + 0.5 * m2 * _k1 + m7 * _k109
+            + 0.5 * m9 * _k96 + m3 * _k78 + 0.5 * m9 * _k51 - m9 * _k114 + _k87 * _k38)
+        + (-(u0 * _k69) + m8 * _k86 + 0.5 * m3 * _k1 - m3 * _k74 + _k68 * _k38
+            + 0.5 * m3 * _k96 + _k92 * _k58 + m8 * _k112 + m6 * _k85 + _k103 * _k9
+            + m5 * _k85 + _k11 * _k31 + 0.5 * m2 * _k81 + 0.5 * m5 * _k91 + _k93 * _k11
+            - m8 * _k47)
+        + (m5 * _k62 + _k69 * _k38 - u0 * _k95 + _k111 * _k46 + m4 * _k112 + m7 * _k78
+            + _k94 * _k9 + _k71 * _k61 + _k5 * _k107 + m8 * _k10 + _k25 * _k31
+            - m1 * _k47 + _k110 * _k20 - u0 * _k107 - m6 * _k114 + _k31 * _k15)
+        + (_k40 * _k9 + _k75 * _k61 + _k45 * _k15 + 0.5 * m8 * _k96 + _k57 * _k15
+            + _k103 * _k65 + _k56 * _k31 + _k44 * _k102 + _k46 * _k89 + 0.5 * m9 * _k26
+            + _k93 * _k72 + _k77 * _k15 + m2 * _k86 + _k5 * _k40 + _k11 * _k21
+            + _k5 * _k60)
+        + (_k46 * _k117 + m4 * _k82 - m5 * _k47 + 0.5 * m6 * _k96 + _k31 * _k63
+            + _k92 * _k35 + m10 * _k86 + _k49 * _k72 + _k111 * _k15 - m5 * _k74
+            + m7 * _k86 - m4 * _k74 + m8 * _k82 + m5 * _k53 + _k56 * _k21 + _k99 * _k35)
+        + (_k56 * _k110 + m9 * _k62 - m2 * _k74 + 0.5 * m0 * _k26 - m7 * _k114
+            + 0.5 * m6 * _k1 + m10 * _k109 + _k40 * _k67 + _k25 * _k117 - m8 * _k114
+            + _k102 * _k38 + _k87 * _k67 + m5 * _k79 + _k5 * _k95 + _k103 * _k58
+            - m5 * _k114)
+        + (_k71 * _k46 + _k107 * _k65 + 0.5 * m6 * _k91 + _k5 * _k98 + _k108 * _k11
+            + _k61 * _k117 + _k105 * _k11 + _k60 * _k67 + 0.5 * m10 * _k84 + _k5 * _k87
+            + _k72 * _k117 - m7 * _k47 + _k108 * _k72 + m10 * _k100 + _k44 * _k95
+            + m8 * _k39)
+        + (-(m3 * _k52) + m10 * _k78 + m6 * _k113 + _k25 * _k110 - m9 * _k47 - u0 * _k66
+            + _k94 * _k65 + _k77 * _k63 + _k92 * _k9 + _k72 * _k21 + _k38 * _k106
+            + _k92 * _k65 - m2 * _k47 - m4 * _k52 + m5 * _k82 - m10 * _k52)
+        + (_k72 * _k110 + m7 * _k82 + _k57 * _k25 + _k94 * _k38 + 0.5 * m7 * _k84
+            + _k99 * _k9 - m8 * _k90 + m10 * _k62 - m5 * _k52 + m4 * _k85 + _k64 * _k61
+            + m9 * _k86 + _k35 * _k106 + 0.5 * m8 * _k26 - u0 * _k101 + _k20 * _k117)
+        + (_k11 * _k116 + _k94 * _k35 + m9 * _k112 - m6 * _k74 + _k11 * _k117
+            + _k5 * _k94 + _k72 * _k77 + _k64 * _k46 + m3 * _k85 + 0.5 * m7 * _k91
+            + 0.5 * m10 * _k91 + _k11 * _k88 - m9 * _k90 + _k5 * _k69 + _k31 * _k61
+            + _k111 * _k11) + (m5 * _k78 + _k72 * _k16 + _k65 * _k60);
+    _out[1] = (m1 * _k118 + m6 * _k118 + m10 * _k119 + m5 * _k118 + m7 * _k120
+        + m9 * _k121 + m9 * _k119 + m5 * _k122 + m3 * _k123 + m8 * _k123 + m2 * _k121
+        + m9 * _k124 + m7 * _k122 + m6 * _k124 + m8 * _k122 + m8 * _k125)
+        + (m5 * _k123 + m10 * _k126 + m7 * _k123 + m7 * _k125 + m8 * _k126 + m10 * _k120
+            + m4 * _k122 + m5 * _k121 + m6 * _k122 + m9 * _k123 + m5 * _k124 + m4 * _k121
+            + m9 * _k122 + m9 * _k125 + m10 * _k124 + m10 * _k125)
+        + (m9 * _k126 + m10 * _k123 + g * _k29 * _k27 + m3 * _k121 + m8 * _k118
+            + m8 * _k120 + m7 * _k121 + m6 * _k123 + m4 * _k123 + m8 * _k121
+            + m10 * _k118 + m3 * _k118 + m10 * _k122 + m2 * _k118 + m7 * _k118
+            + m10 * _k121)
+        + (m6 * _k120 + m6 * _k121 + m4 * _k118 + m9 * _k118 + m7 * _k124 + m9 * _k120
+            + m8 * _k124);
+    commit(_out, out, "energy")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 22] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
 
-/// Indices of the parameters [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
-
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 22] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21,
 ];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 1584;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {
@@ -1117,7 +1011,7 @@ impl crate::Model for Model {
         N_POSITION_CONSTRAINTS
     }
     fn has_constraint_forces(&self) -> bool {
-        true
+        false
     }
     fn uses(&self, output: crate::Output) -> crate::Uses {
         match output {
@@ -1133,40 +1027,40 @@ impl crate::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
-            crate::Output::ConstraintForces => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_FORCES_PARAMETERS,
-                    inputs: &CONSTRAINT_FORCES_INPUTS,
-                }
-            }
-            crate::Output::ConstraintMatrix => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
-                }
-            }
-            crate::Output::ResidualPosition => {
-                crate::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
-                }
-            }
-            crate::Output::ResidualVelocity => {
-                crate::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
-                }
-            }
-            crate::Output::PositionJacobian => {
-                crate::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
-                }
-            }
             crate::Output::Energy => {
                 crate::Uses {
                     parameters: &ENERGY_PARAMETERS,
                     inputs: &ENERGY_INPUTS,
+                }
+            }
+            crate::Output::ConstraintMatrix => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualPosition => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualVelocity => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ConstraintForces => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
         }
@@ -1207,6 +1101,7 @@ impl crate::Model for Model {
             fixed_mut(out, "out")?,
         )
     }
+    #[allow(unused_variables)]
     fn constraint_forces(
         &self,
         t: f64,
@@ -1217,81 +1112,50 @@ impl crate::Model for Model {
         w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_forces(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(u_dot, "u_dot")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        Err(EvalError::NotGenerated {
+            output: "constraint_forces",
+        })
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn has_energy(&self) -> bool {
         true

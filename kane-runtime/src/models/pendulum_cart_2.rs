@@ -3,52 +3,75 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot: 23 adds, 45 muls, 6 divs, 2 sincos (76 total)
-//   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 //   energy: 12 adds, 35 muls, 0 divs, 2 sincos (49 total)
 //   linearize (Jacobians, before the elimination): 103 adds, 164 muls, 25 divs, 2 sincos (294 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_2";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 3;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 3;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 3;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 6;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q0", "q1", "q2"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u0", "u1", "u2"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m0", "m1", "m2", "l1", "l2", "g"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -68,7 +91,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -77,13 +101,14 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -103,7 +128,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -112,6 +138,7 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[1];
     let q2 = q[2];
     let u1 = u[1];
@@ -123,157 +150,35 @@ pub fn u_dot(
     let l2 = p[4];
     let g = p[5];
     let F = w[0];
-    let k0 = l1 * (m1 + m2);
-    let (k1, k2) = ::libm::sincos(q1);
-    let k3 = k0 * k1;
-    let (k4, k5) = ::libm::sincos(q2);
-    let k6 = m2 * l2;
-    let k7 = k4 * k6;
-    let k8 = m0 + m1 + m2;
-    let k9 = -k7 / k8;
-    let k10 = -k3 / k8;
-    let k11 = -(l1 * (k5 * k2 + k4 * k1) * k6);
-    let k12 = -(k10 * k7) + k11;
-    let k13 = -(k10 * k3) - l1 * k0;
-    let k14 = -(-(k9 * k3) + k11) / -k13;
-    let k15 = -(k9 * k7) - l2 * k6 - k12 * k14;
-    let k16 = u2 * u2 * k6;
-    let k17 = l1 * u1 * u1;
-    let k18 = m2 * k2;
-    let k19 = m1 * k2;
-    let k20 = F + k5 * k16 + k17 * k18 + k19 * k17;
-    let k21 = k4 * k2 - k5 * k1;
-    let k22 = k10 * k20 + l1 * (g * k19 + g * k18 - k16 * k21);
-    let k23 = k15 * k22;
-    let k24 = -(k22 * k14) + k9 * k20 + k6 * (k17 * k21 + g * k5);
-    let k25 = k24 * k12;
-    let k26 = k13 * k15;
-    out[0] = (k3 * k23 + k13 * k24 * k7 - k25 * k3 + k26 * k20) / (k26 * k8);
-    out[1] = (-k25 + k23) / k26;
-    out[2] = -k24 / -k15;
-    check_finite(out, "u_dot")
-}
-
-/// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
-/// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
-/// accelerations from [`u_dot`].
-///
-/// - `F^c_u0 = 0`
-/// - `F^c_u1 = 0`
-/// - `F^c_u2 = 0`
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-/// - `u_dot`: accelerations, in the order of [`SPEEDS`]
-///
-/// # Errors
-/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
-/// configurations (a toggle position, a division by a coordinate that is zero) or when an
-/// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_forces(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    u_dot: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; NU],
-) -> Result<(), EvalError> {
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = 0.0;
-    check_finite(out, "constraint_forces")
-}
-
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
+    let _k0 = l1 * (m1 + m2);
+    let (_k1, _k2) = ::libm::sincos(q1);
+    let _k3 = _k0 * _k1;
+    let (_k4, _k5) = ::libm::sincos(q2);
+    let _k6 = m2 * l2;
+    let _k7 = _k4 * _k6;
+    let _k8 = m0 + m1 + m2;
+    let _k9 = -_k7 / _k8;
+    let _k10 = -_k3 / _k8;
+    let _k11 = -(l1 * (_k5 * _k2 + _k4 * _k1) * _k6);
+    let _k12 = -(_k10 * _k7) + _k11;
+    let _k13 = -(_k10 * _k3) - l1 * _k0;
+    let _k14 = -(-(_k9 * _k3) + _k11) / -_k13;
+    let _k15 = -(_k9 * _k7) - l2 * _k6 - _k12 * _k14;
+    let _k16 = u2 * u2 * _k6;
+    let _k17 = l1 * u1 * u1;
+    let _k18 = m2 * _k2;
+    let _k19 = m1 * _k2;
+    let _k20 = F + _k5 * _k16 + _k17 * _k18 + _k19 * _k17;
+    let _k21 = _k4 * _k2 - _k5 * _k1;
+    let _k22 = _k10 * _k20 + l1 * (g * _k19 + g * _k18 - _k16 * _k21);
+    let _k23 = _k15 * _k22;
+    let _k24 = -(_k22 * _k14) + _k9 * _k20 + _k6 * (_k17 * _k21 + g * _k5);
+    let _k25 = _k24 * _k12;
+    let _k26 = _k13 * _k15;
+    _out[0] = (_k3 * _k23 + _k13 * _k24 * _k7 - _k25 * _k3 + _k26 * _k20) / (_k26 * _k8);
+    _out[1] = (-_k25 + _k23) / _k26;
+    _out[2] = -_k24 / -_k15;
+    commit(_out, out, "u_dot")
 }
 
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
@@ -293,7 +198,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -302,6 +208,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let q1 = q[1];
     let q2 = q[2];
     let u0 = u[0];
@@ -313,27 +220,28 @@ pub fn energy(
     let l1 = p[3];
     let l2 = p[4];
     let g = p[5];
-    let k0 = u0 * u0;
-    let (k1, k2) = ::libm::sincos(q2);
-    let k3 = l1 * u1;
-    let k4 = m2 * l2;
-    let k5 = u2 * k4;
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = u1 * l1 * k3;
-    let k9 = k1 * k5;
-    let k10 = k3 * k6;
-    let k11 = u0 * k10;
-    let k12 = g * l1 * k6;
-    out[0] = 0.5 * m1 * k0 + k2 * k3 * k5 * k7 + 0.5 * m2 * k0 + 0.5 * m1 * k8 + k9 * k10
-        + 0.5 * m2 * k8 - m1 * k11 + 0.5 * l2 * u2 * k5 + 0.5 * m0 * k0 - u0 * k9
-        - m2 * k11;
-    out[1] = m1 * k12 + g * k1 * k4 + m2 * k12;
-    check_finite(out, "energy")
+    let _k0 = u0 * u0;
+    let (_k1, _k2) = ::libm::sincos(q2);
+    let _k3 = l1 * u1;
+    let _k4 = m2 * l2;
+    let _k5 = u2 * _k4;
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = u1 * l1 * _k3;
+    let _k9 = _k1 * _k5;
+    let _k10 = _k3 * _k6;
+    let _k11 = u0 * _k10;
+    let _k12 = g * l1 * _k6;
+    _out[0] = 0.5 * m1 * _k0 + _k2 * _k3 * _k5 * _k7 + 0.5 * m2 * _k0 + 0.5 * m1 * _k8
+        + _k9 * _k10 + 0.5 * m2 * _k8 - m1 * _k11 + 0.5 * l2 * u2 * _k5 + 0.5 * m0 * _k0
+        - u0 * _k9 - m2 * _k11;
+    _out[1] = m1 * _k12 + g * _k1 * _k4 + m2 * _k12;
+    commit(_out, out, "energy")
 }
 
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
 /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -385,28 +293,44 @@ fn solve<const N: usize>(
 }
 
 /// Number of independent states `x = [q_I; u_I]` of [`linearize`].
+#[allow(dead_code)]
 pub const N_STATES: usize = NQ - N_POSITION_CONSTRAINTS + N_INDEPENDENT;
 
 /// The states of [`linearize`], in order: independent coordinates, then independent speeds.
+#[allow(dead_code)]
 pub const STATES: [&str; N_STATES] = ["q0", "q1", "q2", "u0", "u1", "u2"];
 
 /// The coordinates the configuration constraints eliminate (indices into `q`).
+#[allow(dead_code)]
 pub const DEPENDENT_COORDINATES: [usize; N_POSITION_CONSTRAINTS] = [];
 
 /// The coordinates that are states of [`linearize`] (indices into `q`).
+#[allow(dead_code)]
 pub const INDEPENDENT_COORDINATES: [usize; NQ - N_POSITION_CONSTRAINTS] = [0, 1, 2];
+
+#[allow(dead_code)]
 const N_JACOBIAN: usize = 42;
+
+#[allow(dead_code)]
 const NX: usize = 7;
+
+#[allow(dead_code)]
 const O_U: usize = 21;
+
+#[allow(dead_code)]
 const O_G: usize = 42;
+
+#[allow(dead_code)]
 const O_R: usize = 42;
 
+#[allow(dead_code)]
 #[allow(dead_code)]
 const O_T: usize = 42;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
 /// velocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.
 #[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 fn linearize_jacobians(
     t: f64,
     q: &[f64; NQ],
@@ -426,90 +350,90 @@ fn linearize_jacobians(
     let l2 = p[4];
     let g = p[5];
     let F = w[0];
-    let (k0, k1) = ::libm::sincos(q2);
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = k0 * k2;
-    let k5 = k1 * k3;
-    let k6 = -k4 - k5;
-    let k7 = l1 * u1;
-    let k8 = u1 * k7;
-    let k9 = m2 * l2;
-    let k10 = l1 * k9;
-    let k11 = k0 * k3;
-    let k12 = k1 * k2;
-    let k13 = k11 - k12;
-    let k14 = -(k10 * k13);
-    let k15 = k0 * k9;
-    let k16 = m0 + m1 + m2;
-    let k17 = -k15 / k16;
-    let k18 = l1 * (m1 + m2);
-    let k19 = k18 * k3;
-    let k20 = -k19 / k16;
-    let k21 = k18 * k2;
-    let k22 = -k21 / k16;
-    let k23 = k20 * k21 + k22 * k19;
-    let k24 = k5 + k4;
-    let k25 = k24 * k10;
-    let k26 = -k25;
-    let k27 = -(k22 * k21) - l1 * k18;
-    let k28 = -k27;
-    let k29 = -(-(k17 * k21) + k26) / k28;
-    let k30 = (-(k14 - k17 * k19) - k23 * k29) / k28;
-    let k31 = m1 * k3;
-    let k32 = m2 * k3;
-    let k33 = u2 * u2;
-    let k34 = k33 * k9;
-    let k35 = k1 * k9;
-    let k36 = F + k8 * k32 + k33 * k35 + k8 * k31;
-    let k37 = l1 * (g * k31 + g * k32 - k13 * k34) + k36 * k22;
-    let k38 = k8 * k2;
-    let k39 = -(m2 * k38) - m1 * k38;
-    let k40 = g * k2;
-    let k41 = k39 * k22 + l1 * (-(m1 * k40) - k6 * k34 - m2 * k40) + k20 * k36;
-    let k42 = k6 * k8 * k9 - (k30 * k37 + k41 * k29) + k39 * k17;
-    let k43 = k27 * k15;
-    let k44 = -(k22 * k15) + k26;
-    let k45 = -(k17 * k15) - l2 * k9 - k44 * k29;
-    let k46 = k23 * k45;
-    let k47 = k14 - k20 * k15;
-    let k48 = k47 * k29 + k30 * k44;
-    let k49 = k27 * k48;
-    let k50 = k21 * k45;
-    let k51 = k9 * (k8 * k13 + g * k1) - k37 * k29 + k17 * k36;
-    let k52 = k27 * k45;
-    let k53 = k44 * k21;
-    let k54 = k52 * k16;
-    let k55 = (k37 * k50 + k43 * k51 + k52 * k36 - k53 * k51) / k54;
-    let k56 = k44 * k51;
-    let k57 = k21 * k51;
-    let k58 = k37 * k45;
-    let k59 = k37 * k48;
-    let k60 = -(k10 * (k12 - k11));
-    let k61 = -k35 / k16;
-    let k62 = -(k60 - k61 * k21) / k28;
-    let k63 = k60 - k35 * k22;
-    let k64 = -(k62 * k44 + k29 * k63) - (k17 * k35 + k61 * k15);
-    let k65 = k64 * k37;
-    let k66 = k33 * k15;
-    let k67 = -(k66 * k22) - k33 * k25;
-    let k68 = -(k17 * k66) - (k62 * k37 + k67 * k29) + k9 * (-(g * k0) + k24 * k8)
-        + k61 * k36;
-    let k69 = k27 * k64;
-    let k70 = k7 * k13;
-    let k71 = k31 * k7;
-    let k72 = k7 * k32;
-    let k73 = k71 + k71 + k72 + k72;
-    let k74 = k73 * k22;
-    let k75 = (k70 + k70) * k9 + k17 * k73 - k74 * k29;
-    let k76 = u2 * k35;
-    let k77 = k76 + k76;
-    let k78 = u2 * k9 * k13;
-    let k79 = k77 * k22 - l1 * (k78 + k78);
-    let k80 = -(k79 * k29) + k17 * k77;
-    let k81 = k17 - k22 * k29;
-    let k82 = (-k56 + k58) / k52;
-    let k83 = -k45;
-    let k84 = -k51 / k83;
+    let (_k0, _k1) = ::libm::sincos(q2);
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = _k0 * _k2;
+    let _k5 = _k1 * _k3;
+    let _k6 = -_k4 - _k5;
+    let _k7 = l1 * u1;
+    let _k8 = u1 * _k7;
+    let _k9 = m2 * l2;
+    let _k10 = l1 * _k9;
+    let _k11 = _k0 * _k3;
+    let _k12 = _k1 * _k2;
+    let _k13 = _k11 - _k12;
+    let _k14 = -(_k10 * _k13);
+    let _k15 = _k0 * _k9;
+    let _k16 = m0 + m1 + m2;
+    let _k17 = -_k15 / _k16;
+    let _k18 = l1 * (m1 + m2);
+    let _k19 = _k18 * _k3;
+    let _k20 = -_k19 / _k16;
+    let _k21 = _k18 * _k2;
+    let _k22 = -_k21 / _k16;
+    let _k23 = _k20 * _k21 + _k22 * _k19;
+    let _k24 = _k5 + _k4;
+    let _k25 = _k24 * _k10;
+    let _k26 = -_k25;
+    let _k27 = -(_k22 * _k21) - l1 * _k18;
+    let _k28 = -_k27;
+    let _k29 = -(-(_k17 * _k21) + _k26) / _k28;
+    let _k30 = (-(_k14 - _k17 * _k19) - _k23 * _k29) / _k28;
+    let _k31 = m1 * _k3;
+    let _k32 = m2 * _k3;
+    let _k33 = u2 * u2;
+    let _k34 = _k33 * _k9;
+    let _k35 = _k1 * _k9;
+    let _k36 = F + _k8 * _k32 + _k33 * _k35 + _k8 * _k31;
+    let _k37 = l1 * (g * _k31 + g * _k32 - _k13 * _k34) + _k36 * _k22;
+    let _k38 = _k8 * _k2;
+    let _k39 = -(m2 * _k38) - m1 * _k38;
+    let _k40 = g * _k2;
+    let _k41 = _k39 * _k22 + l1 * (-(m1 * _k40) - _k6 * _k34 - m2 * _k40) + _k20 * _k36;
+    let _k42 = _k6 * _k8 * _k9 - (_k30 * _k37 + _k41 * _k29) + _k39 * _k17;
+    let _k43 = _k27 * _k15;
+    let _k44 = -(_k22 * _k15) + _k26;
+    let _k45 = -(_k17 * _k15) - l2 * _k9 - _k44 * _k29;
+    let _k46 = _k23 * _k45;
+    let _k47 = _k14 - _k20 * _k15;
+    let _k48 = _k47 * _k29 + _k30 * _k44;
+    let _k49 = _k27 * _k48;
+    let _k50 = _k21 * _k45;
+    let _k51 = _k9 * (_k8 * _k13 + g * _k1) - _k37 * _k29 + _k17 * _k36;
+    let _k52 = _k27 * _k45;
+    let _k53 = _k44 * _k21;
+    let _k54 = _k52 * _k16;
+    let _k55 = (_k37 * _k50 + _k43 * _k51 + _k52 * _k36 - _k53 * _k51) / _k54;
+    let _k56 = _k44 * _k51;
+    let _k57 = _k21 * _k51;
+    let _k58 = _k37 * _k45;
+    let _k59 = _k37 * _k48;
+    let _k60 = -(_k10 * (_k12 - _k11));
+    let _k61 = -_k35 / _k16;
+    let _k62 = -(_k60 - _k61 * _k21) / _k28;
+    let _k63 = _k60 - _k35 * _k22;
+    let _k64 = -(_k62 * _k44 + _k29 * _k63) - (_k17 * _k35 + _k61 * _k15);
+    let _k65 = _k64 * _k37;
+    let _k66 = _k33 * _k15;
+    let _k67 = -(_k66 * _k22) - _k33 * _k25;
+    let _k68 = -(_k17 * _k66) - (_k62 * _k37 + _k67 * _k29)
+        + _k9 * (-(g * _k0) + _k24 * _k8) + _k61 * _k36;
+    let _k69 = _k27 * _k64;
+    let _k70 = _k7 * _k13;
+    let _k71 = _k31 * _k7;
+    let _k72 = _k7 * _k32;
+    let _k73 = _k71 + _k71 + _k72 + _k72;
+    let _k74 = _k73 * _k22;
+    let _k75 = (_k70 + _k70) * _k9 + _k17 * _k73 - _k74 * _k29;
+    let _k76 = u2 * _k35;
+    let _k77 = _k76 + _k76;
+    let _k78 = u2 * _k9 * _k13;
+    let _k79 = _k77 * _k22 - l1 * (_k78 + _k78);
+    let _k80 = -(_k79 * _k29) + _k17 * _k77;
+    let _k81 = _k17 - _k22 * _k29;
+    let _k82 = (-_k56 + _k58) / _k52;
+    let _k83 = -_k45;
+    let _k84 = -_k51 / _k83;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -532,29 +456,31 @@ fn linearize_jacobians(
     out[19] = 1.0;
     out[20] = 0.0;
     out[21] = 0.0;
-    out[22] = (k42 * k43 - (-(k46 * k16) - k16 * k49) * k55 + k41 * k50 - k46 * k36
-        + k39 * k52 - (k56 * k19 + k47 * k57 + k53 * k42) - k36 * k49 + k19 * k58
-        - k15 * k23 * k51 - k21 * k59) / k54;
-    out[23] = (k65 * k21 - (k57 * k63 + k53 * k68) + k67 * k50 + k43 * k68 + k36 * k69
-        - k16 * k55 * k69 + k27 * k35 * k51 - k33 * k43 * k45) / k54;
+    out[22] = (_k42 * _k43 - (-(_k46 * _k16) - _k16 * _k49) * _k55 + _k41 * _k50
+        - _k46 * _k36 + _k39 * _k52 - (_k56 * _k19 + _k47 * _k57 + _k53 * _k42)
+        - _k36 * _k49 + _k19 * _k58 - _k15 * _k23 * _k51 - _k21 * _k59) / _k54;
+    out[23] = (_k65 * _k21 - (_k57 * _k63 + _k53 * _k68) + _k67 * _k50 + _k43 * _k68
+        + _k36 * _k69 - _k16 * _k55 * _k69 + _k27 * _k35 * _k51 - _k33 * _k43 * _k45)
+        / _k54;
     out[24] = 0.0;
-    out[25] = (k43 * k75 - k53 * k75 + k73 * k52 + k74 * k50) / k54;
-    out[26] = (k79 * k50 + k80 * k43 + k77 * k52 - k53 * k80) / k54;
-    out[27] = (k52 + k22 * k50 + k43 * k81 - k53 * k81) / k54;
+    out[25] = (_k43 * _k75 - _k53 * _k75 + _k73 * _k52 + _k74 * _k50) / _k54;
+    out[26] = (_k79 * _k50 + _k80 * _k43 + _k77 * _k52 - _k53 * _k80) / _k54;
+    out[27] = (_k52 + _k22 * _k50 + _k43 * _k81 - _k53 * _k81) / _k54;
     out[28] = 0.0;
-    out[29] = (k41 * k45 - (-k46 - k49) * k82 - (k47 * k51 + k42 * k44) - k59) / k52;
-    out[30] = (-(k44 * k68 + k51 * k63) + k65 + k45 * k67 - k82 * k69) / k52;
+    out[29] = (_k41 * _k45 - (-_k46 - _k49) * _k82 - (_k47 * _k51 + _k42 * _k44) - _k59)
+        / _k52;
+    out[30] = (-(_k44 * _k68 + _k51 * _k63) + _k65 + _k45 * _k67 - _k82 * _k69) / _k52;
     out[31] = 0.0;
-    out[32] = (k45 * k74 - k44 * k75) / k52;
-    out[33] = (-(k44 * k80) + k45 * k79) / k52;
-    out[34] = (k22 * k45 - k44 * k81) / k52;
+    out[32] = (_k45 * _k74 - _k44 * _k75) / _k52;
+    out[33] = (-(_k44 * _k80) + _k45 * _k79) / _k52;
+    out[34] = (_k22 * _k45 - _k44 * _k81) / _k52;
     out[35] = 0.0;
-    out[36] = (-k42 - k48 * k84) / k83;
-    out[37] = (-k68 + k64 * k84) / k83;
+    out[36] = (-_k42 - _k48 * _k84) / _k83;
+    out[37] = (-_k68 + _k64 * _k84) / _k83;
     out[38] = 0.0;
-    out[39] = -k75 / k83;
-    out[40] = -k80 / k83;
-    out[41] = -k81 / k83;
+    out[39] = -_k75 / _k83;
+    out[40] = -_k80 / _k83;
+    out[41] = -_k81 / _k83;
 }
 
 /// The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in
@@ -579,6 +505,7 @@ fn linearize_jacobians(
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
 /// The Jacobian body costs 294 operations before the elimination.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 pub fn linearize(
     t: f64,
     q: &[f64; NQ],
@@ -677,59 +604,37 @@ pub fn linearize(
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 6] = [0, 1, 2, 3, 4, 5];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
 
-/// Indices of the parameters [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
-
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 6] = [0, 1, 2, 3, 4, 5];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 76;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {
@@ -758,7 +663,7 @@ impl crate::Model for Model {
         N_POSITION_CONSTRAINTS
     }
     fn has_constraint_forces(&self) -> bool {
-        true
+        false
     }
     fn uses(&self, output: crate::Output) -> crate::Uses {
         match output {
@@ -774,40 +679,40 @@ impl crate::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
-            crate::Output::ConstraintForces => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_FORCES_PARAMETERS,
-                    inputs: &CONSTRAINT_FORCES_INPUTS,
-                }
-            }
-            crate::Output::ConstraintMatrix => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
-                }
-            }
-            crate::Output::ResidualPosition => {
-                crate::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
-                }
-            }
-            crate::Output::ResidualVelocity => {
-                crate::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
-                }
-            }
-            crate::Output::PositionJacobian => {
-                crate::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
-                }
-            }
             crate::Output::Energy => {
                 crate::Uses {
                     parameters: &ENERGY_PARAMETERS,
                     inputs: &ENERGY_INPUTS,
+                }
+            }
+            crate::Output::ConstraintMatrix => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualPosition => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualVelocity => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ConstraintForces => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
         }
@@ -848,6 +753,7 @@ impl crate::Model for Model {
             fixed_mut(out, "out")?,
         )
     }
+    #[allow(unused_variables)]
     fn constraint_forces(
         &self,
         t: f64,
@@ -858,81 +764,50 @@ impl crate::Model for Model {
         w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_forces(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(u_dot, "u_dot")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        Err(EvalError::NotGenerated {
+            output: "constraint_forces",
+        })
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn states(&self) -> &'static [&'static str] {
         &STATES

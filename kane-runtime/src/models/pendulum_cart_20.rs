@@ -3,38 +3,42 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 2950 adds, 4478 muls, 21 divs, 20 sincos (7469 total)
-//   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 //   energy: 3309 adds, 3928 muls, 0 divs, 20 sincos (7257 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_20";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 21;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 21;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 21;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 42;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = [
     "q0",
     "q1",
@@ -60,6 +64,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = [
     "u0",
     "u1",
@@ -85,6 +90,7 @@ pub const SPEEDS: [&str; NU] = [
 ];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -131,10 +137,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -172,7 +195,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -181,6 +205,7 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
@@ -202,28 +227,28 @@ pub fn q_dot(
     let u18 = u[18];
     let u19 = u[19];
     let u20 = u[20];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    out[6] = u6;
-    out[7] = u7;
-    out[8] = u8;
-    out[9] = u9;
-    out[10] = u10;
-    out[11] = u11;
-    out[12] = u12;
-    out[13] = u13;
-    out[14] = u14;
-    out[15] = u15;
-    out[16] = u16;
-    out[17] = u17;
-    out[18] = u18;
-    out[19] = u19;
-    out[20] = u20;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    _out[6] = u6;
+    _out[7] = u7;
+    _out[8] = u8;
+    _out[9] = u9;
+    _out[10] = u10;
+    _out[11] = u11;
+    _out[12] = u12;
+    _out[13] = u13;
+    _out[14] = u14;
+    _out[15] = u15;
+    _out[16] = u16;
+    _out[17] = u17;
+    _out[18] = u18;
+    _out[19] = u19;
+    _out[20] = u20;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -234,7 +259,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -327,1083 +353,1116 @@ pub fn linear_system(
     let l20 = p[40];
     let g = p[41];
     let F = w[0];
-    let k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
+    let _k0 = (m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14
         + m15 + m16) + (m17 + m18 + m19 + m20);
-    let k1 = l1 * k0;
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = -(k1 * k2);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+    let _k1 = l1 * _k0;
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = -(_k1 * _k2);
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = (m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
         + m16 + m17) + (m18 + m19 + m20);
-    let k8 = l2 * k7;
-    let k9 = -(k5 * k8);
-    let k10 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
-        + m17 + m18) + (m19 + m20);
-    let k11 = l3 * k10;
-    let (k12, k13) = ::libm::sincos(q3);
-    let k14 = -(k11 * k12);
-    let k15 = (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
+    let _k8 = l2 * _k7;
+    let _k9 = -(_k5 * _k8);
+    let _k10 = (m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15
+        + m16 + m17 + m18) + (m19 + m20);
+    let _k11 = l3 * _k10;
+    let (_k12, _k13) = ::libm::sincos(q3);
+    let _k14 = -(_k11 * _k12);
+    let _k15 = (m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16
         + m17 + m18 + m19) + (m20);
-    let k16 = l4 * k15;
-    let (k17, k18) = ::libm::sincos(q4);
-    let k19 = -(k16 * k17);
-    let k20 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
+    let _k16 = l4 * _k15;
+    let (_k17, _k18) = ::libm::sincos(q4);
+    let _k19 = -(_k16 * _k17);
+    let _k20 = m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17
         + m18 + m19 + m20;
-    let k21 = l5 * k20;
-    let (k22, k23) = ::libm::sincos(q5);
-    let k24 = -(k21 * k22);
-    let (k25, k26) = ::libm::sincos(q6);
-    let k27 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
+    let _k21 = l5 * _k20;
+    let (_k22, _k23) = ::libm::sincos(q5);
+    let _k24 = -(_k21 * _k22);
+    let (_k25, _k26) = ::libm::sincos(q6);
+    let _k27 = m6 + m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18
         + m19 + m20;
-    let k28 = l6 * k27;
-    let k29 = -(k25 * k28);
-    let (k30, k31) = ::libm::sincos(q7);
-    let k32 = l7
+    let _k28 = l6 * _k27;
+    let _k29 = -(_k25 * _k28);
+    let (_k30, _k31) = ::libm::sincos(q7);
+    let _k32 = l7
         * (m7 + m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19
             + m20);
-    let k33 = -(k30 * k32);
-    let (k34, k35) = ::libm::sincos(q8);
-    let k36 = l8
+    let _k33 = -(_k30 * _k32);
+    let (_k34, _k35) = ::libm::sincos(q8);
+    let _k36 = l8
         * (m8 + m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let k37 = -(k34 * k36);
-    let (k38, k39) = ::libm::sincos(q9);
-    let k40 = l9
+    let _k37 = -(_k34 * _k36);
+    let (_k38, _k39) = ::libm::sincos(q9);
+    let _k40 = l9
         * (m9 + m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let k41 = -(k38 * k40);
-    let k42 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let (k43, k44) = ::libm::sincos(q10);
-    let k45 = -(k42 * k43);
-    let (k46, k47) = ::libm::sincos(q11);
-    let k48 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let k49 = -(k46 * k48);
-    let k50 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let (k51, k52) = ::libm::sincos(q12);
-    let k53 = -(k50 * k51);
-    let (k54, k55) = ::libm::sincos(q13);
-    let k56 = l13 * (m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let k57 = -(k54 * k56);
-    let k58 = l14 * (m14 + m15 + m16 + m17 + m18 + m19 + m20);
-    let (k59, k60) = ::libm::sincos(q14);
-    let k61 = -(k58 * k59);
-    let k62 = l15 * (m15 + m16 + m17 + m18 + m19 + m20);
-    let (k63, k64) = ::libm::sincos(q15);
-    let k65 = -(k62 * k63);
-    let k66 = l16 * (m16 + m17 + m18 + m19 + m20);
-    let (k67, k68) = ::libm::sincos(q16);
-    let k69 = -(k66 * k67);
-    let k70 = l17 * (m17 + m18 + m19 + m20);
-    let (k71, k72) = ::libm::sincos(q17);
-    let k73 = -(k70 * k71);
-    let k74 = l18 * (m18 + m19 + m20);
-    let (k75, k76) = ::libm::sincos(q18);
-    let k77 = -(k74 * k75);
-    let (k78, k79) = ::libm::sincos(q19);
-    let k80 = l19 * (m19 + m20);
-    let k81 = -(k78 * k80);
-    let k82 = m20 * l20;
-    let (k83, k84) = ::libm::sincos(q20);
-    let k85 = -(k82 * k83);
-    let k86 = l1 * (k6 * k3 + k5 * k2) * k8;
-    let k87 = l1 * k11 * (k12 * k2 + k13 * k3);
-    let k88 = l1 * k16 * (k18 * k3 + k2 * k17);
-    let k89 = l1 * k21 * (k23 * k3 + k2 * k22);
-    let k90 = l1 * k28 * (k25 * k2 + k26 * k3);
-    let k91 = l1 * (k30 * k2 + k31 * k3) * k32;
-    let k92 = l1 * (k2 * k34 + k35 * k3) * k36;
-    let k93 = l1 * (k2 * k38 + k39 * k3) * k40;
-    let k94 = l1 * (k3 * k44 + k43 * k2) * k42;
-    let k95 = l1 * (k46 * k2 + k47 * k3) * k48;
-    let k96 = l1 * k50 * (k52 * k3 + k51 * k2);
-    let k97 = l1 * k56 * (k55 * k3 + k54 * k2);
-    let k98 = l1 * k58 * (k60 * k3 + k2 * k59);
-    let k99 = l1 * (k63 * k2 + k64 * k3) * k62;
-    let k100 = l1 * k66 * (k67 * k2 + k68 * k3);
-    let k101 = l1 * k70 * (k2 * k71 + k72 * k3);
-    let k102 = l1 * k74 * (k2 * k75 + k76 * k3);
-    let k103 = l1 * (k78 * k2 + k79 * k3) * k80;
-    let k104 = l1 * k82 * (k2 * k83 + k84 * k3);
-    let k105 = l2 * k11 * (k13 * k6 + k5 * k12);
-    let k106 = l2 * k16 * (k5 * k17 + k6 * k18);
-    let k107 = l2 * (k6 * k23 + k5 * k22) * k21;
-    let k108 = l2 * (k6 * k26 + k25 * k5) * k28;
-    let k109 = l2 * (k6 * k31 + k30 * k5) * k32;
-    let k110 = l2 * (k5 * k34 + k6 * k35) * k36;
-    let k111 = l2 * (k39 * k6 + k5 * k38) * k40;
-    let k112 = l2 * (k6 * k44 + k5 * k43) * k42;
-    let k113 = l2 * (k46 * k5 + k6 * k47) * k48;
-    let k114 = l2 * k50 * (k5 * k51 + k6 * k52);
-    let k115 = l2 * (k54 * k5 + k6 * k55) * k56;
-    let k116 = l2 * (k5 * k59 + k6 * k60) * k58;
-    let k117 = l2 * k62 * (k6 * k64 + k5 * k63);
-    let k118 = l2 * (k6 * k68 + k5 * k67) * k66;
-    let k119 = l2 * k70 * (k5 * k71 + k6 * k72);
-    let k120 = l2 * k74 * (k6 * k76 + k5 * k75);
-    let k121 = l2 * k80 * (k6 * k79 + k78 * k5);
-    let k122 = l2 * (k5 * k83 + k6 * k84) * k82;
-    let k123 = l3 * (k13 * k18 + k12 * k17) * k16;
-    let k124 = l3 * k21 * (k12 * k22 + k13 * k23);
-    let k125 = l3 * k28 * (k25 * k12 + k13 * k26);
-    let k126 = l3 * (k30 * k12 + k13 * k31) * k32;
-    let k127 = l3 * k36 * (k12 * k34 + k13 * k35);
-    let k128 = l3 * (k12 * k38 + k39 * k13) * k40;
-    let k129 = l3 * (k12 * k43 + k13 * k44) * k42;
-    let k130 = l3 * k48 * (k46 * k12 + k13 * k47);
-    let k131 = l3 * k50 * (k12 * k51 + k13 * k52);
-    let k132 = l3 * (k54 * k12 + k13 * k55) * k56;
-    let k133 = l3 * k58 * (k12 * k59 + k13 * k60);
-    let k134 = l3 * (k13 * k64 + k12 * k63) * k62;
-    let k135 = l3 * k66 * (k13 * k68 + k12 * k67);
-    let k136 = l3 * k70 * (k12 * k71 + k13 * k72);
-    let k137 = l3 * k74 * (k12 * k75 + k13 * k76);
-    let k138 = l3 * k80 * (k13 * k79 + k78 * k12);
-    let k139 = l3 * k82 * (k13 * k84 + k12 * k83);
-    let k140 = l4 * (k23 * k18 + k17 * k22) * k21;
-    let k141 = l4 * k28 * (k25 * k17 + k26 * k18);
-    let k142 = l4 * k32 * (k31 * k18 + k30 * k17);
-    let k143 = l4 * (k35 * k18 + k17 * k34) * k36;
-    let k144 = l4 * (k38 * k17 + k39 * k18) * k40;
-    let k145 = l4 * k42 * (k43 * k17 + k18 * k44);
-    let k146 = l4 * (k46 * k17 + k18 * k47) * k48;
-    let k147 = l4 * k50 * (k52 * k18 + k51 * k17);
-    let k148 = l4 * (k54 * k17 + k55 * k18) * k56;
-    let k149 = l4 * (k18 * k60 + k17 * k59) * k58;
-    let k150 = l4 * (k63 * k17 + k18 * k64) * k62;
-    let k151 = l4 * k66 * (k68 * k18 + k67 * k17);
-    let k152 = l4 * k70 * (k71 * k17 + k72 * k18);
-    let k153 = l4 * k74 * (k75 * k17 + k18 * k76);
-    let k154 = l4 * (k18 * k79 + k78 * k17) * k80;
-    let k155 = l4 * k82 * (k83 * k17 + k18 * k84);
-    let k156 = l5 * k28 * (k25 * k22 + k23 * k26);
-    let k157 = l5 * k32 * (k31 * k23 + k30 * k22);
-    let k158 = l5 * (k35 * k23 + k22 * k34) * k36;
-    let k159 = l5 * (k38 * k22 + k39 * k23) * k40;
-    let k160 = l5 * k42 * (k23 * k44 + k43 * k22);
-    let k161 = l5 * k48 * (k46 * k22 + k23 * k47);
-    let k162 = l5 * k50 * (k51 * k22 + k23 * k52);
-    let k163 = l5 * (k23 * k55 + k54 * k22) * k56;
-    let k164 = l5 * (k22 * k59 + k23 * k60) * k58;
-    let k165 = l5 * k62 * (k63 * k22 + k23 * k64);
-    let k166 = l5 * (k67 * k22 + k23 * k68) * k66;
-    let k167 = l5 * k70 * (k72 * k23 + k71 * k22);
-    let k168 = l5 * k74 * (k75 * k22 + k23 * k76);
-    let k169 = l5 * k80 * (k23 * k79 + k78 * k22);
-    let k170 = l5 * (k23 * k84 + k83 * k22) * k82;
-    let k171 = l6 * (k25 * k30 + k31 * k26) * k32;
-    let k172 = l6 * (k35 * k26 + k25 * k34) * k36;
-    let k173 = l6 * (k39 * k26 + k25 * k38) * k40;
-    let k174 = l6 * k42 * (k26 * k44 + k25 * k43);
-    let k175 = l6 * k48 * (k26 * k47 + k25 * k46);
-    let k176 = l6 * k50 * (k52 * k26 + k25 * k51);
-    let k177 = l6 * (k55 * k26 + k25 * k54) * k56;
-    let k178 = l6 * (k26 * k60 + k25 * k59) * k58;
-    let k179 = l6 * k62 * (k25 * k63 + k26 * k64);
-    let k180 = l6 * (k25 * k67 + k68 * k26) * k66;
-    let k181 = l6 * (k72 * k26 + k25 * k71) * k70;
-    let k182 = l6 * (k25 * k75 + k26 * k76) * k74;
-    let k183 = l6 * k80 * (k78 * k25 + k26 * k79);
-    let k184 = l6 * (k26 * k84 + k25 * k83) * k82;
-    let k185 = l7 * (k35 * k31 + k30 * k34) * k36;
-    let k186 = l7 * (k30 * k38 + k39 * k31) * k40;
-    let k187 = l7 * k42 * (k30 * k43 + k31 * k44);
-    let k188 = l7 * (k46 * k30 + k31 * k47) * k48;
-    let k189 = l7 * k50 * (k30 * k51 + k31 * k52);
-    let k190 = l7 * (k30 * k54 + k31 * k55) * k56;
-    let k191 = l7 * (k31 * k60 + k30 * k59) * k58;
-    let k192 = l7 * (k31 * k64 + k30 * k63) * k62;
-    let k193 = l7 * k66 * (k31 * k68 + k30 * k67);
-    let k194 = l7 * k70 * (k72 * k31 + k30 * k71);
-    let k195 = l7 * k74 * (k30 * k75 + k31 * k76);
-    let k196 = l7 * k80 * (k78 * k30 + k31 * k79);
-    let k197 = l7 * k82 * (k31 * k84 + k30 * k83);
-    let k198 = l8 * (k39 * k35 + k38 * k34) * k40;
-    let k199 = l8 * k42 * (k35 * k44 + k43 * k34);
-    let k200 = l8 * k48 * (k46 * k34 + k35 * k47);
-    let k201 = l8 * k50 * (k51 * k34 + k35 * k52);
-    let k202 = l8 * (k54 * k34 + k35 * k55) * k56;
-    let k203 = l8 * k58 * (k35 * k60 + k34 * k59);
-    let k204 = l8 * k62 * (k35 * k64 + k63 * k34);
-    let k205 = l8 * k66 * (k35 * k68 + k67 * k34);
-    let k206 = l8 * k70 * (k35 * k72 + k71 * k34);
-    let k207 = l8 * k74 * (k75 * k34 + k35 * k76);
-    let k208 = l8 * (k35 * k79 + k78 * k34) * k80;
-    let k209 = l8 * (k35 * k84 + k83 * k34) * k82;
-    let k210 = l9 * (k43 * k38 + k39 * k44) * k42;
-    let k211 = l9 * k48 * (k39 * k47 + k46 * k38);
-    let k212 = l9 * k50 * (k51 * k38 + k39 * k52);
-    let k213 = l9 * (k39 * k55 + k54 * k38) * k56;
-    let k214 = l9 * (k39 * k60 + k38 * k59) * k58;
-    let k215 = l9 * (k39 * k64 + k63 * k38) * k62;
-    let k216 = l9 * k66 * (k39 * k68 + k67 * k38);
-    let k217 = l9 * k70 * (k39 * k72 + k71 * k38);
-    let k218 = l9 * k74 * (k39 * k76 + k75 * k38);
-    let k219 = l9 * k80 * (k78 * k38 + k39 * k79);
-    let k220 = l9 * k82 * (k83 * k38 + k39 * k84);
-    let k221 = l10 * (k46 * k43 + k47 * k44) * k48;
-    let k222 = l10 * k50 * (k51 * k43 + k52 * k44);
-    let k223 = l10 * k56 * (k55 * k44 + k54 * k43);
-    let k224 = l10 * (k43 * k59 + k60 * k44) * k58;
-    let k225 = l10 * k62 * (k64 * k44 + k63 * k43);
-    let k226 = l10 * k66 * (k67 * k43 + k68 * k44);
-    let k227 = l10 * k70 * (k43 * k71 + k72 * k44);
-    let k228 = l10 * (k76 * k44 + k43 * k75) * k74;
-    let k229 = l10 * k80 * (k79 * k44 + k78 * k43);
-    let k230 = l10 * (k43 * k83 + k84 * k44) * k82;
-    let k231 = l11 * k50 * (k52 * k47 + k46 * k51);
-    let k232 = l11 * k56 * (k46 * k54 + k55 * k47);
-    let k233 = l11 * (k60 * k47 + k46 * k59) * k58;
-    let k234 = l11 * k62 * (k47 * k64 + k46 * k63);
-    let k235 = l11 * k66 * (k46 * k67 + k68 * k47);
-    let k236 = l11 * k70 * (k72 * k47 + k46 * k71);
-    let k237 = l11 * k74 * (k46 * k75 + k47 * k76);
-    let k238 = l11 * k80 * (k78 * k46 + k79 * k47);
-    let k239 = l11 * k82 * (k84 * k47 + k46 * k83);
-    let k240 = l12 * (k54 * k51 + k55 * k52) * k56;
-    let k241 = l12 * k58 * (k51 * k59 + k52 * k60);
-    let k242 = l12 * k62 * (k52 * k64 + k51 * k63);
-    let k243 = l12 * k66 * (k68 * k52 + k51 * k67);
-    let k244 = l12 * k70 * (k51 * k71 + k72 * k52);
-    let k245 = l12 * k74 * (k52 * k76 + k51 * k75);
-    let k246 = l12 * k80 * (k78 * k51 + k52 * k79);
-    let k247 = l12 * (k52 * k84 + k51 * k83) * k82;
-    let k248 = l13 * (k54 * k59 + k55 * k60) * k58;
-    let k249 = l13 * k62 * (k54 * k63 + k55 * k64);
-    let k250 = l13 * k66 * (k55 * k68 + k54 * k67);
-    let k251 = l13 * k70 * (k54 * k71 + k72 * k55);
-    let k252 = l13 * k74 * (k55 * k76 + k54 * k75);
-    let k253 = l13 * (k55 * k79 + k78 * k54) * k80;
-    let k254 = l13 * k82 * (k54 * k83 + k55 * k84);
-    let k255 = l14 * (k63 * k59 + k60 * k64) * k62;
-    let k256 = l14 * k66 * (k67 * k59 + k68 * k60);
-    let k257 = l14 * k70 * (k72 * k60 + k71 * k59);
-    let k258 = l14 * k74 * (k60 * k76 + k75 * k59);
-    let k259 = l14 * (k78 * k59 + k60 * k79) * k80;
-    let k260 = l14 * (k60 * k84 + k83 * k59) * k82;
-    let k261 = l15 * (k68 * k64 + k63 * k67) * k66;
-    let k262 = l15 * (k72 * k64 + k63 * k71) * k70;
-    let k263 = l15 * k74 * (k76 * k64 + k63 * k75);
-    let k264 = l15 * k80 * (k78 * k63 + k79 * k64);
-    let k265 = l15 * k82 * (k84 * k64 + k63 * k83);
-    let k266 = l16 * k70 * (k72 * k68 + k67 * k71);
-    let k267 = l16 * k74 * (k68 * k76 + k67 * k75);
-    let k268 = l16 * (k68 * k79 + k78 * k67) * k80;
-    let k269 = l16 * k82 * (k68 * k84 + k67 * k83);
-    let k270 = l17 * k74 * (k72 * k76 + k75 * k71);
-    let k271 = l17 * k80 * (k72 * k79 + k78 * k71);
-    let k272 = l17 * k82 * (k72 * k84 + k83 * k71);
-    let k273 = l18 * k80;
-    let k274 = (k79 * k76 + k78 * k75) * k273;
-    let k275 = l18 * k82 * (k84 * k76 + k83 * k75);
-    let k276 = l19 * k82;
-    let k277 = (k78 * k83 + k79 * k84) * k276;
-    let k278 = u15 * u15;
-    let k279 = k62 * k278;
-    let k280 = l1 * u1 * u1;
-    let k281 = l5 * u5 * u5;
-    let k282 = k281 * k20;
-    let k283 = u8 * u8;
-    let k284 = k283 * k36;
-    let k285 = u2 * l2 * u2;
-    let k286 = k7 * k285;
-    let k287 = u9 * u9;
-    let k288 = k287 * k40;
-    let k289 = u18 * u18;
-    let k290 = k74 * k289;
-    let k291 = u17 * u17;
-    let k292 = k291 * k70;
-    let k293 = l6 * u6 * u6;
-    let k294 = k27 * k293;
-    let k295 = u12 * u12;
-    let k296 = k50 * k295;
-    let k297 = u16 * u16;
-    let k298 = k66 * k297;
-    let k299 = l3 * u3 * u3;
-    let k300 = k299 * k10;
-    let k301 = u10 * u10;
-    let k302 = k42 * k301;
-    let k303 = k82 * u20 * u20;
-    let k304 = u13 * u13;
-    let k305 = k304 * k56;
-    let k306 = u7 * u7;
-    let k307 = k306 * k32;
-    let k308 = u14 * u14;
-    let k309 = k308 * k58;
-    let k310 = l4 * u4 * u4;
-    let k311 = k310 * k15;
-    let k312 = u19 * u19;
-    let k313 = k80 * k312;
-    let k314 = u11 * u11;
-    let k315 = k314 * k48;
-    let k316 = k3 * k59 - k60 * k2;
-    let k317 = k17 * k3 - k18 * k2;
-    let k318 = k51 * k3 - k52 * k2;
-    let k319 = -(k31 * k2) + k30 * k3;
-    let k320 = -(k26 * k2) + k25 * k3;
-    let k321 = -(k2 * k47) + k46 * k3;
-    let k322 = -(k35 * k2) + k34 * k3;
-    let k323 = -(k2 * k84) + k83 * k3;
-    let k324 = -(k13 * k2) + k12 * k3;
-    let k325 = -(k23 * k2) + k22 * k3;
-    let k326 = k71 * k3 - k72 * k2;
-    let k327 = k38 * k3 - k39 * k2;
-    let k328 = k5 * k3 - k6 * k2;
-    let k329 = -(k68 * k2) + k67 * k3;
-    let k330 = -(k79 * k2) + k78 * k3;
-    let k331 = -(k2 * k64) + k63 * k3;
-    let k332 = k43 * k3 - k2 * k44;
-    let k333 = k54 * k3 - k55 * k2;
-    let k334 = -(k2 * k76) + k75 * k3;
-    let k335 = k6 * k30 - k31 * k5;
-    let k336 = -(k72 * k5) + k6 * k71;
-    let k337 = -(k5 * k23) + k6 * k22;
-    let k338 = -(k5 * k26) + k6 * k25;
-    let k339 = k6 * k75 - k5 * k76;
-    let k340 = k6 * k59 - k5 * k60;
-    let k341 = -(k5 * k47) + k6 * k46;
-    let k342 = k6 * k63 - k5 * k64;
-    let k343 = k6 * k17 - k5 * k18;
-    let k344 = -(k5 * k44) + k6 * k43;
-    let k345 = k6 * k83 - k5 * k84;
-    let k346 = -(k13 * k5) + k6 * k12;
-    let k347 = -(k5 * k55) + k6 * k54;
-    let k348 = k6 * k78 - k5 * k79;
-    let k349 = k6 * k38 - k39 * k5;
-    let k350 = k6 * k67 - k5 * k68;
-    let k351 = -(k5 * k52) + k6 * k51;
-    let k352 = -(k35 * k5) + k6 * k34;
-    let k353 = k13 * k46 - k12 * k47;
-    let k354 = k13 * k71 - k72 * k12;
-    let k355 = k13 * k25 - k12 * k26;
-    let k356 = k13 * k78 - k12 * k79;
-    let k357 = k13 * k38 - k39 * k12;
-    let k358 = k13 * k59 - k12 * k60;
-    let k359 = k13 * k75 - k12 * k76;
-    let k360 = k13 * k22 - k23 * k12;
-    let k361 = k13 * k17 - k12 * k18;
-    let k362 = k13 * k30 - k31 * k12;
-    let k363 = k13 * k83 - k12 * k84;
-    let k364 = -(k12 * k64) + k13 * k63;
-    let k365 = -(k12 * k44) + k13 * k43;
-    let k366 = -(k55 * k12) + k13 * k54;
-    let k367 = -(k68 * k12) + k13 * k67;
-    let k368 = k13 * k34 - k35 * k12;
-    let k369 = -(k12 * k52) + k13 * k51;
-    let k370 = -(k23 * k17) + k18 * k22;
-    let k371 = -(k17 * k47) + k46 * k18;
-    let k372 = -(k31 * k17) + k30 * k18;
-    let k373 = -(k17 * k76) + k18 * k75;
-    let k374 = k18 * k83 - k84 * k17;
-    let k375 = k18 * k59 - k60 * k17;
-    let k376 = -(k72 * k17) + k18 * k71;
-    let k377 = k18 * k34 - k35 * k17;
-    let k378 = k18 * k38 - k39 * k17;
-    let k379 = -(k17 * k44) + k18 * k43;
-    let k380 = k25 * k18 - k26 * k17;
-    let k381 = k78 * k18 - k79 * k17;
-    let k382 = k54 * k18 - k55 * k17;
-    let k383 = k67 * k18 - k68 * k17;
-    let k384 = -(k52 * k17) + k51 * k18;
-    let k385 = k63 * k18 - k17 * k64;
-    let k386 = k23 * k43 - k22 * k44;
-    let k387 = k23 * k51 - k52 * k22;
-    let k388 = k23 * k83 - k84 * k22;
-    let k389 = -(k47 * k22) + k46 * k23;
-    let k390 = k23 * k38 - k39 * k22;
-    let k391 = k23 * k71 - k72 * k22;
-    let k392 = -(k60 * k22) + k23 * k59;
-    let k393 = -(k31 * k22) + k30 * k23;
-    let k394 = -(k55 * k22) + k54 * k23;
-    let k395 = -(k35 * k22) + k23 * k34;
-    let k396 = k78 * k23 - k79 * k22;
-    let k397 = k23 * k67 - k68 * k22;
-    let k398 = k23 * k63 - k64 * k22;
-    let k399 = k23 * k75 - k76 * k22;
-    let k400 = -(k26 * k22) + k25 * k23;
-    let k401 = k26 * k71 - k25 * k72;
-    let k402 = -(k25 * k64) + k26 * k63;
-    let k403 = -(k25 * k31) + k30 * k26;
-    let k404 = -(k25 * k44) + k26 * k43;
-    let k405 = -(k39 * k25) + k26 * k38;
-    let k406 = -(k25 * k55) + k54 * k26;
-    let k407 = k26 * k34 - k35 * k25;
-    let k408 = k26 * k83 - k25 * k84;
-    let k409 = k26 * k75 - k25 * k76;
-    let k410 = k26 * k59 - k25 * k60;
-    let k411 = -(k25 * k47) + k46 * k26;
-    let k412 = k26 * k51 - k25 * k52;
-    let k413 = -(k25 * k79) + k78 * k26;
-    let k414 = k26 * k67 - k25 * k68;
-    let k415 = -(k39 * k30) + k31 * k38;
-    let k416 = k31 * k83 - k30 * k84;
-    let k417 = k54 * k31 - k30 * k55;
-    let k418 = -(k30 * k44) + k31 * k43;
-    let k419 = -(k30 * k52) + k31 * k51;
-    let k420 = k78 * k31 - k30 * k79;
-    let k421 = -(k30 * k60) + k31 * k59;
-    let k422 = k31 * k63 - k30 * k64;
-    let k423 = k31 * k34 - k35 * k30;
-    let k424 = -(k30 * k68) + k31 * k67;
-    let k425 = k46 * k31 - k30 * k47;
-    let k426 = k31 * k71 - k30 * k72;
-    let k427 = -(k30 * k76) + k31 * k75;
-    let k428 = l7 * k306;
-    let k429 = k35 * k67 - k68 * k34;
-    let k430 = -(k47 * k34) + k35 * k46;
-    let k431 = k35 * k78 - k79 * k34;
-    let k432 = -(k39 * k34) + k35 * k38;
-    let k433 = -(k55 * k34) + k35 * k54;
-    let k434 = -(k72 * k34) + k35 * k71;
-    let k435 = k35 * k63 - k64 * k34;
-    let k436 = -(k52 * k34) + k35 * k51;
-    let k437 = k35 * k75 - k76 * k34;
-    let k438 = k35 * k43 - k34 * k44;
-    let k439 = k35 * k83 - k84 * k34;
-    let k440 = -(k60 * k34) + k35 * k59;
-    let k441 = -(k84 * k38) + k39 * k83;
-    let k442 = -(k68 * k38) + k39 * k67;
-    let k443 = -(k79 * k38) + k39 * k78;
-    let k444 = l8 * k283;
-    let k445 = -(k38 * k47) + k39 * k46;
-    let k446 = k39 * k51 - k52 * k38;
-    let k447 = k39 * k59 - k60 * k38;
-    let k448 = -(k38 * k44) + k39 * k43;
-    let k449 = k39 * k71 - k72 * k38;
-    let k450 = -(k55 * k38) + k39 * k54;
-    let k451 = -(k38 * k64) + k39 * k63;
-    let k452 = -(k38 * k76) + k39 * k75;
-    let k453 = -(k55 * k43) + k54 * k44;
-    let k454 = k59 * k44 - k60 * k43;
-    let k455 = k78 * k44 - k43 * k79;
-    let k456 = -(k43 * k47) + k46 * k44;
-    let k457 = -(k43 * k64) + k63 * k44;
-    let k458 = k75 * k44 - k43 * k76;
-    let k459 = -(k52 * k43) + k51 * k44;
-    let k460 = l9 * k287;
-    let k461 = k83 * k44 - k43 * k84;
-    let k462 = -(k72 * k43) + k71 * k44;
-    let k463 = k67 * k44 - k68 * k43;
-    let k464 = k54 * k47 - k46 * k55;
-    let k465 = k71 * k47 - k46 * k72;
-    let k466 = k51 * k47 - k46 * k52;
-    let k467 = k63 * k47 - k46 * k64;
-    let k468 = -(k46 * k79) + k78 * k47;
-    let k469 = -(k46 * k68) + k67 * k47;
-    let k470 = l10 * k301;
-    let k471 = k47 * k59 - k46 * k60;
-    let k472 = k83 * k47 - k46 * k84;
-    let k473 = -(k46 * k76) + k75 * k47;
-    let k474 = k52 * k63 - k51 * k64;
-    let k475 = -(k51 * k84) + k52 * k83;
-    let k476 = -(k51 * k79) + k78 * k52;
-    let k477 = -(k72 * k51) + k52 * k71;
-    let k478 = k52 * k59 - k51 * k60;
-    let k479 = l11 * k314;
-    let k480 = -(k55 * k51) + k54 * k52;
-    let k481 = -(k51 * k76) + k52 * k75;
-    let k482 = k52 * k67 - k68 * k51;
-    let k483 = k55 * k67 - k54 * k68;
-    let k484 = l12 * k295;
-    let k485 = k55 * k75 - k54 * k76;
-    let k486 = k55 * k63 - k54 * k64;
-    let k487 = -(k54 * k72) + k55 * k71;
-    let k488 = k78 * k55 - k54 * k79;
-    let k489 = k55 * k83 - k54 * k84;
-    let k490 = k55 * k59 - k54 * k60;
-    let k491 = l13 * k304;
-    let k492 = -(k79 * k59) + k78 * k60;
-    let k493 = -(k64 * k59) + k63 * k60;
-    let k494 = -(k84 * k59) + k60 * k83;
-    let k495 = -(k68 * k59) + k67 * k60;
-    let k496 = k60 * k71 - k72 * k59;
-    let k497 = -(k76 * k59) + k60 * k75;
-    let k498 = k71 * k64 - k72 * k63;
-    let k499 = l14 * k308;
-    let k500 = -(k63 * k76) + k75 * k64;
-    let k501 = -(k63 * k84) + k83 * k64;
-    let k502 = -(k63 * k79) + k78 * k64;
-    let k503 = -(k68 * k63) + k67 * k64;
-    let k504 = k68 * k83 - k67 * k84;
-    let k505 = k78 * k68 - k67 * k79;
-    let k506 = -(k72 * k67) + k68 * k71;
-    let k507 = k68 * k75 - k67 * k76;
-    let k508 = l15 * k278;
-    let k509 = l16 * k297;
-    let k510 = -(k79 * k71) + k78 * k72;
-    let k511 = k72 * k75 - k71 * k76;
-    let k512 = k72 * k83 - k84 * k71;
-    let k513 = k78 * k76 - k79 * k75;
-    let k514 = l18 * (k83 * k76 - k75 * k84);
-    let k515 = l17 * k291;
-    let k516 = -(k78 * k84) + k79 * k83;
+    let _k41 = -(_k38 * _k40);
+    let _k42 = l10 * (m10 + m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let (_k43, _k44) = ::libm::sincos(q10);
+    let _k45 = -(_k42 * _k43);
+    let (_k46, _k47) = ::libm::sincos(q11);
+    let _k48 = l11 * (m11 + m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let _k49 = -(_k46 * _k48);
+    let _k50 = l12 * (m12 + m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let (_k51, _k52) = ::libm::sincos(q12);
+    let _k53 = -(_k50 * _k51);
+    let (_k54, _k55) = ::libm::sincos(q13);
+    let _k56 = l13 * (m13 + m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let _k57 = -(_k54 * _k56);
+    let _k58 = l14 * (m14 + m15 + m16 + m17 + m18 + m19 + m20);
+    let (_k59, _k60) = ::libm::sincos(q14);
+    let _k61 = -(_k58 * _k59);
+    let _k62 = l15 * (m15 + m16 + m17 + m18 + m19 + m20);
+    let (_k63, _k64) = ::libm::sincos(q15);
+    let _k65 = -(_k62 * _k63);
+    let _k66 = l16 * (m16 + m17 + m18 + m19 + m20);
+    let (_k67, _k68) = ::libm::sincos(q16);
+    let _k69 = -(_k66 * _k67);
+    let _k70 = l17 * (m17 + m18 + m19 + m20);
+    let (_k71, _k72) = ::libm::sincos(q17);
+    let _k73 = -(_k70 * _k71);
+    let _k74 = l18 * (m18 + m19 + m20);
+    let (_k75, _k76) = ::libm::sincos(q18);
+    let _k77 = -(_k74 * _k75);
+    let (_k78, _k79) = ::libm::sincos(q19);
+    let _k80 = l19 * (m19 + m20);
+    let _k81 = -(_k78 * _k80);
+    let _k82 = m20 * l20;
+    let (_k83, _k84) = ::libm::sincos(q20);
+    let _k85 = -(_k82 * _k83);
+    let _k86 = l1 * (_k6 * _k3 + _k5 * _k2) * _k8;
+    let _k87 = l1 * _k11 * (_k12 * _k2 + _k13 * _k3);
+    let _k88 = l1 * _k16 * (_k18 * _k3 + _k2 * _k17);
+    let _k89 = l1 * _k21 * (_k23 * _k3 + _k2 * _k22);
+    let _k90 = l1 * _k28 * (_k25 * _k2 + _k26 * _k3);
+    let _k91 = l1 * (_k30 * _k2 + _k31 * _k3) * _k32;
+    let _k92 = l1 * (_k2 * _k34 + _k35 * _k3) * _k36;
+    let _k93 = l1 * (_k2 * _k38 + _k39 * _k3) * _k40;
+    let _k94 = l1 * (_k3 * _k44 + _k43 * _k2) * _k42;
+    let _k95 = l1 * (_k46 * _k2 + _k47 * _k3) * _k48;
+    let _k96 = l1 * _k50 * (_k52 * _k3 + _k51 * _k2);
+    let _k97 = l1 * _k56 * (_k55 * _k3 + _k54 * _k2);
+    let _k98 = l1 * _k58 * (_k60 * _k3 + _k2 * _k59);
+    let _k99 = l1 * (_k63 * _k2 + _k64 * _k3) * _k62;
+    let _k100 = l1 * _k66 * (_k67 * _k2 + _k68 * _k3);
+    let _k101 = l1 * _k70 * (_k2 * _k71 + _k72 * _k3);
+    let _k102 = l1 * _k74 * (_k2 * _k75 + _k76 * _k3);
+    let _k103 = l1 * (_k78 * _k2 + _k79 * _k3) * _k80;
+    let _k104 = l1 * _k82 * (_k2 * _k83 + _k84 * _k3);
+    let _k105 = l2 * _k11 * (_k13 * _k6 + _k5 * _k12);
+    let _k106 = l2 * _k16 * (_k5 * _k17 + _k6 * _k18);
+    let _k107 = l2 * (_k6 * _k23 + _k5 * _k22) * _k21;
+    let _k108 = l2 * (_k6 * _k26 + _k25 * _k5) * _k28;
+    let _k109 = l2 * (_k6 * _k31 + _k30 * _k5) * _k32;
+    let _k110 = l2 * (_k5 * _k34 + _k6 * _k35) * _k36;
+    let _k111 = l2 * (_k39 * _k6 + _k5 * _k38) * _k40;
+    let _k112 = l2 * (_k6 * _k44 + _k5 * _k43) * _k42;
+    let _k113 = l2 * (_k46 * _k5 + _k6 * _k47) * _k48;
+    let _k114 = l2 * _k50 * (_k5 * _k51 + _k6 * _k52);
+    let _k115 = l2 * (_k54 * _k5 + _k6 * _k55) * _k56;
+    let _k116 = l2 * (_k5 * _k59 + _k6 * _k60) * _k58;
+    let _k117 = l2 * _k62 * (_k6 * _k64 + _k5 * _k63);
+    let _k118 = l2 * (_k6 * _k68 + _k5 * _k67) * _k66;
+    let _k119 = l2 * _k70 * (_k5 * _k71 + _k6 * _k72);
+    let _k120 = l2 * _k74 * (_k6 * _k76 + _k5 * _k75);
+    let _k121 = l2 * _k80 * (_k6 * _k79 + _k78 * _k5);
+    let _k122 = l2 * (_k5 * _k83 + _k6 * _k84) * _k82;
+    let _k123 = l3 * (_k13 * _k18 + _k12 * _k17) * _k16;
+    let _k124 = l3 * _k21 * (_k12 * _k22 + _k13 * _k23);
+    let _k125 = l3 * _k28 * (_k25 * _k12 + _k13 * _k26);
+    let _k126 = l3 * (_k30 * _k12 + _k13 * _k31) * _k32;
+    let _k127 = l3 * _k36 * (_k12 * _k34 + _k13 * _k35);
+    let _k128 = l3 * (_k12 * _k38 + _k39 * _k13) * _k40;
+    let _k129 = l3 * (_k12 * _k43 + _k13 * _k44) * _k42;
+    let _k130 = l3 * _k48 * (_k46 * _k12 + _k13 * _k47);
+    let _k131 = l3 * _k50 * (_k12 * _k51 + _k13 * _k52);
+    let _k132 = l3 * (_k54 * _k12 + _k13 * _k55) * _k56;
+    let _k133 = l3 * _k58 * (_k12 * _k59 + _k13 * _k60);
+    let _k134 = l3 * (_k13 * _k64 + _k12 * _k63) * _k62;
+    let _k135 = l3 * _k66 * (_k13 * _k68 + _k12 * _k67);
+    let _k136 = l3 * _k70 * (_k12 * _k71 + _k13 * _k72);
+    let _k137 = l3 * _k74 * (_k12 * _k75 + _k13 * _k76);
+    let _k138 = l3 * _k80 * (_k13 * _k79 + _k78 * _k12);
+    let _k139 = l3 * _k82 * (_k13 * _k84 + _k12 * _k83);
+    let _k140 = l4 * (_k23 * _k18 + _k17 * _k22) * _k21;
+    let _k141 = l4 * _k28 * (_k25 * _k17 + _k26 * _k18);
+    let _k142 = l4 * _k32 * (_k31 * _k18 + _k30 * _k17);
+    let _k143 = l4 * (_k35 * _k18 + _k17 * _k34) * _k36;
+    let _k144 = l4 * (_k38 * _k17 + _k39 * _k18) * _k40;
+    let _k145 = l4 * _k42 * (_k43 * _k17 + _k18 * _k44);
+    let _k146 = l4 * (_k46 * _k17 + _k18 * _k47) * _k48;
+    let _k147 = l4 * _k50 * (_k52 * _k18 + _k51 * _k17);
+    let _k148 = l4 * (_k54 * _k17 + _k55 * _k18) * _k56;
+    let _k149 = l4 * (_k18 * _k60 + _k17 * _k59) * _k58;
+    let _k150 = l4 * (_k63 * _k17 + _k18 * _k64) * _k62;
+    let _k151 = l4 * _k66 * (_k68 * _k18 + _k67 * _k17);
+    let _k152 = l4 * _k70 * (_k71 * _k17 + _k72 * _k18);
+    let _k153 = l4 * _k74 * (_k75 * _k17 + _k18 * _k76);
+    let _k154 = l4 * (_k18 * _k79 + _k78 * _k17) * _k80;
+    let _k155 = l4 * _k82 * (_k83 * _k17 + _k18 * _k84);
+    let _k156 = l5 * _k28 * (_k25 * _k22 + _k23 * _k26);
+    let _k157 = l5 * _k32 * (_k31 * _k23 + _k30 * _k22);
+    let _k158 = l5 * (_k35 * _k23 + _k22 * _k34) * _k36;
+    let _k159 = l5 * (_k38 * _k22 + _k39 * _k23) * _k40;
+    let _k160 = l5 * _k42 * (_k23 * _k44 + _k43 * _k22);
+    let _k161 = l5 * _k48 * (_k46 * _k22 + _k23 * _k47);
+    let _k162 = l5 * _k50 * (_k51 * _k22 + _k23 * _k52);
+    let _k163 = l5 * (_k23 * _k55 + _k54 * _k22) * _k56;
+    let _k164 = l5 * (_k22 * _k59 + _k23 * _k60) * _k58;
+    let _k165 = l5 * _k62 * (_k63 * _k22 + _k23 * _k64);
+    let _k166 = l5 * (_k67 * _k22 + _k23 * _k68) * _k66;
+    let _k167 = l5 * _k70 * (_k72 * _k23 + _k71 * _k22);
+    let _k168 = l5 * _k74 * (_k75 * _k22 + _k23 * _k76);
+    let _k169 = l5 * _k80 * (_k23 * _k79 + _k78 * _k22);
+    let _k170 = l5 * (_k23 * _k84 + _k83 * _k22) * _k82;
+    let _k171 = l6 * (_k25 * _k30 + _k31 * _k26) * _k32;
+    let _k172 = l6 * (_k35 * _k26 + _k25 * _k34) * _k36;
+    let _k173 = l6 * (_k39 * _k26 + _k25 * _k38) * _k40;
+    let _k174 = l6 * _k42 * (_k26 * _k44 + _k25 * _k43);
+    let _k175 = l6 * _k48 * (_k26 * _k47 + _k25 * _k46);
+    let _k176 = l6 * _k50 * (_k52 * _k26 + _k25 * _k51);
+    let _k177 = l6 * (_k55 * _k26 + _k25 * _k54) * _k56;
+    let _k178 = l6 * (_k26 * _k60 + _k25 * _k59) * _k58;
+    let _k179 = l6 * _k62 * (_k25 * _k63 + _k26 * _k64);
+    let _k180 = l6 * (_k25 * _k67 + _k68 * _k26) * _k66;
+    let _k181 = l6 * (_k72 * _k26 + _k25 * _k71) * _k70;
+    let _k182 = l6 * (_k25 * _k75 + _k26 * _k76) * _k74;
+    let _k183 = l6 * _k80 * (_k78 * _k25 + _k26 * _k79);
+    let _k184 = l6 * (_k26 * _k84 + _k25 * _k83) * _k82;
+    let _k185 = l7 * (_k35 * _k31 + _k30 * _k34) * _k36;
+    let _k186 = l7 * (_k30 * _k38 + _k39 * _k31) * _k40;
+    let _k187 = l7 * _k42 * (_k30 * _k43 + _k31 * _k44);
+    let _k188 = l7 * (_k46 * _k30 + _k31 * _k47) * _k48;
+    let _k189 = l7 * _k50 * (_k30 * _k51 + _k31 * _k52);
+    let _k190 = l7 * (_k30 * _k54 + _k31 * _k55) * _k56;
+    let _k191 = l7 * (_k31 * _k60 + _k30 * _k59) * _k58;
+    let _k192 = l7 * (_k31 * _k64 + _k30 * _k63) * _k62;
+    let _k193 = l7 * _k66 * (_k31 * _k68 + _k30 * _k67);
+    let _k194 = l7 * _k70 * (_k72 * _k31 + _k30 * _k71);
+    let _k195 = l7 * _k74 * (_k30 * _k75 + _k31 * _k76);
+    let _k196 = l7 * _k80 * (_k78 * _k30 + _k31 * _k79);
+    let _k197 = l7 * _k82 * (_k31 * _k84 + _k30 * _k83);
+    let _k198 = l8 * (_k39 * _k35 + _k38 * _k34) * _k40;
+    let _k199 = l8 * _k42 * (_k35 * _k44 + _k43 * _k34);
+    let _k200 = l8 * _k48 * (_k46 * _k34 + _k35 * _k47);
+    let _k201 = l8 * _k50 * (_k51 * _k34 + _k35 * _k52);
+    let _k202 = l8 * (_k54 * _k34 + _k35 * _k55) * _k56;
+    let _k203 = l8 * _k58 * (_k35 * _k60 + _k34 * _k59);
+    let _k204 = l8 * _k62 * (_k35 * _k64 + _k63 * _k34);
+    let _k205 = l8 * _k66 * (_k35 * _k68 + _k67 * _k34);
+    let _k206 = l8 * _k70 * (_k35 * _k72 + _k71 * _k34);
+    let _k207 = l8 * _k74 * (_k75 * _k34 + _k35 * _k76);
+    let _k208 = l8 * (_k35 * _k79 + _k78 * _k34) * _k80;
+    let _k209 = l8 * (_k35 * _k84 + _k83 * _k34) * _k82;
+    let _k210 = l9 * (_k43 * _k38 + _k39 * _k44) * _k42;
+    let _k211 = l9 * _k48 * (_k39 * _k47 + _k46 * _k38);
+    let _k212 = l9 * _k50 * (_k51 * _k38 + _k39 * _k52);
+    let _k213 = l9 * (_k39 * _k55 + _k54 * _k38) * _k56;
+    let _k214 = l9 * (_k39 * _k60 + _k38 * _k59) * _k58;
+    let _k215 = l9 * (_k39 * _k64 + _k63 * _k38) * _k62;
+    let _k216 = l9 * _k66 * (_k39 * _k68 + _k67 * _k38);
+    let _k217 = l9 * _k70 * (_k39 * _k72 + _k71 * _k38);
+    let _k218 = l9 * _k74 * (_k39 * _k76 + _k75 * _k38);
+    let _k219 = l9 * _k80 * (_k78 * _k38 + _k39 * _k79);
+    let _k220 = l9 * _k82 * (_k83 * _k38 + _k39 * _k84);
+    let _k221 = l10 * (_k46 * _k43 + _k47 * _k44) * _k48;
+    let _k222 = l10 * _k50 * (_k51 * _k43 + _k52 * _k44);
+    let _k223 = l10 * _k56 * (_k55 * _k44 + _k54 * _k43);
+    let _k224 = l10 * (_k43 * _k59 + _k60 * _k44) * _k58;
+    let _k225 = l10 * _k62 * (_k64 * _k44 + _k63 * _k43);
+    let _k226 = l10 * _k66 * (_k67 * _k43 + _k68 * _k44);
+    let _k227 = l10 * _k70 * (_k43 * _k71 + _k72 * _k44);
+    let _k228 = l10 * (_k76 * _k44 + _k43 * _k75) * _k74;
+    let _k229 = l10 * _k80 * (_k79 * _k44 + _k78 * _k43);
+    let _k230 = l10 * (_k43 * _k83 + _k84 * _k44) * _k82;
+    let _k231 = l11 * _k50 * (_k52 * _k47 + _k46 * _k51);
+    let _k232 = l11 * _k56 * (_k46 * _k54 + _k55 * _k47);
+    let _k233 = l11 * (_k60 * _k47 + _k46 * _k59) * _k58;
+    let _k234 = l11 * _k62 * (_k47 * _k64 + _k46 * _k63);
+    let _k235 = l11 * _k66 * (_k46 * _k67 + _k68 * _k47);
+    let _k236 = l11 * _k70 * (_k72 * _k47 + _k46 * _k71);
+    let _k237 = l11 * _k74 * (_k46 * _k75 + _k47 * _k76);
+    let _k238 = l11 * _k80 * (_k78 * _k46 + _k79 * _k47);
+    let _k239 = l11 * _k82 * (_k84 * _k47 + _k46 * _k83);
+    let _k240 = l12 * (_k54 * _k51 + _k55 * _k52) * _k56;
+    let _k241 = l12 * _k58 * (_k51 * _k59 + _k52 * _k60);
+    let _k242 = l12 * _k62 * (_k52 * _k64 + _k51 * _k63);
+    let _k243 = l12 * _k66 * (_k68 * _k52 + _k51 * _k67);
+    let _k244 = l12 * _k70 * (_k51 * _k71 + _k72 * _k52);
+    let _k245 = l12 * _k74 * (_k52 * _k76 + _k51 * _k75);
+    let _k246 = l12 * _k80 * (_k78 * _k51 + _k52 * _k79);
+    let _k247 = l12 * (_k52 * _k84 + _k51 * _k83) * _k82;
+    let _k248 = l13 * (_k54 * _k59 + _k55 * _k60) * _k58;
+    let _k249 = l13 * _k62 * (_k54 * _k63 + _k55 * _k64);
+    let _k250 = l13 * _k66 * (_k55 * _k68 + _k54 * _k67);
+    let _k251 = l13 * _k70 * (_k54 * _k71 + _k72 * _k55);
+    let _k252 = l13 * _k74 * (_k55 * _k76 + _k54 * _k75);
+    let _k253 = l13 * (_k55 * _k79 + _k78 * _k54) * _k80;
+    let _k254 = l13 * _k82 * (_k54 * _k83 + _k55 * _k84);
+    let _k255 = l14 * (_k63 * _k59 + _k60 * _k64) * _k62;
+    let _k256 = l14 * _k66 * (_k67 * _k59 + _k68 * _k60);
+    let _k257 = l14 * _k70 * (_k72 * _k60 + _k71 * _k59);
+    let _k258 = l14 * _k74 * (_k60 * _k76 + _k75 * _k59);
+    let _k259 = l14 * (_k78 * _k59 + _k60 * _k79) * _k80;
+    let _k260 = l14 * (_k60 * _k84 + _k83 * _k59) * _k82;
+    let _k261 = l15 * (_k68 * _k64 + _k63 * _k67) * _k66;
+    let _k262 = l15 * (_k72 * _k64 + _k63 * _k71) * _k70;
+    let _k263 = l15 * _k74 * (_k76 * _k64 + _k63 * _k75);
+    let _k264 = l15 * _k80 * (_k78 * _k63 + _k79 * _k64);
+    let _k265 = l15 * _k82 * (_k84 * _k64 + _k63 * _k83);
+    let _k266 = l16 * _k70 * (_k72 * _k68 + _k67 * _k71);
+    let _k267 = l16 * _k74 * (_k68 * _k76 + _k67 * _k75);
+    let _k268 = l16 * (_k68 * _k79 + _k78 * _k67) * _k80;
+    let _k269 = l16 * _k82 * (_k68 * _k84 + _k67 * _k83);
+    let _k270 = l17 * _k74 * (_k72 * _k76 + _k75 * _k71);
+    let _k271 = l17 * _k80 * (_k72 * _k79 + _k78 * _k71);
+    let _k272 = l17 * _k82 * (_k72 * _k84 + _k83 * _k71);
+    let _k273 = l18 * _k80;
+    let _k274 = (_k79 * _k76 + _k78 * _k75) * _k273;
+    let _k275 = l18 * _k82 * (_k84 * _k76 + _k83 * _k75);
+    let _k276 = l19 * _k82;
+    let _k277 = (_k78 * _k83 + _k79 * _k84) * _k276;
+    let _k278 = u15 * u15;
+    let _k279 = _k62 * _k278;
+    let _k280 = l1 * u1 * u1;
+    let _k281 = l5 * u5 * u5;
+    let _k282 = _k281 * _k20;
+    let _k283 = u8 * u8;
+    let _k284 = _k283 * _k36;
+    let _k285 = u2 * l2 * u2;
+    let _k286 = _k7 * _k285;
+    let _k287 = u9 * u9;
+    let _k288 = _k287 * _k40;
+    let _k289 = u18 * u18;
+    let _k290 = _k74 * _k289;
+    let _k291 = u17 * u17;
+    let _k292 = _k291 * _k70;
+    let _k293 = l6 * u6 * u6;
+    let _k294 = _k27 * _k293;
+    let _k295 = u12 * u12;
+    let _k296 = _k50 * _k295;
+    let _k297 = u16 * u16;
+    let _k298 = _k66 * _k297;
+    let _k299 = l3 * u3 * u3;
+    let _k300 = _k299 * _k10;
+    let _k301 = u10 * u10;
+    let _k302 = _k42 * _k301;
+    let _k303 = _k82 * u20 * u20;
+    let _k304 = u13 * u13;
+    let _k305 = _k304 * _k56;
+    let _k306 = u7 * u7;
+    let _k307 = _k306 * _k32;
+    let _k308 = u14 * u14;
+    let _k309 = _k308 * _k58;
+    let _k310 = l4 * u4 * u4;
+    let _k311 = _k310 * _k15;
+    let _k312 = u19 * u19;
+    let _k313 = _k80 * _k312;
+    let _k314 = u11 * u11;
+    let _k315 = _k314 * _k48;
+    let _k316 = _k3 * _k59 - _k60 * _k2;
+    let _k317 = _k17 * _k3 - _k18 * _k2;
+    let _k318 = _k51 * _k3 - _k52 * _k2;
+    let _k319 = -(_k31 * _k2) + _k30 * _k3;
+    let _k320 = -(_k26 * _k2) + _k25 * _k3;
+    let _k321 = -(_k2 * _k47) + _k46 * _k3;
+    let _k322 = -(_k35 * _k2) + _k34 * _k3;
+    let _k323 = -(_k2 * _k84) + _k83 * _k3;
+    let _k324 = -(_k13 * _k2) + _k12 * _k3;
+    let _k325 = -(_k23 * _k2) + _k22 * _k3;
+    let _k326 = _k71 * _k3 - _k72 * _k2;
+    let _k327 = _k38 * _k3 - _k39 * _k2;
+    let _k328 = _k5 * _k3 - _k6 * _k2;
+    let _k329 = -(_k68 * _k2) + _k67 * _k3;
+    let _k330 = -(_k79 * _k2) + _k78 * _k3;
+    let _k331 = -(_k2 * _k64) + _k63 * _k3;
+    let _k332 = _k43 * _k3 - _k2 * _k44;
+    let _k333 = _k54 * _k3 - _k55 * _k2;
+    let _k334 = -(_k2 * _k76) + _k75 * _k3;
+    let _k335 = _k6 * _k30 - _k31 * _k5;
+    let _k336 = -(_k72 * _k5) + _k6 * _k71;
+    let _k337 = -(_k5 * _k23) + _k6 * _k22;
+    let _k338 = -(_k5 * _k26) + _k6 * _k25;
+    let _k339 = _k6 * _k75 - _k5 * _k76;
+    let _k340 = _k6 * _k59 - _k5 * _k60;
+    let _k341 = -(_k5 * _k47) + _k6 * _k46;
+    let _k342 = _k6 * _k63 - _k5 * _k64;
+    let _k343 = _k6 * _k17 - _k5 * _k18;
+    let _k344 = -(_k5 * _k44) + _k6 * _k43;
+    let _k345 = _k6 * _k83 - _k5 * _k84;
+    let _k346 = -(_k13 * _k5) + _k6 * _k12;
+    let _k347 = -(_k5 * _k55) + _k6 * _k54;
+    let _k348 = _k6 * _k78 - _k5 * _k79;
+    let _k349 = _k6 * _k38 - _k39 * _k5;
+    let _k350 = _k6 * _k67 - _k5 * _k68;
+    let _k351 = -(_k5 * _k52) + _k6 * _k51;
+    let _k352 = -(_k35 * _k5) + _k6 * _k34;
+    let _k353 = _k13 * _k46 - _k12 * _k47;
+    let _k354 = _k13 * _k71 - _k72 * _k12;
+    let _k355 = _k13 * _k25 - _k12 * _k26;
+    let _k356 = _k13 * _k78 - _k12 * _k79;
+    let _k357 = _k13 * _k38 - _k39 * _k12;
+    let _k358 = _k13 * _k59 - _k12 * _k60;
+    let _k359 = _k13 * _k75 - _k12 * _k76;
+    let _k360 = _k13 * _k22 - _k23 * _k12;
+    let _k361 = _k13 * _k17 - _k12 * _k18;
+    let _k362 = _k13 * _k30 - _k31 * _k12;
+    let _k363 = _k13 * _k83 - _k12 * _k84;
+    let _k364 = -(_k12 * _k64) + _k13 * _k63;
+    let _k365 = -(_k12 * _k44) + _k13 * _k43;
+    let _k366 = -(_k55 * _k12) + _k13 * _k54;
+    let _k367 = -(_k68 * _k12) + _k13 * _k67;
+    let _k368 = _k13 * _k34 - _k35 * _k12;
+    let _k369 = -(_k12 * _k52) + _k13 * _k51;
+    let _k370 = -(_k23 * _k17) + _k18 * _k22;
+    let _k371 = -(_k17 * _k47) + _k46 * _k18;
+    let _k372 = -(_k31 * _k17) + _k30 * _k18;
+    let _k373 = -(_k17 * _k76) + _k18 * _k75;
+    let _k374 = _k18 * _k83 - _k84 * _k17;
+    let _k375 = _k18 * _k59 - _k60 * _k17;
+    let _k376 = -(_k72 * _k17) + _k18 * _k71;
+    let _k377 = _k18 * _k34 - _k35 * _k17;
+    let _k378 = _k18 * _k38 - _k39 * _k17;
+    let _k379 = -(_k17 * _k44) + _k18 * _k43;
+    let _k380 = _k25 * _k18 - _k26 * _k17;
+    let _k381 = _k78 * _k18 - _k79 * _k17;
+    let _k382 = _k54 * _k18 - _k55 * _k17;
+    let _k383 = _k67 * _k18 - _k68 * _k17;
+    let _k384 = -(_k52 * _k17) + _k51 * _k18;
+    let _k385 = _k63 * _k18 - _k17 * _k64;
+    let _k386 = _k23 * _k43 - _k22 * _k44;
+    let _k387 = _k23 * _k51 - _k52 * _k22;
+    let _k388 = _k23 * _k83 - _k84 * _k22;
+    let _k389 = -(_k47 * _k22) + _k46 * _k23;
+    let _k390 = _k23 * _k38 - _k39 * _k22;
+    let _k391 = _k23 * _k71 - _k72 * _k22;
+    let _k392 = -(_k60 * _k22) + _k23 * _k59;
+    let _k393 = -(_k31 * _k22) + _k30 * _k23;
+    let _k394 = -(_k55 * _k22) + _k54 * _k23;
+    let _k395 = -(_k35 * _k22) + _k23 * _k34;
+    let _k396 = _k78 * _k23 - _k79 * _k22;
+    let _k397 = _k23 * _k67 - _k68 * _k22;
+    let _k398 = _k23 * _k63 - _k64 * _k22;
+    let _k399 = _k23 * _k75 - _k76 * _k22;
+    let _k400 = -(_k26 * _k22) + _k25 * _k23;
+    let _k401 = _k26 * _k71 - _k25 * _k72;
+    let _k402 = -(_k25 * _k64) + _k26 * _k63;
+    let _k403 = -(_k25 * _k31) + _k30 * _k26;
+    let _k404 = -(_k25 * _k44) + _k26 * _k43;
+    let _k405 = -(_k39 * _k25) + _k26 * _k38;
+    let _k406 = -(_k25 * _k55) + _k54 * _k26;
+    let _k407 = _k26 * _k34 - _k35 * _k25;
+    let _k408 = _k26 * _k83 - _k25 * _k84;
+    let _k409 = _k26 * _k75 - _k25 * _k76;
+    let _k410 = _k26 * _k59 - _k25 * _k60;
+    let _k411 = -(_k25 * _k47) + _k46 * _k26;
+    let _k412 = _k26 * _k51 - _k25 * _k52;
+    let _k413 = -(_k25 * _k79) + _k78 * _k26;
+    let _k414 = _k26 * _k67 - _k25 * _k68;
+    let _k415 = -(_k39 * _k30) + _k31 * _k38;
+    let _k416 = _k31 * _k83 - _k30 * _k84;
+    let _k417 = _k54 * _k31 - _k30 * _k55;
+    let _k418 = -(_k30 * _k44) + _k31 * _k43;
+    let _k419 = -(_k30 * _k52) + _k31 * _k51;
+    let _k420 = _k78 * _k31 - _k30 * _k79;
+    let _k421 = -(_k30 * _k60) + _k31 * _k59;
+    let _k422 = _k31 * _k63 - _k30 * _k64;
+    let _k423 = _k31 * _k34 - _k35 * _k30;
+    let _k424 = -(_k30 * _k68) + _k31 * _k67;
+    let _k425 = _k46 * _k31 - _k30 * _k47;
+    let _k426 = _k31 * _k71 - _k30 * _k72;
+    let _k427 = -(_k30 * _k76) + _k31 * _k75;
+    let _k428 = l7 * _k306;
+    let _k429 = _k35 * _k67 - _k68 * _k34;
+    let _k430 = -(_k47 * _k34) + _k35 * _k46;
+    let _k431 = _k35 * _k78 - _k79 * _k34;
+    let _k432 = -(_k39 * _k34) + _k35 * _k38;
+    let _k433 = -(_k55 * _k34) + _k35 * _k54;
+    let _k434 = -(_k72 * _k34) + _k35 * _k71;
+    let _k435 = _k35 * _k63 - _k64 * _k34;
+    let _k436 = -(_k52 * _k34) + _k35 * _k51;
+    let _k437 = _k35 * _k75 - _k76 * _k34;
+    let _k438 = _k35 * _k43 - _k34 * _k44;
+    let _k439 = _k35 * _k83 - _k84 * _k34;
+    let _k440 = -(_k60 * _k34) + _k35 * _k59;
+    let _k441 = -(_k84 * _k38) + _k39 * _k83;
+    let _k442 = -(_k68 * _k38) + _k39 * _k67;
+    let _k443 = -(_k79 * _k38) + _k39 * _k78;
+    let _k444 = l8 * _k283;
+    let _k445 = -(_k38 * _k47) + _k39 * _k46;
+    let _k446 = _k39 * _k51 - _k52 * _k38;
+    let _k447 = _k39 * _k59 - _k60 * _k38;
+    let _k448 = -(_k38 * _k44) + _k39 * _k43;
+    let _k449 = _k39 * _k71 - _k72 * _k38;
+    let _k450 = -(_k55 * _k38) + _k39 * _k54;
+    let _k451 = -(_k38 * _k64) + _k39 * _k63;
+    let _k452 = -(_k38 * _k76) + _k39 * _k75;
+    let _k453 = -(_k55 * _k43) + _k54 * _k44;
+    let _k454 = _k59 * _k44 - _k60 * _k43;
+    let _k455 = _k78 * _k44 - _k43 * _k79;
+    let _k456 = -(_k43 * _k47) + _k46 * _k44;
+    let _k457 = -(_k43 * _k64) + _k63 * _k44;
+    let _k458 = _k75 * _k44 - _k43 * _k76;
+    let _k459 = -(_k52 * _k43) + _k51 * _k44;
+    let _k460 = l9 * _k287;
+    let _k461 = _k83 * _k44 - _k43 * _k84;
+    let _k462 = -(_k72 * _k43) + _k71 * _k44;
+    let _k463 = _k67 * _k44 - _k68 * _k43;
+    let _k464 = _k54 * _k47 - _k46 * _k55;
+    let _k465 = _k71 * _k47 - _k46 * _k72;
+    let _k466 = _k51 * _k47 - _k46 * _k52;
+    let _k467 = _k63 * _k47 - _k46 * _k64;
+    let _k468 = -(_k46 * _k79) + _k78 * _k47;
+    let _k469 = -(_k46 * _k68) + _k67 * _k47;
+    let _k470 = l10 * _k301;
+    let _k471 = _k47 * _k59 - _k46 * _k60;
+    let _k472 = _k83 * _k47 - _k46 * _k84;
+    let _k473 = -(_k46 * _k76) + _k75 * _k47;
+    let _k474 = _k52 * _k63 - _k51 * _k64;
+    let _k475 = -(_k51 * _k84) + _k52 * _k83;
+    let _k476 = -(_k51 * _k79) + _k78 * _k52;
+    let _k477 = -(_k72 * _k51) + _k52 * _k71;
+    let _k478 = _k52 * _k59 - _k51 * _k60;
+    let _k479 = l11 * _k314;
+    let _k480 = -(_k55 * _k51) + _k54 * _k52;
+    let _k481 = -(_k51 * _k76) + _k52 * _k75;
+    let _k482 = _k52 * _k67 - _k68 * _k51;
+    let _k483 = _k55 * _k67 - _k54 * _k68;
+    let _k484 = l12 * _k295;
+    let _k485 = _k55 * _k75 - _k54 * _k76;
+    let _k486 = _k55 * _k63 - _k54 * _k64;
+    let _k487 = -(_k54 * _k72) + _k55 * _k71;
+    let _k488 = _k78 * _k55 - _k54 * _k79;
+    let _k489 = _k55 * _k83 - _k54 * _k84;
+    let _k490 = _k55 * _k59 - _k54 * _k60;
+    let _k491 = l13 * _k304;
+    let _k492 = -(_k79 * _k59) + _k78 * _k60;
+    let _k493 = -(_k64 * _k59) + _k63 * _k60;
+    let _k494 = -(_k84 * _k59) + _k60 * _k83;
+    let _k495 = -(_k68 * _k59) + _k67 * _k60;
+    let _k496 = _k60 * _k71 - _k72 * _k59;
+    let _k497 = -(_k76 * _k59) + _k60 * _k75;
+    let _k498 = _k71 * _k64 - _k72 * _k63;
+    let _k499 = l14 * _k308;
+    let _k500 = -(_k63 * _k76) + _k75 * _k64;
+    let _k501 = -(_k63 * _k84) + _k83 * _k64;
+    let _k502 = -(_k63 * _k79) + _k78 * _k64;
+    let _k503 = -(_k68 * _k63) + _k67 * _k64;
+    let _k504 = _k68 * _k83 - _k67 * _k84;
+    let _k505 = _k78 * _k68 - _k67 * _k79;
+    let _k506 = -(_k72 * _k67) + _k68 * _k71;
+    let _k507 = _k68 * _k75 - _k67 * _k76;
+    let _k508 = l15 * _k278;
+    let _k509 = l16 * _k297;
+    let _k510 = -(_k79 * _k71) + _k78 * _k72;
+    let _k511 = _k72 * _k75 - _k71 * _k76;
+    let _k512 = _k72 * _k83 - _k84 * _k71;
+    let _k513 = _k78 * _k76 - _k79 * _k75;
+    let _k514 = l18 * (_k83 * _k76 - _k75 * _k84);
+    let _k515 = l17 * _k291;
+    let _k516 = -(_k78 * _k84) + _k79 * _k83;
     t_matrix[0][0] = (m0 + m1 + m2 + m3 + m4 + m5 + m6 + m7 + m8 + m9 + m10 + m11 + m12
         + m13 + m14 + m15) + (m16 + m17 + m18 + m19 + m20);
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k9;
-    t_matrix[0][3] = k14;
-    t_matrix[0][4] = k19;
-    t_matrix[0][5] = k24;
-    t_matrix[0][6] = k29;
-    t_matrix[0][7] = k33;
-    t_matrix[0][8] = k37;
-    t_matrix[0][9] = k41;
-    t_matrix[0][10] = k45;
-    t_matrix[0][11] = k49;
-    t_matrix[0][12] = k53;
-    t_matrix[0][13] = k57;
-    t_matrix[0][14] = k61;
-    t_matrix[0][15] = k65;
-    t_matrix[0][16] = k69;
-    t_matrix[0][17] = k73;
-    t_matrix[0][18] = k77;
-    t_matrix[0][19] = k81;
-    t_matrix[0][20] = k85;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k1;
-    t_matrix[1][2] = k86;
-    t_matrix[1][3] = k87;
-    t_matrix[1][4] = k88;
-    t_matrix[1][5] = k89;
-    t_matrix[1][6] = k90;
-    t_matrix[1][7] = k91;
-    t_matrix[1][8] = k92;
-    t_matrix[1][9] = k93;
-    t_matrix[1][10] = k94;
-    t_matrix[1][11] = k95;
-    t_matrix[1][12] = k96;
-    t_matrix[1][13] = k97;
-    t_matrix[1][14] = k98;
-    t_matrix[1][15] = k99;
-    t_matrix[1][16] = k100;
-    t_matrix[1][17] = k101;
-    t_matrix[1][18] = k102;
-    t_matrix[1][19] = k103;
-    t_matrix[1][20] = k104;
-    t_matrix[2][0] = k9;
-    t_matrix[2][1] = k86;
-    t_matrix[2][2] = l2 * k8;
-    t_matrix[2][3] = k105;
-    t_matrix[2][4] = k106;
-    t_matrix[2][5] = k107;
-    t_matrix[2][6] = k108;
-    t_matrix[2][7] = k109;
-    t_matrix[2][8] = k110;
-    t_matrix[2][9] = k111;
-    t_matrix[2][10] = k112;
-    t_matrix[2][11] = k113;
-    t_matrix[2][12] = k114;
-    t_matrix[2][13] = k115;
-    t_matrix[2][14] = k116;
-    t_matrix[2][15] = k117;
-    t_matrix[2][16] = k118;
-    t_matrix[2][17] = k119;
-    t_matrix[2][18] = k120;
-    t_matrix[2][19] = k121;
-    t_matrix[2][20] = k122;
-    t_matrix[3][0] = k14;
-    t_matrix[3][1] = k87;
-    t_matrix[3][2] = k105;
-    t_matrix[3][3] = l3 * k11;
-    t_matrix[3][4] = k123;
-    t_matrix[3][5] = k124;
-    t_matrix[3][6] = k125;
-    t_matrix[3][7] = k126;
-    t_matrix[3][8] = k127;
-    t_matrix[3][9] = k128;
-    t_matrix[3][10] = k129;
-    t_matrix[3][11] = k130;
-    t_matrix[3][12] = k131;
-    t_matrix[3][13] = k132;
-    t_matrix[3][14] = k133;
-    t_matrix[3][15] = k134;
-    t_matrix[3][16] = k135;
-    t_matrix[3][17] = k136;
-    t_matrix[3][18] = k137;
-    t_matrix[3][19] = k138;
-    t_matrix[3][20] = k139;
-    t_matrix[4][0] = k19;
-    t_matrix[4][1] = k88;
-    t_matrix[4][2] = k106;
-    t_matrix[4][3] = k123;
-    t_matrix[4][4] = l4 * k16;
-    t_matrix[4][5] = k140;
-    t_matrix[4][6] = k141;
-    t_matrix[4][7] = k142;
-    t_matrix[4][8] = k143;
-    t_matrix[4][9] = k144;
-    t_matrix[4][10] = k145;
-    t_matrix[4][11] = k146;
-    t_matrix[4][12] = k147;
-    t_matrix[4][13] = k148;
-    t_matrix[4][14] = k149;
-    t_matrix[4][15] = k150;
-    t_matrix[4][16] = k151;
-    t_matrix[4][17] = k152;
-    t_matrix[4][18] = k153;
-    t_matrix[4][19] = k154;
-    t_matrix[4][20] = k155;
-    t_matrix[5][0] = k24;
-    t_matrix[5][1] = k89;
-    t_matrix[5][2] = k107;
-    t_matrix[5][3] = k124;
-    t_matrix[5][4] = k140;
-    t_matrix[5][5] = l5 * k21;
-    t_matrix[5][6] = k156;
-    t_matrix[5][7] = k157;
-    t_matrix[5][8] = k158;
-    t_matrix[5][9] = k159;
-    t_matrix[5][10] = k160;
-    t_matrix[5][11] = k161;
-    t_matrix[5][12] = k162;
-    t_matrix[5][13] = k163;
-    t_matrix[5][14] = k164;
-    t_matrix[5][15] = k165;
-    t_matrix[5][16] = k166;
-    t_matrix[5][17] = k167;
-    t_matrix[5][18] = k168;
-    t_matrix[5][19] = k169;
-    t_matrix[5][20] = k170;
-    t_matrix[6][0] = k29;
-    t_matrix[6][1] = k90;
-    t_matrix[6][2] = k108;
-    t_matrix[6][3] = k125;
-    t_matrix[6][4] = k141;
-    t_matrix[6][5] = k156;
-    t_matrix[6][6] = l6 * k28;
-    t_matrix[6][7] = k171;
-    t_matrix[6][8] = k172;
-    t_matrix[6][9] = k173;
-    t_matrix[6][10] = k174;
-    t_matrix[6][11] = k175;
-    t_matrix[6][12] = k176;
-    t_matrix[6][13] = k177;
-    t_matrix[6][14] = k178;
-    t_matrix[6][15] = k179;
-    t_matrix[6][16] = k180;
-    t_matrix[6][17] = k181;
-    t_matrix[6][18] = k182;
-    t_matrix[6][19] = k183;
-    t_matrix[6][20] = k184;
-    t_matrix[7][0] = k33;
-    t_matrix[7][1] = k91;
-    t_matrix[7][2] = k109;
-    t_matrix[7][3] = k126;
-    t_matrix[7][4] = k142;
-    t_matrix[7][5] = k157;
-    t_matrix[7][6] = k171;
-    t_matrix[7][7] = l7 * k32;
-    t_matrix[7][8] = k185;
-    t_matrix[7][9] = k186;
-    t_matrix[7][10] = k187;
-    t_matrix[7][11] = k188;
-    t_matrix[7][12] = k189;
-    t_matrix[7][13] = k190;
-    t_matrix[7][14] = k191;
-    t_matrix[7][15] = k192;
-    t_matrix[7][16] = k193;
-    t_matrix[7][17] = k194;
-    t_matrix[7][18] = k195;
-    t_matrix[7][19] = k196;
-    t_matrix[7][20] = k197;
-    t_matrix[8][0] = k37;
-    t_matrix[8][1] = k92;
-    t_matrix[8][2] = k110;
-    t_matrix[8][3] = k127;
-    t_matrix[8][4] = k143;
-    t_matrix[8][5] = k158;
-    t_matrix[8][6] = k172;
-    t_matrix[8][7] = k185;
-    t_matrix[8][8] = l8 * k36;
-    t_matrix[8][9] = k198;
-    t_matrix[8][10] = k199;
-    t_matrix[8][11] = k200;
-    t_matrix[8][12] = k201;
-    t_matrix[8][13] = k202;
-    t_matrix[8][14] = k203;
-    t_matrix[8][15] = k204;
-    t_matrix[8][16] = k205;
-    t_matrix[8][17] = k206;
-    t_matrix[8][18] = k207;
-    t_matrix[8][19] = k208;
-    t_matrix[8][20] = k209;
-    t_matrix[9][0] = k41;
-    t_matrix[9][1] = k93;
-    t_matrix[9][2] = k111;
-    t_matrix[9][3] = k128;
-    t_matrix[9][4] = k144;
-    t_matrix[9][5] = k159;
-    t_matrix[9][6] = k173;
-    t_matrix[9][7] = k186;
-    t_matrix[9][8] = k198;
-    t_matrix[9][9] = l9 * k40;
-    t_matrix[9][10] = k210;
-    t_matrix[9][11] = k211;
-    t_matrix[9][12] = k212;
-    t_matrix[9][13] = k213;
-    t_matrix[9][14] = k214;
-    t_matrix[9][15] = k215;
-    t_matrix[9][16] = k216;
-    t_matrix[9][17] = k217;
-    t_matrix[9][18] = k218;
-    t_matrix[9][19] = k219;
-    t_matrix[9][20] = k220;
-    t_matrix[10][0] = k45;
-    t_matrix[10][1] = k94;
-    t_matrix[10][2] = k112;
-    t_matrix[10][3] = k129;
-    t_matrix[10][4] = k145;
-    t_matrix[10][5] = k160;
-    t_matrix[10][6] = k174;
-    t_matrix[10][7] = k187;
-    t_matrix[10][8] = k199;
-    t_matrix[10][9] = k210;
-    t_matrix[10][10] = l10 * k42;
-    t_matrix[10][11] = k221;
-    t_matrix[10][12] = k222;
-    t_matrix[10][13] = k223;
-    t_matrix[10][14] = k224;
-    t_matrix[10][15] = k225;
-    t_matrix[10][16] = k226;
-    t_matrix[10][17] = k227;
-    t_matrix[10][18] = k228;
-    t_matrix[10][19] = k229;
-    t_matrix[10][20] = k230;
-    t_matrix[11][0] = k49;
-    t_matrix[11][1] = k95;
-    t_matrix[11][2] = k113;
-    t_matrix[11][3] = k130;
-    t_matrix[11][4] = k146;
-    t_matrix[11][5] = k161;
-    t_matrix[11][6] = k175;
-    t_matrix[11][7] = k188;
-    t_matrix[11][8] = k200;
-    t_matrix[11][9] = k211;
-    t_matrix[11][10] = k221;
-    t_matrix[11][11] = l11 * k48;
-    t_matrix[11][12] = k231;
-    t_matrix[11][13] = k232;
-    t_matrix[11][14] = k233;
-    t_matrix[11][15] = k234;
-    t_matrix[11][16] = k235;
-    t_matrix[11][17] = k236;
-    t_matrix[11][18] = k237;
-    t_matrix[11][19] = k238;
-    t_matrix[11][20] = k239;
-    t_matrix[12][0] = k53;
-    t_matrix[12][1] = k96;
-    t_matrix[12][2] = k114;
-    t_matrix[12][3] = k131;
-    t_matrix[12][4] = k147;
-    t_matrix[12][5] = k162;
-    t_matrix[12][6] = k176;
-    t_matrix[12][7] = k189;
-    t_matrix[12][8] = k201;
-    t_matrix[12][9] = k212;
-    t_matrix[12][10] = k222;
-    t_matrix[12][11] = k231;
-    t_matrix[12][12] = l12 * k50;
-    t_matrix[12][13] = k240;
-    t_matrix[12][14] = k241;
-    t_matrix[12][15] = k242;
-    t_matrix[12][16] = k243;
-    t_matrix[12][17] = k244;
-    t_matrix[12][18] = k245;
-    t_matrix[12][19] = k246;
-    t_matrix[12][20] = k247;
-    t_matrix[13][0] = k57;
-    t_matrix[13][1] = k97;
-    t_matrix[13][2] = k115;
-    t_matrix[13][3] = k132;
-    t_matrix[13][4] = k148;
-    t_matrix[13][5] = k163;
-    t_matrix[13][6] = k177;
-    t_matrix[13][7] = k190;
-    t_matrix[13][8] = k202;
-    t_matrix[13][9] = k213;
-    t_matrix[13][10] = k223;
-    t_matrix[13][11] = k232;
-    t_matrix[13][12] = k240;
-    t_matrix[13][13] = l13 * k56;
-    t_matrix[13][14] = k248;
-    t_matrix[13][15] = k249;
-    t_matrix[13][16] = k250;
-    t_matrix[13][17] = k251;
-    t_matrix[13][18] = k252;
-    t_matrix[13][19] = k253;
-    t_matrix[13][20] = k254;
-    t_matrix[14][0] = k61;
-    t_matrix[14][1] = k98;
-    t_matrix[14][2] = k116;
-    t_matrix[14][3] = k133;
-    t_matrix[14][4] = k149;
-    t_matrix[14][5] = k164;
-    t_matrix[14][6] = k178;
-    t_matrix[14][7] = k191;
-    t_matrix[14][8] = k203;
-    t_matrix[14][9] = k214;
-    t_matrix[14][10] = k224;
-    t_matrix[14][11] = k233;
-    t_matrix[14][12] = k241;
-    t_matrix[14][13] = k248;
-    t_matrix[14][14] = l14 * k58;
-    t_matrix[14][15] = k255;
-    t_matrix[14][16] = k256;
-    t_matrix[14][17] = k257;
-    t_matrix[14][18] = k258;
-    t_matrix[14][19] = k259;
-    t_matrix[14][20] = k260;
-    t_matrix[15][0] = k65;
-    t_matrix[15][1] = k99;
-    t_matrix[15][2] = k117;
-    t_matrix[15][3] = k134;
-    t_matrix[15][4] = k150;
-    t_matrix[15][5] = k165;
-    t_matrix[15][6] = k179;
-    t_matrix[15][7] = k192;
-    t_matrix[15][8] = k204;
-    t_matrix[15][9] = k215;
-    t_matrix[15][10] = k225;
-    t_matrix[15][11] = k234;
-    t_matrix[15][12] = k242;
-    t_matrix[15][13] = k249;
-    t_matrix[15][14] = k255;
-    t_matrix[15][15] = l15 * k62;
-    t_matrix[15][16] = k261;
-    t_matrix[15][17] = k262;
-    t_matrix[15][18] = k263;
-    t_matrix[15][19] = k264;
-    t_matrix[15][20] = k265;
-    t_matrix[16][0] = k69;
-    t_matrix[16][1] = k100;
-    t_matrix[16][2] = k118;
-    t_matrix[16][3] = k135;
-    t_matrix[16][4] = k151;
-    t_matrix[16][5] = k166;
-    t_matrix[16][6] = k180;
-    t_matrix[16][7] = k193;
-    t_matrix[16][8] = k205;
-    t_matrix[16][9] = k216;
-    t_matrix[16][10] = k226;
-    t_matrix[16][11] = k235;
-    t_matrix[16][12] = k243;
-    t_matrix[16][13] = k250;
-    t_matrix[16][14] = k256;
-    t_matrix[16][15] = k261;
-    t_matrix[16][16] = l16 * k66;
-    t_matrix[16][17] = k266;
-    t_matrix[16][18] = k267;
-    t_matrix[16][19] = k268;
-    t_matrix[16][20] = k269;
-    t_matrix[17][0] = k73;
-    t_matrix[17][1] = k101;
-    t_matrix[17][2] = k119;
-    t_matrix[17][3] = k136;
-    t_matrix[17][4] = k152;
-    t_matrix[17][5] = k167;
-    t_matrix[17][6] = k181;
-    t_matrix[17][7] = k194;
-    t_matrix[17][8] = k206;
-    t_matrix[17][9] = k217;
-    t_matrix[17][10] = k227;
-    t_matrix[17][11] = k236;
-    t_matrix[17][12] = k244;
-    t_matrix[17][13] = k251;
-    t_matrix[17][14] = k257;
-    t_matrix[17][15] = k262;
-    t_matrix[17][16] = k266;
-    t_matrix[17][17] = l17 * k70;
-    t_matrix[17][18] = k270;
-    t_matrix[17][19] = k271;
-    t_matrix[17][20] = k272;
-    t_matrix[18][0] = k77;
-    t_matrix[18][1] = k102;
-    t_matrix[18][2] = k120;
-    t_matrix[18][3] = k137;
-    t_matrix[18][4] = k153;
-    t_matrix[18][5] = k168;
-    t_matrix[18][6] = k182;
-    t_matrix[18][7] = k195;
-    t_matrix[18][8] = k207;
-    t_matrix[18][9] = k218;
-    t_matrix[18][10] = k228;
-    t_matrix[18][11] = k237;
-    t_matrix[18][12] = k245;
-    t_matrix[18][13] = k252;
-    t_matrix[18][14] = k258;
-    t_matrix[18][15] = k263;
-    t_matrix[18][16] = k267;
-    t_matrix[18][17] = k270;
-    t_matrix[18][18] = l18 * k74;
-    t_matrix[18][19] = k274;
-    t_matrix[18][20] = k275;
-    t_matrix[19][0] = k81;
-    t_matrix[19][1] = k103;
-    t_matrix[19][2] = k121;
-    t_matrix[19][3] = k138;
-    t_matrix[19][4] = k154;
-    t_matrix[19][5] = k169;
-    t_matrix[19][6] = k183;
-    t_matrix[19][7] = k196;
-    t_matrix[19][8] = k208;
-    t_matrix[19][9] = k219;
-    t_matrix[19][10] = k229;
-    t_matrix[19][11] = k238;
-    t_matrix[19][12] = k246;
-    t_matrix[19][13] = k253;
-    t_matrix[19][14] = k259;
-    t_matrix[19][15] = k264;
-    t_matrix[19][16] = k268;
-    t_matrix[19][17] = k271;
-    t_matrix[19][18] = k274;
-    t_matrix[19][19] = l19 * k80;
-    t_matrix[19][20] = k277;
-    t_matrix[20][0] = k85;
-    t_matrix[20][1] = k104;
-    t_matrix[20][2] = k122;
-    t_matrix[20][3] = k139;
-    t_matrix[20][4] = k155;
-    t_matrix[20][5] = k170;
-    t_matrix[20][6] = k184;
-    t_matrix[20][7] = k197;
-    t_matrix[20][8] = k209;
-    t_matrix[20][9] = k220;
-    t_matrix[20][10] = k230;
-    t_matrix[20][11] = k239;
-    t_matrix[20][12] = k247;
-    t_matrix[20][13] = k254;
-    t_matrix[20][14] = k260;
-    t_matrix[20][15] = k265;
-    t_matrix[20][16] = k269;
-    t_matrix[20][17] = k272;
-    t_matrix[20][18] = k275;
-    t_matrix[20][19] = k277;
-    t_matrix[20][20] = l20 * k82;
-    rhs[0] = (F + k279 * k64 + k280 * k0 * k3 + k23 * k282 + k35 * k284 + k6 * k286
-        + k39 * k288 + k290 * k76 + k72 * k292 + k26 * k294 + k52 * k296 + k298 * k68
-        + k13 * k300 + k302 * k44 + k303 * k84 + k55 * k305)
-        + (k31 * k307 + k309 * k60 + k18 * k311 + k313 * k79 + k315 * k47);
-    rhs[1] = (l1 * k316 * k309 - g * k1 * k3 + l1 * k317 * k311 + l1 * k296 * k318
-        + l1 * k319 * k307 + l1 * k320 * k294 + l1 * k315 * k321 + l1 * k322 * k284
-        + l1 * k303 * k323 + l1 * k300 * k324 + l1 * k325 * k282 + l1 * k292 * k326
-        + l1 * k327 * k288 + l1 * k286 * k328 + l1 * k298 * k329 + l1 * k313 * k330)
-        + (l1 * k331 * k279 + l1 * k332 * k302 + l1 * k333 * k305 + l1 * k290 * k334);
-    rhs[2] = (-(k280 * k8 * k328) + l2 * k307 * k335 + l2 * k336 * k292
-        + l2 * k282 * k337 + l2 * k338 * k294 + l2 * k290 * k339 + l2 * k309 * k340
-        + l2 * k315 * k341 + l2 * k342 * k279 + l2 * k343 * k311 + l2 * k344 * k302
-        + l2 * k303 * k345 + l2 * k300 * k346 - g * k6 * k8 + l2 * k347 * k305
-        + l2 * k348 * k313)
-        + (l2 * k288 * k349 + l2 * k298 * k350 + l2 * k351 * k296 + l2 * k352 * k284);
-    rhs[3] = (l3 * k315 * k353 + l3 * k292 * k354 + l3 * k355 * k294 + l3 * k313 * k356
-        + l3 * k288 * k357 + l3 * k309 * k358 + l3 * k359 * k290 - g * k11 * k13
-        - k11 * k285 * k346 + l3 * k360 * k282 + l3 * k361 * k311 + l3 * k362 * k307
-        + l3 * k303 * k363 + l3 * k364 * k279 + l3 * k365 * k302 + l3 * k366 * k305)
-        + (l3 * k298 * k367 - k11 * k280 * k324 + l3 * k368 * k284 + l3 * k369 * k296);
-    rhs[4] = (l4 * k370 * k282 + l4 * k371 * k315 + l4 * k372 * k307 + l4 * k373 * k290
-        - k317 * k16 * k280 + l4 * k303 * k374 + l4 * k375 * k309 + l4 * k376 * k292
-        + l4 * k377 * k284 + l4 * k288 * k378 + l4 * k302 * k379 + l4 * k380 * k294
-        + l4 * k313 * k381 + l4 * k382 * k305 - k299 * k16 * k361 - g * k16 * k18)
-        + (l4 * k298 * k383 + l4 * k384 * k296 - k16 * k343 * k285 + l4 * k385 * k279);
-    rhs[5] = (l5 * k302 * k386 + l5 * k387 * k296 + l5 * k303 * k388 - k299 * k360 * k21
-        + l5 * k315 * k389 + l5 * k390 * k288 + l5 * k391 * k292 - k21 * k285 * k337
-        + l5 * k309 * k392 + l5 * k393 * k307 + l5 * k394 * k305 - g * k23 * k21
-        + l5 * k395 * k284 + l5 * k313 * k396 - k310 * k370 * k21 - k21 * k325 * k280)
-        + (l5 * k298 * k397 + l5 * k398 * k279 + l5 * k399 * k290 + l5 * k400 * k294);
-    rhs[6] = (-(k281 * k28 * k400) - k28 * k338 * k285 - g * k28 * k26
-        - k28 * k310 * k380 + l6 * k401 * k292 + l6 * k279 * k402 + l6 * k403 * k307
-        - k355 * k299 * k28 + l6 * k404 * k302 + l6 * k288 * k405 + l6 * k406 * k305
-        - k28 * k320 * k280 + l6 * k407 * k284 + l6 * k408 * k303 + l6 * k409 * k290
-        + l6 * k309 * k410)
-        + (l6 * k315 * k411 + l6 * k412 * k296 + l6 * k313 * k413 + l6 * k298 * k414);
-    rhs[7] = (l7 * k288 * k415 + l7 * k416 * k303 + l7 * k417 * k305 + l7 * k302 * k418
-        - k32 * k335 * k285 - k281 * k32 * k393 - k319 * k32 * k280 - k403 * k32 * k293
-        + l7 * k419 * k296 + l7 * k313 * k420 + l7 * k309 * k421 + l7 * k422 * k279
-        + l7 * k423 * k284 + l7 * k298 * k424 - g * k32 * k31 + l7 * k425 * k315)
-        + (-(k362 * k299 * k32) + l7 * k426 * k292 + l7 * k290 * k427
-            - k310 * k32 * k372);
-    rhs[8] = (-(k423 * k428 * k36) + l8 * k298 * k429 + l8 * k315 * k430
-        + l8 * k313 * k431 - k281 * k395 * k36 + l8 * k288 * k432 + l8 * k433 * k305
-        - k310 * k377 * k36 + l8 * k434 * k292 + l8 * k435 * k279 + l8 * k436 * k296
-        - g * k35 * k36 + l8 * k290 * k437 - k299 * k368 * k36 - k293 * k36 * k407
-        + l8 * k438 * k302)
-        + (l8 * k439 * k303 - k352 * k36 * k285 - k322 * k280 * k36 + l8 * k309 * k440);
-    rhs[9] = (l9 * k303 * k441 - k327 * k280 * k40 + l9 * k298 * k442 - k293 * k405 * k40
-        + l9 * k313 * k443 - k444 * k432 * k40 + l9 * k315 * k445 + l9 * k296 * k446
-        - k428 * k415 * k40 - g * k39 * k40 - k299 * k357 * k40 - k40 * k285 * k349
-        + l9 * k309 * k447 + l9 * k302 * k448 + l9 * k449 * k292 + l9 * k450 * k305)
-        + (-(k310 * k378 * k40) + l9 * k279 * k451 + l9 * k452 * k290
-            - k281 * k390 * k40);
-    rhs[10] = (-(k344 * k42 * k285) + l10 * k453 * k305 + l10 * k309 * k454
-        - k42 * k428 * k418 + l10 * k455 * k313 - k444 * k438 * k42 + l10 * k456 * k315
-        + l10 * k457 * k279 + l10 * k458 * k290 - k332 * k42 * k280 - k404 * k42 * k293
-        + l10 * k296 * k459 - k42 * k448 * k460 + l10 * k303 * k461 + l10 * k462 * k292
-        - k310 * k42 * k379)
-        + (-(g * k42 * k44) - k281 * k42 * k386 - k365 * k299 * k42 + l10 * k463 * k298);
-    rhs[11] = (-(k48 * k445 * k460) + l11 * k464 * k305 + l11 * k292 * k465
-        + l11 * k296 * k466 + l11 * k467 * k279 - g * k48 * k47 + l11 * k313 * k468
-        + l11 * k298 * k469 - k425 * k428 * k48 - k456 * k48 * k470 + l11 * k471 * k309
-        + l11 * k303 * k472 + l11 * k290 * k473 - k371 * k310 * k48 - k411 * k293 * k48
-        - k281 * k48 * k389)
-        + (-(k444 * k430 * k48) - k299 * k353 * k48 - k321 * k48 * k280
-            - k48 * k341 * k285);
-    rhs[12] = (-(k299 * k50 * k369) - k50 * k351 * k285 - k50 * k460 * k446
-        + l12 * k474 * k279 - k384 * k50 * k310 - k50 * k280 * k318 - g * k50 * k52
-        - k281 * k50 * k387 + l12 * k475 * k303 - k50 * k428 * k419 - k50 * k459 * k470
-        - k50 * k293 * k412 + l12 * k476 * k313 + l12 * k292 * k477 + l12 * k309 * k478
-        - k444 * k50 * k436)
-        + (-(k50 * k466 * k479) + l12 * k480 * k305 + l12 * k290 * k481
-            + l12 * k298 * k482);
-    rhs[13] = (-(g * k55 * k56) + l13 * k298 * k483 - k480 * k484 * k56
-        - k444 * k56 * k433 - k428 * k56 * k417 - k310 * k382 * k56 + l13 * k290 * k485
-        - k450 * k460 * k56 + l13 * k279 * k486 - k366 * k299 * k56 - k56 * k347 * k285
-        - k333 * k280 * k56 + l13 * k487 * k292 + l13 * k488 * k313 - k464 * k479 * k56
-        - k394 * k281 * k56)
-        + (l13 * k303 * k489 - k406 * k293 * k56 - k56 * k453 * k470
-            + l13 * k309 * k490);
-    rhs[14] = (-(k471 * k479 * k58) - g * k60 * k58 - k490 * k491 * k58
-        - k281 * k392 * k58 - k428 * k58 * k421 - k58 * k454 * k470 + l14 * k313 * k492
-        + l14 * k279 * k493 + l14 * k303 * k494 - k410 * k293 * k58 - k375 * k310 * k58
-        - k484 * k58 * k478 + l14 * k298 * k495 - k447 * k460 * k58 - k316 * k280 * k58
-        - k340 * k58 * k285)
-        + (l14 * k496 * k292 + l14 * k290 * k497 - k444 * k440 * k58
-            - k299 * k358 * k58);
-    rhs[15] = (-(k62 * k474 * k484) - k62 * k491 * k486 + l15 * k498 * k292
-        - k299 * k62 * k364 - g * k62 * k64 - k62 * k293 * k402 - k62 * k457 * k470
-        - k331 * k62 * k280 - k444 * k62 * k435 - k62 * k499 * k493 + l15 * k290 * k500
-        - k62 * k467 * k479 - k385 * k310 * k62 + l15 * k501 * k303 - k422 * k62 * k428
-        + l15 * k313 * k502)
-        + (l15 * k298 * k503 - k281 * k398 * k62 - k62 * k342 * k285
-            - k62 * k460 * k451);
-    rhs[16] = (-(k66 * k310 * k383) - k66 * k469 * k479 - k66 * k491 * k483
-        + l16 * k303 * k504 - k66 * k293 * k414 - k444 * k66 * k429 + l16 * k313 * k505
-        - k66 * k428 * k424 + l16 * k506 * k292 - k281 * k66 * k397 - k66 * k329 * k280
-        - k66 * k460 * k442 + l16 * k507 * k290 - k66 * k495 * k499 - g * k66 * k68
-        - k463 * k66 * k470)
-        + (-(k299 * k66 * k367) - k66 * k484 * k482 - k66 * k350 * k285
-            - k66 * k503 * k508);
-    rhs[17] = (-(k70 * k479 * k465) - k70 * k444 * k434 - k506 * k509 * k70
-        - k70 * k484 * k477 - k281 * k70 * k391 - k70 * k280 * k326 - k70 * k460 * k449
-        - k70 * k498 * k508 - k70 * k376 * k310 - k70 * k496 * k499 - k426 * k70 * k428
-        - k70 * k487 * k491 - k70 * k293 * k401 - k336 * k70 * k285 - k70 * k299 * k354
-        + l17 * k313 * k510)
-        + (l17 * k511 * k290 - g * k70 * k72 - k462 * k70 * k470 + l17 * k303 * k512);
-    rhs[18] = (-(k74 * k509 * k507) - k409 * k74 * k293 - k74 * k280 * k334
-        - k74 * k281 * k399 - k74 * k500 * k508 - k74 * k428 * k427 - k74 * k491 * k485
-        - k74 * k484 * k481 - k74 * k479 * k473 + l18 * k313 * k513 - k74 * k444 * k437
-        - k74 * k373 * k310 - k74 * k299 * k359 - k74 * k339 * k285 + k303 * k514
-        - k74 * k452 * k460)
-        + (-(k74 * k499 * k497) - k74 * k511 * k515 - g * k74 * k76 - k74 * k458 * k470);
-    rhs[19] = (-(k80 * k310 * k381) - k488 * k80 * k491 - k80 * k468 * k479
-        - k80 * k460 * k443 - k299 * k80 * k356 + l19 * k303 * k516 - k80 * k499 * k492
-        - k513 * k289 * k273 - k455 * k80 * k470 - g * k80 * k79 - k444 * k80 * k431
-        - k509 * k80 * k505 - k281 * k80 * k396 - k348 * k80 * k285 - k80 * k510 * k515
-        - k80 * k502 * k508)
-        + (-(k80 * k330 * k280) - k80 * k293 * k413 - k476 * k80 * k484
-            - k80 * k428 * k420);
-    rhs[20] = (-(k82 * k512 * k515) - k408 * k82 * k293 - k501 * k82 * k508
-        - k82 * k491 * k489 - k82 * k345 * k285 - k281 * k82 * k388 - k82 * k461 * k470
-        - g * k82 * k84 - k82 * k479 * k472 - k310 * k82 * k374 - k82 * k289 * k514
-        - k509 * k82 * k504 - k82 * k441 * k460 - k475 * k82 * k484 - k82 * k280 * k323
-        - k82 * k494 * k499)
-        + (-(k276 * k516 * k312) - k299 * k82 * k363 - k416 * k82 * k428
-            - k444 * k439 * k82);
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k9;
+    t_matrix[0][3] = _k14;
+    t_matrix[0][4] = _k19;
+    t_matrix[0][5] = _k24;
+    t_matrix[0][6] = _k29;
+    t_matrix[0][7] = _k33;
+    t_matrix[0][8] = _k37;
+    t_matrix[0][9] = _k41;
+    t_matrix[0][10] = _k45;
+    t_matrix[0][11] = _k49;
+    t_matrix[0][12] = _k53;
+    t_matrix[0][13] = _k57;
+    t_matrix[0][14] = _k61;
+    t_matrix[0][15] = _k65;
+    t_matrix[0][16] = _k69;
+    t_matrix[0][17] = _k73;
+    t_matrix[0][18] = _k77;
+    t_matrix[0][19] = _k81;
+    t_matrix[0][20] = _k85;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k1;
+    t_matrix[1][2] = _k86;
+    t_matrix[1][3] = _k87;
+    t_matrix[1][4] = _k88;
+    t_matrix[1][5] = _k89;
+    t_matrix[1][6] = _k90;
+    t_matrix[1][7] = _k91;
+    t_matrix[1][8] = _k92;
+    t_matrix[1][9] = _k93;
+    t_matrix[1][10] = _k94;
+    t_matrix[1][11] = _k95;
+    t_matrix[1][12] = _k96;
+    t_matrix[1][13] = _k97;
+    t_matrix[1][14] = _k98;
+    t_matrix[1][15] = _k99;
+    t_matrix[1][16] = _k100;
+    t_matrix[1][17] = _k101;
+    t_matrix[1][18] = _k102;
+    t_matrix[1][19] = _k103;
+    t_matrix[1][20] = _k104;
+    t_matrix[2][0] = _k9;
+    t_matrix[2][1] = _k86;
+    t_matrix[2][2] = l2 * _k8;
+    t_matrix[2][3] = _k105;
+    t_matrix[2][4] = _k106;
+    t_matrix[2][5] = _k107;
+    t_matrix[2][6] = _k108;
+    t_matrix[2][7] = _k109;
+    t_matrix[2][8] = _k110;
+    t_matrix[2][9] = _k111;
+    t_matrix[2][10] = _k112;
+    t_matrix[2][11] = _k113;
+    t_matrix[2][12] = _k114;
+    t_matrix[2][13] = _k115;
+    t_matrix[2][14] = _k116;
+    t_matrix[2][15] = _k117;
+    t_matrix[2][16] = _k118;
+    t_matrix[2][17] = _k119;
+    t_matrix[2][18] = _k120;
+    t_matrix[2][19] = _k121;
+    t_matrix[2][20] = _k122;
+    t_matrix[3][0] = _k14;
+    t_matrix[3][1] = _k87;
+    t_matrix[3][2] = _k105;
+    t_matrix[3][3] = l3 * _k11;
+    t_matrix[3][4] = _k123;
+    t_matrix[3][5] = _k124;
+    t_matrix[3][6] = _k125;
+    t_matrix[3][7] = _k126;
+    t_matrix[3][8] = _k127;
+    t_matrix[3][9] = _k128;
+    t_matrix[3][10] = _k129;
+    t_matrix[3][11] = _k130;
+    t_matrix[3][12] = _k131;
+    t_matrix[3][13] = _k132;
+    t_matrix[3][14] = _k133;
+    t_matrix[3][15] = _k134;
+    t_matrix[3][16] = _k135;
+    t_matrix[3][17] = _k136;
+    t_matrix[3][18] = _k137;
+    t_matrix[3][19] = _k138;
+    t_matrix[3][20] = _k139;
+    t_matrix[4][0] = _k19;
+    t_matrix[4][1] = _k88;
+    t_matrix[4][2] = _k106;
+    t_matrix[4][3] = _k123;
+    t_matrix[4][4] = l4 * _k16;
+    t_matrix[4][5] = _k140;
+    t_matrix[4][6] = _k141;
+    t_matrix[4][7] = _k142;
+    t_matrix[4][8] = _k143;
+    t_matrix[4][9] = _k144;
+    t_matrix[4][10] = _k145;
+    t_matrix[4][11] = _k146;
+    t_matrix[4][12] = _k147;
+    t_matrix[4][13] = _k148;
+    t_matrix[4][14] = _k149;
+    t_matrix[4][15] = _k150;
+    t_matrix[4][16] = _k151;
+    t_matrix[4][17] = _k152;
+    t_matrix[4][18] = _k153;
+    t_matrix[4][19] = _k154;
+    t_matrix[4][20] = _k155;
+    t_matrix[5][0] = _k24;
+    t_matrix[5][1] = _k89;
+    t_matrix[5][2] = _k107;
+    t_matrix[5][3] = _k124;
+    t_matrix[5][4] = _k140;
+    t_matrix[5][5] = l5 * _k21;
+    t_matrix[5][6] = _k156;
+    t_matrix[5][7] = _k157;
+    t_matrix[5][8] = _k158;
+    t_matrix[5][9] = _k159;
+    t_matrix[5][10] = _k160;
+    t_matrix[5][11] = _k161;
+    t_matrix[5][12] = _k162;
+    t_matrix[5][13] = _k163;
+    t_matrix[5][14] = _k164;
+    t_matrix[5][15] = _k165;
+    t_matrix[5][16] = _k166;
+    t_matrix[5][17] = _k167;
+    t_matrix[5][18] = _k168;
+    t_matrix[5][19] = _k169;
+    t_matrix[5][20] = _k170;
+    t_matrix[6][0] = _k29;
+    t_matrix[6][1] = _k90;
+    t_matrix[6][2] = _k108;
+    t_matrix[6][3] = _k125;
+    t_matrix[6][4] = _k141;
+    t_matrix[6][5] = _k156;
+    t_matrix[6][6] = l6 * _k28;
+    t_matrix[6][7] = _k171;
+    t_matrix[6][8] = _k172;
+    t_matrix[6][9] = _k173;
+    t_matrix[6][10] = _k174;
+    t_matrix[6][11] = _k175;
+    t_matrix[6][12] = _k176;
+    t_matrix[6][13] = _k177;
+    t_matrix[6][14] = _k178;
+    t_matrix[6][15] = _k179;
+    t_matrix[6][16] = _k180;
+    t_matrix[6][17] = _k181;
+    t_matrix[6][18] = _k182;
+    t_matrix[6][19] = _k183;
+    t_matrix[6][20] = _k184;
+    t_matrix[7][0] = _k33;
+    t_matrix[7][1] = _k91;
+    t_matrix[7][2] = _k109;
+    t_matrix[7][3] = _k126;
+    t_matrix[7][4] = _k142;
+    t_matrix[7][5] = _k157;
+    t_matrix[7][6] = _k171;
+    t_matrix[7][7] = l7 * _k32;
+    t_matrix[7][8] = _k185;
+    t_matrix[7][9] = _k186;
+    t_matrix[7][10] = _k187;
+    t_matrix[7][11] = _k188;
+    t_matrix[7][12] = _k189;
+    t_matrix[7][13] = _k190;
+    t_matrix[7][14] = _k191;
+    t_matrix[7][15] = _k192;
+    t_matrix[7][16] = _k193;
+    t_matrix[7][17] = _k194;
+    t_matrix[7][18] = _k195;
+    t_matrix[7][19] = _k196;
+    t_matrix[7][20] = _k197;
+    t_matrix[8][0] = _k37;
+    t_matrix[8][1] = _k92;
+    t_matrix[8][2] = _k110;
+    t_matrix[8][3] = _k127;
+    t_matrix[8][4] = _k143;
+    t_matrix[8][5] = _k158;
+    t_matrix[8][6] = _k172;
+    t_matrix[8][7] = _k185;
+    t_matrix[8][8] = l8 * _k36;
+    t_matrix[8][9] = _k198;
+    t_matrix[8][10] = _k199;
+    t_matrix[8][11] = _k200;
+    t_matrix[8][12] = _k201;
+    t_matrix[8][13] = _k202;
+    t_matrix[8][14] = _k203;
+    t_matrix[8][15] = _k204;
+    t_matrix[8][16] = _k205;
+    t_matrix[8][17] = _k206;
+    t_matrix[8][18] = _k207;
+    t_matrix[8][19] = _k208;
+    t_matrix[8][20] = _k209;
+    t_matrix[9][0] = _k41;
+    t_matrix[9][1] = _k93;
+    t_matrix[9][2] = _k111;
+    t_matrix[9][3] = _k128;
+    t_matrix[9][4] = _k144;
+    t_matrix[9][5] = _k159;
+    t_matrix[9][6] = _k173;
+    t_matrix[9][7] = _k186;
+    t_matrix[9][8] = _k198;
+    t_matrix[9][9] = l9 * _k40;
+    t_matrix[9][10] = _k210;
+    t_matrix[9][11] = _k211;
+    t_matrix[9][12] = _k212;
+    t_matrix[9][13] = _k213;
+    t_matrix[9][14] = _k214;
+    t_matrix[9][15] = _k215;
+    t_matrix[9][16] = _k216;
+    t_matrix[9][17] = _k217;
+    t_matrix[9][18] = _k218;
+    t_matrix[9][19] = _k219;
+    t_matrix[9][20] = _k220;
+    t_matrix[10][0] = _k45;
+    t_matrix[10][1] = _k94;
+    t_matrix[10][2] = _k112;
+    t_matrix[10][3] = _k129;
+    t_matrix[10][4] = _k145;
+    t_matrix[10][5] = _k160;
+    t_matrix[10][6] = _k174;
+    t_matrix[10][7] = _k187;
+    t_matrix[10][8] = _k199;
+    t_matrix[10][9] = _k210;
+    t_matrix[10][10] = l10 * _k42;
+    t_matrix[10][11] = _k221;
+    t_matrix[10][12] = _k222;
+    t_matrix[10][13] = _k223;
+    t_matrix[10][14] = _k224;
+    t_matrix[10][15] = _k225;
+    t_matrix[10][16] = _k226;
+    t_matrix[10][17] = _k227;
+    t_matrix[10][18] = _k228;
+    t_matrix[10][19] = _k229;
+    t_matrix[10][20] = _k230;
+    t_matrix[11][0] = _k49;
+    t_matrix[11][1] = _k95;
+    t_matrix[11][2] = _k113;
+    t_matrix[11][3] = _k130;
+    t_matrix[11][4] = _k146;
+    t_matrix[11][5] = _k161;
+    t_matrix[11][6] = _k175;
+    t_matrix[11][7] = _k188;
+    t_matrix[11][8] = _k200;
+    t_matrix[11][9] = _k211;
+    t_matrix[11][10] = _k221;
+    t_matrix[11][11] = l11 * _k48;
+    t_matrix[11][12] = _k231;
+    t_matrix[11][13] = _k232;
+    t_matrix[11][14] = _k233;
+    t_matrix[11][15] = _k234;
+    t_matrix[11][16] = _k235;
+    t_matrix[11][17] = _k236;
+    t_matrix[11][18] = _k237;
+    t_matrix[11][19] = _k238;
+    t_matrix[11][20] = _k239;
+    t_matrix[12][0] = _k53;
+    t_matrix[12][1] = _k96;
+    t_matrix[12][2] = _k114;
+    t_matrix[12][3] = _k131;
+    t_matrix[12][4] = _k147;
+    t_matrix[12][5] = _k162;
+    t_matrix[12][6] = _k176;
+    t_matrix[12][7] = _k189;
+    t_matrix[12][8] = _k201;
+    t_matrix[12][9] = _k212;
+    t_matrix[12][10] = _k222;
+    t_matrix[12][11] = _k231;
+    t_matrix[12][12] = l12 * _k50;
+    t_matrix[12][13] = _k240;
+    t_matrix[12][14] = _k241;
+    t_matrix[12][15] = _k242;
+    t_matrix[12][16] = _k243;
+    t_matrix[12][17] = _k244;
+    t_matrix[12][18] = _k245;
+    t_matrix[12][19] = _k246;
+    t_matrix[12][20] = _k247;
+    t_matrix[13][0] = _k57;
+    t_matrix[13][1] = _k97;
+    t_matrix[13][2] = _k115;
+    t_matrix[13][3] = _k132;
+    t_matrix[13][4] = _k148;
+    t_matrix[13][5] = _k163;
+    t_matrix[13][6] = _k177;
+    t_matrix[13][7] = _k190;
+    t_matrix[13][8] = _k202;
+    t_matrix[13][9] = _k213;
+    t_matrix[13][10] = _k223;
+    t_matrix[13][11] = _k232;
+    t_matrix[13][12] = _k240;
+    t_matrix[13][13] = l13 * _k56;
+    t_matrix[13][14] = _k248;
+    t_matrix[13][15] = _k249;
+    t_matrix[13][16] = _k250;
+    t_matrix[13][17] = _k251;
+    t_matrix[13][18] = _k252;
+    t_matrix[13][19] = _k253;
+    t_matrix[13][20] = _k254;
+    t_matrix[14][0] = _k61;
+    t_matrix[14][1] = _k98;
+    t_matrix[14][2] = _k116;
+    t_matrix[14][3] = _k133;
+    t_matrix[14][4] = _k149;
+    t_matrix[14][5] = _k164;
+    t_matrix[14][6] = _k178;
+    t_matrix[14][7] = _k191;
+    t_matrix[14][8] = _k203;
+    t_matrix[14][9] = _k214;
+    t_matrix[14][10] = _k224;
+    t_matrix[14][11] = _k233;
+    t_matrix[14][12] = _k241;
+    t_matrix[14][13] = _k248;
+    t_matrix[14][14] = l14 * _k58;
+    t_matrix[14][15] = _k255;
+    t_matrix[14][16] = _k256;
+    t_matrix[14][17] = _k257;
+    t_matrix[14][18] = _k258;
+    t_matrix[14][19] = _k259;
+    t_matrix[14][20] = _k260;
+    t_matrix[15][0] = _k65;
+    t_matrix[15][1] = _k99;
+    t_matrix[15][2] = _k117;
+    t_matrix[15][3] = _k134;
+    t_matrix[15][4] = _k150;
+    t_matrix[15][5] = _k165;
+    t_matrix[15][6] = _k179;
+    t_matrix[15][7] = _k192;
+    t_matrix[15][8] = _k204;
+    t_matrix[15][9] = _k215;
+    t_matrix[15][10] = _k225;
+    t_matrix[15][11] = _k234;
+    t_matrix[15][12] = _k242;
+    t_matrix[15][13] = _k249;
+    t_matrix[15][14] = _k255;
+    t_matrix[15][15] = l15 * _k62;
+    t_matrix[15][16] = _k261;
+    t_matrix[15][17] = _k262;
+    t_matrix[15][18] = _k263;
+    t_matrix[15][19] = _k264;
+    t_matrix[15][20] = _k265;
+    t_matrix[16][0] = _k69;
+    t_matrix[16][1] = _k100;
+    t_matrix[16][2] = _k118;
+    t_matrix[16][3] = _k135;
+    t_matrix[16][4] = _k151;
+    t_matrix[16][5] = _k166;
+    t_matrix[16][6] = _k180;
+    t_matrix[16][7] = _k193;
+    t_matrix[16][8] = _k205;
+    t_matrix[16][9] = _k216;
+    t_matrix[16][10] = _k226;
+    t_matrix[16][11] = _k235;
+    t_matrix[16][12] = _k243;
+    t_matrix[16][13] = _k250;
+    t_matrix[16][14] = _k256;
+    t_matrix[16][15] = _k261;
+    t_matrix[16][16] = l16 * _k66;
+    t_matrix[16][17] = _k266;
+    t_matrix[16][18] = _k267;
+    t_matrix[16][19] = _k268;
+    t_matrix[16][20] = _k269;
+    t_matrix[17][0] = _k73;
+    t_matrix[17][1] = _k101;
+    t_matrix[17][2] = _k119;
+    t_matrix[17][3] = _k136;
+    t_matrix[17][4] = _k152;
+    t_matrix[17][5] = _k167;
+    t_matrix[17][6] = _k181;
+    t_matrix[17][7] = _k194;
+    t_matrix[17][8] = _k206;
+    t_matrix[17][9] = _k217;
+    t_matrix[17][10] = _k227;
+    t_matrix[17][11] = _k236;
+    t_matrix[17][12] = _k244;
+    t_matrix[17][13] = _k251;
+    t_matrix[17][14] = _k257;
+    t_matrix[17][15] = _k262;
+    t_matrix[17][16] = _k266;
+    t_matrix[17][17] = l17 * _k70;
+    t_matrix[17][18] = _k270;
+    t_matrix[17][19] = _k271;
+    t_matrix[17][20] = _k272;
+    t_matrix[18][0] = _k77;
+    t_matrix[18][1] = _k102;
+    t_matrix[18][2] = _k120;
+    t_matrix[18][3] = _k137;
+    t_matrix[18][4] = _k153;
+    t_matrix[18][5] = _k168;
+    t_matrix[18][6] = _k182;
+    t_matrix[18][7] = _k195;
+    t_matrix[18][8] = _k207;
+    t_matrix[18][9] = _k218;
+    t_matrix[18][10] = _k228;
+    t_matrix[18][11] = _k237;
+    t_matrix[18][12] = _k245;
+    t_matrix[18][13] = _k252;
+    t_matrix[18][14] = _k258;
+    t_matrix[18][15] = _k263;
+    t_matrix[18][16] = _k267;
+    t_matrix[18][17] = _k270;
+    t_matrix[18][18] = l18 * _k74;
+    t_matrix[18][19] = _k274;
+    t_matrix[18][20] = _k275;
+    t_matrix[19][0] = _k81;
+    t_matrix[19][1] = _k103;
+    t_matrix[19][2] = _k121;
+    t_matrix[19][3] = _k138;
+    t_matrix[19][4] = _k154;
+    t_matrix[19][5] = _k169;
+    t_matrix[19][6] = _k183;
+    t_matrix[19][7] = _k196;
+    t_matrix[19][8] = _k208;
+    t_matrix[19][9] = _k219;
+    t_matrix[19][10] = _k229;
+    t_matrix[19][11] = _k238;
+    t_matrix[19][12] = _k246;
+    t_matrix[19][13] = _k253;
+    t_matrix[19][14] = _k259;
+    t_matrix[19][15] = _k264;
+    t_matrix[19][16] = _k268;
+    t_matrix[19][17] = _k271;
+    t_matrix[19][18] = _k274;
+    t_matrix[19][19] = l19 * _k80;
+    t_matrix[19][20] = _k277;
+    t_matrix[20][0] = _k85;
+    t_matrix[20][1] = _k104;
+    t_matrix[20][2] = _k122;
+    t_matrix[20][3] = _k139;
+    t_matrix[20][4] = _k155;
+    t_matrix[20][5] = _k170;
+    t_matrix[20][6] = _k184;
+    t_matrix[20][7] = _k197;
+    t_matrix[20][8] = _k209;
+    t_matrix[20][9] = _k220;
+    t_matrix[20][10] = _k230;
+    t_matrix[20][11] = _k239;
+    t_matrix[20][12] = _k247;
+    t_matrix[20][13] = _k254;
+    t_matrix[20][14] = _k260;
+    t_matrix[20][15] = _k265;
+    t_matrix[20][16] = _k269;
+    t_matrix[20][17] = _k272;
+    t_matrix[20][18] = _k275;
+    t_matrix[20][19] = _k277;
+    t_matrix[20][20] = l20 * _k82;
+    rhs[0] = (F + _k279 * _k64 + _k280 * _k0 * _k3 + _k23 * _k282 + _k35 * _k284
+        + _k6 * _k286 + _k39 * _k288 + _k290 * _k76 + _k72 * _k292 + _k26 * _k294
+        + _k52 * _k296 + _k298 * _k68 + _k13 * _k300 + _k302 * _k44 + _k303 * _k84
+        + _k55 * _k305)
+        + (_k31 * _k307 + _k309 * _k60 + _k18 * _k311 + _k313 * _k79 + _k315 * _k47);
+    rhs[1] = (l1 * _k316 * _k309 - g * _k1 * _k3 + l1 * _k317 * _k311
+        + l1 * _k296 * _k318 + l1 * _k319 * _k307 + l1 * _k320 * _k294
+        + l1 * _k315 * _k321 + l1 * _k322 * _k284 + l1 * _k303 * _k323
+        + l1 * _k300 * _k324 + l1 * _k325 * _k282 + l1 * _k292 * _k326
+        + l1 * _k327 * _k288 + l1 * _k286 * _k328 + l1 * _k298 * _k329
+        + l1 * _k313 * _k330)
+        + (l1 * _k331 * _k279 + l1 * _k332 * _k302 + l1 * _k333 * _k305
+            + l1 * _k290 * _k334);
+    rhs[2] = (-(_k280 * _k8 * _k328) + l2 * _k307 * _k335 + l2 * _k336 * _k292
+        + l2 * _k282 * _k337 + l2 * _k338 * _k294 + l2 * _k290 * _k339
+        + l2 * _k309 * _k340 + l2 * _k315 * _k341 + l2 * _k342 * _k279
+        + l2 * _k343 * _k311 + l2 * _k344 * _k302 + l2 * _k303 * _k345
+        + l2 * _k300 * _k346 - g * _k6 * _k8 + l2 * _k347 * _k305 + l2 * _k348 * _k313)
+        + (l2 * _k288 * _k349 + l2 * _k298 * _k350 + l2 * _k351 * _k296
+            + l2 * _k352 * _k284);
+    rhs[3] = (l3 * _k315 * _k353 + l3 * _k292 * _k354 + l3 * _k355 * _k294
+        + l3 * _k313 * _k356 + l3 * _k288 * _k357 + l3 * _k309 * _k358
+        + l3 * _k359 * _k290 - g * _k11 * _k13 - _k11 * _k285 * _k346
+        + l3 * _k360 * _k282 + l3 * _k361 * _k311 + l3 * _k362 * _k307
+        + l3 * _k303 * _k363 + l3 * _k364 * _k279 + l3 * _k365 * _k302
+        + l3 * _k366 * _k305)
+        + (l3 * _k298 * _k367 - _k11 * _k280 * _k324 + l3 * _k368 * _k284
+            + l3 * _k369 * _k296);
+    rhs[4] = (l4 * _k370 * _k282 + l4 * _k371 * _k315 + l4 * _k372 * _k307
+        + l4 * _k373 * _k290 - _k317 * _k16 * _k280 + l4 * _k303 * _k374
+        + l4 * _k375 * _k309 + l4 * _k376 * _k292 + l4 * _k377 * _k284
+        + l4 * _k288 * _k378 + l4 * _k302 * _k379 + l4 * _k380 * _k294
+        + l4 * _k313 * _k381 + l4 * _k382 * _k305 - _k299 * _k16 * _k361
+        - g * _k16 * _k18)
+        + (l4 * _k298 * _k383 + l4 * _k384 * _k296 - _k16 * _k343 * _k285
+            + l4 * _k385 * _k279);
+    rhs[5] = (l5 * _k302 * _k386 + l5 * _k387 * _k296 + l5 * _k303 * _k388
+        - _k299 * _k360 * _k21 + l5 * _k315 * _k389 + l5 * _k390 * _k288
+        + l5 * _k391 * _k292 - _k21 * _k285 * _k337 + l5 * _k309 * _k392
+        + l5 * _k393 * _k307 + l5 * _k394 * _k305 - g * _k23 * _k21 + l5 * _k395 * _k284
+        + l5 * _k313 * _k396 - _k310 * _k370 * _k21 - _k21 * _k325 * _k280)
+        + (l5 * _k298 * _k397 + l5 * _k398 * _k279 + l5 * _k399 * _k290
+            + l5 * _k400 * _k294);
+    rhs[6] = (-(_k281 * _k28 * _k400) - _k28 * _k338 * _k285 - g * _k28 * _k26
+        - _k28 * _k310 * _k380 + l6 * _k401 * _k292 + l6 * _k279 * _k402
+        + l6 * _k403 * _k307 - _k355 * _k299 * _k28 + l6 * _k404 * _k302
+        + l6 * _k288 * _k405 + l6 * _k406 * _k305 - _k28 * _k320 * _k280
+        + l6 * _k407 * _k284 + l6 * _k408 * _k303 + l6 * _k409 * _k290
+        + l6 * _k309 * _k410)
+        + (l6 * _k315 * _k411 + l6 * _k412 * _k296 + l6 * _k313 * _k413
+            + l6 * _k298 * _k414);
+    rhs[7] = (l7 * _k288 * _k415 + l7 * _k416 * _k303 + l7 * _k417 * _k305
+        + l7 * _k302 * _k418 - _k32 * _k335 * _k285 - _k281 * _k32 * _k393
+        - _k319 * _k32 * _k280 - _k403 * _k32 * _k293 + l7 * _k419 * _k296
+        + l7 * _k313 * _k420 + l7 * _k309 * _k421 + l7 * _k422 * _k279
+        + l7 * _k423 * _k284 + l7 * _k298 * _k424 - g * _k32 * _k31 + l7 * _k425 * _k315)
+        + (-(_k362 * _k299 * _k32) + l7 * _k426 * _k292 + l7 * _k290 * _k427
+            - _k310 * _k32 * _k372);
+    rhs[8] = (-(_k423 * _k428 * _k36) + l8 * _k298 * _k429 + l8 * _k315 * _k430
+        + l8 * _k313 * _k431 - _k281 * _k395 * _k36 + l8 * _k288 * _k432
+        + l8 * _k433 * _k305 - _k310 * _k377 * _k36 + l8 * _k434 * _k292
+        + l8 * _k435 * _k279 + l8 * _k436 * _k296 - g * _k35 * _k36 + l8 * _k290 * _k437
+        - _k299 * _k368 * _k36 - _k293 * _k36 * _k407 + l8 * _k438 * _k302)
+        + (l8 * _k439 * _k303 - _k352 * _k36 * _k285 - _k322 * _k280 * _k36
+            + l8 * _k309 * _k440);
+    rhs[9] = (l9 * _k303 * _k441 - _k327 * _k280 * _k40 + l9 * _k298 * _k442
+        - _k293 * _k405 * _k40 + l9 * _k313 * _k443 - _k444 * _k432 * _k40
+        + l9 * _k315 * _k445 + l9 * _k296 * _k446 - _k428 * _k415 * _k40
+        - g * _k39 * _k40 - _k299 * _k357 * _k40 - _k40 * _k285 * _k349
+        + l9 * _k309 * _k447 + l9 * _k302 * _k448 + l9 * _k449 * _k292
+        + l9 * _k450 * _k305)
+        + (-(_k310 * _k378 * _k40) + l9 * _k279 * _k451 + l9 * _k452 * _k290
+            - _k281 * _k390 * _k40);
+    rhs[10] = (-(_k344 * _k42 * _k285) + l10 * _k453 * _k305 + l10 * _k309 * _k454
+        - _k42 * _k428 * _k418 + l10 * _k455 * _k313 - _k444 * _k438 * _k42
+        + l10 * _k456 * _k315 + l10 * _k457 * _k279 + l10 * _k458 * _k290
+        - _k332 * _k42 * _k280 - _k404 * _k42 * _k293 + l10 * _k296 * _k459
+        - _k42 * _k448 * _k460 + l10 * _k303 * _k461 + l10 * _k462 * _k292
+        - _k310 * _k42 * _k379)
+        + (-(g * _k42 * _k44) - _k281 * _k42 * _k386 - _k365 * _k299 * _k42
+            + l10 * _k463 * _k298);
+    rhs[11] = (-(_k48 * _k445 * _k460) + l11 * _k464 * _k305 + l11 * _k292 * _k465
+        + l11 * _k296 * _k466 + l11 * _k467 * _k279 - g * _k48 * _k47
+        + l11 * _k313 * _k468 + l11 * _k298 * _k469 - _k425 * _k428 * _k48
+        - _k456 * _k48 * _k470 + l11 * _k471 * _k309 + l11 * _k303 * _k472
+        + l11 * _k290 * _k473 - _k371 * _k310 * _k48 - _k411 * _k293 * _k48
+        - _k281 * _k48 * _k389)
+        + (-(_k444 * _k430 * _k48) - _k299 * _k353 * _k48 - _k321 * _k48 * _k280
+            - _k48 * _k341 * _k285);
+    rhs[12] = (-(_k299 * _k50 * _k369) - _k50 * _k351 * _k285 - _k50 * _k460 * _k446
+        + l12 * _k474 * _k279 - _k384 * _k50 * _k310 - _k50 * _k280 * _k318
+        - g * _k50 * _k52 - _k281 * _k50 * _k387 + l12 * _k475 * _k303
+        - _k50 * _k428 * _k419 - _k50 * _k459 * _k470 - _k50 * _k293 * _k412
+        + l12 * _k476 * _k313 + l12 * _k292 * _k477 + l12 * _k309 * _k478
+        - _k444 * _k50 * _k436)
+        + (-(_k50 * _k466 * _k479) + l12 * _k480 * _k305 + l12 * _k290 * _k481
+            + l12 * _k298 * _k482);
+    rhs[13] = (-(g * _k55 * _k56) + l13 * _k298 * _k483 - _k480 * _k484 * _k56
+        - _k444 * _k56 * _k433 - _k428 * _k56 * _k417 - _k310 * _k382 * _k56
+        + l13 * _k290 * _k485 - _k450 * _k460 * _k56 + l13 * _k279 * _k486
+        - _k366 * _k299 * _k56 - _k56 * _k347 * _k285 - _k333 * _k280 * _k56
+        + l13 * _k487 * _k292 + l13 * _k488 * _k313 - _k464 * _k479 * _k56
+        - _k394 * _k281 * _k56)
+        + (l13 * _k303 * _k489 - _k406 * _k293 * _k56 - _k56 * _k453 * _k470
+            + l13 * _k309 * _k490);
+    rhs[14] = (-(_k471 * _k479 * _k58) - g * _k60 * _k58 - _k490 * _k491 * _k58
+        - _k281 * _k392 * _k58 - _k428 * _k58 * _k421 - _k58 * _k454 * _k470
+        + l14 * _k313 * _k492 + l14 * _k279 * _k493 + l14 * _k303 * _k494
+        - _k410 * _k293 * _k58 - _k375 * _k310 * _k58 - _k484 * _k58 * _k478
+        + l14 * _k298 * _k495 - _k447 * _k460 * _k58 - _k316 * _k280 * _k58
+        - _k340 * _k58 * _k285)
+        + (l14 * _k496 * _k292 + l14 * _k290 * _k497 - _k444 * _k440 * _k58
+            - _k299 * _k358 * _k58);
+    rhs[15] = (-(_k62 * _k474 * _k484) - _k62 * _k491 * _k486 + l15 * _k498 * _k292
+        - _k299 * _k62 * _k364 - g * _k62 * _k64 - _k62 * _k293 * _k402
+        - _k62 * _k457 * _k470 - _k331 * _k62 * _k280 - _k444 * _k62 * _k435
+        - _k62 * _k499 * _k493 + l15 * _k290 * _k500 - _k62 * _k467 * _k479
+        - _k385 * _k310 * _k62 + l15 * _k501 * _k303 - _k422 * _k62 * _k428
+        + l15 * _k313 * _k502)
+        + (l15 * _k298 * _k503 - _k281 * _k398 * _k62 - _k62 * _k342 * _k285
+            - _k62 * _k460 * _k451);
+    rhs[16] = (-(_k66 * _k310 * _k383) - _k66 * _k469 * _k479 - _k66 * _k491 * _k483
+        + l16 * _k303 * _k504 - _k66 * _k293 * _k414 - _k444 * _k66 * _k429
+        + l16 * _k313 * _k505 - _k66 * _k428 * _k424 + l16 * _k506 * _k292
+        - _k281 * _k66 * _k397 - _k66 * _k329 * _k280 - _k66 * _k460 * _k442
+        + l16 * _k507 * _k290 - _k66 * _k495 * _k499 - g * _k66 * _k68
+        - _k463 * _k66 * _k470)
+        + (-(_k299 * _k66 * _k367) - _k66 * _k484 * _k482 - _k66 * _k350 * _k285
+            - _k66 * _k503 * _k508);
+    rhs[17] = (-(_k70 * _k479 * _k465) - _k70 * _k444 * _k434 - _k506 * _k509 * _k70
+        - _k70 * _k484 * _k477 - _k281 * _k70 * _k391 - _k70 * _k280 * _k326
+        - _k70 * _k460 * _k449 - _k70 * _k498 * _k508 - _k70 * _k376 * _k310
+        - _k70 * _k496 * _k499 - _k426 * _k70 * _k428 - _k70 * _k487 * _k491
+        - _k70 * _k293 * _k401 - _k336 * _k70 * _k285 - _k70 * _k299 * _k354
+        + l17 * _k313 * _k510)
+        + (l17 * _k511 * _k290 - g * _k70 * _k72 - _k462 * _k70 * _k470
+            + l17 * _k303 * _k512);
+    rhs[18] = (-(_k74 * _k509 * _k507) - _k409 * _k74 * _k293 - _k74 * _k280 * _k334
+        - _k74 * _k281 * _k399 - _k74 * _k500 * _k508 - _k74 * _k428 * _k427
+        - _k74 * _k491 * _k485 - _k74 * _k484 * _k481 - _k74 * _k479 * _k473
+        + l18 * _k313 * _k513 - _k74 * _k444 * _k437 - _k74 * _k373 * _k310
+        - _k74 * _k299 * _k359 - _k74 * _k339 * _k285 + _k303 * _k514
+        - _k74 * _k452 * _k460)
+        + (-(_k74 * _k499 * _k497) - _k74 * _k511 * _k515 - g * _k74 * _k76
+            - _k74 * _k458 * _k470);
+    rhs[19] = (-(_k80 * _k310 * _k381) - _k488 * _k80 * _k491 - _k80 * _k468 * _k479
+        - _k80 * _k460 * _k443 - _k299 * _k80 * _k356 + l19 * _k303 * _k516
+        - _k80 * _k499 * _k492 - _k513 * _k289 * _k273 - _k455 * _k80 * _k470
+        - g * _k80 * _k79 - _k444 * _k80 * _k431 - _k509 * _k80 * _k505
+        - _k281 * _k80 * _k396 - _k348 * _k80 * _k285 - _k80 * _k510 * _k515
+        - _k80 * _k502 * _k508)
+        + (-(_k80 * _k330 * _k280) - _k80 * _k293 * _k413 - _k476 * _k80 * _k484
+            - _k80 * _k428 * _k420);
+    rhs[20] = (-(_k82 * _k512 * _k515) - _k408 * _k82 * _k293 - _k501 * _k82 * _k508
+        - _k82 * _k491 * _k489 - _k82 * _k345 * _k285 - _k281 * _k82 * _k388
+        - _k82 * _k461 * _k470 - g * _k82 * _k84 - _k82 * _k479 * _k472
+        - _k310 * _k82 * _k374 - _k82 * _k289 * _k514 - _k509 * _k82 * _k504
+        - _k82 * _k441 * _k460 - _k475 * _k82 * _k484 - _k82 * _k280 * _k323
+        - _k82 * _k494 * _k499)
+        + (-(_k276 * _k516 * _k312) - _k299 * _k82 * _k363 - _k416 * _k82 * _k428
+            - _k444 * _k439 * _k82);
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -1418,6 +1477,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -1426,16 +1486,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -1494,164 +1556,6 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
-/// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
-/// accelerations from [`u_dot`].
-///
-/// - `F^c_u0 = 0`
-/// - `F^c_u1 = 0`
-/// - `F^c_u2 = 0`
-/// - `F^c_u3 = 0`
-/// - `F^c_u4 = 0`
-/// - `F^c_u5 = 0`
-/// - `F^c_u6 = 0`
-/// - `F^c_u7 = 0`
-/// - `F^c_u8 = 0`
-/// - `F^c_u9 = 0`
-/// - `F^c_u10 = 0`
-/// - `F^c_u11 = 0`
-/// - `F^c_u12 = 0`
-/// - `F^c_u13 = 0`
-/// - `F^c_u14 = 0`
-/// - `F^c_u15 = 0`
-/// - `F^c_u16 = 0`
-/// - `F^c_u17 = 0`
-/// - `F^c_u18 = 0`
-/// - `F^c_u19 = 0`
-/// - `F^c_u20 = 0`
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-/// - `u_dot`: accelerations, in the order of [`SPEEDS`]
-///
-/// # Errors
-/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
-/// configurations (a toggle position, a division by a coordinate that is zero) or when an
-/// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_forces(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    u_dot: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; NU],
-) -> Result<(), EvalError> {
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = 0.0;
-    out[3] = 0.0;
-    out[4] = 0.0;
-    out[5] = 0.0;
-    out[6] = 0.0;
-    out[7] = 0.0;
-    out[8] = 0.0;
-    out[9] = 0.0;
-    out[10] = 0.0;
-    out[11] = 0.0;
-    out[12] = 0.0;
-    out[13] = 0.0;
-    out[14] = 0.0;
-    out[15] = 0.0;
-    out[16] = 0.0;
-    out[17] = 0.0;
-    out[18] = 0.0;
-    out[19] = 0.0;
-    out[20] = 0.0;
-    check_finite(out, "constraint_forces")
-}
-
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
@@ -1669,7 +1573,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -1678,6 +1583,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let q1 = q[1];
     let q2 = q[2];
     let q3 = q[3];
@@ -1761,1083 +1667,1238 @@ pub fn energy(
     let l19 = p[39];
     let l20 = p[40];
     let g = p[41];
-    let (k0, k1) = ::libm::sincos(q3);
-    let k2 = l3 * u3;
-    let k3 = k0 * k2;
-    let k4 = l9 * u9;
-    let (k5, k6) = ::libm::sincos(q9);
-    let k7 = k4 * k5;
-    let k8 = m14 * k7;
-    let (k9, k10) = ::libm::sincos(q11);
-    let k11 = l11 * u11;
-    let k12 = k9 * k11;
-    let (k13, k14) = ::libm::sincos(q12);
-    let k15 = l12 * u12;
-    let k16 = k13 * k15;
-    let k17 = m19 * k16;
-    let k18 = l1 * u1;
-    let k19 = u1 * l1 * k18;
-    let k20 = l17 * u17;
-    let (k21, k22) = ::libm::sincos(q17);
-    let k23 = k20 * k21;
-    let k24 = m18 * k16;
-    let (k25, k26) = ::libm::sincos(q14);
-    let k27 = l14 * u14;
-    let k28 = k26 * k27;
-    let k29 = m19 * k28;
-    let (k30, k31) = ::libm::sincos(q19);
-    let k32 = l19 * u19;
-    let k33 = k31 * k32;
-    let k34 = l6 * u6;
-    let (k35, k36) = ::libm::sincos(q6);
-    let k37 = k34 * k36;
-    let k38 = l4 * u4;
-    let (k39, k40) = ::libm::sincos(q4);
-    let k41 = k38 * k40;
-    let k42 = k37 * k41;
-    let k43 = l5 * u5;
-    let (k44, k45) = ::libm::sincos(q5);
-    let k46 = k43 * k44;
-    let (k47, k48) = ::libm::sincos(q2);
-    let k49 = l2 * u2;
-    let k50 = k47 * k49;
-    let k51 = k46 * k50;
-    let k52 = m20 * k33;
-    let k53 = k4 * k6;
-    let k54 = m20 * k41;
-    let (k55, k56) = ::libm::sincos(q15);
-    let k57 = l15 * u15;
-    let k58 = k56 * k57;
-    let k59 = k10 * k11;
-    let k60 = m20 * k59;
-    let k61 = k48 * k49;
-    let (k62, k63) = ::libm::sincos(q1);
-    let k64 = k18 * k63;
-    let k65 = k45 * k43;
-    let k66 = k64 * k65;
-    let (k67, k68) = ::libm::sincos(q16);
-    let k69 = l16 * u16;
-    let k70 = k67 * k69;
-    let k71 = m19 * k70;
-    let k72 = u3 * l3 * k2;
-    let (k73, k74) = ::libm::sincos(q8);
-    let k75 = l8 * u8;
-    let k76 = k74 * k75;
-    let k77 = k76 * k61;
-    let k78 = l10 * u10;
-    let (k79, k80) = ::libm::sincos(q10);
-    let k81 = k78 * k80;
-    let k82 = k68 * k69;
-    let k83 = m18 * k82;
-    let k84 = u8 * l8 * k75;
-    let k85 = k41 * k53;
-    let k86 = k38 * k39;
-    let k87 = m14 * k12;
-    let k88 = k75 * k73;
-    let k89 = k30 * k32;
-    let k90 = m20 * k89;
-    let (k91, k92) = ::libm::sincos(q7);
-    let k93 = l7 * u7;
-    let k94 = k92 * k93;
-    let k95 = m8 * k94;
-    let k96 = u0 * u0;
-    let k97 = m13 * k7;
-    let k98 = k91 * k93;
-    let k99 = m16 * k98;
-    let k100 = m17 * k59;
-    let k101 = k1 * k2;
-    let k102 = k101 * k53;
-    let k103 = m17 * k37;
-    let k104 = m20 * l20;
-    let k105 = u20 * k104;
-    let (k106, k107) = ::libm::sincos(q20);
-    let k108 = k105 * k107;
-    let k109 = k18 * k62;
-    let k110 = k86 * k109;
-    let k111 = m15 * k98;
-    let (k112, k113) = ::libm::sincos(q13);
-    let k114 = l13 * u13;
-    let k115 = k112 * k114;
-    let k116 = m13 * k115;
-    let k117 = m15 * k28;
-    let k118 = k14 * k15;
-    let k119 = m17 * k118;
-    let k120 = u9 * l9 * k4;
-    let k121 = m14 * k81;
-    let k122 = m15 * k12;
-    let k123 = k35 * k34;
-    let k124 = m20 * k123;
-    let k125 = m17 * k12;
-    let k126 = k101 * k41;
-    let k127 = m14 * k123;
-    let k128 = u0 * k109;
-    let k129 = k25 * k27;
-    let k130 = m17 * k129;
-    let k131 = m20 * k23;
-    let k132 = u4 * l4 * k38;
-    let k133 = m11 * k59;
-    let k134 = m20 * k12;
-    let k135 = l5 * u5 * k43;
-    let k136 = k64 * k53;
-    let k137 = m16 * k59;
-    let k138 = m17 * k28;
-    let k139 = l7 * u7 * k93;
-    let k140 = m12 * k12;
-    let k141 = k76 * k101;
-    let k142 = m20 * k86;
-    let k143 = k55 * k57;
-    let k144 = l18 * u18;
-    let (k145, k146) = ::libm::sincos(q18);
-    let k147 = k144 * k145;
-    let k148 = m20 * k147;
-    let k149 = m7 * k94;
-    let k150 = m13 * k12;
-    let k151 = m13 * k118;
-    let k152 = m20 * k70;
-    let k153 = m19 * k53;
-    let k154 = k20 * k22;
-    let k155 = k76 * k65;
-    let k156 = m16 * k7;
-    let k157 = m20 * k81;
-    let k158 = u0 * k50;
-    let k159 = m18 * k123;
-    let k160 = m18 * k7;
-    let k161 = u0 * k3;
-    let k162 = m11 * k7;
-    let k163 = u10 * l10 * k78;
-    let k164 = m18 * k94;
-    let k165 = m17 * k143;
-    let k166 = k113 * k114;
-    let k167 = m19 * k166;
-    let k168 = k50 * k109;
-    let k169 = m12 * k98;
-    let k170 = m17 * k115;
-    let k171 = k79 * k78;
-    let k172 = m15 * k123;
-    let k173 = m19 * k147;
-    let k174 = m17 * k123;
-    let k175 = k3 * k109;
-    let k176 = m11 * k98;
-    let k177 = m17 * k7;
-    let k178 = m10 * k98;
-    let k179 = k101 * k65;
-    let k180 = m19 * k37;
-    let k181 = m19 * k58;
-    let k182 = m11 * k123;
-    let k183 = m20 * k82;
-    let k184 = m18 * k70;
-    let k185 = m14 * k16;
-    let k186 = m15 * k118;
-    let k187 = m9 * k123;
-    let k188 = m11 * k81;
-    let k189 = m16 * k58;
-    let k190 = m9 * k7;
-    let k191 = m15 * k94;
-    let k192 = m12 * k171;
-    let k193 = m7 * k123;
-    let k194 = m14 * k171;
-    let k195 = m19 * k33;
-    let k196 = m13 * k59;
-    let k197 = m19 * k82;
-    let k198 = m20 * k28;
-    let k199 = m15 * k53;
-    let k200 = l11 * u11 * k11;
-    let k201 = m11 * k94;
-    let k202 = m19 * k123;
-    let k203 = m12 * k7;
-    let k204 = m16 * k12;
-    let k205 = k76 * k64;
-    let k206 = m15 * k143;
-    let k207 = m15 * k115;
-    let k208 = m16 * k118;
-    let k209 = m20 * k115;
-    let k210 = m16 * k28;
-    let k211 = m6 * k123;
-    let k212 = k46 * k109;
-    let k213 = m16 * k94;
-    let k214 = m14 * k94;
-    let k215 = m18 * k143;
-    let k216 = k64 * k41;
-    let k217 = m12 * k16;
-    let k218 = m20 * k94;
-    let k219 = m18 * k3;
-    let k220 = k64 * k101;
-    let k221 = m9 * k94;
-    let k222 = k61 * k101;
-    let k223 = m13 * k16;
-    let k224 = k41 * k65;
-    let k225 = k46 * k3;
-    let k226 = k3 * k86;
-    let k227 = m20 * k129;
-    let k228 = k3 * k50;
-    let k229 = m17 * k70;
-    let k230 = m19 * k118;
-    let k231 = k61 * k64;
-    let k232 = k61 * k53;
-    let k233 = m13 * k98;
-    let k234 = k144 * k146;
-    let k235 = m19 * k81;
-    let k236 = m19 * k86;
-    let k237 = m19 * k88;
-    let k238 = l2 * u2 * k49;
-    let k239 = u12 * l12 * k15;
-    let k240 = m16 * k143;
-    let k241 = m20 * k154;
-    let k242 = k88 * k109;
-    let k243 = m18 * k81;
-    let k244 = m17 * k94;
-    let k245 = k105 * k106;
-    let k246 = m19 * k98;
-    let k247 = k76 * k41;
-    let k248 = k86 * k50;
-    let k249 = k46 * k88;
-    let k250 = m16 * k123;
-    let k251 = m12 * k123;
-    let k252 = m11 * k171;
-    let k253 = k61 * k41;
-    let k254 = m19 * k115;
-    let k255 = m14 * k98;
-    let k256 = m15 * k7;
-    let k257 = m19 * k7;
-    let k258 = m16 * k81;
-    let k259 = k46 * k86;
-    let k260 = u6 * l6 * k34;
-    let k261 = m16 * k82;
-    let k262 = m15 * k171;
-    let k263 = m14 * k129;
-    let k264 = m18 * k98;
-    let k265 = m20 * k98;
-    let k266 = m20 * k143;
-    let k267 = m14 * k166;
-    let k268 = m10 * k81;
-    let k269 = k37 * k53;
-    let k270 = m12 * k81;
-    let k271 = m12 * k59;
-    let k272 = m14 * k37;
-    let k273 = m18 * k166;
-    let k274 = k88 * k50;
-    let k275 = m12 * k94;
-    let k276 = m15 * k16;
-    let k277 = m19 * k143;
-    let k278 = m17 * k81;
-    let k279 = m16 * k88;
-    let k280 = m19 * k154;
-    let k281 = u0 * k86;
-    let k282 = u0 * k46;
-    let k283 = m20 * k118;
-    let k284 = m14 * k59;
-    let k285 = m19 * k171;
-    let k286 = m12 * k118;
-    let k287 = m8 * k98;
-    let k288 = m13 * k123;
-    let k289 = m17 * k98;
-    let k290 = m18 * k171;
-    let k291 = u13 * l13 * k114;
-    let k292 = m20 * k166;
-    let k293 = m19 * k23;
-    let k294 = m14 * k118;
-    let k295 = m19 * k89;
-    let k296 = m15 * k59;
-    let k297 = m16 * k129;
-    let k298 = m18 * k115;
-    let k299 = k64 * k37;
-    let k300 = m18 * k12;
-    let k301 = m20 * k234;
-    let k302 = m18 * k23;
-    let k303 = m10 * k7;
-    let k304 = m18 * k118;
-    let k305 = u0 * k88;
-    let k306 = m16 * k16;
-    let k307 = l16 * u16 * k69;
-    let k308 = k61 * k65;
-    let k309 = m18 * k147;
-    let k310 = k37 * k65;
-    let k311 = m18 * k37;
-    let k312 = m17 * k23;
-    let k313 = m20 * k16;
-    let k314 = m16 * k166;
-    let k315 = k76 * k53;
-    let k316 = m18 * k58;
-    let k317 = m14 * k115;
-    let k318 = m18 * k129;
-    let k319 = m15 * k129;
-    let k320 = m20 * k171;
-    let k321 = m16 * k171;
-    let k322 = m9 * k98;
-    let k323 = m10 * k171;
-    let k324 = m19 * k59;
-    let k325 = m18 * k154;
-    let k326 = m18 * k28;
-    let k327 = m20 * k58;
-    let k328 = k3 * k88;
-    let k329 = m10 * k123;
-    let k330 = m7 * k98;
-    let k331 = m17 * k166;
-    let k332 = m14 * k28;
-    let k333 = l14 * u14 * k27;
-    let k334 = m17 * k82;
-    let k335 = m15 * k58;
-    let k336 = m19 * k234;
-    let k337 = k86 * k88;
-    let k338 = m10 * k94;
-    let k339 = m17 * k154;
-    let k340 = m17 * k58;
-    let k341 = k37 * k101;
-    let k342 = m17 * k16;
-    let k343 = m19 * k129;
-    let k344 = m18 * k234;
-    let k345 = k76 * k37;
-    let k346 = m15 * k81;
-    let k347 = k61 * k37;
-    let k348 = m20 * k7;
-    let k349 = u18 * l18 * k144;
-    let k350 = m13 * k171;
-    let k351 = u15 * l15 * k57;
-    let k352 = m8 * k123;
-    let k353 = m19 * k94;
-    let k354 = m15 * k166;
-    let k355 = m16 * k70;
-    let k356 = m13 * k94;
-    let k357 = m11 * k12;
-    let k358 = m13 * k81;
-    let k359 = m18 * k59;
-    let k360 = m16 * k115;
-    let k361 = m13 * k166;
-    let k362 = m19 * k12;
-    let k363 = m17 * k171;
-    let k364 = k53 * k65;
-    let k365 = l17 * u17 * k20;
-    let k366 = l19 * u19 * k32;
-    let k367 = k21 * l17 * g;
-    let k368 = g * l9 * k5;
-    let k369 = l14 * g * k25;
-    let k370 = g * l4 * k39;
-    let k371 = l13 * g * k112;
-    let k372 = k9 * l11 * g;
-    let k373 = g * l1 * k62;
-    let k374 = l8 * g * k73;
-    let k375 = g * l3 * k0;
-    let k376 = g * l2 * k47;
-    let k377 = l15 * g * k55;
-    let k378 = l6 * g * k35;
-    let k379 = g * l16 * k67;
-    let k380 = g * l10 * k79;
-    let k381 = k91 * l7 * g;
-    let k382 = g * l5 * k44;
-    let k383 = l12 * g * k13;
-    let k384 = k30 * l19 * g;
-    let k385 = g * l18 * k145;
-    out[0] = (k3 * k8 + k12 * k17 + 0.5 * m10 * k19 + k23 * k24 + k29 * k33 + m9 * k42
-        + m9 * k51 + k52 * k53 + k54 * k58 + k60 * k61 + m17 * k66 - u0 * k71
-        + 0.5 * m17 * k72 + m9 * k77 + k81 * k83 + 0.5 * m19 * k84)
-        + (m16 * k85 + k86 * k87 + k88 * k90 + k95 * k37 + 0.5 * m3 * k96 + k46 * k97
-            + k99 * k7 + k58 * k100 + m13 * k102 + k61 * k103 + k108 * k65 + m5 * k110
-            + k61 * k108 + k111 * k115 - u0 * k116 + m14 * k51)
-        + (k76 * k117 + k64 * k119 + 0.5 * m1 * k96 + 0.5 * m16 * k120 + 0.5 * m7 * k96
-            + k121 * k101 + k98 * k122 + k124 * k70 + k86 * k125 + m19 * k126
-            + k86 * k127 - m6 * k128 + k3 * k130 + k88 * k131 + 0.5 * m17 * k132
-            + k61 * k133)
-        + (k46 * k134 + 0.5 * m19 * k135 + m20 * k136 + k137 * k41 + k138 * k94
-            + m12 * k110 + 0.5 * m7 * k139 + k3 * k140 + m19 * k141 + k142 * k115
-            + k99 * k143 + k50 * k148 + k149 * k61 + k150 * k109 + k151 * k41
-            + m13 * k66)
-        + (k50 * k152 + k41 * k153 + 0.5 * m10 * k84 + k54 * k154 + m12 * k141
-            + m9 * k155 + k156 * k70 + k76 * k157 - m16 * k158 + k108 * k154
-            + k129 * k127 + k159 * k143 + 0.5 * m18 * k135 + k50 * k160 - m7 * k161
-            + k54 * k118)
-        + (k162 * k109 + 0.5 * m14 * k163 + k164 * k81 + k165 * k7 + k167 * k94
-            + m16 * k168 + k12 * k169 + k170 * k171 + k172 * k171 - u0 * k173 + k70 * k17
-            + k174 * k143 + m9 * k175 + k86 * k176 + k86 * k177 + k124 * k88)
-        + (k88 * k178 + m5 * k179 + k118 * k180 + k181 * k154 + m4 * k126 + k3 * k182
-            + k183 * k65 + k86 * k184 + m15 * k155 + k76 * k103 + k185 * k109
-            + k53 * k186 + k187 * k109 + k188 * k53 + k81 * k189 + 0.5 * m16 * k139)
-        + (k125 * k98 - u0 * k190 + k61 * k191 + k192 * k3 + k193 * k98 + k46 * k194
-            + k58 * k195 + k76 * k196 + k123 * k169 + 0.5 * m16 * k19 + k76 * k197
-            + k198 * k59 + k46 * k156 + k64 * k199 + 0.5 * m13 * k200 + k201 * k37)
-        + (k202 * k88 + k12 * k203 + k204 * k50 + m13 * k205 + k206 * k7 + k207 * k171
-            + k61 * k208 + 0.5 * m19 * k120 + k209 * k88 + k210 * k81 + k50 * k211
-            + k46 * k152 + k127 * k50 + k202 * k171 + m15 * k212 + k28 * k213)
-        + (k166 * k214 + k46 * k215 + m8 * k216 + k217 * k3 - m7 * k158 + k164 * k118
-            + k218 * k64 + 0.5 * m9 * k139 + k171 * k219 + m13 * k168 + m3 * k220
-            + k221 * k101 + m4 * k222 + k3 * k223 + m15 * k224 + m13 * k225)
-        + (m4 * k226 + k23 * k227 + k204 * k115 + k223 * k88 + k159 * k115 + m10 * k141
-            + m16 * k228 + m7 * k220 + k109 * k229 + k230 * k65 + m11 * k231 + m9 * k232
-            + k127 * k115 - u0 * k152 + k109 * k233 + m7 * k42)
-        + (k133 * k53 + k82 * k189 + k83 * k234 + m17 * k220 + k235 * k101 + k198 * k53
-            + 0.5 * m5 * k135 + m8 * k220 + k160 * k115 + k23 * k236 + k230 * k154
-            + k46 * k174 + k237 * k147 + 0.5 * m10 * k238 + k46 * k125 + k162 * k3)
-        + (0.5 * m18 * k239 + m5 * k51 + k240 * k123 + k118 * k241 + m20 * k242
-            + k46 * k211 + m4 * k216 + k61 * k243 + m19 * k179 + k244 * k53 + k16 * k127
-            + k86 * k24 + k89 * k245 + k59 * k186 + k246 * k70 + k118 * k195)
-        + (k17 * k115 - u0 * k209 + m17 * k247 + k246 * k7 + m9 * k248 + m11 * k249
-            + k50 * k250 + m15 * k247 + k98 * k229 + m16 * k77 + k137 * k76 + k46 * k236
-            + k171 * k229 + k251 * k88 + k123 * k252 + m19 * k175)
-        + (k166 * k153 + m13 * k253 + 0.5 * m17 * k96 + k162 * k12 + k3 * k254
-            + k3 * k255 + k256 * k109 + k257 * k171 + k258 * k59 + k192 * k86
-            + k101 * k100 - m8 * k158 + m11 * k77 + k208 * k41 + k218 * k59 + k61 * k186)
-        + (k122 * k115 + m10 * k259 + 0.5 * m8 * k260 + k3 * k233 + m12 * k249
-            + k76 * k221 + k50 * k227 + k101 * k197 + k261 * k53 + k262 * k86
-            + k50 * k255 - u0 * k185 + k86 * k263 + m8 * k231 + k46 * k264 - u0 * k265)
-        + (0.5 * m15 * k96 - u0 * k266 + m19 * k247 + k64 * k267 + k123 * k219
-            + k235 * k166 + m3 * k168 + m12 * k222 + k267 * k53 + k50 * k111
-            + k109 * k134 + k268 * k65 + k142 * k70 + m13 * k269 + k270 * k101
-            + k46 * k217)
-        + (k160 * k143 + k81 * k195 + m5 * k224 + k134 * k115 - u0 * k165 + k240 * k50
-            + k271 * k65 + k272 * k118 + k99 * k70 + 0.5 * m18 * k96 + k273 * k234
-            + m8 * k274 + k37 * k275 + m8 * k247 + k147 * k134 + m18 * k216)
-        + (k89 * k124 + k276 * k115 + k3 * k277 + k61 * k278 + k234 * k195 + k108 * k33
-            + k279 * k12 + k59 * k199 + m6 * k175 + k280 * k64 - m7 * k281
-            + 0.5 * m9 * k132 - m20 * k282 + k283 * k33 + k272 * k166 + k284 * k41)
-        + (m16 * k136 - u0 * k236 + k86 * k194 + m10 * k247 - u0 * k285 + k50 * k131
-            + k286 * k37 + k64 * k83 + k46 * k176 + m16 * k216 + m17 * k136 + k287 * k109
-            + k86 * k288 + m2 * k231 + k289 * k109 + k46 * k290)
-        + (k290 * k109 + m17 * k141 - m13 * k281 + 0.5 * m15 * k291 + k180 * k65
-            + k208 * k65 + k88 * k264 + k292 * k59 + m16 * k175 + k293 * k50 + k59 * k294
-            + k71 * k115 + k202 * k115 + k295 * k12 + k207 * k86 + k28 * k296)
-        + (k297 * k50 + k88 * k203 + k246 * k171 + k298 * k86 + m13 * k299 - u0 * k99
-            + m14 * k247 + k82 * k119 + k86 * k190 + m17 * k253 + k3 * k116 + k256 * k50
-            + 0.5 * m4 * k238 + k235 * k41 + k166 * k180 - u0 * k300)
-        + (k46 * k229 + k301 * k154 + k149 * k37 + k46 * k124 + k76 * k275 + k98 * k227
-            + k61 * k138 + k302 * k98 + k50 * k303 + k268 * k101 + k279 * k50
-            + k304 * k101 + k99 * k12 - m10 * k305 + k7 * k111 + k3 * k306)
-        + (k50 * k177 + k213 * k59 + m13 * k226 + k3 * k193 + 0.5 * m20 * k307
-            + m9 * k308 + k61 * k294 + k121 * k65 + k88 * k142 + m16 * k308 + k243 * k53
-            + k117 * k101 + k61 * k153 + k254 * k109 + k309 * k50 + k41 * k108)
-        + (m18 * k66 + 0.5 * m4 * k132 + m17 * k85 + m6 * k216 + k24 * k98 + m13 * k231
-            + k199 * k65 + m15 * k310 + k61 * k271 + m17 * k231 + k151 * k53
-            + 0.5 * m10 * k72 + k61 * k164 + k64 * k311 + k279 * k7 + k28 * k267)
-        + (k143 * k312 + k195 * k41 + k76 * k271 + k50 * k313 + k213 * k53
-            + 0.5 * m20 * k96 + k314 * k65 + k167 * k101 + k201 * k65 + k7 * k219
-            + m9 * k110 + m7 * k216 + k64 * k258 + k294 * k94 + m12 * k315 + k166 * k199)
-        + (k257 * k109 + 0.5 * m20 * k291 + k37 * k117 + k197 * k41 + 0.5 * m12 * k19
-            + k123 * k111 + k64 * k316 + k58 * k241 + k187 * k86 + k3 * k266 + k61 * k117
-            + 0.5 * m11 * k163 + k3 * k317 + k124 * k98 + m8 * k66 + k99 * k109)
-        + (k59 * k275 + k89 * k236 + k76 * k283 + k46 * k99 + k129 * k122 + m10 * k274
-            + k118 * k157 + k86 * k182 + k167 * k65 + k118 * k275 - u0 * k293
-            + m13 * k224 + k50 * k318 + k240 * k115 + k273 * k65 + k188 * k65)
-        + (k218 * k37 + k46 * k319 + k82 * k180 + k46 * k320 + k46 * k256 + k88 * k177
-            + k171 * k277 - u0 * k279 + m11 * k126 + k16 * k111 + m17 * k228 + k86 * k170
-            + k50 * k236 + k162 * k123 + k159 * k16 + k304 * k53)
-        + (0.5 * m14 * k72 + k76 * k301 + k321 * k115 + k103 * k154 + k12 * k257
-            + k214 * k53 + k304 * k59 + k3 * k322 + k117 * k58 + k165 * k88 + k28 * k294
-            + k46 * k323 + k166 * k324 + k189 * k118 + k325 * k59 + k215 * k86)
-        + (k273 * k53 + 0.5 * m10 * k135 + k81 * k326 + k52 * k59 + k3 * k71 + k327 * k82
-            + k37 * k199 + k88 * k318 - u0 * k215 + 0.5 * m10 * k139 + k117 * k41
-            + 0.5 * m18 * k291 + m11 * k328 + m5 * k228 + k46 * k329 + k311 * k41)
-        + (k123 * k312 + k16 * k169 + k46 * k300 + m6 * k224 - m12 * k305 + m17 * k77
-            + k214 * k41 + m12 * k175 + m8 * k222 - u0 * k330 + k331 * k65 + k61 * k326
-            + 0.5 * m18 * k132 + m20 * k228 + k64 * k157 + k166 * k316)
-        + (k332 * k53 + k289 * k7 + k50 * k312 + k167 * k41 + m13 * k212 + k302 * k115
-            + k64 * k164 + k261 * k65 + m12 * k231 + k203 * k109 + k64 * k271
-            + 0.5 * m19 * k333 + k286 * k76 + k3 * k313 + k287 * k3 + k278 * k41)
-        + (m17 * k222 + k58 * k292 + k243 * k59 + k254 * k171 + k138 * k65 + m16 * k226
-            + k256 * k115 + m8 * k225 + k123 * k313 - m18 * k305 + k50 * k288
-            + k170 * k109 + k81 * k311 - m15 * k161 + k235 * k154 + k187 * k88)
-        + (k332 * k101 + k297 * k123 + k206 * k109 + k156 * k86 + m13 * k42 + k131 * k171
-            + k285 * k109 + k76 * k267 + k118 * k100 + k151 * k59 + 0.5 * m16 * k307
-            + k334 * k154 + k335 * k101 + k178 * k109 + 0.5 * m19 * k139 + k125 * k143)
-        + (k8 * k12 + k81 * k316 + k124 * k171 + k336 * k154 + 0.5 * m8 * k135
-            + k183 * k64 + k61 * k275 + m14 * k249 + k88 * k125 + k50 * k306 - u0 * k204
-            + m9 * k337 + 0.5 * m14 * k96 + k61 * k83 + k338 * k53 + k83 * k101)
-        + (k37 * k196 - u0 * k160 + m19 * k216 + k123 * k176 + k295 * k7 + k24 * k88
-            + k170 * k7 + k101 * k181 + k50 * k134 + k46 * k289 + k64 * k273 + k12 * k176
-            + k61 * k273 + k339 * k65 + 0.5 * m10 * k163 + k61 * k340)
-        + (-(u0 * k302) + k109 * k169 + m9 * k226 + m10 * k308 + k7 * k90 + k82 * k108
-            + k319 * k109 + k147 * k313 + k156 * k123 + k331 * k41 + k181 * k65
-            + 0.5 * m7 * k19 + m14 * k259 - u0 * k319 + k256 * k171 + k3 * k236)
-        + (k76 * k334 + k218 * k53 + k159 * k147 + k143 * k134 + 0.5 * m14 * k291
-            + m13 * k242 + k46 * k202 + k12 * k116 + k198 * k154 + k213 * k65 + m9 * k228
-            + k285 * k50 + k290 * k50 - u0 * k318 + k277 * k115 + k156 * k129)
-        + (k76 * k121 + k311 * k94 + 0.5 * m4 * k19 - u0 * k297 + k50 * k252 + m17 * k242
-            + 0.5 * m14 * k132 + m15 * k141 + k336 * k101 + k147 * k142 + k59 * k195
-            - m13 * k305 + m8 * k205 + k204 * k70 + m15 * k341 + m14 * k77)
-        + (-(u0 * k276) + k119 * k53 + m10 * k299 + 0.5 * m13 * k139 + m14 * k225
-            + m12 * k205 + k50 * k257 + k3 * k265 + k327 * k61 + k255 * k109 + m6 * k66
-            + k86 * k342 - u0 * k192 - m11 * k158 + k246 * k115 + m20 * k66)
-        + (k129 * k277 + k246 * k12 - u0 * k122 + k28 * k214 + k3 * k97 + k76 * k54
-            + k23 * k219 + k86 * k229 + k157 * k53 + k142 * k7 + k196 * k65 + k125 * k7
-            + k70 * k134 + k61 * k325 + m12 * k179 + k86 * k160)
-        + (0.5 * m9 * k238 + m10 * k205 + 0.5 * m8 * k139 + k326 * k65 + m14 * k168
-            + k16 * k318 + m15 * k231 + k129 * k87 + k323 * k88 + m15 * k51 + k334 * k166
-            + k109 * k111 + m17 * k226 + m10 * k212 + 0.5 * m16 * k238 + k46 * k162)
-        + (m9 * k136 + k98 * k342 + k164 * k234 + k3 * k297 + k332 * k65 + k52 * k76
-            + k149 * k65 + k7 * k252 + k101 * k186 + k16 * k122 - m19 * k161
-            + 0.5 * m4 * k96 + k215 * k88 + k3 * k343 + k64 * k121 + m14 * k126)
-        + (k290 * k98 + k29 * k118 + m7 * k308 + 0.5 * m13 * k96 + k159 * k70
-            + k70 * k313 + k88 * k227 + m14 * k224 + k70 * k318 + k202 * k70 + m16 * k212
-            + k3 * k257 + k174 * k50 + k3 * k127 + k223 * k50 + k344 * k65)
-        + (k54 * k65 + m9 * k85 + k88 * k229 + k61 * k311 + m19 * k220 + k297 * k109
-            + m8 * k341 + k46 * k172 + k81 * k230 + k133 * k41 + k174 * k98 + k331 * k101
-            + k150 * k3 + m11 * k232 + k64 * k108 + k101 * k108)
-        + (k137 * k64 + k133 * k65 - u0 * k227 + m4 * k175 + k12 * k233 - m11 * k305
-            + m9 * k345 + m12 * k77 + 0.5 * m14 * k260 + k37 * k208 - u0 * k298
-            + k61 * k324 + 0.5 * m18 * k163 + k61 * k214 + k50 * k116 + k29 * k166)
-        + (k82 * k208 + k195 * k65 + 0.5 * m7 * k238 - u0 * k125 + m5 * k168
-            + k325 * k101 + k196 * k41 + m9 * k224 + k316 * k154 + k46 * k206 - m5 * k281
-            + m15 * k220 + k198 * k33 + k159 * k171 - m4 * k281 + k193 * k86)
-        + (k185 * k50 + m15 * k126 + 0.5 * m18 * k84 + 0.5 * m8 * k84 + k295 * k109
-            + k346 * k94 + k218 * k58 + k152 * k143 + 0.5 * m18 * k238 + k298 * k50
-            + k185 * k86 + 0.5 * m11 * k19 + k327 * k65 + k157 * k33 + m16 * k341
-            + 0.5 * m20 * k238)
-        + (m13 * k274 + m19 * k205 + m16 * k42 - u0 * k223 + k76 * k181 + m7 * k228
-            + m13 * k347 + k98 * k348 + k123 * k318 + 0.5 * m2 * k96 + 0.5 * m20 * k349
-            + k52 * k65 + k109 * k350 + m18 * k248 - m9 * k158 + k187 * k3)
-        + (m11 * k310 + k29 * k58 + k298 * k109 + k61 * k346 + k196 * k101 + k272 * k28
-            + k237 * k171 + k46 * k185 + 0.5 * m17 * k351 + k138 * k41 + m8 * k212
-            + k3 * k246 + k188 * k101 + 0.5 * m20 * k163 + k335 * k61 + k70 * k312)
-        + (k327 * k101 + k88 * k170 + m20 * k155 + k71 * k50 + k188 * k64
-            + 0.5 * m11 * k72 - m4 * k128 + k314 * k53 + m10 * k42 + k240 * k86
-            + k46 * k233 - m16 * k161 + k142 * k12 + k329 * k3 + m16 * k141
-            + 0.5 * m15 * k135)
-        + (k46 * k245 + m17 * k212 + k46 * k352 + k261 * k41 + k160 * k98 + k86 * k99
-            + k3 * k172 - u0 * k178 - u0 * k322 + k346 * k41 - m20 * k128 + k76 * k353
-            + 0.5 * m6 * k260 + m13 * k248 + m5 * k220 + k123 * k303)
-        + (k58 * k138 + m14 * k216 + k295 * k171 + k319 * k50 + m8 * k141 + k223 * k109
-            + 0.5 * m5 * k238 + k46 * k285 + m13 * k77 + k88 * k320 + k215 * k115
-            + k70 * k321 + k278 * k65 + k94 * k296 + k279 * k70 + k81 * k138)
-        + (m7 * k226 + k354 * k101 + k88 * k252 + k213 * k58 + k188 * k41 + k64 * k336
-            + k166 * k195 + k118 * k83 + k87 * k115 + k46 * k227 + m11 * k269
-            + k88 * k169 - m10 * k128 + k278 * k154 + k198 * k234 + k3 * k240)
-        + (k129 * k173 + k61 * k267 + k23 * k134 + k88 * k236 + k54 * k81 + k23 * k17
-            + k131 * k115 + 0.5 * m7 * k135 + k323 * k50 + k50 * k320 + k16 * k279
-            + m6 * k226 + k76 * k151 + k7 * k288 + k210 * k41 + k272 * k41)
-        + (k138 * k154 + m19 * k155 + k82 * k138 + k142 * k171 + k98 * k252 + k151 * k81
-            + k251 * k7 + k218 * k154 + k64 * k180 + 0.5 * m7 * k72 + 0.5 * m14 * k239
-            + k50 * k194 + k338 * k37 + k173 * k115 - m6 * k161 + k322 * k123)
-        + (m19 * k66 + m9 * k216 + k37 * k133 + m14 * k102 + k64 * k301 + k258 * k41
-            + k244 * k61 + k286 * k53 - m18 * k128 + k76 * k278 + k129 * k142
-            + k109 * k342 + m10 * k347 + k37 * k268 + k235 * k61 + k16 * k233)
-        + (k100 * k154 + m17 * k249 + k46 * k122 + k3 * k342 + k355 * k123 + k29 * k154
-            + k302 * k88 + k70 * k342 + k60 * k64 + k356 * k53 - u0 * k257 + k294 * k65
-            + m10 * k155 + m13 * k155 + 0.5 * m18 * k72 + m12 * k126)
-        + (0.5 * m16 * k200 + m6 * k228 + k29 * k41 + k147 * k245 - u0 * k194
-            + k178 * k171 + k23 * k313 + m9 * k220 + k98 * k152 + k76 * k294 + m6 * k248
-            + m10 * k341 + k46 * k71 + k355 * k50 + k37 * k241 + k16 * k290)
-        + (k130 * k143 + k267 * k41 + m17 * k216 + k156 * k50 + k64 * k153 + k46 * k24
-            + k23 * k318 + k191 * k41 + k76 * k208 + k329 * k86 + k109 * k122
-            + k355 * k109 + k235 * k64 + 0.5 * m20 * k72 + k3 * k227 + k298 * k147)
-        + (k280 * k41 + m6 * k220 + k357 * k88 + k16 * k251 + m11 * k175 + m5 * k225
-            + k256 * k3 - m13 * k282 + k16 * k219 + k171 * k312 + k7 * k134 + m18 * k179
-            + k334 * k94 + k159 * k109 + k16 * k8 + k46 * k187)
-        + (k121 * k166 - m17 * k128 + k46 * k262 - m14 * k305 + k338 * k41 + k109 * k219
-            + k88 * k148 + k82 * k258 + m7 * k110 + m13 * k126 + k8 * k115 + k237 * k12
-            + k129 * k276 + k272 * k65 + k237 * k109 + m20 * k205)
-        + (k336 * k81 + m15 * k308 + k109 * k130 + k46 * k348 + m7 * k224 + k103 * k41
-            + k46 * k87 + k46 * k343 - m15 * k128 + k58 * k153 + k61 * k213 + m5 * k212
-            + k294 * k41 + k267 * k59 + k64 * k29 + m9 * k231)
-        + (k37 * k358 + 0.5 * m12 * k260 + k124 * k143 - u0 * k148 + k246 * k86
-            + k354 * k76 + m16 * k269 + m18 * k274 + k95 * k65 - m9 * k305 + k16 * k227
-            + m18 * k222 + k46 * k190 - u0 * k321 + m14 * k222 + m17 * k248)
-        + (k327 * k64 + k86 * k330 + k23 * k300 + k46 * k255 + k322 * k109 + k276 * k109
-            + m9 * k274 + k268 * k53 + k50 * k97 + 0.5 * m13 * k72 + k88 * k152
-            + m9 * k247 + k280 * k65 + k16 * k116 + k64 * k314 + k358 * k65)
-        + (k46 * k265 + k359 * k76 + k46 * k203 + k295 * k16 + k289 * k171 + m19 * k228
-            + m17 * k175 + k258 * k101 + k58 * k186 + k284 * k61 + m11 * k136
-            + m20 * k168 + k354 * k64 + m15 * k259 + k171 * k122 + k58 * k346)
-        + (k3 * k142 + k129 * k245 + k50 * k178 + k3 * k124 + k272 * k81 + k88 * k352
-            + k360 * k50 - m12 * k161 + 0.5 * m15 * k238 + k109 * k90 + m11 * k110
-            + k151 * k101 + m16 * k179 + k262 * k109 + m13 * k179 + k137 * k61)
-        + (k59 * k311 + k210 * k118 + 0.5 * m15 * k260 - u0 * k184 + k61 * k316
-            - u0 * k219 + k172 * k50 + m11 * k247 + 0.5 * m17 * k200 + 0.5 * m17 * k135
-            + k173 * k7 + k7 * k194 + k7 * k130 + k87 * k98 + m17 * k126 + k193 * k50)
-        + (k129 * k202 + k86 * k306 + m12 * k102 + m12 * k232 + k88 * k130 + m11 * k337
-            + m18 * k308 + k41 * k361 + k164 * k101 + m15 * k168 + m13 * k136
-            + m13 * k228 - u0 * k250 + k61 * k361 + m10 * k51 + k58 * k296)
-        + (k153 * k33 + k270 * k65 + k147 * k227 + k64 * k213 + k46 * k173 + k171 * k227
-            + m13 * k249 + m16 * k224 + k46 * k246 + k46 * k184 + k61 * k334 + k241 * k53
-            + k286 * k41 + k46 * k298 + k210 * k101 + k302 * k7)
-        + (k98 * k130 + k64 * k340 + k256 * k88 + k184 * k171 + k235 * k65
-            + 0.5 * m8 * k132 + k230 * k41 + m12 * k253 + k251 * k171 + 0.5 * m18 * k139
-            + m11 * k228 + m6 * k51 + k88 * k312 + k70 * k236 + k129 * k71 + k271 * k41)
-        + (m11 * k42 + k166 * k294 + k362 * k171 - u0 * k169 + k64 * k133 + k245 * k115
-            - u0 * k124 + k123 * k148 - u0 * k317 + m15 * k42 + k317 * k88 + k207 * k109
-            + k166 * k301 + k101 * k138 + k86 * k300 + k28 * k273)
-        + (k171 * k342 + m11 * k205 + m16 * k220 + k3 * k350 + k297 * k12 + k261 * k37
-            + k64 * k117 + k237 * k70 + k82 * k311 + 0.5 * m17 * k291 + k82 * k103
-            + m20 * k231 + k86 * k172 + m12 * k328 + k118 * k311 + k46 * k363)
-        + (k192 * k88 + k118 * k324 + m20 * k77 + m10 * k337 + k156 * k12 + k3 * k190
-            + m13 * k222 + k198 * k76 + k7 * k227 + k234 * k324 + k98 * k134 + k3 * k211
-            + k61 * k230 + k52 * k64 + k28 * k164 + m13 * k310)
-        + (k358 * k53 + k109 * k250 + k37 * k189 + k272 * k59 + m4 * k228
-            + 0.5 * m13 * k260 - m18 * k158 + k76 * k243 + k344 * k53 + k129 * k194
-            + m9 * k66 + k263 * k98 + k186 * k65 + k8 * k88 + k103 * k58 + k322 * k88)
-        + (k76 * k311 + k76 * k273 - u0 * k323 + m10 * k253 + k294 * k101 + k203 * k171
-            + k12 * k97 + k41 * k186 + m16 * k259 + k81 * k133 + k28 * k304 + k147 * k24
-            + k28 * k316 - u0 * k229 + k123 * k245 + k241 * k65)
-        + (0.5 * m11 * k120 + k342 * k115 + k173 * k171 + m8 * k259 + k50 * k264
-            + m10 * k226 + k124 * k50 + k81 * k180 + k52 * k37 + k60 * k53 + m12 * k220
-            + k46 * k250 + k206 * k50 + m19 * k231 + k323 * k86 + k64 * k243)
-        + (k300 * k50 + k46 * k182 + k3 * k134 + k46 * k160 + k335 * k64 + k59 * k214
-            + m13 * k141 - m17 * k282 + k159 * k50 + k208 * k59 + m14 * k232
-            + k173 * k109 + k82 * k278 + k101 * k316 + m9 * k222 + k46 * k330)
-        + (m17 * k274 + k156 * k115 + k59 * k241 + k172 * k143 + k202 * k86 + k46 * k209
-            + m14 * k212 + k94 * k324 + k89 * k202 + k323 * k3 + k293 * k12
-            + 0.5 * m19 * k349 + k88 * k233 + k329 * k109 + k332 * k41 + k303 * k109)
-        + (k76 * k186 + k171 * k134 + k180 * k33 + k86 * k211 - m19 * k128 + m16 * k364
-            + k3 * k125 + k3 * k355 + k198 * k94 + k76 * k230 + k88 * k116 + m11 * k299
-            + k245 * k109 + k76 * k268 + k7 * k116 + k219 * k115)
-        + (k237 * k23 + m9 * k225 + k41 * k199 + 0.5 * m15 * k163 + k276 * k88
-            + k12 * k312 + k130 * k115 + m19 * k222 + k3 * k293 + k3 * k173 - u0 * k87
-            + k86 * k321 - m11 * k161 + k334 * k101 + m15 * k228 + k143 * k122)
-        + (m10 * k224 - u0 * k90 + m11 * k141 + m17 * k308 + k109 * k312 + k301 * k53
-            + k3 * k321 + m4 * k220 + k3 * k176 + k76 * k133 + k130 * k171 + k61 * k258
-            + m12 * k347 + k194 * k115 + 0.5 * m13 * k84 + k86 * k252)
-        + (k301 * k65 + m17 * k205 + k7 * k312 + k12 * k194 + k3 * k203 + k37 * k151
-            + 0.5 * m6 * k135 + m17 * k102 - m20 * k161 + k218 * k101 + 0.5 * m18 * k351
-            + k64 * k361 + m18 * k51 + k127 * k98 + k129 * k219 + k3 * k122)
-        + (k46 * k177 + 0.5 * m18 * k200 + 0.5 * m12 * k239 + m16 * k51 + k320 * k109
-            + k131 * k109 + k331 * k61 + k147 * k236 - u0 * k182 + k292 * k33 + m6 * k110
-            - m10 * k281 + k334 * k65 + k50 * k176 - u0 * k287 + m18 * k315)
-        + (k12 * k306 + m18 * k247 + k164 * k41 - u0 * k211 - u0 * k289 + k156 * k143
-            + k279 * k98 + k142 * k143 - m10 * k282 + k202 * k98 + k23 * k148
-            + k82 * k292 + m20 * k225 + k160 * k109 + m8 * k299 + k70 * k277)
-        + (-(u0 * k254) + 0.5 * m20 * k260 + 0.5 * m11 * k132 + m18 * k212 + k166 * k230
-            + k46 * k237 + k95 * k41 + k276 * k143 + k185 * k98 + m11 * k364 + k86 * k297
-            + k176 * k109 + k46 * k293 + k360 * k109 + m11 * k248 + k174 * k115)
-        + (k16 * k203 + k86 * k97 + m10 * k220 + m18 * k259 + k243 * k234 + k244 * k76
-            + m11 * k212 + k103 * k81 + k244 * k64 - m12 * k128 + k129 * k246
-            + k109 * k116 + k61 * k29 + k325 * k81 + m10 * k110 + k58 * k180)
-        + (m9 * k205 + k61 * k121 + 0.5 * m9 * k260 + k261 * k101 + k88 * k255
-            + k98 * k318 + k12 * k170 + m20 * k310 + m18 * k126 + m11 * k259 + m16 * k248
-            - m19 * k282 + k183 * k76 + k320 * k7 + k334 * k41 + 0.5 * m18 * k349)
-        + (k137 * k53 + m7 * k179 + k16 * k134 + k300 * k88 + k346 * k65 - u0 * k176
-            + k83 * k53 + k59 * k153 + k359 * k64 + k88 * k172 + k81 * k197 - m10 * k158
-            + k170 * k143 + k286 * k101 + m6 * k341 + k3 * k276)
-        + (k290 * k115 + k3 * k245 + 0.5 * m12 * k139 + m18 * k253 + 0.5 * m18 * k307
-            + k123 * k122 + m16 * k345 + m7 * k66 + k187 * k50 + k245 * k70 + k118 * k197
-            + k279 * k143 + k217 * k88 + k89 * k313 + k147 * k160 + k174 * k109)
-        + (k166 * k157 + k150 * k86 + k3 * k152 + k217 * k86 + k275 * k53 + k317 * k98
-            + k297 * k143 + m6 * k222 + k81 * k100 + k338 * k101 + 0.5 * m13 * k291
-            + 0.5 * m20 * k139 + k273 * k59 + m13 * k232 + k363 * k109 + k174 * k3)
-        + (k162 * k86 + k217 * k109 + k251 * k50 + k166 * k119 + k127 * k12 + k101 * k353
-            + k64 * k278 + k309 * k109 + k64 * k270 + 0.5 * m8 * k19 + k23 * k245
-            + k214 * k65 + k37 * k296 + k37 * k100 + m13 * k175 + k329 * k171)
-        + (m9 * k341 - u0 * k170 + k3 * k250 + k61 * k332 + k129 * k206 + k61 * k181
-            + m18 * k136 + k206 * k115 + k159 * k7 + k98 * k321 + k262 * k3 + k76 * k356
-            + k173 * k70 + m5 * k216 + 0.5 * m18 * k120 + k272 * k61)
-        + (m18 * k102 + k101 * k214 - u0 * k350 + k181 * k94 + k318 * k171
-            + 0.5 * m16 * k291 + 0.5 * m15 * k351 + k61 * k119 + m11 * k345 + k61 * k180
-            + k98 * k350 + k284 * k64 + k76 * k258 + m13 * k216 + k16 * k87 + k16 * k172)
-        + (k359 * k53 + k118 * k301 + k8 * k123 + m18 * k168 + k164 * k65
-            + 0.5 * m19 * k365 + 0.5 * m16 * k84 + k343 * k115 + k24 * k50 + k201 * k101
-            + m16 * k222 + 0.5 * m19 * k163 + k162 * k98 - u0 * k131 + k357 * k86
-            + k3 * k206)
-        + (k180 * k234 + m13 * k247 + k184 * k115 + 0.5 * m14 * k135 + k86 * k302
-            + k86 * k178 + k7 * k306 + k76 * k138 + k37 * k314 + k272 * k53 + k306 * k115
-            + k183 * k37 + k335 * k41 + k16 * k317 + k192 * k16 + 0.5 * l20 * u20 * k105)
-        + (k327 * k76 + k230 * k234 + m7 * k175 + k123 * k233 + k190 * k50
-            + 0.5 * m8 * k238 + k61 * k353 + m13 * k328 + 0.5 * m9 * k19 + k297 * k115
-            + k340 * k53 + k61 * k54 + m9 * k212 + k201 * k76 + k61 * k221 + k61 * k314)
-        + (k28 * k121 + k23 * k290 + m17 * k364 - m14 * k161 + k50 * k330 + k300 * k115
-            + m4 * k168 + k344 * k59 + k64 * k344 + 0.5 * m13 * k120 + m18 * k232
-            + 0.5 * m12 * k135 + k61 * k199 + m12 * k310 + 0.5 * m9 * k135 + k109 * k264)
-        + (k58 * k108 + k237 * k50 + k240 * k70 + m14 * k328 + k23 * k142 + k29 * k94
-            + 0.5 * m19 * k260 + m12 * k224 + k46 * k257 + k46 * k297 + k3 * k178
-            + k64 * k324 + m7 * k231 + 0.5 * m11 * k238 + k278 * k94 + k8 * k50)
-        + (0.5 * m20 * k200 + m10 * k85 + k16 * k97 + 0.5 * m12 * k200 + 0.5 * m16 * k260
-            + k317 * k50 + m11 * k274 + k257 * k115 + m9 * k141 + k167 * k76
-            + k284 * k101 + k320 * k98 + 0.5 * m17 * k239 + k129 * k279 + k198 * k118
-            + m12 * k228)
-        + (k86 * k318 + k149 * k41 + k61 * k241 + 0.5 * m9 * k120 + m14 * k253
-            + k89 * k320 + k118 * k361 + k46 * k342 + k165 * k50 + k94 * k361
-            + k86 * k279 + k50 * k219 + k202 * k23 + m11 * k168 + k309 * k88
-            + k329 * k50)
-        + (m14 * k315 + k7 * k17 + k143 * k342 + k211 * k109 + k354 * k37 + k358 * k59
-            + k303 * k171 + 0.5 * m13 * k163 + m20 * k179 + k64 * k196 + k28 * k186
-            + k101 * k301 + k37 * k283 + k29 * k65 + k331 * k94 + k50 * k277)
-        + (k340 * k65 + m12 * k242 + m20 * k269 + k258 * k37 + 0.5 * m12 * k84
-            + k276 * k7 + k61 * k304 + k61 * k292 + m11 * k253 + k60 * k58 + k295 * k115
-            + k300 * k143 + k335 * k76 + k140 * k109 + k246 * k50 + k76 * k214)
-        + (k46 * k159 + k86 * k8 + k319 * k3 + 0.5 * m10 * k96 + k198 * k166 + k235 * k76
-            - u0 * k207 + m14 * k308 + k314 * k118 + k109 * k318 + k101 * k153
-            + 0.5 * m5 * k72 + k298 * k88 + k71 * k12 + k218 * k166 + m12 * k226)
-        + (k166 * k181 - u0 * k357 + k98 * k131 + m11 * k242 + k215 * k147 + m11 * k102
-            + k293 * k171 + k3 * k202 + k210 * k53 + k7 * k148 + m19 * k168
-            + 0.5 * m1 * k19 + m12 * k341 + k166 * k311 - m8 * k305 + m11 * k224)
-        + (m15 * k222 + k129 * k134 + k37 * k356 + k71 * k109 - u0 * k288 + k46 * k287
-            + k283 * k53 + k221 * k41 + k81 * k186 + k143 * k219 - m9 * k161 + m6 * k299
-            - u0 * k159 + k64 * k353 + k344 * k101 + k81 * k275)
-        + (k316 * k65 + k16 * k140 + k258 * k65 + m6 * k225 - u0 * k177 + k60 * k65
-            + k192 * k50 + m7 * k253 + k64 * k103 + m15 * k66 + k273 * k154 - u0 * k203
-            + k320 * k143 + m20 * k51 + k61 * k268 + k103 * k101)
-        + (k304 * k234 + k143 * k313 + k340 * k154 + k125 * k171 + k174 * k70
-            + k52 * k101 - m15 * k305 + k335 * k37 + k23 * k184 + k3 * k229 + k204 * k143
-            + k198 * k101 + 0.5 * m19 * k72 + k65 * k361 + k166 * k191
-            + 0.5 * m15 * k139)
-        + (k207 * k50 + k261 * k64 + k206 * k88 + k159 * k86 + k129 * k99 + k76 * k358
-            - m17 * k158 + k46 * k17 + 0.5 * m16 * k333 + k59 * k180 + k61 * k196
-            + k88 * k182 + k28 * k108 + 0.5 * m4 * k72 + k81 * k153 - m17 * k161)
-        + (k280 * k61 + 0.5 * m12 * k132 + 0.5 * m17 * k139 + k311 * k65 + m7 * k126
-            + k76 * k326 + k147 * k17 + m10 * k77 + k76 * k340 + k339 * k101 - u0 * k111
-            + m14 * k274 + m20 * k328 + m12 * k168 + k109 * k148 + k208 * k53)
-        + (k52 * k58 + k164 * k154 + k3 * k111 + k64 * k208 - m17 * k305 + k326 * k101
-            - u0 * k206 + k237 * k7 - m13 * k158 + m15 * k249 - m18 * k282
-            + 0.5 * m14 * k19 + m16 * k110 + k64 * k275 + k131 * k7 + m10 * k231)
-        + (k152 * k171 + 0.5 * m6 * k238 + k81 * k108 + 0.5 * m14 * k84 + k316 * k53
-            + k59 * k83 + k213 * k118 + k227 * k115 + k3 * k185 + k83 * k65 + m17 * k110
-            + k109 * k277 + k322 * k7 + 0.5 * m10 * k120 + k131 * k70 + m13 * k341)
-        + (k276 * k171 + k363 * k50 + k267 * k65 + k12 * k245 + m18 * k364 + k159 * k23
-            + k153 * k65 + m8 * k310 - m6 * k281 + k166 * k278 + k147 * k290
-            + k109 * k306 + k338 * k65 + m17 * k337 + k46 * k276 + 0.5 * m20 * k19)
-        + (k94 * k100 + k50 * k17 + m15 * k347 + k82 * k153 + k52 * k82 + k64 * k332
-            + k129 * k229 + k302 * k143 + k7 * k318 + k276 * k50 + 0.5 * m5 * k96
-            + k331 * k53 + k289 * k143 + k88 * k176 + k37 * k221 + k98 * k170)
-        + (k16 * k236 + k76 * k191 + k81 * k214 + 0.5 * m13 * k132 + k275 * k65
-            + m5 * k259 + 0.5 * m14 * k238 + k263 * k50 + k119 * k154 + m8 * k126
-            + k50 * k125 + m15 * k274 + m20 * k222 + k50 * k203 + k50 * k350 + m12 * k85)
-        + (m11 * k85 + k88 * k97 + k70 * k227 + k61 * k189 + k83 * k94 + k192 * k109
-            + k46 * k362 + k82 * k213 + k119 * k41 + k12 * k318 + k82 * k340
-            + k295 * k129 + k123 * k321 + k46 * k312 + k152 * k7 + k234 * k108)
-        + (0.5 * m19 * k366 + m6 * k126 + k295 * k147 + k50 * k352 + k89 * k246
-            + k336 * k94 + k109 * k288 + k64 * k358 + k318 * k115 + k54 * k53
-            + 0.5 * m3 * k238 + 0.5 * m19 * k351 + k3 * k170 + k360 * k3 + k99 * k115
-            + k86 * k312)
-        + (k236 * k171 + k272 * k94 + k270 * k53 + k142 * k123 - u0 * k150
-            + 0.5 * m17 * k307 - u0 * k352 + k218 * k61 + k86 * k289 - u0 * k360
-            + k201 * k81 + k159 * k98 + k81 * k117 - u0 * k309 + k325 * k41 + k76 * k324)
-        + (k133 * k94 + k46 * k142 + m7 * k259 + k61 * k195 + k118 * k108 + k201 * k53
-            + m9 * k102 + k94 * k157 + 0.5 * m6 * k96 + k81 * k324 + k346 * k101
-            + m14 * k242 + k162 * k88 - m14 * k281 + m7 * k51 + k348 * k115)
-        + (m5 * k66 + m7 * k212 + k103 * k94 + k46 * k306 + m16 * k102 + k46 * k360
-            + k263 * k115 + k166 * k283 + m20 * k249 + k88 * k350 - u0 * k262
-            + 0.5 * m15 * k239 + k50 * k229 - u0 * k174 + k143 * k348 + k71 * k7)
-        + (k54 * k37 + k86 * k130 + k76 * k180 + k94 * k199 + k289 * k50
-            + 0.5 * m17 * k163 + m16 * k155 + k76 * k336 + 0.5 * m18 * k333 + k86 * k206
-            + k331 * k76 + k101 * k271 + k76 * k332 + k129 * k293 + k29 * k101
-            + k261 * k76)
-        + (m3 * k228 + k101 * k361 + k12 * k342 + k129 * k342 - m16 * k128 + k89 * k277
-            + m11 * k66 + k266 * k109 + k86 * k203 + k94 * k186 + k46 * k192 + k46 * k111
-            + k184 * k98 + k149 * k101 - u0 * k355 + k50 * k130)
-        + (m6 * k168 + k3 * k148 + k246 * k23 + 0.5 * m18 * k365 + k81 * k301
-            + k166 * k83 + k201 * k41 + k54 * k234 + k86 * k219 + k167 * k64 + m20 * k345
-            + m11 * k155 - u0 * k127 + k101 * k133 + k319 * k171 + k109 * k227)
-        + (-(u0 * k363) + m11 * k220 + k273 * k101 + k354 * k58 + k64 * k191 + k86 * k303
-            + k118 * k340 + k360 * k123 + m8 * k249 + k217 * k50 - m13 * k161
-            + k306 * k70 + 0.5 * m11 * k200 + k37 * k271 + m9 * k259 + m10 * k175)
-        + (k50 * k90 + k356 * k41 + 0.5 * m20 * k351 + k37 * k270 + k182 * k12
-            + k64 * k283 + k202 * k50 + k295 * k50 + k95 * k101 + k88 * k321 + k88 * k111
-            + k317 * k109 + k50 * k87 + k198 * k81 + k58 * k301 + k319 * k88)
-        + (m14 * k141 + k94 * k153 + k98 * k116 + k174 * k7 + k355 * k86 + k285 * k3
-            + 0.5 * m16 * k239 + m3 * k175 + 0.5 * m13 * k135 + m17 * k328 + k218 * k33
-            + k76 * k164 + k325 * k53 + 0.5 * m19 * k239 + m10 * k328 + m10 * k136)
-        + (-(m3 * k128) + k70 * k219 + k312 * k115 + k61 * k358 + k46 * k309
-            + k246 * k109 + k343 * k12 + 0.5 * m5 * k19 + k94 * k195 - m14 * k128
-            + k202 * k147 + k46 * k116 + k53 * k361 + m6 * k253 + k251 * k109
-            + k64 * k186)
-        + (m16 * k232 + k101 * k199 + k64 * k230 + m10 * k216 + k37 * k346 + k16 * k246
-            + m8 * k242 + k88 * k134 + k12 * k321 + k156 * k3 + m4 * k110 + m18 * k220
-            + m19 * k225 + k234 * k311 + k82 * k157 - u0 * k142)
-        + (k76 * k270 + k147 * k302 + k64 * k326 + k89 * k142 + k86 * k245 - u0 * k277
-            - m8 * k161 + k237 * k129 + k81 * k304 + k3 * k289 + k284 * k65 + k103 * k166
-            + k7 * k277 + k118 * k271 + m13 * k85 + k81 * k296)
-        + (m6 * k212 + k46 * k322 + k50 * k342 + k297 * k70 + k189 * k65 - m17 * k281
-            + m5 * k253 + k76 * k241 + k76 * k29 - m18 * k281 + k23 * k277 + k16 * k245
-            + m13 * k315 + k137 * k82 + k208 * k101 + 0.5 * m11 * k139)
-        + (k100 * k53 + k123 * k227 + k3 * k90 + k86 * k233 - m12 * k158 + k54 * k82
-            + m6 * k310 + k336 * k41 + k123 * k306 + k273 * k41 + m10 * k102 + k59 * k138
-            + k188 * k37 + k16 * k142 + k89 * k148 + m15 * k205)
-        + (m17 * k259 + k46 * k302 - u0 * k172 + k304 * k154 + 0.5 * m20 * k365
-            + k209 * k143 + 0.5 * m19 * k132 + m19 * k224 + k82 * k283 + k190 * k123
-            + k266 * k50 + 0.5 * m13 * k19 + k123 * k134 + k89 * k237 + k215 * k109
-            + m10 * k310)
-        + (k76 * k213 + m8 * k328 + k327 * k53 + 0.5 * m2 * k19 + k109 * k236
-            + k16 * k184 + k17 * k171 + m14 * k179 + m9 * k299 + m5 * k308 + k185 * k88
-            - u0 * k295 + k61 * k344 + m7 * k225 + k109 * k313 + k363 * k7)
-        + (0.5 * m9 * k72 + k272 * k101 + k236 * k115 + k46 * k204 + k46 * k240
-            + 0.5 * m12 * k238 + m20 * k341 + k118 * k356 + k304 * k41 + k61 * k296
-            + m13 * k110 + k138 * k53 + k28 * k180 + k82 * k324 + m3 * k222 + k311 * k53)
-        + (k64 * k356 + k326 * k53 + k172 * k115 + k362 * k50 + k64 * k100
-            + 0.5 * m9 * k84 + k195 * k154 + 0.5 * m15 * k333 + m7 * k341 - u0 * k237
-            + m12 * k247 + k46 * k165 + k7 * k169 + k336 * k65 + m12 * k269 + k357 * k3)
-        + (m8 * k179 + k88 * k219 + k261 * k61 - m9 * k282 + k123 * k194 - u0 * k193
-            + m8 * k168 + k278 * k101 + k182 * k50 + k148 * k143 + m14 * k155
-            + k76 * k344 + k210 * k59 + k191 * k58 + k3 * k252 + k124 * k115)
-        + (k280 * k76 + k166 * k197 + k300 * k98 + k198 * k61 + 0.5 * m19 * k307
-            - u0 * k313 + m12 * k345 + m16 * k299 + m11 * k226 + 0.5 * m3 * k19
-            + m14 * k248 + k59 * k361 + m14 * k226 + m20 * k232 + k197 * k94
-            + k188 * k61)
-        + (k37 * k153 + k218 * k65 - m3 * k158 + k326 * k41 - u0 * k24 + k174 * k171
-            + k190 * k109 + k60 * k76 + k89 * k227 + k118 * k153 + m12 * k136
-            + k314 * k59 + k59 * k332 + k184 * k7 + k298 * k98 + 0.5 * m3 * k72)
-        + (m15 * k242 + k101 * k195 + k344 * k41 + k237 * k115 + k201 * k64 + k58 * k283
-            + k287 * k88 + m11 * k315 + k245 * k171 + m8 * k253 + m12 * k274 + k137 * k65
-            + k117 * k65 + k198 * k37 - m11 * k282 + k12 * k277)
-        + (k202 * k7 + k290 * k12 + k64 * k294 - m20 * k158 + k198 * k65
-            + 0.5 * m13 * k238 + k172 * k109 + k314 * k41 + k64 * k197 + k240 * k109
-            + k137 * k37 - u0 * k306 + k263 * k109 + k254 * k50 + m8 * k347
-            + k143 * k321)
-        + (k121 * k53 + k198 * k64 + 0.5 * m13 * k239 + k290 * k7 + k357 * k50
-            + m20 * k315 + m11 * k341 + k64 * k138 - u0 * k246 + k191 * k65 + m17 * k155
-            + k123 * k350 + k46 * k355 + k362 * k3 + m6 * k231 - u0 * k134)
-        + (k89 * k134 + m5 * k231 + m18 * k155 - m16 * k281 + k29 * k59 + k354 * k65
-            + m13 * k220 + k234 * k153 + m12 * k42 + 0.5 * m2 * k238 - u0 * k256
-            + 0.5 * m5 * k132 - m16 * k282 + k123 * k116 + 0.5 * m14 * k139 + m7 * k310)
-        + (m12 * k212 + k82 * k241 - m15 * k282 - u0 * k8 + k61 * k157 + k243 * k65
-            + m20 * k364 + m15 * k110 + k76 * k304 + k101 * k311 + k103 * k65
-            + k76 * k100 - m11 * k128 + k64 * k189 + k28 * k199 + m12 * k308)
-        + (k3 * k177 + m18 * k77 + k196 * k53 + k117 * k94 - m8 * k128 + k166 * k340
-            + k121 * k59 + k190 * k88 + m18 * k110 + k46 * k263 + m15 * k299 + m5 * k126
-            + k343 * k109 + k46 * k169 + k340 * k41 + m10 * k364)
-        + (k314 * k58 + k323 * k109 + k213 * k101 + k61 * k151 + k46 * k279 + k140 * k171
-            + k101 * k324 + k193 * k109 + k12 * k173 - u0 * k303 + m4 * k253 + m17 * k315
-            + k223 * k86 + m7 * k222 + k86 * k122 + 0.5 * m18 * k19)
-        + (0.5 * m11 * k260 + 0.5 * m14 * k333 + m6 * k42 + k124 * k23 + m16 * k247
-            + k52 * k61 + k166 * k100 - u0 * k290 + 0.5 * m20 * k120 + k137 * k101
-            + k325 * k234 + k152 * k115 + m15 * k345 + k46 * k313 + k243 * k41
-            + k86 * k255)
-        + (m8 * k42 + m8 * k51 + k174 * k86 + m18 * k337 + k3 * k165 + m8 * k77
-            + m15 * k248 - m1 * k128 + k244 * k41 + k59 * k108 + 0.5 * m19 * k238
-            + k98 * k312 + k46 * k90 + k171 * k116 + 0.5 * m20 * k135 + k3 * k352)
-        + (m16 * k310 + k76 * k195 + k50 * k122 + k103 * k118 - m6 * k282 - u0 * k343
-            + k37 * k157 + k171 * k169 + m19 * k308 + k208 * k81 + k147 * k277
-            + m7 * k347 + k235 * k94 + m16 * k253 + k8 * k109 + k94 * k301)
-        + (k101 * k157 + k353 * k154 + k286 * k65 + m15 * k253 + 0.5 * m8 * k72
-            + k147 * k184 + k263 * k88 + k265 * k50 + m16 * k225 + k210 * k61
-            + k356 * k65 + k99 * k123 + k64 * k292 + k16 * k263 + k86 * k140
-            + k241 * k33)
-        + (k157 * k65 + m14 * k364 - m15 * k158 + k204 * k86 + k16 * k194
-            + 0.5 * m16 * k135 + 0.5 * m19 * k96 + m8 * k155 + k37 * k186 + k278 * k53
-            + k359 * k61 + k76 * k346 + k142 * k109 + k8 * k98 + k37 * k108 + k3 * k194)
-        + (k210 * k76 + k3 * k330 + k363 * k143 + k124 * k109 + k278 * k118 - m12 * k281
-            + 0.5 * m9 * k96 + k183 * k101 + k243 * k101 + k88 * k348 + k293 * k115
-            + k267 * k101 + m18 * k231 + k353 * k41 + k210 * k65 + m8 * k175)
-        + (k221 * k53 + m13 * k337 - m14 * k158 - u0 * k130 + k181 * k41 + m6 * k308
-            + k156 * k109 + m15 * k175 + m13 * k345 + k184 * k143 + k117 * k166
-            + k353 * k65 + 0.5 * m16 * k132 + m2 * k168 + k7 * k122 + k283 * k101)
-        + (m16 * k315 + k245 * k7 + k142 * k50 + k24 * k7 + k98 * k90 + k180 * k154
-            + k317 * k86 + k61 * k95 + k29 * k234 + k61 * k356 + k46 * k277 - u0 * k348
-            + k46 * k252 + m19 * k212 - m15 * k281 + k46 * k178)
-        + (k46 * k130 + m15 * k216 + m20 * k274 + k279 * k123 + k244 * k65 + k86 * k363
-            + k46 * k131 + k16 * k321 + k147 * k318 + m20 * k347 + k354 * k61 + m4 * k248
-            - m5 * k128 + 0.5 * m6 * k72 + k89 * k131 - u0 * k97)
-        + (m9 * k364 - m20 * k305 + k88 * k87 + k147 * k219 + 0.5 * m19 * k19
-            + k189 * k53 + k166 * k108 + k86 * k350 + k109 * k17 + k213 * k81
-            + k46 * k207 + k210 * k58 + k119 * k94 + m12 * k51 + k202 * k12 + m12 * k66)
-        + (m14 * k66 + m14 * k337 + k7 * k233 + k64 * k195 + k287 * k86 + k86 * k169
-            + k210 * k64 + k3 * k312 + k46 * k254 + m10 * k168 + k149 * k64 + k129 * k257
-            + m12 * k337 + m20 * k141 + k143 * k318 + m18 * k242)
-        + (k338 * k76 - u0 * k252 + m14 * k85 + 0.5 * m14 * k120 + k60 * k101
-            + k270 * k118 - m5 * k158 + k7 * k342 + k58 * k157 + k184 * k109 + k108 * k53
-            + 0.5 * m12 * k163 + m14 * k231 + k99 * k50 + m16 * k126 + 0.5 * m17 * k365)
-        + (k218 * k82 + 0.5 * m17 * k19 + m7 * k168 + k339 * k64 + k12 * k288 + k54 * k94
-            + k86 * k116 + 0.5 * m16 * k163 + k50 * k233 + 0.5 * m16 * k351 + k143 * k229
-            + k90 * k143 + k54 * k101 + m13 * k364 - m4 * k158 - m13 * k128)
-        + (k301 * k33 + 0.5 * m12 * k120 + k64 * k151 + k3 * k87 + k71 * k171 + m19 * k77
-            + m16 * k347 + k324 * k41 + k119 * k65 + k3 * k209 + k24 * k109 + k234 * k181
-            + k357 * k109 + k237 * k16 + m8 * k248 + m5 * k175)
-        + (m9 * k310 + m10 * k242 + k76 * k95 + k61 * k283 + k3 * k17 + k46 * k266
-            + m9 * k315 + m15 * k337 + m17 * k51 + k166 * k241 + k46 * k288 + m18 * k141
-            + k151 * k65 + k326 * k154 + k198 * k82 + k86 * k276)
-        + (m12 * k216 + m11 * k308 + m15 * k179 + k322 * k86 + 0.5 * m17 * k84
-            + k295 * k70 + k70 * k148 + k166 * k304 + m12 * k155 + 0.5 * m20 * k333
-            + k362 * k109 + k3 * k131 + k143 * k111 + k262 * k50 + k81 * k294
-            + k166 * k138)
-        + (k339 * k76 + m9 * k126 + 0.5 * m19 * k291 - u0 * k263 - m2 * k158
-            + 0.5 * m0 * k96 + k166 * k186 + k3 * k279 + m14 * k136 - m7 * k282
-            + k184 * k50 + k271 * k53 + k209 * k109 + k338 * k81 + k280 * k101
-            + k210 * k82)
-        + (0.5 * m6 * k19 + m10 * k225 + k198 * k41 + k76 * k296 + k319 * k115
-            + m11 * k225 + k76 * k325 + k256 * k86 + k343 * k50 + k61 * k100
-            + k202 * k143 - u0 * k362 - m8 * k282 + k209 * k98 - u0 * k240
-            + 0.5 * m17 * k238)
-        + (k59 * k316 + k7 * k236 + 0.5 * m15 * k84 + k150 * k50 + k330 * k109
-            + k83 * k41 + k234 * k316 + k3 * k320 - m19 * k158 + k97 * k109 + k76 * k189
-            + k59 * k283 + k3 * k99 + m10 * k269 + k329 * k88 + k164 * k166)
-        + (k147 * k300 + k46 * k8 + m5 * k226 + k324 * k154 + m15 * k77 + k171 * k111
-            + m12 * k259 + k230 * k94 + k12 * k236 + m11 * k222 + k270 * k41 + k46 * k295
-            + k12 * k219 + k46 * k303 + k98 * k148 + k121 * k41)
-        + (k16 * k350 + k129 * k17 + k215 * k98 + k207 * k88 + k3 * k169 - u0 * k156
-            + k64 * k334 + k87 * k109 + k23 * k257 + k46 * k170 + k157 * k154
-            + m20 * k175 + k180 * k94 + k76 * k314 + k98 * k306 + k129 * k312)
-        + (k86 * k290 + k12 * k252 + k159 * k88 + k98 * k194 + k306 * k143 - m5 * k282
-            + k246 * k88 + k272 * k76 + k340 * k101 + k197 * k154 + k64 * k214
-            + k189 * k101 + k98 * k219 + k82 * k100 + k76 * k316 + k109 * k177)
-        + (k129 * k306 - m11 * k281 + k325 * k65 + k3 * k251 + k340 * k94 + k16 * k202
-            + k64 * k304 + k23 * k173 + 0.5 * m6 * k132 + k265 * k88 + m13 * k259
-            + k76 * k83 + k296 * k41 + k127 * k109 + k339 * k53 + k245 * k143)
-        + (k283 * k65 + m12 * k225 + k338 * k61 + k197 * k234 + k12 * k350 + k159 * k12
-            - u0 * k251 + k174 * k129 + k54 * k59 - u0 * k17 + k292 * k53 + k143 * k227
-            + k178 * k7 + 0.5 * m15 * k200 + k101 * k296 + k50 * k169)
-        + (k16 * k277 + k46 * k317 + m8 * k308 + m10 * k249 + k339 * k41
-            + 0.5 * m10 * k260 + k197 * k65 + m9 * k269 + k210 * k166 + k300 * k109
-            + k131 * k143 + k292 * k101 + k360 * k86 + m9 * k249 - m14 * k282
-            + k266 * k98)
-        + (k109 * k321 + k23 * k342 + 0.5 * m14 * k200 + k118 * k138 - m7 * k128
-            + m11 * k179 + k290 * k143 + k338 * k64 + m10 * k228 + k59 * k157
-            + k50 * k170 + k244 * k101 + k3 * k303 + k174 * k88 + k182 * k109
-            + k309 * k86)
-        + (m16 * k66 + m18 * k205 + k37 * k361 + k167 * k154 + k58 * k311 + k76 * k119
-            + k64 * k296 + m8 * k110 + k180 * k41 - m3 * k161 + k88 * k313 + m10 * k222
-            + k46 * k223 + k101 * k275 + m6 * k347 + k88 * k122)
-        + (k213 * k166 + 0.5 * m17 * k333 + k129 * k172 + m15 * k328 + m6 * k259
-            + m14 * k220 + k46 * k150 - u0 * k140 + m18 * k249 + k118 * k181 + k29 * k81
-            + k46 * k357 + k86 * k264 - m9 * k128 + k213 * k41 + m14 * k110)
-        + (k46 * k318 + 0.5 * m12 * k96 + k61 * k197 + 0.5 * m20 * k84 - u0 * k187
-            + k204 * k109 + k3 * k288 + m14 * k175 + k103 * k53 + k64 * k181 + k81 * k361
-            + k50 * k140 + k46 * k251 + k37 * k292 + 0.5 * m18 * k260 + k24 * k115)
-        + (k61 * k336 + k165 * k109 + m9 * k242 - u0 * k162 + m20 * k220 + m20 * k102
-            + k46 * k219 + k61 * k270 + k295 * k23 + k124 * k7 + k101 * k180
-            + k229 * k115 + k221 * k65 + k207 * k3 + k287 * k50 + k171 * k313)
-        + (m20 * k308 + m12 * k299 + 0.5 * m11 * k135 + k50 * k321 + k272 * k64
-            + m16 * k231 + k363 * k88 - u0 * k202 + k64 * k95 + m10 * k66 + k88 * k184
-            + k268 * k41 + k223 * k12 + k37 * k301 + k88 * k160 - m12 * k282)
-        + (k28 * k153 + m17 * k179 + k7 * k350 + k58 * k199 + k98 * k313 + k7 * k313
-            + k109 * k352 + k287 * k123 + k331 * k64 + m11 * k51 - m2 * k128 + m10 * k345
-            + 0.5 * m15 * k132 + k58 * k324 + k109 * k194 + k50 * k245)
-        + (-(m4 * k161) + m5 * k248 + m14 * k228 + m18 * k224 + k262 * k88 + k76 * k361
-            - m10 * k161 + k309 * k98 + 0.5 * m15 * k120 + k119 * k101 + k37 * k213
-            + k311 * k154 + k41 * k100 + k327 * k37 + m10 * k179 + k12 * k229)
-        + (m12 * k364 + k148 * k171 + k82 * k301 + k88 * k277 + m15 * k226 - u0 * k312
-            + k88 * k140 + m7 * k248 + m17 * k224 + k258 * k53 + m7 * k299 + k336 * k166
-            + k165 * k86 + m9 * k328 + k129 * k8 + k184 * k12)
-        + (k189 * k41 + k302 * k109 - u0 * k342 + k81 * k356 + k164 * k59 + k292 * k65
-            + k254 * k12 + k166 * k346 + k319 * k7 + k88 * k342 + 0.5 * m20 * k239
-            + m11 * k347 + 0.5 * m11 * k84 + k236 * k143 + k172 * k7 + k82 * k316)
-        + (k244 * k154 + k123 * k342 + 0.5 * m7 * k260 + k279 * k109 + k284 * k53
-            + 0.5 * m16 * k96 + k162 * k50 + k46 * k148 + k118 * k316 + k286 * k61
-            + k322 * k50 + k29 * k82 + k59 * k301 + m16 * k205 + k60 * k37
-            + 0.5 * m12 * k72)
-        + (k218 * k118 + 0.5 * m20 * k132 + k16 * k288 + k129 * k321 + k300 * k7
-            + m18 * k85 + k358 * k41 + k166 * k296 + m8 * k337 - m8 * k281
-            + 0.5 * m16 * k72 + m10 * k126 + k88 * k245 + m14 * k205 + k302 * k50
-            + k188 * k76)
-        + (k90 * k115 - m5 * k161 + m13 * k51 + m9 * k179 + k61 * k301 + k331 * k154
-            + k293 * k109 + k129 * k111 + k98 * k245 + k81 * k181 + 0.5 * m20 * k366
-            + m4 * k231 + k319 * k86 + k286 * k64 + k241 * k101 + k246 * k147)
-        + (k64 * k325 + k201 * k61 + m9 * k168 + m17 * k168 + k7 * k229 + m8 * k226
-            + k86 * k111 + k88 * k194 + k148 * k115 + k334 * k53 + k304 * k65
-            + k86 * k352 + k50 * k348 + k76 * k292 + k343 * k171 + k59 * k356)
-        + (0.5 * m8 * k96 + k209 * k50 + k354 * k41 + 0.5 * m15 * k72 - u0 * k329
-            + k174 * k12 + m8 * k228 + k167 * k61 + k237 * k3 + k127 * k88 + k198 * k58
-            + k320 * k115 + k86 * k250 + k23 * k71 + k296 * k65 + k88 * k303)
-        + (k81 * k314 + k109 * k348 + k359 * k101 + k83 * k154 + k24 * k143 + k125 * k109
-            - u0 * k233 + k88 * k288 + k150 * k88 + k54 * k166 + m17 * k232 + k355 * k115
-            + m13 * k308 + k81 * k340 + k273 * k81 + k7 * k321)
-        + (k335 * k65 + k210 * k37 + k81 * k271 + k324 * k65 + m12 * k248 + m9 * k253
-            + m17 * k225 + 0.5 * m17 * k120 - m6 * k158 + 0.5 * m17 * k260 + k316 * k94
-            + 0.5 * m11 * k96 + k266 * k88 + k64 * k346 + k64 * k221 + k189 * k59)
-        + (k284 * k76 - u0 * k245 + k359 * k65 + k142 * k98 + 0.5 * m15 * k19
-            + m11 * k216 + k82 * k195 + m9 * k347 + k76 * k199 + k54 * k64 + k215 * k50
-            + k41 * k275 + k358 * k101 + k46 * k127 + k86 * k251 + k88 * k289)
-        + (k82 * k314 + k109 * k252 + k183 * k61 + m20 * k299 + k37 * k138 + k251 * k12
-            + k64 * k268 - u0 * k217 + k3 * k204 - u0 * k320 + k101 * k230 + k3 * k363
-            + k314 * k101 + k279 * k115 + m10 * k248 + k246 * k143)
-        + (m20 * k212 + m3 * k231 + m6 * k179 + m10 * k232 + k152 * k109
-            + 0.5 * m7 * k132 + k50 * k173 + k3 * k263 + k12 * k130 + k294 * k53
-            + k54 * k33 + k46 * k140 + k183 * k53 + k339 * k61 + m10 * k315
-            + k154 * k153)
-        + (k82 * k181 + k265 * k109 + k313 * k115 + k326 * k234 + 0.5 * m10 * k132
-            + k46 * k321 + m15 * k225 + k89 * k152 + k295 * k3 + k76 * k153 + k28 * k83
-            + k191 * k101 + k204 * k123 + m19 * k51 - u0 * k255 + k359 * k41)
-        + (k206 * k171 + m8 * k345 + k101 * k356 - u0 * k264 + k164 * k53 - m9 * k281
-            + k202 * k109 + k129 * k236 + k3 * k348 + k46 * k350 + k28 * k311
-            + k46 * k193 + k37 * k191 + k81 * k199 + k24 * k12 + m5 * k222)
-        + (k60 * k82 + k218 * k76 + k76 * k108 + k94 * k108 + m8 * k224 + k326 * k59
-            + k290 * k88 + 0.5 * m19 * k200 + m19 * k253 + k64 * k241 + k123 * k178
-            + k316 * k41 + k100 * k65);
-    out[1] = (m18 * k367 + m18 * k368 + m18 * k369 + m12 * k370 + m15 * k371 + m14 * k372
-        + m20 * k367 + m1 * k373 + m19 * k374 + m18 * k371 + m13 * k370 + m12 * k375
-        + m16 * k376 + m17 * k370 + m6 * k373 + m12 * k368)
-        + (m10 * k368 + m18 * k377 + m20 * k372 + m5 * k373 + m7 * k378 + m17 * k373
-            + m9 * k376 + m19 * k379 + m18 * k378 + m9 * k368 + m18 * k380 + m15 * k369
-            + m14 * k370 + m15 * k374 + m5 * k370 + m3 * k375)
-        + (m16 * k373 + m20 * k381 + m16 * k380 + m13 * k375 + m14 * k378 + m8 * k375
-            + m2 * k376 + m9 * k382 + m7 * k370 + m6 * k382 + m20 * k374 + m13 * k383
-            + m12 * k380 + m19 * k382 + m8 * k370 + m15 * k383)
-        + (m20 * k368 + m19 * k376 + m20 * k384 + m8 * k381 + m13 * k380 + m18 * k379
-            + m20 * k380 + m11 * k380 + m5 * k375 + m10 * k374 + m17 * k382 + m11 * k374
-            + m15 * k372 + m11 * k381 + m11 * k373 + m12 * k372)
-        + (m20 * k385 + m12 * k382 + m7 * k375 + m11 * k372 + m7 * k381 + m8 * k374
-            + m10 * k378 + m4 * k370 + m19 * k380 + m17 * k371 + m19 * k385 + m18 * k381
-            + m19 * k373 + m15 * k373 + m13 * k382 + m5 * k376)
-        + (m20 * k370 + m20 * k369 + m10 * k380 + m16 * k381 + m6 * k370 + m15 * k368
-            + m11 * k378 + m16 * k368 + m15 * k380 + m14 * k381 + m9 * k375 + m5 * k382
-            + m14 * k368 + m20 * k373 + m4 * k376 + m11 * k382)
-        + (m15 * k381 + m19 * k371 + m9 * k370 + m13 * k374 + m16 * k372 + m14 * k369
-            + m16 * k383 + m9 * k381 + m15 * k375 + m18 * k383 + m19 * k375 + m16 * k369
-            + m17 * k374 + m16 * k379 + m10 * k382 + m17 * k378)
-        + (m12 * k381 + m19 * k377 + m10 * k381 + m16 * k375 + m12 * k376 + m17 * k372
-            + m9 * k374 + m19 * k384 + m15 * k376 + m10 * k375 + m14 * k382 + m20 * k371
-            + m15 * k377 + m16 * k377 + m17 * k368 + m19 * k368)
-        + (m15 * k378 + m11 * k376 + m20 * k379 + m15 * k370 + m3 * k376 + m16 * k378
-            + m19 * k369 + m19 * k370 + m19 * k367 + m15 * k382 + m14 * k371 + m14 * k376
-            + m11 * k375 + m19 * k383 + m18 * k370 + m19 * k378)
-        + (m17 * k377 + m16 * k371 + m8 * k373 + m18 * k373 + m18 * k385 + m14 * k383
-            + m20 * k378 + m17 * k380 + m8 * k378 + m20 * k377 + m18 * k372 + m20 * k382
-            + m12 * k383 + m12 * k373 + m13 * k372 + m13 * k373)
-        + (m16 * k382 + m20 * k383 + m13 * k378 + m17 * k381 + m20 * k376 + m18 * k375
-            + m17 * k367 + m19 * k381 + m17 * k376 + m16 * k374 + m13 * k381 + m16 * k370
-            + m12 * k378 + m7 * k376 + m6 * k375 + m18 * k374)
-        + (g * k104 * k106 + m17 * k375 + m13 * k368 + m4 * k375 + m8 * k376 + m13 * k376
-            + m18 * k382 + m10 * k373 + m3 * k373 + m10 * k370 + m14 * k373 + m2 * k373
-            + m11 * k368 + m11 * k370 + m7 * k373 + m17 * k379)
-        + (m20 * k375 + m12 * k374 + m10 * k376 + m6 * k378 + m6 * k376 + m14 * k375
-            + m13 * k371 + m18 * k376 + m14 * k380 + m4 * k373 + m19 * k372 + m9 * k373
-            + m17 * k383 + m7 * k382 + m14 * k374 + m9 * k378)
-        + (m17 * k369 + m8 * k382);
-    check_finite(out, "energy")
+    let (_k0, _k1) = ::libm::sincos(q3);
+    let _k2 = l3 * u3;
+    let _k3 = _k0 * _k2;
+    let _k4 = l9 * u9;
+    let (_k5, _k6) = ::libm::sincos(q9);
+    let _k7 = _k4 * _k5;
+    let _k8 = m14 * _k7;
+    let (_k9, _k10) = ::libm::sincos(q11);
+    let _k11 = l11 * u11;
+    let _k12 = _k9 * _k11;
+    let (_k13, _k14) = ::libm::sincos(q12);
+    let _k15 = l12 * u12;
+    let _k16 = _k13 * _k15;
+    let _k17 = m19 * _k16;
+    let _k18 = l1 * u1;
+    let _k19 = u1 * l1 * _k18;
+    let _k20 = l17 * u17;
+    let (_k21, _k22) = ::libm::sincos(q17);
+    let _k23 = _k20 * _k21;
+    let _k24 = m18 * _k16;
+    let (_k25, _k26) = ::libm::sincos(q14);
+    let _k27 = l14 * u14;
+    let _k28 = _k26 * _k27;
+    let _k29 = m19 * _k28;
+    let (_k30, _k31) = ::libm::sincos(q19);
+    let _k32 = l19 * u19;
+    let _k33 = _k31 * _k32;
+    let _k34 = l6 * u6;
+    let (_k35, _k36) = ::libm::sincos(q6);
+    let _k37 = _k34 * _k36;
+    let _k38 = l4 * u4;
+    let (_k39, _k40) = ::libm::sincos(q4);
+    let _k41 = _k38 * _k40;
+    let _k42 = _k37 * _k41;
+    let _k43 = l5 * u5;
+    let (_k44, _k45) = ::libm::sincos(q5);
+    let _k46 = _k43 * _k44;
+    let (_k47, _k48) = ::libm::sincos(q2);
+    let _k49 = l2 * u2;
+    let _k50 = _k47 * _k49;
+    let _k51 = _k46 * _k50;
+    let _k52 = m20 * _k33;
+    let _k53 = _k4 * _k6;
+    let _k54 = m20 * _k41;
+    let (_k55, _k56) = ::libm::sincos(q15);
+    let _k57 = l15 * u15;
+    let _k58 = _k56 * _k57;
+    let _k59 = _k10 * _k11;
+    let _k60 = m20 * _k59;
+    let _k61 = _k48 * _k49;
+    let (_k62, _k63) = ::libm::sincos(q1);
+    let _k64 = _k18 * _k63;
+    let _k65 = _k45 * _k43;
+    let _k66 = _k64 * _k65;
+    let (_k67, _k68) = ::libm::sincos(q16);
+    let _k69 = l16 * u16;
+    let _k70 = _k67 * _k69;
+    let _k71 = m19 * _k70;
+    let _k72 = u3 * l3 * _k2;
+    let (_k73, _k74) = ::libm::sincos(q8);
+    let _k75 = l8 * u8;
+    let _k76 = _k74 * _k75;
+    let _k77 = _k76 * _k61;
+    let _k78 = l10 * u10;
+    let (_k79, _k80) = ::libm::sincos(q10);
+    let _k81 = _k78 * _k80;
+    let _k82 = _k68 * _k69;
+    let _k83 = m18 * _k82;
+    let _k84 = u8 * l8 * _k75;
+    let _k85 = _k41 * _k53;
+    let _k86 = _k38 * _k39;
+    let _k87 = m14 * _k12;
+    let _k88 = _k75 * _k73;
+    let _k89 = _k30 * _k32;
+    let _k90 = m20 * _k89;
+    let (_k91, _k92) = ::libm::sincos(q7);
+    let _k93 = l7 * u7;
+    let _k94 = _k92 * _k93;
+    let _k95 = m8 * _k94;
+    let _k96 = u0 * u0;
+    let _k97 = m13 * _k7;
+    let _k98 = _k91 * _k93;
+    let _k99 = m16 * _k98;
+    let _k100 = m17 * _k59;
+    let _k101 = _k1 * _k2;
+    let _k102 = _k101 * _k53;
+    let _k103 = m17 * _k37;
+    let _k104 = m20 * l20;
+    let _k105 = u20 * _k104;
+    let (_k106, _k107) = ::libm::sincos(q20);
+    let _k108 = _k105 * _k107;
+    let _k109 = _k18 * _k62;
+    let _k110 = _k86 * _k109;
+    let _k111 = m15 * _k98;
+    let (_k112, _k113) = ::libm::sincos(q13);
+    let _k114 = l13 * u13;
+    let _k115 = _k112 * _k114;
+    let _k116 = m13 * _k115;
+    let _k117 = m15 * _k28;
+    let _k118 = _k14 * _k15;
+    let _k119 = m17 * _k118;
+    let _k120 = u9 * l9 * _k4;
+    let _k121 = m14 * _k81;
+    let _k122 = m15 * _k12;
+    let _k123 = _k35 * _k34;
+    let _k124 = m20 * _k123;
+    let _k125 = m17 * _k12;
+    let _k126 = _k101 * _k41;
+    let _k127 = m14 * _k123;
+    let _k128 = u0 * _k109;
+    let _k129 = _k25 * _k27;
+    let _k130 = m17 * _k129;
+    let _k131 = m20 * _k23;
+    let _k132 = u4 * l4 * _k38;
+    let _k133 = m11 * _k59;
+    let _k134 = m20 * _k12;
+    let _k135 = l5 * u5 * _k43;
+    let _k136 = _k64 * _k53;
+    let _k137 = m16 * _k59;
+    let _k138 = m17 * _k28;
+    let _k139 = l7 * u7 * _k93;
+    let _k140 = m12 * _k12;
+    let _k141 = _k76 * _k101;
+    let _k142 = m20 * _k86;
+    let _k143 = _k55 * _k57;
+    let _k144 = l18 * u18;
+    let (_k145, _k146) = ::libm::sincos(q18);
+    let _k147 = _k144 * _k145;
+    let _k148 = m20 * _k147;
+    let _k149 = m7 * _k94;
+    let _k150 = m13 * _k12;
+    let _k151 = m13 * _k118;
+    let _k152 = m20 * _k70;
+    let _k153 = m19 * _k53;
+    let _k154 = _k20 * _k22;
+    let _k155 = _k76 * _k65;
+    let _k156 = m16 * _k7;
+    let _k157 = m20 * _k81;
+    let _k158 = u0 * _k50;
+    let _k159 = m18 * _k123;
+    let _k160 = m18 * _k7;
+    let _k161 = u0 * _k3;
+    let _k162 = m11 * _k7;
+    let _k163 = u10 * l10 * _k78;
+    let _k164 = m18 * _k94;
+    let _k165 = m17 * _k143;
+    let _k166 = _k113 * _k114;
+    let _k167 = m19 * _k166;
+    let _k168 = _k50 * _k109;
+    let _k169 = m12 * _k98;
+    let _k170 = m17 * _k115;
+    let _k171 = _k79 * _k78;
+    let _k172 = m15 * _k123;
+    let _k173 = m19 * _k147;
+    let _k174 = m17 * _k123;
+    let _k175 = _k3 * _k109;
+    let _k176 = m11 * _k98;
+    let _k177 = m17 * _k7;
+    let _k178 = m10 * _k98;
+    let _k179 = _k101 * _k65;
+    let _k180 = m19 * _k37;
+    let _k181 = m19 * _k58;
+    let _k182 = m11 * _k123;
+    let _k183 = m20 * _k82;
+    let _k184 = m18 * _k70;
+    let _k185 = m14 * _k16;
+    let _k186 = m15 * _k118;
+    let _k187 = m9 * _k123;
+    let _k188 = m11 * _k81;
+    let _k189 = m16 * _k58;
+    let _k190 = m9 * _k7;
+    let _k191 = m15 * _k94;
+    let _k192 = m12 * _k171;
+    let _k193 = m7 * _k123;
+    let _k194 = m14 * _k171;
+    let _k195 = m19 * _k33;
+    let _k196 = m13 * _k59;
+    let _k197 = m19 * _k82;
+    let _k198 = m20 * _k28;
+    let _k199 = m15 * _k53;
+    let _k200 = l11 * u11 * _k11;
+    let _k201 = m11 * _k94;
+    let _k202 = m19 * _k123;
+    let _k203 = m12 * _k7;
+    let _k204 = m16 * _k12;
+    let _k205 = _k76 * _k64;
+    let _k206 = m15 * _k143;
+    let _k207 = m15 * _k115;
+    let _k208 = m16 * _k118;
+    let _k209 = m20 * _k115;
+    let _k210 = m16 * _k28;
+    let _k211 = m6 * _k123;
+    let _k212 = _k46 * _k109;
+    let _k213 = m16 * _k94;
+    let _k214 = m14 * _k94;
+    let _k215 = m18 * _k143;
+    let _k216 = _k64 * _k41;
+    let _k217 = m12 * _k16;
+    let _k218 = m20 * _k94;
+    let _k219 = m18 * _k3;
+    let _k220 = _k64 * _k101;
+    let _k221 = m9 * _k94;
+    let _k222 = _k61 * _k101;
+    let _k223 = m13 * _k16;
+    let _k224 = _k41 * _k65;
+    let _k225 = _k46 * _k3;
+    let _k226 = _k3 * _k86;
+    let _k227 = m20 * _k129;
+    let _k228 = _k3 * _k50;
+    let _k229 = m17 * _k70;
+    let _k230 = m19 * _k118;
+    let _k231 = _k61 * _k64;
+    let _k232 = _k61 * _k53;
+    let _k233 = m13 * _k98;
+    let _k234 = _k144 * _k146;
+    let _k235 = m19 * _k81;
+    let _k236 = m19 * _k86;
+    let _k237 = m19 * _k88;
+    let _k238 = l2 * u2 * _k49;
+    let _k239 = u12 * l12 * _k15;
+    let _k240 = m16 * _k143;
+    let _k241 = m20 * _k154;
+    let _k242 = _k88 * _k109;
+    let _k243 = m18 * _k81;
+    let _k244 = m17 * _k94;
+    let _k245 = _k105 * _k106;
+    let _k246 = m19 * _k98;
+    let _k247 = _k76 * _k41;
+    let _k248 = _k86 * _k50;
+    let _k249 = _k46 * _k88;
+    let _k250 = m16 * _k123;
+    let _k251 = m12 * _k123;
+    let _k252 = m11 * _k171;
+    let _k253 = _k61 * _k41;
+    let _k254 = m19 * _k115;
+    let _k255 = m14 * _k98;
+    let _k256 = m15 * _k7;
+    let _k257 = m19 * _k7;
+    let _k258 = m16 * _k81;
+    let _k259 = _k46 * _k86;
+    let _k260 = u6 * l6 * _k34;
+    let _k261 = m16 * _k82;
+    let _k262 = m15 * _k171;
+    let _k263 = m14 * _k129;
+    let _k264 = m18 * _k98;
+    let _k265 = m20 * _k98;
+    let _k266 = m20 * _k143;
+    let _k267 = m14 * _k166;
+    let _k268 = m10 * _k81;
+    let _k269 = _k37 * _k53;
+    let _k270 = m12 * _k81;
+    let _k271 = m12 * _k59;
+    let _k272 = m14 * _k37;
+    let _k273 = m18 * _k166;
+    let _k274 = _k88 * _k50;
+    let _k275 = m12 * _k94;
+    let _k276 = m15 * _k16;
+    let _k277 = m19 * _k143;
+    let _k278 = m17 * _k81;
+    let _k279 = m16 * _k88;
+    let _k280 = m19 * _k154;
+    let _k281 = u0 * _k86;
+    let _k282 = u0 * _k46;
+    let _k283 = m20 * _k118;
+    let _k284 = m14 * _k59;
+    let _k285 = m19 * _k171;
+    let _k286 = m12 * _k118;
+    let _k287 = m8 * _k98;
+    let _k288 = m13 * _k123;
+    let _k289 = m17 * _k98;
+    let _k290 = m18 * _k171;
+    let _k291 = u13 * l13 * _k114;
+    let _k292 = m20 * _k166;
+    let _k293 = m19 * _k23;
+    let _k294 = m14 * _k118;
+    let _k295 = m19 * _k89;
+    let _k296 = m15 * _k59;
+    let _k297 = m16 * _k129;
+    let _k298 = m18 * _k115;
+    let _k299 = _k64 * _k37;
+    let _k300 = m18 * _k12;
+    let _k301 = m20 * _k234;
+    let _k302 = m18 * _k23;
+    let _k303 = m10 * _k7;
+    let _k304 = m18 * _k118;
+    let _k305 = u0 * _k88;
+    let _k306 = m16 * _k16;
+    let _k307 = l16 * u16 * _k69;
+    let _k308 = _k61 * _k65;
+    let _k309 = m18 * _k147;
+    let _k310 = _k37 * _k65;
+    let _k311 = m18 * _k37;
+    let _k312 = m17 * _k23;
+    let _k313 = m20 * _k16;
+    let _k314 = m16 * _k166;
+    let _k315 = _k76 * _k53;
+    let _k316 = m18 * _k58;
+    let _k317 = m14 * _k115;
+    let _k318 = m18 * _k129;
+    let _k319 = m15 * _k129;
+    let _k320 = m20 * _k171;
+    let _k321 = m16 * _k171;
+    let _k322 = m9 * _k98;
+    let _k323 = m10 * _k171;
+    let _k324 = m19 * _k59;
+    let _k325 = m18 * _k154;
+    let _k326 = m18 * _k28;
+    let _k327 = m20 * _k58;
+    let _k328 = _k3 * _k88;
+    let _k329 = m10 * _k123;
+    let _k330 = m7 * _k98;
+    let _k331 = m17 * _k166;
+    let _k332 = m14 * _k28;
+    let _k333 = l14 * u14 * _k27;
+    let _k334 = m17 * _k82;
+    let _k335 = m15 * _k58;
+    let _k336 = m19 * _k234;
+    let _k337 = _k86 * _k88;
+    let _k338 = m10 * _k94;
+    let _k339 = m17 * _k154;
+    let _k340 = m17 * _k58;
+    let _k341 = _k37 * _k101;
+    let _k342 = m17 * _k16;
+    let _k343 = m19 * _k129;
+    let _k344 = m18 * _k234;
+    let _k345 = _k76 * _k37;
+    let _k346 = m15 * _k81;
+    let _k347 = _k61 * _k37;
+    let _k348 = m20 * _k7;
+    let _k349 = u18 * l18 * _k144;
+    let _k350 = m13 * _k171;
+    let _k351 = u15 * l15 * _k57;
+    let _k352 = m8 * _k123;
+    let _k353 = m19 * _k94;
+    let _k354 = m15 * _k166;
+    let _k355 = m16 * _k70;
+    let _k356 = m13 * _k94;
+    let _k357 = m11 * _k12;
+    let _k358 = m13 * _k81;
+    let _k359 = m18 * _k59;
+    let _k360 = m16 * _k115;
+    let _k361 = m13 * _k166;
+    let _k362 = m19 * _k12;
+    let _k363 = m17 * _k171;
+    let _k364 = _k53 * _k65;
+    let _k365 = l17 * u17 * _k20;
+    let _k366 = l19 * u19 * _k32;
+    let _k367 = _k21 * l17 * g;
+    let _k368 = g * l9 * _k5;
+    let _k369 = l14 * g * _k25;
+    let _k370 = g * l4 * _k39;
+    let _k371 = l13 * g * _k112;
+    let _k372 = _k9 * l11 * g;
+    let _k373 = g * l1 * _k62;
+    let _k374 = l8 * g * _k73;
+    let _k375 = g * l3 * _k0;
+    let _k376 = g * l2 * _k47;
+    let _k377 = l15 * g * _k55;
+    let _k378 = l6 * g * _k35;
+    let _k379 = g * l16 * _k67;
+    let _k380 = g * l10 * _k79;
+    let _k381 = _k91 * l7 * g;
+    let _k382 = g * l5 * _k44;
+    let _k383 = l12 * g * _k13;
+    let _k384 = _k30 * l19 * g;
+    let _k385 = g * l18 * _k145;
+    _out[0] = (_k3 * _k8 + _k12 * _k17 + 0.5 * m10 * _k19 + _k23 * _k24 + _k29 * _k33
+        + m9 * _k42 + m9 * _k51 + _k52 * _k53 + _k54 * _k58 + _k60 * _k61 + m17 * _k66
+        - u0 * _k71 + 0.5 * m17 * _k72 + m9 * _k77 + _k81 * _k83 + 0.5 * m19 * _k84)
+        + (m16 * _k85 + _k86 * _k87 + _k88 * _k90 + _k95 * _k37 + 0.5 * m3 * _k96
+            + _k46 * _k97 + _k99 * _k7 + _k58 * _k100 + m13 * _k102 + _k61 * _k103
+            + _k108 * _k65 + m5 * _k110 + _k61 * _k108 + _k111 * _k115 - u0 * _k116
+            + m14 * _k51)
+        + (_k76 * _k117 + _k64 * _k119 + 0.5 * m1 * _k96 + 0.5 * m16 * _k120
+            + 0.5 * m7 * _k96 + _k121 * _k101 + _k98 * _k122 + _k124 * _k70
+            + _k86 * _k125 + m19 * _k126 + _k86 * _k127 - m6 * _k128 + _k3 * _k130
+            + _k88 * _k131 + 0.5 * m17 * _k132 + _k61 * _k133)
+        + (_k46 * _k134 + 0.5 * m19 * _k135 + m20 * _k136 + _k137 * _k41 + _k138 * _k94
+            + m12 * _k110 + 0.5 * m7 * _k139 + _k3 * _k140 + m19 * _k141 + _k142 * _k115
+            + _k99 * _k143 + _k50 * _k148 + _k149 * _k61 + _k150 * _k109 + _k151 * _k41
+            + m13 * _k66)
+        + (_k50 * _k152 + _k41 * _k153 + 0.5 * m10 * _k84 + _k54 * _k154 + m12 * _k141
+            + m9 * _k155 + _k156 * _k70 + _k76 * _k157 - m16 * _k158 + _k108 * _k154
+            + _k129 * _k127 + _k159 * _k143 + 0.5 * m18 * _k135 + _k50 * _k160
+            - m7 * _k161 + _k54 * _k118)
+        + (_k162 * _k109 + 0.5 * m14 * _k163 + _k164 * _k81 + _k165 * _k7 + _k167 * _k94
+            + m16 * _k168 + _k12 * _k169 + _k170 * _k171 + _k172 * _k171 - u0 * _k173
+            + _k70 * _k17 + _k174 * _k143 + m9 * _k175 + _k86 * _k176 + _k86 * _k177
+            + _k124 * _k88)
+        + (_k88 * _k178 + m5 * _k179 + _k118 * _k180 + _k181 * _k154 + m4 * _k126
+            + _k3 * _k182 + _k183 * _k65 + _k86 * _k184 + m15 * _k155 + _k76 * _k103
+            + _k185 * _k109 + _k53 * _k186 + _k187 * _k109 + _k188 * _k53 + _k81 * _k189
+            + 0.5 * m16 * _k139)
+        + (_k125 * _k98 - u0 * _k190 + _k61 * _k191 + _k192 * _k3 + _k193 * _k98
+            + _k46 * _k194 + _k58 * _k195 + _k76 * _k196 + _k123 * _k169
+            + 0.5 * m16 * _k19 + _k76 * _k197 + _k198 * _k59 + _k46 * _k156
+            + _k64 * _k199 + 0.5 * m13 * _k200 + _k201 * _k37)
+        + (_k202 * _k88 + _k12 * _k203 + _k204 * _k50 + m13 * _k205 + _k206 * _k7
+            + _k207 * _k171 + _k61 * _k208 + 0.5 * m19 * _k120 + _k209 * _k88
+            + _k210 * _k81 + _k50 * _k211 + _k46 * _k152 + _k127 * _k50 + _k202 * _k171
+            + m15 * _k212 + _k28 * _k213)
+        + (_k166 * _k214 + _k46 * _k215 + m8 * _k216 + _k217 * _k3 - m7 * _k158
+            + _k164 * _k118 + _k218 * _k64 + 0.5 * m9 * _k139 + _k171 * _k219
+            + m13 * _k168 + m3 * _k220 + _k221 * _k101 + m4 * _k222 + _k3 * _k223
+            + m15 * _k224 + m13 * _k225)
+        + (m4 * _k226 + _k23 * _k227 + _k204 * _k115 + _k223 * _k88 + _k159 * _k115
+            + m10 * _k141 + m16 * _k228 + m7 * _k220 + _k109 * _k229 + _k230 * _k65
+            + m11 * _k231 + m9 * _k232 + _k127 * _k115 - u0 * _k152 + _k109 * _k233
+            + m7 * _k42)
+        + (_k133 * _k53 + _k82 * _k189 + _k83 * _k234 + m17 * _k220 + _k235 * _k101
+            + _k198 * _k53 + 0.5 * m5 * _k135 + m8 * _k220 + _k160 * _k115 + _k23 * _k236
+            + _k230 * _k154 + _k46 * _k174 + _k237 * _k147 + 0.5 * m10 * _k238
+            + _k46 * _k125 + _k162 * _k3)
+        + (0.5 * m18 * _k239 + m5 * _k51 + _k240 * _k123 + _k118 * _k241 + m20 * _k242
+            + _k46 * _k211 + m4 * _k216 + _k61 * _k243 + m19 * _k179 + _k244 * _k53
+            + _k16 * _k127 + _k86 * _k24 + _k89 * _k245 + _k59 * _k186 + _k246 * _k70
+            + _k118 * _k195)
+        + (_k17 * _k115 - u0 * _k209 + m17 * _k247 + _k246 * _k7 + m9 * _k248
+            + m11 * _k249 + _k50 * _k250 + m15 * _k247 + _k98 * _k229 + m16 * _k77
+            + _k137 * _k76 + _k46 * _k236 + _k171 * _k229 + _k251 * _k88 + _k123 * _k252
+            + m19 * _k175)
+        + (_k166 * _k153 + m13 * _k253 + 0.5 * m17 * _k96 + _k162 * _k12 + _k3 * _k254
+            + _k3 * _k255 + _k256 * _k109 + _k257 * _k171 + _k258 * _k59 + _k192 * _k86
+            + _k101 * _k100 - m8 * _k158 + m11 * _k77 + _k208 * _k41 + _k218 * _k59
+            + _k61 * _k186)
+        + (_k122 * _k115 + m10 * _k259 + 0.5 * m8 * _k260 + _k3 * _k233 + m12 * _k249
+            + _k76 * _k221 + _k50 * _k227 + _k101 * _k197 + _k261 * _k53 + _k262 * _k86
+            + _k50 * _k255 - u0 * _k185 + _k86 * _k263 + m8 * _k231 + _k46 * _k264
+            - u0 * _k265)
+        + (0.5 * m15 * _k96 - u0 * _k266 + m19 * _k247 + _k64 * _k267 + _k123 * _k219
+            + _k235 * _k166 + m3 * _k168 + m12 * _k222 + _k267 * _k53 + _k50 * _k111
+            + _k109 * _k134 + _k268 * _k65 + _k142 * _k70 + m13 * _k269 + _k270 * _k101
+            + _k46 * _k217)
+        + (_k160 * _k143 + _k81 * _k195 + m5 * _k224 + _k134 * _k115 - u0 * _k165
+            + _k240 * _k50 + _k271 * _k65 + _k272 * _k118 + _k99 * _k70
+            + 0.5 * m18 * _k96 + _k273 * _k234 + m8 * _k274 + _k37 * _k275 + m8 * _k247
+            + _k147 * _k134 + m18 * _k216)
+        + (_k89 * _k124 + _k276 * _k115 + _k3 * _k277 + _k61 * _k278 + _k234 * _k195
+            + _k108 * _k33 + _k279 * _k12 + _k59 * _k199 + m6 * _k175 + _k280 * _k64
+            - m7 * _k281 + 0.5 * m9 * _k132 - m20 * _k282 + _k283 * _k33 + _k272 * _k166
+            + _k284 * _k41)
+        + (m16 * _k136 - u0 * _k236 + _k86 * _k194 + m10 * _k247 - u0 * _k285
+            + _k50 * _k131 + _k286 * _k37 + _k64 * _k83 + _k46 * _k176 + m16 * _k216
+            + m17 * _k136 + _k287 * _k109 + _k86 * _k288 + m2 * _k231 + _k289 * _k109
+            + _k46 * _k290)
+        + (_k290 * _k109 + m17 * _k141 - m13 * _k281 + 0.5 * m15 * _k291 + _k180 * _k65
+            + _k208 * _k65 + _k88 * _k264 + _k292 * _k59 + m16 * _k175 + _k293 * _k50
+            + _k59 * _k294 + _k71 * _k115 + _k202 * _k115 + _k295 * _k12 + _k207 * _k86
+            + _k28 * _k296)
+        + (_k297 * _k50 + _k88 * _k203 + _k246 * _k171 + _k298 * _k86 + m13 * _k299
+            - u0 * _k99 + m14 * _k247 + _k82 * _k119 + _k86 * _k190 + m17 * _k253
+            + _k3 * _k116 + _k256 * _k50 + 0.5 * m4 * _k238 + _k235 * _k41
+            + _k166 * _k180 - u0 * _k300)
+        + (_k46 * _k229 + _k301 * _k154 + _k149 * _k37 + _k46 * _k124 + _k76 * _k275
+            + _k98 * _k227 + _k61 * _k138 + _k302 * _k98 + _k50 * _k303 + _k268 * _k101
+            + _k279 * _k50 + _k304 * _k101 + _k99 * _k12 - m10 * _k305 + _k7 * _k111
+            + _k3 * _k306)
+        + (_k50 * _k177 + _k213 * _k59 + m13 * _k226 + _k3 * _k193 + 0.5 * m20 * _k307
+            + m9 * _k308 + _k61 * _k294 + _k121 * _k65 + _k88 * _k142 + m16 * _k308
+            + _k243 * _k53 + _k117 * _k101 + _k61 * _k153 + _k254 * _k109 + _k309 * _k50
+            + _k41 * _k108)
+        + (m18 * _k66 + 0.5 * m4 * _k132 + m17 * _k85 + m6 * _k216 + _k24 * _k98
+            + m13 * _k231 + _k199 * _k65 + m15 * _k310 + _k61 * _k271 + m17 * _k231
+            + _k151 * _k53 + 0.5 * m10 * _k72 + _k61 * _k164 + _k64 * _k311 + _k279 * _k7
+            + _k28 * _k267)
+        + (_k143 * _k312 + _k195 * _k41 + _k76 * _k271 + _k50 * _k313 + _k213 * _k53
+            + 0.5 * m20 * _k96 + _k314 * _k65 + _k167 * _k101 + _k201 * _k65
+            + _k7 * _k219 + m9 * _k110 + m7 * _k216 + _k64 * _k258 + _k294 * _k94
+            + m12 * _k315 + _k166 * _k199)
+        + (_k257 * _k109 + 0.5 * m20 * _k291 + _k37 * _k117 + _k197 * _k41
+            + 0.5 * m12 * _k19 + _k123 * _k111 + _k64 * _k316 + _k58 * _k241
+            + _k187 * _k86 + _k3 * _k266 + _k61 * _k117 + 0.5 * m11 * _k163 + _k3 * _k317
+            + _k124 * _k98 + m8 * _k66 + _k99 * _k109)
+        + (_k59 * _k275 + _k89 * _k236 + _k76 * _k283 + _k46 * _k99 + _k129 * _k122
+            + m10 * _k274 + _k118 * _k157 + _k86 * _k182 + _k167 * _k65 + _k118 * _k275
+            - u0 * _k293 + m13 * _k224 + _k50 * _k318 + _k240 * _k115 + _k273 * _k65
+            + _k188 * _k65)
+        + (_k218 * _k37 + _k46 * _k319 + _k82 * _k180 + _k46 * _k320 + _k46 * _k256
+            + _k88 * _k177 + _k171 * _k277 - u0 * _k279 + m11 * _k126 + _k16 * _k111
+            + m17 * _k228 + _k86 * _k170 + _k50 * _k236 + _k162 * _k123 + _k159 * _k16
+            + _k304 * _k53)
+        + (0.5 * m14 * _k72 + _k76 * _k301 + _k321 * _k115 + _k103 * _k154 + _k12 * _k257
+            + _k214 * _k53 + _k304 * _k59 + _k3 * _k322 + _k117 * _k58 + _k165 * _k88
+            + _k28 * _k294 + _k46 * _k323 + _k166 * _k324 + _k189 * _k118 + _k325 * _k59
+            + _k215 * _k86)
+        + (_k273 * _k53 + 0.5 * m10 * _k135 + _k81 * _k326 + _k52 * _k59 + _k3 * _k71
+            + _k327 * _k82 + _k37 * _k199 + _k88 * _k318 - u0 * _k215 + 0.5 * m10 * _k139
+            + _k117 * _k41 + 0.5 * m18 * _k291 + m11 * _k328 + m5 * _k228 + _k46 * _k329
+            + _k311 * _k41)
+        + (_k123 * _k312 + _k16 * _k169 + _k46 * _k300 + m6 * _k224 - m12 * _k305
+            + m17 * _k77 + _k214 * _k41 + m12 * _k175 + m8 * _k222 - u0 * _k330
+            + _k331 * _k65 + _k61 * _k326 + 0.5 * m18 * _k132 + m20 * _k228
+            + _k64 * _k157 + _k166 * _k316)
+        + (_k332 * _k53 + _k289 * _k7 + _k50 * _k312 + _k167 * _k41 + m13 * _k212
+            + _k302 * _k115 + _k64 * _k164 + _k261 * _k65 + m12 * _k231 + _k203 * _k109
+            + _k64 * _k271 + 0.5 * m19 * _k333 + _k286 * _k76 + _k3 * _k313 + _k287 * _k3
+            + _k278 * _k41)
+        + (m17 * _k222 + _k58 * _k292 + _k243 * _k59 + _k254 * _k171 + _k138 * _k65
+            + m16 * _k226 + _k256 * _k115 + m8 * _k225 + _k123 * _k313 - m18 * _k305
+            + _k50 * _k288 + _k170 * _k109 + _k81 * _k311 - m15 * _k161 + _k235 * _k154
+            + _k187 * _k88)
+        + (_k332 * _k101 + _k297 * _k123 + _k206 * _k109 + _k156 * _k86 + m13 * _k42
+            + _k131 * _k171 + _k285 * _k109 + _k76 * _k267 + _k118 * _k100 + _k151 * _k59
+            + 0.5 * m16 * _k307 + _k334 * _k154 + _k335 * _k101 + _k178 * _k109
+            + 0.5 * m19 * _k139 + _k125 * _k143)
+        + (_k8 * _k12 + _k81 * _k316 + _k124 * _k171 + _k336 * _k154 + 0.5 * m8 * _k135
+            + _k183 * _k64 + _k61 * _k275 + m14 * _k249 + _k88 * _k125 + _k50 * _k306
+            - u0 * _k204 + m9 * _k337 + 0.5 * m14 * _k96 + _k61 * _k83 + _k338 * _k53
+            + _k83 * _k101)
+        + (_k37 * _k196 - u0 * _k160 + m19 * _k216 + _k123 * _k176 + _k295 * _k7
+            + _k24 * _k88 + _k170 * _k7 + _k101 * _k181 + _k50 * _k134 + _k46 * _k289
+            + _k64 * _k273 + _k12 * _k176 + _k61 * _k273 + _k339 * _k65
+            + 0.5 * m10 * _k163 + _k61 * _k340)
+        + (-(u0 * _k302) + _k109 * _k169 + m9 * _k226 + m10 * _k308 + _k7 * _k90
+            + _k82 * _k108 + _k319 * _k109 + _k147 * _k313 + _k156 * _k123 + _k331 * _k41
+            + _k181 * _k65 + 0.5 * m7 * _k19 + m14 * _k259 - u0 * _k319 + _k256 * _k171
+            + _k3 * _k236)
+        + (_k76 * _k334 + _k218 * _k53 + _k159 * _k147 + _k143 * _k134
+            + 0.5 * m14 * _k291 + m13 * _k242 + _k46 * _k202 + _k12 * _k116
+            + _k198 * _k154 + _k213 * _k65 + m9 * _k228 + _k285 * _k50 + _k290 * _k50
+            - u0 * _k318 + _k277 * _k115 + _k156 * _k129)
+        + (_k76 * _k121 + _k311 * _k94 + 0.5 * m4 * _k19 - u0 * _k297 + _k50 * _k252
+            + m17 * _k242 + 0.5 * m14 * _k132 + m15 * _k141 + _k336 * _k101
+            + _k147 * _k142 + _k59 * _k195 - m13 * _k305 + m8 * _k205 + _k204 * _k70
+            + m15 * _k341 + m14 * _k77)
+        + (-(u0 * _k276) + _k119 * _k53 + m10 * _k299 + 0.5 * m13 * _k139 + m14 * _k225
+            + m12 * _k205 + _k50 * _k257 + _k3 * _k265 + _k327 * _k61 + _k255 * _k109
+            + m6 * _k66 + _k86 * _k342 - u0 * _k192 - m11 * _k158 + _k246 * _k115
+            + m20 * _k66)
+        + (_k129 * _k277 + _k246 * _k12 - u0 * _k122 + _k28 * _k214 + _k3 * _k97
+            + _k76 * _k54 + _k23 * _k219 + _k86 * _k229 + _k157 * _k53 + _k142 * _k7
+            + _k196 * _k65 + _k125 * _k7 + _k70 * _k134 + _k61 * _k325 + m12 * _k179
+            + _k86 * _k160)
+        + (0.5 * m9 * _k238 + m10 * _k205 + 0.5 * m8 * _k139 + _k326 * _k65 + m14 * _k168
+            + _k16 * _k318 + m15 * _k231 + _k129 * _k87 + _k323 * _k88 + m15 * _k51
+            + _k334 * _k166 + _k109 * _k111 + m17 * _k226 + m10 * _k212
+            + 0.5 * m16 * _k238 + _k46 * _k162)
+        + (m9 * _k136 + _k98 * _k342 + _k164 * _k234 + _k3 * _k297 + _k332 * _k65
+            + _k52 * _k76 + _k149 * _k65 + _k7 * _k252 + _k101 * _k186 + _k16 * _k122
+            - m19 * _k161 + 0.5 * m4 * _k96 + _k215 * _k88 + _k3 * _k343 + _k64 * _k121
+            + m14 * _k126)
+        + (_k290 * _k98 + _k29 * _k118 + m7 * _k308 + 0.5 * m13 * _k96 + _k159 * _k70
+            + _k70 * _k313 + _k88 * _k227 + m14 * _k224 + _k70 * _k318 + _k202 * _k70
+            + m16 * _k212 + _k3 * _k257 + _k174 * _k50 + _k3 * _k127 + _k223 * _k50
+            + _k344 * _k65)
+        + (_k54 * _k65 + m9 * _k85 + _k88 * _k229 + _k61 * _k311 + m19 * _k220
+            + _k297 * _k109 + m8 * _k341 + _k46 * _k172 + _k81 * _k230 + _k133 * _k41
+            + _k174 * _k98 + _k331 * _k101 + _k150 * _k3 + m11 * _k232 + _k64 * _k108
+            + _k101 * _k108)
+        + (_k137 * _k64 + _k133 * _k65 - u0 * _k227 + m4 * _k175 + _k12 * _k233
+            - m11 * _k305 + m9 * _k345 + m12 * _k77 + 0.5 * m14 * _k260 + _k37 * _k208
+            - u0 * _k298 + _k61 * _k324 + 0.5 * m18 * _k163 + _k61 * _k214 + _k50 * _k116
+            + _k29 * _k166)
+        + (_k82 * _k208 + _k195 * _k65 + 0.5 * m7 * _k238 - u0 * _k125 + m5 * _k168
+            + _k325 * _k101 + _k196 * _k41 + m9 * _k224 + _k316 * _k154 + _k46 * _k206
+            - m5 * _k281 + m15 * _k220 + _k198 * _k33 + _k159 * _k171 - m4 * _k281
+            + _k193 * _k86)
+        + (_k185 * _k50 + m15 * _k126 + 0.5 * m18 * _k84 + 0.5 * m8 * _k84
+            + _k295 * _k109 + _k346 * _k94 + _k218 * _k58 + _k152 * _k143
+            + 0.5 * m18 * _k238 + _k298 * _k50 + _k185 * _k86 + 0.5 * m11 * _k19
+            + _k327 * _k65 + _k157 * _k33 + m16 * _k341 + 0.5 * m20 * _k238)
+        + (m13 * _k274 + m19 * _k205 + m16 * _k42 - u0 * _k223 + _k76 * _k181
+            + m7 * _k228 + m13 * _k347 + _k98 * _k348 + _k123 * _k318 + 0.5 * m2 * _k96
+            + 0.5 * m20 * _k349 + _k52 * _k65 + _k109 * _k350 + m18 * _k248 - m9 * _k158
+            + _k187 * _k3)
+        + (m11 * _k310 + _k29 * _k58 + _k298 * _k109 + _k61 * _k346 + _k196 * _k101
+            + _k272 * _k28 + _k237 * _k171 + _k46 * _k185 + 0.5 * m17 * _k351
+            + _k138 * _k41 + m8 * _k212 + _k3 * _k246 + _k188 * _k101 + 0.5 * m20 * _k163
+            + _k335 * _k61 + _k70 * _k312)
+        + (_k327 * _k101 + _k88 * _k170 + m20 * _k155 + _k71 * _k50 + _k188 * _k64
+            + 0.5 * m11 * _k72 - m4 * _k128 + _k314 * _k53 + m10 * _k42 + _k240 * _k86
+            + _k46 * _k233 - m16 * _k161 + _k142 * _k12 + _k329 * _k3 + m16 * _k141
+            + 0.5 * m15 * _k135)
+        + (_k46 * _k245 + m17 * _k212 + _k46 * _k352 + _k261 * _k41 + _k160 * _k98
+            + _k86 * _k99 + _k3 * _k172 - u0 * _k178 - u0 * _k322 + _k346 * _k41
+            - m20 * _k128 + _k76 * _k353 + 0.5 * m6 * _k260 + m13 * _k248 + m5 * _k220
+            + _k123 * _k303)
+        + (_k58 * _k138 + m14 * _k216 + _k295 * _k171 + _k319 * _k50 + m8 * _k141
+            + _k223 * _k109 + 0.5 * m5 * _k238 + _k46 * _k285 + m13 * _k77 + _k88 * _k320
+            + _k215 * _k115 + _k70 * _k321 + _k278 * _k65 + _k94 * _k296 + _k279 * _k70
+            + _k81 * _k138)
+        + (m7 * _k226 + _k354 * _k101 + _k88 * _k252 + _k213 * _k58 + _k188 * _k41
+            + _k64 * _k336 + _k166 * _k195 + _k118 * _k83 + _k87 * _k115 + _k46 * _k227
+            + m11 * _k269 + _k88 * _k169 - m10 * _k128 + _k278 * _k154 + _k198 * _k234
+            + _k3 * _k240)
+        + (_k129 * _k173 + _k61 * _k267 + _k23 * _k134 + _k88 * _k236 + _k54 * _k81
+            + _k23 * _k17 + _k131 * _k115 + 0.5 * m7 * _k135 + _k323 * _k50
+            + _k50 * _k320 + _k16 * _k279 + m6 * _k226 + _k76 * _k151 + _k7 * _k288
+            + _k210 * _k41 + _k272 * _k41)
+        + (_k138 * _k154 + m19 * _k155 + _k82 * _k138 + _k142 * _k171 + _k98 * _k252
+            + _k151 * _k81 + _k251 * _k7 + _k218 * _k154 + _k64 * _k180 + 0.5 * m7 * _k72
+            + 0.5 * m14 * _k239 + _k50 * _k194 + _k338 * _k37 + _k173 * _k115
+            - m6 * _k161 + _k322 * _k123)
+        + (m19 * _k66 + m9 * _k216 + _k37 * _k133 + m14 * _k102 + _k64 * _k301
+            + _k258 * _k41 + _k244 * _k61 + _k286 * _k53 - m18 * _k128 + _k76 * _k278
+            + _k129 * _k142 + _k109 * _k342 + m10 * _k347 + _k37 * _k268 + _k235 * _k61
+            + _k16 * _k233)
+        + (_k100 * _k154 + m17 * _k249 + _k46 * _k122 + _k3 * _k342 + _k355 * _k123
+            + _k29 * _k154 + _k302 * _k88 + _k70 * _k342 + _k60 * _k64 + _k356 * _k53
+            - u0 * _k257 + _k294 * _k65 + m10 * _k155 + m13 * _k155 + 0.5 * m18 * _k72
+            + m12 * _k126)
+        + (0.5 * m16 * _k200 + m6 * _k228 + _k29 * _k41 + _k147 * _k245 - u0 * _k194
+            + _k178 * _k171 + _k23 * _k313 + m9 * _k220 + _k98 * _k152 + _k76 * _k294
+            + m6 * _k248 + m10 * _k341 + _k46 * _k71 + _k355 * _k50 + _k37 * _k241
+            + _k16 * _k290)
+        + (_k130 * _k143 + _k267 * _k41 + m17 * _k216 + _k156 * _k50 + _k64 * _k153
+            + _k46 * _k24 + _k23 * _k318 + _k191 * _k41 + _k76 * _k208 + _k329 * _k86
+            + _k109 * _k122 + _k355 * _k109 + _k235 * _k64 + 0.5 * m20 * _k72
+            + _k3 * _k227 + _k298 * _k147)
+        + (_k280 * _k41 + m6 * _k220 + _k357 * _k88 + _k16 * _k251 + m11 * _k175
+            + m5 * _k225 + _k256 * _k3 - m13 * _k282 + _k16 * _k219 + _k171 * _k312
+            + _k7 * _k134 + m18 * _k179 + _k334 * _k94 + _k159 * _k109 + _k16 * _k8
+            + _k46 * _k187)
+        + (_k121 * _k166 - m17 * _k128 + _k46 * _k262 - m14 * _k305 + _k338 * _k41
+            + _k109 * _k219 + _k88 * _k148 + _k82 * _k258 + m7 * _k110 + m13 * _k126
+            + _k8 * _k115 + _k237 * _k12 + _k129 * _k276 + _k272 * _k65 + _k237 * _k109
+            + m20 * _k205)
+        + (_k336 * _k81 + m15 * _k308 + _k109 * _k130 + _k46 * _k348 + m7 * _k224
+            + _k103 * _k41 + _k46 * _k87 + _k46 * _k343 - m15 * _k128 + _k58 * _k153
+            + _k61 * _k213 + m5 * _k212 + _k294 * _k41 + _k267 * _k59 + _k64 * _k29
+            + m9 * _k231)
+        + (_k37 * _k358 + 0.5 * m12 * _k260 + _k124 * _k143 - u0 * _k148 + _k246 * _k86
+            + _k354 * _k76 + m16 * _k269 + m18 * _k274 + _k95 * _k65 - m9 * _k305
+            + _k16 * _k227 + m18 * _k222 + _k46 * _k190 - u0 * _k321 + m14 * _k222
+            + m17 * _k248)
+        + (_k327 * _k64 + _k86 * _k330 + _k23 * _k300 + _k46 * _k255 + _k322 * _k109
+            + _k276 * _k109 + m9 * _k274 + _k268 * _k53 + _k50 * _k97 + 0.5 * m13 * _k72
+            + _k88 * _k152 + m9 * _k247 + _k280 * _k65 + _k16 * _k116 + _k64 * _k314
+            + _k358 * _k65)
+        + (_k46 * _k265 + _k359 * _k76 + _k46 * _k203 + _k295 * _k16 + _k289 * _k171
+            + m19 * _k228 + m17 * _k175 + _k258 * _k101 + _k58 * _k186 + _k284 * _k61
+            + m11 * _k136 + m20 * _k168 + _k354 * _k64 + m15 * _k259 + _k171 * _k122
+            + _k58 * _k346)
+        + (_k3 * _k142 + _k129 * _k245 + _k50 * _k178 + _k3 * _k124 + _k272 * _k81
+            + _k88 * _k352 + _k360 * _k50 - m12 * _k161 + 0.5 * m15 * _k238
+            + _k109 * _k90 + m11 * _k110 + _k151 * _k101 + m16 * _k179 + _k262 * _k109
+            + m13 * _k179 + _k137 * _k61)
+        + (_k59 * _k311 + _k210 * _k118 + 0.5 * m15 * _k260 - u0 * _k184 + _k61 * _k316
+            - u0 * _k219 + _k172 * _k50 + m11 * _k247 + 0.5 * m17 * _k200
+            + 0.5 * m17 * _k135 + _k173 * _k7 + _k7 * _k194 + _k7 * _k130 + _k87 * _k98
+            + m17 * _k126 + _k193 * _k50)
+        + (_k129 * _k202 + _k86 * _k306 + m12 * _k102 + m12 * _k232 + _k88 * _k130
+            + m11 * _k337 + m18 * _k308 + _k41 * _k361 + _k164 * _k101 + m15 * _k168
+            + m13 * _k136 + m13 * _k228 - u0 * _k250 + _k61 * _k361 + m10 * _k51
+            + _k58 * _k296)
+        + (_k153 * _k33 + _k270 * _k65 + _k147 * _k227 + _k64 * _k213 + _k46 * _k173
+            + _k171 * _k227 + m13 * _k249 + m16 * _k224 + _k46 * _k246 + _k46 * _k184
+            + _k61 * _k334 + _k241 * _k53 + _k286 * _k41 + _k46 * _k298 + _k210 * _k101
+            + _k302 * _k7)
+        + (_k98 * _k130 + _k64 * _k340 + _k256 * _k88 + _k184 * _k171 + _k235 * _k65
+            + 0.5 * m8 * _k132 + _k230 * _k41 + m12 * _k253 + _k251 * _k171
+            + 0.5 * m18 * _k139 + m11 * _k228 + m6 * _k51 + _k88 * _k312 + _k70 * _k236
+            + _k129 * _k71 + _k271 * _k41)
+        + (m11 * _k42 + _k166 * _k294 + _k362 * _k171 - u0 * _k169 + _k64 * _k133
+            + _k245 * _k115 - u0 * _k124 + _k123 * _k148 - u0 * _k317 + m15 * _k42
+            + _k317 * _k88 + _k207 * _k109 + _k166 * _k301 + _k101 * _k138 + _k86 * _k300
+            + _k28 * _k273)
+        + (_k171 * _k342 + m11 * _k205 + m16 * _k220 + _k3 * _k350 + _k297 * _k12
+            + _k261 * _k37 + _k64 * _k117 + _k237 * _k70 + _k82 * _k311
+            + 0.5 * m17 * _k291 + _k82 * _k103 + m20 * _k231 + _k86 * _k172 + m12 * _k328
+            + _k118 * _k311 + _k46 * _k363)
+        + (_k192 * _k88 + _k118 * _k324 + m20 * _k77 + m10 * _k337 + _k156 * _k12
+            + _k3 * _k190 + m13 * _k222 + _k198 * _k76 + _k7 * _k227 + _k234 * _k324
+            + _k98 * _k134 + _k3 * _k211 + _k61 * _k230 + _k52 * _k64 + _k28 * _k164
+            + m13 * _k310)
+        + (_k358 * _k53 + _k109 * _k250 + _k37 * _k189 + _k272 * _k59 + m4 * _k228
+            + 0.5 * m13 * _k260 - m18 * _k158 + _k76 * _k243 + _k344 * _k53
+            + _k129 * _k194 + m9 * _k66 + _k263 * _k98 + _k186 * _k65 + _k8 * _k88
+            + _k103 * _k58 + _k322 * _k88)
+        + (_k76 * _k311 + _k76 * _k273 - u0 * _k323 + m10 * _k253 + _k294 * _k101
+            + _k203 * _k171 + _k12 * _k97 + _k41 * _k186 + m16 * _k259 + _k81 * _k133
+            + _k28 * _k304 + _k147 * _k24 + _k28 * _k316 - u0 * _k229 + _k123 * _k245
+            + _k241 * _k65)
+        + (0.5 * m11 * _k120 + _k342 * _k115 + _k173 * _k171 + m8 * _k259 + _k50 * _k264
+            + m10 * _k226 + _k124 * _k50 + _k81 * _k180 + _k52 * _k37 + _k60 * _k53
+            + m12 * _k220 + _k46 * _k250 + _k206 * _k50 + m19 * _k231 + _k323 * _k86
+            + _k64 * _k243)
+        + (_k300 * _k50 + _k46 * _k182 + _k3 * _k134 + _k46 * _k160 + _k335 * _k64
+            + _k59 * _k214 + m13 * _k141 - m17 * _k282 + _k159 * _k50 + _k208 * _k59
+            + m14 * _k232 + _k173 * _k109 + _k82 * _k278 + _k101 * _k316 + m9 * _k222
+            + _k46 * _k330)
+        + (m17 * _k274 + _k156 * _k115 + _k59 * _k241 + _k172 * _k143 + _k202 * _k86
+            + _k46 * _k209 + m14 * _k212 + _k94 * _k324 + _k89 * _k202 + _k323 * _k3
+            + _k293 * _k12 + 0.5 * m19 * _k349 + _k88 * _k233 + _k329 * _k109
+            + _k332 * _k41 + _k303 * _k109)
+        + (_k76 * _k186 + _k171 * _k134 + _k180 * _k33 + _k86 * _k211 - m19 * _k128
+            + m16 * _k364 + _k3 * _k125 + _k3 * _k355 + _k198 * _k94 + _k76 * _k230
+            + _k88 * _k116 + m11 * _k299 + _k245 * _k109 + _k76 * _k268 + _k7 * _k116
+            + _k219 * _k115)
+        + (_k237 * _k23 + m9 * _k225 + _k41 * _k199 + 0.5 * m15 * _k163 + _k276 * _k88
+            + _k12 * _k312 + _k130 * _k115 + m19 * _k222 + _k3 * _k293 + _k3 * _k173
+            - u0 * _k87 + _k86 * _k321 - m11 * _k161 + _k334 * _k101 + m15 * _k228
+            + _k143 * _k122)
+        + (m10 * _k224 - u0 * _k90 + m11 * _k141 + m17 * _k308 + _k109 * _k312
+            + _k301 * _k53 + _k3 * _k321 + m4 * _k220 + _k3 * _k176 + _k76 * _k133
+            + _k130 * _k171 + _k61 * _k258 + m12 * _k347 + _k194 * _k115
+            + 0.5 * m13 * _k84 + _k86 * _k252)
+        + (_k301 * _k65 + m17 * _k205 + _k7 * _k312 + _k12 * _k194 + _k3 * _k203
+            + _k37 * _k151 + 0.5 * m6 * _k135 + m17 * _k102 - m20 * _k161 + _k218 * _k101
+            + 0.5 * m18 * _k351 + _k64 * _k361 + m18 * _k51 + _k127 * _k98
+            + _k129 * _k219 + _k3 * _k122)
+        + (_k46 * _k177 + 0.5 * m18 * _k200 + 0.5 * m12 * _k239 + m16 * _k51
+            + _k320 * _k109 + _k131 * _k109 + _k331 * _k61 + _k147 * _k236 - u0 * _k182
+            + _k292 * _k33 + m6 * _k110 - m10 * _k281 + _k334 * _k65 + _k50 * _k176
+            - u0 * _k287 + m18 * _k315)
+        + (_k12 * _k306 + m18 * _k247 + _k164 * _k41 - u0 * _k211 - u0 * _k289
+            + _k156 * _k143 + _k279 * _k98 + _k142 * _k143 - m10 * _k282 + _k202 * _k98
+            + _k23 * _k148 + _k82 * _k292 + m20 * _k225 + _k160 * _k109 + m8 * _k299
+            + _k70 * _k277)
+        + (-(u0 * _k254) + 0.5 * m20 * _k260 + 0.5 * m11 * _k132 + m18 * _k212
+            + _k166 * _k230 + _k46 * _k237 + _k95 * _k41 + _k276 * _k143 + _k185 * _k98
+            + m11 * _k364 + _k86 * _k297 + _k176 * _k109 + _k46 * _k293 + _k360 * _k109
+            + m11 * _k248 + _k174 * _k115)
+        + (_k16 * _k203 + _k86 * _k97 + m10 * _k220 + m18 * _k259 + _k243 * _k234
+            + _k244 * _k76 + m11 * _k212 + _k103 * _k81 + _k244 * _k64 - m12 * _k128
+            + _k129 * _k246 + _k109 * _k116 + _k61 * _k29 + _k325 * _k81 + m10 * _k110
+            + _k58 * _k180)
+        + (m9 * _k205 + _k61 * _k121 + 0.5 * m9 * _k260 + _k261 * _k101 + _k88 * _k255
+            + _k98 * _k318 + _k12 * _k170 + m20 * _k310 + m18 * _k126 + m11 * _k259
+            + m16 * _k248 - m19 * _k282 + _k183 * _k76 + _k320 * _k7 + _k334 * _k41
+            + 0.5 * m18 * _k349)
+        + (_k137 * _k53 + m7 * _k179 + _k16 * _k134 + _k300 * _k88 + _k346 * _k65
+            - u0 * _k176 + _k83 * _k53 + _k59 * _k153 + _k359 * _k64 + _k88 * _k172
+            + _k81 * _k197 - m10 * _k158 + _k170 * _k143 + _k286 * _k101 + m6 * _k341
+            + _k3 * _k276)
+        + (_k290 * _k115 + _k3 * _k245 + 0.5 * m12 * _k139 + m18 * _k253
+            + 0.5 * m18 * _k307 + _k123 * _k122 + m16 * _k345 + m7 * _k66 + _k187 * _k50
+            + _k245 * _k70 + _k118 * _k197 + _k279 * _k143 + _k217 * _k88 + _k89 * _k313
+            + _k147 * _k160 + _k174 * _k109)
+        + (_k166 * _k157 + _k150 * _k86 + _k3 * _k152 + _k217 * _k86 + _k275 * _k53
+            + _k317 * _k98 + _k297 * _k143 + m6 * _k222 + _k81 * _k100 + _k338 * _k101
+            + 0.5 * m13 * _k291 + 0.5 * m20 * _k139 + _k273 * _k59 + m13 * _k232
+            + _k363 * _k109 + _k174 * _k3)
+        + (_k162 * _k86 + _k217 * _k109 + _k251 * _k50 + _k166 * _k119 + _k127 * _k12
+            + _k101 * _k353 + _k64 * _k278 + _k309 * _k109 + _k64 * _k270
+            + 0.5 * m8 * _k19 + _k23 * _k245 + _k214 * _k65 + _k37 * _k296 + _k37 * _k100
+            + m13 * _k175 + _k329 * _k171)
+        + (m9 * _k341 - u0 * _k170 + _k3 * _k250 + _k61 * _k332 + _k129 * _k206
+            + _k61 * _k181 + m18 * _k136 + _k206 * _k115 + _k159 * _k7 + _k98 * _k321
+            + _k262 * _k3 + _k76 * _k356 + _k173 * _k70 + m5 * _k216 + 0.5 * m18 * _k120
+            + _k272 * _k61)
+        + (m18 * _k102 + _k101 * _k214 - u0 * _k350 + _k181 * _k94 + _k318 * _k171
+            + 0.5 * m16 * _k291 + 0.5 * m15 * _k351 + _k61 * _k119 + m11 * _k345
+            + _k61 * _k180 + _k98 * _k350 + _k284 * _k64 + _k76 * _k258 + m13 * _k216
+            + _k16 * _k87 + _k16 * _k172)
+        + (_k359 * _k53 + _k118 * _k301 + _k8 * _k123 + m18 * _k168 + _k164 * _k65
+            + 0.5 * m19 * _k365 + 0.5 * m16 * _k84 + _k343 * _k115 + _k24 * _k50
+            + _k201 * _k101 + m16 * _k222 + 0.5 * m19 * _k163 + _k162 * _k98 - u0 * _k131
+            + _k357 * _k86 + _k3 * _k206)
+        + (_k180 * _k234 + m13 * _k247 + _k184 * _k115 + 0.5 * m14 * _k135 + _k86 * _k302
+            + _k86 * _k178 + _k7 * _k306 + _k76 * _k138 + _k37 * _k314 + _k272 * _k53
+            + _k306 * _k115 + _k183 * _k37 + _k335 * _k41 + _k16 * _k317 + _k192 * _k16
+            + 0.5 * l20 * u20 * _k105)
+        + (_k327 * _k76 + _k230 * _k234 + m7 * _k175 + _k123 * _k233 + _k190 * _k50
+            + 0.5 * m8 * _k238 + _k61 * _k353 + m13 * _k328 + 0.5 * m9 * _k19
+            + _k297 * _k115 + _k340 * _k53 + _k61 * _k54 + m9 * _k212 + _k201 * _k76
+            + _k61 * _k221 + _k61 * _k314)
+        + (_k28 * _k121 + _k23 * _k290 + m17 * _k364 - m14 * _k161 + _k50 * _k330
+            + _k300 * _k115 + m4 * _k168 + _k344 * _k59 + _k64 * _k344
+            + 0.5 * m13 * _k120 + m18 * _k232 + 0.5 * m12 * _k135 + _k61 * _k199
+            + m12 * _k310 + 0.5 * m9 * _k135 + _k109 * _k264)
+        + (_k58 * _k108 + _k237 * _k50 + _k240 * _k70 + m14 * _k328 + _k23 * _k142
+            + _k29 * _k94 + 0.5 * m19 * _k260 + m12 * _k224 + _k46 * _k257 + _k46 * _k297
+            + _k3 * _k178 + _k64 * _k324 + m7 * _k231 + 0.5 * m11 * _k238 + _k278 * _k94
+            + _k8 * _k50)
+        + (0.5 * m20 * _k200 + m10 * _k85 + _k16 * _k97 + 0.5 * m12 * _k200
+            + 0.5 * m16 * _k260 + _k317 * _k50 + m11 * _k274 + _k257 * _k115 + m9 * _k141
+            + _k167 * _k76 + _k284 * _k101 + _k320 * _k98 + 0.5 * m17 * _k239
+            + _k129 * _k279 + _k198 * _k118 + m12 * _k228)
+        + (_k86 * _k318 + _k149 * _k41 + _k61 * _k241 + 0.5 * m9 * _k120 + m14 * _k253
+            + _k89 * _k320 + _k118 * _k361 + _k46 * _k342 + _k165 * _k50 + _k94 * _k361
+            + _k86 * _k279 + _k50 * _k219 + _k202 * _k23 + m11 * _k168 + _k309 * _k88
+            + _k329 * _k50)
+        + (m14 * _k315 + _k7 * _k17 + _k143 * _k342 + _k211 * _k109 + _k354 * _k37
+            + _k358 * _k59 + _k303 * _k171 + 0.5 * m13 * _k163 + m20 * _k179
+            + _k64 * _k196 + _k28 * _k186 + _k101 * _k301 + _k37 * _k283 + _k29 * _k65
+            + _k331 * _k94 + _k50 * _k277)
+        + (_k340 * _k65 + m12 * _k242 + m20 * _k269 + _k258 * _k37 + 0.5 * m12 * _k84
+            + _k276 * _k7 + _k61 * _k304 + _k61 * _k292 + m11 * _k253 + _k60 * _k58
+            + _k295 * _k115 + _k300 * _k143 + _k335 * _k76 + _k140 * _k109 + _k246 * _k50
+            + _k76 * _k214)
+        + (_k46 * _k159 + _k86 * _k8 + _k319 * _k3 + 0.5 * m10 * _k96 + _k198 * _k166
+            + _k235 * _k76 - u0 * _k207 + m14 * _k308 + _k314 * _k118 + _k109 * _k318
+            + _k101 * _k153 + 0.5 * m5 * _k72 + _k298 * _k88 + _k71 * _k12
+            + _k218 * _k166 + m12 * _k226)
+        + (_k166 * _k181 - u0 * _k357 + _k98 * _k131 + m11 * _k242 + _k215 * _k147
+            + m11 * _k102 + _k293 * _k171 + _k3 * _k202 + _k210 * _k53 + _k7 * _k148
+            + m19 * _k168 + 0.5 * m1 * _k19 + m12 * _k341 + _k166 * _k311 - m8 * _k305
+            + m11 * _k224)
+        + (m15 * _k222 + _k129 * _k134 + _k37 * _k356 + _k71 * _k109 - u0 * _k288
+            + _k46 * _k287 + _k283 * _k53 + _k221 * _k41 + _k81 * _k186 + _k143 * _k219
+            - m9 * _k161 + m6 * _k299 - u0 * _k159 + _k64 * _k353 + _k344 * _k101
+            + _k81 * _k275)
+        + (_k316 * _k65 + _k16 * _k140 + _k258 * _k65 + m6 * _k225 - u0 * _k177
+            + _k60 * _k65 + _k192 * _k50 + m7 * _k253 + _k64 * _k103 + m15 * _k66
+            + _k273 * _k154 - u0 * _k203 + _k320 * _k143 + m20 * _k51 + _k61 * _k268
+            + _k103 * _k101)
+        + (_k304 * _k234 + _k143 * _k313 + _k340 * _k154 + _k125 * _k171 + _k174 * _k70
+            + _k52 * _k101 - m15 * _k305 + _k335 * _k37 + _k23 * _k184 + _k3 * _k229
+            + _k204 * _k143 + _k198 * _k101 + 0.5 * m19 * _k72 + _k65 * _k361
+            + _k166 * _k191 + 0.5 * m15 * _k139)
+        + (_k207 * _k50 + _k261 * _k64 + _k206 * _k88 + _k159 * _k86 + _k129 * _k99
+            + _k76 * _k358 - m17 * _k158 + _k46 * _k17 + 0.5 * m16 * _k333 + _k59 * _k180
+            + _k61 * _k196 + _k88 * _k182 + _k28 * _k108 + 0.5 * m4 * _k72 + _k81 * _k153
+            - m17 * _k161)
+        + (_k280 * _k61 + 0.5 * m12 * _k132 + 0.5 * m17 * _k139 + _k311 * _k65
+            + m7 * _k126 + _k76 * _k326 + _k147 * _k17 + m10 * _k77 + _k76 * _k340
+            + _k339 * _k101 - u0 * _k111 + m14 * _k274 + m20 * _k328 + m12 * _k168
+            + _k109 * _k148 + _k208 * _k53)
+        + (_k52 * _k58 + _k164 * _k154 + _k3 * _k111 + _k64 * _k208 - m17 * _k305
+            + _k326 * _k101 - u0 * _k206 + _k237 * _k7 - m13 * _k158 + m15 * _k249
+            - m18 * _k282 + 0.5 * m14 * _k19 + m16 * _k110 + _k64 * _k275 + _k131 * _k7
+            + m10 * _k231)
+        + (_k152 * _k171 + 0.5 * m6 * _k238 + _k81 * _k108 + 0.5 * m14 * _k84
+            + _k316 * _k53 + _k59 * _k83 + _k213 * _k118 + _k227 * _k115 + _k3 * _k185
+            + _k83 * _k65 + m17 * _k110 + _k109 * _k277 + _k322 * _k7 + 0.5 * m10 * _k120
+            + _k131 * _k70 + m13 * _k341)
+        + (_k276 * _k171 + _k363 * _k50 + _k267 * _k65 + _k12 * _k245 + m18 * _k364
+            + _k159 * _k23 + _k153 * _k65 + m8 * _k310 - m6 * _k281 + _k166 * _k278
+            + _k147 * _k290 + _k109 * _k306 + _k338 * _k65 + m17 * _k337 + _k46 * _k276
+            + 0.5 * m20 * _k19)
+        + (_k94 * _k100 + _k50 * _k17 + m15 * _k347 + _k82 * _k153 + _k52 * _k82
+            + _k64 * _k332 + _k129 * _k229 + _k302 * _k143 + _k7 * _k318 + _k276 * _k50
+            + 0.5 * m5 * _k96 + _k331 * _k53 + _k289 * _k143 + _k88 * _k176
+            + _k37 * _k221 + _k98 * _k170)
+        + (_k16 * _k236 + _k76 * _k191 + _k81 * _k214 + 0.5 * m13 * _k132 + _k275 * _k65
+            + m5 * _k259 + 0.5 * m14 * _k238 + _k263 * _k50 + _k119 * _k154 + m8 * _k126
+            + _k50 * _k125 + m15 * _k274 + m20 * _k222 + _k50 * _k203 + _k50 * _k350
+            + m12 * _k85)
+        + (m11 * _k85 + _k88 * _k97 + _k70 * _k227 + _k61 * _k189 + _k83 * _k94
+            + _k192 * _k109 + _k46 * _k362 + _k82 * _k213 + _k119 * _k41 + _k12 * _k318
+            + _k82 * _k340 + _k295 * _k129 + _k123 * _k321 + _k46 * _k312 + _k152 * _k7
+            + _k234 * _k108)
+        + (0.5 * m19 * _k366 + m6 * _k126 + _k295 * _k147 + _k50 * _k352 + _k89 * _k246
+            + _k336 * _k94 + _k109 * _k288 + _k64 * _k358 + _k318 * _k115 + _k54 * _k53
+            + 0.5 * m3 * _k238 + 0.5 * m19 * _k351 + _k3 * _k170 + _k360 * _k3
+            + _k99 * _k115 + _k86 * _k312)
+        + (_k236 * _k171 + _k272 * _k94 + _k270 * _k53 + _k142 * _k123 - u0 * _k150
+            + 0.5 * m17 * _k307 - u0 * _k352 + _k218 * _k61 + _k86 * _k289 - u0 * _k360
+            + _k201 * _k81 + _k159 * _k98 + _k81 * _k117 - u0 * _k309 + _k325 * _k41
+            + _k76 * _k324)
+        + (_k133 * _k94 + _k46 * _k142 + m7 * _k259 + _k61 * _k195 + _k118 * _k108
+            + _k201 * _k53 + m9 * _k102 + _k94 * _k157 + 0.5 * m6 * _k96 + _k81 * _k324
+            + _k346 * _k101 + m14 * _k242 + _k162 * _k88 - m14 * _k281 + m7 * _k51
+            + _k348 * _k115)
+        + (m5 * _k66 + m7 * _k212 + _k103 * _k94 + _k46 * _k306 + m16 * _k102
+            + _k46 * _k360 + _k263 * _k115 + _k166 * _k283 + m20 * _k249 + _k88 * _k350
+            - u0 * _k262 + 0.5 * m15 * _k239 + _k50 * _k229 - u0 * _k174 + _k143 * _k348
+            + _k71 * _k7)
+        + (_k54 * _k37 + _k86 * _k130 + _k76 * _k180 + _k94 * _k199 + _k289 * _k50
+            + 0.5 * m17 * _k163 + m16 * _k155 + _k76 * _k336 + 0.5 * m18 * _k333
+            + _k86 * _k206 + _k331 * _k76 + _k101 * _k271 + _k76 * _k332 + _k129 * _k293
+            + _k29 * _k101 + _k261 * _k76)
+        + (m3 * _k228 + _k101 * _k361 + _k12 * _k342 + _k129 * _k342 - m16 * _k128
+            + _k89 * _k277 + m11 * _k66 + _k266 * _k109 + _k86 * _k203 + _k94 * _k186
+            + _k46 * _k192 + _k46 * _k111 + _k184 * _k98 + _k149 * _k101 - u0 * _k355
+            + _k50 * _k130)
+        + (m6 * _k168 + _k3 * _k148 + _k246 * _k23 + 0.5 * m18 * _k365 + _k81 * _k301
+            + _k166 * _k83 + _k201 * _k41 + _k54 * _k234 + _k86 * _k219 + _k167 * _k64
+            + m20 * _k345 + m11 * _k155 - u0 * _k127 + _k101 * _k133 + _k319 * _k171
+            + _k109 * _k227)
+        + (-(u0 * _k363) + m11 * _k220 + _k273 * _k101 + _k354 * _k58 + _k64 * _k191
+            + _k86 * _k303 + _k118 * _k340 + _k360 * _k123 + m8 * _k249 + _k217 * _k50
+            - m13 * _k161 + _k306 * _k70 + 0.5 * m11 * _k200 + _k37 * _k271 + m9 * _k259
+            + m10 * _k175)
+        + (_k50 * _k90 + _k356 * _k41 + 0.5 * m20 * _k351 + _k37 * _k270 + _k182 * _k12
+            + _k64 * _k283 + _k202 * _k50 + _k295 * _k50 + _k95 * _k101 + _k88 * _k321
+            + _k88 * _k111 + _k317 * _k109 + _k50 * _k87 + _k198 * _k81 + _k58 * _k301
+            + _k319 * _k88)
+        + (m14 * _k141 + _k94 * _k153 + _k98 * _k116 + _k174 * _k7 + _k355 * _k86
+            + _k285 * _k3 + 0.5 * m16 * _k239 + m3 * _k175 + 0.5 * m13 * _k135
+            + m17 * _k328 + _k218 * _k33 + _k76 * _k164 + _k325 * _k53
+            + 0.5 * m19 * _k239 + m10 * _k328 + m10 * _k136)
+        + (-(m3 * _k128) + _k70 * _k219 + _k312 * _k115 + _k61 * _k358 + _k46 * _k309
+            + _k246 * _k109 + _k343 * _k12 + 0.5 * m5 * _k19 + _k94 * _k195 - m14 * _k128
+            + _k202 * _k147 + _k46 * _k116 + _k53 * _k361 + m6 * _k253 + _k251 * _k109
+            + _k64 * _k186)
+        + (m16 * _k232 + _k101 * _k199 + _k64 * _k230 + m10 * _k216 + _k37 * _k346
+            + _k16 * _k246 + m8 * _k242 + _k88 * _k134 + _k12 * _k321 + _k156 * _k3
+            + m4 * _k110 + m18 * _k220 + m19 * _k225 + _k234 * _k311 + _k82 * _k157
+            - u0 * _k142)
+        + (_k76 * _k270 + _k147 * _k302 + _k64 * _k326 + _k89 * _k142 + _k86 * _k245
+            - u0 * _k277 - m8 * _k161 + _k237 * _k129 + _k81 * _k304 + _k3 * _k289
+            + _k284 * _k65 + _k103 * _k166 + _k7 * _k277 + _k118 * _k271 + m13 * _k85
+            + _k81 * _k296)
+        + (m6 * _k212 + _k46 * _k322 + _k50 * _k342 + _k297 * _k70 + _k189 * _k65
+            - m17 * _k281 + m5 * _k253 + _k76 * _k241 + _k76 * _k29 - m18 * _k281
+            + _k23 * _k277 + _k16 * _k245 + m13 * _k315 + _k137 * _k82 + _k208 * _k101
+            + 0.5 * m11 * _k139)
+        + (_k100 * _k53 + _k123 * _k227 + _k3 * _k90 + _k86 * _k233 - m12 * _k158
+            + _k54 * _k82 + m6 * _k310 + _k336 * _k41 + _k123 * _k306 + _k273 * _k41
+            + m10 * _k102 + _k59 * _k138 + _k188 * _k37 + _k16 * _k142 + _k89 * _k148
+            + m15 * _k205)
+        + (m17 * _k259 + _k46 * _k302 - u0 * _k172 + _k304 * _k154 + 0.5 * m20 * _k365
+            + _k209 * _k143 + 0.5 * m19 * _k132 + m19 * _k224 + _k82 * _k283
+            + _k190 * _k123 + _k266 * _k50 + 0.5 * m13 * _k19 + _k123 * _k134
+            + _k89 * _k237 + _k215 * _k109 + m10 * _k310)
+        + (_k76 * _k213 + m8 * _k328 + _k327 * _k53 + 0.5 * m2 * _k19 + _k109 * _k236
+            + _k16 * _k184 + _k17 * _k171 + m14 * _k179 + m9 * _k299 + m5 * _k308
+            + _k185 * _k88 - u0 * _k295 + _k61 * _k344 + m7 * _k225 + _k109 * _k313
+            + _k363 * _k7)
+        + (0.5 * m9 * _k72 + _k272 * _k101 + _k236 * _k115 + _k46 * _k204 + _k46 * _k240
+            + 0.5 * m12 * _k238 + m20 * _k341 + _k118 * _k356 + _k304 * _k41
+            + _k61 * _k296 + m13 * _k110 + _k138 * _k53 + _k28 * _k180 + _k82 * _k324
+            + m3 * _k222 + _k311 * _k53)
+        + (_k64 * _k356 + _k326 * _k53 + _k172 * _k115 + _k362 * _k50 + _k64 * _k100
+            + 0.5 * m9 * _k84 + _k195 * _k154 + 0.5 * m15 * _k333 + m7 * _k341
+            - u0 * _k237 + m12 * _k247 + _k46 * _k165 + _k7 * _k169 + _k336 * _k65
+            + m12 * _k269 + _k357 * _k3)
+        + (m8 * _k179 + _k88 * _k219 + _k261 * _k61 - m9 * _k282 + _k123 * _k194
+            - u0 * _k193 + m8 * _k168 + _k278 * _k101 + _k182 * _k50 + _k148 * _k143
+            + m14 * _k155 + _k76 * _k344 + _k210 * _k59 + _k191 * _k58 + _k3 * _k252
+            + _k124 * _k115)
+        + (_k280 * _k76 + _k166 * _k197 + _k300 * _k98 + _k198 * _k61 + 0.5 * m19 * _k307
+            - u0 * _k313 + m12 * _k345 + m16 * _k299 + m11 * _k226 + 0.5 * m3 * _k19
+            + m14 * _k248 + _k59 * _k361 + m14 * _k226 + m20 * _k232 + _k197 * _k94
+            + _k188 * _k61)
+        + (_k37 * _k153 + _k218 * _k65 - m3 * _k158 + _k326 * _k41 - u0 * _k24
+            + _k174 * _k171 + _k190 * _k109 + _k60 * _k76 + _k89 * _k227 + _k118 * _k153
+            + m12 * _k136 + _k314 * _k59 + _k59 * _k332 + _k184 * _k7 + _k298 * _k98
+            + 0.5 * m3 * _k72)
+        + (m15 * _k242 + _k101 * _k195 + _k344 * _k41 + _k237 * _k115 + _k201 * _k64
+            + _k58 * _k283 + _k287 * _k88 + m11 * _k315 + _k245 * _k171 + m8 * _k253
+            + m12 * _k274 + _k137 * _k65 + _k117 * _k65 + _k198 * _k37 - m11 * _k282
+            + _k12 * _k277)
+        + (_k202 * _k7 + _k290 * _k12 + _k64 * _k294 - m20 * _k158 + _k198 * _k65
+            + 0.5 * m13 * _k238 + _k172 * _k109 + _k314 * _k41 + _k64 * _k197
+            + _k240 * _k109 + _k137 * _k37 - u0 * _k306 + _k263 * _k109 + _k254 * _k50
+            + m8 * _k347 + _k143 * _k321)
+        + (_k121 * _k53 + _k198 * _k64 + 0.5 * m13 * _k239 + _k290 * _k7 + _k357 * _k50
+            + m20 * _k315 + m11 * _k341 + _k64 * _k138 - u0 * _k246 + _k191 * _k65
+            + m17 * _k155 + _k123 * _k350 + _k46 * _k355 + _k362 * _k3 + m6 * _k231
+            - u0 * _k134)
+        + (_k89 * _k134 + m5 * _k231 + m18 * _k155 - m16 * _k281 + _k29 * _k59
+            + _k354 * _k65 + m13 * _k220 + _k234 * _k153 + m12 * _k42 + 0.5 * m2 * _k238
+            - u0 * _k256 + 0.5 * m5 * _k132 - m16 * _k282 + _k123 * _k116
+            + 0.5 * m14 * _k139 + m7 * _k310)
+        + (m12 * _k212 + _k82 * _k241 - m15 * _k282 - u0 * _k8 + _k61 * _k157
+            + _k243 * _k65 + m20 * _k364 + m15 * _k110 + _k76 * _k304 + _k101 * _k311
+            + _k103 * _k65 + _k76 * _k100 - m11 * _k128 + _k64 * _k189 + _k28 * _k199
+            + m12 * _k308)
+        + (_k3 * _k177 + m18 * _k77 + _k196 * _k53 + _k117 * _k94 - m8 * _k128
+            + _k166 * _k340 + _k121 * _k59 + _k190 * _k88 + m18 * _k110 + _k46 * _k263
+            + m15 * _k299 + m5 * _k126 + _k343 * _k109 + _k46 * _k169 + _k340 * _k41
+            + m10 * _k364)
+        + (_k314 * _k58 + _k323 * _k109 + _k213 * _k101 + _k61 * _k151 + _k46 * _k279
+            + _k140 * _k171 + _k101 * _k324 + _k193 * _k109 + _k12 * _k173 - u0 * _k303
+            + m4 * _k253 + m17 * _k315 + _k223 * _k86 + m7 * _k222 + _k86 * _k122
+            + 0.5 * m18 * _k19)
+        + (0.5 * m11 * _k260 + 0.5 * m14 * _k333 + m6 * _k42 + _k124 * _k23 + m16 * _k247
+            + _k52 * _k61 + _k166 * _k100 - u0 * _k290 + 0.5 * m20 * _k120
+            + _k137 * _k101 + _k325 * _k234 + _k152 * _k115 + m15 * _k345 + _k46 * _k313
+            + _k243 * _k41 + _k86 * _k255)
+        + (m8 * _k42 + m8 * _k51 + _k174 * _k86 + m18 * _k337 + _k3 * _k165 + m8 * _k77
+            + m15 * _k248 - m1 * _k128 + _k244 * _k41 + _k59 * _k108 + 0.5 * m19 * _k238
+            + _k98 * _k312 + _k46 * _k90 + _k171 * _k116 + 0.5 * m20 * _k135
+            + _k3 * _k352)
+        + (m16 * _k310 + _k76 * _k195 + _k50 * _k122 + _k103 * _k118 - m6 * _k282
+            - u0 * _k343 + _k37 * _k157 + _k171 * _k169 + m19 * _k308 + _k208 * _k81
+            + _k147 * _k277 + m7 * _k347 + _k235 * _k94 + m16 * _k253 + _k8 * _k109
+            + _k94 * _k301)
+        + (_k101 * _k157 + _k353 * _k154 + _k286 * _k65 + m15 * _k253 + 0.5 * m8 * _k72
+            + _k147 * _k184 + _k263 * _k88 + _k265 * _k50 + m16 * _k225 + _k210 * _k61
+            + _k356 * _k65 + _k99 * _k123 + _k64 * _k292 + _k16 * _k263 + _k86 * _k140
+            + _k241 * _k33)
+        + (_k157 * _k65 + m14 * _k364 - m15 * _k158 + _k204 * _k86 + _k16 * _k194
+            + 0.5 * m16 * _k135 + 0.5 * m19 * _k96 + m8 * _k155 + _k37 * _k186
+            + _k278 * _k53 + _k359 * _k61 + _k76 * _k346 + _k142 * _k109 + _k8 * _k98
+            + _k37 * _k108 + _k3 * _k194)
+        + (_k210 * _k76 + _k3 * _k330 + _k363 * _k143 + _k124 * _k109 + _k278 * _k118
+            - m12 * _k281 + 0.5 * m9 * _k96 + _k183 * _k101 + _k243 * _k101
+            + _k88 * _k348 + _k293 * _k115 + _k267 * _k101 + m18 * _k231 + _k353 * _k41
+            + _k210 * _k65 + m8 * _k175)
+        + (_k221 * _k53 + m13 * _k337 - m14 * _k158 - u0 * _k130 + _k181 * _k41
+            + m6 * _k308 + _k156 * _k109 + m15 * _k175 + m13 * _k345 + _k184 * _k143
+            + _k117 * _k166 + _k353 * _k65 + 0.5 * m16 * _k132 + m2 * _k168 + _k7 * _k122
+            + _k283 * _k101)
+        + (m16 * _k315 + _k245 * _k7 + _k142 * _k50 + _k24 * _k7 + _k98 * _k90
+            + _k180 * _k154 + _k317 * _k86 + _k61 * _k95 + _k29 * _k234 + _k61 * _k356
+            + _k46 * _k277 - u0 * _k348 + _k46 * _k252 + m19 * _k212 - m15 * _k281
+            + _k46 * _k178)
+        + (_k46 * _k130 + m15 * _k216 + m20 * _k274 + _k279 * _k123 + _k244 * _k65
+            + _k86 * _k363 + _k46 * _k131 + _k16 * _k321 + _k147 * _k318 + m20 * _k347
+            + _k354 * _k61 + m4 * _k248 - m5 * _k128 + 0.5 * m6 * _k72 + _k89 * _k131
+            - u0 * _k97)
+        + (m9 * _k364 - m20 * _k305 + _k88 * _k87 + _k147 * _k219 + 0.5 * m19 * _k19
+            + _k189 * _k53 + _k166 * _k108 + _k86 * _k350 + _k109 * _k17 + _k213 * _k81
+            + _k46 * _k207 + _k210 * _k58 + _k119 * _k94 + m12 * _k51 + _k202 * _k12
+            + m12 * _k66)
+        + (m14 * _k66 + m14 * _k337 + _k7 * _k233 + _k64 * _k195 + _k287 * _k86
+            + _k86 * _k169 + _k210 * _k64 + _k3 * _k312 + _k46 * _k254 + m10 * _k168
+            + _k149 * _k64 + _k129 * _k257 + m12 * _k337 + m20 * _k141 + _k143 * _k318
+            + m18 * _k242)
+        + (_k338 * _k76 - u0 * _k252 + m14 * _k85 + 0.5 * m14 * _k120 + _k60 * _k101
+            + _k270 * _k118 - m5 * _k158 + _k7 * _k342 + _k58 * _k157 + _k184 * _k109
+            + _k108 * _k53 + 0.5 * m12 * _k163 + m14 * _k231 + _k99 * _k50 + m16 * _k126
+            + 0.5 * m17 * _k365)
+        + (_k218 * _k82 + 0.5 * m17 * _k19 + m7 * _k168 + _k339 * _k64 + _k12 * _k288
+            + _k54 * _k94 + _k86 * _k116 + 0.5 * m16 * _k163 + _k50 * _k233
+            + 0.5 * m16 * _k351 + _k143 * _k229 + _k90 * _k143 + _k54 * _k101
+            + m13 * _k364 - m4 * _k158 - m13 * _k128)
+        + (_k301 * _k33 + 0.5 * m12 * _k120 + _k64 * _k151 + _k3 * _k87 + _k71 * _k171
+            + m19 * _k77 + m16 * _k347 + _k324 * _k41 + _k119 * _k65 + _k3 * _k209
+            + _k24 * _k109 + _k234 * _k181 + _k357 * _k109 + _k237 * _k16 + m8 * _k248
+            + m5 * _k175)
+        + (m9 * _k310 + m10 * _k242 + _k76 * _k95 + _k61 * _k283 + _k3 * _k17
+            + _k46 * _k266 + m9 * _k315 + m15 * _k337 + m17 * _k51 + _k166 * _k241
+            + _k46 * _k288 + m18 * _k141 + _k151 * _k65 + _k326 * _k154 + _k198 * _k82
+            + _k86 * _k276)
+        + (m12 * _k216 + m11 * _k308 + m15 * _k179 + _k322 * _k86 + 0.5 * m17 * _k84
+            + _k295 * _k70 + _k70 * _k148 + _k166 * _k304 + m12 * _k155
+            + 0.5 * m20 * _k333 + _k362 * _k109 + _k3 * _k131 + _k143 * _k111
+            + _k262 * _k50 + _k81 * _k294 + _k166 * _k138)
+        + (_k339 * _k76 + m9 * _k126 + 0.5 * m19 * _k291 - u0 * _k263 - m2 * _k158
+            + 0.5 * m0 * _k96 + _k166 * _k186 + _k3 * _k279 + m14 * _k136 - m7 * _k282
+            + _k184 * _k50 + _k271 * _k53 + _k209 * _k109 + _k338 * _k81 + _k280 * _k101
+            + _k210 * _k82)
+        + (0.5 * m6 * _k19 + m10 * _k225 + _k198 * _k41 + _k76 * _k296 + _k319 * _k115
+            + m11 * _k225 + _k76 * _k325 + _k256 * _k86 + _k343 * _k50 + _k61 * _k100
+            + _k202 * _k143 - u0 * _k362 - m8 * _k282 + _k209 * _k98 - u0 * _k240
+            + 0.5 * m17 * _k238)
+        + (_k59 * _k316 + _k7 * _k236 + 0.5 * m15 * _k84 + _k150 * _k50 + _k330 * _k109
+            + _k83 * _k41 + _k234 * _k316 + _k3 * _k320 - m19 * _k158 + _k97 * _k109
+            + _k76 * _k189 + _k59 * _k283 + _k3 * _k99 + m10 * _k269 + _k329 * _k88
+            + _k164 * _k166)
+        + (_k147 * _k300 + _k46 * _k8 + m5 * _k226 + _k324 * _k154 + m15 * _k77
+            + _k171 * _k111 + m12 * _k259 + _k230 * _k94 + _k12 * _k236 + m11 * _k222
+            + _k270 * _k41 + _k46 * _k295 + _k12 * _k219 + _k46 * _k303 + _k98 * _k148
+            + _k121 * _k41)
+        + (_k16 * _k350 + _k129 * _k17 + _k215 * _k98 + _k207 * _k88 + _k3 * _k169
+            - u0 * _k156 + _k64 * _k334 + _k87 * _k109 + _k23 * _k257 + _k46 * _k170
+            + _k157 * _k154 + m20 * _k175 + _k180 * _k94 + _k76 * _k314 + _k98 * _k306
+            + _k129 * _k312)
+        + (_k86 * _k290 + _k12 * _k252 + _k159 * _k88 + _k98 * _k194 + _k306 * _k143
+            - m5 * _k282 + _k246 * _k88 + _k272 * _k76 + _k340 * _k101 + _k197 * _k154
+            + _k64 * _k214 + _k189 * _k101 + _k98 * _k219 + _k82 * _k100 + _k76 * _k316
+            + _k109 * _k177)
+        + (_k129 * _k306 - m11 * _k281 + _k325 * _k65 + _k3 * _k251 + _k340 * _k94
+            + _k16 * _k202 + _k64 * _k304 + _k23 * _k173 + 0.5 * m6 * _k132
+            + _k265 * _k88 + m13 * _k259 + _k76 * _k83 + _k296 * _k41 + _k127 * _k109
+            + _k339 * _k53 + _k245 * _k143)
+        + (_k283 * _k65 + m12 * _k225 + _k338 * _k61 + _k197 * _k234 + _k12 * _k350
+            + _k159 * _k12 - u0 * _k251 + _k174 * _k129 + _k54 * _k59 - u0 * _k17
+            + _k292 * _k53 + _k143 * _k227 + _k178 * _k7 + 0.5 * m15 * _k200
+            + _k101 * _k296 + _k50 * _k169)
+        + (_k16 * _k277 + _k46 * _k317 + m8 * _k308 + m10 * _k249 + _k339 * _k41
+            + 0.5 * m10 * _k260 + _k197 * _k65 + m9 * _k269 + _k210 * _k166
+            + _k300 * _k109 + _k131 * _k143 + _k292 * _k101 + _k360 * _k86 + m9 * _k249
+            - m14 * _k282 + _k266 * _k98)
+        + (_k109 * _k321 + _k23 * _k342 + 0.5 * m14 * _k200 + _k118 * _k138 - m7 * _k128
+            + m11 * _k179 + _k290 * _k143 + _k338 * _k64 + m10 * _k228 + _k59 * _k157
+            + _k50 * _k170 + _k244 * _k101 + _k3 * _k303 + _k174 * _k88 + _k182 * _k109
+            + _k309 * _k86)
+        + (m16 * _k66 + m18 * _k205 + _k37 * _k361 + _k167 * _k154 + _k58 * _k311
+            + _k76 * _k119 + _k64 * _k296 + m8 * _k110 + _k180 * _k41 - m3 * _k161
+            + _k88 * _k313 + m10 * _k222 + _k46 * _k223 + _k101 * _k275 + m6 * _k347
+            + _k88 * _k122)
+        + (_k213 * _k166 + 0.5 * m17 * _k333 + _k129 * _k172 + m15 * _k328 + m6 * _k259
+            + m14 * _k220 + _k46 * _k150 - u0 * _k140 + m18 * _k249 + _k118 * _k181
+            + _k29 * _k81 + _k46 * _k357 + _k86 * _k264 - m9 * _k128 + _k213 * _k41
+            + m14 * _k110)
+        + (_k46 * _k318 + 0.5 * m12 * _k96 + _k61 * _k197 + 0.5 * m20 * _k84 - u0 * _k187
+            + _k204 * _k109 + _k3 * _k288 + m14 * _k175 + _k103 * _k53 + _k64 * _k181
+            + _k81 * _k361 + _k50 * _k140 + _k46 * _k251 + _k37 * _k292
+            + 0.5 * m18 * _k260 + _k24 * _k115)
+        + (_k61 * _k336 + _k165 * _k109 + m9 * _k242 - u0 * _k162 + m20 * _k220
+            + m20 * _k102 + _k46 * _k219 + _k61 * _k270 + _k295 * _k23 + _k124 * _k7
+            + _k101 * _k180 + _k229 * _k115 + _k221 * _k65 + _k207 * _k3 + _k287 * _k50
+            + _k171 * _k313)
+        + (m20 * _k308 + m12 * _k299 + 0.5 * m11 * _k135 + _k50 * _k321 + _k272 * _k64
+            + m16 * _k231 + _k363 * _k88 - u0 * _k202 + _k64 * _k95 + m10 * _k66
+            + _k88 * _k184 + _k268 * _k41 + _k223 * _k12 + _k37 * _k301 + _k88 * _k160
+            - m12 * _k282)
+        + (_k28 * _k153 + m17 * _k179 + _k7 * _k350 + _k58 * _k199 + _k98 * _k313
+            + _k7 * _k313 + _k109 * _k352 + _k287 * _k123 + _k331 * _k64 + m11 * _k51
+            - m2 * _k128 + m10 * _k345 + 0.5 * m15 * _k132 + _k58 * _k324 + _k109 * _k194
+            + _k50 * _k245)
+        + (-(m4 * _k161) + m5 * _k248 + m14 * _k228 + m18 * _k224 + _k262 * _k88
+            + _k76 * _k361 - m10 * _k161 + _k309 * _k98 + 0.5 * m15 * _k120
+            + _k119 * _k101 + _k37 * _k213 + _k311 * _k154 + _k41 * _k100 + _k327 * _k37
+            + m10 * _k179 + _k12 * _k229)
+        + (m12 * _k364 + _k148 * _k171 + _k82 * _k301 + _k88 * _k277 + m15 * _k226
+            - u0 * _k312 + _k88 * _k140 + m7 * _k248 + m17 * _k224 + _k258 * _k53
+            + m7 * _k299 + _k336 * _k166 + _k165 * _k86 + m9 * _k328 + _k129 * _k8
+            + _k184 * _k12)
+        + (_k189 * _k41 + _k302 * _k109 - u0 * _k342 + _k81 * _k356 + _k164 * _k59
+            + _k292 * _k65 + _k254 * _k12 + _k166 * _k346 + _k319 * _k7 + _k88 * _k342
+            + 0.5 * m20 * _k239 + m11 * _k347 + 0.5 * m11 * _k84 + _k236 * _k143
+            + _k172 * _k7 + _k82 * _k316)
+        + (_k244 * _k154 + _k123 * _k342 + 0.5 * m7 * _k260 + _k279 * _k109
+            + _k284 * _k53 + 0.5 * m16 * _k96 + _k162 * _k50 + _k46 * _k148
+            + _k118 * _k316 + _k286 * _k61 + _k322 * _k50 + _k29 * _k82 + _k59 * _k301
+            + m16 * _k205 + _k60 * _k37 + 0.5 * m12 * _k72)
+        + (_k218 * _k118 + 0.5 * m20 * _k132 + _k16 * _k288 + _k129 * _k321 + _k300 * _k7
+            + m18 * _k85 + _k358 * _k41 + _k166 * _k296 + m8 * _k337 - m8 * _k281
+            + 0.5 * m16 * _k72 + m10 * _k126 + _k88 * _k245 + m14 * _k205 + _k302 * _k50
+            + _k188 * _k76)
+        + (_k90 * _k115 - m5 * _k161 + m13 * _k51 + m9 * _k179 + _k61 * _k301
+            + _k331 * _k154 + _k293 * _k109 + _k129 * _k111 + _k98 * _k245 + _k81 * _k181
+            + 0.5 * m20 * _k366 + m4 * _k231 + _k319 * _k86 + _k286 * _k64
+            + _k241 * _k101 + _k246 * _k147)
+        + (_k64 * _k325 + _k201 * _k61 + m9 * _k168 + m17 * _k168 + _k7 * _k229
+            + m8 * _k226 + _k86 * _k111 + _k88 * _k194 + _k148 * _k115 + _k334 * _k53
+            + _k304 * _k65 + _k86 * _k352 + _k50 * _k348 + _k76 * _k292 + _k343 * _k171
+            + _k59 * _k356)
+        + (0.5 * m8 * _k96 + _k209 * _k50 + _k354 * _k41 + 0.5 * m15 * _k72 - u0 * _k329
+            + _k174 * _k12 + m8 * _k228 + _k167 * _k61 + _k237 * _k3 + _k127 * _k88
+            + _k198 * _k58 + _k320 * _k115 + _k86 * _k250 + _k23 * _k71 + _k296 * _k65
+            + _k88 * _k303)
+        + (_k81 * _k314 + _k109 * _k348 + _k359 * _k101 + _k83 * _k154 + _k24 * _k143
+            + _k125 * _k109 - u0 * _k233 + _k88 * _k288 + _k150 * _k88 + _k54 * _k166
+            + m17 * _k232 + _k355 * _k115 + m13 * _k308 + _k81 * _k340 + _k273 * _k81
+            + _k7 * _k321)
+        + (_k335 * _k65 + _k210 * _k37 + _k81 * _k271 + _k324 * _k65 + m12 * _k248
+            + m9 * _k253 + m17 * _k225 + 0.5 * m17 * _k120 - m6 * _k158
+            + 0.5 * m17 * _k260 + _k316 * _k94 + 0.5 * m11 * _k96 + _k266 * _k88
+            + _k64 * _k346 + _k64 * _k221 + _k189 * _k59)
+        + (_k284 * _k76 - u0 * _k245 + _k359 * _k65 + _k142 * _k98 + 0.5 * m15 * _k19
+            + m11 * _k216 + _k82 * _k195 + m9 * _k347 + _k76 * _k199 + _k54 * _k64
+            + _k215 * _k50 + _k41 * _k275 + _k358 * _k101 + _k46 * _k127 + _k86 * _k251
+            + _k88 * _k289)
+        + (_k82 * _k314 + _k109 * _k252 + _k183 * _k61 + m20 * _k299 + _k37 * _k138
+            + _k251 * _k12 + _k64 * _k268 - u0 * _k217 + _k3 * _k204 - u0 * _k320
+            + _k101 * _k230 + _k3 * _k363 + _k314 * _k101 + _k279 * _k115 + m10 * _k248
+            + _k246 * _k143)
+        + (m20 * _k212 + m3 * _k231 + m6 * _k179 + m10 * _k232 + _k152 * _k109
+            + 0.5 * m7 * _k132 + _k50 * _k173 + _k3 * _k263 + _k12 * _k130 + _k294 * _k53
+            + _k54 * _k33 + _k46 * _k140 + _k183 * _k53 + _k339 * _k61 + m10 * _k315
+            + _k154 * _k153)
+        + (_k82 * _k181 + _k265 * _k109 + _k313 * _k115 + _k326 * _k234
+            + 0.5 * m10 * _k132 + _k46 * _k321 + m15 * _k225 + _k89 * _k152 + _k295 * _k3
+            + _k76 * _k153 + _k28 * _k83 + _k191 * _k101 + _k204 * _k123 + m19 * _k51
+            - u0 * _k255 + _k359 * _k41)
+        + (_k206 * _k171 + m8 * _k345 + _k101 * _k356 - u0 * _k264 + _k164 * _k53
+            - m9 * _k281 + _k202 * _k109 + _k129 * _k236 + _k3 * _k348 + _k46 * _k350
+            + _k28 * _k311 + _k46 * _k193 + _k37 * _k191 + _k81 * _k199 + _k24 * _k12
+            + m5 * _k222)
+        + (_k60 * _k82 + _k218 * _k76 + _k76 * _k108 + _k94 * _k108 + m8 * _k224
+            + _k326 * _k59 + _k290 * _k88 + 0.5 * m19 * _k200 + m19 * _k253
+            + _k64 * _k241 + _k123 * _k178 + _k316 * _k41 + _k100 * _k65);
+    _out[1] = (m18 * _k367 + m18 * _k368 + m18 * _k369 + m12 * _k370 + m15 * _k371
+        + m14 * _k372 + m20 * _k367 + m1 * _k373 + m19 * _k374 + m18 * _k371
+        + m13 * _k370 + m12 * _k375 + m16 * _k376 + m17 * _k370 + m6 * _k373
+        + m12 * _k368)
+        + (m10 * _k368 + m18 * _k377 + m20 * _k372 + m5 * _k373 + m7 * _k378
+            + m17 * _k373 + m9 * _k376 + m19 * _k379 + m18 * _k378 + m9 * _k368
+            + m18 * _k380 + m15 * _k369 + m14 * _k370 + m15 * _k374 + m5 * _k370
+            + m3 * _k375)
+        + (m16 * _k373 + m20 * _k381 + m16 * _k380 + m13 * _k375 + m14 * _k378
+            + m8 * _k375 + m2 * _k376 + m9 * _k382 + m7 * _k370 + m6 * _k382
+            + m20 * _k374 + m13 * _k383 + m12 * _k380 + m19 * _k382 + m8 * _k370
+            + m15 * _k383)
+        + (m20 * _k368 + m19 * _k376 + m20 * _k384 + m8 * _k381 + m13 * _k380
+            + m18 * _k379 + m20 * _k380 + m11 * _k380 + m5 * _k375 + m10 * _k374
+            + m17 * _k382 + m11 * _k374 + m15 * _k372 + m11 * _k381 + m11 * _k373
+            + m12 * _k372)
+        + (m20 * _k385 + m12 * _k382 + m7 * _k375 + m11 * _k372 + m7 * _k381 + m8 * _k374
+            + m10 * _k378 + m4 * _k370 + m19 * _k380 + m17 * _k371 + m19 * _k385
+            + m18 * _k381 + m19 * _k373 + m15 * _k373 + m13 * _k382 + m5 * _k376)
+        + (m20 * _k370 + m20 * _k369 + m10 * _k380 + m16 * _k381 + m6 * _k370
+            + m15 * _k368 + m11 * _k378 + m16 * _k368 + m15 * _k380 + m14 * _k381
+            + m9 * _k375 + m5 * _k382 + m14 * _k368 + m20 * _k373 + m4 * _k376
+            + m11 * _k382)
+        + (m15 * _k381 + m19 * _k371 + m9 * _k370 + m13 * _k374 + m16 * _k372
+            + m14 * _k369 + m16 * _k383 + m9 * _k381 + m15 * _k375 + m18 * _k383
+            + m19 * _k375 + m16 * _k369 + m17 * _k374 + m16 * _k379 + m10 * _k382
+            + m17 * _k378)
+        + (m12 * _k381 + m19 * _k377 + m10 * _k381 + m16 * _k375 + m12 * _k376
+            + m17 * _k372 + m9 * _k374 + m19 * _k384 + m15 * _k376 + m10 * _k375
+            + m14 * _k382 + m20 * _k371 + m15 * _k377 + m16 * _k377 + m17 * _k368
+            + m19 * _k368)
+        + (m15 * _k378 + m11 * _k376 + m20 * _k379 + m15 * _k370 + m3 * _k376
+            + m16 * _k378 + m19 * _k369 + m19 * _k370 + m19 * _k367 + m15 * _k382
+            + m14 * _k371 + m14 * _k376 + m11 * _k375 + m19 * _k383 + m18 * _k370
+            + m19 * _k378)
+        + (m17 * _k377 + m16 * _k371 + m8 * _k373 + m18 * _k373 + m18 * _k385
+            + m14 * _k383 + m20 * _k378 + m17 * _k380 + m8 * _k378 + m20 * _k377
+            + m18 * _k372 + m20 * _k382 + m12 * _k383 + m12 * _k373 + m13 * _k372
+            + m13 * _k373)
+        + (m16 * _k382 + m20 * _k383 + m13 * _k378 + m17 * _k381 + m20 * _k376
+            + m18 * _k375 + m17 * _k367 + m19 * _k381 + m17 * _k376 + m16 * _k374
+            + m13 * _k381 + m16 * _k370 + m12 * _k378 + m7 * _k376 + m6 * _k375
+            + m18 * _k374)
+        + (g * _k104 * _k106 + m17 * _k375 + m13 * _k368 + m4 * _k375 + m8 * _k376
+            + m13 * _k376 + m18 * _k382 + m10 * _k373 + m3 * _k373 + m10 * _k370
+            + m14 * _k373 + m2 * _k373 + m11 * _k368 + m11 * _k370 + m7 * _k373
+            + m17 * _k379)
+        + (m20 * _k375 + m12 * _k374 + m10 * _k376 + m6 * _k378 + m6 * _k376
+            + m14 * _k375 + m13 * _k371 + m18 * _k376 + m14 * _k380 + m4 * _k373
+            + m19 * _k372 + m9 * _k373 + m17 * _k383 + m7 * _k382 + m14 * _k374
+            + m9 * _k378) + (m17 * _k369 + m8 * _k382);
+    commit(_out, out, "energy")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 42] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41,
 ];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
 
-/// Indices of the parameters [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
-
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 42] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41,
 ];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 7469;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {
@@ -2866,7 +2927,7 @@ impl crate::Model for Model {
         N_POSITION_CONSTRAINTS
     }
     fn has_constraint_forces(&self) -> bool {
-        true
+        false
     }
     fn uses(&self, output: crate::Output) -> crate::Uses {
         match output {
@@ -2882,40 +2943,40 @@ impl crate::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
-            crate::Output::ConstraintForces => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_FORCES_PARAMETERS,
-                    inputs: &CONSTRAINT_FORCES_INPUTS,
-                }
-            }
-            crate::Output::ConstraintMatrix => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
-                }
-            }
-            crate::Output::ResidualPosition => {
-                crate::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
-                }
-            }
-            crate::Output::ResidualVelocity => {
-                crate::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
-                }
-            }
-            crate::Output::PositionJacobian => {
-                crate::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
-                }
-            }
             crate::Output::Energy => {
                 crate::Uses {
                     parameters: &ENERGY_PARAMETERS,
                     inputs: &ENERGY_INPUTS,
+                }
+            }
+            crate::Output::ConstraintMatrix => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualPosition => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualVelocity => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ConstraintForces => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
         }
@@ -2956,6 +3017,7 @@ impl crate::Model for Model {
             fixed_mut(out, "out")?,
         )
     }
+    #[allow(unused_variables)]
     fn constraint_forces(
         &self,
         t: f64,
@@ -2966,81 +3028,50 @@ impl crate::Model for Model {
         w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_forces(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(u_dot, "u_dot")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        Err(EvalError::NotGenerated {
+            output: "constraint_forces",
+        })
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn has_energy(&self) -> bool {
         true

@@ -3,51 +3,74 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 43 adds, 86 muls, 4 divs, 3 sincos (136 total)
-//   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 //   energy: 28 adds, 65 muls, 0 divs, 3 sincos (96 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_3";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 4;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 4;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 4;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 8;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q0", "q1", "q2", "q3"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u0", "u1", "u2", "u3"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m0", "m1", "m2", "m3", "l1", "l2", "l3", "g"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -68,7 +91,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -77,15 +101,16 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
     let u3 = u[3];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -96,7 +121,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -121,50 +147,50 @@ pub fn linear_system(
     let l3 = p[6];
     let g = p[7];
     let F = w[0];
-    let k0 = l1 * (m1 + m2 + m3);
-    let (k1, k2) = ::libm::sincos(q1);
-    let k3 = -(k0 * k1);
-    let k4 = l2 * (m2 + m3);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = -(k4 * k5);
-    let k8 = m3 * l3;
-    let (k9, k10) = ::libm::sincos(q3);
-    let k11 = -(k8 * k9);
-    let k12 = l1 * k4;
-    let k13 = (k6 * k2 + k5 * k1) * k12;
-    let k14 = l1 * k8;
-    let k15 = (k9 * k1 + k10 * k2) * k14;
-    let k16 = l2 * k8;
-    let k17 = (k10 * k6 + k5 * k9) * k16;
-    let k18 = k0 * k2;
-    let k19 = u1 * u1;
-    let k20 = u2 * u2;
-    let k21 = k6 * k4;
-    let k22 = k10 * k8;
-    let k23 = u3 * u3;
-    let k24 = k14 * (-(k10 * k1) + k9 * k2);
-    let k25 = k12 * (k5 * k2 - k6 * k1);
-    let k26 = k16 * (-(k10 * k5) + k6 * k9);
+    let _k0 = l1 * (m1 + m2 + m3);
+    let (_k1, _k2) = ::libm::sincos(q1);
+    let _k3 = -(_k0 * _k1);
+    let _k4 = l2 * (m2 + m3);
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = -(_k4 * _k5);
+    let _k8 = m3 * l3;
+    let (_k9, _k10) = ::libm::sincos(q3);
+    let _k11 = -(_k8 * _k9);
+    let _k12 = l1 * _k4;
+    let _k13 = (_k6 * _k2 + _k5 * _k1) * _k12;
+    let _k14 = l1 * _k8;
+    let _k15 = (_k9 * _k1 + _k10 * _k2) * _k14;
+    let _k16 = l2 * _k8;
+    let _k17 = (_k10 * _k6 + _k5 * _k9) * _k16;
+    let _k18 = _k0 * _k2;
+    let _k19 = u1 * u1;
+    let _k20 = u2 * u2;
+    let _k21 = _k6 * _k4;
+    let _k22 = _k10 * _k8;
+    let _k23 = u3 * u3;
+    let _k24 = _k14 * (-(_k10 * _k1) + _k9 * _k2);
+    let _k25 = _k12 * (_k5 * _k2 - _k6 * _k1);
+    let _k26 = _k16 * (-(_k10 * _k5) + _k6 * _k9);
     t_matrix[0][0] = m0 + m1 + m2 + m3;
-    t_matrix[0][1] = k3;
-    t_matrix[0][2] = k7;
-    t_matrix[0][3] = k11;
-    t_matrix[1][0] = k3;
-    t_matrix[1][1] = l1 * k0;
-    t_matrix[1][2] = k13;
-    t_matrix[1][3] = k15;
-    t_matrix[2][0] = k7;
-    t_matrix[2][1] = k13;
-    t_matrix[2][2] = l2 * k4;
-    t_matrix[2][3] = k17;
-    t_matrix[3][0] = k11;
-    t_matrix[3][1] = k15;
-    t_matrix[3][2] = k17;
-    t_matrix[3][3] = l3 * k8;
-    rhs[0] = F + k18 * k19 + k20 * k21 + k22 * k23;
-    rhs[1] = k24 * k23 - g * k18 + k20 * k25;
-    rhs[2] = -(k25 * k19) - g * k21 + k23 * k26;
-    rhs[3] = -(k20 * k26) - g * k22 - k24 * k19;
+    t_matrix[0][1] = _k3;
+    t_matrix[0][2] = _k7;
+    t_matrix[0][3] = _k11;
+    t_matrix[1][0] = _k3;
+    t_matrix[1][1] = l1 * _k0;
+    t_matrix[1][2] = _k13;
+    t_matrix[1][3] = _k15;
+    t_matrix[2][0] = _k7;
+    t_matrix[2][1] = _k13;
+    t_matrix[2][2] = l2 * _k4;
+    t_matrix[2][3] = _k17;
+    t_matrix[3][0] = _k11;
+    t_matrix[3][1] = _k15;
+    t_matrix[3][2] = _k17;
+    t_matrix[3][3] = l3 * _k8;
+    rhs[0] = F + _k18 * _k19 + _k20 * _k21 + _k22 * _k23;
+    rhs[1] = _k24 * _k23 - g * _k18 + _k20 * _k25;
+    rhs[2] = -(_k25 * _k19) - g * _k21 + _k23 * _k26;
+    rhs[3] = -(_k20 * _k26) - g * _k22 - _k24 * _k19;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -179,6 +205,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -187,16 +214,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -255,130 +284,6 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
-/// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
-/// accelerations from [`u_dot`].
-///
-/// - `F^c_u0 = 0`
-/// - `F^c_u1 = 0`
-/// - `F^c_u2 = 0`
-/// - `F^c_u3 = 0`
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-/// - `u_dot`: accelerations, in the order of [`SPEEDS`]
-///
-/// # Errors
-/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
-/// configurations (a toggle position, a division by a coordinate that is zero) or when an
-/// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_forces(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    u_dot: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; NU],
-) -> Result<(), EvalError> {
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = 0.0;
-    out[3] = 0.0;
-    check_finite(out, "constraint_forces")
-}
-
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
@@ -396,7 +301,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -405,6 +311,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let q1 = q[1];
     let q2 = q[2];
     let q3 = q[3];
@@ -420,94 +327,73 @@ pub fn energy(
     let l2 = p[5];
     let l3 = p[6];
     let g = p[7];
-    let k0 = u0 * u0;
-    let (k1, k2) = ::libm::sincos(q2);
-    let k3 = l2 * u2;
-    let k4 = k1 * k3;
-    let k5 = l1 * u1;
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = k5 * k6;
-    let k9 = k4 * k8;
-    let k10 = k2 * k3;
-    let k11 = k5 * k7;
-    let k12 = k10 * k11;
-    let k13 = m3 * l3;
-    let k14 = u3 * k13;
-    let (k15, k16) = ::libm::sincos(q3);
-    let k17 = k14 * k15;
-    let k18 = m3 * l2;
-    let k19 = u2 * k3;
-    let k20 = m2 * l2;
-    let k21 = k16 * k14;
-    let k22 = u1 * l1 * k5;
-    let k23 = u0 * k8;
-    let k24 = u0 * k4;
-    let k25 = g * l1 * k6;
-    let k26 = g * k1;
-    out[0] = (0.5 * m3 * k0 + 0.5 * m1 * k0 + m3 * k9 + m2 * k12 + 0.5 * l3 * u3 * k14
-        + k17 * k8 + 0.5 * k18 * k19 - u0 * k17 + 0.5 * k20 * k19 + k10 * k21
-        + 0.5 * m2 * k0 + 0.5 * m1 * k22 + k11 * k21 - m3 * k23 + k17 * k4
-        + 0.5 * m2 * k22)
-        + (0.5 * m3 * k22 - m3 * k24 - m1 * k23 + m2 * k9 - m2 * k24 + 0.5 * m0 * k0
-            - m2 * k23 + m3 * k12);
-    out[1] = m1 * k25 + g * k13 * k15 + k26 * k20 + m3 * k25 + m2 * k25 + k26 * k18;
-    check_finite(out, "energy")
+    let _k0 = u0 * u0;
+    let (_k1, _k2) = ::libm::sincos(q2);
+    let _k3 = l2 * u2;
+    let _k4 = _k1 * _k3;
+    let _k5 = l1 * u1;
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = _k5 * _k6;
+    let _k9 = _k4 * _k8;
+    let _k10 = _k2 * _k3;
+    let _k11 = _k5 * _k7;
+    let _k12 = _k10 * _k11;
+    let _k13 = m3 * l3;
+    let _k14 = u3 * _k13;
+    let (_k15, _k16) = ::libm::sincos(q3);
+    let _k17 = _k14 * _k15;
+    let _k18 = m3 * l2;
+    let _k19 = u2 * _k3;
+    let _k20 = m2 * l2;
+    let _k21 = _k16 * _k14;
+    let _k22 = u1 * l1 * _k5;
+    let _k23 = u0 * _k8;
+    let _k24 = u0 * _k4;
+    let _k25 = g * l1 * _k6;
+    let _k26 = g * _k1;
+    _out[0] = (0.5 * m3 * _k0 + 0.5 * m1 * _k0 + m3 * _k9 + m2 * _k12
+        + 0.5 * l3 * u3 * _k14 + _k17 * _k8 + 0.5 * _k18 * _k19 - u0 * _k17
+        + 0.5 * _k20 * _k19 + _k10 * _k21 + 0.5 * m2 * _k0 + 0.5 * m1 * _k22
+        + _k11 * _k21 - m3 * _k23 + _k17 * _k4 + 0.5 * m2 * _k22)
+        + (0.5 * m3 * _k22 - m3 * _k24 - m1 * _k23 + m2 * _k9 - m2 * _k24
+            + 0.5 * m0 * _k0 - m2 * _k23 + m3 * _k12);
+    _out[1] = m1 * _k25 + g * _k13 * _k15 + _k26 * _k20 + m3 * _k25 + m2 * _k25
+        + _k26 * _k18;
+    commit(_out, out, "energy")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
 
-/// Indices of the parameters [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
-
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 136;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {
@@ -536,7 +422,7 @@ impl crate::Model for Model {
         N_POSITION_CONSTRAINTS
     }
     fn has_constraint_forces(&self) -> bool {
-        true
+        false
     }
     fn uses(&self, output: crate::Output) -> crate::Uses {
         match output {
@@ -552,40 +438,40 @@ impl crate::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
-            crate::Output::ConstraintForces => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_FORCES_PARAMETERS,
-                    inputs: &CONSTRAINT_FORCES_INPUTS,
-                }
-            }
-            crate::Output::ConstraintMatrix => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
-                }
-            }
-            crate::Output::ResidualPosition => {
-                crate::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
-                }
-            }
-            crate::Output::ResidualVelocity => {
-                crate::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
-                }
-            }
-            crate::Output::PositionJacobian => {
-                crate::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
-                }
-            }
             crate::Output::Energy => {
                 crate::Uses {
                     parameters: &ENERGY_PARAMETERS,
                     inputs: &ENERGY_INPUTS,
+                }
+            }
+            crate::Output::ConstraintMatrix => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualPosition => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualVelocity => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ConstraintForces => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
         }
@@ -626,6 +512,7 @@ impl crate::Model for Model {
             fixed_mut(out, "out")?,
         )
     }
+    #[allow(unused_variables)]
     fn constraint_forces(
         &self,
         t: f64,
@@ -636,81 +523,50 @@ impl crate::Model for Model {
         w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_forces(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(u_dot, "u_dot")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        Err(EvalError::NotGenerated {
+            output: "constraint_forces",
+        })
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn has_energy(&self) -> bool {
         true

@@ -3,44 +3,50 @@
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
 //   u_dot (incl. LDL^T solve): 125 adds, 242 muls, 6 divs, 5 sincos (378 total)
-//   constraint_forces: 0 adds, 0 muls, 0 divs (0 total)
-//   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_position: 0 adds, 0 muls, 0 divs (0 total)
-//   residual_velocity: 0 adds, 0 muls, 0 divs (0 total)
-//   position_jacobian: 0 adds, 0 muls, 0 divs (0 total)
 //   energy: 89 adds, 160 muls, 0 divs, 5 sincos (254 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "pendulum_cart_5";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 6;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 6;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 6;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 12;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 1;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 0;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q0", "q1", "q2", "q3", "q4", "q5"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u0", "u1", "u2", "u3", "u4", "u5"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = [
     "m0",
     "m1",
@@ -57,10 +63,27 @@ pub const PARAMETERS: [&str; NP] = [
 ];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -83,7 +106,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -92,19 +116,20 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u0 = u[0];
     let u1 = u[1];
     let u2 = u[2];
     let u3 = u[3];
     let u4 = u[4];
     let u5 = u[5];
-    out[0] = u0;
-    out[1] = u1;
-    out[2] = u2;
-    out[3] = u3;
-    out[4] = u4;
-    out[5] = u5;
-    check_finite(out, "q_dot")
+    _out[0] = u0;
+    _out[1] = u1;
+    _out[2] = u2;
+    _out[3] = u3;
+    _out[4] = u4;
+    _out[5] = u5;
+    commit(_out, out, "q_dot")
 }
 
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
@@ -115,7 +140,8 @@ pub fn q_dot(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn linear_system(
     t: f64,
     q: &[f64; NQ],
@@ -148,97 +174,100 @@ pub fn linear_system(
     let l5 = p[10];
     let g = p[11];
     let F = w[0];
-    let k0 = m1 + m2 + m3 + m4 + m5;
-    let k1 = l1 * k0;
-    let (k2, k3) = ::libm::sincos(q1);
-    let k4 = -(k1 * k2);
-    let (k5, k6) = ::libm::sincos(q2);
-    let k7 = l2 * (m2 + m3 + m4 + m5);
-    let k8 = -(k5 * k7);
-    let k9 = l3 * (m3 + m4 + m5);
-    let (k10, k11) = ::libm::sincos(q3);
-    let k12 = -(k9 * k10);
-    let k13 = l4 * (m4 + m5);
-    let (k14, k15) = ::libm::sincos(q4);
-    let k16 = -(k13 * k14);
-    let k17 = m5 * l5;
-    let (k18, k19) = ::libm::sincos(q5);
-    let k20 = -(k17 * k18);
-    let k21 = l1 * (k6 * k3 + k5 * k2) * k7;
-    let k22 = l1 * k9 * (k10 * k2 + k11 * k3);
-    let k23 = l1 * k13 * (k15 * k3 + k2 * k14);
-    let k24 = l1 * k17 * (k19 * k3 + k2 * k18);
-    let k25 = l2 * k9 * (k11 * k6 + k5 * k10);
-    let k26 = l2 * k13 * (k5 * k14 + k6 * k15);
-    let k27 = l2 * (k6 * k19 + k5 * k18) * k17;
-    let k28 = l3 * (k11 * k15 + k10 * k14) * k13;
-    let k29 = l3 * k17 * (k10 * k18 + k11 * k19);
-    let k30 = l4 * k17;
-    let k31 = (k19 * k15 + k14 * k18) * k30;
-    let k32 = u2 * u2;
-    let k33 = k6 * k7;
-    let k34 = u3 * u3;
-    let k35 = k9 * k34;
-    let k36 = l1 * u1 * u1;
-    let k37 = k17 * u5 * u5;
-    let k38 = u4 * u4;
-    let k39 = k13 * k38;
-    let k40 = k7 * (k5 * k3 - k6 * k2);
-    let k41 = -(k19 * k2) + k18 * k3;
-    let k42 = -(k11 * k2) + k10 * k3;
-    let k43 = k14 * k3 - k15 * k2;
-    let k44 = -(k11 * k5) + k6 * k10;
-    let k45 = -(k5 * k19) + k6 * k18;
-    let k46 = k6 * k14 - k5 * k15;
-    let k47 = l3 * (k11 * k14 - k10 * k15);
-    let k48 = l3 * (k11 * k18 - k19 * k10);
-    let k49 = l2 * k32;
-    let k50 = -(k19 * k14) + k15 * k18;
+    let _k0 = m1 + m2 + m3 + m4 + m5;
+    let _k1 = l1 * _k0;
+    let (_k2, _k3) = ::libm::sincos(q1);
+    let _k4 = -(_k1 * _k2);
+    let (_k5, _k6) = ::libm::sincos(q2);
+    let _k7 = l2 * (m2 + m3 + m4 + m5);
+    let _k8 = -(_k5 * _k7);
+    let _k9 = l3 * (m3 + m4 + m5);
+    let (_k10, _k11) = ::libm::sincos(q3);
+    let _k12 = -(_k9 * _k10);
+    let _k13 = l4 * (m4 + m5);
+    let (_k14, _k15) = ::libm::sincos(q4);
+    let _k16 = -(_k13 * _k14);
+    let _k17 = m5 * l5;
+    let (_k18, _k19) = ::libm::sincos(q5);
+    let _k20 = -(_k17 * _k18);
+    let _k21 = l1 * (_k6 * _k3 + _k5 * _k2) * _k7;
+    let _k22 = l1 * _k9 * (_k10 * _k2 + _k11 * _k3);
+    let _k23 = l1 * _k13 * (_k15 * _k3 + _k2 * _k14);
+    let _k24 = l1 * _k17 * (_k19 * _k3 + _k2 * _k18);
+    let _k25 = l2 * _k9 * (_k11 * _k6 + _k5 * _k10);
+    let _k26 = l2 * _k13 * (_k5 * _k14 + _k6 * _k15);
+    let _k27 = l2 * (_k6 * _k19 + _k5 * _k18) * _k17;
+    let _k28 = l3 * (_k11 * _k15 + _k10 * _k14) * _k13;
+    let _k29 = l3 * _k17 * (_k10 * _k18 + _k11 * _k19);
+    let _k30 = l4 * _k17;
+    let _k31 = (_k19 * _k15 + _k14 * _k18) * _k30;
+    let _k32 = u2 * u2;
+    let _k33 = _k6 * _k7;
+    let _k34 = u3 * u3;
+    let _k35 = _k9 * _k34;
+    let _k36 = l1 * u1 * u1;
+    let _k37 = _k17 * u5 * u5;
+    let _k38 = u4 * u4;
+    let _k39 = _k13 * _k38;
+    let _k40 = _k7 * (_k5 * _k3 - _k6 * _k2);
+    let _k41 = -(_k19 * _k2) + _k18 * _k3;
+    let _k42 = -(_k11 * _k2) + _k10 * _k3;
+    let _k43 = _k14 * _k3 - _k15 * _k2;
+    let _k44 = -(_k11 * _k5) + _k6 * _k10;
+    let _k45 = -(_k5 * _k19) + _k6 * _k18;
+    let _k46 = _k6 * _k14 - _k5 * _k15;
+    let _k47 = l3 * (_k11 * _k14 - _k10 * _k15);
+    let _k48 = l3 * (_k11 * _k18 - _k19 * _k10);
+    let _k49 = l2 * _k32;
+    let _k50 = -(_k19 * _k14) + _k15 * _k18;
     t_matrix[0][0] = m0 + m1 + m2 + m3 + m4 + m5;
-    t_matrix[0][1] = k4;
-    t_matrix[0][2] = k8;
-    t_matrix[0][3] = k12;
-    t_matrix[0][4] = k16;
-    t_matrix[0][5] = k20;
-    t_matrix[1][0] = k4;
-    t_matrix[1][1] = l1 * k1;
-    t_matrix[1][2] = k21;
-    t_matrix[1][3] = k22;
-    t_matrix[1][4] = k23;
-    t_matrix[1][5] = k24;
-    t_matrix[2][0] = k8;
-    t_matrix[2][1] = k21;
-    t_matrix[2][2] = l2 * k7;
-    t_matrix[2][3] = k25;
-    t_matrix[2][4] = k26;
-    t_matrix[2][5] = k27;
-    t_matrix[3][0] = k12;
-    t_matrix[3][1] = k22;
-    t_matrix[3][2] = k25;
-    t_matrix[3][3] = l3 * k9;
-    t_matrix[3][4] = k28;
-    t_matrix[3][5] = k29;
-    t_matrix[4][0] = k16;
-    t_matrix[4][1] = k23;
-    t_matrix[4][2] = k26;
-    t_matrix[4][3] = k28;
-    t_matrix[4][4] = l4 * k13;
-    t_matrix[4][5] = k31;
-    t_matrix[5][0] = k20;
-    t_matrix[5][1] = k24;
-    t_matrix[5][2] = k27;
-    t_matrix[5][3] = k29;
-    t_matrix[5][4] = k31;
-    t_matrix[5][5] = l5 * k17;
-    rhs[0] = F + k32 * k33 + k11 * k35 + k0 * k36 * k3 + k19 * k37 + k15 * k39;
-    rhs[1] = l1 * k32 * k40 - g * k1 * k3 + l1 * k41 * k37 + l1 * k42 * k35
-        + l1 * k43 * k39;
-    rhs[2] = -(k40 * k36) - g * k33 + l2 * k35 * k44 + l2 * k37 * k45 + l2 * k46 * k39;
-    rhs[3] = k39 * k47 - k9 * k36 * k42 + k48 * k37 - g * k11 * k9 - k9 * k49 * k44;
-    rhs[4] = -(k43 * k13 * k36) - g * k15 * k13 + l4 * k50 * k37 - k34 * k13 * k47
-        - k46 * k13 * k49;
-    rhs[5] = -(k17 * k49 * k45) - k17 * k41 * k36 - g * k17 * k19 - k50 * k38 * k30
-        - k17 * k34 * k48;
+    t_matrix[0][1] = _k4;
+    t_matrix[0][2] = _k8;
+    t_matrix[0][3] = _k12;
+    t_matrix[0][4] = _k16;
+    t_matrix[0][5] = _k20;
+    t_matrix[1][0] = _k4;
+    t_matrix[1][1] = l1 * _k1;
+    t_matrix[1][2] = _k21;
+    t_matrix[1][3] = _k22;
+    t_matrix[1][4] = _k23;
+    t_matrix[1][5] = _k24;
+    t_matrix[2][0] = _k8;
+    t_matrix[2][1] = _k21;
+    t_matrix[2][2] = l2 * _k7;
+    t_matrix[2][3] = _k25;
+    t_matrix[2][4] = _k26;
+    t_matrix[2][5] = _k27;
+    t_matrix[3][0] = _k12;
+    t_matrix[3][1] = _k22;
+    t_matrix[3][2] = _k25;
+    t_matrix[3][3] = l3 * _k9;
+    t_matrix[3][4] = _k28;
+    t_matrix[3][5] = _k29;
+    t_matrix[4][0] = _k16;
+    t_matrix[4][1] = _k23;
+    t_matrix[4][2] = _k26;
+    t_matrix[4][3] = _k28;
+    t_matrix[4][4] = l4 * _k13;
+    t_matrix[4][5] = _k31;
+    t_matrix[5][0] = _k20;
+    t_matrix[5][1] = _k24;
+    t_matrix[5][2] = _k27;
+    t_matrix[5][3] = _k29;
+    t_matrix[5][4] = _k31;
+    t_matrix[5][5] = l5 * _k17;
+    rhs[0] = F + _k32 * _k33 + _k11 * _k35 + _k0 * _k36 * _k3 + _k19 * _k37
+        + _k15 * _k39;
+    rhs[1] = l1 * _k32 * _k40 - g * _k1 * _k3 + l1 * _k41 * _k37 + l1 * _k42 * _k35
+        + l1 * _k43 * _k39;
+    rhs[2] = -(_k40 * _k36) - g * _k33 + l2 * _k35 * _k44 + l2 * _k37 * _k45
+        + l2 * _k46 * _k39;
+    rhs[3] = _k39 * _k47 - _k9 * _k36 * _k42 + _k48 * _k37 - g * _k11 * _k9
+        - _k9 * _k49 * _k44;
+    rhs[4] = -(_k43 * _k13 * _k36) - g * _k15 * _k13 + l4 * _k50 * _k37
+        - _k34 * _k13 * _k47 - _k46 * _k13 * _k49;
+    rhs[5] = -(_k17 * _k49 * _k45) - _k17 * _k41 * _k36 - g * _k17 * _k19
+        - _k50 * _k38 * _k30 - _k17 * _k34 * _k48;
 }
 
 /// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
@@ -253,6 +282,7 @@ pub fn linear_system(
 /// # Errors
 /// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
 /// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -261,16 +291,18 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, out);
-    solve_spd(&mut t_matrix, out)?;
-    check_finite(out, "u_dot")
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -329,134 +361,6 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
-/// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
-/// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
-/// accelerations from [`u_dot`].
-///
-/// - `F^c_u0 = 0`
-/// - `F^c_u1 = 0`
-/// - `F^c_u2 = 0`
-/// - `F^c_u3 = 0`
-/// - `F^c_u4 = 0`
-/// - `F^c_u5 = 0`
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-/// - `u_dot`: accelerations, in the order of [`SPEEDS`]
-///
-/// # Errors
-/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
-/// configurations (a toggle position, a division by a coordinate that is zero) or when an
-/// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_forces(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    u_dot: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; NU],
-) -> Result<(), EvalError> {
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = 0.0;
-    out[3] = 0.0;
-    out[4] = 0.0;
-    out[5] = 0.0;
-    check_finite(out, "constraint_forces")
-}
-
-/// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn constraint_matrix(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
-) -> Result<(), EvalError> {
-    check_finite(out, "constraint_matrix")
-}
-
-/// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_position(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
-}
-
-/// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
-///
-/// (none)
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn residual_velocity(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_VELOCITY_CONSTRAINTS],
-) -> Result<(), EvalError> {
-    check_finite(out, "residual_velocity")
-}
-
-/// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
-/// derivatives of [`residual_position`], for projecting a state back onto the constraints.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
-pub fn position_jacobian(
-    t: f64,
-    q: &[f64; NQ],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
-) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
-}
-
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
@@ -474,7 +378,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -483,6 +388,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let q1 = q[1];
     let q2 = q[2];
     let q3 = q[3];
@@ -506,126 +412,108 @@ pub fn energy(
     let l4 = p[9];
     let l5 = p[10];
     let g = p[11];
-    let k0 = u0 * u0;
-    let k1 = l4 * u4;
-    let k2 = u4 * k1;
-    let k3 = m5 * l4;
-    let k4 = l1 * u1;
-    let (k5, k6) = ::libm::sincos(q1);
-    let k7 = k4 * k6;
-    let (k8, k9) = ::libm::sincos(q3);
-    let k10 = l3 * u3;
-    let k11 = k9 * k10;
-    let k12 = k7 * k11;
-    let (k13, k14) = ::libm::sincos(q2);
-    let k15 = l2 * u2;
-    let k16 = k14 * k15;
-    let k17 = k16 * k11;
-    let k18 = k8 * k10;
-    let k19 = m4 * k18;
-    let k20 = k4 * k5;
-    let k21 = m5 * l5;
-    let k22 = u5 * k21;
-    let k23 = k13 * k15;
-    let k24 = k23 * k20;
-    let (k25, k26) = ::libm::sincos(q4);
-    let k27 = k1 * k25;
-    let k28 = m4 * k27;
-    let k29 = k16 * k7;
-    let k30 = m5 * k27;
-    let k31 = l2 * u2 * k15;
-    let k32 = m5 * k18;
-    let (k33, k34) = ::libm::sincos(q5);
-    let k35 = k22 * k33;
-    let k36 = u1 * l1 * k4;
-    let k37 = k1 * k26;
-    let k38 = m4 * k37;
-    let k39 = u0 * k20;
-    let k40 = m5 * k37;
-    let k41 = m3 * k18;
-    let k42 = k34 * k22;
-    let k43 = u3 * l3 * k10;
-    let k44 = u0 * k23;
-    let k45 = m4 * l4;
-    let k46 = g * l1 * k5;
-    let k47 = g * l3 * k8;
-    let k48 = g * l2 * k13;
-    let k49 = g * k25;
-    out[0] = (0.5 * m3 * k0 + 0.5 * m1 * k0 + 0.5 * k2 * k3 + m3 * k12 + m4 * k17
-        + k19 * k20 - u0 * k19 + 0.5 * l5 * u5 * k22 + m3 * k24 + k23 * k28 + m2 * k29
-        + k30 * k23 + 0.5 * m4 * k31 + k32 * k20 - u0 * k32 + k23 * k35)
-        + (0.5 * m4 * k36 + 0.5 * m4 * k0 + m5 * k24 + k38 * k7 + 0.5 * m2 * k0
-            + k20 * k28 + k32 * k27 - m4 * k39 + m5 * k12 + 0.5 * m5 * k31 + k11 * k40
-            + k30 * k20 + m4 * k12 + k20 * k35 + k38 * k11 - u0 * k41)
-        + (k41 * k20 - u0 * k30 + m4 * k24 + k42 * k37 + 0.5 * m5 * k43 - u0 * k28
-            + 0.5 * m1 * k36 + 0.5 * m4 * k43 + k27 * k19 + 0.5 * m5 * k0
-            + 0.5 * m3 * k31 - u0 * k35 + k32 * k23 + k16 * k40 - m3 * k39
-            + 0.5 * m5 * k36)
-        + (k16 * k42 + 0.5 * m2 * k36 + m3 * k17 + 0.5 * m3 * k36 - m3 * k44
-            + 0.5 * m3 * k43 + m5 * k29 + 0.5 * m2 * k31 - m1 * k39 + m2 * k24
-            + k19 * k23 + k41 * k23 - m5 * k39 + 0.5 * k45 * k2 - m5 * k44 - m4 * k44)
-        + (k42 * k11 - m2 * k44 + 0.5 * m0 * k0 + k7 * k40 + k7 * k42 - m2 * k39
-            + k27 * k35 + m4 * k29 + m3 * k29 + k18 * k35 + k38 * k16 + m5 * k17);
-    out[1] = m1 * k46 + m5 * k46 + m3 * k47 + m2 * k48 + m5 * k47 + m5 * k48 + m4 * k48
-        + g * k21 * k33 + m3 * k48 + k45 * k49 + m4 * k47 + m3 * k46 + m2 * k46
-        + k3 * k49 + m4 * k46;
-    check_finite(out, "energy")
+    let _k0 = u0 * u0;
+    let _k1 = l4 * u4;
+    let _k2 = u4 * _k1;
+    let _k3 = m5 * l4;
+    let _k4 = l1 * u1;
+    let (_k5, _k6) = ::libm::sincos(q1);
+    let _k7 = _k4 * _k6;
+    let (_k8, _k9) = ::libm::sincos(q3);
+    let _k10 = l3 * u3;
+    let _k11 = _k9 * _k10;
+    let _k12 = _k7 * _k11;
+    let (_k13, _k14) = ::libm::sincos(q2);
+    let _k15 = l2 * u2;
+    let _k16 = _k14 * _k15;
+    let _k17 = _k16 * _k11;
+    let _k18 = _k8 * _k10;
+    let _k19 = m4 * _k18;
+    let _k20 = _k4 * _k5;
+    let _k21 = m5 * l5;
+    let _k22 = u5 * _k21;
+    let _k23 = _k13 * _k15;
+    let _k24 = _k23 * _k20;
+    let (_k25, _k26) = ::libm::sincos(q4);
+    let _k27 = _k1 * _k25;
+    let _k28 = m4 * _k27;
+    let _k29 = _k16 * _k7;
+    let _k30 = m5 * _k27;
+    let _k31 = l2 * u2 * _k15;
+    let _k32 = m5 * _k18;
+    let (_k33, _k34) = ::libm::sincos(q5);
+    let _k35 = _k22 * _k33;
+    let _k36 = u1 * l1 * _k4;
+    let _k37 = _k1 * _k26;
+    let _k38 = m4 * _k37;
+    let _k39 = u0 * _k20;
+    let _k40 = m5 * _k37;
+    let _k41 = m3 * _k18;
+    let _k42 = _k34 * _k22;
+    let _k43 = u3 * l3 * _k10;
+    let _k44 = u0 * _k23;
+    let _k45 = m4 * l4;
+    let _k46 = g * l1 * _k5;
+    let _k47 = g * l3 * _k8;
+    let _k48 = g * l2 * _k13;
+    let _k49 = g * _k25;
+    _out[0] = (0.5 * m3 * _k0 + 0.5 * m1 * _k0 + 0.5 * _k2 * _k3 + m3 * _k12 + m4 * _k17
+        + _k19 * _k20 - u0 * _k19 + 0.5 * l5 * u5 * _k22 + m3 * _k24 + _k23 * _k28
+        + m2 * _k29 + _k30 * _k23 + 0.5 * m4 * _k31 + _k32 * _k20 - u0 * _k32
+        + _k23 * _k35)
+        + (0.5 * m4 * _k36 + 0.5 * m4 * _k0 + m5 * _k24 + _k38 * _k7 + 0.5 * m2 * _k0
+            + _k20 * _k28 + _k32 * _k27 - m4 * _k39 + m5 * _k12 + 0.5 * m5 * _k31
+            + _k11 * _k40 + _k30 * _k20 + m4 * _k12 + _k20 * _k35 + _k38 * _k11
+            - u0 * _k41)
+        + (_k41 * _k20 - u0 * _k30 + m4 * _k24 + _k42 * _k37 + 0.5 * m5 * _k43
+            - u0 * _k28 + 0.5 * m1 * _k36 + 0.5 * m4 * _k43 + _k27 * _k19
+            + 0.5 * m5 * _k0 + 0.5 * m3 * _k31 - u0 * _k35 + _k32 * _k23 + _k16 * _k40
+            - m3 * _k39 + 0.5 * m5 * _k36)
+        + (_k16 * _k42 + 0.5 * m2 * _k36 + m3 * _k17 + 0.5 * m3 * _k36 - m3 * _k44
+            + 0.5 * m3 * _k43 + m5 * _k29 + 0.5 * m2 * _k31 - m1 * _k39 + m2 * _k24
+            + _k19 * _k23 + _k41 * _k23 - m5 * _k39 + 0.5 * _k45 * _k2 - m5 * _k44
+            - m4 * _k44)
+        + (_k42 * _k11 - m2 * _k44 + 0.5 * m0 * _k0 + _k7 * _k40 + _k7 * _k42 - m2 * _k39
+            + _k27 * _k35 + m4 * _k29 + m3 * _k29 + _k18 * _k35 + _k38 * _k16
+            + m5 * _k17);
+    _out[1] = m1 * _k46 + m5 * _k46 + m3 * _k47 + m2 * _k48 + m5 * _k47 + m5 * _k48
+        + m4 * _k48 + g * _k21 * _k33 + m3 * _k48 + _k45 * _k49 + m4 * _k47 + m3 * _k46
+        + m2 * _k46 + _k3 * _k49 + m4 * _k46;
+    commit(_out, out, "energy")
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 12] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 1] = [0];
 
-/// Indices of the parameters [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_forces`] reads.
-pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`constraint_matrix`] reads.
-pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_position`] reads.
-pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_position`] reads.
-pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`residual_velocity`] reads.
-pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
-
-/// Indices of the parameters [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
-
-/// Indices of the inputs [`position_jacobian`] reads.
-pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
-
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 12] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 378;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {
@@ -654,7 +542,7 @@ impl crate::Model for Model {
         N_POSITION_CONSTRAINTS
     }
     fn has_constraint_forces(&self) -> bool {
-        true
+        false
     }
     fn uses(&self, output: crate::Output) -> crate::Uses {
         match output {
@@ -670,40 +558,40 @@ impl crate::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
-            crate::Output::ConstraintForces => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_FORCES_PARAMETERS,
-                    inputs: &CONSTRAINT_FORCES_INPUTS,
-                }
-            }
-            crate::Output::ConstraintMatrix => {
-                crate::Uses {
-                    parameters: &CONSTRAINT_MATRIX_PARAMETERS,
-                    inputs: &CONSTRAINT_MATRIX_INPUTS,
-                }
-            }
-            crate::Output::ResidualPosition => {
-                crate::Uses {
-                    parameters: &RESIDUAL_POSITION_PARAMETERS,
-                    inputs: &RESIDUAL_POSITION_INPUTS,
-                }
-            }
-            crate::Output::ResidualVelocity => {
-                crate::Uses {
-                    parameters: &RESIDUAL_VELOCITY_PARAMETERS,
-                    inputs: &RESIDUAL_VELOCITY_INPUTS,
-                }
-            }
-            crate::Output::PositionJacobian => {
-                crate::Uses {
-                    parameters: &POSITION_JACOBIAN_PARAMETERS,
-                    inputs: &POSITION_JACOBIAN_INPUTS,
-                }
-            }
             crate::Output::Energy => {
                 crate::Uses {
                     parameters: &ENERGY_PARAMETERS,
                     inputs: &ENERGY_INPUTS,
+                }
+            }
+            crate::Output::ConstraintMatrix => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualPosition => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ResidualVelocity => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::PositionJacobian => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
+            crate::Output::ConstraintForces => {
+                crate::Uses {
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
         }
@@ -744,6 +632,7 @@ impl crate::Model for Model {
             fixed_mut(out, "out")?,
         )
     }
+    #[allow(unused_variables)]
     fn constraint_forces(
         &self,
         t: f64,
@@ -754,81 +643,50 @@ impl crate::Model for Model {
         w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_forces(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(u_dot, "u_dot")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        Err(EvalError::NotGenerated {
+            output: "constraint_forces",
+        })
     }
     fn constraint_matrix(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        constraint_matrix(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_position(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_position(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn residual_velocity(
         &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        residual_velocity(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn position_jacobian(
         &self,
-        t: f64,
-        q: &[f64],
-        p: &[f64],
-        w: &[f64],
+        _t: f64,
+        _q: &[f64],
+        _p: &[f64],
+        _w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
-        position_jacobian(
-            t,
-            fixed(q, "q")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
+        fixed_mut::<0>(out, "out").map(|_| ())
     }
     fn has_energy(&self) -> bool {
         true

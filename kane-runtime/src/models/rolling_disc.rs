@@ -13,43 +13,71 @@
 //   linearize (Jacobians, before the elimination): 144 adds, 258 muls, 28 divs, 2 sincos (432 total)
 
 /// Model name.
+#[allow(dead_code)]
 pub const NAME: &str = "rolling_disc";
 
 /// Number of generalized coordinates.
+#[allow(dead_code)]
 pub const NQ: usize = 5;
 
 /// Number of generalized speeds (independent first).
+#[allow(dead_code)]
 pub const NU: usize = 5;
 
 /// Number of independent speeds (degrees of freedom).
+#[allow(dead_code)]
 pub const N_INDEPENDENT: usize = 3;
 
 /// Number of constant parameters.
+#[allow(dead_code)]
 pub const NP: usize = 3;
 
 /// Number of specified inputs.
+#[allow(dead_code)]
 pub const NW: usize = 0;
 
 /// Number of configuration-constraint residuals.
+#[allow(dead_code)]
 pub const N_POSITION_CONSTRAINTS: usize = 0;
 
 /// Number of velocity-constraint residuals (dependent speeds).
+#[allow(dead_code)]
 pub const N_VELOCITY_CONSTRAINTS: usize = 2;
 
 /// Coordinate names, in `q` order.
+#[allow(dead_code)]
 pub const COORDINATES: [&str; NQ] = ["q1", "q2", "q3", "q4", "q5"];
 
 /// Speed names, in `u` order.
+#[allow(dead_code)]
 pub const SPEEDS: [&str; NU] = ["u1", "u2", "u3", "u4", "u5"];
 
 /// Parameter names, in `p` order.
+#[allow(dead_code)]
 pub const PARAMETERS: [&str; NP] = ["m", "r", "g"];
 
 /// Input names, in `w` order.
+#[allow(dead_code)]
 pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
+#[allow(unused_imports)]
 pub use crate::EvalError;
+
+/// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+#[inline]
+#[allow(dead_code)]
+fn commit<const N: usize>(
+    values: [f64; N],
+    out: &mut [f64; N],
+    output: &'static str,
+) -> Result<(), EvalError> {
+    check_finite(&values, output)?;
+    *out = values;
+    Ok(())
+}
+
+#[allow(unused_imports)]
 use crate::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
@@ -71,7 +99,8 @@ use crate::support::{check_finite, fixed, fixed_mut};
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn q_dot(
     t: f64,
     q: &[f64; NQ],
@@ -80,17 +109,18 @@ pub fn q_dot(
     w: &[f64; NW],
     out: &mut [f64; NQ],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NQ];
     let u1 = u[0];
     let u2 = u[1];
     let u3 = u[2];
     let u4 = u[3];
     let u5 = u[4];
-    out[0] = u1;
-    out[1] = u2;
-    out[2] = u3;
-    out[3] = u4;
-    out[4] = u5;
-    check_finite(out, "q_dot")
+    _out[0] = u1;
+    _out[1] = u2;
+    _out[2] = u3;
+    _out[3] = u4;
+    _out[4] = u5;
+    commit(_out, out, "q_dot")
 }
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
@@ -112,7 +142,8 @@ pub fn q_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot(
     t: f64,
     q: &[f64; NQ],
@@ -121,6 +152,7 @@ pub fn u_dot(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let u1 = u[0];
@@ -129,43 +161,44 @@ pub fn u_dot(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let (k0, k1) = ::libm::sincos(q2);
-    let k2 = m * r;
-    let k3 = r * k2;
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = k3 * k4;
-    let k7 = k0 * k6;
-    let k8 = k3 * k5;
-    let k9 = 0.5 * k0 * k3 + k4 * k7 + k0 * k5 * k8;
-    let k10 = u2 * k1;
-    let k11 = u1 * k10;
-    let k12 = u1 * u3;
-    let k13 = k12 * k5;
-    let k14 = k13 * k6;
-    let k15 = u1 * k0;
-    let k16 = u1 * k15;
-    let k17 = u2 * u2 * k0;
-    let k18 = 0.5 * k11 * k3 - k14 + k14 + (2.0 * k11 * k4 + k5 * k16 + k17 * k5) * k6
-        - (k4 * k16 - 2.0 * k11 * k5 + k17 * k4) * k8;
-    let k19 = r * k5;
-    let k20 = r * k4;
-    let k21 = 0.5 * k3 + m * k19 * k19 + m * k20 * k20;
-    let k22 = k13 * k7;
-    let k23 = -k22 + k22 + 0.5 * k3 * (u3 + 5.0 * k15) * k10;
-    let k24 = 1.0 + 5.0 * k0 * k0;
-    let k25 = 0.25 * k24 * k3 * k21 - k9 * k9;
-    let k26 = k1 * k12;
-    let k27 = k24 * k18;
-    let k28 = k9 * k23;
-    let k29 = r * k27;
-    out[0] = (k9 * k18 - k21 * k23) / k25;
-    out[1] = -(-(k1 * k13 * k8)
-        - 0.25 * (5.0 * r * k1 * k16 + 4.0 * g * k0 + 2.0 * r * k26) * k2
-        - k26 * k4 * k6) / (1.25 * k3);
-    out[2] = (-(0.25 * k27 * k3) + k28) / k25;
-    out[3] = (-(0.25 * k29 * k8) + k19 * k28 - k20 * k12 * k25) / k25;
-    out[4] = (r * k13 * k25 - 0.25 * k29 * k6 + k20 * k28) / k25;
-    check_finite(out, "u_dot")
+    let (_k0, _k1) = ::libm::sincos(q2);
+    let _k2 = m * r;
+    let _k3 = r * _k2;
+    let (_k4, _k5) = ::libm::sincos(q1);
+    let _k6 = _k3 * _k4;
+    let _k7 = _k0 * _k6;
+    let _k8 = _k3 * _k5;
+    let _k9 = 0.5 * _k0 * _k3 + _k4 * _k7 + _k0 * _k5 * _k8;
+    let _k10 = u2 * _k1;
+    let _k11 = u1 * _k10;
+    let _k12 = u1 * u3;
+    let _k13 = _k12 * _k5;
+    let _k14 = _k13 * _k6;
+    let _k15 = u1 * _k0;
+    let _k16 = u1 * _k15;
+    let _k17 = u2 * u2 * _k0;
+    let _k18 = 0.5 * _k11 * _k3 - _k14 + _k14
+        + (2.0 * _k11 * _k4 + _k5 * _k16 + _k17 * _k5) * _k6
+        - (_k4 * _k16 - 2.0 * _k11 * _k5 + _k17 * _k4) * _k8;
+    let _k19 = r * _k5;
+    let _k20 = r * _k4;
+    let _k21 = 0.5 * _k3 + m * _k19 * _k19 + m * _k20 * _k20;
+    let _k22 = _k13 * _k7;
+    let _k23 = -_k22 + _k22 + 0.5 * _k3 * (u3 + 5.0 * _k15) * _k10;
+    let _k24 = 1.0 + 5.0 * _k0 * _k0;
+    let _k25 = 0.25 * _k24 * _k3 * _k21 - _k9 * _k9;
+    let _k26 = _k1 * _k12;
+    let _k27 = _k24 * _k18;
+    let _k28 = _k9 * _k23;
+    let _k29 = r * _k27;
+    _out[0] = (_k9 * _k18 - _k21 * _k23) / _k25;
+    _out[1] = -(-(_k1 * _k13 * _k8)
+        - 0.25 * (5.0 * r * _k1 * _k16 + 4.0 * g * _k0 + 2.0 * r * _k26) * _k2
+        - _k26 * _k4 * _k6) / (1.25 * _k3);
+    _out[2] = (-(0.25 * _k27 * _k3) + _k28) / _k25;
+    _out[3] = (-(0.25 * _k29 * _k8) + _k19 * _k28 - _k20 * _k12 * _k25) / _k25;
+    _out[4] = (r * _k13 * _k25 - 0.25 * _k29 * _k6 + _k20 * _k28) / _k25;
+    commit(_out, out, "u_dot")
 }
 
 /// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
@@ -184,7 +217,8 @@ pub fn u_dot(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
     q: &[f64; NQ],
@@ -194,6 +228,7 @@ pub fn u_dot_corrected(
     shift: &[f64; N_VELOCITY_CONSTRAINTS],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let u1 = u[0];
@@ -202,51 +237,52 @@ pub fn u_dot_corrected(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let shift_0 = shift[0];
-    let shift_1 = shift[1];
-    let k0 = u1 * u3;
-    let k1 = m * r;
-    let k2 = r * k1;
-    let (k3, k4) = ::libm::sincos(q1);
-    let k5 = k2 * k3;
-    let k6 = k0 * k5;
-    let (k7, k8) = ::libm::sincos(q2);
-    let k9 = k7 * k4;
-    let k10 = k6 * k9;
-    let k11 = shift_0 * k1;
-    let k12 = u2 * k8;
-    let k13 = k7 * k3;
-    let k14 = shift_1 * k1;
-    let k15 = -k10 + k10 + k11 * k9 + 0.5 * k2 * (u3 + 5.0 * u1 * k7) * k12 + k13 * k14;
-    let k16 = r * k4;
-    let k17 = r * k3;
-    let k18 = 0.5 * k2 + m * k16 * k16 + m * k17 * k17;
-    let k19 = k6 * k4;
-    let k20 = u1 * k12;
-    let k21 = u1 * u1;
-    let k22 = u2 * u2;
-    let k23 = k2 * k4;
-    let k24 = -k19 + 0.5 * k20 * k2 + k19
-        - (k13 * k21 + k22 * k13 - 2.0 * k20 * k4) * k23 + k11 * k4
-        + k5 * (2.0 * k20 * k3 + k22 * k9 + k9 * k21) + k3 * k14;
-    let k25 = 0.5 * k7 * k2 + k9 * k23 + k13 * k5;
-    let k26 = 1.0 + 5.0 * k7 * k7;
-    let k27 = 0.25 * k26 * k2 * k18 - k25 * k25;
-    let k28 = k8 * k4;
-    let k29 = k8 * k3;
-    let k30 = r * k0;
-    let k31 = k15 * k25;
-    let k32 = k26 * k24;
-    let k33 = k30 * k27;
-    let k34 = r * k32;
-    out[0] = (-(k15 * k18) + k24 * k25) / k27;
-    out[1] = -(-(k28 * k14) + k29 * k11
-        - 0.25 * k1 * (4.0 * g * k7 + 5.0 * r * k8 * k7 * k21 + 2.0 * k8 * k30)
-        - k28 * k0 * k23 - k29 * k6) / (1.25 * k2);
-    out[2] = (k31 - 0.25 * k2 * k32) / k27;
-    out[3] = (shift_0 * k27 + k31 * k16 - k3 * k33 - 0.25 * k34 * k23) / k27;
-    out[4] = (k31 * k17 - 0.25 * k34 * k5 + k33 * k4 + shift_1 * k27) / k27;
-    check_finite(out, "u_dot_corrected")
+    let _shift_0 = shift[0];
+    let _shift_1 = shift[1];
+    let _k0 = u1 * u3;
+    let _k1 = m * r;
+    let _k2 = r * _k1;
+    let (_k3, _k4) = ::libm::sincos(q1);
+    let _k5 = _k2 * _k3;
+    let _k6 = _k0 * _k5;
+    let (_k7, _k8) = ::libm::sincos(q2);
+    let _k9 = _k7 * _k4;
+    let _k10 = _k6 * _k9;
+    let _k11 = _shift_0 * _k1;
+    let _k12 = u2 * _k8;
+    let _k13 = _k7 * _k3;
+    let _k14 = _shift_1 * _k1;
+    let _k15 = -_k10 + _k10 + _k11 * _k9 + 0.5 * _k2 * (u3 + 5.0 * u1 * _k7) * _k12
+        + _k13 * _k14;
+    let _k16 = r * _k4;
+    let _k17 = r * _k3;
+    let _k18 = 0.5 * _k2 + m * _k16 * _k16 + m * _k17 * _k17;
+    let _k19 = _k6 * _k4;
+    let _k20 = u1 * _k12;
+    let _k21 = u1 * u1;
+    let _k22 = u2 * u2;
+    let _k23 = _k2 * _k4;
+    let _k24 = -_k19 + 0.5 * _k20 * _k2 + _k19
+        - (_k13 * _k21 + _k22 * _k13 - 2.0 * _k20 * _k4) * _k23 + _k11 * _k4
+        + _k5 * (2.0 * _k20 * _k3 + _k22 * _k9 + _k9 * _k21) + _k3 * _k14;
+    let _k25 = 0.5 * _k7 * _k2 + _k9 * _k23 + _k13 * _k5;
+    let _k26 = 1.0 + 5.0 * _k7 * _k7;
+    let _k27 = 0.25 * _k26 * _k2 * _k18 - _k25 * _k25;
+    let _k28 = _k8 * _k4;
+    let _k29 = _k8 * _k3;
+    let _k30 = r * _k0;
+    let _k31 = _k15 * _k25;
+    let _k32 = _k26 * _k24;
+    let _k33 = _k30 * _k27;
+    let _k34 = r * _k32;
+    _out[0] = (-(_k15 * _k18) + _k24 * _k25) / _k27;
+    _out[1] = -(-(_k28 * _k14) + _k29 * _k11
+        - 0.25 * _k1 * (4.0 * g * _k7 + 5.0 * r * _k8 * _k7 * _k21 + 2.0 * _k8 * _k30)
+        - _k28 * _k0 * _k23 - _k29 * _k6) / (1.25 * _k2);
+    _out[2] = (_k31 - 0.25 * _k2 * _k32) / _k27;
+    _out[3] = (_shift_0 * _k27 + _k31 * _k16 - _k3 * _k33 - 0.25 * _k34 * _k23) / _k27;
+    _out[4] = (_k31 * _k17 - 0.25 * _k34 * _k5 + _k33 * _k4 + _shift_1 * _k27) / _k27;
+    commit(_out, out, "u_dot_corrected")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -271,7 +307,8 @@ pub fn u_dot_corrected(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_forces(
     t: f64,
     q: &[f64; NQ],
@@ -281,6 +318,7 @@ pub fn constraint_forces(
     w: &[f64; NW],
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
     let q1 = q[0];
     let q2 = q[1];
     let u1 = u[0];
@@ -289,64 +327,65 @@ pub fn constraint_forces(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let (k0, k1) = ::libm::sincos(q2);
-    let k2 = m * r;
-    let k3 = r * k2;
-    let k4 = k0 * k3;
-    let k5 = u1 * u3;
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = k5 * k7;
-    let k9 = k8 * k6;
-    let k10 = k9 * k4;
-    let k11 = u1 * k0;
-    let k12 = u2 * k1;
-    let k13 = k10 + 0.5 * k3 * (u3 + 5.0 * k11) * k12 - k10;
-    let k14 = r * k7;
-    let k15 = r * k6;
-    let k16 = 0.5 * k3 + m * k14 * k14 + m * k15 * k15;
-    let k17 = k13 * k16;
-    let k18 = 0.5 * k4 + k4 * k6 * k6 + k4 * k7 * k7;
-    let k19 = k13 * k18;
-    let k20 = u1 * k12;
-    let k21 = k20 * k3;
-    let k22 = 1.0 + 5.0 * k0 * k0;
-    let k23 = 0.25 * k22 * k3 * k16 - k18 * k18;
-    let k24 = u1 * k11;
-    let k25 = u2 * u2 * k0;
-    let k26 = k6 * k24 - 2.0 * k20 * k7 + k25 * k6;
-    let k27 = k9 * k3;
-    let k28 = 2.0 * k20 * k6 + k7 * k24 + k25 * k7;
-    let k29 = -(k3 * k7 * k26) - k27 + 0.5 * k21 + k27 + k28 * k3 * k6;
-    let k30 = k29 * k18;
-    let k31 = m * k3;
-    let k32 = r * k31;
-    let k33 = k22 * r * k29;
-    let k34 = k32 * k7;
-    let k35 = k34 * k0;
-    let k36 = r * k5;
-    let k37 = k1 * k2;
-    let k38 = k6 * k37;
-    let k39 = k32 * k6;
-    let k40 = (5.0 * r * k1 * k24 + 4.0 * g * k0 + 2.0 * k1 * k36) * k31;
-    let k41 = k1 * k23;
-    let k42 = k32 * k23;
-    let k43 = r * m * k33;
-    let k44 = k1 * k39;
-    let k45 = k7 * k41;
-    let k46 = 1.25 * k3 * k23;
-    let k47 = k39 * k0;
-    let k48 = -(k37 * k7);
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = -(0.5 * k4 * k17 - 0.5 * k3 * k19 - 0.5 * k21 * k23 - 0.5 * k30 * k4
-        + 0.125 * k32 * k33) / k23;
-    out[3] = (-(1.25 * k35 * k17) + k36 * k6 * k23 * k38 * k38 - 1.25 * k5 * k39 * k23
-        + 0.25 * k40 * k6 * k41 - 1.25 * k42 * k26 - 0.3125 * k34 * k43 + k8 * k44 * k45
-        + 1.25 * k34 * k19 + 1.25 * k35 * k30) / k46;
-    out[4] = (1.25 * k42 * k8 + 1.25 * k42 * k28 - 1.25 * k47 * k17 + 1.25 * k30 * k47
-        - 0.3125 * k39 * k43 + 1.25 * k39 * k19 - r * k8 * k48 * k48 * k23
-        - k9 * k44 * k41 - 0.25 * k40 * k45) / k46;
-    check_finite(out, "constraint_forces")
+    let (_k0, _k1) = ::libm::sincos(q2);
+    let _k2 = m * r;
+    let _k3 = r * _k2;
+    let _k4 = _k0 * _k3;
+    let _k5 = u1 * u3;
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = _k5 * _k7;
+    let _k9 = _k8 * _k6;
+    let _k10 = _k9 * _k4;
+    let _k11 = u1 * _k0;
+    let _k12 = u2 * _k1;
+    let _k13 = _k10 + 0.5 * _k3 * (u3 + 5.0 * _k11) * _k12 - _k10;
+    let _k14 = r * _k7;
+    let _k15 = r * _k6;
+    let _k16 = 0.5 * _k3 + m * _k14 * _k14 + m * _k15 * _k15;
+    let _k17 = _k13 * _k16;
+    let _k18 = 0.5 * _k4 + _k4 * _k6 * _k6 + _k4 * _k7 * _k7;
+    let _k19 = _k13 * _k18;
+    let _k20 = u1 * _k12;
+    let _k21 = _k20 * _k3;
+    let _k22 = 1.0 + 5.0 * _k0 * _k0;
+    let _k23 = 0.25 * _k22 * _k3 * _k16 - _k18 * _k18;
+    let _k24 = u1 * _k11;
+    let _k25 = u2 * u2 * _k0;
+    let _k26 = _k6 * _k24 - 2.0 * _k20 * _k7 + _k25 * _k6;
+    let _k27 = _k9 * _k3;
+    let _k28 = 2.0 * _k20 * _k6 + _k7 * _k24 + _k25 * _k7;
+    let _k29 = -(_k3 * _k7 * _k26) - _k27 + 0.5 * _k21 + _k27 + _k28 * _k3 * _k6;
+    let _k30 = _k29 * _k18;
+    let _k31 = m * _k3;
+    let _k32 = r * _k31;
+    let _k33 = _k22 * r * _k29;
+    let _k34 = _k32 * _k7;
+    let _k35 = _k34 * _k0;
+    let _k36 = r * _k5;
+    let _k37 = _k1 * _k2;
+    let _k38 = _k6 * _k37;
+    let _k39 = _k32 * _k6;
+    let _k40 = (5.0 * r * _k1 * _k24 + 4.0 * g * _k0 + 2.0 * _k1 * _k36) * _k31;
+    let _k41 = _k1 * _k23;
+    let _k42 = _k32 * _k23;
+    let _k43 = r * m * _k33;
+    let _k44 = _k1 * _k39;
+    let _k45 = _k7 * _k41;
+    let _k46 = 1.25 * _k3 * _k23;
+    let _k47 = _k39 * _k0;
+    let _k48 = -(_k37 * _k7);
+    _out[0] = 0.0;
+    _out[1] = 0.0;
+    _out[2] = -(0.5 * _k4 * _k17 - 0.5 * _k3 * _k19 - 0.5 * _k21 * _k23
+        - 0.5 * _k30 * _k4 + 0.125 * _k32 * _k33) / _k23;
+    _out[3] = (-(1.25 * _k35 * _k17) + _k36 * _k6 * _k23 * _k38 * _k38
+        - 1.25 * _k5 * _k39 * _k23 + 0.25 * _k40 * _k6 * _k41 - 1.25 * _k42 * _k26
+        - 0.3125 * _k34 * _k43 + _k8 * _k44 * _k45 + 1.25 * _k34 * _k19
+        + 1.25 * _k35 * _k30) / _k46;
+    _out[4] = (1.25 * _k42 * _k8 + 1.25 * _k42 * _k28 - 1.25 * _k47 * _k17
+        + 1.25 * _k30 * _k47 - 0.3125 * _k39 * _k43 + 1.25 * _k39 * _k19
+        - r * _k8 * _k48 * _k48 * _k23 - _k9 * _k44 * _k41 - 0.25 * _k40 * _k45) / _k46;
+    commit(_out, out, "constraint_forces")
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
@@ -366,7 +405,8 @@ pub fn constraint_forces(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn constraint_matrix(
     t: f64,
     q: &[f64; NQ],
@@ -374,16 +414,17 @@ pub fn constraint_matrix(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
     let q1 = q[0];
     let r = p[1];
-    let (k0, k1) = ::libm::sincos(q1);
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = r * k1;
-    out[3] = 0.0;
-    out[4] = 0.0;
-    out[5] = r * k0;
-    check_finite(out, "constraint_matrix")
+    let (_k0, _k1) = ::libm::sincos(q1);
+    _out[0] = 0.0;
+    _out[1] = 0.0;
+    _out[2] = r * _k1;
+    _out[3] = 0.0;
+    _out[4] = 0.0;
+    _out[5] = r * _k0;
+    commit(_out, out, "constraint_matrix")
 }
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
@@ -396,7 +437,8 @@ pub fn constraint_matrix(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_position(
     t: f64,
     q: &[f64; NQ],
@@ -404,7 +446,8 @@ pub fn residual_position(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS],
 ) -> Result<(), EvalError> {
-    check_finite(out, "residual_position")
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS];
+    commit(_out, out, "residual_position")
 }
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
@@ -418,7 +461,8 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn residual_velocity(
     t: f64,
     q: &[f64; NQ],
@@ -427,16 +471,17 @@ pub fn residual_velocity(
     w: &[f64; NW],
     out: &mut [f64; N_VELOCITY_CONSTRAINTS],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_VELOCITY_CONSTRAINTS];
     let q1 = q[0];
     let u3 = u[2];
     let u4 = u[3];
     let u5 = u[4];
     let r = p[1];
-    let k0 = r * u3;
-    let (k1, k2) = ::libm::sincos(q1);
-    out[0] = u4 - k0 * k2;
-    out[1] = u5 - k1 * k0;
-    check_finite(out, "residual_velocity")
+    let _k0 = r * u3;
+    let (_k1, _k2) = ::libm::sincos(q1);
+    _out[0] = u4 - _k0 * _k2;
+    _out[1] = u5 - _k1 * _k0;
+    commit(_out, out, "residual_velocity")
 }
 
 /// `df/dq` of the configuration constraints, row-major (constraint, coordinate): exact
@@ -448,7 +493,8 @@ pub fn residual_velocity(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn position_jacobian(
     t: f64,
     q: &[f64; NQ],
@@ -456,7 +502,8 @@ pub fn position_jacobian(
     w: &[f64; NW],
     out: &mut [f64; N_POSITION_CONSTRAINTS * NQ],
 ) -> Result<(), EvalError> {
-    check_finite(out, "position_jacobian")
+    let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
+    commit(_out, out, "position_jacobian")
 }
 
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
@@ -476,7 +523,8 @@ pub fn position_jacobian(
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
 /// configurations (a toggle position, a division by a coordinate that is zero) or when an
 /// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 pub fn energy(
     t: f64,
     q: &[f64; NQ],
@@ -485,6 +533,7 @@ pub fn energy(
     w: &[f64; NW],
     out: &mut [f64; 2],
 ) -> Result<(), EvalError> {
+    let mut _out = [0.0; 2];
     let q1 = q[0];
     let q2 = q[1];
     let u1 = u[0];
@@ -495,24 +544,25 @@ pub fn energy(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let k0 = m * r;
-    let k1 = u2 * k0;
-    let (k2, k3) = ::libm::sincos(q2);
-    let k4 = u1 * k0;
-    let k5 = k2 * k4;
-    let (k6, k7) = ::libm::sincos(q1);
-    let k8 = k3 * k1;
-    let k9 = r * k5;
-    out[0] = 0.625 * r * u2 * k1 + u4 * k5 * k7 + 0.125 * r * u1 * k4 + u4 * k8 * k6
-        + 0.5 * m * u5 * u5 + 0.5 * m * u4 * u4 + 0.625 * u1 * k9 * k2 - u5 * k8 * k7
-        + 0.5 * u3 * k9 + u5 * k5 * k6 + 0.25 * r * u3 * u3 * k0;
-    out[1] = g * k3 * k0;
-    check_finite(out, "energy")
+    let _k0 = m * r;
+    let _k1 = u2 * _k0;
+    let (_k2, _k3) = ::libm::sincos(q2);
+    let _k4 = u1 * _k0;
+    let _k5 = _k2 * _k4;
+    let (_k6, _k7) = ::libm::sincos(q1);
+    let _k8 = _k3 * _k1;
+    let _k9 = r * _k5;
+    _out[0] = 0.625 * r * u2 * _k1 + u4 * _k5 * _k7 + 0.125 * r * u1 * _k4
+        + u4 * _k8 * _k6 + 0.5 * m * u5 * u5 + 0.5 * m * u4 * u4 + 0.625 * u1 * _k9 * _k2
+        - u5 * _k8 * _k7 + 0.5 * u3 * _k9 + u5 * _k5 * _k6 + 0.25 * r * u3 * u3 * _k0;
+    _out[1] = g * _k3 * _k0;
+    commit(_out, out, "energy")
 }
 
 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
 /// A pivot below `n * eps` times the largest entry of `a` counts as singular.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 fn solve<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
@@ -564,30 +614,46 @@ fn solve<const N: usize>(
 }
 
 /// Number of independent states `x = [q_I; u_I]` of [`linearize`].
+#[allow(dead_code)]
 pub const N_STATES: usize = NQ - N_POSITION_CONSTRAINTS + N_INDEPENDENT;
 
 /// The states of [`linearize`], in order: independent coordinates, then independent speeds.
+#[allow(dead_code)]
 pub const STATES: [&str; N_STATES] = ["q1", "q2", "q3", "q4", "q5", "u1", "u2", "u3"];
 
 /// The coordinates the configuration constraints eliminate (indices into `q`).
+#[allow(dead_code)]
 pub const DEPENDENT_COORDINATES: [usize; N_POSITION_CONSTRAINTS] = [];
 
 /// The coordinates that are states of [`linearize`] (indices into `q`).
+#[allow(dead_code)]
 pub const INDEPENDENT_COORDINATES: [usize; NQ - N_POSITION_CONSTRAINTS] = [
     0, 1, 2, 3, 4,
 ];
+
+#[allow(dead_code)]
 const N_JACOBIAN: usize = 120;
+
+#[allow(dead_code)]
 const NX: usize = 10;
+
+#[allow(dead_code)]
 const O_U: usize = 50;
+
+#[allow(dead_code)]
 const O_G: usize = 100;
+
+#[allow(dead_code)]
 const O_R: usize = 100;
 
+#[allow(dead_code)]
 #[allow(dead_code)]
 const O_T: usize = 120;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
 /// velocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.
 #[allow(unused_variables, non_snake_case, clippy::all)]
+#[allow(dead_code)]
 fn linearize_jacobians(
     t: f64,
     q: &[f64; NQ],
@@ -604,117 +670,118 @@ fn linearize_jacobians(
     let m = p[0];
     let r = p[1];
     let g = p[2];
-    let (k0, k1) = ::libm::sincos(q2);
-    let k2 = m * r;
-    let k3 = r * k2;
-    let (k4, k5) = ::libm::sincos(q1);
-    let k6 = k3 * k4;
-    let k7 = k6 * k5;
-    let k8 = k0 * k7;
-    let k9 = -k8;
-    let k10 = k9 + k9 + k8 + k8;
-    let k11 = u2 * k4;
-    let k12 = u2 * k0;
-    let k13 = k11 * k12;
-    let k14 = u1 * k0;
-    let k15 = u1 * k14;
-    let k16 = k4 * k15;
-    let k17 = u2 * k5;
-    let k18 = u1 * k1;
-    let k19 = k17 * k18;
-    let k20 = k13 + k16 - 2.0 * k19;
-    let k21 = k3 * k5;
-    let k22 = k5 * k15 + 2.0 * k11 * k18 + k17 * k12;
-    let k23 = u1 * u3;
-    let k24 = k23 * k7;
-    let k25 = k1 * k3;
-    let k26 = u2 * k25;
-    let k27 = -(k20 * k21) + k22 * k6 + k24 + 0.5 * u1 * k26 - k24;
-    let k28 = k5 * k21;
-    let k29 = k4 * k6;
-    let k30 = 0.5 * k0 * k3 + k28 * k0 + k29 * k0;
-    let k31 = -(k29 * k23);
-    let k32 = k28 * k23;
-    let k33 = k22 * k21;
-    let k34 = k31 - (k31 + k32) + (-k13 - k16 + 2.0 * k19) * k6 + k32 + k33
-        - (-(k20 * k6) + k33);
-    let k35 = u3 * k14;
-    let k36 = k35 * k7;
-    let k37 = u3 + 5.0 * k14;
-    let k38 = k36 - k36 + 0.5 * k26 * k37;
-    let k39 = r * k5;
-    let k40 = r * k4;
-    let k41 = 0.5 * k3 + m * k39 * k39 + m * k40 * k40;
-    let k42 = 1.0 + 5.0 * k0 * k0;
-    let k43 = k42 * k3;
-    let k44 = -(k30 * k30) + 0.25 * k41 * k43;
-    let k45 = (k30 * k27 - k38 * k41) / k44;
-    let k46 = k10 * k30;
-    let k47 = -k7;
-    let k48 = k47 + k47 + k7 + k7;
-    let k49 = -(k46 + k46) + 0.25 * k48 * k43;
-    let k50 = k28 * k35;
-    let k51 = k29 * k35;
-    let k52 = -k51;
-    let k53 = k50 + k52 - (k50 + k52);
-    let k54 = k1 * k11;
-    let k55 = u1 * k18;
-    let k56 = k17 * k1;
-    let k57 = -(0.5 * u2 * k3 * k14) - (u2 * k54 + 2.0 * k17 * k14 + k55 * k4) * k21
-        + (-(2.0 * k11 * k14) + u2 * k56 + k55 * k5) * k6;
-    let k58 = k1 * k29;
-    let k59 = k25 * k5 * k5;
-    let k60 = k58 + 0.5 * k25 + k59;
-    let k61 = k1 * k24;
-    let k62 = -k61;
-    let k63 = k62 + 0.5 * (5.0 * k18 * k26 - k3 * k37 * k12) + k61;
-    let k64 = k30 * k60;
-    let k65 = k1 * k0;
-    let k66 = k65 + k65;
-    let k67 = k3 * k66;
-    let k68 = -(k64 + k64) + 1.25 * k41 * k67;
-    let k69 = u3 * k7;
-    let k70 = k0 * k69;
-    let k71 = -k70 + 2.5 * k12 * k25 + k70;
-    let k72 = k4 * k14;
-    let k73 = k14 * k5;
-    let k74 = 0.5 * k26;
-    let k75 = -((k72 + k72 - 2.0 * k56) * k21) + (k73 + k73 + 2.0 * k54) * k6 - k69 + k69
-        + k74;
-    let k76 = u1 * k25;
-    let k77 = k4 * k12;
-    let k78 = k12 * k5;
-    let k79 = 0.5 * k76 - (k77 + k77 - 2.0 * k18 * k5) * k21
-        + k6 * (k78 + k78 + 2.0 * k18 * k4);
-    let k80 = k37 * k25;
-    let k81 = u1 * k7;
-    let k82 = k81 - k81;
-    let k83 = k14 * k7;
-    let k84 = -k83 + k83 + k74;
-    let k85 = 1.25 * k3;
-    let k86 = r * k1;
-    let k87 = k14 * k86;
-    let k88 = k10 * k38;
-    let k89 = (-(0.25 * k27 * k43) + k30 * k38) / k44;
-    let k90 = k27 * k67;
-    let k91 = k38 * k60;
-    let k92 = k23 * k39;
-    let k93 = k44 * k92;
-    let k94 = k40 * k23;
-    let k95 = r * k6;
-    let k96 = k42 * k95;
-    let k97 = k96 * k27;
-    let k98 = k39 * k43;
-    let k99 = k40 * k30;
-    let k100 = k99 * k38;
-    let k101 = k30 * k39;
-    let k102 = k101 * k38;
-    let k103 = k27 * k98;
-    let k104 = k40 * k44;
-    let k105 = -(k23 * k104);
-    let k106 = (k102 - 0.25 * k103 + k105) / k44;
-    let k107 = (k93 + k100 - 0.25 * k97) / k44;
-    let k108 = u3 * k39;
+    let (_k0, _k1) = ::libm::sincos(q2);
+    let _k2 = m * r;
+    let _k3 = r * _k2;
+    let (_k4, _k5) = ::libm::sincos(q1);
+    let _k6 = _k3 * _k4;
+    let _k7 = _k6 * _k5;
+    let _k8 = _k0 * _k7;
+    let _k9 = -_k8;
+    let _k10 = _k9 + _k9 + _k8 + _k8;
+    let _k11 = u2 * _k4;
+    let _k12 = u2 * _k0;
+    let _k13 = _k11 * _k12;
+    let _k14 = u1 * _k0;
+    let _k15 = u1 * _k14;
+    let _k16 = _k4 * _k15;
+    let _k17 = u2 * _k5;
+    let _k18 = u1 * _k1;
+    let _k19 = _k17 * _k18;
+    let _k20 = _k13 + _k16 - 2.0 * _k19;
+    let _k21 = _k3 * _k5;
+    let _k22 = _k5 * _k15 + 2.0 * _k11 * _k18 + _k17 * _k12;
+    let _k23 = u1 * u3;
+    let _k24 = _k23 * _k7;
+    let _k25 = _k1 * _k3;
+    let _k26 = u2 * _k25;
+    let _k27 = -(_k20 * _k21) + _k22 * _k6 + _k24 + 0.5 * u1 * _k26 - _k24;
+    let _k28 = _k5 * _k21;
+    let _k29 = _k4 * _k6;
+    let _k30 = 0.5 * _k0 * _k3 + _k28 * _k0 + _k29 * _k0;
+    let _k31 = -(_k29 * _k23);
+    let _k32 = _k28 * _k23;
+    let _k33 = _k22 * _k21;
+    let _k34 = _k31 - (_k31 + _k32) + (-_k13 - _k16 + 2.0 * _k19) * _k6 + _k32 + _k33
+        - (-(_k20 * _k6) + _k33);
+    let _k35 = u3 * _k14;
+    let _k36 = _k35 * _k7;
+    let _k37 = u3 + 5.0 * _k14;
+    let _k38 = _k36 - _k36 + 0.5 * _k26 * _k37;
+    let _k39 = r * _k5;
+    let _k40 = r * _k4;
+    let _k41 = 0.5 * _k3 + m * _k39 * _k39 + m * _k40 * _k40;
+    let _k42 = 1.0 + 5.0 * _k0 * _k0;
+    let _k43 = _k42 * _k3;
+    let _k44 = -(_k30 * _k30) + 0.25 * _k41 * _k43;
+    let _k45 = (_k30 * _k27 - _k38 * _k41) / _k44;
+    let _k46 = _k10 * _k30;
+    let _k47 = -_k7;
+    let _k48 = _k47 + _k47 + _k7 + _k7;
+    let _k49 = -(_k46 + _k46) + 0.25 * _k48 * _k43;
+    let _k50 = _k28 * _k35;
+    let _k51 = _k29 * _k35;
+    let _k52 = -_k51;
+    let _k53 = _k50 + _k52 - (_k50 + _k52);
+    let _k54 = _k1 * _k11;
+    let _k55 = u1 * _k18;
+    let _k56 = _k17 * _k1;
+    let _k57 = -(0.5 * u2 * _k3 * _k14)
+        - (u2 * _k54 + 2.0 * _k17 * _k14 + _k55 * _k4) * _k21
+        + (-(2.0 * _k11 * _k14) + u2 * _k56 + _k55 * _k5) * _k6;
+    let _k58 = _k1 * _k29;
+    let _k59 = _k25 * _k5 * _k5;
+    let _k60 = _k58 + 0.5 * _k25 + _k59;
+    let _k61 = _k1 * _k24;
+    let _k62 = -_k61;
+    let _k63 = _k62 + 0.5 * (5.0 * _k18 * _k26 - _k3 * _k37 * _k12) + _k61;
+    let _k64 = _k30 * _k60;
+    let _k65 = _k1 * _k0;
+    let _k66 = _k65 + _k65;
+    let _k67 = _k3 * _k66;
+    let _k68 = -(_k64 + _k64) + 1.25 * _k41 * _k67;
+    let _k69 = u3 * _k7;
+    let _k70 = _k0 * _k69;
+    let _k71 = -_k70 + 2.5 * _k12 * _k25 + _k70;
+    let _k72 = _k4 * _k14;
+    let _k73 = _k14 * _k5;
+    let _k74 = 0.5 * _k26;
+    let _k75 = -((_k72 + _k72 - 2.0 * _k56) * _k21) + (_k73 + _k73 + 2.0 * _k54) * _k6
+        - _k69 + _k69 + _k74;
+    let _k76 = u1 * _k25;
+    let _k77 = _k4 * _k12;
+    let _k78 = _k12 * _k5;
+    let _k79 = 0.5 * _k76 - (_k77 + _k77 - 2.0 * _k18 * _k5) * _k21
+        + _k6 * (_k78 + _k78 + 2.0 * _k18 * _k4);
+    let _k80 = _k37 * _k25;
+    let _k81 = u1 * _k7;
+    let _k82 = _k81 - _k81;
+    let _k83 = _k14 * _k7;
+    let _k84 = -_k83 + _k83 + _k74;
+    let _k85 = 1.25 * _k3;
+    let _k86 = r * _k1;
+    let _k87 = _k14 * _k86;
+    let _k88 = _k10 * _k38;
+    let _k89 = (-(0.25 * _k27 * _k43) + _k30 * _k38) / _k44;
+    let _k90 = _k27 * _k67;
+    let _k91 = _k38 * _k60;
+    let _k92 = _k23 * _k39;
+    let _k93 = _k44 * _k92;
+    let _k94 = _k40 * _k23;
+    let _k95 = r * _k6;
+    let _k96 = _k42 * _k95;
+    let _k97 = _k96 * _k27;
+    let _k98 = _k39 * _k43;
+    let _k99 = _k40 * _k30;
+    let _k100 = _k99 * _k38;
+    let _k101 = _k30 * _k39;
+    let _k102 = _k101 * _k38;
+    let _k103 = _k27 * _k98;
+    let _k104 = _k40 * _k44;
+    let _k105 = -(_k23 * _k104);
+    let _k106 = (_k102 - 0.25 * _k103 + _k105) / _k44;
+    let _k107 = (_k93 + _k100 - 0.25 * _k97) / _k44;
+    let _k108 = u3 * _k39;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 0.0;
@@ -765,81 +832,83 @@ fn linearize_jacobians(
     out[47] = 0.0;
     out[48] = 0.0;
     out[49] = 1.0;
-    out[50] = (k10 * k27 + k30 * k34 - k45 * k49 - (k48 * k38 + k53 * k41)) / k44;
-    out[51] = (k30 * k57 + k27 * k60 - k63 * k41 - k68 * k45) / k44;
+    out[50] = (_k10 * _k27 + _k30 * _k34 - _k45 * _k49 - (_k48 * _k38 + _k53 * _k41))
+        / _k44;
+    out[51] = (_k30 * _k57 + _k27 * _k60 - _k63 * _k41 - _k68 * _k45) / _k44;
     out[52] = 0.0;
     out[53] = 0.0;
     out[54] = 0.0;
-    out[55] = (-(k71 * k41) + k30 * k75) / k44;
-    out[56] = (k79 * k30 - 0.5 * k80 * k41) / k44;
-    out[57] = (k30 * k82 - k84 * k41) / k44;
+    out[55] = (-(_k71 * _k41) + _k30 * _k75) / _k44;
+    out[56] = (_k79 * _k30 - 0.5 * _k80 * _k41) / _k44;
+    out[57] = (_k30 * _k82 - _k84 * _k41) / _k44;
     out[58] = 0.0;
     out[59] = 0.0;
-    out[60] = -(-(k62 + k62) - (k61 + k61)) / k85;
-    out[61] = -(k50 + k51
-        - 0.25 * (5.0 * (k55 * k86 - r * k0 * k15) - 2.0 * r * k35 + 4.0 * g * k1) * k2)
-        / k85;
+    out[60] = -(-(_k62 + _k62) - (_k61 + _k61)) / _k85;
+    out[61] = -(_k50 + _k51
+        - 0.25 * (5.0 * (_k55 * _k86 - r * _k0 * _k15) - 2.0 * r * _k35 + 4.0 * g * _k1)
+            * _k2) / _k85;
     out[62] = 0.0;
     out[63] = 0.0;
     out[64] = 0.0;
-    out[65] = -(-(u3 * k59) - 0.25 * (5.0 * (k87 + k87) + 2.0 * u3 * k86) * k2
-        - u3 * k58) / k85;
+    out[65] = -(-(u3 * _k59) - 0.25 * (5.0 * (_k87 + _k87) + 2.0 * u3 * _k86) * _k2
+        - u3 * _k58) / _k85;
     out[66] = 0.0;
-    out[67] = -(-(u1 * k59) - 0.5 * k76 - k29 * k18) / k85;
+    out[67] = -(-(u1 * _k59) - 0.5 * _k76 - _k29 * _k18) / _k85;
     out[68] = 0.0;
     out[69] = 0.0;
-    out[70] = (-(0.25 * k34 * k43) + k88 + k30 * k53 - k89 * k49) / k44;
-    out[71] = (-(0.25 * (5.0 * k90 + k57 * k43)) - k89 * k68 + k91 + k30 * k63) / k44;
+    out[70] = (-(0.25 * _k34 * _k43) + _k88 + _k30 * _k53 - _k89 * _k49) / _k44;
+    out[71] = (-(0.25 * (5.0 * _k90 + _k57 * _k43)) - _k89 * _k68 + _k91 + _k30 * _k63)
+        / _k44;
     out[72] = 0.0;
     out[73] = 0.0;
     out[74] = 0.0;
-    out[75] = (k30 * k71 - 0.25 * k75 * k43) / k44;
-    out[76] = (0.5 * k30 * k80 - 0.25 * k79 * k43) / k44;
-    out[77] = (k30 * k84 - 0.25 * k82 * k43) / k44;
+    out[75] = (_k30 * _k71 - 0.25 * _k75 * _k43) / _k44;
+    out[76] = (0.5 * _k30 * _k80 - 0.25 * _k79 * _k43) / _k44;
+    out[77] = (_k30 * _k84 - 0.25 * _k82 * _k43) / _k44;
     out[78] = 0.0;
     out[79] = 0.0;
-    out[80] = (-(k93 + k94 * k49) - 0.25 * (-k97 + k34 * k98) - k100 - k106 * k49
-        + k101 * k53 + k88 * k39) / k44;
-    out[81] = (k101 * k63 - k68 * k94 + k91 * k39 - 0.25 * (k57 * k98 + 5.0 * k39 * k90)
-        - k68 * k106) / k44;
+    out[80] = (-(_k93 + _k94 * _k49) - 0.25 * (-_k97 + _k34 * _k98) - _k100
+        - _k106 * _k49 + _k101 * _k53 + _k88 * _k39) / _k44;
+    out[81] = (_k101 * _k63 - _k68 * _k94 + _k91 * _k39
+        - 0.25 * (_k57 * _k98 + 5.0 * _k39 * _k90) - _k68 * _k106) / _k44;
     out[82] = 0.0;
     out[83] = 0.0;
     out[84] = 0.0;
-    out[85] = (-(u3 * k104) - 0.25 * k75 * k98 + k71 * k101) / k44;
-    out[86] = (0.5 * k101 * k80 - 0.25 * k79 * k98) / k44;
-    out[87] = (k101 * k84 - u1 * k104 - 0.25 * k82 * k98) / k44;
+    out[85] = (-(u3 * _k104) - 0.25 * _k75 * _k98 + _k71 * _k101) / _k44;
+    out[86] = (0.5 * _k101 * _k80 - 0.25 * _k79 * _k98) / _k44;
+    out[87] = (_k101 * _k84 - u1 * _k104 - 0.25 * _k82 * _k98) / _k44;
     out[88] = 0.0;
     out[89] = 0.0;
-    out[90] = (k92 * k49 - 0.25 * (k96 * k34 + k103) + k40 * k88 + k102 - k107 * k49
-        + k99 * k53 + k105) / k44;
-    out[91] = (k68 * k92 - 0.25 * (k96 * k57 + 5.0 * k95 * k66 * k27) - k107 * k68
-        + k99 * k63 + k40 * k91) / k44;
+    out[90] = (_k92 * _k49 - 0.25 * (_k96 * _k34 + _k103) + _k40 * _k88 + _k102
+        - _k107 * _k49 + _k99 * _k53 + _k105) / _k44;
+    out[91] = (_k68 * _k92 - 0.25 * (_k96 * _k57 + 5.0 * _k95 * _k66 * _k27)
+        - _k107 * _k68 + _k99 * _k63 + _k40 * _k91) / _k44;
     out[92] = 0.0;
     out[93] = 0.0;
     out[94] = 0.0;
-    out[95] = (-(0.25 * k96 * k75) + k99 * k71 + k44 * k108) / k44;
-    out[96] = (-(0.25 * k79 * k96) + 0.5 * k1 * k30 * k95 * k37) / k44;
-    out[97] = (-(0.25 * k96 * k82) + k99 * k84 + u1 * k44 * k39) / k44;
+    out[95] = (-(0.25 * _k96 * _k75) + _k99 * _k71 + _k44 * _k108) / _k44;
+    out[96] = (-(0.25 * _k79 * _k96) + 0.5 * _k1 * _k30 * _k95 * _k37) / _k44;
+    out[97] = (-(0.25 * _k96 * _k82) + _k99 * _k84 + u1 * _k44 * _k39) / _k44;
     out[98] = 0.0;
     out[99] = 0.0;
-    out[100] = u3 * k40;
+    out[100] = u3 * _k40;
     out[101] = 0.0;
     out[102] = 0.0;
     out[103] = 0.0;
     out[104] = 0.0;
     out[105] = 0.0;
     out[106] = 0.0;
-    out[107] = -k39;
+    out[107] = -_k39;
     out[108] = 1.0;
     out[109] = 0.0;
-    out[110] = -k108;
+    out[110] = -_k108;
     out[111] = 0.0;
     out[112] = 0.0;
     out[113] = 0.0;
     out[114] = 0.0;
     out[115] = 0.0;
     out[116] = 0.0;
-    out[117] = -k40;
+    out[117] = -_k40;
     out[118] = 0.0;
     out[119] = 1.0;
 }
@@ -866,6 +935,7 @@ fn linearize_jacobians(
 /// coordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].
 /// The Jacobian body costs 432 operations before the elimination.
 #[allow(clippy::all)]
+#[allow(dead_code)]
 pub fn linearize(
     t: f64,
     q: &[f64; NQ],
@@ -964,59 +1034,77 @@ pub fn linearize(
 }
 
 /// Indices of the parameters [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`q_dot`] reads.
+#[allow(dead_code)]
 pub const Q_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`u_dot`] reads.
+#[allow(dead_code)]
 pub const U_DOT_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`constraint_forces`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_FORCES_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_PARAMETERS: [usize; 1] = [1];
 
 /// Indices of the inputs [`constraint_matrix`] reads.
+#[allow(dead_code)]
 pub const CONSTRAINT_MATRIX_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`residual_position`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_POSITION_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_PARAMETERS: [usize; 1] = [1];
 
 /// Indices of the inputs [`residual_velocity`] reads.
+#[allow(dead_code)]
 pub const RESIDUAL_VELOCITY_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_PARAMETERS: [usize; 0] = [];
 
 /// Indices of the inputs [`position_jacobian`] reads.
+#[allow(dead_code)]
 pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 
 /// Indices of the parameters [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_PARAMETERS: [usize; 3] = [0, 1, 2];
 
 /// Indices of the inputs [`energy`] reads.
+#[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
+#[allow(dead_code)]
 pub const U_DOT_OPS: usize = 115;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]
+#[allow(dead_code)]
 pub struct Model;
 
 impl crate::Model for Model {

@@ -11,7 +11,7 @@ use symbolica::atom::{Atom, AtomCore};
 /// The benchmark's parameters (its Table 1) as exact decimals `(name, numerator, denominator)`;
 /// the head angle `lambda = pi/10` is irrational and is passed as a number.
 pub const BENCHMARK_PARAMETERS: &[(&str, i64, i64)] = &[
-    ("wheelbase", 102, 100),
+    ("w", 102, 100),
     ("c", 8, 100),
     ("g", 981, 100),
     ("rR", 3, 10),
@@ -50,7 +50,7 @@ pub const BENCHMARK_PARAMETERS: &[(&str, i64, i64)] = &[
 ///   `u_x`, `u_y`, `u_psi`, `u_thetaF` follow from rolling without slip of both wheels and
 ///   `u_theta` from the front wheel touching the ground (the holonomic constraint, whose
 ///   dependent coordinate is the pitch `theta`).
-/// - Parameters as in the benchmark's Table 1: wheelbase `wheelbase` (the benchmark's `w`, a name the generated code reserves for the inputs), trail `c`, steer-axis tilt
+/// - Parameters as in the benchmark's Table 1: wheelbase `w`, trail `c`, steer-axis tilt
 ///   `lambda`, `g`; wheels `rR, mR, IRxx, IRyy` and `rF, mF, IFxx, IFyy` (axisymmetric,
 ///   `Izz = Ixx`); rear frame `xB, zB, mB, IBxx, IByy, IBzz, IBxz` and front frame `xH, zH, mH,
 ///   IHxx, IHyy, IHzz, IHxz`, positions from the rear contact and inertias about the mass
@@ -79,7 +79,7 @@ pub fn whipple_bicycle() -> Result<System> {
         s.kinematic(qi, (*ui).clone())?;
     }
     let mut p = |n: &str| s.parameter(n);
-    let (w, c, lambda, g) = (p("wheelbase")?, p("c")?, p("lambda")?, p("g")?);
+    let (w, c, lambda, g) = (p("w")?, p("c")?, p("lambda")?, p("g")?);
     let (r_r, m_r, ir_xx, ir_yy) = (p("rR")?, p("mR")?, p("IRxx")?, p("IRyy")?);
     let (x_b, z_b, m_b) = (p("xB")?, p("zB")?, p("mB")?);
     let (ib_xx, ib_yy, ib_zz, ib_xz) = (p("IBxx")?, p("IByy")?, p("IBzz")?, p("IBxz")?);

@@ -46,9 +46,10 @@ pub fn by_module_name(module: &str) -> Option<Result<System>> {
 
 /// Build the zoo model called `name`, if there is one.
 pub fn by_name(name: &str) -> Option<Result<System>> {
-    if let Some(n) = name.strip_prefix("pendulum_cart_") {
-        return match n.parse::<usize>() {
-            Ok(n) if n >= 1 && n.to_string() == *n.to_string() => Some(pendulum_cart(n)),
+    if let Some(digits) = name.strip_prefix("pendulum_cart_") {
+        // The canonical spelling only: `pendulum_cart_05` would build `pendulum_cart_5`.
+        return match digits.parse::<usize>() {
+            Ok(n) if n >= 1 && n.to_string() == digits => Some(pendulum_cart(n)),
             _ => None,
         };
     }
