@@ -23,7 +23,12 @@ fn assert_matrix(name: &str, ours: [[f64; 2]; 2], published: [[f64; 2]; 2]) {
         for j in 0..2 {
             let tol = 0.5e-14 + 16.0 * f64::EPSILON * scale;
             let err = (ours[i][j] - published[i][j]).abs();
-            assert!(err <= tol, "{name}[{i}][{j}] = {} vs published {} (|diff| {err:.1e} > {tol:.1e})", ours[i][j], published[i][j]);
+            assert!(
+                err <= tol,
+                "{name}[{i}][{j}] = {} vs published {} (|diff| {err:.1e} > {tol:.1e})",
+                ours[i][j],
+                published[i][j]
+            );
         }
     }
 }

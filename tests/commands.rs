@@ -7,7 +7,13 @@ use std::process::{Command, Output, Stdio};
 
 /// Run a command with `args`, feeding `stdin`.
 fn run(bin: &str, args: &[&str], stdin: &str) -> Output {
-    let mut child = Command::new(bin).args(args).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let mut child = Command::new(bin)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
     // The command may exit before reading stdin (an unknown model): a broken pipe is fine.
     let _ = child.stdin.take().unwrap().write_all(stdin.as_bytes());
     child.wait_with_output().unwrap()
@@ -45,7 +51,8 @@ fn two_derivations_at_once_both_succeed_identically() {
     let src0 = std::fs::read_to_string(dir.join("run0/paper_ex1.rs")).unwrap();
     let src1 = std::fs::read_to_string(dir.join("run1/paper_ex1.rs")).unwrap();
     assert_eq!(src0, src1);
-    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("run0/report.json")).unwrap()).unwrap();
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run0/report.json")).unwrap()).unwrap();
     assert!(report["derive_seconds"].as_f64().unwrap() >= 0.0);
     assert!(report["op_counts"]["u_dot"]["total"].as_u64().unwrap() > 0);
     assert!(report["total_seconds"].as_f64().unwrap() >= report["derive_seconds"].as_f64().unwrap());
@@ -119,7 +126,8 @@ fn eval_errors_go_to_stderr_with_nothing_on_stdout() {
     }
 }
 
-const SLEIGH_START: &str = r#"{"t0":0,"t_end":3,"q":{"x":0,"y":0,"theta":1.2},"u":{"u1":0.0725,"u3":2.0},"params":{"m":1.5,"I":0.4,"a":0.3}}"#;
+const SLEIGH_START: &str =
+    r#"{"t0":0,"t_end":3,"q":{"x":0,"y":0,"theta":1.2},"u":{"u1":0.0725,"u3":2.0},"params":{"m":1.5,"I":0.4,"a":0.3}}"#;
 
 #[test]
 fn sim_passes_the_sleighs_toggle_position_and_fills_dependent_speeds() {
@@ -138,7 +146,22 @@ fn sim_passes_the_sleighs_toggle_position_and_fills_dependent_speeds() {
 fn sim_projection_holds_the_four_bar_and_reports_energy() {
     let start = r#"{"t0":0,"t_end":20,"q":{"q1":0.8,"q2":0.3,"q3":1.4},"u":{"u1":1.0},"params":{"la":1,"lb":2.2,"lc":1.8,"ln":2.5,"m1":1,"m2":1,"g":9.81}}"#;
     // The start is off the loop closure on purpose (q2, q3 guessed): projection puts it on.
-    let out = sim(&["four_bar", "--method", "dopri5", "--rtol", "1e-6", "--atol", "1e-8", "--stabilize", "projection", "--samples", "11"], start);
+    let out = sim(
+        &[
+            "four_bar",
+            "--method",
+            "dopri5",
+            "--rtol",
+            "1e-6",
+            "--atol",
+            "1e-8",
+            "--stabilize",
+            "projection",
+            "--samples",
+            "11",
+        ],
+        start,
+    );
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["projections"].as_u64().unwrap() > 0);
@@ -160,7 +183,22 @@ fn sim_projection_holds_the_four_bar_and_reports_energy() {
 #[test]
 fn sim_baumgarte_pulls_the_four_bar_onto_its_loop_closure() {
     let start = r#"{"t0":0,"t_end":20,"q":{"q1":0.8,"q2":0.3,"q3":1.4},"u":{"u1":1.0},"params":{"la":1,"lb":2.2,"lc":1.8,"ln":2.5,"m1":1,"m2":1,"g":9.81}}"#;
-    let out = sim(&["four_bar", "--method", "dopri5", "--rtol", "1e-6", "--atol", "1e-8", "--stabilize", "baumgarte", "--samples", "11"], start);
+    let out = sim(
+        &[
+            "four_bar",
+            "--method",
+            "dopri5",
+            "--rtol",
+            "1e-6",
+            "--atol",
+            "1e-8",
+            "--stabilize",
+            "baumgarte",
+            "--samples",
+            "11",
+        ],
+        start,
+    );
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     let rp = v["residual_position"].as_array().unwrap();
@@ -179,10 +217,18 @@ fn sim_errors_name_the_problem() {
         (&["chaplygin_sleigh", "--method", "euler"], SLEIGH_START, "unknown method `euler`"),
         (&["chaplygin_sleigh", "--method", "rk4"], SLEIGH_START, "needs --dt"),
         (&["chaplygin_sleigh", "--method", "dopri5"], &SLEIGH_START.replace(r#""t_end":3,"#, ""), "missing `t_end`"),
-        (&["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "baumgarte", "--alpha", "-3"], SLEIGH_START, "--alpha needs a positive number"),
+        (
+            &["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "baumgarte", "--alpha", "-3"],
+            SLEIGH_START,
+            "--alpha needs a positive number",
+        ),
         (&["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "yes"], SLEIGH_START, "unknown --stabilize `yes`"),
         (&["chaplygin_sleigh", "--method", "dopri5", "--rtol", "-1"], SLEIGH_START, "positive number"),
-        (&["paper_ex3", "--method", "dopri5"], r#"{"t0":0,"t_end":1,"q":{"x":0.5,"y":0.0},"u":{"u1":0.3},"params":{"m":1,"K":2,"a":1,"b":2,"c":1,"x0":0.5}}"#, "not finite"),
+        (
+            &["paper_ex3", "--method", "dopri5"],
+            r#"{"t0":0,"t_end":1,"q":{"x":0.5,"y":0.0},"u":{"u1":0.3},"params":{"m":1,"K":2,"a":1,"b":2,"c":1,"x0":0.5}}"#,
+            "not finite",
+        ),
     ];
     for (args, input, msg) in cases {
         let out = sim(args, input);
@@ -201,7 +247,14 @@ fn the_main_job_runs_end_to_end() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let report = std::fs::read_to_string(dir.join("ex3_report.txt")).unwrap();
     assert!(report.contains("Eq.123 - Eq.139"), "{report}");
-    for f in ["ex3_coordinates.svg", "ex3_speeds.svg", "ex3_constraint_forces.svg", "paper_ex1.rs", "paper_ex2.rs", "paper_ex3.rs"] {
+    for f in [
+        "ex3_coordinates.svg",
+        "ex3_speeds.svg",
+        "ex3_constraint_forces.svg",
+        "paper_ex1.rs",
+        "paper_ex2.rs",
+        "paper_ex3.rs",
+    ] {
         assert!(dir.join(f).exists(), "{f} missing");
     }
     std::fs::remove_dir_all(&dir).ok();
@@ -214,7 +267,11 @@ fn whipple_benchmark_prints_the_published_form() {
     let v: Value = serde_json::from_slice(&out.stdout).expect("stdout is pure JSON");
     for key in ["M", "C1", "K0", "K2"] {
         let m = v[key].as_array().unwrap_or_else(|| panic!("{key} is a matrix"));
-        assert!(m.len() == 2 && m.iter().all(|r| r.as_array().is_some_and(|r| r.len() == 2 && r.iter().all(|x| x.is_f64()))), "{key}: {m:?}");
+        assert!(
+            m.len() == 2
+                && m.iter().all(|r| r.as_array().is_some_and(|r| r.len() == 2 && r.iter().all(|x| x.is_f64()))),
+            "{key}: {m:?}"
+        );
     }
     // The values themselves are checked against the paper in tests/bicycle_benchmark.rs.
     assert!(v["v_weave"].as_f64().unwrap() < v["v_capsize"].as_f64().unwrap());

@@ -17,7 +17,10 @@ use proptest::prelude::*;
 use symbolica::atom::AtomCore;
 
 fn config() -> ProptestConfig {
-    ProptestConfig { cases: std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(16), ..ProptestConfig::default() }
+    ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(16),
+        ..ProptestConfig::default()
+    }
 }
 
 fn lowered(s: &System, how: Inversion) -> Equations {
@@ -56,7 +59,17 @@ fn values(seed: &[f64]) -> impl Fn(Var) -> f64 + '_ {
     }
 }
 
-const SMALL: [&str; 9] = ["paper_ex1", "paper_ex2", "paper_ex3", "four_bar", "chaplygin_sleigh", "rolling_disc", "pendulum_cart_1", "pendulum_cart_2", "pendulum_cart_3"];
+const SMALL: [&str; 9] = [
+    "paper_ex1",
+    "paper_ex2",
+    "paper_ex3",
+    "four_bar",
+    "chaplygin_sleigh",
+    "rolling_disc",
+    "pendulum_cart_1",
+    "pendulum_cart_2",
+    "pendulum_cart_3",
+];
 
 proptest! {
     #![proptest_config(config())]

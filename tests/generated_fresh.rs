@@ -2,7 +2,9 @@
 //! generator is deterministic. When stale, this test rewrites the files (as rust-analyzer's
 //! codegen tests do) and fails, naming the refresh command: re-run and commit.
 
-use kane_sym::generate::{REFRESH_COMMAND, RUNTIME_MODELS, derive_and_emit, refresh_runtime_models, runtime_model_options};
+use kane_sym::generate::{
+    REFRESH_COMMAND, RUNTIME_MODELS, derive_and_emit, refresh_runtime_models, runtime_model_options,
+};
 
 #[test]
 fn committed_runtime_models_are_fresh() {
@@ -32,7 +34,11 @@ fn generation_is_deterministic_within_a_process() {
         RUNTIME_MODELS
             .iter()
             .rev()
-            .map(|n| derive_and_emit(&kane_sym::models::by_module_name(n).unwrap().unwrap(), &runtime_model_options(n)).unwrap().source)
+            .map(|n| {
+                derive_and_emit(&kane_sym::models::by_module_name(n).unwrap().unwrap(), &runtime_model_options(n))
+                    .unwrap()
+                    .source
+            })
             .collect()
     };
     assert_eq!(gen_all(), gen_all());
@@ -42,8 +48,15 @@ fn generation_is_deterministic_within_a_process() {
 #[test]
 fn snapshots_of_generated_source() {
     for name in RUNTIME_MODELS {
-        let g = derive_and_emit(&kane_sym::models::by_module_name(name).unwrap().unwrap(), &runtime_model_options(name)).unwrap();
-        let closed_forms: String = g.source.lines().filter(|l| l.starts_with("/// - `")).map(|l| l.trim_start_matches("/// ").to_string() + "\n").collect();
+        let g =
+            derive_and_emit(&kane_sym::models::by_module_name(name).unwrap().unwrap(), &runtime_model_options(name))
+                .unwrap();
+        let closed_forms: String = g
+            .source
+            .lines()
+            .filter(|l| l.starts_with("/// - `"))
+            .map(|l| l.trim_start_matches("/// ").to_string() + "\n")
+            .collect();
         insta::assert_snapshot!(format!("{name}_closed_forms"), closed_forms);
         // Whole sources for the models people read; the large pendulum chains and the bicycle are covered by
         // their committed files and the freshness test above.

@@ -96,7 +96,13 @@ fn check(case: &Case) -> f64 {
             let fd = (fp[r] - fm[r]) / (2.0 * h);
             let exact = if k < ns { a[r * ns + k] } else { b[r * nw + k - ns] };
             let err = (fd - exact).abs() / scale;
-            assert!(err < 1e-7, "{}: d({})'/d({}) = {exact} vs finite difference {fd}", m.name(), m.states()[r], if k < ns { m.states()[k] } else { m.inputs()[k - ns] });
+            assert!(
+                err < 1e-7,
+                "{}: d({})'/d({}) = {exact} vs finite difference {fd}",
+                m.name(),
+                m.states()[r],
+                if k < ns { m.states()[k] } else { m.inputs()[k - ns] }
+            );
             worst = worst.max(err);
         }
     }
@@ -112,11 +118,27 @@ fn generated_linearizations_match_finite_differences() {
     let mut rng = Rng(0x5eed_1234);
     let bike_p = kane_examples::bicycle::benchmark_parameters().unwrap().to_vec();
     let four_bar_p = |m: &dyn Model| -> Vec<f64> {
-        m.parameters().iter().map(|n| match *n { "la" => 1.0, "lb" => 2.2, "lc" => 1.8, "ln" => 2.5, "g" => 9.81, _ => 1.3 }).collect()
+        m.parameters()
+            .iter()
+            .map(|n| match *n {
+                "la" => 1.0,
+                "lb" => 2.2,
+                "lc" => 1.8,
+                "ln" => 2.5,
+                "g" => 9.81,
+                _ => 1.3,
+            })
+            .collect()
     };
     let mut cases = Vec::new();
     for _ in 0..3 {
-        for m in [&models::paper_ex3::Model as &dyn Model, &models::chaplygin_sleigh::Model, &models::rolling_disc::Model, &models::pendulum_cart_1::Model, &models::pendulum_cart_2::Model] {
+        for m in [
+            &models::paper_ex3::Model as &dyn Model,
+            &models::chaplygin_sleigh::Model,
+            &models::rolling_disc::Model,
+            &models::pendulum_cart_1::Model,
+            &models::pendulum_cart_2::Model,
+        ] {
             let mut q = random(&mut rng, m.nq(), -1.0, 1.0);
             if m.name() == "paper_ex3" {
                 // Example 3 has x^2 and y^2 terms: keep x away from the wire's ends.
@@ -125,17 +147,32 @@ fn generated_linearizations_match_finite_differences() {
             if m.name() == "rolling_disc" {
                 q[1] = rng.range(-0.6, 0.6); // lean away from lying flat
             }
-            cases.push(Case { model: m, p: random(&mut rng, m.parameters().len(), 0.5, 2.0), q, u_i: random(&mut rng, m.n_independent(), -1.0, 1.0) });
+            cases.push(Case {
+                model: m,
+                p: random(&mut rng, m.parameters().len(), 0.5, 2.0),
+                q,
+                u_i: random(&mut rng, m.n_independent(), -1.0, 1.0),
+            });
         }
         let fb = &models::four_bar::Model;
-        cases.push(Case { model: fb, p: four_bar_p(fb), q: vec![rng.range(0.5, 1.0), 0.3, 1.4], u_i: random(&mut rng, 1, -1.0, 1.0) });
+        cases.push(Case {
+            model: fb,
+            p: four_bar_p(fb),
+            q: vec![rng.range(0.5, 1.0), 0.3, 1.4],
+            u_i: random(&mut rng, 1, -1.0, 1.0),
+        });
         // The bicycle leaning, steering, rolling and turning: pitch from the constraint.
         let bike = &models::whipple_bicycle::Model;
         let mut q = vec![0.0; 8];
         q[2] = rng.range(-3.0, 3.0); // yaw
         q[3] = rng.range(-0.3, 0.3); // lean
         q[5] = rng.range(-0.3, 0.3); // steer
-        cases.push(Case { model: bike, p: bike_p.clone(), q, u_i: vec![rng.range(-0.5, 0.5), rng.range(-0.5, 0.5), rng.range(-15.0, -5.0)] });
+        cases.push(Case {
+            model: bike,
+            p: bike_p.clone(),
+            q,
+            u_i: vec![rng.range(-0.5, 0.5), rng.range(-0.5, 0.5), rng.range(-15.0, -5.0)],
+        });
     }
     let mut report = Vec::new();
     for c in &cases {

@@ -66,7 +66,10 @@ fn constraint_count_does_not_match_dependent_speeds() {
     s.kinematic(&x, u1).unwrap();
     s.kinematic(&y, u2).unwrap();
     let err = derive(&s).unwrap_err();
-    assert!(matches!(&err, KaneError::ConstraintMismatch { detail: m } if m.contains("0 constraint equation(s) for 1 dependent speed(s)")), "{err}");
+    assert!(
+        matches!(&err, KaneError::ConstraintMismatch { detail: m } if m.contains("0 constraint equation(s) for 1 dependent speed(s)")),
+        "{err}"
+    );
 }
 
 #[test]
@@ -121,7 +124,9 @@ fn four_angles_for_three_rotational_freedoms_are_singular_under_every_inversion(
     }
     let [m, ixx, iyy, izz] = ["m", "Ixx", "Iyy", "Izz"].map(|n| s.parameter(n).unwrap());
     let n = s.inertial_frame();
-    let b = s.orient_body_fixed("B", n, [(Axis::Z, &qs[0]), (Axis::X, &qs[1]), (Axis::Z, &qs[2]), (Axis::X, &qs[3])]).unwrap();
+    let b = s
+        .orient_body_fixed("B", n, [(Axis::Z, &qs[0]), (Axis::X, &qs[1]), (Axis::Z, &qs[2]), (Axis::X, &qs[3])])
+        .unwrap();
     let o = s.origin();
     s.rigid_body("rotor", b, o, m, kane_sym::Inertia::principal(b, ixx, iyy, izz)).unwrap();
     let err = derive(&s).unwrap_err();
@@ -149,7 +154,10 @@ fn bad_names_are_rejected() {
     assert!(matches!(System::new("type").unwrap_err(), KaneError::BadName { .. }));
     let mut s = System::new("bad_names").unwrap();
     assert!(matches!(s.coordinate("2x").unwrap_err(), KaneError::BadName { name, what: "coordinate" } if name == "2x"));
-    assert!(matches!(s.parameter("_k0").unwrap_err(), KaneError::BadName { .. }), "the generated code's own names start with `_`");
+    assert!(
+        matches!(s.parameter("_k0").unwrap_err(), KaneError::BadName { .. }),
+        "the generated code's own names start with `_`"
+    );
     assert!(matches!(s.parameter("t").unwrap_err(), KaneError::ReservedName { .. }), "`t` is time");
 }
 

@@ -20,7 +20,8 @@ fn nasty() -> kane_sym::Result<System> {
     s.kinematic(&x1, v1.clone())?;
     s.kinematic(&x2, v2.clone())?;
     let [k1, big_k1, w, m1, m2, rhs, shift, nq, ok, model] =
-        ["k1", "K1", "w", "p", "out", "rhs", "shift", "NQ", "Ok", "Model"].map(|n| s.parameter(n).expect("a valid name"));
+        ["k1", "K1", "w", "p", "out", "rhs", "shift", "NQ", "Ok", "Model"]
+            .map(|n| s.parameter(n).expect("a valid name"));
     let push = s.input("t_matrix")?;
     let n = s.inertial_frame();
     let ex = Vector::unit(n, Axis::X);
@@ -46,7 +47,10 @@ const W: [f64; 1] = [0.25];
 fn by_hand() -> [f64; 2] {
     let [k1, big_k1, w, m1, m2, rhs, shift, nq, ok, model] = P;
     let stretch = Q[1] - Q[0];
-    [(W[0] - k1 * Q[0] - w * U[0] + rhs * stretch) / m1, (-big_k1 * Q[1] - rhs * stretch + nq + shift - ok * model * U[1]) / m2]
+    [
+        (W[0] - k1 * Q[0] - w * U[0] + rhs * stretch) / m1,
+        (-big_k1 * Q[1] - rhs * stretch + nq + shift - ok * model * U[1]) / m2,
+    ]
 }
 
 fn scratch() -> PathBuf {
@@ -88,7 +92,11 @@ fn compile_and_run(dir: &Path) -> String {
         .arg(dir.join("main.rs"))
         .output()
         .expect("rustc runs");
-    assert!(out.status.success(), "the generated module does not compile quietly:\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "the generated module does not compile quietly:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let run = Command::new(&exe).output().expect("the program runs");
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     String::from_utf8(run.stdout).unwrap()
@@ -101,16 +109,33 @@ fn clashing_names_compile_quietly_and_compute_newtons_law() {
     f64_code.math(MathBackend::Std);
     let mut f32_code = Config::new();
     f32_code.math(MathBackend::Std).precision(Precision::F32);
-    let written = Generator::new().system(nasty().unwrap()).codegen(f64_code).variant("f32", f32_code).out_dir(&dir).generate().unwrap();
-    let files: Vec<String> = written.iter().map(|g| g.path.file_name().unwrap().to_string_lossy().into_owned()).collect();
+    let written = Generator::new()
+        .system(nasty().unwrap())
+        .codegen(f64_code)
+        .variant("f32", f32_code)
+        .out_dir(&dir)
+        .generate()
+        .unwrap();
+    let files: Vec<String> =
+        written.iter().map(|g| g.path.file_name().unwrap().to_string_lossy().into_owned()).collect();
     assert_eq!(files, ["nasty.rs", "nasty_f32.rs"]);
     let source = &written[0].source;
     // Unconstrained: no constraint functions at all.
-    for absent in ["fn constraint_forces", "fn constraint_matrix", "fn residual_position", "fn residual_velocity", "fn position_jacobian"] {
+    for absent in [
+        "fn constraint_forces",
+        "fn constraint_matrix",
+        "fn residual_position",
+        "fn residual_velocity",
+        "fn position_jacobian",
+    ] {
         assert!(!source.contains(absent), "{absent} emitted for a model without constraints");
     }
     // The renamed locals, and the user's names kept where people read them.
-    assert!(source.contains("let r#type = q[1];") && source.contains("let self_ = u[1];") && source.contains("let k1 = p[0];"));
+    assert!(
+        source.contains("let r#type = q[1];")
+            && source.contains("let self_ = u[1];")
+            && source.contains("let k1 = p[0];")
+    );
     let parameters = source.split("pub const PARAMETERS: [&str; NP] = [").nth(1).unwrap().split("];").next().unwrap();
     let parameters: String = parameters.chars().filter(|c| !c.is_whitespace()).collect();
     assert_eq!(parameters, r#""k1","K1","w","p","out","rhs","shift","NQ","Ok","Model","#);
@@ -122,7 +147,12 @@ fn clashing_names_compile_quietly_and_compute_newtons_law() {
     let want = by_hand();
     for i in 0..2 {
         // A dozen rounded operations on O(1) values: 1e-14 relative is ~50 ulps of room.
-        assert!((got[i] - want[i]).abs() <= 1e-14 * want[i].abs().max(1.0), "u'[{i}] = {} by kane, {} by hand", got[i], want[i]);
+        assert!(
+            (got[i] - want[i]).abs() <= 1e-14 * want[i].abs().max(1.0),
+            "u'[{i}] = {} by kane, {} by hand",
+            got[i],
+            want[i]
+        );
     }
     assert!(lines.next().unwrap().contains("q_dot[0] is not finite"), "{stdout}");
     assert_eq!(lines.next().unwrap(), "[7.0, 7.0]", "out was written although the call failed");

@@ -34,12 +34,19 @@ fn example_1_equations_62_to_64() {
     let u = explicit(&sol);
     let a = "({m}^2*(1+{phi}^2))";
     let bracket = "({u2}^2 + {u3}^2 - {phi}*{u2}^2*cos({phi})/sin({phi}))";
-    assert_equal(&eqs, &u[0], &format!("({{m}}/{a})*({{F_r}} + {{phi}}*{{F_phi}}) + ({{m}}^2/({a}*{{r}}))*{bracket}"), "Eq. 62");
+    assert_equal(
+        &eqs,
+        &u[0],
+        &format!("({{m}}/{a})*({{F_r}} + {{phi}}*{{F_phi}}) + ({{m}}^2/({a}*{{r}}))*{bracket}"),
+        "Eq. 62",
+    );
     assert_equal(&eqs, &u[1], "{F_theta}/{m} - (1/{r})*({u1}*{u2} - {u2}*{u3}*cos({phi})/sin({phi}))", "Eq. 63");
     assert_equal(
         &eqs,
         &u[2],
-        &format!("({{m}}*{{phi}}/{a})*({{F_r}} + {{phi}}*{{F_phi}}) + ({{m}}^2*{{phi}}/({a}*{{r}}))*{bracket} - {{u1}}*{{u3}}/{{r}}"),
+        &format!(
+            "({{m}}*{{phi}}/{a})*({{F_r}} + {{phi}}*{{F_phi}}) + ({{m}}^2*{{phi}}/({a}*{{r}}))*{bracket} - {{u1}}*{{u3}}/{{r}}"
+        ),
         "Eq. 64",
     );
     // The constraint matrices of Eqs. 51–53.
@@ -52,9 +59,19 @@ fn example_2_equations_83_to_85() {
     let (eqs, sol) = solved("paper_ex2");
     let u = explicit(&sol);
     let a = "({m}*(1+{z}^2))";
-    assert_equal(&eqs, &u[0], &format!("(-{{m}}*{{z}}/{a})*({{u1}}*{{u2}} + {{alpha_dot}}) + (1/{a})*({{F_x}} + {{F_y}}*{{z}})"), "Eq. 83");
+    assert_equal(
+        &eqs,
+        &u[0],
+        &format!("(-{{m}}*{{z}}/{a})*({{u1}}*{{u2}} + {{alpha_dot}}) + (1/{a})*({{F_x}} + {{F_y}}*{{z}})"),
+        "Eq. 83",
+    );
     assert_equal(&eqs, &u[1], "{F_z}/{m}", "Eq. 84");
-    assert_equal(&eqs, &u[2], &format!("({{m}}/{a})*({{u1}}*{{u2}} + {{alpha_dot}}) + ({{z}}/{a})*({{F_x}} + {{F_y}}*{{z}})"), "Eq. 85");
+    assert_equal(
+        &eqs,
+        &u[2],
+        &format!("({{m}}/{a})*({{u1}}*{{u2}} + {{alpha_dot}}) + ({{z}}/{a})*({{F_x}} + {{F_y}}*{{z}})"),
+        "Eq. 85",
+    );
     assert_equal(&eqs, &eqs.b[0], "{alpha}", "Eq. 67 (B)");
     assert_equal(&eqs, &eqs.a_dot[0][0], "{u2}", "Eq. 68");
 }
@@ -148,5 +165,10 @@ fn numeric_form_keeps_t_and_rhs() {
         "({m}/{r})*({u2}^2 + {u3}^2 - {phi}*{u1}*{u3} - {phi}*{u2}^2*cos({phi})/sin({phi})) + {F_r} + {phi}*{F_phi}",
         "Eq. 60 row 2 (negated)",
     );
-    assert_equal(&eqs, &rhs[2], "-({m}/{r})*({u1}*{u2} - {u2}*{u3}*cos({phi})/sin({phi})) + {F_theta}", "Eq. 60 row 3 (negated)");
+    assert_equal(
+        &eqs,
+        &rhs[2],
+        "-({m}/{r})*({u1}*{u2} - {u2}*{u3}*cos({phi})/sin({phi})) + {F_theta}",
+        "Eq. 60 row 3 (negated)",
+    );
 }

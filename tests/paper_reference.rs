@@ -35,7 +35,8 @@ fn cases(model: &str, n: usize, rng: &mut Rng) -> Value {
                                   "alpha": alpha, "alpha_dot": rng.range(-1.0, 1.0)}})
             }
             _ => {
-                let (a, b, c, x0) = (rng.range(0.5, 2.0), rng.range(0.5, 2.0), rng.range(0.5, 2.0), rng.range(-1.0, 1.0));
+                let (a, b, c, x0) =
+                    (rng.range(0.5, 2.0), rng.range(0.5, 2.0), rng.range(0.5, 2.0), rng.range(-1.0, 1.0));
                 let th = rng.range(0.2, 2.9) * if rng.next() < 0.5 { 1.0 } else { -1.0 };
                 let (x, y) = (x0 + (c / a).sqrt() * th.cos(), (c / b).sqrt() * th.sin());
                 let u1 = rng.range(-2.0, 2.0);

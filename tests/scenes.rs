@@ -28,7 +28,14 @@ fn u_dot(eqs: &Equations, q: &[f64], u: &[f64], params: &[(&str, f64)], inputs: 
 fn fixed_parameters_and_absent_inputs_change_nothing_but_the_arguments() {
     let scene = || -> kane_sym::Result<Scene> {
         // The same values as integers, fractions, decimal strings and f64s.
-        Ok(Scene::new().fix("m0", 2)?.fix("m1", (1, 2))?.fix("m2", "0.75")?.fix("l1", 1)?.fix("l2", 1.5)?.fix("g", 9.81)?.without_input("F"))
+        Ok(Scene::new()
+            .fix("m0", 2)?
+            .fix("m1", (1, 2))?
+            .fix("m2", "0.75")?
+            .fix("l1", 1)?
+            .fix("l2", 1.5)?
+            .fix("g", 9.81)?
+            .without_input("F"))
     };
     let scene = scene().unwrap();
     let general = equations(&Scene::new());
@@ -50,7 +57,9 @@ fn fixed_parameters_and_absent_inputs_change_nothing_but_the_arguments() {
 #[test]
 fn a_scene_names_what_does_not_exist() {
     let s = models::pendulum_cart(1).unwrap();
-    assert!(Scene::new().fix("mass", 1).unwrap().apply(&s).unwrap_err().to_string().contains("`mass` is not a parameter"));
+    assert!(
+        Scene::new().fix("mass", 1).unwrap().apply(&s).unwrap_err().to_string().contains("`mass` is not a parameter")
+    );
     // Values that are not finite exact numbers are refused when they are given.
     for err in [Scene::new().fix("g", f64::NAN), Scene::new().fix("g", "9,81"), Scene::new().fix("g", (1, 0))] {
         let err = err.unwrap_err();
@@ -72,8 +81,15 @@ fn scenes_cost_less() {
     let system = models::pendulum_cart(5).unwrap();
     let full = derive_and_emit(&system, &Options::default()).unwrap();
     let lean = derive_and_emit(&system, &Options { scene, constraint_forces: false, ..Options::default() }).unwrap();
-    let ops = |g: &kane_sym::generate::Generated| g.counts.iter().find(|(n, _)| n.starts_with("u_dot")).unwrap().1.total();
-    eprintln!("pendulum_cart_5: u_dot ops {} -> {}, derive {:.1} ms -> {:.1} ms", ops(&full), ops(&lean), 1e3 * full.derive_seconds, 1e3 * lean.derive_seconds);
+    let ops =
+        |g: &kane_sym::generate::Generated| g.counts.iter().find(|(n, _)| n.starts_with("u_dot")).unwrap().1.total();
+    eprintln!(
+        "pendulum_cart_5: u_dot ops {} -> {}, derive {:.1} ms -> {:.1} ms",
+        ops(&full),
+        ops(&lean),
+        1e3 * full.derive_seconds,
+        1e3 * lean.derive_seconds
+    );
     assert!(ops(&lean) < ops(&full));
     assert!(!lean.source.contains("pub fn constraint_forces"));
 }

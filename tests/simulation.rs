@@ -43,7 +43,10 @@ fn projection_removes_example_3_drift() {
     let plain = worst(&ex3_run_with(m.clone(), 100.0, kane_runtime::Stabilization::None));
     let projected_rec = ex3_run_with(m, 100.0, kane_runtime::Stabilization::Projection);
     let projected = worst(&projected_rec);
-    println!("Example 3, 100 s, rtol 1e-8: plain drift {plain:?}, projected {projected:?}, {} projections", projected_rec.projections);
+    println!(
+        "Example 3, 100 s, rtol 1e-8: plain drift {plain:?}, projected {projected:?}, {} projections",
+        projected_rec.projections
+    );
     assert!(projected_rec.projections > 0);
     assert!(projected.0 < 1e-6 && projected.0 < plain.0 / 100.0, "position drift {plain:?} -> {projected:?}");
     assert!(projected.1 < plain.1, "velocity drift {plain:?} -> {projected:?}");
@@ -66,7 +69,10 @@ fn baumgarte_holds_example_3_on_its_constraints() {
     let plain = worst(&ex3_run_with(m.clone(), 100.0, kane_runtime::Stabilization::None));
     let rec = ex3_run_with(m, 100.0, kane_runtime::Stabilization::Baumgarte { alpha: 20.0, beta: 20.0 });
     let stabilized = worst(&rec);
-    println!("Example 3, 100 s, rtol 1e-8: plain drift {plain:?}, Baumgarte {stabilized:?}, {} rhs calls", rec.rhs_calls);
+    println!(
+        "Example 3, 100 s, rtol 1e-8: plain drift {plain:?}, Baumgarte {stabilized:?}, {} rhs calls",
+        rec.rhs_calls
+    );
     assert!(stabilized.0 < 1e-6 && stabilized.0 < plain.0 / 100.0, "position drift {plain:?} -> {stabilized:?}");
     assert!(stabilized.1 < 1e-6 && stabilized.1 < plain.1 / 10.0, "velocity drift {plain:?} -> {stabilized:?}");
 }
@@ -153,7 +159,9 @@ fn bicycle_is_self_stable_at_5_m_per_s_and_conserves_energy() {
     let e: Vec<f64> = rec.energy.iter().map(|e| e[0] + e[1]).collect();
     let drift = e.iter().map(|x| (x - e[0]).abs()).fold(0.0, f64::max) / e[0].abs();
     let contact = rec.residual_position.iter().map(|r| r[0].abs()).fold(0.0, f64::max);
-    println!("bicycle at 5 m/s: peak lean {peak:.3e}, lean over the last second {last:.3e}, relative energy drift {drift:.1e}, contact residual {contact:.1e}");
+    println!(
+        "bicycle at 5 m/s: peak lean {peak:.3e}, lean over the last second {last:.3e}, relative energy drift {drift:.1e}, contact residual {contact:.1e}"
+    );
     // The slowest mode at 5 m/s decays at ~0.8/s (weave) or ~0.3/s (the barely stable
     // capsize mode): over 10 s the lean falls well below a tenth of its peak.
     assert!(last < peak / 10.0, "lean {peak} -> {last}: not self-stable");
@@ -229,7 +237,6 @@ fn singular_configuration_is_an_error_not_garbage() {
     assert!(matches!(err, SimError::Eval { error: kane_runtime::EvalError::NonFinite { .. }, .. }), "{err:?}");
 }
 
-
 /// The Chaplygin sleigh passes theta = 90°, where its default partition (u2 = tan(theta) u1)
 /// is singular, by switching to u1 dependent. Its forward speed v (velocity of the knife edge
 /// along the body axis) has the closed form v(t) = V tanh(kappa t + atanh(v0 / V)), with
@@ -264,14 +271,20 @@ fn chaplygin_sleigh_passes_ninety_degrees_and_follows_its_closed_form() {
         worst = worst.max((v - exact).abs());
     }
     let theta_end = rec.q.last().unwrap()[2];
-    eprintln!("sleigh: theta {th0} -> {theta_end:.4} rad, worst |v - v_exact| = {worst:e}, {} rhs calls", rec.rhs_calls);
+    eprintln!(
+        "sleigh: theta {th0} -> {theta_end:.4} rad, worst |v - v_exact| = {worst:e}, {} rhs calls",
+        rec.rhs_calls
+    );
     assert!(theta_end > std::f64::consts::FRAC_PI_2 + 0.3, "the run must pass 90 degrees (ended at {theta_end})");
     // Local tolerance 1e-11 over ~500 steps: the global error stays within 1e-8 of V ~ 1.
     assert!(worst < 1e-8, "forward speed error {worst:e}");
     // Without switching, the default partition cannot pass: its A = tan(theta) blows up.
     let single = simulate(models::by_name("chaplygin_sleigh").unwrap(), &sim, &|_, _| {});
     eprintln!("sleigh, single partition: {:?}", single.as_ref().map(|r| r.q.last().unwrap()[2]));
-    assert!(matches!(single, Err(SimError::Eval { .. } | SimError::StepTooSmall { .. })), "the single partition should fail at 90 degrees");
+    assert!(
+        matches!(single, Err(SimError::Eval { .. } | SimError::StepTooSmall { .. })),
+        "the single partition should fail at 90 degrees"
+    );
 }
 
 /// A non-Grashof four-bar (la + ln > lb + lc): no link turns fully, and the crank reverses at
@@ -306,9 +319,12 @@ fn four_bar_passes_its_toggle_positions_conserving_energy() {
     let rec = simulate(&partitioned, &sim, &|_, _| {}).unwrap();
     let e0 = energy(&rec.q[0], &rec.u[0]);
     let drift = rec.q.iter().zip(&rec.u).map(|(q, u)| (energy(q, u) - e0).abs()).fold(0.0, f64::max);
-    let toggles = rec.q.windows(2).filter(|w| (w[0][1] - w[0][2]).sin().signum() != (w[1][1] - w[1][2]).sin().signum()).count();
+    let toggles =
+        rec.q.windows(2).filter(|w| (w[0][1] - w[0][2]).sin().signum() != (w[1][1] - w[1][2]).sin().signum()).count();
     let closure = rec.residual_position.iter().flat_map(|r| r.iter()).fold(0.0f64, |m, x| m.max(x.abs()));
-    eprintln!("four-bar: {toggles} toggle crossings, energy drift {drift:e} (E0 = {e0:.3}), loop-closure drift {closure:e}");
+    eprintln!(
+        "four-bar: {toggles} toggle crossings, energy drift {drift:e} (E0 = {e0:.3}), loop-closure drift {closure:e}"
+    );
     assert!(toggles >= 2, "the motion should cross coupler-rocker collinearity (toggles: {toggles})");
     // Dopri5 at rtol 1e-11 over ~6 s of O(1) motion: energy is kept to ~1e-9 of E0 ~ 10.
     assert!(drift < 1e-8 * e0.abs().max(1.0), "energy drift {drift:e}");
@@ -319,12 +335,14 @@ fn four_bar_passes_its_toggle_positions_conserving_energy() {
         Err(e) => eprintln!("four-bar, crank-independent partition alone: {e}"),
         Ok(r) => {
             let d1 = r.q.iter().zip(&r.u).map(|(q, u)| (energy(q, u) - e0).abs()).fold(0.0, f64::max);
-            eprintln!("four-bar, crank-independent partition alone: energy drift {d1:e}, {} rhs calls (partitioned: {})", r.rhs_calls, rec.rhs_calls);
+            eprintln!(
+                "four-bar, crank-independent partition alone: energy drift {d1:e}, {} rhs calls (partitioned: {})",
+                r.rhs_calls, rec.rhs_calls
+            );
             assert!(d1 > 1e3 * drift, "the single partition is not worse: {d1:e} vs {drift:e}");
         }
     }
 }
-
 
 /// The coupler and rocker angles `(q2, q3)` that close the four-bar's loop at crank angle
 /// `q1` (the rocker's upper branch).
@@ -348,7 +366,12 @@ fn final_state(model: &dyn kane_runtime::Model, sim: &Simulation) -> Vec<f64> {
 fn decimal_final_state(formulation: &str, model: &dyn kane_runtime::Model, sim: &Simulation) -> Vec<f64> {
     let r = kane_examples::scenarios::decimal_trajectory(formulation, 1e-20, model, sim).unwrap();
     // The reference must be far below the errors it measures (1e-8 and up, below).
-    assert!(r.error_estimate < 1e-14, "decimal reference not converged: {}, estimated error {:e}", r.how, r.error_estimate);
+    assert!(
+        r.error_estimate < 1e-14,
+        "decimal reference not converged: {}, estimated error {:e}",
+        r.how,
+        r.error_estimate
+    );
     r.state
 }
 
@@ -376,10 +399,22 @@ fn rk4_converges_at_fourth_order_to_an_independent_decimal_trajectory() {
     let u2 = la * lc * (q1 - q3).sin() * w / det;
     let u3 = la * lb * (q1 - q2).sin() * w / det;
     let base = |params: Vec<f64>, inputs: Vec<f64>, q0: Vec<f64>, u0: Vec<f64>| Simulation {
-        params, inputs, q0, u0, t0: 0.0, t_end: 1.0, samples: 2, method: Method::Rk4 { dt: 0.1 }, stabilization: kane_runtime::Stabilization::None,
+        params,
+        inputs,
+        q0,
+        u0,
+        t0: 0.0,
+        t_end: 1.0,
+        samples: 2,
+        method: Method::Rk4 { dt: 0.1 },
+        stabilization: kane_runtime::Stabilization::None,
     };
     let cases = [
-        ("pendulum_cart_2", pendulum, base(vec![1.0, 0.5, 0.7, 1.0, 0.8, 9.81], vec![0.0], vec![0.0, -0.3, 0.9], vec![0.0, 0.5, -0.4])),
+        (
+            "pendulum_cart_2",
+            pendulum,
+            base(vec![1.0, 0.5, 0.7, 1.0, 0.8, 9.81], vec![0.0], vec![0.0, -0.3, 0.9], vec![0.0, 0.5, -0.4]),
+        ),
         ("four_bar", four_bar, base(vec![la, lb, lc, ln, m1, m2, g], vec![], vec![q1, q2, q3], vec![w, u2, u3])),
     ];
     for (formulation, model, sim) in cases {
@@ -396,7 +431,10 @@ fn rk4_converges_at_fourth_order_to_an_independent_decimal_trajectory() {
         // The smallest error must be far above f64 rounding (~1e-15) for the ratio to mean anything.
         assert!(errors[2] > 1e-12, "{formulation}: errors {errors:?} too small to measure an order");
         for r in ratios {
-            assert!((12.0..20.0).contains(&r), "{formulation}: error ratio {r} per halving, expected 16 (errors {errors:?})");
+            assert!(
+                (12.0..20.0).contains(&r),
+                "{formulation}: error ratio {r} per halving, expected 16 (errors {errors:?})"
+            );
         }
     }
 }

@@ -11,7 +11,10 @@ use kane_runtime::{Method, Model, Simulation, Stabilization, models, project, si
 use proptest::prelude::*;
 
 fn config() -> ProptestConfig {
-    ProptestConfig { cases: std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(12), ..ProptestConfig::default() }
+    ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(12),
+        ..ProptestConfig::default()
+    }
 }
 
 /// `(q, u)` on the constraints from a guess.
@@ -35,7 +38,8 @@ fn energy_drift(m: &dyn Model, p: Vec<f64>, q: Vec<f64>, u: Vec<f64>, t_end: f64
         method: Method::Dopri5 { rtol: 1e-11, atol: 1e-13 },
         stabilization: Stabilization::None,
     };
-    let rec = simulate(m, &sim, &|_, _| {}).map_err(|e| TestCaseError::reject(format!("left the regular region: {e}")))?;
+    let rec =
+        simulate(m, &sim, &|_, _| {}).map_err(|e| TestCaseError::reject(format!("left the regular region: {e}")))?;
     let e: Vec<f64> = rec.energy.iter().map(|e| e[0] + e[1]).collect();
     // Relative to the motion's energy scale (kinetic plus |potential|), not to T + V, which
     // can be near zero.
@@ -148,12 +152,15 @@ proptest! {
 }
 
 /// Benchmark-only numeric variants, generated like every model (`kane_sym::generate::bench_models`).
+#[rustfmt::skip]
 #[path = "../examples/benches/models/chaplygin_sleigh_numeric.rs"]
 #[allow(dead_code)]
 mod chaplygin_sleigh_numeric;
+#[rustfmt::skip]
 #[path = "../examples/benches/models/rolling_disc_numeric.rs"]
 #[allow(dead_code)]
 mod rolling_disc_numeric;
+#[rustfmt::skip]
 #[path = "../examples/benches/models/paper_ex2_numeric.rs"]
 #[allow(dead_code)]
 mod paper_ex2_numeric;

@@ -104,8 +104,17 @@ pub fn compare_with_reference_by(model_name: &str, doc: &Value, script: &str, to
                 // A model without constraints emits no constraint forces: the reference's must
                 // vanish (F^c = -F + Q u' + L = 0 identically when Q u' = F - L).
                 assert_eq!(model.n_independent(), model.speeds().len(), "{}: constraint forces missing", model.name());
-                let scale = reference["cases"][i]["u_dot"].as_object().unwrap().values().map(|v| parse(v).abs()).fold(1.0, f64::max);
-                assert!(r.as_object().unwrap().values().all(|v| parse(v).abs() <= 1e-40 * scale), "{}: reference F^c not zero", model.name());
+                let scale = reference["cases"][i]["u_dot"]
+                    .as_object()
+                    .unwrap()
+                    .values()
+                    .map(|v| parse(v).abs())
+                    .fold(1.0, f64::max);
+                assert!(
+                    r.as_object().unwrap().values().all(|v| parse(v).abs() <= 1e-40 * scale),
+                    "{}: reference F^c not zero",
+                    model.name()
+                );
                 continue;
             }
             let scale = r.as_object().unwrap().values().map(|v| parse(v).abs()).fold(0.0, f64::max);
@@ -118,7 +127,10 @@ pub fn compare_with_reference_by(model_name: &str, doc: &Value, script: &str, to
                 };
                 let rel = if denom == 0.0 { got.abs() } else { (got - exact).abs() / denom };
                 worst = worst.max(rel);
-                assert!(rel <= tolerance, "{model_name} case {i} {section}.{name}: kane {got:e}, reference {exact:e}, relative error {rel:e}");
+                assert!(
+                    rel <= tolerance,
+                    "{model_name} case {i} {section}.{name}: kane {got:e}, reference {exact:e}, relative error {rel:e}"
+                );
             }
         }
     }

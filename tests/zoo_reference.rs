@@ -116,7 +116,9 @@ fn pendulum_on_a_cart_matches_dalembert() {
 #[test]
 fn extreme_masses_and_lengths() {
     let mut rng = Rng(0xE7_7E3E);
-    for (m_ratio, l_ratio) in [(1e-6, 1.0), (1e6, 1.0), (1.0, 1e-4), (1.0, 1e4), (1e-6, 1e-4), (1e6, 1e4), (1e-6, 1e4), (1e6, 1e-4)] {
+    for (m_ratio, l_ratio) in
+        [(1e-6, 1.0), (1e6, 1.0), (1.0, 1e-4), (1.0, 1e4), (1e-6, 1e-4), (1e6, 1e4), (1e-6, 1e4), (1e6, 1e-4)]
+    {
         let mut doc = pendulum_cases(2, 20, &mut rng);
         for c in doc["cases"].as_array_mut().unwrap() {
             let p = c["params"].as_object_mut().unwrap();
@@ -146,7 +148,6 @@ fn rolling_disc_matches_newton_euler() {
     let metric = if 3 <= kane_sym::Inversion::AUTO_MAX_DOF { Metric::Componentwise } else { Metric::Normwise };
     compare_with_reference_by("rolling_disc", &disc_cases(100, &mut Rng(0xD15C)), "zoo_reference.py", 1e-12, metric);
 }
-
 
 /// The emitted LDL^T solve of `T = Q` (unconstrained chains) against a general partial-pivoting
 /// LU of the same `T` and right-hand side (nalgebra), at random states. Both are backward
@@ -184,24 +185,31 @@ fn ldlt_solve_matches_general_lu() {
 
 /// The benchmark-only numeric variants of the constrained models solved in closed form by
 /// default (generated like every model; see `kane_sym::generate::bench_models`).
+#[rustfmt::skip]
 #[path = "../examples/benches/models/paper_ex1_numeric.rs"]
 #[allow(dead_code)]
 mod paper_ex1_numeric;
+#[rustfmt::skip]
 #[path = "../examples/benches/models/paper_ex2_numeric.rs"]
 #[allow(dead_code)]
 mod paper_ex2_numeric;
+#[rustfmt::skip]
 #[path = "../examples/benches/models/paper_ex3_numeric.rs"]
 #[allow(dead_code)]
 mod paper_ex3_numeric;
+#[rustfmt::skip]
 #[path = "../examples/benches/models/four_bar_numeric.rs"]
 #[allow(dead_code)]
 mod four_bar_numeric;
+#[rustfmt::skip]
 #[path = "../examples/benches/models/chaplygin_sleigh_numeric.rs"]
 #[allow(dead_code)]
 mod chaplygin_sleigh_numeric;
+#[rustfmt::skip]
 #[path = "../examples/benches/models/rolling_disc_numeric.rs"]
 #[allow(dead_code)]
 mod rolling_disc_numeric;
+#[rustfmt::skip]
 #[path = "../examples/benches/models/whipple_bicycle_numeric.rs"]
 #[allow(dead_code)]
 mod whipple_bicycle_numeric;
@@ -240,7 +248,10 @@ fn reduced_solve_matches_general_lu() {
                 worst = worst.max(diff);
                 checked += 1;
             }
-            println!("{}: reduced LDL^T vs LU, worst norm-wise relative difference {worst:.1e} over {checked} states", $m::NAME);
+            println!(
+                "{}: reduced LDL^T vs LU, worst norm-wise relative difference {worst:.1e} over {checked} states",
+                $m::NAME
+            );
             assert!(checked >= 40, "{}: only {checked} regular states", $m::NAME);
         }};
     }

@@ -46,8 +46,20 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOC: Counting = Counting;
 
-const ZOO: [&str; 12] =
-    ["paper_ex1", "paper_ex2", "paper_ex3", "four_bar", "chaplygin_sleigh", "rolling_disc", "pendulum_cart_1", "pendulum_cart_2", "pendulum_cart_5", "pendulum_cart_10", "pendulum_cart_20", "whipple_bicycle"];
+const ZOO: [&str; 12] = [
+    "paper_ex1",
+    "paper_ex2",
+    "paper_ex3",
+    "four_bar",
+    "chaplygin_sleigh",
+    "rolling_disc",
+    "pendulum_cart_1",
+    "pendulum_cart_2",
+    "pendulum_cart_5",
+    "pendulum_cart_10",
+    "pendulum_cart_20",
+    "whipple_bicycle",
+];
 const SCENES: [&str; 3] = ["pendulum_cart_5", "pendulum_cart_10", "whipple_bicycle"];
 const SWEEP: std::ops::RangeInclusive<usize> = 1..=40;
 
@@ -89,7 +101,10 @@ fn derive(c: &mut Criterion) {
     g.finish();
 
     let mut g = c.benchmark_group("derive_sweep");
-    g.sample_size(10).sampling_mode(SamplingMode::Flat).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
+    g.sample_size(10)
+        .sampling_mode(SamplingMode::Flat)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2));
     for n in CRITERION_SWEEP {
         let name = format!("pendulum_cart_{n}");
         g.bench_function(n.to_string(), |b| b.iter(|| std::hint::black_box(run(&name, &Options::default()))));
@@ -107,7 +122,13 @@ fn measure(f: impl Fn() -> Generated) -> (f64, usize, Generated) {
     let g = f();
     let first = t.elapsed().as_secs_f64();
     let peak = PEAK.load(Relaxed) - base;
-    let reps = if first < 0.05 { 9 } else if first < 0.5 { 4 } else { 2 };
+    let reps = if first < 0.05 {
+        9
+    } else if first < 0.5 {
+        4
+    } else {
+        2
+    };
     let best = (0..reps)
         .map(|_| {
             let t = Instant::now();
@@ -131,9 +152,7 @@ fn exponent(pts: &[(f64, f64)]) -> f64 {
 /// u' operation counts for the zoo, the scenes and the sweep, with the sweep's fitted
 /// exponents (n = 10..40, where the leading term dominates).
 fn write_summary() {
-    let row = |(secs, peak, g): (f64, usize, Generated)| {
-        serde_json::json!({"seconds": secs, "derive_seconds": g.derive_seconds, "emit_seconds": g.emit_seconds, "peak_heap_bytes": peak, "u_dot_ops": u_dot_ops(&g), "closed_form": g.closed_form})
-    };
+    let row = |(secs, peak, g): (f64, usize, Generated)| serde_json::json!({"seconds": secs, "derive_seconds": g.derive_seconds, "emit_seconds": g.emit_seconds, "peak_heap_bytes": peak, "u_dot_ops": u_dot_ops(&g), "closed_form": g.closed_form});
     let mut zoo = serde_json::Map::new();
     for name in ZOO {
         zoo.insert(name.into(), row(measure(|| run(name, &Options::default()))));
@@ -148,7 +167,12 @@ fn write_summary() {
     for n in SWEEP {
         let name = format!("pendulum_cart_{n}");
         let m = measure(|| run(&name, &Options::default()));
-        eprintln!("pendulum_cart_{n:<3} {:>9.4} s {:>8.1} MiB {:>7} ops", m.0, m.1 as f64 / (1 << 20) as f64, u_dot_ops(&m.2));
+        eprintln!(
+            "pendulum_cart_{n:<3} {:>9.4} s {:>8.1} MiB {:>7} ops",
+            m.0,
+            m.1 as f64 / (1 << 20) as f64,
+            u_dot_ops(&m.2)
+        );
         if n >= 10 {
             time_pts.push((n as f64, m.0));
             mem_pts.push((n as f64, m.1 as f64));
@@ -171,8 +195,14 @@ fn write_summary() {
     std::fs::write(&path, serde_json::to_string_pretty(&doc).expect("json") + "\n").expect("writes");
     let pts = |k: &str| sweep.iter().map(|r| (r["n"].as_f64().unwrap(), r[k].as_f64().unwrap())).collect::<Vec<_>>();
     let mib: Vec<(f64, f64)> = pts("peak_heap_bytes").into_iter().map(|(n, b)| (n, b / (1 << 20) as f64)).collect();
-    kane_examples::plot::loglog(&dir.join("derive_sweep.svg"), "pendulum_cart_<n>: derive + emit", "n (links)", "seconds / MiB", &[("seconds", pts("seconds")), ("peak heap [MiB]", mib)])
-        .expect("plot");
+    kane_examples::plot::loglog(
+        &dir.join("derive_sweep.svg"),
+        "pendulum_cart_<n>: derive + emit",
+        "n (links)",
+        "seconds / MiB",
+        &[("seconds", pts("seconds")), ("peak heap [MiB]", mib)],
+    )
+    .expect("plot");
     eprintln!("summary: {}", path.display());
 }
 

@@ -4,6 +4,7 @@
 //! (constraints satisfied where there are any).
 //! `cargo bench -p kane-examples --bench u_dot`
 
+#[rustfmt::skip]
 #[path = "models/mod.rs"]
 mod bench_models;
 
@@ -97,10 +98,13 @@ fn op_costs() -> (f64, std::collections::BTreeMap<&'static str, f64>) {
     let m = std::hint::black_box(1.000_000_1f64);
     let div = lanes_ns(20_000_000, [1.0f64, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7], |x| *x = m / *x);
     let calls = [
-        ("sincos", per_op(|x| {
-            let (s, c) = libm::sincos(x);
-            s + c
-        })),
+        (
+            "sincos",
+            per_op(|x| {
+                let (s, c) = libm::sincos(x);
+                s + c
+            }),
+        ),
         ("sin", per_op(libm::sin)),
         ("cos", per_op(libm::cos)),
         ("tan", per_op(libm::tan)),
@@ -164,7 +168,9 @@ fn best_ns(mut f: impl FnMut()) -> f64 {
 /// links it: no `Model` trait, no slice checks) for the chains kane-runtime compiles in, at
 /// the same state: the figure comparable with a peer's C function.
 fn direct_chain_ns() -> serde_json::Map<String, serde_json::Value> {
-    use kane_runtime::models::{pendulum_cart_1, pendulum_cart_2, pendulum_cart_3, pendulum_cart_5, pendulum_cart_10, pendulum_cart_20};
+    use kane_runtime::models::{
+        pendulum_cart_1, pendulum_cart_2, pendulum_cart_3, pendulum_cart_5, pendulum_cart_10, pendulum_cart_20,
+    };
     let mut rows = serde_json::Map::new();
     macro_rules! direct {
         ($m:ident) => {{
@@ -207,10 +213,17 @@ fn write_summary() {
         // calls at their own measured costs gives the floor by class.
         let counts = header_counts(model.name());
         if let (Some((arith, divs, calls)), Some(o)) = (&counts, ops) {
-            assert_eq!(arith + divs + calls.iter().map(|c| c.1).sum::<usize>(), o, "{}: header and U_DOT_OPS disagree", model.name());
+            assert_eq!(
+                arith + divs + calls.iter().map(|c| c.1).sum::<usize>(),
+                o,
+                "{}: header and U_DOT_OPS disagree",
+                model.name()
+            );
         }
         let by_class = counts.map(|(arith, divs, calls)| {
-            arith as f64 / rate + divs as f64 * div_ns + calls.iter().map(|(f, k)| *k as f64 * call_ns[f.as_str()]).sum::<f64>()
+            arith as f64 / rate
+                + divs as f64 * div_ns
+                + calls.iter().map(|(f, k)| *k as f64 * call_ns[f.as_str()]).sum::<f64>()
         });
         rows.insert(
             model.name().to_string(),
@@ -237,10 +250,22 @@ fn write_summary() {
     let path = dir.join("u_dot.json");
     std::fs::write(&path, serde_json::to_string_pretty(&doc).expect("json") + "\n").expect("writes");
     let chain = |k: &str| -> Vec<(f64, f64)> {
-        (1..=20).filter_map(|n| rows.get(&format!("pendulum_cart_{n}")).and_then(|r| r[k].as_f64()).map(|v| (n as f64, v))).collect()
+        (1..=20)
+            .filter_map(|n| rows.get(&format!("pendulum_cart_{n}")).and_then(|r| r[k].as_f64()).map(|v| (n as f64, v)))
+            .collect()
     };
-    kane_examples::plot::loglog(&dir.join("u_dot_chain.svg"), "pendulum_cart_<n>: one call of u'", "n (links)", "ns", &[("ns per call", chain("ns_per_call")), ("floor (ops at the arithmetic rate)", chain("floor_ns")), ("floor by class", chain("floor_by_class_ns"))])
-        .expect("plot");
+    kane_examples::plot::loglog(
+        &dir.join("u_dot_chain.svg"),
+        "pendulum_cart_<n>: one call of u'",
+        "n (links)",
+        "ns",
+        &[
+            ("ns per call", chain("ns_per_call")),
+            ("floor (ops at the arithmetic rate)", chain("floor_ns")),
+            ("floor by class", chain("floor_by_class_ns")),
+        ],
+    )
+    .expect("plot");
     eprintln!("summary: {}", path.display());
 }
 

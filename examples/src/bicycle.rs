@@ -72,7 +72,9 @@ pub fn lean_steer(p: &[f64; bike::NP], v: f64) -> Result<(Mat2, Mat2, Mat2), Str
     let wi = [index(&bike::INPUTS, "T_phi")?, index(&bike::INPUTS, "T_delta")?];
     let minv: Mat2 = [[bm[ui[0]][wi[0]], bm[ui[0]][wi[1]]], [bm[ui[1]][wi[0]], bm[ui[1]][wi[1]]]];
     let m = inv2(&minv)?;
-    let block = |cols: [usize; 2]| -> Mat2 { [[am[ui[0]][cols[0]], am[ui[0]][cols[1]]], [am[ui[1]][cols[0]], am[ui[1]][cols[1]]]] };
+    let block = |cols: [usize; 2]| -> Mat2 {
+        [[am[ui[0]][cols[0]], am[ui[0]][cols[1]]], [am[ui[1]][cols[0]], am[ui[1]][cols[1]]]]
+    };
     let neg_m_times = |x: Mat2| -> Mat2 {
         let mut o = [[0.0; 2]; 2];
         for i in 0..2 {
@@ -114,7 +116,15 @@ impl Benchmark {
     pub fn characteristic(&self, v: f64) -> [f64; 5] {
         // Entry (i, j) is the quadratic m s^2 + c s + k.
         let e = |i: usize, j: usize| [self.m[i][j], v * self.c1[i][j], self.g * self.k0[i][j] + v * v * self.k2[i][j]];
-        let mulq = |a: [f64; 3], b: [f64; 3]| [a[0] * b[0], a[0] * b[1] + a[1] * b[0], a[0] * b[2] + a[1] * b[1] + a[2] * b[0], a[1] * b[2] + a[2] * b[1], a[2] * b[2]];
+        let mulq = |a: [f64; 3], b: [f64; 3]| {
+            [
+                a[0] * b[0],
+                a[0] * b[1] + a[1] * b[0],
+                a[0] * b[2] + a[1] * b[1] + a[2] * b[0],
+                a[1] * b[2] + a[2] * b[1],
+                a[2] * b[2],
+            ]
+        };
         let (d, o) = (mulq(e(0, 0), e(1, 1)), mulq(e(0, 1), e(1, 0)));
         [d[0] - o[0], d[1] - o[1], d[2] - o[2], d[3] - o[3], d[4] - o[4]]
     }

@@ -38,7 +38,12 @@ fn indices_needed(model: &dyn Model, kind: &str, fill_dependent: bool) -> Vec<us
     v
 }
 
-fn named(obj: Option<&Value>, names: &[&str], required: &[usize], section: &str) -> Result<(Vec<f64>, Vec<bool>), String> {
+fn named(
+    obj: Option<&Value>,
+    names: &[&str],
+    required: &[usize],
+    section: &str,
+) -> Result<(Vec<f64>, Vec<bool>), String> {
     let empty = Map::new();
     let map = match obj {
         None => &empty,
@@ -91,7 +96,10 @@ pub fn parse_cases(model: &dyn Model, doc: &Value) -> Result<Vec<Case>, String> 
 pub fn parse_state(model: &dyn Model, co: &Map<String, Value>, t_key: &str, extra: &[&str]) -> Result<Case, String> {
     for k in co.keys() {
         if !(k == t_key || ["q", "u", "params", "inputs"].contains(&k.as_str()) || extra.contains(&k.as_str())) {
-            return Err(format!("unknown key `{k}` (expected {t_key}, q, u, params, inputs{})", extra.iter().map(|e| format!(", {e}")).collect::<String>()));
+            return Err(format!(
+                "unknown key `{k}` (expected {t_key}, q, u, params, inputs{})",
+                extra.iter().map(|e| format!(", {e}")).collect::<String>()
+            ));
         }
     }
     let t = match co.get(t_key) {
@@ -157,7 +165,9 @@ pub fn describe(model: &dyn Model) -> Value {
     let names = |v: &[usize], all: &'static [&'static str]| v.iter().map(|&i| all[i]).collect::<Vec<_>>();
     let req_p = indices_needed(model, "params", false);
     let req_w = indices_needed(model, "inputs", false);
-    let opt = |req: &[usize], all: &'static [&'static str]| (0..all.len()).filter(|i| !req.contains(i)).map(|i| all[i]).collect::<Vec<_>>();
+    let opt = |req: &[usize], all: &'static [&'static str]| {
+        (0..all.len()).filter(|i| !req.contains(i)).map(|i| all[i]).collect::<Vec<_>>()
+    };
     json!({
         "model": model.name(),
         "q": model.coordinates(),

@@ -36,7 +36,8 @@ pub struct Reference {
 /// Integrate `sc`'s motion with `tests/reference/trajectory.py`: the independent formulation
 /// and local tolerance named by `sc.independent` ([`decimal_trajectory`]).
 pub fn decimal_reference(sc: &Scenario) -> Result<Reference, String> {
-    let (formulation, tol) = sc.independent.ok_or_else(|| format!("scenario {} has no independent formulation", sc.name))?;
+    let (formulation, tol) =
+        sc.independent.ok_or_else(|| format!("scenario {} has no independent formulation", sc.name))?;
     decimal_trajectory(formulation, tol, sc.model.as_ref(), &sc.sim)
 }
 
@@ -47,7 +48,14 @@ pub fn decimal_reference(sc: &Scenario) -> Result<Reference, String> {
 /// Needs `python3` (standard library only).
 pub fn decimal_trajectory(formulation: &str, tol: f64, m: &dyn Model, s: &Simulation) -> Result<Reference, String> {
     let digits = (-tol.log10()).ceil() as u32 + 10;
-    let named = |names: &[&str], values: &[f64]| -> serde_json::Value { names.iter().zip(values).map(|(n, v)| (n.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>().into() };
+    let named = |names: &[&str], values: &[f64]| -> serde_json::Value {
+        names
+            .iter()
+            .zip(values)
+            .map(|(n, v)| (n.to_string(), serde_json::json!(v)))
+            .collect::<serde_json::Map<_, _>>()
+            .into()
+    };
     let doc = serde_json::json!({
         "model": formulation, "t0": s.t0, "t_end": s.t_end,
         "q": named(m.coordinates(), &s.q0), "u": named(m.speeds(), &s.u0),
@@ -68,7 +76,10 @@ pub fn decimal_trajectory(formulation: &str, tol: f64, m: &dyn Model, s: &Simula
     Ok(Reference {
         state,
         error_estimate: v["error_estimate"].as_f64().unwrap_or(f64::NAN),
-        how: format!("{formulation} (independent formulation), GBS order 16, {digits} digits, tol {tol:e}, {} steps", v["steps"]),
+        how: format!(
+            "{formulation} (independent formulation), GBS order 16, {digits} digits, tol {tol:e}, {} steps",
+            v["steps"]
+        ),
     })
 }
 
@@ -93,7 +104,17 @@ pub fn run_reference(script: &str, doc: &serde_json::Value) -> Result<serde_json
 }
 
 fn sim(params: Vec<f64>, inputs: Vec<f64>, q0: Vec<f64>, u0: Vec<f64>, t_end: f64) -> Simulation {
-    Simulation { params, inputs, q0, u0, t0: 0.0, t_end, samples: 2, method: Method::Rk4 { dt: 0.1 }, stabilization: Stabilization::None }
+    Simulation {
+        params,
+        inputs,
+        q0,
+        u0,
+        t0: 0.0,
+        t_end,
+        samples: 2,
+        method: Method::Rk4 { dt: 0.1 },
+        stabilization: Stabilization::None,
+    }
 }
 
 /// Dependent speeds from the velocity constraints (and q onto the configuration constraints).
@@ -151,14 +172,39 @@ pub fn scenarios() -> Result<Vec<Scenario>, Box<dyn std::error::Error>> {
     });
     // Four-bar through its toggle positions (partitioned).
     let fb = Partitioned::new(models::FOUR_BAR_PARTITIONS)?;
-    let fb_p: Vec<f64> = fb.parameters().iter().map(|n| match *n { "la" => 1.0, "lb" => 2.2, "lc" => 1.8, "ln" => 2.5, "g" => 9.81, _ => 1.0 }).collect();
+    let fb_p: Vec<f64> = fb
+        .parameters()
+        .iter()
+        .map(|n| match *n {
+            "la" => 1.0,
+            "lb" => 2.2,
+            "lc" => 1.8,
+            "ln" => 2.5,
+            "g" => 9.81,
+            _ => 1.0,
+        })
+        .collect();
     let (q, u) = consistent(&fb, &fb_p, &[], vec![0.8, 0.3, 1.4], vec![2.0, 0.0, 0.0]);
-    out.push(Scenario { name: "four_bar", title: "Four-bar (5 s, toggles): final-state error against wall time", model: Box::new(fb), sim: sim(fb_p, vec![], q, u, 5.0), exact: None, independent: Some(("four_bar", 1e-22)) });
+    out.push(Scenario {
+        name: "four_bar",
+        title: "Four-bar (5 s, toggles): final-state error against wall time",
+        model: Box::new(fb),
+        sim: sim(fb_p, vec![], q, u, 5.0),
+        exact: None,
+        independent: Some(("four_bar", 1e-22)),
+    });
     // The rolling disc, leaning and rolling in a circle-ish path.
     let disc = models::rolling_disc::Model;
     let dp = vec![1.3, 0.7, 9.81];
     let (q, u) = consistent(&disc, &dp, &[], vec![0.3, 0.4, 0.0, 0.0, 0.0], vec![0.6, -0.5, 4.0, 0.0, 0.0]);
-    out.push(Scenario { name: "rolling_disc", title: "Rolling disc (5 s): final-state error against wall time", model: Box::new(disc), sim: sim(dp, vec![], q, u, 5.0), exact: None, independent: Some(("rolling_disc", 1e-22)) });
+    out.push(Scenario {
+        name: "rolling_disc",
+        title: "Rolling disc (5 s): final-state error against wall time",
+        model: Box::new(disc),
+        sim: sim(dp, vec![], q, u, 5.0),
+        exact: None,
+        independent: Some(("rolling_disc", 1e-22)),
+    });
     // The benchmark bicycle at 5 m/s after a lean-rate kick.
     let bike = models::whipple_bicycle::Model;
     let bp = crate::bicycle::benchmark_parameters()?.to_vec();
@@ -166,6 +212,13 @@ pub fn scenarios() -> Result<Vec<Scenario>, Box<dyn std::error::Error>> {
     u0[0] = 0.5;
     u0[2] = -5.0 / 0.3;
     let (q, u) = consistent(&bike, &bp, &[0.0; 3], vec![0.0; bike.nq()], u0);
-    out.push(Scenario { name: "bicycle", title: "Benchmark bicycle at 5 m/s (3 s): final-state error against wall time", model: Box::new(bike), sim: sim(bp, vec![0.0; 3], q, u, 3.0), exact: None, independent: None });
+    out.push(Scenario {
+        name: "bicycle",
+        title: "Benchmark bicycle at 5 m/s (3 s): final-state error against wall time",
+        model: Box::new(bike),
+        sim: sim(bp, vec![0.0; 3], q, u, 3.0),
+        exact: None,
+        independent: None,
+    });
     Ok(out)
 }

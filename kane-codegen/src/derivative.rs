@@ -55,7 +55,8 @@ impl Graph {
                         if !reads[xs[k].index()] {
                             continue;
                         }
-                        let mut factors: Vec<NodeId> = xs.iter().enumerate().filter(|(j, _)| *j != k).map(|(_, x)| *x).collect();
+                        let mut factors: Vec<NodeId> =
+                            xs.iter().enumerate().filter(|(j, _)| *j != k).map(|(_, x)| *x).collect();
                         factors.push(d[xs[k].index()]);
                         terms.push(self.mul(factors));
                     }

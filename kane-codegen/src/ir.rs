@@ -397,7 +397,12 @@ impl Graph {
             _ => g.canonical_rank(id),
         };
         match self.node(x).clone() {
-            Node::Add(terms) if leading_negative(self, *terms.iter().min_by_key(|t| unsigned_rank(self, **t)).expect("a sum has terms")) => {
+            Node::Add(terms)
+                if leading_negative(
+                    self,
+                    *terms.iter().min_by_key(|t| unsigned_rank(self, **t)).expect("a sum has terms"),
+                ) =>
+            {
                 let negated: Vec<NodeId> = terms.iter().map(|t| self.neg(*t)).collect();
                 Some(self.add(negated))
             }

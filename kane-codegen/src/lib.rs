@@ -12,14 +12,14 @@
 
 mod derivative;
 mod emit;
-mod names;
 mod equations;
 mod ir;
+mod names;
 mod products;
 mod rational;
 
 pub use emit::{Config, EmitError, Emitted, MathBackend, OpCounts, emit, emit_with_counts};
 pub use equations::{Accelerations, Corrected, Equations};
-pub use names::{NAME_RULE, is_keyword, is_valid_name};
 pub use ir::{Func, Graph, Node, NodeId, Var, VarKind};
+pub use names::{NAME_RULE, is_keyword, is_valid_name};
 pub use rational::{Precision, Rational, RationalError};

@@ -50,17 +50,71 @@ pub fn is_keyword(name: &str) -> bool {
 /// local `u_dot` would hide the function), and the prelude's constructors.
 const RESERVED: &[&str] = &[
     // arguments
-    "t", "q", "u", "p", "w", "shift", "out", "u_dot", "t_matrix", "rhs", "a_matrix", "b_matrix", "jac", "acc",
+    "t",
+    "q",
+    "u",
+    "p",
+    "w",
+    "shift",
+    "out",
+    "u_dot",
+    "t_matrix",
+    "rhs",
+    "a_matrix",
+    "b_matrix",
+    "jac",
+    "acc",
     // functions and helpers
-    "q_dot", "u_dot_corrected", "linear_system", "constraint_forces", "constraint_matrix", "residual_position",
-    "residual_velocity", "position_jacobian", "energy", "linearize", "linearize_jacobians", "check_finite", "commit", "fixed",
-    "fixed_mut", "solve", "solve_spd", "solve_reduced",
+    "q_dot",
+    "u_dot_corrected",
+    "linear_system",
+    "constraint_forces",
+    "constraint_matrix",
+    "residual_position",
+    "residual_velocity",
+    "position_jacobian",
+    "energy",
+    "linearize",
+    "linearize_jacobians",
+    "check_finite",
+    "commit",
+    "fixed",
+    "fixed_mut",
+    "solve",
+    "solve_spd",
+    "solve_reduced",
     // constants and types
-    "NAME", "NQ", "NU", "N_INDEPENDENT", "NP", "NW", "N_POSITION_CONSTRAINTS", "N_VELOCITY_CONSTRAINTS",
-    "COORDINATES", "SPEEDS", "PARAMETERS", "INPUTS", "U_DOT_OPS", "N_STATES", "STATES", "DEPENDENT_COORDINATES",
-    "INDEPENDENT_COORDINATES", "N_JACOBIAN", "NX", "NIQ", "O_U", "O_G", "O_R", "O_T", "EvalError", "Model",
+    "NAME",
+    "NQ",
+    "NU",
+    "N_INDEPENDENT",
+    "NP",
+    "NW",
+    "N_POSITION_CONSTRAINTS",
+    "N_VELOCITY_CONSTRAINTS",
+    "COORDINATES",
+    "SPEEDS",
+    "PARAMETERS",
+    "INPUTS",
+    "U_DOT_OPS",
+    "N_STATES",
+    "STATES",
+    "DEPENDENT_COORDINATES",
+    "INDEPENDENT_COORDINATES",
+    "N_JACOBIAN",
+    "NX",
+    "NIQ",
+    "O_U",
+    "O_G",
+    "O_R",
+    "O_T",
+    "EvalError",
+    "Model",
     // the prelude's constructors (a `let` of these is a pattern)
-    "Ok", "Err", "Some", "None",
+    "Ok",
+    "Err",
+    "Some",
+    "None",
 ];
 
 /// Whether a local variable may not be called `ident` in generated code.
@@ -85,8 +139,10 @@ mod tests {
     #[test]
     fn clashing_names_get_distinct_identifiers() {
         let mut taken = HashSet::new();
-        let got: Vec<String> =
-            ["k1", "K1", "w", "type", "self", "out", "NQ", "u_dot", "out_", "Ok"].iter().map(|n| local_ident(n, &mut taken)).collect();
+        let got: Vec<String> = ["k1", "K1", "w", "type", "self", "out", "NQ", "u_dot", "out_", "Ok"]
+            .iter()
+            .map(|n| local_ident(n, &mut taken))
+            .collect();
         assert_eq!(got, ["k1", "K1", "w_", "r#type", "self_", "out_", "NQ_", "u_dot_", "out__", "Ok_"]);
     }
 }

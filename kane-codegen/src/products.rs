@@ -215,7 +215,14 @@ fn pairs_with(fs: &[Factor], of: &[Factor]) -> Vec<Pair> {
 }
 
 /// The node of factor `f` in the rebuilt graph (pairs built on first use, children first).
-fn factor_node(f: Factor, n: usize, made: &[Pair], map: &[Option<NodeId>], pair_nodes: &mut [Option<NodeId>], out: &mut Graph) -> NodeId {
+fn factor_node(
+    f: Factor,
+    n: usize,
+    made: &[Pair],
+    map: &[Option<NodeId>],
+    pair_nodes: &mut [Option<NodeId>],
+    out: &mut Graph,
+) -> NodeId {
     let f = f as usize;
     if f < n {
         return map[f].expect("factors precede their products");

@@ -40,8 +40,12 @@ impl fmt::Display for EvalError {
             EvalError::NonFinite { output, index } => {
                 write!(f, "{output}[{index}] is not finite (singular configuration or non-finite input)")
             }
-            EvalError::Singular { pivot } => write!(f, "T is singular at this state (zero pivot at step {pivot}): a toggle position?"),
-            EvalError::Dimension { argument, expected, found } => write!(f, "`{argument}` has length {found}, the model needs {expected}"),
+            EvalError::Singular { pivot } => {
+                write!(f, "T is singular at this state (zero pivot at step {pivot}): a toggle position?")
+            }
+            EvalError::Dimension { argument, expected, found } => {
+                write!(f, "`{argument}` has length {found}, the model needs {expected}")
+            }
             EvalError::NotGenerated { output } => write!(f, "the model was generated without `{output}`"),
         }
     }
@@ -109,13 +113,30 @@ pub trait Model {
     fn u_dot(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
     /// `F^c = -F + Q u' + L`, given `u'`.
     #[allow(clippy::too_many_arguments)]
-    fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], u_dot: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
+    fn constraint_forces(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        u_dot: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError>;
     /// `A` of `u_D = A u_I + B`, row-major `(n - p) × p`.
     fn constraint_matrix(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
     /// Configuration-constraint residuals.
     fn residual_position(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
     /// Velocity-constraint residuals `u_D - A u_I - B`.
-    fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError>;
+    fn residual_velocity(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError>;
 
     /// `df/dq` of the configuration constraints, row-major `n_position_constraints × nq`
     /// (exact: the differentiated generated expressions). Projection onto the constraint
@@ -126,7 +147,16 @@ pub trait Model {
     /// shift` (one entry per dependent speed; `shift = 0` gives [`Model::u_dot`]): what
     /// Baumgarte stabilization integrates. Generated on request (`Options::stabilization`).
     #[allow(clippy::too_many_arguments)]
-    fn u_dot_corrected(&self, _t: f64, _q: &[f64], _u: &[f64], _p: &[f64], _w: &[f64], _shift: &[f64], _out: &mut [f64]) -> Result<(), EvalError> {
+    fn u_dot_corrected(
+        &self,
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
+        _shift: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), EvalError> {
         Err(EvalError::NotGenerated { output: "u_dot_corrected" })
     }
 
@@ -134,7 +164,17 @@ pub trait Model {
     /// ([`crate::baumgarte_u_dot`]). Models made of pieces evaluate it in the piece of the step.
     #[cfg(feature = "std")]
     #[allow(clippy::too_many_arguments)]
-    fn u_dot_baumgarte(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], alpha: f64, beta: f64, out: &mut [f64]) -> Result<(), EvalError> {
+    fn u_dot_baumgarte(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        alpha: f64,
+        beta: f64,
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
         crate::baumgarte_u_dot(self, t, q, u, p, w, alpha, beta, out)
     }
 
@@ -151,7 +191,15 @@ pub trait Model {
     }
 
     /// Kinetic and potential energy `[T, V]`.
-    fn energy(&self, _t: f64, _q: &[f64], _u: &[f64], _p: &[f64], _w: &[f64], _out: &mut [f64]) -> Result<(), EvalError> {
+    fn energy(
+        &self,
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), EvalError> {
         Err(EvalError::NotGenerated { output: "energy" })
     }
 
@@ -166,7 +214,16 @@ pub trait Model {
     /// `n_states × n_states`, `b` row-major `n_states × n_inputs`. `q` and `u` must satisfy
     /// the constraints.
     #[allow(clippy::too_many_arguments)]
-    fn linearize(&self, _t: f64, _q: &[f64], _u: &[f64], _p: &[f64], _w: &[f64], _a: &mut [f64], _b: &mut [f64]) -> Result<(), EvalError> {
+    fn linearize(
+        &self,
+        _t: f64,
+        _q: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        _w: &[f64],
+        _a: &mut [f64],
+        _b: &mut [f64],
+    ) -> Result<(), EvalError> {
         Err(EvalError::NotGenerated { output: "linearize" })
     }
 

@@ -33,7 +33,10 @@ impl Partitioned {
         let first = *members.first().ok_or("no partitions given")?;
         let mut perm = Vec::new();
         for m in members {
-            if m.coordinates() != first.coordinates() || m.parameters() != first.parameters() || m.inputs() != first.inputs() {
+            if m.coordinates() != first.coordinates()
+                || m.parameters() != first.parameters()
+                || m.inputs() != first.inputs()
+            {
                 return Err(format!("`{}` and `{}` are not the same system", m.name(), first.name()));
             }
             let p: Option<Vec<usize>> = first.speeds().iter().map(|s| m.speeds().iter().position(|t| t == s)).collect();
@@ -154,10 +157,29 @@ impl Model for Partitioned {
         self.accelerations(t, q, u, p, w, out, |m, u, v| m.u_dot(t, q, u, p, w, v))
     }
     /// Baumgarte's shift is formed in the partition of the step, from its own residuals.
-    fn u_dot_baumgarte(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], alpha: f64, beta: f64, out: &mut [f64]) -> Result<(), EvalError> {
+    fn u_dot_baumgarte(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        alpha: f64,
+        beta: f64,
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
         self.accelerations(t, q, u, p, w, out, |m, u, v| m.u_dot_baumgarte(t, q, u, p, w, alpha, beta, v))
     }
-    fn constraint_forces(&self, t: f64, q: &[f64], u: &[f64], u_dot: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+    fn constraint_forces(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        u_dot: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
         self.check("u", u)?;
         self.check("out", out)?;
         let k = self.choose(t, q, p, w);
@@ -184,7 +206,15 @@ impl Model for Partitioned {
     }
     /// The residuals `u_D - A u_I - B` of the first partition (whose dependent speeds the
     /// caller's speed order names); where that partition is singular, those of the active one.
-    fn residual_velocity(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
+    fn residual_velocity(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
         self.check("u", u)?;
         match self.members[0].residual_velocity(t, q, u, p, w, out) {
             Err(EvalError::NonFinite { .. }) => {

@@ -101,7 +101,12 @@ impl std::error::Error for SimError {}
 
 fn check_finite(values: &[f64], names: &[&str], what: &str) -> Result<(), SimError> {
     if values.len() != names.len() {
-        return Err(SimError::Invalid(format!("{what}: {} values for {} names ({})", values.len(), names.len(), names.join(", "))));
+        return Err(SimError::Invalid(format!(
+            "{what}: {} values for {} names ({})",
+            values.len(),
+            names.len(),
+            names.join(", ")
+        )));
     }
     for (v, n) in values.iter().zip(names) {
         if !v.is_finite() {
@@ -119,17 +124,24 @@ impl Simulation {
         check_finite(&self.q0, model.coordinates(), "coordinate")?;
         check_finite(&self.u0, model.speeds(), "speed")?;
         if !(self.t0.is_finite() && self.t_end.is_finite() && self.t_end >= self.t0) {
-            return Err(SimError::Invalid(format!("times must be finite with t_end >= t0 (got {} .. {})", self.t0, self.t_end)));
+            return Err(SimError::Invalid(format!(
+                "times must be finite with t_end >= t0 (got {} .. {})",
+                self.t0, self.t_end
+            )));
         }
         if self.samples < 2 {
             return Err(SimError::Invalid("at least 2 samples (start and end) are needed".into()));
         }
         if let Stabilization::Baumgarte { alpha, beta } = self.stabilization {
             if !(alpha >= 0.0 && beta >= 0.0 && alpha.is_finite() && beta.is_finite()) {
-                return Err(SimError::Invalid(format!("Baumgarte gains must be finite and non-negative (got alpha {alpha}, beta {beta})")));
+                return Err(SimError::Invalid(format!(
+                    "Baumgarte gains must be finite and non-negative (got alpha {alpha}, beta {beta})"
+                )));
             }
             let mut du = vec![0.0; model.nu()];
-            if let Err(EvalError::NotGenerated { .. }) = model.u_dot_baumgarte(self.t0, &self.q0, &self.u0, &self.params, &self.inputs, alpha, beta, &mut du) {
+            if let Err(EvalError::NotGenerated { .. }) =
+                model.u_dot_baumgarte(self.t0, &self.q0, &self.u0, &self.params, &self.inputs, alpha, beta, &mut du)
+            {
                 return Err(SimError::Invalid(format!(
                     "model `{}` was generated without `u_dot_corrected`, which Baumgarte stabilization integrates (generate it with Options::stabilization, or use projection)",
                     model.name()
@@ -137,7 +149,9 @@ impl Simulation {
             }
         }
         match self.method {
-            Method::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => Err(SimError::Invalid(format!("RK4 step must be positive (got {dt})"))),
+            Method::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => {
+                Err(SimError::Invalid(format!("RK4 step must be positive (got {dt})")))
+            }
             Method::Dopri5 { rtol, atol } if !(rtol > 0.0 && atol > 0.0) => {
                 Err(SimError::Invalid(format!("tolerances must be positive (got rtol {rtol}, atol {atol})")))
             }
@@ -173,7 +187,9 @@ pub fn simulate(model: &dyn Model, sim: &Simulation, inputs_at: &dyn Fn(f64, &mu
             let (dq, du) = dx.split_at_mut(self.nq);
             self.model.q_dot(t, q, u, &self.sim.params, &self.w, dq).map_err(|e| (t, e))?;
             match self.sim.stabilization {
-                Stabilization::Baumgarte { alpha, beta } => self.model.u_dot_baumgarte(t, q, u, &self.sim.params, &self.w, alpha, beta, du),
+                Stabilization::Baumgarte { alpha, beta } => {
+                    self.model.u_dot_baumgarte(t, q, u, &self.sim.params, &self.w, alpha, beta, du)
+                }
                 _ => self.model.u_dot(t, q, u, &self.sim.params, &self.w, du),
             }
             .map_err(|e| (t, e))
@@ -199,7 +215,9 @@ pub fn simulate(model: &dyn Model, sim: &Simulation, inputs_at: &dyn Fn(f64, &mu
         model.u_dot(t, q, u, &sim.params, w, &mut du).map_err(|error| SimError::Eval { t, error })?;
         let mut fc = vec![0.0; if model.has_constraint_forces() { nu } else { 0 }];
         if model.has_constraint_forces() {
-            model.constraint_forces(t, q, u, &du, &sim.params, w, &mut fc).map_err(|error| SimError::Eval { t, error })?;
+            model
+                .constraint_forces(t, q, u, &du, &sim.params, w, &mut fc)
+                .map_err(|error| SimError::Eval { t, error })?;
         }
         let mut rp = vec![0.0; model.n_position_constraints()];
         model.residual_position(t, q, &sim.params, w, &mut rp).map_err(|error| SimError::Eval { t, error })?;

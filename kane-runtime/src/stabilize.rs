@@ -46,7 +46,9 @@ pub fn project(model: &dyn Model, t: f64, x: &mut [f64], p: &[f64], w: &[f64]) -
         let mut f = vec![0.0; npos];
         let mut jac = vec![0.0; npos * nq];
         for _ in 0..4 {
-            if model.residual_position(t, q, p, w, &mut f).is_err() || model.position_jacobian(t, q, p, w, &mut jac).is_err() {
+            if model.residual_position(t, q, p, w, &mut f).is_err()
+                || model.position_jacobian(t, q, p, w, &mut jac).is_err()
+            {
                 break;
             }
             let scale = q.iter().fold(1.0f64, |m, v| m.max(v.abs()));
@@ -77,7 +79,9 @@ pub fn project(model: &dyn Model, t: f64, x: &mut [f64], p: &[f64], w: &[f64]) -
 /// columns and one row per entry of `f`; `None` where `J J^T` is singular.
 fn min_norm(j: &[f64], cols: usize, f: &[f64]) -> Option<Vec<f64>> {
     let rows = f.len();
-    let m = (0..rows).map(|a| (0..rows).map(|b| (0..cols).map(|k| j[a * cols + k] * j[b * cols + k]).sum()).collect()).collect();
+    let m = (0..rows)
+        .map(|a| (0..rows).map(|b| (0..cols).map(|k| j[a * cols + k] * j[b * cols + k]).sum()).collect())
+        .collect();
     let y = solve_dense(m, f.to_vec())?;
     Some((0..cols).map(|k| (0..rows).map(|a| j[a * cols + k] * y[a]).sum()).collect())
 }
@@ -118,7 +122,17 @@ fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
 /// when `J_D J_D^T` is singular (the dependent speeds do not move every configuration
 /// constraint: a toggle position of this partition); the model's own errors otherwise.
 #[allow(clippy::too_many_arguments)]
-pub fn baumgarte_u_dot<M: Model + ?Sized>(model: &M, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], alpha: f64, beta: f64, out: &mut [f64]) -> Result<(), EvalError> {
+pub fn baumgarte_u_dot<M: Model + ?Sized>(
+    model: &M,
+    t: f64,
+    q: &[f64],
+    u: &[f64],
+    p: &[f64],
+    w: &[f64],
+    alpha: f64,
+    beta: f64,
+    out: &mut [f64],
+) -> Result<(), EvalError> {
     let (nq, nu, ni, npos) = (model.nq(), model.nu(), model.n_independent(), model.n_position_constraints());
     let nd = nu - ni;
     if nd == 0 {

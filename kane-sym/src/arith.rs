@@ -80,9 +80,7 @@ impl Arith<'_> {
         match terms {
             [] => Atom::num(0),
             [a] => a.clone(),
-            _ if terms.len() <= PAIRWISE_TERMS => {
-                terms[1..].iter().fold(terms[0].clone(), |acc, t| self.add(&acc, t))
-            }
+            _ if terms.len() <= PAIRWISE_TERMS => terms[1..].iter().fold(terms[0].clone(), |acc, t| self.add(&acc, t)),
             _ => Atom::add_many(terms.iter()),
         }
     }

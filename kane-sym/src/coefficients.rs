@@ -19,7 +19,11 @@ use symbolica::atom::{Atom, AtomView, Symbol};
 /// exactly what differentiating by `x_k` gives, and, when `expr` is expanded, already expanded.
 /// Otherwise (an `x_k` squared, inside a function or a nested sum, two in one term) it returns
 /// `None`.
-pub(crate) fn linear_coefficients(ar: &Arith<'_>, expr: &Atom, index: &HashMap<Symbol, usize>) -> Option<(Vec<Atom>, Atom)> {
+pub(crate) fn linear_coefficients(
+    ar: &Arith<'_>,
+    expr: &Atom,
+    index: &HashMap<Symbol, usize>,
+) -> Option<(Vec<Atom>, Atom)> {
     let mut coefficients = vec![Atom::num(0); index.len()];
     let mut rest = Atom::num(0);
     for group in by_monomial(ar, expr, index)? {
@@ -39,7 +43,11 @@ pub(crate) fn linear_coefficients(ar: &Arith<'_>, expr: &Atom, index: &HashMap<S
 /// Answers only when every term holds the symbols as factors `x` or `x^k` (`k` a positive
 /// integer) and nowhere else (not inside a function, a nested sum or a denominator); `None`
 /// otherwise.
-pub(crate) fn monomial_coefficients(ar: &Arith<'_>, expr: &Atom, index: &HashMap<Symbol, usize>) -> Option<Vec<(Atom, Atom)>> {
+pub(crate) fn monomial_coefficients(
+    ar: &Arith<'_>,
+    expr: &Atom,
+    index: &HashMap<Symbol, usize>,
+) -> Option<Vec<(Atom, Atom)>> {
     Some(by_monomial(ar, expr, index)?.into_iter().map(|g| (g.monomial, g.coefficient)).collect())
 }
 
@@ -99,7 +107,12 @@ fn by_monomial(ar: &Arith<'_>, expr: &Atom, index: &HashMap<Symbol, usize>) -> O
         });
         groups[at].2.push(cofactor);
     }
-    Some(groups.into_iter().map(|(key, monomial, cofactors)| Group { key, monomial, coefficient: ar.sum(&cofactors) }).collect())
+    Some(
+        groups
+            .into_iter()
+            .map(|(key, monomial, cofactors)| Group { key, monomial, coefficient: ar.sum(&cofactors) })
+            .collect(),
+    )
 }
 
 fn positive_int(v: AtomView<'_>) -> Option<i64> {

@@ -169,7 +169,10 @@ impl fmt::Display for KaneError {
                 write!(f, "`{name}` is not {article} {role} of `{model}`")
             }
             KaneError::UnknownSymbol { symbol, context } => {
-                write!(f, "unknown symbol `{symbol}` in {context}: declare it as a coordinate, speed, parameter or input")
+                write!(
+                    f,
+                    "unknown symbol `{symbol}` in {context}: declare it as a coordinate, speed, parameter or input"
+                )
             }
             KaneError::Undefined { what } => write!(f, "{what} is not defined in this system"),
             KaneError::NotLinearInSpeeds { context } => write!(f, "{context} is not linear in the generalized speeds"),
@@ -178,10 +181,9 @@ impl fmt::Display for KaneError {
             }
             KaneError::BadKinematics { detail } => write!(f, "kinematic equations: {detail}"),
             KaneError::ConstraintMismatch { detail } => write!(f, "constraints: {detail}"),
-            KaneError::UnusedSpeed { speed } => write!(
-                f,
-                "speed `{speed}` appears in no velocity, angular velocity or constraint: it moves nothing"
-            ),
+            KaneError::UnusedSpeed { speed } => {
+                write!(f, "speed `{speed}` appears in no velocity, angular velocity or constraint: it moves nothing")
+            }
             KaneError::StructurallySingular { matrix, null_combination } => write!(
                 f,
                 "{matrix} is singular at every configuration: the speeds `{null_combination}` carry no mass \

@@ -107,11 +107,24 @@ impl Frames {
 
     /// A new frame rotated from `parent` by `angle` about `axis` (a simple rotation); its
     /// angular velocity relative to `parent` is `angle' * axis`, given by `angle_rate`.
-    pub(crate) fn add_simple(&mut self, name: &str, parent: Frame, axis: Axis, angle: &Atom, angle_rate: Atom) -> Frame {
+    pub(crate) fn add_simple(
+        &mut self,
+        name: &str,
+        parent: Frame,
+        axis: Axis,
+        angle: &Atom,
+        angle_rate: Atom,
+    ) -> Frame {
         let dcm = simple_dcm(axis, angle);
         let mut omega = zero3();
         omega[axis as usize] = angle_rate;
-        self.data.push(FrameData { name: name.into(), parent: Some(parent.0), dcm, omega, rotation: Some((axis, angle.clone())) });
+        self.data.push(FrameData {
+            name: name.into(),
+            parent: Some(parent.0),
+            dcm,
+            omega,
+            rotation: Some((axis, angle.clone())),
+        });
         Frame(self.data.len() - 1)
     }
 
@@ -156,16 +169,25 @@ impl Frames {
         // angle: cos(q1 - q2) instead of cos(q1) cos(q2) + sin(q1) sin(q2).
         let below = |path: &[usize]| path.iter().take_while(|&&i| i != common).copied().collect::<Vec<_>>();
         let (bf, bt) = (below(&pf), below(&pt));
-        let axes: Vec<Option<Axis>> = bf.iter().chain(&bt).map(|&i| self.data[i].rotation.as_ref().map(|r| r.0)).collect();
+        let axes: Vec<Option<Axis>> =
+            bf.iter().chain(&bt).map(|&i| self.data[i].rotation.as_ref().map(|r| r.0)).collect();
         if let Some(Some(axis)) = axes.first() {
             if axes.iter().all(|a| *a == Some(*axis)) {
-                let angles = |path: &[usize]| path.iter().map(|&i| self.data[i].rotation.as_ref().expect("checked").1.clone()).collect::<Vec<_>>();
-                let net = |plus: &[usize], minus: &[usize]| batch(|ar| ar.sub(&ar.sum(&angles(plus)), &ar.sum(&angles(minus))));
+                let angles = |path: &[usize]| {
+                    path.iter().map(|&i| self.data[i].rotation.as_ref().expect("checked").1.clone()).collect::<Vec<_>>()
+                };
+                let net = |plus: &[usize], minus: &[usize]| {
+                    batch(|ar| ar.sub(&ar.sum(&angles(plus)), &ar.sum(&angles(minus))))
+                };
                 // Always compose from the later-created frame towards the earlier one and
                 // transpose otherwise: no angle is ever negated (Symbolica does not identify
                 // sin(-x) with -sin(x)), and cos(q2 - q1) is always written the same way.
                 let forward = bt.is_empty() || (!bf.is_empty() && bf[0] > bt[0]);
-                return if forward { simple_dcm(*axis, &net(&bf, &bt)) } else { transpose(&simple_dcm(*axis, &net(&bt, &bf))) };
+                return if forward {
+                    simple_dcm(*axis, &net(&bf, &bt))
+                } else {
+                    transpose(&simple_dcm(*axis, &net(&bt, &bf)))
+                };
             }
         }
         let up = |path: &[usize]| {

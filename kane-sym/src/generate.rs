@@ -167,7 +167,11 @@ pub fn write_atomic(path: &Path, contents: &str) -> Result<bool> {
     }
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).map_err(|e| KaneError::io("creating", dir, e))?;
-    let tmp = dir.join(format!(".{}.{}.tmp", path.file_name().and_then(|n| n.to_str()).unwrap_or("kane"), std::process::id()));
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        path.file_name().and_then(|n| n.to_str()).unwrap_or("kane"),
+        std::process::id()
+    ));
     std::fs::write(&tmp, contents).map_err(|e| KaneError::io("writing", &tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
@@ -282,7 +286,9 @@ impl Generator {
                 Source::Zoo(name) => name.clone(),
                 Source::System(system) => system.name().to_string(),
             };
-            for stem in std::iter::once(name.clone()).chain(self.variants.iter().map(|(suffix, _)| format!("{name}_{suffix}"))) {
+            for stem in
+                std::iter::once(name.clone()).chain(self.variants.iter().map(|(suffix, _)| format!("{name}_{suffix}")))
+            {
                 if !stems.insert(stem.clone()) {
                     return Err(KaneError::DuplicateName { name: format!("{stem}.rs") });
                 }
@@ -333,7 +339,15 @@ pub fn runtime_model_options(name: &str) -> Options {
 
 /// The committed models that carry a generated linearization (controllers and the bicycle
 /// benchmark use them; the large pendulums do not pay for it).
-pub const LINEARIZED_MODELS: &[&str] = &["paper_ex3", "four_bar", "chaplygin_sleigh", "rolling_disc", "pendulum_cart_1", "pendulum_cart_2", "whipple_bicycle"];
+pub const LINEARIZED_MODELS: &[&str] = &[
+    "paper_ex3",
+    "four_bar",
+    "chaplygin_sleigh",
+    "rolling_disc",
+    "pendulum_cart_1",
+    "pendulum_cart_2",
+    "whipple_bicycle",
+];
 
 /// Regenerate the zoo models that kane-runtime compiles in, into `dir`; returns the paths
 /// whose contents changed. Works even when kane-runtime itself does not compile (for example
@@ -415,8 +429,18 @@ pub fn bench_scene(name: &str) -> Option<crate::Scene> {
 }
 
 /// The zoo models whose other inversion the benchmark also compiles.
-pub const INVERSION_PAIRS: &[&str] =
-    &["paper_ex1", "paper_ex2", "paper_ex3", "four_bar", "chaplygin_sleigh", "rolling_disc", "pendulum_cart_1", "pendulum_cart_2", "pendulum_cart_3", "whipple_bicycle"];
+pub const INVERSION_PAIRS: &[&str] = &[
+    "paper_ex1",
+    "paper_ex2",
+    "paper_ex3",
+    "four_bar",
+    "chaplygin_sleigh",
+    "rolling_disc",
+    "pendulum_cart_1",
+    "pendulum_cart_2",
+    "pendulum_cart_3",
+    "whipple_bicycle",
+];
 
 /// Every benchmark-only variant, in a stable order.
 pub fn bench_models() -> Vec<BenchModel> {
@@ -428,7 +452,12 @@ pub fn bench_models() -> Vec<BenchModel> {
     let mut out = Vec::new();
     for n in (1..=20).filter(|n| !RUNTIME_MODELS.contains(&format!("pendulum_cart_{n}").as_str())) {
         let zoo = format!("pendulum_cart_{n}");
-        out.push(BenchModel { module: zoo.clone(), what: format!("Cart with a {n}-link pendulum."), zoo, options: base() });
+        out.push(BenchModel {
+            module: zoo.clone(),
+            what: format!("Cart with a {n}-link pendulum."),
+            zoo,
+            options: base(),
+        });
     }
     for zoo in INVERSION_PAIRS {
         let system = crate::models::by_name(zoo).expect("zoo").expect("builds");
@@ -441,11 +470,21 @@ pub fn bench_models() -> Vec<BenchModel> {
         };
         // With `u_dot_corrected`, as in kane-runtime: the numeric variants are where its
         // shifted-right-hand-side form is emitted, and the tests include them.
-        out.push(BenchModel { module: format!("{zoo}_{suffix}"), zoo: zoo.to_string(), what: format!("`{zoo}` with {what}."), options: Options { inversion, stabilization: true, ..base() } });
+        out.push(BenchModel {
+            module: format!("{zoo}_{suffix}"),
+            zoo: zoo.to_string(),
+            what: format!("`{zoo}` with {what}."),
+            options: Options { inversion, stabilization: true, ..base() },
+        });
     }
     for zoo in ["pendulum_cart_10", "whipple_bicycle"] {
         let scene = bench_scene(zoo).expect("defined above");
-        out.push(BenchModel { module: format!("{zoo}_scene"), zoo: zoo.to_string(), what: format!("`{zoo}` under its benchmark scene (kane_sym::generate::bench_scene)."), options: Options { scene, ..base() } });
+        out.push(BenchModel {
+            module: format!("{zoo}_scene"),
+            zoo: zoo.to_string(),
+            what: format!("`{zoo}` under its benchmark scene (kane_sym::generate::bench_scene)."),
+            options: Options { scene, ..base() },
+        });
     }
     out
 }
@@ -480,7 +519,8 @@ pub fn refresh_bench_models(dir: &Path) -> Result<Vec<PathBuf>> {
     // A variant no longer in the list (a renamed one: `Inversion::AUTO_MAX_DOF` decides
     // which inversion is the "other" one) would stay behind, unreferenced: remove the
     // generated files that `mod.rs` no longer names, and only those.
-    let kept: std::collections::BTreeSet<String> = models.iter().map(|m| format!("{}.rs", m.module)).chain(["mod.rs".to_string()]).collect();
+    let kept: std::collections::BTreeSet<String> =
+        models.iter().map(|m| format!("{}.rs", m.module)).chain(["mod.rs".to_string()]).collect();
     for entry in std::fs::read_dir(dir).map_err(|e| KaneError::io("listing", dir, e))? {
         let path = entry.map_err(|e| KaneError::io("listing", dir, e))?.path();
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();

@@ -143,7 +143,9 @@ pub fn derive(system: &System) -> Result<KaneEquations> {
 /// a use that does not ask for them does not pay for them (their simplification is a large
 /// part of a long chain's derivation).
 pub fn derive_with(system: &System, energy: bool) -> Result<KaneEquations> {
-    crate::error::guarded("deriving the equations of motion", || crate::simplify::with_level(system.simplification, || derive_at_level(system, energy)))
+    crate::error::guarded("deriving the equations of motion", || {
+        crate::simplify::with_level(system.simplification, || derive_at_level(system, energy))
+    })
 }
 
 fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> {
@@ -168,14 +170,23 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
 
     // Velocities of points (in N), memoised.
     let mut vel: HashMap<usize, Vector> = HashMap::new();
-    fn velocity(s: &System, frames: &Frames, p: Point, nf: Frame, dt: &dyn Fn(&Atom, bool) -> Result<Atom>, memo: &mut HashMap<usize, Vector>) -> Result<Vector> {
+    fn velocity(
+        s: &System,
+        frames: &Frames,
+        p: Point,
+        nf: Frame,
+        dt: &dyn Fn(&Atom, bool) -> Result<Atom>,
+        memo: &mut HashMap<usize, Vector>,
+    ) -> Result<Vector> {
         if let Some(v) = memo.get(&p.0) {
             return Ok(v.clone());
         }
         let v = match &s.points[p.0].motion {
             PointMotion::Fixed => Vector::zero(),
             PointMotion::Velocity(v) => v.clone(),
-            PointMotion::From(base, r) => velocity(s, frames, *base, nf, dt, memo)? + dt_vector(frames, r, nf, dt, false)?,
+            PointMotion::From(base, r) => {
+                velocity(s, frames, *base, nf, dt, memo)? + dt_vector(frames, r, nf, dt, false)?
+            }
         };
         let v = v.map(simplify);
         memo.insert(p.0, v.clone());
@@ -217,7 +228,9 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
     let mut l: Vec<Vec<Atom>> = vec![vec![]; n];
     // Speeds that some velocity, angular velocity or constraint contains.
     let mut moved = vec![false; n];
-    let mut mark = |partials: &[Vector]| partials.iter().enumerate().filter(|(_, v)| !v.is_zero()).for_each(|(k, _)| moved[k] = true);
+    let mut mark = |partials: &[Vector]| {
+        partials.iter().enumerate().filter(|(_, v)| !v.is_zero()).for_each(|(k, _)| moved[k] = true)
+    };
 
     for load in &system.loads {
         match load {
@@ -301,7 +314,11 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
     let sum = |t: &Vec<Atom>| simplify(&Atom::add_many(t.iter()));
     let f: Vec<Atom> = f.iter().map(sum).collect();
     // Q is symmetric and its terms were pushed to both halves: sum the upper half, mirror it.
-    let mut qm: Vec<Vec<Atom>> = qm.iter().enumerate().map(|(r, row)| row.iter().enumerate().map(|(s, t)| if s >= r { sum(t) } else { Atom::num(0) }).collect()).collect();
+    let mut qm: Vec<Vec<Atom>> = qm
+        .iter()
+        .enumerate()
+        .map(|(r, row)| row.iter().enumerate().map(|(s, t)| if s >= r { sum(t) } else { Atom::num(0) }).collect())
+        .collect();
     for r in 0..n {
         for s in 0..r {
             qm[r][s] = qm[s][r].clone();
@@ -321,14 +338,19 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
             }
             Constraint::Velocity(g) => rows.push(g.clone()),
             Constraint::NoSlip { frame, center, offset, direction } => {
-                let v = velocity(system, &frames, *center, nf, &dt, &mut vel)? + frames.cross(&frames.ang_vel(*frame, nf), offset);
+                let v = velocity(system, &frames, *center, nf, &dt, &mut vel)?
+                    + frames.cross(&frames.ang_vel(*frame, nf), offset);
                 rows.push(simplify(&frames.dot(&v, direction)));
             }
         }
     }
     if rows.len() != n - p {
         return Err(KaneError::ConstraintMismatch {
-            detail: format!("{} constraint equation(s) for {} dependent speed(s); each dependent speed needs exactly one", rows.len(), n - p),
+            detail: format!(
+                "{} constraint equation(s) for {} dependent speed(s); each dependent speed needs exactly one",
+                rows.len(),
+                n - p
+            ),
         });
     }
     let zero_speeds: HashMap<Symbol, Atom> = sy.speeds.iter().map(|(_, s)| (*s, Atom::num(0))).collect();
@@ -356,14 +378,20 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         for (r, g) in rhs.iter_mut().zip(&g0) {
             r.push(g[0].clone());
         }
-        let x = linsolve::solve(m_d, rhs, &reference_configuration(sy)).ok_or_else(|| {
-            KaneError::ConstraintMismatch { detail: "the constraints cannot be solved for the dependent speeds (their coefficient matrix is singular)".into() }
-        })?;
+        let x =
+            linsolve::solve(m_d, rhs, &reference_configuration(sy)).ok_or_else(|| KaneError::ConstraintMismatch {
+                detail:
+                    "the constraints cannot be solved for the dependent speeds (their coefficient matrix is singular)"
+                        .into(),
+            })?;
         let a: Vec<Vec<Atom>> = x.iter().map(|r| r[..p].to_vec()).collect();
         let b: Vec<Atom> = x.iter().map(|r| r[p].clone()).collect();
         (a, b)
     };
-    let a_dot = a.iter().map(|r| r.iter().map(|x| dt(x, false).map(|d| simplify(&d))).collect::<Result<Vec<_>>>()).collect::<Result<Vec<_>>>()?;
+    let a_dot = a
+        .iter()
+        .map(|r| r.iter().map(|x| dt(x, false).map(|d| simplify(&d))).collect::<Result<Vec<_>>>())
+        .collect::<Result<Vec<_>>>()?;
     let b_dot = b.iter().map(|x| dt(x, false).map(|d| simplify(&d))).collect::<Result<Vec<_>>>()?;
     let velocity_residuals = (0..n - p)
         .map(|k| {
@@ -379,10 +407,12 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
     // when every other load vanishes with the inputs (conserved in unforced motion).
     let no_inputs: HashMap<Symbol, Atom> = sy.inputs.iter().map(|(_, s)| (*s, Atom::num(0))).collect();
     let vanishes = |v: &Vector| v.all_components().all(|c| substitute(c, &no_inputs).expand().is_zero());
-    let others_vanish = || system.loads.iter().enumerate().filter(|(i, _)| !system.gravity_loads.contains(i)).all(|(_, l)| match l {
-        Load::Force { force, .. } => vanishes(force),
-        Load::Torque { torque, .. } => vanishes(torque),
-    });
+    let others_vanish = || {
+        system.loads.iter().enumerate().filter(|(i, _)| !system.gravity_loads.contains(i)).all(|(_, l)| match l {
+            Load::Force { force, .. } => vanishes(force),
+            Load::Torque { torque, .. } => vanishes(torque),
+        })
+    };
     let energy = if want_energy && others_vanish() {
         let mut ke = Atom::num(0);
         let mut pe = Atom::num(0);
@@ -446,7 +476,8 @@ fn dyadic_dot(frames: &Frames, inertia: &Inertia, w: &Vector) -> Vector {
     let c = frames.express(w, inertia.frame).components(inertia.frame);
     let m = &inertia.matrix;
     let rows = batch(|ar| {
-        let row = |i: usize| ar.sum(&(0..3).map(|j| ar.mul(&m[i][j], &c[j])).filter(|p| !p.is_zero()).collect::<Vec<_>>());
+        let row =
+            |i: usize| ar.sum(&(0..3).map(|j| ar.mul(&m[i][j], &c[j])).filter(|p| !p.is_zero()).collect::<Vec<_>>());
         [row(0), row(1), row(2)]
     });
     Vector::from_components(inertia.frame, rows)
@@ -454,7 +485,13 @@ fn dyadic_dot(frames: &Frames, inertia: &Inertia, w: &Vector) -> Vector {
 
 /// The time derivative of `v` in frame `base`: componentwise derivatives plus `ω × v` for each
 /// frame the components are written in.
-fn dt_vector(frames: &Frames, v: &Vector, base: Frame, dt: &dyn Fn(&Atom, bool) -> Result<Atom>, with_acc: bool) -> Result<Vector> {
+fn dt_vector(
+    frames: &Frames,
+    v: &Vector,
+    base: Frame,
+    dt: &dyn Fn(&Atom, bool) -> Result<Atom>,
+    with_acc: bool,
+) -> Result<Vector> {
     let mut out = Vector::zero();
     for (fi, c) in &v.terms {
         let frame = Frame(*fi);
@@ -476,7 +513,9 @@ fn solve_kinematics(system: &System) -> Result<Vec<Atom>> {
     for k in &system.kinematics {
         if let Kinematic::CoordinateRate { q, rate } = k {
             if q_dot[*q].is_some() {
-                return Err(KaneError::BadKinematics { detail: format!("coordinate `{}` has two kinematic equations", sy.coordinates[*q].0) });
+                return Err(KaneError::BadKinematics {
+                    detail: format!("coordinate `{}` has two kinematic equations", sy.coordinates[*q].0),
+                });
             }
             q_dot[*q] = Some(rate.clone());
         }
@@ -493,14 +532,17 @@ fn solve_kinematics(system: &System) -> Result<Vec<Atom>> {
         })
         .collect();
     if defs.len() > unknown.len() {
-        return Err(KaneError::BadKinematics { detail: format!("{} speed definitions for {} coordinates without a rate", defs.len(), unknown.len()) });
+        return Err(KaneError::BadKinematics {
+            detail: format!("{} speed definitions for {} coordinates without a rate", defs.len(), unknown.len()),
+        });
     }
     if defs.len() < unknown.len() {
         return Err(KaneError::MissingKinematics { coordinate: sy.coordinates[unknown[defs.len()]].0.clone() });
     }
     if !defs.is_empty() {
         // u_i = Y q' + Z  =>  Y q' = u - Z.
-        let zero_rates: HashMap<Symbol, Atom> = unknown.iter().map(|i| (sy.coordinate_rates[*i], Atom::num(0))).collect();
+        let zero_rates: HashMap<Symbol, Atom> =
+            unknown.iter().map(|i| (sy.coordinate_rates[*i], Atom::num(0))).collect();
         let mut y = Vec::new();
         let mut rhs = Vec::new();
         for (u, e) in &defs {
@@ -508,15 +550,21 @@ fn solve_kinematics(system: &System) -> Result<Vec<Atom>> {
             for &i in &unknown {
                 let c = simplify(&e.derivative(sy.coordinate_rates[i]));
                 if unknown.iter().any(|&j| c.contains_symbol(sy.coordinate_rates[j])) {
-                    return Err(KaneError::BadKinematics { detail: format!("the definition of `{}` is not linear in the coordinate rates", sy.speeds[*u].0) });
+                    return Err(KaneError::BadKinematics {
+                        detail: format!(
+                            "the definition of `{}` is not linear in the coordinate rates",
+                            sy.speeds[*u].0
+                        ),
+                    });
                 }
                 row.push(c);
             }
             y.push(row);
             rhs.push(vec![Atom::var(sy.speeds[*u].1) - &substitute(e, &zero_rates)]);
         }
-        let x = linsolve::solve(y, rhs, &reference_configuration(sy))
-            .ok_or_else(|| KaneError::BadKinematics { detail: "the speed definitions cannot be solved for the coordinate rates (C is singular)".into() })?;
+        let x = linsolve::solve(y, rhs, &reference_configuration(sy)).ok_or_else(|| KaneError::BadKinematics {
+            detail: "the speed definitions cannot be solved for the coordinate rates (C is singular)".into(),
+        })?;
         for (k, &i) in unknown.iter().enumerate() {
             q_dot[i] = Some(x[k][0].clone());
         }
@@ -525,7 +573,9 @@ fn solve_kinematics(system: &System) -> Result<Vec<Atom>> {
     for (i, r) in q_dot.into_iter().enumerate() {
         let r = r.ok_or_else(|| KaneError::MissingKinematics { coordinate: sy.coordinates[i].0.clone() })?;
         if sy.coordinate_rates.iter().any(|s| r.contains_symbol(*s)) {
-            return Err(KaneError::BadKinematics { detail: format!("the rate of `{}` refers to coordinate rates", sy.coordinates[i].0) });
+            return Err(KaneError::BadKinematics {
+                detail: format!("the rate of `{}` refers to coordinate rates", sy.coordinates[i].0),
+            });
         }
         out.push(simplify(&r));
     }
@@ -564,7 +614,13 @@ impl KaneEquations {
         if name == "t" {
             return Some(Atom::var(s.time));
         }
-        s.coordinates.iter().chain(&s.speeds).chain(&s.parameters).chain(&s.inputs).find(|(n, _)| n == name).map(|(_, x)| Atom::var(*x))
+        s.coordinates
+            .iter()
+            .chain(&s.speeds)
+            .chain(&s.parameters)
+            .chain(&s.inputs)
+            .find(|(n, _)| n == name)
+            .map(|(_, x)| Atom::var(*x))
     }
 
     /// The coordinates a linearization eliminates through the configuration constraints
@@ -581,7 +637,8 @@ impl KaneEquations {
                 (0..self.symbols.coordinates.len())
                     .filter(|&i| {
                         let q = self.symbols.coordinates[i].1;
-                        dep_speeds.contains(&self.q_dot[i]) && self.position_residuals.iter().any(|f| f.contains_symbol(q))
+                        dep_speeds.contains(&self.q_dot[i])
+                            && self.position_residuals.iter().any(|f| f.contains_symbol(q))
                     })
                     .collect()
             }
@@ -602,14 +659,22 @@ impl KaneEquations {
     pub fn a1(&self) -> Vec<Vec<Atom>> {
         let (n, p) = (self.n_speeds(), self.n_independent);
         (0..n - p)
-            .map(|k| (0..n).map(|j| if j < p { -&self.a[k][j] } else { Atom::num(if j - p == k { 1 } else { 0 }) }).collect())
+            .map(|k| {
+                (0..n).map(|j| if j < p { -&self.a[k][j] } else { Atom::num(if j - p == k { 1 } else { 0 }) }).collect()
+            })
             .collect()
     }
 
     /// `A2 = [I A^T]`.
     pub fn a2(&self) -> Vec<Vec<Atom>> {
         let (n, p) = (self.n_speeds(), self.n_independent);
-        (0..p).map(|r| (0..n).map(|j| if j < p { Atom::num(if j == r { 1 } else { 0 }) } else { self.a[j - p][r].clone() }).collect()).collect()
+        (0..p)
+            .map(|r| {
+                (0..n)
+                    .map(|j| if j < p { Atom::num(if j == r { 1 } else { 0 }) } else { self.a[j - p][r].clone() })
+                    .collect()
+            })
+            .collect()
     }
 
     /// `T = [A1; A2 Q]` (Eq. 19).
@@ -620,7 +685,11 @@ impl KaneEquations {
         // that row of A2 Q is row r of Q, already simplified.
         let a2 = self.a2();
         t.extend(matmul(&a2, &self.q).into_iter().enumerate().map(|(r, row)| {
-            if (p..a2[r].len()).all(|j| a2[r][j].is_zero()) { row } else { row.iter().map(simplify).collect::<Vec<_>>() }
+            if (p..a2[r].len()).all(|j| a2[r][j].is_zero()) {
+                row
+            } else {
+                row.iter().map(simplify).collect::<Vec<_>>()
+            }
         }));
         t
     }
@@ -664,7 +733,9 @@ impl KaneEquations {
     /// generated `u_dot_corrected`). Without constraints there is nothing to shift and
     /// `corrected` is ignored.
     pub fn solve_outputs(&self, how: Inversion, constraint_forces: bool, corrected: bool) -> Result<Solution> {
-        crate::error::guarded("solving for u'", || crate::simplify::with_level(self.simplification, || self.solve_at_level(how, constraint_forces, corrected)))
+        crate::error::guarded("solving for u'", || {
+            crate::simplify::with_level(self.simplification, || self.solve_at_level(how, constraint_forces, corrected))
+        })
     }
 
     /// The shift `shift_k` of the `k`-th acceleration-level constraint in
@@ -715,7 +786,12 @@ impl KaneEquations {
             } else {
                 constraint_forces.iter().map(factored).collect()
             };
-            return Ok(Solution { u_dot: Accelerations::Linear { t, rhs }, constraint_forces, compact: None, corrected });
+            return Ok(Solution {
+                u_dot: Accelerations::Linear { t, rhs },
+                constraint_forces,
+                compact: None,
+                corrected,
+            });
         }
         // Name every compound entry of A, b1 = A' u_I + B', Q and F - L, and solve the p x p
         // block over those names: the closed form stays as small as the paper's.
@@ -729,21 +805,31 @@ impl KaneEquations {
             defs.push((sym, e));
             Atom::var(sym)
         };
-        let a: Vec<Vec<Atom>> = (0..n - p).map(|k| (0..p).map(|s| name(format!("A_{k}_{s}"), &self.a[k][s])).collect()).collect();
+        let a: Vec<Vec<Atom>> =
+            (0..n - p).map(|k| (0..p).map(|s| name(format!("A_{k}_{s}"), &self.a[k][s])).collect()).collect();
         let b1: Vec<Atom> = (0..n - p).map(|k| name(format!("b1_{k}"), &rhs[k])).collect();
         // Q is symmetric by construction: one name per pair, so `A2 Q A2^T` cancels what it
         // should (two names for one value would hide `x - x` from the simplifier).
         let mut qm: Vec<Vec<Atom>> = vec![Vec::with_capacity(n); n];
         for r in 0..n {
             for s in 0..n {
-                let e = if s < r && self.q[r][s] == self.q[s][r] { qm[s][r].clone() } else { name(format!("Q_{r}_{s}"), &self.q[r][s]) };
+                let e = if s < r && self.q[r][s] == self.q[s][r] {
+                    qm[s][r].clone()
+                } else {
+                    name(format!("Q_{r}_{s}"), &self.q[r][s])
+                };
                 qm[r].push(e);
             }
         }
         let fl: Vec<Atom> = (0..n).map(|r| name(format!("FL_{r}"), &(&self.f[r] - &self.l[r]))).collect();
         // A2 = [I A^T] over the names.
-        let a2: Vec<Vec<Atom>> =
-            (0..p).map(|r| (0..n).map(|j| if j < p { Atom::num(if j == r { 1 } else { 0 }) } else { a[j - p][r].clone() }).collect()).collect();
+        let a2: Vec<Vec<Atom>> = (0..p)
+            .map(|r| {
+                (0..n)
+                    .map(|j| if j < p { Atom::num(if j == r { 1 } else { 0 }) } else { a[j - p][r].clone() })
+                    .collect()
+            })
+            .collect();
         let a2t: Vec<Vec<Atom>> = (0..n).map(|j| (0..p).map(|r| a2[r][j].clone()).collect()).collect();
         let a2q = matmul(&a2, &qm);
         let m_r: Vec<Vec<Atom>> = matmul(&a2q, &a2t).iter().map(|r| r.iter().map(simplify).collect()).collect();
@@ -756,7 +842,8 @@ impl KaneEquations {
         let r: Vec<Vec<Atom>> = (0..p).map(|i| vec![simplify(&(&a2fl[i][0] - &corr[i][0]))]).collect();
         // With shifted constraints b1 becomes b1 + shift: the same elimination on a second
         // right-hand side, r - (A2 Q)_D shift.
-        let shift: Vec<Atom> = (0..if corrected { n - p } else { 0 }).map(|k| Atom::var(self.correction_symbol(k))).collect();
+        let shift: Vec<Atom> =
+            (0..if corrected { n - p } else { 0 }).map(|k| Atom::var(self.correction_symbol(k))).collect();
         let mut rc: Vec<Atom> = if corrected {
             let mut e_d = vec![vec![Atom::num(0)]; n];
             for k in 0..n - p {
@@ -772,7 +859,10 @@ impl KaneEquations {
         // so a zero diagonal entry means a speed that moves no mass.
         let mut m_r = m_r;
         if let Some(k) = (0..p).find(|&k| m_r[k][k].is_zero()) {
-            return Err(KaneError::StructurallySingular { matrix: "the reduced mass matrix A2 Q A2^T", null_combination: self.speed_names()[k].clone() });
+            return Err(KaneError::StructurallySingular {
+                matrix: "the reduced mass matrix A2 Q A2^T",
+                null_combination: self.speed_names()[k].clone(),
+            });
         }
         // An off-diagonal entry can be zero only once the names are expanded (the sleigh's,
         // where `A` is a tangent): tested on the values, it decouples the blocks exactly
@@ -814,7 +904,11 @@ impl KaneEquations {
                 let named = linsolve::mirrored(block.len(), |a, b| {
                     if single { c[a][b].clone() } else { name(format!("adj_{}_{}", block[a], block[b]), &c[a][b]) }
                 });
-                let d = if single { d } else { name(format!("det_{}", block[0]), &linsolve::laplace_first_row(&m, &named)) };
+                let d = if single {
+                    d
+                } else {
+                    name(format!("det_{}", block[0]), &linsolve::laplace_first_row(&m, &named))
+                };
                 for (a, &i) in block.iter().enumerate() {
                     det[i] = d.clone();
                     for (b, &j) in block.iter().enumerate() {
@@ -826,8 +920,10 @@ impl KaneEquations {
                 (0..p)
                     .map(|i| {
                         let num = batch(|ar| {
-                            let products: Vec<Atom> =
-                                (0..p).filter(|&j| !adj[i][j].is_zero() && !r[j].is_zero()).map(|j| ar.mul(&adj[i][j], &r[j])).collect();
+                            let products: Vec<Atom> = (0..p)
+                                .filter(|&j| !adj[i][j].is_zero() && !r[j].is_zero())
+                                .map(|j| ar.mul(&adj[i][j], &r[j]))
+                                .collect();
                             ar.sum(&products)
                         });
                         simplify(&(&num / &det[i]))
@@ -838,9 +934,16 @@ impl KaneEquations {
             // its terms are not multiplied out once per cofactor. Alone in its block it stays
             // as it is, so `u_D' = A u_I' + b1` can still cancel across it.
             let shared = |j: usize| blocks.iter().any(|b| b.len() > 1 && b.contains(&j));
-            let r: Vec<Atom> = r.iter().enumerate().map(|(j, e)| if shared(j) { name(format!("r_{j}"), e) } else { e.clone() }).collect();
-            let rc: Vec<Atom> =
-                rc.iter().enumerate().map(|(j, e)| if shared(j) { name(format!("rc_{j}"), e) } else { e.clone() }).collect();
+            let r: Vec<Atom> = r
+                .iter()
+                .enumerate()
+                .map(|(j, e)| if shared(j) { name(format!("r_{j}"), e) } else { e.clone() })
+                .collect();
+            let rc: Vec<Atom> = rc
+                .iter()
+                .enumerate()
+                .map(|(j, e)| if shared(j) { name(format!("rc_{j}"), e) } else { e.clone() })
+                .collect();
             (solve(&r), corrected.then(|| solve(&rc)))
         } else {
             // With a larger block (the double pendulum's, the bicycle's) the matrix is
@@ -915,7 +1018,12 @@ impl KaneEquations {
             // Substituting the intermediates back would unshare the whole program; the closed
             // forms stay over the intermediates.
             let compact = Compact { defs, u_dot: ud.clone(), constraint_forces: fc.clone(), u_dot_corrected };
-            return Ok(Solution { u_dot: Accelerations::Explicit(ud), constraint_forces: fc, compact: Some(compact), corrected });
+            return Ok(Solution {
+                u_dot: Accelerations::Explicit(ud),
+                constraint_forces: fc,
+                compact: Some(compact),
+                corrected,
+            });
         }
         // The expanded forms, for people and for comparisons with published equations.
         let mut def_map: HashMap<Symbol, Atom> = HashMap::new();
@@ -928,8 +1036,14 @@ impl KaneEquations {
         let constraint_forces: Vec<Atom> = fc.iter().map(full).collect();
         // A force that is identically zero (the knife edge does no work on the heading speed)
         // is emitted as an exact zero, not as a sum that cancels to rounding.
-        let fc = fc.into_iter().zip(&constraint_forces).map(|(c, f)| if is_zero(f) { Atom::num(0) } else { c }).collect();
-        Ok(Solution { u_dot, constraint_forces, compact: Some(Compact { defs, u_dot: ud, constraint_forces: fc, u_dot_corrected }), corrected })
+        let fc =
+            fc.into_iter().zip(&constraint_forces).map(|(c, f)| if is_zero(f) { Atom::num(0) } else { c }).collect();
+        Ok(Solution {
+            u_dot,
+            constraint_forces,
+            compact: Some(Compact { defs, u_dot: ud, constraint_forces: fc, u_dot_corrected }),
+            corrected,
+        })
     }
 
     /// `e` (an expanded polynomial in the speeds, such as an entry of the rhs) as
@@ -944,7 +1058,8 @@ impl KaneEquations {
         if crate::simplify::level() == crate::Simplification::Structural {
             return collect(e);
         }
-        let index: HashMap<Symbol, usize> = (0..self.n_speeds()).map(|k| (self.symbols.speeds[self.order[k]].1, k)).collect();
+        let index: HashMap<Symbol, usize> =
+            (0..self.n_speeds()).map(|k| (self.symbols.speeds[self.order[k]].1, k)).collect();
         batch(|ar| match crate::coefficients::monomial_coefficients(ar, e, &index) {
             Some(groups) => {
                 let terms: Vec<Atom> = groups.iter().map(|(m, c)| ar.mul(m, &collect(c))).collect();
@@ -960,7 +1075,11 @@ fn factored(e: &Atom) -> Atom {
     if crate::simplify::level() == crate::Simplification::Structural {
         return e.clone();
     }
-    if matches!(e.as_view(), symbolica::atom::AtomView::Add(_) | symbolica::atom::AtomView::Mul(_)) { e.factor() } else { e.clone() }
+    if matches!(e.as_view(), symbolica::atom::AtomView::Add(_) | symbolica::atom::AtomView::Mul(_)) {
+        e.factor()
+    } else {
+        e.clone()
+    }
 }
 
 fn matmul(a: &[Vec<Atom>], b: &[Vec<Atom>]) -> Vec<Vec<Atom>> {
@@ -970,7 +1089,8 @@ fn matmul(a: &[Vec<Atom>], b: &[Vec<Atom>]) -> Vec<Vec<Atom>> {
             (0..m)
                 .map(|j| {
                     batch(|ar| {
-                        let products: Vec<Atom> = row.iter().zip(b).map(|(x, b_row)| ar.mul(x, &b_row[j])).filter(|p| !p.is_zero()).collect();
+                        let products: Vec<Atom> =
+                            row.iter().zip(b).map(|(x, b_row)| ar.mul(x, &b_row[j])).filter(|p| !p.is_zero()).collect();
                         ar.sum(&products)
                     })
                 })

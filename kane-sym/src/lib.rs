@@ -45,18 +45,18 @@ mod vector;
 pub use error::{KaneError, Result};
 pub use frame::{Axis, Frame, Frames};
 pub use kane::{Inversion, KaneEquations, Solution};
+/// What a build script sets for the generated code, re-exported so kane-sym is its only
+/// build-dependency.
+pub use kane_codegen::{Config, MathBackend, Precision};
 pub use lower::{lower, lower_with_energy};
 pub use number::{IntoNumber, Number, number};
 pub use scene::Scene;
 pub use simplify::{Simplification, is_zero, simplify};
 pub use substitute::substitute;
-pub use symbols::{Role, Symbols};
-pub use system::{Inertia, Point, System};
-pub use vector::Vector;
 /// Symbolica's expression type, re-exported so users need not depend on Symbolica directly.
 pub use symbolica::atom::Atom;
 /// The trait that gives [`Atom`] its methods (`sin`, `cos`, `sqrt`, `pow`, ...).
 pub use symbolica::atom::AtomCore;
-/// What a build script sets for the generated code, re-exported so kane-sym is its only
-/// build-dependency.
-pub use kane_codegen::{Config, MathBackend, Precision};
+pub use symbols::{Role, Symbols};
+pub use system::{Inertia, Point, System};
+pub use vector::Vector;

@@ -14,7 +14,11 @@ use symbolica::atom::{Atom, AtomCore, Symbol};
 /// first; then one that does not vanish at the `reference` configuration (the substitution
 /// given, typically every coordinate zero: the upright, hanging or straight-ahead states
 /// models are built around and linearized about); then the shortest expression.
-pub fn solve(mut a: Vec<Vec<Atom>>, mut b: Vec<Vec<Atom>>, reference: &HashMap<Symbol, Atom>) -> Option<Vec<Vec<Atom>>> {
+pub fn solve(
+    mut a: Vec<Vec<Atom>>,
+    mut b: Vec<Vec<Atom>>,
+    reference: &HashMap<Symbol, Atom>,
+) -> Option<Vec<Vec<Atom>>> {
     let n = a.len();
     let m = b.first().map_or(0, |r| r.len());
     for k in 0..n {
@@ -108,7 +112,10 @@ pub fn adjugate(m: &[Vec<Atom>]) -> (Vec<Vec<Atom>>, Atom) {
             let minor = match rows.len() {
                 0 => Atom::num(1),
                 1 => m[rows[0]][cols[0]].clone(),
-                _ => product(&m[rows[0]][cols[0]], &m[rows[1]][cols[1]]) - product(&m[rows[0]][cols[1]], &m[rows[1]][cols[0]]),
+                _ => {
+                    product(&m[rows[0]][cols[0]], &m[rows[1]][cols[1]])
+                        - product(&m[rows[0]][cols[1]], &m[rows[1]][cols[0]])
+                }
             };
             adj[i][j] = if (i + j) % 2 == 0 { minor } else { -minor };
         }
@@ -158,8 +165,14 @@ mod tests {
         let cases = [
             (matrix(&[&["a"]]), "a"),
             (matrix(&[&["a", "b"], &["c", "d"]]), "a*d - b*c"),
-            (matrix(&[&["a", "b", "c"], &["d", "e", "f"], &["g", "h", "k"]]), "a*e*k - a*f*h - b*d*k + b*f*g + c*d*h - c*e*g"),
-            (matrix(&[&["a", "b", "0"], &["b", "d", "e*sin(x)"], &["0", "e*sin(x)", "k"]]), "a*d*k - a*e^2*sin(x)^2 - b^2*k"),
+            (
+                matrix(&[&["a", "b", "c"], &["d", "e", "f"], &["g", "h", "k"]]),
+                "a*e*k - a*f*h - b*d*k + b*f*g + c*d*h - c*e*g",
+            ),
+            (
+                matrix(&[&["a", "b", "0"], &["b", "d", "e*sin(x)"], &["0", "e*sin(x)", "k"]]),
+                "a*d*k - a*e^2*sin(x)^2 - b^2*k",
+            ),
         ];
         for (m, expected) in cases {
             let n = m.len();
@@ -182,7 +195,8 @@ mod tests {
         assert_eq!(coupled_blocks(&diagonal), vec![vec![0], vec![1], vec![2]]);
         let outer = matrix(&[&["a", "0", "x"], &["0", "b", "0"], &["x", "0", "c"]]);
         assert_eq!(coupled_blocks(&outer), vec![vec![0, 2], vec![1]]);
-        let chain = matrix(&[&["a", "0", "0", "0"], &["0", "b", "y", "0"], &["0", "y", "c", "z"], &["0", "0", "z", "d"]]);
+        let chain =
+            matrix(&[&["a", "0", "0", "0"], &["0", "b", "y", "0"], &["0", "y", "c", "z"], &["0", "0", "z", "d"]]);
         assert_eq!(coupled_blocks(&chain), vec![vec![0], vec![1, 2, 3]]);
     }
 }

@@ -167,7 +167,10 @@ impl Lowerer {
                 AtomView::Mul(m) if m.get_nargs() == 2 => {
                     let (f0, f1) = (m.iter().next().expect("two factors"), m.iter().nth(1).expect("two factors"));
                     match (f0, f1) {
-                        (AtomView::Var(_), AtomView::Num(n)) | (AtomView::Num(n), AtomView::Var(_)) if Self::rational(n.get_coeff_view())? == Rational::new(-1, 1).expect("nonzero denominator") => {
+                        (AtomView::Var(_), AtomView::Num(n)) | (AtomView::Num(n), AtomView::Var(_))
+                            if Self::rational(n.get_coeff_view())?
+                                == Rational::new(-1, 1).expect("nonzero denominator") =>
+                        {
                             (if matches!(f0, AtomView::Var(_)) { f0 } else { f1 }, true)
                         }
                         _ => return Ok(None),
@@ -188,7 +191,12 @@ impl Lowerer {
         let mut acc = terms[0];
         for &(s2, c2) in &terms[1..] {
             let (s1, c1) = acc;
-            let (sc, cs, cc, ss) = (self.graph.mul([s1, c2]), self.graph.mul([c1, s2]), self.graph.mul([c1, c2]), self.graph.mul([s1, s2]));
+            let (sc, cs, cc, ss) = (
+                self.graph.mul([s1, c2]),
+                self.graph.mul([c1, s2]),
+                self.graph.mul([c1, c2]),
+                self.graph.mul([s1, s2]),
+            );
             let nss = self.graph.neg(ss);
             acc = (self.graph.add([sc, cs]), self.graph.add([cc, nss]));
         }
@@ -202,11 +210,23 @@ impl Lowerer {
 
 /// The code generator's view of a solved model, with the energies when `with_energy` and the
 /// model defines them.
-pub fn lower_with_energy(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool, with_energy: bool) -> Result<Equations> {
-    crate::error::guarded("lowering to the code generator's graph", || lower_guarded(eqs, sol, with_constraint_forces, with_energy))
+pub fn lower_with_energy(
+    eqs: &KaneEquations,
+    sol: &Solution,
+    with_constraint_forces: bool,
+    with_energy: bool,
+) -> Result<Equations> {
+    crate::error::guarded("lowering to the code generator's graph", || {
+        lower_guarded(eqs, sol, with_constraint_forces, with_energy)
+    })
 }
 
-fn lower_guarded(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool, with_energy: bool) -> Result<Equations> {
+fn lower_guarded(
+    eqs: &KaneEquations,
+    sol: &Solution,
+    with_constraint_forces: bool,
+    with_energy: bool,
+) -> Result<Equations> {
     let s = &eqs.symbols;
     let mut l = Lowerer::for_equations(eqs, sol.corrected);
     let q_dot = l.all(&eqs.q_dot)?;

@@ -211,7 +211,10 @@ mod tests {
         assert_eq!(Number::from((3, -6)).to_atom(), Atom::num(-1) / Atom::num(2));
         // More digits than an i64 holds.
         let big = Number::parse("123456789012345678901234567890").unwrap().to_atom();
-        assert_eq!(big, Atom::num(123456789012345678i64) * Atom::num(1_000_000_000_000i64) + Atom::num(901234567890i64));
+        assert_eq!(
+            big,
+            Atom::num(123456789012345678i64) * Atom::num(1_000_000_000_000i64) + Atom::num(901234567890i64)
+        );
         assert_eq!(1e-30f64.into_number().unwrap().to_atom(), Atom::num(1) / pow10(30));
     }
 

@@ -140,7 +140,8 @@ fn null_vector(m: &[f64], p: usize) -> Option<Vec<f64>> {
 fn back_solve(m: &[f64], p: usize, pivots: &[usize], j: usize) -> Vec<f64> {
     let r = pivots.len();
     // Dense Gaussian elimination with partial pivoting on the small r × r system.
-    let mut a: Vec<Vec<f64>> = pivots.iter().map(|&i| pivots.iter().map(|&c| m[i * p + c]).chain([-m[i * p + j]]).collect()).collect();
+    let mut a: Vec<Vec<f64>> =
+        pivots.iter().map(|&i| pivots.iter().map(|&c| m[i * p + c]).chain([-m[i * p + j]]).collect()).collect();
     for col in 0..r {
         let best = (col..r).max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs())).expect("non-empty");
         a.swap(col, best);

@@ -56,16 +56,24 @@ impl Scene {
     pub fn apply(&self, system: &System) -> Result<System> {
         let mut s = system.clone();
         let mut map: HashMap<Symbol, Atom> = HashMap::new();
-        let not_declared = |name: &str, role| KaneError::NotDeclared { name: name.into(), role, model: system.name.clone() };
+        let not_declared =
+            |name: &str, role| KaneError::NotDeclared { name: name.into(), role, model: system.name.clone() };
         for (name, value) in &self.fixed {
-            let k = s.symbols.parameters.iter().position(|(n, _)| n == name).ok_or_else(|| not_declared(name, "parameter"))?;
+            let k = s
+                .symbols
+                .parameters
+                .iter()
+                .position(|(n, _)| n == name)
+                .ok_or_else(|| not_declared(name, "parameter"))?;
             let (_, sym) = s.symbols.parameters.remove(k);
             map.insert(sym, value.to_atom());
         }
         for name in &self.absent_inputs {
             let k = s.symbols.inputs.iter().position(|(n, _)| n == name).ok_or_else(|| not_declared(name, "input"))?;
             if s.symbols.prescribed.iter().any(|p| p.orders.contains(&s.symbols.inputs[k].1)) {
-                return Err(KaneError::unsupported(format!("`{name}` is a prescribed function of time; it cannot be absent")));
+                return Err(KaneError::unsupported(format!(
+                    "`{name}` is a prescribed function of time; it cannot be absent"
+                )));
             }
             let (_, sym) = s.symbols.inputs.remove(k);
             map.insert(sym, Atom::num(0));
@@ -108,7 +116,9 @@ impl Scene {
             *c = match c.clone() {
                 Constraint::Configuration(f) => Constraint::Configuration(e(&f)),
                 Constraint::Velocity(f) => Constraint::Velocity(e(&f)),
-                Constraint::NoSlip { frame, center, offset, direction } => Constraint::NoSlip { frame, center, offset: v(&offset), direction: v(&direction) },
+                Constraint::NoSlip { frame, center, offset, direction } => {
+                    Constraint::NoSlip { frame, center, offset: v(&offset), direction: v(&direction) }
+                }
             };
         }
         for a in s.angles.iter_mut().flatten() {

@@ -56,7 +56,11 @@ fn full(expr: &Atom) -> Atom {
         // `together`/`cancel` (most of a long chain's derivation time).
         let expanded = expr.expand();
         // Expanding again only matters where cosine powers were rewritten.
-        return if has_cos_power(expanded.as_view()) { reduce_cos_powers(expanded.as_view()).expand() } else { expanded };
+        return if has_cos_power(expanded.as_view()) {
+            reduce_cos_powers(expanded.as_view()).expand()
+        } else {
+            expanded
+        };
     }
     let t = expr.together();
     let reduced = reduce_cos_powers(t.as_view());

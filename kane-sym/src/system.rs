@@ -205,12 +205,11 @@ impl System {
     pub fn set_dependent_speeds(&mut self, names: &[&str]) -> Result<()> {
         let mut dep = Vec::new();
         for n in names {
-            let i = self
-                .symbols
-                .speeds
-                .iter()
-                .position(|(s, _)| s == n)
-                .ok_or_else(|| KaneError::NotDeclared { name: (*n).into(), role: "speed", model: self.name.clone() })?;
+            let i = self.symbols.speeds.iter().position(|(s, _)| s == n).ok_or_else(|| KaneError::NotDeclared {
+                name: (*n).into(),
+                role: "speed",
+                model: self.name.clone(),
+            })?;
             if dep.contains(&i) {
                 return Err(KaneError::DuplicateName { name: (*n).into() });
             }
@@ -227,12 +226,9 @@ impl System {
     pub fn set_dependent_coordinates(&mut self, names: &[&str]) -> Result<()> {
         let mut dep = Vec::new();
         for n in names {
-            let i = self
-                .symbols
-                .coordinates
-                .iter()
-                .position(|(s, _)| s == n)
-                .ok_or_else(|| KaneError::NotDeclared { name: (*n).into(), role: "coordinate", model: self.name.clone() })?;
+            let i = self.symbols.coordinates.iter().position(|(s, _)| s == n).ok_or_else(|| {
+                KaneError::NotDeclared { name: (*n).into(), role: "coordinate", model: self.name.clone() }
+            })?;
             if dep.contains(&i) {
                 return Err(KaneError::DuplicateName { name: (*n).into() });
             }
@@ -266,7 +262,11 @@ impl System {
     }
 
     fn symbol_of(&self, a: &Atom, what: &'static str) -> Result<Symbol> {
-        a.get_symbol().filter(|s| self.symbols.role(*s).is_some()).ok_or_else(|| KaneError::NotDeclared { name: a.to_string(), role: what, model: self.name.clone() })
+        a.get_symbol().filter(|s| self.symbols.role(*s).is_some()).ok_or_else(|| KaneError::NotDeclared {
+            name: a.to_string(),
+            role: what,
+            model: self.name.clone(),
+        })
     }
 
     fn coordinate_index(&self, q: &Atom) -> Result<usize> {
@@ -337,7 +337,12 @@ impl System {
     /// let body = s.orient_body_fixed("B", n, [(Axis::Z, &q[0]), (Axis::X, &q[1]), (Axis::Y, &q[2])]).unwrap();
     /// assert_eq!(s.frames().name(body), "B");
     /// ```
-    pub fn orient_body_fixed<const K: usize>(&mut self, name: &str, parent: Frame, rotations: [(Axis, &Atom); K]) -> Result<Frame> {
+    pub fn orient_body_fixed<const K: usize>(
+        &mut self,
+        name: &str,
+        parent: Frame,
+        rotations: [(Axis, &Atom); K],
+    ) -> Result<Frame> {
         let mut f = parent;
         for (k, (axis, angle)) in rotations.iter().enumerate() {
             let n = if k + 1 == K { name.to_string() } else { format!("{name}_{}", k + 1) };
@@ -349,7 +354,12 @@ impl System {
     /// A frame reached from `parent` by a space-fixed sequence: each rotation about an axis of
     /// `parent` (fixed in space), in the order given. A space-fixed sequence equals the
     /// body-fixed sequence of the same rotations in reverse order, which is how it is built.
-    pub fn orient_space_fixed<const K: usize>(&mut self, name: &str, parent: Frame, rotations: [(Axis, &Atom); K]) -> Result<Frame> {
+    pub fn orient_space_fixed<const K: usize>(
+        &mut self,
+        name: &str,
+        parent: Frame,
+        rotations: [(Axis, &Atom); K],
+    ) -> Result<Frame> {
         let mut reversed = rotations;
         reversed.reverse();
         self.orient_body_fixed(name, parent, reversed)
@@ -476,7 +486,9 @@ impl System {
     pub fn configuration_constraint(&mut self, f: Atom) -> Result<()> {
         self.symbols.check_known(&f, "a configuration constraint")?;
         if self.symbols.has_speed(&f) {
-            return Err(KaneError::ConstraintMismatch { detail: format!("configuration constraint `{f}` contains speeds; state it as a velocity constraint") });
+            return Err(KaneError::ConstraintMismatch {
+                detail: format!("configuration constraint `{f}` contains speeds; state it as a velocity constraint"),
+            });
         }
         self.constraints.push(Constraint::Configuration(f));
         Ok(())

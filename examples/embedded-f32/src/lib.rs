@@ -34,8 +34,15 @@ mod tests {
         extern crate std;
         let (q32, u32_, p32, w32) = (f(&q), f(&u), f(&p), f(&w));
         let mut out = [0.0f32; 3];
-        super::paper_ex2::u_dot(0.0, &q32.try_into().unwrap(), &u32_.try_into().unwrap(), &p32.try_into().unwrap(), &w32.try_into().unwrap(), &mut out)
-            .unwrap();
+        super::paper_ex2::u_dot(
+            0.0,
+            &q32.try_into().unwrap(),
+            &u32_.try_into().unwrap(),
+            &p32.try_into().unwrap(),
+            &w32.try_into().unwrap(),
+            &mut out,
+        )
+        .unwrap();
         for i in 0..3 {
             let rel = ((out[i] as f64) - ref64[i]).abs() / ref64[i].abs().max(1e-3);
             assert!(rel < 1e-5, "u{}': f32 {} vs f64 {} (rel {rel:e})", i + 1, out[i], ref64[i]);
@@ -71,11 +78,22 @@ mod tests {
                     let (q32, u32_, p32, w32) = (r32(&q), r32(&u), r32(&p), r32(&w));
                     let back = |v: &[f32]| v.iter().map(|x| *x as f64).collect::<Vec<f64>>();
                     let mut reference = [0.0f64; m::NU];
-                    if kane_runtime::models::$m64::Model.u_dot(0.0, &back(&q32), &back(&u32_), &back(&p32), &back(&w32), &mut reference).is_err() {
+                    if kane_runtime::models::$m64::Model
+                        .u_dot(0.0, &back(&q32), &back(&u32_), &back(&p32), &back(&w32), &mut reference)
+                        .is_err()
+                    {
                         continue;
                     }
                     let mut out = [0.0f32; m::NU];
-                    m::u_dot(0.0, &q32.try_into().unwrap(), &u32_.try_into().unwrap(), &p32.try_into().unwrap(), &w32.try_into().unwrap(), &mut out).unwrap();
+                    m::u_dot(
+                        0.0,
+                        &q32.try_into().unwrap(),
+                        &u32_.try_into().unwrap(),
+                        &p32.try_into().unwrap(),
+                        &w32.try_into().unwrap(),
+                        &mut out,
+                    )
+                    .unwrap();
                     let scale = reference.iter().fold(0.0f64, |a, x| a.max(x.abs()));
                     let err = out.iter().zip(&reference).fold(0.0f64, |a, (x, y)| a.max((*x as f64 - y).abs())) / scale;
                     let ulps = err / f32::EPSILON as f64;
@@ -83,26 +101,43 @@ mod tests {
                     sum += ulps;
                     count += 1;
                 }
-                println!("{}: f32 u' norm-wise, worst {worst:.1} ulps, mean {:.1} ulps over {count} states", m::NAME, sum / count as f64);
+                println!(
+                    "{}: f32 u' norm-wise, worst {worst:.1} ulps, mean {:.1} ulps over {count} states",
+                    m::NAME,
+                    sum / count as f64
+                );
                 assert!(count >= 150 && worst < 300.0, "{}: worst {worst} f32 ulps over {count} states", m::NAME);
             }};
         }
         type State = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
         table!(paper_ex2, paper_ex2, |r: &mut dyn FnMut(f64, f64) -> f64| -> State {
             let (z, u1, alpha) = (r(-2.0, 2.0), r(-2.0, 2.0), r(-1.0, 1.0));
-            (std::vec![r(-2.0, 2.0), r(-2.0, 2.0), z], std::vec![u1, r(-2.0, 2.0), z * u1 + alpha], std::vec![r(0.5, 5.0)],
-             std::vec![r(-3.0, 3.0), r(-3.0, 3.0), r(-3.0, 3.0), alpha, r(-1.0, 1.0)])
+            (
+                std::vec![r(-2.0, 2.0), r(-2.0, 2.0), z],
+                std::vec![u1, r(-2.0, 2.0), z * u1 + alpha],
+                std::vec![r(0.5, 5.0)],
+                std::vec![r(-3.0, 3.0), r(-3.0, 3.0), r(-3.0, 3.0), alpha, r(-1.0, 1.0)],
+            )
         });
         table!(paper_ex3, paper_ex3, |r: &mut dyn FnMut(f64, f64) -> f64| -> State {
             let (a, b, c, x0) = (r(0.5, 2.0), r(0.5, 2.0), r(0.5, 2.0), r(-1.0, 1.0));
             let th = r(0.2, 2.9) * if r(0.0, 1.0) < 0.5 { 1.0 } else { -1.0 };
             let (x, y) = (x0 + (c / a).sqrt() * th.cos(), (c / b).sqrt() * th.sin());
             let u1 = r(-2.0, 2.0);
-            (std::vec![x, y], std::vec![u1, -a * (x - x0) / (b * y) * u1], std::vec![r(0.5, 5.0), r(0.5, 5.0), a, b, c, x0], std::vec![])
+            (
+                std::vec![x, y],
+                std::vec![u1, -a * (x - x0) / (b * y) * u1],
+                std::vec![r(0.5, 5.0), r(0.5, 5.0), a, b, c, x0],
+                std::vec![],
+            )
         });
         table!(pendulum_cart_2, pendulum_cart_2, |r: &mut dyn FnMut(f64, f64) -> f64| -> State {
-            (std::vec![r(-3.0, 3.0), r(-3.0, 3.0), r(-3.0, 3.0)], std::vec![r(-2.0, 2.0), r(-2.0, 2.0), r(-2.0, 2.0)],
-             std::vec![r(0.5, 2.0), r(0.5, 2.0), r(0.5, 2.0), r(0.5, 1.5), r(0.5, 1.5), 9.81], std::vec![r(-5.0, 5.0)])
+            (
+                std::vec![r(-3.0, 3.0), r(-3.0, 3.0), r(-3.0, 3.0)],
+                std::vec![r(-2.0, 2.0), r(-2.0, 2.0), r(-2.0, 2.0)],
+                std::vec![r(0.5, 2.0), r(0.5, 2.0), r(0.5, 2.0), r(0.5, 1.5), r(0.5, 1.5), 9.81],
+                std::vec![r(-5.0, 5.0)],
+            )
         });
         table!(pendulum_cart_5, pendulum_cart_5, |r: &mut dyn FnMut(f64, f64) -> f64| -> State {
             let q = (0..6).map(|_| r(-3.0, 3.0)).collect();

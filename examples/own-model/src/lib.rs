@@ -11,7 +11,15 @@ pub const PARAMETERS: [f64; crane::NP] = [50.0, 200.0, 5.0, 0.05, 0.1, 3.0, 9.81
 
 /// A state on the constraints: the load hangs at `(x, y)` off the vertical, the trolley at `s`,
 /// with independent speeds `v, vx, vy`; `z`, `phi`, `vz`, `omega` from the constraints.
-pub fn consistent_state(p: &[f64; crane::NP], s: f64, x: f64, y: f64, v: f64, vx: f64, vy: f64) -> ([f64; 5], [f64; 5]) {
+pub fn consistent_state(
+    p: &[f64; crane::NP],
+    s: f64,
+    x: f64,
+    y: f64,
+    v: f64,
+    vx: f64,
+    vy: f64,
+) -> ([f64; 5], [f64; 5]) {
     let (r, l) = (p[4], p[5]);
     let z = -(l * l - x * x - y * y).sqrt();
     ([s, x, y, z, -s / r], [v, vx, vy, -(x * vx + y * vy) / z, -v / r])
@@ -25,9 +33,18 @@ pub fn controller(p: &[f64; crane::NP], q: &[f64; crane::NQ], u: &[f64; crane::N
 }
 
 /// One classical Runge-Kutta step of the full-order equations `q' = C u + D`, `u'` (Eq. 19).
-pub fn rk4_step(q: &mut [f64; crane::NQ], u: &mut [f64; crane::NU], p: &[f64; crane::NP], force: f64, t: f64, dt: f64) -> Result<(), crane::EvalError> {
+pub fn rk4_step(
+    q: &mut [f64; crane::NQ],
+    u: &mut [f64; crane::NU],
+    p: &[f64; crane::NP],
+    force: f64,
+    t: f64,
+    dt: f64,
+) -> Result<(), crane::EvalError> {
     let w = [force];
-    let f = |q: &[f64; crane::NQ], u: &[f64; crane::NU]| -> Result<([f64; crane::NQ], [f64; crane::NU]), crane::EvalError> {
+    let f = |q: &[f64; crane::NQ],
+             u: &[f64; crane::NU]|
+     -> Result<([f64; crane::NQ], [f64; crane::NU]), crane::EvalError> {
         let (mut qd, mut ud) = ([0.0; crane::NQ], [0.0; crane::NU]);
         crane::q_dot(t, q, u, p, &w, &mut qd)?;
         crane::u_dot(t, q, u, p, &w, &mut ud)?;

@@ -19,11 +19,22 @@ fn main() -> Result<(), crane::EvalError> {
             let mut u_dot = [0.0; crane::NU];
             crane::u_dot(t, &q, &u, &p, &[force], &mut u_dot)?;
             crane::constraint_forces(t, &q, &u, &u_dot, &p, &[force], &mut fc)?;
-            println!("t = {:5.2} s  s = {:+.4} m  load (x, y) = ({:+.4}, {:+.4}) m  F = {:+9.3} N  F^c_vx = {:+9.3} N", t + dt, q[0], q[1], q[2], force, fc[1]);
+            println!(
+                "t = {:5.2} s  s = {:+.4} m  load (x, y) = ({:+.4}, {:+.4}) m  F = {:+9.3} N  F^c_vx = {:+9.3} N",
+                t + dt,
+                q[0],
+                q[1],
+                q[2],
+                force,
+                fc[1]
+            );
         }
     }
     let mut residual = [0.0; crane::N_POSITION_CONSTRAINTS];
     crane::residual_position(20.0, &q, &p, &[0.0], &mut residual)?;
-    println!("largest swing radius {max_sway:.4} m; constraint residuals after 20 s: {:.1e} m^2, {:.1e} m", residual[0], residual[1]);
+    println!(
+        "largest swing radius {max_sway:.4} m; constraint residuals after 20 s: {:.1e} m^2, {:.1e} m",
+        residual[0], residual[1]
+    );
     Ok(())
 }

@@ -19,16 +19,30 @@ fn u_dot_matches_lagrange_multipliers() {
     };
     for _ in 0..50 {
         let p: [f64; crane::NP] = std::array::from_fn(|i| PARAMETERS[i] * (1.0 + 0.5 * next()));
-        let (q, u) = consistent_state(&p, next(), 0.6 * p[5] * next(), 0.6 * p[5] * next(), 2.0 * next(), next(), next());
+        let (q, u) =
+            consistent_state(&p, next(), 0.6 * p[5] * next(), 0.6 * p[5] * next(), 2.0 * next(), next(), next());
         cases.push((q, u, p, 100.0 * next()));
     }
-    let text: String = cases.iter().map(|(q, u, p, f)| format!("{:?} {:?} {:?} {f:?}\n", q, u, p)).collect::<String>().replace(['[', ']', ','], " ");
+    let text: String = cases
+        .iter()
+        .map(|(q, u, p, f)| format!("{:?} {:?} {:?} {f:?}\n", q, u, p))
+        .collect::<String>()
+        .replace(['[', ']', ','], " ");
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/reference/own_model.py");
-    let mut child = Command::new("python3").arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().expect("python3 runs the reference");
+    let mut child = Command::new("python3")
+        .arg(script)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("python3 runs the reference");
     child.stdin.take().unwrap().write_all(text.as_bytes()).unwrap();
     let out = child.wait_with_output().unwrap();
     assert!(out.status.success());
-    let reference: Vec<Vec<f64>> = String::from_utf8(out.stdout).unwrap().lines().map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect()).collect();
+    let reference: Vec<Vec<f64>> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
+        .collect();
     let mut worst: f64 = 0.0;
     for ((q, u, p, f), want) in cases.iter().zip(&reference) {
         let mut got = [0.0; crane::NU];

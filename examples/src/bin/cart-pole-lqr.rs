@@ -97,8 +97,17 @@ fn run() -> Result<String, String> {
     force.push(*force.last().unwrap_or(&0.0));
     std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
     let svg = out.join("cart_pole_lqr.svg");
-    kane_examples::plot::lines(&svg, "Cart-pole, LQR on the generated linearization, nonlinear plant", &ts, &[("cart q0 [m]", cart.clone()), ("angle q1 - pi/2 [rad]", angle.clone()), ("force F / 10 [N]", force.iter().map(|f| f / 10.0).collect())])
-        .map_err(|e| e.to_string())?;
+    kane_examples::plot::lines(
+        &svg,
+        "Cart-pole, LQR on the generated linearization, nonlinear plant",
+        &ts,
+        &[
+            ("cart q0 [m]", cart.clone()),
+            ("angle q1 - pi/2 [rad]", angle.clone()),
+            ("force F / 10 [N]", force.iter().map(|f| f / 10.0).collect()),
+        ],
+    )
+    .map_err(|e| e.to_string())?;
     let tail = |v: &[f64]| v[v.len() - 100..].iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let summary = json!({
         "A": a, "B": b, "K": k.iter().copied().collect::<Vec<_>>(),

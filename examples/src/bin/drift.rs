@@ -38,7 +38,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("baumgarte 10/s", Stabilization::Baumgarte { alpha: 10.0, beta: 10.0 }),
         ("baumgarte 40/s", Stabilization::Baumgarte { alpha: 40.0, beta: 40.0 }),
     ];
-    println!("| scenario ({t_end} s) | remedy | worst position residual | worst velocity residual | worst relative energy error | rhs calls | projections | wall time |");
+    println!(
+        "| scenario ({t_end} s) | remedy | worst position residual | worst velocity residual | worst relative energy error | rhs calls | projections | wall time |"
+    );
     println!("|---|---|---|---|---|---|---|---|");
     let mut json = Vec::new();
     for sc in scenarios()? {
@@ -46,7 +48,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             continue;
         }
         for (label, stabilization) in remedies {
-            let s = Simulation { t_end, samples: 1001, method: Method::Dopri5 { rtol: 1e-8, atol: 1e-10 }, stabilization, ..sc.sim.clone() };
+            let s = Simulation {
+                t_end,
+                samples: 1001,
+                method: Method::Dopri5 { rtol: 1e-8, atol: 1e-10 },
+                stabilization,
+                ..sc.sim.clone()
+            };
             let mut best = f64::INFINITY;
             let mut rec = None;
             for _ in 0..3 {
@@ -58,7 +66,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let (rp, rv, de) = (worst(&rec.residual_position), worst(&rec.residual_velocity), energy_error(&rec));
             let rp_s = if sc.model.n_position_constraints() == 0 { "—".to_string() } else { format!("{rp:.1e}") };
             let de_s = if sc.model.has_energy() { format!("{de:.1e}") } else { "—".to_string() };
-            println!("| {} | {label} | {rp_s} | {rv:.1e} | {de_s} | {} | {} | {:.2} ms |", sc.name, rec.rhs_calls, rec.projections, best * 1e3);
+            println!(
+                "| {} | {label} | {rp_s} | {rv:.1e} | {de_s} | {} | {} | {:.2} ms |",
+                sc.name,
+                rec.rhs_calls,
+                rec.projections,
+                best * 1e3
+            );
             json.push(serde_json::json!({"scenario": sc.name, "t_end": t_end, "remedy": label, "worst_position_residual": rp, "worst_velocity_residual": rv,
                 "worst_relative_energy_error": if de.is_nan() { serde_json::Value::Null } else { serde_json::json!(de) }, "rhs_calls": rec.rhs_calls, "projections": rec.projections, "wall_seconds": best}));
         }

@@ -72,7 +72,8 @@ fn run() -> Result<(), String> {
             "peak_memory_bytes": peak_memory_bytes(),
             "op_counts": counts,
         });
-        write_atomic(&report, &(serde_json::to_string_pretty(&json).expect("json") + "\n")).map_err(|e| e.to_string())?;
+        write_atomic(&report, &(serde_json::to_string_pretty(&json).expect("json") + "\n"))
+            .map_err(|e| e.to_string())?;
     }
     Ok(())
 }
@@ -91,6 +92,11 @@ fn main() -> ExitCode {
 fn peak_memory_bytes() -> serde_json::Value {
     std::fs::read_to_string("/proc/self/status")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("VmHWM:")).and_then(|l| l.split_whitespace().nth(1)).and_then(|kb| kb.parse::<u64>().ok()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<u64>().ok())
+        })
         .map_or(serde_json::Value::Null, |kb| (kb * 1024).into())
 }

@@ -34,7 +34,9 @@ fn run() -> Result<String, String> {
         ["--list"] => Ok(kane_runtime::models::ALL.iter().map(|m| m.name().to_string() + "\n").collect()),
         ["--describe", name] => Ok(serde_json::to_string_pretty(&describe(model(name)?)).expect("json") + "\n"),
         ["--time", iters, name] => {
-            let iters: u64 = iters.parse().map_err(|_| format!("--time needs a positive whole number of iterations, got `{iters}`"))?;
+            let iters: u64 = iters
+                .parse()
+                .map_err(|_| format!("--time needs a positive whole number of iterations, got `{iters}`"))?;
             if iters == 0 {
                 return Err("--time needs at least one iteration".into());
             }
@@ -55,7 +57,14 @@ fn run() -> Result<String, String> {
             let t0 = Instant::now();
             for i in 0..iters {
                 let c = &cases[(i as usize) % cases.len()];
-                let _ = m.u_dot(std::hint::black_box(c.t), std::hint::black_box(&c.q), std::hint::black_box(&c.u), &c.p, &c.w, &mut out);
+                let _ = m.u_dot(
+                    std::hint::black_box(c.t),
+                    std::hint::black_box(&c.q),
+                    std::hint::black_box(&c.u),
+                    &c.p,
+                    &c.w,
+                    &mut out,
+                );
                 std::hint::black_box(&out);
             }
             let ns = t0.elapsed().as_nanos() as f64 / iters as f64;

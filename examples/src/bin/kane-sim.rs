@@ -29,11 +29,17 @@ fn partitions(name: &str) -> Option<&'static [&'static dyn Model]> {
 fn run() -> Result<String, String> {
     let usage = "usage: kane-sim <model> --method <rk4|dopri5> [--rtol x] [--atol y] [--dt h] [--stabilize none|baumgarte|projection] [--alpha a] [--beta b] [--samples k] < start.json";
     let mut args = std::env::args().skip(1);
-    let (mut name, mut method, mut rtol, mut atol, mut dt, mut samples, mut stabilize) = (None, None, 1e-8, 1e-10, None, 101usize, "none".to_string());
+    let (mut name, mut method, mut rtol, mut atol, mut dt, mut samples, mut stabilize) =
+        (None, None, 1e-8, 1e-10, None, 101usize, "none".to_string());
     let (mut alpha, mut beta) = (10.0, 10.0);
     while let Some(a) = args.next() {
         let mut val = |flag: &str| args.next().ok_or_else(|| format!("{flag} needs a value\n{usage}"));
-        let num = |flag: &str, v: String| v.parse::<f64>().ok().filter(|x| x.is_finite() && *x > 0.0).ok_or_else(|| format!("{flag} needs a positive number, got `{v}`"));
+        let num = |flag: &str, v: String| {
+            v.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite() && *x > 0.0)
+                .ok_or_else(|| format!("{flag} needs a positive number, got `{v}`"))
+        };
         match a.as_str() {
             "--method" => method = Some(val("--method")?),
             "--rtol" => rtol = num("--rtol", val("--rtol")?)?,
@@ -41,7 +47,11 @@ fn run() -> Result<String, String> {
             "--dt" => dt = Some(num("--dt", val("--dt")?)?),
             "--samples" => {
                 let v = val("--samples")?;
-                samples = v.parse().ok().filter(|k| *k >= 2).ok_or_else(|| format!("--samples needs a whole number >= 2, got `{v}`"))?
+                samples = v
+                    .parse()
+                    .ok()
+                    .filter(|k| *k >= 2)
+                    .ok_or_else(|| format!("--samples needs a whole number >= 2, got `{v}`"))?
             }
             "--stabilize" => stabilize = val("--stabilize")?,
             "--alpha" => alpha = num("--alpha", val("--alpha")?)?,
@@ -81,12 +91,28 @@ fn run() -> Result<String, String> {
     let obj: &Map<String, Value> = doc.as_object().ok_or("the input must be a JSON object")?;
     let start = parse_state(m, obj, "t0", &["t_end"])?;
     let t_end = number(obj.get("t_end").ok_or("missing `t_end`")?, "`t_end`")?;
-    let sim = Simulation { params: start.p, inputs: start.w, q0: start.q, u0: start.u, t0: start.t, t_end, samples, method, stabilization };
+    let sim = Simulation {
+        params: start.p,
+        inputs: start.w,
+        q0: start.q,
+        u0: start.u,
+        t0: start.t,
+        t_end,
+        samples,
+        method,
+        stabilization,
+    };
     let t0 = Instant::now();
     let rec = simulate(m, &sim, &|_, _| {}).map_err(|e| e.to_string())?;
     let wall = t0.elapsed().as_secs_f64();
     let by_name = |rows: &[Vec<f64>], names: &[&str]| -> Value {
-        Value::Object(names.iter().enumerate().map(|(i, n)| (n.to_string(), json!(rows.iter().map(|r| r[i]).collect::<Vec<_>>()))).collect())
+        Value::Object(
+            names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (n.to_string(), json!(rows.iter().map(|r| r[i]).collect::<Vec<_>>())))
+                .collect(),
+        )
     };
     let out = json!({
         "model": name,

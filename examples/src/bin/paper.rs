@@ -48,8 +48,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let rec = simulate(models::by_name("paper_ex3").expect("compiled in"), &sim, &|_, _| {})?;
     let col = |rows: &[Vec<f64>], i: usize| rows.iter().map(|r| r[i]).collect::<Vec<_>>();
-    kane_examples::plot::lines(&out.join("ex3_coordinates.svg"), "Example 3: generalized coordinates (Fig. 3)", &rec.t, &[("x", col(&rec.q, 0)), ("y", col(&rec.q, 1))])?;
-    kane_examples::plot::lines(&out.join("ex3_speeds.svg"), "Example 3: generalized speeds (Fig. 4)", &rec.t, &[("u1", col(&rec.u, 0)), ("u2", col(&rec.u, 1))])?;
+    kane_examples::plot::lines(
+        &out.join("ex3_coordinates.svg"),
+        "Example 3: generalized coordinates (Fig. 3)",
+        &rec.t,
+        &[("x", col(&rec.q, 0)), ("y", col(&rec.q, 1))],
+    )?;
+    kane_examples::plot::lines(
+        &out.join("ex3_speeds.svg"),
+        "Example 3: generalized speeds (Fig. 4)",
+        &rec.t,
+        &[("u1", col(&rec.u, 0)), ("u2", col(&rec.u, 1))],
+    )?;
     kane_examples::plot::lines(
         &out.join("ex3_constraint_forces.svg"),
         "Example 3: constraint forces, Eq. 123 (Fig. 5)",

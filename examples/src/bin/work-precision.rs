@@ -49,11 +49,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             (None, Some(_)) => {
                 let r = decimal_reference(&sc)?;
                 let f64_error = tightest()?.iter().zip(&r.state).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-                println!("\nreference of {}: {}; estimated error {:.1e}; DOPRI5 at rtol 1e-14 in f64 is {f64_error:.1e} from it", sc.name, r.how, r.error_estimate);
+                println!(
+                    "\nreference of {}: {}; estimated error {:.1e}; DOPRI5 at rtol 1e-14 in f64 is {f64_error:.1e} from it",
+                    sc.name, r.how, r.error_estimate
+                );
                 Some(r.state)
             }
             (None, None) => {
-                println!("\nreference of {}: DOPRI5 at rtol 1e-14, atol 1e-16 in f64 (no independent formulation)", sc.name);
+                println!(
+                    "\nreference of {}: DOPRI5 at rtol 1e-14, atol 1e-16 in f64 (no independent formulation)",
+                    sc.name
+                );
                 Some(tightest()?)
             }
         };
@@ -96,15 +102,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!("| {name} | {err:.2e} | {} | {:.1} µs |", rec.rhs_calls, best * 1e6);
             rows.push((name, err, rec.rhs_calls, best));
         }
-        let json: Vec<_> = rows.iter().map(|(n, e, c, w)| serde_json::json!({"method": n, "error": e, "rhs_calls": c, "wall_seconds": w})).collect();
+        let json: Vec<_> = rows
+            .iter()
+            .map(|(n, e, c, w)| serde_json::json!({"method": n, "error": e, "rhs_calls": c, "wall_seconds": w}))
+            .collect();
         std::fs::write(out.join(format!("{}.json", sc.name)), serde_json::to_string_pretty(&json)? + "\n")?;
         plot(&out.join(format!("{}.svg", sc.name)), sc.title, &rows)?;
     }
     Ok(())
 }
 
-fn plot(svg: &std::path::Path, title: &str, rows: &[(String, f64, usize, f64)]) -> Result<(), Box<dyn std::error::Error>> {
-    let series: Vec<(&str, Vec<(f64, f64)>)> =
-        ["rk4", "dopri5"].iter().map(|prefix| (*prefix, rows.iter().filter(|r| r.0.starts_with(prefix)).map(|r| (r.3, r.1.max(1e-17))).collect())).collect();
+fn plot(
+    svg: &std::path::Path,
+    title: &str,
+    rows: &[(String, f64, usize, f64)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let series: Vec<(&str, Vec<(f64, f64)>)> = ["rk4", "dopri5"]
+        .iter()
+        .map(|prefix| {
+            (*prefix, rows.iter().filter(|r| r.0.starts_with(prefix)).map(|r| (r.3, r.1.max(1e-17))).collect())
+        })
+        .collect();
     kane_examples::plot::loglog(svg, title, "wall time [s]", "error", &series)
 }

@@ -72,7 +72,12 @@ pub(crate) fn neg(e: Expr) -> Expr {
 
 /// `f(args...)`.
 pub(crate) fn call(f: Expr, args: Vec<Expr>) -> Expr {
-    Expr::Call(syn::ExprCall { attrs: vec![], func: Box::new(f), paren_token: Default::default(), args: args.into_iter().collect() })
+    Expr::Call(syn::ExprCall {
+        attrs: vec![],
+        func: Box::new(f),
+        paren_token: Default::default(),
+        args: args.into_iter().collect(),
+    })
 }
 
 /// `(a, b)`.
@@ -118,18 +123,30 @@ pub(crate) fn binary(left: Expr, op: Op, right: Expr) -> Expr {
             let syn::ExprBinary { attrs, left: r1, op: op2, right: r2 } = b;
             Expr::Binary(syn::ExprBinary { attrs, left: Box::new(binary(left, op, *r1)), op: op2, right: r2 })
         }
-        right => Expr::Binary(syn::ExprBinary { attrs: vec![], left: Box::new(left), op: op.syn(), right: Box::new(right) }),
+        right => {
+            Expr::Binary(syn::ExprBinary { attrs: vec![], left: Box::new(left), op: op.syn(), right: Box::new(right) })
+        }
     }
 }
 
 /// `let name = value;`, or `let (a, b) = value;` for two names.
 pub(crate) fn let_stmt(names: &[&str], value: Expr) -> Stmt {
     let pat_ident = |n: &str| {
-        syn::Pat::Ident(syn::PatIdent { attrs: vec![], by_ref: None, mutability: None, ident: rust_ident(n), subpat: None })
+        syn::Pat::Ident(syn::PatIdent {
+            attrs: vec![],
+            by_ref: None,
+            mutability: None,
+            ident: rust_ident(n),
+            subpat: None,
+        })
     };
     let pat = match names {
         [one] => pat_ident(one),
-        many => syn::Pat::Tuple(syn::PatTuple { attrs: vec![], paren_token: Default::default(), elems: many.iter().map(|n| pat_ident(n)).collect() }),
+        many => syn::Pat::Tuple(syn::PatTuple {
+            attrs: vec![],
+            paren_token: Default::default(),
+            elems: many.iter().map(|n| pat_ident(n)).collect(),
+        }),
     };
     Stmt::Local(syn::Local {
         attrs: vec![],
@@ -144,7 +161,12 @@ pub(crate) fn let_stmt(names: &[&str], value: Expr) -> Stmt {
 /// `target = value;`.
 pub(crate) fn assign_stmt(target: Expr, value: Expr) -> Stmt {
     Stmt::Expr(
-        Expr::Assign(syn::ExprAssign { attrs: vec![], left: Box::new(target), eq_token: Default::default(), right: Box::new(value) }),
+        Expr::Assign(syn::ExprAssign {
+            attrs: vec![],
+            left: Box::new(target),
+            eq_token: Default::default(),
+            right: Box::new(value),
+        }),
         Some(Default::default()),
     )
 }
@@ -180,7 +202,10 @@ impl Splices {
             for stmt in stmts {
                 match placeholder(&stmt) {
                     Some(k) => {
-                        let body = held.get_mut(k).and_then(Option::take).ok_or_else(|| format!("body placeholder {k} is unknown or used twice"))?;
+                        let body = held
+                            .get_mut(k)
+                            .and_then(Option::take)
+                            .ok_or_else(|| format!("body placeholder {k} is unknown or used twice"))?;
                         f.block.stmts.extend(body);
                     }
                     None => f.block.stmts.push(stmt),
@@ -210,7 +235,9 @@ fn placeholder(stmt: &Stmt) -> Option<usize> {
 /// Print statements the way the emitted module prints them, as the body of `fn f()`.
 #[cfg(test)]
 pub(crate) fn print(stmts: Vec<Stmt>) -> String {
-    let mut file: syn::File = syn::parse_quote!(fn f() {});
+    let mut file: syn::File = syn::parse_quote!(
+        fn f() {}
+    );
     let syn::Item::Fn(f) = &mut file.items[0] else { unreachable!("parsed a function") };
     f.block.stmts = stmts;
     prettyplease::unparse(&file)
@@ -235,7 +262,10 @@ mod tests {
             (binary(a.clone(), Op::Mul, paren(binary(b.clone(), Op::Div, c.clone()))), "a * (b / c)"),
             (binary(a.clone(), Op::Add, neg(float("0.5"))), "a + -0.5"),
             (neg(paren(binary(a.clone(), Op::Mul, b.clone()))), "-(a * b)"),
-            (call(path(true, &["libm", "pow"]), vec![index(ident("kk"), 3), neg(float("1e-5"))]), "::libm::pow(kk[3], -1e-5)"),
+            (
+                call(path(true, &["libm", "pow"]), vec![index(ident("kk"), 3), neg(float("1e-5"))]),
+                "::libm::pow(kk[3], -1e-5)",
+            ),
         ];
         for (tree, text) in cases {
             let printed = print(vec![assign_stmt(ident("x"), tree.clone())]);
@@ -250,9 +280,15 @@ mod tests {
         let stmts = vec![
             let_stmt(&["k0"], ident("q1")),
             let_stmt(&["k1", "k2"], call(path(true, &["libm", "sincos"]), vec![ident("q1")])),
-            assign_stmt(tuple(vec![index(ident("kk"), 0), index(ident("kk"), 1)]), call(path(false, &["f64", "sin_cos"]), vec![ident("q2")])),
+            assign_stmt(
+                tuple(vec![index(ident("kk"), 0), index(ident("kk"), 1)]),
+                call(path(false, &["f64", "sin_cos"]), vec![ident("q2")]),
+            ),
         ];
-        assert_eq!(print(stmts), "fn f() {\n    let k0 = q1;\n    let (k1, k2) = ::libm::sincos(q1);\n    (kk[0], kk[1]) = f64::sin_cos(q2);\n}\n");
+        assert_eq!(
+            print(stmts),
+            "fn f() {\n    let k0 = q1;\n    let (k1, k2) = ::libm::sincos(q1);\n    (kk[0], kk[1]) = f64::sin_cos(q2);\n}\n"
+        );
     }
 
     /// Placeholders come back as their statements, in place; one left behind is an error, not

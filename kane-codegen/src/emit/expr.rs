@@ -5,11 +5,11 @@
 //! Everything else is printed inline, with only the parentheses precedence requires. The
 //! expressions are `syn` trees (built by [`ast`](super::ast)), ready for `prettyplease`.
 
+use super::ast::{self, Op};
 use super::counts::OpCounts;
 use super::{Config, EmitError, MathBackend};
 use crate::ir::{Func, Graph, Node, NodeId, Var};
 use crate::rational::{Precision, Rational};
-use super::ast::{self, Op};
 use std::collections::HashMap;
 use syn::{Expr, Stmt};
 
@@ -231,7 +231,8 @@ impl Printer<'_> {
         self.counts.muls += 1;
         let lit = self.literal(c)?;
         // A quotient on the right of `*` keeps its grouping.
-        let min = if matches!(self.graph.node(x), Node::Div(..)) && !self.temps.contains_key(&x) { ATOM } else { PRODUCT };
+        let min =
+            if matches!(self.graph.node(x), Node::Div(..)) && !self.temps.contains_key(&x) { ATOM } else { PRODUCT };
         Ok((ast::binary(lit, Op::Mul, Self::paren(inner, min)), PRODUCT))
     }
 
@@ -259,7 +260,9 @@ impl Printer<'_> {
         let mut acc: Option<Expr> = None;
         for t in terms {
             let (negative, body) = match self.graph.node(*t).clone() {
-                Node::Scale(c, x) if c.is_negative() && !self.temps.contains_key(t) => (true, self.scaled_magnitude(c, x)?),
+                Node::Scale(c, x) if c.is_negative() && !self.temps.contains_key(t) => {
+                    (true, self.scaled_magnitude(c, x)?)
+                }
                 Node::Num(r) if r.is_negative() => (true, (self.literal(r)?, ATOM)),
                 _ => (false, self.expr(*t)?),
             };
@@ -378,7 +381,10 @@ mod tests {
         let root = ast::assign_stmt(ast::ident("out"), body.roots[0].clone());
         assert_eq!(ast::print(body.lets.clone()), "fn f() {\n    let (k0, k1) = ::libm::sincos(q1);\n}\n");
         assert_eq!(ast::print(vec![root]), "fn f() {\n    out = ::libm::sin(q2) * k0 * k1;\n}\n");
-        assert_eq!((body.n_temps, body.counts.calls.get("sincos"), body.counts.calls.get("sin")), (2, Some(&1), Some(&1)));
+        assert_eq!(
+            (body.n_temps, body.counts.calls.get("sincos"), body.counts.calls.get("sin")),
+            (2, Some(&1), Some(&1))
+        );
         assert_eq!(body.counts.calls.get("cos"), None);
     }
 

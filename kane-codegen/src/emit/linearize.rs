@@ -8,9 +8,9 @@
 //! with pivoting), `du_D = A du_I + (du_D/dq) dq`, and chains them into the rows of `q_I'` and
 //! `u_I'`.
 
+use super::EmitError;
 use super::counts::OpCounts;
 use super::module::{Function, docs, lit};
-use super::EmitError;
 use crate::equations::{Accelerations, Equations};
 use crate::ir::{NodeId, Var, VarKind};
 use proc_macro2::{Ident, TokenStream};
@@ -28,7 +28,10 @@ pub(super) fn linearization(
     let (nq, nu, nw) = (eqs.coordinates.len(), eqs.speeds.len(), eqs.inputs.len());
     let (p, npos, nvel) = (eqs.n_independent, eqs.residual_position.len(), eqs.residual_velocity.len());
     if dep_q.len() != npos {
-        return Err(EmitError::Shape(format!("{} dependent coordinates for {npos} configuration constraints", dep_q.len())));
+        return Err(EmitError::Shape(format!(
+            "{} dependent coordinates for {npos} configuration constraints",
+            dep_q.len()
+        )));
     }
     let mut sorted = dep_q.to_vec();
     sorted.sort_unstable();
@@ -124,7 +127,9 @@ pub(super) fn linearization(
             }
         }
     };
-    let doc_jac = docs("Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the\nvelocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.");
+    let doc_jac = docs(
+        "Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the\nvelocity residuals, for [`linearize`]: derivatives of the emitted expressions themselves.",
+    );
     let doc_lin = docs(&format!(
         "The linearization `x' = A x + B w` about the operating point `(q, u, w)` at time `t`, in\nthe independent states `x` of [`STATES`] (`q_I`, then `u_I`).\n\nThe dependent coordinates [`DEPENDENT_COORDINATES`] and the dependent speeds are\neliminated through the constraints: `dq_D = -(df/dq_D)^-1 (df/dq_I) dq_I` and\n`du_D = A du_I + (du_D/dq) dq`. Derivatives are exact (differentiated expressions, not\nfinite differences).\n\n# Preconditions\n`q` and `u` satisfy the constraints (see [`residual_position`], [`residual_velocity`]); the\nresult is the linearization of the motion on the constraint manifold through that point.\n\n# Arguments\n- `t`, `q`, `u`, `p`, `w`: as for [`u_dot`]\n- `a_matrix`: `A`, row `i` is the rate of state `i`\n- `b_matrix`: `B`, column `j` is input `j`\n\n# Errors\n[`EvalError::Singular`] when `df/dq_D` (or `T`) is singular at the point: the dependent\ncoordinates do not suit this configuration; [`EvalError::NonFinite`] as for [`u_dot`].\nThe Jacobian body costs {} operations before the elimination.",
         f.body.counts.total()

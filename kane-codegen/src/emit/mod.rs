@@ -37,7 +37,12 @@ pub struct Config {
 
 impl Default for Config {
     fn default() -> Self {
-        Config { precision: Precision::F64, math: MathBackend::Libm, runtime_path: None, command: "kane-codegen".into() }
+        Config {
+            precision: Precision::F64,
+            math: MathBackend::Libm,
+            runtime_path: None,
+            command: "kane-codegen".into(),
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! The generated module's layout: constants, functions, the optional `Model` impl.
 
-use super::counts::OpCounts;
 use super::ast::{self, Splices};
+use super::counts::OpCounts;
 use super::expr::{Body, body};
 use super::{Config, EmitError};
 use crate::equations::{Accelerations, Corrected, Equations};
@@ -16,7 +16,10 @@ const TEMP_PREFIX: &str = "_k";
 
 fn check_model_name(name: &str) -> Result<(), EmitError> {
     if !crate::names::is_valid_name(name) || crate::names::is_keyword(name) {
-        return Err(EmitError::BadName(format!("model name `{name}`: use {} (not a Rust keyword)", crate::names::NAME_RULE)));
+        return Err(EmitError::BadName(format!(
+            "model name `{name}`: use {} (not a Rust keyword)",
+            crate::names::NAME_RULE
+        )));
     }
     Ok(())
 }
@@ -31,7 +34,12 @@ fn space_items(src: &str) -> String {
     let mut out = String::with_capacity(src.len() + src.len() / 20);
     let mut prev = "";
     for line in src.lines() {
-        let starts_item = !line.starts_with(' ') && (line.starts_with("///") || line.starts_with("#[") || line.starts_with("pub ") || line.starts_with("fn ") || line.starts_with("impl "));
+        let starts_item = !line.starts_with(' ')
+            && (line.starts_with("///")
+                || line.starts_with("#[")
+                || line.starts_with("pub ")
+                || line.starts_with("fn ")
+                || line.starts_with("impl "));
         let prev_ends_item = prev == "}" || (!prev.starts_with(' ') && prev.ends_with(';'));
         if starts_item && prev_ends_item {
             out.push('\n');
@@ -78,7 +86,13 @@ impl Function {
     /// `target[i] = root_i;` for every root, in order (held in `splices`).
     pub(super) fn assign(&mut self, target: &str, splices: &Splices) -> TokenStream {
         let roots = std::mem::take(&mut self.body.roots);
-        splices.hold(roots.into_iter().enumerate().map(|(i, e)| ast::assign_stmt(ast::index(ast::ident(target), i), e)).collect())
+        splices.hold(
+            roots
+                .into_iter()
+                .enumerate()
+                .map(|(i, e)| ast::assign_stmt(ast::index(ast::ident(target), i), e))
+                .collect(),
+        )
     }
 
     fn uses(&self, kind: VarKind) -> Vec<usize> {
@@ -174,7 +188,12 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         idents.insert(var, crate::names::local_ident(name, &mut taken));
         Ok(())
     };
-    let declared = [(VarKind::Coordinate, &eqs.coordinates, "coordinate"), (VarKind::Speed, &eqs.speeds, "speed"), (VarKind::Parameter, &eqs.parameters, "parameter"), (VarKind::Input, &eqs.inputs, "input")];
+    let declared = [
+        (VarKind::Coordinate, &eqs.coordinates, "coordinate"),
+        (VarKind::Speed, &eqs.speeds, "speed"),
+        (VarKind::Parameter, &eqs.parameters, "parameter"),
+        (VarKind::Input, &eqs.inputs, "input"),
+    ];
     let mut seen: HashMap<&str, &str> = HashMap::new();
     for (kind, names, what) in declared {
         for (i, n) in names.iter().enumerate() {
@@ -195,12 +214,15 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     }
 
     let g = &eqs.graph;
-    let func_in = |g: &crate::ir::Graph, roots: &[NodeId]| -> Result<Function, EmitError> { Ok(Function { body: body(g, roots, cfg, &idents, TEMP_PREFIX)? }) };
+    let func_in = |g: &crate::ir::Graph, roots: &[NodeId]| -> Result<Function, EmitError> {
+        Ok(Function { body: body(g, roots, cfg, &idents, TEMP_PREFIX)? })
+    };
     let func = |roots: &[NodeId]| func_in(g, roots);
     let ty = format_ident!("{}", cfg.precision.type_name());
     let rt = match cfg.runtime_path.as_deref() {
         Some(path) => {
-            let p: syn::Path = syn::parse_str(path).map_err(|e| EmitError::BadName(format!("runtime path `{path}` is not a Rust path: {e}")))?;
+            let p: syn::Path = syn::parse_str(path)
+                .map_err(|e| EmitError::BadName(format!("runtime path `{path}` is not a Rust path: {e}")))?;
             Some(quote!(#p))
         }
         None => None,
@@ -216,7 +238,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         quote!([#(#v),*])
     };
     let (qn, un, pn, wn) = (strs(&eqs.coordinates), strs(&eqs.speeds), strs(&eqs.parameters), strs(&eqs.inputs));
-    let (n_ind, npos, nvel) = (lit(eqs.n_independent), lit(eqs.residual_position.len()), lit(eqs.residual_velocity.len()));
+    let (n_ind, npos, nvel) =
+        (lit(eqs.n_independent), lit(eqs.residual_position.len()), lit(eqs.residual_velocity.len()));
     let (nq_l, nu_l, np_l, nw_l) = (lit(nq), lit(nu), lit(np), lit(nw));
     let name = &eqs.name;
     items.extend(quote! {
@@ -359,7 +382,11 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         }
         Accelerations::Linear { t, rhs } => {
             if t.len() != nu * nu || rhs.len() != nu {
-                return Err(EmitError::Shape(format!("T has {} entries and rhs {} for {nu} speeds", t.len(), rhs.len())));
+                return Err(EmitError::Shape(format!(
+                    "T has {} entries and rhs {} for {nu} speeds",
+                    t.len(),
+                    rhs.len()
+                )));
             }
             let mut roots = t.clone();
             roots.extend(rhs);
@@ -394,7 +421,10 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             // LDL^T (`solve_reduced`), instead of an n x n LU.
             let spd = eqs.n_independent == nu;
             let (how, solver) = if spd {
-                ("LDL^T factorization of the symmetric positive definite `T = Q`", quote!(solve_spd(&mut t_matrix, &mut _out)?;))
+                (
+                    "LDL^T factorization of the symmetric positive definite `T = Q`",
+                    quote!(solve_spd(&mut t_matrix, &mut _out)?;),
+                )
             } else {
                 (
                     "the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`",
@@ -476,7 +506,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
                         solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
                     }
                 };
-                let mut c = counts.iter().find(|(n, _)| n.starts_with("u_dot")).map(|(_, c)| c.clone()).unwrap_or_default();
+                let mut c =
+                    counts.iter().find(|(n, _)| n.starts_with("u_dot")).map(|(_, c)| c.clone()).unwrap_or_default();
                 c.adds += nu - eqs.n_independent;
                 (
                     quote! {
@@ -491,7 +522,11 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
                     c,
                 )
             }
-            _ => return Err(EmitError::Shape("u_dot_corrected must take the form of u_dot (closed form, or the shifted linear system)".into())),
+            _ => {
+                return Err(EmitError::Shape(
+                    "u_dot_corrected must take the form of u_dot (closed form, or the shifted linear system)".into(),
+                ));
+            }
         };
         items.extend(quote! {
             #d
@@ -561,8 +596,18 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
 
     // Residuals.
     for (fname, roots, what, sig) in [
-        ("residual_position", &eqs.residual_position, "Configuration-constraint residuals `f(q, t)`: zero on an exact motion.", false),
-        ("residual_velocity", &eqs.residual_velocity, "Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.", true),
+        (
+            "residual_position",
+            &eqs.residual_position,
+            "Configuration-constraint residuals `f(q, t)`: zero on an exact motion.",
+            false,
+        ),
+        (
+            "residual_velocity",
+            &eqs.residual_velocity,
+            "Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.",
+            true,
+        ),
     ]
     .into_iter()
     .filter(|_| constrained)
@@ -574,7 +619,10 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         let d = docs(&format!("{what}\n\n{}{args_doc}", doc_list(eqs, roots, &names)));
         let ident = format_ident!("{fname}");
         let sig = if sig { quote!(u: &[#ty; NU],) } else { quote!() };
-        let constn = format_ident!("{}", if fname == "residual_position" { "N_POSITION_CONSTRAINTS" } else { "N_VELOCITY_CONSTRAINTS" });
+        let constn = format_ident!(
+            "{}",
+            if fname == "residual_position" { "N_POSITION_CONSTRAINTS" } else { "N_VELOCITY_CONSTRAINTS" }
+        );
         items.extend(quote! {
             #d
             #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
@@ -593,7 +641,9 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     if constrained {
         let mut g = eqs.graph.clone();
         let mut roots = Vec::with_capacity(eqs.residual_position.len() * nq);
-        let d: Vec<Vec<NodeId>> = (0..nq).map(|i| g.derivatives(&eqs.residual_position, Var { kind: VarKind::Coordinate, index: i })).collect();
+        let d: Vec<Vec<NodeId>> = (0..nq)
+            .map(|i| g.derivatives(&eqs.residual_position, Var { kind: VarKind::Coordinate, index: i }))
+            .collect();
         for r in 0..eqs.residual_position.len() {
             roots.extend((0..nq).map(|i| d[i][r]));
         }
@@ -678,11 +728,18 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         items.extend(model_impl(eqs, rt, &uses));
     }
 
-    let mut file: syn::File = syn::parse2(items).map_err(|e| EmitError::Unsupported(format!("emitted tokens do not parse: {e}")))?;
+    let mut file: syn::File =
+        syn::parse2(items).map_err(|e| EmitError::Unsupported(format!("emitted tokens do not parse: {e}")))?;
     splices.fill(&mut file).map_err(EmitError::Unsupported)?;
     quiet(&mut file);
     let mut out = String::new();
-    writeln!(out, "// @generated by `{}` (kane-codegen {}). Do not edit by hand.", cfg.command, env!("CARGO_PKG_VERSION")).unwrap();
+    writeln!(
+        out,
+        "// @generated by `{}` (kane-codegen {}). Do not edit by hand.",
+        cfg.command,
+        env!("CARGO_PKG_VERSION")
+    )
+    .unwrap();
     writeln!(out, "// Model `{}`: {}", eqs.name, eqs.title).unwrap();
     writeln!(out, "// Operation counts per call:").unwrap();
     for (n, c) in &counts {
@@ -692,7 +749,6 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     out.push_str(&space_items(&prettyplease::unparse(&file)));
     Ok(Emitted { source: out, counts: counts.into_iter().map(|(n, c)| (n.to_string(), c)).collect() })
 }
-
 
 /// `#[allow(dead_code)]` on every item (`unused_imports` on imports): a binary crate that
 /// includes the module and calls one function gets no warnings about the rest.
@@ -893,7 +949,13 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
     let arms = uses.iter().map(|(fname, _, _)| {
         let variant = format_ident!(
             "{}",
-            fname.split('_').map(|w| { let mut c = w.chars(); c.next().map(|f| f.to_ascii_uppercase().to_string() + c.as_str()).unwrap_or_default() }).collect::<String>()
+            fname
+                .split('_')
+                .map(|w| {
+                    let mut c = w.chars();
+                    c.next().map(|f| f.to_ascii_uppercase().to_string() + c.as_str()).unwrap_or_default()
+                })
+                .collect::<String>()
         );
         let pc = format_ident!("{}_PARAMETERS", fname.to_uppercase());
         let wc = format_ident!("{}_INPUTS", fname.to_uppercase());
@@ -901,7 +963,11 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
     });
     // Not generated: the arguments go unread.
     let fc_attr = if has_fc { quote!() } else { quote!(#[allow(unused_variables)]) };
-    let fc_arm = if has_fc { quote!() } else { quote!(#rt::Output::ConstraintForces => #rt::Uses { parameters: &[], inputs: &[] },) };
+    let fc_arm = if has_fc {
+        quote!()
+    } else {
+        quote!(#rt::Output::ConstraintForces => #rt::Uses { parameters: &[], inputs: &[] },)
+    };
     let emitted: Vec<&str> = uses.iter().map(|(f, _, _)| *f).collect();
     let empty_arms = [
         ("constraint_matrix", quote!(ConstraintMatrix)),
@@ -922,7 +988,11 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
     } else {
         quote!()
     };
-    let energy_arm = if eqs.energy.is_some() { quote!() } else { quote!(#rt::Output::Energy => #rt::Uses { parameters: &[], inputs: &[] },) };
+    let energy_arm = if eqs.energy.is_some() {
+        quote!()
+    } else {
+        quote!(#rt::Output::Energy => #rt::Uses { parameters: &[], inputs: &[] },)
+    };
     let corrected_items = if eqs.u_dot_corrected.is_some() {
         quote! {
             fn u_dot_corrected(&self, t: f64, q: &[f64], u: &[f64], p: &[f64], w: &[f64], shift: &[f64], out: &mut [f64]) -> Result<(), EvalError> {
@@ -1003,7 +1073,11 @@ mod tests {
     /// `x'' = -k x`, the smallest module.
     fn oscillator() -> Equations {
         let mut g = Graph::new();
-        let (x, v, k) = (Var { kind: VarKind::Coordinate, index: 0 }, Var { kind: VarKind::Speed, index: 0 }, Var { kind: VarKind::Parameter, index: 0 });
+        let (x, v, k) = (
+            Var { kind: VarKind::Coordinate, index: 0 },
+            Var { kind: VarKind::Speed, index: 0 },
+            Var { kind: VarKind::Parameter, index: 0 },
+        );
         g.name_var(x, "x");
         g.name_var(v, "v");
         g.name_var(k, "k");

@@ -34,10 +34,18 @@ const A: [[f64; 6]; 7] = [
 /// Fifth-order weights (same as the last row of `A`).
 const B5: [f64; 7] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0];
 /// Fourth-order embedded weights.
-const B4: [f64; 7] = [5179.0 / 57600.0, 0.0, 7571.0 / 16695.0, 393.0 / 640.0, -92097.0 / 339200.0, 187.0 / 2100.0, 1.0 / 40.0];
+const B4: [f64; 7] =
+    [5179.0 / 57600.0, 0.0, 7571.0 / 16695.0, 393.0 / 640.0, -92097.0 / 339200.0, 187.0 / 2100.0, 1.0 / 40.0];
 
 impl Integrator for Dopri5 {
-    fn advance<R: Rhs>(&mut self, f: &mut R, t0: f64, t1: f64, x: &mut [f64], calls: &mut usize) -> Result<(), StepError<R::Error>> {
+    fn advance<R: Rhs>(
+        &mut self,
+        f: &mut R,
+        t0: f64,
+        t1: f64,
+        x: &mut [f64],
+        calls: &mut usize,
+    ) -> Result<(), StepError<R::Error>> {
         let n = x.len();
         let mut k: Vec<Vec<f64>> = vec![vec![0.0; n]; 7];
         let mut tmp = vec![0.0; n];

@@ -50,5 +50,12 @@ pub enum StepError<E> {
 /// An integrator that advances `x` from `t0` to `t1` exactly.
 pub trait Integrator {
     /// Advance, counting right-hand-side calls into `calls`.
-    fn advance<R: Rhs>(&mut self, f: &mut R, t0: f64, t1: f64, x: &mut [f64], calls: &mut usize) -> Result<(), StepError<R::Error>>;
+    fn advance<R: Rhs>(
+        &mut self,
+        f: &mut R,
+        t0: f64,
+        t1: f64,
+        x: &mut [f64],
+        calls: &mut usize,
+    ) -> Result<(), StepError<R::Error>>;
 }

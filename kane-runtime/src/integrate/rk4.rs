@@ -10,9 +10,17 @@ pub struct Rk4 {
 }
 
 impl Integrator for Rk4 {
-    fn advance<R: Rhs>(&mut self, f: &mut R, t0: f64, t1: f64, x: &mut [f64], calls: &mut usize) -> Result<(), StepError<R::Error>> {
+    fn advance<R: Rhs>(
+        &mut self,
+        f: &mut R,
+        t0: f64,
+        t1: f64,
+        x: &mut [f64],
+        calls: &mut usize,
+    ) -> Result<(), StepError<R::Error>> {
         let n = x.len();
-        let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut k1, mut k2, mut k3, mut k4, mut tmp) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut t = t0;
         while t < t1 {
             let h = self.dt.min(t1 - t);

@@ -111,12 +111,23 @@ pub fn whipple_bicycle() -> Result<System> {
     // The steer axis meets the ground at (w + c, 0) in the reference configuration; D is the
     // foot of the perpendicular from the front wheel centre onto it (fixed in both frames).
     let along = -(&c * &lambda.sin()) - &r_f * &lambda.cos();
-    let steer_point =
-        s.point_at("D", rear_centre, unit(rear, Axis::X) * &(&w + &c) + unit(rear, Axis::Z) * &r_r + unit(steer_axis, Axis::Z) * &along)?;
+    let steer_point = s.point_at(
+        "D",
+        rear_centre,
+        unit(rear, Axis::X) * &(&w + &c) + unit(rear, Axis::Z) * &r_r + unit(steer_axis, Axis::Z) * &along,
+    )?;
     // Positions in the front frame, relative to D, from their reference-configuration values.
     let (d_x, d_z) = (&w + &c + &along * &lambda.sin(), &along * &lambda.cos());
-    let front_cm = s.point_at("GH", steer_point, unit(front_ref, Axis::X) * &(&x_h - &d_x) + unit(front_ref, Axis::Z) * &(&z_h - &d_z))?;
-    let front_centre = s.point_at("CF", steer_point, unit(front_ref, Axis::X) * &(&w - &d_x) + unit(front_ref, Axis::Z) * &(-&r_f - &d_z))?;
+    let front_cm = s.point_at(
+        "GH",
+        steer_point,
+        unit(front_ref, Axis::X) * &(&x_h - &d_x) + unit(front_ref, Axis::Z) * &(&z_h - &d_z),
+    )?;
+    let front_centre = s.point_at(
+        "CF",
+        steer_point,
+        unit(front_ref, Axis::X) * &(&w - &d_x) + unit(front_ref, Axis::Z) * &(-&r_f - &d_z),
+    )?;
     // Front contact: from the centre, r_F along the wheel-plane direction closest to N.z.
     let frames = s.frames().clone();
     let axle = unit(front, Axis::Y);
@@ -130,7 +141,13 @@ pub fn whipple_bicycle() -> Result<System> {
     s.rigid_body("rear_frame", rear, rear_cm, m_b, Inertia::new(rear, ib))?;
     let ih = [[ih_xx, z(), ih_xz.clone()], [z(), ih_yy, z()], [ih_xz, z(), ih_zz]];
     s.rigid_body("front_frame", front, front_cm, m_h, Inertia::new(front_ref, ih))?;
-    s.rigid_body("front_wheel", front_wheel, front_centre, m_f, Inertia::principal(front, if_xx.clone(), if_yy, if_xx))?;
+    s.rigid_body(
+        "front_wheel",
+        front_wheel,
+        front_centre,
+        m_f,
+        Inertia::principal(front, if_xx.clone(), if_yy, if_xx),
+    )?;
     s.gravity(unit(n, Axis::Z) * &g)?;
     s.torque(rear, unit(yaw, Axis::X) * &t_phi)?;
     s.torque(front, unit(steer_axis, Axis::Z) * &t_delta)?;

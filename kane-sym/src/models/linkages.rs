@@ -100,7 +100,8 @@ pub fn rolling_disc() -> Result<System> {
     let w_r = w_l.clone() + Vector::unit(lean, Axis::Y) * &u[2];
     let rz = Vector::unit(lean, Axis::Z) * &r;
     let frames = s.frames().clone();
-    let slip = Vector::unit(n, Axis::X) * &u[3] + Vector::unit(n, Axis::Y) * &u[4] + frames.cross(&w_l, &rz) - frames.cross(&w_r, &rz);
+    let slip = Vector::unit(n, Axis::X) * &u[3] + Vector::unit(n, Axis::Y) * &u[4] + frames.cross(&w_l, &rz)
+        - frames.cross(&w_r, &rz);
     for axis in [Axis::X, Axis::Y] {
         s.velocity_constraint(crate::simplify(&frames.dot(&slip, &Vector::unit(n, axis))))?;
     }

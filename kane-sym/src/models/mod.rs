@@ -14,13 +14,24 @@ use crate::error::Result;
 use crate::system::System;
 
 /// Names of the zoo's fixed models; sized families are named `pendulum_cart_<n>` (any n >= 1).
-pub const NAMES: &[&str] = &["paper_ex1", "paper_ex2", "paper_ex3", "four_bar", "chaplygin_sleigh", "rolling_disc", "whipple_bicycle", "pendulum_cart_<n>"];
+pub const NAMES: &[&str] = &[
+    "paper_ex1",
+    "paper_ex2",
+    "paper_ex3",
+    "four_bar",
+    "chaplygin_sleigh",
+    "rolling_disc",
+    "whipple_bicycle",
+    "pendulum_cart_<n>",
+];
 
 /// The alternative choices of dependent speeds of a zoo model, for switching at toggle
 /// positions: `(module name, dependent speeds)`. The first alternative is the model itself.
 pub fn partitions(name: &str) -> Vec<(String, Vec<&'static str>)> {
     match name {
-        "chaplygin_sleigh" => vec![("chaplygin_sleigh".into(), vec!["u2"]), ("chaplygin_sleigh_dep_u1".into(), vec!["u1"])],
+        "chaplygin_sleigh" => {
+            vec![("chaplygin_sleigh".into(), vec!["u2"]), ("chaplygin_sleigh_dep_u1".into(), vec!["u1"])]
+        }
         "four_bar" => vec![
             ("four_bar".into(), vec!["u2", "u3"]),
             ("four_bar_dep_u1_u3".into(), vec!["u1", "u3"]),
