@@ -90,7 +90,7 @@ fn eval_fills_omitted_dependent_speeds_from_the_constraint() {
 fn eval_list_and_describe() {
     let out = eval(&["--list"], "");
     let listed = String::from_utf8(out.stdout).unwrap();
-    let expected: String = kane_sym::generate::RUNTIME_MODELS.iter().map(|m| format!("{m}\n")).collect();
+    let expected: String = xtask::RUNTIME_MODELS.iter().map(|m| format!("{m}\n")).collect();
     assert_eq!(listed, expected);
     let d: serde_json::Value = serde_json::from_slice(&eval(&["--describe", "paper_ex2"], "").stdout).unwrap();
     assert_eq!(d["u_dependent"], serde_json::json!(["u3"]));

@@ -2,13 +2,12 @@
 //! generator is deterministic. When stale, this test rewrites the files (as rust-analyzer's
 //! codegen tests do) and fails, naming the refresh command: re-run and commit.
 
-use kane_sym::generate::{
-    REFRESH_COMMAND, RUNTIME_MODELS, derive_and_emit, refresh_runtime_models, runtime_model_options,
-};
+use kane_sym::generate::derive_and_emit;
+use xtask::{REFRESH_COMMAND, RUNTIME_MODELS, refresh_runtime_models, runtime_model_options};
 
 #[test]
 fn committed_runtime_models_are_fresh() {
-    let dir = kane_examples::workspace_root().join(kane_examples::COMMITTED_DIR);
+    let dir = xtask::workspace_root().join(xtask::RUNTIME_MODELS_DIR);
     let changed = refresh_runtime_models(&dir).unwrap();
     assert!(
         changed.is_empty(),
@@ -19,8 +18,8 @@ fn committed_runtime_models_are_fresh() {
 /// The benchmark-only variants (examples/benches/models) are fresh too.
 #[test]
 fn committed_bench_models_are_fresh() {
-    let dir = kane_examples::workspace_root().join(kane_sym::generate::BENCH_MODELS_DIR);
-    let changed = kane_sym::generate::refresh_bench_models(&dir).unwrap();
+    let dir = xtask::workspace_root().join(xtask::BENCH_MODELS_DIR);
+    let changed = xtask::refresh_bench_models(&dir).unwrap();
     assert!(
         changed.is_empty(),
         "benchmark models were stale and have been rewritten: {changed:?}\nre-run the tests and commit them (or run `{REFRESH_COMMAND}`)"

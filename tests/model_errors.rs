@@ -183,3 +183,34 @@ fn symbolic_inversion_beyond_its_limit_is_refused() {
     assert!(derive(&kane_sym::models::pendulum_cart(3).unwrap()).unwrap().solve(Inversion::Symbolic).is_ok());
     assert!(eqs.solve(Inversion::Auto).is_ok());
 }
+
+#[test]
+fn the_generator_refuses_before_it_writes() {
+    use kane_sym::generate::Generator;
+    let dir = std::env::temp_dir().join(format!("kane-generator-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // An unknown zoo model and a duplicate file are refused by name.
+    let err = Generator::new().model("paper_ex9").out_dir(&dir).generate().unwrap_err();
+    assert!(
+        matches!(&err, KaneError::UnknownModel { name, known } if name == "paper_ex9" && known.contains(&"paper_ex3")),
+        "{err}"
+    );
+    let err = Generator::new().model("paper_ex1").model("paper_ex1").out_dir(&dir).generate().unwrap_err();
+    assert!(matches!(&err, KaneError::DuplicateName { name } if name == "paper_ex1.rs"), "{err}");
+    // A model that fails to derive leaves every file as it was, the good model's included.
+    let (bad, _, _, _) = particle("no_kinematics");
+    std::fs::write(dir.join("paper_ex1.rs"), "previous contents").unwrap();
+    let err = Generator::new().model("paper_ex1").system(bad).out_dir(&dir).generate().unwrap_err();
+    assert!(matches!(err, KaneError::MissingKinematics { .. }));
+    assert_eq!(std::fs::read_to_string(dir.join("paper_ex1.rs")).unwrap(), "previous contents");
+    assert!(!dir.join("no_kinematics.rs").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn zoo_names_are_canonical() {
+    // `pendulum_cart_05` would build `pendulum_cart_5` under another file name.
+    assert!(kane_sym::models::by_name("pendulum_cart_05").is_none());
+    assert!(kane_sym::models::by_name("pendulum_cart_0").is_none());
+    assert_eq!(kane_sym::models::by_name("pendulum_cart_5").unwrap().unwrap().name(), "pendulum_cart_5");
+}

@@ -151,7 +151,7 @@ proptest! {
     }
 }
 
-/// Benchmark-only numeric variants, generated like every model (`kane_sym::generate::bench_models`).
+/// Benchmark-only numeric variants, generated like every model (`xtask::bench_models`).
 #[rustfmt::skip]
 #[path = "../examples/benches/models/chaplygin_sleigh_numeric.rs"]
 #[allow(dead_code)]

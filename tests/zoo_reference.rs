@@ -184,7 +184,7 @@ fn ldlt_solve_matches_general_lu() {
 }
 
 /// The benchmark-only numeric variants of the constrained models solved in closed form by
-/// default (generated like every model; see `kane_sym::generate::bench_models`).
+/// default (generated like every model; see `xtask::bench_models`).
 #[rustfmt::skip]
 #[path = "../examples/benches/models/paper_ex1_numeric.rs"]
 #[allow(dead_code)]

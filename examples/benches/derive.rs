@@ -5,10 +5,11 @@
 //! `cargo bench -p kane-examples --bench derive`
 
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
-use kane_sym::generate::{Generated, Options, bench_scene, derive_and_emit};
+use kane_sym::generate::{Generated, Options, derive_and_emit};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::{Duration, Instant};
+use xtask::bench_scene;
 
 /// The system allocator, counting live bytes and their high-water mark, so each derivation's
 /// peak heap is measured on its own (the process's peak RSS would only grow).
@@ -90,7 +91,7 @@ fn derive(c: &mut Criterion) {
     }
     g.finish();
 
-    // The same models under their scene (kane_sym::generate::bench_scene): parameters fixed,
+    // The same models under their scene (xtask::bench_scene): parameters fixed,
     // an input absent, no constraint forces (what a controller with known hardware links).
     let mut g = c.benchmark_group("derive_and_emit_scene");
     g.sample_size(10);

@@ -121,7 +121,7 @@ fn op_costs() -> (f64, std::collections::BTreeMap<&'static str, f64>) {
 /// and calls by function. The file is the committed one the model was compiled from.
 fn header_counts(name: &str) -> Option<(usize, usize, Vec<(String, usize)>)> {
     let root = kane_examples::workspace_root();
-    let text = [kane_examples::COMMITTED_DIR, kane_sym::generate::BENCH_MODELS_DIR]
+    let text = [kane_examples::COMMITTED_DIR, xtask::BENCH_MODELS_DIR]
         .iter()
         .find_map(|d| std::fs::read_to_string(root.join(d).join(format!("{name}.rs"))).ok())?;
     let line = text.lines().find(|l| l.starts_with("//   u_dot:") || l.starts_with("//   u_dot ("))?;

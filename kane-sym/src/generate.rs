@@ -86,6 +86,9 @@ pub struct Generated {
     pub name: String,
     /// Where [`Generator::generate`] wrote it (empty from [`derive_and_emit`]).
     pub path: PathBuf,
+    /// Whether [`Generator::generate`] changed the file (an identical file is left untouched,
+    /// so Cargo does not rebuild what includes it).
+    pub changed: bool,
     /// The Rust source.
     pub source: String,
     /// Seconds spent deriving (Kane's method and solving for `u'`).
@@ -145,6 +148,7 @@ impl Derived {
         Ok(Generated {
             name: self.equations.name.clone(),
             path: PathBuf::new(),
+            changed: false,
             source: emitted.source,
             derive_seconds: self.derive_seconds,
             emit_seconds: self.lower_seconds + t.elapsed().as_secs_f64(),
@@ -275,36 +279,30 @@ impl Generator {
             Some(d) => d.clone(),
             None => PathBuf::from(std::env::var_os("OUT_DIR").ok_or(KaneError::NoOutDir)?),
         };
-        // Names first: an unknown zoo model or two files of one name are refused before any
-        // derivation.
+        // Systems and file names first: an unknown zoo model or two files of one name are
+        // refused before any derivation.
+        let mut systems: Vec<(std::borrow::Cow<'_, System>, &Options)> = Vec::new();
         let mut stems = std::collections::BTreeSet::new();
-        for (source, _) in &self.models {
-            let name = match source {
-                Source::Zoo(name) if crate::models::by_module_name(name).is_none() => {
-                    return Err(KaneError::UnknownModel { name: name.clone(), known: crate::models::NAMES.to_vec() });
+        for (source, options) in &self.models {
+            let system = match source {
+                Source::Zoo(name) => {
+                    std::borrow::Cow::Owned(crate::models::by_module_name(name).ok_or_else(|| {
+                        KaneError::UnknownModel { name: name.clone(), known: crate::models::NAMES.to_vec() }
+                    })??)
                 }
-                Source::Zoo(name) => name.clone(),
-                Source::System(system) => system.name().to_string(),
+                Source::System(system) => std::borrow::Cow::Borrowed(system.as_ref()),
             };
-            for stem in
-                std::iter::once(name.clone()).chain(self.variants.iter().map(|(suffix, _)| format!("{name}_{suffix}")))
-            {
+            let name = system.name();
+            let variants = self.variants.iter().map(|(suffix, _)| format!("{name}_{suffix}"));
+            for stem in std::iter::once(name.to_string()).chain(variants) {
                 if !stems.insert(stem.clone()) {
                     return Err(KaneError::DuplicateName { name: format!("{stem}.rs") });
                 }
             }
+            systems.push((system, options.as_ref().unwrap_or(&self.options)));
         }
         let mut out = Vec::new();
-        for (source, options) in &self.models {
-            let built;
-            let system = match source {
-                Source::Zoo(name) => {
-                    built = crate::models::by_module_name(name).expect("checked above")?;
-                    &built
-                }
-                Source::System(system) => system.as_ref(),
-            };
-            let options = options.as_ref().unwrap_or(&self.options);
+        for (system, options) in &systems {
             let derived = derive(system, options)?;
             let mut g = derived.emit(&options.codegen)?;
             g.path = dir.join(format!("{}.rs", system.name()));
@@ -315,220 +313,9 @@ impl Generator {
                 out.push(g);
             }
         }
-        for g in &out {
-            write_atomic(&g.path, &g.source)?;
+        for g in &mut out {
+            g.changed = write_atomic(&g.path, &g.source)?;
         }
         Ok(out)
     }
-}
-
-/// The command that regenerates the models committed in `kane-runtime/src/models`.
-pub const REFRESH_COMMAND: &str = "cargo run --release -p kane-examples --bin kane-derive -- --refresh";
-
-/// Options for the model `name` committed in kane-runtime: closed forms where the size rule
-/// allows, constraint forces, libm (no_std), a `Model` impl reached as `crate`, and the
-/// linearization for the models in [`LINEARIZED_MODELS`].
-pub fn runtime_model_options(name: &str) -> Options {
-    let mut o = Options::default();
-    o.codegen.model_impl("crate").command(REFRESH_COMMAND);
-    o.linearization = LINEARIZED_MODELS.contains(&name);
-    o.energy = true;
-    o.stabilization = true;
-    o
-}
-
-/// The committed models that carry a generated linearization (controllers and the bicycle
-/// benchmark use them; the large pendulums do not pay for it).
-pub const LINEARIZED_MODELS: &[&str] = &[
-    "paper_ex3",
-    "four_bar",
-    "chaplygin_sleigh",
-    "rolling_disc",
-    "pendulum_cart_1",
-    "pendulum_cart_2",
-    "whipple_bicycle",
-];
-
-/// Regenerate the zoo models that kane-runtime compiles in, into `dir`; returns the paths
-/// whose contents changed. Works even when kane-runtime itself does not compile (for example
-/// after a change of the `Model` trait made the committed files stale): if `kane-derive`
-/// cannot build, run `cargo run -p kane-sym --example refresh_runtime_models`.
-pub fn refresh_runtime_models(dir: &Path) -> Result<Vec<PathBuf>> {
-    let mut changed = Vec::new();
-    for name in RUNTIME_MODELS {
-        let system = crate::models::by_module_name(name).expect("runtime models are zoo models")?;
-        let g = derive_and_emit(&system, &runtime_model_options(name))?;
-        let path = dir.join(format!("{name}.rs"));
-        if write_atomic(&path, &g.source)? {
-            changed.push(path);
-        }
-    }
-    Ok(changed)
-}
-
-/// The zoo models kane-runtime compiles in.
-pub const RUNTIME_MODELS: &[&str] = &[
-    "paper_ex1",
-    "paper_ex2",
-    "paper_ex3",
-    "four_bar",
-    "four_bar_dep_u1_u3",
-    "four_bar_dep_u1_u2",
-    "chaplygin_sleigh",
-    "chaplygin_sleigh_dep_u1",
-    "rolling_disc",
-    "pendulum_cart_1",
-    "pendulum_cart_2",
-    "pendulum_cart_3",
-    "pendulum_cart_5",
-    "pendulum_cart_10",
-    "pendulum_cart_20",
-    "whipple_bicycle",
-];
-
-/// Where the benchmark-only variants live, relative to the workspace root.
-pub const BENCH_MODELS_DIR: &str = "examples/benches/models";
-
-/// A model variant compiled only into the `u_dot` benchmark (not into kane-runtime): the
-/// pendulum chains kane-runtime does not carry, the other inversion of each small model (to
-/// measure where the closed form pays), and the scenes of [`bench_scene`].
-#[derive(Clone, Debug)]
-pub struct BenchModel {
-    /// Module and model name.
-    pub module: String,
-    /// The zoo model it is derived from.
-    pub zoo: String,
-    /// One line saying what it is.
-    pub what: String,
-    /// How it is derived and emitted.
-    pub options: Options,
-}
-
-/// The scene the benchmarks use for `name` (`pendulum_cart_<n>`: every parameter fixed at
-/// one, `g = 9.81`, the cart force absent; `whipple_bicycle`: the published parameters fixed
-/// except the head angle, no rear-wheel torque). Constraint forces are not asked for.
-pub fn bench_scene(name: &str) -> Option<crate::Scene> {
-    if let Some(n) = name.strip_prefix("pendulum_cart_").and_then(|n| n.parse::<usize>().ok()) {
-        let mut scene = crate::Scene::new().fix("g", (981, 100)).expect("a valid value").without_input("F");
-        for i in 0..=n {
-            scene = scene.fix(&format!("m{i}"), 1).expect("a valid value");
-        }
-        for i in 1..=n {
-            scene = scene.fix(&format!("l{i}"), 1).expect("a valid value");
-        }
-        return Some(scene);
-    }
-    if name == "whipple_bicycle" {
-        let mut scene = crate::Scene::new().without_input("T_thetaR");
-        for (n, num, den) in crate::models::BENCHMARK_PARAMETERS {
-            scene = scene.fix(n, (*num, *den)).expect("the published values are valid");
-        }
-        return Some(scene);
-    }
-    None
-}
-
-/// The zoo models whose other inversion the benchmark also compiles.
-pub const INVERSION_PAIRS: &[&str] = &[
-    "paper_ex1",
-    "paper_ex2",
-    "paper_ex3",
-    "four_bar",
-    "chaplygin_sleigh",
-    "rolling_disc",
-    "pendulum_cart_1",
-    "pendulum_cart_2",
-    "pendulum_cart_3",
-    "whipple_bicycle",
-];
-
-/// Every benchmark-only variant, in a stable order.
-pub fn bench_models() -> Vec<BenchModel> {
-    let base = || {
-        let mut o = Options { constraint_forces: false, ..Options::default() };
-        o.codegen.model_impl("kane_runtime").command(REFRESH_COMMAND);
-        o
-    };
-    let mut out = Vec::new();
-    for n in (1..=20).filter(|n| !RUNTIME_MODELS.contains(&format!("pendulum_cart_{n}").as_str())) {
-        let zoo = format!("pendulum_cart_{n}");
-        out.push(BenchModel {
-            module: zoo.clone(),
-            what: format!("Cart with a {n}-link pendulum."),
-            zoo,
-            options: base(),
-        });
-    }
-    for zoo in INVERSION_PAIRS {
-        let system = crate::models::by_name(zoo).expect("zoo").expect("builds");
-        let p = system.symbols().speeds.len() - system.dependent.len();
-        let closed_by_default = p <= Inversion::AUTO_MAX_DOF;
-        let (inversion, suffix, what) = if closed_by_default {
-            (Inversion::Numeric, "numeric", "`T u' = rhs` solved numerically, not in closed form")
-        } else {
-            (Inversion::Symbolic, "symbolic", "`u'` in closed form (symbolic inversion), not solved numerically")
-        };
-        // With `u_dot_corrected`, as in kane-runtime: the numeric variants are where its
-        // shifted-right-hand-side form is emitted, and the tests include them.
-        out.push(BenchModel {
-            module: format!("{zoo}_{suffix}"),
-            zoo: zoo.to_string(),
-            what: format!("`{zoo}` with {what}."),
-            options: Options { inversion, stabilization: true, ..base() },
-        });
-    }
-    for zoo in ["pendulum_cart_10", "whipple_bicycle"] {
-        let scene = bench_scene(zoo).expect("defined above");
-        out.push(BenchModel {
-            module: format!("{zoo}_scene"),
-            zoo: zoo.to_string(),
-            what: format!("`{zoo}` under its benchmark scene (kane_sym::generate::bench_scene)."),
-            options: Options { scene, ..base() },
-        });
-    }
-    out
-}
-
-/// Regenerate the benchmark-only variants into `dir` (and their `mod.rs`); returns the paths
-/// whose contents changed.
-pub fn refresh_bench_models(dir: &Path) -> Result<Vec<PathBuf>> {
-    let mut changed = Vec::new();
-    let mut write = |path: PathBuf, text: &str| -> Result<()> {
-        if write_atomic(&path, text)? {
-            changed.push(path);
-        }
-        Ok(())
-    };
-    let models = bench_models();
-    let mut index = format!(
-        "// @generated by `{REFRESH_COMMAND}`. Do not edit by hand.\n//! Model variants compiled only into the `u_dot` benchmark (see `kane_sym::generate::bench_models`).\n#![allow(dead_code, clippy::all)]\n\n"
-    );
-    for m in &models {
-        let mut system = crate::models::by_module_name(&m.zoo).expect("bench models are zoo models")?;
-        system.rename(&m.module)?;
-        let g = derive_and_emit(&system, &m.options)?;
-        write(dir.join(format!("{}.rs", m.module)), &g.source)?;
-        index.push_str(&format!("/// {}\npub mod {};\n", m.what, m.module));
-    }
-    index.push_str("\n/// Every variant.\npub const ALL: &[&dyn kane_runtime::Model] = &[\n");
-    for m in &models {
-        index.push_str(&format!("    &{}::Model,\n", m.module));
-    }
-    index.push_str("];\n");
-    write(dir.join("mod.rs"), &index)?;
-    // A variant no longer in the list (a renamed one: `Inversion::AUTO_MAX_DOF` decides
-    // which inversion is the "other" one) would stay behind, unreferenced: remove the
-    // generated files that `mod.rs` no longer names, and only those.
-    let kept: std::collections::BTreeSet<String> =
-        models.iter().map(|m| format!("{}.rs", m.module)).chain(["mod.rs".to_string()]).collect();
-    for entry in std::fs::read_dir(dir).map_err(|e| KaneError::io("listing", dir, e))? {
-        let path = entry.map_err(|e| KaneError::io("listing", dir, e))?.path();
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
-        let generated = std::fs::read_to_string(&path).is_ok_and(|text| text.starts_with("// @generated"));
-        if name.ends_with(".rs") && !kept.contains(&name) && generated {
-            std::fs::remove_file(&path).map_err(|e| KaneError::io("removing", &path, e))?;
-            changed.push(path);
-        }
-    }
-    Ok(changed)
 }

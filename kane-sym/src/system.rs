@@ -167,6 +167,16 @@ impl System {
         &self.name
     }
 
+    /// The number of independent speeds: the degrees of freedom of the motion.
+    pub fn n_independent(&self) -> usize {
+        self.symbols.speeds.len() - self.dependent.len()
+    }
+
+    /// The one-line description ([`System::set_title`]).
+    pub fn title(&self) -> &str {
+        &self.title
+    }
+
     /// The symbol table.
     pub fn symbols(&self) -> &Symbols {
         &self.symbols
