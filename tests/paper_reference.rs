@@ -37,7 +37,7 @@ fn cases(model: &str, n: usize, rng: &mut Rng) -> Value {
             _ => {
                 let (a, b, c, x0) =
                     (rng.range(0.5, 2.0), rng.range(0.5, 2.0), rng.range(0.5, 2.0), rng.range(-1.0, 1.0));
-                let th = rng.range(0.2, 2.9) * if rng.next() < 0.5 { 1.0 } else { -1.0 };
+                let th = rng.range(0.2, 2.9) * if rng.unit() < 0.5 { 1.0 } else { -1.0 };
                 let (x, y) = (x0 + (c / a).sqrt() * th.cos(), (c / b).sqrt() * th.sin());
                 let u1 = rng.range(-2.0, 2.0);
                 let u2 = if on_constraint { -a * (x - x0) / (b * y) * u1 } else { rng.range(-2.0, 2.0) };

@@ -8,9 +8,9 @@ fn ex3_run(method: Method, t_end: f64) -> kane_runtime::Record {
 }
 
 fn ex3_run_with(method: Method, t_end: f64, stabilization: kane_runtime::Stabilization) -> kane_runtime::Record {
-    let (a, b, c, x0) = (1.0, 2.0, 1.0, 0.5);
+    let (a, b, c, x0): (f64, f64, f64, f64) = (1.0, 2.0, 1.0, 0.5);
     let th: f64 = 0.7;
-    let (x, y) = (x0 + (c / a as f64).sqrt() * th.cos(), (c / b as f64).sqrt() * th.sin());
+    let (x, y) = (x0 + (c / a).sqrt() * th.cos(), (c / b).sqrt() * th.sin());
     let u1 = 0.3;
     let u2 = -a * (x - x0) / (b * y) * u1;
     let sim = Simulation {

@@ -77,7 +77,7 @@ proptest! {
         let fb = kane_runtime::Partitioned::new(models::FOUR_BAR_PARTITIONS).unwrap();
         let p: Vec<f64> = fb.parameters().iter().map(|n| match *n { "la" => 1.0, "lb" => 2.2, "lc" => 1.8, "ln" => 2.5, "g" => 9.81, "m1" => m1, "m2" => m2, _ => f64::NAN }).collect();
         // Start near the branch with the coupler at 0.3 rad and the rocker at 1.4 rad.
-        let q = vec![crank, 0.3, 1.4];
+        let q = [crank, 0.3, 1.4];
         let mut x: Vec<f64> = q.iter().copied().chain([rate, 0.0, 0.0]).collect();
         project(&fb, 0.0, &mut x, &p, &[]);
         let mut f = vec![0.0; 2];

@@ -68,7 +68,7 @@ fn sleigh_cases(count: usize, rng: &mut Rng) -> Value {
     let cases: Vec<Value> = (0..count)
         .map(|_| {
             // Headings away from +-90 degrees, where u2 = tan(theta) u1 is unbounded.
-            let th = rng.range(-1.2, 1.2) + if rng.next() < 0.5 { 0.0 } else { std::f64::consts::PI };
+            let th = rng.range(-1.2, 1.2) + if rng.unit() < 0.5 { 0.0 } else { std::f64::consts::PI };
             let u1 = rng.range(-2.0, 2.0);
             json!({"q": {"x": rng.range(-2.0, 2.0), "y": rng.range(-2.0, 2.0), "theta": th},
                    "u": {"u1": u1, "u2": th.tan() * u1, "u3": rng.range(-2.0, 2.0)},
@@ -98,7 +98,7 @@ fn disc_cases(count: usize, rng: &mut Rng) -> Value {
 fn pendulum_on_a_cart_matches_dalembert() {
     for (n, seed) in [(1, 11u64), (2, 12), (3, 13), (5, 15), (10, 20), (20, 30)] {
         let count = if n >= 10 { 30 } else { 100 };
-        let closed_form = n + 1 <= kane_sym::Inversion::AUTO_MAX_DOF;
+        let closed_form = n < kane_sym::Inversion::AUTO_MAX_DOF;
         let metric = if closed_form { Metric::Componentwise } else { Metric::Normwise };
         let doc = pendulum_cases(n, count, &mut Rng(0x5DEECE66D ^ seed));
         compare_with_reference_by(&format!("pendulum_cart_{n}"), &doc, "zoo_reference.py", 1e-12, metric);

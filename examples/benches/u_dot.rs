@@ -116,10 +116,13 @@ fn op_costs() -> (f64, std::collections::BTreeMap<&'static str, f64>) {
     (div, calls.into_iter().collect())
 }
 
+/// Adds + muls, divisions, and calls by function.
+type HeaderCounts = (usize, usize, Vec<(String, usize)>);
+
 /// The operation counts of a model's `u'` as its generated file's header prints them
 /// (`//   u_dot: 5 adds, 20 muls, 3 divs, 1 sincos (29 total)`): adds + muls, divisions,
 /// and calls by function. The file is the committed one the model was compiled from.
-fn header_counts(name: &str) -> Option<(usize, usize, Vec<(String, usize)>)> {
+fn header_counts(name: &str) -> Option<HeaderCounts> {
     let root = kane_examples::workspace_root();
     let text = [kane_examples::COMMITTED_DIR, xtask::BENCH_MODELS_DIR]
         .iter()

@@ -3,6 +3,9 @@
 
 use kane_runtime::{Method, Model, Partitioned, Record, Simulation, Stabilization, models};
 
+/// The error of a run's record against an exact solution.
+pub type ErrorOf = Box<dyn Fn(&Record) -> f64>;
+
 /// One motion.
 pub struct Scenario {
     /// Short name (file stem, command-line selector).
@@ -14,7 +17,7 @@ pub struct Scenario {
     /// The run: parameters, a consistent start, the end time.
     pub sim: Simulation,
     /// Error of a run; `None`: against the reference run.
-    pub exact: Option<Box<dyn Fn(&Record) -> f64>>,
+    pub exact: Option<ErrorOf>,
     /// The independent formulation (`tests/reference/trajectory.py`'s model name) whose
     /// high-precision trajectory is the reference, with the local tolerance that run needs;
     /// `None`: kane's own tightest f64 run.
@@ -147,9 +150,9 @@ pub fn scenarios() -> Result<Vec<Scenario>, Box<dyn std::error::Error>> {
         independent: None,
     });
     // Example 3 on its ellipse (the paper's parameters and start).
-    let (a3, b3, c3, x03) = (1.0, 2.0, 1.0, 0.5);
+    let (a3, b3, c3, x03): (f64, f64, f64, f64) = (1.0, 2.0, 1.0, 0.5);
     let th: f64 = 0.7;
-    let (x, y) = (x03 + (c3 / a3 as f64).sqrt() * th.cos(), (c3 / b3 as f64).sqrt() * th.sin());
+    let (x, y) = (x03 + (c3 / a3).sqrt() * th.cos(), (c3 / b3).sqrt() * th.sin());
     let u1 = 0.3;
     out.push(Scenario {
         name: "paper_ex3",

@@ -316,16 +316,16 @@ impl Graph {
 
     /// `a / b` (a quotient by a constant becomes a `Scale`).
     pub fn div(&mut self, a: NodeId, b: NodeId) -> NodeId {
-        if let Some(r) = self.as_num(b) {
-            if r.num() != 0 {
-                let inv = Rational::new(r.den(), r.num()).expect("nonzero numerator");
-                return self.scale(inv, a);
-            }
+        if let Some(r) = self.as_num(b)
+            && r.num() != 0
+        {
+            let inv = Rational::new(r.den(), r.num()).expect("nonzero numerator");
+            return self.scale(inv, a);
         }
-        if let Some(r) = self.as_num(a) {
-            if r.num() == 0 {
-                return a;
-            }
+        if let Some(r) = self.as_num(a)
+            && r.num() == 0
+        {
+            return a;
         }
         self.intern(Node::Div(a, b))
     }
@@ -374,11 +374,11 @@ impl Graph {
     /// (`sin(-x) = -sin(x)`, `cos(q2 - q1) = cos(q1 - q2)`), exact in IEEE arithmetic because
     /// libm's sine and tangent are odd and its cosine even; so equal values share one node.
     pub fn call(&mut self, f: Func, x: NodeId) -> NodeId {
-        if matches!(f, Func::Sin | Func::Cos | Func::Tan) {
-            if let Some(neg_x) = self.negated_if_leading_minus(x) {
-                let inner = self.intern(Node::Call(f, neg_x));
-                return if f == Func::Cos { inner } else { self.neg(inner) };
-            }
+        if matches!(f, Func::Sin | Func::Cos | Func::Tan)
+            && let Some(neg_x) = self.negated_if_leading_minus(x)
+        {
+            let inner = self.intern(Node::Call(f, neg_x));
+            return if f == Func::Cos { inner } else { self.neg(inner) };
         }
         self.intern(Node::Call(f, x))
     }
@@ -459,92 +459,6 @@ fn add_rational(a: Rational, b: Rational) -> Rational {
 
 fn mul_rational(a: Rational, b: Rational) -> Rational {
     Rational::new(a.num() * b.num(), a.den() * b.den()).expect("nonzero denominators")
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn v(kind: VarKind, index: usize) -> Var {
-        Var { kind, index }
-    }
-
-    #[test]
-    fn equal_subexpressions_are_one_node() {
-        let mut g = Graph::new();
-        let x = g.var(v(VarKind::Coordinate, 0));
-        let y = g.var(v(VarKind::Speed, 1));
-        let a = g.add([x, y]);
-        let b = g.add([y, x]);
-        assert_eq!(a, b, "sums are canonically ordered, so x+y and y+x are one node");
-        let s1 = g.call(Func::Sin, a);
-        let s2 = g.call(Func::Sin, b);
-        assert_eq!(s1, s2);
-    }
-
-    #[test]
-    fn canonical_order_ignores_creation_order() {
-        let build = |first_y: bool| {
-            let mut g = Graph::new();
-            g.name_var(v(VarKind::Parameter, 0), "m");
-            let (x, y) = if first_y {
-                let y = g.var(v(VarKind::Speed, 0));
-                (g.var(v(VarKind::Coordinate, 0)), y)
-            } else {
-                let x = g.var(v(VarKind::Coordinate, 0));
-                (x, g.var(v(VarKind::Speed, 0)))
-            };
-            let m = g.var(v(VarKind::Parameter, 0));
-            let sx = g.call(Func::Cos, x);
-            let p = g.mul([y, sx, m]);
-            let s = g.add([p, y]);
-            g.key(s)
-        };
-        assert_eq!(build(true), build(false));
-    }
-
-    #[test]
-    fn constants_fold_and_scale() {
-        let mut g = Graph::new();
-        let x = g.var(v(VarKind::Coordinate, 0));
-        let two = g.int(2);
-        let half = g.num(Rational::new(1, 2).unwrap());
-        let e = g.mul([two, x, half]);
-        assert_eq!(e, x, "2 * x * 1/2 is x");
-        let three = g.int(3);
-        let d = g.div(x, three);
-        assert_eq!(g.node(d), &Node::Scale(Rational::new(1, 3).unwrap(), x));
-        let zero = g.add([]);
-        assert_eq!(g.node(zero), &Node::Num(Rational::integer(0)));
-    }
-
-    #[test]
-    fn trig_arguments_get_a_canonical_sign() {
-        let mut g = Graph::new();
-        let a = g.var(v(VarKind::Coordinate, 0));
-        let b = g.var(v(VarKind::Coordinate, 1));
-        let nb = g.neg(b);
-        let na = g.neg(a);
-        let ab = g.add([a, nb]);
-        let ba = g.add([b, na]);
-        assert_eq!(g.call(Func::Cos, ab), g.call(Func::Cos, ba));
-        let s1 = g.call(Func::Sin, ab);
-        let s2 = g.call(Func::Sin, ba);
-        let neg_s2 = g.neg(s2);
-        assert_eq!(s1, neg_s2);
-        let vals = g.eval(&[s1, s2], &|var| if var.index == 0 { 0.3 } else { 1.1 });
-        assert_eq!(vals[0], (0.3f64 - 1.1).sin());
-        assert_eq!(vals[1], (1.1f64 - 0.3).sin());
-    }
-
-    #[test]
-    fn powers_share_squares() {
-        let mut g = Graph::new();
-        let x = g.var(v(VarKind::Coordinate, 0));
-        let x4 = g.powi(x, 4);
-        let x2 = g.powi(x, 2);
-        assert_eq!(g.node(x4), &Node::Mul(vec![x2, x2]));
-    }
 }
 
 /// Printing a node as a formula for people (exact rationals, `^` for powers).
@@ -686,5 +600,91 @@ impl Graph {
             };
         }
         roots.iter().map(|r| vals[r.index()]).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(kind: VarKind, index: usize) -> Var {
+        Var { kind, index }
+    }
+
+    #[test]
+    fn equal_subexpressions_are_one_node() {
+        let mut g = Graph::new();
+        let x = g.var(v(VarKind::Coordinate, 0));
+        let y = g.var(v(VarKind::Speed, 1));
+        let a = g.add([x, y]);
+        let b = g.add([y, x]);
+        assert_eq!(a, b, "sums are canonically ordered, so x+y and y+x are one node");
+        let s1 = g.call(Func::Sin, a);
+        let s2 = g.call(Func::Sin, b);
+        assert_eq!(s1, s2);
+    }
+
+    #[test]
+    fn canonical_order_ignores_creation_order() {
+        let build = |first_y: bool| {
+            let mut g = Graph::new();
+            g.name_var(v(VarKind::Parameter, 0), "m");
+            let (x, y) = if first_y {
+                let y = g.var(v(VarKind::Speed, 0));
+                (g.var(v(VarKind::Coordinate, 0)), y)
+            } else {
+                let x = g.var(v(VarKind::Coordinate, 0));
+                (x, g.var(v(VarKind::Speed, 0)))
+            };
+            let m = g.var(v(VarKind::Parameter, 0));
+            let sx = g.call(Func::Cos, x);
+            let p = g.mul([y, sx, m]);
+            let s = g.add([p, y]);
+            g.key(s)
+        };
+        assert_eq!(build(true), build(false));
+    }
+
+    #[test]
+    fn constants_fold_and_scale() {
+        let mut g = Graph::new();
+        let x = g.var(v(VarKind::Coordinate, 0));
+        let two = g.int(2);
+        let half = g.num(Rational::new(1, 2).unwrap());
+        let e = g.mul([two, x, half]);
+        assert_eq!(e, x, "2 * x * 1/2 is x");
+        let three = g.int(3);
+        let d = g.div(x, three);
+        assert_eq!(g.node(d), &Node::Scale(Rational::new(1, 3).unwrap(), x));
+        let zero = g.add([]);
+        assert_eq!(g.node(zero), &Node::Num(Rational::integer(0)));
+    }
+
+    #[test]
+    fn trig_arguments_get_a_canonical_sign() {
+        let mut g = Graph::new();
+        let a = g.var(v(VarKind::Coordinate, 0));
+        let b = g.var(v(VarKind::Coordinate, 1));
+        let nb = g.neg(b);
+        let na = g.neg(a);
+        let ab = g.add([a, nb]);
+        let ba = g.add([b, na]);
+        assert_eq!(g.call(Func::Cos, ab), g.call(Func::Cos, ba));
+        let s1 = g.call(Func::Sin, ab);
+        let s2 = g.call(Func::Sin, ba);
+        let neg_s2 = g.neg(s2);
+        assert_eq!(s1, neg_s2);
+        let vals = g.eval(&[s1, s2], &|var| if var.index == 0 { 0.3 } else { 1.1 });
+        assert_eq!(vals[0], (0.3f64 - 1.1).sin());
+        assert_eq!(vals[1], (1.1f64 - 0.3).sin());
+    }
+
+    #[test]
+    fn powers_share_squares() {
+        let mut g = Graph::new();
+        let x = g.var(v(VarKind::Coordinate, 0));
+        let x4 = g.powi(x, 4);
+        let x2 = g.powi(x, 2);
+        assert_eq!(g.node(x4), &Node::Mul(vec![x2, x2]));
     }
 }

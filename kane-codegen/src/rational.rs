@@ -248,7 +248,7 @@ mod tests {
         let exact = (1i128 << 60) + 1;
         let v_int = v as i128; // v is an integer-valued float this large
         let err = (v_int * 3 - exact).abs();
-        let ulp = (v.to_bits() as i128 & 0) + (1i128 << (58 - 52)); // ulp of ~2^58 is 2^6
+        let ulp = 1i128 << (58 - 52); // v is about 2^58, whose ulp is 2^6
         assert!(2 * err <= 3 * ulp, "error {err} exceeds half an ulp");
         assert_eq!(Rational::new(1, 0), Err(RationalError::ZeroDenominator));
     }

@@ -79,7 +79,7 @@ impl Partitioned {
         out
     }
 
-    fn from_member(&self, k: usize, v: &[f64], out: &mut [f64]) {
+    fn unpermute(&self, k: usize, v: &[f64], out: &mut [f64]) {
         for (i, &j) in self.perm[k].iter().enumerate() {
             out[i] = v[j];
         }
@@ -103,7 +103,7 @@ impl Partitioned {
         let k = self.current(t, q, p, w);
         let mut v = vec![0.0; out.len()];
         eval(self.members[k], &self.to_member(k, u), &mut v)?;
-        self.from_member(k, &v, out);
+        self.unpermute(k, &v, out);
         Ok(())
     }
 
@@ -185,7 +185,7 @@ impl Model for Partitioned {
         let k = self.choose(t, q, p, w);
         let mut v = vec![0.0; out.len()];
         self.members[k].constraint_forces(t, q, &self.to_member(k, u), &self.to_member(k, u_dot), p, w, &mut v)?;
-        self.from_member(k, &v, out);
+        self.unpermute(k, &v, out);
         Ok(())
     }
     fn constraint_matrix(&self, t: f64, q: &[f64], p: &[f64], w: &[f64], out: &mut [f64]) -> Result<(), EvalError> {

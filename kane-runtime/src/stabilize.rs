@@ -91,15 +91,16 @@ fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     let n = b.len();
     for k in 0..n {
         let piv = (k..n).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))?;
-        if !(a[piv][k].abs() > 0.0) {
+        if a[piv][k] == 0.0 || a[piv][k].is_nan() {
             return None;
         }
         a.swap(k, piv);
         b.swap(k, piv);
         for i in k + 1..n {
             let f = a[i][k] / a[k][k];
-            for j in k..n {
-                a[i][j] -= f * a[k][j];
+            let (pivot_rows, rest) = a.split_at_mut(i);
+            for (x, y) in rest[0][k..].iter_mut().zip(&pivot_rows[k][k..]) {
+                *x -= f * y;
             }
             b[i] -= f * b[k];
         }

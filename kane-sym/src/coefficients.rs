@@ -11,6 +11,9 @@ use crate::arith::Arith;
 use std::collections::HashMap;
 use symbolica::atom::{Atom, AtomView, Symbol};
 
+/// A monomial in the speeds: `(speed index, power)` pairs.
+type Monomial = Vec<(usize, i64)>;
+
 /// For `expr = sum_k c_k x_k + r`, with `index` numbering the symbols `x_k` from 0: the
 /// coefficients `c_k` (one per entry of `index`) and the rest `r`.
 ///
@@ -79,8 +82,8 @@ fn by_monomial(ar: &Arith<'_>, expr: &Atom, index: &HashMap<Symbol, usize>) -> O
             _ => None,
         }
     };
-    let mut groups: Vec<(Vec<(usize, i64)>, Atom, Vec<Atom>)> = vec![];
-    let mut position: HashMap<Vec<(usize, i64)>, usize> = HashMap::new();
+    let mut groups: Vec<(Monomial, Atom, Vec<Atom>)> = vec![];
+    let mut position: HashMap<Monomial, usize> = HashMap::new();
     for term in terms {
         let factors: Vec<AtomView<'_>> = match term {
             AtomView::Mul(m) => m.iter().collect(),

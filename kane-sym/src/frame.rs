@@ -43,8 +43,11 @@ pub struct Frames {
     /// Direction cosine matrices already composed, by `(from, to, simplification level)`: a
     /// chain's dot products ask for the same pairs O(n^3) times. Cleared whenever `data`
     /// changes hands (a clone starts empty).
-    dcm_cache: RefCell<HashMap<(usize, usize, crate::Simplification), [[Atom; 3]; 3]>>,
+    dcm_cache: RefCell<HashMap<(usize, usize, crate::Simplification), Dcm>>,
 }
+
+/// A direction cosine matrix.
+type Dcm = [[Atom; 3]; 3];
 
 impl Clone for Frames {
     fn clone(&self) -> Self {
@@ -171,24 +174,23 @@ impl Frames {
         let (bf, bt) = (below(&pf), below(&pt));
         let axes: Vec<Option<Axis>> =
             bf.iter().chain(&bt).map(|&i| self.data[i].rotation.as_ref().map(|r| r.0)).collect();
-        if let Some(Some(axis)) = axes.first() {
-            if axes.iter().all(|a| *a == Some(*axis)) {
-                let angles = |path: &[usize]| {
-                    path.iter().map(|&i| self.data[i].rotation.as_ref().expect("checked").1.clone()).collect::<Vec<_>>()
-                };
-                let net = |plus: &[usize], minus: &[usize]| {
-                    batch(|ar| ar.sub(&ar.sum(&angles(plus)), &ar.sum(&angles(minus))))
-                };
-                // Always compose from the later-created frame towards the earlier one and
-                // transpose otherwise: no angle is ever negated (Symbolica does not identify
-                // sin(-x) with -sin(x)), and cos(q2 - q1) is always written the same way.
-                let forward = bt.is_empty() || (!bf.is_empty() && bf[0] > bt[0]);
-                return if forward {
-                    simple_dcm(*axis, &net(&bf, &bt))
-                } else {
-                    transpose(&simple_dcm(*axis, &net(&bt, &bf)))
-                };
-            }
+        if let Some(Some(axis)) = axes.first()
+            && axes.iter().all(|a| *a == Some(*axis))
+        {
+            let angles = |path: &[usize]| {
+                path.iter().map(|&i| self.data[i].rotation.as_ref().expect("checked").1.clone()).collect::<Vec<_>>()
+            };
+            let net =
+                |plus: &[usize], minus: &[usize]| batch(|ar| ar.sub(&ar.sum(&angles(plus)), &ar.sum(&angles(minus))));
+            // Always compose from the later-created frame towards the earlier one and
+            // transpose otherwise: no angle is ever negated (Symbolica does not identify
+            // sin(-x) with -sin(x)), and cos(q2 - q1) is always written the same way.
+            let forward = bt.is_empty() || (!bf.is_empty() && bf[0] > bt[0]);
+            return if forward {
+                simple_dcm(*axis, &net(&bf, &bt))
+            } else {
+                transpose(&simple_dcm(*axis, &net(&bt, &bf)))
+            };
         }
         let up = |path: &[usize]| {
             let mut m = identity();

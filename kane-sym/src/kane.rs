@@ -397,7 +397,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         .map(|k| {
             let mut r = Atom::var(u_sym(p + k)) - &b[k];
             for s in 0..p {
-                r = r - &(&a[k][s] * &Atom::var(u_sym(s)));
+                r -= &(&a[k][s] * &Atom::var(u_sym(s)));
             }
             simplify(&r)
         })
@@ -423,16 +423,16 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
                 Body::Rigid { center, mass, .. } => (*center, mass),
             };
             let v = velocity(system, &frames, point, nf, &dt, &mut vel)?;
-            ke = ke + &frames.dot(&v, &v) * mass;
+            ke += &frames.dot(&v, &v) * mass;
             if let Body::Rigid { frame, inertia, .. } = body {
                 let w = frames.ang_vel(*frame, nf);
-                ke = ke + frames.dot(&w, &dyadic_dot(&frames, inertia, &w));
+                ke += frames.dot(&w, &dyadic_dot(&frames, inertia, &w));
             }
         }
         for (_, load) in system.loads.iter().enumerate().filter(|(i, _)| system.gravity_loads.contains(i)) {
             if let Load::Force { point, force } = load {
                 match system.position(*point, system.origin) {
-                    Ok(r) => pe = pe - frames.dot(force, &r),
+                    Ok(r) => pe -= frames.dot(force, &r),
                     Err(_) => ok = false,
                 }
             }
@@ -701,7 +701,7 @@ impl KaneEquations {
             .map(|k| {
                 let mut e = self.b_dot[k].clone();
                 for s in 0..p {
-                    e = e + &self.a_dot[k][s] * &self.speed(s);
+                    e += &self.a_dot[k][s] * &self.speed(s);
                 }
                 simplify(&e)
             })
@@ -768,7 +768,7 @@ impl KaneEquations {
                 .map(|r| {
                     let mut e = &self.l[r] - &self.f[r];
                     for s in 0..n {
-                        e = e + &self.q[r][s] * &self.u_dot_symbol(s);
+                        e += &self.q[r][s] * &self.u_dot_symbol(s);
                     }
                     simplify(&e)
                 })
@@ -976,7 +976,7 @@ impl KaneEquations {
                 for k in (0..p).rev() {
                     let mut e = r[k].clone();
                     for j in k + 1..p {
-                        e = e - &m_r[k][j] * &ud[j];
+                        e -= &m_r[k][j] * &ud[j];
                     }
                     ud[k] = simplify(&(&e / &m_r[k][k]));
                 }
@@ -989,7 +989,7 @@ impl KaneEquations {
             for k in 0..n - p {
                 let mut e = b1[k].clone();
                 for s in 0..p {
-                    e = e + &a[k][s] * &ud[s];
+                    e += &a[k][s] * &ud[s];
                 }
                 ud.push(simplify(&e));
             }
@@ -1009,7 +1009,7 @@ impl KaneEquations {
                 }
                 let mut e = -&fl[r];
                 for s in 0..n {
-                    e = e + &qm[r][s] * &ud[s];
+                    e += &qm[r][s] * &ud[s];
                 }
                 simplify(&e)
             })

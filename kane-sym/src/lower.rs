@@ -101,10 +101,10 @@ impl Lowerer {
                 if f.get_nargs() != 1 {
                     return Err(KaneError::unsupported(format!("`{}` with {} arguments", s.get_name(), f.get_nargs())));
                 }
-                if matches!(func, Func::Sin | Func::Cos) {
-                    if let Some((sin, cos)) = self.angle_sum(f.get(0))? {
-                        return Ok(if func == Func::Sin { sin } else { cos });
-                    }
+                if matches!(func, Func::Sin | Func::Cos)
+                    && let Some((sin, cos)) = self.angle_sum(f.get(0))?
+                {
+                    return Ok(if func == Func::Sin { sin } else { cos });
                 }
                 let a = self.lower(f.get(0))?;
                 self.graph.call(func, a)

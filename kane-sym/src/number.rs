@@ -82,7 +82,7 @@ impl Number {
 fn pow10(k: u32) -> Atom {
     let mut p = Atom::num(1);
     for _ in 0..k / 18 {
-        p = p * Atom::num(1_000_000_000_000_000_000i64);
+        p *= Atom::num(1_000_000_000_000_000_000i64);
     }
     p * Atom::num(10i64.pow(k % 18))
 }

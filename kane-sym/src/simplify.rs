@@ -86,13 +86,14 @@ fn reduce_cos_powers(v: AtomView<'_>) -> Atom {
         AtomView::Pow(p) => {
             let (b, e) = p.get_base_exp();
             let base = reduce_cos_powers(b);
-            if let (AtomView::Fun(f), Some(n)) = (base.as_view(), small_int(e)) {
-                if f.get_symbol() == Symbol::COS && n.abs() >= 2 {
-                    let s = Symbol::SIN.call_args([f.get(0)].into_iter());
-                    let one_minus = Atom::num(1) - &s.pow(Atom::num(2));
-                    let c = base.pow(Atom::num(n.signum() * (n.abs() % 2)));
-                    return c * one_minus.pow(Atom::num(n.signum() * (n.abs() / 2)));
-                }
+            if let (AtomView::Fun(f), Some(n)) = (base.as_view(), small_int(e))
+                && f.get_symbol() == Symbol::COS
+                && n.abs() >= 2
+            {
+                let s = Symbol::SIN.call_args([f.get(0)]);
+                let one_minus = Atom::num(1) - &s.pow(Atom::num(2));
+                let c = base.pow(Atom::num(n.signum() * (n.abs() % 2)));
+                return c * one_minus.pow(Atom::num(n.signum() * (n.abs() / 2)));
             }
             base.pow(reduce_cos_powers(e))
         }
@@ -124,7 +125,7 @@ fn has_division(v: AtomView<'_>) -> bool {
         AtomView::Fun(f) => f.iter().any(has_division),
         AtomView::Pow(p) => {
             let (b, e) = p.get_base_exp();
-            !small_int(e).is_some_and(|n| n >= 0) || has_division(b)
+            small_int(e).is_none_or(|n| n < 0) || has_division(b)
         }
         AtomView::Mul(m) => m.iter().any(has_division),
         AtomView::Add(a) => a.iter().any(has_division),
@@ -132,10 +133,10 @@ fn has_division(v: AtomView<'_>) -> bool {
 }
 
 fn small_int(v: AtomView<'_>) -> Option<i64> {
-    if let AtomView::Num(n) = v {
-        if let symbolica::coefficient::CoefficientView::Natural(num, 1, 0, _) = n.get_coeff_view() {
-            return Some(num);
-        }
+    if let AtomView::Num(n) = v
+        && let symbolica::coefficient::CoefficientView::Natural(num, 1, 0, _) = n.get_coeff_view()
+    {
+        return Some(num);
     }
     None
 }

@@ -54,7 +54,7 @@ impl Inertia {
 #[derive(Clone, Debug)]
 pub(crate) enum Body {
     Particle { name: String, point: Point, mass: Atom },
-    Rigid { name: String, frame: Frame, center: Point, mass: Atom, inertia: Inertia },
+    Rigid { name: String, frame: Frame, center: Point, mass: Atom, inertia: Box<Inertia> },
 }
 
 /// A force at a point or a torque on a frame.
@@ -452,7 +452,7 @@ impl System {
                 self.symbols.check_known(c, &format!("the inertia of `{name}`"))?;
             }
         }
-        self.bodies.push(Body::Rigid { name: name.into(), frame, center, mass, inertia });
+        self.bodies.push(Body::Rigid { name: name.into(), frame, center, mass, inertia: Box::new(inertia) });
         Ok(())
     }
 

@@ -30,9 +30,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // 2. Example 3 simulated with the compiled model (the paper does not print its numbers;
     //    these are representative: m = 1, K = 2, ellipse (x - 0.5)^2 + 2 y^2 = 1).
-    let (m, k, a, b, c, x0) = (1.0, 2.0, 1.0, 2.0, 1.0, 0.5);
+    let (m, k, a, b, c, x0): (f64, f64, f64, f64, f64, f64) = (1.0, 2.0, 1.0, 2.0, 1.0, 0.5);
     let th: f64 = 0.7;
-    let (x, y) = (x0 + (c / a as f64).sqrt() * th.cos(), (c / b as f64).sqrt() * th.sin());
+    let (x, y) = (x0 + (c / a).sqrt() * th.cos(), (c / b).sqrt() * th.sin());
     let u1 = 0.3;
     let u2 = -a * (x - x0) / (b * y) * u1;
     let sim = Simulation {

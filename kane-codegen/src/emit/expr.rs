@@ -120,11 +120,11 @@ pub(crate) fn body(
             }
         }
         for (i, node) in graph.nodes().iter().enumerate() {
-            if let (true, Node::Call(Func::Cos, x)) = (reached[i], node) {
-                if let Some(s) = sines.get(x) {
-                    partner.insert(*s, NodeId(i as u32));
-                    partner.insert(NodeId(i as u32), *s);
-                }
+            if let (true, Node::Call(Func::Cos, x)) = (reached[i], node)
+                && let Some(s) = sines.get(x)
+            {
+                partner.insert(*s, NodeId(i as u32));
+                partner.insert(NodeId(i as u32), *s);
             }
         }
     }

@@ -16,11 +16,14 @@ use crate::ir::{NodeId, Var, VarKind};
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
+/// Builds a function body for roots of a graph (`module.rs`'s `func_in`).
+pub(super) type BodyOf<'a> = dyn Fn(&crate::ir::Graph, &[NodeId]) -> Result<Function, EmitError> + 'a;
+
 /// The items of the linearization and the operation count of its Jacobian body.
 pub(super) fn linearization(
     eqs: &Equations,
     dep_q: &[usize],
-    func: &dyn Fn(&crate::ir::Graph, &[NodeId]) -> Result<Function, EmitError>,
+    func: &BodyOf,
     idents: &std::collections::HashMap<Var, String>,
     splices: &super::ast::Splices,
     ty: &Ident,
@@ -72,13 +75,13 @@ pub(super) fn linearization(
     // Row-major blocks, output by variable: [dq'/dx (nq x nx) | du'/dx (nu x nx) | df/dq (npos x nq) | dr/dx (nvel x nx) | T].
     let mut roots = Vec::new();
     for m in 0..nq + nu {
-        roots.extend((0..nx).map(|k| d[k][m]));
+        roots.extend(d.iter().map(|dk| dk[m]));
     }
     for m in nq + nu..nq + nu + npos {
-        roots.extend((0..nq).map(|k| d[k][m]));
+        roots.extend(d[..nq].iter().map(|dk| dk[m]));
     }
     for m in nq + nu + npos..outputs.len() {
-        roots.extend((0..nx).map(|k| d[k][m]));
+        roots.extend(d.iter().map(|dk| dk[m]));
     }
     roots.extend(&t_entries);
     let n_jac = roots.len();

@@ -8,7 +8,7 @@ use crate::equations::{Accelerations, Corrected, Equations};
 use crate::ir::{NodeId, Var, VarKind};
 use crate::rational::Precision;
 use proc_macro2::TokenStream;
-use quote::{format_ident, quote};
+use quote::{ToTokens, format_ident, quote};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
@@ -645,7 +645,7 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             .map(|i| g.derivatives(&eqs.residual_position, Var { kind: VarKind::Coordinate, index: i }))
             .collect();
         for r in 0..eqs.residual_position.len() {
-            roots.extend((0..nq).map(|i| d[i][r]));
+            roots.extend(d.iter().map(|di| di[r]));
         }
         let mut f = func_in(&g, &roots)?;
         let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
@@ -754,15 +754,20 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
 /// includes the module and calls one function gets no warnings about the rest.
 fn quiet(file: &mut syn::File) {
     for item in &mut file.items {
-        let (attrs, lint): (&mut Vec<syn::Attribute>, TokenStream) = match item {
-            syn::Item::Use(u) => (&mut u.attrs, quote!(unused_imports)),
-            syn::Item::Const(c) => (&mut c.attrs, quote!(dead_code)),
-            syn::Item::Fn(f) => (&mut f.attrs, quote!(dead_code)),
-            syn::Item::Enum(e) => (&mut e.attrs, quote!(dead_code)),
-            syn::Item::Struct(s) => (&mut s.attrs, quote!(dead_code)),
+        let (attrs, lint): (&mut Vec<syn::Attribute>, &str) = match item {
+            syn::Item::Use(u) => (&mut u.attrs, "unused_imports"),
+            syn::Item::Const(c) => (&mut c.attrs, "dead_code"),
+            syn::Item::Fn(f) => (&mut f.attrs, "dead_code"),
+            syn::Item::Enum(e) => (&mut e.attrs, "dead_code"),
+            syn::Item::Struct(s) => (&mut s.attrs, "dead_code"),
             _ => continue,
         };
-        attrs.push(syn::parse_quote!(#[allow(#lint)]));
+        let has =
+            |a: &syn::Attribute| a.path().is_ident("allow") && a.meta.to_token_stream().to_string().contains(lint);
+        if !attrs.iter().any(has) {
+            let lint = format_ident!("{lint}");
+            attrs.push(syn::parse_quote!(#[allow(#lint)]));
+        }
     }
 }
 

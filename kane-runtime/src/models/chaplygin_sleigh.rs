@@ -511,7 +511,6 @@ const O_G: usize = 36;
 const O_R: usize = 36;
 
 #[allow(dead_code)]
-#[allow(dead_code)]
 const O_T: usize = 42;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the

@@ -694,7 +694,6 @@ const O_G: usize = 36;
 const O_R: usize = 42;
 
 #[allow(dead_code)]
-#[allow(dead_code)]
 const O_T: usize = 54;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the

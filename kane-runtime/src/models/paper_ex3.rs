@@ -474,7 +474,6 @@ const O_G: usize = 16;
 const O_R: usize = 18;
 
 #[allow(dead_code)]
-#[allow(dead_code)]
 const O_T: usize = 22;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the

@@ -284,7 +284,6 @@ const O_G: usize = 20;
 const O_R: usize = 20;
 
 #[allow(dead_code)]
-#[allow(dead_code)]
 const O_T: usize = 20;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the

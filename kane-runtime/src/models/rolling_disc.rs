@@ -647,7 +647,6 @@ const O_G: usize = 100;
 const O_R: usize = 100;
 
 #[allow(dead_code)]
-#[allow(dead_code)]
 const O_T: usize = 120;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the

@@ -7025,7 +7025,6 @@ const O_G: usize = 304;
 const O_R: usize = 312;
 
 #[allow(dead_code)]
-#[allow(dead_code)]
 const O_T: usize = 407;
 
 /// Exact Jacobians of `q'`, `u'` (or `T u' - rhs`), the configuration constraints and the
