@@ -120,7 +120,7 @@ pub struct System {
     pub(crate) origin: Point,
     pub(crate) simplification: crate::Simplification,
     pub(crate) dependent_coordinates: Option<Vec<usize>>,
-    /// How many of `loads` (the first ones pushed by [`System::gravity`]) are gravity, by index.
+    /// The indices into `loads` of the forces [`System::gravity`] pushed (for the energies).
     pub(crate) gravity_loads: Vec<usize>,
 }
 

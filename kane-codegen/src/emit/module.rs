@@ -824,7 +824,8 @@ fn spd_solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
     }
 }
 
-/// The LU solve generated code shares (the numeric `u'` solve and the linearization).
+/// The reduced solve of a constrained system's `T u' = rhs`: `u_I'` from the `p × p`
+/// symmetric positive definite `A2 Q A2ᵀ` by LDLᵀ, then `u_D' = A u_I' + A' u_I + B'`.
 fn reduced_solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
     quote! {
         /// Solve `T u' = rhs` for `T = [A1; A2 Q]` with `A1 = [-A I]` (Eq. 19): the first
@@ -866,6 +867,7 @@ fn reduced_solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
     }
 }
 
+/// The general LU solve with partial pivoting, for the linearization's eliminations.
 fn solve_fn(ty: &proc_macro2::Ident) -> TokenStream {
     quote! {
                 /// Solve `a x = b` in place by LU with partial pivoting; `b` becomes `x`.
