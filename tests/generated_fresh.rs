@@ -26,6 +26,16 @@ fn committed_bench_models_are_fresh() {
     );
 }
 
+/// kane-robots' modules are what the URDF files give now.
+#[test]
+fn committed_robots_are_fresh() {
+    let changed = xtask::refresh_robots(&xtask::workspace_root()).unwrap();
+    assert!(
+        changed.is_empty(),
+        "robot modules were stale and have been rewritten: {changed:?}\nre-run the tests and commit them (or run `{REFRESH_COMMAND}`)"
+    );
+}
+
 /// Deriving the same model twice in one process, after other models, gives the same bytes.
 #[test]
 fn generation_is_deterministic_within_a_process() {

@@ -42,7 +42,7 @@ impl Graph {
                 continue;
             }
             d[i] = match node {
-                Node::Num(_) => zero,
+                Node::Num(_) | Node::Float(_) => zero,
                 Node::Var(_) => self.int(1),
                 Node::Add(xs) => {
                     let terms: Vec<NodeId> = xs.iter().map(|x| d[x.index()]).collect();

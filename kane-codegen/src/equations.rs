@@ -35,6 +35,36 @@ pub enum Corrected {
     ShiftedRhs,
 }
 
+/// A function of the state emitted entry by entry: `name(t, q, [u,] [u_dot,] p, [w,] out)`,
+/// always reading `t`, `q` and `p`, the rest as [`Output::reads`] says (mass matrix, bias,
+/// inverse dynamics, ...).
+#[derive(Clone, Debug)]
+pub struct Output {
+    /// Function name, a Rust identifier.
+    pub name: String,
+    /// Its documentation: what it computes, units and conventions (Markdown).
+    pub doc: String,
+    /// Which arguments besides `t`, `q` and `p` it takes.
+    pub reads: Reads,
+    /// The length of `out`, as a constant expression of the module (`"NU * NU"`, `"NW"`).
+    pub len: String,
+    /// The entries, in `out` order.
+    pub entries: Vec<NodeId>,
+    /// Each entry's name, for the doc's list of closed forms.
+    pub entry_names: Vec<String>,
+}
+
+/// The optional arguments of an [`Output`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Reads {
+    /// `u: &[_; NU]`.
+    pub u: bool,
+    /// `u_dot: &[_; NU]` (the acceleration variables).
+    pub u_dot: bool,
+    /// `w: &[_; NW]`.
+    pub w: bool,
+}
+
 /// A derived model, ready to emit.
 #[derive(Clone, Debug)]
 pub struct Equations {
@@ -81,4 +111,7 @@ pub struct Equations {
     pub linearization: Option<Vec<usize>>,
     /// Kinetic and potential energy `[T, V]` (emitted as `energy`), when wanted and defined.
     pub energy: Option<[NodeId; 2]>,
+    /// Further functions of the state (the joint-space functions a controller calls), in
+    /// the order they are emitted.
+    pub outputs: Vec<Output>,
 }

@@ -86,6 +86,9 @@ impl Func {
 pub enum Node {
     /// An exact rational constant.
     Num(Rational),
+    /// A positive constant known to `f64` precision (its bits): a coefficient whose exact
+    /// rational has more than 64-bit numerator or denominator, rounded once at lowering.
+    Float(u64),
     /// An input variable.
     Var(Var),
     /// A sum of two or more terms.
@@ -194,6 +197,7 @@ impl Graph {
         let kid = |h: u64, id: &NodeId| fnv(h, &self.keys[id.index()].to_le_bytes());
         match node {
             Node::Num(r) => fnv(fnv(h, b"num"), r.to_string().as_bytes()),
+            Node::Float(bits) => fnv(fnv(h, b"float"), &bits.to_le_bytes()),
             Node::Var(v) => fnv(fnv(h, b"var"), self.var_name(*v).as_bytes()),
             Node::Add(xs) => xs.iter().fold(fnv(h, b"add"), kid),
             Node::Mul(xs) => xs.iter().fold(fnv(h, b"mul"), kid),
@@ -209,6 +213,7 @@ impl Graph {
     fn canonical_rank(&self, id: NodeId) -> (u8, u8, usize, u64) {
         match self.node(id) {
             Node::Num(_) => (0, 0, 0, self.key(id)),
+            Node::Float(_) => (0, 1, 0, self.key(id)),
             Node::Var(v) => (1, var_rank(v.kind), v.index, 0),
             _ => (2, 0, 0, self.key(id)),
         }
@@ -217,6 +222,16 @@ impl Graph {
     /// A rational constant.
     pub fn num(&mut self, r: Rational) -> NodeId {
         self.intern(Node::Num(r))
+    }
+
+    /// The constant `x` to `f64` precision (for coefficients too large to keep exact): a
+    /// [`Node::Float`], negated when `x` is negative.
+    pub fn float(&mut self, x: f64) -> NodeId {
+        if x == 0.0 {
+            return self.int(0);
+        }
+        let magnitude = self.intern(Node::Float(x.abs().to_bits()));
+        if x < 0.0 { self.neg(magnitude) } else { magnitude }
     }
 
     /// An integer constant.
@@ -414,7 +429,7 @@ impl Graph {
     /// The direct children of a node.
     pub fn children(&self, id: NodeId) -> Vec<NodeId> {
         match self.node(id) {
-            Node::Num(_) | Node::Var(_) => vec![],
+            Node::Num(_) | Node::Float(_) | Node::Var(_) => vec![],
             Node::Add(xs) | Node::Mul(xs) => xs.clone(),
             Node::Scale(_, x) | Node::PowRational(x, _) | Node::Call(_, x) => vec![*x],
             Node::Div(a, b) => vec![*a, *b],
@@ -485,6 +500,7 @@ impl Graph {
                     (r.to_string(), 2)
                 }
             }
+            Node::Float(bits) => (format!("{:?}", f64::from_bits(*bits)), 4),
             Node::Var(v) => (self.var_name(*v), 4),
             Node::Add(xs) => {
                 let mut s = String::new();
@@ -580,6 +596,7 @@ impl Graph {
             let v = |id: &NodeId| vals[id.index()];
             vals[i] = match node {
                 Node::Num(r) => r.num() as f64 / r.den() as f64,
+                Node::Float(bits) => f64::from_bits(*bits),
                 Node::Var(x) => value(*x),
                 Node::Add(xs) => xs.iter().map(v).sum(),
                 Node::Mul(xs) => xs.iter().map(v).product(),

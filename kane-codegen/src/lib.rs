@@ -19,7 +19,7 @@ mod products;
 mod rational;
 
 pub use emit::{Config, EmitError, Emitted, MathBackend, OpCounts, emit, emit_with_counts};
-pub use equations::{Accelerations, Corrected, Equations};
+pub use equations::{Accelerations, Corrected, Equations, Output, Reads};
 pub use ir::{Func, Graph, Node, NodeId, Var, VarKind};
 pub use names::{NAME_RULE, is_keyword, is_valid_name};
 pub use rational::{Precision, Rational, RationalError};

@@ -166,7 +166,7 @@ pub(crate) fn share_products(graph: &Graph, roots: &[NodeId]) -> (Graph, Vec<Nod
             Node::Div(a, b) => Node::Div(m(a), m(b)),
             Node::PowRational(x, e) => Node::PowRational(m(x), *e),
             Node::Call(f, x) => Node::Call(*f, m(x)),
-            Node::Num(_) | Node::Var(_) => node.clone(),
+            Node::Num(_) | Node::Float(_) | Node::Var(_) => node.clone(),
         };
         map[i] = Some(out.intern_as_is(rebuilt));
     }

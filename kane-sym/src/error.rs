@@ -109,6 +109,15 @@ pub enum KaneError {
         /// The zoo's names.
         known: Vec<&'static str>,
     },
+    /// A robot description (URDF) that cannot be read as a mechanism.
+    Urdf {
+        /// The file (or `<text>` for a string).
+        source_name: String,
+        /// Where in it: `joint \`elbow\``, `link \`base\``, `line 3, column 7`.
+        at: String,
+        /// What is wrong there.
+        problem: String,
+    },
     /// Something the model asks for that kane does not do (yet).
     Unsupported {
         /// What.
@@ -198,6 +207,7 @@ impl fmt::Display for KaneError {
             KaneError::UnknownModel { name, known } => {
                 write!(f, "no model `{name}` in the zoo (known: {})", known.join(", "))
             }
+            KaneError::Urdf { source_name, at, problem } => write!(f, "{source_name}: {at}: {problem}"),
             KaneError::Unsupported { what } => write!(f, "unsupported: {what}"),
             KaneError::Emit { model, source } => write!(f, "generating code for `{model}`: {source}"),
             KaneError::Io { path, action, source } => write!(f, "{action} {}: {source}", path.display()),

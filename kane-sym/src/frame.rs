@@ -55,7 +55,7 @@ impl Clone for Frames {
     }
 }
 
-fn identity() -> [[Atom; 3]; 3] {
+pub(crate) fn identity() -> [[Atom; 3]; 3] {
     std::array::from_fn(|i| std::array::from_fn(|j| Atom::num(if i == j { 1 } else { 0 })))
 }
 
@@ -78,7 +78,37 @@ fn simple_dcm(axis: Axis, angle: &Atom) -> [[Atom; 3]; 3] {
     }
 }
 
-fn matmul(a: &[[Atom; 3]; 3], b: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
+/// The direction cosines of a rotation by `angle` about the unit vector `k` (Rodrigues):
+/// `R^T = cos I - sin [k]x + (1 - cos) k k^T`, written per entry as `a cos + b sin + c` with
+/// the constant coefficients folded, so an axis along a basis vector gives [`simple_dcm`]'s
+/// entries.
+fn axis_angle_dcm(k: &[Atom; 3], angle: &Atom) -> [[Atom; 3]; 3] {
+    let (c, s) = (angle.cos(), angle.sin());
+    // [k]x[i][j]: the matrix of `k x`.
+    let skew = |i: usize, j: usize| -> Atom {
+        match (i, j) {
+            (0, 1) => -&k[2],
+            (0, 2) => k[1].clone(),
+            (1, 0) => k[2].clone(),
+            (1, 2) => -&k[0],
+            (2, 0) => -&k[1],
+            (2, 1) => k[0].clone(),
+            _ => Atom::num(0),
+        }
+    };
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let kk = &k[i] * &k[j];
+            let delta = Atom::num(if i == j { 1 } else { 0 });
+            let a = (&delta - &kk).expand();
+            let b = -skew(i, j);
+            let terms: Vec<Atom> = [&a * &c, &b * &s, kk].into_iter().filter(|t| !t.is_zero()).collect();
+            batch(|ar| ar.sum(&terms))
+        })
+    })
+}
+
+pub(crate) fn matmul(a: &[[Atom; 3]; 3], b: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
     batch(|ar| {
         std::array::from_fn(|i| {
             std::array::from_fn(|j| {
@@ -89,7 +119,7 @@ fn matmul(a: &[[Atom; 3]; 3], b: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
     })
 }
 
-fn transpose(a: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
+pub(crate) fn transpose(a: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
     std::array::from_fn(|i| std::array::from_fn(|j| a[j][i].clone()))
 }
 
@@ -128,6 +158,21 @@ impl Frames {
             omega,
             rotation: Some((axis, angle.clone())),
         });
+        Frame(self.data.len() - 1)
+    }
+
+    /// A new frame whose basis vectors are the rows of `dcm` in `parent`'s basis (`b_i = sum_j
+    /// dcm[i][j] a_j`), fixed relative to `parent`: a constant rotation.
+    pub(crate) fn add_constant(&mut self, name: &str, parent: Frame, dcm: [[Atom; 3]; 3]) -> Frame {
+        self.data.push(FrameData { name: name.into(), parent: Some(parent.0), dcm, omega: zero3(), rotation: None });
+        Frame(self.data.len() - 1)
+    }
+
+    /// A new frame rotated from `parent` by `angle` about the unit vector with components
+    /// `axis` (the same in both frames); its angular velocity is filled in at derivation.
+    pub(crate) fn add_about(&mut self, name: &str, parent: Frame, axis: &[Atom; 3], angle: &Atom) -> Frame {
+        let dcm = axis_angle_dcm(axis, angle);
+        self.data.push(FrameData { name: name.into(), parent: Some(parent.0), dcm, omega: zero3(), rotation: None });
         Frame(self.data.len() - 1)
     }
 

@@ -61,6 +61,9 @@ pub struct Options {
     /// caller's `shift`), which Baumgarte stabilization integrates; models without constraints
     /// have nothing to shift and skip it.
     pub stabilization: bool,
+    /// The joint-space functions a controller calls (mass matrix, bias, gravity, inverse
+    /// dynamics); none by default.
+    pub joint_space: crate::JointSpace,
     /// Code generation settings.
     pub codegen: Config,
 }
@@ -74,6 +77,7 @@ impl Default for Options {
             linearization: false,
             energy: false,
             stabilization: false,
+            joint_space: crate::JointSpace::default(),
             codegen: Config::new(),
         }
     }
@@ -124,9 +128,10 @@ pub fn derive(system: &System, options: &Options) -> Result<Derived> {
     let eqs = kane::derive_with(system, options.energy)?;
     let constraint_forces = options.constraint_forces && eqs.n_independent < eqs.n_speeds();
     let sol = eqs.solve_outputs(options.inversion, constraint_forces, options.stabilization)?;
+    let joint_space = crate::joint_space::derive(&eqs, options.joint_space)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let mut equations = crate::lower::lower_with_energy(&eqs, &sol, constraint_forces, options.energy)?;
+    let mut equations = crate::lower::lower_all(&eqs, &sol, constraint_forces, options.energy, &joint_space)?;
     if options.linearization {
         equations.linearization = Some(eqs.dependent_coordinates()?);
     }
@@ -264,6 +269,11 @@ impl Generator {
     /// Emit the linearization (`linearize`) as well.
     pub fn linearization(&mut self, yes: bool) -> &mut Self {
         self.options.linearization = yes;
+        self
+    }
+    /// The joint-space functions to emit ([`Options::joint_space`]).
+    pub fn joint_space(&mut self, wanted: crate::JointSpace) -> &mut Self {
+        self.options.joint_space = wanted;
         self
     }
     /// Code generation settings of `<name>.rs`.

@@ -163,7 +163,10 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
     let mut frames = system.frames.clone();
     for (i, angle) in system.angles.iter().enumerate() {
         if let Some((axis, angle)) = angle {
-            frames.data[i].omega[*axis as usize] = simplify(&dt(angle, false)?);
+            let rate = simplify(&dt(angle, false)?);
+            for (w, k) in frames.data[i].omega.iter_mut().zip(axis) {
+                *w = if k.is_zero() { Atom::num(0) } else { simplify(&(k * &rate)) };
+            }
         }
     }
     let nf = system.inertial;

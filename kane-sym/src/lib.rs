@@ -28,6 +28,7 @@ mod coefficients;
 mod error;
 mod frame;
 pub mod generate;
+mod joint_space;
 pub mod kane;
 mod linsolve;
 mod lower;
@@ -40,10 +41,12 @@ mod simplify;
 mod substitute;
 mod symbols;
 mod system;
+pub mod urdf;
 mod vector;
 
 pub use error::{KaneError, Result};
 pub use frame::{Axis, Frame, Frames};
+pub use joint_space::JointSpace;
 pub use kane::{Inversion, KaneEquations, Solution};
 /// What a build script sets for the generated code, re-exported so kane-sym is its only
 /// build-dependency.

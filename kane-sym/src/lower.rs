@@ -68,10 +68,19 @@ impl Lowerer {
 
     fn lower(&mut self, v: AtomView<'_>) -> Result<NodeId> {
         Ok(match v {
-            AtomView::Num(n) => {
-                let r = Self::rational(n.get_coeff_view())?;
-                self.graph.num(r)
-            }
+            AtomView::Num(n) => match n.get_coeff_view() {
+                CoefficientView::Large(..) => {
+                    let text = v.to_string();
+                    let x = big_rational_to_f64(&text).ok_or_else(|| {
+                        KaneError::unsupported(format!("the number {text} is outside the range of f64"))
+                    })?;
+                    self.graph.float(x)
+                }
+                c => {
+                    let r = Self::rational(c)?;
+                    self.graph.num(r)
+                }
+            },
             AtomView::Var(x) => {
                 let s = x.get_symbol();
                 if let Some(id) = self.defs.get(&s) {
@@ -216,8 +225,19 @@ pub fn lower_with_energy(
     with_constraint_forces: bool,
     with_energy: bool,
 ) -> Result<Equations> {
+    lower_all(eqs, sol, with_constraint_forces, with_energy, &[])
+}
+
+/// [`lower_with_energy`], with the joint-space functions `outputs` as well.
+pub(crate) fn lower_all(
+    eqs: &KaneEquations,
+    sol: &Solution,
+    with_constraint_forces: bool,
+    with_energy: bool,
+    outputs: &[crate::joint_space::Entries],
+) -> Result<Equations> {
     crate::error::guarded("lowering to the code generator's graph", || {
-        lower_guarded(eqs, sol, with_constraint_forces, with_energy)
+        lower_guarded(eqs, sol, with_constraint_forces, with_energy, outputs)
     })
 }
 
@@ -226,6 +246,7 @@ fn lower_guarded(
     sol: &Solution,
     with_constraint_forces: bool,
     with_energy: bool,
+    outputs: &[crate::joint_space::Entries],
 ) -> Result<Equations> {
     let s = &eqs.symbols;
     let mut l = Lowerer::for_equations(eqs, sol.corrected);
@@ -260,6 +281,19 @@ fn lower_guarded(
     let constraint_matrix = l.all(&a_flat)?;
     let residual_position = l.all(&eqs.position_residuals)?;
     let residual_velocity = l.all(&eqs.velocity_residuals)?;
+    let outputs = outputs
+        .iter()
+        .map(|e| {
+            Ok(kane_codegen::Output {
+                name: e.name.into(),
+                doc: e.doc.into(),
+                reads: e.reads,
+                len: e.len.into(),
+                entries: l.all(&e.atoms)?,
+                entry_names: e.names.clone(),
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
     let energy = match &eqs.energy {
         Some(e) if with_energy => {
             let v = l.all(e)?;
@@ -285,7 +319,31 @@ fn lower_guarded(
         residual_velocity,
         linearization: None,
         energy,
+        outputs,
     })
+}
+
+/// The nearest `f64` (within two ulps) to the rational written `[-]digits[/digits]`: each
+/// integer's first 30 digits (a relative error below 1e-29) as a mantissa in `[1, 10)` and a
+/// power of ten, the quotient of the mantissas, then the power applied by one correctly
+/// rounded parse. `None` outside `f64`'s range or for text of another form.
+fn big_rational_to_f64(text: &str) -> Option<f64> {
+    let (negative, body) = match text.strip_prefix('-') {
+        Some(rest) => (true, rest),
+        None => (false, text),
+    };
+    let (num, den) = body.split_once('/').unwrap_or((body, "1"));
+    let split = |digits: &str| -> Option<(f64, i64)> {
+        if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+            return None;
+        }
+        let head = &digits[..digits.len().min(30)];
+        let mantissa: f64 = format!("{}.{}", &head[..1], &head[1..]).parse().ok()?;
+        Some((mantissa, digits.len() as i64 - 1))
+    };
+    let ((mn, en), (md, ed)) = (split(num)?, split(den)?);
+    let x: f64 = format!("{:?}e{}", mn / md, en - ed).parse().ok()?;
+    (x.is_finite() && x != 0.0).then_some(if negative { -x } else { x })
 }
 
 /// `atoms` as one graph over the model's variables (for numeric checks during derivation).

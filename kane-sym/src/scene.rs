@@ -122,6 +122,7 @@ impl Scene {
             };
         }
         for a in s.angles.iter_mut().flatten() {
+            a.0 = a.0.clone().map(|c| e(&c));
             a.1 = e(&a.1);
         }
         for f in &mut s.frames.data {

@@ -109,7 +109,10 @@ pub struct System {
     pub(crate) title: String,
     pub(crate) symbols: Symbols,
     pub(crate) frames: Frames,
-    pub(crate) angles: Vec<Option<(Axis, Atom)>>,
+    /// Per frame, `Some((axis, angle))` for a rotation by `angle` about the unit vector with
+    /// components `axis` (the same in the frame and its parent), whose angular velocity relative
+    /// to the parent is `angle' * axis`, filled in at derivation once `q'` is known.
+    pub(crate) angles: Vec<Option<([Atom; 3], Atom)>>,
     pub(crate) points: Vec<PointData>,
     pub(crate) bodies: Vec<Body>,
     pub(crate) loads: Vec<Load>,
@@ -170,6 +173,16 @@ impl System {
     /// The number of independent speeds: the degrees of freedom of the motion.
     pub fn n_independent(&self) -> usize {
         self.symbols.speeds.len() - self.dependent.len()
+    }
+
+    /// The coordinates' names, in declaration order.
+    pub fn coordinate_names(&self) -> Vec<&str> {
+        self.symbols.coordinates.iter().map(|(n, _)| n.as_str()).collect()
+    }
+
+    /// The inputs' names, in declaration order.
+    pub fn input_names(&self) -> Vec<&str> {
+        self.symbols.inputs.iter().map(|(n, _)| n.as_str()).collect()
     }
 
     /// The one-line description ([`System::set_title`]).
@@ -331,7 +344,64 @@ impl System {
         self.frames.check(parent)?;
         self.symbols.check_known(angle, &format!("the angle of frame `{name}`"))?;
         let f = self.frames.add_simple(name, parent, axis, angle, Atom::num(0));
+        let unit = std::array::from_fn(|i| Atom::num(if i == axis as usize { 1 } else { 0 }));
+        self.angles.push(Some((unit, angle.clone())));
+        Ok(f)
+    }
+
+    /// A frame rotated from `parent` by `angle` about the unit vector whose components in
+    /// `parent` are `axis` (a joint axis of any direction; the components are the same in the
+    /// new frame). An axis along a basis vector is [`System::orient_axis`]'s simple rotation;
+    /// an axis whose components are numbers must have unit length exactly.
+    ///
+    /// ```
+    /// use kane_sym::{number, System};
+    /// let mut s = System::new("tilted").unwrap();
+    /// let q = s.coordinate("q").unwrap();
+    /// let n = s.inertial_frame();
+    /// let (three, four) = (number("0.6").unwrap(), number("0.8").unwrap());
+    /// assert!(s.orient_about("B", n, [three, four, number(0).unwrap()], &q).is_ok());
+    /// let half = number("0.5").unwrap();
+    /// assert!(s.orient_about("C", n, [half.clone(), half, number(0).unwrap()], &q).is_err());
+    /// ```
+    pub fn orient_about(&mut self, name: &str, parent: Frame, axis: [Atom; 3], angle: &Atom) -> Result<Frame> {
+        self.frames.check(parent)?;
+        self.symbols.check_known(angle, &format!("the angle of frame `{name}`"))?;
+        for c in &axis {
+            self.symbols.check_known(c, &format!("the axis of frame `{name}`"))?;
+        }
+        let along = |k: usize| (0..3).all(|i| axis[i] == Atom::num(if i == k { 1 } else { 0 }));
+        if let Some(k) = (0..3).find(|&k| along(k)) {
+            return self.orient_axis(name, parent, [Axis::X, Axis::Y, Axis::Z][k], angle);
+        }
+        let norm2 = (&axis[0] * &axis[0] + &axis[1] * &axis[1] + &axis[2] * &axis[2]).expand();
+        if matches!(norm2.as_view(), symbolica::atom::AtomView::Num(_)) && norm2 != Atom::num(1) {
+            return Err(KaneError::BadValue {
+                name: String::new(),
+                value: format!("[{}, {}, {}]", axis[0], axis[1], axis[2]),
+                why: "a rotation axis must have unit length",
+            });
+        }
+        let f = self.frames.add_about(name, parent, &axis, angle);
         self.angles.push(Some((axis, angle.clone())));
+        Ok(f)
+    }
+
+    /// A frame at a constant orientation to `parent`: the rows of `dcm` are the new frame's
+    /// basis vectors in `parent`'s basis (`b_i = sum_j dcm[i][j] a_j`). A joint's fixed
+    /// offset, say; the matrix is not checked for orthogonality (its entries may be symbols).
+    pub fn orient_constant(&mut self, name: &str, parent: Frame, dcm: [[Atom; 3]; 3]) -> Result<Frame> {
+        self.frames.check(parent)?;
+        for c in dcm.iter().flatten() {
+            self.symbols.check_known(c, &format!("the orientation of frame `{name}`"))?;
+            if self.symbols.has_speed(c) || self.symbols.coordinates.iter().any(|(_, q)| c.contains_symbol(*q)) {
+                return Err(KaneError::Unsupported {
+                    what: format!("frame `{name}`: a constant orientation that depends on the coordinates or speeds"),
+                });
+            }
+        }
+        let f = self.frames.add_constant(name, parent, dcm);
+        self.angles.push(None);
         Ok(f)
     }
 

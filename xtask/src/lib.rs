@@ -25,7 +25,39 @@ pub fn refresh() -> Result<Vec<PathBuf>> {
     let root = workspace_root();
     let mut changed = refresh_runtime_models(&root.join(RUNTIME_MODELS_DIR))?;
     changed.extend(refresh_bench_models(&root.join(BENCH_MODELS_DIR))?);
+    changed.extend(refresh_robots(&root)?);
     Ok(changed)
+}
+
+/// The robots whose URDF files are in `robots/urdf` and whose generated modules kane-robots
+/// commits (`robots/src/<name>.rs`).
+pub const ROBOTS: &[&str] = &["panda", "ur5", "solo12"];
+
+/// Where kane-robots keeps the URDF files and the generated modules, relative to the root.
+pub const ROBOTS_DIR: &str = "robots";
+
+/// Options for a committed robot: forward dynamics by the numeric solve (no closed form of a
+/// 6- to 12-joint inverse), the joint-space functions, libm (no_std) and a `Model` impl.
+pub fn robot_options() -> Options {
+    let mut o =
+        Options { inversion: Inversion::Numeric, joint_space: kane_sym::JointSpace::all(), ..Options::default() };
+    o.codegen.model_impl("kane_runtime").command(REFRESH_COMMAND);
+    o
+}
+
+/// The robot `name` read from its committed URDF file.
+pub fn robot_system(root: &Path, name: &str) -> Result<kane_sym::System> {
+    kane_sym::urdf::Import::new().name(name).file(root.join(ROBOTS_DIR).join("urdf").join(format!("{name}.urdf")))
+}
+
+/// Regenerate kane-robots' modules from the URDF files; returns the paths that changed.
+pub fn refresh_robots(root: &Path) -> Result<Vec<PathBuf>> {
+    let mut generator = Generator::new();
+    generator.out_dir(root.join(ROBOTS_DIR).join("src"));
+    for name in ROBOTS {
+        generator.system_with(robot_system(root, name)?, robot_options());
+    }
+    written(generator)
 }
 
 /// The command that regenerates the models committed in `kane-runtime/src/models`.

@@ -132,7 +132,7 @@ pub(crate) fn body(
     let mut bound = Vec::new();
     for id in order {
         let (i, node) = (id.index(), graph.node(id));
-        if !reached[i] || matches!(node, Node::Num(_) | Node::Var(_)) {
+        if !reached[i] || matches!(node, Node::Num(_) | Node::Float(_) | Node::Var(_)) {
             continue;
         }
         if partner.contains_key(&id) {
@@ -287,6 +287,14 @@ impl Printer<'_> {
             Node::Num(r) => {
                 let lit = self.literal(r)?;
                 if r.is_negative() { (ast::neg(lit), UNARY) } else { (lit, ATOM) }
+            }
+            Node::Float(bits) => {
+                let v = f64::from_bits(bits);
+                let repr = match self.cfg.precision {
+                    Precision::F64 => format!("{v:?}"),
+                    Precision::F32 => format!("{:?}", v as f32),
+                };
+                (ast::float(&repr), ATOM)
             }
             Node::Var(v) => (ast::ident(&self.idents[&v]), ATOM),
             Node::Add(terms) => {

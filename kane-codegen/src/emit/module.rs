@@ -688,6 +688,14 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         uses.push(("energy", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
 
+    // Further functions of the state, each from its table entry.
+    for o in &eqs.outputs {
+        let (item, c, ps, ws) = output_fn(eqs, o, &func, &idents, &splices, &ty)?;
+        items.extend(item);
+        counts.push((o.name.as_str(), c));
+        uses.push((o.name.as_str(), ps, ws));
+    }
+
     // The general LU, for the linearization's eliminations.
     if eqs.linearization.is_some() {
         items.extend(solve_fn(&ty));
@@ -725,7 +733,11 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     }
 
     if let Some(rt) = &rt {
-        items.extend(model_impl(eqs, rt, &uses));
+        // The `Model` trait knows the outputs every model has; the further functions are the
+        // module's own.
+        let model_uses: Vec<_> =
+            uses.iter().filter(|(n, _, _)| !eqs.outputs.iter().any(|o| o.name == *n)).cloned().collect();
+        items.extend(model_impl(eqs, rt, &model_uses));
     }
 
     let mut file: syn::File =
@@ -748,6 +760,66 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     writeln!(out).unwrap();
     out.push_str(&space_items(&prettyplease::unparse(&file)));
     Ok(Emitted { source: out, counts: counts.into_iter().map(|(n, c)| (n.to_string(), c)).collect() })
+}
+
+/// One [`Output`](crate::Output): its function, op counts, and the parameters and inputs it
+/// reads.
+fn output_fn(
+    eqs: &Equations,
+    o: &crate::Output,
+    func: &dyn Fn(&[NodeId]) -> Result<Function, EmitError>,
+    idents: &HashMap<Var, String>,
+    splices: &Splices,
+    ty: &proc_macro2::Ident,
+) -> Result<(TokenStream, OpCounts, Vec<usize>, Vec<usize>), EmitError> {
+    if o.entries.len() != o.entry_names.len() {
+        return Err(EmitError::Shape(format!(
+            "`{}`: {} entries, {} names",
+            o.name,
+            o.entries.len(),
+            o.entry_names.len()
+        )));
+    }
+    let mut f = func(&o.entries)?;
+    let (ps, ws) = (f.uses(VarKind::Parameter), f.uses(VarKind::Input));
+    if !o.reads.w && !ws.is_empty() {
+        return Err(EmitError::Shape(format!("`{}` reads inputs but takes no `w`", o.name)));
+    }
+    let (lets, assign) = (f.lets(idents, splices), f.assign("_out", splices));
+    let mut args = String::from("\n# Arguments\n- `t`: time\n- `q`: coordinates, in the order of [`COORDINATES`]\n");
+    if o.reads.u {
+        args.push_str("- `u`: speeds, in the order of [`SPEEDS`]\n");
+    }
+    if o.reads.u_dot {
+        args.push_str("- `u_dot`: accelerations `u'`, in the order of [`SPEEDS`]\n");
+    }
+    args.push_str("- `p`: parameters, in the order of [`PARAMETERS`]\n");
+    if o.reads.w {
+        args.push_str("- `w`: inputs, in the order of [`INPUTS`]\n");
+    }
+    let d = docs(&format!(
+        "{}\n\n{}{args}\n# Errors\n[`EvalError::NonFinite`] when an entry is NaN or infinite.\n",
+        o.doc,
+        doc_list(eqs, &o.entries, &o.entry_names)
+    ));
+    let ident = format_ident!("{}", o.name);
+    let len: syn::Expr =
+        syn::parse_str(&o.len).map_err(|e| EmitError::Shape(format!("`{}`: length `{}`: {e}", o.name, o.len)))?;
+    let u = if o.reads.u { quote!(u: &[#ty; NU],) } else { quote!() };
+    let u_dot = if o.reads.u_dot { quote!(u_dot: &[#ty; NU],) } else { quote!() };
+    let w = if o.reads.w { quote!(w: &[#ty; NW],) } else { quote!() };
+    let name = &o.name;
+    let item = quote! {
+        #d
+        #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+        pub fn #ident(t: #ty, q: &[#ty; NQ], #u #u_dot p: &[#ty; NP], #w out: &mut [#ty; #len]) -> Result<(), EvalError> {
+            let mut _out = [0.0; #len];
+            #lets
+            #assign
+            commit(_out, out, #name)
+        }
+    };
+    Ok((item, f.body.counts.clone(), ps, ws))
 }
 
 /// `#[allow(dead_code)]` on every item (`unused_imports` on imports): a binary crate that
@@ -1109,6 +1181,7 @@ mod tests {
             residual_velocity: vec![],
             linearization: None,
             energy: None,
+            outputs: vec![],
         }
     }
 

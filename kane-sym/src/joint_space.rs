@@ -1,0 +1,151 @@
+//! The joint-space functions a controller calls, from the holonomic terms of Kane's equations:
+//! with `F = F_0 + G w` (the generalized active forces, `F_0` at zero inputs) and
+//! `F* = -M u' - L`, the motion obeys `M u' + L - F_0 = G w`. So
+//!
+//! - `mass_matrix` is `M` (the paper's `Q`),
+//! - `bias` is `L - F_0` (Coriolis, centrifugal, gravity and every other load at zero input),
+//! - `gravity` is the bias at rest, `u = 0`,
+//! - `inverse_dynamics` is the input `w = M u' + bias`, where each input is one speed's
+//!   generalized force (`G = I`, as a joint's effort is for its joint speed).
+//!
+//! For a system with constraints these are the terms of all its speeds before the
+//! constraints act; inverse dynamics is not defined there (the constraint forces share the
+//! work) and is refused.
+
+use crate::error::{KaneError, Result};
+use crate::kane::KaneEquations;
+use crate::simplify::is_zero;
+use crate::substitute::substitute;
+use std::collections::HashMap;
+use symbolica::atom::{Atom, AtomCore};
+
+/// Which of the joint-space functions to derive.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct JointSpace {
+    /// `mass_matrix(t, q, p, out)`.
+    pub mass_matrix: bool,
+    /// `bias(t, q, u, p, out)`.
+    pub bias: bool,
+    /// `gravity(t, q, p, out)`.
+    pub gravity: bool,
+    /// `inverse_dynamics(t, q, u, u_dot, p, out)`.
+    pub inverse_dynamics: bool,
+}
+
+impl JointSpace {
+    /// All four.
+    pub fn all() -> Self {
+        JointSpace { mass_matrix: true, bias: true, gravity: true, inverse_dynamics: true }
+    }
+    /// Whether any is wanted.
+    pub fn any(&self) -> bool {
+        self.mass_matrix || self.bias || self.gravity || self.inverse_dynamics
+    }
+}
+
+/// One function: what the code generator is told about it, and its entries in `out` order.
+pub(crate) struct Entries {
+    pub(crate) name: &'static str,
+    pub(crate) doc: &'static str,
+    pub(crate) reads: kane_codegen::Reads,
+    pub(crate) len: &'static str,
+    pub(crate) names: Vec<String>,
+    pub(crate) atoms: Vec<Atom>,
+}
+
+const MASS_MATRIX_DOC: &str = "The mass matrix `M(q)` (the paper's `Q` of `F* = -Q u' - L`), row-major over\n[`SPEEDS`] (`out[r * NU + s] = M[r][s]`), symmetric and positive definite. In SI units:\nkg, kg m and kg m^2 for pairs of translational and rotational speeds. For a model with\nconstraints it is the matrix of all its speeds before the constraints act.";
+const BIAS_DOC: &str = "The bias `C(q, u) u + g(q) = L - F(w = 0)`, one per speed: what the efforts must supply\nbeyond `M u'` (Coriolis, centrifugal and gravity terms, and every other load at zero input),\nso that `mass_matrix * u' + bias = inverse_dynamics`. Units of the generalized forces (N\nfor a translational speed, N m for a rotational one).";
+const GRAVITY_DOC: &str = "The generalized gravity `g(q)`: the [`bias`] at rest (`u = 0`), the efforts that hold the\nconfiguration still (gravity, and any spring or other load that acts at rest).";
+const INVERSE_DYNAMICS_DOC: &str = "Inverse dynamics: the inputs, in the order of [`INPUTS`], that produce the accelerations\n`u_dot` at the state `(q, u)`: `w = M(q) u' + C(q, u) u + g(q)`. Each input is the\ngeneralized force of its own speed (a joint's torque in N m, or force in N).";
+
+/// The wanted functions of `eqs`, in the order above.
+pub(crate) fn derive(eqs: &KaneEquations, wanted: JointSpace) -> Result<Vec<Entries>> {
+    let mut out = Vec::new();
+    if !wanted.any() {
+        return Ok(out);
+    }
+    let n = eqs.n_speeds();
+    let zero =
+        |syms: Vec<symbolica::atom::Symbol>| -> HashMap<_, _> { syms.into_iter().map(|s| (s, Atom::num(0))).collect() };
+    let no_inputs = zero(eqs.symbols.inputs.iter().map(|(_, s)| *s).collect());
+    let at_rest = zero((0..n).map(|k| eqs.speed(k).get_symbol().expect("speeds are symbols")).collect());
+    // Not simplified: `L` and `F` keep the shape the derivation gave them (products of
+    // partial velocities and accelerations), which the code generator shares; expanding them
+    // multiplies the operations many times over.
+    let bias: Vec<Atom> = (0..n).map(|k| &eqs.l[k] - &substitute(&eqs.f[k], &no_inputs)).collect();
+    let speeds = eqs.speed_names();
+    let per_speed = |what: &str| speeds.iter().map(|s| format!("{what}_{s}")).collect::<Vec<_>>();
+    let reads = |u: bool, u_dot: bool| kane_codegen::Reads { u, u_dot, w: false };
+    if wanted.mass_matrix {
+        let names = speeds.iter().flat_map(|r| speeds.iter().map(move |s| format!("M[{r}][{s}]"))).collect();
+        out.push(Entries {
+            name: "mass_matrix",
+            doc: MASS_MATRIX_DOC,
+            reads: reads(false, false),
+            len: "NU * NU",
+            names,
+            atoms: eqs.q.iter().flatten().cloned().collect(),
+        });
+    }
+    if wanted.bias {
+        let names = per_speed("bias");
+        out.push(Entries {
+            name: "bias",
+            doc: BIAS_DOC,
+            reads: reads(true, false),
+            len: "NU",
+            names,
+            atoms: bias.clone(),
+        });
+    }
+    if wanted.gravity {
+        let atoms = bias.iter().map(|b| substitute(b, &at_rest)).collect();
+        let names = per_speed("g");
+        out.push(Entries { name: "gravity", doc: GRAVITY_DOC, reads: reads(false, false), len: "NU", names, atoms });
+    }
+    if wanted.inverse_dynamics {
+        check_efforts_are_speeds(eqs)?;
+        let atoms = (0..n)
+            .map(|k| {
+                let terms: Vec<Atom> = (0..n)
+                    .filter(|&j| !eqs.q[k][j].is_zero())
+                    .map(|j| &eqs.q[k][j] * &eqs.u_dot_symbol(j))
+                    .chain(std::iter::once(bias[k].clone()))
+                    .collect();
+                Atom::add_many(terms.iter())
+            })
+            .collect();
+        let names = eqs.symbols.inputs.iter().map(|(n, _)| n.clone()).collect();
+        let doc = INVERSE_DYNAMICS_DOC;
+        out.push(Entries { name: "inverse_dynamics", doc, reads: reads(true, true), len: "NW", names, atoms });
+    }
+    Ok(out)
+}
+
+/// Inverse dynamics returns the inputs: it needs as many inputs as speeds, no constraints,
+/// and each input the generalized force of its own speed (`dF_k/dw_j` the identity).
+fn check_efforts_are_speeds(eqs: &KaneEquations) -> Result<()> {
+    let (n, inputs) = (eqs.n_speeds(), &eqs.symbols.inputs);
+    let refuse =
+        |why: String| Err(KaneError::Unsupported { what: format!("inverse dynamics of `{}`: {why}", eqs.name) });
+    if eqs.n_independent < n {
+        return refuse("the system has constraints, whose forces share the work with the inputs".into());
+    }
+    if inputs.len() != n {
+        return refuse(format!("it has {} inputs for {n} speeds; it needs one effort per speed", inputs.len()));
+    }
+    for k in 0..n {
+        for (j, (name, w)) in inputs.iter().enumerate() {
+            let g = eqs.f[k].derivative(*w);
+            let expected = Atom::num(if j == k { 1 } else { 0 });
+            if !is_zero(&(&g - &expected)) {
+                return refuse(format!(
+                    "input `{name}` enters the generalized force of speed `{}` as `{g}`, not as {expected}: \
+                     each input must be the effort of its own speed, in the order of the speeds",
+                    eqs.speed_names()[k]
+                ));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,140 @@
+//! Mass properties in exact arithmetic: a link's inertial element in its link's axes, moved
+//! along fixed joints and merged into the rigid body they weld together (the parallel-axis
+//! theorem), and the check that an inertia is physical.
+
+use super::parse::{Inertial, Value};
+use crate::frame::{identity, matmul, transpose};
+use crate::number::IntoNumber;
+use symbolica::atom::{Atom, AtomCore};
+
+/// A rotation matrix (columns: the rotated axes in the reference axes).
+pub(crate) type Matrix = [[Atom; 3]; 3];
+
+/// Mass, centre of mass and the inertia about it, in one set of axes.
+#[derive(Clone, Debug)]
+pub(crate) struct MassProperties {
+    pub(crate) mass: Atom,
+    pub(crate) center: [Atom; 3],
+    pub(crate) inertia: Matrix,
+}
+
+/// `cos` and `sin` of an angle of the file. The angle is exact, but its sine and cosine are
+/// not rational: they enter as the shortest decimals of their `f64` values (what any double
+/// precision tool computes). One exception: an angle that `f64` cannot tell from a multiple
+/// of a right angle `k π/2` (within 4 ulps: `1.5707963267948966` is how tools print π/2) is
+/// that multiple, with its exact sine and cosine `0` and `±1`. Otherwise `cos(π/2)` would be
+/// `6.1e-17`, a term that changes nothing a double can hold but doubles the equations'
+/// terms at every such joint. `1.5708` is 3.7e-6 away from π/2 and stays as written.
+fn cos_sin(angle: &Value) -> (Atom, Atom) {
+    let a = angle.approx;
+    let k = (a / std::f64::consts::FRAC_PI_2).round();
+    let right = k * std::f64::consts::FRAC_PI_2;
+    if (a - right).abs() <= 4.0 * f64::EPSILON * right.abs() {
+        let (c, s) = match (k as i64).rem_euclid(4) {
+            0 => (1, 0),
+            1 => (0, 1),
+            2 => (-1, 0),
+            _ => (0, -1),
+        };
+        return (Atom::num(c), Atom::num(s));
+    }
+    let exact = |x: f64| x.into_number().expect("the cosine and sine of a finite angle are finite").to_atom();
+    (exact(a.cos()), exact(a.sin()))
+}
+
+/// URDF's `rpy`: `R = Rz(yaw) Ry(pitch) Rx(roll)`, rotating the reference axes onto the new ones.
+pub(crate) fn rpy_matrix(rpy: &[Value; 3]) -> Matrix {
+    let (z, o) = (Atom::num(0), Atom::num(1));
+    let (cr, sr) = cos_sin(&rpy[0]);
+    let (cp, sp) = cos_sin(&rpy[1]);
+    let (cy, sy) = cos_sin(&rpy[2]);
+    let rx = [[o.clone(), z.clone(), z.clone()], [z.clone(), cr.clone(), -&sr], [z.clone(), sr, cr]];
+    let ry = [[cp.clone(), z.clone(), sp.clone()], [z.clone(), o.clone(), z.clone()], [-&sp, z.clone(), cp]];
+    let rz = [[cy.clone(), -&sy, z.clone()], [sy, cy, z.clone()], [z.clone(), z, o]];
+    matmul(&rz, &matmul(&ry, &rx))
+}
+
+/// `R v`.
+pub(crate) fn apply(r: &Matrix, v: &[Atom; 3]) -> [Atom; 3] {
+    std::array::from_fn(|i| (0..3).fold(Atom::num(0), |acc, k| acc + &r[i][k] * &v[k]))
+}
+
+impl MassProperties {
+    /// A link's inertial element, in the link's axes.
+    pub(crate) fn of(inertial: &Inertial) -> MassProperties {
+        let [ixx, ixy, ixz, iyy, iyz, izz] = inertial.inertia.clone().map(|v| v.exact);
+        let in_own_axes = [[ixx, ixy.clone(), ixz.clone()], [ixy, iyy, iyz.clone()], [ixz, iyz, izz]];
+        let r = rpy_matrix(&inertial.origin.rpy);
+        MassProperties {
+            mass: inertial.mass.exact.clone(),
+            center: inertial.origin.xyz.clone().map(|v| v.exact),
+            inertia: matmul(&r, &matmul(&in_own_axes, &transpose(&r))),
+        }
+    }
+
+    /// The same body described in axes in which the present ones are rotated by `r` and
+    /// displaced by `p`.
+    pub(crate) fn moved(&self, r: &Matrix, p: &[Atom; 3]) -> MassProperties {
+        let rc = apply(r, &self.center);
+        MassProperties {
+            mass: self.mass.clone(),
+            center: std::array::from_fn(|i| &p[i] + &rc[i]),
+            inertia: matmul(r, &matmul(&self.inertia, &transpose(r))),
+        }
+    }
+
+    /// Two bodies welded together: total mass, common centre, the inertia about it.
+    pub(crate) fn merged(&self, other: &MassProperties) -> MassProperties {
+        let mass = &self.mass + &other.mass;
+        if mass.is_zero() {
+            return self.clone();
+        }
+        let center: [Atom; 3] =
+            std::array::from_fn(|i| ((&self.mass * &self.center[i] + &other.mass * &other.center[i]) / &mass).expand());
+        let about = |b: &MassProperties| -> Matrix {
+            let d: [Atom; 3] = std::array::from_fn(|i| &b.center[i] - &center[i]);
+            let d2 = &d[0] * &d[0] + &d[1] * &d[1] + &d[2] * &d[2];
+            std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    let e = if i == j { d2.clone() } else { Atom::num(0) };
+                    &b.inertia[i][j] + &b.mass * &(e - &d[i] * &d[j])
+                })
+            })
+        };
+        let (a, b) = (about(self), about(other));
+        let inertia = std::array::from_fn(|i| std::array::from_fn(|j| (&a[i][j] + &b[i][j]).expand()));
+        MassProperties { mass, center, inertia }
+    }
+
+    /// Nothing at all.
+    pub(crate) fn none() -> MassProperties {
+        let z = || Atom::num(0);
+        MassProperties { mass: z(), center: [z(), z(), z()], inertia: identity().map(|r| r.map(|_| z())) }
+    }
+}
+
+/// Why an inertial element is not a body's, if it is not: a negative mass, an inertia without
+/// mass, or an inertia matrix that is not positive semi-definite (every principal minor
+/// non-negative, to a rounding allowance of 1e-12 of the largest moment's power: the file's
+/// decimals are exact, the check runs in `f64`).
+pub(crate) fn unphysical(inertial: &Inertial) -> Option<String> {
+    let m = inertial.mass.approx;
+    let [xx, xy, xz, yy, yz, zz] = inertial.inertia.clone().map(|v| v.approx);
+    if m < 0.0 {
+        return Some(format!("the mass {m} is negative"));
+    }
+    let any_inertia = [xx, xy, xz, yy, yz, zz].iter().any(|v| *v != 0.0);
+    if m == 0.0 && any_inertia {
+        return Some("the mass is zero but the inertia is not (a massless link has neither)".into());
+    }
+    let scale = xx.abs().max(yy.abs()).max(zz.abs());
+    let tol = |power: i32| -1e-12 * scale.powi(power);
+    let minors2 = [xx * yy - xy * xy, xx * zz - xz * xz, yy * zz - yz * yz];
+    let det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
+    if [xx, yy, zz].iter().any(|d| *d < tol(1)) || minors2.iter().any(|d| *d < tol(2)) || det < tol(3) {
+        return Some(format!(
+            "the inertia (ixx {xx}, ixy {xy}, ixz {xz}, iyy {yy}, iyz {yz}, izz {zz}) is not positive semi-definite"
+        ));
+    }
+    None
+}

@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""Pinocchio's dynamics of the URDF robots in robots/urdf, as fixtures for tests/robots.rs.
+
+Pinocchio (Featherstone's spatial-vector algorithms: ABA, RNEA, CRBA) is independent of kane's
+symbolic Kane's-method derivation. For each robot (fixed base) and 100 random states it records
+  aba   u' = ABA(q, v, tau)        rnea  tau = RNEA(q, v, a)
+  crba  M(q), symmetrised (Pinocchio fills the upper triangle), row-major
+  nle   C(q, v) v + g(q)           g     computeGeneralizedGravity(q)
+The joint order is Pinocchio's (model.names[1:]); the test checks it is kane's.
+
+Regenerate (the fixtures are committed so the tests need no Pinocchio):
+  python3 -m venv /tmp/pin && /tmp/pin/bin/pip install pin==4.1.0
+  /tmp/pin/bin/python tests/reference/robots_pinocchio.py
+"""
+import json
+import os
+
+import numpy as np
+import pinocchio as pin
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+ROBOTS = ["panda", "ur5", "solo12"]
+STATES = 100
+
+
+def joint_values(model, rng):
+    """Random coordinates per movable joint: angles in [-pi, pi], slides in [-0.1, 0.1] m."""
+    theta = []
+    for j in model.joints[1:]:
+        prismatic = "P" in j.shortname().replace("JointModel", "")[:1]
+        theta.append(rng.uniform(-0.1, 0.1) if prismatic else rng.uniform(-np.pi, np.pi))
+    return np.array(theta)
+
+
+def configuration(model, theta):
+    """Pinocchio's q from one coordinate per joint (a continuous joint takes cos, sin)."""
+    q = pin.neutral(model)
+    for j, x in zip(model.joints[1:], theta):
+        if j.nq == 2:
+            q[j.idx_q:j.idx_q + 2] = [np.cos(x), np.sin(x)]
+        else:
+            q[j.idx_q] = x
+    return q
+
+
+def record(name):
+    model = pin.buildModelFromUrdf(os.path.join(ROOT, "robots", "urdf", name + ".urdf"))
+    data = model.createData()
+    rng = np.random.default_rng(20261217)
+    states = []
+    for _ in range(STATES):
+        theta = joint_values(model, rng)
+        q = configuration(model, theta)
+        v, a, tau = rng.normal(0, 1, model.nv), rng.normal(0, 1, model.nv), rng.normal(0, 5, model.nv)
+        m = pin.crba(model, data, q).copy()
+        m = np.triu(m) + np.triu(m, 1).T
+        states.append({
+            "q": theta.tolist(), "v": v.tolist(), "a": a.tolist(), "tau": tau.tolist(),
+            "aba": pin.aba(model, data, q, v, tau).tolist(),
+            "rnea": pin.rnea(model, data, q, v, a).tolist(),
+            "crba": m.flatten().tolist(),
+            "nle": pin.nonLinearEffects(model, data, q, v).tolist(),
+            "g": pin.computeGeneralizedGravity(model, data, q).tolist(),
+        })
+    out = {"robot": name, "pinocchio": pin.__version__, "joints": list(model.names[1:]), "states": states}
+    path = os.path.join(HERE, "robots", name + ".json")
+    with open(path, "w") as f:
+        json.dump(out, f, separators=(",", ":"))
+        f.write("\n")
+    print(path, model.nq, model.nv)
+
+
+if __name__ == "__main__":
+    for r in ROBOTS:
+        record(r)

@@ -1,0 +1,110 @@
+//! kane's generated robots against Pinocchio (an independent formulation: Featherstone's
+//! spatial-vector ABA, RNEA and CRBA, in `tests/reference/robots_pinocchio.py`), on the 100
+//! random states of each committed fixture (`tests/reference/robots/<robot>.json`).
+//!
+//! Bound: 1e-13 relative, norm-wise per output (the issue asks for 1e-11). Both sides compute
+//! in `f64` with a few thousand operations on O(1) terms in SI units, so each side's rounding
+//! is some 1e-16 to 1e-15 relative; forward dynamics solves with the mass matrix, which can
+//! multiply that by its condition number. Observed worst over the 3 × 100 states and five
+//! outputs: 2.4e-15 (solo12's `u_dot`). 1e-13 leaves a margin of 40 for another platform's
+//! `sin`/`cos`, while a wrong inertia, axis, sign or joint order shows as 1e-3 or more.
+
+use kane_robots::{panda, solo12, ur5};
+use serde_json::Value;
+
+const BOUND: f64 = 1e-13;
+
+fn fixture(robot: &str) -> Value {
+    let path = format!("{}/reference/robots/{robot}.json", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(&path).expect("fixture")).expect("JSON")
+}
+
+fn vector<const N: usize>(v: &Value) -> [f64; N] {
+    let xs: Vec<f64> = v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect();
+    xs.try_into().expect("length")
+}
+
+/// `|x - reference| / |reference|` in the Euclidean norm (absolute when the reference is 0).
+fn relative(x: &[f64], reference: &[f64]) -> f64 {
+    let diff = x.iter().zip(reference).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+    let norm = reference.iter().map(|b| b * b).sum::<f64>().sqrt();
+    if norm > 0.0 { diff / norm } else { diff }
+}
+
+/// The worst error per output over the fixture's states, after checking each against `BOUND`.
+struct Worst {
+    robot: &'static str,
+    worst: Vec<(&'static str, f64)>,
+}
+
+impl Worst {
+    fn check(&mut self, output: &'static str, state: usize, x: &[f64], reference: &[f64]) {
+        let e = relative(x, reference);
+        assert!(e <= BOUND, "{} {output}, state {state}: relative error {e:e} over {BOUND:e}", self.robot);
+        match self.worst.iter_mut().find(|(o, _)| *o == output) {
+            Some((_, w)) => *w = w.max(e),
+            None => self.worst.push((output, e)),
+        }
+    }
+}
+
+impl Drop for Worst {
+    fn drop(&mut self) {
+        eprintln!("{} against Pinocchio, worst relative errors: {:?}", self.robot, self.worst);
+    }
+}
+
+macro_rules! against_pinocchio {
+    ($test:ident, $robot:ident) => {
+        #[test]
+        fn $test() {
+            use $robot as m;
+            let f = fixture(stringify!($robot));
+            let joints: Vec<&str> = f["joints"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
+            assert_eq!(m::COORDINATES.to_vec(), joints, "kane's coordinates are Pinocchio's joints, in order");
+            let states = f["states"].as_array().unwrap();
+            assert_eq!(states.len(), 100);
+            let mut worst = Worst { robot: stringify!($robot), worst: vec![] };
+            for (k, s) in states.iter().enumerate() {
+                let (q, u): ([f64; m::NQ], [f64; m::NU]) = (vector(&s["q"]), vector(&s["v"]));
+                let (a, tau): ([f64; m::NU], [f64; m::NW]) = (vector(&s["a"]), vector(&s["tau"]));
+                let p = [0.0; m::NP];
+                let mut out = [0.0; m::NU];
+                m::u_dot(0.0, &q, &u, &p, &tau, &mut out).unwrap();
+                worst.check("u_dot vs aba", k, &out, &vector::<{ m::NU }>(&s["aba"]));
+                let mut efforts = [0.0; m::NW];
+                m::inverse_dynamics(0.0, &q, &u, &a, &p, &mut efforts).unwrap();
+                worst.check("inverse_dynamics vs rnea", k, &efforts, &vector::<{ m::NW }>(&s["rnea"]));
+                let mut mass = [0.0; m::NU * m::NU];
+                m::mass_matrix(0.0, &q, &p, &mut mass).unwrap();
+                worst.check("mass_matrix vs crba", k, &mass, &vector::<{ m::NU * m::NU }>(&s["crba"]));
+                m::bias(0.0, &q, &u, &p, &mut out).unwrap();
+                worst.check("bias vs nonLinearEffects", k, &out, &vector::<{ m::NU }>(&s["nle"]));
+                m::gravity(0.0, &q, &p, &mut out).unwrap();
+                worst.check("gravity vs computeGeneralizedGravity", k, &out, &vector::<{ m::NU }>(&s["g"]));
+            }
+        }
+    };
+}
+
+against_pinocchio!(panda_matches_pinocchio, panda);
+against_pinocchio!(ur5_matches_pinocchio, ur5);
+against_pinocchio!(solo12_matches_pinocchio, solo12);
+
+/// The functions agree with each other: `M u' + bias = inverse_dynamics`, and forward
+/// dynamics inverts inverse dynamics (checks of kane against itself, beside Pinocchio's).
+#[test]
+fn the_functions_agree_with_each_other() {
+    let f = fixture("ur5");
+    for s in f["states"].as_array().unwrap().iter().take(10) {
+        let (q, u, a): ([f64; 6], [f64; 6], [f64; 6]) = (vector(&s["q"]), vector(&s["v"]), vector(&s["a"]));
+        let (mut mass, mut bias, mut tau, mut back) = ([0.0; 36], [0.0; 6], [0.0; 6], [0.0; 6]);
+        ur5::mass_matrix(0.0, &q, &[], &mut mass).unwrap();
+        ur5::bias(0.0, &q, &u, &[], &mut bias).unwrap();
+        ur5::inverse_dynamics(0.0, &q, &u, &a, &[], &mut tau).unwrap();
+        let ma: Vec<f64> = (0..6).map(|r| (0..6).map(|c| mass[r * 6 + c] * a[c]).sum::<f64>() + bias[r]).collect();
+        assert!(relative(&ma, &tau) <= BOUND);
+        ur5::u_dot(0.0, &q, &u, &[], &tau, &mut back).unwrap();
+        assert!(relative(&back, &a) <= BOUND, "u_dot(inverse_dynamics(a)) = {back:?}, not {a:?}");
+    }
+}
