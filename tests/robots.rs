@@ -1,6 +1,7 @@
 //! kane's generated robots against Pinocchio (an independent formulation: Featherstone's
-//! spatial-vector ABA, RNEA and CRBA, in `tests/reference/robots_pinocchio.py`), on the 100
-//! random states of each committed fixture (`tests/reference/robots/<robot>.json`).
+//! spatial-vector ABA, RNEA and CRBA, its frame placements, Jacobians and classical
+//! accelerations, in `tests/reference/robots_pinocchio.py`), on the 100 random states of each
+//! committed fixture (`tests/reference/robots/<robot>.json`).
 //!
 //! Bound: 1e-13 relative, norm-wise per output (the issue asks for 1e-11). Both sides compute
 //! in `f64` with a few thousand operations on O(1) terms in SI units, so each side's rounding
@@ -62,6 +63,8 @@ macro_rules! against_pinocchio {
             let f = fixture(stringify!($robot));
             let joints: Vec<&str> = f["joints"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
             assert_eq!(m::COORDINATES.to_vec(), joints, "kane's coordinates are Pinocchio's joints, in order");
+            let frames: Vec<&str> = f["frames"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
+            assert_eq!(m::FRAMES.to_vec(), frames, "kane's frames are Pinocchio's links, in order");
             let states = f["states"].as_array().unwrap();
             assert_eq!(states.len(), 100);
             let mut worst = Worst { robot: stringify!($robot), worst: vec![] };
@@ -82,6 +85,17 @@ macro_rules! against_pinocchio {
                 worst.check("bias vs nonLinearEffects", k, &out, &vector::<{ m::NU }>(&s["nle"]));
                 m::gravity(0.0, &q, &p, &mut out).unwrap();
                 worst.check("gravity vs computeGeneralizedGravity", k, &out, &vector::<{ m::NU }>(&s["g"]));
+                let mut poses = [0.0; 12 * m::NF];
+                m::forward_kinematics(0.0, &q, &p, &mut poses).unwrap();
+                worst.check("forward_kinematics vs oMf", k, &poses, &vector::<{ 12 * m::NF }>(&s["poses"]));
+                let mut jacobians = [0.0; 6 * m::NU * m::NF];
+                m::frame_jacobian(0.0, &q, &p, &mut jacobians).unwrap();
+                let reference = vector::<{ 6 * m::NU * m::NF }>(&s["jacobians"]);
+                worst.check("frame_jacobian vs getFrameJacobian", k, &jacobians, &reference);
+                let mut bias = [0.0; 6 * m::NF];
+                m::frame_acceleration_bias(0.0, &q, &u, &p, &mut bias).unwrap();
+                let reference = vector::<{ 6 * m::NF }>(&s["frame_acceleration_bias"]);
+                worst.check("frame_acceleration_bias vs getFrameClassicalAcceleration", k, &bias, &reference);
             }
         }
     };

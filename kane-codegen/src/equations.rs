@@ -111,6 +111,9 @@ pub struct Equations {
     pub linearization: Option<Vec<usize>>,
     /// Kinetic and potential energy `[T, V]` (emitted as `energy`), when wanted and defined.
     pub energy: Option<[NodeId; 2]>,
+    /// Names of the frames the kinematic outputs report, in their order (emitted as `NF` and
+    /// `FRAMES` when not empty).
+    pub frames: Vec<String>,
     /// Further functions of the state (the joint-space functions a controller calls), in
     /// the order they are emitted.
     pub outputs: Vec<Output>,

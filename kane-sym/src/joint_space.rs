@@ -30,21 +30,50 @@ pub struct JointSpace {
     pub gravity: bool,
     /// `inverse_dynamics(t, q, u, u_dot, p, out)`.
     pub inverse_dynamics: bool,
+    /// `forward_kinematics(t, q, p, out)`: every kinematic frame's pose.
+    pub forward_kinematics: bool,
+    /// `frame_jacobian(t, q, p, out)` and `frame_acceleration_bias(t, q, u, p, out)`.
+    pub frame_jacobian: bool,
 }
 
 impl JointSpace {
-    /// All four.
+    /// All of them.
     pub fn all() -> Self {
-        JointSpace { mass_matrix: true, bias: true, gravity: true, inverse_dynamics: true }
+        JointSpace {
+            mass_matrix: true,
+            bias: true,
+            gravity: true,
+            inverse_dynamics: true,
+            forward_kinematics: true,
+            frame_jacobian: true,
+        }
     }
     /// Whether any is wanted.
     pub fn any(&self) -> bool {
-        self.mass_matrix || self.bias || self.gravity || self.inverse_dynamics
+        self.mass_matrix
+            || self.bias
+            || self.gravity
+            || self.inverse_dynamics
+            || self.forward_kinematics
+            || self.frame_jacobian
     }
+}
+
+/// How a function's entries come from its atoms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Form {
+    /// The atoms are the entries.
+    Direct,
+    /// The atoms are poses (12 per frame); the entries are their Jacobians, formed on the
+    /// code generator's graph by exact derivatives.
+    Jacobians,
+    /// The atoms are poses; the entries are `J'(q, u) u` per frame.
+    JacobianRates,
 }
 
 /// One function: what the code generator is told about it, and its entries in `out` order.
 pub(crate) struct Entries {
+    pub(crate) form: Form,
     pub(crate) name: &'static str,
     pub(crate) doc: &'static str,
     pub(crate) reads: kane_codegen::Reads,
@@ -56,10 +85,13 @@ pub(crate) struct Entries {
 const MASS_MATRIX_DOC: &str = "The mass matrix `M(q)` (the paper's `Q` of `F* = -Q u' - L`), row-major over\n[`SPEEDS`] (`out[r * NU + s] = M[r][s]`), symmetric and positive definite. In SI units:\nkg, kg m and kg m^2 for pairs of translational and rotational speeds. For a model with\nconstraints it is the matrix of all its speeds before the constraints act.";
 const BIAS_DOC: &str = "The bias `C(q, u) u + g(q) = L - F(w = 0)`, one per speed: what the efforts must supply\nbeyond `M u'` (Coriolis, centrifugal and gravity terms, and every other load at zero input),\nso that `mass_matrix * u' + bias = inverse_dynamics`. Units of the generalized forces (N\nfor a translational speed, N m for a rotational one).";
 const GRAVITY_DOC: &str = "The generalized gravity `g(q)`: the [`bias`] at rest (`u = 0`), the efforts that hold the\nconfiguration still (gravity, and any spring or other load that acts at rest).";
+const FORWARD_KINEMATICS_DOC: &str = "Forward kinematics: per frame of [`FRAMES`], 12 numbers: its origin's position in the\ninertial frame (3, m), then its rotation matrix to the inertial frame, row-major (9: the\ncolumns are the frame's axes in inertial coordinates, `x_world = R x_frame`), as\nPinocchio's `oMf[frame].translation` and `.rotation`.";
+const FRAME_JACOBIAN_DOC: &str = "Frame Jacobians: per frame of [`FRAMES`], a 6 × NU block, row-major: the linear velocity\nof its origin (3 rows, m/s per unit speed), then its angular velocity (3 rows), both in\ninertial-frame axes (Pinocchio's `LOCAL_WORLD_ALIGNED`). Exact derivatives of\n[`forward_kinematics`] composed with `q' = C u + D`.";
+const FRAME_ACCELERATION_BIAS_DOC: &str = "`J'(q, u) u` per frame of [`FRAMES`] (6 each: linear, then angular, inertial-frame axes):\nthe frame's classical acceleration at `u' = 0`, so that its acceleration is\n`J u' + J' u` (for operational-space control).";
 const INVERSE_DYNAMICS_DOC: &str = "Inverse dynamics: the inputs, in the order of [`INPUTS`], that produce the accelerations\n`u_dot` at the state `(q, u)`: `w = M(q) u' + C(q, u) u + g(q)`. Each input is the\ngeneralized force of its own speed (a joint's torque in N m, or force in N).";
 
-/// The wanted functions of `eqs`, in the order above.
-pub(crate) fn derive(eqs: &KaneEquations, wanted: JointSpace) -> Result<Vec<Entries>> {
+/// The wanted functions of `eqs` (derived from `system`), in the order above.
+pub(crate) fn derive(system: &crate::System, eqs: &KaneEquations, wanted: JointSpace) -> Result<Vec<Entries>> {
     let mut out = Vec::new();
     if !wanted.any() {
         return Ok(out);
@@ -79,6 +111,7 @@ pub(crate) fn derive(eqs: &KaneEquations, wanted: JointSpace) -> Result<Vec<Entr
     if wanted.mass_matrix {
         let names = speeds.iter().flat_map(|r| speeds.iter().map(move |s| format!("M[{r}][{s}]"))).collect();
         out.push(Entries {
+            form: Form::Direct,
             name: "mass_matrix",
             doc: MASS_MATRIX_DOC,
             reads: reads(false, false),
@@ -90,6 +123,7 @@ pub(crate) fn derive(eqs: &KaneEquations, wanted: JointSpace) -> Result<Vec<Entr
     if wanted.bias {
         let names = per_speed("bias");
         out.push(Entries {
+            form: Form::Direct,
             name: "bias",
             doc: BIAS_DOC,
             reads: reads(true, false),
@@ -101,7 +135,15 @@ pub(crate) fn derive(eqs: &KaneEquations, wanted: JointSpace) -> Result<Vec<Entr
     if wanted.gravity {
         let atoms = bias.iter().map(|b| substitute(b, &at_rest)).collect();
         let names = per_speed("g");
-        out.push(Entries { name: "gravity", doc: GRAVITY_DOC, reads: reads(false, false), len: "NU", names, atoms });
+        out.push(Entries {
+            form: Form::Direct,
+            name: "gravity",
+            doc: GRAVITY_DOC,
+            reads: reads(false, false),
+            len: "NU",
+            names,
+            atoms,
+        });
     }
     if wanted.inverse_dynamics {
         check_efforts_are_speeds(eqs)?;
@@ -117,7 +159,92 @@ pub(crate) fn derive(eqs: &KaneEquations, wanted: JointSpace) -> Result<Vec<Entr
             .collect();
         let names = eqs.symbols.inputs.iter().map(|(n, _)| n.clone()).collect();
         let doc = INVERSE_DYNAMICS_DOC;
-        out.push(Entries { name: "inverse_dynamics", doc, reads: reads(true, true), len: "NW", names, atoms });
+        out.push(Entries {
+            form: Form::Direct,
+            name: "inverse_dynamics",
+            doc,
+            reads: reads(true, true),
+            len: "NW",
+            names,
+            atoms,
+        });
+    }
+    if wanted.forward_kinematics || wanted.frame_jacobian {
+        out.extend(kinematics(system, wanted, &speeds)?);
+    }
+    Ok(out)
+}
+
+/// Forward kinematics, and the frames' Jacobians and `J' u`, over the kinematic frames.
+fn kinematics(system: &crate::System, wanted: JointSpace, speeds: &[String]) -> Result<Vec<Entries>> {
+    if system.kinematic_frames.is_empty() {
+        return Err(KaneError::Unsupported {
+            what: format!(
+                "kinematics of `{}`: it declares no kinematic frames (System::kinematic_frame)",
+                system.name()
+            ),
+        });
+    }
+    let poses = crate::simplify::with_level(system.simplification, || poses(system))?;
+    let frames = system.kinematic_frame_names();
+    let per_frame = |labels: &[String]| -> Vec<String> {
+        frames.iter().flat_map(|f| labels.iter().map(move |l| format!("{f}.{l}"))).collect()
+    };
+    let labels = |ls: &[&str]| ls.iter().map(|l| l.to_string()).collect::<Vec<_>>();
+    let none = kane_codegen::Reads::default();
+    let mut out = Vec::new();
+    if wanted.forward_kinematics {
+        let names = per_frame(&labels(&["x", "y", "z", "R00", "R01", "R02", "R10", "R11", "R12", "R20", "R21", "R22"]));
+        let doc = FORWARD_KINEMATICS_DOC;
+        let atoms = poses.clone();
+        out.push(Entries {
+            form: Form::Direct,
+            name: "forward_kinematics",
+            doc,
+            reads: none,
+            len: "12 * NF",
+            names,
+            atoms,
+        });
+    }
+    if wanted.frame_jacobian {
+        let rows: Vec<String> = ["vx", "vy", "vz", "wx", "wy", "wz"]
+            .iter()
+            .flat_map(|r| speeds.iter().map(move |s| format!("J{r}[{s}]")))
+            .collect();
+        out.push(Entries {
+            form: Form::Jacobians,
+            name: "frame_jacobian",
+            doc: FRAME_JACOBIAN_DOC,
+            reads: none,
+            len: "6 * NU * NF",
+            names: per_frame(&rows),
+            atoms: poses.clone(),
+        });
+        out.push(Entries {
+            form: Form::JacobianRates,
+            name: "frame_acceleration_bias",
+            doc: FRAME_ACCELERATION_BIAS_DOC,
+            reads: kane_codegen::Reads { u: true, ..none },
+            len: "6 * NF",
+            names: per_frame(&labels(&["ax", "ay", "az", "alpha_x", "alpha_y", "alpha_z"])),
+            atoms: poses,
+        });
+    }
+    Ok(out)
+}
+
+/// Per kinematic frame: its origin's position from the system's origin in the inertial frame,
+/// then its rotation matrix to the inertial frame (row-major): 12 atoms.
+fn poses(system: &crate::System) -> Result<Vec<Atom>> {
+    let n = system.inertial_frame();
+    let mut out = Vec::with_capacity(12 * system.kinematic_frames.len());
+    for (_, frame, origin) in &system.kinematic_frames {
+        let r = system.frames.express(&system.position(*origin, system.origin())?, n).components(n);
+        out.extend(r.iter().map(crate::simplify::simplify));
+        // `dcm(frame, n)` has the frame's axes as rows; the rotation to the world is its transpose.
+        let dcm = system.frames.dcm(*frame, n);
+        out.extend((0..3).flat_map(|i| (0..3).map(move |j| (i, j))).map(|(i, j)| dcm[j][i].clone()));
     }
     Ok(out)
 }

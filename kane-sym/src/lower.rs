@@ -6,6 +6,7 @@
 //! than products with reciprocals.
 
 use crate::error::{KaneError, Result};
+use crate::joint_space::Form;
 use crate::kane::{Accelerations, KaneEquations, Solution};
 use kane_codegen::{Equations, Func, Graph, NodeId, Rational, Var, VarKind};
 use std::collections::HashMap;
@@ -225,19 +226,21 @@ pub fn lower_with_energy(
     with_constraint_forces: bool,
     with_energy: bool,
 ) -> Result<Equations> {
-    lower_all(eqs, sol, with_constraint_forces, with_energy, &[])
+    lower_all(eqs, sol, with_constraint_forces, with_energy, &[], &[])
 }
 
-/// [`lower_with_energy`], with the joint-space functions `outputs` as well.
+/// [`lower_with_energy`], with the joint-space functions `outputs` as well, over the
+/// kinematic frames `frame_names`.
 pub(crate) fn lower_all(
     eqs: &KaneEquations,
     sol: &Solution,
     with_constraint_forces: bool,
     with_energy: bool,
     outputs: &[crate::joint_space::Entries],
+    frame_names: &[String],
 ) -> Result<Equations> {
     crate::error::guarded("lowering to the code generator's graph", || {
-        lower_guarded(eqs, sol, with_constraint_forces, with_energy, outputs)
+        lower_guarded(eqs, sol, with_constraint_forces, with_energy, outputs, frame_names)
     })
 }
 
@@ -247,6 +250,7 @@ fn lower_guarded(
     with_constraint_forces: bool,
     with_energy: bool,
     outputs: &[crate::joint_space::Entries],
+    frame_names: &[String],
 ) -> Result<Equations> {
     let s = &eqs.symbols;
     let mut l = Lowerer::for_equations(eqs, sol.corrected);
@@ -284,12 +288,18 @@ fn lower_guarded(
     let outputs = outputs
         .iter()
         .map(|e| {
+            let atoms = l.all(&e.atoms)?;
+            let entries = match e.form {
+                Form::Direct => atoms,
+                Form::Jacobians => frame_jacobians(&mut l.graph, &atoms, &q_dot, eqs.n_speeds()),
+                Form::JacobianRates => frame_rates(&mut l.graph, &atoms, &q_dot),
+            };
             Ok(kane_codegen::Output {
                 name: e.name.into(),
                 doc: e.doc.into(),
                 reads: e.reads,
                 len: e.len.into(),
-                entries: l.all(&e.atoms)?,
+                entries,
                 entry_names: e.names.clone(),
             })
         })
@@ -319,6 +329,11 @@ fn lower_guarded(
         residual_velocity,
         linearization: None,
         energy,
+        frames: if outputs.iter().any(|o| o.name == "forward_kinematics" || o.name == "frame_jacobian") {
+            frame_names.to_vec()
+        } else {
+            vec![]
+        },
         outputs,
     })
 }
@@ -344,6 +359,65 @@ fn big_rational_to_f64(text: &str) -> Option<f64> {
     let ((mn, en), (md, ed)) = (split(num)?, split(den)?);
     let x: f64 = format!("{:?}e{}", mn / md, en - ed).parse().ok()?;
     (x.is_finite() && x != 0.0).then_some(if negative { -x } else { x })
+}
+
+/// The angular velocity `vee(R' R^T)` of the rotation `r` (row-major, 9 nodes) whose rate is
+/// `r_dot`.
+fn angular_velocity(g: &mut Graph, r: &[NodeId], r_dot: &[NodeId]) -> [NodeId; 3] {
+    let mut w = |a: usize, b: usize| {
+        let terms: Vec<NodeId> = (0..3).map(|c| g.mul([r_dot[3 * a + c], r[3 * b + c]])).collect();
+        g.add(terms)
+    };
+    [w(2, 1), w(0, 2), w(1, 0)]
+}
+
+/// The rates of `poses` (12 per frame: origin, rotation) along the motion `q' = q_dot`
+/// (explicit time dependence included): `sum_i d pose/d q_i q_i' + d pose/d t`.
+fn pose_rates(g: &mut Graph, poses: &[NodeId], q_dot: &[NodeId]) -> Vec<NodeId> {
+    let by_q: Vec<Vec<NodeId>> =
+        (0..q_dot.len()).map(|i| g.derivatives(poses, Var { kind: VarKind::Coordinate, index: i })).collect();
+    let by_t = g.derivatives(poses, Var { kind: VarKind::Time, index: 0 });
+    (0..poses.len())
+        .map(|c| {
+            let mut terms: Vec<NodeId> = (0..q_dot.len()).map(|i| g.mul([by_q[i][c], q_dot[i]])).collect();
+            terms.push(by_t[c]);
+            g.add(terms)
+        })
+        .collect()
+}
+
+/// Per frame, the 6 × `nu` Jacobian (row-major; origin velocity, then angular velocity, in
+/// the inertial frame's axes) of the poses: the velocity's coefficient of each speed, read
+/// off exactly by differentiating the rates with respect to the speeds.
+fn frame_jacobians(g: &mut Graph, poses: &[NodeId], q_dot: &[NodeId], nu: usize) -> Vec<NodeId> {
+    let rates = pose_rates(g, poses, q_dot);
+    let mut out = Vec::with_capacity(poses.len() / 12 * 6 * nu);
+    for (pose, rate) in poses.chunks(12).zip(rates.chunks(12)) {
+        let columns: Vec<Vec<NodeId>> =
+            (0..nu).map(|k| g.derivatives(rate, Var { kind: VarKind::Speed, index: k })).collect();
+        let mut rows: [Vec<NodeId>; 6] = Default::default();
+        for col in &columns {
+            let w = angular_velocity(g, &pose[3..], &col[3..]);
+            for r in 0..3 {
+                rows[r].push(col[r]);
+                rows[3 + r].push(w[r]);
+            }
+        }
+        out.extend(rows.into_iter().flatten());
+    }
+    out
+}
+
+/// Per frame, the classical acceleration at `u' = 0` (6: the origin's, then the angular
+/// acceleration, inertial axes): the rate of `[v; w]` along the motion with the speeds held.
+fn frame_rates(g: &mut Graph, poses: &[NodeId], q_dot: &[NodeId]) -> Vec<NodeId> {
+    let rates = pose_rates(g, poses, q_dot);
+    let mut velocities = Vec::with_capacity(poses.len() / 2);
+    for (pose, rate) in poses.chunks(12).zip(rates.chunks(12)) {
+        velocities.extend_from_slice(&rate[..3]);
+        velocities.extend(angular_velocity(g, &pose[3..], &rate[3..]));
+    }
+    pose_rates(g, &velocities, q_dot)
 }
 
 /// `atoms` as one graph over the model's variables (for numeric checks during derivation).

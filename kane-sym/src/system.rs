@@ -125,6 +125,8 @@ pub struct System {
     pub(crate) dependent_coordinates: Option<Vec<usize>>,
     /// The indices into `loads` of the forces [`System::gravity`] pushed (for the energies).
     pub(crate) gravity_loads: Vec<usize>,
+    /// Frames whose poses and Jacobians the generated code reports ([`System::kinematic_frame`]).
+    pub(crate) kinematic_frames: Vec<(String, Frame, Point)>,
 }
 
 impl System {
@@ -152,6 +154,7 @@ impl System {
             simplification: crate::Simplification::Full,
             dependent_coordinates: None,
             gravity_loads: vec![],
+            kinematic_frames: vec![],
         })
     }
 
@@ -496,6 +499,25 @@ impl System {
             }
         }
         Ok(r)
+    }
+
+    /// Report the pose of `frame` with its origin at `origin` under `name`: forward kinematics
+    /// and the frame's Jacobian are generated for every such frame, in declaration order (a
+    /// robot's links, a tool's tip).
+    pub fn kinematic_frame(&mut self, name: &str, frame: Frame, origin: Point) -> Result<()> {
+        self.frames.check(frame)?;
+        self.check_point(origin)?;
+        if self.kinematic_frames.iter().any(|(n, _, _)| n == name) {
+            return Err(KaneError::DuplicateName { name: name.into() });
+        }
+        self.position(origin, self.origin)?;
+        self.kinematic_frames.push((name.into(), frame, origin));
+        Ok(())
+    }
+
+    /// The names of the frames [`System::kinematic_frame`] declared, in order.
+    pub fn kinematic_frame_names(&self) -> Vec<&str> {
+        self.kinematic_frames.iter().map(|(n, _, _)| n.as_str()).collect()
     }
 
     /// The point's name.

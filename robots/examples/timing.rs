@@ -36,13 +36,16 @@ macro_rules! time_robot {
     ($m:ident, $state:expr) => {{
         use kane_robots::$m as m;
         let s = $state;
-        let (q, u, a, tau) = (numbers::<{ m::NQ }>(s, "q"), numbers::<{ m::NU }>(s, "v"), numbers(s, "a"), numbers(s, "tau"));
+        let (q, u, a, tau) =
+            (numbers::<{ m::NQ }>(s, "q"), numbers::<{ m::NU }>(s, "v"), numbers(s, "a"), numbers(s, "tau"));
         let p = [0.0; m::NP];
         let mut out = [0.0; m::NU];
         let mut efforts = [0.0; m::NW];
         let mut mass = [0.0; m::NU * m::NU];
         let fd = best_ns(|| m::u_dot(0.0, black_box(&q), black_box(&u), &p, black_box(&tau), &mut out).unwrap());
-        let id = best_ns(|| m::inverse_dynamics(0.0, black_box(&q), black_box(&u), black_box(&a), &p, &mut efforts).unwrap());
+        let id = best_ns(|| {
+            m::inverse_dynamics(0.0, black_box(&q), black_box(&u), black_box(&a), &p, &mut efforts).unwrap()
+        });
         let mm = best_ns(|| m::mass_matrix(0.0, black_box(&q), &p, &mut mass).unwrap());
         m::u_dot(0.0, &q, &u, &p, &tau, &mut out).unwrap();
         println!("u_dot {fd:.1} inverse_dynamics {id:.1} mass_matrix {mm:.1}");
@@ -59,7 +62,8 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(fixture).expect("fixture")).expect("JSON");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fixture).expect("fixture")).expect("JSON");
     let state = &json["states"][0];
     match robot {
         "panda" => time_robot!(panda, state),

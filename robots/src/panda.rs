@@ -7,6 +7,9 @@
 //   bias: 2541 adds, 2588 muls, 0 divs, 6 sincos (5135 total)
 //   gravity: 475 adds, 697 muls, 0 divs, 6 sincos (1178 total)
 //   inverse_dynamics: 3852 adds, 3918 muls, 0 divs, 6 sincos (7776 total)
+//   forward_kinematics: 197 adds, 222 muls, 0 divs, 7 sincos (426 total)
+//   frame_jacobian: 790 adds, 928 muls, 0 divs, 7 sincos (1725 total)
+//   frame_acceleration_bias: 3657 adds, 4116 muls, 0 divs, 7 sincos (7780 total)
 
 /// Model name.
 #[allow(dead_code)]
@@ -84,6 +87,28 @@ pub const INPUTS: [&str; NW] = [
     "tau_panda_joint7",
     "tau_panda_finger_joint1",
     "tau_panda_finger_joint2",
+];
+
+/// Number of frames the kinematic functions report.
+#[allow(dead_code)]
+pub const NF: usize = 13;
+
+/// Frame names, in the order of the kinematic functions' blocks.
+#[allow(dead_code)]
+pub const FRAMES: [&str; NF] = [
+    "panda_link0",
+    "panda_link1",
+    "panda_link2",
+    "panda_link3",
+    "panda_link4",
+    "panda_link5",
+    "panda_link6",
+    "panda_link7",
+    "panda_link8",
+    "panda_hand",
+    "panda_leftfinger",
+    "panda_rightfinger",
+    "panda_hand_tcp",
 ];
 
 /// Errors a generated function reports.
@@ -8927,6 +8952,5821 @@ pub fn inverse_dynamics(
     commit(_out, out, "inverse_dynamics")
 }
 
+/// Forward kinematics: per frame of [`FRAMES`], 12 numbers: its origin's position in the
+/// inertial frame (3, m), then its rotation matrix to the inertial frame, row-major (9: the
+/// columns are the frame's axes in inertial coordinates, `x_world = R x_frame`), as
+/// Pinocchio's `oMf[frame].translation` and `.rotation`.
+///
+/// - `panda_link0.x = 0`
+/// - `panda_link0.y = 0`
+/// - `panda_link0.z = 0`
+/// - `panda_link0.R00 = 1`
+/// - `panda_link0.R01 = 0`
+/// - `panda_link0.R02 = 0`
+/// - `panda_link0.R10 = 0`
+/// - `panda_link0.R11 = 1`
+/// - `panda_link0.R12 = 0`
+/// - `panda_link0.R20 = 0`
+/// - `panda_link0.R21 = 0`
+/// - `panda_link0.R22 = 1`
+/// - `panda_link1.x = 0`
+/// - `panda_link1.y = 0`
+/// - `panda_link1.z = 333/1000`
+/// - `panda_link1.R00 = cos(panda_joint1)`
+/// - `panda_link1.R01 = -sin(panda_joint1)`
+/// - `panda_link1.R02 = 0`
+/// - `panda_link1.R10 = sin(panda_joint1)`
+/// - `panda_link1.R11 = cos(panda_joint1)`
+/// - `panda_link1.R12 = 0`
+/// - `panda_link1.R20 = 0`
+/// - `panda_link1.R21 = 0`
+/// - `panda_link1.R22 = 1`
+/// - `panda_link2.x = 0`
+/// - `panda_link2.y = 0`
+/// - `panda_link2.z = 333/1000`
+/// - `panda_link2.R00 = cos(panda_joint1)*cos(panda_joint2)`
+/// - `panda_link2.R01 = -(cos(panda_joint1)*sin(panda_joint2))`
+/// - `panda_link2.R02 = -sin(panda_joint1)`
+/// - `panda_link2.R10 = cos(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link2.R11 = -(sin(panda_joint2)*sin(panda_joint1))`
+/// - `panda_link2.R12 = cos(panda_joint1)`
+/// - `panda_link2.R20 = -sin(panda_joint2)`
+/// - `panda_link2.R21 = -cos(panda_joint2)`
+/// - `panda_link2.R22 = 0`
+/// - `panda_link3.x = (79/250)*cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_link3.y = (79/250)*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link3.z = 333/1000 + (79/250)*cos(panda_joint2)`
+/// - `panda_link3.R00 = -sin(panda_joint3)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3)*cos(panda_joint2)`
+/// - `panda_link3.R01 = -cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint1)`
+/// - `panda_link3.R02 = cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_link3.R10 = cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint3)`
+/// - `panda_link3.R11 = -sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3)`
+/// - `panda_link3.R12 = sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link3.R20 = -(cos(panda_joint3)*sin(panda_joint2))`
+/// - `panda_link3.R21 = sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link3.R22 = cos(panda_joint2)`
+/// - `panda_link4.x = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-sin(panda_joint3)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3)*cos(panda_joint2))`
+/// - `panda_link4.y = (33/400)*(cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint3)) + (79/250)*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link4.z = 333/1000 + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2)`
+/// - `panda_link4.R00 = -cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + (cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2) + sin(panda_joint2)*sin(panda_joint4))*cos(panda_joint1)`
+/// - `panda_link4.R01 = cos(panda_joint1)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)`
+/// - `panda_link4.R02 = cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint1)`
+/// - `panda_link4.R10 = cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3) + (cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2) + sin(panda_joint2)*sin(panda_joint4))*sin(panda_joint1)`
+/// - `panda_link4.R11 = (-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2))*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4)`
+/// - `panda_link4.R12 = sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)`
+/// - `panda_link4.R20 = -(cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) - cos(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link4.R21 = -(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link4.R22 = -(sin(panda_joint2)*sin(panda_joint3))`
+/// - `panda_link5.x`: too large to print; see the code
+/// - `panda_link5.y`: too large to print; see the code
+/// - `panda_link5.z = 333/1000 + (33/400)*(cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) - cos(panda_joint2)*sin(panda_joint4)) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) - (48/125)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link5.R00`: too large to print; see the code
+/// - `panda_link5.R01`: too large to print; see the code
+/// - `panda_link5.R02 = cos(panda_joint1)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)`
+/// - `panda_link5.R10`: too large to print; see the code
+/// - `panda_link5.R11`: too large to print; see the code
+/// - `panda_link5.R12 = (-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2))*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4)`
+/// - `panda_link5.R20 = -(sin(panda_joint2)*(cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint5) - sin(panda_joint5)*sin(panda_joint3)) - cos(panda_joint2)*cos(panda_joint5)*sin(panda_joint4))`
+/// - `panda_link5.R21 = -(sin(panda_joint2)*(-cos(panda_joint4)*sin(panda_joint5)*cos(panda_joint3) - sin(panda_joint3)*cos(panda_joint5)) + sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link5.R22 = -(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link6.x`: too large to print; see the code
+/// - `panda_link6.y`: too large to print; see the code
+/// - `panda_link6.z = 333/1000 + (33/400)*(cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) - cos(panda_joint2)*sin(panda_joint4)) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) - (48/125)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link6.R00`: too large to print; see the code
+/// - `panda_link6.R01`: too large to print; see the code
+/// - `panda_link6.R02`: too large to print; see the code
+/// - `panda_link6.R10`: too large to print; see the code
+/// - `panda_link6.R11`: too large to print; see the code
+/// - `panda_link6.R12`: too large to print; see the code
+/// - `panda_link6.R20`: too large to print; see the code
+/// - `panda_link6.R21`: too large to print; see the code
+/// - `panda_link6.R22 = -(-sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4) + (cos(panda_joint4)*sin(panda_joint5)*cos(panda_joint3) + sin(panda_joint3)*cos(panda_joint5))*sin(panda_joint2))`
+/// - `panda_link7.x`: too large to print; see the code
+/// - `panda_link7.y`: too large to print; see the code
+/// - `panda_link7.z`: too large to print; see the code
+/// - `panda_link7.R00`: too large to print; see the code
+/// - `panda_link7.R01`: too large to print; see the code
+/// - `panda_link7.R02`: too large to print; see the code
+/// - `panda_link7.R10`: too large to print; see the code
+/// - `panda_link7.R11`: too large to print; see the code
+/// - `panda_link7.R12`: too large to print; see the code
+/// - `panda_link7.R20`: too large to print; see the code
+/// - `panda_link7.R21`: too large to print; see the code
+/// - `panda_link7.R22`: too large to print; see the code
+/// - `panda_link8.x`: too large to print; see the code
+/// - `panda_link8.y`: too large to print; see the code
+/// - `panda_link8.z`: too large to print; see the code
+/// - `panda_link8.R00`: too large to print; see the code
+/// - `panda_link8.R01`: too large to print; see the code
+/// - `panda_link8.R02`: too large to print; see the code
+/// - `panda_link8.R10`: too large to print; see the code
+/// - `panda_link8.R11`: too large to print; see the code
+/// - `panda_link8.R12`: too large to print; see the code
+/// - `panda_link8.R20`: too large to print; see the code
+/// - `panda_link8.R21`: too large to print; see the code
+/// - `panda_link8.R22`: too large to print; see the code
+/// - `panda_hand.x`: too large to print; see the code
+/// - `panda_hand.y`: too large to print; see the code
+/// - `panda_hand.z`: too large to print; see the code
+/// - `panda_hand.R00`: too large to print; see the code
+/// - `panda_hand.R01`: too large to print; see the code
+/// - `panda_hand.R02`: too large to print; see the code
+/// - `panda_hand.R10`: too large to print; see the code
+/// - `panda_hand.R11`: too large to print; see the code
+/// - `panda_hand.R12`: too large to print; see the code
+/// - `panda_hand.R20`: too large to print; see the code
+/// - `panda_hand.R21`: too large to print; see the code
+/// - `panda_hand.R22`: too large to print; see the code
+/// - `panda_leftfinger.x`: too large to print; see the code
+/// - `panda_leftfinger.y`: too large to print; see the code
+/// - `panda_leftfinger.z`: too large to print; see the code
+/// - `panda_leftfinger.R00`: too large to print; see the code
+/// - `panda_leftfinger.R01`: too large to print; see the code
+/// - `panda_leftfinger.R02`: too large to print; see the code
+/// - `panda_leftfinger.R10`: too large to print; see the code
+/// - `panda_leftfinger.R11`: too large to print; see the code
+/// - `panda_leftfinger.R12`: too large to print; see the code
+/// - `panda_leftfinger.R20`: too large to print; see the code
+/// - `panda_leftfinger.R21`: too large to print; see the code
+/// - `panda_leftfinger.R22`: too large to print; see the code
+/// - `panda_rightfinger.x`: too large to print; see the code
+/// - `panda_rightfinger.y`: too large to print; see the code
+/// - `panda_rightfinger.z`: too large to print; see the code
+/// - `panda_rightfinger.R00`: too large to print; see the code
+/// - `panda_rightfinger.R01`: too large to print; see the code
+/// - `panda_rightfinger.R02`: too large to print; see the code
+/// - `panda_rightfinger.R10`: too large to print; see the code
+/// - `panda_rightfinger.R11`: too large to print; see the code
+/// - `panda_rightfinger.R12`: too large to print; see the code
+/// - `panda_rightfinger.R20`: too large to print; see the code
+/// - `panda_rightfinger.R21`: too large to print; see the code
+/// - `panda_rightfinger.R22`: too large to print; see the code
+/// - `panda_hand_tcp.x`: too large to print; see the code
+/// - `panda_hand_tcp.y`: too large to print; see the code
+/// - `panda_hand_tcp.z`: too large to print; see the code
+/// - `panda_hand_tcp.R00`: too large to print; see the code
+/// - `panda_hand_tcp.R01`: too large to print; see the code
+/// - `panda_hand_tcp.R02`: too large to print; see the code
+/// - `panda_hand_tcp.R10`: too large to print; see the code
+/// - `panda_hand_tcp.R11`: too large to print; see the code
+/// - `panda_hand_tcp.R12`: too large to print; see the code
+/// - `panda_hand_tcp.R20`: too large to print; see the code
+/// - `panda_hand_tcp.R21`: too large to print; see the code
+/// - `panda_hand_tcp.R22`: too large to print; see the code
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an entry is NaN or infinite.
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
+pub fn forward_kinematics(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    out: &mut [f64; 12 * NF],
+) -> Result<(), EvalError> {
+    let mut _out = [0.0; 12 * NF];
+    let panda_joint1 = q[0];
+    let panda_joint2 = q[1];
+    let panda_joint3 = q[2];
+    let panda_joint4 = q[3];
+    let panda_joint5 = q[4];
+    let panda_joint6 = q[5];
+    let panda_joint7 = q[6];
+    let panda_finger_joint1 = q[7];
+    let panda_finger_joint2 = q[8];
+    let (_k0, _k1) = ::libm::sincos(panda_joint1);
+    let _k2 = -_k0;
+    let (_k3, _k4) = ::libm::sincos(panda_joint2);
+    let _k5 = _k1 * _k3;
+    let _k6 = _k3 * _k0;
+    let _k7 = 0.316 * _k5;
+    let _k8 = 0.316 * _k6;
+    let _k9 = 0.316 * _k4;
+    let (_k10, _k11) = ::libm::sincos(panda_joint3);
+    let _k12 = _k10 * _k0;
+    let _k13 = _k11 * _k4;
+    let _k14 = -_k12 + _k1 * _k13;
+    let _k15 = _k11 * _k0;
+    let _k16 = _k1 * _k10;
+    let _k17 = _k4 * _k16;
+    let _k18 = _k0 * _k13 + _k16;
+    let _k19 = _k4 * _k12;
+    let _k20 = _k1 * _k11;
+    let _k21 = _k11 * _k3;
+    let _k22 = _k3 * _k10;
+    let _k23 = 0.0825 * _k14;
+    let _k24 = 0.0825 * _k18;
+    let _k25 = -(0.0825 * _k21);
+    let (_k26, _k27) = ::libm::sincos(panda_joint4);
+    let _k28 = _k3 * _k26;
+    let _k29 = _k28 + _k27 * _k13;
+    let _k30 = -(_k27 * _k12) + _k1 * _k29;
+    let _k31 = _k27 * _k3 - _k26 * _k13;
+    let _k32 = _k31 * _k1 + _k12 * _k26;
+    let _k33 = _k27 * _k16 + _k29 * _k0;
+    let _k34 = _k31 * _k0 - _k26 * _k16;
+    let _k35 = _k27 * _k11;
+    let _k36 = _k4 * _k26;
+    let _k37 = _k3 * _k35 - _k36;
+    let _k38 = -(_k11 * _k28) - _k27 * _k4;
+    let _k39 = -_k38;
+    let _k40 = 0.384 * _k32;
+    let _k41 = -(0.0825 * _k30);
+    let _k42 = _k7 + _k40 + _k41 + _k23;
+    let _k43 = 0.384 * _k34;
+    let _k44 = -(0.0825 * _k33);
+    let _k45 = _k24 + _k8 + _k43 + _k44;
+    let _k46 = 0.0825 * _k37;
+    let _k47 = -(0.384 * _k38);
+    let _k48 = 0.333 + _k9 + _k46 + _k25 + _k47;
+    let (_k49, _k50) = ::libm::sincos(panda_joint5);
+    let _k51 = _k49 * _k10;
+    let _k52 = _k50 * _k35 - _k51;
+    let _k53 = _k52 * _k4 + _k50 * _k28;
+    let _k54 = _k10 * _k50;
+    let _k55 = _k49 * _k11;
+    let _k56 = _k27 * _k54 + _k55;
+    let _k57 = _k49 * _k35;
+    let _k58 = -_k57 - _k54;
+    let _k59 = _k49 * _k28;
+    let _k60 = _k4 * _k58 - _k59;
+    let _k61 = _k11 * _k50;
+    let _k62 = _k27 * _k51;
+    let _k63 = _k61 - _k62;
+    let _k64 = _k49 * _k36;
+    let (_k65, _k66) = ::libm::sincos(panda_joint6);
+    let _k67 = _k66 * _k49;
+    let _k68 = _k66 * _k50;
+    let _k69 = _k26 * _k65;
+    let _k70 = _k27 * _k68 - _k69;
+    let _k71 = _k11 * _k67 + _k70 * _k10;
+    let _k72 = -(_k10 * _k67) + _k70 * _k11;
+    let _k73 = _k27 * _k65;
+    let _k74 = _k73 + _k68 * _k26;
+    let _k75 = _k4 * _k72 + _k74 * _k3;
+    let _k76 = -(_k0 * _k71) + _k1 * _k75;
+    let _k77 = _k55 * _k65;
+    let _k78 = _k73 * _k50;
+    let _k79 = _k66 * _k26;
+    let _k80 = -_k78 - _k79;
+    let _k81 = -_k77 + _k80 * _k10;
+    let _k82 = _k51 * _k65;
+    let _k83 = _k80 * _k11 + _k82;
+    let _k84 = _k69 * _k50;
+    let _k85 = _k66 * _k27;
+    let _k86 = -_k84 + _k85;
+    let _k87 = _k83 * _k4 + _k3 * _k86;
+    let _k88 = _k57 + _k54;
+    let _k89 = _k59 + _k88 * _k4;
+    let _k90 = -_k61 + _k62;
+    let _k91 = _k1 * _k71 + _k0 * _k75;
+    let _k92 = -(_k74 * _k4) + _k3 * _k72;
+    let _k93 = 0.088 * _k76;
+    let _k94 = 0.088 * _k91;
+    let _k95 = -(0.088 * _k92);
+    let (_k96, _k97) = ::libm::sincos(panda_joint7);
+    let _k98 = _k49 * _k96 + _k97 * _k68;
+    let _k99 = _k27 * _k98 - _k69 * _k97;
+    let _k100 = -(_k96 * _k50) + _k97 * _k67;
+    let _k101 = _k11 * _k99 - _k100 * _k10;
+    let _k102 = _k98 * _k26 + _k73 * _k97;
+    let _k103 = _k101 * _k4 + _k102 * _k3;
+    let _k104 = _k100 * _k11 + _k10 * _k99;
+    let _k105 = _k103 * _k1 - _k104 * _k0;
+    let _k106 = -(_k96 * _k67) - _k97 * _k50;
+    let _k107 = _k49 * _k97 - _k96 * _k68;
+    let _k108 = _k96 * _k69 + _k27 * _k107;
+    let _k109 = _k106 * _k11 + _k10 * _k108;
+    let _k110 = -(_k73 * _k96) + _k107 * _k26;
+    let _k111 = -(_k106 * _k10) + _k11 * _k108;
+    let _k112 = _k3 * _k110 + _k4 * _k111;
+    let _k113 = -(_k109 * _k0) + _k1 * _k112;
+    let _k114 = -_k85 + _k84;
+    let _k115 = _k78 + _k79;
+    let _k116 = _k11 * _k115 - _k82;
+    let _k117 = _k114 * _k3 + _k4 * _k116;
+    let _k118 = _k10 * _k115 + _k77;
+    let _k119 = _k1 * _k117 - _k118 * _k0;
+    let _k120 = _k103 * _k0 + _k104 * _k1;
+    let _k121 = _k109 * _k1 + _k112 * _k0;
+    let _k122 = _k117 * _k0 + _k118 * _k1;
+    let _k123 = -(-(_k102 * _k4) + _k101 * _k3);
+    let _k124 = -(_k3 * _k111 - _k110 * _k4);
+    let _k125 = _k3 * _k116 - _k114 * _k4;
+    let _k126 = -_k125;
+    let _k127 = 0.107 * _k119 + _k7 + _k40 + _k41 + _k23 + _k93;
+    let _k128 = _k24 + 0.107 * _k122 + _k8 + _k94 + _k43 + _k44;
+    let _k129 = 0.333 + _k95 + _k9 + _k46 + _k25 + _k47 - 0.107 * _k125;
+    let _k130 = 0.7071067811865475 * _k96 + 0.7071067811865476 * _k97;
+    let _k131 = -(0.7071067811865475 * _k97) + 0.7071067811865476 * _k96;
+    let _k132 = _k130 * _k68 + _k49 * _k131;
+    let _k133 = _k132 * _k27 - _k69 * _k130;
+    let _k134 = -(_k131 * _k50) + _k130 * _k67;
+    let _k135 = _k10 * _k133 + _k11 * _k134;
+    let _k136 = -(_k10 * _k134) + _k11 * _k133;
+    let _k137 = _k132 * _k26 + _k73 * _k130;
+    let _k138 = _k4 * _k136 + _k137 * _k3;
+    let _k139 = -(_k135 * _k0) + _k1 * _k138;
+    let _k140 = 0.7071067811865475 * _k97 - 0.7071067811865476 * _k96;
+    let _k141 = _k68 * _k140 + _k49 * _k130;
+    let _k142 = -(_k69 * _k140) + _k27 * _k141;
+    let _k143 = _k140 * _k67 - _k130 * _k50;
+    let _k144 = _k142 * _k11 - _k10 * _k143;
+    let _k145 = _k141 * _k26 + _k73 * _k140;
+    let _k146 = _k144 * _k4 + _k3 * _k145;
+    let _k147 = _k142 * _k10 + _k11 * _k143;
+    let _k148 = _k146 * _k1 - _k147 * _k0;
+    let _k149 = _k1 * _k135 + _k138 * _k0;
+    let _k150 = _k146 * _k0 + _k147 * _k1;
+    let _k151 = -(_k3 * _k136 - _k137 * _k4);
+    let _k152 = _k144 * _k3 - _k145 * _k4;
+    let _k153 = -_k152;
+    let _k154 = 0.1654 * _k119;
+    let _k155 = 0.1654 * _k122;
+    let _k156 = -(0.1654 * _k125);
+    _out[0] = 0.0;
+    _out[1] = 0.0;
+    _out[2] = 0.0;
+    _out[3] = 1.0;
+    _out[4] = 0.0;
+    _out[5] = 0.0;
+    _out[6] = 0.0;
+    _out[7] = 1.0;
+    _out[8] = 0.0;
+    _out[9] = 0.0;
+    _out[10] = 0.0;
+    _out[11] = 1.0;
+    _out[12] = 0.0;
+    _out[13] = 0.0;
+    _out[14] = 0.333;
+    _out[15] = _k1;
+    _out[16] = _k2;
+    _out[17] = 0.0;
+    _out[18] = _k0;
+    _out[19] = _k1;
+    _out[20] = 0.0;
+    _out[21] = 0.0;
+    _out[22] = 0.0;
+    _out[23] = 1.0;
+    _out[24] = 0.0;
+    _out[25] = 0.0;
+    _out[26] = 0.333;
+    _out[27] = _k1 * _k4;
+    _out[28] = -_k5;
+    _out[29] = _k2;
+    _out[30] = _k4 * _k0;
+    _out[31] = -_k6;
+    _out[32] = _k1;
+    _out[33] = -_k3;
+    _out[34] = -_k4;
+    _out[35] = 0.0;
+    _out[36] = _k7;
+    _out[37] = _k8;
+    _out[38] = 0.333 + _k9;
+    _out[39] = _k14;
+    _out[40] = -_k15 - _k17;
+    _out[41] = _k5;
+    _out[42] = _k18;
+    _out[43] = -_k19 + _k20;
+    _out[44] = _k6;
+    _out[45] = -_k21;
+    _out[46] = _k22;
+    _out[47] = _k4;
+    _out[48] = _k7 + _k23;
+    _out[49] = _k24 + _k8;
+    _out[50] = 0.333 + _k9 + _k25;
+    _out[51] = _k30;
+    _out[52] = _k32;
+    _out[53] = _k17 + _k15;
+    _out[54] = _k33;
+    _out[55] = _k34;
+    _out[56] = -_k20 + _k19;
+    _out[57] = -_k37;
+    _out[58] = _k39;
+    _out[59] = -_k22;
+    _out[60] = _k42;
+    _out[61] = _k45;
+    _out[62] = _k48;
+    _out[63] = _k53 * _k1 - _k56 * _k0;
+    _out[64] = _k1 * _k60 - _k63 * _k0;
+    _out[65] = _k32;
+    _out[66] = _k53 * _k0 + _k56 * _k1;
+    _out[67] = _k1 * _k63 + _k0 * _k60;
+    _out[68] = _k34;
+    _out[69] = -(_k3 * _k52 - _k50 * _k36);
+    _out[70] = -(_k64 + _k3 * _k58);
+    _out[71] = _k39;
+    _out[72] = _k42;
+    _out[73] = _k45;
+    _out[74] = _k48;
+    _out[75] = _k76;
+    _out[76] = -(_k81 * _k0) + _k87 * _k1;
+    _out[77] = _k89 * _k1 - _k90 * _k0;
+    _out[78] = _k91;
+    _out[79] = _k81 * _k1 + _k87 * _k0;
+    _out[80] = _k89 * _k0 + _k90 * _k1;
+    _out[81] = -_k92;
+    _out[82] = -(-(_k86 * _k4) + _k83 * _k3);
+    _out[83] = -(_k88 * _k3 - _k64);
+    _out[84] = _k7 + _k40 + _k41 + _k23 + _k93;
+    _out[85] = _k24 + _k8 + _k94 + _k43 + _k44;
+    _out[86] = 0.333 + _k95 + _k9 + _k46 + _k25 + _k47;
+    _out[87] = _k105;
+    _out[88] = _k113;
+    _out[89] = _k119;
+    _out[90] = _k120;
+    _out[91] = _k121;
+    _out[92] = _k122;
+    _out[93] = _k123;
+    _out[94] = _k124;
+    _out[95] = _k126;
+    _out[96] = _k127;
+    _out[97] = _k128;
+    _out[98] = _k129;
+    _out[99] = _k105;
+    _out[100] = _k113;
+    _out[101] = _k119;
+    _out[102] = _k120;
+    _out[103] = _k121;
+    _out[104] = _k122;
+    _out[105] = _k123;
+    _out[106] = _k124;
+    _out[107] = _k126;
+    _out[108] = _k127;
+    _out[109] = _k128;
+    _out[110] = _k129;
+    _out[111] = _k139;
+    _out[112] = _k148;
+    _out[113] = _k119;
+    _out[114] = _k149;
+    _out[115] = _k150;
+    _out[116] = _k122;
+    _out[117] = _k151;
+    _out[118] = _k153;
+    _out[119] = _k126;
+    _out[120] = _k7 + _k40 + _k154 + _k41 + _k23 + _k93 + panda_finger_joint1 * _k148;
+    _out[121] = _k155 + _k24 + _k8 + _k94 + _k43 + panda_finger_joint1 * _k150 + _k44;
+    _out[122] = 0.333 + _k156 + _k95 - panda_finger_joint1 * _k152 + _k9 + _k46 + _k25
+        + _k47;
+    _out[123] = _k139;
+    _out[124] = _k148;
+    _out[125] = _k119;
+    _out[126] = _k149;
+    _out[127] = _k150;
+    _out[128] = _k122;
+    _out[129] = _k151;
+    _out[130] = _k153;
+    _out[131] = _k126;
+    _out[132] = _k7 - panda_finger_joint2 * _k148 + _k40 + _k154 + _k41 + _k23 + _k93;
+    _out[133] = _k155 + _k24 - panda_finger_joint2 * _k150 + _k8 + _k94 + _k43 + _k44;
+    _out[134] = 0.333 + panda_finger_joint2 * _k152 + _k156 + _k95 + _k9 + _k46 + _k25
+        + _k47;
+    _out[135] = _k139;
+    _out[136] = _k148;
+    _out[137] = _k119;
+    _out[138] = _k149;
+    _out[139] = _k150;
+    _out[140] = _k122;
+    _out[141] = _k151;
+    _out[142] = _k153;
+    _out[143] = _k126;
+    _out[144] = _k7 + _k40 + _k41 + _k23 + _k93 + 0.2104 * _k119;
+    _out[145] = 0.2104 * _k122 + _k24 + _k8 + _k94 + _k43 + _k44;
+    _out[146] = 0.333 + _k95 + _k9 - 0.2104 * _k125 + _k46 + _k25 + _k47;
+    _out[147] = _k139;
+    _out[148] = _k148;
+    _out[149] = _k119;
+    _out[150] = _k149;
+    _out[151] = _k150;
+    _out[152] = _k122;
+    _out[153] = _k151;
+    _out[154] = _k153;
+    _out[155] = _k126;
+    commit(_out, out, "forward_kinematics")
+}
+
+/// Frame Jacobians: per frame of [`FRAMES`], a 6 × NU block, row-major: the linear velocity
+/// of its origin (3 rows, m/s per unit speed), then its angular velocity (3 rows), both in
+/// inertial-frame axes (Pinocchio's `LOCAL_WORLD_ALIGNED`). Exact derivatives of
+/// [`forward_kinematics`] composed with `q' = C u + D`.
+///
+/// - `panda_link0.Jvx[u_panda_joint1] = 0`
+/// - `panda_link0.Jvx[u_panda_joint2] = 0`
+/// - `panda_link0.Jvx[u_panda_joint3] = 0`
+/// - `panda_link0.Jvx[u_panda_joint4] = 0`
+/// - `panda_link0.Jvx[u_panda_joint5] = 0`
+/// - `panda_link0.Jvx[u_panda_joint6] = 0`
+/// - `panda_link0.Jvx[u_panda_joint7] = 0`
+/// - `panda_link0.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_link0.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_link0.Jvy[u_panda_joint1] = 0`
+/// - `panda_link0.Jvy[u_panda_joint2] = 0`
+/// - `panda_link0.Jvy[u_panda_joint3] = 0`
+/// - `panda_link0.Jvy[u_panda_joint4] = 0`
+/// - `panda_link0.Jvy[u_panda_joint5] = 0`
+/// - `panda_link0.Jvy[u_panda_joint6] = 0`
+/// - `panda_link0.Jvy[u_panda_joint7] = 0`
+/// - `panda_link0.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_link0.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_link0.Jvz[u_panda_joint1] = 0`
+/// - `panda_link0.Jvz[u_panda_joint2] = 0`
+/// - `panda_link0.Jvz[u_panda_joint3] = 0`
+/// - `panda_link0.Jvz[u_panda_joint4] = 0`
+/// - `panda_link0.Jvz[u_panda_joint5] = 0`
+/// - `panda_link0.Jvz[u_panda_joint6] = 0`
+/// - `panda_link0.Jvz[u_panda_joint7] = 0`
+/// - `panda_link0.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_link0.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_link0.Jwx[u_panda_joint1] = 0`
+/// - `panda_link0.Jwx[u_panda_joint2] = 0`
+/// - `panda_link0.Jwx[u_panda_joint3] = 0`
+/// - `panda_link0.Jwx[u_panda_joint4] = 0`
+/// - `panda_link0.Jwx[u_panda_joint5] = 0`
+/// - `panda_link0.Jwx[u_panda_joint6] = 0`
+/// - `panda_link0.Jwx[u_panda_joint7] = 0`
+/// - `panda_link0.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_link0.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_link0.Jwy[u_panda_joint1] = 0`
+/// - `panda_link0.Jwy[u_panda_joint2] = 0`
+/// - `panda_link0.Jwy[u_panda_joint3] = 0`
+/// - `panda_link0.Jwy[u_panda_joint4] = 0`
+/// - `panda_link0.Jwy[u_panda_joint5] = 0`
+/// - `panda_link0.Jwy[u_panda_joint6] = 0`
+/// - `panda_link0.Jwy[u_panda_joint7] = 0`
+/// - `panda_link0.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_link0.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_link0.Jwz[u_panda_joint1] = 0`
+/// - `panda_link0.Jwz[u_panda_joint2] = 0`
+/// - `panda_link0.Jwz[u_panda_joint3] = 0`
+/// - `panda_link0.Jwz[u_panda_joint4] = 0`
+/// - `panda_link0.Jwz[u_panda_joint5] = 0`
+/// - `panda_link0.Jwz[u_panda_joint6] = 0`
+/// - `panda_link0.Jwz[u_panda_joint7] = 0`
+/// - `panda_link0.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_link0.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_link1.Jvx[u_panda_joint1] = 0`
+/// - `panda_link1.Jvx[u_panda_joint2] = 0`
+/// - `panda_link1.Jvx[u_panda_joint3] = 0`
+/// - `panda_link1.Jvx[u_panda_joint4] = 0`
+/// - `panda_link1.Jvx[u_panda_joint5] = 0`
+/// - `panda_link1.Jvx[u_panda_joint6] = 0`
+/// - `panda_link1.Jvx[u_panda_joint7] = 0`
+/// - `panda_link1.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_link1.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_link1.Jvy[u_panda_joint1] = 0`
+/// - `panda_link1.Jvy[u_panda_joint2] = 0`
+/// - `panda_link1.Jvy[u_panda_joint3] = 0`
+/// - `panda_link1.Jvy[u_panda_joint4] = 0`
+/// - `panda_link1.Jvy[u_panda_joint5] = 0`
+/// - `panda_link1.Jvy[u_panda_joint6] = 0`
+/// - `panda_link1.Jvy[u_panda_joint7] = 0`
+/// - `panda_link1.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_link1.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_link1.Jvz[u_panda_joint1] = 0`
+/// - `panda_link1.Jvz[u_panda_joint2] = 0`
+/// - `panda_link1.Jvz[u_panda_joint3] = 0`
+/// - `panda_link1.Jvz[u_panda_joint4] = 0`
+/// - `panda_link1.Jvz[u_panda_joint5] = 0`
+/// - `panda_link1.Jvz[u_panda_joint6] = 0`
+/// - `panda_link1.Jvz[u_panda_joint7] = 0`
+/// - `panda_link1.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_link1.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_link1.Jwx[u_panda_joint1] = 0`
+/// - `panda_link1.Jwx[u_panda_joint2] = 0`
+/// - `panda_link1.Jwx[u_panda_joint3] = 0`
+/// - `panda_link1.Jwx[u_panda_joint4] = 0`
+/// - `panda_link1.Jwx[u_panda_joint5] = 0`
+/// - `panda_link1.Jwx[u_panda_joint6] = 0`
+/// - `panda_link1.Jwx[u_panda_joint7] = 0`
+/// - `panda_link1.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_link1.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_link1.Jwy[u_panda_joint1] = 0`
+/// - `panda_link1.Jwy[u_panda_joint2] = 0`
+/// - `panda_link1.Jwy[u_panda_joint3] = 0`
+/// - `panda_link1.Jwy[u_panda_joint4] = 0`
+/// - `panda_link1.Jwy[u_panda_joint5] = 0`
+/// - `panda_link1.Jwy[u_panda_joint6] = 0`
+/// - `panda_link1.Jwy[u_panda_joint7] = 0`
+/// - `panda_link1.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_link1.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_link1.Jwz[u_panda_joint1] = cos(panda_joint1)^2 + sin(panda_joint1)^2`
+/// - `panda_link1.Jwz[u_panda_joint2] = 0`
+/// - `panda_link1.Jwz[u_panda_joint3] = 0`
+/// - `panda_link1.Jwz[u_panda_joint4] = 0`
+/// - `panda_link1.Jwz[u_panda_joint5] = 0`
+/// - `panda_link1.Jwz[u_panda_joint6] = 0`
+/// - `panda_link1.Jwz[u_panda_joint7] = 0`
+/// - `panda_link1.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_link1.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_link2.Jvx[u_panda_joint1] = 0`
+/// - `panda_link2.Jvx[u_panda_joint2] = 0`
+/// - `panda_link2.Jvx[u_panda_joint3] = 0`
+/// - `panda_link2.Jvx[u_panda_joint4] = 0`
+/// - `panda_link2.Jvx[u_panda_joint5] = 0`
+/// - `panda_link2.Jvx[u_panda_joint6] = 0`
+/// - `panda_link2.Jvx[u_panda_joint7] = 0`
+/// - `panda_link2.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_link2.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_link2.Jvy[u_panda_joint1] = 0`
+/// - `panda_link2.Jvy[u_panda_joint2] = 0`
+/// - `panda_link2.Jvy[u_panda_joint3] = 0`
+/// - `panda_link2.Jvy[u_panda_joint4] = 0`
+/// - `panda_link2.Jvy[u_panda_joint5] = 0`
+/// - `panda_link2.Jvy[u_panda_joint6] = 0`
+/// - `panda_link2.Jvy[u_panda_joint7] = 0`
+/// - `panda_link2.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_link2.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_link2.Jvz[u_panda_joint1] = 0`
+/// - `panda_link2.Jvz[u_panda_joint2] = 0`
+/// - `panda_link2.Jvz[u_panda_joint3] = 0`
+/// - `panda_link2.Jvz[u_panda_joint4] = 0`
+/// - `panda_link2.Jvz[u_panda_joint5] = 0`
+/// - `panda_link2.Jvz[u_panda_joint6] = 0`
+/// - `panda_link2.Jvz[u_panda_joint7] = 0`
+/// - `panda_link2.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_link2.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_link2.Jwx[u_panda_joint1] = 0`
+/// - `panda_link2.Jwx[u_panda_joint2] = -sin(panda_joint2)^2*sin(panda_joint1) - cos(panda_joint2)^2*sin(panda_joint1)`
+/// - `panda_link2.Jwx[u_panda_joint3] = 0`
+/// - `panda_link2.Jwx[u_panda_joint4] = 0`
+/// - `panda_link2.Jwx[u_panda_joint5] = 0`
+/// - `panda_link2.Jwx[u_panda_joint6] = 0`
+/// - `panda_link2.Jwx[u_panda_joint7] = 0`
+/// - `panda_link2.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_link2.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_link2.Jwy[u_panda_joint1] = sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1) - sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link2.Jwy[u_panda_joint2] = cos(panda_joint1)*cos(panda_joint2)^2 + cos(panda_joint1)*sin(panda_joint2)^2`
+/// - `panda_link2.Jwy[u_panda_joint3] = 0`
+/// - `panda_link2.Jwy[u_panda_joint4] = 0`
+/// - `panda_link2.Jwy[u_panda_joint5] = 0`
+/// - `panda_link2.Jwy[u_panda_joint6] = 0`
+/// - `panda_link2.Jwy[u_panda_joint7] = 0`
+/// - `panda_link2.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_link2.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_link2.Jwz[u_panda_joint1] = cos(panda_joint1)^2*sin(panda_joint2)^2 + sin(panda_joint1)^2 + cos(panda_joint1)^2*cos(panda_joint2)^2`
+/// - `panda_link2.Jwz[u_panda_joint2] = -cos(panda_joint1)*sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link2.Jwz[u_panda_joint3] = 0`
+/// - `panda_link2.Jwz[u_panda_joint4] = 0`
+/// - `panda_link2.Jwz[u_panda_joint5] = 0`
+/// - `panda_link2.Jwz[u_panda_joint6] = 0`
+/// - `panda_link2.Jwz[u_panda_joint7] = 0`
+/// - `panda_link2.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_link2.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_link3.Jvx[u_panda_joint1] = -((79/250)*sin(panda_joint2)*sin(panda_joint1))`
+/// - `panda_link3.Jvx[u_panda_joint2] = (79/250)*cos(panda_joint1)*cos(panda_joint2)`
+/// - `panda_link3.Jvx[u_panda_joint3] = 0`
+/// - `panda_link3.Jvx[u_panda_joint4] = 0`
+/// - `panda_link3.Jvx[u_panda_joint5] = 0`
+/// - `panda_link3.Jvx[u_panda_joint6] = 0`
+/// - `panda_link3.Jvx[u_panda_joint7] = 0`
+/// - `panda_link3.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_link3.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_link3.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_link3.Jvy[u_panda_joint2] = (79/250)*cos(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link3.Jvy[u_panda_joint3] = 0`
+/// - `panda_link3.Jvy[u_panda_joint4] = 0`
+/// - `panda_link3.Jvy[u_panda_joint5] = 0`
+/// - `panda_link3.Jvy[u_panda_joint6] = 0`
+/// - `panda_link3.Jvy[u_panda_joint7] = 0`
+/// - `panda_link3.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_link3.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_link3.Jvz[u_panda_joint1] = 0`
+/// - `panda_link3.Jvz[u_panda_joint2] = -((79/250)*sin(panda_joint2))`
+/// - `panda_link3.Jvz[u_panda_joint3] = 0`
+/// - `panda_link3.Jvz[u_panda_joint4] = 0`
+/// - `panda_link3.Jvz[u_panda_joint5] = 0`
+/// - `panda_link3.Jvz[u_panda_joint6] = 0`
+/// - `panda_link3.Jvz[u_panda_joint7] = 0`
+/// - `panda_link3.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_link3.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_link3.Jwx[u_panda_joint1] = 0`
+/// - `panda_link3.Jwx[u_panda_joint2] = -sin(panda_joint2)^2*sin(panda_joint1) + (-sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3))*sin(panda_joint3)*cos(panda_joint2) - (cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint3))*cos(panda_joint3)*cos(panda_joint2)`
+/// - `panda_link3.Jwx[u_panda_joint3] = (-sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3))*cos(panda_joint3)*sin(panda_joint2) + (cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint3))*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link3.Jwx[u_panda_joint4] = 0`
+/// - `panda_link3.Jwx[u_panda_joint5] = 0`
+/// - `panda_link3.Jwx[u_panda_joint6] = 0`
+/// - `panda_link3.Jwx[u_panda_joint7] = 0`
+/// - `panda_link3.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_link3.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_link3.Jwy[u_panda_joint1] = -cos(panda_joint3)*sin(panda_joint2)*(-cos(panda_joint1)*sin(panda_joint3) - cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) - sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1) + (sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3))*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link3.Jwy[u_panda_joint2] = cos(panda_joint1)*cos(panda_joint2)^2 + cos(panda_joint1)*sin(panda_joint2)^2*sin(panda_joint3)^2 + cos(panda_joint1)*cos(panda_joint3)^2*sin(panda_joint2)^2`
+/// - `panda_link3.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint3)*(sin(panda_joint3)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)*cos(panda_joint2)) - cos(panda_joint3)*sin(panda_joint2)*(-cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint1))`
+/// - `panda_link3.Jwy[u_panda_joint4] = 0`
+/// - `panda_link3.Jwy[u_panda_joint5] = 0`
+/// - `panda_link3.Jwy[u_panda_joint6] = 0`
+/// - `panda_link3.Jwy[u_panda_joint7] = 0`
+/// - `panda_link3.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_link3.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_link3.Jwz[u_panda_joint1] = cos(panda_joint1)^2*sin(panda_joint2)^2 + (-cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint1))^2 + (-sin(panda_joint3)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3)*cos(panda_joint2))^2`
+/// - `panda_link3.Jwz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link3.Jwz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link3.Jwz[u_panda_joint4] = 0`
+/// - `panda_link3.Jwz[u_panda_joint5] = 0`
+/// - `panda_link3.Jwz[u_panda_joint6] = 0`
+/// - `panda_link3.Jwz[u_panda_joint7] = 0`
+/// - `panda_link3.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_link3.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_link4.Jvx[u_panda_joint1] = (33/400)*(-cos(panda_joint1)*sin(panda_joint3) - cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link4.Jvx[u_panda_joint2] = -(33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (79/250)*cos(panda_joint1)*cos(panda_joint2)`
+/// - `panda_link4.Jvx[u_panda_joint3] = (33/400)*(-cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint1))`
+/// - `panda_link4.Jvx[u_panda_joint4] = 0`
+/// - `panda_link4.Jvx[u_panda_joint5] = 0`
+/// - `panda_link4.Jvx[u_panda_joint6] = 0`
+/// - `panda_link4.Jvx[u_panda_joint7] = 0`
+/// - `panda_link4.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_link4.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_link4.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-sin(panda_joint3)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3)*cos(panda_joint2))`
+/// - `panda_link4.Jvy[u_panda_joint2] = -(33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link4.Jvy[u_panda_joint3] = (33/400)*(-sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3))`
+/// - `panda_link4.Jvy[u_panda_joint4] = 0`
+/// - `panda_link4.Jvy[u_panda_joint5] = 0`
+/// - `panda_link4.Jvy[u_panda_joint6] = 0`
+/// - `panda_link4.Jvy[u_panda_joint7] = 0`
+/// - `panda_link4.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_link4.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_link4.Jvz[u_panda_joint1] = 0`
+/// - `panda_link4.Jvz[u_panda_joint2] = -(33/400)*cos(panda_joint3)*cos(panda_joint2) - (79/250)*sin(panda_joint2)`
+/// - `panda_link4.Jvz[u_panda_joint3] = (33/400)*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link4.Jvz[u_panda_joint4] = 0`
+/// - `panda_link4.Jvz[u_panda_joint5] = 0`
+/// - `panda_link4.Jvz[u_panda_joint6] = 0`
+/// - `panda_link4.Jvz[u_panda_joint7] = 0`
+/// - `panda_link4.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_link4.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_link4.Jwx[u_panda_joint1] = 0`
+/// - `panda_link4.Jwx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link4.Jwx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link4.Jwx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link4.Jwx[u_panda_joint5] = 0`
+/// - `panda_link4.Jwx[u_panda_joint6] = 0`
+/// - `panda_link4.Jwx[u_panda_joint7] = 0`
+/// - `panda_link4.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_link4.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_link4.Jwy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link4.Jwy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link4.Jwy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link4.Jwy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link4.Jwy[u_panda_joint5] = 0`
+/// - `panda_link4.Jwy[u_panda_joint6] = 0`
+/// - `panda_link4.Jwy[u_panda_joint7] = 0`
+/// - `panda_link4.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_link4.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_link4.Jwz[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link4.Jwz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link4.Jwz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link4.Jwz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link4.Jwz[u_panda_joint5] = 0`
+/// - `panda_link4.Jwz[u_panda_joint6] = 0`
+/// - `panda_link4.Jwz[u_panda_joint7] = 0`
+/// - `panda_link4.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_link4.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_link5.Jvx[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link5.Jvx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link5.Jvx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link5.Jvx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link5.Jvx[u_panda_joint5] = 0`
+/// - `panda_link5.Jvx[u_panda_joint6] = 0`
+/// - `panda_link5.Jvx[u_panda_joint7] = 0`
+/// - `panda_link5.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_link5.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_link5.Jvy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link5.Jvy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link5.Jvy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link5.Jvy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link5.Jvy[u_panda_joint5] = 0`
+/// - `panda_link5.Jvy[u_panda_joint6] = 0`
+/// - `panda_link5.Jvy[u_panda_joint7] = 0`
+/// - `panda_link5.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_link5.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_link5.Jvz[u_panda_joint1] = 0`
+/// - `panda_link5.Jvz[u_panda_joint2] = (33/400)*(cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2) + sin(panda_joint2)*sin(panda_joint4)) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (48/125)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) - (79/250)*sin(panda_joint2)`
+/// - `panda_link5.Jvz[u_panda_joint3] = -(48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link5.Jvz[u_panda_joint4] = (33/400)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4)) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link5.Jvz[u_panda_joint5] = 0`
+/// - `panda_link5.Jvz[u_panda_joint6] = 0`
+/// - `panda_link5.Jvz[u_panda_joint7] = 0`
+/// - `panda_link5.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_link5.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_link5.Jwx[u_panda_joint1] = 0`
+/// - `panda_link5.Jwx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link5.Jwx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link5.Jwx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link5.Jwx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link5.Jwx[u_panda_joint6] = 0`
+/// - `panda_link5.Jwx[u_panda_joint7] = 0`
+/// - `panda_link5.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_link5.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_link5.Jwy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link5.Jwy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link5.Jwy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link5.Jwy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link5.Jwy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link5.Jwy[u_panda_joint6] = 0`
+/// - `panda_link5.Jwy[u_panda_joint7] = 0`
+/// - `panda_link5.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_link5.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_link5.Jwz[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link5.Jwz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link5.Jwz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link5.Jwz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link5.Jwz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link5.Jwz[u_panda_joint6] = 0`
+/// - `panda_link5.Jwz[u_panda_joint7] = 0`
+/// - `panda_link5.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_link5.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_link6.Jvx[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link6.Jvx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link6.Jvx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link6.Jvx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link6.Jvx[u_panda_joint5] = 0`
+/// - `panda_link6.Jvx[u_panda_joint6] = 0`
+/// - `panda_link6.Jvx[u_panda_joint7] = 0`
+/// - `panda_link6.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_link6.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_link6.Jvy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link6.Jvy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link6.Jvy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link6.Jvy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link6.Jvy[u_panda_joint5] = 0`
+/// - `panda_link6.Jvy[u_panda_joint6] = 0`
+/// - `panda_link6.Jvy[u_panda_joint7] = 0`
+/// - `panda_link6.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_link6.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_link6.Jvz[u_panda_joint1] = 0`
+/// - `panda_link6.Jvz[u_panda_joint2] = (33/400)*(cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2) + sin(panda_joint2)*sin(panda_joint4)) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (48/125)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) - (79/250)*sin(panda_joint2)`
+/// - `panda_link6.Jvz[u_panda_joint3] = -(48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link6.Jvz[u_panda_joint4] = (33/400)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4)) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link6.Jvz[u_panda_joint5] = 0`
+/// - `panda_link6.Jvz[u_panda_joint6] = 0`
+/// - `panda_link6.Jvz[u_panda_joint7] = 0`
+/// - `panda_link6.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_link6.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_link6.Jwx[u_panda_joint1] = 0`
+/// - `panda_link6.Jwx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link6.Jwx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link6.Jwx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link6.Jwx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link6.Jwx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link6.Jwx[u_panda_joint7] = 0`
+/// - `panda_link6.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_link6.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_link6.Jwy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link6.Jwy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link6.Jwy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link6.Jwy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link6.Jwy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link6.Jwy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link6.Jwy[u_panda_joint7] = 0`
+/// - `panda_link6.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_link6.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_link6.Jwz[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link6.Jwz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link6.Jwz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link6.Jwz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link6.Jwz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link6.Jwz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link6.Jwz[u_panda_joint7] = 0`
+/// - `panda_link6.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_link6.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_link7.Jvx[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link7.Jvx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link7.Jvx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link7.Jvx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link7.Jvx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link7.Jvx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link7.Jvx[u_panda_joint7] = 0`
+/// - `panda_link7.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_link7.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_link7.Jvy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link7.Jvy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link7.Jvy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link7.Jvy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link7.Jvy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link7.Jvy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link7.Jvy[u_panda_joint7] = 0`
+/// - `panda_link7.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_link7.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_link7.Jvz[u_panda_joint1] = 0`
+/// - `panda_link7.Jvz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link7.Jvz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link7.Jvz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link7.Jvz[u_panda_joint5] = -((11/125)*(cos(panda_joint6)*sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4) + (-cos(panda_joint6)*cos(panda_joint4)*sin(panda_joint5)*cos(panda_joint3) - cos(panda_joint6)*sin(panda_joint3)*cos(panda_joint5))*sin(panda_joint2)))`
+/// - `panda_link7.Jvz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link7.Jvz[u_panda_joint7] = 0`
+/// - `panda_link7.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_link7.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_link7.Jwx[u_panda_joint1] = 0`
+/// - `panda_link7.Jwx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link7.Jwx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link7.Jwx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link7.Jwx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link7.Jwx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link7.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link7.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_link7.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_link7.Jwy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link7.Jwy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link7.Jwy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link7.Jwy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link7.Jwy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link7.Jwy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link7.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link7.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_link7.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_link7.Jwz[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link7.Jwz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link7.Jwz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link7.Jwz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link7.Jwz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link7.Jwz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link7.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link7.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_link7.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_link8.Jvx[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link8.Jvx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link8.Jvx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link8.Jvx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link8.Jvx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link8.Jvx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link8.Jvx[u_panda_joint7] = 0`
+/// - `panda_link8.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_link8.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_link8.Jvy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link8.Jvy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link8.Jvy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link8.Jvy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link8.Jvy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link8.Jvy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link8.Jvy[u_panda_joint7] = 0`
+/// - `panda_link8.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_link8.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_link8.Jvz[u_panda_joint1] = 0`
+/// - `panda_link8.Jvz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link8.Jvz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link8.Jvz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link8.Jvz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link8.Jvz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link8.Jvz[u_panda_joint7] = 0`
+/// - `panda_link8.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_link8.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_link8.Jwx[u_panda_joint1] = 0`
+/// - `panda_link8.Jwx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link8.Jwx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link8.Jwx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link8.Jwx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link8.Jwx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link8.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link8.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_link8.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_link8.Jwy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link8.Jwy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link8.Jwy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link8.Jwy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link8.Jwy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link8.Jwy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link8.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link8.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_link8.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_link8.Jwz[u_panda_joint1]`: too large to print; see the code
+/// - `panda_link8.Jwz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_link8.Jwz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link8.Jwz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link8.Jwz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link8.Jwz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link8.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link8.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_link8.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_hand.Jvx[u_panda_joint1]`: too large to print; see the code
+/// - `panda_hand.Jvx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand.Jvx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand.Jvx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand.Jvx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand.Jvx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand.Jvx[u_panda_joint7] = 0`
+/// - `panda_hand.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_hand.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_hand.Jvy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_hand.Jvy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand.Jvy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand.Jvy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand.Jvy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand.Jvy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand.Jvy[u_panda_joint7] = 0`
+/// - `panda_hand.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_hand.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_hand.Jvz[u_panda_joint1] = 0`
+/// - `panda_hand.Jvz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand.Jvz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand.Jvz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand.Jvz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand.Jvz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand.Jvz[u_panda_joint7] = 0`
+/// - `panda_hand.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_hand.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_hand.Jwx[u_panda_joint1] = 0`
+/// - `panda_hand.Jwx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand.Jwx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand.Jwx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand.Jwx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand.Jwx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_hand.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_hand.Jwy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_hand.Jwy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand.Jwy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand.Jwy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand.Jwy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand.Jwy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_hand.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_hand.Jwz[u_panda_joint1]`: too large to print; see the code
+/// - `panda_hand.Jwz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand.Jwz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand.Jwz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand.Jwz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand.Jwz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_hand.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_leftfinger.Jvx[u_panda_joint1]`: too large to print; see the code
+/// - `panda_leftfinger.Jvx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_leftfinger.Jvx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_leftfinger.Jvx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_leftfinger.Jvx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_leftfinger.Jvx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_leftfinger.Jvx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_leftfinger.Jvx[u_panda_finger_joint1]`: too large to print; see the code
+/// - `panda_leftfinger.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_leftfinger.Jvy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_leftfinger.Jvy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_leftfinger.Jvy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_leftfinger.Jvy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_leftfinger.Jvy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_leftfinger.Jvy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_leftfinger.Jvy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_leftfinger.Jvy[u_panda_finger_joint1]`: too large to print; see the code
+/// - `panda_leftfinger.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_leftfinger.Jvz[u_panda_joint1] = 0`
+/// - `panda_leftfinger.Jvz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_leftfinger.Jvz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_leftfinger.Jvz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_leftfinger.Jvz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_leftfinger.Jvz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_leftfinger.Jvz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_leftfinger.Jvz[u_panda_finger_joint1]`: too large to print; see the code
+/// - `panda_leftfinger.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_leftfinger.Jwx[u_panda_joint1] = 0`
+/// - `panda_leftfinger.Jwx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_leftfinger.Jwx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_leftfinger.Jwx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_leftfinger.Jwx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_leftfinger.Jwx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_leftfinger.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_leftfinger.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_leftfinger.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_leftfinger.Jwy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_leftfinger.Jwy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_leftfinger.Jwy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_leftfinger.Jwy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_leftfinger.Jwy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_leftfinger.Jwy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_leftfinger.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_leftfinger.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_leftfinger.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_leftfinger.Jwz[u_panda_joint1]`: too large to print; see the code
+/// - `panda_leftfinger.Jwz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_leftfinger.Jwz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_leftfinger.Jwz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_leftfinger.Jwz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_leftfinger.Jwz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_leftfinger.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_leftfinger.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_leftfinger.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_rightfinger.Jvx[u_panda_joint1]`: too large to print; see the code
+/// - `panda_rightfinger.Jvx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_rightfinger.Jvx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_rightfinger.Jvx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_rightfinger.Jvx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_rightfinger.Jvx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_rightfinger.Jvx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_rightfinger.Jvx[u_panda_finger_joint2]`: too large to print; see the code
+/// - `panda_rightfinger.Jvy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_rightfinger.Jvy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_rightfinger.Jvy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_rightfinger.Jvy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_rightfinger.Jvy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_rightfinger.Jvy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_rightfinger.Jvy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_rightfinger.Jvy[u_panda_finger_joint2]`: too large to print; see the code
+/// - `panda_rightfinger.Jvz[u_panda_joint1] = 0`
+/// - `panda_rightfinger.Jvz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_rightfinger.Jvz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_rightfinger.Jvz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_rightfinger.Jvz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_rightfinger.Jvz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_rightfinger.Jvz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_rightfinger.Jvz[u_panda_finger_joint2]`: too large to print; see the code
+/// - `panda_rightfinger.Jwx[u_panda_joint1] = 0`
+/// - `panda_rightfinger.Jwx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_rightfinger.Jwx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_rightfinger.Jwx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_rightfinger.Jwx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_rightfinger.Jwx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_rightfinger.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_rightfinger.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_rightfinger.Jwy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_rightfinger.Jwy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_rightfinger.Jwy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_rightfinger.Jwy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_rightfinger.Jwy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_rightfinger.Jwy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_rightfinger.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_rightfinger.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_rightfinger.Jwz[u_panda_joint1]`: too large to print; see the code
+/// - `panda_rightfinger.Jwz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_rightfinger.Jwz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_rightfinger.Jwz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_rightfinger.Jwz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_rightfinger.Jwz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_rightfinger.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_rightfinger.Jwz[u_panda_finger_joint2] = 0`
+/// - `panda_hand_tcp.Jvx[u_panda_joint1]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvx[u_panda_joint7] = 0`
+/// - `panda_hand_tcp.Jvx[u_panda_finger_joint1] = 0`
+/// - `panda_hand_tcp.Jvx[u_panda_finger_joint2] = 0`
+/// - `panda_hand_tcp.Jvy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvy[u_panda_joint7] = 0`
+/// - `panda_hand_tcp.Jvy[u_panda_finger_joint1] = 0`
+/// - `panda_hand_tcp.Jvy[u_panda_finger_joint2] = 0`
+/// - `panda_hand_tcp.Jvz[u_panda_joint1] = 0`
+/// - `panda_hand_tcp.Jvz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvz[u_panda_joint7] = 0`
+/// - `panda_hand_tcp.Jvz[u_panda_finger_joint1] = 0`
+/// - `panda_hand_tcp.Jvz[u_panda_finger_joint2] = 0`
+/// - `panda_hand_tcp.Jwx[u_panda_joint1] = 0`
+/// - `panda_hand_tcp.Jwx[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwx[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwx[u_panda_finger_joint1] = 0`
+/// - `panda_hand_tcp.Jwx[u_panda_finger_joint2] = 0`
+/// - `panda_hand_tcp.Jwy[u_panda_joint1]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwy[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwy[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwy[u_panda_finger_joint1] = 0`
+/// - `panda_hand_tcp.Jwy[u_panda_finger_joint2] = 0`
+/// - `panda_hand_tcp.Jwz[u_panda_joint1]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwz[u_panda_joint2]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwz[u_panda_finger_joint1] = 0`
+/// - `panda_hand_tcp.Jwz[u_panda_finger_joint2] = 0`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an entry is NaN or infinite.
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
+pub fn frame_jacobian(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    out: &mut [f64; 6 * NU * NF],
+) -> Result<(), EvalError> {
+    let mut _out = [0.0; 6 * NU * NF];
+    let panda_joint1 = q[0];
+    let panda_joint2 = q[1];
+    let panda_joint3 = q[2];
+    let panda_joint4 = q[3];
+    let panda_joint5 = q[4];
+    let panda_joint6 = q[5];
+    let panda_joint7 = q[6];
+    let panda_finger_joint1 = q[7];
+    let panda_finger_joint2 = q[8];
+    let (_k0, _k1) = ::libm::sincos(panda_joint1);
+    let _k2 = _k0 * _k0;
+    let (_k3, _k4) = ::libm::sincos(panda_joint2);
+    let _k5 = _k3 * _k0;
+    let _k6 = -(_k5 * _k3);
+    let _k7 = _k4 * _k0;
+    let _k8 = _k3 * _k7;
+    let _k9 = -_k8;
+    let _k10 = _k1 * _k4;
+    let _k11 = _k4 * _k10;
+    let _k12 = _k1 * _k3;
+    let _k13 = _k12 * _k3;
+    let _k14 = _k13 * _k1;
+    let _k15 = _k5 * _k10;
+    let _k16 = -(0.316 * _k5);
+    let _k17 = 0.316 * _k10;
+    let _k18 = 0.316 * _k12;
+    let _k19 = 0.316 * _k7;
+    let _k20 = -(0.316 * _k3);
+    let (_k21, _k22) = ::libm::sincos(panda_joint3);
+    let _k23 = _k21 * _k4;
+    let _k24 = _k21 * _k0;
+    let _k25 = _k4 * _k24;
+    let _k26 = _k1 * _k22;
+    let _k27 = -_k25 + _k26;
+    let _k28 = _k22 * _k4;
+    let _k29 = _k0 * _k28;
+    let _k30 = _k1 * _k21;
+    let _k31 = _k29 + _k30;
+    let _k32 = _k22 * _k3;
+    let _k33 = _k3 * _k21;
+    let _k34 = -_k26 + _k25;
+    let _k35 = -_k30 - _k29;
+    let _k36 = _k33 * _k3 * _k30;
+    let _k37 = _k22 * _k0;
+    let _k38 = _k21 * _k10;
+    let _k39 = -_k37 - _k38;
+    let _k40 = _k22 * _k10;
+    let _k41 = _k40 - _k24;
+    let _k42 = _k32 * _k0;
+    let _k43 = _k3 * _k24;
+    let _k44 = 0.0825 * _k35;
+    let _k45 = -(0.0825 * _k32 * _k1);
+    let _k46 = 0.0825 * _k39;
+    let _k47 = 0.0825 * _k41;
+    let _k48 = -(0.0825 * _k42);
+    let _k49 = 0.0825 * _k27;
+    let _k50 = -(0.0825 * _k28);
+    let _k51 = 0.0825 * _k33;
+    let (_k52, _k53) = ::libm::sincos(panda_joint4);
+    let _k54 = _k53 * _k3;
+    let _k55 = _k54 - _k52 * _k28;
+    let _k56 = _k55 * _k0;
+    let _k57 = _k52 * _k30;
+    let _k58 = _k56 - _k57;
+    let _k59 = -(_k55 * _k58);
+    let _k60 = _k53 * _k30;
+    let _k61 = _k3 * _k52;
+    let _k62 = _k53 * _k28;
+    let _k63 = _k61 + _k62;
+    let _k64 = _k63 * _k0;
+    let _k65 = _k60 + _k64;
+    let _k66 = _k21 * _k61;
+    let _k67 = -(_k66 * _k58);
+    let _k68 = _k53 * _k21;
+    let _k69 = _k3 * _k68;
+    let _k70 = _k32 * _k53;
+    let _k71 = _k4 * _k52;
+    let _k72 = -_k70 + _k71;
+    let _k73 = -(_k58 * _k72);
+    let _k74 = _k53 * _k4;
+    let _k75 = _k32 * _k52;
+    let _k76 = -_k74 - _k75;
+    let _k77 = -_k56 + _k57;
+    let _k78 = -(_k77 * _k76);
+    let _k79 = _k70 - _k71;
+    let _k80 = -_k60;
+    let _k81 = _k80 - _k64;
+    let _k82 = _k1 * _k72;
+    let _k83 = _k74 + _k75;
+    let _k84 = _k83 * _k1;
+    let _k85 = -(_k76 * _k84);
+    let _k86 = _k53 * _k22;
+    let _k87 = -(_k86 * _k0) - _k68 * _k10;
+    let _k88 = _k38 * _k52 + _k52 * _k37;
+    let _k89 = -(_k88 * _k76);
+    let _k90 = _k53 * _k24;
+    let _k91 = -_k61 - _k62;
+    let _k92 = _k90 + _k1 * _k91;
+    let _k93 = -(_k76 * _k92);
+    let _k94 = _k55 * _k1 + _k24 * _k52;
+    let _k95 = _k94 * _k94;
+    let _k96 = -_k90 + _k1 * _k63;
+    let _k97 = _k38 + _k37;
+    let _k98 = _k83 * _k0;
+    let _k99 = _k94 * _k98;
+    let _k100 = _k0 * _k72;
+    let _k101 = -(_k52 * _k26) + _k24 * _k71;
+    let _k102 = _k94 * _k101;
+    let _k103 = _k1 * _k86 - _k74 * _k24;
+    let _k104 = _k80 + _k0 * _k91;
+    let _k105 = _k94 * _k104;
+    let _k106 = 0.384 * _k77;
+    let _k107 = -(0.0825 * _k81);
+    let _k108 = _k44 + _k106 + _k107 + _k16;
+    let _k109 = -(0.0825 * _k82);
+    let _k110 = 0.384 * _k84;
+    let _k111 = _k109 + _k45 + _k17 + _k110;
+    let _k112 = 0.384 * _k88;
+    let _k113 = -(0.0825 * _k87);
+    let _k114 = _k112 + _k46 + _k113;
+    let _k115 = -(0.0825 * _k94);
+    let _k116 = 0.384 * _k92;
+    let _k117 = _k115 + _k116;
+    let _k118 = 0.384 * _k94;
+    let _k119 = -(0.0825 * _k96);
+    let _k120 = _k18 + _k118 + _k119 + _k47;
+    let _k121 = 0.384 * _k98;
+    let _k122 = -(0.0825 * _k100);
+    let _k123 = _k121 + _k48 + _k122 + _k19;
+    let _k124 = -(0.0825 * _k103);
+    let _k125 = 0.384 * _k101;
+    let _k126 = _k49 + _k124 + _k125;
+    let _k127 = -(0.0825 * _k58);
+    let _k128 = 0.384 * _k104;
+    let _k129 = _k127 + _k128;
+    let _k130 = 0.0825 * _k63;
+    let _k131 = -(0.384 * _k55);
+    let _k132 = _k50 + _k130 + _k20 + _k131;
+    let _k133 = -(0.0825 * _k69);
+    let _k134 = -(0.384 * _k66);
+    let _k135 = _k133 + _k134 + _k51;
+    let _k136 = -(0.384 * _k72);
+    let _k137 = 0.0825 * _k76;
+    let _k138 = _k136 + _k137;
+    let (_k139, _k140) = ::libm::sincos(panda_joint5);
+    let _k141 = _k140 * _k86;
+    let _k142 = _k139 * _k21;
+    let _k143 = _k141 - _k142;
+    let _k144 = _k140 * _k61;
+    let _k145 = _k143 * _k4 + _k144;
+    let _k146 = _k145 * _k0;
+    let _k147 = _k140 * _k68;
+    let _k148 = _k139 * _k22;
+    let _k149 = _k147 + _k148;
+    let _k150 = _k149 * _k1;
+    let _k151 = _k146 + _k150;
+    let _k152 = _k22 * _k140;
+    let _k153 = _k139 * _k68;
+    let _k154 = _k152 - _k153;
+    let _k155 = _k1 * _k154;
+    let _k156 = _k139 * _k86;
+    let _k157 = _k21 * _k140;
+    let _k158 = -_k156 - _k157;
+    let _k159 = _k139 * _k61;
+    let _k160 = _k4 * _k158 - _k159;
+    let _k161 = _k0 * _k160;
+    let _k162 = _k155 + _k161;
+    let _k163 = -_k147 - _k148;
+    let _k164 = -_k152 + _k153;
+    let _k165 = _k139 * _k74;
+    let _k166 = _k139 * _k52;
+    let _k167 = _k32 * _k166;
+    let _k168 = _k140 * _k52;
+    let _k169 = _k140 * _k71;
+    let _k170 = _k142 - _k141;
+    let _k171 = _k139 * _k71;
+    let _k172 = _k3 * _k158;
+    let _k173 = _k171 + _k172;
+    let _k174 = _k3 * _k143;
+    let _k175 = _k174 - _k169;
+    let _k176 = -_k171;
+    let _k177 = -_k172 + _k176;
+    let _k178 = _k169 - _k174;
+    let _k179 = _k166 * _k24;
+    let _k180 = _k166 * _k28;
+    let _k181 = _k139 * _k54;
+    let _k182 = _k180 - _k181;
+    let _k183 = -(_k168 * _k28) + _k54 * _k140;
+    let _k184 = -(_k0 * _k154) + _k1 * _k160;
+    let _k185 = -_k144 + _k170 * _k4;
+    let _k186 = -(_k149 * _k0) + _k145 * _k1;
+    let _k187 = _k166 * _k30;
+    let _k188 = _k1 * _k164;
+    let _k189 = _k156 + _k157;
+    let _k190 = _k159 + _k189 * _k4;
+    let _k191 = _k190 * _k0;
+    let _k192 = _k188 + _k191;
+    let (_k193, _k194) = ::libm::sincos(panda_joint6);
+    let _k195 = _k139 * _k193;
+    let _k196 = _k195 * _k21;
+    let _k197 = _k140 * _k193;
+    let _k198 = _k53 * _k197;
+    let _k199 = _k194 * _k52;
+    let _k200 = -_k198 - _k199;
+    let _k201 = _k196 + _k22 * _k200;
+    let _k202 = _k197 * _k52;
+    let _k203 = _k194 * _k53;
+    let _k204 = -_k202 + _k203;
+    let _k205 = _k4 * _k201 + _k3 * _k204;
+    let _k206 = _k0 * _k205;
+    let _k207 = _k21 * _k200;
+    let _k208 = _k195 * _k22;
+    let _k209 = -_k208;
+    let _k210 = _k207 + _k209;
+    let _k211 = _k1 * _k210;
+    let _k212 = _k206 + _k211;
+    let _k213 = _k194 * _k139;
+    let _k214 = _k22 * _k213;
+    let _k215 = _k194 * _k140;
+    let _k216 = _k53 * _k215;
+    let _k217 = _k52 * _k193;
+    let _k218 = _k216 - _k217;
+    let _k219 = _k218 * _k21;
+    let _k220 = _k214 + _k219;
+    let _k221 = _k1 * _k220;
+    let _k222 = _k21 * _k213;
+    let _k223 = -_k222 + _k218 * _k22;
+    let _k224 = _k53 * _k193;
+    let _k225 = _k215 * _k52;
+    let _k226 = _k224 + _k225;
+    let _k227 = _k4 * _k223 + _k226 * _k3;
+    let _k228 = _k0 * _k227;
+    let _k229 = _k221 + _k228;
+    let _k230 = _k208 - _k207;
+    let _k231 = -_k214;
+    let _k232 = _k231 - _k219;
+    let _k233 = _k3 * _k232;
+    let _k234 = _k202 - _k203;
+    let _k235 = -_k225 - _k224;
+    let _k236 = _k32 * _k235 - _k218 * _k4;
+    let _k237 = -(_k21 * _k215) - _k86 * _k213;
+    let _k238 = _k3 * _k237 + _k71 * _k213;
+    let _k239 = _k195 * _k71;
+    let _k240 = _k195 * _k86;
+    let _k241 = _k21 * _k197;
+    let _k242 = _k240 + _k241;
+    let _k243 = _k217 - _k216;
+    let _k244 = _k22 * _k243 + _k222;
+    let _k245 = _k3 * _k201;
+    let _k246 = _k4 * _k204;
+    let _k247 = _k245 - _k246;
+    let _k248 = -_k228 - _k221;
+    let _k249 = _k226 * _k4;
+    let _k250 = _k3 * _k223;
+    let _k251 = -_k249 + _k250;
+    let _k252 = _k189 * _k3;
+    let _k253 = _k252 + _k176;
+    let _k254 = _k249 - _k250;
+    let _k255 = _k254 * _k1;
+    let _k256 = -_k245 + _k246;
+    let _k257 = _k171 - _k252;
+    let _k258 = -(_k0 * _k223) + _k232 * _k10;
+    let _k259 = _k234 * _k28 + _k3 * _k200;
+    let _k260 = _k235 * _k28 + _k218 * _k3;
+    let _k261 = _k260 * _k1 - _k235 * _k24;
+    let _k262 = _k181 - _k180;
+    let _k263 = _k4 * _k237 - _k61 * _k213;
+    let _k264 = _k22 * _k215 - _k68 * _k213;
+    let _k265 = _k263 * _k1 - _k264 * _k0;
+    let _k266 = _k22 * _k197;
+    let _k267 = _k195 * _k68;
+    let _k268 = -_k266 + _k267;
+    let _k269 = _k195 * _k61;
+    let _k270 = _k269 + _k4 * _k242;
+    let _k271 = _k1 * _k205 - _k210 * _k0;
+    let _k272 = _k231 + _k21 * _k243;
+    let _k273 = _k235 * _k3 + _k244 * _k4;
+    let _k274 = _k190 * _k1 - _k164 * _k0;
+    let _k275 = -(_k0 * _k220) + _k1 * _k227;
+    let _k276 = _k254 * _k0;
+    let _k277 = _k232 * _k7 + _k1 * _k223;
+    let _k278 = _k235 * _k30 + _k260 * _k0;
+    let _k279 = _k1 * _k264 + _k263 * _k0;
+    let _k280 = 0.088 * _k248;
+    let _k281 = 0.088 * _k255;
+    let _k282 = 0.088 * _k258;
+    let _k283 = 0.088 * _k261;
+    let _k284 = 0.088 * _k265;
+    let _k285 = 0.088 * _k271;
+    let _k286 = 0.088 * _k275;
+    let _k287 = 0.088 * _k276;
+    let _k288 = 0.088 * _k277;
+    let _k289 = 0.088 * _k278;
+    let _k290 = 0.088 * _k279;
+    let _k291 = 0.088 * _k212;
+    let _k292 = -(0.088 * _k227);
+    let _k293 = -(0.088 * _k233);
+    let _k294 = -(0.088 * _k236);
+    let _k295 = -(0.088 * _k238);
+    let _k296 = -(0.088 * _k247);
+    let (_k297, _k298) = ::libm::sincos(panda_joint7);
+    let _k299 = _k139 * _k297;
+    let _k300 = _k298 * _k215;
+    let _k301 = _k299 + _k300;
+    let _k302 = _k217 * _k298;
+    let _k303 = _k53 * _k301 - _k302;
+    let _k304 = _k297 * _k140;
+    let _k305 = _k298 * _k213;
+    let _k306 = -_k304 + _k305;
+    let _k307 = _k22 * _k303 - _k306 * _k21;
+    let _k308 = _k301 * _k52;
+    let _k309 = _k224 * _k298;
+    let _k310 = _k308 + _k309;
+    let _k311 = _k307 * _k4 + _k310 * _k3;
+    let _k312 = _k311 * _k0;
+    let _k313 = _k306 * _k22;
+    let _k314 = _k21 * _k303;
+    let _k315 = _k313 + _k314;
+    let _k316 = _k315 * _k1;
+    let _k317 = _k312 + _k316;
+    let _k318 = _k297 * _k213;
+    let _k319 = _k298 * _k140;
+    let _k320 = -_k318 - _k319;
+    let _k321 = _k320 * _k22;
+    let _k322 = _k139 * _k298 - _k297 * _k215;
+    let _k323 = _k297 * _k217 + _k53 * _k322;
+    let _k324 = _k21 * _k323;
+    let _k325 = _k321 + _k324;
+    let _k326 = _k325 * _k1;
+    let _k327 = _k224 * _k297;
+    let _k328 = _k322 * _k52;
+    let _k329 = -_k327 + _k328;
+    let _k330 = -(_k320 * _k21) + _k22 * _k323;
+    let _k331 = _k3 * _k329 + _k4 * _k330;
+    let _k332 = _k331 * _k0;
+    let _k333 = _k326 + _k332;
+    let _k334 = _k199 + _k198;
+    let _k335 = _k21 * _k334;
+    let _k336 = _k208 + _k335;
+    let _k337 = _k1 * _k336;
+    let _k338 = -_k196 + _k22 * _k334;
+    let _k339 = _k338 * _k4 + _k3 * _k234;
+    let _k340 = _k0 * _k339;
+    let _k341 = _k337 + _k340;
+    let _k342 = -(_k341 * _k339);
+    let _k343 = -(_k311 * _k317) - _k333 * _k331 + _k342;
+    let _k344 = -_k313 - _k314;
+    let _k345 = -_k321 - _k324;
+    let _k346 = _k209 - _k335;
+    let _k347 = _k3 * _k346;
+    let _k348 = -(_k347 * _k341);
+    let _k349 = -(_k344 * _k3 * _k317) - _k345 * _k333 * _k3 + _k348;
+    let _k350 = -(_k4 * _k334) + _k32 * _k204;
+    let _k351 = -(_k350 * _k341);
+    let _k352 = -_k328 + _k327;
+    let _k353 = -_k309;
+    let _k354 = _k353 - _k308;
+    let _k355 = _k351 - _k333 * (-(_k4 * _k323) + _k32 * _k352)
+        - (-(_k4 * _k303) + _k32 * _k354) * _k317;
+    let _k356 = _k304 - _k305;
+    let _k357 = -(_k301 * _k21) + _k86 * _k356;
+    let _k358 = -_k240 - _k241;
+    let _k359 = _k3 * _k358 + _k239;
+    let _k360 = -(_k359 * _k341);
+    let _k361 = _k319 + _k318;
+    let _k362 = -(_k322 * _k21) + _k361 * _k86;
+    let _k363 = -((-(_k71 * _k356) + _k357 * _k3) * _k317) + _k360
+        - _k333 * (-(_k361 * _k71) + _k3 * _k362);
+    let _k364 = -(_k297 * _k203) + _k297 * _k202;
+    let _k365 = _k297 * _k199 + _k297 * _k198;
+    let _k366 = -(_k297 * _k196) + _k22 * _k365;
+    let _k367 = -(_k298 * _k199) - _k298 * _k198;
+    let _k368 = _k22 * _k367 + _k298 * _k196;
+    let _k369 = _k298 * _k203 - _k202 * _k298;
+    let _k370 = -(_k341 * _k251);
+    let _k371 = -((-(_k4 * _k364) + _k366 * _k3) * _k333)
+        - (_k368 * _k3 - _k4 * _k369) * _k317 + _k370;
+    let _k372 = -_k300 - _k299;
+    let _k373 = _k302 + _k53 * _k372;
+    let _k374 = -(_k21 * _k356) + _k22 * _k373;
+    let _k375 = _k353 + _k372 * _k52;
+    let _k376 = _k3 * _k330;
+    let _k377 = _k329 * _k4;
+    let _k378 = _k376 - _k377;
+    let _k379 = -(_k333 * (_k374 * _k3 - _k375 * _k4)) - _k378 * _k317;
+    let _k380 = _k310 * _k4;
+    let _k381 = _k307 * _k3;
+    let _k382 = -_k380 + _k381;
+    let _k383 = _k4 * _k234;
+    let _k384 = _k338 * _k3;
+    let _k385 = -_k383 + _k384;
+    let _k386 = -_k340 - _k337;
+    let _k387 = -(_k385 * _k386);
+    let _k388 = -((-_k326 - _k332) * _k378) - _k382 * (-_k312 - _k316) + _k387;
+    let _k389 = _k377 - _k376;
+    let _k390 = -_k384 + _k383;
+    let _k391 = _k1 * _k390;
+    let _k392 = -(_k391 * _k385);
+    let _k393 = _k380 - _k381;
+    let _k394 = -(_k1 * _k378 * _k389) + _k392 - _k382 * _k1 * _k393;
+    let _k395 = _k346 * _k10 - _k338 * _k0;
+    let _k396 = -(_k385 * _k395);
+    let _k397 = -(_k382 * (_k344 * _k10 - _k307 * _k0)) + _k396
+        - (-(_k330 * _k0) + _k345 * _k10) * _k378;
+    let _k398 = _k352 * _k28 + _k3 * _k323;
+    let _k399 = _k3 * _k334 + _k204 * _k28;
+    let _k400 = _k1 * _k399 - _k24 * _k204;
+    let _k401 = -(_k385 * _k400);
+    let _k402 = _k354 * _k28 + _k3 * _k303;
+    let _k403 = -((-(_k24 * _k352) + _k1 * _k398) * _k378) + _k401
+        - _k382 * (_k402 * _k1 - _k24 * _k354);
+    let _k404 = _k301 * _k22 + _k68 * _k356;
+    let _k405 = _k357 * _k4 + _k61 * _k356;
+    let _k406 = _k266 - _k267;
+    let _k407 = -_k269 + _k4 * _k358;
+    let _k408 = -(_k406 * _k0) + _k407 * _k1;
+    let _k409 = -(_k408 * _k385);
+    let _k410 = _k4 * _k362 + _k361 * _k61;
+    let _k411 = _k22 * _k322 + _k361 * _k68;
+    let _k412 = -(_k382 * (-(_k404 * _k0) + _k405 * _k1)) + _k409
+        - (_k410 * _k1 - _k411 * _k0) * _k378;
+    let _k413 = _k3 * _k369 + _k368 * _k4;
+    let _k414 = _k21 * _k367 - _k208 * _k298;
+    let _k415 = _k366 * _k4 + _k3 * _k364;
+    let _k416 = _k297 * _k208 + _k21 * _k365;
+    let _k417 = -(_k275 * _k385);
+    let _k418 = -(_k382 * (_k1 * _k413 - _k414 * _k0))
+        - _k378 * (_k415 * _k1 - _k416 * _k0) + _k417;
+    let _k419 = -(_k325 * _k0) + _k1 * _k331;
+    let _k420 = _k21 * _k373 + _k22 * _k356;
+    let _k421 = _k375 * _k3 + _k374 * _k4;
+    let _k422 = -(_k382 * _k419) - (-(_k420 * _k0) + _k421 * _k1) * _k378;
+    let _k423 = _k311 * _k1 - _k315 * _k0;
+    let _k424 = -(_k0 * _k336) + _k1 * _k339;
+    let _k425 = _k424 * _k424;
+    let _k426 = _k423 * _k423 + _k419 * _k419 + _k425;
+    let _k427 = _k390 * _k0;
+    let _k428 = _k424 * _k427;
+    let _k429 = _k423 * _k393 * _k0 + _k419 * _k389 * _k0 + _k428;
+    let _k430 = _k338 * _k1 + _k7 * _k346;
+    let _k431 = _k430 * _k424;
+    let _k432 = (_k1 * _k330 + _k345 * _k7) * _k419 + (_k344 * _k7 + _k307 * _k1) * _k423
+        + _k431;
+    let _k433 = _k0 * _k399 + _k30 * _k204;
+    let _k434 = _k433 * _k424;
+    let _k435 = _k419 * (_k352 * _k30 + _k0 * _k398)
+        + _k423 * (_k402 * _k0 + _k30 * _k354) + _k434;
+    let _k436 = _k406 * _k1 + _k407 * _k0;
+    let _k437 = _k436 * _k424;
+    let _k438 = _k419 * (_k1 * _k411 + _k410 * _k0) + _k437
+        + _k423 * (_k405 * _k0 + _k404 * _k1);
+    let _k439 = _k229 * _k424;
+    let _k440 = _k419 * (_k416 * _k1 + _k415 * _k0) + _k439
+        + _k423 * (_k413 * _k0 + _k414 * _k1);
+    let _k441 = (_k421 * _k0 + _k1 * _k420) * _k419 + _k333 * _k423;
+    let _k442 = _k280 + _k44 + _k106 + 0.107 * _k386 + _k107 + _k16;
+    let _k443 = _k281 + _k109 + _k45 + 0.107 * _k391 + _k17 + _k110;
+    let _k444 = 0.107 * _k395 + _k112 + _k46 + _k282 + _k113;
+    let _k445 = _k283 + 0.107 * _k400 + _k115 + _k116;
+    let _k446 = _k284 + 0.107 * _k408;
+    let _k447 = _k285 + 0.107 * _k275;
+    let _k448 = _k18 + _k118 + _k119 + _k47 + _k286 + 0.107 * _k424;
+    let _k449 = _k121 + _k287 + 0.107 * _k427 + _k48 + _k122 + _k19;
+    let _k450 = 0.107 * _k430 + _k49 + _k124 + _k288 + _k125;
+    let _k451 = 0.107 * _k433 + _k127 + _k128 + _k289;
+    let _k452 = 0.107 * _k436 + _k290;
+    let _k453 = _k291 + 0.107 * _k229;
+    let _k454 = _k50 + _k292 + _k130 + _k20 + _k131 - 0.107 * _k339;
+    let _k455 = _k133 - 0.107 * _k347 + _k134 + _k51 + _k293;
+    let _k456 = _k136 + _k137 - 0.107 * _k350 + _k294;
+    let _k457 = _k295 - 0.107 * _k359;
+    let _k458 = _k296 - 0.107 * _k251;
+    let _k459 = 0.7071067811865475 * _k297 + 0.7071067811865476 * _k298;
+    let _k460 = -(0.7071067811865475 * _k298) + 0.7071067811865476 * _k297;
+    let _k461 = _k459 * _k215 + _k139 * _k460;
+    let _k462 = _k461 * _k53 - _k217 * _k459;
+    let _k463 = _k21 * _k462;
+    let _k464 = _k460 * _k140;
+    let _k465 = _k459 * _k213;
+    let _k466 = -_k464 + _k465;
+    let _k467 = _k22 * _k466;
+    let _k468 = _k463 + _k467;
+    let _k469 = _k1 * _k468;
+    let _k470 = -(_k21 * _k466) + _k22 * _k462;
+    let _k471 = _k461 * _k52;
+    let _k472 = _k224 * _k459;
+    let _k473 = _k471 + _k472;
+    let _k474 = _k4 * _k470 + _k473 * _k3;
+    let _k475 = _k474 * _k0;
+    let _k476 = _k469 + _k475;
+    let _k477 = 0.7071067811865475 * _k298 - 0.7071067811865476 * _k297;
+    let _k478 = _k215 * _k477 + _k139 * _k459;
+    let _k479 = -(_k217 * _k477) + _k53 * _k478;
+    let _k480 = _k477 * _k213;
+    let _k481 = _k459 * _k140;
+    let _k482 = _k480 - _k481;
+    let _k483 = _k479 * _k22 - _k21 * _k482;
+    let _k484 = _k478 * _k52;
+    let _k485 = _k224 * _k477;
+    let _k486 = _k484 + _k485;
+    let _k487 = _k483 * _k4 + _k3 * _k486;
+    let _k488 = _k487 * _k0;
+    let _k489 = _k479 * _k21;
+    let _k490 = _k22 * _k482;
+    let _k491 = _k489 + _k490;
+    let _k492 = _k491 * _k1;
+    let _k493 = _k488 + _k492;
+    let _k494 = -(_k476 * _k474) + _k342 - _k487 * _k493;
+    let _k495 = -_k489 - _k490;
+    let _k496 = _k495 * _k3;
+    let _k497 = -_k467 - _k463;
+    let _k498 = -(_k496 * _k493) - _k476 * _k3 * _k497 + _k348;
+    let _k499 = -_k484 - _k485;
+    let _k500 = _k32 * _k499 - _k479 * _k4;
+    let _k501 = -_k472 - _k471;
+    let _k502 = _k351 - _k500 * _k493 - _k476 * (_k32 * _k501 - _k4 * _k462);
+    let _k503 = -_k480 + _k481;
+    let _k504 = -(_k478 * _k21) + _k503 * _k86;
+    let _k505 = _k3 * _k504 - _k503 * _k71;
+    let _k506 = -_k465 + _k464;
+    let _k507 = -(_k461 * _k21) + _k506 * _k86;
+    let _k508 = -(_k505 * _k493) - _k476 * (_k3 * _k507 - _k506 * _k71) + _k360;
+    let _k509 = -(_k459 * _k198) - _k459 * _k199;
+    let _k510 = _k459 * _k196 + _k509 * _k22;
+    let _k511 = -(_k202 * _k459) + _k459 * _k203;
+    let _k512 = -(_k199 * _k477) - _k477 * _k198;
+    let _k513 = _k22 * _k512 + _k196 * _k477;
+    let _k514 = -(_k202 * _k477) + _k477 * _k203;
+    let _k515 = _k513 * _k3 - _k514 * _k4;
+    let _k516 = -(_k476 * (_k3 * _k510 - _k4 * _k511)) + _k370 - _k515 * _k493;
+    let _k517 = -(0.7071067811865476 * _k298) - 0.7071067811865475 * _k297;
+    let _k518 = _k517 * _k215 + _k139 * _k477;
+    let _k519 = -(_k517 * _k217) + _k53 * _k518;
+    let _k520 = _k517 * _k213 - _k140 * _k477;
+    let _k521 = _k22 * _k519 - _k21 * _k520;
+    let _k522 = _k224 * _k517 + _k52 * _k518;
+    let _k523 = _k3 * _k521 - _k522 * _k4;
+    let _k524 = _k483 * _k3;
+    let _k525 = _k486 * _k4;
+    let _k526 = _k524 - _k525;
+    let _k527 = -(_k493 * _k523) - _k526 * _k476;
+    let _k528 = _k3 * _k470;
+    let _k529 = _k473 * _k4;
+    let _k530 = _k528 - _k529;
+    let _k531 = -_k492 - _k488;
+    let _k532 = _k387 - (-_k475 - _k469) * _k530 - _k526 * _k531;
+    let _k533 = _k525 - _k524;
+    let _k534 = _k1 * _k533;
+    let _k535 = _k529 - _k528;
+    let _k536 = -(_k526 * _k534) + _k392 - _k1 * _k535 * _k530;
+    let _k537 = _k495 * _k10 - _k483 * _k0;
+    let _k538 = -((-(_k470 * _k0) + _k497 * _k10) * _k530) - _k526 * _k537 + _k396;
+    let _k539 = _k479 * _k3 + _k499 * _k28;
+    let _k540 = _k1 * _k539 - _k499 * _k24;
+    let _k541 = _k501 * _k28 + _k3 * _k462;
+    let _k542 = _k401 - _k526 * _k540 - (_k1 * _k541 - _k501 * _k24) * _k530;
+    let _k543 = _k506 * _k68 + _k461 * _k22;
+    let _k544 = _k506 * _k61 + _k4 * _k507;
+    let _k545 = _k4 * _k504 + _k503 * _k61;
+    let _k546 = _k503 * _k68 + _k478 * _k22;
+    let _k547 = _k545 * _k1 - _k546 * _k0;
+    let _k548 = _k409 - _k530 * (-(_k543 * _k0) + _k544 * _k1) - _k526 * _k547;
+    let _k549 = -(_k208 * _k477) + _k512 * _k21;
+    let _k550 = _k513 * _k4 + _k514 * _k3;
+    let _k551 = -(_k549 * _k0) + _k1 * _k550;
+    let _k552 = _k4 * _k510 + _k3 * _k511;
+    let _k553 = _k509 * _k21 - _k208 * _k459;
+    let _k554 = -(_k526 * _k551) + _k417 - _k530 * (_k1 * _k552 - _k553 * _k0);
+    let _k555 = _k522 * _k3 + _k4 * _k521;
+    let _k556 = _k21 * _k519 + _k22 * _k520;
+    let _k557 = _k555 * _k1 - _k556 * _k0;
+    let _k558 = _k487 * _k1 - _k491 * _k0;
+    let _k559 = -(_k526 * _k557) - _k558 * _k530;
+    let _k560 = -(_k468 * _k0) + _k1 * _k474;
+    let _k561 = _k560 * _k560 + _k558 * _k558 + _k425;
+    let _k562 = _k533 * _k0;
+    let _k563 = _k558 * _k562 + _k560 * _k535 * _k0 + _k428;
+    let _k564 = _k483 * _k1 + _k495 * _k7;
+    let _k565 = _k560 * (_k1 * _k470 + _k497 * _k7) + _k558 * _k564 + _k431;
+    let _k566 = _k499 * _k30 + _k539 * _k0;
+    let _k567 = _k560 * (_k0 * _k541 + _k501 * _k30) + _k558 * _k566 + _k434;
+    let _k568 = _k1 * _k546 + _k545 * _k0;
+    let _k569 = _k560 * (_k1 * _k543 + _k544 * _k0) + _k437 + _k558 * _k568;
+    let _k570 = _k550 * _k0 + _k549 * _k1;
+    let _k571 = _k558 * _k570 + _k439 + _k560 * (_k553 * _k1 + _k0 * _k552);
+    let _k572 = _k556 * _k1 + _k555 * _k0;
+    let _k573 = _k560 * _k493 + _k558 * _k572;
+    let _k574 = 0.1654 * _k386;
+    let _k575 = 0.1654 * _k391;
+    let _k576 = 0.1654 * _k395;
+    let _k577 = 0.1654 * _k400;
+    let _k578 = 0.1654 * _k408;
+    let _k579 = 0.1654 * _k275;
+    let _k580 = 0.1654 * _k424;
+    let _k581 = 0.1654 * _k427;
+    let _k582 = 0.1654 * _k430;
+    let _k583 = 0.1654 * _k433;
+    let _k584 = 0.1654 * _k436;
+    let _k585 = 0.1654 * _k229;
+    let _k586 = -(0.1654 * _k339);
+    let _k587 = -(0.1654 * _k347);
+    let _k588 = -(0.1654 * _k350);
+    let _k589 = -(0.1654 * _k359);
+    let _k590 = -(0.1654 * _k251);
+    _out[0] = 0.0;
+    _out[1] = 0.0;
+    _out[2] = 0.0;
+    _out[3] = 0.0;
+    _out[4] = 0.0;
+    _out[5] = 0.0;
+    _out[6] = 0.0;
+    _out[7] = 0.0;
+    _out[8] = 0.0;
+    _out[9] = 0.0;
+    _out[10] = 0.0;
+    _out[11] = 0.0;
+    _out[12] = 0.0;
+    _out[13] = 0.0;
+    _out[14] = 0.0;
+    _out[15] = 0.0;
+    _out[16] = 0.0;
+    _out[17] = 0.0;
+    _out[18] = 0.0;
+    _out[19] = 0.0;
+    _out[20] = 0.0;
+    _out[21] = 0.0;
+    _out[22] = 0.0;
+    _out[23] = 0.0;
+    _out[24] = 0.0;
+    _out[25] = 0.0;
+    _out[26] = 0.0;
+    _out[27] = 0.0;
+    _out[28] = 0.0;
+    _out[29] = 0.0;
+    _out[30] = 0.0;
+    _out[31] = 0.0;
+    _out[32] = 0.0;
+    _out[33] = 0.0;
+    _out[34] = 0.0;
+    _out[35] = 0.0;
+    _out[36] = 0.0;
+    _out[37] = 0.0;
+    _out[38] = 0.0;
+    _out[39] = 0.0;
+    _out[40] = 0.0;
+    _out[41] = 0.0;
+    _out[42] = 0.0;
+    _out[43] = 0.0;
+    _out[44] = 0.0;
+    _out[45] = 0.0;
+    _out[46] = 0.0;
+    _out[47] = 0.0;
+    _out[48] = 0.0;
+    _out[49] = 0.0;
+    _out[50] = 0.0;
+    _out[51] = 0.0;
+    _out[52] = 0.0;
+    _out[53] = 0.0;
+    _out[54] = 0.0;
+    _out[55] = 0.0;
+    _out[56] = 0.0;
+    _out[57] = 0.0;
+    _out[58] = 0.0;
+    _out[59] = 0.0;
+    _out[60] = 0.0;
+    _out[61] = 0.0;
+    _out[62] = 0.0;
+    _out[63] = 0.0;
+    _out[64] = 0.0;
+    _out[65] = 0.0;
+    _out[66] = 0.0;
+    _out[67] = 0.0;
+    _out[68] = 0.0;
+    _out[69] = 0.0;
+    _out[70] = 0.0;
+    _out[71] = 0.0;
+    _out[72] = 0.0;
+    _out[73] = 0.0;
+    _out[74] = 0.0;
+    _out[75] = 0.0;
+    _out[76] = 0.0;
+    _out[77] = 0.0;
+    _out[78] = 0.0;
+    _out[79] = 0.0;
+    _out[80] = 0.0;
+    _out[81] = 0.0;
+    _out[82] = 0.0;
+    _out[83] = 0.0;
+    _out[84] = 0.0;
+    _out[85] = 0.0;
+    _out[86] = 0.0;
+    _out[87] = 0.0;
+    _out[88] = 0.0;
+    _out[89] = 0.0;
+    _out[90] = 0.0;
+    _out[91] = 0.0;
+    _out[92] = 0.0;
+    _out[93] = 0.0;
+    _out[94] = 0.0;
+    _out[95] = 0.0;
+    _out[96] = 0.0;
+    _out[97] = 0.0;
+    _out[98] = 0.0;
+    _out[99] = _k1 * _k1 + _k2;
+    _out[100] = 0.0;
+    _out[101] = 0.0;
+    _out[102] = 0.0;
+    _out[103] = 0.0;
+    _out[104] = 0.0;
+    _out[105] = 0.0;
+    _out[106] = 0.0;
+    _out[107] = 0.0;
+    _out[108] = 0.0;
+    _out[109] = 0.0;
+    _out[110] = 0.0;
+    _out[111] = 0.0;
+    _out[112] = 0.0;
+    _out[113] = 0.0;
+    _out[114] = 0.0;
+    _out[115] = 0.0;
+    _out[116] = 0.0;
+    _out[117] = 0.0;
+    _out[118] = 0.0;
+    _out[119] = 0.0;
+    _out[120] = 0.0;
+    _out[121] = 0.0;
+    _out[122] = 0.0;
+    _out[123] = 0.0;
+    _out[124] = 0.0;
+    _out[125] = 0.0;
+    _out[126] = 0.0;
+    _out[127] = 0.0;
+    _out[128] = 0.0;
+    _out[129] = 0.0;
+    _out[130] = 0.0;
+    _out[131] = 0.0;
+    _out[132] = 0.0;
+    _out[133] = 0.0;
+    _out[134] = 0.0;
+    _out[135] = 0.0;
+    _out[136] = _k6 - _k4 * _k7;
+    _out[137] = 0.0;
+    _out[138] = 0.0;
+    _out[139] = 0.0;
+    _out[140] = 0.0;
+    _out[141] = 0.0;
+    _out[142] = 0.0;
+    _out[143] = 0.0;
+    _out[144] = _k9 + _k8;
+    _out[145] = _k11 + _k13;
+    _out[146] = 0.0;
+    _out[147] = 0.0;
+    _out[148] = 0.0;
+    _out[149] = 0.0;
+    _out[150] = 0.0;
+    _out[151] = 0.0;
+    _out[152] = 0.0;
+    _out[153] = _k11 * _k1 + _k2 + _k14;
+    _out[154] = _k15 - _k15;
+    _out[155] = 0.0;
+    _out[156] = 0.0;
+    _out[157] = 0.0;
+    _out[158] = 0.0;
+    _out[159] = 0.0;
+    _out[160] = 0.0;
+    _out[161] = 0.0;
+    _out[162] = _k16;
+    _out[163] = _k17;
+    _out[164] = 0.0;
+    _out[165] = 0.0;
+    _out[166] = 0.0;
+    _out[167] = 0.0;
+    _out[168] = 0.0;
+    _out[169] = 0.0;
+    _out[170] = 0.0;
+    _out[171] = _k18;
+    _out[172] = _k19;
+    _out[173] = 0.0;
+    _out[174] = 0.0;
+    _out[175] = 0.0;
+    _out[176] = 0.0;
+    _out[177] = 0.0;
+    _out[178] = 0.0;
+    _out[179] = 0.0;
+    _out[180] = 0.0;
+    _out[181] = _k20;
+    _out[182] = 0.0;
+    _out[183] = 0.0;
+    _out[184] = 0.0;
+    _out[185] = 0.0;
+    _out[186] = 0.0;
+    _out[187] = 0.0;
+    _out[188] = 0.0;
+    _out[189] = 0.0;
+    _out[190] = _k23 * _k27 + _k6 - _k31 * _k28;
+    _out[191] = _k32 * _k27 + _k33 * _k31;
+    _out[192] = 0.0;
+    _out[193] = 0.0;
+    _out[194] = 0.0;
+    _out[195] = 0.0;
+    _out[196] = 0.0;
+    _out[197] = 0.0;
+    _out[198] = _k9 + _k33 * _k34 - _k32 * _k35;
+    _out[199] = _k11 + _k32 * _k12 * _k22 + _k36;
+    _out[200] = -(_k32 * _k39) + _k33 * (_k24 - _k40);
+    _out[201] = 0.0;
+    _out[202] = 0.0;
+    _out[203] = 0.0;
+    _out[204] = 0.0;
+    _out[205] = 0.0;
+    _out[206] = 0.0;
+    _out[207] = _k41 * _k41 + _k39 * _k39 + _k14;
+    _out[208] = -(_k41 * _k42) + _k15 + _k43 * _k39;
+    _out[209] = _k41 * _k27 + _k35 * _k39;
+    _out[210] = 0.0;
+    _out[211] = 0.0;
+    _out[212] = 0.0;
+    _out[213] = 0.0;
+    _out[214] = 0.0;
+    _out[215] = 0.0;
+    _out[216] = _k44 + _k16;
+    _out[217] = _k45 + _k17;
+    _out[218] = _k46;
+    _out[219] = 0.0;
+    _out[220] = 0.0;
+    _out[221] = 0.0;
+    _out[222] = 0.0;
+    _out[223] = 0.0;
+    _out[224] = 0.0;
+    _out[225] = _k18 + _k47;
+    _out[226] = _k48 + _k19;
+    _out[227] = _k49;
+    _out[228] = 0.0;
+    _out[229] = 0.0;
+    _out[230] = 0.0;
+    _out[231] = 0.0;
+    _out[232] = 0.0;
+    _out[233] = 0.0;
+    _out[234] = 0.0;
+    _out[235] = _k50 + _k20;
+    _out[236] = _k51;
+    _out[237] = 0.0;
+    _out[238] = 0.0;
+    _out[239] = 0.0;
+    _out[240] = 0.0;
+    _out[241] = 0.0;
+    _out[242] = 0.0;
+    _out[243] = 0.0;
+    _out[244] = _k59 - _k23 * _k34 - _k65 * _k63;
+    _out[245] = -(_k32 * _k34) + _k67 + _k65 * _k69;
+    _out[246] = _k73 - _k65 * _k76;
+    _out[247] = 0.0;
+    _out[248] = 0.0;
+    _out[249] = 0.0;
+    _out[250] = 0.0;
+    _out[251] = 0.0;
+    _out[252] = _k78 - _k33 * _k27 - _k79 * _k81;
+    _out[253] = -(_k79 * _k82) + _k85 + _k36;
+    _out[254] = -(_k79 * _k87) - _k33 * _k41 + _k89;
+    _out[255] = _k93 - _k94 * _k79;
+    _out[256] = 0.0;
+    _out[257] = 0.0;
+    _out[258] = 0.0;
+    _out[259] = 0.0;
+    _out[260] = 0.0;
+    _out[261] = _k95 + _k96 * _k96 + _k97 * _k97;
+    _out[262] = _k99 + _k96 * _k100 - _k43 * _k97;
+    _out[263] = _k31 * _k97 + _k102 + _k96 * _k103;
+    _out[264] = _k96 * _k58 + _k105;
+    _out[265] = 0.0;
+    _out[266] = 0.0;
+    _out[267] = 0.0;
+    _out[268] = 0.0;
+    _out[269] = 0.0;
+    _out[270] = _k108;
+    _out[271] = _k111;
+    _out[272] = _k114;
+    _out[273] = _k117;
+    _out[274] = 0.0;
+    _out[275] = 0.0;
+    _out[276] = 0.0;
+    _out[277] = 0.0;
+    _out[278] = 0.0;
+    _out[279] = _k120;
+    _out[280] = _k123;
+    _out[281] = _k126;
+    _out[282] = _k129;
+    _out[283] = 0.0;
+    _out[284] = 0.0;
+    _out[285] = 0.0;
+    _out[286] = 0.0;
+    _out[287] = 0.0;
+    _out[288] = 0.0;
+    _out[289] = _k132;
+    _out[290] = _k135;
+    _out[291] = _k138;
+    _out[292] = 0.0;
+    _out[293] = 0.0;
+    _out[294] = 0.0;
+    _out[295] = 0.0;
+    _out[296] = 0.0;
+    _out[297] = 0.0;
+    _out[298] = -(_k145 * _k151) + _k59 - _k162 * _k160;
+    _out[299] = _k67 - _k163 * _k3 * _k151 - _k164 * _k3 * _k162;
+    _out[300] = -(_k162 * (_k165 + _k167)) + _k73
+        - (-(_k74 * _k140) - _k32 * _k168) * _k151;
+    _out[301] = -(_k162 * (_k169 + _k3 * _k170)) - _k173 * _k151;
+    _out[302] = 0.0;
+    _out[303] = 0.0;
+    _out[304] = 0.0;
+    _out[305] = 0.0;
+    _out[306] = _k78 - _k173 * (-_k161 - _k155) - (-_k150 - _k146) * _k175;
+    _out[307] = -(_k173 * _k177 * _k1) + _k85 - _k1 * _k178 * _k175;
+    _out[308] = -((_k163 * _k10 - _k143 * _k0) * _k175)
+        - _k173 * (-(_k0 * _k158) + _k164 * _k10) + _k89;
+    _out[309] = -(_k173 * (-_k179 + _k182 * _k1)) - (_k183 * _k1 + _k168 * _k24) * _k175
+        + _k93;
+    _out[310] = -(_k184 * _k175) - _k173 * (_k1 * _k185 - _k163 * _k0);
+    _out[311] = 0.0;
+    _out[312] = 0.0;
+    _out[313] = 0.0;
+    _out[314] = 0.0;
+    _out[315] = _k95 + _k186 * _k186 + _k184 * _k184;
+    _out[316] = _k177 * _k184 * _k0 + _k186 * _k178 * _k0 + _k99;
+    _out[317] = _k184 * (_k164 * _k7 + _k1 * _k158) + _k102
+        + _k186 * (_k1 * _k143 + _k163 * _k7);
+    _out[318] = _k186 * (_k183 * _k0 - _k168 * _k30) + _k105
+        + (_k182 * _k0 + _k187) * _k184;
+    _out[319] = _k186 * _k162 + (_k163 * _k1 + _k185 * _k0) * _k184;
+    _out[320] = 0.0;
+    _out[321] = 0.0;
+    _out[322] = 0.0;
+    _out[323] = 0.0;
+    _out[324] = _k108;
+    _out[325] = _k111;
+    _out[326] = _k114;
+    _out[327] = _k117;
+    _out[328] = 0.0;
+    _out[329] = 0.0;
+    _out[330] = 0.0;
+    _out[331] = 0.0;
+    _out[332] = 0.0;
+    _out[333] = _k120;
+    _out[334] = _k123;
+    _out[335] = _k126;
+    _out[336] = _k129;
+    _out[337] = 0.0;
+    _out[338] = 0.0;
+    _out[339] = 0.0;
+    _out[340] = 0.0;
+    _out[341] = 0.0;
+    _out[342] = 0.0;
+    _out[343] = _k132;
+    _out[344] = _k135;
+    _out[345] = _k138;
+    _out[346] = 0.0;
+    _out[347] = 0.0;
+    _out[348] = 0.0;
+    _out[349] = 0.0;
+    _out[350] = 0.0;
+    _out[351] = 0.0;
+    _out[352] = -(_k192 * _k190) - _k212 * _k205 - _k229 * _k227;
+    _out[353] = -(_k192 * _k3 * _k154) - _k3 * _k212 * _k230 - _k229 * _k233;
+    _out[354] = -((-(_k4 * _k200) + _k32 * _k234) * _k212) - _k229 * _k236
+        - _k192 * (-_k167 - _k165);
+    _out[355] = -(_k229 * _k238) - _k192 * _k175 - _k212 * (-_k239 + _k3 * _k242);
+    _out[356] = -(_k212 * (-(_k235 * _k4) + _k244 * _k3)) - _k229 * _k247;
+    _out[357] = 0.0;
+    _out[358] = 0.0;
+    _out[359] = 0.0;
+    _out[360] = -(_k248 * _k251) - _k253 * (-_k191 - _k188) - (-_k206 - _k211) * _k247;
+    _out[361] = -(_k255 * _k251) - _k1 * _k247 * _k256 - _k253 * _k1 * _k257;
+    _out[362] = -(_k258 * _k251) - (-(_k0 * _k201) + _k230 * _k10) * _k247
+        - _k253 * (_k10 * _k154 - _k189 * _k0);
+    _out[363] = -((-(_k24 * _k234) + _k1 * _k259) * _k247) - _k251 * _k261
+        - _k253 * (_k179 + _k1 * _k262);
+    _out[364] = -(_k265 * _k251) - _k247 * (-(_k268 * _k0) + _k270 * _k1)
+        - _k186 * _k253;
+    _out[365] = -(_k271 * _k251) - (-(_k0 * _k272) + _k1 * _k273) * _k247;
+    _out[366] = 0.0;
+    _out[367] = 0.0;
+    _out[368] = 0.0;
+    _out[369] = _k271 * _k271 + _k274 * _k274 + _k275 * _k275;
+    _out[370] = _k256 * _k0 * _k271 + _k276 * _k275 + _k274 * _k257 * _k0;
+    _out[371] = (_k1 * _k201 + _k230 * _k7) * _k271 + _k274 * (_k7 * _k154 + _k1 * _k189)
+        + _k277 * _k275;
+    _out[372] = _k274 * (_k262 * _k0 - _k187) + _k275 * _k278
+        + (_k30 * _k234 + _k259 * _k0) * _k271;
+    _out[373] = _k274 * _k151 + _k279 * _k275 + (_k270 * _k0 + _k1 * _k268) * _k271;
+    _out[374] = (_k1 * _k272 + _k273 * _k0) * _k271 + _k212 * _k275;
+    _out[375] = 0.0;
+    _out[376] = 0.0;
+    _out[377] = 0.0;
+    _out[378] = _k280 + _k44 + _k106 + _k107 + _k16;
+    _out[379] = _k281 + _k109 + _k45 + _k17 + _k110;
+    _out[380] = _k112 + _k46 + _k282 + _k113;
+    _out[381] = _k283 + _k115 + _k116;
+    _out[382] = _k284;
+    _out[383] = _k285;
+    _out[384] = 0.0;
+    _out[385] = 0.0;
+    _out[386] = 0.0;
+    _out[387] = _k18 + _k118 + _k119 + _k47 + _k286;
+    _out[388] = _k121 + _k287 + _k48 + _k122 + _k19;
+    _out[389] = _k49 + _k124 + _k288 + _k125;
+    _out[390] = _k127 + _k128 + _k289;
+    _out[391] = _k290;
+    _out[392] = _k291;
+    _out[393] = 0.0;
+    _out[394] = 0.0;
+    _out[395] = 0.0;
+    _out[396] = 0.0;
+    _out[397] = _k50 + _k292 + _k130 + _k20 + _k131;
+    _out[398] = _k133 + _k134 + _k51 + _k293;
+    _out[399] = _k136 + _k137 + _k294;
+    _out[400] = _k295;
+    _out[401] = _k296;
+    _out[402] = 0.0;
+    _out[403] = 0.0;
+    _out[404] = 0.0;
+    _out[405] = 0.0;
+    _out[406] = _k343;
+    _out[407] = _k349;
+    _out[408] = _k355;
+    _out[409] = _k363;
+    _out[410] = _k371;
+    _out[411] = _k379;
+    _out[412] = 0.0;
+    _out[413] = 0.0;
+    _out[414] = _k388;
+    _out[415] = _k394;
+    _out[416] = _k397;
+    _out[417] = _k403;
+    _out[418] = _k412;
+    _out[419] = _k418;
+    _out[420] = _k422;
+    _out[421] = 0.0;
+    _out[422] = 0.0;
+    _out[423] = _k426;
+    _out[424] = _k429;
+    _out[425] = _k432;
+    _out[426] = _k435;
+    _out[427] = _k438;
+    _out[428] = _k440;
+    _out[429] = _k441;
+    _out[430] = 0.0;
+    _out[431] = 0.0;
+    _out[432] = _k442;
+    _out[433] = _k443;
+    _out[434] = _k444;
+    _out[435] = _k445;
+    _out[436] = _k446;
+    _out[437] = _k447;
+    _out[438] = 0.0;
+    _out[439] = 0.0;
+    _out[440] = 0.0;
+    _out[441] = _k448;
+    _out[442] = _k449;
+    _out[443] = _k450;
+    _out[444] = _k451;
+    _out[445] = _k452;
+    _out[446] = _k453;
+    _out[447] = 0.0;
+    _out[448] = 0.0;
+    _out[449] = 0.0;
+    _out[450] = 0.0;
+    _out[451] = _k454;
+    _out[452] = _k455;
+    _out[453] = _k456;
+    _out[454] = _k457;
+    _out[455] = _k458;
+    _out[456] = 0.0;
+    _out[457] = 0.0;
+    _out[458] = 0.0;
+    _out[459] = 0.0;
+    _out[460] = _k343;
+    _out[461] = _k349;
+    _out[462] = _k355;
+    _out[463] = _k363;
+    _out[464] = _k371;
+    _out[465] = _k379;
+    _out[466] = 0.0;
+    _out[467] = 0.0;
+    _out[468] = _k388;
+    _out[469] = _k394;
+    _out[470] = _k397;
+    _out[471] = _k403;
+    _out[472] = _k412;
+    _out[473] = _k418;
+    _out[474] = _k422;
+    _out[475] = 0.0;
+    _out[476] = 0.0;
+    _out[477] = _k426;
+    _out[478] = _k429;
+    _out[479] = _k432;
+    _out[480] = _k435;
+    _out[481] = _k438;
+    _out[482] = _k440;
+    _out[483] = _k441;
+    _out[484] = 0.0;
+    _out[485] = 0.0;
+    _out[486] = _k442;
+    _out[487] = _k443;
+    _out[488] = _k444;
+    _out[489] = _k445;
+    _out[490] = _k446;
+    _out[491] = _k447;
+    _out[492] = 0.0;
+    _out[493] = 0.0;
+    _out[494] = 0.0;
+    _out[495] = _k448;
+    _out[496] = _k449;
+    _out[497] = _k450;
+    _out[498] = _k451;
+    _out[499] = _k452;
+    _out[500] = _k453;
+    _out[501] = 0.0;
+    _out[502] = 0.0;
+    _out[503] = 0.0;
+    _out[504] = 0.0;
+    _out[505] = _k454;
+    _out[506] = _k455;
+    _out[507] = _k456;
+    _out[508] = _k457;
+    _out[509] = _k458;
+    _out[510] = 0.0;
+    _out[511] = 0.0;
+    _out[512] = 0.0;
+    _out[513] = 0.0;
+    _out[514] = _k494;
+    _out[515] = _k498;
+    _out[516] = _k502;
+    _out[517] = _k508;
+    _out[518] = _k516;
+    _out[519] = _k527;
+    _out[520] = 0.0;
+    _out[521] = 0.0;
+    _out[522] = _k532;
+    _out[523] = _k536;
+    _out[524] = _k538;
+    _out[525] = _k542;
+    _out[526] = _k548;
+    _out[527] = _k554;
+    _out[528] = _k559;
+    _out[529] = 0.0;
+    _out[530] = 0.0;
+    _out[531] = _k561;
+    _out[532] = _k563;
+    _out[533] = _k565;
+    _out[534] = _k567;
+    _out[535] = _k569;
+    _out[536] = _k571;
+    _out[537] = _k573;
+    _out[538] = 0.0;
+    _out[539] = 0.0;
+    _out[540] = _k574 + _k280 + _k44 + _k106 + _k107 + panda_finger_joint1 * _k531
+        + _k16;
+    _out[541] = panda_finger_joint1 * _k534 + _k281 + _k109 + _k45 + _k17 + _k110
+        + _k575;
+    _out[542] = panda_finger_joint1 * _k537 + _k576 + _k112 + _k46 + _k282 + _k113;
+    _out[543] = panda_finger_joint1 * _k540 + _k283 + _k577 + _k115 + _k116;
+    _out[544] = _k578 + panda_finger_joint1 * _k547 + _k284;
+    _out[545] = _k579 + panda_finger_joint1 * _k551 + _k285;
+    _out[546] = panda_finger_joint1 * _k557;
+    _out[547] = _k558;
+    _out[548] = 0.0;
+    _out[549] = _k580 + _k18 + _k118 + _k119 + _k47 + _k286
+        + panda_finger_joint1 * _k558;
+    _out[550] = _k121 + _k287 + panda_finger_joint1 * _k562 + _k48 + _k581 + _k122
+        + _k19;
+    _out[551] = _k49 + panda_finger_joint1 * _k564 + _k124 + _k288 + _k125 + _k582;
+    _out[552] = panda_finger_joint1 * _k566 + _k583 + _k127 + _k128 + _k289;
+    _out[553] = panda_finger_joint1 * _k568 + _k584 + _k290;
+    _out[554] = _k291 + _k585 + panda_finger_joint1 * _k570;
+    _out[555] = panda_finger_joint1 * _k572;
+    _out[556] = _k493;
+    _out[557] = 0.0;
+    _out[558] = 0.0;
+    _out[559] = _k586 + _k50 + _k292 - panda_finger_joint1 * _k487 + _k130 + _k20
+        + _k131;
+    _out[560] = _k133 + _k587 + _k134 - panda_finger_joint1 * _k496 + _k51 + _k293;
+    _out[561] = _k136 + _k137 + _k294 - panda_finger_joint1 * _k500 + _k588;
+    _out[562] = -(panda_finger_joint1 * _k505) + _k295 + _k589;
+    _out[563] = _k296 + _k590 - panda_finger_joint1 * _k515;
+    _out[564] = -(panda_finger_joint1 * _k523);
+    _out[565] = -_k526;
+    _out[566] = 0.0;
+    _out[567] = 0.0;
+    _out[568] = _k494;
+    _out[569] = _k498;
+    _out[570] = _k502;
+    _out[571] = _k508;
+    _out[572] = _k516;
+    _out[573] = _k527;
+    _out[574] = 0.0;
+    _out[575] = 0.0;
+    _out[576] = _k532;
+    _out[577] = _k536;
+    _out[578] = _k538;
+    _out[579] = _k542;
+    _out[580] = _k548;
+    _out[581] = _k554;
+    _out[582] = _k559;
+    _out[583] = 0.0;
+    _out[584] = 0.0;
+    _out[585] = _k561;
+    _out[586] = _k563;
+    _out[587] = _k565;
+    _out[588] = _k567;
+    _out[589] = _k569;
+    _out[590] = _k571;
+    _out[591] = _k573;
+    _out[592] = 0.0;
+    _out[593] = 0.0;
+    _out[594] = _k574 - panda_finger_joint2 * _k531 + _k280 + _k44 + _k106 + _k107
+        + _k16;
+    _out[595] = _k281 - panda_finger_joint2 * _k534 + _k109 + _k45 + _k17 + _k110
+        + _k575;
+    _out[596] = _k576 + _k112 - panda_finger_joint2 * _k537 + _k46 + _k282 + _k113;
+    _out[597] = _k283 + _k577 + _k115 + _k116 - panda_finger_joint2 * _k540;
+    _out[598] = _k578 - panda_finger_joint2 * _k547 + _k284;
+    _out[599] = _k579 - panda_finger_joint2 * _k551 + _k285;
+    _out[600] = -(panda_finger_joint2 * _k557);
+    _out[601] = 0.0;
+    _out[602] = -_k558;
+    _out[603] = _k580 + _k18 - panda_finger_joint2 * _k558 + _k118 + _k119 + _k47
+        + _k286;
+    _out[604] = -(panda_finger_joint2 * _k562) + _k121 + _k287 + _k48 + _k581 + _k122
+        + _k19;
+    _out[605] = _k49 + _k124 + _k288 + _k125 - panda_finger_joint2 * _k564 + _k582;
+    _out[606] = _k583 + _k127 + _k128 - panda_finger_joint2 * _k566 + _k289;
+    _out[607] = _k584 + _k290 - panda_finger_joint2 * _k568;
+    _out[608] = _k291 + _k585 - panda_finger_joint2 * _k570;
+    _out[609] = -(panda_finger_joint2 * _k572);
+    _out[610] = 0.0;
+    _out[611] = -_k493;
+    _out[612] = 0.0;
+    _out[613] = _k586 + _k50 + _k292 + _k130 + _k20 + panda_finger_joint2 * _k487
+        + _k131;
+    _out[614] = panda_finger_joint2 * _k496 + _k133 + _k587 + _k134 + _k51 + _k293;
+    _out[615] = panda_finger_joint2 * _k500 + _k136 + _k137 + _k294 + _k588;
+    _out[616] = _k295 + panda_finger_joint2 * _k505 + _k589;
+    _out[617] = _k296 + panda_finger_joint2 * _k515 + _k590;
+    _out[618] = panda_finger_joint2 * _k523;
+    _out[619] = 0.0;
+    _out[620] = _k526;
+    _out[621] = 0.0;
+    _out[622] = _k494;
+    _out[623] = _k498;
+    _out[624] = _k502;
+    _out[625] = _k508;
+    _out[626] = _k516;
+    _out[627] = _k527;
+    _out[628] = 0.0;
+    _out[629] = 0.0;
+    _out[630] = _k532;
+    _out[631] = _k536;
+    _out[632] = _k538;
+    _out[633] = _k542;
+    _out[634] = _k548;
+    _out[635] = _k554;
+    _out[636] = _k559;
+    _out[637] = 0.0;
+    _out[638] = 0.0;
+    _out[639] = _k561;
+    _out[640] = _k563;
+    _out[641] = _k565;
+    _out[642] = _k567;
+    _out[643] = _k569;
+    _out[644] = _k571;
+    _out[645] = _k573;
+    _out[646] = 0.0;
+    _out[647] = 0.0;
+    _out[648] = _k280 + _k44 + _k106 + _k107 + _k16 + 0.2104 * _k386;
+    _out[649] = _k281 + _k109 + _k45 + _k17 + _k110 + 0.2104 * _k391;
+    _out[650] = _k112 + _k46 + 0.2104 * _k395 + _k282 + _k113;
+    _out[651] = _k283 + _k115 + _k116 + 0.2104 * _k400;
+    _out[652] = 0.2104 * _k408 + _k284;
+    _out[653] = 0.2104 * _k275 + _k285;
+    _out[654] = 0.0;
+    _out[655] = 0.0;
+    _out[656] = 0.0;
+    _out[657] = _k18 + _k118 + 0.2104 * _k424 + _k119 + _k47 + _k286;
+    _out[658] = _k121 + _k287 + 0.2104 * _k427 + _k48 + _k122 + _k19;
+    _out[659] = 0.2104 * _k430 + _k49 + _k124 + _k288 + _k125;
+    _out[660] = _k127 + 0.2104 * _k433 + _k128 + _k289;
+    _out[661] = 0.2104 * _k436 + _k290;
+    _out[662] = _k291 + 0.2104 * _k229;
+    _out[663] = 0.0;
+    _out[664] = 0.0;
+    _out[665] = 0.0;
+    _out[666] = 0.0;
+    _out[667] = _k50 + _k292 - 0.2104 * _k339 + _k130 + _k20 + _k131;
+    _out[668] = _k133 - 0.2104 * _k347 + _k134 + _k51 + _k293;
+    _out[669] = _k136 + _k137 - 0.2104 * _k350 + _k294;
+    _out[670] = _k295 - 0.2104 * _k359;
+    _out[671] = -(0.2104 * _k251) + _k296;
+    _out[672] = 0.0;
+    _out[673] = 0.0;
+    _out[674] = 0.0;
+    _out[675] = 0.0;
+    _out[676] = _k494;
+    _out[677] = _k498;
+    _out[678] = _k502;
+    _out[679] = _k508;
+    _out[680] = _k516;
+    _out[681] = _k527;
+    _out[682] = 0.0;
+    _out[683] = 0.0;
+    _out[684] = _k532;
+    _out[685] = _k536;
+    _out[686] = _k538;
+    _out[687] = _k542;
+    _out[688] = _k548;
+    _out[689] = _k554;
+    _out[690] = _k559;
+    _out[691] = 0.0;
+    _out[692] = 0.0;
+    _out[693] = _k561;
+    _out[694] = _k563;
+    _out[695] = _k565;
+    _out[696] = _k567;
+    _out[697] = _k569;
+    _out[698] = _k571;
+    _out[699] = _k573;
+    _out[700] = 0.0;
+    _out[701] = 0.0;
+    commit(_out, out, "frame_jacobian")
+}
+
+/// `J'(q, u) u` per frame of [`FRAMES`] (6 each: linear, then angular, inertial-frame axes):
+/// the frame's classical acceleration at `u' = 0`, so that its acceleration is
+/// `J u' + J' u` (for operational-space control).
+///
+/// - `panda_link0.ax = 0`
+/// - `panda_link0.ay = 0`
+/// - `panda_link0.az = 0`
+/// - `panda_link0.alpha_x = 0`
+/// - `panda_link0.alpha_y = 0`
+/// - `panda_link0.alpha_z = 0`
+/// - `panda_link1.ax = 0`
+/// - `panda_link1.ay = 0`
+/// - `panda_link1.az = 0`
+/// - `panda_link1.alpha_x = 0`
+/// - `panda_link1.alpha_y = 0`
+/// - `panda_link1.alpha_z = u_panda_joint1*(-u_panda_joint1*cos(panda_joint1)*sin(panda_joint1) - u_panda_joint1*cos(panda_joint1)*sin(panda_joint1) + u_panda_joint1*cos(panda_joint1)*sin(panda_joint1) + u_panda_joint1*cos(panda_joint1)*sin(panda_joint1))`
+/// - `panda_link2.ax = 0`
+/// - `panda_link2.ay = 0`
+/// - `panda_link2.az = 0`
+/// - `panda_link2.alpha_x`: too large to print; see the code
+/// - `panda_link2.alpha_y`: too large to print; see the code
+/// - `panda_link2.alpha_z`: too large to print; see the code
+/// - `panda_link3.ax = u_panda_joint2*(-(79/250)*u_panda_joint2*cos(panda_joint1)*sin(panda_joint2) - (79/250)*u_panda_joint1*cos(panda_joint2)*sin(panda_joint1)) + u_panda_joint1*(-(79/250)*u_panda_joint2*cos(panda_joint2)*sin(panda_joint1) - (79/250)*u_panda_joint1*cos(panda_joint1)*sin(panda_joint2))`
+/// - `panda_link3.ay = u_panda_joint1*((79/250)*u_panda_joint2*cos(panda_joint1)*cos(panda_joint2) - (79/250)*u_panda_joint1*sin(panda_joint2)*sin(panda_joint1)) + u_panda_joint2*((79/250)*u_panda_joint1*cos(panda_joint1)*cos(panda_joint2) - (79/250)*u_panda_joint2*sin(panda_joint2)*sin(panda_joint1))`
+/// - `panda_link3.az = -((79/250)*u_panda_joint2^2*cos(panda_joint2))`
+/// - `panda_link3.alpha_x`: too large to print; see the code
+/// - `panda_link3.alpha_y`: too large to print; see the code
+/// - `panda_link3.alpha_z`: too large to print; see the code
+/// - `panda_link4.ax`: too large to print; see the code
+/// - `panda_link4.ay`: too large to print; see the code
+/// - `panda_link4.az`: too large to print; see the code
+/// - `panda_link4.alpha_x`: too large to print; see the code
+/// - `panda_link4.alpha_y`: too large to print; see the code
+/// - `panda_link4.alpha_z`: too large to print; see the code
+/// - `panda_link5.ax`: too large to print; see the code
+/// - `panda_link5.ay`: too large to print; see the code
+/// - `panda_link5.az`: too large to print; see the code
+/// - `panda_link5.alpha_x`: too large to print; see the code
+/// - `panda_link5.alpha_y`: too large to print; see the code
+/// - `panda_link5.alpha_z`: too large to print; see the code
+/// - `panda_link6.ax`: too large to print; see the code
+/// - `panda_link6.ay`: too large to print; see the code
+/// - `panda_link6.az`: too large to print; see the code
+/// - `panda_link6.alpha_x`: too large to print; see the code
+/// - `panda_link6.alpha_y`: too large to print; see the code
+/// - `panda_link6.alpha_z`: too large to print; see the code
+/// - `panda_link7.ax`: too large to print; see the code
+/// - `panda_link7.ay`: too large to print; see the code
+/// - `panda_link7.az`: too large to print; see the code
+/// - `panda_link7.alpha_x`: too large to print; see the code
+/// - `panda_link7.alpha_y`: too large to print; see the code
+/// - `panda_link7.alpha_z`: too large to print; see the code
+/// - `panda_link8.ax`: too large to print; see the code
+/// - `panda_link8.ay`: too large to print; see the code
+/// - `panda_link8.az`: too large to print; see the code
+/// - `panda_link8.alpha_x`: too large to print; see the code
+/// - `panda_link8.alpha_y`: too large to print; see the code
+/// - `panda_link8.alpha_z`: too large to print; see the code
+/// - `panda_hand.ax`: too large to print; see the code
+/// - `panda_hand.ay`: too large to print; see the code
+/// - `panda_hand.az`: too large to print; see the code
+/// - `panda_hand.alpha_x`: too large to print; see the code
+/// - `panda_hand.alpha_y`: too large to print; see the code
+/// - `panda_hand.alpha_z`: too large to print; see the code
+/// - `panda_leftfinger.ax`: too large to print; see the code
+/// - `panda_leftfinger.ay`: too large to print; see the code
+/// - `panda_leftfinger.az`: too large to print; see the code
+/// - `panda_leftfinger.alpha_x`: too large to print; see the code
+/// - `panda_leftfinger.alpha_y`: too large to print; see the code
+/// - `panda_leftfinger.alpha_z`: too large to print; see the code
+/// - `panda_rightfinger.ax`: too large to print; see the code
+/// - `panda_rightfinger.ay`: too large to print; see the code
+/// - `panda_rightfinger.az`: too large to print; see the code
+/// - `panda_rightfinger.alpha_x`: too large to print; see the code
+/// - `panda_rightfinger.alpha_y`: too large to print; see the code
+/// - `panda_rightfinger.alpha_z`: too large to print; see the code
+/// - `panda_hand_tcp.ax`: too large to print; see the code
+/// - `panda_hand_tcp.ay`: too large to print; see the code
+/// - `panda_hand_tcp.az`: too large to print; see the code
+/// - `panda_hand_tcp.alpha_x`: too large to print; see the code
+/// - `panda_hand_tcp.alpha_y`: too large to print; see the code
+/// - `panda_hand_tcp.alpha_z`: too large to print; see the code
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an entry is NaN or infinite.
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
+pub fn frame_acceleration_bias(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    out: &mut [f64; 6 * NF],
+) -> Result<(), EvalError> {
+    let mut _out = [0.0; 6 * NF];
+    let panda_joint1 = q[0];
+    let panda_joint2 = q[1];
+    let panda_joint3 = q[2];
+    let panda_joint4 = q[3];
+    let panda_joint5 = q[4];
+    let panda_joint6 = q[5];
+    let panda_joint7 = q[6];
+    let panda_finger_joint1 = q[7];
+    let panda_finger_joint2 = q[8];
+    let u_panda_joint1 = u[0];
+    let u_panda_joint2 = u[1];
+    let u_panda_joint3 = u[2];
+    let u_panda_joint4 = u[3];
+    let u_panda_joint5 = u[4];
+    let u_panda_joint6 = u[5];
+    let u_panda_joint7 = u[6];
+    let u_panda_finger_joint1 = u[7];
+    let u_panda_finger_joint2 = u[8];
+    let (_k0, _k1) = ::libm::sincos(panda_joint1);
+    let _k2 = u_panda_joint1 * _k1;
+    let _k3 = _k0 * _k2;
+    let _k4 = -_k3;
+    let (_k5, _k6) = ::libm::sincos(panda_joint2);
+    let _k7 = u_panda_joint2 * _k0;
+    let _k8 = _k5 * _k7;
+    let _k9 = _k6 * _k8;
+    let _k10 = -(_k9 + _k9);
+    let _k11 = -_k9;
+    let _k12 = u_panda_joint2 * _k1;
+    let _k13 = _k5 * _k12;
+    let _k14 = -(_k13 * _k5);
+    let _k15 = _k6 * _k12;
+    let _k16 = _k6 * _k0;
+    let _k17 = u_panda_joint1 * _k16;
+    let _k18 = u_panda_joint1 * _k0;
+    let _k19 = _k5 * _k18;
+    let _k20 = -_k15 + _k19;
+    let _k21 = _k5 * _k20;
+    let _k22 = -_k13 - _k17;
+    let _k23 = _k6 * _k22;
+    let _k24 = _k1 * _k6;
+    let _k25 = u_panda_joint1 * _k24;
+    let _k26 = -_k25 + _k8;
+    let _k27 = _k6 * _k7;
+    let _k28 = _k5 * _k2;
+    let _k29 = _k27 + _k28;
+    let _k30 = _k5 * _k0;
+    let _k31 = -_k27 - _k28;
+    let _k32 = _k1 * _k5;
+    let _k33 = -_k8 + _k25;
+    let _k34 = _k24 * _k31;
+    let _k35 = _k32 * _k33;
+    let _k36 = u_panda_joint2 * _k6;
+    let (_k37, _k38) = ::libm::sincos(panda_joint3);
+    let _k39 = _k38 * _k6;
+    let _k40 = _k0 * _k39;
+    let _k41 = _k1 * _k37;
+    let _k42 = _k40 + _k41;
+    let _k43 = u_panda_joint3 * _k5;
+    let _k44 = _k43 * _k38;
+    let _k45 = _k37 * _k36;
+    let _k46 = _k44 + _k45;
+    let _k47 = -_k41 - _k40;
+    let _k48 = _k37 * _k0;
+    let _k49 = _k6 * _k48;
+    let _k50 = _k1 * _k38;
+    let _k51 = -_k49 + _k50;
+    let _k52 = _k43 * _k37;
+    let _k53 = u_panda_joint2 * _k39;
+    let _k54 = _k52 - _k53;
+    let _k55 = _k5 * _k37;
+    let _k56 = u_panda_joint2 * _k55;
+    let _k57 = u_panda_joint3 * _k39;
+    let _k58 = u_panda_joint3 * _k6;
+    let _k59 = _k37 * _k58;
+    let _k60 = _k38 * _k5;
+    let _k61 = _k5 * _k48;
+    let _k62 = _k60 * _k0;
+    let _k63 = _k1 * _k39;
+    let _k64 = -_k48 + _k63;
+    let _k65 = _k38 * _k0;
+    let _k66 = _k6 * _k41;
+    let _k67 = -_k65 - _k66;
+    let _k68 = u_panda_joint1 * _k61;
+    let _k69 = _k43 * _k50;
+    let _k70 = _k37 * _k6;
+    let _k71 = _k70 * _k12;
+    let _k72 = _k15 - _k19;
+    let _k73 = _k60 * _k12;
+    let _k74 = u_panda_joint3 * _k67;
+    let _k75 = u_panda_joint1 * _k47 - _k73 + _k74;
+    let _k76 = _k43 * _k41;
+    let _k77 = -_k50 + _k49;
+    let _k78 = u_panda_joint1 * _k77;
+    let _k79 = _k55 * _k12;
+    let _k80 = _k48 - _k63;
+    let _k81 = u_panda_joint3 * _k80;
+    let _k82 = _k78 + _k79 + _k81;
+    let _k83 = _k60 * _k7;
+    let _k84 = u_panda_joint3 * _k77;
+    let _k85 = _k83 + _k84 + u_panda_joint1 * _k80;
+    let _k86 = _k66 + _k65;
+    let _k87 = _k55 * _k7;
+    let _k88 = u_panda_joint1 * _k86 + u_panda_joint3 * _k42 - _k87;
+    let _k89 = _k60 * _k82;
+    let _k90 = _k75 * _k55;
+    let _k91 = _k60 * _k1;
+    let _k92 = -_k83 + u_panda_joint3 * _k51 + u_panda_joint1 * _k64;
+    let _k93 = u_panda_joint3 * _k47;
+    let _k94 = u_panda_joint1 * _k67;
+    let _k95 = _k93 + _k87 + _k94;
+    let _k96 = _k5 * _k41;
+    let _k97 = _k43 * _k48;
+    let _k98 = u_panda_joint1 * _k96;
+    let _k99 = _k70 * _k7;
+    let _k100 = _k43 * _k65;
+    let _k101 = -(0.316 * _k16);
+    let _k102 = 0.0825 * _k62;
+    let _k103 = _k101 + _k102;
+    let _k104 = -(0.0825 * _k63);
+    let _k105 = -(0.316 * _k32);
+    let _k106 = 0.0825 * _k80;
+    let _k107 = -(0.0825 * _k91);
+    let _k108 = 0.316 * _k24;
+    let _k109 = _k107 + _k108;
+    let _k110 = -(0.0825 * _k40);
+    let _k111 = -(0.316 * _k30);
+    let _k112 = 0.0825 * _k47;
+    let _k113 = -(0.316 * _k6);
+    let _k114 = 0.0825 * _k60;
+    let _k115 = -_k44 - _k45;
+    let (_k116, _k117) = ::libm::sincos(panda_joint4);
+    let _k118 = _k117 * _k48;
+    let _k119 = _k5 * _k116;
+    let _k120 = _k117 * _k39;
+    let _k121 = _k119 + _k120;
+    let _k122 = _k1 * _k121;
+    let _k123 = -_k118 + _k122;
+    let _k124 = _k117 * _k6;
+    let _k125 = _k60 * _k116;
+    let _k126 = -_k124 - _k125;
+    let _k127 = _k117 * _k37;
+    let _k128 = _k43 * _k127;
+    let _k129 = -(u_panda_joint4 * _k126) + _k128 - u_panda_joint2 * _k121;
+    let _k130 = _k117 * _k5;
+    let _k131 = _k116 * _k39;
+    let _k132 = _k130 - _k131;
+    let _k133 = _k132 * _k1;
+    let _k134 = _k48 * _k116;
+    let _k135 = _k133 + _k134;
+    let _k136 = _k60 * _k117;
+    let _k137 = _k6 * _k116;
+    let _k138 = -_k136 + _k137;
+    let _k139 = -(u_panda_joint4 * _k138) - _k52 * _k116 - u_panda_joint2 * _k132;
+    let _k140 = _k135 * _k139;
+    let _k141 = _k117 * _k41;
+    let _k142 = -_k141;
+    let _k143 = -_k119 - _k120;
+    let _k144 = _k0 * _k143;
+    let _k145 = _k142 + _k144;
+    let _k146 = _k139 * _k145;
+    let _k147 = _k121 * _k0;
+    let _k148 = _k141 + _k147;
+    let _k149 = _k132 * _k0;
+    let _k150 = _k116 * _k41;
+    let _k151 = _k149 - _k150;
+    let _k152 = _k124 + _k125;
+    let _k153 = _k151 * (-(u_panda_joint2 * _k143) - u_panda_joint4 * _k152 - _k128);
+    let _k154 = _k152 * _k0;
+    let _k155 = _k139 * _k154;
+    let _k156 = _k0 * _k138;
+    let _k157 = _k37 * _k137;
+    let _k158 = (-(u_panda_joint2 * _k152) - u_panda_joint3 * _k157
+        - u_panda_joint4 * _k143) * _k151;
+    let _k159 = _k117 * _k38;
+    let _k160 = u_panda_joint4 * _k55;
+    let _k161 = (-(u_panda_joint2 * _k157) - _k117 * _k160 - _k44 * _k116) * _k151;
+    let _k162 = _k1 * _k159;
+    let _k163 = _k124 * _k48;
+    let _k164 = _k162 - _k163;
+    let _k165 = _k116 * _k50;
+    let _k166 = _k48 * _k137;
+    let _k167 = -_k165 + _k166;
+    let _k168 = _k139 * _k167;
+    let _k169 = _k136 - _k137;
+    let _k170 = -_k149 + _k150;
+    let _k171 = _k137 * _k41 + _k116 * _k65;
+    let _k172 = _k1 * _k143;
+    let _k173 = _k118 + _k172;
+    let _k174 = _k152 * _k12 + u_panda_joint1 * _k170 + u_panda_joint3 * _k171
+        + u_panda_joint4 * _k173;
+    let _k175 = _k142 - _k147;
+    let _k176 = _k124 * _k41;
+    let _k177 = _k159 * _k0;
+    let _k178 = -_k176 - _k177;
+    let _k179 = u_panda_joint1 * _k175 + _k138 * _k12 + u_panda_joint3 * _k178
+        + u_panda_joint4 * _k135;
+    let _k180 = _k131 - _k130;
+    let _k181 = _k1 * _k180;
+    let _k182 = -_k134;
+    let _k183 = _k181 + _k182;
+    let _k184 = -_k144 + _k141;
+    let _k185 = _k177 + _k176;
+    let _k186 = -(_k138 * _k174
+        + (_k169 * _k12 + u_panda_joint4 * _k183 + u_panda_joint1 * _k184
+            + u_panda_joint3 * _k185) * _k126);
+    let _k187 = u_panda_joint4 * _k1;
+    let _k188 = -(_k132 * _k174
+        + (_k180 * _k12 - _k152 * _k18 + _k169 * _k187 - _k43 * _k150) * _k126);
+    let _k189 = u_panda_joint1 * _k51 + u_panda_joint3 * _k64 - _k79;
+    let _k190 = _k152 * _k7;
+    let _k191 = -_k166 + _k165;
+    let _k192 = -_k133 + _k182;
+    let _k193 = -(_k126
+        * (-_k190 + u_panda_joint3 * _k191 + u_panda_joint4 * _k184
+            + u_panda_joint1 * _k192));
+    let _k194 = _k163 - _k162;
+    let _k195 = u_panda_joint3 * _k194;
+    let _k196 = _k118 - _k122;
+    let _k197 = _k7 * _k138;
+    let _k198 = _k55 * _k117;
+    let _k199 = _k118 - _k1 * _k120;
+    let _k200 = _k55 * _k116;
+    let _k201 = _k1 * _k131 + _k182;
+    let _k202 = -((u_panda_joint1 * _k191 - _k200 * _k12 + u_panda_joint3 * _k201
+        + u_panda_joint4 * _k185) * _k126 + _k200 * _k174);
+    let _k203 = _k190 + u_panda_joint1 * _k135 + u_panda_joint4 * _k145
+        + u_panda_joint3 * _k167;
+    let _k204 = _k170 * _k203;
+    let _k205 = _k135 * _k174;
+    let _k206 = u_panda_joint1 * _k123 + u_panda_joint3 * _k164 + u_panda_joint4 * _k151
+        + _k197;
+    let _k207 = u_panda_joint4 * _k0;
+    let _k208 = _k135 * (_k7 * _k180 + _k169 * _k207 + _k152 * _k2 - _k43 * _k134);
+    let _k209 = _k152 * _k1;
+    let _k210 = _k209 * _k203;
+    let _k211 = _k1 * _k138;
+    let _k212 = _k150 + _k131 * _k0;
+    let _k213 = _k135
+        * (u_panda_joint3 * _k212 - _k200 * _k7 + u_panda_joint1 * _k171
+            + u_panda_joint4 * _k194);
+    let _k214 = _k142 - _k0 * _k120;
+    let _k215 = _k171 * _k203;
+    let _k216 = _k203 * _k173;
+    let _k217 = _k0 * _k180;
+    let _k218 = _k150 + _k217;
+    let _k219 = _k135
+        * (_k195 + u_panda_joint4 * _k218 + _k169 * _k7 + u_panda_joint1 * _k173);
+    let _k220 = 0.0825 * _k96;
+    let _k221 = -(0.0825 * _k130 * _k41);
+    let _k222 = -(0.384 * _k41 * _k119);
+    let _k223 = _k220 + _k221 + _k222;
+    let _k224 = -(0.0825 * _k171);
+    let _k225 = 0.384 * _k185;
+    let _k226 = _k224 + _k225;
+    let _k227 = 0.0825 * _k77;
+    let _k228 = 0.384 * _k191;
+    let _k229 = -(0.0825 * _k194);
+    let _k230 = _k227 + _k228 + _k229;
+    let _k231 = 0.384 * _k201;
+    let _k232 = -(0.0825 * _k199);
+    let _k233 = -(0.0825 * _k209);
+    let _k234 = 0.384 * _k169 * _k1;
+    let _k235 = _k233 + _k234;
+    let _k236 = -(0.0825 * _k173);
+    let _k237 = 0.384 * _k183;
+    let _k238 = -(0.0825 * _k170);
+    let _k239 = 0.384 * _k184;
+    let _k240 = _k238 + _k239;
+    let _k241 = 0.0825 * _k156;
+    let _k242 = -(0.384 * _k154);
+    let _k243 = _k101 + _k102 + _k241 + _k242;
+    let _k244 = 0.384 * _k181;
+    let _k245 = -(0.0825 * _k172);
+    let _k246 = 0.384 * _k192;
+    let _k247 = -(0.0825 * _k196);
+    let _k248 = u_panda_joint3
+        * (u_panda_joint2 * _k223 + u_panda_joint4 * _k226 + u_panda_joint1 * _k230
+            + u_panda_joint3 * (_k106 + _k231 + _k232))
+        + u_panda_joint4
+            * (u_panda_joint2 * _k235 + u_panda_joint4 * (_k236 + _k237)
+                + u_panda_joint3 * _k226 + u_panda_joint1 * _k240)
+        + u_panda_joint2
+            * (u_panda_joint3 * _k223 + u_panda_joint4 * _k235 + u_panda_joint1 * _k243
+                + u_panda_joint2 * (_k244 + _k104 + _k105 + _k245))
+        + u_panda_joint1
+            * (u_panda_joint2 * _k243 + u_panda_joint4 * _k240
+                + u_panda_joint1 * (_k106 + _k246 + _k105 + _k247)
+                + u_panda_joint3 * _k230);
+    let _k249 = -(0.0825 * _k214);
+    let _k250 = 0.384 * _k212;
+    let _k251 = 0.0825 * _k61;
+    let _k252 = -(0.384 * _k48 * _k119);
+    let _k253 = -(0.0825 * _k130 * _k48);
+    let _k254 = _k251 + _k252 + _k253;
+    let _k255 = -(0.0825 * _k167);
+    let _k256 = 0.384 * _k194;
+    let _k257 = _k255 + _k256;
+    let _k258 = 0.0825 * _k67;
+    let _k259 = 0.384 * _k171;
+    let _k260 = -(0.0825 * _k178);
+    let _k261 = _k258 + _k259 + _k260;
+    let _k262 = 0.384 * _k169 * _k0;
+    let _k263 = -(0.0825 * _k154);
+    let _k264 = _k262 + _k263;
+    let _k265 = -(0.0825 * _k135);
+    let _k266 = 0.384 * _k173;
+    let _k267 = _k265 + _k266;
+    let _k268 = 0.384 * _k218;
+    let _k269 = -(0.0825 * _k145);
+    let _k270 = 0.384 * _k217;
+    let _k271 = -(0.0825 * _k144);
+    let _k272 = -(0.0825 * _k211);
+    let _k273 = 0.384 * _k209;
+    let _k274 = _k272 + _k107 + _k108 + _k273;
+    let _k275 = 0.384 * _k170;
+    let _k276 = -(0.0825 * _k175);
+    let _k277 = u_panda_joint3
+        * (u_panda_joint3 * (_k249 + _k112 + _k250) + u_panda_joint2 * _k254
+            + u_panda_joint4 * _k257 + u_panda_joint1 * _k261)
+        + u_panda_joint4
+            * (u_panda_joint2 * _k264 + u_panda_joint1 * _k267
+                + u_panda_joint4 * (_k268 + _k269) + u_panda_joint3 * _k257)
+        + u_panda_joint2
+            * (u_panda_joint3 * _k254 + u_panda_joint2 * (_k270 + _k110 + _k111 + _k271)
+                + u_panda_joint4 * _k264 + u_panda_joint1 * _k274)
+        + u_panda_joint1
+            * (u_panda_joint1 * (_k112 + _k275 + _k276 + _k111) + u_panda_joint3 * _k261
+                + u_panda_joint4 * _k267 + u_panda_joint2 * _k274);
+    let _k278 = -(0.384 * _k152);
+    let _k279 = 0.0825 * _k138;
+    let _k280 = -(0.0825 * _k6 * _k127);
+    let _k281 = 0.0825 * _k70;
+    let _k282 = -(0.384 * _k157);
+    let _k283 = _k280 + _k281 + _k282;
+    let _k284 = -(0.384 * _k143);
+    let _k285 = 0.0825 * _k132;
+    let _k286 = _k284 + _k285;
+    let _k287 = 0.0825 * _k200;
+    let _k288 = -(0.384 * _k198);
+    let _k289 = _k287 + _k288;
+    let _k290 = -(0.0825 * _k136);
+    let _k291 = -(0.384 * _k125);
+    let _k292 = u_panda_joint2
+        * (u_panda_joint2 * (_k278 + _k113 + _k279 + _k114) + u_panda_joint3 * _k283
+            + u_panda_joint4 * _k286)
+        + u_panda_joint3
+            * (u_panda_joint4 * _k289 + u_panda_joint2 * _k283
+                + u_panda_joint3 * (_k290 + _k291 + _k114))
+        + u_panda_joint4
+            * (u_panda_joint3 * _k289 + u_panda_joint2 * _k286
+                + u_panda_joint4 * (_k278 + _k279));
+    let (_k293, _k294) = ::libm::sincos(panda_joint5);
+    let _k295 = _k293 * _k159;
+    let _k296 = _k37 * _k294;
+    let _k297 = -_k295 - _k296;
+    let _k298 = _k5 * _k297;
+    let _k299 = _k293 * _k137;
+    let _k300 = -_k299;
+    let _k301 = -_k298 + _k300;
+    let _k302 = _k38 * _k294;
+    let _k303 = _k293 * _k127;
+    let _k304 = -_k302 + _k303;
+    let _k305 = _k294 * _k119;
+    let _k306 = -_k305;
+    let _k307 = _k293 * _k37;
+    let _k308 = _k294 * _k159;
+    let _k309 = _k307 - _k308;
+    let _k310 = _k306 + _k309 * _k6;
+    let _k311 = _k293 * _k131;
+    let _k312 = _k293 * _k130;
+    let _k313 = _k311 - _k312;
+    let _k314 = _k302 - _k303;
+    let _k315 = _k1 * _k314;
+    let _k316 = _k6 * _k297;
+    let _k317 = _k293 * _k119;
+    let _k318 = -_k317;
+    let _k319 = _k316 + _k318;
+    let _k320 = _k0 * _k319;
+    let _k321 = _k315 + _k320;
+    let _k322 = _k294 * _k137;
+    let _k323 = _k308 - _k307;
+    let _k324 = _k5 * _k323;
+    let _k325 = _k322 - _k324;
+    let _k326 = _k124 * _k294;
+    let _k327 = _k294 * _k125;
+    let _k328 = -_k326 - _k327;
+    let _k329 = _k323 * _k6;
+    let _k330 = _k329 + _k305;
+    let _k331 = _k299 + _k298;
+    let _k332 = _k294 * _k127;
+    let _k333 = _k293 * _k38;
+    let _k334 = -_k332 - _k333;
+    let _k335 = -(u_panda_joint4 * _k328) - u_panda_joint2 * _k330
+        - u_panda_joint5 * _k331 - _k334 * _k43;
+    let _k336 = _k131 * _k294;
+    let _k337 = _k130 * _k294;
+    let _k338 = -_k336 + _k337;
+    let _k339 = _k330 * _k0;
+    let _k340 = _k332 + _k333;
+    let _k341 = _k340 * _k1;
+    let _k342 = _k339 + _k341;
+    let _k343 = _k293 * _k124;
+    let _k344 = _k293 * _k125;
+    let _k345 = _k343 + _k344;
+    let _k346 = _k5 * _k309;
+    let _k347 = _k322 + _k346;
+    let _k348 = -(u_panda_joint2 * _k319) - _k43 * _k304 - u_panda_joint4 * _k345
+        - u_panda_joint5 * _k347;
+    let _k349 = _k334 * _k1;
+    let _k350 = _k310 * _k0;
+    let _k351 = _k349 + _k350;
+    let _k352 = _k295 + _k296;
+    let _k353 = _k352 * _k5;
+    let _k354 = _k353 + _k300;
+    let _k355 = _k326 + _k327;
+    let _k356 = _k340 * _k0;
+    let _k357 = _k330 * _k1;
+    let _k358 = -_k356 + _k357;
+    let _k359 = _k0 * _k314;
+    let _k360 = -_k359;
+    let _k361 = _k1 * _k319;
+    let _k362 = _k360 + _k361;
+    let _k363 = _k293 * _k116;
+    let _k364 = _k363 * _k160;
+    let _k365 = u_panda_joint5 * _k5;
+    let _k366 = _k294 * _k116;
+    let _k367 = _k1 * _k323;
+    let _k368 = _k334 * _k16;
+    let _k369 = _k367 + _k368;
+    let _k370 = _k304 * _k16;
+    let _k371 = _k1 * _k297;
+    let _k372 = _k370 + _k371;
+    let _k373 = _k150 * _k294;
+    let _k374 = _k338 * _k0;
+    let _k375 = -_k373 + _k374;
+    let _k376 = _k293 * _k136;
+    let _k377 = _k52 * _k363;
+    let _k378 = _k313 * _k0;
+    let _k379 = _k293 * _k150;
+    let _k380 = _k378 + _k379;
+    let _k381 = u_panda_joint2
+        * (_k155
+            + (-(u_panda_joint2 * _k301) - _k304 * _k58 - u_panda_joint5 * _k310
+                - u_panda_joint4 * _k313) * _k321 + _k325 * _k0 * _k335
+            + (-(u_panda_joint2 * _k325) - u_panda_joint4 * _k338
+                - u_panda_joint5 * _k319 - _k334 * _k58) * _k342 + _k301 * _k348 * _k0
+            + _k158)
+        + u_panda_joint5
+            * (_k348 * _k342 + _k351 * _k348
+                + _k321
+                    * (-(u_panda_joint5 * _k354) - u_panda_joint2 * _k310
+                        - u_panda_joint4 * _k355 - _k340 * _k43) + _k321 * _k335)
+        + u_panda_joint1 * (_k358 * _k335 + _k140 + _k348 * _k362)
+        + u_panda_joint3
+            * ((_k364 - _k352 * _k43 - _k340 * _k365 - _k304 * _k36) * _k321
+                + (-(_k43 * _k309) - _k334 * _k36 - _k365 * _k304 - _k366 * _k160)
+                    * _k342 + _k369 * _k335 + _k161 + _k168 + _k348 * _k372)
+        + u_panda_joint4
+            * (_k335 * _k375 + _k146
+                + (-(u_panda_joint4 * (_k300 + _k376)) - u_panda_joint5 * _k355 + _k377
+                    - u_panda_joint2 * _k313) * _k321 + _k348 * _k380 + _k153
+                + (-(u_panda_joint5 * _k345) - _k52 * _k366 - u_panda_joint2 * _k338
+                    - u_panda_joint4 * (_k322 - _k136 * _k294)) * _k342);
+    let _k382 = _k294 * _k134;
+    let _k383 = _k382 + _k1 * _k338;
+    let _k384 = -_k341 - _k339;
+    let _k385 = _k334 * _k24 - _k323 * _k0;
+    let _k386 = _k325 * _k12 + u_panda_joint4 * _k383 + u_panda_joint5 * _k362
+        + u_panda_joint1 * _k384 + u_panda_joint3 * _k385;
+    let _k387 = -(_k334 * _k0);
+    let _k388 = -(_k0 * _k297) + _k304 * _k24;
+    let _k389 = -_k367 - _k368;
+    let _k390 = _k366 * _k65 + _k322 * _k41;
+    let _k391 = -_k322;
+    let _k392 = _k324 + _k391;
+    let _k393 = _k340 * _k24 - _k309 * _k0;
+    let _k394 = _k363 * _k65;
+    let _k395 = _k299 * _k41;
+    let _k396 = -_k394 - _k395;
+    let _k397 = _k304 * _k0;
+    let _k398 = -_k397;
+    let _k399 = -_k371 - _k370;
+    let _k400 = _k293 * _k134;
+    let _k401 = _k1 * _k313 - _k400;
+    let _k402 = -_k320 - _k315;
+    let _k403 = _k1 * _k310 + _k387;
+    let _k404 = u_panda_joint4 * _k401 + u_panda_joint1 * _k402 + _k301 * _k12
+        + u_panda_joint5 * _k403 + u_panda_joint3 * _k388;
+    let _k405 = _k391 - _k346;
+    let _k406 = u_panda_joint5 * _k1;
+    let _k407 = _k1 * _k43;
+    let _k408 = _k317 - _k316;
+    let _k409 = -_k343 - _k344;
+    let _k410 = _k306 - _k329;
+    let _k411 = _k301 * _k7;
+    let _k412 = -_k349 - _k350;
+    let _k413 = -_k379;
+    let _k414 = _k413 - _k378;
+    let _k415 = _k325 * _k7;
+    let _k416 = -_k374 + _k373;
+    let _k417 = -_k337 + _k336;
+    let _k418 = _k1 * _k417 - _k382;
+    let _k419 = _k352 * _k6;
+    let _k420 = _k317 + _k419;
+    let _k421 = _k420 * _k1;
+    let _k422 = _k421 + _k398;
+    let _k423 = _k118 * _k293;
+    let _k424 = _k293 * _k120;
+    let _k425 = _k317 + _k424;
+    let _k426 = -(_k294 * _k120) + _k306;
+    let _k427 = u_panda_joint3
+        * (-(_k386 * _k334 * _k5
+            + (u_panda_joint3 * (_k309 * _k24 + _k387) - _k13 * _k334
+                + u_panda_joint5 * _k388 + u_panda_joint1 * _k389
+                + u_panda_joint4 * _k390) * _k392) + _k202
+            - (_k331
+                * (u_panda_joint5 * _k393 + u_panda_joint4 * _k396
+                    + u_panda_joint3 * (_k398 + _k352 * _k24) - _k13 * _k304
+                    + u_panda_joint1 * _k399) + _k404 * _k304 * _k5))
+        + u_panda_joint2
+            * (_k188
+                - (_k404 * _k319
+                    + _k331
+                        * (-(_k301 * _k18) + _k405 * _k406 - _k407 * _k304 + _k408 * _k12
+                            + _k409 * _k187))
+                - (_k386 * _k330
+                    + (_k410 * _k12 + _k355 * _k187 - _k407 * _k334 + _k301 * _k406
+                        - _k325 * _k18) * _k392))
+        + u_panda_joint1
+            * (_k193
+                - _k331
+                    * (-_k411 + u_panda_joint5 * _k412
+                        + u_panda_joint1 * (-_k361 + _k359) + u_panda_joint3 * _k399
+                        + u_panda_joint4 * _k414)
+                - (u_panda_joint1 * (_k356 - _k357) - _k415 + u_panda_joint4 * _k416
+                    + u_panda_joint3 * _k389 + u_panda_joint5 * _k402) * _k392)
+        + u_panda_joint5
+            * (-(_k386 * _k331 + _k404 * _k392)
+                - (_k331
+                    * (u_panda_joint4 * _k418 + u_panda_joint3 * _k393
+                        + u_panda_joint5 * _k422 + u_panda_joint1 * _k412 + _k405 * _k12)
+                    + _k404 * _k347))
+        + u_panda_joint4
+            * (-((u_panda_joint1 * _k414 + _k409 * _k12 + u_panda_joint5 * _k418
+                + u_panda_joint3 * _k396 + u_panda_joint4 * (-_k423 + _k1 * _k425))
+                * _k331 + _k404 * _k345)
+                - ((u_panda_joint3 * _k390 + _k355 * _k12 + u_panda_joint5 * _k401
+                    + u_panda_joint1 * _k416
+                    + u_panda_joint4 * (_k118 * _k294 + _k426 * _k1)) * _k392
+                    + _k386 * _k328) + _k186);
+    let _k428 = u_panda_joint4 * _k380 + u_panda_joint1 * _k362 + u_panda_joint5 * _k351
+        + _k411 + u_panda_joint3 * _k372;
+    let _k429 = _k1 * _k309 + _k340 * _k16;
+    let _k430 = _k373 + _k0 * _k417;
+    let _k431 = _k1 * _k304;
+    let _k432 = _k420 * _k0;
+    let _k433 = _k431 + _k432;
+    let _k434 = u_panda_joint5 * _k321 + _k415 + u_panda_joint1 * _k358
+        + u_panda_joint4 * _k375 + u_panda_joint3 * _k369;
+    let _k435 = _k322 * _k48 - _k366 * _k50;
+    let _k436 = _k363 * _k50;
+    let _k437 = _k299 * _k48;
+    let _k438 = _k436 - _k437;
+    let _k439 = _k293 * _k141;
+    let _k440 = u_panda_joint5 * _k0;
+    let _k441 = _k43 * _k0;
+    let _k442 = u_panda_joint5
+        * (_k403 * _k428
+            + (u_panda_joint1 * _k403 + u_panda_joint3 * _k429 + u_panda_joint4 * _k430
+                + u_panda_joint5 * _k433 + _k405 * _k7) * _k362 + _k434 * _k362
+            + _k358 * _k428)
+        + u_panda_joint4
+            * (_k216
+                + (u_panda_joint4 * (-(_k141 * _k294) + _k426 * _k0)
+                    + u_panda_joint1 * _k383 + u_panda_joint3 * _k435
+                    + u_panda_joint5 * _k380 + _k355 * _k7) * _k358
+                + (u_panda_joint1 * _k401 + u_panda_joint3 * _k438 + _k409 * _k7
+                    + u_panda_joint5 * _k430 + u_panda_joint4 * (_k0 * _k425 + _k439))
+                    * _k362 + _k219 + _k401 * _k428 + _k434 * _k383)
+        + u_panda_joint3
+            * (_k388 * _k428 + _k434 * _k385
+                + _k358
+                    * (u_panda_joint5 * _k372 - _k334 * _k8 + u_panda_joint1 * _k385
+                        + u_panda_joint4 * _k435
+                        + u_panda_joint3 * (_k349 + _k309 * _k16))
+                + (u_panda_joint1 * _k388 + u_panda_joint5 * _k429
+                    + u_panda_joint4 * _k438 - _k304 * _k8
+                    + u_panda_joint3 * (_k352 * _k16 + _k431)) * _k362 + _k213 + _k215)
+        + u_panda_joint2
+            * (_k208 + _k210
+                + _k358
+                    * (_k440 * _k301 + _k325 * _k2 + _k355 * _k207 - _k334 * _k441
+                        + _k410 * _k7) + _k1 * _k325 * _k434
+                + (_k405 * _k440 + _k409 * _k207 + _k301 * _k2 - _k304 * _k441
+                    + _k408 * _k7) * _k362 + _k301 * _k1 * _k428)
+        + u_panda_joint1
+            * (_k402 * _k428 + _k404 * _k362 + _k386 * _k358 + _k384 * _k434 + _k204
+                + _k205);
+    let _k443 = -(u_panda_joint5 * _k392) - u_panda_joint4 * _k409
+        - u_panda_joint2 * _k420 - _k43 * _k314;
+    let (_k444, _k445) = ::libm::sincos(panda_joint6);
+    let _k446 = _k445 * _k293;
+    let _k447 = _k37 * _k446;
+    let _k448 = _k445 * _k294;
+    let _k449 = _k117 * _k448;
+    let _k450 = _k116 * _k444;
+    let _k451 = _k449 - _k450;
+    let _k452 = _k451 * _k38;
+    let _k453 = -_k447 + _k452;
+    let _k454 = _k6 * _k453;
+    let _k455 = _k117 * _k444;
+    let _k456 = _k448 * _k116;
+    let _k457 = _k455 + _k456;
+    let _k458 = _k457 * _k5;
+    let _k459 = _k454 + _k458;
+    let _k460 = _k37 * _k448;
+    let _k461 = _k159 * _k446;
+    let _k462 = -_k460 - _k461;
+    let _k463 = _k5 * _k462;
+    let _k464 = _k137 * _k446;
+    let _k465 = _k463 + _k464;
+    let _k466 = _k38 * _k446;
+    let _k467 = -_k466;
+    let _k468 = _k451 * _k37;
+    let _k469 = _k467 - _k468;
+    let _k470 = -_k456 - _k455;
+    let _k471 = _k60 * _k470;
+    let _k472 = _k451 * _k6;
+    let _k473 = _k471 - _k472;
+    let _k474 = _k293 * _k444;
+    let _k475 = _k474 * _k37;
+    let _k476 = _k294 * _k444;
+    let _k477 = _k117 * _k476;
+    let _k478 = _k445 * _k116;
+    let _k479 = -_k477 - _k478;
+    let _k480 = _k38 * _k479;
+    let _k481 = _k475 + _k480;
+    let _k482 = _k5 * _k481;
+    let _k483 = _k476 * _k116;
+    let _k484 = _k445 * _k117;
+    let _k485 = -_k483 + _k484;
+    let _k486 = _k6 * _k485;
+    let _k487 = -_k486;
+    let _k488 = _k482 + _k487;
+    let _k489 = -(u_panda_joint2 * _k459) - u_panda_joint5 * _k465 - _k43 * _k469
+        - u_panda_joint4 * _k473 - u_panda_joint6 * _k488;
+    let _k490 = _k466 + _k468;
+    let _k491 = _k0 * _k490;
+    let _k492 = _k1 * _k459;
+    let _k493 = -_k491 + _k492;
+    let _k494 = _k474 * _k38;
+    let _k495 = _k37 * _k479;
+    let _k496 = _k494 - _k495;
+    let _k497 = _k43 * _k496;
+    let _k498 = _k470 * _k6;
+    let _k499 = -_k498;
+    let _k500 = _k450 - _k449;
+    let _k501 = _k38 * _k500 + _k447;
+    let _k502 = _k501 * _k5;
+    let _k503 = _k499 + _k502;
+    let _k504 = u_panda_joint6 * _k503;
+    let _k505 = _k6 * _k481;
+    let _k506 = _k5 * _k485;
+    let _k507 = _k505 + _k506;
+    let _k508 = u_panda_joint2 * _k507;
+    let _k509 = _k474 * _k137;
+    let _k510 = -_k509;
+    let _k511 = _k474 * _k159;
+    let _k512 = _k37 * _k476;
+    let _k513 = _k511 + _k512;
+    let _k514 = _k5 * _k513;
+    let _k515 = _k510 + _k514;
+    let _k516 = u_panda_joint5 * _k515;
+    let _k517 = _k6 * _k479;
+    let _k518 = _k483 - _k484;
+    let _k519 = _k60 * _k518;
+    let _k520 = -_k517 + _k519;
+    let _k521 = u_panda_joint4 * _k520;
+    let _k522 = -_k497 - _k504 - _k508 - _k516 - _k521;
+    let _k523 = _k1 * _k507;
+    let _k524 = -_k494;
+    let _k525 = _k495 + _k524;
+    let _k526 = _k525 * _k0;
+    let _k527 = _k523 - _k526;
+    let _k528 = _k461 + _k460;
+    let _k529 = -_k464;
+    let _k530 = _k528 * _k5 + _k529;
+    let _k531 = _k38 * _k476;
+    let _k532 = _k474 * _k127;
+    let _k533 = _k531 - _k532;
+    let _k534 = _k474 * _k125;
+    let _k535 = _k124 * _k474;
+    let _k536 = -_k534 - _k535;
+    let _k537 = -_k475;
+    let _k538 = _k476 * _k159;
+    let _k539 = _k537 + _k538;
+    let _k540 = _k476 * _k137;
+    let _k541 = _k474 * _k119;
+    let _k542 = _k541 + _k6 * _k513;
+    let _k543 = _k0 * _k507;
+    let _k544 = _k1 * _k525;
+    let _k545 = _k543 + _k544;
+    let _k546 = _k1 * _k490;
+    let _k547 = _k0 * _k459;
+    let _k548 = _k546 + _k547;
+    let _k549 = _k447 - _k448 * _k159;
+    let _k550 = _k448 * _k137 + _k549 * _k5;
+    let _k551 = u_panda_joint5 * _k550;
+    let _k552 = _k38 * _k448;
+    let _k553 = _k127 * _k446;
+    let _k554 = -_k552 + _k553;
+    let _k555 = _k43 * _k554;
+    let _k556 = u_panda_joint6 * _k515;
+    let _k557 = _k119 * _k446;
+    let _k558 = _k6 * _k462 - _k557;
+    let _k559 = u_panda_joint2 * _k558;
+    let _k560 = _k124 * _k446 + _k125 * _k446;
+    let _k561 = u_panda_joint4 * _k560;
+    let _k562 = _k542 * _k0;
+    let _k563 = -_k531 + _k532;
+    let _k564 = _k1 * _k563;
+    let _k565 = _k562 + _k564;
+    let _k566 = _k552 - _k553;
+    let _k567 = _k1 * _k566;
+    let _k568 = _k558 * _k0;
+    let _k569 = _k567 + _k568;
+    let _k570 = _k457 * _k6;
+    let _k571 = _k5 * _k453;
+    let _k572 = _k570 - _k571;
+    let _k573 = _k572 * _k0;
+    let _k574 = _k299 - _k353;
+    let _k575 = _k312 - _k311;
+    let _k576 = _k470 * _k39 + _k451 * _k5;
+    let _k577 = u_panda_joint5 * _k558;
+    let _k578 = u_panda_joint6 * _k507;
+    let _k579 = -_k482 + _k486;
+    let _k580 = _k470 * _k5;
+    let _k581 = _k580 + _k501 * _k6;
+    let _k582 = _k518 * _k39 + _k5 * _k479;
+    let _k583 = _k579 * _k0;
+    let _k584 = _k365 * _k554;
+    let _k585 = _k447 - _k452;
+    let _k586 = u_panda_joint6 * _k5;
+    let _k587 = _k586 * _k496;
+    let _k588 = _k37 * _k500;
+    let _k589 = _k466 - _k588;
+    let _k590 = -_k480 + _k537;
+    let _k591 = _k1 * _k481;
+    let _k592 = _k496 * _k16;
+    let _k593 = _k591 + _k592;
+    let _k594 = _k16 * _k314;
+    let _k595 = _k1 * _k352;
+    let _k596 = _k594 + _k595;
+    let _k597 = _k469 * _k16;
+    let _k598 = _k1 * _k453;
+    let _k599 = _k597 + _k598;
+    let _k600 = _k467 + _k588;
+    let _k601 = _k1 * _k600;
+    let _k602 = _k581 * _k0;
+    let _k603 = _k601 + _k602;
+    let _k604 = _k6 * _k518;
+    let _k605 = -_k604;
+    let _k606 = _k478 + _k477;
+    let _k607 = _k38 * _k606;
+    let _k608 = _k537 + _k607;
+    let _k609 = _k608 * _k5;
+    let _k610 = _k605 + _k609;
+    let _k611 = _k60 * _k457 - _k6 * _k500;
+    let _k612 = _k41 * _k518;
+    let _k613 = _k582 * _k0;
+    let _k614 = _k612 + _k613;
+    let _k615 = _k575 * _k0;
+    let _k616 = _k413 + _k615;
+    let _k617 = _k470 * _k41;
+    let _k618 = _k576 * _k0;
+    let _k619 = _k617 + _k618;
+    let _k620 = u_panda_joint6 * _k520;
+    let _k621 = _k499 + _k60 * _k500;
+    let _k622 = u_panda_joint5 * _k560;
+    let _k623 = u_panda_joint1 * (_k422 * _k443 + _k489 * _k493 + _k522 * _k527)
+        + u_panda_joint5
+            * ((-(u_panda_joint6 * _k530) - _k533 * _k43 - u_panda_joint4 * _k536
+                - u_panda_joint5 * (_k539 * _k5 - _k540) - u_panda_joint2 * _k542)
+                * _k545 + _k548 * (-_k551 - _k555 - _k556 - _k559 - _k561)
+                + _k433 * _k335 + _k522 * _k565 + _k489 * _k569 + _k342 * _k443)
+        + u_panda_joint2
+            * (_k489 * _k573 + _k574 * _k443 * _k0
+                + _k433
+                    * (-(u_panda_joint5 * _k330) - u_panda_joint4 * _k575 - _k314 * _k58
+                        - u_panda_joint2 * _k574)
+                + _k548
+                    * (-(u_panda_joint4 * _k576) - _k577 - _k578 - _k469 * _k58
+                        - u_panda_joint2 * _k572)
+                + (-(u_panda_joint5 * _k542) - u_panda_joint2 * _k579
+                    - u_panda_joint6 * _k581 - u_panda_joint4 * _k582 - _k496 * _k58)
+                    * _k545 + _k522 * _k583)
+        + u_panda_joint3
+            * (_k548 * (-(_k469 * _k36) - _k584 - _k585 * _k43 - _k587 + _k470 * _k160)
+                + _k433 * (-(_k365 * _k334) - _k43 * _k297 - _k364 - _k36 * _k314)
+                + (-(_k496 * _k36) - _k533 * _k365 - _k586 * _k589 + _k160 * _k518
+                    - _k43 * _k590) * _k545 + _k593 * _k522 + _k596 * _k443
+                + _k599 * _k489)
+        + u_panda_joint6
+            * (_k489 * _k545 + _k522 * _k548 + _k522 * _k603
+                + (-(u_panda_joint5 * _k530) - u_panda_joint6 * _k610 - _k43 * _k589
+                    - u_panda_joint2 * _k581 - u_panda_joint4 * _k611) * _k545)
+        + u_panda_joint4
+            * (_k522 * _k614 + _k616 * _k443 + _k489 * _k619
+                + (-_k620 - u_panda_joint2 * _k576 - u_panda_joint4 * _k621 - _k622
+                    + _k52 * _k470) * _k548
+                + (-(u_panda_joint6 * _k611) - u_panda_joint4 * (_k60 * _k606 + _k605)
+                    - u_panda_joint2 * _k582 - u_panda_joint5 * _k536 + _k52 * _k518)
+                    * _k545
+                + _k433
+                    * (-(u_panda_joint2 * _k575) - u_panda_joint4 * (-_k376 + _k299)
+                        - u_panda_joint5 * _k328 - _k377));
+    let _k624 = _k5 * _k518;
+    let _k625 = _k606 * _k39 + _k624;
+    let _k626 = -_k519 + _k517;
+    let _k627 = _k474 * _k131;
+    let _k628 = _k474 * _k130;
+    let _k629 = -_k627 + _k628;
+    let _k630 = _k474 * _k134;
+    let _k631 = _k1 * _k629 + _k630;
+    let _k632 = _k5 * _k500 + _k457 * _k39;
+    let _k633 = -(_k457 * _k48) + _k1 * _k632;
+    let _k634 = -(_k66 * _k518) - _k65 * _k518;
+    let _k635 = -_k613 - _k612;
+    let _k636 = _k579 * _k12;
+    let _k637 = -(_k563 * _k0) + _k542 * _k1;
+    let _k638 = u_panda_joint5 * _k637;
+    let _k639 = -(_k48 * _k518) + _k1 * _k582;
+    let _k640 = u_panda_joint4 * _k639;
+    let _k641 = -(_k0 * _k481) + _k496 * _k24;
+    let _k642 = u_panda_joint3 * _k641;
+    let _k643 = -(_k0 * _k600) + _k1 * _k581;
+    let _k644 = u_panda_joint6 * _k643;
+    let _k645 = -_k543 - _k544;
+    let _k646 = u_panda_joint1 * _k645;
+    let _k647 = _k636 + _k638 + _k640 + _k642 + _k644 + _k646;
+    let _k648 = _k1 * _k575 + _k400;
+    let _k649 = _k24 * _k314 - _k352 * _k0;
+    let _k650 = -_k432 - _k431;
+    let _k651 = u_panda_joint4 * _k648 + u_panda_joint3 * _k649 + _k574 * _k12
+        + u_panda_joint1 * _k650 + u_panda_joint5 * _k358;
+    let _k652 = -_k424 + _k318;
+    let _k653 = -_k615 + _k379;
+    let _k654 = _k394 + _k395;
+    let _k655 = u_panda_joint6 * _k527;
+    let _k656 = _k576 * _k1 - _k470 * _k48;
+    let _k657 = -(_k0 * _k453) + _k469 * _k24;
+    let _k658 = -_k547 - _k546;
+    let _k659 = _k558 * _k1 - _k566 * _k0;
+    let _k660 = u_panda_joint5 * _k659;
+    let _k661 = _k655 + u_panda_joint4 * _k656 + u_panda_joint3 * _k657 + _k572 * _k12
+        + u_panda_joint1 * _k658 + _k660;
+    let _k662 = -_k570 + _k571;
+    let _k663 = -_k471 + _k472;
+    let _k664 = -(_k470 * _k66) - _k470 * _k65;
+    let _k665 = -_k618 - _k617;
+    let _k666 = -(_k130 * _k446) + _k131 * _k446;
+    let _k667 = _k1 * _k666 - _k134 * _k446;
+    let _k668 = u_panda_joint5 * _k667;
+    let _k669 = u_panda_joint6 * _k639;
+    let _k670 = _k580 + _k500 * _k39;
+    let _k671 = -(_k500 * _k48) + _k670 * _k1;
+    let _k672 = -_k594 - _k595;
+    let _k673 = _k5 * _k496;
+    let _k674 = -_k591 - _k592;
+    let _k675 = -(_k501 * _k0) + _k24 * _k589;
+    let _k676 = -(_k0 * _k513) + _k533 * _k24;
+    let _k677 = _k5 * _k469;
+    let _k678 = u_panda_joint6 * _k641;
+    let _k679 = -(_k469 * _k0) + _k585 * _k24;
+    let _k680 = -_k597 - _k598;
+    let _k681 = -(_k0 * _k462) + _k554 * _k24;
+    let _k682 = u_panda_joint5 * _k681;
+    let _k683 = -_k602 - _k601;
+    let _k684 = _k37 * _k606;
+    let _k685 = _k494 + _k684;
+    let _k686 = _k0 * _k685;
+    let _k687 = _k608 * _k6;
+    let _k688 = _k687 + _k624;
+    let _k689 = _k1 * _k688;
+    let _k690 = -_k686 + _k689;
+    let _k691 = _k498 - _k502;
+    let _k692 = _k557 + _k528 * _k6;
+    let _k693 = -(_k554 * _k0) + _k1 * _k692;
+    let _k694 = u_panda_joint4 * _k667;
+    let _k695 = -(_k448 * _k119) + _k549 * _k6;
+    let _k696 = _k467 - _k448 * _k127;
+    let _k697 = _k695 * _k1 - _k0 * _k696;
+    let _k698 = u_panda_joint5 * _k697;
+    let _k699 = u_panda_joint3 * _k681;
+    let _k700 = -_k567 - _k568;
+    let _k701 = u_panda_joint1 * _k700;
+    let _k702 = u_panda_joint6 * _k637;
+    let _k703 = -_k463 + _k529;
+    let _k704 = _k703 * _k12;
+    let _k705 = _k476 * _k127;
+    let _k706 = _k494 + _k705;
+    let _k707 = _k476 * _k119;
+    let _k708 = _k539 * _k6 + _k707;
+    let _k709 = -_k514 + _k509;
+    let _k710 = -_k562 - _k564;
+    let _k711 = -_k458 - _k454;
+    let _k712 = u_panda_joint6 * _k1;
+    let _k713 = _k712 * _k579;
+    let _k714 = _k703 * _k406;
+    let _k715 = -_k419 + _k318;
+    let _k716 = -_k506 - _k505;
+    let _k717 = _k572 * _k7;
+    let _k718 = _k491 - _k492;
+    let _k719 = u_panda_joint6 * _k645;
+    let _k720 = u_panda_joint5 * _k700;
+    let _k721 = _k579 * _k7;
+    let _k722 = _k574 * _k7;
+    let _k723 = u_panda_joint4
+        * (-(_k488
+            * (u_panda_joint4 * (_k1 * _k625 - _k48 * _k606) + _k626 * _k12
+                + u_panda_joint5 * _k631 + u_panda_joint6 * _k633
+                + u_panda_joint3 * _k634 + u_panda_joint1 * _k635) + _k647 * _k520)
+            - (_k409 * _k651
+                + _k354
+                    * (u_panda_joint4 * (_k423 + _k652 * _k1) + u_panda_joint1 * _k653
+                        + _k345 * _k12 + u_panda_joint5 * _k383
+                        + u_panda_joint3 * _k654))
+            - (_k661 * _k473
+                + _k662
+                    * (_k663 * _k12 + u_panda_joint3 * _k664 + u_panda_joint1 * _k665
+                        + _k668 + _k669 + u_panda_joint4 * _k671)))
+        + u_panda_joint3
+            * (-(_k354
+                * (u_panda_joint1 * _k672 + u_panda_joint4 * _k654 - _k13 * _k314
+                    + u_panda_joint3 * (_k360 + _k297 * _k24) + u_panda_joint5 * _k385)
+                + _k651 * _k5 * _k314)
+                - (_k647 * _k673
+                    + _k488
+                        * (u_panda_joint1 * _k674 + u_panda_joint6 * _k675
+                            + u_panda_joint5 * _k676
+                            + u_panda_joint3 * (_k24 * _k590 - _k496 * _k0)
+                            - _k13 * _k496 + u_panda_joint4 * _k634))
+                - (_k661 * _k677
+                    + (_k678 - _k13 * _k469 + u_panda_joint3 * _k679
+                        + u_panda_joint1 * _k680 + u_panda_joint4 * _k664 + _k682)
+                        * _k662))
+        + u_panda_joint6
+            * (-(_k647 * _k503
+                + _k488
+                    * (u_panda_joint4 * _k633 + u_panda_joint3 * _k675
+                        + u_panda_joint1 * _k683 + u_panda_joint6 * _k690 + _k691 * _k12
+                        + u_panda_joint5 * _k693)) - (_k647 * _k662 + _k661 * _k488))
+        + u_panda_joint5
+            * (-(_k651 * _k392 + _k386 * _k354)
+                - ((_k694 + _k698 + _k699 + _k701 + _k702 + _k704) * _k662
+                    + _k661 * _k465)
+                - (_k488
+                    * (u_panda_joint4 * _k631
+                        + u_panda_joint5 * (-(_k706 * _k0) + _k1 * _k708)
+                        + u_panda_joint6 * _k693 + u_panda_joint3 * _k676 + _k12 * _k709
+                        + u_panda_joint1 * _k710) + _k647 * _k515))
+        + u_panda_joint2
+            * (-(_k661 * _k459
+                + (_k663 * _k187 - _k572 * _k18 - _k407 * _k469 + _k12 * _k711 + _k713
+                    + _k714) * _k662)
+                - ((-(_k407 * _k314) + _k715 * _k12 - _k18 * _k574 + _k345 * _k187
+                    + _k325 * _k406) * _k354 + _k420 * _k651)
+                - (_k647 * _k507
+                    + (-(_k18 * _k579) + _k626 * _k187 - _k407 * _k496 + _k406 * _k709
+                        + _k712 * _k691 + _k12 * _k716) * _k488))
+        + u_panda_joint1
+            * (-((-_k717 + u_panda_joint4 * _k665 + u_panda_joint3 * _k680
+                + u_panda_joint1 * _k718 + _k719 + _k720) * _k662)
+                - (-_k721 + u_panda_joint6 * _k683 + u_panda_joint3 * _k674
+                    + u_panda_joint1 * (-_k523 + _k526) + u_panda_joint4 * _k635
+                    + u_panda_joint5 * _k710) * _k488
+                - _k354
+                    * (u_panda_joint1 * (-_k421 + _k397) + u_panda_joint3 * _k672 - _k722
+                        + u_panda_joint5 * _k384 + u_panda_joint4 * _k653));
+    let _k724 = _k1 * _k462 + _k554 * _k16;
+    let _k725 = u_panda_joint5 * _k724;
+    let _k726 = u_panda_joint6 * _k593;
+    let _k727 = _k585 * _k16 + _k1 * _k469;
+    let _k728 = _k470 * _k50 - _k470 * _k49;
+    let _k729 = _k437 - _k436;
+    let _k730 = _k717 + u_panda_joint3 * _k599 + u_panda_joint6 * _k545
+        + u_panda_joint4 * _k619 + u_panda_joint5 * _k569 + u_panda_joint1 * _k493;
+    let _k731 = u_panda_joint3 * _k593;
+    let _k732 = u_panda_joint4 * _k614;
+    let _k733 = u_panda_joint6 * _k603;
+    let _k734 = u_panda_joint1 * _k527;
+    let _k735 = u_panda_joint5 * _k565;
+    let _k736 = _k731 + _k732 + _k733 + _k721 + _k734 + _k735;
+    let _k737 = _k518 * _k50 - _k518 * _k49;
+    let _k738 = _k533 * _k16 + _k1 * _k513;
+    let _k739 = _k16 * _k589 + _k501 * _k1;
+    let _k740 = u_panda_joint4 * _k616 + u_panda_joint1 * _k422 + u_panda_joint3 * _k596
+        + u_panda_joint5 * _k342 + _k722;
+    let _k741 = _k457 * _k41 + _k632 * _k0;
+    let _k742 = _k1 * _k685;
+    let _k743 = _k0 * _k688;
+    let _k744 = _k742 + _k743;
+    let _k745 = _k1 * _k554 + _k0 * _k692;
+    let _k746 = _k474 * _k150;
+    let _k747 = _k0 * _k629 - _k746;
+    let _k748 = u_panda_joint6 * _k565;
+    let _k749 = _k1 * _k696 + _k695 * _k0;
+    let _k750 = u_panda_joint5 * _k749;
+    let _k751 = u_panda_joint1 * _k659;
+    let _k752 = u_panda_joint3 * _k724;
+    let _k753 = _k150 * _k446 + _k666 * _k0;
+    let _k754 = u_panda_joint4 * _k753;
+    let _k755 = _k703 * _k7;
+    let _k756 = _k670 * _k0 + _k500 * _k41;
+    let _k757 = u_panda_joint5 * _k753;
+    let _k758 = u_panda_joint6 * _k614;
+    let _k759 = _k1 * _k579;
+    let _k760 = _k572 * _k1;
+    let _k761 = u_panda_joint6 * _k0;
+    let _k762 = _k440 * _k703;
+    let _k763 = _k761 * _k579;
+    let _k764 = u_panda_joint3
+        * (_k493
+            * (_k725 + u_panda_joint1 * _k657 - _k8 * _k469 + _k726
+                + u_panda_joint3 * _k727 + u_panda_joint4 * _k728)
+            + _k422
+                * (u_panda_joint4 * _k729 + u_panda_joint3 * (_k16 * _k297 + _k315)
+                    - _k8 * _k314 + u_panda_joint1 * _k649 + u_panda_joint5 * _k369)
+            + _k730 * _k657 + _k736 * _k641
+            + (u_panda_joint4 * _k737 + u_panda_joint1 * _k641 + u_panda_joint5 * _k738
+                - _k8 * _k496 + u_panda_joint6 * _k739
+                + u_panda_joint3 * (_k1 * _k496 + _k16 * _k590)) * _k527 + _k740 * _k649)
+        + u_panda_joint6
+            * ((u_panda_joint4 * _k741 + u_panda_joint3 * _k739 + _k691 * _k7
+                + u_panda_joint6 * _k744 + u_panda_joint5 * _k745
+                + u_panda_joint1 * _k643) * _k527 + _k730 * _k527 + _k643 * _k736
+                + _k736 * _k493)
+        + u_panda_joint1
+            * (_k661 * _k493 + _k730 * _k658 + _k647 * _k527 + _k422 * _k651
+                + _k740 * _k650 + _k736 * _k645)
+        + u_panda_joint5
+            * (_k527
+                * (u_panda_joint3 * _k738 + _k7 * _k709
+                    + u_panda_joint5 * (_k706 * _k1 + _k0 * _k708)
+                    + u_panda_joint1 * _k637 + u_panda_joint4 * _k747
+                    + u_panda_joint6 * _k745) + _k358 * _k740 + _k422 * _k434
+                + _k730 * _k659 + (_k748 + _k750 + _k751 + _k752 + _k754 + _k755) * _k493
+                + _k736 * _k637)
+        + u_panda_joint4
+            * (_k740 * _k648
+                + (_k626 * _k7 + u_panda_joint3 * _k737 + u_panda_joint1 * _k639
+                    + u_panda_joint5 * _k747
+                    + u_panda_joint4 * (_k41 * _k606 + _k0 * _k625)
+                    + u_panda_joint6 * _k741) * _k527
+                + _k493
+                    * (u_panda_joint3 * _k728 + _k663 * _k7 + u_panda_joint4 * _k756
+                        + u_panda_joint1 * _k656 + _k757 + _k758)
+                + _k422
+                    * (_k345 * _k7 + u_panda_joint3 * _k729 + u_panda_joint1 * _k648
+                        + u_panda_joint4 * (_k652 * _k0 - _k439)
+                        + u_panda_joint5 * _k375) + _k639 * _k736 + _k730 * _k656)
+        + u_panda_joint2
+            * (_k759 * _k736 + _k760 * _k730
+                + _k422
+                    * (-(_k441 * _k314) + _k574 * _k2 + _k715 * _k7 + _k345 * _k207
+                        + _k440 * _k325)
+                + _k527
+                    * (_k440 * _k709 + _k626 * _k207 + _k7 * _k716 - _k441 * _k496
+                        + _k579 * _k2 + _k761 * _k691)
+                + _k493
+                    * (_k572 * _k2 + _k663 * _k207 - _k441 * _k469 + _k762 + _k763
+                        + _k7 * _k711) + _k740 * _k1 * _k574);
+    let _k765 = 0.088 * _k680;
+    let _k766 = _k227 + _k228 + _k229 + _k765;
+    let _k767 = 0.088 * _k679;
+    let _k768 = 0.088 * _k664;
+    let _k769 = _k224 + _k225 + _k768;
+    let _k770 = -(0.088 * _k32 * _k469);
+    let _k771 = _k220 + _k221 + _k770 + _k222;
+    let _k772 = 0.088 * _k665;
+    let _k773 = _k772 + _k238 + _k239;
+    let _k774 = 0.088 * _k663 * _k1;
+    let _k775 = _k233 + _k234 + _k774;
+    let _k776 = 0.088 * _k671;
+    let _k777 = 0.088 * _k1 * _k711;
+    let _k778 = -(0.088 * _k573);
+    let _k779 = _k778 + _k101 + _k102 + _k241 + _k242;
+    let _k780 = 0.088 * _k718;
+    let _k781 = 0.088 * _k657;
+    let _k782 = _k258 + _k259 + _k781 + _k260;
+    let _k783 = 0.088 * _k727;
+    let _k784 = 0.088 * _k728;
+    let _k785 = _k255 + _k256 + _k784;
+    let _k786 = -(0.088 * _k30 * _k469);
+    let _k787 = _k251 + _k786 + _k252 + _k253;
+    let _k788 = 0.088 * _k656;
+    let _k789 = _k788 + _k265 + _k266;
+    let _k790 = 0.088 * _k756;
+    let _k791 = 0.088 * _k663 * _k0;
+    let _k792 = _k262 + _k791 + _k263;
+    let _k793 = 0.088 * _k760;
+    let _k794 = _k793 + _k272 + _k107 + _k108 + _k273;
+    let _k795 = 0.088 * _k0 * _k711;
+    let _k796 = 0.088 * _k658;
+    let _k797 = -(0.088 * _k621);
+    let _k798 = 0.088 * _k55 * _k470;
+    let _k799 = _k798 + _k287 + _k288;
+    let _k800 = -(0.088 * _k576);
+    let _k801 = _k800 + _k284 + _k285;
+    let _k802 = -(0.088 * _k6 * _k469);
+    let _k803 = _k280 + _k802 + _k281 + _k282;
+    let _k804 = -(0.088 * _k572);
+    let _k805 = -(0.088 * _k585 * _k5);
+    let (_k806, _k807) = ::libm::sincos(panda_joint7);
+    let _k808 = _k806 * _k446;
+    let _k809 = _k807 * _k294;
+    let _k810 = -_k808 - _k809;
+    let _k811 = _k810 * _k38;
+    let _k812 = _k806 * _k450;
+    let _k813 = _k293 * _k807;
+    let _k814 = _k806 * _k448;
+    let _k815 = _k813 - _k814;
+    let _k816 = _k117 * _k815;
+    let _k817 = _k812 + _k816;
+    let _k818 = _k37 * _k817;
+    let _k819 = _k811 + _k818;
+    let _k820 = _k819 * _k1;
+    let _k821 = _k455 * _k806;
+    let _k822 = _k815 * _k116;
+    let _k823 = -_k821 + _k822;
+    let _k824 = _k5 * _k823;
+    let _k825 = _k810 * _k37;
+    let _k826 = _k38 * _k817;
+    let _k827 = -_k825 + _k826;
+    let _k828 = _k6 * _k827;
+    let _k829 = _k824 + _k828;
+    let _k830 = _k829 * _k0;
+    let _k831 = _k820 + _k830;
+    let _k832 = _k806 * _k474;
+    let _k833 = -(_k832 * _k159) - _k806 * _k512;
+    let _k834 = _k832 * _k137 + _k5 * _k833;
+    let _k835 = _k809 + _k808;
+    let _k836 = -(_k815 * _k37) + _k835 * _k159;
+    let _k837 = _k6 * _k836 + _k835 * _k119;
+    let _k838 = -(_k835 * _k124) - _k835 * _k125;
+    let _k839 = _k814 - _k813;
+    let _k840 = -(_k835 * _k37);
+    let _k841 = _k839 * _k159 + _k840;
+    let _k842 = _k806 * _k294;
+    let _k843 = _k807 * _k446;
+    let _k844 = -_k842 + _k843;
+    let _k845 = _k807 * _k448;
+    let _k846 = _k293 * _k806;
+    let _k847 = -_k845 - _k846;
+    let _k848 = _k844 * _k159 - _k37 * _k847;
+    let _k849 = _k5 * _k848 - _k844 * _k137;
+    let _k850 = _k38 * _k815;
+    let _k851 = _k835 * _k127;
+    let _k852 = -_k850 - _k851;
+    let _k853 = _k474 * _k807;
+    let _k854 = _k807 * _k512 + _k159 * _k853;
+    let _k855 = -(_k137 * _k853) + _k854 * _k5;
+    let _k856 = _k842 - _k843;
+    let _k857 = -(_k37 * _k856);
+    let _k858 = _k847 * _k159 + _k857;
+    let _k859 = _k846 + _k845;
+    let _k860 = -(_k859 * _k37) + _k159 * _k856;
+    let _k861 = _k860 * _k6 + _k119 * _k856;
+    let _k862 = -(_k125 * _k856) - _k124 * _k856;
+    let _k863 = _k127 * _k856;
+    let _k864 = _k859 * _k38;
+    let _k865 = -_k863 - _k864;
+    let _k866 = _k835 * _k137;
+    let _k867 = _k5 * _k836;
+    let _k868 = -_k866 + _k867;
+    let _k869 = _k117 * _k859;
+    let _k870 = _k450 * _k807;
+    let _k871 = _k869 - _k870;
+    let _k872 = _k38 * _k871;
+    let _k873 = _k844 * _k37;
+    let _k874 = _k872 - _k873;
+    let _k875 = _k874 * _k6;
+    let _k876 = _k859 * _k116;
+    let _k877 = _k455 * _k807;
+    let _k878 = _k876 + _k877;
+    let _k879 = _k878 * _k5;
+    let _k880 = _k875 + _k879;
+    let _k881 = _k880 * _k0;
+    let _k882 = _k844 * _k38;
+    let _k883 = _k37 * _k871;
+    let _k884 = _k882 + _k883;
+    let _k885 = _k884 * _k1;
+    let _k886 = _k881 + _k885;
+    let _k887 = _k534 + _k535;
+    let _k888 = -_k511 - _k512;
+    let _k889 = -_k541 + _k6 * _k888;
+    let _k890 = -_k538 + _k475;
+    let _k891 = _k540 + _k890 * _k5;
+    let _k892 = (-(u_panda_joint4 * _k887) - _k43 * _k563 - u_panda_joint6 * _k465
+        - u_panda_joint2 * _k889 - u_panda_joint5 * _k891) * _k744;
+    let _k893 = _k524 - _k684;
+    let _k894 = _k6 * _k606;
+    let _k895 = _k60 * _k485;
+    let _k896 = -_k894 + _k895;
+    let _k897 = _k5 * _k888;
+    let _k898 = _k897 + _k509;
+    let _k899 = -(_k43 * _k893) - u_panda_joint4 * _k896 - u_panda_joint2 * _k688
+        - u_panda_joint6 * _k662 - u_panda_joint5 * _k898;
+    let _k900 = _k533 * _k1;
+    let _k901 = _k889 * _k0;
+    let _k902 = _k900 + _k901;
+    let _k903 = _k899 * _k902;
+    let _k904 = _k861 * _k0;
+    let _k905 = _k864 + _k863;
+    let _k906 = _k905 * _k1;
+    let _k907 = _k904 + _k906;
+    let _k908 = _k137 * _k856;
+    let _k909 = _k860 * _k5;
+    let _k910 = -_k908 + _k909;
+    let _k911 = _k807 * _k478;
+    let _k912 = _k807 * _k477;
+    let _k913 = -_k911 - _k912;
+    let _k914 = _k37 * _k853;
+    let _k915 = _k38 * _k913 + _k914;
+    let _k916 = _k915 * _k5;
+    let _k917 = _k807 * _k484;
+    let _k918 = _k483 * _k807;
+    let _k919 = _k917 - _k918;
+    let _k920 = _k6 * _k919;
+    let _k921 = _k916 - _k920;
+    let _k922 = _k6 * _k871;
+    let _k923 = -_k877;
+    let _k924 = _k923 - _k876;
+    let _k925 = _k60 * _k924;
+    let _k926 = -_k922 + _k925;
+    let _k927 = -_k882 - _k883;
+    let _k928 = _k5 * _k827;
+    let _k929 = _k823 * _k6;
+    let _k930 = _k928 - _k929;
+    let _k931 = -(u_panda_joint2 * _k880) - u_panda_joint5 * _k910
+        - u_panda_joint6 * _k921 - u_panda_joint4 * _k926 - _k927 * _k43
+        - u_panda_joint7 * _k930;
+    let _k932 = _k850 + _k851;
+    let _k933 = _k1 * _k932;
+    let _k934 = _k837 * _k0;
+    let _k935 = _k933 + _k934;
+    let _k936 = _k806 * _k484;
+    let _k937 = _k806 * _k483;
+    let _k938 = -_k936 + _k937;
+    let _k939 = _k6 * _k938;
+    let _k940 = _k806 * _k478 + _k806 * _k477;
+    let _k941 = _k38 * _k940 - _k832 * _k37;
+    let _k942 = _k941 * _k5;
+    let _k943 = -_k939 + _k942;
+    let _k944 = -_k811 - _k818;
+    let _k945 = _k870 + _k117 * _k847;
+    let _k946 = _k857 + _k38 * _k945;
+    let _k947 = _k946 * _k5;
+    let _k948 = _k847 * _k116;
+    let _k949 = _k923 + _k948;
+    let _k950 = _k949 * _k6;
+    let _k951 = _k947 - _k950;
+    let _k952 = _k6 * _k817;
+    let _k953 = -_k822 + _k821;
+    let _k954 = _k60 * _k953;
+    let _k955 = -_k952 + _k954;
+    let _k956 = -(u_panda_joint6 * _k943) - u_panda_joint2 * _k829
+        - u_panda_joint5 * _k868 - _k944 * _k43 - u_panda_joint7 * _k951
+        - u_panda_joint4 * _k955;
+    let _k957 = _k5 * _k938 + _k941 * _k6;
+    let _k958 = _k957 * _k0;
+    let _k959 = _k37 * _k940;
+    let _k960 = _k832 * _k38;
+    let _k961 = _k959 + _k960;
+    let _k962 = _k961 * _k1;
+    let _k963 = _k958 + _k962;
+    let _k964 = _k489 * _k744;
+    let _k965 = _k5 * _k919 + _k915 * _k6;
+    let _k966 = _k965 * _k0;
+    let _k967 = _k38 * _k853;
+    let _k968 = _k37 * _k913;
+    let _k969 = -_k967 + _k968;
+    let _k970 = _k969 * _k1;
+    let _k971 = _k966 + _k970;
+    let _k972 = -_k959 - _k960;
+    let _k973 = _k936 - _k937;
+    let _k974 = -(_k6 * _k940) + _k60 * _k973;
+    let _k975 = _k456 * _k806 + _k821;
+    let _k976 = -_k812;
+    let _k977 = _k449 * _k806 + _k976;
+    let _k978 = -(_k806 * _k447) + _k38 * _k977;
+    let _k979 = -_k917 + _k918;
+    let _k980 = _k912 + _k911;
+    let _k981 = -_k914 + _k980 * _k38;
+    let _k982 = -(_k979 * _k6) + _k5 * _k981;
+    let _k983 = _k548 * _k899;
+    let _k984 = _k923 - _k456 * _k807;
+    let _k985 = -(_k449 * _k807) + _k870;
+    let _k986 = _k38 * _k985 + _k447 * _k807;
+    let _k987 = _k60 * _k979 - _k6 * _k913;
+    let _k988 = -_k968 + _k967;
+    let _k989 = _k5 * _k606 + _k485 * _k39;
+    let _k990 = -_k609 + _k604;
+    let _k991 = (-(u_panda_joint4 * _k989) - u_panda_joint6 * _k459
+        - u_panda_joint2 * _k990 - u_panda_joint5 * _k889 - _k893 * _k58) * _k744;
+    let _k992 = _k878 * _k6;
+    let _k993 = _k874 * _k5;
+    let _k994 = _k992 - _k993;
+    let _k995 = _k990 * _k0;
+    let _k996 = _k899 * _k995;
+    let _k997 = _k929 - _k928;
+    let _k998 = _k924 * _k39 + _k5 * _k871;
+    let _k999 = _k953 * _k39 + _k5 * _k817;
+    let _k1000 = _k949 * _k5 + _k946 * _k6;
+    let _k1001 = _k38 * _k856;
+    let _k1002 = _k37 * _k945;
+    let _k1003 = -_k1001 - _k1002;
+    let _k1004 = _k117 * _k839 + _k976;
+    let _k1005 = _k38 * _k1004 + _k840;
+    let _k1006 = _k839 * _k116 + _k821;
+    let _k1007 = -_k948 + _k877;
+    let _k1008 = -(_k6 * _k945) + _k60 * _k1007;
+    let _k1009 = _k1000 * _k0;
+    let _k1010 = _k1002 + _k1001;
+    let _k1011 = _k1 * _k1010;
+    let _k1012 = _k1009 + _k1011;
+    let _k1013 = _k899 * _k690;
+    let _k1014 = _k880 * _k1;
+    let _k1015 = _k884 * _k0;
+    let _k1016 = _k1014 - _k1015;
+    let _k1017 = _k819 * _k0;
+    let _k1018 = _k1 * _k829;
+    let _k1019 = -_k1017 + _k1018;
+    let _k1020 = -_k826 + _k825;
+    let _k1021 = u_panda_joint7 * _k5;
+    let _k1022 = _k475 - _k607;
+    let _k1023 = _k744
+        * (_k160 * _k485 - _k586 * _k469 - _k36 * _k893 - _k43 * _k1022 - _k365 * _k563);
+    let _k1024 = _k873 - _k872;
+    let _k1025 = _k608 * _k1;
+    let _k1026 = _k16 * _k893;
+    let _k1027 = _k1025 + _k1026;
+    let _k1028 = _k899 * _k1027;
+    let _k1029 = _k1 * _k827;
+    let _k1030 = _k944 * _k16;
+    let _k1031 = _k1029 + _k1030;
+    let _k1032 = _k927 * _k16;
+    let _k1033 = _k874 * _k1;
+    let _k1034 = _k1032 + _k1033;
+    let _k1035 = _k953 * _k41;
+    let _k1036 = _k0 * _k999;
+    let _k1037 = _k1035 + _k1036;
+    let _k1038 = _k0 * _k989;
+    let _k1039 = _k41 * _k485;
+    let _k1040 = _k1038 + _k1039;
+    let _k1041 = _k1040 * _k899;
+    let _k1042 = _k998 * _k0;
+    let _k1043 = _k41 * _k924;
+    let _k1044 = _k1042 + _k1043;
+    let _k1045 = _k60 * _k479 + _k487;
+    let _k1046 = (-(u_panda_joint2 * _k989) + _k52 * _k485 - u_panda_joint4 * _k1045
+        - u_panda_joint6 * _k473 - u_panda_joint5 * _k887) * _k744;
+    let _k1047 = -_k816 + _k976;
+    let _k1048 = _k870 - _k869;
+    let _k1049 = u_panda_joint5
+        * (_k831
+            * (-(u_panda_joint6 * _k834) - u_panda_joint2 * _k837
+                - u_panda_joint4 * _k838 - u_panda_joint5 * (_k5 * _k841 - _k839 * _k137)
+                - u_panda_joint7 * _k849 - _k852 * _k43)
+            + (-(u_panda_joint6 * _k855) - u_panda_joint5 * (_k5 * _k858 - _k847 * _k137)
+                - u_panda_joint2 * _k861 - u_panda_joint4 * _k862 - _k43 * _k865
+                - u_panda_joint7 * _k868) * _k886 + _k892 + _k903 + _k907 * _k931
+            + _k935 * _k956)
+        + u_panda_joint6
+            * (_k963 * _k956 + _k964 + _k931 * _k971
+                + _k831
+                    * (-(u_panda_joint5 * _k834) - u_panda_joint2 * _k957 - _k43 * _k972
+                        - u_panda_joint4 * _k974
+                        - u_panda_joint6 * (-(_k975 * _k6) + _k978 * _k5)
+                        - u_panda_joint7 * _k982) + _k983
+                + _k886
+                    * (-(u_panda_joint6 * (-(_k984 * _k6) + _k986 * _k5))
+                        - u_panda_joint4 * _k987 - _k43 * _k988 - u_panda_joint7 * _k943
+                        - u_panda_joint2 * _k965 - u_panda_joint5 * _k855))
+        + u_panda_joint2
+            * (_k991 + _k994 * _k0 * _k931 + _k996 + _k997 * _k0 * _k956
+                + (-(_k927 * _k58) - u_panda_joint4 * _k998 - u_panda_joint6 * _k965
+                    - u_panda_joint2 * _k994 - u_panda_joint5 * _k861
+                    - u_panda_joint7 * _k829) * _k886
+                + _k831
+                    * (-(u_panda_joint4 * _k999) - u_panda_joint7 * _k1000 - _k944 * _k58
+                        - u_panda_joint2 * _k997 - u_panda_joint6 * _k957
+                        - u_panda_joint5 * _k837))
+        + u_panda_joint7
+            * (_k831
+                * (-(u_panda_joint2 * _k1000) - u_panda_joint6 * _k982
+                    - u_panda_joint5 * _k849 - _k43 * _k1003
+                    - u_panda_joint7 * (_k1005 * _k5 - _k1006 * _k6)
+                    - u_panda_joint4 * _k1008) + _k886 * _k956 + _k831 * _k931
+                + _k1012 * _k956)
+        + u_panda_joint1 * (_k1013 + _k1016 * _k931 + _k1019 * _k956)
+        + u_panda_joint3
+            * (_k831
+                * (-(_k944 * _k36) - _k43 * _k1020 + _k160 * _k953 - _k1021 * _k1003
+                    - _k852 * _k365 - _k586 * _k972) + _k1023
+                + (-(_k988 * _k586) - _k944 * _k1021 - _k365 * _k865 + _k160 * _k924
+                    - _k927 * _k36 - _k1024 * _k43) * _k886 + _k1028 + _k1031 * _k956
+                + _k1034 * _k931)
+        + u_panda_joint4
+            * (_k956 * _k1037 + _k1041 + _k1044 * _k931 + _k1046
+                + (-(u_panda_joint5 * _k838) - u_panda_joint7 * _k1008
+                    - u_panda_joint6 * _k974
+                    - u_panda_joint4 * (_k60 * _k1047 - _k6 * _k953)
+                    - u_panda_joint2 * _k999 + _k52 * _k953) * _k831
+                + (-(u_panda_joint4 * (_k60 * _k1048 - _k6 * _k924))
+                    - u_panda_joint2 * _k998 - u_panda_joint6 * _k987 + _k52 * _k924
+                    - u_panda_joint5 * _k862 - u_panda_joint7 * _k955) * _k886);
+    let _k1050 = -_k820 - _k830;
+    let _k1051 = -(_k827 * _k0) + _k944 * _k24;
+    let _k1052 = -(_k48 * _k953) + _k1 * _k999;
+    let _k1053 = -(_k1010 * _k0) + _k1000 * _k1;
+    let _k1054 = _k837 * _k1 - _k932 * _k0;
+    let _k1055 = -(_k961 * _k0) + _k1 * _k957;
+    let _k1056 = u_panda_joint1 * _k1050 + u_panda_joint3 * _k1051
+        + u_panda_joint4 * _k1052 + u_panda_joint7 * _k1053 + u_panda_joint5 * _k1054
+        + u_panda_joint6 * _k1055 + _k997 * _k12;
+    let _k1057 = _k950 - _k947;
+    let _k1058 = _k5 * _k945 + _k1007 * _k39;
+    let _k1059 = -(_k48 * _k1007) + _k1 * _k1058;
+    let _k1060 = _k1006 * _k5 + _k1005 * _k6;
+    let _k1061 = _k835 * _k38;
+    let _k1062 = _k37 * _k1004 + _k1061;
+    let _k1063 = -_k1011 - _k1009;
+    let _k1064 = -(_k946 * _k0) + _k1003 * _k24;
+    let _k1065 = _k979 * _k5 + _k6 * _k981;
+    let _k1066 = _k967 + _k980 * _k37;
+    let _k1067 = _k1065 * _k1 - _k0 * _k1066;
+    let _k1068 = _k844 * _k119 + _k6 * _k848;
+    let _k1069 = _k844 * _k127 + _k38 * _k847;
+    let _k1070 = _k1 * _k1068 - _k1069 * _k0;
+    let _k1071 = -_k992 + _k993;
+    let _k1072 = -_k881 - _k885;
+    let _k1073 = _k927 * _k24 - _k874 * _k0;
+    let _k1074 = _k1 * _k965 - _k969 * _k0;
+    let _k1075 = _k998 * _k1 - _k48 * _k924;
+    let _k1076 = -(_k905 * _k0) + _k861 * _k1;
+    let _k1077 = u_panda_joint1 * _k1072 + u_panda_joint3 * _k1073
+        + u_panda_joint6 * _k1074 + u_panda_joint4 * _k1075 + u_panda_joint5 * _k1076
+        + u_panda_joint7 * _k1019 + _k994 * _k12;
+    let _k1078 = -_k954 + _k952;
+    let _k1079 = _k866 - _k867;
+    let _k1080 = -_k824 - _k828;
+    let _k1081 = -_k942 + _k939;
+    let _k1082 = -_k743 - _k742;
+    let _k1083 = -(_k533 * _k0) + _k889 * _k1;
+    let _k1084 = _k893 * _k24 - _k608 * _k0;
+    let _k1085 = _k1 * _k989 - _k48 * _k485;
+    let _k1086 = u_panda_joint6 * _k493 + u_panda_joint1 * _k1082
+        + u_panda_joint5 * _k1083 + _k990 * _k12 + u_panda_joint3 * _k1084
+        + u_panda_joint4 * _k1085;
+    let _k1087 = _k510 - _k897;
+    let _k1088 = -_k687 - _k624;
+    let _k1089 = -_k895 + _k894;
+    let _k1090 = -(_k1086 * _k688
+        + _k610
+            * (-(_k407 * _k893) + _k712 * _k572 + _k1087 * _k406 + _k1088 * _k12
+                + _k1089 * _k187 - _k18 * _k990));
+    let _k1091 = -_k879 - _k875;
+    let _k1092 = _k1 * _k997;
+    let _k1093 = -_k925 + _k922;
+    let _k1094 = -_k909 + _k908;
+    let _k1095 = -_k916 + _k920;
+    let _k1096 = _k988 * _k24 - _k915 * _k0;
+    let _k1097 = _k985 * _k37 - _k807 * _k466;
+    let _k1098 = _k986 * _k6 + _k984 * _k5;
+    let _k1099 = _k979 * _k39 + _k5 * _k913;
+    let _k1100 = _k1 * _k1099 - _k979 * _k48;
+    let _k1101 = -_k966 - _k970;
+    let _k1102 = _k854 * _k6 + _k119 * _k853;
+    let _k1103 = -(_k531 * _k807) + _k127 * _k853;
+    let _k1104 = _k1 * _k1102 - _k1103 * _k0;
+    let _k1105 = -(_k1086 * _k662 + _k661 * _k610);
+    let _k1106 = -_k962 - _k958;
+    let _k1107 = -(_k832 * _k119) + _k6 * _k833;
+    let _k1108 = _k806 * _k531 - _k832 * _k127;
+    let _k1109 = _k1 * _k1107 - _k0 * _k1108;
+    let _k1110 = -(_k941 * _k0) + _k972 * _k24;
+    let _k1111 = _k5 * _k940 + _k973 * _k39;
+    let _k1112 = _k1 * _k1111 - _k48 * _k973;
+    let _k1113 = _k806 * _k466 + _k37 * _k977;
+    let _k1114 = _k975 * _k5 + _k978 * _k6;
+    let _k1115 = -_k901 - _k900;
+    let _k1116 = _k627 - _k628;
+    let _k1117 = _k1 * _k1116 - _k630;
+    let _k1118 = -(_k0 * _k888) + _k563 * _k24;
+    let _k1119 = -_k707 + _k890 * _k6;
+    let _k1120 = -_k705 + _k524;
+    let _k1121 = _k1119 * _k1 - _k1120 * _k0;
+    let _k1122 = -((u_panda_joint1 * _k1115 + u_panda_joint6 * _k659 + _k1087 * _k12
+        + u_panda_joint4 * _k1117 + u_panda_joint3 * _k1118 + u_panda_joint5 * _k1121)
+        * _k610 + _k1086 * _k898);
+    let _k1123 = -_k933 - _k934;
+    let _k1124 = -(_k835 * _k131) + _k835 * _k130;
+    let _k1125 = _k835 * _k134 + _k1 * _k1124;
+    let _k1126 = _k852 * _k24 - _k0 * _k836;
+    let _k1127 = _k839 * _k119 + _k6 * _k841;
+    let _k1128 = _k839 * _k127 + _k1061;
+    let _k1129 = -_k906 - _k904;
+    let _k1130 = -(_k131 * _k856) + _k130 * _k856;
+    let _k1131 = _k134 * _k856 + _k1 * _k1130;
+    let _k1132 = _k847 * _k127 + _k1001;
+    let _k1133 = _k6 * _k858 + _k847 * _k119;
+    let _k1134 = _k24 * _k865 - _k860 * _k0;
+    let _k1135 = _k1022 * _k24 - _k893 * _k0;
+    let _k1136 = -(_k65 * _k485) - _k66 * _k485;
+    let _k1137 = -_k1025 - _k1026;
+    let _k1138 = -((u_panda_joint3 * _k1135 - _k13 * _k893 + u_panda_joint4 * _k1136
+        + u_panda_joint5 * _k1118 + u_panda_joint1 * _k1137 + u_panda_joint6 * _k657)
+        * _k610 + _k1086 * _k5 * _k893);
+    let _k1139 = -(_k66 * _k953) - _k65 * _k953;
+    let _k1140 = -_k1030 - _k1029;
+    let _k1141 = -(_k66 * _k924) - _k65 * _k924;
+    let _k1142 = -_k1032 - _k1033;
+    let _k1143 = -_k1042 - _k1043;
+    let _k1144 = _k5 * _k924 + _k1048 * _k39;
+    let _k1145 = _k1047 * _k39 + _k5 * _k953;
+    let _k1146 = -_k1036 - _k1035;
+    let _k1147 = -_k1039 - _k1038;
+    let _k1148 = _k506 + _k479 * _k39;
+    let _k1149 = _k1148 * _k1 - _k48 * _k479;
+    let _k1150 = -(_k1086 * _k896
+        + _k610
+            * (_k1089 * _k12 + u_panda_joint3 * _k1136 + u_panda_joint1 * _k1147
+                + u_panda_joint5 * _k1117 + u_panda_joint6 * _k656
+                + u_panda_joint4 * _k1149));
+    let _k1151 = _k7 * _k994;
+    let _k1152 = _k990 * _k7;
+    let _k1153 = _k686 - _k689;
+    let _k1154 = -((-_k1152 + u_panda_joint1 * _k1153 + u_panda_joint6 * _k658
+        + u_panda_joint3 * _k1137 + u_panda_joint4 * _k1147 + u_panda_joint5 * _k1115)
+        * _k610);
+    let _k1155 = _k997 * _k7;
+    let _k1156 = u_panda_joint7
+        * (-(_k951 * _k1056
+            + _k930
+                * (_k1057 * _k12 + u_panda_joint4 * _k1059
+                    + u_panda_joint7 * (_k1 * _k1060 - _k1062 * _k0)
+                    + u_panda_joint1 * _k1063 + u_panda_joint3 * _k1064
+                    + u_panda_joint6 * _k1067 + u_panda_joint5 * _k1070))
+            - (_k1071 * _k1056 + _k1077 * _k930))
+        + u_panda_joint2
+            * (-(_k829 * _k1056
+                + (-(_k18 * _k997) - _k944 * _k407 + _k1078 * _k187 + _k1079 * _k406
+                    + _k1080 * _k12 + u_panda_joint7 * _k1 * _k1057 + _k712 * _k1081)
+                    * _k930) + _k1090
+                - ((_k1091 * _k12 + u_panda_joint7 * _k1092 + _k187 * _k1093
+                    - _k18 * _k994 + _k1094 * _k406 - _k927 * _k407 + _k712 * _k1095)
+                    * _k1071 + _k880 * _k1077))
+        + u_panda_joint6
+            * (-(_k1071
+                * (u_panda_joint7 * _k1055 + u_panda_joint3 * _k1096
+                    + u_panda_joint6 * (-(_k0 * _k1097) + _k1 * _k1098)
+                    + u_panda_joint4 * _k1100 + u_panda_joint1 * _k1101
+                    + u_panda_joint5 * _k1104 + _k12 * _k1095) + _k1077 * _k921) + _k1105
+                - ((u_panda_joint1 * _k1106 + u_panda_joint5 * _k1109
+                    + u_panda_joint3 * _k1110 + u_panda_joint4 * _k1112 + _k1081 * _k12
+                    + u_panda_joint6 * (-(_k1113 * _k0) + _k1114 * _k1)
+                    + u_panda_joint7 * _k1067) * _k930 + _k943 * _k1056))
+        + u_panda_joint5
+            * (_k1122
+                - (_k868 * _k1056
+                    + (u_panda_joint1 * _k1123 + u_panda_joint4 * _k1125
+                        + u_panda_joint3 * _k1126 + u_panda_joint6 * _k1109
+                        + _k1079 * _k12 + u_panda_joint7 * _k1070
+                        + u_panda_joint5 * (_k1127 * _k1 - _k1128 * _k0)) * _k930)
+                - (_k1071
+                    * (u_panda_joint1 * _k1129 + _k1094 * _k12 + u_panda_joint4 * _k1131
+                        + u_panda_joint7 * _k1054 + u_panda_joint6 * _k1104
+                        + u_panda_joint5 * (-(_k0 * _k1132) + _k1 * _k1133)
+                        + u_panda_joint3 * _k1134) + _k1077 * _k910))
+        + u_panda_joint3
+            * (_k1138
+                - (_k944 * _k5 * _k1056
+                    + (u_panda_joint5 * _k1126 + u_panda_joint6 * _k1110
+                        + u_panda_joint3 * (_k1020 * _k24 - _k944 * _k0)
+                        + u_panda_joint4 * _k1139 - _k944 * _k13
+                        + u_panda_joint7 * _k1064 + u_panda_joint1 * _k1140) * _k930)
+                - (_k1071
+                    * (u_panda_joint7 * _k1051 + u_panda_joint6 * _k1096
+                        + u_panda_joint5 * _k1134 + u_panda_joint4 * _k1141
+                        + u_panda_joint1 * _k1142 - _k927 * _k13
+                        + u_panda_joint3 * (_k1024 * _k24 - _k927 * _k0))
+                    + _k927 * _k1077 * _k5))
+        + u_panda_joint4
+            * (-(_k1071
+                * (u_panda_joint1 * _k1143 + u_panda_joint7 * _k1052 + _k12 * _k1093
+                    + u_panda_joint3 * _k1141 + u_panda_joint6 * _k1100
+                    + u_panda_joint4 * (-(_k1048 * _k48) + _k1 * _k1144)
+                    + u_panda_joint5 * _k1131) + _k1077 * _k926)
+                - (_k955 * _k1056
+                    + _k930
+                        * (u_panda_joint3 * _k1139
+                            + u_panda_joint4 * (_k1 * _k1145 - _k1047 * _k48)
+                            + _k1078 * _k12 + u_panda_joint5 * _k1125
+                            + u_panda_joint7 * _k1059 + u_panda_joint1 * _k1146
+                            + u_panda_joint6 * _k1112)) + _k1150)
+        + u_panda_joint1
+            * (-(_k1071
+                * (-_k1151 + u_panda_joint7 * _k1050 + u_panda_joint5 * _k1129
+                    + u_panda_joint4 * _k1143 + u_panda_joint3 * _k1142
+                    + u_panda_joint1 * (_k1015 - _k1014) + u_panda_joint6 * _k1101))
+                + _k1154
+                - (u_panda_joint4 * _k1146 + u_panda_joint6 * _k1106
+                    + u_panda_joint3 * _k1140 - _k1155 + u_panda_joint5 * _k1123
+                    + u_panda_joint7 * _k1063 + u_panda_joint1 * (_k1017 - _k1018))
+                    * _k930);
+    let _k1157 = u_panda_joint1 * _k690 + _k1152 + u_panda_joint6 * _k548
+        + u_panda_joint3 * _k1027 + u_panda_joint4 * _k1040 + u_panda_joint5 * _k902;
+    let _k1158 = _k1157 * _k1085;
+    let _k1159 = _k924 * _k50 - _k924 * _k49;
+    let _k1160 = -(_k150 * _k856) + _k0 * _k1130;
+    let _k1161 = _k1099 * _k0 + _k979 * _k41;
+    let _k1162 = u_panda_joint4 * _k1044 + u_panda_joint5 * _k907 + _k1151
+        + u_panda_joint7 * _k831 + u_panda_joint6 * _k971 + u_panda_joint1 * _k1016
+        + u_panda_joint3 * _k1034;
+    let _k1163 = u_panda_joint6 * _k963 + u_panda_joint7 * _k1012
+        + u_panda_joint3 * _k1031 + u_panda_joint5 * _k935 + u_panda_joint4 * _k1037
+        + u_panda_joint1 * _k1019 + _k1155;
+    let _k1164 = -(_k953 * _k49) + _k953 * _k50;
+    let _k1165 = _k973 * _k41 + _k1111 * _k0;
+    let _k1166 = _k0 * _k1058 + _k1007 * _k41;
+    let _k1167 = _k1124 * _k0 - _k835 * _k150;
+    let _k1168 = _k485 * _k50 - _k485 * _k49;
+    let _k1169 = _k1148 * _k0 + _k479 * _k41;
+    let _k1170 = _k746 + _k1116 * _k0;
+    let _k1171 = (u_panda_joint3 * _k1168 + u_panda_joint4 * _k1169 + _k1089 * _k7
+        + u_panda_joint1 * _k1085 + u_panda_joint6 * _k619 + u_panda_joint5 * _k1170)
+        * _k690;
+    let _k1172 = _k941 * _k1 + _k972 * _k16;
+    let _k1173 = _k1 * _k1108 + _k1107 * _k0;
+    let _k1174 = _k1065 * _k0 + _k1 * _k1066;
+    let _k1175 = _k988 * _k16 + _k915 * _k1;
+    let _k1176 = _k1 * _k1103 + _k1102 * _k0;
+    let _k1177 = _k493 * _k1157;
+    let _k1178 = _k730 * _k690;
+    let _k1179 = _k0 * _k1068 + _k1069 * _k1;
+    let _k1180 = _k16 * _k1003 + _k946 * _k1;
+    let _k1181 = _k1086 * _k690;
+    let _k1182 = _k1157 * _k1082;
+    let _k1183 = _k563 * _k16 + _k1 * _k888;
+    let _k1184 = _k1120 * _k1 + _k1119 * _k0;
+    let _k1185 = (_k1087 * _k7 + u_panda_joint4 * _k1170 + u_panda_joint1 * _k1083
+        + u_panda_joint3 * _k1183 + u_panda_joint5 * _k1184 + u_panda_joint6 * _k569)
+        * _k690;
+    let _k1186 = _k1 * _k836 + _k852 * _k16;
+    let _k1187 = _k16 * _k865 + _k1 * _k860;
+    let _k1188 = _k1083 * _k1157;
+    let _k1189 = (_k440 * _k1087 + _k1088 * _k7 + _k990 * _k2 - _k441 * _k893
+        + _k1089 * _k207 + _k761 * _k572) * _k690;
+    let _k1190 = _k1 * _k990;
+    let _k1191 = _k1190 * _k1157;
+    let _k1192 = u_panda_joint7 * _k0;
+    let _k1193 = _k1157 * _k1084;
+    let _k1194 = _k1022 * _k16 + _k1 * _k893;
+    let _k1195 = (u_panda_joint1 * _k1084 + u_panda_joint5 * _k1183
+        + u_panda_joint4 * _k1168 + u_panda_joint6 * _k599 + u_panda_joint3 * _k1194
+        - _k8 * _k893) * _k690;
+    let _k1196 = u_panda_joint4
+        * (_k1158
+            + (_k7 * _k1093 + u_panda_joint4 * (_k0 * _k1144 + _k1048 * _k41)
+                + u_panda_joint3 * _k1159 + u_panda_joint5 * _k1160
+                + u_panda_joint6 * _k1161 + u_panda_joint7 * _k1037
+                + u_panda_joint1 * _k1075) * _k1016 + _k1162 * _k1075 + _k1163 * _k1052
+            + _k1019
+                * (u_panda_joint3 * _k1164 + u_panda_joint6 * _k1165
+                    + u_panda_joint4 * (_k1145 * _k0 + _k1047 * _k41) + _k1078 * _k7
+                    + u_panda_joint7 * _k1166 + u_panda_joint1 * _k1052
+                    + u_panda_joint5 * _k1167) + _k1171)
+        + u_panda_joint6
+            * (_k1162 * _k1074 + _k1163 * _k1055
+                + _k1019
+                    * (u_panda_joint4 * _k1165 + u_panda_joint3 * _k1172
+                        + u_panda_joint5 * _k1173
+                        + u_panda_joint6 * (_k1113 * _k1 + _k1114 * _k0)
+                        + u_panda_joint7 * _k1174 + _k1081 * _k7
+                        + u_panda_joint1 * _k1055)
+                + _k1016
+                    * (_k7 * _k1095 + u_panda_joint3 * _k1175 + u_panda_joint4 * _k1161
+                        + u_panda_joint7 * _k963 + u_panda_joint1 * _k1074
+                        + u_panda_joint6 * (_k1098 * _k0 + _k1 * _k1097)
+                        + u_panda_joint5 * _k1176) + _k1177 + _k1178)
+        + u_panda_joint7
+            * (_k1162 * _k1019 + _k1163 * _k1016 + _k1163 * _k1053
+                + _k1019
+                    * (_k1057 * _k7 + u_panda_joint5 * _k1179 + u_panda_joint1 * _k1053
+                        + u_panda_joint7 * (_k1060 * _k0 + _k1062 * _k1)
+                        + u_panda_joint4 * _k1166 + u_panda_joint3 * _k1180
+                        + u_panda_joint6 * _k1174))
+        + u_panda_joint1
+            * (_k1163 * _k1050 + _k1181 + _k1162 * _k1072 + _k1182 + _k1019 * _k1056
+                + _k1077 * _k1016)
+        + u_panda_joint5
+            * (_k1185 + _k1162 * _k1076
+                + _k1019
+                    * (u_panda_joint7 * _k1179 + u_panda_joint1 * _k1054 + _k1079 * _k7
+                        + u_panda_joint3 * _k1186 + u_panda_joint6 * _k1173
+                        + u_panda_joint4 * _k1167
+                        + u_panda_joint5 * (_k1 * _k1128 + _k1127 * _k0))
+                + _k1016
+                    * (u_panda_joint6 * _k1176 + u_panda_joint1 * _k1076
+                        + u_panda_joint5 * (_k1 * _k1132 + _k1133 * _k0) + _k1094 * _k7
+                        + u_panda_joint3 * _k1187 + u_panda_joint7 * _k935
+                        + u_panda_joint4 * _k1160) + _k1188 + _k1163 * _k1054)
+        + u_panda_joint2
+            * (_k1189 + _k1163 * _k1092 + _k1191 + _k1162 * _k1 * _k994
+                + _k1019
+                    * (_k997 * _k2 + _k1057 * _k1192 + _k1080 * _k7 + _k1079 * _k440
+                        + _k1078 * _k207 + _k761 * _k1081 - _k944 * _k441)
+                + _k1016
+                    * (_k997 * _k1192 - _k927 * _k441 + _k1093 * _k207 + _k440 * _k1094
+                        + _k761 * _k1095 + _k994 * _k2 + _k1091 * _k7))
+        + u_panda_joint3
+            * (_k1193 + _k1195
+                + _k1019
+                    * (u_panda_joint7 * _k1180 + u_panda_joint6 * _k1172
+                        + u_panda_joint3 * (_k944 * _k1 + _k1020 * _k16) - _k944 * _k8
+                        + u_panda_joint5 * _k1186 + u_panda_joint1 * _k1051
+                        + u_panda_joint4 * _k1164) + _k1162 * _k1073
+                + _k1016
+                    * (u_panda_joint1 * _k1073 + u_panda_joint7 * _k1031
+                        + u_panda_joint6 * _k1175
+                        + u_panda_joint3 * (_k927 * _k1 + _k1024 * _k16)
+                        + u_panda_joint4 * _k1159 + u_panda_joint5 * _k1187
+                        - _k927 * _k8) + _k1163 * _k1051);
+    let _k1197 = _k224 + _k225 + _k768 + 0.107 * _k1136;
+    let _k1198 = _k32 * _k893;
+    let _k1199 = _k220 + _k221 + _k770 - 0.107 * _k1198 + _k222;
+    let _k1200 = 0.088 * _k641;
+    let _k1201 = 0.107 * _k657 + _k1200;
+    let _k1202 = 0.088 * _k681;
+    let _k1203 = _k1202 + 0.107 * _k1118;
+    let _k1204 = 0.107 * _k1137 + _k227 + _k228 + _k229 + _k765;
+    let _k1205 = 0.088 * _k700;
+    let _k1206 = 0.107 * _k1115 + _k1205;
+    let _k1207 = _k772 + _k238 + 0.107 * _k1147 + _k239;
+    let _k1208 = _k778 + _k101 + _k102 - 0.107 * _k995 + _k241 + _k242;
+    let _k1209 = 0.088 * _k645;
+    let _k1210 = _k1209 + 0.107 * _k658;
+    let _k1211 = 0.088 * _k643;
+    let _k1212 = 0.088 * _k637;
+    let _k1213 = 0.107 * _k659 + _k1212;
+    let _k1214 = 0.088 * _k639;
+    let _k1215 = _k1214 + 0.107 * _k656;
+    let _k1216 = 0.088 * _k759;
+    let _k1217 = _k1216 + 0.107 * _k760;
+    let _k1218 = 0.088 * _k667;
+    let _k1219 = _k1218 + 0.107 * _k1117;
+    let _k1220 = _k1 * _k1089;
+    let _k1221 = 0.107 * _k1220 + _k233 + _k234 + _k774;
+    let _k1222 = _k1088 * _k1;
+    let _k1223 = 0.088 * _k703 * _k1;
+    let _k1224 = _k1087 * _k1;
+    let _k1225 = _k1223 + 0.107 * _k1224;
+    let _k1226 = 0.088 * _k697;
+    let _k1227 = u_panda_joint3
+        * (u_panda_joint4 * _k1197 + u_panda_joint2 * _k1199 + u_panda_joint6 * _k1201
+            + u_panda_joint5 * _k1203
+            + u_panda_joint3 * (_k767 + _k106 + _k231 + 0.107 * _k1135 + _k232)
+            + u_panda_joint1 * _k1204)
+        + u_panda_joint1
+            * (u_panda_joint1 * (_k106 + _k246 + 0.107 * _k1153 + _k105 + _k247 + _k780)
+                + u_panda_joint5 * _k1206 + u_panda_joint4 * _k1207
+                + u_panda_joint2 * _k1208 + u_panda_joint6 * _k1210
+                + u_panda_joint3 * _k1204)
+        + u_panda_joint6
+            * (u_panda_joint6 * (_k1211 + 0.107 * _k527) + u_panda_joint5 * _k1213
+                + u_panda_joint3 * _k1201 + u_panda_joint4 * _k1215
+                + u_panda_joint1 * _k1210 + u_panda_joint2 * _k1217)
+        + u_panda_joint4
+            * (u_panda_joint6 * _k1215 + u_panda_joint5 * _k1219
+                + u_panda_joint3 * _k1197
+                + u_panda_joint4 * (_k236 + 0.107 * _k1149 + _k776 + _k237)
+                + u_panda_joint1 * _k1207 + u_panda_joint2 * _k1221)
+        + u_panda_joint2
+            * (u_panda_joint1 * _k1208
+                + u_panda_joint2
+                    * (_k244 + _k777 + _k104 + _k105 + _k245 + 0.107 * _k1222)
+                + u_panda_joint5 * _k1225 + u_panda_joint3 * _k1199
+                + u_panda_joint6 * _k1217 + u_panda_joint4 * _k1221)
+        + u_panda_joint5
+            * (u_panda_joint5 * (_k1226 + 0.107 * _k1121) + u_panda_joint1 * _k1206
+                + u_panda_joint3 * _k1203 + u_panda_joint6 * _k1213
+                + u_panda_joint2 * _k1225 + u_panda_joint4 * _k1219);
+    let _k1228 = 0.088 * _k753;
+    let _k1229 = 0.107 * _k1170 + _k1228;
+    let _k1230 = 0.088 * _k659;
+    let _k1231 = _k1230 + 0.107 * _k1083;
+    let _k1232 = _k1087 * _k0;
+    let _k1233 = 0.088 * _k703 * _k0;
+    let _k1234 = 0.107 * _k1232 + _k1233;
+    let _k1235 = 0.088 * _k749;
+    let _k1236 = 0.088 * _k724;
+    let _k1237 = 0.107 * _k1183 + _k1236;
+    let _k1238 = 0.088 * _k565;
+    let _k1239 = 0.107 * _k569 + _k1238;
+    let _k1240 = 0.088 * _k593;
+    let _k1241 = 0.107 * _k599 + _k1240;
+    let _k1242 = _k258 + _k259 + 0.107 * _k1084 + _k781 + _k260;
+    let _k1243 = _k30 * _k893;
+    let _k1244 = _k251 + _k786 + _k252 - 0.107 * _k1243 + _k253;
+    let _k1245 = _k255 + _k256 + _k784 + 0.107 * _k1168;
+    let _k1246 = 0.088 * _k614;
+    let _k1247 = _k1246 + 0.107 * _k619;
+    let _k1248 = 0.088 * _k603;
+    let _k1249 = 0.088 * _k527;
+    let _k1250 = _k1249 + 0.107 * _k493;
+    let _k1251 = 0.088 * _k583;
+    let _k1252 = _k1251 + 0.107 * _k573;
+    let _k1253 = _k793 + _k272 + _k107 + 0.107 * _k1190 + _k108 + _k273;
+    let _k1254 = _k1089 * _k0;
+    let _k1255 = 0.107 * _k1254 + _k262 + _k791 + _k263;
+    let _k1256 = _k1088 * _k0;
+    let _k1257 = _k788 + 0.107 * _k1085 + _k265 + _k266;
+    let _k1258 = u_panda_joint5
+        * (u_panda_joint4 * _k1229 + u_panda_joint1 * _k1231 + u_panda_joint2 * _k1234
+            + u_panda_joint5 * (_k1235 + 0.107 * _k1184) + u_panda_joint3 * _k1237
+            + u_panda_joint6 * _k1239)
+        + u_panda_joint3
+            * (u_panda_joint3 * (_k249 + _k783 + _k112 + _k250 + 0.107 * _k1194)
+                + u_panda_joint6 * _k1241 + u_panda_joint1 * _k1242
+                + u_panda_joint2 * _k1244 + u_panda_joint4 * _k1245
+                + u_panda_joint5 * _k1237)
+        + u_panda_joint6
+            * (u_panda_joint4 * _k1247 + u_panda_joint5 * _k1239
+                + u_panda_joint6 * (0.107 * _k545 + _k1248) + u_panda_joint1 * _k1250
+                + u_panda_joint3 * _k1241 + u_panda_joint2 * _k1252)
+        + u_panda_joint2
+            * (u_panda_joint1 * _k1253 + u_panda_joint6 * _k1252
+                + u_panda_joint3 * _k1244 + u_panda_joint4 * _k1255
+                + u_panda_joint5 * _k1234
+                + u_panda_joint2
+                    * (_k270 + 0.107 * _k1256 + _k110 + _k111 + _k795 + _k271))
+        + u_panda_joint4
+            * (u_panda_joint3 * _k1245 + u_panda_joint5 * _k1229
+                + u_panda_joint2 * _k1255 + u_panda_joint1 * _k1257
+                + u_panda_joint4 * (_k268 + 0.107 * _k1169 + _k269 + _k790)
+                + u_panda_joint6 * _k1247)
+        + u_panda_joint1
+            * (u_panda_joint4 * _k1257
+                + u_panda_joint1
+                    * (_k796 + _k112 + _k275 + 0.107 * _k1082 + _k276 + _k111)
+                + u_panda_joint2 * _k1253 + u_panda_joint3 * _k1242
+                + u_panda_joint5 * _k1231 + u_panda_joint6 * _k1250);
+    let _k1259 = _k6 * _k893;
+    let _k1260 = -(0.107 * _k1259) + _k280 + _k802 + _k281 + _k282;
+    let _k1261 = _k55 * _k485;
+    let _k1262 = 0.107 * _k1261 + _k798 + _k287 + _k288;
+    let _k1263 = -(0.088 * _k673);
+    let _k1264 = _k1263 - 0.107 * _k677;
+    let _k1265 = -(0.088 * _k554 * _k5);
+    let _k1266 = _k5 * _k563;
+    let _k1267 = _k1265 - 0.107 * _k1266;
+    let _k1268 = _k5 * _k1022;
+    let _k1269 = _k800 - 0.107 * _k989 + _k284 + _k285;
+    let _k1270 = -(0.088 * _k520);
+    let _k1271 = -(0.107 * _k473) + _k1270;
+    let _k1272 = -(0.088 * _k560);
+    let _k1273 = _k1272 - 0.107 * _k887;
+    let _k1274 = -(0.088 * _k515);
+    let _k1275 = -(0.107 * _k465) + _k1274;
+    let _k1276 = -(0.088 * _k507);
+    let _k1277 = _k1276 - 0.107 * _k459;
+    let _k1278 = -(0.088 * _k503);
+    let _k1279 = -(0.088 * _k558);
+    let _k1280 = _k1279 - 0.107 * _k889;
+    let _k1281 = -(0.088 * _k550);
+    let _k1282 = u_panda_joint3
+        * (u_panda_joint2 * _k1260 + u_panda_joint4 * _k1262 + u_panda_joint6 * _k1264
+            + u_panda_joint5 * _k1267
+            + u_panda_joint3 * (-(0.107 * _k1268) + _k805 + _k290 + _k291 + _k114))
+        + u_panda_joint4
+            * (u_panda_joint2 * _k1269 + u_panda_joint6 * _k1271
+                + u_panda_joint3 * _k1262 + u_panda_joint5 * _k1273
+                + u_panda_joint4 * (_k797 + _k278 - 0.107 * _k1045 + _k279))
+        + u_panda_joint6
+            * (u_panda_joint5 * _k1275 + u_panda_joint4 * _k1271
+                + u_panda_joint3 * _k1264 + u_panda_joint2 * _k1277
+                + u_panda_joint6 * (_k1278 - 0.107 * _k488))
+        + u_panda_joint2
+            * (u_panda_joint5 * _k1280
+                + u_panda_joint2
+                    * (_k804 + _k278 + _k113 - 0.107 * _k990 + _k279 + _k114)
+                + u_panda_joint6 * _k1277 + u_panda_joint3 * _k1260
+                + u_panda_joint4 * _k1269)
+        + u_panda_joint5
+            * (u_panda_joint2 * _k1280 + u_panda_joint4 * _k1273
+                + u_panda_joint6 * _k1275 + u_panda_joint3 * _k1267
+                + u_panda_joint5 * (-(0.107 * _k891) + _k1281));
+    let _k1283 = 0.7071067811865475 * _k807 - 0.7071067811865476 * _k806;
+    let _k1284 = _k448 * _k1283;
+    let _k1285 = 0.7071067811865475 * _k806 + 0.7071067811865476 * _k807;
+    let _k1286 = _k293 * _k1285;
+    let _k1287 = _k1284 + _k1286;
+    let _k1288 = _k1287 * _k116;
+    let _k1289 = _k455 * _k1283;
+    let _k1290 = -_k1289;
+    let _k1291 = -_k1288 + _k1290;
+    let _k1292 = _k60 * _k1291;
+    let _k1293 = _k450 * _k1283;
+    let _k1294 = _k117 * _k1287;
+    let _k1295 = -_k1293 + _k1294;
+    let _k1296 = _k1295 * _k6;
+    let _k1297 = _k1292 - _k1296;
+    let _k1298 = u_panda_joint4 * _k1297;
+    let _k1299 = -(0.7071067811865476 * _k807) - 0.7071067811865475 * _k806;
+    let _k1300 = _k1299 * _k448 + _k293 * _k1283;
+    let _k1301 = -(_k1299 * _k450) + _k117 * _k1300;
+    let _k1302 = _k1299 * _k446;
+    let _k1303 = _k294 * _k1283;
+    let _k1304 = _k1302 - _k1303;
+    let _k1305 = _k38 * _k1301 - _k37 * _k1304;
+    let _k1306 = _k5 * _k1305;
+    let _k1307 = _k455 * _k1299;
+    let _k1308 = _k116 * _k1300;
+    let _k1309 = _k1307 + _k1308;
+    let _k1310 = _k1309 * _k6;
+    let _k1311 = _k1306 - _k1310;
+    let _k1312 = u_panda_joint7 * _k1311;
+    let _k1313 = _k483 * _k1283;
+    let _k1314 = _k1283 * _k484;
+    let _k1315 = -_k1313 + _k1314;
+    let _k1316 = _k1315 * _k6;
+    let _k1317 = _k474 * _k1283;
+    let _k1318 = -(_k478 * _k1283) - _k1283 * _k477;
+    let _k1319 = _k37 * _k1317 + _k38 * _k1318;
+    let _k1320 = _k5 * _k1319;
+    let _k1321 = -_k1316 + _k1320;
+    let _k1322 = u_panda_joint6 * _k1321;
+    let _k1323 = _k1295 * _k38;
+    let _k1324 = _k1283 * _k446;
+    let _k1325 = _k1285 * _k294;
+    let _k1326 = _k1324 - _k1325;
+    let _k1327 = _k37 * _k1326;
+    let _k1328 = _k1323 - _k1327;
+    let _k1329 = _k1328 * _k6;
+    let _k1330 = _k1288 + _k1289;
+    let _k1331 = _k5 * _k1330;
+    let _k1332 = _k1329 + _k1331;
+    let _k1333 = u_panda_joint2 * _k1332;
+    let _k1334 = _k1295 * _k37;
+    let _k1335 = _k38 * _k1326;
+    let _k1336 = -_k1334 - _k1335;
+    let _k1337 = _k1336 * _k43;
+    let _k1338 = -_k1324 + _k1325;
+    let _k1339 = -(_k1287 * _k37) + _k1338 * _k159;
+    let _k1340 = _k5 * _k1339;
+    let _k1341 = _k1338 * _k137;
+    let _k1342 = _k1340 - _k1341;
+    let _k1343 = u_panda_joint5 * _k1342;
+    let _k1344 = -_k1298 - _k1312 - _k1322 - _k1333 - _k1337 - _k1343;
+    let _k1345 = _k1328 * _k1;
+    let _k1346 = _k1336 * _k16;
+    let _k1347 = _k1345 + _k1346;
+    let _k1348 = _k38 * _k1317;
+    let _k1349 = _k1318 * _k37;
+    let _k1350 = _k1348 - _k1349;
+    let _k1351 = _k1327 - _k1323;
+    let _k1352 = _k1338 * _k127;
+    let _k1353 = _k1287 * _k38;
+    let _k1354 = -_k1352 - _k1353;
+    let _k1355 = _k37 * _k1301;
+    let _k1356 = _k38 * _k1304;
+    let _k1357 = -_k1355 - _k1356;
+    let _k1358 = _k1332 * _k0;
+    let _k1359 = _k1334 + _k1335;
+    let _k1360 = _k1359 * _k1;
+    let _k1361 = _k1358 + _k1360;
+    let _k1362 = _k455 * _k1285;
+    let _k1363 = -_k1362;
+    let _k1364 = _k1285 * _k448;
+    let _k1365 = -(0.7071067811865475 * _k807) + 0.7071067811865476 * _k806;
+    let _k1366 = _k293 * _k1365;
+    let _k1367 = _k1364 + _k1366;
+    let _k1368 = _k1367 * _k116;
+    let _k1369 = _k1363 - _k1368;
+    let _k1370 = _k1285 * _k446;
+    let _k1371 = _k1365 * _k294;
+    let _k1372 = -_k1370 + _k1371;
+    let _k1373 = _k1372 * _k127;
+    let _k1374 = _k1367 * _k38;
+    let _k1375 = -_k1373 - _k1374;
+    let _k1376 = -_k1371 + _k1370;
+    let _k1377 = _k38 * _k1376;
+    let _k1378 = _k1367 * _k117;
+    let _k1379 = _k450 * _k1285;
+    let _k1380 = _k1378 - _k1379;
+    let _k1381 = _k37 * _k1380;
+    let _k1382 = -_k1377 - _k1381;
+    let _k1383 = _k38 * _k1380;
+    let _k1384 = _k37 * _k1376;
+    let _k1385 = -_k1383 + _k1384;
+    let _k1386 = _k474 * _k1285;
+    let _k1387 = _k38 * _k1386;
+    let _k1388 = -(_k1285 * _k477) - _k1285 * _k478;
+    let _k1389 = _k1388 * _k37;
+    let _k1390 = _k1387 - _k1389;
+    let _k1391 = _k1381 + _k1377;
+    let _k1392 = _k1 * _k1391;
+    let _k1393 = -_k1384 + _k1383;
+    let _k1394 = _k6 * _k1393;
+    let _k1395 = _k1368 + _k1362;
+    let _k1396 = _k1395 * _k5;
+    let _k1397 = _k1394 + _k1396;
+    let _k1398 = _k1397 * _k0;
+    let _k1399 = _k1392 + _k1398;
+    let _k1400 = _k1 * _k1393;
+    let _k1401 = _k1382 * _k16;
+    let _k1402 = _k1400 + _k1401;
+    let _k1403 = -(_k1367 * _k37) + _k1372 * _k159;
+    let _k1404 = _k5 * _k1403;
+    let _k1405 = _k1372 * _k137;
+    let _k1406 = _k1404 - _k1405;
+    let _k1407 = _k1388 * _k38 + _k1386 * _k37;
+    let _k1408 = _k5 * _k1407;
+    let _k1409 = _k483 * _k1285;
+    let _k1410 = _k1285 * _k484;
+    let _k1411 = -_k1409 + _k1410;
+    let _k1412 = _k6 * _k1411;
+    let _k1413 = _k1408 - _k1412;
+    let _k1414 = _k60 * _k1369;
+    let _k1415 = _k6 * _k1380;
+    let _k1416 = _k1414 - _k1415;
+    let _k1417 = _k1328 * _k5;
+    let _k1418 = _k1330 * _k6;
+    let _k1419 = _k1417 - _k1418;
+    let _k1420 = -(_k43 * _k1382) - u_panda_joint2 * _k1397 - u_panda_joint5 * _k1406
+        - u_panda_joint6 * _k1413 - u_panda_joint4 * _k1416 - u_panda_joint7 * _k1419;
+    let _k1421 = -_k1302 + _k1303;
+    let _k1422 = _k1421 * _k159 - _k37 * _k1300;
+    let _k1423 = -(_k1421 * _k137) + _k5 * _k1422;
+    let _k1424 = _k293 * _k1299 + _k1365 * _k448;
+    let _k1425 = _k117 * _k1424 - _k450 * _k1365;
+    let _k1426 = -(_k1299 * _k294) + _k1365 * _k446;
+    let _k1427 = _k38 * _k1425 - _k37 * _k1426;
+    let _k1428 = _k455 * _k1365 + _k1424 * _k116;
+    let _k1429 = _k5 * _k1427 - _k6 * _k1428;
+    let _k1430 = _k1309 * _k5 + _k6 * _k1305;
+    let _k1431 = u_panda_joint2 * _k1430;
+    let _k1432 = _k43 * _k1357;
+    let _k1433 = _k1299 * _k484 - _k483 * _k1299;
+    let _k1434 = -(_k1299 * _k477) - _k1299 * _k478;
+    let _k1435 = _k1434 * _k38 + _k1299 * _k475;
+    let _k1436 = -(_k1433 * _k6) + _k1435 * _k5;
+    let _k1437 = -_k1308 - _k1307;
+    let _k1438 = -(_k6 * _k1301) + _k60 * _k1437;
+    let _k1439 = u_panda_joint4 * _k1438;
+    let _k1440 = _k1355 + _k1356;
+    let _k1441 = _k1440 * _k1;
+    let _k1442 = _k1430 * _k0;
+    let _k1443 = _k1441 + _k1442;
+    let _k1444 = _k512 * _k1283 + _k159 * _k1317;
+    let _k1445 = _k5 * _k1444 - _k1317 * _k137;
+    let _k1446 = -(_k456 * _k1283) + _k1290;
+    let _k1447 = _k1293 - _k449 * _k1283;
+    let _k1448 = _k447 * _k1283 + _k38 * _k1447;
+    let _k1449 = -(_k1446 * _k6) + _k5 * _k1448;
+    let _k1450 = -_k1314 + _k1313;
+    let _k1451 = -(_k1318 * _k6) + _k60 * _k1450;
+    let _k1452 = _k1315 * _k5 + _k6 * _k1319;
+    let _k1453 = -_k1348 + _k1349;
+    let _k1454 = _k1 * _k1453;
+    let _k1455 = _k1452 * _k0;
+    let _k1456 = _k1454 + _k1455;
+    let _k1457 = _k1379 - _k449 * _k1285;
+    let _k1458 = _k38 * _k1457 + _k1285 * _k447;
+    let _k1459 = _k1363 - _k456 * _k1285;
+    let _k1460 = _k6 * _k1407 + _k5 * _k1411;
+    let _k1461 = _k1285 * _k512 + _k1386 * _k159;
+    let _k1462 = -(_k1386 * _k137) + _k5 * _k1461;
+    let _k1463 = -_k1410 + _k1409;
+    let _k1464 = -(_k1388 * _k6) + _k60 * _k1463;
+    let _k1465 = -_k1387 + _k1389;
+    let _k1466 = _k1 * _k1465;
+    let _k1467 = _k0 * _k1460;
+    let _k1468 = _k1466 + _k1467;
+    let _k1469 = _k1369 * _k39 + _k5 * _k1380;
+    let _k1470 = _k0 * _k1469;
+    let _k1471 = _k1369 * _k41;
+    let _k1472 = _k1470 + _k1471;
+    let _k1473 = _k1291 * _k41;
+    let _k1474 = _k1295 * _k5 + _k1291 * _k39;
+    let _k1475 = _k1474 * _k0;
+    let _k1476 = _k1473 + _k1475;
+    let _k1477 = -(_k1372 * _k125) - _k124 * _k1372;
+    let _k1478 = _k1379 - _k1378;
+    let _k1479 = -(_k1338 * _k125) - _k1338 * _k124;
+    let _k1480 = _k1293 - _k1294;
+    let _k1481 = _k60 * _k1480 - _k1291 * _k6;
+    let _k1482 = _k1332 * _k1;
+    let _k1483 = _k1359 * _k0;
+    let _k1484 = _k1482 - _k1483;
+    let _k1485 = _k1391 * _k0;
+    let _k1486 = _k1 * _k1397;
+    let _k1487 = -_k1485 + _k1486;
+    let _k1488 = _k1373 + _k1374;
+    let _k1489 = _k1 * _k1488;
+    let _k1490 = _k1372 * _k119 + _k6 * _k1403;
+    let _k1491 = _k1490 * _k0;
+    let _k1492 = _k1489 + _k1491;
+    let _k1493 = -_k1286 - _k1284;
+    let _k1494 = _k159 * _k1493 - _k1338 * _k37;
+    let _k1495 = -(_k137 * _k1493) + _k1494 * _k5;
+    let _k1496 = _k6 * _k1339 + _k1338 * _k119;
+    let _k1497 = -_k1366 - _k1364;
+    let _k1498 = _k159 * _k1497 - _k1372 * _k37;
+    let _k1499 = _k1352 + _k1353;
+    let _k1500 = _k1 * _k1499;
+    let _k1501 = _k1496 * _k0;
+    let _k1502 = _k1500 + _k1501;
+    let _k1503 = _k1395 * _k6;
+    let _k1504 = _k5 * _k1393;
+    let _k1505 = _k1503 - _k1504;
+    let _k1506 = _k1418 - _k1417;
+    let _k1507 = _k1506 * _k0;
+    let _k1508 = u_panda_joint3
+        * (_k1344 * _k1347
+            + (-(_k1350 * _k586) + _k1291 * _k160 - _k43 * _k1351 - _k1336 * _k36
+                - _k365 * _k1354 - _k1021 * _k1357) * _k1361
+            + (_k1369 * _k160 - _k1021 * _k1336 - _k365 * _k1375 - _k1382 * _k36
+                - _k43 * _k1385 - _k1390 * _k586) * _k1399 + _k1023 + _k1028
+            + _k1402 * _k1420)
+        + u_panda_joint7
+            * (_k1361 * _k1420
+                + (-(u_panda_joint5 * _k1423) - u_panda_joint7 * _k1429 - _k1431 - _k1432
+                    - u_panda_joint6 * _k1436 - _k1439) * _k1361 + _k1399 * _k1344
+                + _k1443 * _k1344)
+        + u_panda_joint6
+            * ((-(_k1350 * _k43) - u_panda_joint5 * _k1445 - u_panda_joint6 * _k1449
+                - u_panda_joint7 * _k1436 - u_panda_joint4 * _k1451
+                - u_panda_joint2 * _k1452) * _k1361 + _k964 + _k1456 * _k1344
+                + _k1399
+                    * (-(_k1390 * _k43) - u_panda_joint6 * (_k1458 * _k5 - _k6 * _k1459)
+                        - u_panda_joint2 * _k1460 - u_panda_joint7 * _k1321
+                        - u_panda_joint5 * _k1462 - u_panda_joint4 * _k1464) + _k983
+                + _k1468 * _k1420)
+        + u_panda_joint4
+            * (_k1472 * _k1420 + _k1041 + _k1344 * _k1476
+                + _k1399
+                    * (-(u_panda_joint5 * _k1477) + _k52 * _k1369
+                        - u_panda_joint2 * _k1469 - u_panda_joint6 * _k1464
+                        - u_panda_joint4 * (-(_k1369 * _k6) + _k60 * _k1478)
+                        - u_panda_joint7 * _k1297) + _k1046
+                + (-(u_panda_joint6 * _k1451) - u_panda_joint2 * _k1474
+                    - u_panda_joint7 * _k1438 + _k52 * _k1291 - u_panda_joint5 * _k1479
+                    - u_panda_joint4 * _k1481) * _k1361)
+        + u_panda_joint1 * (_k1013 + _k1484 * _k1344 + _k1487 * _k1420)
+        + u_panda_joint5
+            * (_k1492 * _k1420
+                + (-(u_panda_joint4 * _k1479) - _k43 * _k1354 - u_panda_joint5 * _k1495
+                    - u_panda_joint7 * _k1423 - u_panda_joint2 * _k1496
+                    - u_panda_joint6 * _k1445) * _k1361 + _k892 + _k903
+                + (-(u_panda_joint6 * _k1462) - u_panda_joint7 * _k1342
+                    - u_panda_joint5 * (_k1498 * _k5 - _k1497 * _k137)
+                    - u_panda_joint2 * _k1490 - u_panda_joint4 * _k1477 - _k43 * _k1375)
+                    * _k1399 + _k1502 * _k1344)
+        + u_panda_joint2
+            * (_k1399
+                * (-(u_panda_joint7 * _k1332) - u_panda_joint2 * _k1505
+                    - u_panda_joint6 * _k1460 - u_panda_joint5 * _k1490
+                    - u_panda_joint4 * _k1469 - _k1382 * _k58) + _k991
+                + (-(u_panda_joint6 * _k1452) - u_panda_joint5 * _k1496 - _k1336 * _k58
+                    - u_panda_joint4 * _k1474 - u_panda_joint2 * _k1506
+                    - u_panda_joint7 * _k1430) * _k1361 + _k996 + _k1344 * _k1507
+                + _k1505 * _k0 * _k1420);
+    let _k1509 = -(_k0 * _k1407) + _k1390 * _k24;
+    let _k1510 = -_k1467 - _k1466;
+    let _k1511 = _k1463 * _k39 + _k1388 * _k5;
+    let _k1512 = _k1511 * _k1 - _k1463 * _k48;
+    let _k1513 = -(_k1285 * _k466) + _k37 * _k1457;
+    let _k1514 = _k1458 * _k6 + _k5 * _k1459;
+    let _k1515 = _k1452 * _k1 - _k1453 * _k0;
+    let _k1516 = _k1386 * _k119 + _k6 * _k1461;
+    let _k1517 = _k1386 * _k127 - _k531 * _k1285;
+    let _k1518 = _k1 * _k1516 - _k0 * _k1517;
+    let _k1519 = _k1412 - _k1408;
+    let _k1520 = _k1504 - _k1503;
+    let _k1521 = _k1 * _k1469 - _k1369 * _k48;
+    let _k1522 = -(_k1488 * _k0) + _k1490 * _k1;
+    let _k1523 = -_k1398 - _k1392;
+    let _k1524 = -(_k1393 * _k0) + _k1382 * _k24;
+    let _k1525 = _k1 * _k1460 - _k0 * _k1465;
+    let _k1526 = u_panda_joint4 * _k1521 + _k1505 * _k12 + u_panda_joint7 * _k1484
+        + u_panda_joint5 * _k1522 + u_panda_joint1 * _k1523 + u_panda_joint3 * _k1524
+        + u_panda_joint6 * _k1525;
+    let _k1527 = _k1444 * _k6 + _k1317 * _k119;
+    let _k1528 = _k1317 * _k127 - _k531 * _k1283;
+    let _k1529 = _k1527 * _k1 - _k1528 * _k0;
+    let _k1530 = _k6 * _k1448 + _k1446 * _k5;
+    let _k1531 = _k37 * _k1447 - _k466 * _k1283;
+    let _k1532 = _k1530 * _k1 - _k1531 * _k0;
+    let _k1533 = _k1350 * _k24 - _k0 * _k1319;
+    let _k1534 = -_k1454 - _k1455;
+    let _k1535 = _k5 * _k1318 + _k1450 * _k39;
+    let _k1536 = _k1 * _k1535 - _k48 * _k1450;
+    let _k1537 = -(_k494 * _k1299) + _k1434 * _k37;
+    let _k1538 = _k1435 * _k6 + _k1433 * _k5;
+    let _k1539 = -(_k1537 * _k0) + _k1 * _k1538;
+    let _k1540 = -_k1320 + _k1316;
+    let _k1541 = _k1 * _k1474 - _k1291 * _k48;
+    let _k1542 = u_panda_joint4 * _k1541;
+    let _k1543 = _k1506 * _k12;
+    let _k1544 = _k1430 * _k1 - _k1440 * _k0;
+    let _k1545 = u_panda_joint7 * _k1544;
+    let _k1546 = _k1496 * _k1 - _k1499 * _k0;
+    let _k1547 = u_panda_joint5 * _k1546;
+    let _k1548 = _k1336 * _k24 - _k1328 * _k0;
+    let _k1549 = u_panda_joint3 * _k1548;
+    let _k1550 = -_k1360 - _k1358;
+    let _k1551 = u_panda_joint1 * _k1550;
+    let _k1552 = u_panda_joint6 * _k1515;
+    let _k1553 = _k1542 + _k1543 + _k1545 + _k1547 + _k1549 + _k1551 + _k1552;
+    let _k1554 = _k1296 - _k1292;
+    let _k1555 = _k1480 * _k39 + _k1291 * _k5;
+    let _k1556 = _k1 * _k1555 - _k1480 * _k48;
+    let _k1557 = -(_k1338 * _k131) + _k1338 * _k130;
+    let _k1558 = _k1 * _k1557 + _k1338 * _k134;
+    let _k1559 = -_k1473 - _k1475;
+    let _k1560 = -(_k1291 * _k66) - _k1291 * _k65;
+    let _k1561 = _k5 * _k1301 + _k1437 * _k39;
+    let _k1562 = _k1 * _k1561 - _k1437 * _k48;
+    let _k1563 = -(_k1372 * _k131) + _k1372 * _k130;
+    let _k1564 = _k1563 * _k1 + _k1372 * _k134;
+    let _k1565 = -_k1470 - _k1471;
+    let _k1566 = -(_k1369 * _k66) - _k1369 * _k65;
+    let _k1567 = _k1478 * _k39 + _k1369 * _k5;
+    let _k1568 = -_k1414 + _k1415;
+    let _k1569 = -_k1491 - _k1489;
+    let _k1570 = _k1505 * _k7;
+    let _k1571 = -_k1401 - _k1400;
+    let _k1572 = _k1483 - _k1482;
+    let _k1573 = -_k1501 - _k1500;
+    let _k1574 = -_k1442 - _k1441;
+    let _k1575 = -_k1346 - _k1345;
+    let _k1576 = _k1506 * _k7;
+    let _k1577 = -_k1576;
+    let _k1578 = u_panda_joint4 * _k1562;
+    let _k1579 = _k1421 * _k127 + _k38 * _k1300;
+    let _k1580 = _k6 * _k1422 + _k1421 * _k119;
+    let _k1581 = -(_k1579 * _k0) + _k1 * _k1580;
+    let _k1582 = -_k1306 + _k1310;
+    let _k1583 = _k1582 * _k12;
+    let _k1584 = _k6 * _k1427 + _k5 * _k1428;
+    let _k1585 = _k38 * _k1426 + _k37 * _k1425;
+    let _k1586 = _k1584 * _k1 - _k1585 * _k0;
+    let _k1587 = u_panda_joint1 * _k1574;
+    let _k1588 = _k24 * _k1357 - _k0 * _k1305;
+    let _k1589 = u_panda_joint3 * _k1588;
+    let _k1590 = _k1354 * _k24 - _k0 * _k1339;
+    let _k1591 = -(_k1336 * _k0) + _k1351 * _k24;
+    let _k1592 = _k1336 * _k5;
+    let _k1593 = -(_k1403 * _k0) + _k1375 * _k24;
+    let _k1594 = -_k1394 - _k1396;
+    let _k1595 = _k1405 - _k1404;
+    let _k1596 = _k1 * _k1506;
+    let _k1597 = _k1341 - _k1340;
+    let _k1598 = _k1 * _k1582;
+    let _k1599 = -_k1329 - _k1331;
+    let _k1600 = _k1497 * _k127 + _k1372 * _k38;
+    let _k1601 = _k1498 * _k6 + _k1497 * _k119;
+    let _k1602 = _k1494 * _k6 + _k1493 * _k119;
+    let _k1603 = _k127 * _k1493 + _k1338 * _k38;
+    let _k1604 = _k1 * _k1602 - _k1603 * _k0;
+    let _k1605 = u_panda_joint6
+        * (-((u_panda_joint3 * _k1509 + u_panda_joint1 * _k1510 + u_panda_joint4 * _k1512
+            + u_panda_joint6 * (-(_k0 * _k1513) + _k1514 * _k1) + u_panda_joint7 * _k1515
+            + u_panda_joint5 * _k1518 + _k12 * _k1519) * _k1520 + _k1526 * _k1413)
+            + _k1105
+            - (_k1419
+                * (u_panda_joint5 * _k1529 + u_panda_joint6 * _k1532
+                    + u_panda_joint3 * _k1533 + u_panda_joint1 * _k1534
+                    + u_panda_joint4 * _k1536 + u_panda_joint7 * _k1539 + _k12 * _k1540)
+                + _k1553 * _k1321))
+        + u_panda_joint4
+            * (-(_k1297 * _k1553
+                + _k1419
+                    * (u_panda_joint6 * _k1536 + _k1554 * _k12 + u_panda_joint4 * _k1556
+                        + u_panda_joint5 * _k1558 + u_panda_joint1 * _k1559
+                        + u_panda_joint3 * _k1560 + u_panda_joint7 * _k1562))
+                - ((u_panda_joint7 * _k1541 + u_panda_joint5 * _k1564
+                    + u_panda_joint1 * _k1565 + u_panda_joint6 * _k1512
+                    + u_panda_joint3 * _k1566
+                    + u_panda_joint4 * (_k1 * _k1567 - _k48 * _k1478) + _k1568 * _k12)
+                    * _k1520 + _k1526 * _k1416) + _k1150)
+        + u_panda_joint1
+            * (_k1154
+                - (u_panda_joint5 * _k1569 - _k1570 + u_panda_joint3 * _k1571
+                    + u_panda_joint1 * (-_k1486 + _k1485) + u_panda_joint4 * _k1565
+                    + u_panda_joint7 * _k1550 + u_panda_joint6 * _k1510) * _k1520
+                - _k1419
+                    * (u_panda_joint1 * _k1572 + u_panda_joint4 * _k1559
+                        + u_panda_joint6 * _k1534 + u_panda_joint5 * _k1573
+                        + u_panda_joint7 * _k1574 + u_panda_joint3 * _k1575 + _k1577))
+        + u_panda_joint7
+            * (-(_k1553 * _k1520 + _k1419 * _k1526)
+                - (_k1553 * _k1311
+                    + _k1419
+                        * (_k1578 + u_panda_joint5 * _k1581 + _k1583
+                            + u_panda_joint7 * _k1586 + _k1587 + _k1589
+                            + u_panda_joint6 * _k1539)))
+        + u_panda_joint3
+            * (_k1138
+                - (_k1419
+                    * (u_panda_joint6 * _k1533 + u_panda_joint7 * _k1588
+                        + u_panda_joint4 * _k1560 - _k13 * _k1336
+                        + u_panda_joint5 * _k1590 + u_panda_joint3 * _k1591
+                        + u_panda_joint1 * _k1575) + _k1553 * _k1592)
+                - (_k1520
+                    * (u_panda_joint1 * _k1571 - _k13 * _k1382
+                        + u_panda_joint3 * (-(_k1382 * _k0) + _k1385 * _k24)
+                        + u_panda_joint6 * _k1509 + u_panda_joint4 * _k1566
+                        + u_panda_joint7 * _k1548 + u_panda_joint5 * _k1593)
+                    + _k1526 * _k5 * _k1382))
+        + u_panda_joint2
+            * (_k1090
+                - ((-(_k407 * _k1382) + _k1594 * _k12 + _k1568 * _k187 - _k18 * _k1505
+                    + _k712 * _k1519 + _k406 * _k1595 + u_panda_joint7 * _k1596) * _k1520
+                    + _k1526 * _k1397)
+                - (_k1419
+                    * (-(_k407 * _k1336) + _k406 * _k1597 + u_panda_joint7 * _k1598
+                        - _k18 * _k1506 + _k712 * _k1540 + _k1554 * _k187
+                        + _k1599 * _k12) + _k1553 * _k1332))
+        + u_panda_joint5
+            * (_k1122
+                - ((u_panda_joint1 * _k1569
+                    + u_panda_joint5 * (-(_k1600 * _k0) + _k1 * _k1601)
+                    + u_panda_joint4 * _k1564 + u_panda_joint6 * _k1518 + _k1595 * _k12
+                    + u_panda_joint7 * _k1546 + u_panda_joint3 * _k1593) * _k1520
+                    + _k1526 * _k1406)
+                - (_k1419
+                    * (u_panda_joint5 * _k1604 + u_panda_joint1 * _k1573
+                        + u_panda_joint7 * _k1581 + u_panda_joint4 * _k1558
+                        + _k12 * _k1597 + u_panda_joint3 * _k1590
+                        + u_panda_joint6 * _k1529) + _k1342 * _k1553));
+    let _k1606 = u_panda_joint4 * _k1472 + u_panda_joint7 * _k1361
+        + u_panda_joint5 * _k1492 + _k1570 + u_panda_joint6 * _k1468
+        + u_panda_joint3 * _k1402 + u_panda_joint1 * _k1487;
+    let _k1607 = _k1350 * _k16 + _k1 * _k1319;
+    let _k1608 = _k1 * _k1339 + _k16 * _k1354;
+    let _k1609 = _k1291 * _k50 - _k1291 * _k49;
+    let _k1610 = _k1336 * _k1 + _k1351 * _k16;
+    let _k1611 = _k16 * _k1357 + _k1 * _k1305;
+    let _k1612 = u_panda_joint5 * _k1502;
+    let _k1613 = u_panda_joint1 * _k1484;
+    let _k1614 = u_panda_joint7 * _k1443;
+    let _k1615 = u_panda_joint4 * _k1476;
+    let _k1616 = u_panda_joint6 * _k1456;
+    let _k1617 = u_panda_joint3 * _k1347;
+    let _k1618 = _k1612 + _k1613 + _k1614 + _k1615 + _k1616 + _k1617 + _k1576;
+    let _k1619 = _k1369 * _k50 - _k1369 * _k49;
+    let _k1620 = _k1 * _k1403 + _k1375 * _k16;
+    let _k1621 = _k1390 * _k16 + _k1 * _k1407;
+    let _k1622 = u_panda_joint1 * _k1544;
+    let _k1623 = _k1 * _k1537 + _k0 * _k1538;
+    let _k1624 = _k7 * _k1582;
+    let _k1625 = _k1561 * _k0 + _k1437 * _k41;
+    let _k1626 = u_panda_joint4 * _k1625;
+    let _k1627 = u_panda_joint3 * _k1611;
+    let _k1628 = _k1585 * _k1 + _k1584 * _k0;
+    let _k1629 = _k1579 * _k1 + _k0 * _k1580;
+    let _k1630 = _k1535 * _k0 + _k1450 * _k41;
+    let _k1631 = _k1531 * _k1 + _k1530 * _k0;
+    let _k1632 = _k1 * _k1528 + _k1527 * _k0;
+    let _k1633 = _k1511 * _k0 + _k1463 * _k41;
+    let _k1634 = _k1 * _k1517 + _k1516 * _k0;
+    let _k1635 = -(_k1338 * _k150) + _k1557 * _k0;
+    let _k1636 = _k1480 * _k41 + _k1555 * _k0;
+    let _k1637 = -(_k1372 * _k150) + _k1563 * _k0;
+    let _k1638 = _k0 * _k1602 + _k1 * _k1603;
+    let _k1639 = u_panda_joint3
+        * (_k1524 * _k1606 + _k1193
+            + (u_panda_joint6 * _k1607 + u_panda_joint5 * _k1608
+                + u_panda_joint4 * _k1609 - _k1336 * _k8 + u_panda_joint3 * _k1610
+                + u_panda_joint1 * _k1548 + u_panda_joint7 * _k1611) * _k1484 + _k1195
+            + _k1548 * _k1618
+            + (u_panda_joint3 * (_k1 * _k1382 + _k16 * _k1385) + u_panda_joint7 * _k1347
+                + u_panda_joint4 * _k1619 + u_panda_joint5 * _k1620 - _k8 * _k1382
+                + u_panda_joint6 * _k1621 + u_panda_joint1 * _k1524) * _k1487)
+        + u_panda_joint7
+            * (_k1487 * _k1618
+                + (_k1622 + u_panda_joint6 * _k1623 + _k1624 + _k1626 + _k1627
+                    + u_panda_joint7 * _k1628 + u_panda_joint5 * _k1629) * _k1484
+                + _k1484 * _k1606 + _k1544 * _k1618)
+        + u_panda_joint1
+            * (_k1181 + _k1182 + _k1553 * _k1484 + _k1526 * _k1487 + _k1606 * _k1523
+                + _k1550 * _k1618)
+        + u_panda_joint6
+            * (_k1484
+                * (_k7 * _k1540 + u_panda_joint1 * _k1515 + u_panda_joint3 * _k1607
+                    + u_panda_joint4 * _k1630 + u_panda_joint7 * _k1623
+                    + u_panda_joint6 * _k1631 + u_panda_joint5 * _k1632)
+                + _k1515 * _k1618
+                + _k1487
+                    * (u_panda_joint7 * _k1456 + u_panda_joint1 * _k1525
+                        + u_panda_joint3 * _k1621 + u_panda_joint4 * _k1633
+                        + u_panda_joint6 * (_k1514 * _k0 + _k1 * _k1513) + _k7 * _k1519
+                        + u_panda_joint5 * _k1634) + _k1525 * _k1606 + _k1177 + _k1178)
+        + u_panda_joint4
+            * (_k1158 + _k1521 * _k1606 + _k1618 * _k1541
+                + _k1484
+                    * (u_panda_joint7 * _k1625 + _k1554 * _k7 + u_panda_joint5 * _k1635
+                        + u_panda_joint3 * _k1609 + u_panda_joint6 * _k1630
+                        + u_panda_joint1 * _k1541 + u_panda_joint4 * _k1636) + _k1171
+                + _k1487
+                    * (u_panda_joint5 * _k1637 + u_panda_joint1 * _k1521
+                        + u_panda_joint4 * (_k0 * _k1567 + _k41 * _k1478) + _k1568 * _k7
+                        + u_panda_joint7 * _k1476 + u_panda_joint6 * _k1633
+                        + u_panda_joint3 * _k1619))
+        + u_panda_joint2
+            * (_k1189
+                + _k1484
+                    * (_k1599 * _k7 + _k1506 * _k2 + _k1554 * _k207 - _k1336 * _k441
+                        + _k761 * _k1540 + _k440 * _k1597 + _k1582 * _k1192) + _k1191
+                + _k1487
+                    * (_k440 * _k1595 + _k761 * _k1519 + u_panda_joint7 * _k1507
+                        - _k441 * _k1382 + _k1594 * _k7 + _k1568 * _k207 + _k1505 * _k2)
+                + _k1606 * _k1 * _k1505 + _k1618 * _k1596)
+        + u_panda_joint5
+            * (_k1484
+                * (u_panda_joint3 * _k1608 + u_panda_joint7 * _k1629
+                    + u_panda_joint1 * _k1546 + u_panda_joint6 * _k1632
+                    + u_panda_joint5 * _k1638 + u_panda_joint4 * _k1635 + _k7 * _k1597)
+                + _k1606 * _k1522 + _k1546 * _k1618 + _k1185
+                + (u_panda_joint3 * _k1620 + u_panda_joint4 * _k1637
+                    + u_panda_joint6 * _k1634 + u_panda_joint7 * _k1502 + _k7 * _k1595
+                    + u_panda_joint1 * _k1522
+                    + u_panda_joint5 * (_k1600 * _k1 + _k1601 * _k0)) * _k1487 + _k1188);
+    let _k1640 = 0.1654 * _k656;
+    let _k1641 = _k1214 + _k1640 + panda_finger_joint1 * _k1536;
+    let _k1642 = panda_finger_joint1 * u_panda_joint7;
+    let _k1643 = 0.1654 * _k658;
+    let _k1644 = panda_finger_joint1 * _k1534 + _k1209 + _k1643;
+    let _k1645 = 0.1654 * _k657;
+    let _k1646 = _k1645 + panda_finger_joint1 * _k1533 + _k1200;
+    let _k1647 = 0.1654 * _k659;
+    let _k1648 = panda_finger_joint1 * _k1529 + _k1212 + _k1647;
+    let _k1649 = panda_finger_joint1 * _k1;
+    let _k1650 = 0.1654 * _k760;
+    let _k1651 = _k1216 + _k1649 * _k1540 + _k1650;
+    let _k1652 = 0.1654 * _k527;
+    let _k1653 = panda_finger_joint1 * u_panda_joint6;
+    let _k1654 = panda_finger_joint1 * u_panda_joint5;
+    let _k1655 = -(0.1654 * _k1198);
+    let _k1656 = panda_finger_joint1 * _k1336;
+    let _k1657 = _k220 + _k221 + _k770 + _k1655 + _k222 - _k32 * _k1656;
+    let _k1658 = 0.1654 * _k1136;
+    let _k1659 = _k224 + _k225 + _k768 + _k1658 + panda_finger_joint1 * _k1560;
+    let _k1660 = 0.1654 * _k1135;
+    let _k1661 = 0.1654 * _k1118;
+    let _k1662 = _k1202 + panda_finger_joint1 * _k1590 + _k1661;
+    let _k1663 = 0.1654 * _k1137;
+    let _k1664 = panda_finger_joint1 * _k1575 + _k1663 + _k227 + _k228 + _k229 + _k765;
+    let _k1665 = 0.1654 * _k1220;
+    let _k1666 = _k1554 * _k1649 + _k233 + _k234 + _k1665 + _k774;
+    let _k1667 = 0.1654 * _k1117;
+    let _k1668 = _k1218 + _k1667 + panda_finger_joint1 * _k1558;
+    let _k1669 = 0.1654 * _k1147;
+    let _k1670 = _k772 + _k1669 + _k238 + panda_finger_joint1 * _k1559 + _k239;
+    let _k1671 = 0.1654 * _k1149;
+    let _k1672 = 0.1654 * _k1153;
+    let _k1673 = -(0.1654 * _k995);
+    let _k1674 = -(panda_finger_joint1 * _k1507) + _k1673 + _k778 + _k101 + _k102 + _k241
+        + _k242;
+    let _k1675 = 0.1654 * _k1115;
+    let _k1676 = _k1675 + panda_finger_joint1 * _k1573 + _k1205;
+    let _k1677 = 0.1654 * _k1121;
+    let _k1678 = 0.1654 * _k1224;
+    let _k1679 = _k1649 * _k1597 + _k1223 + _k1678;
+    let _k1680 = 0.1654 * _k1222;
+    let _k1681 = u_panda_joint6
+        * (u_panda_joint4 * _k1641 + _k1539 * _k1642 + u_panda_joint1 * _k1644
+            + u_panda_joint3 * _k1646 + u_panda_finger_joint1 * _k1515
+            + u_panda_joint5 * _k1648 + u_panda_joint2 * _k1651
+            + u_panda_joint6 * (_k1211 + _k1652 + panda_finger_joint1 * _k1532))
+        + u_panda_joint7
+            * (_k1539 * _k1653 + panda_finger_joint1 * _k1587
+                + u_panda_finger_joint1 * _k1544 + panda_finger_joint1 * _k1589
+                + panda_finger_joint1 * _k1578 + panda_finger_joint1 * _k1583
+                + _k1642 * _k1586 + _k1654 * _k1581) + u_panda_finger_joint1 * _k1553
+        + u_panda_joint3
+            * (u_panda_joint2 * _k1657 + u_panda_joint6 * _k1646
+                + u_panda_joint4 * _k1659 + u_panda_finger_joint1 * _k1548
+                + _k1642 * _k1588
+                + u_panda_joint3
+                    * (_k767 + _k106 + _k1660 + _k231 + panda_finger_joint1 * _k1591
+                        + _k232) + u_panda_joint5 * _k1662 + u_panda_joint1 * _k1664)
+        + u_panda_joint4
+            * (u_panda_joint2 * _k1666 + u_panda_joint5 * _k1668
+                + u_panda_joint3 * _k1659 + u_panda_joint1 * _k1670
+                + u_panda_finger_joint1 * _k1541 + _k1562 * _k1642
+                + u_panda_joint6 * _k1641
+                + u_panda_joint4
+                    * (_k1671 + _k236 + _k776 + _k237 + panda_finger_joint1 * _k1556))
+        + u_panda_joint1
+            * (u_panda_joint1
+                * (_k106 + _k246 + _k105 + panda_finger_joint1 * _k1572 + _k247 + _k1672
+                    + _k780) + u_panda_joint4 * _k1670 + u_panda_joint2 * _k1674
+                + u_panda_joint3 * _k1664 + u_panda_finger_joint1 * _k1550
+                + u_panda_joint6 * _k1644 + u_panda_joint5 * _k1676 + _k1642 * _k1574)
+        + u_panda_joint5
+            * (u_panda_joint3 * _k1662 + u_panda_joint4 * _k1668
+                + u_panda_finger_joint1 * _k1546
+                + u_panda_joint5 * (_k1226 + panda_finger_joint1 * _k1604 + _k1677)
+                + _k1642 * _k1581 + u_panda_joint2 * _k1679 + u_panda_joint1 * _k1676
+                + u_panda_joint6 * _k1648)
+        + u_panda_joint2
+            * (u_panda_joint4 * _k1666
+                + u_panda_joint2
+                    * (_k244 + _k777 + _k1599 * _k1649 + _k104 + _k105 + _k245 + _k1680)
+                + u_panda_joint3 * _k1657 + u_panda_joint5 * _k1679
+                + u_panda_finger_joint1 * _k1596 + u_panda_joint6 * _k1651
+                + _k1642 * _k1598 + u_panda_joint1 * _k1674);
+    let _k1682 = 0.1654 * _k619;
+    let _k1683 = panda_finger_joint1 * _k1630 + _k1682 + _k1246;
+    let _k1684 = 0.1654 * _k599;
+    let _k1685 = panda_finger_joint1 * _k1607 + _k1240 + _k1684;
+    let _k1686 = 0.1654 * _k493;
+    let _k1687 = _k1686 + panda_finger_joint1 * _k1515 + _k1249;
+    let _k1688 = panda_finger_joint1 * _k0;
+    let _k1689 = 0.1654 * _k573;
+    let _k1690 = _k1688 * _k1540 + _k1689 + _k1251;
+    let _k1691 = 0.1654 * _k545;
+    let _k1692 = 0.1654 * _k569;
+    let _k1693 = _k1692 + panda_finger_joint1 * _k1632 + _k1238;
+    let _k1694 = 0.1654 * _k1168;
+    let _k1695 = panda_finger_joint1 * _k1609 + _k1694 + _k255 + _k256 + _k784;
+    let _k1696 = 0.1654 * _k1169;
+    let _k1697 = 0.1654 * _k1254;
+    let _k1698 = _k1697 + _k262 + _k1554 * _k1688 + _k791 + _k263;
+    let _k1699 = 0.1654 * _k1170;
+    let _k1700 = _k1699 + _k1228 + panda_finger_joint1 * _k1635;
+    let _k1701 = 0.1654 * _k1085;
+    let _k1702 = panda_finger_joint1 * _k1541 + _k788 + _k1701 + _k265 + _k266;
+    let _k1703 = 0.1654 * _k1194;
+    let _k1704 = 0.1654 * _k1183;
+    let _k1705 = _k1704 + _k1236 + panda_finger_joint1 * _k1608;
+    let _k1706 = -(0.1654 * _k1243);
+    let _k1707 = -(_k30 * _k1656) + _k1706 + _k251 + _k786 + _k252 + _k253;
+    let _k1708 = 0.1654 * _k1084;
+    let _k1709 = _k258 + _k259 + panda_finger_joint1 * _k1548 + _k1708 + _k781 + _k260;
+    let _k1710 = 0.1654 * _k1083;
+    let _k1711 = _k1710 + panda_finger_joint1 * _k1546 + _k1230;
+    let _k1712 = 0.1654 * _k1190;
+    let _k1713 = panda_finger_joint1 * _k1596 + _k793 + _k272 + _k107 + _k108 + _k273
+        + _k1712;
+    let _k1714 = 0.1654 * _k1082;
+    let _k1715 = 0.1654 * _k1232;
+    let _k1716 = _k1715 + _k1233 + _k1688 * _k1597;
+    let _k1717 = _k1582 * _k0;
+    let _k1718 = 0.1654 * _k1256;
+    let _k1719 = 0.1654 * _k1184;
+    let _k1720 = u_panda_joint6
+        * (u_panda_joint4 * _k1683 + u_panda_joint3 * _k1685 + u_panda_joint1 * _k1687
+            + u_panda_finger_joint1 * _k1456 + u_panda_joint2 * _k1690 + _k1642 * _k1623
+            + u_panda_joint6 * (_k1691 + panda_finger_joint1 * _k1631 + _k1248)
+            + u_panda_joint5 * _k1693)
+        + u_panda_joint4
+            * (u_panda_joint3 * _k1695
+                + u_panda_joint4
+                    * (_k268 + _k269 + _k1696 + _k790 + panda_finger_joint1 * _k1636)
+                + u_panda_joint2 * _k1698 + u_panda_joint6 * _k1683 + _k1642 * _k1625
+                + u_panda_joint5 * _k1700 + u_panda_finger_joint1 * _k1476
+                + u_panda_joint1 * _k1702)
+        + u_panda_joint3
+            * (u_panda_joint6 * _k1685
+                + u_panda_joint3
+                    * (_k249 + _k783 + panda_finger_joint1 * _k1610 + _k112 + _k250
+                        + _k1703) + u_panda_joint5 * _k1705 + u_panda_joint2 * _k1707
+                + _k1611 * _k1642 + u_panda_joint1 * _k1709 + u_panda_joint4 * _k1695
+                + u_panda_finger_joint1 * _k1347)
+        + u_panda_joint1
+            * (u_panda_joint5 * _k1711 + u_panda_finger_joint1 * _k1484
+                + u_panda_joint3 * _k1709 + u_panda_joint2 * _k1713
+                + u_panda_joint1
+                    * (_k1714 + _k796 + _k112 + _k275 + _k276
+                        + panda_finger_joint1 * _k1550 + _k111) + _k1642 * _k1544
+                + u_panda_joint6 * _k1687 + u_panda_joint4 * _k1702)
+        + u_panda_joint7
+            * (u_panda_finger_joint1 * _k1443 + _k1642 * _k1628
+                + panda_finger_joint1 * _k1627 + _k1653 * _k1623 + _k1654 * _k1629
+                + panda_finger_joint1 * _k1624 + panda_finger_joint1 * _k1626
+                + panda_finger_joint1 * _k1622)
+        + u_panda_joint2
+            * (u_panda_finger_joint1 * _k1507 + u_panda_joint3 * _k1707
+                + u_panda_joint1 * _k1713 + u_panda_joint5 * _k1716
+                + u_panda_joint6 * _k1690 + _k1642 * _k1717
+                + u_panda_joint2
+                    * (_k1718 + _k270 + _k1688 * _k1599 + _k110 + _k111 + _k795 + _k271)
+                + u_panda_joint4 * _k1698)
+        + u_panda_joint5
+            * (u_panda_joint5 * (_k1235 + _k1719 + panda_finger_joint1 * _k1638)
+                + u_panda_joint1 * _k1711 + _k1642 * _k1629 + u_panda_joint2 * _k1716
+                + u_panda_joint6 * _k1693 + u_panda_joint4 * _k1700
+                + u_panda_joint3 * _k1705 + u_panda_finger_joint1 * _k1502)
+        + u_panda_finger_joint1 * _k1618;
+    let _k1721 = 0.1654 * _k1261;
+    let _k1722 = _k55 * _k1291;
+    let _k1723 = _k1721 + _k798 + panda_finger_joint1 * _k1722 + _k287 + _k288;
+    let _k1724 = _k5 * _k1357;
+    let _k1725 = -(0.1654 * _k1268);
+    let _k1726 = panda_finger_joint1 * _k5;
+    let _k1727 = -(0.1654 * _k677);
+    let _k1728 = _k1263 + _k1727 - _k1350 * _k1726;
+    let _k1729 = -(0.1654 * _k1266);
+    let _k1730 = _k1265 + _k1729 - _k1726 * _k1354;
+    let _k1731 = -(0.1654 * _k1259);
+    let _k1732 = -(_k6 * _k1656) + _k280 + _k802 + _k281 + _k1731 + _k282;
+    let _k1733 = -(0.1654 * _k459);
+    let _k1734 = -(panda_finger_joint1 * _k1452) + _k1276 + _k1733;
+    let _k1735 = -(0.1654 * _k488);
+    let _k1736 = -(0.1654 * _k473);
+    let _k1737 = -(panda_finger_joint1 * _k1451) + _k1736 + _k1270;
+    let _k1738 = -(0.1654 * _k465);
+    let _k1739 = _k1738 + _k1274 - panda_finger_joint1 * _k1445;
+    let _k1740 = -(0.1654 * _k989);
+    let _k1741 = _k1740 + _k800 + _k284 - panda_finger_joint1 * _k1474 + _k285;
+    let _k1742 = -(0.1654 * _k990);
+    let _k1743 = -(0.1654 * _k889);
+    let _k1744 = -(panda_finger_joint1 * _k1496) + _k1279 + _k1743;
+    let _k1745 = -(0.1654 * _k887);
+    let _k1746 = _k1745 + _k1272 - panda_finger_joint1 * _k1479;
+    let _k1747 = -(0.1654 * _k1045);
+    let _k1748 = -(0.1654 * _k891);
+    let _k1749 = u_panda_joint3
+        * (u_panda_joint4 * _k1723 - u_panda_finger_joint1 * _k1592 - _k1642 * _k1724
+            + u_panda_joint3 * (_k1725 - _k1726 * _k1351 + _k805 + _k290 + _k291 + _k114)
+            + u_panda_joint6 * _k1728 + u_panda_joint5 * _k1730
+            + u_panda_joint2 * _k1732)
+        + u_panda_joint6
+            * (u_panda_joint2 * _k1734 + u_panda_joint3 * _k1728
+                + u_panda_joint6 * (_k1735 + _k1278 - panda_finger_joint1 * _k1449)
+                - u_panda_finger_joint1 * _k1321 - _k1642 * _k1436
+                + u_panda_joint4 * _k1737 + u_panda_joint5 * _k1739)
+        + u_panda_joint2
+            * (-(u_panda_finger_joint1 * _k1332) - _k1430 * _k1642
+                + u_panda_joint6 * _k1734 + u_panda_joint4 * _k1741
+                + u_panda_joint3 * _k1732
+                + u_panda_joint2
+                    * (_k804 + _k278 + _k1742 + _k113 - panda_finger_joint1 * _k1506
+                        + _k279 + _k114) + u_panda_joint5 * _k1744)
+        + u_panda_joint4
+            * (u_panda_joint6 * _k1737 - _k1642 * _k1438 + u_panda_joint2 * _k1741
+                - u_panda_finger_joint1 * _k1297 + u_panda_joint3 * _k1723
+                + u_panda_joint5 * _k1746
+                + u_panda_joint4
+                    * (_k797 + _k278 + _k1747 - panda_finger_joint1 * _k1481 + _k279))
+        + u_panda_joint7
+            * (-(panda_finger_joint1 * _k1431) - _k1429 * _k1642
+                - panda_finger_joint1 * _k1439 - _k1423 * _k1654
+                - panda_finger_joint1 * _k1432 - _k1653 * _k1436
+                - u_panda_finger_joint1 * _k1311) + u_panda_finger_joint1 * _k1344
+        + u_panda_joint5
+            * (u_panda_joint2 * _k1744
+                + u_panda_joint5 * (-(panda_finger_joint1 * _k1495) + _k1748 + _k1281)
+                + u_panda_joint3 * _k1730 + u_panda_joint6 * _k1739
+                + u_panda_joint4 * _k1746 - u_panda_finger_joint1 * _k1342
+                - _k1423 * _k1642);
+    let _k1750 = panda_finger_joint2 * u_panda_joint7;
+    let _k1751 = panda_finger_joint2 * _k1336;
+    let _k1752 = _k32 * _k1751 + _k220 + _k221 + _k770 + _k1655 + _k222;
+    let _k1753 = panda_finger_joint2 * _k1;
+    let _k1754 = _k1223 - _k1753 * _k1597 + _k1678;
+    let _k1755 = _k1216 - _k1753 * _k1540 + _k1650;
+    let _k1756 = panda_finger_joint2 * _k1507 + _k1673 + _k778 + _k101 + _k102 + _k241
+        + _k242;
+    let _k1757 = _k233 + _k234 + _k1665 - _k1554 * _k1753 + _k774;
+    let _k1758 = _k1645 + _k1200 - panda_finger_joint2 * _k1533;
+    let _k1759 = _k1663 + _k227 + _k228 - panda_finger_joint2 * _k1575 + _k229 + _k765;
+    let _k1760 = _k224 + _k225 - panda_finger_joint2 * _k1560 + _k768 + _k1658;
+    let _k1761 = _k1202 - panda_finger_joint2 * _k1590 + _k1661;
+    let _k1762 = -(panda_finger_joint2 * _k1559) + _k772 + _k1669 + _k238 + _k239;
+    let _k1763 = -(panda_finger_joint2 * _k1558) + _k1218 + _k1667;
+    let _k1764 = _k1214 - panda_finger_joint2 * _k1536 + _k1640;
+    let _k1765 = panda_finger_joint2 * u_panda_joint6;
+    let _k1766 = panda_finger_joint2 * u_panda_joint5;
+    let _k1767 = -(panda_finger_joint2 * _k1529) + _k1212 + _k1647;
+    let _k1768 = -(panda_finger_joint2 * _k1573) + _k1675 + _k1205;
+    let _k1769 = _k1209 + _k1643 - panda_finger_joint2 * _k1534;
+    let _k1770 = u_panda_finger_joint2
+        * (-_k1552 - _k1549 - _k1551 - _k1542 - _k1543 - _k1547 - _k1545)
+        + u_panda_joint2
+            * (-(_k1750 * _k1598) + u_panda_joint3 * _k1752 + u_panda_joint5 * _k1754
+                + u_panda_joint6 * _k1755 + u_panda_joint1 * _k1756
+                - u_panda_finger_joint2 * _k1596 + u_panda_joint4 * _k1757
+                + u_panda_joint2
+                    * (_k244 + _k777 + _k104 + _k105 - _k1753 * _k1599 + _k245 + _k1680))
+        + u_panda_joint3
+            * (u_panda_joint6 * _k1758
+                + u_panda_joint3
+                    * (_k767 + _k106 + _k1660 + _k231 - panda_finger_joint2 * _k1591
+                        + _k232) - _k1750 * _k1588 + u_panda_joint1 * _k1759
+                + u_panda_joint4 * _k1760 + u_panda_joint5 * _k1761
+                + u_panda_joint2 * _k1752 - u_panda_finger_joint2 * _k1548)
+        + u_panda_joint4
+            * (-(u_panda_finger_joint2 * _k1541) - _k1562 * _k1750
+                + u_panda_joint1 * _k1762 + u_panda_joint5 * _k1763
+                + u_panda_joint2 * _k1757
+                + u_panda_joint4
+                    * (_k1671 + _k236 - panda_finger_joint2 * _k1556 + _k776 + _k237)
+                + u_panda_joint3 * _k1760 + u_panda_joint6 * _k1764)
+        + u_panda_joint7
+            * (-(panda_finger_joint2 * _k1583) - panda_finger_joint2 * _k1589
+                - _k1586 * _k1750 - _k1539 * _k1765 - _k1766 * _k1581
+                - panda_finger_joint2 * _k1578 - panda_finger_joint2 * _k1587
+                - u_panda_finger_joint2 * _k1544)
+        + u_panda_joint5
+            * (u_panda_joint2 * _k1754 - _k1750 * _k1581 + u_panda_joint3 * _k1761
+                + u_panda_joint5 * (-(panda_finger_joint2 * _k1604) + _k1226 + _k1677)
+                - u_panda_finger_joint2 * _k1546 + u_panda_joint4 * _k1763
+                + u_panda_joint6 * _k1767 + u_panda_joint1 * _k1768)
+        + u_panda_joint1
+            * (u_panda_joint5 * _k1768 + u_panda_joint6 * _k1769
+                + u_panda_joint3 * _k1759 + u_panda_joint4 * _k1762
+                + u_panda_joint2 * _k1756 - u_panda_finger_joint2 * _k1550
+                - _k1750 * _k1574
+                + u_panda_joint1
+                    * (_k106 - panda_finger_joint2 * _k1572 + _k246 + _k105 + _k247
+                        + _k1672 + _k780))
+        + u_panda_joint6
+            * (u_panda_joint6 * (_k1211 + _k1652 - panda_finger_joint2 * _k1532)
+                + u_panda_joint1 * _k1769 + u_panda_joint3 * _k1758
+                + u_panda_joint2 * _k1755 - _k1539 * _k1750
+                - u_panda_finger_joint2 * _k1515 + u_panda_joint5 * _k1767
+                + u_panda_joint4 * _k1764);
+    let _k1771 = _k1710 - panda_finger_joint2 * _k1546 + _k1230;
+    let _k1772 = panda_finger_joint2 * _k0;
+    let _k1773 = -(_k1772 * _k1597) + _k1715 + _k1233;
+    let _k1774 = -(panda_finger_joint2 * _k1632) + _k1692 + _k1238;
+    let _k1775 = -(panda_finger_joint2 * _k1635) + _k1699 + _k1228;
+    let _k1776 = _k1704 - panda_finger_joint2 * _k1608 + _k1236;
+    let _k1777 = _k1694 + _k255 + _k256 + _k784 - panda_finger_joint2 * _k1609;
+    let _k1778 = _k1697 + _k262 - _k1554 * _k1772 + _k791 + _k263;
+    let _k1779 = _k788 + _k1701 + _k265 + _k266 - panda_finger_joint2 * _k1541;
+    let _k1780 = _k1682 + _k1246 - panda_finger_joint2 * _k1630;
+    let _k1781 = _k1751 * _k30 + _k1706 + _k251 + _k786 + _k252 + _k253;
+    let _k1782 = _k793 - panda_finger_joint2 * _k1596 + _k272 + _k107 + _k108 + _k273
+        + _k1712;
+    let _k1783 = -(_k1772 * _k1540) + _k1689 + _k1251;
+    let _k1784 = _k258 + _k259 + _k1708 - panda_finger_joint2 * _k1548 + _k781 + _k260;
+    let _k1785 = _k1240 + _k1684 - panda_finger_joint2 * _k1607;
+    let _k1786 = _k1686 - panda_finger_joint2 * _k1515 + _k1249;
+    let _k1787 = u_panda_joint5
+        * (u_panda_joint1 * _k1771
+            + u_panda_joint5 * (-(panda_finger_joint2 * _k1638) + _k1235 + _k1719)
+            + u_panda_joint2 * _k1773 + u_panda_joint6 * _k1774 + u_panda_joint4 * _k1775
+            - _k1750 * _k1629 + u_panda_joint3 * _k1776 - u_panda_finger_joint2 * _k1502)
+        + u_panda_joint4
+            * (-(_k1625 * _k1750)
+                + u_panda_joint4
+                    * (_k268 + _k269 + _k1696 + _k790 - panda_finger_joint2 * _k1636)
+                + u_panda_joint5 * _k1775 + u_panda_joint3 * _k1777
+                + u_panda_joint2 * _k1778 - u_panda_finger_joint2 * _k1476
+                + u_panda_joint1 * _k1779 + u_panda_joint6 * _k1780)
+        + u_panda_joint7
+            * (-(panda_finger_joint2 * _k1626) - _k1766 * _k1629
+                - u_panda_finger_joint2 * _k1443 - _k1750 * _k1628
+                - panda_finger_joint2 * _k1624 - panda_finger_joint2 * _k1622
+                - _k1623 * _k1765 - panda_finger_joint2 * _k1627)
+        + u_panda_joint2
+            * (u_panda_joint3 * _k1781 + u_panda_joint5 * _k1773
+                + u_panda_joint2
+                    * (_k1718 - _k1772 * _k1599 + _k270 + _k110 + _k111 + _k795 + _k271)
+                + u_panda_joint1 * _k1782 + u_panda_joint4 * _k1778
+                - u_panda_finger_joint2 * _k1507 + u_panda_joint6 * _k1783
+                - _k1750 * _k1717)
+        + u_panda_joint3
+            * (u_panda_joint3
+                * (_k249 + _k783 - panda_finger_joint2 * _k1610 + _k112 + _k250 + _k1703)
+                + u_panda_joint1 * _k1784 - _k1611 * _k1750
+                - u_panda_finger_joint2 * _k1347 + u_panda_joint6 * _k1785
+                + u_panda_joint2 * _k1781 + u_panda_joint5 * _k1776
+                + u_panda_joint4 * _k1777)
+        + u_panda_joint6
+            * (u_panda_joint1 * _k1786 - _k1750 * _k1623
+                + u_panda_joint6 * (-(panda_finger_joint2 * _k1631) + _k1691 + _k1248)
+                + u_panda_joint3 * _k1785 - u_panda_finger_joint2 * _k1456
+                + u_panda_joint4 * _k1780 + u_panda_joint5 * _k1774
+                + u_panda_joint2 * _k1783)
+        + u_panda_finger_joint2
+            * (-_k1615 - _k1617 - _k1613 - _k1612 - _k1616 - _k1614 + _k1577)
+        + u_panda_joint1
+            * (u_panda_joint5 * _k1771 + u_panda_joint3 * _k1784
+                + u_panda_joint6 * _k1786 - _k1544 * _k1750
+                + u_panda_joint1
+                    * (_k1714 - panda_finger_joint2 * _k1550 + _k796 + _k112 + _k275
+                        + _k276 + _k111) + u_panda_joint4 * _k1779
+                - u_panda_finger_joint2 * _k1484 + u_panda_joint2 * _k1782);
+    let _k1788 = panda_finger_joint2 * _k5;
+    let _k1789 = _k1265 + _k1788 * _k1354 + _k1729;
+    let _k1790 = _k1279 + _k1743 + panda_finger_joint2 * _k1496;
+    let _k1791 = _k1738 + _k1274 + panda_finger_joint2 * _k1445;
+    let _k1792 = _k1745 + _k1272 + panda_finger_joint2 * _k1479;
+    let _k1793 = _k1740 + panda_finger_joint2 * _k1474 + _k800 + _k284 + _k285;
+    let _k1794 = _k1721 + _k798 + _k287 + _k288 - panda_finger_joint2 * _k1722;
+    let _k1795 = panda_finger_joint2 * _k1451 + _k1736 + _k1270;
+    let _k1796 = _k1263 + _k1350 * _k1788 + _k1727;
+    let _k1797 = _k1751 * _k6 + _k280 + _k802 + _k281 + _k1731 + _k282;
+    let _k1798 = panda_finger_joint2 * _k1452 + _k1276 + _k1733;
+    let _k1799 = u_panda_joint5
+        * (u_panda_joint3 * _k1789 + u_panda_joint2 * _k1790 + _k1423 * _k1750
+            + u_panda_joint6 * _k1791 + u_panda_finger_joint2 * _k1342
+            + u_panda_joint4 * _k1792
+            + u_panda_joint5 * (panda_finger_joint2 * _k1495 + _k1748 + _k1281))
+        + u_panda_joint7
+            * (_k1766 * _k1423 + u_panda_finger_joint2 * _k1311
+                + panda_finger_joint2 * _k1432 + panda_finger_joint2 * _k1431
+                + _k1429 * _k1750 + panda_finger_joint2 * _k1439 + _k1436 * _k1765)
+        + u_panda_joint4
+            * (u_panda_joint2 * _k1793 + u_panda_joint5 * _k1792 + _k1750 * _k1438
+                + u_panda_joint3 * _k1794 + u_panda_joint6 * _k1795
+                + u_panda_finger_joint2 * _k1297
+                + u_panda_joint4
+                    * (_k797 + _k278 + panda_finger_joint2 * _k1481 + _k1747 + _k279))
+        + u_panda_joint3
+            * (_k1724 * _k1750 + u_panda_joint4 * _k1794 + u_panda_joint6 * _k1796
+                + u_panda_joint3
+                    * (_k1725 + _k1788 * _k1351 + _k805 + _k290 + _k291 + _k114)
+                + u_panda_joint2 * _k1797 + u_panda_joint5 * _k1789
+                + u_panda_finger_joint2 * _k1592)
+        + u_panda_joint2
+            * (u_panda_joint5 * _k1790 + _k1430 * _k1750
+                + u_panda_joint2
+                    * (_k804 + panda_finger_joint2 * _k1506 + _k278 + _k1742 + _k113
+                        + _k279 + _k114) + u_panda_joint6 * _k1798
+                + u_panda_finger_joint2 * _k1332 + u_panda_joint3 * _k1797
+                + u_panda_joint4 * _k1793)
+        + u_panda_finger_joint2 * (_k1333 + _k1298 + _k1312 + _k1343 + _k1337 + _k1322)
+        + u_panda_joint6
+            * (_k1750 * _k1436 + u_panda_joint3 * _k1796 + u_panda_joint5 * _k1791
+                + u_panda_finger_joint2 * _k1321
+                + u_panda_joint6 * (_k1735 + _k1278 + panda_finger_joint2 * _k1449)
+                + u_panda_joint4 * _k1795 + u_panda_joint2 * _k1798);
+    let _k1800 = _k1209 + 0.2104 * _k658;
+    let _k1801 = _k1200 + 0.2104 * _k657;
+    let _k1802 = _k1214 + 0.2104 * _k656;
+    let _k1803 = 0.2104 * _k659 + _k1212;
+    let _k1804 = _k1216 + 0.2104 * _k760;
+    let _k1805 = _k233 + _k234 + 0.2104 * _k1220 + _k774;
+    let _k1806 = _k1223 + 0.2104 * _k1224;
+    let _k1807 = _k220 - 0.2104 * _k1198 + _k221 + _k770 + _k222;
+    let _k1808 = -(0.2104 * _k995) + _k778 + _k101 + _k102 + _k241 + _k242;
+    let _k1809 = _k1218 + 0.2104 * _k1117;
+    let _k1810 = _k1202 + 0.2104 * _k1118;
+    let _k1811 = 0.2104 * _k1115 + _k1205;
+    let _k1812 = 0.2104 * _k1147 + _k772 + _k238 + _k239;
+    let _k1813 = _k224 + _k225 + 0.2104 * _k1136 + _k768;
+    let _k1814 = 0.2104 * _k1137 + _k227 + _k228 + _k229 + _k765;
+    let _k1815 = _k1240 + 0.2104 * _k599;
+    let _k1816 = _k258 + _k259 + 0.2104 * _k1084 + _k781 + _k260;
+    let _k1817 = _k251 + _k786 + _k252 - 0.2104 * _k1243 + _k253;
+    let _k1818 = _k1236 + 0.2104 * _k1183;
+    let _k1819 = 0.2104 * _k1168 + _k255 + _k256 + _k784;
+    let _k1820 = _k793 + _k272 + _k107 + _k108 + _k273 + 0.2104 * _k1190;
+    let _k1821 = 0.2104 * _k1232 + _k1233;
+    let _k1822 = 0.2104 * _k573 + _k1251;
+    let _k1823 = _k262 + _k791 + 0.2104 * _k1254 + _k263;
+    let _k1824 = 0.2104 * _k493 + _k1249;
+    let _k1825 = _k1246 + 0.2104 * _k619;
+    let _k1826 = 0.2104 * _k569 + _k1238;
+    let _k1827 = 0.2104 * _k1170 + _k1228;
+    let _k1828 = 0.2104 * _k1083 + _k1230;
+    let _k1829 = _k788 + _k265 + _k266 + 0.2104 * _k1085;
+    let _k1830 = _k1279 - 0.2104 * _k889;
+    let _k1831 = _k1265 - 0.2104 * _k1266;
+    let _k1832 = _k1274 - 0.2104 * _k465;
+    let _k1833 = -(0.2104 * _k887) + _k1272;
+    let _k1834 = _k800 + _k284 + _k285 - 0.2104 * _k989;
+    let _k1835 = -(0.2104 * _k473) + _k1270;
+    let _k1836 = _k798 + 0.2104 * _k1261 + _k287 + _k288;
+    let _k1837 = -(0.2104 * _k677) + _k1263;
+    let _k1838 = _k1276 - 0.2104 * _k459;
+    let _k1839 = _k280 - 0.2104 * _k1259 + _k802 + _k281 + _k282;
+    _out[0] = 0.0;
+    _out[1] = 0.0;
+    _out[2] = 0.0;
+    _out[3] = 0.0;
+    _out[4] = 0.0;
+    _out[5] = 0.0;
+    _out[6] = 0.0;
+    _out[7] = 0.0;
+    _out[8] = 0.0;
+    _out[9] = 0.0;
+    _out[10] = 0.0;
+    _out[11] = u_panda_joint1 * (_k4 + _k4 + _k3 + _k3);
+    _out[12] = 0.0;
+    _out[13] = 0.0;
+    _out[14] = 0.0;
+    _out[15] = u_panda_joint2 * (_k10 - (_k11 + _k11))
+        + u_panda_joint1 * (_k14 - _k15 * _k6);
+    _out[16] = u_panda_joint2 * (-(_k6 * (_k13 + _k17) - _k21) - (_k21 + _k23))
+        + u_panda_joint1 * (-(_k26 * _k5) - _k29 * _k6);
+    _out[17] = u_panda_joint1
+        * (-(-(_k30 * _k31) + _k32 * _k20) + _k22 * _k24 + _k3 + _k3 - _k16 * _k33)
+        + u_panda_joint2 * (-(_k32 * _k26 + _k34) + _k34 - _k35);
+    _out[18] = u_panda_joint2 * (-(0.316 * _k17) - 0.316 * _k13)
+        + u_panda_joint1 * (-(0.316 * _k28) - 0.316 * _k27);
+    _out[19] = u_panda_joint2 * (-(0.316 * _k8) + 0.316 * _k25)
+        + u_panda_joint1 * (-(0.316 * _k19) + 0.316 * _k15);
+    _out[20] = -(0.316 * u_panda_joint2 * _k36);
+    _out[21] = u_panda_joint3
+        * (_k42 * _k46 + _k47 * _k46 + _k51 * (-_k52 + _k53) + _k51 * _k54)
+        + u_panda_joint2
+            * ((-_k56 + _k57) * _k51 + _k42 * (_k59 + u_panda_joint2 * _k60)
+                + _k61 * _k46 - _k62 * _k54 + _k10)
+        + u_panda_joint1 * (_k64 * _k54 + _k46 * _k67 + _k14);
+    _out[22] = u_panda_joint2
+        * (_k55 * (-_k68 + _k69 + _k71) - _k5 * _k72
+            - (_k75 * _k39 + _k60 * (_k76 + _k60 * _k18 - _k12 * _k39)) + _k70 * _k82
+            + _k23) + u_panda_joint1 * (_k6 * _k31 - _k60 * _k85 + _k55 * _k88)
+        + u_panda_joint3
+            * (_k89 - (-_k90 + _k89)
+                + _k55 * (u_panda_joint1 * _k42 + u_panda_joint3 * _k86 + _k73));
+    _out[23] = u_panda_joint2
+        * (-(_k91 * _k92) + _k29 * _k24 + _k95 * _k96
+            + _k64 * (_k97 - _k60 * _k2 - _k7 * _k39) + _k67 * (_k98 + _k99 + _k100)
+            + _k35)
+        + u_panda_joint1
+            * (_k47 * _k92 + _k75 * _k64 - _k29 * _k30 + _k32 * _k72 + _k77 * _k95
+                + _k82 * _k67)
+        + u_panda_joint3 * (_k85 * _k67 + _k64 * _k95 + _k95 * _k80 + _k92 * _k67);
+    _out[24] = u_panda_joint2
+        * (0.0825 * _k76 + u_panda_joint1 * _k103 + u_panda_joint2 * (_k104 + _k105))
+        + u_panda_joint3 * (0.0825 * _k81 + 0.0825 * _k78 + 0.0825 * _k79)
+        + u_panda_joint1
+            * (0.0825 * _k84 + u_panda_joint2 * _k103
+                + u_panda_joint1 * (_k106 + _k105));
+    _out[25] = u_panda_joint2
+        * (u_panda_joint1 * _k109 + 0.0825 * _k97 + u_panda_joint2 * (_k110 + _k111))
+        + u_panda_joint1
+            * (0.0825 * _k74 + u_panda_joint2 * _k109 + u_panda_joint1 * (_k112 + _k111))
+        + u_panda_joint3 * (0.0825 * _k93 + 0.0825 * _k87 + 0.0825 * _k94);
+    _out[26] = u_panda_joint2 * (0.0825 * _k59 + u_panda_joint2 * (_k113 + _k114))
+        + u_panda_joint3 * (0.0825 * _k44 + 0.0825 * _k45);
+    _out[27] = u_panda_joint1 * (_k86 * _k115 + _k123 * _k129 + _k140)
+        + u_panda_joint4 * (_k146 + _k148 * _k139 + _k129 * _k151 + _k153)
+        + u_panda_joint2
+            * (_k155 + _k77 * (-_k57 + _k56)
+                + _k148
+                    * (-(u_panda_joint4 * _k132) - u_panda_joint2 * _k138 + _k127 * _k58)
+                + _k129 * _k156 - _k61 * _k115 + _k158)
+        + u_panda_joint3
+            * (_k42 * _k115 + _k148 * (_k43 * _k159 + _k127 * _k36 - _k160 * _k116)
+                + _k77 * _k54 + _k161 + _k129 * _k164 + _k168);
+    _out[28] = u_panda_joint4 * (-(_k169 * _k174 + _k126 * _k179) + _k186)
+        + u_panda_joint2
+            * (_k188 - (_k55 * (-_k69 + _k68 - _k71) + _k70 * _k189)
+                - (_k169 * (_k43 * _k141 + _k152 * _k187 - _k18 * _k138 + _k143 * _k12)
+                    + _k121 * _k179))
+        + u_panda_joint1
+            * (_k193 - _k55 * _k95
+                - _k169
+                    * (_k195 + u_panda_joint1 * _k196 + u_panda_joint4 * _k170 - _k197))
+        + u_panda_joint3
+            * (-(-(_k198 * _k179)
+                + (u_panda_joint3 * _k199 + _k198 * _k12 + u_panda_joint1 * _k194
+                    + u_panda_joint4 * _k171) * _k169) - (_k90 + _k60 * _k189) + _k202);
+    _out[29] = u_panda_joint1
+        * (_k86 * _k189 + _k123 * _k179 + _k204 + _k205 + _k51 * _k88 + _k175 * _k206)
+        + u_panda_joint2
+            * (-(_k88 * _k96) + _k208 + _k210 + _k211 * _k206
+                + _k123 * (_k138 * _k2 + _k152 * _k207 + _k118 * _k43 + _k7 * _k143)
+                + _k86 * (-_k100 - _k98 - _k99))
+        + u_panda_joint3
+            * (_k64 * _k88 + _k178 * _k206 + _k213
+                + _k123
+                    * (u_panda_joint4 * _k167 + _k198 * _k7 + u_panda_joint1 * _k178
+                        + u_panda_joint3 * _k214) + _k86 * _k92 + _k215)
+        + u_panda_joint4 * (_k216 + _k123 * _k203 + _k219 + _k135 * _k206);
+    _out[30] = _k248;
+    _out[31] = _k277;
+    _out[32] = _k292;
+    _out[33] = _k381;
+    _out[34] = _k427;
+    _out[35] = _k442;
+    _out[36] = _k248;
+    _out[37] = _k277;
+    _out[38] = _k292;
+    _out[39] = _k623;
+    _out[40] = _k723;
+    _out[41] = _k764;
+    _out[42] = u_panda_joint3
+        * (u_panda_joint1 * _k766 + 0.088 * _k682
+            + u_panda_joint3 * (_k767 + _k106 + _k231 + _k232) + 0.088 * _k678
+            + u_panda_joint4 * _k769 + u_panda_joint2 * _k771)
+        + u_panda_joint4
+            * (0.088 * _k669 + u_panda_joint3 * _k769 + u_panda_joint1 * _k773
+                + u_panda_joint2 * _k775 + 0.088 * _k668
+                + u_panda_joint4 * (_k236 + _k776 + _k237))
+        + u_panda_joint2
+            * (u_panda_joint2 * (_k244 + _k777 + _k104 + _k105 + _k245)
+                + u_panda_joint4 * _k775 + u_panda_joint1 * _k779 + 0.088 * _k714
+                + u_panda_joint3 * _k771 + 0.088 * _k713)
+        + u_panda_joint5
+            * (0.088 * _k704 + 0.088 * _k699 + 0.088 * _k694 + 0.088 * _k702
+                + 0.088 * _k701 + 0.088 * _k698)
+        + u_panda_joint6
+            * (0.088 * _k640 + 0.088 * _k636 + 0.088 * _k644 + 0.088 * _k638
+                + 0.088 * _k642 + 0.088 * _k646)
+        + u_panda_joint1
+            * (0.088 * _k719 + u_panda_joint3 * _k766 + 0.088 * _k720
+                + u_panda_joint4 * _k773 + u_panda_joint2 * _k779
+                + u_panda_joint1 * (_k106 + _k246 + _k105 + _k247 + _k780));
+    _out[43] = u_panda_joint3
+        * (u_panda_joint1 * _k782 + u_panda_joint3 * (_k249 + _k783 + _k112 + _k250)
+            + 0.088 * _k726 + u_panda_joint4 * _k785 + u_panda_joint2 * _k787
+            + 0.088 * _k725)
+        + u_panda_joint5
+            * (0.088 * _k754 + 0.088 * _k755 + 0.088 * _k748 + 0.088 * _k752
+                + 0.088 * _k750 + 0.088 * _k751)
+        + u_panda_joint4
+            * (u_panda_joint1 * _k789 + u_panda_joint3 * _k785
+                + u_panda_joint4 * (_k268 + _k269 + _k790) + 0.088 * _k757
+                + u_panda_joint2 * _k792 + 0.088 * _k758)
+        + u_panda_joint2
+            * (u_panda_joint1 * _k794 + u_panda_joint3 * _k787 + 0.088 * _k762
+                + u_panda_joint4 * _k792 + 0.088 * _k763
+                + u_panda_joint2 * (_k270 + _k110 + _k111 + _k795 + _k271))
+        + u_panda_joint6
+            * (0.088 * _k731 + 0.088 * _k735 + 0.088 * _k733 + 0.088 * _k732
+                + 0.088 * _k734 + 0.088 * _k721)
+        + u_panda_joint1
+            * (u_panda_joint4 * _k789 + 0.088 * _k655 + u_panda_joint2 * _k794
+                + u_panda_joint3 * _k782 + 0.088 * _k660
+                + u_panda_joint1 * (_k796 + _k112 + _k275 + _k276 + _k111));
+    _out[44] = u_panda_joint4
+        * (-(0.088 * _k622) + u_panda_joint4 * (_k797 + _k278 + _k279)
+            + u_panda_joint3 * _k799 + u_panda_joint2 * _k801 - 0.088 * _k620)
+        + u_panda_joint2
+            * (u_panda_joint3 * _k803
+                + u_panda_joint2 * (_k804 + _k278 + _k113 + _k279 + _k114)
+                + u_panda_joint4 * _k801 - 0.088 * _k578 - 0.088 * _k577)
+        + u_panda_joint6
+            * (-(0.088 * _k516) - 0.088 * _k504 - 0.088 * _k521 - 0.088 * _k508
+                - 0.088 * _k497)
+        + u_panda_joint5
+            * (-(0.088 * _k561) - 0.088 * _k555 - 0.088 * _k551 - 0.088 * _k556
+                - 0.088 * _k559)
+        + u_panda_joint3
+            * (u_panda_joint4 * _k799 - 0.088 * _k584 + u_panda_joint2 * _k803
+                + u_panda_joint3 * (_k805 + _k290 + _k291 + _k114) - 0.088 * _k587);
+    _out[45] = _k1049;
+    _out[46] = _k1156;
+    _out[47] = _k1196;
+    _out[48] = _k1227;
+    _out[49] = _k1258;
+    _out[50] = _k1282;
+    _out[51] = _k1049;
+    _out[52] = _k1156;
+    _out[53] = _k1196;
+    _out[54] = _k1227;
+    _out[55] = _k1258;
+    _out[56] = _k1282;
+    _out[57] = _k1508;
+    _out[58] = _k1605;
+    _out[59] = _k1639;
+    _out[60] = _k1681;
+    _out[61] = _k1720;
+    _out[62] = _k1749;
+    _out[63] = _k1508;
+    _out[64] = _k1605;
+    _out[65] = _k1639;
+    _out[66] = _k1770;
+    _out[67] = _k1787;
+    _out[68] = _k1799;
+    _out[69] = _k1508;
+    _out[70] = _k1605;
+    _out[71] = _k1639;
+    _out[72] = u_panda_joint6
+        * (u_panda_joint1 * _k1800 + u_panda_joint3 * _k1801 + u_panda_joint4 * _k1802
+            + u_panda_joint5 * _k1803 + u_panda_joint2 * _k1804
+            + u_panda_joint6 * (_k1211 + 0.2104 * _k527))
+        + u_panda_joint2
+            * (u_panda_joint4 * _k1805 + u_panda_joint5 * _k1806
+                + u_panda_joint3 * _k1807 + u_panda_joint1 * _k1808
+                + u_panda_joint6 * _k1804
+                + u_panda_joint2
+                    * (_k244 + _k777 + 0.2104 * _k1222 + _k104 + _k105 + _k245))
+        + u_panda_joint5
+            * (u_panda_joint4 * _k1809 + u_panda_joint3 * _k1810
+                + u_panda_joint1 * _k1811 + u_panda_joint5 * (0.2104 * _k1121 + _k1226)
+                + u_panda_joint6 * _k1803 + u_panda_joint2 * _k1806)
+        + u_panda_joint4
+            * (u_panda_joint1 * _k1812
+                + u_panda_joint4 * (_k236 + _k776 + _k237 + 0.2104 * _k1149)
+                + u_panda_joint6 * _k1802 + u_panda_joint3 * _k1813
+                + u_panda_joint5 * _k1809 + u_panda_joint2 * _k1805)
+        + u_panda_joint3
+            * (u_panda_joint4 * _k1813 + u_panda_joint6 * _k1801
+                + u_panda_joint5 * _k1810
+                + u_panda_joint3 * (_k767 + _k106 + 0.2104 * _k1135 + _k231 + _k232)
+                + u_panda_joint2 * _k1807 + u_panda_joint1 * _k1814)
+        + u_panda_joint1
+            * (u_panda_joint1 * (_k106 + _k246 + _k105 + _k247 + 0.2104 * _k1153 + _k780)
+                + u_panda_joint5 * _k1811 + u_panda_joint6 * _k1800
+                + u_panda_joint2 * _k1808 + u_panda_joint4 * _k1812
+                + u_panda_joint3 * _k1814);
+    _out[73] = u_panda_joint3
+        * (u_panda_joint6 * _k1815 + u_panda_joint1 * _k1816 + u_panda_joint2 * _k1817
+            + u_panda_joint5 * _k1818 + u_panda_joint4 * _k1819
+            + u_panda_joint3 * (_k249 + _k783 + _k112 + _k250 + 0.2104 * _k1194))
+        + u_panda_joint2
+            * (u_panda_joint1 * _k1820 + u_panda_joint5 * _k1821
+                + u_panda_joint2
+                    * (0.2104 * _k1256 + _k270 + _k110 + _k111 + _k795 + _k271)
+                + u_panda_joint3 * _k1817 + u_panda_joint6 * _k1822
+                + u_panda_joint4 * _k1823)
+        + u_panda_joint6
+            * (u_panda_joint1 * _k1824 + u_panda_joint4 * _k1825
+                + u_panda_joint6 * (0.2104 * _k545 + _k1248) + u_panda_joint2 * _k1822
+                + u_panda_joint5 * _k1826 + u_panda_joint3 * _k1815)
+        + u_panda_joint5
+            * (u_panda_joint4 * _k1827 + u_panda_joint3 * _k1818
+                + u_panda_joint5 * (_k1235 + 0.2104 * _k1184) + u_panda_joint6 * _k1826
+                + u_panda_joint1 * _k1828 + u_panda_joint2 * _k1821)
+        + u_panda_joint4
+            * (u_panda_joint2 * _k1823 + u_panda_joint1 * _k1829
+                + u_panda_joint5 * _k1827 + u_panda_joint6 * _k1825
+                + u_panda_joint3 * _k1819
+                + u_panda_joint4 * (_k268 + 0.2104 * _k1169 + _k269 + _k790))
+        + u_panda_joint1
+            * (u_panda_joint5 * _k1828 + u_panda_joint2 * _k1820
+                + u_panda_joint4 * _k1829 + u_panda_joint6 * _k1824
+                + u_panda_joint3 * _k1816
+                + u_panda_joint1
+                    * (_k796 + _k112 + _k275 + _k276 + _k111 + 0.2104 * _k1082));
+    _out[74] = u_panda_joint5
+        * (u_panda_joint2 * _k1830 + u_panda_joint5 * (-(0.2104 * _k891) + _k1281)
+            + u_panda_joint3 * _k1831 + u_panda_joint6 * _k1832
+            + u_panda_joint4 * _k1833)
+        + u_panda_joint4
+            * (u_panda_joint2 * _k1834 + u_panda_joint6 * _k1835
+                + u_panda_joint4 * (_k797 - 0.2104 * _k1045 + _k278 + _k279)
+                + u_panda_joint3 * _k1836 + u_panda_joint5 * _k1833)
+        + u_panda_joint6
+            * (u_panda_joint3 * _k1837 + u_panda_joint2 * _k1838
+                + u_panda_joint6 * (-(0.2104 * _k488) + _k1278) + u_panda_joint4 * _k1835
+                + u_panda_joint5 * _k1832)
+        + u_panda_joint3
+            * (u_panda_joint2 * _k1839 + u_panda_joint4 * _k1836
+                + u_panda_joint5 * _k1831
+                + u_panda_joint3 * (_k805 + _k290 + _k291 - 0.2104 * _k1268 + _k114)
+                + u_panda_joint6 * _k1837)
+        + u_panda_joint2
+            * (u_panda_joint2 * (_k804 + _k278 + _k113 - 0.2104 * _k990 + _k279 + _k114)
+                + u_panda_joint6 * _k1838 + u_panda_joint4 * _k1834
+                + u_panda_joint3 * _k1839 + u_panda_joint5 * _k1830);
+    _out[75] = _k1508;
+    _out[76] = _k1605;
+    _out[77] = _k1639;
+    commit(_out, out, "frame_acceleration_bias")
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 #[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
@@ -8974,6 +14814,30 @@ pub const INVERSE_DYNAMICS_PARAMETERS: [usize; 0] = [];
 /// Indices of the inputs [`inverse_dynamics`] reads.
 #[allow(dead_code)]
 pub const INVERSE_DYNAMICS_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`forward_kinematics`] reads.
+#[allow(dead_code)]
+pub const FORWARD_KINEMATICS_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`forward_kinematics`] reads.
+#[allow(dead_code)]
+pub const FORWARD_KINEMATICS_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`frame_jacobian`] reads.
+#[allow(dead_code)]
+pub const FRAME_JACOBIAN_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`frame_jacobian`] reads.
+#[allow(dead_code)]
+pub const FRAME_JACOBIAN_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`frame_acceleration_bias`] reads.
+#[allow(dead_code)]
+pub const FRAME_ACCELERATION_BIAS_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`frame_acceleration_bias`] reads.
+#[allow(dead_code)]
+pub const FRAME_ACCELERATION_BIAS_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.

@@ -7,6 +7,9 @@
 //   bias: 454 adds, 516 muls, 0 divs, 5 sincos (975 total)
 //   gravity: 39 adds, 74 muls, 0 divs, 4 sincos (117 total)
 //   inverse_dynamics: 599 adds, 660 muls, 0 divs, 5 sincos (1264 total)
+//   forward_kinematics: 177 adds, 221 muls, 0 divs, 6 sincos (404 total)
+//   frame_jacobian: 683 adds, 780 muls, 0 divs, 6 sincos (1469 total)
+//   frame_acceleration_bias: 2503 adds, 2591 muls, 0 divs, 6 sincos (5100 total)
 
 /// Model name.
 #[allow(dead_code)]
@@ -75,6 +78,26 @@ pub const INPUTS: [&str; NW] = [
     "tau_wrist_1_joint",
     "tau_wrist_2_joint",
     "tau_wrist_3_joint",
+];
+
+/// Number of frames the kinematic functions report.
+#[allow(dead_code)]
+pub const NF: usize = 11;
+
+/// Frame names, in the order of the kinematic functions' blocks.
+#[allow(dead_code)]
+pub const FRAMES: [&str; NF] = [
+    "world",
+    "base_link",
+    "base",
+    "shoulder_link",
+    "upper_arm_link",
+    "forearm_link",
+    "wrist_1_link",
+    "wrist_2_link",
+    "wrist_3_link",
+    "ee_link",
+    "tool0",
 ];
 
 /// Errors a generated function reports.
@@ -2024,6 +2047,4611 @@ pub fn inverse_dynamics(
     commit(_out, out, "inverse_dynamics")
 }
 
+/// Forward kinematics: per frame of [`FRAMES`], 12 numbers: its origin's position in the
+/// inertial frame (3, m), then its rotation matrix to the inertial frame, row-major (9: the
+/// columns are the frame's axes in inertial coordinates, `x_world = R x_frame`), as
+/// Pinocchio's `oMf[frame].translation` and `.rotation`.
+///
+/// - `world.x = 0`
+/// - `world.y = 0`
+/// - `world.z = 0`
+/// - `world.R00 = 1`
+/// - `world.R01 = 0`
+/// - `world.R02 = 0`
+/// - `world.R10 = 0`
+/// - `world.R11 = 1`
+/// - `world.R12 = 0`
+/// - `world.R20 = 0`
+/// - `world.R21 = 0`
+/// - `world.R22 = 1`
+/// - `base_link.x = 0`
+/// - `base_link.y = 0`
+/// - `base_link.z = 0`
+/// - `base_link.R00 = 1`
+/// - `base_link.R01 = 0`
+/// - `base_link.R02 = 0`
+/// - `base_link.R10 = 0`
+/// - `base_link.R11 = 1`
+/// - `base_link.R12 = 0`
+/// - `base_link.R20 = 0`
+/// - `base_link.R21 = 0`
+/// - `base_link.R22 = 1`
+/// - `base.x = 0`
+/// - `base.y = 0`
+/// - `base.z = 0`
+/// - `base.R00 = -1`
+/// - `base.R01 = -2.0682310711021444e-13`
+/// - `base.R02 = 0`
+/// - `base.R10 = 2.0682310711021444e-13`
+/// - `base.R11 = -1`
+/// - `base.R12 = 0`
+/// - `base.R20 = 0`
+/// - `base.R21 = 0`
+/// - `base.R22 = 1`
+/// - `shoulder_link.x = 0`
+/// - `shoulder_link.y = 0`
+/// - `shoulder_link.z = 89159/1000000`
+/// - `shoulder_link.R00 = cos(shoulder_pan_joint)`
+/// - `shoulder_link.R01 = -sin(shoulder_pan_joint)`
+/// - `shoulder_link.R02 = 0`
+/// - `shoulder_link.R10 = sin(shoulder_pan_joint)`
+/// - `shoulder_link.R11 = cos(shoulder_pan_joint)`
+/// - `shoulder_link.R12 = 0`
+/// - `shoulder_link.R20 = 0`
+/// - `shoulder_link.R21 = 0`
+/// - `shoulder_link.R22 = 1`
+/// - `upper_arm_link.x = -((2717/20000)*sin(shoulder_pan_joint))`
+/// - `upper_arm_link.y = (2717/20000)*cos(shoulder_pan_joint)`
+/// - `upper_arm_link.z = 89159/1000000`
+/// - `upper_arm_link.R00 = (4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))*cos(shoulder_pan_joint)`
+/// - `upper_arm_link.R01 = -sin(shoulder_pan_joint)`
+/// - `upper_arm_link.R02 = cos(shoulder_pan_joint)*(4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint))`
+/// - `upper_arm_link.R10 = (4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))*sin(shoulder_pan_joint)`
+/// - `upper_arm_link.R11 = cos(shoulder_pan_joint)`
+/// - `upper_arm_link.R12 = (4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint))*sin(shoulder_pan_joint)`
+/// - `upper_arm_link.R20 = -cos(shoulder_lift_joint) - 4.896588860146748e-12*sin(shoulder_lift_joint)`
+/// - `upper_arm_link.R21 = 0`
+/// - `upper_arm_link.R22 = 4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint)`
+/// - `forearm_link.x = (17/40)*cos(shoulder_pan_joint)*(4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint)) - (323/20000)*sin(shoulder_pan_joint)`
+/// - `forearm_link.y = (17/40)*(4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) + (323/20000)*cos(shoulder_pan_joint)`
+/// - `forearm_link.z = 89159/1000000 + (17/40)*(4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))`
+/// - `forearm_link.R00 = (4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*cos(shoulder_pan_joint)`
+/// - `forearm_link.R01 = -sin(shoulder_pan_joint)`
+/// - `forearm_link.R02 = cos(shoulder_pan_joint)*(-sin(shoulder_lift_joint)*sin(elbow_joint) + 4.896588860146748e-12*(sin(shoulder_lift_joint)*cos(elbow_joint) + cos(shoulder_lift_joint)*sin(elbow_joint)) + cos(shoulder_lift_joint)*cos(elbow_joint))`
+/// - `forearm_link.R10 = (4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*sin(shoulder_pan_joint)`
+/// - `forearm_link.R11 = cos(shoulder_pan_joint)`
+/// - `forearm_link.R12 = sin(shoulder_pan_joint)*(-sin(shoulder_lift_joint)*sin(elbow_joint) + 4.896588860146748e-12*(sin(shoulder_lift_joint)*cos(elbow_joint) + cos(shoulder_lift_joint)*sin(elbow_joint)) + cos(shoulder_lift_joint)*cos(elbow_joint))`
+/// - `forearm_link.R20 = 4.896588860146748e-12*(-sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint)) - (-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint))`
+/// - `forearm_link.R21 = 0`
+/// - `forearm_link.R22 = 4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - (sin(shoulder_lift_joint)*cos(elbow_joint) + cos(shoulder_lift_joint)*sin(elbow_joint))`
+/// - `wrist_1_link.x`: too large to print; see the code
+/// - `wrist_1_link.y`: too large to print; see the code
+/// - `wrist_1_link.z`: too large to print; see the code
+/// - `wrist_1_link.R00`: too large to print; see the code
+/// - `wrist_1_link.R01 = -sin(shoulder_pan_joint)`
+/// - `wrist_1_link.R02`: too large to print; see the code
+/// - `wrist_1_link.R10`: too large to print; see the code
+/// - `wrist_1_link.R11 = cos(shoulder_pan_joint)`
+/// - `wrist_1_link.R12`: too large to print; see the code
+/// - `wrist_1_link.R20`: too large to print; see the code
+/// - `wrist_1_link.R21 = 0`
+/// - `wrist_1_link.R22`: too large to print; see the code
+/// - `wrist_2_link.x`: too large to print; see the code
+/// - `wrist_2_link.y`: too large to print; see the code
+/// - `wrist_2_link.z`: too large to print; see the code
+/// - `wrist_2_link.R00`: too large to print; see the code
+/// - `wrist_2_link.R01`: too large to print; see the code
+/// - `wrist_2_link.R02`: too large to print; see the code
+/// - `wrist_2_link.R10`: too large to print; see the code
+/// - `wrist_2_link.R11`: too large to print; see the code
+/// - `wrist_2_link.R12`: too large to print; see the code
+/// - `wrist_2_link.R20`: too large to print; see the code
+/// - `wrist_2_link.R21`: too large to print; see the code
+/// - `wrist_2_link.R22`: too large to print; see the code
+/// - `wrist_3_link.x`: too large to print; see the code
+/// - `wrist_3_link.y`: too large to print; see the code
+/// - `wrist_3_link.z`: too large to print; see the code
+/// - `wrist_3_link.R00`: too large to print; see the code
+/// - `wrist_3_link.R01`: too large to print; see the code
+/// - `wrist_3_link.R02`: too large to print; see the code
+/// - `wrist_3_link.R10`: too large to print; see the code
+/// - `wrist_3_link.R11`: too large to print; see the code
+/// - `wrist_3_link.R12`: too large to print; see the code
+/// - `wrist_3_link.R20`: too large to print; see the code
+/// - `wrist_3_link.R21`: too large to print; see the code
+/// - `wrist_3_link.R22`: too large to print; see the code
+/// - `ee_link.x`: too large to print; see the code
+/// - `ee_link.y`: too large to print; see the code
+/// - `ee_link.z`: too large to print; see the code
+/// - `ee_link.R00`: too large to print; see the code
+/// - `ee_link.R01`: too large to print; see the code
+/// - `ee_link.R02`: too large to print; see the code
+/// - `ee_link.R10`: too large to print; see the code
+/// - `ee_link.R11`: too large to print; see the code
+/// - `ee_link.R12`: too large to print; see the code
+/// - `ee_link.R20`: too large to print; see the code
+/// - `ee_link.R21`: too large to print; see the code
+/// - `ee_link.R22`: too large to print; see the code
+/// - `tool0.x`: too large to print; see the code
+/// - `tool0.y`: too large to print; see the code
+/// - `tool0.z`: too large to print; see the code
+/// - `tool0.R00`: too large to print; see the code
+/// - `tool0.R01`: too large to print; see the code
+/// - `tool0.R02`: too large to print; see the code
+/// - `tool0.R10`: too large to print; see the code
+/// - `tool0.R11`: too large to print; see the code
+/// - `tool0.R12`: too large to print; see the code
+/// - `tool0.R20`: too large to print; see the code
+/// - `tool0.R21`: too large to print; see the code
+/// - `tool0.R22`: too large to print; see the code
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an entry is NaN or infinite.
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
+pub fn forward_kinematics(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    out: &mut [f64; 12 * NF],
+) -> Result<(), EvalError> {
+    let mut _out = [0.0; 12 * NF];
+    let shoulder_pan_joint = q[0];
+    let shoulder_lift_joint = q[1];
+    let elbow_joint = q[2];
+    let wrist_1_joint = q[3];
+    let wrist_2_joint = q[4];
+    let wrist_3_joint = q[5];
+    let (_k0, _k1) = ::libm::sincos(shoulder_pan_joint);
+    let _k2 = -_k0;
+    let (_k3, _k4) = ::libm::sincos(shoulder_lift_joint);
+    let _k5 = 4.896588860146748e-12 * _k4 - _k3;
+    let _k6 = 4.896588860146748e-12 * _k3;
+    let _k7 = _k6 + _k4;
+    let _k8 = _k1 * _k7;
+    let _k9 = _k7 * _k0;
+    let _k10 = 0.425 * _k8;
+    let _k11 = -(0.01615 * _k0);
+    let _k12 = 0.425 * _k9;
+    let _k13 = 0.01615 * _k1;
+    let _k14 = 0.425 * _k5;
+    let (_k15, _k16) = ::libm::sincos(elbow_joint);
+    let _k17 = -(_k3 * _k15);
+    let _k18 = _k4 * _k16;
+    let _k19 = _k17 + _k18;
+    let _k20 = 4.896588860146748e-12 * _k19;
+    let _k21 = _k3 * _k16;
+    let _k22 = -_k21;
+    let _k23 = _k4 * _k15;
+    let _k24 = -_k23;
+    let _k25 = _k20 + _k22 + _k24;
+    let _k26 = _k21 + _k23;
+    let _k27 = _k17 + 4.896588860146748e-12 * _k26 + _k18;
+    let _k28 = _k1 * _k27;
+    let _k29 = _k0 * _k27;
+    let _k30 = _k20 - _k26;
+    let _k31 = 0.39225 * _k28;
+    let _k32 = 0.39225 * _k29;
+    let _k33 = 0.39225 * _k30;
+    let _k34 = 0.089159 + _k14 + _k33;
+    let (_k35, _k36) = ::libm::sincos(wrist_1_joint);
+    let _k37 = 4.896588860146748e-12 * _k35;
+    let _k38 = -_k36 - _k37;
+    let _k39 = 4.896588860146748e-12 * _k36;
+    let _k40 = -_k35 + _k39;
+    let _k41 = _k40 * _k15;
+    let _k42 = _k16 * _k38 - _k41;
+    let _k43 = _k4 * _k42;
+    let _k44 = _k40 * _k16;
+    let _k45 = _k44 + _k15 * _k38;
+    let _k46 = _k4 * _k45 + _k3 * _k42;
+    let _k47 = -(_k3 * _k45);
+    let _k48 = _k43 + 4.896588860146748e-12 * _k46 + _k47;
+    let _k49 = _k37 + _k36;
+    let _k50 = _k49 * _k16 + _k41;
+    let _k51 = -(_k3 * _k50);
+    let _k52 = _k44 - _k49 * _k15;
+    let _k53 = _k3 * _k52 + _k4 * _k50;
+    let _k54 = _k52 * _k4;
+    let _k55 = _k51 + 4.896588860146748e-12 * _k53 + _k54;
+    let _k56 = _k55 * _k1;
+    let _k57 = _k55 * _k0;
+    let _k58 = -_k53 + 4.896588860146748e-12 * (_k51 + _k54);
+    let _k59 = -(0.10915 * _k0);
+    let _k60 = 0.10915 * _k1;
+    let (_k61, _k62) = ::libm::sincos(wrist_2_joint);
+    let _k63 = -(_k36 * _k62) - _k37 * _k62;
+    let _k64 = -(_k62 * _k35) + _k62 * _k39;
+    let _k65 = _k63 * _k16 - _k64 * _k15;
+    let _k66 = _k64 * _k16 + _k63 * _k15;
+    let _k67 = _k3 * _k65 + _k66 * _k4;
+    let _k68 = _k65 * _k4;
+    let _k69 = -(_k3 * _k66);
+    let _k70 = 4.896588860146748e-12 * _k67 + _k68 + _k69;
+    let _k71 = _k61 * _k35 - _k61 * _k39;
+    let _k72 = _k37 * _k61 + _k36 * _k61;
+    let _k73 = _k71 * _k16 + _k72 * _k15;
+    let _k74 = -(_k3 * _k73);
+    let _k75 = _k72 * _k16 - _k71 * _k15;
+    let _k76 = _k75 * _k4;
+    let _k77 = _k3 * _k75 + _k73 * _k4;
+    let _k78 = _k74 + _k76 + 4.896588860146748e-12 * _k77;
+    let _k79 = -(_k62 * _k0) + _k78 * _k1;
+    let _k80 = _k78 * _k0 + _k1 * _k62;
+    let _k81 = -_k77 + 4.896588860146748e-12 * (_k74 + _k76);
+    let _k82 = 0.09465 * _k56;
+    let _k83 = 0.09465 * _k57;
+    let _k84 = 0.09465 * _k58;
+    let (_k85, _k86) = ::libm::sincos(wrist_3_joint);
+    let _k87 = _k61 * _k86;
+    let _k88 = _k62 * _k86;
+    let _k89 = -(_k35 * _k88);
+    let _k90 = _k35 * _k85;
+    let _k91 = _k36 * _k88 - _k90;
+    let _k92 = _k36 * _k85;
+    let _k93 = -_k92;
+    let _k94 = _k89 + 4.896588860146748e-12 * _k91 + _k93;
+    let _k95 = -_k91 + 4.896588860146748e-12 * (_k89 + _k93);
+    let _k96 = -(_k94 * _k15) + _k95 * _k16;
+    let _k97 = _k94 * _k16 + _k95 * _k15;
+    let _k98 = _k3 * _k96 + _k4 * _k97;
+    let _k99 = -(_k3 * _k97);
+    let _k100 = _k4 * _k96;
+    let _k101 = 4.896588860146748e-12 * _k98 + _k99 + _k100;
+    let _k102 = -(_k87 * _k0) + _k1 * _k101;
+    let _k103 = _k86 * _k35;
+    let _k104 = _k62 * _k85;
+    let _k105 = _k103 + _k104 * _k36;
+    let _k106 = -(_k104 * _k35);
+    let _k107 = _k36 * _k86;
+    let _k108 = -_k105 + 4.896588860146748e-12 * (_k106 + _k107);
+    let _k109 = _k106 + 4.896588860146748e-12 * _k105 + _k107;
+    let _k110 = _k108 * _k16 - _k109 * _k15;
+    let _k111 = _k110 * _k4;
+    let _k112 = _k109 * _k16 + _k108 * _k15;
+    let _k113 = -(_k3 * _k112);
+    let _k114 = _k112 * _k4 + _k3 * _k110;
+    let _k115 = _k111 + _k113 + 4.896588860146748e-12 * _k114;
+    let _k116 = _k61 * _k85;
+    let _k117 = _k1 * _k115 - _k116 * _k0;
+    let _k118 = _k101 * _k0 + _k1 * _k87;
+    let _k119 = _k116 * _k1 + _k0 * _k115;
+    let _k120 = -_k98 + 4.896588860146748e-12 * (_k99 + _k100);
+    let _k121 = 4.896588860146748e-12 * (_k111 + _k113) - _k114;
+    let _k122 = _k10 + _k31 + 0.0823 * _k79 + _k59 + _k82;
+    let _k123 = _k12 + _k60 + _k83 + _k32 + 0.0823 * _k80;
+    let _k124 = 0.089159 + _k84 + _k14 + _k33 + 0.0823 * _k81;
+    let _k125 = -_k61;
+    let _k126 = _k125 + 4.896588860146748e-12 * _k88;
+    let _k127 = -(_k37 * _k85) + _k36 * _k126;
+    let _k128 = -(_k35 * _k126);
+    let _k129 = -(_k85 * _k39);
+    let _k130 = 4.896588860146748e-12 * _k127 + _k128 + _k129;
+    let _k131 = 4.896588860146748e-12 * (_k128 + _k129) - _k127;
+    let _k132 = _k130 * _k16 + _k15 * _k131;
+    let _k133 = -(_k3 * _k132);
+    let _k134 = -(_k130 * _k15) + _k16 * _k131;
+    let _k135 = _k134 * _k4;
+    let _k136 = _k3 * _k134 + _k132 * _k4;
+    let _k137 = _k133 + _k135 + 4.896588860146748e-12 * _k136;
+    let _k138 = 4.896588860146748e-12 * _k87 + _k62;
+    let _k139 = -(4.896588860146748e-12 * _k61);
+    let _k140 = -_k88 + _k139;
+    let _k141 = -(_k140 * _k35);
+    let _k142 = _k90 + _k36 * _k140;
+    let _k143 = 4.896588860146748e-12 * (_k141 + _k92) - _k142;
+    let _k144 = _k141 + 4.896588860146748e-12 * _k142 + _k92;
+    let _k145 = _k143 * _k16 - _k144 * _k15;
+    let _k146 = _k144 * _k16 + _k143 * _k15;
+    let _k147 = _k3 * _k145 + _k146 * _k4;
+    let _k148 = _k145 * _k4;
+    let _k149 = -(_k3 * _k146);
+    let _k150 = 4.896588860146748e-12 * _k147 + _k148 + _k149;
+    let _k151 = 4.896588860146748e-12 * _k62;
+    let _k152 = _k151 - _k87;
+    let _k153 = _k151 - _k116;
+    let _k154 = -_k104 + _k139;
+    let _k155 = -_k103 + _k36 * _k154;
+    let _k156 = -(_k154 * _k35);
+    let _k157 = -_k107;
+    let _k158 = 4.896588860146748e-12 * _k155 + _k156 + _k157;
+    let _k159 = 4.896588860146748e-12 * (_k156 + _k157) - _k155;
+    let _k160 = _k158 * _k16 + _k159 * _k15;
+    let _k161 = -(_k3 * _k160);
+    let _k162 = -(_k158 * _k15) + _k159 * _k16;
+    let _k163 = _k3 * _k162 + _k160 * _k4;
+    let _k164 = _k4 * _k162;
+    let _k165 = _k161 + 4.896588860146748e-12 * _k163 + _k164;
+    let _k166 = _k62 + 4.896588860146748e-12 * _k116;
+    let _k167 = 4.896588860146748e-12 * _k104 + _k125;
+    let _k168 = -(_k167 * _k35);
+    let _k169 = _k86 * _k39;
+    let _k170 = _k36 * _k167 + _k37 * _k86;
+    let _k171 = 4.896588860146748e-12 * (_k168 + _k169) - _k170;
+    let _k172 = _k168 + _k169 + 4.896588860146748e-12 * _k170;
+    let _k173 = _k171 * _k15 + _k172 * _k16;
+    let _k174 = -(_k3 * _k173);
+    let _k175 = -(_k172 * _k15) + _k171 * _k16;
+    let _k176 = _k175 * _k4;
+    let _k177 = _k3 * _k175 + _k173 * _k4;
+    let _k178 = _k174 + _k176 + 4.896588860146748e-12 * _k177;
+    _out[0] = 0.0;
+    _out[1] = 0.0;
+    _out[2] = 0.0;
+    _out[3] = 1.0;
+    _out[4] = 0.0;
+    _out[5] = 0.0;
+    _out[6] = 0.0;
+    _out[7] = 1.0;
+    _out[8] = 0.0;
+    _out[9] = 0.0;
+    _out[10] = 0.0;
+    _out[11] = 1.0;
+    _out[12] = 0.0;
+    _out[13] = 0.0;
+    _out[14] = 0.0;
+    _out[15] = 1.0;
+    _out[16] = 0.0;
+    _out[17] = 0.0;
+    _out[18] = 0.0;
+    _out[19] = 1.0;
+    _out[20] = 0.0;
+    _out[21] = 0.0;
+    _out[22] = 0.0;
+    _out[23] = 1.0;
+    _out[24] = 0.0;
+    _out[25] = 0.0;
+    _out[26] = 0.0;
+    _out[27] = -1.0;
+    _out[28] = -2.0682310711021444e-13;
+    _out[29] = 0.0;
+    _out[30] = 2.0682310711021444e-13;
+    _out[31] = -1.0;
+    _out[32] = 0.0;
+    _out[33] = 0.0;
+    _out[34] = 0.0;
+    _out[35] = 1.0;
+    _out[36] = 0.0;
+    _out[37] = 0.0;
+    _out[38] = 0.089159;
+    _out[39] = _k1;
+    _out[40] = _k2;
+    _out[41] = 0.0;
+    _out[42] = _k0;
+    _out[43] = _k1;
+    _out[44] = 0.0;
+    _out[45] = 0.0;
+    _out[46] = 0.0;
+    _out[47] = 1.0;
+    _out[48] = -(0.13585 * _k0);
+    _out[49] = 0.13585 * _k1;
+    _out[50] = 0.089159;
+    _out[51] = _k5 * _k1;
+    _out[52] = _k2;
+    _out[53] = _k8;
+    _out[54] = _k5 * _k0;
+    _out[55] = _k1;
+    _out[56] = _k9;
+    _out[57] = -_k4 - _k6;
+    _out[58] = 0.0;
+    _out[59] = _k5;
+    _out[60] = _k10 + _k11;
+    _out[61] = _k12 + _k13;
+    _out[62] = 0.089159 + _k14;
+    _out[63] = _k25 * _k1;
+    _out[64] = _k2;
+    _out[65] = _k28;
+    _out[66] = _k25 * _k0;
+    _out[67] = _k1;
+    _out[68] = _k29;
+    _out[69] = 4.896588860146748e-12 * (_k22 + _k24) - _k19;
+    _out[70] = 0.0;
+    _out[71] = _k30;
+    _out[72] = _k10 + _k31 + _k11;
+    _out[73] = _k12 + _k13 + _k32;
+    _out[74] = _k34;
+    _out[75] = _k48 * _k1;
+    _out[76] = _k2;
+    _out[77] = _k56;
+    _out[78] = _k48 * _k0;
+    _out[79] = _k1;
+    _out[80] = _k57;
+    _out[81] = 4.896588860146748e-12 * (_k43 + _k47) - _k46;
+    _out[82] = 0.0;
+    _out[83] = _k58;
+    _out[84] = _k10 + _k31 + _k59;
+    _out[85] = _k12 + _k60 + _k32;
+    _out[86] = _k34;
+    _out[87] = _k1 * _k70 - _k61 * _k0;
+    _out[88] = _k79;
+    _out[89] = _k56;
+    _out[90] = _k1 * _k61 + _k70 * _k0;
+    _out[91] = _k80;
+    _out[92] = _k57;
+    _out[93] = 4.896588860146748e-12 * (_k68 + _k69) - _k67;
+    _out[94] = _k81;
+    _out[95] = _k58;
+    _out[96] = _k10 + _k31 + _k59 + _k82;
+    _out[97] = _k12 + _k60 + _k83 + _k32;
+    _out[98] = 0.089159 + _k84 + _k14 + _k33;
+    _out[99] = _k102;
+    _out[100] = _k79;
+    _out[101] = _k117;
+    _out[102] = _k118;
+    _out[103] = _k80;
+    _out[104] = _k119;
+    _out[105] = _k120;
+    _out[106] = _k81;
+    _out[107] = _k121;
+    _out[108] = _k122;
+    _out[109] = _k123;
+    _out[110] = _k124;
+    _out[111] = _k1 * _k137 - _k138 * _k0;
+    _out[112] = _k150 * _k1 - _k152 * _k0;
+    _out[113] = _k117;
+    _out[114] = _k138 * _k1 + _k137 * _k0;
+    _out[115] = _k1 * _k152 + _k150 * _k0;
+    _out[116] = _k119;
+    _out[117] = 4.896588860146748e-12 * (_k133 + _k135) - _k136;
+    _out[118] = 4.896588860146748e-12 * (_k148 + _k149) - _k147;
+    _out[119] = _k121;
+    _out[120] = _k122;
+    _out[121] = _k123;
+    _out[122] = _k124;
+    _out[123] = _k102;
+    _out[124] = -(_k153 * _k0) + _k1 * _k165;
+    _out[125] = -(_k0 * _k166) + _k178 * _k1;
+    _out[126] = _k118;
+    _out[127] = _k1 * _k153 + _k165 * _k0;
+    _out[128] = _k1 * _k166 + _k178 * _k0;
+    _out[129] = _k120;
+    _out[130] = -_k163 + 4.896588860146748e-12 * (_k161 + _k164);
+    _out[131] = 4.896588860146748e-12 * (_k174 + _k176) - _k177;
+    commit(_out, out, "forward_kinematics")
+}
+
+/// Frame Jacobians: per frame of [`FRAMES`], a 6 × NU block, row-major: the linear velocity
+/// of its origin (3 rows, m/s per unit speed), then its angular velocity (3 rows), both in
+/// inertial-frame axes (Pinocchio's `LOCAL_WORLD_ALIGNED`). Exact derivatives of
+/// [`forward_kinematics`] composed with `q' = C u + D`.
+///
+/// - `world.Jvx[u_shoulder_pan_joint] = 0`
+/// - `world.Jvx[u_shoulder_lift_joint] = 0`
+/// - `world.Jvx[u_elbow_joint] = 0`
+/// - `world.Jvx[u_wrist_1_joint] = 0`
+/// - `world.Jvx[u_wrist_2_joint] = 0`
+/// - `world.Jvx[u_wrist_3_joint] = 0`
+/// - `world.Jvy[u_shoulder_pan_joint] = 0`
+/// - `world.Jvy[u_shoulder_lift_joint] = 0`
+/// - `world.Jvy[u_elbow_joint] = 0`
+/// - `world.Jvy[u_wrist_1_joint] = 0`
+/// - `world.Jvy[u_wrist_2_joint] = 0`
+/// - `world.Jvy[u_wrist_3_joint] = 0`
+/// - `world.Jvz[u_shoulder_pan_joint] = 0`
+/// - `world.Jvz[u_shoulder_lift_joint] = 0`
+/// - `world.Jvz[u_elbow_joint] = 0`
+/// - `world.Jvz[u_wrist_1_joint] = 0`
+/// - `world.Jvz[u_wrist_2_joint] = 0`
+/// - `world.Jvz[u_wrist_3_joint] = 0`
+/// - `world.Jwx[u_shoulder_pan_joint] = 0`
+/// - `world.Jwx[u_shoulder_lift_joint] = 0`
+/// - `world.Jwx[u_elbow_joint] = 0`
+/// - `world.Jwx[u_wrist_1_joint] = 0`
+/// - `world.Jwx[u_wrist_2_joint] = 0`
+/// - `world.Jwx[u_wrist_3_joint] = 0`
+/// - `world.Jwy[u_shoulder_pan_joint] = 0`
+/// - `world.Jwy[u_shoulder_lift_joint] = 0`
+/// - `world.Jwy[u_elbow_joint] = 0`
+/// - `world.Jwy[u_wrist_1_joint] = 0`
+/// - `world.Jwy[u_wrist_2_joint] = 0`
+/// - `world.Jwy[u_wrist_3_joint] = 0`
+/// - `world.Jwz[u_shoulder_pan_joint] = 0`
+/// - `world.Jwz[u_shoulder_lift_joint] = 0`
+/// - `world.Jwz[u_elbow_joint] = 0`
+/// - `world.Jwz[u_wrist_1_joint] = 0`
+/// - `world.Jwz[u_wrist_2_joint] = 0`
+/// - `world.Jwz[u_wrist_3_joint] = 0`
+/// - `base_link.Jvx[u_shoulder_pan_joint] = 0`
+/// - `base_link.Jvx[u_shoulder_lift_joint] = 0`
+/// - `base_link.Jvx[u_elbow_joint] = 0`
+/// - `base_link.Jvx[u_wrist_1_joint] = 0`
+/// - `base_link.Jvx[u_wrist_2_joint] = 0`
+/// - `base_link.Jvx[u_wrist_3_joint] = 0`
+/// - `base_link.Jvy[u_shoulder_pan_joint] = 0`
+/// - `base_link.Jvy[u_shoulder_lift_joint] = 0`
+/// - `base_link.Jvy[u_elbow_joint] = 0`
+/// - `base_link.Jvy[u_wrist_1_joint] = 0`
+/// - `base_link.Jvy[u_wrist_2_joint] = 0`
+/// - `base_link.Jvy[u_wrist_3_joint] = 0`
+/// - `base_link.Jvz[u_shoulder_pan_joint] = 0`
+/// - `base_link.Jvz[u_shoulder_lift_joint] = 0`
+/// - `base_link.Jvz[u_elbow_joint] = 0`
+/// - `base_link.Jvz[u_wrist_1_joint] = 0`
+/// - `base_link.Jvz[u_wrist_2_joint] = 0`
+/// - `base_link.Jvz[u_wrist_3_joint] = 0`
+/// - `base_link.Jwx[u_shoulder_pan_joint] = 0`
+/// - `base_link.Jwx[u_shoulder_lift_joint] = 0`
+/// - `base_link.Jwx[u_elbow_joint] = 0`
+/// - `base_link.Jwx[u_wrist_1_joint] = 0`
+/// - `base_link.Jwx[u_wrist_2_joint] = 0`
+/// - `base_link.Jwx[u_wrist_3_joint] = 0`
+/// - `base_link.Jwy[u_shoulder_pan_joint] = 0`
+/// - `base_link.Jwy[u_shoulder_lift_joint] = 0`
+/// - `base_link.Jwy[u_elbow_joint] = 0`
+/// - `base_link.Jwy[u_wrist_1_joint] = 0`
+/// - `base_link.Jwy[u_wrist_2_joint] = 0`
+/// - `base_link.Jwy[u_wrist_3_joint] = 0`
+/// - `base_link.Jwz[u_shoulder_pan_joint] = 0`
+/// - `base_link.Jwz[u_shoulder_lift_joint] = 0`
+/// - `base_link.Jwz[u_elbow_joint] = 0`
+/// - `base_link.Jwz[u_wrist_1_joint] = 0`
+/// - `base_link.Jwz[u_wrist_2_joint] = 0`
+/// - `base_link.Jwz[u_wrist_3_joint] = 0`
+/// - `base.Jvx[u_shoulder_pan_joint] = 0`
+/// - `base.Jvx[u_shoulder_lift_joint] = 0`
+/// - `base.Jvx[u_elbow_joint] = 0`
+/// - `base.Jvx[u_wrist_1_joint] = 0`
+/// - `base.Jvx[u_wrist_2_joint] = 0`
+/// - `base.Jvx[u_wrist_3_joint] = 0`
+/// - `base.Jvy[u_shoulder_pan_joint] = 0`
+/// - `base.Jvy[u_shoulder_lift_joint] = 0`
+/// - `base.Jvy[u_elbow_joint] = 0`
+/// - `base.Jvy[u_wrist_1_joint] = 0`
+/// - `base.Jvy[u_wrist_2_joint] = 0`
+/// - `base.Jvy[u_wrist_3_joint] = 0`
+/// - `base.Jvz[u_shoulder_pan_joint] = 0`
+/// - `base.Jvz[u_shoulder_lift_joint] = 0`
+/// - `base.Jvz[u_elbow_joint] = 0`
+/// - `base.Jvz[u_wrist_1_joint] = 0`
+/// - `base.Jvz[u_wrist_2_joint] = 0`
+/// - `base.Jvz[u_wrist_3_joint] = 0`
+/// - `base.Jwx[u_shoulder_pan_joint] = 0`
+/// - `base.Jwx[u_shoulder_lift_joint] = 0`
+/// - `base.Jwx[u_elbow_joint] = 0`
+/// - `base.Jwx[u_wrist_1_joint] = 0`
+/// - `base.Jwx[u_wrist_2_joint] = 0`
+/// - `base.Jwx[u_wrist_3_joint] = 0`
+/// - `base.Jwy[u_shoulder_pan_joint] = 0`
+/// - `base.Jwy[u_shoulder_lift_joint] = 0`
+/// - `base.Jwy[u_elbow_joint] = 0`
+/// - `base.Jwy[u_wrist_1_joint] = 0`
+/// - `base.Jwy[u_wrist_2_joint] = 0`
+/// - `base.Jwy[u_wrist_3_joint] = 0`
+/// - `base.Jwz[u_shoulder_pan_joint] = 0`
+/// - `base.Jwz[u_shoulder_lift_joint] = 0`
+/// - `base.Jwz[u_elbow_joint] = 0`
+/// - `base.Jwz[u_wrist_1_joint] = 0`
+/// - `base.Jwz[u_wrist_2_joint] = 0`
+/// - `base.Jwz[u_wrist_3_joint] = 0`
+/// - `shoulder_link.Jvx[u_shoulder_pan_joint] = 0`
+/// - `shoulder_link.Jvx[u_shoulder_lift_joint] = 0`
+/// - `shoulder_link.Jvx[u_elbow_joint] = 0`
+/// - `shoulder_link.Jvx[u_wrist_1_joint] = 0`
+/// - `shoulder_link.Jvx[u_wrist_2_joint] = 0`
+/// - `shoulder_link.Jvx[u_wrist_3_joint] = 0`
+/// - `shoulder_link.Jvy[u_shoulder_pan_joint] = 0`
+/// - `shoulder_link.Jvy[u_shoulder_lift_joint] = 0`
+/// - `shoulder_link.Jvy[u_elbow_joint] = 0`
+/// - `shoulder_link.Jvy[u_wrist_1_joint] = 0`
+/// - `shoulder_link.Jvy[u_wrist_2_joint] = 0`
+/// - `shoulder_link.Jvy[u_wrist_3_joint] = 0`
+/// - `shoulder_link.Jvz[u_shoulder_pan_joint] = 0`
+/// - `shoulder_link.Jvz[u_shoulder_lift_joint] = 0`
+/// - `shoulder_link.Jvz[u_elbow_joint] = 0`
+/// - `shoulder_link.Jvz[u_wrist_1_joint] = 0`
+/// - `shoulder_link.Jvz[u_wrist_2_joint] = 0`
+/// - `shoulder_link.Jvz[u_wrist_3_joint] = 0`
+/// - `shoulder_link.Jwx[u_shoulder_pan_joint] = 0`
+/// - `shoulder_link.Jwx[u_shoulder_lift_joint] = 0`
+/// - `shoulder_link.Jwx[u_elbow_joint] = 0`
+/// - `shoulder_link.Jwx[u_wrist_1_joint] = 0`
+/// - `shoulder_link.Jwx[u_wrist_2_joint] = 0`
+/// - `shoulder_link.Jwx[u_wrist_3_joint] = 0`
+/// - `shoulder_link.Jwy[u_shoulder_pan_joint] = 0`
+/// - `shoulder_link.Jwy[u_shoulder_lift_joint] = 0`
+/// - `shoulder_link.Jwy[u_elbow_joint] = 0`
+/// - `shoulder_link.Jwy[u_wrist_1_joint] = 0`
+/// - `shoulder_link.Jwy[u_wrist_2_joint] = 0`
+/// - `shoulder_link.Jwy[u_wrist_3_joint] = 0`
+/// - `shoulder_link.Jwz[u_shoulder_pan_joint] = sin(shoulder_pan_joint)^2 + cos(shoulder_pan_joint)^2`
+/// - `shoulder_link.Jwz[u_shoulder_lift_joint] = 0`
+/// - `shoulder_link.Jwz[u_elbow_joint] = 0`
+/// - `shoulder_link.Jwz[u_wrist_1_joint] = 0`
+/// - `shoulder_link.Jwz[u_wrist_2_joint] = 0`
+/// - `shoulder_link.Jwz[u_wrist_3_joint] = 0`
+/// - `upper_arm_link.Jvx[u_shoulder_pan_joint] = -((2717/20000)*cos(shoulder_pan_joint))`
+/// - `upper_arm_link.Jvx[u_shoulder_lift_joint] = 0`
+/// - `upper_arm_link.Jvx[u_elbow_joint] = 0`
+/// - `upper_arm_link.Jvx[u_wrist_1_joint] = 0`
+/// - `upper_arm_link.Jvx[u_wrist_2_joint] = 0`
+/// - `upper_arm_link.Jvx[u_wrist_3_joint] = 0`
+/// - `upper_arm_link.Jvy[u_shoulder_pan_joint] = -((2717/20000)*sin(shoulder_pan_joint))`
+/// - `upper_arm_link.Jvy[u_shoulder_lift_joint] = 0`
+/// - `upper_arm_link.Jvy[u_elbow_joint] = 0`
+/// - `upper_arm_link.Jvy[u_wrist_1_joint] = 0`
+/// - `upper_arm_link.Jvy[u_wrist_2_joint] = 0`
+/// - `upper_arm_link.Jvy[u_wrist_3_joint] = 0`
+/// - `upper_arm_link.Jvz[u_shoulder_pan_joint] = 0`
+/// - `upper_arm_link.Jvz[u_shoulder_lift_joint] = 0`
+/// - `upper_arm_link.Jvz[u_elbow_joint] = 0`
+/// - `upper_arm_link.Jvz[u_wrist_1_joint] = 0`
+/// - `upper_arm_link.Jvz[u_wrist_2_joint] = 0`
+/// - `upper_arm_link.Jvz[u_wrist_3_joint] = 0`
+/// - `upper_arm_link.Jwx[u_shoulder_pan_joint] = 0`
+/// - `upper_arm_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `upper_arm_link.Jwx[u_elbow_joint] = 0`
+/// - `upper_arm_link.Jwx[u_wrist_1_joint] = 0`
+/// - `upper_arm_link.Jwx[u_wrist_2_joint] = 0`
+/// - `upper_arm_link.Jwx[u_wrist_3_joint] = 0`
+/// - `upper_arm_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `upper_arm_link.Jwy[u_shoulder_lift_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*sin(shoulder_lift_joint))^2*cos(shoulder_pan_joint) + (4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))^2*cos(shoulder_pan_joint)`
+/// - `upper_arm_link.Jwy[u_elbow_joint] = 0`
+/// - `upper_arm_link.Jwy[u_wrist_1_joint] = 0`
+/// - `upper_arm_link.Jwy[u_wrist_2_joint] = 0`
+/// - `upper_arm_link.Jwy[u_wrist_3_joint] = 0`
+/// - `upper_arm_link.Jwz[u_shoulder_pan_joint] = cos(shoulder_pan_joint)^2*(4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint))^2 + sin(shoulder_pan_joint)^2 + (4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))^2*cos(shoulder_pan_joint)^2`
+/// - `upper_arm_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `upper_arm_link.Jwz[u_elbow_joint] = 0`
+/// - `upper_arm_link.Jwz[u_wrist_1_joint] = 0`
+/// - `upper_arm_link.Jwz[u_wrist_2_joint] = 0`
+/// - `upper_arm_link.Jwz[u_wrist_3_joint] = 0`
+/// - `forearm_link.Jvx[u_shoulder_pan_joint] = -(17/40)*(4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) - (323/20000)*cos(shoulder_pan_joint)`
+/// - `forearm_link.Jvx[u_shoulder_lift_joint] = (17/40)*(4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))*cos(shoulder_pan_joint)`
+/// - `forearm_link.Jvx[u_elbow_joint] = 0`
+/// - `forearm_link.Jvx[u_wrist_1_joint] = 0`
+/// - `forearm_link.Jvx[u_wrist_2_joint] = 0`
+/// - `forearm_link.Jvx[u_wrist_3_joint] = 0`
+/// - `forearm_link.Jvy[u_shoulder_pan_joint] = (17/40)*cos(shoulder_pan_joint)*(4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint)) - (323/20000)*sin(shoulder_pan_joint)`
+/// - `forearm_link.Jvy[u_shoulder_lift_joint] = (17/40)*(4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))*sin(shoulder_pan_joint)`
+/// - `forearm_link.Jvy[u_elbow_joint] = 0`
+/// - `forearm_link.Jvy[u_wrist_1_joint] = 0`
+/// - `forearm_link.Jvy[u_wrist_2_joint] = 0`
+/// - `forearm_link.Jvy[u_wrist_3_joint] = 0`
+/// - `forearm_link.Jvz[u_shoulder_pan_joint] = 0`
+/// - `forearm_link.Jvz[u_shoulder_lift_joint] = (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*sin(shoulder_lift_joint))`
+/// - `forearm_link.Jvz[u_elbow_joint] = 0`
+/// - `forearm_link.Jvz[u_wrist_1_joint] = 0`
+/// - `forearm_link.Jvz[u_wrist_2_joint] = 0`
+/// - `forearm_link.Jvz[u_wrist_3_joint] = 0`
+/// - `forearm_link.Jwx[u_shoulder_pan_joint] = 0`
+/// - `forearm_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `forearm_link.Jwx[u_elbow_joint]`: too large to print; see the code
+/// - `forearm_link.Jwx[u_wrist_1_joint] = 0`
+/// - `forearm_link.Jwx[u_wrist_2_joint] = 0`
+/// - `forearm_link.Jwx[u_wrist_3_joint] = 0`
+/// - `forearm_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `forearm_link.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `forearm_link.Jwy[u_elbow_joint]`: too large to print; see the code
+/// - `forearm_link.Jwy[u_wrist_1_joint] = 0`
+/// - `forearm_link.Jwy[u_wrist_2_joint] = 0`
+/// - `forearm_link.Jwy[u_wrist_3_joint] = 0`
+/// - `forearm_link.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `forearm_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `forearm_link.Jwz[u_elbow_joint]`: too large to print; see the code
+/// - `forearm_link.Jwz[u_wrist_1_joint] = 0`
+/// - `forearm_link.Jwz[u_wrist_2_joint] = 0`
+/// - `forearm_link.Jwz[u_wrist_3_joint] = 0`
+/// - `wrist_1_link.Jvx[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jvx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jvx[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*cos(shoulder_pan_joint)`
+/// - `wrist_1_link.Jvx[u_wrist_1_joint] = 0`
+/// - `wrist_1_link.Jvx[u_wrist_2_joint] = 0`
+/// - `wrist_1_link.Jvx[u_wrist_3_joint] = 0`
+/// - `wrist_1_link.Jvy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jvy[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jvy[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.Jvy[u_wrist_1_joint] = 0`
+/// - `wrist_1_link.Jvy[u_wrist_2_joint] = 0`
+/// - `wrist_1_link.Jvy[u_wrist_3_joint] = 0`
+/// - `wrist_1_link.Jvz[u_shoulder_pan_joint] = 0`
+/// - `wrist_1_link.Jvz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jvz[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint)) - (-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)))`
+/// - `wrist_1_link.Jvz[u_wrist_1_joint] = 0`
+/// - `wrist_1_link.Jvz[u_wrist_2_joint] = 0`
+/// - `wrist_1_link.Jvz[u_wrist_3_joint] = 0`
+/// - `wrist_1_link.Jwx[u_shoulder_pan_joint] = 0`
+/// - `wrist_1_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwx[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwx[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwx[u_wrist_2_joint] = 0`
+/// - `wrist_1_link.Jwx[u_wrist_3_joint] = 0`
+/// - `wrist_1_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwy[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwy[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwy[u_wrist_2_joint] = 0`
+/// - `wrist_1_link.Jwy[u_wrist_3_joint] = 0`
+/// - `wrist_1_link.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwz[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwz[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwz[u_wrist_2_joint] = 0`
+/// - `wrist_1_link.Jwz[u_wrist_3_joint] = 0`
+/// - `wrist_2_link.Jvx[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jvx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jvx[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*cos(shoulder_pan_joint)`
+/// - `wrist_2_link.Jvx[u_wrist_1_joint] = 0`
+/// - `wrist_2_link.Jvx[u_wrist_2_joint] = 0`
+/// - `wrist_2_link.Jvx[u_wrist_3_joint] = 0`
+/// - `wrist_2_link.Jvy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jvy[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jvy[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*sin(shoulder_pan_joint)`
+/// - `wrist_2_link.Jvy[u_wrist_1_joint] = 0`
+/// - `wrist_2_link.Jvy[u_wrist_2_joint] = 0`
+/// - `wrist_2_link.Jvy[u_wrist_3_joint] = 0`
+/// - `wrist_2_link.Jvz[u_shoulder_pan_joint] = 0`
+/// - `wrist_2_link.Jvz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jvz[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint)) - (-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)))`
+/// - `wrist_2_link.Jvz[u_wrist_1_joint] = 0`
+/// - `wrist_2_link.Jvz[u_wrist_2_joint] = 0`
+/// - `wrist_2_link.Jvz[u_wrist_3_joint] = 0`
+/// - `wrist_2_link.Jwx[u_shoulder_pan_joint] = 0`
+/// - `wrist_2_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwx[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwx[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwx[u_wrist_2_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwx[u_wrist_3_joint] = 0`
+/// - `wrist_2_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwy[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwy[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwy[u_wrist_2_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwy[u_wrist_3_joint] = 0`
+/// - `wrist_2_link.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwz[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwz[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwz[u_wrist_2_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwz[u_wrist_3_joint] = 0`
+/// - `wrist_3_link.Jvx[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvx[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvx[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvx[u_wrist_2_joint] = 0`
+/// - `wrist_3_link.Jvx[u_wrist_3_joint] = 0`
+/// - `wrist_3_link.Jvy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvy[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvy[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvy[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvy[u_wrist_2_joint] = 0`
+/// - `wrist_3_link.Jvy[u_wrist_3_joint] = 0`
+/// - `wrist_3_link.Jvz[u_shoulder_pan_joint] = 0`
+/// - `wrist_3_link.Jvz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvz[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvz[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvz[u_wrist_2_joint] = 0`
+/// - `wrist_3_link.Jvz[u_wrist_3_joint] = 0`
+/// - `wrist_3_link.Jwx[u_shoulder_pan_joint] = 0`
+/// - `wrist_3_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwx[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwx[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwx[u_wrist_2_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwx[u_wrist_3_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwy[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwy[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwy[u_wrist_2_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwy[u_wrist_3_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwz[u_elbow_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwz[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwz[u_wrist_2_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwz[u_wrist_3_joint]`: too large to print; see the code
+/// - `ee_link.Jvx[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `ee_link.Jvx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `ee_link.Jvx[u_elbow_joint]`: too large to print; see the code
+/// - `ee_link.Jvx[u_wrist_1_joint]`: too large to print; see the code
+/// - `ee_link.Jvx[u_wrist_2_joint]`: too large to print; see the code
+/// - `ee_link.Jvx[u_wrist_3_joint] = 0`
+/// - `ee_link.Jvy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `ee_link.Jvy[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `ee_link.Jvy[u_elbow_joint]`: too large to print; see the code
+/// - `ee_link.Jvy[u_wrist_1_joint]`: too large to print; see the code
+/// - `ee_link.Jvy[u_wrist_2_joint]`: too large to print; see the code
+/// - `ee_link.Jvy[u_wrist_3_joint] = 0`
+/// - `ee_link.Jvz[u_shoulder_pan_joint] = 0`
+/// - `ee_link.Jvz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `ee_link.Jvz[u_elbow_joint]`: too large to print; see the code
+/// - `ee_link.Jvz[u_wrist_1_joint]`: too large to print; see the code
+/// - `ee_link.Jvz[u_wrist_2_joint]`: too large to print; see the code
+/// - `ee_link.Jvz[u_wrist_3_joint] = 0`
+/// - `ee_link.Jwx[u_shoulder_pan_joint] = 0`
+/// - `ee_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `ee_link.Jwx[u_elbow_joint]`: too large to print; see the code
+/// - `ee_link.Jwx[u_wrist_1_joint]`: too large to print; see the code
+/// - `ee_link.Jwx[u_wrist_2_joint]`: too large to print; see the code
+/// - `ee_link.Jwx[u_wrist_3_joint]`: too large to print; see the code
+/// - `ee_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `ee_link.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `ee_link.Jwy[u_elbow_joint]`: too large to print; see the code
+/// - `ee_link.Jwy[u_wrist_1_joint]`: too large to print; see the code
+/// - `ee_link.Jwy[u_wrist_2_joint]`: too large to print; see the code
+/// - `ee_link.Jwy[u_wrist_3_joint]`: too large to print; see the code
+/// - `ee_link.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `ee_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `ee_link.Jwz[u_elbow_joint]`: too large to print; see the code
+/// - `ee_link.Jwz[u_wrist_1_joint]`: too large to print; see the code
+/// - `ee_link.Jwz[u_wrist_2_joint]`: too large to print; see the code
+/// - `ee_link.Jwz[u_wrist_3_joint]`: too large to print; see the code
+/// - `tool0.Jvx[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `tool0.Jvx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `tool0.Jvx[u_elbow_joint]`: too large to print; see the code
+/// - `tool0.Jvx[u_wrist_1_joint]`: too large to print; see the code
+/// - `tool0.Jvx[u_wrist_2_joint]`: too large to print; see the code
+/// - `tool0.Jvx[u_wrist_3_joint] = 0`
+/// - `tool0.Jvy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `tool0.Jvy[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `tool0.Jvy[u_elbow_joint]`: too large to print; see the code
+/// - `tool0.Jvy[u_wrist_1_joint]`: too large to print; see the code
+/// - `tool0.Jvy[u_wrist_2_joint]`: too large to print; see the code
+/// - `tool0.Jvy[u_wrist_3_joint] = 0`
+/// - `tool0.Jvz[u_shoulder_pan_joint] = 0`
+/// - `tool0.Jvz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `tool0.Jvz[u_elbow_joint]`: too large to print; see the code
+/// - `tool0.Jvz[u_wrist_1_joint]`: too large to print; see the code
+/// - `tool0.Jvz[u_wrist_2_joint]`: too large to print; see the code
+/// - `tool0.Jvz[u_wrist_3_joint] = 0`
+/// - `tool0.Jwx[u_shoulder_pan_joint] = 0`
+/// - `tool0.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `tool0.Jwx[u_elbow_joint]`: too large to print; see the code
+/// - `tool0.Jwx[u_wrist_1_joint]`: too large to print; see the code
+/// - `tool0.Jwx[u_wrist_2_joint]`: too large to print; see the code
+/// - `tool0.Jwx[u_wrist_3_joint]`: too large to print; see the code
+/// - `tool0.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `tool0.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `tool0.Jwy[u_elbow_joint]`: too large to print; see the code
+/// - `tool0.Jwy[u_wrist_1_joint]`: too large to print; see the code
+/// - `tool0.Jwy[u_wrist_2_joint]`: too large to print; see the code
+/// - `tool0.Jwy[u_wrist_3_joint]`: too large to print; see the code
+/// - `tool0.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
+/// - `tool0.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `tool0.Jwz[u_elbow_joint]`: too large to print; see the code
+/// - `tool0.Jwz[u_wrist_1_joint]`: too large to print; see the code
+/// - `tool0.Jwz[u_wrist_2_joint]`: too large to print; see the code
+/// - `tool0.Jwz[u_wrist_3_joint]`: too large to print; see the code
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an entry is NaN or infinite.
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
+pub fn frame_jacobian(
+    t: f64,
+    q: &[f64; NQ],
+    p: &[f64; NP],
+    out: &mut [f64; 6 * NU * NF],
+) -> Result<(), EvalError> {
+    let mut _out = [0.0; 6 * NU * NF];
+    let shoulder_pan_joint = q[0];
+    let shoulder_lift_joint = q[1];
+    let elbow_joint = q[2];
+    let wrist_1_joint = q[3];
+    let wrist_2_joint = q[4];
+    let wrist_3_joint = q[5];
+    let (_k0, _k1) = ::libm::sincos(shoulder_pan_joint);
+    let _k2 = _k0 * _k0;
+    let _k3 = _k1 * _k1;
+    let (_k4, _k5) = ::libm::sincos(shoulder_lift_joint);
+    let _k6 = 4.896588860146748e-12 * _k4;
+    let _k7 = -_k5 - _k6;
+    let _k8 = _k6 + _k5;
+    let _k9 = _k8 * _k0;
+    let _k10 = 4.896588860146748e-12 * _k5;
+    let _k11 = _k10 - _k4;
+    let _k12 = _k11 * _k0;
+    let _k13 = _k11 * _k11;
+    let _k14 = _k1 * _k0;
+    let _k15 = _k11 * _k14;
+    let _k16 = -(0.425 * _k9);
+    let _k17 = -(0.01615 * _k1);
+    let _k18 = 0.425 * _k11 * _k1;
+    let _k19 = 0.425 * _k1 * _k8;
+    let _k20 = -(0.01615 * _k0);
+    let _k21 = 0.425 * _k12;
+    let _k22 = 0.425 * _k7;
+    let (_k23, _k24) = ::libm::sincos(elbow_joint);
+    let _k25 = _k4 * _k23;
+    let _k26 = -_k25;
+    let _k27 = _k5 * _k24;
+    let _k28 = _k26 + _k27;
+    let _k29 = 4.896588860146748e-12 * _k28;
+    let _k30 = _k4 * _k24;
+    let _k31 = -_k30;
+    let _k32 = _k5 * _k23;
+    let _k33 = -_k32;
+    let _k34 = _k29 + _k31 + _k33;
+    let _k35 = _k34 * _k0;
+    let _k36 = -_k27;
+    let _k37 = _k31 + _k33;
+    let _k38 = _k30 + _k32;
+    let _k39 = _k26 + 4.896588860146748e-12 * _k38 + _k27;
+    let _k40 = _k0 * _k39;
+    let _k41 = 4.896588860146748e-12 * _k37;
+    let _k42 = _k41 - _k28;
+    let _k43 = _k35 * (4.896588860146748e-12 * (_k36 + _k25) - _k37) + _k40 * _k42;
+    let _k44 = _k29 - _k38;
+    let _k45 = _k41 + _k36 + _k25;
+    let _k46 = _k34 * _k1;
+    let _k47 = _k1 * _k45 * _k42 + _k44 * _k46;
+    let _k48 = _k34 * _k14;
+    let _k49 = _k48 * _k45 + _k48 * _k39;
+    let _k50 = -(0.39225 * _k40);
+    let _k51 = 0.39225 * _k46;
+    let _k52 = _k18 + _k51;
+    let _k53 = 0.39225 * _k1 * _k39;
+    let _k54 = 0.39225 * _k35;
+    let _k55 = _k54 + _k21;
+    let _k56 = 0.39225 * _k42;
+    let _k57 = _k56 + _k22;
+    let (_k58, _k59) = ::libm::sincos(wrist_1_joint);
+    let _k60 = 4.896588860146748e-12 * _k58;
+    let _k61 = _k60 + _k59;
+    let _k62 = _k61 * _k24;
+    let _k63 = 4.896588860146748e-12 * _k59;
+    let _k64 = -_k58 + _k63;
+    let _k65 = _k64 * _k23;
+    let _k66 = _k62 + _k65;
+    let _k67 = -(_k4 * _k66);
+    let _k68 = _k64 * _k24;
+    let _k69 = _k68 - _k61 * _k23;
+    let _k70 = _k69 * _k5;
+    let _k71 = _k67 + _k70;
+    let _k72 = _k4 * _k69;
+    let _k73 = -_k72;
+    let _k74 = _k5 * _k66;
+    let _k75 = -_k74;
+    let _k76 = -_k71 + 4.896588860146748e-12 * (_k73 + _k75);
+    let _k77 = _k72 + _k74;
+    let _k78 = _k67 + 4.896588860146748e-12 * _k77 + _k70;
+    let _k79 = _k78 * _k0;
+    let _k80 = _k76 * _k79;
+    let _k81 = -_k59 - _k60;
+    let _k82 = _k24 * _k81;
+    let _k83 = -_k65;
+    let _k84 = _k82 + _k83;
+    let _k85 = _k5 * _k84;
+    let _k86 = _k23 * _k81;
+    let _k87 = _k68 + _k86;
+    let _k88 = -(_k4 * _k87);
+    let _k89 = _k85 + _k88;
+    let _k90 = _k4 * _k84;
+    let _k91 = -_k90;
+    let _k92 = _k5 * _k87;
+    let _k93 = -_k92;
+    let _k94 = _k92 + _k90;
+    let _k95 = _k85 + 4.896588860146748e-12 * _k94 + _k88;
+    let _k96 = _k95 * _k0;
+    let _k97 = -_k86;
+    let _k98 = -_k68 + _k97;
+    let _k99 = _k4 * _k98 + _k85;
+    let _k100 = _k5 * _k98;
+    let _k101 = -_k62 + _k83;
+    let _k102 = _k4 * _k101 + _k70;
+    let _k103 = _k101 * _k5;
+    let _k104 = -_k102 + 4.896588860146748e-12 * (_k73 + _k103);
+    let _k105 = _k79 * _k104;
+    let _k106 = 4.896588860146748e-12 * _k89;
+    let _k107 = _k106 - _k94;
+    let _k108 = _k107 * _k79;
+    let _k109 = -_k63 + _k58;
+    let _k110 = _k82 + _k109 * _k23;
+    let _k111 = _k109 * _k24 + _k97;
+    let _k112 = _k110 * _k5 + _k4 * _k111;
+    let _k113 = -(_k4 * _k110);
+    let _k114 = _k111 * _k5;
+    let _k115 = 4.896588860146748e-12 * _k71;
+    let _k116 = -_k77 + _k115;
+    let _k117 = -(_k79 * _k116);
+    let _k118 = _k1 * _k116;
+    let _k119 = _k73 + _k75 + _k115;
+    let _k120 = _k118 * _k119;
+    let _k121 = _k106 + _k91 + _k93;
+    let _k122 = _k107 * _k1;
+    let _k123 = 4.896588860146748e-12 * _k99 + _k91 + _k100;
+    let _k124 = _k73 + _k103 + 4.896588860146748e-12 * _k102;
+    let _k125 = _k124 * _k118;
+    let _k126 = _k95 * _k118;
+    let _k127 = 4.896588860146748e-12 * _k112 + _k113 + _k114;
+    let _k128 = _k78 * _k78 * _k3;
+    let _k129 = _k78 * _k14;
+    let _k130 = _k129 * _k119;
+    let _k131 = _k95 * _k14;
+    let _k132 = _k124 * _k129;
+    let _k133 = _k78 * _k131;
+    let _k134 = -(0.10915 * _k1);
+    let _k135 = -(0.10915 * _k0);
+    let (_k136, _k137) = ::libm::sincos(wrist_2_joint);
+    let _k138 = _k137 * _k58;
+    let _k139 = _k137 * _k63;
+    let _k140 = -_k138 + _k139;
+    let _k141 = _k140 * _k24;
+    let _k142 = _k59 * _k137;
+    let _k143 = _k60 * _k137;
+    let _k144 = -_k142 - _k143;
+    let _k145 = _k144 * _k23;
+    let _k146 = _k141 + _k145;
+    let _k147 = _k146 * _k5;
+    let _k148 = -_k147;
+    let _k149 = _k144 * _k24;
+    let _k150 = _k149 - _k140 * _k23;
+    let _k151 = _k4 * _k150;
+    let _k152 = -_k151;
+    let _k153 = _k150 * _k5;
+    let _k154 = -(_k4 * _k146);
+    let _k155 = _k153 + _k154;
+    let _k156 = _k1 * _k136;
+    let _k157 = _k151 + _k147;
+    let _k158 = 4.896588860146748e-12 * _k157 + _k153 + _k154;
+    let _k159 = _k158 * _k0;
+    let _k160 = _k156 + _k159;
+    let _k161 = _k136 * _k58;
+    let _k162 = _k136 * _k63;
+    let _k163 = _k161 - _k162;
+    let _k164 = _k163 * _k24;
+    let _k165 = _k60 * _k136 + _k59 * _k136;
+    let _k166 = _k165 * _k23;
+    let _k167 = _k164 + _k166;
+    let _k168 = -(_k4 * _k167);
+    let _k169 = _k165 * _k24;
+    let _k170 = _k169 - _k163 * _k23;
+    let _k171 = _k170 * _k5;
+    let _k172 = _k4 * _k170;
+    let _k173 = _k167 * _k5;
+    let _k174 = _k172 + _k173;
+    let _k175 = _k168 + _k171 + 4.896588860146748e-12 * _k174;
+    let _k176 = _k175 * _k0;
+    let _k177 = _k1 * _k137;
+    let _k178 = _k176 + _k177;
+    let _k179 = -_k173;
+    let _k180 = -_k172;
+    let _k181 = _k168 + _k171;
+    let _k182 = 4.896588860146748e-12 * (_k179 + _k180) - _k181;
+    let _k183 = _k178 * _k182;
+    let _k184 = -_k145;
+    let _k185 = _k184 - _k141;
+    let _k186 = _k5 * _k185;
+    let _k187 = _k153 + _k4 * _k185;
+    let _k188 = -_k166;
+    let _k189 = _k188 - _k164;
+    let _k190 = _k171 + _k4 * _k189;
+    let _k191 = _k189 * _k5;
+    let _k192 = -_k190 + 4.896588860146748e-12 * (_k191 + _k180);
+    let _k193 = _k178 * _k192;
+    let _k194 = -_k139 + _k138;
+    let _k195 = _k24 * _k194;
+    let _k196 = _k195 + _k184;
+    let _k197 = _k23 * _k194;
+    let _k198 = _k149 + _k197;
+    let _k199 = _k4 * _k196 + _k5 * _k198;
+    let _k200 = -(_k4 * _k198);
+    let _k201 = _k196 * _k5;
+    let _k202 = -_k161 + _k162;
+    let _k203 = _k202 * _k24 + _k188;
+    let _k204 = _k202 * _k23 + _k169;
+    let _k205 = _k4 * _k203 + _k204 * _k5;
+    let _k206 = -(_k4 * _k204);
+    let _k207 = _k203 * _k5;
+    let _k208 = -_k205 + 4.896588860146748e-12 * (_k206 + _k207);
+    let _k209 = _k208 * _k178;
+    let _k210 = 4.896588860146748e-12 * _k181;
+    let _k211 = -_k174 + _k210;
+    let _k212 = _k143 + _k142;
+    let _k213 = _k212 * _k23 + _k195;
+    let _k214 = _k212 * _k24 - _k197;
+    let _k215 = _k213 * _k5 + _k4 * _k214;
+    let _k216 = -(_k4 * _k213);
+    let _k217 = _k214 * _k5;
+    let _k218 = -_k215 + 4.896588860146748e-12 * (_k216 + _k217);
+    let _k219 = _k218 * _k178;
+    let _k220 = 4.896588860146748e-12 * _k155;
+    let _k221 = _k220 - _k157;
+    let _k222 = -_k156;
+    let _k223 = -_k176 - _k177;
+    let _k224 = _k223 * _k211;
+    let _k225 = _k220 + _k148 + _k152;
+    let _k226 = _k221 * _k1;
+    let _k227 = _k179 + _k210 + _k180;
+    let _k228 = _k1 * _k211;
+    let _k229 = _k227 * _k228;
+    let _k230 = 4.896588860146748e-12 * _k187 + _k186 + _k152;
+    let _k231 = _k191 + 4.896588860146748e-12 * _k190 + _k180;
+    let _k232 = _k231 * _k228;
+    let _k233 = _k206 + 4.896588860146748e-12 * _k205 + _k207;
+    let _k234 = _k233 * _k228;
+    let _k235 = 4.896588860146748e-12 * _k199 + _k200 + _k201;
+    let _k236 = _k136 * _k0;
+    let _k237 = _k216 + _k217 + 4.896588860146748e-12 * _k215;
+    let _k238 = _k236 + _k237 * _k1;
+    let _k239 = _k238 * _k211;
+    let _k240 = -(_k137 * _k0) + _k175 * _k1;
+    let _k241 = _k1 * _k158 - _k236;
+    let _k242 = _k240 * _k240;
+    let _k243 = _k241 * _k0;
+    let _k244 = _k240 * _k0;
+    let _k245 = _k227 * _k244;
+    let _k246 = _k231 * _k244;
+    let _k247 = _k244 * _k233;
+    let _k248 = _k222 + _k237 * _k0;
+    let _k249 = _k240 * _k248;
+    let _k250 = -(0.09465 * _k79);
+    let _k251 = 0.09465 * _k1 * _k119;
+    let _k252 = 0.09465 * _k1 * _k124;
+    let _k253 = 0.09465 * _k95 * _k1;
+    let _k254 = 0.09465 * _k78 * _k1;
+    let _k255 = 0.09465 * _k0 * _k119;
+    let _k256 = 0.09465 * _k124 * _k0;
+    let _k257 = 0.09465 * _k96;
+    let _k258 = 0.09465 * _k76;
+    let _k259 = 0.09465 * _k104;
+    let _k260 = 0.09465 * _k107;
+    let (_k261, _k262) = ::libm::sincos(wrist_3_joint);
+    let _k263 = _k137 * _k262;
+    let _k264 = _k58 * _k263;
+    let _k265 = -_k264;
+    let _k266 = _k59 * _k263;
+    let _k267 = _k58 * _k261;
+    let _k268 = -_k267;
+    let _k269 = _k266 + _k268;
+    let _k270 = _k59 * _k261;
+    let _k271 = -_k270;
+    let _k272 = _k265 + 4.896588860146748e-12 * _k269 + _k271;
+    let _k273 = _k265 + _k271;
+    let _k274 = 4.896588860146748e-12 * _k273;
+    let _k275 = -_k269 + _k274;
+    let _k276 = -(_k272 * _k23) + _k275 * _k24;
+    let _k277 = _k4 * _k276;
+    let _k278 = _k272 * _k24;
+    let _k279 = _k275 * _k23;
+    let _k280 = _k278 + _k279;
+    let _k281 = _k5 * _k280;
+    let _k282 = _k277 + _k281;
+    let _k283 = -(_k4 * _k280);
+    let _k284 = _k5 * _k276;
+    let _k285 = 4.896588860146748e-12 * _k282 + _k283 + _k284;
+    let _k286 = _k285 * _k0;
+    let _k287 = _k136 * _k262;
+    let _k288 = _k1 * _k287;
+    let _k289 = _k286 + _k288;
+    let _k290 = -_k281;
+    let _k291 = -_k277;
+    let _k292 = _k283 + _k284;
+    let _k293 = _k289 * (4.896588860146748e-12 * (_k290 + _k291) - _k292);
+    let _k294 = _k262 * _k58;
+    let _k295 = _k137 * _k261;
+    let _k296 = _k295 * _k59;
+    let _k297 = _k294 + _k296;
+    let _k298 = _k295 * _k58;
+    let _k299 = -_k298;
+    let _k300 = _k59 * _k262;
+    let _k301 = _k299 + _k300;
+    let _k302 = 4.896588860146748e-12 * _k301;
+    let _k303 = -_k297 + _k302;
+    let _k304 = _k299 + 4.896588860146748e-12 * _k297 + _k300;
+    let _k305 = _k303 * _k24 - _k304 * _k23;
+    let _k306 = _k305 * _k5;
+    let _k307 = _k304 * _k24;
+    let _k308 = _k303 * _k23;
+    let _k309 = _k307 + _k308;
+    let _k310 = -(_k4 * _k309);
+    let _k311 = _k306 + _k310;
+    let _k312 = _k309 * _k5;
+    let _k313 = -_k312;
+    let _k314 = _k4 * _k305;
+    let _k315 = -_k314;
+    let _k316 = _k136 * _k261;
+    let _k317 = _k316 * _k1;
+    let _k318 = _k312 + _k314;
+    let _k319 = _k306 + _k310 + 4.896588860146748e-12 * _k318;
+    let _k320 = _k0 * _k319;
+    let _k321 = _k317 + _k320;
+    let _k322 = (-_k311 + 4.896588860146748e-12 * (_k313 + _k315)) * _k321;
+    let _k323 = -_k308 - _k307;
+    let _k324 = _k4 * _k323 + _k306;
+    let _k325 = _k323 * _k5;
+    let _k326 = _k321 * (-_k324 + 4.896588860146748e-12 * (_k315 + _k325));
+    let _k327 = -_k279 - _k278;
+    let _k328 = _k327 * _k5;
+    let _k329 = _k4 * _k327 + _k284;
+    let _k330 = _k289 * (4.896588860146748e-12 * (_k328 + _k291) - _k329);
+    let _k331 = -_k266;
+    let _k332 = _k267 + _k331;
+    let _k333 = 4.896588860146748e-12 * _k332;
+    let _k334 = -_k273 + _k333;
+    let _k335 = _k267 + _k274 + _k331;
+    let _k336 = _k334 * _k23 + _k335 * _k24;
+    let _k337 = -(_k4 * _k336);
+    let _k338 = _k334 * _k24 - _k335 * _k23;
+    let _k339 = _k338 * _k5;
+    let _k340 = _k338 * _k4 + _k336 * _k5;
+    let _k341 = _k289 * (4.896588860146748e-12 * (_k337 + _k339) - _k340);
+    let _k342 = -_k294;
+    let _k343 = -_k296;
+    let _k344 = _k342 + _k343;
+    let _k345 = 4.896588860146748e-12 * _k344;
+    let _k346 = -_k301 + _k345;
+    let _k347 = _k342 + _k343 + _k302;
+    let _k348 = _k346 * _k23 + _k24 * _k347;
+    let _k349 = -(_k4 * _k348);
+    let _k350 = -(_k23 * _k347) + _k346 * _k24;
+    let _k351 = _k350 * _k5;
+    let _k352 = _k5 * _k348 + _k4 * _k350;
+    let _k353 = (4.896588860146748e-12 * (_k349 + _k351) - _k352) * _k321;
+    let _k354 = _k59 * _k287 + _k60 * _k287;
+    let _k355 = -(_k287 * _k63) + _k287 * _k58;
+    let _k356 = _k354 * _k24 - _k355 * _k23;
+    let _k357 = _k354 * _k23 + _k355 * _k24;
+    let _k358 = _k4 * _k356 + _k357 * _k5;
+    let _k359 = _k356 * _k5;
+    let _k360 = -(_k357 * _k4);
+    let _k361 = _k289 * (-_k358 + 4.896588860146748e-12 * (_k359 + _k360));
+    let _k362 = _k316 * _k59 + _k60 * _k316;
+    let _k363 = _k316 * _k58 - _k316 * _k63;
+    let _k364 = _k362 * _k24 - _k363 * _k23;
+    let _k365 = _k364 * _k5;
+    let _k366 = _k362 * _k23 + _k363 * _k24;
+    let _k367 = -(_k4 * _k366);
+    let _k368 = _k366 * _k5 + _k4 * _k364;
+    let _k369 = _k321 * (4.896588860146748e-12 * (_k365 + _k367) - _k368);
+    let _k370 = 4.896588860146748e-12 * _k292;
+    let _k371 = -_k282 + _k370;
+    let _k372 = _k371 * _k321;
+    let _k373 = -_k300;
+    let _k374 = 4.896588860146748e-12 * (_k298 + _k373) - _k344;
+    let _k375 = _k298 + _k345 + _k373;
+    let _k376 = _k374 * _k23 + _k375 * _k24;
+    let _k377 = -(_k4 * _k376);
+    let _k378 = -(_k375 * _k23) + _k374 * _k24;
+    let _k379 = _k378 * _k5;
+    let _k380 = _k4 * _k378 + _k376 * _k5;
+    let _k381 = (4.896588860146748e-12 * (_k377 + _k379) - _k380) * _k289;
+    let _k382 = 4.896588860146748e-12 * _k311;
+    let _k383 = _k382 - _k318;
+    let _k384 = -_k317;
+    let _k385 = _k383 * (_k384 - _k320);
+    let _k386 = -_k288;
+    let _k387 = _k371 * (-_k286 + _k386);
+    let _k388 = _k313 + _k315 + _k382;
+    let _k389 = _k383 * _k1;
+    let _k390 = _k388 * _k389;
+    let _k391 = _k371 * _k1;
+    let _k392 = _k370 + _k290 + _k291;
+    let _k393 = _k391 * _k392;
+    let _k394 = 4.896588860146748e-12 * _k324 + _k315 + _k325;
+    let _k395 = _k394 * _k389;
+    let _k396 = _k328 + 4.896588860146748e-12 * _k329 + _k291;
+    let _k397 = _k391 * _k396;
+    let _k398 = _k337 + _k339 + 4.896588860146748e-12 * _k340;
+    let _k399 = _k391 * _k398;
+    let _k400 = _k349 + 4.896588860146748e-12 * _k352 + _k351;
+    let _k401 = _k400 * _k389;
+    let _k402 = 4.896588860146748e-12 * _k368 + _k365 + _k367;
+    let _k403 = (-(_k295 * _k0) + _k402 * _k1) * _k383;
+    let _k404 = 4.896588860146748e-12 * _k358 + _k359 + _k360;
+    let _k405 = _k371 * (-(_k0 * _k263) + _k404 * _k1);
+    let _k406 = _k287 * _k0;
+    let _k407 = -_k406 + _k1 * _k285;
+    let _k408 = _k383 * _k407;
+    let _k409 = _k377 + 4.896588860146748e-12 * _k380 + _k379;
+    let _k410 = _k316 * _k0;
+    let _k411 = _k371 * (_k409 * _k1 + _k410);
+    let _k412 = _k407 * _k407;
+    let _k413 = _k1 * _k319 - _k410;
+    let _k414 = _k413 * _k413;
+    let _k415 = _k0 * _k413;
+    let _k416 = _k415 * _k388;
+    let _k417 = _k407 * _k0;
+    let _k418 = _k417 * _k392;
+    let _k419 = _k417 * _k396;
+    let _k420 = _k415 * _k394;
+    let _k421 = _k417 * _k398;
+    let _k422 = _k415 * _k400;
+    let _k423 = _k407 * (_k1 * _k263 + _k404 * _k0);
+    let _k424 = (_k402 * _k0 + _k295 * _k1) * _k413;
+    let _k425 = _k289 * _k413;
+    let _k426 = _k407 * (_k384 + _k409 * _k0);
+    let _k427 = _k250 + 0.0823 * _k223 + _k16 + _k134 + _k50;
+    let _k428 = 0.0823 * _k227 * _k1 + _k251 + _k18 + _k51;
+    let _k429 = 0.0823 * _k231 * _k1 + _k252 + _k51;
+    let _k430 = _k253 + 0.0823 * _k1 * _k233;
+    let _k431 = 0.0823 * _k238;
+    let _k432 = _k19 + _k53 + 0.0823 * _k240 + _k135 + _k254;
+    let _k433 = _k54 + _k255 + _k21 + 0.0823 * _k227 * _k0;
+    let _k434 = _k54 + 0.0823 * _k231 * _k0 + _k256;
+    let _k435 = _k257 + 0.0823 * _k233 * _k0;
+    let _k436 = 0.0823 * _k248;
+    let _k437 = 0.0823 * _k182 + _k258 + _k56 + _k22;
+    let _k438 = 0.0823 * _k192 + _k56 + _k259;
+    let _k439 = 0.0823 * _k208 + _k260;
+    let _k440 = 0.0823 * _k218;
+    let _k441 = 4.896588860146748e-12 * _k287;
+    let _k442 = _k441 + _k137;
+    let _k443 = _k442 * _k1;
+    let _k444 = _k60 * _k261;
+    let _k445 = -_k444;
+    let _k446 = -_k136;
+    let _k447 = _k446 + 4.896588860146748e-12 * _k263;
+    let _k448 = _k59 * _k447;
+    let _k449 = _k445 + _k448;
+    let _k450 = -(_k58 * _k447);
+    let _k451 = -(_k261 * _k63);
+    let _k452 = 4.896588860146748e-12 * _k449 + _k450 + _k451;
+    let _k453 = _k452 * _k24;
+    let _k454 = _k450 + _k451;
+    let _k455 = 4.896588860146748e-12 * _k454;
+    let _k456 = _k455 - _k449;
+    let _k457 = _k23 * _k456;
+    let _k458 = _k453 + _k457;
+    let _k459 = -(_k4 * _k458);
+    let _k460 = -(_k452 * _k23) + _k24 * _k456;
+    let _k461 = _k460 * _k5;
+    let _k462 = _k4 * _k460;
+    let _k463 = _k458 * _k5;
+    let _k464 = _k462 + _k463;
+    let _k465 = _k459 + _k461 + 4.896588860146748e-12 * _k464;
+    let _k466 = _k465 * _k0;
+    let _k467 = _k443 + _k466;
+    let _k468 = _k459 + _k461;
+    let _k469 = -_k463;
+    let _k470 = -_k462;
+    let _k471 = 4.896588860146748e-12 * _k137;
+    let _k472 = _k471 - _k287;
+    let _k473 = _k1 * _k472;
+    let _k474 = -(4.896588860146748e-12 * _k136);
+    let _k475 = -_k263 + _k474;
+    let _k476 = -(_k475 * _k58);
+    let _k477 = _k476 + _k270;
+    let _k478 = 4.896588860146748e-12 * _k477;
+    let _k479 = _k59 * _k475;
+    let _k480 = _k267 + _k479;
+    let _k481 = _k478 - _k480;
+    let _k482 = _k476 + 4.896588860146748e-12 * _k480 + _k270;
+    let _k483 = _k481 * _k24 - _k482 * _k23;
+    let _k484 = _k4 * _k483;
+    let _k485 = _k482 * _k24;
+    let _k486 = _k481 * _k23;
+    let _k487 = _k485 + _k486;
+    let _k488 = _k487 * _k5;
+    let _k489 = _k484 + _k488;
+    let _k490 = _k483 * _k5;
+    let _k491 = -(_k4 * _k487);
+    let _k492 = 4.896588860146748e-12 * _k489 + _k490 + _k491;
+    let _k493 = _k492 * _k0;
+    let _k494 = _k473 + _k493;
+    let _k495 = -_k484;
+    let _k496 = -_k488;
+    let _k497 = _k490 + _k491;
+    let _k498 = -_k486 - _k485;
+    let _k499 = _k498 * _k5;
+    let _k500 = _k498 * _k4 + _k490;
+    let _k501 = -_k453 - _k457;
+    let _k502 = _k461 + _k4 * _k501;
+    let _k503 = _k5 * _k501;
+    let _k504 = -_k448;
+    let _k505 = _k455 + _k504 + _k444;
+    let _k506 = -_k454 + 4.896588860146748e-12 * (_k504 + _k444);
+    let _k507 = _k505 * _k24 + _k506 * _k23;
+    let _k508 = -(_k4 * _k507);
+    let _k509 = -(_k505 * _k23) + _k506 * _k24;
+    let _k510 = _k509 * _k5;
+    let _k511 = _k4 * _k509 + _k507 * _k5;
+    let _k512 = -_k479;
+    let _k513 = _k478 + _k512 + _k268;
+    let _k514 = 4.896588860146748e-12 * (_k512 + _k268) - _k477;
+    let _k515 = _k24 * _k513 + _k514 * _k23;
+    let _k516 = _k514 * _k24 - _k23 * _k513;
+    let _k517 = _k5 * _k515 + _k4 * _k516;
+    let _k518 = -(_k4 * _k515);
+    let _k519 = _k516 * _k5;
+    let _k520 = -_k137;
+    let _k521 = -_k441 + _k520;
+    let _k522 = -(_k60 * _k521) - _k59 * _k521;
+    let _k523 = _k521 * _k63 - _k58 * _k521;
+    let _k524 = _k522 * _k24 - _k23 * _k523;
+    let _k525 = _k5 * _k524;
+    let _k526 = _k24 * _k523 + _k522 * _k23;
+    let _k527 = -(_k4 * _k526);
+    let _k528 = _k526 * _k5 + _k4 * _k524;
+    let _k529 = -_k471;
+    let _k530 = _k529 + _k287;
+    let _k531 = -(_k59 * _k530) - _k60 * _k530;
+    let _k532 = _k530 * _k63 - _k530 * _k58;
+    let _k533 = _k531 * _k23 + _k24 * _k532;
+    let _k534 = -(_k4 * _k533);
+    let _k535 = -(_k23 * _k532) + _k531 * _k24;
+    let _k536 = _k5 * _k535;
+    let _k537 = _k533 * _k5 + _k4 * _k535;
+    let _k538 = _k60 * _k262;
+    let _k539 = -_k538;
+    let _k540 = _k539 - _k295 * _k63;
+    let _k541 = _k262 * _k63;
+    let _k542 = -_k541;
+    let _k543 = _k60 * _k295;
+    let _k544 = 4.896588860146748e-12 * _k540 + _k542 + _k543;
+    let _k545 = -_k540 + 4.896588860146748e-12 * (_k542 + _k543);
+    let _k546 = _k544 * _k24 + _k545 * _k23;
+    let _k547 = _k545 * _k24 - _k544 * _k23;
+    let _k548 = _k5 * _k546 + _k4 * _k547;
+    let _k549 = _k5 * _k547;
+    let _k550 = -(_k4 * _k546);
+    let _k551 = 4.896588860146748e-12 * _k497;
+    let _k552 = _k551 - _k489;
+    let _k553 = 4.896588860146748e-12 * _k468;
+    let _k554 = _k553 - _k464;
+    let _k555 = _k469 + _k553 + _k470;
+    let _k556 = _k1 * _k554;
+    let _k557 = _k1 * _k552;
+    let _k558 = _k495 + _k551 + _k496;
+    let _k559 = _k495 + 4.896588860146748e-12 * _k500 + _k499;
+    let _k560 = 4.896588860146748e-12 * _k502 + _k503 + _k470;
+    let _k561 = _k508 + 4.896588860146748e-12 * _k511 + _k510;
+    let _k562 = _k518 + 4.896588860146748e-12 * _k517 + _k519;
+    let _k563 = _k525 + _k527 + 4.896588860146748e-12 * _k528;
+    let _k564 = _k534 + 4.896588860146748e-12 * _k537 + _k536;
+    let _k565 = _k549 + 4.896588860146748e-12 * _k548 + _k550;
+    let _k566 = 4.896588860146748e-12 * _k316;
+    let _k567 = _k1 * _k465 - _k442 * _k0;
+    let _k568 = _k492 * _k1 - _k472 * _k0;
+    let _k569 = _k568 * _k0;
+    let _k570 = _k0 * _k567;
+    let _k571 = 4.896588860146748e-12 * _k295 + _k446;
+    let _k572 = -(_k571 * _k58);
+    let _k573 = _k572 + _k541;
+    let _k574 = 4.896588860146748e-12 * _k573;
+    let _k575 = _k59 * _k571;
+    let _k576 = _k575 + _k538;
+    let _k577 = _k574 - _k576;
+    let _k578 = _k577 * _k23;
+    let _k579 = _k572 + _k541 + 4.896588860146748e-12 * _k576;
+    let _k580 = _k579 * _k24;
+    let _k581 = _k578 + _k580;
+    let _k582 = _k581 * _k5;
+    let _k583 = -_k582;
+    let _k584 = -(_k579 * _k23) + _k577 * _k24;
+    let _k585 = _k4 * _k584;
+    let _k586 = -_k585;
+    let _k587 = -(_k4 * _k581);
+    let _k588 = _k584 * _k5;
+    let _k589 = _k587 + _k588;
+    let _k590 = _k137 + _k566;
+    let _k591 = _k1 * _k590;
+    let _k592 = _k585 + _k582;
+    let _k593 = _k587 + _k588 + 4.896588860146748e-12 * _k592;
+    let _k594 = _k593 * _k0;
+    let _k595 = _k591 + _k594;
+    let _k596 = -_k295 + _k474;
+    let _k597 = _k59 * _k596;
+    let _k598 = _k342 + _k597;
+    let _k599 = -(_k596 * _k58);
+    let _k600 = 4.896588860146748e-12 * _k598 + _k599 + _k373;
+    let _k601 = _k600 * _k24;
+    let _k602 = _k599 + _k373;
+    let _k603 = 4.896588860146748e-12 * _k602;
+    let _k604 = _k603 - _k598;
+    let _k605 = _k604 * _k23;
+    let _k606 = _k601 + _k605;
+    let _k607 = -(_k4 * _k606);
+    let _k608 = -(_k600 * _k23) + _k604 * _k24;
+    let _k609 = _k5 * _k608;
+    let _k610 = _k607 + _k609;
+    let _k611 = _k4 * _k608;
+    let _k612 = -_k611;
+    let _k613 = _k606 * _k5;
+    let _k614 = -_k613;
+    let _k615 = _k471 - _k316;
+    let _k616 = _k1 * _k615;
+    let _k617 = _k611 + _k613;
+    let _k618 = _k607 + 4.896588860146748e-12 * _k617 + _k609;
+    let _k619 = _k618 * _k0;
+    let _k620 = _k616 + _k619;
+    let _k621 = -_k605 - _k601;
+    let _k622 = _k609 + _k4 * _k621;
+    let _k623 = _k621 * _k5;
+    let _k624 = -_k578 - _k580;
+    let _k625 = _k624 * _k5;
+    let _k626 = _k4 * _k624 + _k588;
+    let _k627 = -_k575;
+    let _k628 = -_k573 + 4.896588860146748e-12 * (_k627 + _k539);
+    let _k629 = _k574 + _k627 + _k539;
+    let _k630 = _k24 * _k628 - _k629 * _k23;
+    let _k631 = _k629 * _k24 + _k23 * _k628;
+    let _k632 = _k4 * _k630 + _k5 * _k631;
+    let _k633 = -(_k4 * _k631);
+    let _k634 = _k630 * _k5;
+    let _k635 = -_k597;
+    let _k636 = _k635 + _k603 + _k294;
+    let _k637 = -_k602 + 4.896588860146748e-12 * (_k635 + _k294);
+    let _k638 = _k636 * _k24 + _k637 * _k23;
+    let _k639 = -(_k4 * _k638);
+    let _k640 = _k637 * _k24 - _k636 * _k23;
+    let _k641 = _k640 * _k5;
+    let _k642 = _k4 * _k640 + _k638 * _k5;
+    let _k643 = _k529 + _k316;
+    let _k644 = -(_k60 * _k643) - _k59 * _k643;
+    let _k645 = _k643 * _k63 - _k643 * _k58;
+    let _k646 = _k644 * _k23 + _k645 * _k24;
+    let _k647 = -(_k4 * _k646);
+    let _k648 = _k644 * _k24 - _k645 * _k23;
+    let _k649 = _k648 * _k5;
+    let _k650 = _k646 * _k5 + _k4 * _k648;
+    let _k651 = -_k566 + _k520;
+    let _k652 = -(_k60 * _k651) - _k59 * _k651;
+    let _k653 = -(_k58 * _k651) + _k63 * _k651;
+    let _k654 = _k652 * _k24 - _k23 * _k653;
+    let _k655 = _k654 * _k5;
+    let _k656 = _k653 * _k24 + _k652 * _k23;
+    let _k657 = -(_k4 * _k656);
+    let _k658 = _k654 * _k4 + _k656 * _k5;
+    let _k659 = -(_k60 * _k263);
+    let _k660 = _k445 + _k63 * _k263;
+    let _k661 = _k659 + _k451 + 4.896588860146748e-12 * _k660;
+    let _k662 = 4.896588860146748e-12 * (_k659 + _k451) - _k660;
+    let _k663 = -(_k23 * _k661) + _k662 * _k24;
+    let _k664 = _k662 * _k23 + _k24 * _k661;
+    let _k665 = _k4 * _k663 + _k664 * _k5;
+    let _k666 = -(_k664 * _k4);
+    let _k667 = _k663 * _k5;
+    let _k668 = _k264 + _k333 + _k270;
+    let _k669 = 4.896588860146748e-12 * (_k264 + _k270) - _k332;
+    let _k670 = -(_k23 * _k668) + _k24 * _k669;
+    let _k671 = _k670 * _k5;
+    let _k672 = _k24 * _k668 + _k23 * _k669;
+    let _k673 = -(_k4 * _k672);
+    let _k674 = _k4 * _k670 + _k672 * _k5;
+    let _k675 = 4.896588860146748e-12 * _k589;
+    let _k676 = _k675 - _k592;
+    let _k677 = 4.896588860146748e-12 * _k610;
+    let _k678 = -_k617 + _k677;
+    let _k679 = _k1 * _k678;
+    let _k680 = _k612 + _k614 + _k677;
+    let _k681 = _k1 * _k676;
+    let _k682 = _k583 + _k675 + _k586;
+    let _k683 = _k612 + _k623 + 4.896588860146748e-12 * _k622;
+    let _k684 = 4.896588860146748e-12 * _k626 + _k625 + _k586;
+    let _k685 = _k639 + _k641 + 4.896588860146748e-12 * _k642;
+    let _k686 = 4.896588860146748e-12 * _k632 + _k633 + _k634;
+    let _k687 = _k647 + _k649 + 4.896588860146748e-12 * _k650;
+    let _k688 = 4.896588860146748e-12 * _k658 + _k655 + _k657;
+    let _k689 = _k671 + _k673 + 4.896588860146748e-12 * _k674;
+    let _k690 = _k666 + 4.896588860146748e-12 * _k665 + _k667;
+    let _k691 = -(_k0 * _k590) + _k593 * _k1;
+    let _k692 = -(_k615 * _k0) + _k1 * _k618;
+    let _k693 = _k692 * _k0;
+    let _k694 = _k691 * _k0;
+    _out[0] = 0.0;
+    _out[1] = 0.0;
+    _out[2] = 0.0;
+    _out[3] = 0.0;
+    _out[4] = 0.0;
+    _out[5] = 0.0;
+    _out[6] = 0.0;
+    _out[7] = 0.0;
+    _out[8] = 0.0;
+    _out[9] = 0.0;
+    _out[10] = 0.0;
+    _out[11] = 0.0;
+    _out[12] = 0.0;
+    _out[13] = 0.0;
+    _out[14] = 0.0;
+    _out[15] = 0.0;
+    _out[16] = 0.0;
+    _out[17] = 0.0;
+    _out[18] = 0.0;
+    _out[19] = 0.0;
+    _out[20] = 0.0;
+    _out[21] = 0.0;
+    _out[22] = 0.0;
+    _out[23] = 0.0;
+    _out[24] = 0.0;
+    _out[25] = 0.0;
+    _out[26] = 0.0;
+    _out[27] = 0.0;
+    _out[28] = 0.0;
+    _out[29] = 0.0;
+    _out[30] = 0.0;
+    _out[31] = 0.0;
+    _out[32] = 0.0;
+    _out[33] = 0.0;
+    _out[34] = 0.0;
+    _out[35] = 0.0;
+    _out[36] = 0.0;
+    _out[37] = 0.0;
+    _out[38] = 0.0;
+    _out[39] = 0.0;
+    _out[40] = 0.0;
+    _out[41] = 0.0;
+    _out[42] = 0.0;
+    _out[43] = 0.0;
+    _out[44] = 0.0;
+    _out[45] = 0.0;
+    _out[46] = 0.0;
+    _out[47] = 0.0;
+    _out[48] = 0.0;
+    _out[49] = 0.0;
+    _out[50] = 0.0;
+    _out[51] = 0.0;
+    _out[52] = 0.0;
+    _out[53] = 0.0;
+    _out[54] = 0.0;
+    _out[55] = 0.0;
+    _out[56] = 0.0;
+    _out[57] = 0.0;
+    _out[58] = 0.0;
+    _out[59] = 0.0;
+    _out[60] = 0.0;
+    _out[61] = 0.0;
+    _out[62] = 0.0;
+    _out[63] = 0.0;
+    _out[64] = 0.0;
+    _out[65] = 0.0;
+    _out[66] = 0.0;
+    _out[67] = 0.0;
+    _out[68] = 0.0;
+    _out[69] = 0.0;
+    _out[70] = 0.0;
+    _out[71] = 0.0;
+    _out[72] = 0.0;
+    _out[73] = 0.0;
+    _out[74] = 0.0;
+    _out[75] = 0.0;
+    _out[76] = 0.0;
+    _out[77] = 0.0;
+    _out[78] = 0.0;
+    _out[79] = 0.0;
+    _out[80] = 0.0;
+    _out[81] = 0.0;
+    _out[82] = 0.0;
+    _out[83] = 0.0;
+    _out[84] = 0.0;
+    _out[85] = 0.0;
+    _out[86] = 0.0;
+    _out[87] = 0.0;
+    _out[88] = 0.0;
+    _out[89] = 0.0;
+    _out[90] = 0.0;
+    _out[91] = 0.0;
+    _out[92] = 0.0;
+    _out[93] = 0.0;
+    _out[94] = 0.0;
+    _out[95] = 0.0;
+    _out[96] = 0.0;
+    _out[97] = 0.0;
+    _out[98] = 0.0;
+    _out[99] = 0.0;
+    _out[100] = 0.0;
+    _out[101] = 0.0;
+    _out[102] = 0.0;
+    _out[103] = 0.0;
+    _out[104] = 0.0;
+    _out[105] = 0.0;
+    _out[106] = 0.0;
+    _out[107] = 0.0;
+    _out[108] = 0.0;
+    _out[109] = 0.0;
+    _out[110] = 0.0;
+    _out[111] = 0.0;
+    _out[112] = 0.0;
+    _out[113] = 0.0;
+    _out[114] = 0.0;
+    _out[115] = 0.0;
+    _out[116] = 0.0;
+    _out[117] = 0.0;
+    _out[118] = 0.0;
+    _out[119] = 0.0;
+    _out[120] = 0.0;
+    _out[121] = 0.0;
+    _out[122] = 0.0;
+    _out[123] = 0.0;
+    _out[124] = 0.0;
+    _out[125] = 0.0;
+    _out[126] = 0.0;
+    _out[127] = 0.0;
+    _out[128] = 0.0;
+    _out[129] = 0.0;
+    _out[130] = 0.0;
+    _out[131] = 0.0;
+    _out[132] = 0.0;
+    _out[133] = 0.0;
+    _out[134] = 0.0;
+    _out[135] = 0.0;
+    _out[136] = 0.0;
+    _out[137] = 0.0;
+    _out[138] = _k2 + _k3;
+    _out[139] = 0.0;
+    _out[140] = 0.0;
+    _out[141] = 0.0;
+    _out[142] = 0.0;
+    _out[143] = 0.0;
+    _out[144] = -(0.13585 * _k1);
+    _out[145] = 0.0;
+    _out[146] = 0.0;
+    _out[147] = 0.0;
+    _out[148] = 0.0;
+    _out[149] = 0.0;
+    _out[150] = -(0.13585 * _k0);
+    _out[151] = 0.0;
+    _out[152] = 0.0;
+    _out[153] = 0.0;
+    _out[154] = 0.0;
+    _out[155] = 0.0;
+    _out[156] = 0.0;
+    _out[157] = 0.0;
+    _out[158] = 0.0;
+    _out[159] = 0.0;
+    _out[160] = 0.0;
+    _out[161] = 0.0;
+    _out[162] = 0.0;
+    _out[163] = _k7 * _k9 + (_k4 - _k10) * _k12;
+    _out[164] = 0.0;
+    _out[165] = 0.0;
+    _out[166] = 0.0;
+    _out[167] = 0.0;
+    _out[168] = -(_k8 * _k12) - _k7 * _k12;
+    _out[169] = _k13 * _k1 + _k7 * _k7 * _k1;
+    _out[170] = 0.0;
+    _out[171] = 0.0;
+    _out[172] = 0.0;
+    _out[173] = 0.0;
+    _out[174] = _k8 * _k8 * _k3 + _k2 + _k13 * _k3;
+    _out[175] = _k7 * _k15 + _k15 * _k8;
+    _out[176] = 0.0;
+    _out[177] = 0.0;
+    _out[178] = 0.0;
+    _out[179] = 0.0;
+    _out[180] = _k16 + _k17;
+    _out[181] = _k18;
+    _out[182] = 0.0;
+    _out[183] = 0.0;
+    _out[184] = 0.0;
+    _out[185] = 0.0;
+    _out[186] = _k19 + _k20;
+    _out[187] = _k21;
+    _out[188] = 0.0;
+    _out[189] = 0.0;
+    _out[190] = 0.0;
+    _out[191] = 0.0;
+    _out[192] = 0.0;
+    _out[193] = _k22;
+    _out[194] = 0.0;
+    _out[195] = 0.0;
+    _out[196] = 0.0;
+    _out[197] = 0.0;
+    _out[198] = 0.0;
+    _out[199] = _k43;
+    _out[200] = _k43;
+    _out[201] = 0.0;
+    _out[202] = 0.0;
+    _out[203] = 0.0;
+    _out[204] = -(_k35 * _k42) - _k44 * _k40;
+    _out[205] = _k47;
+    _out[206] = _k47;
+    _out[207] = 0.0;
+    _out[208] = 0.0;
+    _out[209] = 0.0;
+    _out[210] = _k34 * _k34 * _k3 + _k3 * _k39 * _k39 + _k2;
+    _out[211] = _k49;
+    _out[212] = _k49;
+    _out[213] = 0.0;
+    _out[214] = 0.0;
+    _out[215] = 0.0;
+    _out[216] = _k16 + _k50 + _k17;
+    _out[217] = _k52;
+    _out[218] = _k51;
+    _out[219] = 0.0;
+    _out[220] = 0.0;
+    _out[221] = 0.0;
+    _out[222] = _k19 + _k53 + _k20;
+    _out[223] = _k55;
+    _out[224] = _k54;
+    _out[225] = 0.0;
+    _out[226] = 0.0;
+    _out[227] = 0.0;
+    _out[228] = 0.0;
+    _out[229] = _k57;
+    _out[230] = _k56;
+    _out[231] = 0.0;
+    _out[232] = 0.0;
+    _out[233] = 0.0;
+    _out[234] = 0.0;
+    _out[235] = _k80 + (-_k89 + 4.896588860146748e-12 * (_k91 + _k93)) * _k96;
+    _out[236] = (-_k99 + 4.896588860146748e-12 * (_k91 + _k100)) * _k96 + _k105;
+    _out[237] = _k108 + _k96 * (-_k112 + 4.896588860146748e-12 * (_k113 + _k114));
+    _out[238] = 0.0;
+    _out[239] = 0.0;
+    _out[240] = _k117 - _k107 * _k96;
+    _out[241] = _k120 + _k121 * _k122;
+    _out[242] = _k123 * _k122 + _k125;
+    _out[243] = _k126 + _k127 * _k122;
+    _out[244] = 0.0;
+    _out[245] = 0.0;
+    _out[246] = _k128 + _k2 + _k95 * _k95 * _k3;
+    _out[247] = _k130 + _k131 * _k121;
+    _out[248] = _k131 * _k123 + _k132;
+    _out[249] = _k133 + _k131 * _k127;
+    _out[250] = 0.0;
+    _out[251] = 0.0;
+    _out[252] = _k16 + _k134 + _k50;
+    _out[253] = _k52;
+    _out[254] = _k51;
+    _out[255] = 0.0;
+    _out[256] = 0.0;
+    _out[257] = 0.0;
+    _out[258] = _k19 + _k53 + _k135;
+    _out[259] = _k55;
+    _out[260] = _k54;
+    _out[261] = 0.0;
+    _out[262] = 0.0;
+    _out[263] = 0.0;
+    _out[264] = 0.0;
+    _out[265] = _k57;
+    _out[266] = _k56;
+    _out[267] = 0.0;
+    _out[268] = 0.0;
+    _out[269] = 0.0;
+    _out[270] = 0.0;
+    _out[271] = _k80 + (4.896588860146748e-12 * (_k148 + _k152) - _k155) * _k160 + _k183;
+    _out[272] = (4.896588860146748e-12 * (_k186 + _k152) - _k187) * _k160 + _k105
+        + _k193;
+    _out[273] = _k160 * (-_k199 + 4.896588860146748e-12 * (_k200 + _k201)) + _k108
+        + _k209;
+    _out[274] = _k211 * _k160 + _k219;
+    _out[275] = 0.0;
+    _out[276] = _k117 + _k221 * (_k222 - _k159) + _k224;
+    _out[277] = _k120 + _k225 * _k226 + _k229;
+    _out[278] = _k125 + _k230 * _k226 + _k232;
+    _out[279] = _k126 + _k234 + _k235 * _k226;
+    _out[280] = _k239 + _k221 * _k240;
+    _out[281] = 0.0;
+    _out[282] = _k128 + _k241 * _k241 + _k242;
+    _out[283] = _k243 * _k225 + _k130 + _k245;
+    _out[284] = _k243 * _k230 + _k132 + _k246;
+    _out[285] = _k133 + _k243 * _k235 + _k247;
+    _out[286] = _k241 * _k178 + _k249;
+    _out[287] = 0.0;
+    _out[288] = _k250 + _k16 + _k134 + _k50;
+    _out[289] = _k251 + _k18 + _k51;
+    _out[290] = _k252 + _k51;
+    _out[291] = _k253;
+    _out[292] = 0.0;
+    _out[293] = 0.0;
+    _out[294] = _k19 + _k53 + _k135 + _k254;
+    _out[295] = _k54 + _k255 + _k21;
+    _out[296] = _k54 + _k256;
+    _out[297] = _k257;
+    _out[298] = 0.0;
+    _out[299] = 0.0;
+    _out[300] = 0.0;
+    _out[301] = _k258 + _k56 + _k22;
+    _out[302] = _k56 + _k259;
+    _out[303] = _k260;
+    _out[304] = 0.0;
+    _out[305] = 0.0;
+    _out[306] = 0.0;
+    _out[307] = _k293 + _k322 + _k183;
+    _out[308] = _k193 + _k326 + _k330;
+    _out[309] = _k341 + _k353 + _k209;
+    _out[310] = _k361 + _k369 + _k219;
+    _out[311] = _k372 + _k381;
+    _out[312] = _k385 + _k224 + _k387;
+    _out[313] = _k390 + _k393 + _k229;
+    _out[314] = _k395 + _k397 + _k232;
+    _out[315] = _k399 + _k234 + _k401;
+    _out[316] = _k403 + _k405 + _k239;
+    _out[317] = _k408 + _k411;
+    _out[318] = _k412 + _k414 + _k242;
+    _out[319] = _k416 + _k418 + _k245;
+    _out[320] = _k419 + _k246 + _k420;
+    _out[321] = _k421 + _k422 + _k247;
+    _out[322] = _k423 + _k424 + _k249;
+    _out[323] = _k425 + _k426;
+    _out[324] = _k427;
+    _out[325] = _k428;
+    _out[326] = _k429;
+    _out[327] = _k430;
+    _out[328] = _k431;
+    _out[329] = 0.0;
+    _out[330] = _k432;
+    _out[331] = _k433;
+    _out[332] = _k434;
+    _out[333] = _k435;
+    _out[334] = _k436;
+    _out[335] = 0.0;
+    _out[336] = 0.0;
+    _out[337] = _k437;
+    _out[338] = _k438;
+    _out[339] = _k439;
+    _out[340] = _k440;
+    _out[341] = 0.0;
+    _out[342] = 0.0;
+    _out[343] = _k467 * (-_k468 + 4.896588860146748e-12 * (_k469 + _k470))
+        + _k494 * (4.896588860146748e-12 * (_k495 + _k496) - _k497) + _k322;
+    _out[344] = _k494 * (4.896588860146748e-12 * (_k495 + _k499) - _k500)
+        + _k467 * (-_k502 + 4.896588860146748e-12 * (_k503 + _k470)) + _k326;
+    _out[345] = _k467 * (4.896588860146748e-12 * (_k508 + _k510) - _k511) + _k353
+        + (-_k517 + 4.896588860146748e-12 * (_k518 + _k519)) * _k494;
+    _out[346] = _k369 + _k467 * (4.896588860146748e-12 * (_k525 + _k527) - _k528)
+        + (4.896588860146748e-12 * (_k534 + _k536) - _k537) * _k494;
+    _out[347] = _k372 + _k383 * _k494
+        + _k467 * (-_k548 + 4.896588860146748e-12 * (_k549 + _k550));
+    _out[348] = (-_k473 - _k493) * _k552 + _k385 + _k554 * (-_k466 - _k443);
+    _out[349] = _k390 + _k555 * _k556 + _k557 * _k558;
+    _out[350] = _k557 * _k559 + _k395 + _k556 * _k560;
+    _out[351] = _k561 * _k556 + _k557 * _k562 + _k401;
+    _out[352] = _k403 + (-(_k0 * _k447) + _k1 * _k563) * _k554
+        + (-(_k475 * _k0) + _k564 * _k1) * _k552;
+    _out[353] = _k552 * _k413 + (_k1 * _k565 + _k566 * _k0) * _k554 + _k408;
+    _out[354] = _k567 * _k567 + _k568 * _k568 + _k414;
+    _out[355] = _k569 * _k558 + _k416 + _k570 * _k555;
+    _out[356] = _k570 * _k560 + _k569 * _k559 + _k420;
+    _out[357] = _k422 + _k570 * _k561 + _k569 * _k562;
+    _out[358] = (_k0 * _k563 + _k1 * _k447) * _k567 + (_k564 * _k0 + _k1 * _k475) * _k568
+        + _k424;
+    _out[359] = _k425 + _k568 * _k321 + (-(_k1 * _k566) + _k565 * _k0) * _k567;
+    _out[360] = _k427;
+    _out[361] = _k428;
+    _out[362] = _k429;
+    _out[363] = _k430;
+    _out[364] = _k431;
+    _out[365] = 0.0;
+    _out[366] = _k432;
+    _out[367] = _k433;
+    _out[368] = _k434;
+    _out[369] = _k435;
+    _out[370] = _k436;
+    _out[371] = 0.0;
+    _out[372] = 0.0;
+    _out[373] = _k437;
+    _out[374] = _k438;
+    _out[375] = _k439;
+    _out[376] = _k440;
+    _out[377] = 0.0;
+    _out[378] = 0.0;
+    _out[379] = _k293 + (4.896588860146748e-12 * (_k583 + _k586) - _k589) * _k595
+        + (-_k610 + 4.896588860146748e-12 * (_k612 + _k614)) * _k620;
+    _out[380] = (-_k622 + 4.896588860146748e-12 * (_k612 + _k623)) * _k620
+        + (4.896588860146748e-12 * (_k625 + _k586) - _k626) * _k595 + _k330;
+    _out[381] = (-_k632 + 4.896588860146748e-12 * (_k633 + _k634)) * _k595
+        + (4.896588860146748e-12 * (_k639 + _k641) - _k642) * _k620 + _k341;
+    _out[382] = _k361 + (4.896588860146748e-12 * (_k647 + _k649) - _k650) * _k620
+        + (4.896588860146748e-12 * (_k655 + _k657) - _k658) * _k595;
+    _out[383] = _k381 + (-_k665 + 4.896588860146748e-12 * (_k666 + _k667)) * _k595
+        + (4.896588860146748e-12 * (_k671 + _k673) - _k674) * _k620;
+    _out[384] = _k676 * (-_k594 - _k591) + (-_k616 - _k619) * _k678 + _k387;
+    _out[385] = _k679 * _k680 + _k681 * _k682 + _k393;
+    _out[386] = _k683 * _k679 + _k397 + _k684 * _k681;
+    _out[387] = _k399 + _k685 * _k679 + _k686 * _k681;
+    _out[388] = _k405 + (-(_k596 * _k0) + _k1 * _k687) * _k678
+        + _k676 * (-(_k571 * _k0) + _k1 * _k688);
+    _out[389] = _k678 * (_k406 + _k1 * _k689) + (-(_k441 * _k0) + _k690 * _k1) * _k676
+        + _k411;
+    _out[390] = _k691 * _k691 + _k692 * _k692 + _k412;
+    _out[391] = _k693 * _k680 + _k694 * _k682 + _k418;
+    _out[392] = _k684 * _k694 + _k419 + _k693 * _k683;
+    _out[393] = _k693 * _k685 + _k421 + _k686 * _k694;
+    _out[394] = _k423 + _k692 * (_k687 * _k0 + _k1 * _k596)
+        + (_k1 * _k571 + _k688 * _k0) * _k691;
+    _out[395] = (_k441 * _k1 + _k690 * _k0) * _k691 + _k426
+        + _k692 * (_k689 * _k0 + _k386);
+    commit(_out, out, "frame_jacobian")
+}
+
+/// `J'(q, u) u` per frame of [`FRAMES`] (6 each: linear, then angular, inertial-frame axes):
+/// the frame's classical acceleration at `u' = 0`, so that its acceleration is
+/// `J u' + J' u` (for operational-space control).
+///
+/// - `world.ax = 0`
+/// - `world.ay = 0`
+/// - `world.az = 0`
+/// - `world.alpha_x = 0`
+/// - `world.alpha_y = 0`
+/// - `world.alpha_z = 0`
+/// - `base_link.ax = 0`
+/// - `base_link.ay = 0`
+/// - `base_link.az = 0`
+/// - `base_link.alpha_x = 0`
+/// - `base_link.alpha_y = 0`
+/// - `base_link.alpha_z = 0`
+/// - `base.ax = 0`
+/// - `base.ay = 0`
+/// - `base.az = 0`
+/// - `base.alpha_x = 0`
+/// - `base.alpha_y = 0`
+/// - `base.alpha_z = 0`
+/// - `shoulder_link.ax = 0`
+/// - `shoulder_link.ay = 0`
+/// - `shoulder_link.az = 0`
+/// - `shoulder_link.alpha_x = 0`
+/// - `shoulder_link.alpha_y = 0`
+/// - `shoulder_link.alpha_z = u_shoulder_pan_joint*(-u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) - u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) + u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) + u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint))`
+/// - `upper_arm_link.ax = (2717/20000)*u_shoulder_pan_joint^2*sin(shoulder_pan_joint)`
+/// - `upper_arm_link.ay = -((2717/20000)*u_shoulder_pan_joint^2*cos(shoulder_pan_joint))`
+/// - `upper_arm_link.az = 0`
+/// - `upper_arm_link.alpha_x`: too large to print; see the code
+/// - `upper_arm_link.alpha_y`: too large to print; see the code
+/// - `upper_arm_link.alpha_z`: too large to print; see the code
+/// - `forearm_link.ax`: too large to print; see the code
+/// - `forearm_link.ay`: too large to print; see the code
+/// - `forearm_link.az = (17/40)*u_shoulder_lift_joint^2*(sin(shoulder_lift_joint) - 4.896588860146748e-12*cos(shoulder_lift_joint))`
+/// - `forearm_link.alpha_x`: too large to print; see the code
+/// - `forearm_link.alpha_y`: too large to print; see the code
+/// - `forearm_link.alpha_z`: too large to print; see the code
+/// - `wrist_1_link.ax`: too large to print; see the code
+/// - `wrist_1_link.ay`: too large to print; see the code
+/// - `wrist_1_link.az`: too large to print; see the code
+/// - `wrist_1_link.alpha_x`: too large to print; see the code
+/// - `wrist_1_link.alpha_y`: too large to print; see the code
+/// - `wrist_1_link.alpha_z`: too large to print; see the code
+/// - `wrist_2_link.ax`: too large to print; see the code
+/// - `wrist_2_link.ay`: too large to print; see the code
+/// - `wrist_2_link.az`: too large to print; see the code
+/// - `wrist_2_link.alpha_x`: too large to print; see the code
+/// - `wrist_2_link.alpha_y`: too large to print; see the code
+/// - `wrist_2_link.alpha_z`: too large to print; see the code
+/// - `wrist_3_link.ax`: too large to print; see the code
+/// - `wrist_3_link.ay`: too large to print; see the code
+/// - `wrist_3_link.az`: too large to print; see the code
+/// - `wrist_3_link.alpha_x`: too large to print; see the code
+/// - `wrist_3_link.alpha_y`: too large to print; see the code
+/// - `wrist_3_link.alpha_z`: too large to print; see the code
+/// - `ee_link.ax`: too large to print; see the code
+/// - `ee_link.ay`: too large to print; see the code
+/// - `ee_link.az`: too large to print; see the code
+/// - `ee_link.alpha_x`: too large to print; see the code
+/// - `ee_link.alpha_y`: too large to print; see the code
+/// - `ee_link.alpha_z`: too large to print; see the code
+/// - `tool0.ax`: too large to print; see the code
+/// - `tool0.ay`: too large to print; see the code
+/// - `tool0.az`: too large to print; see the code
+/// - `tool0.alpha_x`: too large to print; see the code
+/// - `tool0.alpha_y`: too large to print; see the code
+/// - `tool0.alpha_z`: too large to print; see the code
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an entry is NaN or infinite.
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
+pub fn frame_acceleration_bias(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    out: &mut [f64; 6 * NF],
+) -> Result<(), EvalError> {
+    let mut _out = [0.0; 6 * NF];
+    let shoulder_pan_joint = q[0];
+    let shoulder_lift_joint = q[1];
+    let elbow_joint = q[2];
+    let wrist_1_joint = q[3];
+    let wrist_2_joint = q[4];
+    let wrist_3_joint = q[5];
+    let u_shoulder_pan_joint = u[0];
+    let u_shoulder_lift_joint = u[1];
+    let u_elbow_joint = u[2];
+    let u_wrist_1_joint = u[3];
+    let u_wrist_2_joint = u[4];
+    let u_wrist_3_joint = u[5];
+    let (_k0, _k1) = ::libm::sincos(shoulder_pan_joint);
+    let _k2 = u_shoulder_pan_joint * _k0;
+    let _k3 = _k1 * _k2;
+    let _k4 = -_k3;
+    let _k5 = u_shoulder_pan_joint * _k1;
+    let (_k6, _k7) = ::libm::sincos(shoulder_lift_joint);
+    let _k8 = 4.896588860146748e-12 * _k6;
+    let _k9 = _k8 + _k7;
+    let _k10 = 4.896588860146748e-12 * _k7;
+    let _k11 = _k6 - _k10;
+    let _k12 = u_shoulder_lift_joint * _k0;
+    let _k13 = _k11 * _k12;
+    let _k14 = _k10 - _k6;
+    let _k15 = _k14 * _k12;
+    let _k16 = -_k7 - _k8;
+    let _k17 = _k16 * _k12;
+    let _k18 = u_shoulder_lift_joint * _k1;
+    let _k19 = _k14 * _k18;
+    let _k20 = _k16 * _k18;
+    let _k21 = _k14 * _k2;
+    let _k22 = _k20 - _k21;
+    let _k23 = -(_k9 * _k2) + _k19;
+    let _k24 = _k14 * _k5;
+    let _k25 = _k5 * _k9;
+    let _k26 = _k25 + _k15;
+    let _k27 = _k14 * _k1;
+    let _k28 = _k1 * _k9;
+    let _k29 = _k24 + _k17;
+    let _k30 = _k16 * _k1;
+    let _k31 = _k9 * _k0;
+    let _k32 = _k14 * _k0;
+    let _k33 = 0.01615 * _k0;
+    let _k34 = -(0.425 * _k28);
+    let _k35 = -(0.425 * _k31);
+    let _k36 = -(0.01615 * _k1);
+    let (_k37, _k38) = ::libm::sincos(elbow_joint);
+    let _k39 = _k6 * _k37;
+    let _k40 = -_k39;
+    let _k41 = _k7 * _k38;
+    let _k42 = _k40 + _k41;
+    let _k43 = 4.896588860146748e-12 * _k42;
+    let _k44 = _k6 * _k38;
+    let _k45 = -_k44;
+    let _k46 = _k7 * _k37;
+    let _k47 = -_k46;
+    let _k48 = _k43 + _k45 + _k47;
+    let _k49 = _k48 * _k1;
+    let _k50 = -_k41;
+    let _k51 = _k50 + _k39;
+    let _k52 = 4.896588860146748e-12 * _k51;
+    let _k53 = _k45 + _k47;
+    let _k54 = _k52 - _k53;
+    let _k55 = u_elbow_joint * _k54;
+    let _k56 = u_shoulder_lift_joint * _k54;
+    let _k57 = _k55 + _k56;
+    let _k58 = 4.896588860146748e-12 * _k53;
+    let _k59 = _k58 - _k42;
+    let _k60 = u_elbow_joint * _k59 + u_shoulder_lift_joint * _k59;
+    let _k61 = _k44 + _k46;
+    let _k62 = 4.896588860146748e-12 * _k61;
+    let _k63 = _k40 + _k62 + _k41;
+    let _k64 = _k1 * _k63;
+    let _k65 = _k48 * _k0;
+    let _k66 = _k62 - _k51;
+    let _k67 = _k0 * _k63;
+    let _k68 = _k58 + _k50 + _k39;
+    let _k69 = _k68 * _k0;
+    let _k70 = _k65 * (u_elbow_joint * _k66 + u_shoulder_lift_joint * _k66) + _k65 * _k60
+        + _k67 * _k57 + _k69 * _k57;
+    let _k71 = _k43 - _k61;
+    let _k72 = _k48 * _k12;
+    let _k73 = _k5 * _k63;
+    let _k74 = u_elbow_joint * _k0;
+    let _k75 = _k74 * _k48;
+    let _k76 = _k68 * _k12;
+    let _k77 = _k74 * _k68;
+    let _k78 = _k48 * _k5;
+    let _k79 = u_elbow_joint * _k1;
+    let _k80 = _k48 * _k79;
+    let _k81 = _k80 + _k48 * _k18 - _k2 * _k63;
+    let _k82 = _k68 * _k79;
+    let _k83 = _k18 * _k68;
+    let _k84 = _k48 * _k2;
+    let _k85 = _k82 + _k83 - _k84;
+    let _k86 = _k52 + _k44 + _k46;
+    let _k87 = _k59 * _k81 + _k85 * _k71
+        + (_k86 * _k79 + _k86 * _k18 - _k68 * _k2) * _k59 + _k85 * _k54;
+    let _k88 = _k77 + _k76 + _k78;
+    let _k89 = _k72 + _k75 + _k73;
+    let _k90 = _k1 * _k68;
+    let _k91 = _k64 * _k88 + _k49 * _k89 + _k90 * _k88
+        + _k49 * (_k5 * _k68 + _k86 * _k12 + _k74 * _k86);
+    let _k92 = -(0.39225 * _k64);
+    let _k93 = -(0.425 * _k32);
+    let _k94 = -(0.39225 * _k65);
+    let _k95 = _k93 + _k94;
+    let _k96 = u_shoulder_lift_joint * _k95;
+    let _k97 = -(0.39225 * _k75);
+    let _k98 = 0.39225 * _k82;
+    let _k99 = u_elbow_joint * (-(0.39225 * _k84) + _k98 + 0.39225 * _k83);
+    let _k100 = 0.425 * _k30;
+    let _k101 = 0.39225 * _k90;
+    let _k102 = u_shoulder_lift_joint
+        * (u_shoulder_pan_joint * _k95 + u_shoulder_lift_joint * (_k100 + _k101) + _k98);
+    let _k103 = 0.39225 * _k77;
+    let _k104 = u_elbow_joint * (0.39225 * _k78 + 0.39225 * _k76 + _k103);
+    let _k105 = 0.425 * _k16 * _k0;
+    let _k106 = 0.39225 * _k69;
+    let _k107 = 0.425 * _k27;
+    let _k108 = 0.39225 * _k49;
+    let _k109 = _k107 + _k108;
+    let _k110 = u_shoulder_lift_joint
+        * (u_shoulder_lift_joint * (_k105 + _k106) + u_shoulder_pan_joint * _k109
+            + _k103);
+    let _k111 = 0.39225 * _k80;
+    let _k112 = u_shoulder_lift_joint * _k109;
+    let _k113 = -(0.39225 * _k67);
+    let _k114 = 0.39225 * _k55;
+    let _k115 = 0.39225 * _k54;
+    let _k116 = 0.425 * _k11;
+    let _k117 = u_shoulder_lift_joint * (_k114 + u_shoulder_lift_joint * (_k115 + _k116))
+        + u_elbow_joint * (0.39225 * _k56 + _k114);
+    let (_k118, _k119) = ::libm::sincos(wrist_1_joint);
+    let _k120 = 4.896588860146748e-12 * _k118;
+    let _k121 = -_k119 - _k120;
+    let _k122 = _k38 * _k121;
+    let _k123 = 4.896588860146748e-12 * _k119;
+    let _k124 = -_k118 + _k123;
+    let _k125 = _k124 * _k37;
+    let _k126 = -_k125;
+    let _k127 = _k122 + _k126;
+    let _k128 = _k7 * _k127;
+    let _k129 = _k124 * _k38;
+    let _k130 = _k37 * _k121;
+    let _k131 = _k129 + _k130;
+    let _k132 = _k6 * _k131;
+    let _k133 = -_k132;
+    let _k134 = _k128 + _k133;
+    let _k135 = _k6 * _k127;
+    let _k136 = -_k135;
+    let _k137 = _k7 * _k131;
+    let _k138 = -_k137;
+    let _k139 = _k136 + _k138;
+    let _k140 = 4.896588860146748e-12 * _k139;
+    let _k141 = -_k134 + _k140;
+    let _k142 = u_shoulder_lift_joint * _k141;
+    let _k143 = -_k129;
+    let _k144 = -_k130;
+    let _k145 = _k143 + _k144;
+    let _k146 = _k6 * _k145;
+    let _k147 = _k146 + _k128;
+    let _k148 = _k7 * _k145;
+    let _k149 = _k136 + _k148;
+    let _k150 = 4.896588860146748e-12 * _k149;
+    let _k151 = -_k147 + _k150;
+    let _k152 = u_elbow_joint * _k151;
+    let _k153 = -_k123 + _k118;
+    let _k154 = _k153 * _k37;
+    let _k155 = _k122 + _k154;
+    let _k156 = _k155 * _k7;
+    let _k157 = _k153 * _k38;
+    let _k158 = _k157 + _k144;
+    let _k159 = _k6 * _k158;
+    let _k160 = _k156 + _k159;
+    let _k161 = -(_k6 * _k155);
+    let _k162 = _k158 * _k7;
+    let _k163 = _k161 + _k162;
+    let _k164 = 4.896588860146748e-12 * _k163;
+    let _k165 = -_k160 + _k164;
+    let _k166 = u_wrist_1_joint * _k165;
+    let _k167 = _k142 + _k152 + _k166;
+    let _k168 = _k167 * _k0;
+    let _k169 = 4.896588860146748e-12 * _k134;
+    let _k170 = _k169 + _k136 + _k138;
+    let _k171 = _k137 + _k135;
+    let _k172 = _k128 + 4.896588860146748e-12 * _k171 + _k133;
+    let _k173 = _k172 * _k0;
+    let _k174 = -_k146;
+    let _k175 = -_k128;
+    let _k176 = -_k149 + 4.896588860146748e-12 * (_k174 + _k175);
+    let _k177 = -_k156;
+    let _k178 = -_k159;
+    let _k179 = -_k163 + 4.896588860146748e-12 * (_k177 + _k178);
+    let _k180 = _k120 + _k119;
+    let _k181 = _k180 * _k38;
+    let _k182 = _k181 + _k125;
+    let _k183 = _k6 * _k182;
+    let _k184 = -_k183;
+    let _k185 = _k180 * _k37;
+    let _k186 = _k129 - _k185;
+    let _k187 = _k6 * _k186;
+    let _k188 = _k7 * _k182;
+    let _k189 = _k187 + _k188;
+    let _k190 = _k186 * _k7;
+    let _k191 = _k184 + 4.896588860146748e-12 * _k189 + _k190;
+    let _k192 = _k191 * _k0;
+    let _k193 = u_wrist_1_joint * _k141;
+    let _k194 = -_k181 + _k126;
+    let _k195 = _k6 * _k194;
+    let _k196 = -_k195;
+    let _k197 = -_k190;
+    let _k198 = -_k187;
+    let _k199 = _k194 * _k7;
+    let _k200 = _k198 + _k199;
+    let _k201 = 4.896588860146748e-12 * (_k196 + _k197) - _k200;
+    let _k202 = -_k188;
+    let _k203 = _k198 + _k202;
+    let _k204 = 4.896588860146748e-12 * (_k197 + _k183) - _k203;
+    let _k205 = _k192 * (_k193 + u_elbow_joint * _k201 + u_shoulder_lift_joint * _k204);
+    let _k206 = _k184 + _k190;
+    let _k207 = 4.896588860146748e-12 * _k206;
+    let _k208 = _k198 + _k202 + _k207;
+    let _k209 = _k0 * _k208;
+    let _k210 = _k169 - _k171;
+    let _k211 = _k195 + _k190;
+    let _k212 = 4.896588860146748e-12 * _k200;
+    let _k213 = -_k211 + _k212;
+    let _k214 = 4.896588860146748e-12 * _k203;
+    let _k215 = -_k206 + _k214;
+    let _k216 = u_wrist_1_joint * _k210 + u_elbow_joint * _k213
+        + u_shoulder_lift_joint * _k215;
+    let _k217 = _k209 * _k216;
+    let _k218 = _k191 * _k1;
+    let _k219 = _k216 * _k218;
+    let _k220 = _k172 * _k1;
+    let _k221 = _k173 * _k216;
+    let _k222 = 4.896588860146748e-12 * _k160 + _k161 + _k162;
+    let _k223 = -_k154;
+    let _k224 = _k223 + _k181;
+    let _k225 = _k224 * _k7;
+    let _k226 = _k185 + _k157;
+    let _k227 = -(_k6 * _k226);
+    let _k228 = _k226 * _k7 + _k6 * _k224;
+    let _k229 = -_k122;
+    let _k230 = _k223 + _k229;
+    let _k231 = _k230 * _k7;
+    let _k232 = _k230 * _k6 + _k162;
+    let _k233 = 4.896588860146748e-12 * (_k231 + _k178) - _k232;
+    let _k234 = _k167 * _k192;
+    let _k235 = _k125 + _k229;
+    let _k236 = _k148 + _k6 * _k235;
+    let _k237 = _k235 * _k7;
+    let _k238 = 4.896588860146748e-12 * _k147 + _k136 + _k148;
+    let _k239 = _k198 + _k199 + 4.896588860146748e-12 * _k211;
+    let _k240 = _k239 * _k0;
+    let _k241 = _k240 * _k216;
+    let _k242 = u_wrist_1_joint * _k151;
+    let _k243 = _k185 + _k143;
+    let _k244 = _k199 + _k6 * _k243;
+    let _k245 = _k7 * _k243;
+    let _k246 = -_k244 + 4.896588860146748e-12 * (_k196 + _k245);
+    let _k247 = (u_shoulder_lift_joint * _k201 + _k242 + u_elbow_joint * _k246) * _k192;
+    let _k248 = _k74 * _k238;
+    let _k249 = _k170 * _k12;
+    let _k250 = u_wrist_1_joint * _k0;
+    let _k251 = _k222 * _k250;
+    let _k252 = _k172 * _k5;
+    let _k253 = -_k189 + _k207;
+    let _k254 = _k74 * _k239;
+    let _k255 = _k191 * _k5;
+    let _k256 = _k172 * _k250;
+    let _k257 = _k12 * _k208;
+    let _k258 = _k253 * (-_k254 - _k255 - _k256 - _k257);
+    let _k259 = _k197 + _k183 + _k214;
+    let _k260 = _k196 + _k197 + _k212;
+    let _k261 = u_wrist_1_joint * _k1;
+    let _k262 = _k261 * _k170;
+    let _k263 = (_k18 * _k259 - _k2 * _k208 + _k260 * _k79 + _k262) * _k253;
+    let _k264 = _k238 * _k79;
+    let _k265 = _k172 * _k2;
+    let _k266 = _k170 * _k18;
+    let _k267 = _k261 * _k222;
+    let _k268 = _k264 - _k265 + _k266 + _k267;
+    let _k269 = _k172 * _k261;
+    let _k270 = _k269 + _k18 * _k208 + _k239 * _k79 - _k191 * _k2;
+    let _k271 = _k215 * _k270;
+    let _k272 = _k150 + _k174 + _k175;
+    let _k273 = _k132 + _k140 + _k175;
+    let _k274 = _k164 + _k177 + _k178;
+    let _k275 = _k270 * _k213;
+    let _k276 = _k196 + _k245 + 4.896588860146748e-12 * _k244;
+    let _k277 = _k261 * _k238;
+    let _k278 = (_k276 * _k79 + _k260 * _k18 - _k239 * _k2 + _k277) * _k253;
+    let _k279 = 4.896588860146748e-12 * _k232 + _k231 + _k178;
+    let _k280 = _k237 + 4.896588860146748e-12 * _k236 + _k174;
+    let _k281 = _k210 * _k270;
+    let _k282 = _k225 + 4.896588860146748e-12 * _k228 + _k227;
+    let _k283 = _k253 * _k268;
+    let _k284 = _k249 + _k251 + _k248 + _k252;
+    let _k285 = _k1 * _k284;
+    let _k286 = _k170 * _k250;
+    let _k287 = (_k12 * _k259 + _k74 * _k260 + _k5 * _k208 + _k286) * _k218;
+    let _k288 = _k1 * _k208;
+    let _k289 = _k256 + _k257 + _k255 + _k254;
+    let _k290 = _k288 * _k289;
+    let _k291 = -(_k192 * _k289);
+    let _k292 = _k270 * _k218;
+    let _k293 = _k284 * _k218;
+    let _k294 = _k220 * _k289;
+    let _k295 = _k238 * _k250;
+    let _k296 = (_k239 * _k5 + _k74 * _k276 + _k295 + _k260 * _k12) * _k218;
+    let _k297 = _k1 * _k239;
+    let _k298 = _k297 * _k289;
+    let _k299 = 0.10915 * _k0;
+    let _k300 = -(0.10915 * _k1);
+    let (_k301, _k302) = ::libm::sincos(wrist_2_joint);
+    let _k303 = _k301 * _k118;
+    let _k304 = _k301 * _k123;
+    let _k305 = -_k303 + _k304;
+    let _k306 = _k305 * _k38;
+    let _k307 = _k120 * _k301;
+    let _k308 = _k119 * _k301;
+    let _k309 = _k307 + _k308;
+    let _k310 = _k309 * _k37;
+    let _k311 = -_k310;
+    let _k312 = _k306 + _k311;
+    let _k313 = _k6 * _k312;
+    let _k314 = _k305 * _k37;
+    let _k315 = _k309 * _k38;
+    let _k316 = _k314 + _k315;
+    let _k317 = _k316 * _k7;
+    let _k318 = _k313 + _k317;
+    let _k319 = -(_k6 * _k316);
+    let _k320 = _k312 * _k7;
+    let _k321 = _k319 + _k320;
+    let _k322 = 4.896588860146748e-12 * _k321;
+    let _k323 = -_k318 + _k322;
+    let _k324 = _k303 - _k304;
+    let _k325 = _k324 * _k37;
+    let _k326 = _k315 - _k325;
+    let _k327 = _k326 * _k7;
+    let _k328 = _k324 * _k38;
+    let _k329 = _k311 - _k328;
+    let _k330 = _k6 * _k329;
+    let _k331 = _k327 + _k330;
+    let _k332 = _k329 * _k7;
+    let _k333 = _k6 * _k326;
+    let _k334 = -_k333;
+    let _k335 = _k332 + _k334;
+    let _k336 = 4.896588860146748e-12 * _k335;
+    let _k337 = -_k331 + _k336;
+    let _k338 = _k328 + _k310;
+    let _k339 = _k338 * _k7;
+    let _k340 = -_k339;
+    let _k341 = _k340 + _k334;
+    let _k342 = 4.896588860146748e-12 * _k341;
+    let _k343 = _k6 * _k338;
+    let _k344 = -_k343;
+    let _k345 = _k344 + _k327;
+    let _k346 = _k342 - _k345;
+    let _k347 = _k120 * _k302;
+    let _k348 = _k119 * _k302;
+    let _k349 = _k347 + _k348;
+    let _k350 = _k349 * _k37;
+    let _k351 = _k302 * _k123;
+    let _k352 = _k302 * _k118;
+    let _k353 = -_k351 + _k352;
+    let _k354 = _k38 * _k353;
+    let _k355 = _k350 + _k354;
+    let _k356 = _k355 * _k7;
+    let _k357 = _k349 * _k38;
+    let _k358 = _k37 * _k353;
+    let _k359 = -_k358;
+    let _k360 = _k357 + _k359;
+    let _k361 = _k6 * _k360;
+    let _k362 = _k356 + _k361;
+    let _k363 = -(_k6 * _k355);
+    let _k364 = _k360 * _k7;
+    let _k365 = _k363 + _k364;
+    let _k366 = 4.896588860146748e-12 * _k365;
+    let _k367 = -_k362 + _k366;
+    let _k368 = u_wrist_1_joint * _k323 + u_elbow_joint * _k337
+        + u_shoulder_lift_joint * _k346 + u_wrist_2_joint * _k367;
+    let _k369 = _k302 * _k0;
+    let _k370 = _k333 + _k339;
+    let _k371 = _k344 + _k327 + 4.896588860146748e-12 * _k370;
+    let _k372 = _k371 * _k1;
+    let _k373 = -_k369 + _k372;
+    let _k374 = _k368 * _k373;
+    let _k375 = -_k348 - _k347;
+    let _k376 = _k375 * _k38;
+    let _k377 = -_k352 + _k351;
+    let _k378 = _k377 * _k37;
+    let _k379 = _k376 - _k378;
+    let _k380 = _k6 * _k379;
+    let _k381 = _k377 * _k38;
+    let _k382 = _k375 * _k37;
+    let _k383 = _k381 + _k382;
+    let _k384 = _k383 * _k7;
+    let _k385 = _k380 + _k384;
+    let _k386 = _k379 * _k7;
+    let _k387 = _k6 * _k383;
+    let _k388 = -_k387;
+    let _k389 = 4.896588860146748e-12 * _k385 + _k386 + _k388;
+    let _k390 = _k1 * _k389;
+    let _k391 = _k301 * _k0;
+    let _k392 = _k390 - _k391;
+    let _k393 = -_k382;
+    let _k394 = _k354 + _k393;
+    let _k395 = _k6 * _k394;
+    let _k396 = _k376 + _k358;
+    let _k397 = _k7 * _k396;
+    let _k398 = _k395 + _k397;
+    let _k399 = -(_k6 * _k396);
+    let _k400 = _k394 * _k7;
+    let _k401 = _k399 + _k400;
+    let _k402 = 4.896588860146748e-12 * _k401;
+    let _k403 = -_k398 + _k402;
+    let _k404 = -_k384;
+    let _k405 = -_k380;
+    let _k406 = _k404 + _k405;
+    let _k407 = 4.896588860146748e-12 * _k406;
+    let _k408 = _k386 + _k388;
+    let _k409 = _k407 - _k408;
+    let _k410 = _k393 - _k381;
+    let _k411 = _k7 * _k410;
+    let _k412 = _k411 + _k405;
+    let _k413 = 4.896588860146748e-12 * _k412;
+    let _k414 = _k6 * _k410;
+    let _k415 = _k386 + _k414;
+    let _k416 = _k413 - _k415;
+    let _k417 = 4.896588860146748e-12 * _k345;
+    let _k418 = -_k370 + _k417;
+    let _k419 = u_wrist_1_joint * _k403 + u_shoulder_lift_joint * _k409
+        + u_elbow_joint * _k416 + u_wrist_2_joint * _k418;
+    let _k420 = -_k376;
+    let _k421 = _k420 + _k359;
+    let _k422 = _k421 * _k7;
+    let _k423 = -_k395;
+    let _k424 = _k6 * _k421 + _k400;
+    let _k425 = 4.896588860146748e-12 * (_k422 + _k423) - _k424;
+    let _k426 = -_k414;
+    let _k427 = -_k386;
+    let _k428 = -_k412 + 4.896588860146748e-12 * (_k426 + _k427);
+    let _k429 = _k378 + _k420;
+    let _k430 = _k429 * _k7;
+    let _k431 = _k411 + _k6 * _k429;
+    let _k432 = _k1 * _k301;
+    let _k433 = _k389 * _k0;
+    let _k434 = _k432 + _k433;
+    let _k435 = _k332 + 4.896588860146748e-12 * _k331 + _k334;
+    let _k436 = _k368 * _k0;
+    let _k437 = _k435 * _k436;
+    let _k438 = 4.896588860146748e-12 * _k415 + _k411 + _k405;
+    let _k439 = _k0 * _k419;
+    let _k440 = _k371 * _k0;
+    let _k441 = _k1 * _k302;
+    let _k442 = _k440 + _k441;
+    let _k443 = -_k361;
+    let _k444 = -_k350;
+    let _k445 = -_k354 + _k444;
+    let _k446 = _k445 * _k7;
+    let _k447 = _k6 * _k445 + _k364;
+    let _k448 = 4.896588860146748e-12 * (_k443 + _k446) - _k447;
+    let _k449 = u_wrist_2_joint * _k448;
+    let _k450 = -_k315;
+    let _k451 = _k325 + _k450;
+    let _k452 = _k6 * _k451 + _k332;
+    let _k453 = _k451 * _k7;
+    let _k454 = -_k330;
+    let _k455 = -_k452 + 4.896588860146748e-12 * (_k453 + _k454);
+    let _k456 = -_k327;
+    let _k457 = 4.896588860146748e-12 * (_k456 + _k454) - _k335;
+    let _k458 = -_k314;
+    let _k459 = _k450 + _k458;
+    let _k460 = _k7 * _k459;
+    let _k461 = -_k313;
+    let _k462 = _k6 * _k459 + _k320;
+    let _k463 = 4.896588860146748e-12 * (_k460 + _k461) - _k462;
+    let _k464 = _k442
+        * (_k449 + u_elbow_joint * _k455 + u_shoulder_lift_joint * _k457
+            + u_wrist_1_joint * _k463);
+    let _k465 = _k340 + _k417 + _k334;
+    let _k466 = _k465 * _k436;
+    let _k467 = -_k317;
+    let _k468 = -_k321 + 4.896588860146748e-12 * (_k461 + _k467);
+    let _k469 = 4.896588860146748e-12 * (_k343 + _k456) - _k341;
+    let _k470 = -_k356;
+    let _k471 = 4.896588860146748e-12 * (_k443 + _k470) - _k365;
+    let _k472 = u_wrist_2_joint * _k471;
+    let _k473 = (u_elbow_joint * _k457 + u_wrist_1_joint * _k468
+        + u_shoulder_lift_joint * _k469 + _k472) * _k442;
+    let _k474 = -_k397;
+    let _k475 = -_k401 + 4.896588860146748e-12 * (_k474 + _k423);
+    let _k476 = 4.896588860146748e-12 * _k408;
+    let _k477 = _k476 + _k404 + _k405;
+    let _k478 = _k319 + 4.896588860146748e-12 * _k318 + _k320;
+    let _k479 = _k436 * _k478;
+    let _k480 = 4.896588860146748e-12 * _k398 + _k399 + _k400;
+    let _k481 = _k381 + _k444;
+    let _k482 = _k7 * _k481;
+    let _k483 = _k378 + _k357;
+    let _k484 = -(_k6 * _k483);
+    let _k485 = _k6 * _k481 + _k483 * _k7;
+    let _k486 = 4.896588860146748e-12 * (_k482 + _k484) - _k485;
+    let _k487 = u_wrist_2_joint * _k486;
+    let _k488 = -_k307 - _k308;
+    let _k489 = _k38 * _k488 + _k458;
+    let _k490 = _k306 + _k37 * _k488;
+    let _k491 = _k6 * _k489 + _k7 * _k490;
+    let _k492 = -(_k6 * _k490);
+    let _k493 = _k7 * _k489;
+    let _k494 = -_k491 + 4.896588860146748e-12 * (_k492 + _k493);
+    let _k495 = (_k487 + u_elbow_joint * _k463 + u_shoulder_lift_joint * _k468
+        + u_wrist_1_joint * _k494) * _k442;
+    let _k496 = u_wrist_1_joint * _k486;
+    let _k497 = u_shoulder_lift_joint * _k471;
+    let _k498 = u_elbow_joint * _k448;
+    let _k499 = u_wrist_2_joint * _k494;
+    let _k500 = (_k496 + _k497 + _k498 + _k499) * _k442;
+    let _k501 = -_k432;
+    let _k502 = _k363 + _k364 + 4.896588860146748e-12 * _k362;
+    let _k503 = _k502 * _k0;
+    let _k504 = _k501 + _k503;
+    let _k505 = _k368 * _k504;
+    let _k506 = u_shoulder_pan_joint * (_k219 + _k374 + _k392 * _k419)
+        + u_elbow_joint
+            * ((u_wrist_2_joint * _k337 + u_wrist_1_joint * _k425
+                + u_shoulder_lift_joint * _k428
+                + u_elbow_joint * (4.896588860146748e-12 * (_k426 + _k430) - _k431))
+                * _k434 + _k241 + _k437 + _k438 * _k439 + _k464 + _k247)
+        + u_shoulder_lift_joint
+            * (_k466 + _k473
+                + (u_elbow_joint * _k428 + u_wrist_1_joint * _k475
+                    + u_wrist_2_joint * _k346
+                    + u_shoulder_lift_joint
+                        * (-_k406 + 4.896588860146748e-12 * (_k387 + _k427))) * _k434
+                + _k205 + _k217 + _k477 * _k439)
+        + u_wrist_1_joint
+            * (_k221
+                + (u_shoulder_lift_joint * _k475 + u_elbow_joint * _k425
+                    + u_wrist_1_joint * _k367 + u_wrist_2_joint * _k323) * _k434 + _k479
+                + _k234 + _k480 * _k439 + _k495)
+        + u_wrist_2_joint * (_k500 + _k442 * _k419 + _k505 + _k368 * _k434);
+    let _k507 = _k391 + _k502 * _k1;
+    let _k508 = u_wrist_2_joint * _k507;
+    let _k509 = -_k441;
+    let _k510 = -_k440 + _k509;
+    let _k511 = _k508 + _k465 * _k18 + _k435 * _k79 + u_shoulder_pan_joint * _k510
+        + _k261 * _k478;
+    let _k512 = _k511 * _k346;
+    let _k513 = _k322 + _k461 + _k467;
+    let _k514 = _k366 + _k443 + _k470;
+    let _k515 = u_wrist_2_joint * _k1;
+    let _k516 = _k514 * _k515;
+    let _k517 = _k342 + _k343 + _k456;
+    let _k518 = _k336 + _k456 + _k454;
+    let _k519 = _k418
+        * (_k261 * _k513 + _k516 + _k18 * _k517 + _k518 * _k79 - _k465 * _k2);
+    let _k520 = _k476 - _k385;
+    let _k521 = _k413 + _k426 + _k427;
+    let _k522 = _k474 + _k423 + _k402;
+    let _k523 = _k387 + _k407 + _k427;
+    let _k524 = _k501 - _k433;
+    let _k525 = _k261 * _k480 + u_wrist_2_joint * _k373 + _k477 * _k18 + _k438 * _k79
+        + u_shoulder_pan_joint * _k524;
+    let _k526 = _k367 * _k511;
+    let _k527 = _k492 + _k493 + 4.896588860146748e-12 * _k491;
+    let _k528 = _k1 * _k527;
+    let _k529 = u_wrist_2_joint * (_k528 + _k369);
+    let _k530 = _k482 + 4.896588860146748e-12 * _k485 + _k484;
+    let _k531 = _k261 * _k530;
+    let _k532 = _k18 * _k514;
+    let _k533 = 4.896588860146748e-12 * _k447 + _k443 + _k446;
+    let _k534 = _k533 * _k79;
+    let _k535 = _k432 - _k503;
+    let _k536 = u_shoulder_pan_joint * _k535;
+    let _k537 = _k418 * (_k529 + _k531 + _k532 + _k534 + _k536);
+    let _k538 = _k511 * _k323;
+    let _k539 = _k515 * _k530;
+    let _k540 = 4.896588860146748e-12 * _k462 + _k460 + _k461;
+    let _k541 = (_k513 * _k18 + _k261 * _k527 - _k478 * _k2 + _k539 + _k540 * _k79)
+        * _k418;
+    let _k542 = _k422 + _k423 + 4.896588860146748e-12 * _k424;
+    let _k543 = _k74 * _k435;
+    let _k544 = u_wrist_2_joint * _k535;
+    let _k545 = _k478 * _k250;
+    let _k546 = _k465 * _k12;
+    let _k547 = _k369 - _k372;
+    let _k548 = _k418 * (-_k543 + _k544 - _k545 - _k546 + u_shoulder_pan_joint * _k547);
+    let _k549 = _k480 * _k250;
+    let _k550 = _k477 * _k12;
+    let _k551 = _k74 * _k438;
+    let _k552 = _k426 + 4.896588860146748e-12 * _k431 + _k430;
+    let _k553 = _k511 * _k337;
+    let _k554 = _k533 * _k515;
+    let _k555 = _k453 + 4.896588860146748e-12 * _k452 + _k454;
+    let _k556 = _k418
+        * (_k554 + _k261 * _k540 + _k555 * _k79 + _k518 * _k18 - _k435 * _k2);
+    let _k557 = u_wrist_2_joint * _k0;
+    let _k558 = _k514 * _k557;
+    let _k559 = (_k74 * _k518 + _k465 * _k5 + _k513 * _k250 + _k12 * _k517 + _k558)
+        * _k373;
+    let _k560 = u_shoulder_pan_joint * _k373 + _k546 + _k545 + _k543
+        + u_wrist_2_joint * _k504;
+    let _k561 = _k560 * _k1;
+    let _k562 = _k465 * _k561;
+    let _k563 = _k549 + u_wrist_2_joint * _k442 + _k551 + _k550
+        + u_shoulder_pan_joint * _k392;
+    let _k564 = _k1 * _k563;
+    let _k565 = _k435 * _k561;
+    let _k566 = _k533 * _k557;
+    let _k567 = (_k540 * _k250 + _k435 * _k5 + _k518 * _k12 + _k566 + _k74 * _k555)
+        * _k373;
+    let _k568 = _k560 * _k507;
+    let _k569 = _k0 * _k527;
+    let _k570 = u_wrist_2_joint * (_k509 + _k569);
+    let _k571 = u_shoulder_pan_joint * _k507;
+    let _k572 = _k250 * _k530;
+    let _k573 = _k514 * _k12;
+    let _k574 = _k74 * _k533;
+    let _k575 = (_k570 + _k571 + _k572 + _k573 + _k574) * _k373;
+    let _k576 = _k510 * _k560;
+    let _k577 = _k511 * _k373;
+    let _k578 = _k557 * _k530;
+    let _k579 = _k373
+        * (_k250 * _k527 + _k74 * _k540 + _k5 * _k478 + _k513 * _k12 + _k578);
+    let _k580 = _k561 * _k478;
+    let _k581 = 0.09465 * _k1 * _k260;
+    let _k582 = _k581 + _k101;
+    let _k583 = -(0.09465 * _k209);
+    let _k584 = _k93 + _k94 + _k583;
+    let _k585 = 0.09465 * _k1 * _k259;
+    let _k586 = 0.09465 * _k1 * _k276;
+    let _k587 = -(0.09465 * _k240);
+    let _k588 = _k587 + _k94;
+    let _k589 = -(0.09465 * _k218);
+    let _k590 = 0.09465 * _k297;
+    let _k591 = _k590 + _k108;
+    let _k592 = -(0.09465 * _k192);
+    let _k593 = 0.09465 * _k288;
+    let _k594 = _k593 + _k107 + _k108;
+    let _k595 = 0.09465 * _k260 * _k0;
+    let _k596 = _k106 + _k595;
+    let _k597 = 0.09465 * _k276 * _k0;
+    let _k598 = 0.09465 * _k0 * _k259;
+    let _k599 = 0.09465 * _k204;
+    let _k600 = 0.09465 * _k201;
+    let _k601 = _k115 + _k600;
+    let _k602 = 0.09465 * _k246;
+    let (_k603, _k604) = ::libm::sincos(wrist_3_joint);
+    let _k605 = _k302 * _k604;
+    let _k606 = _k118 * _k605;
+    let _k607 = -_k606;
+    let _k608 = _k119 * _k605;
+    let _k609 = _k118 * _k603;
+    let _k610 = -_k609;
+    let _k611 = _k608 + _k610;
+    let _k612 = 4.896588860146748e-12 * _k611;
+    let _k613 = _k119 * _k603;
+    let _k614 = -_k613;
+    let _k615 = _k607 + _k612 + _k614;
+    let _k616 = _k615 * _k37;
+    let _k617 = _k607 + _k614;
+    let _k618 = 4.896588860146748e-12 * _k617;
+    let _k619 = -_k611 + _k618;
+    let _k620 = _k619 * _k38;
+    let _k621 = -_k616 + _k620;
+    let _k622 = _k6 * _k621;
+    let _k623 = _k615 * _k38;
+    let _k624 = _k619 * _k37;
+    let _k625 = _k623 + _k624;
+    let _k626 = _k7 * _k625;
+    let _k627 = _k622 + _k626;
+    let _k628 = _k6 * _k625;
+    let _k629 = -_k628;
+    let _k630 = _k7 * _k621;
+    let _k631 = 4.896588860146748e-12 * _k627 + _k629 + _k630;
+    let _k632 = _k631 * _k0;
+    let _k633 = _k301 * _k604;
+    let _k634 = _k1 * _k633;
+    let _k635 = _k632 + _k634;
+    let _k636 = -_k608;
+    let _k637 = _k609 + _k636;
+    let _k638 = 4.896588860146748e-12 * _k637;
+    let _k639 = -_k617 + _k638;
+    let _k640 = _k639 * _k37;
+    let _k641 = _k609 + _k618 + _k636;
+    let _k642 = _k641 * _k38;
+    let _k643 = _k640 + _k642;
+    let _k644 = -(_k6 * _k643);
+    let _k645 = _k639 * _k38 - _k641 * _k37;
+    let _k646 = _k645 * _k7;
+    let _k647 = _k644 + _k646;
+    let _k648 = _k645 * _k6;
+    let _k649 = -_k648;
+    let _k650 = _k643 * _k7;
+    let _k651 = -_k650;
+    let _k652 = -_k647 + 4.896588860146748e-12 * (_k649 + _k651);
+    let _k653 = -_k630;
+    let _k654 = -_k626;
+    let _k655 = -_k622;
+    let _k656 = _k654 + _k655;
+    let _k657 = _k302 * _k603;
+    let _k658 = _k657 * _k118;
+    let _k659 = _k119 * _k604;
+    let _k660 = -_k659;
+    let _k661 = _k658 + _k660;
+    let _k662 = 4.896588860146748e-12 * _k661;
+    let _k663 = _k604 * _k118;
+    let _k664 = -_k663;
+    let _k665 = _k657 * _k119;
+    let _k666 = -_k665;
+    let _k667 = _k664 + _k666;
+    let _k668 = _k662 - _k667;
+    let _k669 = _k668 * _k37;
+    let _k670 = 4.896588860146748e-12 * _k667;
+    let _k671 = _k658 + _k670 + _k660;
+    let _k672 = _k671 * _k38;
+    let _k673 = _k669 + _k672;
+    let _k674 = -(_k6 * _k673);
+    let _k675 = -(_k671 * _k37) + _k668 * _k38;
+    let _k676 = _k675 * _k7;
+    let _k677 = _k674 + _k676;
+    let _k678 = _k6 * _k675;
+    let _k679 = -_k678;
+    let _k680 = _k673 * _k7;
+    let _k681 = -_k680;
+    let _k682 = -_k677 + 4.896588860146748e-12 * (_k679 + _k681);
+    let _k683 = -_k624 - _k623;
+    let _k684 = _k683 * _k7;
+    let _k685 = _k684 + _k655;
+    let _k686 = _k6 * _k683;
+    let _k687 = -_k686;
+    let _k688 = -_k685 + 4.896588860146748e-12 * (_k687 + _k653);
+    let _k689 = _k119 * _k633;
+    let _k690 = _k120 * _k633;
+    let _k691 = _k689 + _k690;
+    let _k692 = _k691 * _k38;
+    let _k693 = _k633 * _k123;
+    let _k694 = _k633 * _k118;
+    let _k695 = -_k693 + _k694;
+    let _k696 = _k692 - _k695 * _k37;
+    let _k697 = _k696 * _k7;
+    let _k698 = _k691 * _k37;
+    let _k699 = _k695 * _k38;
+    let _k700 = _k698 + _k699;
+    let _k701 = -(_k700 * _k6);
+    let _k702 = _k697 + _k701;
+    let _k703 = _k6 * _k696;
+    let _k704 = -_k703;
+    let _k705 = _k700 * _k7;
+    let _k706 = -_k705;
+    let _k707 = -_k702 + 4.896588860146748e-12 * (_k704 + _k706);
+    let _k708 = _k635
+        * (u_wrist_1_joint * _k652
+            + u_shoulder_lift_joint * (4.896588860146748e-12 * (_k628 + _k653) - _k656)
+            + u_wrist_3_joint * _k682 + u_elbow_joint * _k688 + u_wrist_2_joint * _k707);
+    let _k709 = 4.896588860146748e-12 * _k647;
+    let _k710 = _k648 + _k650;
+    let _k711 = _k709 - _k710;
+    let _k712 = 4.896588860146748e-12 * _k685;
+    let _k713 = _k686 + _k630;
+    let _k714 = _k712 - _k713;
+    let _k715 = _k703 + _k705;
+    let _k716 = 4.896588860146748e-12 * _k702;
+    let _k717 = -_k715 + _k716;
+    let _k718 = 4.896588860146748e-12 * _k677;
+    let _k719 = _k678 + _k680;
+    let _k720 = _k718 - _k719;
+    let _k721 = 4.896588860146748e-12 * _k656;
+    let _k722 = _k629 + _k630;
+    let _k723 = _k721 - _k722;
+    let _k724 = u_wrist_1_joint * _k711 + u_elbow_joint * _k714 + u_wrist_2_joint * _k717
+        + u_wrist_3_joint * _k720 + u_shoulder_lift_joint * _k723;
+    let _k725 = _k724 * _k0;
+    let _k726 = 4.896588860146748e-12 * _k722;
+    let _k727 = _k726 + _k654 + _k655;
+    let _k728 = _k725 * _k727;
+    let _k729 = _k663 + _k665;
+    let _k730 = -_k658;
+    let _k731 = _k730 + _k659;
+    let _k732 = 4.896588860146748e-12 * _k731;
+    let _k733 = -_k729 + _k732;
+    let _k734 = _k733 * _k38;
+    let _k735 = 4.896588860146748e-12 * _k729;
+    let _k736 = _k730 + _k735 + _k659;
+    let _k737 = _k736 * _k37;
+    let _k738 = _k734 - _k737;
+    let _k739 = _k738 * _k7;
+    let _k740 = _k736 * _k38;
+    let _k741 = _k733 * _k37;
+    let _k742 = _k740 + _k741;
+    let _k743 = _k6 * _k742;
+    let _k744 = -_k743;
+    let _k745 = _k739 + _k744;
+    let _k746 = _k742 * _k7;
+    let _k747 = -_k746;
+    let _k748 = _k6 * _k738;
+    let _k749 = -_k748;
+    let _k750 = _k747 + _k749;
+    let _k751 = 4.896588860146748e-12 * _k750;
+    let _k752 = -_k745 + _k751;
+    let _k753 = -_k731 + _k670;
+    let _k754 = _k753 * _k37;
+    let _k755 = _k664 + _k666 + _k732;
+    let _k756 = _k38 * _k755;
+    let _k757 = _k754 + _k756;
+    let _k758 = -(_k6 * _k757);
+    let _k759 = -(_k37 * _k755) + _k753 * _k38;
+    let _k760 = _k759 * _k7;
+    let _k761 = _k758 + _k760;
+    let _k762 = 4.896588860146748e-12 * _k761;
+    let _k763 = _k7 * _k757;
+    let _k764 = _k6 * _k759;
+    let _k765 = _k763 + _k764;
+    let _k766 = _k762 - _k765;
+    let _k767 = _k301 * _k603;
+    let _k768 = _k767 * _k119;
+    let _k769 = _k120 * _k767;
+    let _k770 = _k768 + _k769;
+    let _k771 = _k770 * _k38;
+    let _k772 = _k767 * _k118;
+    let _k773 = _k767 * _k123;
+    let _k774 = -_k773;
+    let _k775 = _k772 + _k774;
+    let _k776 = _k771 - _k775 * _k37;
+    let _k777 = _k776 * _k7;
+    let _k778 = _k770 * _k37;
+    let _k779 = _k775 * _k38;
+    let _k780 = _k778 + _k779;
+    let _k781 = -(_k6 * _k780);
+    let _k782 = _k777 + _k781;
+    let _k783 = 4.896588860146748e-12 * _k782;
+    let _k784 = _k780 * _k7;
+    let _k785 = _k6 * _k776;
+    let _k786 = _k784 + _k785;
+    let _k787 = _k783 - _k786;
+    let _k788 = -_k741 - _k740;
+    let _k789 = _k6 * _k788;
+    let _k790 = _k789 + _k739;
+    let _k791 = _k788 * _k7;
+    let _k792 = _k749 + _k791;
+    let _k793 = 4.896588860146748e-12 * _k792;
+    let _k794 = -_k790 + _k793;
+    let _k795 = -_k627 + _k726;
+    let _k796 = u_shoulder_lift_joint * _k752 + u_wrist_1_joint * _k766
+        + u_wrist_2_joint * _k787 + u_elbow_joint * _k794 + u_wrist_3_joint * _k795;
+    let _k797 = _k0 * _k796;
+    let _k798 = 4.896588860146748e-12 * _k745;
+    let _k799 = _k747 + _k749 + _k798;
+    let _k800 = _k797 * _k799;
+    let _k801 = -_k739;
+    let _k802 = -_k764;
+    let _k803 = -_k763;
+    let _k804 = 4.896588860146748e-12 * (_k802 + _k803) - _k761;
+    let _k805 = -_k785;
+    let _k806 = -_k784;
+    let _k807 = -_k782 + 4.896588860146748e-12 * (_k805 + _k806);
+    let _k808 = -_k789;
+    let _k809 = 4.896588860146748e-12 * (_k801 + _k808) - _k792;
+    let _k810 = _k767 * _k1;
+    let _k811 = _k746 + _k748;
+    let _k812 = _k739 + _k744 + 4.896588860146748e-12 * _k811;
+    let _k813 = _k0 * _k812;
+    let _k814 = _k810 + _k813;
+    let _k815 = (u_wrist_3_joint * _k723
+        + u_shoulder_lift_joint * (4.896588860146748e-12 * (_k801 + _k743) - _k750)
+        + u_wrist_1_joint * _k804 + u_wrist_2_joint * _k807 + u_elbow_joint * _k809)
+        * _k814;
+    let _k816 = -_k810;
+    let _k817 = _k674 + 4.896588860146748e-12 * _k719 + _k676;
+    let _k818 = _k817 * _k0;
+    let _k819 = _k816 + _k818;
+    let _k820 = _k724 * _k819;
+    let _k821 = _k635 * _k796;
+    let _k822 = _k662 + _k663 + _k665;
+    let _k823 = _k735 - _k661;
+    let _k824 = _k822 * _k38 + _k823 * _k37;
+    let _k825 = -(_k6 * _k824);
+    let _k826 = _k823 * _k38 - _k822 * _k37;
+    let _k827 = _k826 * _k7;
+    let _k828 = _k7 * _k824 + _k6 * _k826;
+    let _k829 = 4.896588860146748e-12 * (_k825 + _k827) - _k828;
+    let _k830 = -_k672 - _k669;
+    let _k831 = _k6 * _k830 + _k676;
+    let _k832 = _k830 * _k7;
+    let _k833 = -_k831 + 4.896588860146748e-12 * (_k679 + _k832);
+    let _k834 = _k606 + _k638 + _k613;
+    let _k835 = _k606 + _k613;
+    let _k836 = 4.896588860146748e-12 * _k835;
+    let _k837 = _k836 - _k637;
+    let _k838 = -(_k37 * _k834) + _k38 * _k837;
+    let _k839 = _k838 * _k7;
+    let _k840 = _k38 * _k834;
+    let _k841 = _k37 * _k837;
+    let _k842 = _k840 + _k841;
+    let _k843 = -(_k6 * _k842);
+    let _k844 = _k839 + _k843;
+    let _k845 = 4.896588860146748e-12 * _k844;
+    let _k846 = _k6 * _k838;
+    let _k847 = _k842 * _k7;
+    let _k848 = _k846 + _k847;
+    let _k849 = _k845 - _k848;
+    let _k850 = u_wrist_3_joint * _k849;
+    let _k851 = -_k772 + _k773;
+    let _k852 = _k851 * _k38;
+    let _k853 = -_k769;
+    let _k854 = -_k768 + _k853;
+    let _k855 = _k852 + _k854 * _k37;
+    let _k856 = -(_k855 * _k6);
+    let _k857 = _k851 * _k37;
+    let _k858 = _k854 * _k38 - _k857;
+    let _k859 = _k7 * _k858;
+    let _k860 = _k6 * _k858 + _k855 * _k7;
+    let _k861 = 4.896588860146748e-12 * (_k856 + _k859) - _k860;
+    let _k862 = (u_wrist_1_joint * _k829 + u_shoulder_lift_joint * _k682
+        + u_elbow_joint * _k833 + _k850 + u_wrist_2_joint * _k861) * _k635;
+    let _k863 = _k724 * _k814;
+    let _k864 = _k684 + 4.896588860146748e-12 * _k713 + _k655;
+    let _k865 = _k725 * _k864;
+    let _k866 = _k737 - _k734;
+    let _k867 = _k6 * _k866 + _k791;
+    let _k868 = _k866 * _k7;
+    let _k869 = -_k778;
+    let _k870 = -_k779 + _k869;
+    let _k871 = _k7 * _k870;
+    let _k872 = _k6 * _k870 + _k777;
+    let _k873 = 4.896588860146748e-12 * (_k871 + _k805) - _k872;
+    let _k874 = -_k754 - _k756;
+    let _k875 = _k6 * _k874 + _k760;
+    let _k876 = _k874 * _k7;
+    let _k877 = -_k875 + 4.896588860146748e-12 * (_k802 + _k876);
+    let _k878 = _k814
+        * (u_shoulder_lift_joint * _k809 + u_wrist_3_joint * _k714
+            + u_elbow_joint * (-_k867 + 4.896588860146748e-12 * (_k868 + _k808))
+            + u_wrist_2_joint * _k873 + u_wrist_1_joint * _k877);
+    let _k879 = 4.896588860146748e-12 * _k790 + _k749 + _k791;
+    let _k880 = _k797 * _k879;
+    let _k881 = -_k642 - _k640;
+    let _k882 = _k7 * _k881;
+    let _k883 = _k646 + _k6 * _k881;
+    let _k884 = 4.896588860146748e-12 * (_k882 + _k649) - _k883;
+    let _k885 = -_k698;
+    let _k886 = _k885 - _k699;
+    let _k887 = _k6 * _k886 + _k697;
+    let _k888 = _k7 * _k886;
+    let _k889 = -_k887 + 4.896588860146748e-12 * (_k704 + _k888);
+    let _k890 = -_k620 + _k616;
+    let _k891 = _k6 * _k890 + _k684;
+    let _k892 = _k890 * _k7;
+    let _k893 = _k635
+        * (u_shoulder_lift_joint * _k688 + u_wrist_3_joint * _k833
+            + u_wrist_1_joint * _k884 + u_wrist_2_joint * _k889
+            + u_elbow_joint * (-_k891 + 4.896588860146748e-12 * (_k687 + _k892)));
+    let _k894 = _k1 * _k605;
+    let _k895 = 4.896588860146748e-12 * _k715 + _k697 + _k701;
+    let _k896 = _k895 * _k0;
+    let _k897 = _k894 + _k896;
+    let _k898 = _k724 * _k897;
+    let _k899 = _k693 - _k694;
+    let _k900 = _k899 * _k38;
+    let _k901 = _k900 + _k885;
+    let _k902 = _k7 * _k901;
+    let _k903 = _k899 * _k37;
+    let _k904 = _k692 + _k903;
+    let _k905 = -(_k6 * _k904);
+    let _k906 = _k6 * _k901 + _k7 * _k904;
+    let _k907 = 4.896588860146748e-12 * (_k902 + _k905) - _k906;
+    let _k908 = _k120 * _k605;
+    let _k909 = _k908 + _k608;
+    let _k910 = _k123 * _k605;
+    let _k911 = -_k910;
+    let _k912 = _k606 + _k911;
+    let _k913 = _k909 * _k37 + _k912 * _k38;
+    let _k914 = _k909 * _k38 - _k912 * _k37;
+    let _k915 = _k913 * _k7 + _k6 * _k914;
+    let _k916 = -(_k6 * _k913);
+    let _k917 = _k7 * _k914;
+    let _k918 = _k635
+        * (u_wrist_3_joint * _k861 + u_elbow_joint * _k889
+            + u_shoulder_lift_joint * _k707 + u_wrist_1_joint * _k907
+            + u_wrist_2_joint * (-_k915 + 4.896588860146748e-12 * (_k916 + _k917)));
+    let _k919 = 4.896588860146748e-12 * _k786 + _k777 + _k781;
+    let _k920 = _k919 * _k0;
+    let _k921 = _k657 * _k1;
+    let _k922 = _k920 + _k921;
+    let _k923 = _k922 * _k796;
+    let _k924 = _k120 * _k657;
+    let _k925 = _k924 + _k665;
+    let _k926 = _k657 * _k123;
+    let _k927 = -_k926;
+    let _k928 = _k927 + _k658;
+    let _k929 = _k37 * _k925 + _k928 * _k38;
+    let _k930 = -(_k928 * _k37) + _k38 * _k925;
+    let _k931 = _k929 * _k7 + _k6 * _k930;
+    let _k932 = _k930 * _k7;
+    let _k933 = -(_k929 * _k6);
+    let _k934 = _k869 + _k852;
+    let _k935 = _k7 * _k934;
+    let _k936 = _k771 + _k857;
+    let _k937 = -(_k6 * _k936);
+    let _k938 = _k7 * _k936 + _k6 * _k934;
+    let _k939 = 4.896588860146748e-12 * (_k935 + _k937) - _k938;
+    let _k940 = _k814
+        * (u_wrist_3_joint * _k717 + u_shoulder_lift_joint * _k807
+            + u_wrist_2_joint * (-_k931 + 4.896588860146748e-12 * (_k932 + _k933))
+            + u_wrist_1_joint * _k939 + u_elbow_joint * _k873);
+    let _k941 = _k633 * _k0;
+    let _k942 = _k1 * _k631;
+    let _k943 = -_k941 + _k942;
+    let _k944 = _k724 * _k943;
+    let _k945 = _k1 * _k812;
+    let _k946 = _k767 * _k0;
+    let _k947 = _k945 - _k946;
+    let _k948 = _k947 * _k796;
+    let _k949 = _k644 + _k646 + 4.896588860146748e-12 * _k710;
+    let _k950 = _k725 * _k949;
+    let _k951 = _k758 + 4.896588860146748e-12 * _k765 + _k760;
+    let _k952 = _k797 * _k951;
+    let _k953 = (u_shoulder_lift_joint * _k804 + u_wrist_2_joint * _k939
+        + u_wrist_3_joint * _k711 + u_wrist_1_joint * _k720 + u_elbow_joint * _k877)
+        * _k814;
+    let _k954 = _k635
+        * (u_elbow_joint * _k884 + u_wrist_1_joint * _k849 + u_wrist_2_joint * _k907
+            + u_shoulder_lift_joint * _k652 + u_wrist_3_joint * _k829);
+    let _k955 = _k687 + _k653 + _k712;
+    let _k956 = _k716 + _k704 + _k706;
+    let _k957 = _k628 + _k721 + _k653;
+    let _k958 = _k679 + _k718 + _k681;
+    let _k959 = u_wrist_3_joint * _k1;
+    let _k960 = _k649 + _k709 + _k651;
+    let _k961 = _k795
+        * (_k955 * _k79 + _k956 * _k515 + _k957 * _k18 + _k958 * _k959 - _k2 * _k727
+            + _k960 * _k261);
+    let _k962 = -_k634;
+    let _k963 = -_k632 + _k962;
+    let _k964 = _k0 * _k605;
+    let _k965 = -_k964 + _k895 * _k1;
+    let _k966 = _k817 * _k1 + _k946;
+    let _k967 = _k261 * _k949 + u_shoulder_pan_joint * _k963 + u_wrist_2_joint * _k965
+        + u_wrist_3_joint * _k966 + _k864 * _k79 + _k18 * _k727;
+    let _k968 = _k723 * _k967;
+    let _k969 = _k657 * _k0;
+    let _k970 = -_k969 + _k919 * _k1;
+    let _k971 = _k816 - _k813;
+    let _k972 = u_wrist_2_joint * _k970 + u_shoulder_pan_joint * _k971 + _k879 * _k79
+        + _k261 * _k951 + u_wrist_3_joint * _k943 + _k799 * _k18;
+    let _k973 = _k752 * _k972;
+    let _k974 = _k798 - _k811;
+    let _k975 = _k801 + _k751 + _k743;
+    let _k976 = _k762 + _k802 + _k803;
+    let _k977 = _k783 + _k805 + _k806;
+    let _k978 = _k801 + _k793 + _k808;
+    let _k979 = _k974
+        * (_k975 * _k18 - _k799 * _k2 + _k261 * _k976 + _k977 * _k515 + _k959 * _k727
+            + _k978 * _k79);
+    let _k980 = _k974 * _k967;
+    let _k981 = 4.896588860146748e-12 * _k828 + _k825 + _k827;
+    let _k982 = _k856 + _k859 + 4.896588860146748e-12 * _k860;
+    let _k983 = _k982 * _k1 + _k969;
+    let _k984 = _k679 + 4.896588860146748e-12 * _k831 + _k832;
+    let _k985 = _k839 + _k843 + 4.896588860146748e-12 * _k848;
+    let _k986 = _k941 + _k1 * _k985;
+    let _k987 = u_wrist_3_joint * _k986;
+    let _k988 = _k810 - _k818;
+    let _k989 = _k795
+        * (_k261 * _k981 + u_wrist_2_joint * _k983 + _k958 * _k18 + _k79 * _k984 + _k987
+            + u_shoulder_pan_joint * _k988);
+    let _k990 = _k720 * _k967;
+    let _k991 = _k795 * _k972;
+    let _k992 = _k882 + _k649 + 4.896588860146748e-12 * _k883;
+    let _k993 = _k902 + _k905 + 4.896588860146748e-12 * _k906;
+    let _k994 = _k795
+        * (_k261 * _k985 + _k992 * _k79 - _k949 * _k2 + _k959 * _k981 + _k993 * _k515
+            + _k960 * _k18);
+    let _k995 = _k711 * _k967;
+    let _k996 = _k766 * _k972;
+    let _k997 = _k802 + _k876 + 4.896588860146748e-12 * _k875;
+    let _k998 = 4.896588860146748e-12 * _k938 + _k935 + _k937;
+    let _k999 = _k974
+        * (_k959 * _k949 + _k18 * _k976 + _k997 * _k79 - _k951 * _k2 + _k515 * _k998
+            + _k261 * _k817);
+    let _k1000 = _k714 * _k967;
+    let _k1001 = _k972 * _k794;
+    let _k1002 = 4.896588860146748e-12 * _k887 + _k704 + _k888;
+    let _k1003 = _k687 + _k892 + 4.896588860146748e-12 * _k891;
+    let _k1004 = _k795
+        * (-(_k864 * _k2) + _k1002 * _k515 + _k18 * _k955 + _k261 * _k992 + _k1003 * _k79
+            + _k959 * _k984);
+    let _k1005 = _k868 + 4.896588860146748e-12 * _k867 + _k808;
+    let _k1006 = 4.896588860146748e-12 * _k872 + _k871 + _k805;
+    let _k1007 = (_k261 * _k997 + _k1005 * _k79 + _k1006 * _k515 + _k978 * _k18
+        + _k959 * _k864 - _k879 * _k2) * _k974;
+    let _k1008 = -_k921;
+    let _k1009 = -_k920 + _k1008;
+    let _k1010 = 4.896588860146748e-12 * _k931 + _k932 + _k933;
+    let _k1011 = _k974
+        * (u_shoulder_pan_joint * _k1009 + _k977 * _k18 + _k261 * _k998
+            + u_wrist_3_joint * _k965 + _k1006 * _k79
+            + u_wrist_2_joint * (_k1 * _k1010 + _k946));
+    let _k1012 = -_k894;
+    let _k1013 = _k1012 - _k896;
+    let _k1014 = _k916 + 4.896588860146748e-12 * _k915 + _k917;
+    let _k1015 = _k795
+        * (_k261 * _k993 + u_shoulder_pan_joint * _k1013
+            + u_wrist_2_joint * (_k941 + _k1 * _k1014) + _k1002 * _k79 + _k18 * _k956
+            + u_wrist_3_joint * _k983);
+    let _k1016 = _k717 * _k967;
+    let _k1017 = _k972 * _k787;
+    let _k1018 = _k74 * _k864;
+    let _k1019 = _k949 * _k250;
+    let _k1020 = _k12 * _k727;
+    let _k1021 = _k795
+        * (-_k1018 + u_shoulder_pan_joint * (-_k942 + _k941) + u_wrist_3_joint * _k988
+            - _k1019 - _k1020 + u_wrist_2_joint * _k1013);
+    let _k1022 = _k74 * _k879;
+    let _k1023 = _k250 * _k951;
+    let _k1024 = _k799 * _k12;
+    let _k1025 = _k974
+        * (-_k1022 + u_wrist_2_joint * _k1009 - _k1023 - _k1024 + u_wrist_3_joint * _k963
+            + u_shoulder_pan_joint * (-_k945 + _k946));
+    let _k1026 = u_wrist_3_joint * _k0;
+    let _k1027 = _k943
+        * (_k557 * _k956 + _k74 * _k955 + _k960 * _k250 + _k958 * _k1026 + _k5 * _k727
+            + _k957 * _k12);
+    let _k1028 = (_k978 * _k74 + _k5 * _k799 + _k976 * _k250 + _k975 * _k12
+        + _k1026 * _k727 + _k977 * _k557) * _k947;
+    let _k1029 = u_wrist_2_joint * _k922 + _k1023 + u_wrist_3_joint * _k635
+        + u_shoulder_pan_joint * _k947 + _k1022 + _k1024;
+    let _k1030 = _k1029 * _k1;
+    let _k1031 = _k1030 * _k799;
+    let _k1032 = _k1019 + u_wrist_3_joint * _k819 + u_wrist_2_joint * _k897
+        + u_shoulder_pan_joint * _k943 + _k1020 + _k1018;
+    let _k1033 = _k1 * _k1032;
+    let _k1034 = _k1033 * _k727;
+    let _k1035 = _k864 * _k1033;
+    let _k1036 = (_k12 * _k955 + _k1002 * _k557 + _k74 * _k1003 + _k864 * _k5
+        + _k1026 * _k984 + _k992 * _k250) * _k943;
+    let _k1037 = (_k5 * _k879 + _k74 * _k1005 + _k997 * _k250 + _k978 * _k12
+        + _k1006 * _k557 + _k1026 * _k864) * _k947;
+    let _k1038 = _k1030 * _k879;
+    let _k1039 = (_k817 * _k250 + _k1026 * _k949 + _k976 * _k12 + _k557 * _k998
+        + _k74 * _k997 + _k5 * _k951) * _k947;
+    let _k1040 = _k1033 * _k949;
+    let _k1041 = _k1030 * _k951;
+    let _k1042 = _k943
+        * (_k1026 * _k981 + _k985 * _k250 + _k74 * _k992 + _k993 * _k557 + _k960 * _k12
+            + _k5 * _k949);
+    let _k1043 = _k1029 * _k943;
+    let _k1044 = _k982 * _k0 + _k1008;
+    let _k1045 = _k985 * _k0;
+    let _k1046 = _k1045 + _k962;
+    let _k1047 = u_wrist_3_joint * _k1046;
+    let _k1048 = (_k981 * _k250 + u_shoulder_pan_joint * _k966 + u_wrist_2_joint * _k1044
+        + _k74 * _k984 + _k958 * _k12 + _k1047) * _k943;
+    let _k1049 = _k1032 * _k966;
+    let _k1050 = _k1032 * _k947;
+    let _k1051 = _k972 * _k947;
+    let _k1052 = _k943 * _k967;
+    let _k1053 = _k1029 * _k971;
+    let _k1054 = _k963 * _k1032;
+    let _k1055 = (u_wrist_2_joint * (_k816 + _k1010 * _k0) + _k977 * _k12
+        + u_shoulder_pan_joint * _k970 + u_wrist_3_joint * _k897 + _k250 * _k998
+        + _k1006 * _k74) * _k947;
+    let _k1056 = _k970 * _k1029;
+    let _k1057 = _k943
+        * (_k74 * _k1002 + _k12 * _k956 + u_wrist_3_joint * _k1044
+            + u_shoulder_pan_joint * _k965 + u_wrist_2_joint * (_k962 + _k0 * _k1014)
+            + _k993 * _k250);
+    let _k1058 = _k965 * _k1032;
+    let _k1059 = 0.09465 * _k1 * _k238 + 0.0823 * _k1 * _k540;
+    let _k1060 = -(0.09465 * _k173) - 0.0823 * _k478 * _k0;
+    let _k1061 = 0.0823 * _k513 * _k1 + 0.09465 * _k1 * _k170;
+    let _k1062 = _k581 + 0.0823 * _k1 * _k518 + _k101;
+    let _k1063 = _k93 + _k94 - 0.0823 * _k465 * _k0 + _k583;
+    let _k1064 = _k587 + _k94 - 0.0823 * _k435 * _k0;
+    let _k1065 = u_wrist_1_joint
+        * (u_elbow_joint * _k1059
+            + u_wrist_1_joint * (0.09465 * _k222 * _k1 + 0.0823 * _k528) + 0.0823 * _k539
+            + u_shoulder_pan_joint * _k1060 + u_shoulder_lift_joint * _k1061)
+        + u_shoulder_lift_joint
+            * (u_shoulder_lift_joint * (0.0823 * _k1 * _k517 + _k100 + _k585 + _k101)
+                + u_elbow_joint * _k1062 + u_wrist_1_joint * _k1061 + 0.0823 * _k516
+                + u_shoulder_pan_joint * _k1063)
+        + u_elbow_joint
+            * (0.0823 * _k554 + u_shoulder_pan_joint * _k1064
+                + u_elbow_joint * (0.0823 * _k1 * _k555 + _k586 + _k101)
+                + u_shoulder_lift_joint * _k1062 + u_wrist_1_joint * _k1059)
+        + u_shoulder_pan_joint
+            * (u_shoulder_pan_joint * (_k92 + _k299 + 0.0823 * _k547 + _k34 + _k589)
+                + u_shoulder_lift_joint * _k1063 + u_elbow_joint * _k1064
+                + u_wrist_1_joint * _k1060 + 0.0823 * _k544)
+        + u_wrist_2_joint
+            * (0.0823 * _k536 + 0.0823 * _k534 + 0.0823 * _k531 + 0.0823 * _k529
+                + 0.0823 * _k532);
+    let _k1066 = 0.09465 * _k238 * _k0 + 0.0823 * _k540 * _k0;
+    let _k1067 = 0.09465 * _k220 + 0.0823 * _k1 * _k478;
+    let _k1068 = 0.09465 * _k170 * _k0 + 0.0823 * _k513 * _k0;
+    let _k1069 = 0.0823 * _k465 * _k1 + _k593 + _k107 + _k108;
+    let _k1070 = 0.0823 * _k518 * _k0 + _k106 + _k595;
+    let _k1071 = 0.0823 * _k435 * _k1 + _k590 + _k108;
+    let _k1072 = u_wrist_1_joint
+        * (u_elbow_joint * _k1066 + u_shoulder_pan_joint * _k1067
+            + u_wrist_1_joint * (0.09465 * _k222 * _k0 + 0.0823 * _k569) + 0.0823 * _k578
+            + u_shoulder_lift_joint * _k1068)
+        + u_wrist_2_joint
+            * (0.0823 * _k571 + 0.0823 * _k573 + 0.0823 * _k570 + 0.0823 * _k572
+                + 0.0823 * _k574)
+        + u_shoulder_lift_joint
+            * (u_shoulder_pan_joint * _k1069 + u_elbow_joint * _k1070
+                + u_shoulder_lift_joint * (_k598 + _k105 + _k106 + 0.0823 * _k517 * _k0)
+                + 0.0823 * _k558 + u_wrist_1_joint * _k1068)
+        + u_elbow_joint
+            * (u_elbow_joint * (0.0823 * _k555 * _k0 + _k597 + _k106)
+                + u_shoulder_pan_joint * _k1071 + 0.0823 * _k566
+                + u_wrist_1_joint * _k1066 + u_shoulder_lift_joint * _k1070)
+        + u_shoulder_pan_joint
+            * (u_shoulder_lift_joint * _k1069 + u_wrist_1_joint * _k1067 + 0.0823 * _k508
+                + u_shoulder_pan_joint * (_k592 + 0.0823 * _k510 + _k35 + _k300 + _k113)
+                + u_elbow_joint * _k1071);
+    let _k1073 = 0.0823 * _k468 + 0.09465 * _k141;
+    let _k1074 = 0.0823 * _k457 + _k115 + _k600;
+    let _k1075 = 0.0823 * _k463 + 0.09465 * _k151;
+    let _k1076 = u_shoulder_lift_joint
+        * (u_shoulder_lift_joint * (0.0823 * _k469 + _k115 + _k599 + _k116)
+            + u_wrist_1_joint * _k1073 + u_elbow_joint * _k1074 + 0.0823 * _k472)
+        + u_wrist_2_joint
+            * (0.0823 * _k497 + 0.0823 * _k498 + 0.0823 * _k496 + 0.0823 * _k499)
+        + u_wrist_1_joint
+            * (u_elbow_joint * _k1075
+                + u_wrist_1_joint * (0.0823 * _k494 + 0.09465 * _k165) + 0.0823 * _k487
+                + u_shoulder_lift_joint * _k1073)
+        + u_elbow_joint
+            * (u_wrist_1_joint * _k1075
+                + u_elbow_joint * (0.0823 * _k455 + _k115 + _k602) + 0.0823 * _k449
+                + u_shoulder_lift_joint * _k1074);
+    let _k1077 = 4.896588860146748e-12 * _k302;
+    let _k1078 = -_k1077;
+    let _k1079 = _k1078 + _k633;
+    let _k1080 = -(_k119 * _k1079) - _k120 * _k1079;
+    let _k1081 = _k1080 * _k37;
+    let _k1082 = -_k1081;
+    let _k1083 = _k1079 * _k123;
+    let _k1084 = _k1079 * _k118;
+    let _k1085 = _k1083 - _k1084;
+    let _k1086 = _k38 * _k1085;
+    let _k1087 = _k1082 - _k1086;
+    let _k1088 = _k1080 * _k38;
+    let _k1089 = -(_k37 * _k1085) + _k1088;
+    let _k1090 = _k7 * _k1089;
+    let _k1091 = _k6 * _k1087 + _k1090;
+    let _k1092 = _k7 * _k1087;
+    let _k1093 = _k6 * _k1089;
+    let _k1094 = -_k1093;
+    let _k1095 = -_k1091 + 4.896588860146748e-12 * (_k1092 + _k1094);
+    let _k1096 = 4.896588860146748e-12 * _k301;
+    let _k1097 = _k1096 + _k605;
+    let _k1098 = -(_k118 * _k1097) + _k1097 * _k123;
+    let _k1099 = -(_k119 * _k1097) - _k120 * _k1097;
+    let _k1100 = _k1098 * _k38 + _k1099 * _k37;
+    let _k1101 = _k1099 * _k38 - _k1098 * _k37;
+    let _k1102 = _k1100 * _k7 + _k6 * _k1101;
+    let _k1103 = _k1101 * _k7;
+    let _k1104 = -(_k6 * _k1100);
+    let _k1105 = _k1081 + _k1086;
+    let _k1106 = -(_k6 * _k1105);
+    let _k1107 = _k1106 + _k1090;
+    let _k1108 = _k1105 * _k7;
+    let _k1109 = -_k1108;
+    let _k1110 = -_k1107 + 4.896588860146748e-12 * (_k1109 + _k1094);
+    let _k1111 = -_k1083 + _k1084;
+    let _k1112 = _k1111 * _k37 + _k1088;
+    let _k1113 = _k1082 + _k1111 * _k38;
+    let _k1114 = _k1112 * _k7 + _k6 * _k1113;
+    let _k1115 = -(_k6 * _k1112);
+    let _k1116 = _k7 * _k1113;
+    let _k1117 = -_k1114 + 4.896588860146748e-12 * (_k1115 + _k1116);
+    let _k1118 = _k1077 - _k633;
+    let _k1119 = _k1 * _k1118;
+    let _k1120 = -_k1096;
+    let _k1121 = -_k605 + _k1120;
+    let _k1122 = _k1121 * _k118;
+    let _k1123 = -_k1122;
+    let _k1124 = _k1123 + _k613;
+    let _k1125 = 4.896588860146748e-12 * _k1124;
+    let _k1126 = _k119 * _k1121;
+    let _k1127 = _k609 + _k1126;
+    let _k1128 = _k1125 - _k1127;
+    let _k1129 = _k1128 * _k38;
+    let _k1130 = _k1123 + 4.896588860146748e-12 * _k1127 + _k613;
+    let _k1131 = _k1130 * _k37;
+    let _k1132 = _k1129 - _k1131;
+    let _k1133 = _k6 * _k1132;
+    let _k1134 = _k1130 * _k38;
+    let _k1135 = _k1128 * _k37;
+    let _k1136 = _k1134 + _k1135;
+    let _k1137 = _k1136 * _k7;
+    let _k1138 = _k1133 + _k1137;
+    let _k1139 = _k1132 * _k7;
+    let _k1140 = _k6 * _k1136;
+    let _k1141 = -_k1140;
+    let _k1142 = 4.896588860146748e-12 * _k1138 + _k1139 + _k1141;
+    let _k1143 = _k1142 * _k0;
+    let _k1144 = _k1119 + _k1143;
+    let _k1145 = _k1108 + _k1093;
+    let _k1146 = _k1106 + 4.896588860146748e-12 * _k1145 + _k1090;
+    let _k1147 = _k1146 * _k0;
+    let _k1148 = _k1 * _k1121;
+    let _k1149 = _k1147 + _k1148;
+    let _k1150 = u_wrist_3_joint * _k974;
+    let _k1151 = -_k1126;
+    let _k1152 = _k1125 + _k1151 + _k610;
+    let _k1153 = _k38 * _k1152;
+    let _k1154 = _k1151 + _k610;
+    let _k1155 = 4.896588860146748e-12 * _k1154;
+    let _k1156 = _k1155 - _k1124;
+    let _k1157 = _k1156 * _k37;
+    let _k1158 = _k1153 + _k1157;
+    let _k1159 = _k7 * _k1158;
+    let _k1160 = _k1156 * _k38 - _k37 * _k1152;
+    let _k1161 = _k6 * _k1160;
+    let _k1162 = _k1159 + _k1161;
+    let _k1163 = -(_k6 * _k1158);
+    let _k1164 = _k1160 * _k7;
+    let _k1165 = _k1163 + _k1164;
+    let _k1166 = 4.896588860146748e-12 * _k1165;
+    let _k1167 = -_k1162 + _k1166;
+    let _k1168 = -_k1133;
+    let _k1169 = -_k1137;
+    let _k1170 = _k1168 + _k1169;
+    let _k1171 = 4.896588860146748e-12 * _k1170;
+    let _k1172 = _k1139 + _k1141;
+    let _k1173 = _k1171 - _k1172;
+    let _k1174 = -_k1135 - _k1134;
+    let _k1175 = _k1174 * _k7;
+    let _k1176 = _k1168 + _k1175;
+    let _k1177 = 4.896588860146748e-12 * _k1176;
+    let _k1178 = _k1174 * _k6;
+    let _k1179 = _k1178 + _k1139;
+    let _k1180 = _k1177 - _k1179;
+    let _k1181 = 4.896588860146748e-12 * _k1107;
+    let _k1182 = _k1181 - _k1145;
+    let _k1183 = _k1150 + u_wrist_1_joint * _k1167 + u_shoulder_lift_joint * _k1173
+        + u_elbow_joint * _k1180 + u_wrist_2_joint * _k1182;
+    let _k1184 = _k120 * _k603;
+    let _k1185 = -_k1184;
+    let _k1186 = -_k301;
+    let _k1187 = 4.896588860146748e-12 * _k605;
+    let _k1188 = _k1186 + _k1187;
+    let _k1189 = _k119 * _k1188;
+    let _k1190 = _k1185 + _k1189;
+    let _k1191 = _k118 * _k1188;
+    let _k1192 = -_k1191;
+    let _k1193 = _k603 * _k123;
+    let _k1194 = -_k1193;
+    let _k1195 = 4.896588860146748e-12 * _k1190 + _k1192 + _k1194;
+    let _k1196 = _k1195 * _k38;
+    let _k1197 = _k1192 + _k1194;
+    let _k1198 = 4.896588860146748e-12 * _k1197;
+    let _k1199 = _k1198 - _k1190;
+    let _k1200 = _k37 * _k1199;
+    let _k1201 = _k1196 + _k1200;
+    let _k1202 = _k6 * _k1201;
+    let _k1203 = -_k1202;
+    let _k1204 = _k1195 * _k37;
+    let _k1205 = _k38 * _k1199;
+    let _k1206 = -_k1204 + _k1205;
+    let _k1207 = _k1206 * _k7;
+    let _k1208 = _k1203 + _k1207;
+    let _k1209 = _k1201 * _k7;
+    let _k1210 = -_k1209;
+    let _k1211 = _k6 * _k1206;
+    let _k1212 = -_k1211;
+    let _k1213 = _k1210 + _k1212;
+    let _k1214 = 4.896588860146748e-12 * _k1213;
+    let _k1215 = -_k1208 + _k1214;
+    let _k1216 = -_k1189;
+    let _k1217 = _k1198 + _k1216 + _k1184;
+    let _k1218 = _k1217 * _k38;
+    let _k1219 = _k1216 + _k1184;
+    let _k1220 = 4.896588860146748e-12 * _k1219;
+    let _k1221 = -_k1197 + _k1220;
+    let _k1222 = _k1221 * _k37;
+    let _k1223 = _k1218 + _k1222;
+    let _k1224 = -(_k6 * _k1223);
+    let _k1225 = -(_k1217 * _k37) + _k1221 * _k38;
+    let _k1226 = _k1225 * _k7;
+    let _k1227 = _k1224 + _k1226;
+    let _k1228 = 4.896588860146748e-12 * _k1227;
+    let _k1229 = _k6 * _k1225;
+    let _k1230 = _k1223 * _k7;
+    let _k1231 = _k1229 + _k1230;
+    let _k1232 = _k1228 - _k1231;
+    let _k1233 = _k120 * _k604;
+    let _k1234 = -_k1233;
+    let _k1235 = _k1234 + _k927;
+    let _k1236 = _k604 * _k123;
+    let _k1237 = -_k1236;
+    let _k1238 = 4.896588860146748e-12 * _k1235 + _k1237 + _k924;
+    let _k1239 = _k1238 * _k38;
+    let _k1240 = _k1237 + _k924;
+    let _k1241 = 4.896588860146748e-12 * _k1240;
+    let _k1242 = -_k1235 + _k1241;
+    let _k1243 = _k1242 * _k37;
+    let _k1244 = _k1239 + _k1243;
+    let _k1245 = _k7 * _k1244;
+    let _k1246 = _k1242 * _k38 - _k1238 * _k37;
+    let _k1247 = _k6 * _k1246;
+    let _k1248 = _k1245 + _k1247;
+    let _k1249 = _k7 * _k1246;
+    let _k1250 = -(_k6 * _k1244);
+    let _k1251 = _k1249 + _k1250;
+    let _k1252 = 4.896588860146748e-12 * _k1251;
+    let _k1253 = -_k1248 + _k1252;
+    let _k1254 = u_wrist_3_joint * _k1253;
+    let _k1255 = 4.896588860146748e-12 * _k633;
+    let _k1256 = -_k302;
+    let _k1257 = -_k1255 + _k1256;
+    let _k1258 = -(_k120 * _k1257) - _k119 * _k1257;
+    let _k1259 = _k1258 * _k38;
+    let _k1260 = _k1257 * _k123;
+    let _k1261 = _k118 * _k1257;
+    let _k1262 = _k1260 - _k1261;
+    let _k1263 = _k1259 - _k37 * _k1262;
+    let _k1264 = _k7 * _k1263;
+    let _k1265 = _k38 * _k1262;
+    let _k1266 = _k1258 * _k37;
+    let _k1267 = _k1265 + _k1266;
+    let _k1268 = -(_k6 * _k1267);
+    let _k1269 = _k1264 + _k1268;
+    let _k1270 = 4.896588860146748e-12 * _k1269;
+    let _k1271 = _k1267 * _k7;
+    let _k1272 = _k6 * _k1263;
+    let _k1273 = _k1271 + _k1272;
+    let _k1274 = _k1270 - _k1273;
+    let _k1275 = -_k1196 - _k1200;
+    let _k1276 = _k6 * _k1275;
+    let _k1277 = _k1207 + _k1276;
+    let _k1278 = _k7 * _k1275;
+    let _k1279 = _k1278 + _k1212;
+    let _k1280 = 4.896588860146748e-12 * _k1279;
+    let _k1281 = -_k1277 + _k1280;
+    let _k1282 = u_shoulder_lift_joint * _k1215 + u_wrist_1_joint * _k1232 + _k1254
+        + u_wrist_2_joint * _k1274 + u_elbow_joint * _k1281;
+    let _k1283 = _k1264 + _k1268 + 4.896588860146748e-12 * _k1273;
+    let _k1284 = _k0 * _k1283;
+    let _k1285 = _k1 * _k1188;
+    let _k1286 = _k1284 + _k1285;
+    let _k1287 = _k1255 + _k302;
+    let _k1288 = _k1287 * _k1;
+    let _k1289 = _k1211 + _k1209;
+    let _k1290 = _k1203 + _k1207 + 4.896588860146748e-12 * _k1289;
+    let _k1291 = _k1290 * _k0;
+    let _k1292 = _k1288 + _k1291;
+    let _k1293 = -_k1266;
+    let _k1294 = _k1293 - _k1265;
+    let _k1295 = _k6 * _k1294 + _k1264;
+    let _k1296 = -_k1272;
+    let _k1297 = _k7 * _k1294;
+    let _k1298 = -_k1295 + 4.896588860146748e-12 * (_k1296 + _k1297);
+    let _k1299 = _k301 - _k1187;
+    let _k1300 = _k1299 * _k123 - _k1299 * _k118;
+    let _k1301 = -(_k1299 * _k119) - _k120 * _k1299;
+    let _k1302 = -(_k1300 * _k37) + _k1301 * _k38;
+    let _k1303 = _k1300 * _k38 + _k1301 * _k37;
+    let _k1304 = _k6 * _k1302 + _k1303 * _k7;
+    let _k1305 = -(_k6 * _k1303);
+    let _k1306 = _k7 * _k1302;
+    let _k1307 = _k1261 - _k1260;
+    let _k1308 = _k1259 + _k1307 * _k37;
+    let _k1309 = -(_k6 * _k1308);
+    let _k1310 = _k1293 + _k1307 * _k38;
+    let _k1311 = _k1310 * _k7;
+    let _k1312 = _k6 * _k1310 + _k7 * _k1308;
+    let _k1313 = 4.896588860146748e-12 * (_k1309 + _k1311) - _k1312;
+    let _k1314 = 4.896588860146748e-12 * _k767;
+    let _k1315 = _k1314 * _k123 + _k853;
+    let _k1316 = -(_k120 * _k1314) + _k774;
+    let _k1317 = -(_k1315 * _k37) + _k1316 * _k38;
+    let _k1318 = _k1317 * _k7;
+    let _k1319 = _k1316 * _k37 + _k1315 * _k38;
+    let _k1320 = -(_k6 * _k1319);
+    let _k1321 = _k1319 * _k7 + _k6 * _k1317;
+    let _k1322 = 4.896588860146748e-12 * (_k1318 + _k1320) - _k1321;
+    let _k1323 = -_k1271;
+    let _k1324 = -_k1269 + 4.896588860146748e-12 * (_k1296 + _k1323);
+    let _k1325 = _k0 * _k1183;
+    let _k1326 = _k1168 + 4.896588860146748e-12 * _k1179 + _k1175;
+    let _k1327 = -_k1207;
+    let _k1328 = -_k1276;
+    let _k1329 = 4.896588860146748e-12 * (_k1327 + _k1328) - _k1279;
+    let _k1330 = -_k1205 + _k1204;
+    let _k1331 = _k1330 * _k7;
+    let _k1332 = _k6 * _k1330 + _k1278;
+    let _k1333 = -_k1218 - _k1222;
+    let _k1334 = _k7 * _k1333;
+    let _k1335 = -_k1229;
+    let _k1336 = _k6 * _k1333 + _k1226;
+    let _k1337 = 4.896588860146748e-12 * (_k1334 + _k1335) - _k1336;
+    let _k1338 = -_k1243 - _k1239;
+    let _k1339 = _k1249 + _k1338 * _k6;
+    let _k1340 = _k1338 * _k7;
+    let _k1341 = -_k1247;
+    let _k1342 = -_k1339 + 4.896588860146748e-12 * (_k1340 + _k1341);
+    let _k1343 = _k1282 * _k0;
+    let _k1344 = 4.896588860146748e-12 * _k1277 + _k1278 + _k1212;
+    let _k1345 = -_k1139;
+    let _k1346 = -_k1178;
+    let _k1347 = -_k1176 + 4.896588860146748e-12 * (_k1345 + _k1346);
+    let _k1348 = -_k1129 + _k1131;
+    let _k1349 = _k1348 * _k7;
+    let _k1350 = _k6 * _k1348 + _k1175;
+    let _k1351 = -_k1157 - _k1153;
+    let _k1352 = _k7 * _k1351;
+    let _k1353 = -_k1161;
+    let _k1354 = _k6 * _k1351 + _k1164;
+    let _k1355 = 4.896588860146748e-12 * (_k1352 + _k1353) - _k1354;
+    let _k1356 = -_k1230;
+    let _k1357 = 4.896588860146748e-12 * (_k1356 + _k1335) - _k1227;
+    let _k1358 = -_k1245;
+    let _k1359 = 4.896588860146748e-12 * (_k1358 + _k1341) - _k1251;
+    let _k1360 = -_k1159;
+    let _k1361 = -_k1165 + 4.896588860146748e-12 * (_k1353 + _k1360);
+    let _k1362 = 4.896588860146748e-12 * _k1172;
+    let _k1363 = _k1168 + _k1362 + _k1169;
+    let _k1364 = 4.896588860146748e-12 * _k1208;
+    let _k1365 = _k1210 + _k1364 + _k1212;
+    let _k1366 = _k1142 * _k1;
+    let _k1367 = _k1118 * _k0;
+    let _k1368 = _k1366 - _k1367;
+    let _k1369 = _k1 * _k1290;
+    let _k1370 = _k1287 * _k0;
+    let _k1371 = _k1369 - _k1370;
+    let _k1372 = _k1 * _k1314;
+    let _k1373 = _k1249 + 4.896588860146748e-12 * _k1248 + _k1250;
+    let _k1374 = _k1373 * _k0;
+    let _k1375 = -_k1372 + _k1374;
+    let _k1376 = 4.896588860146748e-12 * (_k926 + _k1233) - _k1240;
+    let _k1377 = _k926 + _k1233 + _k1241;
+    let _k1378 = _k1376 * _k38 - _k1377 * _k37;
+    let _k1379 = _k7 * _k1378;
+    let _k1380 = _k1376 * _k37 + _k1377 * _k38;
+    let _k1381 = -(_k6 * _k1380);
+    let _k1382 = _k6 * _k1378 + _k1380 * _k7;
+    let _k1383 = 4.896588860146748e-12 * (_k1379 + _k1381) - _k1382;
+    let _k1384 = _k1184 + _k911;
+    let _k1385 = 4.896588860146748e-12 * _k1384;
+    let _k1386 = _k1385 + _k1193 + _k908;
+    let _k1387 = -_k1384 + 4.896588860146748e-12 * (_k1193 + _k908);
+    let _k1388 = -(_k1386 * _k37) + _k1387 * _k38;
+    let _k1389 = _k1386 * _k38 + _k1387 * _k37;
+    let _k1390 = _k6 * _k1388 + _k1389 * _k7;
+    let _k1391 = _k1388 * _k7;
+    let _k1392 = -(_k6 * _k1389);
+    let _k1393 = 4.896588860146748e-12 * (_k1193 + _k1191) - _k1219;
+    let _k1394 = _k1193 + _k1220 + _k1191;
+    let _k1395 = _k1393 * _k38 - _k1394 * _k37;
+    let _k1396 = _k7 * _k1395;
+    let _k1397 = _k1394 * _k38 + _k1393 * _k37;
+    let _k1398 = -(_k6 * _k1397);
+    let _k1399 = _k6 * _k1395 + _k1397 * _k7;
+    let _k1400 = _k1163 + 4.896588860146748e-12 * _k1162 + _k1164;
+    let _k1401 = _k1224 + 4.896588860146748e-12 * _k1231 + _k1226;
+    let _k1402 = _k1155 + _k1122 + _k614;
+    let _k1403 = 4.896588860146748e-12 * (_k1122 + _k614) - _k1154;
+    let _k1404 = _k38 * _k1402 + _k37 * _k1403;
+    let _k1405 = -(_k37 * _k1402) + _k38 * _k1403;
+    let _k1406 = _k7 * _k1404 + _k6 * _k1405;
+    let _k1407 = -(_k6 * _k1404);
+    let _k1408 = _k1405 * _k7;
+    let _k1409 = u_wrist_2_joint
+        * ((u_elbow_joint * _k1095
+            + u_wrist_2_joint * (-_k1102 + 4.896588860146748e-12 * (_k1103 + _k1104))
+            + u_wrist_3_joint * _k787 + u_shoulder_lift_joint * _k1110
+            + u_wrist_1_joint * _k1117) * _k1144 + _k1149 * _k1183 + _k923
+            + _k1282 * _k1286 + _k940
+            + _k1292
+                * (u_elbow_joint * _k1298
+                    + u_wrist_2_joint
+                        * (-_k1304 + 4.896588860146748e-12 * (_k1305 + _k1306))
+                    + u_wrist_1_joint * _k1313 + u_wrist_3_joint * _k1322
+                    + u_shoulder_lift_joint * _k1324))
+        + u_elbow_joint
+            * (_k878 + _k880 + _k1325 * _k1326
+                + _k1292
+                    * (u_shoulder_lift_joint * _k1329
+                        + u_elbow_joint
+                            * (4.896588860146748e-12 * (_k1328 + _k1331) - _k1332)
+                        + u_wrist_1_joint * _k1337 + u_wrist_3_joint * _k1342
+                        + u_wrist_2_joint * _k1298) + _k1343 * _k1344
+                + _k1144
+                    * (u_shoulder_lift_joint * _k1347 + u_wrist_2_joint * _k1095
+                        + u_elbow_joint
+                            * (4.896588860146748e-12 * (_k1346 + _k1349) - _k1350)
+                        + u_wrist_1_joint * _k1355 + u_wrist_3_joint * _k794))
+        + u_shoulder_lift_joint
+            * (_k1292
+                * (u_shoulder_lift_joint
+                    * (-_k1213 + 4.896588860146748e-12 * (_k1327 + _k1202))
+                    + u_wrist_1_joint * _k1357 + u_elbow_joint * _k1329
+                    + u_wrist_3_joint * _k1359 + u_wrist_2_joint * _k1324)
+                + (u_elbow_joint * _k1347
+                    + u_shoulder_lift_joint
+                        * (-_k1170 + 4.896588860146748e-12 * (_k1345 + _k1140))
+                    + u_wrist_2_joint * _k1110 + u_wrist_1_joint * _k1361
+                    + u_wrist_3_joint * _k752) * _k1144 + _k800 + _k1325 * _k1363
+                + _k1343 * _k1365 + _k815)
+        + u_shoulder_pan_joint * (_k1368 * _k1183 + _k948 + _k1282 * _k1371)
+        + u_wrist_3_joint
+            * (_k814 * _k1183 + _k821 + _k1282 * _k1375 + _k1144 * _k796
+                + _k1292
+                    * (u_shoulder_lift_joint * _k1359 + u_wrist_1_joint * _k1383
+                        + u_wrist_2_joint * _k1322 + u_elbow_joint * _k1342
+                        + u_wrist_3_joint
+                            * (-_k1390 + 4.896588860146748e-12 * (_k1391 + _k1392)))
+                + _k863)
+        + u_wrist_1_joint
+            * (_k952
+                + _k1292
+                    * (u_elbow_joint * _k1337
+                        + u_wrist_1_joint
+                            * (4.896588860146748e-12 * (_k1396 + _k1398) - _k1399)
+                        + u_shoulder_lift_joint * _k1357 + u_wrist_3_joint * _k1383
+                        + u_wrist_2_joint * _k1313) + _k953 + _k1325 * _k1400
+                + _k1343 * _k1401
+                + (u_shoulder_lift_joint * _k1361 + u_wrist_2_joint * _k1117
+                    + u_wrist_3_joint * _k766
+                    + u_wrist_1_joint
+                        * (-_k1406 + 4.896588860146748e-12 * (_k1407 + _k1408))
+                    + u_elbow_joint * _k1355) * _k1144);
+    let _k1410 = _k1364 - _k1289;
+    let _k1411 = _k1328 + 4.896588860146748e-12 * _k1332 + _k1331;
+    let _k1412 = 4.896588860146748e-12 * _k1295 + _k1296 + _k1297;
+    let _k1413 = 4.896588860146748e-12 * _k1336 + _k1334 + _k1335;
+    let _k1414 = 4.896588860146748e-12 * _k1339 + _k1340 + _k1341;
+    let _k1415 = _k1327 + _k1328 + _k1280;
+    let _k1416 = _k1346 + 4.896588860146748e-12 * _k1350 + _k1349;
+    let _k1417 = _k1092 + 4.896588860146748e-12 * _k1091 + _k1094;
+    let _k1418 = _k1345 + _k1346 + _k1177;
+    let _k1419 = 4.896588860146748e-12 * _k1354 + _k1352 + _k1353;
+    let _k1420 = _k1362 - _k1138;
+    let _k1421 = -(_k1121 * _k0) + _k1146 * _k1;
+    let _k1422 = u_wrist_3_joint * _k947;
+    let _k1423 = -_k1119 - _k1143;
+    let _k1424 = _k1326 * _k79 + u_wrist_2_joint * _k1421 + _k261 * _k1400 + _k1422
+        + u_shoulder_pan_joint * _k1423 + _k18 * _k1363;
+    let _k1425 = _k1 * _k1373 + _k1314 * _k0;
+    let _k1426 = u_wrist_3_joint * _k1425;
+    let _k1427 = -(_k0 * _k1188) + _k1 * _k1283;
+    let _k1428 = -_k1291 - _k1288;
+    let _k1429 = _k261 * _k1401 + _k18 * _k1365 + _k1426 + _k79 * _k1344
+        + u_wrist_2_joint * _k1427 + u_shoulder_pan_joint * _k1428;
+    let _k1430 = _k250 * _k1400;
+    let _k1431 = -_k1148 - _k1147;
+    let _k1432 = _k74 * _k1326;
+    let _k1433 = _k12 * _k1363;
+    let _k1434 = _k74 * _k1344;
+    let _k1435 = -_k1284 - _k1285;
+    let _k1436 = _k12 * _k1365;
+    let _k1437 = -_k1374 + _k1372;
+    let _k1438 = _k1401 * _k250;
+    let _k1439 = _k1309 + 4.896588860146748e-12 * _k1312 + _k1311;
+    let _k1440 = _k1396 + _k1398 + 4.896588860146748e-12 * _k1399;
+    let _k1441 = _k1228 + _k1356 + _k1335;
+    let _k1442 = 4.896588860146748e-12 * _k1382 + _k1379 + _k1381;
+    let _k1443 = _k1353 + _k1166 + _k1360;
+    let _k1444 = 4.896588860146748e-12 * _k1114 + _k1115 + _k1116;
+    let _k1445 = _k1407 + 4.896588860146748e-12 * _k1406 + _k1408;
+    let _k1446 = 4.896588860146748e-12 * _k1321 + _k1318 + _k1320;
+    let _k1447 = 4.896588860146748e-12 * _k657;
+    let _k1448 = _k1 * _k1446 + _k1447 * _k0;
+    let _k1449 = _k1255 * _k0;
+    let _k1450 = 4.896588860146748e-12 * _k1390 + _k1391 + _k1392;
+    let _k1451 = _k1358 + _k1341 + _k1252;
+    let _k1452 = 4.896588860146748e-12 * _k1304 + _k1305 + _k1306;
+    let _k1453 = _k1296 + _k1323 + _k1270;
+    let _k1454 = _k1181 + _k1109 + _k1094;
+    let _k1455 = _k1103 + _k1104 + 4.896588860146748e-12 * _k1102;
+    let _k1456 = _k1327 + _k1202 + _k1214;
+    let _k1457 = _k1171 + _k1345 + _k1140;
+    let _k1458 = u_elbow_joint
+        * (_k1001 + _k1007
+            + _k1410
+                * (_k1411 * _k79 + _k515 * _k1412 + _k261 * _k1413 + _k959 * _k1414
+                    + _k18 * _k1415 - _k2 * _k1344)
+            + (_k1416 * _k79 - _k1326 * _k2 + _k515 * _k1417 + _k959 * _k879
+                + _k18 * _k1418 + _k261 * _k1419) * _k1420 + _k1424 * _k1180
+            + _k1429 * _k1281)
+        + u_shoulder_pan_joint
+            * ((-_k1430 + u_wrist_3_joint * _k971 + u_wrist_2_joint * _k1431
+                + u_shoulder_pan_joint * (-_k1366 + _k1367) - _k1432 - _k1433) * _k1420
+                + _k1410
+                    * (u_shoulder_pan_joint * (-_k1369 + _k1370) - _k1434
+                        + u_wrist_2_joint * _k1435 - _k1436 + u_wrist_3_joint * _k1437
+                        - _k1438) + _k1025)
+        + u_wrist_1_joint
+            * (_k1232 * _k1429 + _k1167 * _k1424
+                + (_k1413 * _k79 + _k1439 * _k515 - _k1401 * _k2 + _k261 * _k1440
+                    + _k18 * _k1441 + _k1442 * _k959) * _k1410
+                + (_k1419 * _k79 - _k1400 * _k2 + _k1443 * _k18 + _k959 * _k951
+                    + _k1444 * _k515 + _k1445 * _k261) * _k1420 + _k996 + _k999)
+        + u_wrist_3_joint
+            * (_k980 + _k974 * _k1424 + _k972 * _k1420 + _k991
+                + (_k1414 * _k79 + _k1442 * _k261 + u_wrist_2_joint * _k1448
+                    + u_wrist_3_joint * (_k1449 + _k1 * _k1450)
+                    + u_shoulder_pan_joint * _k1437 + _k1451 * _k18) * _k1410
+                + _k1253 * _k1429)
+        + u_wrist_2_joint
+            * (_k1011
+                + (u_wrist_3_joint * _k1448 + u_shoulder_pan_joint * _k1435
+                    + _k79 * _k1412 + u_wrist_2_joint * (-(_k0 * _k1257) + _k1 * _k1452)
+                    + _k261 * _k1439 + _k1453 * _k18) * _k1410 + _k1274 * _k1429
+                + _k1182 * _k1424 + _k1017
+                + _k1420
+                    * (u_shoulder_pan_joint * _k1431 + u_wrist_3_joint * _k970
+                        + _k79 * _k1417 + _k1444 * _k261 + _k1454 * _k18
+                        + u_wrist_2_joint * (-(_k1079 * _k0) + _k1455 * _k1)))
+        + u_shoulder_lift_joint
+            * (_k1215 * _k1429 + _k1424 * _k1173
+                + _k1410
+                    * (_k959 * _k1451 + _k1453 * _k515 + _k18 * _k1456 + _k261 * _k1441
+                        - _k1365 * _k2 + _k79 * _k1415)
+                + (_k261 * _k1443 + _k18 * _k1457 + _k1454 * _k515 + _k79 * _k1418
+                    - _k2 * _k1363 + _k959 * _k799) * _k1420 + _k973 + _k979);
+    let _k1459 = u_wrist_3_joint * _k1375;
+    let _k1460 = _k1436 + _k1438 + u_wrist_2_joint * _k1286 + _k1434
+        + u_shoulder_pan_joint * _k1371 + _k1459;
+    let _k1461 = u_wrist_3_joint * _k814;
+    let _k1462 = _k1430 + _k1461 + u_wrist_2_joint * _k1149 + _k1432
+        + u_shoulder_pan_joint * _k1368 + _k1433;
+    let _k1463 = _k1255 * _k1;
+    let _k1464 = -_k1463;
+    let _k1465 = _k0 * _k1446 - _k1447 * _k1;
+    let _k1466 = _k1 * _k1460;
+    let _k1467 = _k1 * _k1462;
+    let _k1468 = u_shoulder_pan_joint
+        * (_k1368 * _k1424 + _k1429 * _k1371 + _k1051 + _k1053 + _k1428 * _k1460
+            + _k1423 * _k1462)
+        + u_wrist_3_joint
+            * (_k1425 * _k1460 + _k1043 + _k1029 * _k1368
+                + (_k1451 * _k12 + _k74 * _k1414 + u_shoulder_pan_joint * _k1425
+                    + _k1442 * _k250 + u_wrist_3_joint * (_k1464 + _k0 * _k1450)
+                    + u_wrist_2_joint * _k1465) * _k1371 + _k1462 * _k947 + _k1050)
+        + u_elbow_joint
+            * (_k1466 * _k1344 + _k1037 + _k1326 * _k1467 + _k1038
+                + (_k1419 * _k250 + _k74 * _k1416 + _k1026 * _k879 + _k1326 * _k5
+                    + _k12 * _k1418 + _k557 * _k1417) * _k1368
+                + (_k557 * _k1412 + _k5 * _k1344 + _k1026 * _k1414 + _k1413 * _k250
+                    + _k74 * _k1411 + _k12 * _k1415) * _k1371)
+        + u_wrist_2_joint
+            * (_k1427 * _k1460
+                + (_k1444 * _k250 + u_wrist_3_joint * _k922
+                    + u_wrist_2_joint * (_k1455 * _k0 + _k1 * _k1079) + _k74 * _k1417
+                    + _k1454 * _k12 + u_shoulder_pan_joint * _k1421) * _k1368 + _k1055
+                + _k1056 + _k1421 * _k1462
+                + (_k1453 * _k12 + u_shoulder_pan_joint * _k1427 + _k1439 * _k250
+                    + _k74 * _k1412 + u_wrist_2_joint * (_k1452 * _k0 + _k1 * _k1257)
+                    + u_wrist_3_joint * _k1465) * _k1371)
+        + u_shoulder_lift_joint
+            * (_k1466 * _k1365
+                + _k1368
+                    * (_k1443 * _k250 + _k12 * _k1457 + _k5 * _k1363 + _k1454 * _k557
+                        + _k74 * _k1418 + _k1026 * _k799) + _k1028
+                + (_k1453 * _k557 + _k5 * _k1365 + _k250 * _k1441 + _k74 * _k1415
+                    + _k1026 * _k1451 + _k12 * _k1456) * _k1371 + _k1031
+                + _k1363 * _k1467)
+        + u_wrist_1_joint
+            * (_k1371
+                * (_k5 * _k1401 + _k1442 * _k1026 + _k74 * _k1413 + _k1440 * _k250
+                    + _k1439 * _k557 + _k12 * _k1441) + _k1039 + _k1466 * _k1401
+                + _k1368
+                    * (_k1444 * _k557 + _k1026 * _k951 + _k1445 * _k250 + _k5 * _k1400
+                        + _k1443 * _k12 + _k74 * _k1419) + _k1041 + _k1400 * _k1467);
+    let _k1469 = -_k690 - _k689;
+    let _k1470 = _k38 * _k1469 - _k903;
+    let _k1471 = _k37 * _k1469 + _k900;
+    let _k1472 = _k6 * _k1470 + _k1471 * _k7;
+    let _k1473 = _k1470 * _k7;
+    let _k1474 = -(_k6 * _k1471);
+    let _k1475 = -_k1472 + 4.896588860146748e-12 * (_k1473 + _k1474);
+    let _k1476 = -_k835 + _k612;
+    let _k1477 = _k836 + _k608 + _k610;
+    let _k1478 = _k1476 * _k37 + _k38 * _k1477;
+    let _k1479 = _k1476 * _k38 - _k37 * _k1477;
+    let _k1480 = _k7 * _k1478 + _k6 * _k1479;
+    let _k1481 = _k1479 * _k7;
+    let _k1482 = -(_k6 * _k1478);
+    let _k1483 = -_k1480 + 4.896588860146748e-12 * (_k1481 + _k1482);
+    let _k1484 = -_k840 - _k841;
+    let _k1485 = _k1484 * _k7;
+    let _k1486 = -_k846;
+    let _k1487 = _k839 + _k1484 * _k6;
+    let _k1488 = 4.896588860146748e-12 * (_k1485 + _k1486) - _k1487;
+    let _k1489 = -_k847;
+    let _k1490 = 4.896588860146748e-12 * (_k1489 + _k1486) - _k844;
+    let _k1491 = _k1077 - _k767;
+    let _k1492 = _k1 * _k1491;
+    let _k1493 = -_k657 + _k1120;
+    let _k1494 = _k119 * _k1493;
+    let _k1495 = _k664 + _k1494;
+    let _k1496 = _k1493 * _k118;
+    let _k1497 = -_k1496;
+    let _k1498 = 4.896588860146748e-12 * _k1495 + _k1497 + _k660;
+    let _k1499 = _k1498 * _k38;
+    let _k1500 = _k1497 + _k660;
+    let _k1501 = 4.896588860146748e-12 * _k1500;
+    let _k1502 = _k1501 - _k1495;
+    let _k1503 = _k1502 * _k37;
+    let _k1504 = _k1499 + _k1503;
+    let _k1505 = _k6 * _k1504;
+    let _k1506 = -_k1505;
+    let _k1507 = _k1498 * _k37;
+    let _k1508 = _k1502 * _k38;
+    let _k1509 = -_k1507 + _k1508;
+    let _k1510 = _k6 * _k1509;
+    let _k1511 = _k1504 * _k7;
+    let _k1512 = _k1510 + _k1511;
+    let _k1513 = _k7 * _k1509;
+    let _k1514 = _k1506 + 4.896588860146748e-12 * _k1512 + _k1513;
+    let _k1515 = _k1514 * _k0;
+    let _k1516 = _k1492 + _k1515;
+    let _k1517 = -_k1494;
+    let _k1518 = _k1517 + _k1501 + _k663;
+    let _k1519 = _k1518 * _k38;
+    let _k1520 = _k1517 + _k663;
+    let _k1521 = 4.896588860146748e-12 * _k1520;
+    let _k1522 = -_k1500 + _k1521;
+    let _k1523 = _k1522 * _k37;
+    let _k1524 = _k1519 + _k1523;
+    let _k1525 = -(_k6 * _k1524);
+    let _k1526 = _k1522 * _k38 - _k1518 * _k37;
+    let _k1527 = _k1526 * _k7;
+    let _k1528 = _k1525 + _k1527;
+    let _k1529 = 4.896588860146748e-12 * _k1528;
+    let _k1530 = _k6 * _k1526;
+    let _k1531 = _k1524 * _k7;
+    let _k1532 = _k1530 + _k1531;
+    let _k1533 = _k1529 - _k1532;
+    let _k1534 = _k1078 + _k767;
+    let _k1535 = -(_k120 * _k1534) - _k119 * _k1534;
+    let _k1536 = _k1535 * _k37;
+    let _k1537 = _k1534 * _k123;
+    let _k1538 = _k1534 * _k118;
+    let _k1539 = _k1537 - _k1538;
+    let _k1540 = _k1539 * _k38;
+    let _k1541 = _k1536 + _k1540;
+    let _k1542 = -(_k6 * _k1541);
+    let _k1543 = _k1535 * _k38;
+    let _k1544 = _k1543 - _k1539 * _k37;
+    let _k1545 = _k1544 * _k7;
+    let _k1546 = _k1542 + _k1545;
+    let _k1547 = 4.896588860146748e-12 * _k1546;
+    let _k1548 = _k1541 * _k7;
+    let _k1549 = _k6 * _k1544;
+    let _k1550 = _k1548 + _k1549;
+    let _k1551 = _k1547 - _k1550;
+    let _k1552 = _k1506 + _k1513;
+    let _k1553 = -_k1510;
+    let _k1554 = -_k1511;
+    let _k1555 = _k1553 + _k1554;
+    let _k1556 = 4.896588860146748e-12 * _k1555;
+    let _k1557 = -_k1552 + _k1556;
+    let _k1558 = -_k1503 - _k1499;
+    let _k1559 = _k6 * _k1558;
+    let _k1560 = _k1513 + _k1559;
+    let _k1561 = _k1558 * _k7;
+    let _k1562 = _k1553 + _k1561;
+    let _k1563 = 4.896588860146748e-12 * _k1562;
+    let _k1564 = -_k1560 + _k1563;
+    let _k1565 = u_wrist_1_joint * _k1533 + u_wrist_2_joint * _k1551 + _k850
+        + u_shoulder_lift_joint * _k1557 + u_elbow_joint * _k1564;
+    let _k1566 = _k1447 + _k1186;
+    let _k1567 = _k1566 * _k118;
+    let _k1568 = -_k1567;
+    let _k1569 = _k1568 + _k1236;
+    let _k1570 = _k119 * _k1566;
+    let _k1571 = -_k1570;
+    let _k1572 = _k1571 + _k1234;
+    let _k1573 = 4.896588860146748e-12 * _k1572;
+    let _k1574 = -_k1569 + _k1573;
+    let _k1575 = 4.896588860146748e-12 * _k1569;
+    let _k1576 = _k1575 + _k1571 + _k1234;
+    let _k1577 = _k38 * _k1574 - _k1576 * _k37;
+    let _k1578 = _k6 * _k1577;
+    let _k1579 = _k1576 * _k38;
+    let _k1580 = _k37 * _k1574;
+    let _k1581 = _k1579 + _k1580;
+    let _k1582 = _k7 * _k1581;
+    let _k1583 = _k1578 + _k1582;
+    let _k1584 = -(_k6 * _k1581);
+    let _k1585 = _k1577 * _k7;
+    let _k1586 = _k1584 + _k1585;
+    let _k1587 = 4.896588860146748e-12 * _k1586;
+    let _k1588 = -_k1583 + _k1587;
+    let _k1589 = -_k908;
+    let _k1590 = _k1185 + _k910;
+    let _k1591 = _k1589 + _k1194 + 4.896588860146748e-12 * _k1590;
+    let _k1592 = _k1589 + _k1194;
+    let _k1593 = 4.896588860146748e-12 * _k1592;
+    let _k1594 = _k1593 - _k1590;
+    let _k1595 = -(_k37 * _k1591) + _k1594 * _k38;
+    let _k1596 = _k6 * _k1595;
+    let _k1597 = _k1594 * _k37;
+    let _k1598 = _k38 * _k1591;
+    let _k1599 = _k1597 + _k1598;
+    let _k1600 = _k1599 * _k7;
+    let _k1601 = _k1596 + _k1600;
+    let _k1602 = -(_k1599 * _k6);
+    let _k1603 = _k1595 * _k7;
+    let _k1604 = _k1602 + _k1603;
+    let _k1605 = 4.896588860146748e-12 * _k1604;
+    let _k1606 = -_k1601 + _k1605;
+    let _k1607 = _k1570 + _k1233;
+    let _k1608 = _k1575 - _k1607;
+    let _k1609 = _k1608 * _k37;
+    let _k1610 = _k1568 + _k1236 + 4.896588860146748e-12 * _k1607;
+    let _k1611 = _k1610 * _k38;
+    let _k1612 = _k1609 + _k1611;
+    let _k1613 = _k1612 * _k7;
+    let _k1614 = -_k1613;
+    let _k1615 = _k1610 * _k37;
+    let _k1616 = _k1608 * _k38;
+    let _k1617 = -_k1615 + _k1616;
+    let _k1618 = _k6 * _k1617;
+    let _k1619 = -_k1618;
+    let _k1620 = _k1614 + _k1619;
+    let _k1621 = 4.896588860146748e-12 * _k1620;
+    let _k1622 = _k6 * _k1612;
+    let _k1623 = -_k1622;
+    let _k1624 = _k1617 * _k7;
+    let _k1625 = _k1623 + _k1624;
+    let _k1626 = _k1621 - _k1625;
+    let _k1627 = -_k1609 - _k1611;
+    let _k1628 = _k1627 * _k7;
+    let _k1629 = _k1628 + _k1619;
+    let _k1630 = 4.896588860146748e-12 * _k1629;
+    let _k1631 = _k6 * _k1627;
+    let _k1632 = _k1631 + _k1624;
+    let _k1633 = _k1630 - _k1632;
+    let _k1634 = -_k1314 + _k1256;
+    let _k1635 = -(_k120 * _k1634) - _k119 * _k1634;
+    let _k1636 = _k1635 * _k38;
+    let _k1637 = _k118 * _k1634;
+    let _k1638 = _k123 * _k1634;
+    let _k1639 = -_k1637 + _k1638;
+    let _k1640 = _k1636 - _k37 * _k1639;
+    let _k1641 = _k1640 * _k7;
+    let _k1642 = _k1639 * _k38;
+    let _k1643 = _k1635 * _k37;
+    let _k1644 = _k1642 + _k1643;
+    let _k1645 = -(_k6 * _k1644);
+    let _k1646 = _k1641 + _k1645;
+    let _k1647 = 4.896588860146748e-12 * _k1646;
+    let _k1648 = _k1640 * _k6;
+    let _k1649 = _k1644 * _k7;
+    let _k1650 = _k1648 + _k1649;
+    let _k1651 = _k1647 - _k1650;
+    let _k1652 = u_wrist_1_joint * _k1588 + u_wrist_3_joint * _k1606
+        + u_shoulder_lift_joint * _k1626 + u_elbow_joint * _k1633
+        + u_wrist_2_joint * _k1651;
+    let _k1653 = _k1602 + 4.896588860146748e-12 * _k1601 + _k1603;
+    let _k1654 = _k1653 * _k0;
+    let _k1655 = _k1463 + _k1654;
+    let _k1656 = _k1593 + _k1184 + _k911;
+    let _k1657 = _k1385 - _k1592;
+    let _k1658 = _k38 * _k1656 + _k37 * _k1657;
+    let _k1659 = -(_k6 * _k1658);
+    let _k1660 = _k38 * _k1657 - _k37 * _k1656;
+    let _k1661 = _k1660 * _k7;
+    let _k1662 = _k6 * _k1660 + _k7 * _k1658;
+    let _k1663 = 4.896588860146748e-12 * (_k1659 + _k1661) - _k1662;
+    let _k1664 = _k693 + _k120 * _k1255;
+    let _k1665 = -(_k1255 * _k123) + _k690;
+    let _k1666 = _k1664 * _k38 - _k1665 * _k37;
+    let _k1667 = _k1664 * _k37 + _k1665 * _k38;
+    let _k1668 = _k6 * _k1666 + _k1667 * _k7;
+    let _k1669 = _k1666 * _k7;
+    let _k1670 = -(_k6 * _k1667);
+    let _k1671 = -_k1668 + 4.896588860146748e-12 * (_k1669 + _k1670);
+    let _k1672 = -_k1596;
+    let _k1673 = -_k1600;
+    let _k1674 = -_k1604 + 4.896588860146748e-12 * (_k1672 + _k1673);
+    let _k1675 = -_k1597 - _k1598;
+    let _k1676 = _k1675 * _k7;
+    let _k1677 = _k6 * _k1675 + _k1603;
+    let _k1678 = 4.896588860146748e-12 * (_k1672 + _k1676) - _k1677;
+    let _k1679 = _k302 + _k1314;
+    let _k1680 = _k1 * _k1679;
+    let _k1681 = _k1618 + _k1613;
+    let _k1682 = _k1623 + _k1624 + 4.896588860146748e-12 * _k1681;
+    let _k1683 = _k1682 * _k0;
+    let _k1684 = _k1680 + _k1683;
+    let _k1685 = -_k1549;
+    let _k1686 = -_k1548;
+    let _k1687 = -_k1546 + 4.896588860146748e-12 * (_k1685 + _k1686);
+    let _k1688 = -_k1531;
+    let _k1689 = -_k1530;
+    let _k1690 = 4.896588860146748e-12 * (_k1688 + _k1689) - _k1528;
+    let _k1691 = -_k1513;
+    let _k1692 = -_k1559;
+    let _k1693 = -_k1562 + 4.896588860146748e-12 * (_k1692 + _k1691);
+    let _k1694 = _k1652 * _k0;
+    let _k1695 = 4.896588860146748e-12 * _k1625;
+    let _k1696 = _k1614 + _k1695 + _k1619;
+    let _k1697 = _k0 * _k1565;
+    let _k1698 = 4.896588860146748e-12 * _k1552;
+    let _k1699 = _k1553 + _k1554 + _k1698;
+    let _k1700 = -_k1631;
+    let _k1701 = -_k1624;
+    let _k1702 = 4.896588860146748e-12 * (_k1700 + _k1701) - _k1629;
+    let _k1703 = -_k1648;
+    let _k1704 = -_k1649;
+    let _k1705 = -_k1646 + 4.896588860146748e-12 * (_k1703 + _k1704);
+    let _k1706 = -_k1578;
+    let _k1707 = -_k1582;
+    let _k1708 = -_k1586 + 4.896588860146748e-12 * (_k1706 + _k1707);
+    let _k1709 = 4.896588860146748e-12 * _k1632 + _k1628 + _k1619;
+    let _k1710 = -_k1519 - _k1523;
+    let _k1711 = _k1710 * _k7;
+    let _k1712 = _k1527 + _k6 * _k1710;
+    let _k1713 = 4.896588860146748e-12 * (_k1711 + _k1689) - _k1712;
+    let _k1714 = -_k1536;
+    let _k1715 = _k1714 - _k1540;
+    let _k1716 = _k1715 * _k7;
+    let _k1717 = _k1545 + _k6 * _k1715;
+    let _k1718 = 4.896588860146748e-12 * (_k1685 + _k1716) - _k1717;
+    let _k1719 = -_k1508 + _k1507;
+    let _k1720 = _k1719 * _k7;
+    let _k1721 = _k1561 + _k6 * _k1719;
+    let _k1722 = -_k1616 + _k1615;
+    let _k1723 = _k1628 + _k6 * _k1722;
+    let _k1724 = _k7 * _k1722;
+    let _k1725 = -_k1580 - _k1579;
+    let _k1726 = _k7 * _k1725;
+    let _k1727 = _k6 * _k1725 + _k1585;
+    let _k1728 = 4.896588860146748e-12 * (_k1706 + _k1726) - _k1727;
+    let _k1729 = -_k1643;
+    let _k1730 = -_k1642 + _k1729;
+    let _k1731 = _k6 * _k1730 + _k1641;
+    let _k1732 = _k7 * _k1730;
+    let _k1733 = -_k1731 + 4.896588860146748e-12 * (_k1703 + _k1732);
+    let _k1734 = _k1553 + _k1561 + 4.896588860146748e-12 * _k1560;
+    let _k1735 = _k1542 + _k1545 + 4.896588860146748e-12 * _k1550;
+    let _k1736 = _k1735 * _k0;
+    let _k1737 = _k1 * _k1493;
+    let _k1738 = _k1736 + _k1737;
+    let _k1739 = _k301 - _k1447;
+    let _k1740 = -(_k120 * _k1739) - _k119 * _k1739;
+    let _k1741 = _k1739 * _k123 - _k1739 * _k118;
+    let _k1742 = _k38 * _k1740 - _k1741 * _k37;
+    let _k1743 = _k1741 * _k38 + _k37 * _k1740;
+    let _k1744 = _k6 * _k1742 + _k1743 * _k7;
+    let _k1745 = -(_k6 * _k1743);
+    let _k1746 = _k7 * _k1742;
+    let _k1747 = _k1637 - _k1638;
+    let _k1748 = _k1729 + _k1747 * _k38;
+    let _k1749 = _k1748 * _k7;
+    let _k1750 = _k1636 + _k1747 * _k37;
+    let _k1751 = -(_k6 * _k1750);
+    let _k1752 = _k1750 * _k7 + _k6 * _k1748;
+    let _k1753 = 4.896588860146748e-12 * (_k1749 + _k1751) - _k1752;
+    let _k1754 = _k657 + _k1096;
+    let _k1755 = -(_k1754 * _k118) + _k1754 * _k123;
+    let _k1756 = -(_k1754 * _k120) - _k1754 * _k119;
+    let _k1757 = -(_k1755 * _k37) + _k38 * _k1756;
+    let _k1758 = _k37 * _k1756 + _k1755 * _k38;
+    let _k1759 = _k6 * _k1757 + _k1758 * _k7;
+    let _k1760 = _k1757 * _k7;
+    let _k1761 = -(_k6 * _k1758);
+    let _k1762 = -_k1537 + _k1538;
+    let _k1763 = _k1762 * _k37 + _k1543;
+    let _k1764 = _k1762 * _k38 + _k1714;
+    let _k1765 = _k1763 * _k7 + _k6 * _k1764;
+    let _k1766 = _k7 * _k1764;
+    let _k1767 = -(_k6 * _k1763);
+    let _k1768 = -_k1765 + 4.896588860146748e-12 * (_k1766 + _k1767);
+    let _k1769 = _k1 * _k1566;
+    let _k1770 = 4.896588860146748e-12 * _k1650 + _k1641 + _k1645;
+    let _k1771 = _k1770 * _k0;
+    let _k1772 = _k1769 + _k1771;
+    let _k1773 = _k1491 * _k0;
+    let _k1774 = _k1 * _k1514;
+    let _k1775 = -_k1773 + _k1774;
+    let _k1776 = _k0 * _k1679;
+    let _k1777 = _k1682 * _k1;
+    let _k1778 = -_k1776 + _k1777;
+    let _k1779 = -_k1520 + 4.896588860146748e-12 * (_k1496 + _k659);
+    let _k1780 = _k1496 + _k659 + _k1521;
+    let _k1781 = _k1779 * _k37 + _k38 * _k1780;
+    let _k1782 = -(_k6 * _k1781);
+    let _k1783 = -(_k37 * _k1780) + _k1779 * _k38;
+    let _k1784 = _k1783 * _k7;
+    let _k1785 = _k6 * _k1783 + _k1781 * _k7;
+    let _k1786 = _k1525 + _k1527 + 4.896588860146748e-12 * _k1532;
+    let _k1787 = -_k1572 + 4.896588860146748e-12 * (_k1567 + _k1237);
+    let _k1788 = _k1567 + _k1237 + _k1573;
+    let _k1789 = _k1787 * _k38 - _k37 * _k1788;
+    let _k1790 = _k1789 * _k7;
+    let _k1791 = _k1787 * _k37 + _k38 * _k1788;
+    let _k1792 = -(_k6 * _k1791);
+    let _k1793 = _k6 * _k1789 + _k1791 * _k7;
+    let _k1794 = 4.896588860146748e-12 * _k1583 + _k1584 + _k1585;
+    let _k1795 = u_wrist_3_joint
+        * ((_k1150 + u_wrist_2_joint * _k1475 + u_wrist_1_joint * _k1483
+            + u_elbow_joint * _k1488 + u_shoulder_lift_joint * _k1490) * _k1516 + _k820
+            + _k1046 * _k1565 + _k862 + _k1652 * _k1655
+            + (u_wrist_1_joint * _k1663 + u_wrist_2_joint * _k1671
+                + u_shoulder_lift_joint * _k1674 + _k1254 + u_elbow_joint * _k1678)
+                * _k1684)
+        + u_shoulder_lift_joint
+            * ((u_wrist_2_joint * _k1687 + u_wrist_1_joint * _k1690
+                + u_shoulder_lift_joint
+                    * (4.896588860146748e-12 * (_k1505 + _k1691) - _k1555)
+                + u_wrist_3_joint * _k1490 + u_elbow_joint * _k1693) * _k1516 + _k708
+                + _k1694 * _k1696 + _k1697 * _k1699 + _k728
+                + (u_elbow_joint * _k1702 + u_wrist_2_joint * _k1705
+                    + u_shoulder_lift_joint
+                        * (-_k1620 + 4.896588860146748e-12 * (_k1701 + _k1622))
+                    + u_wrist_1_joint * _k1708 + u_wrist_3_joint * _k1674) * _k1684)
+        + u_elbow_joint
+            * (_k865 + _k1709 * _k1694
+                + _k1516
+                    * (u_wrist_3_joint * _k1488 + u_shoulder_lift_joint * _k1693
+                        + u_wrist_1_joint * _k1713 + u_wrist_2_joint * _k1718
+                        + u_elbow_joint
+                            * (4.896588860146748e-12 * (_k1720 + _k1692) - _k1721))
+                + _k893
+                + (u_shoulder_lift_joint * _k1702
+                    + u_elbow_joint
+                        * (-_k1723 + 4.896588860146748e-12 * (_k1700 + _k1724))
+                    + u_wrist_1_joint * _k1728 + u_wrist_2_joint * _k1733
+                    + u_wrist_3_joint * _k1678) * _k1684 + _k1697 * _k1734)
+        + u_wrist_2_joint
+            * (_k898 + _k918 + _k1565 * _k1738
+                + (u_wrist_2_joint
+                    * (-_k1744 + 4.896588860146748e-12 * (_k1745 + _k1746))
+                    + u_elbow_joint * _k1733 + u_wrist_1_joint * _k1753
+                    + u_wrist_3_joint * _k1671 + u_shoulder_lift_joint * _k1705) * _k1684
+                + (u_elbow_joint * _k1718 + u_shoulder_lift_joint * _k1687
+                    + u_wrist_2_joint
+                        * (-_k1759 + 4.896588860146748e-12 * (_k1760 + _k1761))
+                    + u_wrist_1_joint * _k1768 + u_wrist_3_joint * _k1475) * _k1516
+                + _k1652 * _k1772)
+        + u_shoulder_pan_joint * (_k944 + _k1775 * _k1565 + _k1652 * _k1778)
+        + u_wrist_1_joint
+            * (_k950
+                + (u_elbow_joint * _k1713 + u_wrist_3_joint * _k1483
+                    + u_wrist_2_joint * _k1768 + u_shoulder_lift_joint * _k1690
+                    + u_wrist_1_joint
+                        * (4.896588860146748e-12 * (_k1782 + _k1784) - _k1785)) * _k1516
+                + _k1697 * _k1786
+                + _k1684
+                    * (u_wrist_1_joint
+                        * (4.896588860146748e-12 * (_k1790 + _k1792) - _k1793)
+                        + u_shoulder_lift_joint * _k1708 + u_elbow_joint * _k1728
+                        + u_wrist_2_joint * _k1753 + u_wrist_3_joint * _k1663) + _k954
+                + _k1794 * _k1694);
+    let _k1796 = -_k1492 - _k1515;
+    let _k1797 = -(_k1493 * _k0) + _k1 * _k1735;
+    let _k1798 = _k18 * _k1699 + u_shoulder_pan_joint * _k1796 + u_wrist_2_joint * _k1797
+        + _k987 + _k79 * _k1734 + _k261 * _k1786;
+    let _k1799 = -_k1449 + _k1653 * _k1;
+    let _k1800 = -_k1683 - _k1680;
+    let _k1801 = -(_k1566 * _k0) + _k1 * _k1770;
+    let _k1802 = u_wrist_3_joint * _k1799 + u_shoulder_pan_joint * _k1800
+        + _k261 * _k1794 + u_wrist_2_joint * _k1801 + _k18 * _k1696 + _k1709 * _k79;
+    let _k1803 = _k1529 + _k1688 + _k1689;
+    let _k1804 = _k1766 + _k1767 + 4.896588860146748e-12 * _k1765;
+    let _k1805 = _k1481 + 4.896588860146748e-12 * _k1480 + _k1482;
+    let _k1806 = _k1711 + 4.896588860146748e-12 * _k1712 + _k1689;
+    let _k1807 = 4.896588860146748e-12 * _k1785 + _k1782 + _k1784;
+    let _k1808 = -_k1512 + _k1698;
+    let _k1809 = _k1790 + 4.896588860146748e-12 * _k1793 + _k1792;
+    let _k1810 = _k1706 + 4.896588860146748e-12 * _k1727 + _k1726;
+    let _k1811 = _k1749 + 4.896588860146748e-12 * _k1752 + _k1751;
+    let _k1812 = _k1706 + _k1587 + _k1707;
+    let _k1813 = 4.896588860146748e-12 * _k1662 + _k1659 + _k1661;
+    let _k1814 = _k1695 - _k1681;
+    let _k1815 = _k1700 + 4.896588860146748e-12 * _k1723 + _k1724;
+    let _k1816 = _k1630 + _k1700 + _k1701;
+    let _k1817 = _k1672 + _k1676 + 4.896588860146748e-12 * _k1677;
+    let _k1818 = 4.896588860146748e-12 * _k1731 + _k1703 + _k1732;
+    let _k1819 = _k1692 + _k1563 + _k1691;
+    let _k1820 = 4.896588860146748e-12 * _k1717 + _k1685 + _k1716;
+    let _k1821 = _k1720 + _k1692 + 4.896588860146748e-12 * _k1721;
+    let _k1822 = _k1485 + _k1486 + 4.896588860146748e-12 * _k1487;
+    let _k1823 = _k1786 * _k250;
+    let _k1824 = _k12 * _k1699;
+    let _k1825 = _k74 * _k1734;
+    let _k1826 = -_k1045 + _k634;
+    let _k1827 = -_k1736 - _k1737;
+    let _k1828 = _k12 * _k1696;
+    let _k1829 = _k1464 - _k1654;
+    let _k1830 = _k1794 * _k250;
+    let _k1831 = _k74 * _k1709;
+    let _k1832 = -_k1769 - _k1771;
+    let _k1833 = _k1672 + _k1673 + _k1605;
+    let _k1834 = _k1669 + _k1670 + 4.896588860146748e-12 * _k1668;
+    let _k1835 = _k1 * _k1834 - _k1187 * _k0;
+    let _k1836 = 4.896588860146748e-12 * _k1472 + _k1473 + _k1474;
+    let _k1837 = _k964 + _k1836 * _k1;
+    let _k1838 = _k845 + _k1489 + _k1486;
+    let _k1839 = 4.896588860146748e-12 * _k1759 + _k1760 + _k1761;
+    let _k1840 = _k1685 + _k1547 + _k1686;
+    let _k1841 = _k1745 + _k1746 + 4.896588860146748e-12 * _k1744;
+    let _k1842 = _k1647 + _k1703 + _k1704;
+    let _k1843 = _k1505 + _k1556 + _k1691;
+    let _k1844 = _k1621 + _k1701 + _k1622;
+    let _k1845 = u_wrist_1_joint
+        * (_k1533 * _k1798 + _k994 + _k1802 * _k1588 + _k995
+            + (_k1803 * _k18 + _k1804 * _k515 + _k959 * _k1805 + _k1806 * _k79
+                - _k1786 * _k2 + _k1807 * _k261) * _k1808
+            + (_k261 * _k1809 + _k1810 * _k79 + _k1811 * _k515 + _k1812 * _k18
+                + _k959 * _k1813 - _k1794 * _k2) * _k1814)
+        + u_elbow_joint
+            * (_k1000
+                + _k1814
+                    * (_k1815 * _k79 + _k1816 * _k18 - _k1709 * _k2 + _k261 * _k1810
+                        + _k959 * _k1817 + _k1818 * _k515) + _k1564 * _k1798 + _k1004
+                + _k1802 * _k1633
+                + (_k261 * _k1806 + _k1819 * _k18 + _k1820 * _k515 + _k79 * _k1821
+                    + _k959 * _k1822 - _k1734 * _k2) * _k1808)
+        + u_shoulder_pan_joint
+            * ((-_k1823 - _k1824 + u_shoulder_pan_joint * (_k1773 - _k1774) - _k1825
+                + u_wrist_3_joint * _k1826 + u_wrist_2_joint * _k1827) * _k1808 + _k1021
+                + _k1814
+                    * (u_shoulder_pan_joint * (-_k1777 + _k1776) - _k1828
+                        + u_wrist_3_joint * _k1829 - _k1830 - _k1831
+                        + u_wrist_2_joint * _k1832))
+        + u_wrist_3_joint
+            * (_k1814
+                * (_k1813 * _k261 + _k1833 * _k18 + _k1426 + u_wrist_2_joint * _k1835
+                    + u_shoulder_pan_joint * _k1829 + _k1817 * _k79) + _k989 + _k990
+                + _k1808
+                    * (u_wrist_2_joint * _k1837 + _k1838 * _k18 + _k79 * _k1822
+                        + _k261 * _k1805 + _k1422 + u_shoulder_pan_joint * _k1826)
+                + _k1802 * _k1606 + _k849 * _k1798)
+        + u_wrist_2_joint
+            * (_k1802 * _k1651 + _k1015
+                + (u_wrist_3_joint * _k1837
+                    + u_wrist_2_joint * (-(_k1534 * _k0) + _k1 * _k1839)
+                    + u_shoulder_pan_joint * _k1827 + _k1820 * _k79 + _k261 * _k1804
+                    + _k1840 * _k18) * _k1808
+                + _k1814
+                    * (u_shoulder_pan_joint * _k1832
+                        + u_wrist_2_joint * (_k1841 * _k1 - _k0 * _k1634) + _k1842 * _k18
+                        + u_wrist_3_joint * _k1835 + _k261 * _k1811 + _k1818 * _k79)
+                + _k1551 * _k1798 + _k1016)
+        + u_shoulder_lift_joint
+            * (_k961
+                + _k1808
+                    * (_k959 * _k1838 + _k1819 * _k79 + _k1843 * _k18 + _k1840 * _k515
+                        - _k2 * _k1699 + _k261 * _k1803) + _k968
+                + (_k1816 * _k79 - _k2 * _k1696 + _k959 * _k1833 + _k18 * _k1844
+                    + _k261 * _k1812 + _k1842 * _k515) * _k1814 + _k1802 * _k1626
+                + _k1557 * _k1798);
+    let _k1846 = _k0 * _k1834 + _k1 * _k1187;
+    let _k1847 = u_wrist_2_joint * _k1772 + u_wrist_3_joint * _k1655 + _k1830
+        + u_shoulder_pan_joint * _k1778 + _k1831 + _k1828;
+    let _k1848 = _k1823 + _k1825 + u_wrist_2_joint * _k1738 + _k1824
+        + u_shoulder_pan_joint * _k1775 + _k1047;
+    let _k1849 = _k1012 + _k1836 * _k0;
+    let _k1850 = _k1848 * _k1;
+    let _k1851 = _k1 * _k1847;
+    let _k1852 = u_wrist_3_joint
+        * ((_k1813 * _k250 + _k1817 * _k74 + u_shoulder_pan_joint * _k1799
+            + u_wrist_2_joint * _k1846 + _k1459 + _k1833 * _k12) * _k1778 + _k1048
+            + _k1049 + _k1799 * _k1847 + _k1848 * _k986
+            + _k1775
+                * (_k1461 + u_shoulder_pan_joint * _k986 + _k74 * _k1822
+                    + u_wrist_2_joint * _k1849 + _k250 * _k1805 + _k1838 * _k12))
+        + u_shoulder_lift_joint
+            * (_k1027 + _k1034 + _k1850 * _k1699
+                + _k1778
+                    * (_k74 * _k1816 + _k1844 * _k12 + _k1812 * _k250 + _k1026 * _k1833
+                        + _k1842 * _k557 + _k5 * _k1696)
+                + _k1775
+                    * (_k1840 * _k557 + _k5 * _k1699 + _k74 * _k1819 + _k1803 * _k250
+                        + _k1843 * _k12 + _k1026 * _k1838) + _k1851 * _k1696)
+        + u_elbow_joint
+            * (_k1035 + _k1036 + _k1850 * _k1734
+                + (_k5 * _k1709 + _k74 * _k1815 + _k1817 * _k1026 + _k1818 * _k557
+                    + _k1816 * _k12 + _k1810 * _k250) * _k1778
+                + _k1775
+                    * (_k1026 * _k1822 + _k74 * _k1821 + _k5 * _k1734 + _k1820 * _k557
+                        + _k1819 * _k12 + _k1806 * _k250) + _k1709 * _k1851)
+        + u_shoulder_pan_joint
+            * (_k1848 * _k1796 + _k1775 * _k1798 + _k1052 + _k1802 * _k1778
+                + _k1847 * _k1800 + _k1054)
+        + u_wrist_1_joint
+            * (_k1775
+                * (_k1804 * _k557 + _k1026 * _k1805 + _k1807 * _k250 + _k74 * _k1806
+                    + _k5 * _k1786 + _k1803 * _k12) + _k1040 + _k1850 * _k1786
+                + _k1794 * _k1851
+                + (_k1813 * _k1026 + _k1811 * _k557 + _k1794 * _k5 + _k1812 * _k12
+                    + _k1809 * _k250 + _k74 * _k1810) * _k1778 + _k1042)
+        + u_wrist_2_joint
+            * (_k1847 * _k1801
+                + (u_wrist_3_joint * _k1849 + _k1804 * _k250
+                    + u_wrist_2_joint * (_k1 * _k1534 + _k0 * _k1839) + _k1820 * _k74
+                    + u_shoulder_pan_joint * _k1797 + _k1840 * _k12) * _k1775
+                + (_k1811 * _k250 + u_shoulder_pan_joint * _k1801 + _k74 * _k1818
+                    + u_wrist_3_joint * _k1846 + _k1842 * _k12
+                    + u_wrist_2_joint * (_k1 * _k1634 + _k1841 * _k0)) * _k1778 + _k1057
+                + _k1848 * _k1797 + _k1058);
+    _out[0] = 0.0;
+    _out[1] = 0.0;
+    _out[2] = 0.0;
+    _out[3] = 0.0;
+    _out[4] = 0.0;
+    _out[5] = 0.0;
+    _out[6] = 0.0;
+    _out[7] = 0.0;
+    _out[8] = 0.0;
+    _out[9] = 0.0;
+    _out[10] = 0.0;
+    _out[11] = 0.0;
+    _out[12] = 0.0;
+    _out[13] = 0.0;
+    _out[14] = 0.0;
+    _out[15] = 0.0;
+    _out[16] = 0.0;
+    _out[17] = 0.0;
+    _out[18] = 0.0;
+    _out[19] = 0.0;
+    _out[20] = 0.0;
+    _out[21] = 0.0;
+    _out[22] = 0.0;
+    _out[23] = u_shoulder_pan_joint * (_k3 + _k3 + _k4 + _k4);
+    _out[24] = 0.13585 * u_shoulder_pan_joint * _k2;
+    _out[25] = -(0.13585 * u_shoulder_pan_joint * _k5);
+    _out[26] = 0.0;
+    _out[27] = u_shoulder_lift_joint
+        * (_k9 * _k13 + _k15 * _k9 + _k11 * _k17 + _k14 * _k17)
+        + u_shoulder_pan_joint * (_k11 * _k19 + _k20 * _k9);
+    _out[28] = u_shoulder_lift_joint
+        * (_k11 * _k22 + _k16 * _k23 + _k14 * _k22
+            + _k16 * (-(_k16 * _k2) + _k11 * _k18))
+        + u_shoulder_pan_joint * (_k16 * (-_k24 - _k17) + (-_k25 - _k15) * _k14);
+    _out[29] = u_shoulder_lift_joint
+        * (_k26 * _k27 + _k28 * _k29 + _k27 * (_k13 + _k16 * _k5) + _k30 * _k29)
+        + u_shoulder_pan_joint
+            * (-(_k26 * _k31) + _k3 + _k3 - _k29 * _k32 + _k27 * _k22 + _k28 * _k23);
+    _out[30] = u_shoulder_pan_joint
+        * (u_shoulder_pan_joint * (_k33 + _k34) - 0.425 * _k15)
+        + u_shoulder_lift_joint * (-(0.425 * _k21) + 0.425 * _k20);
+    _out[31] = u_shoulder_lift_joint * (0.425 * _k17 + 0.425 * _k24)
+        + u_shoulder_pan_joint * (0.425 * _k19 + u_shoulder_pan_joint * (_k35 + _k36));
+    _out[32] = 0.425 * u_shoulder_lift_joint * u_shoulder_lift_joint * _k11;
+    _out[33] = u_shoulder_pan_joint * (_k49 * _k57 + _k60 * _k64) + u_elbow_joint * _k70
+        + u_shoulder_lift_joint * _k70;
+    _out[34] = u_shoulder_pan_joint
+        * (_k71 * (-_k72 - _k73 - _k75) + (-_k76 - _k77 - _k78) * _k59)
+        + u_elbow_joint * _k87 + u_shoulder_lift_joint * _k87;
+    _out[35] = u_shoulder_pan_joint
+        * (_k64 * _k81 + _k85 * _k49 - _k65 * _k88 + _k3 + _k3 - _k67 * _k89)
+        + u_elbow_joint * _k91 + u_shoulder_lift_joint * _k91;
+    _out[36] = u_shoulder_pan_joint
+        * (u_shoulder_pan_joint * (_k33 + _k92 + _k34) + _k96 + _k97) + _k99 + _k102;
+    _out[37] = _k104 + _k110
+        + u_shoulder_pan_joint
+            * (_k111 + _k112 + u_shoulder_pan_joint * (_k35 + _k113 + _k36));
+    _out[38] = _k117;
+    _out[39] = u_shoulder_lift_joint
+        * (_k168 * _k170
+            + _k173
+                * (u_elbow_joint * _k176
+                    + u_shoulder_lift_joint
+                        * (-_k139 + 4.896588860146748e-12 * (_k132 + _k175))
+                    + u_wrist_1_joint * _k179) + _k205 + _k217)
+        + u_shoulder_pan_joint * (_k219 + _k167 * _k220)
+        + u_wrist_1_joint
+            * (_k221 + _k222 * _k168
+                + _k173
+                    * (u_wrist_1_joint
+                        * (4.896588860146748e-12 * (_k225 + _k227) - _k228)
+                        + u_shoulder_lift_joint * _k179 + u_elbow_joint * _k233) + _k234)
+        + u_elbow_joint
+            * (_k173
+                * (u_elbow_joint * (-_k236 + 4.896588860146748e-12 * (_k237 + _k174))
+                    + u_shoulder_lift_joint * _k176 + u_wrist_1_joint * _k233)
+                + _k168 * _k238 + _k241 + _k247);
+    _out[40] = u_shoulder_pan_joint * (_k210 * (-_k248 - _k249 - _k251 - _k252) + _k258)
+        + u_shoulder_lift_joint
+            * (_k263 + _k141 * _k268 + _k271
+                + _k210 * (-(_k170 * _k2) + _k79 * _k272 + _k273 * _k18 + _k274 * _k261))
+        + u_elbow_joint
+            * (_k275 + _k278 + _k151 * _k268
+                + _k210 * (-(_k238 * _k2) + _k261 * _k279 + _k79 * _k280 + _k18 * _k272))
+        + u_wrist_1_joint
+            * (_k281
+                + _k210 * (_k279 * _k79 + _k274 * _k18 - _k222 * _k2 + _k261 * _k282)
+                + _k283 + _k165 * _k268);
+    _out[41] = u_shoulder_lift_joint
+        * (_k220 * (_k274 * _k250 + _k74 * _k272 + _k5 * _k170 + _k273 * _k12)
+            + _k285 * _k170 + _k287 + _k290)
+        + u_shoulder_pan_joint
+            * (_k291 + _k220 * _k268 + _k3 + _k3 - _k173 * _k284 + _k292)
+        + u_wrist_1_joint
+            * (_k222 * _k285 + _k293 + _k294
+                + (_k74 * _k279 + _k282 * _k250 + _k222 * _k5 + _k274 * _k12) * _k220)
+        + u_elbow_joint
+            * (_k296 + _k298
+                + _k220 * (_k5 * _k238 + _k12 * _k272 + _k279 * _k250 + _k74 * _k280)
+                + _k285 * _k238);
+    _out[42] = u_shoulder_pan_joint
+        * (_k96 + _k97 + u_shoulder_pan_joint * (_k92 + _k299 + _k34)) + _k99 + _k102;
+    _out[43] = u_shoulder_pan_joint
+        * (u_shoulder_pan_joint * (_k35 + _k300 + _k113) + _k111 + _k112) + _k104
+        + _k110;
+    _out[44] = _k117;
+    _out[45] = _k506;
+    _out[46] = u_shoulder_lift_joint
+        * (_k512 + _k263 + _k519 + _k271
+            + _k520
+                * (_k465 * _k515 + _k79 * _k521 + _k261 * _k522 - _k477 * _k2
+                    + _k18 * _k523) + _k525 * _k409)
+        + u_wrist_2_joint * (_k520 * _k511 + _k526 + _k525 * _k418 + _k537)
+        + u_wrist_1_joint
+            * (_k525 * _k403 + _k281 + _k538 + _k541 + _k283
+                + _k520
+                    * (_k261 * _k502 + _k79 * _k542 + _k522 * _k18 + _k478 * _k515
+                        - _k480 * _k2))
+        + u_shoulder_pan_joint
+            * (_k548 + _k258
+                + _k520
+                    * (u_wrist_2_joint * _k510 - _k549 - _k550
+                        + u_shoulder_pan_joint * (-_k390 + _k391) - _k551))
+        + u_elbow_joint
+            * (_k275
+                + _k520
+                    * (_k18 * _k521 + _k261 * _k542 + _k552 * _k79 - _k438 * _k2
+                        + _k435 * _k515) + _k278 + _k553 + _k556 + _k525 * _k416);
+    _out[47] = u_shoulder_lift_joint
+        * (_k559 + _k562 + _k477 * _k564
+            + (_k477 * _k5 + _k12 * _k523 + _k522 * _k250 + _k465 * _k557 + _k74 * _k521)
+                * _k392 + _k287 + _k290)
+        + u_elbow_joint
+            * (_k296 + _k565
+                + _k392
+                    * (_k74 * _k552 + _k12 * _k521 + _k438 * _k5 + _k250 * _k542
+                        + _k435 * _k557) + _k567 + _k438 * _k564 + _k298)
+        + u_wrist_2_joint * (_k392 * _k560 + _k568 + _k373 * _k563 + _k575)
+        + u_shoulder_pan_joint
+            * (_k576 + _k577 + _k291 + _k524 * _k563 + _k525 * _k392 + _k292)
+        + u_wrist_1_joint
+            * (_k480 * _k564
+                + _k392
+                    * (_k478 * _k557 + _k522 * _k12 + _k480 * _k5 + _k502 * _k250
+                        + _k74 * _k542) + _k579 + _k580 + _k293 + _k294);
+    _out[48] = u_shoulder_lift_joint
+        * (u_elbow_joint * _k582 + 0.09465 * _k262 + u_shoulder_pan_joint * _k584
+            + u_shoulder_lift_joint * (_k100 + _k585 + _k101))
+        + u_wrist_1_joint
+            * (0.09465 * _k266 + 0.09465 * _k267 + 0.09465 * _k264 - 0.09465 * _k265)
+        + u_elbow_joint
+            * (0.09465 * _k277 + u_elbow_joint * (_k586 + _k101)
+                + u_shoulder_pan_joint * _k588 + u_shoulder_lift_joint * _k582)
+        + u_shoulder_pan_joint
+            * (-(0.09465 * _k256) + u_elbow_joint * _k588
+                + u_shoulder_pan_joint * (_k92 + _k299 + _k34 + _k589)
+                + u_shoulder_lift_joint * _k584);
+    _out[49] = u_shoulder_pan_joint
+        * (0.09465 * _k269 + u_elbow_joint * _k591
+            + u_shoulder_pan_joint * (_k592 + _k35 + _k300 + _k113)
+            + u_shoulder_lift_joint * _k594)
+        + u_elbow_joint
+            * (0.09465 * _k295 + u_shoulder_lift_joint * _k596
+                + u_elbow_joint * (_k597 + _k106) + u_shoulder_pan_joint * _k591)
+        + u_shoulder_lift_joint
+            * (u_shoulder_lift_joint * (_k598 + _k105 + _k106)
+                + u_shoulder_pan_joint * _k594 + 0.09465 * _k286 + u_elbow_joint * _k596)
+        + u_wrist_1_joint
+            * (0.09465 * _k249 + 0.09465 * _k248 + 0.09465 * _k252 + 0.09465 * _k251);
+    _out[50] = u_shoulder_lift_joint
+        * (u_shoulder_lift_joint * (_k115 + _k599 + _k116) + 0.09465 * _k193
+            + u_elbow_joint * _k601)
+        + u_wrist_1_joint * (0.09465 * _k142 + 0.09465 * _k166 + 0.09465 * _k152)
+        + u_elbow_joint
+            * (0.09465 * _k242 + u_shoulder_lift_joint * _k601
+                + u_elbow_joint * (_k115 + _k602));
+    _out[51] = u_shoulder_lift_joint * (_k708 + _k466 + _k473 + _k728 + _k800 + _k815)
+        + u_wrist_3_joint * (_k820 + _k821 + _k862 + _k863)
+        + u_elbow_joint * (_k865 + _k878 + _k880 + _k893 + _k437 + _k464)
+        + u_wrist_2_joint * (_k898 + _k918 + _k923 + _k500 + _k505 + _k940)
+        + u_shoulder_pan_joint * (_k944 + _k948 + _k374)
+        + u_wrist_1_joint * (_k950 + _k952 + _k953 + _k479 + _k954 + _k495);
+    _out[52] = u_shoulder_lift_joint * (_k512 + _k961 + _k519 + _k968 + _k973 + _k979)
+        + u_wrist_3_joint * (_k980 + _k989 + _k990 + _k991)
+        + u_wrist_1_joint * (_k994 + _k538 + _k541 + _k995 + _k996 + _k999)
+        + u_elbow_joint * (_k1000 + _k1001 + _k1004 + _k1007 + _k553 + _k556)
+        + u_wrist_2_joint * (_k1011 + _k1015 + _k1016 + _k526 + _k1017 + _k537)
+        + u_shoulder_pan_joint * (_k1021 + _k548 + _k1025);
+    _out[53] = u_shoulder_lift_joint
+        * (_k559 + _k562 + _k1027 + _k1028 + _k1031 + _k1034)
+        + u_elbow_joint * (_k1035 + _k1036 + _k565 + _k1037 + _k1038 + _k567)
+        + u_wrist_1_joint * (_k1039 + _k1040 + _k579 + _k580 + _k1041 + _k1042)
+        + u_wrist_3_joint * (_k1043 + _k1048 + _k1049 + _k1050)
+        + u_shoulder_pan_joint * (_k576 + _k577 + _k1051 + _k1052 + _k1053 + _k1054)
+        + u_wrist_2_joint * (_k568 + _k1055 + _k1056 + _k1057 + _k575 + _k1058);
+    _out[54] = _k1065;
+    _out[55] = _k1072;
+    _out[56] = _k1076;
+    _out[57] = _k1409;
+    _out[58] = _k1458;
+    _out[59] = _k1468;
+    _out[60] = _k1065;
+    _out[61] = _k1072;
+    _out[62] = _k1076;
+    _out[63] = _k1795;
+    _out[64] = _k1845;
+    _out[65] = _k1852;
+    commit(_out, out, "frame_acceleration_bias")
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 #[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
@@ -2071,6 +6699,30 @@ pub const INVERSE_DYNAMICS_PARAMETERS: [usize; 0] = [];
 /// Indices of the inputs [`inverse_dynamics`] reads.
 #[allow(dead_code)]
 pub const INVERSE_DYNAMICS_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`forward_kinematics`] reads.
+#[allow(dead_code)]
+pub const FORWARD_KINEMATICS_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`forward_kinematics`] reads.
+#[allow(dead_code)]
+pub const FORWARD_KINEMATICS_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`frame_jacobian`] reads.
+#[allow(dead_code)]
+pub const FRAME_JACOBIAN_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`frame_jacobian`] reads.
+#[allow(dead_code)]
+pub const FRAME_JACOBIAN_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`frame_acceleration_bias`] reads.
+#[allow(dead_code)]
+pub const FRAME_ACCELERATION_BIAS_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`frame_acceleration_bias`] reads.
+#[allow(dead_code)]
+pub const FRAME_ACCELERATION_BIAS_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.

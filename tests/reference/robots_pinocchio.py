@@ -6,6 +6,9 @@ symbolic Kane's-method derivation. For each robot (fixed base) and 100 random st
   aba   u' = ABA(q, v, tau)        rnea  tau = RNEA(q, v, a)
   crba  M(q), symmetrised (Pinocchio fills the upper triangle), row-major
   nle   C(q, v) v + g(q)           g     computeGeneralizedGravity(q)
+  poses      per link (BODY frame): oMf translation (3) and rotation (9, row-major)
+  jacobians  per link: getFrameJacobian(LOCAL_WORLD_ALIGNED), 6 x nv row-major
+  frame_acceleration_bias  per link: getFrameClassicalAcceleration at a = 0 (linear, angular)
 The joint order is Pinocchio's (model.names[1:]); the test checks it is kane's.
 
 Regenerate (the fixtures are committed so the tests need no Pinocchio):
@@ -48,11 +51,23 @@ def record(name):
     model = pin.buildModelFromUrdf(os.path.join(ROOT, "robots", "urdf", name + ".urdf"))
     data = model.createData()
     rng = np.random.default_rng(20261217)
+    # Every URDF link (Pinocchio's BODY frames), root first, then depth-first as kane lists them.
+    links = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
     states = []
     for _ in range(STATES):
         theta = joint_values(model, rng)
         q = configuration(model, theta)
         v, a, tau = rng.normal(0, 1, model.nv), rng.normal(0, 1, model.nv), rng.normal(0, 5, model.nv)
+        pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+        pin.updateFramePlacements(model, data)
+        pin.computeJointJacobians(model, data, q)
+        poses, jacobians, biases = [], [], []
+        for link in links:
+            f = model.getFrameId(link)
+            poses += data.oMf[f].translation.tolist() + data.oMf[f].rotation.flatten().tolist()
+            jacobians += pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED).flatten().tolist()
+            acc = pin.getFrameClassicalAcceleration(model, data, f, pin.LOCAL_WORLD_ALIGNED)
+            biases += acc.linear.tolist() + acc.angular.tolist()
         m = pin.crba(model, data, q).copy()
         m = np.triu(m) + np.triu(m, 1).T
         states.append({
@@ -62,8 +77,10 @@ def record(name):
             "crba": m.flatten().tolist(),
             "nle": pin.nonLinearEffects(model, data, q, v).tolist(),
             "g": pin.computeGeneralizedGravity(model, data, q).tolist(),
+            "poses": poses, "jacobians": jacobians, "frame_acceleration_bias": biases,
         })
-    out = {"robot": name, "pinocchio": pin.__version__, "joints": list(model.names[1:]), "states": states}
+    out = {"robot": name, "pinocchio": pin.__version__, "joints": list(model.names[1:]), "frames": links,
+           "states": states}
     path = os.path.join(HERE, "robots", name + ".json")
     with open(path, "w") as f:
         json.dump(out, f, separators=(",", ":"))

@@ -35,7 +35,8 @@ const OUTPUTS: [&str; 9] = [
     "energy",
 ];
 
-/// Options for `--outputs` (default: all but the linearization). `u_dot` is always emitted.
+/// Options for `--outputs` (default: all but the linearization). `u_dot` is always emitted;
+/// `frame_jacobian` brings `frame_acceleration_bias` (`J' u`) with it.
 fn outputs(list: &str) -> Result<Options, String> {
     let mut o = Options { inversion: kane_sym::Inversion::Numeric, ..Options::default() };
     for name in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
@@ -47,9 +48,8 @@ fn outputs(list: &str) -> Result<Options, String> {
             "gravity" => o.joint_space.gravity = true,
             "linearization" => o.linearization = true,
             "energy" => o.energy = true,
-            "forward_kinematics" | "frame_jacobian" => {
-                return Err(format!("`{name}` is not generated yet (the joint-space functions and u_dot are)"));
-            }
+            "forward_kinematics" => o.joint_space.forward_kinematics = true,
+            "frame_jacobian" => o.joint_space.frame_jacobian = true,
             other => return Err(format!("unknown output `{other}`; known: {}", OUTPUTS.join(","))),
         }
     }
@@ -94,7 +94,7 @@ fn run() -> Result<(), String> {
         }
         (None, Some(file)) => {
             let system = kane_sym::urdf::Import::new().file(file).map_err(|e| e.to_string())?;
-            let default = "u_dot,inverse_dynamics,mass_matrix,bias,gravity,energy";
+            let default = "u_dot,inverse_dynamics,mass_matrix,bias,gravity,forward_kinematics,frame_jacobian,energy";
             (system, outputs(list.as_deref().unwrap_or(default))?)
         }
     };

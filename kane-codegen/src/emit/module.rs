@@ -144,7 +144,7 @@ pub(super) fn docs(text: &str) -> TokenStream {
 ///     parameters: vec!["k".into()], inputs: vec![], graph: g,
 ///     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![acc]), u_dot_corrected: None,
 ///     constraint_forces: None, constraint_matrix: vec![], residual_position: vec![], residual_velocity: vec![],
-///     linearization: None, energy: None,
+///     linearization: None, energy: None, frames: vec![], outputs: vec![],
 /// };
 /// let src = kane_codegen::emit(&eqs, &Config::new()).unwrap();
 /// assert!(src.contains("out[0] = -(k * x);"));
@@ -268,6 +268,15 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         /// Input names, in `w` order.
         pub const INPUTS: [&str; NW] = #wn;
     });
+    if !eqs.frames.is_empty() {
+        let (nf, names) = (lit(eqs.frames.len()), strs(&eqs.frames));
+        items.extend(quote! {
+            /// Number of frames the kinematic functions report.
+            pub const NF: usize = #nf;
+            /// Frame names, in the order of the kinematic functions' blocks.
+            pub const FRAMES: [&str; NF] = #names;
+        });
+    }
     match &rt {
         Some(rt) => items.extend(quote! {
             /// Errors a generated function reports.
@@ -1181,6 +1190,7 @@ mod tests {
             residual_velocity: vec![],
             linearization: None,
             energy: None,
+            frames: vec![],
             outputs: vec![],
         }
     }

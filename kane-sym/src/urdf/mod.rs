@@ -11,7 +11,10 @@
 //!   joint (made a valid name: other characters become `_`); its speed `u_<joint>` with
 //!   `q' = u`; its effort, an input `tau_<joint>` (a torque about the axis, a force along it)
 //!   acting between the parent and child links. Order: depth-first over the tree from the
-//!   root link, children in the order the file lists their joints, as Pinocchio orders them.
+//!   root link, a link's children in the byte order of their joints' names: Pinocchio's
+//!   order (urdfdom, its URDF reader, keeps the joints in a map by name).
+//! - **Frames**: every link is a kinematic frame ([`System::kinematic_frame`]) at its origin,
+//!   the root first, then in the joints' order (Pinocchio's BODY frames, in its order).
 //! - **Geometry**: a joint's `<origin xyz rpy>` places its frame in the parent link's frame
 //!   (`R = Rz(yaw) Ry(pitch) Rx(roll)`), the motion about or along its unit `<axis>` (default
 //!   `1 0 0`) follows. Every link is a frame named after it; its origin a point of that name.
@@ -107,7 +110,7 @@ fn valid_name(name: &str) -> String {
     if s.starts_with(|c: char| c.is_ascii_alphabetic()) { s } else { format!("j{s}") }
 }
 
-/// The kinematic tree: the root link and each link's joints to its children, in file order.
+/// The kinematic tree: the root link and each link's joints to its children, by joint name.
 struct Tree {
     root: usize,
     children: Vec<Vec<usize>>,
@@ -148,6 +151,11 @@ impl Tree {
                 ));
             }
         };
+        // urdfdom, which Pinocchio reads URDF with, keeps joints in a map by name: a link's
+        // children come in the byte order of their joints' names.
+        for c in &mut children {
+            c.sort_by(|a, b| d.joints[*a].name.cmp(&d.joints[*b].name));
+        }
         let mut order = Vec::new();
         let mut stack: Vec<usize> = children[root].iter().rev().copied().collect();
         while let Some(j) = stack.pop() {
@@ -243,6 +251,12 @@ impl Builder<'_> {
             s.rigid_body(&body.name, body.frame, center, body.mass.mass.clone(), inertia)?;
         }
         s.gravity(Vector::unit(n, Axis::Z) * &(Atom::num(-981) / Atom::num(100)))?;
+        // Every link is a reported frame: the root, then depth-first.
+        let links = std::iter::once(self.tree.root).chain(self.tree.order.iter().map(|&j| d.joints[j].child));
+        for l in links {
+            let at = placed[l].as_ref().expect("every link is placed");
+            s.kinematic_frame(&d.links[l].name, at.frame, at.point)?;
+        }
         for &j in &self.tree.order {
             if let Some(sym) = &symbols[j] {
                 self.efforts(&mut s, j, sym, &placed, &bodies)?;
