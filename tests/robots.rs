@@ -10,7 +10,7 @@
 //! outputs: 2.4e-15 (solo12's `u_dot`). 1e-13 leaves a margin of 40 for another platform's
 //! `sin`/`cos`, while a wrong inertia, axis, sign or joint order shows as 1e-3 or more.
 
-use kane_robots::{panda, solo12, ur5};
+use kane_robots::{panda, solo12, solo12_floating, ur5};
 use serde_json::Value;
 
 const BOUND: f64 = 1e-13;
@@ -61,8 +61,9 @@ macro_rules! against_pinocchio {
         fn $test() {
             use $robot as m;
             let f = fixture(stringify!($robot));
-            let joints: Vec<&str> = f["joints"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
-            assert_eq!(m::COORDINATES.to_vec(), joints, "kane's coordinates are Pinocchio's joints, in order");
+            let coordinates: Vec<&str> =
+                f["coordinates"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
+            assert_eq!(m::COORDINATES.to_vec(), coordinates, "kane's coordinates are Pinocchio's, in order");
             let frames: Vec<&str> = f["frames"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
             assert_eq!(m::FRAMES.to_vec(), frames, "kane's frames are Pinocchio's links, in order");
             let states = f["states"].as_array().unwrap();
@@ -104,6 +105,7 @@ macro_rules! against_pinocchio {
 against_pinocchio!(panda_matches_pinocchio, panda);
 against_pinocchio!(ur5_matches_pinocchio, ur5);
 against_pinocchio!(solo12_matches_pinocchio, solo12);
+against_pinocchio!(solo12_floating_matches_pinocchio, solo12_floating);
 
 /// The functions agree with each other: `M u' + bias = inverse_dynamics`, and forward
 /// dynamics inverts inverse dynamics (checks of kane against itself, beside Pinocchio's).

@@ -132,6 +132,7 @@ fn bad_files_are_refused_by_name() {
     says(&refused(&pendulum(HINGE, &ARM.replace("value=\"2\"", "value=\"nan\""))), &["arm", "mass", "nan"]);
     says(&refused(&pendulum(&HINGE.replace("xyz=\"0 0 0.5\"", "xyz=\"0 0.5\""), ARM)), &["hinge", "2 numbers, not 3"]);
     says(&refused(&pendulum(&HINGE.replace("xyz=\"0 1 0\"", "xyz=\"0 0 0\""), ARM)), &["hinge", "zero vector"]);
+    says(&refused("<robot name='rock'><link name='body'/></robot>"), &["rock", "no movable joint"]);
     // Two roots: a link no joint reaches.
     says(
         &refused(&pendulum(HINGE, ARM).replace("<link name=\"base\"/>", "<link name=\"base\"/><link name=\"stray\"/>")),

@@ -187,6 +187,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         let v = match &s.points[p.0].motion {
             PointMotion::Fixed => Vector::zero(),
             PointMotion::Velocity(v) => v.clone(),
+            PointMotion::Tracked(base, _, v) => velocity(s, frames, *base, nf, dt, memo)? + v.clone(),
             PointMotion::From(base, r) => {
                 velocity(s, frames, *base, nf, dt, memo)? + dt_vector(frames, r, nf, dt, false)?
             }

@@ -85,6 +85,7 @@ impl Scene {
                 PointMotion::Fixed => PointMotion::Fixed,
                 PointMotion::From(b, r) => PointMotion::From(*b, v(r)),
                 PointMotion::Velocity(x) => PointMotion::Velocity(v(x)),
+                PointMotion::Tracked(b, r, x) => PointMotion::Tracked(*b, v(r), v(x)),
             };
         }
         for b in &mut s.bodies {
@@ -128,6 +129,9 @@ impl Scene {
         for f in &mut s.frames.data {
             if let Some(r) = &mut f.rotation {
                 r.1 = e(&r.1);
+            }
+            for c in f.omega.iter_mut() {
+                *c = e(c);
             }
             for row in f.dcm.iter_mut() {
                 for c in row.iter_mut() {

@@ -23,6 +23,10 @@ pub(crate) enum PointMotion {
     From(Point, Vector),
     /// Its velocity in the inertial frame is given directly (Eq. 39 style).
     Velocity(Vector),
+    /// Located by a position vector from another point (for kinematics and potential energy),
+    /// with its velocity relative to that point given directly in terms of the speeds (a free
+    /// body's origin, whose position rates are the speeds rotated into the inertial frame).
+    Tracked(Point, Vector, Vector),
 }
 
 #[derive(Clone, Debug)]
@@ -390,6 +394,23 @@ impl System {
         Ok(f)
     }
 
+    /// A frame whose orientation to `parent` is `dcm` (rows: the new frame's basis in
+    /// `parent`'s, in terms of the coordinates) and whose angular velocity relative to
+    /// `parent` is `omega` (components in the new frame, in terms of the speeds), both given:
+    /// a free body oriented by a quaternion, whose rates follow from `omega` by the kinematic
+    /// equations. `omega` must be the angular velocity `dcm` implies on the motion; it is not
+    /// checked.
+    pub fn orient_free(&mut self, name: &str, parent: Frame, dcm: [[Atom; 3]; 3], omega: [Atom; 3]) -> Result<Frame> {
+        self.frames.check(parent)?;
+        for c in dcm.iter().flatten().chain(&omega) {
+            self.symbols.check_known(c, &format!("the orientation of frame `{name}`"))?;
+        }
+        let f = self.frames.add_constant(name, parent, dcm);
+        self.frames.data[f.0].omega = omega;
+        self.angles.push(None);
+        Ok(f)
+    }
+
     /// A frame at a constant orientation to `parent`: the rows of `dcm` are the new frame's
     /// basis vectors in `parent`'s basis (`b_i = sum_j dcm[i][j] a_j`). A joint's fixed
     /// offset, say; the matrix is not checked for orthogonality (its entries may be symbols).
@@ -477,6 +498,19 @@ impl System {
         Ok(Point(self.points.len() - 1))
     }
 
+    /// A point at `r` from point `from` whose velocity relative to `from` is `v`, given in
+    /// terms of the speeds (linear in them) rather than derived from `r`: the origin of a
+    /// free-floating base, whose position coordinates' rates are its body-frame speeds
+    /// rotated into the inertial frame. `v` must be the time derivative of `r` on the motion
+    /// (the kinematic equations make it so); it is not checked.
+    pub fn point_tracked(&mut self, name: &str, from: Point, r: Vector, v: Vector) -> Result<Point> {
+        self.check_point(from)?;
+        self.check_vector(&r, &format!("the position of point `{name}`"))?;
+        self.check_vector(&v, &format!("the velocity of point `{name}`"))?;
+        self.points.push(PointData { name: name.into(), motion: PointMotion::Tracked(from, r, v) });
+        Ok(Point(self.points.len() - 1))
+    }
+
     /// The position of `p` relative to `base`, following the chain of [`System::point_at`]
     /// locations from `p` back to `base`.
     pub fn position(&self, p: Point, base: Point) -> Result<Vector> {
@@ -486,7 +520,7 @@ impl System {
         let mut at = p;
         while at != base {
             match &self.points[at.0].motion {
-                PointMotion::From(from, step) => {
+                PointMotion::From(from, step) | PointMotion::Tracked(from, step, _) => {
                     r = r + step.clone();
                     at = *from;
                 }

@@ -17,3 +17,7 @@ pub mod ur5;
 /// Solo-12: a quadruped's 4 legs of 3 revolute joints on a fixed base.
 #[rustfmt::skip]
 pub mod solo12;
+/// Solo-12 with a free-floating base (Pinocchio's free-flyer: position, unit quaternion
+/// `x y z w`; the base's velocity and angular velocity in its own axes).
+#[rustfmt::skip]
+pub mod solo12_floating;

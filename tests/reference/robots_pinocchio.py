@@ -23,14 +23,22 @@ import pinocchio as pin
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-ROBOTS = ["panda", "ur5", "solo12"]
+# (fixture name, URDF file, floating base)
+ROBOTS = [("panda", "panda", False), ("ur5", "ur5", False), ("solo12", "solo12", False),
+          ("solo12_floating", "solo12", True)]
+BASE = ["base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"]
 STATES = 100
 
 
-def joint_values(model, rng):
-    """Random coordinates per movable joint: angles in [-pi, pi], slides in [-0.1, 0.1] m."""
+def joint_values(model, rng, floating):
+    """Random coordinates: a free base's position in [-1, 1] m and a uniformly random unit
+    quaternion (x, y, z, w), then per movable joint an angle in [-pi, pi] or a slide in
+    [-0.1, 0.1] m."""
     theta = []
-    for j in model.joints[1:]:
+    if floating:
+        quat = rng.normal(0, 1, 4)
+        theta = list(rng.uniform(-1, 1, 3)) + list(quat / np.linalg.norm(quat))
+    for j in model.joints[2 if floating else 1:]:
         prismatic = "P" in j.shortname().replace("JointModel", "")[:1]
         theta.append(rng.uniform(-0.1, 0.1) if prismatic else rng.uniform(-np.pi, np.pi))
     return np.array(theta)
@@ -39,7 +47,14 @@ def joint_values(model, rng):
 def configuration(model, theta):
     """Pinocchio's q from one coordinate per joint (a continuous joint takes cos, sin)."""
     q = pin.neutral(model)
-    for j, x in zip(model.joints[1:], theta):
+    if model.joints[1].shortname() == "JointModelFreeFlyer":
+        q[:7] = theta[:7]
+        return configuration_of_joints(model, q, theta[7:], 2)
+    return configuration_of_joints(model, q, theta, 1)
+
+
+def configuration_of_joints(model, q, theta, first):
+    for j, x in zip(model.joints[first:], theta):
         if j.nq == 2:
             q[j.idx_q:j.idx_q + 2] = [np.cos(x), np.sin(x)]
         else:
@@ -47,15 +62,16 @@ def configuration(model, theta):
     return q
 
 
-def record(name):
-    model = pin.buildModelFromUrdf(os.path.join(ROOT, "robots", "urdf", name + ".urdf"))
+def record(name, urdf, floating):
+    path = os.path.join(ROOT, "robots", "urdf", urdf + ".urdf")
+    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(path)
     data = model.createData()
     rng = np.random.default_rng(20261217)
     # Every URDF link (Pinocchio's BODY frames), root first, then depth-first as kane lists them.
     links = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
     states = []
     for _ in range(STATES):
-        theta = joint_values(model, rng)
+        theta = np.array(joint_values(model, rng, floating))
         q = configuration(model, theta)
         v, a, tau = rng.normal(0, 1, model.nv), rng.normal(0, 1, model.nv), rng.normal(0, 5, model.nv)
         pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
@@ -79,7 +95,8 @@ def record(name):
             "g": pin.computeGeneralizedGravity(model, data, q).tolist(),
             "poses": poses, "jacobians": jacobians, "frame_acceleration_bias": biases,
         })
-    out = {"robot": name, "pinocchio": pin.__version__, "joints": list(model.names[1:]), "frames": links,
+    coordinates = BASE + list(model.names[2:]) if floating else list(model.names[1:])
+    out = {"robot": name, "pinocchio": pin.__version__, "coordinates": coordinates, "frames": links,
            "states": states}
     path = os.path.join(HERE, "robots", name + ".json")
     with open(path, "w") as f:
@@ -90,4 +107,4 @@ def record(name):
 
 if __name__ == "__main__":
     for r in ROBOTS:
-        record(r)
+        record(*r)

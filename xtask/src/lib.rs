@@ -33,6 +33,9 @@ pub fn refresh() -> Result<Vec<PathBuf>> {
 /// commits (`robots/src/<name>.rs`).
 pub const ROBOTS: &[&str] = &["panda", "ur5", "solo12"];
 
+/// The robots kane-robots also commits with a floating base, as `<name>_floating`.
+pub const FLOATING_ROBOTS: &[&str] = &["solo12"];
+
 /// Where kane-robots keeps the URDF files and the generated modules, relative to the root.
 pub const ROBOTS_DIR: &str = "robots";
 
@@ -56,6 +59,11 @@ pub fn refresh_robots(root: &Path) -> Result<Vec<PathBuf>> {
     generator.out_dir(root.join(ROBOTS_DIR).join("src"));
     for name in ROBOTS {
         generator.system_with(robot_system(root, name)?, robot_options());
+    }
+    for name in FLOATING_ROBOTS {
+        let file = root.join(ROBOTS_DIR).join("urdf").join(format!("{name}.urdf"));
+        let system = kane_sym::urdf::Import::new().floating_base(true).name(&format!("{name}_floating")).file(file)?;
+        generator.system_with(system, robot_options());
     }
     written(generator)
 }

@@ -6,7 +6,7 @@
 //! assert_eq!(panda.coordinate_names().len(), 9);
 //! ```
 //!
-//! What a file becomes (fixed base):
+//! What a file becomes (fixed base; "Floating base" below frees the root):
 //! - **Joints**: one coordinate per `revolute`, `continuous` or `prismatic` joint, named as the
 //!   joint (made a valid name: other characters become `_`); its speed `u_<joint>` with
 //!   `q' = u`; its effort, an input `tau_<joint>` (a torque about the axis, a force along it)
@@ -27,6 +27,20 @@
 //! - **Numbers**: exact decimals, so the derivation folds them. Sines and cosines of the
 //!   `rpy` angles are not rational; they enter as the shortest decimals of their `f64` values
 //!   (an angle written `1.5708` is not π/2 and is not made so).
+//!
+//! # Floating base
+//!
+//! [`Import::floating_base`] frees the root link, as Pinocchio's `JointModelFreeFlyer`:
+//! coordinates `base_x, base_y, base_z` (the root link's origin in the world) and the unit
+//! quaternion `base_qx, base_qy, base_qz, base_qw` (root link to world, Hamilton, scalar
+//! last), first; speeds `base_vx, base_vy, base_vz` (the origin's velocity) and
+//! `base_wx, base_wy, base_wz` (the angular velocity), both in the root link's axes, first;
+//! inputs `base_fx, base_fy, base_fz` and `base_mx, base_my, base_mz`, the force at the
+//! origin and the torque on the root link in its axes (the base's generalized forces: zero
+//! for a robot nothing pushes, what `inverse_dynamics` returns for the base). Kinematics:
+//! `p' = R(q) v`, `q' = q ⊗ (0, ω) / 2`, which keeps `|q|` constant on an exact motion;
+//! `R(q)` is the rotation of a unit quaternion, so a simulation normalizes `q` after each
+//! step. The speeds' accelerations are those of the body-axis components, Pinocchio's `a`.
 //!
 //! Bad files are refused with [`KaneError::Urdf`] naming the element: malformed XML, a
 //! missing or undeclared parent or child, a loop, two roots, an unsupported joint type, a
@@ -50,6 +64,7 @@ use symbolica::atom::{Atom, AtomCore};
 #[derive(Clone, Debug, Default)]
 pub struct Import {
     damping: bool,
+    floating: bool,
     name: Option<String>,
 }
 
@@ -62,6 +77,14 @@ impl Import {
     /// Apply each joint's `<dynamics damping>` as a viscous effort `−d u`.
     pub fn damping(&mut self, on: bool) -> &mut Self {
         self.damping = on;
+        self
+    }
+
+    /// Let the root link float free (a legged robot, a humanoid): its pose becomes seven
+    /// coordinates and its twist six speeds, as Pinocchio's `JointModelFreeFlyer` has them
+    /// (the module's documentation, "Floating base").
+    pub fn floating_base(&mut self, on: bool) -> &mut Self {
+        self.floating = on;
         self
     }
 
@@ -91,8 +114,59 @@ impl Import {
             Some(n) => n.clone(),
             None => module_name(&description.name),
         };
-        Builder { reader: &reader, description: &description, tree: &tree, damping: self.damping }.system(&name)
+        let builder = Builder { reader: &reader, description: &description, tree: &tree, damping: self.damping };
+        builder.system(&name, self.floating)
     }
+}
+
+/// A free-floating base: its frame and origin, and the wrench inputs that act on it.
+struct FreeBase {
+    frame: Frame,
+    point: Point,
+    force: [Atom; 3],
+    torque: [Atom; 3],
+}
+
+/// The free-flyer's symbols and kinematics (the module's documentation, "Floating base").
+fn free_base(s: &mut System, root: &str) -> Result<FreeBase> {
+    fn declare(s: &mut System, list: &[&str], what: fn(&mut System, &str) -> Result<Atom>) -> Result<[Atom; 3]> {
+        let v = list.iter().map(|n| what(s, &format!("base_{n}"))).collect::<Result<Vec<_>>>()?;
+        Ok([v[0].clone(), v[1].clone(), v[2].clone()])
+    }
+    let p = declare(s, &["x", "y", "z"], System::coordinate)?;
+    let [x, y, z] = declare(s, &["qx", "qy", "qz"], System::coordinate)?;
+    let qw = s.coordinate("base_qw")?;
+    let v = declare(s, &["vx", "vy", "vz"], System::speed)?;
+    let w = declare(s, &["wx", "wy", "wz"], System::speed)?;
+    let force = declare(s, &["fx", "fy", "fz"], System::input)?;
+    let torque = declare(s, &["mx", "my", "mz"], System::input)?;
+    let (one, two) = (Atom::num(1), Atom::num(2));
+    // R(q): the columns are the base's axes in world coordinates.
+    let r = [
+        [&one - &two * &(&y * &y + &z * &z), &two * &(&x * &y - &z * &qw), &two * &(&x * &z + &y * &qw)],
+        [&two * &(&x * &y + &z * &qw), &one - &two * &(&x * &x + &z * &z), &two * &(&y * &z - &x * &qw)],
+        [&two * &(&x * &z - &y * &qw), &two * &(&y * &z + &x * &qw), &one - &two * &(&x * &x + &y * &y)],
+    ]
+    .map(|row| row.map(|e| e.expand()));
+    let n = s.inertial_frame();
+    let frame = s.orient_free(root, n, transpose(&r), w.clone())?;
+    let (origin, at) = (s.origin(), Vector::from_components(n, p.clone()));
+    let point = s.point_tracked(root, origin, at, Vector::from_components(frame, v.clone()))?;
+    for i in 0..3 {
+        let rate = (0..3).fold(Atom::num(0), |acc, j| acc + &r[i][j] * &v[j]);
+        s.kinematic(&p[i], rate.expand())?;
+    }
+    // q' = q ⊗ (0, ω) / 2, with q = (x, y, z, w).
+    let rates = [
+        &qw * &w[0] + &y * &w[2] - &z * &w[1],
+        &qw * &w[1] + &z * &w[0] - &x * &w[2],
+        &qw * &w[2] + &x * &w[1] - &y * &w[0],
+        -(&x * &w[0] + &y * &w[1] + &z * &w[2]),
+    ];
+    for (qi, rate) in [&x, &y, &z, &qw].into_iter().zip(rates) {
+        s.kinematic(qi, (rate / Atom::num(2)).expand())?;
+    }
+    Ok(FreeBase { frame, point, force, torque })
 }
 
 /// A valid module name from a robot's name: lower case, other characters as `_`.
@@ -208,23 +282,30 @@ struct JointSymbols {
 }
 
 impl Builder<'_> {
-    fn system(&self, name: &str) -> Result<System> {
+    fn system(&self, name: &str, floating: bool) -> Result<System> {
         let d = self.description;
         let mut s = System::new(name)?;
-        s.set_title(&format!("{} (from URDF)", d.name));
+        let base = if floating { " (from URDF, floating base)" } else { " (from URDF)" };
+        s.set_title(&format!("{}{base}", d.name));
         s.set_simplification(crate::Simplification::Structural);
+        let free = if floating { Some(free_base(&mut s, &d.links[self.tree.root].name)?) } else { None };
         let symbols = self.declare(&mut s)?;
+        if free.is_none() && symbols.iter().all(Option::is_none) {
+            return Err(self.reader.error(
+                format!("robot `{}`", d.name),
+                "has no movable joint: on a fixed base nothing moves (a free-floating base is not supported yet)",
+            ));
+        }
         let n = s.inertial_frame();
         let identity_pose = (crate::frame::identity(), [Atom::num(0), Atom::num(0), Atom::num(0)]);
-        let ground = Placed { frame: n, point: s.origin(), anchor: s.origin(), body: 0, in_body: identity_pose };
+        let (root_frame, root_point) = free.as_ref().map_or((n, s.origin()), |b| (b.frame, b.point));
+        let ground =
+            Placed { frame: root_frame, point: root_point, anchor: root_point, body: 0, in_body: identity_pose };
         let mut placed: Vec<Option<Placed>> = vec![None; d.links.len()];
         placed[self.tree.root] = Some(ground);
-        let mut bodies = vec![Body {
-            frame: n,
-            point: s.origin(),
-            name: d.links[self.tree.root].name.clone(),
-            mass: MassProperties::none(),
-        }];
+        let root_name = d.links[self.tree.root].name.clone();
+        let mut bodies =
+            vec![Body { frame: root_frame, point: root_point, name: root_name, mass: MassProperties::none() }];
         for &j in &self.tree.order {
             let parent = placed[d.joints[j].parent].clone().expect("parents are placed first");
             let child = self.place(&mut s, j, &parent, symbols[j].as_ref(), &mut bodies)?;
@@ -241,7 +322,9 @@ impl Builder<'_> {
             let props = MassProperties::of(inertial).moved(&at.in_body.0, &at.in_body.1);
             bodies[at.body].mass = bodies[at.body].mass.merged(&props);
         }
-        for body in bodies.iter().skip(1).filter(|b| !b.mass.mass.is_zero()) {
+        // On a fixed base the root's body is the ground; on a floating one it moves.
+        let moving = if floating { 0 } else { 1 };
+        for body in bodies.iter().skip(moving).filter(|b| !b.mass.mass.is_zero()) {
             let center = s.point_at(
                 &format!("{}_com", body.name),
                 body.point,
@@ -259,8 +342,13 @@ impl Builder<'_> {
         }
         for &j in &self.tree.order {
             if let Some(sym) = &symbols[j] {
-                self.efforts(&mut s, j, sym, &placed, &bodies)?;
+                self.efforts(&mut s, j, sym, &placed, &bodies, floating)?;
             }
+        }
+        if let Some(b) = &free {
+            // The base's generalized forces: a force at its origin and a torque, in its axes.
+            s.force(b.point, Vector::from_components(b.frame, b.force.clone()))?;
+            s.torque(b.frame, Vector::from_components(b.frame, b.torque.clone()))?;
         }
         Ok(s)
     }
@@ -392,6 +480,7 @@ impl Builder<'_> {
         sym: &JointSymbols,
         placed: &[Option<Placed>],
         bodies: &[Body],
+        floating: bool,
     ) -> Result<()> {
         let joint = &self.description.joints[j];
         let child = placed[joint.child].as_ref().expect("placed");
@@ -403,7 +492,7 @@ impl Builder<'_> {
         }
         // The axis's components are the same in the joint frame and the child's frame.
         let on_child = Vector::from_components(child.frame, axis.clone().map(|k| (&k * &effort).expand()));
-        let grounded = parent.body == 0;
+        let grounded = parent.body == 0 && !floating;
         match joint.kind {
             JointKind::Revolute => {
                 s.torque(child.frame, on_child.clone())?;
