@@ -4,8 +4,8 @@ with the header-only API (a Model built by the wheel's shared library must not c
 code compiled with -march=native: Eigen's alignment differs). Also the timing state: the
 first state of tests/reference/robots/<robot>.json, which kane's timing uses too.
 
-usage: export_robot.py <urdf> <fixture.json>  -> stdout
-  nv
+usage: export_robot.py <urdf> <fixture.json> [--floating]  -> stdout
+  nq nv joints
   per joint: <parent> <type> <axis x y z> <R (9, row-major)> <p (3)> <mass> <lever (3)> <I (6: xx xy yy xz yz zz)>
   q, v, a, tau (one line each)
 """
@@ -14,16 +14,17 @@ import sys
 
 import pinocchio as pin
 
-model = pin.buildModelFromUrdf(sys.argv[1])
+floating = "--floating" in sys.argv[3:]
+model = pin.buildModelFromUrdf(sys.argv[1], pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(sys.argv[1])
 state = json.load(open(sys.argv[2]))["states"][0]
-print(model.nv)
+print(model.nq, model.nv, model.njoints - 1)
 for i in range(1, model.njoints):
     j = model.joints[i]
     kind = j.shortname().replace("JointModel", "")
     axis = [0.0, 0.0, 0.0]
     if kind in ("RevoluteUnaligned", "PrismaticUnaligned"):
         axis = list(j.extract().axis)
-    elif kind not in ("RX", "RY", "RZ", "PX", "PY", "PZ"):
+    elif kind not in ("RX", "RY", "RZ", "PX", "PY", "PZ", "FreeFlyer"):
         sys.exit(f"joint {model.names[i]}: {kind} is not exported")
     M = model.jointPlacements[i]
     I = model.inertias[i]

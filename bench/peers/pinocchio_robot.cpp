@@ -21,6 +21,7 @@ static JointIndex add_joint(Model &model, JointIndex parent, const std::string &
   if (kind == "PX") return model.addJoint(parent, JointModelPX(), place, name);
   if (kind == "PY") return model.addJoint(parent, JointModelPY(), place, name);
   if (kind == "PZ") return model.addJoint(parent, JointModelPZ(), place, name);
+  if (kind == "FreeFlyer") return model.addJoint(parent, JointModelFreeFlyer(), place, name);
   if (kind == "RevoluteUnaligned") return model.addJoint(parent, JointModelRevoluteUnaligned(axis), place, name);
   if (kind == "PrismaticUnaligned") return model.addJoint(parent, JointModelPrismaticUnaligned(axis), place, name);
   std::fprintf(stderr, "unknown joint type %s\n", kind.c_str());
@@ -46,10 +47,10 @@ template <class F> static double best_ns(F f) {
 }
 
 int main() {
-  int nv;
-  std::cin >> nv;
+  int nq, nv, njoints;
+  std::cin >> nq >> nv >> njoints;
   Model model;
-  for (int i = 0; i < nv; i++) {
+  for (int i = 0; i < njoints; i++) {
     int parent;
     std::string kind;
     Eigen::Vector3d axis, p, lever;
@@ -64,8 +65,9 @@ int main() {
     model.appendBodyToJoint(j, Inertia(mass, lever, inertia), SE3::Identity());
   }
   Data data(model);
-  Eigen::VectorXd q(nv), v(nv), a(nv), tau(nv);
-  for (auto *x : {&q, &v, &a, &tau})
+  Eigen::VectorXd q(nq), v(nv), a(nv), tau(nv);
+  for (int k = 0; k < nq; k++) std::cin >> q[k];
+  for (auto *x : {&v, &a, &tau})
     for (int k = 0; k < nv; k++) std::cin >> (*x)[k];
   const double t_aba = best_ns([&] { aba(model, data, q, v, tau); });
   const double t_rnea = best_ns([&] { rnea(model, data, q, v, a); });

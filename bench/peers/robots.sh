@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # kane's generated robots against Pinocchio's ABA, RNEA and CRBA, side by side on this machine:
 #
-#   bench/peers/robots.sh [robot ...]        default: panda ur5 solo12
+#   bench/peers/robots.sh [robot ...]        default: panda ur5 solo12 solo12_floating
 #
 # Pinocchio 4.1 (pip `pin`, header-only templates, -O3 -march=native) and kane's committed
 # modules (robots/src, release, -C target-cpu=native) at the same state, the first of
@@ -13,7 +13,7 @@ root="$(cd "$here/../.." && pwd)"
 venv="${PEERS_VENV:-$here/.venv}"
 work="$root/target/peers"
 robots=("$@")
-[ ${#robots[@]} -gt 0 ] || robots=(panda ur5 solo12)
+[ ${#robots[@]} -gt 0 ] || robots=(panda ur5 solo12 solo12_floating)
 mkdir -p "$work"
 [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
 "$venv/bin/pip" install -q "pin==4.1.0" "cmeel-eigen"
@@ -31,7 +31,10 @@ echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs); $(date 
 printf '%-8s %-18s %10s %10s %8s\n' robot function kane_ns pinocchio_ns speedup
 for r in "${robots[@]}"; do
   fixture="$root/tests/reference/robots/$r.json"
-  "$venv/bin/python" "$here/export_robot.py" "$root/robots/urdf/$r.urdf" "$fixture" >"$work/$r.model"
+  urdf="${r%_floating}"
+  floating=""
+  [ "$urdf" = "$r" ] || floating="--floating"
+  "$venv/bin/python" "$here/export_robot.py" "$root/robots/urdf/$urdf.urdf" "$fixture" $floating >"$work/$r.model"
   pin_out="$("$work/pinocchio_robot" <"$work/$r.model")"
   kane_out="$("$root/target/native/release/examples/timing" "$r" "$fixture")"
   read -r _ pa _ pr _ pc <<<"$(sed -n 1p <<<"$pin_out")"

@@ -3,7 +3,7 @@
 //! (iterations doubled past 50 ms, then the best of 5 rounds). `bench/peers/robots.sh` runs
 //! both side by side, built with `-C target-cpu=native` and `-O3 -march=native`.
 //!
-//! usage: timing <panda|ur5|solo12> <fixture.json>  -> "u_dot <ns> inverse_dynamics <ns> mass_matrix <ns>", then u'
+//! usage: timing <panda|ur5|solo12|solo12_floating> <fixture.json>  -> "u_dot <ns> inverse_dynamics <ns> mass_matrix <ns>", then u'
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -69,6 +69,7 @@ fn main() {
         "panda" => time_robot!(panda, state),
         "ur5" => time_robot!(ur5, state),
         "solo12" => time_robot!(solo12, state),
+        "solo12_floating" => time_robot!(solo12_floating, state),
         other => {
             eprintln!("unknown robot `{other}`");
             std::process::exit(2);
