@@ -79,6 +79,7 @@ pub fn loglog(
         .y_desc(y_desc)
         .x_labels(30)
         .y_labels(30)
+        .light_line_style(BLACK.mix(0.03))
         .x_label_formatter(&|v| tick(*v))
         .y_label_formatter(&|v| tick(*v))
         .draw()?;
