@@ -124,3 +124,32 @@ fn the_functions_agree_with_each_other() {
         assert!(relative(&back, &a) <= BOUND, "u_dot(inverse_dynamics(a)) = {back:?}, not {a:?}");
     }
 }
+
+/// The floating base's quaternion is a unit-norm group: `normalize_coordinates` (which the
+/// `Model` impl's `normalize` calls, before every simulation step) removes a drift, and
+/// `unit_norm_residuals` reports it. The rest of `q` is left alone.
+#[test]
+fn the_floating_base_quaternion_is_kept_unit() {
+    use kane_runtime::Model;
+    use solo12_floating as m;
+    assert_eq!(m::UNIT_NORM, [&[3usize, 4, 5, 6][..]]);
+    let f = fixture("solo12_floating");
+    let mut q: [f64; m::NQ] = vector(&f["states"][0]["q"]);
+    let before = q;
+    let mut residual = [0.0; 1];
+    m::unit_norm_residuals(&q, &mut residual);
+    // The fixture's quaternion is unit to rounding: a few ulps of 1.
+    assert!(residual[0].abs() <= 8.0 * f64::EPSILON, "{residual:?}");
+    q[3..7].iter_mut().for_each(|x| *x *= 1.0 + 1e-6);
+    m::unit_norm_residuals(&q, &mut residual);
+    assert!((residual[0] - 2e-6).abs() < 1e-9, "the residual reports the drift: {residual:?}");
+    assert!(m::Model.normalize(&mut q), "a drifted quaternion moves");
+    m::unit_norm_residuals(&q, &mut residual);
+    assert!(residual[0].abs() <= 8.0 * f64::EPSILON, "normalized: {residual:?}");
+    for k in (0..m::NQ).filter(|k| !(3..7).contains(k)) {
+        assert_eq!(q[k], before[k], "coordinate {k} is not in the group");
+    }
+    for k in 3..7 {
+        assert!((q[k] - before[k]).abs() <= 4.0 * f64::EPSILON, "the direction is kept");
+    }
+}

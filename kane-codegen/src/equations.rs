@@ -111,6 +111,9 @@ pub struct Equations {
     pub linearization: Option<Vec<usize>>,
     /// Kinetic and potential energy `[T, V]` (emitted as `energy`), when wanted and defined.
     pub energy: Option<[NodeId; 2]>,
+    /// Groups of coordinates (indices into `q`) of unit norm: emitted as
+    /// `normalize_coordinates` and `unit_norm_residuals` when not empty.
+    pub unit_norm: Vec<Vec<usize>>,
     /// Names of the frames the kinematic outputs report, in their order (emitted as `NF` and
     /// `FRAMES` when not empty).
     pub frames: Vec<String>,

@@ -227,6 +227,13 @@ pub trait Model {
         Err(EvalError::NotGenerated { output: "linearize" })
     }
 
+    /// Called by simulations before each step: divide the model's unit-norm groups of
+    /// coordinates (a free base's quaternion) by their norms, removing the integrator's drift.
+    /// Returns whether `q` moved. Models without such groups do nothing.
+    fn normalize(&self, _q: &mut [f64]) -> bool {
+        false
+    }
+
     /// Called by integrators before each step from `(t, q)`: a model made of pieces
     /// ([`Partitioned`](crate::Partitioned)) fixes its piece for the step. Returns whether the
     /// piece changed. Generated models have one piece and do nothing.

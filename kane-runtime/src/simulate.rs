@@ -196,6 +196,7 @@ pub fn simulate(model: &dyn Model, sim: &Simulation, inputs_at: &dyn Fn(f64, &mu
         }
         fn begin_step(&mut self, t: f64, x: &mut [f64]) -> bool {
             (self.inputs_at)(t, &mut self.w);
+            let normalized = self.model.normalize(&mut x[..self.nq]);
             let changed = self.model.begin_step(t, &x[..self.nq], &self.sim.params, &self.w);
             let projected = match self.sim.stabilization {
                 Stabilization::None | Stabilization::Baumgarte { .. } => false,
@@ -204,7 +205,7 @@ pub fn simulate(model: &dyn Model, sim: &Simulation, inputs_at: &dyn Fn(f64, &mu
                     project(self.model, t, x, &self.sim.params, &self.w)
                 }
             };
-            changed || projected
+            changed || projected || normalized
         }
     }
     let mut rhs = ModelRhs { model, sim, inputs_at, w: sim.inputs.clone(), nq, projections: 0 };

@@ -136,6 +136,7 @@ pub fn derive(system: &System, options: &Options) -> Result<Derived> {
     if options.linearization {
         equations.linearization = Some(eqs.dependent_coordinates()?);
     }
+    equations.unit_norm = system.unit_norm.clone();
     let closed_form = matches!(sol.u_dot, kane::Accelerations::Explicit(_));
     Ok(Derived { equations, derive_seconds, lower_seconds: t1.elapsed().as_secs_f64(), closed_form })
 }

@@ -329,6 +329,7 @@ fn lower_guarded(
         residual_velocity,
         linearization: None,
         energy,
+        unit_norm: vec![],
         frames: if outputs.iter().any(|o| o.name == "forward_kinematics" || o.name == "frame_jacobian") {
             frame_names.to_vec()
         } else {

@@ -131,6 +131,8 @@ pub struct System {
     pub(crate) gravity_loads: Vec<usize>,
     /// Frames whose poses and Jacobians the generated code reports ([`System::kinematic_frame`]).
     pub(crate) kinematic_frames: Vec<(String, Frame, Point)>,
+    /// Groups of coordinates of unit norm ([`System::unit_norm`]), as coordinate indices.
+    pub(crate) unit_norm: Vec<Vec<usize>>,
 }
 
 impl System {
@@ -159,6 +161,7 @@ impl System {
             dependent_coordinates: None,
             gravity_loads: vec![],
             kinematic_frames: vec![],
+            unit_norm: vec![],
         })
     }
 
@@ -546,6 +549,21 @@ impl System {
         }
         self.position(origin, self.origin)?;
         self.kinematic_frames.push((name.into(), frame, origin));
+        Ok(())
+    }
+
+    /// Declare that `coordinates` (a unit quaternion, say) have unit norm: their kinematic
+    /// equations keep the norm, and the generated code gets `normalize_coordinates` (and the
+    /// `Model` impl `normalize`, which kane-runtime's simulations call before every step) to
+    /// remove the integrator's drift from it, and `unit_norm_residuals` to report it.
+    pub fn unit_norm(&mut self, coordinates: &[&Atom]) -> Result<()> {
+        let group = coordinates.iter().map(|q| self.coordinate_index(q)).collect::<Result<Vec<_>>>()?;
+        if group.is_empty() || self.unit_norm.iter().flatten().any(|i| group.contains(i)) {
+            return Err(KaneError::ConstraintMismatch {
+                detail: "a unit-norm group needs coordinates that are in no other group".into(),
+            });
+        }
+        self.unit_norm.push(group);
         Ok(())
     }
 

@@ -2888,6 +2888,35 @@ fn solve_spd<const N: usize>(
     Ok(())
 }
 
+/// Groups of coordinates of unit norm (indices into `q`): base_qx, base_qy, base_qz, base_qw.
+#[allow(dead_code)]
+pub const UNIT_NORM: [&[usize]; 1] = [&[3, 4, 5, 6]];
+
+/// Divide each unit-norm group of `q` by its norm, removing an integrator's drift from it
+/// (the kinematic equations keep the norm; a numerical integration does not, exactly).
+/// Returns whether anything moved; a group of zero norm is left as it is.
+#[allow(dead_code)]
+pub fn normalize_coordinates(q: &mut [f64; NQ]) -> bool {
+    let mut moved = false;
+    for group in UNIT_NORM {
+        let norm2: f64 = group.iter().map(|&i| q[i] * q[i]).sum();
+        if norm2 > 0.0 && norm2 != 1.0 {
+            let norm = ::libm::sqrt(norm2);
+            group.iter().for_each(|&i| q[i] /= norm);
+            moved = true;
+        }
+    }
+    moved
+}
+
+/// `|q_group|^2 - 1` per unit-norm group: zero on an exact motion, the drift otherwise.
+#[allow(dead_code)]
+pub fn unit_norm_residuals(q: &[f64; NQ], out: &mut [f64; 1]) {
+    for (r, group) in out.iter_mut().zip(UNIT_NORM) {
+        *r = group.iter().map(|&i| q[i] * q[i]).sum::<f64>() - 1.0;
+    }
+}
+
 /// The mass matrix `M(q)` (the paper's `Q` of `F* = -Q u' - L`), row-major over
 /// [`SPEEDS`] (`out[r * NU + s] = M[r][s]`), symmetric and positive definite. In SI units:
 /// kg, kg m and kg m^2 for pairs of translational and rotational speeds. For a model with
@@ -21946,5 +21975,8 @@ impl kane_runtime::Model for Model {
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
+    }
+    fn normalize(&self, q: &mut [f64]) -> bool {
+        fixed_mut(q, "q").is_ok_and(normalize_coordinates)
     }
 }

@@ -3,7 +3,7 @@
 use super::ast::{self, Splices};
 use super::counts::OpCounts;
 use super::expr::{Body, body};
-use super::{Config, EmitError};
+use super::{Config, EmitError, MathBackend};
 use crate::equations::{Accelerations, Corrected, Equations};
 use crate::ir::{NodeId, Var, VarKind};
 use crate::rational::Precision;
@@ -144,7 +144,7 @@ pub(super) fn docs(text: &str) -> TokenStream {
 ///     parameters: vec!["k".into()], inputs: vec![], graph: g,
 ///     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![acc]), u_dot_corrected: None,
 ///     constraint_forces: None, constraint_matrix: vec![], residual_position: vec![], residual_velocity: vec![],
-///     linearization: None, energy: None, frames: vec![], outputs: vec![],
+///     linearization: None, energy: None, unit_norm: vec![], frames: vec![], outputs: vec![],
 /// };
 /// let src = kane_codegen::emit(&eqs, &Config::new()).unwrap();
 /// assert!(src.contains("out[0] = -(k * x);"));
@@ -697,6 +697,10 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         uses.push(("energy", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
 
+    if !eqs.unit_norm.is_empty() {
+        items.extend(unit_norm_fns(eqs, cfg)?);
+    }
+
     // Further functions of the state, each from its table entry.
     for o in &eqs.outputs {
         let (item, c, ps, ws) = output_fn(eqs, o, &func, &idents, &splices, &ty)?;
@@ -769,6 +773,56 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     writeln!(out).unwrap();
     out.push_str(&space_items(&prettyplease::unparse(&file)));
     Ok(Emitted { source: out, counts: counts.into_iter().map(|(n, c)| (n.to_string(), c)).collect() })
+}
+
+/// `normalize_coordinates` and `unit_norm_residuals` for the unit-norm groups of coordinates.
+fn unit_norm_fns(eqs: &Equations, cfg: &Config) -> Result<TokenStream, EmitError> {
+    let nq = eqs.coordinates.len();
+    if eqs.unit_norm.iter().flatten().any(|&i| i >= nq) {
+        return Err(EmitError::Shape(format!("a unit-norm group names a coordinate beyond {nq}")));
+    }
+    let ty = format_ident!("{}", cfg.precision.type_name());
+    let sqrt = match (cfg.math, cfg.precision) {
+        (MathBackend::Libm, Precision::F64) => quote!(::libm::sqrt),
+        (MathBackend::Libm, Precision::F32) => quote!(::libm::sqrtf),
+        (MathBackend::Std, _) => quote!(#ty::sqrt),
+    };
+    let n = lit(eqs.unit_norm.len());
+    let groups = eqs.unit_norm.iter().map(|g| {
+        let idx = g.iter().map(|i| lit(*i));
+        quote!(&[#(#idx),*])
+    });
+    let names: Vec<String> = eqs
+        .unit_norm
+        .iter()
+        .map(|g| g.iter().map(|&i| eqs.coordinates[i].as_str()).collect::<Vec<_>>().join(", "))
+        .collect();
+    let doc_groups = format!(" Groups of coordinates of unit norm (indices into `q`): {}.", names.join("; "));
+    Ok(quote! {
+        #[doc = #doc_groups]
+        pub const UNIT_NORM: [&[usize]; #n] = [#(#groups),*];
+        /// Divide each unit-norm group of `q` by its norm, removing an integrator's drift from it
+        /// (the kinematic equations keep the norm; a numerical integration does not, exactly).
+        /// Returns whether anything moved; a group of zero norm is left as it is.
+        pub fn normalize_coordinates(q: &mut [#ty; NQ]) -> bool {
+            let mut moved = false;
+            for group in UNIT_NORM {
+                let norm2: #ty = group.iter().map(|&i| q[i] * q[i]).sum();
+                if norm2 > 0.0 && norm2 != 1.0 {
+                    let norm = #sqrt(norm2);
+                    group.iter().for_each(|&i| q[i] /= norm);
+                    moved = true;
+                }
+            }
+            moved
+        }
+        /// `|q_group|^2 - 1` per unit-norm group: zero on an exact motion, the drift otherwise.
+        pub fn unit_norm_residuals(q: &[#ty; NQ], out: &mut [#ty; #n]) {
+            for (r, group) in out.iter_mut().zip(UNIT_NORM) {
+                *r = group.iter().map(|&i| q[i] * q[i]).sum::<#ty>() - 1.0;
+            }
+        }
+    })
 }
 
 /// One [`Output`](crate::Output): its function, op counts, and the parameters and inputs it
@@ -1076,6 +1130,15 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
     } else {
         quote!()
     };
+    let normalize_item = if eqs.unit_norm.is_empty() {
+        quote!()
+    } else {
+        quote! {
+            fn normalize(&self, q: &mut [f64]) -> bool {
+                fixed_mut(q, "q").is_ok_and(normalize_coordinates)
+            }
+        }
+    };
     let energy_arm = if eqs.energy.is_some() {
         quote!()
     } else {
@@ -1148,6 +1211,7 @@ fn model_impl(eqs: &Equations, rt: &TokenStream, uses: &[(&str, Vec<usize>, Vec<
             #constraint_items
             #lin_items
             #energy_items
+            #normalize_item
             #corrected_items
         }
     }
@@ -1190,6 +1254,7 @@ mod tests {
             residual_velocity: vec![],
             linearization: None,
             energy: None,
+            unit_norm: vec![],
             frames: vec![],
             outputs: vec![],
         }

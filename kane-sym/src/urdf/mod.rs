@@ -39,8 +39,10 @@
 //! origin and the torque on the root link in its axes (the base's generalized forces: zero
 //! for a robot nothing pushes, what `inverse_dynamics` returns for the base). Kinematics:
 //! `p' = R(q) v`, `q' = q ⊗ (0, ω) / 2`, which keeps `|q|` constant on an exact motion;
-//! `R(q)` is the rotation of a unit quaternion, so a simulation normalizes `q` after each
-//! step. The speeds' accelerations are those of the body-axis components, Pinocchio's `a`.
+//! `R(q)` is the rotation of a unit quaternion, so the quaternion is a unit-norm group
+//! ([`System::unit_norm`]): the module's `normalize_coordinates` removes an integrator's
+//! drift (kane-runtime's simulations call it before every step) and `unit_norm_residuals`
+//! reports it. The speeds' accelerations are those of the body-axis components, Pinocchio's `a`.
 //!
 //! Bad files are refused with [`KaneError::Urdf`] naming the element: malformed XML, a
 //! missing or undeclared parent or child, a loop, two roots, an unsupported joint type, a
@@ -166,6 +168,7 @@ fn free_base(s: &mut System, root: &str) -> Result<FreeBase> {
     for (qi, rate) in [&x, &y, &z, &qw].into_iter().zip(rates) {
         s.kinematic(qi, (rate / Atom::num(2)).expand())?;
     }
+    s.unit_norm(&[&x, &y, &z, &qw])?;
     Ok(FreeBase { frame, point, force, torque })
 }
 
