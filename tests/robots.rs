@@ -142,6 +142,8 @@ fn the_floating_base_quaternion_is_kept_unit() {
     assert!(residual[0].abs() <= 8.0 * f64::EPSILON, "{residual:?}");
     q[3..7].iter_mut().for_each(|x| *x *= 1.0 + 1e-6);
     m::unit_norm_residuals(&q, &mut residual);
+    // (1 + 1e-6)^2 - 1 = 2e-6 + 1e-12, plus the few-ulp residual above: 1e-9 separates
+    // reporting the drift from missing it.
     assert!((residual[0] - 2e-6).abs() < 1e-9, "the residual reports the drift: {residual:?}");
     assert!(m::Model.normalize(&mut q), "a drifted quaternion moves");
     m::unit_norm_residuals(&q, &mut residual);

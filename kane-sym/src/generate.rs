@@ -125,13 +125,18 @@ pub fn derive(system: &System, options: &Options) -> Result<Derived> {
         scened = options.scene.apply(system)?;
         &scened
     };
+    crate::joint_space::check(system, options.joint_space)?;
     let eqs = kane::derive_with(system, options.energy)?;
     let constraint_forces = options.constraint_forces && eqs.n_independent < eqs.n_speeds();
     let sol = eqs.solve_outputs(options.inversion, constraint_forces, options.stabilization)?;
     let joint_space = crate::joint_space::derive(system, &eqs, options.joint_space)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let frames: Vec<String> = system.kinematic_frame_names().into_iter().map(String::from).collect();
+    let frames: Vec<String> = if options.joint_space.kinematics() {
+        system.kinematic_frame_names().into_iter().map(String::from).collect()
+    } else {
+        vec![]
+    };
     let mut equations = crate::lower::lower_all(&eqs, &sol, constraint_forces, options.energy, &joint_space, &frames)?;
     if options.linearization {
         equations.linearization = Some(eqs.dependent_coordinates()?);

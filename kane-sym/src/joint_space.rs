@@ -48,6 +48,10 @@ impl JointSpace {
             frame_jacobian: true,
         }
     }
+    /// Whether any kinematic function (over the kinematic frames) is wanted.
+    pub fn kinematics(&self) -> bool {
+        self.forward_kinematics || self.frame_jacobian
+    }
     /// Whether any is wanted.
     pub fn any(&self) -> bool {
         self.mass_matrix
@@ -169,15 +173,17 @@ pub(crate) fn derive(system: &crate::System, eqs: &KaneEquations, wanted: JointS
             atoms,
         });
     }
-    if wanted.forward_kinematics || wanted.frame_jacobian {
+    if wanted.kinematics() {
+        check(system, wanted)?;
         out.extend(kinematics(system, wanted, &speeds)?);
     }
     Ok(out)
 }
 
-/// Forward kinematics, and the frames' Jacobians and `J' u`, over the kinematic frames.
-fn kinematics(system: &crate::System, wanted: JointSpace, speeds: &[String]) -> Result<Vec<Entries>> {
-    if system.kinematic_frames.is_empty() {
+/// Refuse, before any derivation, what `wanted` cannot give for `system`: kinematics
+/// without kinematic frames.
+pub(crate) fn check(system: &crate::System, wanted: JointSpace) -> Result<()> {
+    if wanted.kinematics() && system.kinematic_frames.is_empty() {
         return Err(KaneError::Unsupported {
             what: format!(
                 "kinematics of `{}`: it declares no kinematic frames (System::kinematic_frame)",
@@ -185,6 +191,11 @@ fn kinematics(system: &crate::System, wanted: JointSpace, speeds: &[String]) -> 
             ),
         });
     }
+    Ok(())
+}
+
+/// Forward kinematics, and the frames' Jacobians and `J' u`, over the kinematic frames.
+fn kinematics(system: &crate::System, wanted: JointSpace, speeds: &[String]) -> Result<Vec<Entries>> {
     let poses = crate::simplify::with_level(system.simplification, || poses(system))?;
     let frames = system.kinematic_frame_names();
     let per_frame = |labels: &[String]| -> Vec<String> {

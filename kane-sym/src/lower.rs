@@ -230,7 +230,7 @@ pub fn lower_with_energy(
 }
 
 /// [`lower_with_energy`], with the joint-space functions `outputs` as well, over the
-/// kinematic frames `frame_names`.
+/// kinematic frames `frame_names` (empty when no kinematic function is wanted).
 pub(crate) fn lower_all(
     eqs: &KaneEquations,
     sol: &Solution,
@@ -330,11 +330,7 @@ fn lower_guarded(
         linearization: None,
         energy,
         unit_norm: vec![],
-        frames: if outputs.iter().any(|o| o.name == "forward_kinematics" || o.name == "frame_jacobian") {
-            frame_names.to_vec()
-        } else {
-            vec![]
-        },
+        frames: frame_names.to_vec(),
         outputs,
     })
 }
@@ -431,4 +427,28 @@ pub(crate) fn lower_atoms(eqs: &KaneEquations, atoms: &[Atom]) -> Result<(Graph,
 /// The code generator's view of a solved model (no energies).
 pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) -> Result<Equations> {
     lower_with_energy(eqs, sol, with_constraint_forces, false)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::big_rational_to_f64;
+
+    /// Against `f64` arithmetic on values it holds exactly or rounds once: 2 ulps is the
+    /// documented bound.
+    #[test]
+    fn big_rationals_round_to_their_nearest_f64() {
+        let close = |text: &str, want: f64| {
+            let got = big_rational_to_f64(text).expect(text);
+            assert!((got - want).abs() <= 2.0 * f64::EPSILON * want.abs(), "{text}: {got:e}, want {want:e}");
+        };
+        close("1/3", 1.0 / 3.0);
+        close("5", 5.0);
+        close("-7/2", -3.5);
+        close("123456789012345678901234567890123456789/1000", 1.2345678901234568e35);
+        close("2/100000000000000000000000000000000000000000", 2e-41);
+        close("-31415926535897932384626433832795/10000000000000000000000000000000", -std::f64::consts::PI);
+        assert_eq!(big_rational_to_f64("1/0"), None, "a zero denominator is not a number");
+        assert_eq!(big_rational_to_f64("x/3"), None);
+        assert_eq!(big_rational_to_f64(&format!("1{}", "0".repeat(400))), None, "beyond f64's range");
+    }
 }

@@ -185,6 +185,13 @@ impl Symbols {
         }
     }
 
+    /// Whether `expr` changes along a motion: it contains time, a coordinate or a speed.
+    pub(crate) fn varies(&self, expr: &Atom) -> bool {
+        expr.contains_symbol(self.time)
+            || self.coordinates.iter().any(|(_, q)| expr.contains_symbol(*q))
+            || self.has_speed(expr)
+    }
+
     /// Whether `expr` contains any generalized speed.
     pub(crate) fn has_speed(&self, expr: &Atom) -> bool {
         self.speeds.iter().any(|(_, s)| expr.contains_symbol(*s))

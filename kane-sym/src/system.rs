@@ -421,9 +421,9 @@ impl System {
         self.frames.check(parent)?;
         for c in dcm.iter().flatten() {
             self.symbols.check_known(c, &format!("the orientation of frame `{name}`"))?;
-            if self.symbols.has_speed(c) || self.symbols.coordinates.iter().any(|(_, q)| c.contains_symbol(*q)) {
+            if self.symbols.varies(c) {
                 return Err(KaneError::Unsupported {
-                    what: format!("frame `{name}`: a constant orientation that depends on the coordinates or speeds"),
+                    what: format!("frame `{name}`: a constant orientation that depends on time, coordinates or speeds"),
                 });
             }
         }

@@ -277,16 +277,19 @@ struct Builder<'a> {
     damping: bool,
 }
 
-/// Symbols of one movable joint.
+/// Symbols of one movable joint, and its exact unit axis.
 struct JointSymbols {
     q: Atom,
     u: Atom,
     tau: Atom,
+    axis: [Atom; 3],
 }
 
 impl Builder<'_> {
     fn system(&self, name: &str, floating: bool) -> Result<System> {
         let d = self.description;
+        self.check_inertials()?;
+        self.check_moves_mass()?;
         let mut s = System::new(name)?;
         let base = if floating { " (from URDF, floating base)" } else { " (from URDF)" };
         s.set_title(&format!("{}{base}", d.name));
@@ -296,7 +299,7 @@ impl Builder<'_> {
         if free.is_none() && symbols.iter().all(Option::is_none) {
             return Err(self.reader.error(
                 format!("robot `{}`", d.name),
-                "has no movable joint: on a fixed base nothing moves (a free-floating base is not supported yet)",
+                "has no movable joint: on a fixed base nothing moves (import it with a floating base)",
             ));
         }
         let n = s.inertial_frame();
@@ -314,12 +317,6 @@ impl Builder<'_> {
             let child = self.place(&mut s, j, &parent, symbols[j].as_ref(), &mut bodies)?;
             placed[d.joints[j].child] = Some(child);
         }
-        for link in &d.links {
-            if let Some(why) = link.inertial.as_ref().and_then(mass::unphysical) {
-                return Err(self.reader.error(format!("link `{}`", link.name), why));
-            }
-        }
-        self.check_moves_mass()?;
         for (l, link) in d.links.iter().enumerate() {
             let (Some(at), Some(inertial)) = (&placed[l], &link.inertial) else { continue };
             let props = MassProperties::of(inertial).moved(&at.in_body.0, &at.in_body.1);
@@ -374,11 +371,12 @@ impl Builder<'_> {
                 ));
             }
             taken.push((name.clone(), &joint.name));
+            let axis = self.unit_axis(&joint.axis, &format!("joint `{}`", joint.name))?;
             let q = s.coordinate(&name)?;
             let u = s.speed(&format!("u_{name}"))?;
             s.kinematic(&q, u.clone())?;
             let tau = s.input(&format!("tau_{name}"))?;
-            symbols[j] = Some(JointSymbols { q, u, tau });
+            symbols[j] = Some(JointSymbols { q, u, tau, axis });
         }
         Ok(symbols)
     }
@@ -394,7 +392,6 @@ impl Builder<'_> {
     ) -> Result<Placed> {
         let joint = &self.description.joints[j];
         let child_name = &self.description.links[joint.child].name;
-        let at = format!("joint `{}`", joint.name);
         let rotation = rpy_matrix(&joint.origin.rpy);
         let offset = joint.origin.xyz.clone().map(|v| v.exact);
         let frame = if joint.origin.rpy.iter().all(|v| v.exact.is_zero()) {
@@ -418,12 +415,11 @@ impl Builder<'_> {
             let in_body = (crate::frame::matmul(r, &rotation), std::array::from_fn(|i| &p[i] + &moved[i]));
             return Ok(Placed { frame, point, anchor: point, body: parent.body, in_body });
         };
-        let axis = self.unit_axis(&joint.axis, &at)?;
         let anchor = point;
         let (frame, point) = match joint.kind {
-            JointKind::Revolute => (s.orient_about(child_name, frame, axis, &sym.q)?, point),
+            JointKind::Revolute => (s.orient_about(child_name, frame, sym.axis.clone(), &sym.q)?, point),
             _ => {
-                let along = Vector::from_components(frame, axis.map(|k| &k * &sym.q));
+                let along = Vector::from_components(frame, sym.axis.clone().map(|k| &k * &sym.q));
                 (frame, s.point_at(child_name, point, along)?)
             }
         };
@@ -445,6 +441,16 @@ impl Builder<'_> {
         }
         let norm = norm2.sqrt();
         Ok(k.map(|c| (&c / &norm).expand()))
+    }
+
+    /// Every inertial element must be a body's ([`mass::unphysical`]).
+    fn check_inertials(&self) -> Result<()> {
+        for link in &self.description.links {
+            if let Some(why) = link.inertial.as_ref().and_then(mass::unphysical) {
+                return Err(self.reader.error(format!("link `{}`", link.name), why));
+            }
+        }
+        Ok(())
     }
 
     /// Every movable joint must carry mass: a link with nothing massive at or beyond it would
@@ -488,13 +494,12 @@ impl Builder<'_> {
         let joint = &self.description.joints[j];
         let child = placed[joint.child].as_ref().expect("placed");
         let parent = placed[joint.parent].as_ref().expect("placed");
-        let axis = self.unit_axis(&joint.axis, &format!("joint `{}`", joint.name))?;
         let mut effort = sym.tau.clone();
         if let (true, Some(d)) = (self.damping, &joint.damping) {
             effort -= &d.exact * &sym.u;
         }
         // The axis's components are the same in the joint frame and the child's frame.
-        let on_child = Vector::from_components(child.frame, axis.clone().map(|k| (&k * &effort).expand()));
+        let on_child = Vector::from_components(child.frame, sym.axis.clone().map(|k| (&k * &effort).expand()));
         let grounded = parent.body == 0 && !floating;
         match joint.kind {
             JointKind::Revolute => {
