@@ -36,6 +36,16 @@ fn committed_robots_are_fresh() {
     );
 }
 
+/// `docs/paper.md` (the paper's examples beside kane's printed forms) is what kane prints now.
+#[test]
+fn committed_paper_page_is_fresh() {
+    let changed = xtask::refresh_paper_page(&xtask::workspace_root()).unwrap();
+    assert!(
+        changed.is_empty(),
+        "docs/paper.md was stale and has been rewritten\nre-run the tests and commit it (or run `{REFRESH_COMMAND}`)"
+    );
+}
+
 /// Deriving the same model twice in one process, after other models, gives the same bytes.
 #[test]
 fn generation_is_deterministic_within_a_process() {
@@ -53,24 +63,19 @@ fn generation_is_deterministic_within_a_process() {
     assert_eq!(gen_all(), gen_all());
 }
 
-/// Snapshots of the emitted closed forms (doc lines) and of the whole generated source.
+/// Snapshots of the printed closed forms (the named program of `ClosedForms`, nothing else)
+/// and of the whole generated source.
 #[test]
 fn snapshots_of_generated_source() {
     for name in RUNTIME_MODELS {
-        let g =
-            derive_and_emit(&kane_sym::models::by_module_name(name).unwrap().unwrap(), &runtime_model_options(name))
-                .unwrap();
-        let closed_forms: String = g
-            .source
-            .lines()
-            .filter(|l| l.starts_with("/// - `"))
-            .map(|l| l.trim_start_matches("/// ").to_string() + "\n")
-            .collect();
-        insta::assert_snapshot!(format!("{name}_closed_forms"), closed_forms);
+        let system = kane_sym::models::by_module_name(name).unwrap().unwrap();
+        let options = runtime_model_options(name);
+        let derived = kane_sym::generate::derive(&system, &options).unwrap();
+        insta::assert_snapshot!(format!("{name}_closed_forms"), derived.closed_forms().text());
         // Whole sources for the models people read; the large pendulum chains and the bicycle are covered by
         // their committed files and the freshness test above.
         if !matches!(*name, "pendulum_cart_10" | "pendulum_cart_20" | "whipple_bicycle") {
-            insta::assert_snapshot!(format!("{name}_source"), g.source);
+            insta::assert_snapshot!(format!("{name}_source"), derived.emit(&options.codegen).unwrap().source);
         }
     }
 }

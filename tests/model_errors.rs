@@ -214,3 +214,22 @@ fn zoo_names_are_canonical() {
     assert!(kane_sym::models::by_name("pendulum_cart_0").is_none());
     assert_eq!(kane_sym::models::by_name("pendulum_cart_5").unwrap().unwrap().name(), "pendulum_cart_5");
 }
+
+/// A named quantity is checked when it is defined: its name like any declaration, its
+/// expression for symbols of the model, and a later declaration cannot take its name.
+#[test]
+fn bad_definitions_are_refused_at_once() {
+    let (mut s, x, v, _) = particle("bad_definition");
+    assert!(matches!(s.define("x", x.clone()).unwrap_err(), KaneError::DuplicateName { name } if name == "x"));
+    assert!(matches!(s.define("2x", x.clone()).unwrap_err(), KaneError::BadName { .. }));
+    let stranger = symbolica::parse!("somewhere_else::k");
+    match s.define("kx", &stranger * &x).unwrap_err() {
+        KaneError::UnknownSymbol { symbol, context } => {
+            assert_eq!(symbol, "somewhere_else::k");
+            assert!(context.contains("definition of `kx`"), "{context}");
+        }
+        e => panic!("wrong error {e}"),
+    }
+    s.define("xv", &x * &v).unwrap();
+    assert!(matches!(s.parameter("xv").unwrap_err(), KaneError::DuplicateName { name } if name == "xv"));
+}

@@ -9,8 +9,11 @@ use std::collections::HashMap;
 use symbolica::atom::AtomCore;
 
 fn solved(name: &str) -> (KaneEquations, Solution) {
-    let s = models::by_name(name).unwrap().unwrap();
-    let eqs = derive(&s).unwrap();
+    solved_system(&models::by_name(name).unwrap().unwrap())
+}
+
+fn solved_system(s: &kane_sym::System) -> (KaneEquations, Solution) {
+    let eqs = derive(s).unwrap();
     let sol = eqs.solve(Inversion::Symbolic).unwrap();
     (eqs, sol)
 }
@@ -109,6 +112,51 @@ fn example_3_equations_118_to_122() {
     // The auxiliary-speed result (Eq. 139) is the same vector, identically.
     assert_equal(&eqs, &f1, &ex3("(<eps>/<d>)*({m}*<e1> + {K}*(<eps>*{x} + {y}))"), "Eq. 139, i component");
     assert_equal(&eqs, &f2, &ex3("(1/<d>)*({m}*<e1> + {K}*(<eps>*{x} + {y}))"), "Eq. 139, j component");
+}
+
+/// Example 3 with the paper's `eps` named (`System::define`): the closed forms are still
+/// Eqs. 118–122 as expressions, and print over `eps` and `d = 1 + eps^2` the way the paper
+/// writes them.
+#[test]
+fn example_3_prints_over_the_users_eps() {
+    let mut s = models::by_name("paper_ex3").unwrap().unwrap();
+    let sym = |n: &str| s.symbol(n).unwrap();
+    let eps = sym("a") * (sym("x") - sym("x0")) / (sym("b") * sym("y"));
+    s.define("eps", eps).unwrap();
+    let (eqs, sol) = solved_system(&s);
+    let u = explicit(&sol);
+    assert_equal(&eqs, &u[0], &ex3("(1/({m}*<d>))*({m}*<eps>*<e1> - <e2>)"), "Eq. 118 over eps");
+    assert_equal(&eqs, &u[1], &ex3("(1/({m}*<d>))*({m}*<e1> + <eps>*<e2>)"), "Eq. 119 over eps");
+    let text = kane_sym::generate::derive(&s, &Default::default()).unwrap().closed_forms().text();
+    for line in ["  eps = a*(x - x0)/(b*y)", "  A_1_1 = -eps", "  d_1 = 1 + eps^2"] {
+        assert!(text.lines().any(|l| l == line), "no line `{line}` in\n{text}");
+    }
+    assert!(text.lines().any(|l| l.starts_with("  u1' = ") && l.contains("eps") && l.ends_with("/(m*d_1)")), "{text}");
+}
+
+/// The printed closed forms of Examples 1–3 are short programs: every line within 100
+/// characters, the paper's quantities named (`A_1_1`, `e_1`, `d_1`) and each output written
+/// over them. (That the forms equal the paper's is what the tests above prove; these lines are
+/// printed from the same graph the generated code computes.)
+#[test]
+fn examples_print_as_short_programs() {
+    for (name, expected) in [
+        ("paper_ex1", &["  A_1_1 = phi", "  e_1 = -u1*u3/r", "  d_1 = 1 + phi^2", "  u2' = FL_2/m"][..]),
+        ("paper_ex2", &["  A_1_1 = z", "  B_1 = alpha", "  e_1 = alpha_dot + u1*u2", "  d_1 = 1 + z^2"][..]),
+        ("paper_ex3", &["  A_1_1 = -a*(x - x0)/(b*y)", "  d_1 = 1 + A_1_1^2"][..]),
+    ] {
+        let s = models::by_name(name).unwrap().unwrap();
+        let text = kane_sym::generate::derive(&s, &Default::default()).unwrap().closed_forms().text();
+        for line in text.lines() {
+            assert!(line.chars().count() <= 100, "{name}: a line of {} characters: {line}", line.chars().count());
+        }
+        for line in expected {
+            assert!(text.lines().any(|l| l == *line), "{name}: no line `{line}` in\n{text}");
+        }
+        for rate in ["u1' = ", "u2' = "] {
+            assert!(text.lines().any(|l| l.trim_start().starts_with(rate)), "{name}: no `{rate}` in\n{text}");
+        }
+    }
 }
 
 /// A wrong formula must not pass: the equality check itself can fail.

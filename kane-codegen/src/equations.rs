@@ -65,6 +65,15 @@ pub struct Reads {
     pub w: bool,
 }
 
+/// The sparsity of one matrix of the model.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Pattern {
+    /// The matrix (`"Q"`, `"A2 Q A2^T"`).
+    pub matrix: String,
+    /// `nonzero[i][j]`: entry `(i, j)` is not identically zero.
+    pub nonzero: Vec<Vec<bool>>,
+}
+
 /// A derived model, ready to emit.
 #[derive(Clone, Debug)]
 pub struct Equations {
@@ -100,6 +109,17 @@ pub struct Equations {
     /// partition into independent and dependent speeds suits the configuration (it grows
     /// without bound at a toggle position).
     pub constraint_matrix: Vec<NodeId>,
+    /// `B` of `u_D = A u_I + B`, `n - p` entries (for printed forms: the code computes it
+    /// inside `residual_velocity`).
+    pub constraint_offset: Vec<NodeId>,
+    /// Named quantities of the closed forms, in dependency order: the entries of `A`, of
+    /// `A' u_I + B'` (`e_k`), of `Q` and `F - L`, the reduced matrix and its determinant (`d_k`),
+    /// and the quantities the user named. Printed forms ([`crate::ClosedForms`]) write each
+    /// once and use it by name; the code binds each once anyway.
+    pub intermediates: Vec<(String, NodeId)>,
+    /// Which entries of `Q` (and of `A2 Q A2^T` with constraints) are not identically zero:
+    /// which speeds couple, for printed forms.
+    pub patterns: Vec<Pattern>,
     /// Configuration constraints `f(q, t)` (zero on the motion).
     pub residual_position: Vec<NodeId>,
     /// Velocity-level residuals `u_D - A u_I - B` (zero on the motion).

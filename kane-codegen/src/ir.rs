@@ -151,6 +151,11 @@ impl Graph {
         }
     }
 
+    /// The names given to variables.
+    pub(crate) fn var_names(&self) -> impl Iterator<Item = String> + '_ {
+        self.names.values().cloned()
+    }
+
     /// An empty graph that names variables as `other` does (for passes that rebuild a graph).
     pub(crate) fn with_names_of(other: &Graph) -> Self {
         Graph { names: other.names.clone(), ..Graph::default() }
@@ -474,106 +479,6 @@ fn add_rational(a: Rational, b: Rational) -> Rational {
 
 fn mul_rational(a: Rational, b: Rational) -> Rational {
     Rational::new(a.num() * b.num(), a.den() * b.den()).expect("nonzero denominators")
-}
-
-/// Printing a node as a formula for people (exact rationals, `^` for powers).
-impl Graph {
-    /// The node as a formula, or `None` when the tree form would exceed `max_len` characters
-    /// (a DAG with much sharing can be exponentially larger as a tree).
-    pub fn formula(&self, id: NodeId, max_len: usize) -> Option<String> {
-        let mut budget = max_len as isize;
-        self.formula_prec(id, &mut budget).map(|(s, _)| s)
-    }
-
-    fn formula_prec(&self, id: NodeId, budget: &mut isize) -> Option<(String, u8)> {
-        if *budget < 0 {
-            return None;
-        }
-        let wrap = |(s, p): (String, u8), min: u8| if p < min { format!("({s})") } else { s };
-        let out = match self.node(id) {
-            Node::Num(r) => {
-                if r.is_negative() {
-                    (r.to_string(), 3)
-                } else if r.is_integer() {
-                    (r.to_string(), 4)
-                } else {
-                    (r.to_string(), 2)
-                }
-            }
-            Node::Float(bits) => (format!("{:?}", f64::from_bits(*bits)), 4),
-            Node::Var(v) => (self.var_name(*v), 4),
-            Node::Add(xs) => {
-                let mut s = String::new();
-                for (k, x) in xs.iter().enumerate() {
-                    let (neg, body) = match self.node(*x) {
-                        Node::Scale(c, y) if c.is_negative() => (true, self.scaled_formula(c.abs(), *y, budget)?),
-                        Node::Num(r) if r.is_negative() => (true, (r.abs().to_string(), 2)),
-                        _ => (false, self.formula_prec(*x, budget)?),
-                    };
-                    if k == 0 {
-                        if neg {
-                            s.push('-');
-                        }
-                    } else {
-                        s.push_str(if neg { " - " } else { " + " });
-                    }
-                    s.push_str(&wrap(body, 2));
-                }
-                (s, 1)
-            }
-            Node::Mul(xs) if xs.len() == 2 && xs[0] == xs[1] => {
-                let b = self.formula_prec(xs[0], budget)?;
-                (format!("{}^2", wrap(b, 4)), 4)
-            }
-            Node::Mul(xs) => {
-                // Equal factors are adjacent (canonical order): print runs as powers.
-                let mut parts = Vec::new();
-                let mut i = 0;
-                while i < xs.len() {
-                    let run = xs[i..].iter().take_while(|x| **x == xs[i]).count();
-                    let f = self.formula_prec(xs[i], budget)?;
-                    let min = if f.0.starts_with('-') { 4 } else { 2 };
-                    parts.push(if run > 1 { format!("{}^{run}", wrap(f, 4)) } else { wrap(f, min) });
-                    i += run;
-                }
-                (parts.join("*"), 2)
-            }
-            Node::Scale(c, x) => {
-                let body = self.scaled_formula(c.abs(), *x, budget)?;
-                if c.is_negative() { (format!("-{}", wrap(body, 3)), 3) } else { body }
-            }
-            Node::Div(a, b) => {
-                let a = self.formula_prec(*a, budget)?;
-                let b = self.formula_prec(*b, budget)?;
-                (format!("{}/{}", wrap(a, 2), wrap(b, 3)), 2)
-            }
-            Node::PowRational(x, e) => {
-                let b = self.formula_prec(*x, budget)?;
-                (format!("{}^({e})", wrap(b, 4)), 4)
-            }
-            Node::Call(f, x) => {
-                let a = self.formula_prec(*x, budget)?;
-                (format!("{}({})", f.name(), a.0), 4)
-            }
-        };
-        *budget -= out.0.len() as isize;
-        if *budget < 0 { None } else { Some(out) }
-    }
-
-    fn scaled_formula(&self, c: Rational, x: NodeId, budget: &mut isize) -> Option<(String, u8)> {
-        let body = self.formula_prec(x, budget)?;
-        if c == Rational::integer(1) {
-            return Some(body);
-        }
-        let body = if body.1 < 2 { format!("({})", body.0) } else { body.0 };
-        if c.is_integer() {
-            Some((format!("{c}*{body}"), 2))
-        } else if c.num() == 1 {
-            Some((format!("{body}/{}", c.den()), 2))
-        } else {
-            Some((format!("({c})*{body}"), 2))
-        }
-    }
 }
 
 /// Evaluating nodes numerically (an interpreter for the IR, used for checks and tests; the

@@ -15,11 +15,13 @@ mod emit;
 mod equations;
 mod ir;
 mod names;
+mod print;
 mod products;
 mod rational;
 
 pub use emit::{Config, EmitError, Emitted, MathBackend, OpCounts, emit, emit_with_counts};
-pub use equations::{Accelerations, Corrected, Equations, Output, Reads};
+pub use equations::{Accelerations, Corrected, Equations, Output, Pattern, Reads};
 pub use ir::{Func, Graph, Node, NodeId, Var, VarKind};
 pub use names::{NAME_RULE, is_keyword, is_valid_name};
+pub use print::ClosedForms;
 pub use rational::{Precision, Rational, RationalError};

@@ -103,6 +103,10 @@ pub struct Generated {
     pub counts: Vec<(String, OpCounts)>,
     /// Whether `u'` is in closed form.
     pub closed_form: bool,
+    /// Where [`Generator::markdown_dir`] wrote the model's equations, if it was asked to.
+    pub markdown: Option<PathBuf>,
+    /// Whether that page changed.
+    pub markdown_changed: bool,
 }
 
 /// A model derived, solved and lowered: ready to be emitted any number of times (f64 and
@@ -152,6 +156,12 @@ impl Derived {
         &self.equations
     }
 
+    /// The model's closed forms for people: [`kane_codegen::ClosedForms`] (`.text()` for a
+    /// console or a snapshot, `.markdown()` for a page with LaTeX).
+    pub fn closed_forms(&self) -> kane_codegen::ClosedForms<'_> {
+        kane_codegen::ClosedForms::of(&self.equations)
+    }
+
     /// Emit the module with `config`.
     pub fn emit(&self, config: &Config) -> Result<Generated> {
         let t = Instant::now();
@@ -166,6 +176,8 @@ impl Derived {
             emit_seconds: self.lower_seconds + t.elapsed().as_secs_f64(),
             counts: emitted.counts,
             closed_form: self.closed_form,
+            markdown: None,
+            markdown_changed: false,
         })
     }
 }
@@ -214,6 +226,7 @@ pub struct Generator {
     variants: Vec<(String, Config)>,
     out_dir: Option<PathBuf>,
     options: Options,
+    markdown_dir: Option<PathBuf>,
 }
 
 impl Generator {
@@ -283,6 +296,12 @@ impl Generator {
         self.options.joint_space = wanted;
         self
     }
+    /// Also write each model's equations as Markdown with LaTeX to `<dir>/<name>.md`
+    /// ([`Derived::closed_forms`]), for people to read beside the code.
+    pub fn markdown_dir(&mut self, dir: impl Into<PathBuf>) -> &mut Self {
+        self.markdown_dir = Some(dir.into());
+        self
+    }
     /// Code generation settings of `<name>.rs`.
     pub fn codegen(&mut self, config: Config) -> &mut Self {
         self.options.codegen = config;
@@ -319,10 +338,14 @@ impl Generator {
             systems.push((system, options.as_ref().unwrap_or(&self.options)));
         }
         let mut out = Vec::new();
+        let mut pages = Vec::new();
         for (system, options) in &systems {
             let derived = derive(system, options)?;
             let mut g = derived.emit(&options.codegen)?;
             g.path = dir.join(format!("{}.rs", system.name()));
+            if let Some(md) = &self.markdown_dir {
+                pages.push((out.len(), md.join(format!("{}.md", system.name())), derived.closed_forms().markdown()));
+            }
             out.push(g);
             for (suffix, config) in &self.variants {
                 let mut g = derived.emit(config)?;
@@ -332,6 +355,10 @@ impl Generator {
         }
         for g in &mut out {
             g.changed = write_atomic(&g.path, &g.source)?;
+        }
+        for (k, path, page) in pages {
+            out[k].markdown_changed = write_atomic(&path, &page)?;
+            out[k].markdown = Some(path);
         }
         Ok(out)
     }

@@ -126,7 +126,11 @@ pub struct Solution {
 /// Closed forms over intermediates: `defs` in dependency order, then the outputs.
 #[derive(Clone, Debug)]
 pub(crate) struct Compact {
-    pub(crate) defs: Vec<(Symbol, Atom)>,
+    /// `(label, symbol, expression)`: the paper's names (`A_1_1`, `e_1`, `FL_2`, ...) and the
+    /// user's ([`System::define`]).
+    pub(crate) defs: Vec<(String, Symbol, Atom)>,
+    /// `A` over the names, row-major.
+    pub(crate) a: Vec<Atom>,
     pub(crate) u_dot: Vec<Atom>,
     pub(crate) constraint_forces: Vec<Atom>,
     /// `u'` with the acceleration-level constraints shifted by the correction symbols
@@ -614,17 +618,7 @@ impl KaneEquations {
 
     /// A symbol of the model by name (coordinates, speeds, parameters, inputs, `t`).
     pub fn symbol(&self, name: &str) -> Option<Atom> {
-        let s = &self.symbols;
-        if name == "t" {
-            return Some(Atom::var(s.time));
-        }
-        s.coordinates
-            .iter()
-            .chain(&s.speeds)
-            .chain(&s.parameters)
-            .chain(&s.inputs)
-            .find(|(n, _)| n == name)
-            .map(|(_, x)| Atom::var(*x))
+        self.symbols.atom(name)
     }
 
     /// The coordinates a linearization eliminates through the configuration constraints
@@ -799,19 +793,25 @@ impl KaneEquations {
         }
         // Name every compound entry of A, b1 = A' u_I + B', Q and F - L, and solve the p x p
         // block over those names: the closed form stays as small as the paper's.
-        let mut defs: Vec<(Symbol, Atom)> = Vec::new();
+        // The labels are the paper's, counted from 1 (`A_1_1`, `e_1`); a quantity the user
+        // named (`System::define`) stands for every entry equal to it or to its negative.
+        let mut defs: Vec<(String, Symbol, Atom)> = Vec::new();
         let mut name = |label: String, e: &Atom| -> Atom {
             let e = if structural { e.clone() } else { factored(&simplify(e)) };
             if matches!(e.as_view(), symbolica::atom::AtomView::Num(_) | symbolica::atom::AtomView::Var(_)) {
                 return e;
             }
+            if let Some(x) = self.user_definition(&e, &mut defs) {
+                return x;
+            }
             let sym = self.symbols.intermediate(&label);
-            defs.push((sym, e));
+            defs.push((label, sym, e));
             Atom::var(sym)
         };
-        let a: Vec<Vec<Atom>> =
-            (0..n - p).map(|k| (0..p).map(|s| name(format!("A_{k}_{s}"), &self.a[k][s])).collect()).collect();
-        let b1: Vec<Atom> = (0..n - p).map(|k| name(format!("b1_{k}"), &rhs[k])).collect();
+        let a: Vec<Vec<Atom>> = (0..n - p)
+            .map(|k| (0..p).map(|s| name(format!("A_{}_{}", k + 1, s + 1), &self.a[k][s])).collect())
+            .collect();
+        let b1: Vec<Atom> = (0..n - p).map(|k| name(format!("e_{}", k + 1), &rhs[k])).collect();
         // Q is symmetric by construction: one name per pair, so `A2 Q A2^T` cancels what it
         // should (two names for one value would hide `x - x` from the simplifier).
         let mut qm: Vec<Vec<Atom>> = vec![Vec::with_capacity(n); n];
@@ -820,12 +820,12 @@ impl KaneEquations {
                 let e = if s < r && self.q[r][s] == self.q[s][r] {
                     qm[s][r].clone()
                 } else {
-                    name(format!("Q_{r}_{s}"), &self.q[r][s])
+                    name(format!("Q_{}_{}", r + 1, s + 1), &self.q[r][s])
                 };
                 qm[r].push(e);
             }
         }
-        let fl: Vec<Atom> = (0..n).map(|r| name(format!("FL_{r}"), &(&self.f[r] - &self.l[r]))).collect();
+        let fl: Vec<Atom> = (0..n).map(|r| name(format!("FL_{}", r + 1), &(&self.f[r] - &self.l[r]))).collect();
         // A2 = [I A^T] over the names.
         let a2: Vec<Vec<Atom>> = (0..p)
             .map(|r| {
@@ -902,16 +902,20 @@ impl KaneEquations {
                 let single = block.len() == 1;
                 let m = linsolve::mirrored(block.len(), |a, b| {
                     let (i, j) = (block[a], block[b]);
-                    if single { m_r[i][j].clone() } else { name(format!("M_{i}_{j}"), &m_r[i][j]) }
+                    if single { m_r[i][j].clone() } else { name(format!("M_{}_{}", i + 1, j + 1), &m_r[i][j]) }
                 });
                 let (c, d) = linsolve::adjugate(&m);
                 let named = linsolve::mirrored(block.len(), |a, b| {
-                    if single { c[a][b].clone() } else { name(format!("adj_{}_{}", block[a], block[b]), &c[a][b]) }
+                    if single {
+                        c[a][b].clone()
+                    } else {
+                        name(format!("adj_{}_{}", block[a] + 1, block[b] + 1), &c[a][b])
+                    }
                 });
                 let d = if single {
                     d
                 } else {
-                    name(format!("det_{}", block[0]), &linsolve::laplace_first_row(&m, &named))
+                    name(format!("d_{}", block[0] + 1), &linsolve::laplace_first_row(&m, &named))
                 };
                 for (a, &i) in block.iter().enumerate() {
                     det[i] = d.clone();
@@ -941,12 +945,12 @@ impl KaneEquations {
             let r: Vec<Atom> = r
                 .iter()
                 .enumerate()
-                .map(|(j, e)| if shared(j) { name(format!("r_{j}"), e) } else { e.clone() })
+                .map(|(j, e)| if shared(j) { name(format!("r_{}", j + 1), e) } else { e.clone() })
                 .collect();
             let rc: Vec<Atom> = rc
                 .iter()
                 .enumerate()
-                .map(|(j, e)| if shared(j) { name(format!("rc_{j}"), e) } else { e.clone() })
+                .map(|(j, e)| if shared(j) { name(format!("rc_{}", j + 1), e) } else { e.clone() })
                 .collect();
             (solve(&r), corrected.then(|| solve(&rc)))
         } else {
@@ -960,17 +964,18 @@ impl KaneEquations {
                     if m_r[i][k].is_zero() {
                         continue;
                     }
-                    let f = name(format!("f_{i}_{k}"), &(&m_r[i][k] / &m_r[k][k]));
+                    let f = name(format!("f_{}_{}", i + 1, k + 1), &(&m_r[i][k] / &m_r[k][k]));
                     for j in k + 1..p {
                         if !m_r[k][j].is_zero() {
-                            m_r[i][j] = name(format!("M_{i}_{j}_{k}"), &(&m_r[i][j] - &(&f * &m_r[k][j])));
+                            m_r[i][j] =
+                                name(format!("M_{}_{}_{}", i + 1, j + 1, k + 1), &(&m_r[i][j] - &(&f * &m_r[k][j])));
                         }
                     }
                     if !r[k].is_zero() {
-                        r[i] = name(format!("r_{i}_{k}"), &(&r[i] - &(&f * &r[k])));
+                        r[i] = name(format!("r_{}_{}", i + 1, k + 1), &(&r[i] - &(&f * &r[k])));
                     }
                     if corrected && !rc[k].is_zero() {
-                        rc[i] = name(format!("rc_{i}_{k}"), &(&rc[i] - &(&f * &rc[k])));
+                        rc[i] = name(format!("rc_{}_{}", i + 1, k + 1), &(&rc[i] - &(&f * &rc[k])));
                     }
                     m_r[i][k] = Atom::num(0);
                 }
@@ -1021,7 +1026,8 @@ impl KaneEquations {
         if structural {
             // Substituting the intermediates back would unshare the whole program; the closed
             // forms stay over the intermediates.
-            let compact = Compact { defs, u_dot: ud.clone(), constraint_forces: fc.clone(), u_dot_corrected };
+            let compact =
+                Compact { defs, a: a.concat(), u_dot: ud.clone(), constraint_forces: fc.clone(), u_dot_corrected };
             return Ok(Solution {
                 u_dot: Accelerations::Explicit(ud),
                 constraint_forces: fc,
@@ -1031,7 +1037,7 @@ impl KaneEquations {
         }
         // The expanded forms, for people and for comparisons with published equations.
         let mut def_map: HashMap<Symbol, Atom> = HashMap::new();
-        for (sym, e) in &defs {
+        for (_, sym, e) in &defs {
             let v = substitute(e, &def_map);
             def_map.insert(*sym, v);
         }
@@ -1045,9 +1051,33 @@ impl KaneEquations {
         Ok(Solution {
             u_dot,
             constraint_forces,
-            compact: Some(Compact { defs, u_dot: ud, constraint_forces: fc, u_dot_corrected }),
+            compact: Some(Compact { defs, a: a.concat(), u_dot: ud, constraint_forces: fc, u_dot_corrected }),
             corrected,
         })
+    }
+
+    /// `Some(±name)` when `e` equals a quantity the user named, or its negative (checked on the
+    /// values); the definition joins `defs` the first time.
+    fn user_definition(&self, e: &Atom, defs: &mut Vec<(String, Symbol, Atom)>) -> Option<Atom> {
+        for (label, sym, expr) in &self.symbols.definitions {
+            let sign = if is_zero(&(e - expr)) {
+                1
+            } else if is_zero(&(e + expr)) {
+                -1
+            } else {
+                continue;
+            };
+            if !defs.iter().any(|d| d.1 == *sym) {
+                let value = if self.simplification == crate::Simplification::Structural {
+                    expr.clone()
+                } else {
+                    factored(&simplify(expr))
+                };
+                defs.push((label.clone(), *sym, value));
+            }
+            return Some(Atom::var(*sym) * Atom::num(sign));
+        }
+        None
     }
 
     /// `e` (an expanded polynomial in the speeds, such as an entry of the rhs) as

@@ -256,11 +256,13 @@ fn lower_guarded(
     let mut l = Lowerer::for_equations(eqs, sol.corrected);
     let q_dot = l.all(&eqs.q_dot)?;
     let mut u_dot_corrected = None;
+    let mut intermediates = Vec::new();
     let (u_dot, constraint_forces) = match (&sol.compact, &sol.u_dot) {
         (Some(c), _) => {
-            for (sym, def) in &c.defs {
+            for (label, sym, def) in &c.defs {
                 let id = l.lower(def.as_view())?;
                 l.defs.insert(*sym, id);
+                intermediates.push((label.clone(), id));
             }
             let fc = if with_constraint_forces { Some(l.all(&c.constraint_forces)?) } else { None };
             if let Some(x) = &c.u_dot_corrected {
@@ -281,8 +283,14 @@ fn lower_guarded(
             (kane_codegen::Accelerations::Linear { t: l.all(&flat)?, rhs: l.all(rhs)? }, fc)
         }
     };
-    let a_flat: Vec<Atom> = eqs.a.iter().flatten().cloned().collect();
+    // `A` over the closed form's names where it has them (one node for the code and the
+    // printed forms), else as derived.
+    let a_flat: Vec<Atom> = match &sol.compact {
+        Some(c) => c.a.clone(),
+        None => eqs.a.concat(),
+    };
     let constraint_matrix = l.all(&a_flat)?;
+    let constraint_offset = l.all(&eqs.b)?;
     let residual_position = l.all(&eqs.position_residuals)?;
     let residual_velocity = l.all(&eqs.velocity_residuals)?;
     let outputs = outputs
@@ -327,12 +335,33 @@ fn lower_guarded(
         constraint_matrix,
         residual_position,
         residual_velocity,
+        constraint_offset,
+        intermediates,
+        patterns: patterns(eqs),
         linearization: None,
         energy,
         unit_norm: vec![],
         frames: frame_names.to_vec(),
         outputs,
     })
+}
+
+/// Which entries of `Q` and of the reduced mass matrix `A2 Q A2^T` are not identically zero
+/// (the latter structurally: a product of nonzero entries counts even where it would cancel).
+fn patterns(eqs: &KaneEquations) -> Vec<kane_codegen::Pattern> {
+    let (n, p) = (eqs.n_speeds(), eqs.n_independent);
+    let q: Vec<Vec<bool>> = eqs.q.iter().map(|r| r.iter().map(|e| !e.is_zero()).collect()).collect();
+    // A2 = [I A^T]: column j of row i is nonzero for j = i and for the dependent speeds whose
+    // row of A has a nonzero entry i.
+    let a2 = |i: usize, j: usize| if j < p { i == j } else { !eqs.a[j - p][i].is_zero() };
+    let reduced = (0..p)
+        .map(|i| (0..p).map(|j| (0..n).any(|k| a2(i, k) && (0..n).any(|m| q[k][m] && a2(j, m)))).collect())
+        .collect();
+    let mut out = vec![kane_codegen::Pattern { matrix: "Q".into(), nonzero: q }];
+    if p < n {
+        out.push(kane_codegen::Pattern { matrix: "A2 Q A2^T".into(), nonzero: reduced });
+    }
+    out
 }
 
 /// The nearest `f64` (within two ulps) to the rational written `[-]digits[/digits]`: each

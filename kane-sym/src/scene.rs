@@ -122,6 +122,9 @@ impl Scene {
                 }
             };
         }
+        for d in &mut s.symbols.definitions {
+            d.2 = e(&d.2);
+        }
         for a in s.angles.iter_mut().flatten() {
             a.0 = a.0.clone().map(|c| e(&c));
             a.1 = e(&a.1);

@@ -27,6 +27,8 @@ pub enum Role {
     Parameter(usize),
     /// Specified input (a force component, or a prescribed function or its derivative).
     Input(usize),
+    /// A named quantity for printed forms ([`System::define`](crate::System::define)).
+    Definition(usize),
 }
 
 /// A function of time whose value and derivatives are inputs (`alpha(t)` of Example 2).
@@ -47,6 +49,8 @@ pub struct Symbols {
     pub(crate) speed_rates: Vec<Symbol>,
     pub(crate) parameters: Vec<(String, Symbol)>,
     pub(crate) inputs: Vec<(String, Symbol)>,
+    /// Named quantities and their expressions ([`System::define`](crate::System::define)).
+    pub(crate) definitions: Vec<(String, Symbol, Atom)>,
     pub(crate) prescribed: Vec<Prescribed>,
     roles: HashMap<Symbol, Role>,
     names: HashMap<String, Role>,
@@ -73,6 +77,7 @@ impl Symbols {
             speed_rates: vec![],
             parameters: vec![],
             inputs: vec![],
+            definitions: vec![],
             prescribed: vec![],
             roles: HashMap::new(),
             names: HashMap::new(),
@@ -144,6 +149,13 @@ impl Symbols {
 
     /// A prescribed function with `derivatives` derivatives; inputs named `name`, `name_dot`,
     /// `name_ddot`, then `name_d3`, ...
+    pub(crate) fn add_definition(&mut self, name: &str, expr: Atom) -> Result<()> {
+        let i = self.definitions.len();
+        let s = self.declare(name, Role::Definition(i), "definition")?;
+        self.definitions.push((name.into(), s, expr));
+        Ok(())
+    }
+
     pub(crate) fn add_prescribed(&mut self, name: &str, derivatives: usize) -> Result<Symbol> {
         let mut orders = Vec::new();
         for k in 0..=derivatives {
@@ -158,6 +170,20 @@ impl Symbols {
         let first = orders[0];
         self.prescribed.push(Prescribed { orders });
         Ok(first)
+    }
+
+    /// A symbol of the model by name (coordinates, speeds, parameters, inputs, `t`).
+    pub fn atom(&self, name: &str) -> Option<Atom> {
+        if name == "t" {
+            return Some(Atom::var(self.time));
+        }
+        self.coordinates
+            .iter()
+            .chain(&self.speeds)
+            .chain(&self.parameters)
+            .chain(&self.inputs)
+            .find(|(n, _)| n == name)
+            .map(|(_, x)| Atom::var(*x))
     }
 
     /// The role of a symbol, if the model knows it.

@@ -567,6 +567,42 @@ impl System {
         Ok(())
     }
 
+    /// A declared symbol by name (a coordinate, speed, parameter or input, or `t`): for
+    /// expressions over a system built elsewhere (the zoo, a URDF import).
+    pub fn symbol(&self, name: &str) -> Option<Atom> {
+        self.symbols.atom(name)
+    }
+
+    /// Name a quantity of the model for printed closed forms: wherever an intermediate of the
+    /// closed form (an entry of `A`, of `A' u_I + B'`, of `F - L`, ...) equals `expr` or
+    /// `-expr`, the printed forms (the generated docs, `kane-derive --markdown`, the
+    /// snapshots) call it `name` and build on it, the way the paper writes Example 3 over
+    /// `eps`. The generated code computes the same values either way.
+    ///
+    /// `expr` may use time, coordinates, speeds, parameters and inputs; `name` follows the
+    /// name rule and is taken like any declared name.
+    ///
+    /// ```
+    /// use kane_sym::prelude::*;
+    /// let mut s = System::new("slider").unwrap();
+    /// let (x, a) = (s.coordinate("x").unwrap(), s.parameter("a").unwrap());
+    /// s.define("ax", &a * &x).unwrap();
+    /// assert!(s.define("ax", a.clone()).is_err()); // the name is taken
+    /// ```
+    pub fn define(&mut self, name: &str, expr: Atom) -> Result<()> {
+        self.symbols.check_known(&expr, &format!("the definition of `{name}`"))?;
+        let rate = expr.get_all_symbols(false).into_iter().find(|s| {
+            matches!(self.symbols.role(*s), Some(Role::CoordinateRate(_) | Role::SpeedRate(_) | Role::Definition(_)))
+        });
+        if let Some(sym) = rate {
+            return Err(KaneError::UnknownSymbol {
+                symbol: sym.get_name().to_string(),
+                context: format!("the definition of `{name}` (time, coordinates, speeds, parameters and inputs only)"),
+            });
+        }
+        self.symbols.add_definition(name, expr)
+    }
+
     /// The names of the frames [`System::kinematic_frame`] declared, in order.
     pub fn kinematic_frame_names(&self) -> Vec<&str> {
         self.kinematic_frames.iter().map(|(n, _, _)| n.as_str()).collect()

@@ -2765,84 +2765,86 @@ fn solve_spd<const N: usize>(
 /// kg, kg m and kg m^2 for pairs of translational and rotational speeds. For a model with
 /// constraints it is the matrix of all its speeds before the constraints act.
 ///
-/// - `M[u_panda_joint1][u_panda_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint1][u_panda_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint1][u_panda_joint3]`: too large to print; see the code
-/// - `M[u_panda_joint1][u_panda_joint4]`: too large to print; see the code
-/// - `M[u_panda_joint1][u_panda_joint5]`: too large to print; see the code
-/// - `M[u_panda_joint1][u_panda_joint6]`: too large to print; see the code
-/// - `M[u_panda_joint1][u_panda_joint7]`: too large to print; see the code
-/// - `M[u_panda_joint1][u_panda_finger_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint1][u_panda_finger_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint2][u_panda_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint2][u_panda_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint2][u_panda_joint3]`: too large to print; see the code
-/// - `M[u_panda_joint2][u_panda_joint4]`: too large to print; see the code
-/// - `M[u_panda_joint2][u_panda_joint5]`: too large to print; see the code
-/// - `M[u_panda_joint2][u_panda_joint6]`: too large to print; see the code
-/// - `M[u_panda_joint2][u_panda_joint7]`: too large to print; see the code
-/// - `M[u_panda_joint2][u_panda_finger_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint2][u_panda_finger_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint3][u_panda_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint3][u_panda_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint3][u_panda_joint3]`: too large to print; see the code
-/// - `M[u_panda_joint3][u_panda_joint4]`: too large to print; see the code
-/// - `M[u_panda_joint3][u_panda_joint5]`: too large to print; see the code
-/// - `M[u_panda_joint3][u_panda_joint6]`: too large to print; see the code
-/// - `M[u_panda_joint3][u_panda_joint7]`: too large to print; see the code
-/// - `M[u_panda_joint3][u_panda_finger_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint3][u_panda_finger_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint4][u_panda_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint4][u_panda_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint4][u_panda_joint3]`: too large to print; see the code
-/// - `M[u_panda_joint4][u_panda_joint4]`: too large to print; see the code
-/// - `M[u_panda_joint4][u_panda_joint5]`: too large to print; see the code
-/// - `M[u_panda_joint4][u_panda_joint6]`: too large to print; see the code
-/// - `M[u_panda_joint4][u_panda_joint7]`: too large to print; see the code
-/// - `M[u_panda_joint4][u_panda_finger_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint4][u_panda_finger_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint5][u_panda_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint5][u_panda_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint5][u_panda_joint3]`: too large to print; see the code
-/// - `M[u_panda_joint5][u_panda_joint4]`: too large to print; see the code
-/// - `M[u_panda_joint5][u_panda_joint5]`: too large to print; see the code
-/// - `M[u_panda_joint5][u_panda_joint6]`: too large to print; see the code
-/// - `M[u_panda_joint5][u_panda_joint7]`: too large to print; see the code
-/// - `M[u_panda_joint5][u_panda_finger_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint5][u_panda_finger_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint6][u_panda_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint6][u_panda_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint6][u_panda_joint3]`: too large to print; see the code
-/// - `M[u_panda_joint6][u_panda_joint4]`: too large to print; see the code
-/// - `M[u_panda_joint6][u_panda_joint5]`: too large to print; see the code
-/// - `M[u_panda_joint6][u_panda_joint6]`: too large to print; see the code
-/// - `M[u_panda_joint6][u_panda_joint7]`: too large to print; see the code
-/// - `M[u_panda_joint6][u_panda_finger_joint1] = ((282842712474619/400000000000000)*cos(panda_joint7) - (1767766952966369/2500000000000000)*sin(panda_joint7))*((2481/1000000)*sin(panda_joint7)^2 + (2481/1000000)*cos(panda_joint7)^2)`
-/// - `M[u_panda_joint6][u_panda_finger_joint2] = -(((282842712474619/400000000000000)*cos(panda_joint7) - (1767766952966369/2500000000000000)*sin(panda_joint7))*((2481/1000000)*sin(panda_joint7)^2 + (2481/1000000)*cos(panda_joint7)^2))`
-/// - `M[u_panda_joint7][u_panda_joint1]`: too large to print; see the code
-/// - `M[u_panda_joint7][u_panda_joint2]`: too large to print; see the code
-/// - `M[u_panda_joint7][u_panda_joint3]`: too large to print; see the code
-/// - `M[u_panda_joint7][u_panda_joint4]`: too large to print; see the code
-/// - `M[u_panda_joint7][u_panda_joint5]`: too large to print; see the code
-/// - `M[u_panda_joint7][u_panda_joint6]`: too large to print; see the code
+/// First levels (477 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `M[u_panda_joint1][u_panda_joint1] = 1151645472151403/125000000000000000 + ((99/80000)*[3 ops] - (3/200)*[16 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]^2*[1 ops] - (33/25000)*[16 ops]*[16 ops] + (3/200)*[69 ops] + [5 more terms, 186 ops])*([53 ops]*[25 ops] + (48/125)*[6 ops] + (79/250)*[1 ops] + (33/400)*[3 ops] + [25 ops]*[53 ops] + [5 more terms, 158 ops]) + (-[27 ops]*[1 ops]*[1 ops] + (48/125)*[6 ops] + [9 ops]*[23 ops] + (79/250)*[1 ops] + [23 ops]*[9 ops] + [3 more terms, 31 ops])*(-(20228109/200000000)*[1 ops]*[1 ops]^2*[1 ops] - (612973/500000)*[27 ops]*[1 ops]*[1 ops] - (612973/500000)*[16 ops]*[1 ops] + (1838919/3906250)*[6 ops] + (48424867/125000000)*[1 ops] + [3 more terms, 65 ops]) + (3/2000000)*([18 ops] - [11 ops])^2 + ((20228109/200000000)*[3 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops] + (612973/500000)*[25 ops] - (612973/500000)*[1 ops]*[27 ops] - (1838919/3906250)*[1 ops]*[1 ops]*[1 ops] - (612973/500000)*[1 ops]*[1 ops]*[23 ops])*([1 ops]*[23 ops]*[1 ops] - [1 ops]*[1 ops]*[23 ops] - (48/125)*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[27 ops] + (33/400)*[3 ops] - (33/400)*[1 ops]*[1 ops]*[1 ops]) + [40 more terms, 2510 ops]`
+/// - `M[u_panda_joint1][u_panda_joint2] = -4.749999999999999e-6*([31 ops]*[1 ops] - [1 ops]*[22 ops])*([15 ops]*[1 ops] + [1 ops]*[22 ops]) + (79/250 - (33251/500000)*[1 ops]^2 - (33251/500000)*[1 ops]^2)*((807151/250000)*[9 ops] - (807151/250000)*[1 ops]*[7 ops]) + (-[1 ops]*[16 ops] - (33/400)*[1 ops]*[1 ops] - (48/125)*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[14 ops] + (33/400)*[1 ops] - [1 ops]*[1 ops]*[14 ops])*((20228109/200000000)*[3 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops] + (612973/500000)*[25 ops] - (612973/500000)*[1 ops]*[27 ops] - (1838919/3906250)*[1 ops]*[1 ops]*[1 ops] - (612973/500000)*[1 ops]*[1 ops]*[23 ops]) + ((612973/500000)*[28 ops] - (612973/500000)*[1 ops]*[27 ops]*[1 ops] + (612973/500000)*[28 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] - (20228109/200000000)*[1 ops]*[1 ops] + [2 more terms, 29 ops])*(79/250 + [9 ops]*[14 ops] - (33/400)*[1 ops]^2*[1 ops] + [1 ops]*[8 ops] + (48/125)*[4 ops] + [2 more terms, 40 ops]) - ([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*(-(2117/1000000)*(-[5 ops] + [3 ops]) + (4037/1000000)*[3 ops] + (35549/1000000)*[9 ops]) + [35 more terms, 2903 ops]`
+/// - `M[u_panda_joint1][u_panda_joint3] = (-(999933/1562500)*[1 ops]*[1 ops]*[1 ops] + (10999263/80000000)*[3 ops] - (333311/200000)*[36 ops]*[9 ops] - (10999263/80000000)*[1 ops]*[1 ops]*[1 ops] - (333311/200000)*[9 ops]*[36 ops] - (333311/200000)*[1 ops]*[43 ops]*[1 ops])*(-[9 ops]*[14 ops] - [1 ops]*[1 ops]*[16 ops] - [9 ops]*[14 ops]) - ((341/1000000)*[9 ops] + (5433/1000000)*[3 ops] - (579/500000)*([3 ops] + [5 ops]))*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) + ((612973/500000)*[28 ops] - (612973/500000)*[1 ops]*[27 ops]*[1 ops] + (612973/500000)*[28 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] - (20228109/200000000)*[1 ops]*[1 ops] + [2 more terms, 29 ops])*([7 ops]*[9 ops] - (33/400)*sin(panda_joint3) - [8 ops]*[1 ops]*[1 ops] + [1 ops]*[5 ops] + [7 ops]*[9 ops]) + ((717579/200000)*[16 ops] + (23680107/80000000)*[3 ops] + (56688741/50000000)*[1 ops] - (717579/200000)*[1 ops]*[1 ops]*[14 ops] - (717579/200000)*[1 ops]*[16 ops])*((13727/500000)*[4 ops] - [1 ops]*[5 ops] + (33/400)*[1 ops] + (13727/500000)*[4 ops]) + ([16 ops]*[29 ops] - (11/125)*[9 ops]*[9 ops] + [25 ops]*[24 ops] - [1 ops]*[5 ops] + (33/400)*[1 ops] + [2 more terms, 63 ops])*((99/80000)*[3 ops] - (3/200)*[16 ops]*[1 ops] + (3/200)*[70 ops] - (99/80000)*[1 ops]*[1 ops]^2*[1 ops] - (33/25000)*[16 ops]*[16 ops] + [5 more terms, 185 ops]) + [32 more terms, 2300 ops]`
+/// - `M[u_panda_joint1][u_panda_joint4] = -(8641/1000000)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4)) + ((20228109/200000000)*[3 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops] + (612973/500000)*[25 ops] - (612973/500000)*[1 ops]*[27 ops] - (1838919/3906250)*[1 ops]*[1 ops]*[1 ops] - (612973/500000)*[1 ops]*[1 ops]*[23 ops])*(-(38437/1000000)*[1 ops]^2*[1 ops] - [1 ops]*[5 ops] + (33/400)*[1 ops] - (38437/1000000)*[1 ops]^2*[1 ops] + (48/125)*[1 ops]) + ([16 ops]*[7 ops] + (33/400)*[3 ops] + [7 ops]*[16 ops] + [9 ops]*[8 ops] - (48/125)*[1 ops]*[1 ops])*((333311/200000)*[48 ops] - (10999263/80000000)*[1 ops]*[1 ops]^2*[1 ops] + (26331569/50000000)*[1 ops] - (333311/200000)*[16 ops]*[1 ops] + (333311/200000)*[45 ops] + [3 more terms, 60 ops]) + (-(717579/200000)*[14 ops]*[1 ops] - (717579/200000)*[1 ops]*[14 ops] + (23680107/80000000)*[3 ops])*((5317/100000)*[1 ops] + (104419/1000000)*[1 ops]) - (-0.00039496396473184277*[9 ops] - 0.01397340252488091*[9 ops] + 0.0010538087685085858*[1 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) + [28 more terms, 2404 ops]`
+/// - `M[u_panda_joint1][u_panda_joint5] = -([1 ops]*[16 ops] - [9 ops]*[1 ops])*(-0.006675308242358674*[1 ops] + 0.0010538087685085858*[1 ops]*[1 ops] - 0.0007101156156541*[1 ops]*[1 ops]) + ((612973/500000)*[28 ops] - (612973/500000)*[1 ops]*[27 ops]*[1 ops] + (612973/500000)*[28 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] - (20228109/200000000)*[1 ops]*[1 ops] + [2 more terms, 29 ops])*(-(8213/200000)*([5 ops] - [3 ops]) - (11953/1000000)*(-[5 ops] - [3 ops])) - ((341/1000000)*[1 ops] - (579/500000)*sin(panda_joint6))*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) - 4.749999999999999e-6*([31 ops]*[1 ops] - [1 ops]*[22 ops])*((282842712474619/400000000000000)*[1 ops] + (1767766952966369/2500000000000000)*[1 ops])*sin(panda_joint6) - ([16 ops]*[1 ops] - [9 ops]*[1 ops])*((491/250000)*[1 ops] + (109/1000000)*[1 ops]) + [22 more terms, 2172 ops]`
+/// - `M[u_panda_joint1][u_panda_joint6] = (-[9 ops]*[5 ops] - (11/125)*(-[5 ops] + [3 ops]) + (72657974317/732761000000)*[17 ops] - (72657974317/732761000000)*[1 ops]*[16 ops])*((8060371/62500000)*[23 ops] - (2198283/3906250)*[1 ops]*[1 ops]*[1 ops] - (8060371/62500000)*[1 ops]*[25 ops]*[1 ops] - (732761/500000)*[16 ops]*[52 ops] - (24181113/200000000)*[1 ops]*[1 ops]*[1 ops] + [3 more terms, 134 ops]) + ((8060371/62500000)*[30 ops] + (732761/500000)*[68 ops] - (24181113/200000000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] + (732761/500000)*[68 ops] + (732761/500000)*[18 ops] + [4 more terms, 113 ops])*([16 ops]*[5 ops] + (72657974317/732761000000)*[26 ops] - (72657974317/732761000000)*[25 ops]*[1 ops] + (11/125)*[16 ops]) + ((99/80000)*[3 ops] - (3/200)*[16 ops]*[1 ops] + (3/200)*[70 ops] - (99/80000)*[1 ops]*[1 ops]^2*[1 ops] - (33/25000)*[16 ops]*[16 ops] + [5 more terms, 185 ops])*((11/125)*[16 ops] + [7 ops]*[16 ops] - (827/5000)*[1 ops]*[25 ops] + (827/5000)*[26 ops]) + ((99/80000)*[3 ops] - (3/200)*[16 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]^2*[1 ops] - (33/25000)*[16 ops]*[16 ops] + (3/200)*[69 ops] + [5 more terms, 186 ops])*((11/125)*[16 ops] - (827/5000)*[1 ops]*[25 ops] + [16 ops]*[7 ops] + (827/5000)*[26 ops]) + ((60149/1000000)*[16 ops] + (14117/1000000)*[16 ops])*((333311/200000)*[18 ops] + (333311/200000)*[48 ops] + (999933/1562500)*[7 ops] - (10999263/80000000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] - (10999263/80000000)*[1 ops]*[1 ops] + [2 more terms, 94 ops]) + [15 more terms, 1219 ops]`
+/// - `M[u_panda_joint1][u_panda_joint7] = ((1767766952966369/2500000000000000)*[26 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[25 ops])*((3/200)*[70 ops] + (3/200)*[69 ops] + (18/3125)*[7 ops] + (3/200)*[18 ops] - (33/25000)*[16 ops]*[16 ops] + [4 more terms, 117 ops]) + 0.0010538087685085858*([25 ops]*[1 ops] - [16 ops]*[1 ops]) + (-(1767766952966369/2500000000000000)*panda_finger_joint2*[16 ops] + (282842712474619/400000000000000)*[17 ops])*(-(3/200)*[16 ops]*[53 ops] - (3/200)*[16 ops]*[53 ops] - (18/3125)*[1 ops]*[1 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (33/25000)*[23 ops] + [3 more terms, 102 ops]) - 0.006676808242358673*([1 ops]*[16 ops] - [9 ops]*[1 ops]) + ((1767766952966369/2500000000000000)*[17 ops] - (282842712474619/400000000000000)*panda_finger_joint1*[16 ops])*(-(3/200)*[16 ops]*[53 ops] - (18/3125)*[1 ops]*[1 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] - (3/200)*[16 ops]*[53 ops] + (33/25000)*[23 ops] + [3 more terms, 102 ops]) + [7 more terms, 936 ops]`
+/// - `M[u_panda_joint1][u_panda_finger_joint1] = ((3/200)*[69 ops] + (18/3125)*[7 ops] + (3/200)*[18 ops] - (33/25000)*[16 ops]*[16 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] + [4 more terms, 180 ops])*([22 ops]*[1 ops] - [1 ops]*[15 ops]) + ((99/80000)*[3 ops] - (3/200)*[16 ops]*[1 ops] + (3/200)*[70 ops] - (99/80000)*[1 ops]*[1 ops]^2*[1 ops] - (33/25000)*[16 ops]*[16 ops] + [5 more terms, 185 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) - ([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])*(-(3/200)*[16 ops]*[53 ops] - (18/3125)*[1 ops]*[1 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] - (3/200)*[16 ops]*[53 ops] + (33/25000)*[23 ops] + [3 more terms, 102 ops])`
+/// - `M[u_panda_joint1][u_panda_finger_joint2] = -((99/80000)*[3 ops] - (3/200)*[16 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]^2*[1 ops] - (33/25000)*[16 ops]*[16 ops] + (3/200)*[69 ops] + [5 more terms, 186 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) - ((3/200)*[70 ops] + (3/200)*[69 ops] + (18/3125)*[7 ops] + (3/200)*[18 ops] - (33/25000)*[16 ops]*[16 ops] + [4 more terms, 117 ops])*([22 ops]*[1 ops] - [1 ops]*[15 ops]) + ([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])*(-(3/200)*[16 ops]*[53 ops] - (3/200)*[16 ops]*[53 ops] - (18/3125)*[1 ops]*[1 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (33/25000)*[23 ops] + [3 more terms, 102 ops])`
+/// - `M[u_panda_joint2][u_panda_joint1] = -4.749999999999999e-6*([31 ops]*[1 ops] - [1 ops]*[22 ops])*([15 ops]*[1 ops] + [1 ops]*[22 ops]) + (79/250 - (33251/500000)*[1 ops]^2 - (33251/500000)*[1 ops]^2)*((807151/250000)*[9 ops] - (807151/250000)*[1 ops]*[7 ops]) + (-[1 ops]*[16 ops] - (33/400)*[1 ops]*[1 ops] - (48/125)*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[14 ops] + (33/400)*[1 ops] - [1 ops]*[1 ops]*[14 ops])*((20228109/200000000)*[3 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops] + (612973/500000)*[25 ops] - (612973/500000)*[1 ops]*[27 ops] - (1838919/3906250)*[1 ops]*[1 ops]*[1 ops] - (612973/500000)*[1 ops]*[1 ops]*[23 ops]) + ((612973/500000)*[28 ops] - (612973/500000)*[1 ops]*[27 ops]*[1 ops] + (612973/500000)*[28 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] - (20228109/200000000)*[1 ops]*[1 ops] + [2 more terms, 29 ops])*(79/250 + [9 ops]*[14 ops] - (33/400)*[1 ops]^2*[1 ops] + [1 ops]*[8 ops] + (48/125)*[4 ops] + [2 more terms, 40 ops]) - ([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*(-(2117/1000000)*(-[5 ops] + [3 ops]) + (4037/1000000)*[3 ops] + (35549/1000000)*[9 ops]) + [35 more terms, 2903 ops]`
+/// - `M[u_panda_joint2][u_panda_joint2] = 13267495950845103/500000000000000000 + ([16 ops]*[23 ops] + (48/125)*[5 ops] + [9 ops]*[27 ops] - (33/400)*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[8 ops] + [23 ops]*[16 ops])*((333311/200000)*[32 ops] - (333311/200000)*[1 ops]*[8 ops] + (999933/1562500)*[5 ops] - (10999263/80000000)*[1 ops]*[1 ops]*[1 ops] + (333311/200000)*[32 ops] + (333311/200000)*[32 ops]) + ([1 ops]*[9 ops] + [16 ops]*[1 ops])*(-0.0010538087685085858*[16 ops] + 0.00039496396473184277*[25 ops] + 0.01397340252488091*[25 ops]) + (-[1 ops]*[7 ops] - [7 ops]*[1 ops] + (33/400)*[1 ops])*((23680107/80000000)*[1 ops] - (717579/200000)*[1 ops]*[7 ops] - (717579/200000)*[7 ops]*[1 ops]) + ([1 ops]*[16 ops] + [9 ops]*[1 ops])*(0.016396041602866757*[25 ops] - 0.0007101156156541*[16 ops] + 0.00039496396473184277*[25 ops]) + [33 more terms, 1788 ops]`
+/// - `M[u_panda_joint2][u_panda_joint3] = ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*(0.006675308242358674*[9 ops] - 0.0007101156156541*[16 ops] - 0.0010538087685085858*[16 ops]) - sin(panda_joint3)*sin(panda_joint4)*(-(229/1000000)*[1 ops]*[1 ops] - (4037/1000000)*[1 ops]*[1 ops] + (8627/1000000)*[1 ops]) + ([1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*((35549/1000000)*[3 ops] - (4037/1000000)*cos(panda_joint4) + (2117/1000000)*[3 ops]) + ((612973/500000)*[19 ops] + (1838919/3906250)*[5 ops] + (612973/500000)*[19 ops] - (612973/500000)*[1 ops]*[8 ops] - (612973/500000)*[16 ops]*[1 ops]*[1 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[5 ops] + (33/400)*[1 ops] - [8 ops]*[1 ops]*[1 ops] + [9 ops]*[7 ops] + [7 ops]*[9 ops]) + (-[9 ops]*[14 ops] - [1 ops]*[1 ops]*[16 ops] - [9 ops]*[14 ops])*(-(10999263/80000000)*[1 ops]*[1 ops] - (333311/200000)*[1 ops]*[1 ops]*[27 ops] - (999933/1562500)*[1 ops]*[1 ops] - (333311/200000)*[9 ops]*[23 ops] + (10999263/80000000)*[1 ops] - (333311/200000)*[9 ops]*[23 ops]) + [30 more terms, 2017 ops]`
+/// - `M[u_panda_joint2][u_panda_joint4] = (-(579/500000)*cos(panda_joint5) + (109/1000000)*[3 ops] - (491/250000)*[1 ops]*[1 ops])*([9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (-(717579/200000)*[1 ops]*[1 ops]*[7 ops] - (717579/200000)*[1 ops]*[8 ops] + (717579/200000)*[10 ops])*((5317/100000)*[3 ops] - (104419/1000000)*[1 ops]*[1 ops]) - (333/250000)*cos(panda_joint4)*sin(panda_joint3) + (-(38437/1000000)*[1 ops]^2*[1 ops] - [1 ops]*[5 ops] + (33/400)*[1 ops] - (38437/1000000)*[1 ops]^2*[1 ops] + (48/125)*[1 ops])*((20228109/200000000)*[1 ops] - (612973/500000)*[1 ops]*[1 ops]*[14 ops] - (612973/500000)*[1 ops]*[16 ops] - (1838919/3906250)*[1 ops]*[1 ops] - (20228109/200000000)*[1 ops]*[1 ops] + (612973/500000)*[16 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((2117/1000000)*[1 ops] - (14737/500000)*cos(panda_joint5)) + [28 more terms, 1934 ops]`
+/// - `M[u_panda_joint2][u_panda_joint5] = ((732761/500000)*[52 ops] + (732761/500000)*[52 ops] - (732761/500000)*[1 ops]*[8 ops] - (24181113/200000000)*[1 ops]*[1 ops]*[1 ops] + (732761/500000)*[52 ops] + (2198283/3906250)*[5 ops])*(-(11/125)*[1 ops]*[9 ops] + [25 ops]*[7 ops] + [7 ops]*[25 ops] + [8 ops]*[16 ops]) - (3/2000000)*cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) + ([25 ops]*[8 ops] + [25 ops]*[8 ops] - (11/125)*[1 ops]*[9 ops] + [10 ops]*[16 ops])*(237/50000 + (33/25000)*[21 ops] - (33/25000)*[9 ops]*[16 ops] + (18/3125)*[4 ops] + (3/200)*[53 ops] + [4 more terms, 128 ops]) + (0.0007101156156541*[1 ops] + 0.016396041602866757*[1 ops]*[1 ops] - 0.00039496396473184277*[1 ops]*[1 ops])*([1 ops]*[16 ops] + [9 ops]*[1 ops]) + ([1 ops]*[9 ops] + [16 ops]*[1 ops])*(-0.01397340252488091*[1 ops]*[1 ops] + 0.00039496396473184277*[1 ops]*[1 ops] + 0.0010538087685085858*[1 ops]) + [22 more terms, 1464 ops]`
+/// - `M[u_panda_joint2][u_panda_joint6] = ([1 ops]*[16 ops] + [9 ops]*[1 ops])*(0.00039496396473184277*[1 ops] + 0.016396041602866757*[1 ops]) + (-(3/200)*[37 ops]*[16 ops] - (33/25000)*[9 ops]*[9 ops] + (99/80000)*[1 ops] - (3/200)*[45 ops]*[9 ops] - (3/200)*[16 ops]*[37 ops] + [3 more terms, 30 ops])*(-[7 ops]*[9 ops] + (827/5000)*[17 ops] - (11/125)*(-[5 ops] + [3 ops]) - (827/5000)*[1 ops]*[16 ops]) + 4.749999999999999e-6*((282842712474619/400000000000000)*[1 ops] + (1767766952966369/2500000000000000)*[1 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) + ((11/125)*[16 ops] + [7 ops]*[16 ops] - (827/5000)*[1 ops]*[25 ops] + (827/5000)*[26 ops])*((3/200)*[53 ops] + (3/200)*[54 ops] + (3/200)*[53 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (18/3125)*[5 ops] - (3/200)*[1 ops]*[8 ops]) + ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*(-0.0010538087685085858*[1 ops] - 0.0007101156156541*[1 ops]) + [15 more terms, 1142 ops]`
+/// - `M[u_panda_joint2][u_panda_joint7] = (-(3/200)*[37 ops]*[16 ops] - (33/25000)*[9 ops]*[9 ops] + (99/80000)*[1 ops] - (3/200)*[45 ops]*[9 ops] - (3/200)*[16 ops]*[37 ops] + [3 more terms, 30 ops])*((1767766952966369/2500000000000000)*[17 ops] - (282842712474619/400000000000000)*panda_finger_joint1*[16 ops]) + ((732761/500000)*[52 ops] + (732761/500000)*[52 ops] - (732761/500000)*[1 ops]*[8 ops] - (24181113/200000000)*[1 ops]*[1 ops]*[1 ops] + (732761/500000)*[52 ops] + (2198283/3906250)*[5 ops])*(0.0017561014923953393*[25 ops] - (8137759834647187/5862088000000000000)*([18 ops] + [11 ops])) + (-(1767766952966369/2500000000000000)*panda_finger_joint1*[25 ops] + (282842712474619/400000000000000)*[26 ops])*((3/200)*[53 ops] + (3/200)*[54 ops] + (3/200)*[53 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (18/3125)*[5 ops] - (3/200)*[1 ops]*[8 ops]) + ((8137759834647187/5862088000000000000)*[16 ops] - 0.0017561014923953393*[16 ops])*((8060371/62500000)*[18 ops] - (24181113/200000000)*[1 ops]*[1 ops] - (2198283/3906250)*[1 ops]*[1 ops] - (732761/500000)*[16 ops]*[36 ops] - (8060371/62500000)*[9 ops]*[9 ops] + [3 more terms, 100 ops]) + (237/50000 + (33/25000)*[21 ops] - (33/25000)*[9 ops]*[16 ops] + (18/3125)*[4 ops] + (3/200)*[53 ops] + [4 more terms, 128 ops])*((1767766952966369/2500000000000000)*[26 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[25 ops]) + [7 more terms, 508 ops]`
+/// - `M[u_panda_joint2][u_panda_finger_joint1] = ((3/200)*[53 ops] + (3/200)*[54 ops] + (3/200)*[53 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (18/3125)*[5 ops] - (3/200)*[1 ops]*[8 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) + (237/50000 + (3/200)*[53 ops] + (33/25000)*[21 ops] - (33/25000)*[9 ops]*[16 ops] + (3/200)*[54 ops] + [4 more terms, 78 ops])*([22 ops]*[1 ops] - [1 ops]*[15 ops]) - (-(3/200)*[37 ops]*[16 ops] - (33/25000)*[9 ops]*[9 ops] + (99/80000)*[1 ops] - (3/200)*[45 ops]*[9 ops] - (3/200)*[16 ops]*[37 ops] + [3 more terms, 30 ops])*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])`
+/// - `M[u_panda_joint2][u_panda_finger_joint2] = -((3/200)*[53 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (3/200)*[54 ops] + (18/3125)*[5 ops] - (3/200)*[1 ops]*[8 ops] + (3/200)*[53 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) - (237/50000 + (33/25000)*[21 ops] - (33/25000)*[9 ops]*[16 ops] + (18/3125)*[4 ops] + (3/200)*[53 ops] + [4 more terms, 128 ops])*([22 ops]*[1 ops] - [1 ops]*[15 ops]) + ([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])*(-(33/25000)*[9 ops]*[9 ops] - (3/200)*[16 ops]*[37 ops] + (99/80000)*[1 ops] - (3/200)*[16 ops]*[37 ops] - (3/200)*[45 ops]*[9 ops] + [3 more terms, 30 ops])`
+/// - `M[u_panda_joint3][u_panda_joint1] = (-(999933/1562500)*[1 ops]*[1 ops]*[1 ops] + (10999263/80000000)*[3 ops] - (333311/200000)*[36 ops]*[9 ops] - (10999263/80000000)*[1 ops]*[1 ops]*[1 ops] - (333311/200000)*[9 ops]*[36 ops] - (333311/200000)*[1 ops]*[43 ops]*[1 ops])*(-[9 ops]*[14 ops] - [1 ops]*[1 ops]*[16 ops] - [9 ops]*[14 ops]) - ((341/1000000)*[9 ops] + (5433/1000000)*[3 ops] - (579/500000)*([3 ops] + [5 ops]))*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) + ((612973/500000)*[28 ops] - (612973/500000)*[1 ops]*[27 ops]*[1 ops] + (612973/500000)*[28 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] - (20228109/200000000)*[1 ops]*[1 ops] + [2 more terms, 29 ops])*([7 ops]*[9 ops] - (33/400)*sin(panda_joint3) - [8 ops]*[1 ops]*[1 ops] + [1 ops]*[5 ops] + [7 ops]*[9 ops]) + ((717579/200000)*[16 ops] + (23680107/80000000)*[3 ops] + (56688741/50000000)*[1 ops] - (717579/200000)*[1 ops]*[1 ops]*[14 ops] - (717579/200000)*[1 ops]*[16 ops])*((13727/500000)*[4 ops] - [1 ops]*[5 ops] + (33/400)*[1 ops] + (13727/500000)*[4 ops]) + ([16 ops]*[29 ops] - (11/125)*[9 ops]*[9 ops] + [25 ops]*[24 ops] - [1 ops]*[5 ops] + (33/400)*[1 ops] + [2 more terms, 63 ops])*((99/80000)*[3 ops] - (3/200)*[16 ops]*[1 ops] + (3/200)*[70 ops] - (99/80000)*[1 ops]*[1 ops]^2*[1 ops] - (33/25000)*[16 ops]*[16 ops] + [5 more terms, 185 ops]) + [32 more terms, 2300 ops]`
+/// - `M[u_panda_joint3][u_panda_joint2] = ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*(0.006675308242358674*[9 ops] - 0.0007101156156541*[16 ops] - 0.0010538087685085858*[16 ops]) - sin(panda_joint3)*sin(panda_joint4)*(-(229/1000000)*[1 ops]*[1 ops] - (4037/1000000)*[1 ops]*[1 ops] + (8627/1000000)*[1 ops]) + ([1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*((35549/1000000)*[3 ops] - (4037/1000000)*cos(panda_joint4) + (2117/1000000)*[3 ops]) + ((612973/500000)*[19 ops] + (1838919/3906250)*[5 ops] + (612973/500000)*[19 ops] - (612973/500000)*[1 ops]*[8 ops] - (612973/500000)*[16 ops]*[1 ops]*[1 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[5 ops] + (33/400)*[1 ops] - [8 ops]*[1 ops]*[1 ops] + [9 ops]*[7 ops] + [7 ops]*[9 ops]) + (-[9 ops]*[14 ops] - [1 ops]*[1 ops]*[16 ops] - [9 ops]*[14 ops])*(-(10999263/80000000)*[1 ops]*[1 ops] - (333311/200000)*[1 ops]*[1 ops]*[27 ops] - (999933/1562500)*[1 ops]*[1 ops] - (333311/200000)*[9 ops]*[23 ops] + (10999263/80000000)*[1 ops] - (333311/200000)*[9 ops]*[23 ops]) + [30 more terms, 2017 ops]`
+/// - `M[u_panda_joint3][u_panda_joint3] = 1140575143282507/62500000000000000 + (3/2000000)*([5 ops] - [3 ops])^2 + (10999263/80000000 - (333311/200000)*[1 ops]*[16 ops] - (333311/200000)*([2 ops] + [2 ops]) - (333311/200000)*[1 ops]*[14 ops]*[1 ops] + (333311/200000)*[16 ops])*(33/400 - [1 ops]*[14 ops]*[1 ops] - ([2 ops] + [2 ops]) - [1 ops]*[16 ops] + [1 ops]*[1 ops]*[14 ops]) + ([9 ops]*[14 ops] + [1 ops]*[1 ops]*[16 ops] + [9 ops]*[14 ops])*((333311/200000)*[19 ops] + (333311/200000)*[19 ops] + (333311/200000)*[19 ops]) - sin(panda_joint5)*(-(14737/500000)*[1 ops]*[1 ops] + (229/1000000)*[1 ops] - (2117/1000000)*[1 ops]*[1 ops])*sin(panda_joint4) + [27 more terms, 1043 ops]`
+/// - `M[u_panda_joint3][u_panda_joint4] = -4.749999999999999e-6*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])*([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops]) + (24181113/200000000 + (732761/500000)*[28 ops] + (8060371/62500000)*[10 ops] - (732761/500000)*([2 ops] + [2 ops]) - (8060371/62500000)*[1 ops]^2*[1 ops]*[1 ops] + [2 more terms, 61 ops])*([1 ops]*[16 ops]*[1 ops] + [9 ops]*[14 ops] + [9 ops]*[14 ops]) + ([1 ops]*[8 ops]*[1 ops] - (48/125)*sin(panda_joint4) - (33/400)*cos(panda_joint4) + [9 ops]*[7 ops] + [9 ops]*[7 ops])*((333311/200000)*[19 ops] + (333311/200000)*[19 ops] + (333311/200000)*[19 ops]) - (333/250000)*sin(panda_joint4) + ((333311/200000)*[19 ops] + (333311/200000)*[19 ops] + (333311/200000)*[19 ops])*([1 ops]*[1 ops]*[8 ops] + [7 ops]*[9 ops] + (33/400)*[1 ops] + [9 ops]*[7 ops] - (48/125)*cos(panda_joint4)) + [24 more terms, 1148 ops]`
+/// - `M[u_panda_joint3][u_panda_joint5] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((2177/500000)*[1 ops] + (109/1000000)*[1 ops]) + (-(8213/200000)*sin(panda_joint5) - (11953/1000000)*cos(panda_joint5))*(20228109/200000000 + (612973/500000)*[8 ops] + (612973/500000)*[8 ops] - (612973/500000)*([2 ops] + [2 ops])) + ([1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*((491/250000)*[1 ops] + (109/1000000)*[1 ops]) + (-(8213/200000)*[1 ops]*[1 ops] + (11953/1000000)*[3 ops])*(-(612973/500000)*[1 ops]*[1 ops]*[7 ops] - (612973/500000)*[8 ops]*[1 ops] + (612973/500000)*[10 ops]) + (99/80000 - (3/200)*([2 ops] + [2 ops]) + (33/25000)*[10 ops] - (33/25000)*[1 ops]^2*[1 ops]*[1 ops] + (3/200)*[29 ops] + [2 more terms, 64 ops])*([9 ops]*[8 ops] + [9 ops]*[8 ops] + [1 ops]*[10 ops]*[1 ops] + (11/125)*[3 ops]) + [22 more terms, 1034 ops]`
+/// - `M[u_panda_joint3][u_panda_joint6] = ((827/5000)*[17 ops] + (11/125)*[9 ops] - (827/5000)*[16 ops]*[1 ops] + [9 ops]*[7 ops])*((3/200)*[33 ops] + (3/200)*[34 ops] + (3/200)*[33 ops]) + (99/80000 - (3/200)*([2 ops] + [2 ops]) + (33/25000)*[10 ops] - (33/25000)*[1 ops]^2*[1 ops]*[1 ops] + (3/200)*[29 ops] + [2 more terms, 64 ops])*(-(827/5000)*[1 ops]*[9 ops] + (827/5000)*[10 ops] + [1 ops]*[7 ops]*[1 ops] - (11/125)*[1 ops]*[1 ops]) + ((732761/500000)*[32 ops] + (732761/500000)*[32 ops] + (732761/500000)*[32 ops] - (8060371/62500000)*[1 ops]*[9 ops]*[1 ops] + (8060371/62500000)*[12 ops])*((11/125)*[9 ops] + [9 ops]*[5 ops] + (72657974317/732761000000)*[17 ops] - (72657974317/732761000000)*[1 ops]*[16 ops]) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*(-0.0010538087685085858*[1 ops] - 0.0007101156156541*[1 ops]) + (-(72657974317/732761000000)*[16 ops]*[1 ops] + (11/125)*[9 ops] + [9 ops]*[5 ops] + (72657974317/732761000000)*[17 ops])*((732761/500000)*[32 ops] + (732761/500000)*[32 ops] + (732761/500000)*[32 ops]) + [15 more terms, 662 ops]`
+/// - `M[u_panda_joint3][u_panda_joint7] = (-(33/25000)*[1 ops]*[9 ops]*[1 ops] + (3/200)*[33 ops] + (3/200)*[34 ops] + (3/200)*[33 ops] + (33/25000)*[12 ops])*((282842712474619/400000000000000)*[17 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[16 ops]) + 0.006676808242358673*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + ((3/200)*[34 ops] + (3/200)*[33 ops] + (3/200)*[33 ops])*((282842712474619/400000000000000)*[17 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[16 ops]) + (-(282842712474619/400000000000000)*panda_finger_joint2*[16 ops] + (1767766952966369/2500000000000000)*[17 ops])*((3/200)*[33 ops] + (3/200)*[34 ops] + (3/200)*[33 ops]) + (99/80000 - (3/200)*([2 ops] + [2 ops]) + (33/25000)*[10 ops] - (33/25000)*[1 ops]^2*[1 ops]*[1 ops] + (3/200)*[31 ops] + [2 more terms, 62 ops])*((282842712474619/400000000000000)*[10 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[9 ops]) + [7 more terms, 387 ops]`
+/// - `M[u_panda_joint3][u_panda_finger_joint1] = ((3/200)*[34 ops] + (3/200)*[33 ops] + (3/200)*[33 ops])*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops]) + ([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])*(99/80000 - (3/200)*([2 ops] + [2 ops]) + (33/25000)*[10 ops] - (33/25000)*[1 ops]^2*[1 ops]*[1 ops] + (3/200)*[31 ops] + [2 more terms, 62 ops]) + (-[1 ops]*[5 ops]*[1 ops] + [1 ops]*[15 ops])*(-(33/25000)*[1 ops]*[9 ops]*[1 ops] + (3/200)*[33 ops] + (3/200)*[34 ops] + (3/200)*[33 ops] + (33/25000)*[12 ops])`
+/// - `M[u_panda_joint3][u_panda_finger_joint2] = -((3/200)*[33 ops] + (3/200)*[33 ops] - (33/25000)*[1 ops]*[9 ops]*[1 ops] + (33/25000)*[12 ops] + (3/200)*[34 ops])*(-[1 ops]*[5 ops]*[1 ops] + [1 ops]*[15 ops]) - ((3/200)*[33 ops] + (3/200)*[34 ops] + (3/200)*[33 ops])*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops]) - (99/80000 - (3/200)*([2 ops] + [2 ops]) + (33/25000)*[10 ops] - (33/25000)*[1 ops]^2*[1 ops]*[1 ops] + (3/200)*[29 ops] + [2 more terms, 64 ops])*([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])`
+/// - `M[u_panda_joint4][u_panda_joint1] = -(8641/1000000)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4)) + ((20228109/200000000)*[3 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops] + (612973/500000)*[25 ops] - (612973/500000)*[1 ops]*[27 ops] - (1838919/3906250)*[1 ops]*[1 ops]*[1 ops] - (612973/500000)*[1 ops]*[1 ops]*[23 ops])*(-(38437/1000000)*[1 ops]^2*[1 ops] - [1 ops]*[5 ops] + (33/400)*[1 ops] - (38437/1000000)*[1 ops]^2*[1 ops] + (48/125)*[1 ops]) + ([16 ops]*[7 ops] + (33/400)*[3 ops] + [7 ops]*[16 ops] + [9 ops]*[8 ops] - (48/125)*[1 ops]*[1 ops])*((333311/200000)*[48 ops] - (10999263/80000000)*[1 ops]*[1 ops]^2*[1 ops] + (26331569/50000000)*[1 ops] - (333311/200000)*[16 ops]*[1 ops] + (333311/200000)*[45 ops] + [3 more terms, 60 ops]) + (-(717579/200000)*[14 ops]*[1 ops] - (717579/200000)*[1 ops]*[14 ops] + (23680107/80000000)*[3 ops])*((5317/100000)*[1 ops] + (104419/1000000)*[1 ops]) - (-0.00039496396473184277*[9 ops] - 0.01397340252488091*[9 ops] + 0.0010538087685085858*[1 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) + [28 more terms, 2404 ops]`
+/// - `M[u_panda_joint4][u_panda_joint2] = (-(579/500000)*cos(panda_joint5) + (109/1000000)*[3 ops] - (491/250000)*[1 ops]*[1 ops])*([9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (-(717579/200000)*[1 ops]*[1 ops]*[7 ops] - (717579/200000)*[1 ops]*[8 ops] + (717579/200000)*[10 ops])*((5317/100000)*[3 ops] - (104419/1000000)*[1 ops]*[1 ops]) - (333/250000)*cos(panda_joint4)*sin(panda_joint3) + (-(38437/1000000)*[1 ops]^2*[1 ops] - [1 ops]*[5 ops] + (33/400)*[1 ops] - (38437/1000000)*[1 ops]^2*[1 ops] + (48/125)*[1 ops])*((20228109/200000000)*[1 ops] - (612973/500000)*[1 ops]*[1 ops]*[14 ops] - (612973/500000)*[1 ops]*[16 ops] - (1838919/3906250)*[1 ops]*[1 ops] - (20228109/200000000)*[1 ops]*[1 ops] + (612973/500000)*[16 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((2117/1000000)*[1 ops] - (14737/500000)*cos(panda_joint5)) + [28 more terms, 1934 ops]`
+/// - `M[u_panda_joint4][u_panda_joint3] = -4.749999999999999e-6*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])*([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops]) + (24181113/200000000 + (732761/500000)*[28 ops] + (8060371/62500000)*[10 ops] - (732761/500000)*([2 ops] + [2 ops]) - (8060371/62500000)*[1 ops]^2*[1 ops]*[1 ops] + [2 more terms, 61 ops])*([1 ops]*[16 ops]*[1 ops] + [9 ops]*[14 ops] + [9 ops]*[14 ops]) + ([1 ops]*[8 ops]*[1 ops] - (48/125)*sin(panda_joint4) - (33/400)*cos(panda_joint4) + [9 ops]*[7 ops] + [9 ops]*[7 ops])*((333311/200000)*[19 ops] + (333311/200000)*[19 ops] + (333311/200000)*[19 ops]) - (333/250000)*sin(panda_joint4) + ((333311/200000)*[19 ops] + (333311/200000)*[19 ops] + (333311/200000)*[19 ops])*([1 ops]*[1 ops]*[8 ops] + [7 ops]*[9 ops] + (33/400)*[1 ops] + [9 ops]*[7 ops] - (48/125)*cos(panda_joint4)) + [24 more terms, 1148 ops]`
+/// - `M[u_panda_joint4][u_panda_joint4] = 15517229810507919/200000000000000000 + 4.749999999999999e-6*([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])^2 + 4.749999999999999e-6*([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])^2 - cos(panda_joint5)*((2117/1000000)*[1 ops] - (14737/500000)*cos(panda_joint5)) - sin(panda_joint5)*sin(panda_joint6)*(-0.006675308242358674*[1 ops]*[1 ops] + 0.0007101156156541*[9 ops] + 0.0010538087685085858*[9 ops]) + [21 more terms, 650 ops]`
+/// - `M[u_panda_joint4][u_panda_joint5] = ((333311/200000)*[10 ops] - (333311/200000)*[1 ops]*[1 ops]*[7 ops] + (333311/200000)*[10 ops])*((10517/1000000)*[4 ops] + [1 ops]*[5 ops] + (10517/1000000)*[4 ops]) + (-(732761/500000)*[9 ops]*[14 ops] - (732761/500000)*[1 ops]*[16 ops]*[1 ops] - (732761/500000)*[9 ops]*[14 ops])*(-[1 ops]*[8 ops]*[1 ops] - [9 ops]*[7 ops] - [7 ops]*[9 ops] - (11/125)*[1 ops]*[1 ops]) - (229/1000000)*cos(panda_joint5) - cos(panda_joint6)*sin(panda_joint5)*((491/250000)*[1 ops] + (109/1000000)*[1 ops]) + (-[9 ops]*[8 ops] - [1 ops]*[10 ops]*[1 ops] - [8 ops]*[9 ops] - (11/125)*[1 ops]*[1 ops])*(-(3/200)*[15 ops]*[9 ops] - (3/200)*[1 ops]*[1 ops]*[18 ops] - (3/200)*[9 ops]*[15 ops]) + [18 more terms, 662 ops]`
+/// - `M[u_panda_joint4][u_panda_joint6] = (-24181113/200000000 - (732761/500000)*[1 ops]*[16 ops] + (8060371/62500000)*[3 ops] + (732761/500000)*[16 ops] - (732761/500000)*[1 ops]*[14 ops]*[1 ops])*((72657974317/732761000000)*[4 ops] - [1 ops]*[5 ops] + (72657974317/732761000000)*[4 ops] + (11/125)*[1 ops]) + ((60149/1000000)*[3 ops] - (14117/1000000)*[1 ops]*[1 ops])*((333311/200000)*[10 ops] - (333311/200000)*[1 ops]*[1 ops]*[7 ops] + (333311/200000)*[10 ops]) + (-[1 ops]*[7 ops]*[1 ops] + (827/5000)*[10 ops] - (827/5000)*[9 ops]*[1 ops] + (11/125)*[3 ops])*(-(3/200)*[1 ops]*[18 ops]*[1 ops] - (3/200)*[9 ops]*[15 ops] - (3/200)*[9 ops]*[15 ops]) - ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*(0.00039496396473184277*[1 ops] + 0.016396041602866757*[1 ops]) + (-18/3125 + (3/200)*[21 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops])*(-(11/125)*[1 ops]*[1 ops] + [7 ops]*[1 ops]*[1 ops] + (827/5000)*[10 ops] - (827/5000)*[1 ops]*[9 ops]) + [15 more terms, 488 ops]`
+/// - `M[u_panda_joint4][u_panda_joint7] = 0.0007101156156541*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (-18/3125 + (3/200)*[21 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops])*((1767766952966369/2500000000000000)*[10 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[9 ops]) - 0.006676808242358673*sin(panda_joint5)*sin(panda_joint6) + (-18/3125 + (3/200)*[21 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops])*((282842712474619/400000000000000)*[10 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[9 ops]) + 0.0010538087685085858*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + [7 more terms, 322 ops]`
+/// - `M[u_panda_joint4][u_panda_finger_joint1] = (-99/80000 - (3/200)*[1 ops]*[18 ops] + (33/25000)*[3 ops] - (3/200)*[15 ops]*[1 ops]*[1 ops] + (3/200)*[17 ops])*((282842712474619/400000000000000)*[1 ops] - (1767766952966369/2500000000000000)*sin(panda_joint7))*sin(panda_joint6) + (-18/3125 + (3/200)*[21 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops])*([1 ops]*[1 ops]*[5 ops] + [1 ops]*[5 ops]) - ([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])*(-(3/200)*[15 ops]*[9 ops] - (3/200)*[1 ops]*[1 ops]*[18 ops] - (3/200)*[9 ops]*[15 ops])`
+/// - `M[u_panda_joint4][u_panda_finger_joint2] = -([1 ops]*[1 ops]*[5 ops] + [1 ops]*[5 ops])*(-18/3125 + (3/200)*[21 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops]) + ([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])*(-(3/200)*[1 ops]*[18 ops]*[1 ops] - (3/200)*[9 ops]*[15 ops] - (3/200)*[9 ops]*[15 ops]) - (-99/80000 + (3/200)*[17 ops] + (33/25000)*[3 ops] - (3/200)*[1 ops]*[15 ops]*[1 ops] - (3/200)*[1 ops]*[18 ops])*((282842712474619/400000000000000)*[1 ops] - (1767766952966369/2500000000000000)*sin(panda_joint7))*sin(panda_joint6)`
+/// - `M[u_panda_joint5][u_panda_joint1] = -([1 ops]*[16 ops] - [9 ops]*[1 ops])*(-0.006675308242358674*[1 ops] + 0.0010538087685085858*[1 ops]*[1 ops] - 0.0007101156156541*[1 ops]*[1 ops]) + ((612973/500000)*[28 ops] - (612973/500000)*[1 ops]*[27 ops]*[1 ops] + (612973/500000)*[28 ops] - (20228109/200000000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] - (20228109/200000000)*[1 ops]*[1 ops] + [2 more terms, 29 ops])*(-(8213/200000)*([5 ops] - [3 ops]) - (11953/1000000)*(-[5 ops] - [3 ops])) - ((341/1000000)*[1 ops] - (579/500000)*sin(panda_joint6))*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) - 4.749999999999999e-6*([31 ops]*[1 ops] - [1 ops]*[22 ops])*((282842712474619/400000000000000)*[1 ops] + (1767766952966369/2500000000000000)*[1 ops])*sin(panda_joint6) - ([16 ops]*[1 ops] - [9 ops]*[1 ops])*((491/250000)*[1 ops] + (109/1000000)*[1 ops]) + [22 more terms, 2172 ops]`
+/// - `M[u_panda_joint5][u_panda_joint2] = ((732761/500000)*[52 ops] + (732761/500000)*[52 ops] - (732761/500000)*[1 ops]*[8 ops] - (24181113/200000000)*[1 ops]*[1 ops]*[1 ops] + (732761/500000)*[52 ops] + (2198283/3906250)*[5 ops])*(-(11/125)*[1 ops]*[9 ops] + [25 ops]*[7 ops] + [7 ops]*[25 ops] + [8 ops]*[16 ops]) - (3/2000000)*cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) + ([25 ops]*[8 ops] + [25 ops]*[8 ops] - (11/125)*[1 ops]*[9 ops] + [10 ops]*[16 ops])*(237/50000 + (33/25000)*[21 ops] - (33/25000)*[9 ops]*[16 ops] + (18/3125)*[4 ops] + (3/200)*[53 ops] + [4 more terms, 128 ops]) + (0.0007101156156541*[1 ops] + 0.016396041602866757*[1 ops]*[1 ops] - 0.00039496396473184277*[1 ops]*[1 ops])*([1 ops]*[16 ops] + [9 ops]*[1 ops]) + ([1 ops]*[9 ops] + [16 ops]*[1 ops])*(-0.01397340252488091*[1 ops]*[1 ops] + 0.00039496396473184277*[1 ops]*[1 ops] + 0.0010538087685085858*[1 ops]) + [22 more terms, 1464 ops]`
+/// - `M[u_panda_joint5][u_panda_joint3] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((2177/500000)*[1 ops] + (109/1000000)*[1 ops]) + (-(8213/200000)*sin(panda_joint5) - (11953/1000000)*cos(panda_joint5))*(20228109/200000000 + (612973/500000)*[8 ops] + (612973/500000)*[8 ops] - (612973/500000)*([2 ops] + [2 ops])) + ([1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*((491/250000)*[1 ops] + (109/1000000)*[1 ops]) + (-(8213/200000)*[1 ops]*[1 ops] + (11953/1000000)*[3 ops])*(-(612973/500000)*[1 ops]*[1 ops]*[7 ops] - (612973/500000)*[8 ops]*[1 ops] + (612973/500000)*[10 ops]) + (99/80000 - (3/200)*([2 ops] + [2 ops]) + (33/25000)*[10 ops] - (33/25000)*[1 ops]^2*[1 ops]*[1 ops] + (3/200)*[29 ops] + [2 more terms, 64 ops])*([9 ops]*[8 ops] + [9 ops]*[8 ops] + [1 ops]*[10 ops]*[1 ops] + (11/125)*[3 ops]) + [22 more terms, 1034 ops]`
+/// - `M[u_panda_joint5][u_panda_joint4] = ((333311/200000)*[10 ops] - (333311/200000)*[1 ops]*[1 ops]*[7 ops] + (333311/200000)*[10 ops])*((10517/1000000)*[4 ops] + [1 ops]*[5 ops] + (10517/1000000)*[4 ops]) + (-(732761/500000)*[9 ops]*[14 ops] - (732761/500000)*[1 ops]*[16 ops]*[1 ops] - (732761/500000)*[9 ops]*[14 ops])*(-[1 ops]*[8 ops]*[1 ops] - [9 ops]*[7 ops] - [7 ops]*[9 ops] - (11/125)*[1 ops]*[1 ops]) - (229/1000000)*cos(panda_joint5) - cos(panda_joint6)*sin(panda_joint5)*((491/250000)*[1 ops] + (109/1000000)*[1 ops]) + (-[9 ops]*[8 ops] - [1 ops]*[10 ops]*[1 ops] - [8 ops]*[9 ops] - (11/125)*[1 ops]*[1 ops])*(-(3/200)*[15 ops]*[9 ops] - (3/200)*[1 ops]*[1 ops]*[18 ops] - (3/200)*[9 ops]*[15 ops]) + [18 more terms, 662 ops]`
+/// - `M[u_panda_joint5][u_panda_joint5] = 2717377690707141/250000000000000000 + ((3/200)*[9 ops] + (3/200)*[9 ops] - (33/25000)*cos(panda_joint6))*(-(11/125)*cos(panda_joint6) + [1 ops]*[8 ops] + [8 ops]*[1 ops]) + 4.749999999999999e-6*((282842712474619/400000000000000)*[1 ops] + (1767766952966369/2500000000000000)*[1 ops])^2*sin(panda_joint6)^2 + (333311/200000)*(-(14117/1000000)*[1 ops] - (60149/1000000)*[1 ops])^2 + ([1 ops]*[7 ops] - [1 ops]*[7 ops])*((732761/500000)*[9 ops] - (732761/500000)*[1 ops]*[7 ops]) + [15 more terms, 202 ops]`
+/// - `M[u_panda_joint5][u_panda_joint6] = -(3/200)*(11/125 - (-(282842712474619/400000000000000)*[2 ops] + [3 ops]))*((1767766952966369/2500000000000000)*[4 ops] + (282842712474619/400000000000000)*[4 ops]) + (18713819462921/200000000000000000)*cos(panda_joint6) - (20751783443737/200000000000000000)*sin(panda_joint6) - cos(panda_joint6)*(-0.0010538087685085858*[1 ops] - 0.0007101156156541*[1 ops]) + ((827/5000)*[2 ops] + (827/5000)*[2 ops])*(-(3/200)*[1 ops]*[8 ops] + (3/200)*[10 ops]) + [8 more terms, 127 ops]`
+/// - `M[u_panda_joint5][u_panda_joint7] = (-(282842712474619/400000000000000)*panda_finger_joint1*[1 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[1 ops])*((3/200)*[10 ops] - (3/200)*[1 ops]*[8 ops]) + (0.0017561014923953393*[1 ops] - (8137759834647187/5862088000000000000)*sin(panda_joint7))*((732761/500000)*[8 ops] + (732761/500000)*[8 ops] - (8060371/62500000)*cos(panda_joint6)) + ((732761/500000)*[9 ops] - (732761/500000)*[1 ops]*[7 ops])*(-0.0017561014923953393*[1 ops] - (8137759834647187/5862088000000000000)*cos(panda_joint7)) + ((3/200)*[9 ops] + (3/200)*[9 ops] - (33/25000)*cos(panda_joint6))*(-(282842712474619/400000000000000)*panda_finger_joint2*[1 ops] + (1767766952966369/2500000000000000)*[2 ops]) - 0.006676808242358673*cos(panda_joint6) + [4 more terms, 62 ops]`
+/// - `M[u_panda_joint5][u_panda_finger_joint1] = ((3/200)*[9 ops] + (3/200)*[9 ops] - (33/25000)*cos(panda_joint6))*((282842712474619/400000000000000)*[1 ops] + (1767766952966369/2500000000000000)*[1 ops]) + ((282842712474619/400000000000000)*[1 ops] - (1767766952966369/2500000000000000)*sin(panda_joint7))*((3/200)*[10 ops] - (3/200)*[1 ops]*[8 ops])`
+/// - `M[u_panda_joint5][u_panda_finger_joint2] = -((282842712474619/400000000000000)*[1 ops] - (1767766952966369/2500000000000000)*sin(panda_joint7))*(-(3/200)*[1 ops]*[8 ops] + (3/200)*[10 ops]) - ((282842712474619/400000000000000)*[1 ops] + (1767766952966369/2500000000000000)*[1 ops])*((3/200)*[9 ops] + (3/200)*[9 ops] - (33/25000)*cos(panda_joint6))`
+/// - `M[u_panda_joint6][u_panda_joint1] = (-[9 ops]*[5 ops] - (11/125)*(-[5 ops] + [3 ops]) + (72657974317/732761000000)*[17 ops] - (72657974317/732761000000)*[1 ops]*[16 ops])*((8060371/62500000)*[23 ops] - (2198283/3906250)*[1 ops]*[1 ops]*[1 ops] - (8060371/62500000)*[1 ops]*[25 ops]*[1 ops] - (732761/500000)*[16 ops]*[52 ops] - (24181113/200000000)*[1 ops]*[1 ops]*[1 ops] + [3 more terms, 134 ops]) + ((8060371/62500000)*[30 ops] + (732761/500000)*[68 ops] - (24181113/200000000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] + (732761/500000)*[68 ops] + (732761/500000)*[18 ops] + [4 more terms, 113 ops])*([16 ops]*[5 ops] + (72657974317/732761000000)*[26 ops] - (72657974317/732761000000)*[25 ops]*[1 ops] + (11/125)*[16 ops]) + ((99/80000)*[3 ops] - (3/200)*[16 ops]*[1 ops] + (3/200)*[70 ops] - (99/80000)*[1 ops]*[1 ops]^2*[1 ops] - (33/25000)*[16 ops]*[16 ops] + [5 more terms, 185 ops])*((11/125)*[16 ops] + [7 ops]*[16 ops] - (827/5000)*[1 ops]*[25 ops] + (827/5000)*[26 ops]) + ((99/80000)*[3 ops] - (3/200)*[16 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]^2*[1 ops] - (33/25000)*[16 ops]*[16 ops] + (3/200)*[69 ops] + [5 more terms, 186 ops])*((11/125)*[16 ops] - (827/5000)*[1 ops]*[25 ops] + [16 ops]*[7 ops] + (827/5000)*[26 ops]) + ((60149/1000000)*[16 ops] + (14117/1000000)*[16 ops])*((333311/200000)*[18 ops] + (333311/200000)*[48 ops] + (999933/1562500)*[7 ops] - (10999263/80000000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] - (10999263/80000000)*[1 ops]*[1 ops] + [2 more terms, 94 ops]) + [15 more terms, 1219 ops]`
+/// - `M[u_panda_joint6][u_panda_joint2] = ([1 ops]*[16 ops] + [9 ops]*[1 ops])*(0.00039496396473184277*[1 ops] + 0.016396041602866757*[1 ops]) + (-(3/200)*[37 ops]*[16 ops] - (33/25000)*[9 ops]*[9 ops] + (99/80000)*[1 ops] - (3/200)*[45 ops]*[9 ops] - (3/200)*[16 ops]*[37 ops] + [3 more terms, 30 ops])*(-[7 ops]*[9 ops] + (827/5000)*[17 ops] - (11/125)*(-[5 ops] + [3 ops]) - (827/5000)*[1 ops]*[16 ops]) + 4.749999999999999e-6*((282842712474619/400000000000000)*[1 ops] + (1767766952966369/2500000000000000)*[1 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) + ((11/125)*[16 ops] + [7 ops]*[16 ops] - (827/5000)*[1 ops]*[25 ops] + (827/5000)*[26 ops])*((3/200)*[53 ops] + (3/200)*[54 ops] + (3/200)*[53 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (18/3125)*[5 ops] - (3/200)*[1 ops]*[8 ops]) + ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*(-0.0010538087685085858*[1 ops] - 0.0007101156156541*[1 ops]) + [15 more terms, 1142 ops]`
+/// - `M[u_panda_joint6][u_panda_joint3] = ((827/5000)*[17 ops] + (11/125)*[9 ops] - (827/5000)*[16 ops]*[1 ops] + [9 ops]*[7 ops])*((3/200)*[33 ops] + (3/200)*[34 ops] + (3/200)*[33 ops]) + (99/80000 - (3/200)*([2 ops] + [2 ops]) + (33/25000)*[10 ops] - (33/25000)*[1 ops]^2*[1 ops]*[1 ops] + (3/200)*[29 ops] + [2 more terms, 64 ops])*(-(827/5000)*[1 ops]*[9 ops] + (827/5000)*[10 ops] + [1 ops]*[7 ops]*[1 ops] - (11/125)*[1 ops]*[1 ops]) + ((732761/500000)*[32 ops] + (732761/500000)*[32 ops] + (732761/500000)*[32 ops] - (8060371/62500000)*[1 ops]*[9 ops]*[1 ops] + (8060371/62500000)*[12 ops])*((11/125)*[9 ops] + [9 ops]*[5 ops] + (72657974317/732761000000)*[17 ops] - (72657974317/732761000000)*[1 ops]*[16 ops]) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*(-0.0010538087685085858*[1 ops] - 0.0007101156156541*[1 ops]) + (-(72657974317/732761000000)*[16 ops]*[1 ops] + (11/125)*[9 ops] + [9 ops]*[5 ops] + (72657974317/732761000000)*[17 ops])*((732761/500000)*[32 ops] + (732761/500000)*[32 ops] + (732761/500000)*[32 ops]) + [15 more terms, 662 ops]`
+/// - `M[u_panda_joint6][u_panda_joint4] = (-24181113/200000000 - (732761/500000)*[1 ops]*[16 ops] + (8060371/62500000)*[3 ops] + (732761/500000)*[16 ops] - (732761/500000)*[1 ops]*[14 ops]*[1 ops])*((72657974317/732761000000)*[4 ops] - [1 ops]*[5 ops] + (72657974317/732761000000)*[4 ops] + (11/125)*[1 ops]) + ((60149/1000000)*[3 ops] - (14117/1000000)*[1 ops]*[1 ops])*((333311/200000)*[10 ops] - (333311/200000)*[1 ops]*[1 ops]*[7 ops] + (333311/200000)*[10 ops]) + (-[1 ops]*[7 ops]*[1 ops] + (827/5000)*[10 ops] - (827/5000)*[9 ops]*[1 ops] + (11/125)*[3 ops])*(-(3/200)*[1 ops]*[18 ops]*[1 ops] - (3/200)*[9 ops]*[15 ops] - (3/200)*[9 ops]*[15 ops]) - ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*(0.00039496396473184277*[1 ops] + 0.016396041602866757*[1 ops]) + (-18/3125 + (3/200)*[21 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops])*(-(11/125)*[1 ops]*[1 ops] + [7 ops]*[1 ops]*[1 ops] + (827/5000)*[10 ops] - (827/5000)*[1 ops]*[9 ops]) + [15 more terms, 488 ops]`
+/// - `M[u_panda_joint6][u_panda_joint5] = -(3/200)*(11/125 - (-(282842712474619/400000000000000)*[2 ops] + [3 ops]))*((1767766952966369/2500000000000000)*[4 ops] + (282842712474619/400000000000000)*[4 ops]) + (18713819462921/200000000000000000)*cos(panda_joint6) - (20751783443737/200000000000000000)*sin(panda_joint6) - cos(panda_joint6)*(-0.0010538087685085858*[1 ops] - 0.0007101156156541*[1 ops]) + ((827/5000)*[2 ops] + (827/5000)*[2 ops])*(-(3/200)*[1 ops]*[8 ops] + (3/200)*[10 ops]) + [8 more terms, 127 ops]`
+/// - `M[u_panda_joint6][u_panda_joint6] = 235891204604779/20000000000000000 + (11/125 - (-(1767766952966369/2500000000000000)*[2 ops] + [3 ops]))*(33/25000 - (3/200)*(-(1767766952966369/2500000000000000)*[2 ops] + [3 ops])) + (11/125 - (-(282842712474619/400000000000000)*[2 ops] + [3 ops]))*(33/25000 - (3/200)*(-(282842712474619/400000000000000)*[2 ops] + [3 ops])) + 4.749999999999999e-6*((282842712474619/400000000000000)*[1 ops] + (1767766952966369/2500000000000000)*[1 ops])^2 + (11/125 - ([2 ops] - [2 ops]))*(8060371/62500000 - (732761/500000)*([2 ops] - [2 ops])) + [5 more terms, 47 ops]`
+/// - `M[u_panda_joint6][u_panda_joint7] = (-(282842712474619/400000000000000)*panda_finger_joint1*[1 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[1 ops])*((2481/1000000)*[2 ops] + (2481/1000000)*[2 ops]) + ((1767766952966369/2500000000000000)*[2 ops] + (282842712474619/400000000000000)*[2 ops])*((2481/1000000)*[2 ops] + (2481/1000000)*[2 ops]) - 0.0010538087685085858*cos(panda_joint7) + ((72657974317/500000000000)*[2 ops] + (72657974317/500000000000)*[2 ops])*(-0.0017561014923953393*[1 ops] - (8137759834647187/5862088000000000000)*cos(panda_joint7)) - 0.0007101156156541*sin(panda_joint7)`
+/// - `M[u_panda_joint6][u_panda_finger_joint1] = ((282842712474619/400000000000000)*cos(panda_joint7) - (1767766952966369/2500000000000000)*sin(panda_joint7))*((2481/1000000)*[1 ops]^2 + (2481/1000000)*[1 ops]^2)`
+/// - `M[u_panda_joint6][u_panda_finger_joint2] = -((282842712474619/400000000000000)*[1 ops] - (1767766952966369/2500000000000000)*sin(panda_joint7))*((2481/1000000)*[2 ops] + (2481/1000000)*[2 ops])`
+/// - `M[u_panda_joint7][u_panda_joint1] = ((1767766952966369/2500000000000000)*[26 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[25 ops])*((3/200)*[70 ops] + (3/200)*[69 ops] + (18/3125)*[7 ops] + (3/200)*[18 ops] - (33/25000)*[16 ops]*[16 ops] + [4 more terms, 117 ops]) + 0.0010538087685085858*([25 ops]*[1 ops] - [16 ops]*[1 ops]) + (-(1767766952966369/2500000000000000)*panda_finger_joint2*[16 ops] + (282842712474619/400000000000000)*[17 ops])*(-(3/200)*[16 ops]*[53 ops] - (3/200)*[16 ops]*[53 ops] - (18/3125)*[1 ops]*[1 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (33/25000)*[23 ops] + [3 more terms, 102 ops]) - 0.006676808242358673*([1 ops]*[16 ops] - [9 ops]*[1 ops]) + ((1767766952966369/2500000000000000)*[17 ops] - (282842712474619/400000000000000)*panda_finger_joint1*[16 ops])*(-(3/200)*[16 ops]*[53 ops] - (18/3125)*[1 ops]*[1 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] - (3/200)*[16 ops]*[53 ops] + (33/25000)*[23 ops] + [3 more terms, 102 ops]) + [7 more terms, 936 ops]`
+/// - `M[u_panda_joint7][u_panda_joint2] = (-(3/200)*[37 ops]*[16 ops] - (33/25000)*[9 ops]*[9 ops] + (99/80000)*[1 ops] - (3/200)*[45 ops]*[9 ops] - (3/200)*[16 ops]*[37 ops] + [3 more terms, 30 ops])*((1767766952966369/2500000000000000)*[17 ops] - (282842712474619/400000000000000)*panda_finger_joint1*[16 ops]) + ((732761/500000)*[52 ops] + (732761/500000)*[52 ops] - (732761/500000)*[1 ops]*[8 ops] - (24181113/200000000)*[1 ops]*[1 ops]*[1 ops] + (732761/500000)*[52 ops] + (2198283/3906250)*[5 ops])*(0.0017561014923953393*[25 ops] - (8137759834647187/5862088000000000000)*([18 ops] + [11 ops])) + (-(1767766952966369/2500000000000000)*panda_finger_joint1*[25 ops] + (282842712474619/400000000000000)*[26 ops])*((3/200)*[53 ops] + (3/200)*[54 ops] + (3/200)*[53 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (18/3125)*[5 ops] - (3/200)*[1 ops]*[8 ops]) + ((8137759834647187/5862088000000000000)*[16 ops] - 0.0017561014923953393*[16 ops])*((8060371/62500000)*[18 ops] - (24181113/200000000)*[1 ops]*[1 ops] - (2198283/3906250)*[1 ops]*[1 ops] - (732761/500000)*[16 ops]*[36 ops] - (8060371/62500000)*[9 ops]*[9 ops] + [3 more terms, 100 ops]) + (237/50000 + (33/25000)*[21 ops] - (33/25000)*[9 ops]*[16 ops] + (18/3125)*[4 ops] + (3/200)*[53 ops] + [4 more terms, 128 ops])*((1767766952966369/2500000000000000)*[26 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[25 ops]) + [7 more terms, 508 ops]`
+/// - `M[u_panda_joint7][u_panda_joint3] = (-(33/25000)*[1 ops]*[9 ops]*[1 ops] + (3/200)*[33 ops] + (3/200)*[34 ops] + (3/200)*[33 ops] + (33/25000)*[12 ops])*((282842712474619/400000000000000)*[17 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[16 ops]) + 0.006676808242358673*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + ((3/200)*[34 ops] + (3/200)*[33 ops] + (3/200)*[33 ops])*((282842712474619/400000000000000)*[17 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[16 ops]) + (-(282842712474619/400000000000000)*panda_finger_joint2*[16 ops] + (1767766952966369/2500000000000000)*[17 ops])*((3/200)*[33 ops] + (3/200)*[34 ops] + (3/200)*[33 ops]) + (99/80000 - (3/200)*([2 ops] + [2 ops]) + (33/25000)*[10 ops] - (33/25000)*[1 ops]^2*[1 ops]*[1 ops] + (3/200)*[31 ops] + [2 more terms, 62 ops])*((282842712474619/400000000000000)*[10 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[9 ops]) + [7 more terms, 387 ops]`
+/// - `M[u_panda_joint7][u_panda_joint4] = 0.0007101156156541*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (-18/3125 + (3/200)*[21 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops])*((1767766952966369/2500000000000000)*[10 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[9 ops]) - 0.006676808242358673*sin(panda_joint5)*sin(panda_joint6) + (-18/3125 + (3/200)*[21 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops])*((282842712474619/400000000000000)*[10 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[9 ops]) + 0.0010538087685085858*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + [7 more terms, 322 ops]`
+/// - `M[u_panda_joint7][u_panda_joint5] = (-(282842712474619/400000000000000)*panda_finger_joint1*[1 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[1 ops])*((3/200)*[10 ops] - (3/200)*[1 ops]*[8 ops]) + (0.0017561014923953393*[1 ops] - (8137759834647187/5862088000000000000)*sin(panda_joint7))*((732761/500000)*[8 ops] + (732761/500000)*[8 ops] - (8060371/62500000)*cos(panda_joint6)) + ((732761/500000)*[9 ops] - (732761/500000)*[1 ops]*[7 ops])*(-0.0017561014923953393*[1 ops] - (8137759834647187/5862088000000000000)*cos(panda_joint7)) + ((3/200)*[9 ops] + (3/200)*[9 ops] - (33/25000)*cos(panda_joint6))*(-(282842712474619/400000000000000)*panda_finger_joint2*[1 ops] + (1767766952966369/2500000000000000)*[2 ops]) - 0.006676808242358673*cos(panda_joint6) + [4 more terms, 62 ops]`
+/// - `M[u_panda_joint7][u_panda_joint6] = (-(282842712474619/400000000000000)*panda_finger_joint1*[1 ops] - (1767766952966369/2500000000000000)*panda_finger_joint1*[1 ops])*((2481/1000000)*[2 ops] + (2481/1000000)*[2 ops]) + ((1767766952966369/2500000000000000)*[2 ops] + (282842712474619/400000000000000)*[2 ops])*((2481/1000000)*[2 ops] + (2481/1000000)*[2 ops]) - 0.0010538087685085858*cos(panda_joint7) + ((72657974317/500000000000)*[2 ops] + (72657974317/500000000000)*[2 ops])*(-0.0017561014923953393*[1 ops] - (8137759834647187/5862088000000000000)*cos(panda_joint7)) - 0.0007101156156541*sin(panda_joint7)`
 /// - `M[u_panda_joint7][u_panda_joint7] = 0.006684151967360946 + 0.015*panda_finger_joint2^2 + 0.015*panda_finger_joint1^2`
 /// - `M[u_panda_joint7][u_panda_finger_joint1] = 0`
 /// - `M[u_panda_joint7][u_panda_finger_joint2] = 0`
-/// - `M[u_panda_finger_joint1][u_panda_joint1]`: too large to print; see the code
-/// - `M[u_panda_finger_joint1][u_panda_joint2]`: too large to print; see the code
-/// - `M[u_panda_finger_joint1][u_panda_joint3]`: too large to print; see the code
-/// - `M[u_panda_finger_joint1][u_panda_joint4]`: too large to print; see the code
-/// - `M[u_panda_finger_joint1][u_panda_joint5]`: too large to print; see the code
-/// - `M[u_panda_finger_joint1][u_panda_joint6] = ((282842712474619/400000000000000)*cos(panda_joint7) - (1767766952966369/2500000000000000)*sin(panda_joint7))*((2481/1000000)*sin(panda_joint7)^2 + (2481/1000000)*cos(panda_joint7)^2)`
+/// - `M[u_panda_finger_joint1][u_panda_joint1] = ((3/200)*[69 ops] + (18/3125)*[7 ops] + (3/200)*[18 ops] - (33/25000)*[16 ops]*[16 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops]*[1 ops] + [4 more terms, 180 ops])*([22 ops]*[1 ops] - [1 ops]*[15 ops]) + ((99/80000)*[3 ops] - (3/200)*[16 ops]*[1 ops] + (3/200)*[70 ops] - (99/80000)*[1 ops]*[1 ops]^2*[1 ops] - (33/25000)*[16 ops]*[16 ops] + [5 more terms, 185 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) - ([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])*(-(3/200)*[16 ops]*[53 ops] - (18/3125)*[1 ops]*[1 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] - (3/200)*[16 ops]*[53 ops] + (33/25000)*[23 ops] + [3 more terms, 102 ops])`
+/// - `M[u_panda_finger_joint1][u_panda_joint2] = ((3/200)*[53 ops] + (3/200)*[54 ops] + (3/200)*[53 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (18/3125)*[5 ops] - (3/200)*[1 ops]*[8 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) + (237/50000 + (3/200)*[53 ops] + (33/25000)*[21 ops] - (33/25000)*[9 ops]*[16 ops] + (3/200)*[54 ops] + [4 more terms, 78 ops])*([22 ops]*[1 ops] - [1 ops]*[15 ops]) - (-(3/200)*[37 ops]*[16 ops] - (33/25000)*[9 ops]*[9 ops] + (99/80000)*[1 ops] - (3/200)*[45 ops]*[9 ops] - (3/200)*[16 ops]*[37 ops] + [3 more terms, 30 ops])*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])`
+/// - `M[u_panda_finger_joint1][u_panda_joint3] = ((3/200)*[34 ops] + (3/200)*[33 ops] + (3/200)*[33 ops])*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops]) + ([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])*(99/80000 - (3/200)*([2 ops] + [2 ops]) + (33/25000)*[10 ops] - (33/25000)*[1 ops]^2*[1 ops]*[1 ops] + (3/200)*[31 ops] + [2 more terms, 62 ops]) + (-[1 ops]*[5 ops]*[1 ops] + [1 ops]*[15 ops])*(-(33/25000)*[1 ops]*[9 ops]*[1 ops] + (3/200)*[33 ops] + (3/200)*[34 ops] + (3/200)*[33 ops] + (33/25000)*[12 ops])`
+/// - `M[u_panda_finger_joint1][u_panda_joint4] = (-99/80000 - (3/200)*[1 ops]*[18 ops] + (33/25000)*[3 ops] - (3/200)*[15 ops]*[1 ops]*[1 ops] + (3/200)*[17 ops])*((282842712474619/400000000000000)*[1 ops] - (1767766952966369/2500000000000000)*sin(panda_joint7))*sin(panda_joint6) + (-18/3125 + (3/200)*[21 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops])*([1 ops]*[1 ops]*[5 ops] + [1 ops]*[5 ops]) - ([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])*(-(3/200)*[15 ops]*[9 ops] - (3/200)*[1 ops]*[1 ops]*[18 ops] - (3/200)*[9 ops]*[15 ops])`
+/// - `M[u_panda_finger_joint1][u_panda_joint5] = ((3/200)*[9 ops] + (3/200)*[9 ops] - (33/25000)*cos(panda_joint6))*((282842712474619/400000000000000)*[1 ops] + (1767766952966369/2500000000000000)*[1 ops]) + ((282842712474619/400000000000000)*[1 ops] - (1767766952966369/2500000000000000)*sin(panda_joint7))*((3/200)*[10 ops] - (3/200)*[1 ops]*[8 ops])`
+/// - `M[u_panda_finger_joint1][u_panda_joint6] = ((282842712474619/400000000000000)*cos(panda_joint7) - (1767766952966369/2500000000000000)*sin(panda_joint7))*((2481/1000000)*[1 ops]^2 + (2481/1000000)*[1 ops]^2)`
 /// - `M[u_panda_finger_joint1][u_panda_joint7] = 0`
 /// - `M[u_panda_finger_joint1][u_panda_finger_joint1] = 3/200`
 /// - `M[u_panda_finger_joint1][u_panda_finger_joint2] = 0`
-/// - `M[u_panda_finger_joint2][u_panda_joint1]`: too large to print; see the code
-/// - `M[u_panda_finger_joint2][u_panda_joint2]`: too large to print; see the code
-/// - `M[u_panda_finger_joint2][u_panda_joint3]`: too large to print; see the code
-/// - `M[u_panda_finger_joint2][u_panda_joint4]`: too large to print; see the code
-/// - `M[u_panda_finger_joint2][u_panda_joint5]`: too large to print; see the code
-/// - `M[u_panda_finger_joint2][u_panda_joint6] = -(((282842712474619/400000000000000)*cos(panda_joint7) - (1767766952966369/2500000000000000)*sin(panda_joint7))*((2481/1000000)*sin(panda_joint7)^2 + (2481/1000000)*cos(panda_joint7)^2))`
+/// - `M[u_panda_finger_joint2][u_panda_joint1] = -((99/80000)*[3 ops] - (3/200)*[16 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]^2*[1 ops] - (33/25000)*[16 ops]*[16 ops] + (3/200)*[69 ops] + [5 more terms, 186 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) - ((3/200)*[70 ops] + (3/200)*[69 ops] + (18/3125)*[7 ops] + (3/200)*[18 ops] - (33/25000)*[16 ops]*[16 ops] + [4 more terms, 117 ops])*([22 ops]*[1 ops] - [1 ops]*[15 ops]) + ([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])*(-(3/200)*[16 ops]*[53 ops] - (3/200)*[16 ops]*[53 ops] - (18/3125)*[1 ops]*[1 ops]*[1 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (33/25000)*[23 ops] + [3 more terms, 102 ops])`
+/// - `M[u_panda_finger_joint2][u_panda_joint2] = -((3/200)*[53 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (3/200)*[54 ops] + (18/3125)*[5 ops] - (3/200)*[1 ops]*[8 ops] + (3/200)*[53 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) - (237/50000 + (33/25000)*[21 ops] - (33/25000)*[9 ops]*[16 ops] + (18/3125)*[4 ops] + (3/200)*[53 ops] + [4 more terms, 128 ops])*([22 ops]*[1 ops] - [1 ops]*[15 ops]) + ([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])*(-(33/25000)*[9 ops]*[9 ops] - (3/200)*[16 ops]*[37 ops] + (99/80000)*[1 ops] - (3/200)*[16 ops]*[37 ops] - (3/200)*[45 ops]*[9 ops] + [3 more terms, 30 ops])`
+/// - `M[u_panda_finger_joint2][u_panda_joint3] = -((3/200)*[33 ops] + (3/200)*[33 ops] - (33/25000)*[1 ops]*[9 ops]*[1 ops] + (33/25000)*[12 ops] + (3/200)*[34 ops])*(-[1 ops]*[5 ops]*[1 ops] + [1 ops]*[15 ops]) - ((3/200)*[33 ops] + (3/200)*[34 ops] + (3/200)*[33 ops])*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops]) - (99/80000 - (3/200)*([2 ops] + [2 ops]) + (33/25000)*[10 ops] - (33/25000)*[1 ops]^2*[1 ops]*[1 ops] + (3/200)*[29 ops] + [2 more terms, 64 ops])*([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])`
+/// - `M[u_panda_finger_joint2][u_panda_joint4] = -([1 ops]*[1 ops]*[5 ops] + [1 ops]*[5 ops])*(-18/3125 + (3/200)*[21 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops] - (33/25000)*[1 ops]^2*[1 ops] + (3/200)*[20 ops]) + ([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])*(-(3/200)*[1 ops]*[18 ops]*[1 ops] - (3/200)*[9 ops]*[15 ops] - (3/200)*[9 ops]*[15 ops]) - (-99/80000 + (3/200)*[17 ops] + (33/25000)*[3 ops] - (3/200)*[1 ops]*[15 ops]*[1 ops] - (3/200)*[1 ops]*[18 ops])*((282842712474619/400000000000000)*[1 ops] - (1767766952966369/2500000000000000)*sin(panda_joint7))*sin(panda_joint6)`
+/// - `M[u_panda_finger_joint2][u_panda_joint5] = -((282842712474619/400000000000000)*[1 ops] - (1767766952966369/2500000000000000)*sin(panda_joint7))*(-(3/200)*[1 ops]*[8 ops] + (3/200)*[10 ops]) - ((282842712474619/400000000000000)*[1 ops] + (1767766952966369/2500000000000000)*[1 ops])*((3/200)*[9 ops] + (3/200)*[9 ops] - (33/25000)*cos(panda_joint6))`
+/// - `M[u_panda_finger_joint2][u_panda_joint6] = -((282842712474619/400000000000000)*[1 ops] - (1767766952966369/2500000000000000)*sin(panda_joint7))*((2481/1000000)*[2 ops] + (2481/1000000)*[2 ops])`
 /// - `M[u_panda_finger_joint2][u_panda_joint7] = 0`
 /// - `M[u_panda_finger_joint2][u_panda_finger_joint1] = 0`
 /// - `M[u_panda_finger_joint2][u_panda_finger_joint2] = 3/200`
@@ -4262,15 +4264,17 @@ pub fn mass_matrix(
 /// so that `mass_matrix * u' + bias = inverse_dynamics`. Units of the generalized forces (N
 /// for a translational speed, N m for a rotational one).
 ///
-/// - `bias_u_panda_joint1`: too large to print; see the code
-/// - `bias_u_panda_joint2`: too large to print; see the code
-/// - `bias_u_panda_joint3`: too large to print; see the code
-/// - `bias_u_panda_joint4`: too large to print; see the code
-/// - `bias_u_panda_joint5`: too large to print; see the code
-/// - `bias_u_panda_joint6`: too large to print; see the code
-/// - `bias_u_panda_joint7`: too large to print; see the code
-/// - `bias_u_panda_finger_joint1`: too large to print; see the code
-/// - `bias_u_panda_finger_joint2`: too large to print; see the code
+/// First levels (542 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `bias_u_panda_joint1 = ((7231/200000)*[13 ops] + (2561/200000)*[3 ops] + [19 ops]*[3 ops] - [19 ops]*[7 ops] - (4761/1000000)*([8 ops] - [5 ops]))*sin(panda_joint2)*sin(panda_joint3) + ((79/250)*[1 ops] - [1 ops]*[50 ops] + (79/250)*[4 ops] - [9 ops]*[212 ops] - (-(33/400)*[8 ops] - (33/400)*[5 ops] + [12 ops]) + [3 more terms, 517 ops])*(-(999933/1562500)*[1 ops]*[1 ops]*[1 ops] + (10999263/80000000)*[3 ops] - (333311/200000)*[36 ops]*[9 ops] - (10999263/80000000)*[1 ops]*[1 ops]*[1 ops] - (333311/200000)*[9 ops]*[36 ops] - (333311/200000)*[1 ops]*[43 ops]*[1 ops]) - (-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*((8641/1000000)*[13 ops] + (611/31250)*[33 ops] + [8 ops]*[36 ops] - [36 ops]*[16 ops] + (1949/250000)*[33 ops]) - (-(2117/1000000)*(-[7 ops] - [10 ops] + [19 ops] - [13 ops] + [12 ops] + [29 ops]) + (14737/500000)*[70 ops] - [64 ops]*[28 ops] + [17 ops]*[64 ops] + (229/1000000)*[33 ops])*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (226100637/100000000000)*sin(panda_joint2)*([4 ops] + [9 ops] + [6 ops]) + [43 more terms, 14167 ops]`
+/// - `bias_u_panda_joint2 = 4.749999999999999e-6*(u_panda_joint6*[39 ops]*[5 ops] + u_panda_joint5*[5 ops]*[28 ops] - u_panda_joint3*[7 ops]*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[22 ops] - (1767766952966369/2500000000000000)*u_panda_joint7*[49 ops] + [6 more terms, 218 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) + (-[1 ops]*[77 ops] + [16 ops]*[65 ops] + [17 ops]*[1 ops] + [1 ops]*[15 ops] + [1 ops]*[1 ops]*[50 ops] + [7 more terms, 1374 ops])*((3/200)*[53 ops] + (3/200)*[54 ops] + (3/200)*[53 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (18/3125)*[5 ops] - (3/200)*[1 ops]*[8 ops]) - (807151/250000)*((79/250)*[1 ops] - (-[14 ops] + [11 ops] + [15 ops] + [14 ops]) + (79/250)*[4 ops])*(-(13759/500000)*cos(panda_joint3) + (9813/250000)*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*(-0.0007101156156541*[197 ops] + [49 ops]*[121 ops] - [49 ops]*[121 ops] - 0.0010538087685085858*[197 ops] + 0.006675308242358674*[125 ops]) + ((333311/200000)*[32 ops] - (333311/200000)*[1 ops]*[8 ops] + (999933/1562500)*[5 ops] - (10999263/80000000)*[1 ops]*[1 ops]*[1 ops] + (333311/200000)*[32 ops] + (333311/200000)*[32 ops])*(-[1 ops]*[77 ops] + [17 ops]*[1 ops] + [16 ops]*[228 ops] + [1 ops]*[15 ops] + [1 ops]*[1 ops]*[50 ops] + [4 more terms, 506 ops]) + [42 more terms, 12646 ops]`
+/// - `bias_u_panda_joint3 = (11105590609/125000000000)*((79/125)*[5 ops] + u_panda_joint2*[9 ops] + (33251/500000)*[8 ops] - [7 ops]*[14 ops] + (79/250)*[7 ops] + [3 ops]*[13 ops]) + ([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(0.00039496396473184277*[197 ops] + 0.01397340252488091*[197 ops] - [49 ops]*[121 ops] - 0.0010538087685085858*[125 ops] + [121 ops]*[40 ops]) + ((79/125)*[5 ops] - (-(33/400)*[22 ops] + [23 ops] + [30 ops] + [19 ops] + [21 ops]) + [131 ops]*[1 ops] + [1 ops]*[140 ops] - (33/400)*u_panda_joint1*u_panda_joint2*[1 ops] + [2 more terms, 23 ops])*(20228109/200000000 + (612973/500000)*[8 ops] + (612973/500000)*[8 ops] - (612973/500000)*([2 ops] + [2 ops])) + 4.749999999999999e-6*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])*(u_panda_joint6*[39 ops]*[5 ops] + u_panda_joint5*[5 ops]*[28 ops] - u_panda_joint3*[7 ops]*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[22 ops] - (1767766952966369/2500000000000000)*u_panda_joint7*[49 ops] + [6 more terms, 218 ops]) + sin(panda_joint5)*(-[94 ops]*[39 ops] + (341/1000000)*[125 ops] + [39 ops]*[94 ops] - (579/500000)*([18 ops] - [20 ops] - [13 ops] - [12 ops] + [40 ops] + [3 more terms, 74 ops]) + (5433/1000000)*[70 ops])*sin(panda_joint4) + [37 more terms, 12356 ops]`
+/// - `bias_u_panda_joint4 = (-99/80000 + (3/200)*[17 ops] + (33/25000)*[3 ops] - (3/200)*[1 ops]*[15 ops]*[1 ops] - (3/200)*[1 ops]*[18 ops])*(-(33/400)*u_panda_joint3*[7 ops] - [8 ops]*[1 ops] + [1 ops]*[65 ops] + [1 ops]*[21 ops] + [342 ops]*[1 ops]*[1 ops] + [9 more terms, 903 ops]) + (-2198283/3906250 - (8060371/62500000)*[1 ops]^2*[1 ops] + (732761/500000)*[19 ops] - (8060371/62500000)*[1 ops]^2*[1 ops] + (732761/500000)*[19 ops] + (732761/500000)*[19 ops])*([16 ops]*[29 ops] + [307 ops]*[9 ops] - [8 ops]*[1 ops] + [1 ops]*[155 ops] + [1 ops]*[15 ops] + [10 more terms, 946 ops]) - 4.749999999999999e-6*([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])*(u_panda_joint6*[5 ops]*[39 ops] - u_panda_joint3*[7 ops]*[15 ops] - u_panda_joint4*[5 ops]*[16 ops]*[1 ops] + u_panda_joint3*[7 ops]*[22 ops] + (282842712474619/400000000000000)*[50 ops] + [6 more terms, 223 ops]) - (3/2000000)*sin(panda_joint5)*(u_panda_joint3*[9 ops]*[7 ops] + u_panda_joint5*[28 ops]*[1 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[9 ops] + u_panda_joint4*[16 ops]*[1 ops]*[1 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[16 ops] + [3 more terms, 74 ops])*sin(panda_joint6) + ([16 ops]*[29 ops] - [8 ops]*[1 ops] - [212 ops]*[1 ops]*[1 ops] + [1 ops]*[15 ops] + (33/400)*[9 ops] + [7 more terms, 526 ops])*(-999933/1562500 - (333311/200000)*[7 ops]*[1 ops]*[1 ops] + (333311/200000)*[10 ops] + (333311/200000)*[9 ops]) + [31 more terms, 10261 ops]`
+/// - `bias_u_panda_joint5 = -(3/200)*((1767766952966369/2500000000000000)*[4 ops] + (282842712474619/400000000000000)*[4 ops])*(-[50 ops]*[1 ops]*[1 ops] + (79/125)*[20 ops] + [9 ops]*[21 ops] - ([84 ops] + [92 ops] + [64 ops] + [62 ops] - (282842712474619/400000000000000)*[50 ops] + [6 more terms, 457 ops]) + (11/125)*[69 ops] + [10 more terms, 322 ops]) + sin(panda_joint6)*(-(579/500000)*([12 ops] + [10 ops] + [29 ops] + [19 ops] - [13 ops] - [7 ops]) + (491/250000)*[125 ops] + [39 ops]*[94 ops] - [29 ops]*[94 ops] + (109/1000000)*[125 ops]) - (3/200)*(-(282842712474619/400000000000000)*panda_finger_joint2*[1 ops]*[1 ops] - (1767766952966369/2500000000000000)*panda_finger_joint2*[1 ops]*[1 ops])*(-[50 ops]*[1 ops]*[1 ops] + (79/125)*[20 ops] + [9 ops]*[21 ops] + (11/125)*[69 ops] + (11/125)*[19 ops] + [10 more terms, 660 ops]) - (5034347249/100000000000)*(-sin(panda_joint5)*(-(33/400)*[22 ops] + [23 ops] + [30 ops] + [19 ops] + [21 ops]) + sin(panda_joint5)*(-(33/400)*[3 ops] + [13 ops]) - (79/250)*u_panda_joint1^2*sin(panda_joint2)*cos(panda_joint2)*([5 ops] - [3 ops]) + cos(panda_joint4)*cos(panda_joint5)*(-(33/400)*[4 ops] - (33/400)*[8 ops]) + u_panda_joint2*([11 ops] + [18 ops]) + [9 more terms, 301 ops]) - 2*cos(panda_joint6)*(-[49 ops]*[98 ops] + [49 ops]*[98 ops]) + [26 more terms, 8807 ops]`
+/// - `bias_u_panda_joint6 = ((72657974317/500000000000)*[2 ops] + (72657974317/500000000000)*[2 ops])*(-(11/125)*[29 ops]^2 - [307 ops]*[1 ops] + [1 ops]*[331 ops] + (79/125)*[20 ops] + [1 ops]*[50 ops]*[1 ops] + [8 more terms, 300 ops]) + (33/25000 - (3/200)*(-(282842712474619/400000000000000)*[2 ops] + [3 ops]))*(-[50 ops]*[1 ops]*[1 ops] + (79/125)*[20 ops] + [9 ops]*[21 ops] - ([84 ops] + [92 ops] + [64 ops] + [62 ops] - (282842712474619/400000000000000)*[50 ops] + [6 more terms, 457 ops]) + (11/125)*[69 ops] + [10 more terms, 322 ops]) + (20048323339/200000000000)*((10517/1000000)*[40 ops] - [50 ops]*[1 ops]*[1 ops] + (79/125)*[20 ops] + [9 ops]*[21 ops] + [1 ops]*[77 ops]*[1 ops] + [11 more terms, 472 ops]) + 4.749999999999999e-6*((282842712474619/400000000000000)*[1 ops] + (1767766952966369/2500000000000000)*[1 ops])*(u_panda_joint6*[39 ops]*[5 ops] + u_panda_joint5*[5 ops]*[28 ops] - u_panda_joint3*[7 ops]*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[22 ops] - (1767766952966369/2500000000000000)*u_panda_joint7*[49 ops] + [6 more terms, 218 ops]) - (-(579/500000)*(u_panda_joint6 + [2 ops] + [10 ops] + [4 ops] - [17 ops]) + (109/1000000)*[39 ops] + (491/250000)*[39 ops])*(-u_panda_joint1*[25 ops] + u_panda_joint3*[9 ops] + u_panda_joint4*[1 ops]*[1 ops] + u_panda_joint5*[1 ops] + u_panda_joint2*[16 ops]) + [15 more terms, 4722 ops]`
+/// - `bias_u_panda_joint7 = -(5303300858899107/500000000000000000)*panda_finger_joint1*((79/125)*[29 ops] + u_panda_joint6*[81 ops] - [83 ops]*[40 ops] + u_panda_joint3*[53 ops] + u_panda_joint2*[55 ops] + [15 more terms, 908 ops]) - 0.0007101156156541*(-u_panda_joint1*u_panda_joint2*[1 ops]*[25 ops] + u_panda_joint5*[1 ops]*[28 ops]*[1 ops] - u_panda_joint3*[7 ops]*[9 ops] + u_panda_joint4*[16 ops]*[9 ops] + u_panda_joint7*[49 ops] + [5 more terms, 144 ops]) + 2*(-[10 ops] + [2 ops] + [17 ops] - [35 ops] + [26 ops] + [4 ops])*([56 ops] - [56 ops]) + 0.0025736053713382025*(u_panda_joint6*[80 ops] + [1 ops]*[155 ops] - [9 ops]*[77 ops] + u_panda_joint4*[55 ops] + (79/125)*[29 ops] + [14 more terms, 752 ops]) + (-u_panda_joint4*[9 ops] + u_panda_joint6*[1 ops] + u_panda_joint3*[16 ops] - u_panda_joint1*[34 ops] + u_panda_joint2*[25 ops] + u_panda_joint5*[1 ops]*[1 ops])*(0.00039496396473184277*[49 ops] + 0.01397340252488091*[49 ops] - 0.0010538087685085858*[40 ops]) + [9 more terms, 3011 ops]`
+/// - `bias_u_panda_finger_joint1 = (3/200)*([21 ops]*[22 ops] + (282842712474619/400000000000000)*[342 ops] + (1767766952966369/2500000000000000)*[318 ops] + [22 ops]*[15 ops] - [8 ops]*[22 ops] + [8 more terms, 564 ops]) - (2943/20000)*(sin(panda_joint2)*([24 ops] - [17 ops]) - cos(panda_joint2)*([9 ops] + [17 ops]))`
+/// - `bias_u_panda_finger_joint2 = -(3/200)*((-(33/400)*[8 ops] - (33/400)*[5 ops] + [12 ops])*([9 ops] + [17 ops]) + (-[9 ops] + [17 ops])*(-(33/400)*[4 ops] - (33/400)*[8 ops]) + (282842712474619/400000000000000)*(-[84 ops] + [42 ops] + [92 ops] + [54 ops] + [51 ops] + [4 more terms, 271 ops]) - ([2 ops] + [5 ops])*([9 ops] + [17 ops]) + ([9 ops] + [7 ops])*([30 ops] + [10 ops] - (48/125)*[8 ops] + [6 ops]) + [8 more terms, 817 ops]) + (2943/20000)*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -6029,15 +6033,17 @@ pub fn bias(
 /// The generalized gravity `g(q)`: the [`bias`] at rest (`u = 0`), the efforts that hold the
 /// configuration still (gravity, and any spring or other load that acts at rest).
 ///
-/// - `g_u_panda_joint1`: too large to print; see the code
-/// - `g_u_panda_joint2`: too large to print; see the code
-/// - `g_u_panda_joint3`: too large to print; see the code
-/// - `g_u_panda_joint4`: too large to print; see the code
-/// - `g_u_panda_joint5`: too large to print; see the code
-/// - `g_u_panda_joint6`: too large to print; see the code
-/// - `g_u_panda_joint7`: too large to print; see the code
-/// - `g_u_panda_finger_joint1`: too large to print; see the code
-/// - `g_u_panda_finger_joint2`: too large to print; see the code
+/// First levels (122 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `g_u_panda_joint1 = -(2943/20000)*(-(11/125)*[27 ops] + [24 ops] - [62 ops] - (48/125)*[5 ops] - [62 ops] + [3 more terms, 79 ops])*cos(panda_joint2) - (2943/20000)*sin(panda_joint2)*([31 ops] + [18 ops] - (33/400)*[3 ops] + [69 ops] + [8 ops] + [4 more terms, 179 ops]) - (703944999/20000000)*(-(33/400)*[3 ops] + [18 ops] + [16 ops] - [16 ops])*sin(panda_joint2) - (601326513/50000000)*sin(panda_joint2)*([18 ops] - (33/400)*[3 ops] + [8 ops] + [28 ops] - [29 ops] + [2 more terms, 38 ops]) - (718838541/50000000)*cos(panda_joint2)*(-(11/125)*[27 ops] + [24 ops] - (48/125)*[5 ops] - [61 ops] - [61 ops] + [3 more terms, 77 ops]) - [9 more terms, 682 ops]`
+/// - `g_u_panda_joint2 = -(703944999/20000000)*cos(panda_joint2)*(-[8 ops] - [8 ops] + [2 ops]) - (2943/20000)*(79/250 - (33/400)*[4 ops] - (11/125)*[21 ops] + [22 ops] + [9 ops] + [4 more terms, 169 ops])*sin(panda_joint2) - (113916875877/625000000000)*sin(panda_joint2) + (996693334623/50000000000000)*cos(panda_joint2) - (326978091/20000000)*sin(panda_joint2)*(79/250 - (33/400)*[4 ops] + [32 ops] + [9 ops] + [5 ops] + [2 more terms, 66 ops]) - [11 more terms, 745 ops]`
+/// - `g_u_panda_joint3 = (10894584387429/12500000000000)*sin(panda_joint2)*sin(panda_joint3) + (7770081880503/6250000000000)*cos(panda_joint3)*sin(panda_joint2) - (2943/20000)*cos(panda_joint3)*sin(panda_joint2)*([34 ops] + [33 ops] - (11/125)*[12 ops] + [33 ops] + [13 ops]) + (2943/20000)*(33/400 + (11/125)*[10 ops] + [1 ops]*[29 ops]*[1 ops] - ([2 ops] + [2 ops]) + [9 ops]*[24 ops] + [2 more terms, 38 ops])*sin(panda_joint2)*sin(panda_joint3) - (703944999/20000000)*cos(panda_joint3)*sin(panda_joint2)*([3 ops] + [3 ops]) - [14 more terms, 644 ops]`
+/// - `g_u_panda_joint4 = -(326978091/20000000)*([5 ops] - [3 ops])*(-48/125 + [9 ops] - [10 ops] + [10 ops]) - (601326513/50000000)*(-[3 ops] - [5 ops])*(-33/400 - (8213/200000)*[1 ops] - (11953/1000000)*[1 ops]) - (601326513/50000000)*([5 ops] - [3 ops])*(-48/125 + [3 ops] + [3 ops]) - (326978091/20000000)*(-[3 ops] - [5 ops])*(-33/400 + [8 ops] + [8 ops]) - (718838541/50000000)*(-33/400 - [16 ops] + [4 ops] - [17 ops] + [16 ops])*(-[3 ops] - [5 ops]) - [11 more terms, 449 ops]`
+/// - `g_u_panda_joint5 = (3438828583047/20000000000000)*cos(panda_joint6)*([16 ops]*[1 ops] - [9 ops]*[1 ops]) - (718838541/50000000)*([9 ops] - [9 ops])*([18 ops] - [11 ops]) + (4938694651269/10000000000000)*(sin(panda_joint2)*([5 ops] - [3 ops]) - cos(panda_joint2)*cos(panda_joint5)*sin(panda_joint4)) - (2943/20000)*(-[5 ops] + [11 ops])*([9 ops] + [9 ops] - (11/125)*[1 ops]) - (3438828583047/20000000000000)*([18 ops] - [11 ops])*sin(panda_joint6) - [9 more terms, 308 ops]`
+/// - `g_u_panda_joint6 = -(4615949710647/20000000000000)*([16 ops]*[1 ops] - [9 ops]*[1 ops]) - (718838541/50000000)*([18 ops] - [11 ops])*(11/125 - [5 ops]) - (2943/20000)*([18 ops] - [11 ops])*(11/125 - [7 ops]) - (19667405195559/20000000000000)*([16 ops]*[1 ops] - [9 ops]*[1 ops]) - (718838541/50000000)*([3 ops] + [3 ops])*([18 ops] - [11 ops]) - [2 more terms, 71 ops]`
+/// - `g_u_panda_joint7 = -(832406102812803717/8000000000000000000)*panda_finger_joint1*([27 ops] - [18 ops]) - 0.10405076285160049*panda_finger_joint2*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (832406102812803717/8000000000000000000)*panda_finger_joint2*([25 ops]*[1 ops] - [16 ops]*[1 ops]) + 0.10405076285160049*panda_finger_joint1*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + 0.019957855994472227*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) - 0.025247068692827765*([25 ops]*[1 ops] - [16 ops]*[1 ops])`
+/// - `g_u_panda_finger_joint1 = -(2943/20000)*(sin(panda_joint2)*([24 ops] - [17 ops]) - cos(panda_joint2)*([9 ops] + [17 ops]))`
+/// - `g_u_panda_finger_joint2 = (2943/20000)*(sin(panda_joint2)*([24 ops] - [17 ops]) - cos(panda_joint2)*([9 ops] + [17 ops]))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -6433,15 +6439,17 @@ pub fn gravity(
 /// `u_dot` at the state `(q, u)`: `w = M(q) u' + C(q, u) u + g(q)`. Each input is the
 /// generalized force of its own speed (a joint's torque in N m, or force in N).
 ///
-/// - `tau_panda_joint1`: too large to print; see the code
-/// - `tau_panda_joint2`: too large to print; see the code
-/// - `tau_panda_joint3`: too large to print; see the code
-/// - `tau_panda_joint4`: too large to print; see the code
-/// - `tau_panda_joint5`: too large to print; see the code
-/// - `tau_panda_joint6`: too large to print; see the code
-/// - `tau_panda_joint7`: too large to print; see the code
-/// - `tau_panda_finger_joint1`: too large to print; see the code
-/// - `tau_panda_finger_joint2`: too large to print; see the code
+/// First levels (865 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `tau_panda_joint1 = ((7231/200000)*[13 ops] + (2561/200000)*[3 ops] + [19 ops]*[3 ops] - [19 ops]*[7 ops] - (4761/1000000)*([8 ops] - [5 ops]))*sin(panda_joint2)*sin(panda_joint3) + ((79/250)*[1 ops] - [1 ops]*[50 ops] + (79/250)*[4 ops] - [9 ops]*[212 ops] - (-(33/400)*[8 ops] - (33/400)*[5 ops] + [12 ops]) + [3 more terms, 517 ops])*(-(999933/1562500)*[1 ops]*[1 ops]*[1 ops] + (10999263/80000000)*[3 ops] - (333311/200000)*[36 ops]*[9 ops] - (10999263/80000000)*[1 ops]*[1 ops]*[1 ops] - (333311/200000)*[9 ops]*[36 ops] - (333311/200000)*[1 ops]*[43 ops]*[1 ops]) - (-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*((8641/1000000)*[13 ops] + (611/31250)*[33 ops] + [8 ops]*[36 ops] - [36 ops]*[16 ops] + (1949/250000)*[33 ops]) - (-(2117/1000000)*(-[7 ops] - [10 ops] + [19 ops] - [13 ops] + [12 ops] + [29 ops]) + (14737/500000)*[70 ops] - [64 ops]*[28 ops] + [17 ops]*[64 ops] + (229/1000000)*[33 ops])*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (226100637/100000000000)*sin(panda_joint2)*([4 ops] + [9 ops] + [6 ops]) + [52 more terms, 20219 ops]`
+/// - `tau_panda_joint2 = 4.749999999999999e-6*(u_panda_joint6*[39 ops]*[5 ops] + u_panda_joint5*[5 ops]*[28 ops] - u_panda_joint3*[7 ops]*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[22 ops] - (1767766952966369/2500000000000000)*u_panda_joint7*[49 ops] + [6 more terms, 218 ops])*([1 ops]*[15 ops] + [22 ops]*[1 ops]) + (-[1 ops]*[77 ops] + [16 ops]*[65 ops] + [17 ops]*[1 ops] + [1 ops]*[15 ops] + [1 ops]*[1 ops]*[50 ops] + [7 more terms, 1374 ops])*((3/200)*[53 ops] + (3/200)*[54 ops] + (3/200)*[53 ops] - (99/80000)*[1 ops]*[1 ops]*[1 ops] + (18/3125)*[5 ops] - (3/200)*[1 ops]*[8 ops]) - (807151/250000)*((79/250)*[1 ops] - (-[14 ops] + [11 ops] + [15 ops] + [14 ops]) + (79/250)*[4 ops])*(-(13759/500000)*cos(panda_joint3) + (9813/250000)*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*(-0.0007101156156541*[197 ops] + [49 ops]*[121 ops] - [49 ops]*[121 ops] - 0.0010538087685085858*[197 ops] + 0.006675308242358674*[125 ops]) + ((333311/200000)*[32 ops] - (333311/200000)*[1 ops]*[8 ops] + (999933/1562500)*[5 ops] - (10999263/80000000)*[1 ops]*[1 ops]*[1 ops] + (333311/200000)*[32 ops] + (333311/200000)*[32 ops])*(-[1 ops]*[77 ops] + [17 ops]*[1 ops] + [16 ops]*[228 ops] + [1 ops]*[15 ops] + [1 ops]*[1 ops]*[50 ops] + [4 more terms, 506 ops]) + [51 more terms, 18008 ops]`
+/// - `tau_panda_joint3 = (11105590609/125000000000)*((79/125)*[5 ops] + u_panda_joint2*[9 ops] + (33251/500000)*[8 ops] - [7 ops]*[14 ops] + (79/250)*[7 ops] + [3 ops]*[13 ops]) + ([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(0.00039496396473184277*[197 ops] + 0.01397340252488091*[197 ops] - [49 ops]*[121 ops] - 0.0010538087685085858*[125 ops] + [121 ops]*[40 ops]) + u_panda_joint5'*([9 ops]*[5 ops] + [5 ops]*[23 ops] + [9 ops]*[5 ops] + [8 ops]*[25 ops] + [72 ops]*[39 ops] + [22 more terms, 1034 ops]) + ((79/125)*[5 ops] - (-(33/400)*[22 ops] + [23 ops] + [30 ops] + [19 ops] + [21 ops]) + [131 ops]*[1 ops] + [1 ops]*[140 ops] - (33/400)*u_panda_joint1*u_panda_joint2*[1 ops] + [2 more terms, 23 ops])*(20228109/200000000 + (612973/500000)*[8 ops] + (612973/500000)*[8 ops] - (612973/500000)*([2 ops] + [2 ops])) + 4.749999999999999e-6*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])*(u_panda_joint6*[39 ops]*[5 ops] + u_panda_joint5*[5 ops]*[28 ops] - u_panda_joint3*[7 ops]*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[22 ops] - (1767766952966369/2500000000000000)*u_panda_joint7*[49 ops] + [6 more terms, 218 ops]) + [46 more terms, 16394 ops]`
+/// - `tau_panda_joint4 = (-99/80000 + (3/200)*[17 ops] + (33/25000)*[3 ops] - (3/200)*[1 ops]*[15 ops]*[1 ops] - (3/200)*[1 ops]*[18 ops])*(-(33/400)*u_panda_joint3*[7 ops] - [8 ops]*[1 ops] + [1 ops]*[65 ops] + [1 ops]*[21 ops] + [342 ops]*[1 ops]*[1 ops] + [9 more terms, 903 ops]) + (-2198283/3906250 - (8060371/62500000)*[1 ops]^2*[1 ops] + (732761/500000)*[19 ops] - (8060371/62500000)*[1 ops]^2*[1 ops] + (732761/500000)*[19 ops] + (732761/500000)*[19 ops])*([16 ops]*[29 ops] + [307 ops]*[9 ops] - [8 ops]*[1 ops] + [1 ops]*[155 ops] + [1 ops]*[15 ops] + [10 more terms, 946 ops]) - 4.749999999999999e-6*([1 ops]*[1 ops]*[5 ops] - [5 ops]*[1 ops])*(u_panda_joint6*[5 ops]*[39 ops] - u_panda_joint3*[7 ops]*[15 ops] - u_panda_joint4*[5 ops]*[16 ops]*[1 ops] + u_panda_joint3*[7 ops]*[22 ops] + (282842712474619/400000000000000)*[50 ops] + [6 more terms, 223 ops]) - (3/2000000)*sin(panda_joint5)*(u_panda_joint3*[9 ops]*[7 ops] + u_panda_joint5*[28 ops]*[1 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[9 ops] + u_panda_joint4*[16 ops]*[1 ops]*[1 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[16 ops] + [3 more terms, 74 ops])*sin(panda_joint6) + u_panda_finger_joint2'*(-[15 ops]*[53 ops] + [15 ops]*[36 ops] - [41 ops]*[5 ops]*[1 ops]) + [40 more terms, 14545 ops]`
+/// - `tau_panda_joint5 = -(3/200)*((1767766952966369/2500000000000000)*[4 ops] + (282842712474619/400000000000000)*[4 ops])*(-[50 ops]*[1 ops]*[1 ops] + (79/125)*[20 ops] + [9 ops]*[21 ops] - ([84 ops] + [92 ops] + [64 ops] + [62 ops] - (282842712474619/400000000000000)*[50 ops] + [6 more terms, 457 ops]) + (11/125)*[69 ops] + [10 more terms, 322 ops]) + sin(panda_joint6)*(-(579/500000)*([12 ops] + [10 ops] + [29 ops] + [19 ops] - [13 ops] - [7 ops]) + (491/250000)*[125 ops] + [39 ops]*[94 ops] - [29 ops]*[94 ops] + (109/1000000)*[125 ops]) - (3/200)*(-(282842712474619/400000000000000)*panda_finger_joint2*[1 ops]*[1 ops] - (1767766952966369/2500000000000000)*panda_finger_joint2*[1 ops]*[1 ops])*(-[50 ops]*[1 ops]*[1 ops] + (79/125)*[20 ops] + [9 ops]*[21 ops] + (11/125)*[69 ops] + (11/125)*[19 ops] + [10 more terms, 660 ops]) + u_panda_joint2'*([81 ops]*[72 ops] - (3/2000000)*[1 ops]*[16 ops] + [76 ops]*[114 ops] + [11 ops]*[25 ops] + [25 ops]*[11 ops] + [22 more terms, 1464 ops]) - (5034347249/100000000000)*(-sin(panda_joint5)*(-(33/400)*[22 ops] + [23 ops] + [30 ops] + [19 ops] + [21 ops]) + sin(panda_joint5)*(-(33/400)*[3 ops] + [13 ops]) - (79/250)*u_panda_joint1^2*sin(panda_joint2)*cos(panda_joint2)*([5 ops] - [3 ops]) + cos(panda_joint4)*cos(panda_joint5)*(-(33/400)*[4 ops] - (33/400)*[8 ops]) + u_panda_joint2*([11 ops] + [18 ops]) + [9 more terms, 301 ops]) + [35 more terms, 11214 ops]`
+/// - `tau_panda_joint6 = u_panda_joint3'*([43 ops]*[48 ops] + [72 ops]*[30 ops] + [67 ops]*[41 ops] + [9 ops]*[5 ops] + [41 ops]*[45 ops] + [15 more terms, 662 ops]) + ((72657974317/500000000000)*[2 ops] + (72657974317/500000000000)*[2 ops])*(-(11/125)*[29 ops]^2 - [307 ops]*[1 ops] + [1 ops]*[331 ops] + (79/125)*[20 ops] + [1 ops]*[50 ops]*[1 ops] + [8 more terms, 300 ops]) + (33/25000 - (3/200)*(-(282842712474619/400000000000000)*[2 ops] + [3 ops]))*(-[50 ops]*[1 ops]*[1 ops] + (79/125)*[20 ops] + [9 ops]*[21 ops] - ([84 ops] + [92 ops] + [64 ops] + [62 ops] - (282842712474619/400000000000000)*[50 ops] + [6 more terms, 457 ops]) + (11/125)*[69 ops] + [10 more terms, 322 ops]) + u_panda_joint6'*(235891204604779/20000000000000000 + [8 ops]*[9 ops] + [8 ops]*[9 ops] + 4.749999999999999e-6*[5 ops]^2 + [6 ops]*[7 ops] + [5 more terms, 47 ops]) + (20048323339/200000000000)*((10517/1000000)*[40 ops] - [50 ops]*[1 ops]*[1 ops] + (79/125)*[20 ops] + [9 ops]*[21 ops] + [1 ops]*[77 ops]*[1 ops] + [11 more terms, 472 ops]) + [24 more terms, 6733 ops]`
+/// - `tau_panda_joint7 = -(5303300858899107/500000000000000000)*panda_finger_joint1*((79/125)*[29 ops] + u_panda_joint6*[81 ops] - [83 ops]*[40 ops] + u_panda_joint3*[53 ops] + u_panda_joint2*[55 ops] + [15 more terms, 908 ops]) + u_panda_joint4'*(0.0007101156156541*[9 ops] + [53 ops]*[18 ops] - 0.006676808242358673*[1 ops]*[1 ops] + [53 ops]*[18 ops] + 0.0010538087685085858*[9 ops] + [7 more terms, 322 ops]) - 0.0007101156156541*(-u_panda_joint1*u_panda_joint2*[1 ops]*[25 ops] + u_panda_joint5*[1 ops]*[28 ops]*[1 ops] - u_panda_joint3*[7 ops]*[9 ops] + u_panda_joint4*[16 ops]*[9 ops] + u_panda_joint7*[49 ops] + [5 more terms, 144 ops]) + u_panda_joint7'*(0.006684151967360946 + 0.015*panda_finger_joint2^2 + 0.015*panda_finger_joint1^2) + u_panda_joint3'*([70 ops]*[29 ops] + 0.006676808242358673*[9 ops] + [48 ops]*[29 ops] + [29 ops]*[48 ops] + [72 ops]*[18 ops] + [7 more terms, 387 ops]) + [16 more terms, 4709 ops]`
+/// - `tau_panda_finger_joint1 = (3/200)*u_panda_finger_joint1' + u_panda_joint5'*([20 ops]*[5 ops] + [5 ops]*[18 ops]) + u_panda_joint2'*([84 ops]*[31 ops] + [114 ops]*[31 ops] - [103 ops]*[22 ops]) + (3/200)*([21 ops]*[22 ops] + (282842712474619/400000000000000)*[342 ops] + (1767766952966369/2500000000000000)*[318 ops] + [22 ops]*[15 ops] - [8 ops]*[22 ops] + [8 more terms, 564 ops]) + u_panda_joint4'*([41 ops]*[5 ops]*[1 ops] + [53 ops]*[15 ops] - [15 ops]*[36 ops]) + [4 more terms, 441 ops]`
+/// - `tau_panda_finger_joint2 = u_panda_joint4'*(-[15 ops]*[53 ops] + [15 ops]*[36 ops] - [41 ops]*[5 ops]*[1 ops]) - (3/200)*((-(33/400)*[8 ops] - (33/400)*[5 ops] + [12 ops])*([9 ops] + [17 ops]) + (-[9 ops] + [17 ops])*(-(33/400)*[4 ops] - (33/400)*[8 ops]) + (282842712474619/400000000000000)*(-[84 ops] + [42 ops] + [92 ops] + [54 ops] + [51 ops] + [4 more terms, 271 ops]) - ([2 ops] + [5 ops])*([9 ops] + [17 ops]) + ([9 ops] + [7 ops])*([30 ops] + [10 ops] - (48/125)*[8 ops] + [6 ops]) + [8 more terms, 817 ops]) - u_panda_joint6'*((282842712474619/400000000000000)*[1 ops] - (1767766952966369/2500000000000000)*sin(panda_joint7))*((2481/1000000)*[2 ops] + (2481/1000000)*[2 ops]) + (3/200)*u_panda_finger_joint2' + u_panda_joint5'*(-[5 ops]*[18 ops] - [5 ops]*[20 ops]) + [4 more terms, 632 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -8957,6 +8965,8 @@ pub fn inverse_dynamics(
 /// columns are the frame's axes in inertial coordinates, `x_world = R x_frame`), as
 /// Pinocchio's `oMf[frame].translation` and `.rotation`.
 ///
+/// First levels (109 named quantities left out; `ClosedForms` prints them all):
+///
 /// - `panda_link0.x = 0`
 /// - `panda_link0.y = 0`
 /// - `panda_link0.z = 0`
@@ -8985,10 +8995,10 @@ pub fn inverse_dynamics(
 /// - `panda_link2.y = 0`
 /// - `panda_link2.z = 333/1000`
 /// - `panda_link2.R00 = cos(panda_joint1)*cos(panda_joint2)`
-/// - `panda_link2.R01 = -(cos(panda_joint1)*sin(panda_joint2))`
+/// - `panda_link2.R01 = -cos(panda_joint1)*sin(panda_joint2)`
 /// - `panda_link2.R02 = -sin(panda_joint1)`
 /// - `panda_link2.R10 = cos(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link2.R11 = -(sin(panda_joint2)*sin(panda_joint1))`
+/// - `panda_link2.R11 = -sin(panda_joint2)*sin(panda_joint1)`
 /// - `panda_link2.R12 = cos(panda_joint1)`
 /// - `panda_link2.R20 = -sin(panda_joint2)`
 /// - `panda_link2.R21 = -cos(panda_joint2)`
@@ -9002,117 +9012,117 @@ pub fn inverse_dynamics(
 /// - `panda_link3.R10 = cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint3)`
 /// - `panda_link3.R11 = -sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3)`
 /// - `panda_link3.R12 = sin(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link3.R20 = -(cos(panda_joint3)*sin(panda_joint2))`
+/// - `panda_link3.R20 = -cos(panda_joint3)*sin(panda_joint2)`
 /// - `panda_link3.R21 = sin(panda_joint2)*sin(panda_joint3)`
 /// - `panda_link3.R22 = cos(panda_joint2)`
-/// - `panda_link4.x = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-sin(panda_joint3)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3)*cos(panda_joint2))`
-/// - `panda_link4.y = (33/400)*(cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint3)) + (79/250)*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link4.x = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link4.y = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*sin(panda_joint2)*sin(panda_joint1)`
 /// - `panda_link4.z = 333/1000 + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2)`
-/// - `panda_link4.R00 = -cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + (cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2) + sin(panda_joint2)*sin(panda_joint4))*cos(panda_joint1)`
-/// - `panda_link4.R01 = cos(panda_joint1)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)`
+/// - `panda_link4.R00 = -cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint1)`
+/// - `panda_link4.R01 = cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)`
 /// - `panda_link4.R02 = cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint1)`
-/// - `panda_link4.R10 = cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3) + (cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2) + sin(panda_joint2)*sin(panda_joint4))*sin(panda_joint1)`
-/// - `panda_link4.R11 = (-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2))*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4)`
+/// - `panda_link4.R10 = cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link4.R11 = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4)`
 /// - `panda_link4.R12 = sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)`
-/// - `panda_link4.R20 = -(cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) - cos(panda_joint2)*sin(panda_joint4))`
-/// - `panda_link4.R21 = -(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4))`
-/// - `panda_link4.R22 = -(sin(panda_joint2)*sin(panda_joint3))`
-/// - `panda_link5.x`: too large to print; see the code
-/// - `panda_link5.y`: too large to print; see the code
-/// - `panda_link5.z = 333/1000 + (33/400)*(cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) - cos(panda_joint2)*sin(panda_joint4)) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) - (48/125)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4))`
-/// - `panda_link5.R00`: too large to print; see the code
-/// - `panda_link5.R01`: too large to print; see the code
-/// - `panda_link5.R02 = cos(panda_joint1)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)`
-/// - `panda_link5.R10`: too large to print; see the code
-/// - `panda_link5.R11`: too large to print; see the code
-/// - `panda_link5.R12 = (-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2))*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4)`
-/// - `panda_link5.R20 = -(sin(panda_joint2)*(cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint5) - sin(panda_joint5)*sin(panda_joint3)) - cos(panda_joint2)*cos(panda_joint5)*sin(panda_joint4))`
-/// - `panda_link5.R21 = -(sin(panda_joint2)*(-cos(panda_joint4)*sin(panda_joint5)*cos(panda_joint3) - sin(panda_joint3)*cos(panda_joint5)) + sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4))`
-/// - `panda_link5.R22 = -(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4))`
-/// - `panda_link6.x`: too large to print; see the code
-/// - `panda_link6.y`: too large to print; see the code
-/// - `panda_link6.z = 333/1000 + (33/400)*(cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) - cos(panda_joint2)*sin(panda_joint4)) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) - (48/125)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4))`
-/// - `panda_link6.R00`: too large to print; see the code
-/// - `panda_link6.R01`: too large to print; see the code
-/// - `panda_link6.R02`: too large to print; see the code
-/// - `panda_link6.R10`: too large to print; see the code
-/// - `panda_link6.R11`: too large to print; see the code
-/// - `panda_link6.R12`: too large to print; see the code
-/// - `panda_link6.R20`: too large to print; see the code
-/// - `panda_link6.R21`: too large to print; see the code
-/// - `panda_link6.R22 = -(-sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4) + (cos(panda_joint4)*sin(panda_joint5)*cos(panda_joint3) + sin(panda_joint3)*cos(panda_joint5))*sin(panda_joint2))`
-/// - `panda_link7.x`: too large to print; see the code
-/// - `panda_link7.y`: too large to print; see the code
-/// - `panda_link7.z`: too large to print; see the code
-/// - `panda_link7.R00`: too large to print; see the code
-/// - `panda_link7.R01`: too large to print; see the code
-/// - `panda_link7.R02`: too large to print; see the code
-/// - `panda_link7.R10`: too large to print; see the code
-/// - `panda_link7.R11`: too large to print; see the code
-/// - `panda_link7.R12`: too large to print; see the code
-/// - `panda_link7.R20`: too large to print; see the code
-/// - `panda_link7.R21`: too large to print; see the code
-/// - `panda_link7.R22`: too large to print; see the code
-/// - `panda_link8.x`: too large to print; see the code
-/// - `panda_link8.y`: too large to print; see the code
-/// - `panda_link8.z`: too large to print; see the code
-/// - `panda_link8.R00`: too large to print; see the code
-/// - `panda_link8.R01`: too large to print; see the code
-/// - `panda_link8.R02`: too large to print; see the code
-/// - `panda_link8.R10`: too large to print; see the code
-/// - `panda_link8.R11`: too large to print; see the code
-/// - `panda_link8.R12`: too large to print; see the code
-/// - `panda_link8.R20`: too large to print; see the code
-/// - `panda_link8.R21`: too large to print; see the code
-/// - `panda_link8.R22`: too large to print; see the code
-/// - `panda_hand.x`: too large to print; see the code
-/// - `panda_hand.y`: too large to print; see the code
-/// - `panda_hand.z`: too large to print; see the code
-/// - `panda_hand.R00`: too large to print; see the code
-/// - `panda_hand.R01`: too large to print; see the code
-/// - `panda_hand.R02`: too large to print; see the code
-/// - `panda_hand.R10`: too large to print; see the code
-/// - `panda_hand.R11`: too large to print; see the code
-/// - `panda_hand.R12`: too large to print; see the code
-/// - `panda_hand.R20`: too large to print; see the code
-/// - `panda_hand.R21`: too large to print; see the code
-/// - `panda_hand.R22`: too large to print; see the code
-/// - `panda_leftfinger.x`: too large to print; see the code
-/// - `panda_leftfinger.y`: too large to print; see the code
-/// - `panda_leftfinger.z`: too large to print; see the code
-/// - `panda_leftfinger.R00`: too large to print; see the code
-/// - `panda_leftfinger.R01`: too large to print; see the code
-/// - `panda_leftfinger.R02`: too large to print; see the code
-/// - `panda_leftfinger.R10`: too large to print; see the code
-/// - `panda_leftfinger.R11`: too large to print; see the code
-/// - `panda_leftfinger.R12`: too large to print; see the code
-/// - `panda_leftfinger.R20`: too large to print; see the code
-/// - `panda_leftfinger.R21`: too large to print; see the code
-/// - `panda_leftfinger.R22`: too large to print; see the code
-/// - `panda_rightfinger.x`: too large to print; see the code
-/// - `panda_rightfinger.y`: too large to print; see the code
-/// - `panda_rightfinger.z`: too large to print; see the code
-/// - `panda_rightfinger.R00`: too large to print; see the code
-/// - `panda_rightfinger.R01`: too large to print; see the code
-/// - `panda_rightfinger.R02`: too large to print; see the code
-/// - `panda_rightfinger.R10`: too large to print; see the code
-/// - `panda_rightfinger.R11`: too large to print; see the code
-/// - `panda_rightfinger.R12`: too large to print; see the code
-/// - `panda_rightfinger.R20`: too large to print; see the code
-/// - `panda_rightfinger.R21`: too large to print; see the code
-/// - `panda_rightfinger.R22`: too large to print; see the code
-/// - `panda_hand_tcp.x`: too large to print; see the code
-/// - `panda_hand_tcp.y`: too large to print; see the code
-/// - `panda_hand_tcp.z`: too large to print; see the code
-/// - `panda_hand_tcp.R00`: too large to print; see the code
-/// - `panda_hand_tcp.R01`: too large to print; see the code
-/// - `panda_hand_tcp.R02`: too large to print; see the code
-/// - `panda_hand_tcp.R10`: too large to print; see the code
-/// - `panda_hand_tcp.R11`: too large to print; see the code
-/// - `panda_hand_tcp.R12`: too large to print; see the code
-/// - `panda_hand_tcp.R20`: too large to print; see the code
-/// - `panda_hand_tcp.R21`: too large to print; see the code
-/// - `panda_hand_tcp.R22`: too large to print; see the code
+/// - `panda_link4.R20 = -cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4)`
+/// - `panda_link4.R21 = cos(panda_joint4)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4)`
+/// - `panda_link4.R22 = -sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link5.x = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link5.y = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (79/250)*sin(panda_joint2)*sin(panda_joint1) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3) + ([5 ops] + [3 ops])*sin(panda_joint1))`
+/// - `panda_link5.z = 333/1000 + (33/400)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) - (48/125)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link5.R00 = ([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*cos(panda_joint1) - ([1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link5.R01 = ([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*cos(panda_joint1) - (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link5.R02 = cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)`
+/// - `panda_link5.R10 = ([1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*cos(panda_joint1) + ([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link5.R11 = ([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*sin(panda_joint1) + cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link5.R12 = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4)`
+/// - `panda_link5.R20 = -sin(panda_joint2)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + cos(panda_joint2)*cos(panda_joint5)*sin(panda_joint4)`
+/// - `panda_link5.R21 = -sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4)`
+/// - `panda_link5.R22 = cos(panda_joint4)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4)`
+/// - `panda_link6.x = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link6.y = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (79/250)*sin(panda_joint2)*sin(panda_joint1) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3) + ([5 ops] + [3 ops])*sin(panda_joint1))`
+/// - `panda_link6.z = 333/1000 + (33/400)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) - (48/125)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link6.R00 = -([9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint1) + cos(panda_joint1)*([9 ops]*[1 ops] + [16 ops]*[1 ops])`
+/// - `panda_link6.R01 = -sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) + cos(panda_joint1)*([9 ops]*[1 ops] + [16 ops]*[1 ops])`
+/// - `panda_link6.R02 = -(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint1) + ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*cos(panda_joint1)`
+/// - `panda_link6.R10 = ([9 ops]*[1 ops] + [16 ops]*[1 ops])*sin(panda_joint1) + cos(panda_joint1)*([9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link6.R11 = cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) + ([9 ops]*[1 ops] + [16 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link6.R12 = ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*sin(panda_joint1) + cos(panda_joint1)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link6.R20 = -(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*sin(panda_joint2) + ([1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*cos(panda_joint2)`
+/// - `panda_link6.R21 = -([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint2) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint2)`
+/// - `panda_link6.R22 = sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint2)`
+/// - `panda_link7.x = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link7.y = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (79/250)*sin(panda_joint2)*sin(panda_joint1) + (11/125)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3) + ([5 ops] + [3 ops])*sin(panda_joint1))`
+/// - `panda_link7.z = 333/1000 + (33/400)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) - (48/125)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4)) - (11/125)*((-[5 ops] + [11 ops])*sin(panda_joint2) - ([3 ops] + [5 ops])*cos(panda_joint2))`
+/// - `panda_link7.R00 = cos(panda_joint1)*([1 ops]*[16 ops] + [1 ops]*[25 ops]) - ([1 ops]*[16 ops] + [9 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link7.R01 = ([25 ops]*[1 ops] + [16 ops]*[1 ops])*cos(panda_joint1) - ([1 ops]*[9 ops] + [16 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link7.R02 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*cos(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link7.R10 = ([1 ops]*[16 ops] + [9 ops]*[1 ops])*cos(panda_joint1) + ([1 ops]*[16 ops] + [1 ops]*[25 ops])*sin(panda_joint1)`
+/// - `panda_link7.R11 = ([1 ops]*[9 ops] + [16 ops]*[1 ops])*cos(panda_joint1) + ([25 ops]*[1 ops] + [16 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link7.R12 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint1) + cos(panda_joint1)*([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])`
+/// - `panda_link7.R20 = ([9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*cos(panda_joint2) - sin(panda_joint2)*(-[9 ops]*[1 ops] + [1 ops]*[16 ops])`
+/// - `panda_link7.R21 = -([16 ops]*[1 ops] - [9 ops]*[1 ops])*sin(panda_joint2) + ([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*cos(panda_joint2)`
+/// - `panda_link7.R22 = -sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(panda_joint2)`
+/// - `panda_link8.x = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (107/1000)*([25 ops]*[1 ops] - [16 ops]*[1 ops])`
+/// - `panda_link8.y = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (79/250)*sin(panda_joint2)*sin(panda_joint1) + (11/125)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + (107/1000)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3) + ([5 ops] + [3 ops])*sin(panda_joint1))`
+/// - `panda_link8.z = 333/1000 + (33/400)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (107/1000)*(sin(panda_joint2)*(-[5 ops] + [11 ops]) - ([5 ops] - [3 ops])*cos(panda_joint2)) - (33/400)*cos(panda_joint3)*sin(panda_joint2) + [2 more terms, 38 ops]`
+/// - `panda_link8.R00 = cos(panda_joint1)*([1 ops]*[16 ops] + [1 ops]*[25 ops]) - ([1 ops]*[16 ops] + [9 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link8.R01 = ([25 ops]*[1 ops] + [16 ops]*[1 ops])*cos(panda_joint1) - ([1 ops]*[9 ops] + [16 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link8.R02 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*cos(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link8.R10 = ([1 ops]*[16 ops] + [9 ops]*[1 ops])*cos(panda_joint1) + ([1 ops]*[16 ops] + [1 ops]*[25 ops])*sin(panda_joint1)`
+/// - `panda_link8.R11 = ([1 ops]*[9 ops] + [16 ops]*[1 ops])*cos(panda_joint1) + ([25 ops]*[1 ops] + [16 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link8.R12 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint1) + cos(panda_joint1)*([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])`
+/// - `panda_link8.R20 = ([9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*cos(panda_joint2) - sin(panda_joint2)*(-[9 ops]*[1 ops] + [1 ops]*[16 ops])`
+/// - `panda_link8.R21 = -([16 ops]*[1 ops] - [9 ops]*[1 ops])*sin(panda_joint2) + ([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*cos(panda_joint2)`
+/// - `panda_link8.R22 = -sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(panda_joint2)`
+/// - `panda_hand.x = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (107/1000)*([25 ops]*[1 ops] - [16 ops]*[1 ops])`
+/// - `panda_hand.y = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (79/250)*sin(panda_joint2)*sin(panda_joint1) + (11/125)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + (107/1000)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3) + ([5 ops] + [3 ops])*sin(panda_joint1))`
+/// - `panda_hand.z = 333/1000 + (33/400)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (107/1000)*(sin(panda_joint2)*(-[5 ops] + [11 ops]) - ([5 ops] - [3 ops])*cos(panda_joint2)) - (33/400)*cos(panda_joint3)*sin(panda_joint2) + [2 more terms, 38 ops]`
+/// - `panda_hand.R00 = cos(panda_joint1)*([31 ops]*[1 ops] + [1 ops]*[22 ops]) - ([15 ops]*[1 ops] + [1 ops]*[22 ops])*sin(panda_joint1)`
+/// - `panda_hand.R01 = ([1 ops]*[22 ops] + [1 ops]*[31 ops])*cos(panda_joint1) - sin(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops])`
+/// - `panda_hand.R02 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*cos(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_hand.R10 = ([31 ops]*[1 ops] + [1 ops]*[22 ops])*sin(panda_joint1) + cos(panda_joint1)*([15 ops]*[1 ops] + [1 ops]*[22 ops])`
+/// - `panda_hand.R11 = cos(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops]) + ([1 ops]*[22 ops] + [1 ops]*[31 ops])*sin(panda_joint1)`
+/// - `panda_hand.R12 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint1) + cos(panda_joint1)*([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])`
+/// - `panda_hand.R20 = -([1 ops]*[22 ops] - [15 ops]*[1 ops])*sin(panda_joint2) + cos(panda_joint2)*([15 ops]*[1 ops] + [1 ops]*[5 ops]*[1 ops])`
+/// - `panda_hand.R21 = -sin(panda_joint2)*([22 ops]*[1 ops] - [1 ops]*[15 ops]) + cos(panda_joint2)*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])`
+/// - `panda_hand.R22 = -sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(panda_joint2)`
+/// - `panda_leftfinger.x = panda_finger_joint1*([40 ops]*[1 ops] - [1 ops]*[31 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + [2 more terms, 54 ops]`
+/// - `panda_leftfinger.y = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (79/250)*sin(panda_joint2)*sin(panda_joint1) + (11/125)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + (827/5000)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + [2 more terms, 68 ops]`
+/// - `panda_leftfinger.z = 333/1000 + (33/400)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (827/5000)*(sin(panda_joint2)*(-[5 ops] + [11 ops]) - ([5 ops] - [3 ops])*cos(panda_joint2)) - panda_finger_joint1*([1 ops]*[31 ops] - [1 ops]*[22 ops]) + (79/250)*cos(panda_joint2) + [3 more terms, 43 ops]`
+/// - `panda_leftfinger.R00 = cos(panda_joint1)*([31 ops]*[1 ops] + [1 ops]*[22 ops]) - ([15 ops]*[1 ops] + [1 ops]*[22 ops])*sin(panda_joint1)`
+/// - `panda_leftfinger.R01 = ([1 ops]*[22 ops] + [1 ops]*[31 ops])*cos(panda_joint1) - sin(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops])`
+/// - `panda_leftfinger.R02 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*cos(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_leftfinger.R10 = ([31 ops]*[1 ops] + [1 ops]*[22 ops])*sin(panda_joint1) + cos(panda_joint1)*([15 ops]*[1 ops] + [1 ops]*[22 ops])`
+/// - `panda_leftfinger.R11 = cos(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops]) + ([1 ops]*[22 ops] + [1 ops]*[31 ops])*sin(panda_joint1)`
+/// - `panda_leftfinger.R12 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint1) + cos(panda_joint1)*([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])`
+/// - `panda_leftfinger.R20 = -([1 ops]*[22 ops] - [15 ops]*[1 ops])*sin(panda_joint2) + cos(panda_joint2)*([15 ops]*[1 ops] + [1 ops]*[5 ops]*[1 ops])`
+/// - `panda_leftfinger.R21 = -sin(panda_joint2)*([22 ops]*[1 ops] - [1 ops]*[15 ops]) + cos(panda_joint2)*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])`
+/// - `panda_leftfinger.R22 = -sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(panda_joint2)`
+/// - `panda_rightfinger.x = -panda_finger_joint2*([40 ops]*[1 ops] - [1 ops]*[31 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + [2 more terms, 54 ops]`
+/// - `panda_rightfinger.y = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (79/250)*sin(panda_joint2)*sin(panda_joint1) + (11/125)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + (827/5000)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + [2 more terms, 68 ops]`
+/// - `panda_rightfinger.z = 333/1000 + (33/400)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (827/5000)*(sin(panda_joint2)*(-[5 ops] + [11 ops]) - ([5 ops] - [3 ops])*cos(panda_joint2)) + (79/250)*cos(panda_joint2) + panda_finger_joint2*([1 ops]*[31 ops] - [1 ops]*[22 ops]) + [3 more terms, 43 ops]`
+/// - `panda_rightfinger.R00 = cos(panda_joint1)*([31 ops]*[1 ops] + [1 ops]*[22 ops]) - ([15 ops]*[1 ops] + [1 ops]*[22 ops])*sin(panda_joint1)`
+/// - `panda_rightfinger.R01 = ([1 ops]*[22 ops] + [1 ops]*[31 ops])*cos(panda_joint1) - sin(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops])`
+/// - `panda_rightfinger.R02 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*cos(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_rightfinger.R10 = ([31 ops]*[1 ops] + [1 ops]*[22 ops])*sin(panda_joint1) + cos(panda_joint1)*([15 ops]*[1 ops] + [1 ops]*[22 ops])`
+/// - `panda_rightfinger.R11 = cos(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops]) + ([1 ops]*[22 ops] + [1 ops]*[31 ops])*sin(panda_joint1)`
+/// - `panda_rightfinger.R12 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint1) + cos(panda_joint1)*([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])`
+/// - `panda_rightfinger.R20 = -([1 ops]*[22 ops] - [15 ops]*[1 ops])*sin(panda_joint2) + cos(panda_joint2)*([15 ops]*[1 ops] + [1 ops]*[5 ops]*[1 ops])`
+/// - `panda_rightfinger.R21 = -sin(panda_joint2)*([22 ops]*[1 ops] - [1 ops]*[15 ops]) + cos(panda_joint2)*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])`
+/// - `panda_rightfinger.R22 = -sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(panda_joint2)`
+/// - `panda_hand_tcp.x = (263/1250)*([25 ops]*[1 ops] - [16 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_hand_tcp.y = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (263/1250)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + (79/250)*sin(panda_joint2)*sin(panda_joint1) + (11/125)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3) + ([5 ops] + [3 ops])*sin(panda_joint1))`
+/// - `panda_hand_tcp.z = 333/1000 + (33/400)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (263/1250)*(sin(panda_joint2)*(-[5 ops] + [11 ops]) - ([5 ops] - [3 ops])*cos(panda_joint2)) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) + [2 more terms, 38 ops]`
+/// - `panda_hand_tcp.R00 = cos(panda_joint1)*([31 ops]*[1 ops] + [1 ops]*[22 ops]) - ([15 ops]*[1 ops] + [1 ops]*[22 ops])*sin(panda_joint1)`
+/// - `panda_hand_tcp.R01 = ([1 ops]*[22 ops] + [1 ops]*[31 ops])*cos(panda_joint1) - sin(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops])`
+/// - `panda_hand_tcp.R02 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*cos(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_hand_tcp.R10 = ([31 ops]*[1 ops] + [1 ops]*[22 ops])*sin(panda_joint1) + cos(panda_joint1)*([15 ops]*[1 ops] + [1 ops]*[22 ops])`
+/// - `panda_hand_tcp.R11 = cos(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops]) + ([1 ops]*[22 ops] + [1 ops]*[31 ops])*sin(panda_joint1)`
+/// - `panda_hand_tcp.R12 = ([1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint1) + cos(panda_joint1)*([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])`
+/// - `panda_hand_tcp.R20 = -([1 ops]*[22 ops] - [15 ops]*[1 ops])*sin(panda_joint2) + cos(panda_joint2)*([15 ops]*[1 ops] + [1 ops]*[5 ops]*[1 ops])`
+/// - `panda_hand_tcp.R21 = -sin(panda_joint2)*([22 ops]*[1 ops] - [1 ops]*[15 ops]) + cos(panda_joint2)*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])`
+/// - `panda_hand_tcp.R22 = -sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(panda_joint2)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -9455,6 +9465,8 @@ pub fn forward_kinematics(
 /// inertial-frame axes (Pinocchio's `LOCAL_WORLD_ALIGNED`). Exact derivatives of
 /// [`forward_kinematics`] composed with `q' = C u + D`.
 ///
+/// First levels (371 named quantities left out; `ClosedForms` prints them all):
+///
 /// - `panda_link0.Jvx[u_panda_joint1] = 0`
 /// - `panda_link0.Jvx[u_panda_joint2] = 0`
 /// - `panda_link0.Jvx[u_panda_joint3] = 0`
@@ -9617,7 +9629,7 @@ pub fn forward_kinematics(
 /// - `panda_link2.Jwz[u_panda_joint7] = 0`
 /// - `panda_link2.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link2.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_link3.Jvx[u_panda_joint1] = -((79/250)*sin(panda_joint2)*sin(panda_joint1))`
+/// - `panda_link3.Jvx[u_panda_joint1] = -(79/250)*sin(panda_joint2)*sin(panda_joint1)`
 /// - `panda_link3.Jvx[u_panda_joint2] = (79/250)*cos(panda_joint1)*cos(panda_joint2)`
 /// - `panda_link3.Jvx[u_panda_joint3] = 0`
 /// - `panda_link3.Jvx[u_panda_joint4] = 0`
@@ -9636,7 +9648,7 @@ pub fn forward_kinematics(
 /// - `panda_link3.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_link3.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_link3.Jvz[u_panda_joint1] = 0`
-/// - `panda_link3.Jvz[u_panda_joint2] = -((79/250)*sin(panda_joint2))`
+/// - `panda_link3.Jvz[u_panda_joint2] = -(79/250)*sin(panda_joint2)`
 /// - `panda_link3.Jvz[u_panda_joint3] = 0`
 /// - `panda_link3.Jvz[u_panda_joint4] = 0`
 /// - `panda_link3.Jvz[u_panda_joint5] = 0`
@@ -9645,33 +9657,33 @@ pub fn forward_kinematics(
 /// - `panda_link3.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link3.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link3.Jwx[u_panda_joint1] = 0`
-/// - `panda_link3.Jwx[u_panda_joint2] = -sin(panda_joint2)^2*sin(panda_joint1) + (-sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3))*sin(panda_joint3)*cos(panda_joint2) - (cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint3))*cos(panda_joint3)*cos(panda_joint2)`
-/// - `panda_link3.Jwx[u_panda_joint3] = (-sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3))*cos(panda_joint3)*sin(panda_joint2) + (cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint3))*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link3.Jwx[u_panda_joint2] = -sin(panda_joint2)^2*sin(panda_joint1) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint3)*cos(panda_joint2) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint3)*cos(panda_joint2)`
+/// - `panda_link3.Jwx[u_panda_joint3] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint3)*sin(panda_joint2) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint2)*sin(panda_joint3)`
 /// - `panda_link3.Jwx[u_panda_joint4] = 0`
 /// - `panda_link3.Jwx[u_panda_joint5] = 0`
 /// - `panda_link3.Jwx[u_panda_joint6] = 0`
 /// - `panda_link3.Jwx[u_panda_joint7] = 0`
 /// - `panda_link3.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link3.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link3.Jwy[u_panda_joint1] = -cos(panda_joint3)*sin(panda_joint2)*(-cos(panda_joint1)*sin(panda_joint3) - cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) - sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1) + (sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3))*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link3.Jwy[u_panda_joint1] = -cos(panda_joint3)*sin(panda_joint2)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*sin(panda_joint2)*sin(panda_joint3)`
 /// - `panda_link3.Jwy[u_panda_joint2] = cos(panda_joint1)*cos(panda_joint2)^2 + cos(panda_joint1)*sin(panda_joint2)^2*sin(panda_joint3)^2 + cos(panda_joint1)*cos(panda_joint3)^2*sin(panda_joint2)^2`
-/// - `panda_link3.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint3)*(sin(panda_joint3)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)*cos(panda_joint2)) - cos(panda_joint3)*sin(panda_joint2)*(-cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint1))`
+/// - `panda_link3.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint3)*([1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - cos(panda_joint3)*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
 /// - `panda_link3.Jwy[u_panda_joint4] = 0`
 /// - `panda_link3.Jwy[u_panda_joint5] = 0`
 /// - `panda_link3.Jwy[u_panda_joint6] = 0`
 /// - `panda_link3.Jwy[u_panda_joint7] = 0`
 /// - `panda_link3.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link3.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link3.Jwz[u_panda_joint1] = cos(panda_joint1)^2*sin(panda_joint2)^2 + (-cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint1))^2 + (-sin(panda_joint3)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3)*cos(panda_joint2))^2`
-/// - `panda_link3.Jwz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link3.Jwz[u_panda_joint3]`: too large to print; see the code
+/// - `panda_link3.Jwz[u_panda_joint1] = cos(panda_joint1)^2*sin(panda_joint2)^2 + (-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])^2 + (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])^2`
+/// - `panda_link3.Jwz[u_panda_joint2] = -(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + cos(panda_joint1)*sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link3.Jwz[u_panda_joint3] = (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
 /// - `panda_link3.Jwz[u_panda_joint4] = 0`
 /// - `panda_link3.Jwz[u_panda_joint5] = 0`
 /// - `panda_link3.Jwz[u_panda_joint6] = 0`
 /// - `panda_link3.Jwz[u_panda_joint7] = 0`
 /// - `panda_link3.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link3.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_link4.Jvx[u_panda_joint1] = (33/400)*(-cos(panda_joint1)*sin(panda_joint3) - cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link4.Jvx[u_panda_joint1] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
 /// - `panda_link4.Jvx[u_panda_joint2] = -(33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (79/250)*cos(panda_joint1)*cos(panda_joint2)`
 /// - `panda_link4.Jvx[u_panda_joint3] = (33/400)*(-cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint1))`
 /// - `panda_link4.Jvx[u_panda_joint4] = 0`
@@ -9680,7 +9692,7 @@ pub fn forward_kinematics(
 /// - `panda_link4.Jvx[u_panda_joint7] = 0`
 /// - `panda_link4.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_link4.Jvx[u_panda_finger_joint2] = 0`
-/// - `panda_link4.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-sin(panda_joint3)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3)*cos(panda_joint2))`
+/// - `panda_link4.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
 /// - `panda_link4.Jvy[u_panda_joint2] = -(33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1)`
 /// - `panda_link4.Jvy[u_panda_joint3] = (33/400)*(-sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3))`
 /// - `panda_link4.Jvy[u_panda_joint4] = 0`
@@ -9699,462 +9711,462 @@ pub fn forward_kinematics(
 /// - `panda_link4.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link4.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link4.Jwx[u_panda_joint1] = 0`
-/// - `panda_link4.Jwx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link4.Jwx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link4.Jwx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link4.Jwx[u_panda_joint2] = -([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*sin(panda_joint3)*cos(panda_joint2) - ([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])`
+/// - `panda_link4.Jwx[u_panda_joint3] = -([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3)*([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) - ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(panda_joint3)*sin(panda_joint2)`
+/// - `panda_link4.Jwx[u_panda_joint4] = -(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) - ([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
 /// - `panda_link4.Jwx[u_panda_joint5] = 0`
 /// - `panda_link4.Jwx[u_panda_joint6] = 0`
 /// - `panda_link4.Jwx[u_panda_joint7] = 0`
 /// - `panda_link4.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link4.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link4.Jwy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link4.Jwy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link4.Jwy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link4.Jwy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link4.Jwy[u_panda_joint1] = -(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(-[9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*(-[9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link4.Jwy[u_panda_joint2] = -([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + cos(panda_joint1)*sin(panda_joint2)^2*sin(panda_joint3)^2 - (-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*cos(panda_joint1)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link4.Jwy[u_panda_joint3] = -(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint2)*sin(panda_joint3) - (-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link4.Jwy[u_panda_joint4] = -(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
 /// - `panda_link4.Jwy[u_panda_joint5] = 0`
 /// - `panda_link4.Jwy[u_panda_joint6] = 0`
 /// - `panda_link4.Jwy[u_panda_joint7] = 0`
 /// - `panda_link4.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link4.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link4.Jwz[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link4.Jwz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link4.Jwz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link4.Jwz[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link4.Jwz[u_panda_joint1] = ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])^2 + (-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])^2 + ([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])^2`
+/// - `panda_link4.Jwz[u_panda_joint2] = sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) - sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint1)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + sin(panda_joint1)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link4.Jwz[u_panda_joint3] = ([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])`
+/// - `panda_link4.Jwz[u_panda_joint4] = ([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) + ([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
 /// - `panda_link4.Jwz[u_panda_joint5] = 0`
 /// - `panda_link4.Jwz[u_panda_joint6] = 0`
 /// - `panda_link4.Jwz[u_panda_joint7] = 0`
 /// - `panda_link4.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link4.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_link5.Jvx[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link5.Jvx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link5.Jvx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link5.Jvx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link5.Jvx[u_panda_joint1] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-([5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)) + (48/125)*(-[9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link5.Jvx[u_panda_joint2] = -(33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*cos(panda_joint1)*([5 ops] + [3 ops])`
+/// - `panda_link5.Jvx[u_panda_joint3] = -(33/400)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link5.Jvx[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (33/400)*(cos(panda_joint1)*(-[5 ops] + [3 ops]) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1))`
 /// - `panda_link5.Jvx[u_panda_joint5] = 0`
 /// - `panda_link5.Jvx[u_panda_joint6] = 0`
 /// - `panda_link5.Jvx[u_panda_joint7] = 0`
 /// - `panda_link5.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jvx[u_panda_finger_joint2] = 0`
-/// - `panda_link5.Jvy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link5.Jvy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link5.Jvy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link5.Jvy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link5.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link5.Jvy[u_panda_joint2] = (48/125)*sin(panda_joint1)*([5 ops] + [3 ops]) - (33/400)*sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link5.Jvy[u_panda_joint3] = (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3) - cos(panda_joint4)*sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link5.Jvy[u_panda_joint4] = (48/125)*([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) - (33/400)*((-[5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4))`
 /// - `panda_link5.Jvy[u_panda_joint5] = 0`
 /// - `panda_link5.Jvy[u_panda_joint6] = 0`
 /// - `panda_link5.Jvy[u_panda_joint7] = 0`
 /// - `panda_link5.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_link5.Jvz[u_panda_joint1] = 0`
-/// - `panda_link5.Jvz[u_panda_joint2] = (33/400)*(cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2) + sin(panda_joint2)*sin(panda_joint4)) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (48/125)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) - (79/250)*sin(panda_joint2)`
+/// - `panda_link5.Jvz[u_panda_joint2] = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (48/125)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) - (79/250)*sin(panda_joint2)`
 /// - `panda_link5.Jvz[u_panda_joint3] = -(48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_link5.Jvz[u_panda_joint4] = (33/400)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4)) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link5.Jvz[u_panda_joint4] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4))`
 /// - `panda_link5.Jvz[u_panda_joint5] = 0`
 /// - `panda_link5.Jvz[u_panda_joint6] = 0`
 /// - `panda_link5.Jvz[u_panda_joint7] = 0`
 /// - `panda_link5.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link5.Jwx[u_panda_joint1] = 0`
-/// - `panda_link5.Jwx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link5.Jwx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link5.Jwx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link5.Jwx[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link5.Jwx[u_panda_joint2] = -([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops]) - ([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - ([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*([9 ops]*[1 ops] + [16 ops]*[1 ops])`
+/// - `panda_link5.Jwx[u_panda_joint3] = -([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) - ([9 ops]*[1 ops] + [16 ops]*[1 ops])*sin(panda_joint2)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - sin(panda_joint2)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops])`
+/// - `panda_link5.Jwx[u_panda_joint4] = -([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops]) - ([9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - ([9 ops]*[1 ops] + [16 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link5.Jwx[u_panda_joint5] = -([9 ops]*[1 ops] + [16 ops]*[1 ops])*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) - ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops])`
 /// - `panda_link5.Jwx[u_panda_joint6] = 0`
 /// - `panda_link5.Jwx[u_panda_joint7] = 0`
 /// - `panda_link5.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link5.Jwy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link5.Jwy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link5.Jwy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link5.Jwy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link5.Jwy[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link5.Jwy[u_panda_joint1] = -(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(-[9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - ([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*(-[9 ops]*[1 ops] - [16 ops]*[1 ops]) - ([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[9 ops] - [16 ops]*[1 ops])`
+/// - `panda_link5.Jwy[u_panda_joint2] = -([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*cos(panda_joint1)*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) - (-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*cos(panda_joint1)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) - (-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*cos(panda_joint1)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link5.Jwy[u_panda_joint3] = -([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*([1 ops]*[9 ops]*[1 ops] - [1 ops]*[9 ops]) - (-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - ([1 ops]*[1 ops]*[9 ops] - [9 ops]*[1 ops])*([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link5.Jwy[u_panda_joint4] = -(-[1 ops]*[1 ops]*[1 ops]*[1 ops] + [12 ops]*[1 ops])*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) - ([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[12 ops]) - (-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])`
+/// - `panda_link5.Jwy[u_panda_joint5] = -([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops]) - (-[9 ops]*[1 ops] + [16 ops]*[1 ops])*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
 /// - `panda_link5.Jwy[u_panda_joint6] = 0`
 /// - `panda_link5.Jwy[u_panda_joint7] = 0`
 /// - `panda_link5.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link5.Jwz[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link5.Jwz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link5.Jwz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link5.Jwz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link5.Jwz[u_panda_joint5]`: too large to print; see the code
+/// - `panda_link5.Jwz[u_panda_joint1] = ([16 ops]*[1 ops] - [9 ops]*[1 ops])^2 + ([16 ops]*[1 ops] - [9 ops]*[1 ops])^2 + ([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])^2`
+/// - `panda_link5.Jwz[u_panda_joint2] = (-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops])*sin(panda_joint1) + ([16 ops]*[1 ops] - [9 ops]*[1 ops])*sin(panda_joint1)*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + sin(panda_joint1)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link5.Jwz[u_panda_joint3] = ([1 ops]*[9 ops] + [9 ops]*[1 ops]*[1 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops]) + ([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[9 ops]*[1 ops] + [1 ops]*[9 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link5.Jwz[u_panda_joint4] = ([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops]*[1 ops] + [12 ops]*[1 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops]) + ([1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link5.Jwz[u_panda_joint5] = ([16 ops]*[1 ops] - [9 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops]) + ([16 ops]*[1 ops] - [9 ops]*[1 ops])*([1 ops]*[9 ops] + [16 ops]*[1 ops])`
 /// - `panda_link5.Jwz[u_panda_joint6] = 0`
 /// - `panda_link5.Jwz[u_panda_joint7] = 0`
 /// - `panda_link5.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_link6.Jvx[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link6.Jvx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link6.Jvx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link6.Jvx[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link6.Jvx[u_panda_joint1] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-([5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)) + (48/125)*(-[9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link6.Jvx[u_panda_joint2] = -(33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*cos(panda_joint1)*([5 ops] + [3 ops])`
+/// - `panda_link6.Jvx[u_panda_joint3] = -(33/400)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link6.Jvx[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (33/400)*(cos(panda_joint1)*(-[5 ops] + [3 ops]) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1))`
 /// - `panda_link6.Jvx[u_panda_joint5] = 0`
 /// - `panda_link6.Jvx[u_panda_joint6] = 0`
 /// - `panda_link6.Jvx[u_panda_joint7] = 0`
 /// - `panda_link6.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jvx[u_panda_finger_joint2] = 0`
-/// - `panda_link6.Jvy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link6.Jvy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link6.Jvy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link6.Jvy[u_panda_joint4]`: too large to print; see the code
+/// - `panda_link6.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link6.Jvy[u_panda_joint2] = (48/125)*sin(panda_joint1)*([5 ops] + [3 ops]) - (33/400)*sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link6.Jvy[u_panda_joint3] = (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3) - cos(panda_joint4)*sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link6.Jvy[u_panda_joint4] = (48/125)*([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) - (33/400)*((-[5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4))`
 /// - `panda_link6.Jvy[u_panda_joint5] = 0`
 /// - `panda_link6.Jvy[u_panda_joint6] = 0`
 /// - `panda_link6.Jvy[u_panda_joint7] = 0`
 /// - `panda_link6.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_link6.Jvz[u_panda_joint1] = 0`
-/// - `panda_link6.Jvz[u_panda_joint2] = (33/400)*(cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2) + sin(panda_joint2)*sin(panda_joint4)) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (48/125)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) - (79/250)*sin(panda_joint2)`
+/// - `panda_link6.Jvz[u_panda_joint2] = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (48/125)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) - (79/250)*sin(panda_joint2)`
 /// - `panda_link6.Jvz[u_panda_joint3] = -(48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_link6.Jvz[u_panda_joint4] = (33/400)*(-cos(panda_joint4)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4)) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4))`
+/// - `panda_link6.Jvz[u_panda_joint4] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4))`
 /// - `panda_link6.Jvz[u_panda_joint5] = 0`
 /// - `panda_link6.Jvz[u_panda_joint6] = 0`
 /// - `panda_link6.Jvz[u_panda_joint7] = 0`
 /// - `panda_link6.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link6.Jwx[u_panda_joint1] = 0`
-/// - `panda_link6.Jwx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link6.Jwx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link6.Jwx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link6.Jwx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link6.Jwx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link6.Jwx[u_panda_joint2] = -([25 ops]*[1 ops] + [1 ops]*[16 ops])*([9 ops]*[1 ops] + [16 ops]*[1 ops]) - ([1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops]) - ([1 ops]*[16 ops] + [25 ops]*[1 ops])*([9 ops]*[1 ops] + [16 ops]*[1 ops])`
+/// - `panda_link6.Jwx[u_panda_joint3] = -sin(panda_joint2)*([25 ops]*[1 ops] + [1 ops]*[16 ops])*(-[9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - sin(panda_joint2)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])*([1 ops]*[16 ops] + [25 ops]*[1 ops])`
+/// - `panda_link6.Jwx[u_panda_joint4] = -(-[9 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - ([1 ops]*[1 ops]*[9 ops] - [1 ops]*[9 ops])*([1 ops]*[16 ops] + [25 ops]*[1 ops]) - ([16 ops]*[1 ops] + [1 ops]*[9 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link6.Jwx[u_panda_joint5] = -([16 ops]*[1 ops] + [1 ops]*[9 ops])*([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [12 ops]*[1 ops]) - ([1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])*([1 ops]*[16 ops] + [25 ops]*[1 ops])`
+/// - `panda_link6.Jwx[u_panda_joint6] = -([16 ops]*[1 ops] - [9 ops]*[1 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - ([1 ops]*[16 ops] + [25 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[16 ops])`
 /// - `panda_link6.Jwx[u_panda_joint7] = 0`
 /// - `panda_link6.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link6.Jwy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link6.Jwy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link6.Jwy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link6.Jwy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link6.Jwy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link6.Jwy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link6.Jwy[u_panda_joint1] = -(-[25 ops]*[1 ops] - [1 ops]*[16 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops]) - ([16 ops]*[1 ops] - [9 ops]*[1 ops])*(-[25 ops]*[1 ops] - [1 ops]*[16 ops]) - (-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*(-[16 ops]*[1 ops] - [1 ops]*[9 ops])`
+/// - `panda_link6.Jwy[u_panda_joint2] = -([16 ops]*[1 ops] - [9 ops]*[1 ops])*cos(panda_joint1)*([9 ops]*[1 ops] - [16 ops]*[1 ops]) - ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops]) - ([16 ops]*[1 ops] - [9 ops]*[1 ops])*cos(panda_joint1)*([9 ops]*[1 ops] - [16 ops]*[1 ops])`
+/// - `panda_link6.Jwy[u_panda_joint3] = -([16 ops]*[1 ops] - [9 ops]*[1 ops])*([1 ops]*[1 ops]*[16 ops] - [16 ops]*[1 ops]) - ([16 ops]*[1 ops] - [9 ops]*[1 ops])*([1 ops]*[1 ops]*[16 ops] - [16 ops]*[1 ops]) - (-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*([1 ops]*[1 ops]*[9 ops] - [9 ops]*[1 ops])`
+/// - `panda_link6.Jwy[u_panda_joint4] = -(-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*([12 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]*[1 ops]) - ([16 ops]*[1 ops] - [9 ops]*[1 ops])*([20 ops]*[1 ops] - [9 ops]*[1 ops]*[1 ops]) - ([1 ops]*[20 ops] - [1 ops]*[9 ops]*[1 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link6.Jwy[u_panda_joint5] = -([16 ops]*[1 ops] - [9 ops]*[1 ops])*([1 ops]*[20 ops] - [12 ops]*[1 ops]) - (-[1 ops]*[1 ops]*[1 ops] + [9 ops]*[1 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops]) - ([16 ops]*[1 ops] - [9 ops]*[1 ops])*(-[1 ops]*[12 ops] + [1 ops]*[20 ops])`
+/// - `panda_link6.Jwy[u_panda_joint6] = -(-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops]) - ([16 ops]*[1 ops] - [9 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[25 ops])`
 /// - `panda_link6.Jwy[u_panda_joint7] = 0`
 /// - `panda_link6.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link6.Jwz[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link6.Jwz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link6.Jwz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link6.Jwz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link6.Jwz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link6.Jwz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link6.Jwz[u_panda_joint1] = (-[16 ops]*[1 ops] + [1 ops]*[25 ops])^2 + (-[9 ops]*[1 ops] + [16 ops]*[1 ops])^2 + (-[1 ops]*[16 ops] + [1 ops]*[25 ops])^2`
+/// - `panda_link6.Jwz[u_panda_joint2] = ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(-[9 ops]*[1 ops] + [16 ops]*[1 ops])*sin(panda_joint1) + (-[16 ops]*[1 ops] + [1 ops]*[25 ops])*sin(panda_joint1)*([9 ops]*[1 ops] - [16 ops]*[1 ops]) + sin(panda_joint1)*(-[1 ops]*[16 ops] + [1 ops]*[25 ops])*([9 ops]*[1 ops] - [16 ops]*[1 ops])`
+/// - `panda_link6.Jwz[u_panda_joint3] = ([9 ops]*[1 ops] + [1 ops]*[9 ops]*[1 ops])*(-[9 ops]*[1 ops] + [16 ops]*[1 ops]) + ([1 ops]*[16 ops]*[1 ops] + [16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[25 ops]) + ([16 ops]*[1 ops] + [1 ops]*[16 ops]*[1 ops])*(-[16 ops]*[1 ops] + [1 ops]*[25 ops])`
+/// - `panda_link6.Jwz[u_panda_joint4] = (-[1 ops]*[16 ops] + [1 ops]*[25 ops])*([20 ops]*[1 ops] + [1 ops]*[9 ops]*[1 ops]) + ([20 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops])*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (-[1 ops]*[1 ops]*[1 ops]*[1 ops] + [12 ops]*[1 ops])*(-[9 ops]*[1 ops] + [16 ops]*[1 ops])`
+/// - `panda_link6.Jwz[u_panda_joint5] = ([9 ops]*[1 ops] + [16 ops]*[1 ops])*(-[9 ops]*[1 ops] + [16 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[25 ops])*([1 ops]*[12 ops] + [20 ops]*[1 ops]) + (-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([1 ops]*[20 ops] + [1 ops]*[12 ops])`
+/// - `panda_link6.Jwz[u_panda_joint6] = (-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([1 ops]*[16 ops] + [25 ops]*[1 ops]) + ([16 ops]*[1 ops] + [25 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[25 ops])`
 /// - `panda_link6.Jwz[u_panda_joint7] = 0`
 /// - `panda_link6.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_link7.Jvx[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link7.Jvx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link7.Jvx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link7.Jvx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link7.Jvx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link7.Jvx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link7.Jvx[u_panda_joint1] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-([5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)) + (48/125)*(-[9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (11/125)*(-[25 ops]*[1 ops] - [1 ops]*[16 ops])`
+/// - `panda_link7.Jvx[u_panda_joint2] = -(33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (11/125)*cos(panda_joint1)*([11 ops] - [18 ops]) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*cos(panda_joint1)*([5 ops] + [3 ops])`
+/// - `panda_link7.Jvx[u_panda_joint3] = -(33/400)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2)) + (11/125)*([1 ops]*[1 ops]*[16 ops] - [16 ops]*[1 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link7.Jvx[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (33/400)*(cos(panda_joint1)*(-[5 ops] + [3 ops]) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)) + (11/125)*([1 ops]*[20 ops] - [1 ops]*[9 ops]*[1 ops])`
+/// - `panda_link7.Jvx[u_panda_joint5] = (11/125)*(cos(panda_joint1)*(-[7 ops] + [14 ops]) - (-[7 ops] + [5 ops])*sin(panda_joint1))`
+/// - `panda_link7.Jvx[u_panda_joint6] = (11/125)*(-sin(panda_joint1)*(-[5 ops] + [11 ops]) + cos(panda_joint1)*([11 ops] + [18 ops]))`
 /// - `panda_link7.Jvx[u_panda_joint7] = 0`
 /// - `panda_link7.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jvx[u_panda_finger_joint2] = 0`
-/// - `panda_link7.Jvy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link7.Jvy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link7.Jvy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link7.Jvy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link7.Jvy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link7.Jvy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link7.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link7.Jvy[u_panda_joint2] = (48/125)*sin(panda_joint1)*([5 ops] + [3 ops]) + (11/125)*sin(panda_joint1)*([11 ops] - [18 ops]) - (33/400)*sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link7.Jvy[u_panda_joint3] = (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[16 ops]*[1 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3) - cos(panda_joint4)*sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link7.Jvy[u_panda_joint4] = (48/125)*([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) + (11/125)*([20 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) - (33/400)*((-[5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4))`
+/// - `panda_link7.Jvy[u_panda_joint5] = (11/125)*(sin(panda_joint1)*(-[7 ops] + [14 ops]) + cos(panda_joint1)*(-[7 ops] + [5 ops]))`
+/// - `panda_link7.Jvy[u_panda_joint6] = (11/125)*(cos(panda_joint1)*(-[5 ops] + [11 ops]) + ([11 ops] + [18 ops])*sin(panda_joint1))`
 /// - `panda_link7.Jvy[u_panda_joint7] = 0`
 /// - `panda_link7.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_link7.Jvz[u_panda_joint1] = 0`
-/// - `panda_link7.Jvz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link7.Jvz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link7.Jvz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link7.Jvz[u_panda_joint5] = -((11/125)*(cos(panda_joint6)*sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4) + (-cos(panda_joint6)*cos(panda_joint4)*sin(panda_joint5)*cos(panda_joint3) - cos(panda_joint6)*sin(panda_joint3)*cos(panda_joint5))*sin(panda_joint2)))`
-/// - `panda_link7.Jvz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link7.Jvz[u_panda_joint2] = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (11/125)*(([3 ops] + [5 ops])*sin(panda_joint2) + (-[5 ops] + [11 ops])*cos(panda_joint2)) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (48/125)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) - (79/250)*sin(panda_joint2)`
+/// - `panda_link7.Jvz[u_panda_joint3] = -(48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3) - (11/125)*sin(panda_joint2)*(-[9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link7.Jvz[u_panda_joint4] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4)) - (11/125)*(-(-[3 ops] + [5 ops])*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint2)*(-[5 ops] - [3 ops]))`
+/// - `panda_link7.Jvz[u_panda_joint5] = -(11/125)*(cos(panda_joint6)*sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4) + (-[7 ops] - [5 ops])*sin(panda_joint2))`
+/// - `panda_link7.Jvz[u_panda_joint6] = -(11/125)*(([11 ops] + [5 ops])*sin(panda_joint2) - (-[5 ops] + [3 ops])*cos(panda_joint2))`
 /// - `panda_link7.Jvz[u_panda_joint7] = 0`
 /// - `panda_link7.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link7.Jwx[u_panda_joint1] = 0`
-/// - `panda_link7.Jwx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link7.Jwx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link7.Jwx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link7.Jwx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link7.Jwx[u_panda_joint6]`: too large to print; see the code
-/// - `panda_link7.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link7.Jwx[u_panda_joint2] = -([25 ops]*[1 ops] + [34 ops]*[1 ops])*([1 ops]*[16 ops] + [1 ops]*[25 ops]) - ([1 ops]*[16 ops] + [1 ops]*[9 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*([25 ops]*[1 ops] + [16 ops]*[1 ops])`
+/// - `panda_link7.Jwx[u_panda_joint3] = -([25 ops]*[1 ops] + [34 ops]*[1 ops])*sin(panda_joint2)*(-[9 ops]*[1 ops] - [1 ops]*[16 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*sin(panda_joint2)*(-[1 ops]*[9 ops] - [16 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link7.Jwx[u_panda_joint4] = -([25 ops]*[1 ops] + [1 ops]*[16 ops])*([9 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*([1 ops]*[1 ops]*[16 ops] - [16 ops]*[1 ops]) - ([1 ops]*[1 ops]*[16 ops] - [1 ops]*[16 ops])*([25 ops]*[1 ops] + [34 ops]*[1 ops])`
+/// - `panda_link7.Jwx[u_panda_joint5] = -([25 ops]*[1 ops] + [34 ops]*[1 ops])*(-[1 ops]*[9 ops]*[1 ops] + [1 ops]*[20 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([12 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]*[1 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*([1 ops]*[20 ops] - [1 ops]*[9 ops]*[1 ops])`
+/// - `panda_link7.Jwx[u_panda_joint6] = -(-[12 ops]*[1 ops] + [1 ops]*[20 ops])*([25 ops]*[1 ops] + [34 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*(-[12 ops]*[1 ops] + [20 ops]*[1 ops])`
+/// - `panda_link7.Jwx[u_panda_joint7] = -([25 ops]*[1 ops] + [34 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*([1 ops]*[25 ops] - [1 ops]*[16 ops])`
 /// - `panda_link7.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link7.Jwy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link7.Jwy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link7.Jwy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link7.Jwy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link7.Jwy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link7.Jwy[u_panda_joint6]`: too large to print; see the code
-/// - `panda_link7.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link7.Jwy[u_panda_joint1] = -(-[25 ops]*[1 ops] - [34 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - ([1 ops]*[16 ops] - [9 ops]*[1 ops])*(-[1 ops]*[16 ops] - [25 ops]*[1 ops]) - (-[34 ops]*[1 ops] - [25 ops]*[1 ops])*(-[16 ops]*[1 ops] + [1 ops]*[25 ops])`
+/// - `panda_link7.Jwy[u_panda_joint2] = -(-[16 ops]*[1 ops] + [1 ops]*[25 ops])*cos(panda_joint1)*([16 ops]*[1 ops] - [1 ops]*[25 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*cos(panda_joint1)*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - cos(panda_joint1)*([16 ops]*[1 ops] - [25 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops])`
+/// - `panda_link7.Jwy[u_panda_joint3] = -(-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([1 ops]*[1 ops]*[25 ops] - [25 ops]*[1 ops]) - ([1 ops]*[1 ops]*[25 ops] - [25 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - (-[16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops])`
+/// - `panda_link7.Jwy[u_panda_joint4] = -([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - (-[1 ops]*[16 ops]*[1 ops] + [1 ops]*[27 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - ([1 ops]*[27 ops] - [1 ops]*[1 ops]*[16 ops])*(-[16 ops]*[1 ops] + [1 ops]*[25 ops])`
+/// - `panda_link7.Jwy[u_panda_joint5] = -([27 ops]*[1 ops] - [1 ops]*[20 ops])*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) - ([1 ops]*[27 ops] - [20 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - (-[12 ops]*[1 ops] + [1 ops]*[20 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops])`
+/// - `panda_link7.Jwy[u_panda_joint6] = -(-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - (-[16 ops]*[1 ops] + [1 ops]*[25 ops])*(-[1 ops]*[20 ops] + [1 ops]*[31 ops]) - ([31 ops]*[1 ops] - [20 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops])`
+/// - `panda_link7.Jwy[u_panda_joint7] = -([34 ops]*[1 ops] - [25 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - (-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([34 ops]*[1 ops] - [25 ops]*[1 ops])`
 /// - `panda_link7.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link7.Jwz[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link7.Jwz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link7.Jwz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link7.Jwz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link7.Jwz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link7.Jwz[u_panda_joint6]`: too large to print; see the code
-/// - `panda_link7.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link7.Jwz[u_panda_joint1] = ([1 ops]*[34 ops] - [25 ops]*[1 ops])^2 + ([25 ops]*[1 ops] - [16 ops]*[1 ops])^2 + ([34 ops]*[1 ops] - [25 ops]*[1 ops])^2`
+/// - `panda_link7.Jwz[u_panda_joint2] = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops])*sin(panda_joint1) + ([1 ops]*[34 ops] - [25 ops]*[1 ops])*sin(panda_joint1)*([16 ops]*[1 ops] - [1 ops]*[25 ops]) + ([34 ops]*[1 ops] - [25 ops]*[1 ops])*sin(panda_joint1)*([16 ops]*[1 ops] - [25 ops]*[1 ops])`
+/// - `panda_link7.Jwz[u_panda_joint3] = ([1 ops]*[25 ops]*[1 ops] + [25 ops]*[1 ops])*([34 ops]*[1 ops] - [25 ops]*[1 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops]*[1 ops] + [1 ops]*[16 ops]) + ([1 ops]*[34 ops] - [25 ops]*[1 ops])*([1 ops]*[25 ops]*[1 ops] + [1 ops]*[25 ops])`
+/// - `panda_link7.Jwz[u_panda_joint4] = ([1 ops]*[27 ops] + [1 ops]*[1 ops]*[16 ops])*([34 ops]*[1 ops] - [25 ops]*[1 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([9 ops]*[1 ops]*[1 ops] + [1 ops]*[20 ops]) + ([27 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops])*([1 ops]*[34 ops] - [25 ops]*[1 ops])`
+/// - `panda_link7.Jwz[u_panda_joint5] = ([1 ops]*[34 ops] - [25 ops]*[1 ops])*([1 ops]*[20 ops] + [27 ops]*[1 ops]) + ([34 ops]*[1 ops] - [25 ops]*[1 ops])*([1 ops]*[20 ops] + [27 ops]*[1 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([12 ops]*[1 ops] + [1 ops]*[20 ops])`
+/// - `panda_link7.Jwz[u_panda_joint6] = ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + ([1 ops]*[34 ops] - [25 ops]*[1 ops])*([1 ops]*[31 ops] + [1 ops]*[20 ops]) + ([34 ops]*[1 ops] - [25 ops]*[1 ops])*([31 ops]*[1 ops] + [20 ops]*[1 ops])`
+/// - `panda_link7.Jwz[u_panda_joint7] = ([25 ops]*[1 ops] + [34 ops]*[1 ops])*([1 ops]*[34 ops] - [25 ops]*[1 ops]) + ([34 ops]*[1 ops] + [25 ops]*[1 ops])*([34 ops]*[1 ops] - [25 ops]*[1 ops])`
 /// - `panda_link7.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_link8.Jvx[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link8.Jvx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link8.Jvx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link8.Jvx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link8.Jvx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link8.Jvx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link8.Jvx[u_panda_joint1] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-([5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)) + (48/125)*(-[9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (107/1000)*(-[1 ops]*[16 ops] - [25 ops]*[1 ops]) + (11/125)*(-[25 ops]*[1 ops] - [1 ops]*[16 ops])`
+/// - `panda_link8.Jvx[u_panda_joint2] = (107/1000)*(-[18 ops] + [11 ops])*cos(panda_joint1) - (33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (11/125)*cos(panda_joint1)*([11 ops] - [18 ops]) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*cos(panda_joint1)*([5 ops] + [3 ops])`
+/// - `panda_link8.Jvx[u_panda_joint3] = -(33/400)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2)) + (11/125)*([1 ops]*[1 ops]*[16 ops] - [16 ops]*[1 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (107/1000)*(-[16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops])`
+/// - `panda_link8.Jvx[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (33/400)*(cos(panda_joint1)*(-[5 ops] + [3 ops]) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)) + (107/1000)*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) + (11/125)*([1 ops]*[20 ops] - [1 ops]*[9 ops]*[1 ops])`
+/// - `panda_link8.Jvx[u_panda_joint5] = (11/125)*([1 ops]*[20 ops] - [12 ops]*[1 ops]) + (107/1000)*(-[12 ops]*[1 ops] + [1 ops]*[20 ops])`
+/// - `panda_link8.Jvx[u_panda_joint6] = (107/1000)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (11/125)*(-[1 ops]*[16 ops] + [1 ops]*[25 ops])`
 /// - `panda_link8.Jvx[u_panda_joint7] = 0`
 /// - `panda_link8.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jvx[u_panda_finger_joint2] = 0`
-/// - `panda_link8.Jvy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link8.Jvy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link8.Jvy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link8.Jvy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link8.Jvy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link8.Jvy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link8.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (107/1000)*([25 ops]*[1 ops] - [16 ops]*[1 ops])`
+/// - `panda_link8.Jvy[u_panda_joint2] = (48/125)*sin(panda_joint1)*([5 ops] + [3 ops]) + (11/125)*sin(panda_joint1)*([11 ops] - [18 ops]) - (33/400)*sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1) + (107/1000)*(-[18 ops] + [11 ops])*sin(panda_joint1)`
+/// - `panda_link8.Jvy[u_panda_joint3] = (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[16 ops]*[1 ops]) + (107/1000)*([1 ops]*[16 ops]*[1 ops] + [1 ops]*[16 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3) - cos(panda_joint4)*sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link8.Jvy[u_panda_joint4] = (48/125)*([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) + (11/125)*([20 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) - (33/400)*((-[5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4)) + (107/1000)*([9 ops]*[1 ops]*[1 ops] + [1 ops]*[20 ops])`
+/// - `panda_link8.Jvy[u_panda_joint5] = (107/1000)*([12 ops]*[1 ops] + [1 ops]*[20 ops]) + (11/125)*([1 ops]*[20 ops] + [1 ops]*[12 ops])`
+/// - `panda_link8.Jvy[u_panda_joint6] = (107/1000)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + (11/125)*([1 ops]*[16 ops] + [25 ops]*[1 ops])`
 /// - `panda_link8.Jvy[u_panda_joint7] = 0`
 /// - `panda_link8.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_link8.Jvz[u_panda_joint1] = 0`
-/// - `panda_link8.Jvz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link8.Jvz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link8.Jvz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link8.Jvz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link8.Jvz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_link8.Jvz[u_panda_joint2] = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (11/125)*(([3 ops] + [5 ops])*sin(panda_joint2) + (-[5 ops] + [11 ops])*cos(panda_joint2)) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (48/125)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) - (79/250)*sin(panda_joint2) - (107/1000)*(cos(panda_joint2)*(-[5 ops] + [11 ops]) + sin(panda_joint2)*([5 ops] - [3 ops]))`
+/// - `panda_link8.Jvz[u_panda_joint3] = -(107/1000)*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - (48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3) - (11/125)*sin(panda_joint2)*(-[9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link8.Jvz[u_panda_joint4] = -(107/1000)*((-[5 ops] + [3 ops])*cos(panda_joint3)*sin(panda_joint2) - ([3 ops] + [5 ops])*cos(panda_joint2)) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4)) - (11/125)*(-(-[3 ops] + [5 ops])*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint2)*(-[5 ops] - [3 ops]))`
+/// - `panda_link8.Jvz[u_panda_joint5] = -(107/1000)*((-[5 ops] - [7 ops])*sin(panda_joint2) + sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint6)) - (11/125)*(cos(panda_joint6)*sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4) + (-[7 ops] - [5 ops])*sin(panda_joint2))`
+/// - `panda_link8.Jvz[u_panda_joint6] = -(11/125)*(([11 ops] + [5 ops])*sin(panda_joint2) - (-[5 ops] + [3 ops])*cos(panda_joint2)) - (107/1000)*((-[5 ops] + [11 ops])*sin(panda_joint2) - ([3 ops] + [5 ops])*cos(panda_joint2))`
 /// - `panda_link8.Jvz[u_panda_joint7] = 0`
 /// - `panda_link8.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link8.Jwx[u_panda_joint1] = 0`
-/// - `panda_link8.Jwx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link8.Jwx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link8.Jwx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link8.Jwx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link8.Jwx[u_panda_joint6]`: too large to print; see the code
-/// - `panda_link8.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link8.Jwx[u_panda_joint2] = -([25 ops]*[1 ops] + [34 ops]*[1 ops])*([1 ops]*[16 ops] + [1 ops]*[25 ops]) - ([1 ops]*[16 ops] + [1 ops]*[9 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*([25 ops]*[1 ops] + [16 ops]*[1 ops])`
+/// - `panda_link8.Jwx[u_panda_joint3] = -([25 ops]*[1 ops] + [34 ops]*[1 ops])*sin(panda_joint2)*(-[9 ops]*[1 ops] - [1 ops]*[16 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*sin(panda_joint2)*(-[1 ops]*[9 ops] - [16 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link8.Jwx[u_panda_joint4] = -([25 ops]*[1 ops] + [1 ops]*[16 ops])*([9 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*([1 ops]*[1 ops]*[16 ops] - [16 ops]*[1 ops]) - ([1 ops]*[1 ops]*[16 ops] - [1 ops]*[16 ops])*([25 ops]*[1 ops] + [34 ops]*[1 ops])`
+/// - `panda_link8.Jwx[u_panda_joint5] = -([25 ops]*[1 ops] + [34 ops]*[1 ops])*(-[1 ops]*[9 ops]*[1 ops] + [1 ops]*[20 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([12 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]*[1 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*([1 ops]*[20 ops] - [1 ops]*[9 ops]*[1 ops])`
+/// - `panda_link8.Jwx[u_panda_joint6] = -(-[12 ops]*[1 ops] + [1 ops]*[20 ops])*([25 ops]*[1 ops] + [34 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*(-[12 ops]*[1 ops] + [20 ops]*[1 ops])`
+/// - `panda_link8.Jwx[u_panda_joint7] = -([25 ops]*[1 ops] + [34 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - ([25 ops]*[1 ops] + [34 ops]*[1 ops])*([1 ops]*[25 ops] - [1 ops]*[16 ops])`
 /// - `panda_link8.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link8.Jwy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link8.Jwy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link8.Jwy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link8.Jwy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link8.Jwy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link8.Jwy[u_panda_joint6]`: too large to print; see the code
-/// - `panda_link8.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link8.Jwy[u_panda_joint1] = -(-[25 ops]*[1 ops] - [34 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - ([1 ops]*[16 ops] - [9 ops]*[1 ops])*(-[1 ops]*[16 ops] - [25 ops]*[1 ops]) - (-[34 ops]*[1 ops] - [25 ops]*[1 ops])*(-[16 ops]*[1 ops] + [1 ops]*[25 ops])`
+/// - `panda_link8.Jwy[u_panda_joint2] = -(-[16 ops]*[1 ops] + [1 ops]*[25 ops])*cos(panda_joint1)*([16 ops]*[1 ops] - [1 ops]*[25 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*cos(panda_joint1)*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - cos(panda_joint1)*([16 ops]*[1 ops] - [25 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops])`
+/// - `panda_link8.Jwy[u_panda_joint3] = -(-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([1 ops]*[1 ops]*[25 ops] - [25 ops]*[1 ops]) - ([1 ops]*[1 ops]*[25 ops] - [25 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - (-[16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops])`
+/// - `panda_link8.Jwy[u_panda_joint4] = -([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - (-[1 ops]*[16 ops]*[1 ops] + [1 ops]*[27 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - ([1 ops]*[27 ops] - [1 ops]*[1 ops]*[16 ops])*(-[16 ops]*[1 ops] + [1 ops]*[25 ops])`
+/// - `panda_link8.Jwy[u_panda_joint5] = -([27 ops]*[1 ops] - [1 ops]*[20 ops])*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) - ([1 ops]*[27 ops] - [20 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - (-[12 ops]*[1 ops] + [1 ops]*[20 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops])`
+/// - `panda_link8.Jwy[u_panda_joint6] = -(-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - (-[16 ops]*[1 ops] + [1 ops]*[25 ops])*(-[1 ops]*[20 ops] + [1 ops]*[31 ops]) - ([31 ops]*[1 ops] - [20 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops])`
+/// - `panda_link8.Jwy[u_panda_joint7] = -([34 ops]*[1 ops] - [25 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops]) - (-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([34 ops]*[1 ops] - [25 ops]*[1 ops])`
 /// - `panda_link8.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link8.Jwz[u_panda_joint1]`: too large to print; see the code
-/// - `panda_link8.Jwz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_link8.Jwz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_link8.Jwz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_link8.Jwz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_link8.Jwz[u_panda_joint6]`: too large to print; see the code
-/// - `panda_link8.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_link8.Jwz[u_panda_joint1] = ([1 ops]*[34 ops] - [25 ops]*[1 ops])^2 + ([25 ops]*[1 ops] - [16 ops]*[1 ops])^2 + ([34 ops]*[1 ops] - [25 ops]*[1 ops])^2`
+/// - `panda_link8.Jwz[u_panda_joint2] = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops])*sin(panda_joint1) + ([1 ops]*[34 ops] - [25 ops]*[1 ops])*sin(panda_joint1)*([16 ops]*[1 ops] - [1 ops]*[25 ops]) + ([34 ops]*[1 ops] - [25 ops]*[1 ops])*sin(panda_joint1)*([16 ops]*[1 ops] - [25 ops]*[1 ops])`
+/// - `panda_link8.Jwz[u_panda_joint3] = ([1 ops]*[25 ops]*[1 ops] + [25 ops]*[1 ops])*([34 ops]*[1 ops] - [25 ops]*[1 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops]*[1 ops] + [1 ops]*[16 ops]) + ([1 ops]*[34 ops] - [25 ops]*[1 ops])*([1 ops]*[25 ops]*[1 ops] + [1 ops]*[25 ops])`
+/// - `panda_link8.Jwz[u_panda_joint4] = ([1 ops]*[27 ops] + [1 ops]*[1 ops]*[16 ops])*([34 ops]*[1 ops] - [25 ops]*[1 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([9 ops]*[1 ops]*[1 ops] + [1 ops]*[20 ops]) + ([27 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops])*([1 ops]*[34 ops] - [25 ops]*[1 ops])`
+/// - `panda_link8.Jwz[u_panda_joint5] = ([1 ops]*[34 ops] - [25 ops]*[1 ops])*([1 ops]*[20 ops] + [27 ops]*[1 ops]) + ([34 ops]*[1 ops] - [25 ops]*[1 ops])*([1 ops]*[20 ops] + [27 ops]*[1 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([12 ops]*[1 ops] + [1 ops]*[20 ops])`
+/// - `panda_link8.Jwz[u_panda_joint6] = ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + ([1 ops]*[34 ops] - [25 ops]*[1 ops])*([1 ops]*[31 ops] + [1 ops]*[20 ops]) + ([34 ops]*[1 ops] - [25 ops]*[1 ops])*([31 ops]*[1 ops] + [20 ops]*[1 ops])`
+/// - `panda_link8.Jwz[u_panda_joint7] = ([25 ops]*[1 ops] + [34 ops]*[1 ops])*([1 ops]*[34 ops] - [25 ops]*[1 ops]) + ([34 ops]*[1 ops] + [25 ops]*[1 ops])*([34 ops]*[1 ops] - [25 ops]*[1 ops])`
 /// - `panda_link8.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_hand.Jvx[u_panda_joint1]`: too large to print; see the code
-/// - `panda_hand.Jvx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand.Jvx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand.Jvx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand.Jvx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand.Jvx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand.Jvx[u_panda_joint1] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-([5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)) + (48/125)*(-[9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (107/1000)*(-[1 ops]*[16 ops] - [25 ops]*[1 ops]) + (11/125)*(-[25 ops]*[1 ops] - [1 ops]*[16 ops])`
+/// - `panda_hand.Jvx[u_panda_joint2] = (107/1000)*(-[18 ops] + [11 ops])*cos(panda_joint1) - (33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (11/125)*cos(panda_joint1)*([11 ops] - [18 ops]) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*cos(panda_joint1)*([5 ops] + [3 ops])`
+/// - `panda_hand.Jvx[u_panda_joint3] = -(33/400)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2)) + (11/125)*([1 ops]*[1 ops]*[16 ops] - [16 ops]*[1 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (107/1000)*(-[16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops])`
+/// - `panda_hand.Jvx[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (33/400)*(cos(panda_joint1)*(-[5 ops] + [3 ops]) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)) + (107/1000)*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) + (11/125)*([1 ops]*[20 ops] - [1 ops]*[9 ops]*[1 ops])`
+/// - `panda_hand.Jvx[u_panda_joint5] = (11/125)*([1 ops]*[20 ops] - [12 ops]*[1 ops]) + (107/1000)*(-[12 ops]*[1 ops] + [1 ops]*[20 ops])`
+/// - `panda_hand.Jvx[u_panda_joint6] = (107/1000)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (11/125)*(-[1 ops]*[16 ops] + [1 ops]*[25 ops])`
 /// - `panda_hand.Jvx[u_panda_joint7] = 0`
 /// - `panda_hand.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jvx[u_panda_finger_joint2] = 0`
-/// - `panda_hand.Jvy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_hand.Jvy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand.Jvy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand.Jvy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand.Jvy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand.Jvy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (107/1000)*([25 ops]*[1 ops] - [16 ops]*[1 ops])`
+/// - `panda_hand.Jvy[u_panda_joint2] = (48/125)*sin(panda_joint1)*([5 ops] + [3 ops]) + (11/125)*sin(panda_joint1)*([11 ops] - [18 ops]) - (33/400)*sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1) + (107/1000)*(-[18 ops] + [11 ops])*sin(panda_joint1)`
+/// - `panda_hand.Jvy[u_panda_joint3] = (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[16 ops]*[1 ops]) + (107/1000)*([1 ops]*[16 ops]*[1 ops] + [1 ops]*[16 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3) - cos(panda_joint4)*sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_hand.Jvy[u_panda_joint4] = (48/125)*([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) + (11/125)*([20 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) - (33/400)*((-[5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4)) + (107/1000)*([9 ops]*[1 ops]*[1 ops] + [1 ops]*[20 ops])`
+/// - `panda_hand.Jvy[u_panda_joint5] = (107/1000)*([12 ops]*[1 ops] + [1 ops]*[20 ops]) + (11/125)*([1 ops]*[20 ops] + [1 ops]*[12 ops])`
+/// - `panda_hand.Jvy[u_panda_joint6] = (107/1000)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + (11/125)*([1 ops]*[16 ops] + [25 ops]*[1 ops])`
 /// - `panda_hand.Jvy[u_panda_joint7] = 0`
 /// - `panda_hand.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_hand.Jvz[u_panda_joint1] = 0`
-/// - `panda_hand.Jvz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand.Jvz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand.Jvz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand.Jvz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand.Jvz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand.Jvz[u_panda_joint2] = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (11/125)*(([3 ops] + [5 ops])*sin(panda_joint2) + (-[5 ops] + [11 ops])*cos(panda_joint2)) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (48/125)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) - (79/250)*sin(panda_joint2) - (107/1000)*(cos(panda_joint2)*(-[5 ops] + [11 ops]) + sin(panda_joint2)*([5 ops] - [3 ops]))`
+/// - `panda_hand.Jvz[u_panda_joint3] = -(107/1000)*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - (48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3) - (11/125)*sin(panda_joint2)*(-[9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_hand.Jvz[u_panda_joint4] = -(107/1000)*((-[5 ops] + [3 ops])*cos(panda_joint3)*sin(panda_joint2) - ([3 ops] + [5 ops])*cos(panda_joint2)) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4)) - (11/125)*(-(-[3 ops] + [5 ops])*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint2)*(-[5 ops] - [3 ops]))`
+/// - `panda_hand.Jvz[u_panda_joint5] = -(107/1000)*((-[5 ops] - [7 ops])*sin(panda_joint2) + sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint6)) - (11/125)*(cos(panda_joint6)*sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4) + (-[7 ops] - [5 ops])*sin(panda_joint2))`
+/// - `panda_hand.Jvz[u_panda_joint6] = -(11/125)*(([11 ops] + [5 ops])*sin(panda_joint2) - (-[5 ops] + [3 ops])*cos(panda_joint2)) - (107/1000)*((-[5 ops] + [11 ops])*sin(panda_joint2) - ([3 ops] + [5 ops])*cos(panda_joint2))`
 /// - `panda_hand.Jvz[u_panda_joint7] = 0`
 /// - `panda_hand.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_hand.Jwx[u_panda_joint1] = 0`
-/// - `panda_hand.Jwx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand.Jwx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand.Jwx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand.Jwx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand.Jwx[u_panda_joint6]`: too large to print; see the code
-/// - `panda_hand.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand.Jwx[u_panda_joint2] = -([40 ops]*[1 ops] + [1 ops]*[31 ops])*([31 ops]*[1 ops] + [1 ops]*[22 ops]) - ([1 ops]*[16 ops] + [1 ops]*[9 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - ([1 ops]*[22 ops] + [1 ops]*[31 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops])`
+/// - `panda_hand.Jwx[u_panda_joint3] = -(-[22 ops]*[1 ops] - [1 ops]*[15 ops])*sin(panda_joint2)*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*sin(panda_joint2)*(-[15 ops]*[1 ops] - [1 ops]*[22 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_hand.Jwx[u_panda_joint4] = -([1 ops]*[31 ops] + [40 ops]*[1 ops])*([1 ops]*[1 ops]*[22 ops] - [22 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([9 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*(-[1 ops]*[22 ops] + [1 ops]*[1 ops]*[22 ops])`
+/// - `panda_hand.Jwx[u_panda_joint5] = -([40 ops]*[1 ops] + [1 ops]*[31 ops])*(-[1 ops]*[15 ops]*[1 ops] + [1 ops]*[26 ops]) - ([1 ops]*[31 ops] + [40 ops]*[1 ops])*(-[1 ops]*[15 ops]*[1 ops] + [1 ops]*[26 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([12 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]*[1 ops])`
+/// - `panda_hand.Jwx[u_panda_joint6] = -([24 ops]*[1 ops] - [16 ops]*[1 ops])*([40 ops]*[1 ops] + [1 ops]*[31 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[24 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_hand.Jwx[u_panda_joint7] = -([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
 /// - `panda_hand.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_hand.Jwy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_hand.Jwy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand.Jwy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand.Jwy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand.Jwy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand.Jwy[u_panda_joint6]`: too large to print; see the code
-/// - `panda_hand.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand.Jwy[u_panda_joint1] = -([1 ops]*[16 ops] - [9 ops]*[1 ops])*(-[1 ops]*[16 ops] - [25 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] - [40 ops]*[1 ops]) - (-[40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
+/// - `panda_hand.Jwy[u_panda_joint2] = -cos(panda_joint1)*([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] + [1 ops]*[22 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*cos(panda_joint1)*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*cos(panda_joint1)*([1 ops]*[22 ops] - [31 ops]*[1 ops])`
+/// - `panda_hand.Jwy[u_panda_joint3] = -(-[16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[31 ops]*[1 ops] + [1 ops]*[1 ops]*[31 ops]) - ([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] + [31 ops]*[1 ops]*[1 ops])`
+/// - `panda_hand.Jwy[u_panda_joint4] = -([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([33 ops]*[1 ops] - [1 ops]*[22 ops]*[1 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[1 ops]*[1 ops]*[22 ops] + [1 ops]*[33 ops])`
+/// - `panda_hand.Jwy[u_panda_joint5] = -([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[26 ops] + [1 ops]*[33 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[33 ops] - [1 ops]*[26 ops]) - (-[12 ops]*[1 ops] + [1 ops]*[20 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops])`
+/// - `panda_hand.Jwy[u_panda_joint6] = -(-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([1 ops]*[31 ops] - [1 ops]*[22 ops])*([35 ops]*[1 ops] - [24 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[35 ops] - [24 ops]*[1 ops])`
+/// - `panda_hand.Jwy[u_panda_joint7] = -([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops] - [1 ops]*[22 ops]) - (-[31 ops]*[1 ops] + [40 ops]*[1 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
 /// - `panda_hand.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_hand.Jwz[u_panda_joint1]`: too large to print; see the code
-/// - `panda_hand.Jwz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand.Jwz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand.Jwz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand.Jwz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand.Jwz[u_panda_joint6]`: too large to print; see the code
-/// - `panda_hand.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand.Jwz[u_panda_joint1] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])^2 + ([1 ops]*[40 ops] - [31 ops]*[1 ops])^2 + ([25 ops]*[1 ops] - [16 ops]*[1 ops])^2`
+/// - `panda_hand.Jwz[u_panda_joint2] = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops])*sin(panda_joint1) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*sin(panda_joint1)*(-[1 ops]*[31 ops] + [1 ops]*[22 ops]) + ([1 ops]*[22 ops] - [31 ops]*[1 ops])*sin(panda_joint1)*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
+/// - `panda_hand.Jwz[u_panda_joint3] = ([31 ops]*[1 ops] + [1 ops]*[1 ops]*[31 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops]) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops]*[1 ops] + [1 ops]*[31 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops]*[1 ops] + [1 ops]*[16 ops])`
+/// - `panda_hand.Jwz[u_panda_joint4] = ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([9 ops]*[1 ops]*[1 ops] + [1 ops]*[20 ops]) + ([1 ops]*[1 ops]*[22 ops] + [33 ops]*[1 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops]) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[1 ops]*[22 ops] + [33 ops]*[1 ops])`
+/// - `panda_hand.Jwz[u_panda_joint5] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[33 ops] + [1 ops]*[26 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([12 ops]*[1 ops] + [1 ops]*[20 ops]) + ([1 ops]*[40 ops] - [31 ops]*[1 ops])*([1 ops]*[33 ops] + [1 ops]*[26 ops])`
+/// - `panda_hand.Jwz[u_panda_joint6] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([24 ops]*[1 ops] + [35 ops]*[1 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + ([1 ops]*[24 ops] + [1 ops]*[35 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
+/// - `panda_hand.Jwz[u_panda_joint7] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops] + [40 ops]*[1 ops]) + ([1 ops]*[31 ops] + [40 ops]*[1 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
 /// - `panda_hand.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_leftfinger.Jvx[u_panda_joint1]`: too large to print; see the code
-/// - `panda_leftfinger.Jvx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_leftfinger.Jvx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_leftfinger.Jvx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_leftfinger.Jvx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_leftfinger.Jvx[u_panda_joint6]`: too large to print; see the code
-/// - `panda_leftfinger.Jvx[u_panda_joint7]`: too large to print; see the code
-/// - `panda_leftfinger.Jvx[u_panda_finger_joint1]`: too large to print; see the code
+/// - `panda_leftfinger.Jvx[u_panda_joint1] = panda_finger_joint1*(-[40 ops]*[1 ops] - [1 ops]*[31 ops]) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (827/5000)*(-[1 ops]*[16 ops] - [25 ops]*[1 ops]) - (33/400)*(-([5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)) + (48/125)*(-[9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + [2 more terms, 41 ops]`
+/// - `panda_leftfinger.Jvx[u_panda_joint2] = -(33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (827/5000)*(-[18 ops] + [11 ops])*cos(panda_joint1) + (11/125)*cos(panda_joint1)*([11 ops] - [18 ops]) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + [2 more terms, 57 ops]`
+/// - `panda_leftfinger.Jvx[u_panda_joint3] = panda_finger_joint1*(-[1 ops]*[31 ops] + [31 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2)) + (827/5000)*(-[16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) + (11/125)*([1 ops]*[1 ops]*[16 ops] - [16 ops]*[1 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_leftfinger.Jvx[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) + panda_finger_joint1*([33 ops]*[1 ops] - [1 ops]*[22 ops]*[1 ops]) + (827/5000)*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) - (33/400)*(cos(panda_joint1)*(-[5 ops] + [3 ops]) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)) + (11/125)*([1 ops]*[20 ops] - [1 ops]*[9 ops]*[1 ops])`
+/// - `panda_leftfinger.Jvx[u_panda_joint5] = panda_finger_joint1*(-[1 ops]*[26 ops] + [1 ops]*[33 ops]) + (827/5000)*(-[12 ops]*[1 ops] + [1 ops]*[20 ops]) + (11/125)*([1 ops]*[20 ops] - [12 ops]*[1 ops])`
+/// - `panda_leftfinger.Jvx[u_panda_joint6] = (827/5000)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + panda_finger_joint1*([35 ops]*[1 ops] - [24 ops]*[1 ops]) + (11/125)*(-[1 ops]*[16 ops] + [1 ops]*[25 ops])`
+/// - `panda_leftfinger.Jvx[u_panda_joint7] = panda_finger_joint1*(-([17 ops] + [24 ops])*sin(panda_joint1) + ([24 ops] + [33 ops])*cos(panda_joint1))`
+/// - `panda_leftfinger.Jvx[u_panda_finger_joint1] = ([1 ops]*[22 ops] + [1 ops]*[31 ops])*cos(panda_joint1) - sin(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops])`
 /// - `panda_leftfinger.Jvx[u_panda_finger_joint2] = 0`
-/// - `panda_leftfinger.Jvy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_leftfinger.Jvy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_leftfinger.Jvy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_leftfinger.Jvy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_leftfinger.Jvy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_leftfinger.Jvy[u_panda_joint6]`: too large to print; see the code
-/// - `panda_leftfinger.Jvy[u_panda_joint7]`: too large to print; see the code
-/// - `panda_leftfinger.Jvy[u_panda_finger_joint1]`: too large to print; see the code
+/// - `panda_leftfinger.Jvy[u_panda_joint1] = panda_finger_joint1*([40 ops]*[1 ops] - [1 ops]*[31 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + [2 more terms, 54 ops]`
+/// - `panda_leftfinger.Jvy[u_panda_joint2] = (48/125)*sin(panda_joint1)*([5 ops] + [3 ops]) + (11/125)*sin(panda_joint1)*([11 ops] - [18 ops]) + (827/5000)*(-[18 ops] + [11 ops])*sin(panda_joint1) - (33/400)*sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + panda_finger_joint1*sin(panda_joint1)*(-[1 ops]*[31 ops] + [1 ops]*[22 ops]) + [2 more terms, 12 ops]`
+/// - `panda_leftfinger.Jvy[u_panda_joint3] = (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[16 ops]*[1 ops]) + (827/5000)*([1 ops]*[16 ops]*[1 ops] + [1 ops]*[16 ops]) + panda_finger_joint1*([31 ops]*[1 ops]*[1 ops] + [1 ops]*[31 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3) - cos(panda_joint4)*sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_leftfinger.Jvy[u_panda_joint4] = (48/125)*([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) + (11/125)*([20 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) + panda_finger_joint1*([1 ops]*[1 ops]*[22 ops] + [33 ops]*[1 ops]) - (33/400)*((-[5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4)) + (827/5000)*([9 ops]*[1 ops]*[1 ops] + [1 ops]*[20 ops])`
+/// - `panda_leftfinger.Jvy[u_panda_joint5] = panda_finger_joint1*([1 ops]*[33 ops] + [1 ops]*[26 ops]) + (827/5000)*([12 ops]*[1 ops] + [1 ops]*[20 ops]) + (11/125)*([1 ops]*[20 ops] + [1 ops]*[12 ops])`
+/// - `panda_leftfinger.Jvy[u_panda_joint6] = panda_finger_joint1*([24 ops]*[1 ops] + [35 ops]*[1 ops]) + (827/5000)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + (11/125)*([1 ops]*[16 ops] + [25 ops]*[1 ops])`
+/// - `panda_leftfinger.Jvy[u_panda_joint7] = panda_finger_joint1*(([17 ops] + [24 ops])*cos(panda_joint1) + ([24 ops] + [33 ops])*sin(panda_joint1))`
+/// - `panda_leftfinger.Jvy[u_panda_finger_joint1] = cos(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops]) + ([1 ops]*[22 ops] + [1 ops]*[31 ops])*sin(panda_joint1)`
 /// - `panda_leftfinger.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_leftfinger.Jvz[u_panda_joint1] = 0`
-/// - `panda_leftfinger.Jvz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_leftfinger.Jvz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_leftfinger.Jvz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_leftfinger.Jvz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_leftfinger.Jvz[u_panda_joint6]`: too large to print; see the code
-/// - `panda_leftfinger.Jvz[u_panda_joint7]`: too large to print; see the code
-/// - `panda_leftfinger.Jvz[u_panda_finger_joint1]`: too large to print; see the code
+/// - `panda_leftfinger.Jvz[u_panda_joint2] = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (11/125)*(([3 ops] + [5 ops])*sin(panda_joint2) + (-[5 ops] + [11 ops])*cos(panda_joint2)) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (827/5000)*(cos(panda_joint2)*(-[5 ops] + [11 ops]) + sin(panda_joint2)*([5 ops] - [3 ops])) - panda_finger_joint1*([1 ops]*[22 ops] + [1 ops]*[31 ops]) + [2 more terms, 14 ops]`
+/// - `panda_leftfinger.Jvz[u_panda_joint3] = -(48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) - panda_finger_joint1*(-[22 ops]*[1 ops] - [1 ops]*[15 ops])*sin(panda_joint2) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3) - (827/5000)*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - (11/125)*sin(panda_joint2)*(-[9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_leftfinger.Jvz[u_panda_joint4] = -(827/5000)*((-[5 ops] + [3 ops])*cos(panda_joint3)*sin(panda_joint2) - ([3 ops] + [5 ops])*cos(panda_joint2)) - panda_finger_joint1*([1 ops]*[1 ops]*[22 ops] - [22 ops]*[1 ops]) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4)) - (11/125)*(-(-[3 ops] + [5 ops])*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint2)*(-[5 ops] - [3 ops]))`
+/// - `panda_leftfinger.Jvz[u_panda_joint5] = -panda_finger_joint1*(-[1 ops]*[15 ops]*[1 ops] + [1 ops]*[26 ops]) - (11/125)*(cos(panda_joint6)*sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4) + (-[7 ops] - [5 ops])*sin(panda_joint2)) - (827/5000)*((-[5 ops] - [7 ops])*sin(panda_joint2) + sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint6))`
+/// - `panda_leftfinger.Jvz[u_panda_joint6] = -(11/125)*(([11 ops] + [5 ops])*sin(panda_joint2) - (-[5 ops] + [3 ops])*cos(panda_joint2)) - panda_finger_joint1*(-[1 ops]*[16 ops] + [1 ops]*[24 ops]) - (827/5000)*((-[5 ops] + [11 ops])*sin(panda_joint2) - ([3 ops] + [5 ops])*cos(panda_joint2))`
+/// - `panda_leftfinger.Jvz[u_panda_joint7] = -panda_finger_joint1*([31 ops]*[1 ops] - [1 ops]*[22 ops])`
+/// - `panda_leftfinger.Jvz[u_panda_finger_joint1] = -sin(panda_joint2)*([22 ops]*[1 ops] - [1 ops]*[15 ops]) + cos(panda_joint2)*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])`
 /// - `panda_leftfinger.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_leftfinger.Jwx[u_panda_joint1] = 0`
-/// - `panda_leftfinger.Jwx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_leftfinger.Jwx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_leftfinger.Jwx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_leftfinger.Jwx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_leftfinger.Jwx[u_panda_joint6]`: too large to print; see the code
-/// - `panda_leftfinger.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_leftfinger.Jwx[u_panda_joint2] = -([40 ops]*[1 ops] + [1 ops]*[31 ops])*([31 ops]*[1 ops] + [1 ops]*[22 ops]) - ([1 ops]*[16 ops] + [1 ops]*[9 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - ([1 ops]*[22 ops] + [1 ops]*[31 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwx[u_panda_joint3] = -(-[22 ops]*[1 ops] - [1 ops]*[15 ops])*sin(panda_joint2)*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*sin(panda_joint2)*(-[15 ops]*[1 ops] - [1 ops]*[22 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwx[u_panda_joint4] = -([1 ops]*[31 ops] + [40 ops]*[1 ops])*([1 ops]*[1 ops]*[22 ops] - [22 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([9 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*(-[1 ops]*[22 ops] + [1 ops]*[1 ops]*[22 ops])`
+/// - `panda_leftfinger.Jwx[u_panda_joint5] = -([40 ops]*[1 ops] + [1 ops]*[31 ops])*(-[1 ops]*[15 ops]*[1 ops] + [1 ops]*[26 ops]) - ([1 ops]*[31 ops] + [40 ops]*[1 ops])*(-[1 ops]*[15 ops]*[1 ops] + [1 ops]*[26 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([12 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwx[u_panda_joint6] = -([24 ops]*[1 ops] - [16 ops]*[1 ops])*([40 ops]*[1 ops] + [1 ops]*[31 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[24 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwx[u_panda_joint7] = -([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
 /// - `panda_leftfinger.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_leftfinger.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_leftfinger.Jwy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_leftfinger.Jwy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_leftfinger.Jwy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_leftfinger.Jwy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_leftfinger.Jwy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_leftfinger.Jwy[u_panda_joint6]`: too large to print; see the code
-/// - `panda_leftfinger.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_leftfinger.Jwy[u_panda_joint1] = -([1 ops]*[16 ops] - [9 ops]*[1 ops])*(-[1 ops]*[16 ops] - [25 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] - [40 ops]*[1 ops]) - (-[40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
+/// - `panda_leftfinger.Jwy[u_panda_joint2] = -cos(panda_joint1)*([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] + [1 ops]*[22 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*cos(panda_joint1)*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*cos(panda_joint1)*([1 ops]*[22 ops] - [31 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwy[u_panda_joint3] = -(-[16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[31 ops]*[1 ops] + [1 ops]*[1 ops]*[31 ops]) - ([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] + [31 ops]*[1 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwy[u_panda_joint4] = -([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([33 ops]*[1 ops] - [1 ops]*[22 ops]*[1 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[1 ops]*[1 ops]*[22 ops] + [1 ops]*[33 ops])`
+/// - `panda_leftfinger.Jwy[u_panda_joint5] = -([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[26 ops] + [1 ops]*[33 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[33 ops] - [1 ops]*[26 ops]) - (-[12 ops]*[1 ops] + [1 ops]*[20 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwy[u_panda_joint6] = -(-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([1 ops]*[31 ops] - [1 ops]*[22 ops])*([35 ops]*[1 ops] - [24 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[35 ops] - [24 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwy[u_panda_joint7] = -([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops] - [1 ops]*[22 ops]) - (-[31 ops]*[1 ops] + [40 ops]*[1 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
 /// - `panda_leftfinger.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_leftfinger.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_leftfinger.Jwz[u_panda_joint1]`: too large to print; see the code
-/// - `panda_leftfinger.Jwz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_leftfinger.Jwz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_leftfinger.Jwz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_leftfinger.Jwz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_leftfinger.Jwz[u_panda_joint6]`: too large to print; see the code
-/// - `panda_leftfinger.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_leftfinger.Jwz[u_panda_joint1] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])^2 + ([1 ops]*[40 ops] - [31 ops]*[1 ops])^2 + ([25 ops]*[1 ops] - [16 ops]*[1 ops])^2`
+/// - `panda_leftfinger.Jwz[u_panda_joint2] = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops])*sin(panda_joint1) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*sin(panda_joint1)*(-[1 ops]*[31 ops] + [1 ops]*[22 ops]) + ([1 ops]*[22 ops] - [31 ops]*[1 ops])*sin(panda_joint1)*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwz[u_panda_joint3] = ([31 ops]*[1 ops] + [1 ops]*[1 ops]*[31 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops]) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops]*[1 ops] + [1 ops]*[31 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops]*[1 ops] + [1 ops]*[16 ops])`
+/// - `panda_leftfinger.Jwz[u_panda_joint4] = ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([9 ops]*[1 ops]*[1 ops] + [1 ops]*[20 ops]) + ([1 ops]*[1 ops]*[22 ops] + [33 ops]*[1 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops]) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[1 ops]*[22 ops] + [33 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwz[u_panda_joint5] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[33 ops] + [1 ops]*[26 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([12 ops]*[1 ops] + [1 ops]*[20 ops]) + ([1 ops]*[40 ops] - [31 ops]*[1 ops])*([1 ops]*[33 ops] + [1 ops]*[26 ops])`
+/// - `panda_leftfinger.Jwz[u_panda_joint6] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([24 ops]*[1 ops] + [35 ops]*[1 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + ([1 ops]*[24 ops] + [1 ops]*[35 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwz[u_panda_joint7] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops] + [40 ops]*[1 ops]) + ([1 ops]*[31 ops] + [40 ops]*[1 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
 /// - `panda_leftfinger.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_leftfinger.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_rightfinger.Jvx[u_panda_joint1]`: too large to print; see the code
-/// - `panda_rightfinger.Jvx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_rightfinger.Jvx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_rightfinger.Jvx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_rightfinger.Jvx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_rightfinger.Jvx[u_panda_joint6]`: too large to print; see the code
-/// - `panda_rightfinger.Jvx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jvx[u_panda_joint1] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (827/5000)*(-[1 ops]*[16 ops] - [25 ops]*[1 ops]) - panda_finger_joint2*(-[40 ops]*[1 ops] - [1 ops]*[31 ops]) - (33/400)*(-([5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)) + (48/125)*(-[9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + [2 more terms, 41 ops]`
+/// - `panda_rightfinger.Jvx[u_panda_joint2] = -panda_finger_joint2*cos(panda_joint1)*(-[1 ops]*[31 ops] + [1 ops]*[22 ops]) - (33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (827/5000)*(-[18 ops] + [11 ops])*cos(panda_joint1) + (11/125)*cos(panda_joint1)*([11 ops] - [18 ops]) + (79/250)*cos(panda_joint1)*cos(panda_joint2) + [2 more terms, 26 ops]`
+/// - `panda_rightfinger.Jvx[u_panda_joint3] = -panda_finger_joint2*(-[1 ops]*[31 ops] + [31 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2)) + (827/5000)*(-[16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) + (11/125)*([1 ops]*[1 ops]*[16 ops] - [16 ops]*[1 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_rightfinger.Jvx[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - panda_finger_joint2*([33 ops]*[1 ops] - [1 ops]*[22 ops]*[1 ops]) + (827/5000)*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) - (33/400)*(cos(panda_joint1)*(-[5 ops] + [3 ops]) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)) + (11/125)*([1 ops]*[20 ops] - [1 ops]*[9 ops]*[1 ops])`
+/// - `panda_rightfinger.Jvx[u_panda_joint5] = -panda_finger_joint2*(-[1 ops]*[26 ops] + [1 ops]*[33 ops]) + (827/5000)*(-[12 ops]*[1 ops] + [1 ops]*[20 ops]) + (11/125)*([1 ops]*[20 ops] - [12 ops]*[1 ops])`
+/// - `panda_rightfinger.Jvx[u_panda_joint6] = (827/5000)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (11/125)*(-[1 ops]*[16 ops] + [1 ops]*[25 ops]) - panda_finger_joint2*([35 ops]*[1 ops] - [24 ops]*[1 ops])`
+/// - `panda_rightfinger.Jvx[u_panda_joint7] = -panda_finger_joint2*(-[31 ops]*[1 ops] + [40 ops]*[1 ops])`
 /// - `panda_rightfinger.Jvx[u_panda_finger_joint1] = 0`
-/// - `panda_rightfinger.Jvx[u_panda_finger_joint2]`: too large to print; see the code
-/// - `panda_rightfinger.Jvy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_rightfinger.Jvy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_rightfinger.Jvy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_rightfinger.Jvy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_rightfinger.Jvy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_rightfinger.Jvy[u_panda_joint6]`: too large to print; see the code
-/// - `panda_rightfinger.Jvy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jvx[u_panda_finger_joint2] = -([1 ops]*[22 ops] + [1 ops]*[31 ops])*cos(panda_joint1) + sin(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops])`
+/// - `panda_rightfinger.Jvy[u_panda_joint1] = -panda_finger_joint2*([40 ops]*[1 ops] - [1 ops]*[31 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + [2 more terms, 54 ops]`
+/// - `panda_rightfinger.Jvy[u_panda_joint2] = (48/125)*sin(panda_joint1)*([5 ops] + [3 ops]) + (11/125)*sin(panda_joint1)*([11 ops] - [18 ops]) + (827/5000)*(-[18 ops] + [11 ops])*sin(panda_joint1) - (33/400)*sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + [2 more terms, 49 ops]`
+/// - `panda_rightfinger.Jvy[u_panda_joint3] = (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[16 ops]*[1 ops]) + (827/5000)*([1 ops]*[16 ops]*[1 ops] + [1 ops]*[16 ops]) - panda_finger_joint2*([31 ops]*[1 ops]*[1 ops] + [1 ops]*[31 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3) - cos(panda_joint4)*sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_rightfinger.Jvy[u_panda_joint4] = (48/125)*([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) + (11/125)*([20 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) - panda_finger_joint2*([1 ops]*[1 ops]*[22 ops] + [33 ops]*[1 ops]) - (33/400)*((-[5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4)) + (827/5000)*([9 ops]*[1 ops]*[1 ops] + [1 ops]*[20 ops])`
+/// - `panda_rightfinger.Jvy[u_panda_joint5] = (827/5000)*([12 ops]*[1 ops] + [1 ops]*[20 ops]) + (11/125)*([1 ops]*[20 ops] + [1 ops]*[12 ops]) - panda_finger_joint2*([1 ops]*[33 ops] + [1 ops]*[26 ops])`
+/// - `panda_rightfinger.Jvy[u_panda_joint6] = -panda_finger_joint2*([24 ops]*[1 ops] + [35 ops]*[1 ops]) + (827/5000)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + (11/125)*([1 ops]*[16 ops] + [25 ops]*[1 ops])`
+/// - `panda_rightfinger.Jvy[u_panda_joint7] = -panda_finger_joint2*([31 ops]*[1 ops] + [40 ops]*[1 ops])`
 /// - `panda_rightfinger.Jvy[u_panda_finger_joint1] = 0`
-/// - `panda_rightfinger.Jvy[u_panda_finger_joint2]`: too large to print; see the code
+/// - `panda_rightfinger.Jvy[u_panda_finger_joint2] = -cos(panda_joint1)*([1 ops]*[15 ops] + [22 ops]*[1 ops]) - ([1 ops]*[22 ops] + [1 ops]*[31 ops])*sin(panda_joint1)`
 /// - `panda_rightfinger.Jvz[u_panda_joint1] = 0`
-/// - `panda_rightfinger.Jvz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_rightfinger.Jvz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_rightfinger.Jvz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_rightfinger.Jvz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_rightfinger.Jvz[u_panda_joint6]`: too large to print; see the code
-/// - `panda_rightfinger.Jvz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jvz[u_panda_joint2] = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (11/125)*(([3 ops] + [5 ops])*sin(panda_joint2) + (-[5 ops] + [11 ops])*cos(panda_joint2)) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (827/5000)*(cos(panda_joint2)*(-[5 ops] + [11 ops]) + sin(panda_joint2)*([5 ops] - [3 ops])) + panda_finger_joint2*([1 ops]*[22 ops] + [1 ops]*[31 ops]) + [2 more terms, 14 ops]`
+/// - `panda_rightfinger.Jvz[u_panda_joint3] = panda_finger_joint2*(-[22 ops]*[1 ops] - [1 ops]*[15 ops])*sin(panda_joint2) - (48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3) - (827/5000)*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - (11/125)*sin(panda_joint2)*(-[9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_rightfinger.Jvz[u_panda_joint4] = -(827/5000)*((-[5 ops] + [3 ops])*cos(panda_joint3)*sin(panda_joint2) - ([3 ops] + [5 ops])*cos(panda_joint2)) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4)) + panda_finger_joint2*([1 ops]*[1 ops]*[22 ops] - [22 ops]*[1 ops]) - (11/125)*(-(-[3 ops] + [5 ops])*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint2)*(-[5 ops] - [3 ops]))`
+/// - `panda_rightfinger.Jvz[u_panda_joint5] = panda_finger_joint2*(-[1 ops]*[15 ops]*[1 ops] + [1 ops]*[26 ops]) - (11/125)*(cos(panda_joint6)*sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4) + (-[7 ops] - [5 ops])*sin(panda_joint2)) - (827/5000)*((-[5 ops] - [7 ops])*sin(panda_joint2) + sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint6))`
+/// - `panda_rightfinger.Jvz[u_panda_joint6] = -(11/125)*(([11 ops] + [5 ops])*sin(panda_joint2) - (-[5 ops] + [3 ops])*cos(panda_joint2)) + panda_finger_joint2*(-[1 ops]*[16 ops] + [1 ops]*[24 ops]) - (827/5000)*((-[5 ops] + [11 ops])*sin(panda_joint2) - ([3 ops] + [5 ops])*cos(panda_joint2))`
+/// - `panda_rightfinger.Jvz[u_panda_joint7] = panda_finger_joint2*((-[17 ops] + [24 ops])*sin(panda_joint2) - cos(panda_joint2)*([17 ops] + [9 ops]))`
 /// - `panda_rightfinger.Jvz[u_panda_finger_joint1] = 0`
-/// - `panda_rightfinger.Jvz[u_panda_finger_joint2]`: too large to print; see the code
+/// - `panda_rightfinger.Jvz[u_panda_finger_joint2] = sin(panda_joint2)*([22 ops]*[1 ops] - [1 ops]*[15 ops]) - cos(panda_joint2)*([1 ops]*[5 ops]*[1 ops] + [15 ops]*[1 ops])`
 /// - `panda_rightfinger.Jwx[u_panda_joint1] = 0`
-/// - `panda_rightfinger.Jwx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_rightfinger.Jwx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_rightfinger.Jwx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_rightfinger.Jwx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_rightfinger.Jwx[u_panda_joint6]`: too large to print; see the code
-/// - `panda_rightfinger.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jwx[u_panda_joint2] = -([40 ops]*[1 ops] + [1 ops]*[31 ops])*([31 ops]*[1 ops] + [1 ops]*[22 ops]) - ([1 ops]*[16 ops] + [1 ops]*[9 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - ([1 ops]*[22 ops] + [1 ops]*[31 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwx[u_panda_joint3] = -(-[22 ops]*[1 ops] - [1 ops]*[15 ops])*sin(panda_joint2)*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*sin(panda_joint2)*(-[15 ops]*[1 ops] - [1 ops]*[22 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwx[u_panda_joint4] = -([1 ops]*[31 ops] + [40 ops]*[1 ops])*([1 ops]*[1 ops]*[22 ops] - [22 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([9 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*(-[1 ops]*[22 ops] + [1 ops]*[1 ops]*[22 ops])`
+/// - `panda_rightfinger.Jwx[u_panda_joint5] = -([40 ops]*[1 ops] + [1 ops]*[31 ops])*(-[1 ops]*[15 ops]*[1 ops] + [1 ops]*[26 ops]) - ([1 ops]*[31 ops] + [40 ops]*[1 ops])*(-[1 ops]*[15 ops]*[1 ops] + [1 ops]*[26 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([12 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwx[u_panda_joint6] = -([24 ops]*[1 ops] - [16 ops]*[1 ops])*([40 ops]*[1 ops] + [1 ops]*[31 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[24 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwx[u_panda_joint7] = -([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
 /// - `panda_rightfinger.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_rightfinger.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_rightfinger.Jwy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_rightfinger.Jwy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_rightfinger.Jwy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_rightfinger.Jwy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_rightfinger.Jwy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_rightfinger.Jwy[u_panda_joint6]`: too large to print; see the code
-/// - `panda_rightfinger.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jwy[u_panda_joint1] = -([1 ops]*[16 ops] - [9 ops]*[1 ops])*(-[1 ops]*[16 ops] - [25 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] - [40 ops]*[1 ops]) - (-[40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
+/// - `panda_rightfinger.Jwy[u_panda_joint2] = -cos(panda_joint1)*([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] + [1 ops]*[22 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*cos(panda_joint1)*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*cos(panda_joint1)*([1 ops]*[22 ops] - [31 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwy[u_panda_joint3] = -(-[16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[31 ops]*[1 ops] + [1 ops]*[1 ops]*[31 ops]) - ([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] + [31 ops]*[1 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwy[u_panda_joint4] = -([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([33 ops]*[1 ops] - [1 ops]*[22 ops]*[1 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[1 ops]*[1 ops]*[22 ops] + [1 ops]*[33 ops])`
+/// - `panda_rightfinger.Jwy[u_panda_joint5] = -([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[26 ops] + [1 ops]*[33 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[33 ops] - [1 ops]*[26 ops]) - (-[12 ops]*[1 ops] + [1 ops]*[20 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwy[u_panda_joint6] = -(-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([1 ops]*[31 ops] - [1 ops]*[22 ops])*([35 ops]*[1 ops] - [24 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[35 ops] - [24 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwy[u_panda_joint7] = -([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops] - [1 ops]*[22 ops]) - (-[31 ops]*[1 ops] + [40 ops]*[1 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
 /// - `panda_rightfinger.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_rightfinger.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_rightfinger.Jwz[u_panda_joint1]`: too large to print; see the code
-/// - `panda_rightfinger.Jwz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_rightfinger.Jwz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_rightfinger.Jwz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_rightfinger.Jwz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_rightfinger.Jwz[u_panda_joint6]`: too large to print; see the code
-/// - `panda_rightfinger.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_rightfinger.Jwz[u_panda_joint1] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])^2 + ([1 ops]*[40 ops] - [31 ops]*[1 ops])^2 + ([25 ops]*[1 ops] - [16 ops]*[1 ops])^2`
+/// - `panda_rightfinger.Jwz[u_panda_joint2] = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops])*sin(panda_joint1) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*sin(panda_joint1)*(-[1 ops]*[31 ops] + [1 ops]*[22 ops]) + ([1 ops]*[22 ops] - [31 ops]*[1 ops])*sin(panda_joint1)*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwz[u_panda_joint3] = ([31 ops]*[1 ops] + [1 ops]*[1 ops]*[31 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops]) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops]*[1 ops] + [1 ops]*[31 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops]*[1 ops] + [1 ops]*[16 ops])`
+/// - `panda_rightfinger.Jwz[u_panda_joint4] = ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([9 ops]*[1 ops]*[1 ops] + [1 ops]*[20 ops]) + ([1 ops]*[1 ops]*[22 ops] + [33 ops]*[1 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops]) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[1 ops]*[22 ops] + [33 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwz[u_panda_joint5] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[33 ops] + [1 ops]*[26 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([12 ops]*[1 ops] + [1 ops]*[20 ops]) + ([1 ops]*[40 ops] - [31 ops]*[1 ops])*([1 ops]*[33 ops] + [1 ops]*[26 ops])`
+/// - `panda_rightfinger.Jwz[u_panda_joint6] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([24 ops]*[1 ops] + [35 ops]*[1 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + ([1 ops]*[24 ops] + [1 ops]*[35 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwz[u_panda_joint7] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops] + [40 ops]*[1 ops]) + ([1 ops]*[31 ops] + [40 ops]*[1 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
 /// - `panda_rightfinger.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_rightfinger.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_hand_tcp.Jvx[u_panda_joint1]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvx[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvx[u_panda_joint1] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (263/1250)*(-[1 ops]*[16 ops] - [25 ops]*[1 ops]) - (33/400)*(-([5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)) + (48/125)*(-[9 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (11/125)*(-[25 ops]*[1 ops] - [1 ops]*[16 ops])`
+/// - `panda_hand_tcp.Jvx[u_panda_joint2] = -(33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (11/125)*cos(panda_joint1)*([11 ops] - [18 ops]) + (263/1250)*(-[18 ops] + [11 ops])*cos(panda_joint1) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*cos(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (48/125)*cos(panda_joint1)*([5 ops] + [3 ops])`
+/// - `panda_hand_tcp.Jvx[u_panda_joint3] = (263/1250)*(-[16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) - (33/400)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2)) + (11/125)*([1 ops]*[1 ops]*[16 ops] - [16 ops]*[1 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jvx[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (33/400)*(cos(panda_joint1)*(-[5 ops] + [3 ops]) + sin(panda_joint3)*sin(panda_joint4)*sin(panda_joint1)) + (263/1250)*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) + (11/125)*([1 ops]*[20 ops] - [1 ops]*[9 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jvx[u_panda_joint5] = (263/1250)*(-[12 ops]*[1 ops] + [1 ops]*[20 ops]) + (11/125)*([1 ops]*[20 ops] - [12 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jvx[u_panda_joint6] = (11/125)*(-[1 ops]*[16 ops] + [1 ops]*[25 ops]) + (263/1250)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops])`
 /// - `panda_hand_tcp.Jvx[u_panda_joint7] = 0`
 /// - `panda_hand_tcp.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jvx[u_panda_finger_joint2] = 0`
-/// - `panda_hand_tcp.Jvy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvy[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvy[u_panda_joint1] = (263/1250)*([25 ops]*[1 ops] - [16 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (11/125)*(-[16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*(-cos(panda_joint4)*sin(panda_joint3)*sin(panda_joint1) + ([5 ops] + [3 ops])*cos(panda_joint1)) + (48/125)*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jvy[u_panda_joint2] = (263/1250)*(-[18 ops] + [11 ops])*sin(panda_joint1) + (48/125)*sin(panda_joint1)*([5 ops] + [3 ops]) + (11/125)*sin(panda_joint1)*([11 ops] - [18 ops]) - (33/400)*sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1)`
+/// - `panda_hand_tcp.Jvy[u_panda_joint3] = (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (263/1250)*([1 ops]*[16 ops]*[1 ops] + [1 ops]*[16 ops]) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[16 ops]*[1 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3) - cos(panda_joint4)*sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jvy[u_panda_joint4] = (263/1250)*([9 ops]*[1 ops]*[1 ops] + [1 ops]*[20 ops]) + (48/125)*([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) + (11/125)*([20 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) - (33/400)*((-[5 ops] + [3 ops])*sin(panda_joint1) - cos(panda_joint1)*sin(panda_joint3)*sin(panda_joint4))`
+/// - `panda_hand_tcp.Jvy[u_panda_joint5] = (263/1250)*([12 ops]*[1 ops] + [1 ops]*[20 ops]) + (11/125)*([1 ops]*[20 ops] + [1 ops]*[12 ops])`
+/// - `panda_hand_tcp.Jvy[u_panda_joint6] = (263/1250)*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + (11/125)*([1 ops]*[16 ops] + [25 ops]*[1 ops])`
 /// - `panda_hand_tcp.Jvy[u_panda_joint7] = 0`
 /// - `panda_hand_tcp.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_hand_tcp.Jvz[u_panda_joint1] = 0`
-/// - `panda_hand_tcp.Jvz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand_tcp.Jvz[u_panda_joint6]`: too large to print; see the code
+/// - `panda_hand_tcp.Jvz[u_panda_joint2] = (33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (11/125)*(([3 ops] + [5 ops])*sin(panda_joint2) + (-[5 ops] + [11 ops])*cos(panda_joint2)) - (263/1250)*(cos(panda_joint2)*(-[5 ops] + [11 ops]) + sin(panda_joint2)*([5 ops] - [3 ops])) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (48/125)*(-cos(panda_joint3)*cos(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*sin(panda_joint2)) - (79/250)*sin(panda_joint2)`
+/// - `panda_hand_tcp.Jvz[u_panda_joint3] = -(48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3) - (263/1250)*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - (11/125)*sin(panda_joint2)*(-[9 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jvz[u_panda_joint4] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (263/1250)*((-[5 ops] + [3 ops])*cos(panda_joint3)*sin(panda_joint2) - ([3 ops] + [5 ops])*cos(panda_joint2)) - (48/125)*(-cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint2)*sin(panda_joint4)) - (11/125)*(-(-[3 ops] + [5 ops])*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint2)*(-[5 ops] - [3 ops]))`
+/// - `panda_hand_tcp.Jvz[u_panda_joint5] = -(263/1250)*((-[5 ops] - [7 ops])*sin(panda_joint2) + sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint6)) - (11/125)*(cos(panda_joint6)*sin(panda_joint5)*cos(panda_joint2)*sin(panda_joint4) + (-[7 ops] - [5 ops])*sin(panda_joint2))`
+/// - `panda_hand_tcp.Jvz[u_panda_joint6] = -(11/125)*(([11 ops] + [5 ops])*sin(panda_joint2) - (-[5 ops] + [3 ops])*cos(panda_joint2)) - (263/1250)*((-[5 ops] + [11 ops])*sin(panda_joint2) - ([3 ops] + [5 ops])*cos(panda_joint2))`
 /// - `panda_hand_tcp.Jvz[u_panda_joint7] = 0`
 /// - `panda_hand_tcp.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_hand_tcp.Jwx[u_panda_joint1] = 0`
-/// - `panda_hand_tcp.Jwx[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwx[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwx[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwx[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwx[u_panda_joint6]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwx[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwx[u_panda_joint2] = -([40 ops]*[1 ops] + [1 ops]*[31 ops])*([31 ops]*[1 ops] + [1 ops]*[22 ops]) - ([1 ops]*[16 ops] + [1 ops]*[9 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) - ([1 ops]*[22 ops] + [1 ops]*[31 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwx[u_panda_joint3] = -(-[22 ops]*[1 ops] - [1 ops]*[15 ops])*sin(panda_joint2)*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*sin(panda_joint2)*(-[15 ops]*[1 ops] - [1 ops]*[22 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwx[u_panda_joint4] = -([1 ops]*[31 ops] + [40 ops]*[1 ops])*([1 ops]*[1 ops]*[22 ops] - [22 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([9 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*(-[1 ops]*[22 ops] + [1 ops]*[1 ops]*[22 ops])`
+/// - `panda_hand_tcp.Jwx[u_panda_joint5] = -([40 ops]*[1 ops] + [1 ops]*[31 ops])*(-[1 ops]*[15 ops]*[1 ops] + [1 ops]*[26 ops]) - ([1 ops]*[31 ops] + [40 ops]*[1 ops])*(-[1 ops]*[15 ops]*[1 ops] + [1 ops]*[26 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([12 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwx[u_panda_joint6] = -([24 ops]*[1 ops] - [16 ops]*[1 ops])*([40 ops]*[1 ops] + [1 ops]*[31 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[24 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([25 ops]*[1 ops] + [1 ops]*[16 ops])*([16 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwx[u_panda_joint7] = -([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[31 ops] + [40 ops]*[1 ops]) - ([40 ops]*[1 ops] + [1 ops]*[31 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
 /// - `panda_hand_tcp.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_hand_tcp.Jwy[u_panda_joint1]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwy[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwy[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwy[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwy[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwy[u_panda_joint6]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwy[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwy[u_panda_joint1] = -([1 ops]*[16 ops] - [9 ops]*[1 ops])*(-[1 ops]*[16 ops] - [25 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] - [40 ops]*[1 ops]) - (-[40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
+/// - `panda_hand_tcp.Jwy[u_panda_joint2] = -cos(panda_joint1)*([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] + [1 ops]*[22 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*cos(panda_joint1)*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*cos(panda_joint1)*([1 ops]*[22 ops] - [31 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwy[u_panda_joint3] = -(-[16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[31 ops]*[1 ops] + [1 ops]*[1 ops]*[31 ops]) - ([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[31 ops] + [31 ops]*[1 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwy[u_panda_joint4] = -([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([33 ops]*[1 ops] - [1 ops]*[22 ops]*[1 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*(-[1 ops]*[1 ops]*[22 ops] + [1 ops]*[33 ops])`
+/// - `panda_hand_tcp.Jwy[u_panda_joint5] = -([1 ops]*[31 ops] - [1 ops]*[22 ops])*(-[1 ops]*[26 ops] + [1 ops]*[33 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[33 ops] - [1 ops]*[26 ops]) - (-[12 ops]*[1 ops] + [1 ops]*[20 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwy[u_panda_joint6] = -(-[16 ops]*[1 ops] + [1 ops]*[25 ops])*([1 ops]*[16 ops] - [9 ops]*[1 ops]) - ([1 ops]*[31 ops] - [1 ops]*[22 ops])*([35 ops]*[1 ops] - [24 ops]*[1 ops]) - ([31 ops]*[1 ops] - [1 ops]*[22 ops])*([1 ops]*[35 ops] - [24 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwy[u_panda_joint7] = -([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops] - [1 ops]*[22 ops]) - (-[31 ops]*[1 ops] + [40 ops]*[1 ops])*([1 ops]*[31 ops] - [1 ops]*[22 ops])`
 /// - `panda_hand_tcp.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_hand_tcp.Jwz[u_panda_joint1]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwz[u_panda_joint2]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwz[u_panda_joint3]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwz[u_panda_joint4]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwz[u_panda_joint5]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwz[u_panda_joint6]`: too large to print; see the code
-/// - `panda_hand_tcp.Jwz[u_panda_joint7]`: too large to print; see the code
+/// - `panda_hand_tcp.Jwz[u_panda_joint1] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])^2 + ([1 ops]*[40 ops] - [31 ops]*[1 ops])^2 + ([25 ops]*[1 ops] - [16 ops]*[1 ops])^2`
+/// - `panda_hand_tcp.Jwz[u_panda_joint2] = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([25 ops]*[1 ops] - [16 ops]*[1 ops])*sin(panda_joint1) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*sin(panda_joint1)*(-[1 ops]*[31 ops] + [1 ops]*[22 ops]) + ([1 ops]*[22 ops] - [31 ops]*[1 ops])*sin(panda_joint1)*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwz[u_panda_joint3] = ([31 ops]*[1 ops] + [1 ops]*[1 ops]*[31 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops]) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops]*[1 ops] + [1 ops]*[31 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops]*[1 ops] + [1 ops]*[16 ops])`
+/// - `panda_hand_tcp.Jwz[u_panda_joint4] = ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([9 ops]*[1 ops]*[1 ops] + [1 ops]*[20 ops]) + ([1 ops]*[1 ops]*[22 ops] + [33 ops]*[1 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops]) + ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[1 ops]*[22 ops] + [33 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwz[u_panda_joint5] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([1 ops]*[33 ops] + [1 ops]*[26 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([12 ops]*[1 ops] + [1 ops]*[20 ops]) + ([1 ops]*[40 ops] - [31 ops]*[1 ops])*([1 ops]*[33 ops] + [1 ops]*[26 ops])`
+/// - `panda_hand_tcp.Jwz[u_panda_joint6] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([24 ops]*[1 ops] + [35 ops]*[1 ops]) + ([25 ops]*[1 ops] - [16 ops]*[1 ops])*([25 ops]*[1 ops] + [1 ops]*[16 ops]) + ([1 ops]*[24 ops] + [1 ops]*[35 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwz[u_panda_joint7] = ([40 ops]*[1 ops] - [1 ops]*[31 ops])*([31 ops]*[1 ops] + [40 ops]*[1 ops]) + ([1 ops]*[31 ops] + [40 ops]*[1 ops])*([1 ops]*[40 ops] - [31 ops]*[1 ops])`
 /// - `panda_hand_tcp.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jwz[u_panda_finger_joint2] = 0`
 ///
@@ -11508,6 +11520,8 @@ pub fn frame_jacobian(
 /// the frame's classical acceleration at `u' = 0`, so that its acceleration is
 /// `J u' + J' u` (for operational-space control).
 ///
+/// First levels (1087 named quantities left out; `ClosedForms` prints them all):
+///
 /// - `panda_link0.ax = 0`
 /// - `panda_link0.ay = 0`
 /// - `panda_link0.az = 0`
@@ -11523,69 +11537,69 @@ pub fn frame_jacobian(
 /// - `panda_link2.ax = 0`
 /// - `panda_link2.ay = 0`
 /// - `panda_link2.az = 0`
-/// - `panda_link2.alpha_x`: too large to print; see the code
-/// - `panda_link2.alpha_y`: too large to print; see the code
-/// - `panda_link2.alpha_z`: too large to print; see the code
-/// - `panda_link3.ax = u_panda_joint2*(-(79/250)*u_panda_joint2*cos(panda_joint1)*sin(panda_joint2) - (79/250)*u_panda_joint1*cos(panda_joint2)*sin(panda_joint1)) + u_panda_joint1*(-(79/250)*u_panda_joint2*cos(panda_joint2)*sin(panda_joint1) - (79/250)*u_panda_joint1*cos(panda_joint1)*sin(panda_joint2))`
-/// - `panda_link3.ay = u_panda_joint1*((79/250)*u_panda_joint2*cos(panda_joint1)*cos(panda_joint2) - (79/250)*u_panda_joint1*sin(panda_joint2)*sin(panda_joint1)) + u_panda_joint2*((79/250)*u_panda_joint1*cos(panda_joint1)*cos(panda_joint2) - (79/250)*u_panda_joint2*sin(panda_joint2)*sin(panda_joint1))`
-/// - `panda_link3.az = -((79/250)*u_panda_joint2^2*cos(panda_joint2))`
-/// - `panda_link3.alpha_x`: too large to print; see the code
-/// - `panda_link3.alpha_y`: too large to print; see the code
-/// - `panda_link3.alpha_z`: too large to print; see the code
-/// - `panda_link4.ax`: too large to print; see the code
-/// - `panda_link4.ay`: too large to print; see the code
-/// - `panda_link4.az`: too large to print; see the code
-/// - `panda_link4.alpha_x`: too large to print; see the code
-/// - `panda_link4.alpha_y`: too large to print; see the code
-/// - `panda_link4.alpha_z`: too large to print; see the code
-/// - `panda_link5.ax`: too large to print; see the code
-/// - `panda_link5.ay`: too large to print; see the code
-/// - `panda_link5.az`: too large to print; see the code
-/// - `panda_link5.alpha_x`: too large to print; see the code
-/// - `panda_link5.alpha_y`: too large to print; see the code
-/// - `panda_link5.alpha_z`: too large to print; see the code
-/// - `panda_link6.ax`: too large to print; see the code
-/// - `panda_link6.ay`: too large to print; see the code
-/// - `panda_link6.az`: too large to print; see the code
-/// - `panda_link6.alpha_x`: too large to print; see the code
-/// - `panda_link6.alpha_y`: too large to print; see the code
-/// - `panda_link6.alpha_z`: too large to print; see the code
-/// - `panda_link7.ax`: too large to print; see the code
-/// - `panda_link7.ay`: too large to print; see the code
-/// - `panda_link7.az`: too large to print; see the code
-/// - `panda_link7.alpha_x`: too large to print; see the code
-/// - `panda_link7.alpha_y`: too large to print; see the code
-/// - `panda_link7.alpha_z`: too large to print; see the code
-/// - `panda_link8.ax`: too large to print; see the code
-/// - `panda_link8.ay`: too large to print; see the code
-/// - `panda_link8.az`: too large to print; see the code
-/// - `panda_link8.alpha_x`: too large to print; see the code
-/// - `panda_link8.alpha_y`: too large to print; see the code
-/// - `panda_link8.alpha_z`: too large to print; see the code
-/// - `panda_hand.ax`: too large to print; see the code
-/// - `panda_hand.ay`: too large to print; see the code
-/// - `panda_hand.az`: too large to print; see the code
-/// - `panda_hand.alpha_x`: too large to print; see the code
-/// - `panda_hand.alpha_y`: too large to print; see the code
-/// - `panda_hand.alpha_z`: too large to print; see the code
-/// - `panda_leftfinger.ax`: too large to print; see the code
-/// - `panda_leftfinger.ay`: too large to print; see the code
-/// - `panda_leftfinger.az`: too large to print; see the code
-/// - `panda_leftfinger.alpha_x`: too large to print; see the code
-/// - `panda_leftfinger.alpha_y`: too large to print; see the code
-/// - `panda_leftfinger.alpha_z`: too large to print; see the code
-/// - `panda_rightfinger.ax`: too large to print; see the code
-/// - `panda_rightfinger.ay`: too large to print; see the code
-/// - `panda_rightfinger.az`: too large to print; see the code
-/// - `panda_rightfinger.alpha_x`: too large to print; see the code
-/// - `panda_rightfinger.alpha_y`: too large to print; see the code
-/// - `panda_rightfinger.alpha_z`: too large to print; see the code
-/// - `panda_hand_tcp.ax`: too large to print; see the code
-/// - `panda_hand_tcp.ay`: too large to print; see the code
-/// - `panda_hand_tcp.az`: too large to print; see the code
-/// - `panda_hand_tcp.alpha_x`: too large to print; see the code
-/// - `panda_hand_tcp.alpha_y`: too large to print; see the code
-/// - `panda_hand_tcp.alpha_z`: too large to print; see the code
+/// - `panda_link2.alpha_x = u_panda_joint2*(-(-[6 ops] - [6 ops]) - ([6 ops] + [6 ops])) + u_panda_joint1*(-u_panda_joint2*[1 ops]*[1 ops]^2 - u_panda_joint2*[1 ops]*[1 ops]^2)`
+/// - `panda_link2.alpha_y = u_panda_joint2*(-([10 ops] + [10 ops]) - ([10 ops] - [10 ops])) + u_panda_joint1*(-[1 ops]*[9 ops] - [1 ops]*[9 ops])`
+/// - `panda_link2.alpha_z = u_panda_joint1*(u_panda_joint1*[1 ops]*[1 ops] + u_panda_joint1*[1 ops]*[1 ops] - ([11 ops] - [11 ops]) - [9 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) + u_panda_joint2*(-[9 ops]*[1 ops]*[1 ops] - ([11 ops] + [11 ops]) + [1 ops]*[1 ops]*[9 ops])`
+/// - `panda_link3.ax = u_panda_joint2*(-(79/250)*u_panda_joint2*[1 ops]*[1 ops] - (79/250)*u_panda_joint1*[1 ops]*[1 ops]) + u_panda_joint1*(-(79/250)*u_panda_joint2*[1 ops]*[1 ops] - (79/250)*u_panda_joint1*[1 ops]*[1 ops])`
+/// - `panda_link3.ay = u_panda_joint1*((79/250)*[4 ops] - (79/250)*u_panda_joint1*[1 ops]*[1 ops]) + u_panda_joint2*((79/250)*[4 ops] - (79/250)*u_panda_joint2*[1 ops]*[1 ops])`
+/// - `panda_link3.az = -(79/250)*u_panda_joint2^2*cos(panda_joint2)`
+/// - `panda_link3.alpha_x = u_panda_joint1*([9 ops]*[9 ops] - u_panda_joint2*[1 ops]*[1 ops]^2 + [9 ops]*[9 ops]) + u_panda_joint3*([9 ops]*[9 ops] + [9 ops]*[9 ops] + [9 ops]*[9 ops] + [9 ops]*[9 ops]) + u_panda_joint2*(-([6 ops] + [6 ops]) - [9 ops]*[1 ops]*[1 ops]*[1 ops] + [9 ops]*[9 ops] + [1 ops]*[1 ops]*[9 ops]*[1 ops] + [9 ops]*[9 ops])`
+/// - `panda_link3.alpha_y = u_panda_joint2*([1 ops]*[1 ops]*[17 ops] - [1 ops]*[9 ops] - ([19 ops] + [23 ops]) + [21 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) + u_panda_joint3*([21 ops]*[1 ops]*[1 ops] - ([23 ops] - [23 ops]) + [21 ops]*[1 ops]*[1 ops]) + u_panda_joint1*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[21 ops] - [1 ops]*[1 ops]*[21 ops])`
+/// - `panda_link3.alpha_z = u_panda_joint1*([9 ops]*[21 ops] - [1 ops]*[9 ops]*[1 ops] + [21 ops]*[9 ops] + [9 ops]*[21 ops] + [21 ops]*[9 ops] + [1 ops]*[1 ops]*[9 ops]) + u_panda_joint2*(-[21 ops]*[1 ops]*[1 ops]*[1 ops] + [17 ops]*[9 ops] + [1 ops]*[1 ops]*[9 ops] + [17 ops]*[9 ops] + [9 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]*[21 ops]) + u_panda_joint3*([9 ops]*[21 ops] + [9 ops]*[21 ops] + [21 ops]*[9 ops] + [9 ops]*[21 ops])`
+/// - `panda_link4.ax = u_panda_joint1*(u_panda_joint2*[10 ops] + (33/400)*[10 ops] + u_panda_joint1*[14 ops]) + u_panda_joint3*((33/400)*[10 ops] + (33/400)*[6 ops] + (33/400)*[10 ops]) + u_panda_joint2*(u_panda_joint1*[10 ops] + u_panda_joint2*[10 ops] + (33/400)*[6 ops])`
+/// - `panda_link4.ay = u_panda_joint2*((33/400)*[6 ops] + u_panda_joint2*[10 ops] + u_panda_joint1*[10 ops]) + u_panda_joint3*((33/400)*[10 ops] + (33/400)*[10 ops] + (33/400)*[6 ops]) + u_panda_joint1*(u_panda_joint1*[14 ops] + u_panda_joint2*[10 ops] + (33/400)*[10 ops])`
+/// - `panda_link4.az = u_panda_joint2*(u_panda_joint2*[7 ops] + (33/400)*[4 ops]) + u_panda_joint3*((33/400)*[4 ops] + (33/400)*[4 ops])`
+/// - `panda_link4.alpha_x = u_panda_joint3*([21 ops]*[12 ops] + [9 ops]*[9 ops] + [12 ops]*[21 ops] + [9 ops]*[9 ops] + [17 ops]*[16 ops] + [16 ops]*[17 ops]) + u_panda_joint1*([16 ops]*[21 ops] + [9 ops]*[9 ops] + [16 ops]*[21 ops]) + u_panda_joint4*([16 ops]*[21 ops] + [16 ops]*[21 ops] + [16 ops]*[21 ops] + [16 ops]*[21 ops]) + u_panda_joint2*([1 ops]*[9 ops]*[21 ops] + [21 ops]*[16 ops] + [1 ops]*[9 ops]*[21 ops] - [1 ops]*[1 ops]*[1 ops]*[9 ops] + [9 ops]*[9 ops] + [21 ops]*[16 ops])`
+/// - `panda_link4.alpha_y = u_panda_joint3*(-([23 ops] + [23 ops]) - ([41 ops] + [45 ops]) - ([41 ops] - [45 ops])) + u_panda_joint2*(-([35 ops] + [43 ops]) - ([35 ops] + [43 ops]) - ([23 ops] + [19 ops])) + u_panda_joint4*(-([47 ops] + [47 ops]) - ([47 ops] + [47 ops])) + u_panda_joint1*(-[9 ops]*[42 ops] - [1 ops]*[1 ops]*[21 ops] - [9 ops]*[42 ops])`
+/// - `panda_link4.alpha_z = u_panda_joint2*([9 ops]*[17 ops] + [42 ops]*[1 ops]*[9 ops] + [1 ops]*[42 ops]*[9 ops] + [33 ops]*[16 ops] + [33 ops]*[16 ops] - [1 ops]*[1 ops]*[1 ops]*[21 ops]) + u_panda_joint3*([36 ops]*[16 ops] + [36 ops]*[16 ops] + [42 ops]*[12 ops] + [9 ops]*[21 ops] + [42 ops]*[12 ops] + [21 ops]*[9 ops]) + u_panda_joint1*([42 ops]*[16 ops] + [9 ops]*[21 ops] + [16 ops]*[42 ops] + [16 ops]*[42 ops] + [42 ops]*[16 ops] + [21 ops]*[9 ops]) + u_panda_joint4*([42 ops]*[16 ops] + [42 ops]*[16 ops] + [42 ops]*[16 ops] + [42 ops]*[16 ops])`
+/// - `panda_link5.ax = u_panda_joint1*(u_panda_joint1*[36 ops] + u_panda_joint4*[27 ops] + u_panda_joint3*[28 ops] + u_panda_joint2*[26 ops]) + u_panda_joint3*(u_panda_joint4*[22 ops] + u_panda_joint1*[28 ops] + u_panda_joint3*[28 ops] + u_panda_joint2*[18 ops]) + u_panda_joint4*(u_panda_joint1*[27 ops] + u_panda_joint4*[27 ops] + u_panda_joint3*[22 ops] + u_panda_joint2*[19 ops]) + u_panda_joint2*(u_panda_joint3*[18 ops] + u_panda_joint4*[19 ops] + u_panda_joint1*[26 ops] + u_panda_joint2*[26 ops])`
+/// - `panda_link5.ay = u_panda_joint4*(u_panda_joint3*[22 ops] + u_panda_joint1*[27 ops] + u_panda_joint2*[19 ops] + u_panda_joint4*[27 ops]) + u_panda_joint1*(u_panda_joint3*[28 ops] + u_panda_joint1*[36 ops] + u_panda_joint2*[26 ops] + u_panda_joint4*[27 ops]) + u_panda_joint3*(u_panda_joint2*[18 ops] + u_panda_joint3*[28 ops] + u_panda_joint4*[22 ops] + u_panda_joint1*[28 ops]) + u_panda_joint2*(u_panda_joint2*[26 ops] + u_panda_joint4*[19 ops] + u_panda_joint3*[18 ops] + u_panda_joint1*[26 ops])`
+/// - `panda_link5.az = u_panda_joint3*(u_panda_joint4*[11 ops] + u_panda_joint2*[14 ops] + u_panda_joint3*[14 ops]) + u_panda_joint2*(u_panda_joint4*[16 ops] + u_panda_joint3*[14 ops] + u_panda_joint2*[21 ops]) + u_panda_joint4*(u_panda_joint4*[16 ops] + u_panda_joint2*[16 ops] + u_panda_joint3*[11 ops])`
+/// - `panda_link5.alpha_x = u_panda_joint2*([1 ops]*[9 ops]*[21 ops] + [42 ops]*[1 ops]*[16 ops] + [25 ops]*[42 ops] + [42 ops]*[25 ops] + [21 ops]*[16 ops] + [16 ops]*[1 ops]*[42 ops]) + u_panda_joint1*([25 ops]*[42 ops] + [16 ops]*[21 ops] + [25 ops]*[42 ops]) + u_panda_joint5*([42 ops]*[25 ops] + [25 ops]*[42 ops] + [42 ops]*[25 ops] + [25 ops]*[42 ops]) + u_panda_joint3*([21 ops]*[12 ops] + [25 ops]*[33 ops] + [20 ops]*[42 ops] + [33 ops]*[25 ops] + [20 ops]*[42 ops] + [16 ops]*[17 ops]) + u_panda_joint4*([16 ops]*[21 ops] + [20 ops]*[42 ops] + [36 ops]*[25 ops] + [16 ops]*[21 ops] + [25 ops]*[36 ops] + [20 ops]*[42 ops])`
+/// - `panda_link5.alpha_y = u_panda_joint1*(-[16 ops]*[70 ops] - [70 ops]*[16 ops] - [9 ops]*[42 ops]) + u_panda_joint3*(-([72 ops] + [63 ops]) - ([63 ops] + [72 ops]) - ([41 ops] + [45 ops])) + u_panda_joint2*(-([57 ops] + [71 ops]) - ([57 ops] + [71 ops]) - ([35 ops] + [43 ops])) + u_panda_joint5*(-([76 ops] + [75 ops]) - ([75 ops] + [76 ops])) + u_panda_joint4*(-([47 ops] + [47 ops]) - ([76 ops] + [77 ops]) - ([77 ops] + [76 ops]))`
+/// - `panda_link5.alpha_z = u_panda_joint3*([20 ops]*[70 ops] + [70 ops]*[20 ops] + [36 ops]*[16 ops] + [25 ops]*[58 ops] + [42 ops]*[12 ops] + [58 ops]*[25 ops]) + u_panda_joint4*([20 ops]*[70 ops] + [70 ops]*[20 ops] + [67 ops]*[25 ops] + [67 ops]*[25 ops] + [42 ops]*[16 ops] + [42 ops]*[16 ops]) + u_panda_joint2*([55 ops]*[25 ops] + [42 ops]*[1 ops]*[9 ops] + [1 ops]*[70 ops]*[16 ops] + [33 ops]*[16 ops] + [70 ops]*[16 ops]*[1 ops] + [55 ops]*[25 ops]) + u_panda_joint1*([42 ops]*[16 ops] + [70 ops]*[25 ops] + [42 ops]*[16 ops] + [70 ops]*[25 ops] + [70 ops]*[25 ops] + [25 ops]*[70 ops]) + u_panda_joint5*([25 ops]*[70 ops] + [25 ops]*[70 ops] + [70 ops]*[25 ops] + [70 ops]*[25 ops])`
+/// - `panda_link6.ax = u_panda_joint1*(u_panda_joint1*[36 ops] + u_panda_joint4*[27 ops] + u_panda_joint3*[28 ops] + u_panda_joint2*[26 ops]) + u_panda_joint3*(u_panda_joint4*[22 ops] + u_panda_joint1*[28 ops] + u_panda_joint3*[28 ops] + u_panda_joint2*[18 ops]) + u_panda_joint4*(u_panda_joint1*[27 ops] + u_panda_joint4*[27 ops] + u_panda_joint3*[22 ops] + u_panda_joint2*[19 ops]) + u_panda_joint2*(u_panda_joint3*[18 ops] + u_panda_joint4*[19 ops] + u_panda_joint1*[26 ops] + u_panda_joint2*[26 ops])`
+/// - `panda_link6.ay = u_panda_joint4*(u_panda_joint3*[22 ops] + u_panda_joint1*[27 ops] + u_panda_joint2*[19 ops] + u_panda_joint4*[27 ops]) + u_panda_joint1*(u_panda_joint3*[28 ops] + u_panda_joint1*[36 ops] + u_panda_joint2*[26 ops] + u_panda_joint4*[27 ops]) + u_panda_joint3*(u_panda_joint2*[18 ops] + u_panda_joint3*[28 ops] + u_panda_joint4*[22 ops] + u_panda_joint1*[28 ops]) + u_panda_joint2*(u_panda_joint2*[26 ops] + u_panda_joint4*[19 ops] + u_panda_joint3*[18 ops] + u_panda_joint1*[26 ops])`
+/// - `panda_link6.az = u_panda_joint3*(u_panda_joint4*[11 ops] + u_panda_joint2*[14 ops] + u_panda_joint3*[14 ops]) + u_panda_joint2*(u_panda_joint4*[16 ops] + u_panda_joint3*[14 ops] + u_panda_joint2*[21 ops]) + u_panda_joint4*(u_panda_joint4*[16 ops] + u_panda_joint2*[16 ops] + u_panda_joint3*[11 ops])`
+/// - `panda_link6.alpha_x = u_panda_joint3*([70 ops]*[27 ops] + [27 ops]*[70 ops] + [20 ops]*[42 ops] + [34 ops]*[55 ops] + [25 ops]*[33 ops] + [55 ops]*[34 ops]) + u_panda_joint5*([67 ops]*[34 ops] + [25 ops]*[42 ops] + [70 ops]*[31 ops] + [31 ops]*[70 ops] + [67 ops]*[34 ops] + [25 ops]*[42 ops]) + u_panda_joint4*([58 ops]*[34 ops] + [58 ops]*[34 ops] + [20 ops]*[42 ops] + [70 ops]*[27 ops] + [27 ops]*[70 ops] + [36 ops]*[25 ops]) + u_panda_joint2*([16 ops]*[1 ops]*[42 ops] + [25 ops]*[42 ops] + [1 ops]*[70 ops]*[25 ops] + [70 ops]*[34 ops] + [70 ops]*[1 ops]*[25 ops] + [34 ops]*[70 ops]) + u_panda_joint6*([70 ops]*[34 ops] + [34 ops]*[70 ops] + [70 ops]*[34 ops] + [70 ops]*[34 ops]) + u_panda_joint1*([70 ops]*[34 ops] + [34 ops]*[70 ops] + [25 ops]*[42 ops])`
+/// - `panda_link6.alpha_y = u_panda_joint5*(-([111 ops] + [122 ops]) - ([111 ops] + [122 ops]) - ([75 ops] + [76 ops])) + u_panda_joint2*(-([106 ops] + [85 ops]) - ([85 ops] + [106 ops]) - ([57 ops] + [71 ops])) + u_panda_joint3*(-([93 ops] + [107 ops]) - ([72 ops] + [63 ops]) - ([107 ops] + [93 ops])) + u_panda_joint6*(-([113 ops] + [109 ops]) - ([109 ops] + [113 ops])) + u_panda_joint1*(-[70 ops]*[16 ops] - [25 ops]*[105 ops] - [25 ops]*[105 ops]) + u_panda_joint4*(-([110 ops] + [98 ops]) - ([76 ops] + [77 ops]) - ([110 ops] + [98 ops]))`
+/// - `panda_link6.alpha_z = u_panda_joint2*([83 ops]*[34 ops] + [55 ops]*[25 ops] + [34 ops]*[83 ops] + [105 ops]*[1 ops]*[25 ops] + [1 ops]*[25 ops]*[105 ops] + [70 ops]*[16 ops]*[1 ops]) + u_panda_joint4*([34 ops]*[89 ops] + [89 ops]*[34 ops] + [105 ops]*[27 ops] + [70 ops]*[20 ops] + [25 ops]*[67 ops] + [27 ops]*[105 ops]) + u_panda_joint6*([34 ops]*[105 ops] + [105 ops]*[34 ops] + [34 ops]*[105 ops] + [105 ops]*[34 ops]) + u_panda_joint5*([70 ops]*[25 ops] + [31 ops]*[105 ops] + [108 ops]*[34 ops] + [105 ops]*[31 ops] + [108 ops]*[34 ops] + [25 ops]*[70 ops]) + u_panda_joint1*([70 ops]*[25 ops] + [70 ops]*[25 ops] + [34 ops]*[105 ops] + [34 ops]*[105 ops] + [105 ops]*[34 ops] + [105 ops]*[34 ops]) + u_panda_joint3*([58 ops]*[25 ops] + [34 ops]*[88 ops] + [70 ops]*[20 ops] + [27 ops]*[105 ops] + [105 ops]*[27 ops] + [34 ops]*[88 ops])`
+/// - `panda_link7.ax = u_panda_joint3*(u_panda_joint4*[37 ops] + u_panda_joint2*[35 ops] + u_panda_joint1*[50 ops] + u_panda_joint3*[50 ops] + (11/125)*[28 ops] + (11/125)*[26 ops]) + u_panda_joint4*((11/125)*[28 ops] + u_panda_joint2*[37 ops] + (11/125)*[25 ops] + u_panda_joint4*[48 ops] + u_panda_joint1*[48 ops] + u_panda_joint3*[37 ops]) + u_panda_joint1*(u_panda_joint1*[64 ops] + u_panda_joint4*[48 ops] + u_panda_joint2*[49 ops] + u_panda_joint3*[50 ops] + (11/125)*[32 ops] + (11/125)*[35 ops]) + u_panda_joint5*((11/125)*[32 ops] + (11/125)*[32 ops] + (11/125)*[32 ops] + (11/125)*[26 ops] + (11/125)*[23 ops] + (11/125)*[25 ops]) + u_panda_joint6*((11/125)*[28 ops] + (11/125)*[35 ops] + (11/125)*[32 ops] + (11/125)*[28 ops] + (11/125)*[35 ops] + (11/125)*[28 ops]) + u_panda_joint2*(u_panda_joint1*[49 ops] + u_panda_joint4*[37 ops] + u_panda_joint3*[35 ops] + (11/125)*[23 ops] + (11/125)*[28 ops] + u_panda_joint2*[49 ops])`
+/// - `panda_link7.ay = u_panda_joint5*((11/125)*[32 ops] + (11/125)*[26 ops] + (11/125)*[32 ops] + (11/125)*[25 ops] + (11/125)*[23 ops] + (11/125)*[32 ops]) + u_panda_joint6*((11/125)*[28 ops] + (11/125)*[35 ops] + (11/125)*[32 ops] + (11/125)*[28 ops] + (11/125)*[28 ops] + (11/125)*[35 ops]) + u_panda_joint3*(u_panda_joint3*[50 ops] + u_panda_joint1*[50 ops] + u_panda_joint2*[35 ops] + (11/125)*[28 ops] + (11/125)*[26 ops] + u_panda_joint4*[37 ops]) + u_panda_joint1*((11/125)*[32 ops] + u_panda_joint3*[50 ops] + (11/125)*[35 ops] + u_panda_joint1*[64 ops] + u_panda_joint4*[48 ops] + u_panda_joint2*[49 ops]) + u_panda_joint4*(u_panda_joint2*[37 ops] + (11/125)*[28 ops] + u_panda_joint1*[48 ops] + (11/125)*[25 ops] + u_panda_joint3*[37 ops] + u_panda_joint4*[48 ops]) + u_panda_joint2*((11/125)*[23 ops] + (11/125)*[28 ops] + u_panda_joint1*[49 ops] + u_panda_joint3*[35 ops] + u_panda_joint4*[37 ops] + u_panda_joint2*[49 ops])`
+/// - `panda_link7.az = u_panda_joint3*(u_panda_joint3*[30 ops] - (11/125)*u_panda_joint6*[1 ops]*[16 ops] - (11/125)*u_panda_joint5*[12 ops]*[1 ops] + u_panda_joint4*[22 ops] + u_panda_joint2*[30 ops]) + u_panda_joint4*(-(11/125)*u_panda_joint6*[20 ops] + u_panda_joint2*[33 ops] - (11/125)*u_panda_joint5*[15 ops] + u_panda_joint3*[22 ops] + u_panda_joint4*[33 ops]) + u_panda_joint5*(-(11/125)*u_panda_joint4*[15 ops] - (11/125)*u_panda_joint2*[20 ops] - (11/125)*u_panda_joint6*[20 ops] - (11/125)*u_panda_joint5*[20 ops] - (11/125)*u_panda_joint3*[12 ops]*[1 ops]) + u_panda_joint2*(u_panda_joint2*[43 ops] - (11/125)*u_panda_joint5*[20 ops] + u_panda_joint3*[30 ops] + u_panda_joint4*[33 ops] - (11/125)*u_panda_joint6*[25 ops]) + u_panda_joint6*(-(11/125)*u_panda_joint4*[20 ops] - (11/125)*u_panda_joint2*[25 ops] - (11/125)*u_panda_joint5*[20 ops] - (11/125)*u_panda_joint6*[25 ops] - (11/125)*u_panda_joint3*[1 ops]*[16 ops])`
+/// - `panda_link7.alpha_x = u_panda_joint1*([105 ops]*[42 ops] + [105 ops]*[42 ops] + [34 ops]*[70 ops]) + u_panda_joint3*([105 ops]*[35 ops] + [42 ops]*[83 ops] + [70 ops]*[27 ops] + [42 ops]*[83 ops] + [34 ops]*[55 ops] + [105 ops]*[35 ops]) + u_panda_joint5*([105 ops]*[36 ops] + [42 ops]*[89 ops] + [34 ops]*[67 ops] + [42 ops]*[89 ops] + [105 ops]*[36 ops] + [31 ops]*[70 ops]) + u_panda_joint4*([34 ops]*[105 ops] + [34 ops]*[105 ops] + [42 ops]*[88 ops] + [42 ops]*[88 ops] + [34 ops]*[58 ops] + [70 ops]*[27 ops]) + u_panda_joint7*([42 ops]*[105 ops] + [42 ops]*[105 ops] + [42 ops]*[105 ops] + [42 ops]*[105 ops]) + [2 more terms, 758 ops]`
+/// - `panda_link7.alpha_y = u_panda_joint1*(-[105 ops]*[25 ops] - [34 ops]*[145 ops] - [145 ops]*[34 ops]) + u_panda_joint7*(-([158 ops] + [149 ops]) - ([158 ops] + [149 ops])) + u_panda_joint5*(-([122 ops] + [111 ops]) - ([151 ops] + [150 ops]) - ([150 ops] + [151 ops])) + u_panda_joint3*(-([107 ops] + [93 ops]) - ([126 ops] + [147 ops]) - ([147 ops] + [126 ops])) + u_panda_joint2*(-([146 ops] + [121 ops]) - ([146 ops] + [121 ops]) - ([85 ops] + [106 ops])) + [2 more terms, 1125 ops]`
+/// - `panda_link7.alpha_z = u_panda_joint5*([135 ops]*[42 ops] + [145 ops]*[36 ops] + [34 ops]*[108 ops] + [105 ops]*[31 ops] + [36 ops]*[145 ops] + [135 ops]*[42 ops]) + u_panda_joint6*([42 ops]*[154 ops] + [145 ops]*[41 ops] + [41 ops]*[145 ops] + [105 ops]*[34 ops] + [105 ops]*[34 ops] + [42 ops]*[154 ops]) + u_panda_joint4*([42 ops]*[122 ops] + [105 ops]*[27 ops] + [34 ops]*[89 ops] + [145 ops]*[34 ops] + [122 ops]*[42 ops] + [145 ops]*[34 ops]) + u_panda_joint1*([42 ops]*[145 ops] + [145 ops]*[42 ops] + [34 ops]*[105 ops] + [145 ops]*[42 ops] + [105 ops]*[34 ops] + [42 ops]*[145 ops]) + u_panda_joint3*([35 ops]*[145 ops] + [42 ops]*[121 ops] + [42 ops]*[121 ops] + [145 ops]*[35 ops] + [34 ops]*[88 ops] + [105 ops]*[27 ops]) + [2 more terms, 776 ops]`
+/// - `panda_link8.ax = u_panda_joint4*(u_panda_joint4*[66 ops] + u_panda_joint6*[46 ops] + u_panda_joint2*[52 ops] + u_panda_joint5*[42 ops] + u_panda_joint1*[66 ops] + u_panda_joint3*[49 ops]) + u_panda_joint5*(u_panda_joint6*[55 ops] + u_panda_joint2*[38 ops] + u_panda_joint5*[55 ops] + u_panda_joint4*[42 ops] + u_panda_joint3*[45 ops] + u_panda_joint1*[55 ops]) + u_panda_joint1*(u_panda_joint5*[55 ops] + u_panda_joint2*[67 ops] + u_panda_joint3*[68 ops] + u_panda_joint1*[88 ops] + u_panda_joint4*[66 ops] + u_panda_joint6*[59 ops]) + u_panda_joint2*(u_panda_joint1*[67 ops] + u_panda_joint6*[46 ops] + u_panda_joint4*[52 ops] + u_panda_joint3*[47 ops] + u_panda_joint5*[38 ops] + u_panda_joint2*[67 ops]) + u_panda_joint6*(u_panda_joint1*[59 ops] + u_panda_joint6*[59 ops] + u_panda_joint5*[55 ops] + u_panda_joint3*[46 ops] + u_panda_joint2*[46 ops] + u_panda_joint4*[46 ops]) + u_panda_joint3*(u_panda_joint2*[47 ops] + u_panda_joint3*[68 ops] + u_panda_joint4*[49 ops] + u_panda_joint5*[45 ops] + u_panda_joint1*[68 ops] + u_panda_joint6*[46 ops])`
+/// - `panda_link8.ay = u_panda_joint4*(u_panda_joint1*[66 ops] + u_panda_joint6*[46 ops] + u_panda_joint4*[66 ops] + u_panda_joint3*[49 ops] + u_panda_joint5*[42 ops] + u_panda_joint2*[52 ops]) + u_panda_joint2*(u_panda_joint2*[67 ops] + u_panda_joint4*[52 ops] + u_panda_joint5*[38 ops] + u_panda_joint3*[47 ops] + u_panda_joint6*[46 ops] + u_panda_joint1*[67 ops]) + u_panda_joint3*(u_panda_joint6*[46 ops] + u_panda_joint3*[68 ops] + u_panda_joint1*[68 ops] + u_panda_joint5*[45 ops] + u_panda_joint2*[47 ops] + u_panda_joint4*[49 ops]) + u_panda_joint6*(u_panda_joint3*[46 ops] + u_panda_joint5*[55 ops] + u_panda_joint2*[46 ops] + u_panda_joint4*[46 ops] + u_panda_joint1*[59 ops] + u_panda_joint6*[59 ops]) + u_panda_joint1*(u_panda_joint5*[55 ops] + u_panda_joint4*[66 ops] + u_panda_joint2*[67 ops] + u_panda_joint1*[88 ops] + u_panda_joint3*[68 ops] + u_panda_joint6*[59 ops]) + u_panda_joint5*(u_panda_joint4*[42 ops] + u_panda_joint6*[55 ops] + u_panda_joint3*[45 ops] + u_panda_joint5*[55 ops] + u_panda_joint1*[55 ops] + u_panda_joint2*[38 ops])`
+/// - `panda_link8.az = u_panda_joint5*(u_panda_joint3*[25 ops] + u_panda_joint2*[35 ops] + u_panda_joint5*[35 ops] + u_panda_joint6*[35 ops] + u_panda_joint4*[27 ops]) + u_panda_joint6*(u_panda_joint3*[30 ops] + u_panda_joint5*[35 ops] + u_panda_joint4*[35 ops] + u_panda_joint2*[43 ops] + u_panda_joint6*[43 ops]) + u_panda_joint2*(u_panda_joint5*[35 ops] + u_panda_joint3*[41 ops] + u_panda_joint2*[60 ops] + u_panda_joint6*[43 ops] + u_panda_joint4*[47 ops]) + u_panda_joint4*(u_panda_joint6*[35 ops] + u_panda_joint2*[47 ops] + u_panda_joint3*[30 ops] + u_panda_joint4*[47 ops] + u_panda_joint5*[27 ops]) + u_panda_joint3*(u_panda_joint6*[30 ops] + u_panda_joint3*[41 ops] + u_panda_joint4*[30 ops] + u_panda_joint5*[25 ops] + u_panda_joint2*[41 ops])`
+/// - `panda_link8.alpha_x = u_panda_joint1*([105 ops]*[42 ops] + [105 ops]*[42 ops] + [34 ops]*[70 ops]) + u_panda_joint3*([105 ops]*[35 ops] + [42 ops]*[83 ops] + [70 ops]*[27 ops] + [42 ops]*[83 ops] + [34 ops]*[55 ops] + [105 ops]*[35 ops]) + u_panda_joint5*([105 ops]*[36 ops] + [42 ops]*[89 ops] + [34 ops]*[67 ops] + [42 ops]*[89 ops] + [105 ops]*[36 ops] + [31 ops]*[70 ops]) + u_panda_joint4*([34 ops]*[105 ops] + [34 ops]*[105 ops] + [42 ops]*[88 ops] + [42 ops]*[88 ops] + [34 ops]*[58 ops] + [70 ops]*[27 ops]) + u_panda_joint7*([42 ops]*[105 ops] + [42 ops]*[105 ops] + [42 ops]*[105 ops] + [42 ops]*[105 ops]) + [2 more terms, 758 ops]`
+/// - `panda_link8.alpha_y = u_panda_joint1*(-[105 ops]*[25 ops] - [34 ops]*[145 ops] - [145 ops]*[34 ops]) + u_panda_joint7*(-([158 ops] + [149 ops]) - ([158 ops] + [149 ops])) + u_panda_joint5*(-([122 ops] + [111 ops]) - ([151 ops] + [150 ops]) - ([150 ops] + [151 ops])) + u_panda_joint3*(-([107 ops] + [93 ops]) - ([126 ops] + [147 ops]) - ([147 ops] + [126 ops])) + u_panda_joint2*(-([146 ops] + [121 ops]) - ([146 ops] + [121 ops]) - ([85 ops] + [106 ops])) + [2 more terms, 1125 ops]`
+/// - `panda_link8.alpha_z = u_panda_joint5*([135 ops]*[42 ops] + [145 ops]*[36 ops] + [34 ops]*[108 ops] + [105 ops]*[31 ops] + [36 ops]*[145 ops] + [135 ops]*[42 ops]) + u_panda_joint6*([42 ops]*[154 ops] + [145 ops]*[41 ops] + [41 ops]*[145 ops] + [105 ops]*[34 ops] + [105 ops]*[34 ops] + [42 ops]*[154 ops]) + u_panda_joint4*([42 ops]*[122 ops] + [105 ops]*[27 ops] + [34 ops]*[89 ops] + [145 ops]*[34 ops] + [122 ops]*[42 ops] + [145 ops]*[34 ops]) + u_panda_joint1*([42 ops]*[145 ops] + [145 ops]*[42 ops] + [34 ops]*[105 ops] + [145 ops]*[42 ops] + [105 ops]*[34 ops] + [42 ops]*[145 ops]) + u_panda_joint3*([35 ops]*[145 ops] + [42 ops]*[121 ops] + [42 ops]*[121 ops] + [145 ops]*[35 ops] + [34 ops]*[88 ops] + [105 ops]*[27 ops]) + [2 more terms, 776 ops]`
+/// - `panda_hand.ax = u_panda_joint4*(u_panda_joint4*[66 ops] + u_panda_joint6*[46 ops] + u_panda_joint2*[52 ops] + u_panda_joint5*[42 ops] + u_panda_joint1*[66 ops] + u_panda_joint3*[49 ops]) + u_panda_joint5*(u_panda_joint6*[55 ops] + u_panda_joint2*[38 ops] + u_panda_joint5*[55 ops] + u_panda_joint4*[42 ops] + u_panda_joint3*[45 ops] + u_panda_joint1*[55 ops]) + u_panda_joint1*(u_panda_joint5*[55 ops] + u_panda_joint2*[67 ops] + u_panda_joint3*[68 ops] + u_panda_joint1*[88 ops] + u_panda_joint4*[66 ops] + u_panda_joint6*[59 ops]) + u_panda_joint2*(u_panda_joint1*[67 ops] + u_panda_joint6*[46 ops] + u_panda_joint4*[52 ops] + u_panda_joint3*[47 ops] + u_panda_joint5*[38 ops] + u_panda_joint2*[67 ops]) + u_panda_joint6*(u_panda_joint1*[59 ops] + u_panda_joint6*[59 ops] + u_panda_joint5*[55 ops] + u_panda_joint3*[46 ops] + u_panda_joint2*[46 ops] + u_panda_joint4*[46 ops]) + u_panda_joint3*(u_panda_joint2*[47 ops] + u_panda_joint3*[68 ops] + u_panda_joint4*[49 ops] + u_panda_joint5*[45 ops] + u_panda_joint1*[68 ops] + u_panda_joint6*[46 ops])`
+/// - `panda_hand.ay = u_panda_joint4*(u_panda_joint1*[66 ops] + u_panda_joint6*[46 ops] + u_panda_joint4*[66 ops] + u_panda_joint3*[49 ops] + u_panda_joint5*[42 ops] + u_panda_joint2*[52 ops]) + u_panda_joint2*(u_panda_joint2*[67 ops] + u_panda_joint4*[52 ops] + u_panda_joint5*[38 ops] + u_panda_joint3*[47 ops] + u_panda_joint6*[46 ops] + u_panda_joint1*[67 ops]) + u_panda_joint3*(u_panda_joint6*[46 ops] + u_panda_joint3*[68 ops] + u_panda_joint1*[68 ops] + u_panda_joint5*[45 ops] + u_panda_joint2*[47 ops] + u_panda_joint4*[49 ops]) + u_panda_joint6*(u_panda_joint3*[46 ops] + u_panda_joint5*[55 ops] + u_panda_joint2*[46 ops] + u_panda_joint4*[46 ops] + u_panda_joint1*[59 ops] + u_panda_joint6*[59 ops]) + u_panda_joint1*(u_panda_joint5*[55 ops] + u_panda_joint4*[66 ops] + u_panda_joint2*[67 ops] + u_panda_joint1*[88 ops] + u_panda_joint3*[68 ops] + u_panda_joint6*[59 ops]) + u_panda_joint5*(u_panda_joint4*[42 ops] + u_panda_joint6*[55 ops] + u_panda_joint3*[45 ops] + u_panda_joint5*[55 ops] + u_panda_joint1*[55 ops] + u_panda_joint2*[38 ops])`
+/// - `panda_hand.az = u_panda_joint5*(u_panda_joint3*[25 ops] + u_panda_joint2*[35 ops] + u_panda_joint5*[35 ops] + u_panda_joint6*[35 ops] + u_panda_joint4*[27 ops]) + u_panda_joint6*(u_panda_joint3*[30 ops] + u_panda_joint5*[35 ops] + u_panda_joint4*[35 ops] + u_panda_joint2*[43 ops] + u_panda_joint6*[43 ops]) + u_panda_joint2*(u_panda_joint5*[35 ops] + u_panda_joint3*[41 ops] + u_panda_joint2*[60 ops] + u_panda_joint6*[43 ops] + u_panda_joint4*[47 ops]) + u_panda_joint4*(u_panda_joint6*[35 ops] + u_panda_joint2*[47 ops] + u_panda_joint3*[30 ops] + u_panda_joint4*[47 ops] + u_panda_joint5*[27 ops]) + u_panda_joint3*(u_panda_joint6*[30 ops] + u_panda_joint3*[41 ops] + u_panda_joint4*[30 ops] + u_panda_joint5*[25 ops] + u_panda_joint2*[41 ops])`
+/// - `panda_hand.alpha_x = u_panda_joint7*([48 ops]*[114 ops] + [48 ops]*[114 ops] + [114 ops]*[48 ops] + [114 ops]*[48 ops]) + u_panda_joint5*([48 ops]*[98 ops] + [34 ops]*[67 ops] + [114 ops]*[42 ops] + [48 ops]*[98 ops] + [31 ops]*[70 ops] + [42 ops]*[114 ops]) + u_panda_joint4*([48 ops]*[97 ops] + [40 ops]*[114 ops] + [97 ops]*[48 ops] + [34 ops]*[58 ops] + [70 ops]*[27 ops] + [114 ops]*[40 ops]) + u_panda_joint1*([48 ops]*[114 ops] + [114 ops]*[48 ops] + [34 ops]*[70 ops]) + u_panda_joint2*([114 ops]*[1 ops]*[40 ops] + [48 ops]*[114 ops] + [34 ops]*[70 ops] + [25 ops]*[70 ops]*[1 ops] + [40 ops]*[1 ops]*[114 ops] + [48 ops]*[114 ops]) + [2 more terms, 834 ops]`
+/// - `panda_hand.alpha_y = u_panda_joint5*(-([160 ops] + [159 ops]) - ([122 ops] + [111 ops]) - ([159 ops] + [160 ops])) + u_panda_joint4*(-([159 ops] + [140 ops]) - ([110 ops] + [98 ops]) - ([159 ops] + [140 ops])) + u_panda_joint1*(-[105 ops]*[25 ops] - [154 ops]*[40 ops] - [154 ops]*[40 ops]) + u_panda_joint7*(-([158 ops] + [180 ops]) - ([158 ops] + [180 ops])) + u_panda_joint3*(-([107 ops] + [93 ops]) - ([135 ops] + [156 ops]) - ([156 ops] + [135 ops])) + [2 more terms, 1104 ops]`
+/// - `panda_hand.alpha_z = u_panda_joint5*([48 ops]*[144 ops] + [34 ops]*[108 ops] + [154 ops]*[42 ops] + [105 ops]*[31 ops] + [144 ops]*[48 ops] + [154 ops]*[42 ops]) + u_panda_joint6*([154 ops]*[45 ops] + [160 ops]*[48 ops] + [48 ops]*[160 ops] + [105 ops]*[34 ops] + [154 ops]*[45 ops] + [105 ops]*[34 ops]) + u_panda_joint3*([48 ops]*[130 ops] + [48 ops]*[130 ops] + [34 ops]*[88 ops] + [105 ops]*[27 ops] + [154 ops]*[41 ops] + [154 ops]*[41 ops]) + u_panda_joint7*([154 ops]*[48 ops] + [154 ops]*[48 ops] + [48 ops]*[154 ops] + [48 ops]*[154 ops]) + u_panda_joint1*([154 ops]*[48 ops] + [34 ops]*[105 ops] + [48 ops]*[154 ops] + [105 ops]*[34 ops] + [48 ops]*[154 ops] + [154 ops]*[48 ops]) + [2 more terms, 1022 ops]`
+/// - `panda_leftfinger.ax = u_panda_joint5*(u_panda_finger_joint1*[42 ops] + u_panda_joint3*[75 ops] + u_panda_joint1*[88 ops] + u_panda_joint5*[88 ops] + u_panda_joint2*[65 ops] + [3 more terms, 204 ops]) + u_panda_joint6*(u_panda_finger_joint1*[45 ops] + u_panda_joint4*[73 ops] + u_panda_joint1*[94 ops] + u_panda_joint5*[87 ops] + u_panda_joint3*[73 ops] + [3 more terms, 220 ops]) + u_panda_joint4*(u_panda_joint1*[97 ops] + u_panda_joint4*[97 ops] + u_panda_finger_joint1*[40 ops] + u_panda_joint3*[74 ops] + u_panda_joint6*[73 ops] + [3 more terms, 195 ops]) + u_panda_joint1*(u_panda_joint5*[88 ops] + u_panda_joint2*[100 ops] + u_panda_joint1*[126 ops] + u_panda_joint3*[100 ops] + u_panda_joint6*[94 ops] + [3 more terms, 200 ops]) + u_panda_joint7*(panda_finger_joint1*u_panda_joint1*[48 ops] + u_panda_finger_joint1*[48 ops] + panda_finger_joint1*u_panda_joint2*[1 ops]*[40 ops] + panda_finger_joint1*u_panda_joint3*[41 ops] + panda_finger_joint1*u_panda_joint6*[45 ops] + [3 more terms, 139 ops]) + [3 more terms, 833 ops]`
+/// - `panda_leftfinger.ay = u_panda_finger_joint1*(u_panda_joint6*[45 ops] + u_panda_joint7*[48 ops] + u_panda_joint3*[41 ops] + u_panda_joint5*[42 ops] + u_panda_joint4*[40 ops] + [2 more terms, 94 ops]) + u_panda_joint7*(panda_finger_joint1*u_panda_joint6*[45 ops] + u_panda_finger_joint1*[48 ops] + panda_finger_joint1*u_panda_joint2*[1 ops]*[40 ops] + panda_finger_joint1*u_panda_joint5*[42 ops] + panda_finger_joint1*u_panda_joint7*[48 ops] + [3 more terms, 138 ops]) + u_panda_joint2*(u_panda_joint6*[74 ops] + u_panda_joint3*[74 ops] + u_panda_joint5*[65 ops] + panda_finger_joint1*u_panda_joint7*[1 ops]*[40 ops] + u_panda_joint4*[80 ops] + [3 more terms, 248 ops]) + u_panda_joint5*(u_panda_joint1*[88 ops] + u_panda_joint4*[68 ops] + u_panda_joint2*[65 ops] + u_panda_joint3*[75 ops] + u_panda_finger_joint1*[42 ops] + [3 more terms, 224 ops]) + u_panda_joint4*(u_panda_joint3*[74 ops] + u_panda_finger_joint1*[40 ops] + u_panda_joint6*[73 ops] + panda_finger_joint1*u_panda_joint7*[40 ops] + u_panda_joint4*[97 ops] + [3 more terms, 251 ops]) + [3 more terms, 1097 ops]`
+/// - `panda_leftfinger.az = u_panda_joint4*(u_panda_joint5*[48 ops] + u_panda_joint2*[74 ops] - panda_finger_joint1*u_panda_joint7*[33 ops] + u_panda_joint3*[51 ops] + u_panda_joint4*[74 ops] + [2 more terms, 95 ops]) + u_panda_joint6*(u_panda_joint4*[58 ops] + u_panda_joint5*[56 ops] + u_panda_joint6*[70 ops] + u_panda_joint2*[70 ops] - u_panda_finger_joint1*[35 ops] + [2 more terms, 89 ops]) + u_panda_joint2*(u_panda_joint5*[61 ops] - u_panda_finger_joint1*[40 ops] + u_panda_joint2*[92 ops] + u_panda_joint3*[67 ops] + u_panda_joint4*[74 ops] + [2 more terms, 115 ops]) + u_panda_finger_joint1*(-u_panda_joint4*[33 ops] - u_panda_joint2*[40 ops] - u_panda_joint6*[35 ops] - u_panda_joint5*[33 ops] - u_panda_joint3*[31 ops]*[1 ops] - u_panda_joint7*[40 ops]) + u_panda_joint7*(-panda_finger_joint1*u_panda_joint5*[33 ops] - panda_finger_joint1*u_panda_joint3*[31 ops]*[1 ops] - panda_finger_joint1*u_panda_joint4*[33 ops] - panda_finger_joint1*u_panda_joint7*[40 ops] - panda_finger_joint1*u_panda_joint2*[40 ops] + [2 more terms, 80 ops]) + [2 more terms, 429 ops]`
+/// - `panda_leftfinger.alpha_x = u_panda_joint7*([48 ops]*[114 ops] + [48 ops]*[114 ops] + [114 ops]*[48 ops] + [114 ops]*[48 ops]) + u_panda_joint5*([48 ops]*[98 ops] + [34 ops]*[67 ops] + [114 ops]*[42 ops] + [48 ops]*[98 ops] + [31 ops]*[70 ops] + [42 ops]*[114 ops]) + u_panda_joint4*([48 ops]*[97 ops] + [40 ops]*[114 ops] + [97 ops]*[48 ops] + [34 ops]*[58 ops] + [70 ops]*[27 ops] + [114 ops]*[40 ops]) + u_panda_joint1*([48 ops]*[114 ops] + [114 ops]*[48 ops] + [34 ops]*[70 ops]) + u_panda_joint2*([114 ops]*[1 ops]*[40 ops] + [48 ops]*[114 ops] + [34 ops]*[70 ops] + [25 ops]*[70 ops]*[1 ops] + [40 ops]*[1 ops]*[114 ops] + [48 ops]*[114 ops]) + [2 more terms, 834 ops]`
+/// - `panda_leftfinger.alpha_y = u_panda_joint5*(-([160 ops] + [159 ops]) - ([122 ops] + [111 ops]) - ([159 ops] + [160 ops])) + u_panda_joint4*(-([159 ops] + [140 ops]) - ([110 ops] + [98 ops]) - ([159 ops] + [140 ops])) + u_panda_joint1*(-[105 ops]*[25 ops] - [154 ops]*[40 ops] - [154 ops]*[40 ops]) + u_panda_joint7*(-([158 ops] + [180 ops]) - ([158 ops] + [180 ops])) + u_panda_joint3*(-([107 ops] + [93 ops]) - ([135 ops] + [156 ops]) - ([156 ops] + [135 ops])) + [2 more terms, 1104 ops]`
+/// - `panda_leftfinger.alpha_z = u_panda_joint5*([48 ops]*[144 ops] + [34 ops]*[108 ops] + [154 ops]*[42 ops] + [105 ops]*[31 ops] + [144 ops]*[48 ops] + [154 ops]*[42 ops]) + u_panda_joint6*([154 ops]*[45 ops] + [160 ops]*[48 ops] + [48 ops]*[160 ops] + [105 ops]*[34 ops] + [154 ops]*[45 ops] + [105 ops]*[34 ops]) + u_panda_joint3*([48 ops]*[130 ops] + [48 ops]*[130 ops] + [34 ops]*[88 ops] + [105 ops]*[27 ops] + [154 ops]*[41 ops] + [154 ops]*[41 ops]) + u_panda_joint7*([154 ops]*[48 ops] + [154 ops]*[48 ops] + [48 ops]*[154 ops] + [48 ops]*[154 ops]) + u_panda_joint1*([154 ops]*[48 ops] + [34 ops]*[105 ops] + [48 ops]*[154 ops] + [105 ops]*[34 ops] + [48 ops]*[154 ops] + [154 ops]*[48 ops]) + [2 more terms, 1022 ops]`
+/// - `panda_rightfinger.ax = u_panda_joint1*(u_panda_joint4*[97 ops] + u_panda_joint2*[100 ops] + u_panda_joint5*[88 ops] + u_panda_joint6*[94 ops] - panda_finger_joint2*u_panda_joint7*[48 ops] + [3 more terms, 280 ops]) + u_panda_finger_joint2*(-u_panda_joint2*[1 ops]*[40 ops] - u_panda_joint7*[48 ops] - u_panda_joint4*[40 ops] - u_panda_joint5*[42 ops] - u_panda_joint6*[45 ops] + [2 more terms, 93 ops]) + u_panda_joint2*(u_panda_joint5*[65 ops] + u_panda_joint6*[74 ops] + u_panda_joint4*[80 ops] + u_panda_joint3*[74 ops] - panda_finger_joint2*u_panda_joint7*[1 ops]*[40 ops] + [3 more terms, 248 ops]) + u_panda_joint5*(-u_panda_finger_joint2*[42 ops] + u_panda_joint1*[88 ops] + u_panda_joint3*[75 ops] + u_panda_joint5*[88 ops] - panda_finger_joint2*u_panda_joint7*[42 ops] + [3 more terms, 226 ops]) + u_panda_joint7*(-panda_finger_joint2*u_panda_joint3*[41 ops] - panda_finger_joint2*u_panda_joint5*[42 ops] - panda_finger_joint2*u_panda_joint2*[1 ops]*[40 ops] - panda_finger_joint2*u_panda_joint7*[48 ops] - panda_finger_joint2*u_panda_joint6*[45 ops] + [3 more terms, 144 ops]) + [3 more terms, 1032 ops]`
+/// - `panda_rightfinger.ay = u_panda_finger_joint2*(-u_panda_joint3*[41 ops] - u_panda_joint6*[45 ops] - u_panda_joint1*[48 ops] - u_panda_joint5*[42 ops] - u_panda_joint7*[48 ops] + [2 more terms, 86 ops]) + u_panda_joint1*(-panda_finger_joint2*u_panda_joint7*[48 ops] + u_panda_joint5*[88 ops] - u_panda_finger_joint2*[48 ops] + u_panda_joint1*[126 ops] + u_panda_joint4*[97 ops] + [3 more terms, 300 ops]) + u_panda_joint2*(u_panda_joint5*[65 ops] - u_panda_finger_joint2*[1 ops]*[40 ops] + u_panda_joint1*[100 ops] + u_panda_joint4*[80 ops] + u_panda_joint2*[100 ops] + [3 more terms, 197 ops]) + u_panda_joint7*(-panda_finger_joint2*u_panda_joint7*[48 ops] - panda_finger_joint2*u_panda_joint1*[48 ops] - u_panda_finger_joint2*[48 ops] - panda_finger_joint2*u_panda_joint5*[42 ops] - panda_finger_joint2*u_panda_joint3*[41 ops] + [3 more terms, 136 ops]) + u_panda_joint6*(-panda_finger_joint2*u_panda_joint7*[45 ops] + u_panda_joint4*[73 ops] + u_panda_joint6*[94 ops] + u_panda_joint2*[74 ops] + u_panda_joint1*[94 ops] + [3 more terms, 211 ops]) + [3 more terms, 1021 ops]`
+/// - `panda_rightfinger.az = u_panda_joint5*(u_panda_joint5*[61 ops] + u_panda_finger_joint2*[33 ops] + u_panda_joint3*[48 ops] + panda_finger_joint2*u_panda_joint7*[33 ops] + u_panda_joint2*[61 ops] + [2 more terms, 108 ops]) + u_panda_finger_joint2*(u_panda_joint7*[40 ops] + u_panda_joint5*[33 ops] + u_panda_joint2*[40 ops] + u_panda_joint4*[33 ops] + u_panda_joint6*[35 ops] + u_panda_joint3*[31 ops]*[1 ops]) + u_panda_joint4*(u_panda_joint6*[58 ops] + u_panda_joint5*[48 ops] + u_panda_joint3*[51 ops] + u_panda_joint4*[74 ops] + u_panda_joint2*[74 ops] + [2 more terms, 71 ops]) + u_panda_joint3*(panda_finger_joint2*u_panda_joint7*[31 ops]*[1 ops] + u_panda_joint3*[67 ops] + u_panda_joint2*[67 ops] + u_panda_finger_joint2*[31 ops]*[1 ops] + u_panda_joint4*[51 ops] + [2 more terms, 101 ops]) + u_panda_joint6*(u_panda_finger_joint2*[35 ops] + u_panda_joint6*[70 ops] + u_panda_joint2*[70 ops] + u_panda_joint3*[49 ops] + u_panda_joint4*[58 ops] + [2 more terms, 96 ops]) + [2 more terms, 395 ops]`
+/// - `panda_rightfinger.alpha_x = u_panda_joint7*([48 ops]*[114 ops] + [48 ops]*[114 ops] + [114 ops]*[48 ops] + [114 ops]*[48 ops]) + u_panda_joint5*([48 ops]*[98 ops] + [34 ops]*[67 ops] + [114 ops]*[42 ops] + [48 ops]*[98 ops] + [31 ops]*[70 ops] + [42 ops]*[114 ops]) + u_panda_joint4*([48 ops]*[97 ops] + [40 ops]*[114 ops] + [97 ops]*[48 ops] + [34 ops]*[58 ops] + [70 ops]*[27 ops] + [114 ops]*[40 ops]) + u_panda_joint1*([48 ops]*[114 ops] + [114 ops]*[48 ops] + [34 ops]*[70 ops]) + u_panda_joint2*([114 ops]*[1 ops]*[40 ops] + [48 ops]*[114 ops] + [34 ops]*[70 ops] + [25 ops]*[70 ops]*[1 ops] + [40 ops]*[1 ops]*[114 ops] + [48 ops]*[114 ops]) + [2 more terms, 834 ops]`
+/// - `panda_rightfinger.alpha_y = u_panda_joint5*(-([160 ops] + [159 ops]) - ([122 ops] + [111 ops]) - ([159 ops] + [160 ops])) + u_panda_joint4*(-([159 ops] + [140 ops]) - ([110 ops] + [98 ops]) - ([159 ops] + [140 ops])) + u_panda_joint1*(-[105 ops]*[25 ops] - [154 ops]*[40 ops] - [154 ops]*[40 ops]) + u_panda_joint7*(-([158 ops] + [180 ops]) - ([158 ops] + [180 ops])) + u_panda_joint3*(-([107 ops] + [93 ops]) - ([135 ops] + [156 ops]) - ([156 ops] + [135 ops])) + [2 more terms, 1104 ops]`
+/// - `panda_rightfinger.alpha_z = u_panda_joint5*([48 ops]*[144 ops] + [34 ops]*[108 ops] + [154 ops]*[42 ops] + [105 ops]*[31 ops] + [144 ops]*[48 ops] + [154 ops]*[42 ops]) + u_panda_joint6*([154 ops]*[45 ops] + [160 ops]*[48 ops] + [48 ops]*[160 ops] + [105 ops]*[34 ops] + [154 ops]*[45 ops] + [105 ops]*[34 ops]) + u_panda_joint3*([48 ops]*[130 ops] + [48 ops]*[130 ops] + [34 ops]*[88 ops] + [105 ops]*[27 ops] + [154 ops]*[41 ops] + [154 ops]*[41 ops]) + u_panda_joint7*([154 ops]*[48 ops] + [154 ops]*[48 ops] + [48 ops]*[154 ops] + [48 ops]*[154 ops]) + u_panda_joint1*([154 ops]*[48 ops] + [34 ops]*[105 ops] + [48 ops]*[154 ops] + [105 ops]*[34 ops] + [48 ops]*[154 ops] + [154 ops]*[48 ops]) + [2 more terms, 1022 ops]`
+/// - `panda_hand_tcp.ax = u_panda_joint6*(u_panda_joint5*[55 ops] + u_panda_joint3*[46 ops] + u_panda_joint2*[46 ops] + u_panda_joint4*[46 ops] + u_panda_joint6*[59 ops] + u_panda_joint1*[59 ops]) + u_panda_joint5*(u_panda_joint4*[42 ops] + u_panda_joint6*[55 ops] + u_panda_joint1*[55 ops] + u_panda_joint5*[55 ops] + u_panda_joint2*[38 ops] + u_panda_joint3*[45 ops]) + u_panda_joint3*(u_panda_joint1*[68 ops] + u_panda_joint3*[68 ops] + u_panda_joint5*[45 ops] + u_panda_joint6*[46 ops] + u_panda_joint2*[47 ops] + u_panda_joint4*[49 ops]) + u_panda_joint2*(u_panda_joint6*[46 ops] + u_panda_joint4*[52 ops] + u_panda_joint1*[67 ops] + u_panda_joint5*[38 ops] + u_panda_joint2*[67 ops] + u_panda_joint3*[47 ops]) + u_panda_joint1*(u_panda_joint1*[88 ops] + u_panda_joint2*[67 ops] + u_panda_joint5*[55 ops] + u_panda_joint6*[59 ops] + u_panda_joint4*[66 ops] + u_panda_joint3*[68 ops]) + u_panda_joint4*(u_panda_joint2*[52 ops] + u_panda_joint5*[42 ops] + u_panda_joint4*[66 ops] + u_panda_joint6*[46 ops] + u_panda_joint1*[66 ops] + u_panda_joint3*[49 ops])`
+/// - `panda_hand_tcp.ay = u_panda_joint5*(u_panda_joint6*[55 ops] + u_panda_joint4*[42 ops] + u_panda_joint1*[55 ops] + u_panda_joint2*[38 ops] + u_panda_joint3*[45 ops] + u_panda_joint5*[55 ops]) + u_panda_joint4*(u_panda_joint3*[49 ops] + u_panda_joint5*[42 ops] + u_panda_joint6*[46 ops] + u_panda_joint2*[52 ops] + u_panda_joint4*[66 ops] + u_panda_joint1*[66 ops]) + u_panda_joint6*(u_panda_joint4*[46 ops] + u_panda_joint3*[46 ops] + u_panda_joint2*[46 ops] + u_panda_joint5*[55 ops] + u_panda_joint1*[59 ops] + u_panda_joint6*[59 ops]) + u_panda_joint3*(u_panda_joint6*[46 ops] + u_panda_joint5*[45 ops] + u_panda_joint4*[49 ops] + u_panda_joint2*[47 ops] + u_panda_joint3*[68 ops] + u_panda_joint1*[68 ops]) + u_panda_joint2*(u_panda_joint6*[46 ops] + u_panda_joint2*[67 ops] + u_panda_joint1*[67 ops] + u_panda_joint4*[52 ops] + u_panda_joint5*[38 ops] + u_panda_joint3*[47 ops]) + u_panda_joint1*(u_panda_joint4*[66 ops] + u_panda_joint2*[67 ops] + u_panda_joint1*[88 ops] + u_panda_joint6*[59 ops] + u_panda_joint3*[68 ops] + u_panda_joint5*[55 ops])`
+/// - `panda_hand_tcp.az = u_panda_joint4*(u_panda_joint5*[27 ops] + u_panda_joint2*[47 ops] + u_panda_joint3*[30 ops] + u_panda_joint4*[47 ops] + u_panda_joint6*[35 ops]) + u_panda_joint2*(u_panda_joint4*[47 ops] + u_panda_joint5*[35 ops] + u_panda_joint3*[41 ops] + u_panda_joint6*[43 ops] + u_panda_joint2*[60 ops]) + u_panda_joint3*(u_panda_joint6*[30 ops] + u_panda_joint3*[41 ops] + u_panda_joint2*[41 ops] + u_panda_joint5*[25 ops] + u_panda_joint4*[30 ops]) + u_panda_joint5*(u_panda_joint6*[35 ops] + u_panda_joint5*[35 ops] + u_panda_joint2*[35 ops] + u_panda_joint3*[25 ops] + u_panda_joint4*[27 ops]) + u_panda_joint6*(u_panda_joint6*[43 ops] + u_panda_joint4*[35 ops] + u_panda_joint5*[35 ops] + u_panda_joint2*[43 ops] + u_panda_joint3*[30 ops])`
+/// - `panda_hand_tcp.alpha_x = u_panda_joint7*([48 ops]*[114 ops] + [48 ops]*[114 ops] + [114 ops]*[48 ops] + [114 ops]*[48 ops]) + u_panda_joint5*([48 ops]*[98 ops] + [34 ops]*[67 ops] + [114 ops]*[42 ops] + [48 ops]*[98 ops] + [31 ops]*[70 ops] + [42 ops]*[114 ops]) + u_panda_joint4*([48 ops]*[97 ops] + [40 ops]*[114 ops] + [97 ops]*[48 ops] + [34 ops]*[58 ops] + [70 ops]*[27 ops] + [114 ops]*[40 ops]) + u_panda_joint1*([48 ops]*[114 ops] + [114 ops]*[48 ops] + [34 ops]*[70 ops]) + u_panda_joint2*([114 ops]*[1 ops]*[40 ops] + [48 ops]*[114 ops] + [34 ops]*[70 ops] + [25 ops]*[70 ops]*[1 ops] + [40 ops]*[1 ops]*[114 ops] + [48 ops]*[114 ops]) + [2 more terms, 834 ops]`
+/// - `panda_hand_tcp.alpha_y = u_panda_joint5*(-([160 ops] + [159 ops]) - ([122 ops] + [111 ops]) - ([159 ops] + [160 ops])) + u_panda_joint4*(-([159 ops] + [140 ops]) - ([110 ops] + [98 ops]) - ([159 ops] + [140 ops])) + u_panda_joint1*(-[105 ops]*[25 ops] - [154 ops]*[40 ops] - [154 ops]*[40 ops]) + u_panda_joint7*(-([158 ops] + [180 ops]) - ([158 ops] + [180 ops])) + u_panda_joint3*(-([107 ops] + [93 ops]) - ([135 ops] + [156 ops]) - ([156 ops] + [135 ops])) + [2 more terms, 1104 ops]`
+/// - `panda_hand_tcp.alpha_z = u_panda_joint5*([48 ops]*[144 ops] + [34 ops]*[108 ops] + [154 ops]*[42 ops] + [105 ops]*[31 ops] + [144 ops]*[48 ops] + [154 ops]*[42 ops]) + u_panda_joint6*([154 ops]*[45 ops] + [160 ops]*[48 ops] + [48 ops]*[160 ops] + [105 ops]*[34 ops] + [154 ops]*[45 ops] + [105 ops]*[34 ops]) + u_panda_joint3*([48 ops]*[130 ops] + [48 ops]*[130 ops] + [34 ops]*[88 ops] + [105 ops]*[27 ops] + [154 ops]*[41 ops] + [154 ops]*[41 ops]) + u_panda_joint7*([154 ops]*[48 ops] + [154 ops]*[48 ops] + [48 ops]*[154 ops] + [48 ops]*[154 ops]) + u_panda_joint1*([154 ops]*[48 ops] + [34 ops]*[105 ops] + [48 ops]*[154 ops] + [105 ops]*[34 ops] + [48 ops]*[154 ops] + [154 ops]*[48 ops]) + [2 more terms, 1022 ops]`
 ///
 /// # Arguments
 /// - `t`: time

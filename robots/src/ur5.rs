@@ -748,37 +748,39 @@ fn solve_spd<const N: usize>(
 /// kg, kg m and kg m^2 for pairs of translational and rotational speeds. For a model with
 /// constraints it is the matrix of all its speeds before the constraints act.
 ///
-/// - `M[u_shoulder_pan_joint][u_shoulder_pan_joint]`: too large to print; see the code
-/// - `M[u_shoulder_pan_joint][u_shoulder_lift_joint]`: too large to print; see the code
-/// - `M[u_shoulder_pan_joint][u_elbow_joint]`: too large to print; see the code
-/// - `M[u_shoulder_pan_joint][u_wrist_1_joint]`: too large to print; see the code
-/// - `M[u_shoulder_pan_joint][u_wrist_2_joint]`: too large to print; see the code
-/// - `M[u_shoulder_pan_joint][u_wrist_3_joint]`: too large to print; see the code
-/// - `M[u_shoulder_lift_joint][u_shoulder_pan_joint]`: too large to print; see the code
-/// - `M[u_shoulder_lift_joint][u_shoulder_lift_joint]`: too large to print; see the code
-/// - `M[u_shoulder_lift_joint][u_elbow_joint]`: too large to print; see the code
-/// - `M[u_shoulder_lift_joint][u_wrist_1_joint]`: too large to print; see the code
+/// First levels (69 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `M[u_shoulder_pan_joint][u_shoulder_pan_joint] = 64621872977/400000000000 + (10971/25000)*(-[19 ops] + [20 ops])^2 + (12360828389/250000000000)*([8 ops] - [7 ops])^2 + (85682365727/5000000000000)*([32 ops] - [31 ops])^2 + (16911/500000)*(-[31 ops] + [32 ops])^2 + [13 more terms, 485 ops]`
+/// - `M[u_shoulder_pan_joint][u_shoulder_lift_joint] = ((1893/20000)*[30 ops] + (17/40)*[4 ops] + (1569/4000)*[12 ops] - (1893/20000)*[1 ops]*[29 ops])*(-5105243/200000000 - (3556947/200000000)*[29 ops]*[29 ops] + (3556947/200000000)*[53 ops] + (2249163/100000000)*[5 ops] - (2249163/100000000)*[4 ops]*[4 ops] + [2 more terms, 80 ops]) + (-3312023/20000000 + (1459143/10000000)*[5 ops] - (1459143/10000000)*[4 ops]*[4 ops])*((17/40)*[4 ops] + (1569/4000)*[12 ops]) + (111172755531/1000000000000)*(-[24 ops] + [25 ops])*sin(wrist_2_joint) + (-3312023/20000000 + (113367/1000000)*[38 ops] + (1459143/10000000)*[5 ops] - (1459143/10000000)*[4 ops]*[4 ops] - (113367/1000000)*[24 ops]*[24 ops])*((17/40)*[4 ops] + (1569/4000)*[12 ops]) + (320773071691/2500000000000)*cos(wrist_2_joint)*([25 ops] - [24 ops]) + [4 more terms, 116 ops]`
+/// - `M[u_shoulder_pan_joint][u_elbow_joint] = (-247247/800000 - (108927/400000)*[6 ops] + [6 ops])*([8 ops] - [3 ops] - [3 ops])/4 + (111172755531/1000000000000)*(-[24 ops] + [25 ops])*sin(wrist_2_joint) + (1569/4000)*(-3312023/20000000 + [6 ops] - (1459143/10000000)*[6 ops])*([8 ops] - [3 ops] - [3 ops]) + (320773071691/2500000000000)*cos(wrist_2_joint)*([25 ops] - [24 ops]) + (16911/500000)*sin(wrist_2_joint)*(-[31 ops] + [32 ops])*sin(wrist_3_joint) + [3 more terms, 247 ops]`
+/// - `M[u_shoulder_pan_joint][u_wrist_1_joint] = (-5105243/200000000 - (3556947/200000000)*[29 ops]*[29 ops] + (3556947/200000000)*[53 ops] + (2249163/100000000)*[5 ops] - (2249163/100000000)*[4 ops]*[4 ops] + [2 more terms, 80 ops])*((1893/20000)*[30 ops] - (1893/20000)*[1 ops]*[29 ops]) + (111172755531/1000000000000)*(-[24 ops] + [25 ops])*sin(wrist_2_joint) + (320773071691/2500000000000)*cos(wrist_2_joint)*([25 ops] - [24 ops]) + (16911/500000)*sin(wrist_2_joint)*(-[31 ops] + [32 ops])*sin(wrist_3_joint) + (85682365727/5000000000000)*sin(wrist_2_joint)*cos(wrist_3_joint)*([32 ops] - [31 ops])`
+/// - `M[u_shoulder_pan_joint][u_wrist_2_joint] = -(85682365727/5000000000000)*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))*sin(wrist_3_joint) + (10971/50000)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) + (16911/500000)*(-[31 ops] + [32 ops])*cos(wrist_3_joint)`
+/// - `M[u_shoulder_pan_joint][u_wrist_3_joint] = (85682365727/5000000000000)*(4.896588860146748e-12*(-[18 ops] + [18 ops]) - ([16 ops]*[1 ops] + [1 ops]*[16 ops]))`
+/// - `M[u_shoulder_lift_joint][u_shoulder_pan_joint] = ((1893/20000)*[30 ops] + (17/40)*[4 ops] + (1569/4000)*[12 ops] - (1893/20000)*[1 ops]*[29 ops])*(-5105243/200000000 - (3556947/200000000)*[29 ops]*[29 ops] + (3556947/200000000)*[53 ops] + (2249163/100000000)*[5 ops] - (2249163/100000000)*[4 ops]*[4 ops] + [2 more terms, 80 ops]) + (-3312023/20000000 + (1459143/10000000)*[5 ops] - (1459143/10000000)*[4 ops]*[4 ops])*((17/40)*[4 ops] + (1569/4000)*[12 ops]) + (111172755531/1000000000000)*(-[24 ops] + [25 ops])*sin(wrist_2_joint) + (-3312023/20000000 + (113367/1000000)*[38 ops] + (1459143/10000000)*[5 ops] - (1459143/10000000)*[4 ops]*[4 ops] - (113367/1000000)*[24 ops]*[24 ops])*((17/40)*[4 ops] + (1569/4000)*[12 ops]) + (320773071691/2500000000000)*cos(wrist_2_joint)*([25 ops] - [24 ops]) + [4 more terms, 116 ops]`
+/// - `M[u_shoulder_lift_joint][u_shoulder_lift_joint] = 1045517944997/1000000000000 + (4138386659/8000000000)*sin(elbow_joint)^2 + (320773071691/2500000000000)*cos(wrist_2_joint)^2 + (-(2948151/40000000)*sin(elbow_joint) - (3556947/200000000)*[1 ops]*[16 ops] + (3556947/200000000)*[17 ops])*(-(1569/4000)*sin(elbow_joint) + (1893/20000)*[17 ops] - (1893/20000)*[1 ops]*[16 ops]) + (111172755531/1000000000000)*sin(wrist_2_joint)^2 + [5 more terms, 73 ops]`
+/// - `M[u_shoulder_lift_joint][u_elbow_joint] = 160616069087/1000000000000 + (4138386659/8000000000)*sin(elbow_joint)^2 + (320773071691/2500000000000)*cos(wrist_2_joint)^2 + (-(2948151/40000000)*sin(elbow_joint) - (3556947/200000000)*[1 ops]*[16 ops] + (3556947/200000000)*[17 ops])*(-(1569/4000)*sin(elbow_joint) + (1893/20000)*[17 ops] - (1893/20000)*[1 ops]*[16 ops]) + (111172755531/1000000000000)*sin(wrist_2_joint)^2 + [5 more terms, 69 ops]`
+/// - `M[u_shoulder_lift_joint][u_wrist_1_joint] = 111172755531/1000000000000 + (320773071691/2500000000000)*cos(wrist_2_joint)^2 + ((1893/20000)*[17 ops] - (1893/20000)*[1 ops]*[16 ops])*(-(2948151/40000000)*sin(elbow_joint) - (3556947/200000000)*[1 ops]*[16 ops] + (3556947/200000000)*[17 ops]) + (111172755531/1000000000000)*sin(wrist_2_joint)^2 + (85682365727/5000000000000)*sin(wrist_2_joint)^2*cos(wrist_3_joint)^2 + [2 more terms, 48 ops]`
 /// - `M[u_shoulder_lift_joint][u_wrist_2_joint] = (83427634273/5000000000000)*sin(wrist_2_joint)*cos(wrist_3_joint)*sin(wrist_3_joint)`
 /// - `M[u_shoulder_lift_joint][u_wrist_3_joint] = (85682365727/5000000000000)*cos(wrist_2_joint)`
-/// - `M[u_elbow_joint][u_shoulder_pan_joint]`: too large to print; see the code
-/// - `M[u_elbow_joint][u_shoulder_lift_joint]`: too large to print; see the code
-/// - `M[u_elbow_joint][u_elbow_joint]`: too large to print; see the code
-/// - `M[u_elbow_joint][u_wrist_1_joint]`: too large to print; see the code
+/// - `M[u_elbow_joint][u_shoulder_pan_joint] = (-247247/800000 - (108927/400000)*[6 ops] + [6 ops])*([8 ops] - [3 ops] - [3 ops])/4 + (111172755531/1000000000000)*(-[24 ops] + [25 ops])*sin(wrist_2_joint) + (1569/4000)*(-3312023/20000000 + [6 ops] - (1459143/10000000)*[6 ops])*([8 ops] - [3 ops] - [3 ops]) + (320773071691/2500000000000)*cos(wrist_2_joint)*([25 ops] - [24 ops]) + (16911/500000)*sin(wrist_2_joint)*(-[31 ops] + [32 ops])*sin(wrist_3_joint) + [3 more terms, 247 ops]`
+/// - `M[u_elbow_joint][u_shoulder_lift_joint] = 160616069087/1000000000000 + (4138386659/8000000000)*sin(elbow_joint)^2 + (320773071691/2500000000000)*cos(wrist_2_joint)^2 + (-(2948151/40000000)*sin(elbow_joint) - (3556947/200000000)*[1 ops]*[16 ops] + (3556947/200000000)*[17 ops])*(-(1569/4000)*sin(elbow_joint) + (1893/20000)*[17 ops] - (1893/20000)*[1 ops]*[16 ops]) + (111172755531/1000000000000)*sin(wrist_2_joint)^2 + [5 more terms, 69 ops]`
+/// - `M[u_elbow_joint][u_elbow_joint] = 338957200731/500000000000 + (2948151/40000000 + (3556947/200000000)*[8 ops] - (3556947/200000000)*[7 ops]*[1 ops])*(1569/4000 - (1893/20000)*[7 ops]*[1 ops] + (1893/20000)*[8 ops]) + (320773071691/2500000000000)*cos(wrist_2_joint)^2 + (111172755531/1000000000000)*sin(wrist_2_joint)^2 + (85682365727/5000000000000)*sin(wrist_2_joint)^2*cos(wrist_3_joint)^2 + [2 more terms, 29 ops]`
+/// - `M[u_elbow_joint][u_wrist_1_joint] = 111172755531/1000000000000 + (320773071691/2500000000000)*cos(wrist_2_joint)^2 + (111172755531/1000000000000)*sin(wrist_2_joint)^2 + (85682365727/5000000000000)*sin(wrist_2_joint)^2*cos(wrist_3_joint)^2 + (2948151/40000000 + (3556947/200000000)*[8 ops] - (3556947/200000000)*[7 ops]*[1 ops])*(-(1893/20000)*[7 ops]*[1 ops] + (1893/20000)*[8 ops]) + [2 more terms, 29 ops]`
 /// - `M[u_elbow_joint][u_wrist_2_joint] = (83427634273/5000000000000)*sin(wrist_2_joint)*cos(wrist_3_joint)*sin(wrist_3_joint)`
 /// - `M[u_elbow_joint][u_wrist_3_joint] = (85682365727/5000000000000)*cos(wrist_2_joint)`
-/// - `M[u_wrist_1_joint][u_shoulder_pan_joint]`: too large to print; see the code
-/// - `M[u_wrist_1_joint][u_shoulder_lift_joint]`: too large to print; see the code
-/// - `M[u_wrist_1_joint][u_elbow_joint]`: too large to print; see the code
+/// - `M[u_wrist_1_joint][u_shoulder_pan_joint] = (-5105243/200000000 - (3556947/200000000)*[29 ops]*[29 ops] + (3556947/200000000)*[53 ops] + (2249163/100000000)*[5 ops] - (2249163/100000000)*[4 ops]*[4 ops] + [2 more terms, 80 ops])*((1893/20000)*[30 ops] - (1893/20000)*[1 ops]*[29 ops]) + (111172755531/1000000000000)*(-[24 ops] + [25 ops])*sin(wrist_2_joint) + (320773071691/2500000000000)*cos(wrist_2_joint)*([25 ops] - [24 ops]) + (16911/500000)*sin(wrist_2_joint)*(-[31 ops] + [32 ops])*sin(wrist_3_joint) + (85682365727/5000000000000)*sin(wrist_2_joint)*cos(wrist_3_joint)*([32 ops] - [31 ops])`
+/// - `M[u_wrist_1_joint][u_shoulder_lift_joint] = 111172755531/1000000000000 + (320773071691/2500000000000)*cos(wrist_2_joint)^2 + ((1893/20000)*[17 ops] - (1893/20000)*[1 ops]*[16 ops])*(-(2948151/40000000)*sin(elbow_joint) - (3556947/200000000)*[1 ops]*[16 ops] + (3556947/200000000)*[17 ops]) + (111172755531/1000000000000)*sin(wrist_2_joint)^2 + (85682365727/5000000000000)*sin(wrist_2_joint)^2*cos(wrist_3_joint)^2 + [2 more terms, 48 ops]`
+/// - `M[u_wrist_1_joint][u_elbow_joint] = 111172755531/1000000000000 + (320773071691/2500000000000)*cos(wrist_2_joint)^2 + (111172755531/1000000000000)*sin(wrist_2_joint)^2 + (85682365727/5000000000000)*sin(wrist_2_joint)^2*cos(wrist_3_joint)^2 + (2948151/40000000 + (3556947/200000000)*[8 ops] - (3556947/200000000)*[7 ops]*[1 ops])*(-(1893/20000)*[7 ops]*[1 ops] + (1893/20000)*[8 ops]) + [2 more terms, 29 ops]`
 /// - `M[u_wrist_1_joint][u_wrist_1_joint] = 111172755531/1000000000000 + (90284864559/800000000000)*sin(wrist_2_joint)^2 + (2599851076883/20000000000000)*cos(wrist_2_joint)^2 + (85682365727/5000000000000)*sin(wrist_2_joint)^2*cos(wrist_3_joint)^2 + (16911/500000)*sin(wrist_2_joint)^2*sin(wrist_3_joint)^2`
 /// - `M[u_wrist_1_joint][u_wrist_2_joint] = (83427634273/5000000000000)*sin(wrist_2_joint)*cos(wrist_3_joint)*sin(wrist_3_joint)`
 /// - `M[u_wrist_1_joint][u_wrist_3_joint] = (85682365727/5000000000000)*cos(wrist_2_joint)`
-/// - `M[u_wrist_2_joint][u_shoulder_pan_joint]`: too large to print; see the code
+/// - `M[u_wrist_2_joint][u_shoulder_pan_joint] = -(85682365727/5000000000000)*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))*sin(wrist_3_joint) + (10971/50000)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) + (16911/500000)*(-[31 ops] + [32 ops])*cos(wrist_3_joint)`
 /// - `M[u_wrist_2_joint][u_shoulder_lift_joint] = (83427634273/5000000000000)*sin(wrist_2_joint)*cos(wrist_3_joint)*sin(wrist_3_joint)`
 /// - `M[u_wrist_2_joint][u_elbow_joint] = (83427634273/5000000000000)*sin(wrist_2_joint)*cos(wrist_3_joint)*sin(wrist_3_joint)`
 /// - `M[u_wrist_2_joint][u_wrist_1_joint] = (83427634273/5000000000000)*sin(wrist_2_joint)*cos(wrist_3_joint)*sin(wrist_3_joint)`
 /// - `M[u_wrist_2_joint][u_wrist_2_joint] = 10971/50000 + (16911/500000)*cos(wrist_3_joint)^2 + (85682365727/5000000000000)*sin(wrist_3_joint)^2`
 /// - `M[u_wrist_2_joint][u_wrist_3_joint] = 0`
-/// - `M[u_wrist_3_joint][u_shoulder_pan_joint]`: too large to print; see the code
+/// - `M[u_wrist_3_joint][u_shoulder_pan_joint] = (85682365727/5000000000000)*(4.896588860146748e-12*(-[18 ops] + [18 ops]) - ([16 ops]*[1 ops] + [1 ops]*[16 ops]))`
 /// - `M[u_wrist_3_joint][u_shoulder_lift_joint] = (85682365727/5000000000000)*cos(wrist_2_joint)`
 /// - `M[u_wrist_3_joint][u_elbow_joint] = (85682365727/5000000000000)*cos(wrist_2_joint)`
 /// - `M[u_wrist_3_joint][u_wrist_1_joint] = (85682365727/5000000000000)*cos(wrist_2_joint)`
@@ -1025,12 +1027,14 @@ pub fn mass_matrix(
 /// so that `mass_matrix * u' + bias = inverse_dynamics`. Units of the generalized forces (N
 /// for a translational speed, N m for a rotational one).
 ///
-/// - `bias_u_shoulder_pan_joint`: too large to print; see the code
-/// - `bias_u_shoulder_lift_joint`: too large to print; see the code
-/// - `bias_u_elbow_joint`: too large to print; see the code
-/// - `bias_u_wrist_1_joint`: too large to print; see the code
-/// - `bias_u_wrist_2_joint`: too large to print; see the code
-/// - `bias_u_wrist_3_joint`: too large to print; see the code
+/// First levels (105 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `bias_u_shoulder_pan_joint = (-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops])*((111172755531/1000000000000)*[105 ops] + (108247244469/1000000000000)*[58 ops]) + (-3312023/20000000 + (113367/1000000)*[38 ops] + (1459143/10000000)*[5 ops] - (1459143/10000000)*[4 ops]*[4 ops] - (113367/1000000)*[24 ops]*[24 ops])*([20 ops]*[12 ops] + [21 ops]*[4 ops] + [24 ops]*[74 ops] + (17/40)*[10 ops] + [24 ops]*[61 ops] + (1569/4000)*[21 ops]) + (-3312023/20000000 + (1459143/10000000)*[5 ops] - (1459143/10000000)*[4 ops]*[4 ops])*([20 ops]*[12 ops] + [21 ops]*[4 ops] + (17/40)*[10 ops] + (1569/4000)*[21 ops]) + (u_shoulder_pan_joint*[4 ops]*[8 ops] - (17/40)*u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops] - (1569/4000)*u_shoulder_pan_joint*u_shoulder_lift_joint*[12 ops] - (2717/20000)*u_shoulder_pan_joint^2 + (1569/4000)*[15 ops] + [2 more terms, 25 ops])*(-(20723/40000)*(-[1 ops] - [2 ops]) - (1912611/4000000)*([8 ops] - [7 ops])) + (16911/500000)*(-[30 ops] - [30 ops] + [40 ops] + [28 ops] + [30 ops] + [3 more terms, 113 ops])*(-[31 ops] + [32 ops]) + [15 more terms, 1655 ops]`
+/// - `bias_u_shoulder_lift_joint = (31943/400000 + (3556947/200000000)*[17 ops] - (3556947/200000000)*[16 ops]*[1 ops] + (2948151/40000000)*[1 ops])*((1569/4000)*[19 ops] + (17/40)*[9 ops] + [71 ops]*[11 ops] + [74 ops]*[11 ops] + [136 ops]*[16 ops] + [3 more terms, 203 ops]) - (1912611/4000000)*sin(elbow_joint)*(-(17/40)*u_shoulder_pan_joint^2*[4 ops]^2 - (1569/4000)*u_shoulder_pan_joint^2*[12 ops]*[12 ops]*[1 ops] - (1197/10000)*u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops] + [20 ops]*[1 ops] - u_shoulder_lift_joint*[8 ops]) + sin(wrist_2_joint)*cos(wrist_3_joint)*((83427634273/5000000000000)*[80 ops] + (85682365727/5000000000000)*[172 ops]) - (1912611/4000000)*(-(17/40)*u_shoulder_pan_joint^2*[4 ops]^2 - (1569/4000)*u_shoulder_pan_joint^2*[12 ops]*[12 ops]*[1 ops] + [61 ops]*[11 ops] + [11 ops]*[74 ops] - (1197/10000)*u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops] + [2 more terms, 32 ops])*sin(elbow_joint) + sin(wrist_2_joint)*((111172755531/1000000000000)*[105 ops] + (108247244469/1000000000000)*[58 ops]) + [12 more terms, 1243 ops]`
+/// - `bias_u_elbow_joint = (1912611/4000000)*([4 ops]*[74 ops] + [61 ops]*[4 ops] - [21 ops]*[1 ops] + (1569/4000)*[18 ops] + (17/40)*[11 ops]) + (91/160)*([18 ops]/4 - [21 ops]*[1 ops] + (17/40)*[11 ops]) + ([4 ops]*[74 ops] + [61 ops]*[4 ops] + (17/40)*[11 ops] + [136 ops]*[7 ops] + [71 ops]*[4 ops] + [4 more terms, 163 ops])*((3556947/200000000)*[8 ops] - (3556947/200000000)*[1 ops]*[7 ops]) + sin(wrist_2_joint)*cos(wrist_3_joint)*((83427634273/5000000000000)*[80 ops] + (85682365727/5000000000000)*[172 ops]) + sin(wrist_2_joint)*((111172755531/1000000000000)*[105 ops] + (108247244469/1000000000000)*[58 ops]) + [8 more terms, 970 ops]`
+/// - `bias_u_wrist_1_joint = sin(wrist_2_joint)*cos(wrist_3_joint)*((83427634273/5000000000000)*[80 ops] + (85682365727/5000000000000)*[172 ops]) + sin(wrist_2_joint)*((111172755531/1000000000000)*[105 ops] + (108247244469/1000000000000)*[58 ops]) + (16911/500000)*(-[30 ops] - [30 ops] + [40 ops] + [28 ops] + [30 ops] + [3 more terms, 113 ops])*sin(wrist_2_joint)*sin(wrist_3_joint) - (108247244469/1000000000000)*u_shoulder_pan_joint^2*(4.896588860146748e-12*[19 ops] - ([13 ops] + [13 ops]))*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) - (-(3489365007/20000000000)*(-[24 ops] + [25 ops])*cos(wrist_2_joint) + (3489365007/20000000000)*[1 ops]*[29 ops]) + [4 more terms, 832 ops]`
+/// - `bias_u_wrist_2_joint = -((83427634273/5000000000000)*[80 ops] + (85682365727/5000000000000)*[172 ops])*sin(wrist_3_joint) + (10971/50000)*(u_shoulder_pan_joint*u_elbow_joint*[12 ops]*[4 ops] - u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[11 ops] + u_shoulder_pan_joint*u_wrist_1_joint*[24 ops] - u_shoulder_pan_joint*u_elbow_joint*[12 ops]*[4 ops] + u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[11 ops]) + (16911/500000)*(-[30 ops] - [30 ops] + [40 ops] + [28 ops] + [30 ops] + [3 more terms, 113 ops])*cos(wrist_3_joint)`
+/// - `bias_u_wrist_3_joint = (85682365727/5000000000000)*(-u_shoulder_pan_joint*u_elbow_joint*[7 ops]*[12 ops] + u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[16 ops] + u_shoulder_pan_joint*u_elbow_joint*[7 ops]*[12 ops] - u_wrist_2_joint*[37 ops] - u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[16 ops] + u_shoulder_pan_joint*u_wrist_1_joint*[1 ops]*[24 ops]) - (83427634273/5000000000000)*(-u_wrist_2_joint*[1 ops] + u_wrist_1_joint*[1 ops]*[1 ops] + u_shoulder_lift_joint*[1 ops]*[1 ops] + u_elbow_joint*[1 ops]*[1 ops] + u_shoulder_pan_joint*[36 ops])*(u_shoulder_lift_joint*[1 ops]*[1 ops] + u_shoulder_pan_joint*[36 ops] + u_elbow_joint*[1 ops]*[1 ops] + u_wrist_2_joint*[1 ops] + u_wrist_1_joint*[1 ops]*[1 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -1445,9 +1449,21 @@ pub fn bias(
 /// configuration still (gravity, and any spring or other load that acts at rest).
 ///
 /// - `g_u_shoulder_pan_joint = 0`
-/// - `g_u_shoulder_lift_joint`: too large to print; see the code
-/// - `g_u_elbow_joint`: too large to print; see the code
-/// - `g_u_wrist_1_joint`: too large to print; see the code
+/// - `s_1 = -cos(shoulder_lift_joint) - 4.896588860146748e-12*sin(shoulder_lift_joint)`
+/// - `s_2 = 4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint)`
+/// - `s_3 = -cos(wrist_2_joint)*sin(wrist_1_joint) + 4.896588860146748e-12*cos(wrist_1_joint)*cos(wrist_2_joint)`
+/// - `s_4 = -4.896588860146748e-12*cos(wrist_2_joint)*sin(wrist_1_joint) - cos(wrist_1_joint)*cos(wrist_2_joint)`
+/// - `s_5 = -s_3*sin(elbow_joint) + s_4*cos(elbow_joint)`
+/// - `s_6 = 4.896588860146748e-12*sin(wrist_2_joint)*sin(wrist_1_joint) + cos(wrist_1_joint)*sin(wrist_2_joint)`
+/// - `s_7 = -4.896588860146748e-12*cos(wrist_1_joint)*sin(wrist_2_joint) + sin(wrist_2_joint)*sin(wrist_1_joint)`
+/// - `s_8 = s_6*cos(elbow_joint) - s_7*sin(elbow_joint)`
+/// - `s_9 = s_6*sin(elbow_joint) + s_7*cos(elbow_joint)`
+/// - `s_10 = s_4*sin(elbow_joint) + s_3*cos(elbow_joint)`
+/// - `g_u_shoulder_lift_joint = (57634731/2500000)*s_1 + (1195839/50000)*(17/40 + (1569/4000)*[1 ops])*s_1 + (89271/4000)*s_1*(17/40 + [1 ops]/4) + (1843299/1000000)*s_2*(-(1569/4000)*sin(elbow_joint) + (1893/20000)*[2 ops] - (1893/20000)*[1 ops]*s_8) - (2992158891/200000000)*s_2*sin(elbow_joint) + (1843299/1000000)*s_1*(17/40 - (1893/20000)*s_9*[1 ops] + (1893/20000)*[2 ops] + (1569/4000)*[1 ops])` (38 ops)
+/// - `s_11 = -sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)`
+/// - `s_12 = 4.896588860146748e-12*(-sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint)) - s_11`
+/// - `g_u_elbow_joint = (2992158891/200000000)*s_12 + (1843299/1000000)*(4.896588860146748e-12*s_11 - (sin(shoulder_lift_joint)*cos(elbow_joint) + cos(shoulder_lift_joint)*sin(elbow_joint)))*(-(1893/20000)*sin(wrist_2_joint)*s_6 + (1893/20000)*cos(wrist_2_joint)*s_4) + (1843299/1000000)*s_12*(1569/4000 - (1893/20000)*s_7*sin(wrist_2_joint) + (1893/20000)*cos(wrist_2_joint)*s_3)`
+/// - `g_u_wrist_1_joint = (3489365007/20000000000)*(-(sin(shoulder_lift_joint)*s_5 + cos(shoulder_lift_joint)*s_10) + 4.896588860146748e-12*(s_5*cos(shoulder_lift_joint) - sin(shoulder_lift_joint)*s_10))*cos(wrist_2_joint) - (3489365007/20000000000)*sin(wrist_2_joint)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*s_9 + cos(shoulder_lift_joint)*s_8) - (s_9*cos(shoulder_lift_joint) + sin(shoulder_lift_joint)*s_8))`
 /// - `g_u_wrist_2_joint = 0`
 /// - `g_u_wrist_3_joint = 0`
 ///
@@ -1518,12 +1534,14 @@ pub fn gravity(
 /// `u_dot` at the state `(q, u)`: `w = M(q) u' + C(q, u) u + g(q)`. Each input is the
 /// generalized force of its own speed (a joint's torque in N m, or force in N).
 ///
-/// - `tau_shoulder_pan_joint`: too large to print; see the code
-/// - `tau_shoulder_lift_joint`: too large to print; see the code
-/// - `tau_elbow_joint`: too large to print; see the code
-/// - `tau_wrist_1_joint`: too large to print; see the code
-/// - `tau_wrist_2_joint`: too large to print; see the code
-/// - `tau_wrist_3_joint`: too large to print; see the code
+/// First levels (132 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `tau_shoulder_pan_joint = (-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops])*((111172755531/1000000000000)*[105 ops] + (108247244469/1000000000000)*[58 ops]) + u_wrist_2_joint'*(-(85682365727/5000000000000)*[36 ops]*[1 ops] + (10971/50000)*[24 ops] + (16911/500000)*[37 ops]) + u_shoulder_pan_joint'*(64621872977/400000000000 + (10971/25000)*[25 ops] + (12360828389/250000000000)*[13 ops] + (85682365727/5000000000000)*[37 ops] + (16911/500000)*[37 ops] + [13 more terms, 485 ops]) + (-3312023/20000000 + (113367/1000000)*[38 ops] + (1459143/10000000)*[5 ops] - (1459143/10000000)*[4 ops]*[4 ops] - (113367/1000000)*[24 ops]*[24 ops])*([20 ops]*[12 ops] + [21 ops]*[4 ops] + [24 ops]*[74 ops] + (17/40)*[10 ops] + [24 ops]*[61 ops] + (1569/4000)*[21 ops]) + (-3312023/20000000 + (1459143/10000000)*[5 ops] - (1459143/10000000)*[4 ops]*[4 ops])*([20 ops]*[12 ops] + [21 ops]*[4 ops] + (17/40)*[10 ops] + (1569/4000)*[21 ops]) + [21 more terms, 2587 ops]`
+/// - `tau_shoulder_lift_joint = u_shoulder_pan_joint'*([71 ops]*[118 ops] + [13 ops]*[17 ops] + (111172755531/1000000000000)*[31 ops] + [60 ops]*[17 ops] + (320773071691/2500000000000)*[31 ops] + [4 more terms, 116 ops]) + u_shoulder_lift_joint'*(1045517944997/1000000000000 + (4138386659/8000000000)*[2 ops] + (320773071691/2500000000000)*[2 ops] + [35 ops]*[35 ops] + (111172755531/1000000000000)*[2 ops] + [5 more terms, 73 ops]) + (31943/400000 + (3556947/200000000)*[17 ops] - (3556947/200000000)*[16 ops]*[1 ops] + (2948151/40000000)*[1 ops])*((1569/4000)*[19 ops] + (17/40)*[9 ops] + [71 ops]*[11 ops] + [74 ops]*[11 ops] + [136 ops]*[16 ops] + [3 more terms, 203 ops]) - (1912611/4000000)*sin(elbow_joint)*(-(17/40)*u_shoulder_pan_joint^2*[4 ops]^2 - (1569/4000)*u_shoulder_pan_joint^2*[12 ops]*[12 ops]*[1 ops] - (1197/10000)*u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops] + [20 ops]*[1 ops] - u_shoulder_lift_joint*[8 ops]) + sin(wrist_2_joint)*cos(wrist_3_joint)*((83427634273/5000000000000)*[80 ops] + (85682365727/5000000000000)*[172 ops]) + [18 more terms, 1698 ops]`
+/// - `tau_elbow_joint = (1912611/4000000)*([4 ops]*[74 ops] + [61 ops]*[4 ops] - [21 ops]*[1 ops] + (1569/4000)*[18 ops] + (17/40)*[11 ops]) + (91/160)*([18 ops]/4 - [21 ops]*[1 ops] + (17/40)*[11 ops]) + ([4 ops]*[74 ops] + [61 ops]*[4 ops] + (17/40)*[11 ops] + [136 ops]*[7 ops] + [71 ops]*[4 ops] + [4 more terms, 163 ops])*((3556947/200000000)*[8 ops] - (3556947/200000000)*[1 ops]*[7 ops]) + sin(wrist_2_joint)*cos(wrist_3_joint)*((83427634273/5000000000000)*[80 ops] + (85682365727/5000000000000)*[172 ops]) + u_shoulder_pan_joint'*([24 ops]/4 + (111172755531/1000000000000)*[31 ops] + (1569/4000)*[24 ops] + (320773071691/2500000000000)*[31 ops] + (16911/500000)*[39 ops] + [3 more terms, 247 ops]) + [14 more terms, 1314 ops]`
+/// - `tau_wrist_1_joint = u_shoulder_lift_joint'*(111172755531/1000000000000 + (320773071691/2500000000000)*[2 ops] + [33 ops]*[35 ops] + (111172755531/1000000000000)*[2 ops] + (85682365727/5000000000000)*[5 ops] + [2 more terms, 48 ops]) + sin(wrist_2_joint)*cos(wrist_3_joint)*((83427634273/5000000000000)*[80 ops] + (85682365727/5000000000000)*[172 ops]) + u_shoulder_pan_joint'*([118 ops]*[57 ops] + (111172755531/1000000000000)*[31 ops] + (320773071691/2500000000000)*[31 ops] + (16911/500000)*[39 ops] + (85682365727/5000000000000)*[39 ops]) + sin(wrist_2_joint)*((111172755531/1000000000000)*[105 ops] + (108247244469/1000000000000)*[58 ops]) + (16911/500000)*(-[30 ops] - [30 ops] + [40 ops] + [28 ops] + [30 ops] + [3 more terms, 113 ops])*sin(wrist_2_joint)*sin(wrist_3_joint) + [10 more terms, 1027 ops]`
+/// - `tau_wrist_2_joint = (83427634273/5000000000000)*u_elbow_joint'*sin(wrist_2_joint)*cos(wrist_3_joint)*sin(wrist_3_joint) - ((83427634273/5000000000000)*[80 ops] + (85682365727/5000000000000)*[172 ops])*sin(wrist_3_joint) + u_wrist_2_joint'*(10971/50000 + (16911/500000)*[2 ops] + (85682365727/5000000000000)*[2 ops]) + (83427634273/5000000000000)*u_shoulder_lift_joint'*sin(wrist_2_joint)*cos(wrist_3_joint)*sin(wrist_3_joint) + (83427634273/5000000000000)*u_wrist_1_joint'*sin(wrist_2_joint)*cos(wrist_3_joint)*sin(wrist_3_joint) + [3 more terms, 329 ops]`
+/// - `tau_wrist_3_joint = (85682365727/5000000000000)*u_wrist_1_joint'*cos(wrist_2_joint) + (85682365727/5000000000000)*u_elbow_joint'*cos(wrist_2_joint) + (85682365727/5000000000000)*(-u_shoulder_pan_joint*u_elbow_joint*[7 ops]*[12 ops] + u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[16 ops] + u_shoulder_pan_joint*u_elbow_joint*[7 ops]*[12 ops] - u_wrist_2_joint*[37 ops] - u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[16 ops] + u_shoulder_pan_joint*u_wrist_1_joint*[1 ops]*[24 ops]) + (85682365727/5000000000000)*u_wrist_3_joint' - (83427634273/5000000000000)*(-u_wrist_2_joint*[1 ops] + u_wrist_1_joint*[1 ops]*[1 ops] + u_shoulder_lift_joint*[1 ops]*[1 ops] + u_elbow_joint*[1 ops]*[1 ops] + u_shoulder_pan_joint*[36 ops])*(u_shoulder_lift_joint*[1 ops]*[1 ops] + u_shoulder_pan_joint*[36 ops] + u_elbow_joint*[1 ops]*[1 ops] + u_wrist_2_joint*[1 ops] + u_wrist_1_joint*[1 ops]*[1 ops]) + [2 more terms, 36 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -2052,6 +2070,8 @@ pub fn inverse_dynamics(
 /// columns are the frame's axes in inertial coordinates, `x_world = R x_frame`), as
 /// Pinocchio's `oMf[frame].translation` and `.rotation`.
 ///
+/// First levels (104 named quantities left out; `ClosedForms` prints them all):
+///
 /// - `world.x = 0`
 /// - `world.y = 0`
 /// - `world.z = 0`
@@ -2100,7 +2120,7 @@ pub fn inverse_dynamics(
 /// - `shoulder_link.R20 = 0`
 /// - `shoulder_link.R21 = 0`
 /// - `shoulder_link.R22 = 1`
-/// - `upper_arm_link.x = -((2717/20000)*sin(shoulder_pan_joint))`
+/// - `upper_arm_link.x = -(2717/20000)*sin(shoulder_pan_joint)`
 /// - `upper_arm_link.y = (2717/20000)*cos(shoulder_pan_joint)`
 /// - `upper_arm_link.z = 89159/1000000`
 /// - `upper_arm_link.R00 = (4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))*cos(shoulder_pan_joint)`
@@ -2112,78 +2132,78 @@ pub fn inverse_dynamics(
 /// - `upper_arm_link.R20 = -cos(shoulder_lift_joint) - 4.896588860146748e-12*sin(shoulder_lift_joint)`
 /// - `upper_arm_link.R21 = 0`
 /// - `upper_arm_link.R22 = 4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint)`
-/// - `forearm_link.x = (17/40)*cos(shoulder_pan_joint)*(4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint)) - (323/20000)*sin(shoulder_pan_joint)`
-/// - `forearm_link.y = (17/40)*(4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) + (323/20000)*cos(shoulder_pan_joint)`
-/// - `forearm_link.z = 89159/1000000 + (17/40)*(4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))`
-/// - `forearm_link.R00 = (4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*cos(shoulder_pan_joint)`
+/// - `forearm_link.x = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) - (323/20000)*sin(shoulder_pan_joint)`
+/// - `forearm_link.y = (17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (323/20000)*cos(shoulder_pan_joint)`
+/// - `forearm_link.z = 89159/1000000 + (17/40)*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))`
+/// - `forearm_link.R00 = (4.896588860146748e-12*(-[3 ops] + [3 ops]) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*cos(shoulder_pan_joint)`
 /// - `forearm_link.R01 = -sin(shoulder_pan_joint)`
-/// - `forearm_link.R02 = cos(shoulder_pan_joint)*(-sin(shoulder_lift_joint)*sin(elbow_joint) + 4.896588860146748e-12*(sin(shoulder_lift_joint)*cos(elbow_joint) + cos(shoulder_lift_joint)*sin(elbow_joint)) + cos(shoulder_lift_joint)*cos(elbow_joint))`
-/// - `forearm_link.R10 = (4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*sin(shoulder_pan_joint)`
+/// - `forearm_link.R02 = cos(shoulder_pan_joint)*(-sin(shoulder_lift_joint)*sin(elbow_joint) + 4.896588860146748e-12*([3 ops] + [3 ops]) + cos(shoulder_lift_joint)*cos(elbow_joint))`
+/// - `forearm_link.R10 = (4.896588860146748e-12*(-[3 ops] + [3 ops]) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*sin(shoulder_pan_joint)`
 /// - `forearm_link.R11 = cos(shoulder_pan_joint)`
-/// - `forearm_link.R12 = sin(shoulder_pan_joint)*(-sin(shoulder_lift_joint)*sin(elbow_joint) + 4.896588860146748e-12*(sin(shoulder_lift_joint)*cos(elbow_joint) + cos(shoulder_lift_joint)*sin(elbow_joint)) + cos(shoulder_lift_joint)*cos(elbow_joint))`
-/// - `forearm_link.R20 = 4.896588860146748e-12*(-sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint)) - (-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint))`
+/// - `forearm_link.R12 = sin(shoulder_pan_joint)*(-sin(shoulder_lift_joint)*sin(elbow_joint) + 4.896588860146748e-12*([3 ops] + [3 ops]) + cos(shoulder_lift_joint)*cos(elbow_joint))`
+/// - `forearm_link.R20 = 4.896588860146748e-12*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint))`
 /// - `forearm_link.R21 = 0`
-/// - `forearm_link.R22 = 4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - (sin(shoulder_lift_joint)*cos(elbow_joint) + cos(shoulder_lift_joint)*sin(elbow_joint))`
-/// - `wrist_1_link.x`: too large to print; see the code
-/// - `wrist_1_link.y`: too large to print; see the code
-/// - `wrist_1_link.z`: too large to print; see the code
-/// - `wrist_1_link.R00`: too large to print; see the code
+/// - `forearm_link.R22 = 4.896588860146748e-12*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (sin(shoulder_lift_joint)*cos(elbow_joint) + cos(shoulder_lift_joint)*sin(elbow_joint))`
+/// - `wrist_1_link.x = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*cos(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops]) - (323/20000)*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.y = (17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (323/20000)*cos(shoulder_pan_joint) + (1569/4000)*sin(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops])`
+/// - `wrist_1_link.z = 89159/1000000 + (17/40)*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint)) + (1569/4000)*(4.896588860146748e-12*[7 ops] - ([3 ops] + [3 ops]))`
+/// - `wrist_1_link.R00 = (cos(shoulder_lift_joint)*([6 ops] - [6 ops]) + 4.896588860146748e-12*([13 ops] + [13 ops]) - sin(shoulder_lift_joint)*([6 ops] + [6 ops]))*cos(shoulder_pan_joint)`
 /// - `wrist_1_link.R01 = -sin(shoulder_pan_joint)`
-/// - `wrist_1_link.R02`: too large to print; see the code
-/// - `wrist_1_link.R10`: too large to print; see the code
+/// - `wrist_1_link.R02 = (-sin(shoulder_lift_joint)*([6 ops] + [6 ops]) + 4.896588860146748e-12*([13 ops] + [13 ops]) + ([6 ops] - [6 ops])*cos(shoulder_lift_joint))*cos(shoulder_pan_joint)`
+/// - `wrist_1_link.R10 = (cos(shoulder_lift_joint)*([6 ops] - [6 ops]) + 4.896588860146748e-12*([13 ops] + [13 ops]) - sin(shoulder_lift_joint)*([6 ops] + [6 ops]))*sin(shoulder_pan_joint)`
 /// - `wrist_1_link.R11 = cos(shoulder_pan_joint)`
-/// - `wrist_1_link.R12`: too large to print; see the code
-/// - `wrist_1_link.R20`: too large to print; see the code
+/// - `wrist_1_link.R12 = (-sin(shoulder_lift_joint)*([6 ops] + [6 ops]) + 4.896588860146748e-12*([13 ops] + [13 ops]) + ([6 ops] - [6 ops])*cos(shoulder_lift_joint))*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.R20 = 4.896588860146748e-12*([1 ops]*[11 ops] - [1 ops]*[11 ops]) - (cos(shoulder_lift_joint)*([6 ops] + [6 ops]) + sin(shoulder_lift_joint)*([6 ops] - [6 ops]))`
 /// - `wrist_1_link.R21 = 0`
-/// - `wrist_1_link.R22`: too large to print; see the code
-/// - `wrist_2_link.x`: too large to print; see the code
-/// - `wrist_2_link.y`: too large to print; see the code
-/// - `wrist_2_link.z`: too large to print; see the code
-/// - `wrist_2_link.R00`: too large to print; see the code
-/// - `wrist_2_link.R01`: too large to print; see the code
-/// - `wrist_2_link.R02`: too large to print; see the code
-/// - `wrist_2_link.R10`: too large to print; see the code
-/// - `wrist_2_link.R11`: too large to print; see the code
-/// - `wrist_2_link.R12`: too large to print; see the code
-/// - `wrist_2_link.R20`: too large to print; see the code
-/// - `wrist_2_link.R21`: too large to print; see the code
-/// - `wrist_2_link.R22`: too large to print; see the code
-/// - `wrist_3_link.x`: too large to print; see the code
-/// - `wrist_3_link.y`: too large to print; see the code
-/// - `wrist_3_link.z`: too large to print; see the code
-/// - `wrist_3_link.R00`: too large to print; see the code
-/// - `wrist_3_link.R01`: too large to print; see the code
-/// - `wrist_3_link.R02`: too large to print; see the code
-/// - `wrist_3_link.R10`: too large to print; see the code
-/// - `wrist_3_link.R11`: too large to print; see the code
-/// - `wrist_3_link.R12`: too large to print; see the code
-/// - `wrist_3_link.R20`: too large to print; see the code
-/// - `wrist_3_link.R21`: too large to print; see the code
-/// - `wrist_3_link.R22`: too large to print; see the code
-/// - `ee_link.x`: too large to print; see the code
-/// - `ee_link.y`: too large to print; see the code
-/// - `ee_link.z`: too large to print; see the code
-/// - `ee_link.R00`: too large to print; see the code
-/// - `ee_link.R01`: too large to print; see the code
-/// - `ee_link.R02`: too large to print; see the code
-/// - `ee_link.R10`: too large to print; see the code
-/// - `ee_link.R11`: too large to print; see the code
-/// - `ee_link.R12`: too large to print; see the code
-/// - `ee_link.R20`: too large to print; see the code
-/// - `ee_link.R21`: too large to print; see the code
-/// - `ee_link.R22`: too large to print; see the code
-/// - `tool0.x`: too large to print; see the code
-/// - `tool0.y`: too large to print; see the code
-/// - `tool0.z`: too large to print; see the code
-/// - `tool0.R00`: too large to print; see the code
-/// - `tool0.R01`: too large to print; see the code
-/// - `tool0.R02`: too large to print; see the code
-/// - `tool0.R10`: too large to print; see the code
-/// - `tool0.R11`: too large to print; see the code
-/// - `tool0.R12`: too large to print; see the code
-/// - `tool0.R20`: too large to print; see the code
-/// - `tool0.R21`: too large to print; see the code
-/// - `tool0.R22`: too large to print; see the code
+/// - `wrist_1_link.R22 = -(sin(shoulder_lift_joint)*([6 ops] - [6 ops]) + cos(shoulder_lift_joint)*([6 ops] + [6 ops])) + 4.896588860146748e-12*(-[1 ops]*[11 ops] + [11 ops]*[1 ops])`
+/// - `wrist_2_link.x = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*cos(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops]) - (2183/20000)*sin(shoulder_pan_joint)`
+/// - `wrist_2_link.y = (17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (2183/20000)*cos(shoulder_pan_joint) + (1569/4000)*sin(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops])`
+/// - `wrist_2_link.z = 89159/1000000 + (17/40)*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint)) + (1569/4000)*(4.896588860146748e-12*[7 ops] - ([3 ops] + [3 ops]))`
+/// - `wrist_2_link.R00 = -sin(wrist_2_joint)*sin(shoulder_pan_joint) + ([16 ops]*[1 ops] + 4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops])*cos(shoulder_pan_joint)`
+/// - `wrist_2_link.R01 = -cos(wrist_2_joint)*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*(-[1 ops]*[16 ops] + 4.896588860146748e-12*[24 ops] + [1 ops]*[16 ops])`
+/// - `wrist_2_link.R02 = (-sin(shoulder_lift_joint)*([6 ops] + [6 ops]) + 4.896588860146748e-12*([13 ops] + [13 ops]) + ([6 ops] - [6 ops])*cos(shoulder_lift_joint))*cos(shoulder_pan_joint)`
+/// - `wrist_2_link.R10 = cos(shoulder_pan_joint)*sin(wrist_2_joint) + ([16 ops]*[1 ops] + 4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops])*sin(shoulder_pan_joint)`
+/// - `wrist_2_link.R11 = sin(shoulder_pan_joint)*(-[1 ops]*[16 ops] + 4.896588860146748e-12*[24 ops] + [1 ops]*[16 ops]) + cos(shoulder_pan_joint)*cos(wrist_2_joint)`
+/// - `wrist_2_link.R12 = (-sin(shoulder_lift_joint)*([6 ops] + [6 ops]) + 4.896588860146748e-12*([13 ops] + [13 ops]) + ([6 ops] - [6 ops])*cos(shoulder_lift_joint))*sin(shoulder_pan_joint)`
+/// - `wrist_2_link.R20 = -(sin(shoulder_lift_joint)*(-[9 ops] + [9 ops]) + cos(shoulder_lift_joint)*([9 ops] + [9 ops])) + 4.896588860146748e-12*([16 ops]*[1 ops] - [1 ops]*[16 ops])`
+/// - `wrist_2_link.R21 = 4.896588860146748e-12*(-[1 ops]*[16 ops] + [1 ops]*[16 ops]) - (([9 ops] + [9 ops])*cos(shoulder_lift_joint) + sin(shoulder_lift_joint)*([9 ops] - [9 ops]))`
+/// - `wrist_2_link.R22 = -(sin(shoulder_lift_joint)*([6 ops] - [6 ops]) + cos(shoulder_lift_joint)*([6 ops] + [6 ops])) + 4.896588860146748e-12*(-[1 ops]*[11 ops] + [11 ops]*[1 ops])`
+/// - `wrist_3_link.x = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*cos(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops]) - (2183/20000)*sin(shoulder_pan_joint) + (1893/20000)*(-[13 ops] + [20 ops] + [13 ops])*cos(shoulder_pan_joint)`
+/// - `wrist_3_link.y = (17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (2183/20000)*cos(shoulder_pan_joint) + (1893/20000)*(-[13 ops] + [20 ops] + [13 ops])*sin(shoulder_pan_joint) + (1569/4000)*sin(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops])`
+/// - `wrist_3_link.z = 89159/1000000 + (1893/20000)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) + (17/40)*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint)) + (1569/4000)*(4.896588860146748e-12*[7 ops] - ([3 ops] + [3 ops]))`
+/// - `wrist_3_link.R00 = -sin(wrist_2_joint)*cos(wrist_3_joint)*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*(4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `wrist_3_link.R01 = -cos(wrist_2_joint)*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*(-[1 ops]*[16 ops] + 4.896588860146748e-12*[24 ops] + [1 ops]*[16 ops])`
+/// - `wrist_3_link.R02 = -sin(wrist_2_joint)*sin(shoulder_pan_joint)*sin(wrist_3_joint) + cos(shoulder_pan_joint)*(-[1 ops]*[23 ops] + [23 ops]*[1 ops] + 4.896588860146748e-12*[31 ops])`
+/// - `wrist_3_link.R10 = (4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops] + [1 ops]*[23 ops])*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*sin(wrist_2_joint)*cos(wrist_3_joint)`
+/// - `wrist_3_link.R11 = sin(shoulder_pan_joint)*(-[1 ops]*[16 ops] + 4.896588860146748e-12*[24 ops] + [1 ops]*[16 ops]) + cos(shoulder_pan_joint)*cos(wrist_2_joint)`
+/// - `wrist_3_link.R12 = sin(shoulder_pan_joint)*(-[1 ops]*[23 ops] + [23 ops]*[1 ops] + 4.896588860146748e-12*[31 ops]) + cos(shoulder_pan_joint)*sin(wrist_2_joint)*sin(wrist_3_joint)`
+/// - `wrist_3_link.R20 = 4.896588860146748e-12*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) - (sin(shoulder_lift_joint)*(-[17 ops] + [17 ops]) + cos(shoulder_lift_joint)*([17 ops] + [17 ops]))`
+/// - `wrist_3_link.R21 = 4.896588860146748e-12*(-[1 ops]*[16 ops] + [1 ops]*[16 ops]) - (([9 ops] + [9 ops])*cos(shoulder_lift_joint) + sin(shoulder_lift_joint)*([9 ops] - [9 ops]))`
+/// - `wrist_3_link.R22 = -(([17 ops] + [17 ops])*cos(shoulder_lift_joint) + sin(shoulder_lift_joint)*(-[17 ops] + [17 ops])) + 4.896588860146748e-12*(-[1 ops]*[23 ops] + [23 ops]*[1 ops])`
+/// - `ee_link.x = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*cos(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops]) + (823/10000)*(-[1 ops]*[1 ops] + [1 ops]*[29 ops]) - (2183/20000)*sin(shoulder_pan_joint) + (1893/20000)*(-[13 ops] + [20 ops] + [13 ops])*cos(shoulder_pan_joint)`
+/// - `ee_link.y = (17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (2183/20000)*cos(shoulder_pan_joint) + (823/10000)*([1 ops]*[29 ops] + [1 ops]*[1 ops]) + (1893/20000)*(-[13 ops] + [20 ops] + [13 ops])*sin(shoulder_pan_joint) + (1569/4000)*sin(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops])`
+/// - `ee_link.z = 89159/1000000 + (1893/20000)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) + (17/40)*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint)) + (1569/4000)*(4.896588860146748e-12*[7 ops] - ([3 ops] + [3 ops])) + (823/10000)*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops]))`
+/// - `ee_link.R00 = (-[1 ops]*[27 ops] + [27 ops]*[1 ops] + 4.896588860146748e-12*[35 ops])*cos(shoulder_pan_joint) - sin(shoulder_pan_joint)*(cos(wrist_2_joint) + 4.896588860146748e-12*[1 ops]*[1 ops])`
+/// - `ee_link.R01 = (4.896588860146748e-12*[33 ops] + [25 ops]*[1 ops] - [1 ops]*[25 ops])*cos(shoulder_pan_joint) - (4.896588860146748e-12*[1 ops] - [1 ops]*[1 ops])*sin(shoulder_pan_joint)`
+/// - `ee_link.R02 = -sin(wrist_2_joint)*sin(shoulder_pan_joint)*sin(wrist_3_joint) + cos(shoulder_pan_joint)*(-[1 ops]*[23 ops] + [23 ops]*[1 ops] + 4.896588860146748e-12*[31 ops])`
+/// - `ee_link.R10 = cos(shoulder_pan_joint)*(cos(wrist_2_joint) + 4.896588860146748e-12*[1 ops]*[1 ops]) + (-[1 ops]*[27 ops] + [27 ops]*[1 ops] + 4.896588860146748e-12*[35 ops])*sin(shoulder_pan_joint)`
+/// - `ee_link.R11 = cos(shoulder_pan_joint)*(4.896588860146748e-12*[1 ops] - [1 ops]*[1 ops]) + (4.896588860146748e-12*[33 ops] + [25 ops]*[1 ops] - [1 ops]*[25 ops])*sin(shoulder_pan_joint)`
+/// - `ee_link.R12 = sin(shoulder_pan_joint)*(-[1 ops]*[23 ops] + [23 ops]*[1 ops] + 4.896588860146748e-12*[31 ops]) + cos(shoulder_pan_joint)*sin(wrist_2_joint)*sin(wrist_3_joint)`
+/// - `ee_link.R20 = 4.896588860146748e-12*(-[1 ops]*[27 ops] + [27 ops]*[1 ops]) - (sin(shoulder_lift_joint)*([21 ops] - [21 ops]) + ([21 ops] + [21 ops])*cos(shoulder_lift_joint))`
+/// - `ee_link.R21 = 4.896588860146748e-12*([25 ops]*[1 ops] - [1 ops]*[25 ops]) - (sin(shoulder_lift_joint)*([19 ops] - [19 ops]) + ([19 ops] + [19 ops])*cos(shoulder_lift_joint))`
+/// - `ee_link.R22 = -(([17 ops] + [17 ops])*cos(shoulder_lift_joint) + sin(shoulder_lift_joint)*(-[17 ops] + [17 ops])) + 4.896588860146748e-12*(-[1 ops]*[23 ops] + [23 ops]*[1 ops])`
+/// - `tool0.x = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*cos(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops]) + (823/10000)*(-[1 ops]*[1 ops] + [1 ops]*[29 ops]) - (2183/20000)*sin(shoulder_pan_joint) + (1893/20000)*(-[13 ops] + [20 ops] + [13 ops])*cos(shoulder_pan_joint)`
+/// - `tool0.y = (17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (2183/20000)*cos(shoulder_pan_joint) + (823/10000)*([1 ops]*[29 ops] + [1 ops]*[1 ops]) + (1893/20000)*(-[13 ops] + [20 ops] + [13 ops])*sin(shoulder_pan_joint) + (1569/4000)*sin(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops])`
+/// - `tool0.z = 89159/1000000 + (1893/20000)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) + (17/40)*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint)) + (1569/4000)*(4.896588860146748e-12*[7 ops] - ([3 ops] + [3 ops])) + (823/10000)*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops]))`
+/// - `tool0.R00 = -sin(wrist_2_joint)*cos(wrist_3_joint)*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*(4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `tool0.R01 = -(4.896588860146748e-12*[1 ops] - [1 ops]*[1 ops])*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*(-[1 ops]*[25 ops] + 4.896588860146748e-12*[33 ops] + [1 ops]*[25 ops])`
+/// - `tool0.R02 = cos(shoulder_pan_joint)*([27 ops]*[1 ops] - [1 ops]*[27 ops] + 4.896588860146748e-12*[35 ops]) - sin(shoulder_pan_joint)*(cos(wrist_2_joint) + 4.896588860146748e-12*[1 ops]*[1 ops])`
+/// - `tool0.R10 = (4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops] + [1 ops]*[23 ops])*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*sin(wrist_2_joint)*cos(wrist_3_joint)`
+/// - `tool0.R11 = cos(shoulder_pan_joint)*(4.896588860146748e-12*[1 ops] - [1 ops]*[1 ops]) + (-[1 ops]*[25 ops] + 4.896588860146748e-12*[33 ops] + [1 ops]*[25 ops])*sin(shoulder_pan_joint)`
+/// - `tool0.R12 = ([27 ops]*[1 ops] - [1 ops]*[27 ops] + 4.896588860146748e-12*[35 ops])*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*(cos(wrist_2_joint) + 4.896588860146748e-12*[1 ops]*[1 ops])`
+/// - `tool0.R20 = 4.896588860146748e-12*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) - (sin(shoulder_lift_joint)*(-[17 ops] + [17 ops]) + cos(shoulder_lift_joint)*([17 ops] + [17 ops]))`
+/// - `tool0.R21 = -(sin(shoulder_lift_joint)*(-[19 ops] + [19 ops]) + ([19 ops] + [19 ops])*cos(shoulder_lift_joint)) + 4.896588860146748e-12*(-[1 ops]*[25 ops] + [1 ops]*[25 ops])`
+/// - `tool0.R22 = 4.896588860146748e-12*([27 ops]*[1 ops] - [1 ops]*[27 ops]) - (([21 ops] + [21 ops])*cos(shoulder_lift_joint) + sin(shoulder_lift_joint)*([21 ops] - [21 ops]))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -2520,6 +2540,8 @@ pub fn forward_kinematics(
 /// inertial-frame axes (Pinocchio's `LOCAL_WORLD_ALIGNED`). Exact derivatives of
 /// [`forward_kinematics`] composed with `q' = C u + D`.
 ///
+/// First levels (366 named quantities left out; `ClosedForms` prints them all):
+///
 /// - `world.Jvx[u_shoulder_pan_joint] = 0`
 /// - `world.Jvx[u_shoulder_lift_joint] = 0`
 /// - `world.Jvx[u_elbow_joint] = 0`
@@ -2664,13 +2686,13 @@ pub fn forward_kinematics(
 /// - `shoulder_link.Jwz[u_wrist_1_joint] = 0`
 /// - `shoulder_link.Jwz[u_wrist_2_joint] = 0`
 /// - `shoulder_link.Jwz[u_wrist_3_joint] = 0`
-/// - `upper_arm_link.Jvx[u_shoulder_pan_joint] = -((2717/20000)*cos(shoulder_pan_joint))`
+/// - `upper_arm_link.Jvx[u_shoulder_pan_joint] = -(2717/20000)*cos(shoulder_pan_joint)`
 /// - `upper_arm_link.Jvx[u_shoulder_lift_joint] = 0`
 /// - `upper_arm_link.Jvx[u_elbow_joint] = 0`
 /// - `upper_arm_link.Jvx[u_wrist_1_joint] = 0`
 /// - `upper_arm_link.Jvx[u_wrist_2_joint] = 0`
 /// - `upper_arm_link.Jvx[u_wrist_3_joint] = 0`
-/// - `upper_arm_link.Jvy[u_shoulder_pan_joint] = -((2717/20000)*sin(shoulder_pan_joint))`
+/// - `upper_arm_link.Jvy[u_shoulder_pan_joint] = -(2717/20000)*sin(shoulder_pan_joint)`
 /// - `upper_arm_link.Jvy[u_shoulder_lift_joint] = 0`
 /// - `upper_arm_link.Jvy[u_elbow_joint] = 0`
 /// - `upper_arm_link.Jvy[u_wrist_1_joint] = 0`
@@ -2683,31 +2705,31 @@ pub fn forward_kinematics(
 /// - `upper_arm_link.Jvz[u_wrist_2_joint] = 0`
 /// - `upper_arm_link.Jvz[u_wrist_3_joint] = 0`
 /// - `upper_arm_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `upper_arm_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `upper_arm_link.Jwx[u_shoulder_lift_joint] = (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*(sin(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*sin(shoulder_pan_joint) + (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint)`
 /// - `upper_arm_link.Jwx[u_elbow_joint] = 0`
 /// - `upper_arm_link.Jwx[u_wrist_1_joint] = 0`
 /// - `upper_arm_link.Jwx[u_wrist_2_joint] = 0`
 /// - `upper_arm_link.Jwx[u_wrist_3_joint] = 0`
-/// - `upper_arm_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `upper_arm_link.Jwy[u_shoulder_lift_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*sin(shoulder_lift_joint))^2*cos(shoulder_pan_joint) + (4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))^2*cos(shoulder_pan_joint)`
+/// - `upper_arm_link.Jwy[u_shoulder_pan_joint] = -(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) - (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*sin(shoulder_pan_joint)`
+/// - `upper_arm_link.Jwy[u_shoulder_lift_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])^2*cos(shoulder_pan_joint) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))^2*cos(shoulder_pan_joint)`
 /// - `upper_arm_link.Jwy[u_elbow_joint] = 0`
 /// - `upper_arm_link.Jwy[u_wrist_1_joint] = 0`
 /// - `upper_arm_link.Jwy[u_wrist_2_joint] = 0`
 /// - `upper_arm_link.Jwy[u_wrist_3_joint] = 0`
-/// - `upper_arm_link.Jwz[u_shoulder_pan_joint] = cos(shoulder_pan_joint)^2*(4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint))^2 + sin(shoulder_pan_joint)^2 + (4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))^2*cos(shoulder_pan_joint)^2`
-/// - `upper_arm_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
+/// - `upper_arm_link.Jwz[u_shoulder_pan_joint] = cos(shoulder_pan_joint)^2*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))^2 + sin(shoulder_pan_joint)^2 + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))^2*cos(shoulder_pan_joint)^2`
+/// - `upper_arm_link.Jwz[u_shoulder_lift_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*cos(shoulder_pan_joint)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint)`
 /// - `upper_arm_link.Jwz[u_elbow_joint] = 0`
 /// - `upper_arm_link.Jwz[u_wrist_1_joint] = 0`
 /// - `upper_arm_link.Jwz[u_wrist_2_joint] = 0`
 /// - `upper_arm_link.Jwz[u_wrist_3_joint] = 0`
-/// - `forearm_link.Jvx[u_shoulder_pan_joint] = -(17/40)*(4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) - (323/20000)*cos(shoulder_pan_joint)`
-/// - `forearm_link.Jvx[u_shoulder_lift_joint] = (17/40)*(4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))*cos(shoulder_pan_joint)`
+/// - `forearm_link.Jvx[u_shoulder_pan_joint] = -(17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) - (323/20000)*cos(shoulder_pan_joint)`
+/// - `forearm_link.Jvx[u_shoulder_lift_joint] = (17/40)*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*cos(shoulder_pan_joint)`
 /// - `forearm_link.Jvx[u_elbow_joint] = 0`
 /// - `forearm_link.Jvx[u_wrist_1_joint] = 0`
 /// - `forearm_link.Jvx[u_wrist_2_joint] = 0`
 /// - `forearm_link.Jvx[u_wrist_3_joint] = 0`
-/// - `forearm_link.Jvy[u_shoulder_pan_joint] = (17/40)*cos(shoulder_pan_joint)*(4.896588860146748e-12*sin(shoulder_lift_joint) + cos(shoulder_lift_joint)) - (323/20000)*sin(shoulder_pan_joint)`
-/// - `forearm_link.Jvy[u_shoulder_lift_joint] = (17/40)*(4.896588860146748e-12*cos(shoulder_lift_joint) - sin(shoulder_lift_joint))*sin(shoulder_pan_joint)`
+/// - `forearm_link.Jvy[u_shoulder_pan_joint] = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) - (323/20000)*sin(shoulder_pan_joint)`
+/// - `forearm_link.Jvy[u_shoulder_lift_joint] = (17/40)*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*sin(shoulder_pan_joint)`
 /// - `forearm_link.Jvy[u_elbow_joint] = 0`
 /// - `forearm_link.Jvy[u_wrist_1_joint] = 0`
 /// - `forearm_link.Jvy[u_wrist_2_joint] = 0`
@@ -2719,203 +2741,203 @@ pub fn forward_kinematics(
 /// - `forearm_link.Jvz[u_wrist_2_joint] = 0`
 /// - `forearm_link.Jvz[u_wrist_3_joint] = 0`
 /// - `forearm_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `forearm_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `forearm_link.Jwx[u_elbow_joint]`: too large to print; see the code
+/// - `forearm_link.Jwx[u_shoulder_lift_joint] = (4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops]))*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops] + 4.896588860146748e-12*[7 ops] + [1 ops]*[1 ops]) + (4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*(4.896588860146748e-12*[7 ops] - (-[3 ops] - [3 ops]))*sin(shoulder_pan_joint)`
+/// - `forearm_link.Jwx[u_elbow_joint] = (4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops]))*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops] + 4.896588860146748e-12*[7 ops] + [1 ops]*[1 ops]) + (4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*(4.896588860146748e-12*[7 ops] - (-[3 ops] - [3 ops]))*sin(shoulder_pan_joint)`
 /// - `forearm_link.Jwx[u_wrist_1_joint] = 0`
 /// - `forearm_link.Jwx[u_wrist_2_joint] = 0`
 /// - `forearm_link.Jwx[u_wrist_3_joint] = 0`
-/// - `forearm_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `forearm_link.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `forearm_link.Jwy[u_elbow_joint]`: too large to print; see the code
+/// - `forearm_link.Jwy[u_shoulder_pan_joint] = -(4.896588860146748e-12*[7 ops] - ([3 ops] + [3 ops]))*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops] + 4.896588860146748e-12*[7 ops] + [1 ops]*[1 ops]) - (4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*(4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops]))*sin(shoulder_pan_joint)`
+/// - `forearm_link.Jwy[u_shoulder_lift_joint] = cos(shoulder_pan_joint)*(4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] + [1 ops]*[1 ops])*(4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops])) + (4.896588860146748e-12*[7 ops] - ([3 ops] + [3 ops]))*(4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(shoulder_pan_joint)`
+/// - `forearm_link.Jwy[u_elbow_joint] = cos(shoulder_pan_joint)*(4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] + [1 ops]*[1 ops])*(4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops])) + (4.896588860146748e-12*[7 ops] - ([3 ops] + [3 ops]))*(4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(shoulder_pan_joint)`
 /// - `forearm_link.Jwy[u_wrist_1_joint] = 0`
 /// - `forearm_link.Jwy[u_wrist_2_joint] = 0`
 /// - `forearm_link.Jwy[u_wrist_3_joint] = 0`
-/// - `forearm_link.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `forearm_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `forearm_link.Jwz[u_elbow_joint]`: too large to print; see the code
+/// - `forearm_link.Jwz[u_shoulder_pan_joint] = cos(shoulder_pan_joint)^2*(-[1 ops]*[1 ops] + 4.896588860146748e-12*[7 ops] + [1 ops]*[1 ops])^2 + sin(shoulder_pan_joint)^2 + (4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])^2*cos(shoulder_pan_joint)^2`
+/// - `forearm_link.Jwz[u_shoulder_lift_joint] = (4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(shoulder_pan_joint) + (4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(shoulder_pan_joint)*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops] + 4.896588860146748e-12*[7 ops] + [1 ops]*[1 ops])`
+/// - `forearm_link.Jwz[u_elbow_joint] = (4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(shoulder_pan_joint) + (4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(shoulder_pan_joint)*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops] + 4.896588860146748e-12*[7 ops] + [1 ops]*[1 ops])`
 /// - `forearm_link.Jwz[u_wrist_1_joint] = 0`
 /// - `forearm_link.Jwz[u_wrist_2_joint] = 0`
 /// - `forearm_link.Jwz[u_wrist_3_joint] = 0`
-/// - `wrist_1_link.Jvx[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jvx[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jvx[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*cos(shoulder_pan_joint)`
+/// - `wrist_1_link.Jvx[u_shoulder_pan_joint] = -(17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) - (1569/4000)*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops] + 4.896588860146748e-12*[7 ops] + [1 ops]*[1 ops]) - (323/20000)*cos(shoulder_pan_joint)`
+/// - `wrist_1_link.Jvx[u_shoulder_lift_joint] = (17/40)*([2 ops] - [1 ops])*cos(shoulder_pan_joint) + (1569/4000)*([8 ops] - [3 ops] - [3 ops])*cos(shoulder_pan_joint)`
+/// - `wrist_1_link.Jvx[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(shoulder_pan_joint)`
 /// - `wrist_1_link.Jvx[u_wrist_1_joint] = 0`
 /// - `wrist_1_link.Jvx[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jvx[u_wrist_3_joint] = 0`
-/// - `wrist_1_link.Jvy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jvy[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jvy[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.Jvy[u_shoulder_pan_joint] = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*cos(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops]) - (323/20000)*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.Jvy[u_shoulder_lift_joint] = (1569/4000)*([8 ops] - [3 ops] - [3 ops])*sin(shoulder_pan_joint) + (17/40)*([2 ops] - [1 ops])*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.Jvy[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*sin(shoulder_pan_joint)`
 /// - `wrist_1_link.Jvy[u_wrist_1_joint] = 0`
 /// - `wrist_1_link.Jvy[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jvy[u_wrist_3_joint] = 0`
 /// - `wrist_1_link.Jvz[u_shoulder_pan_joint] = 0`
-/// - `wrist_1_link.Jvz[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jvz[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint)) - (-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)))`
+/// - `wrist_1_link.Jvz[u_shoulder_lift_joint] = (1569/4000)*(4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops])) + (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])`
+/// - `wrist_1_link.Jvz[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-[3 ops] - [3 ops]) - (-[1 ops]*[1 ops] + [1 ops]*[1 ops]))`
 /// - `wrist_1_link.Jvz[u_wrist_1_joint] = 0`
 /// - `wrist_1_link.Jvz[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jvz[u_wrist_3_joint] = 0`
 /// - `wrist_1_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `wrist_1_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jwx[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jwx[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwx[u_shoulder_lift_joint] = (-(-[13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])*(-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*sin(shoulder_pan_joint) + ([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*(-([13 ops] - [13 ops]) + 4.896588860146748e-12*[19 ops])*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.Jwx[u_elbow_joint] = ([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])*sin(shoulder_pan_joint) + (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*sin(shoulder_pan_joint)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])`
+/// - `wrist_1_link.Jwx[u_wrist_1_joint] = (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*(4.896588860146748e-12*[19 ops] - ([13 ops] + [13 ops]))*sin(shoulder_pan_joint) + ([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*sin(shoulder_pan_joint)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])`
 /// - `wrist_1_link.Jwx[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jwx[u_wrist_3_joint] = 0`
-/// - `wrist_1_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jwy[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jwy[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwy[u_shoulder_pan_joint] = -([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*(4.896588860146748e-12*[19 ops] - ([13 ops] + [13 ops]))*sin(shoulder_pan_joint) - (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*sin(shoulder_pan_joint)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])`
+/// - `wrist_1_link.Jwy[u_shoulder_lift_joint] = cos(shoulder_pan_joint)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])*(-[1 ops]*[11 ops] - [1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops]) + (4.896588860146748e-12*[19 ops] - ([13 ops] + [13 ops]))*cos(shoulder_pan_joint)*(4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops] - [1 ops]*[11 ops])`
+/// - `wrist_1_link.Jwy[u_elbow_joint] = (4.896588860146748e-12*[19 ops] - ([13 ops] + [13 ops]))*cos(shoulder_pan_joint)*(4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops] + [1 ops]*[11 ops]) + cos(shoulder_pan_joint)*(-[1 ops]*[11 ops] + [11 ops]*[1 ops] + 4.896588860146748e-12*[19 ops])*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])`
+/// - `wrist_1_link.Jwy[u_wrist_1_joint] = ([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*cos(shoulder_pan_joint)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) + (4.896588860146748e-12*[19 ops] - ([13 ops] + [13 ops]))*(4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops] + [11 ops]*[1 ops])*cos(shoulder_pan_joint)`
 /// - `wrist_1_link.Jwy[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jwy[u_wrist_3_joint] = 0`
-/// - `wrist_1_link.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jwz[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_1_link.Jwz[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_1_link.Jwz[u_shoulder_pan_joint] = sin(shoulder_pan_joint)^2 + ([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])^2*cos(shoulder_pan_joint)^2 + (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])^2*cos(shoulder_pan_joint)^2`
+/// - `wrist_1_link.Jwz[u_shoulder_lift_joint] = (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*cos(shoulder_pan_joint)*sin(shoulder_pan_joint)*(-[1 ops]*[11 ops] - [1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops]) + ([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops] - [1 ops]*[11 ops])*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.Jwz[u_elbow_joint] = (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*cos(shoulder_pan_joint)*(-[1 ops]*[11 ops] + [11 ops]*[1 ops] + 4.896588860146748e-12*[19 ops])*sin(shoulder_pan_joint) + ([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops] + [1 ops]*[11 ops])*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.Jwz[u_wrist_1_joint] = ([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*(-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) + ([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*(4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops] + [11 ops]*[1 ops])*cos(shoulder_pan_joint)*sin(shoulder_pan_joint)`
 /// - `wrist_1_link.Jwz[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jwz[u_wrist_3_joint] = 0`
-/// - `wrist_2_link.Jvx[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jvx[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jvx[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*cos(shoulder_pan_joint)`
+/// - `wrist_2_link.Jvx[u_shoulder_pan_joint] = -(17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) - (2183/20000)*cos(shoulder_pan_joint) - (1569/4000)*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops] + 4.896588860146748e-12*[7 ops] + [1 ops]*[1 ops])`
+/// - `wrist_2_link.Jvx[u_shoulder_lift_joint] = (17/40)*([2 ops] - [1 ops])*cos(shoulder_pan_joint) + (1569/4000)*([8 ops] - [3 ops] - [3 ops])*cos(shoulder_pan_joint)`
+/// - `wrist_2_link.Jvx[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*cos(shoulder_pan_joint)`
 /// - `wrist_2_link.Jvx[u_wrist_1_joint] = 0`
 /// - `wrist_2_link.Jvx[u_wrist_2_joint] = 0`
 /// - `wrist_2_link.Jvx[u_wrist_3_joint] = 0`
-/// - `wrist_2_link.Jvy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jvy[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jvy[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)) - sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint))*sin(shoulder_pan_joint)`
+/// - `wrist_2_link.Jvy[u_shoulder_pan_joint] = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*cos(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops]) - (2183/20000)*sin(shoulder_pan_joint)`
+/// - `wrist_2_link.Jvy[u_shoulder_lift_joint] = (1569/4000)*([8 ops] - [3 ops] - [3 ops])*sin(shoulder_pan_joint) + (17/40)*([2 ops] - [1 ops])*sin(shoulder_pan_joint)`
+/// - `wrist_2_link.Jvy[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*[7 ops] - [1 ops]*[1 ops] - [1 ops]*[1 ops])*sin(shoulder_pan_joint)`
 /// - `wrist_2_link.Jvy[u_wrist_1_joint] = 0`
 /// - `wrist_2_link.Jvy[u_wrist_2_joint] = 0`
 /// - `wrist_2_link.Jvy[u_wrist_3_joint] = 0`
 /// - `wrist_2_link.Jvz[u_shoulder_pan_joint] = 0`
-/// - `wrist_2_link.Jvz[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jvz[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-sin(shoulder_lift_joint)*cos(elbow_joint) - cos(shoulder_lift_joint)*sin(elbow_joint)) - (-sin(shoulder_lift_joint)*sin(elbow_joint) + cos(shoulder_lift_joint)*cos(elbow_joint)))`
+/// - `wrist_2_link.Jvz[u_shoulder_lift_joint] = (1569/4000)*(4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops])) + (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])`
+/// - `wrist_2_link.Jvz[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*(-[3 ops] - [3 ops]) - (-[1 ops]*[1 ops] + [1 ops]*[1 ops]))`
 /// - `wrist_2_link.Jvz[u_wrist_1_joint] = 0`
 /// - `wrist_2_link.Jvz[u_wrist_2_joint] = 0`
 /// - `wrist_2_link.Jvz[u_wrist_3_joint] = 0`
 /// - `wrist_2_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `wrist_2_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jwx[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jwx[u_wrist_1_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jwx[u_wrist_2_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwx[u_shoulder_lift_joint] = (-(-[13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])*(-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*sin(shoulder_pan_joint) + (-(-[18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops])*([1 ops]*[29 ops] + [1 ops]*[1 ops]) + ([1 ops]*[1 ops] + [29 ops]*[1 ops])*(-([18 ops] - [18 ops]) + 4.896588860146748e-12*[24 ops])`
+/// - `wrist_2_link.Jwx[u_elbow_joint] = ([1 ops]*[29 ops] + [1 ops]*[1 ops])*(-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops]) + ([1 ops]*[1 ops] + [29 ops]*[1 ops])*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops])) + (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*sin(shoulder_pan_joint)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])`
+/// - `wrist_2_link.Jwx[u_wrist_1_joint] = ([1 ops]*[1 ops] + [29 ops]*[1 ops])*(-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops]) + (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*(4.896588860146748e-12*[19 ops] - ([13 ops] + [13 ops]))*sin(shoulder_pan_joint) + (4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops]))*([1 ops]*[29 ops] + [1 ops]*[1 ops])`
+/// - `wrist_2_link.Jwx[u_wrist_2_joint] = ([1 ops]*[29 ops] + [1 ops]*[1 ops])*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops])) + ([1 ops]*[1 ops] + [29 ops]*[1 ops])*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops]))`
 /// - `wrist_2_link.Jwx[u_wrist_3_joint] = 0`
-/// - `wrist_2_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jwy[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jwy[u_wrist_1_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jwy[u_wrist_2_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwy[u_shoulder_pan_joint] = (-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops])*(-[1 ops]*[1 ops] - [29 ops]*[1 ops]) - (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*sin(shoulder_pan_joint)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) + (-[1 ops]*[29 ops] - [1 ops]*[1 ops])*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops]))`
+/// - `wrist_2_link.Jwy[u_shoulder_lift_joint] = cos(shoulder_pan_joint)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])*(-[1 ops]*[11 ops] - [1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops]) + (-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops])*cos(shoulder_pan_joint)*(-[1 ops]*[16 ops] - [1 ops]*[16 ops] + 4.896588860146748e-12*[24 ops]) + (4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] - [16 ops]*[1 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops]))`
+/// - `wrist_2_link.Jwy[u_elbow_joint] = (4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] + [1 ops]*[16 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops])) + (-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] + [16 ops]*[1 ops]) + cos(shoulder_pan_joint)*(-[1 ops]*[11 ops] + [11 ops]*[1 ops] + 4.896588860146748e-12*[19 ops])*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])`
+/// - `wrist_2_link.Jwy[u_wrist_1_joint] = ([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*cos(shoulder_pan_joint)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) + cos(shoulder_pan_joint)*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops]))*(4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] + [1 ops]*[16 ops]) + (-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops])*([16 ops]*[1 ops] + 4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops])*cos(shoulder_pan_joint)`
+/// - `wrist_2_link.Jwy[u_wrist_2_joint] = ([1 ops]*[29 ops] + [1 ops]*[1 ops])*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops])) + (-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops])*(-[1 ops]*[1 ops] + [1 ops]*[29 ops])`
 /// - `wrist_2_link.Jwy[u_wrist_3_joint] = 0`
-/// - `wrist_2_link.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jwz[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jwz[u_wrist_1_joint]`: too large to print; see the code
-/// - `wrist_2_link.Jwz[u_wrist_2_joint]`: too large to print; see the code
+/// - `wrist_2_link.Jwz[u_shoulder_pan_joint] = (-[1 ops]*[1 ops] + [29 ops]*[1 ops])^2 + (-[1 ops]*[1 ops] + [1 ops]*[29 ops])^2 + (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])^2*cos(shoulder_pan_joint)^2`
+/// - `wrist_2_link.Jwz[u_shoulder_lift_joint] = (4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] - [16 ops]*[1 ops])*(-[1 ops]*[1 ops] + [1 ops]*[29 ops])*sin(shoulder_pan_joint) + (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*cos(shoulder_pan_joint)*sin(shoulder_pan_joint)*(-[1 ops]*[11 ops] - [1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops]) + sin(shoulder_pan_joint)*(-[1 ops]*[16 ops] - [1 ops]*[16 ops] + 4.896588860146748e-12*[24 ops])*(-[1 ops]*[1 ops] + [29 ops]*[1 ops])`
+/// - `wrist_2_link.Jwz[u_elbow_joint] = (4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] + [1 ops]*[16 ops])*(-[1 ops]*[1 ops] + [1 ops]*[29 ops])*sin(shoulder_pan_joint) + (-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*cos(shoulder_pan_joint)*(-[1 ops]*[11 ops] + [11 ops]*[1 ops] + 4.896588860146748e-12*[19 ops])*sin(shoulder_pan_joint) + sin(shoulder_pan_joint)*(4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] + [16 ops]*[1 ops])*(-[1 ops]*[1 ops] + [29 ops]*[1 ops])`
+/// - `wrist_2_link.Jwz[u_wrist_1_joint] = (-[1 ops]*[1 ops] + [1 ops]*[29 ops])*sin(shoulder_pan_joint)*(4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] + [1 ops]*[16 ops]) + ([16 ops]*[1 ops] + 4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops])*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops] + [29 ops]*[1 ops]) + ([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*(-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*cos(shoulder_pan_joint)*sin(shoulder_pan_joint)`
+/// - `wrist_2_link.Jwz[u_wrist_2_joint] = (-[1 ops]*[1 ops] + [1 ops]*[29 ops])*([1 ops]*[29 ops] - [1 ops]*[1 ops]) + ([1 ops]*[29 ops] + [1 ops]*[1 ops])*(-[1 ops]*[1 ops] + [29 ops]*[1 ops])`
 /// - `wrist_2_link.Jwz[u_wrist_3_joint] = 0`
-/// - `wrist_3_link.Jvx[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jvx[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jvx[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jvx[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvx[u_shoulder_pan_joint] = -(1893/20000)*(-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*sin(shoulder_pan_joint) - (17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) - (2183/20000)*cos(shoulder_pan_joint) - (1569/4000)*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops] + 4.896588860146748e-12*[7 ops] + [1 ops]*[1 ops])`
+/// - `wrist_3_link.Jvx[u_shoulder_lift_joint] = (1893/20000)*cos(shoulder_pan_joint)*(-[13 ops] - [13 ops] + [20 ops]) + (17/40)*([2 ops] - [1 ops])*cos(shoulder_pan_joint) + (1569/4000)*([8 ops] - [3 ops] - [3 ops])*cos(shoulder_pan_joint)`
+/// - `wrist_3_link.Jvx[u_elbow_joint] = (1893/20000)*cos(shoulder_pan_joint)*(-[13 ops] + [13 ops] + [20 ops]) + (1569/4000)*([8 ops] - [3 ops] - [3 ops])*cos(shoulder_pan_joint)`
+/// - `wrist_3_link.Jvx[u_wrist_1_joint] = (1893/20000)*([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*cos(shoulder_pan_joint)`
 /// - `wrist_3_link.Jvx[u_wrist_2_joint] = 0`
 /// - `wrist_3_link.Jvx[u_wrist_3_joint] = 0`
-/// - `wrist_3_link.Jvy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jvy[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jvy[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jvy[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvy[u_shoulder_pan_joint] = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*cos(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops]) - (2183/20000)*sin(shoulder_pan_joint) + (1893/20000)*(-[13 ops] + [20 ops] + [13 ops])*cos(shoulder_pan_joint)`
+/// - `wrist_3_link.Jvy[u_shoulder_lift_joint] = (1569/4000)*([8 ops] - [3 ops] - [3 ops])*sin(shoulder_pan_joint) + (1893/20000)*sin(shoulder_pan_joint)*(-[13 ops] - [13 ops] + [20 ops]) + (17/40)*([2 ops] - [1 ops])*sin(shoulder_pan_joint)`
+/// - `wrist_3_link.Jvy[u_elbow_joint] = (1569/4000)*([8 ops] - [3 ops] - [3 ops])*sin(shoulder_pan_joint) + (1893/20000)*(-[13 ops] + [13 ops] + [20 ops])*sin(shoulder_pan_joint)`
+/// - `wrist_3_link.Jvy[u_wrist_1_joint] = (1893/20000)*([1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] - [1 ops]*[11 ops])*sin(shoulder_pan_joint)`
 /// - `wrist_3_link.Jvy[u_wrist_2_joint] = 0`
 /// - `wrist_3_link.Jvy[u_wrist_3_joint] = 0`
 /// - `wrist_3_link.Jvz[u_shoulder_pan_joint] = 0`
-/// - `wrist_3_link.Jvz[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jvz[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jvz[u_wrist_1_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jvz[u_shoulder_lift_joint] = (1893/20000)*(-(-[13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) + (1569/4000)*(4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops])) + (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])`
+/// - `wrist_3_link.Jvz[u_elbow_joint] = (1569/4000)*(4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops])) + (1893/20000)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])`
+/// - `wrist_3_link.Jvz[u_wrist_1_joint] = (1893/20000)*(4.896588860146748e-12*([13 ops] - [13 ops]) - ([1 ops]*[11 ops] + [1 ops]*[11 ops]))`
 /// - `wrist_3_link.Jvz[u_wrist_2_joint] = 0`
 /// - `wrist_3_link.Jvz[u_wrist_3_joint] = 0`
 /// - `wrist_3_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `wrist_3_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwx[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwx[u_wrist_1_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwx[u_wrist_2_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwx[u_wrist_3_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwy[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwy[u_wrist_1_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwy[u_wrist_2_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwy[u_wrist_3_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwz[u_elbow_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwz[u_wrist_1_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwz[u_wrist_2_joint]`: too large to print; see the code
-/// - `wrist_3_link.Jwz[u_wrist_3_joint]`: too large to print; see the code
-/// - `ee_link.Jvx[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `ee_link.Jvx[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `ee_link.Jvx[u_elbow_joint]`: too large to print; see the code
-/// - `ee_link.Jvx[u_wrist_1_joint]`: too large to print; see the code
-/// - `ee_link.Jvx[u_wrist_2_joint]`: too large to print; see the code
+/// - `wrist_3_link.Jwx[u_shoulder_lift_joint] = ([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops])*(-(-[25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops]) + (-(-[18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops])*([1 ops]*[29 ops] + [1 ops]*[1 ops]) + (-(-[25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `wrist_3_link.Jwx[u_elbow_joint] = ([1 ops]*[29 ops] + [1 ops]*[1 ops])*(-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops]) + (-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops]) + (-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `wrist_3_link.Jwx[u_wrist_1_joint] = (4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))*([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops])*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops])) + (4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops]))*([1 ops]*[29 ops] + [1 ops]*[1 ops])`
+/// - `wrist_3_link.Jwx[u_wrist_2_joint] = ([1 ops]*[29 ops] + [1 ops]*[1 ops])*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops])) + (4.896588860146748e-12*[29 ops] - ([23 ops] + [23 ops]))*([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops]) + ([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*(-([23 ops] + [23 ops]) + 4.896588860146748e-12*[29 ops])`
+/// - `wrist_3_link.Jwx[u_wrist_3_joint] = ([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops]) + ([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops])*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))`
+/// - `wrist_3_link.Jwy[u_shoulder_pan_joint] = (-[1 ops]*[1 ops]*[1 ops] - [36 ops]*[1 ops])*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops])) + (-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[36 ops]) + (-[1 ops]*[29 ops] - [1 ops]*[1 ops])*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops]))`
+/// - `wrist_3_link.Jwy[u_shoulder_lift_joint] = (4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] - [16 ops]*[1 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops])) + (-[1 ops]*[23 ops] - [23 ops]*[1 ops] + 4.896588860146748e-12*[31 ops])*cos(shoulder_pan_joint)*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops]) + (-[1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))`
+/// - `wrist_3_link.Jwy[u_elbow_joint] = (4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] + [1 ops]*[16 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops])) + ([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops])*cos(shoulder_pan_joint)*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))`
+/// - `wrist_3_link.Jwy[u_wrist_1_joint] = cos(shoulder_pan_joint)*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*(4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops] + [23 ops]*[1 ops]) + cos(shoulder_pan_joint)*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))*([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops]) + cos(shoulder_pan_joint)*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops]))*(4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] + [1 ops]*[16 ops])`
+/// - `wrist_3_link.Jwy[u_wrist_2_joint] = ([1 ops]*[29 ops] + [1 ops]*[1 ops])*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops])) + (4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))*([34 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[34 ops])`
+/// - `wrist_3_link.Jwy[u_wrist_3_joint] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops]) + (4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))*([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `wrist_3_link.Jwz[u_shoulder_pan_joint] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])^2 + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])^2 + (-[1 ops]*[1 ops] + [1 ops]*[29 ops])^2`
+/// - `wrist_3_link.Jwz[u_shoulder_lift_joint] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*(-[1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops])*sin(shoulder_pan_joint) + (4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] - [16 ops]*[1 ops])*(-[1 ops]*[1 ops] + [1 ops]*[29 ops])*sin(shoulder_pan_joint) + (-[1 ops]*[23 ops] - [23 ops]*[1 ops] + 4.896588860146748e-12*[31 ops])*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])`
+/// - `wrist_3_link.Jwz[u_elbow_joint] = (4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] + [1 ops]*[16 ops])*(-[1 ops]*[1 ops] + [1 ops]*[29 ops])*sin(shoulder_pan_joint) + ([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops])*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops])*sin(shoulder_pan_joint)`
+/// - `wrist_3_link.Jwz[u_wrist_1_joint] = (-[1 ops]*[1 ops] + [1 ops]*[29 ops])*sin(shoulder_pan_joint)*(4.896588860146748e-12*[24 ops] - [1 ops]*[16 ops] + [1 ops]*[16 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*sin(shoulder_pan_joint)*([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops]) + sin(shoulder_pan_joint)*(4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops] + [23 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])`
+/// - `wrist_3_link.Jwz[u_wrist_2_joint] = ([1 ops]*[1 ops]*[1 ops] + [34 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops]) + (-[1 ops]*[1 ops] + [1 ops]*[29 ops])*([1 ops]*[29 ops] - [1 ops]*[1 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*([34 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `wrist_3_link.Jwz[u_wrist_3_joint] = ([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*(-[1 ops]*[1 ops]*[1 ops] + [36 ops]*[1 ops])`
+/// - `ee_link.Jvx[u_shoulder_pan_joint] = -(1893/20000)*(-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*sin(shoulder_pan_joint) - (17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) - (2183/20000)*cos(shoulder_pan_joint) - (1569/4000)*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops] + 4.896588860146748e-12*[7 ops] + [1 ops]*[1 ops]) + (823/10000)*(-[1 ops]*[29 ops] - [1 ops]*[1 ops])`
+/// - `ee_link.Jvx[u_shoulder_lift_joint] = (823/10000)*([25 ops] - [18 ops] - [18 ops])*cos(shoulder_pan_joint) + (1893/20000)*cos(shoulder_pan_joint)*(-[13 ops] - [13 ops] + [20 ops]) + (17/40)*([2 ops] - [1 ops])*cos(shoulder_pan_joint) + (1569/4000)*([8 ops] - [3 ops] - [3 ops])*cos(shoulder_pan_joint)`
+/// - `ee_link.Jvx[u_elbow_joint] = (823/10000)*([25 ops] - [18 ops] + [18 ops])*cos(shoulder_pan_joint) + (1893/20000)*cos(shoulder_pan_joint)*(-[13 ops] + [13 ops] + [20 ops]) + (1569/4000)*([8 ops] - [3 ops] - [3 ops])*cos(shoulder_pan_joint)`
+/// - `ee_link.Jvx[u_wrist_1_joint] = (1893/20000)*([13 ops] + [20 ops] - [13 ops])*cos(shoulder_pan_joint) + (823/10000)*cos(shoulder_pan_joint)*([25 ops] - [18 ops] + [18 ops])`
+/// - `ee_link.Jvx[u_wrist_2_joint] = (823/10000)*(cos(shoulder_pan_joint)*([25 ops] + [18 ops] - [18 ops]) + sin(wrist_2_joint)*sin(shoulder_pan_joint))`
 /// - `ee_link.Jvx[u_wrist_3_joint] = 0`
-/// - `ee_link.Jvy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `ee_link.Jvy[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `ee_link.Jvy[u_elbow_joint]`: too large to print; see the code
-/// - `ee_link.Jvy[u_wrist_1_joint]`: too large to print; see the code
-/// - `ee_link.Jvy[u_wrist_2_joint]`: too large to print; see the code
+/// - `ee_link.Jvy[u_shoulder_pan_joint] = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*cos(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops]) + (823/10000)*(-[1 ops]*[1 ops] + [1 ops]*[29 ops]) - (2183/20000)*sin(shoulder_pan_joint) + (1893/20000)*(-[13 ops] + [20 ops] + [13 ops])*cos(shoulder_pan_joint)`
+/// - `ee_link.Jvy[u_shoulder_lift_joint] = (1569/4000)*([8 ops] - [3 ops] - [3 ops])*sin(shoulder_pan_joint) + (1893/20000)*sin(shoulder_pan_joint)*(-[13 ops] - [13 ops] + [20 ops]) + (823/10000)*([25 ops] - [18 ops] - [18 ops])*sin(shoulder_pan_joint) + (17/40)*([2 ops] - [1 ops])*sin(shoulder_pan_joint)`
+/// - `ee_link.Jvy[u_elbow_joint] = (1569/4000)*([8 ops] - [3 ops] - [3 ops])*sin(shoulder_pan_joint) + (1893/20000)*(-[13 ops] + [13 ops] + [20 ops])*sin(shoulder_pan_joint) + (823/10000)*([25 ops] - [18 ops] + [18 ops])*sin(shoulder_pan_joint)`
+/// - `ee_link.Jvy[u_wrist_1_joint] = (1893/20000)*([13 ops] + [20 ops] - [13 ops])*sin(shoulder_pan_joint) + (823/10000)*sin(shoulder_pan_joint)*([25 ops] - [18 ops] + [18 ops])`
+/// - `ee_link.Jvy[u_wrist_2_joint] = (823/10000)*(sin(shoulder_pan_joint)*([25 ops] + [18 ops] - [18 ops]) - cos(shoulder_pan_joint)*sin(wrist_2_joint))`
 /// - `ee_link.Jvy[u_wrist_3_joint] = 0`
 /// - `ee_link.Jvz[u_shoulder_pan_joint] = 0`
-/// - `ee_link.Jvz[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `ee_link.Jvz[u_elbow_joint]`: too large to print; see the code
-/// - `ee_link.Jvz[u_wrist_1_joint]`: too large to print; see the code
-/// - `ee_link.Jvz[u_wrist_2_joint]`: too large to print; see the code
+/// - `ee_link.Jvz[u_shoulder_lift_joint] = (823/10000)*(-(-[18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops]) + (1893/20000)*(-(-[13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) + (1569/4000)*(4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops])) + (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])`
+/// - `ee_link.Jvz[u_elbow_joint] = (823/10000)*(-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops]) + (1569/4000)*(4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops])) + (1893/20000)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])`
+/// - `ee_link.Jvz[u_wrist_1_joint] = (823/10000)*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops])) + (1893/20000)*(4.896588860146748e-12*[19 ops] - ([13 ops] + [13 ops]))`
+/// - `ee_link.Jvz[u_wrist_2_joint] = (823/10000)*(4.896588860146748e-12*([18 ops] - [18 ops]) - ([1 ops]*[16 ops] + [16 ops]*[1 ops]))`
 /// - `ee_link.Jvz[u_wrist_3_joint] = 0`
 /// - `ee_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `ee_link.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `ee_link.Jwx[u_elbow_joint]`: too large to print; see the code
-/// - `ee_link.Jwx[u_wrist_1_joint]`: too large to print; see the code
-/// - `ee_link.Jwx[u_wrist_2_joint]`: too large to print; see the code
-/// - `ee_link.Jwx[u_wrist_3_joint]`: too large to print; see the code
-/// - `ee_link.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `ee_link.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `ee_link.Jwy[u_elbow_joint]`: too large to print; see the code
-/// - `ee_link.Jwy[u_wrist_1_joint]`: too large to print; see the code
-/// - `ee_link.Jwy[u_wrist_2_joint]`: too large to print; see the code
-/// - `ee_link.Jwy[u_wrist_3_joint]`: too large to print; see the code
-/// - `ee_link.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `ee_link.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `ee_link.Jwz[u_elbow_joint]`: too large to print; see the code
-/// - `ee_link.Jwz[u_wrist_1_joint]`: too large to print; see the code
-/// - `ee_link.Jwz[u_wrist_2_joint]`: too large to print; see the code
-/// - `ee_link.Jwz[u_wrist_3_joint]`: too large to print; see the code
-/// - `tool0.Jvx[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `tool0.Jvx[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `tool0.Jvx[u_elbow_joint]`: too large to print; see the code
-/// - `tool0.Jvx[u_wrist_1_joint]`: too large to print; see the code
-/// - `tool0.Jvx[u_wrist_2_joint]`: too large to print; see the code
+/// - `ee_link.Jwx[u_shoulder_lift_joint] = ([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops])*(-(-[25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops]) + ([1 ops]*[6 ops] + [38 ops]*[1 ops])*(4.896588860146748e-12*[33 ops] - ([27 ops] - [27 ops])) + (4.896588860146748e-12*[35 ops] - (-[29 ops] + [29 ops]))*([1 ops]*[6 ops] + [40 ops]*[1 ops])`
+/// - `ee_link.Jwx[u_elbow_joint] = ([1 ops]*[6 ops] + [38 ops]*[1 ops])*(4.896588860146748e-12*[33 ops] - ([27 ops] + [27 ops])) + (-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[6 ops] + [40 ops]*[1 ops])*(-([29 ops] + [29 ops]) + 4.896588860146748e-12*[35 ops])`
+/// - `ee_link.Jwx[u_wrist_1_joint] = ([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops])*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops])) + (-([29 ops] + [29 ops]) + 4.896588860146748e-12*[35 ops])*([1 ops]*[6 ops] + [40 ops]*[1 ops]) + (-([27 ops] + [27 ops]) + 4.896588860146748e-12*[33 ops])*([1 ops]*[6 ops] + [38 ops]*[1 ops])`
+/// - `ee_link.Jwx[u_wrist_2_joint] = ([1 ops]*[6 ops] + [38 ops]*[1 ops])*(4.896588860146748e-12*[29 ops] - ([23 ops] + [23 ops])) + (4.896588860146748e-12*[29 ops] - ([23 ops] + [23 ops]))*([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[6 ops] + [40 ops]*[1 ops])*(-([23 ops] + [23 ops]) + 4.896588860146748e-12*[29 ops])`
+/// - `ee_link.Jwx[u_wrist_3_joint] = (-([29 ops] + [29 ops]) + 4.896588860146748e-12*[35 ops])*([1 ops]*[6 ops] + [40 ops]*[1 ops]) + ([1 ops]*[6 ops] + [38 ops]*[1 ops])*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops]) + ([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops])*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))`
+/// - `ee_link.Jwy[u_shoulder_pan_joint] = (-[1 ops]*[6 ops] - [38 ops]*[1 ops])*(4.896588860146748e-12*[33 ops] - ([27 ops] + [27 ops])) + (4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))*(-[1 ops]*[6 ops] - [40 ops]*[1 ops]) + (-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[36 ops])`
+/// - `ee_link.Jwy[u_shoulder_lift_joint] = (4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))*(4.896588860146748e-12*[35 ops] - [27 ops]*[1 ops] - [1 ops]*[27 ops])*cos(shoulder_pan_joint) + (-[1 ops]*[23 ops] - [23 ops]*[1 ops] + 4.896588860146748e-12*[31 ops])*cos(shoulder_pan_joint)*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops]) + cos(shoulder_pan_joint)*(-[1 ops]*[25 ops] + 4.896588860146748e-12*[33 ops] - [25 ops]*[1 ops])*(4.896588860146748e-12*[33 ops] - ([27 ops] + [27 ops]))`
+/// - `ee_link.Jwy[u_elbow_joint] = cos(shoulder_pan_joint)*(-[1 ops]*[25 ops] + 4.896588860146748e-12*[33 ops] + [25 ops]*[1 ops])*(4.896588860146748e-12*[33 ops] - ([27 ops] + [27 ops])) + (4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))*cos(shoulder_pan_joint)*([27 ops]*[1 ops] - [1 ops]*[27 ops] + 4.896588860146748e-12*[35 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops])*cos(shoulder_pan_joint)*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])`
+/// - `ee_link.Jwy[u_wrist_1_joint] = (4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))*cos(shoulder_pan_joint)*([1 ops]*[27 ops] - [1 ops]*[27 ops] + 4.896588860146748e-12*[35 ops]) + cos(shoulder_pan_joint)*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*(4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops] + [23 ops]*[1 ops]) + cos(shoulder_pan_joint)*(-[1 ops]*[25 ops] + 4.896588860146748e-12*[33 ops] + [25 ops]*[1 ops])*(4.896588860146748e-12*[33 ops] - ([27 ops] + [27 ops]))`
+/// - `ee_link.Jwy[u_wrist_2_joint] = (4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))*(-[1 ops]*[6 ops] + [1 ops]*[34 ops]) + (-[6 ops]*[1 ops] + [1 ops]*[34 ops])*(4.896588860146748e-12*[33 ops] - ([27 ops] + [27 ops])) + (-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[34 ops])`
+/// - `ee_link.Jwy[u_wrist_3_joint] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops]) + (4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))*(4.896588860146748e-12*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[40 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*(4.896588860146748e-12*[33 ops] - ([27 ops] + [27 ops]))`
+/// - `ee_link.Jwz[u_shoulder_pan_joint] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])^2 + ([40 ops]*[1 ops] - [1 ops]*[6 ops])^2 + ([38 ops]*[1 ops] - [6 ops]*[1 ops])^2`
+/// - `ee_link.Jwz[u_shoulder_lift_joint] = ([38 ops]*[1 ops] - [6 ops]*[1 ops])*sin(shoulder_pan_joint)*(-[1 ops]*[25 ops] + 4.896588860146748e-12*[33 ops] - [25 ops]*[1 ops]) + ([40 ops]*[1 ops] - [1 ops]*[6 ops])*(4.896588860146748e-12*[35 ops] - [27 ops]*[1 ops] - [1 ops]*[27 ops])*sin(shoulder_pan_joint) + (-[1 ops]*[23 ops] - [23 ops]*[1 ops] + 4.896588860146748e-12*[31 ops])*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])`
+/// - `ee_link.Jwz[u_elbow_joint] = ([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops])*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops]) + (-[1 ops]*[25 ops] + 4.896588860146748e-12*[33 ops] + [25 ops]*[1 ops])*([38 ops]*[1 ops] - [6 ops]*[1 ops])*sin(shoulder_pan_joint) + ([40 ops]*[1 ops] - [1 ops]*[6 ops])*([27 ops]*[1 ops] - [1 ops]*[27 ops] + 4.896588860146748e-12*[35 ops])*sin(shoulder_pan_joint)`
+/// - `ee_link.Jwz[u_wrist_1_joint] = ([40 ops]*[1 ops] - [1 ops]*[6 ops])*sin(shoulder_pan_joint)*([1 ops]*[27 ops] - [1 ops]*[27 ops] + 4.896588860146748e-12*[35 ops]) + sin(shoulder_pan_joint)*(4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops] + [23 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops]) + ([38 ops]*[1 ops] - [6 ops]*[1 ops])*(-[1 ops]*[25 ops] + 4.896588860146748e-12*[33 ops] + [25 ops]*[1 ops])*sin(shoulder_pan_joint)`
+/// - `ee_link.Jwz[u_wrist_2_joint] = ([40 ops]*[1 ops] - [1 ops]*[6 ops])*([1 ops]*[6 ops] + [1 ops]*[34 ops]) + ([1 ops]*[1 ops]*[1 ops] + [34 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops]) + ([34 ops]*[1 ops] + [1 ops]*[6 ops])*([38 ops]*[1 ops] - [6 ops]*[1 ops])`
+/// - `ee_link.Jwz[u_wrist_3_joint] = ([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops]) + ([40 ops]*[1 ops] - [1 ops]*[6 ops])*([1 ops]*[40 ops] - 4.896588860146748e-12*[1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops])*([38 ops]*[1 ops] - [6 ops]*[1 ops])`
+/// - `tool0.Jvx[u_shoulder_pan_joint] = -(1893/20000)*(-[1 ops]*[11 ops] + 4.896588860146748e-12*[19 ops] + [11 ops]*[1 ops])*sin(shoulder_pan_joint) - (17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) - (2183/20000)*cos(shoulder_pan_joint) - (1569/4000)*sin(shoulder_pan_joint)*(-[1 ops]*[1 ops] + 4.896588860146748e-12*[7 ops] + [1 ops]*[1 ops]) + (823/10000)*(-[1 ops]*[29 ops] - [1 ops]*[1 ops])`
+/// - `tool0.Jvx[u_shoulder_lift_joint] = (823/10000)*([25 ops] - [18 ops] - [18 ops])*cos(shoulder_pan_joint) + (1893/20000)*cos(shoulder_pan_joint)*(-[13 ops] - [13 ops] + [20 ops]) + (17/40)*([2 ops] - [1 ops])*cos(shoulder_pan_joint) + (1569/4000)*([8 ops] - [3 ops] - [3 ops])*cos(shoulder_pan_joint)`
+/// - `tool0.Jvx[u_elbow_joint] = (823/10000)*([25 ops] - [18 ops] + [18 ops])*cos(shoulder_pan_joint) + (1893/20000)*cos(shoulder_pan_joint)*(-[13 ops] + [13 ops] + [20 ops]) + (1569/4000)*([8 ops] - [3 ops] - [3 ops])*cos(shoulder_pan_joint)`
+/// - `tool0.Jvx[u_wrist_1_joint] = (1893/20000)*([13 ops] + [20 ops] - [13 ops])*cos(shoulder_pan_joint) + (823/10000)*cos(shoulder_pan_joint)*([25 ops] - [18 ops] + [18 ops])`
+/// - `tool0.Jvx[u_wrist_2_joint] = (823/10000)*(cos(shoulder_pan_joint)*([25 ops] + [18 ops] - [18 ops]) + sin(wrist_2_joint)*sin(shoulder_pan_joint))`
 /// - `tool0.Jvx[u_wrist_3_joint] = 0`
-/// - `tool0.Jvy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `tool0.Jvy[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `tool0.Jvy[u_elbow_joint]`: too large to print; see the code
-/// - `tool0.Jvy[u_wrist_1_joint]`: too large to print; see the code
-/// - `tool0.Jvy[u_wrist_2_joint]`: too large to print; see the code
+/// - `tool0.Jvy[u_shoulder_pan_joint] = (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*cos(shoulder_pan_joint)*(-[3 ops] + [8 ops] + [3 ops]) + (823/10000)*(-[1 ops]*[1 ops] + [1 ops]*[29 ops]) - (2183/20000)*sin(shoulder_pan_joint) + (1893/20000)*(-[13 ops] + [20 ops] + [13 ops])*cos(shoulder_pan_joint)`
+/// - `tool0.Jvy[u_shoulder_lift_joint] = (1569/4000)*([8 ops] - [3 ops] - [3 ops])*sin(shoulder_pan_joint) + (1893/20000)*sin(shoulder_pan_joint)*(-[13 ops] - [13 ops] + [20 ops]) + (823/10000)*([25 ops] - [18 ops] - [18 ops])*sin(shoulder_pan_joint) + (17/40)*([2 ops] - [1 ops])*sin(shoulder_pan_joint)`
+/// - `tool0.Jvy[u_elbow_joint] = (1569/4000)*([8 ops] - [3 ops] - [3 ops])*sin(shoulder_pan_joint) + (1893/20000)*(-[13 ops] + [13 ops] + [20 ops])*sin(shoulder_pan_joint) + (823/10000)*([25 ops] - [18 ops] + [18 ops])*sin(shoulder_pan_joint)`
+/// - `tool0.Jvy[u_wrist_1_joint] = (1893/20000)*([13 ops] + [20 ops] - [13 ops])*sin(shoulder_pan_joint) + (823/10000)*sin(shoulder_pan_joint)*([25 ops] - [18 ops] + [18 ops])`
+/// - `tool0.Jvy[u_wrist_2_joint] = (823/10000)*(sin(shoulder_pan_joint)*([25 ops] + [18 ops] - [18 ops]) - cos(shoulder_pan_joint)*sin(wrist_2_joint))`
 /// - `tool0.Jvy[u_wrist_3_joint] = 0`
 /// - `tool0.Jvz[u_shoulder_pan_joint] = 0`
-/// - `tool0.Jvz[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `tool0.Jvz[u_elbow_joint]`: too large to print; see the code
-/// - `tool0.Jvz[u_wrist_1_joint]`: too large to print; see the code
-/// - `tool0.Jvz[u_wrist_2_joint]`: too large to print; see the code
+/// - `tool0.Jvz[u_shoulder_lift_joint] = (823/10000)*(-(-[18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops]) + (1893/20000)*(-(-[13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops]) + (1569/4000)*(4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops])) + (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])`
+/// - `tool0.Jvz[u_elbow_joint] = (823/10000)*(-([18 ops] + [18 ops]) + 4.896588860146748e-12*[24 ops]) + (1569/4000)*(4.896588860146748e-12*[7 ops] - (-[3 ops] + [3 ops])) + (1893/20000)*(-([13 ops] + [13 ops]) + 4.896588860146748e-12*[19 ops])`
+/// - `tool0.Jvz[u_wrist_1_joint] = (823/10000)*(4.896588860146748e-12*[24 ops] - ([18 ops] + [18 ops])) + (1893/20000)*(4.896588860146748e-12*[19 ops] - ([13 ops] + [13 ops]))`
+/// - `tool0.Jvz[u_wrist_2_joint] = (823/10000)*(4.896588860146748e-12*([18 ops] - [18 ops]) - ([1 ops]*[16 ops] + [16 ops]*[1 ops]))`
 /// - `tool0.Jvz[u_wrist_3_joint] = 0`
 /// - `tool0.Jwx[u_shoulder_pan_joint] = 0`
-/// - `tool0.Jwx[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `tool0.Jwx[u_elbow_joint]`: too large to print; see the code
-/// - `tool0.Jwx[u_wrist_1_joint]`: too large to print; see the code
-/// - `tool0.Jwx[u_wrist_2_joint]`: too large to print; see the code
-/// - `tool0.Jwx[u_wrist_3_joint]`: too large to print; see the code
-/// - `tool0.Jwy[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `tool0.Jwy[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `tool0.Jwy[u_elbow_joint]`: too large to print; see the code
-/// - `tool0.Jwy[u_wrist_1_joint]`: too large to print; see the code
-/// - `tool0.Jwy[u_wrist_2_joint]`: too large to print; see the code
-/// - `tool0.Jwy[u_wrist_3_joint]`: too large to print; see the code
-/// - `tool0.Jwz[u_shoulder_pan_joint]`: too large to print; see the code
-/// - `tool0.Jwz[u_shoulder_lift_joint]`: too large to print; see the code
-/// - `tool0.Jwz[u_elbow_joint]`: too large to print; see the code
-/// - `tool0.Jwz[u_wrist_1_joint]`: too large to print; see the code
-/// - `tool0.Jwz[u_wrist_2_joint]`: too large to print; see the code
-/// - `tool0.Jwz[u_wrist_3_joint]`: too large to print; see the code
+/// - `tool0.Jwx[u_shoulder_lift_joint] = (-(-[25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (-(-[27 ops] + [27 ops]) + 4.896588860146748e-12*[33 ops])*([1 ops]*[6 ops] + [38 ops]*[1 ops]) + (-([29 ops] - [29 ops]) + 4.896588860146748e-12*[35 ops])*([40 ops]*[1 ops] + [1 ops]*[6 ops])`
+/// - `tool0.Jwx[u_elbow_joint] = (-([27 ops] + [27 ops]) + 4.896588860146748e-12*[33 ops])*([1 ops]*[6 ops] + [38 ops]*[1 ops]) + (-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops])*([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + ([40 ops]*[1 ops] + [1 ops]*[6 ops])*(4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))`
+/// - `tool0.Jwx[u_wrist_1_joint] = (4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))*([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (4.896588860146748e-12*[33 ops] - ([27 ops] + [27 ops]))*([1 ops]*[6 ops] + [38 ops]*[1 ops]) + (-([29 ops] + [29 ops]) + 4.896588860146748e-12*[35 ops])*([40 ops]*[1 ops] + [1 ops]*[6 ops])`
+/// - `tool0.Jwx[u_wrist_2_joint] = ([40 ops]*[1 ops] + [1 ops]*[6 ops])*(-([23 ops] + [23 ops]) + 4.896588860146748e-12*[29 ops]) + ([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*(-([23 ops] + [23 ops]) + 4.896588860146748e-12*[29 ops]) + ([1 ops]*[6 ops] + [38 ops]*[1 ops])*(4.896588860146748e-12*[29 ops] - ([23 ops] + [23 ops]))`
+/// - `tool0.Jwx[u_wrist_3_joint] = ([36 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops]) + ([1 ops]*[6 ops] + [38 ops]*[1 ops])*(-([25 ops] + [25 ops]) + 4.896588860146748e-12*[31 ops]) + (-([29 ops] + [29 ops]) + 4.896588860146748e-12*[35 ops])*([40 ops]*[1 ops] + [1 ops]*[6 ops])`
+/// - `tool0.Jwy[u_shoulder_pan_joint] = (-[1 ops]*[1 ops]*[1 ops] - [36 ops]*[1 ops])*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops])) + (-[1 ops]*[6 ops] - [38 ops]*[1 ops])*(-([27 ops] + [27 ops]) + 4.896588860146748e-12*[33 ops]) + (4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))*(-[40 ops]*[1 ops] - [1 ops]*[6 ops])`
+/// - `tool0.Jwy[u_shoulder_lift_joint] = cos(shoulder_pan_joint)*(-([27 ops] + [27 ops]) + 4.896588860146748e-12*[33 ops])*(-[1 ops]*[25 ops] - [25 ops]*[1 ops] + 4.896588860146748e-12*[33 ops]) + (-[1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops])) + (4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))*cos(shoulder_pan_joint)*(4.896588860146748e-12*[35 ops] - [27 ops]*[1 ops] - [1 ops]*[27 ops])`
+/// - `tool0.Jwy[u_elbow_joint] = cos(shoulder_pan_joint)*(-([27 ops] + [27 ops]) + 4.896588860146748e-12*[33 ops])*(-[1 ops]*[25 ops] + [25 ops]*[1 ops] + 4.896588860146748e-12*[33 ops]) + ([27 ops]*[1 ops] + 4.896588860146748e-12*[35 ops] - [1 ops]*[27 ops])*(4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))*cos(shoulder_pan_joint) + ([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))`
+/// - `tool0.Jwy[u_wrist_1_joint] = (4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))*cos(shoulder_pan_joint)*(-[1 ops]*[27 ops] + [27 ops]*[1 ops] + 4.896588860146748e-12*[35 ops]) + cos(shoulder_pan_joint)*(-([27 ops] + [27 ops]) + 4.896588860146748e-12*[33 ops])*(-[1 ops]*[25 ops] + [25 ops]*[1 ops] + 4.896588860146748e-12*[33 ops]) + cos(shoulder_pan_joint)*(4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))*([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops])`
+/// - `tool0.Jwy[u_wrist_2_joint] = (-[6 ops]*[1 ops] + [1 ops]*[34 ops])*(4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops])) + (4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))*([34 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (-[6 ops]*[1 ops] + [1 ops]*[34 ops])*(-([27 ops] + [27 ops]) + 4.896588860146748e-12*[33 ops])`
+/// - `tool0.Jwy[u_wrist_3_joint] = (4.896588860146748e-12*[35 ops] - ([29 ops] + [29 ops]))*(-4.896588860146748e-12*[1 ops]*[1 ops]*[1 ops] + [40 ops]*[1 ops]) + (4.896588860146748e-12*[31 ops] - ([25 ops] + [25 ops]))*([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops]) + (-([27 ops] + [27 ops]) + 4.896588860146748e-12*[33 ops])*([1 ops]*[36 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `tool0.Jwz[u_shoulder_pan_joint] = ([1 ops]*[40 ops] - [1 ops]*[6 ops])^2 + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])^2 + (-[6 ops]*[1 ops] + [1 ops]*[38 ops])^2`
+/// - `tool0.Jwz[u_shoulder_lift_joint] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*(-[1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops] - [1 ops]*[23 ops])*sin(shoulder_pan_joint) + (-[6 ops]*[1 ops] + [1 ops]*[38 ops])*sin(shoulder_pan_joint)*(-[1 ops]*[25 ops] - [25 ops]*[1 ops] + 4.896588860146748e-12*[33 ops]) + ([1 ops]*[40 ops] - [1 ops]*[6 ops])*sin(shoulder_pan_joint)*(4.896588860146748e-12*[35 ops] - [27 ops]*[1 ops] - [1 ops]*[27 ops])`
+/// - `tool0.Jwz[u_elbow_joint] = ([27 ops]*[1 ops] + 4.896588860146748e-12*[35 ops] - [1 ops]*[27 ops])*([1 ops]*[40 ops] - [1 ops]*[6 ops])*sin(shoulder_pan_joint) + (-[6 ops]*[1 ops] + [1 ops]*[38 ops])*sin(shoulder_pan_joint)*(-[1 ops]*[25 ops] + [25 ops]*[1 ops] + 4.896588860146748e-12*[33 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops])*sin(shoulder_pan_joint)`
+/// - `tool0.Jwz[u_wrist_1_joint] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*sin(shoulder_pan_joint)*([23 ops]*[1 ops] - [1 ops]*[23 ops] + 4.896588860146748e-12*[31 ops]) + ([1 ops]*[40 ops] - [1 ops]*[6 ops])*sin(shoulder_pan_joint)*(-[1 ops]*[27 ops] + [27 ops]*[1 ops] + 4.896588860146748e-12*[35 ops]) + (-[6 ops]*[1 ops] + [1 ops]*[38 ops])*(-[1 ops]*[25 ops] + [25 ops]*[1 ops] + 4.896588860146748e-12*[33 ops])*sin(shoulder_pan_joint)`
+/// - `tool0.Jwz[u_wrist_2_joint] = (-[6 ops]*[1 ops] + [1 ops]*[38 ops])*([1 ops]*[6 ops] + [34 ops]*[1 ops]) + ([1 ops]*[40 ops] - [1 ops]*[6 ops])*([1 ops]*[34 ops] + [6 ops]*[1 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*([34 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `tool0.Jwz[u_wrist_3_joint] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops])*(-[1 ops]*[1 ops]*[1 ops] + [36 ops]*[1 ops]) + (-[6 ops]*[1 ops] + [1 ops]*[38 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[36 ops]) + ([1 ops]*[40 ops] - [1 ops]*[6 ops])*(4.896588860146748e-12*[1 ops]*[1 ops]*[1 ops] + [40 ops]*[1 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -4049,6 +4071,8 @@ pub fn frame_jacobian(
 /// the frame's classical acceleration at `u' = 0`, so that its acceleration is
 /// `J u' + J' u` (for operational-space control).
 ///
+/// First levels (942 named quantities left out; `ClosedForms` prints them all):
+///
 /// - `world.ax = 0`
 /// - `world.ay = 0`
 /// - `world.az = 0`
@@ -4074,47 +4098,47 @@ pub fn frame_jacobian(
 /// - `shoulder_link.alpha_y = 0`
 /// - `shoulder_link.alpha_z = u_shoulder_pan_joint*(-u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) - u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) + u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) + u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint))`
 /// - `upper_arm_link.ax = (2717/20000)*u_shoulder_pan_joint^2*sin(shoulder_pan_joint)`
-/// - `upper_arm_link.ay = -((2717/20000)*u_shoulder_pan_joint^2*cos(shoulder_pan_joint))`
+/// - `upper_arm_link.ay = -(2717/20000)*u_shoulder_pan_joint^2*cos(shoulder_pan_joint)`
 /// - `upper_arm_link.az = 0`
-/// - `upper_arm_link.alpha_x`: too large to print; see the code
-/// - `upper_arm_link.alpha_y`: too large to print; see the code
-/// - `upper_arm_link.alpha_z`: too large to print; see the code
-/// - `forearm_link.ax`: too large to print; see the code
-/// - `forearm_link.ay`: too large to print; see the code
-/// - `forearm_link.az = (17/40)*u_shoulder_lift_joint^2*(sin(shoulder_lift_joint) - 4.896588860146748e-12*cos(shoulder_lift_joint))`
-/// - `forearm_link.alpha_x`: too large to print; see the code
-/// - `forearm_link.alpha_y`: too large to print; see the code
-/// - `forearm_link.alpha_z`: too large to print; see the code
-/// - `wrist_1_link.ax`: too large to print; see the code
-/// - `wrist_1_link.ay`: too large to print; see the code
-/// - `wrist_1_link.az`: too large to print; see the code
-/// - `wrist_1_link.alpha_x`: too large to print; see the code
-/// - `wrist_1_link.alpha_y`: too large to print; see the code
-/// - `wrist_1_link.alpha_z`: too large to print; see the code
-/// - `wrist_2_link.ax`: too large to print; see the code
-/// - `wrist_2_link.ay`: too large to print; see the code
-/// - `wrist_2_link.az`: too large to print; see the code
-/// - `wrist_2_link.alpha_x`: too large to print; see the code
-/// - `wrist_2_link.alpha_y`: too large to print; see the code
-/// - `wrist_2_link.alpha_z`: too large to print; see the code
-/// - `wrist_3_link.ax`: too large to print; see the code
-/// - `wrist_3_link.ay`: too large to print; see the code
-/// - `wrist_3_link.az`: too large to print; see the code
-/// - `wrist_3_link.alpha_x`: too large to print; see the code
-/// - `wrist_3_link.alpha_y`: too large to print; see the code
-/// - `wrist_3_link.alpha_z`: too large to print; see the code
-/// - `ee_link.ax`: too large to print; see the code
-/// - `ee_link.ay`: too large to print; see the code
-/// - `ee_link.az`: too large to print; see the code
-/// - `ee_link.alpha_x`: too large to print; see the code
-/// - `ee_link.alpha_y`: too large to print; see the code
-/// - `ee_link.alpha_z`: too large to print; see the code
-/// - `tool0.ax`: too large to print; see the code
-/// - `tool0.ay`: too large to print; see the code
-/// - `tool0.az`: too large to print; see the code
-/// - `tool0.alpha_x`: too large to print; see the code
-/// - `tool0.alpha_y`: too large to print; see the code
-/// - `tool0.alpha_z`: too large to print; see the code
+/// - `upper_arm_link.alpha_x = u_shoulder_lift_joint*(u_shoulder_lift_joint*[4 ops]*[4 ops]*[1 ops] + u_shoulder_lift_joint*[4 ops]*[4 ops]*[1 ops] + u_shoulder_lift_joint*[4 ops]*[4 ops]*[1 ops] + u_shoulder_lift_joint*[4 ops]*[4 ops]*[1 ops]) + u_shoulder_pan_joint*(u_shoulder_lift_joint*[4 ops]*[1 ops]*[4 ops] + u_shoulder_lift_joint*[4 ops]*[1 ops]*[4 ops])`
+/// - `upper_arm_link.alpha_y = u_shoulder_lift_joint*([13 ops]*[4 ops] + [4 ops]*[13 ops] + [4 ops]*[13 ops] + [4 ops]*[13 ops]) + u_shoulder_pan_joint*([4 ops]*[13 ops] + [4 ops]*[13 ops])`
+/// - `upper_arm_link.alpha_z = u_shoulder_lift_joint*([4 ops]*[1 ops]*[13 ops] + [4 ops]*[1 ops]*[13 ops] + [1 ops]*[13 ops]*[4 ops] + [13 ops]*[4 ops]*[1 ops]) + u_shoulder_pan_joint*([13 ops]*[1 ops]*[4 ops] - [4 ops]*[13 ops]*[1 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops] - [13 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[13 ops])`
+/// - `forearm_link.ax = u_shoulder_lift_joint*(-(17/40)*u_shoulder_pan_joint*[4 ops]*[1 ops] + (17/40)*[7 ops]) + u_shoulder_pan_joint*(u_shoulder_pan_joint*[10 ops] - (17/40)*u_shoulder_lift_joint*[4 ops]*[1 ops])`
+/// - `forearm_link.ay = u_shoulder_pan_joint*((17/40)*[7 ops] + u_shoulder_pan_joint*[10 ops]) + u_shoulder_lift_joint*((17/40)*[7 ops] + (17/40)*[7 ops])`
+/// - `forearm_link.az = (17/40)*u_shoulder_lift_joint^2*(sin(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])`
+/// - `forearm_link.alpha_x = u_shoulder_pan_joint*([12 ops]*[1 ops]*[15 ops] + [1 ops]*[15 ops]*[12 ops]) + u_shoulder_lift_joint*([12 ops]*[1 ops]*[15 ops] + [1 ops]*[15 ops]*[12 ops] + [12 ops]*[15 ops]*[1 ops] + [12 ops]*[1 ops]*[15 ops]) + u_elbow_joint*([12 ops]*[1 ops]*[15 ops] + [1 ops]*[15 ops]*[12 ops] + [12 ops]*[15 ops]*[1 ops] + [12 ops]*[1 ops]*[15 ops])`
+/// - `forearm_link.alpha_y = u_elbow_joint*([26 ops]*[12 ops] + [12 ops]*[26 ops] + [12 ops]*[26 ops] + [26 ops]*[12 ops]) + u_shoulder_pan_joint*([26 ops]*[12 ops] + [26 ops]*[12 ops]) + u_shoulder_lift_joint*([26 ops]*[12 ops] + [12 ops]*[26 ops] + [12 ops]*[26 ops] + [26 ops]*[12 ops])`
+/// - `forearm_link.alpha_z = u_shoulder_pan_joint*([12 ops]*[1 ops]*[26 ops] + [1 ops]*[26 ops]*[12 ops] - [12 ops]*[26 ops]*[1 ops] - [26 ops]*[1 ops]*[12 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops]) + u_shoulder_lift_joint*([1 ops]*[26 ops]*[12 ops] + [1 ops]*[12 ops]*[26 ops] + [26 ops]*[12 ops]*[1 ops] + [12 ops]*[1 ops]*[26 ops]) + u_elbow_joint*([1 ops]*[26 ops]*[12 ops] + [1 ops]*[12 ops]*[26 ops] + [26 ops]*[12 ops]*[1 ops] + [12 ops]*[1 ops]*[26 ops])`
+/// - `wrist_1_link.ax = u_shoulder_pan_joint*(u_shoulder_pan_joint*[23 ops] + u_shoulder_lift_joint*[20 ops] - (1569/4000)*u_elbow_joint*[12 ops]*[1 ops]) + u_shoulder_lift_joint*(u_shoulder_pan_joint*[20 ops] + u_shoulder_lift_joint*[20 ops] + (1569/4000)*[15 ops]) + u_elbow_joint*((1569/4000)*[15 ops] + (1569/4000)*[15 ops] - (1569/4000)*u_shoulder_pan_joint*[12 ops]*[1 ops])`
+/// - `wrist_1_link.ay = u_shoulder_pan_joint*(u_shoulder_lift_joint*[20 ops] + (1569/4000)*[15 ops] + u_shoulder_pan_joint*[23 ops]) + u_elbow_joint*((1569/4000)*[15 ops] + (1569/4000)*[15 ops] + (1569/4000)*[15 ops]) + u_shoulder_lift_joint*(u_shoulder_lift_joint*[20 ops] + u_shoulder_pan_joint*[20 ops] + (1569/4000)*[15 ops])`
+/// - `wrist_1_link.az = u_shoulder_lift_joint*((1569/4000)*[13 ops] + u_shoulder_lift_joint*[17 ops]) + u_elbow_joint*((1569/4000)*[13 ops] + (1569/4000)*[13 ops])`
+/// - `wrist_1_link.alpha_x = u_shoulder_pan_joint*([24 ops]*[1 ops]*[49 ops] + [49 ops]*[24 ops]*[1 ops]) + u_elbow_joint*([24 ops]*[49 ops]*[1 ops] + [49 ops]*[24 ops]*[1 ops] + [24 ops]*[1 ops]*[49 ops] + [24 ops]*[1 ops]*[49 ops]) + u_shoulder_lift_joint*([49 ops]*[24 ops]*[1 ops] + [1 ops]*[49 ops]*[24 ops] + [24 ops]*[49 ops]*[1 ops] + [24 ops]*[1 ops]*[49 ops]) + u_wrist_1_joint*([49 ops]*[24 ops]*[1 ops] + [49 ops]*[24 ops]*[1 ops] + [24 ops]*[1 ops]*[49 ops] + [24 ops]*[1 ops]*[49 ops])`
+/// - `wrist_1_link.alpha_y = u_elbow_joint*([24 ops]*[61 ops] + [61 ops]*[24 ops] + [24 ops]*[61 ops] + [61 ops]*[24 ops]) + u_shoulder_pan_joint*([61 ops]*[24 ops] + [24 ops]*[61 ops]) + u_shoulder_lift_joint*([61 ops]*[24 ops] + [24 ops]*[61 ops] + [24 ops]*[61 ops] + [61 ops]*[24 ops]) + u_wrist_1_joint*([24 ops]*[61 ops] + [61 ops]*[24 ops] + [24 ops]*[61 ops] + [61 ops]*[24 ops])`
+/// - `wrist_1_link.alpha_z = u_shoulder_lift_joint*([24 ops]*[1 ops]*[61 ops] + [1 ops]*[24 ops]*[61 ops] + [1 ops]*[61 ops]*[24 ops] + [24 ops]*[1 ops]*[61 ops]) + u_elbow_joint*([24 ops]*[1 ops]*[61 ops] + [1 ops]*[24 ops]*[61 ops] + [24 ops]*[61 ops]*[1 ops] + [1 ops]*[24 ops]*[61 ops]) + u_wrist_1_joint*([24 ops]*[61 ops]*[1 ops] + [24 ops]*[1 ops]*[61 ops] + [24 ops]*[1 ops]*[61 ops] + [24 ops]*[1 ops]*[61 ops]) + u_shoulder_pan_joint*([24 ops]*[61 ops]*[1 ops] + [24 ops]*[1 ops]*[61 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops] - [24 ops]*[61 ops]*[1 ops] - [24 ops]*[61 ops]*[1 ops])`
+/// - `wrist_2_link.ax = u_shoulder_lift_joint*(u_shoulder_pan_joint*[20 ops] + u_shoulder_lift_joint*[20 ops] + (1569/4000)*[15 ops]) + u_elbow_joint*((1569/4000)*[15 ops] + (1569/4000)*[15 ops] - (1569/4000)*u_shoulder_pan_joint*[12 ops]*[1 ops]) + u_shoulder_pan_joint*(u_shoulder_lift_joint*[20 ops] - (1569/4000)*u_elbow_joint*[12 ops]*[1 ops] + u_shoulder_pan_joint*[23 ops])`
+/// - `wrist_2_link.ay = u_elbow_joint*((1569/4000)*[15 ops] + (1569/4000)*[15 ops] + (1569/4000)*[15 ops]) + u_shoulder_pan_joint*(u_shoulder_pan_joint*[23 ops] + u_shoulder_lift_joint*[20 ops] + (1569/4000)*[15 ops]) + u_shoulder_lift_joint*(u_shoulder_lift_joint*[20 ops] + u_shoulder_pan_joint*[20 ops] + (1569/4000)*[15 ops])`
+/// - `wrist_2_link.az = u_shoulder_lift_joint*((1569/4000)*[13 ops] + u_shoulder_lift_joint*[17 ops]) + u_elbow_joint*((1569/4000)*[13 ops] + (1569/4000)*[13 ops])`
+/// - `wrist_2_link.alpha_x = u_wrist_2_joint*([35 ops]*[79 ops] + [79 ops]*[35 ops] + [79 ops]*[35 ops] + [35 ops]*[79 ops]) + u_shoulder_lift_joint*([79 ops]*[35 ops] + [1 ops]*[49 ops]*[24 ops] + [29 ops]*[79 ops]*[1 ops] + [1 ops]*[79 ops]*[29 ops] + [24 ops]*[49 ops]*[1 ops] + [79 ops]*[35 ops]) + u_elbow_joint*([24 ops]*[49 ops]*[1 ops] + [1 ops]*[79 ops]*[29 ops] + [35 ops]*[79 ops] + [29 ops]*[79 ops]*[1 ops] + [35 ops]*[79 ops] + [24 ops]*[1 ops]*[49 ops]) + u_shoulder_pan_joint*([79 ops]*[35 ops] + [24 ops]*[1 ops]*[49 ops] + [79 ops]*[35 ops]) + u_wrist_1_joint*([35 ops]*[79 ops] + [29 ops]*[1 ops]*[79 ops] + [79 ops]*[1 ops]*[29 ops] + [49 ops]*[24 ops]*[1 ops] + [79 ops]*[35 ops] + [24 ops]*[1 ops]*[49 ops])`
+/// - `wrist_2_link.alpha_y = u_wrist_1_joint*([24 ops]*[61 ops] + [29 ops]*[92 ops] + [29 ops]*[96 ops] + [29 ops]*[96 ops] + [92 ops]*[29 ops] + [61 ops]*[24 ops]) + u_elbow_joint*([24 ops]*[61 ops] + [29 ops]*[96 ops] + [29 ops]*[92 ops] + [92 ops]*[29 ops] + [61 ops]*[24 ops] + [29 ops]*[96 ops]) + u_shoulder_lift_joint*([29 ops]*[96 ops] + [92 ops]*[29 ops] + [24 ops]*[61 ops] + [29 ops]*[92 ops] + [29 ops]*[96 ops] + [61 ops]*[24 ops]) + u_wrist_2_joint*([29 ops]*[96 ops] + [29 ops]*[96 ops] + [96 ops]*[29 ops] + [29 ops]*[96 ops]) + u_shoulder_pan_joint*([29 ops]*[96 ops] + [61 ops]*[24 ops] + [29 ops]*[96 ops])`
+/// - `wrist_2_link.alpha_z = u_shoulder_pan_joint*([35 ops]*[96 ops] + [96 ops]*[35 ops] + [24 ops]*[1 ops]*[61 ops] + [35 ops]*[96 ops] + [96 ops]*[35 ops] - [24 ops]*[61 ops]*[1 ops]) + u_elbow_joint*([92 ops]*[35 ops] + [24 ops]*[61 ops]*[1 ops] + [92 ops]*[35 ops] + [29 ops]*[96 ops]*[1 ops] + [1 ops]*[29 ops]*[96 ops] + [1 ops]*[24 ops]*[61 ops]) + u_wrist_2_joint*([35 ops]*[96 ops] + [35 ops]*[96 ops] + [96 ops]*[35 ops] + [96 ops]*[35 ops]) + u_wrist_1_joint*([35 ops]*[92 ops] + [96 ops]*[1 ops]*[29 ops] + [29 ops]*[1 ops]*[96 ops] + [92 ops]*[35 ops] + [24 ops]*[1 ops]*[61 ops] + [24 ops]*[1 ops]*[61 ops]) + u_shoulder_lift_joint*([24 ops]*[1 ops]*[61 ops] + [1 ops]*[29 ops]*[96 ops] + [1 ops]*[61 ops]*[24 ops] + [29 ops]*[96 ops]*[1 ops] + [35 ops]*[92 ops] + [92 ops]*[35 ops])`
+/// - `wrist_3_link.ax = u_shoulder_pan_joint*(u_elbow_joint*[38 ops] + u_shoulder_pan_joint*[46 ops] - (1893/20000)*u_wrist_1_joint*[24 ops]*[1 ops] + u_shoulder_lift_joint*[43 ops]) + u_wrist_1_joint*((1893/20000)*[27 ops] + (1893/20000)*[27 ops] - (1893/20000)*u_shoulder_pan_joint*[24 ops]*[1 ops] + (1893/20000)*[27 ops]) + u_shoulder_lift_joint*(u_elbow_joint*[38 ops] + (1893/20000)*[27 ops] + u_shoulder_pan_joint*[43 ops] + u_shoulder_lift_joint*[43 ops]) + u_elbow_joint*((1893/20000)*[27 ops] + u_elbow_joint*[38 ops] + u_shoulder_pan_joint*[38 ops] + u_shoulder_lift_joint*[38 ops])`
+/// - `wrist_3_link.ay = u_shoulder_pan_joint*((1893/20000)*[27 ops] + u_elbow_joint*[38 ops] + u_shoulder_pan_joint*[46 ops] + u_shoulder_lift_joint*[43 ops]) + u_shoulder_lift_joint*((1893/20000)*[27 ops] + u_shoulder_lift_joint*[43 ops] + u_shoulder_pan_joint*[43 ops] + u_elbow_joint*[38 ops]) + u_wrist_1_joint*((1893/20000)*[27 ops] + (1893/20000)*[27 ops] + (1893/20000)*[27 ops] + (1893/20000)*[27 ops]) + u_elbow_joint*(u_shoulder_lift_joint*[38 ops] + u_elbow_joint*[38 ops] + (1893/20000)*[27 ops] + u_shoulder_pan_joint*[38 ops])`
+/// - `wrist_3_link.az = u_shoulder_lift_joint*(u_shoulder_lift_joint*[39 ops] + (1893/20000)*[25 ops] + u_elbow_joint*[35 ops]) + u_wrist_1_joint*((1893/20000)*[25 ops] + (1893/20000)*[25 ops] + (1893/20000)*[25 ops]) + u_elbow_joint*((1893/20000)*[25 ops] + u_shoulder_lift_joint*[35 ops] + u_elbow_joint*[35 ops])`
+/// - `wrist_3_link.alpha_x = u_wrist_3_joint*([125 ops]*[43 ops] + [125 ops]*[43 ops] + [125 ops]*[43 ops] + [125 ops]*[43 ops]) + u_wrist_2_joint*([125 ops]*[41 ops] + [125 ops]*[41 ops] + [117 ops]*[43 ops] + [43 ops]*[117 ops] + [79 ops]*[35 ops] + [35 ops]*[79 ops]) + u_wrist_1_joint*([35 ops]*[79 ops] + [125 ops]*[1 ops]*[36 ops] + [43 ops]*[125 ops] + [79 ops]*[1 ops]*[29 ops] + [125 ops]*[43 ops] + [125 ops]*[1 ops]*[36 ops]) + u_shoulder_pan_joint*([79 ops]*[35 ops] + [125 ops]*[43 ops] + [125 ops]*[43 ops]) + u_elbow_joint*([125 ops]*[36 ops]*[1 ops] + [36 ops]*[125 ops]*[1 ops] + [125 ops]*[43 ops] + [35 ops]*[79 ops] + [29 ops]*[79 ops]*[1 ops] + [125 ops]*[43 ops]) + u_shoulder_lift_joint*([43 ops]*[125 ops] + [29 ops]*[79 ops]*[1 ops] + [125 ops]*[36 ops]*[1 ops] + [125 ops]*[43 ops] + [79 ops]*[35 ops] + [36 ops]*[125 ops]*[1 ops])`
+/// - `wrist_3_link.alpha_y = u_shoulder_pan_joint*([29 ops]*[96 ops] + [36 ops]*[148 ops] + [36 ops]*[148 ops]) + u_wrist_1_joint*([29 ops]*[96 ops] + [148 ops]*[36 ops] + [92 ops]*[29 ops] + [36 ops]*[139 ops] + [36 ops]*[148 ops] + [139 ops]*[36 ops]) + u_elbow_joint*([139 ops]*[36 ops] + [36 ops]*[148 ops] + [36 ops]*[139 ops] + [92 ops]*[29 ops] + [148 ops]*[36 ops] + [29 ops]*[96 ops]) + u_wrist_3_joint*([148 ops]*[36 ops] + [148 ops]*[36 ops] + [148 ops]*[36 ops] + [36 ops]*[148 ops]) + u_shoulder_lift_joint*([36 ops]*[148 ops] + [139 ops]*[36 ops] + [148 ops]*[36 ops] + [29 ops]*[96 ops] + [92 ops]*[29 ops] + [139 ops]*[36 ops]) + u_wrist_2_joint*([36 ops]*[140 ops] + [29 ops]*[96 ops] + [96 ops]*[29 ops] + [148 ops]*[34 ops] + [34 ops]*[148 ops] + [36 ops]*[140 ops])`
+/// - `wrist_3_link.alpha_z = u_shoulder_lift_joint*([139 ops]*[43 ops] + [29 ops]*[96 ops]*[1 ops] + [36 ops]*[1 ops]*[148 ops] + [35 ops]*[92 ops] + [148 ops]*[36 ops]*[1 ops] + [43 ops]*[139 ops]) + u_wrist_2_joint*([148 ops]*[41 ops] + [140 ops]*[43 ops] + [35 ops]*[96 ops] + [43 ops]*[140 ops] + [41 ops]*[148 ops] + [96 ops]*[35 ops]) + u_shoulder_pan_joint*([148 ops]*[43 ops] + [43 ops]*[148 ops] + [43 ops]*[148 ops] + [35 ops]*[96 ops] + [43 ops]*[148 ops] + [96 ops]*[35 ops]) + u_wrist_3_joint*([43 ops]*[148 ops] + [148 ops]*[43 ops] + [148 ops]*[43 ops] + [148 ops]*[43 ops]) + u_wrist_1_joint*([148 ops]*[1 ops]*[36 ops] + [35 ops]*[92 ops] + [96 ops]*[1 ops]*[29 ops] + [139 ops]*[43 ops] + [43 ops]*[139 ops] + [1 ops]*[148 ops]*[36 ops]) + u_elbow_joint*([36 ops]*[1 ops]*[148 ops] + [139 ops]*[43 ops] + [43 ops]*[139 ops] + [92 ops]*[35 ops] + [29 ops]*[96 ops]*[1 ops] + [148 ops]*[36 ops]*[1 ops])`
+/// - `ee_link.ax = u_elbow_joint*(u_elbow_joint*[64 ops] + u_wrist_1_joint*[53 ops] + u_shoulder_pan_joint*[64 ops] + (823/10000)*[32 ops] + u_shoulder_lift_joint*[64 ops]) + u_shoulder_lift_joint*(u_shoulder_pan_joint*[69 ops] + (823/10000)*[32 ops] + u_wrist_1_joint*[53 ops] + u_shoulder_lift_joint*[69 ops] + u_elbow_joint*[64 ops]) + u_wrist_1_joint*(u_shoulder_lift_joint*[53 ops] + u_wrist_1_joint*[53 ops] + u_elbow_joint*[53 ops] + u_shoulder_pan_joint*[53 ops] + (823/10000)*[32 ops]) + u_wrist_2_joint*((823/10000)*[36 ops] + (823/10000)*[32 ops] + (823/10000)*[32 ops] + (823/10000)*[36 ops] + (823/10000)*[32 ops]) + u_shoulder_pan_joint*(u_wrist_1_joint*[53 ops] + u_shoulder_lift_joint*[69 ops] + u_shoulder_pan_joint*[75 ops] + u_elbow_joint*[64 ops] + (823/10000)*[36 ops])`
+/// - `ee_link.ay = u_wrist_2_joint*((823/10000)*[36 ops] + (823/10000)*[32 ops] + (823/10000)*[32 ops] + (823/10000)*[36 ops] + (823/10000)*[32 ops]) + u_shoulder_pan_joint*(u_elbow_joint*[64 ops] + u_shoulder_lift_joint*[69 ops] + u_wrist_1_joint*[53 ops] + u_shoulder_pan_joint*[75 ops] + (823/10000)*[36 ops]) + u_elbow_joint*((823/10000)*[32 ops] + u_elbow_joint*[64 ops] + u_shoulder_lift_joint*[64 ops] + u_shoulder_pan_joint*[64 ops] + u_wrist_1_joint*[53 ops]) + u_shoulder_lift_joint*((823/10000)*[32 ops] + u_wrist_1_joint*[53 ops] + u_shoulder_pan_joint*[69 ops] + u_shoulder_lift_joint*[69 ops] + u_elbow_joint*[64 ops]) + u_wrist_1_joint*(u_elbow_joint*[53 ops] + u_shoulder_pan_joint*[53 ops] + u_shoulder_lift_joint*[53 ops] + u_wrist_1_joint*[53 ops] + (823/10000)*[32 ops])`
+/// - `ee_link.az = u_elbow_joint*(u_shoulder_lift_joint*[60 ops] + u_wrist_1_joint*[50 ops] + (823/10000)*[30 ops] + u_elbow_joint*[60 ops]) + u_shoulder_lift_joint*(u_wrist_1_joint*[50 ops] + u_elbow_joint*[60 ops] + u_shoulder_lift_joint*[64 ops] + (823/10000)*[30 ops]) + u_wrist_2_joint*((823/10000)*[30 ops] + (823/10000)*[30 ops] + (823/10000)*[30 ops] + (823/10000)*[30 ops]) + u_wrist_1_joint*(u_shoulder_lift_joint*[50 ops] + (823/10000)*[30 ops] + u_elbow_joint*[50 ops] + u_wrist_1_joint*[50 ops])`
+/// - `ee_link.alpha_x = u_elbow_joint*([131 ops]*[40 ops]*[1 ops] + [36 ops]*[125 ops]*[1 ops] + [125 ops]*[46 ops] + [125 ops]*[43 ops] + [48 ops]*[131 ops] + [125 ops]*[38 ops]*[1 ops]) + u_shoulder_pan_joint*([48 ops]*[131 ops] + [125 ops]*[46 ops] + [125 ops]*[43 ops]) + u_wrist_1_joint*([48 ops]*[131 ops] + [125 ops]*[46 ops] + [125 ops]*[1 ops]*[36 ops] + [131 ops]*[1 ops]*[40 ops] + [125 ops]*[38 ops]*[1 ops] + [125 ops]*[43 ops]) + u_shoulder_lift_joint*([125 ops]*[46 ops] + [125 ops]*[43 ops] + [131 ops]*[40 ops]*[1 ops] + [48 ops]*[131 ops] + [125 ops]*[1 ops]*[38 ops] + [36 ops]*[125 ops]*[1 ops]) + u_wrist_3_joint*([137 ops]*[48 ops] + [46 ops]*[125 ops] + [125 ops]*[43 ops] + [125 ops]*[43 ops] + [125 ops]*[43 ops] + [48 ops]*[131 ops]) + u_wrist_2_joint*([125 ops]*[41 ops] + [131 ops]*[42 ops] + [42 ops]*[125 ops] + [43 ops]*[117 ops] + [48 ops]*[119 ops] + [115 ops]*[46 ops])`
+/// - `ee_link.alpha_y = u_wrist_3_joint*([40 ops]*[154 ops] + [148 ops]*[36 ops] + [38 ops]*[148 ops] + [36 ops]*[147 ops] + [40 ops]*[163 ops] + [36 ops]*[148 ops]) + u_elbow_joint*([40 ops]*[145 ops] + [36 ops]*[148 ops] + [38 ops]*[147 ops] + [36 ops]*[139 ops] + [154 ops]*[40 ops] + [139 ops]*[38 ops]) + u_shoulder_pan_joint*([36 ops]*[148 ops] + [154 ops]*[40 ops] + [147 ops]*[38 ops]) + u_shoulder_lift_joint*([36 ops]*[148 ops] + [40 ops]*[145 ops] + [154 ops]*[40 ops] + [147 ops]*[38 ops] + [139 ops]*[38 ops] + [139 ops]*[36 ops]) + u_wrist_2_joint*([34 ops]*[147 ops] + [40 ops]*[142 ops] + [154 ops]*[34 ops] + [137 ops]*[38 ops] + [34 ops]*[148 ops] + [36 ops]*[140 ops]) + u_wrist_1_joint*([139 ops]*[38 ops] + [40 ops]*[145 ops] + [36 ops]*[148 ops] + [139 ops]*[36 ops] + [38 ops]*[147 ops] + [154 ops]*[40 ops])`
+/// - `ee_link.alpha_z = u_wrist_1_joint*([148 ops]*[1 ops]*[36 ops] + [46 ops]*[139 ops] + [1 ops]*[147 ops]*[38 ops] + [139 ops]*[43 ops] + [48 ops]*[145 ops] + [1 ops]*[154 ops]*[40 ops]) + u_wrist_2_joint*([148 ops]*[41 ops] + [140 ops]*[43 ops] + [147 ops]*[42 ops] + [137 ops]*[46 ops] + [48 ops]*[142 ops] + [154 ops]*[42 ops]) + u_elbow_joint*([1 ops]*[38 ops]*[147 ops] + [139 ops]*[43 ops] + [48 ops]*[145 ops] + [139 ops]*[46 ops] + [1 ops]*[154 ops]*[40 ops] + [148 ops]*[36 ops]*[1 ops]) + u_shoulder_lift_joint*([46 ops]*[139 ops] + [48 ops]*[145 ops] + [139 ops]*[43 ops] + [1 ops]*[147 ops]*[38 ops] + [40 ops]*[1 ops]*[154 ops] + [148 ops]*[36 ops]*[1 ops]) + u_wrist_3_joint*([48 ops]*[163 ops] + [148 ops]*[46 ops] + [148 ops]*[43 ops] + [147 ops]*[43 ops] + [154 ops]*[48 ops] + [148 ops]*[43 ops]) + u_shoulder_pan_joint*([148 ops]*[43 ops] + [154 ops]*[48 ops] + [43 ops]*[148 ops] + [154 ops]*[48 ops] + [46 ops]*[147 ops] + [46 ops]*[147 ops])`
+/// - `tool0.ax = u_elbow_joint*(u_elbow_joint*[64 ops] + u_wrist_1_joint*[53 ops] + u_shoulder_pan_joint*[64 ops] + (823/10000)*[32 ops] + u_shoulder_lift_joint*[64 ops]) + u_shoulder_lift_joint*(u_shoulder_pan_joint*[69 ops] + (823/10000)*[32 ops] + u_wrist_1_joint*[53 ops] + u_shoulder_lift_joint*[69 ops] + u_elbow_joint*[64 ops]) + u_wrist_1_joint*(u_shoulder_lift_joint*[53 ops] + u_wrist_1_joint*[53 ops] + u_elbow_joint*[53 ops] + u_shoulder_pan_joint*[53 ops] + (823/10000)*[32 ops]) + u_wrist_2_joint*((823/10000)*[36 ops] + (823/10000)*[32 ops] + (823/10000)*[32 ops] + (823/10000)*[36 ops] + (823/10000)*[32 ops]) + u_shoulder_pan_joint*(u_wrist_1_joint*[53 ops] + u_shoulder_lift_joint*[69 ops] + u_shoulder_pan_joint*[75 ops] + u_elbow_joint*[64 ops] + (823/10000)*[36 ops])`
+/// - `tool0.ay = u_wrist_2_joint*((823/10000)*[36 ops] + (823/10000)*[32 ops] + (823/10000)*[32 ops] + (823/10000)*[36 ops] + (823/10000)*[32 ops]) + u_shoulder_pan_joint*(u_elbow_joint*[64 ops] + u_shoulder_lift_joint*[69 ops] + u_wrist_1_joint*[53 ops] + u_shoulder_pan_joint*[75 ops] + (823/10000)*[36 ops]) + u_elbow_joint*((823/10000)*[32 ops] + u_elbow_joint*[64 ops] + u_shoulder_lift_joint*[64 ops] + u_shoulder_pan_joint*[64 ops] + u_wrist_1_joint*[53 ops]) + u_shoulder_lift_joint*((823/10000)*[32 ops] + u_wrist_1_joint*[53 ops] + u_shoulder_pan_joint*[69 ops] + u_shoulder_lift_joint*[69 ops] + u_elbow_joint*[64 ops]) + u_wrist_1_joint*(u_elbow_joint*[53 ops] + u_shoulder_pan_joint*[53 ops] + u_shoulder_lift_joint*[53 ops] + u_wrist_1_joint*[53 ops] + (823/10000)*[32 ops])`
+/// - `tool0.az = u_elbow_joint*(u_shoulder_lift_joint*[60 ops] + u_wrist_1_joint*[50 ops] + (823/10000)*[30 ops] + u_elbow_joint*[60 ops]) + u_shoulder_lift_joint*(u_wrist_1_joint*[50 ops] + u_elbow_joint*[60 ops] + u_shoulder_lift_joint*[64 ops] + (823/10000)*[30 ops]) + u_wrist_2_joint*((823/10000)*[30 ops] + (823/10000)*[30 ops] + (823/10000)*[30 ops] + (823/10000)*[30 ops]) + u_wrist_1_joint*(u_shoulder_lift_joint*[50 ops] + (823/10000)*[30 ops] + u_elbow_joint*[50 ops] + u_wrist_1_joint*[50 ops])`
+/// - `tool0.alpha_x = u_wrist_2_joint*([48 ops]*[119 ops] + [125 ops]*[41 ops] + [117 ops]*[43 ops] + [131 ops]*[42 ops] + [125 ops]*[42 ops] + [46 ops]*[115 ops]) + u_shoulder_lift_joint*([125 ops]*[46 ops] + [43 ops]*[125 ops] + [125 ops]*[1 ops]*[38 ops] + [125 ops]*[36 ops]*[1 ops] + [48 ops]*[131 ops] + [131 ops]*[1 ops]*[40 ops]) + u_elbow_joint*([48 ops]*[131 ops] + [125 ops]*[36 ops]*[1 ops] + [125 ops]*[1 ops]*[38 ops] + [125 ops]*[43 ops] + [40 ops]*[131 ops]*[1 ops] + [125 ops]*[46 ops]) + u_shoulder_pan_joint*([125 ops]*[43 ops] + [48 ops]*[131 ops] + [46 ops]*[125 ops]) + u_wrist_1_joint*([43 ops]*[125 ops] + [131 ops]*[1 ops]*[40 ops] + [125 ops]*[46 ops] + [125 ops]*[1 ops]*[36 ops] + [48 ops]*[131 ops] + [125 ops]*[38 ops]*[1 ops]) + u_wrist_3_joint*([125 ops]*[46 ops] + [48 ops]*[137 ops] + [131 ops]*[48 ops] + [125 ops]*[43 ops] + [125 ops]*[43 ops] + [125 ops]*[43 ops])`
+/// - `tool0.alpha_y = u_wrist_1_joint*([40 ops]*[145 ops] + [148 ops]*[36 ops] + [147 ops]*[38 ops] + [40 ops]*[154 ops] + [36 ops]*[139 ops] + [38 ops]*[139 ops]) + u_elbow_joint*([139 ops]*[36 ops] + [147 ops]*[38 ops] + [148 ops]*[36 ops] + [38 ops]*[139 ops] + [40 ops]*[154 ops] + [145 ops]*[40 ops]) + u_wrist_2_joint*([36 ops]*[140 ops] + [40 ops]*[142 ops] + [147 ops]*[34 ops] + [34 ops]*[154 ops] + [148 ops]*[34 ops] + [38 ops]*[137 ops]) + u_wrist_3_joint*([38 ops]*[148 ops] + [148 ops]*[36 ops] + [148 ops]*[36 ops] + [40 ops]*[163 ops] + [40 ops]*[154 ops] + [147 ops]*[36 ops]) + u_shoulder_lift_joint*([145 ops]*[40 ops] + [147 ops]*[38 ops] + [139 ops]*[36 ops] + [148 ops]*[36 ops] + [139 ops]*[38 ops] + [40 ops]*[154 ops]) + u_shoulder_pan_joint*([36 ops]*[148 ops] + [40 ops]*[154 ops] + [38 ops]*[147 ops])`
+/// - `tool0.alpha_z = u_shoulder_lift_joint*([48 ops]*[145 ops] + [154 ops]*[1 ops]*[40 ops] + [46 ops]*[139 ops] + [36 ops]*[1 ops]*[148 ops] + [43 ops]*[139 ops] + [147 ops]*[1 ops]*[38 ops]) + u_wrist_2_joint*([147 ops]*[42 ops] + [142 ops]*[48 ops] + [43 ops]*[140 ops] + [42 ops]*[154 ops] + [41 ops]*[148 ops] + [46 ops]*[137 ops]) + u_wrist_1_joint*([147 ops]*[1 ops]*[38 ops] + [46 ops]*[139 ops] + [154 ops]*[1 ops]*[40 ops] + [43 ops]*[139 ops] + [1 ops]*[148 ops]*[36 ops] + [48 ops]*[145 ops]) + u_shoulder_pan_joint*([147 ops]*[46 ops] + [154 ops]*[48 ops] + [43 ops]*[148 ops] + [43 ops]*[148 ops] + [48 ops]*[154 ops] + [147 ops]*[46 ops]) + u_elbow_joint*([36 ops]*[1 ops]*[148 ops] + [43 ops]*[139 ops] + [40 ops]*[154 ops]*[1 ops] + [147 ops]*[1 ops]*[38 ops] + [139 ops]*[46 ops] + [48 ops]*[145 ops]) + u_wrist_3_joint*([154 ops]*[48 ops] + [43 ops]*[148 ops] + [148 ops]*[43 ops] + [46 ops]*[148 ops] + [147 ops]*[43 ops] + [48 ops]*[163 ops])`
 ///
 /// # Arguments
 /// - `t`: time

@@ -327,11 +327,12 @@ pub fn u_dot_corrected(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = sin(theta)/cos(theta)`
-/// - `A[0][1] = 0`
+/// - `A_1_1 = sin(theta)/cos(theta)`
+/// - `A_1_2 = 0`
 ///
 /// # Arguments
 /// - `t`: time
@@ -381,7 +382,7 @@ pub fn residual_position(
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
 ///
-/// - `residual_velocity[0] = -(u1*sin(theta) - u2*cos(theta))/cos(theta)`
+/// - `residual_velocity[0] = (-u1*sin(theta) + u2*cos(theta))/cos(theta)`
 ///
 /// # Arguments
 /// - `t`: time

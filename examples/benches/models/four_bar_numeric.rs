@@ -370,11 +370,13 @@ pub fn u_dot_corrected(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = -(la*cos(q3)*sin(q1) - la*sin(q3)*cos(q1))/(lb*(cos(q3)*sin(q2) - cos(q2)*sin(q3)))`
-/// - `A[1][0] = (-la*cos(q2)*sin(q1) + la*sin(q2)*cos(q1))/(lc*(cos(q3)*sin(q2) - cos(q2)*sin(q3)))`
+/// - `d_1 = cos(q3)*sin(q2) - cos(q2)*sin(q3)`
+/// - `A_1_1 = (-la*cos(q3)*sin(q1) + la*sin(q3)*cos(q1))/(lb*d_1)`
+/// - `A_2_1 = (-la*cos(q2)*sin(q1) + la*sin(q2)*cos(q1))/(lc*d_1)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -447,8 +449,9 @@ pub fn residual_position(
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
 ///
-/// - `residual_velocity[0] = (-lb*u2*cos(q2)*sin(q3) + la*u1*cos(q3)*sin(q1) - la*u1*sin(q3)*cos(q1) + lb*u2*cos(q3)*sin(q2))/(lb*(cos(q3)*sin(q2) - cos(q2)*sin(q3)))`
-/// - `residual_velocity[1] = (lc*u3*cos(q3)*sin(q2) - lc*u3*cos(q2)*sin(q3) - la*u1*sin(q2)*cos(q1) + la*u1*cos(q2)*sin(q1))/(lc*(cos(q3)*sin(q2) - cos(q2)*sin(q3)))`
+/// - `d_1 = cos(q3)*sin(q2) - cos(q2)*sin(q3)`
+/// - `residual_velocity[0] = (-lb*u2*cos(q2)*sin(q3) + la*u1*cos(q3)*sin(q1) - la*u1*sin(q3)*cos(q1) + lb*u2*cos(q3)*sin(q2))/(lb*d_1)`
+/// - `residual_velocity[1] = (lc*u3*cos(q3)*sin(q2) - lc*u3*cos(q2)*sin(q3) - la*u1*sin(q2)*cos(q1) + la*u1*cos(q2)*sin(q1))/(lc*d_1)`
 ///
 /// # Arguments
 /// - `t`: time

@@ -337,11 +337,12 @@ pub fn u_dot_corrected(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = phi`
-/// - `A[0][1] = 0`
+/// - `A_1_1 = phi`
+/// - `A_1_2 = 0`
 ///
 /// # Arguments
 /// - `t`: time

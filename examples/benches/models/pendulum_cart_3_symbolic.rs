@@ -114,10 +114,12 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u0'`: too large to print; see the code
-/// - `u1'`: too large to print; see the code
-/// - `u2'`: too large to print; see the code
-/// - `u3'`: too large to print; see the code
+/// First levels (37 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `u0' = (-(F + [5 ops] + [5 ops] + [5 ops] + [5 ops] + [2 more terms, 12 ops])*(-[11 ops] - [3 ops] - [38 ops])*(-[12 ops] - [4 ops])*(-[85 ops] - [2 ops] - [10 ops] - [37 ops]) + l1*(-[98 ops] + [33 ops] + [42 ops])*(-[11 ops] - [14 ops])*sin(q1)*(m1 + m2 + m3)*(-[85 ops] - [2 ops] - [10 ops] - [37 ops]) - l2*(-[98 ops] + [33 ops] + [42 ops])*sin(q2)*(-[12 ops] - [4 ops])*(m2 + m3)*(-[85 ops] - [2 ops] - [10 ops] - [37 ops]) - l1*(-[11 ops] - [14 ops])*sin(q1)*(-[165 ops] + [23 ops] - [97 ops] + [41 ops])*(m1 + m2 + m3)*(-[10 ops] - [46 ops] - [12 ops]) + l1*(-[11 ops] - [3 ops] - [38 ops])*sin(q1)*(-[165 ops] + [23 ops] - [97 ops] + [41 ops])*(m1 + m2 + m3)*(-[13 ops] - [10 ops]) + [3 more terms, 546 ops])/-(-[11 ops] - [3 ops] - [38 ops])*(m0 + m1 + m2 + m3)*(-[12 ops] - [4 ops])*(-[85 ops] - [2 ops] - [10 ops] - [37 ops])`
+/// - `u1' = ((-[11 ops] - [3 ops] - [38 ops])*(-[165 ops] + [23 ops] - [97 ops] + [41 ops])*(-[13 ops] - [10 ops]) - (-[11 ops] - [3 ops] - [38 ops])*([36 ops] + [43 ops])*(-[85 ops] - [2 ops] - [10 ops] - [37 ops]) - (-[11 ops] - [14 ops])*(-[165 ops] + [23 ops] - [97 ops] + [41 ops])*(-[10 ops] - [46 ops] - [12 ops]) + (-[98 ops] + [33 ops] + [42 ops])*(-[11 ops] - [14 ops])*(-[85 ops] - [2 ops] - [10 ops] - [37 ops]))/-(-[11 ops] - [3 ops] - [38 ops])*(-[12 ops] - [4 ops])*(-[85 ops] - [2 ops] - [10 ops] - [37 ops])`
+/// - `u2' = ((-[98 ops] + [33 ops] + [42 ops])*(-[85 ops] - [2 ops] - [10 ops] - [37 ops]) - (-[165 ops] + [23 ops] - [97 ops] + [41 ops])*(-[10 ops] - [46 ops] - [12 ops]))/((-l2*[1 ops]*[1 ops]*[8 ops] - l2^2*[1 ops] - [23 ops]*[33 ops])*(-[74 ops]*[57 ops] - m3*l3^2 - m3*l3*[7 ops]*[1 ops] - [32 ops]*[22 ops]))`
+/// - `u3' = ((-[98 ops] + [33 ops] + [42 ops])*[57 ops]/[45 ops] - m3*l3*([2 ops] + [10 ops] + [10 ops]) + ([36 ops] + [43 ops])*[22 ops]/[15 ops] - (F + [5 ops] + [5 ops] + [5 ops] + [5 ops] + [2 more terms, 12 ops])*[3 ops]/[3 ops])/([57 ops]/[45 ops]*(-[10 ops] - [46 ops] - [12 ops]) + m3*l3^2 + m3*l3*[3 ops]/[3 ops]*sin(q3) + [22 ops]/[15 ops]*(-[13 ops] - [10 ops]))`
 ///
 /// # Arguments
 /// - `t`: time

@@ -365,15 +365,16 @@ pub fn u_dot_corrected(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = 0`
-/// - `A[0][1] = 0`
-/// - `A[0][2] = r*cos(q1)`
-/// - `A[1][0] = 0`
-/// - `A[1][1] = 0`
-/// - `A[1][2] = r*sin(q1)`
+/// - `A_1_1 = 0`
+/// - `A_1_2 = 0`
+/// - `A_1_3 = r*cos(q1)`
+/// - `A_2_1 = 0`
+/// - `A_2_2 = 0`
+/// - `A_2_3 = r*sin(q1)`
 ///
 /// # Arguments
 /// - `t`: time

@@ -2299,24 +2299,27 @@ pub fn u_dot_corrected(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0]`: too large to print; see the code
-/// - `A[0][1]`: too large to print; see the code
-/// - `A[0][2]`: too large to print; see the code
-/// - `A[1][0]`: too large to print; see the code
-/// - `A[1][1]`: too large to print; see the code
-/// - `A[1][2]`: too large to print; see the code
-/// - `A[2][0]`: too large to print; see the code
-/// - `A[2][1]`: too large to print; see the code
-/// - `A[2][2]`: too large to print; see the code
-/// - `A[3][0]`: too large to print; see the code
-/// - `A[3][1]`: too large to print; see the code
-/// - `A[3][2] = 0`
-/// - `A[4][0]`: too large to print; see the code
-/// - `A[4][1]`: too large to print; see the code
-/// - `A[4][2]`: too large to print; see the code
+/// First levels (108 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `A_1_1 = (-[22 ops] + [20 ops] + [20 ops] - [4 ops])*([24 ops] - [225 ops] + [24 ops] - [398 ops]/[312 ops] + [550 ops])*([82 ops] - [82 ops])/((-[330 ops]/[312 ops] + [82 ops] + [82 ops])*(-[44 ops] - [207 ops] + [44 ops] + [207 ops])) - (-cos(phi)*(-[9 ops] - [9 ops])*sin(psi) - rR*cos(phi)*sin(psi)) + (-[293 ops]/[312 ops] + [19 ops] + [19 ops])*(-[30 ops]/[20 ops] - 2*[28 ops]/[20 ops] + [36 ops] + [34 ops] - [4 ops] + [4 more terms, 57 ops])/(-[28 ops]/[20 ops] - 2*[26 ops]/[20 ops] + [10 ops]*[5 ops] - [1 ops]*[1 ops]*[1 ops] + [26 ops]/[20 ops] + [3 more terms, 67 ops]) - (-[22 ops] + [20 ops] + [20 ops] - [4 ops])*(-[23 ops] - [225 ops] + [23 ops])/(-[1 ops]*[43 ops] - [206 ops]*[1 ops] + [43 ops]*[1 ops] + [206 ops]*[1 ops])`
+/// - `A_1_2 = ([26 ops] + [32 ops] + [28 ops] - [30 ops]/[20 ops] - 2*[28 ops]/[20 ops])*(-[293 ops]/[312 ops] + [19 ops] + [19 ops])/(-[28 ops]/[20 ops] - 2*[26 ops]/[20 ops] + [10 ops]*[5 ops] - [1 ops]*[1 ops]*[1 ops] + [26 ops]/[20 ops] + [3 more terms, 67 ops]) + (-[22 ops] + [20 ops] + [20 ops] - [4 ops])*(-[146 ops] + [349 ops] + [520 ops])*([82 ops] - [82 ops])/((-[330 ops]/[312 ops] + [82 ops] + [82 ops])*(-[44 ops] - [207 ops] + [44 ops] + [207 ops])) + (-[22 ops] + [20 ops] + [20 ops] - [4 ops])*([126 ops] - [126 ops])/(-[1 ops]*[43 ops] - [206 ops]*[1 ops] + [43 ops]*[1 ops] + [206 ops]*[1 ops])`
+/// - `A_1_3 = -(-[22 ops] + [20 ops] + [20 ops] - [4 ops])*(-[28 ops] + [28 ops])/(-[1 ops]*[43 ops] - [206 ops]*[1 ops] + [43 ops]*[1 ops] + [206 ops]*[1 ops]) - (rR*([9 ops] + [11 ops])*([3 ops] + [3 ops]) + rR*([3 ops] - [3 ops])*([9 ops] + [11 ops])) + (-[22 ops] + [20 ops] + [20 ops] - [4 ops])*(-[326 ops]/[312 ops] + [28 ops] + [28 ops])*([82 ops] - [82 ops])/((-[330 ops]/[312 ops] + [82 ops] + [82 ops])*(-[44 ops] - [207 ops] + [44 ops] + [207 ops]))`
+/// - `A_2_1 = -(rR*cos(phi)*cos(psi) + cos(phi)*cos(psi)*(-[9 ops] - [9 ops])) - (-[23 ops] - [225 ops] + [23 ops])*([20 ops] + [22 ops] + [20 ops] - [4 ops])/(-[1 ops]*[43 ops] - [206 ops]*[1 ops] + [43 ops]*[1 ops] + [206 ops]*[1 ops]) + ([19 ops] - [293 ops]/[312 ops] + [19 ops])*(-[30 ops]/[20 ops] - 2*[28 ops]/[20 ops] + [36 ops] + [34 ops] - [4 ops] + [4 more terms, 57 ops])/(-[28 ops]/[20 ops] - 2*[26 ops]/[20 ops] + [10 ops]*[5 ops] - [1 ops]*[1 ops]*[1 ops] + [26 ops]/[20 ops] + [3 more terms, 67 ops]) + ([24 ops] - [225 ops] + [24 ops] - [398 ops]/[312 ops] + [550 ops])*([20 ops] + [22 ops] + [20 ops] - [4 ops])*([82 ops] - [82 ops])/((-[330 ops]/[312 ops] + [82 ops] + [82 ops])*(-[44 ops] - [207 ops] + [44 ops] + [207 ops]))`
+/// - `A_2_2 = ([20 ops] + [22 ops] + [20 ops] - [4 ops])*(-[146 ops] + [349 ops] + [520 ops])*([82 ops] - [82 ops])/((-[330 ops]/[312 ops] + [82 ops] + [82 ops])*(-[44 ops] - [207 ops] + [44 ops] + [207 ops])) + ([20 ops] + [22 ops] + [20 ops] - [4 ops])*([126 ops] - [126 ops])/(-[1 ops]*[43 ops] - [206 ops]*[1 ops] + [43 ops]*[1 ops] + [206 ops]*[1 ops]) + ([26 ops] + [32 ops] + [28 ops] - [30 ops]/[20 ops] - 2*[28 ops]/[20 ops])*([19 ops] - [293 ops]/[312 ops] + [19 ops])/(-[28 ops]/[20 ops] - 2*[26 ops]/[20 ops] + [10 ops]*[5 ops] - [1 ops]*[1 ops]*[1 ops] + [26 ops]/[20 ops] + [3 more terms, 67 ops])`
+/// - `A_2_3 = -(-[28 ops] + [28 ops])*([20 ops] + [22 ops] + [20 ops] - [4 ops])/(-[1 ops]*[43 ops] - [206 ops]*[1 ops] + [43 ops]*[1 ops] + [206 ops]*[1 ops]) + (-[326 ops]/[312 ops] + [28 ops] + [28 ops])*([20 ops] + [22 ops] + [20 ops] - [4 ops])*([82 ops] - [82 ops])/((-[330 ops]/[312 ops] + [82 ops] + [82 ops])*(-[44 ops] - [207 ops] + [44 ops] + [207 ops])) - (rR*([3 ops] + [3 ops])*([9 ops] - [11 ops]) + rR*([3 ops] - [3 ops])*([9 ops] - [11 ops]))`
+/// - `A_3_1 = (-(-[19 ops] - [4 ops])*sin(psi) - ([1 ops]*[187 ops] - [187 ops]*[1 ops]) + cos(psi)*([4 ops] + [19 ops]) + [272 ops]*[110 ops]/(-[28 ops]/[20 ops] - 2*[26 ops]/[20 ops] + [14 ops] - [5 ops] + [30 ops] + [3 more terms, 67 ops]) - [646 ops]*[97 ops]/(-[330 ops]/[312 ops] + [82 ops] + [82 ops]))/(-cos(psi)*([20 ops] + [22 ops] + [20 ops] - [4 ops]) - ([57 ops] + [19 ops] - [42 ops] + [78 ops] + [20 ops] + [4 more terms, 159 ops])*sin(psi) + (-[22 ops] + [20 ops] + [20 ops] - [4 ops])*sin(psi) + ([78 ops] - [42 ops] + [19 ops] + [48 ops] + [78 ops] + [4 more terms, 110 ops])*cos(psi))`
+/// - `A_3_2 = (-[555 ops]*[97 ops]/(-[330 ops]/[312 ops] + [82 ops] + [82 ops]) - ([1 ops]*[125 ops] - [125 ops]*[1 ops]) + [78 ops]*[272 ops]/(-[28 ops]/[20 ops] - 2*[26 ops]/[20 ops] + [14 ops] - [5 ops] + [30 ops] + [3 more terms, 67 ops]))/(-cos(psi)*([20 ops] + [22 ops] + [20 ops] - [4 ops]) - ([57 ops] + [19 ops] - [42 ops] + [78 ops] + [20 ops] + [4 more terms, 159 ops])*sin(psi) + (-[22 ops] + [20 ops] + [20 ops] - [4 ops])*sin(psi) + ([78 ops] - [42 ops] + [19 ops] + [48 ops] + [78 ops] + [4 more terms, 110 ops])*cos(psi))`
+/// - `A_3_3 = (-[338 ops]*[97 ops]/(-[330 ops]/[312 ops] + [82 ops] + [82 ops]) - sin(psi)*([19 ops] + [19 ops]) + cos(psi)*([19 ops] + [19 ops]))/(-cos(psi)*([20 ops] + [22 ops] + [20 ops] - [4 ops]) - ([57 ops] + [19 ops] - [42 ops] + [78 ops] + [20 ops] + [4 more terms, 159 ops])*sin(psi) + (-[22 ops] + [20 ops] + [20 ops] - [4 ops])*sin(psi) + ([78 ops] - [42 ops] + [19 ops] + [48 ops] + [78 ops] + [4 more terms, 110 ops])*cos(psi))`
+/// - `A_4_1 = (rF*[17 ops]*[17 ops]*[18 ops]/[19 ops]^(3/2) + 2*rF*[17 ops]*[17 ops]/sqrt([19 ops]) - ([6 ops] + [5 ops] + [9 ops] - [7 ops] + [8 ops])*(w - [8 ops]) - (-[9 ops] - [5 ops] - [8 ops] + [7 ops] - [6 ops])*(-rF - [6 ops]) + rR*sin(phi)*cos(theta) - [4 more terms, 57 ops])/(-rF*[17 ops]*[18 ops]*[13 ops]/[19 ops]^(3/2) - 2*rF*[17 ops]*[13 ops]/sqrt([19 ops]) + (-[5 ops] - [5 ops])*(-[2 ops] - [2 ops]) - (w + c)*cos(phi)*cos(theta) + rF*[17 ops]*[13 ops]/[19 ops]^(3/2) + [3 more terms, 67 ops])`
+/// - `A_4_2 = (-(-[5 ops] - [9 ops] - [8 ops])*(-rF - [6 ops]) - rF*[17 ops]*[17 ops]/[19 ops]^(3/2) - ([8 ops] + [5 ops] + [9 ops])*(w - [8 ops]) + rF*[17 ops]*[17 ops]*[18 ops]/[19 ops]^(3/2) + 2*rF*[17 ops]*[17 ops]/sqrt([19 ops]))/(-rF*[17 ops]*[18 ops]*[13 ops]/[19 ops]^(3/2) - 2*rF*[17 ops]*[13 ops]/sqrt([19 ops]) + (-[5 ops] - [5 ops])*(-[2 ops] - [2 ops]) - (w + c)*cos(phi)*cos(theta) + rF*[17 ops]*[13 ops]/[19 ops]^(3/2) + [3 more terms, 67 ops])`
+/// - `A_4_3 = 0`
+/// - `A_5_1 = (cos(psi)*(-[19 ops] - [4 ops]) - ([187 ops]*[1 ops] + [1 ops]*[187 ops]) + ([4 ops] + [19 ops])*sin(psi) - [248 ops]*[312 ops]/(-[44 ops] - [207 ops] + [44 ops] + [207 ops]) + [405 ops]*[110 ops]/(-[28 ops]/[20 ops] - 2*[26 ops]/[20 ops] + [14 ops] - [5 ops] + [30 ops] + [3 more terms, 67 ops]))/(-[312 ops]*[97 ops]/(-[44 ops] - [207 ops] + [44 ops] + [207 ops]) + (-[50 ops]/[20 ops] + [63 ops])*sin(psi) + cos(psi)*([63 ops] - [50 ops]/[20 ops]))`
+/// - `A_5_2 = (-([1 ops]*[125 ops] + [125 ops]*[1 ops]) + [146 ops]*[312 ops]/(-[44 ops] - [207 ops] + [44 ops] + [207 ops]) + [78 ops]*[405 ops]/(-[28 ops]/[20 ops] - 2*[26 ops]/[20 ops] + [14 ops] - [5 ops] + [30 ops] + [3 more terms, 67 ops]))/(-[312 ops]*[97 ops]/(-[44 ops] - [207 ops] + [44 ops] + [207 ops]) + (-[50 ops]/[20 ops] + [63 ops])*sin(psi) + cos(psi)*([63 ops] - [50 ops]/[20 ops]))`
+/// - `A_5_3 = (-[43 ops]*[312 ops]/(-[44 ops] - [207 ops] + [44 ops] + [207 ops]) + cos(psi)*([19 ops] + [19 ops]) + ([19 ops] + [19 ops])*sin(psi))/(-[312 ops]*[97 ops]/(-[44 ops] - [207 ops] + [44 ops] + [207 ops]) + (-[50 ops]/[20 ops] + [63 ops])*sin(psi) + cos(psi)*([63 ops] - [50 ops]/[20 ops]))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -2567,7 +2570,9 @@ pub fn constraint_matrix(
 
 /// Configuration-constraint residuals `f(q, t)`: zero on an exact motion.
 ///
-/// - `residual_position[0]`: too large to print; see the code
+/// - `s_1 = cos(delta)*sin(phi) + cos(phi)*cos(lambda)*sin(theta)*sin(delta) + sin(lambda)*cos(phi)*cos(theta)*sin(delta)`
+/// - `s_2 = -rF*cos(lambda) - c*sin(lambda)`
+/// - `residual_position[0] = -rF*s_1^2/sqrt(1 - [1 ops]) + rR*cos(phi)*cos(theta) - rR*cos(phi) + s_2*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[1 ops]^2*[1 ops] - [1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]^2*[1 ops]*[1 ops]*[1 ops])*(-rF - [1 ops]*s_2) + [3 more terms, 45 ops]` (82 ops)
 ///
 /// # Arguments
 /// - `t`: time
@@ -2623,11 +2628,13 @@ pub fn residual_position(
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
 ///
-/// - `residual_velocity[0]`: too large to print; see the code
-/// - `residual_velocity[1]`: too large to print; see the code
-/// - `residual_velocity[2]`: too large to print; see the code
-/// - `residual_velocity[3]`: too large to print; see the code
-/// - `residual_velocity[4]`: too large to print; see the code
+/// First levels (108 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `residual_velocity[0] = u_x - u_delta*([441 ops]/[100 ops] + [574 ops]/[343 ops] + [184 ops]/[312 ops]) - u_phi*([665 ops]/[343 ops] - (-[19 ops] - [4 ops]) + [471 ops]/[100 ops] - [278 ops]/[312 ops]) - u_thetaR*(-[65 ops]/[312 ops] - ([19 ops] + [19 ops]) + [357 ops]/[343 ops])`
+/// - `residual_velocity[1] = u_y - u_thetaR*(-[65 ops]/[312 ops] + [357 ops]/[343 ops] - ([19 ops] + [19 ops])) - u_delta*([574 ops]/[343 ops] + [184 ops]/[312 ops] + [441 ops]/[100 ops]) - u_phi*(-([4 ops] + [19 ops]) - [278 ops]/[312 ops] + [471 ops]/[100 ops] + [665 ops]/[343 ops])`
+/// - `residual_velocity[2] = u_psi - u_delta*(-[573 ops]/[342 ops] - [146 ops] + [392 ops])/(-[1 ops]*[43 ops] - [206 ops]*[1 ops] + [43 ops]*[1 ops] + [206 ops]*[1 ops]) - u_thetaR*(-[356 ops]/[342 ops] - [28 ops] + [28 ops])/(-[1 ops]*[43 ops] - [206 ops]*[1 ops] + [43 ops]*[1 ops] + [206 ops]*[1 ops]) - u_phi*(-[23 ops] - [225 ops] + [23 ops] + [422 ops] - [664 ops]/[342 ops])/(-[1 ops]*[43 ops] - [206 ops]*[1 ops] + [43 ops]*[1 ops] + [206 ops]*[1 ops])`
+/// - `residual_velocity[3] = u_theta + u_delta*([26 ops] + [32 ops] + [28 ops] - [30 ops]/[20 ops] - 2*[28 ops]/[20 ops])/(-[28 ops]/[20 ops] - 2*[26 ops]/[20 ops] + [10 ops]*[5 ops] - [1 ops]*[1 ops]*[1 ops] + [26 ops]/[20 ops] + [3 more terms, 67 ops]) + u_phi*(-[30 ops]/[20 ops] - 2*[28 ops]/[20 ops] + [36 ops] + [34 ops] - [4 ops] + [4 more terms, 57 ops])/(-[28 ops]/[20 ops] - 2*[26 ops]/[20 ops] + [10 ops]*[5 ops] - [1 ops]*[1 ops]*[1 ops] + [26 ops]/[20 ops] + [3 more terms, 67 ops])`
+/// - `residual_velocity[4] = u_thetaF - u_phi*([24 ops] - [225 ops] + [24 ops] - [398 ops]/[312 ops] + [550 ops])/(-[330 ops]/[312 ops] + [81 ops]*[1 ops] + [1 ops]*[81 ops]) - u_thetaR*(-[326 ops]/[312 ops] + [28 ops] + [28 ops])/(-[330 ops]/[312 ops] + [81 ops]*[1 ops] + [1 ops]*[81 ops]) - u_delta*(-[146 ops] + [349 ops] + [520 ops])/(-[330 ops]/[312 ops] + [81 ops]*[1 ops] + [1 ops]*[81 ops])`
 ///
 /// # Arguments
 /// - `t`: time

@@ -1,7 +1,8 @@
 //! The paper end to end, on built-in defaults: derive Examples 1–3 and print their closed
-//! forms; simulate Example 3 with the compiled generated model (Figs. 3–5) and write plots;
-//! compare the constraint force of Eq. 123 with the auxiliary-speed result of Eq. 139 along
-//! the trajectory; report the drift of Eqs. 97 and 99.
+//! forms (the named program of `ClosedForms`, also written as `<example>.md`); simulate
+//! Example 3 with the compiled generated model (Figs. 3–5) and write plots; compare the
+//! constraint force of Eq. 123 with the auxiliary-speed result of Eq. 139 along the
+//! trajectory; report the drift of Eqs. 97 and 99.
 //!
 //! Usage: `cargo run --release -p kane-examples --bin paper [-- --out <dir>]` (default `out/paper`).
 
@@ -20,11 +21,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // 1. Derive and emit the three examples (this process runs Symbolica: its notice appears).
     for name in ["paper_ex1", "paper_ex2", "paper_ex3"] {
         let system = kane_sym::models::by_name(name).expect("the paper's examples are in the zoo")?;
-        let g = kane_sym::generate::derive_and_emit(&system, &kane_sym::generate::Options::default())?;
+        let options = kane_sym::generate::Options::default();
+        let derived = kane_sym::generate::derive(&system, &options)?;
+        let g = derived.emit(&options.codegen)?;
         kane_sym::generate::write_atomic(&out.join(format!("{name}.rs")), &g.source)?;
+        let forms = derived.closed_forms();
+        kane_sym::generate::write_atomic(&out.join(format!("{name}.md")), &forms.markdown())?;
         println!("== {name}: derived in {:.1} ms, emitted in {:.1} ms", 1e3 * g.derive_seconds, 1e3 * g.emit_seconds);
-        for line in g.source.lines().filter(|l| l.starts_with("/// - `") && (l.contains("' = ") || l.contains("F^c"))) {
-            println!("   {}", line.trim_start_matches("/// - "));
+        for line in forms.text().lines() {
+            println!("   {line}");
         }
     }
 

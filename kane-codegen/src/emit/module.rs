@@ -100,15 +100,33 @@ impl Function {
     }
 }
 
+/// The closed forms of one function's outputs for its docs: the named program
+/// ([`crate::ClosedForms`]'s lines for these outputs), or, past [`crate::print::DOC_LINES`]
+/// lines, each output by its first levels.
 fn doc_list(eqs: &Equations, roots: &[NodeId], names: &[String]) -> String {
     let mut s = String::new();
     if roots.is_empty() {
         s.push_str("(none)\n");
     }
-    for (r, n) in roots.iter().zip(names) {
-        match eqs.graph.formula(*r, 1500) {
-            Some(f) => writeln!(s, "- `{n} = {f}`").unwrap(),
-            None => writeln!(s, "- `{n}`: too large to print; see the code").unwrap(),
+    let outputs: Vec<_> =
+        names.iter().map(|n| crate::print::Label::Name(n.clone())).zip(roots.iter().copied()).collect();
+    let program = crate::print::Program::new(
+        &eqs.graph,
+        &eqs.intermediates,
+        vec![crate::print::Section { title: String::new(), outputs }],
+    );
+    let lines = &program.sections[0].1;
+    if lines.len() <= crate::print::DOC_LINES {
+        for line in lines {
+            let (f, elided) = program.formula(line, crate::print::Style::Plain);
+            let note = if elided { format!(" ({} ops)", program.ops(line)) } else { String::new() };
+            writeln!(s, "- `{} = {f}`{note}", crate::print::Style::Plain.label(&line.label)).unwrap();
+        }
+    } else {
+        writeln!(s, "First levels ({} named quantities left out; `ClosedForms` prints them all):\n", program.n_names())
+            .unwrap();
+        for (r, n) in roots.iter().zip(names) {
+            writeln!(s, "- `{n} = {}`", crate::print::first_levels(&eqs.graph, *r)).unwrap();
         }
     }
     s
@@ -143,12 +161,13 @@ pub(super) fn docs(text: &str) -> TokenStream {
 ///     coordinates: vec!["x".into()], speeds: vec!["v".into()], n_independent: 1,
 ///     parameters: vec!["k".into()], inputs: vec![], graph: g,
 ///     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![acc]), u_dot_corrected: None,
-///     constraint_forces: None, constraint_matrix: vec![], residual_position: vec![], residual_velocity: vec![],
+///     constraint_forces: None, constraint_matrix: vec![], constraint_offset: vec![], intermediates: vec![], patterns: vec![],
+///     residual_position: vec![], residual_velocity: vec![],
 ///     linearization: None, energy: None, unit_norm: vec![], frames: vec![], outputs: vec![],
 /// };
 /// let src = kane_codegen::emit(&eqs, &Config::new()).unwrap();
 /// assert!(src.contains("out[0] = -(k * x);"));
-/// assert!(src.contains("/// - `v' = -(k*x)`"));
+/// assert!(src.contains("/// - `v' = -k*x`"));
 /// ```
 pub fn emit(eqs: &Equations, cfg: &Config) -> Result<String, EmitError> {
     emit_with_counts(eqs, cfg).map(|e| e.source)
@@ -584,9 +603,10 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         }
         let mut f = func(&eqs.constraint_matrix)?;
         let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
-        let names: Vec<String> = (0..nd * ni).map(|k| format!("A[{}][{}]", k / ni.max(1), k % ni.max(1))).collect();
+        let names: Vec<String> =
+            (0..nd * ni).map(|k| format!("A_{}_{}", k / ni.max(1) + 1, k % ni.max(1) + 1)).collect();
         let d = docs(&format!(
-            "The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent\nspeed). Its entries grow without bound near a toggle position of this choice of\nindependent speeds; a runtime can switch to a better-conditioned partition.\n\n{}{args_doc}",
+            "The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent\nspeed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a\ntoggle position of this choice of independent speeds; a runtime can switch to a\nbetter-conditioned partition.\n\n{}{args_doc}",
             doc_list(eqs, &eqs.constraint_matrix, &names)
         ));
         items.extend(quote! {
@@ -1250,6 +1270,9 @@ mod tests {
             u_dot_corrected: None,
             constraint_forces: None,
             constraint_matrix: vec![],
+            constraint_offset: vec![],
+            intermediates: vec![],
+            patterns: vec![],
             residual_position: vec![],
             residual_velocity: vec![],
             linearization: None,

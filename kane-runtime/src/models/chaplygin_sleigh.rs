@@ -119,9 +119,13 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1' = -(-m*a*u3^2*cos(theta) - m*a*u3^2*sin(theta)/cos(theta)*sin(theta) + m*sin(theta)/cos(theta)*(-(u1*u3)/((1 + sin(theta))*(-1 + sin(theta)))))/(m*(1 + (sin(theta)/cos(theta))^2))`
-/// - `u3' = -(m*a*cos(theta)*(-(u1*u3)/((1 + sin(theta))*(-1 + sin(theta)))))/(I + m*a^2)`
-/// - `u2' = (m*a*u3^2*(sin(theta)/cos(theta))^2*sin(theta) + m*a*u3^2*cos(theta)*sin(theta)/cos(theta) + m*(-(u1*u3)/((1 + sin(theta))*(-1 + sin(theta)))))/(m*(1 + (sin(theta)/cos(theta))^2))`
+/// - `FL_1 = m*a*u3^2*cos(theta)`
+/// - `A_1_1 = sin(theta)/cos(theta)`
+/// - `e_1 = -u1*u3/((1 + sin(theta))*(-1 + sin(theta)))`
+/// - `u1' = (FL_1 + m*a*u3^2*A_1_1*sin(theta) - m*A_1_1*e_1)/(m*(1 + A_1_1^2))`
+/// - `Q_2_2 = I + m*a^2`
+/// - `u3' = -m*a*cos(theta)*e_1/Q_2_2`
+/// - `u2' = (m*a*u3^2*A_1_1^2*sin(theta) + m*a*u3^2*cos(theta)*A_1_1 + m*e_1)/(m*(1 + A_1_1^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -222,9 +226,13 @@ pub fn u_dot_corrected(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u1`: too large to print; see the code
+/// - `A_1_1 = sin(theta)/cos(theta)`
+/// - `Q_2_2 = I + m*a^2`
+/// - `e_1 = -u1*u3/((1 + sin(theta))*(-1 + sin(theta)))`
+/// - `F^c_u1 = (m*a*u3^2*A_1_1*Q_2_2*sin(theta) - m*a*u3^2*cos(theta)*A_1_1^2*Q_2_2 + m^2*a^2*cos(theta)*A_1_1^2*e_1*sin(theta) - m*A_1_1*e_1*Q_2_2 + m^2*a^2*cos(theta)*e_1*sin(theta))/((1 + A_1_1^2)*Q_2_2)`
 /// - `F^c_u3 = 0`
-/// - `F^c_u2`: too large to print; see the code
+/// - `Q_2_3 = m*a*cos(theta)`
+/// - `F^c_u2 = (-Q_2_3^2*A_1_1^2*e_1 - m*a*u3^2*Q_2_2*sin(theta) + m*e_1*Q_2_2 - Q_2_3^2*e_1 + m*a*u3^2*cos(theta)*A_1_1*Q_2_2)/((1 + A_1_1^2)*Q_2_2)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -279,11 +287,12 @@ pub fn constraint_forces(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = sin(theta)/cos(theta)`
-/// - `A[0][1] = 0`
+/// - `A_1_1 = sin(theta)/cos(theta)`
+/// - `A_1_2 = 0`
 ///
 /// # Arguments
 /// - `t`: time
@@ -333,7 +342,7 @@ pub fn residual_position(
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
 ///
-/// - `residual_velocity[0] = -(u1*sin(theta) - u2*cos(theta))/cos(theta)`
+/// - `residual_velocity[0] = (-u1*sin(theta) + u2*cos(theta))/cos(theta)`
 ///
 /// # Arguments
 /// - `t`: time

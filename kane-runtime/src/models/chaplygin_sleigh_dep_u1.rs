@@ -118,9 +118,13 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u3' = m*a*(-(u3*u2)/sin(theta)^2)*sin(theta)/(I + m*a^2)`
-/// - `u2' = -(-m*a*u3^2*sin(theta) + m*cos(theta)/sin(theta)*(-(u3*u2)/sin(theta)^2) - m*a*u3^2*cos(theta)/sin(theta)*cos(theta))/(m*(1 + (cos(theta)/sin(theta))^2))`
-/// - `u1' = (m*a*u3^2*cos(theta)/sin(theta)*sin(theta) + m*(-(u3*u2)/sin(theta)^2) + m*a*u3^2*(cos(theta)/sin(theta))^2*cos(theta))/(m*(1 + (cos(theta)/sin(theta))^2))`
+/// - `e_1 = -u3*u2/sin(theta)^2`
+/// - `Q_1_1 = I + m*a^2`
+/// - `u3' = m*a*e_1*sin(theta)/Q_1_1`
+/// - `FL_2 = m*a*u3^2*sin(theta)`
+/// - `A_1_2 = cos(theta)/sin(theta)`
+/// - `u2' = (FL_2 - m*A_1_2*e_1 + m*a*u3^2*A_1_2*cos(theta))/(m*(1 + A_1_2^2))`
+/// - `u1' = (m*a*u3^2*A_1_2*sin(theta) + m*e_1 + m*a*u3^2*A_1_2^2*cos(theta))/(m*(1 + A_1_2^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -222,8 +226,12 @@ pub fn u_dot_corrected(
 /// accelerations from [`u_dot`].
 ///
 /// - `F^c_u3 = 0`
-/// - `F^c_u2`: too large to print; see the code
-/// - `F^c_u1 = (-m*a*u3^2*cos(theta)*(I + m*a^2) - (-(u3*u2)/sin(theta)^2)*(-(m*a*sin(theta)))^2 + m*a*u3^2*cos(theta)/sin(theta)*(I + m*a^2)*sin(theta) + m*(-(u3*u2)/sin(theta)^2)*(I + m*a^2) - (cos(theta)/sin(theta))^2*(-(u3*u2)/sin(theta)^2)*(-(m*a*sin(theta)))^2)/((I + m*a^2)*(1 + (cos(theta)/sin(theta))^2))`
+/// - `A_1_2 = cos(theta)/sin(theta)`
+/// - `Q_1_1 = I + m*a^2`
+/// - `e_1 = -u3*u2/sin(theta)^2`
+/// - `F^c_u2 = (-m*a*u3^2*A_1_2^2*Q_1_1*sin(theta) - m*A_1_2*e_1*Q_1_1 + m^2*a^2*cos(theta)*e_1*sin(theta) + m^2*a^2*A_1_2^2*cos(theta)*e_1*sin(theta) + m*a*u3^2*A_1_2*cos(theta)*Q_1_1)/(Q_1_1*(1 + A_1_2^2))`
+/// - `Q_1_3 = -m*a*sin(theta)`
+/// - `F^c_u1 = (-m*a*u3^2*cos(theta)*Q_1_1 - e_1*Q_1_3^2 + m*a*u3^2*A_1_2*Q_1_1*sin(theta) + m*e_1*Q_1_1 - A_1_2^2*e_1*Q_1_3^2)/(Q_1_1*(1 + A_1_2^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -279,11 +287,12 @@ pub fn constraint_forces(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = 0`
-/// - `A[0][1] = cos(theta)/sin(theta)`
+/// - `A_1_1 = 0`
+/// - `A_1_2 = cos(theta)/sin(theta)`
 ///
 /// # Arguments
 /// - `t`: time

@@ -118,9 +118,19 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u3'`: too large to print; see the code
-/// - `u1'`: too large to print; see the code
-/// - `u2'`: too large to print; see the code
+/// - `d_1 = cos(q2)*sin(q1) - sin(q2)*cos(q1)`
+/// - `e_2 = -lc*u3*(-u3*sin(q2)*sin(q3)*sin(q1)*cos(q1) + u1*cos(q3)*sin(q2) + u3*cos(q3)*sin(q2)*sin(q1)^2 - u3*cos(q3)*sin(q2) + u3*cos(q3)*cos(q2)*sin(q1)*cos(q1) + u2*sin(q2)*sin(q3)*sin(q1)*cos(q1) + u3*cos(q2)*sin(q3)*sin(q1)^2 + u2*cos(q2)*sin(q3) - u2*cos(q2)*sin(q3)*sin(q1)^2 - u2*cos(q3)*cos(q2)*sin(q1)*cos(q1) - u2*cos(q3)*sin(q2)*sin(q1)^2 - u1*cos(q2)*sin(q3))/(lb*d_1^2)`
+/// - `s_1 = cos(q2)*cos(q1) + sin(q2)*sin(q1)`
+/// - `A_1_1 = lc*(-cos(q3)*sin(q2) + cos(q2)*sin(q3))/(la*d_1)`
+/// - `s_2 = sin(q2)*cos(q1) - cos(q2)*sin(q1)`
+/// - `s_3 = m1*g*cos(q1) + m2*g*cos(q1) - lb*m2*u2^2*s_2`
+/// - `e_1 = -lc*u3*(-u3*cos(q2)*sin(q2)*sin(q3)*sin(q1) + u2*cos(q3)*sin(q1) + u1*sin(q3)*cos(q1) - u1*cos(q3)*cos(q2)*sin(q2)*cos(q1) - u1*cos(q3)*sin(q2)^2*sin(q1) + u3*sin(q2)^2*sin(q3)*cos(q1) - u1*sin(q2)^2*sin(q3)*cos(q1) + u3*cos(q3)*sin(q2)^2*sin(q1) - u2*sin(q3)*cos(q1) - u3*cos(q3)*sin(q1) + u1*cos(q2)*sin(q2)*sin(q3)*sin(q1) + u3*cos(q3)*cos(q2)*sin(q2)*cos(q1))/(la*d_1^2)`
+/// - `A_2_1 = lc*(-sin(q3)*cos(q1) + cos(q3)*sin(q1))/(lb*d_1)`
+/// - `s_4 = g*cos(q2) + la*u1^2*s_2`
+/// - `d_2 = lb^2*m2*A_2_1^2 + la^2*A_1_1^2*(m1 + m2) + 2*la*lb*m2*A_2_1*s_1*A_1_1`
+/// - `u3' = (-la*lb*m2*e_2*s_1*A_1_1 - la*A_1_1*s_3 - la^2*A_1_1*(m1 + m2)*e_1 - lb*m2*A_2_1*s_4 - lb^2*m2*e_2*A_2_1 - la*lb*m2*A_2_1*s_1*e_1)/d_2`
+/// - `u1' = (la*lb*m2*A_2_1*s_1*A_1_1*e_1 - lb^2*m2*e_2*A_2_1*A_1_1 - lb*m2*A_2_1*A_1_1*s_4 - la*A_1_1^2*s_3 + lb^2*m2*A_2_1^2*e_1 - la*lb*m2*e_2*s_1*A_1_1^2)/d_2`
+/// - `u2' = (la^2*e_2*A_1_1^2*(m1 + m2) - la*lb*m2*A_2_1^2*s_1*e_1 - la^2*A_2_1*A_1_1*(m1 + m2)*e_1 + la*lb*m2*e_2*A_2_1*s_1*A_1_1 - la*A_2_1*A_1_1*s_3 - lb*m2*A_2_1^2*s_4)/d_2`
 ///
 /// # Arguments
 /// - `t`: time
@@ -331,8 +341,19 @@ pub fn u_dot_corrected(
 /// accelerations from [`u_dot`].
 ///
 /// - `F^c_u3 = 0`
-/// - `F^c_u1`: too large to print; see the code
-/// - `F^c_u2`: too large to print; see the code
+/// - `d_1 = cos(q2)*sin(q1) - sin(q2)*cos(q1)`
+/// - `A_2_1 = lc*(-sin(q3)*cos(q1) + cos(q3)*sin(q1))/(lb*d_1)`
+/// - `A_1_1 = lc*(-cos(q3)*sin(q2) + cos(q2)*sin(q3))/(la*d_1)`
+/// - `s_1 = sin(q2)*cos(q1) - cos(q2)*sin(q1)`
+/// - `s_2 = g*cos(q2) + la*u1^2*s_1`
+/// - `s_3 = cos(q2)*cos(q1) + sin(q2)*sin(q1)`
+/// - `s_4 = m1*g*cos(q1) + m2*g*cos(q1) - lb*m2*u2^2*s_1`
+/// - `Q_2_3 = la*lb*m2*s_3`
+/// - `e_1 = -lc*u3*(-u3*cos(q2)*sin(q2)*sin(q3)*sin(q1) + u2*cos(q3)*sin(q1) + u1*sin(q3)*cos(q1) - u1*cos(q3)*cos(q2)*sin(q2)*cos(q1) - u1*cos(q3)*sin(q2)^2*sin(q1) + u3*sin(q2)^2*sin(q3)*cos(q1) - u1*sin(q2)^2*sin(q3)*cos(q1) + u3*cos(q3)*sin(q2)^2*sin(q1) - u2*sin(q3)*cos(q1) - u3*cos(q3)*sin(q1) + u1*cos(q2)*sin(q2)*sin(q3)*sin(q1) + u3*cos(q3)*cos(q2)*sin(q2)*cos(q1))/(la*d_1^2)`
+/// - `e_2 = -lc*u3*(-u3*sin(q2)*sin(q3)*sin(q1)*cos(q1) + u1*cos(q3)*sin(q2) + u3*cos(q3)*sin(q2)*sin(q1)^2 - u3*cos(q3)*sin(q2) + u3*cos(q3)*cos(q2)*sin(q1)*cos(q1) + u2*sin(q2)*sin(q3)*sin(q1)*cos(q1) + u3*cos(q2)*sin(q3)*sin(q1)^2 + u2*cos(q2)*sin(q3) - u2*cos(q2)*sin(q3)*sin(q1)^2 - u2*cos(q3)*cos(q2)*sin(q1)*cos(q1) - u2*cos(q3)*sin(q2)*sin(q1)^2 - u1*cos(q2)*sin(q3))/(lb*d_1^2)`
+/// - `d_2 = lb^2*m2*A_2_1^2 + la^2*A_1_1^2*(m1 + m2) + 2*la*lb*m2*A_2_1*s_3*A_1_1`
+/// - `F^c_u1 = (-la^2*lb*m2*A_2_1*A_1_1*(m1 + m2)*s_2 + la^2*lb*m2*A_2_1*s_3*A_1_1*s_4 - la*lb^2*m2^2*A_2_1^2*s_3*s_2 - A_2_1^2*Q_2_3^2*e_1 + e_2*A_2_1*A_1_1*Q_2_3^2 + la*lb^2*m2*A_2_1^2*s_4 + la^2*lb^2*m2*A_2_1^2*(m1 + m2)*e_1 - la^2*lb^2*m2*e_2*A_2_1*A_1_1*(m1 + m2))/d_2`
+/// - `F^c_u2 = (la*lb^2*m2^2*A_2_1*s_3*A_1_1*s_2 - e_2*A_1_1^2*Q_2_3^2 + A_2_1*A_1_1*Q_2_3^2*e_1 - la*lb^2*m2*A_2_1*A_1_1*s_4 - la^2*lb*m2*s_3*A_1_1^2*s_4 + la^2*lb^2*m2*e_2*A_1_1^2*(m1 + m2) - la^2*lb^2*m2*A_2_1*A_1_1*(m1 + m2)*e_1 + la^2*lb*m2*A_1_1^2*(m1 + m2)*s_2)/d_2`
 ///
 /// # Arguments
 /// - `t`: time
@@ -439,11 +460,13 @@ pub fn constraint_forces(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = (-lc*cos(q3)*sin(q2) + lc*cos(q2)*sin(q3))/(la*(cos(q2)*sin(q1) - sin(q2)*cos(q1)))`
-/// - `A[1][0] = (-lc*sin(q3)*cos(q1) + lc*cos(q3)*sin(q1))/(lb*(cos(q2)*sin(q1) - sin(q2)*cos(q1)))`
+/// - `d_1 = cos(q2)*sin(q1) - sin(q2)*cos(q1)`
+/// - `A_1_1 = lc*(-cos(q3)*sin(q2) + cos(q2)*sin(q3))/(la*d_1)`
+/// - `A_2_1 = lc*(-sin(q3)*cos(q1) + cos(q3)*sin(q1))/(lb*d_1)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -468,13 +491,11 @@ pub fn constraint_matrix(
     let lb = p[1];
     let lc = p[2];
     let (_k0, _k1) = ::libm::sincos(q3);
-    let _k2 = lc * _k1;
-    let (_k3, _k4) = ::libm::sincos(q2);
-    let _k5 = lc * _k0;
-    let (_k6, _k7) = ::libm::sincos(q1);
-    let _k8 = _k4 * _k6 - _k3 * _k7;
-    _out[0] = (-(_k2 * _k3) + _k4 * _k5) / (la * _k8);
-    _out[1] = (_k2 * _k6 - _k5 * _k7) / (lb * _k8);
+    let (_k2, _k3) = ::libm::sincos(q2);
+    let (_k4, _k5) = ::libm::sincos(q1);
+    let _k6 = _k3 * _k4 - _k2 * _k5;
+    _out[0] = lc * (-(_k1 * _k2) + _k3 * _k0) / (la * _k6);
+    _out[1] = lc * (-(_k0 * _k5) + _k1 * _k4) / (lb * _k6);
     commit(_out, out, "constraint_matrix")
 }
 
@@ -516,8 +537,9 @@ pub fn residual_position(
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
 ///
-/// - `residual_velocity[0] = (lc*u3*cos(q3)*sin(q2) - lc*u3*cos(q2)*sin(q3) - la*u1*sin(q2)*cos(q1) + la*u1*cos(q2)*sin(q1))/(la*(cos(q2)*sin(q1) - sin(q2)*cos(q1)))`
-/// - `residual_velocity[1] = (lc*u3*sin(q3)*cos(q1) + lb*u2*cos(q2)*sin(q1) - lc*u3*cos(q3)*sin(q1) - lb*u2*sin(q2)*cos(q1))/(lb*(cos(q2)*sin(q1) - sin(q2)*cos(q1)))`
+/// - `d_1 = cos(q2)*sin(q1) - sin(q2)*cos(q1)`
+/// - `residual_velocity[0] = (lc*u3*cos(q3)*sin(q2) - lc*u3*cos(q2)*sin(q3) - la*u1*sin(q2)*cos(q1) + la*u1*cos(q2)*sin(q1))/(la*d_1)`
+/// - `residual_velocity[1] = (lc*u3*sin(q3)*cos(q1) + lb*u2*cos(q2)*sin(q1) - lc*u3*cos(q3)*sin(q1) - lb*u2*sin(q2)*cos(q1))/(lb*d_1)`
 ///
 /// # Arguments
 /// - `t`: time

@@ -118,9 +118,20 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u2'`: too large to print; see the code
-/// - `u1'`: too large to print; see the code
-/// - `u3'`: too large to print; see the code
+/// - `s_1 = sin(q2)*cos(q1) - cos(q2)*sin(q1)`
+/// - `s_2 = g*cos(q2) + la*u1^2*s_1`
+/// - `d_1 = -sin(q3)*cos(q1) + cos(q3)*sin(q1)`
+/// - `e_1 = lb*u2*(-u2*cos(q3)*sin(q2)*sin(q3)*sin(q1) - u1*sin(q2)*sin(q3)^2*cos(q1) + u3*cos(q2)*sin(q1) - u3*sin(q2)*cos(q1) + u1*sin(q2)*cos(q1) - u2*cos(q2)*sin(q1) - u1*cos(q2)*sin(q3)^2*sin(q1) + u2*sin(q2)*sin(q3)^2*cos(q1) + u2*cos(q2)*sin(q3)^2*sin(q1) + u2*cos(q3)*cos(q2)*sin(q3)*cos(q1) - u1*cos(q3)*cos(q2)*sin(q3)*cos(q1) + u1*cos(q3)*sin(q2)*sin(q3)*sin(q1))/(la*d_1^2)`
+/// - `A_1_1 = -lb*(cos(q3)*sin(q2) - cos(q2)*sin(q3))/(la*d_1)`
+/// - `s_3 = m1*g*cos(q1) + m2*g*cos(q1) - lb*m2*u2^2*s_1`
+/// - `s_4 = cos(q2)*cos(q1) + sin(q2)*sin(q1)`
+/// - `Q_1_1 = lb^2*m2`
+/// - `d_2 = 2*la*lb*m2*s_4*A_1_1 + Q_1_1 + la^2*(m1 + m2)*A_1_1^2`
+/// - `u2' = (-lb*m2*s_2 - la^2*e_1*(m1 + m2)*A_1_1 - la*s_3*A_1_1 - la*lb*m2*e_1*s_4)/d_2`
+/// - `u1' = (-lb*m2*s_2*A_1_1 + la*lb*m2*e_1*s_4*A_1_1 + lb^2*m2*e_1 - la*s_3*A_1_1^2)/d_2`
+/// - `A_2_1 = lb*(cos(q2)*sin(q1) - sin(q2)*cos(q1))/(lc*d_1)`
+/// - `e_2 = -lb*u2*(u2*cos(q3)*sin(q2)*sin(q1)^2 - u1*cos(q3)*sin(q2) - u3*cos(q3)*sin(q2)*sin(q1)^2 + u3*cos(q3)*sin(q2) - u3*cos(q3)*cos(q2)*sin(q1)*cos(q1) - u2*cos(q2)*sin(q3) + u2*cos(q2)*sin(q3)*sin(q1)^2 - u2*sin(q2)*sin(q3)*sin(q1)*cos(q1) + u2*cos(q3)*cos(q2)*sin(q1)*cos(q1) + u1*cos(q2)*sin(q3) - u3*cos(q2)*sin(q3)*sin(q1)^2 + u3*sin(q2)*sin(q3)*sin(q1)*cos(q1))/(lc*d_1^2)`
+/// - `u3' = (-lb*m2*A_2_1*s_2 + 2*la*lb*m2*s_4*A_1_1*e_2 + lb^2*m2*e_2 - la*A_2_1*s_3*A_1_1 - la^2*e_1*A_2_1*(m1 + m2)*A_1_1 + la^2*(m1 + m2)*A_1_1^2*e_2 - la*lb*m2*e_1*s_4*A_2_1)/d_2`
 ///
 /// # Arguments
 /// - `t`: time
@@ -315,8 +326,18 @@ pub fn u_dot_corrected(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u2`: too large to print; see the code
-/// - `F^c_u1`: too large to print; see the code
+/// - `d_1 = -sin(q3)*cos(q1) + cos(q3)*sin(q1)`
+/// - `e_1 = lb*u2*(-u2*cos(q3)*sin(q2)*sin(q3)*sin(q1) - u1*sin(q2)*sin(q3)^2*cos(q1) + u3*cos(q2)*sin(q1) - u3*sin(q2)*cos(q1) + u1*sin(q2)*cos(q1) - u2*cos(q2)*sin(q1) - u1*cos(q2)*sin(q3)^2*sin(q1) + u2*sin(q2)*sin(q3)^2*cos(q1) + u2*cos(q2)*sin(q3)^2*sin(q1) + u2*cos(q3)*cos(q2)*sin(q3)*cos(q1) - u1*cos(q3)*cos(q2)*sin(q3)*cos(q1) + u1*cos(q3)*sin(q2)*sin(q3)*sin(q1))/(la*d_1^2)`
+/// - `s_1 = cos(q2)*cos(q1) + sin(q2)*sin(q1)`
+/// - `Q_1_2 = la*lb*m2*s_1`
+/// - `A_1_1 = -lb*(cos(q3)*sin(q2) - cos(q2)*sin(q3))/(la*d_1)`
+/// - `s_2 = sin(q2)*cos(q1) - cos(q2)*sin(q1)`
+/// - `s_3 = m1*g*cos(q1) + m2*g*cos(q1) - lb*m2*u2^2*s_2`
+/// - `s_4 = g*cos(q2) + la*u1^2*s_2`
+/// - `Q_1_1 = lb^2*m2`
+/// - `d_2 = 2*la*lb*m2*s_1*A_1_1 + Q_1_1 + la^2*(m1 + m2)*A_1_1^2`
+/// - `F^c_u2 = (e_1*Q_1_2^2*A_1_1 - la^2*lb^2*m2*e_1*(m1 + m2)*A_1_1 - la*lb^2*m2*s_3*A_1_1 + la^2*lb*m2*(m1 + m2)*s_4*A_1_1^2 + la*lb^2*m2^2*s_1*s_4*A_1_1 - la^2*lb*m2*s_1*s_3*A_1_1^2)/d_2`
+/// - `F^c_u1 = (-la*lb^2*m2^2*s_1*s_4 + la^2*lb*m2*s_1*s_3*A_1_1 + la*lb^2*m2*s_3 - la^2*lb*m2*(m1 + m2)*s_4*A_1_1 + la^2*lb^2*m2*e_1*(m1 + m2) - e_1*Q_1_2^2)/d_2`
 /// - `F^c_u3 = 0`
 ///
 /// # Arguments
@@ -401,11 +422,13 @@ pub fn constraint_forces(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = -(-lb*cos(q2)*sin(q3) + lb*cos(q3)*sin(q2))/(la*(-sin(q3)*cos(q1) + cos(q3)*sin(q1)))`
-/// - `A[1][0] = (-lb*sin(q2)*cos(q1) + lb*cos(q2)*sin(q1))/(lc*(-sin(q3)*cos(q1) + cos(q3)*sin(q1)))`
+/// - `d_1 = -sin(q3)*cos(q1) + cos(q3)*sin(q1)`
+/// - `A_1_1 = -lb*(cos(q3)*sin(q2) - cos(q2)*sin(q3))/(la*d_1)`
+/// - `A_2_1 = lb*(cos(q2)*sin(q1) - sin(q2)*cos(q1))/(lc*d_1)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -431,12 +454,10 @@ pub fn constraint_matrix(
     let lc = p[2];
     let (_k0, _k1) = ::libm::sincos(q3);
     let (_k2, _k3) = ::libm::sincos(q2);
-    let _k4 = lb * _k3;
-    let _k5 = lb * _k2;
-    let (_k6, _k7) = ::libm::sincos(q1);
-    let _k8 = -(_k0 * _k7) + _k1 * _k6;
-    _out[0] = -(-(_k0 * _k4) + _k1 * _k5) / (la * _k8);
-    _out[1] = (-(_k5 * _k7) + _k6 * _k4) / (lc * _k8);
+    let (_k4, _k5) = ::libm::sincos(q1);
+    let _k6 = -(_k0 * _k5) + _k1 * _k4;
+    _out[0] = -(lb * (_k1 * _k2 - _k3 * _k0)) / (la * _k6);
+    _out[1] = lb * (_k3 * _k4 - _k2 * _k5) / (lc * _k6);
     commit(_out, out, "constraint_matrix")
 }
 
@@ -478,8 +499,9 @@ pub fn residual_position(
 
 /// Velocity-constraint residuals `u_D - A u_I - B`: zero on an exact motion.
 ///
-/// - `residual_velocity[0] = (-lb*u2*cos(q2)*sin(q3) + la*u1*cos(q3)*sin(q1) - la*u1*sin(q3)*cos(q1) + lb*u2*cos(q3)*sin(q2))/(la*(-sin(q3)*cos(q1) + cos(q3)*sin(q1)))`
-/// - `residual_velocity[1] = (lb*u2*sin(q2)*cos(q1) - lc*u3*sin(q3)*cos(q1) - lb*u2*cos(q2)*sin(q1) + lc*u3*cos(q3)*sin(q1))/(lc*(-sin(q3)*cos(q1) + cos(q3)*sin(q1)))`
+/// - `d_1 = -sin(q3)*cos(q1) + cos(q3)*sin(q1)`
+/// - `residual_velocity[0] = (-lb*u2*cos(q2)*sin(q3) + la*u1*cos(q3)*sin(q1) - la*u1*sin(q3)*cos(q1) + lb*u2*cos(q3)*sin(q2))/(la*d_1)`
+/// - `residual_velocity[1] = (lb*u2*sin(q2)*cos(q1) - lc*u3*sin(q3)*cos(q1) - lb*u2*cos(q2)*sin(q1) + lc*u3*cos(q3)*sin(q1))/(lc*d_1)`
 ///
 /// # Arguments
 /// - `t`: time

@@ -120,9 +120,13 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1' = -(-(m*u3^2 + m*u2^2 + F_r*r)/r + m*phi*(-(u1*u3)/r) - phi*(-m*u2^2*cos(phi) - m*u1*u3*sin(phi) + F_phi*r*sin(phi))/(r*sin(phi)))/(m*(1 + phi^2))`
-/// - `u2' = (-m*u1*u2*sin(phi) + F_theta*r*sin(phi) + m*u2*u3*cos(phi))/(r*sin(phi))/m`
-/// - `u3' = (m*(-(u1*u3)/r) + phi^2*(-m*u2^2*cos(phi) - m*u1*u3*sin(phi) + F_phi*r*sin(phi))/(r*sin(phi)) + phi*(m*u3^2 + m*u2^2 + F_r*r)/r)/(m*(1 + phi^2))`
+/// - `FL_1 = (m*u3^2 + m*u2^2 + F_r*r)/r`
+/// - `e_1 = -u1*u3/r`
+/// - `FL_3 = (-m*u2^2*cos(phi) - m*u1*u3*sin(phi) + F_phi*r*sin(phi))/(r*sin(phi))`
+/// - `u1' = (FL_1 - m*phi*e_1 + phi*FL_3)/(m*(1 + phi^2))`
+/// - `FL_2 = (-m*u1*u2*sin(phi) + F_theta*r*sin(phi) + m*u2*u3*cos(phi))/(r*sin(phi))`
+/// - `u2' = FL_2/m`
+/// - `u3' = (m*e_1 + phi^2*FL_3 + phi*FL_1)/(m*(1 + phi^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -232,9 +236,13 @@ pub fn u_dot_corrected(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u1 = -(m*phi*(-(u1*u3)/r) + phi^2*(m*u3^2 + m*u2^2 + F_r*r)/r - phi*(-m*u2^2*cos(phi) - m*u1*u3*sin(phi) + F_phi*r*sin(phi))/(r*sin(phi)))/(1 + phi^2)`
+/// - `e_1 = -u1*u3/r`
+/// - `FL_1 = (m*u3^2 + m*u2^2 + F_r*r)/r`
+/// - `FL_3 = (-m*u2^2*cos(phi) - m*u1*u3*sin(phi) + F_phi*r*sin(phi))/(r*sin(phi))`
+/// - `d_1 = 1 + phi^2`
+/// - `F^c_u1 = (-m*phi*e_1 - phi^2*FL_1 + phi*FL_3)/d_1`
 /// - `F^c_u2 = 0`
-/// - `F^c_u3 = (m*(-(u1*u3)/r) - (-m*u2^2*cos(phi) - m*u1*u3*sin(phi) + F_phi*r*sin(phi))/(r*sin(phi)) + phi*(m*u3^2 + m*u2^2 + F_r*r)/r)/(1 + phi^2)`
+/// - `F^c_u3 = (m*e_1 - FL_3 + phi*FL_1)/d_1`
 ///
 /// # Arguments
 /// - `t`: time
@@ -284,11 +292,12 @@ pub fn constraint_forces(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = phi`
-/// - `A[0][1] = 0`
+/// - `A_1_1 = phi`
+/// - `A_1_2 = 0`
 ///
 /// # Arguments
 /// - `t`: time

@@ -118,9 +118,10 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1' = -(-F_y*z - F_x + m*z*(alpha_dot + u1*u2))/(m*(1 + z^2))`
+/// - `e_1 = alpha_dot + u1*u2`
+/// - `u1' = (F_y*z + F_x - m*z*e_1)/(m*(1 + z^2))`
 /// - `u2' = F_z/m`
-/// - `u3' = (F_x*z + m*(alpha_dot + u1*u2) + F_y*z^2)/(m*(1 + z^2))`
+/// - `u3' = (F_x*z + m*e_1 + F_y*z^2)/(m*(1 + z^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -212,9 +213,11 @@ pub fn u_dot_corrected(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u1 = -(-F_y*z + m*z*(alpha_dot + u1*u2) + F_x*z^2)/(1 + z^2)`
+/// - `e_1 = alpha_dot + u1*u2`
+/// - `d_1 = 1 + z^2`
+/// - `F^c_u1 = (F_y*z - m*z*e_1 - F_x*z^2)/d_1`
 /// - `F^c_u2 = 0`
-/// - `F^c_u3 = (F_x*z + m*(alpha_dot + u1*u2) - F_y)/(1 + z^2)`
+/// - `F^c_u3 = (F_x*z + m*e_1 - F_y)/d_1`
 ///
 /// # Arguments
 /// - `t`: time
@@ -257,11 +260,12 @@ pub fn constraint_forces(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = z`
-/// - `A[0][1] = 0`
+/// - `A_1_1 = z`
+/// - `A_1_2 = 0`
 ///
 /// # Arguments
 /// - `t`: time

@@ -5,7 +5,7 @@
 //   u_dot: 8 adds, 17 muls, 4 divs (29 total)
 //   u_dot_corrected: 10 adds, 20 muls, 4 divs (34 total)
 //   constraint_forces: 8 adds, 16 muls, 4 divs (28 total)
-//   constraint_matrix: 1 adds, 3 muls, 1 divs (5 total)
+//   constraint_matrix: 1 adds, 2 muls, 1 divs (4 total)
 //   residual_position: 3 adds, 4 muls, 0 divs (7 total)
 //   residual_velocity: 2 adds, 5 muls, 1 divs (8 total)
 //   position_jacobian: 3 adds, 2 muls, 0 divs (5 total)
@@ -115,8 +115,10 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1' = -(K*y*(-(a*(x - x0))/(b*y)) + m*(-(a*u1*(x0*u2 - x*u2 + y*u1))/(b*y^2))*(-(a*(x - x0))/(b*y)) + K*x)/(m*(1 + (-(a*(x - x0))/(b*y))^2))`
-/// - `u2' = (-K*x*(-(a*(x - x0))/(b*y)) - K*y*(-(a*(x - x0))/(b*y))^2 + m*(-(a*u1*(x0*u2 - x*u2 + y*u1))/(b*y^2)))/(m*(1 + (-(a*(x - x0))/(b*y))^2))`
+/// - `A_1_1 = -a*(x - x0)/(b*y)`
+/// - `e_1 = -a*u1*(x0*u2 - x*u2 + y*u1)/(b*y^2)`
+/// - `u1' = (-K*y*A_1_1 - m*e_1*A_1_1 - K*x)/(m*(1 + A_1_1^2))`
+/// - `u2' = (-K*x*A_1_1 - K*y*A_1_1^2 + m*e_1)/(m*(1 + A_1_1^2))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -214,8 +216,11 @@ pub fn u_dot_corrected(
 /// a closed form it is already substituted and `u_dot` is not read; otherwise pass the
 /// accelerations from [`u_dot`].
 ///
-/// - `F^c_u1 = -(-K*x*(-(a*(x - x0))/(b*y))^2 + K*y*(-(a*(x - x0))/(b*y)) + m*(-(a*u1*(x0*u2 - x*u2 + y*u1))/(b*y^2))*(-(a*(x - x0))/(b*y)))/(1 + (-(a*(x - x0))/(b*y))^2)`
-/// - `F^c_u2 = (-K*x*(-(a*(x - x0))/(b*y)) + K*y + m*(-(a*u1*(x0*u2 - x*u2 + y*u1))/(b*y^2)))/(1 + (-(a*(x - x0))/(b*y))^2)`
+/// - `A_1_1 = -a*(x - x0)/(b*y)`
+/// - `e_1 = -a*u1*(x0*u2 - x*u2 + y*u1)/(b*y^2)`
+/// - `d_1 = 1 + A_1_1^2`
+/// - `F^c_u1 = (K*x*A_1_1^2 - K*y*A_1_1 - m*e_1*A_1_1)/d_1`
+/// - `F^c_u2 = (-K*x*A_1_1 + K*y + m*e_1)/d_1`
 ///
 /// # Arguments
 /// - `t`: time
@@ -262,10 +267,11 @@ pub fn constraint_forces(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = -(-a*x0 + a*x)/(b*y)`
+/// - `A_1_1 = -a*(x - x0)/(b*y)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -288,7 +294,7 @@ pub fn constraint_matrix(
     let a = p[2];
     let b = p[3];
     let x0 = p[5];
-    _out[0] = -(-(a * x0) + a * x) / (b * y);
+    _out[0] = -(a * (x - x0)) / (b * y);
     commit(_out, out, "constraint_matrix")
 }
 

@@ -110,8 +110,11 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u0' = (m1*l1^2*(F + m1*l1*u1^2*cos(q1)) - m1^2*l1^2*g*sin(q1)*cos(q1))/(-m1^2*l1^2*sin(q1)^2 + m1*l1^2*(m0 + m1))`
-/// - `u1' = (-m1*l1*g*(m0 + m1)*cos(q1) + m1*l1*sin(q1)*(F + m1*l1*u1^2*cos(q1)))/(-m1^2*l1^2*sin(q1)^2 + m1*l1^2*(m0 + m1))`
+/// - `FL_1 = F + m1*l1*u1^2*cos(q1)`
+/// - `Q_1_1 = m0 + m1`
+/// - `d_1 = -m1^2*l1^2*sin(q1)^2 + m1*l1^2*Q_1_1`
+/// - `u0' = (m1*l1^2*FL_1 - m1^2*l1^2*g*sin(q1)*cos(q1))/d_1`
+/// - `u1' = (-m1*l1*g*Q_1_1*cos(q1) + m1*l1*sin(q1)*FL_1)/d_1`
 ///
 /// # Arguments
 /// - `t`: time

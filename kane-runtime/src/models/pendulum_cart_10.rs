@@ -647,8 +647,8 @@ fn solve_spd<const N: usize>(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T`: too large to print; see the code
-/// - `V`: too large to print; see the code
+/// - `T = m10*l2*l6*u2*u6*sin(q6)*sin(q2) + m7*l3*l4*u3*u4*cos(q3)*cos(q4) + m8*l1*l3*u1*u3*sin(q3)*sin(q1) + m9*l2*l7*u2*u7*sin(q7)*sin(q2) + m7*l1*l2*u1*u2*sin(q2)*sin(q1) + [446 more terms, 3629 ops]` (2978 ops)
+/// - `V = m5*l3*g*sin(q3) + m7*l4*g*sin(q4) + m9*l4*g*sin(q4) + m9*l3*g*sin(q3) + m6*l5*g*sin(q5) + [50 more terms, 250 ops]` (229 ops)
 ///
 /// # Arguments
 /// - `t`: time

@@ -113,9 +113,29 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u0'`: too large to print; see the code
-/// - `u1'`: too large to print; see the code
-/// - `u2'`: too large to print; see the code
+/// - `Q_1_2 = -l1*sin(q1)*(m1 + m2)`
+/// - `Q_1_1 = m0 + m1 + m2`
+/// - `f_2_1 = Q_1_2/Q_1_1`
+/// - `Q_2_3 = m2*l1*l2*(cos(q2)*cos(q1) + sin(q2)*sin(q1))`
+/// - `s_1 = -m2*l2*f_2_1*sin(q2) - Q_2_3`
+/// - `Q_1_3 = -m2*l2*sin(q2)`
+/// - `f_3_1 = Q_1_3/Q_1_1`
+/// - `M_3_2_1 = Q_2_3 + l1*f_3_1*sin(q1)*(m1 + m2)`
+/// - `Q_2_2 = l1^2*(m1 + m2)`
+/// - `d_1 = -Q_2_2 - l1*f_2_1*sin(q1)*(m1 + m2)`
+/// - `M_2_2_1 = Q_2_2 + l1*f_2_1*sin(q1)*(m1 + m2)`
+/// - `f_3_2 = M_3_2_1/M_2_2_1`
+/// - `Q_3_3 = m2*l2^2`
+/// - `d_2 = -s_1*f_3_2 - Q_3_3 - m2*l2*sin(q2)*f_3_1`
+/// - `FL_1 = F + m2*l1*u1^2*cos(q1) + m1*l1*u1^2*cos(q1) + m2*l2*u2^2*cos(q2)`
+/// - `s_2 = sin(q2)*cos(q1) - cos(q2)*sin(q1)`
+/// - `s_3 = f_2_1*FL_1 + l1*(m1*g*cos(q1) + m2*g*cos(q1) - m2*l2*u2^2*s_2)`
+/// - `s_4 = m2*l2*(l1*u1^2*s_2 + g*cos(q2)) - f_3_2*s_3 + f_3_1*FL_1`
+/// - `u0' = (l1*d_2*sin(q1)*(m1 + m2)*s_3 + d_2*d_1*FL_1 - l1*s_1*sin(q1)*(m1 + m2)*s_4 + m2*l2*sin(q2)*s_4*d_1)/(d_2*Q_1_1*d_1)`
+/// - `u1' = (d_2*s_3 - s_1*s_4)/(d_2*d_1)`
+/// - `r_3_2 = -m2*l2*(l1*u1^2*s_2 + g*cos(q2)) + f_3_2*s_3 - f_3_1*FL_1`
+/// - `M_3_3_2 = s_1*f_3_2 + Q_3_3 + m2*l2*sin(q2)*f_3_1`
+/// - `u2' = r_3_2/M_3_3_2`
 ///
 /// # Arguments
 /// - `t`: time

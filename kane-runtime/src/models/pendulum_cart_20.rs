@@ -1559,8 +1559,8 @@ fn solve_spd<const N: usize>(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T`: too large to print; see the code
-/// - `V`: too large to print; see the code
+/// - `T = m18*l2*l5*u2*u5*cos(q2)*cos(q5) + m18*l11*l13*u11*u13*cos(q13)*cos(q11) + m19*l4*l14*u4*u14*cos(q4)*cos(q14) - m17*l2*u0*u2*sin(q2) + m12*l4^2*u4^2/2 + [3096 more terms, 26505 ops]` (21053 ops)
+/// - `V = m13*l9*g*sin(q9) + m19*l17*g*sin(q17) + m5*l3*g*sin(q3) + m17*l5*g*sin(q5) + m17*l8*g*sin(q8) + [205 more terms, 1025 ops]` (859 ops)
 ///
 /// # Arguments
 /// - `t`: time

@@ -287,7 +287,7 @@ fn solve_spd<const N: usize>(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T = -m2*l1*u0*u1*sin(q1) - m1*l1*u0*u1*sin(q1) + m2*l1*l2*u1*u2*sin(q2)*sin(q1) + m3*l1*l2*u1*u2*sin(q2)*sin(q1) - m2*l2*u0*u2*sin(q2) + m3*l2*l3*u2*u3*sin(q2)*sin(q3) + m3*l3^2*u3^2/2 + m2*u0^2/2 - m3*l2*u0*u2*sin(q2) + m2*l1^2*u1^2/2 + m3*l1*l3*u1*u3*sin(q3)*sin(q1) + m2*l2^2*u2^2/2 + m3*l2*l3*u2*u3*cos(q3)*cos(q2) + m3*l2^2*u2^2/2 + m1*l1^2*u1^2/2 + m3*u0^2/2 + m3*l1*l2*u1*u2*cos(q2)*cos(q1) + m0*u0^2/2 + m3*l1*l3*u1*u3*cos(q3)*cos(q1) + m1*u0^2/2 - m3*l1*u0*u1*sin(q1) + m3*l1^2*u1^2/2 + m2*l1*l2*u1*u2*cos(q2)*cos(q1) - m3*l3*u0*u3*sin(q3)`
+/// - `T = -m2*l1*u0*u1*sin(q1) - m1*l1*u0*u1*sin(q1) + m2*l1*l2*u1*u2*sin(q2)*sin(q1) + m3*l1*l2*u1*u2*sin(q2)*sin(q1) - m2*l2*u0*u2*sin(q2) + [19 more terms, 124 ops]` (143 ops)
 /// - `V = m3*l1*g*sin(q1) + m2*l1*g*sin(q1) + m3*l3*g*sin(q3) + m1*l1*g*sin(q1) + m2*l2*g*sin(q2) + m3*l2*g*sin(q2)`
 ///
 /// # Arguments

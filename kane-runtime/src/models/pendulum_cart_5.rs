@@ -364,7 +364,7 @@ fn solve_spd<const N: usize>(
 /// Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an
 /// exact motion (every other load vanishes then), so its drift measures integration error.
 ///
-/// - `T`: too large to print; see the code
+/// - `T = m4*l1*l2*u1*u2*cos(q2)*cos(q1) - m2*l1*u0*u1*sin(q1) + m4*l1*l3*u1*u3*sin(q3)*sin(q1) + m5*l4^2*u4^2/2 + m4*l3*l4*u3*u4*cos(q3)*cos(q4) + [71 more terms, 525 ops]` (478 ops)
 /// - `V = m5*l3*g*sin(q3) + m4*l4*g*sin(q4) + m5*l4*g*sin(q4) + m4*l2*g*sin(q2) + m4*l1*g*sin(q1) + m5*l2*g*sin(q2) + m3*l1*g*sin(q1) + m2*l1*g*sin(q1) + m3*l3*g*sin(q3) + m1*l1*g*sin(q1) + m2*l2*g*sin(q2) + m4*l3*g*sin(q3) + m5*l5*g*sin(q5) + m5*l1*g*sin(q1) + m3*l2*g*sin(q2)`
 ///
 /// # Arguments

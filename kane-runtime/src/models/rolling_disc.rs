@@ -125,11 +125,24 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
 ///
-/// - `u1'`: too large to print; see the code
-/// - `u2' = -(-m*r^2*u1*u3*cos(q2)*cos(q1)^2 - m*r*(4*g*sin(q2) + 2*r*u1*u3*cos(q2) + 5*r*u1^2*cos(q2)*sin(q2))/4 - m*r^2*u1*u3*cos(q2)*sin(q1)^2)/((5/4)*m*r^2)`
-/// - `u3'`: too large to print; see the code
-/// - `u4'`: too large to print; see the code
-/// - `u5'`: too large to print; see the code
+/// - `s_1 = m*r^2*u1*u3*sin(q1)*cos(q1)`
+/// - `s_2 = m*r^2*sin(q1)*(u2^2*sin(q2)*cos(q1) + 2*u1*u2*cos(q2)*sin(q1) + u1^2*sin(q2)*cos(q1)) + m*r^2*u1*u2*cos(q2)/2 + s_1 - s_1 - m*r^2*(u1^2*sin(q2)*sin(q1) + u2^2*sin(q2)*sin(q1) - 2*u1*u2*cos(q2)*cos(q1))*cos(q1)`
+/// - `Q_1_3 = m*r^2*sin(q2)/2`
+/// - `M_1_3 = m*r^2*sin(q2)*sin(q1)^2 + m*r^2*sin(q2)*cos(q1)^2 + Q_1_3`
+/// - `s_3 = m*r^2*u1*u3*sin(q2)*sin(q1)*cos(q1)`
+/// - `s_4 = -s_3 + s_3 + m*r^2*u2*cos(q2)*(u3 + 5*u1*sin(q2))/2`
+/// - `A_1_3 = r*cos(q1)`
+/// - `A_2_3 = r*sin(q1)`
+/// - `Q_3_3 = m*r^2/2`
+/// - `M_3_3 = m*A_1_3^2 + m*A_2_3^2 + Q_3_3`
+/// - `s_5 = 1 + 5*sin(q2)^2`
+/// - `d_1 = -M_1_3^2 + m*r^2*s_5*M_3_3/4`
+/// - `u1' = (s_2*M_1_3 - s_4*M_3_3)/d_1`
+/// - `Q_2_2 = (5/4)*m*r^2`
+/// - `u2' = (m*r^2*u1*u3*cos(q2)*cos(q1)^2 + m*r*(4*g*sin(q2) + 2*r*u1*u3*cos(q2) + 5*r*u1^2*cos(q2)*sin(q2))/4 + m*r^2*u1*u3*cos(q2)*sin(q1)^2)/Q_2_2`
+/// - `u3' = (-m*r^2*s_5*s_2/4 + s_4*M_1_3)/d_1`
+/// - `u4' = (-r*u1*u3*sin(q1)*d_1 + r*s_4*M_1_3*cos(q1) - m*r^3*s_5*s_2*cos(q1)/4)/d_1`
+/// - `u5' = (r*u1*u3*d_1*cos(q1) + r*s_4*M_1_3*sin(q1) - m*r^3*s_5*s_2*sin(q1)/4)/d_1`
 ///
 /// # Arguments
 /// - `t`: time
@@ -291,9 +304,26 @@ pub fn u_dot_corrected(
 ///
 /// - `F^c_u1 = 0`
 /// - `F^c_u2 = 0`
-/// - `F^c_u3`: too large to print; see the code
-/// - `F^c_u4`: too large to print; see the code
-/// - `F^c_u5`: too large to print; see the code
+/// - `s_1 = u2^2*sin(q2)*cos(q1) + 2*u1*u2*cos(q2)*sin(q1) + u1^2*sin(q2)*cos(q1)`
+/// - `s_2 = m*r^2*u1*u3*sin(q1)*cos(q1)`
+/// - `s_3 = u1^2*sin(q2)*sin(q1) + u2^2*sin(q2)*sin(q1) - 2*u1*u2*cos(q2)*cos(q1)`
+/// - `s_4 = m*r^2*sin(q1)*s_1 + m*r^2*u1*u2*cos(q2)/2 + s_2 - s_2 - m*r^2*s_3*cos(q1)`
+/// - `Q_1_3 = m*r^2*sin(q2)/2`
+/// - `M_1_3 = m*r^2*sin(q2)*sin(q1)^2 + m*r^2*sin(q2)*cos(q1)^2 + Q_1_3`
+/// - `s_5 = 1 + 5*sin(q2)^2`
+/// - `A_1_3 = r*cos(q1)`
+/// - `A_2_3 = r*sin(q1)`
+/// - `Q_3_3 = m*r^2/2`
+/// - `M_3_3 = m*A_1_3^2 + m*A_2_3^2 + Q_3_3`
+/// - `d_1 = -M_1_3^2 + m*r^2*s_5*M_3_3/4`
+/// - `s_6 = m*r^2*u1*u3*sin(q2)*sin(q1)*cos(q1)`
+/// - `s_7 = -s_6 + s_6 + m*r^2*u2*cos(q2)*(u3 + 5*u1*sin(q2))/2`
+/// - `F^c_u3 = (m*r^2*s_4*M_1_3*sin(q2)/2 + m*r^2*u1*u2*cos(q2)*d_1/2 - m^2*r^4*s_5*s_4/8 - m*r^2*s_7*sin(q2)*M_3_3/2 + m*r^2*s_7*M_1_3/2)/d_1`
+/// - `Q_2_4 = m*r*cos(q2)*sin(q1)`
+/// - `s_8 = 4*g*sin(q2) + 2*r*u1*u3*cos(q2) + 5*r*u1^2*cos(q2)*sin(q2)`
+/// - `F^c_u4 = (-(5/4)*m^2*r^3*s_7*sin(q2)*M_3_3*cos(q1) + m^2*r^3*u1*u3*cos(q2)^2*sin(q1)*d_1*cos(q1)^2 + r*u1*u3*Q_2_4^2*sin(q1)*d_1 + m^2*r^2*cos(q2)*s_8*sin(q1)*d_1/4 - (5/16)*m^3*r^5*s_5*s_4*cos(q1) + (5/4)*m^2*r^3*s_7*M_1_3*cos(q1) - (5/4)*m^2*r^3*d_1*s_3 - (5/4)*m^2*r^3*u1*u3*sin(q1)*d_1 + (5/4)*m^2*r^3*s_4*M_1_3*sin(q2)*cos(q1))/((5/4)*m*r^2*d_1)`
+/// - `Q_2_5 = -m*r*cos(q2)*cos(q1)`
+/// - `F^c_u5 = (-(5/16)*m^3*r^5*s_5*s_4*sin(q1) + (5/4)*m^2*r^3*s_4*M_1_3*sin(q2)*sin(q1) + (5/4)*m^2*r^3*d_1*s_1 + (5/4)*m^2*r^3*u1*u3*d_1*cos(q1) - m^2*r^2*cos(q2)*s_8*d_1*cos(q1)/4 - m^2*r^3*u1*u3*cos(q2)^2*sin(q1)^2*d_1*cos(q1) + (5/4)*m^2*r^3*s_7*M_1_3*sin(q1) - r*u1*u3*Q_2_5^2*d_1*cos(q1) - (5/4)*m^2*r^3*s_7*sin(q2)*M_3_3*sin(q1))/((5/4)*m*r^2*d_1)`
 ///
 /// # Arguments
 /// - `t`: time
@@ -389,15 +419,16 @@ pub fn constraint_forces(
 }
 
 /// The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent
-/// speed). Its entries grow without bound near a toggle position of this choice of
-/// independent speeds; a runtime can switch to a better-conditioned partition.
+/// speed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a
+/// toggle position of this choice of independent speeds; a runtime can switch to a
+/// better-conditioned partition.
 ///
-/// - `A[0][0] = 0`
-/// - `A[0][1] = 0`
-/// - `A[0][2] = r*cos(q1)`
-/// - `A[1][0] = 0`
-/// - `A[1][1] = 0`
-/// - `A[1][2] = r*sin(q1)`
+/// - `A_1_1 = 0`
+/// - `A_1_2 = 0`
+/// - `A_1_3 = r*cos(q1)`
+/// - `A_2_1 = 0`
+/// - `A_2_2 = 0`
+/// - `A_2_3 = r*sin(q1)`
 ///
 /// # Arguments
 /// - `t`: time
