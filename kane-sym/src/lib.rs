@@ -38,6 +38,7 @@ pub mod prelude;
 mod regularity;
 mod scene;
 mod simplify;
+mod solve;
 mod substitute;
 mod symbols;
 mod system;
