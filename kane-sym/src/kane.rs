@@ -16,15 +16,13 @@
 //! recommends, not from kinetic energy), then [`KaneEquations::solve`].
 
 use crate::arith::batch;
-use crate::coefficients::linear_coefficients;
 use crate::error::{KaneError, Result};
-use crate::frame::{Frame, Frames};
 use crate::linsolve;
+use crate::motion::Motion;
 use crate::simplify::simplify;
 use crate::substitute::substitute;
 use crate::symbols::Symbols;
-use crate::system::{Body, Constraint, Inertia, Kinematic, Load, Point, PointMotion, System};
-use crate::vector::Vector;
+use crate::system::{Kinematic, System};
 use std::collections::HashMap;
 use symbolica::atom::{Atom, AtomCore, Symbol};
 
@@ -152,304 +150,19 @@ pub fn derive_with(system: &System, energy: bool) -> Result<KaneEquations> {
     })
 }
 
+/// The stages in order: kinematic equations, velocities and partial velocities
+/// ([`Motion`]), `F`, `Q`, `L` ([`crate::forces`]), `A`, `B`, `A'`, `B'`
+/// ([`crate::constraints`]), the energies on request ([`crate::energy`]).
 fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> {
-    let sy = &system.symbols;
-    let n = sy.speeds.len();
+    let n = system.symbols.speeds.len();
     let mut order: Vec<usize> = (0..n).filter(|i| !system.dependent.contains(i)).collect();
     let n_independent = order.len();
     order.extend(system.dependent.iter().copied());
-    let u_sym = |k: usize| sy.speeds[order[k]].1;
-
     let q_dot = solve_kinematics(system)?;
-    let dt = |e: &Atom, acc: bool| sy.dt(e, &q_dot, acc);
-
-    // Angular velocities of the simple rotations, now that q' is known.
-    let mut frames = system.frames.clone();
-    for (i, angle) in system.angles.iter().enumerate() {
-        if let Some((axis, angle)) = angle {
-            let rate = simplify(&dt(angle, false)?);
-            for (w, k) in frames.data[i].omega.iter_mut().zip(axis) {
-                *w = if k.is_zero() { Atom::num(0) } else { simplify(&(k * &rate)) };
-            }
-        }
-    }
-    let nf = system.inertial;
-
-    // Velocities of points (in N), memoised.
-    let mut vel: HashMap<usize, Vector> = HashMap::new();
-    fn velocity(
-        s: &System,
-        frames: &Frames,
-        p: Point,
-        nf: Frame,
-        dt: &dyn Fn(&Atom, bool) -> Result<Atom>,
-        memo: &mut HashMap<usize, Vector>,
-    ) -> Result<Vector> {
-        if let Some(v) = memo.get(&p.0) {
-            return Ok(v.clone());
-        }
-        let v = match &s.points[p.0].motion {
-            PointMotion::Fixed => Vector::zero(),
-            PointMotion::Velocity(v) => v.clone(),
-            PointMotion::Tracked(base, _, v) => velocity(s, frames, *base, nf, dt, memo)? + v.clone(),
-            PointMotion::From(base, r) => {
-                velocity(s, frames, *base, nf, dt, memo)? + dt_vector(frames, r, nf, dt, false)?
-            }
-        };
-        let v = v.map(simplify);
-        memo.insert(p.0, v.clone());
-        Ok(v)
-    }
-
-    // Partial velocities: coefficients of the speeds; the remainder must not contain speeds.
-    // Read off the terms of simplified (expanded) components where they are visibly linear
-    // (`coefficients`), differentiate otherwise; both give the same atoms.
-    let speed_index: HashMap<Symbol, usize> = (0..n).map(|k| (u_sym(k), k)).collect();
-    let partials = |v: &Vector, context: &str| -> Result<Vec<Vector>> {
-        let mut out = vec![Vector::zero(); n];
-        for (frame, c) in &v.terms {
-            let mut columns: [Vec<Atom>; 3] = Default::default();
-            batch(|ar| {
-                for i in 0..3 {
-                    columns[i] = match linear_coefficients(ar, &c[i], &speed_index) {
-                        Some((coefficients, _)) => coefficients,
-                        None => (0..n).map(|k| simplify(&c[i].derivative(u_sym(k)))).collect(),
-                    };
-                }
-            });
-            // `v` has one term per frame, so the partials' terms are `v`'s, in order.
-            for (k, vk) in out.iter_mut().enumerate() {
-                let ck: [Atom; 3] = std::array::from_fn(|i| columns[i][k].clone());
-                vk.terms.extend(Vector::from_components(Frame(*frame), ck).terms);
-            }
-        }
-        if out.iter().any(|vk| vk.all_components().any(|c| sy.has_speed(c))) {
-            return Err(KaneError::NotLinearInSpeeds { context: context.into() });
-        }
-        Ok(out)
-    };
-
-    // Terms of F, Q and L, summed once at the end (one n-way merge per entry instead of a
-    // re-normalization of a growing sum for every body).
-    let mut f: Vec<Vec<Atom>> = vec![vec![]; n];
-    let mut qm: Vec<Vec<Vec<Atom>>> = vec![vec![vec![]; n]; n];
-    let mut l: Vec<Vec<Atom>> = vec![vec![]; n];
-    // Speeds that some velocity, angular velocity or constraint contains.
-    let mut moved = vec![false; n];
-    let mut mark = |partials: &[Vector]| {
-        partials.iter().enumerate().filter(|(_, v)| !v.is_zero()).for_each(|(k, _)| moved[k] = true)
-    };
-
-    for load in &system.loads {
-        match load {
-            Load::Force { point, force } => {
-                let ctx = format!("the velocity of point `{}`", system.points[point.0].name);
-                let v = velocity(system, &frames, *point, nf, &dt, &mut vel)?;
-                let vr = partials(&v, &ctx)?;
-                mark(&vr);
-                for k in 0..n {
-                    f[k].push(frames.dot(&vr[k], force));
-                }
-            }
-            Load::Torque { frame, torque } => {
-                let w = frames.ang_vel(*frame, nf).map(simplify);
-                let wr = partials(&w, &format!("the angular velocity of frame `{}`", frames.name(*frame)))?;
-                mark(&wr);
-                for k in 0..n {
-                    f[k].push(frames.dot(&wr[k], torque));
-                }
-            }
-        }
-    }
-
-    for body in &system.bodies {
-        let (name, point, mass) = match body {
-            Body::Particle { name, point, mass } => (name, *point, mass),
-            Body::Rigid { name, center, mass, .. } => (name, *center, mass),
-        };
-        let ctx = format!("the velocity of `{name}`");
-        let v = velocity(system, &frames, point, nf, &dt, &mut vel)?;
-        let vr = partials(&v, &ctx)?;
-        mark(&vr);
-        // Acceleration without the u' terms: a = sum_s v_s u_s' + a_rem.
-        let a_rem = dt_vector(&frames, &v, nf, &dt, false)?.map(simplify);
-        batch(|ar| {
-            for r in 0..n {
-                if vr[r].is_zero() {
-                    continue;
-                }
-                let mvr = vr[r].scaled_in(ar, mass);
-                l[r].push(frames.dot_in(ar, &mvr, &a_rem));
-                // Q is symmetric: each pair once.
-                for s in r..n {
-                    if !vr[s].is_zero() {
-                        let d = frames.dot_in(ar, &mvr, &vr[s]);
-                        if s != r {
-                            qm[s][r].push(d.clone());
-                        }
-                        qm[r][s].push(d);
-                    }
-                }
-            }
-        });
-        if let Body::Rigid { frame, inertia, .. } = body {
-            let w = frames.ang_vel(*frame, nf).map(simplify);
-            let wr = partials(&w, &format!("the angular velocity of `{name}`"))?;
-            mark(&wr);
-            let alpha_rem = dt_vector(&frames, &w, nf, &dt, false)?.map(simplify);
-            let iw = dyadic_dot(&frames, inertia, &w);
-            let torque_rem = dyadic_dot(&frames, inertia, &alpha_rem) + frames.cross(&w, &iw);
-            let iwr: Vec<Vector> = wr.iter().map(|w| dyadic_dot(&frames, inertia, w)).collect();
-            batch(|ar| {
-                for r in 0..n {
-                    if wr[r].is_zero() {
-                        continue;
-                    }
-                    l[r].push(frames.dot_in(ar, &wr[r], &torque_rem));
-                    for s in r..n {
-                        if !wr[s].is_zero() {
-                            let d = frames.dot_in(ar, &wr[r], &iwr[s]);
-                            if s != r {
-                                qm[s][r].push(d.clone());
-                            }
-                            qm[r][s].push(d);
-                        }
-                    }
-                }
-            });
-        }
-    }
-    let sum = |t: &Vec<Atom>| simplify(&Atom::add_many(t.iter()));
-    let f: Vec<Atom> = f.iter().map(sum).collect();
-    // Q is symmetric and its terms were pushed to both halves: sum the upper half, mirror it.
-    let mut qm: Vec<Vec<Atom>> = qm
-        .iter()
-        .enumerate()
-        .map(|(r, row)| row.iter().enumerate().map(|(s, t)| if s >= r { sum(t) } else { Atom::num(0) }).collect())
-        .collect();
-    for r in 0..n {
-        for s in 0..r {
-            qm[r][s] = qm[s][r].clone();
-        }
-    }
-    let l: Vec<Atom> = l.iter().map(sum).collect();
-
-    // Constraints in velocity form, solved for the dependent speeds: u_D = A u_I + B.
-    let p = n_independent;
-    let mut rows = Vec::new();
-    let mut position_residuals = Vec::new();
-    for c in &system.constraints {
-        match c {
-            Constraint::Configuration(g) => {
-                position_residuals.push(g.clone());
-                rows.push(simplify(&dt(g, false)?));
-            }
-            Constraint::Velocity(g) => rows.push(g.clone()),
-            Constraint::NoSlip { frame, center, offset, direction } => {
-                let v = velocity(system, &frames, *center, nf, &dt, &mut vel)?
-                    + frames.cross(&frames.ang_vel(*frame, nf), offset);
-                rows.push(simplify(&frames.dot(&v, direction)));
-            }
-        }
-    }
-    if rows.len() != n - p {
-        return Err(KaneError::ConstraintMismatch {
-            detail: format!(
-                "{} constraint equation(s) for {} dependent speed(s); each dependent speed needs exactly one",
-                rows.len(),
-                n - p
-            ),
-        });
-    }
-    let zero_speeds: HashMap<Symbol, Atom> = sy.speeds.iter().map(|(_, s)| (*s, Atom::num(0))).collect();
-    let mut m_i = vec![vec![Atom::num(0); p]; n - p];
-    let mut m_d = vec![vec![Atom::num(0); n - p]; n - p];
-    let mut g0 = vec![vec![Atom::num(0)]; n - p];
-    for (k, g) in rows.iter().enumerate() {
-        for s in 0..n {
-            let c = simplify(&g.derivative(u_sym(s)));
-            if sy.has_speed(&c) {
-                return Err(KaneError::NotLinearInSpeeds { context: format!("constraint `{g}`") });
-            }
-            moved[s] |= !c.is_zero();
-            if s < p { m_i[k][s] = c } else { m_d[k][s - p] = c }
-        }
-        g0[k][0] = -simplify(&substitute(g, &zero_speeds));
-    }
-    if let Some(k) = moved.iter().position(|m| !m) {
-        return Err(KaneError::UnusedSpeed { speed: sy.speeds[order[k]].0.clone() });
-    }
-    let (a, b) = if n == p {
-        (vec![], vec![])
-    } else {
-        let mut rhs: Vec<Vec<Atom>> = m_i.iter().map(|r| r.iter().map(|x| -x).collect()).collect();
-        for (r, g) in rhs.iter_mut().zip(&g0) {
-            r.push(g[0].clone());
-        }
-        let x =
-            linsolve::solve(m_d, rhs, &reference_configuration(sy)).ok_or_else(|| KaneError::ConstraintMismatch {
-                detail:
-                    "the constraints cannot be solved for the dependent speeds (their coefficient matrix is singular)"
-                        .into(),
-            })?;
-        let a: Vec<Vec<Atom>> = x.iter().map(|r| r[..p].to_vec()).collect();
-        let b: Vec<Atom> = x.iter().map(|r| r[p].clone()).collect();
-        (a, b)
-    };
-    let a_dot = a
-        .iter()
-        .map(|r| r.iter().map(|x| dt(x, false).map(|d| simplify(&d))).collect::<Result<Vec<_>>>())
-        .collect::<Result<Vec<_>>>()?;
-    let b_dot = b.iter().map(|x| dt(x, false).map(|d| simplify(&d))).collect::<Result<Vec<_>>>()?;
-    let velocity_residuals = (0..n - p)
-        .map(|k| {
-            let mut r = Atom::var(u_sym(p + k)) - &b[k];
-            for s in 0..p {
-                r -= &(&a[k][s] * &Atom::var(u_sym(s)));
-            }
-            simplify(&r)
-        })
-        .collect();
-
-    // Energies: T = 1/2 sum (m v.v + w.I.w); V = -sum f.r for uniform gravity forces f. Defined
-    // when every other load vanishes with the inputs (conserved in unforced motion).
-    let no_inputs: HashMap<Symbol, Atom> = sy.inputs.iter().map(|(_, s)| (*s, Atom::num(0))).collect();
-    let vanishes = |v: &Vector| v.all_components().all(|c| substitute(c, &no_inputs).expand().is_zero());
-    let others_vanish = || {
-        system.loads.iter().enumerate().filter(|(i, _)| !system.gravity_loads.contains(i)).all(|(_, l)| match l {
-            Load::Force { force, .. } => vanishes(force),
-            Load::Torque { torque, .. } => vanishes(torque),
-        })
-    };
-    let energy = if want_energy && others_vanish() {
-        let mut ke = Atom::num(0);
-        let mut pe = Atom::num(0);
-        let mut ok = true;
-        for body in &system.bodies {
-            let (point, mass) = match body {
-                Body::Particle { point, mass, .. } => (*point, mass),
-                Body::Rigid { center, mass, .. } => (*center, mass),
-            };
-            let v = velocity(system, &frames, point, nf, &dt, &mut vel)?;
-            ke += &frames.dot(&v, &v) * mass;
-            if let Body::Rigid { frame, inertia, .. } = body {
-                let w = frames.ang_vel(*frame, nf);
-                ke += frames.dot(&w, &dyadic_dot(&frames, inertia, &w));
-            }
-        }
-        for (_, load) in system.loads.iter().enumerate().filter(|(i, _)| system.gravity_loads.contains(i)) {
-            if let Load::Force { point, force } = load {
-                match system.position(*point, system.origin) {
-                    Ok(r) => pe -= frames.dot(force, &r),
-                    Err(_) => ok = false,
-                }
-            }
-        }
-        ok.then(|| [simplify(&(ke / Atom::num(2))), simplify(&pe)])
-    } else {
-        None
-    };
-
+    let mut motion = Motion::new(system, q_dot, order)?;
+    let forces = crate::forces::generalized_forces(&mut motion)?;
+    let c = crate::constraints::constraint_matrices(&mut motion, n_independent)?;
+    let energy = if want_energy { crate::energy::energies(&mut motion)? } else { None };
     let eqs = KaneEquations {
         energy,
         name: system.name.clone(),
@@ -457,60 +170,26 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         symbols: system.symbols.clone(),
         simplification: system.simplification,
         declared_dependent_coordinates: system.dependent_coordinates.clone(),
-        order,
+        order: motion.order,
         n_independent,
-        q_dot,
-        a,
-        b,
-        a_dot,
-        b_dot,
-        f,
-        q: qm,
-        l,
-        position_residuals,
-        velocity_residuals,
+        q_dot: motion.q_dot,
+        a: c.a,
+        b: c.b,
+        a_dot: c.a_dot,
+        b_dot: c.b_dot,
+        f: forces.f,
+        q: forces.q,
+        l: forces.l,
+        position_residuals: c.position_residuals,
+        velocity_residuals: c.velocity_residuals,
     };
     crate::regularity::check(&eqs)?;
     Ok(eqs)
 }
 
 /// Every coordinate at zero: the configuration pivots of symbolic solves should not vanish at.
-fn reference_configuration(sy: &Symbols) -> HashMap<Symbol, Atom> {
+pub(crate) fn reference_configuration(sy: &Symbols) -> HashMap<Symbol, Atom> {
     sy.coordinates.iter().map(|(_, s)| (*s, Atom::num(0))).collect()
-}
-
-/// `I · w` for a dyadic given in its frame.
-fn dyadic_dot(frames: &Frames, inertia: &Inertia, w: &Vector) -> Vector {
-    let c = frames.express(w, inertia.frame).components(inertia.frame);
-    let m = &inertia.matrix;
-    let rows = batch(|ar| {
-        let row =
-            |i: usize| ar.sum(&(0..3).map(|j| ar.mul(&m[i][j], &c[j])).filter(|p| !p.is_zero()).collect::<Vec<_>>());
-        [row(0), row(1), row(2)]
-    });
-    Vector::from_components(inertia.frame, rows)
-}
-
-/// The time derivative of `v` in frame `base`: componentwise derivatives plus `ω × v` for each
-/// frame the components are written in.
-fn dt_vector(
-    frames: &Frames,
-    v: &Vector,
-    base: Frame,
-    dt: &dyn Fn(&Atom, bool) -> Result<Atom>,
-    with_acc: bool,
-) -> Result<Vector> {
-    let mut out = Vector::zero();
-    for (fi, c) in &v.terms {
-        let frame = Frame(*fi);
-        let dc = [dt(&c[0], with_acc)?, dt(&c[1], with_acc)?, dt(&c[2], with_acc)?];
-        out = out + Vector::from_components(frame, dc);
-        let w = frames.ang_vel(frame, base);
-        if !w.is_zero() {
-            out = out + frames.cross(&w, &Vector::from_components(frame, c.clone()));
-        }
-    }
-    Ok(out)
 }
 
 /// `q'` for every coordinate, from direct rates and speed definitions.

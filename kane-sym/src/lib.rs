@@ -25,7 +25,10 @@
 pub mod allowance;
 mod arith;
 mod coefficients;
+mod constraints;
+mod energy;
 mod error;
+mod forces;
 mod frame;
 pub mod generate;
 mod joint_space;
@@ -33,6 +36,7 @@ pub mod kane;
 mod linsolve;
 mod lower;
 pub mod models;
+mod motion;
 mod number;
 pub mod prelude;
 mod regularity;

@@ -61,6 +61,17 @@ pub(crate) enum Body {
     Rigid { name: String, frame: Frame, center: Point, mass: Atom, inertia: Box<Inertia> },
 }
 
+impl Body {
+    /// The body's name, the point its mass is at (a particle's point, a rigid body's center)
+    /// and its mass.
+    pub(crate) fn mass_point(&self) -> (&str, Point, &Atom) {
+        match self {
+            Body::Particle { name, point, mass } => (name, *point, mass),
+            Body::Rigid { name, center, mass, .. } => (name, *center, mass),
+        }
+    }
+}
+
 /// A force at a point or a torque on a frame.
 #[derive(Clone, Debug)]
 pub(crate) enum Load {
