@@ -25,7 +25,8 @@ fn config() -> ProptestConfig {
 
 fn lowered(s: &System, how: Inversion) -> Equations {
     let eqs = derive(s).unwrap();
-    lower(&eqs, &eqs.solve_for(how, false).unwrap(), false).unwrap()
+    let outputs = kane_sym::kane::Outputs { constraint_forces: false, ..Default::default() };
+    lower(&eqs, &eqs.solve_for(how, outputs).unwrap()).unwrap()
 }
 
 /// `u'` of `eqs` at the values `x` (by kind and index), with the condition number of `T` for

@@ -9,7 +9,7 @@ fn equations(scene: &Scene) -> Equations {
     let s = scene.apply(&models::pendulum_cart(2).unwrap()).unwrap();
     let eqs = derive(&s).unwrap();
     let sol = eqs.solve(Inversion::Symbolic).unwrap();
-    lower(&eqs, &sol, false).unwrap()
+    lower(&eqs, &sol).unwrap()
 }
 
 fn u_dot(eqs: &Equations, q: &[f64], u: &[f64], params: &[(&str, f64)], inputs: &[(&str, f64)]) -> Vec<f64> {

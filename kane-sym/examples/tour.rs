@@ -20,7 +20,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let eqs = kane_sym::kane::derive(&s)?; // F, Q, L, A, B, A', B'
     let sol = eqs.solve(kane_sym::Inversion::Auto)?; // closed form or T u' = rhs
-    let ir = kane_sym::lower(&eqs, &sol, true)?; // Symbolica-free graph
+    let ir = kane_sym::lower(&eqs, &sol)?; // Symbolica-free graph
     let src = kane_codegen::emit(&ir, &kane_codegen::Config::new())?; // Rust module
     eprintln!("{src}");
     Ok(())

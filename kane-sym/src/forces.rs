@@ -134,7 +134,7 @@ pub(crate) fn dyadic_dot(frames: &Frames, inertia: &Inertia, w: &Vector) -> Vect
 #[cfg(test)]
 mod tests {
     use crate::frame::Axis;
-    use crate::kane::derive_with;
+    use crate::kane::{Outputs, derive_for};
     use crate::simplify::is_zero;
     use crate::{System, Vector};
     use symbolica::atom::{Atom, AtomCore};
@@ -160,7 +160,7 @@ mod tests {
         let p = s.point_at("P", o, Vector::unit(b, Axis::X) * &l).unwrap();
         s.particle("P", p, m.clone()).unwrap();
         s.gravity(Vector::unit(n, Axis::Y) * &(-&g)).unwrap();
-        let eqs = derive_with(&s, true).unwrap();
+        let eqs = derive_for(&s, Outputs { energy: true, ..Outputs::default() }).unwrap();
         assert_same(&eqs.q[0][0], &(&m * &l * &l), "Q");
         assert_same(&eqs.l[0], &Atom::num(0), "L");
         assert_same(&eqs.f[0], &(-(&m * &g * &l * theta.cos())), "F");

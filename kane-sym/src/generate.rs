@@ -68,6 +68,13 @@ pub struct Options {
     pub codegen: Config,
 }
 
+impl Options {
+    /// What the symbolic stages derive for these options.
+    pub fn outputs(&self) -> kane::Outputs {
+        kane::Outputs { constraint_forces: self.constraint_forces, energy: self.energy, corrected: self.stabilization }
+    }
+}
+
 impl Default for Options {
     fn default() -> Self {
         Options {
@@ -130,9 +137,9 @@ pub fn derive(system: &System, options: &Options) -> Result<Derived> {
         &scened
     };
     crate::joint_space::check(system, options.joint_space)?;
-    let eqs = kane::derive_with(system, options.energy)?;
+    let eqs = kane::derive_for(system, options.outputs())?;
     let constraint_forces = options.constraint_forces && eqs.n_independent < eqs.n_speeds();
-    let sol = eqs.solve_outputs(options.inversion, constraint_forces, options.stabilization)?;
+    let sol = eqs.solve_for(options.inversion, kane::Outputs { constraint_forces, ..options.outputs() })?;
     let joint_space = crate::joint_space::derive(system, &eqs, options.joint_space)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
@@ -141,7 +148,7 @@ pub fn derive(system: &System, options: &Options) -> Result<Derived> {
     } else {
         vec![]
     };
-    let mut equations = crate::lower::lower_all(&eqs, &sol, constraint_forces, options.energy, &joint_space, &frames)?;
+    let mut equations = crate::lower::lower_all(&eqs, &sol, &joint_space, &frames)?;
     if options.linearization {
         equations.linearization = Some(eqs.dependent_coordinates()?);
     }

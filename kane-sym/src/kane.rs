@@ -57,7 +57,7 @@ pub struct KaneEquations {
     pub position_residuals: Vec<Atom>,
     /// `u_D - A u_I - B`.
     pub velocity_residuals: Vec<Atom>,
-    /// Kinetic and potential energy `[T, V]` (derived only by [`derive_with`] on request), when every load other than uniform gravity
+    /// Kinetic and potential energy `[T, V]` (derived only on request, [`Outputs::energy`]), when every load other than uniform gravity
     /// vanishes with the inputs (so `T + V` is conserved in unforced motion with workless,
     /// scleronomic constraints) and every weighed point has a position from the origin.
     pub energy: Option<[Atom; 2]>,
@@ -136,17 +136,39 @@ pub(crate) struct Compact {
     pub(crate) u_dot_corrected: Option<Vec<Atom>>,
 }
 
-/// Derive the equations of motion of `system`.
-pub fn derive(system: &System) -> Result<KaneEquations> {
-    derive_with(system, false)
+/// What a use of a model derives besides `u'`: the step-by-step API's one description of its
+/// outputs ([`derive_for`], [`KaneEquations::solve_for`]; [`crate::lower()`] lowers what
+/// was derived). A use that does not ask for an output does not pay for it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Outputs {
+    /// The generalized constraint forces `F^c` (Eq. 96); models without constraints get
+    /// exact zeros.
+    pub constraint_forces: bool,
+    /// Kinetic and potential energy `[T, V]` ([`KaneEquations::energy`]; their simplification
+    /// is a large part of a long chain's derivation).
+    pub energy: bool,
+    /// `u'` also for shifted acceleration-level constraints, `u_D' - A u_I' - A' u_I - B' =
+    /// shift`, `shift` the symbols [`KaneEquations::correction_symbol`] (what Baumgarte
+    /// stabilization needs; the generated `u_dot_corrected`). Ignored without constraints.
+    pub corrected: bool,
 }
 
-/// [`derive`], also deriving the energies ([`KaneEquations::energy`]) when `energy` is set:
-/// a use that does not ask for them does not pay for them (their simplification is a large
-/// part of a long chain's derivation).
-pub fn derive_with(system: &System, energy: bool) -> Result<KaneEquations> {
+impl Default for Outputs {
+    /// The constraint forces, nothing else.
+    fn default() -> Self {
+        Outputs { constraint_forces: true, energy: false, corrected: false }
+    }
+}
+
+/// Derive the equations of motion of `system` (no energies).
+pub fn derive(system: &System) -> Result<KaneEquations> {
+    derive_for(system, Outputs::default())
+}
+
+/// [`derive`], with the energies when `outputs` asks for them.
+pub fn derive_for(system: &System, outputs: Outputs) -> Result<KaneEquations> {
     crate::error::guarded("deriving the equations of motion", || {
-        crate::simplify::with_level(system.simplification, || derive_at_level(system, energy))
+        crate::simplify::with_level(system.simplification, || derive_at_level(system, outputs.energy))
     })
 }
 
@@ -394,29 +416,20 @@ impl KaneEquations {
     /// `u_I' = (A2 Q A2^T)^{-1} (A2 (F - L) - A2 Q [0; b1])` and `u_D' = A u_I' + b1`, which is
     /// `T^{-1}` applied to the right-hand side with only a `p × p` symbolic inversion.
     pub fn solve(&self, how: Inversion) -> Result<Solution> {
-        self.solve_for(how, true)
+        self.solve_for(how, Outputs::default())
     }
 
-    /// [`KaneEquations::solve`], deriving the constraint forces only when
-    /// `constraint_forces` is set (otherwise they are left empty: a scene that does not need
-    /// them does not pay for them).
-    pub fn solve_for(&self, how: Inversion, constraint_forces: bool) -> Result<Solution> {
-        self.solve_outputs(how, constraint_forces, false)
-    }
-
-    /// [`KaneEquations::solve_for`], with `u'` also for shifted acceleration-level
-    /// constraints when `corrected` is set: `u_D' - A u_I' - A' u_I - B' = shift`, `shift` the
-    /// symbols [`KaneEquations::correction_symbol`] (what Baumgarte stabilization needs; the
-    /// generated `u_dot_corrected`). Without constraints there is nothing to shift and
-    /// `corrected` is ignored.
-    pub fn solve_outputs(&self, how: Inversion, constraint_forces: bool, corrected: bool) -> Result<Solution> {
+    /// [`KaneEquations::solve`], with the constraint forces only when `outputs` asks for them
+    /// (otherwise they are left empty) and the shifted `u'` when it asks for `corrected`.
+    pub fn solve_for(&self, how: Inversion, outputs: Outputs) -> Result<Solution> {
+        let (fc, corrected) = (outputs.constraint_forces, outputs.corrected);
         crate::error::guarded("solving for u'", || {
-            crate::simplify::with_level(self.simplification, || self.solve_at_level(how, constraint_forces, corrected))
+            crate::simplify::with_level(self.simplification, || self.solve_at_level(how, fc, corrected))
         })
     }
 
     /// The shift `shift_k` of the `k`-th acceleration-level constraint in
-    /// [`KaneEquations::solve_outputs`].
+    /// [`KaneEquations::solve_for`] with [`Outputs::corrected`].
     pub fn correction_symbol(&self, k: usize) -> Symbol {
         self.symbols.intermediate(&format!("shift_{k}"))
     }

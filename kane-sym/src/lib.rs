@@ -52,11 +52,11 @@ mod vector;
 pub use error::{KaneError, Result};
 pub use frame::{Axis, Frame, Frames};
 pub use joint_space::JointSpace;
-pub use kane::{Inversion, KaneEquations, Solution};
+pub use kane::{Inversion, KaneEquations, Outputs, Solution};
 /// What a build script sets for the generated code, re-exported so kane-sym is its only
 /// build-dependency.
 pub use kane_codegen::{Config, MathBackend, Precision};
-pub use lower::{lower, lower_with_energy};
+pub use lower::lower;
 pub use number::{IntoNumber, Number, number};
 pub use scene::Scene;
 pub use simplify::{Simplification, is_zero, simplify};

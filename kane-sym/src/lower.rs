@@ -218,27 +218,23 @@ impl Lowerer {
     }
 }
 
-/// The code generator's view of a solved model, with the energies when `with_energy` and the
-/// model defines them.
-pub fn lower_with_energy(
-    eqs: &KaneEquations,
-    sol: &Solution,
-    with_constraint_forces: bool,
-    with_energy: bool,
-) -> Result<Equations> {
-    lower_all(eqs, sol, with_constraint_forces, with_energy, &[], &[])
+/// The code generator's view of a solved model: everything derived and solved is lowered
+/// (the constraint forces when [`crate::kane::Outputs::constraint_forces`] asked for them, the
+/// energies when the model has them), nothing else.
+pub fn lower(eqs: &KaneEquations, sol: &Solution) -> Result<Equations> {
+    lower_all(eqs, sol, &[], &[])
 }
 
-/// [`lower_with_energy`], with the joint-space functions `outputs` as well, over the
-/// kinematic frames `frame_names` (empty when no kinematic function is wanted).
+/// [`lower()`], with the joint-space functions `outputs` as well, over the kinematic frames
+/// `frame_names` (empty when no kinematic function is wanted).
 pub(crate) fn lower_all(
     eqs: &KaneEquations,
     sol: &Solution,
-    with_constraint_forces: bool,
-    with_energy: bool,
     outputs: &[crate::joint_space::Entries],
     frame_names: &[String],
 ) -> Result<Equations> {
+    let with_constraint_forces = !sol.constraint_forces.is_empty();
+    let with_energy = eqs.energy.is_some();
     crate::error::guarded("lowering to the code generator's graph", || {
         lower_guarded(eqs, sol, with_constraint_forces, with_energy, outputs, frame_names)
     })
@@ -451,11 +447,6 @@ pub(crate) fn lower_atoms(eqs: &KaneEquations, atoms: &[Atom]) -> Result<(Graph,
     let mut l = Lowerer::for_equations(eqs, false);
     let roots = l.all(atoms)?;
     Ok((l.graph, roots))
-}
-
-/// The code generator's view of a solved model (no energies).
-pub fn lower(eqs: &KaneEquations, sol: &Solution, with_constraint_forces: bool) -> Result<Equations> {
-    lower_with_energy(eqs, sol, with_constraint_forces, false)
 }
 
 #[cfg(test)]
