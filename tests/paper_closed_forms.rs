@@ -187,7 +187,7 @@ fn unconstrained_case_uses_t_equal_to_q() {
     let eqs = derive(&s).unwrap();
     assert_eq!(eqs.n_independent(), 1);
     let t = eqs.t_matrix();
-    assert!(is_zero(&(&t[0][0] - &eqs.q[0][0])));
+    assert!(is_zero(&(&t[0][0] - &eqs.q_matrix[0][0])));
     let sol = eqs.solve(Inversion::Auto).unwrap();
     assert_equal(&eqs, &explicit(&sol)[0], "{F}/{m}", "free particle");
 }

@@ -161,7 +161,7 @@ mod tests {
         s.particle("P", p, m.clone()).unwrap();
         s.gravity(Vector::unit(n, Axis::Y) * &(-&g)).unwrap();
         let eqs = derive_for(&s, Outputs { energy: true, ..Outputs::default() }).unwrap();
-        assert_same(&eqs.q[0][0], &(&m * &l * &l), "Q");
+        assert_same(&eqs.q_matrix[0][0], &(&m * &l * &l), "Q");
         assert_same(&eqs.l[0], &Atom::num(0), "L");
         assert_same(&eqs.f[0], &(-(&m * &g * &l * theta.cos())), "F");
         let [t, v] = eqs.energy.clone().expect("gravity alone: energies are defined");

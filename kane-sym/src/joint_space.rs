@@ -121,7 +121,7 @@ pub(crate) fn derive(system: &crate::System, eqs: &KaneEquations, wanted: JointS
             reads: reads(false, false),
             len: "NU * NU",
             names,
-            atoms: eqs.q.iter().flatten().cloned().collect(),
+            atoms: eqs.q_matrix.iter().flatten().cloned().collect(),
         });
     }
     if wanted.bias {
@@ -154,8 +154,8 @@ pub(crate) fn derive(system: &crate::System, eqs: &KaneEquations, wanted: JointS
         let atoms = (0..n)
             .map(|k| {
                 let terms: Vec<Atom> = (0..n)
-                    .filter(|&j| !eqs.q[k][j].is_zero())
-                    .map(|j| &eqs.q[k][j] * &eqs.u_dot_symbol(j))
+                    .filter(|&j| !eqs.q_matrix[k][j].is_zero())
+                    .map(|j| &eqs.q_matrix[k][j] * &eqs.u_dot_symbol(j))
                     .chain(std::iter::once(bias[k].clone()))
                     .collect();
                 Atom::add_many(terms.iter())

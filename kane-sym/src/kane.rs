@@ -49,8 +49,8 @@ pub struct KaneEquations {
     pub b_dot: Vec<Atom>,
     /// Holonomic generalized active forces `F`, one per speed in `u` order.
     pub f: Vec<Atom>,
-    /// `Q` of `F* = -Q u' - L`.
-    pub q: Vec<Vec<Atom>>,
+    /// `Q` of `F* = -Q u' - L`, the generalized inertia matrix (`n × n`, symmetric).
+    pub q_matrix: Vec<Vec<Atom>>,
     /// `L` of `F* = -Q u' - L`.
     pub l: Vec<Atom>,
     /// Configuration constraints `f(q, t)`.
@@ -200,7 +200,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         a_dot: c.a_dot,
         b_dot: c.b_dot,
         f: forces.f,
-        q: forces.q,
+        q_matrix: forces.q,
         l: forces.l,
         position_residuals: c.position_residuals,
         velocity_residuals: c.velocity_residuals,
@@ -383,7 +383,7 @@ impl KaneEquations {
         // Row r of A2 = [I A^T] is the unit row e_r when A has no column r (no constraints):
         // that row of A2 Q is row r of Q, already simplified.
         let a2 = self.a2();
-        t.extend(matmul(&a2, &self.q).into_iter().enumerate().map(|(r, row)| {
+        t.extend(matmul(&a2, &self.q_matrix).into_iter().enumerate().map(|(r, row)| {
             if (p..a2[r].len()).all(|j| a2[r][j].is_zero()) {
                 row
             } else {

@@ -346,7 +346,7 @@ fn lower_guarded(
 /// (the latter structurally: a product of nonzero entries counts even where it would cancel).
 fn patterns(eqs: &KaneEquations) -> Vec<kane_codegen::Pattern> {
     let (n, p) = (eqs.n_speeds(), eqs.n_independent);
-    let q: Vec<Vec<bool>> = eqs.q.iter().map(|r| r.iter().map(|e| !e.is_zero()).collect()).collect();
+    let q: Vec<Vec<bool>> = eqs.q_matrix.iter().map(|r| r.iter().map(|e| !e.is_zero()).collect()).collect();
     // A2 = [I A^T]: column j of row i is nonzero for j = i and for the dependent speeds whose
     // row of A has a nonzero entry i.
     let a2 = |i: usize, j: usize| if j < p { i == j } else { !eqs.a[j - p][i].is_zero() };

@@ -30,7 +30,7 @@ pub(crate) fn check(eqs: &KaneEquations) -> Result<()> {
     if p == 0 {
         return Ok(());
     }
-    let mut atoms: Vec<_> = eqs.q.iter().flatten().cloned().collect();
+    let mut atoms: Vec<_> = eqs.q_matrix.iter().flatten().cloned().collect();
     atoms.extend(eqs.a.iter().flatten().cloned());
     let (graph, roots) = crate::lower::lower_atoms(eqs, &atoms)?;
     let mut null = None;

@@ -118,7 +118,7 @@ impl KaneEquations {
             .map(|r| {
                 let mut e = &self.l[r] - &self.f[r];
                 for s in 0..n {
-                    e += &self.q[r][s] * &self.u_dot_symbol(s);
+                    e += &self.q_matrix[r][s] * &self.u_dot_symbol(s);
                 }
                 simplify(&e)
             })
@@ -200,10 +200,10 @@ impl KaneEquations {
         let mut q: Vec<Vec<Atom>> = vec![Vec::with_capacity(n); n];
         for r in 0..n {
             for s in 0..n {
-                let e = if s < r && self.q[r][s] == self.q[s][r] {
+                let e = if s < r && self.q_matrix[r][s] == self.q_matrix[s][r] {
                     q[s][r].clone()
                 } else {
-                    names.name(format!("Q_{}_{}", r + 1, s + 1), &self.q[r][s])
+                    names.name(format!("Q_{}_{}", r + 1, s + 1), &self.q_matrix[r][s])
                 };
                 q[r].push(e);
             }
@@ -261,7 +261,7 @@ impl KaneEquations {
         // instead of to rounding.
         if !structural && p > 1 {
             let a2 = self.a2();
-            let a2q = matmul(&a2, &self.q);
+            let a2q = matmul(&a2, &self.q_matrix);
             for i in 0..p {
                 for j in i + 1..p {
                     if m[i][j].is_zero() {
