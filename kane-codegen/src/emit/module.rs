@@ -142,6 +142,167 @@ pub(super) fn docs(text: &str) -> TokenStream {
     ts
 }
 
+/// Identifiers for every variable: the user's names, renamed where Rust or the module needs
+/// the identifier (`names.rs`); the shifts are the module's own, so they start with `_`.
+/// Refuses invalid names and a name declared twice.
+fn identifiers(eqs: &Equations) -> Result<HashMap<Var, String>, EmitError> {
+    let nu = eqs.speeds.len();
+    let mut idents: HashMap<Var, String> = HashMap::new();
+    let mut taken = std::collections::HashSet::new();
+    let mut add = |var: Var, name: &str, what: &str| -> Result<(), EmitError> {
+        if !crate::names::is_valid_name(name) {
+            return Err(EmitError::BadName(format!("{what} `{name}`: use {}", crate::names::NAME_RULE)));
+        }
+        idents.insert(var, crate::names::local_ident(name, &mut taken));
+        Ok(())
+    };
+    let declared = [
+        (VarKind::Coordinate, &eqs.coordinates, "coordinate"),
+        (VarKind::Speed, &eqs.speeds, "speed"),
+        (VarKind::Parameter, &eqs.parameters, "parameter"),
+        (VarKind::Input, &eqs.inputs, "input"),
+    ];
+    let mut seen: HashMap<&str, &str> = HashMap::new();
+    for (kind, names, what) in declared {
+        for (i, n) in names.iter().enumerate() {
+            if let Some(prev) = seen.insert(n, what) {
+                return Err(EmitError::NameClash(format!("{what} and {prev} are both `{n}`")));
+            }
+            add(Var { kind, index: i }, n, what)?;
+        }
+    }
+    for (i, n) in eqs.speeds.iter().enumerate() {
+        add(Var { kind: VarKind::Acceleration, index: i }, &format!("{n}_dot"), "acceleration")?;
+    }
+    idents.insert(Var { kind: VarKind::Time, index: 0 }, "t".into());
+    if eqs.u_dot_corrected.is_some() {
+        for k in 0..nu - eqs.n_independent {
+            idents.insert(Var { kind: VarKind::Correction, index: k }, format!("_shift_{k}"));
+        }
+    }
+
+    Ok(idents)
+}
+
+/// The module's names and sizes: `NAME`, `NQ`, `NU`, ..., `COORDINATES`, ..., `FRAMES`.
+fn constants(eqs: &Equations) -> TokenStream {
+    let mut items = TokenStream::new();
+    let (nq, nu, np, nw) = (eqs.coordinates.len(), eqs.speeds.len(), eqs.parameters.len(), eqs.inputs.len());
+    let strs = |v: &[String]| {
+        let v = v.iter().map(|s| s.as_str());
+        quote!([#(#v),*])
+    };
+    let (qn, un, pn, wn) = (strs(&eqs.coordinates), strs(&eqs.speeds), strs(&eqs.parameters), strs(&eqs.inputs));
+    let (n_ind, npos, nvel) =
+        (lit(eqs.n_independent), lit(eqs.residual_position.len()), lit(eqs.residual_velocity.len()));
+    let (nq_l, nu_l, np_l, nw_l) = (lit(nq), lit(nu), lit(np), lit(nw));
+    let name = &eqs.name;
+    items.extend(quote! {
+        /// Model name.
+        pub const NAME: &str = #name;
+        /// Number of generalized coordinates.
+        pub const NQ: usize = #nq_l;
+        /// Number of generalized speeds (independent first).
+        pub const NU: usize = #nu_l;
+        /// Number of independent speeds (degrees of freedom).
+        pub const N_INDEPENDENT: usize = #n_ind;
+        /// Number of constant parameters.
+        pub const NP: usize = #np_l;
+        /// Number of specified inputs.
+        pub const NW: usize = #nw_l;
+        /// Number of configuration-constraint residuals.
+        pub const N_POSITION_CONSTRAINTS: usize = #npos;
+        /// Number of velocity-constraint residuals (dependent speeds).
+        pub const N_VELOCITY_CONSTRAINTS: usize = #nvel;
+        /// Coordinate names, in `q` order.
+        pub const COORDINATES: [&str; NQ] = #qn;
+        /// Speed names, in `u` order.
+        pub const SPEEDS: [&str; NU] = #un;
+        /// Parameter names, in `p` order.
+        pub const PARAMETERS: [&str; NP] = #pn;
+        /// Input names, in `w` order.
+        pub const INPUTS: [&str; NW] = #wn;
+    });
+    if !eqs.frames.is_empty() {
+        let (nf, names) = (lit(eqs.frames.len()), strs(&eqs.frames));
+        items.extend(quote! {
+            /// Number of frames the kinematic functions report.
+            pub const NF: usize = #nf;
+            /// Frame names, in the order of the kinematic functions' blocks.
+            pub const FRAMES: [&str; NF] = #names;
+        });
+    }
+    items
+}
+
+/// `EvalError` (the runtime's, or a module-local copy), `commit` and `check_finite`.
+fn error_items(ty: &proc_macro2::Ident, rt: Option<&TokenStream>) -> TokenStream {
+    let mut items = TokenStream::new();
+    match rt {
+        Some(rt) => items.extend(quote! {
+            /// Errors a generated function reports.
+            pub use #rt::EvalError;
+        }),
+        None => items.extend(quote! {
+            /// Errors a generated function reports.
+            #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+            pub enum EvalError {
+                /// An output came out NaN or infinite (a singular configuration, or bad inputs).
+                NonFinite { output: &'static str, index: usize },
+                /// The numeric solve of `T u' = rhs` met a (numerically) zero pivot.
+                Singular { pivot: usize },
+                /// A slice argument has the wrong length.
+                Dimension { argument: &'static str, expected: usize, found: usize },
+                /// The model was generated without this output.
+                NotGenerated { output: &'static str },
+            }
+
+            impl core::fmt::Display for EvalError {
+                fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                    match self {
+                        EvalError::NonFinite { output, index } => write!(f, "{output}[{index}] is not finite (singular configuration or non-finite input)"),
+                        EvalError::Singular { pivot } => write!(f, "T is singular at this state (zero pivot at step {pivot}): a toggle position?"),
+                        EvalError::Dimension { argument, expected, found } => write!(f, "`{argument}` has length {found}, the model needs {expected}"),
+                        EvalError::NotGenerated { output } => write!(f, "the model was generated without `{output}`"),
+                    }
+                }
+            }
+
+            impl core::error::Error for EvalError {}
+        }),
+    }
+    items.extend(quote! {
+        /// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
+        #[inline]
+        fn commit<const N: usize>(values: [#ty; N], out: &mut [#ty; N], output: &'static str) -> Result<(), EvalError> {
+            check_finite(&values, output)?;
+            *out = values;
+            Ok(())
+        }
+    });
+    if let Some(rt) = rt {
+        items.extend(quote! {
+            use #rt::support::{check_finite, fixed, fixed_mut};
+        });
+    } else {
+        items.extend(quote! {
+        #[inline]
+        fn check_finite(values: &[#ty], output: &'static str) -> Result<(), EvalError> {
+            let mut index = 0;
+            while index < values.len() {
+                if !values[index].is_finite() {
+                    return Err(EvalError::NonFinite { output, index });
+                }
+                index += 1;
+            }
+            Ok(())
+        }
+        });
+    }
+
+    items
+}
+
 /// Emit the Rust module for `eqs`.
 ///
 /// ```
@@ -188,7 +349,7 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     if cfg.runtime_path.is_some() && cfg.precision != Precision::F64 {
         return Err(EmitError::Unsupported("a kane_runtime::Model impl needs f64 code".into()));
     }
-    let (nq, nu, np, nw) = (eqs.coordinates.len(), eqs.speeds.len(), eqs.parameters.len(), eqs.inputs.len());
+    let (nq, nu) = (eqs.coordinates.len(), eqs.speeds.len());
     if eqs.q_dot.len() != nq {
         return Err(EmitError::Shape(format!("{} kinematic equations for {nq} coordinates", eqs.q_dot.len())));
     }
@@ -196,41 +357,7 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         return Err(EmitError::Shape(format!("{} independent speeds out of {nu}", eqs.n_independent)));
     }
 
-    // Identifiers for every variable: the user's names, renamed where Rust or the module needs
-    // the identifier (`names.rs`); the shifts are the module's own, so they start with `_`.
-    let mut idents: HashMap<Var, String> = HashMap::new();
-    let mut taken = std::collections::HashSet::new();
-    let mut add = |var: Var, name: &str, what: &str| -> Result<(), EmitError> {
-        if !crate::names::is_valid_name(name) {
-            return Err(EmitError::BadName(format!("{what} `{name}`: use {}", crate::names::NAME_RULE)));
-        }
-        idents.insert(var, crate::names::local_ident(name, &mut taken));
-        Ok(())
-    };
-    let declared = [
-        (VarKind::Coordinate, &eqs.coordinates, "coordinate"),
-        (VarKind::Speed, &eqs.speeds, "speed"),
-        (VarKind::Parameter, &eqs.parameters, "parameter"),
-        (VarKind::Input, &eqs.inputs, "input"),
-    ];
-    let mut seen: HashMap<&str, &str> = HashMap::new();
-    for (kind, names, what) in declared {
-        for (i, n) in names.iter().enumerate() {
-            if let Some(prev) = seen.insert(n, what) {
-                return Err(EmitError::NameClash(format!("{what} and {prev} are both `{n}`")));
-            }
-            add(Var { kind, index: i }, n, what)?;
-        }
-    }
-    for (i, n) in eqs.speeds.iter().enumerate() {
-        add(Var { kind: VarKind::Acceleration, index: i }, &format!("{n}_dot"), "acceleration")?;
-    }
-    idents.insert(Var { kind: VarKind::Time, index: 0 }, "t".into());
-    if eqs.u_dot_corrected.is_some() {
-        for k in 0..nu - eqs.n_independent {
-            idents.insert(Var { kind: VarKind::Correction, index: k }, format!("_shift_{k}"));
-        }
-    }
+    let idents = identifiers(eqs)?;
 
     let g = &eqs.graph;
     let func_in = |g: &crate::ir::Graph, roots: &[NodeId]| -> Result<Function, EmitError> {
@@ -251,112 +378,8 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     let mut items = TokenStream::new();
     let mut counts: Vec<(&str, OpCounts)> = Vec::new();
 
-    // Names and sizes.
-    let strs = |v: &[String]| {
-        let v = v.iter().map(|s| s.as_str());
-        quote!([#(#v),*])
-    };
-    let (qn, un, pn, wn) = (strs(&eqs.coordinates), strs(&eqs.speeds), strs(&eqs.parameters), strs(&eqs.inputs));
-    let (n_ind, npos, nvel) =
-        (lit(eqs.n_independent), lit(eqs.residual_position.len()), lit(eqs.residual_velocity.len()));
-    let (nq_l, nu_l, np_l, nw_l) = (lit(nq), lit(nu), lit(np), lit(nw));
-    let name = &eqs.name;
-    items.extend(quote! {
-        /// Model name.
-        pub const NAME: &str = #name;
-        /// Number of generalized coordinates.
-        pub const NQ: usize = #nq_l;
-        /// Number of generalized speeds (independent first).
-        pub const NU: usize = #nu_l;
-        /// Number of independent speeds (degrees of freedom).
-        pub const N_INDEPENDENT: usize = #n_ind;
-        /// Number of constant parameters.
-        pub const NP: usize = #np_l;
-        /// Number of specified inputs.
-        pub const NW: usize = #nw_l;
-        /// Number of configuration-constraint residuals.
-        pub const N_POSITION_CONSTRAINTS: usize = #npos;
-        /// Number of velocity-constraint residuals (dependent speeds).
-        pub const N_VELOCITY_CONSTRAINTS: usize = #nvel;
-        /// Coordinate names, in `q` order.
-        pub const COORDINATES: [&str; NQ] = #qn;
-        /// Speed names, in `u` order.
-        pub const SPEEDS: [&str; NU] = #un;
-        /// Parameter names, in `p` order.
-        pub const PARAMETERS: [&str; NP] = #pn;
-        /// Input names, in `w` order.
-        pub const INPUTS: [&str; NW] = #wn;
-    });
-    if !eqs.frames.is_empty() {
-        let (nf, names) = (lit(eqs.frames.len()), strs(&eqs.frames));
-        items.extend(quote! {
-            /// Number of frames the kinematic functions report.
-            pub const NF: usize = #nf;
-            /// Frame names, in the order of the kinematic functions' blocks.
-            pub const FRAMES: [&str; NF] = #names;
-        });
-    }
-    match &rt {
-        Some(rt) => items.extend(quote! {
-            /// Errors a generated function reports.
-            pub use #rt::EvalError;
-        }),
-        None => items.extend(quote! {
-            /// Errors a generated function reports.
-            #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-            pub enum EvalError {
-                /// An output came out NaN or infinite (a singular configuration, or bad inputs).
-                NonFinite { output: &'static str, index: usize },
-                /// The numeric solve of `T u' = rhs` met a (numerically) zero pivot.
-                Singular { pivot: usize },
-                /// A slice argument has the wrong length.
-                Dimension { argument: &'static str, expected: usize, found: usize },
-                /// The model was generated without this output.
-                NotGenerated { output: &'static str },
-            }
-
-            impl core::fmt::Display for EvalError {
-                fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                    match self {
-                        EvalError::NonFinite { output, index } => write!(f, "{output}[{index}] is not finite (singular configuration or non-finite input)"),
-                        EvalError::Singular { pivot } => write!(f, "T is singular at this state (zero pivot at step {pivot}): a toggle position?"),
-                        EvalError::Dimension { argument, expected, found } => write!(f, "`{argument}` has length {found}, the model needs {expected}"),
-                        EvalError::NotGenerated { output } => write!(f, "the model was generated without `{output}`"),
-                    }
-                }
-            }
-
-            impl core::error::Error for EvalError {}
-        }),
-    }
-    items.extend(quote! {
-        /// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
-        #[inline]
-        fn commit<const N: usize>(values: [#ty; N], out: &mut [#ty; N], output: &'static str) -> Result<(), EvalError> {
-            check_finite(&values, output)?;
-            *out = values;
-            Ok(())
-        }
-    });
-    if let Some(rt) = &rt {
-        items.extend(quote! {
-            use #rt::support::{check_finite, fixed, fixed_mut};
-        });
-    } else {
-        items.extend(quote! {
-        #[inline]
-        fn check_finite(values: &[#ty], output: &'static str) -> Result<(), EvalError> {
-            let mut index = 0;
-            while index < values.len() {
-                if !values[index].is_finite() {
-                    return Err(EvalError::NonFinite { output, index });
-                }
-                index += 1;
-            }
-            Ok(())
-        }
-        });
-    }
+    items.extend(constants(eqs));
+    items.extend(error_items(&ty, rt.as_ref()));
 
     let args_doc = "\n# Arguments\n- `t`: time\n- `q`: coordinates, in the order of [`COORDINATES`]\n- `u`: speeds, in the order of [`SPEEDS`]\n- `p`: parameters, in the order of [`PARAMETERS`]\n- `w`: inputs, in the order of [`INPUTS`]\n";
     let errors_doc = "\n# Errors\n[`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular\nconfigurations (a toggle position, a division by a coordinate that is zero) or when an\ninput is not finite. Inputs are not otherwise checked: pass finite values.\n";
