@@ -303,6 +303,36 @@ fn error_items(ty: &proc_macro2::Ident, rt: Option<&TokenStream>) -> TokenStream
     items
 }
 
+/// What every function body needs: the variables' identifiers, the splices that hold the
+/// bodies until the module is parsed, and the float type.
+type BodyContext<'a> = (&'a HashMap<Var, String>, &'a Splices, &'a proc_macro2::Ident);
+
+/// `pub fn name(t, q, <args> out: &mut [ty; len]) -> Result<(), EvalError>`: `f`'s roots
+/// computed into a scratch array and handed out through `commit` (so `out` keeps what it held
+/// when an entry is not finite). `args` are the arguments between `q` and `out`, each with its
+/// trailing comma.
+fn committed_fn(
+    f: &mut Function,
+    (idents, splices, ty): BodyContext<'_>,
+    name: &str,
+    doc: TokenStream,
+    args: TokenStream,
+    len: TokenStream,
+) -> TokenStream {
+    let (lets, assign) = (f.lets(idents, splices), f.assign("_out", splices));
+    let ident = format_ident!("{name}");
+    quote! {
+        #doc
+        #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+        pub fn #ident(t: #ty, q: &[#ty; NQ], #args out: &mut [#ty; #len]) -> Result<(), EvalError> {
+            let mut _out = [0.0; #len];
+            #lets
+            #assign
+            commit(_out, out, #name)
+        }
+    }
+}
+
 /// Emit the Rust module for `eqs`.
 ///
 /// ```
@@ -386,21 +416,12 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
 
     // q' = C u + D
     let mut f = func(&eqs.q_dot)?;
-    let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
     let d = docs(&format!(
         "Kinematic differential equations `q' = C(q, t) u + D(q, t)`.\n\n{}{args_doc}{errors_doc}",
         doc_list(eqs, &eqs.q_dot, &eqs.coordinates.iter().map(|c| format!("{c}'")).collect::<Vec<_>>())
     ));
-    items.extend(quote! {
-        #d
-        #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
-        pub fn q_dot(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NQ]) -> Result<(), EvalError> {
-            let mut _out = [0.0; NQ];
-            #lets
-            #assign
-            commit(_out, out, "q_dot")
-        }
-    });
+    let state = quote!(u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW],);
+    items.extend(committed_fn(&mut f, (&idents, &splices, &ty), "q_dot", d, state.clone(), quote!(NQ)));
     counts.push(("q_dot", f.body.counts.clone()));
     let mut uses: Vec<(&str, Vec<usize>, Vec<usize>)> =
         vec![("q_dot", f.uses(VarKind::Parameter), f.uses(VarKind::Input))];
@@ -413,21 +434,11 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
                 return Err(EmitError::Shape(format!("{} accelerations for {nu} speeds", roots.len())));
             }
             let mut f = func(roots)?;
-            let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
             let d = docs(&format!(
                 "Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).\n\n{}{args_doc}{errors_doc}",
                 doc_list(eqs, roots, &udot_names)
             ));
-            items.extend(quote! {
-                #d
-                #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
-                pub fn u_dot(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NU]) -> Result<(), EvalError> {
-                    let mut _out = [0.0; NU];
-                    #lets
-                    #assign
-                    commit(_out, out, "u_dot")
-                }
-            });
+            items.extend(committed_fn(&mut f, (&idents, &splices, &ty), "u_dot", d, state.clone(), quote!(NU)));
             counts.push(("u_dot", f.body.counts.clone()));
             uses.push(("u_dot", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
         }
@@ -596,22 +607,13 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             return Err(EmitError::Shape(format!("{} constraint forces for {nu} speeds", fc.len())));
         }
         let mut f = func(fc)?;
-        let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
         let names: Vec<String> = eqs.speeds.iter().map(|s| format!("F^c_{s}")).collect();
         let d = docs(&format!(
             "Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has\na closed form it is already substituted and `u_dot` is not read; otherwise pass the\naccelerations from [`u_dot`].\n\n{}{args_doc}- `u_dot`: accelerations, in the order of [`SPEEDS`]\n{errors_doc}",
             doc_list(eqs, fc, &names)
         ));
-        items.extend(quote! {
-            #d
-            #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
-            pub fn constraint_forces(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], u_dot: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NU]) -> Result<(), EvalError> {
-                let mut _out = [0.0; NU];
-                #lets
-                #assign
-                commit(_out, out, "constraint_forces")
-            }
-        });
+        let args = quote!(u: &[#ty; NU], u_dot: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW],);
+        items.extend(committed_fn(&mut f, (&idents, &splices, &ty), "constraint_forces", d, args, quote!(NU)));
         counts.push(("constraint_forces", f.body.counts.clone()));
         uses.push(("constraint_forces", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
@@ -625,23 +627,14 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             return Err(EmitError::Shape(format!("A has {} entries for {nd} x {ni}", eqs.constraint_matrix.len())));
         }
         let mut f = func(&eqs.constraint_matrix)?;
-        let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
         let names: Vec<String> =
             (0..nd * ni).map(|k| format!("A_{}_{}", k / ni.max(1) + 1, k % ni.max(1) + 1)).collect();
         let d = docs(&format!(
             "The constraint matrix `A` of `u_D = A u_I + B`, row-major (dependent speed, independent\nspeed): `A_i_j` below is `out[(i - 1) * N_INDEPENDENT + j - 1]`. Its entries grow without bound near a\ntoggle position of this choice of independent speeds; a runtime can switch to a\nbetter-conditioned partition.\n\n{}{args_doc}",
             doc_list(eqs, &eqs.constraint_matrix, &names)
         ));
-        items.extend(quote! {
-            #d
-            #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
-            pub fn constraint_matrix(t: #ty, q: &[#ty; NQ], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT]) -> Result<(), EvalError> {
-                let mut _out = [0.0; N_VELOCITY_CONSTRAINTS * N_INDEPENDENT];
-                #lets
-                #assign
-                commit(_out, out, "constraint_matrix")
-            }
-        });
+        let (args, len) = (quote!(p: &[#ty; NP], w: &[#ty; NW],), quote!(N_VELOCITY_CONSTRAINTS * N_INDEPENDENT));
+        items.extend(committed_fn(&mut f, (&idents, &splices, &ty), "constraint_matrix", d, args, len));
         counts.push(("constraint_matrix", f.body.counts.clone()));
         uses.push(("constraint_matrix", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
@@ -666,25 +659,15 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     {
         let n = roots.len();
         let mut f = func(roots)?;
-        let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
         let names: Vec<String> = (0..n).map(|i| format!("{fname}[{i}]")).collect();
         let d = docs(&format!("{what}\n\n{}{args_doc}", doc_list(eqs, roots, &names)));
-        let ident = format_ident!("{fname}");
         let sig = if sig { quote!(u: &[#ty; NU],) } else { quote!() };
         let constn = format_ident!(
             "{}",
             if fname == "residual_position" { "N_POSITION_CONSTRAINTS" } else { "N_VELOCITY_CONSTRAINTS" }
         );
-        items.extend(quote! {
-            #d
-            #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
-            pub fn #ident(t: #ty, q: &[#ty; NQ], #sig p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; #constn]) -> Result<(), EvalError> {
-                let mut _out = [0.0; #constn];
-                #lets
-                #assign
-                commit(_out, out, #fname)
-            }
-        });
+        let args = quote!(#sig p: &[#ty; NP], w: &[#ty; NW],);
+        items.extend(committed_fn(&mut f, (&idents, &splices, &ty), fname, d, args, quote!(#constn)));
         counts.push((fname, f.body.counts.clone()));
         uses.push((fname, f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
