@@ -683,20 +683,11 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
             roots.extend(d.iter().map(|di| di[r]));
         }
         let mut f = func_in(&g, &roots)?;
-        let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
         let d = docs(&format!(
             "`df/dq` of the configuration constraints, row-major (constraint, coordinate): exact\nderivatives of [`residual_position`], for projecting a state back onto the constraints.\n{args_doc}"
         ));
-        items.extend(quote! {
-            #d
-            #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
-            pub fn position_jacobian(t: #ty, q: &[#ty; NQ], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; N_POSITION_CONSTRAINTS * NQ]) -> Result<(), EvalError> {
-                let mut _out = [0.0; N_POSITION_CONSTRAINTS * NQ];
-                #lets
-                #assign
-                commit(_out, out, "position_jacobian")
-            }
-        });
+        let (args, len) = (quote!(p: &[#ty; NP], w: &[#ty; NW],), quote!(N_POSITION_CONSTRAINTS * NQ));
+        items.extend(committed_fn(&mut f, (&idents, &splices, &ty), "position_jacobian", d, args, len));
         counts.push(("position_jacobian", f.body.counts.clone()));
         uses.push(("position_jacobian", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
@@ -704,21 +695,11 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     // Energies.
     if let Some(e) = &eqs.energy {
         let mut f = func(e)?;
-        let (lets, assign) = (f.lets(&idents, &splices), f.assign("_out", &splices));
         let d = docs(&format!(
             "Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an\nexact motion (every other load vanishes then), so its drift measures integration error.\n\n{}{args_doc}{errors_doc}",
             doc_list(eqs, e, &["T".to_string(), "V".to_string()])
         ));
-        items.extend(quote! {
-            #d
-            #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
-            pub fn energy(t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; 2]) -> Result<(), EvalError> {
-                let mut _out = [0.0; 2];
-                #lets
-                #assign
-                commit(_out, out, "energy")
-            }
-        });
+        items.extend(committed_fn(&mut f, (&idents, &splices, &ty), "energy", d, state.clone(), quote!(2)));
         counts.push(("energy", f.body.counts.clone()));
         uses.push(("energy", f.uses(VarKind::Parameter), f.uses(VarKind::Input)));
     }
