@@ -116,13 +116,9 @@ fn solved_for_dependent(
 mod tests {
     use crate::frame::Axis;
     use crate::kane::derive;
-    use crate::simplify::is_zero;
+    use crate::simplify::assert_same;
     use crate::{System, Vector};
     use symbolica::atom::Atom;
-
-    fn assert_same(ours: &Atom, by_hand: &Atom, what: &str) {
-        assert!(is_zero(&(ours - by_hand)), "{what}: kane {ours}, by hand {by_hand}");
-    }
 
     /// Two particles on a line with `u2 = u1 + c t` given in velocity form as `u2 - u1 - c t = 0`.
     /// By hand: `A = 1`, `B = c t`, `A' = 0`, `B' = c`, velocity residual `u2 - u1 - c t`, and

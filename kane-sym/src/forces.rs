@@ -135,13 +135,9 @@ pub(crate) fn dyadic_dot(frames: &Frames, inertia: &Inertia, w: &Vector) -> Vect
 mod tests {
     use crate::frame::Axis;
     use crate::kane::{Outputs, derive_for};
-    use crate::simplify::is_zero;
+    use crate::simplify::assert_same;
     use crate::{System, Vector};
     use symbolica::atom::{Atom, AtomCore};
-
-    fn assert_same(ours: &Atom, by_hand: &Atom, what: &str) {
-        assert!(is_zero(&(ours - by_hand)), "{what}: kane {ours}, by hand {by_hand}");
-    }
 
     /// A particle `m` at `l B.x` on a frame `B` turned by `theta` about `N.z`, gravity `-g N.y`.
     /// By hand: `v = l u B.y`, so `Q = m l^2`, `L = 0` (the centripetal acceleration is normal

@@ -350,7 +350,7 @@ fn patterns(eqs: &KaneEquations) -> Vec<kane_codegen::Pattern> {
     // A2 = [I A^T]: column j of row i is nonzero for j = i and for the dependent speeds whose
     // row of A has a nonzero entry i.
     let a2 = |i: usize, j: usize| if j < p { i == j } else { !eqs.a[j - p][i].is_zero() };
-    let reduced = (0..p)
+    let reduced: Vec<Vec<bool>> = (0..if p < n { p } else { 0 })
         .map(|i| (0..p).map(|j| (0..n).any(|k| a2(i, k) && (0..n).any(|m| q[k][m] && a2(j, m)))).collect())
         .collect();
     let mut out = vec![kane_codegen::Pattern { matrix: "Q".into(), nonzero: q }];

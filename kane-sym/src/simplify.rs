@@ -140,3 +140,9 @@ fn small_int(v: AtomView<'_>) -> Option<i64> {
     }
     None
 }
+
+/// Test support: `ours` equals `by_hand` as an expression (their difference simplifies to 0).
+#[cfg(test)]
+pub(crate) fn assert_same(ours: &Atom, by_hand: &Atom, what: &str) {
+    assert!(is_zero(&(ours - by_hand)), "{what}: kane {ours}, by hand {by_hand}");
+}

@@ -471,7 +471,7 @@ fn factored(e: &Atom) -> Atom {
 mod tests {
     use crate::frame::Axis;
     use crate::kane::{Accelerations, Inversion, derive};
-    use crate::simplify::is_zero;
+    use crate::simplify::assert_same;
     use crate::{System, Vector};
     use symbolica::atom::Atom;
 
@@ -495,10 +495,6 @@ mod tests {
         s.particle("P2", p2, m2.clone()).unwrap();
         s.force(p1, Vector::unit(n, Axis::X) * &f).unwrap();
         (s, [m1, m2, f])
-    }
-
-    fn assert_same(ours: &Atom, by_hand: &Atom, what: &str) {
-        assert!(is_zero(&(ours - by_hand)), "{what}: kane {ours}, by hand {by_hand}");
     }
 
     #[test]

@@ -111,11 +111,11 @@ fn run() -> Result<(), String> {
     };
     options.codegen.command(command);
     let derived = derive(&system, &options).map_err(|e| e.to_string())?;
-    let g = derived.emit(&options.codegen).map_err(|e| e.to_string())?;
     if let Some(file) = &markdown {
         write_atomic(file, &derived.closed_forms().markdown()).map_err(|e| e.to_string())?;
     }
     let Some(out) = out else { return Ok(()) };
+    let g = derived.emit(&options.codegen).map_err(|e| e.to_string())?;
     let path = out.join(format!("{model}.rs"));
     write_atomic(&path, &g.source).map_err(|e| e.to_string())?;
     if let Some(report) = report {

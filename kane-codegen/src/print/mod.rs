@@ -47,8 +47,6 @@ pub(crate) use style::{Label, Style};
 pub struct ClosedForms<'e> {
     eqs: &'e Equations,
     program: Program<'e>,
-    /// Set when `u'` is the linear system `T u' = rhs` rather than a closed form.
-    linear: bool,
 }
 
 impl<'e> ClosedForms<'e> {
@@ -74,7 +72,6 @@ impl<'e> ClosedForms<'e> {
             outputs.extend(entries("B", &eqs.constraint_offset));
             sections.push(Section { title: "constraints u_D = A u_I + B".into(), outputs });
         }
-        let linear = matches!(eqs.u_dot, Accelerations::Linear { .. });
         sections.push(match &eqs.u_dot {
             Accelerations::Explicit(roots) => Section {
                 title: "accelerations u'".into(),
@@ -118,7 +115,7 @@ impl<'e> ClosedForms<'e> {
                 outputs: residuals("residual_velocity", "(u_D - A u_I - B)", &eqs.residual_velocity),
             });
         }
-        ClosedForms { eqs, program: Program::new(&eqs.graph, &eqs.intermediates, sections), linear }
+        ClosedForms { eqs, program: Program::new(&eqs.graph, &eqs.intermediates, sections) }
     }
 
     /// Plain text: a summary of sizes and coupling, then each section's lines, indented.
@@ -127,7 +124,7 @@ impl<'e> ClosedForms<'e> {
         writeln!(s, "{}: {}", self.eqs.name, self.eqs.title).unwrap();
         s.push_str(&self.summary());
         for pattern in &self.eqs.patterns {
-            writeln!(s, "{} (x: not identically zero):", pattern.matrix).unwrap();
+            writeln!(s, "{} (x: an entry that can be nonzero):", pattern.matrix).unwrap();
             for (i, row) in pattern.nonzero.iter().enumerate() {
                 let cells: Vec<&str> = row.iter().map(|&b| if b { "x" } else { "." }).collect();
                 writeln!(s, "  {:>w$} | {}", self.speed(i), cells.join(" "), w = self.speed_width()).unwrap();
@@ -141,7 +138,7 @@ impl<'e> ClosedForms<'e> {
         }
         if self.program.large() {
             writeln!(s, "\nnamed quantities (operations):").unwrap();
-            for l in wrapped(&self.named_sizes(Style::Plain), 96) {
+            for l in wrapped(&self.named_sizes(), 96) {
                 writeln!(s, "  {l}").unwrap();
             }
         }
@@ -157,9 +154,9 @@ impl<'e> ClosedForms<'e> {
     }
 
     /// `name (ops)` for every named quantity that is not an output, in definition order.
-    fn named_sizes(&self, style: Style) -> Vec<String> {
+    fn named_sizes(&self) -> Vec<String> {
         let defs = self.program.sections.iter().flat_map(|s| &s.1).filter(|l| l.definition && !l.output);
-        defs.map(|l| format!("{} ({})", style.label(&l.label), self.program.ops(l))).collect()
+        defs.map(|l| format!("{} ({})", Style::Plain.label(&l.label), self.program.ops(l))).collect()
     }
 
     /// Markdown with LaTeX math (`$$ ... $$`, one `aligned` block per section), for pages
@@ -172,7 +169,7 @@ impl<'e> ClosedForms<'e> {
         }
         for pattern in &self.eqs.patterns {
             let w = pattern.nonzero.len();
-            writeln!(s, "\nNonzero entries of ${}$:\n", tex_matrix_name(&pattern.matrix)).unwrap();
+            writeln!(s, "\nEntries of ${}$ that can be nonzero:\n", tex_matrix_name(&pattern.matrix)).unwrap();
             let head: Vec<String> = (0..w).map(|j| format!("`{}`", self.speed(j))).collect();
             writeln!(s, "| | {} |\n|---|{}", head.join(" | "), "---|".repeat(w)).unwrap();
             for (i, row) in pattern.nonzero.iter().enumerate() {
@@ -187,7 +184,7 @@ impl<'e> ClosedForms<'e> {
         }
         if self.program.large() {
             writeln!(s, "\n## Named quantities (operations)\n").unwrap();
-            let named: Vec<String> = self.named_sizes(Style::Plain).iter().map(|n| format!("`{n}`")).collect();
+            let named: Vec<String> = self.named_sizes().iter().map(|n| format!("`{n}`")).collect();
             writeln!(s, "{}", named.join(", ")).unwrap();
         }
         s
@@ -222,7 +219,8 @@ impl<'e> ClosedForms<'e> {
             let (f, c) = (count(e.residual_position.len(), "configuration constraint"), count(n - p, "constraint"));
             writeln!(s, "{f}, {c} on the speeds").unwrap();
         }
-        let how = if self.linear { "u' from T u' = rhs (solved numerically)" } else { "u' in closed form" };
+        let linear = matches!(e.u_dot, Accelerations::Linear { .. });
+        let how = if linear { "u' from T u' = rhs (solved numerically)" } else { "u' in closed form" };
         writeln!(s, "{how}; {} named quantities", self.program.n_names()).unwrap();
         s
     }

@@ -157,11 +157,10 @@ impl<'g> Program<'g> {
             if line.definition { p.body(line.node, budget) } else { p.child_formula(line.node, budget) }
         };
         // The budget bounds the work on a DAG whose tree form is huge; the length decides.
-        let fits = print(Style::Plain, None, 8 * LINE_MAX).is_some_and(|s| s.len() <= LINE_MAX);
-        if fits {
-            (print(style, None, usize::MAX).unwrap_or_default(), false)
-        } else {
-            (print(style, Some(FIRST_LEVELS), usize::MAX).unwrap_or_default(), true)
+        match print(Style::Plain, None, 8 * LINE_MAX).filter(|s| s.len() <= LINE_MAX) {
+            Some(plain) if style == Style::Plain => (plain, false),
+            Some(_) => (print(style, None, usize::MAX).unwrap_or_default(), false),
+            None => (print(style, Some(FIRST_LEVELS), usize::MAX).unwrap_or_default(), true),
         }
     }
 
