@@ -55,6 +55,15 @@ pub(crate) fn share_products(graph: &Graph, roots: &[NodeId]) -> (Graph, Vec<Nod
             stack.extend(graph.children(id));
         }
     }
+    let (factors, made) = pair_factors(graph, &reached);
+    rebuild(graph, roots, &reached, &factors, &made)
+}
+
+/// The factor lists of the reached products over pairs (indexed by node, empty for other
+/// nodes), and the pairs made, in order: pair `k` is factor `n + k`, `n` the graph's size.
+/// The most frequent pair is made first (ties by canonical key), until no pair is shared.
+fn pair_factors(graph: &Graph, reached: &[bool]) -> (Vec<Vec<Factor>>, Vec<Pair>) {
+    let n = graph.nodes().len();
     // The factor lists of the reached products, indexed by node (empty for other nodes).
     let mut factors: Vec<Vec<Factor>> = vec![Vec::new(); n];
     let mut products: Vec<usize> = Vec::new();
@@ -142,7 +151,19 @@ pub(crate) fn share_products(graph: &Graph, roots: &[NodeId]) -> (Graph, Vec<Nod
             }
         }
     }
-    // Rebuild the reached nodes in creation order (children first), products over pairs.
+    (factors, made)
+}
+
+/// `roots` rebuilt in a new graph: the reached nodes in creation order (children first),
+/// products over the pairs `made`.
+fn rebuild(
+    graph: &Graph,
+    roots: &[NodeId],
+    reached: &[bool],
+    factors: &[Vec<Factor>],
+    made: &[Pair],
+) -> (Graph, Vec<NodeId>) {
+    let n = graph.nodes().len();
     let mut out = Graph::with_names_of(graph);
     let mut map: Vec<Option<NodeId>> = vec![None; n];
     let mut pair_nodes: Vec<Option<NodeId>> = vec![None; made.len()];
@@ -154,7 +175,7 @@ pub(crate) fn share_products(graph: &Graph, roots: &[NodeId]) -> (Graph, Vec<Nod
         let rebuilt = match node {
             Node::Mul(_) => {
                 let ids: Vec<NodeId> =
-                    factors[i].iter().map(|f| factor_node(*f, n, &made, &map, &mut pair_nodes, &mut out)).collect();
+                    factors[i].iter().map(|f| factor_node(*f, n, made, &map, &mut pair_nodes, &mut out)).collect();
                 if let [only] = ids[..] {
                     map[i] = Some(only);
                     continue;

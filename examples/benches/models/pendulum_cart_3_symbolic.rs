@@ -291,6 +291,12 @@ impl kane_runtime::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
+            kane_runtime::Output::ConstraintForces => {
+                kane_runtime::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
                     parameters: &[],
@@ -310,12 +316,6 @@ impl kane_runtime::Model for Model {
                 }
             }
             kane_runtime::Output::PositionJacobian => {
-                kane_runtime::Uses {
-                    parameters: &[],
-                    inputs: &[],
-                }
-            }
-            kane_runtime::Output::ConstraintForces => {
                 kane_runtime::Uses {
                     parameters: &[],
                     inputs: &[],
@@ -380,43 +380,47 @@ impl kane_runtime::Model for Model {
             output: "constraint_forces",
         })
     }
+    #[allow(unused_variables)]
     fn constraint_matrix(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn residual_position(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn residual_velocity(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _u: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn position_jacobian(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())

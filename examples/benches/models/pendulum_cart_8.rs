@@ -156,6 +156,34 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
+/// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
+/// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
+pub fn u_dot(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
+    let mut t_matrix = [[0.0; NU]; NU];
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
+}
+
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
 ///
 /// # Arguments
@@ -414,34 +442,6 @@ pub fn linear_system(
         - _k86 * _k30 * _k65 - g * _k32 * _k30;
 }
 
-/// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-///
-/// # Errors
-/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
-/// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
-#[allow(dead_code)]
-pub fn u_dot(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; NU],
-) -> Result<(), EvalError> {
-    let mut _out = [0.0; NU];
-    let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
-    solve_spd(&mut t_matrix, &mut _out)?;
-    commit(_out, out, "u_dot")
-}
-
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
 /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
 /// diagonal entry means `a` is not (numerically) positive definite.
@@ -575,6 +575,12 @@ impl kane_runtime::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
+            kane_runtime::Output::ConstraintForces => {
+                kane_runtime::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
                     parameters: &[],
@@ -594,12 +600,6 @@ impl kane_runtime::Model for Model {
                 }
             }
             kane_runtime::Output::PositionJacobian => {
-                kane_runtime::Uses {
-                    parameters: &[],
-                    inputs: &[],
-                }
-            }
-            kane_runtime::Output::ConstraintForces => {
                 kane_runtime::Uses {
                     parameters: &[],
                     inputs: &[],
@@ -664,43 +664,47 @@ impl kane_runtime::Model for Model {
             output: "constraint_forces",
         })
     }
+    #[allow(unused_variables)]
     fn constraint_matrix(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn residual_position(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn residual_velocity(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _u: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn position_jacobian(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())

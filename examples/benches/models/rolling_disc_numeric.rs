@@ -120,6 +120,35 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
+/// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
+/// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
+pub fn u_dot(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
+    let mut t_matrix = [[0.0; NU]; NU];
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    let rhs = _out;
+    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
+    commit(_out, out, "u_dot")
+}
+
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
 ///
 /// # Arguments
@@ -191,35 +220,6 @@ pub fn linear_system(
     rhs[2] = -(0.5 * u2 * u3 * _k13) - 2.5 * u2 * _k15;
     rhs[3] = g * _k9 + 1.25 * u1 * _k15 + 0.5 * u3 * _k14;
     rhs[4] = -(2.5 * u2 * _k14);
-}
-
-/// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-///
-/// # Errors
-/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
-/// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
-#[allow(dead_code)]
-pub fn u_dot(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; NU],
-) -> Result<(), EvalError> {
-    let mut _out = [0.0; NU];
-    let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
-    let rhs = _out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
-    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
@@ -339,10 +339,8 @@ fn solve_reduced<const N: usize, const P: usize>(
 /// - `shift`: one per dependent speed, in the order of the dependent [`SPEEDS`]
 ///
 /// # Errors
-/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
-/// configurations (a toggle position, a division by a coordinate that is zero) or when an
-/// input is not finite. Inputs are not otherwise checked: pass finite values.
-#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
+/// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
 #[allow(dead_code)]
 pub fn u_dot_corrected(
     t: f64,
@@ -379,9 +377,13 @@ pub fn u_dot_corrected(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn constraint_matrix(
@@ -411,9 +413,13 @@ pub fn constraint_matrix(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn residual_position(
@@ -438,6 +444,11 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn residual_velocity(
@@ -467,9 +478,13 @@ pub fn residual_velocity(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn position_jacobian(
@@ -583,6 +598,12 @@ impl kane_runtime::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
+            kane_runtime::Output::ConstraintForces => {
+                kane_runtime::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
                     parameters: &CONSTRAINT_MATRIX_PARAMETERS,
@@ -605,12 +626,6 @@ impl kane_runtime::Model for Model {
                 kane_runtime::Uses {
                     parameters: &POSITION_JACOBIAN_PARAMETERS,
                     inputs: &POSITION_JACOBIAN_INPUTS,
-                }
-            }
-            kane_runtime::Output::ConstraintForces => {
-                kane_runtime::Uses {
-                    parameters: &[],
-                    inputs: &[],
                 }
             }
             kane_runtime::Output::Energy => {

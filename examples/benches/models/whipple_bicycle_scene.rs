@@ -2051,9 +2051,13 @@ pub fn u_dot(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn constraint_matrix(
@@ -2293,9 +2297,13 @@ pub fn constraint_matrix(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn residual_position(
@@ -2353,6 +2361,11 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn residual_velocity(
@@ -2598,9 +2611,13 @@ pub fn residual_velocity(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn position_jacobian(
@@ -2769,6 +2786,12 @@ impl kane_runtime::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
+            kane_runtime::Output::ConstraintForces => {
+                kane_runtime::Uses {
+                    parameters: &[],
+                    inputs: &[],
+                }
+            }
             kane_runtime::Output::ConstraintMatrix => {
                 kane_runtime::Uses {
                     parameters: &CONSTRAINT_MATRIX_PARAMETERS,
@@ -2791,12 +2814,6 @@ impl kane_runtime::Model for Model {
                 kane_runtime::Uses {
                     parameters: &POSITION_JACOBIAN_PARAMETERS,
                     inputs: &POSITION_JACOBIAN_INPUTS,
-                }
-            }
-            kane_runtime::Output::ConstraintForces => {
-                kane_runtime::Uses {
-                    parameters: &[],
-                    inputs: &[],
                 }
             }
             kane_runtime::Output::Energy => {

@@ -65,90 +65,11 @@ pub(crate) fn body(
     // Factor pairs shared by several products are multiplied once (`products.rs`).
     let (shared, roots) = crate::products::share_products(graph, roots);
     let (graph, roots) = (&shared, &roots[..]);
-    // Use counts over the sub-DAG the roots reach.
-    let mut uses = vec![0usize; graph.nodes().len()];
-    let mut reached = vec![false; graph.nodes().len()];
-    let mut stack: Vec<NodeId> = roots.to_vec();
-    for r in roots {
-        uses[r.index()] += 1;
-    }
-    while let Some(id) = stack.pop() {
-        if std::mem::replace(&mut reached[id.index()], true) {
-            continue;
-        }
-        for c in graph.children(id) {
-            uses[c.index()] += 1;
-            stack.push(c);
-        }
-    }
+    let (uses, reached) = reach(graph, roots);
+    let partner = sincos_partners(graph, &reached);
+    let bound = to_bind(graph, &post_order(graph, roots), &uses, &reached, &partner);
     let mut p = Printer { graph, cfg, idents, temps: HashMap::new(), counts: OpCounts::default() };
     let mut lets = Vec::new();
-    // Temporaries are scheduled in a post-order walk from the roots over the canonically
-    // ordered children: an order fixed by the expressions alone (node ids follow creation
-    // order, which follows Symbolica's term order, which can depend on what the process
-    // derived before). A node is bound to a temporary when it is used twice, or when printing
-    // it inline would nest deeper than MAX_INLINE_DEPTH (compilers recurse on nesting;
-    // unexpanded forms can be deep).
-    let mut order = Vec::new();
-    let mut seen = vec![false; graph.nodes().len()];
-    for r in roots {
-        let mut stack = vec![(*r, false)];
-        while let Some((id, finished)) = stack.pop() {
-            if finished {
-                order.push(id);
-                continue;
-            }
-            if std::mem::replace(&mut seen[id.index()], true) {
-                continue;
-            }
-            stack.push((id, true));
-            for c in graph.children(id).iter().rev() {
-                if !seen[c.index()] {
-                    stack.push((*c, false));
-                }
-            }
-        }
-    }
-    // The sine and the cosine of one argument come from one `sincos` call (one argument
-    // reduction instead of two: libm's sin + cos cost about 1.7 times its sincos).
-    let mut partner: HashMap<NodeId, NodeId> = HashMap::new();
-    {
-        let mut sines: HashMap<NodeId, NodeId> = HashMap::new();
-        for (i, node) in graph.nodes().iter().enumerate() {
-            if let (true, Node::Call(Func::Sin, x)) = (reached[i], node) {
-                sines.insert(*x, NodeId(i as u32));
-            }
-        }
-        for (i, node) in graph.nodes().iter().enumerate() {
-            if let (true, Node::Call(Func::Cos, x)) = (reached[i], node)
-                && let Some(s) = sines.get(x)
-            {
-                partner.insert(*s, NodeId(i as u32));
-                partner.insert(NodeId(i as u32), *s);
-            }
-        }
-    }
-    let mut depth = vec![0usize; graph.nodes().len()];
-    let mut bound = Vec::new();
-    for id in order {
-        let (i, node) = (id.index(), graph.node(id));
-        if !reached[i] || matches!(node, Node::Num(_) | Node::Float(_) | Node::Var(_)) {
-            continue;
-        }
-        if partner.contains_key(&id) {
-            bound.push(id);
-            continue;
-        }
-        // A chain of k operands nests k deep (grouped in MAX_CHAIN-long parts for sums).
-        let children = graph.children(NodeId(i as u32));
-        let chain = if matches!(node, Node::Add(_)) { children.len().min(MAX_CHAIN) } else { children.len() };
-        let d = chain.max(1) + children.iter().map(|c| depth[c.index()]).max().unwrap_or(0);
-        if uses[i] < 2 && d <= MAX_INLINE_DEPTH {
-            depth[i] = d;
-            continue;
-        }
-        bound.push(NodeId(i as u32));
-    }
     let array = bound.len() > MAX_LETS;
     let mut n_temps = 0;
     let mut fresh = || {
@@ -194,6 +115,110 @@ pub(crate) fn body(
         out.push(p.expr(*r)?.0);
     }
     Ok(Body { lets, array, n_temps, roots: out, counts: p.counts, vars: graph.vars_used(roots) })
+}
+
+/// How often each node is used over the sub-DAG the roots reach (a root counts once), and
+/// whether it is reached.
+fn reach(graph: &Graph, roots: &[NodeId]) -> (Vec<usize>, Vec<bool>) {
+    let mut uses = vec![0usize; graph.nodes().len()];
+    let mut reached = vec![false; graph.nodes().len()];
+    let mut stack: Vec<NodeId> = roots.to_vec();
+    for r in roots {
+        uses[r.index()] += 1;
+    }
+    while let Some(id) = stack.pop() {
+        if std::mem::replace(&mut reached[id.index()], true) {
+            continue;
+        }
+        for c in graph.children(id) {
+            uses[c.index()] += 1;
+            stack.push(c);
+        }
+    }
+    (uses, reached)
+}
+
+/// The nodes in a post-order walk from the roots over the canonically ordered children: an
+/// order fixed by the expressions alone (node ids follow creation order, which follows
+/// Symbolica's term order, which can depend on what the process derived before).
+fn post_order(graph: &Graph, roots: &[NodeId]) -> Vec<NodeId> {
+    let mut order = Vec::new();
+    let mut seen = vec![false; graph.nodes().len()];
+    for r in roots {
+        let mut stack = vec![(*r, false)];
+        while let Some((id, finished)) = stack.pop() {
+            if finished {
+                order.push(id);
+                continue;
+            }
+            if std::mem::replace(&mut seen[id.index()], true) {
+                continue;
+            }
+            stack.push((id, true));
+            for c in graph.children(id).iter().rev() {
+                if !seen[c.index()] {
+                    stack.push((*c, false));
+                }
+            }
+        }
+    }
+    order
+}
+
+/// The sine and the cosine of one argument, each mapped to the other: they come from one
+/// `sincos` call (one argument reduction instead of two: libm's sin + cos cost about 1.7
+/// times its sincos).
+fn sincos_partners(graph: &Graph, reached: &[bool]) -> HashMap<NodeId, NodeId> {
+    let mut partner = HashMap::new();
+    let mut sines: HashMap<NodeId, NodeId> = HashMap::new();
+    for (i, node) in graph.nodes().iter().enumerate() {
+        if let (true, Node::Call(Func::Sin, x)) = (reached[i], node) {
+            sines.insert(*x, NodeId(i as u32));
+        }
+    }
+    for (i, node) in graph.nodes().iter().enumerate() {
+        if let (true, Node::Call(Func::Cos, x)) = (reached[i], node)
+            && let Some(s) = sines.get(x)
+        {
+            partner.insert(*s, NodeId(i as u32));
+            partner.insert(NodeId(i as u32), *s);
+        }
+    }
+    partner
+}
+
+/// The nodes bound to temporaries, in `order`: those used twice, the sincos partners, and
+/// those whose inline form would nest deeper than [`MAX_INLINE_DEPTH`] (compilers recurse on
+/// nesting; unexpanded forms can be deep).
+fn to_bind(
+    graph: &Graph,
+    order: &[NodeId],
+    uses: &[usize],
+    reached: &[bool],
+    partner: &HashMap<NodeId, NodeId>,
+) -> Vec<NodeId> {
+    let mut depth = vec![0usize; graph.nodes().len()];
+    let mut bound = Vec::new();
+    for &id in order {
+        let (i, node) = (id.index(), graph.node(id));
+        if !reached[i] || matches!(node, Node::Num(_) | Node::Float(_) | Node::Var(_)) {
+            continue;
+        }
+        if partner.contains_key(&id) {
+            bound.push(id);
+            continue;
+        }
+        // A chain of k operands nests k deep (grouped in MAX_CHAIN-long parts for sums).
+        let children = graph.children(id);
+        let chain = if matches!(node, Node::Add(_)) { children.len().min(MAX_CHAIN) } else { children.len() };
+        let d = chain.max(1) + children.iter().map(|c| depth[c.index()]).max().unwrap_or(0);
+        if uses[i] < 2 && d <= MAX_INLINE_DEPTH {
+            depth[i] = d;
+            continue;
+        }
+        bound.push(id);
+    }
+    bound
 }
 
 impl Printer<'_> {

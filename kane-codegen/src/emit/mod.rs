@@ -6,10 +6,17 @@
 //! inner attributes, so it can be `include!`d from `OUT_DIR` as well as used as a module file.
 
 mod ast;
+mod constants;
 mod counts;
+mod errors;
 mod expr;
+mod function;
 mod linearize;
+mod model_impl;
 mod module;
+mod solve;
+mod table;
+mod unit_norm;
 
 pub use counts::OpCounts;
 pub use module::{Emitted, emit, emit_with_counts};

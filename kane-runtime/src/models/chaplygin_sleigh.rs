@@ -238,9 +238,9 @@ pub fn u_dot_corrected(
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
 /// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `u_dot`: accelerations `u'`, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-/// - `u_dot`: accelerations, in the order of [`SPEEDS`]
 ///
 /// # Errors
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
@@ -297,9 +297,13 @@ pub fn constraint_forces(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn constraint_matrix(
@@ -324,9 +328,13 @@ pub fn constraint_matrix(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn residual_position(
@@ -350,6 +358,11 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn residual_velocity(
@@ -375,9 +388,13 @@ pub fn residual_velocity(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn position_jacobian(
@@ -840,6 +857,9 @@ impl crate::Model for Model {
     fn has_constraint_forces(&self) -> bool {
         true
     }
+    fn has_energy(&self) -> bool {
+        true
+    }
     fn uses(&self, output: crate::Output) -> crate::Uses {
         match output {
             crate::Output::QDot => {
@@ -1014,6 +1034,44 @@ impl crate::Model for Model {
             fixed_mut(out, "out")?,
         )
     }
+    fn energy(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        energy(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
+    }
+    fn u_dot_corrected(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        shift: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        u_dot_corrected(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed(shift, "shift")?,
+            fixed_mut(out, "out")?,
+        )
+    }
     fn states(&self) -> &'static [&'static str] {
         &STATES
     }
@@ -1056,46 +1114,5 @@ impl crate::Model for Model {
             b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
         }
         Ok(())
-    }
-    fn has_energy(&self) -> bool {
-        true
-    }
-    fn energy(
-        &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), EvalError> {
-        energy(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
-    }
-    fn u_dot_corrected(
-        &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
-        shift: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), EvalError> {
-        u_dot_corrected(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed(shift, "shift")?,
-            fixed_mut(out, "out")?,
-        )
     }
 }

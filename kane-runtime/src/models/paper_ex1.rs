@@ -248,9 +248,9 @@ pub fn u_dot_corrected(
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
 /// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `u_dot`: accelerations `u'`, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
-/// - `u_dot`: accelerations, in the order of [`SPEEDS`]
 ///
 /// # Errors
 /// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
@@ -302,9 +302,13 @@ pub fn constraint_forces(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn constraint_matrix(
@@ -328,9 +332,13 @@ pub fn constraint_matrix(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn residual_position(
@@ -358,6 +366,11 @@ pub fn residual_position(
 /// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn residual_velocity(
@@ -382,9 +395,13 @@ pub fn residual_velocity(
 /// # Arguments
 /// - `t`: time
 /// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
 /// - `p`: parameters, in the order of [`PARAMETERS`]
 /// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn position_jacobian(
@@ -540,6 +557,9 @@ impl crate::Model for Model {
         N_POSITION_CONSTRAINTS
     }
     fn has_constraint_forces(&self) -> bool {
+        true
+    }
+    fn has_energy(&self) -> bool {
         true
     }
     fn uses(&self, output: crate::Output) -> crate::Uses {
@@ -715,9 +735,6 @@ impl crate::Model for Model {
             fixed(w, "w")?,
             fixed_mut(out, "out")?,
         )
-    }
-    fn has_energy(&self) -> bool {
-        true
     }
     fn energy(
         &self,

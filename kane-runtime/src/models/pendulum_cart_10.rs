@@ -181,6 +181,34 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
+/// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+/// - `w`: inputs, in the order of [`INPUTS`]
+///
+/// # Errors
+/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
+/// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+#[allow(dead_code)]
+pub fn u_dot(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    w: &[f64; NW],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
+    let mut t_matrix = [[0.0; NU]; NU];
+    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
+    solve_spd(&mut t_matrix, &mut _out)?;
+    commit(_out, out, "u_dot")
+}
+
 /// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
 ///
 /// # Arguments
@@ -551,34 +579,6 @@ pub fn linear_system(
         - _k112 * _k40 * _k107 - _k148 * _k143 * _k40 - _k88 * _k101 * _k157
         - _k155 * _k151 * _k40 - g * _k40 * _k39 - _k156 * _k97 * _k86
         - _k149 * _k150 * _k40;
-}
-
-/// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-///
-/// # Errors
-/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
-/// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
-#[allow(dead_code)]
-pub fn u_dot(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    out: &mut [f64; NU],
-) -> Result<(), EvalError> {
-    let mut _out = [0.0; NU];
-    let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
-    solve_spd(&mut t_matrix, &mut _out)?;
-    commit(_out, out, "u_dot")
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
@@ -1013,6 +1013,9 @@ impl crate::Model for Model {
     fn has_constraint_forces(&self) -> bool {
         false
     }
+    fn has_energy(&self) -> bool {
+        true
+    }
     fn uses(&self, output: crate::Output) -> crate::Uses {
         match output {
             crate::Output::QDot => {
@@ -1027,10 +1030,10 @@ impl crate::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
-            crate::Output::Energy => {
+            crate::Output::ConstraintForces => {
                 crate::Uses {
-                    parameters: &ENERGY_PARAMETERS,
-                    inputs: &ENERGY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             crate::Output::ConstraintMatrix => {
@@ -1057,10 +1060,10 @@ impl crate::Model for Model {
                     inputs: &[],
                 }
             }
-            crate::Output::ConstraintForces => {
+            crate::Output::Energy => {
                 crate::Uses {
-                    parameters: &[],
-                    inputs: &[],
+                    parameters: &ENERGY_PARAMETERS,
+                    inputs: &ENERGY_INPUTS,
                 }
             }
         }
@@ -1116,49 +1119,50 @@ impl crate::Model for Model {
             output: "constraint_forces",
         })
     }
+    #[allow(unused_variables)]
     fn constraint_matrix(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn residual_position(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn residual_velocity(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _u: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn position_jacobian(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
-    }
-    fn has_energy(&self) -> bool {
-        true
     }
     fn energy(
         &self,

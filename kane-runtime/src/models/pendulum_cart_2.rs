@@ -684,6 +684,9 @@ impl crate::Model for Model {
     fn has_constraint_forces(&self) -> bool {
         false
     }
+    fn has_energy(&self) -> bool {
+        true
+    }
     fn uses(&self, output: crate::Output) -> crate::Uses {
         match output {
             crate::Output::QDot => {
@@ -698,10 +701,10 @@ impl crate::Model for Model {
                     inputs: &U_DOT_INPUTS,
                 }
             }
-            crate::Output::Energy => {
+            crate::Output::ConstraintForces => {
                 crate::Uses {
-                    parameters: &ENERGY_PARAMETERS,
-                    inputs: &ENERGY_INPUTS,
+                    parameters: &[],
+                    inputs: &[],
                 }
             }
             crate::Output::ConstraintMatrix => {
@@ -728,10 +731,10 @@ impl crate::Model for Model {
                     inputs: &[],
                 }
             }
-            crate::Output::ConstraintForces => {
+            crate::Output::Energy => {
                 crate::Uses {
-                    parameters: &[],
-                    inputs: &[],
+                    parameters: &ENERGY_PARAMETERS,
+                    inputs: &ENERGY_INPUTS,
                 }
             }
         }
@@ -787,46 +790,68 @@ impl crate::Model for Model {
             output: "constraint_forces",
         })
     }
+    #[allow(unused_variables)]
     fn constraint_matrix(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn residual_position(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn residual_velocity(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _u: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
     }
+    #[allow(unused_variables)]
     fn position_jacobian(
         &self,
-        _t: f64,
-        _q: &[f64],
-        _p: &[f64],
-        _w: &[f64],
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        w: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
+    }
+    fn energy(
+        &self,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        p: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        energy(
+            t,
+            fixed(q, "q")?,
+            fixed(u, "u")?,
+            fixed(p, "p")?,
+            fixed(w, "w")?,
+            fixed_mut(out, "out")?,
+        )
     }
     fn states(&self) -> &'static [&'static str] {
         &STATES
@@ -870,26 +895,5 @@ impl crate::Model for Model {
             b[i * NW..(i + 1) * NW].copy_from_slice(&bm[i]);
         }
         Ok(())
-    }
-    fn has_energy(&self) -> bool {
-        true
-    }
-    fn energy(
-        &self,
-        t: f64,
-        q: &[f64],
-        u: &[f64],
-        p: &[f64],
-        w: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), EvalError> {
-        energy(
-            t,
-            fixed(q, "q")?,
-            fixed(u, "u")?,
-            fixed(p, "p")?,
-            fixed(w, "w")?,
-            fixed_mut(out, "out")?,
-        )
     }
 }
