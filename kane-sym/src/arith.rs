@@ -2,10 +2,10 @@
 //!
 //! Every entry into Symbolica's thread-local workspace costs a system call (observed with
 //! `strace`: one `getpid` per `&a * &b`, per `Atom::add_many`, per `expand`, per `derivative`),
-//! about 1.2 µs on the 2-core Xeon these benchmarks run on, four to five times the
-//! multiplication itself. The derivation makes tens of thousands of small products and sums
-//! (`pendulum_cart_12`: 39 056 entries), so it enters the workspace once per batch with
-//! [`batch`] and uses Symbolica's `*_with_ws_into` forms inside.
+//! several times the multiplication itself (measured in BENCHMARKS.md, "Derivation and
+//! emission"). The derivation makes tens of thousands of small products and sums, so it enters
+//! the workspace once per batch with [`batch`] and uses Symbolica's `*_with_ws_into` forms
+//! inside.
 //!
 //! This changes how often the workspace is entered, nothing else: the process still runs one
 //! Symbolica thread (see [`allowance`](crate::allowance)), and the results are the same atoms

@@ -79,15 +79,14 @@ pub enum Inversion {
 }
 
 impl Inversion {
-    /// The largest number of degrees of freedom `Auto` inverts symbolically. Measured up to
-    /// `p = 3` the two forms are within about ±25% of each other, in an order that changes
-    /// between machines (the bicycle's closed form was 27% faster on one, level on another;
-    /// the double pendulum's numeric solve 11% faster on one, 6% slower on the other), and
-    /// the closed form is the one people can read; from `p = 4` the solve is ahead.
+    /// The largest number of degrees of freedom `Auto` inverts symbolically: up to `p = 3`
+    /// the two forms run about level (which one leads changes between machines) and the
+    /// closed form is the one people can read; from `p = 4` the solve is ahead (BENCHMARKS.md,
+    /// "Closed form or numeric solve").
     pub const AUTO_MAX_DOF: usize = 3;
     /// The largest number of degrees of freedom `Symbolic` accepts under
     /// [`Simplification::Full`](crate::Simplification::Full): the fully substituted closed
-    /// forms of a 6-link chain (p = 6) did not fit in 24 GiB, p = 4 takes milliseconds.
+    /// forms grow as `p!`, and a 6-link chain's do not fit in a build machine's memory.
     pub const SYMBOLIC_MAX_DOF: usize = 4;
 }
 

@@ -55,10 +55,10 @@ pub fn solve(
 }
 
 /// The largest coupled block the closed form inverts by its [`adjugate`]; larger ones are
-/// eliminated. Measured (BENCHMARKS.md, "One denominator"): for `2 × 2` blocks the adjugate
-/// is faster (one division off the critical path) and at least as accurate; for the dense
-/// `3 × 3` of `pendulum_cart_2` it was 1.1× faster but lost up to 6.6× more digits at a
-/// mass ratio of 1e6 (Cramer's rule is not backward stable) and 2.4× more per component.
+/// eliminated. For `2 × 2` blocks the adjugate is faster (one division off the critical path)
+/// and at least as accurate; from `3 × 3` on, Cramer's rule (not backward stable) loses digits
+/// at extreme mass ratios that elimination keeps (measured in BENCHMARKS.md, "One
+/// denominator").
 pub const ADJUGATE_MAX: usize = 2;
 
 /// The coupled blocks of a square matrix: indices joined (transitively) by a nonzero
