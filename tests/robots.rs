@@ -155,3 +155,57 @@ fn the_floating_base_quaternion_is_kept_unit() {
         assert!((q[k] - before[k]).abs() <= 4.0 * f64::EPSILON, "the direction is kept");
     }
 }
+
+/// The recursive form (`Import::derive_file`: Kane's equations summed by subtree, built on the
+/// code generator's graph) against the same Pinocchio fixtures, evaluated on the graph itself
+/// (`Graph::eval`, in `f64`, the generated code's arithmetic before `let` scheduling) and with
+/// `u'` from nalgebra's LU of `M u' = w - bias`. Same bound as the committed modules, for the
+/// same reasons: the two sides are two formulations in `f64`.
+#[test]
+fn the_recursive_form_matches_pinocchio() {
+    use kane_codegen::{Accelerations, VarKind};
+    let options = kane_sym::generate::Options { joint_space: kane_sym::JointSpace::all(), ..Default::default() };
+    for robot in ["panda", "ur5", "solo12"] {
+        let file = format!("{}/../robots/urdf/{robot}.urdf", env!("CARGO_MANIFEST_DIR"));
+        let derived = kane_sym::urdf::Import::new().derive_file(&file, &options).expect("derives");
+        let eqs = derived.equations();
+        let f = fixture(robot);
+        let names: Vec<&str> = f["coordinates"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
+        assert_eq!(eqs.coordinates, names, "{robot}: the coordinates are Pinocchio's, in order");
+        let n = eqs.speeds.len();
+        let mut worst = Worst { robot, worst: vec![] };
+        let output = |name: &str| eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("{name}"));
+        for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
+            let take =
+                |key: &str| -> Vec<f64> { s[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
+            let (q, u, a, tau) = (take("q"), take("v"), take("a"), take("tau"));
+            let value = |v: kane_codegen::Var| match v.kind {
+                VarKind::Coordinate => q[v.index],
+                VarKind::Speed => u[v.index],
+                VarKind::Acceleration => a[v.index],
+                VarKind::Input => tau[v.index],
+                _ => 0.0,
+            };
+            for (name, key, label) in [
+                ("inverse_dynamics", "rnea", "inverse_dynamics vs rnea"),
+                ("mass_matrix", "crba", "mass_matrix vs crba"),
+                ("bias", "nle", "bias vs nonLinearEffects"),
+                ("gravity", "g", "gravity vs computeGeneralizedGravity"),
+                ("forward_kinematics", "poses", "forward_kinematics vs oMf"),
+                ("frame_jacobian", "jacobians", "frame_jacobian vs getFrameJacobian"),
+                (
+                    "frame_acceleration_bias",
+                    "frame_acceleration_bias",
+                    "frame_acceleration_bias vs getFrameClassicalAcceleration",
+                ),
+            ] {
+                worst.check(label, k, &eqs.graph.eval(&output(name).entries, &value), &take(key));
+            }
+            let Accelerations::Linear { t, rhs } = &eqs.u_dot else { panic!("u' is a numeric solve") };
+            let m = nalgebra::DMatrix::from_row_slice(n, n, &eqs.graph.eval(t, &value));
+            let b = nalgebra::DVector::from_vec(eqs.graph.eval(rhs, &value));
+            let u_dot = m.lu().solve(&b).expect("M is regular");
+            worst.check("u_dot vs aba", k, u_dot.as_slice(), &take("aba"));
+        }
+    }
+}

@@ -158,6 +158,12 @@ pub fn derive(system: &System, options: &Options) -> Result<Derived> {
 }
 
 impl Derived {
+    /// Equations formed without the dense derivation (a robot's recursive form), in
+    /// `derive_seconds`.
+    pub(crate) fn of(equations: Equations, derive_seconds: f64) -> Derived {
+        Derived { equations, derive_seconds, lower_seconds: 0.0, closed_form: false }
+    }
+
     /// The code generator's view of the model.
     pub fn equations(&self) -> &Equations {
         &self.equations
@@ -222,6 +228,23 @@ enum Source {
     Zoo(String),
     /// The user's own.
     System(Box<System>),
+    /// Derived already (a robot's recursive form, [`crate::urdf::Import::derive_file`]).
+    Derived(Box<Derived>),
+}
+
+/// A model to emit: a system still to derive, or one derived already.
+enum Resolved<'a> {
+    System(Box<std::borrow::Cow<'a, System>>),
+    Derived(&'a Derived),
+}
+
+impl Resolved<'_> {
+    fn name(&self) -> &str {
+        match self {
+            Resolved::System(s) => s.name(),
+            Resolved::Derived(d) => &d.equations.name,
+        }
+    }
 }
 
 /// A `build.rs`-friendly builder, in the style of `prost-build`: add systems (or zoo models
@@ -250,6 +273,12 @@ impl Generator {
     /// ignoring the generator's.
     pub fn system_with(&mut self, system: System, options: Options) -> &mut Self {
         self.models.push((Source::System(Box::new(system)), Some(options)));
+        self
+    }
+    /// Add a model derived already (a robot's recursive form from
+    /// [`crate::urdf::Import::derive_file`]), emitted under `options`' code generation.
+    pub fn derived(&mut self, derived: Derived, options: Options) -> &mut Self {
+        self.models.push((Source::Derived(Box::new(derived)), Some(options)));
         self
     }
     /// Add a model of the zoo by name (see [`crate::models::NAMES`]).
@@ -324,39 +353,45 @@ impl Generator {
         };
         // Systems and file names first: an unknown zoo model or two files of one name are
         // refused before any derivation.
-        let mut systems: Vec<(std::borrow::Cow<'_, System>, &Options)> = Vec::new();
+        let mut models: Vec<(Resolved<'_>, &Options)> = Vec::new();
         let mut stems = std::collections::BTreeSet::new();
         for (source, options) in &self.models {
-            let system = match source {
+            let model = match source {
                 Source::Zoo(name) => {
-                    std::borrow::Cow::Owned(crate::models::by_module_name(name).ok_or_else(|| {
-                        KaneError::UnknownModel { name: name.clone(), known: crate::models::NAMES.to_vec() }
-                    })??)
+                    let unknown =
+                        || KaneError::UnknownModel { name: name.clone(), known: crate::models::NAMES.to_vec() };
+                    let system = crate::models::by_module_name(name).ok_or_else(unknown)??;
+                    Resolved::System(Box::new(std::borrow::Cow::Owned(system)))
                 }
-                Source::System(system) => std::borrow::Cow::Borrowed(system.as_ref()),
+                Source::System(system) => Resolved::System(Box::new(std::borrow::Cow::Borrowed(system.as_ref()))),
+                Source::Derived(derived) => Resolved::Derived(derived),
             };
-            let name = system.name();
+            let name = model.name().to_string();
             let variants = self.variants.iter().map(|(suffix, _)| format!("{name}_{suffix}"));
-            for stem in std::iter::once(name.to_string()).chain(variants) {
+            for stem in std::iter::once(name.clone()).chain(variants) {
                 if !stems.insert(stem.clone()) {
                     return Err(KaneError::DuplicateName { name: format!("{stem}.rs") });
                 }
             }
-            systems.push((system, options.as_ref().unwrap_or(&self.options)));
+            models.push((model, options.as_ref().unwrap_or(&self.options)));
         }
         let mut out = Vec::new();
         let mut pages = Vec::new();
-        for (system, options) in &systems {
-            let derived = derive(system, options)?;
+        for (model, options) in &models {
+            let derived = match model {
+                Resolved::System(system) => std::borrow::Cow::Owned(derive(system, options)?),
+                Resolved::Derived(derived) => std::borrow::Cow::Borrowed(*derived),
+            };
+            let name = model.name();
             let mut g = derived.emit(&options.codegen)?;
-            g.path = dir.join(format!("{}.rs", system.name()));
+            g.path = dir.join(format!("{name}.rs"));
             if let Some(md) = &self.markdown_dir {
-                pages.push((out.len(), md.join(format!("{}.md", system.name())), derived.closed_forms().markdown()));
+                pages.push((out.len(), md.join(format!("{name}.md")), derived.closed_forms().markdown()));
             }
             out.push(g);
             for (suffix, config) in &self.variants {
                 let mut g = derived.emit(config)?;
-                g.path = dir.join(format!("{}_{suffix}.rs", system.name()));
+                g.path = dir.join(format!("{name}_{suffix}.rs"));
                 out.push(g);
             }
         }

@@ -75,15 +75,24 @@ pub(crate) enum Form {
     JacobianRates,
 }
 
-/// One function: what the code generator is told about it, and its entries in `out` order.
-pub(crate) struct Entries {
+/// One function: what the code generator is told about it, and its entries in `out` order
+/// (atoms of the dense form, or nodes of the recursive one).
+pub(crate) struct Entries<T = Atom> {
     pub(crate) form: Form,
     pub(crate) name: &'static str,
     pub(crate) doc: &'static str,
     pub(crate) reads: kane_codegen::Reads,
     pub(crate) len: &'static str,
     pub(crate) names: Vec<String>,
-    pub(crate) atoms: Vec<Atom>,
+    pub(crate) atoms: Vec<T>,
+}
+
+impl<T> Entries<T> {
+    /// The same function over other entries (the atoms lowered to nodes).
+    pub(crate) fn with<U>(&self, atoms: Vec<U>) -> Entries<U> {
+        let Entries { form, name, doc, reads, len, .. } = *self;
+        Entries { form, name, doc, reads, len, names: self.names.clone(), atoms }
+    }
 }
 
 const MASS_MATRIX_DOC: &str = "The mass matrix `M(q)` (the paper's `Q` of `F* = -Q u' - L`), row-major over\n[`SPEEDS`] (`out[r * NU + s] = M[r][s]`), symmetric and positive definite. In SI units:\nkg, kg m and kg m^2 for pairs of translational and rotational speeds. For a model with\nconstraints it is the matrix of all its speeds before the constraints act.";
@@ -96,9 +105,8 @@ const INVERSE_DYNAMICS_DOC: &str = "Inverse dynamics: the inputs, in the order o
 
 /// The wanted functions of `eqs` (derived from `system`), in the order above.
 pub(crate) fn derive(system: &crate::System, eqs: &KaneEquations, wanted: JointSpace) -> Result<Vec<Entries>> {
-    let mut out = Vec::new();
     if !wanted.any() {
-        return Ok(out);
+        return Ok(Vec::new());
     }
     let n = eqs.n_speeds();
     let zero =
@@ -109,73 +117,82 @@ pub(crate) fn derive(system: &crate::System, eqs: &KaneEquations, wanted: JointS
     // partial velocities and accelerations), which the code generator shares; expanding them
     // multiplies the operations many times over.
     let bias: Vec<Atom> = (0..n).map(|k| &eqs.l[k] - &substitute(&eqs.f[k], &no_inputs)).collect();
-    let speeds = eqs.speed_names();
-    let per_speed = |what: &str| speeds.iter().map(|s| format!("{what}_{s}")).collect::<Vec<_>>();
-    let reads = |u: bool, u_dot: bool| kane_codegen::Reads { u, u_dot, w: false };
-    if wanted.mass_matrix {
-        let names = speeds.iter().flat_map(|r| speeds.iter().map(move |s| format!("M[{r}][{s}]"))).collect();
-        out.push(Entries {
-            form: Form::Direct,
-            name: "mass_matrix",
-            doc: MASS_MATRIX_DOC,
-            reads: reads(false, false),
-            len: "NU * NU",
-            names,
-            atoms: eqs.q_matrix.iter().flatten().cloned().collect(),
-        });
-    }
-    if wanted.bias {
-        let names = per_speed("bias");
-        out.push(Entries {
-            form: Form::Direct,
-            name: "bias",
-            doc: BIAS_DOC,
-            reads: reads(true, false),
-            len: "NU",
-            names,
-            atoms: bias.clone(),
-        });
-    }
-    if wanted.gravity {
-        let atoms = bias.iter().map(|b| substitute(b, &at_rest)).collect();
-        let names = per_speed("g");
-        out.push(Entries {
-            form: Form::Direct,
-            name: "gravity",
-            doc: GRAVITY_DOC,
-            reads: reads(false, false),
-            len: "NU",
-            names,
-            atoms,
-        });
-    }
-    if wanted.inverse_dynamics {
-        check_efforts_are_speeds(eqs)?;
-        let atoms = (0..n)
-            .map(|k| {
-                let terms: Vec<Atom> = (0..n)
-                    .filter(|&j| !eqs.q_matrix[k][j].is_zero())
-                    .map(|j| &eqs.q_matrix[k][j] * &eqs.u_dot_symbol(j))
-                    .chain(std::iter::once(bias[k].clone()))
-                    .collect();
-                Atom::add_many(terms.iter())
-            })
-            .collect();
-        let names = eqs.symbols.inputs.iter().map(|(n, _)| n.clone()).collect();
-        let doc = INVERSE_DYNAMICS_DOC;
-        out.push(Entries {
-            form: Form::Direct,
-            name: "inverse_dynamics",
-            doc,
-            reads: reads(true, true),
-            len: "NW",
-            names,
-            atoms,
-        });
-    }
+    let inputs: Vec<String> = eqs.symbols.inputs.iter().map(|(n, _)| n.clone()).collect();
+    let mut out = dynamics(wanted, &eqs.speed_names(), &inputs, |function| {
+        Ok(match function {
+            Quantity::MassMatrix => eqs.q_matrix.iter().flatten().cloned().collect(),
+            Quantity::Bias => bias.clone(),
+            Quantity::Gravity => bias.iter().map(|b| substitute(b, &at_rest)).collect(),
+            Quantity::InverseDynamics => {
+                check_efforts_are_speeds(eqs)?;
+                (0..n)
+                    .map(|k| {
+                        let terms: Vec<Atom> = (0..n)
+                            .filter(|&j| !eqs.q_matrix[k][j].is_zero())
+                            .map(|j| &eqs.q_matrix[k][j] * &eqs.u_dot_symbol(j))
+                            .chain(std::iter::once(bias[k].clone()))
+                            .collect();
+                        Atom::add_many(terms.iter())
+                    })
+                    .collect()
+            }
+        })
+    })?;
     if wanted.kinematics() {
         check(system, wanted)?;
-        out.extend(kinematics(system, wanted, &speeds)?);
+        let poses = crate::simplify::with_level(system.simplification, || poses(system))?;
+        let frames: Vec<String> = system.kinematic_frame_names().into_iter().map(String::from).collect();
+        out.extend(kinematics(wanted, &frames, &eqs.speed_names(), poses));
+    }
+    Ok(out)
+}
+
+/// The dynamic quantities of the joint space, one function each.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Quantity {
+    MassMatrix,
+    Bias,
+    Gravity,
+    InverseDynamics,
+}
+
+/// The wanted dynamic functions, in the order above, their entries from `entries` (asked only
+/// for those wanted): names, docs and shapes are the same for every form of the equations.
+pub(crate) fn dynamics<T>(
+    wanted: JointSpace,
+    speeds: &[String],
+    inputs: &[String],
+    mut entries: impl FnMut(Quantity) -> Result<Vec<T>>,
+) -> Result<Vec<Entries<T>>> {
+    let per_speed = |what: &str| speeds.iter().map(|s| format!("{what}_{s}")).collect::<Vec<_>>();
+    let reads = |u: bool, u_dot: bool| kane_codegen::Reads { u, u_dot, w: false };
+    let table = [
+        (wanted.mass_matrix, Quantity::MassMatrix, "mass_matrix", MASS_MATRIX_DOC, reads(false, false), "NU * NU"),
+        (wanted.bias, Quantity::Bias, "bias", BIAS_DOC, reads(true, false), "NU"),
+        (wanted.gravity, Quantity::Gravity, "gravity", GRAVITY_DOC, reads(false, false), "NU"),
+        (
+            wanted.inverse_dynamics,
+            Quantity::InverseDynamics,
+            "inverse_dynamics",
+            INVERSE_DYNAMICS_DOC,
+            reads(true, true),
+            "NW",
+        ),
+    ];
+    let mut out = Vec::new();
+    for (want, function, name, doc, reads, len) in table {
+        if !want {
+            continue;
+        }
+        let names = match function {
+            Quantity::MassMatrix => {
+                speeds.iter().flat_map(|r| speeds.iter().map(move |s| format!("M[{r}][{s}]"))).collect()
+            }
+            Quantity::Bias => per_speed("bias"),
+            Quantity::Gravity => per_speed("g"),
+            Quantity::InverseDynamics => inputs.to_vec(),
+        };
+        out.push(Entries { form: Form::Direct, name, doc, reads, len, names, atoms: entries(function)? });
     }
     Ok(out)
 }
@@ -194,10 +211,14 @@ pub(crate) fn check(system: &crate::System, wanted: JointSpace) -> Result<()> {
     Ok(())
 }
 
-/// Forward kinematics, and the frames' Jacobians and `J' u`, over the kinematic frames.
-fn kinematics(system: &crate::System, wanted: JointSpace, speeds: &[String]) -> Result<Vec<Entries>> {
-    let poses = crate::simplify::with_level(system.simplification, || poses(system))?;
-    let frames = system.kinematic_frame_names();
+/// Forward kinematics, and the frames' Jacobians and `J' u`, over `frames` from their
+/// `poses` (12 per frame: origin, then rotation row-major).
+pub(crate) fn kinematics<T: Clone>(
+    wanted: JointSpace,
+    frames: &[String],
+    speeds: &[String],
+    poses: Vec<T>,
+) -> Vec<Entries<T>> {
     let per_frame = |labels: &[String]| -> Vec<String> {
         frames.iter().flat_map(|f| labels.iter().map(move |l| format!("{f}.{l}"))).collect()
     };
@@ -242,7 +263,7 @@ fn kinematics(system: &crate::System, wanted: JointSpace, speeds: &[String]) -> 
             atoms: poses,
         });
     }
-    Ok(out)
+    out
 }
 
 /// Per kinematic frame: its origin's position from the system's origin in the inertial frame,

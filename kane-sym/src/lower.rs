@@ -6,7 +6,7 @@
 //! than products with reciprocals.
 
 use crate::error::{KaneError, Result};
-use crate::joint_space::Form;
+use crate::joint_space::{Entries, Form};
 use crate::kane::{Accelerations, KaneEquations, Solution};
 use kane_codegen::{Equations, Func, Graph, NodeId, Rational, Var, VarKind};
 use std::collections::HashMap;
@@ -293,19 +293,7 @@ fn lower_guarded(
         .iter()
         .map(|e| {
             let atoms = l.all(&e.atoms)?;
-            let entries = match e.form {
-                Form::Direct => atoms,
-                Form::Jacobians => frame_jacobians(&mut l.graph, &atoms, &q_dot, eqs.n_speeds()),
-                Form::JacobianRates => frame_rates(&mut l.graph, &atoms, &q_dot),
-            };
-            Ok(kane_codegen::Output {
-                name: e.name.into(),
-                doc: e.doc.into(),
-                reads: e.reads,
-                len: e.len.into(),
-                entries,
-                entry_names: e.names.clone(),
-            })
+            Ok(output(&mut l.graph, &e.with(atoms), &q_dot, eqs.n_speeds()))
         })
         .collect::<Result<Vec<_>>>()?;
     let energy = match &eqs.energy {
@@ -340,6 +328,32 @@ fn lower_guarded(
         frames: frame_names.to_vec(),
         outputs,
     })
+}
+
+/// One joint-space function for the code generator, its entries formed on `g` as its form
+/// says (the poses' exact Jacobians and `J' u` along `q' = q_dot`, for `nu` speeds).
+pub(crate) fn output(g: &mut Graph, e: &Entries<NodeId>, q_dot: &[NodeId], nu: usize) -> kane_codegen::Output {
+    let entries = match e.form {
+        Form::Direct => e.atoms.clone(),
+        Form::Jacobians => frame_jacobians(g, &e.atoms, q_dot, nu),
+        Form::JacobianRates => frame_rates(g, &e.atoms, q_dot),
+    };
+    kane_codegen::Output {
+        name: e.name.into(),
+        doc: e.doc.into(),
+        reads: e.reads,
+        len: e.len.into(),
+        entries,
+        entry_names: e.names.clone(),
+    }
+}
+
+/// A constant (an atom without symbols: a number, or a root of one) as a node of `g`.
+pub(crate) fn constant(g: &mut Graph, atom: &Atom) -> Result<NodeId> {
+    let mut l = Lowerer { graph: std::mem::take(g), vars: HashMap::new(), defs: HashMap::new() };
+    let id = l.lower(atom.as_view());
+    *g = l.graph;
+    id
 }
 
 /// Which entries of `Q` and of the reduced mass matrix `A2 Q A2^T` are not identically zero

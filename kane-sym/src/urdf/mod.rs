@@ -51,6 +51,8 @@
 
 mod mass;
 mod parse;
+mod recursive;
+mod spatial;
 
 use crate::error::{KaneError, Result};
 use crate::frame::{Axis, Frame, transpose};
@@ -105,6 +107,58 @@ impl Import {
             source: std::sync::Arc::new(e),
         })?;
         self.text(&path.display().to_string(), &xml)
+    }
+
+    /// Derive the robot in the URDF file at `path` in the recursive form: Kane's equations
+    /// summed by subtree (`recursive.rs`), order-n work per function instead of the dense
+    /// form's sums over every body per pair of speeds, straight to the code generator. The
+    /// functions are those of `options` (`joint_space`, `energy`, `linearization`; `u'` is
+    /// the generated LDLᵀ solve of `M u' = w - bias`). Fixed base only, no scene.
+    ///
+    /// ```no_run
+    /// use kane_sym::generate::Options;
+    /// let options = Options { joint_space: kane_sym::JointSpace::all(), ..Options::default() };
+    /// let panda = kane_sym::urdf::Import::new().derive_file("robots/panda.urdf", &options).unwrap();
+    /// let module = panda.emit(&options.codegen).unwrap();
+    /// assert!(module.source.contains("pub fn inverse_dynamics("));
+    /// ```
+    pub fn derive_file(
+        &self,
+        path: impl AsRef<Path>,
+        options: &crate::generate::Options,
+    ) -> Result<crate::generate::Derived> {
+        let path = path.as_ref();
+        let xml = std::fs::read_to_string(path).map_err(|e| KaneError::Io {
+            path: path.to_path_buf(),
+            action: "reading",
+            source: std::sync::Arc::new(e),
+        })?;
+        self.derive_text(&path.display().to_string(), &xml, options)
+    }
+
+    /// [`Import::derive_file`] for the robot in `xml`; errors name `source_name` as the file.
+    pub fn derive_text(
+        &self,
+        source_name: &str,
+        xml: &str,
+        options: &crate::generate::Options,
+    ) -> Result<crate::generate::Derived> {
+        let t0 = std::time::Instant::now();
+        let refuse =
+            |what: &str| Err(KaneError::Unsupported { what: format!("the recursive form of `{source_name}`: {what}") });
+        if self.floating {
+            return refuse("a floating base is not supported yet (import it with `Import::file`, the dense form)");
+        }
+        if !options.scene.fixed.is_empty() || !options.scene.absent_inputs.is_empty() {
+            return refuse("a scene is not supported (the file's numbers are already folded)");
+        }
+        let reader = Reader { source: source_name };
+        let description = reader.description(xml)?;
+        let tree = Tree::of(&reader, &description)?;
+        let name = self.name.clone().unwrap_or_else(|| module_name(&description.name));
+        let builder = Builder { reader: &reader, description: &description, tree: &tree, damping: self.damping };
+        let equations = builder.recursive(&name, options.joint_space, options.energy, options.linearization)?;
+        Ok(crate::generate::Derived::of(equations, t0.elapsed().as_secs_f64()))
     }
 
     /// Read the robot in `xml`; errors name `source_name` as the file.
@@ -356,7 +410,25 @@ impl Builder<'_> {
     /// Coordinates, speeds and efforts of the movable joints, in depth-first order.
     fn declare(&self, s: &mut System) -> Result<Vec<Option<JointSymbols>>> {
         let d = self.description;
+        let names = self.movable_names()?;
         let mut symbols: Vec<Option<JointSymbols>> = (0..d.joints.len()).map(|_| None).collect();
+        for &j in &self.tree.order {
+            let (joint, Some(name)) = (&d.joints[j], &names[j]) else { continue };
+            let axis = self.unit_axis(&joint.axis, &format!("joint `{}`", joint.name))?;
+            let q = s.coordinate(name)?;
+            let u = s.speed(&format!("u_{name}"))?;
+            s.kinematic(&q, u.clone())?;
+            let tau = s.input(&format!("tau_{name}"))?;
+            symbols[j] = Some(JointSymbols { q, u, tau, axis });
+        }
+        Ok(symbols)
+    }
+
+    /// Each movable joint's coordinate name (valid, by [`valid_name`]), by joint index;
+    /// refused when two joints' names become one.
+    fn movable_names(&self) -> Result<Vec<Option<String>>> {
+        let d = self.description;
+        let mut names: Vec<Option<String>> = vec![None; d.joints.len()];
         let mut taken: Vec<(String, &str)> = Vec::new();
         for &j in &self.tree.order {
             let joint = &d.joints[j];
@@ -371,14 +443,9 @@ impl Builder<'_> {
                 ));
             }
             taken.push((name.clone(), &joint.name));
-            let axis = self.unit_axis(&joint.axis, &format!("joint `{}`", joint.name))?;
-            let q = s.coordinate(&name)?;
-            let u = s.speed(&format!("u_{name}"))?;
-            s.kinematic(&q, u.clone())?;
-            let tau = s.input(&format!("tau_{name}"))?;
-            symbols[j] = Some(JointSymbols { q, u, tau, axis });
+            names[j] = Some(name);
         }
-        Ok(symbols)
+        Ok(names)
     }
 
     /// Place joint `j`'s child link from its parent: the joint frame and point, then the motion.
