@@ -7,7 +7,7 @@
 //! order in which a CAS happened to create symbols, so the same model always gives the same
 //! graph and the same emitted bytes.
 
-use crate::rational::Rational;
+use crate::rational::{Precision, Rational};
 use std::collections::HashMap;
 
 /// Index of a node in a [`Graph`].
@@ -224,8 +224,12 @@ impl Graph {
         }
     }
 
-    /// A rational constant.
+    /// A rational constant (rounded to `f64` when its numerator or denominator is beyond 64
+    /// bits, where no literal holds it exactly anyway).
     pub fn num(&mut self, r: Rational) -> NodeId {
+        if r.to_float(Precision::F64).is_err() {
+            return self.rounded(r);
+        }
         self.intern(Node::Num(r))
     }
 
@@ -237,6 +241,11 @@ impl Graph {
         }
         let magnitude = self.intern(Node::Float(x.abs().to_bits()));
         if x < 0.0 { self.neg(magnitude) } else { magnitude }
+    }
+
+    /// The rational `r` rounded to `f64`, as a constant.
+    fn rounded(&mut self, r: Rational) -> NodeId {
+        self.float(approx(r))
     }
 
     /// An integer constant.
@@ -263,7 +272,14 @@ impl Graph {
         for t in terms {
             match self.node(t).clone() {
                 Node::Add(xs) => flat.extend(xs),
-                Node::Num(r) => constant = add_rational(constant, r),
+                Node::Num(r) => match add_rational(constant, r) {
+                    Some(sum) => constant = sum,
+                    // Beyond 128-bit numerators: the sum so far becomes a rounded term.
+                    None => {
+                        flat.push(self.rounded(constant));
+                        constant = r;
+                    }
+                },
                 _ => flat.push(t),
             }
         }
@@ -285,11 +301,19 @@ impl Graph {
         let mut flat = Vec::new();
         let mut coeff = Rational::integer(1);
         for f in factors {
+            let mut fold = |g: &mut Graph, flat: &mut Vec<NodeId>, r: Rational| match mul_rational(coeff, r) {
+                Some(product) => coeff = product,
+                // Beyond 128-bit numerators: the coefficient so far becomes a rounded factor.
+                None => {
+                    flat.push(g.rounded(coeff));
+                    coeff = r;
+                }
+            };
             match self.node(f).clone() {
                 Node::Mul(xs) => flat.extend(xs),
-                Node::Num(r) => coeff = mul_rational(coeff, r),
+                Node::Num(r) => fold(self, &mut flat, r),
                 Node::Scale(c, x) => {
-                    coeff = mul_rational(coeff, c);
+                    fold(self, &mut flat, c);
                     match self.node(x).clone() {
                         Node::Mul(xs) => flat.extend(xs),
                         _ => flat.push(x),
@@ -320,11 +344,23 @@ impl Graph {
         if c.num() == 0 {
             return self.int(0);
         }
-        if let Some(r) = self.as_num(x) {
-            return self.num(mul_rational(c, r));
+        if c.to_float(Precision::F64).is_err() {
+            // No literal holds `c` exactly: a rounded factor instead of a coefficient.
+            let k = self.rounded(c);
+            return self.mul([k, x]);
         }
-        if let Node::Scale(c2, y) = self.node(x).clone() {
-            return self.scale(mul_rational(c, c2), y);
+        if let Some(r) = self.as_num(x) {
+            return match mul_rational(c, r) {
+                Some(product) => self.num(product),
+                None => self.float(
+                    c.to_float(Precision::F64).unwrap_or(f64::NAN) * r.to_float(Precision::F64).unwrap_or(f64::NAN),
+                ),
+            };
+        }
+        if let Node::Scale(c2, y) = self.node(x).clone()
+            && let Some(product) = mul_rational(c, c2)
+        {
+            return self.scale(product, y);
         }
         self.intern(Node::Scale(c, x))
     }
@@ -473,12 +509,21 @@ fn var_rank(kind: VarKind) -> u8 {
     }
 }
 
-fn add_rational(a: Rational, b: Rational) -> Rational {
-    Rational::new(a.num() * b.den() + b.num() * a.den(), a.den() * b.den()).expect("nonzero denominators")
+/// `r` in `f64`: correctly rounded where `to_float` can, else within two roundings (a
+/// numerator or denominator beyond 64 bits, each rounded once, then their quotient).
+fn approx(r: Rational) -> f64 {
+    r.to_float(Precision::F64).unwrap_or_else(|_| r.num() as f64 / r.den() as f64)
 }
 
-fn mul_rational(a: Rational, b: Rational) -> Rational {
-    Rational::new(a.num() * b.num(), a.den() * b.den()).expect("nonzero denominators")
+/// `a + b`, or `None` when it does not fit 128-bit numerators and denominators.
+fn add_rational(a: Rational, b: Rational) -> Option<Rational> {
+    let num = a.num().checked_mul(b.den())?.checked_add(b.num().checked_mul(a.den())?)?;
+    Rational::new(num, a.den().checked_mul(b.den())?).ok()
+}
+
+/// `a b`, or `None` when it does not fit 128-bit numerators and denominators.
+fn mul_rational(a: Rational, b: Rational) -> Option<Rational> {
+    Rational::new(a.num().checked_mul(b.num())?, a.den().checked_mul(b.den())?).ok()
 }
 
 /// Evaluating nodes numerically (an interpreter for the IR, used for checks and tests; the
@@ -531,6 +576,35 @@ mod tests {
 
     fn v(kind: VarKind, index: usize) -> Var {
         Var { kind, index }
+    }
+
+    /// Folding constants whose exact result is beyond 128-bit numerators (a robot's merged
+    /// inertias times its offsets) rounds to `f64` instead of overflowing, and a constant no
+    /// literal holds exactly is a rounded one. Against `f64` arithmetic on the same values:
+    /// each result is a few roundings from the exact one, so 8 ulps is ample, while a
+    /// dropped or wrapped factor would be off by orders of magnitude.
+    #[test]
+    fn folds_beyond_128_bits_round_instead_of_overflowing() {
+        let mut g = Graph::new();
+        let x = g.var(v(VarKind::Coordinate, 0));
+        let primes = [1_000_000_007i128, 998_244_353, 1_000_000_009, 754_974_721, 167_772_161, 469_762_049];
+        let inverses: Vec<NodeId> = primes.iter().map(|p| g.num(Rational::new(1, *p).unwrap())).collect();
+        let mut factors = inverses.clone();
+        factors.push(x);
+        let product = g.mul(factors);
+        let sum = g.add(inverses.clone());
+        let huge = g.num(Rational::new(i128::MAX / 3, 7).unwrap());
+        assert!(matches!(g.node(huge), Node::Float(_)), "beyond 64 bits: a rounded literal");
+        let scaled = g.scale(Rational::new(1, primes[0] * primes[1] * primes[2]).unwrap(), x);
+        let got = g.eval(&[product, sum, scaled], &|_| 3.0);
+        let want = [
+            3.0 * primes.iter().map(|p| 1.0 / *p as f64).product::<f64>(),
+            primes.iter().map(|p| 1.0 / *p as f64).sum::<f64>(),
+            3.0 / (primes[0] * primes[1] * primes[2]) as f64,
+        ];
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() <= 8.0 * f64::EPSILON * w.abs(), "{g:e} against {w:e}");
+        }
     }
 
     #[test]

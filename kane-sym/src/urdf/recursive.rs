@@ -14,16 +14,20 @@
 //!   inertia of `s`'s subtree, zero for joints on different branches.
 //!
 //! These are the same equations as the dense form (`M = Q`, `bias = L - F(w = 0)`), with the
-//! sums grouped. Everything is in world axes about the world origin ([`spatial`](super::spatial)),
-//! so twists add down a chain and wrenches and inertias add up a subtree with no transforms.
-//! The quantities are built on the code generator's graph directly (the file's numbers as
-//! exact constants, products nested as the recursion makes them): no symbolic expansion, and
-//! each body costs a fixed number of operations, which is what makes large trees cheap.
+//! sums grouped. Each body's quantities are in its own axes about its own origin
+//! ([`spatial`](super::spatial)): there its inertia, its joint's axis `S` and its place in the
+//! parent are the file's constants, sparse where the file is (an axis along `z`, a right-angle
+//! `rpy`), so a pairing with `S` is one product and a transform to the parent costs only the
+//! nonzero entries of `M_pj Rot(q)`. Twists go down the tree, wrenches and composite inertias
+//! come up it. The quantities are built on the code generator's graph directly (the file's
+//! numbers as exact constants): no symbolic expansion, and each body costs a bounded number
+//! of operations, which is what makes large trees cheap. World poses are formed only for the
+//! kinematic functions and the potential energy.
 //! `u'` is the generated LDLᵀ solve of `M u' = w - bias`.
 
 use super::mass::{MassProperties, Matrix, apply as apply_atoms, rpy_matrix};
 use super::parse::JointKind;
-use super::spatial::{Inertia, M3, Spatial, V3, add3, apply, cross, matmul, scale3, transpose};
+use super::spatial::{Inertia, M3, Spatial, V3, add3, apply, dot, matmul, scale3};
 use super::{Builder, valid_name};
 use crate::error::Result;
 use crate::frame::{identity, matmul as matmul_atoms};
@@ -53,12 +57,15 @@ struct Bodies {
     links: Vec<(String, usize, Matrix, [Atom; 3])>,
 }
 
-/// What the recursion knows of each body: its pose, and the motion subspace of its joint.
-struct Kinematics {
-    rotation: Vec<M3>,
-    origin: Vec<V3>,
-    /// `S_k` of joint `k` (body `k + 1`).
+/// What the recursion knows of each joint and body, in the bodies' own axes.
+struct Local {
+    /// Joint `k`'s child axes in its parent body's (`M_pj Rot(q)`) and the child's origin there.
+    axes: Vec<M3>,
+    offset: Vec<V3>,
+    /// `S_k` of joint `k` in its child's axes: `(a, 0)` for a revolute joint, `(0, a)` for a
+    /// prismatic one.
     subspace: Vec<Spatial>,
+    /// Body `b`'s inertia about its origin in its axes (none for a massless body).
     inertia: Vec<Option<Inertia>>,
 }
 
@@ -114,7 +121,7 @@ impl Builder<'_> {
         let bodies = self.bodies()?;
         let mut g = Graph::new();
         let vars = declare(&mut g, &bodies.joints);
-        let kin = kinematics(&mut g, &bodies, &vars.q)?;
+        let kin = local(&mut g, &bodies, &vars.q)?;
         let n = bodies.joints.len();
         let zero = vec![g.int(0); n];
         let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
@@ -137,7 +144,8 @@ impl Builder<'_> {
         let mut outputs: Vec<Output> = dynamics.iter().map(|e| crate::lower::output(&mut g, e, &vars.u, n)).collect();
         let frames: Vec<String> = bodies.links.iter().map(|l| l.0.clone()).collect();
         if wanted.kinematics() {
-            let poses = poses(&mut g, &bodies, &kin)?;
+            let (rotation, origin) = world(&mut g, &bodies, &kin);
+            let poses = poses(&mut g, &bodies, &rotation, &origin)?;
             for e in crate::joint_space::kinematics(wanted, &frames, &vars.speeds, poses) {
                 outputs.push(crate::lower::output(&mut g, &e, &vars.u, n));
             }
@@ -266,53 +274,65 @@ fn child_axes(g: &mut Graph, j: &Joint, q: NodeId) -> Result<M3> {
     Ok(m)
 }
 
-/// Every body's pose in the world and every joint's motion subspace, root first.
-fn kinematics(g: &mut Graph, bodies: &Bodies, q: &[NodeId]) -> Result<Kinematics> {
-    let (zero, one) = (g.int(0), g.int(1));
-    let identity3: M3 = std::array::from_fn(|i| std::array::from_fn(|k| if i == k { one } else { zero }));
-    let mut kin = Kinematics { rotation: vec![identity3], origin: vec![[zero; 3]], subspace: vec![], inertia: vec![] };
+/// Every joint's place and motion and every body's inertia, in the bodies' own axes.
+fn local(g: &mut Graph, bodies: &Bodies, q: &[NodeId]) -> Result<Local> {
+    let zero = g.int(0);
+    let mut local = Local { axes: vec![], offset: vec![], subspace: vec![], inertia: vec![] };
     for (k, j) in bodies.joints.iter().enumerate() {
-        let (rp, op) = (kin.rotation[j.parent], kin.origin[j.parent]);
-        let offset = vector(g, &j.offset)?;
-        let along = apply(g, &rp, &offset);
-        let joint_origin = add3(g, &op, &along);
-        let axis_in_parent = vector(g, &apply_atoms(&j.rotation, &j.axis).map(|x| x.expand()))?;
-        let axis = apply(g, &rp, &axis_in_parent);
-        let m = child_axes(g, j, q[k])?;
-        kin.rotation.push(matmul(g, &rp, &m));
-        let (origin, subspace) = match j.kind {
-            JointKind::Revolute => (joint_origin, Spatial { angular: axis, linear: cross(g, &joint_origin, &axis) }),
+        let axis = vector(g, &j.axis)?;
+        let mut offset = vector(g, &j.offset)?;
+        let subspace = match j.kind {
+            JointKind::Revolute => Spatial { angular: axis, linear: [zero; 3] },
             _ => {
-                let slide = scale3(g, q[k], &axis);
-                (add3(g, &joint_origin, &slide), Spatial { angular: [zero; 3], linear: axis })
+                let along = vector(g, &apply_atoms(&j.rotation, &j.axis).map(|x| x.expand()))?;
+                let slide = scale3(g, q[k], &along);
+                offset = add3(g, &offset, &slide);
+                Spatial { angular: [zero; 3], linear: axis }
             }
         };
-        kin.origin.push(origin);
-        kin.subspace.push(subspace);
+        local.axes.push(child_axes(g, j, q[k])?);
+        local.offset.push(offset);
+        local.subspace.push(subspace);
     }
     for (b, props) in bodies.mass.iter().enumerate() {
         let moving = b > 0 && !props.mass.is_zero();
-        let inertia = if moving { Some(world_inertia(g, props, &kin.rotation[b], &kin.origin[b])?) } else { None };
-        kin.inertia.push(inertia);
+        local.inertia.push(if moving { Some(body_inertia(g, props)?) } else { None });
     }
-    Ok(kin)
+    Ok(local)
 }
 
-/// A body's inertia about the world origin from its mass properties in its own axes.
-fn world_inertia(g: &mut Graph, props: &MassProperties, r: &M3, o: &V3) -> Result<Inertia> {
-    let mass = constant(g, &props.mass)?;
-    let center = vector(g, &props.center)?;
-    let rc = apply(g, r, &center);
-    let c = add3(g, o, &rc);
-    let local = matrix(g, &props.inertia)?;
-    let ri = matmul(g, r, &local);
-    let ic = matmul(g, &ri, &transpose(r));
-    Ok(Inertia::of_body(g, mass, &c, &ic))
+/// A body's inertia about its origin in its axes, exactly: `h = m c`,
+/// `I_O = I_c + m (|c|^2 1 - c c^T)`.
+fn body_inertia(g: &mut Graph, props: &MassProperties) -> Result<Inertia> {
+    let (m, c) = (&props.mass, &props.center);
+    let c2 = (&c[0] * &c[0] + &c[1] * &c[1] + &c[2] * &c[2]).expand();
+    let about: Matrix = std::array::from_fn(|i| {
+        std::array::from_fn(|k| {
+            let shift = if i == k { &c2 - &c[i] * &c[k] } else { -(&c[i] * &c[k]) };
+            (&props.inertia[i][k] + m * &shift).expand()
+        })
+    });
+    let moment = c.clone().map(|x| (m * &x).expand());
+    Ok(Inertia { mass: constant(g, m)?, moment: vector(g, &moment)?, about_origin: matrix(g, &about)? })
+}
+
+/// Every body's axes and origin in the world (the root's are the world's).
+fn world(g: &mut Graph, bodies: &Bodies, local: &Local) -> (Vec<M3>, Vec<V3>) {
+    let (zero, one) = (g.int(0), g.int(1));
+    let identity: M3 = std::array::from_fn(|i| std::array::from_fn(|k| if i == k { one } else { zero }));
+    let (mut rotation, mut origin) = (vec![identity], vec![[zero; 3]]);
+    for (k, j) in bodies.joints.iter().enumerate() {
+        let (rp, op) = (rotation[j.parent], origin[j.parent]);
+        let along = apply(g, &rp, &local.offset[k]);
+        origin.push(add3(g, &op, &along));
+        rotation.push(matmul(g, &rp, &local.axes[k]));
+    }
+    (rotation, origin)
 }
 
 /// `S_k · W_k` per joint: the recursive Newton–Euler sums at speeds `u` and accelerations
 /// `u_dot` (gravity as the root's acceleration), plus each joint's damping `d u`.
-fn rnea(g: &mut Graph, bodies: &Bodies, kin: &Kinematics, u: &[NodeId], u_dot: &[NodeId]) -> Result<Vec<NodeId>> {
+fn rnea(g: &mut Graph, bodies: &Bodies, local: &Local, u: &[NodeId], u_dot: &[NodeId]) -> Result<Vec<NodeId>> {
     let n = bodies.joints.len();
     let zero = g.int(0);
     let up = g.num(kane_codegen::Rational::new(981, 100).expect("a rational"));
@@ -320,13 +340,13 @@ fn rnea(g: &mut Graph, bodies: &Bodies, kin: &Kinematics, u: &[NodeId], u_dot: &
     let mut acceleration = vec![Spatial { angular: [zero; 3], linear: [zero, zero, up] }];
     let mut wrench = vec![Spatial::zero(g); n + 1];
     for (k, j) in bodies.joints.iter().enumerate() {
-        let s = kin.subspace[k];
+        let (m, r, s) = (&local.axes[k], &local.offset[k], local.subspace[k]);
         let su = s.scale(g, u[k]);
-        let v = velocity[j.parent].add(g, &su);
+        let v = velocity[j.parent].to_child(g, m, r).add(g, &su);
         let su_dot = s.scale(g, u_dot[k]);
-        let rate = velocity[j.parent].cross_motion(g, &su);
-        let a = acceleration[j.parent].add(g, &su_dot).add(g, &rate);
-        if let Some(inertia) = &kin.inertia[k + 1] {
+        let rate = v.cross_motion(g, &su);
+        let a = acceleration[j.parent].to_child(g, m, r).add(g, &su_dot).add(g, &rate);
+        if let Some(inertia) = &local.inertia[k + 1] {
             let ia = inertia.times(g, &a);
             let h = inertia.times(g, &v);
             let vh = v.cross_force(g, &h);
@@ -337,74 +357,83 @@ fn rnea(g: &mut Graph, bodies: &Bodies, kin: &Kinematics, u: &[NodeId], u_dot: &
     }
     let mut out = vec![zero; n];
     for (k, j) in bodies.joints.iter().enumerate().rev() {
-        let mut tau = kin.subspace[k].pair(g, &wrench[k + 1]);
+        let mut tau = local.subspace[k].pair(g, &wrench[k + 1]);
         if let Some(d) = &j.damping {
             let d = constant(g, d)?;
             let du = g.mul([d, u[k]]);
             tau = g.add([tau, du]);
         }
         out[k] = tau;
-        let w = wrench[k + 1];
-        wrench[j.parent] = wrench[j.parent].add(g, &w);
+        let up = wrench[k + 1].to_parent(g, &local.axes[k], &local.offset[k]);
+        wrench[j.parent] = wrench[j.parent].add(g, &up);
     }
     Ok(out)
 }
 
-/// `M` row-major: `M_rs = S_r · (I^c_s S_s)` for `r` an ancestor of `s` or `s` itself.
-fn mass_matrix(g: &mut Graph, bodies: &Bodies, kin: &Kinematics) -> Vec<NodeId> {
+/// `M` row-major: `M_rs = S_r · (I^c_s S_s)`, the wrench carried from `s`'s axes up to `r`'s,
+/// for `r` an ancestor of `s` or `s` itself.
+fn mass_matrix(g: &mut Graph, bodies: &Bodies, local: &Local) -> Vec<NodeId> {
     let n = bodies.joints.len();
     let zero = g.int(0);
-    let mut composite: Vec<Option<Inertia>> = kin.inertia.clone();
+    let mut composite: Vec<Option<Inertia>> = local.inertia.clone();
     for (k, j) in bodies.joints.iter().enumerate().rev() {
         if let Some(c) = composite[k + 1] {
+            let up = c.to_parent(g, &local.axes[k], &local.offset[k]);
             composite[j.parent] = Some(match composite[j.parent] {
-                Some(p) => p.add(g, &c),
-                None => c,
+                Some(p) => p.add(g, &up),
+                None => up,
             });
         }
     }
     let mut m = vec![zero; n * n];
     for s in 0..n {
         let Some(ic) = composite[s + 1] else { continue };
-        let f = ic.times(g, &kin.subspace[s]);
-        // s itself, then every joint on its path to the root.
-        let mut r = Some(s);
-        while let Some(row) = r {
-            let entry = kin.subspace[row].pair(g, &f);
-            m[row * n + s] = entry;
-            m[s * n + row] = entry;
-            r = bodies.joints[row].parent.checked_sub(1);
+        let mut f = ic.times(g, &local.subspace[s]);
+        m[s * n + s] = local.subspace[s].pair(g, &f);
+        let mut j = s;
+        while let Some(parent) = bodies.joints[j].parent.checked_sub(1) {
+            f = f.to_parent(g, &local.axes[j], &local.offset[j]);
+            let entry = local.subspace[parent].pair(g, &f);
+            m[parent * n + s] = entry;
+            m[s * n + parent] = entry;
+            j = parent;
         }
     }
     m
 }
 
-/// `[T, V]`: `T = Σ V_k · I_k V_k / 2`, `V = Σ g m_k z_k`.
-fn energies(g: &mut Graph, bodies: &Bodies, kin: &Kinematics, u: &[NodeId]) -> [NodeId; 2] {
+/// `[T, V]`: `T = Σ V_k · I_k V_k / 2` (in each body's axes), `V = Σ g m_k z_k` (the centres'
+/// heights in the world).
+fn energies(g: &mut Graph, bodies: &Bodies, local: &Local, u: &[NodeId]) -> [NodeId; 2] {
     let mut velocity = vec![Spatial::zero(g)];
     for (k, j) in bodies.joints.iter().enumerate() {
-        let su = kin.subspace[k].scale(g, u[k]);
-        let v = velocity[j.parent].add(g, &su);
+        let su = local.subspace[k].scale(g, u[k]);
+        let v = velocity[j.parent].to_child(g, &local.axes[k], &local.offset[k]).add(g, &su);
         velocity.push(v);
     }
+    let (rotation, origin) = world(g, bodies, local);
     let half = g.num(kane_codegen::Rational::new(1, 2).expect("a rational"));
     let gravity = g.num(kane_codegen::Rational::new(981, 100).expect("a rational"));
     let (mut kinetic, mut potential) = (vec![], vec![]);
-    for (b, inertia) in kin.inertia.iter().enumerate() {
+    for (b, inertia) in local.inertia.iter().enumerate() {
         let Some(i) = inertia else { continue };
         let h = i.times(g, &velocity[b]);
         let vh = velocity[b].pair(g, &h);
         kinetic.push(g.mul([half, vh]));
-        potential.push(g.mul([gravity, i.moment[2]]));
+        // The first moment's height in the world: m o_z + (R h)_z.
+        let rh = dot(g, &rotation[b][2], &i.moment);
+        let mo = g.mul([i.mass, origin[b][2]]);
+        let height = g.add([mo, rh]);
+        potential.push(g.mul([gravity, height]));
     }
     [g.add(kinetic), g.add(potential)]
 }
 
 /// Every link's pose: its origin, then its rotation to the world, row-major (12 nodes).
-fn poses(g: &mut Graph, bodies: &Bodies, kin: &Kinematics) -> Result<Vec<NodeId>> {
+fn poses(g: &mut Graph, bodies: &Bodies, rotation: &[M3], origin: &[V3]) -> Result<Vec<NodeId>> {
     let mut poses = Vec::with_capacity(12 * bodies.links.len());
     for (_, body, r, p) in &bodies.links {
-        let (rb, ob) = (kin.rotation[*body], kin.origin[*body]);
+        let (rb, ob) = (rotation[*body], origin[*body]);
         let p = vector(g, p)?;
         let along = apply(g, &rb, &p);
         poses.extend(add3(g, &ob, &along));

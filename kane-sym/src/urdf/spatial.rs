@@ -1,10 +1,13 @@
-//! Spatial vectors on the code generator's graph, in world axes about the world origin `O`.
+//! Spatial vectors on the code generator's graph, each in a body's own axes about its origin.
 //!
-//! A twist `(ω, v)` is a body's angular velocity and the velocity of its point at `O`; a
-//! wrench `(n, f)` is a moment about `O` and a force. Their pairing `ω·n + v·f` is the power.
-//! Everything stays about one point and in one set of axes, so twists of a chain add and
-//! wrenches of a subtree add with no transforms. Zeros fold as the graph builds them (a
-//! product with `0` is `0`, a sum drops it), so constant axes cost only their nonzero parts.
+//! A twist `(ω, v)` is a body's angular velocity and the velocity of its point at the
+//! origin; a wrench `(n, f)` is a moment about the origin and a force. Their pairing
+//! `ω·n + v·f` is the power. Between a parent's axes and a child's (child axes `M` in the
+//! parent's, child origin at `r`), twists go down ([`Spatial::to_child`]) and wrenches and
+//! inertias up ([`Spatial::to_parent`], [`Inertia::to_parent`]). In a body's own axes its
+//! inertia, its joint's axis and the joint's place are the file's constants, and zeros fold
+//! as the graph builds them (a product with `0` is `0`, a sum drops it), so an axis along
+//! `z` or a right-angle `rpy` costs only its nonzero parts.
 
 use kane_codegen::{Graph, NodeId};
 
@@ -94,6 +97,24 @@ impl Spatial {
         Spatial { angular, linear: add3(g, &a, &b) }
     }
 
+    /// The twist `self` of the parent's axes in the child's: `(M^T ω, M^T (v - r × ω))`.
+    pub(super) fn to_child(self, g: &mut Graph, m: &M3, r: &V3) -> Spatial {
+        let mt = transpose(m);
+        let r_w = cross(g, r, &self.angular);
+        let minus = r_w.map(|x| g.neg(x));
+        let v = add3(g, &self.linear, &minus);
+        Spatial { angular: apply(g, &mt, &self.angular), linear: apply(g, &mt, &v) }
+    }
+
+    /// The wrench `self` of the child's axes in the parent's, about the parent's origin:
+    /// `(M n + r × M f, M f)`.
+    pub(super) fn to_parent(self, g: &mut Graph, m: &M3, r: &V3) -> Spatial {
+        let f = apply(g, m, &self.linear);
+        let mn = apply(g, m, &self.angular);
+        let r_f = cross(g, r, &f);
+        Spatial { angular: add3(g, &mn, &r_f), linear: f }
+    }
+
     /// `self ×* w` for a twist `self` and a wrench `w`: `(ω × n + v × f, ω × f)`, the rate of
     /// a wrench (a momentum) carried along by `self`.
     pub(super) fn cross_force(&self, g: &mut Graph, w: &Spatial) -> Spatial {
@@ -102,8 +123,8 @@ impl Spatial {
     }
 }
 
-/// A body's (or a subtree's) inertia about `O` in world axes: mass `m`, first moment
-/// `h = m c` and the inertia `I_O` about `O` (symmetric). Subtrees' inertias add.
+/// A body's (or a subtree's) inertia about an origin, in some axes: mass `m`, first moment
+/// `h = m c` and the inertia `I_O` about the origin (symmetric). Inertias in one frame add.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Inertia {
     pub(super) mass: NodeId,
@@ -112,19 +133,30 @@ pub(super) struct Inertia {
 }
 
 impl Inertia {
-    /// A body of mass `m` with centre `c` and inertia `ic` about it (world axes):
-    /// `I_O = I_c + m (|c|^2 1 - c c^T)`.
-    pub(super) fn of_body(g: &mut Graph, mass: NodeId, center: &V3, ic: &M3) -> Inertia {
-        let moment = scale3(g, mass, center);
-        let hc = dot(g, &moment, center);
+    /// The inertia of the child's axes in the parent's, about the parent's origin: `h' = M h`,
+    /// `m r + h'` and `M I_O M^T + (2 r·h' 1 - r h'^T - h' r^T) + m (|r|^2 1 - r r^T)`.
+    pub(super) fn to_parent(self, g: &mut Graph, m: &M3, r: &V3) -> Inertia {
+        let h = apply(g, m, &self.moment);
+        let mi = matmul(g, m, &self.about_origin);
+        let rotated = matmul(g, &mi, &transpose(m));
+        let mr = scale3(g, self.mass, r);
+        let (rh, rr) = (dot(g, r, &h), dot(g, r, r));
+        let two_rh = g.scale(kane_codegen::Rational::integer(2), rh);
+        let m_rr = g.mul([self.mass, rr]);
         let about_origin = std::array::from_fn(|i| {
             std::array::from_fn(|k| {
-                let outer = g.mul([moment[i], center[k]]);
-                let minus_outer = g.neg(outer);
-                if i == k { g.add([ic[i][k], hc, minus_outer]) } else { g.add([ic[i][k], minus_outer]) }
+                let mut terms = vec![rotated[i][k]];
+                for (a, b) in [(r[i], h[k]), (h[i], r[k]), (mr[i], r[k])] {
+                    let p = g.mul([a, b]);
+                    terms.push(g.neg(p));
+                }
+                if i == k {
+                    terms.extend([two_rh, m_rr]);
+                }
+                g.add(terms)
             })
         });
-        Inertia { mass, moment, about_origin }
+        Inertia { mass: self.mass, moment: add3(g, &mr, &h), about_origin }
     }
 
     pub(super) fn add(&self, g: &mut Graph, other: &Inertia) -> Inertia {
