@@ -157,7 +157,7 @@ fn the_floating_base_quaternion_is_kept_unit() {
 }
 
 /// The recursive form (`Import::derive_file`: Kane's equations summed by subtree, built on the
-/// code generator's graph) against the same Pinocchio fixtures, evaluated on the graph itself
+/// code generator's graph; the floating base too) against the same Pinocchio fixtures, evaluated on the graph itself
 /// (`Graph::eval`, in `f64`, the generated code's arithmetic before `let` scheduling) and with
 /// `u'` from nalgebra's LU of `M u' = w - bias`. Same bound as the committed modules, for the
 /// same reasons: the two sides are two formulations in `f64`.
@@ -165,9 +165,15 @@ fn the_floating_base_quaternion_is_kept_unit() {
 fn the_recursive_form_matches_pinocchio() {
     use kane_codegen::{Accelerations, VarKind};
     let options = kane_sym::generate::Options { joint_space: kane_sym::JointSpace::all(), ..Default::default() };
-    for robot in ["panda", "ur5", "solo12"] {
-        let file = format!("{}/../robots/urdf/{robot}.urdf", env!("CARGO_MANIFEST_DIR"));
-        let derived = kane_sym::urdf::Import::new().derive_file(&file, &options).expect("derives");
+    for (robot, urdf, floating) in [
+        ("panda", "panda", false),
+        ("ur5", "ur5", false),
+        ("solo12", "solo12", false),
+        ("solo12_floating", "solo12", true),
+    ] {
+        let file = format!("{}/../robots/urdf/{urdf}.urdf", env!("CARGO_MANIFEST_DIR"));
+        let derived =
+            kane_sym::urdf::Import::new().floating_base(floating).derive_file(&file, &options).expect("derives");
         let eqs = derived.equations();
         let f = fixture(robot);
         let names: Vec<&str> = f["coordinates"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();

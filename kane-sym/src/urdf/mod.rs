@@ -113,7 +113,8 @@ impl Import {
     /// summed by subtree (`recursive.rs`), order-n work per function instead of the dense
     /// form's sums over every body per pair of speeds, straight to the code generator. The
     /// functions are those of `options` (`joint_space`, `energy`, `linearization`; `u'` is
-    /// the generated LDLᵀ solve of `M u' = w - bias`). Fixed base only, no scene.
+    /// the generated LDLᵀ solve of `M u' = w - bias`). A floating base as [`Import::floating_base`]
+    /// has it (the same coordinates, speeds and inputs). No scene.
     ///
     /// ```no_run
     /// use kane_sym::generate::Options;
@@ -146,9 +147,6 @@ impl Import {
         let t0 = std::time::Instant::now();
         let refuse =
             |what: &str| Err(KaneError::Unsupported { what: format!("the recursive form of `{source_name}`: {what}") });
-        if self.floating {
-            return refuse("a floating base is not supported yet (import it with `Import::file`, the dense form)");
-        }
         if !options.scene.fixed.is_empty() || !options.scene.absent_inputs.is_empty() {
             return refuse("a scene is not supported (the file's numbers are already folded)");
         }
@@ -157,7 +155,8 @@ impl Import {
         let tree = Tree::of(&reader, &description)?;
         let name = self.name.clone().unwrap_or_else(|| module_name(&description.name));
         let builder = Builder { reader: &reader, description: &description, tree: &tree, damping: self.damping };
-        let equations = builder.recursive(&name, options.joint_space, options.energy, options.linearization)?;
+        let equations =
+            builder.recursive(&name, options.joint_space, options.energy, options.linearization, self.floating)?;
         Ok(crate::generate::Derived::of(equations, t0.elapsed().as_secs_f64()))
     }
 

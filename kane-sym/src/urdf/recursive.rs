@@ -49,8 +49,11 @@ struct Joint {
     damping: Option<Atom>,
 }
 
-/// The tree as bodies: movable joint `k` carries body `k + 1`; body 0 is the ground.
+/// The tree as bodies: movable joint `k` carries body `k + 1`; body 0 is the root link (the
+/// ground, or the free base).
 struct Bodies {
+    /// The root floats free: six base speeds come first.
+    floating: bool,
     joints: Vec<Joint>,
     mass: Vec<MassProperties>,
     /// Every link in the frames' order (root, then depth-first): its body and its pose in it.
@@ -65,13 +68,15 @@ struct Local {
     /// `S_k` of joint `k` in its child's axes: `(a, 0)` for a revolute joint, `(0, a)` for a
     /// prismatic one.
     subspace: Vec<Spatial>,
-    /// Body `b`'s inertia about its origin in its axes (none for a massless body).
+    /// Body `b`'s inertia about its origin in its axes (none for a massless body or the ground).
     inertia: Vec<Option<Inertia>>,
+    /// A free base's axes and origin in the world, from its coordinates.
+    root: Option<(M3, V3)>,
 }
 
 impl Builder<'_> {
     /// The robot's bodies, joints and links, welded links merged into their bodies.
-    fn bodies(&self) -> Result<Bodies> {
+    fn bodies(&self, floating: bool) -> Result<Bodies> {
         let d = self.description;
         let zero = || [Atom::num(0), Atom::num(0), Atom::num(0)];
         let mut at: Vec<Option<(usize, Matrix, [Atom; 3])>> = vec![None; d.links.len()];
@@ -103,7 +108,7 @@ impl Builder<'_> {
             }
             placed.push((d.links[l].name.clone(), body, r, p));
         }
-        Ok(Bodies { joints, mass, links: placed })
+        Ok(Bodies { floating, joints, mass, links: placed })
     }
 
     /// The robot's joint-space functions (those `wanted`), `u'` and, on request, the
@@ -114,15 +119,22 @@ impl Builder<'_> {
         wanted: JointSpace,
         energy: bool,
         linearization: bool,
+        floating: bool,
     ) -> Result<Equations> {
         self.check_inertials()?;
         self.check_moves_mass()?;
         self.movable_names()?;
-        let bodies = self.bodies()?;
+        let bodies = self.bodies(floating)?;
+        if !floating && bodies.joints.is_empty() {
+            return Err(self.reader.error(
+                format!("robot `{}`", self.description.name),
+                "has no movable joint: on a fixed base nothing moves (import it with a floating base)",
+            ));
+        }
         let mut g = Graph::new();
-        let vars = declare(&mut g, &bodies.joints);
-        let kin = local(&mut g, &bodies, &vars.q)?;
-        let n = bodies.joints.len();
+        let vars = declare(&mut g, &bodies);
+        let kin = local(&mut g, &bodies, &vars)?;
+        let n = vars.u.len();
         let zero = vec![g.int(0); n];
         let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
         let mass_matrix = mass_matrix(&mut g, &bodies, &kin);
@@ -141,26 +153,28 @@ impl Builder<'_> {
                 Quantity::InverseDynamics => rnea(&mut g, &bodies, &kin, &vars.u, &vars.u_dot)?,
             })
         })?;
-        let mut outputs: Vec<Output> = dynamics.iter().map(|e| crate::lower::output(&mut g, e, &vars.u, n)).collect();
+        let q_dot = q_dot(&mut g, &kin, &vars);
+        let mut outputs: Vec<Output> = dynamics.iter().map(|e| crate::lower::output(&mut g, e, &q_dot, n)).collect();
         let frames: Vec<String> = bodies.links.iter().map(|l| l.0.clone()).collect();
         if wanted.kinematics() {
             let (rotation, origin) = world(&mut g, &bodies, &kin);
             let poses = poses(&mut g, &bodies, &rotation, &origin)?;
             for e in crate::joint_space::kinematics(wanted, &frames, &vars.speeds, poses) {
-                outputs.push(crate::lower::output(&mut g, &e, &vars.u, n));
+                outputs.push(crate::lower::output(&mut g, &e, &q_dot, n));
             }
         }
         let energy = if energy { Some(energies(&mut g, &bodies, &kin, &vars.u)) } else { None };
+        let base = if floating { "floating base, recursive" } else { "recursive" };
         Ok(Equations {
             name: name.into(),
-            title: format!("{} (from URDF, recursive)", self.description.name),
+            title: format!("{} (from URDF, {base})", self.description.name),
             coordinates: vars.coordinates,
             n_independent: n,
             speeds: vars.speeds,
             parameters: vec![],
             inputs: vars.inputs,
             graph: g,
-            q_dot: vars.u.clone(),
+            q_dot,
             u_dot: Accelerations::Linear { t: mass_matrix, rhs },
             u_dot_corrected: None,
             constraint_forces: None,
@@ -172,7 +186,7 @@ impl Builder<'_> {
             residual_velocity: vec![],
             linearization: linearization.then(Vec::new),
             energy,
-            unit_norm: vec![],
+            unit_norm: if floating { vec![vec![3, 4, 5, 6]] } else { vec![] },
             frames: if wanted.kinematics() { frames } else { vec![] },
             outputs,
         })
@@ -190,26 +204,97 @@ struct Vars {
     w: Vec<NodeId>,
 }
 
-fn declare(g: &mut Graph, joints: &[Joint]) -> Vars {
+/// The free base's coordinates, speeds and inputs (the dense form's names), then each joint's.
+fn declare(g: &mut Graph, bodies: &Bodies) -> Vars {
     g.name_var(Var { kind: VarKind::Time, index: 0 }, "t");
     let mut vars =
         Vars { coordinates: vec![], speeds: vec![], inputs: vec![], q: vec![], u: vec![], u_dot: vec![], w: vec![] };
-    for (k, j) in joints.iter().enumerate() {
-        let (speed, input) = (format!("u_{}", j.name), format!("tau_{}", j.name));
-        let named = |g: &mut Graph, kind: VarKind, name: &str| {
-            let v = Var { kind, index: k };
-            g.name_var(v, name);
-            g.var(v)
-        };
-        vars.q.push(named(g, VarKind::Coordinate, &j.name));
-        vars.u.push(named(g, VarKind::Speed, &speed));
-        vars.u_dot.push(named(g, VarKind::Acceleration, &format!("{speed}_dot")));
-        vars.w.push(named(g, VarKind::Input, &input));
-        vars.coordinates.push(j.name.clone());
+    let named = |g: &mut Graph, kind: VarKind, index: usize, name: &str| {
+        let v = Var { kind, index };
+        g.name_var(v, name);
+        g.var(v)
+    };
+    let mut coordinates: Vec<String> = vec![];
+    let mut speeds: Vec<(String, String)> = vec![];
+    if bodies.floating {
+        coordinates.extend(["x", "y", "z", "qx", "qy", "qz", "qw"].map(|c| format!("base_{c}")));
+        let base = ["vx", "vy", "vz", "wx", "wy", "wz"].into_iter().zip(["fx", "fy", "fz", "mx", "my", "mz"]);
+        speeds.extend(base.map(|(u, w)| (format!("base_{u}"), format!("base_{w}"))));
+    }
+    for j in &bodies.joints {
+        coordinates.push(j.name.clone());
+        speeds.push((format!("u_{}", j.name), format!("tau_{}", j.name)));
+    }
+    for (i, c) in coordinates.into_iter().enumerate() {
+        vars.q.push(named(g, VarKind::Coordinate, i, &c));
+        vars.coordinates.push(c);
+    }
+    for (k, (speed, input)) in speeds.into_iter().enumerate() {
+        vars.u.push(named(g, VarKind::Speed, k, &speed));
+        vars.u_dot.push(named(g, VarKind::Acceleration, k, &format!("{speed}_dot")));
+        vars.w.push(named(g, VarKind::Input, k, &input));
         vars.speeds.push(speed);
         vars.inputs.push(input);
     }
     vars
+}
+
+/// The number of base speeds (six for a free base) and base coordinates (seven).
+fn base_sizes(bodies: &Bodies) -> (usize, usize) {
+    if bodies.floating { (6, 7) } else { (0, 0) }
+}
+
+/// The free base's rotation from its unit quaternion `(x, y, z, w)`.
+fn quaternion_rotation(g: &mut Graph, q: &[NodeId]) -> M3 {
+    let (x, y, z, w) = (q[0], q[1], q[2], q[3]);
+    let two = kane_codegen::Rational::integer(2);
+    let one = g.int(1);
+    let mut p = |a: NodeId, b: NodeId, c: NodeId, d: NodeId, sign: i128| {
+        let (ab, cd) = (g.mul([a, b]), g.mul([c, d]));
+        let cd = g.scale(kane_codegen::Rational::integer(sign), cd);
+        let sum = g.add([ab, cd]);
+        g.scale(two, sum)
+    };
+    let (xy_m, xy_p) = (p(x, y, z, w, -1), p(x, y, z, w, 1));
+    let (xz_p, xz_m) = (p(x, z, y, w, 1), p(x, z, y, w, -1));
+    let (yz_m, yz_p) = (p(y, z, x, w, -1), p(y, z, x, w, 1));
+    let mut diag = |a: NodeId, b: NodeId| {
+        let (aa, bb) = (g.mul([a, a]), g.mul([b, b]));
+        let sum = g.add([aa, bb]);
+        let minus = g.scale(kane_codegen::Rational::integer(-2), sum);
+        g.add([one, minus])
+    };
+    let (d0, d1, d2) = (diag(y, z), diag(x, z), diag(x, y));
+    [[d0, xy_m, xz_p], [xy_p, d1, yz_m], [xz_m, yz_p, d2]]
+}
+
+/// `q' = u` for the joints; for a free base `p' = R v` and `q' = q ⊗ (0, ω) / 2`, which keeps
+/// the quaternion's norm (the dense form's kinematics, "Floating base" in `mod.rs`).
+fn q_dot(g: &mut Graph, local: &Local, vars: &Vars) -> Vec<NodeId> {
+    let Some((r, _)) = &local.root else { return vars.u.clone() };
+    let (u, q) = (&vars.u, &vars.q);
+    let mut out = apply(g, r, &[u[0], u[1], u[2]]).to_vec();
+    let (x, y, z, w) = (q[3], q[4], q[5], q[6]);
+    let (wx, wy, wz) = (u[3], u[4], u[5]);
+    let half = kane_codegen::Rational::new(1, 2).expect("a rational");
+    for terms in [
+        [(w, wx, 1), (y, wz, 1), (z, wy, -1)],
+        [(w, wy, 1), (z, wx, 1), (x, wz, -1)],
+        [(w, wz, 1), (x, wy, 1), (y, wx, -1)],
+        [(x, wx, -1), (y, wy, -1), (z, wz, -1)],
+    ] {
+        let parts: Vec<NodeId> = terms
+            .iter()
+            .map(|&(a, b, sign)| {
+                let ab = g.mul([a, b]);
+                g.scale(kane_codegen::Rational::integer(sign), ab)
+            })
+            .collect();
+        let sum = g.add(parts);
+        out.push(g.scale(half, sum));
+    }
+    out.extend_from_slice(&u[6..]);
+    out
 }
 
 /// An exact constant of the file as a node (its `f64` when it is not a small rational).
@@ -275,9 +360,15 @@ fn child_axes(g: &mut Graph, j: &Joint, q: NodeId) -> Result<M3> {
 }
 
 /// Every joint's place and motion and every body's inertia, in the bodies' own axes.
-fn local(g: &mut Graph, bodies: &Bodies, q: &[NodeId]) -> Result<Local> {
+fn local(g: &mut Graph, bodies: &Bodies, vars: &Vars) -> Result<Local> {
     let zero = g.int(0);
-    let mut local = Local { axes: vec![], offset: vec![], subspace: vec![], inertia: vec![] };
+    let (_, nq_base) = base_sizes(bodies);
+    let root = bodies.floating.then(|| {
+        let (p, quaternion) = (&vars.q[..3], &vars.q[3..7]);
+        (quaternion_rotation(g, quaternion), [p[0], p[1], p[2]])
+    });
+    let q = &vars.q[nq_base..];
+    let mut local = Local { axes: vec![], offset: vec![], subspace: vec![], inertia: vec![], root };
     for (k, j) in bodies.joints.iter().enumerate() {
         let axis = vector(g, &j.axis)?;
         let mut offset = vector(g, &j.offset)?;
@@ -295,7 +386,7 @@ fn local(g: &mut Graph, bodies: &Bodies, q: &[NodeId]) -> Result<Local> {
         local.subspace.push(subspace);
     }
     for (b, props) in bodies.mass.iter().enumerate() {
-        let moving = b > 0 && !props.mass.is_zero();
+        let moving = (b > 0 || bodies.floating) && !props.mass.is_zero();
         local.inertia.push(if moving { Some(body_inertia(g, props)?) } else { None });
     }
     Ok(local)
@@ -320,7 +411,8 @@ fn body_inertia(g: &mut Graph, props: &MassProperties) -> Result<Inertia> {
 fn world(g: &mut Graph, bodies: &Bodies, local: &Local) -> (Vec<M3>, Vec<V3>) {
     let (zero, one) = (g.int(0), g.int(1));
     let identity: M3 = std::array::from_fn(|i| std::array::from_fn(|k| if i == k { one } else { zero }));
-    let (mut rotation, mut origin) = (vec![identity], vec![[zero; 3]]);
+    let (root_rotation, root_origin) = local.root.unwrap_or((identity, [zero; 3]));
+    let (mut rotation, mut origin) = (vec![root_rotation], vec![root_origin]);
     for (k, j) in bodies.joints.iter().enumerate() {
         let (rp, op) = (rotation[j.parent], origin[j.parent]);
         let along = apply(g, &rp, &local.offset[k]);
@@ -333,47 +425,90 @@ fn world(g: &mut Graph, bodies: &Bodies, local: &Local) -> (Vec<M3>, Vec<V3>) {
 /// `S_k · W_k` per joint: the recursive Newton–Euler sums at speeds `u` and accelerations
 /// `u_dot` (gravity as the root's acceleration), plus each joint's damping `d u`.
 fn rnea(g: &mut Graph, bodies: &Bodies, local: &Local, u: &[NodeId], u_dot: &[NodeId]) -> Result<Vec<NodeId>> {
-    let n = bodies.joints.len();
-    let zero = g.int(0);
-    let up = g.num(kane_codegen::Rational::new(981, 100).expect("a rational"));
-    let mut velocity = vec![Spatial::zero(g)];
-    let mut acceleration = vec![Spatial { angular: [zero; 3], linear: [zero, zero, up] }];
-    let mut wrench = vec![Spatial::zero(g); n + 1];
+    let (nb, nj) = (base_sizes(bodies).0, bodies.joints.len());
+    let (root_velocity, root_acceleration) = root_motion(g, local, u, u_dot);
+    let (ju, jud) = (&u[nb..], &u_dot[nb..]);
+    let mut velocity = vec![root_velocity];
+    let mut acceleration = vec![root_acceleration];
+    let mut wrench = vec![Spatial::zero(g); nj + 1];
+    if let Some(inertia) = &local.inertia[0] {
+        wrench[0] = momentum_rate(g, inertia, &root_velocity, &root_acceleration);
+    }
     for (k, j) in bodies.joints.iter().enumerate() {
         let (m, r, s) = (&local.axes[k], &local.offset[k], local.subspace[k]);
-        let su = s.scale(g, u[k]);
+        let su = s.scale(g, ju[k]);
         let v = velocity[j.parent].to_child(g, m, r).add(g, &su);
-        let su_dot = s.scale(g, u_dot[k]);
+        let su_dot = s.scale(g, jud[k]);
         let rate = v.cross_motion(g, &su);
         let a = acceleration[j.parent].to_child(g, m, r).add(g, &su_dot).add(g, &rate);
         if let Some(inertia) = &local.inertia[k + 1] {
-            let ia = inertia.times(g, &a);
-            let h = inertia.times(g, &v);
-            let vh = v.cross_force(g, &h);
-            wrench[k + 1] = ia.add(g, &vh);
+            wrench[k + 1] = momentum_rate(g, inertia, &v, &a);
         }
         velocity.push(v);
         acceleration.push(a);
     }
-    let mut out = vec![zero; n];
+    let zero = g.int(0);
+    let mut out = vec![zero; nb + nj];
     for (k, j) in bodies.joints.iter().enumerate().rev() {
         let mut tau = local.subspace[k].pair(g, &wrench[k + 1]);
         if let Some(d) = &j.damping {
             let d = constant(g, d)?;
-            let du = g.mul([d, u[k]]);
+            let du = g.mul([d, ju[k]]);
             tau = g.add([tau, du]);
         }
-        out[k] = tau;
+        out[nb + k] = tau;
         let up = wrench[k + 1].to_parent(g, &local.axes[k], &local.offset[k]);
         wrench[j.parent] = wrench[j.parent].add(g, &up);
     }
+    if bodies.floating {
+        // The base speeds pair with the root's wrench: force first, then moment (its axes).
+        let w = wrench[0];
+        out[..6].copy_from_slice(&[w.linear[0], w.linear[1], w.linear[2], w.angular[0], w.angular[1], w.angular[2]]);
+    }
     Ok(out)
+}
+
+/// `f = I A + V ×* I V`: the rate of a body's momentum.
+fn momentum_rate(g: &mut Graph, inertia: &Inertia, v: &Spatial, a: &Spatial) -> Spatial {
+    let ia = inertia.times(g, a);
+    let h = inertia.times(g, v);
+    let vh = v.cross_force(g, &h);
+    ia.add(g, &vh)
+}
+
+/// The root's twist and acceleration in its axes: at rest on a fixed base (gravity as the
+/// upward acceleration `-g`); the base speeds `(v, ω)` and their rates for a free one, with
+/// `-g` in its axes, `R^T (0, 0, 9.81)`.
+fn root_motion(g: &mut Graph, local: &Local, u: &[NodeId], u_dot: &[NodeId]) -> (Spatial, Spatial) {
+    let zero = g.int(0);
+    let up = g.num(kane_codegen::Rational::new(981, 100).expect("a rational"));
+    let Some((r, _)) = &local.root else {
+        return (Spatial::zero(g), Spatial { angular: [zero; 3], linear: [zero, zero, up] });
+    };
+    let velocity = Spatial { angular: [u[3], u[4], u[5]], linear: [u[0], u[1], u[2]] };
+    let gravity = super::spatial::scale3(g, up, &r[2]);
+    let linear = add3(g, &[u_dot[0], u_dot[1], u_dot[2]], &gravity);
+    (velocity, Spatial { angular: [u_dot[3], u_dot[4], u_dot[5]], linear })
+}
+
+/// The free base's six unit twists, in the order of its speeds: `v_x, v_y, v_z, ω_x, ω_y, ω_z`.
+fn base_columns(g: &mut Graph) -> [Spatial; 6] {
+    let (zero, one) = (g.int(0), g.int(1));
+    let unit = |i: usize| std::array::from_fn(|k| if k == i { one } else { zero });
+    std::array::from_fn(|c| {
+        if c < 3 {
+            Spatial { angular: [zero; 3], linear: unit(c) }
+        } else {
+            Spatial { angular: unit(c - 3), linear: [zero; 3] }
+        }
+    })
 }
 
 /// `M` row-major: `M_rs = S_r · (I^c_s S_s)`, the wrench carried from `s`'s axes up to `r`'s,
 /// for `r` an ancestor of `s` or `s` itself.
 fn mass_matrix(g: &mut Graph, bodies: &Bodies, local: &Local) -> Vec<NodeId> {
-    let n = bodies.joints.len();
+    let (nb, nj) = (base_sizes(bodies).0, bodies.joints.len());
+    let n = nb + nj;
     let zero = g.int(0);
     let mut composite: Vec<Option<Inertia>> = local.inertia.clone();
     for (k, j) in bodies.joints.iter().enumerate().rev() {
@@ -385,18 +520,35 @@ fn mass_matrix(g: &mut Graph, bodies: &Bodies, local: &Local) -> Vec<NodeId> {
             });
         }
     }
+    let base = base_columns(g);
     let mut m = vec![zero; n * n];
-    for s in 0..n {
+    let mut set = |row: usize, col: usize, entry: NodeId| {
+        m[row * n + col] = entry;
+        m[col * n + row] = entry;
+    };
+    for s in 0..nj {
         let Some(ic) = composite[s + 1] else { continue };
         let mut f = ic.times(g, &local.subspace[s]);
-        m[s * n + s] = local.subspace[s].pair(g, &f);
+        set(nb + s, nb + s, local.subspace[s].pair(g, &f));
         let mut j = s;
         while let Some(parent) = bodies.joints[j].parent.checked_sub(1) {
             f = f.to_parent(g, &local.axes[j], &local.offset[j]);
-            let entry = local.subspace[parent].pair(g, &f);
-            m[parent * n + s] = entry;
-            m[s * n + parent] = entry;
+            set(nb + parent, nb + s, local.subspace[parent].pair(g, &f));
             j = parent;
+        }
+        if bodies.floating {
+            f = f.to_parent(g, &local.axes[j], &local.offset[j]);
+            for (r, column) in base.iter().enumerate() {
+                set(r, nb + s, column.pair(g, &f));
+            }
+        }
+    }
+    if let (true, Some(ic)) = (bodies.floating, composite[0]) {
+        for c in 0..6 {
+            let f = ic.times(g, &base[c]);
+            for r in 0..=c {
+                set(r, c, base[r].pair(g, &f));
+            }
         }
     }
     m
@@ -405,9 +557,11 @@ fn mass_matrix(g: &mut Graph, bodies: &Bodies, local: &Local) -> Vec<NodeId> {
 /// `[T, V]`: `T = Σ V_k · I_k V_k / 2` (in each body's axes), `V = Σ g m_k z_k` (the centres'
 /// heights in the world).
 fn energies(g: &mut Graph, bodies: &Bodies, local: &Local, u: &[NodeId]) -> [NodeId; 2] {
-    let mut velocity = vec![Spatial::zero(g)];
+    let nb = base_sizes(bodies).0;
+    let zero = vec![g.int(0); u.len()];
+    let mut velocity = vec![root_motion(g, local, u, &zero).0];
     for (k, j) in bodies.joints.iter().enumerate() {
-        let su = local.subspace[k].scale(g, u[k]);
+        let su = local.subspace[k].scale(g, u[nb + k]);
         let v = velocity[j.parent].to_child(g, &local.axes[k], &local.offset[k]).add(g, &su);
         velocity.push(v);
     }
