@@ -178,7 +178,6 @@ fn the_recursive_form_matches_pinocchio() {
         let f = fixture(robot);
         let names: Vec<&str> = f["coordinates"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
         assert_eq!(eqs.coordinates, names, "{robot}: the coordinates are Pinocchio's, in order");
-        let n = eqs.speeds.len();
         let mut worst = Worst { robot, worst: vec![] };
         let output = |name: &str| eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("{name}"));
         for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
@@ -207,11 +206,8 @@ fn the_recursive_form_matches_pinocchio() {
             ] {
                 worst.check(label, k, &eqs.graph.eval(&output(name).entries, &value), &take(key));
             }
-            let Accelerations::Linear { t, rhs } = &eqs.u_dot else { panic!("u' is a numeric solve") };
-            let m = nalgebra::DMatrix::from_row_slice(n, n, &eqs.graph.eval(t, &value));
-            let b = nalgebra::DVector::from_vec(eqs.graph.eval(rhs, &value));
-            let u_dot = m.lu().solve(&b).expect("M is regular");
-            worst.check("u_dot vs aba", k, u_dot.as_slice(), &take("aba"));
+            let Accelerations::Explicit(u_dot) = &eqs.u_dot else { panic!("u' is the tree's factorization") };
+            worst.check("u_dot vs aba", k, &eqs.graph.eval(u_dot, &value), &take("aba"));
         }
     }
 }

@@ -2,7 +2,7 @@
 // Model `ur5`: ur5 (from URDF, recursive)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. LDL^T solve): 477 adds, 570 muls, 6 divs, 5 sincos (1058 total)
+//   u_dot: 470 adds, 526 muls, 5 divs, 5 sincos (1006 total)
 //   mass_matrix: 134 adds, 138 muls, 0 divs, 5 sincos (277 total)
 //   bias: 278 adds, 335 muls, 0 divs, 5 sincos (618 total)
 //   gravity: 58 adds, 83 muls, 0 divs, 5 sincos (146 total)
@@ -166,7 +166,16 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
-/// Generalized accelerations `u'`: [`linear_system`] solved numerically (LDL^T factorization of the symmetric positive definite `T = Q`).
+/// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
+///
+/// First levels (123 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `u_shoulder_pan_joint' = (tau_shoulder_pan_joint - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*(tau_wrist_1_joint - [320 ops] - [198 ops] - [135 ops]) - (5000000000000/85682365727)*(tau_wrist_3_joint - [133 ops])*([21 ops] + [21 ops]) - ([38 ops] + [38 ops])*(tau_wrist_2_joint - [183 ops])*1/[8 ops] - ([4 ops]*[514 ops] - (2717/20000)*([326 ops] + [329 ops]) + [4 ops]*[529 ops]) + [2 more terms, 1342 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
+/// - `u_shoulder_lift_joint' = -(tau_shoulder_pan_joint - [34 ops]*[117 ops]*[359 ops] - (5000000000000/85682365727)*[134 ops]*[32 ops] - [45 ops]*[184 ops]*[9 ops] - ([515 ops] - (2717/20000)*[344 ops] + [530 ops]) + [2 more terms, 1342 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) + (tau_shoulder_lift_joint - [1 ops]*[184 ops]*[6 ops]*[9 ops] - [134 ops]*[1 ops] - ([11 ops] + [316 ops] + [242 ops] - (61957872977/400000000000)*[9 ops] - (1219/1000)*[43 ops] + [13 more terms, 832 ops]) - [34 ops]*[50 ops]*[359 ops] - [81 ops]*[475 ops]*[56 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
+/// - `u_elbow_joint' = -(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*(tau_shoulder_pan_joint - [34 ops]*[117 ops]*[359 ops] - (5000000000000/85682365727)*[134 ops]*[32 ops] - [45 ops]*[184 ops]*[9 ops] - ([515 ops] - (2717/20000)*[344 ops] + [530 ops]) + [2 more terms, 1342 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) + (tau_elbow_joint - [1 ops]*[184 ops]*[6 ops]*[9 ops] - [134 ops]*[1 ops] - ([242 ops] - (1219/1000)*[43 ops] + [31 ops] + [45 ops] + [44 ops] + [7 more terms, 673 ops]) - [34 ops]*[39 ops]*[359 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[918 ops]*[229 ops]*[355 ops]*[111 ops] + [585 ops]*[111 ops])`
+/// - `u_wrist_1_joint' = 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(tau_wrist_1_joint - ([242 ops] - (1219/1000)*[43 ops] + [44 ops] - (10971/50000)*[32 ops] + [238 ops] + [33 ops]) - [1 ops]*[184 ops]*[6 ops]*[9 ops] - [134 ops]*[1 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(tau_shoulder_pan_joint - [34 ops]*[117 ops]*[359 ops] - (5000000000000/85682365727)*[134 ops]*[32 ops] - [45 ops]*[184 ops]*[9 ops] - ([515 ops] - (2717/20000)*[344 ops] + [530 ops]) + [2 more terms, 1342 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*(-[918 ops]*[229 ops]*[355 ops]*[111 ops] + [585 ops]*[111 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*(-[171 ops]*[918 ops]*[56 ops]*[355 ops] + [475 ops]*[56 ops] - [81 ops]*[56 ops]*[1030 ops])`
+/// - `u_wrist_2_joint' = -sin(wrist_2_joint)*(-[171 ops]*[918 ops]*[56 ops]*[355 ops] + [475 ops]*[56 ops] - [81 ops]*[56 ops]*[1030 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) + (tau_wrist_2_joint - ([67 ops] + [145 ops] - [145 ops] + [39 ops] - (1219/1000)*[66 ops] + [2 more terms, 93 ops]))*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(tau_shoulder_pan_joint - [34 ops]*[117 ops]*[359 ops] - (5000000000000/85682365727)*[134 ops]*[32 ops] - [45 ops]*[184 ops]*[9 ops] - ([515 ops] - (2717/20000)*[344 ops] + [530 ops]) + [2 more terms, 1342 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*([34 ops]*[359 ops] - [34 ops]*[117 ops]*[918 ops]*[355 ops] - [34 ops]*[50 ops]*[1030 ops] - [34 ops]*[39 ops]*[1038 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[918 ops]*[229 ops]*[355 ops]*[111 ops] + [585 ops]*[111 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `u_wrist_3_joint' = (5000000000000/85682365727)*(tau_wrist_3_joint - ([65 ops] - (1879/10000)*[86 ops] + [87 ops] + [49 ops] - (16911/500000)*[48 ops])) - cos(wrist_2_joint)*([34 ops]*[359 ops] - [34 ops]*[117 ops]*[918 ops]*[355 ops] - [34 ops]*[50 ops]*[1030 ops] - [34 ops]*[39 ops]*[1038 ops]) - cos(wrist_2_joint)*(-[171 ops]*[918 ops]*[56 ops]*[355 ops] + [475 ops]*[56 ops] - [81 ops]*[56 ops]*[1030 ops]) - (5000000000000/85682365727)*(tau_shoulder_pan_joint - [34 ops]*[117 ops]*[359 ops] - (5000000000000/85682365727)*[134 ops]*[32 ops] - [45 ops]*[184 ops]*[9 ops] - ([515 ops] - (2717/20000)*[344 ops] + [530 ops]) + [2 more terms, 1342 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - cos(wrist_2_joint)*(-[918 ops]*[229 ops]*[355 ops]*[111 ops] + [585 ops]*[111 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -176,8 +185,10 @@ pub fn q_dot(
 /// - `w`: inputs, in the order of [`INPUTS`]
 ///
 /// # Errors
-/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
-/// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn u_dot(
     t: f64,
@@ -188,31 +199,6 @@ pub fn u_dot(
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
     let mut _out = [0.0; NU];
-    let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
-    solve_spd(&mut t_matrix, &mut _out)?;
-    commit(_out, out, "u_dot")
-}
-
-/// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
-#[allow(dead_code)]
-pub fn linear_system(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    t_matrix: &mut [[f64; NU]; NU],
-    rhs: &mut [f64; NU],
-) {
     let shoulder_lift_joint = q[1];
     let elbow_joint = q[2];
     let wrist_1_joint = q[3];
@@ -230,425 +216,370 @@ pub fn linear_system(
     let tau_wrist_1_joint = w[3];
     let tau_wrist_2_joint = w[4];
     let tau_wrist_3_joint = w[5];
-    let (_k0, _k1) = ::libm::sincos(shoulder_lift_joint);
-    let _k2 = 4.896588860146748e-12 * _k1 - _k0;
-    let (_k3, _k4) = ::libm::sincos(wrist_2_joint);
-    let (_k5, _k6) = ::libm::sincos(wrist_3_joint);
-    let _k7 = _k6 * _k6;
-    let _k8 = _k5 * _k5;
-    let _k9 = 0.00168332516775 + 0.111172755531 + 0.0171364731454 * _k7 + 0.033822 * _k8;
-    let _k10 = _k4 * _k9;
-    let _k11 = _k3 * _k3;
-    let _k12 = 0.111172755531 + 0.0121682781 + _k4 * _k10 + 0.12999255384415 * _k11;
-    let (_k13, _k14) = ::libm::sincos(wrist_1_joint);
-    let _k15 = 4.896588860146748e-12 * _k13;
-    let _k16 = -_k14 - _k15;
-    let _k17 = _k6 * _k5;
-    let _k18 = 0.033822 * _k17 - 0.0171364731454 * _k17;
-    let _k19 = _k4 * _k18;
-    let _k20 = -_k13 + 4.896588860146748e-12 * _k14;
-    let _k21 = _k19 * _k20;
-    let _k22 = _k12 * _k16 + _k21;
-    let _k23 = 0.033822 * _k7;
-    let _k24 = 0.0171364731454 * _k8;
-    let _k25 = 0.0121682781 + 0.21942 + 0.21942 + _k23 + _k24;
-    let _k26 = _k19 * _k16;
-    let _k27 = _k25 * _k20 + _k26;
-    let _k28 = _k15 + _k14;
-    let _k29 = -(0.00697606230375 * _k28);
-    let _k30 = _k22 * _k20 + _k27 * _k28 + _k29;
-    let (_k31, _k32) = ::libm::sincos(elbow_joint);
-    let _k33 = _k12 * _k20 + _k28 * _k19;
-    let _k34 = _k25 * _k28 + _k21;
-    let _k35 = 0.0139521246075 * _k20;
-    let _k36 = 0.191630813556 + 0.40402113811875 + _k20 * _k33 + _k34 * _k28 + _k35;
-    let _k37 = _k30 * _k32 - _k36 * _k31;
-    let _k38 = -(0.00697606230375 * _k20);
-    let _k39 = 0.004095 + _k27 * _k20 + _k35 + _k38 + _k38 + _k22 * _k16;
-    let _k40 = _k34 * _k20 + _k29 + _k33 * _k16;
-    let _k41 = _k39 * _k32 - _k31 * _k40;
-    let _k42 = _k28 * _k32;
-    let _k43 = 0.56875 + 1.030009275 + 0.017784735 * _k20;
-    let _k44 = _k43 * _k31;
-    let _k45 = 0.017784735 * _k42 + _k44;
-    let _k46 = -(0.425 * _k45);
-    let _k47 = 4.896588860146748e-12 * _k0;
-    let _k48 = -_k1 - _k47;
-    let _k49 = _k36 * _k32 + _k30 * _k31;
-    let _k50 = -(0.017784735 * _k28 * _k31);
-    let _k51 = _k43 * _k32;
-    let _k52 = _k50 + _k51;
-    let _k53 = 0.425 * _k52;
-    let _k54 = 2.0 * (-0.01566175149 + _k53);
-    let _k55 = _k40 * _k32 + _k39 * _k31;
-    let _k56 = -(0.425 * _k52);
-    let _k57 = _k47 + _k1;
-    let _k58 = _k3 * _k10 - 0.12999255384415 * _k3 * _k4;
-    let _k59 = _k58 * _k16;
-    let _k60 = _k3 * _k18;
-    let _k61 = -0.001653980355 + _k60;
-    let _k62 = _k61 * _k20;
-    let _k63 = -0.051322656825 + _k59 + _k62;
-    let _k64 = _k63 * _k31;
-    let _k65 = _k61 * _k28 + _k58 * _k20;
-    let _k66 = _k65 * _k32;
-    let _k67 = 0.1197 * _k52;
-    let _k68 = -(_k65 * _k31);
-    let _k69 = _k63 * _k32;
-    let _k70 = -(0.13585 * (_k2 * (2.35004 + 2.0828825 + _k50 + _k51) - _k45 * _k57))
-        + _k48 * (0.1197 * _k45 + _k64 + _k66)
-        + (0.19371331275 + _k67 + _k68 + _k69) * _k2;
-    let _k71 = -_k44 - 0.017784735 * _k42;
-    let _k72 = (_k67 + _k68 + _k69) * _k2 + _k48 * (_k64 - 0.1197 * _k71 + _k66)
-        - 0.13585 * (_k52 * _k2 + _k71 * _k57);
-    let _k73 = 0.017784735 * _k31 * _k16 + 0.017784735 * _k20 * _k32;
-    let _k74 = -(0.017784735 * _k20 * _k31) + 0.017784735 * _k32 * _k16;
-    let _k75 = _k59 + _k62;
-    let _k76 = -(0.13585 * (_k2 * _k73 + _k57 * _k74))
-        + _k48 * (-(0.1197 * _k74) + _k31 * _k75 + _k66)
-        + _k2 * (_k32 * _k75 + 0.1197 * _k73 + _k68);
-    let _k77 = 0.21942 + _k23 + _k24;
-    let _k78 = _k28 * _k77 + _k21;
-    let _k79 = _k77 * _k20 + _k26;
-    let _k80 = _k2 * (-(_k78 * _k31) + _k79 * _k32) + _k48 * (_k79 * _k31 + _k78 * _k32);
-    let _k81 = _k3 * _k16;
-    let _k82 = _k3 * _k20;
-    let _k83 = _k48 * (-(0.0171364731454 * _k31 * _k81) - 0.0171364731454 * _k82 * _k32)
-        + _k2 * (0.0171364731454 * _k82 * _k31 - 0.0171364731454 * _k32 * _k81);
-    let _k84 = _k11 * _k9;
-    let _k85 = 0.12999255384415 * _k4 * _k4;
-    let _k86 = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _k84 + _k53 + _k85
-        + _k35;
-    let _k87 = 0.00697606230375 * _k20;
-    let _k88 = 0.111172755531 + 0.425 * _k73 + _k87 + _k84 + _k85;
-    let _k89 = 0.0171364731454 * _k4;
-    let _k90 = 0.111172755531 + _k87 + _k84 + _k85;
-    let _k91 = u_shoulder_pan_joint * _k2;
-    let _k92 = -(1.14018905 * _k91) + 2.35004 * u_shoulder_lift_joint;
-    let _k93 = 9.81 * _k2;
-    let _k94 = u_shoulder_lift_joint * _k91;
-    let _k95 = -(0.13585 * _k94);
-    let _k96 = u_shoulder_pan_joint * _k48;
-    let _k97 = _k91 * _k32 + _k96 * _k31;
-    let _k98 = _k96 * _k32 - _k91 * _k31;
-    let _k99 = _k97 * _k16 + _k98 * _k20;
-    let _k100 = u_shoulder_lift_joint + u_elbow_joint + u_wrist_1_joint;
-    let _k101 = _k4 * _k99 + _k3 * _k100;
-    let _k102 = u_shoulder_pan_joint * _k57;
-    let _k103 = -(0.1197 * _k96) - 0.13585 * _k102;
-    let _k104 = -(0.13585 * _k91) - (-(0.1197 * _k91) - 0.425 * u_shoulder_lift_joint);
-    let _k105 = _k103 * _k32 + _k104 * _k31;
-    let _k106 = _k105 * _k16;
-    let _k107 = _k97 * _k20;
-    let _k108 = _k98 * _k28;
-    let _k109 = _k107 + _k108;
-    let _k110 = u_shoulder_lift_joint + u_elbow_joint;
-    let _k111 = -(_k103 * _k31);
-    let _k112 = _k104 * _k32;
-    let _k113 = 0.39225 * _k110 + _k111 + _k112;
-    let _k114 = _k113 * _k20;
-    let _k115 = _k106 - 0.093 * _k109 + _k114;
-    let _k116 = -(_k115 * _k3);
-    let _k117 = -(0.39225 * _k98) - 0.425 * _k96;
-    let _k118 = _k4 * _k117;
-    let _k119 = _k116 + _k118;
-    let _k120 = 1.219 * _k101 * _k119;
-    let _k121 = 0.1197 * _k94 + _k93 + _k95;
-    let _k122 = u_shoulder_lift_joint * _k102;
-    let _k123 = 0.13585 * _k122;
-    let _k124 = u_shoulder_lift_joint * _k96;
-    let _k125 = 9.81 * _k48;
-    let _k126 = _k123 + 0.1197 * _k124 + _k125;
-    let _k127 = -(_k121 * _k31) + _k126 * _k32 - u_elbow_joint * _k105;
-    let _k128 = _k127 * _k28;
-    let _k129 = _k111 + _k112;
-    let _k130 = _k126 * _k31 + _k121 * _k32 + u_elbow_joint * _k129;
-    let _k131 = _k20 * _k130;
-    let _k132 = _k106 + _k114;
-    let _k133 = u_wrist_1_joint * _k132;
-    let _k134 = _k3 * _k117;
-    let _k135 = _k115 * _k4;
-    let _k136 = _k4 * _k100;
-    let _k137 = -(_k3 * _k99);
-    let _k138 = _k136 + _k137;
-    let _k139 = _k134 + _k135 + 0.09465 * _k138;
-    let _k140 = _k113 * _k28;
-    let _k141 = _k105 * _k20;
-    let _k142 = 0.093 * _k99 + _k140 + _k141;
-    let _k143 = _k139 * _k5 + _k6 * _k142;
-    let _k144 = -(_k124 * _k31) - u_elbow_joint * _k97 - _k94 * _k32;
-    let _k145 = -(_k94 * _k31) + u_elbow_joint * _k98 + _k124 * _k32;
-    let _k146 = _k144 * _k20 + _k145 * _k16 - u_wrist_1_joint * _k109;
-    let _k147 = -(u_wrist_2_joint * _k101) - _k146 * _k3;
-    let _k148 = -(0.39225 * _k144) + 0.425 * _k94;
-    let _k149 = _k148 * _k3;
-    let _k150 = u_wrist_2_joint * _k119;
-    let _k151 = _k28 * _k144 + u_wrist_1_joint * _k99 + _k145 * _k20;
-    let _k152 = _k140 + _k141;
-    let _k153 = -(u_wrist_1_joint * _k152);
-    let _k154 = _k16 * _k130;
-    let _k155 = _k127 * _k20;
-    let _k156 = -(0.093 * _k151) + _k153 + _k154 + _k155;
-    let _k157 = _k156 * _k4;
-    let _k158 = 0.09465 * _k147 + _k149 + _k150 + _k157;
-    let _k159 = 0.093 * _k146 + _k128 + _k131 + _k133;
-    let _k160 = u_wrist_2_joint + _k107 + _k108;
-    let _k161 = _k6 * _k160 + _k101 * _k5;
-    let _k162 = _k116 + _k118 - 0.09465 * _k101;
-    let _k163 = u_wrist_3_joint + _k136 + _k137;
-    let _k164 = 0.1879 * (-(u_wrist_3_joint * _k143) + _k6 * _k158 - _k5 * _k159)
-        - 0.1879 * _k161 * _k162 + 0.1879 * _k143 * _k163;
-    let _k165 = -(_k164 * _k5);
-    let _k166 = _k134 + _k135;
-    let _k167 = -(1.219 * _k138 * _k166);
-    let _k168 = -(_k5 * _k160) + _k101 * _k6;
-    let _k169 = _k6 * _k139 - _k142 * _k5;
-    let _k170 = 0.1879 * _k162 * _k168 - 0.1879 * _k169 * _k163
-        + 0.1879 * (_k5 * _k158 + _k6 * _k159 + u_wrist_3_joint * _k169);
-    let _k171 = _k170 * _k6;
-    let _k172 = 1.219 * _k159;
-    let _k173 = _k120 + 1.219 * (_k128 + _k131 + _k133) + _k165 - 1.219 * _k100 * _k132
-        + 1.219 * _k117 * _k99 + _k167 + _k171 + _k172;
-    let _k174 = -(0.966875 * _k96) - 0.56875 * _k98;
-    let _k175 = _k148 * _k4;
-    let _k176 = -(_k156 * _k3);
-    let _k177 = _k146 * _k4 + u_wrist_2_joint * _k138;
-    let _k178 = -(u_wrist_2_joint * _k166);
-    let _k179 = 0.1879 * (_k175 + _k176 - 0.09465 * _k177 + _k178);
-    let _k180 = 0.1879 * _k161 * _k169;
-    let _k181 = -(0.1879 * _k143 * _k168);
-    let _k182 = _k179 - 1.219 * _k101 * _k142 + 1.219 * (_k175 + _k176 + _k178) + _k180
-        + 1.219 * _k166 * _k160 + _k181;
-    let _k183 = -(_k3 * _k182);
-    let _k184 = _k164 * _k6;
-    let _k185 = _k170 * _k5;
-    let _k186 = 1.219 * (_k149 + _k150 + _k157) + _k184 + _k185 + 1.219 * _k138 * _k142
-        - 1.219 * _k119 * _k160;
-    let _k187 = _k186 * _k4;
-    let _k188 = _k183 + 1.219 * (_k153 + _k154 + _k155) + 1.219 * _k100 * _k152
-        - 1.219 * _k117 * _k109 + _k187;
-    let _k189 = 2.275 * _k129 + 0.56875 * _k110;
-    let _k190 = _k173 * _k20 + _k98 * _k174 + _k188 * _k16 + 2.275 * _k130
-        - _k189 * _k110;
-    let _k191 = _k190 * _k32;
-    let _k192 = _k28 * _k173;
-    let _k193 = _k188 * _k20;
-    let _k194 = _k192 + 2.275 * _k105 * _k110 + _k193 - _k97 * _k174 + 2.275 * _k127;
-    let _k195 = -(_k194 * _k31);
-    let _k196 = _k194 * _k32;
-    let _k197 = _k123 + _k125;
-    let _k198 = _k190 * _k31;
-    let _k199 = _k91 * _k96;
-    let _k200 = _k196 + _k198;
-    let _k201 = _k143 * _k162;
-    let _k202 = _k161 * _k163;
-    let _k203 = -(0.1879 * _k201)
-        + 0.0171364731454 * (-(u_wrist_3_joint * _k161) + _k177 * _k6 - _k151 * _k5)
-        + 0.1879 * _k201 - 0.0171364731454 * _k202 + 0.033822 * _k202;
-    let _k204 = -(_k203 * _k5);
-    let _k205 = _k101 * _k138;
-    let _k206 = -(0.111172755531 * _k205);
-    let _k207 = _k169 * _k162;
-    let _k208 = _k168 * _k163;
-    let _k209 = 0.1879 * _k207 - 0.1879 * _k207 - 0.0171364731454 * _k208
-        + 0.0171364731454 * _k208
-        + 0.033822 * (u_wrist_3_joint * _k168 + _k177 * _k5 + _k6 * _k151);
-    let _k210 = _k209 * _k6;
-    let _k211 = _k119 * _k166;
-    let _k212 = -(1.219 * _k211);
-    let _k213 = _k132 * _k117;
-    let _k214 = _k100 * _k99;
-    let _k215 = 0.111172755531 * _k205;
-    let _k216 = 0.21942 * _k151;
-    let _k217 = 1.219 * _k211;
-    let _k218 = _k204 + _k206 + _k210 + _k212 - 1.219 * _k213 - 0.111172755531 * _k214
-        + _k215 + 1.219 * _k213 + 0.111172755531 * _k214 + _k216 + _k216
-        - 0.093 * (_k183 + _k187) + _k217;
-    let _k219 = _k119 * _k142;
-    let _k220 = _k138 * _k160;
-    let _k221 = 0.111172755531 * _k177 + _k209 * _k5 - 1.219 * _k219
-        - 0.09465 * (_k179 + _k180 + _k181) - 0.111172755531 * _k220 + _k6 * _k203
-        + 0.21942 * _k220 + 1.219 * _k219;
-    let _k222 = _k117 * _k152;
-    let _k223 = _k100 * _k109;
-    let _k224 = _k166 * _k142;
-    let _k225 = _k161 * _k168;
-    let _k226 = 0.0171364731454 * _k225;
-    let _k227 = -(0.033822 * _k225);
-    let _k228 = 0.0171364731454 * _k147;
-    let _k229 = _k143 * _k169;
-    let _k230 = -(0.1879 * _k229);
-    let _k231 = 0.1879 * _k229;
-    let _k232 = _k101 * _k160;
-    let _k233 = 1.219 * _k224 + _k226 + _k227 + 0.09465 * (_k184 + _k185) + _k228 + _k230
-        - 1.219 * _k224 + 0.111172755531 * _k147 + _k231 + 0.111172755531 * _k232
-        - 0.21942 * _k232;
-    let _k234 = _k221 * _k4 + 0.111172755531 * _k146 - 1.219 * _k222 + 0.21942 * _k223
-        - 0.111172755531 * _k223 + 1.219 * _k222 - _k3 * _k233
-        + 0.093 * (_k120 + _k165 + _k167 + _k171 + _k172);
-    let _k235 = 0.56875 * _k129 + 0.191630813556 * _k110;
-    let _k236 = 0.191630813556 * _k98 + 0.24171875 * _k96;
-    let _k237 = _k218 * _k20 + _k129 * _k174 + _k234 * _k16 + _k98 * _k235
-        + 0.425 * _k96 * _k189 + 0.004095 * _k145 - _k236 * _k110;
-    let _k238 = 0.88490187591 * u_shoulder_lift_joint - 0.319252934 * _k91;
-    let _k239 = 1.219 * _k148;
-    let _k240 = 1.219 * _k132 * _k109;
-    let _k241 = _k4 * _k182;
-    let _k242 = _k186 * _k3;
-    let _k243 = -(1.219 * _k152 * _k99);
-    let _k244 = _k218 * _k28 - 0.39225 * (_k239 + _k240 + _k241 + _k242 + _k243)
-        - _k235 * _k97 - 0.966875 * _k96 * _k105 - 0.24171875 * _k94 - _k105 * _k174
-        + 0.004095 * _k97 * _k110 + 0.191630813556 * _k144 + _k234 * _k20;
-    let _k245 = -(0.13585
-        * ((-(u_shoulder_lift_joint * _k92) + 8.393 * (_k93 + _k95) + _k191 + _k195
-            - 2.35004 * u_shoulder_pan_joint * _k96 * _k48) * _k57
-            + _k2
-                * (_k196 - 1.14018905 * _k122 + 8.393 * _k197 + _k198
-                    + 2.35004 * _k199)))
-        + _k2
-            * (0.0151074 * _k124 - 0.88490187591 * _k124 + 0.1197 * _k200 + _k32 * _k237
-                + _k96 * _k238 - _k244 * _k31 + 0.319252934 * _k199)
-        + _k48
-            * (-(0.88490187591 * _k94) - 0.319252934 * _k96 * _k102 + _k244 * _k32
-                - _k91 * _k238 + _k31 * _k237 - 0.1197 * (_k191 + _k195)
-                + 0.0151074 * _k94
+    let (_k0, _k1) = ::libm::sincos(wrist_2_joint);
+    let (_k2, _k3) = ::libm::sincos(wrist_3_joint);
+    let _k4 = _k3 * _k2;
+    let _k5 = 0.033822 * _k4 - 0.0171364731454 * _k4;
+    let _k6 = _k0 * _k5;
+    let _k7 = _k3 * _k3;
+    let _k8 = 0.033822 * _k7;
+    let _k9 = _k2 * _k2;
+    let _k10 = 0.0171364731454 * _k9;
+    let _k11 = 0.21942 + _k8 + _k10;
+    let _k12 = 1.0 / _k11;
+    let _k13 = _k6 * _k12;
+    let (_k14, _k15) = ::libm::sincos(shoulder_lift_joint);
+    let _k16 = 4.896588860146748e-12 * _k14;
+    let _k17 = -_k15 - _k16;
+    let _k18 = u_shoulder_pan_joint * _k17;
+    let (_k19, _k20) = ::libm::sincos(elbow_joint);
+    let _k21 = 4.896588860146748e-12 * _k15 - _k14;
+    let _k22 = u_shoulder_pan_joint * _k21;
+    let _k23 = _k18 * _k20 - _k22 * _k19;
+    let _k24 = -(0.39225 * _k23) - 0.425 * _k18;
+    let _k25 = _k0 * _k24;
+    let _k26 = _k16 + _k15;
+    let _k27 = u_shoulder_pan_joint * _k26;
+    let _k28 = -(0.1197 * _k18) - 0.13585 * _k27;
+    let _k29 = -(0.13585 * _k22) - (-(0.1197 * _k22) - 0.425 * u_shoulder_lift_joint);
+    let _k30 = _k28 * _k20 + _k29 * _k19;
+    let (_k31, _k32) = ::libm::sincos(wrist_1_joint);
+    let _k33 = 4.896588860146748e-12 * _k31;
+    let _k34 = -_k32 - _k33;
+    let _k35 = _k30 * _k34;
+    let _k36 = _k22 * _k20 + _k18 * _k19;
+    let _k37 = -_k31 + 4.896588860146748e-12 * _k32;
+    let _k38 = _k36 * _k37;
+    let _k39 = _k33 + _k32;
+    let _k40 = _k23 * _k39;
+    let _k41 = _k38 + _k40;
+    let _k42 = u_shoulder_lift_joint + u_elbow_joint;
+    let _k43 = -(_k28 * _k19);
+    let _k44 = _k29 * _k20;
+    let _k45 = 0.39225 * _k42 + _k43 + _k44;
+    let _k46 = _k45 * _k37;
+    let _k47 = _k35 - 0.093 * _k41 + _k46;
+    let _k48 = _k47 * _k1;
+    let _k49 = u_shoulder_lift_joint + u_elbow_joint + u_wrist_1_joint;
+    let _k50 = _k1 * _k49;
+    let _k51 = _k36 * _k34 + _k23 * _k37;
+    let _k52 = -(_k0 * _k51);
+    let _k53 = _k50 + _k52;
+    let _k54 = _k25 + _k48 + 0.09465 * _k53;
+    let _k55 = _k45 * _k39;
+    let _k56 = _k30 * _k37;
+    let _k57 = 0.093 * _k51 + _k55 + _k56;
+    let _k58 = _k54 * _k2 + _k3 * _k57;
+    let _k59 = -(_k47 * _k0);
+    let _k60 = _k1 * _k24;
+    let _k61 = _k1 * _k51 + _k0 * _k49;
+    let _k62 = _k59 + _k60 - 0.09465 * _k61;
+    let _k63 = _k58 * _k62;
+    let _k64 = u_wrist_2_joint + _k38 + _k40;
+    let _k65 = _k3 * _k64 + _k61 * _k2;
+    let _k66 = u_shoulder_lift_joint * _k18;
+    let _k67 = u_shoulder_lift_joint * _k22;
+    let _k68 = -(_k66 * _k19) - u_elbow_joint * _k36 - _k67 * _k20;
+    let _k69 = -(_k67 * _k19) + u_elbow_joint * _k23 + _k66 * _k20;
+    let _k70 = _k68 * _k37 + _k69 * _k34 - u_wrist_1_joint * _k41;
+    let _k71 = _k70 * _k1 + u_wrist_2_joint * _k53;
+    let _k72 = _k39 * _k68 + u_wrist_1_joint * _k51 + _k69 * _k37;
+    let _k73 = u_wrist_3_joint + _k50 + _k52;
+    let _k74 = _k65 * _k73;
+    let _k75 = -(0.1879 * _k63)
+        + 0.0171364731454 * (-(u_wrist_3_joint * _k65) + _k71 * _k3 - _k72 * _k2)
+        + 0.1879 * _k63 - 0.0171364731454 * _k74 + 0.033822 * _k74;
+    let _k76 = -(_k75 * _k2);
+    let _k77 = _k61 * _k53;
+    let _k78 = -(0.111172755531 * _k77);
+    let _k79 = _k3 * _k54 - _k57 * _k2;
+    let _k80 = _k79 * _k62;
+    let _k81 = -(_k2 * _k64) + _k61 * _k3;
+    let _k82 = _k81 * _k73;
+    let _k83 = 0.1879 * _k80 - 0.1879 * _k80 - 0.0171364731454 * _k82
+        + 0.0171364731454 * _k82
+        + 0.033822 * (u_wrist_3_joint * _k81 + _k71 * _k2 + _k3 * _k72);
+    let _k84 = _k83 * _k3;
+    let _k85 = _k59 + _k60;
+    let _k86 = _k25 + _k48;
+    let _k87 = _k85 * _k86;
+    let _k88 = -(1.219 * _k87);
+    let _k89 = 0.111172755531 * _k77;
+    let _k90 = 0.21942 * _k72;
+    let _k91 = 1.219 * _k87;
+    let _k92 = tau_wrist_2_joint - (_k76 + _k78 + _k84 + _k88 + _k89 + _k90 + _k91);
+    let _k93 = -(_k13 * _k92);
+    let _k94 = _k65 * _k81;
+    let _k95 = 0.0171364731454 * _k94;
+    let _k96 = -(0.033822 * _k94);
+    let _k97 = -(u_wrist_2_joint * _k61) - _k70 * _k0;
+    let _k98 = 0.0171364731454 * _k97;
+    let _k99 = _k58 * _k79;
+    let _k100 = -(0.1879 * _k99);
+    let _k101 = 0.1879 * _k99;
+    let _k102 = tau_wrist_3_joint - (_k95 + _k96 + _k98 + _k100 + _k101);
+    let _k103 = -(_k102 * _k1);
+    let _k104 = _k86 * _k57;
+    let _k105 = -(0.39225 * _k68) + 0.425 * _k67;
+    let _k106 = _k105 * _k0;
+    let _k107 = u_wrist_2_joint * _k85;
+    let _k108 = _k55 + _k56;
+    let _k109 = -(u_wrist_1_joint * _k108);
+    let _k110 = u_shoulder_lift_joint * _k27;
+    let _k111 = 0.13585 * _k110;
+    let _k112 = 9.81 * _k17;
+    let _k113 = _k111 + 0.1197 * _k66 + _k112;
+    let _k114 = 9.81 * _k21;
+    let _k115 = -(0.13585 * _k67);
+    let _k116 = 0.1197 * _k67 + _k114 + _k115;
+    let _k117 = _k43 + _k44;
+    let _k118 = _k113 * _k19 + _k116 * _k20 + u_elbow_joint * _k117;
+    let _k119 = _k34 * _k118;
+    let _k120 = -(_k116 * _k19) + _k113 * _k20 - u_elbow_joint * _k30;
+    let _k121 = _k120 * _k37;
+    let _k122 = -(0.093 * _k72) + _k109 + _k119 + _k121;
+    let _k123 = _k122 * _k1;
+    let _k124 = 0.09465 * _k97 + _k106 + _k107 + _k123;
+    let _k125 = _k120 * _k39;
+    let _k126 = _k37 * _k118;
+    let _k127 = _k35 + _k46;
+    let _k128 = u_wrist_1_joint * _k127;
+    let _k129 = 0.093 * _k70 + _k125 + _k126 + _k128;
+    let _k130 = 0.1879 * (-(u_wrist_3_joint * _k58) + _k3 * _k124 - _k2 * _k129)
+        - 0.1879 * _k65 * _k62 + 0.1879 * _k58 * _k73;
+    let _k131 = _k130 * _k3;
+    let _k132 = 0.1879 * _k62 * _k81 - 0.1879 * _k79 * _k73
+        + 0.1879 * (_k2 * _k124 + _k3 * _k129 + u_wrist_3_joint * _k79);
+    let _k133 = _k132 * _k2;
+    let _k134 = _k61 * _k64;
+    let _k135 = 1.219 * _k104 + _k95 + _k96 + 0.09465 * (_k131 + _k133) + _k98 + _k100
+        - 1.219 * _k104 + 0.111172755531 * _k97 + _k101 + 0.111172755531 * _k134
+        - 0.21942 * _k134;
+    let _k136 = _k1 * _k135;
+    let _k137 = _k127 * _k108;
+    let _k138 = -(1.219 * _k137);
+    let _k139 = _k51 * _k41;
+    let _k140 = 0.111172755531 * _k139;
+    let _k141 = 1.219 * _k137;
+    let _k142 = _k85 * _k57;
+    let _k143 = _k105 * _k1;
+    let _k144 = -(_k122 * _k0);
+    let _k145 = -(u_wrist_2_joint * _k86);
+    let _k146 = 0.1879 * (_k143 + _k144 - 0.09465 * _k71 + _k145);
+    let _k147 = 0.1879 * _k65 * _k79;
+    let _k148 = -(0.1879 * _k58 * _k81);
+    let _k149 = _k53 * _k64;
+    let _k150 = 0.111172755531 * _k71 + _k83 * _k2 - 1.219 * _k142
+        - 0.09465 * (_k146 + _k147 + _k148) - 0.111172755531 * _k149 + _k3 * _k75
+        + 0.21942 * _k149 + 1.219 * _k142;
+    let _k151 = _k150 * _k0;
+    let _k152 = -(0.21942 * _k139);
+    let _k153 = tau_wrist_1_joint + _k93 + _k103
+        - (_k136 + _k138 + _k140 + _k141 + _k151 + _k152);
+    let _k154 = _k1 * _k1;
+    let _k155 = -(0.0171364731454 * _k154);
+    let _k156 = _k0 * _k0;
+    let _k157 = 0.00168332516775 + 0.111172755531 + 0.0171364731454 * _k7
+        + 0.033822 * _k9;
+    let _k158 = _k156 * _k157;
+    let _k159 = 0.12999255384415 * _k154;
+    let _k160 = -(_k13 * _k0 * _k5);
+    let _k161 = 1.0 / (0.111172755531 + _k155 + _k158 + _k159 + _k160);
+    let _k162 = 0.017784735 * _k19 * _k34 + 0.017784735 * _k37 * _k20;
+    let _k163 = -(0.017784735 * _k37 * _k19) + 0.017784735 * _k20 * _k34;
+    let _k164 = _k0 * _k34;
+    let _k165 = _k0 * _k37;
+    let _k166 = _k17
+        * (-(0.0171364731454 * _k19 * _k164) - 0.0171364731454 * _k165 * _k20)
+        + _k21 * (0.0171364731454 * _k165 * _k19 - 0.0171364731454 * _k20 * _k164);
+    let _k167 = -(_k166 * _k1);
+    let _k168 = _k1 * _k157;
+    let _k169 = _k0 * _k168 - 0.12999255384415 * _k0 * _k1;
+    let _k170 = _k169 * _k34;
+    let _k171 = -0.001653980355 + _k6;
+    let _k172 = _k171 * _k37;
+    let _k173 = _k170 + _k172;
+    let _k174 = _k171 * _k39 + _k169 * _k37;
+    let _k175 = _k174 * _k20;
+    let _k176 = -(_k174 * _k19);
+    let _k177 = _k1 * _k5;
+    let _k178 = _k177 * _k37;
+    let _k179 = _k39 * _k11 + _k178;
+    let _k180 = _k177 * _k34;
+    let _k181 = _k11 * _k37 + _k180;
+    let _k182 = _k21 * (-(_k179 * _k19) + _k181 * _k20)
+        + _k17 * (_k181 * _k19 + _k179 * _k20);
+    let _k183 = -(_k13 * _k182);
+    let _k184 = -(0.13585 * (_k21 * _k162 + _k26 * _k163)) + _k167
+        + _k17 * (-(0.1197 * _k163) + _k19 * _k173 + _k175)
+        + _k21 * (_k20 * _k173 + 0.1197 * _k162 + _k176) + _k183;
+    let _k185 = _k161 * _k184;
+    let _k186 = _k182 * _k12;
+    let _k187 = -(1.14018905 * _k22) + 2.35004 * u_shoulder_lift_joint;
+    let _k188 = 1.219 * _k61 * _k85;
+    let _k189 = -(_k130 * _k2);
+    let _k190 = -(1.219 * _k53 * _k86);
+    let _k191 = _k132 * _k3;
+    let _k192 = 1.219 * _k129;
+    let _k193 = _k188 + 1.219 * (_k125 + _k126 + _k128) + _k189 - 1.219 * _k49 * _k127
+        + 1.219 * _k24 * _k51 + _k190 + _k191 + _k192;
+    let _k194 = -(0.966875 * _k18) - 0.56875 * _k23;
+    let _k195 = _k146 - 1.219 * _k61 * _k57 + 1.219 * (_k143 + _k144 + _k145) + _k147
+        + 1.219 * _k86 * _k64 + _k148;
+    let _k196 = -(_k0 * _k195);
+    let _k197 = 1.219 * (_k106 + _k107 + _k123) + _k131 + _k133 + 1.219 * _k53 * _k57
+        - 1.219 * _k85 * _k64;
+    let _k198 = _k197 * _k1;
+    let _k199 = _k196 + 1.219 * (_k109 + _k119 + _k121) + 1.219 * _k49 * _k108
+        - 1.219 * _k24 * _k41 + _k198;
+    let _k200 = 2.275 * _k117 + 0.56875 * _k42;
+    let _k201 = _k193 * _k37 + _k23 * _k194 + _k199 * _k34 + 2.275 * _k118
+        - _k200 * _k42;
+    let _k202 = _k201 * _k20;
+    let _k203 = _k39 * _k193;
+    let _k204 = _k199 * _k37;
+    let _k205 = _k203 + 2.275 * _k30 * _k42 + _k204 - _k36 * _k194 + 2.275 * _k120;
+    let _k206 = -(_k205 * _k19);
+    let _k207 = _k205 * _k20;
+    let _k208 = _k111 + _k112;
+    let _k209 = _k201 * _k19;
+    let _k210 = _k22 * _k18;
+    let _k211 = _k207 + _k209;
+    let _k212 = _k127 * _k24;
+    let _k213 = _k49 * _k51;
+    let _k214 = _k76 + _k78 + _k84 + _k88 - 1.219 * _k212 - 0.111172755531 * _k213 + _k89
+        + 1.219 * _k212 + 0.111172755531 * _k213 + _k90 + _k90 - 0.093 * (_k196 + _k198)
+        + _k91;
+    let _k215 = _k24 * _k108;
+    let _k216 = _k49 * _k41;
+    let _k217 = _k150 * _k1 + 0.111172755531 * _k70 - 1.219 * _k215 + 0.21942 * _k216
+        - 0.111172755531 * _k216 + 1.219 * _k215 - _k0 * _k135
+        + 0.093 * (_k188 + _k189 + _k190 + _k191 + _k192);
+    let _k218 = 0.56875 * _k117 + 0.191630813556 * _k42;
+    let _k219 = 0.191630813556 * _k23 + 0.24171875 * _k18;
+    let _k220 = _k214 * _k37 + _k117 * _k194 + _k217 * _k34 + _k23 * _k218
+        + 0.425 * _k18 * _k200 + 0.004095 * _k69 - _k219 * _k42;
+    let _k221 = 0.88490187591 * u_shoulder_lift_joint - 0.319252934 * _k22;
+    let _k222 = 1.219 * _k105;
+    let _k223 = 1.219 * _k127 * _k41;
+    let _k224 = _k1 * _k195;
+    let _k225 = _k197 * _k0;
+    let _k226 = -(1.219 * _k108 * _k51);
+    let _k227 = _k214 * _k39 - 0.39225 * (_k222 + _k223 + _k224 + _k225 + _k226)
+        - _k218 * _k36 - 0.966875 * _k18 * _k30 - 0.24171875 * _k67 - _k30 * _k194
+        + 0.004095 * _k36 * _k42 + 0.191630813556 * _k68 + _k217 * _k37;
+    let _k228 = -(0.13585
+        * ((-(u_shoulder_lift_joint * _k187) + 8.393 * (_k114 + _k115) + _k202 + _k206
+            - 2.35004 * u_shoulder_pan_joint * _k18 * _k17) * _k26
+            + _k21
+                * (_k207 - 1.14018905 * _k110 + 8.393 * _k208 + _k209
+                    + 2.35004 * _k210)))
+        + _k21
+            * (0.0151074 * _k66 - 0.88490187591 * _k66 + 0.1197 * _k211 + _k20 * _k220
+                + _k18 * _k221 - _k227 * _k19 + 0.319252934 * _k210)
+        + _k17
+            * (-(0.88490187591 * _k67) - 0.319252934 * _k18 * _k27 + _k227 * _k20
+                - _k22 * _k221 + _k19 * _k220 - 0.1197 * (_k202 + _k206)
+                + 0.0151074 * _k67
                 - 0.425
-                    * (_k239 + _k240 + _k241 - 2.275 * _k98 * _k105 - 0.56875 * _k144
-                        + _k242 + _k189 * _k97 + 0.966875 * _k94 + _k243));
-    let _k246 = _k4 * _k233;
-    let _k247 = _k132 * _k152;
-    let _k248 = -(1.219 * _k247);
-    let _k249 = _k105 * _k189;
-    let _k250 = 0.56875 * _k127;
-    let _k251 = -(0.004095 * _k98 * _k97);
-    let _k252 = _k99 * _k109;
-    let _k253 = 0.111172755531 * _k252;
-    let _k254 = 1.219 * _k247;
-    let _k255 = _k221 * _k3;
-    let _k256 = -(2.275 * _k105 * _k129);
-    let _k257 = 0.39225 * (_k192 + _k193);
-    let _k258 = -(0.21942 * _k252);
-    let _k259 = _k236 * _k97;
-    t_matrix[0][0] = 0.12150210104175 + 0.00666
-        + (_k2 * (_k37 * _k32 + _k31 * _k41 + _k46)
-            + _k48 * (0.955445598781 + 0.88490187591 + _k49 * _k32 + _k54 + _k55 * _k31))
-            * _k48
-        + (_k48 * (-(_k49 * _k31) + _k55 * _k32 + _k46)
-            + _k2
-                * (0.070220536281 + 0.0151074 + _k41 * _k32 + _k54 + _k56 + _k56
-                    - _k37 * _k31)) * _k2;
-    t_matrix[0][1] = _k70;
-    t_matrix[0][2] = _k72;
-    t_matrix[0][3] = _k76;
-    t_matrix[0][4] = _k80;
-    t_matrix[0][5] = _k83;
-    t_matrix[1][0] = _k70;
-    t_matrix[1][1] = 0.191630813556 + 0.40402113811875 + 0.111172755531 + 0.91654856548
-        + 0.88490187591 + _k54 + _k84 + _k85 + _k35;
-    t_matrix[1][2] = _k86;
-    t_matrix[1][3] = _k88;
-    t_matrix[1][4] = _k60;
-    t_matrix[1][5] = _k89;
-    t_matrix[2][0] = _k72;
-    t_matrix[2][1] = _k86;
-    t_matrix[2][2] = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _k84 + _k85
-        + _k35;
-    t_matrix[2][3] = _k90;
-    t_matrix[2][4] = _k60;
-    t_matrix[2][5] = _k89;
-    t_matrix[3][0] = _k76;
-    t_matrix[3][1] = _k88;
-    t_matrix[3][2] = _k90;
-    t_matrix[3][3] = 0.111172755531 + _k84 + _k85;
-    t_matrix[3][4] = _k60;
-    t_matrix[3][5] = _k89;
-    t_matrix[4][0] = _k80;
-    t_matrix[4][1] = _k60;
-    t_matrix[4][2] = _k60;
-    t_matrix[4][3] = _k60;
-    t_matrix[4][4] = _k77;
-    t_matrix[4][5] = 0.0;
-    t_matrix[5][0] = _k83;
-    t_matrix[5][1] = _k89;
-    t_matrix[5][2] = _k89;
-    t_matrix[5][3] = _k89;
-    t_matrix[5][4] = 0.0;
-    t_matrix[5][5] = 0.0171364731454;
-    rhs[0] = tau_shoulder_pan_joint - _k245;
-    rhs[1] = tau_shoulder_lift_joint
-        - ((_k246 + 0.425 * _k200 + _k248 + _k249 + _k250 + _k251 + _k253 + _k254 + _k255
-            + _k256 - 0.0151074 * _k199 - 0.13585 * _k92 * _k102 + _k257 + _k258
-            - 0.1548946824425 * _k91 * _k102 + 2.35004 * _k197)
-            + (0.88490187591 * _k199 + _k259));
-    rhs[2] = tau_elbow_joint
-        - (_k246 + _k248 + _k249 + _k250 + _k251 + _k253 + _k254 + _k255 + _k256 + _k257
-            + _k258 + _k259);
-    rhs[3] = tau_wrist_1_joint - (_k246 + _k248 + _k253 + _k254 + _k255 + _k258);
-    rhs[4] = tau_wrist_2_joint - (_k204 + _k206 + _k210 + _k212 + _k215 + _k216 + _k217);
-    rhs[5] = tau_wrist_3_joint - (_k226 + _k227 + _k228 + _k230 + _k231);
-}
-
-/// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
-/// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
-/// diagonal entry means `a` is not (numerically) positive definite.
-#[allow(clippy::all)]
-#[allow(dead_code)]
-fn solve_spd<const N: usize>(
-    a: &mut [[f64; N]; N],
-    b: &mut [f64; N],
-) -> Result<(), EvalError> {
-    let mut scale: f64 = 0.0;
-    for i in 0..N {
-        if !(a[i][i] <= scale) {
-            scale = a[i][i];
-        }
-    }
-    if !scale.is_finite() {
-        return Err(EvalError::NonFinite {
-            output: "T",
-            index: 0,
-        });
-    }
-    let tiny = scale * (N as f64) * f64::EPSILON;
-    let mut ld = [0.0; N];
-    let mut inv = [0.0; N];
-    for j in 0..N {
-        let mut d = a[j][j];
-        for k in 0..j {
-            ld[k] = a[j][k] * a[k][k];
-            d -= a[j][k] * ld[k];
-        }
-        if !(d > tiny) {
-            return Err(EvalError::Singular { pivot: j });
-        }
-        a[j][j] = d;
-        inv[j] = 1.0 / d;
-        for i in (j + 1)..N {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= a[i][k] * ld[k];
-            }
-            a[i][j] = s * inv[j];
-        }
-    }
-    for i in 0..N {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= a[i][k] * b[k];
-        }
-        b[i] = s;
-    }
-    for i in 0..N {
-        b[i] *= inv[i];
-    }
-    for i in (0..N).rev() {
-        let mut s = b[i];
-        for k in (i + 1)..N {
-            s -= a[k][i] * b[k];
-        }
-        b[i] = s;
-    }
-    Ok(())
+                    * (_k222 + _k223 + _k224 - 2.275 * _k23 * _k30 - 0.56875 * _k68
+                        + _k225 + _k200 * _k36 + 0.966875 * _k67 + _k226));
+    let _k229 = 0.00697606230375 * _k37;
+    let _k230 = 0.111172755531 + _k155 + _k229 + _k158 + _k159 + _k160;
+    let _k231 = _k161 * _k230;
+    let _k232 = 0.0139521246075 * _k37;
+    let _k233 = 1.0
+        / (0.191630813556 + 0.40402113811875 + 0.111172755531 + _k155 - _k230 * _k231
+            + _k158 + _k159 + _k160 + _k232);
+    let _k234 = -(0.017784735 * _k39 * _k19);
+    let _k235 = 0.56875 + 1.030009275 + 0.017784735 * _k37;
+    let _k236 = _k235 * _k20;
+    let _k237 = _k234 + _k236;
+    let _k238 = 0.1197 * _k237;
+    let _k239 = -0.051322656825 + _k170 + _k172;
+    let _k240 = _k239 * _k20;
+    let _k241 = _k239 * _k19;
+    let _k242 = _k235 * _k19;
+    let _k243 = _k39 * _k20;
+    let _k244 = -_k242 - 0.017784735 * _k243;
+    let _k245 = _k167 + (_k238 + _k176 + _k240) * _k21
+        + _k17 * (_k241 - 0.1197 * _k244 + _k175) - _k231 * _k184 + _k183
+        - 0.13585 * (_k237 * _k21 + _k244 * _k26);
+    let _k246 = _k233 * _k245;
+    let _k247 = _k30 * _k200;
+    let _k248 = 0.56875 * _k120;
+    let _k249 = -(0.004095 * _k23 * _k36);
+    let _k250 = -(2.275 * _k30 * _k117);
+    let _k251 = 0.39225 * (_k203 + _k204);
+    let _k252 = _k219 * _k36;
+    let _k253 = tau_elbow_joint + _k93 + _k103
+        - (_k136 + _k138 + _k247 + _k248 + _k249 + _k140 + _k141 + _k151 + _k250 + _k251
+            + _k152 + _k252) - _k153 * _k231;
+    let _k254 = 0.111172755531 + _k155 + 0.425 * _k162 + _k229 + _k158 + _k159 + _k160;
+    let _k255 = _k161 * _k254;
+    let _k256 = 0.425 * _k237;
+    let _k257 = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _k155 + _k158
+        + _k256 + _k159 + _k160 + _k232 - _k231 * _k254;
+    let _k258 = _k233 * _k257;
+    let _k259 = tau_shoulder_lift_joint - _k153 * _k255 + _k93 + _k103
+        - ((_k136 + 0.425 * _k211 + _k138 + _k247 + _k248 + _k249 + _k140 + _k141 + _k151
+            + _k250 - 0.0151074 * _k210 - 0.13585 * _k187 * _k27 + _k251 + _k152
+            - 0.1548946824425 * _k22 * _k27 + 2.35004 * _k208)
+            + (0.88490187591 * _k210 + _k252)) - _k253 * _k258;
+    let _k260 = 0.017784735 * _k243 + _k242;
+    let _k261 = -(_k258 * _k245)
+        - 0.13585 * (_k21 * (2.35004 + 2.0828825 + _k234 + _k236) - _k260 * _k26) + _k167
+        - _k254 * _k185 + _k17 * (0.1197 * _k260 + _k241 + _k175)
+        + (0.19371331275 + _k238 + _k176 + _k240) * _k21 + _k183;
+    let _k262 = 2.0 * (-0.01566175149 + _k256);
+    let _k263 = 1.0
+        / (0.191630813556 + 0.40402113811875 + 0.111172755531 + 0.91654856548
+            + 0.88490187591 + _k155 - _k257 * _k258 + _k262 + _k158 + _k159 + _k160
+            + _k232 - _k254 * _k255);
+    let _k264 = _k261 * _k263;
+    let _k265 = 0.111172755531 + 0.0121682781 + _k1 * _k168 + 0.12999255384415 * _k156;
+    let _k266 = _k265 * _k34 + _k178;
+    let _k267 = 0.0121682781 + 0.21942 + 0.21942 + _k8 + _k10;
+    let _k268 = _k267 * _k37 + _k180;
+    let _k269 = -(0.00697606230375 * _k39);
+    let _k270 = _k266 * _k37 + _k268 * _k39 + _k269;
+    let _k271 = _k265 * _k37 + _k39 * _k177;
+    let _k272 = _k267 * _k39 + _k178;
+    let _k273 = 0.191630813556 + 0.40402113811875 + _k37 * _k271 + _k272 * _k39 + _k232;
+    let _k274 = _k270 * _k20 - _k273 * _k19;
+    let _k275 = -(0.00697606230375 * _k37);
+    let _k276 = 0.004095 + _k268 * _k37 + _k232 + _k275 + _k275 + _k266 * _k34;
+    let _k277 = _k272 * _k37 + _k269 + _k271 * _k34;
+    let _k278 = _k276 * _k20 - _k19 * _k277;
+    let _k279 = -(0.425 * _k260);
+    let _k280 = _k273 * _k20 + _k270 * _k19;
+    let _k281 = _k277 * _k20 + _k276 * _k19;
+    let _k282 = -(0.425 * _k237);
+    let _k283 = 0.12150210104175 + 0.00666 - _k261 * _k264 - _k182 * _k186
+        - 58.355064750790525 * _k166 * _k166
+        + (_k21 * (_k274 * _k20 + _k19 * _k278 + _k279)
+            + _k17
+                * (0.955445598781 + 0.88490187591 + _k280 * _k20 + _k262 + _k281 * _k19))
+            * _k17 - _k184 * _k185 - _k246 * _k245
+        + (_k17 * (-(_k280 * _k19) + _k281 * _k20 + _k279)
+            + _k21
+                * (0.070220536281 + 0.0151074 + _k278 * _k20 + _k262 + _k282 + _k282
+                    - _k274 * _k19)) * _k21;
+    let _k284 = (tau_shoulder_pan_joint - _k153 * _k185 - _k92 * _k186
+        - 58.355064750790525 * _k166 * _k102 - _k228 - _k246 * _k253 - _k259 * _k264)
+        * (1.0 / _k283);
+    let _k285 = -(_k284 * _k264) + _k259 * _k263;
+    let _k286 = -(_k246 * _k284) + _k233 * _k253 - _k285 * _k258;
+    let _k287 = _k161 * _k153 - _k285 * _k255 - _k284 * _k185 - _k286 * _k231;
+    _out[0] = _k284;
+    _out[1] = _k285;
+    _out[2] = _k286;
+    _out[3] = _k287;
+    _out[4] = -(_k13 * _k285) + _k92 * _k12 - _k13 * _k287 - _k13 * _k286
+        - _k284 * _k186;
+    _out[5] = -(_k1 * _k287) + 58.355064750790525 * _k102 - _k285 * _k1 - _k286 * _k1
+        - 58.355064750790525 * _k284 * _k166;
+    commit(_out, out, "u_dot")
 }
 
 /// The mass matrix `M(q)` (the paper's `Q` of `F* = -Q u' - L`), row-major over
@@ -4979,7 +4910,7 @@ pub const FRAME_ACCELERATION_BIAS_INPUTS: [usize; 0] = [];
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
 #[allow(dead_code)]
-pub const U_DOT_OPS: usize = 1058;
+pub const U_DOT_OPS: usize = 1006;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

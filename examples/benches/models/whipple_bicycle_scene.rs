@@ -146,7 +146,7 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
-/// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
+/// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
 ///
 /// First levels (674 named quantities left out; `ClosedForms` prints them all):
 ///

@@ -329,7 +329,7 @@ pub(super) fn builtin(eqs: &Equations, numeric: Option<&Numeric>) -> Result<Vec<
             check_len("accelerations", roots.len(), nu, &format!("{nu} speeds"))?;
             StateFn::backing(
                 Method::UDot,
-                "Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).",
+                "Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).",
                 quote!(NU),
                 Compute::Roots(roots.clone()),
             )

@@ -117,7 +117,7 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
-/// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
+/// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
 ///
 /// - `d_1 = cos(q3)*sin(q2) - cos(q2)*sin(q3)`
 /// - `A_1_1 = -la*(-sin(q3)*cos(q1) + cos(q3)*sin(q1))/(lb*d_1)`

@@ -116,7 +116,7 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
-/// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
+/// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
 ///
 /// - `d_1 = cos(q2)*sin(q1) - sin(q2)*cos(q1)`
 /// - `e_2 = -lc*u3*(-u3*sin(q2)*sin(q3)*sin(q1)*cos(q1) + u1*cos(q3)*sin(q2) + u3*cos(q3)*sin(q2)*sin(q1)^2 - u3*cos(q3)*sin(q2) + u3*cos(q3)*cos(q2)*sin(q1)*cos(q1) + u2*sin(q2)*sin(q3)*sin(q1)*cos(q1) + u3*cos(q2)*sin(q3)*sin(q1)^2 + u2*cos(q2)*sin(q3) - u2*cos(q2)*sin(q3)*sin(q1)^2 - u2*cos(q3)*cos(q2)*sin(q1)*cos(q1) - u2*cos(q3)*sin(q2)*sin(q1)^2 - u1*cos(q2)*sin(q3))/(lb*d_1^2)`

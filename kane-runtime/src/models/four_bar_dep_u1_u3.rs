@@ -116,7 +116,7 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
-/// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
+/// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
 ///
 /// - `s_1 = sin(q2)*cos(q1) - cos(q2)*sin(q1)`
 /// - `s_2 = g*cos(q2) + la*u1^2*s_1`

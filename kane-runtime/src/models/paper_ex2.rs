@@ -116,7 +116,7 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
-/// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
+/// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
 ///
 /// - `e_1 = alpha_dot + u1*u2`
 /// - `u1' = (F_y*z + F_x - m*z*e_1)/(m*(1 + z^2))`

@@ -113,7 +113,7 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
-/// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
+/// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
 ///
 /// - `A_1_1 = -a*(x - x0)/(b*y)`
 /// - `e_1 = -a*u1*(x0*u2 - x*u2 + y*u1)/(b*y^2)`

@@ -111,7 +111,7 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
-/// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
+/// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
 ///
 /// - `Q_1_2 = -l1*sin(q1)*(m1 + m2)`
 /// - `Q_1_1 = m0 + m1 + m2`

@@ -123,7 +123,7 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
-/// Generalized accelerations `u'` in closed form (`T` of Eq. 19 inverted symbolically).
+/// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
 ///
 /// - `s_1 = m*r^2*u1*u3*sin(q1)*cos(q1)`
 /// - `s_2 = m*r^2*sin(q1)*(u2^2*sin(q2)*cos(q1) + 2*u1*u2*cos(q2)*sin(q1) + u1^2*sin(q2)*cos(q1)) + m*r^2*u1*u2*cos(q2)/2 + s_1 - s_1 - m*r^2*(u1^2*sin(q2)*sin(q1) + u2^2*sin(q2)*sin(q1) - 2*u1*u2*cos(q2)*cos(q1))*cos(q1)`

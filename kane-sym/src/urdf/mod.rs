@@ -113,7 +113,7 @@ impl Import {
     /// summed by subtree (`recursive.rs`), order-n work per function instead of the dense
     /// form's sums over every body per pair of speeds, straight to the code generator. The
     /// functions are those of `options` (`joint_space`, `energy`, `linearization`; `u'` is
-    /// the generated LDLᵀ solve of `M u' = w - bias`). A floating base as [`Import::floating_base`]
+    /// `M u' = w - bias` solved by the tree's `L^T D L` factorization, in closed form). A floating base as [`Import::floating_base`]
     /// has it (the same coordinates, speeds and inputs). No scene.
     ///
     /// ```no_run

@@ -23,7 +23,9 @@
 //! numbers as exact constants): no symbolic expansion, and each body costs a bounded number
 //! of operations, which is what makes large trees cheap. World poses are formed only for the
 //! kinematic functions and the potential energy.
-//! `u'` is the generated LDLᵀ solve of `M u' = w - bias`.
+//! `u'` is `M u' = w - bias` solved on the graph by the tree's `L^T D L` factorization
+//! ([`tree_solve`]), in closed form. A floating root adds the base's six speeds, its twist in
+//! its own axes, first.
 
 use super::mass::{MassProperties, Matrix, apply as apply_atoms, rpy_matrix};
 use super::parse::JointKind;
@@ -153,6 +155,7 @@ impl Builder<'_> {
                 Quantity::InverseDynamics => rnea(&mut g, &bodies, &kin, &vars.u, &vars.u_dot)?,
             })
         })?;
+        let u_dot = tree_solve(&mut g, &parents(&bodies), &mass_matrix, &rhs);
         let q_dot = q_dot(&mut g, &kin, &vars);
         let mut outputs: Vec<Output> = dynamics.iter().map(|e| crate::lower::output(&mut g, e, &q_dot, n)).collect();
         let frames: Vec<String> = bodies.links.iter().map(|l| l.0.clone()).collect();
@@ -175,7 +178,7 @@ impl Builder<'_> {
             inputs: vars.inputs,
             graph: g,
             q_dot,
-            u_dot: Accelerations::Linear { t: mass_matrix, rhs },
+            u_dot: Accelerations::Explicit(u_dot),
             u_dot_corrected: None,
             constraint_forces: None,
             constraint_matrix: vec![],
@@ -489,6 +492,71 @@ fn root_motion(g: &mut Graph, local: &Local, u: &[NodeId], u_dot: &[NodeId]) -> 
     let gravity = super::spatial::scale3(g, up, &r[2]);
     let linear = add3(g, &[u_dot[0], u_dot[1], u_dot[2]], &gravity);
     (velocity, Spatial { angular: [u_dot[3], u_dot[4], u_dot[5]], linear })
+}
+
+/// Each speed's parent speed in the tree (`None` at the root): the base speeds in a chain,
+/// a joint's the last speed of the body it is mounted on.
+fn parents(bodies: &Bodies) -> Vec<Option<usize>> {
+    let nb = base_sizes(bodies).0;
+    let mut out: Vec<Option<usize>> = (0..nb).map(|i| i.checked_sub(1)).collect();
+    for j in &bodies.joints {
+        out.push(match j.parent.checked_sub(1) {
+            Some(k) => Some(nb + k),
+            None => nb.checked_sub(1),
+        });
+    }
+    out
+}
+
+/// `M x = b` solved on the graph by the tree's `L^T D L` factorization (Featherstone's LTDL):
+/// `M_ij` is zero unless one of `i`, `j` is an ancestor of the other, and the factors keep
+/// that sparsity (no fill-in), so the work is the sum over speeds of their depth squared, not
+/// `n^3 / 6`. One division per speed; a singular `M` shows as a non-finite `u'`.
+fn tree_solve(g: &mut Graph, parent: &[Option<usize>], m: &[NodeId], b: &[NodeId]) -> Vec<NodeId> {
+    let n = b.len();
+    let mut h = m.to_vec();
+    let one = g.int(1);
+    let mut inverse = vec![one; n];
+    for k in (0..n).rev() {
+        inverse[k] = g.div(one, h[k * n + k]);
+        let mut i = parent[k];
+        while let Some(ii) = i {
+            let a = g.mul([h[k * n + ii], inverse[k]]);
+            let mut j = Some(ii);
+            while let Some(jj) = j {
+                let product = g.mul([a, h[k * n + jj]]);
+                let minus = g.neg(product);
+                h[ii * n + jj] = g.add([h[ii * n + jj], minus]);
+                j = parent[jj];
+            }
+            h[k * n + ii] = a;
+            i = parent[ii];
+        }
+    }
+    let mut x = b.to_vec();
+    let subtract = |g: &mut Graph, x: &mut [NodeId], target: usize, l: NodeId, by: usize| {
+        let product = g.mul([l, x[by]]);
+        let minus = g.neg(product);
+        x[target] = g.add([x[target], minus]);
+    };
+    for i in (0..n).rev() {
+        let mut j = parent[i];
+        while let Some(jj) = j {
+            subtract(g, &mut x, jj, h[i * n + jj], i);
+            j = parent[jj];
+        }
+    }
+    for i in 0..n {
+        x[i] = g.mul([x[i], inverse[i]]);
+    }
+    for i in 0..n {
+        let mut j = parent[i];
+        while let Some(jj) = j {
+            subtract(g, &mut x, i, h[i * n + jj], jj);
+            j = parent[jj];
+        }
+    }
+    x
 }
 
 /// The free base's six unit twists, in the order of its speeds: `v_x, v_y, v_z, ω_x, ω_y, ω_z`.
