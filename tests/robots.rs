@@ -211,3 +211,53 @@ fn the_recursive_form_matches_pinocchio() {
         }
     }
 }
+
+/// `Import::symbolic_inertia`: each massive link's ten inertial parameters stay named, and with
+/// the file's values (`Import::inertial_parameters`) the dynamics are Pinocchio's again (same
+/// bound and reasons as above: two formulations in `f64`). The panda's fingers and hand are
+/// welded links, so this also checks that the parameters are carried into their bodies.
+#[test]
+fn named_inertial_parameters_give_pinocchio_s_dynamics() {
+    use kane_codegen::{Accelerations, VarKind};
+    let options = kane_sym::generate::Options {
+        joint_space: kane_sym::JointSpace { mass_matrix: true, inverse_dynamics: true, ..Default::default() },
+        ..Default::default()
+    };
+    let file = format!("{}/../robots/urdf/panda.urdf", env!("CARGO_MANIFEST_DIR"));
+    let mut import = kane_sym::urdf::Import::new();
+    import.symbolic_inertia(true);
+    let derived = import.derive_file(&file, &options).expect("derives");
+    let eqs = derived.equations();
+    let values = import.inertial_parameters(&file).expect("the file's values");
+    let names: Vec<&str> = values.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(eqs.parameters, names, "the parameters are named in the order their values come");
+    assert_eq!(names.len() % 10, 0);
+    assert!(names.contains(&"panda_link7_mcz") && names.contains(&"panda_hand_izz"), "{names:?}");
+    let f = fixture("panda");
+    let mut worst = Worst { robot: "panda, named inertia", worst: vec![] };
+    let output = |name: &str| eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("{name}"));
+    for (k, s) in f["states"].as_array().unwrap().iter().enumerate().take(20) {
+        let take = |key: &str| -> Vec<f64> { s[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
+        let (q, u, a, tau) = (take("q"), take("v"), take("a"), take("tau"));
+        let value = |v: kane_codegen::Var| match v.kind {
+            VarKind::Coordinate => q[v.index],
+            VarKind::Speed => u[v.index],
+            VarKind::Acceleration => a[v.index],
+            VarKind::Input => tau[v.index],
+            VarKind::Parameter => values[v.index].1,
+            _ => 0.0,
+        };
+        worst.check(
+            "inverse_dynamics vs rnea",
+            k,
+            &eqs.graph.eval(&output("inverse_dynamics").entries, &value),
+            &take("rnea"),
+        );
+        worst.check("mass_matrix vs crba", k, &eqs.graph.eval(&output("mass_matrix").entries, &value), &take("crba"));
+        let Accelerations::Explicit(u_dot) = &eqs.u_dot else { panic!("u' is the tree's factorization") };
+        worst.check("u_dot vs aba", k, &eqs.graph.eval(u_dot, &value), &take("aba"));
+    }
+    // The dense form has no named inertia: refused by name, not ignored.
+    let err = import.file(&file).unwrap_err().to_string();
+    assert!(err.contains("symbolic inertia") && err.contains("derive_file"), "{err}");
+}

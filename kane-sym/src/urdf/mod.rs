@@ -69,6 +69,7 @@ use symbolica::atom::{Atom, AtomCore};
 pub struct Import {
     damping: bool,
     floating: bool,
+    symbolic_inertia: bool,
     name: Option<String>,
 }
 
@@ -90,6 +91,35 @@ impl Import {
     pub fn floating_base(&mut self, on: bool) -> &mut Self {
         self.floating = on;
         self
+    }
+
+    /// Keep each moving massive link's inertial element as ten named parameters instead of folding
+    /// the file's numbers in (identification, what-if studies). They are the parameters the
+    /// dynamics are linear in: `<link>_m`, the first moment `<link>_mcx`, `_mcy`, `_mcz`
+    /// (mass times the centre of mass, in the link's axes, kg m) and the inertia about the
+    /// link's origin in its axes, `<link>_ixx`, `_ixy`, `_ixz`, `_iyy`, `_iyz`, `_izz`
+    /// (kg m²). [`Import::inertial_parameters`] gives the file's values in the same order.
+    /// The recursive form only ([`Import::derive_file`]); [`Import::file`] refuses it.
+    pub fn symbolic_inertia(&mut self, on: bool) -> &mut Self {
+        self.symbolic_inertia = on;
+        self
+    }
+
+    /// The file's values of the parameters [`Import::symbolic_inertia`] names, in order, as
+    /// the shortest `f64` of each exact value.
+    pub fn inertial_parameters(&self, path: impl AsRef<Path>) -> Result<Vec<(String, f64)>> {
+        let path = path.as_ref();
+        let xml = std::fs::read_to_string(path).map_err(|e| KaneError::Io {
+            path: path.to_path_buf(),
+            action: "reading",
+            source: std::sync::Arc::new(e),
+        })?;
+        let source = path.display().to_string();
+        let reader = Reader { source: &source };
+        let description = reader.description(&xml)?;
+        let tree = Tree::of(&reader, &description)?;
+        let builder = Builder { reader: &reader, description: &description, tree: &tree, damping: self.damping };
+        builder.inertial_parameters(self.floating)
     }
 
     /// Name the model (the generated module) `name` instead of after the robot.
@@ -155,13 +185,24 @@ impl Import {
         let tree = Tree::of(&reader, &description)?;
         let name = self.name.clone().unwrap_or_else(|| module_name(&description.name));
         let builder = Builder { reader: &reader, description: &description, tree: &tree, damping: self.damping };
-        let equations =
-            builder.recursive(&name, options.joint_space, options.energy, options.linearization, self.floating)?;
+        let equations = builder.recursive(
+            &name,
+            options.joint_space,
+            options.energy,
+            options.linearization,
+            self.floating,
+            self.symbolic_inertia,
+        )?;
         Ok(crate::generate::Derived::of(equations, t0.elapsed().as_secs_f64()))
     }
 
     /// Read the robot in `xml`; errors name `source_name` as the file.
     pub fn text(&self, source_name: &str, xml: &str) -> Result<System> {
+        if self.symbolic_inertia {
+            return Err(KaneError::Unsupported {
+                what: format!("symbolic inertia of `{source_name}`: it is in the recursive form (Import::derive_file)"),
+            });
+        }
         let reader = Reader { source: source_name };
         let description = reader.description(xml)?;
         let tree = Tree::of(&reader, &description)?;

@@ -60,6 +60,9 @@ struct Bodies {
     mass: Vec<MassProperties>,
     /// Every link in the frames' order (root, then depth-first): its body and its pose in it.
     links: Vec<(String, usize, Matrix, [Atom; 3])>,
+    /// Every massive link that moves, its own mass properties (in its axes), by index into
+    /// `links`: the unmerged inertial elements, for named inertial parameters.
+    link_masses: Vec<(usize, MassProperties)>,
 }
 
 /// What the recursion knows of each joint and body, in the bodies' own axes.
@@ -102,15 +105,37 @@ impl Builder<'_> {
         }
         let mut mass = vec![MassProperties::none(); joints.len() + 1];
         let links = std::iter::once(self.tree.root).chain(self.tree.order.iter().map(|&j| d.joints[j].child));
-        let mut placed = Vec::new();
+        let (mut placed, mut link_masses) = (Vec::new(), Vec::new());
         for l in links {
             let (body, r, p) = at[l].clone().expect("every link is placed");
             if let Some(inertial) = &d.links[l].inertial {
-                mass[body] = mass[body].merged(&MassProperties::of(inertial).moved(&r, &p));
+                let own = MassProperties::of(inertial);
+                mass[body] = mass[body].merged(&own.moved(&r, &p));
+                // The ground's links do not move: their parameters would change nothing.
+                if !own.mass.is_zero() && (body > 0 || floating) {
+                    link_masses.push((placed.len(), own));
+                }
             }
             placed.push((d.links[l].name.clone(), body, r, p));
         }
-        Ok(Bodies { floating, joints, mass, links: placed })
+        Ok(Bodies { floating, joints, mass, links: placed, link_masses })
+    }
+
+    /// The file's values of [`parameter_names`], in order.
+    pub(super) fn inertial_parameters(&self, floating: bool) -> Result<Vec<(String, f64)>> {
+        let bodies = self.bodies(floating)?;
+        let names = parameter_names(&bodies);
+        let values = bodies.link_masses.iter().flat_map(|(_, props)| {
+            let (m, moment, about) = about_origin(props);
+            let [[xx, xy, xz], [_, yy, yz], [_, _, zz]] = about;
+            [m, moment[0].clone(), moment[1].clone(), moment[2].clone(), xx, xy, xz, yy, yz, zz]
+        });
+        let (mut g, mut out) = (Graph::new(), Vec::with_capacity(names.len()));
+        for (name, value) in names.into_iter().zip(values) {
+            let id = constant(&mut g, &value)?;
+            out.push((name, g.eval(&[id], &|_| 0.0)[0]));
+        }
+        Ok(out)
     }
 
     /// The robot's joint-space functions (those `wanted`), `u'` and, on request, the
@@ -122,6 +147,7 @@ impl Builder<'_> {
         energy: bool,
         linearization: bool,
         floating: bool,
+        symbolic_inertia: bool,
     ) -> Result<Equations> {
         self.check_inertials()?;
         self.check_moves_mass()?;
@@ -134,7 +160,8 @@ impl Builder<'_> {
             ));
         }
         let mut g = Graph::new();
-        let vars = declare(&mut g, &bodies);
+        let parameters = if symbolic_inertia { parameter_names(&bodies) } else { vec![] };
+        let vars = declare(&mut g, &bodies, &parameters);
         let kin = local(&mut g, &bodies, &vars)?;
         let n = vars.u.len();
         let zero = vec![g.int(0); n];
@@ -174,7 +201,7 @@ impl Builder<'_> {
             coordinates: vars.coordinates,
             n_independent: n,
             speeds: vars.speeds,
-            parameters: vec![],
+            parameters,
             inputs: vars.inputs,
             graph: g,
             q_dot,
@@ -205,13 +232,22 @@ struct Vars {
     u: Vec<NodeId>,
     u_dot: Vec<NodeId>,
     w: Vec<NodeId>,
+    parameters: Vec<NodeId>,
 }
 
 /// The free base's coordinates, speeds and inputs (the dense form's names), then each joint's.
-fn declare(g: &mut Graph, bodies: &Bodies) -> Vars {
+fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String]) -> Vars {
     g.name_var(Var { kind: VarKind::Time, index: 0 }, "t");
-    let mut vars =
-        Vars { coordinates: vec![], speeds: vec![], inputs: vec![], q: vec![], u: vec![], u_dot: vec![], w: vec![] };
+    let mut vars = Vars {
+        coordinates: vec![],
+        speeds: vec![],
+        inputs: vec![],
+        q: vec![],
+        u: vec![],
+        u_dot: vec![],
+        w: vec![],
+        parameters: vec![],
+    };
     let named = |g: &mut Graph, kind: VarKind, index: usize, name: &str| {
         let v = Var { kind, index };
         g.name_var(v, name);
@@ -231,6 +267,9 @@ fn declare(g: &mut Graph, bodies: &Bodies) -> Vars {
     for (i, c) in coordinates.into_iter().enumerate() {
         vars.q.push(named(g, VarKind::Coordinate, i, &c));
         vars.coordinates.push(c);
+    }
+    for (i, p) in parameters.iter().enumerate() {
+        vars.parameters.push(named(g, VarKind::Parameter, i, p));
     }
     for (k, (speed, input)) in speeds.into_iter().enumerate() {
         vars.u.push(named(g, VarKind::Speed, k, &speed));
@@ -388,16 +427,23 @@ fn local(g: &mut Graph, bodies: &Bodies, vars: &Vars) -> Result<Local> {
         local.offset.push(offset);
         local.subspace.push(subspace);
     }
-    for (b, props) in bodies.mass.iter().enumerate() {
-        let moving = (b > 0 || bodies.floating) && !props.mass.is_zero();
-        local.inertia.push(if moving { Some(body_inertia(g, props)?) } else { None });
+    if vars.parameters.is_empty() {
+        for (b, props) in bodies.mass.iter().enumerate() {
+            let moving = (b > 0 || bodies.floating) && !props.mass.is_zero();
+            local.inertia.push(if moving { Some(body_inertia(g, props)?) } else { None });
+        }
+    } else {
+        local.inertia = named_inertias(g, bodies, &vars.parameters)?;
+        if !bodies.floating {
+            local.inertia[0] = None;
+        }
     }
     Ok(local)
 }
 
-/// A body's inertia about its origin in its axes, exactly: `h = m c`,
-/// `I_O = I_c + m (|c|^2 1 - c c^T)`.
-fn body_inertia(g: &mut Graph, props: &MassProperties) -> Result<Inertia> {
+/// Mass, first moment `h = m c` and the inertia about the origin `I_O = I_c + m (|c|^2 1 -
+/// c c^T)` of `props`, exactly.
+fn about_origin(props: &MassProperties) -> (Atom, [Atom; 3], Matrix) {
     let (m, c) = (&props.mass, &props.center);
     let c2 = (&c[0] * &c[0] + &c[1] * &c[1] + &c[2] * &c[2]).expand();
     let about: Matrix = std::array::from_fn(|i| {
@@ -406,8 +452,39 @@ fn body_inertia(g: &mut Graph, props: &MassProperties) -> Result<Inertia> {
             (&props.inertia[i][k] + m * &shift).expand()
         })
     });
-    let moment = c.clone().map(|x| (m * &x).expand());
-    Ok(Inertia { mass: constant(g, m)?, moment: vector(g, &moment)?, about_origin: matrix(g, &about)? })
+    (m.clone(), c.clone().map(|x| (m * &x).expand()), about)
+}
+
+/// A body's inertia about its origin in its axes, the file's numbers folded in.
+fn body_inertia(g: &mut Graph, props: &MassProperties) -> Result<Inertia> {
+    let (m, moment, about) = about_origin(props);
+    Ok(Inertia { mass: constant(g, &m)?, moment: vector(g, &moment)?, about_origin: matrix(g, &about)? })
+}
+
+/// The ten inertial parameters of every massive link that moves, in the frames' order.
+fn parameter_names(bodies: &Bodies) -> Vec<String> {
+    let suffixes = ["m", "mcx", "mcy", "mcz", "ixx", "ixy", "ixz", "iyy", "iyz", "izz"];
+    let links = bodies.link_masses.iter().map(|(l, _)| valid_name(&bodies.links[*l].0));
+    links.flat_map(|link| suffixes.map(|x| format!("{link}_{x}"))).collect()
+}
+
+/// Every body's inertia over the named parameters: each massive link's ten, carried from its
+/// axes into its body's and summed.
+fn named_inertias(g: &mut Graph, bodies: &Bodies, parameters: &[NodeId]) -> Result<Vec<Option<Inertia>>> {
+    let mut out: Vec<Option<Inertia>> = vec![None; bodies.mass.len()];
+    for (k, (l, _)) in bodies.link_masses.iter().enumerate() {
+        let p = &parameters[10 * k..10 * k + 10];
+        let about = [[p[4], p[5], p[6]], [p[5], p[7], p[8]], [p[6], p[8], p[9]]];
+        let own = Inertia { mass: p[0], moment: [p[1], p[2], p[3]], about_origin: about };
+        let (_, body, r, offset) = &bodies.links[*l];
+        let (r, offset) = (matrix(g, r)?, vector(g, offset)?);
+        let moved = own.to_parent(g, &r, &offset);
+        out[*body] = Some(match out[*body] {
+            Some(sum) => sum.add(g, &moved),
+            None => moved,
+        });
+    }
+    Ok(out)
 }
 
 /// Every body's axes and origin in the world (the root's are the world's).
