@@ -25,6 +25,26 @@ fn vector<const N: usize>(v: &Value) -> [f64; N] {
     xs.try_into().expect("length")
 }
 
+/// The numbers of fixture state `s` under `key`.
+fn numbers(s: &Value, key: &str) -> Vec<f64> {
+    s[key].as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
+}
+
+/// Each variable's value at fixture state `s` (`q`, `v`, `a`, `tau`), the parameters from
+/// `parameters`: what the derived graphs are evaluated at.
+fn at_state(s: &Value, parameters: Vec<f64>) -> impl Fn(kane_codegen::Var) -> f64 {
+    use kane_codegen::VarKind;
+    let (q, u, a, tau) = (numbers(s, "q"), numbers(s, "v"), numbers(s, "a"), numbers(s, "tau"));
+    move |v| match v.kind {
+        VarKind::Coordinate => q[v.index],
+        VarKind::Speed => u[v.index],
+        VarKind::Acceleration => a[v.index],
+        VarKind::Input => tau[v.index],
+        VarKind::Parameter => parameters[v.index],
+        VarKind::Time | VarKind::Correction => 0.0,
+    }
+}
+
 /// `|x - reference| / |reference|` in the Euclidean norm (absolute when the reference is 0).
 fn relative(x: &[f64], reference: &[f64]) -> f64 {
     let diff = x.iter().zip(reference).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
@@ -163,7 +183,7 @@ fn the_floating_base_quaternion_is_kept_unit() {
 /// same reasons: the two sides are two formulations in `f64`.
 #[test]
 fn the_recursive_form_matches_pinocchio() {
-    use kane_codegen::{Accelerations, VarKind};
+    use kane_codegen::Accelerations;
     let options = kane_sym::generate::Options { joint_space: kane_sym::JointSpace::all(), ..Default::default() };
     for (robot, urdf, floating) in [
         ("panda", "panda", false),
@@ -181,16 +201,8 @@ fn the_recursive_form_matches_pinocchio() {
         let mut worst = Worst { robot, worst: vec![] };
         let output = |name: &str| eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("{name}"));
         for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
-            let take =
-                |key: &str| -> Vec<f64> { s[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
-            let (q, u, a, tau) = (take("q"), take("v"), take("a"), take("tau"));
-            let value = |v: kane_codegen::Var| match v.kind {
-                VarKind::Coordinate => q[v.index],
-                VarKind::Speed => u[v.index],
-                VarKind::Acceleration => a[v.index],
-                VarKind::Input => tau[v.index],
-                _ => 0.0,
-            };
+            let take = |key: &str| numbers(s, key);
+            let value = at_state(s, vec![]);
             for (name, key, label) in [
                 ("inverse_dynamics", "rnea", "inverse_dynamics vs rnea"),
                 ("mass_matrix", "crba", "mass_matrix vs crba"),
@@ -218,7 +230,7 @@ fn the_recursive_form_matches_pinocchio() {
 /// welded links, so this also checks that the parameters are carried into their bodies.
 #[test]
 fn named_inertial_parameters_give_pinocchio_s_dynamics() {
-    use kane_codegen::{Accelerations, VarKind};
+    use kane_codegen::Accelerations;
     let options = kane_sym::generate::Options {
         joint_space: kane_sym::JointSpace { mass_matrix: true, inverse_dynamics: true, ..Default::default() },
         ..Default::default()
@@ -237,16 +249,8 @@ fn named_inertial_parameters_give_pinocchio_s_dynamics() {
     let mut worst = Worst { robot: "panda, named inertia", worst: vec![] };
     let output = |name: &str| eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("{name}"));
     for (k, s) in f["states"].as_array().unwrap().iter().enumerate().take(20) {
-        let take = |key: &str| -> Vec<f64> { s[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
-        let (q, u, a, tau) = (take("q"), take("v"), take("a"), take("tau"));
-        let value = |v: kane_codegen::Var| match v.kind {
-            VarKind::Coordinate => q[v.index],
-            VarKind::Speed => u[v.index],
-            VarKind::Acceleration => a[v.index],
-            VarKind::Input => tau[v.index],
-            VarKind::Parameter => values[v.index].1,
-            _ => 0.0,
-        };
+        let take = |key: &str| numbers(s, key);
+        let value = at_state(s, values.iter().map(|(_, x)| *x).collect());
         worst.check(
             "inverse_dynamics vs rnea",
             k,

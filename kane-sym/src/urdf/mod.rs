@@ -108,13 +108,7 @@ impl Import {
     /// The file's values of the parameters [`Import::symbolic_inertia`] names, in order, as
     /// the shortest `f64` of each exact value.
     pub fn inertial_parameters(&self, path: impl AsRef<Path>) -> Result<Vec<(String, f64)>> {
-        let path = path.as_ref();
-        let xml = std::fs::read_to_string(path).map_err(|e| KaneError::Io {
-            path: path.to_path_buf(),
-            action: "reading",
-            source: std::sync::Arc::new(e),
-        })?;
-        let source = path.display().to_string();
+        let (source, xml) = read(path.as_ref())?;
         let reader = Reader { source: &source };
         let description = reader.description(&xml)?;
         let tree = Tree::of(&reader, &description)?;
@@ -130,13 +124,8 @@ impl Import {
 
     /// Read the robot in the URDF file at `path`.
     pub fn file(&self, path: impl AsRef<Path>) -> Result<System> {
-        let path = path.as_ref();
-        let xml = std::fs::read_to_string(path).map_err(|e| KaneError::Io {
-            path: path.to_path_buf(),
-            action: "reading",
-            source: std::sync::Arc::new(e),
-        })?;
-        self.text(&path.display().to_string(), &xml)
+        let (source, xml) = read(path.as_ref())?;
+        self.text(&source, &xml)
     }
 
     /// Derive the robot in the URDF file at `path` in the recursive form: Kane's equations
@@ -158,13 +147,8 @@ impl Import {
         path: impl AsRef<Path>,
         options: &crate::generate::Options,
     ) -> Result<crate::generate::Derived> {
-        let path = path.as_ref();
-        let xml = std::fs::read_to_string(path).map_err(|e| KaneError::Io {
-            path: path.to_path_buf(),
-            action: "reading",
-            source: std::sync::Arc::new(e),
-        })?;
-        self.derive_text(&path.display().to_string(), &xml, options)
+        let (source, xml) = read(path.as_ref())?;
+        self.derive_text(&source, &xml, options)
     }
 
     /// [`Import::derive_file`] for the robot in `xml`; errors name `source_name` as the file.
@@ -213,6 +197,16 @@ impl Import {
         let builder = Builder { reader: &reader, description: &description, tree: &tree, damping: self.damping };
         builder.system(&name, self.floating)
     }
+}
+
+/// The text of the URDF file at `path`, and the name its errors give it.
+fn read(path: &Path) -> Result<(String, String)> {
+    let xml = std::fs::read_to_string(path).map_err(|e| KaneError::Io {
+        path: path.to_path_buf(),
+        action: "reading",
+        source: std::sync::Arc::new(e),
+    })?;
+    Ok((path.display().to_string(), xml))
 }
 
 /// A free-floating base: its frame and origin, and the wrench inputs that act on it.
