@@ -227,7 +227,7 @@ impl Graph {
     /// A rational constant (rounded to `f64` when its numerator or denominator is beyond 64
     /// bits, where no literal holds it exactly anyway).
     pub fn num(&mut self, r: Rational) -> NodeId {
-        if r.to_float(Precision::F64).is_err() {
+        if !literal_fits(r) {
             return self.rounded(r);
         }
         self.intern(Node::Num(r))
@@ -344,7 +344,7 @@ impl Graph {
         if c.num() == 0 {
             return self.int(0);
         }
-        if c.to_float(Precision::F64).is_err() {
+        if !literal_fits(c) {
             // No literal holds `c` exactly: a rounded factor instead of a coefficient.
             let k = self.rounded(c);
             return self.mul([k, x]);
@@ -507,6 +507,12 @@ fn var_rank(kind: VarKind) -> u8 {
         VarKind::Acceleration => 5,
         VarKind::Correction => 6,
     }
+}
+
+/// Whether `r` prints as a literal: numerator and denominator within 64 bits (a cheap test,
+/// run on every constant; such a value is always within `f64`'s range).
+fn literal_fits(r: Rational) -> bool {
+    r.num().unsigned_abs() <= u128::from(u64::MAX) && r.den().unsigned_abs() <= u128::from(u64::MAX)
 }
 
 /// `r` in `f64`: correctly rounded where `to_float` can, else within two roundings (a

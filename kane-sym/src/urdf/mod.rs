@@ -218,18 +218,27 @@ struct FreeBase {
 }
 
 /// The free-flyer's symbols and kinematics (the module's documentation, "Floating base").
+/// The free base's coordinates (position, then the unit quaternion `x y z w`), speeds (the
+/// origin's velocity, then the angular velocity, both in the base's axes) and inputs (the
+/// force at the origin, then the torque, in the base's axes), in order: one list for the
+/// dense form and the recursive one.
+pub(super) const BASE_COORDINATES: [&str; 7] =
+    ["base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"];
+pub(super) const BASE_SPEEDS: [&str; 6] = ["base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"];
+pub(super) const BASE_INPUTS: [&str; 6] = ["base_fx", "base_fy", "base_fz", "base_mx", "base_my", "base_mz"];
+
 fn free_base(s: &mut System, root: &str) -> Result<FreeBase> {
     fn declare(s: &mut System, list: &[&str], what: fn(&mut System, &str) -> Result<Atom>) -> Result<[Atom; 3]> {
-        let v = list.iter().map(|n| what(s, &format!("base_{n}"))).collect::<Result<Vec<_>>>()?;
+        let v = list.iter().map(|n| what(s, n)).collect::<Result<Vec<_>>>()?;
         Ok([v[0].clone(), v[1].clone(), v[2].clone()])
     }
-    let p = declare(s, &["x", "y", "z"], System::coordinate)?;
-    let [x, y, z] = declare(s, &["qx", "qy", "qz"], System::coordinate)?;
-    let qw = s.coordinate("base_qw")?;
-    let v = declare(s, &["vx", "vy", "vz"], System::speed)?;
-    let w = declare(s, &["wx", "wy", "wz"], System::speed)?;
-    let force = declare(s, &["fx", "fy", "fz"], System::input)?;
-    let torque = declare(s, &["mx", "my", "mz"], System::input)?;
+    let p = declare(s, &BASE_COORDINATES[..3], System::coordinate)?;
+    let [x, y, z] = declare(s, &BASE_COORDINATES[3..6], System::coordinate)?;
+    let qw = s.coordinate(BASE_COORDINATES[6])?;
+    let v = declare(s, &BASE_SPEEDS[..3], System::speed)?;
+    let w = declare(s, &BASE_SPEEDS[3..], System::speed)?;
+    let force = declare(s, &BASE_INPUTS[..3], System::input)?;
+    let torque = declare(s, &BASE_INPUTS[3..], System::input)?;
     let (one, two) = (Atom::num(1), Atom::num(2));
     // R(q): the columns are the base's axes in world coordinates.
     let r = [

@@ -30,10 +30,11 @@
 use super::mass::{MassProperties, Matrix, apply as apply_atoms, rpy_matrix};
 use super::parse::JointKind;
 use super::spatial::{Inertia, M3, Spatial, V3, add3, apply, dot, matmul, scale3};
-use super::{Builder, valid_name};
+use super::{BASE_COORDINATES, BASE_INPUTS, BASE_SPEEDS, Builder, valid_name};
 use crate::error::Result;
 use crate::frame::{identity, matmul as matmul_atoms};
 use crate::joint_space::{JointSpace, Quantity};
+use crate::lower::constant;
 use kane_codegen::{Accelerations, Equations, Func, Graph, NodeId, Output, Var, VarKind};
 use symbolica::atom::{Atom, AtomCore};
 
@@ -173,8 +174,7 @@ impl Builder<'_> {
                 g.add([vars.w[k], minus_bias])
             })
             .collect();
-        let inputs = vars.inputs.clone();
-        let dynamics = crate::joint_space::dynamics(wanted, &vars.speeds, &inputs, |function| {
+        let dynamics = crate::joint_space::dynamics(wanted, &vars.speeds, &vars.inputs, |function| {
             Ok(match function {
                 Quantity::MassMatrix => mass_matrix.clone(),
                 Quantity::Bias => bias.clone(),
@@ -256,9 +256,8 @@ fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String]) -> Vars {
     let mut coordinates: Vec<String> = vec![];
     let mut speeds: Vec<(String, String)> = vec![];
     if bodies.floating {
-        coordinates.extend(["x", "y", "z", "qx", "qy", "qz", "qw"].map(|c| format!("base_{c}")));
-        let base = ["vx", "vy", "vz", "wx", "wy", "wz"].into_iter().zip(["fx", "fy", "fz", "mx", "my", "mz"]);
-        speeds.extend(base.map(|(u, w)| (format!("base_{u}"), format!("base_{w}"))));
+        coordinates.extend(BASE_COORDINATES.map(String::from));
+        speeds.extend(BASE_SPEEDS.into_iter().zip(BASE_INPUTS).map(|(u, w)| (u.to_string(), w.to_string())));
     }
     for j in &bodies.joints {
         coordinates.push(j.name.clone());
@@ -337,11 +336,6 @@ fn q_dot(g: &mut Graph, local: &Local, vars: &Vars) -> Vec<NodeId> {
     }
     out.extend_from_slice(&u[6..]);
     out
-}
-
-/// An exact constant of the file as a node (its `f64` when it is not a small rational).
-fn constant(g: &mut Graph, a: &Atom) -> Result<NodeId> {
-    crate::lower::constant(g, a)
 }
 
 fn vector(g: &mut Graph, v: &[Atom; 3]) -> Result<V3> {
