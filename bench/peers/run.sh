@@ -12,7 +12,7 @@
 # Both print their accelerations too, so compare.py checks all three formulations agree.
 # Writes target/bench-summary/peers.json; then `python3 bench/peers/compare.py` prints the
 # side-by-side table against target/bench-summary/u_dot.json (run `cargo bench -p
-# kane-examples --bench u_dot` first, in the same session).
+# kane-examples --features bench --bench u_dot` first, in the same session).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"

@@ -2,7 +2,7 @@
 //! against the same models without them; and the sweep `pendulum_cart_<n>`, n = 1..40, with
 //! the fitted growth exponent. Writes `target/bench-summary/derive.json` and
 //! `target/bench-summary/derive_sweep.svg`.
-//! `cargo bench -p kane-examples --bench derive`
+//! `cargo bench -p kane-examples --features bench --bench derive`
 
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use kane_sym::generate::{Generated, Options, derive_and_emit};

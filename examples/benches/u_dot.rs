@@ -2,7 +2,7 @@
 //! benchmark-only variant (`models/`: the remaining pendulum chains up to n = 20, the other
 //! inversion of each small model, the benchmark scenes), at a fixed representative state
 //! (constraints satisfied where there are any).
-//! `cargo bench -p kane-examples --bench u_dot`
+//! `cargo bench -p kane-examples --features bench --bench u_dot`
 
 #[rustfmt::skip]
 #[path = "models/mod.rs"]
