@@ -10,6 +10,7 @@
 //! That keeps these tests fast and parallel, and the output a pure function of the IR.
 #![warn(missing_docs)]
 
+mod comment;
 mod derivative;
 mod emit;
 mod equations;
@@ -19,6 +20,7 @@ mod print;
 mod products;
 mod rational;
 
+pub use comment::{comment_text, is_unsafe as is_unsafe_in_comment};
 pub use emit::{Config, EmitError, Emitted, MathBackend, OpCounts, emit, emit_with_counts};
 pub use equations::{Accelerations, Corrected, Equations, Output, Pattern, Reads};
 pub use ir::{Func, Graph, Node, NodeId, Var, VarKind};

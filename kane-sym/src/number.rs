@@ -25,21 +25,33 @@ pub struct Number {
 impl Number {
     /// Parse a decimal: `[+-]digits[.digits][(e|E)[+-]digits]`.
     ///
+    /// The work is bounded on any text: a number of more than [`Number::MAX_TEXT`]
+    /// characters is refused, and so is a nonzero value whose magnitude lies outside
+    /// `1e-400 ..= 1e400` ([`Number::MAX_EXPONENT`]: an `f64` holds 4.9e-324 to 1.8e308, so
+    /// such a value has no `f64` and no physical meaning in a model). More than
+    /// [`Number::MAX_DIGITS`] significant digits are rounded to that many (half to even):
+    /// still 23 digits beyond what an `f64` resolves, so the `f64` of the value is unchanged
+    /// but for a tie within 1e-40 of it.
+    ///
     /// ```
     /// use kane_sym::Number;
     /// assert_eq!(Number::parse("9.80665").unwrap(), Number::parse("980665e-5").unwrap());
     /// assert_eq!(Number::parse("-0.5").unwrap(), Number::from((-1, 2)));
     /// assert!(Number::parse("1.2.3").is_err() && Number::parse("").is_err() && Number::parse("NaN").is_err());
+    /// assert!(Number::parse("1e-1000000").is_err() && Number::parse("1e-320").is_ok());
     /// ```
     pub fn parse(text: &str) -> std::result::Result<Number, &'static str> {
         let t = text.trim();
+        if t.len() > Self::MAX_TEXT {
+            return Err("longer than 1000 characters");
+        }
         let (negative, t) = match t.as_bytes().first() {
             Some(b'-') => (true, &t[1..]),
             Some(b'+') => (false, &t[1..]),
             _ => (false, t),
         };
         let (mantissa, exp) = match t.find(['e', 'E']) {
-            Some(k) => (&t[..k], t[k + 1..].parse::<i32>().map_err(|_| "the exponent is not an integer")?),
+            Some(k) => (&t[..k], exponent(&t[k + 1..])?),
             None => (t, 0),
         };
         let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
@@ -49,9 +61,54 @@ impl Number {
         if !int.bytes().chain(frac.bytes()).all(|b| b.is_ascii_digit()) {
             return Err("not a decimal number (digits, one `.`, an optional exponent)");
         }
-        let frac_len = i32::try_from(frac.len()).map_err(|_| "too many digits")?;
-        let exponent = exp.checked_sub(frac_len).ok_or("the exponent is out of range")?;
-        Ok(Number::decimal(negative, format!("{int}{frac}"), exponent))
+        // |frac| <= MAX_TEXT and |exp| is bounded by `exponent`, so this cannot overflow.
+        let n = Number::decimal(negative, format!("{int}{frac}"), exp - frac.len() as i32);
+        if n.digits != "0" {
+            let magnitude = n.exponent + n.digits.len() as i32 - 1;
+            if magnitude.abs() > Self::MAX_EXPONENT {
+                return Err("the magnitude is outside 1e-400 ..= 1e400 (an f64 holds 4.9e-324 to 1.8e308)");
+            }
+        }
+        Ok(n.rounded(Self::MAX_DIGITS))
+    }
+
+    /// The longest text [`Number::parse`] reads.
+    pub const MAX_TEXT: usize = 1000;
+    /// The largest power of ten of a nonzero value's leading digit that [`Number::parse`]
+    /// accepts, either way.
+    pub const MAX_EXPONENT: i32 = 400;
+    /// The significant digits [`Number::parse`] keeps exactly; more are rounded.
+    pub const MAX_DIGITS: usize = 40;
+
+    /// The value rounded to `keep` significant digits, half to even.
+    fn rounded(self, keep: usize) -> Number {
+        if self.digits.len() <= keep {
+            return self;
+        }
+        let (head, tail) = self.digits.split_at(keep);
+        let mut digits: Vec<u8> = head.bytes().collect();
+        let half = tail.as_bytes()[0].cmp(&b'5').then_with(|| {
+            if tail[1..].bytes().any(|b| b != b'0') { std::cmp::Ordering::Greater } else { std::cmp::Ordering::Equal }
+        });
+        let odd = digits.last().is_some_and(|d| (d - b'0') % 2 == 1);
+        if half.is_gt() || (half.is_eq() && odd) {
+            let mut k = digits.len();
+            loop {
+                if k == 0 {
+                    digits.insert(0, b'1');
+                    break;
+                }
+                k -= 1;
+                if digits[k] == b'9' {
+                    digits[k] = b'0';
+                } else {
+                    digits[k] += 1;
+                    break;
+                }
+            }
+        }
+        let exponent = self.exponent + tail.len() as i32;
+        Number::decimal(self.negative, String::from_utf8(digits).expect("ascii digits"), exponent)
     }
 
     fn decimal(negative: bool, digits: String, exponent: i32) -> Number {
@@ -64,8 +121,10 @@ impl Number {
         Number { negative: negative && digits != "0", digits, exponent, denominator: 1 }
     }
 
-    /// The exact rational as a symbolic constant.
+    /// The exact rational as a symbolic constant. Symbolica's lock is taken first
+    /// ([`crate::allowance`]); if it cannot be, the reason is said once on stderr.
     pub fn to_atom(&self) -> Atom {
+        crate::allowance::acquire_or_warn();
         // The digits in chunks of up to 18, each exact in an i64.
         let mut value = Atom::num(0);
         for chunk in self.digits.as_bytes().chunks(18) {
@@ -76,6 +135,20 @@ impl Number {
         let value = if self.exponent >= 0 { value * scale } else { value / scale };
         let value = value / Atom::num(self.denominator);
         if self.negative { -value } else { value }
+    }
+}
+
+/// A decimal exponent's text, refused beyond what any accepted value needs (the digits may
+/// shift it by at most [`Number::MAX_TEXT`]).
+fn exponent(text: &str) -> std::result::Result<i32, &'static str> {
+    let digits = text.trim_start_matches(['+', '-']);
+    if digits.is_empty() || text.len() - digits.len() > 1 || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return Err("the exponent is not an integer");
+    }
+    let bound = (Number::MAX_EXPONENT as usize + Number::MAX_TEXT) as i32;
+    match text.parse::<i32>() {
+        Ok(e) if e.abs() <= bound => Ok(e),
+        _ => Err("the exponent is beyond ±1400 (no number of up to 1000 characters within 1e-400 ..= 1e400 needs it)"),
     }
 }
 
@@ -194,6 +267,7 @@ impl IntoNumber for &String {
 /// assert!(kane_sym::number(f64::NAN).is_err());
 /// ```
 pub fn number(value: impl IntoNumber) -> Result<Atom> {
+    crate::allowance::acquire()?;
     let n = value.into_number().map_err(|(value, why)| KaneError::BadValue { name: String::new(), value, why })?;
     Ok(n.to_atom())
 }
@@ -224,5 +298,39 @@ mod tests {
         assert!((1, 0).into_number().is_err());
         assert!("1,5".into_number().is_err());
         assert!("e5".into_number().is_err());
+    }
+
+    #[test]
+    fn parsing_is_bounded_and_says_what_it_refuses() {
+        // The limits exactly: 1e400 and 1e-400 pass, one decade beyond does not.
+        assert!(Number::parse("1e400").is_ok() && Number::parse("9.9e-401").is_err());
+        assert!(Number::parse("1e-400").is_ok() && Number::parse("10e400").is_err());
+        // The exponent text is bounded before any work is done with it.
+        let why = Number::parse("1e-1000000").unwrap_err();
+        assert!(why.contains("exponent"), "{why}");
+        assert!(Number::parse("1e99999999999999999999").is_err());
+        // A long text is refused by its length, whatever its digits.
+        let long = format!("0.{}", "1".repeat(Number::MAX_TEXT));
+        assert!(Number::parse(&long).unwrap_err().contains("1000 characters"));
+        // Leading zeros count towards the magnitude, not towards the significant digits.
+        let tiny = format!("0.{}1", "0".repeat(450));
+        assert!(Number::parse(&tiny).is_err());
+    }
+
+    #[test]
+    fn more_than_forty_significant_digits_round_half_to_even() {
+        let forty = "1234567890123456789012345678901234567890";
+        let n = |s: &str| Number::parse(s).unwrap();
+        // Below half: truncated; above half: rounded up; a tie goes to the even digit.
+        assert_eq!(n(&format!("{forty}4")), n(&format!("{forty}0")));
+        assert_eq!(n(&format!("{forty}51")), n("1234567890123456789012345678901234567891e2"));
+        assert_eq!(n(&format!("{forty}5")), n(&format!("{forty}0")));
+        assert_eq!(n("1234567890123456789012345678901234567891.5"), n("1234567890123456789012345678901234567892"));
+        // A carry through nines adds a digit.
+        let nines = "9".repeat(41);
+        assert_eq!(n(&nines), n("1e41"));
+        // The f64 of a rounded value is the f64 of the text.
+        let pi = "3.14159265358979323846264338327950288419716939937510";
+        assert_eq!(n(pi).to_string().parse::<f64>().unwrap(), pi.parse::<f64>().unwrap());
     }
 }

@@ -19,11 +19,12 @@ pub(super) fn lit(n: usize) -> proc_macro2::Literal {
     proc_macro2::Literal::usize_unsuffixed(n)
 }
 
-/// `#[doc = ...]` attributes, one per line of `text`.
+/// `#[doc = ...]` attributes, one per line of `text`, each made safe for a comment
+/// ([`crate::comment_text`]: a doc may name a user's frame or title).
 pub(super) fn docs(text: &str) -> TokenStream {
     let mut ts = TokenStream::new();
     for line in text.lines() {
-        let line = format!(" {line}");
+        let line = format!(" {}", crate::comment_text(line));
         let line = line.trim_end();
         ts.extend(quote!(#[doc = #line]));
     }

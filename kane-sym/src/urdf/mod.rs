@@ -108,6 +108,7 @@ impl Import {
     /// The file's values of the parameters [`Import::symbolic_inertia`] names, in order, as
     /// the shortest `f64` of each exact value.
     pub fn inertial_parameters(&self, path: impl AsRef<Path>) -> Result<Vec<(String, f64)>> {
+        crate::allowance::acquire()?;
         let (source, xml) = read(path.as_ref())?;
         let reader = Reader { source: &source };
         let description = reader.description(&xml)?;
@@ -124,6 +125,7 @@ impl Import {
 
     /// Read the robot in the URDF file at `path`.
     pub fn file(&self, path: impl AsRef<Path>) -> Result<System> {
+        crate::allowance::acquire()?;
         let (source, xml) = read(path.as_ref())?;
         self.text(&source, &xml)
     }
@@ -147,6 +149,7 @@ impl Import {
         path: impl AsRef<Path>,
         options: &crate::generate::Options,
     ) -> Result<crate::generate::Derived> {
+        crate::allowance::acquire()?;
         let (source, xml) = read(path.as_ref())?;
         self.derive_text(&source, &xml, options)
     }
@@ -158,6 +161,7 @@ impl Import {
         xml: &str,
         options: &crate::generate::Options,
     ) -> Result<crate::generate::Derived> {
+        crate::allowance::acquire()?;
         let t0 = std::time::Instant::now();
         let refuse =
             |what: &str| Err(KaneError::Unsupported { what: format!("the recursive form of `{source_name}`: {what}") });
@@ -182,6 +186,7 @@ impl Import {
 
     /// Read the robot in `xml`; errors name `source_name` as the file.
     pub fn text(&self, source_name: &str, xml: &str) -> Result<System> {
+        crate::allowance::acquire()?;
         if self.symbolic_inertia {
             return Err(KaneError::Unsupported {
                 what: format!("symbolic inertia of `{source_name}`: it is in the recursive form (Import::derive_file)"),
