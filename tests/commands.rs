@@ -300,3 +300,114 @@ fn cart_pole_lqr_recovers_the_upright() {
     assert!(dir.join("cart_pole_lqr.svg").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+// Failing cleanly on the environment: a closed stdout, a full disk, and sizes or steps that
+// cannot be run end the commands with one line and an exit code of `kane_examples::exit`,
+// never a panic or an allocation abort.
+
+/// Run `bin` with `args` and `stdin`, its stdout being `stdout`; stdin is written and closed
+/// only after the spawn, and the commands read all of it before they write anything.
+fn run_to(bin: &str, args: &[&str], stdin: &str, stdout: Stdio) -> Output {
+    let mut child =
+        Command::new(bin).args(args).stdin(Stdio::piped()).stdout(stdout).stderr(Stdio::piped()).spawn().unwrap();
+    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+/// Run `bin` with its stdout a pipe whose reader has gone: the read end is dropped before
+/// stdin is written, so every write the command makes fails with `EPIPE`.
+fn with_closed_stdout(bin: &str, args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(bin)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+/// A status code as `ExitStatus::code` gives it.
+fn exit_code(code: u8) -> Option<i32> {
+    Some(i32::from(code))
+}
+
+const SIM_SLEIGH: &[&str] = &["chaplygin_sleigh", "--method", "dopri5", "--samples", "31"];
+
+#[test]
+fn a_closed_stdout_ends_the_commands_quietly_with_the_broken_pipe_code() {
+    for (bin, args, input) in [
+        (env!("CARGO_BIN_EXE_kane-eval"), &["paper_ex3"][..], EX3_CASE),
+        (env!("CARGO_BIN_EXE_kane-sim"), SIM_SLEIGH, SLEIGH_START),
+    ] {
+        let out = with_closed_stdout(bin, args, input);
+        let err = String::from_utf8_lossy(&out.stderr);
+        // A panic would exit 101 with "failed printing to stdout"; a SIGPIPE death has no code.
+        assert_eq!(out.status.code(), exit_code(kane_examples::exit::BROKEN_PIPE), "{bin}: {err}");
+        assert!(err.is_empty(), "{bin}: nothing on stderr for a reader that left, got `{err}`");
+    }
+}
+
+#[test]
+fn a_full_disk_is_one_line_and_the_output_code() {
+    for (bin, name, args, input) in [
+        (env!("CARGO_BIN_EXE_kane-eval"), "kane-eval", &["paper_ex3"][..], EX3_CASE),
+        (env!("CARGO_BIN_EXE_kane-eval"), "kane-eval", &["--list"][..], ""),
+        (env!("CARGO_BIN_EXE_kane-sim"), "kane-sim", SIM_SLEIGH, SLEIGH_START),
+    ] {
+        // Every write to /dev/full fails with ENOSPC, as on a full disk.
+        let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+        let out = run_to(bin, args, input, Stdio::from(full));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), exit_code(kane_examples::exit::OUTPUT), "{args:?}: {err}");
+        assert_eq!(err, format!("{name}: writing the output: No space left on device\n"), "{args:?}");
+    }
+}
+
+#[test]
+fn sim_refuses_sizes_and_steps_it_cannot_run_before_running() {
+    let cases: &[(&[&str], &str)] = &[
+        // usize::MAX samples: refused by arithmetic, where allocating would abort the process.
+        (&["--method", "dopri5", "--samples", "18446744073709551615"], "more than the bound of 1073741824"),
+        // 1e8 samples of the sleigh: tens of GB of record (over 200 bytes a sample), past 1 GiB.
+        (&["--method", "dopri5", "--samples", "100000000"], "--samples 100000000: recording"),
+        // At t = 3 f64 resolves steps above 6.7e-16: 1e-17 would leave the state frozen.
+        (&["--method", "rk4", "--dt", "1e-17"], "--dt: the RK4 step 1e-17 cannot advance time at t = 3"),
+        // 3 s at 1e-9 is 3e9 steps, thirty times the bound.
+        (&["--method", "rk4", "--dt", "1e-9"], "needs 3.000e9 steps from t = 0, more than the bound of 100000000"),
+    ];
+    for (args, msg) in cases {
+        let out = sim(&[&["chaplygin_sleigh"], *args].concat(), SLEIGH_START);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), exit_code(kane_examples::exit::INPUT), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}: stdout must be empty");
+        assert!(err.contains(msg) && err.lines().count() == 1, "{args:?}: stderr `{err}` lacks `{msg}`");
+    }
+}
+
+#[test]
+fn usage_errors_have_their_code_and_help_lists_the_codes() {
+    for (out, what) in [
+        (eval(&[], ""), "kane-eval with no model"),
+        (eval(&["--time", "many", "paper_ex3"], EX3_CASE), "kane-eval --time many"),
+        (sim(&["chaplygin_sleigh", "--method", "dopri5", "--bogus"], SLEIGH_START), "kane-sim --bogus"),
+        (sim(&["no_such_model", "--method", "dopri5"], SLEIGH_START), "kane-sim no_such_model"),
+    ] {
+        assert_eq!(
+            out.status.code(),
+            exit_code(kane_examples::exit::USAGE),
+            "{what}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    for out in [eval(&["--help"], ""), sim(&["--help"], "")] {
+        assert!(out.status.success());
+        let help = String::from_utf8_lossy(&out.stdout);
+        assert!(help.starts_with("usage: ") && help.contains(kane_examples::exit::CODES_HELP), "{help}");
+    }
+    // `--quiet` is accepted; with stderr not a terminal there is no progress to silence.
+    let quiet = sim(&[SIM_SLEIGH, &["--quiet"]].concat(), SLEIGH_START);
+    assert!(quiet.status.success() && quiet.stderr.is_empty(), "{}", String::from_utf8_lossy(&quiet.stderr));
+}

@@ -10,20 +10,13 @@ pub fn workspace_root() -> std::path::PathBuf {
 
 pub mod bicycle;
 pub mod eval;
+pub mod exit;
 pub mod plot;
 pub mod scenarios;
 
 /// Run a command's `run`: its output on stdout and exit 0, or `<name>: <error>` on stderr, a
-/// non-zero exit and nothing on stdout (the contract of kane-eval and kane-sim).
+/// non-zero exit and nothing on stdout (the contract of kane-eval and kane-sim). A failed
+/// write to stdout is reported too, with the exit codes of [`exit`] (never a panic).
 pub fn exit_with(name: &str, result: Result<String, String>) -> std::process::ExitCode {
-    match result {
-        Ok(s) => {
-            print!("{s}");
-            std::process::ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("{name}: {e}");
-            std::process::ExitCode::FAILURE
-        }
-    }
+    exit::print(name, result.map_err(exit::Failure::Input))
 }

@@ -31,6 +31,6 @@ pub use model::{EvalError, Model, Output, Uses};
 #[cfg(feature = "std")]
 pub use partition::Partitioned;
 #[cfg(feature = "std")]
-pub use simulate::{Method, Record, SimError, Simulation, simulate};
+pub use simulate::{MAX_RECORD_BYTES, Method, Record, SimError, Simulation, simulate, simulate_with};
 #[cfg(feature = "std")]
 pub use stabilize::{Stabilization, baumgarte_u_dot, project};

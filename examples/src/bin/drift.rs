@@ -8,9 +8,16 @@
 //!
 //! `cargo run --release -p kane-examples --bin drift [t_end]` (default 100 s); prints a
 //! markdown table and writes `out/drift.json`.
+//!
+//! Exit codes (`kane_examples::exit`): 0 success; 1 a run failed; 2 `t_end` is not a number;
+//! 3 the table or `out/drift.json` could not be written (one line on stderr); 141 stdout was
+//! closed (a broken pipe), quietly.
 
-use kane_examples::scenarios::scenarios;
+use kane_examples::exit::{self, Failure, line};
+use kane_examples::scenarios::{Scenario, scenarios};
 use kane_runtime::{Method, Record, Simulation, Stabilization, simulate};
+use std::io::Write;
+use std::process::ExitCode;
 use std::time::Instant;
 
 fn worst(rows: &[Vec<f64>]) -> f64 {
@@ -27,58 +34,83 @@ fn energy_error(rec: &Record) -> f64 {
     total.iter().fold(0.0f64, |m, e| m.max((e - e0).abs())) / scale
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// The remedies compared, with their labels.
+const REMEDIES: [(&str, Stabilization); 4] = [
+    ("none", Stabilization::None),
+    ("projection", Stabilization::Projection),
+    ("baumgarte 10/s", Stabilization::Baumgarte { alpha: 10.0, beta: 10.0 }),
+    ("baumgarte 40/s", Stabilization::Baumgarte { alpha: 40.0, beta: 40.0 }),
+];
+
+/// One scenario under one remedy to `t_end` (best of 3): its table row on `out`, its JSON.
+fn row(
+    sc: &Scenario,
+    (label, stabilization): (&str, Stabilization),
+    t_end: f64,
+    out: &mut impl Write,
+) -> Result<serde_json::Value, Failure> {
+    let s = Simulation {
+        t_end,
+        samples: 1001,
+        method: Method::Dopri5 { rtol: 1e-8, atol: 1e-10 },
+        stabilization,
+        ..sc.sim.clone()
+    };
+    let mut best = f64::INFINITY;
+    let mut rec = None;
+    for _ in 0..3 {
+        let t = Instant::now();
+        rec = Some(simulate(sc.model.as_ref(), &s, &|_, _| {})?);
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    let rec = rec.expect("three runs");
+    let (rp, rv, de) = (worst(&rec.residual_position), worst(&rec.residual_velocity), energy_error(&rec));
+    let rp_s = if sc.model.n_position_constraints() == 0 { "—".to_string() } else { format!("{rp:.1e}") };
+    let de_s = if sc.model.has_energy() { format!("{de:.1e}") } else { "—".to_string() };
+    line(
+        out,
+        format_args!(
+            "| {} | {label} | {rp_s} | {rv:.1e} | {de_s} | {} | {} | {:.2} ms |",
+            sc.name,
+            rec.rhs_calls,
+            rec.projections,
+            best * 1e3
+        ),
+    )?;
+    Ok(
+        serde_json::json!({"scenario": sc.name, "t_end": t_end, "remedy": label, "worst_position_residual": rp, "worst_velocity_residual": rv,
+        "worst_relative_energy_error": if de.is_nan() { serde_json::Value::Null } else { serde_json::json!(de) }, "rhs_calls": rec.rhs_calls, "projections": rec.projections, "wall_seconds": best}),
+    )
+}
+
+fn run() -> Result<(), Failure> {
     let t_end: f64 = match std::env::args().nth(1) {
-        Some(s) => s.parse().map_err(|_| format!("t_end must be a number of seconds, got `{s}`"))?,
+        Some(s) => s.parse().map_err(|_| Failure::usage(format!("t_end must be a number of seconds, got `{s}`")))?,
         None => 100.0,
     };
-    let remedies = [
-        ("none", Stabilization::None),
-        ("projection", Stabilization::Projection),
-        ("baumgarte 10/s", Stabilization::Baumgarte { alpha: 10.0, beta: 10.0 }),
-        ("baumgarte 40/s", Stabilization::Baumgarte { alpha: 40.0, beta: 40.0 }),
-    ];
-    println!(
-        "| scenario ({t_end} s) | remedy | worst position residual | worst velocity residual | worst relative energy error | rhs calls | projections | wall time |"
-    );
-    println!("|---|---|---|---|---|---|---|---|");
+    let mut out = std::io::stdout().lock();
+    line(
+        &mut out,
+        format_args!(
+            "| scenario ({t_end} s) | remedy | worst position residual | worst velocity residual | worst relative energy error | rhs calls | projections | wall time |"
+        ),
+    )?;
+    line(&mut out, format_args!("|---|---|---|---|---|---|---|---|"))?;
     let mut json = Vec::new();
     for sc in scenarios()? {
-        if !["paper_ex3", "four_bar", "rolling_disc", "sleigh"].contains(&sc.name) {
-            continue;
-        }
-        for (label, stabilization) in remedies {
-            let s = Simulation {
-                t_end,
-                samples: 1001,
-                method: Method::Dopri5 { rtol: 1e-8, atol: 1e-10 },
-                stabilization,
-                ..sc.sim.clone()
-            };
-            let mut best = f64::INFINITY;
-            let mut rec = None;
-            for _ in 0..3 {
-                let t = Instant::now();
-                rec = Some(simulate(sc.model.as_ref(), &s, &|_, _| {})?);
-                best = best.min(t.elapsed().as_secs_f64());
+        if ["paper_ex3", "four_bar", "rolling_disc", "sleigh"].contains(&sc.name) {
+            for remedy in REMEDIES {
+                json.push(row(&sc, remedy, t_end, &mut out)?);
             }
-            let rec = rec.expect("three runs");
-            let (rp, rv, de) = (worst(&rec.residual_position), worst(&rec.residual_velocity), energy_error(&rec));
-            let rp_s = if sc.model.n_position_constraints() == 0 { "—".to_string() } else { format!("{rp:.1e}") };
-            let de_s = if sc.model.has_energy() { format!("{de:.1e}") } else { "—".to_string() };
-            println!(
-                "| {} | {label} | {rp_s} | {rv:.1e} | {de_s} | {} | {} | {:.2} ms |",
-                sc.name,
-                rec.rhs_calls,
-                rec.projections,
-                best * 1e3
-            );
-            json.push(serde_json::json!({"scenario": sc.name, "t_end": t_end, "remedy": label, "worst_position_residual": rp, "worst_velocity_residual": rv,
-                "worst_relative_energy_error": if de.is_nan() { serde_json::Value::Null } else { serde_json::json!(de) }, "rhs_calls": rec.rhs_calls, "projections": rec.projections, "wall_seconds": best}));
         }
     }
-    let out = kane_examples::workspace_root().join("out");
-    std::fs::create_dir_all(&out)?;
-    std::fs::write(out.join("drift.json"), serde_json::to_string_pretty(&json)? + "\n")?;
-    Ok(())
+    let dir = kane_examples::workspace_root().join("out");
+    std::fs::create_dir_all(&dir).map_err(|e| Failure::output_to(&dir, &e))?;
+    let path = dir.join("drift.json");
+    let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())? + "\n";
+    std::fs::write(&path, text).map_err(|e| Failure::output_to(&path, &e))
+}
+
+fn main() -> ExitCode {
+    exit::finish("drift", run())
 }

@@ -18,98 +18,133 @@
 //!
 //! Writes `out/work-precision/<scenario>.json` and `.svg`; prints markdown tables.
 //! `cargo run --release -p kane-examples --bin work-precision [scenario ...]`
+//!
+//! Exit codes (`kane_examples::exit`): 0 success; 1 a scenario or its reference failed; 3 the
+//! tables, a JSON file or a plot could not be written (one line on stderr); 141 stdout was
+//! closed (a broken pipe), quietly.
 
-use kane_examples::scenarios::{decimal_reference, scenarios};
+use kane_examples::exit::{self, Failure, line};
+use kane_examples::scenarios::{Scenario, decimal_reference, scenarios};
 use kane_runtime::{Method, Record, Simulation, simulate};
+use std::io::Write;
+use std::process::ExitCode;
 use std::time::Instant;
 
 fn final_state(rec: &Record) -> Vec<f64> {
     rec.q.last().expect("end").iter().chain(rec.u.last().expect("end")).copied().collect()
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let wanted: Vec<String> = std::env::args().skip(1).collect();
-    let out = kane_examples::workspace_root().join("out/work-precision");
-    std::fs::create_dir_all(&out)?;
-    for sc in scenarios()? {
-        if !wanted.is_empty() && !wanted.iter().any(|w| w == sc.name) {
-            continue;
+/// The reference of `sc`, announced on `out`: `None` when it has an exact solution, else the
+/// independent formulation integrated in decimal arithmetic, else (the bicycle) kane's own
+/// tightest f64 run.
+fn reference(sc: &Scenario, out: &mut impl Write) -> Result<Option<Vec<f64>>, Failure> {
+    let tightest = || -> Result<Vec<f64>, Failure> {
+        let s = Simulation { method: Method::Dopri5 { rtol: 1e-14, atol: 1e-16 }, ..sc.sim.clone() };
+        Ok(final_state(&simulate(sc.model.as_ref(), &s, &|_, _| {})?))
+    };
+    match (&sc.exact, sc.independent) {
+        (Some(_), _) => {
+            line(out, format_args!("\nreference of {}: its exact solution", sc.name))?;
+            Ok(None)
         }
-        // The reference: the exact solution, else the independent formulation integrated in
-        // decimal arithmetic, else (the bicycle) kane's own tightest f64 run.
-        let tightest = || -> Result<Vec<f64>, Box<dyn std::error::Error>> {
-            let s = Simulation { method: Method::Dopri5 { rtol: 1e-14, atol: 1e-16 }, ..sc.sim.clone() };
-            Ok(final_state(&simulate(sc.model.as_ref(), &s, &|_, _| {})?))
-        };
-        let reference: Option<Vec<f64>> = match (&sc.exact, sc.independent) {
-            (Some(_), _) => {
-                println!("\nreference of {}: its exact solution", sc.name);
-                None
-            }
-            (None, Some(_)) => {
-                let r = decimal_reference(&sc)?;
-                let f64_error = tightest()?.iter().zip(&r.state).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-                println!(
+        (None, Some(_)) => {
+            let r = decimal_reference(sc)?;
+            let f64_error = tightest()?.iter().zip(&r.state).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            line(
+                out,
+                format_args!(
                     "\nreference of {}: {}; estimated error {:.1e}; DOPRI5 at rtol 1e-14 in f64 is {f64_error:.1e} from it",
                     sc.name, r.how, r.error_estimate
-                );
-                Some(r.state)
-            }
-            (None, None) => {
-                println!(
+                ),
+            )?;
+            Ok(Some(r.state))
+        }
+        (None, None) => {
+            line(
+                out,
+                format_args!(
                     "\nreference of {}: DOPRI5 at rtol 1e-14, atol 1e-16 in f64 (no independent formulation)",
                     sc.name
-                );
-                Some(tightest()?)
-            }
-        };
-        let error = |rec: &Record| -> f64 {
-            match (&sc.exact, &reference) {
-                (Some(f), _) => f(rec),
-                (None, Some(r)) => final_state(rec).iter().zip(r).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max),
-                (None, None) => unreachable!("a reference exists when there is no exact solution"),
-            }
-        };
-        let mut methods: Vec<(String, Method)> = Vec::new();
-        for dt in [0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001] {
-            methods.push((format!("rk4 dt={dt}"), Method::Rk4 { dt }));
+                ),
+            )?;
+            Ok(Some(tightest()?))
         }
-        for k in 3..=12 {
-            let tol = 10f64.powi(-k);
-            methods.push((format!("dopri5 tol=1e-{k}"), Method::Dopri5 { rtol: tol, atol: tol }));
+    }
+}
+
+/// Every method compared: RK4 over a range of steps, DOPRI5 over tolerances.
+fn methods() -> Vec<(String, Method)> {
+    let mut methods: Vec<(String, Method)> = Vec::new();
+    for dt in [0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001] {
+        methods.push((format!("rk4 dt={dt}"), Method::Rk4 { dt }));
+    }
+    for k in 3..=12 {
+        let tol = 10f64.powi(-k);
+        methods.push((format!("dopri5 tol=1e-{k}"), Method::Dopri5 { rtol: tol, atol: tol }));
+    }
+    methods
+}
+
+/// One scenario's table on `out`, its JSON and its plot in `dir`.
+fn scenario(sc: &Scenario, dir: &std::path::Path, out: &mut impl Write) -> Result<(), Failure> {
+    let reference = reference(sc, out)?;
+    let error = |rec: &Record| -> f64 {
+        match (&sc.exact, &reference) {
+            (Some(f), _) => f(rec),
+            (None, Some(r)) => final_state(rec).iter().zip(r).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max),
+            (None, None) => unreachable!("a reference exists when there is no exact solution"),
         }
-        println!("\n### {}\n\n| method | error | rhs calls | wall time |\n|---|---|---|---|", sc.name);
-        let mut rows = Vec::new();
-        for (name, method) in methods {
-            let s = Simulation { method, ..sc.sim.clone() };
-            let mut best = f64::INFINITY;
-            let mut rec = None;
-            for _ in 0..5 {
-                let t = Instant::now();
-                match simulate(sc.model.as_ref(), &s, &|_, _| {}) {
-                    Ok(r) => rec = Some(r),
-                    Err(e) => {
-                        // A coarse fixed step can leave the motion's domain (a toggle, NaN):
-                        // reported, not plotted.
-                        println!("| {name} | failed: {e} | | |");
-                        break;
-                    }
+    };
+    line(out, format_args!("\n### {}\n\n| method | error | rhs calls | wall time |\n|---|---|---|---|", sc.name))?;
+    let mut rows = Vec::new();
+    for (name, method) in methods() {
+        let s = Simulation { method, ..sc.sim.clone() };
+        let mut best = f64::INFINITY;
+        let mut rec = None;
+        for _ in 0..5 {
+            let t = Instant::now();
+            match simulate(sc.model.as_ref(), &s, &|_, _| {}) {
+                Ok(r) => rec = Some(r),
+                Err(e) => {
+                    // A coarse fixed step can leave the motion's domain (a toggle, NaN):
+                    // reported, not plotted.
+                    line(out, format_args!("| {name} | failed: {e} | | |"))?;
+                    break;
                 }
-                best = best.min(t.elapsed().as_secs_f64());
             }
-            let Some(rec) = rec else { continue };
-            let err = error(&rec).max(1e-17);
-            println!("| {name} | {err:.2e} | {} | {:.1} µs |", rec.rhs_calls, best * 1e6);
-            rows.push((name, err, rec.rhs_calls, best));
+            best = best.min(t.elapsed().as_secs_f64());
         }
-        let json: Vec<_> = rows
-            .iter()
-            .map(|(n, e, c, w)| serde_json::json!({"method": n, "error": e, "rhs_calls": c, "wall_seconds": w}))
-            .collect();
-        std::fs::write(out.join(format!("{}.json", sc.name)), serde_json::to_string_pretty(&json)? + "\n")?;
-        plot(&out.join(format!("{}.svg", sc.name)), sc.title, &rows)?;
+        let Some(rec) = rec else { continue };
+        let err = error(&rec).max(1e-17);
+        line(out, format_args!("| {name} | {err:.2e} | {} | {:.1} µs |", rec.rhs_calls, best * 1e6))?;
+        rows.push((name, err, rec.rhs_calls, best));
+    }
+    let json: Vec<_> = rows
+        .iter()
+        .map(|(n, e, c, w)| serde_json::json!({"method": n, "error": e, "rhs_calls": c, "wall_seconds": w}))
+        .collect();
+    let path = dir.join(format!("{}.json", sc.name));
+    let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())? + "\n";
+    std::fs::write(&path, text).map_err(|e| Failure::output_to(&path, &e))?;
+    let svg = dir.join(format!("{}.svg", sc.name));
+    plot(&svg, sc.title, &rows).map_err(|e| Failure::output_to(&svg, &std::io::Error::other(e.to_string())))
+}
+
+fn run() -> Result<(), Failure> {
+    let wanted: Vec<String> = std::env::args().skip(1).collect();
+    let dir = kane_examples::workspace_root().join("out/work-precision");
+    std::fs::create_dir_all(&dir).map_err(|e| Failure::output_to(&dir, &e))?;
+    let mut out = std::io::stdout().lock();
+    for sc in scenarios()? {
+        if wanted.is_empty() || wanted.iter().any(|w| w == sc.name) {
+            scenario(&sc, &dir, &mut out)?;
+        }
     }
     Ok(())
+}
+
+fn main() -> ExitCode {
+    exit::finish("work-precision", run())
 }
 
 fn plot(

@@ -35,6 +35,19 @@ impl<E, F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>> Rhs for F {
     }
 }
 
+/// The most steps (attempts, for the adaptive method) one integration may take: 10^8, minutes
+/// to hours of work even for a small model. A fixed step that would need more is refused before
+/// the first step, and an adaptive run that reaches it stops with [`StepError::TooManySteps`],
+/// so neither a tiny step nor a collapsing adaptive one can run without end.
+pub const MAX_STEPS: u64 = 100_000_000;
+
+/// Whether a step `dt` can advance time from `t`: it must exceed `f64::EPSILON * max(|t|, 1)`,
+/// the tolerance below which [`Rk4`] treats the rest of an interval as rounding and stops.
+/// (Below about half of that, `t + dt == t` in `f64`.)
+pub fn advances_time(t: f64, dt: f64) -> bool {
+    dt > f64::EPSILON * t.abs().max(1.0)
+}
+
 /// Why an integration stopped early.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StepError<E> {
@@ -44,6 +57,21 @@ pub enum StepError<E> {
     StepTooSmall {
         /// Where.
         t: f64,
+    },
+    /// The fixed step cannot advance time at `t` (see [`advances_time`]).
+    StepBelowResolution {
+        /// Where.
+        t: f64,
+        /// The step.
+        dt: f64,
+    },
+    /// More than [`MAX_STEPS`] steps: needed (a fixed step, refused before the first step) or
+    /// taken (an adaptive one, stopped at `t`).
+    TooManySteps {
+        /// Where the integration stopped (its start, for a fixed step).
+        t: f64,
+        /// The steps needed or taken.
+        steps: f64,
     },
 }
 
