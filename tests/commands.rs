@@ -411,3 +411,233 @@ fn usage_errors_have_their_code_and_help_lists_the_codes() {
     let quiet = sim(&[SIM_SLEIGH, &["--quiet"]].concat(), SLEIGH_START);
     assert!(quiet.status.success() && quiet.stderr.is_empty(), "{}", String::from_utf8_lossy(&quiet.stderr));
 }
+
+// Writes that lose nothing (kane_sym::write): every output of kane-derive is checked before
+// the derivation where its path is known, computed before the first is written, and written
+// as one batch.
+
+/// A fresh, empty scratch directory for one test (not created: `dir` itself is an output).
+fn write_scratch(test: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("kane-writes-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Run `command` to its end, killed (and the test failed) after `minutes`; its stdout and
+/// stderr go to files beside `dir`, so that nothing waits on a pipe. Returns the status,
+/// stdout and stderr. (A run that derives may first wait for another's Symbolica allowance.)
+fn finished(mut command: Command, dir: &std::path::Path, minutes: u64) -> (std::process::ExitStatus, String, String) {
+    let logs = [dir.with_extension("stdout"), dir.with_extension("stderr")];
+    command.stdin(Stdio::null());
+    command.stdout(std::fs::File::create(&logs[0]).unwrap()).stderr(std::fs::File::create(&logs[1]).unwrap());
+    let mut child = command.spawn().unwrap();
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if start.elapsed() > std::time::Duration::from_secs(60 * minutes) {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            panic!("{command:?} did not finish in {minutes} minutes");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    let [stdout, stderr] = logs.map(|log| {
+        let text = std::fs::read_to_string(&log).unwrap();
+        std::fs::remove_file(log).unwrap();
+        text
+    });
+    (status, stdout, stderr)
+}
+
+/// `kane-derive args` (logs beside `dir`), failed after `minutes`.
+fn kane_derive(
+    dir: &std::path::Path,
+    args: &[&std::ffi::OsStr],
+    minutes: u64,
+) -> (std::process::ExitStatus, String, String) {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_kane-derive"));
+    command.args(args);
+    finished(command, dir, minutes)
+}
+
+/// The run failed with exit code 1 (not a signal), before deriving (Symbolica, which prints
+/// its notice on stdout, never ran), saying all of `words` on stderr.
+fn refused_before_deriving(run: &(std::process::ExitStatus, String, String), words: &[&str]) {
+    let (status, stdout, stderr) = run;
+    assert_eq!(status.code(), Some(1), "{status:?}: {stderr}");
+    assert!(stdout.is_empty(), "refused after deriving: stdout {stdout:?}");
+    for w in words {
+        assert!(stderr.contains(w), "stderr does not say `{w}`: {stderr}");
+    }
+}
+
+/// Every `.kane-*` temporary under `dir`, at any depth.
+fn kane_temporaries(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap().map(Result::unwrap) {
+        if entry.file_name().to_string_lossy().starts_with(".kane-") {
+            found.push(entry.path());
+        } else if entry.file_type().unwrap().is_dir() {
+            found.extend(kane_temporaries(&entry.path()));
+        }
+    }
+    found
+}
+
+#[test]
+fn kane_derive_refuses_a_symbolic_link_and_leaves_its_target_untouched() {
+    let dir = write_scratch("symlink");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (target, link) = (dir.join("target.txt"), dir.join("page.md"));
+    std::fs::write(&target, "keep").unwrap();
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let run = kane_derive(&dir, &["paper_ex1".as_ref(), "--markdown".as_ref(), link.as_os_str()], 2);
+    refused_before_deriving(&run, &["page.md", "symbolic link"]);
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep");
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    assert!(kane_temporaries(&dir).is_empty());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn kane_derive_refuses_a_fifo_without_blocking() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = write_scratch("fifo");
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("page.md");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    // Reading or opening the FIFO would wait for a writer for ever: `finished` fails the test
+    // after two minutes.
+    let run = kane_derive(&dir, &["paper_ex1".as_ref(), "--markdown".as_ref(), fifo.as_os_str()], 2);
+    refused_before_deriving(&run, &["page.md", "FIFO"]);
+    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+    assert!(kane_temporaries(&dir).is_empty());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn kane_derive_refuses_a_directory_where_the_module_goes() {
+    let dir = write_scratch("directory");
+    std::fs::create_dir_all(dir.join("paper_ex1.rs")).unwrap();
+    let run = kane_derive(&dir, &["paper_ex1".as_ref(), "--out".as_ref(), dir.as_os_str()], 2);
+    refused_before_deriving(&run, &["paper_ex1.rs", "directory"]);
+    assert!(std::fs::read_dir(dir.join("paper_ex1.rs")).unwrap().next().is_none());
+    assert!(kane_temporaries(&dir).is_empty());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn kane_derive_refuses_a_device_as_markdown() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = write_scratch("device");
+    for device in ["/dev/null", "/dev/full", "/dev/stdout"] {
+        let path = std::path::Path::new(device);
+        if !path.exists() {
+            continue;
+        }
+        // `/dev/stdout` is a link (to the stdout log file here): refused as one, not followed.
+        let kind = if device == "/dev/stdout" { "symbolic link" } else { "character device" };
+        let run = kane_derive(&dir, &["paper_ex1".as_ref(), "--markdown".as_ref(), path.as_os_str()], 2);
+        refused_before_deriving(&run, &[device, kind]);
+    }
+    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+}
+
+#[test]
+fn kane_derive_refuses_a_report_naming_another_output() {
+    let dir = write_scratch("report");
+    let out = dir.join("out");
+    let module = dir.join("out/../out/paper_ex1.rs");
+    let run = kane_derive(
+        &dir,
+        &["paper_ex1".as_ref(), "--out".as_ref(), out.as_os_str(), "--report".as_ref(), module.as_os_str()],
+        2,
+    );
+    refused_before_deriving(&run, &["paper_ex1.rs", "same file"]);
+    let page = dir.join("page.md");
+    let run = kane_derive(
+        &dir,
+        &[
+            "paper_ex1".as_ref(),
+            "--out".as_ref(),
+            out.as_os_str(),
+            "--markdown".as_ref(),
+            page.as_os_str(),
+            "--report".as_ref(),
+            page.as_os_str(),
+        ],
+        2,
+    );
+    refused_before_deriving(&run, &["page.md", "two outputs"]);
+    assert!(!dir.exists(), "a refused run wrote something");
+}
+
+#[test]
+fn kane_derive_refuses_a_robots_report_naming_its_module_after_deriving_writing_nothing() {
+    // The module is named after the robot, known once its file is read: the batch refuses.
+    let dir = write_scratch("urdf-report");
+    let urdf = dir.with_extension("urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="swing">
+  <link name="base"/>
+  <link name="arm"><inertial><origin xyz="0.3 0 0"/><mass value="2"/>
+    <inertia ixx="0.05" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.07"/></inertial></link>
+  <joint name="hinge" type="revolute"><parent link="base"/><child link="arm"/>
+    <origin xyz="0 0 0.5"/><axis xyz="0 1 0"/></joint>
+</robot>"#,
+    )
+    .unwrap();
+    let (report, page) = (dir.join("swing.rs"), dir.join("swing.md"));
+    let args = ["--urdf".as_ref(), urdf.as_os_str(), "--outputs".as_ref(), "u_dot".as_ref(), "--out".as_ref()];
+    let tail = [dir.as_os_str(), "--report".as_ref(), report.as_os_str(), "--markdown".as_ref(), page.as_os_str()];
+    let (status, _, stderr) = kane_derive(&dir, &[&args[..], &tail[..]].concat(), 20);
+    assert_eq!(status.code(), Some(1), "{status:?}: {stderr}");
+    assert!(stderr.contains("swing.rs") && stderr.contains("two outputs"), "{stderr}");
+    assert!(!dir.exists(), "a refused run wrote something");
+    std::fs::remove_file(urdf).ok();
+}
+
+#[test]
+fn kane_derive_writes_nothing_when_one_output_cannot_be_written() {
+    // The module's directory is a file: refused before deriving, the page left as it was.
+    let dir = write_scratch("not-a-dir");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (page, out) = (dir.join("page.md"), dir.join("out"));
+    std::fs::write(&page, "old").unwrap();
+    std::fs::write(&out, "a file").unwrap();
+    let run = kane_derive(
+        &dir,
+        &["paper_ex1".as_ref(), "--markdown".as_ref(), page.as_os_str(), "--out".as_ref(), out.as_os_str()],
+        2,
+    );
+    refused_before_deriving(&run, &["paper_ex1.rs"]);
+    assert_eq!(std::fs::read_to_string(&page).unwrap(), "old");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "a file");
+    assert!(kane_temporaries(&dir).is_empty());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn kane_derive_under_a_file_size_limit_fails_cleanly_and_changes_nothing() {
+    // 16 blocks of 512 bytes (1024 in some shells): the page (about 2 KB) fits, the module
+    // (about 24 KB) does not. Its temporary is then written after the page's: both go.
+    let dir = write_scratch("fsize");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (page, module) = (dir.join("page.md"), dir.join("paper_ex1.rs"));
+    std::fs::write(&page, "old").unwrap();
+    std::fs::write(&module, "old").unwrap();
+    let mut command = Command::new("sh");
+    command.args(["-c", r#"ulimit -f 16 && exec "$0" "$@""#, env!("CARGO_BIN_EXE_kane-derive"), "paper_ex1"]);
+    command.arg("--markdown").arg(&page).arg("--out").arg(&dir);
+    let (status, _, stderr) = finished(command, &dir, 20);
+    // An error exit, not SIGXFSZ.
+    assert_eq!(status.code(), Some(1), "{status:?}: {stderr}");
+    assert!(stderr.contains("paper_ex1.rs"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&page).unwrap(), "old");
+    assert_eq!(std::fs::read_to_string(&module).unwrap(), "old");
+    assert!(kane_temporaries(&dir).is_empty(), "{:?}", kane_temporaries(&dir));
+    std::fs::remove_dir_all(&dir).ok();
+}

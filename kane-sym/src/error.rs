@@ -139,6 +139,23 @@ pub enum KaneError {
         /// The operating system's error.
         source: Arc<std::io::Error>,
     },
+    /// An output's destination exists and is not a regular file (a symbolic link, a directory,
+    /// a FIFO, a socket, a device): it is refused rather than followed, replaced or read
+    /// ([`crate::write`]).
+    NotARegularFile {
+        /// The destination as given.
+        path: PathBuf,
+        /// What it is (`symbolic link`, `directory`, `FIFO`, `character device`, ...).
+        kind: &'static str,
+    },
+    /// Two outputs of one command name the same file (`out/a.rs` and `out/../out/a.rs`), so
+    /// one would silently replace the other ([`crate::write`]).
+    SameOutput {
+        /// The first output's path as given.
+        first: PathBuf,
+        /// The second output's path as given.
+        second: PathBuf,
+    },
     /// `OUT_DIR` is not set (not inside a build script) and no output directory was given.
     NoOutDir,
     /// The symbolic engine failed inside a kane stage (a bug in kane or in the engine): the
@@ -211,6 +228,18 @@ impl fmt::Display for KaneError {
             KaneError::Unsupported { what } => write!(f, "unsupported: {what}"),
             KaneError::Emit { model, source } => write!(f, "generating code for `{model}`: {source}"),
             KaneError::Io { path, action, source } => write!(f, "{action} {}: {source}", path.display()),
+            KaneError::NotARegularFile { path, kind } => {
+                write!(f, "refusing to write {}: it is a {kind}, not a regular file", path.display())
+            }
+            KaneError::SameOutput { first, second } if first == second => {
+                write!(f, "{} is named as two outputs of one command", first.display())
+            }
+            KaneError::SameOutput { first, second } => write!(
+                f,
+                "{} and {} are the same file: two outputs of one command cannot share it",
+                first.display(),
+                second.display()
+            ),
             KaneError::NoOutDir => write!(f, "OUT_DIR is not set (not in a build script): call out_dir()"),
             KaneError::Internal { stage, message } => {
                 write!(f, "internal error while {stage}: {message} (please report it with the model)")

@@ -32,10 +32,11 @@
 //! // src/lib.rs:  mod oscillator { include!(concat!(env!("OUT_DIR"), "/oscillator.rs")); }
 //! ```
 //!
-//! Files are written atomically (a temporary file in the same directory, then a rename), and
-//! only when their contents change, so a failed or concurrent run never leaves a half-written
-//! module and unchanged models do not trigger rebuilds. Every model is derived and emitted
-//! before the first file is written: an error in one leaves all files as they were.
+//! Files are written as one batch by [`crate::write`] (each through an exclusive temporary in
+//! its directory, then a rename), and only when their contents change, so a failed or
+//! concurrent run never leaves a half-written module and unchanged models do not trigger
+//! rebuilds. Every model is derived and emitted, and every destination checked, before the
+//! first file is written: an error in one leaves all files as they were.
 
 use crate::error::{KaneError, Result};
 use crate::kane::{self, Inversion};
@@ -200,25 +201,11 @@ pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> 
     derive(system, options)?.emit(&options.codegen)
 }
 
-/// Write `contents` to `path` atomically, leaving the file untouched if it already matches;
-/// returns whether the file changed.
+/// Write `contents` to `path` as a batch of one ([`crate::write::write_all`]: an exclusive
+/// temporary beside it, synced, renamed over it; a destination that is not a regular file is
+/// refused), leaving the file untouched if it already matches; returns whether it changed.
 pub fn write_atomic(path: &Path, contents: &str) -> Result<bool> {
-    if std::fs::read_to_string(path).is_ok_and(|old| old == contents) {
-        return Ok(false);
-    }
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(|e| KaneError::io("creating", dir, e))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        path.file_name().and_then(|n| n.to_str()).unwrap_or("kane"),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, contents).map_err(|e| KaneError::io("writing", &tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        KaneError::io("renaming onto", path, e)
-    })?;
-    Ok(true)
+    Ok(crate::write::write_all(&[(path, contents)])?[0])
 }
 
 /// Where a model comes from.
@@ -395,13 +382,25 @@ impl Generator {
                 out.push(g);
             }
         }
-        for g in &mut out {
-            g.changed = write_atomic(&g.path, &g.source)?;
-        }
-        for (k, path, page) in pages {
-            out[k].markdown_changed = write_atomic(&path, &page)?;
-            out[k].markdown = Some(path);
-        }
+        write_batch(&mut out, pages)?;
         Ok(out)
     }
+}
+
+/// Write the modules of `out` and the `pages` (`(index in out, path, text)`) as one batch
+/// ([`crate::write::write_all`]), noting in `out` what changed.
+fn write_batch(out: &mut [Generated], pages: Vec<(usize, PathBuf, String)>) -> Result<()> {
+    let modules = out.iter().map(|g| (g.path.as_path(), g.source.as_str()));
+    let files: Vec<(&Path, &str)> =
+        modules.chain(pages.iter().map(|(_, p, text)| (p.as_path(), text.as_str()))).collect();
+    let changed = crate::write::write_all(&files)?;
+    let (modules, pages_changed) = changed.split_at(out.len());
+    for (g, changed) in out.iter_mut().zip(modules) {
+        g.changed = *changed;
+    }
+    for ((k, path, _), changed) in pages.into_iter().zip(pages_changed) {
+        out[k].markdown_changed = *changed;
+        out[k].markdown = Some(path);
+    }
+    Ok(())
 }

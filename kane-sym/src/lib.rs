@@ -48,6 +48,7 @@ mod symbols;
 mod system;
 pub mod urdf;
 mod vector;
+pub mod write;
 
 pub use error::{KaneError, Result};
 pub use frame::{Axis, Frame, Frames};

@@ -18,20 +18,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     std::fs::create_dir_all(&out)?;
 
-    // 1. Derive and emit the three examples (this process runs Symbolica: its notice appears).
+    // 1. Derive and emit the three examples (this process runs Symbolica: its notice appears),
+    //    then write their modules and pages as one batch.
+    let mut files = Vec::new();
     for name in ["paper_ex1", "paper_ex2", "paper_ex3"] {
         let system = kane_sym::models::by_name(name).expect("the paper's examples are in the zoo")?;
         let options = kane_sym::generate::Options::default();
         let derived = kane_sym::generate::derive(&system, &options)?;
         let g = derived.emit(&options.codegen)?;
-        kane_sym::generate::write_atomic(&out.join(format!("{name}.rs")), &g.source)?;
         let forms = derived.closed_forms();
-        kane_sym::generate::write_atomic(&out.join(format!("{name}.md")), &forms.markdown())?;
+        files.push((out.join(format!("{name}.rs")), g.source));
+        files.push((out.join(format!("{name}.md")), forms.markdown()));
         println!("== {name}: derived in {:.1} ms, emitted in {:.1} ms", 1e3 * g.derive_seconds, 1e3 * g.emit_seconds);
         for line in forms.text().lines() {
             println!("   {line}");
         }
     }
+    kane_sym::write::write_all(&files)?;
 
     // 2. Example 3 simulated with the compiled model (the paper does not print its numbers;
     //    these are representative: m = 1, K = 2, ellipse (x - 0.5)^2 + 2 y^2 = 1).
@@ -98,7 +101,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         rec.rhs_calls,
         out.join("ex3_*.svg").display()
     );
-    std::fs::write(out.join("ex3_report.txt"), &report)?;
+    kane_sym::write::write_all(&[(out.join("ex3_report.txt"), &report)])?;
     print!("{report}");
     Ok(())
 }
