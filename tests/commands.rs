@@ -61,6 +61,63 @@ fn two_derivations_at_once_both_succeed_identically() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Six derivations at once on every path that reaches Symbolica (a zoo model, a URDF robot in
+/// the dense form, the same robot in the recursive form), two of each, each pair under
+/// different `TMPDIR`, `USER` and `HOME`: Symbolica's rule is one process per user on the
+/// machine, whatever those say, and kane's lock must cover exactly that. Every process finishes
+/// (none aborts with Symbolica's "another restricted thread"), those that waited said so once
+/// on stderr, and each pair's modules agree byte for byte.
+#[test]
+fn derivations_on_every_path_at_once_all_finish_identically() {
+    let dir = std::env::temp_dir().join(format!("kane-derive-mix-{}", std::process::id()));
+    // Each takes a tenth of a second or more, so the six overlap and most must wait.
+    let urdf = format!("{}/../robots/urdf/ur5.urdf", env!("CARGO_MANIFEST_DIR"));
+    let paths: [(&str, Vec<&str>); 3] = [
+        ("zoo", vec!["four_bar"]),
+        ("dense", vec!["--urdf", &urdf, "--outputs", "u_dot"]),
+        ("recursive", vec!["--urdf", &urdf, "--recursive"]),
+    ];
+    let mut children = vec![];
+    for (path, args) in &paths {
+        for k in 0..2 {
+            let out = dir.join(format!("{path}{k}"));
+            let home = dir.join(format!("home-{path}{k}"));
+            std::fs::create_dir_all(&home).unwrap();
+            let child = Command::new(env!("CARGO_BIN_EXE_kane-derive"))
+                .args(args)
+                .arg("--out")
+                .arg(&out)
+                .env("TMPDIR", &home)
+                .env("HOME", &home)
+                .env("USER", format!("someone{k}"))
+                .env("LOGNAME", format!("someone{k}"))
+                .stdout(Stdio::piped())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap();
+            children.push((format!("{path}{k}"), out, child));
+        }
+    }
+    let (mut modules, mut waited) = (std::collections::BTreeMap::new(), 0);
+    for (name, out, child) in children {
+        let done = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&done.stderr);
+        assert!(done.status.success(), "{name} failed ({:?}): {stderr}", done.status);
+        let says = stderr.matches("waiting for another kane process").count();
+        assert!(says <= 1, "{name} said it waits {says} times: {stderr}");
+        waited += says;
+        let file = std::fs::read_dir(&out).unwrap().next().expect("a module").unwrap().path();
+        modules.entry(name[..name.len() - 1].to_string()).or_insert_with(Vec::new).push(std::fs::read(file).unwrap());
+    }
+    for (path, sources) in &modules {
+        assert_eq!(sources.len(), 2);
+        assert!(sources[0] == sources[1], "the two {path} runs emitted different modules");
+    }
+    // The runs did overlap: the test is not passing on processes that ran one after another.
+    assert!(waited >= 1, "no process had to wait");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn eval_returns_every_speed_and_constraint_force() {
     let out = eval(&["paper_ex3"], EX3_CASE);

@@ -192,8 +192,7 @@ fn the_recursive_form_matches_pinocchio() {
         ("solo12_floating", "solo12", true),
     ] {
         let file = format!("{}/../robots/urdf/{urdf}.urdf", env!("CARGO_MANIFEST_DIR"));
-        let derived =
-            kane_sym::urdf::Import::new().floating_base(floating).derive_file(&file, &options).expect("derives");
+        let derived = xtask::robot_import().floating_base(floating).derive_file(&file, &options).expect("derives");
         let eqs = derived.equations();
         let f = fixture(robot);
         let names: Vec<&str> = f["coordinates"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
@@ -236,7 +235,7 @@ fn named_inertial_parameters_give_pinocchio_s_dynamics() {
         ..Default::default()
     };
     let file = format!("{}/../robots/urdf/panda.urdf", env!("CARGO_MANIFEST_DIR"));
-    let mut import = kane_sym::urdf::Import::new();
+    let mut import = xtask::robot_import();
     import.symbolic_inertia(true);
     let derived = import.derive_file(&file, &options).expect("derives");
     let eqs = derived.equations();

@@ -199,3 +199,190 @@ fn a_systems_title_and_frame_names_stay_text() {
     // The title is still there for a reader, escaped.
     assert!(sb.contains("pendulum\\u{a}*/ pub fn injected() {}\\u{d}\\u{202e}"), "{}", &sb[..400]);
 }
+
+/// A link with an inertial element (`mass`, centre `com`, inertia `ixx iyy izz ixy`), or
+/// without one (`mass` empty).
+fn link(name: &str, mass: &str, com: &str, inertia: [&str; 4]) -> String {
+    if mass.is_empty() {
+        return format!(r#"<link name="{name}"/>"#);
+    }
+    let [xx, yy, zz, xy] = inertia;
+    format!(
+        r#"<link name="{name}"><inertial><origin xyz="{com}"/><mass value="{mass}"/>
+           <inertia ixx="{xx}" ixy="{xy}" ixz="0" iyy="{yy}" iyz="0" izz="{zz}"/></inertial></link>"#
+    )
+}
+
+fn joint(name: &str, kind: &str, parent: &str, child: &str, xyz: &str, axis: &str) -> String {
+    format!(
+        r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>
+           <origin xyz="{xyz}"/><axis xyz="{axis}"/></joint>"#
+    )
+}
+
+fn robot(parts: &[String]) -> String {
+    format!(r#"<robot name="r">{}</robot>"#, parts.concat())
+}
+
+const SOLID: [&str; 4] = ["0.01", "0.02", "0.015", "0"];
+
+/// The error both forms give `xml`: the dense import (then its derivation) and the recursive
+/// derivation must refuse it with the same message.
+fn one_verdict(xml: &str, floating: bool, mimic: kane_sym::urdf::Mimic) -> String {
+    let mut import = Import::new();
+    import.floating_base(floating).mimic(mimic);
+    let options = Options::default();
+    let dense = import.text("r.urdf", xml).and_then(|s| derive(&s, &options)).map(|_| ());
+    let recursive = import.derive_text("r.urdf", xml, &options).map(|_| ());
+    let (dense, recursive) = match (dense, recursive) {
+        (Err(d), Err(r)) => (d, r),
+        (d, r) => panic!("one form accepted the robot: dense {d:?}, recursive {r:?}"),
+    };
+    assert_eq!(dense.to_string(), recursive.to_string(), "the two forms disagree");
+    assert!(matches!(dense, kane_sym::KaneError::Urdf { .. }), "not named as the file's problem: {dense}");
+    dense.to_string()
+}
+
+fn says(text: &str, words: &[&str]) {
+    for w in words {
+        assert!(text.contains(w), "`{text}` does not say `{w}`");
+    }
+}
+
+#[test]
+fn both_forms_refuse_degenerate_robots_with_one_named_error() {
+    use kane_sym::urdf::Mimic;
+    let base = link("base", "", "", SOLID);
+    // The centre of mass on the hinge's axis and no inertia about it: nothing resists the turn.
+    let on_axis = robot(&[
+        base.clone(),
+        link("bob", "1", "0 0 0.3", ["0", "0", "0", "0"]),
+        joint("hinge", "revolute", "base", "bob", "0 0 0", "0 0 1"),
+    ]);
+    says(
+        &one_verdict(&on_axis, false, Mimic::Refuse),
+        &["joint `hinge`", "singular at every configuration", "u_hinge"],
+    );
+    // A massless link between two collinear hinges: only their sum moves mass.
+    let collinear = robot(&[
+        base.clone(),
+        link("between", "", "", SOLID),
+        link("arm", "2", "0.4 0 0", SOLID),
+        joint("first", "revolute", "base", "between", "0 0 0", "0 0 1"),
+        joint("second", "revolute", "between", "arm", "0 0 0", "0 0 1"),
+    ]);
+    says(&one_verdict(&collinear, false, Mimic::Refuse), &["singular at every configuration", "u_first - u_second"]);
+    // A massless floating base with one arm on a hinge: the base turns the arm as the hinge does.
+    let floating = robot(&[
+        base.clone(),
+        link("arm", "2", "0.4 0 0", SOLID),
+        joint("hinge", "revolute", "base", "arm", "0 0 0", "0 0 1"),
+    ]);
+    says(&one_verdict(&floating, true, Mimic::Refuse), &["singular at every configuration", "base_wz", "u_hinge"]);
+    // A mass that overflows what the generated code computes.
+    let heavy = robot(&[
+        base.clone(),
+        link("arm", "1e308", "0.4 0 0", SOLID),
+        joint("hinge", "revolute", "base", "arm", "0 0 0", "0 0 1"),
+    ]);
+    says(&one_verdict(&heavy, false, Mimic::Refuse), &["link `arm`", "overflows f64", "1e308"]);
+    // Positive definite, but no body has principal moments 1, 1, 3.
+    let impossible = robot(&[
+        base.clone(),
+        link("arm", "2", "0.4 0 0", ["1", "1", "3", "0"]),
+        joint("hinge", "revolute", "base", "arm", "0 0 0", "0 0 1"),
+    ]);
+    says(&one_verdict(&impossible, false, Mimic::Refuse), &["link `arm`", "triangle inequality"]);
+    // A mimic joint is refused unless the import says how to read it.
+    let mimic = robot(&[
+        base,
+        link("left", "1", "0 0.1 0", SOLID),
+        link("right", "1", "0 -0.1 0", SOLID),
+        joint("a", "prismatic", "base", "left", "0 0 0", "0 1 0"),
+        joint("b", "prismatic", "base", "right", "0 0 0", "0 -1 0")
+            .replace("</joint>", r#"<mimic joint="a"/></joint>"#),
+    ]);
+    says(&one_verdict(&mimic, false, Mimic::Refuse), &["joint `b`", "mimics joint `a`", "Mimic::Independent"]);
+    let mut independent = Import::new();
+    independent.mimic(Mimic::Independent);
+    assert!(independent.derive_text("r.urdf", &mimic, &Options::default()).is_ok());
+    assert!(independent.text("r.urdf", &mimic).and_then(|s| derive(&s, &Options::default())).is_ok());
+}
+
+#[test]
+fn a_thin_rod_on_the_triangle_s_edge_is_a_body() {
+    // I = diag(0, m l²/12, m l²/12): I2 + I3 > I1 and I1 + I2 = I3 exactly, the triangle's edge.
+    let rod = robot(&[
+        link("base", "", "", SOLID),
+        link("rod", "3", "0.5 0 0", ["0", "0.25", "0.25", "0"]),
+        joint("hinge", "revolute", "base", "rod", "0 0 0", "0 1 0"),
+    ]);
+    assert!(Import::new().derive_text("r.urdf", &rod, &Options::default()).is_ok());
+    assert!(Import::new().text("r.urdf", &rod).and_then(|s| derive(&s, &Options::default())).is_ok());
+}
+
+/// Every robot of a directory of URDF files (example-robot-data's, say) passes the verdict, or
+/// is refused for a reason printed here. Run by hand: `KANE_ROBOTS_DIR=<dir> cargo test -p
+/// kane-tests --test untrusted -- --ignored --nocapture` (BENCHMARKS.md, "Untrusted input",
+/// has the last run).
+#[test]
+#[ignore = "needs KANE_ROBOTS_DIR, a directory of URDF files"]
+fn a_directory_of_robots_passes_the_verdict() {
+    let dir = std::env::var("KANE_ROBOTS_DIR").expect("set KANE_ROBOTS_DIR to a directory of URDF files");
+    let mut files = vec![];
+    let mut stack = vec![std::path::PathBuf::from(dir)];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().map(Result::unwrap) {
+            let path = e.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|x| x == "urdf") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    assert!(!files.is_empty(), "no URDF files found");
+    let mut refused = 0;
+    for file in &files {
+        for floating in [false, true] {
+            let mut import = Import::new();
+            import.floating_base(floating).mimic(kane_sym::urdf::Mimic::Independent);
+            let t0 = std::time::Instant::now();
+            let verdict = import.check_file(file);
+            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            let name = file.file_name().unwrap().to_string_lossy();
+            match verdict {
+                Ok(()) => println!("ok      {name} floating={floating} {ms:.1} ms"),
+                Err(e) => {
+                    refused += 1;
+                    println!("REFUSED {name} floating={floating} {ms:.1} ms: {e}");
+                }
+            }
+        }
+    }
+    println!("{} files, {refused} refusals", files.len());
+}
+
+/// An axis written to `f64` precision (`0.7071067811865476 0 0.7071067811865475`, as exporters
+/// write `(1, 0, 1) / √2`) has a squared length whose exact square root would need the factors
+/// of a 40-digit integer: iCub's file hung the importer on that. Both forms now take such an
+/// axis normalized in `f64` (its shortest decimals), and finish at once. The bound of 60 s is a
+/// hang detector for work that takes milliseconds, not a speed target.
+#[test]
+fn an_axis_of_long_decimals_does_not_hang_either_form() {
+    let xml = robot(&[
+        link("base", "", "", SOLID),
+        link("arm", "2", "0.4 0 0", SOLID),
+        joint("hinge", "revolute", "base", "arm", "0 0 0", "0.7071067811865476 0 0.7071067811865475"),
+    ]);
+    let (send, receive) = std::sync::mpsc::channel();
+    // Symbolica runs on this one thread only while the test waits for it.
+    std::thread::spawn(move || {
+        let dense = Import::new().text("r.urdf", &xml).and_then(|s| derive(&s, &Options::default())).map(|_| ());
+        let recursive = Import::new().derive_text("r.urdf", &xml, &Options::default()).map(|_| ());
+        send.send((dense, recursive)).unwrap();
+    });
+    let (dense, recursive) = receive.recv_timeout(std::time::Duration::from_secs(60)).expect("the import hangs");
+    assert!(dense.is_ok() && recursive.is_ok(), "dense {dense:?}, recursive {recursive:?}");
+}

@@ -224,7 +224,12 @@ impl fmt::Display for KaneError {
             KaneError::UnknownModel { name, known } => {
                 write!(f, "no model `{name}` in the zoo (known: {})", known.join(", "))
             }
-            KaneError::Urdf { source_name, at, problem } => write!(f, "{source_name}: {at}: {problem}"),
+            KaneError::Urdf { source_name, at, problem } => {
+                // Names and messages quote the file, which may hold line breaks or a terminal's
+                // control sequences: the message stays one line of plain text.
+                let [source_name, at, problem] = [source_name, at, problem].map(|t| kane_codegen::comment_text(t));
+                write!(f, "{source_name}: {at}: {problem}")
+            }
             KaneError::Unsupported { what } => write!(f, "unsupported: {what}"),
             KaneError::Emit { model, source } => write!(f, "generating code for `{model}`: {source}"),
             KaneError::Io { path, action, source } => write!(f, "{action} {}: {source}", path.display()),

@@ -57,7 +57,7 @@ pub(crate) fn check(eqs: &KaneEquations) -> Result<()> {
 
 /// A value for variable `v` at sample `k`: coordinates and time in ±1.5, parameters and
 /// inputs in [0.5, 1.5], from a fixed hash so every run checks the same states.
-fn generic_value(v: Var, k: usize) -> f64 {
+pub(crate) fn generic_value(v: Var, k: usize) -> f64 {
     let kind = match v.kind {
         VarKind::Time => 0,
         VarKind::Coordinate => 1,
@@ -104,14 +104,15 @@ fn reduced(q: &[f64], a: &[f64], n: usize, p: usize) -> Vec<f64> {
 /// diagonal (`D^-1/2 m D^-1/2`), so speeds of very different scales (a heavy base, a light
 /// finger) do not look singular; then symmetric elimination pivots on the largest remaining
 /// diagonal entry (pivoted Cholesky's order).
-fn null_vector(m: &[f64], p: usize) -> Option<Vec<f64>> {
+pub(crate) fn null_vector(m: &[f64], p: usize) -> Option<Vec<f64>> {
     let d: Vec<f64> = (0..p).map(|i| m[i * p + i]).collect();
     if let Some(k) = d.iter().position(|&v| v <= 0.0) {
         let mut x = vec![0.0; p];
         x[k] = 1.0;
         return Some(x);
     }
-    let scaled: Vec<f64> = (0..p * p).map(|k| m[k] / (d[k / p] * d[k % p]).sqrt()).collect();
+    // sqrt(d_i) sqrt(d_j), not sqrt(d_i d_j): the product of two large diagonals overflows.
+    let scaled: Vec<f64> = (0..p * p).map(|k| m[k] / (d[k / p].sqrt() * d[k % p].sqrt())).collect();
     let mut s = scaled.clone();
     let mut pivots = Vec::new();
     let mut free: Vec<usize> = (0..p).collect();
@@ -167,7 +168,7 @@ fn back_solve(m: &[f64], p: usize, pivots: &[usize], j: usize) -> Vec<f64> {
 
 /// `u3 - u4`, `u1 + 0.5*u2`: the combination with its largest coefficient 1 in magnitude,
 /// negligible coefficients left out.
-fn combination(x: &[f64], names: &[String]) -> String {
+pub(crate) fn combination(x: &[f64], names: &[String]) -> String {
     let lead = x.iter().copied().find(|v| v.abs() > 1e-6).unwrap_or(1.0).signum();
     let mut out = String::new();
     for (c, name) in x.iter().map(|v| v * lead).zip(names) {

@@ -122,16 +122,25 @@ pub fn robot_file(root: &Path, name: &str) -> PathBuf {
     root.join(ROBOTS_DIR).join("urdf").join(format!("{name}.urdf"))
 }
 
+/// How the committed robots are read: the panda's second finger joint mimics the first, and
+/// keeps a coordinate of its own as in Pinocchio's model (its fixtures have nine).
+pub fn robot_import() -> kane_sym::urdf::Import {
+    let mut import = kane_sym::urdf::Import::new();
+    import.mimic(kane_sym::urdf::Mimic::Independent);
+    import
+}
+
 /// Regenerate kane-robots' modules from the URDF files; returns the paths that changed.
 pub fn refresh_robots(root: &Path) -> Result<Vec<PathBuf>> {
     let mut generator = Generator::new();
     generator.out_dir(root.join(ROBOTS_DIR).join("src")).markdown_dir(root.join(MODEL_PAGES_DIR));
     for name in ROBOTS {
-        let derived = kane_sym::urdf::Import::new().name(name).derive_file(robot_file(root, name), &robot_options())?;
+        let mut import = robot_import();
+        let derived = import.name(name).derive_file(robot_file(root, name), &robot_options())?;
         generator.derived(derived, robot_options());
     }
     for name in FLOATING_ROBOTS {
-        let mut import = kane_sym::urdf::Import::new();
+        let mut import = robot_import();
         import.floating_base(true).name(&format!("{name}_floating"));
         generator.derived(import.derive_file(robot_file(root, name), &robot_options())?, robot_options());
     }

@@ -113,28 +113,46 @@ impl MassProperties {
     }
 }
 
-/// Why an inertial element is not a body's, if it is not: a negative mass, an inertia without
-/// mass, or an inertia matrix that is not positive semi-definite (every principal minor
-/// non-negative, to a rounding allowance of 1e-12 of the largest moment's power: the file's
-/// decimals are exact, the check runs in `f64`).
-pub(crate) fn unphysical(inertial: &Inertial) -> Option<String> {
-    let m = inertial.mass.approx;
-    let [xx, xy, xz, yy, yz, zz] = inertial.inertia.clone().map(|v| v.approx);
+/// Why a rigid body's mass `m` and inertia about its centre of mass `[xx, xy, xz, yy, yz, zz]`
+/// are not a body's, if they are not: a negative mass, an inertia without mass, an inertia
+/// matrix that is not positive semi-definite, or one that breaks the triangle inequality of a
+/// real body's principal moments (`I1 + I2 >= I3`). The last is a second
+/// positive-semi-definiteness: the inertia of a mass distribution is `tr(S) 1 - S` with `S`
+/// its second moment `∫ r rᵀ dm`, so `S = tr(I)/2 1 - I` must be positive semi-definite (its
+/// eigenvalues are `(I1 + I2 - I3) / 2` and the like), and that implies the first. Both run in
+/// `f64` and allow 1e-12 of `scale` (the robot's largest moment of inertia, so that the
+/// allowance is the same for every body: a point mass's merged inertia of `-5e-20` kg m² next
+/// to moments of `1e-1` is rounding in the file's decimals, not a body) to the power of each
+/// minor. A thin rod or a flat plate sits on the triangle's edge, so the allowance matters.
+pub(crate) fn unphysical(m: f64, inertia: [f64; 6], scale: f64) -> Option<String> {
+    let [xx, xy, xz, yy, yz, zz] = inertia;
     if m < 0.0 {
         return Some(format!("the mass {m} is negative"));
     }
-    let any_inertia = [xx, xy, xz, yy, yz, zz].iter().any(|v| *v != 0.0);
-    if m == 0.0 && any_inertia {
-        return Some("the mass is zero but the inertia is not (a massless link has neither)".into());
+    let written = format!("(ixx {xx}, ixy {xy}, ixz {xz}, iyy {yy}, iyz {yz}, izz {zz})");
+    if m == 0.0 && inertia.iter().any(|v| *v != 0.0) {
+        return Some(format!("the mass is zero but the inertia {written} is not (a massless body has neither)"));
     }
-    let scale = xx.abs().max(yy.abs()).max(zz.abs());
-    let tol = |power: i32| -1e-12 * scale.powi(power);
-    let minors2 = [xx * yy - xy * xy, xx * zz - xz * xz, yy * zz - yz * yz];
-    let det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
-    if [xx, yy, zz].iter().any(|d| *d < tol(1)) || minors2.iter().any(|d| *d < tol(2)) || det < tol(3) {
+    if !semi_definite(inertia, scale) {
+        return Some(format!("the inertia {written} is not positive semi-definite"));
+    }
+    let half = (xx + yy + zz) / 2.0;
+    if !semi_definite([half - xx, -xy, -xz, half - yy, -yz, half - zz], scale) {
         return Some(format!(
-            "the inertia (ixx {xx}, ixy {xy}, ixz {xz}, iyy {yy}, iyz {yz}, izz {zz}) is not positive semi-definite"
+            "the inertia {written} breaks the triangle inequality of principal moments (I1 + I2 >= I3): \
+             no distribution of mass has it"
         ));
     }
     None
+}
+
+/// Whether the symmetric `[xx, xy, xz, yy, yz, zz]` is positive semi-definite: every
+/// principal minor non-negative, to 1e-12 of `scale` (at least the largest diagonal entry)
+/// to the minor's power.
+fn semi_definite([xx, xy, xz, yy, yz, zz]: [f64; 6], scale: f64) -> bool {
+    let scale = scale.max(xx.abs()).max(yy.abs()).max(zz.abs());
+    let tol = |power: i32| -1e-12 * scale.powi(power);
+    let minors2 = [xx * yy - xy * xy, xx * zz - xz * xz, yy * zz - yz * yz];
+    let det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
+    [xx, yy, zz].iter().all(|d| *d >= tol(1)) && minors2.iter().all(|d| *d >= tol(2)) && det >= tol(3)
 }

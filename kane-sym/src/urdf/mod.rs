@@ -53,6 +53,7 @@ mod mass;
 mod parse;
 mod recursive;
 mod spatial;
+mod verdict;
 
 use crate::error::{KaneError, Result};
 use crate::frame::{Axis, Frame, transpose};
@@ -70,7 +71,22 @@ pub struct Import {
     damping: bool,
     floating: bool,
     symbolic_inertia: bool,
+    mimic: Mimic,
     name: Option<String>,
+}
+
+/// How a joint's `<mimic joint="other">` is read. A mimic joint moves as a function of
+/// another (`q = multiplier * q_other + offset`), a constraint between two coordinates that
+/// kane does not impose on a robot yet; so the element is never passed over in silence.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Mimic {
+    /// Refuse a file with a `<mimic>`, naming the joint (the default).
+    #[default]
+    Refuse,
+    /// Give the mimic joint a coordinate, speed and effort of its own, as if the element were
+    /// not there: Pinocchio's `buildModel` default, so the model has its numbers (the panda's
+    /// second finger joint).
+    Independent,
 }
 
 impl Import {
@@ -113,14 +129,39 @@ impl Import {
         let reader = Reader { source: &source };
         let description = reader.description(&xml)?;
         let tree = Tree::of(&reader, &description)?;
-        let builder = Builder { reader: &reader, description: &description, tree: &tree, damping: self.damping };
+        let builder = self.builder(&reader, &description, &tree);
         builder.inertial_parameters(self.floating)
+    }
+
+    /// How `<mimic>` joints are read ([`Mimic`]; refused by default).
+    pub fn mimic(&mut self, mimic: Mimic) -> &mut Self {
+        self.mimic = mimic;
+        self
     }
 
     /// Name the model (the generated module) `name` instead of after the robot.
     pub fn name(&mut self, name: &str) -> &mut Self {
         self.name = Some(name.into());
         self
+    }
+
+    /// Check the robot in the URDF file at `path` as every form does before deriving it
+    /// (the named errors of the module's documentation), without deriving anything: a quick
+    /// verdict on a file from elsewhere. `Ok` means [`Import::file`] and [`Import::derive_file`]
+    /// accept it.
+    pub fn check_file(&self, path: impl AsRef<Path>) -> Result<()> {
+        crate::allowance::acquire()?;
+        let (source, xml) = read(path.as_ref())?;
+        self.check_text(&source, &xml)
+    }
+
+    /// [`Import::check_file`] for the robot in `xml`; errors name `source_name` as the file.
+    pub fn check_text(&self, source_name: &str, xml: &str) -> Result<()> {
+        crate::allowance::acquire()?;
+        let reader = Reader { source: source_name };
+        let description = reader.description(xml)?;
+        let tree = Tree::of(&reader, &description)?;
+        self.builder(&reader, &description, &tree).verdict(self.floating)
     }
 
     /// Read the robot in the URDF file at `path`.
@@ -172,7 +213,7 @@ impl Import {
         let description = reader.description(xml)?;
         let tree = Tree::of(&reader, &description)?;
         let name = self.name.clone().unwrap_or_else(|| module_name(&description.name));
-        let builder = Builder { reader: &reader, description: &description, tree: &tree, damping: self.damping };
+        let builder = self.builder(&reader, &description, &tree);
         let equations = builder.recursive(
             &name,
             options.joint_space,
@@ -199,19 +240,40 @@ impl Import {
             Some(n) => n.clone(),
             None => module_name(&description.name),
         };
-        let builder = Builder { reader: &reader, description: &description, tree: &tree, damping: self.damping };
+        let builder = self.builder(&reader, &description, &tree);
         builder.system(&name, self.floating)
     }
 }
 
-/// The text of the URDF file at `path`, and the name its errors give it.
+/// The largest URDF file read, in bytes (16 MiB: the largest robots of example-robot-data are
+/// under 1 MiB). A longer file, or a device that never ends, is refused once this much is read.
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
+
+/// The most `<link>` elements, and the most `<joint>` elements, a file may have (the
+/// largest robots of example-robot-data have under a hundred and fifty). The checks before a
+/// derivation evaluate the mass matrix, `n²` entries: a thousand joints keep that to a second.
+pub const MAX_LINKS: usize = 1_000;
+
+impl Import {
+    fn builder<'a>(&self, reader: &'a Reader<'a>, description: &'a Description, tree: &'a Tree) -> Builder<'a> {
+        Builder { reader, description, tree, damping: self.damping, mimic: self.mimic }
+    }
+}
+
+/// The text of the URDF file at `path` (at most [`MAX_FILE_BYTES`]), and the name its errors
+/// give it.
 fn read(path: &Path) -> Result<(String, String)> {
-    let xml = std::fs::read_to_string(path).map_err(|e| KaneError::Io {
-        path: path.to_path_buf(),
-        action: "reading",
-        source: std::sync::Arc::new(e),
-    })?;
-    Ok((path.display().to_string(), xml))
+    use std::io::Read;
+    let io = |e| KaneError::Io { path: path.to_path_buf(), action: "reading", source: std::sync::Arc::new(e) };
+    let mut xml = String::new();
+    let file = std::fs::File::open(path).map_err(io)?;
+    file.take(MAX_FILE_BYTES + 1).read_to_string(&mut xml).map_err(io)?;
+    let source = path.display().to_string();
+    if xml.len() as u64 > MAX_FILE_BYTES {
+        let problem = format!("is longer than {} MiB", MAX_FILE_BYTES >> 20);
+        return Err(KaneError::Urdf { source_name: source, at: "the file".into(), problem });
+    }
+    Ok((source, xml))
 }
 
 /// A free-floating base: its frame and origin, and the wrench inputs that act on it.
@@ -272,6 +334,27 @@ fn free_base(s: &mut System, root: &str) -> Result<FreeBase> {
     }
     s.unit_norm(&[&x, &y, &z, &qw])?;
     Ok(FreeBase { frame, point, force, torque })
+}
+
+/// A unit vector of exact rationals within a few ulps of the direction of `a` (nonzero): the
+/// inverse stereographic projection `(2 t, 1 - |t|²) / (1 + |t|²)` of the shortest decimals
+/// `t` of the direction's projection (from the pole opposite the direction's `z`, so `|t| <= 1`
+/// and the map is well conditioned). Its length is exactly one, which the dense form's
+/// rotations need, and both forms get the same numbers.
+fn rational_unit(a: [f64; 3]) -> [Atom; 3] {
+    let length = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let [x, y, z] = a.map(|c| c / length);
+    let pole = if z >= 0.0 { 1.0 } else { -1.0 };
+    let exact = |v: f64| crate::number::IntoNumber::into_number(v).expect("a finite projection").to_atom();
+    let (t1, t2) = (exact(x / (1.0 + pole * z)), exact(y / (1.0 + pole * z)));
+    let s = (&t1 * &t1 + &t2 * &t2).expand();
+    let d = Atom::num(1) + &s;
+    let two = Atom::num(2);
+    [
+        (&two * &t1 / &d).expand(),
+        (&two * &t2 / &d).expand(),
+        (Atom::num(pole as i64) * (Atom::num(1) - &s) / &d).expand(),
+    ]
 }
 
 /// A valid module name from a robot's name: lower case, other characters as `_`.
@@ -377,6 +460,7 @@ struct Builder<'a> {
     description: &'a Description,
     tree: &'a Tree,
     damping: bool,
+    mimic: Mimic,
 }
 
 /// Symbols of one movable joint, and its exact unit axis.
@@ -390,20 +474,13 @@ struct JointSymbols {
 impl Builder<'_> {
     fn system(&self, name: &str, floating: bool) -> Result<System> {
         let d = self.description;
-        self.check_inertials()?;
-        self.check_moves_mass()?;
+        self.verdict(floating)?;
         let mut s = System::new(name)?;
         let base = if floating { " (from URDF, floating base)" } else { " (from URDF)" };
         s.set_title(&format!("{}{base}", d.name));
         s.set_simplification(crate::Simplification::Structural);
         let free = if floating { Some(free_base(&mut s, &d.links[self.tree.root].name)?) } else { None };
         let symbols = self.declare(&mut s)?;
-        if free.is_none() && symbols.iter().all(Option::is_none) {
-            return Err(self.reader.error(
-                format!("robot `{}`", d.name),
-                "has no movable joint: on a fixed base nothing moves (import it with a floating base)",
-            ));
-        }
         let n = s.inertial_frame();
         let identity_pose = (crate::frame::identity(), [Atom::num(0), Atom::num(0), Atom::num(0)]);
         let (root_frame, root_point) = free.as_ref().map_or((n, s.origin()), |b| (b.frame, b.point));
@@ -543,8 +620,12 @@ impl Builder<'_> {
         Ok(Placed { frame, point, anchor, body: bodies.len() - 1, in_body: identity })
     }
 
-    /// The joint axis as an exact unit vector: as written when its length is exactly one, else
-    /// divided by its (exact, symbolic) length; a zero axis is refused.
+    /// The joint axis as an exact unit vector: as written when its length is exactly one;
+    /// divided by its exact, symbolic length when the squared length is a small rational (`1 1
+    /// 0` becomes `1/√2 1/√2 0`); otherwise (a length like `0.7071067811865476² +
+    /// 0.7071067811865475²`, whose exact square root would need the factors of a 40-digit
+    /// integer, which is no bounded work) the rational unit vector [`rational_unit`] nearest
+    /// the `f64` direction. A zero axis is refused.
     fn unit_axis(&self, axis: &[Value; 3], at: &str) -> Result<[Atom; 3]> {
         let k = axis.clone().map(|v| v.exact);
         let norm2 = (&k[0] * &k[0] + &k[1] * &k[1] + &k[2] * &k[2]).expand();
@@ -554,15 +635,23 @@ impl Builder<'_> {
         if norm2 == Atom::num(1) {
             return Ok(k);
         }
-        let norm = norm2.sqrt();
-        Ok(k.map(|c| (&c / &norm).expand()))
+        let mut g = kane_codegen::Graph::new();
+        let id = crate::lower::constant(&mut g, &norm2)?;
+        if matches!(g.node(id), kane_codegen::Node::Num(_)) {
+            let norm = norm2.sqrt();
+            return Ok(k.map(|c| (&c / &norm).expand()));
+        }
+        Ok(rational_unit(axis.clone().map(|v| v.approx)))
     }
 
-    /// Every inertial element must be a body's ([`mass::unphysical`]).
+    /// No inertial element has a negative mass. (The rest of what makes an inertia a body's
+    /// is checked on the rigid bodies the fixed joints weld together, [`Builder::verdict`]: a
+    /// dummy link's inertia of `1e-6` on every entry, common in files from elsewhere, is no
+    /// body's, but welded to a trunk it changes the trunk's by a hair.)
     fn check_inertials(&self) -> Result<()> {
         for link in &self.description.links {
-            if let Some(why) = link.inertial.as_ref().and_then(mass::unphysical) {
-                return Err(self.reader.error(format!("link `{}`", link.name), why));
+            if let Some(m) = link.inertial.as_ref().map(|i| i.mass.approx).filter(|m| *m < 0.0) {
+                return Err(self.reader.error(format!("link `{}`", link.name), format!("the mass {m} is negative")));
             }
         }
         Ok(())
@@ -633,5 +722,34 @@ impl Builder<'_> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The value of an exact constant, through the code generator's graph.
+    fn value(a: &Atom) -> f64 {
+        let mut g = kane_codegen::Graph::new();
+        let id = crate::lower::constant(&mut g, a).unwrap();
+        g.eval(&[id], &|_| f64::NAN)[0]
+    }
+
+    #[test]
+    fn a_rational_unit_axis_is_exactly_unit_and_within_ulps_of_the_direction() {
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        for a in [[h, 0.0, h], [0.3, -0.4, -0.866], [-1e-9, 1e-9, -1.0], [0.577, 0.577, 0.577], [1.0, 2.0, 3.0]] {
+            let n = rational_unit(a);
+            let norm2 = (&n[0] * &n[0] + &n[1] * &n[1] + &n[2] * &n[2]).expand();
+            assert_eq!(norm2, Atom::num(1), "{a:?}: not exactly unit");
+            let length = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+            for i in 0..3 {
+                // The projection's decimals are the shortest that round-trip (half an ulp of
+                // t), and the map's derivative is at most 2: 4 ulps of 1 is ample.
+                let (got, want) = (value(&n[i]), a[i] / length);
+                assert!((got - want).abs() <= 4.0 * f64::EPSILON, "{a:?}[{i}]: {got} against {want}");
+            }
+        }
     }
 }

@@ -68,6 +68,8 @@ pub(crate) struct Joint {
     pub(crate) axis: [Value; 3],
     /// `<dynamics damping>`, when given.
     pub(crate) damping: Option<Value>,
+    /// `<mimic joint>`: the joint this one mimics, when given.
+    pub(crate) mimic: Option<String>,
 }
 
 /// A robot as the file states it, links and joints in file order.
@@ -90,6 +92,9 @@ impl Reader<'_> {
 
     /// Parse the whole file.
     pub(crate) fn description(&self, xml: &str) -> Result<Description> {
+        if xml.len() as u64 > super::MAX_FILE_BYTES {
+            return Err(self.error("the file", format!("is longer than {} MiB", super::MAX_FILE_BYTES >> 20)));
+        }
         let doc = roxmltree::Document::parse(xml).map_err(|e| self.error("the XML", e.to_string()))?;
         let robot = doc.root_element();
         if robot.tag_name().name() != "robot" {
@@ -97,19 +102,33 @@ impl Reader<'_> {
         }
         let name = self.required(robot, "name", "the <robot> element")?.to_string();
         let elements = |tag: &'static str| robot.children().filter(move |c| c.has_tag_name(tag));
+        for tag in ["link", "joint"] {
+            let n = elements(tag).count();
+            if n > super::MAX_LINKS {
+                let limit = super::MAX_LINKS;
+                return Err(self.error(format!("robot `{name}`"), format!("has {n} <{tag}> elements; at most {limit}")));
+            }
+        }
         let links = elements("link").map(|l| self.link(l)).collect::<Result<Vec<_>>>()?;
-        for (k, l) in links.iter().enumerate() {
-            if links[..k].iter().any(|m| m.name == l.name) {
-                return Err(self.error(format!("link `{}`", l.name), "is declared twice"));
-            }
-        }
-        let joints = elements("joint").map(|j| self.joint(j, &links)).collect::<Result<Vec<_>>>()?;
-        for (k, j) in joints.iter().enumerate() {
-            if joints[..k].iter().any(|i| i.name == j.name) {
-                return Err(self.error(format!("joint `{}`", j.name), "is declared twice"));
-            }
-        }
+        let by_name = self.unique(links.iter().map(|l| l.name.as_str()), "link")?;
+        let joints = elements("joint").map(|j| self.joint(j, &by_name, &links)).collect::<Result<Vec<_>>>()?;
+        self.unique(joints.iter().map(|j| j.name.as_str()), "joint")?;
         Ok(Description { name, links, joints })
+    }
+
+    /// Each name's index, or the first name declared twice named.
+    fn unique<'n>(
+        &self,
+        names: impl Iterator<Item = &'n str>,
+        what: &str,
+    ) -> Result<std::collections::HashMap<&'n str, usize>> {
+        let mut index = std::collections::HashMap::new();
+        for (k, name) in names.enumerate() {
+            if index.insert(name, k).is_some() {
+                return Err(self.error(format!("{what} `{name}`"), "is declared twice"));
+            }
+        }
+        Ok(index)
     }
 
     fn required<'n>(&self, node: roxmltree::Node<'n, '_>, attribute: &str, at: &str) -> Result<&'n str> {
@@ -137,7 +156,12 @@ impl Reader<'_> {
         Ok(Inertial { origin, mass, inertia: [ixx?, ixy?, ixz?, iyy?, iyz?, izz?] })
     }
 
-    fn joint(&self, node: roxmltree::Node, links: &[Link]) -> Result<Joint> {
+    fn joint(
+        &self,
+        node: roxmltree::Node,
+        by_name: &std::collections::HashMap<&str, usize>,
+        links: &[Link],
+    ) -> Result<Joint> {
         let name = self.required(node, "name", "a <joint>")?.to_string();
         let at = format!("joint `{name}`");
         let kind = match self.required(node, "type", &at)? {
@@ -158,7 +182,7 @@ impl Reader<'_> {
         let link_of = |tag: &str| -> Result<usize> {
             let element = child(node, tag).ok_or_else(|| self.error(&at, format!("has no <{tag}>")))?;
             let link = self.required(element, "link", &format!("{at}, <{tag}>"))?;
-            links.iter().position(|l| l.name == link).ok_or_else(|| {
+            by_name.get(link).copied().ok_or_else(|| {
                 self.error(&at, format!("its {tag} link `{link}` is not declared (no <link name=\"{link}\">)"))
             })
         };
@@ -175,7 +199,11 @@ impl Reader<'_> {
             None => None,
             Some(d) => Some(self.number(d, &format!("{at}, damping"))?),
         };
-        Ok(Joint { name, kind, parent, child: child_link, origin, axis, damping })
+        let mimic = match child(node, "mimic") {
+            None => None,
+            Some(m) => Some(self.required(m, "joint", &format!("{at}, <mimic>"))?.to_string()),
+        };
+        Ok(Joint { name, kind, parent, child: child_link, origin, axis, damping, mimic })
     }
 
     fn pose(&self, node: Option<roxmltree::Node>, at: &str) -> Result<Pose> {

@@ -54,13 +54,13 @@ struct Joint {
 
 /// The tree as bodies: movable joint `k` carries body `k + 1`; body 0 is the root link (the
 /// ground, or the free base).
-struct Bodies {
+pub(super) struct Bodies {
     /// The root floats free: six base speeds come first.
     floating: bool,
     joints: Vec<Joint>,
-    mass: Vec<MassProperties>,
+    pub(super) mass: Vec<MassProperties>,
     /// Every link in the frames' order (root, then depth-first): its body and its pose in it.
-    links: Vec<(String, usize, Matrix, [Atom; 3])>,
+    pub(super) links: Vec<(String, usize, Matrix, [Atom; 3])>,
     /// Every massive link that moves, its own mass properties (in its axes), by index into
     /// `links`: the unmerged inertial elements, for named inertial parameters.
     link_masses: Vec<(usize, MassProperties)>,
@@ -82,7 +82,7 @@ struct Local {
 
 impl Builder<'_> {
     /// The robot's bodies, joints and links, welded links merged into their bodies.
-    fn bodies(&self, floating: bool) -> Result<Bodies> {
+    pub(super) fn bodies(&self, floating: bool) -> Result<Bodies> {
         let d = self.description;
         let zero = || [Atom::num(0), Atom::num(0), Atom::num(0)];
         let mut at: Vec<Option<(usize, Matrix, [Atom; 3])>> = vec![None; d.links.len()];
@@ -150,16 +150,8 @@ impl Builder<'_> {
         floating: bool,
         symbolic_inertia: bool,
     ) -> Result<Equations> {
-        self.check_inertials()?;
-        self.check_moves_mass()?;
-        self.movable_names()?;
+        self.verdict(floating)?;
         let bodies = self.bodies(floating)?;
-        if !floating && bodies.joints.is_empty() {
-            return Err(self.reader.error(
-                format!("robot `{}`", self.description.name),
-                "has no movable joint: on a fixed base nothing moves (import it with a floating base)",
-            ));
-        }
         let mut g = Graph::new();
         let parameters = if symbolic_inertia { parameter_names(&bodies) } else { vec![] };
         let vars = declare(&mut g, &bodies, &parameters);
@@ -278,6 +270,20 @@ fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String]) -> Vars {
         vars.inputs.push(input);
     }
     vars
+}
+
+/// The mass matrix (row-major, `n × n`) and gravity's generalized forces on a graph of their
+/// own, with `n` and the speeds' names: what [`Builder::verdict`] evaluates.
+pub(super) fn mass_and_gravity(b: &Builder, floating: bool) -> Result<(Graph, usize, Vec<NodeId>, Vec<String>)> {
+    let bodies = b.bodies(floating)?;
+    let mut g = Graph::new();
+    let vars = declare(&mut g, &bodies, &[]);
+    let kin = local(&mut g, &bodies, &vars)?;
+    let n = vars.u.len();
+    let zero = vec![g.int(0); n];
+    let mut roots = mass_matrix(&mut g, &bodies, &kin);
+    roots.extend(rnea(&mut g, &bodies, &kin, &zero, &zero)?);
+    Ok((g, n, roots, vars.speeds))
 }
 
 /// The number of base speeds (six for a free base) and base coordinates (seven).

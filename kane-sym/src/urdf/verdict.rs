@@ -1,0 +1,172 @@
+//! One verdict per robot: the checks every form runs before it derives anything.
+//!
+//! The dense form ([`Import::file`](super::Import::file)) and the recursive one
+//! ([`Import::derive_file`](super::Import::derive_file)) must accept and refuse the same files
+//! with the same error, naming the link or joint at fault. So neither decides on its own:
+//! both call [`Builder::verdict`] first, which checks
+//! - each inertial element's mass (never negative), and each moving rigid body's mass and
+//!   inertia, its links welded by fixed joints merged ([`super::mass::unphysical`]: an inertia
+//!   without mass, one that is not positive semi-definite or breaks the triangle inequality);
+//! - the joints' names (two joints that become one coordinate) and `<mimic>` (refused unless
+//!   the import says how to read it, [`Mimic`](super::Mimic));
+//! - that every movable joint carries mass, and that a fixed base has one at least;
+//! - the mass matrix itself, evaluated in `f64` at a few pseudo-random configurations (the
+//!   same in every run): its entries and gravity's must be finite and at most `sqrt(f64::MAX)`
+//!   (1.3e154: the generated solve multiplies two entries, so a mass of `1e308` overflows it),
+//!   and it must be regular at one of them at least. A
+//!   matrix singular at *every* sample is singular everywhere (a link whose centre of mass is
+//!   on its joint's axis with no inertia about it, a massless link between collinear joints, a
+//!   massless floating base), up to the chance that every sample hits a special configuration,
+//!   which generic values make negligible. The error names the motion that moves no mass and
+//!   the joint it is found at.
+//!
+//! The mass matrix is the recursive form's (composite inertias on the code generator's graph,
+//! cheap for any tree), which equals the dense form's `Q` (the tests check this on every
+//! committed robot).
+
+use super::Builder;
+use super::recursive::mass_and_gravity;
+use crate::error::{KaneError, Result};
+use kane_codegen::{Var, VarKind};
+
+/// Samples of the configuration; the mass matrix must be singular at every one to be refused.
+const SAMPLES: usize = 3;
+
+/// The largest magnitude an entry of the mass matrix or of gravity's forces may have at a
+/// sample: `sqrt(f64::MAX)` (1.3e154), since the generated solve multiplies two entries (and
+/// the bias squares speeds) where one this large would overflow to infinity.
+const LARGEST: f64 = 1.340_780_792_994_259_7e154;
+
+impl Builder<'_> {
+    /// Refuse the robot, naming the link or joint, if any form would: every check of the
+    /// module's documentation, in order.
+    pub(super) fn verdict(&self, floating: bool) -> Result<()> {
+        self.check_inertials()?;
+        self.movable_names()?;
+        self.check_mimic()?;
+        self.check_moves_mass()?;
+        let fixed = |j: &super::parse::Joint| j.kind == super::JointKind::Fixed;
+        if !floating && self.description.joints.iter().all(fixed) {
+            return Err(self.reader.error(
+                format!("robot `{}`", self.description.name),
+                "has no movable joint: on a fixed base nothing moves (import it with a floating base)",
+            ));
+        }
+        self.check_bodies(floating)?;
+        self.check_mass_matrix(floating)
+    }
+
+    /// Every moving rigid body (links welded by fixed joints, merged) has a body's mass and
+    /// inertia ([`super::mass::unphysical`]), named by its links.
+    fn check_bodies(&self, floating: bool) -> Result<()> {
+        let bodies = self.bodies(floating)?;
+        let mut g = kane_codegen::Graph::new();
+        let mut values = vec![];
+        for props in bodies.mass.iter().skip(usize::from(!floating)) {
+            let [r0, r1, r2] = &props.inertia;
+            let atoms = [&props.mass, &r0[0], &r0[1], &r0[2], &r1[1], &r1[2], &r2[2]];
+            let ids = atoms.map(|a| crate::lower::constant(&mut g, a)).into_iter().collect::<Result<Vec<_>>>()?;
+            let v = g.eval(&ids, &|_| f64::NAN);
+            values.push((v[0], [v[1], v[2], v[3], v[4], v[5], v[6]]));
+        }
+        let scale = values.iter().flat_map(|(_, i)| [i[0], i[3], i[5]]).fold(0.0, |a: f64, b| a.max(b.abs()));
+        for (k, (m, inertia)) in values.into_iter().enumerate() {
+            let b = k + usize::from(!floating);
+            let Some(why) = super::mass::unphysical(m, inertia, scale) else { continue };
+            let links: Vec<String> = bodies.links.iter().filter(|l| l.1 == b).map(|l| format!("`{}`", l.0)).collect();
+            let at = match links.as_slice() {
+                [one] => format!("link {one}"),
+                [first, rest @ ..] => format!("link {first} (with {}, welded to it)", rest.join(", ")),
+                [] => "a body without links".into(),
+            };
+            return Err(self.reader.error(at, why));
+        }
+        Ok(())
+    }
+
+    /// The mass matrix and gravity finite at every sample, and the mass matrix regular at one.
+    fn check_mass_matrix(&self, floating: bool) -> Result<()> {
+        let (graph, n, roots, speeds) = mass_and_gravity(self, floating)?;
+        let mut null = None;
+        for sample in 0..SAMPLES {
+            let values = graph.eval(&roots, &|v: Var| self.sample(v, sample, floating));
+            if let Some(k) = values.iter().position(|v| !(v.abs() <= LARGEST)) {
+                let what = if k < n * n { "the mass matrix" } else { "gravity's generalized forces" };
+                return Err(self.overflow(what, values[k]));
+            }
+            match crate::regularity::null_vector(&values[..n * n], n) {
+                Some(v) if sample == 0 => null = Some(v),
+                Some(_) => {}
+                None => return Ok(()),
+            }
+        }
+        let null = null.expect("set at sample 0");
+        let lead = null.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).map_or(0, |(k, _)| k);
+        let at = self.speed_place(lead, floating);
+        let problem = format!(
+            "the mass matrix is singular at every configuration: the motion `{}` moves no mass (a link whose \
+             centre of mass lies on its joint's axis with no inertia about it, a massless link between \
+             collinear joints, or a massless floating base)",
+            crate::regularity::combination(&null, &speeds)
+        );
+        Err(self.reader.error(at, problem))
+    }
+
+    /// `joint \`name\`` for speed `k` of the recursive form's order (a free base's six first).
+    fn speed_place(&self, k: usize, floating: bool) -> String {
+        let base = if floating { 6 } else { 0 };
+        if k < base {
+            return format!("the floating base (link `{}`)", self.description.links[self.tree.root].name);
+        }
+        let movable = self.tree.order.iter().filter(|&&j| self.description.joints[j].kind != super::JointKind::Fixed);
+        let j = movable.copied().nth(k - base).expect("one speed per movable joint");
+        format!("joint `{}`", self.description.joints[j].name)
+    }
+
+    /// The error for a mass matrix or gravity beyond [`LARGEST`], naming the link with the
+    /// largest inertial value.
+    fn overflow(&self, what: &str, value: f64) -> KaneError {
+        let largest = |l: &super::parse::Link| {
+            l.inertial
+                .as_ref()
+                .map_or(0.0, |i| std::iter::once(&i.mass).chain(&i.inertia).map(|v| v.approx.abs()).fold(0.0, f64::max))
+        };
+        let link = self.description.links.iter().max_by(|a, b| largest(a).total_cmp(&largest(b)));
+        let link = link.expect("a robot has links");
+        let problem = format!(
+            "{what} overflows f64 in the generated code: it reaches {value:e}, beyond sqrt(f64::MAX) = 1.3e154, and \
+             the solve multiplies two such entries (the largest inertial value is this link's {:e})",
+            largest(link)
+        );
+        self.reader.error(format!("link `{}`", link.name), problem)
+    }
+
+    /// Variable `v` at sample `k`: coordinates in ±1.5 rad or m, a free base's quaternion made
+    /// unit, speeds and inputs generic (`regularity`'s values).
+    fn sample(&self, v: Var, k: usize, floating: bool) -> f64 {
+        let value = |v: Var| crate::regularity::generic_value(v, k);
+        match (v.kind, floating, v.index) {
+            (VarKind::Coordinate, true, 3..=6) => {
+                let q = [3, 4, 5, 6].map(|i| value(Var { kind: VarKind::Coordinate, index: i }));
+                value(v) / q.iter().map(|x| x * x).sum::<f64>().sqrt()
+            }
+            _ => value(v),
+        }
+    }
+
+    /// `<mimic>` is refused unless the import says how to read it ([`super::Mimic`]).
+    fn check_mimic(&self) -> Result<()> {
+        match (self.mimic, self.description.joints.iter().find(|j| j.mimic.is_some())) {
+            (super::Mimic::Refuse, Some(j)) => Err(self.reader.error(
+                format!("joint `{}`", j.name),
+                format!(
+                    "mimics joint `{}` (<mimic>): kane does not tie the two together; import with \
+                     `Mimic::Independent` (kane-derive `--mimic independent`) to give it a coordinate of its \
+                     own, as Pinocchio's default reading does",
+                    j.mimic.as_deref().unwrap_or("?")
+                ),
+            )),
+            _ => Ok(()),
+        }
+    }
+}
