@@ -303,6 +303,21 @@ fn both_forms_refuse_degenerate_robots_with_one_named_error() {
             .replace("</joint>", r#"<mimic joint="a"/></joint>"#),
     ]);
     says(&one_verdict(&mimic, false, Mimic::Refuse), &["joint `b`", "mimics joint `a`", "Mimic::Independent"]);
+    // With damping asked for, a nonzero Coulomb friction is refused rather than dropped.
+    let rubbing = robot(&[
+        link("base", "", "", SOLID),
+        link("arm", "2", "0.4 0 0", SOLID),
+        joint("hinge", "revolute", "base", "arm", "0 0 0", "0 0 1")
+            .replace("</joint>", r#"<dynamics damping="0.1" friction="0.5"/></joint>"#),
+    ]);
+    let mut damped = Import::new();
+    damped.damping(true);
+    for error in
+        [damped.check_text("r.urdf", &rubbing), damped.derive_text("r.urdf", &rubbing, &Options::default()).map(|_| ())]
+    {
+        says(&error.unwrap_err().to_string(), &["joint `hinge`", "friction", "not modelled"]);
+    }
+    assert!(Import::new().check_text("r.urdf", &rubbing).is_ok(), "without damping <dynamics> is not read");
     let mut independent = Import::new();
     independent.mimic(Mimic::Independent);
     assert!(independent.derive_text("r.urdf", &mimic, &Options::default()).is_ok());

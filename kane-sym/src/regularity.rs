@@ -21,7 +21,7 @@ const SAMPLES: usize = 3;
 /// A pivot of the unit-diagonal scaled matrix below this counts as zero. Rank-deficient
 /// matrices leave pivots at rounding level (~1e-16); a regular one would need speeds whose
 /// partial velocities are parallel to within 1e-5 radians at every sample to fall below it.
-const RELATIVE_PIVOT: f64 = 1e-10;
+pub(crate) const RELATIVE_PIVOT: f64 = 1e-10;
 
 /// Refuse a model whose `A2 Q A2ᵀ` is singular at every sampled state, naming a combination
 /// of independent speeds that carries no mass.

@@ -1,8 +1,9 @@
 //! Robots from URDF files: a [`System`] per robot, with the file's numbers folded in exactly.
 //!
 //! ```no_run
-//! use kane_sym::urdf::Import;
-//! let panda = Import::new().file("robots/panda.urdf").unwrap();
+//! use kane_sym::urdf::{Import, Mimic};
+//! // The panda's second finger joint mimics the first: give it a coordinate of its own.
+//! let panda = Import::new().mimic(Mimic::Independent).file("robots/panda.urdf").unwrap();
 //! assert_eq!(panda.coordinate_names().len(), 9);
 //! ```
 //!
@@ -44,10 +45,19 @@
 //! drift (kane-runtime's simulations call it before every step) and `unit_norm_residuals`
 //! reports it. The speeds' accelerations are those of the body-axis components, Pinocchio's `a`.
 //!
-//! Bad files are refused with [`KaneError::Urdf`] naming the element: malformed XML, a
-//! missing or undeclared parent or child, a loop, two roots, an unsupported joint type, a
-//! negative mass or an inertia that is not positive semi-definite, a number that is not one,
-//! a joint that moves nothing massive.
+//! Bad files are refused with [`KaneError::Urdf`] naming the element, before anything is
+//! derived and the same way by both forms (`verdict.rs`; [`Import::check_file`] runs only
+//! these checks): malformed XML, a missing or undeclared parent or child, a loop, two roots,
+//! an unsupported joint type, a `<mimic>` unless [`Import::mimic`] says how to read it, a
+//! negative mass, a rigid body (its links welded by fixed joints, merged) whose inertia is not
+//! positive semi-definite or breaks the triangle inequality, a number that is not one, a joint
+//! that moves nothing massive, a mass matrix that is singular at every configuration or
+//! overflows the generated solve. A file is read up to [`MAX_FILE_BYTES`], with at most
+//! [`MAX_LINKS`] links and as many joints, no link more than [`MAX_DEPTH`] movable joints
+//! from the root; numbers as [`Number::parse`](crate::Number::parse)
+//! bounds them. `<dynamics>` is read only with [`Import::damping`] (its `damping`; Coulomb
+//! `friction` is not modelled, as in Pinocchio's algorithms), `<limit>` not at all (limits do
+//! not enter the equations of motion).
 
 mod mass;
 mod parse;
@@ -181,7 +191,9 @@ impl Import {
     /// ```no_run
     /// use kane_sym::generate::Options;
     /// let options = Options { joint_space: kane_sym::JointSpace::all(), ..Options::default() };
-    /// let panda = kane_sym::urdf::Import::new().derive_file("robots/panda.urdf", &options).unwrap();
+    /// let mut import = kane_sym::urdf::Import::new();
+    /// import.mimic(kane_sym::urdf::Mimic::Independent); // the panda's second finger
+    /// let panda = import.derive_file("robots/panda.urdf", &options).unwrap();
     /// let module = panda.emit(&options.codegen).unwrap();
     /// assert!(module.source.contains("pub fn inverse_dynamics("));
     /// ```
@@ -259,6 +271,13 @@ impl Import {
         Builder { reader, description, tree, damping: self.damping, mimic: self.mimic }
     }
 }
+
+/// The most movable joints on the way from the root to any link (a humanoid's hand is about
+/// fifteen). The checks before a derivation (and the recursive form) build the mass matrix by
+/// walking each joint's wrench to the root, work that grows with the depth: at the limits (a
+/// thousand links, this depth) the checks take about two seconds (BENCHMARKS.md, "Untrusted
+/// input").
+pub const MAX_DEPTH: usize = 64;
 
 /// The text of the URDF file at `path` (at most [`MAX_FILE_BYTES`]), and the name its errors
 /// give it.
@@ -430,6 +449,17 @@ impl Tree {
                 format!("joint `{}`", d.joints[stray].name),
                 "is on a loop: it cannot be reached from the root link",
             ));
+        }
+        let mut depth = vec![0usize; d.links.len()];
+        for &j in &order {
+            let joint = &d.joints[j];
+            depth[joint.child] = depth[joint.parent] + usize::from(joint.kind != JointKind::Fixed);
+            if depth[joint.child] > MAX_DEPTH {
+                return Err(reader.error(
+                    format!("link `{}`", d.links[joint.child].name),
+                    format!("lies more than {MAX_DEPTH} movable joints from the root (the most a robot may have)"),
+                ));
+            }
         }
         Ok(Tree { root, children, order })
     }

@@ -70,6 +70,9 @@ pub(crate) struct Joint {
     pub(crate) damping: Option<Value>,
     /// `<mimic joint>`: the joint this one mimics, when given.
     pub(crate) mimic: Option<String>,
+    /// `<dynamics friction>`, when given (not modelled: refused when nonzero and damping is
+    /// asked for).
+    pub(crate) friction: Option<Value>,
 }
 
 /// A robot as the file states it, links and joints in file order.
@@ -203,7 +206,11 @@ impl Reader<'_> {
             None => None,
             Some(m) => Some(self.required(m, "joint", &format!("{at}, <mimic>"))?.to_string()),
         };
-        Ok(Joint { name, kind, parent, child: child_link, origin, axis, damping, mimic })
+        let friction = match child(node, "dynamics").and_then(|d| d.attribute("friction")) {
+            None => None,
+            Some(f) => Some(self.number(f, &format!("{at}, friction"))?),
+        };
+        Ok(Joint { name, kind, parent, child: child_link, origin, axis, damping, mimic, friction })
     }
 
     fn pose(&self, node: Option<roxmltree::Node>, at: &str) -> Result<Pose> {

@@ -273,8 +273,9 @@ fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String]) -> Vars {
 }
 
 /// The mass matrix (row-major, `n × n`) and gravity's generalized forces on a graph of their
-/// own, with `n` and the speeds' names: what [`Builder::verdict`] evaluates.
-pub(super) fn mass_and_gravity(b: &Builder, floating: bool) -> Result<(Graph, usize, Vec<NodeId>, Vec<String>)> {
+/// own, with `n`, the speeds' names and each speed's parent in the tree: what
+/// [`Builder::verdict`] evaluates.
+pub(super) fn mass_and_gravity(b: &Builder, floating: bool) -> Result<MassAndGravity> {
     let bodies = b.bodies(floating)?;
     let mut g = Graph::new();
     let vars = declare(&mut g, &bodies, &[]);
@@ -283,7 +284,16 @@ pub(super) fn mass_and_gravity(b: &Builder, floating: bool) -> Result<(Graph, us
     let zero = vec![g.int(0); n];
     let mut roots = mass_matrix(&mut g, &bodies, &kin);
     roots.extend(rnea(&mut g, &bodies, &kin, &zero, &zero)?);
-    Ok((g, n, roots, vars.speeds))
+    Ok(MassAndGravity { graph: g, n, roots, speeds: vars.speeds, parents: parents(&bodies) })
+}
+
+/// What [`mass_and_gravity`] builds: `roots` are `M` row-major, then gravity's forces.
+pub(super) struct MassAndGravity {
+    pub(super) graph: Graph,
+    pub(super) n: usize,
+    pub(super) roots: Vec<NodeId>,
+    pub(super) speeds: Vec<String>,
+    pub(super) parents: Vec<Option<usize>>,
 }
 
 /// The number of base speeds (six for a free base) and base coordinates (seven).

@@ -7,8 +7,9 @@
 //! - each inertial element's mass (never negative), and each moving rigid body's mass and
 //!   inertia, its links welded by fixed joints merged ([`super::mass::unphysical`]: an inertia
 //!   without mass, one that is not positive semi-definite or breaks the triangle inequality);
-//! - the joints' names (two joints that become one coordinate) and `<mimic>` (refused unless
-//!   the import says how to read it, [`Mimic`](super::Mimic));
+//! - the joints' names (two joints that become one coordinate), `<mimic>` (refused unless
+//!   the import says how to read it, [`Mimic`](super::Mimic)) and, with damping asked for, a
+//!   nonzero Coulomb `friction` (not modelled);
 //! - that every movable joint carries mass, and that a fixed base has one at least;
 //! - the mass matrix itself, evaluated in `f64` at a few pseudo-random configurations (the
 //!   same in every run): its entries and gravity's must be finite and at most `sqrt(f64::MAX)`
@@ -25,7 +26,7 @@
 //! committed robot).
 
 use super::Builder;
-use super::recursive::mass_and_gravity;
+use super::recursive::{MassAndGravity, mass_and_gravity};
 use crate::error::{KaneError, Result};
 use kane_codegen::{Var, VarKind};
 
@@ -44,6 +45,7 @@ impl Builder<'_> {
         self.check_inertials()?;
         self.movable_names()?;
         self.check_mimic()?;
+        self.check_friction()?;
         self.check_moves_mass()?;
         let fixed = |j: &super::parse::Joint| j.kind == super::JointKind::Fixed;
         if !floating && self.description.joints.iter().all(fixed) {
@@ -86,21 +88,23 @@ impl Builder<'_> {
 
     /// The mass matrix and gravity finite at every sample, and the mass matrix regular at one.
     fn check_mass_matrix(&self, floating: bool) -> Result<()> {
-        let (graph, n, roots, speeds) = mass_and_gravity(self, floating)?;
-        let mut null = None;
+        let MassAndGravity { graph, n, roots, speeds, parents } = mass_and_gravity(self, floating)?;
+        let mut first = None;
         for sample in 0..SAMPLES {
             let values = graph.eval(&roots, &|v: Var| self.sample(v, sample, floating));
             if let Some(k) = values.iter().position(|v| !(v.abs() <= LARGEST)) {
                 let what = if k < n * n { "the mass matrix" } else { "gravity's generalized forces" };
                 return Err(self.overflow(what, values[k]));
             }
-            match crate::regularity::null_vector(&values[..n * n], n) {
-                Some(v) if sample == 0 => null = Some(v),
-                Some(_) => {}
-                None => return Ok(()),
+            if tree_regular(&values[..n * n], &parents) {
+                return Ok(());
             }
+            first.get_or_insert(values);
         }
-        let null = null.expect("set at sample 0");
+        // Singular at every sample: the dense elimination names a motion that moves no mass.
+        let Some(null) = crate::regularity::null_vector(&first.expect("set at sample 0")[..n * n], n) else {
+            return Ok(()); // the tree's pivots and the dense ones disagree at the margin: nothing is claimed
+        };
         let lead = null.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).map_or(0, |(k, _)| k);
         let at = self.speed_place(lead, floating);
         let problem = format!(
@@ -154,6 +158,24 @@ impl Builder<'_> {
         }
     }
 
+    /// With damping asked for ([`super::Import::damping`]), `<dynamics>` is read, and a
+    /// nonzero Coulomb `friction` in it, which kane does not model, is refused rather than
+    /// dropped.
+    fn check_friction(&self) -> Result<()> {
+        let nonzero = |j: &&super::parse::Joint| j.friction.as_ref().is_some_and(|f| f.approx != 0.0);
+        match self.description.joints.iter().find(nonzero) {
+            Some(j) if self.damping => Err(self.reader.error(
+                format!("joint `{}`", j.name),
+                format!(
+                    "<dynamics friction=\"{}\">: Coulomb friction is not modelled (damping is); import without \
+                     damping to leave <dynamics> out, as Pinocchio's algorithms do",
+                    j.friction.as_ref().map_or(0.0, |f| f.approx)
+                ),
+            )),
+            _ => Ok(()),
+        }
+    }
+
     /// `<mimic>` is refused unless the import says how to read it ([`super::Mimic`]).
     fn check_mimic(&self) -> Result<()> {
         match (self.mimic, self.description.joints.iter().find(|j| j.mimic.is_some())) {
@@ -169,4 +191,32 @@ impl Builder<'_> {
             _ => Ok(()),
         }
     }
+}
+
+/// Whether the symmetric positive semi-definite `m` (`n × n`, row-major) with the sparsity of
+/// a tree (`m_ij` zero unless one of `i`, `j` is the other's ancestor, `parent` giving each
+/// speed's) is regular: the tree's `L^T D L` factorization (Featherstone's LTDL, the one the
+/// generated `u'` solves with: no fill-in, work by the depth squared, not `n³`), every pivot
+/// above `RELATIVE_PIVOT` of its diagonal entry. The ratio is the pivot of the unit-diagonal
+/// scaled matrix, which `regularity` tests against the same bound.
+fn tree_regular(m: &[f64], parent: &[Option<usize>]) -> bool {
+    let n = parent.len();
+    let mut h = m.to_vec();
+    for k in (0..n).rev() {
+        if !(h[k * n + k] > crate::regularity::RELATIVE_PIVOT * m[k * n + k]) {
+            return false;
+        }
+        let mut i = parent[k];
+        while let Some(ii) = i {
+            let a = h[k * n + ii] / h[k * n + k];
+            let mut j = Some(ii);
+            while let Some(jj) = j {
+                h[ii * n + jj] -= a * h[k * n + jj];
+                j = parent[jj];
+            }
+            h[k * n + ii] = a;
+            i = parent[ii];
+        }
+    }
+    true
 }
