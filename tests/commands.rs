@@ -523,7 +523,7 @@ fn kane_derive(
 /// its notice on stdout, never ran), saying all of `words` on stderr.
 fn refused_before_deriving(run: &(std::process::ExitStatus, String, String), words: &[&str]) {
     let (status, stdout, stderr) = run;
-    assert_eq!(status.code(), Some(1), "{status:?}: {stderr}");
+    assert_eq!(status.code(), exit_code(kane_examples::exit::OUTPUT), "{status:?}: {stderr}");
     assert!(stdout.is_empty(), "refused after deriving: stdout {stdout:?}");
     for w in words {
         assert!(stderr.contains(w), "stderr does not say `{w}`: {stderr}");
@@ -651,7 +651,7 @@ fn kane_derive_refuses_a_robots_report_naming_its_module_after_deriving_writing_
     let args = ["--urdf".as_ref(), urdf.as_os_str(), "--outputs".as_ref(), "u_dot".as_ref(), "--out".as_ref()];
     let tail = [dir.as_os_str(), "--report".as_ref(), report.as_os_str(), "--markdown".as_ref(), page.as_os_str()];
     let (status, _, stderr) = kane_derive(&dir, &[&args[..], &tail[..]].concat(), 20);
-    assert_eq!(status.code(), Some(1), "{status:?}: {stderr}");
+    assert_eq!(status.code(), exit_code(kane_examples::exit::OUTPUT), "{status:?}: {stderr}");
     assert!(stderr.contains("swing.rs") && stderr.contains("two outputs"), "{stderr}");
     assert!(!dir.exists(), "a refused run wrote something");
     std::fs::remove_file(urdf).ok();
@@ -690,8 +690,8 @@ fn kane_derive_under_a_file_size_limit_fails_cleanly_and_changes_nothing() {
     command.args(["-c", r#"ulimit -f 16 && exec "$0" "$@""#, env!("CARGO_BIN_EXE_kane-derive"), "paper_ex1"]);
     command.arg("--markdown").arg(&page).arg("--out").arg(&dir);
     let (status, _, stderr) = finished(command, &dir, 20);
-    // An error exit, not SIGXFSZ.
-    assert_eq!(status.code(), Some(1), "{status:?}: {stderr}");
+    // An output error's exit, not SIGXFSZ.
+    assert_eq!(status.code(), exit_code(kane_examples::exit::OUTPUT), "{status:?}: {stderr}");
     assert!(stderr.contains("paper_ex1.rs"), "{stderr}");
     assert_eq!(std::fs::read_to_string(&page).unwrap(), "old");
     assert_eq!(std::fs::read_to_string(&module).unwrap(), "old");

@@ -8,8 +8,8 @@
 //! Every file goes through [`Import::check_text`] (the verdict every form runs); one in four
 //! of those it accepts is derived in the recursive form and emitted, one in sixteen in the dense
 //! form too. The case count is `PROPTEST_CASES` (default 3000; `PROPTEST_CASES=20000 cargo test
-//! -p kane-tests --test fuzz` for a longer run); proptest's seed is fixed per file, so a run
-//! is reproducible, and a failure is shrunk to a small mutation list.
+//! -p kane-tests --test fuzz` for a longer run); proptest's seed is fixed, so a run is
+//! reproducible, and a failure is shrunk to a small mutation list.
 
 use kane_sym::generate::{Options, derive};
 use kane_sym::urdf::{Import, Mimic};
@@ -20,6 +20,8 @@ fn config() -> ProptestConfig {
     ProptestConfig {
         cases: std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(3000),
         failure_persistence: None,
+        // A fixed seed: a failure in CI is reproduced by the same command on any machine.
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x6b61_6e65),
         ..ProptestConfig::default()
     }
 }
@@ -184,9 +186,10 @@ fn exercise(xml: &str, case: u64) -> Result<(), TestCaseError> {
         }
     }
     if let Err(e) = &verdict {
-        // A named error says which file and what is wrong, on one line.
+        // A named error: the file's problem (not kane's internal one), on one line.
         let text = e.to_string();
-        prop_assert!(!text.is_empty() && !text.contains('\n'), "an error that names nothing: {text:?}");
+        prop_assert!(matches!(e, kane_sym::KaneError::Urdf { .. }), "not a URDF error: {text}");
+        prop_assert!(text.starts_with("fuzz.urdf: ") && !text.contains('\n'), "an error that names nothing: {text:?}");
     }
     prop_assert!(t0.elapsed() < HANG, "{:?} on one case", t0.elapsed());
     Ok(())

@@ -2,7 +2,7 @@
 //! mutated command lines for `kane-derive` on a small robot. Every run must end with one of the
 //! documented exit codes (0, 1, 2, 3; `examples/src/exit.rs`), within a time bound, with no
 //! panic on stderr, with stdout either empty or one JSON document, and with no temporary file
-//! left where `kane-derive` writes. `PROPTEST_CASES` sets the count (default 150 for
+//! left where `kane-derive` writes. `PROPTEST_CASES` sets the count (default 1000 for
 //! `kane-eval` and `kane-sim`, a tenth of that for `kane-derive`, which runs Symbolica).
 
 use proptest::prelude::*;
@@ -11,8 +11,14 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 fn cases(scale: u32) -> ProptestConfig {
-    let n: u32 = std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(150);
-    ProptestConfig { cases: (n / scale).max(1), failure_persistence: None, ..ProptestConfig::default() }
+    let n: u32 = std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(1000);
+    // A fixed seed: a failure in CI is reproduced by the same command on any machine.
+    ProptestConfig {
+        cases: (n / scale).max(1),
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x6b61_6e65),
+        ..ProptestConfig::default()
+    }
 }
 
 /// A run past this is a hang: every case here takes milliseconds, or seconds for a derivation

@@ -286,6 +286,13 @@ fn both_forms_refuse_degenerate_robots_with_one_named_error() {
         joint("hinge", "revolute", "base", "arm", "0 0 0", "0 0 1"),
     ]);
     says(&one_verdict(&heavy, false, Mimic::Refuse), &["link `arm`", "overflows f64", "1e308"]);
+    // So small that the generated solve's products underflow to zero.
+    let light = robot(&[
+        base.clone(),
+        link("arm", "1e-170", "0.4 0 0", ["1e-172", "1e-172", "1e-172", "0"]),
+        joint("hinge", "revolute", "base", "arm", "0 0 0", "0 0 1"),
+    ]);
+    says(&one_verdict(&light, false, Mimic::Refuse), &["joint `hinge`", "underflow"]);
     // Positive definite, but no body has principal moments 1, 1, 3.
     let impossible = robot(&[
         base.clone(),

@@ -11,6 +11,7 @@ pub fn workspace_root() -> std::path::PathBuf {
 pub mod bicycle;
 pub mod eval;
 pub mod exit;
+pub mod input;
 pub mod plot;
 pub mod scenarios;
 

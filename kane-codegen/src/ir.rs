@@ -370,9 +370,11 @@ impl Graph {
         self.scale(Rational::integer(-1), x)
     }
 
-    /// `a / b` (a quotient by a constant becomes a `Scale`).
+    /// `a / b` (a quotient by a constant becomes a `Scale`; `0 / b` is `0` unless `b` is the
+    /// constant zero, which stays a quotient for the emitter to refuse).
     pub fn div(&mut self, a: NodeId, b: NodeId) -> NodeId {
-        if let Some(r) = self.as_num(b)
+        let divisor = self.as_num(b);
+        if let Some(r) = divisor
             && r.num() != 0
         {
             let inv = Rational::new(r.den(), r.num()).expect("nonzero numerator");
@@ -380,6 +382,7 @@ impl Graph {
         }
         if let Some(r) = self.as_num(a)
             && r.num() == 0
+            && divisor.is_none()
         {
             return a;
         }

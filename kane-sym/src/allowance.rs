@@ -11,11 +11,12 @@
 //!
 //! The lock covers the processes Symbolica's rule covers: its file is keyed on the **user id**
 //! (not `$USER`, `$HOME` or `$TMPDIR`, which differ between processes of one user: a build
-//! script, a shell, a CI step) and lives at a fixed path, `/tmp/kane-symbolica-<uid>.lock`
-//! (or, where `/tmp` cannot be used, the first of `/var/tmp`, `/dev/shm` that can; two
-//! processes of one user on one machine always pick the same one). The file must be a regular
-//! file owned by that user: a symlink or another user's file is refused by name, so nobody
-//! else can hold a user's derivations.
+//! script, a shell, a CI step) and lives at a fixed path, `/tmp/kane-symbolica-<uid>.lock`.
+//! The file must be a regular file owned by that user: a symlink, a FIFO or another user's
+//! file there is passed over (opened without following links or blocking), and the same name
+//! in `/var/tmp`, then `/dev/shm`, is used instead, so another user can neither hold nor
+//! block a user's derivations; when no directory has a usable file, the error names the
+//! first.
 //!
 //! The lock only coordinates kane processes; another Symbolica program running at the same time
 //! can still make one of them abort (Symbolica's rule, not kane's). A program that calls
@@ -39,20 +40,21 @@ fn user_id() -> u32 {
     unsafe { libc::getuid() }
 }
 
-/// The lock file of this user: `kane-symbolica-<uid>.lock` in the first of [`DIRECTORIES`]
-/// that exists and is a directory.
+/// The lock file of this user in `dir`: `kane-symbolica-<uid>.lock`.
+fn lock_in(dir: &str) -> PathBuf {
+    Path::new(dir).join(format!("kane-symbolica-{}.lock", user_id()))
+}
+
+/// The lock file this process would use first: `kane-symbolica-<uid>.lock` in `/tmp`.
 pub fn lock_path() -> PathBuf {
-    let name = format!("kane-symbolica-{}.lock", user_id());
-    let dir = DIRECTORIES.iter().map(Path::new).find(|d| d.is_dir()).unwrap_or(Path::new(DIRECTORIES[0]));
-    dir.join(name)
+    lock_in(DIRECTORIES[0])
 }
 
 /// Block until this process holds the allowance (idempotent; held until the process exits).
 /// A process that has to wait says so once on stderr, naming the lock file.
 pub fn acquire() -> Result<()> {
     let r = LOCK.get_or_init(|| {
-        let path = lock_path();
-        let file = open(&path)?;
+        let (path, file) = first_usable()?;
         match file.try_lock() {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
@@ -68,6 +70,25 @@ pub fn acquire() -> Result<()> {
         Ok(file)
     });
     r.as_ref().map(|_| ()).map_err(Clone::clone)
+}
+
+/// The lock file in the first of [`DIRECTORIES`] where it is (or can be made) this user's own
+/// regular file. Another user who plants a file of that name in `/tmp` (sticky: the victim
+/// cannot remove it) moves every process of the victim to the next directory alike, since
+/// each sees the same planted file; only a file planted between two of the victim's
+/// processes starting could split them.
+fn first_usable() -> Result<(PathBuf, File)> {
+    let mut refused = None;
+    for dir in DIRECTORIES {
+        let path = lock_in(dir);
+        match open(&path) {
+            Ok(file) => return Ok((path, file)),
+            Err(e) => {
+                refused.get_or_insert(e);
+            }
+        }
+    }
+    Err(refused.expect("at least one directory"))
 }
 
 /// [`acquire`] for the infallible entry points ([`Number::to_atom`](crate::Number::to_atom)):
@@ -88,7 +109,8 @@ fn open(path: &Path) -> Result<File> {
         .truncate(false)
         .write(true)
         .mode(0o600)
-        .custom_flags(libc::O_NOFOLLOW | libc::O_CLOEXEC)
+        // No following a planted symlink; no blocking on a planted FIFO before its type is seen.
+        .custom_flags(libc::O_NOFOLLOW | libc::O_CLOEXEC | libc::O_NONBLOCK)
         .open(path)
         .map_err(|e| KaneError::io("opening Symbolica's lock file", path, e))?;
     let meta = file.metadata().map_err(|e| KaneError::io("inspecting Symbolica's lock file", path, e))?;
@@ -130,6 +152,20 @@ mod tests {
         }
         assert_eq!(during, before);
         assert!(before.to_string_lossy().ends_with(&format!("kane-symbolica-{}.lock", user_id())));
+    }
+
+    #[test]
+    fn a_fifo_is_refused_as_the_lock_file_without_blocking() {
+        let dir = std::env::temp_dir().join(format!("kane-lock-fifo-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fifo = dir.join("fifo.lock");
+        let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+        // SAFETY: a valid NUL-terminated path.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+        // Opening it for writing without O_NONBLOCK would wait for a reader for ever.
+        let err = open(&fifo).unwrap_err().to_string();
+        assert!(err.contains("lock file"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

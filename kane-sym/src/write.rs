@@ -40,6 +40,7 @@
 use crate::error::{KaneError, Result};
 use std::fs::{self, File, Metadata};
 use std::io::{ErrorKind, Read, Write};
+use std::os::unix::fs::{OpenOptionsExt, PermissionsExt};
 use std::path::{Component, Path, PathBuf};
 
 /// Write every `(path, contents)` of `files` as one batch (see the module documentation);
@@ -183,13 +184,14 @@ impl Destination<'_> {
             return Ok(false);
         }
         let reading = |e| KaneError::io("reading", self.path, e);
-        let mut file = open_no_follow(self.path).map_err(reading)?;
+        let file = open_no_follow(self.path).map_err(reading)?;
         let meta = file.metadata().map_err(reading)?;
         if !meta.file_type().is_file() {
             return Err(KaneError::NotARegularFile { path: self.path.into(), kind: kind(meta.file_type()) });
         }
-        let mut bytes = Vec::with_capacity(contents.len());
-        file.read_to_end(&mut bytes).map_err(reading)?;
+        // At most one byte more than `contents`: a file that grew since is not read whole.
+        let mut bytes = Vec::with_capacity(contents.len() + 1);
+        file.take(contents.len() as u64 + 1).read_to_end(&mut bytes).map_err(reading)?;
         Ok(bytes == contents)
     }
 }
@@ -261,6 +263,15 @@ impl Drop for Created {
     }
 }
 
+/// The process's file-mode creation mask, as Linux reports it (`Umask:` in
+/// `/proc/self/status`; reading it by setting it would race with other threads creating
+/// files), or the usual `022` where it is not reported.
+fn umask() -> u32 {
+    let status = fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let line = status.lines().find_map(|l| l.strip_prefix("Umask:"));
+    line.and_then(|v| u32::from_str_radix(v.trim(), 8).ok()).unwrap_or(0o022)
+}
+
 /// A temporary file beside its destination, removed when dropped unless renamed onto it.
 struct Temporary(Option<PathBuf>);
 
@@ -271,9 +282,12 @@ impl Temporary {
         let writing = |e| KaneError::io("writing", d.path, e);
         let (temporary, mut file) = Temporary::create(d).map_err(writing)?;
         file.write_all(contents).map_err(writing)?;
-        if let Some(old) = &d.old {
-            file.set_permissions(old.permissions()).map_err(writing)?;
-        }
+        // The old file's permissions, or what a new file gets (0666 less the umask).
+        let permissions = match &d.old {
+            Some(old) => old.permissions(),
+            None => fs::Permissions::from_mode(0o666 & !umask()),
+        };
+        file.set_permissions(permissions).map_err(writing)?;
         file.sync_all().map_err(writing)?;
         Ok(temporary)
     }
@@ -281,11 +295,16 @@ impl Temporary {
     /// A new file `.kane-<name>.<random>.tmp` in `d`'s directory, created exclusively (never
     /// an existing file or link); a name taken already is tried again with another.
     fn create(d: &Destination<'_>) -> std::io::Result<(Temporary, File)> {
-        let name: String = d.path.file_name().unwrap_or_default().to_string_lossy().chars().take(64).collect();
+        // At most 64 bytes of the name (whole characters), so the temporary's name stays
+        // within a file system's 255 bytes whatever script the destination's is in.
+        let full = d.path.file_name().unwrap_or_default().to_string_lossy();
+        let cut = full.char_indices().map(|(k, c)| k + c.len_utf8()).take_while(|&end| end <= 64).last().unwrap_or(0);
+        let name = &full[..cut];
         let mut last = None;
         for _ in 0..32 {
             let path = d.dir.join(format!(".kane-{name}.{:016x}.tmp", random()));
-            match fs::OpenOptions::new().write(true).create_new(true).open(&path) {
+            // Owner-only until written: the old file's permissions are given before the rename.
+            match fs::OpenOptions::new().write(true).create_new(true).mode(0o600).open(&path) {
                 Ok(file) => return Ok((Temporary(Some(path)), file)),
                 Err(e) if e.kind() == ErrorKind::AlreadyExists => last = Some(e),
                 Err(e) => return Err(e),

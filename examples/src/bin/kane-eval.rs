@@ -31,18 +31,20 @@ fn model(name: &str) -> Result<&'static dyn Model, Failure> {
 }
 
 fn read_stdin() -> Result<Value, String> {
-    let mut s = String::new();
-    std::io::stdin().read_to_string(&mut s).map_err(|e| format!("reading stdin: {e}"))?;
+    let s = kane_examples::input::stdin()?;
     serde_json::from_str(&s).map_err(|e| format!("malformed JSON on stdin: {e}"))
 }
+
+/// The most iterations `--time` runs (a billion: minutes at the slowest model's `u'`).
+const MAX_ITERATIONS: u64 = 1_000_000_000;
 
 /// `--time`: ns per call of `u'` over the cases from stdin, after a warm-up.
 fn time(iters: &str, name: &str) -> Result<String, Failure> {
     let iters: u64 = iters
         .parse()
         .map_err(|_| Failure::usage(format!("--time needs a positive whole number of iterations, got `{iters}`")))?;
-    if iters == 0 {
-        return Err(Failure::usage("--time needs at least one iteration"));
+    if iters == 0 || iters > MAX_ITERATIONS {
+        return Err(Failure::usage(format!("--time runs 1 to {MAX_ITERATIONS} iterations, not {iters}")));
     }
     let m = model(name)?;
     let cases = parse_cases(m, &read_stdin()?)?;
@@ -88,7 +90,7 @@ fn cases(name: &str) -> Result<String, Failure> {
 }
 
 fn run() -> Result<String, Failure> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let args = kane_examples::input::args().map_err(Failure::usage)?;
     match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
         ["--help" | "-h"] => Ok(format!("{USAGE}\n{CODES_HELP}\n")),
         ["--list"] => Ok(kane_runtime::models::ALL.iter().map(|m| m.name().to_string() + "\n").collect()),

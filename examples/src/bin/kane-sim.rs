@@ -78,9 +78,11 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Option<Args>, Fa
             "--stabilize" => stabilize = val("--stabilize")?,
             "--alpha" => alpha = num("--alpha", val("--alpha")?)?,
             "--beta" => beta = num("--beta", val("--beta")?)?,
-            s if s.starts_with('-') => return Err(Failure::usage(format!("unknown option `{s}`\n{USAGE}"))),
+            s if s.starts_with('-') => {
+                return Err(Failure::usage(format!("unknown option `{s}` (kane-sim --help lists them)")));
+            }
             s if name.is_none() => name = Some(s.to_string()),
-            s => return Err(Failure::usage(format!("unexpected argument `{s}`\n{USAGE}"))),
+            s => return Err(Failure::usage(format!("unexpected argument `{s}` (kane-sim --help lists the usage)"))),
         }
     }
     let name = name.ok_or(Failure::usage(USAGE))?;
@@ -101,8 +103,7 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Option<Args>, Fa
 
 /// The run `args` asks for, from the start state on stdin.
 fn read_simulation(m: &dyn Model, args: &Args) -> Result<Simulation, Failure> {
-    let mut s = String::new();
-    io::stdin().read_to_string(&mut s).map_err(|e| format!("reading stdin: {e}"))?;
+    let s = kane_examples::input::stdin()?;
     let doc: Value = serde_json::from_str(&s).map_err(|e| format!("malformed JSON on stdin: {e}"))?;
     let obj: &Map<String, Value> = doc.as_object().ok_or("the input must be a JSON object")?;
     let start = parse_state(m, obj, "t0", &["t_end"])?;
@@ -234,7 +235,7 @@ fn write_json(w: &mut dyn Write, name: &str, m: &dyn Model, rec: &Record, wall: 
 }
 
 fn run() -> Result<(), Failure> {
-    let Some(args) = parse_args(std::env::args().skip(1))? else {
+    let Some(args) = parse_args(kane_examples::input::args().map_err(Failure::usage)?.into_iter())? else {
         return exit::to_stdout(|w| writeln!(w, "{USAGE}\n{CODES_HELP}"));
     };
     let partitioned;

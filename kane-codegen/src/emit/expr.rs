@@ -367,6 +367,12 @@ impl Printer<'_> {
                 }
             }
             Node::Div(a, b) => {
+                // A constant zero divisor is a model that cannot be evaluated anywhere: kane's
+                // checks refuse those at derivation, so reaching one here is kane's bug, never
+                // code to emit.
+                if matches!(self.graph.node(b), Node::Num(r) if r.num() == 0) {
+                    return Err(EmitError::Unsupported("a division by the constant zero (kane's bug)".into()));
+                }
                 let a = self.expr(a)?;
                 let b = self.expr(b)?;
                 self.counts.divs += 1;
@@ -419,6 +425,21 @@ mod tests {
             (2, Some(&1), Some(&1))
         );
         assert_eq!(body.counts.calls.get("cos"), None);
+    }
+
+    /// A division by a constant zero is refused at emission, never printed as `x / 0.0`.
+    #[test]
+    fn a_constant_zero_divisor_is_refused() {
+        let mut g = Graph::new();
+        let a = Var { kind: VarKind::Coordinate, index: 0 };
+        g.name_var(a, "q1");
+        let (x, zero) = (g.var(a), g.int(0));
+        // `x / 0`, and `0 / 0`, which folding must not turn into `0`.
+        for q in [g.div(x, zero), g.div(zero, zero)] {
+            let idents: HashMap<Var, String> = [(a, "q1".to_string())].into();
+            let err = body(&g, &[q], &crate::Config::new(), &idents, "k").err().expect("refused");
+            assert!(err.to_string().contains("constant zero"), "{err}");
+        }
     }
 
     /// The same expressions built with their nodes created in opposite orders print the same

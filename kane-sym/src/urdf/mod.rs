@@ -134,8 +134,8 @@ impl Import {
     /// The file's values of the parameters [`Import::symbolic_inertia`] names, in order, as
     /// the shortest `f64` of each exact value.
     pub fn inertial_parameters(&self, path: impl AsRef<Path>) -> Result<Vec<(String, f64)>> {
-        crate::allowance::acquire()?;
         let (source, xml) = read(path.as_ref())?;
+        crate::allowance::acquire()?;
         let reader = Reader { source: &source };
         let description = reader.description(&xml)?;
         let tree = Tree::of(&reader, &description)?;
@@ -160,8 +160,8 @@ impl Import {
     /// verdict on a file from elsewhere. `Ok` means [`Import::file`] and [`Import::derive_file`]
     /// accept it.
     pub fn check_file(&self, path: impl AsRef<Path>) -> Result<()> {
-        crate::allowance::acquire()?;
         let (source, xml) = read(path.as_ref())?;
+        crate::allowance::acquire()?;
         self.check_text(&source, &xml)
     }
 
@@ -176,8 +176,8 @@ impl Import {
 
     /// Read the robot in the URDF file at `path`.
     pub fn file(&self, path: impl AsRef<Path>) -> Result<System> {
-        crate::allowance::acquire()?;
         let (source, xml) = read(path.as_ref())?;
+        crate::allowance::acquire()?;
         self.text(&source, &xml)
     }
 
@@ -202,8 +202,8 @@ impl Import {
         path: impl AsRef<Path>,
         options: &crate::generate::Options,
     ) -> Result<crate::generate::Derived> {
-        crate::allowance::acquire()?;
         let (source, xml) = read(path.as_ref())?;
+        crate::allowance::acquire()?;
         self.derive_text(&source, &xml, options)
     }
 
@@ -275,19 +275,26 @@ impl Import {
 /// The most movable joints on the way from the root to any link (a humanoid's hand is about
 /// fifteen). The checks before a derivation (and the recursive form) build the mass matrix by
 /// walking each joint's wrench to the root, work that grows with the depth: at the limits (a
-/// thousand links, this depth) the checks take about two seconds (BENCHMARKS.md, "Untrusted
-/// input").
+/// thousand links, this depth) the checks take under three seconds (BENCHMARKS.md,
+/// "Untrusted input").
 pub const MAX_DEPTH: usize = 64;
 
 /// The text of the URDF file at `path` (at most [`MAX_FILE_BYTES`]), and the name its errors
 /// give it.
+/// Only a regular file is read (opened without blocking, so a FIFO or a device is refused
+/// by name instead of waiting), before Symbolica's lock is taken.
 fn read(path: &Path) -> Result<(String, String)> {
     use std::io::Read;
+    use std::os::unix::fs::OpenOptionsExt;
     let io = |e| KaneError::Io { path: path.to_path_buf(), action: "reading", source: std::sync::Arc::new(e) };
     let mut xml = String::new();
-    let file = std::fs::File::open(path).map_err(io)?;
-    file.take(MAX_FILE_BYTES + 1).read_to_string(&mut xml).map_err(io)?;
+    let file = std::fs::OpenOptions::new().read(true).custom_flags(libc::O_NONBLOCK).open(path).map_err(io)?;
     let source = path.display().to_string();
+    if !file.metadata().map_err(io)?.is_file() {
+        let problem = "is not a regular file (a directory, a FIFO or a device)".to_string();
+        return Err(KaneError::Urdf { source_name: source, at: "the file".into(), problem });
+    }
+    file.take(MAX_FILE_BYTES + 1).read_to_string(&mut xml).map_err(io)?;
     if xml.len() as u64 > MAX_FILE_BYTES {
         let problem = format!("is longer than {} MiB", MAX_FILE_BYTES >> 20);
         return Err(KaneError::Urdf { source_name: source, at: "the file".into(), problem });

@@ -14,6 +14,7 @@
 //! - the mass matrix itself, evaluated in `f64` at a few pseudo-random configurations (the
 //!   same in every run): its entries and gravity's must be finite and at most `sqrt(f64::MAX)`
 //!   (1.3e154: the generated solve multiplies two entries, so a mass of `1e308` overflows it),
+//!   its diagonal at least `sqrt(f64::MIN_POSITIVE)` (a mass of `1e-170` underflows it),
 //!   and it must be regular at one of them at least. A
 //!   matrix singular at *every* sample is singular everywhere (a link whose centre of mass is
 //!   on its joint's axis with no inertia about it, a massless link between collinear joints, a
@@ -37,6 +38,11 @@ const SAMPLES: usize = 3;
 /// sample: `sqrt(f64::MAX)` (1.3e154), since the generated solve multiplies two entries (and
 /// the bias squares speeds) where one this large would overflow to infinity.
 const LARGEST: f64 = 1.340_780_792_994_259_7e154;
+
+/// The smallest a nonzero diagonal entry of the mass matrix may be: `sqrt(f64::MIN_POSITIVE)`
+/// (1.5e-154), since the generated solve multiplies two entries (a closed form's determinant)
+/// where smaller ones would underflow to zero.
+const SMALLEST: f64 = 1.491_668_146_240_041_3e-154;
 
 impl Builder<'_> {
     /// Refuse the robot, naming the link or joint, if any form would: every check of the
@@ -96,15 +102,26 @@ impl Builder<'_> {
                 let what = if k < n * n { "the mass matrix" } else { "gravity's generalized forces" };
                 return Err(self.overflow(what, values[k]));
             }
-            if tree_regular(&values[..n * n], &parents) {
-                return Ok(());
+            // A zero diagonal is a speed that moves no mass: the singular case below.
+            if let Some(k) = (0..n).find(|&k| values[k * n + k] > 0.0 && values[k * n + k] < SMALLEST) {
+                return Err(self.underflow(k, values[k * n + k], floating));
             }
-            first.get_or_insert(values);
+            match tree_singular(&values[..n * n], &parents) {
+                None => return Ok(()),
+                Some(k) => {
+                    first.get_or_insert((values, k));
+                }
+            }
         }
-        // Singular at every sample: the dense elimination names a motion that moves no mass.
-        let Some(null) = crate::regularity::null_vector(&first.expect("set at sample 0")[..n * n], n) else {
-            return Ok(()); // the tree's pivots and the dense ones disagree at the margin: nothing is claimed
-        };
+        // Singular at every sample: the dense elimination names a motion that moves no mass;
+        // where it finds none (the two eliminations disagree at the margin), the speed whose
+        // pivot vanished stands for it. Either way the robot is refused, by both forms.
+        let (values, k) = first.expect("set at sample 0");
+        let null = crate::regularity::null_vector(&values[..n * n], n).unwrap_or_else(|| {
+            let mut x = vec![0.0; n];
+            x[k] = 1.0;
+            x
+        });
         let lead = null.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).map_or(0, |(k, _)| k);
         let at = self.speed_place(lead, floating);
         let problem = format!(
@@ -143,6 +160,16 @@ impl Builder<'_> {
             largest(link)
         );
         self.reader.error(format!("link `{}`", link.name), problem)
+    }
+
+    /// The error for a diagonal entry of the mass matrix below [`SMALLEST`], at speed `k`.
+    fn underflow(&self, k: usize, value: f64, floating: bool) -> KaneError {
+        let problem = format!(
+            "its entry of the mass matrix is {value:e}, below sqrt(f64::MIN_POSITIVE) = 1.5e-154: the \
+             generated solve multiplies two such entries, which would underflow to zero (masses and \
+             inertias this small need other units)"
+        );
+        self.reader.error(self.speed_place(k, floating), problem)
     }
 
     /// Variable `v` at sample `k`: coordinates in ±1.5 rad or m, a free base's quaternion made
@@ -193,18 +220,19 @@ impl Builder<'_> {
     }
 }
 
-/// Whether the symmetric positive semi-definite `m` (`n × n`, row-major) with the sparsity of
+/// The first speed (from the leaves) whose pivot vanishes, if the symmetric positive
+/// semi-definite `m` (`n × n`, row-major) with the sparsity of
 /// a tree (`m_ij` zero unless one of `i`, `j` is the other's ancestor, `parent` giving each
-/// speed's) is regular: the tree's `L^T D L` factorization (Featherstone's LTDL, the one the
+/// speed's) is singular: the tree's `L^T D L` factorization (Featherstone's LTDL, the one the
 /// generated `u'` solves with: no fill-in, work by the depth squared, not `n³`), every pivot
 /// above `RELATIVE_PIVOT` of its diagonal entry. The ratio is the pivot of the unit-diagonal
 /// scaled matrix, which `regularity` tests against the same bound.
-fn tree_regular(m: &[f64], parent: &[Option<usize>]) -> bool {
+fn tree_singular(m: &[f64], parent: &[Option<usize>]) -> Option<usize> {
     let n = parent.len();
     let mut h = m.to_vec();
     for k in (0..n).rev() {
         if !(h[k * n + k] > crate::regularity::RELATIVE_PIVOT * m[k * n + k]) {
-            return false;
+            return Some(k);
         }
         let mut i = parent[k];
         while let Some(ii) = i {
@@ -218,5 +246,5 @@ fn tree_regular(m: &[f64], parent: &[Option<usize>]) -> bool {
             i = parent[ii];
         }
     }
-    true
+    None
 }

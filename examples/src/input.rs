@@ -1,0 +1,28 @@
+//! What a command reads: its arguments and its standard input, each bounded and checked
+//! before anything is done with them.
+
+use std::io::Read;
+
+/// The most a command reads from standard input (64 MiB: a JSON file of a million cases is
+/// a tenth of that). More is refused by name, before it is held in memory.
+pub const MAX_STDIN_BYTES: u64 = 64 << 20;
+
+/// The command's arguments after its name, refused by name (not a panic, as
+/// `std::env::args` would) when one is not UTF-8.
+pub fn args() -> Result<Vec<String>, String> {
+    std::env::args_os()
+        .skip(1)
+        .enumerate()
+        .map(|(k, a)| a.into_string().map_err(|a| format!("argument {} is not UTF-8: {a:?}", k + 1)))
+        .collect()
+}
+
+/// Standard input as text, at most [`MAX_STDIN_BYTES`].
+pub fn stdin() -> Result<String, String> {
+    let mut s = String::new();
+    std::io::stdin().take(MAX_STDIN_BYTES + 1).read_to_string(&mut s).map_err(|e| format!("reading stdin: {e}"))?;
+    if s.len() as u64 > MAX_STDIN_BYTES {
+        return Err(format!("stdin holds more than {} MiB; at most that much is read", MAX_STDIN_BYTES >> 20));
+    }
+    Ok(s)
+}
