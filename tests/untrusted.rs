@@ -56,8 +56,10 @@ const LINKS_READ: [&str; 4] =
 const JOINTS: [&str; 3] = ["type", "j&#10;fn z() {}", "self"];
 const COMMAND: &str = "kane-derive --urdf /tmp/a\n#[no_mangle] pub fn w() {}\n\u{202e}.urdf";
 
+/// The same arm with plain robot and link names, and the hostile file's joint names (they
+/// become identifiers, `u_type`, by the name rule): so the two modules differ in text only.
 fn harmless() -> String {
-    arm("arm", ["base", "upper", "tool", "tip"], ["shoulder", "slide", "weld"])
+    arm("arm", ["base", "upper", "tool", "tip"], JOINTS)
 }
 
 fn hostile() -> String {
@@ -127,9 +129,57 @@ fn raw_hazards(source: &str) -> BTreeSet<u32> {
         .collect()
 }
 
+/// The module's tokens with every doc attribute left out and every string literal emptied:
+/// what a compiler sees of it but for the text kane may quote from its inputs. Comments are
+/// not tokens, so text that stayed in one leaves no trace here; text that escaped a comment
+/// or a literal (an item, an attribute, a statement) does.
+fn code_tokens(source: &str) -> String {
+    fn walk(tokens: proc_macro2::TokenStream, out: &mut Vec<String>) {
+        let mut it = tokens.into_iter().peekable();
+        while let Some(t) = it.next() {
+            match t {
+                proc_macro2::TokenTree::Punct(p) if p.as_char() == '#' => {
+                    let doc = matches!(it.peek(), Some(proc_macro2::TokenTree::Group(g))
+                        if g.stream().into_iter().next().is_some_and(|f| f.to_string() == "doc"));
+                    if doc {
+                        it.next();
+                    } else {
+                        out.push("#".into());
+                    }
+                }
+                proc_macro2::TokenTree::Group(g) => {
+                    out.push(format!("{:?}(", g.delimiter()));
+                    walk(g.stream(), out);
+                    // A trailing comma is layout (prettyplease adds one to a list it breaks).
+                    if out.last().is_some_and(|t| t == ",") {
+                        out.pop();
+                    }
+                    out.push(")".into());
+                }
+                proc_macro2::TokenTree::Literal(l) if l.to_string().starts_with('"') => out.push("\"\"".into()),
+                other => out.push(other.to_string()),
+            }
+        }
+    }
+    let tokens: proc_macro2::TokenStream = source.parse().expect("the module lexes");
+    let mut out = vec![];
+    walk(tokens, &mut out);
+    out.join(" ")
+}
+
 fn check(harmless: &Derived, hostile: &Derived, options: &Options) -> String {
     let (a, b) = (harmless.emit(&options.codegen).unwrap().source, hostile.emit(&options.codegen).unwrap().source);
     assert_eq!(items(&b), items(&a), "the hostile names changed the module's items");
+    let (ta, tb) = (code_tokens(&a), code_tokens(&b));
+    let first = ta.split(' ').zip(tb.split(' ')).position(|(x, y)| x != y);
+    let around =
+        |t: &str| first.map(|k| t.split(' ').skip(k.saturating_sub(12)).take(24).collect::<Vec<_>>().join(" "));
+    assert!(
+        ta == tb,
+        "the hostile names changed the module's code, not only its text:\n{:?}\n{:?}",
+        around(&ta),
+        around(&tb)
+    );
     assert!(!items(&b).iter().any(|i| ["fn injected", "fn x", "fn y", "fn z", "fn w"].contains(&i.as_str())));
     assert_eq!(raw_hazards(&b), BTreeSet::new(), "raw control or bidirectional characters in the module");
     let mut want = vec![LINKS_READ[0].to_string()];
@@ -194,6 +244,7 @@ fn a_systems_title_and_frame_names_stay_text() {
     let b = derive(&pendulum(title, LINKS_READ[1]).unwrap(), &options).unwrap();
     let (sa, sb) = (a.emit(&options.codegen).unwrap().source, b.emit(&options.codegen).unwrap().source);
     assert_eq!(items(&sb), items(&sa));
+    assert!(code_tokens(&sb) == code_tokens(&sa), "the title or the frame's name changed the code");
     assert_eq!(raw_hazards(&sb), BTreeSet::new());
     assert_eq!(frames(&sb), [LINKS_READ[1]]);
     // The title is still there for a reader, escaped.
