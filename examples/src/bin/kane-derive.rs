@@ -22,7 +22,6 @@
 
 use kane_examples::exit::{CODES_HELP, Failure};
 use kane_sym::generate::{Derived, Generated, Options, derive};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;

@@ -15,7 +15,6 @@ use kane_examples::eval::{describe, evaluate, parse_cases};
 use kane_examples::exit::{self, CODES_HELP, Failure};
 use kane_runtime::Model;
 use serde_json::{Value, json};
-use std::io::Read;
 use std::process::ExitCode;
 use std::time::Instant;
 

@@ -25,7 +25,7 @@ use kane_examples::eval::{number, parse_state};
 use kane_examples::exit::{self, CODES_HELP, Failure};
 use kane_runtime::{Method, Model, Partitioned, Record, SimError, Simulation, Stabilization, simulate_with};
 use serde_json::{Map, Value};
-use std::io::{self, IsTerminal, Read, Write};
+use std::io::{self, IsTerminal, Write};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
