@@ -29,7 +29,7 @@
 
 use super::mass::{MassProperties, Matrix, apply as apply_atoms, rpy_matrix};
 use super::parse::JointKind;
-use super::spatial::{Inertia, M3, Spatial, V3, add3, apply, dot, matmul, scale3};
+use super::spatial::{Inertia, M3, Real, Ring, Spatial, V3, add3, apply, dot, matmul, scale3};
 use super::{BASE_COORDINATES, BASE_INPUTS, BASE_SPEEDS, Builder, valid_name};
 use crate::error::Result;
 use crate::frame::{identity, matmul as matmul_atoms};
@@ -66,18 +66,46 @@ pub(super) struct Bodies {
     link_masses: Vec<(usize, MassProperties)>,
 }
 
-/// What the recursion knows of each joint and body, in the bodies' own axes.
-struct Local {
+/// What the recursion knows of each joint and body, in the bodies' own axes: graph nodes, or
+/// their numbers at a state ([`Local::map`]).
+pub(super) struct Local<T = NodeId> {
     /// Joint `k`'s child axes in its parent body's (`M_pj Rot(q)`) and the child's origin there.
-    axes: Vec<M3>,
-    offset: Vec<V3>,
+    axes: Vec<M3<T>>,
+    offset: Vec<V3<T>>,
     /// `S_k` of joint `k` in its child's axes: `(a, 0)` for a revolute joint, `(0, a)` for a
     /// prismatic one.
-    subspace: Vec<Spatial>,
+    subspace: Vec<Spatial<T>>,
     /// Body `b`'s inertia about its origin in its axes (none for a massless body or the ground).
-    inertia: Vec<Option<Inertia>>,
+    inertia: Vec<Option<Inertia<T>>>,
     /// A free base's axes and origin in the world, from its coordinates.
-    root: Option<(M3, V3)>,
+    root: Option<(M3<T>, V3<T>)>,
+}
+
+impl<T: Copy> Local<T> {
+    /// The same quantities with every scalar replaced by `f` of it, in one fixed order (so a
+    /// first pass can collect the nodes and a second hand out their values).
+    fn map<U: Copy>(&self, f: &mut impl FnMut(T) -> U) -> Local<U> {
+        let axes = self.axes.iter().map(|m| m.map(|row| row.map(&mut *f))).collect();
+        let offset = self.offset.iter().map(|v| v.map(&mut *f)).collect();
+        let subspace = self
+            .subspace
+            .iter()
+            .map(|s| Spatial { angular: s.angular.map(&mut *f), linear: s.linear.map(&mut *f) })
+            .collect();
+        let inertia = self
+            .inertia
+            .iter()
+            .map(|i| {
+                i.map(|i| Inertia {
+                    mass: f(i.mass),
+                    moment: i.moment.map(&mut *f),
+                    about_origin: i.about_origin.map(|row| row.map(&mut *f)),
+                })
+            })
+            .collect();
+        let root = self.root.map(|(m, r)| (m.map(|row| row.map(&mut *f)), r.map(&mut *f)));
+        Local { axes, offset, subspace, inertia, root }
+    }
 }
 
 impl Builder<'_> {
@@ -272,28 +300,53 @@ fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String]) -> Vars {
     vars
 }
 
-/// The mass matrix (row-major, `n × n`) and gravity's generalized forces on a graph of their
-/// own, with `n`, the speeds' names and each speed's parent in the tree: what
-/// [`Builder::verdict`] evaluates.
-pub(super) fn mass_and_gravity(b: &Builder, floating: bool) -> Result<MassAndGravity> {
-    let bodies = b.bodies(floating)?;
-    let mut g = Graph::new();
-    let vars = declare(&mut g, &bodies, &[]);
-    let kin = local(&mut g, &bodies, &vars)?;
+/// What [`Builder::verdict`] evaluates: the tree's local quantities and gravity's forces on a
+/// graph of their own (work by the number of bodies), and from them, at a state, the mass
+/// matrix in `f64` by the same algebra the generated code is built with
+/// ([`MassAndGravity::at`]: work by the bodies times their depth in arithmetic, where the
+/// mass matrix's own graph would cost a node per operation).
+pub(super) fn mass_and_gravity(bodies: Bodies) -> Result<MassAndGravity> {
+    let mut graph = Graph::new();
+    let vars = declare(&mut graph, &bodies, &[]);
+    let local = local(&mut graph, &bodies, &vars)?;
     let n = vars.u.len();
-    let zero = vec![g.int(0); n];
-    let mut roots = mass_matrix(&mut g, &bodies, &kin);
-    roots.extend(rnea(&mut g, &bodies, &kin, &zero, &zero)?);
-    Ok(MassAndGravity { graph: g, n, roots, speeds: vars.speeds, parents: parents(&bodies) })
+    let zero = vec![graph.int(0); n];
+    let gravity = rnea(&mut graph, &bodies, &local, &zero, &zero)?;
+    let parents = parents(&bodies);
+    Ok(MassAndGravity { graph, bodies, local, gravity, n, speeds: vars.speeds, parents })
 }
 
-/// What [`mass_and_gravity`] builds: `roots` are `M` row-major, then gravity's forces.
+/// The tree's quantities for [`Builder::verdict`] ([`mass_and_gravity`]).
 pub(super) struct MassAndGravity {
-    pub(super) graph: Graph,
+    graph: Graph,
+    bodies: Bodies,
+    local: Local,
+    gravity: Vec<NodeId>,
+    /// The number of speeds.
     pub(super) n: usize,
-    pub(super) roots: Vec<NodeId>,
+    /// The speeds' names, in order.
     pub(super) speeds: Vec<String>,
+    /// Each speed's parent in the tree.
     pub(super) parents: Vec<Option<usize>>,
+}
+
+impl MassAndGravity {
+    /// `M` (row-major, `n × n`), then gravity's generalized forces, with the variables'
+    /// values from `value`.
+    pub(super) fn at(&self, value: &dyn Fn(Var) -> f64) -> Vec<f64> {
+        let mut nodes = vec![];
+        self.local.map(&mut |id| {
+            nodes.push(id);
+            0.0
+        });
+        nodes.extend(&self.gravity);
+        let values = self.graph.eval(&nodes, value);
+        let mut it = values.into_iter();
+        let local = self.local.map(&mut |_| it.next().expect("one value per node"));
+        let mut out = mass_matrix(&mut Real, &self.bodies, &local);
+        out.extend(it);
+        out
+    }
 }
 
 /// The number of base speeds (six for a free base) and base coordinates (seven).
@@ -647,7 +700,7 @@ fn tree_solve(g: &mut Graph, parent: &[Option<usize>], m: &[NodeId], b: &[NodeId
 }
 
 /// The free base's six unit twists, in the order of its speeds: `v_x, v_y, v_z, ω_x, ω_y, ω_z`.
-fn base_columns(g: &mut Graph) -> [Spatial; 6] {
+fn base_columns<R: Ring>(g: &mut R) -> [Spatial<R::T>; 6] {
     let (zero, one) = (g.int(0), g.int(1));
     let unit = |i: usize| std::array::from_fn(|k| if k == i { one } else { zero });
     std::array::from_fn(|c| {
@@ -661,11 +714,11 @@ fn base_columns(g: &mut Graph) -> [Spatial; 6] {
 
 /// `M` row-major: `M_rs = S_r · (I^c_s S_s)`, the wrench carried from `s`'s axes up to `r`'s,
 /// for `r` an ancestor of `s` or `s` itself.
-fn mass_matrix(g: &mut Graph, bodies: &Bodies, local: &Local) -> Vec<NodeId> {
+fn mass_matrix<R: Ring>(g: &mut R, bodies: &Bodies, local: &Local<R::T>) -> Vec<R::T> {
     let (nb, nj) = (base_sizes(bodies).0, bodies.joints.len());
     let n = nb + nj;
     let zero = g.int(0);
-    let mut composite: Vec<Option<Inertia>> = local.inertia.clone();
+    let mut composite: Vec<Option<Inertia<R::T>>> = local.inertia.clone();
     for (k, j) in bodies.joints.iter().enumerate().rev() {
         if let Some(c) = composite[k + 1] {
             let up = c.to_parent(g, &local.axes[k], &local.offset[k]);
@@ -677,7 +730,7 @@ fn mass_matrix(g: &mut Graph, bodies: &Bodies, local: &Local) -> Vec<NodeId> {
     }
     let base = base_columns(g);
     let mut m = vec![zero; n * n];
-    let mut set = |row: usize, col: usize, entry: NodeId| {
+    let mut set = |row: usize, col: usize, entry: R::T| {
         m[row * n + col] = entry;
         m[col * n + row] = entry;
     };

@@ -22,12 +22,13 @@
 //!   which generic values make negligible. The error names the motion that moves no mass and
 //!   the joint it is found at.
 //!
-//! The mass matrix is the recursive form's (composite inertias on the code generator's graph,
-//! cheap for any tree), which equals the dense form's `Q` (the tests check this on every
-//! committed robot).
+//! The mass matrix is the recursive form's (composite inertias), computed in `f64` at each
+//! sample by the same spatial algebra the generated code is built with (`spatial.rs`, over
+//! [`Real`](super::spatial::Real)); it equals the dense form's `Q` (the tests check this on
+//! every committed robot).
 
 use super::Builder;
-use super::recursive::{MassAndGravity, mass_and_gravity};
+use super::recursive::mass_and_gravity;
 use crate::error::{KaneError, Result};
 use kane_codegen::{Var, VarKind};
 
@@ -60,14 +61,14 @@ impl Builder<'_> {
                 "has no movable joint: on a fixed base nothing moves (import it with a floating base)",
             ));
         }
-        self.check_bodies(floating)?;
-        self.check_mass_matrix(floating)
+        let bodies = self.bodies(floating)?;
+        self.check_bodies(&bodies, floating)?;
+        self.check_mass_matrix(bodies, floating)
     }
 
     /// Every moving rigid body (links welded by fixed joints, merged) has a body's mass and
     /// inertia ([`super::mass::unphysical`]), named by its links.
-    fn check_bodies(&self, floating: bool) -> Result<()> {
-        let bodies = self.bodies(floating)?;
+    fn check_bodies(&self, bodies: &super::recursive::Bodies, floating: bool) -> Result<()> {
         let mut g = kane_codegen::Graph::new();
         let mut values = vec![];
         for props in bodies.mass.iter().skip(usize::from(!floating)) {
@@ -93,11 +94,12 @@ impl Builder<'_> {
     }
 
     /// The mass matrix and gravity finite at every sample, and the mass matrix regular at one.
-    fn check_mass_matrix(&self, floating: bool) -> Result<()> {
-        let MassAndGravity { graph, n, roots, speeds, parents } = mass_and_gravity(self, floating)?;
+    fn check_mass_matrix(&self, bodies: super::recursive::Bodies, floating: bool) -> Result<()> {
+        let tree = mass_and_gravity(bodies)?;
+        let (n, speeds, parents) = (tree.n, &tree.speeds, &tree.parents);
         let mut first = None;
         for sample in 0..SAMPLES {
-            let values = graph.eval(&roots, &|v: Var| self.sample(v, sample, floating));
+            let values = tree.at(&|v: Var| self.sample(v, sample, floating));
             if let Some(k) = values.iter().position(|v| !(v.abs() <= LARGEST)) {
                 let what = if k < n * n { "the mass matrix" } else { "gravity's generalized forces" };
                 return Err(self.overflow(what, values[k]));
@@ -106,7 +108,7 @@ impl Builder<'_> {
             if let Some(k) = (0..n).find(|&k| values[k * n + k] > 0.0 && values[k * n + k] < SMALLEST) {
                 return Err(self.underflow(k, values[k * n + k], floating));
             }
-            match tree_singular(&values[..n * n], &parents) {
+            match tree_singular(&values[..n * n], parents) {
                 None => return Ok(()),
                 Some(k) => {
                     first.get_or_insert((values, k));
@@ -128,7 +130,7 @@ impl Builder<'_> {
             "the mass matrix is singular at every configuration: the motion `{}` moves no mass (a link whose \
              centre of mass lies on its joint's axis with no inertia about it, a massless link between \
              collinear joints, or a massless floating base)",
-            crate::regularity::combination(&null, &speeds)
+            crate::regularity::combination(&null, speeds)
         );
         Err(self.reader.error(at, problem))
     }
