@@ -273,10 +273,10 @@ impl Import {
 }
 
 /// The most movable joints on the way from the root to any link (a humanoid's hand is about
-/// fifteen). The checks before a derivation (and the recursive form) build the mass matrix by
-/// walking each joint's wrench to the root, work that grows with the depth: at the limits (a
-/// thousand links, this depth) the checks take under three seconds (BENCHMARKS.md,
-/// "Untrusted input").
+/// fifteen). The mass matrix is built by walking each joint's wrench to the root, work that
+/// grows with the depth (the recursive form's graph most): at the limits (a thousand links,
+/// this depth) the checks before a derivation take about a second (BENCHMARKS.md, "Untrusted
+/// input").
 pub const MAX_DEPTH: usize = 64;
 
 /// The text of the URDF file at `path` (at most [`MAX_FILE_BYTES`]), and the name its errors
