@@ -161,7 +161,6 @@ impl Import {
     /// accept it.
     pub fn check_file(&self, path: impl AsRef<Path>) -> Result<()> {
         let (source, xml) = read(path.as_ref())?;
-        crate::allowance::acquire()?;
         self.check_text(&source, &xml)
     }
 
@@ -177,7 +176,6 @@ impl Import {
     /// Read the robot in the URDF file at `path`.
     pub fn file(&self, path: impl AsRef<Path>) -> Result<System> {
         let (source, xml) = read(path.as_ref())?;
-        crate::allowance::acquire()?;
         self.text(&source, &xml)
     }
 
@@ -203,7 +201,6 @@ impl Import {
         options: &crate::generate::Options,
     ) -> Result<crate::generate::Derived> {
         let (source, xml) = read(path.as_ref())?;
-        crate::allowance::acquire()?;
         self.derive_text(&source, &xml, options)
     }
 
@@ -255,6 +252,11 @@ impl Import {
         let builder = self.builder(&reader, &description, &tree);
         builder.system(&name, self.floating)
     }
+
+    /// The builder of the robot in `description`, with this import's settings.
+    fn builder<'a>(&self, reader: &'a Reader<'a>, description: &'a Description, tree: &'a Tree) -> Builder<'a> {
+        Builder { reader, description, tree, damping: self.damping, mimic: self.mimic }
+    }
 }
 
 /// The largest URDF file read, in bytes (16 MiB: the largest robots of example-robot-data are
@@ -266,12 +268,6 @@ pub const MAX_FILE_BYTES: u64 = 16 << 20;
 /// derivation evaluate the mass matrix, `n²` entries: a thousand joints keep that to a second.
 pub const MAX_LINKS: usize = 1_000;
 
-impl Import {
-    fn builder<'a>(&self, reader: &'a Reader<'a>, description: &'a Description, tree: &'a Tree) -> Builder<'a> {
-        Builder { reader, description, tree, damping: self.damping, mimic: self.mimic }
-    }
-}
-
 /// The most movable joints on the way from the root to any link (a humanoid's hand is about
 /// fifteen). The mass matrix is built by walking each joint's wrench to the root, work that
 /// grows with the depth (the recursive form's graph most): at the limits (a thousand links,
@@ -280,8 +276,7 @@ impl Import {
 pub const MAX_DEPTH: usize = 64;
 
 /// The text of the URDF file at `path` (at most [`MAX_FILE_BYTES`]), and the name its errors
-/// give it.
-/// Only a regular file is read (opened without blocking, so a FIFO or a device is refused
+/// give it. Only a regular file is read (opened without blocking, so a FIFO or a device is refused
 /// by name instead of waiting), before Symbolica's lock is taken.
 fn read(path: &Path) -> Result<(String, String)> {
     use std::io::Read;

@@ -654,25 +654,7 @@ fn parents(bodies: &Bodies) -> Vec<Option<usize>> {
 /// `n^3 / 6`. One division per speed; a singular `M` shows as a non-finite `u'`.
 fn tree_solve(g: &mut Graph, parent: &[Option<usize>], m: &[NodeId], b: &[NodeId]) -> Vec<NodeId> {
     let n = b.len();
-    let mut h = m.to_vec();
-    let one = g.int(1);
-    let mut inverse = vec![one; n];
-    for k in (0..n).rev() {
-        inverse[k] = g.div(one, h[k * n + k]);
-        let mut i = parent[k];
-        while let Some(ii) = i {
-            let a = g.mul([h[k * n + ii], inverse[k]]);
-            let mut j = Some(ii);
-            while let Some(jj) = j {
-                let product = g.mul([a, h[k * n + jj]]);
-                let minus = g.neg(product);
-                h[ii * n + jj] = g.add([h[ii * n + jj], minus]);
-                j = parent[jj];
-            }
-            h[k * n + ii] = a;
-            i = parent[ii];
-        }
-    }
+    let (h, inverse) = tree_factor(g, parent, m);
     let mut x = b.to_vec();
     let subtract = |g: &mut Graph, x: &mut [NodeId], target: usize, l: NodeId, by: usize| {
         let product = g.mul([l, x[by]]);
@@ -697,6 +679,35 @@ fn tree_solve(g: &mut Graph, parent: &[Option<usize>], m: &[NodeId], b: &[NodeId
         }
     }
     x
+}
+
+/// The tree's `L^T D L` factorization of `m` (`n × n`, row-major, `parent` giving each
+/// speed's): `D_k` on the diagonal of the first matrix returned, `L`'s entries below it (each
+/// row's ancestors), the reciprocals `1 / D_k` second. On the graph for the generated solve
+/// ([`tree_solve`]); in `f64` for the regularity check before a derivation, where a vanishing
+/// `D_k` is a speed that moves no mass (its reciprocal, and what follows, not finite).
+pub(super) fn tree_factor<R: Ring>(g: &mut R, parent: &[Option<usize>], m: &[R::T]) -> (Vec<R::T>, Vec<R::T>) {
+    let n = parent.len();
+    let mut h = m.to_vec();
+    let one = g.int(1);
+    let mut inverse = vec![one; n];
+    for k in (0..n).rev() {
+        inverse[k] = g.quotient(one, h[k * n + k]);
+        let mut i = parent[k];
+        while let Some(ii) = i {
+            let a = g.product(h[k * n + ii], inverse[k]);
+            let mut j = Some(ii);
+            while let Some(jj) = j {
+                let product = g.product(a, h[k * n + jj]);
+                let minus = g.negative(product);
+                h[ii * n + jj] = g.sum(&[h[ii * n + jj], minus]);
+                j = parent[jj];
+            }
+            h[k * n + ii] = a;
+            i = parent[ii];
+        }
+    }
+    (h, inverse)
 }
 
 /// The free base's six unit twists, in the order of its speeds: `v_x, v_y, v_z, ω_x, ω_y, ω_z`.

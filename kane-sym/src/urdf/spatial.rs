@@ -22,6 +22,7 @@ pub(super) trait Ring {
     fn product(&mut self, a: Self::T, b: Self::T) -> Self::T;
     fn negative(&mut self, a: Self::T) -> Self::T;
     fn double(&mut self, a: Self::T) -> Self::T;
+    fn quotient(&mut self, a: Self::T, b: Self::T) -> Self::T;
 }
 
 /// Symbolic: each operation a node of the graph (constants fold, equal nodes are one).
@@ -41,6 +42,9 @@ impl Ring for Graph {
     }
     fn double(&mut self, a: NodeId) -> NodeId {
         self.scale(kane_codegen::Rational::integer(2), a)
+    }
+    fn quotient(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        self.div(a, b)
     }
 }
 
@@ -63,6 +67,9 @@ impl Ring for Real {
     }
     fn double(&mut self, a: f64) -> f64 {
         2.0 * a
+    }
+    fn quotient(&mut self, a: f64, b: f64) -> f64 {
+        a / b
     }
 }
 

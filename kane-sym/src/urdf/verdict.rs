@@ -28,7 +28,8 @@
 //! every committed robot).
 
 use super::Builder;
-use super::recursive::mass_and_gravity;
+use super::recursive::{mass_and_gravity, tree_factor};
+use super::spatial::Real;
 use crate::error::{KaneError, Result};
 use kane_codegen::{Var, VarKind};
 
@@ -223,30 +224,14 @@ impl Builder<'_> {
 }
 
 /// The first speed (from the leaves) whose pivot vanishes, if the symmetric positive
-/// semi-definite `m` (`n × n`, row-major) with the sparsity of
-/// a tree (`m_ij` zero unless one of `i`, `j` is the other's ancestor, `parent` giving each
-/// speed's) is singular: the tree's `L^T D L` factorization (Featherstone's LTDL, the one the
-/// generated `u'` solves with: no fill-in, work by the depth squared, not `n³`), every pivot
-/// above `RELATIVE_PIVOT` of its diagonal entry. The ratio is the pivot of the unit-diagonal
-/// scaled matrix, which `regularity` tests against the same bound.
+/// semi-definite `m` (`n × n`, row-major) with the sparsity of a tree (`parent` giving each
+/// speed's) is singular: the tree's `L^T D L` factorization, the one the generated `u'` solves
+/// with ([`tree_factor`]), every pivot above `RELATIVE_PIVOT` of its diagonal entry. The
+/// ratio is the pivot of the unit-diagonal scaled matrix, which `regularity` tests against the
+/// same bound. (A vanishing pivot makes the ones after it, nearer the root, not finite; the
+/// first in elimination order is the one named.)
 fn tree_singular(m: &[f64], parent: &[Option<usize>]) -> Option<usize> {
     let n = parent.len();
-    let mut h = m.to_vec();
-    for k in (0..n).rev() {
-        if !(h[k * n + k] > crate::regularity::RELATIVE_PIVOT * m[k * n + k]) {
-            return Some(k);
-        }
-        let mut i = parent[k];
-        while let Some(ii) = i {
-            let a = h[k * n + ii] / h[k * n + k];
-            let mut j = Some(ii);
-            while let Some(jj) = j {
-                h[ii * n + jj] -= a * h[k * n + jj];
-                j = parent[jj];
-            }
-            h[k * n + ii] = a;
-            i = parent[ii];
-        }
-    }
-    None
+    let (h, _) = tree_factor(&mut Real, parent, m);
+    (0..n).rev().find(|&k| !(h[k * n + k] > crate::regularity::RELATIVE_PIVOT * m[k * n + k]))
 }
