@@ -262,5 +262,5 @@ fn named_inertial_parameters_give_pinocchio_s_dynamics() {
     }
     // The dense form has no named inertia: refused by name, not ignored.
     let err = import.file(&file).unwrap_err().to_string();
-    assert!(err.contains("symbolic inertia") && err.contains("derive_file"), "{err}");
+    assert!(err.contains("symbolic_inertia") && err.contains("recursive form"), "{err}");
 }

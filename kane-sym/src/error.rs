@@ -118,6 +118,15 @@ pub enum KaneError {
         /// What is wrong there.
         problem: String,
     },
+    /// A kinematic tree ([`crate::tree::Tree`]) built in Rust that is not a mechanism.
+    Tree {
+        /// The model.
+        model: String,
+        /// Where in it: `joint \`elbow\``, `link \`base\``.
+        at: String,
+        /// What is wrong there.
+        problem: String,
+    },
     /// Something the model asks for that kane does not do (yet).
     Unsupported {
         /// What.
@@ -229,6 +238,10 @@ impl fmt::Display for KaneError {
                 // control sequences: the message stays one line of plain text.
                 let [source_name, at, problem] = [source_name, at, problem].map(|t| kane_codegen::comment_text(t));
                 write!(f, "{source_name}: {at}: {problem}")
+            }
+            KaneError::Tree { model, at, problem } => {
+                let [model, at, problem] = [model, at, problem].map(|t| kane_codegen::comment_text(t));
+                write!(f, "tree `{model}`: {at}: {problem}")
             }
             KaneError::Unsupported { what } => write!(f, "unsupported: {what}"),
             KaneError::Emit { model, source } => write!(f, "generating code for `{model}`: {source}"),

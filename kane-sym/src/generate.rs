@@ -217,12 +217,15 @@ enum Source {
     System(Box<System>),
     /// Derived already (a robot's recursive form, [`crate::urdf::Import::derive_file`]).
     Derived(Box<Derived>),
+    /// A kinematic tree, derived in its form.
+    Tree(Box<crate::tree::Tree>, crate::tree::Form),
 }
 
 /// A model to emit: a system still to derive, or one derived already.
 enum Resolved<'a> {
     System(Box<std::borrow::Cow<'a, System>>),
     Derived(&'a Derived),
+    Tree(&'a crate::tree::Tree, crate::tree::Form),
 }
 
 impl Resolved<'_> {
@@ -230,6 +233,7 @@ impl Resolved<'_> {
         match self {
             Resolved::System(s) => s.name(),
             Resolved::Derived(d) => &d.equations.name,
+            Resolved::Tree(t, _) => t.name(),
         }
     }
 }
@@ -266,6 +270,17 @@ impl Generator {
     /// [`crate::urdf::Import::derive_file`]), emitted under `options`' code generation.
     pub fn derived(&mut self, derived: Derived, options: Options) -> &mut Self {
         self.models.push((Source::Derived(Box::new(derived)), Some(options)));
+        self
+    }
+    /// Add a kinematic tree of your own (an arm built in a `build.rs`, a robot read with
+    /// [`crate::urdf::Import::tree_file`]), derived in `form` under the generator's options.
+    pub fn tree(&mut self, tree: crate::tree::Tree, form: crate::tree::Form) -> &mut Self {
+        self.models.push((Source::Tree(Box::new(tree), form), None));
+        self
+    }
+    /// Add a tree with options of its own, ignoring the generator's.
+    pub fn tree_with(&mut self, tree: crate::tree::Tree, form: crate::tree::Form, options: Options) -> &mut Self {
+        self.models.push((Source::Tree(Box::new(tree), form), Some(options)));
         self
     }
     /// Add a model of the zoo by name (see [`crate::models::NAMES`]).
@@ -352,6 +367,7 @@ impl Generator {
                 }
                 Source::System(system) => Resolved::System(Box::new(std::borrow::Cow::Borrowed(system.as_ref()))),
                 Source::Derived(derived) => Resolved::Derived(derived),
+                Source::Tree(tree, form) => Resolved::Tree(tree, *form),
             };
             let name = model.name().to_string();
             let variants = self.variants.iter().map(|(suffix, _)| format!("{name}_{suffix}"));
@@ -368,6 +384,7 @@ impl Generator {
             let derived = match model {
                 Resolved::System(system) => std::borrow::Cow::Owned(derive(system, options)?),
                 Resolved::Derived(derived) => std::borrow::Cow::Borrowed(*derived),
+                Resolved::Tree(tree, form) => std::borrow::Cow::Owned(tree.derive(*form, options)?),
             };
             let name = model.name();
             let mut g = derived.emit(&options.codegen)?;

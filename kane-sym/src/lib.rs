@@ -46,6 +46,7 @@ mod solve;
 mod substitute;
 mod symbols;
 mod system;
+pub mod tree;
 pub mod urdf;
 mod vector;
 pub mod write;

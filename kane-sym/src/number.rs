@@ -121,6 +121,14 @@ impl Number {
         Number { negative: negative && digits != "0", digits, exponent, denominator: 1 }
     }
 
+    /// The nearest `f64` (within an ulp or two: the decimal is read as `f64`, then divided by
+    /// the denominator), for checks that need an order or a size.
+    pub fn to_f64(&self) -> f64 {
+        let sign = if self.negative { "-" } else { "" };
+        let decimal: f64 = format!("{sign}{}e{}", self.digits, self.exponent).parse().unwrap_or(f64::NAN);
+        decimal / self.denominator as f64
+    }
+
     /// The exact rational as a symbolic constant. Symbolica's lock is taken first
     /// ([`crate::allowance`]); if it cannot be, the reason is said once on stderr.
     pub fn to_atom(&self) -> Atom {

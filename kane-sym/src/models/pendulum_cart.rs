@@ -35,3 +35,40 @@ pub fn pendulum_cart(n: usize) -> Result<System> {
     s.gravity(Vector::unit(nf, Axis::Y) * &(-&g))?;
     Ok(s)
 }
+
+/// `pendulum_cart_<n>` as a [`Tree`](crate::tree::Tree) for the tree engine, named
+/// `pendulum_cart_tree_<n>`: Pinocchio's chain of `bench/peers/pinocchio_chain.cpp`. The cart
+/// (a point mass `m0`, joint `cart`) slides along `x`; joint `j<i>` turns link `i` about `z`
+/// at the previous link's end (the cart for `i = 1`), and its point mass `m<i>` sits at
+/// `(l<i>, 0, 0)` in the link's frame; gravity `g` along `-y`. The values are in the zoo's
+/// order `m0 ..= mn, l1 ..= ln, g` (`2 n + 2` of them), folded in exactly. The joint angles are
+/// relative to the previous link (the zoo's `q<i>` are absolute: `q<i> = j1 + ... + j<i>`).
+///
+/// ```
+/// let tree = kane_sym::models::pendulum_cart_tree(2, &[1.0, 1.0, 1.0, 0.5, 0.5, 9.81]).unwrap();
+/// assert_eq!(tree.coordinate_names(), ["cart", "j1", "j2"]);
+/// ```
+pub fn pendulum_cart_tree(n: usize, values: &[f64]) -> Result<crate::tree::Tree> {
+    use crate::tree::{Inertial, JointType, Origin, Tree};
+    if values.len() != 2 * n + 2 {
+        let what =
+            format!("pendulum_cart_tree({n}) takes {} values (m0..m{n}, l1..l{n}, g), not {}", 2 * n + 2, values.len());
+        return Err(crate::KaneError::Unsupported { what });
+    }
+    let (m, l, g) = (&values[..=n], &values[n + 1..2 * n + 1], values[2 * n + 1]);
+    let mut tree = Tree::new(&format!("pendulum_cart_tree_{n}"), "ground")?;
+    tree.set_title(&format!(
+        "Planar {n}-link pendulum on a cart (a tree: relative angles, point masses at the link ends)"
+    ));
+    tree.set_gravity([0.0, -g, 0.0])?;
+    let cart = tree.joint("cart", JointType::Prismatic, tree.root(), Origin::identity(), [1, 0, 0], "cart")?;
+    tree.inertial(cart, Inertial::point(m[0], Origin::identity())?)?;
+    let (mut parent, mut at) = (cart, 0.0);
+    for i in 1..=n {
+        let origin = Origin::xyz([at, 0.0, 0.0])?;
+        let link = tree.joint(&format!("j{i}"), JointType::Revolute, parent, origin, [0, 0, 1], &format!("link{i}"))?;
+        tree.inertial(link, Inertial::point(m[i], Origin::xyz([l[i - 1], 0.0, 0.0])?)?)?;
+        (parent, at) = (link, l[i - 1]);
+    }
+    Ok(tree)
+}

@@ -4,57 +4,12 @@
 
 use crate::error::{KaneError, Result};
 use crate::number::Number;
-use symbolica::atom::Atom;
-
-/// A number of the file: exact, and as `f64` for the checks that need an order.
-#[derive(Clone, Debug)]
-pub(crate) struct Value {
-    pub(crate) exact: Atom,
-    pub(crate) approx: f64,
-}
-
-impl Value {
-    pub(crate) fn zero() -> Value {
-        Value { exact: Atom::num(0), approx: 0.0 }
-    }
-    fn one() -> Value {
-        Value { exact: Atom::num(1), approx: 1.0 }
-    }
-}
-
-/// `<origin xyz rpy>`: a translation and roll-pitch-yaw angles (defaults zero).
-#[derive(Clone, Debug)]
-pub(crate) struct Pose {
-    pub(crate) xyz: [Value; 3],
-    pub(crate) rpy: [Value; 3],
-}
-
-impl Pose {
-    fn identity() -> Pose {
-        Pose { xyz: std::array::from_fn(|_| Value::zero()), rpy: std::array::from_fn(|_| Value::zero()) }
-    }
-}
-
-/// `<inertial>`: mass, centre of mass and central inertia (`ixx ixy ixz iyy iyz izz`).
-#[derive(Clone, Debug)]
-pub(crate) struct Inertial {
-    pub(crate) origin: Pose,
-    pub(crate) mass: Value,
-    pub(crate) inertia: [Value; 6],
-}
+use crate::tree::{Inertial, JointType as JointKind, Origin as Pose, Value};
 
 #[derive(Clone, Debug)]
 pub(crate) struct Link {
     pub(crate) name: String,
     pub(crate) inertial: Option<Inertial>,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum JointKind {
-    /// `revolute` or `continuous`.
-    Revolute,
-    Prismatic,
-    Fixed,
 }
 
 #[derive(Clone, Debug)]

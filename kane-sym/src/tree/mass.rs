@@ -2,7 +2,7 @@
 //! along fixed joints and merged into the rigid body they weld together (the parallel-axis
 //! theorem), and the check that an inertia is physical.
 
-use super::parse::{Inertial, Value};
+use super::model::{Inertial, Value};
 use crate::frame::{identity, matmul, transpose};
 use crate::number::IntoNumber;
 use symbolica::atom::{Atom, AtomCore};

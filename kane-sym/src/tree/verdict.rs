@@ -1,15 +1,11 @@
 //! One verdict per robot: the checks every form runs before it derives anything.
 //!
-//! The dense form ([`Import::file`](super::Import::file)) and the recursive one
-//! ([`Import::derive_file`](super::Import::derive_file)) must accept and refuse the same files
-//! with the same error, naming the link or joint at fault. So neither decides on its own:
-//! both call [`Builder::verdict`] first, which checks
+//! The dense form ([`Tree::system`]) and the recursive one ([`Tree::derive`]) must accept
+//! and refuse the same trees (and URDF files) with the same error, naming the link or joint
+//! at fault. So neither decides on its own: both call [`Tree::check`] first, which checks
 //! - each inertial element's mass (never negative), and each moving rigid body's mass and
 //!   inertia, its links welded by fixed joints merged ([`super::mass::unphysical`]: an inertia
 //!   without mass, one that is not positive semi-definite or breaks the triangle inequality);
-//! - the joints' names (two joints that become one coordinate), `<mimic>` (refused unless
-//!   the import says how to read it, [`Mimic`](super::Mimic)) and, with damping asked for, a
-//!   nonzero Coulomb `friction` (not modelled);
 //! - that every movable joint carries mass, and that a fixed base has one at least;
 //! - the mass matrix itself, evaluated in `f64` at a few pseudo-random configurations (the
 //!   same in every run): its entries and gravity's must be finite and at most `sqrt(f64::MAX)`
@@ -25,10 +21,12 @@
 //! The mass matrix is the recursive form's (composite inertias), computed in `f64` at each
 //! sample by the same spatial algebra the generated code is built with (`spatial.rs`, over
 //! [`Real`](super::spatial::Real)); it equals the dense form's `Q` (the tests check this on
-//! every committed robot).
+//! every committed robot). (What is a URDF file's own, `<mimic>` and Coulomb friction, the
+//! importer refuses before the tree is built; names and depths are checked as the tree is.)
 
-use super::Builder;
-use super::recursive::{mass_and_gravity, tree_factor};
+use super::ltdl::tree_factor;
+use super::model::{JointType, Tree};
+use super::recursive::mass_and_gravity;
 use super::spatial::Real;
 use crate::error::{KaneError, Result};
 use kane_codegen::{Var, VarKind};
@@ -46,30 +44,65 @@ const LARGEST: f64 = 1.340_780_792_994_259_7e154;
 /// where smaller ones would underflow to zero.
 const SMALLEST: f64 = 1.491_668_146_240_041_3e-154;
 
-impl Builder<'_> {
-    /// Refuse the robot, naming the link or joint, if any form would: every check of the
-    /// module's documentation, in order.
-    pub(super) fn verdict(&self, floating: bool) -> Result<()> {
+impl Tree {
+    /// Refuse the tree, naming the link or joint, if any form would: every check of the
+    /// module's documentation, in order. `Ok` means [`Tree::system`] and [`Tree::derive`]
+    /// accept it.
+    pub fn check(&self) -> Result<()> {
+        crate::allowance::acquire()?;
         self.check_inertials()?;
-        self.movable_names()?;
-        self.check_mimic()?;
-        self.check_friction()?;
         self.check_moves_mass()?;
-        let fixed = |j: &super::parse::Joint| j.kind == super::JointKind::Fixed;
-        if !floating && self.description.joints.iter().all(fixed) {
-            return Err(self.reader.error(
-                format!("robot `{}`", self.description.name),
+        if !self.floating && self.movable().next().is_none() {
+            return Err(self.error(
+                format!("robot `{}`", self.title),
                 "has no movable joint: on a fixed base nothing moves (import it with a floating base)",
             ));
         }
-        let bodies = self.bodies(floating)?;
-        self.check_bodies(&bodies, floating)?;
-        self.check_mass_matrix(bodies, floating)
+        let bodies = self.bodies();
+        self.check_bodies(&bodies)?;
+        self.check_mass_matrix(bodies)
+    }
+
+    /// No inertial element has a negative mass. (The rest of what makes an inertia a body's
+    /// is checked on the rigid bodies the fixed joints weld together: a dummy link's inertia
+    /// of `1e-6` on every entry, common in files from elsewhere, is no body's, but welded to a
+    /// trunk it changes the trunk's by a hair.)
+    fn check_inertials(&self) -> Result<()> {
+        for link in &self.links {
+            if let Some(m) = link.inertial.as_ref().map(|i| i.mass.approx).filter(|m| *m < 0.0) {
+                return Err(self.error(format!("link `{}`", link.name), format!("the mass {m} is negative")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every movable joint must carry mass: a link with nothing massive at or beyond it would
+    /// make the mass matrix singular.
+    fn check_moves_mass(&self) -> Result<()> {
+        let massive = |l: usize| self.links[l].inertial.as_ref().is_some_and(|i| i.mass.approx > 0.0);
+        // Joints in reverse order: each subtree is summed before its parent.
+        let mut carries: Vec<bool> = (0..self.links.len()).map(massive).collect();
+        for j in self.joints.iter().rev() {
+            carries[j.parent] |= carries[j.child];
+        }
+        for joint in &self.joints {
+            if joint.kind != JointType::Fixed && !carries[joint.child] {
+                return Err(self.error(
+                    format!("joint `{}`", joint.name),
+                    format!(
+                        "moves nothing massive: link `{}` and every link beyond it have no mass (the mass matrix would be singular)",
+                        self.links[joint.child].name
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Every moving rigid body (links welded by fixed joints, merged) has a body's mass and
     /// inertia ([`super::mass::unphysical`]), named by its links.
-    fn check_bodies(&self, bodies: &super::recursive::Bodies, floating: bool) -> Result<()> {
+    fn check_bodies(&self, bodies: &super::bodies::Bodies) -> Result<()> {
+        let floating = self.floating;
         let mut g = kane_codegen::Graph::new();
         let mut values = vec![];
         for props in bodies.mass.iter().skip(usize::from(!floating)) {
@@ -89,13 +122,14 @@ impl Builder<'_> {
                 [first, rest @ ..] => format!("link {first} (with {}, welded to it)", rest.join(", ")),
                 [] => "a body without links".into(),
             };
-            return Err(self.reader.error(at, why));
+            return Err(self.error(at, why));
         }
         Ok(())
     }
 
     /// The mass matrix and gravity finite at every sample, and the mass matrix regular at one.
-    fn check_mass_matrix(&self, bodies: super::recursive::Bodies, floating: bool) -> Result<()> {
+    fn check_mass_matrix(&self, bodies: super::bodies::Bodies) -> Result<()> {
+        let floating = self.floating;
         let tree = mass_and_gravity(bodies)?;
         let (n, speeds, parents) = (tree.n, &tree.speeds, &tree.parents);
         let mut first = None;
@@ -133,36 +167,35 @@ impl Builder<'_> {
              collinear joints, or a massless floating base)",
             crate::regularity::combination(&null, speeds)
         );
-        Err(self.reader.error(at, problem))
+        Err(self.error(at, problem))
     }
 
     /// `joint \`name\`` for speed `k` of the recursive form's order (a free base's six first).
     fn speed_place(&self, k: usize, floating: bool) -> String {
         let base = if floating { 6 } else { 0 };
         if k < base {
-            return format!("the floating base (link `{}`)", self.description.links[self.tree.root].name);
+            return format!("the floating base (link `{}`)", self.links[0].name);
         }
-        let movable = self.tree.order.iter().filter(|&&j| self.description.joints[j].kind != super::JointKind::Fixed);
-        let j = movable.copied().nth(k - base).expect("one speed per movable joint");
-        format!("joint `{}`", self.description.joints[j].name)
+        let j = self.movable().nth(k - base).expect("one speed per movable joint");
+        format!("joint `{}`", self.joints[j].name)
     }
 
     /// The error for a mass matrix or gravity beyond [`LARGEST`], naming the link with the
     /// largest inertial value.
     fn overflow(&self, what: &str, value: f64) -> KaneError {
-        let largest = |l: &super::parse::Link| {
+        let largest = |l: &super::model::Link| {
             l.inertial
                 .as_ref()
                 .map_or(0.0, |i| std::iter::once(&i.mass).chain(&i.inertia).map(|v| v.approx.abs()).fold(0.0, f64::max))
         };
-        let link = self.description.links.iter().max_by(|a, b| largest(a).total_cmp(&largest(b)));
+        let link = self.links.iter().max_by(|a, b| largest(a).total_cmp(&largest(b)));
         let link = link.expect("a robot has links");
         let problem = format!(
             "{what} overflows f64 in the generated code: it reaches {value:e}, beyond sqrt(f64::MAX) = 1.3e154, and \
              the solve multiplies two such entries (the largest inertial value is this link's {:e})",
             largest(link)
         );
-        self.reader.error(format!("link `{}`", link.name), problem)
+        self.error(format!("link `{}`", link.name), problem)
     }
 
     /// The error for a diagonal entry of the mass matrix below [`SMALLEST`], at speed `k`.
@@ -172,7 +205,7 @@ impl Builder<'_> {
              generated solve multiplies two such entries, which would underflow to zero (masses and \
              inertias this small need other units)"
         );
-        self.reader.error(self.speed_place(k, floating), problem)
+        self.error(self.speed_place(k, floating), problem)
     }
 
     /// Variable `v` at sample `k`: coordinates in ±1.5 rad or m, a free base's quaternion made
@@ -185,40 +218,6 @@ impl Builder<'_> {
                 value(v) / q.iter().map(|x| x * x).sum::<f64>().sqrt()
             }
             _ => value(v),
-        }
-    }
-
-    /// With damping asked for ([`super::Import::damping`]), `<dynamics>` is read, and a
-    /// nonzero Coulomb `friction` in it, which kane does not model, is refused rather than
-    /// dropped.
-    fn check_friction(&self) -> Result<()> {
-        let nonzero = |j: &&super::parse::Joint| j.friction.as_ref().is_some_and(|f| f.approx != 0.0);
-        match self.description.joints.iter().find(nonzero) {
-            Some(j) if self.damping => Err(self.reader.error(
-                format!("joint `{}`", j.name),
-                format!(
-                    "<dynamics friction=\"{}\">: Coulomb friction is not modelled (damping is); import without \
-                     damping to leave <dynamics> out, as Pinocchio's algorithms do",
-                    j.friction.as_ref().map_or(0.0, |f| f.approx)
-                ),
-            )),
-            _ => Ok(()),
-        }
-    }
-
-    /// `<mimic>` is refused unless the import says how to read it ([`super::Mimic`]).
-    fn check_mimic(&self) -> Result<()> {
-        match (self.mimic, self.description.joints.iter().find(|j| j.mimic.is_some())) {
-            (super::Mimic::Refuse, Some(j)) => Err(self.reader.error(
-                format!("joint `{}`", j.name),
-                format!(
-                    "mimics joint `{}` (<mimic>): kane does not tie the two together; import with \
-                     `Mimic::Independent` (kane-derive `--mimic independent`) to give it a coordinate of its \
-                     own, as Pinocchio's default reading does",
-                    j.mimic.as_deref().unwrap_or("?")
-                ),
-            )),
-            _ => Ok(()),
         }
     }
 }

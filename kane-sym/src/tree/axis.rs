@@ -1,0 +1,78 @@
+//! A joint's axis as an exact unit vector, which the rotations about it need (both forms get
+//! the same numbers).
+
+use super::model::Value;
+use symbolica::atom::{Atom, AtomCore};
+
+/// The axis as an exact unit vector (`None` for the zero vector): as written when its length
+/// is exactly one; divided by its exact, symbolic length when the squared length is a small
+/// rational (`1 1 0` becomes `1/√2 1/√2 0`); otherwise (a length like `0.7071067811865476² +
+/// 0.7071067811865475²`, whose exact square root would need the factors of a 40-digit integer,
+/// which is no bounded work) the rational unit vector [`rational_unit`] nearest the `f64`
+/// direction.
+pub(crate) fn unit(axis: &[Value; 3]) -> Option<[Atom; 3]> {
+    let k = axis.clone().map(|v| v.exact);
+    let norm2 = (&k[0] * &k[0] + &k[1] * &k[1] + &k[2] * &k[2]).expand();
+    if norm2.is_zero() {
+        return None;
+    }
+    if norm2 == Atom::num(1) {
+        return Some(k);
+    }
+    let mut g = kane_codegen::Graph::new();
+    let small = crate::lower::constant(&mut g, &norm2).is_ok_and(|id| matches!(g.node(id), kane_codegen::Node::Num(_)));
+    if small {
+        let norm = norm2.sqrt();
+        return Some(k.map(|c| (&c / &norm).expand()));
+    }
+    Some(rational_unit(axis.clone().map(|v| v.approx)))
+}
+
+/// A unit vector of exact rationals within a few ulps of the direction of `a` (nonzero): the
+/// inverse stereographic projection `(2 t, 1 - |t|²) / (1 + |t|²)` of the shortest decimals
+/// `t` of the direction's projection (from the pole opposite the direction's `z`, so `|t| <= 1`
+/// and the map is well conditioned). Its length is exactly one.
+fn rational_unit(a: [f64; 3]) -> [Atom; 3] {
+    let length = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let [x, y, z] = a.map(|c| c / length);
+    let pole = if z >= 0.0 { 1.0 } else { -1.0 };
+    let exact = |v: f64| crate::number::IntoNumber::into_number(v).expect("a finite projection").to_atom();
+    let (t1, t2) = (exact(x / (1.0 + pole * z)), exact(y / (1.0 + pole * z)));
+    let s = (&t1 * &t1 + &t2 * &t2).expand();
+    let d = Atom::num(1) + &s;
+    let two = Atom::num(2);
+    [
+        (&two * &t1 / &d).expand(),
+        (&two * &t2 / &d).expand(),
+        (Atom::num(pole as i64) * (Atom::num(1) - &s) / &d).expand(),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The value of an exact constant, through the code generator's graph.
+    fn value(a: &Atom) -> f64 {
+        let mut g = kane_codegen::Graph::new();
+        let id = crate::lower::constant(&mut g, a).unwrap();
+        g.eval(&[id], &|_| f64::NAN)[0]
+    }
+
+    #[test]
+    fn a_rational_unit_axis_is_exactly_unit_and_within_ulps_of_the_direction() {
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        for a in [[h, 0.0, h], [0.3, -0.4, -0.866], [-1e-9, 1e-9, -1.0], [0.577, 0.577, 0.577], [1.0, 2.0, 3.0]] {
+            let n = rational_unit(a);
+            let norm2 = (&n[0] * &n[0] + &n[1] * &n[1] + &n[2] * &n[2]).expand();
+            assert_eq!(norm2, Atom::num(1), "{a:?}: not exactly unit");
+            let length = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+            for i in 0..3 {
+                // The projection's decimals are the shortest that round-trip (half an ulp of
+                // t), and the map's derivative is at most 2: 4 ulps of 1 is ample.
+                let (got, want) = (value(&n[i]), a[i] / length);
+                assert!((got - want).abs() <= 4.0 * f64::EPSILON, "{a:?}[{i}]: {got} against {want}");
+            }
+        }
+    }
+}

@@ -1,0 +1,204 @@
+//! What the recursions know of each joint and body, in the bodies' own axes: each joint's
+//! place in its parent (`M_pj Rot(q)` and the child's origin), its motion subspace `S`, each
+//! body's inertia about its origin (the file's numbers folded in, or named parameters), and a
+//! free root's pose in the world. Built once on the graph; the algorithms (`rnea.rs`,
+//! `crba.rs`, `kinematics.rs`) read it.
+
+use super::bodies::{Bodies, Joint};
+use super::mass::{MassProperties, Matrix, apply as apply_atoms};
+use super::model::{JointType, coordinate_name};
+use super::spatial::{Inertia, M3, Spatial, V3, add3, scale3};
+use crate::error::Result;
+use crate::lower::constant;
+use kane_codegen::{Func, Graph, NodeId};
+use symbolica::atom::{Atom, AtomCore};
+
+/// What the recursion knows of each joint and body, in the bodies' own axes: graph nodes, or
+/// their numbers at a state ([`Local::map`]).
+pub(crate) struct Local<T = NodeId> {
+    /// Joint `k`'s child axes in its parent body's (`M_pj Rot(q)`) and the child's origin there.
+    pub(crate) axes: Vec<M3<T>>,
+    pub(crate) offset: Vec<V3<T>>,
+    /// `S_k` of joint `k` in its child's axes: `(a, 0)` for a revolute joint, `(0, a)` for a
+    /// prismatic one.
+    pub(crate) subspace: Vec<Spatial<T>>,
+    /// Body `b`'s inertia about its origin in its axes (none for a massless body or the ground).
+    pub(crate) inertia: Vec<Option<Inertia<T>>>,
+    /// A free base's axes and origin in the world, from its coordinates.
+    pub(crate) root: Option<(M3<T>, V3<T>)>,
+}
+
+impl<T: Copy> Local<T> {
+    /// The same quantities with every scalar replaced by `f` of it, in one fixed order (so a
+    /// first pass can collect the nodes and a second hand out their values).
+    pub(crate) fn map<U: Copy>(&self, f: &mut impl FnMut(T) -> U) -> Local<U> {
+        let axes = self.axes.iter().map(|m| m.map(|row| row.map(&mut *f))).collect();
+        let offset = self.offset.iter().map(|v| v.map(&mut *f)).collect();
+        let subspace = self
+            .subspace
+            .iter()
+            .map(|s| Spatial { angular: s.angular.map(&mut *f), linear: s.linear.map(&mut *f) })
+            .collect();
+        let inertia = self
+            .inertia
+            .iter()
+            .map(|i| {
+                i.map(|i| Inertia {
+                    mass: f(i.mass),
+                    moment: i.moment.map(&mut *f),
+                    about_origin: i.about_origin.map(|row| row.map(&mut *f)),
+                })
+            })
+            .collect();
+        let root = self.root.map(|(m, r)| (m.map(|row| row.map(&mut *f)), r.map(&mut *f)));
+        Local { axes, offset, subspace, inertia, root }
+    }
+}
+
+/// The number of base speeds (six for a free base) and base coordinates (seven).
+pub(crate) fn base_sizes(bodies: &Bodies) -> (usize, usize) {
+    if bodies.floating { (6, 7) } else { (0, 0) }
+}
+
+pub(crate) fn vector(g: &mut Graph, v: &[Atom; 3]) -> Result<V3> {
+    Ok([constant(g, &v[0])?, constant(g, &v[1])?, constant(g, &v[2])?])
+}
+
+pub(crate) fn matrix(g: &mut Graph, m: &Matrix) -> Result<M3> {
+    Ok([vector(g, &m[0])?, vector(g, &m[1])?, vector(g, &m[2])?])
+}
+
+/// `Σ_i k_i x_i` over the nonzero constants `k_i`.
+fn combination(g: &mut Graph, terms: &[(Atom, NodeId)]) -> Result<NodeId> {
+    let mut parts = Vec::with_capacity(terms.len());
+    for (k, x) in terms.iter().filter(|(k, _)| !k.is_zero()) {
+        let k = constant(g, k)?;
+        parts.push(g.mul([k, *x]));
+    }
+    Ok(g.add(parts))
+}
+
+/// Joint `j`'s child axes in its parent body's: `R_pj Rot(axis, q)` with `Rot = a a^T +
+/// cos q (1 - a a^T) + sin q [a]x` for a revolute joint (each entry one combination of `1`,
+/// `cos q`, `sin q` with exact coefficients), `R_pj` for a prismatic one.
+fn child_axes(g: &mut Graph, j: &Joint, q: NodeId) -> Result<M3> {
+    let one = g.int(1);
+    if j.kind != JointType::Revolute {
+        return matrix(g, &j.rotation);
+    }
+    let (c, s) = (g.call(Func::Cos, q), g.call(Func::Sin, q));
+    let a = &j.axis;
+    let delta = |i: usize, k: usize| Atom::num(i64::from(i == k));
+    let skew = |i: usize, k: usize| -> Atom {
+        // [a]x_ik = -ε_ikl a_l.
+        match (i, k) {
+            (0, 1) => -&a[2],
+            (0, 2) => a[1].clone(),
+            (1, 0) => a[2].clone(),
+            (1, 2) => -&a[0],
+            (2, 0) => -&a[1],
+            (2, 1) => a[0].clone(),
+            _ => Atom::num(0),
+        }
+    };
+    let r = &j.rotation;
+    let mut m = [[one; 3]; 3];
+    for (i, row) in m.iter_mut().enumerate() {
+        for (k, entry) in row.iter_mut().enumerate() {
+            let coeff = |f: &dyn Fn(usize, usize) -> Atom| {
+                (0..3).fold(Atom::num(0), |acc, l| acc + &r[i][l] * &f(l, k)).expand()
+            };
+            let fixed = coeff(&|l, k| &a[l] * &a[k]);
+            let cosine = coeff(&|l, k| delta(l, k) - &a[l] * &a[k]);
+            let sine = coeff(&skew);
+            *entry = combination(g, &[(fixed, one), (cosine, c), (sine, s)])?;
+        }
+    }
+    Ok(m)
+}
+
+/// Every joint's place and motion and every body's inertia, in the bodies' own axes.
+pub(crate) fn local(g: &mut Graph, bodies: &Bodies, q: &[NodeId], parameters: &[NodeId]) -> Result<Local> {
+    let zero = g.int(0);
+    let (_, nq_base) = base_sizes(bodies);
+    let root = bodies.floating.then(|| {
+        let (p, quaternion) = (&q[..3], &q[3..7]);
+        (super::quaternion::rotation(g, quaternion), [p[0], p[1], p[2]])
+    });
+    let q = &q[nq_base..];
+    let mut local = Local { axes: vec![], offset: vec![], subspace: vec![], inertia: vec![], root };
+    for (k, j) in bodies.joints.iter().enumerate() {
+        let axis = vector(g, &j.axis)?;
+        let mut offset = vector(g, &j.offset)?;
+        let subspace = match j.kind {
+            JointType::Revolute => Spatial { angular: axis, linear: [zero; 3] },
+            _ => {
+                let along = vector(g, &apply_atoms(&j.rotation, &j.axis).map(|x| x.expand()))?;
+                let slide = scale3(g, q[k], &along);
+                offset = add3(g, &offset, &slide);
+                Spatial { angular: [zero; 3], linear: axis }
+            }
+        };
+        local.axes.push(child_axes(g, j, q[k])?);
+        local.offset.push(offset);
+        local.subspace.push(subspace);
+    }
+    if parameters.is_empty() {
+        for (b, props) in bodies.mass.iter().enumerate() {
+            let moving = (b > 0 || bodies.floating) && !props.mass.is_zero();
+            local.inertia.push(if moving { Some(body_inertia(g, props)?) } else { None });
+        }
+    } else {
+        local.inertia = named_inertias(g, bodies, parameters)?;
+        if !bodies.floating {
+            local.inertia[0] = None;
+        }
+    }
+    Ok(local)
+}
+
+/// Mass, first moment `h = m c` and the inertia about the origin `I_O = I_c + m (|c|^2 1 -
+/// c c^T)` of `props`, exactly.
+pub(crate) fn about_origin(props: &MassProperties) -> (Atom, [Atom; 3], Matrix) {
+    let (m, c) = (&props.mass, &props.center);
+    let c2 = (&c[0] * &c[0] + &c[1] * &c[1] + &c[2] * &c[2]).expand();
+    let about: Matrix = std::array::from_fn(|i| {
+        std::array::from_fn(|k| {
+            let shift = if i == k { &c2 - &c[i] * &c[k] } else { -(&c[i] * &c[k]) };
+            (&props.inertia[i][k] + m * &shift).expand()
+        })
+    });
+    (m.clone(), c.clone().map(|x| (m * &x).expand()), about)
+}
+
+/// A body's inertia about its origin in its axes, the file's numbers folded in.
+fn body_inertia(g: &mut Graph, props: &MassProperties) -> Result<Inertia> {
+    let (m, moment, about) = about_origin(props);
+    Ok(Inertia { mass: constant(g, &m)?, moment: vector(g, &moment)?, about_origin: matrix(g, &about)? })
+}
+
+/// The ten inertial parameters of every massive link that moves, in the frames' order.
+pub(crate) fn parameter_names(bodies: &Bodies) -> Vec<String> {
+    let suffixes = ["m", "mcx", "mcy", "mcz", "ixx", "ixy", "ixz", "iyy", "iyz", "izz"];
+    let links = bodies.link_masses.iter().map(|(l, _)| coordinate_name(&bodies.links[*l].0));
+    links.flat_map(|link| suffixes.map(|x| format!("{link}_{x}"))).collect()
+}
+
+/// Every body's inertia over the named parameters: each massive link's ten, carried from its
+/// axes into its body's and summed.
+fn named_inertias(g: &mut Graph, bodies: &Bodies, parameters: &[NodeId]) -> Result<Vec<Option<Inertia>>> {
+    let mut out: Vec<Option<Inertia>> = vec![None; bodies.mass.len()];
+    for (k, (l, _)) in bodies.link_masses.iter().enumerate() {
+        let p = &parameters[10 * k..10 * k + 10];
+        let about = [[p[4], p[5], p[6]], [p[5], p[7], p[8]], [p[6], p[8], p[9]]];
+        let own = Inertia { mass: p[0], moment: [p[1], p[2], p[3]], about_origin: about };
+        let (_, body, r, offset) = &bodies.links[*l];
+        let (r, offset) = (matrix(g, r)?, vector(g, offset)?);
+        let moved = own.to_parent(g, &r, &offset);
+        out[*body] = Some(match out[*body] {
+            Some(sum) => sum.add(g, &moved),
+            None => moved,
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,106 @@
+//! Kinematic trees: the model a robot is, and the engine that derives it.
+//!
+//! A [`Tree`] is links joined by revolute, prismatic and fixed joints from a root that is the
+//! ground or floats free, each link's inertial element exact (or its ten inertial parameters
+//! named), under gravity. A user builds one in Rust (a `build.rs` deriving an arm); the URDF
+//! importer ([`crate::urdf`]) is a parser that translates a file into one. A tree has two
+//! back-ends ([`Form`]):
+//!
+//! - **recursive** ([`Tree::derive`]): Kane's equations with their sums over bodies grouped
+//!   by subtree, built straight on the code generator's graph, one file per algorithm:
+//!   `local.rs` (each joint's place and motion, each body's inertia, in its own axes),
+//!   `kinematics.rs` (poses down the tree), `rnea.rs` (the subtree wrenches: inverse
+//!   dynamics, bias, gravity), `crba.rs` (the composite inertias: the mass matrix), `ltdl.rs`
+//!   (the tree's `L^T D L` solve of `M u' = w - bias`), `energy.rs`; `recursive.rs` assembles
+//!   them. Order-n work per body, no symbolic expansion.
+//! - **dense** ([`Tree::system`]): the tree as a [`System`](crate::System), Kane's method in
+//!   the paper's form, with all that path offers (closed forms a person reads,
+//!   linearization, the paper's constraints added by hand).
+//!
+//! Both run the same checks first ([`Tree::check`], `verdict.rs`) and share one welded-link
+//! merge (`bodies.rs`), one spatial algebra (`spatial.rs`, over a ring: the graph, or `f64`
+//! for the checks), one set of exact mass properties (`mass.rs`).
+
+mod axis;
+mod bodies;
+mod crba;
+mod dense;
+mod energy;
+mod kinematics;
+mod local;
+mod ltdl;
+pub(crate) mod mass;
+mod model;
+mod quaternion;
+mod recursive;
+mod rnea;
+pub(crate) mod spatial;
+mod verdict;
+
+pub use model::{Inertial, JointType, LinkId, MAX_DEPTH, Origin, Tree};
+pub(crate) use model::{Value, coordinate_name};
+
+use crate::error::{KaneError, Result};
+use crate::generate::{Derived, Options};
+use crate::kane::Inversion;
+
+/// How a tree's equations are formed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Form {
+    /// The recursive form: Kane's sums by subtree, `u'` by the tree's `L^T D L` solve.
+    #[default]
+    Recursive,
+    /// The dense form: the tree as a [`System`](crate::System), through Kane's method.
+    Dense,
+}
+
+impl Tree {
+    /// Derive the tree in `form` with `options`, ready to emit. Every option takes effect in
+    /// the form chosen or is refused by name: the recursive form has no scene (the numbers
+    /// are folded in), solves `u'` by the tree's `L^T D L` factorization (it refuses
+    /// [`Inversion::Symbolic`]), and emits the joint-space functions, the energies and the
+    /// linearization asked for; `constraint_forces` and `stabilization` have nothing to act
+    /// on in a tree, in either form.
+    ///
+    /// ```
+    /// use kane_sym::tree::{Form, Inertial, JointType, Origin, Tree};
+    /// let mut tree = Tree::new("pendulum", "ground").unwrap();
+    /// let arm = tree.joint("swing", JointType::Revolute, tree.root(), Origin::identity(), [0, 1, 0], "arm").unwrap();
+    /// tree.inertial(arm, Inertial::point(2, Origin::xyz([0.0, 0.0, -0.5]).unwrap()).unwrap()).unwrap();
+    /// let options = kane_sym::generate::Options::default();
+    /// let module = tree.derive(Form::Recursive, &options).unwrap().emit(&options.codegen).unwrap();
+    /// assert!(module.source.contains("pub fn u_dot("));
+    /// ```
+    pub fn derive(&self, form: Form, options: &Options) -> Result<Derived> {
+        if form == Form::Dense {
+            return crate::generate::derive(&self.system()?, options);
+        }
+        crate::allowance::acquire()?;
+        let t0 = std::time::Instant::now();
+        let refuse =
+            |what: &str| Err(KaneError::Unsupported { what: format!("the recursive form of `{}`: {what}", self.name) });
+        if !options.scene.fixed.is_empty() || !options.scene.absent_inputs.is_empty() {
+            return refuse("a scene is not supported (the tree's numbers are already folded in)");
+        }
+        if options.inversion == Inversion::Symbolic {
+            return refuse(
+                "`Inversion::Symbolic`: u' is solved by the tree's L^T D L factorization (the dense form inverts symbolically)",
+            );
+        }
+        let equations = self.recursive(options.joint_space, options.energy, options.linearization)?;
+        Ok(Derived::of(equations, t0.elapsed().as_secs_f64()))
+    }
+
+    /// The generated module's title: the tree's, with where it came from and how it is formed.
+    pub(crate) fn title_for(&self, form: Option<&str>) -> String {
+        let mut notes: Vec<&str> = vec![];
+        if self.source.is_some() {
+            notes.push("from URDF");
+        }
+        if self.floating {
+            notes.push("floating base");
+        }
+        notes.extend(form);
+        if notes.is_empty() { self.title.clone() } else { format!("{} ({})", self.title, notes.join(", ")) }
+    }
+}

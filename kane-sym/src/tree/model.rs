@@ -1,0 +1,378 @@
+//! The tree a user describes: links joined by joints, each link's inertial element, a root
+//! that is the ground or floats free.
+//!
+//! Every link but the root hangs from one joint, declared with the link, so the joints come
+//! in an order where a parent is always declared before its children and no loop can be
+//! written. The joints' order is the order of the coordinates and speeds. Every number is an
+//! exact rational (as the rest of kane-sym has it), kept with its `f64` for the checks that
+//! need an order. Each problem is refused when it is declared, naming the link or joint.
+
+use super::mass::Matrix;
+use crate::error::{KaneError, Result};
+use crate::number::IntoNumber;
+use symbolica::atom::Atom;
+
+/// A number of the model: exact, and as `f64` for the checks that need an order.
+#[derive(Clone, Debug)]
+pub(crate) struct Value {
+    pub(crate) exact: Atom,
+    pub(crate) approx: f64,
+}
+
+impl Value {
+    pub(crate) fn zero() -> Value {
+        Value { exact: Atom::num(0), approx: 0.0 }
+    }
+
+    pub(crate) fn one() -> Value {
+        Value { exact: Atom::num(1), approx: 1.0 }
+    }
+
+    /// `value` as a number of the model, or the error naming `at`.
+    fn of(value: impl IntoNumber, at: &str) -> Result<Value> {
+        let n = value.into_number().map_err(|(value, why)| KaneError::BadValue { name: at.to_string(), value, why })?;
+        Ok(Value { exact: n.to_atom(), approx: n.to_f64() })
+    }
+
+    fn triple(values: [impl IntoNumber; 3], at: &str) -> Result<[Value; 3]> {
+        let [x, y, z] = values;
+        Ok([Value::of(x, at)?, Value::of(y, at)?, Value::of(z, at)?])
+    }
+}
+
+/// Where a joint's frame sits in its parent link's frame (or an inertial element in its
+/// link's): a translation `xyz`, then roll-pitch-yaw angles, URDF's `<origin xyz rpy>`
+/// (`R = Rz(yaw) Ry(pitch) Rx(roll)`).
+#[derive(Clone, Debug)]
+pub struct Origin {
+    pub(crate) xyz: [Value; 3],
+    pub(crate) rpy: [Value; 3],
+}
+
+impl Origin {
+    /// No translation, no rotation.
+    pub fn identity() -> Origin {
+        Origin { xyz: std::array::from_fn(|_| Value::zero()), rpy: std::array::from_fn(|_| Value::zero()) }
+    }
+
+    /// A translation only.
+    pub fn xyz(xyz: [impl IntoNumber; 3]) -> Result<Origin> {
+        Ok(Origin { xyz: Value::triple(xyz, "origin xyz")?, ..Origin::identity() })
+    }
+
+    /// A translation, then the roll-pitch-yaw rotation (radians).
+    pub fn xyz_rpy(xyz: [impl IntoNumber; 3], rpy: [impl IntoNumber; 3]) -> Result<Origin> {
+        Ok(Origin { xyz: Value::triple(xyz, "origin xyz")?, rpy: Value::triple(rpy, "origin rpy")? })
+    }
+
+    pub(crate) fn is_rotated(&self) -> bool {
+        self.rpy.iter().any(|v| !v.exact.is_zero())
+    }
+}
+
+/// A link's inertial element: its mass, its centre of mass and central inertia, placed in
+/// the link's frame by an [`Origin`] (URDF's `<inertial>`).
+#[derive(Clone, Debug)]
+pub struct Inertial {
+    pub(crate) origin: Origin,
+    pub(crate) mass: Value,
+    /// `ixx ixy ixz iyy iyz izz`, about the centre of mass in the origin's axes.
+    pub(crate) inertia: [Value; 6],
+}
+
+impl Inertial {
+    /// Mass `mass` (kg) at `origin` in the link's frame, with the inertia `[ixx, ixy, ixz,
+    /// iyy, iyz, izz]` (kg m²) about it in its axes. A negative mass is refused here; whether
+    /// the inertia is a body's is checked on the rigid body the link becomes part of (links
+    /// welded by fixed joints are one), before a derivation.
+    pub fn new(mass: impl IntoNumber, origin: Origin, inertia: [impl IntoNumber; 6]) -> Result<Inertial> {
+        let mass = Value::of(mass, "mass")?;
+        if mass.approx < 0.0 {
+            let value = mass.approx.to_string();
+            return Err(KaneError::BadValue { name: "mass".into(), value, why: "a mass is never negative" });
+        }
+        let [a, b, c, d, e, f] = inertia;
+        let at = "inertia";
+        let inertia = [Value::of(a, at)?, Value::of(b, at)?, Value::of(c, at)?, Value::of(d, at)?, Value::of(e, at)?];
+        let [a, b, c, d, e] = inertia;
+        Ok(Inertial { origin, mass, inertia: [a, b, c, d, e, Value::of(f, at)?] })
+    }
+
+    /// A point mass: `mass` at `origin`, no inertia about its centre.
+    pub fn point(mass: impl IntoNumber, origin: Origin) -> Result<Inertial> {
+        Inertial::new(mass, origin, [0; 6])
+    }
+}
+
+/// How a joint moves its child link relative to its parent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointType {
+    /// A rotation about the joint's unit axis by its coordinate (radians): URDF's `revolute`
+    /// and `continuous`.
+    Revolute,
+    /// A translation along the joint's unit axis by its coordinate (m).
+    Prismatic,
+    /// No motion: the child is welded to the parent (one rigid body; each link stays a
+    /// frame, so a tool point or a foot is a massless link on a fixed joint).
+    Fixed,
+}
+
+/// A link of the tree, by the index [`Tree`] gives it (the root is [`Tree::root`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LinkId(pub(crate) usize);
+
+/// A link: a frame, and the mass it carries.
+#[derive(Clone, Debug)]
+pub(crate) struct Link {
+    pub(crate) name: String,
+    pub(crate) inertial: Option<Inertial>,
+    /// The movable joints between the root and it.
+    depth: usize,
+}
+
+/// A joint: where it sits in its parent, how it moves its child.
+#[derive(Clone, Debug)]
+pub(crate) struct Joint {
+    pub(crate) name: String,
+    pub(crate) kind: JointType,
+    /// Links, by index (the parent's is smaller).
+    pub(crate) parent: usize,
+    pub(crate) child: usize,
+    pub(crate) origin: Origin,
+    /// The exact unit axis in the joint's frame (`1 0 0` for a fixed joint).
+    pub(crate) axis: [Atom; 3],
+    /// A viscous damping coefficient `d` (effort `-d u`), when given.
+    pub(crate) damping: Option<Value>,
+    /// Its coordinate's name ([`coordinate_name`]).
+    pub(crate) coordinate: String,
+}
+
+/// A kinematic tree: links joined by revolute, prismatic and fixed joints, under gravity
+/// (9.81 m/s² along the world's −z unless [`Tree::set_gravity`]), each movable joint driven
+/// by an effort of its own.
+///
+/// ```
+/// use kane_sym::tree::{Inertial, JointType, Origin, Tree};
+/// // A pendulum: one revolute joint about y, a point mass of 2 kg at 0.5 m below it.
+/// let mut tree = Tree::new("pendulum", "ground").unwrap();
+/// let axis = [0, 1, 0];
+/// let arm = tree.joint("swing", JointType::Revolute, tree.root(), Origin::identity(), axis, "arm").unwrap();
+/// tree.inertial(arm, Inertial::point(2, Origin::xyz([0.0, 0.0, -0.5]).unwrap()).unwrap()).unwrap();
+/// assert_eq!(tree.coordinate_names(), ["swing"]);
+/// ```
+#[derive(Clone, Debug)]
+pub struct Tree {
+    /// The model's (and generated module's) name.
+    pub(crate) name: String,
+    /// What the title says it is: the robot's name.
+    pub(crate) title: String,
+    /// The URDF file it was read from: errors are reported against it.
+    pub(crate) source: Option<String>,
+    pub(crate) floating: bool,
+    pub(crate) named_inertia: bool,
+    /// The acceleration of gravity in the world's axes.
+    pub(crate) gravity: [Value; 3],
+    pub(crate) links: Vec<Link>,
+    pub(crate) joints: Vec<Joint>,
+}
+
+impl Tree {
+    /// A tree named `name` (a valid identifier: the generated module's name) whose root link
+    /// is `root`: the fixed ground, unless [`Tree::float_root`].
+    pub fn new(name: &str, root: &str) -> Result<Tree> {
+        crate::symbols::check_model_name(name)?;
+        Ok(Tree {
+            name: name.into(),
+            title: name.into(),
+            source: None,
+            floating: false,
+            named_inertia: false,
+            gravity: [Value::zero(), Value::zero(), Value::of((-981, 100), "gravity")?],
+            links: vec![Link { name: root.into(), inertial: None, depth: 0 }],
+            joints: vec![],
+        })
+    }
+
+    /// The model's (and its generated module's) name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The root link.
+    pub fn root(&self) -> LinkId {
+        LinkId(0)
+    }
+
+    /// Say what the model is in its generated module's title (default: its name).
+    pub fn set_title(&mut self, title: &str) -> &mut Self {
+        self.title = title.into();
+        self
+    }
+
+    /// Let the root float free, as Pinocchio's `JointModelFreeFlyer`: seven coordinates
+    /// (position, unit quaternion `x y z w`) and six speeds (the root's origin velocity and
+    /// angular velocity, in its axes) first, with a wrench on it as six inputs
+    /// ([`crate::urdf`], "Floating base", has the names and conventions).
+    pub fn float_root(&mut self, on: bool) -> &mut Self {
+        self.floating = on;
+        self
+    }
+
+    /// Set the acceleration of gravity, in the world's axes (m/s²; default `0 0 -9.81`, as
+    /// Pinocchio's models have it).
+    pub fn set_gravity(&mut self, g: [impl IntoNumber; 3]) -> Result<&mut Self> {
+        self.gravity = Value::triple(g, "gravity")?;
+        Ok(self)
+    }
+
+    /// Keep each moving massive link's inertial element as ten named parameters (`<link>_m`,
+    /// the first moment `<link>_mcx`.. and the inertia about the link's origin `<link>_ixx`..:
+    /// the parameters the dynamics are linear in) instead of folding its numbers in. The
+    /// recursive form only.
+    pub fn name_inertial_parameters(&mut self, on: bool) -> &mut Self {
+        self.named_inertia = on;
+        self
+    }
+
+    /// Hang a new link `child` from `parent` by the joint `name` of type `kind`, placed at
+    /// `origin` in the parent's frame, moving about or along `axis` (in the joint's frame;
+    /// made an exact unit vector; ignored by a fixed joint). A movable joint's coordinate is
+    /// named as the joint (other characters than letters, digits and `_` become `_`), its
+    /// speed `u_<name>` and its effort `tau_<name>`.
+    pub fn joint(
+        &mut self,
+        name: &str,
+        kind: JointType,
+        parent: LinkId,
+        origin: Origin,
+        axis: [impl IntoNumber; 3],
+        child: &str,
+    ) -> Result<LinkId> {
+        let axis = Value::triple(axis, &format!("joint `{name}` axis"))?;
+        self.attach(name, kind, parent.0, origin, &axis, child)
+    }
+
+    /// A massless link `name` welded to `link` at `origin`: a named frame (a tool, a foot, a
+    /// sensor) whose pose, Jacobian and `J' u` the kinematic functions report.
+    pub fn frame(&mut self, name: &str, link: LinkId, origin: Origin) -> Result<LinkId> {
+        let axis = [Value::one(), Value::zero(), Value::zero()];
+        self.attach(&format!("{name}_joint"), JointType::Fixed, link.0, origin, &axis, name)
+    }
+
+    /// Give `link` its inertial element (a link without one is massless).
+    pub fn inertial(&mut self, link: LinkId, inertial: Inertial) -> Result<&mut Self> {
+        let l = self.link(link)?;
+        if self.links[l].inertial.is_some() {
+            return Err(self.error(format!("link `{}`", self.links[l].name), "has an inertial element already"));
+        }
+        self.links[l].inertial = Some(inertial);
+        Ok(self)
+    }
+
+    /// A viscous damping `d >= 0` on the movable joint that carries `link` (effort `-d u`).
+    pub fn damping(&mut self, link: LinkId, d: impl IntoNumber) -> Result<&mut Self> {
+        let l = self.link(link)?;
+        let j = self.joints.iter().position(|j| j.child == l && j.kind != JointType::Fixed);
+        let Some(j) = j else {
+            return Err(self.error(format!("link `{}`", self.links[l].name), "hangs from no movable joint"));
+        };
+        let value = Value::of(d, &format!("joint `{}` damping", self.joints[j].name))?;
+        if value.approx < 0.0 {
+            return Err(self.error(format!("joint `{}`", self.joints[j].name), "its damping is negative"));
+        }
+        self.joints[j].damping = Some(value);
+        Ok(self)
+    }
+
+    /// The movable joints' coordinates, in order.
+    pub fn coordinate_names(&self) -> Vec<String> {
+        self.movable().map(|j| self.joints[j].coordinate.clone()).collect()
+    }
+
+    /// The link called `name`.
+    pub fn link_named(&self, name: &str) -> Option<LinkId> {
+        self.links.iter().position(|l| l.name == name).map(LinkId)
+    }
+
+    /// The joint, with its axis made exact and unit; every name checked against the tree's.
+    pub(crate) fn attach(
+        &mut self,
+        name: &str,
+        kind: JointType,
+        parent: usize,
+        origin: Origin,
+        axis: &[Value; 3],
+        child: &str,
+    ) -> Result<LinkId> {
+        self.link(LinkId(parent))?;
+        let at = format!("joint `{name}`");
+        if self.joints.iter().any(|j| j.name == name) {
+            return Err(self.error(at, "is declared twice"));
+        }
+        if self.links.iter().any(|l| l.name == child) {
+            return Err(self.error(format!("link `{child}`"), "is declared twice"));
+        }
+        let coordinate = coordinate_name(name);
+        let movable = usize::from(kind != JointType::Fixed);
+        if movable == 1 {
+            let same = self.joints.iter().find(|j| j.kind != JointType::Fixed && j.coordinate == coordinate);
+            if let Some(other) = same {
+                let problem =
+                    format!("its name and joint `{}`'s both become the coordinate `{coordinate}`", other.name);
+                return Err(self.error(at, problem));
+            }
+        }
+        let depth = self.links[parent].depth + movable;
+        if depth > MAX_DEPTH {
+            let problem = format!("lies more than {MAX_DEPTH} movable joints from the root (the most a tree may have)");
+            return Err(self.error(format!("link `{child}`"), problem));
+        }
+        let axis = match kind {
+            JointType::Fixed => [Atom::num(1), Atom::num(0), Atom::num(0)],
+            _ => super::axis::unit(axis).ok_or_else(|| self.error(&at, "its axis is the zero vector"))?,
+        };
+        self.links.push(Link { name: child.into(), inertial: None, depth });
+        let child = self.links.len() - 1;
+        self.joints.push(Joint { name: name.into(), kind, parent, child, origin, axis, damping: None, coordinate });
+        Ok(LinkId(child))
+    }
+
+    fn link(&self, link: LinkId) -> Result<usize> {
+        if link.0 < self.links.len() {
+            Ok(link.0)
+        } else {
+            Err(self.error(format!("link #{}", link.0), "is not a link of this tree"))
+        }
+    }
+
+    /// The error for a problem at `at` (a link, a joint): against the URDF file the tree was
+    /// read from, or the model.
+    pub(crate) fn error(&self, at: impl Into<String>, problem: impl Into<String>) -> KaneError {
+        match &self.source {
+            Some(source) => KaneError::Urdf { source_name: source.clone(), at: at.into(), problem: problem.into() },
+            None => KaneError::Tree { model: self.name.clone(), at: at.into(), problem: problem.into() },
+        }
+    }
+
+    /// Each movable joint's index into `joints`, in order.
+    pub(crate) fn movable(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.joints.len()).filter(|&j| self.joints[j].kind != JointType::Fixed)
+    }
+
+    /// The rotation of joint `j`'s frame in its parent's.
+    pub(crate) fn rotation(&self, j: usize) -> Matrix {
+        super::mass::rpy_matrix(&self.joints[j].origin.rpy)
+    }
+}
+
+/// The most movable joints on the way from the root to any link (a humanoid's hand is about
+/// fifteen). The mass matrix is built by walking each joint's wrench to the root, work that
+/// grows with the depth: at the limits (a thousand links, this depth) the checks before a
+/// derivation take about a second (BENCHMARKS.md, "Untrusted input").
+pub const MAX_DEPTH: usize = 64;
+
+/// A valid symbol name from a joint's name (other characters as `_`, a leading letter).
+pub(crate) fn coordinate_name(name: &str) -> String {
+    let s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    if s.starts_with(|c: char| c.is_ascii_alphabetic()) { s } else { format!("j{s}") }
+}

@@ -1,0 +1,241 @@
+//! Kane's equations of a robot's tree, summed by subtree: the order-n form.
+//!
+//! Kane's generalized inertia and active forces are sums over the bodies of partial
+//! velocities dotted with each body's forces, `F_r + F*_r = Σ_k (v_k,r · R_k + ω_k,r · T_k)`.
+//! In a tree the partial velocities of joint `r` are one twist for every body beyond the
+//! joint, its motion subspace `S_r` (its axis, at its place), and zero for every other body.
+//! So each sum over bodies is `S_r` paired with one wrench, the sum of the wrenches of joint
+//! `r`'s subtree, and those sums are built once, from the leaves to the root:
+//!
+//! - `bias_r = S_r · W_r` and `inverse_dynamics_r = S_r · W_r` with `W_r = Σ_{k ⊒ r} f_k`,
+//!   `f_k = I_k A_k + V_k ×* I_k V_k` the rate of body `k`'s momentum (gravity enters as the
+//!   root's acceleration `-g`), at `u' = 0` for the bias, `u = 0` too for gravity;
+//! - `M_rs = S_r · (I^c_s S_s)` for `r` on the path from the root to `s`, with `I^c_s` the
+//!   inertia of `s`'s subtree, zero for joints on different branches.
+//!
+//! These are the same equations as the dense form (`M = Q`, `bias = L - F(w = 0)`), with the
+//! sums grouped. Each body's quantities are in its own axes about its own origin
+//! ([`spatial`](super::spatial)): there its inertia, its joint's axis `S` and its place in the
+//! parent are the file's constants, sparse where the file is (an axis along `z`, a right-angle
+//! `rpy`), so a pairing with `S` is one product and a transform to the parent costs only the
+//! nonzero entries of `M_pj Rot(q)`. Twists go down the tree, wrenches and composite inertias
+//! come up it. The quantities are built on the code generator's graph directly (the file's
+//! numbers as exact constants): no symbolic expansion, and each body costs a bounded number
+//! of operations, which is what makes large trees cheap. World poses are formed only for the
+//! kinematic functions and the potential energy.
+//! `u'` is `M u' = w - bias` solved on the graph by the tree's `L^T D L` factorization
+//! ([`tree_solve`](super::ltdl::tree_solve)), in closed form. A floating root adds the base's six speeds, its twist in
+//! its own axes, first.
+
+use super::bodies::Bodies;
+use super::crba::mass_matrix;
+use super::energy::energies;
+use super::kinematics::{poses, world};
+use super::local::{Local, about_origin, local, parameter_names};
+use super::ltdl::{parents, tree_solve};
+use super::model::Tree;
+use super::quaternion::q_dot;
+use super::rnea::rnea;
+use super::spatial::Real;
+use crate::error::Result;
+use crate::joint_space::{JointSpace, Quantity};
+use crate::lower::constant;
+use kane_codegen::{Accelerations, Equations, Graph, NodeId, Output, Var, VarKind};
+
+impl Tree {
+    /// The values of the parameters [`Tree::name_inertial_parameters`] names, in order, as
+    /// the shortest `f64` of each exact value.
+    pub fn inertial_parameters(&self) -> Result<Vec<(String, f64)>> {
+        crate::allowance::acquire()?;
+        let bodies = self.bodies();
+        let names = parameter_names(&bodies);
+        let values = bodies.link_masses.iter().flat_map(|(_, props)| {
+            let (m, moment, about) = about_origin(props);
+            let [[xx, xy, xz], [_, yy, yz], [_, _, zz]] = about;
+            [m, moment[0].clone(), moment[1].clone(), moment[2].clone(), xx, xy, xz, yy, yz, zz]
+        });
+        let (mut g, mut out) = (Graph::new(), Vec::with_capacity(names.len()));
+        for (name, value) in names.into_iter().zip(values) {
+            let id = constant(&mut g, &value)?;
+            out.push((name, g.eval(&[id], &|_| 0.0)[0]));
+        }
+        Ok(out)
+    }
+
+    /// The tree's joint-space functions (those `wanted`), `u'` and, on request, the
+    /// energies, by the recursion of the module's documentation.
+    pub(crate) fn recursive(&self, wanted: JointSpace, energy: bool, linearization: bool) -> Result<Equations> {
+        self.check()?;
+        let bodies = self.bodies();
+        let mut g = Graph::new();
+        let parameters = if self.named_inertia { parameter_names(&bodies) } else { vec![] };
+        let vars = declare(&mut g, &bodies, &parameters);
+        let kin = local(&mut g, &bodies, &vars.q, &vars.parameters)?;
+        let n = vars.u.len();
+        let zero = vec![g.int(0); n];
+        let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
+        let mass_matrix = mass_matrix(&mut g, &bodies, &kin);
+        let rhs: Vec<NodeId> = (0..n)
+            .map(|k| {
+                let minus_bias = g.neg(bias[k]);
+                g.add([vars.w[k], minus_bias])
+            })
+            .collect();
+        let dynamics = crate::joint_space::dynamics(wanted, &vars.speeds, &vars.inputs, |function| {
+            Ok(match function {
+                Quantity::MassMatrix => mass_matrix.clone(),
+                Quantity::Bias => bias.clone(),
+                Quantity::Gravity => rnea(&mut g, &bodies, &kin, &zero, &zero)?,
+                Quantity::InverseDynamics => rnea(&mut g, &bodies, &kin, &vars.u, &vars.u_dot)?,
+            })
+        })?;
+        let u_dot = tree_solve(&mut g, &parents(&bodies), &mass_matrix, &rhs);
+        let q_dot = q_dot(&mut g, &kin, &vars.q, &vars.u);
+        let mut outputs: Vec<Output> = dynamics.iter().map(|e| crate::lower::output(&mut g, e, &q_dot, n)).collect();
+        let frames: Vec<String> = bodies.links.iter().map(|l| l.0.clone()).collect();
+        if wanted.kinematics() {
+            let (rotation, origin) = world(&mut g, &bodies, &kin);
+            let poses = poses(&mut g, &bodies, &rotation, &origin)?;
+            for e in crate::joint_space::kinematics(wanted, &frames, &vars.speeds, poses) {
+                outputs.push(crate::lower::output(&mut g, &e, &q_dot, n));
+            }
+        }
+        let energy = if energy { Some(energies(&mut g, &bodies, &kin, &vars.u)?) } else { None };
+        Ok(Equations {
+            name: self.name.clone(),
+            title: self.title_for(Some("recursive")),
+            coordinates: vars.coordinates,
+            n_independent: n,
+            speeds: vars.speeds,
+            parameters,
+            inputs: vars.inputs,
+            graph: g,
+            q_dot,
+            u_dot: Accelerations::Explicit(u_dot),
+            u_dot_corrected: None,
+            constraint_forces: None,
+            constraint_matrix: vec![],
+            constraint_offset: vec![],
+            intermediates: vec![],
+            patterns: vec![],
+            residual_position: vec![],
+            residual_velocity: vec![],
+            linearization: linearization.then(Vec::new),
+            energy,
+            unit_norm: if self.floating { vec![super::quaternion::COORDINATES.to_vec()] } else { vec![] },
+            frames: if wanted.kinematics() { frames } else { vec![] },
+            outputs,
+        })
+    }
+}
+
+/// The model's variables, named and in order.
+struct Vars {
+    coordinates: Vec<String>,
+    speeds: Vec<String>,
+    inputs: Vec<String>,
+    q: Vec<NodeId>,
+    u: Vec<NodeId>,
+    u_dot: Vec<NodeId>,
+    w: Vec<NodeId>,
+    parameters: Vec<NodeId>,
+}
+
+/// The free base's coordinates, speeds and inputs (the dense form's names), then each joint's.
+fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String]) -> Vars {
+    g.name_var(Var { kind: VarKind::Time, index: 0 }, "t");
+    let mut vars = Vars {
+        coordinates: vec![],
+        speeds: vec![],
+        inputs: vec![],
+        q: vec![],
+        u: vec![],
+        u_dot: vec![],
+        w: vec![],
+        parameters: vec![],
+    };
+    let named = |g: &mut Graph, kind: VarKind, index: usize, name: &str| {
+        let v = Var { kind, index };
+        g.name_var(v, name);
+        g.var(v)
+    };
+    let mut coordinates: Vec<String> = vec![];
+    let mut speeds: Vec<(String, String)> = vec![];
+    if bodies.floating {
+        coordinates.extend(super::dense::BASE_COORDINATES.map(String::from));
+        speeds.extend(
+            super::dense::BASE_SPEEDS
+                .into_iter()
+                .zip(super::dense::BASE_INPUTS)
+                .map(|(u, w)| (u.to_string(), w.to_string())),
+        );
+    }
+    for j in &bodies.joints {
+        coordinates.push(j.name.clone());
+        speeds.push((format!("u_{}", j.name), format!("tau_{}", j.name)));
+    }
+    for (i, c) in coordinates.into_iter().enumerate() {
+        vars.q.push(named(g, VarKind::Coordinate, i, &c));
+        vars.coordinates.push(c);
+    }
+    for (i, p) in parameters.iter().enumerate() {
+        vars.parameters.push(named(g, VarKind::Parameter, i, p));
+    }
+    for (k, (speed, input)) in speeds.into_iter().enumerate() {
+        vars.u.push(named(g, VarKind::Speed, k, &speed));
+        vars.u_dot.push(named(g, VarKind::Acceleration, k, &format!("{speed}_dot")));
+        vars.w.push(named(g, VarKind::Input, k, &input));
+        vars.speeds.push(speed);
+        vars.inputs.push(input);
+    }
+    vars
+}
+
+/// What [`Tree::check`] evaluates: the tree's local quantities and gravity's forces on a
+/// graph of their own (work by the number of bodies), and from them, at a state, the mass
+/// matrix in `f64` by the same algebra the generated code is built with
+/// ([`MassAndGravity::at`]: work by the bodies times their depth in arithmetic, where the
+/// mass matrix's own graph would cost a node per operation).
+pub(crate) fn mass_and_gravity(bodies: Bodies) -> Result<MassAndGravity> {
+    let mut graph = Graph::new();
+    let vars = declare(&mut graph, &bodies, &[]);
+    let local = local(&mut graph, &bodies, &vars.q, &vars.parameters)?;
+    let n = vars.u.len();
+    let zero = vec![graph.int(0); n];
+    let gravity = rnea(&mut graph, &bodies, &local, &zero, &zero)?;
+    let parents = parents(&bodies);
+    Ok(MassAndGravity { graph, bodies, local, gravity, n, speeds: vars.speeds, parents })
+}
+
+/// The tree's quantities for [`Tree::check`] ([`mass_and_gravity`]).
+pub(crate) struct MassAndGravity {
+    graph: Graph,
+    bodies: Bodies,
+    local: Local,
+    gravity: Vec<NodeId>,
+    /// The number of speeds.
+    pub(crate) n: usize,
+    /// The speeds' names, in order.
+    pub(crate) speeds: Vec<String>,
+    /// Each speed's parent in the tree.
+    pub(crate) parents: Vec<Option<usize>>,
+}
+
+impl MassAndGravity {
+    /// `M` (row-major, `n × n`), then gravity's generalized forces, with the variables'
+    /// values from `value`.
+    pub(crate) fn at(&self, value: &dyn Fn(Var) -> f64) -> Vec<f64> {
+        let mut nodes = vec![];
+        self.local.map(&mut |id| {
+            nodes.push(id);
+            0.0
+        });
+        nodes.extend(&self.gravity);
+        let values = self.graph.eval(&nodes, value);
+        let mut it = values.into_iter();
+        let local = self.local.map(&mut |_| it.next().expect("one value per node"));
+        let mut out = mass_matrix(&mut Real, &self.bodies, &local);
+        out.extend(it);
+        out
+    }
+}

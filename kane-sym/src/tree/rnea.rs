@@ -1,0 +1,96 @@
+//! The subtree wrenches: the recursive Newton–Euler sums, `S_k · W_k` per joint with `W_k`
+//! the rate of momentum of everything beyond joint `k` (gravity as the root's acceleration
+//! `-g`). At speeds `u` and accelerations `u'` they are the inverse dynamics; at `u' = 0` the
+//! bias `L - F(w = 0)`; at `u = u' = 0` gravity's generalized forces. Twists and
+//! accelerations go down the tree (the forward pass), wrenches come up it (the backward pass).
+
+use super::bodies::Bodies;
+use super::local::{Local, base_sizes, vector};
+use super::spatial::{Inertia, Spatial, add3, scale3};
+use crate::error::Result;
+use crate::lower::constant;
+use kane_codegen::{Graph, NodeId};
+
+/// `S_k · W_k` per joint: the recursive Newton–Euler sums at speeds `u` and accelerations
+/// `u_dot` (gravity as the root's acceleration), plus each joint's damping `d u`.
+pub(crate) fn rnea(
+    g: &mut Graph,
+    bodies: &Bodies,
+    local: &Local,
+    u: &[NodeId],
+    u_dot: &[NodeId],
+) -> Result<Vec<NodeId>> {
+    let (nb, nj) = (base_sizes(bodies).0, bodies.joints.len());
+    let (root_velocity, root_acceleration) = root_motion(g, bodies, local, u, u_dot)?;
+    let (ju, jud) = (&u[nb..], &u_dot[nb..]);
+    let mut velocity = vec![root_velocity];
+    let mut acceleration = vec![root_acceleration];
+    let mut wrench = vec![Spatial::zero(g); nj + 1];
+    if let Some(inertia) = &local.inertia[0] {
+        wrench[0] = momentum_rate(g, inertia, &root_velocity, &root_acceleration);
+    }
+    for (k, j) in bodies.joints.iter().enumerate() {
+        let (m, r, s) = (&local.axes[k], &local.offset[k], local.subspace[k]);
+        let su = s.scale(g, ju[k]);
+        let v = velocity[j.parent].to_child(g, m, r).add(g, &su);
+        let su_dot = s.scale(g, jud[k]);
+        let rate = v.cross_motion(g, &su);
+        let a = acceleration[j.parent].to_child(g, m, r).add(g, &su_dot).add(g, &rate);
+        if let Some(inertia) = &local.inertia[k + 1] {
+            wrench[k + 1] = momentum_rate(g, inertia, &v, &a);
+        }
+        velocity.push(v);
+        acceleration.push(a);
+    }
+    let zero = g.int(0);
+    let mut out = vec![zero; nb + nj];
+    for (k, j) in bodies.joints.iter().enumerate().rev() {
+        let mut tau = local.subspace[k].pair(g, &wrench[k + 1]);
+        if let Some(d) = &j.damping {
+            let d = constant(g, d)?;
+            let du = g.mul([d, ju[k]]);
+            tau = g.add([tau, du]);
+        }
+        out[nb + k] = tau;
+        let up = wrench[k + 1].to_parent(g, &local.axes[k], &local.offset[k]);
+        wrench[j.parent] = wrench[j.parent].add(g, &up);
+    }
+    if bodies.floating {
+        // The base speeds pair with the root's wrench: force first, then moment (its axes).
+        let w = wrench[0];
+        out[..6].copy_from_slice(&[w.linear[0], w.linear[1], w.linear[2], w.angular[0], w.angular[1], w.angular[2]]);
+    }
+    Ok(out)
+}
+
+/// `f = I A + V ×* I V`: the rate of a body's momentum.
+fn momentum_rate(g: &mut Graph, inertia: &Inertia, v: &Spatial, a: &Spatial) -> Spatial {
+    let ia = inertia.times(g, a);
+    let h = inertia.times(g, v);
+    let vh = v.cross_force(g, &h);
+    ia.add(g, &vh)
+}
+
+/// The root's twist and acceleration in its axes: at rest on a fixed base (gravity as the
+/// upward acceleration `-g`); the base speeds `(v, ω)` and their rates for a free one, with
+/// `-g` in its axes, `R^T (-g)` (each nonzero component of `-g` times its row of `R`).
+pub(crate) fn root_motion(
+    g: &mut Graph,
+    bodies: &Bodies,
+    local: &Local,
+    u: &[NodeId],
+    u_dot: &[NodeId],
+) -> Result<(Spatial, Spatial)> {
+    let zero = g.int(0);
+    let up = vector(g, &bodies.up)?;
+    let Some((r, _)) = &local.root else {
+        return Ok((Spatial::zero(g), Spatial { angular: [zero; 3], linear: up }));
+    };
+    let velocity = Spatial { angular: [u[3], u[4], u[5]], linear: [u[0], u[1], u[2]] };
+    let mut linear = [u_dot[0], u_dot[1], u_dot[2]];
+    for i in (0..3).filter(|&i| !bodies.up[i].is_zero()) {
+        let gravity = scale3(g, up[i], &r[i]);
+        linear = add3(g, &linear, &gravity);
+    }
+    Ok((velocity, Spatial { angular: [u_dot[3], u_dot[4], u_dot[5]], linear }))
+}

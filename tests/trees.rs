@@ -1,0 +1,315 @@
+//! Trees built in Rust (`kane_sym::tree::Tree`): the recursive form against independent
+//! formulations of the same mechanism, and problems refused where they are declared.
+//!
+//! - The chain of `models::pendulum_cart_tree` (relative angles, Pinocchio's chain) against the
+//!   zoo's hand-written `pendulum_cart(n)` `System` (absolute angles, Kane's dense sums over
+//!   particles, `T u' = rhs` solved here by nalgebra's LU): a second model written
+//!   independently, through a change of coordinates.
+//! - A branched 3-D tree (skew and prismatic axes, `rpy` placements, a welded link with an
+//!   inertia of its own, a named frame), fixed and floating, in the recursive form against
+//!   its own dense form (`Tree::system`: the frames, points and bodies of a `System`, Kane's
+//!   partial velocities), function by function.
+//!
+//! Bound: 1e-12 relative, norm-wise per output. Both sides compute in `f64` with a few
+//! hundred operations on O(1) values (masses 0.3–2 kg, lengths 0.1–1.4 m), so each rounds at
+//! some 1e-15; `u'` goes through a solve with the mass matrix, whose condition number here is
+//! about 1e3 for the 8-link chain. Observed worst: 1.9e-13 (the 8-link chain's `u'`), 9.4e-15
+//! on the branched tree (its floating `u'`), each test prints its own; 1e-12 leaves a margin
+//! of 5 on the chain. A wrong sign, axis, offset or mass shows as 1e-3 or more.
+
+use kane_codegen::{Accelerations, Equations, Var, VarKind};
+use kane_sym::generate::{Options, derive};
+use kane_sym::tree::{Form, Inertial, JointType, Origin, Tree};
+use kane_sym::{Inversion, JointSpace, KaneError, Scene};
+
+const BOUND: f64 = 1e-12;
+
+/// `|x - reference| / |reference|` in the Euclidean norm (absolute when the reference is 0).
+fn relative(x: &[f64], reference: &[f64]) -> f64 {
+    assert_eq!(x.len(), reference.len());
+    let diff = x.iter().zip(reference).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+    let norm = reference.iter().map(|b| b * b).sum::<f64>().sqrt();
+    if norm > 0.0 { diff / norm } else { diff }
+}
+
+/// A small deterministic generator (xorshift), for states.
+struct Random(u64);
+
+impl Random {
+    fn next(&mut self, a: f64, b: f64) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        a + (b - a) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+
+    fn vector(&mut self, n: usize, a: f64, b: f64) -> Vec<f64> {
+        (0..n).map(|_| self.next(a, b)).collect()
+    }
+}
+
+/// `u'` of derived equations at `value`: the closed form, or `T u' = rhs` by LU.
+fn u_dot(eqs: &Equations, value: &dyn Fn(Var) -> f64) -> Vec<f64> {
+    match &eqs.u_dot {
+        Accelerations::Explicit(x) => eqs.graph.eval(x, value),
+        Accelerations::Linear { t, rhs } => {
+            let n = rhs.len();
+            let t = nalgebra::DMatrix::from_row_slice(n, n, &eqs.graph.eval(t, value));
+            let rhs = nalgebra::DVector::from_vec(eqs.graph.eval(rhs, value));
+            t.lu().solve(&rhs).expect("regular").as_slice().to_vec()
+        }
+    }
+}
+
+/// The values of output `name` at `value`.
+fn output(eqs: &Equations, name: &str, value: &dyn Fn(Var) -> f64) -> Vec<f64> {
+    let o = eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("no output `{name}`"));
+    eqs.graph.eval(&o.entries, value)
+}
+
+/// The zoo's values `m0..mn, l1..ln, g` for an `n`-link chain: unequal, so that a swapped
+/// index shows.
+fn chain_values(n: usize) -> Vec<f64> {
+    let masses = (0..=n).map(|i| 1.0 + 0.1 * i as f64);
+    let lengths = (1..=n).map(|i| 0.5 + 0.07 * i as f64);
+    masses.chain(lengths).chain([9.81]).collect()
+}
+
+#[test]
+fn the_tree_chain_is_the_zoo_s_pendulum_on_a_cart() {
+    let mut worst = 0.0f64;
+    for n in [1, 2, 3, 5, 8] {
+        let values = chain_values(n);
+        let tree = kane_sym::models::pendulum_cart_tree(n, &values).unwrap();
+        let options = Options::default();
+        let recursive = tree.derive(Form::Recursive, &options).unwrap();
+        let mut scene = Scene::new();
+        let names = (0..=n).map(|i| format!("m{i}")).chain((1..=n).map(|i| format!("l{i}"))).chain(["g".into()]);
+        for (name, v) in names.zip(&values) {
+            scene = scene.fix(&name, *v).unwrap();
+        }
+        let zoo_options = Options { scene, inversion: Inversion::Numeric, ..Options::default() };
+        let zoo = derive(&kane_sym::models::pendulum_cart(n).unwrap(), &zoo_options).unwrap();
+        let (tree_eqs, zoo_eqs) = (recursive.equations(), zoo.equations());
+        assert_eq!(tree_eqs.inputs.len(), n + 1, "an effort per joint");
+        let mut random = Random(0x9e37_79b9_7f4a_7c15 ^ n as u64);
+        for _ in 0..20 {
+            let (theta, omega) = (random.vector(n + 1, -1.5, 1.5), random.vector(n + 1, -2.0, 2.0));
+            let force = random.next(-5.0, 5.0);
+            // The zoo's absolute angles and rates: running sums of the tree's relative ones.
+            let absolute = |x: &[f64]| -> Vec<f64> {
+                let mut sum = 0.0;
+                (0..=n)
+                    .map(|i| {
+                        if i == 0 {
+                            x[0]
+                        } else {
+                            sum += x[i];
+                            sum
+                        }
+                    })
+                    .collect()
+            };
+            let (q, u) = (absolute(&theta), absolute(&omega));
+            let at_tree = |v: Var| match v.kind {
+                VarKind::Coordinate => theta[v.index],
+                VarKind::Speed => omega[v.index],
+                VarKind::Input if v.index == 0 => force,
+                _ => 0.0,
+            };
+            let at_zoo = |v: Var| match v.kind {
+                VarKind::Coordinate => q[v.index],
+                VarKind::Speed => u[v.index],
+                VarKind::Input => force,
+                _ => 0.0,
+            };
+            let tree_accel = absolute(&u_dot(tree_eqs, &at_tree));
+            let e = relative(&tree_accel, &u_dot(zoo_eqs, &at_zoo));
+            assert!(e <= BOUND, "n = {n}: u' differs by {e:e}");
+            worst = worst.max(e);
+        }
+    }
+    eprintln!("the tree chain against the zoo's pendulum on a cart, worst relative error of u': {worst:e}");
+}
+
+/// A branched arm: a turntable about `z`, a shoulder about a skew axis placed with an `rpy`, a
+/// prismatic forearm, a wrist welded to a tool link with an inertia of its own, and a second
+/// branch off the turntable; a named frame at the tool's tip.
+fn branched(name: &str, floating: bool) -> Tree {
+    let mut t = Tree::new(name, "base").unwrap();
+    t.float_root(floating);
+    let inertial = |m: f64, c: [f64; 3], i: [f64; 6]| Inertial::new(m, Origin::xyz(c).unwrap(), i).unwrap();
+    // Products of inertia of a few per cent of the smallest moment: a body's inertia still.
+    let diagonal = |a: f64, b: f64, c: f64| {
+        let s = a.min(b).min(c);
+        [a, 0.05 * s, -0.04 * s, b, 0.03 * s, c]
+    };
+    t.inertial(t.root(), inertial(2.0, [0.0, 0.0, 0.05], diagonal(0.2, 0.25, 0.3))).unwrap();
+    let root = t.root();
+    let turntable =
+        t.joint("turn", JointType::Revolute, root, Origin::xyz([0.0, 0.0, 0.1]).unwrap(), [0, 0, 1], "table");
+    let turntable = turntable.unwrap();
+    t.inertial(turntable, inertial(1.2, [0.02, 0.0, 0.1], diagonal(0.05, 0.06, 0.04))).unwrap();
+    // Upstream of the prismatic joint, right angles only: the dense form's reaction on the
+    // parent cancels the action's power through the turntable exactly only when the rotations
+    // in between are exactly orthogonal (`rpy` sines and cosines are decimals of f64s).
+    let at = Origin::xyz_rpy([0.1, 0.0, 0.3], [0.0, 0.0, std::f64::consts::FRAC_PI_2]).unwrap();
+    let upper = t.joint("shoulder", JointType::Revolute, turntable, at, [1.0, 1.0, 0.5], "upper").unwrap();
+    t.inertial(upper, inertial(0.9, [0.3, 0.05, 0.0], diagonal(0.01, 0.08, 0.08))).unwrap();
+    let at = Origin::xyz_rpy([0.6, 0.0, 0.0], [0.0, std::f64::consts::FRAC_PI_2, 0.0]).unwrap();
+    let fore = t.joint("slide", JointType::Prismatic, upper, at, [0.0, 0.6, 0.8], "fore").unwrap();
+    t.inertial(fore, inertial(0.6, [0.0, 0.0, 0.2], diagonal(0.02, 0.02, 0.005))).unwrap();
+    let at = Origin::xyz_rpy([0.0, 0.05, 0.4], [0.2, 0.0, 0.0]).unwrap();
+    let wrist = t.joint("wrist", JointType::Revolute, fore, at, [0, 1, 0], "wrist").unwrap();
+    t.inertial(wrist, inertial(0.3, [0.0, 0.0, 0.05], diagonal(0.002, 0.003, 0.002))).unwrap();
+    let at = Origin::xyz_rpy([0.0, 0.0, 0.1], [0.0, 0.0, 0.7]).unwrap();
+    let tool = t.joint("tool_mount", JointType::Fixed, wrist, at, [1, 0, 0], "tool").unwrap();
+    t.inertial(tool, inertial(0.4, [0.05, 0.0, 0.02], diagonal(0.001, 0.002, 0.0025))).unwrap();
+    t.frame("tip", tool, Origin::xyz([0.12, 0.0, 0.0]).unwrap()).unwrap();
+    let at = Origin::xyz_rpy([-0.1, 0.1, 0.2], [0.0, 0.4, 0.0]).unwrap();
+    let side = t.joint("side", JointType::Revolute, turntable, at, [0, 1, 0], "side").unwrap();
+    t.inertial(side, inertial(0.5, [0.0, 0.0, 0.25], diagonal(0.01, 0.012, 0.003))).unwrap();
+    t
+}
+
+#[test]
+fn the_recursive_form_of_a_tree_is_its_dense_form() {
+    let joint_space = JointSpace::all();
+    let options = Options { joint_space, energy: true, inversion: Inversion::Numeric, ..Options::default() };
+    let functions = [
+        "mass_matrix",
+        "bias",
+        "gravity",
+        "inverse_dynamics",
+        "forward_kinematics",
+        "frame_jacobian",
+        "frame_acceleration_bias",
+    ];
+    for (floating, damped) in [(false, true), (false, false), (true, true), (true, false)] {
+        let mut tree = branched(if floating { "branched_floating" } else { "branched" }, floating);
+        if damped {
+            let side = tree.link_named("side").expect("declared");
+            tree.damping(side, 0.3).unwrap();
+        }
+        let recursive = tree.derive(Form::Recursive, &options).unwrap();
+        let dense = tree.derive(Form::Dense, &options).unwrap();
+        let (r, d) = (recursive.equations(), dense.equations());
+        assert!(r.energy.is_some(), "the recursive form's energies are asked for");
+        assert_eq!(r.coordinates, d.coordinates);
+        assert_eq!(r.speeds, d.speeds);
+        assert_eq!(r.inputs, d.inputs);
+        assert_eq!(r.frames, d.frames);
+        assert_eq!(r.frames.last().map(String::as_str), Some("side"), "every link a frame, in the joints' order");
+        assert_eq!(d.energy.is_some(), !damped, "the dense form's energies are defined without damping");
+        let mut random = Random(0x2545_f491_4f6c_dd1d ^ u64::from(floating));
+        let mut worst: Vec<(&str, f64)> = vec![];
+        for _ in 0..20 {
+            let mut q = random.vector(r.coordinates.len(), -1.5, 1.5);
+            if floating {
+                let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+                q[3..7].iter_mut().for_each(|x| *x /= norm);
+            }
+            let n = r.speeds.len();
+            let (u, a, w) = (random.vector(n, -2.0, 2.0), random.vector(n, -3.0, 3.0), random.vector(n, -4.0, 4.0));
+            let value = |v: Var| match v.kind {
+                VarKind::Coordinate => q[v.index],
+                VarKind::Speed => u[v.index],
+                VarKind::Acceleration => a[v.index],
+                VarKind::Input => w[v.index],
+                _ => 0.0,
+            };
+            let mut check = |what: &'static str, x: Vec<f64>, reference: Vec<f64>| {
+                let e = relative(&x, &reference);
+                assert!(e <= BOUND, "floating {floating}: {what} differs by {e:e}");
+                match worst.iter_mut().find(|(o, _)| *o == what) {
+                    Some((_, m)) => *m = m.max(e),
+                    None => worst.push((what, e)),
+                }
+            };
+            for f in functions {
+                check(f, output(r, f, &value), output(d, f, &value));
+            }
+            check("u_dot", u_dot(r, &value), u_dot(d, &value));
+            check("q_dot", r.graph.eval(&r.q_dot, &value), d.graph.eval(&d.q_dot, &value));
+            // The dense form defines the energies where every load but gravity vanishes with
+            // the inputs: not with the side joint's damping.
+            if let (Some(re), Some(de)) = (r.energy, d.energy) {
+                check("energy", r.graph.eval(&re, &value), d.graph.eval(&de, &value));
+            }
+        }
+        eprintln!("branched tree (floating {floating}, damped {damped}), recursive against dense, worst: {worst:?}");
+    }
+}
+
+/// A problem in a tree is refused by the call that declares it, naming the joint or link.
+#[test]
+fn bad_trees_are_refused_where_they_are_declared() {
+    let says = |e: KaneError, words: &[&str]| {
+        let text = e.to_string();
+        for w in words {
+            assert!(text.contains(w), "`{text}` does not say `{w}`");
+        }
+    };
+    let mut t = Tree::new("arm", "base").unwrap();
+    let root = t.root();
+    let o = Origin::identity;
+    says(t.joint("j", JointType::Revolute, root, o(), [0, 0, 0], "l").unwrap_err(), &["joint `j`", "zero vector"]);
+    let link = t.joint("j1", JointType::Revolute, root, o(), [0, 0, 1], "l1").unwrap();
+    says(t.joint("j1", JointType::Revolute, link, o(), [0, 0, 1], "l2").unwrap_err(), &["joint `j1`", "twice"]);
+    says(t.joint("j2", JointType::Revolute, link, o(), [0, 0, 1], "l1").unwrap_err(), &["link `l1`", "twice"]);
+    t.joint("j_2", JointType::Revolute, link, o(), [0, 0, 1], "l2").unwrap();
+    says(t.joint("j 2", JointType::Revolute, link, o(), [0, 0, 1], "l3").unwrap_err(), &["joint `j 2`", "`j_2`"]);
+    says(Inertial::point(-1.0, o()).unwrap_err(), &["mass", "negative"]);
+    says(Origin::xyz([f64::NAN, 0.0, 0.0]).unwrap_err(), &["origin", "finite"]);
+    says(t.damping(root, 1).unwrap_err(), &["link `base`", "no movable joint"]);
+    says(t.damping(link, -1).unwrap_err(), &["joint `j1`", "negative"]);
+    says(Tree::new("fn", "base").unwrap_err(), &["fn"]);
+    let mut big = Tree::new("big", "base").unwrap();
+    let mut far = big.root();
+    for i in 0..5 {
+        far = big.joint(&format!("k{i}"), JointType::Fixed, far, o(), [1, 0, 0], &format!("m{i}")).unwrap();
+    }
+    says(
+        t.joint("x", JointType::Revolute, far, o(), [0, 0, 1], "x").unwrap_err(),
+        &["link #5", "not a link of this tree"],
+    );
+    t.inertial(link, Inertial::point(1, Origin::xyz([0.5, 0.0, 0.0]).unwrap()).unwrap()).unwrap();
+    says(t.inertial(link, Inertial::point(1, o()).unwrap()).unwrap_err(), &["link `l1`", "already"]);
+    // A chain deeper than the limit is refused at the joint that makes it so.
+    let mut deep = Tree::new("deep", "base").unwrap();
+    let mut parent = deep.root();
+    let mut refused = None;
+    for i in 0..=kane_sym::tree::MAX_DEPTH {
+        match deep.joint(&format!("j{i}"), JointType::Revolute, parent, o(), [0, 0, 1], &format!("l{i}")) {
+            Ok(l) => parent = l,
+            Err(e) => refused = Some((i, e)),
+        }
+    }
+    let (at, e) = refused.expect("refused");
+    assert_eq!(at, kane_sym::tree::MAX_DEPTH, "the joint one past the limit");
+    says(e, &["more than 64 movable joints"]);
+}
+
+/// Options that do not apply to the form asked for are refused by name, not ignored; a tree
+/// that moves no mass is refused by both forms with one error.
+#[test]
+fn options_that_do_not_apply_are_refused_by_name() {
+    let tree = branched("branched", false);
+    let symbolic = Options { inversion: Inversion::Symbolic, ..Options::default() };
+    let e = tree.derive(Form::Recursive, &symbolic).unwrap_err().to_string();
+    assert!(e.contains("Inversion::Symbolic") && e.contains("L^T D L"), "{e}");
+    let scene = Options { scene: Scene::new().without_input("tau_turn"), ..Options::default() };
+    let e = tree.derive(Form::Recursive, &scene).unwrap_err().to_string();
+    assert!(e.contains("scene"), "{e}");
+    let mut named = branched("named", false);
+    named.name_inertial_parameters(true);
+    let e = named.derive(Form::Dense, &Options::default()).unwrap_err().to_string();
+    assert!(e.contains("name_inertial_parameters") && e.contains("recursive form"), "{e}");
+    let mut massless = Tree::new("massless", "base").unwrap();
+    let root = massless.root();
+    massless.joint("j", JointType::Revolute, root, Origin::identity(), [0, 0, 1], "l").unwrap();
+    let dense = massless.derive(Form::Dense, &Options::default()).unwrap_err().to_string();
+    let recursive = massless.derive(Form::Recursive, &Options::default()).unwrap_err().to_string();
+    assert_eq!(dense, recursive, "one verdict");
+    assert!(dense.contains("tree `massless`: joint `j`: moves nothing massive"), "{dense}");
+}
