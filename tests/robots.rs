@@ -177,7 +177,9 @@ fn the_floating_base_quaternion_is_kept_unit() {
 }
 
 /// The recursive form (`Import::derive_file`: Kane's equations summed by subtree, built on the
-/// code generator's graph; the floating base too) against the same Pinocchio fixtures, evaluated on the graph itself
+/// code generator's graph; the floating base too) and the articulated-body form (the same
+/// functions, `u'` by the articulated-body algorithm) against the same Pinocchio fixtures,
+/// evaluated on the graph itself
 /// (`Graph::eval`, in `f64`, the generated code's arithmetic before `let` scheduling) and with
 /// `u'` from nalgebra's LU of `M u' = w - bias`. Same bound as the committed modules, for the
 /// same reasons: the two sides are two formulations in `f64`.
@@ -185,19 +187,25 @@ fn the_floating_base_quaternion_is_kept_unit() {
 fn the_recursive_form_matches_pinocchio() {
     use kane_codegen::Accelerations;
     let options = kane_sym::generate::Options { joint_space: kane_sym::JointSpace::all(), ..Default::default() };
-    for (robot, urdf, floating) in [
+    let forms = [kane_sym::tree::Form::Recursive, kane_sym::tree::Form::Articulated];
+    for ((robot, urdf, floating), form) in [
         ("panda", "panda", false),
         ("ur5", "ur5", false),
         ("solo12", "solo12", false),
         ("solo12_floating", "solo12", true),
-    ] {
+    ]
+    .into_iter()
+    .flat_map(|r| forms.map(|f| (r, f)))
+    {
         let file = format!("{}/../robots/urdf/{urdf}.urdf", env!("CARGO_MANIFEST_DIR"));
-        let derived = xtask::robot_import().floating_base(floating).derive_file(&file, &options).expect("derives");
+        let tree = xtask::robot_import().floating_base(floating).tree_file(&file).expect("reads");
+        let derived = tree.derive(form, &options).expect("derives");
         let eqs = derived.equations();
+        let label: &'static str = format!("{robot} ({form:?})").leak();
         let f = fixture(robot);
         let names: Vec<&str> = f["coordinates"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
         assert_eq!(eqs.coordinates, names, "{robot}: the coordinates are Pinocchio's, in order");
-        let mut worst = Worst { robot, worst: vec![] };
+        let mut worst = Worst { robot: label, worst: vec![] };
         let output = |name: &str| eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("{name}"));
         for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
             let take = |key: &str| numbers(s, key);

@@ -1,13 +1,14 @@
 //! Trees built in Rust (`kane_sym::tree::Tree`): the recursive form against independent
 //! formulations of the same mechanism, and problems refused where they are declared.
 //!
-//! - The chain of `models::pendulum_cart_tree` (relative angles, Pinocchio's chain) against the
+//! - The chain of `models::pendulum_cart_tree` (relative angles, Pinocchio's chain), in the
+//!   recursive and the articulated-body forms, against the
 //!   zoo's hand-written `pendulum_cart(n)` `System` (absolute angles, Kane's dense sums over
 //!   particles, `T u' = rhs` solved here by nalgebra's LU): a second model written
 //!   independently, through a change of coordinates.
 //! - A branched 3-D tree (skew and prismatic axes, `rpy` placements, a welded link with an
-//!   inertia of its own, a named frame), fixed and floating, in the recursive form against
-//!   its own dense form (`Tree::system`: the frames, points and bodies of a `System`, Kane's
+//!   inertia of its own, a named frame), fixed and floating, in the recursive and the
+//!   articulated-body forms against its own dense form (`Tree::system`: the frames, points and bodies of a `System`, Kane's
 //!   partial velocities), function by function.
 //!
 //! Bound: 1e-12 relative, norm-wise per output. Both sides compute in `f64` with a few
@@ -83,6 +84,7 @@ fn the_tree_chain_is_the_zoo_s_pendulum_on_a_cart() {
         let tree = kane_sym::models::pendulum_cart_tree(n, &values).unwrap();
         let options = Options::default();
         let recursive = tree.derive(Form::Recursive, &options).unwrap();
+        let articulated = tree.derive(Form::Articulated, &options).unwrap();
         let mut scene = Scene::new();
         let names = (0..=n).map(|i| format!("m{i}")).chain((1..=n).map(|i| format!("l{i}"))).chain(["g".into()]);
         for (name, v) in names.zip(&values) {
@@ -91,6 +93,7 @@ fn the_tree_chain_is_the_zoo_s_pendulum_on_a_cart() {
         let zoo_options = Options { scene, inversion: Inversion::Numeric, ..Options::default() };
         let zoo = derive(&kane_sym::models::pendulum_cart(n).unwrap(), &zoo_options).unwrap();
         let (tree_eqs, zoo_eqs) = (recursive.equations(), zoo.equations());
+        let articulated = articulated.equations();
         assert_eq!(tree_eqs.inputs.len(), n + 1, "an effort per joint");
         let mut random = Random(0x9e37_79b9_7f4a_7c15 ^ n as u64);
         for _ in 0..20 {
@@ -123,10 +126,12 @@ fn the_tree_chain_is_the_zoo_s_pendulum_on_a_cart() {
                 VarKind::Input => force,
                 _ => 0.0,
             };
-            let tree_accel = absolute(&u_dot(tree_eqs, &at_tree));
-            let e = relative(&tree_accel, &u_dot(zoo_eqs, &at_zoo));
-            assert!(e <= BOUND, "n = {n}: u' differs by {e:e}");
-            worst = worst.max(e);
+            let reference = u_dot(zoo_eqs, &at_zoo);
+            for (form, eqs) in [("recursive", tree_eqs), ("articulated", articulated)] {
+                let e = relative(&absolute(&u_dot(eqs, &at_tree)), &reference);
+                assert!(e <= BOUND, "n = {n}, {form} form: u' differs by {e:e}");
+                worst = worst.max(e);
+            }
         }
     }
     eprintln!("the tree chain against the zoo's pendulum on a cart, worst relative error of u': {worst:e}");
@@ -192,8 +197,10 @@ fn the_recursive_form_of_a_tree_is_its_dense_form() {
             tree.damping(side, 0.3).unwrap();
         }
         let recursive = tree.derive(Form::Recursive, &options).unwrap();
+        let articulated = tree.derive(Form::Articulated, &options).unwrap();
         let dense = tree.derive(Form::Dense, &options).unwrap();
         let (r, d) = (recursive.equations(), dense.equations());
+        let ab = articulated.equations();
         assert!(r.energy.is_some(), "the recursive form's energies are asked for");
         assert_eq!(r.coordinates, d.coordinates);
         assert_eq!(r.speeds, d.speeds);
@@ -230,6 +237,10 @@ fn the_recursive_form_of_a_tree_is_its_dense_form() {
                 check(f, output(r, f, &value), output(d, f, &value));
             }
             check("u_dot", u_dot(r, &value), u_dot(d, &value));
+            check("u_dot (articulated)", u_dot(ab, &value), u_dot(d, &value));
+            for f in functions {
+                check("articulated's functions", output(ab, f, &value), output(d, f, &value));
+            }
             check("q_dot", r.graph.eval(&r.q_dot, &value), d.graph.eval(&d.q_dot, &value));
             // The dense form defines the energies where every load but gravity vanishes with
             // the inputs: not with the side joint's damping.

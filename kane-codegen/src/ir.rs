@@ -296,6 +296,39 @@ impl Graph {
         }
     }
 
+    /// The sum of `terms` with each operand kept as one term: a term that is itself a sum is
+    /// not opened up (constants still fold, zeros drop). For a sum that is also used on its
+    /// own, such as a running total passed along a chain of bodies: flattened, each partial
+    /// total would repeat the terms of the one before, and a chain of `n` would cost `n²`
+    /// additions where kept it costs `n`.
+    pub fn add_kept(&mut self, terms: impl IntoIterator<Item = NodeId>) -> NodeId {
+        let mut kept = Vec::new();
+        let mut constant = Rational::integer(0);
+        for t in terms {
+            match self.node(t).clone() {
+                Node::Num(r) => match add_rational(constant, r) {
+                    Some(sum) => constant = sum,
+                    None => {
+                        kept.push(self.rounded(constant));
+                        constant = r;
+                    }
+                },
+                _ => kept.push(t),
+            }
+        }
+        if constant.num() != 0 {
+            kept.push(self.num(constant));
+        }
+        match kept.len() {
+            0 => self.int(0),
+            1 => kept[0],
+            _ => {
+                kept.sort_by_key(|id| self.canonical_rank(*id));
+                self.intern(Node::Add(kept))
+            }
+        }
+    }
+
     /// The product of `factors` (flattened, numeric factors pulled into one `Scale`).
     pub fn mul(&mut self, factors: impl IntoIterator<Item = NodeId>) -> NodeId {
         let mut flat = Vec::new();
@@ -478,6 +511,29 @@ impl Graph {
             Node::Scale(_, x) | Node::PowRational(x, _) | Node::Call(_, x) => vec![*x],
             Node::Div(a, b) => vec![*a, *b],
         }
+    }
+
+    /// The arithmetic operations that computing `roots` takes, each node counted once (as the
+    /// emitted code shares them): additions, multiplications (a scale is one), divisions and
+    /// calls. Negations and constants are free. A quick measure of a form's cost before it is
+    /// emitted (the emitted counts can differ a little: the emitter regroups products).
+    pub fn cost(&self, roots: &[NodeId]) -> usize {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack: Vec<NodeId> = roots.to_vec();
+        let mut total = 0;
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut seen[id.index()], true) {
+                continue;
+            }
+            total += match self.node(id) {
+                Node::Add(xs) | Node::Mul(xs) => xs.len() - 1,
+                Node::Div(..) | Node::Call(..) | Node::PowRational(..) => 1,
+                Node::Scale(c, _) => usize::from(*c != Rational::integer(-1)),
+                Node::Num(_) | Node::Float(_) | Node::Var(_) => 0,
+            };
+            stack.extend(self.children(id));
+        }
+        total
     }
 
     /// Every variable the given roots read.

@@ -1,9 +1,10 @@
 //! `kane-derive <model> --out <dir> --report <file>`: derive a zoo model, write its generated
 //! module to `<dir>/<model>.rs` and a JSON report (timings, operation counts) to `<file>`.
 //! `kane-derive --urdf <file> --out <dir> [--outputs u_dot,mass_matrix,...]`: the same for a
-//! URDF robot (fixed base, or `--floating`), the module named after the robot; `--recursive`
-//! forms it by Kane's equations summed by subtree (order n) instead of the dense form;
-//! `--symbolic-inertia` (recursive form) keeps each link's ten inertial parameters named.
+//! URDF robot (fixed base, or `--floating`), the module named after the robot, in the form
+//! `--form auto|recursive|articulated|dense` (`kane_sym::tree::Form`; default `auto`, the form
+//! whose `u'` takes the fewest operations; `--recursive` is `--form recursive`);
+//! `--symbolic-inertia` (recursive forms) keeps each link's ten inertial parameters named.
 //! `--mimic independent` gives a `<mimic>` joint a coordinate of its own (Pinocchio's default
 //! reading; without it such a file is refused). `--check` runs only the checks every form
 //! runs before deriving (`Import::check_file`) and writes nothing.
@@ -22,6 +23,7 @@
 
 use kane_examples::exit::{CODES_HELP, Failure};
 use kane_sym::generate::{Derived, Generated, Options, derive};
+use kane_sym::tree::Form;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -29,7 +31,7 @@ use std::time::Instant;
 fn usage() -> String {
     format!(
         "usage: kane-derive <model> [--out <dir>] [--report <file>] [--markdown <file>]\n       \
-         kane-derive --urdf <file> [--out <dir>] [--report <file>] [--markdown <file>] [--outputs <list>] [--floating] [--recursive] [--symbolic-inertia] [--mimic refuse|independent]\n       \
+         kane-derive --urdf <file> [--out <dir>] [--report <file>] [--markdown <file>] [--outputs <list>] [--floating] [--form auto|recursive|articulated|dense] [--recursive] [--symbolic-inertia] [--mimic refuse|independent]\n       \
          kane-derive --urdf <file> --check [--floating] [--mimic refuse|independent]\n\
          (--out, --markdown or both, but for --check)\n\
          models: {}\noutputs: {}",
@@ -82,7 +84,7 @@ struct Args {
     markdown: Option<PathBuf>,
     list: Option<String>,
     floating: bool,
-    recursive: bool,
+    form: Option<Form>,
     symbolic: bool,
     mimic: Option<kane_sym::urdf::Mimic>,
     check: bool,
@@ -100,7 +102,8 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Args, String> {
             "--urdf" => a.urdf = Some(PathBuf::from(it.next().ok_or("--urdf needs a file")?)),
             "--outputs" => a.list = Some(it.next().ok_or("--outputs needs a comma list")?),
             "--floating" => a.floating = true,
-            "--recursive" => a.recursive = true,
+            "--recursive" => a.form = Some(set_form(a.form, Form::Recursive)?),
+            "--form" => a.form = Some(set_form(a.form, form(&it.next().ok_or("--form needs a form")?)?)?),
             "--symbolic-inertia" => a.symbolic = true,
             "--check" => a.check = true,
             "--mimic" => a.mimic = Some(mimic(&it.next().ok_or("--mimic needs refuse or independent")?)?),
@@ -110,9 +113,9 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Args, String> {
         }
     }
     let writes = a.out.is_some() || a.markdown.is_some() || a.report.is_some();
-    if a.check && (writes || a.list.is_some() || a.recursive || a.symbolic || a.urdf.is_none()) {
+    if a.check && (writes || a.list.is_some() || a.form.is_some() || a.symbolic || a.urdf.is_none()) {
         return Err("--check runs on a --urdf file the checks every form shares and writes nothing: \
-                    --out, --markdown, --report, --outputs, --recursive and --symbolic-inertia do not apply"
+                    --out, --markdown, --report, --outputs, --form, --recursive and --symbolic-inertia do not apply"
             .into());
     }
     if !a.check && a.out.is_none() && a.markdown.is_none() {
@@ -124,8 +127,9 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Args, String> {
     match (&a.model, &a.urdf) {
         (Some(_), Some(_)) => Err("give a zoo model or --urdf, not both".into()),
         (None, None) => Err("give a zoo model or --urdf <file> (kane-derive --help lists the usage)".into()),
-        (Some(_), None) if a.list.is_some() || a.floating || a.recursive || a.symbolic || a.mimic.is_some() => {
-            Err("--outputs, --floating, --recursive, --symbolic-inertia and --mimic apply to --urdf robots".into())
+        (Some(_), None) if a.list.is_some() || a.floating || a.form.is_some() || a.symbolic || a.mimic.is_some() => {
+            Err("--outputs, --floating, --form, --recursive, --symbolic-inertia and --mimic apply to --urdf robots"
+                .into())
         }
         _ => Ok(a),
     }
@@ -156,18 +160,41 @@ fn derive_model(a: &Args) -> Result<(Derived, String, Options), String> {
     let import = import(a);
     let default = "u_dot,inverse_dynamics,mass_matrix,bias,gravity,forward_kinematics,frame_jacobian,energy";
     let mut options = outputs(a.list.as_deref().unwrap_or(default))?;
-    let flag = if a.recursive { " --recursive" } else { "" };
+    let form = a.form.unwrap_or_default();
+    let flag = a.form.map(|f| format!(" --form {}", form_name(f))).unwrap_or_default();
     options.codegen.command(format!("kane-derive --urdf {}{flag}", file.display()));
-    // Named inertia exists in the recursive form only.
-    let recursive = a.recursive || a.symbolic;
-    let derived = if recursive {
-        import.derive_file(file, &options)
-    } else {
-        import.file(file).and_then(|system| derive(&system, &options))
-    };
+    let derived = import.tree_file(file).and_then(|tree| tree.derive(form, &options));
     let derived = derived.map_err(|e| e.to_string())?;
     let model = derived.equations().name.clone();
     Ok((derived, model, options))
+}
+
+/// The forms by their names on the command line.
+const FORMS: [(&str, Form); 4] =
+    [("auto", Form::Auto), ("recursive", Form::Recursive), ("articulated", Form::Articulated), ("dense", Form::Dense)];
+
+/// `--form`'s value.
+fn form(value: &str) -> Result<Form, String> {
+    let known = || FORMS.map(|(n, _)| n).join(", ");
+    FORMS
+        .iter()
+        .find(|(n, _)| *n == value)
+        .map(|(_, f)| *f)
+        .ok_or_else(|| format!("unknown form `{value}` (known: {})", known()))
+}
+
+fn form_name(form: Form) -> &'static str {
+    FORMS.iter().find(|(_, f)| *f == form).map_or("auto", |(n, _)| n)
+}
+
+/// `form`, unless another was asked for already (`--recursive` with `--form articulated`).
+fn set_form(given: Option<Form>, form: Form) -> Result<Form, String> {
+    match given {
+        Some(other) if other != form => {
+            Err(format!("two forms asked for: `{}` and `{}`", form_name(other), form_name(form)))
+        }
+        _ => Ok(form),
+    }
 }
 
 /// `--mimic`'s value.

@@ -4,15 +4,17 @@
 //! ground or floats free, each link's inertial element exact (or its ten inertial parameters
 //! named), under gravity. A user builds one in Rust (a `build.rs` deriving an arm); the URDF
 //! importer ([`crate::urdf`]) is a parser that translates a file into one. A tree has two
-//! back-ends ([`Form`]):
+//! back-ends, in four forms ([`Form`]: recursive, articulated-body, dense, and the cheapest
+//! of them by default):
 //!
 //! - **recursive** ([`Tree::derive`]): Kane's equations with their sums over bodies grouped
 //!   by subtree, built straight on the code generator's graph, one file per algorithm:
 //!   `local.rs` (each joint's place and motion, each body's inertia, in its own axes),
 //!   `kinematics.rs` (poses down the tree), `rnea.rs` (the subtree wrenches: inverse
 //!   dynamics, bias, gravity), `crba.rs` (the composite inertias: the mass matrix), `ltdl.rs`
-//!   (the tree's `L^T D L` solve of `M u' = w - bias`), `energy.rs`; `recursive.rs` assembles
-//!   them. Order-n work per body, no symbolic expansion.
+//!   (the tree's `L^T D L` solve of `M u' = w - bias`), `aba.rs` (the articulated-body
+//!   algorithm, the other way to `u'`: O(n) for long chains), `energy.rs`; `recursive.rs`
+//!   assembles them. A bounded amount of work per body, no symbolic expansion.
 //! - **dense** ([`Tree::system`]): the tree as a [`System`](crate::System), Kane's method in
 //!   the paper's form, with all that path offers (closed forms a person reads,
 //!   linearization, the paper's constraints added by hand).
@@ -21,6 +23,7 @@
 //! merge (`bodies.rs`), one spatial algebra (`spatial.rs`, over a ring: the graph, or `f64`
 //! for the checks), one set of exact mass properties (`mass.rs`).
 
+mod aba;
 mod axis;
 mod bodies;
 mod crba;
@@ -47,9 +50,21 @@ use crate::kane::Inversion;
 /// How a tree's equations are formed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Form {
-    /// The recursive form: Kane's sums by subtree, `u'` by the tree's `L^T D L` solve.
+    /// The form whose `u'` takes the fewest operations for this tree
+    /// ([`Graph::cost`](kane_codegen::Graph::cost) of each form's `u'`): the recursive and
+    /// the articulated-body forms, and the dense one where it has a closed form (at most
+    /// [`Inversion::AUTO_MAX_DOF`] speeds, no named inertial parameters). BENCHMARKS.md,
+    /// "Trees: which form", has the measurements the rule rests on: time per call follows the
+    /// operation count across the forms.
     #[default]
+    Auto,
+    /// The recursive form: Kane's sums by subtree, `u'` by the tree's `L^T D L` solve of
+    /// `M u' = w - bias` (`M` from the composite inertias).
     Recursive,
+    /// The articulated-body form: the same functions, `u'` by the articulated-body algorithm
+    /// (a bounded amount of work per body, where the `L^T D L` of a long chain's dense mass
+    /// matrix grows as the cube of its length).
+    Articulated,
     /// The dense form: the tree as a [`System`](crate::System), through Kane's method.
     Dense,
 }
@@ -72,9 +87,33 @@ impl Tree {
     /// assert!(module.source.contains("pub fn u_dot("));
     /// ```
     pub fn derive(&self, form: Form, options: &Options) -> Result<Derived> {
-        if form == Form::Dense {
-            return crate::generate::derive(&self.system()?, options);
+        match form {
+            Form::Dense => crate::generate::derive(&self.system()?, options),
+            Form::Auto => self.cheapest(options),
+            Form::Recursive | Form::Articulated => self.derive_recursive(form, options),
         }
+    }
+
+    /// [`Form::Auto`]: each candidate derived, the one whose `u'` costs least kept.
+    fn cheapest(&self, options: &Options) -> Result<Derived> {
+        let speeds = self.movable().count() + if self.floating { 6 } else { 0 };
+        let closed = options.inversion != Inversion::Numeric && speeds <= Inversion::AUTO_MAX_DOF;
+        let dense = closed && !self.named_inertia;
+        let mut best: Option<(usize, Derived)> = None;
+        for form in [Form::Recursive, Form::Articulated, Form::Dense] {
+            if form == Form::Dense && !dense {
+                continue;
+            }
+            let derived = self.derive(form, options)?;
+            let cost = u_dot_cost(derived.equations());
+            if best.as_ref().is_none_or(|(c, _)| cost < *c) {
+                best = Some((cost, derived));
+            }
+        }
+        Ok(best.expect("the recursive form is a candidate").1)
+    }
+
+    fn derive_recursive(&self, form: Form, options: &Options) -> Result<Derived> {
         crate::allowance::acquire()?;
         let t0 = std::time::Instant::now();
         let refuse =
@@ -87,7 +126,7 @@ impl Tree {
                 "`Inversion::Symbolic`: u' is solved by the tree's L^T D L factorization (the dense form inverts symbolically)",
             );
         }
-        let equations = self.recursive(options.joint_space, options.energy, options.linearization)?;
+        let equations = self.recursive(form, options.joint_space, options.energy, options.linearization)?;
         Ok(Derived::of(equations, t0.elapsed().as_secs_f64()))
     }
 
@@ -102,5 +141,19 @@ impl Tree {
         }
         notes.extend(form);
         if notes.is_empty() { self.title.clone() } else { format!("{} ({})", self.title, notes.join(", ")) }
+    }
+}
+
+/// The operations of `u'` in `equations` ([`kane_codegen::Graph::cost`]; a numeric solve's
+/// `T` and right-hand side and the solve's own `n³ / 3`).
+fn u_dot_cost(equations: &kane_codegen::Equations) -> usize {
+    use kane_codegen::Accelerations;
+    match &equations.u_dot {
+        Accelerations::Explicit(x) => equations.graph.cost(x),
+        Accelerations::Linear { t, rhs } => {
+            let n = rhs.len();
+            let roots: Vec<_> = t.iter().chain(rhs).copied().collect();
+            equations.graph.cost(&roots) + n * n * n / 3 + n * n
+        }
     }
 }

@@ -27,6 +27,7 @@
 //! ([`tree_solve`](super::ltdl::tree_solve)), in closed form. A floating root adds the base's six speeds, its twist in
 //! its own axes, first.
 
+use super::Form;
 use super::bodies::Bodies;
 use super::crba::mass_matrix;
 use super::energy::energies;
@@ -36,7 +37,7 @@ use super::ltdl::{parents, tree_solve};
 use super::model::Tree;
 use super::quaternion::q_dot;
 use super::rnea::rnea;
-use super::spatial::Real;
+use super::spatial::{Real, Spatial};
 use crate::error::Result;
 use crate::joint_space::{JointSpace, Quantity};
 use crate::lower::constant;
@@ -63,8 +64,16 @@ impl Tree {
     }
 
     /// The tree's joint-space functions (those `wanted`), `u'` and, on request, the
-    /// energies, by the recursion of the module's documentation.
-    pub(crate) fn recursive(&self, wanted: JointSpace, energy: bool, linearization: bool) -> Result<Equations> {
+    /// energies, by the recursion of the module's documentation; `u'` by the tree's `L^T D L`
+    /// solve of `M u' = w - bias` ([`Form::Recursive`]) or by the articulated-body algorithm
+    /// ([`Form::Articulated`], which builds `M` only if it is wanted).
+    pub(crate) fn recursive(
+        &self,
+        form: Form,
+        wanted: JointSpace,
+        energy: bool,
+        linearization: bool,
+    ) -> Result<Equations> {
         self.check()?;
         let bodies = self.bodies();
         let mut g = Graph::new();
@@ -74,22 +83,30 @@ impl Tree {
         let n = vars.u.len();
         let zero = vec![g.int(0); n];
         let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
-        let mass_matrix = mass_matrix(&mut g, &bodies, &kin);
-        let rhs: Vec<NodeId> = (0..n)
-            .map(|k| {
-                let minus_bias = g.neg(bias[k]);
-                g.add([vars.w[k], minus_bias])
-            })
-            .collect();
+        let factored = form != Form::Articulated;
+        let mass = factored.then(|| mass_matrix(&mut g, &bodies, &kin));
+        let rhs: Vec<NodeId> = if factored {
+            (0..n)
+                .map(|k| {
+                    let minus_bias = g.neg(bias[k]);
+                    g.add([vars.w[k], minus_bias])
+                })
+                .collect()
+        } else {
+            vec![]
+        };
         let dynamics = crate::joint_space::dynamics(wanted, &vars.speeds, &vars.inputs, |function| {
             Ok(match function {
-                Quantity::MassMatrix => mass_matrix.clone(),
+                Quantity::MassMatrix => mass.clone().unwrap_or_else(|| mass_matrix(&mut g, &bodies, &kin)),
                 Quantity::Bias => bias.clone(),
                 Quantity::Gravity => rnea(&mut g, &bodies, &kin, &zero, &zero)?,
                 Quantity::InverseDynamics => rnea(&mut g, &bodies, &kin, &vars.u, &vars.u_dot)?,
             })
         })?;
-        let u_dot = tree_solve(&mut g, &parents(&bodies), &mass_matrix, &rhs);
+        let u_dot = match &mass {
+            Some(m) => tree_solve(&mut g, &parents(&bodies), m, &rhs),
+            None => self.articulated(&mut g, &bodies, &kin, &vars)?,
+        };
         let q_dot = q_dot(&mut g, &kin, &vars.q, &vars.u);
         let mut outputs: Vec<Output> = dynamics.iter().map(|e| crate::lower::output(&mut g, e, &q_dot, n)).collect();
         let frames: Vec<String> = bodies.links.iter().map(|l| l.0.clone()).collect();
@@ -103,7 +120,7 @@ impl Tree {
         let energy = if energy { Some(energies(&mut g, &bodies, &kin, &vars.u)?) } else { None };
         Ok(Equations {
             name: self.name.clone(),
-            title: self.title_for(Some("recursive")),
+            title: self.title_for(Some(if factored { "recursive" } else { "articulated-body" })),
             coordinates: vars.coordinates,
             n_independent: n,
             speeds: vars.speeds,
@@ -126,6 +143,30 @@ impl Tree {
             frames: if wanted.kinematics() { frames } else { vec![] },
             outputs,
         })
+    }
+
+    /// `u'` by the articulated-body algorithm ([`super::aba`]): each joint's effort less its
+    /// damping `d u`, a free root's wrench from its six inputs.
+    fn articulated(&self, g: &mut Graph, bodies: &Bodies, kin: &Local, vars: &Vars) -> Result<Vec<NodeId>> {
+        let nb = super::local::base_sizes(bodies).0;
+        let zero = vec![g.int(0); vars.u.len()];
+        let (velocity, acceleration) = super::rnea::root_motion(g, bodies, kin, &vars.u, &zero)?;
+        let w = &vars.w;
+        let wrench = bodies.floating.then(|| Spatial { angular: [w[3], w[4], w[5]], linear: [w[0], w[1], w[2]] });
+        let mut tau = Vec::with_capacity(bodies.joints.len());
+        for (k, j) in bodies.joints.iter().enumerate() {
+            tau.push(match &j.damping {
+                Some(d) => {
+                    let d = constant(g, d)?;
+                    let du = g.mul([d, vars.u[nb + k]]);
+                    let minus = g.neg(du);
+                    g.add([w[nb + k], minus])
+                }
+                None => w[nb + k],
+            });
+        }
+        let root = super::aba::Root { velocity, acceleration, wrench };
+        Ok(super::aba::accelerations(g, bodies, kin, &vars.u, &tau, root))
     }
 }
 
