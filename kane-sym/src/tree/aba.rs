@@ -61,6 +61,36 @@ fn outer<R: Ring>(g: &mut R, x: &V3<R::T>, y: &V3<R::T>, k: R::T) -> M3<R::T> {
     })
 }
 
+/// A symmetric matrix from its entries on and above the diagonal, `f(i, k)` for `i <= k`.
+fn symmetric<R: Ring>(g: &mut R, mut f: impl FnMut(&mut R, usize, usize) -> R::T) -> M3<R::T> {
+    let zero = g.int(0);
+    let mut m = [[zero; 3]; 3];
+    for i in 0..3 {
+        for k in i..3 {
+            m[i][k] = f(g, i, k);
+            m[k][i] = m[i][k];
+        }
+    }
+    m
+}
+
+/// `x x^T k`: symmetric, its upper half computed.
+fn outer_symmetric<R: Ring>(g: &mut R, x: &V3<R::T>, k: R::T) -> M3<R::T> {
+    symmetric(g, |g, i, j| {
+        let xx = g.product(x[i], x[j]);
+        g.product(xx, k)
+    })
+}
+
+/// `m x m^T` for a symmetric `x`: symmetric, its upper half computed.
+fn rotate_symmetric<R: Ring>(g: &mut R, m: &M3<R::T>, x: &M3<R::T>) -> M3<R::T> {
+    let mx = matmul(g, m, x);
+    symmetric(g, |g, i, k| {
+        let terms: Vec<R::T> = (0..3).map(|j| g.product(mx[i][j], m[k][j])).collect();
+        g.sum(&terms)
+    })
+}
+
 impl<T: Copy> Articulated<T> {
     /// A rigid body's inertia: `A = I_O`, `B = [h]×`, `C = m 1`.
     fn rigid<R: Ring<T = T>>(g: &mut R, i: &Inertia<T>) -> Self {
@@ -77,28 +107,29 @@ impl<T: Copy> Articulated<T> {
 
     /// `self - U U^T / D`, with `inverse = 1 / D`.
     fn minus_outer<R: Ring<T = T>>(&self, g: &mut R, u: &Spatial<T>, inverse: T) -> Self {
-        let (aa, ab) = (outer(g, &u.angular, &u.angular, inverse), outer(g, &u.angular, &u.linear, inverse));
-        let cc = outer(g, &u.linear, &u.linear, inverse);
+        let (aa, ab) = (outer_symmetric(g, &u.angular, inverse), outer(g, &u.angular, &u.linear, inverse));
+        let cc = outer_symmetric(g, &u.linear, inverse);
         Articulated { a: sub_m3(g, &self.a, &aa), b: sub_m3(g, &self.b, &ab), c: sub_m3(g, &self.c, &cc) }
     }
 
     /// The operator in the parent's axes about its origin (child axes `m` in the parent's,
     /// child origin at `r`): with the blocks rotated, `X' = m X m^T`, and `E = [r]×`,
-    /// `A = A' - B' E + E B'^T - E C' E`, `B = B' + E C'`, `C = C'`.
+    /// `A = A' - B' E + E B'^T - E C' E`, `B = B' + E C'`, `C = C'`. `A` and `C` stay
+    /// symmetric (`E B'^T = -(B' E)^T`, and `E C' E` is symmetric), so their upper halves are
+    /// computed.
     fn to_parent<R: Ring<T = T>>(self, g: &mut R, m: &M3<T>, r: &V3<T>) -> Self {
-        let mut rotate = |x: &M3<T>| {
-            let mx = matmul(g, m, x);
-            matmul(g, &mx, &transpose(m))
-        };
-        let (a, b, c) = (rotate(&self.a), rotate(&self.b), rotate(&self.c));
+        let (a, c) = (rotate_symmetric(g, m, &self.a), rotate_symmetric(g, m, &self.c));
+        let mb = matmul(g, m, &self.b);
+        let b = matmul(g, &mb, &transpose(m));
         let e = skew(g, r);
         let ec = matmul(g, &e, &c);
         let be = matmul(g, &b, &e);
-        let ebt = matmul(g, &e, &transpose(&b));
-        let ece = matmul(g, &ec, &e);
-        let a = sub_m3(g, &a, &be);
-        let a = add_m3(g, &a, &ebt);
-        let a = sub_m3(g, &a, &ece);
+        let a = symmetric(g, |g, i, k| {
+            let ece: Vec<T> = (0..3).map(|j| g.product(ec[i][j], e[j][k])).collect();
+            let ece = g.sum(&ece);
+            let minus = [be[i][k], be[k][i], ece].map(|x| g.negative(x));
+            g.sum(&[a[i][k], minus[0], minus[1], minus[2]])
+        });
         Articulated { a, b: add_m3(g, &b, &ec), c }
     }
 }
