@@ -8,8 +8,8 @@
 //   gravity: 115 adds, 151 muls, 0 divs, 6 sincos (272 total)
 //   inverse_dynamics: 595 adds, 680 muls, 0 divs, 6 sincos (1281 total)
 //   forward_kinematics: 138 adds, 124 muls, 0 divs, 7 sincos (269 total)
-//   frame_jacobian: 673 adds, 773 muls, 0 divs, 7 sincos (1453 total)
-//   frame_acceleration_bias: 3601 adds, 4253 muls, 0 divs, 7 sincos (7861 total)
+//   frame_jacobian: 732 adds, 343 muls, 0 divs, 7 sincos (1082 total)
+//   frame_acceleration_bias: 349 adds, 430 muls, 0 divs, 7 sincos (786 total)
 
 /// Model name.
 #[allow(dead_code)]
@@ -3068,7 +3068,7 @@ pub fn forward_kinematics(
 /// inertial-frame axes (Pinocchio's `LOCAL_WORLD_ALIGNED`). Exact derivatives of
 /// [`forward_kinematics`] composed with `q' = C u + D`.
 ///
-/// First levels (217 named quantities left out; `ClosedForms` prints them all):
+/// First levels (181 named quantities left out; `ClosedForms` prints them all):
 ///
 /// - `panda_link0.Jvx[u_panda_joint1] = 0`
 /// - `panda_link0.Jvx[u_panda_joint2] = 0`
@@ -3169,7 +3169,7 @@ pub fn forward_kinematics(
 /// - `panda_link1.Jwy[u_panda_joint7] = 0`
 /// - `panda_link1.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link1.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link1.Jwz[u_panda_joint1] = cos(panda_joint1)^2 + sin(panda_joint1)^2`
+/// - `panda_link1.Jwz[u_panda_joint1] = 1`
 /// - `panda_link1.Jwz[u_panda_joint2] = 0`
 /// - `panda_link1.Jwz[u_panda_joint3] = 0`
 /// - `panda_link1.Jwz[u_panda_joint4] = 0`
@@ -3206,7 +3206,7 @@ pub fn forward_kinematics(
 /// - `panda_link2.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link2.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link2.Jwx[u_panda_joint1] = 0`
-/// - `panda_link2.Jwx[u_panda_joint2] = -sin(panda_joint2)^2*sin(panda_joint1) - cos(panda_joint2)^2*sin(panda_joint1)`
+/// - `panda_link2.Jwx[u_panda_joint2] = -sin(panda_joint1)`
 /// - `panda_link2.Jwx[u_panda_joint3] = 0`
 /// - `panda_link2.Jwx[u_panda_joint4] = 0`
 /// - `panda_link2.Jwx[u_panda_joint5] = 0`
@@ -3214,8 +3214,8 @@ pub fn forward_kinematics(
 /// - `panda_link2.Jwx[u_panda_joint7] = 0`
 /// - `panda_link2.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link2.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link2.Jwy[u_panda_joint1] = sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1) - sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link2.Jwy[u_panda_joint2] = cos(panda_joint1)*cos(panda_joint2)^2 + cos(panda_joint1)*sin(panda_joint2)^2`
+/// - `panda_link2.Jwy[u_panda_joint1] = 0`
+/// - `panda_link2.Jwy[u_panda_joint2] = cos(panda_joint1)`
 /// - `panda_link2.Jwy[u_panda_joint3] = 0`
 /// - `panda_link2.Jwy[u_panda_joint4] = 0`
 /// - `panda_link2.Jwy[u_panda_joint5] = 0`
@@ -3223,8 +3223,8 @@ pub fn forward_kinematics(
 /// - `panda_link2.Jwy[u_panda_joint7] = 0`
 /// - `panda_link2.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link2.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link2.Jwz[u_panda_joint1] = cos(panda_joint1)^2*sin(panda_joint2)^2 + sin(panda_joint1)^2 + cos(panda_joint1)^2*cos(panda_joint2)^2`
-/// - `panda_link2.Jwz[u_panda_joint2] = -cos(panda_joint1)*sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link2.Jwz[u_panda_joint1] = 1`
+/// - `panda_link2.Jwz[u_panda_joint2] = 0`
 /// - `panda_link2.Jwz[u_panda_joint3] = 0`
 /// - `panda_link2.Jwz[u_panda_joint4] = 0`
 /// - `panda_link2.Jwz[u_panda_joint5] = 0`
@@ -3233,8 +3233,8 @@ pub fn forward_kinematics(
 /// - `panda_link2.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link2.Jwz[u_panda_finger_joint2] = 0`
 /// - `panda_link3.Jvx[u_panda_joint1] = -(79/250)*sin(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link3.Jvx[u_panda_joint2] = (79/250)*cos(panda_joint1)*cos(panda_joint2)`
-/// - `panda_link3.Jvx[u_panda_joint3] = 0`
+/// - `panda_link3.Jvx[u_panda_joint2] = cos(panda_joint1)*(-333/1000 + 333/1000 + (79/250)*cos(panda_joint2))`
+/// - `panda_link3.Jvx[u_panda_joint3] = -((79/250)*[3 ops] - (79/250)*[1 ops]*[1 ops])*cos(panda_joint2) + sin(panda_joint2)*(333/1000 - (333/1000 + [2 ops]) + (79/250)*[1 ops])*sin(panda_joint1)`
 /// - `panda_link3.Jvx[u_panda_joint4] = 0`
 /// - `panda_link3.Jvx[u_panda_joint5] = 0`
 /// - `panda_link3.Jvx[u_panda_joint6] = 0`
@@ -3242,8 +3242,8 @@ pub fn forward_kinematics(
 /// - `panda_link3.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_link3.Jvx[u_panda_finger_joint2] = 0`
 /// - `panda_link3.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2)`
-/// - `panda_link3.Jvy[u_panda_joint2] = (79/250)*cos(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link3.Jvy[u_panda_joint3] = 0`
+/// - `panda_link3.Jvy[u_panda_joint2] = (-333/1000 + 333/1000 + (79/250)*cos(panda_joint2))*sin(panda_joint1)`
+/// - `panda_link3.Jvy[u_panda_joint3] = -cos(panda_joint1)*sin(panda_joint2)*(333/1000 - (333/1000 + [2 ops]) + (79/250)*[1 ops]) + cos(panda_joint2)*((79/250)*[3 ops] - (79/250)*[1 ops]*[1 ops])`
 /// - `panda_link3.Jvy[u_panda_joint4] = 0`
 /// - `panda_link3.Jvy[u_panda_joint5] = 0`
 /// - `panda_link3.Jvy[u_panda_joint6] = 0`
@@ -3251,8 +3251,8 @@ pub fn forward_kinematics(
 /// - `panda_link3.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_link3.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_link3.Jvz[u_panda_joint1] = 0`
-/// - `panda_link3.Jvz[u_panda_joint2] = -(79/250)*sin(panda_joint2)`
-/// - `panda_link3.Jvz[u_panda_joint3] = 0`
+/// - `panda_link3.Jvz[u_panda_joint2] = -(79/250)*cos(panda_joint1)^2*sin(panda_joint2) - (79/250)*sin(panda_joint2)*sin(panda_joint1)^2`
+/// - `panda_link3.Jvz[u_panda_joint3] = -sin(panda_joint2)*sin(panda_joint1)*((79/250)*[3 ops] - (79/250)*[1 ops]*[1 ops]) + ((79/250)*[3 ops] - (79/250)*[1 ops]*[1 ops])*cos(panda_joint1)*sin(panda_joint2)`
 /// - `panda_link3.Jvz[u_panda_joint4] = 0`
 /// - `panda_link3.Jvz[u_panda_joint5] = 0`
 /// - `panda_link3.Jvz[u_panda_joint6] = 0`
@@ -3260,516 +3260,516 @@ pub fn forward_kinematics(
 /// - `panda_link3.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link3.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link3.Jwx[u_panda_joint1] = 0`
-/// - `panda_link3.Jwx[u_panda_joint2] = -sin(panda_joint2)^2*sin(panda_joint1) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint3)*cos(panda_joint2) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint3)*cos(panda_joint2)`
-/// - `panda_link3.Jwx[u_panda_joint3] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint3)*sin(panda_joint2) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link3.Jwx[u_panda_joint2] = -sin(panda_joint1)`
+/// - `panda_link3.Jwx[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)`
 /// - `panda_link3.Jwx[u_panda_joint4] = 0`
 /// - `panda_link3.Jwx[u_panda_joint5] = 0`
 /// - `panda_link3.Jwx[u_panda_joint6] = 0`
 /// - `panda_link3.Jwx[u_panda_joint7] = 0`
 /// - `panda_link3.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link3.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link3.Jwy[u_panda_joint1] = -cos(panda_joint3)*sin(panda_joint2)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_link3.Jwy[u_panda_joint2] = cos(panda_joint1)*cos(panda_joint2)^2 + cos(panda_joint1)*sin(panda_joint2)^2*sin(panda_joint3)^2 + cos(panda_joint1)*cos(panda_joint3)^2*sin(panda_joint2)^2`
-/// - `panda_link3.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint3)*([1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - cos(panda_joint3)*sin(panda_joint2)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_link3.Jwy[u_panda_joint1] = 0`
+/// - `panda_link3.Jwy[u_panda_joint2] = cos(panda_joint1)`
+/// - `panda_link3.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint1)`
 /// - `panda_link3.Jwy[u_panda_joint4] = 0`
 /// - `panda_link3.Jwy[u_panda_joint5] = 0`
 /// - `panda_link3.Jwy[u_panda_joint6] = 0`
 /// - `panda_link3.Jwy[u_panda_joint7] = 0`
 /// - `panda_link3.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link3.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link3.Jwz[u_panda_joint1] = cos(panda_joint1)^2*sin(panda_joint2)^2 + (-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])^2 + (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])^2`
-/// - `panda_link3.Jwz[u_panda_joint2] = -(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + cos(panda_joint1)*sin(panda_joint2)*cos(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link3.Jwz[u_panda_joint3] = (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_link3.Jwz[u_panda_joint1] = 1`
+/// - `panda_link3.Jwz[u_panda_joint2] = 0`
+/// - `panda_link3.Jwz[u_panda_joint3] = cos(panda_joint2)`
 /// - `panda_link3.Jwz[u_panda_joint4] = 0`
 /// - `panda_link3.Jwz[u_panda_joint5] = 0`
 /// - `panda_link3.Jwz[u_panda_joint6] = 0`
 /// - `panda_link3.Jwz[u_panda_joint7] = 0`
 /// - `panda_link3.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link3.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_link4.Jvx[u_panda_joint1] = (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link4.Jvx[u_panda_joint2] = -(33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (79/250)*cos(panda_joint1)*cos(panda_joint2)`
-/// - `panda_link4.Jvx[u_panda_joint3] = (33/400)*(-cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) - cos(panda_joint3)*sin(panda_joint1))`
-/// - `panda_link4.Jvx[u_panda_joint4] = 0`
+/// - `panda_link4.Jvx[u_panda_joint1] = -(33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link4.Jvx[u_panda_joint2] = (-333/1000 + 333/1000 + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2))*cos(panda_joint1)`
+/// - `panda_link4.Jvx[u_panda_joint3] = -cos(panda_joint2)*((33/400)*[9 ops] + (79/250)*[3 ops] - (79/250)*[1 ops]*[1 ops]) + sin(panda_joint2)*(333/1000 - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops])*sin(panda_joint1)`
+/// - `panda_link4.Jvx[u_panda_joint4] = -(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(333/1000 + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (33/400)*[1 ops]*[1 ops]) + sin(panda_joint2)*sin(panda_joint3)*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops]))`
 /// - `panda_link4.Jvx[u_panda_joint5] = 0`
 /// - `panda_link4.Jvx[u_panda_joint6] = 0`
 /// - `panda_link4.Jvx[u_panda_joint7] = 0`
 /// - `panda_link4.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_link4.Jvx[u_panda_finger_joint2] = 0`
 /// - `panda_link4.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
-/// - `panda_link4.Jvy[u_panda_joint2] = -(33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link4.Jvy[u_panda_joint3] = (33/400)*(-sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) + cos(panda_joint1)*cos(panda_joint3))`
-/// - `panda_link4.Jvy[u_panda_joint4] = 0`
+/// - `panda_link4.Jvy[u_panda_joint2] = (-333/1000 + 333/1000 + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2))*sin(panda_joint1)`
+/// - `panda_link4.Jvy[u_panda_joint3] = -cos(panda_joint1)*sin(panda_joint2)*(333/1000 - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops]) + cos(panda_joint2)*((79/250)*[3 ops] + (33/400)*[9 ops] - (79/250)*[1 ops]*[1 ops])`
+/// - `panda_link4.Jvy[u_panda_joint4] = -(-([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops])*sin(panda_joint2)*sin(panda_joint3) + (333/1000 + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (33/400)*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
 /// - `panda_link4.Jvy[u_panda_joint5] = 0`
 /// - `panda_link4.Jvy[u_panda_joint6] = 0`
 /// - `panda_link4.Jvy[u_panda_joint7] = 0`
 /// - `panda_link4.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_link4.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_link4.Jvz[u_panda_joint1] = 0`
-/// - `panda_link4.Jvz[u_panda_joint2] = -(33/400)*cos(panda_joint3)*cos(panda_joint2) - (79/250)*sin(panda_joint2)`
-/// - `panda_link4.Jvz[u_panda_joint3] = (33/400)*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_link4.Jvz[u_panda_joint4] = 0`
+/// - `panda_link4.Jvz[u_panda_joint2] = -cos(panda_joint1)*((79/250)*[3 ops] + (33/400)*[9 ops]) - ((33/400)*[9 ops] + (79/250)*[3 ops])*sin(panda_joint1)`
+/// - `panda_link4.Jvz[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)*((33/400)*[9 ops] + (79/250)*[3 ops] - (79/250)*[1 ops]*[1 ops]) - sin(panda_joint2)*sin(panda_joint1)*((79/250)*[3 ops] + (33/400)*[9 ops] - (79/250)*[1 ops]*[1 ops])`
+/// - `panda_link4.Jvz[u_panda_joint4] = -((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops]))*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (-([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
 /// - `panda_link4.Jvz[u_panda_joint5] = 0`
 /// - `panda_link4.Jvz[u_panda_joint6] = 0`
 /// - `panda_link4.Jvz[u_panda_joint7] = 0`
 /// - `panda_link4.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link4.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link4.Jwx[u_panda_joint1] = 0`
-/// - `panda_link4.Jwx[u_panda_joint2] = ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint3)*cos(panda_joint2) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])`
-/// - `panda_link4.Jwx[u_panda_joint3] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint3)*sin(panda_joint2) - sin(panda_joint2)*sin(panda_joint3)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*sin(panda_joint4) + cos(panda_joint4)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_link4.Jwx[u_panda_joint4] = ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link4.Jwx[u_panda_joint2] = -sin(panda_joint1)`
+/// - `panda_link4.Jwx[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_link4.Jwx[u_panda_joint4] = cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint1)`
 /// - `panda_link4.Jwx[u_panda_joint5] = 0`
 /// - `panda_link4.Jwx[u_panda_joint6] = 0`
 /// - `panda_link4.Jwx[u_panda_joint7] = 0`
 /// - `panda_link4.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link4.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link4.Jwy[u_panda_joint1] = (-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*([1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_link4.Jwy[u_panda_joint2] = ([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + cos(panda_joint1)*sin(panda_joint2)^2*sin(panda_joint3)^2 + (-[1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
-/// - `panda_link4.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint3)*([1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - sin(panda_joint4)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
-/// - `panda_link4.Jwy[u_panda_joint4] = (-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link4.Jwy[u_panda_joint1] = 0`
+/// - `panda_link4.Jwy[u_panda_joint2] = cos(panda_joint1)`
+/// - `panda_link4.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link4.Jwy[u_panda_joint4] = sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)`
 /// - `panda_link4.Jwy[u_panda_joint5] = 0`
 /// - `panda_link4.Jwy[u_panda_joint6] = 0`
 /// - `panda_link4.Jwy[u_panda_joint7] = 0`
 /// - `panda_link4.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link4.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link4.Jwz[u_panda_joint1] = ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])^2 + (-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])^2 + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])^2`
-/// - `panda_link4.Jwz[u_panda_joint2] = sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint1)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])`
-/// - `panda_link4.Jwz[u_panda_joint3] = -(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) + (-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
-/// - `panda_link4.Jwz[u_panda_joint4] = ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
+/// - `panda_link4.Jwz[u_panda_joint1] = 1`
+/// - `panda_link4.Jwz[u_panda_joint2] = 0`
+/// - `panda_link4.Jwz[u_panda_joint3] = cos(panda_joint2)`
+/// - `panda_link4.Jwz[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)`
 /// - `panda_link4.Jwz[u_panda_joint5] = 0`
 /// - `panda_link4.Jwz[u_panda_joint6] = 0`
 /// - `panda_link4.Jwz[u_panda_joint7] = 0`
 /// - `panda_link4.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link4.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_link5.Jvx[u_panda_joint1] = -(33/400)*(cos(panda_joint4)*(-[3 ops] - [5 ops]) - sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1)) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (48/125)*(-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link5.Jvx[u_panda_joint2] = -(33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*(-cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint1)*cos(panda_joint2)*sin(panda_joint4))`
-/// - `panda_link5.Jvx[u_panda_joint3] = -(48/125)*sin(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
-/// - `panda_link5.Jvx[u_panda_joint4] = -(33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[3 ops] + [5 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_link5.Jvx[u_panda_joint5] = 0`
+/// - `panda_link5.Jvx[u_panda_joint1] = -(33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (33/400)*(sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) + cos(panda_joint4)*([5 ops] + [3 ops])) - (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link5.Jvx[u_panda_joint2] = cos(panda_joint1)*(-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) + (48/125)*([5 ops] + [3 ops]))`
+/// - `panda_link5.Jvx[u_panda_joint3] = -((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops])*cos(panda_joint2) + (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops])*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link5.Jvx[u_panda_joint4] = sin(panda_joint2)*sin(panda_joint3)*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops] - ([10 ops] + [4 ops])) - (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link5.Jvx[u_panda_joint5] = ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops]) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops])`
 /// - `panda_link5.Jvx[u_panda_joint6] = 0`
 /// - `panda_link5.Jvx[u_panda_joint7] = 0`
 /// - `panda_link5.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jvx[u_panda_finger_joint2] = 0`
 /// - `panda_link5.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - (33/400)*(cos(panda_joint1)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*(-[3 ops] + [5 ops]))`
-/// - `panda_link5.Jvy[u_panda_joint2] = -(33/400)*(cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1)) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link5.Jvy[u_panda_joint3] = -(48/125)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
-/// - `panda_link5.Jvy[u_panda_joint4] = -(33/400)*(cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([5 ops] + [3 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_link5.Jvy[u_panda_joint5] = 0`
+/// - `panda_link5.Jvy[u_panda_joint2] = sin(panda_joint1)*(-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) + (48/125)*([5 ops] + [3 ops]))`
+/// - `panda_link5.Jvy[u_panda_joint3] = cos(panda_joint2)*((79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops] - (33/400)*([5 ops] + [11 ops])) - (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops])*cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_link5.Jvy[u_panda_joint4] = (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - sin(panda_joint2)*sin(panda_joint3)*(-([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))`
+/// - `panda_link5.Jvy[u_panda_joint5] = -([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops]) + ((79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
 /// - `panda_link5.Jvy[u_panda_joint6] = 0`
 /// - `panda_link5.Jvy[u_panda_joint7] = 0`
 /// - `panda_link5.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_link5.Jvz[u_panda_joint1] = 0`
-/// - `panda_link5.Jvz[u_panda_joint2] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (33/400)*(-sin(panda_joint2)*sin(panda_joint4) - cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2)) - (79/250)*sin(panda_joint2)`
-/// - `panda_link5.Jvz[u_panda_joint3] = -(48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_link5.Jvz[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*(cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2))`
-/// - `panda_link5.Jvz[u_panda_joint5] = 0`
+/// - `panda_link5.Jvz[u_panda_joint2] = -cos(panda_joint1)*((79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops])) - ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops])*sin(panda_joint1)`
+/// - `panda_link5.Jvz[u_panda_joint3] = ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops])*cos(panda_joint1)*sin(panda_joint2) - sin(panda_joint2)*((79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops] - (33/400)*([5 ops] + [11 ops]))*sin(panda_joint1)`
+/// - `panda_link5.Jvz[u_panda_joint4] = -((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops] - ([10 ops] + [4 ops]))*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(-([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))`
+/// - `panda_link5.Jvz[u_panda_joint5] = ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops]) - ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*((79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))`
 /// - `panda_link5.Jvz[u_panda_joint6] = 0`
 /// - `panda_link5.Jvz[u_panda_joint7] = 0`
 /// - `panda_link5.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link5.Jwx[u_panda_joint1] = 0`
-/// - `panda_link5.Jwx[u_panda_joint2] = ([1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops]) + ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
-/// - `panda_link5.Jwx[u_panda_joint3] = -sin(panda_joint2)*sin(panda_joint3)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*sin(panda_joint4) + (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
-/// - `panda_link5.Jwx[u_panda_joint4] = -sin(panda_joint5)*(-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + cos(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops])`
-/// - `panda_link5.Jwx[u_panda_joint5] = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) + (-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops])`
+/// - `panda_link5.Jwx[u_panda_joint2] = -sin(panda_joint1)`
+/// - `panda_link5.Jwx[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_link5.Jwx[u_panda_joint4] = cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint1)`
+/// - `panda_link5.Jwx[u_panda_joint5] = cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint4)`
 /// - `panda_link5.Jwx[u_panda_joint6] = 0`
 /// - `panda_link5.Jwx[u_panda_joint7] = 0`
 /// - `panda_link5.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link5.Jwy[u_panda_joint1] = (-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[16 ops] + [9 ops]*[1 ops]) + ([1 ops]*[9 ops] + [1 ops]*[16 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])`
-/// - `panda_link5.Jwy[u_panda_joint2] = ([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[12 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops]*[1 ops] + [12 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])`
-/// - `panda_link5.Jwy[u_panda_joint3] = (-[1 ops]*[1 ops]*[9 ops] + [9 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[9 ops] + [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - sin(panda_joint4)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
-/// - `panda_link5.Jwy[u_panda_joint4] = (-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + cos(panda_joint5)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
-/// - `panda_link5.Jwy[u_panda_joint5] = (-[1 ops]*[9 ops] - [16 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])`
+/// - `panda_link5.Jwy[u_panda_joint1] = 0`
+/// - `panda_link5.Jwy[u_panda_joint2] = cos(panda_joint1)`
+/// - `panda_link5.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link5.Jwy[u_panda_joint4] = sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)`
+/// - `panda_link5.Jwy[u_panda_joint5] = cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4)`
 /// - `panda_link5.Jwy[u_panda_joint6] = 0`
 /// - `panda_link5.Jwy[u_panda_joint7] = 0`
 /// - `panda_link5.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link5.Jwz[u_panda_joint1] = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])^2 + ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])^2 + ([16 ops]*[1 ops] + [1 ops]*[9 ops])^2`
-/// - `panda_link5.Jwz[u_panda_joint2] = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[12 ops]) + ([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[12 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops]) + ([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
-/// - `panda_link5.Jwz[u_panda_joint3] = -(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[1 ops]*[9 ops] + [1 ops]*[9 ops]) + ([1 ops]*[9 ops] + [1 ops]*[9 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops])`
-/// - `panda_link5.Jwz[u_panda_joint4] = ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*cos(panda_joint5)*([16 ops]*[1 ops] + [1 ops]*[9 ops]) - sin(panda_joint5)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_link5.Jwz[u_panda_joint5] = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[9 ops] - [16 ops]*[1 ops])`
+/// - `panda_link5.Jwz[u_panda_joint1] = 1`
+/// - `panda_link5.Jwz[u_panda_joint2] = 0`
+/// - `panda_link5.Jwz[u_panda_joint3] = cos(panda_joint2)`
+/// - `panda_link5.Jwz[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link5.Jwz[u_panda_joint5] = cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2)`
 /// - `panda_link5.Jwz[u_panda_joint6] = 0`
 /// - `panda_link5.Jwz[u_panda_joint7] = 0`
 /// - `panda_link5.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link5.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_link6.Jvx[u_panda_joint1] = -(33/400)*(cos(panda_joint4)*(-[3 ops] - [5 ops]) - sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1)) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (48/125)*(-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link6.Jvx[u_panda_joint2] = -(33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*(-cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint1)*cos(panda_joint2)*sin(panda_joint4))`
-/// - `panda_link6.Jvx[u_panda_joint3] = -(48/125)*sin(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
-/// - `panda_link6.Jvx[u_panda_joint4] = -(33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[3 ops] + [5 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_link6.Jvx[u_panda_joint5] = 0`
-/// - `panda_link6.Jvx[u_panda_joint6] = 0`
+/// - `panda_link6.Jvx[u_panda_joint1] = -(33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (33/400)*(sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) + cos(panda_joint4)*([5 ops] + [3 ops])) - (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link6.Jvx[u_panda_joint2] = cos(panda_joint1)*(-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) + (48/125)*([5 ops] + [3 ops]))`
+/// - `panda_link6.Jvx[u_panda_joint3] = -((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops])*cos(panda_joint2) + (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops])*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link6.Jvx[u_panda_joint4] = sin(panda_joint2)*sin(panda_joint3)*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops] - ([10 ops] + [4 ops])) - (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link6.Jvx[u_panda_joint5] = ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops]) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops])`
+/// - `panda_link6.Jvx[u_panda_joint6] = -(-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops]) + (-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops])`
 /// - `panda_link6.Jvx[u_panda_joint7] = 0`
 /// - `panda_link6.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jvx[u_panda_finger_joint2] = 0`
 /// - `panda_link6.Jvy[u_panda_joint1] = (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - (33/400)*(cos(panda_joint1)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*(-[3 ops] + [5 ops]))`
-/// - `panda_link6.Jvy[u_panda_joint2] = -(33/400)*(cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1)) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link6.Jvy[u_panda_joint3] = -(48/125)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
-/// - `panda_link6.Jvy[u_panda_joint4] = -(33/400)*(cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([5 ops] + [3 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_link6.Jvy[u_panda_joint5] = 0`
-/// - `panda_link6.Jvy[u_panda_joint6] = 0`
+/// - `panda_link6.Jvy[u_panda_joint2] = sin(panda_joint1)*(-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) + (48/125)*([5 ops] + [3 ops]))`
+/// - `panda_link6.Jvy[u_panda_joint3] = cos(panda_joint2)*((79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops] - (33/400)*([5 ops] + [11 ops])) - (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops])*cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_link6.Jvy[u_panda_joint4] = (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - sin(panda_joint2)*sin(panda_joint3)*(-([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))`
+/// - `panda_link6.Jvy[u_panda_joint5] = -([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops]) + ((79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link6.Jvy[u_panda_joint6] = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + (48/125)*[9 ops]) - ((79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
 /// - `panda_link6.Jvy[u_panda_joint7] = 0`
 /// - `panda_link6.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_link6.Jvz[u_panda_joint1] = 0`
-/// - `panda_link6.Jvz[u_panda_joint2] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*cos(panda_joint2) - (33/400)*(-sin(panda_joint2)*sin(panda_joint4) - cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2)) - (79/250)*sin(panda_joint2)`
-/// - `panda_link6.Jvz[u_panda_joint3] = -(48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_link6.Jvz[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*(cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2))`
-/// - `panda_link6.Jvz[u_panda_joint5] = 0`
-/// - `panda_link6.Jvz[u_panda_joint6] = 0`
+/// - `panda_link6.Jvz[u_panda_joint2] = -cos(panda_joint1)*((79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops])) - ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops])*sin(panda_joint1)`
+/// - `panda_link6.Jvz[u_panda_joint3] = ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops])*cos(panda_joint1)*sin(panda_joint2) - sin(panda_joint2)*((79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops] - (33/400)*([5 ops] + [11 ops]))*sin(panda_joint1)`
+/// - `panda_link6.Jvz[u_panda_joint4] = -((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops] - ([10 ops] + [4 ops]))*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(-([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))`
+/// - `panda_link6.Jvz[u_panda_joint5] = ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops]) - ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*((79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))`
+/// - `panda_link6.Jvz[u_panda_joint6] = -(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (48/125)*[16 ops]) + (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*((79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))`
 /// - `panda_link6.Jvz[u_panda_joint7] = 0`
 /// - `panda_link6.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link6.Jwx[u_panda_joint1] = 0`
-/// - `panda_link6.Jwx[u_panda_joint2] = ([1 ops]*[9 ops] + [1 ops]*[16 ops])*([1 ops]*[25 ops] + [16 ops]*[1 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[16 ops]*[1 ops] + [1 ops]*[9 ops]) + (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
-/// - `panda_link6.Jwx[u_panda_joint3] = ([1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])*([1 ops]*[25 ops] + [16 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])`
-/// - `panda_link6.Jwx[u_panda_joint4] = -sin(panda_joint5)*(-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops]*[1 ops] + [1 ops]*[9 ops]) + ([9 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops])*([1 ops]*[25 ops] + [16 ops]*[1 ops])`
-/// - `panda_link6.Jwx[u_panda_joint5] = cos(panda_joint6)*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*([1 ops]*[25 ops] + [16 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_link6.Jwx[u_panda_joint6] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[9 ops]*[1 ops] - [1 ops]*[16 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[25 ops] + [16 ops]*[1 ops])`
+/// - `panda_link6.Jwx[u_panda_joint2] = -sin(panda_joint1)`
+/// - `panda_link6.Jwx[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_link6.Jwx[u_panda_joint4] = cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint1)`
+/// - `panda_link6.Jwx[u_panda_joint5] = cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_link6.Jwx[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
 /// - `panda_link6.Jwx[u_panda_joint7] = 0`
 /// - `panda_link6.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link6.Jwy[u_panda_joint1] = (-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*(-[1 ops]*[16 ops] + [9 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + ([1 ops]*[16 ops] + [9 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[25 ops])`
-/// - `panda_link6.Jwy[u_panda_joint2] = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[20 ops]*[1 ops] + [1 ops]*[12 ops]) + ([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[12 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[20 ops] + [12 ops]*[1 ops])`
-/// - `panda_link6.Jwy[u_panda_joint3] = (-[1 ops]*[1 ops]*[9 ops] + [9 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[1 ops]*[9 ops] - [20 ops]*[1 ops]) + ([1 ops]*[16 ops] + [9 ops]*[1 ops])*(-[1 ops]*[1 ops]*[9 ops] + [1 ops]*[20 ops])`
-/// - `panda_link6.Jwy[u_panda_joint4] = ([1 ops]*[16 ops] + [9 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) + ([1 ops]*[16 ops] - [1 ops]*[16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) - sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
-/// - `panda_link6.Jwy[u_panda_joint5] = -(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint6) + (-[1 ops]*[9 ops] - [16 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + cos(panda_joint6)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[16 ops] + [9 ops]*[1 ops])`
-/// - `panda_link6.Jwy[u_panda_joint6] = ([1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])`
+/// - `panda_link6.Jwy[u_panda_joint1] = 0`
+/// - `panda_link6.Jwy[u_panda_joint2] = cos(panda_joint1)`
+/// - `panda_link6.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link6.Jwy[u_panda_joint4] = sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)`
+/// - `panda_link6.Jwy[u_panda_joint5] = cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_link6.Jwy[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint5)`
 /// - `panda_link6.Jwy[u_panda_joint7] = 0`
 /// - `panda_link6.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link6.Jwz[u_panda_joint1] = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])^2 + ([1 ops]*[25 ops] + [16 ops]*[1 ops])^2 + ([1 ops]*[16 ops] - [25 ops]*[1 ops])^2`
-/// - `panda_link6.Jwz[u_panda_joint2] = ([1 ops]*[20 ops] + [12 ops]*[1 ops])*([1 ops]*[25 ops] + [16 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[12 ops]) + (-[20 ops]*[1 ops] + [1 ops]*[12 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_link6.Jwz[u_panda_joint3] = ([1 ops]*[25 ops] + [16 ops]*[1 ops])*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) + (-[20 ops]*[1 ops] - [1 ops]*[9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[1 ops]*[9 ops] + [1 ops]*[9 ops])`
-/// - `panda_link6.Jwz[u_panda_joint4] = ([1 ops]*[16 ops]*[1 ops] + [16 ops]*[1 ops])*([1 ops]*[25 ops] + [16 ops]*[1 ops]) - sin(panda_joint5)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + (-[16 ops]*[1 ops]*[1 ops] + [1 ops]*[16 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_link6.Jwz[u_panda_joint5] = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[9 ops] - [16 ops]*[1 ops]) + cos(panda_joint6)*([1 ops]*[25 ops] + [16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [9 ops]*[1 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_link6.Jwz[u_panda_joint6] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*([1 ops]*[25 ops] + [16 ops]*[1 ops]) + (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
+/// - `panda_link6.Jwz[u_panda_joint1] = 1`
+/// - `panda_link6.Jwz[u_panda_joint2] = 0`
+/// - `panda_link6.Jwz[u_panda_joint3] = cos(panda_joint2)`
+/// - `panda_link6.Jwz[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link6.Jwz[u_panda_joint5] = cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2)`
+/// - `panda_link6.Jwz[u_panda_joint6] = sin(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - sin(panda_joint2)*sin(panda_joint3)*cos(panda_joint5)`
 /// - `panda_link6.Jwz[u_panda_joint7] = 0`
 /// - `panda_link6.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link6.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_link7.Jvx[u_panda_joint1] = -(33/400)*(cos(panda_joint4)*(-[3 ops] - [5 ops]) - sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1)) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (48/125)*(-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link7.Jvx[u_panda_joint2] = (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) - (33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*(-cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint1)*cos(panda_joint2)*sin(panda_joint4))`
-/// - `panda_link7.Jvx[u_panda_joint3] = -(48/125)*sin(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (11/125)*(-[1 ops]*[1 ops]*[9 ops] + [1 ops]*[20 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
-/// - `panda_link7.Jvx[u_panda_joint4] = (11/125)*([16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[3 ops] + [5 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_link7.Jvx[u_panda_joint5] = (11/125)*cos(panda_joint6)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])`
-/// - `panda_link7.Jvx[u_panda_joint6] = (11/125)*(cos(panda_joint6)*([5 ops] - [11 ops]) - ([18 ops] + [11 ops])*sin(panda_joint6))`
-/// - `panda_link7.Jvx[u_panda_joint7] = 0`
+/// - `panda_link7.Jvx[u_panda_joint1] = -(33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (33/400)*(sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) + cos(panda_joint4)*([5 ops] + [3 ops])) - (11/125)*([1 ops]*[25 ops] + [16 ops]*[1 ops]) - (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link7.Jvx[u_panda_joint2] = cos(panda_joint1)*(-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) + [2 more terms, 38 ops])`
+/// - `panda_link7.Jvx[u_panda_joint3] = sin(panda_joint2)*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [2 more terms, 38 ops])*sin(panda_joint1) - ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops])*cos(panda_joint2)`
+/// - `panda_link7.Jvx[u_panda_joint4] = -(333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (33/400)*[1 ops]*[1 ops] + [2 more terms, 38 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] - ([10 ops] + [4 ops]))*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link7.Jvx[u_panda_joint5] = (333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [2 more terms, 38 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link7.Jvx[u_panda_joint6] = ((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) - (333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [2 more terms, 38 ops])*(-[1 ops]*[16 ops] + [9 ops]*[1 ops])`
+/// - `panda_link7.Jvx[u_panda_joint7] = -([1 ops]*[16 ops] - [25 ops]*[1 ops])*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [2 more terms, 38 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [35 ops] + [17 ops]))`
 /// - `panda_link7.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jvx[u_panda_finger_joint2] = 0`
 /// - `panda_link7.Jvy[u_panda_joint1] = (11/125)*([1 ops]*[25 ops] + [16 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - (33/400)*(cos(panda_joint1)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*(-[3 ops] + [5 ops]))`
-/// - `panda_link7.Jvy[u_panda_joint2] = -(33/400)*(cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1)) + (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link7.Jvy[u_panda_joint3] = (11/125)*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) - (48/125)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
-/// - `panda_link7.Jvy[u_panda_joint4] = (11/125)*([1 ops]*[16 ops]*[1 ops] + [16 ops]*[1 ops]) - (33/400)*(cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([5 ops] + [3 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_link7.Jvy[u_panda_joint5] = (11/125)*cos(panda_joint6)*(-[1 ops]*[16 ops] + [9 ops]*[1 ops])`
-/// - `panda_link7.Jvy[u_panda_joint6] = (11/125)*(cos(panda_joint6)*([5 ops] - [11 ops]) - ([18 ops] + [11 ops])*sin(panda_joint6))`
-/// - `panda_link7.Jvy[u_panda_joint7] = 0`
+/// - `panda_link7.Jvy[u_panda_joint2] = (-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) + [2 more terms, 38 ops])*sin(panda_joint1)`
+/// - `panda_link7.Jvy[u_panda_joint3] = ((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops] - (33/400)*([5 ops] + [11 ops]))*cos(panda_joint2) - cos(panda_joint1)*sin(panda_joint2)*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [2 more terms, 38 ops])`
+/// - `panda_link7.Jvy[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)*((11/125)*[34 ops] - ([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops])) + (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (33/400)*[1 ops]*[1 ops] + [2 more terms, 38 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_link7.Jvy[u_panda_joint5] = -(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [2 more terms, 38 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link7.Jvy[u_panda_joint6] = -((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [2 more terms, 38 ops])`
+/// - `panda_link7.Jvy[u_panda_joint7] = (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [2 more terms, 38 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - ([35 ops] + [4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) - (33/400)*([5 ops] + [11 ops]))`
 /// - `panda_link7.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_link7.Jvz[u_panda_joint1] = 0`
-/// - `panda_link7.Jvz[u_panda_joint2] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*cos(panda_joint2) + (11/125)*([1 ops]*[9 ops] + [1 ops]*[16 ops]) - (33/400)*(-sin(panda_joint2)*sin(panda_joint4) - cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2)) - (79/250)*sin(panda_joint2)`
-/// - `panda_link7.Jvz[u_panda_joint3] = (11/125)*([1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops]) - (48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_link7.Jvz[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (11/125)*([9 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) - (33/400)*(cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2))`
-/// - `panda_link7.Jvz[u_panda_joint5] = (11/125)*cos(panda_joint6)*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
-/// - `panda_link7.Jvz[u_panda_joint6] = (11/125)*(-sin(panda_joint6)*([5 ops] + [11 ops]) + cos(panda_joint6)*([5 ops] + [3 ops]))`
-/// - `panda_link7.Jvz[u_panda_joint7] = 0`
+/// - `panda_link7.Jvz[u_panda_joint2] = -cos(panda_joint1)*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops])) - ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops])*sin(panda_joint1)`
+/// - `panda_link7.Jvz[u_panda_joint3] = ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops])*cos(panda_joint1)*sin(panda_joint2) - ((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops] - (33/400)*([5 ops] + [11 ops]))*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link7.Jvz[u_panda_joint4] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((11/125)*[34 ops] - ([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops])) - ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] - ([10 ops] + [4 ops]))*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_link7.Jvz[u_panda_joint5] = ((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link7.Jvz[u_panda_joint6] = -(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops]) + ((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] - (33/400)*([5 ops] + [11 ops]))*(-[1 ops]*[16 ops] + [9 ops]*[1 ops])`
+/// - `panda_link7.Jvz[u_panda_joint7] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - ([35 ops] + [4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) - (33/400)*([5 ops] + [11 ops])) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [35 ops] + [17 ops]))`
 /// - `panda_link7.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link7.Jwx[u_panda_joint1] = 0`
-/// - `panda_link7.Jwx[u_panda_joint2] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[16 ops]*[1 ops] + [1 ops]*[9 ops]) + (-[1 ops]*[34 ops] - [1 ops]*[25 ops])*(-[1 ops]*[25 ops] - [1 ops]*[16 ops]) + (-[1 ops]*[16 ops] + [25 ops]*[1 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops])`
-/// - `panda_link7.Jwx[u_panda_joint3] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops]) + (-[1 ops]*[34 ops] - [1 ops]*[25 ops])*(-[1 ops]*[20 ops] - [1 ops]*[12 ops]) + ([1 ops]*[20 ops] - [1 ops]*[12 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops])`
-/// - `panda_link7.Jwx[u_panda_joint4] = ([1 ops]*[20 ops] + [1 ops]*[1 ops]*[9 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) + (-[1 ops]*[20 ops] + [1 ops]*[1 ops]*[9 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops]*[1 ops] + [1 ops]*[9 ops])`
-/// - `panda_link7.Jwx[u_panda_joint5] = (-[1 ops]*[16 ops] + [1 ops]*[1 ops]*[16 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[1 ops]*[16 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_link7.Jwx[u_panda_joint6] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[9 ops]*[1 ops] - [1 ops]*[16 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*cos(panda_joint7)*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) - sin(panda_joint7)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops])`
-/// - `panda_link7.Jwx[u_panda_joint7] = (-[25 ops]*[1 ops] + [1 ops]*[16 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops])`
+/// - `panda_link7.Jwx[u_panda_joint2] = -sin(panda_joint1)`
+/// - `panda_link7.Jwx[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_link7.Jwx[u_panda_joint4] = cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint1)`
+/// - `panda_link7.Jwx[u_panda_joint5] = cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_link7.Jwx[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_link7.Jwx[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_link7.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link7.Jwy[u_panda_joint1] = ([1 ops]*[34 ops] - [1 ops]*[25 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*(-[1 ops]*[25 ops] - [1 ops]*[34 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_link7.Jwy[u_panda_joint2] = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[20 ops]*[1 ops] + [1 ops]*[12 ops]) + (-[1 ops]*[16 ops] + [25 ops]*[1 ops])*(-[1 ops]*[20 ops] + [1 ops]*[31 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*(-[1 ops]*[31 ops] - [20 ops]*[1 ops])`
-/// - `panda_link7.Jwy[u_panda_joint3] = ([1 ops]*[27 ops] - [1 ops]*[20 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*(-[1 ops]*[27 ops] - [1 ops]*[20 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[1 ops]*[9 ops] - [20 ops]*[1 ops])`
-/// - `panda_link7.Jwy[u_panda_joint4] = ([1 ops]*[1 ops]*[16 ops] + [1 ops]*[27 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + ([1 ops]*[16 ops] - [1 ops]*[16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*([1 ops]*[1 ops]*[16 ops] - [1 ops]*[27 ops])`
-/// - `panda_link7.Jwy[u_panda_joint5] = -(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint6) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*(-[1 ops]*[25 ops] - [1 ops]*[1 ops]*[25 ops]) + ([1 ops]*[25 ops]*[1 ops] - [1 ops]*[25 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops])`
-/// - `panda_link7.Jwy[u_panda_joint6] = (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + cos(panda_joint7)*([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) - sin(panda_joint7)*(-[1 ops]*[16 ops] - [1 ops]*[25 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_link7.Jwy[u_panda_joint7] = (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*([1 ops]*[25 ops] - [34 ops]*[1 ops])`
+/// - `panda_link7.Jwy[u_panda_joint1] = 0`
+/// - `panda_link7.Jwy[u_panda_joint2] = cos(panda_joint1)`
+/// - `panda_link7.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link7.Jwy[u_panda_joint4] = sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)`
+/// - `panda_link7.Jwy[u_panda_joint5] = cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_link7.Jwy[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint5)`
+/// - `panda_link7.Jwy[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_link7.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link7.Jwz[u_panda_joint1] = (-[1 ops]*[25 ops] + [34 ops]*[1 ops])^2 + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])^2 + ([1 ops]*[16 ops] - [25 ops]*[1 ops])^2`
-/// - `panda_link7.Jwz[u_panda_joint2] = (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*([31 ops]*[1 ops] - [1 ops]*[20 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[31 ops] - [1 ops]*[20 ops]) + (-[20 ops]*[1 ops] + [1 ops]*[12 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_link7.Jwz[u_panda_joint3] = (-[20 ops]*[1 ops] - [1 ops]*[9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[27 ops] - [1 ops]*[20 ops]) + (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*(-[1 ops]*[20 ops] + [1 ops]*[27 ops])`
-/// - `panda_link7.Jwz[u_panda_joint4] = (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*([27 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) + (-[16 ops]*[1 ops]*[1 ops] + [1 ops]*[16 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[27 ops] + [1 ops]*[1 ops]*[16 ops])`
-/// - `panda_link7.Jwz[u_panda_joint5] = (-[1 ops]*[25 ops] + [1 ops]*[1 ops]*[25 ops])*(-[1 ops]*[25 ops] + [34 ops]*[1 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[1 ops]*[25 ops] - [1 ops]*[25 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_link7.Jwz[u_panda_joint6] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[25 ops] + [34 ops]*[1 ops])*cos(panda_joint7) - sin(panda_joint7)*([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[34 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_link7.Jwz[u_panda_joint7] = (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[34 ops] + [1 ops]*[25 ops])`
+/// - `panda_link7.Jwz[u_panda_joint1] = 1`
+/// - `panda_link7.Jwz[u_panda_joint2] = 0`
+/// - `panda_link7.Jwz[u_panda_joint3] = cos(panda_joint2)`
+/// - `panda_link7.Jwz[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link7.Jwz[u_panda_joint5] = cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2)`
+/// - `panda_link7.Jwz[u_panda_joint6] = sin(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - sin(panda_joint2)*sin(panda_joint3)*cos(panda_joint5)`
+/// - `panda_link7.Jwz[u_panda_joint7] = sin(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
 /// - `panda_link7.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link7.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_link8.Jvx[u_panda_joint1] = -(33/400)*(cos(panda_joint4)*(-[3 ops] - [5 ops]) - sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1)) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[25 ops]) - (107/1000)*(cos(panda_joint6)*(-[11 ops] - [5 ops]) - ([11 ops] + [18 ops])*sin(panda_joint6)) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (48/125)*(-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
-/// - `panda_link8.Jvx[u_panda_joint2] = (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) - (33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) - (107/1000)*(-([7 ops] + [14 ops])*sin(panda_joint6) + cos(panda_joint6)*([7 ops] + [5 ops])) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*(-cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint1)*cos(panda_joint2)*sin(panda_joint4))`
-/// - `panda_link8.Jvx[u_panda_joint3] = -(48/125)*sin(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (107/1000)*(-cos(panda_joint6)*sin(panda_joint4)*(-[5 ops] - [3 ops]) - ([13 ops] + [11 ops])*sin(panda_joint6)) + (11/125)*(-[1 ops]*[1 ops]*[9 ops] + [1 ops]*[20 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
-/// - `panda_link8.Jvx[u_panda_joint4] = (11/125)*([16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) - (107/1000)*(cos(panda_joint6)*(-[5 ops] - [11 ops]) - cos(panda_joint5)*([5 ops] - [11 ops])*sin(panda_joint6)) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[3 ops] + [5 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_link8.Jvx[u_panda_joint5] = (11/125)*cos(panda_joint6)*(-[18 ops] + [11 ops]) + (107/1000)*(-[18 ops] + [11 ops])*sin(panda_joint6)`
-/// - `panda_link8.Jvx[u_panda_joint6] = (11/125)*([1 ops]*[16 ops] - [25 ops]*[1 ops]) - (107/1000)*(-cos(panda_joint6)*([18 ops] + [11 ops]) - ([5 ops] - [11 ops])*sin(panda_joint6))`
-/// - `panda_link8.Jvx[u_panda_joint7] = 0`
+/// - `panda_link8.Jvx[u_panda_joint1] = -(33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (33/400)*(sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) + cos(panda_joint4)*([5 ops] + [3 ops])) - (11/125)*([1 ops]*[25 ops] + [16 ops]*[1 ops]) - (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + (107/1000)*(cos(panda_joint6)*([5 ops] - [11 ops]) - ([18 ops] + [11 ops])*sin(panda_joint6))`
+/// - `panda_link8.Jvx[u_panda_joint2] = (-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (107/1000)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + [3 more terms, 43 ops])*cos(panda_joint1)`
+/// - `panda_link8.Jvx[u_panda_joint3] = (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*sin(panda_joint2)*sin(panda_joint1) - cos(panda_joint2)*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 41 ops])`
+/// - `panda_link8.Jvx[u_panda_joint4] = sin(panda_joint2)*sin(panda_joint3)*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 51 ops]) - (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link8.Jvx[u_panda_joint5] = -([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops]) + (333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link8.Jvx[u_panda_joint6] = (-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])`
+/// - `panda_link8.Jvx[u_panda_joint7] = -(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 81 ops])`
 /// - `panda_link8.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jvx[u_panda_finger_joint2] = 0`
 /// - `panda_link8.Jvy[u_panda_joint1] = (11/125)*([1 ops]*[25 ops] + [16 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - (107/1000)*(cos(panda_joint6)*([5 ops] - [11 ops]) - ([18 ops] + [11 ops])*sin(panda_joint6)) - (33/400)*(cos(panda_joint1)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*(-[3 ops] + [5 ops]))`
-/// - `panda_link8.Jvy[u_panda_joint2] = -(33/400)*(cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1)) + (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1) - (107/1000)*(-([7 ops] + [14 ops])*sin(panda_joint6) + cos(panda_joint6)*([7 ops] + [5 ops]))`
-/// - `panda_link8.Jvy[u_panda_joint3] = (11/125)*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) - (48/125)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4) - (107/1000)*(-([11 ops] + [13 ops])*sin(panda_joint6) - cos(panda_joint6)*(-[5 ops] + [3 ops])*sin(panda_joint4)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
-/// - `panda_link8.Jvy[u_panda_joint4] = (11/125)*([1 ops]*[16 ops]*[1 ops] + [16 ops]*[1 ops]) - (33/400)*(cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([5 ops] + [3 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops]) - (107/1000)*(-([5 ops] - [11 ops])*cos(panda_joint5)*sin(panda_joint6) + cos(panda_joint6)*(-[5 ops] - [11 ops]))`
-/// - `panda_link8.Jvy[u_panda_joint5] = (11/125)*cos(panda_joint6)*(-[18 ops] + [11 ops]) + (107/1000)*(-[18 ops] + [11 ops])*sin(panda_joint6)`
-/// - `panda_link8.Jvy[u_panda_joint6] = -(107/1000)*(-cos(panda_joint6)*([18 ops] + [11 ops]) - ([5 ops] - [11 ops])*sin(panda_joint6)) + (11/125)*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_link8.Jvy[u_panda_joint7] = 0`
+/// - `panda_link8.Jvy[u_panda_joint2] = (-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (107/1000)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + [3 more terms, 43 ops])*sin(panda_joint1)`
+/// - `panda_link8.Jvy[u_panda_joint3] = -(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*cos(panda_joint1)*sin(panda_joint2) + cos(panda_joint2)*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops] + [2 more terms, 54 ops])`
+/// - `panda_link8.Jvy[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)*((11/125)*[34 ops] - ([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops]) + (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_link8.Jvy[u_panda_joint5] = -(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link8.Jvy[u_panda_joint6] = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops]) - (-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops])`
+/// - `panda_link8.Jvy[u_panda_joint7] = (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - ([35 ops] + [4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + [2 more terms, 54 ops])`
 /// - `panda_link8.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_link8.Jvz[u_panda_joint1] = 0`
-/// - `panda_link8.Jvz[u_panda_joint2] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*cos(panda_joint2) + (11/125)*([1 ops]*[9 ops] + [1 ops]*[16 ops]) - (33/400)*(-sin(panda_joint2)*sin(panda_joint4) - cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2)) - (107/1000)*(-([11 ops] + [5 ops])*sin(panda_joint6) + cos(panda_joint6)*([5 ops] - [3 ops])) - (79/250)*sin(panda_joint2)`
-/// - `panda_link8.Jvz[u_panda_joint3] = -(107/1000)*(-sin(panda_joint6)*([7 ops] + [5 ops]) - cos(panda_joint6)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4)) + (11/125)*([1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops]) - (48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_link8.Jvz[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (107/1000)*(-cos(panda_joint5)*([5 ops] + [3 ops])*sin(panda_joint6) + cos(panda_joint6)*([5 ops] - [3 ops])) + (11/125)*([9 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) - (33/400)*(cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2))`
-/// - `panda_link8.Jvz[u_panda_joint5] = (107/1000)*(-[11 ops] + [5 ops])*sin(panda_joint6) + (11/125)*cos(panda_joint6)*(-[11 ops] + [5 ops])`
-/// - `panda_link8.Jvz[u_panda_joint6] = (11/125)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) - (107/1000)*(-([5 ops] + [3 ops])*sin(panda_joint6) - cos(panda_joint6)*([5 ops] + [11 ops]))`
-/// - `panda_link8.Jvz[u_panda_joint7] = 0`
+/// - `panda_link8.Jvz[u_panda_joint2] = -((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (107/1000)*([18 ops] - [27 ops]) - (33/400)*([5 ops] + [11 ops]))*cos(panda_joint1) - ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] - (107/1000)*([18 ops] - [27 ops]))*sin(panda_joint1)`
+/// - `panda_link8.Jvz[u_panda_joint3] = -sin(panda_joint2)*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops] + [2 more terms, 54 ops])*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint2)*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 41 ops])`
+/// - `panda_link8.Jvz[u_panda_joint4] = -(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 51 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((11/125)*[34 ops] - ([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops])`
+/// - `panda_link8.Jvz[u_panda_joint5] = -([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops]) + ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops])`
+/// - `panda_link8.Jvz[u_panda_joint6] = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops])`
+/// - `panda_link8.Jvz[u_panda_joint7] = -((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 81 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - ([35 ops] + [4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + [2 more terms, 54 ops])`
 /// - `panda_link8.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_link8.Jwx[u_panda_joint1] = 0`
-/// - `panda_link8.Jwx[u_panda_joint2] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[16 ops]*[1 ops] + [1 ops]*[9 ops]) + (-[1 ops]*[34 ops] - [1 ops]*[25 ops])*(-[1 ops]*[25 ops] - [1 ops]*[16 ops]) + (-[1 ops]*[16 ops] + [25 ops]*[1 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops])`
-/// - `panda_link8.Jwx[u_panda_joint3] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops]) + (-[1 ops]*[34 ops] - [1 ops]*[25 ops])*(-[1 ops]*[20 ops] - [1 ops]*[12 ops]) + ([1 ops]*[20 ops] - [1 ops]*[12 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops])`
-/// - `panda_link8.Jwx[u_panda_joint4] = ([1 ops]*[20 ops] + [1 ops]*[1 ops]*[9 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) + (-[1 ops]*[20 ops] + [1 ops]*[1 ops]*[9 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops]*[1 ops] + [1 ops]*[9 ops])`
-/// - `panda_link8.Jwx[u_panda_joint5] = (-[1 ops]*[16 ops] + [1 ops]*[1 ops]*[16 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[1 ops]*[16 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_link8.Jwx[u_panda_joint6] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[9 ops]*[1 ops] - [1 ops]*[16 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*cos(panda_joint7)*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) - sin(panda_joint7)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops])`
-/// - `panda_link8.Jwx[u_panda_joint7] = (-[25 ops]*[1 ops] + [1 ops]*[16 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops])`
+/// - `panda_link8.Jwx[u_panda_joint2] = -sin(panda_joint1)`
+/// - `panda_link8.Jwx[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_link8.Jwx[u_panda_joint4] = cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint1)`
+/// - `panda_link8.Jwx[u_panda_joint5] = cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_link8.Jwx[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_link8.Jwx[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_link8.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_link8.Jwy[u_panda_joint1] = ([1 ops]*[34 ops] - [1 ops]*[25 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*(-[1 ops]*[25 ops] - [1 ops]*[34 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_link8.Jwy[u_panda_joint2] = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[20 ops]*[1 ops] + [1 ops]*[12 ops]) + (-[1 ops]*[16 ops] + [25 ops]*[1 ops])*(-[1 ops]*[20 ops] + [1 ops]*[31 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*(-[1 ops]*[31 ops] - [20 ops]*[1 ops])`
-/// - `panda_link8.Jwy[u_panda_joint3] = ([1 ops]*[27 ops] - [1 ops]*[20 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*(-[1 ops]*[27 ops] - [1 ops]*[20 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[1 ops]*[9 ops] - [20 ops]*[1 ops])`
-/// - `panda_link8.Jwy[u_panda_joint4] = ([1 ops]*[1 ops]*[16 ops] + [1 ops]*[27 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + ([1 ops]*[16 ops] - [1 ops]*[16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*([1 ops]*[1 ops]*[16 ops] - [1 ops]*[27 ops])`
-/// - `panda_link8.Jwy[u_panda_joint5] = -(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint6) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*(-[1 ops]*[25 ops] - [1 ops]*[1 ops]*[25 ops]) + ([1 ops]*[25 ops]*[1 ops] - [1 ops]*[25 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops])`
-/// - `panda_link8.Jwy[u_panda_joint6] = (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + cos(panda_joint7)*([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) - sin(panda_joint7)*(-[1 ops]*[16 ops] - [1 ops]*[25 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_link8.Jwy[u_panda_joint7] = (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*([1 ops]*[25 ops] - [34 ops]*[1 ops])`
+/// - `panda_link8.Jwy[u_panda_joint1] = 0`
+/// - `panda_link8.Jwy[u_panda_joint2] = cos(panda_joint1)`
+/// - `panda_link8.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_link8.Jwy[u_panda_joint4] = sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)`
+/// - `panda_link8.Jwy[u_panda_joint5] = cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_link8.Jwy[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint5)`
+/// - `panda_link8.Jwy[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_link8.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_link8.Jwz[u_panda_joint1] = (-[1 ops]*[25 ops] + [34 ops]*[1 ops])^2 + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])^2 + ([1 ops]*[16 ops] - [25 ops]*[1 ops])^2`
-/// - `panda_link8.Jwz[u_panda_joint2] = (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*([31 ops]*[1 ops] - [1 ops]*[20 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[31 ops] - [1 ops]*[20 ops]) + (-[20 ops]*[1 ops] + [1 ops]*[12 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_link8.Jwz[u_panda_joint3] = (-[20 ops]*[1 ops] - [1 ops]*[9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[27 ops] - [1 ops]*[20 ops]) + (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*(-[1 ops]*[20 ops] + [1 ops]*[27 ops])`
-/// - `panda_link8.Jwz[u_panda_joint4] = (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*([27 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) + (-[16 ops]*[1 ops]*[1 ops] + [1 ops]*[16 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[27 ops] + [1 ops]*[1 ops]*[16 ops])`
-/// - `panda_link8.Jwz[u_panda_joint5] = (-[1 ops]*[25 ops] + [1 ops]*[1 ops]*[25 ops])*(-[1 ops]*[25 ops] + [34 ops]*[1 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[1 ops]*[25 ops] - [1 ops]*[25 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_link8.Jwz[u_panda_joint6] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[25 ops] + [34 ops]*[1 ops])*cos(panda_joint7) - sin(panda_joint7)*([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[34 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_link8.Jwz[u_panda_joint7] = (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-[1 ops]*[34 ops] + [1 ops]*[25 ops])`
+/// - `panda_link8.Jwz[u_panda_joint1] = 1`
+/// - `panda_link8.Jwz[u_panda_joint2] = 0`
+/// - `panda_link8.Jwz[u_panda_joint3] = cos(panda_joint2)`
+/// - `panda_link8.Jwz[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link8.Jwz[u_panda_joint5] = cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2)`
+/// - `panda_link8.Jwz[u_panda_joint6] = sin(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - sin(panda_joint2)*sin(panda_joint3)*cos(panda_joint5)`
+/// - `panda_link8.Jwz[u_panda_joint7] = sin(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
 /// - `panda_link8.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_link8.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_hand.Jvx[u_panda_joint1] = -(33/400)*(cos(panda_joint4)*(-[3 ops] - [5 ops]) - sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1)) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[25 ops]) - (107/1000)*(cos(panda_joint6)*(-[11 ops] - [5 ops]) - ([11 ops] + [18 ops])*sin(panda_joint6)) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (48/125)*(-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
-/// - `panda_hand.Jvx[u_panda_joint2] = (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) - (33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) - (107/1000)*(-([7 ops] + [14 ops])*sin(panda_joint6) + cos(panda_joint6)*([7 ops] + [5 ops])) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*(-cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint1)*cos(panda_joint2)*sin(panda_joint4))`
-/// - `panda_hand.Jvx[u_panda_joint3] = -(48/125)*sin(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (107/1000)*(-cos(panda_joint6)*sin(panda_joint4)*(-[5 ops] - [3 ops]) - ([13 ops] + [11 ops])*sin(panda_joint6)) + (11/125)*(-[1 ops]*[1 ops]*[9 ops] + [1 ops]*[20 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
-/// - `panda_hand.Jvx[u_panda_joint4] = (11/125)*([16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) - (107/1000)*(cos(panda_joint6)*(-[5 ops] - [11 ops]) - cos(panda_joint5)*([5 ops] - [11 ops])*sin(panda_joint6)) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[3 ops] + [5 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_hand.Jvx[u_panda_joint5] = (11/125)*cos(panda_joint6)*(-[18 ops] + [11 ops]) + (107/1000)*(-[18 ops] + [11 ops])*sin(panda_joint6)`
-/// - `panda_hand.Jvx[u_panda_joint6] = (11/125)*([1 ops]*[16 ops] - [25 ops]*[1 ops]) - (107/1000)*(-cos(panda_joint6)*([18 ops] + [11 ops]) - ([5 ops] - [11 ops])*sin(panda_joint6))`
-/// - `panda_hand.Jvx[u_panda_joint7] = 0`
+/// - `panda_hand.Jvx[u_panda_joint1] = -(33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (33/400)*(sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) + cos(panda_joint4)*([5 ops] + [3 ops])) - (11/125)*([1 ops]*[25 ops] + [16 ops]*[1 ops]) - (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + (107/1000)*(cos(panda_joint6)*([5 ops] - [11 ops]) - ([18 ops] + [11 ops])*sin(panda_joint6))`
+/// - `panda_hand.Jvx[u_panda_joint2] = (-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (107/1000)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + [3 more terms, 43 ops])*cos(panda_joint1)`
+/// - `panda_hand.Jvx[u_panda_joint3] = (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*sin(panda_joint2)*sin(panda_joint1) - cos(panda_joint2)*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 41 ops])`
+/// - `panda_hand.Jvx[u_panda_joint4] = sin(panda_joint2)*sin(panda_joint3)*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 51 ops]) - (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_hand.Jvx[u_panda_joint5] = -([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops]) + (333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_hand.Jvx[u_panda_joint6] = (-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])`
+/// - `panda_hand.Jvx[u_panda_joint7] = -(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 81 ops])`
 /// - `panda_hand.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jvx[u_panda_finger_joint2] = 0`
 /// - `panda_hand.Jvy[u_panda_joint1] = (11/125)*([1 ops]*[25 ops] + [16 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - (107/1000)*(cos(panda_joint6)*([5 ops] - [11 ops]) - ([18 ops] + [11 ops])*sin(panda_joint6)) - (33/400)*(cos(panda_joint1)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*(-[3 ops] + [5 ops]))`
-/// - `panda_hand.Jvy[u_panda_joint2] = -(33/400)*(cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1)) + (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1) - (107/1000)*(-([7 ops] + [14 ops])*sin(panda_joint6) + cos(panda_joint6)*([7 ops] + [5 ops]))`
-/// - `panda_hand.Jvy[u_panda_joint3] = (11/125)*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) - (48/125)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4) - (107/1000)*(-([11 ops] + [13 ops])*sin(panda_joint6) - cos(panda_joint6)*(-[5 ops] + [3 ops])*sin(panda_joint4)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
-/// - `panda_hand.Jvy[u_panda_joint4] = (11/125)*([1 ops]*[16 ops]*[1 ops] + [16 ops]*[1 ops]) - (33/400)*(cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([5 ops] + [3 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops]) - (107/1000)*(-([5 ops] - [11 ops])*cos(panda_joint5)*sin(panda_joint6) + cos(panda_joint6)*(-[5 ops] - [11 ops]))`
-/// - `panda_hand.Jvy[u_panda_joint5] = (11/125)*cos(panda_joint6)*(-[18 ops] + [11 ops]) + (107/1000)*(-[18 ops] + [11 ops])*sin(panda_joint6)`
-/// - `panda_hand.Jvy[u_panda_joint6] = -(107/1000)*(-cos(panda_joint6)*([18 ops] + [11 ops]) - ([5 ops] - [11 ops])*sin(panda_joint6)) + (11/125)*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_hand.Jvy[u_panda_joint7] = 0`
+/// - `panda_hand.Jvy[u_panda_joint2] = (-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (107/1000)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + [3 more terms, 43 ops])*sin(panda_joint1)`
+/// - `panda_hand.Jvy[u_panda_joint3] = -(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*cos(panda_joint1)*sin(panda_joint2) + cos(panda_joint2)*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops] + [2 more terms, 54 ops])`
+/// - `panda_hand.Jvy[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)*((11/125)*[34 ops] - ([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops]) + (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_hand.Jvy[u_panda_joint5] = -(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_hand.Jvy[u_panda_joint6] = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops]) - (-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops])`
+/// - `panda_hand.Jvy[u_panda_joint7] = (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] - (107/1000)*(-[18 ops] + [11 ops]) + [3 more terms, 43 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - ([35 ops] + [4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + [2 more terms, 54 ops])`
 /// - `panda_hand.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_hand.Jvz[u_panda_joint1] = 0`
-/// - `panda_hand.Jvz[u_panda_joint2] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*cos(panda_joint2) + (11/125)*([1 ops]*[9 ops] + [1 ops]*[16 ops]) - (33/400)*(-sin(panda_joint2)*sin(panda_joint4) - cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2)) - (107/1000)*(-([11 ops] + [5 ops])*sin(panda_joint6) + cos(panda_joint6)*([5 ops] - [3 ops])) - (79/250)*sin(panda_joint2)`
-/// - `panda_hand.Jvz[u_panda_joint3] = -(107/1000)*(-sin(panda_joint6)*([7 ops] + [5 ops]) - cos(panda_joint6)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4)) + (11/125)*([1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops]) - (48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_hand.Jvz[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (107/1000)*(-cos(panda_joint5)*([5 ops] + [3 ops])*sin(panda_joint6) + cos(panda_joint6)*([5 ops] - [3 ops])) + (11/125)*([9 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) - (33/400)*(cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2))`
-/// - `panda_hand.Jvz[u_panda_joint5] = (107/1000)*(-[11 ops] + [5 ops])*sin(panda_joint6) + (11/125)*cos(panda_joint6)*(-[11 ops] + [5 ops])`
-/// - `panda_hand.Jvz[u_panda_joint6] = (11/125)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) - (107/1000)*(-([5 ops] + [3 ops])*sin(panda_joint6) - cos(panda_joint6)*([5 ops] + [11 ops]))`
-/// - `panda_hand.Jvz[u_panda_joint7] = 0`
+/// - `panda_hand.Jvz[u_panda_joint2] = -((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (107/1000)*([18 ops] - [27 ops]) - (33/400)*([5 ops] + [11 ops]))*cos(panda_joint1) - ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] - (107/1000)*([18 ops] - [27 ops]))*sin(panda_joint1)`
+/// - `panda_hand.Jvz[u_panda_joint3] = -sin(panda_joint2)*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (79/250)*[1 ops]*[1 ops] + [2 more terms, 54 ops])*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint2)*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 41 ops])`
+/// - `panda_hand.Jvz[u_panda_joint4] = -(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 51 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((11/125)*[34 ops] - ([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops])`
+/// - `panda_hand.Jvz[u_panda_joint5] = -([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops]) + ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops])`
+/// - `panda_hand.Jvz[u_panda_joint6] = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops])`
+/// - `panda_hand.Jvz[u_panda_joint7] = -((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 81 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - ([35 ops] + [4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + [2 more terms, 54 ops])`
 /// - `panda_hand.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_hand.Jwx[u_panda_joint1] = 0`
-/// - `panda_hand.Jwx[u_panda_joint2] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[34 ops] - (282842712474619/400000000000000)*(-[27 ops] - [18 ops])) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[16 ops]*[1 ops] + [1 ops]*[9 ops]) + ((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
-/// - `panda_hand.Jwx[u_panda_joint3] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*(-(282842712474619/400000000000000)*(-[22 ops] - [14 ops]) + (1767766952966369/2500000000000000)*[31 ops]) + ((1767766952966369/2500000000000000)*[31 ops] + (282842712474619/400000000000000)*[31 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])`
-/// - `panda_hand.Jwx[u_panda_joint4] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops]*[1 ops] + [1 ops]*[9 ops]) + ((1767766952966369/2500000000000000)*[27 ops] - (282842712474619/400000000000000)*(-[22 ops] + [13 ops]))*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops])) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
-/// - `panda_hand.Jwx[u_panda_joint5] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[27 ops] - (282842712474619/400000000000000)*(-[18 ops] - [20 ops])) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_hand.Jwx[u_panda_joint6] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[9 ops]*[1 ops] - [1 ops]*[16 ops]) + ((282842712474619/400000000000000)*[27 ops] - (1767766952966369/2500000000000000)*[1 ops]*[25 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))`
-/// - `panda_hand.Jwx[u_panda_joint7] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[34 ops] - (282842712474619/400000000000000)*(-[27 ops] + [18 ops])) + ((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
+/// - `panda_hand.Jwx[u_panda_joint2] = -sin(panda_joint1)`
+/// - `panda_hand.Jwx[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_hand.Jwx[u_panda_joint4] = cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint1)`
+/// - `panda_hand.Jwx[u_panda_joint5] = cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_hand.Jwx[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_hand.Jwx[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_hand.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_hand.Jwy[u_panda_joint1] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[27 ops] - [36 ops])) + ((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_hand.Jwy[u_panda_joint2] = ((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[41 ops] + (282842712474619/400000000000000)*[41 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[20 ops]*[1 ops] + [1 ops]*[12 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[41 ops] - (282842712474619/400000000000000)*(-[33 ops] - [22 ops]))`
-/// - `panda_hand.Jwy[u_panda_joint3] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*(-[29 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[36 ops]) + ((282842712474619/400000000000000)*[36 ops] + (1767766952966369/2500000000000000)*[36 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[1 ops]*[9 ops] - [20 ops]*[1 ops])`
-/// - `panda_hand.Jwy[u_panda_joint4] = ((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*([20 ops] - [29 ops]) + (1767766952966369/2500000000000000)*[34 ops]) + ([1 ops]*[16 ops] - [1 ops]*[16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])`
-/// - `panda_hand.Jwy[u_panda_joint5] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[35 ops] - (282842712474619/400000000000000)*(-[27 ops] - [29 ops])) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint6) + ((1767766952966369/2500000000000000)*[35 ops] + (282842712474619/400000000000000)*[35 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])`
-/// - `panda_hand.Jwy[u_panda_joint6] = (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + (-(1767766952966369/2500000000000000)*[1 ops]*[34 ops] + (282842712474619/400000000000000)*[36 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[36 ops] + (282842712474619/400000000000000)*[36 ops])`
-/// - `panda_hand.Jwy[u_panda_joint7] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*([27 ops] - [36 ops]) + (1767766952966369/2500000000000000)*[42 ops])`
+/// - `panda_hand.Jwy[u_panda_joint1] = 0`
+/// - `panda_hand.Jwy[u_panda_joint2] = cos(panda_joint1)`
+/// - `panda_hand.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_hand.Jwy[u_panda_joint4] = sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)`
+/// - `panda_hand.Jwy[u_panda_joint5] = cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_hand.Jwy[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint5)`
+/// - `panda_hand.Jwy[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_hand.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_hand.Jwz[u_panda_joint1] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])^2 + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])^2 + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])^2`
-/// - `panda_hand.Jwz[u_panda_joint2] = (-[20 ops]*[1 ops] + [1 ops]*[12 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-(282842712474619/400000000000000)*(-[33 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[41 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[41 ops] + (282842712474619/400000000000000)*[41 ops])`
-/// - `panda_hand.Jwz[u_panda_joint3] = (-[20 ops]*[1 ops] - [1 ops]*[9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-(282842712474619/400000000000000)*(-[29 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[36 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[36 ops] + (1767766952966369/2500000000000000)*[36 ops])`
-/// - `panda_hand.Jwz[u_panda_joint4] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*(-(282842712474619/400000000000000)*(-[29 ops] + [20 ops]) + (1767766952966369/2500000000000000)*[34 ops]) + (-[16 ops]*[1 ops]*[1 ops] + [1 ops]*[16 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_hand.Jwz[u_panda_joint5] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[35 ops] + (282842712474619/400000000000000)*[35 ops]) + (-(282842712474619/400000000000000)*(-[29 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[35 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_hand.Jwz[u_panda_joint6] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[36 ops] - (1767766952966369/2500000000000000)*[1 ops]*[34 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[36 ops] + (282842712474619/400000000000000)*[36 ops]) + (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_hand.Jwz[u_panda_joint7] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] + [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])`
+/// - `panda_hand.Jwz[u_panda_joint1] = 1`
+/// - `panda_hand.Jwz[u_panda_joint2] = 0`
+/// - `panda_hand.Jwz[u_panda_joint3] = cos(panda_joint2)`
+/// - `panda_hand.Jwz[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_hand.Jwz[u_panda_joint5] = cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2)`
+/// - `panda_hand.Jwz[u_panda_joint6] = sin(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - sin(panda_joint2)*sin(panda_joint3)*cos(panda_joint5)`
+/// - `panda_hand.Jwz[u_panda_joint7] = sin(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
 /// - `panda_hand.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_hand.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_leftfinger.Jvx[u_panda_joint1] = -(33/400)*(cos(panda_joint4)*(-[3 ops] - [5 ops]) - sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1)) + (282842712474619/400000000000000)*panda_finger_joint1*([36 ops] - [27 ops]) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (827/5000)*(cos(panda_joint6)*(-[11 ops] - [5 ops]) - ([11 ops] + [18 ops])*sin(panda_joint6)) + [3 more terms, 68 ops]`
-/// - `panda_leftfinger.Jvx[u_panda_joint2] = (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) - (33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) - (827/5000)*(-([7 ops] + [14 ops])*sin(panda_joint6) + cos(panda_joint6)*([7 ops] + [5 ops])) + (282842712474619/400000000000000)*panda_finger_joint1*(-[22 ops] + [33 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + [3 more terms, 63 ops]`
-/// - `panda_leftfinger.Jvx[u_panda_joint3] = -(48/125)*sin(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (1767766952966369/2500000000000000)*panda_finger_joint1*(-[29 ops] - [22 ops]) + (11/125)*(-[1 ops]*[1 ops]*[9 ops] + [1 ops]*[20 ops]) - (827/5000)*(-cos(panda_joint6)*sin(panda_joint4)*(-[5 ops] - [3 ops]) - ([13 ops] + [11 ops])*sin(panda_joint6)) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + [2 more terms, 52 ops]`
-/// - `panda_leftfinger.Jvx[u_panda_joint4] = (11/125)*([16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) + (282842712474619/400000000000000)*panda_finger_joint1*([20 ops] + [29 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[3 ops] + [5 ops])*sin(panda_joint4)) - (827/5000)*(cos(panda_joint6)*(-[5 ops] - [11 ops]) - cos(panda_joint5)*([5 ops] - [11 ops])*sin(panda_joint6)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops]) + (1767766952966369/2500000000000000)*panda_finger_joint1*([20 ops] - [29 ops])`
-/// - `panda_leftfinger.Jvx[u_panda_joint5] = (827/5000)*(-[18 ops] + [11 ops])*sin(panda_joint6) + (1767766952966369/2500000000000000)*panda_finger_joint1*(-[27 ops] - [29 ops]) + (282842712474619/400000000000000)*panda_finger_joint1*([29 ops] - [27 ops]) + (11/125)*cos(panda_joint6)*(-[18 ops] + [11 ops])`
-/// - `panda_leftfinger.Jvx[u_panda_joint6] = (282842712474619/400000000000000)*panda_finger_joint1*cos(panda_joint7)*([18 ops] - [27 ops]) + (11/125)*([1 ops]*[16 ops] - [25 ops]*[1 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint1*sin(panda_joint7)*([1 ops]*[16 ops] - [25 ops]*[1 ops]) - (827/5000)*(-cos(panda_joint6)*([18 ops] + [11 ops]) - ([5 ops] - [11 ops])*sin(panda_joint6))`
-/// - `panda_leftfinger.Jvx[u_panda_joint7] = (282842712474619/400000000000000)*panda_finger_joint1*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*panda_finger_joint1*([27 ops] - [36 ops])`
+/// - `panda_leftfinger.Jvx[u_panda_joint1] = -(33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (827/5000)*(cos(panda_joint6)*([5 ops] - [11 ops]) - ([18 ops] + [11 ops])*sin(panda_joint6)) - (282842712474619/400000000000000)*panda_finger_joint1*(-[27 ops] + [36 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (33/400)*(sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) + cos(panda_joint4)*([5 ops] + [3 ops])) - [3 more terms, 99 ops]`
+/// - `panda_leftfinger.Jvx[u_panda_joint2] = (-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) + (1767766952966369/2500000000000000)*panda_finger_joint1*[34 ops] + [5 more terms, 107 ops])*cos(panda_joint1)`
+/// - `panda_leftfinger.Jvx[u_panda_joint3] = -((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (282842712474619/400000000000000)*[43 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + [4 more terms, 104 ops])*cos(panda_joint2) + sin(panda_joint2)*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] + (1767766952966369/2500000000000000)*[35 ops] + [5 more terms, 107 ops])*sin(panda_joint1)`
+/// - `panda_leftfinger.Jvx[u_panda_joint4] = -(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] + (1767766952966369/2500000000000000)*[35 ops] - (827/5000)*(-[18 ops] + [11 ops]) + [5 more terms, 89 ops]) + ((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (282842712474619/400000000000000)*[43 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + [4 more terms, 114 ops])*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_leftfinger.Jvx[u_panda_joint5] = (333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] + (1767766952966369/2500000000000000)*[35 ops] + [5 more terms, 107 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (282842712474619/400000000000000)*[43 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) + [4 more terms, 117 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_leftfinger.Jvx[u_panda_joint6] = ((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (282842712474619/400000000000000)*[43 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) + [4 more terms, 117 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] + (1767766952966369/2500000000000000)*[35 ops] + [5 more terms, 107 ops])`
+/// - `panda_leftfinger.Jvx[u_panda_joint7] = -([1 ops]*[16 ops] - [25 ops]*[1 ops])*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] + (1767766952966369/2500000000000000)*[35 ops] + [5 more terms, 107 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (282842712474619/400000000000000)*[43 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + [4 more terms, 144 ops])`
 /// - `panda_leftfinger.Jvx[u_panda_finger_joint1] = (282842712474619/400000000000000)*(-[1 ops]*[25 ops] + [34 ops]*[1 ops]) + (1767766952966369/2500000000000000)*(-[1 ops]*[34 ops] - [25 ops]*[1 ops])`
 /// - `panda_leftfinger.Jvx[u_panda_finger_joint2] = 0`
 /// - `panda_leftfinger.Jvy[u_panda_joint1] = (11/125)*([1 ops]*[25 ops] + [16 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (1767766952966369/2500000000000000)*panda_finger_joint1*(-[36 ops] - [27 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + [3 more terms, 99 ops]`
-/// - `panda_leftfinger.Jvy[u_panda_joint2] = -(33/400)*(cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1)) + (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) - (827/5000)*(-([7 ops] + [14 ops])*sin(panda_joint6) + cos(panda_joint6)*([7 ops] + [5 ops])) + (282842712474619/400000000000000)*panda_finger_joint1*([33 ops] - [22 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + [3 more terms, 56 ops]`
-/// - `panda_leftfinger.Jvy[u_panda_joint3] = (282842712474619/400000000000000)*panda_finger_joint1*(-[22 ops] + [29 ops]) + (1767766952966369/2500000000000000)*panda_finger_joint1*(-[29 ops] - [22 ops]) + (11/125)*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) - (48/125)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4) - (827/5000)*(-([11 ops] + [13 ops])*sin(panda_joint6) - cos(panda_joint6)*(-[5 ops] + [3 ops])*sin(panda_joint4)) + [2 more terms, 24 ops]`
-/// - `panda_leftfinger.Jvy[u_panda_joint4] = (282842712474619/400000000000000)*panda_finger_joint1*([29 ops] + [20 ops]) + (11/125)*([1 ops]*[16 ops]*[1 ops] + [16 ops]*[1 ops]) - (827/5000)*(-([5 ops] - [11 ops])*cos(panda_joint5)*sin(panda_joint6) + cos(panda_joint6)*(-[5 ops] - [11 ops])) - (33/400)*(cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([5 ops] + [3 ops])*sin(panda_joint4)) + (1767766952966369/2500000000000000)*panda_finger_joint1*(-[29 ops] + [20 ops]) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_leftfinger.Jvy[u_panda_joint5] = (11/125)*cos(panda_joint6)*(-[18 ops] + [11 ops]) + (282842712474619/400000000000000)*panda_finger_joint1*(-[27 ops] + [29 ops]) + (1767766952966369/2500000000000000)*panda_finger_joint1*(-[29 ops] - [27 ops]) + (827/5000)*(-[18 ops] + [11 ops])*sin(panda_joint6)`
-/// - `panda_leftfinger.Jvy[u_panda_joint6] = (11/125)*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (282842712474619/400000000000000)*panda_finger_joint1*([18 ops] - [27 ops])*cos(panda_joint7) - (827/5000)*(-cos(panda_joint6)*([18 ops] + [11 ops]) - ([5 ops] - [11 ops])*sin(panda_joint6)) - (1767766952966369/2500000000000000)*panda_finger_joint1*sin(panda_joint7)*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_leftfinger.Jvy[u_panda_joint7] = (282842712474619/400000000000000)*panda_finger_joint1*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*panda_finger_joint1*(-[36 ops] + [27 ops])`
+/// - `panda_leftfinger.Jvy[u_panda_joint2] = (-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) + (1767766952966369/2500000000000000)*panda_finger_joint1*[34 ops] + [5 more terms, 107 ops])*sin(panda_joint1)`
+/// - `panda_leftfinger.Jvy[u_panda_joint3] = ((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (1767766952966369/2500000000000000)*[43 ops] + (48/125)*[16 ops] + [4 more terms, 104 ops])*cos(panda_joint2) - cos(panda_joint1)*sin(panda_joint2)*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] + (1767766952966369/2500000000000000)*[35 ops] + [5 more terms, 107 ops])`
+/// - `panda_leftfinger.Jvy[u_panda_joint4] = -((11/125)*[34 ops] - ([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (1767766952966369/2500000000000000)*[43 ops] + [4 more terms, 117 ops])*sin(panda_joint2)*sin(panda_joint3) + (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] + (1767766952966369/2500000000000000)*[35 ops] - (827/5000)*(-[18 ops] + [11 ops]) + [5 more terms, 89 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_leftfinger.Jvy[u_panda_joint5] = -(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] + (1767766952966369/2500000000000000)*[35 ops] + [5 more terms, 107 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (1767766952966369/2500000000000000)*[43 ops] + [4 more terms, 117 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_leftfinger.Jvy[u_panda_joint6] = -((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (1767766952966369/2500000000000000)*[43 ops] + [4 more terms, 117 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] + (1767766952966369/2500000000000000)*[35 ops] + [5 more terms, 107 ops])`
+/// - `panda_leftfinger.Jvy[u_panda_joint7] = -((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (1767766952966369/2500000000000000)*[43 ops] + (48/125)*[16 ops] + [4 more terms, 144 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] + (1767766952966369/2500000000000000)*[35 ops] + [5 more terms, 107 ops])`
 /// - `panda_leftfinger.Jvy[u_panda_finger_joint1] = (1767766952966369/2500000000000000)*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + (282842712474619/400000000000000)*(-[1 ops]*[25 ops] + [1 ops]*[34 ops])`
 /// - `panda_leftfinger.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_leftfinger.Jvz[u_panda_joint1] = 0`
-/// - `panda_leftfinger.Jvz[u_panda_joint2] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (282842712474619/400000000000000)*panda_finger_joint1*(-[18 ops] + [27 ops]) - (827/5000)*(-([11 ops] + [5 ops])*sin(panda_joint6) + cos(panda_joint6)*([5 ops] - [3 ops])) - (33/400)*cos(panda_joint3)*cos(panda_joint2) + (11/125)*([1 ops]*[9 ops] + [1 ops]*[16 ops]) + [3 more terms, 51 ops]`
-/// - `panda_leftfinger.Jvz[u_panda_joint3] = (1767766952966369/2500000000000000)*panda_finger_joint1*(-[22 ops] - [14 ops]) - (827/5000)*(-sin(panda_joint6)*([7 ops] + [5 ops]) - cos(panda_joint6)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4)) + (11/125)*([1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops]) - (48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) + (33/400)*sin(panda_joint2)*sin(panda_joint3) + [2 more terms, 41 ops]`
-/// - `panda_leftfinger.Jvz[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (11/125)*([9 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) - (827/5000)*(-cos(panda_joint5)*([5 ops] + [3 ops])*sin(panda_joint6) + cos(panda_joint6)*([5 ops] - [3 ops])) - (33/400)*(cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2)) + (1767766952966369/2500000000000000)*panda_finger_joint1*(-[22 ops] + [13 ops]) + (282842712474619/400000000000000)*panda_finger_joint1*([22 ops] + [13 ops])`
-/// - `panda_leftfinger.Jvz[u_panda_joint5] = (1767766952966369/2500000000000000)*panda_finger_joint1*(-[18 ops] - [20 ops]) + (282842712474619/400000000000000)*panda_finger_joint1*(-[18 ops] + [20 ops]) + (11/125)*cos(panda_joint6)*(-[11 ops] + [5 ops]) + (827/5000)*(-[11 ops] + [5 ops])*sin(panda_joint6)`
-/// - `panda_leftfinger.Jvz[u_panda_joint6] = (282842712474619/400000000000000)*panda_finger_joint1*(-[18 ops] + [11 ops])*cos(panda_joint7) - (1767766952966369/2500000000000000)*panda_finger_joint1*sin(panda_joint7)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) - (827/5000)*(-([5 ops] + [3 ops])*sin(panda_joint6) - cos(panda_joint6)*([5 ops] + [11 ops])) + (11/125)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])`
-/// - `panda_leftfinger.Jvz[u_panda_joint7] = (1767766952966369/2500000000000000)*panda_finger_joint1*(-[27 ops] + [18 ops]) + (282842712474619/400000000000000)*panda_finger_joint1*(-[18 ops] - [27 ops])`
+/// - `panda_leftfinger.Jvz[u_panda_joint2] = -((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (282842712474619/400000000000000)*[43 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + [3 more terms, 99 ops])*sin(panda_joint1) - cos(panda_joint1)*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (1767766952966369/2500000000000000)*[43 ops] + (48/125)*[16 ops] + [3 more terms, 99 ops])`
+/// - `panda_leftfinger.Jvz[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)*((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (282842712474619/400000000000000)*[43 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + [4 more terms, 104 ops]) - ((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (1767766952966369/2500000000000000)*[43 ops] + (48/125)*[16 ops] + [4 more terms, 104 ops])*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_leftfinger.Jvz[u_panda_joint4] = -((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (282842712474619/400000000000000)*[43 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + [4 more terms, 114 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((11/125)*[34 ops] - ([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (1767766952966369/2500000000000000)*[43 ops] + [4 more terms, 117 ops])`
+/// - `panda_leftfinger.Jvz[u_panda_joint5] = ((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (282842712474619/400000000000000)*[43 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) + [4 more terms, 117 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (1767766952966369/2500000000000000)*[43 ops] + [4 more terms, 117 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_leftfinger.Jvz[u_panda_joint6] = -((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (282842712474619/400000000000000)*[43 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) + [4 more terms, 117 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + ((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (1767766952966369/2500000000000000)*[43 ops] + [4 more terms, 117 ops])*(-[1 ops]*[16 ops] + [9 ops]*[1 ops])`
+/// - `panda_leftfinger.Jvz[u_panda_joint7] = -((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (282842712474619/400000000000000)*[43 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + [4 more terms, 144 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (1767766952966369/2500000000000000)*[43 ops] + (48/125)*[16 ops] + [4 more terms, 144 ops])`
 /// - `panda_leftfinger.Jvz[u_panda_finger_joint1] = (1767766952966369/2500000000000000)*(-[1 ops]*[16 ops] - [1 ops]*[25 ops]) + (282842712474619/400000000000000)*(-[1 ops]*[16 ops] + [25 ops]*[1 ops])`
 /// - `panda_leftfinger.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_leftfinger.Jwx[u_panda_joint1] = 0`
-/// - `panda_leftfinger.Jwx[u_panda_joint2] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[34 ops] - (282842712474619/400000000000000)*(-[27 ops] - [18 ops])) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[16 ops]*[1 ops] + [1 ops]*[9 ops]) + ((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
-/// - `panda_leftfinger.Jwx[u_panda_joint3] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*(-(282842712474619/400000000000000)*(-[22 ops] - [14 ops]) + (1767766952966369/2500000000000000)*[31 ops]) + ((1767766952966369/2500000000000000)*[31 ops] + (282842712474619/400000000000000)*[31 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])`
-/// - `panda_leftfinger.Jwx[u_panda_joint4] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops]*[1 ops] + [1 ops]*[9 ops]) + ((1767766952966369/2500000000000000)*[27 ops] - (282842712474619/400000000000000)*(-[22 ops] + [13 ops]))*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops])) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
-/// - `panda_leftfinger.Jwx[u_panda_joint5] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[27 ops] - (282842712474619/400000000000000)*(-[18 ops] - [20 ops])) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_leftfinger.Jwx[u_panda_joint6] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[9 ops]*[1 ops] - [1 ops]*[16 ops]) + ((282842712474619/400000000000000)*[27 ops] - (1767766952966369/2500000000000000)*[1 ops]*[25 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))`
-/// - `panda_leftfinger.Jwx[u_panda_joint7] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[34 ops] - (282842712474619/400000000000000)*(-[27 ops] + [18 ops])) + ((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
+/// - `panda_leftfinger.Jwx[u_panda_joint2] = -sin(panda_joint1)`
+/// - `panda_leftfinger.Jwx[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_leftfinger.Jwx[u_panda_joint4] = cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint1)`
+/// - `panda_leftfinger.Jwx[u_panda_joint5] = cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_leftfinger.Jwx[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_leftfinger.Jwx[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_leftfinger.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_leftfinger.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_leftfinger.Jwy[u_panda_joint1] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[27 ops] - [36 ops])) + ((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_leftfinger.Jwy[u_panda_joint2] = ((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[41 ops] + (282842712474619/400000000000000)*[41 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[20 ops]*[1 ops] + [1 ops]*[12 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[41 ops] - (282842712474619/400000000000000)*(-[33 ops] - [22 ops]))`
-/// - `panda_leftfinger.Jwy[u_panda_joint3] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*(-[29 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[36 ops]) + ((282842712474619/400000000000000)*[36 ops] + (1767766952966369/2500000000000000)*[36 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[1 ops]*[9 ops] - [20 ops]*[1 ops])`
-/// - `panda_leftfinger.Jwy[u_panda_joint4] = ((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*([20 ops] - [29 ops]) + (1767766952966369/2500000000000000)*[34 ops]) + ([1 ops]*[16 ops] - [1 ops]*[16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])`
-/// - `panda_leftfinger.Jwy[u_panda_joint5] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[35 ops] - (282842712474619/400000000000000)*(-[27 ops] - [29 ops])) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint6) + ((1767766952966369/2500000000000000)*[35 ops] + (282842712474619/400000000000000)*[35 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])`
-/// - `panda_leftfinger.Jwy[u_panda_joint6] = (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + (-(1767766952966369/2500000000000000)*[1 ops]*[34 ops] + (282842712474619/400000000000000)*[36 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[36 ops] + (282842712474619/400000000000000)*[36 ops])`
-/// - `panda_leftfinger.Jwy[u_panda_joint7] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*([27 ops] - [36 ops]) + (1767766952966369/2500000000000000)*[42 ops])`
+/// - `panda_leftfinger.Jwy[u_panda_joint1] = 0`
+/// - `panda_leftfinger.Jwy[u_panda_joint2] = cos(panda_joint1)`
+/// - `panda_leftfinger.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_leftfinger.Jwy[u_panda_joint4] = sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)`
+/// - `panda_leftfinger.Jwy[u_panda_joint5] = cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_leftfinger.Jwy[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint5)`
+/// - `panda_leftfinger.Jwy[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_leftfinger.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_leftfinger.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_leftfinger.Jwz[u_panda_joint1] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])^2 + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])^2 + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])^2`
-/// - `panda_leftfinger.Jwz[u_panda_joint2] = (-[20 ops]*[1 ops] + [1 ops]*[12 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-(282842712474619/400000000000000)*(-[33 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[41 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[41 ops] + (282842712474619/400000000000000)*[41 ops])`
-/// - `panda_leftfinger.Jwz[u_panda_joint3] = (-[20 ops]*[1 ops] - [1 ops]*[9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-(282842712474619/400000000000000)*(-[29 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[36 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[36 ops] + (1767766952966369/2500000000000000)*[36 ops])`
-/// - `panda_leftfinger.Jwz[u_panda_joint4] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*(-(282842712474619/400000000000000)*(-[29 ops] + [20 ops]) + (1767766952966369/2500000000000000)*[34 ops]) + (-[16 ops]*[1 ops]*[1 ops] + [1 ops]*[16 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_leftfinger.Jwz[u_panda_joint5] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[35 ops] + (282842712474619/400000000000000)*[35 ops]) + (-(282842712474619/400000000000000)*(-[29 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[35 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_leftfinger.Jwz[u_panda_joint6] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[36 ops] - (1767766952966369/2500000000000000)*[1 ops]*[34 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[36 ops] + (282842712474619/400000000000000)*[36 ops]) + (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_leftfinger.Jwz[u_panda_joint7] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] + [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])`
+/// - `panda_leftfinger.Jwz[u_panda_joint1] = 1`
+/// - `panda_leftfinger.Jwz[u_panda_joint2] = 0`
+/// - `panda_leftfinger.Jwz[u_panda_joint3] = cos(panda_joint2)`
+/// - `panda_leftfinger.Jwz[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_leftfinger.Jwz[u_panda_joint5] = cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2)`
+/// - `panda_leftfinger.Jwz[u_panda_joint6] = sin(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - sin(panda_joint2)*sin(panda_joint3)*cos(panda_joint5)`
+/// - `panda_leftfinger.Jwz[u_panda_joint7] = sin(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
 /// - `panda_leftfinger.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_leftfinger.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_rightfinger.Jvx[u_panda_joint1] = -(33/400)*(cos(panda_joint4)*(-[3 ops] - [5 ops]) - sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1)) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) - (827/5000)*(cos(panda_joint6)*(-[11 ops] - [5 ops]) - ([11 ops] + [18 ops])*sin(panda_joint6)) + (48/125)*(-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) + [3 more terms, 95 ops]`
-/// - `panda_rightfinger.Jvx[u_panda_joint2] = (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) - (33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) - (282842712474619/400000000000000)*panda_finger_joint2*(-[1 ops]*[20 ops] + [1 ops]*[31 ops]) - (827/5000)*(-([7 ops] + [14 ops])*sin(panda_joint6) + cos(panda_joint6)*([7 ops] + [5 ops])) - (1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[31 ops] - [20 ops]*[1 ops]) + [3 more terms, 33 ops]`
-/// - `panda_rightfinger.Jvx[u_panda_joint3] = -(48/125)*sin(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[27 ops] - [1 ops]*[20 ops]) + (11/125)*(-[1 ops]*[1 ops]*[9 ops] + [1 ops]*[20 ops]) - (827/5000)*(-cos(panda_joint6)*sin(panda_joint4)*(-[5 ops] - [3 ops]) - ([13 ops] + [11 ops])*sin(panda_joint6)) - (282842712474619/400000000000000)*panda_finger_joint2*([1 ops]*[27 ops] - [1 ops]*[20 ops]) + [2 more terms, 24 ops]`
-/// - `panda_rightfinger.Jvx[u_panda_joint4] = (11/125)*([16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[3 ops] + [5 ops])*sin(panda_joint4)) - (827/5000)*(cos(panda_joint6)*(-[5 ops] - [11 ops]) - cos(panda_joint5)*([5 ops] - [11 ops])*sin(panda_joint6)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*([1 ops]*[1 ops]*[16 ops] - [1 ops]*[27 ops]) - (282842712474619/400000000000000)*panda_finger_joint2*([1 ops]*[1 ops]*[16 ops] + [1 ops]*[27 ops])`
-/// - `panda_rightfinger.Jvx[u_panda_joint5] = (827/5000)*(-[18 ops] + [11 ops])*sin(panda_joint6) - (1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[25 ops] - [1 ops]*[1 ops]*[25 ops]) - (282842712474619/400000000000000)*panda_finger_joint2*([1 ops]*[25 ops]*[1 ops] - [1 ops]*[25 ops]) + (11/125)*cos(panda_joint6)*(-[18 ops] + [11 ops])`
-/// - `panda_rightfinger.Jvx[u_panda_joint6] = (11/125)*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (1767766952966369/2500000000000000)*panda_finger_joint2*sin(panda_joint7)*([18 ops] - [27 ops]) - (282842712474619/400000000000000)*panda_finger_joint2*cos(panda_joint7)*([1 ops]*[16 ops] - [25 ops]*[1 ops]) - (827/5000)*(-cos(panda_joint6)*([18 ops] + [11 ops]) - ([5 ops] - [11 ops])*sin(panda_joint6))`
-/// - `panda_rightfinger.Jvx[u_panda_joint7] = -(282842712474619/400000000000000)*panda_finger_joint2*(-[1 ops]*[34 ops] - [25 ops]*[1 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*([1 ops]*[25 ops] - [34 ops]*[1 ops])`
+/// - `panda_rightfinger.Jvx[u_panda_joint1] = -(33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (827/5000)*(cos(panda_joint6)*([5 ops] - [11 ops]) - ([18 ops] + [11 ops])*sin(panda_joint6)) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (33/400)*(sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) + cos(panda_joint4)*([5 ops] + [3 ops])) + (1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) - [3 more terms, 99 ops]`
+/// - `panda_rightfinger.Jvx[u_panda_joint2] = cos(panda_joint1)*(-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (282842712474619/400000000000000)*panda_finger_joint2*(-[18 ops] + [27 ops]) + [5 more terms, 107 ops])`
+/// - `panda_rightfinger.Jvx[u_panda_joint3] = (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[34 ops] + [5 more terms, 107 ops])*sin(panda_joint2)*sin(panda_joint1) - ((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + [4 more terms, 104 ops])*cos(panda_joint2)`
+/// - `panda_rightfinger.Jvx[u_panda_joint4] = -(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[34 ops] - (827/5000)*(-[18 ops] + [11 ops]) + [5 more terms, 89 ops]) + ((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + [4 more terms, 114 ops])*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_rightfinger.Jvx[u_panda_joint5] = (333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[34 ops] + [5 more terms, 107 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + [4 more terms, 144 ops])`
+/// - `panda_rightfinger.Jvx[u_panda_joint6] = -(-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[34 ops] + [5 more terms, 107 ops]) + (-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + [4 more terms, 144 ops])`
+/// - `panda_rightfinger.Jvx[u_panda_joint7] = -(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[34 ops] + [5 more terms, 107 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + [4 more terms, 144 ops])`
 /// - `panda_rightfinger.Jvx[u_panda_finger_joint1] = 0`
-/// - `panda_rightfinger.Jvx[u_panda_finger_joint2] = -(1767766952966369/2500000000000000)*(-sin(panda_joint7)*([27 ops] + [18 ops]) - (-[18 ops] + [11 ops])*cos(panda_joint7)) - (282842712474619/400000000000000)*(-sin(panda_joint7)*(-[18 ops] + [11 ops]) + ([27 ops] + [18 ops])*cos(panda_joint7))`
+/// - `panda_rightfinger.Jvx[u_panda_finger_joint2] = -(282842712474619/400000000000000)*(-[1 ops]*[25 ops] + [34 ops]*[1 ops]) - (1767766952966369/2500000000000000)*(-[1 ops]*[34 ops] - [25 ops]*[1 ops])`
 /// - `panda_rightfinger.Jvy[u_panda_joint1] = -(282842712474619/400000000000000)*panda_finger_joint2*(-[1 ops]*[25 ops] + [34 ops]*[1 ops]) + (11/125)*([1 ops]*[25 ops] + [16 ops]*[1 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[34 ops] - [25 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + [3 more terms, 72 ops]`
-/// - `panda_rightfinger.Jvy[u_panda_joint2] = -(33/400)*(cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1)) + (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) - (827/5000)*(-([7 ops] + [14 ops])*sin(panda_joint6) + cos(panda_joint6)*([7 ops] + [5 ops])) - (282842712474619/400000000000000)*panda_finger_joint2*([31 ops]*[1 ops] - [1 ops]*[20 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + [3 more terms, 56 ops]`
-/// - `panda_rightfinger.Jvy[u_panda_joint3] = -(282842712474619/400000000000000)*panda_finger_joint2*(-[1 ops]*[20 ops] + [1 ops]*[27 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[27 ops] - [1 ops]*[20 ops]) + (11/125)*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) - (48/125)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4) - (827/5000)*(-([11 ops] + [13 ops])*sin(panda_joint6) - cos(panda_joint6)*(-[5 ops] + [3 ops])*sin(panda_joint4)) + [2 more terms, 24 ops]`
-/// - `panda_rightfinger.Jvy[u_panda_joint4] = (11/125)*([1 ops]*[16 ops]*[1 ops] + [16 ops]*[1 ops]) - (827/5000)*(-([5 ops] - [11 ops])*cos(panda_joint5)*sin(panda_joint6) + cos(panda_joint6)*(-[5 ops] - [11 ops])) - (282842712474619/400000000000000)*panda_finger_joint2*([27 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) - (33/400)*(cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([5 ops] + [3 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[27 ops] + [1 ops]*[1 ops]*[16 ops])`
-/// - `panda_rightfinger.Jvy[u_panda_joint5] = (11/125)*cos(panda_joint6)*(-[18 ops] + [11 ops]) - (282842712474619/400000000000000)*panda_finger_joint2*(-[1 ops]*[25 ops] + [1 ops]*[1 ops]*[25 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[1 ops]*[25 ops] - [1 ops]*[25 ops]) + (827/5000)*(-[18 ops] + [11 ops])*sin(panda_joint6)`
-/// - `panda_rightfinger.Jvy[u_panda_joint6] = -(282842712474619/400000000000000)*panda_finger_joint2*([1 ops]*[16 ops] - [25 ops]*[1 ops])*cos(panda_joint7) + (1767766952966369/2500000000000000)*panda_finger_joint2*sin(panda_joint7)*([18 ops] - [27 ops]) + (11/125)*([1 ops]*[16 ops] - [25 ops]*[1 ops]) - (827/5000)*(-cos(panda_joint6)*([18 ops] + [11 ops]) - ([5 ops] - [11 ops])*sin(panda_joint6))`
-/// - `panda_rightfinger.Jvy[u_panda_joint7] = -(282842712474619/400000000000000)*panda_finger_joint2*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[34 ops] + [1 ops]*[25 ops])`
+/// - `panda_rightfinger.Jvy[u_panda_joint2] = sin(panda_joint1)*(-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (282842712474619/400000000000000)*panda_finger_joint2*(-[18 ops] + [27 ops]) + [5 more terms, 107 ops])`
+/// - `panda_rightfinger.Jvy[u_panda_joint3] = -(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[34 ops] + [5 more terms, 107 ops])*cos(panda_joint1)*sin(panda_joint2) + (-(282842712474619/400000000000000)*panda_finger_joint2*[42 ops] + (11/125)*[34 ops] - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + [4 more terms, 77 ops])*cos(panda_joint2)`
+/// - `panda_rightfinger.Jvy[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)*(-(282842712474619/400000000000000)*panda_finger_joint2*[42 ops] + (11/125)*[34 ops] - ([4 ops] + [10 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + (79/250)*[3 ops] + [4 more terms, 83 ops]) + (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[34 ops] - (827/5000)*(-[18 ops] + [11 ops]) + [5 more terms, 89 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_rightfinger.Jvy[u_panda_joint5] = (-(282842712474619/400000000000000)*panda_finger_joint2*[42 ops] + (11/125)*[34 ops] - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + [4 more terms, 83 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[34 ops] + [5 more terms, 107 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_rightfinger.Jvy[u_panda_joint6] = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[34 ops] + [5 more terms, 107 ops]) - (-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*(-(282842712474619/400000000000000)*panda_finger_joint2*[42 ops] + (11/125)*[34 ops] - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + [4 more terms, 83 ops])`
+/// - `panda_rightfinger.Jvy[u_panda_joint7] = -(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-(282842712474619/400000000000000)*panda_finger_joint2*[42 ops] + (11/125)*[34 ops] - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + [4 more terms, 117 ops]) + (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] - (282842712474619/400000000000000)*panda_finger_joint2*[34 ops] + [5 more terms, 107 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
 /// - `panda_rightfinger.Jvy[u_panda_finger_joint1] = 0`
-/// - `panda_rightfinger.Jvy[u_panda_finger_joint2] = -(1767766952966369/2500000000000000)*(-sin(panda_joint7)*([27 ops] + [18 ops]) - cos(panda_joint7)*(-[18 ops] + [11 ops])) - (282842712474619/400000000000000)*(-sin(panda_joint7)*(-[18 ops] + [11 ops]) + cos(panda_joint7)*([27 ops] + [18 ops]))`
+/// - `panda_rightfinger.Jvy[u_panda_finger_joint2] = -(1767766952966369/2500000000000000)*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) - (282842712474619/400000000000000)*(-[1 ops]*[25 ops] + [1 ops]*[34 ops])`
 /// - `panda_rightfinger.Jvz[u_panda_joint1] = 0`
-/// - `panda_rightfinger.Jvz[u_panda_joint2] = -(1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[25 ops] - [1 ops]*[16 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (282842712474619/400000000000000)*panda_finger_joint2*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) - (827/5000)*(-([11 ops] + [5 ops])*sin(panda_joint6) + cos(panda_joint6)*([5 ops] - [3 ops])) - (33/400)*cos(panda_joint3)*cos(panda_joint2) + [3 more terms, 41 ops]`
-/// - `panda_rightfinger.Jvz[u_panda_joint3] = -(827/5000)*(-sin(panda_joint6)*([7 ops] + [5 ops]) - cos(panda_joint6)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4)) + (11/125)*([1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops]) - (48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) - (282842712474619/400000000000000)*panda_finger_joint2*([1 ops]*[20 ops] - [1 ops]*[12 ops]) + (33/400)*sin(panda_joint2)*sin(panda_joint3) + [2 more terms, 41 ops]`
-/// - `panda_rightfinger.Jvz[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (282842712474619/400000000000000)*panda_finger_joint2*([1 ops]*[20 ops] + [1 ops]*[1 ops]*[9 ops]) + (11/125)*([9 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) - (827/5000)*(-cos(panda_joint5)*([5 ops] + [3 ops])*sin(panda_joint6) + cos(panda_joint6)*([5 ops] - [3 ops])) - (1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[20 ops] + [1 ops]*[1 ops]*[9 ops]) - (33/400)*(cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2))`
-/// - `panda_rightfinger.Jvz[u_panda_joint5] = -(1767766952966369/2500000000000000)*panda_finger_joint2*(-[1 ops]*[16 ops] - [1 ops]*[1 ops]*[16 ops]) - (282842712474619/400000000000000)*panda_finger_joint2*(-[1 ops]*[16 ops] + [1 ops]*[1 ops]*[16 ops]) + (11/125)*cos(panda_joint6)*(-[11 ops] + [5 ops]) + (827/5000)*(-[11 ops] + [5 ops])*sin(panda_joint6)`
-/// - `panda_rightfinger.Jvz[u_panda_joint6] = (1767766952966369/2500000000000000)*panda_finger_joint2*sin(panda_joint7)*(-[18 ops] + [11 ops]) - (827/5000)*(-([5 ops] + [3 ops])*sin(panda_joint6) - cos(panda_joint6)*([5 ops] + [11 ops])) - (282842712474619/400000000000000)*panda_finger_joint2*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*cos(panda_joint7) + (11/125)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])`
-/// - `panda_rightfinger.Jvz[u_panda_joint7] = -(1767766952966369/2500000000000000)*panda_finger_joint2*(-[25 ops]*[1 ops] + [1 ops]*[16 ops]) - (282842712474619/400000000000000)*panda_finger_joint2*(-[1 ops]*[16 ops] - [1 ops]*[25 ops])`
+/// - `panda_rightfinger.Jvz[u_panda_joint2] = -cos(panda_joint1)*(-(282842712474619/400000000000000)*panda_finger_joint2*[42 ops] + (11/125)*[34 ops] - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + [3 more terms, 72 ops]) - ((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + [3 more terms, 99 ops])*sin(panda_joint1)`
+/// - `panda_rightfinger.Jvz[u_panda_joint3] = ((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + [4 more terms, 104 ops])*cos(panda_joint1)*sin(panda_joint2) - (-(282842712474619/400000000000000)*panda_finger_joint2*[42 ops] + (11/125)*[34 ops] - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + [4 more terms, 77 ops])*sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_rightfinger.Jvz[u_panda_joint4] = -((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + [4 more terms, 114 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(-(282842712474619/400000000000000)*panda_finger_joint2*[42 ops] + (11/125)*[34 ops] - ([4 ops] + [10 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + (79/250)*[3 ops] + [4 more terms, 83 ops])`
+/// - `panda_rightfinger.Jvz[u_panda_joint5] = ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + [4 more terms, 144 ops]) - ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(-(282842712474619/400000000000000)*panda_finger_joint2*[42 ops] + (11/125)*[34 ops] - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + [4 more terms, 83 ops])`
+/// - `panda_rightfinger.Jvz[u_panda_joint6] = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(-(282842712474619/400000000000000)*panda_finger_joint2*[42 ops] + (11/125)*[34 ops] - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + [4 more terms, 83 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + [4 more terms, 144 ops])`
+/// - `panda_rightfinger.Jvz[u_panda_joint7] = -((33/400)*[9 ops] - (827/5000)*([18 ops] - [27 ops]) + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + [4 more terms, 144 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-(282842712474619/400000000000000)*panda_finger_joint2*[42 ops] + (11/125)*[34 ops] - (1767766952966369/2500000000000000)*panda_finger_joint2*[42 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + [4 more terms, 117 ops])`
 /// - `panda_rightfinger.Jvz[u_panda_finger_joint1] = 0`
-/// - `panda_rightfinger.Jvz[u_panda_finger_joint2] = -(282842712474619/400000000000000)*(-sin(panda_joint7)*(-[11 ops] + [5 ops]) + ([18 ops] + [11 ops])*cos(panda_joint7)) - (1767766952966369/2500000000000000)*(-cos(panda_joint7)*(-[11 ops] + [5 ops]) - sin(panda_joint7)*([18 ops] + [11 ops]))`
+/// - `panda_rightfinger.Jvz[u_panda_finger_joint2] = -(1767766952966369/2500000000000000)*(-[1 ops]*[16 ops] - [1 ops]*[25 ops]) - (282842712474619/400000000000000)*(-[1 ops]*[16 ops] + [25 ops]*[1 ops])`
 /// - `panda_rightfinger.Jwx[u_panda_joint1] = 0`
-/// - `panda_rightfinger.Jwx[u_panda_joint2] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[34 ops] - (282842712474619/400000000000000)*(-[27 ops] - [18 ops])) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[16 ops]*[1 ops] + [1 ops]*[9 ops]) + ((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
-/// - `panda_rightfinger.Jwx[u_panda_joint3] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*(-(282842712474619/400000000000000)*(-[22 ops] - [14 ops]) + (1767766952966369/2500000000000000)*[31 ops]) + ((1767766952966369/2500000000000000)*[31 ops] + (282842712474619/400000000000000)*[31 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])`
-/// - `panda_rightfinger.Jwx[u_panda_joint4] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops]*[1 ops] + [1 ops]*[9 ops]) + ((1767766952966369/2500000000000000)*[27 ops] - (282842712474619/400000000000000)*(-[22 ops] + [13 ops]))*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops])) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
-/// - `panda_rightfinger.Jwx[u_panda_joint5] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[27 ops] - (282842712474619/400000000000000)*(-[18 ops] - [20 ops])) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_rightfinger.Jwx[u_panda_joint6] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[9 ops]*[1 ops] - [1 ops]*[16 ops]) + ((282842712474619/400000000000000)*[27 ops] - (1767766952966369/2500000000000000)*[1 ops]*[25 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))`
-/// - `panda_rightfinger.Jwx[u_panda_joint7] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[34 ops] - (282842712474619/400000000000000)*(-[27 ops] + [18 ops])) + ((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
+/// - `panda_rightfinger.Jwx[u_panda_joint2] = -sin(panda_joint1)`
+/// - `panda_rightfinger.Jwx[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_rightfinger.Jwx[u_panda_joint4] = cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint1)`
+/// - `panda_rightfinger.Jwx[u_panda_joint5] = cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_rightfinger.Jwx[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_rightfinger.Jwx[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_rightfinger.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_rightfinger.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_rightfinger.Jwy[u_panda_joint1] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[27 ops] - [36 ops])) + ((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_rightfinger.Jwy[u_panda_joint2] = ((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[41 ops] + (282842712474619/400000000000000)*[41 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[20 ops]*[1 ops] + [1 ops]*[12 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[41 ops] - (282842712474619/400000000000000)*(-[33 ops] - [22 ops]))`
-/// - `panda_rightfinger.Jwy[u_panda_joint3] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*(-[29 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[36 ops]) + ((282842712474619/400000000000000)*[36 ops] + (1767766952966369/2500000000000000)*[36 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[1 ops]*[9 ops] - [20 ops]*[1 ops])`
-/// - `panda_rightfinger.Jwy[u_panda_joint4] = ((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*([20 ops] - [29 ops]) + (1767766952966369/2500000000000000)*[34 ops]) + ([1 ops]*[16 ops] - [1 ops]*[16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])`
-/// - `panda_rightfinger.Jwy[u_panda_joint5] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[35 ops] - (282842712474619/400000000000000)*(-[27 ops] - [29 ops])) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint6) + ((1767766952966369/2500000000000000)*[35 ops] + (282842712474619/400000000000000)*[35 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])`
-/// - `panda_rightfinger.Jwy[u_panda_joint6] = (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + (-(1767766952966369/2500000000000000)*[1 ops]*[34 ops] + (282842712474619/400000000000000)*[36 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[36 ops] + (282842712474619/400000000000000)*[36 ops])`
-/// - `panda_rightfinger.Jwy[u_panda_joint7] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*([27 ops] - [36 ops]) + (1767766952966369/2500000000000000)*[42 ops])`
+/// - `panda_rightfinger.Jwy[u_panda_joint1] = 0`
+/// - `panda_rightfinger.Jwy[u_panda_joint2] = cos(panda_joint1)`
+/// - `panda_rightfinger.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_rightfinger.Jwy[u_panda_joint4] = sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)`
+/// - `panda_rightfinger.Jwy[u_panda_joint5] = cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_rightfinger.Jwy[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint5)`
+/// - `panda_rightfinger.Jwy[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_rightfinger.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_rightfinger.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_rightfinger.Jwz[u_panda_joint1] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])^2 + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])^2 + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])^2`
-/// - `panda_rightfinger.Jwz[u_panda_joint2] = (-[20 ops]*[1 ops] + [1 ops]*[12 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-(282842712474619/400000000000000)*(-[33 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[41 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[41 ops] + (282842712474619/400000000000000)*[41 ops])`
-/// - `panda_rightfinger.Jwz[u_panda_joint3] = (-[20 ops]*[1 ops] - [1 ops]*[9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-(282842712474619/400000000000000)*(-[29 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[36 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[36 ops] + (1767766952966369/2500000000000000)*[36 ops])`
-/// - `panda_rightfinger.Jwz[u_panda_joint4] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*(-(282842712474619/400000000000000)*(-[29 ops] + [20 ops]) + (1767766952966369/2500000000000000)*[34 ops]) + (-[16 ops]*[1 ops]*[1 ops] + [1 ops]*[16 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_rightfinger.Jwz[u_panda_joint5] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[35 ops] + (282842712474619/400000000000000)*[35 ops]) + (-(282842712474619/400000000000000)*(-[29 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[35 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_rightfinger.Jwz[u_panda_joint6] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[36 ops] - (1767766952966369/2500000000000000)*[1 ops]*[34 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[36 ops] + (282842712474619/400000000000000)*[36 ops]) + (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_rightfinger.Jwz[u_panda_joint7] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] + [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])`
+/// - `panda_rightfinger.Jwz[u_panda_joint1] = 1`
+/// - `panda_rightfinger.Jwz[u_panda_joint2] = 0`
+/// - `panda_rightfinger.Jwz[u_panda_joint3] = cos(panda_joint2)`
+/// - `panda_rightfinger.Jwz[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_rightfinger.Jwz[u_panda_joint5] = cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2)`
+/// - `panda_rightfinger.Jwz[u_panda_joint6] = sin(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - sin(panda_joint2)*sin(panda_joint3)*cos(panda_joint5)`
+/// - `panda_rightfinger.Jwz[u_panda_joint7] = sin(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
 /// - `panda_rightfinger.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_rightfinger.Jwz[u_panda_finger_joint2] = 0`
-/// - `panda_hand_tcp.Jvx[u_panda_joint1] = -(33/400)*(cos(panda_joint4)*(-[3 ops] - [5 ops]) - sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1)) + (11/125)*([16 ops]*[1 ops] + [1 ops]*[25 ops]) + (33/400)*(-[1 ops]*[1 ops] - [1 ops]*[1 ops]*[1 ops]) + (48/125)*(-[1 ops]*[9 ops] - [1 ops]*[1 ops]*[1 ops]) - (263/1250)*(cos(panda_joint6)*(-[11 ops] - [5 ops]) - ([11 ops] + [18 ops])*sin(panda_joint6)) - (79/250)*sin(panda_joint2)*sin(panda_joint1)`
-/// - `panda_hand_tcp.Jvx[u_panda_joint2] = (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) - (33/400)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) - (263/1250)*(-([7 ops] + [14 ops])*sin(panda_joint6) + cos(panda_joint6)*([7 ops] + [5 ops])) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*cos(panda_joint2) - (33/400)*(-cos(panda_joint4)*cos(panda_joint1)*cos(panda_joint3)*sin(panda_joint2) + cos(panda_joint1)*cos(panda_joint2)*sin(panda_joint4))`
-/// - `panda_hand_tcp.Jvx[u_panda_joint3] = -(48/125)*sin(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (263/1250)*(-cos(panda_joint6)*sin(panda_joint4)*(-[5 ops] - [3 ops]) - ([13 ops] + [11 ops])*sin(panda_joint6)) + (11/125)*(-[1 ops]*[1 ops]*[9 ops] + [1 ops]*[20 ops]) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
-/// - `panda_hand_tcp.Jvx[u_panda_joint4] = (11/125)*([16 ops]*[1 ops] + [1 ops]*[1 ops]*[16 ops]) - (263/1250)*(cos(panda_joint6)*(-[5 ops] - [11 ops]) - cos(panda_joint5)*([5 ops] - [11 ops])*sin(panda_joint6)) - (33/400)*(cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[3 ops] + [5 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_hand_tcp.Jvx[u_panda_joint5] = (11/125)*cos(panda_joint6)*(-[18 ops] + [11 ops]) + (263/1250)*(-[18 ops] + [11 ops])*sin(panda_joint6)`
-/// - `panda_hand_tcp.Jvx[u_panda_joint6] = (11/125)*([1 ops]*[16 ops] - [25 ops]*[1 ops]) - (263/1250)*(-cos(panda_joint6)*([18 ops] + [11 ops]) - ([5 ops] - [11 ops])*sin(panda_joint6))`
-/// - `panda_hand_tcp.Jvx[u_panda_joint7] = 0`
+/// - `panda_hand_tcp.Jvx[u_panda_joint1] = -(33/400)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (79/250)*sin(panda_joint2)*sin(panda_joint1) + (33/400)*(sin(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) + cos(panda_joint4)*([5 ops] + [3 ops])) - (11/125)*([1 ops]*[25 ops] + [16 ops]*[1 ops]) - (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + (263/1250)*(cos(panda_joint6)*([5 ops] - [11 ops]) - ([18 ops] + [11 ops])*sin(panda_joint6))`
+/// - `panda_hand_tcp.Jvx[u_panda_joint2] = (-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) + [3 more terms, 65 ops])*cos(panda_joint1)`
+/// - `panda_hand_tcp.Jvx[u_panda_joint3] = (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [3 more terms, 65 ops])*sin(panda_joint2)*sin(panda_joint1) - cos(panda_joint2)*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 41 ops])`
+/// - `panda_hand_tcp.Jvx[u_panda_joint4] = -(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (33/400)*[1 ops]*[1 ops] + [3 more terms, 65 ops]) + sin(panda_joint2)*sin(panda_joint3)*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 51 ops])`
+/// - `panda_hand_tcp.Jvx[u_panda_joint5] = -((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [3 more terms, 65 ops])`
+/// - `panda_hand_tcp.Jvx[u_panda_joint6] = -(-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [3 more terms, 65 ops]) + ((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jvx[u_panda_joint7] = -([1 ops]*[16 ops] - [25 ops]*[1 ops])*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [3 more terms, 65 ops]) + ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 81 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])`
 /// - `panda_hand_tcp.Jvx[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jvx[u_panda_finger_joint2] = 0`
 /// - `panda_hand_tcp.Jvy[u_panda_joint1] = (11/125)*([1 ops]*[25 ops] + [16 ops]*[1 ops]) + (79/250)*cos(panda_joint1)*sin(panda_joint2) + (33/400)*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - (263/1250)*(cos(panda_joint6)*([5 ops] - [11 ops]) - ([18 ops] + [11 ops])*sin(panda_joint6)) - (33/400)*(cos(panda_joint1)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*(-[3 ops] + [5 ops]))`
-/// - `panda_hand_tcp.Jvy[u_panda_joint2] = -(33/400)*(cos(panda_joint2)*sin(panda_joint4)*sin(panda_joint1) - cos(panda_joint4)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1)) - (263/1250)*(-([7 ops] + [14 ops])*sin(panda_joint6) + cos(panda_joint6)*([7 ops] + [5 ops])) + (11/125)*([1 ops]*[20 ops] + [12 ops]*[1 ops]) + (48/125)*([1 ops]*[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint1) + (79/250)*cos(panda_joint2)*sin(panda_joint1)`
-/// - `panda_hand_tcp.Jvy[u_panda_joint3] = -(263/1250)*(-([11 ops] + [13 ops])*sin(panda_joint6) - cos(panda_joint6)*(-[5 ops] + [3 ops])*sin(panda_joint4)) + (11/125)*([1 ops]*[20 ops] - [9 ops]*[1 ops]*[1 ops]) - (48/125)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4) + (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - (33/400)*cos(panda_joint4)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
-/// - `panda_hand_tcp.Jvy[u_panda_joint4] = (11/125)*([1 ops]*[16 ops]*[1 ops] + [16 ops]*[1 ops]) - (263/1250)*(-([5 ops] - [11 ops])*cos(panda_joint5)*sin(panda_joint6) + cos(panda_joint6)*(-[5 ops] - [11 ops])) - (33/400)*(cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([5 ops] + [3 ops])*sin(panda_joint4)) + (48/125)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[9 ops])`
-/// - `panda_hand_tcp.Jvy[u_panda_joint5] = (11/125)*cos(panda_joint6)*(-[18 ops] + [11 ops]) + (263/1250)*(-[18 ops] + [11 ops])*sin(panda_joint6)`
-/// - `panda_hand_tcp.Jvy[u_panda_joint6] = -(263/1250)*(-cos(panda_joint6)*([18 ops] + [11 ops]) - ([5 ops] - [11 ops])*sin(panda_joint6)) + (11/125)*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_hand_tcp.Jvy[u_panda_joint7] = 0`
+/// - `panda_hand_tcp.Jvy[u_panda_joint2] = (-333/1000 + 333/1000 - (33/400)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (79/250)*cos(panda_joint2) - (33/400)*cos(panda_joint3)*sin(panda_joint2) + [3 more terms, 65 ops])*sin(panda_joint1)`
+/// - `panda_hand_tcp.Jvy[u_panda_joint3] = cos(panda_joint2)*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (263/1250)*([18 ops] - [27 ops]) + [2 more terms, 23 ops]) - (333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 + [2 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [3 more terms, 65 ops])*cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_hand_tcp.Jvy[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)*((11/125)*[34 ops] - ([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops]) + (333/1000 - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (333/1000 + [2 ops] - (33/400)*[3 ops]) - (33/400)*[1 ops]*[1 ops] + [3 more terms, 65 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jvy[u_panda_joint5] = ((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - ([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [3 more terms, 65 ops])`
+/// - `panda_hand_tcp.Jvy[u_panda_joint6] = -((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(333/1000 - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops]) - (33/400)*(-[5 ops] + [3 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [3 more terms, 65 ops])`
+/// - `panda_hand_tcp.Jvy[u_panda_joint7] = -(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (263/1250)*([18 ops] - [27 ops]) + [2 more terms, 63 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(333/1000 - (33/400)*(-[5 ops] + [3 ops]) - (333/1000 - (33/400)*[9 ops] + [2 ops] - (33/400)*[3 ops] + [10 ops] + [26 ops]) + (79/250)*[1 ops] - (33/400)*[1 ops]*[1 ops] + [3 more terms, 65 ops])`
 /// - `panda_hand_tcp.Jvy[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jvy[u_panda_finger_joint2] = 0`
 /// - `panda_hand_tcp.Jvz[u_panda_joint1] = 0`
-/// - `panda_hand_tcp.Jvz[u_panda_joint2] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (33/400)*cos(panda_joint3)*cos(panda_joint2) + (11/125)*([1 ops]*[9 ops] + [1 ops]*[16 ops]) - (263/1250)*(-([11 ops] + [5 ops])*sin(panda_joint6) + cos(panda_joint6)*([5 ops] - [3 ops])) - (33/400)*(-sin(panda_joint2)*sin(panda_joint4) - cos(panda_joint4)*cos(panda_joint3)*cos(panda_joint2)) - (79/250)*sin(panda_joint2)`
-/// - `panda_hand_tcp.Jvz[u_panda_joint3] = (11/125)*([1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops]) - (48/125)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4) - (263/1250)*(-sin(panda_joint6)*([7 ops] + [5 ops]) - cos(panda_joint6)*sin(panda_joint2)*sin(panda_joint3)*sin(panda_joint4)) + (33/400)*sin(panda_joint2)*sin(panda_joint3) - (33/400)*cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint3)`
-/// - `panda_hand_tcp.Jvz[u_panda_joint4] = (48/125)*([1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) - (263/1250)*(-cos(panda_joint5)*([5 ops] + [3 ops])*sin(panda_joint6) + cos(panda_joint6)*([5 ops] - [3 ops])) + (11/125)*([9 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) - (33/400)*(cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2))`
-/// - `panda_hand_tcp.Jvz[u_panda_joint5] = (263/1250)*(-[11 ops] + [5 ops])*sin(panda_joint6) + (11/125)*cos(panda_joint6)*(-[11 ops] + [5 ops])`
-/// - `panda_hand_tcp.Jvz[u_panda_joint6] = -(263/1250)*(-([5 ops] + [3 ops])*sin(panda_joint6) - cos(panda_joint6)*([5 ops] + [11 ops])) + (11/125)*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])`
-/// - `panda_hand_tcp.Jvz[u_panda_joint7] = 0`
+/// - `panda_hand_tcp.Jvz[u_panda_joint2] = -((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] - (263/1250)*([18 ops] - [27 ops]))*sin(panda_joint1) - ((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (263/1250)*([18 ops] - [27 ops]) - (33/400)*([5 ops] + [11 ops]))*cos(panda_joint1)`
+/// - `panda_hand_tcp.Jvz[u_panda_joint3] = -sin(panda_joint2)*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (263/1250)*([18 ops] - [27 ops]) + [2 more terms, 23 ops])*sin(panda_joint1) + cos(panda_joint1)*sin(panda_joint2)*((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 41 ops])`
+/// - `panda_hand_tcp.Jvz[u_panda_joint4] = (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*((11/125)*[34 ops] - ([4 ops] + [10 ops]) + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops]) - ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 51 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jvz[u_panda_joint5] = ((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) - ((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jvz[u_panda_joint6] = ((11/125)*[34 ops] + (79/250)*[3 ops] - ([4 ops] + [10 ops] + [17 ops] - (33/400)*[16 ops]) + (33/400)*[9 ops] + (48/125)*[16 ops] + [2 more terms, 54 ops])*(-[1 ops]*[16 ops] + [9 ops]*[1 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*((33/400)*[9 ops] + (79/250)*[3 ops] - ([10 ops] + [4 ops] - (33/400)*[16 ops] + [17 ops]) - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + [2 more terms, 54 ops])`
+/// - `panda_hand_tcp.Jvz[u_panda_joint7] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*((11/125)*[34 ops] + (79/250)*[3 ops] + (33/400)*[9 ops] + (48/125)*[16 ops] - (263/1250)*([18 ops] - [27 ops]) + [2 more terms, 63 ops]) - ((33/400)*[9 ops] + (79/250)*[3 ops] - (33/400)*([5 ops] + [11 ops]) + (11/125)*[34 ops] + (48/125)*[16 ops] + [2 more terms, 81 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
 /// - `panda_hand_tcp.Jvz[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jvz[u_panda_finger_joint2] = 0`
 /// - `panda_hand_tcp.Jwx[u_panda_joint1] = 0`
-/// - `panda_hand_tcp.Jwx[u_panda_joint2] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[34 ops] - (282842712474619/400000000000000)*(-[27 ops] - [18 ops])) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[16 ops]*[1 ops] + [1 ops]*[9 ops]) + ((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
-/// - `panda_hand_tcp.Jwx[u_panda_joint3] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*(-(282842712474619/400000000000000)*(-[22 ops] - [14 ops]) + (1767766952966369/2500000000000000)*[31 ops]) + ((1767766952966369/2500000000000000)*[31 ops] + (282842712474619/400000000000000)*[31 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[12 ops] - [1 ops]*[1 ops]*[1 ops]*[1 ops])`
-/// - `panda_hand_tcp.Jwx[u_panda_joint4] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops]*[1 ops] + [1 ops]*[9 ops]) + ((1767766952966369/2500000000000000)*[27 ops] - (282842712474619/400000000000000)*(-[22 ops] + [13 ops]))*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops])) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
-/// - `panda_hand_tcp.Jwx[u_panda_joint5] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[27 ops] - (282842712474619/400000000000000)*(-[18 ops] - [20 ops])) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_hand_tcp.Jwx[u_panda_joint6] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[9 ops]*[1 ops] - [1 ops]*[16 ops]) + ((282842712474619/400000000000000)*[27 ops] - (1767766952966369/2500000000000000)*[1 ops]*[25 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[27 ops] + (1767766952966369/2500000000000000)*[27 ops])*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))`
-/// - `panda_hand_tcp.Jwx[u_panda_joint7] = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[34 ops] - (282842712474619/400000000000000)*(-[27 ops] + [18 ops])) + ((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
+/// - `panda_hand_tcp.Jwx[u_panda_joint2] = -sin(panda_joint1)`
+/// - `panda_hand_tcp.Jwx[u_panda_joint3] = cos(panda_joint1)*sin(panda_joint2)`
+/// - `panda_hand_tcp.Jwx[u_panda_joint4] = cos(panda_joint1)*sin(panda_joint3)*cos(panda_joint2) + cos(panda_joint3)*sin(panda_joint1)`
+/// - `panda_hand_tcp.Jwx[u_panda_joint5] = cos(panda_joint4)*cos(panda_joint1)*sin(panda_joint2) - (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_hand_tcp.Jwx[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_hand_tcp.Jwx[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_hand_tcp.Jwx[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jwx[u_panda_finger_joint2] = 0`
-/// - `panda_hand_tcp.Jwy[u_panda_joint1] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[27 ops] - [36 ops])) + ((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_hand_tcp.Jwy[u_panda_joint2] = ((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[41 ops] + (282842712474619/400000000000000)*[41 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[20 ops]*[1 ops] + [1 ops]*[12 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[41 ops] - (282842712474619/400000000000000)*(-[33 ops] - [22 ops]))`
-/// - `panda_hand_tcp.Jwy[u_panda_joint3] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*(-[29 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[36 ops]) + ((282842712474619/400000000000000)*[36 ops] + (1767766952966369/2500000000000000)*[36 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[1 ops]*[9 ops] - [20 ops]*[1 ops])`
-/// - `panda_hand_tcp.Jwy[u_panda_joint4] = ((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*([20 ops] - [29 ops]) + (1767766952966369/2500000000000000)*[34 ops]) + ([1 ops]*[16 ops] - [1 ops]*[16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])`
-/// - `panda_hand_tcp.Jwy[u_panda_joint5] = (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[35 ops] - (282842712474619/400000000000000)*(-[27 ops] - [29 ops])) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*sin(panda_joint6) + ((1767766952966369/2500000000000000)*[35 ops] + (282842712474619/400000000000000)*[35 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])`
-/// - `panda_hand_tcp.Jwy[u_panda_joint6] = (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + (-(1767766952966369/2500000000000000)*[1 ops]*[34 ops] + (282842712474619/400000000000000)*[36 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[36 ops] + (282842712474619/400000000000000)*[36 ops])`
-/// - `panda_hand_tcp.Jwy[u_panda_joint7] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-(282842712474619/400000000000000)*([27 ops] - [36 ops]) + (1767766952966369/2500000000000000)*[42 ops])`
+/// - `panda_hand_tcp.Jwy[u_panda_joint1] = 0`
+/// - `panda_hand_tcp.Jwy[u_panda_joint2] = cos(panda_joint1)`
+/// - `panda_hand_tcp.Jwy[u_panda_joint3] = sin(panda_joint2)*sin(panda_joint1)`
+/// - `panda_hand_tcp.Jwy[u_panda_joint4] = sin(panda_joint3)*cos(panda_joint2)*sin(panda_joint1) - cos(panda_joint1)*cos(panda_joint3)`
+/// - `panda_hand_tcp.Jwy[u_panda_joint5] = cos(panda_joint4)*sin(panda_joint2)*sin(panda_joint1) - ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*sin(panda_joint4)`
+/// - `panda_hand_tcp.Jwy[u_panda_joint6] = sin(panda_joint5)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*cos(panda_joint5)`
+/// - `panda_hand_tcp.Jwy[u_panda_joint7] = -cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*sin(panda_joint6)`
 /// - `panda_hand_tcp.Jwy[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jwy[u_panda_finger_joint2] = 0`
-/// - `panda_hand_tcp.Jwz[u_panda_joint1] = ([1 ops]*[16 ops] - [25 ops]*[1 ops])^2 + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])^2 + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])^2`
-/// - `panda_hand_tcp.Jwz[u_panda_joint2] = (-[20 ops]*[1 ops] + [1 ops]*[12 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-(282842712474619/400000000000000)*(-[33 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[41 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[41 ops] + (282842712474619/400000000000000)*[41 ops])`
-/// - `panda_hand_tcp.Jwz[u_panda_joint3] = (-[20 ops]*[1 ops] - [1 ops]*[9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-(282842712474619/400000000000000)*(-[29 ops] - [22 ops]) + (1767766952966369/2500000000000000)*[36 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[36 ops] + (1767766952966369/2500000000000000)*[36 ops])`
-/// - `panda_hand_tcp.Jwz[u_panda_joint4] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[34 ops] + (1767766952966369/2500000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*(-(282842712474619/400000000000000)*(-[29 ops] + [20 ops]) + (1767766952966369/2500000000000000)*[34 ops]) + (-[16 ops]*[1 ops]*[1 ops] + [1 ops]*[16 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_hand_tcp.Jwz[u_panda_joint5] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[35 ops] + (282842712474619/400000000000000)*[35 ops]) + (-(282842712474619/400000000000000)*(-[29 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[35 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])*sin(panda_joint6)`
-/// - `panda_hand_tcp.Jwz[u_panda_joint6] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((282842712474619/400000000000000)*[36 ops] - (1767766952966369/2500000000000000)*[1 ops]*[34 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[36 ops] + (282842712474619/400000000000000)*[36 ops]) + (-[1 ops]*[25 ops] - [16 ops]*[1 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
-/// - `panda_hand_tcp.Jwz[u_panda_joint7] = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] + [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])`
+/// - `panda_hand_tcp.Jwz[u_panda_joint1] = 1`
+/// - `panda_hand_tcp.Jwz[u_panda_joint2] = 0`
+/// - `panda_hand_tcp.Jwz[u_panda_joint3] = cos(panda_joint2)`
+/// - `panda_hand_tcp.Jwz[u_panda_joint4] = -sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_hand_tcp.Jwz[u_panda_joint5] = cos(panda_joint3)*sin(panda_joint2)*sin(panda_joint4) + cos(panda_joint4)*cos(panda_joint2)`
+/// - `panda_hand_tcp.Jwz[u_panda_joint6] = sin(panda_joint5)*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) - sin(panda_joint2)*sin(panda_joint3)*cos(panda_joint5)`
+/// - `panda_hand_tcp.Jwz[u_panda_joint7] = sin(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) - cos(panda_joint6)*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
 /// - `panda_hand_tcp.Jwz[u_panda_finger_joint1] = 0`
 /// - `panda_hand_tcp.Jwz[u_panda_finger_joint2] = 0`
 ///
@@ -3801,414 +3801,241 @@ pub fn frame_jacobian(
     let panda_finger_joint1 = q[7];
     let panda_finger_joint2 = q[8];
     let (_k0, _k1) = ::libm::sincos(panda_joint1);
-    let _k2 = _k0 * _k0;
+    let _k2 = -_k0;
     let (_k3, _k4) = ::libm::sincos(panda_joint2);
     let _k5 = _k3 * _k0;
-    let _k6 = -(_k5 * _k3);
-    let _k7 = _k4 * _k0;
-    let _k8 = _k3 * _k7;
-    let _k9 = -_k8;
-    let _k10 = _k1 * _k4;
-    let _k11 = _k4 * _k10;
-    let _k12 = _k1 * _k3;
-    let _k13 = _k12 * _k3;
-    let _k14 = _k13 * _k1;
-    let _k15 = _k5 * _k10;
-    let _k16 = -(0.316 * _k5);
-    let _k17 = 0.316 * _k10;
-    let _k18 = 0.316 * _k12;
-    let _k19 = 0.316 * _k7;
-    let _k20 = -(0.316 * _k3);
-    let (_k21, _k22) = ::libm::sincos(panda_joint3);
-    let _k23 = _k21 * _k4;
-    let _k24 = _k21 * _k7;
-    let _k25 = _k1 * _k22;
-    let _k26 = -_k24 + _k25;
-    let _k27 = _k23 * _k26;
-    let _k28 = _k1 * _k21;
-    let _k29 = _k22 * _k7;
-    let _k30 = _k28 + _k29;
-    let _k31 = _k22 * _k4;
-    let _k32 = _k3 * _k21;
-    let _k33 = _k22 * _k3;
-    let _k34 = _k33 * _k26;
-    let _k35 = _k24 - _k25;
-    let _k36 = _k32 * _k35;
-    let _k37 = -_k28 - _k29;
-    let _k38 = _k12 * _k32 * _k21;
-    let _k39 = -(_k22 * _k0) - _k21 * _k10;
-    let _k40 = _k21 * _k0;
-    let _k41 = _k22 * _k10;
-    let _k42 = _k40 - _k41;
-    let _k43 = _k32 * _k42;
-    let _k44 = _k41 - _k40;
-    let _k45 = _k39 * _k39;
-    let _k46 = _k33 * _k0;
-    let _k47 = _k32 * _k0 * _k39;
-    let _k48 = _k37 * _k39;
-    let _k49 = 0.0825 * _k37;
-    let _k50 = _k33 * _k1;
-    let _k51 = -(0.0825 * _k50);
-    let _k52 = 0.0825 * _k39;
-    let _k53 = 0.0825 * _k44;
-    let _k54 = -(0.0825 * _k46);
-    let _k55 = 0.0825 * _k26;
-    let _k56 = -(0.0825 * _k31);
-    let _k57 = 0.0825 * _k32;
-    let (_k58, _k59) = ::libm::sincos(panda_joint4);
-    let _k60 = _k58 * _k31 - _k59 * _k3;
-    let _k61 = _k59 * _k5;
-    let _k62 = _k61 - _k58 * _k30;
-    let _k63 = _k60 * _k62;
-    let _k64 = -(_k3 * _k58) - _k59 * _k31;
-    let _k65 = _k5 * _k58;
-    let _k66 = _k59 * _k30;
-    let _k67 = _k65 + _k66;
-    let _k68 = _k32 * _k59;
-    let _k69 = _k32 * _k58;
-    let _k70 = -(_k69 * _k62);
-    let _k71 = _k33 * _k59;
-    let _k72 = _k4 * _k58;
-    let _k73 = _k71 - _k72;
-    let _k74 = _k73 * _k62;
-    let _k75 = _k59 * _k4 + _k33 * _k58;
-    let _k76 = -(_k37 * _k58) - _k61;
-    let _k77 = _k76 * _k75;
-    let _k78 = -_k71 + _k72;
-    let _k79 = -_k65;
-    let _k80 = _k59 * _k37 + _k79;
-    let _k81 = _k58 * _k10 - _k59 * _k50;
-    let _k82 = _k59 * _k10 + _k50 * _k58;
-    let _k83 = _k75 * _k82;
-    let _k84 = _k58 * _k39;
-    let _k85 = -(_k75 * _k84);
-    let _k86 = _k59 * _k39;
-    let _k87 = -(_k44 * _k58) + _k12 * _k59;
-    let _k88 = _k59 * _k44;
-    let _k89 = _k12 * _k58;
-    let _k90 = -_k88 - _k89;
-    let _k91 = _k75 * _k90;
-    let _k92 = _k88 + _k89;
-    let _k93 = _k87 * _k87;
-    let _k94 = _k7 * _k58 - _k59 * _k46;
-    let _k95 = _k59 * _k7 + _k46 * _k58;
-    let _k96 = _k87 * _k95;
-    let _k97 = _k58 * _k26;
-    let _k98 = -(_k97 * _k87);
-    let _k99 = _k59 * _k26;
-    let _k100 = -_k66 + _k79;
-    let _k101 = _k100 * _k87;
-    let _k102 = 0.384 * _k76;
-    let _k103 = -(0.0825 * _k80);
-    let _k104 = _k102 + _k49 + _k16 + _k103;
-    let _k105 = 0.384 * _k82;
-    let _k106 = -(0.0825 * _k81);
-    let _k107 = _k105 + _k51 + _k106 + _k17;
-    let _k108 = -(0.384 * _k84);
-    let _k109 = -(0.0825 * _k86);
-    let _k110 = _k108 + _k109 + _k52;
-    let _k111 = 0.384 * _k90;
-    let _k112 = -(0.0825 * _k87);
-    let _k113 = _k111 + _k112;
-    let _k114 = 0.384 * _k87;
-    let _k115 = -(0.0825 * _k92);
-    let _k116 = _k114 + _k18 + _k115 + _k53;
-    let _k117 = 0.384 * _k95;
-    let _k118 = -(0.0825 * _k94);
-    let _k119 = _k117 + _k54 + _k19 + _k118;
-    let _k120 = -(0.384 * _k97);
-    let _k121 = -(0.0825 * _k99);
-    let _k122 = _k55 + _k120 + _k121;
-    let _k123 = -(0.0825 * _k62);
-    let _k124 = 0.384 * _k100;
-    let _k125 = _k123 + _k124;
-    let _k126 = -(0.0825 * _k64);
-    let _k127 = 0.384 * _k60;
-    let _k128 = _k56 + _k126 + _k127 + _k20;
-    let _k129 = -(0.0825 * _k68);
-    let _k130 = -(0.384 * _k69);
-    let _k131 = _k129 + _k57 + _k130;
-    let _k132 = 0.384 * _k73;
-    let _k133 = -(0.0825 * _k75);
-    let _k134 = _k132 + _k133;
-    let (_k135, _k136) = ::libm::sincos(panda_joint5);
-    let _k137 = _k23 * _k136 - _k135 * _k64;
-    let _k138 = _k136 * _k26 - _k135 * _k67;
-    let _k139 = _k137 * _k138;
-    let _k140 = _k135 * _k26;
-    let _k141 = _k136 * _k67;
-    let _k142 = _k140 + _k141;
-    let _k143 = _k136 * _k64 + _k135 * _k23;
-    let _k144 = _k32 * _k136;
-    let _k145 = _k33 * _k135 + _k59 * _k144;
-    let _k146 = _k32 * _k135;
-    let _k147 = _k33 * _k136 - _k59 * _k146;
-    let _k148 = _k147 * _k138;
-    let _k149 = -(_k135 * _k75 * _k138);
-    let _k150 = _k136 * _k78;
-    let _k151 = -_k146 - _k150;
-    let _k152 = _k138 * _k151;
-    let _k153 = _k144 - _k135 * _k78;
-    let _k154 = _k35 * _k136 - _k135 * _k80;
-    let _k155 = _k153 * _k154;
-    let _k156 = _k135 * _k35 + _k136 * _k80;
-    let _k157 = _k146 + _k150;
-    let _k158 = _k81 * _k136 + _k1 * _k146;
-    let _k159 = -(_k135 * _k81) + _k144 * _k1;
-    let _k160 = _k153 * _k159;
-    let _k161 = _k86 * _k136 + _k135 * _k42;
-    let _k162 = _k42 * _k136 - _k135 * _k86;
-    let _k163 = _k162 * _k153;
-    let _k164 = -(_k153 * _k135 * _k87);
-    let _k165 = _k135 * _k39;
-    let _k166 = _k136 * _k92;
-    let _k167 = -_k165 - _k166;
-    let _k168 = _k153 * _k167;
-    let _k169 = -(_k135 * _k92) + _k136 * _k39;
-    let _k170 = _k169 * _k169;
-    let _k171 = _k166 + _k165;
-    let _k172 = -(_k135 * _k94) + _k144 * _k0;
-    let _k173 = _k169 * _k172;
-    let _k174 = _k136 * _k94 + _k146 * _k0;
-    let _k175 = _k135 * _k37 + _k99 * _k136;
-    let _k176 = _k37 * _k136 - _k135 * _k99;
-    let _k177 = _k169 * _k176;
-    let _k178 = -(_k169 * _k135 * _k62);
-    let _k179 = -_k140 - _k141;
-    let _k180 = _k169 * _k179;
-    let (_k181, _k182) = ::libm::sincos(panda_joint6);
-    let _k183 = _k182 * _k143 + _k60 * _k181;
-    let _k184 = _k182 * _k142;
-    let _k185 = _k62 * _k181;
-    let _k186 = _k184 + _k185;
-    let _k187 = _k182 * _k62 - _k142 * _k181;
-    let _k188 = -(_k143 * _k181) + _k182 * _k60;
-    let _k189 = _k187 * _k188;
-    let _k190 = -(_k69 * _k181) + _k182 * _k145;
-    let _k191 = -(_k145 * _k181) - _k182 * _k69;
-    let _k192 = _k187 * _k191;
-    let _k193 = _k136 * _k181;
-    let _k194 = -(_k75 * _k193) + _k182 * _k73;
-    let _k195 = _k187 * _k194;
-    let _k196 = _k182 * _k136;
-    let _k197 = _k75 * _k196 + _k73 * _k181;
-    let _k198 = _k153 * _k181;
-    let _k199 = -(_k198 * _k187);
-    let _k200 = _k153 * _k182;
-    let _k201 = _k75 * _k181;
-    let _k202 = _k182 * _k157;
-    let _k203 = -_k201 - _k202;
-    let _k204 = _k203 * _k187;
-    let _k205 = -(_k181 * _k157) + _k182 * _k75;
-    let _k206 = _k201 + _k202;
-    let _k207 = _k76 * _k181 + _k182 * _k156;
-    let _k208 = -(_k156 * _k181) + _k182 * _k76;
-    let _k209 = _k205 * _k208;
-    let _k210 = -(_k181 * _k158) + _k182 * _k82;
-    let _k211 = _k205 * _k210;
-    let _k212 = _k181 * _k82 + _k182 * _k158;
-    let _k213 = _k182 * _k161 - _k84 * _k181;
-    let _k214 = -(_k161 * _k181) - _k182 * _k84;
-    let _k215 = _k205 * _k214;
-    let _k216 = _k90 * _k181 + _k196 * _k87;
-    let _k217 = _k182 * _k90 - _k193 * _k87;
-    let _k218 = _k217 * _k205;
-    let _k219 = _k169 * _k181;
-    let _k220 = -(_k205 * _k219);
-    let _k221 = _k169 * _k182;
-    let _k222 = _k182 * _k171;
-    let _k223 = _k87 * _k181;
-    let _k224 = -_k222 - _k223;
-    let _k225 = _k224 * _k205;
-    let _k226 = -(_k171 * _k181) + _k182 * _k87;
-    let _k227 = _k222 + _k223;
-    let _k228 = _k226 * _k226;
-    let _k229 = _k95 * _k181 + _k182 * _k174;
-    let _k230 = -(_k174 * _k181) + _k182 * _k95;
-    let _k231 = _k230 * _k226;
-    let _k232 = -(_k97 * _k181) + _k182 * _k175;
-    let _k233 = -(_k182 * _k97) - _k175 * _k181;
-    let _k234 = _k233 * _k226;
-    let _k235 = _k100 * _k181 + _k196 * _k62;
-    let _k236 = -(_k193 * _k62) + _k182 * _k100;
-    let _k237 = _k236 * _k226;
-    let _k238 = _k138 * _k181;
-    let _k239 = -(_k238 * _k226);
-    let _k240 = _k182 * _k138;
-    let _k241 = -_k184 - _k185;
-    let _k242 = _k241 * _k226;
-    let _k243 = 0.088 * _k207;
-    let _k244 = 0.088 * _k212;
-    let _k245 = 0.088 * _k213;
-    let _k246 = 0.088 * _k216;
-    let _k247 = 0.088 * _k221;
-    let _k248 = 0.088 * _k226;
-    let _k249 = 0.088 * _k227;
-    let _k250 = 0.088 * _k229;
-    let _k251 = 0.088 * _k232;
-    let _k252 = 0.088 * _k235;
-    let _k253 = 0.088 * _k240;
-    let _k254 = 0.088 * _k187;
-    let _k255 = 0.088 * _k183;
-    let _k256 = 0.088 * _k190;
-    let _k257 = 0.088 * _k197;
-    let _k258 = 0.088 * _k200;
-    let _k259 = 0.088 * _k205;
-    let (_k260, _k261) = ::libm::sincos(panda_joint7);
-    let _k262 = _k186 * _k261;
-    let _k263 = _k260 * _k138;
-    let _k264 = _k262 - _k263;
-    let _k265 = _k183 * _k261 - _k260 * _k137;
-    let _k266 = -(_k260 * _k186) - _k261 * _k138;
-    let _k267 = -(_k137 * _k261) - _k260 * _k183;
-    let _k268 = _k264 * _k265 + _k266 * _k267 + _k189;
-    let _k269 = -(_k260 * _k190) - _k147 * _k261;
-    let _k270 = -(_k260 * _k147) + _k261 * _k190;
-    let _k271 = _k266 * _k269 + _k270 * _k264 + _k192;
-    let _k272 = _k135 * _k260;
-    let _k273 = _k272 * _k75 + _k197 * _k261;
-    let _k274 = _k135 * _k261;
-    let _k275 = _k75 * _k274 - _k260 * _k197;
-    let _k276 = _k195 + _k273 * _k264 + _k266 * _k275;
-    let _k277 = -(_k260 * _k151) + _k261 * _k200;
-    let _k278 = -(_k260 * _k200) - _k261 * _k151;
-    let _k279 = _k199 + _k264 * _k277 + _k266 * _k278;
-    let _k280 = _k260 * _k205;
-    let _k281 = _k205 * _k261;
-    let _k282 = _k204 - _k266 * _k280 + _k264 * _k281;
-    let _k283 = -(_k153 * _k261) - _k206 * _k260;
-    let _k284 = _k153 * _k260;
-    let _k285 = _k206 * _k261;
-    let _k286 = _k284 - _k285;
-    let _k287 = _k264 * _k283 + _k266 * _k286;
-    let _k288 = -(_k260 * _k207) - _k261 * _k154;
-    let _k289 = _k285 - _k284;
-    let _k290 = _k261 * _k207 - _k260 * _k154;
-    let _k291 = _k288 * _k283 + _k289 * _k290 + _k209;
-    let _k292 = -(_k159 * _k261) - _k260 * _k212;
-    let _k293 = -(_k159 * _k260) + _k261 * _k212;
-    let _k294 = _k292 * _k283 + _k211 + _k293 * _k289;
-    let _k295 = -(_k260 * _k213) - _k162 * _k261;
-    let _k296 = -(_k162 * _k260) + _k261 * _k213;
-    let _k297 = _k215 + _k283 * _k295 + _k296 * _k289;
-    let _k298 = _k261 * _k216 + _k272 * _k87;
-    let _k299 = -(_k260 * _k216) + _k274 * _k87;
-    let _k300 = _k298 * _k289 + _k218 + _k299 * _k283;
-    let _k301 = -(_k221 * _k260) - _k167 * _k261;
-    let _k302 = -(_k260 * _k167) + _k221 * _k261;
-    let _k303 = _k220 + _k283 * _k301 + _k302 * _k289;
-    let _k304 = _k261 * _k226;
-    let _k305 = _k260 * _k226;
-    let _k306 = _k289 * _k304 - _k305 * _k283 + _k225;
-    let _k307 = -(_k169 * _k261) - _k260 * _k227;
-    let _k308 = _k169 * _k260;
-    let _k309 = _k227 * _k261;
-    let _k310 = _k308 - _k309;
-    let _k311 = _k289 * _k307 + _k310 * _k283;
-    let _k312 = _k309 - _k308;
-    let _k313 = _k228 + _k312 * _k312 + _k307 * _k307;
-    let _k314 = -(_k172 * _k260) + _k229 * _k261;
-    let _k315 = -(_k172 * _k261) - _k260 * _k229;
-    let _k316 = _k314 * _k312 + _k315 * _k307 + _k231;
-    let _k317 = -(_k260 * _k176) + _k261 * _k232;
-    let _k318 = -(_k260 * _k232) - _k176 * _k261;
-    let _k319 = _k317 * _k312 + _k318 * _k307 + _k234;
-    let _k320 = _k274 * _k62 - _k260 * _k235;
-    let _k321 = _k261 * _k235 + _k272 * _k62;
-    let _k322 = _k320 * _k307 + _k312 * _k321 + _k237;
-    let _k323 = -(_k261 * _k179) - _k260 * _k240;
-    let _k324 = -(_k260 * _k179) + _k261 * _k240;
-    let _k325 = _k323 * _k307 + _k239 + _k324 * _k312;
-    let _k326 = _k260 * _k187;
-    let _k327 = _k187 * _k261;
-    let _k328 = -(_k326 * _k307) + _k242 + _k327 * _k312;
-    let _k329 = -_k262 + _k263;
-    let _k330 = _k266 * _k312 + _k329 * _k307;
-    let _k331 = _k102 - 0.107 * _k208 + _k49 + _k243 + _k16 + _k103;
-    let _k332 = _k105 - 0.107 * _k210 + _k51 + _k106 + _k244 + _k17;
-    let _k333 = _k245 + _k108 + _k109 - 0.107 * _k214 + _k52;
-    let _k334 = _k111 + _k246 + _k112 - 0.107 * _k217;
-    let _k335 = 0.107 * _k219 + _k247;
-    let _k336 = _k248 - 0.107 * _k224;
-    let _k337 = _k114 + _k18 + _k249 + _k115 - 0.107 * _k226 + _k53;
-    let _k338 = _k117 + _k54 + _k250 - 0.107 * _k230 + _k19 + _k118;
-    let _k339 = _k55 + _k120 + _k121 + _k251 - 0.107 * _k233;
-    let _k340 = _k123 - 0.107 * _k236 + _k252 + _k124;
-    let _k341 = _k253 + 0.107 * _k238;
-    let _k342 = _k254 - 0.107 * _k241;
-    let _k343 = -(0.107 * _k188) + _k56 + _k126 + _k127 + _k20 + _k255;
-    let _k344 = -(0.107 * _k191) + _k129 + _k256 + _k57 + _k130;
-    let _k345 = _k132 + _k257 + _k133 - 0.107 * _k194;
-    let _k346 = _k258 + 0.107 * _k198;
-    let _k347 = -(0.107 * _k203) + _k259;
-    let _k348 = 0.7071067811865476 * _k264 - 0.7071067811865475 * _k266;
-    let _k349 = 0.7071067811865476 * _k266;
-    let _k350 = 0.7071067811865475 * _k264 + _k349;
-    let _k351 = (0.7071067811865476 * _k265 - 0.7071067811865475 * _k267) * _k348 + _k189
-        + _k350 * (0.7071067811865475 * _k265 + 0.7071067811865476 * _k267);
-    let _k352 = _k350 * (0.7071067811865476 * _k269 + 0.7071067811865475 * _k270) + _k192
-        + (0.7071067811865476 * _k270 - 0.7071067811865475 * _k269) * _k348;
-    let _k353 = _k195 + _k350 * (0.7071067811865475 * _k273 + 0.7071067811865476 * _k275)
-        + (-(0.7071067811865475 * _k275) + 0.7071067811865476 * _k273) * _k348;
-    let _k354 = _k199 + _k350 * (0.7071067811865475 * _k277 + 0.7071067811865476 * _k278)
-        + (0.7071067811865476 * _k277 - 0.7071067811865475 * _k278) * _k348;
-    let _k355 = _k204 + _k350 * (0.7071067811865475 * _k281 - 0.7071067811865476 * _k280)
-        + (0.7071067811865476 * _k281 + 0.7071067811865475 * _k280) * _k348;
-    let _k356 = 0.7071067811865476 * _k283;
-    let _k357 = (_k356 - 0.7071067811865475 * _k286) * _k348
-        + _k350 * (0.7071067811865475 * _k283 + 0.7071067811865476 * _k286);
-    let _k358 = 0.7071067811865475 * _k289 + _k356;
-    let _k359 = -(0.7071067811865475 * _k283) + 0.7071067811865476 * _k289;
-    let _k360 = (0.7071067811865476 * _k288 + 0.7071067811865475 * _k290) * _k358 + _k209
-        + _k359 * (0.7071067811865476 * _k290 - 0.7071067811865475 * _k288);
-    let _k361 = _k359 * (-(0.7071067811865475 * _k292) + 0.7071067811865476 * _k293)
-        + (0.7071067811865476 * _k292 + 0.7071067811865475 * _k293) * _k358 + _k211;
-    let _k362 = (0.7071067811865476 * _k295 + 0.7071067811865475 * _k296) * _k358 + _k215
-        + (-(0.7071067811865475 * _k295) + 0.7071067811865476 * _k296) * _k359;
-    let _k363 = _k358 * (0.7071067811865476 * _k299 + 0.7071067811865475 * _k298)
-        + (-(0.7071067811865475 * _k299) + 0.7071067811865476 * _k298) * _k359 + _k218;
-    let _k364 = _k359 * (0.7071067811865476 * _k302 - 0.7071067811865475 * _k301) + _k220
-        + (0.7071067811865476 * _k301 + 0.7071067811865475 * _k302) * _k358;
-    let _k365 = _k359 * (0.7071067811865476 * _k304 + 0.7071067811865475 * _k305) + _k225
-        + (0.7071067811865475 * _k304 - 0.7071067811865476 * _k305) * _k358;
-    let _k366 = 0.7071067811865476 * _k307;
-    let _k367 = (0.7071067811865476 * _k310 + 0.7071067811865475 * _k307) * _k358
-        + _k359 * (_k366 - 0.7071067811865475 * _k310);
-    let _k368 = -(0.7071067811865475 * _k307) + 0.7071067811865476 * _k312;
-    let _k369 = _k366 + 0.7071067811865475 * _k312;
-    let _k370 = _k368 * _k368 + _k228 + _k369 * _k369;
-    let _k371 = (0.7071067811865476 * _k315 + 0.7071067811865475 * _k314) * _k369
-        + (-(0.7071067811865475 * _k315) + 0.7071067811865476 * _k314) * _k368 + _k231;
-    let _k372 = (0.7071067811865476 * _k318 + 0.7071067811865475 * _k317) * _k369 + _k234
-        + _k368 * (-(0.7071067811865475 * _k318) + 0.7071067811865476 * _k317);
-    let _k373 = (0.7071067811865475 * _k321 + 0.7071067811865476 * _k320) * _k369
-        + _k368 * (-(0.7071067811865475 * _k320) + 0.7071067811865476 * _k321) + _k237;
-    let _k374 = _k239
-        + _k368 * (-(0.7071067811865475 * _k323) + 0.7071067811865476 * _k324)
-        + (0.7071067811865476 * _k323 + 0.7071067811865475 * _k324) * _k369;
-    let _k375 = _k369 * (0.7071067811865475 * _k327 - 0.7071067811865476 * _k326)
-        + _k368 * (0.7071067811865475 * _k326 + 0.7071067811865476 * _k327) + _k242;
-    let _k376 = (_k349 - 0.7071067811865475 * _k329) * _k368
-        + (0.7071067811865476 * _k329 + 0.7071067811865475 * _k266) * _k369;
-    let _k377 = -(0.1654 * _k208);
-    let _k378 = -(0.1654 * _k210);
-    let _k379 = -(0.1654 * _k214);
-    let _k380 = -(0.1654 * _k217);
-    let _k381 = 0.1654 * _k219;
-    let _k382 = -(0.1654 * _k224);
-    let _k383 = panda_finger_joint1 * _k307;
-    let _k384 = -(0.1654 * _k226);
-    let _k385 = -(0.1654 * _k230);
-    let _k386 = -(0.1654 * _k233);
-    let _k387 = -(0.1654 * _k236);
-    let _k388 = 0.1654 * _k238;
-    let _k389 = -(0.1654 * _k241);
-    let _k390 = -(0.1654 * _k188);
-    let _k391 = -(0.1654 * _k191);
-    let _k392 = -(0.1654 * _k194);
-    let _k393 = 0.1654 * _k198;
-    let _k394 = -(0.1654 * _k203);
-    let _k395 = panda_finger_joint2 * _k307;
+    let _k6 = -(0.316 * _k5);
+    let _k7 = 0.316 * _k4;
+    let _k8 = -0.333 + 0.333 + _k7;
+    let _k9 = 0.316 * _k5;
+    let _k10 = _k9 + _k6;
+    let _k11 = -(0.333 + _k7);
+    let _k12 = 0.333 + _k11 + _k7;
+    let _k13 = _k1 * _k3;
+    let _k14 = 0.316 * _k13;
+    let _k15 = -(0.316 * _k13);
+    let _k16 = _k14 + _k15;
+    let (_k17, _k18) = ::libm::sincos(panda_joint3);
+    let _k19 = _k18 * _k4;
+    let _k20 = _k1 * _k17;
+    let _k21 = _k0 * _k19 + _k20;
+    let _k22 = 0.0825 * _k21;
+    let _k23 = _k22 + _k9;
+    let _k24 = -_k23;
+    let _k25 = _k18 * _k3;
+    let _k26 = -(0.0825 * _k25);
+    let _k27 = -0.333 + 0.333 + _k7 + _k26;
+    let _k28 = 0.333 + _k11 + _k7 + _k26;
+    let _k29 = _k22 + _k9 + _k6;
+    let _k30 = _k3 * _k17;
+    let _k31 = _k22 + _k24 + _k9;
+    let _k32 = _k17 * _k0;
+    let _k33 = -(_k4 * _k32) + _k1 * _k18;
+    let _k34 = -(0.333 + _k7 + _k26);
+    let _k35 = 0.333 + _k7 + _k34 + _k26;
+    let _k36 = -_k32 + _k1 * _k19;
+    let _k37 = 0.0825 * _k36;
+    let _k38 = _k14 + _k37;
+    let _k39 = _k14 + _k15 + _k37;
+    let _k40 = -(_k18 * _k0) - _k4 * _k20;
+    let _k41 = -_k38;
+    let _k42 = _k14 + _k41 + _k37;
+    let _k43 = -_k40;
+    let _k44 = -_k33;
+    let _k45 = -_k30;
+    let (_k46, _k47) = ::libm::sincos(panda_joint4);
+    let _k48 = _k5 * _k46 + _k47 * _k21;
+    let _k49 = -(0.0825 * _k48);
+    let _k50 = -(_k21 * _k46) + _k47 * _k5;
+    let _k51 = 0.384 * _k50;
+    let _k52 = _k49 + _k22 + _k9 + _k51;
+    let _k53 = -_k52;
+    let _k54 = -(_k25 * _k47) + _k4 * _k46;
+    let _k55 = -(0.0825 * _k54);
+    let _k56 = _k47 * _k4 + _k25 * _k46;
+    let _k57 = 0.384 * _k56;
+    let _k58 = -0.333 + 0.333 + _k55 + _k57 + _k7 + _k26;
+    let _k59 = _k1 * _k58;
+    let _k60 = 0.333 + _k55 + _k57 + _k11 + _k7 + _k26;
+    let _k61 = _k49 + _k22 + _k9 + _k51 + _k6;
+    let _k62 = _k5 * _k60 - _k4 * _k61;
+    let _k63 = 0.333 + _k55 + _k57 + _k7 + _k34 + _k26;
+    let _k64 = _k49 + _k22 + _k24 + _k9 + _k51;
+    let _k65 = -(_k33 * _k63) + _k30 * _k64;
+    let _k66 = _k49 + _k53 + _k22 + _k9 + _k51;
+    let _k67 = -(0.333 + _k55 + _k57 + _k7 + _k26);
+    let _k68 = 0.333 + _k55 + _k57 + _k7 + _k67 + _k26;
+    let _k69 = -(_k56 * _k66) + _k68 * _k50;
+    let _k70 = _k47 * _k36 + _k13 * _k46;
+    let _k71 = -(0.0825 * _k70);
+    let _k72 = -(_k36 * _k46) + _k13 * _k47;
+    let _k73 = 0.384 * _k72;
+    let _k74 = _k71 + _k73 + _k14 + _k37;
+    let _k75 = _k0 * _k58;
+    let _k76 = _k71 + _k73 + _k14 + _k15 + _k37;
+    let _k77 = _k76 * _k4 - _k13 * _k60;
+    let _k78 = _k71 + _k73 + _k14 + _k41 + _k37;
+    let _k79 = -(_k30 * _k78) + _k40 * _k63;
+    let _k80 = -_k74;
+    let _k81 = _k71 + _k73 + _k14 + _k37 + _k80;
+    let _k82 = -(_k72 * _k68) + _k56 * _k81;
+    let _k83 = -(_k52 * _k0) - _k74 * _k1;
+    let _k84 = _k13 * _k61 - _k76 * _k5;
+    let _k85 = _k33 * _k78 - _k40 * _k64;
+    let _k86 = -(_k50 * _k81) + _k72 * _k66;
+    let (_k87, _k88) = ::libm::sincos(panda_joint5);
+    let _k89 = _k30 * _k88 - _k87 * _k54;
+    let _k90 = -(_k87 * _k48) + _k33 * _k88;
+    let _k91 = _k40 * _k88 - _k87 * _k70;
+    let _k92 = -_k91;
+    let _k93 = -_k90;
+    let _k94 = -_k89;
+    let (_k95, _k96) = ::libm::sincos(panda_joint6);
+    let _k97 = _k87 * _k33 + _k48 * _k88;
+    let _k98 = _k95 * _k50 + _k96 * _k97;
+    let _k99 = 0.088 * _k98;
+    let _k100 = _k49 + _k22 + _k99 + _k9 + _k51;
+    let _k101 = -_k100;
+    let _k102 = _k30 * _k87 + _k88 * _k54;
+    let _k103 = _k56 * _k95 + _k96 * _k102;
+    let _k104 = 0.088 * _k103;
+    let _k105 = -0.333 + 0.333 + _k55 + _k57 + _k7 + _k26 + _k104;
+    let _k106 = _k49 + _k22 + _k99 + _k9 + _k51 + _k6;
+    let _k107 = 0.333 + _k55 + _k57 + _k11 + _k7 + _k26 + _k104;
+    let _k108 = 0.333 + _k55 + _k57 + _k7 + _k34 + _k26 + _k104;
+    let _k109 = _k49 + _k22 + _k24 + _k99 + _k9 + _k51;
+    let _k110 = 0.333 + _k55 + _k57 + _k7 + _k67 + _k26 + _k104;
+    let _k111 = _k49 + _k53 + _k22 + _k99 + _k9 + _k51;
+    let _k112 = -(0.333 + _k55 + _k57 + _k7 + _k26 + _k104);
+    let _k113 = 0.333 + _k55 + _k57 + _k7 + _k26 + _k104 + _k112;
+    let _k114 = -(_k97 * _k95) + _k96 * _k50;
+    let _k115 = -(_k95 * _k102) + _k96 * _k56;
+    let _k116 = _k49 + _k22 + _k99 + _k9 + _k51 + _k101;
+    let _k117 = _k87 * _k40 + _k70 * _k88;
+    let _k118 = _k96 * _k117 + _k72 * _k95;
+    let _k119 = 0.088 * _k118;
+    let _k120 = _k71 + _k73 + _k14 + _k119 + _k37;
+    let _k121 = _k71 + _k73 + _k14 + _k119 + _k15 + _k37;
+    let _k122 = _k71 + _k73 + _k14 + _k41 + _k119 + _k37;
+    let _k123 = _k71 + _k73 + _k14 + _k119 + _k37 + _k80;
+    let _k124 = -(_k117 * _k95) + _k96 * _k72;
+    let _k125 = -_k120;
+    let _k126 = _k71 + _k125 + _k73 + _k14 + _k119 + _k37;
+    let _k127 = -_k124;
+    let _k128 = -_k114;
+    let _k129 = -_k115;
+    let _k130 = -(0.107 * _k114);
+    let _k131 = _k49 + _k22 + _k130 + _k99 + _k9 + _k51;
+    let _k132 = -_k131;
+    let _k133 = -(0.107 * _k115);
+    let _k134 = -0.333 + 0.333 + _k133 + _k55 + _k57 + _k7 + _k26 + _k104;
+    let _k135 = _k1 * _k134;
+    let _k136 = _k49 + _k22 + _k130 + _k99 + _k9 + _k51 + _k6;
+    let _k137 = 0.333 + _k133 + _k55 + _k57 + _k11 + _k7 + _k26 + _k104;
+    let _k138 = -(_k136 * _k4) + _k5 * _k137;
+    let _k139 = _k49 + _k22 + _k130 + _k24 + _k99 + _k9 + _k51;
+    let _k140 = 0.333 + _k133 + _k55 + _k57 + _k7 + _k34 + _k26 + _k104;
+    let _k141 = _k30 * _k139 - _k140 * _k33;
+    let _k142 = _k49 + _k53 + _k22 + _k130 + _k99 + _k9 + _k51;
+    let _k143 = 0.333 + _k133 + _k55 + _k57 + _k7 + _k67 + _k26 + _k104;
+    let _k144 = -(_k142 * _k56) + _k143 * _k50;
+    let _k145 = -(_k90 * _k143) + _k89 * _k142;
+    let _k146 = _k49 + _k22 + _k130 + _k99 + _k9 + _k51 + _k101;
+    let _k147 = 0.333 + _k133 + _k55 + _k57 + _k7 + _k26 + _k104 + _k112;
+    let _k148 = _k115 * _k146 - _k147 * _k114;
+    let _k149 = -(0.107 * _k124);
+    let _k150 = _k71 + _k73 + _k14 + _k119 + _k149 + _k37;
+    let _k151 = _k0 * _k134;
+    let _k152 = _k71 + _k73 + _k14 + _k119 + _k149 + _k15 + _k37;
+    let _k153 = _k152 * _k4 - _k13 * _k137;
+    let _k154 = _k71 + _k73 + _k14 + _k41 + _k119 + _k149 + _k37;
+    let _k155 = _k140 * _k40 - _k30 * _k154;
+    let _k156 = _k71 + _k73 + _k14 + _k119 + _k149 + _k37 + _k80;
+    let _k157 = _k156 * _k56 - _k72 * _k143;
+    let _k158 = -(_k89 * _k156) + _k143 * _k91;
+    let _k159 = _k71 + _k125 + _k73 + _k14 + _k119 + _k149 + _k37;
+    let _k160 = _k124 * _k147 - _k115 * _k159;
+    let _k161 = -(_k0 * _k131) - _k1 * _k150;
+    let _k162 = _k13 * _k136 - _k5 * _k152;
+    let _k163 = _k154 * _k33 - _k139 * _k40;
+    let _k164 = -(_k156 * _k50) + _k72 * _k142;
+    let _k165 = _k156 * _k90 - _k142 * _k91;
+    let _k166 = -(_k124 * _k146) + _k114 * _k159;
+    let (_k167, _k168) = ::libm::sincos(panda_joint7);
+    let _k169 = -(_k90 * _k168) - _k98 * _k167;
+    let _k170 = 0.7071067811865476 * panda_finger_joint1 * _k169;
+    let _k171 = -(0.1654 * _k114);
+    let _k172 = -(_k167 * _k90) + _k98 * _k168;
+    let _k173 = 0.7071067811865475 * panda_finger_joint1 * _k172;
+    let _k174 = _k49 + _k170 + _k22 + _k99 + _k9 + _k51 + _k171 + _k173;
+    let _k175 = _k103 * _k168 - _k89 * _k167;
+    let _k176 = 0.7071067811865475 * panda_finger_joint1 * _k175;
+    let _k177 = -(0.1654 * _k115);
+    let _k178 = -(_k89 * _k168) - _k103 * _k167;
+    let _k179 = 0.7071067811865476 * panda_finger_joint1 * _k178;
+    let _k180 = -0.333 + 0.333 + _k55 + _k57 + _k176 + _k7 + _k177 + _k26 + _k104
+        + _k179;
+    let _k181 = 0.333 + _k55 + _k57 + _k176 + _k11 + _k7 + _k177 + _k26 + _k104 + _k179;
+    let _k182 = _k49 + _k170 + _k22 + _k99 + _k9 + _k51 + _k171 + _k173 + _k6;
+    let _k183 = _k49 + _k170 + _k22 + _k24 + _k99 + _k9 + _k51 + _k171 + _k173;
+    let _k184 = 0.333 + _k55 + _k57 + _k176 + _k7 + _k34 + _k177 + _k26 + _k104 + _k179;
+    let _k185 = _k49 + _k53 + _k170 + _k22 + _k99 + _k9 + _k51 + _k171 + _k173;
+    let _k186 = 0.333 + _k55 + _k57 + _k176 + _k7 + _k67 + _k177 + _k26 + _k104 + _k179;
+    let _k187 = _k49 + _k170 + _k22 + _k99 + _k9 + _k51 + _k101 + _k171 + _k173;
+    let _k188 = 0.333 + _k55 + _k57 + _k176 + _k7 + _k177 + _k26 + _k104 + _k112 + _k179;
+    let _k189 = _k118 * _k168 - _k167 * _k91;
+    let _k190 = -(_k167 * _k118) - _k168 * _k91;
+    let _k191 = 0.7071067811865475 * _k189 + 0.7071067811865476 * _k190;
+    let _k192 = 0.7071067811865476 * panda_finger_joint1 * _k190;
+    let _k193 = 0.7071067811865475 * panda_finger_joint1 * _k189;
+    let _k194 = -(0.1654 * _k124);
+    let _k195 = _k192 + _k71 + _k73 + _k14 + _k119 + _k193 + _k194 + _k37;
+    let _k196 = _k192 + _k71 + _k73 + _k14 + _k119 + _k193 + _k15 + _k194 + _k37;
+    let _k197 = _k192 + _k71 + _k73 + _k14 + _k41 + _k119 + _k193 + _k194 + _k37;
+    let _k198 = _k192 + _k71 + _k73 + _k14 + _k119 + _k193 + _k194 + _k37 + _k80;
+    let _k199 = _k192 + _k71 + _k125 + _k73 + _k14 + _k119 + _k193 + _k194 + _k37;
+    let _k200 = 0.7071067811865476 * _k169 + 0.7071067811865475 * _k172;
+    let _k201 = 0.7071067811865475 * _k175 + 0.7071067811865476 * _k178;
+    let _k202 = -(0.7071067811865475 * panda_finger_joint2 * _k172);
+    let _k203 = -(0.7071067811865476 * panda_finger_joint2 * _k169);
+    let _k204 = _k202 + _k49 + _k22 + _k99 + _k9 + _k51 + _k203 + _k171;
+    let _k205 = -(0.7071067811865476 * panda_finger_joint2 * _k178);
+    let _k206 = -(0.7071067811865475 * panda_finger_joint2 * _k175);
+    let _k207 = -0.333 + 0.333 + _k55 + _k205 + _k57 + _k7 + _k206 + _k177 + _k26
+        + _k104;
+    let _k208 = 0.333 + _k55 + _k205 + _k57 + _k11 + _k7 + _k206 + _k177 + _k26 + _k104;
+    let _k209 = _k202 + _k49 + _k22 + _k99 + _k9 + _k51 + _k203 + _k171 + _k6;
+    let _k210 = 0.333 + _k55 + _k205 + _k57 + _k7 + _k206 + _k34 + _k177 + _k26 + _k104;
+    let _k211 = _k202 + _k49 + _k22 + _k24 + _k99 + _k9 + _k51 + _k203 + _k171;
+    let _k212 = 0.333 + _k55 + _k205 + _k57 + _k7 + _k67 + _k206 + _k177 + _k26 + _k104;
+    let _k213 = _k202 + _k49 + _k53 + _k22 + _k99 + _k9 + _k51 + _k203 + _k171;
+    let _k214 = _k202 + _k49 + _k22 + _k99 + _k9 + _k51 + _k101 + _k203 + _k171;
+    let _k215 = 0.333 + _k55 + _k205 + _k57 + _k7 + _k206 + _k177 + _k26 + _k104 + _k112;
+    let _k216 = -(0.7071067811865475 * panda_finger_joint2 * _k189);
+    let _k217 = -(0.7071067811865476 * panda_finger_joint2 * _k190);
+    let _k218 = _k71 + _k73 + _k14 + _k119 + _k216 + _k194 + _k37 + _k217;
+    let _k219 = _k71 + _k73 + _k14 + _k119 + _k216 + _k15 + _k194 + _k37 + _k217;
+    let _k220 = _k71 + _k73 + _k14 + _k41 + _k119 + _k216 + _k194 + _k37 + _k217;
+    let _k221 = _k71 + _k73 + _k14 + _k119 + _k216 + _k194 + _k37 + _k217 + _k80;
+    let _k222 = _k71 + _k125 + _k73 + _k14 + _k119 + _k216 + _k194 + _k37 + _k217;
+    let _k223 = -(0.2104 * _k114);
+    let _k224 = _k49 + _k22 + _k99 + _k9 + _k51 + _k223;
+    let _k225 = -(0.2104 * _k115);
+    let _k226 = -0.333 + 0.333 + _k55 + _k225 + _k57 + _k7 + _k26 + _k104;
+    let _k227 = 0.333 + _k55 + _k225 + _k57 + _k11 + _k7 + _k26 + _k104;
+    let _k228 = _k49 + _k22 + _k99 + _k9 + _k51 + _k6 + _k223;
+    let _k229 = _k49 + _k22 + _k24 + _k99 + _k9 + _k51 + _k223;
+    let _k230 = 0.333 + _k55 + _k225 + _k57 + _k7 + _k34 + _k26 + _k104;
+    let _k231 = _k49 + _k53 + _k22 + _k99 + _k9 + _k51 + _k223;
+    let _k232 = 0.333 + _k55 + _k225 + _k57 + _k7 + _k67 + _k26 + _k104;
+    let _k233 = 0.333 + _k55 + _k225 + _k57 + _k7 + _k26 + _k104 + _k112;
+    let _k234 = _k49 + _k22 + _k99 + _k9 + _k51 + _k101 + _k223;
+    let _k235 = -(0.2104 * _k124);
+    let _k236 = _k235 + _k71 + _k73 + _k14 + _k119 + _k37;
+    let _k237 = _k235 + _k71 + _k73 + _k14 + _k119 + _k15 + _k37;
+    let _k238 = _k235 + _k71 + _k73 + _k14 + _k41 + _k119 + _k37;
+    let _k239 = _k235 + _k71 + _k73 + _k14 + _k119 + _k37 + _k80;
+    let _k240 = _k235 + _k71 + _k125 + _k73 + _k14 + _k119 + _k37;
     _out[0] = 0.0;
     _out[1] = 0.0;
     _out[2] = 0.0;
@@ -4308,7 +4135,7 @@ pub fn frame_jacobian(
     _out[96] = 0.0;
     _out[97] = 0.0;
     _out[98] = 0.0;
-    _out[99] = _k1 * _k1 + _k2;
+    _out[99] = 1.0;
     _out[100] = 0.0;
     _out[101] = 0.0;
     _out[102] = 0.0;
@@ -4345,7 +4172,7 @@ pub fn frame_jacobian(
     _out[133] = 0.0;
     _out[134] = 0.0;
     _out[135] = 0.0;
-    _out[136] = _k6 - _k4 * _k7;
+    _out[136] = _k2;
     _out[137] = 0.0;
     _out[138] = 0.0;
     _out[139] = 0.0;
@@ -4353,8 +4180,8 @@ pub fn frame_jacobian(
     _out[141] = 0.0;
     _out[142] = 0.0;
     _out[143] = 0.0;
-    _out[144] = _k9 + _k8;
-    _out[145] = _k11 + _k13;
+    _out[144] = 0.0;
+    _out[145] = _k1;
     _out[146] = 0.0;
     _out[147] = 0.0;
     _out[148] = 0.0;
@@ -4362,8 +4189,8 @@ pub fn frame_jacobian(
     _out[150] = 0.0;
     _out[151] = 0.0;
     _out[152] = 0.0;
-    _out[153] = _k11 * _k1 + _k2 + _k14;
-    _out[154] = _k15 - _k15;
+    _out[153] = 1.0;
+    _out[154] = 0.0;
     _out[155] = 0.0;
     _out[156] = 0.0;
     _out[157] = 0.0;
@@ -4371,18 +4198,18 @@ pub fn frame_jacobian(
     _out[159] = 0.0;
     _out[160] = 0.0;
     _out[161] = 0.0;
-    _out[162] = _k16;
-    _out[163] = _k17;
-    _out[164] = 0.0;
+    _out[162] = _k6;
+    _out[163] = _k1 * _k8;
+    _out[164] = -(_k10 * _k4) + _k5 * _k12;
     _out[165] = 0.0;
     _out[166] = 0.0;
     _out[167] = 0.0;
     _out[168] = 0.0;
     _out[169] = 0.0;
     _out[170] = 0.0;
-    _out[171] = _k18;
-    _out[172] = _k19;
-    _out[173] = 0.0;
+    _out[171] = _k14;
+    _out[172] = _k8 * _k0;
+    _out[173] = -(_k13 * _k12) + _k4 * _k16;
     _out[174] = 0.0;
     _out[175] = 0.0;
     _out[176] = 0.0;
@@ -4390,8 +4217,8 @@ pub fn frame_jacobian(
     _out[178] = 0.0;
     _out[179] = 0.0;
     _out[180] = 0.0;
-    _out[181] = _k20;
-    _out[182] = 0.0;
+    _out[181] = -(0.316 * _k5 * _k0) - 0.316 * _k13 * _k1;
+    _out[182] = _k10 * _k13 - _k5 * _k16;
     _out[183] = 0.0;
     _out[184] = 0.0;
     _out[185] = 0.0;
@@ -4399,565 +4226,516 @@ pub fn frame_jacobian(
     _out[187] = 0.0;
     _out[188] = 0.0;
     _out[189] = 0.0;
-    _out[190] = _k27 - _k30 * _k31 + _k6;
-    _out[191] = _k32 * _k30 + _k34;
+    _out[190] = _k2;
+    _out[191] = _k13;
     _out[192] = 0.0;
     _out[193] = 0.0;
     _out[194] = 0.0;
     _out[195] = 0.0;
     _out[196] = 0.0;
     _out[197] = 0.0;
-    _out[198] = _k9 + _k36 - _k33 * _k37;
-    _out[199] = _k11 + _k38 + _k33 * _k12 * _k22;
-    _out[200] = -(_k33 * _k39) + _k43;
+    _out[198] = 0.0;
+    _out[199] = _k1;
+    _out[200] = _k5;
     _out[201] = 0.0;
     _out[202] = 0.0;
     _out[203] = 0.0;
     _out[204] = 0.0;
     _out[205] = 0.0;
     _out[206] = 0.0;
-    _out[207] = _k44 * _k44 + _k45 + _k14;
-    _out[208] = -(_k44 * _k46) + _k15 + _k47;
-    _out[209] = _k44 * _k26 + _k48;
+    _out[207] = 1.0;
+    _out[208] = 0.0;
+    _out[209] = _k4;
     _out[210] = 0.0;
     _out[211] = 0.0;
     _out[212] = 0.0;
     _out[213] = 0.0;
     _out[214] = 0.0;
     _out[215] = 0.0;
-    _out[216] = _k49 + _k16;
-    _out[217] = _k51 + _k17;
-    _out[218] = _k52;
-    _out[219] = 0.0;
+    _out[216] = _k24;
+    _out[217] = _k27 * _k1;
+    _out[218] = _k5 * _k28 - _k29 * _k4;
+    _out[219] = _k30 * _k31 - _k33 * _k35;
     _out[220] = 0.0;
     _out[221] = 0.0;
     _out[222] = 0.0;
     _out[223] = 0.0;
     _out[224] = 0.0;
-    _out[225] = _k18 + _k53;
-    _out[226] = _k54 + _k19;
-    _out[227] = _k55;
-    _out[228] = 0.0;
+    _out[225] = _k38;
+    _out[226] = _k27 * _k0;
+    _out[227] = -(_k13 * _k28) + _k39 * _k4;
+    _out[228] = _k40 * _k35 - _k30 * _k42;
     _out[229] = 0.0;
     _out[230] = 0.0;
     _out[231] = 0.0;
     _out[232] = 0.0;
     _out[233] = 0.0;
     _out[234] = 0.0;
-    _out[235] = _k56 + _k20;
-    _out[236] = _k57;
-    _out[237] = 0.0;
+    _out[235] = -(_k23 * _k0) - _k38 * _k1;
+    _out[236] = _k13 * _k29 - _k5 * _k39;
+    _out[237] = -(_k40 * _k31) + _k33 * _k42;
     _out[238] = 0.0;
     _out[239] = 0.0;
     _out[240] = 0.0;
     _out[241] = 0.0;
     _out[242] = 0.0;
     _out[243] = 0.0;
-    _out[244] = _k27 + _k63 + _k64 * _k67;
-    _out[245] = _k68 * _k67 + _k70 + _k34;
-    _out[246] = _k74 + _k75 * _k67;
+    _out[244] = _k2;
+    _out[245] = _k13;
+    _out[246] = _k43;
     _out[247] = 0.0;
     _out[248] = 0.0;
     _out[249] = 0.0;
     _out[250] = 0.0;
     _out[251] = 0.0;
-    _out[252] = _k77 + _k36 + _k78 * _k80;
-    _out[253] = _k38 + _k81 * _k78 + _k83;
-    _out[254] = _k85 + _k86 * _k78 + _k43;
-    _out[255] = _k87 * _k78 + _k91;
+    _out[252] = 0.0;
+    _out[253] = _k1;
+    _out[254] = _k5;
+    _out[255] = _k44;
     _out[256] = 0.0;
     _out[257] = 0.0;
     _out[258] = 0.0;
     _out[259] = 0.0;
     _out[260] = 0.0;
-    _out[261] = _k92 * _k92 + _k93 + _k45;
-    _out[262] = _k92 * _k94 + _k96 + _k47;
-    _out[263] = _k48 + _k98 + _k99 * _k92;
-    _out[264] = _k101 + _k92 * _k62;
+    _out[261] = 1.0;
+    _out[262] = 0.0;
+    _out[263] = _k4;
+    _out[264] = _k45;
     _out[265] = 0.0;
     _out[266] = 0.0;
     _out[267] = 0.0;
     _out[268] = 0.0;
     _out[269] = 0.0;
-    _out[270] = _k104;
-    _out[271] = _k107;
-    _out[272] = _k110;
-    _out[273] = _k113;
-    _out[274] = 0.0;
+    _out[270] = _k53;
+    _out[271] = _k59;
+    _out[272] = _k62;
+    _out[273] = _k65;
+    _out[274] = _k69;
     _out[275] = 0.0;
     _out[276] = 0.0;
     _out[277] = 0.0;
     _out[278] = 0.0;
-    _out[279] = _k116;
-    _out[280] = _k119;
-    _out[281] = _k122;
-    _out[282] = _k125;
-    _out[283] = 0.0;
+    _out[279] = _k74;
+    _out[280] = _k75;
+    _out[281] = _k77;
+    _out[282] = _k79;
+    _out[283] = _k82;
     _out[284] = 0.0;
     _out[285] = 0.0;
     _out[286] = 0.0;
     _out[287] = 0.0;
     _out[288] = 0.0;
-    _out[289] = _k128;
-    _out[290] = _k131;
-    _out[291] = _k134;
-    _out[292] = 0.0;
+    _out[289] = _k83;
+    _out[290] = _k84;
+    _out[291] = _k85;
+    _out[292] = _k86;
     _out[293] = 0.0;
     _out[294] = 0.0;
     _out[295] = 0.0;
     _out[296] = 0.0;
     _out[297] = 0.0;
-    _out[298] = _k139 + _k63 + _k142 * _k143;
-    _out[299] = _k70 + _k142 * _k145 + _k148;
-    _out[300] = _k74 + _k142 * _k75 * _k136 + _k149;
-    _out[301] = _k152 + _k153 * _k142;
+    _out[298] = _k2;
+    _out[299] = _k13;
+    _out[300] = _k43;
+    _out[301] = _k72;
     _out[302] = 0.0;
     _out[303] = 0.0;
     _out[304] = 0.0;
     _out[305] = 0.0;
-    _out[306] = _k77 + _k155 + _k156 * _k157;
-    _out[307] = _k158 * _k157 + _k83 + _k160;
-    _out[308] = _k85 + _k161 * _k157 + _k163;
-    _out[309] = _k164 + _k136 * _k87 * _k157 + _k91;
-    _out[310] = _k168 + _k169 * _k157;
+    _out[306] = 0.0;
+    _out[307] = _k1;
+    _out[308] = _k5;
+    _out[309] = _k44;
+    _out[310] = _k50;
     _out[311] = 0.0;
     _out[312] = 0.0;
     _out[313] = 0.0;
     _out[314] = 0.0;
-    _out[315] = _k170 + _k93 + _k171 * _k171;
-    _out[316] = _k173 + _k171 * _k174 + _k96;
-    _out[317] = _k175 * _k171 + _k177 + _k98;
-    _out[318] = _k101 + _k178 + _k171 * _k136 * _k62;
-    _out[319] = _k180 + _k171 * _k138;
+    _out[315] = 1.0;
+    _out[316] = 0.0;
+    _out[317] = _k4;
+    _out[318] = _k45;
+    _out[319] = _k56;
     _out[320] = 0.0;
     _out[321] = 0.0;
     _out[322] = 0.0;
     _out[323] = 0.0;
-    _out[324] = _k104;
-    _out[325] = _k107;
-    _out[326] = _k110;
-    _out[327] = _k113;
-    _out[328] = 0.0;
-    _out[329] = 0.0;
+    _out[324] = _k53;
+    _out[325] = _k59;
+    _out[326] = _k62;
+    _out[327] = _k65;
+    _out[328] = _k69;
+    _out[329] = _k89 * _k66 - _k90 * _k68;
     _out[330] = 0.0;
     _out[331] = 0.0;
     _out[332] = 0.0;
-    _out[333] = _k116;
-    _out[334] = _k119;
-    _out[335] = _k122;
-    _out[336] = _k125;
-    _out[337] = 0.0;
-    _out[338] = 0.0;
+    _out[333] = _k74;
+    _out[334] = _k75;
+    _out[335] = _k77;
+    _out[336] = _k79;
+    _out[337] = _k82;
+    _out[338] = -(_k89 * _k81) + _k68 * _k91;
     _out[339] = 0.0;
     _out[340] = 0.0;
     _out[341] = 0.0;
     _out[342] = 0.0;
-    _out[343] = _k128;
-    _out[344] = _k131;
-    _out[345] = _k134;
-    _out[346] = 0.0;
-    _out[347] = 0.0;
+    _out[343] = _k83;
+    _out[344] = _k84;
+    _out[345] = _k85;
+    _out[346] = _k86;
+    _out[347] = _k90 * _k81 - _k66 * _k91;
     _out[348] = 0.0;
     _out[349] = 0.0;
     _out[350] = 0.0;
     _out[351] = 0.0;
-    _out[352] = _k139 + _k183 * _k186 + _k189;
-    _out[353] = _k186 * _k190 + _k192 + _k148;
-    _out[354] = _k195 + _k197 * _k186 + _k149;
-    _out[355] = _k199 + _k152 + _k186 * _k200;
-    _out[356] = _k204 + _k205 * _k186;
+    _out[352] = _k2;
+    _out[353] = _k13;
+    _out[354] = _k43;
+    _out[355] = _k72;
+    _out[356] = _k92;
     _out[357] = 0.0;
     _out[358] = 0.0;
     _out[359] = 0.0;
-    _out[360] = _k206 * _k207 + _k155 + _k209;
-    _out[361] = _k211 + _k206 * _k212 + _k160;
-    _out[362] = _k206 * _k213 + _k215 + _k163;
-    _out[363] = _k164 + _k206 * _k216 + _k218;
-    _out[364] = _k168 + _k220 + _k206 * _k221;
-    _out[365] = _k225 + _k206 * _k226;
+    _out[360] = 0.0;
+    _out[361] = _k1;
+    _out[362] = _k5;
+    _out[363] = _k44;
+    _out[364] = _k50;
+    _out[365] = _k93;
     _out[366] = 0.0;
     _out[367] = 0.0;
     _out[368] = 0.0;
-    _out[369] = _k227 * _k227 + _k228 + _k170;
-    _out[370] = _k227 * _k229 + _k173 + _k231;
-    _out[371] = _k227 * _k232 + _k177 + _k234;
-    _out[372] = _k227 * _k235 + _k178 + _k237;
-    _out[373] = _k180 + _k239 + _k227 * _k240;
-    _out[374] = _k227 * _k187 + _k242;
+    _out[369] = 1.0;
+    _out[370] = 0.0;
+    _out[371] = _k4;
+    _out[372] = _k45;
+    _out[373] = _k56;
+    _out[374] = _k94;
     _out[375] = 0.0;
     _out[376] = 0.0;
     _out[377] = 0.0;
-    _out[378] = _k102 + _k49 + _k243 + _k16 + _k103;
-    _out[379] = _k105 + _k51 + _k106 + _k244 + _k17;
-    _out[380] = _k245 + _k108 + _k109 + _k52;
-    _out[381] = _k111 + _k246 + _k112;
-    _out[382] = _k247;
-    _out[383] = _k248;
-    _out[384] = 0.0;
+    _out[378] = _k101;
+    _out[379] = _k1 * _k105;
+    _out[380] = -(_k106 * _k4) + _k107 * _k5;
+    _out[381] = -(_k33 * _k108) + _k30 * _k109;
+    _out[382] = _k110 * _k50 - _k111 * _k56;
+    _out[383] = -(_k110 * _k90) + _k111 * _k89;
+    _out[384] = -(_k113 * _k114) + _k115 * _k116;
     _out[385] = 0.0;
     _out[386] = 0.0;
-    _out[387] = _k114 + _k18 + _k249 + _k115 + _k53;
-    _out[388] = _k117 + _k54 + _k250 + _k19 + _k118;
-    _out[389] = _k55 + _k120 + _k121 + _k251;
-    _out[390] = _k123 + _k252 + _k124;
-    _out[391] = _k253;
-    _out[392] = _k254;
-    _out[393] = 0.0;
+    _out[387] = _k120;
+    _out[388] = _k0 * _k105;
+    _out[389] = -(_k13 * _k107) + _k121 * _k4;
+    _out[390] = _k40 * _k108 - _k30 * _k122;
+    _out[391] = _k56 * _k123 - _k110 * _k72;
+    _out[392] = _k110 * _k91 - _k89 * _k123;
+    _out[393] = _k124 * _k113 - _k115 * _k126;
     _out[394] = 0.0;
     _out[395] = 0.0;
     _out[396] = 0.0;
-    _out[397] = _k56 + _k126 + _k127 + _k20 + _k255;
-    _out[398] = _k129 + _k256 + _k57 + _k130;
-    _out[399] = _k132 + _k257 + _k133;
-    _out[400] = _k258;
-    _out[401] = _k259;
-    _out[402] = 0.0;
+    _out[397] = -(_k1 * _k120) - _k100 * _k0;
+    _out[398] = -(_k121 * _k5) + _k13 * _k106;
+    _out[399] = -(_k109 * _k40) + _k33 * _k122;
+    _out[400] = -(_k123 * _k50) + _k111 * _k72;
+    _out[401] = _k90 * _k123 - _k111 * _k91;
+    _out[402] = -(_k124 * _k116) + _k114 * _k126;
     _out[403] = 0.0;
     _out[404] = 0.0;
     _out[405] = 0.0;
-    _out[406] = _k268;
-    _out[407] = _k271;
-    _out[408] = _k276;
-    _out[409] = _k279;
-    _out[410] = _k282;
-    _out[411] = _k287;
+    _out[406] = _k2;
+    _out[407] = _k13;
+    _out[408] = _k43;
+    _out[409] = _k72;
+    _out[410] = _k92;
+    _out[411] = _k127;
     _out[412] = 0.0;
     _out[413] = 0.0;
-    _out[414] = _k291;
-    _out[415] = _k294;
-    _out[416] = _k297;
-    _out[417] = _k300;
-    _out[418] = _k303;
-    _out[419] = _k306;
-    _out[420] = _k311;
+    _out[414] = 0.0;
+    _out[415] = _k1;
+    _out[416] = _k5;
+    _out[417] = _k44;
+    _out[418] = _k50;
+    _out[419] = _k93;
+    _out[420] = _k128;
     _out[421] = 0.0;
     _out[422] = 0.0;
-    _out[423] = _k313;
-    _out[424] = _k316;
-    _out[425] = _k319;
-    _out[426] = _k322;
-    _out[427] = _k325;
-    _out[428] = _k328;
-    _out[429] = _k330;
+    _out[423] = 1.0;
+    _out[424] = 0.0;
+    _out[425] = _k4;
+    _out[426] = _k45;
+    _out[427] = _k56;
+    _out[428] = _k94;
+    _out[429] = _k129;
     _out[430] = 0.0;
     _out[431] = 0.0;
-    _out[432] = _k331;
-    _out[433] = _k332;
-    _out[434] = _k333;
-    _out[435] = _k334;
-    _out[436] = _k335;
-    _out[437] = _k336;
-    _out[438] = 0.0;
+    _out[432] = _k132;
+    _out[433] = _k135;
+    _out[434] = _k138;
+    _out[435] = _k141;
+    _out[436] = _k144;
+    _out[437] = _k145;
+    _out[438] = _k148;
     _out[439] = 0.0;
     _out[440] = 0.0;
-    _out[441] = _k337;
-    _out[442] = _k338;
-    _out[443] = _k339;
-    _out[444] = _k340;
-    _out[445] = _k341;
-    _out[446] = _k342;
-    _out[447] = 0.0;
+    _out[441] = _k150;
+    _out[442] = _k151;
+    _out[443] = _k153;
+    _out[444] = _k155;
+    _out[445] = _k157;
+    _out[446] = _k158;
+    _out[447] = _k160;
     _out[448] = 0.0;
     _out[449] = 0.0;
     _out[450] = 0.0;
-    _out[451] = _k343;
-    _out[452] = _k344;
-    _out[453] = _k345;
-    _out[454] = _k346;
-    _out[455] = _k347;
-    _out[456] = 0.0;
+    _out[451] = _k161;
+    _out[452] = _k162;
+    _out[453] = _k163;
+    _out[454] = _k164;
+    _out[455] = _k165;
+    _out[456] = _k166;
     _out[457] = 0.0;
     _out[458] = 0.0;
     _out[459] = 0.0;
-    _out[460] = _k268;
-    _out[461] = _k271;
-    _out[462] = _k276;
-    _out[463] = _k279;
-    _out[464] = _k282;
-    _out[465] = _k287;
+    _out[460] = _k2;
+    _out[461] = _k13;
+    _out[462] = _k43;
+    _out[463] = _k72;
+    _out[464] = _k92;
+    _out[465] = _k127;
     _out[466] = 0.0;
     _out[467] = 0.0;
-    _out[468] = _k291;
-    _out[469] = _k294;
-    _out[470] = _k297;
-    _out[471] = _k300;
-    _out[472] = _k303;
-    _out[473] = _k306;
-    _out[474] = _k311;
+    _out[468] = 0.0;
+    _out[469] = _k1;
+    _out[470] = _k5;
+    _out[471] = _k44;
+    _out[472] = _k50;
+    _out[473] = _k93;
+    _out[474] = _k128;
     _out[475] = 0.0;
     _out[476] = 0.0;
-    _out[477] = _k313;
-    _out[478] = _k316;
-    _out[479] = _k319;
-    _out[480] = _k322;
-    _out[481] = _k325;
-    _out[482] = _k328;
-    _out[483] = _k330;
+    _out[477] = 1.0;
+    _out[478] = 0.0;
+    _out[479] = _k4;
+    _out[480] = _k45;
+    _out[481] = _k56;
+    _out[482] = _k94;
+    _out[483] = _k129;
     _out[484] = 0.0;
     _out[485] = 0.0;
-    _out[486] = _k331;
-    _out[487] = _k332;
-    _out[488] = _k333;
-    _out[489] = _k334;
-    _out[490] = _k335;
-    _out[491] = _k336;
-    _out[492] = 0.0;
+    _out[486] = _k132;
+    _out[487] = _k135;
+    _out[488] = _k138;
+    _out[489] = _k141;
+    _out[490] = _k144;
+    _out[491] = _k145;
+    _out[492] = _k148;
     _out[493] = 0.0;
     _out[494] = 0.0;
-    _out[495] = _k337;
-    _out[496] = _k338;
-    _out[497] = _k339;
-    _out[498] = _k340;
-    _out[499] = _k341;
-    _out[500] = _k342;
-    _out[501] = 0.0;
+    _out[495] = _k150;
+    _out[496] = _k151;
+    _out[497] = _k153;
+    _out[498] = _k155;
+    _out[499] = _k157;
+    _out[500] = _k158;
+    _out[501] = _k160;
     _out[502] = 0.0;
     _out[503] = 0.0;
     _out[504] = 0.0;
-    _out[505] = _k343;
-    _out[506] = _k344;
-    _out[507] = _k345;
-    _out[508] = _k346;
-    _out[509] = _k347;
-    _out[510] = 0.0;
+    _out[505] = _k161;
+    _out[506] = _k162;
+    _out[507] = _k163;
+    _out[508] = _k164;
+    _out[509] = _k165;
+    _out[510] = _k166;
     _out[511] = 0.0;
     _out[512] = 0.0;
     _out[513] = 0.0;
-    _out[514] = _k351;
-    _out[515] = _k352;
-    _out[516] = _k353;
-    _out[517] = _k354;
-    _out[518] = _k355;
-    _out[519] = _k357;
+    _out[514] = _k2;
+    _out[515] = _k13;
+    _out[516] = _k43;
+    _out[517] = _k72;
+    _out[518] = _k92;
+    _out[519] = _k127;
     _out[520] = 0.0;
     _out[521] = 0.0;
-    _out[522] = _k360;
-    _out[523] = _k361;
-    _out[524] = _k362;
-    _out[525] = _k363;
-    _out[526] = _k364;
-    _out[527] = _k365;
-    _out[528] = _k367;
+    _out[522] = 0.0;
+    _out[523] = _k1;
+    _out[524] = _k5;
+    _out[525] = _k44;
+    _out[526] = _k50;
+    _out[527] = _k93;
+    _out[528] = _k128;
     _out[529] = 0.0;
     _out[530] = 0.0;
-    _out[531] = _k370;
-    _out[532] = _k371;
-    _out[533] = _k372;
-    _out[534] = _k373;
-    _out[535] = _k374;
-    _out[536] = _k375;
-    _out[537] = _k376;
+    _out[531] = 1.0;
+    _out[532] = 0.0;
+    _out[533] = _k4;
+    _out[534] = _k45;
+    _out[535] = _k56;
+    _out[536] = _k94;
+    _out[537] = _k129;
     _out[538] = 0.0;
     _out[539] = 0.0;
-    _out[540] = _k377 + _k102 + _k49 + _k243 + _k16 + _k103
-        + 0.7071067811865476 * panda_finger_joint1 * _k288
-        + 0.7071067811865475 * panda_finger_joint1 * _k290;
-    _out[541] = 0.7071067811865476 * panda_finger_joint1 * _k292
-        + 0.7071067811865475 * panda_finger_joint1 * _k293 + _k105 + _k51 + _k378 + _k106
-        + _k244 + _k17;
-    _out[542] = _k245 + _k108 + 0.7071067811865476 * panda_finger_joint1 * _k295 + _k109
-        + 0.7071067811865475 * panda_finger_joint1 * _k296 + _k52 + _k379;
-    _out[543] = _k111 + _k246 + _k112 + _k380
-        + 0.7071067811865476 * panda_finger_joint1 * _k299
-        + 0.7071067811865475 * panda_finger_joint1 * _k298;
-    _out[544] = _k247 + 0.7071067811865475 * panda_finger_joint1 * _k302 + _k381
-        + 0.7071067811865476 * panda_finger_joint1 * _k301;
-    _out[545] = _k248 - 0.7071067811865476 * panda_finger_joint1 * _k305 + _k382
-        + 0.7071067811865475 * panda_finger_joint1 * _k304;
-    _out[546] = 0.7071067811865476 * panda_finger_joint1 * _k310
-        + 0.7071067811865475 * _k383;
-    _out[547] = _k369;
+    _out[540] = -_k174;
+    _out[541] = _k1 * _k180;
+    _out[542] = _k181 * _k5 - _k182 * _k4;
+    _out[543] = _k30 * _k183 - _k184 * _k33;
+    _out[544] = -(_k185 * _k56) + _k186 * _k50;
+    _out[545] = -(_k90 * _k186) + _k89 * _k185;
+    _out[546] = _k115 * _k187 - _k188 * _k114;
+    _out[547] = _k191;
     _out[548] = 0.0;
-    _out[549] = 0.7071067811865475 * panda_finger_joint1 * _k312
-        + 0.7071067811865476 * _k383 + _k114 + _k18 + _k249 + _k115 + _k384 + _k53;
-    _out[550] = 0.7071067811865476 * panda_finger_joint1 * _k315 + _k117
-        + 0.7071067811865475 * panda_finger_joint1 * _k314 + _k385 + _k54 + _k250 + _k19
-        + _k118;
-    _out[551] = _k55 + 0.7071067811865476 * panda_finger_joint1 * _k318
-        + 0.7071067811865475 * panda_finger_joint1 * _k317 + _k120 + _k121 + _k386
-        + _k251;
-    _out[552] = 0.7071067811865476 * panda_finger_joint1 * _k320
-        + 0.7071067811865475 * panda_finger_joint1 * _k321 + _k123 + _k252 + _k124
-        + _k387;
-    _out[553] = _k253 + _k388 + 0.7071067811865476 * panda_finger_joint1 * _k323
-        + 0.7071067811865475 * panda_finger_joint1 * _k324;
-    _out[554] = _k389 - 0.7071067811865476 * panda_finger_joint1 * _k326 + _k254
-        + 0.7071067811865475 * panda_finger_joint1 * _k327;
-    _out[555] = 0.7071067811865476 * panda_finger_joint1 * _k329
-        + 0.7071067811865475 * panda_finger_joint1 * _k266;
-    _out[556] = _k350;
+    _out[549] = _k195;
+    _out[550] = _k0 * _k180;
+    _out[551] = -(_k13 * _k181) + _k4 * _k196;
+    _out[552] = -(_k30 * _k197) + _k184 * _k40;
+    _out[553] = -(_k72 * _k186) + _k56 * _k198;
+    _out[554] = -(_k89 * _k198) + _k186 * _k91;
+    _out[555] = _k124 * _k188 - _k115 * _k199;
+    _out[556] = _k200;
     _out[557] = 0.0;
     _out[558] = 0.0;
-    _out[559] = _k56 + _k126 + _k127 + 0.7071067811865476 * panda_finger_joint1 * _k267
-        + _k390 + 0.7071067811865475 * panda_finger_joint1 * _k265 + _k20 + _k255;
-    _out[560] = _k391 + _k129 + 0.7071067811865476 * panda_finger_joint1 * _k269
-        + 0.7071067811865475 * panda_finger_joint1 * _k270 + _k256 + _k57 + _k130;
-    _out[561] = _k132 + _k257 + 0.7071067811865476 * panda_finger_joint1 * _k275 + _k392
-        + _k133 + 0.7071067811865475 * panda_finger_joint1 * _k273;
-    _out[562] = _k393 + 0.7071067811865475 * panda_finger_joint1 * _k277 + _k258
-        + 0.7071067811865476 * panda_finger_joint1 * _k278;
-    _out[563] = 0.7071067811865475 * panda_finger_joint1 * _k281 + _k259 + _k394
-        - 0.7071067811865476 * panda_finger_joint1 * _k280;
-    _out[564] = 0.7071067811865476 * panda_finger_joint1 * _k286
-        + 0.7071067811865475 * panda_finger_joint1 * _k283;
-    _out[565] = _k358;
+    _out[559] = -(_k1 * _k195) - _k174 * _k0;
+    _out[560] = _k13 * _k182 - _k5 * _k196;
+    _out[561] = _k197 * _k33 - _k183 * _k40;
+    _out[562] = -(_k198 * _k50) + _k185 * _k72;
+    _out[563] = _k90 * _k198 - _k185 * _k91;
+    _out[564] = _k199 * _k114 - _k187 * _k124;
+    _out[565] = _k201;
     _out[566] = 0.0;
     _out[567] = 0.0;
-    _out[568] = _k351;
-    _out[569] = _k352;
-    _out[570] = _k353;
-    _out[571] = _k354;
-    _out[572] = _k355;
-    _out[573] = _k357;
+    _out[568] = _k2;
+    _out[569] = _k13;
+    _out[570] = _k43;
+    _out[571] = _k72;
+    _out[572] = _k92;
+    _out[573] = _k127;
     _out[574] = 0.0;
     _out[575] = 0.0;
-    _out[576] = _k360;
-    _out[577] = _k361;
-    _out[578] = _k362;
-    _out[579] = _k363;
-    _out[580] = _k364;
-    _out[581] = _k365;
-    _out[582] = _k367;
+    _out[576] = 0.0;
+    _out[577] = _k1;
+    _out[578] = _k5;
+    _out[579] = _k44;
+    _out[580] = _k50;
+    _out[581] = _k93;
+    _out[582] = _k128;
     _out[583] = 0.0;
     _out[584] = 0.0;
-    _out[585] = _k370;
-    _out[586] = _k371;
-    _out[587] = _k372;
-    _out[588] = _k373;
-    _out[589] = _k374;
-    _out[590] = _k375;
-    _out[591] = _k376;
+    _out[585] = 1.0;
+    _out[586] = 0.0;
+    _out[587] = _k4;
+    _out[588] = _k45;
+    _out[589] = _k56;
+    _out[590] = _k94;
+    _out[591] = _k129;
     _out[592] = 0.0;
     _out[593] = 0.0;
-    _out[594] = _k377 - 0.7071067811865475 * panda_finger_joint2 * _k290 + _k102
-        - 0.7071067811865476 * panda_finger_joint2 * _k288 + _k49 + _k243 + _k16 + _k103;
-    _out[595] = _k105 + _k51 + _k378 + _k106 + _k244
-        - 0.7071067811865476 * panda_finger_joint2 * _k292 + _k17
-        - 0.7071067811865475 * panda_finger_joint2 * _k293;
-    _out[596] = _k245 + _k108 + _k109 + _k52 + _k379
-        - 0.7071067811865475 * panda_finger_joint2 * _k296
-        - 0.7071067811865476 * panda_finger_joint2 * _k295;
-    _out[597] = _k111 - 0.7071067811865475 * panda_finger_joint2 * _k298 + _k246
-        - 0.7071067811865476 * panda_finger_joint2 * _k299 + _k112 + _k380;
-    _out[598] = _k247 - 0.7071067811865476 * panda_finger_joint2 * _k301 + _k381
-        - 0.7071067811865475 * panda_finger_joint2 * _k302;
-    _out[599] = _k248 + _k382 + 0.7071067811865476 * panda_finger_joint2 * _k305
-        - 0.7071067811865475 * panda_finger_joint2 * _k304;
-    _out[600] = -(0.7071067811865476 * panda_finger_joint2 * _k310)
-        - 0.7071067811865475 * _k395;
+    _out[594] = -_k204;
+    _out[595] = _k1 * _k207;
+    _out[596] = _k5 * _k208 - _k209 * _k4;
+    _out[597] = -(_k33 * _k210) + _k30 * _k211;
+    _out[598] = _k212 * _k50 - _k56 * _k213;
+    _out[599] = -(_k212 * _k90) + _k89 * _k213;
+    _out[600] = _k115 * _k214 - _k215 * _k114;
     _out[601] = 0.0;
-    _out[602] = -(0.7071067811865475 * _k312) - 0.7071067811865476 * _k307;
-    _out[603] = _k114 + _k18 + _k249 + _k115 - 0.7071067811865476 * _k395
-        - 0.7071067811865475 * panda_finger_joint2 * _k312 + _k384 + _k53;
-    _out[604] = _k117 - 0.7071067811865476 * panda_finger_joint2 * _k315 + _k385 + _k54
-        - 0.7071067811865475 * panda_finger_joint2 * _k314 + _k250 + _k19 + _k118;
-    _out[605] = _k55 - 0.7071067811865475 * panda_finger_joint2 * _k317 + _k120 + _k121
-        + _k386 + _k251 - 0.7071067811865476 * panda_finger_joint2 * _k318;
-    _out[606] = -(0.7071067811865475 * panda_finger_joint2 * _k321)
-        - 0.7071067811865476 * panda_finger_joint2 * _k320 + _k123 + _k252 + _k124
-        + _k387;
-    _out[607] = _k253 - 0.7071067811865475 * panda_finger_joint2 * _k324 + _k388
-        - 0.7071067811865476 * panda_finger_joint2 * _k323;
-    _out[608] = 0.7071067811865476 * panda_finger_joint2 * _k326 + _k389
-        - 0.7071067811865475 * panda_finger_joint2 * _k327 + _k254;
-    _out[609] = -(0.7071067811865476 * panda_finger_joint2 * _k329)
-        - 0.7071067811865475 * panda_finger_joint2 * _k266;
+    _out[602] = -_k191;
+    _out[603] = _k218;
+    _out[604] = _k0 * _k207;
+    _out[605] = _k219 * _k4 - _k13 * _k208;
+    _out[606] = -(_k30 * _k220) + _k40 * _k210;
+    _out[607] = _k56 * _k221 - _k72 * _k212;
+    _out[608] = -(_k89 * _k221) + _k212 * _k91;
+    _out[609] = _k215 * _k124 - _k115 * _k222;
     _out[610] = 0.0;
-    _out[611] = -(0.7071067811865475 * _k264) - 0.7071067811865476 * _k266;
+    _out[611] = -_k200;
     _out[612] = 0.0;
-    _out[613] = _k56 + _k126 - 0.7071067811865476 * panda_finger_joint2 * _k267 + _k127
-        - 0.7071067811865475 * panda_finger_joint2 * _k265 + _k390 + _k20 + _k255;
-    _out[614] = -(0.7071067811865475 * panda_finger_joint2 * _k270) + _k391 + _k129
-        - 0.7071067811865476 * panda_finger_joint2 * _k269 + _k256 + _k57 + _k130;
-    _out[615] = _k132 - 0.7071067811865475 * panda_finger_joint2 * _k273 + _k257 + _k392
-        + _k133 - 0.7071067811865476 * panda_finger_joint2 * _k275;
-    _out[616] = _k393 - 0.7071067811865475 * panda_finger_joint2 * _k277
-        - 0.7071067811865476 * panda_finger_joint2 * _k278 + _k258;
-    _out[617] = _k259 - 0.7071067811865475 * panda_finger_joint2 * _k281 + _k394
-        + 0.7071067811865476 * panda_finger_joint2 * _k280;
-    _out[618] = -(0.7071067811865476 * panda_finger_joint2 * _k286)
-        - 0.7071067811865475 * panda_finger_joint2 * _k283;
+    _out[613] = -(_k1 * _k218) - _k204 * _k0;
+    _out[614] = _k13 * _k209 - _k219 * _k5;
+    _out[615] = -(_k211 * _k40) + _k220 * _k33;
+    _out[616] = _k72 * _k213 - _k221 * _k50;
+    _out[617] = _k90 * _k221 - _k213 * _k91;
+    _out[618] = _k114 * _k222 - _k214 * _k124;
     _out[619] = 0.0;
-    _out[620] = -(0.7071067811865476 * _k283) - 0.7071067811865475 * _k289;
+    _out[620] = -_k201;
     _out[621] = 0.0;
-    _out[622] = _k351;
-    _out[623] = _k352;
-    _out[624] = _k353;
-    _out[625] = _k354;
-    _out[626] = _k355;
-    _out[627] = _k357;
+    _out[622] = _k2;
+    _out[623] = _k13;
+    _out[624] = _k43;
+    _out[625] = _k72;
+    _out[626] = _k92;
+    _out[627] = _k127;
     _out[628] = 0.0;
     _out[629] = 0.0;
-    _out[630] = _k360;
-    _out[631] = _k361;
-    _out[632] = _k362;
-    _out[633] = _k363;
-    _out[634] = _k364;
-    _out[635] = _k365;
-    _out[636] = _k367;
+    _out[630] = 0.0;
+    _out[631] = _k1;
+    _out[632] = _k5;
+    _out[633] = _k44;
+    _out[634] = _k50;
+    _out[635] = _k93;
+    _out[636] = _k128;
     _out[637] = 0.0;
     _out[638] = 0.0;
-    _out[639] = _k370;
-    _out[640] = _k371;
-    _out[641] = _k372;
-    _out[642] = _k373;
-    _out[643] = _k374;
-    _out[644] = _k375;
-    _out[645] = _k376;
+    _out[639] = 1.0;
+    _out[640] = 0.0;
+    _out[641] = _k4;
+    _out[642] = _k45;
+    _out[643] = _k56;
+    _out[644] = _k94;
+    _out[645] = _k129;
     _out[646] = 0.0;
     _out[647] = 0.0;
-    _out[648] = _k102 - 0.2104 * _k208 + _k49 + _k243 + _k16 + _k103;
-    _out[649] = _k105 + _k51 - 0.2104 * _k210 + _k106 + _k244 + _k17;
-    _out[650] = -(0.2104 * _k214) + _k245 + _k108 + _k109 + _k52;
-    _out[651] = _k111 + _k246 + _k112 - 0.2104 * _k217;
-    _out[652] = _k247 + 0.2104 * _k219;
-    _out[653] = _k248 - 0.2104 * _k224;
-    _out[654] = 0.0;
+    _out[648] = -_k224;
+    _out[649] = _k1 * _k226;
+    _out[650] = _k5 * _k227 - _k4 * _k228;
+    _out[651] = _k30 * _k229 - _k33 * _k230;
+    _out[652] = -(_k56 * _k231) + _k232 * _k50;
+    _out[653] = -(_k90 * _k232) + _k89 * _k231;
+    _out[654] = -(_k233 * _k114) + _k115 * _k234;
     _out[655] = 0.0;
     _out[656] = 0.0;
-    _out[657] = _k114 + _k18 + _k249 + _k115 - 0.2104 * _k226 + _k53;
-    _out[658] = _k117 + _k54 - 0.2104 * _k230 + _k250 + _k19 + _k118;
-    _out[659] = _k55 + _k120 + _k121 + _k251 - 0.2104 * _k233;
-    _out[660] = _k123 + _k252 - 0.2104 * _k236 + _k124;
-    _out[661] = _k253 + 0.2104 * _k238;
-    _out[662] = -(0.2104 * _k241) + _k254;
-    _out[663] = 0.0;
+    _out[657] = _k236;
+    _out[658] = _k226 * _k0;
+    _out[659] = _k4 * _k237 - _k13 * _k227;
+    _out[660] = _k40 * _k230 - _k30 * _k238;
+    _out[661] = -(_k72 * _k232) + _k56 * _k239;
+    _out[662] = _k232 * _k91 - _k89 * _k239;
+    _out[663] = _k124 * _k233 - _k115 * _k240;
     _out[664] = 0.0;
     _out[665] = 0.0;
     _out[666] = 0.0;
-    _out[667] = _k56 + _k126 + _k127 - 0.2104 * _k188 + _k20 + _k255;
-    _out[668] = _k129 - 0.2104 * _k191 + _k256 + _k57 + _k130;
-    _out[669] = _k132 + _k257 - 0.2104 * _k194 + _k133;
-    _out[670] = 0.2104 * _k198 + _k258;
-    _out[671] = _k259 - 0.2104 * _k203;
-    _out[672] = 0.0;
+    _out[667] = -(_k224 * _k0) - _k236 * _k1;
+    _out[668] = _k13 * _k228 - _k5 * _k237;
+    _out[669] = _k238 * _k33 - _k229 * _k40;
+    _out[670] = -(_k239 * _k50) + _k72 * _k231;
+    _out[671] = -(_k231 * _k91) + _k90 * _k239;
+    _out[672] = _k240 * _k114 - _k124 * _k234;
     _out[673] = 0.0;
     _out[674] = 0.0;
     _out[675] = 0.0;
-    _out[676] = _k351;
-    _out[677] = _k352;
-    _out[678] = _k353;
-    _out[679] = _k354;
-    _out[680] = _k355;
-    _out[681] = _k357;
+    _out[676] = _k2;
+    _out[677] = _k13;
+    _out[678] = _k43;
+    _out[679] = _k72;
+    _out[680] = _k92;
+    _out[681] = _k127;
     _out[682] = 0.0;
     _out[683] = 0.0;
-    _out[684] = _k360;
-    _out[685] = _k361;
-    _out[686] = _k362;
-    _out[687] = _k363;
-    _out[688] = _k364;
-    _out[689] = _k365;
-    _out[690] = _k367;
+    _out[684] = 0.0;
+    _out[685] = _k1;
+    _out[686] = _k5;
+    _out[687] = _k44;
+    _out[688] = _k50;
+    _out[689] = _k93;
+    _out[690] = _k128;
     _out[691] = 0.0;
     _out[692] = 0.0;
-    _out[693] = _k370;
-    _out[694] = _k371;
-    _out[695] = _k372;
-    _out[696] = _k373;
-    _out[697] = _k374;
-    _out[698] = _k375;
-    _out[699] = _k376;
+    _out[693] = 1.0;
+    _out[694] = 0.0;
+    _out[695] = _k4;
+    _out[696] = _k45;
+    _out[697] = _k56;
+    _out[698] = _k94;
+    _out[699] = _k129;
     _out[700] = 0.0;
     _out[701] = 0.0;
     commit(_out, out, "frame_jacobian")
@@ -4967,7 +4745,7 @@ pub fn frame_jacobian(
 /// the frame's classical acceleration at `u' = 0`, so that its acceleration is
 /// `J u' + J' u` (for operational-space control).
 ///
-/// First levels (850 named quantities left out; `ClosedForms` prints them all):
+/// First levels (143 named quantities left out; `ClosedForms` prints them all):
 ///
 /// - `panda_link0.ax = 0`
 /// - `panda_link0.ay = 0`
@@ -4980,73 +4758,73 @@ pub fn frame_jacobian(
 /// - `panda_link1.az = 0`
 /// - `panda_link1.alpha_x = 0`
 /// - `panda_link1.alpha_y = 0`
-/// - `panda_link1.alpha_z = u_panda_joint1*(-u_panda_joint1*cos(panda_joint1)*sin(panda_joint1) - u_panda_joint1*cos(panda_joint1)*sin(panda_joint1) + u_panda_joint1*cos(panda_joint1)*sin(panda_joint1) + u_panda_joint1*cos(panda_joint1)*sin(panda_joint1))`
+/// - `panda_link1.alpha_z = 0`
 /// - `panda_link2.ax = 0`
 /// - `panda_link2.ay = 0`
 /// - `panda_link2.az = 0`
-/// - `panda_link2.alpha_x = u_panda_joint2*(-(-[6 ops] - [6 ops]) - ([6 ops] + [6 ops])) + u_panda_joint1*(-u_panda_joint2*[1 ops]*[1 ops]^2 - u_panda_joint2*[1 ops]*[1 ops]^2)`
-/// - `panda_link2.alpha_y = u_panda_joint2*(-([10 ops] + [10 ops]) - ([10 ops] - [10 ops])) + u_panda_joint1*(-[1 ops]*[9 ops] - [1 ops]*[9 ops])`
-/// - `panda_link2.alpha_z = u_panda_joint1*(u_panda_joint1*[1 ops]*[1 ops] + u_panda_joint1*[1 ops]*[1 ops] - ([11 ops] - [11 ops]) - [9 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[9 ops]) + u_panda_joint2*(-[9 ops]*[1 ops]*[1 ops] - ([11 ops] + [11 ops]) + [1 ops]*[1 ops]*[9 ops])`
-/// - `panda_link3.ax = u_panda_joint2*(-(79/250)*u_panda_joint2*[1 ops]*[1 ops] - (79/250)*u_panda_joint1*[1 ops]*[1 ops]) + u_panda_joint1*(-(79/250)*u_panda_joint2*[1 ops]*[1 ops] - (79/250)*u_panda_joint1*[1 ops]*[1 ops])`
-/// - `panda_link3.ay = u_panda_joint1*((79/250)*[4 ops] - (79/250)*u_panda_joint1*[1 ops]*[1 ops]) + u_panda_joint2*((79/250)*[4 ops] - (79/250)*u_panda_joint2*[1 ops]*[1 ops])`
-/// - `panda_link3.az = -(79/250)*u_panda_joint2^2*cos(panda_joint2)`
-/// - `panda_link3.alpha_x = u_panda_joint1*([9 ops]*[9 ops] - u_panda_joint2*[1 ops]*[1 ops]^2 + [9 ops]*[9 ops]) + u_panda_joint3*([9 ops]*[9 ops] + [9 ops]*[9 ops] + [9 ops]*[9 ops] + [9 ops]*[9 ops]) + u_panda_joint2*(-([6 ops] + [6 ops]) - [9 ops]*[1 ops]*[1 ops]*[1 ops] + [9 ops]*[9 ops] + [1 ops]*[1 ops]*[9 ops]*[1 ops] + [9 ops]*[9 ops])`
-/// - `panda_link3.alpha_y = u_panda_joint2*([1 ops]*[1 ops]*[17 ops] - [1 ops]*[9 ops] - ([19 ops] + [23 ops]) + [21 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops]) + u_panda_joint3*([21 ops]*[1 ops]*[1 ops] - ([23 ops] - [23 ops]) + [21 ops]*[1 ops]*[1 ops]) + u_panda_joint1*([1 ops]*[9 ops] + [1 ops]*[1 ops]*[21 ops] - [1 ops]*[1 ops]*[21 ops])`
-/// - `panda_link3.alpha_z = u_panda_joint1*([9 ops]*[21 ops] - [1 ops]*[9 ops]*[1 ops] + [21 ops]*[9 ops] + [9 ops]*[21 ops] + [21 ops]*[9 ops] + [1 ops]*[1 ops]*[9 ops]) + u_panda_joint2*(-[21 ops]*[1 ops]*[1 ops]*[1 ops] + [17 ops]*[9 ops] + [1 ops]*[1 ops]*[9 ops] + [17 ops]*[9 ops] + [9 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops]*[21 ops]) + u_panda_joint3*([9 ops]*[21 ops] + [9 ops]*[21 ops] + [21 ops]*[9 ops] + [9 ops]*[21 ops])`
-/// - `panda_link4.ax = u_panda_joint1*(u_panda_joint2*[10 ops] + (33/400)*[10 ops] + u_panda_joint1*[14 ops]) + u_panda_joint3*((33/400)*[10 ops] + (33/400)*[6 ops] + (33/400)*[10 ops]) + u_panda_joint2*(u_panda_joint1*[10 ops] + u_panda_joint2*[10 ops] + (33/400)*[6 ops])`
-/// - `panda_link4.ay = u_panda_joint2*((33/400)*[6 ops] + u_panda_joint2*[10 ops] + u_panda_joint1*[10 ops]) + u_panda_joint3*((33/400)*[10 ops] + (33/400)*[10 ops] + (33/400)*[6 ops]) + u_panda_joint1*(u_panda_joint1*[14 ops] + u_panda_joint2*[10 ops] + (33/400)*[10 ops])`
-/// - `panda_link4.az = u_panda_joint2*(u_panda_joint2*[7 ops] + (33/400)*[4 ops]) + u_panda_joint3*((33/400)*[4 ops] + (33/400)*[4 ops])`
-/// - `panda_link4.alpha_x = u_panda_joint1*(-[9 ops]*[9 ops] + [16 ops]*[21 ops] + [21 ops]*[16 ops]) + u_panda_joint3*(-[21 ops]*[9 ops]*[1 ops] + [17 ops]*[16 ops] + [17 ops]*[16 ops] + [1 ops]*[9 ops]*[21 ops] - ([16 ops] + [16 ops])) + u_panda_joint4*([16 ops]*[21 ops] + [21 ops]*[16 ops] + [21 ops]*[16 ops] + [21 ops]*[16 ops]) + u_panda_joint2*([21 ops]*[12 ops] + [16 ops]*[21 ops] + [21 ops]*[12 ops] - ([16 ops] + [13 ops]) + [21 ops]*[16 ops])`
-/// - `panda_link4.alpha_y = u_panda_joint1*(-[21 ops]*[1 ops]*[1 ops] + [42 ops]*[9 ops] + [42 ops]*[9 ops]) + u_panda_joint4*([42 ops]*[9 ops] + [9 ops]*[42 ops] + [42 ops]*[9 ops] + [42 ops]*[9 ops]) + u_panda_joint3*([33 ops]*[9 ops] - ([23 ops] + [23 ops]) + [33 ops]*[9 ops] + [42 ops]*[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]*[42 ops]*[1 ops]) + u_panda_joint2*([9 ops]*[36 ops] - ([19 ops] + [23 ops]) + [42 ops]*[9 ops] + [42 ops]*[9 ops] + [36 ops]*[9 ops])`
-/// - `panda_link4.alpha_z = u_panda_joint1*([42 ops]*[16 ops] + [42 ops]*[16 ops] + [42 ops]*[16 ops] + [42 ops]*[16 ops] - ([26 ops] + [26 ops])) + u_panda_joint2*([36 ops]*[16 ops] + [12 ops]*[42 ops] + [42 ops]*[12 ops] - ([24 ops] + [22 ops]) + [16 ops]*[36 ops]) + u_panda_joint3*([1 ops]*[42 ops]*[9 ops] - ([26 ops] + [26 ops]) + [33 ops]*[16 ops] - [42 ops]*[1 ops]*[9 ops] + [33 ops]*[16 ops]) + u_panda_joint4*([16 ops]*[42 ops] + [42 ops]*[16 ops] + [42 ops]*[16 ops] + [42 ops]*[16 ops])`
-/// - `panda_link5.ax = u_panda_joint4*(u_panda_joint4*[23 ops] + u_panda_joint2*[21 ops] + u_panda_joint3*[16 ops] + u_panda_joint1*[23 ops]) + u_panda_joint3*(u_panda_joint1*[18 ops] + u_panda_joint4*[16 ops] + u_panda_joint3*[18 ops] + u_panda_joint2*[18 ops]) + u_panda_joint1*(u_panda_joint1*[28 ops] + u_panda_joint4*[23 ops] + u_panda_joint3*[18 ops] + u_panda_joint2*[28 ops]) + u_panda_joint2*(u_panda_joint1*[28 ops] + u_panda_joint2*[28 ops] + u_panda_joint3*[18 ops] + u_panda_joint4*[21 ops])`
-/// - `panda_link5.ay = u_panda_joint2*(u_panda_joint2*[28 ops] + u_panda_joint3*[18 ops] + u_panda_joint1*[28 ops] + u_panda_joint4*[21 ops]) + u_panda_joint1*(u_panda_joint1*[28 ops] + u_panda_joint3*[18 ops] + u_panda_joint4*[23 ops] + u_panda_joint2*[28 ops]) + u_panda_joint4*(u_panda_joint4*[23 ops] + u_panda_joint3*[16 ops] + u_panda_joint2*[21 ops] + u_panda_joint1*[23 ops]) + u_panda_joint3*(u_panda_joint3*[18 ops] + u_panda_joint2*[18 ops] + u_panda_joint4*[16 ops] + u_panda_joint1*[18 ops])`
-/// - `panda_link5.az = u_panda_joint3*(u_panda_joint4*[11 ops] + u_panda_joint2*[14 ops] + u_panda_joint3*[14 ops]) + u_panda_joint2*(u_panda_joint2*[21 ops] + u_panda_joint4*[16 ops] + u_panda_joint3*[14 ops]) + u_panda_joint4*(u_panda_joint2*[16 ops] + u_panda_joint4*[16 ops] + u_panda_joint3*[11 ops])`
-/// - `panda_link5.alpha_x = u_panda_joint5*([42 ops]*[25 ops] + [42 ops]*[25 ops] + [42 ops]*[25 ops] + [42 ops]*[25 ops]) + u_panda_joint4*([33 ops]*[25 ops] + [42 ops]*[16 ops]*[1 ops] + [21 ops]*[16 ops] - [1 ops]*[42 ops]*[16 ops] + [33 ops]*[25 ops] + [21 ops]*[16 ops]) + u_panda_joint3*([36 ops]*[25 ops] - [21 ops]*[9 ops]*[1 ops] + [20 ops]*[42 ops] + [17 ops]*[16 ops] + [25 ops]*[36 ops] + [42 ops]*[20 ops]) + u_panda_joint2*([16 ops]*[21 ops] + [25 ops]*[42 ops] + [42 ops]*[20 ops] + [42 ops]*[25 ops] + [21 ops]*[12 ops] + [42 ops]*[20 ops]) + u_panda_joint1*([42 ops]*[25 ops] + [25 ops]*[42 ops] + [21 ops]*[16 ops])`
-/// - `panda_link5.alpha_y = u_panda_joint3*([16 ops]*[58 ops] + [12 ops]*[70 ops] + [33 ops]*[9 ops] + [58 ops]*[16 ops] - [1 ops]*[1 ops]*[42 ops]*[1 ops] + [70 ops]*[12 ops]) + u_panda_joint4*([9 ops]*[42 ops] + [16 ops]*[55 ops] + [55 ops]*[16 ops] + [1 ops]*[9 ops]*[70 ops] + [42 ops]*[9 ops] - [1 ops]*[70 ops]*[9 ops]) + u_panda_joint2*([67 ops]*[16 ops] + [9 ops]*[36 ops] + [16 ops]*[70 ops] + [42 ops]*[9 ops] + [67 ops]*[16 ops] + [16 ops]*[70 ops]) + u_panda_joint1*([70 ops]*[16 ops] + [16 ops]*[70 ops] + [42 ops]*[9 ops]) + u_panda_joint5*([70 ops]*[16 ops] + [70 ops]*[16 ops] + [16 ops]*[70 ops] + [16 ops]*[70 ops])`
-/// - `panda_link5.alpha_z = u_panda_joint4*([42 ops]*[16 ops] + [55 ops]*[25 ops] + [70 ops]*[1 ops]*[16 ops] + [42 ops]*[16 ops] - [70 ops]*[1 ops]*[16 ops] + [25 ops]*[55 ops]) + u_panda_joint2*([70 ops]*[20 ops] + [36 ops]*[16 ops] + [42 ops]*[12 ops] + [70 ops]*[20 ops] + [67 ops]*[25 ops] + [25 ops]*[67 ops]) + u_panda_joint1*([25 ops]*[70 ops] + [70 ops]*[25 ops] + [42 ops]*[16 ops] + [70 ops]*[25 ops] + [42 ops]*[16 ops] + [25 ops]*[70 ops]) + u_panda_joint3*([70 ops]*[20 ops] + [33 ops]*[16 ops] - [42 ops]*[1 ops]*[9 ops] + [58 ops]*[25 ops] + [70 ops]*[20 ops] + [25 ops]*[58 ops]) + u_panda_joint5*([25 ops]*[70 ops] + [70 ops]*[25 ops] + [70 ops]*[25 ops] + [70 ops]*[25 ops])`
-/// - `panda_link6.ax = u_panda_joint4*(u_panda_joint4*[23 ops] + u_panda_joint2*[21 ops] + u_panda_joint3*[16 ops] + u_panda_joint1*[23 ops]) + u_panda_joint3*(u_panda_joint1*[18 ops] + u_panda_joint4*[16 ops] + u_panda_joint3*[18 ops] + u_panda_joint2*[18 ops]) + u_panda_joint1*(u_panda_joint1*[28 ops] + u_panda_joint4*[23 ops] + u_panda_joint3*[18 ops] + u_panda_joint2*[28 ops]) + u_panda_joint2*(u_panda_joint1*[28 ops] + u_panda_joint2*[28 ops] + u_panda_joint3*[18 ops] + u_panda_joint4*[21 ops])`
-/// - `panda_link6.ay = u_panda_joint2*(u_panda_joint2*[28 ops] + u_panda_joint3*[18 ops] + u_panda_joint1*[28 ops] + u_panda_joint4*[21 ops]) + u_panda_joint1*(u_panda_joint1*[28 ops] + u_panda_joint3*[18 ops] + u_panda_joint4*[23 ops] + u_panda_joint2*[28 ops]) + u_panda_joint4*(u_panda_joint4*[23 ops] + u_panda_joint3*[16 ops] + u_panda_joint2*[21 ops] + u_panda_joint1*[23 ops]) + u_panda_joint3*(u_panda_joint3*[18 ops] + u_panda_joint2*[18 ops] + u_panda_joint4*[16 ops] + u_panda_joint1*[18 ops])`
-/// - `panda_link6.az = u_panda_joint3*(u_panda_joint4*[11 ops] + u_panda_joint2*[14 ops] + u_panda_joint3*[14 ops]) + u_panda_joint2*(u_panda_joint2*[21 ops] + u_panda_joint4*[16 ops] + u_panda_joint3*[14 ops]) + u_panda_joint4*(u_panda_joint2*[16 ops] + u_panda_joint4*[16 ops] + u_panda_joint3*[11 ops])`
-/// - `panda_link6.alpha_x = u_panda_joint6*([70 ops]*[34 ops] + [34 ops]*[70 ops] + [34 ops]*[70 ops] + [34 ops]*[70 ops]) + u_panda_joint1*([34 ops]*[70 ops] - [42 ops]*[25 ops] + [34 ops]*[70 ops]) + u_panda_joint4*([27 ops]*[70 ops] + [34 ops]*[58 ops] - (-[54 ops] + [51 ops]) + [58 ops]*[34 ops] + [27 ops]*[70 ops]) + u_panda_joint2*(-([55 ops] + [60 ops]) + [31 ops]*[70 ops] + [31 ops]*[70 ops] + [34 ops]*[70 ops] + [70 ops]*[34 ops]) + u_panda_joint5*(-[25 ops]*[70 ops]*[1 ops] + [1 ops]*[25 ops]*[70 ops] + [34 ops]*[55 ops] - ([60 ops] + [60 ops]) + [55 ops]*[34 ops]) + u_panda_joint3*([34 ops]*[67 ops] + [27 ops]*[70 ops] + [67 ops]*[34 ops] - ([57 ops] + [54 ops]) + [27 ops]*[70 ops])`
-/// - `panda_link6.alpha_y = u_panda_joint1*([25 ops]*[105 ops] + [105 ops]*[25 ops] - [70 ops]*[16 ops]) + u_panda_joint4*([20 ops]*[105 ops] + [25 ops]*[88 ops] + [25 ops]*[88 ops] + [105 ops]*[20 ops] - (-[76 ops] + [64 ops])) + u_panda_joint2*([105 ops]*[25 ops] + [108 ops]*[25 ops] + [108 ops]*[25 ops] - ([79 ops] + [76 ops]) + [25 ops]*[105 ops]) + u_panda_joint5*([83 ops]*[25 ops] - [105 ops]*[16 ops]*[1 ops] - ([79 ops] + [79 ops]) + [25 ops]*[83 ops] + [1 ops]*[105 ops]*[16 ops]) + u_panda_joint3*(-([77 ops] + [67 ops]) + [25 ops]*[89 ops] + [20 ops]*[105 ops] + [25 ops]*[89 ops] + [105 ops]*[20 ops]) + u_panda_joint6*([105 ops]*[25 ops] + [105 ops]*[25 ops] + [25 ops]*[105 ops] + [25 ops]*[105 ops])`
-/// - `panda_link6.alpha_z = u_panda_joint1*(-([77 ops] + [74 ops]) + [105 ops]*[34 ops] + [105 ops]*[34 ops] + [34 ops]*[105 ops] + [105 ops]*[34 ops]) + u_panda_joint2*(-([82 ops] + [83 ops]) + [34 ops]*[108 ops] + [105 ops]*[31 ops] + [105 ops]*[31 ops] + [108 ops]*[34 ops]) + u_panda_joint5*(-([74 ops] + [74 ops]) + [83 ops]*[34 ops] - [105 ops]*[25 ops]*[1 ops] + [83 ops]*[34 ops] + [1 ops]*[25 ops]*[105 ops]) + u_panda_joint3*([105 ops]*[27 ops] + [34 ops]*[89 ops] - ([67 ops] + [76 ops]) + [105 ops]*[27 ops] + [89 ops]*[34 ops]) + u_panda_joint4*([88 ops]*[34 ops] + [105 ops]*[27 ops] + [34 ops]*[88 ops] - ([67 ops] - [76 ops]) + [105 ops]*[27 ops]) + u_panda_joint6*([105 ops]*[34 ops] + [34 ops]*[105 ops] + [105 ops]*[34 ops] + [105 ops]*[34 ops])`
-/// - `panda_link7.ax = u_panda_joint3*(u_panda_joint3*[36 ops] + (11/125)*[23 ops] + u_panda_joint2*[39 ops] + u_panda_joint4*[27 ops] + (11/125)*[28 ops] + u_panda_joint1*[36 ops]) + u_panda_joint1*(u_panda_joint1*[44 ops] + u_panda_joint4*[32 ops] + (11/125)*[35 ops] + u_panda_joint2*[43 ops] + u_panda_joint3*[36 ops] + (11/125)*[28 ops]) + u_panda_joint4*(u_panda_joint4*[32 ops] + u_panda_joint2*[30 ops] + (11/125)*[28 ops] + u_panda_joint3*[27 ops] + u_panda_joint1*[32 ops] - (11/125)*u_panda_joint5*[1 ops]*[1 ops]*[16 ops]) + u_panda_joint5*(-(11/125)*u_panda_joint6*[25 ops]*[1 ops] + (11/125)*[28 ops] + (11/125)*[28 ops] - (11/125)*u_panda_joint4*[1 ops]*[1 ops]*[16 ops] + (11/125)*[23 ops] + (11/125)*[23 ops]) + u_panda_joint2*(u_panda_joint3*[39 ops] + (11/125)*[23 ops] + (11/125)*[32 ops] + u_panda_joint4*[30 ops] + u_panda_joint1*[43 ops] + u_panda_joint2*[43 ops]) + u_panda_joint6*((11/125)*[28 ops] + (11/125)*[35 ops] + (11/125)*[28 ops] - (11/125)*u_panda_joint5*[25 ops]*[1 ops] + (11/125)*[35 ops] + (11/125)*[32 ops])`
-/// - `panda_link7.ay = u_panda_joint5*((11/125)*[23 ops] + (11/125)*[28 ops] - (11/125)*u_panda_joint6*[25 ops]*[1 ops] + (11/125)*[23 ops] + (11/125)*[28 ops] - (11/125)*u_panda_joint4*[1 ops]*[1 ops]*[16 ops]) + u_panda_joint6*((11/125)*[32 ops] - (11/125)*u_panda_joint5*[25 ops]*[1 ops] + (11/125)*[35 ops] + (11/125)*[28 ops] + (11/125)*[28 ops] + (11/125)*[35 ops]) + u_panda_joint1*(u_panda_joint1*[44 ops] + (11/125)*[35 ops] + u_panda_joint4*[32 ops] + u_panda_joint3*[36 ops] + u_panda_joint2*[43 ops] + (11/125)*[28 ops]) + u_panda_joint3*(u_panda_joint1*[36 ops] + u_panda_joint3*[36 ops] + u_panda_joint2*[39 ops] + (11/125)*[28 ops] + u_panda_joint4*[27 ops] + (11/125)*[23 ops]) + u_panda_joint4*(-(11/125)*u_panda_joint5*[1 ops]*[1 ops]*[16 ops] + (11/125)*[28 ops] + u_panda_joint4*[32 ops] + u_panda_joint1*[32 ops] + u_panda_joint3*[27 ops] + u_panda_joint2*[30 ops]) + u_panda_joint2*((11/125)*[32 ops] + u_panda_joint1*[43 ops] + u_panda_joint2*[43 ops] + u_panda_joint3*[39 ops] + u_panda_joint4*[30 ops] + (11/125)*[23 ops])`
-/// - `panda_link7.az = u_panda_joint2*(u_panda_joint2*[35 ops] + u_panda_joint3*[32 ops] + u_panda_joint4*[25 ops] + (11/125)*[26 ops] + (11/125)*[19 ops]) + u_panda_joint6*((11/125)*[21 ops] + (11/125)*[26 ops] + (11/125)*[26 ops] + (11/125)*[21 ops] - (11/125)*u_panda_joint5*[16 ops]*[1 ops]) + u_panda_joint5*((11/125)*[19 ops] - (11/125)*u_panda_joint4*[1 ops]*[1 ops]*[9 ops] - (11/125)*u_panda_joint6*[16 ops]*[1 ops] + (11/125)*[19 ops] + (11/125)*[15 ops]) + u_panda_joint3*((11/125)*[21 ops] + u_panda_joint4*[24 ops] + (11/125)*[15 ops] + u_panda_joint3*[32 ops] + u_panda_joint2*[32 ops]) + u_panda_joint4*((11/125)*[21 ops] - (11/125)*u_panda_joint5*[1 ops]*[1 ops]*[9 ops] + u_panda_joint4*[25 ops] + u_panda_joint3*[24 ops] + u_panda_joint2*[25 ops])`
-/// - `panda_link7.alpha_x = u_panda_joint6*([34 ops]*[1 ops]*[105 ops] - [1 ops]*[34 ops]*[105 ops] - ([95 ops] + [95 ops]) + [83 ops]*[42 ops] + [83 ops]*[42 ops]) + u_panda_joint4*([105 ops]*[34 ops] + [105 ops]*[34 ops] + [89 ops]*[42 ops] - ([83 ops] + [89 ops]) + [89 ops]*[42 ops]) + u_panda_joint7*([42 ops]*[105 ops] + [105 ops]*[42 ops] + [105 ops]*[42 ops] + [105 ops]*[42 ops]) + u_panda_joint5*([88 ops]*[42 ops] + [35 ops]*[105 ops] + [35 ops]*[105 ops] - (-[89 ops] + [80 ops]) + [88 ops]*[42 ops]) + u_panda_joint2*([41 ops]*[105 ops] + [105 ops]*[42 ops] + [41 ops]*[105 ops] + [105 ops]*[42 ops] - ([92 ops] + [95 ops])) + [2 more terms, 554 ops]`
-/// - `panda_link7.alpha_y = u_panda_joint6*([34 ops]*[119 ops] + [34 ops]*[119 ops] - ([121 ops] + [121 ops]) + [25 ops]*[1 ops]*[145 ops] - [1 ops]*[25 ops]*[145 ops]) + u_panda_joint4*([27 ops]*[145 ops] + [27 ops]*[145 ops] + [122 ops]*[34 ops] + [34 ops]*[122 ops] - ([104 ops] + [118 ops])) + u_panda_joint2*([154 ops]*[34 ops] - ([121 ops] + [124 ops]) + [34 ops]*[145 ops] + [34 ops]*[145 ops] + [34 ops]*[154 ops]) + u_panda_joint1*([145 ops]*[34 ops] + [34 ops]*[145 ops] - [25 ops]*[105 ops]) + u_panda_joint7*([34 ops]*[145 ops] + [34 ops]*[145 ops] + [34 ops]*[145 ops] + [34 ops]*[145 ops]) + [2 more terms, 782 ops]`
-/// - `panda_link7.alpha_z = u_panda_joint2*([145 ops]*[41 ops] + [42 ops]*[154 ops] - ([131 ops] + [126 ops]) + [41 ops]*[145 ops] + [154 ops]*[42 ops]) + u_panda_joint1*([42 ops]*[145 ops] - ([109 ops] + [117 ops]) + [42 ops]*[145 ops] + [42 ops]*[145 ops] + [42 ops]*[145 ops]) + u_panda_joint3*([42 ops]*[135 ops] + [42 ops]*[135 ops] - ([105 ops] + [115 ops]) + [145 ops]*[36 ops] + [145 ops]*[36 ops]) + u_panda_joint5*(-([94 ops] - [110 ops]) + [35 ops]*[145 ops] + [35 ops]*[145 ops] + [42 ops]*[121 ops] + [42 ops]*[121 ops]) + u_panda_joint4*(-([100 ops] + [111 ops]) + [42 ops]*[122 ops] + [145 ops]*[34 ops] + [34 ops]*[145 ops] + [42 ops]*[122 ops]) + [2 more terms, 486 ops]`
-/// - `panda_link8.ax = u_panda_joint6*(u_panda_joint6*[40 ops] + u_panda_joint5*[32 ops] + u_panda_joint1*[40 ops] + u_panda_joint2*[37 ops] + u_panda_joint4*[34 ops] + u_panda_joint3*[34 ops]) + u_panda_joint4*(u_panda_joint6*[34 ops] + u_panda_joint4*[38 ops] + u_panda_joint1*[38 ops] + u_panda_joint3*[35 ops] + u_panda_joint2*[36 ops] + u_panda_joint5*[26 ops]) + u_panda_joint5*(u_panda_joint5*[32 ops] + u_panda_joint1*[32 ops] + u_panda_joint6*[32 ops] + u_panda_joint4*[26 ops] + u_panda_joint3*[27 ops] + u_panda_joint2*[27 ops]) + u_panda_joint1*(u_panda_joint5*[32 ops] + u_panda_joint4*[38 ops] + u_panda_joint2*[48 ops] + u_panda_joint6*[40 ops] + u_panda_joint3*[42 ops] + u_panda_joint1*[49 ops]) + u_panda_joint2*(u_panda_joint3*[47 ops] + u_panda_joint6*[37 ops] + u_panda_joint1*[48 ops] + u_panda_joint5*[27 ops] + u_panda_joint4*[36 ops] + u_panda_joint2*[48 ops]) + u_panda_joint3*(u_panda_joint1*[42 ops] + u_panda_joint4*[35 ops] + u_panda_joint2*[47 ops] + u_panda_joint5*[27 ops] + u_panda_joint6*[34 ops] + u_panda_joint3*[42 ops])`
-/// - `panda_link8.ay = u_panda_joint4*(u_panda_joint6*[34 ops] + u_panda_joint1*[38 ops] + u_panda_joint4*[38 ops] + u_panda_joint3*[35 ops] + u_panda_joint2*[36 ops] + u_panda_joint5*[26 ops]) + u_panda_joint5*(u_panda_joint1*[32 ops] + u_panda_joint5*[32 ops] + u_panda_joint6*[32 ops] + u_panda_joint3*[27 ops] + u_panda_joint4*[26 ops] + u_panda_joint2*[27 ops]) + u_panda_joint2*(u_panda_joint1*[48 ops] + u_panda_joint6*[37 ops] + u_panda_joint3*[47 ops] + u_panda_joint5*[27 ops] + u_panda_joint2*[48 ops] + u_panda_joint4*[36 ops]) + u_panda_joint6*(u_panda_joint6*[40 ops] + u_panda_joint3*[34 ops] + u_panda_joint5*[32 ops] + u_panda_joint1*[40 ops] + u_panda_joint4*[34 ops] + u_panda_joint2*[37 ops]) + u_panda_joint1*(u_panda_joint3*[42 ops] + u_panda_joint6*[40 ops] + u_panda_joint4*[38 ops] + u_panda_joint2*[48 ops] + u_panda_joint1*[49 ops] + u_panda_joint5*[32 ops]) + u_panda_joint3*(u_panda_joint2*[47 ops] + u_panda_joint3*[42 ops] + u_panda_joint1*[42 ops] + u_panda_joint5*[27 ops] + u_panda_joint4*[35 ops] + u_panda_joint6*[34 ops])`
-/// - `panda_link8.az = u_panda_joint2*(u_panda_joint4*[31 ops] + u_panda_joint3*[39 ops] + u_panda_joint2*[40 ops] + u_panda_joint6*[31 ops] + u_panda_joint5*[23 ops]) + u_panda_joint5*(u_panda_joint5*[23 ops] + u_panda_joint2*[23 ops] + u_panda_joint6*[23 ops] + u_panda_joint4*[19 ops] + u_panda_joint3*[19 ops]) + u_panda_joint4*(u_panda_joint5*[19 ops] + u_panda_joint4*[31 ops] + u_panda_joint3*[34 ops] + u_panda_joint6*[27 ops] + u_panda_joint2*[31 ops]) + u_panda_joint3*(u_panda_joint6*[28 ops] + u_panda_joint2*[39 ops] + u_panda_joint4*[34 ops] + u_panda_joint3*[39 ops] + u_panda_joint5*[19 ops]) + u_panda_joint6*(u_panda_joint5*[23 ops] + u_panda_joint2*[31 ops] + u_panda_joint6*[31 ops] + u_panda_joint4*[27 ops] + u_panda_joint3*[28 ops])`
-/// - `panda_link8.alpha_x = u_panda_joint6*([34 ops]*[1 ops]*[105 ops] - [1 ops]*[34 ops]*[105 ops] - ([95 ops] + [95 ops]) + [83 ops]*[42 ops] + [83 ops]*[42 ops]) + u_panda_joint4*([105 ops]*[34 ops] + [105 ops]*[34 ops] + [89 ops]*[42 ops] - ([83 ops] + [89 ops]) + [89 ops]*[42 ops]) + u_panda_joint7*([42 ops]*[105 ops] + [105 ops]*[42 ops] + [105 ops]*[42 ops] + [105 ops]*[42 ops]) + u_panda_joint5*([88 ops]*[42 ops] + [35 ops]*[105 ops] + [35 ops]*[105 ops] - (-[89 ops] + [80 ops]) + [88 ops]*[42 ops]) + u_panda_joint2*([41 ops]*[105 ops] + [105 ops]*[42 ops] + [41 ops]*[105 ops] + [105 ops]*[42 ops] - ([92 ops] + [95 ops])) + [2 more terms, 554 ops]`
-/// - `panda_link8.alpha_y = u_panda_joint6*([34 ops]*[119 ops] + [34 ops]*[119 ops] - ([121 ops] + [121 ops]) + [25 ops]*[1 ops]*[145 ops] - [1 ops]*[25 ops]*[145 ops]) + u_panda_joint4*([27 ops]*[145 ops] + [27 ops]*[145 ops] + [122 ops]*[34 ops] + [34 ops]*[122 ops] - ([104 ops] + [118 ops])) + u_panda_joint2*([154 ops]*[34 ops] - ([121 ops] + [124 ops]) + [34 ops]*[145 ops] + [34 ops]*[145 ops] + [34 ops]*[154 ops]) + u_panda_joint1*([145 ops]*[34 ops] + [34 ops]*[145 ops] - [25 ops]*[105 ops]) + u_panda_joint7*([34 ops]*[145 ops] + [34 ops]*[145 ops] + [34 ops]*[145 ops] + [34 ops]*[145 ops]) + [2 more terms, 782 ops]`
-/// - `panda_link8.alpha_z = u_panda_joint2*([145 ops]*[41 ops] + [42 ops]*[154 ops] - ([131 ops] + [126 ops]) + [41 ops]*[145 ops] + [154 ops]*[42 ops]) + u_panda_joint1*([42 ops]*[145 ops] - ([109 ops] + [117 ops]) + [42 ops]*[145 ops] + [42 ops]*[145 ops] + [42 ops]*[145 ops]) + u_panda_joint3*([42 ops]*[135 ops] + [42 ops]*[135 ops] - ([105 ops] + [115 ops]) + [145 ops]*[36 ops] + [145 ops]*[36 ops]) + u_panda_joint5*(-([94 ops] - [110 ops]) + [35 ops]*[145 ops] + [35 ops]*[145 ops] + [42 ops]*[121 ops] + [42 ops]*[121 ops]) + u_panda_joint4*(-([100 ops] + [111 ops]) + [42 ops]*[122 ops] + [145 ops]*[34 ops] + [34 ops]*[145 ops] + [42 ops]*[122 ops]) + [2 more terms, 486 ops]`
-/// - `panda_hand.ax = u_panda_joint6*(u_panda_joint6*[40 ops] + u_panda_joint5*[32 ops] + u_panda_joint1*[40 ops] + u_panda_joint2*[37 ops] + u_panda_joint4*[34 ops] + u_panda_joint3*[34 ops]) + u_panda_joint4*(u_panda_joint6*[34 ops] + u_panda_joint4*[38 ops] + u_panda_joint1*[38 ops] + u_panda_joint3*[35 ops] + u_panda_joint2*[36 ops] + u_panda_joint5*[26 ops]) + u_panda_joint5*(u_panda_joint5*[32 ops] + u_panda_joint1*[32 ops] + u_panda_joint6*[32 ops] + u_panda_joint4*[26 ops] + u_panda_joint3*[27 ops] + u_panda_joint2*[27 ops]) + u_panda_joint1*(u_panda_joint5*[32 ops] + u_panda_joint4*[38 ops] + u_panda_joint2*[48 ops] + u_panda_joint6*[40 ops] + u_panda_joint3*[42 ops] + u_panda_joint1*[49 ops]) + u_panda_joint2*(u_panda_joint3*[47 ops] + u_panda_joint6*[37 ops] + u_panda_joint1*[48 ops] + u_panda_joint5*[27 ops] + u_panda_joint4*[36 ops] + u_panda_joint2*[48 ops]) + u_panda_joint3*(u_panda_joint1*[42 ops] + u_panda_joint4*[35 ops] + u_panda_joint2*[47 ops] + u_panda_joint5*[27 ops] + u_panda_joint6*[34 ops] + u_panda_joint3*[42 ops])`
-/// - `panda_hand.ay = u_panda_joint4*(u_panda_joint6*[34 ops] + u_panda_joint1*[38 ops] + u_panda_joint4*[38 ops] + u_panda_joint3*[35 ops] + u_panda_joint2*[36 ops] + u_panda_joint5*[26 ops]) + u_panda_joint5*(u_panda_joint1*[32 ops] + u_panda_joint5*[32 ops] + u_panda_joint6*[32 ops] + u_panda_joint3*[27 ops] + u_panda_joint4*[26 ops] + u_panda_joint2*[27 ops]) + u_panda_joint2*(u_panda_joint1*[48 ops] + u_panda_joint6*[37 ops] + u_panda_joint3*[47 ops] + u_panda_joint5*[27 ops] + u_panda_joint2*[48 ops] + u_panda_joint4*[36 ops]) + u_panda_joint6*(u_panda_joint6*[40 ops] + u_panda_joint3*[34 ops] + u_panda_joint5*[32 ops] + u_panda_joint1*[40 ops] + u_panda_joint4*[34 ops] + u_panda_joint2*[37 ops]) + u_panda_joint1*(u_panda_joint3*[42 ops] + u_panda_joint6*[40 ops] + u_panda_joint4*[38 ops] + u_panda_joint2*[48 ops] + u_panda_joint1*[49 ops] + u_panda_joint5*[32 ops]) + u_panda_joint3*(u_panda_joint2*[47 ops] + u_panda_joint3*[42 ops] + u_panda_joint1*[42 ops] + u_panda_joint5*[27 ops] + u_panda_joint4*[35 ops] + u_panda_joint6*[34 ops])`
-/// - `panda_hand.az = u_panda_joint2*(u_panda_joint4*[31 ops] + u_panda_joint3*[39 ops] + u_panda_joint2*[40 ops] + u_panda_joint6*[31 ops] + u_panda_joint5*[23 ops]) + u_panda_joint5*(u_panda_joint5*[23 ops] + u_panda_joint2*[23 ops] + u_panda_joint6*[23 ops] + u_panda_joint4*[19 ops] + u_panda_joint3*[19 ops]) + u_panda_joint4*(u_panda_joint5*[19 ops] + u_panda_joint4*[31 ops] + u_panda_joint3*[34 ops] + u_panda_joint6*[27 ops] + u_panda_joint2*[31 ops]) + u_panda_joint3*(u_panda_joint6*[28 ops] + u_panda_joint2*[39 ops] + u_panda_joint4*[34 ops] + u_panda_joint3*[39 ops] + u_panda_joint5*[19 ops]) + u_panda_joint6*(u_panda_joint5*[23 ops] + u_panda_joint2*[31 ops] + u_panda_joint6*[31 ops] + u_panda_joint4*[27 ops] + u_panda_joint3*[28 ops])`
-/// - `panda_hand.alpha_x = u_panda_joint4*([41 ops]*[141 ops] + [141 ops]*[41 ops] - ([83 ops] + [89 ops]) + [132 ops]*[48 ops] + [48 ops]*[132 ops]) + u_panda_joint3*(-([89 ops] + [92 ops]) + [146 ops]*[48 ops] + [141 ops]*[42 ops] + [141 ops]*[42 ops] + [146 ops]*[48 ops]) + u_panda_joint2*([141 ops]*[47 ops] - ([92 ops] + [95 ops]) + [48 ops]*[141 ops] + [141 ops]*[48 ops] + [47 ops]*[141 ops]) + u_panda_joint7*([141 ops]*[48 ops] + [141 ops]*[48 ops] + [141 ops]*[48 ops] + [141 ops]*[48 ops]) + u_panda_joint1*(-[70 ops]*[34 ops] + [141 ops]*[48 ops] + [48 ops]*[141 ops]) + [2 more terms, 718 ops]`
-/// - `panda_hand.alpha_y = u_panda_joint7*([40 ops]*[187 ops] + [187 ops]*[40 ops] + [187 ops]*[40 ops] + [40 ops]*[187 ops]) + u_panda_joint6*([32 ops]*[187 ops] + [148 ops]*[40 ops] + [32 ops]*[187 ops] - ([121 ops] + [121 ops]) + [148 ops]*[40 ops]) + u_panda_joint5*([187 ops]*[34 ops] - ([99 ops] - [115 ops]) + [34 ops]*[187 ops] + [40 ops]*[170 ops] + [40 ops]*[170 ops]) + u_panda_joint1*([40 ops]*[187 ops] + [187 ops]*[40 ops] - [25 ops]*[105 ops]) + u_panda_joint3*(-([117 ops] + [105 ops]) + [187 ops]*[37 ops] + [187 ops]*[37 ops] + [178 ops]*[40 ops] + [40 ops]*[178 ops]) + [2 more terms, 1023 ops]`
-/// - `panda_hand.alpha_z = u_panda_joint2*([187 ops]*[47 ops] + [187 ops]*[47 ops] + [48 ops]*[196 ops] + [196 ops]*[48 ops] - ([131 ops] + [126 ops])) + u_panda_joint6*(-([109 ops] + [109 ops]) + [187 ops]*[41 ops] + [187 ops]*[41 ops] + [48 ops]*[148 ops] + [48 ops]*[148 ops]) + u_panda_joint3*(-([105 ops] + [115 ops]) + [48 ops]*[178 ops] + [187 ops]*[42 ops] + [187 ops]*[42 ops] + [48 ops]*[178 ops]) + u_panda_joint4*(-([100 ops] + [111 ops]) + [48 ops]*[171 ops] + [187 ops]*[41 ops] + [48 ops]*[171 ops] + [187 ops]*[41 ops]) + u_panda_joint7*([48 ops]*[187 ops] + [48 ops]*[187 ops] + [187 ops]*[48 ops] + [187 ops]*[48 ops]) + [2 more terms, 850 ops]`
-/// - `panda_leftfinger.ax = u_panda_joint4*(u_panda_joint2*[53 ops] + u_panda_joint4*[55 ops] + u_panda_joint5*[47 ops] + u_panda_finger_joint1*[41 ops] + u_panda_joint7*[43 ops] + [3 more terms, 159 ops]) + u_panda_joint2*(u_panda_joint1*[67 ops] + u_panda_finger_joint1*[47 ops] + u_panda_joint3*[69 ops] + u_panda_joint7*[49 ops] + u_panda_joint2*[67 ops] + [3 more terms, 154 ops]) + u_panda_joint5*(u_panda_joint2*[48 ops] + u_panda_joint4*[47 ops] + u_panda_joint7*[44 ops] + u_panda_joint1*[51 ops] + u_panda_finger_joint1*[42 ops] + [3 more terms, 148 ops]) + u_panda_joint7*(u_panda_joint4*[43 ops] + u_panda_finger_joint1*[48 ops] + u_panda_joint1*[50 ops] + u_panda_joint5*[44 ops] + u_panda_joint7*[50 ops] + [3 more terms, 142 ops]) + u_panda_joint1*(u_panda_joint7*[50 ops] + u_panda_joint1*[66 ops] + u_panda_finger_joint1*[48 ops] + u_panda_joint4*[55 ops] + u_panda_joint5*[51 ops] + [3 more terms, 183 ops]) + [3 more terms, 684 ops]`
-/// - `panda_leftfinger.ay = u_panda_joint4*(u_panda_joint6*[44 ops] + u_panda_joint2*[53 ops] + u_panda_joint4*[55 ops] + u_panda_finger_joint1*[41 ops] + u_panda_joint3*[54 ops] + [3 more terms, 151 ops]) + u_panda_joint5*(u_panda_joint1*[51 ops] + u_panda_joint6*[44 ops] + u_panda_joint2*[48 ops] + u_panda_finger_joint1*[42 ops] + u_panda_joint5*[51 ops] + [3 more terms, 144 ops]) + u_panda_joint3*(u_panda_finger_joint1*[42 ops] + u_panda_joint2*[69 ops] + u_panda_joint1*[60 ops] + u_panda_joint4*[54 ops] + u_panda_joint5*[47 ops] + [3 more terms, 154 ops]) + u_panda_joint7*(u_panda_joint4*[43 ops] + u_panda_joint3*[44 ops] + u_panda_joint5*[44 ops] + u_panda_joint7*[50 ops] + u_panda_joint1*[50 ops] + [3 more terms, 146 ops]) + u_panda_joint1*(u_panda_joint7*[50 ops] + u_panda_finger_joint1*[48 ops] + u_panda_joint1*[66 ops] + u_panda_joint2*[67 ops] + u_panda_joint5*[51 ops] + [3 more terms, 171 ops]) + [3 more terms, 702 ops]`
-/// - `panda_leftfinger.az = u_panda_joint2*(u_panda_joint2*[58 ops] + u_panda_joint3*[59 ops] + u_panda_joint5*[43 ops] + u_panda_joint7*[42 ops] + u_panda_joint4*[48 ops] + [2 more terms, 85 ops]) + u_panda_joint4*(u_panda_joint4*[48 ops] + u_panda_joint7*[36 ops] + u_panda_joint6*[37 ops] + u_panda_joint5*[40 ops] + u_panda_joint2*[48 ops] + [2 more terms, 93 ops]) + u_panda_joint7*(u_panda_joint3*[39 ops] + u_panda_joint5*[36 ops] + u_panda_joint4*[36 ops] + u_panda_finger_joint1*[40 ops] + u_panda_joint7*[42 ops] + [2 more terms, 80 ops]) + u_panda_joint6*(u_panda_joint2*[41 ops] + u_panda_joint7*[34 ops] + u_panda_joint6*[41 ops] + u_panda_joint5*[35 ops] + u_panda_joint4*[37 ops] + [2 more terms, 74 ops]) + u_panda_joint5*(u_panda_joint5*[43 ops] + u_panda_joint4*[40 ops] + u_panda_joint6*[35 ops] + u_panda_finger_joint1*[34 ops] + u_panda_joint3*[41 ops] + [2 more terms, 83 ops]) + [2 more terms, 380 ops]`
-/// - `panda_leftfinger.alpha_x = u_panda_joint4*([41 ops]*[141 ops] + [141 ops]*[41 ops] - ([83 ops] + [89 ops]) + [132 ops]*[48 ops] + [48 ops]*[132 ops]) + u_panda_joint3*(-([89 ops] + [92 ops]) + [146 ops]*[48 ops] + [141 ops]*[42 ops] + [141 ops]*[42 ops] + [146 ops]*[48 ops]) + u_panda_joint2*([141 ops]*[47 ops] - ([92 ops] + [95 ops]) + [48 ops]*[141 ops] + [141 ops]*[48 ops] + [47 ops]*[141 ops]) + u_panda_joint7*([141 ops]*[48 ops] + [141 ops]*[48 ops] + [141 ops]*[48 ops] + [141 ops]*[48 ops]) + u_panda_joint1*(-[70 ops]*[34 ops] + [141 ops]*[48 ops] + [48 ops]*[141 ops]) + [2 more terms, 718 ops]`
-/// - `panda_leftfinger.alpha_y = u_panda_joint7*([40 ops]*[187 ops] + [187 ops]*[40 ops] + [187 ops]*[40 ops] + [40 ops]*[187 ops]) + u_panda_joint6*([32 ops]*[187 ops] + [148 ops]*[40 ops] + [32 ops]*[187 ops] - ([121 ops] + [121 ops]) + [148 ops]*[40 ops]) + u_panda_joint5*([187 ops]*[34 ops] - ([99 ops] - [115 ops]) + [34 ops]*[187 ops] + [40 ops]*[170 ops] + [40 ops]*[170 ops]) + u_panda_joint1*([40 ops]*[187 ops] + [187 ops]*[40 ops] - [25 ops]*[105 ops]) + u_panda_joint3*(-([117 ops] + [105 ops]) + [187 ops]*[37 ops] + [187 ops]*[37 ops] + [178 ops]*[40 ops] + [40 ops]*[178 ops]) + [2 more terms, 1023 ops]`
-/// - `panda_leftfinger.alpha_z = u_panda_joint2*([187 ops]*[47 ops] + [187 ops]*[47 ops] + [48 ops]*[196 ops] + [196 ops]*[48 ops] - ([131 ops] + [126 ops])) + u_panda_joint6*(-([109 ops] + [109 ops]) + [187 ops]*[41 ops] + [187 ops]*[41 ops] + [48 ops]*[148 ops] + [48 ops]*[148 ops]) + u_panda_joint3*(-([105 ops] + [115 ops]) + [48 ops]*[178 ops] + [187 ops]*[42 ops] + [187 ops]*[42 ops] + [48 ops]*[178 ops]) + u_panda_joint4*(-([100 ops] + [111 ops]) + [48 ops]*[171 ops] + [187 ops]*[41 ops] + [48 ops]*[171 ops] + [187 ops]*[41 ops]) + u_panda_joint7*([48 ops]*[187 ops] + [48 ops]*[187 ops] + [187 ops]*[48 ops] + [187 ops]*[48 ops]) + [2 more terms, 850 ops]`
-/// - `panda_rightfinger.ax = u_panda_joint2*(u_panda_joint5*[48 ops] + u_panda_finger_joint2*[47 ops] + u_panda_joint3*[69 ops] + u_panda_joint6*[47 ops] + u_panda_joint1*[67 ops] + [3 more terms, 175 ops]) + u_panda_joint6*(u_panda_joint1*[50 ops] + u_panda_joint6*[50 ops] + u_panda_joint3*[44 ops] + u_panda_finger_joint2*[41 ops] + u_panda_joint4*[44 ops] + [3 more terms, 140 ops]) + u_panda_finger_joint2*(u_panda_joint6*[41 ops] + u_panda_joint7*[48 ops] + u_panda_joint2*[47 ops] + u_panda_joint5*[42 ops] + u_panda_joint1*[48 ops] + [2 more terms, 87 ops]) + u_panda_joint7*(u_panda_joint6*[43 ops] + u_panda_finger_joint2*[48 ops] + u_panda_joint4*[43 ops] + u_panda_joint2*[49 ops] + u_panda_joint1*[50 ops] + [3 more terms, 144 ops]) + u_panda_joint1*(u_panda_joint5*[51 ops] + u_panda_joint3*[60 ops] + u_panda_joint2*[67 ops] + u_panda_joint7*[50 ops] + u_panda_joint1*[66 ops] + [3 more terms, 159 ops]) + [3 more terms, 771 ops]`
-/// - `panda_rightfinger.ay = u_panda_joint3*(u_panda_joint7*[44 ops] + u_panda_joint2*[69 ops] + u_panda_joint5*[47 ops] + u_panda_joint3*[60 ops] + u_panda_joint6*[44 ops] + [3 more terms, 162 ops]) + u_panda_joint4*(u_panda_joint1*[55 ops] + u_panda_joint4*[55 ops] + u_panda_joint7*[43 ops] + u_panda_joint2*[53 ops] + u_panda_finger_joint2*[41 ops] + [3 more terms, 151 ops]) + u_panda_joint5*(u_panda_joint1*[51 ops] + u_panda_joint6*[44 ops] + u_panda_joint5*[51 ops] + u_panda_finger_joint2*[42 ops] + u_panda_joint2*[48 ops] + [3 more terms, 144 ops]) + u_panda_finger_joint2*(u_panda_joint3*[42 ops] + u_panda_joint6*[41 ops] + u_panda_joint5*[42 ops] + u_panda_joint4*[41 ops] + u_panda_joint1*[48 ops] + [2 more terms, 99 ops]) + u_panda_joint2*(u_panda_joint3*[69 ops] + u_panda_joint5*[48 ops] + u_panda_finger_joint2*[47 ops] + u_panda_joint1*[67 ops] + u_panda_joint6*[47 ops] + [3 more terms, 175 ops]) + [3 more terms, 703 ops]`
-/// - `panda_rightfinger.az = u_panda_joint5*(u_panda_joint6*[35 ops] + u_panda_joint5*[43 ops] + u_panda_joint4*[40 ops] + u_panda_finger_joint2*[34 ops] + u_panda_joint2*[43 ops] + [2 more terms, 81 ops]) + u_panda_finger_joint2*(u_panda_joint6*[32 ops] + u_panda_joint5*[34 ops] + u_panda_joint2*[40 ops] + u_panda_joint7*[40 ops] + u_panda_joint4*[34 ops] + u_panda_joint3*[37 ops]) + u_panda_joint6*(u_panda_joint6*[41 ops] + u_panda_joint3*[38 ops] + u_panda_joint7*[34 ops] + u_panda_joint2*[41 ops] + u_panda_joint4*[37 ops] + [2 more terms, 71 ops]) + u_panda_joint7*(u_panda_joint4*[36 ops] + u_panda_joint2*[42 ops] + u_panda_joint5*[36 ops] + u_panda_finger_joint2*[40 ops] + u_panda_joint6*[34 ops] + [2 more terms, 85 ops]) + u_panda_joint4*(u_panda_joint5*[40 ops] + u_panda_joint6*[37 ops] + u_panda_joint3*[55 ops] + u_panda_joint2*[48 ops] + u_panda_joint7*[36 ops] + [2 more terms, 86 ops]) + [2 more terms, 457 ops]`
-/// - `panda_rightfinger.alpha_x = u_panda_joint4*([41 ops]*[141 ops] + [141 ops]*[41 ops] - ([83 ops] + [89 ops]) + [132 ops]*[48 ops] + [48 ops]*[132 ops]) + u_panda_joint3*(-([89 ops] + [92 ops]) + [146 ops]*[48 ops] + [141 ops]*[42 ops] + [141 ops]*[42 ops] + [146 ops]*[48 ops]) + u_panda_joint2*([141 ops]*[47 ops] - ([92 ops] + [95 ops]) + [48 ops]*[141 ops] + [141 ops]*[48 ops] + [47 ops]*[141 ops]) + u_panda_joint7*([141 ops]*[48 ops] + [141 ops]*[48 ops] + [141 ops]*[48 ops] + [141 ops]*[48 ops]) + u_panda_joint1*(-[70 ops]*[34 ops] + [141 ops]*[48 ops] + [48 ops]*[141 ops]) + [2 more terms, 718 ops]`
-/// - `panda_rightfinger.alpha_y = u_panda_joint7*([40 ops]*[187 ops] + [187 ops]*[40 ops] + [187 ops]*[40 ops] + [40 ops]*[187 ops]) + u_panda_joint6*([32 ops]*[187 ops] + [148 ops]*[40 ops] + [32 ops]*[187 ops] - ([121 ops] + [121 ops]) + [148 ops]*[40 ops]) + u_panda_joint5*([187 ops]*[34 ops] - ([99 ops] - [115 ops]) + [34 ops]*[187 ops] + [40 ops]*[170 ops] + [40 ops]*[170 ops]) + u_panda_joint1*([40 ops]*[187 ops] + [187 ops]*[40 ops] - [25 ops]*[105 ops]) + u_panda_joint3*(-([117 ops] + [105 ops]) + [187 ops]*[37 ops] + [187 ops]*[37 ops] + [178 ops]*[40 ops] + [40 ops]*[178 ops]) + [2 more terms, 1023 ops]`
-/// - `panda_rightfinger.alpha_z = u_panda_joint2*([187 ops]*[47 ops] + [187 ops]*[47 ops] + [48 ops]*[196 ops] + [196 ops]*[48 ops] - ([131 ops] + [126 ops])) + u_panda_joint6*(-([109 ops] + [109 ops]) + [187 ops]*[41 ops] + [187 ops]*[41 ops] + [48 ops]*[148 ops] + [48 ops]*[148 ops]) + u_panda_joint3*(-([105 ops] + [115 ops]) + [48 ops]*[178 ops] + [187 ops]*[42 ops] + [187 ops]*[42 ops] + [48 ops]*[178 ops]) + u_panda_joint4*(-([100 ops] + [111 ops]) + [48 ops]*[171 ops] + [187 ops]*[41 ops] + [48 ops]*[171 ops] + [187 ops]*[41 ops]) + u_panda_joint7*([48 ops]*[187 ops] + [48 ops]*[187 ops] + [187 ops]*[48 ops] + [187 ops]*[48 ops]) + [2 more terms, 850 ops]`
-/// - `panda_hand_tcp.ax = u_panda_joint4*(u_panda_joint6*[34 ops] + u_panda_joint3*[35 ops] + u_panda_joint1*[38 ops] + u_panda_joint4*[38 ops] + u_panda_joint5*[26 ops] + u_panda_joint2*[36 ops]) + u_panda_joint5*(u_panda_joint3*[27 ops] + u_panda_joint4*[26 ops] + u_panda_joint1*[32 ops] + u_panda_joint5*[32 ops] + u_panda_joint2*[27 ops] + u_panda_joint6*[32 ops]) + u_panda_joint6*(u_panda_joint2*[37 ops] + u_panda_joint3*[34 ops] + u_panda_joint6*[40 ops] + u_panda_joint1*[40 ops] + u_panda_joint5*[32 ops] + u_panda_joint4*[34 ops]) + u_panda_joint2*(u_panda_joint1*[48 ops] + u_panda_joint6*[37 ops] + u_panda_joint4*[36 ops] + u_panda_joint3*[47 ops] + u_panda_joint2*[48 ops] + u_panda_joint5*[27 ops]) + u_panda_joint3*(u_panda_joint2*[47 ops] + u_panda_joint1*[42 ops] + u_panda_joint6*[34 ops] + u_panda_joint3*[42 ops] + u_panda_joint4*[35 ops] + u_panda_joint5*[27 ops]) + u_panda_joint1*(u_panda_joint3*[42 ops] + u_panda_joint2*[48 ops] + u_panda_joint4*[38 ops] + u_panda_joint1*[49 ops] + u_panda_joint6*[40 ops] + u_panda_joint5*[32 ops])`
-/// - `panda_hand_tcp.ay = u_panda_joint5*(u_panda_joint5*[32 ops] + u_panda_joint6*[32 ops] + u_panda_joint2*[27 ops] + u_panda_joint1*[32 ops] + u_panda_joint3*[27 ops] + u_panda_joint4*[26 ops]) + u_panda_joint4*(u_panda_joint4*[38 ops] + u_panda_joint2*[36 ops] + u_panda_joint1*[38 ops] + u_panda_joint5*[26 ops] + u_panda_joint6*[34 ops] + u_panda_joint3*[35 ops]) + u_panda_joint3*(u_panda_joint6*[34 ops] + u_panda_joint1*[42 ops] + u_panda_joint2*[47 ops] + u_panda_joint4*[35 ops] + u_panda_joint3*[42 ops] + u_panda_joint5*[27 ops]) + u_panda_joint6*(u_panda_joint5*[32 ops] + u_panda_joint4*[34 ops] + u_panda_joint1*[40 ops] + u_panda_joint3*[34 ops] + u_panda_joint2*[37 ops] + u_panda_joint6*[40 ops]) + u_panda_joint1*(u_panda_joint5*[32 ops] + u_panda_joint2*[48 ops] + u_panda_joint6*[40 ops] + u_panda_joint1*[49 ops] + u_panda_joint3*[42 ops] + u_panda_joint4*[38 ops]) + u_panda_joint2*(u_panda_joint3*[47 ops] + u_panda_joint1*[48 ops] + u_panda_joint6*[37 ops] + u_panda_joint5*[27 ops] + u_panda_joint2*[48 ops] + u_panda_joint4*[36 ops])`
-/// - `panda_hand_tcp.az = u_panda_joint3*(u_panda_joint2*[39 ops] + u_panda_joint3*[39 ops] + u_panda_joint5*[19 ops] + u_panda_joint6*[28 ops] + u_panda_joint4*[34 ops]) + u_panda_joint5*(u_panda_joint4*[19 ops] + u_panda_joint3*[19 ops] + u_panda_joint6*[23 ops] + u_panda_joint5*[23 ops] + u_panda_joint2*[23 ops]) + u_panda_joint4*(u_panda_joint6*[27 ops] + u_panda_joint4*[31 ops] + u_panda_joint3*[34 ops] + u_panda_joint5*[19 ops] + u_panda_joint2*[31 ops]) + u_panda_joint6*(u_panda_joint5*[23 ops] + u_panda_joint4*[27 ops] + u_panda_joint3*[28 ops] + u_panda_joint6*[31 ops] + u_panda_joint2*[31 ops]) + u_panda_joint2*(u_panda_joint2*[40 ops] + u_panda_joint5*[23 ops] + u_panda_joint4*[31 ops] + u_panda_joint3*[39 ops] + u_panda_joint6*[31 ops])`
-/// - `panda_hand_tcp.alpha_x = u_panda_joint4*([41 ops]*[141 ops] + [141 ops]*[41 ops] - ([83 ops] + [89 ops]) + [132 ops]*[48 ops] + [48 ops]*[132 ops]) + u_panda_joint3*(-([89 ops] + [92 ops]) + [146 ops]*[48 ops] + [141 ops]*[42 ops] + [141 ops]*[42 ops] + [146 ops]*[48 ops]) + u_panda_joint2*([141 ops]*[47 ops] - ([92 ops] + [95 ops]) + [48 ops]*[141 ops] + [141 ops]*[48 ops] + [47 ops]*[141 ops]) + u_panda_joint7*([141 ops]*[48 ops] + [141 ops]*[48 ops] + [141 ops]*[48 ops] + [141 ops]*[48 ops]) + u_panda_joint1*(-[70 ops]*[34 ops] + [141 ops]*[48 ops] + [48 ops]*[141 ops]) + [2 more terms, 718 ops]`
-/// - `panda_hand_tcp.alpha_y = u_panda_joint7*([40 ops]*[187 ops] + [187 ops]*[40 ops] + [187 ops]*[40 ops] + [40 ops]*[187 ops]) + u_panda_joint6*([32 ops]*[187 ops] + [148 ops]*[40 ops] + [32 ops]*[187 ops] - ([121 ops] + [121 ops]) + [148 ops]*[40 ops]) + u_panda_joint5*([187 ops]*[34 ops] - ([99 ops] - [115 ops]) + [34 ops]*[187 ops] + [40 ops]*[170 ops] + [40 ops]*[170 ops]) + u_panda_joint1*([40 ops]*[187 ops] + [187 ops]*[40 ops] - [25 ops]*[105 ops]) + u_panda_joint3*(-([117 ops] + [105 ops]) + [187 ops]*[37 ops] + [187 ops]*[37 ops] + [178 ops]*[40 ops] + [40 ops]*[178 ops]) + [2 more terms, 1023 ops]`
-/// - `panda_hand_tcp.alpha_z = u_panda_joint2*([187 ops]*[47 ops] + [187 ops]*[47 ops] + [48 ops]*[196 ops] + [196 ops]*[48 ops] - ([131 ops] + [126 ops])) + u_panda_joint6*(-([109 ops] + [109 ops]) + [187 ops]*[41 ops] + [187 ops]*[41 ops] + [48 ops]*[148 ops] + [48 ops]*[148 ops]) + u_panda_joint3*(-([105 ops] + [115 ops]) + [48 ops]*[178 ops] + [187 ops]*[42 ops] + [187 ops]*[42 ops] + [48 ops]*[178 ops]) + u_panda_joint4*(-([100 ops] + [111 ops]) + [48 ops]*[171 ops] + [187 ops]*[41 ops] + [48 ops]*[171 ops] + [187 ops]*[41 ops]) + u_panda_joint7*([48 ops]*[187 ops] + [48 ops]*[187 ops] + [187 ops]*[48 ops] + [187 ops]*[48 ops]) + [2 more terms, 850 ops]`
+/// - `panda_link2.alpha_x = -u_panda_joint1*u_panda_joint2*cos(panda_joint1)*sin(panda_joint2)^2 - u_panda_joint1*u_panda_joint2*cos(panda_joint1)*cos(panda_joint2)^2`
+/// - `panda_link2.alpha_y = -u_panda_joint1*u_panda_joint2*cos(panda_joint2)^2*sin(panda_joint1) - u_panda_joint1*u_panda_joint2*sin(panda_joint2)^2*sin(panda_joint1)`
+/// - `panda_link2.alpha_z = -u_panda_joint1*u_panda_joint2*sin(panda_joint2)*cos(panda_joint2) + u_panda_joint1*u_panda_joint2*sin(panda_joint2)*cos(panda_joint2)`
+/// - `panda_link3.ax = cos(panda_joint1)*sin(panda_joint2)*(-[7 ops]*[9 ops] + [7 ops]*[9 ops]) + ([3 ops]*[9 ops] + (79/250)*[5 ops] - u_panda_joint3*[9 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + ((79/250)*[5 ops] - [3 ops]*[9 ops] + u_panda_joint3*[9 ops])*(-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])`
+/// - `panda_link3.ay = ([3 ops]*[9 ops] + (79/250)*[5 ops] - u_panda_joint3*[9 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + ((79/250)*[5 ops] - [3 ops]*[9 ops] + u_panda_joint3*[9 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + sin(panda_joint2)*sin(panda_joint1)*(-[7 ops]*[9 ops] + [7 ops]*[9 ops])`
+/// - `panda_link3.az = cos(panda_joint2)*(-[7 ops]*[9 ops] + [7 ops]*[9 ops]) - ((79/250)*[5 ops] - [3 ops]*[9 ops] + u_panda_joint3*[9 ops])*cos(panda_joint3)*sin(panda_joint2) + ([3 ops]*[9 ops] + (79/250)*[5 ops] - u_panda_joint3*[9 ops])*sin(panda_joint2)*sin(panda_joint3)`
+/// - `panda_link3.alpha_x = (-[1 ops]*[1 ops] + [1 ops]*[1 ops]*[1 ops])*(u_panda_joint3*[7 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops]) - u_panda_joint1*u_panda_joint2*cos(panda_joint1)*sin(panda_joint2)^2 + (u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - u_panda_joint3*[7 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_link3.alpha_y = -u_panda_joint1*u_panda_joint2*sin(panda_joint2)^2*sin(panda_joint1) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(u_panda_joint3*[7 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops]) + (u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - u_panda_joint3*[7 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link3.alpha_z = -cos(panda_joint3)*sin(panda_joint2)*(u_panda_joint3*[7 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops]) + (u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - u_panda_joint3*[7 ops])*sin(panda_joint2)*sin(panda_joint3) - u_panda_joint1*u_panda_joint2*sin(panda_joint2)*cos(panda_joint2)`
+/// - `panda_link4.ax = -([16 ops]*[15 ops] - (-(33/400)*[3 ops] + [6 ops] - [10 ops]) - [15 ops]*[16 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])*(-[15 ops]*[14 ops] - [16 ops]*[8 ops] + [1 ops]*[16 ops] - (33/400)*[13 ops]*[1 ops] + u_panda_joint4*[16 ops]) + ([8 ops]*[16 ops] + [15 ops]*[14 ops] - (33/400)*[13 ops]*[1 ops] - u_panda_joint4*[16 ops] - [16 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link4.ay = -(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*([16 ops]*[15 ops] - (-(33/400)*[3 ops] + [6 ops] - [10 ops]) - [15 ops]*[16 ops]) + ([8 ops]*[16 ops] + [15 ops]*[14 ops] - (33/400)*[13 ops]*[1 ops] - u_panda_joint4*[16 ops] - [16 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])*(-[15 ops]*[14 ops] - [16 ops]*[8 ops] + [1 ops]*[16 ops] - (33/400)*[13 ops]*[1 ops] + u_panda_joint4*[16 ops])`
+/// - `panda_link4.az = ([8 ops]*[16 ops] + [15 ops]*[14 ops] - (33/400)*[13 ops]*[1 ops] - u_panda_joint4*[16 ops] - [16 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])*(-[15 ops]*[14 ops] - [16 ops]*[8 ops] + [1 ops]*[16 ops] - (33/400)*[13 ops]*[1 ops] + u_panda_joint4*[16 ops]) - sin(panda_joint2)*sin(panda_joint3)*([16 ops]*[15 ops] - (-(33/400)*[3 ops] + [6 ops] - [10 ops]) - [15 ops]*[16 ops])`
+/// - `panda_link4.alpha_x = (-u_panda_joint4*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - [13 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])*(u_panda_joint4*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] + [1 ops]*[13 ops]) + (u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - u_panda_joint3*[7 ops])*(-[1 ops]*[1 ops]*[1 ops] - [1 ops]*[1 ops])`
+/// - `panda_link4.alpha_y = (-u_panda_joint4*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - [13 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + (u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - u_panda_joint3*[7 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])*(u_panda_joint4*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] + [1 ops]*[13 ops])`
+/// - `panda_link4.alpha_z = (u_panda_joint4*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] + [1 ops]*[13 ops])*(-[1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - u_panda_joint3*[7 ops])*sin(panda_joint2)*sin(panda_joint3) + (-u_panda_joint4*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - [13 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops])`
+/// - `panda_link5.ax = (-[25 ops]*[46 ops] - (33/400)*[13 ops]*[1 ops] + (33/400)*[13 ops] + [46 ops]*[25 ops] - u_panda_joint4*[16 ops] - [16 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + (-[46 ops]*[16 ops] + u_panda_joint5*[46 ops] - [1 ops]*[55 ops] + [19 ops]*[25 ops] + [40 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[40 ops]*[1 ops] - [19 ops]*[25 ops] - [1 ops]*[55 ops] - u_panda_joint5*[46 ops] + [16 ops]*[46 ops])`
+/// - `panda_link5.ay = (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(-[40 ops]*[1 ops] - [19 ops]*[25 ops] - [1 ops]*[55 ops] - u_panda_joint5*[46 ops] + [16 ops]*[46 ops]) + (-[46 ops]*[16 ops] + u_panda_joint5*[46 ops] - [1 ops]*[55 ops] + [19 ops]*[25 ops] + [40 ops]*[1 ops])*([16 ops]*[1 ops] + [1 ops]*[9 ops]) + (-[25 ops]*[46 ops] - (33/400)*[13 ops]*[1 ops] + (33/400)*[13 ops] + [46 ops]*[25 ops] - u_panda_joint4*[16 ops] - [16 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops])`
+/// - `panda_link5.az = (-[40 ops]*[1 ops] - [19 ops]*[25 ops] - [1 ops]*[55 ops] - u_panda_joint5*[46 ops] + [16 ops]*[46 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (-[25 ops]*[46 ops] - (33/400)*[13 ops]*[1 ops] + (33/400)*[13 ops] + [46 ops]*[25 ops] - u_panda_joint4*[16 ops] - [16 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + (-[46 ops]*[16 ops] + u_panda_joint5*[46 ops] - [1 ops]*[55 ops] + [19 ops]*[25 ops] + [40 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])`
+/// - `panda_link5.alpha_x = (-u_panda_joint4*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - [13 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*(u_panda_joint5*[25 ops] + [13 ops]*[1 ops] + [31 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([13 ops]*[1 ops] - u_panda_joint5*[25 ops] - [1 ops]*[31 ops])`
+/// - `panda_link5.alpha_y = (-u_panda_joint4*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - [13 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] - [9 ops]*[1 ops]) + (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([13 ops]*[1 ops] - u_panda_joint5*[25 ops] - [1 ops]*[31 ops]) + ([16 ops]*[1 ops] + [1 ops]*[9 ops])*(u_panda_joint5*[25 ops] + [13 ops]*[1 ops] + [31 ops]*[1 ops])`
+/// - `panda_link5.alpha_z = ([13 ops]*[1 ops] - u_panda_joint5*[25 ops] - [1 ops]*[31 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + (-u_panda_joint4*[15 ops] - u_panda_joint1*u_panda_joint2*[1 ops]*[1 ops] - [13 ops]*[1 ops])*([1 ops]*[1 ops]*[1 ops] + [1 ops]*[1 ops]) + ([1 ops]*[1 ops]*[1 ops] + [1 ops]*[9 ops])*(u_panda_joint5*[25 ops] + [13 ops]*[1 ops] + [31 ops]*[1 ops])`
+/// - `panda_link6.ax = ([57 ops]*[26 ops] + [46 ops]*[34 ops] - [102 ops]*[1 ops] + [1 ops]*[40 ops] - u_panda_joint6*[57 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + ([1 ops]*[25 ops] + [16 ops]*[1 ops])*([1 ops]*[102 ops] - [34 ops]*[46 ops] + [40 ops]*[1 ops] - [57 ops]*[26 ops] + u_panda_joint6*[57 ops]) - (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-(-[42 ops] - [57 ops] - [47 ops]) + [57 ops]*[34 ops] - [34 ops]*[57 ops])`
+/// - `panda_link6.ay = ([1 ops]*[102 ops] - [34 ops]*[46 ops] + [40 ops]*[1 ops] - [57 ops]*[26 ops] + u_panda_joint6*[57 ops])*([1 ops]*[25 ops] + [16 ops]*[1 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*([57 ops]*[26 ops] + [46 ops]*[34 ops] - [102 ops]*[1 ops] + [1 ops]*[40 ops] - u_panda_joint6*[57 ops]) - (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*(-(-[42 ops] - [57 ops] - [47 ops]) + [57 ops]*[34 ops] - [34 ops]*[57 ops])`
+/// - `panda_link6.az = ([1 ops]*[16 ops] + [9 ops]*[1 ops])*([1 ops]*[102 ops] - [34 ops]*[46 ops] + [40 ops]*[1 ops] - [57 ops]*[26 ops] + u_panda_joint6*[57 ops]) - (-(-[42 ops] - [57 ops] - [47 ops]) + [57 ops]*[34 ops] - [34 ops]*[57 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + ([57 ops]*[26 ops] + [46 ops]*[34 ops] - [102 ops]*[1 ops] + [1 ops]*[40 ops] - u_panda_joint6*[57 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops])`
+/// - `panda_link6.alpha_x = (-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + ([1 ops]*[25 ops] + [16 ops]*[1 ops])*([31 ops]*[1 ops] + [1 ops]*[50 ops] + u_panda_joint6*[34 ops]) + (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*([13 ops]*[1 ops] - u_panda_joint5*[25 ops] - [1 ops]*[31 ops])`
+/// - `panda_link6.alpha_y = ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops]) + (-[1 ops]*[16 ops] + [9 ops]*[1 ops])*([13 ops]*[1 ops] - u_panda_joint5*[25 ops] - [1 ops]*[31 ops]) + ([31 ops]*[1 ops] + [1 ops]*[50 ops] + u_panda_joint6*[34 ops])*([1 ops]*[25 ops] + [16 ops]*[1 ops])`
+/// - `panda_link6.alpha_z = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops]) + ([13 ops]*[1 ops] - u_panda_joint5*[25 ops] - [1 ops]*[31 ops])*(-[1 ops]*[9 ops] + [1 ops]*[1 ops]*[1 ops]) + ([1 ops]*[16 ops] + [9 ops]*[1 ops])*([31 ops]*[1 ops] + [1 ops]*[50 ops] + u_panda_joint6*[34 ops])`
+/// - `panda_link7.ax = (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*([63 ops]*[43 ops] - [1 ops]*[127 ops] + [35 ops]*[75 ops] + [1 ops]*[127 ops] - u_panda_joint7*[75 ops]) - (-[43 ops]*[75 ops] + [75 ops]*[43 ops] - (-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]))*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*([1 ops]*[127 ops] + u_panda_joint7*[75 ops] + [127 ops]*[1 ops] - [43 ops]*[63 ops] - [35 ops]*[75 ops])`
+/// - `panda_link7.ay = ([63 ops]*[43 ops] - [1 ops]*[127 ops] + [35 ops]*[75 ops] + [1 ops]*[127 ops] - u_panda_joint7*[75 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[43 ops]*[75 ops] + [75 ops]*[43 ops] - (-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops])) + ([1 ops]*[127 ops] + u_panda_joint7*[75 ops] + [127 ops]*[1 ops] - [43 ops]*[63 ops] - [35 ops]*[75 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops])`
+/// - `panda_link7.az = (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*([63 ops]*[43 ops] - [1 ops]*[127 ops] + [35 ops]*[75 ops] + [1 ops]*[127 ops] - u_panda_joint7*[75 ops]) - (-[43 ops]*[75 ops] + [75 ops]*[43 ops] - (-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]))*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + ([1 ops]*[127 ops] + u_panda_joint7*[75 ops] + [127 ops]*[1 ops] - [43 ops]*[63 ops] - [35 ops]*[75 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops])`
+/// - `panda_link7.alpha_x = (-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*(-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops]) + (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[34 ops] - [25 ops]*[1 ops])`
+/// - `panda_link7.alpha_y = (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + (-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops])`
+/// - `panda_link7.alpha_z = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops]) + (-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[16 ops] - [1 ops]*[25 ops])`
+/// - `panda_link8.ax = -([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-(-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - [43 ops]*[87 ops] + [87 ops]*[43 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*([63 ops]*[43 ops] - [1 ops]*[127 ops] + [35 ops]*[87 ops] + [1 ops]*[127 ops] - (107/1000)*(-[52 ops] + [74 ops] + [44 ops]) - u_panda_joint7*[75 ops]) + (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*([1 ops]*[127 ops] + u_panda_joint7*[75 ops] + [127 ops]*[1 ops] - [35 ops]*[87 ops] - [43 ops]*[63 ops] + (107/1000)*[91 ops])`
+/// - `panda_link8.ay = (-[1 ops]*[34 ops] - [1 ops]*[25 ops])*([63 ops]*[43 ops] - [1 ops]*[127 ops] + [35 ops]*[87 ops] + [1 ops]*[127 ops] - (107/1000)*(-[52 ops] + [74 ops] + [44 ops]) - u_panda_joint7*[75 ops]) + ([1 ops]*[127 ops] + u_panda_joint7*[75 ops] + [127 ops]*[1 ops] - [35 ops]*[87 ops] - [43 ops]*[63 ops] + (107/1000)*[91 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-(-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - [43 ops]*[87 ops] + [87 ops]*[43 ops])`
+/// - `panda_link8.az = -(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-(-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - [43 ops]*[87 ops] + [87 ops]*[43 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*([63 ops]*[43 ops] - [1 ops]*[127 ops] + [35 ops]*[87 ops] + [1 ops]*[127 ops] - (107/1000)*(-[52 ops] + [74 ops] + [44 ops]) - u_panda_joint7*[75 ops]) + (-[1 ops]*[16 ops] + [25 ops]*[1 ops])*([1 ops]*[127 ops] + u_panda_joint7*[75 ops] + [127 ops]*[1 ops] - [35 ops]*[87 ops] - [43 ops]*[63 ops] + (107/1000)*[91 ops])`
+/// - `panda_link8.alpha_x = (-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*(-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops]) + (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[34 ops] - [25 ops]*[1 ops])`
+/// - `panda_link8.alpha_y = (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + (-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops])`
+/// - `panda_link8.alpha_z = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops]) + (-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[16 ops] - [1 ops]*[25 ops])`
+/// - `panda_hand.ax = -([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-(-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - [43 ops]*[87 ops] + [87 ops]*[43 ops]) + (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*([63 ops]*[43 ops] - [1 ops]*[127 ops] + [35 ops]*[87 ops] + [1 ops]*[127 ops] - (107/1000)*(-[52 ops] + [74 ops] + [44 ops]) - u_panda_joint7*[75 ops]) + (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*([1 ops]*[127 ops] + u_panda_joint7*[75 ops] + [127 ops]*[1 ops] - [35 ops]*[87 ops] - [43 ops]*[63 ops] + (107/1000)*[91 ops])`
+/// - `panda_hand.ay = (-[1 ops]*[34 ops] - [1 ops]*[25 ops])*([63 ops]*[43 ops] - [1 ops]*[127 ops] + [35 ops]*[87 ops] + [1 ops]*[127 ops] - (107/1000)*(-[52 ops] + [74 ops] + [44 ops]) - u_panda_joint7*[75 ops]) + ([1 ops]*[127 ops] + u_panda_joint7*[75 ops] + [127 ops]*[1 ops] - [35 ops]*[87 ops] - [43 ops]*[63 ops] + (107/1000)*[91 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-(-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - [43 ops]*[87 ops] + [87 ops]*[43 ops])`
+/// - `panda_hand.az = -(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-(-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - [43 ops]*[87 ops] + [87 ops]*[43 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*([63 ops]*[43 ops] - [1 ops]*[127 ops] + [35 ops]*[87 ops] + [1 ops]*[127 ops] - (107/1000)*(-[52 ops] + [74 ops] + [44 ops]) - u_panda_joint7*[75 ops]) + (-[1 ops]*[16 ops] + [25 ops]*[1 ops])*([1 ops]*[127 ops] + u_panda_joint7*[75 ops] + [127 ops]*[1 ops] - [35 ops]*[87 ops] - [43 ops]*[63 ops] + (107/1000)*[91 ops])`
+/// - `panda_hand.alpha_x = (-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*(-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops]) + (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[34 ops] - [25 ops]*[1 ops])`
+/// - `panda_hand.alpha_y = (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + (-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops])`
+/// - `panda_hand.alpha_z = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops]) + (-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[16 ops] - [1 ops]*[25 ops])`
+/// - `panda_leftfinger.ax = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[197 ops] + (282842712474619/400000000000000)*[197 ops] + [35 ops]*[104 ops] - [49 ops]*[85 ops]) - (-[49 ops]*[104 ops] - (-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - (-(1767766952966369/2500000000000000)*[92 ops] + [93 ops]) + [49 ops]*[105 ops] + u_panda_finger_joint1*[49 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-u_panda_finger_joint1*[35 ops] - (282842712474619/400000000000000)*(-[100 ops] - [129 ops] + [129 ops] - [76 ops]) + (1767766952966369/2500000000000000)*[197 ops] + [49 ops]*[85 ops] - [35 ops]*[105 ops])*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])`
+/// - `panda_leftfinger.ay = ((1767766952966369/2500000000000000)*[197 ops] + (282842712474619/400000000000000)*[197 ops] + [35 ops]*[104 ops] - [49 ops]*[85 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[49 ops]*[104 ops] - (-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - (-(1767766952966369/2500000000000000)*[92 ops] + [93 ops]) + [49 ops]*[105 ops] + u_panda_finger_joint1*[49 ops]) + (-u_panda_finger_joint1*[35 ops] - (282842712474619/400000000000000)*(-[100 ops] - [129 ops] + [129 ops] - [76 ops]) + (1767766952966369/2500000000000000)*[197 ops] + [49 ops]*[85 ops] - [35 ops]*[105 ops])*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))`
+/// - `panda_leftfinger.az = -(-[49 ops]*[104 ops] - (-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - (-(1767766952966369/2500000000000000)*[92 ops] + [93 ops]) + [49 ops]*[105 ops] + u_panda_finger_joint1*[49 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + ((1767766952966369/2500000000000000)*[197 ops] + (282842712474619/400000000000000)*[197 ops] + [35 ops]*[104 ops] - [49 ops]*[85 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*(-u_panda_finger_joint1*[35 ops] - (282842712474619/400000000000000)*(-[100 ops] - [129 ops] + [129 ops] - [76 ops]) + (1767766952966369/2500000000000000)*[197 ops] + [49 ops]*[85 ops] - [35 ops]*[105 ops])`
+/// - `panda_leftfinger.alpha_x = (-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[91 ops] + (282842712474619/400000000000000)*[91 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[91 ops] - (282842712474619/400000000000000)*(-[52 ops] - [44 ops] - [74 ops]))`
+/// - `panda_leftfinger.alpha_y = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[91 ops] - (282842712474619/400000000000000)*(-[52 ops] - [44 ops] - [74 ops])) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops]) + ((1767766952966369/2500000000000000)*[91 ops] + (282842712474619/400000000000000)*[91 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
+/// - `panda_leftfinger.alpha_z = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[91 ops] - (282842712474619/400000000000000)*(-[52 ops] - [44 ops] - [74 ops])) + ((1767766952966369/2500000000000000)*[91 ops] + (282842712474619/400000000000000)*[91 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])`
+/// - `panda_rightfinger.ax = ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*([104 ops]*[35 ops] + (1767766952966369/2500000000000000)*[197 ops] + (282842712474619/400000000000000)*[197 ops] - [85 ops]*[49 ops]) + ((1767766952966369/2500000000000000)*[197 ops] - [35 ops]*[105 ops] + u_panda_finger_joint2*[35 ops] + [85 ops]*[49 ops] - (282842712474619/400000000000000)*(-[129 ops] - [100 ops] + [129 ops] - [76 ops]))*(-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[104 ops]*[49 ops] + [49 ops]*[105 ops] - (-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - u_panda_finger_joint2*[49 ops] - (-(282842712474619/400000000000000)*[92 ops] + [93 ops]))`
+/// - `panda_rightfinger.ay = ([104 ops]*[35 ops] + (1767766952966369/2500000000000000)*[197 ops] + (282842712474619/400000000000000)*[197 ops] - [85 ops]*[49 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops]) - ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[104 ops]*[49 ops] + [49 ops]*[105 ops] - (-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - u_panda_finger_joint2*[49 ops] - (-(282842712474619/400000000000000)*[92 ops] + [93 ops])) + ((1767766952966369/2500000000000000)*[197 ops] - [35 ops]*[105 ops] + u_panda_finger_joint2*[35 ops] + [85 ops]*[49 ops] - (282842712474619/400000000000000)*(-[129 ops] - [100 ops] + [129 ops] - [76 ops]))*((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))`
+/// - `panda_rightfinger.az = -(-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[104 ops]*[49 ops] + [49 ops]*[105 ops] - (-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - u_panda_finger_joint2*[49 ops] - (-(282842712474619/400000000000000)*[92 ops] + [93 ops])) + ([104 ops]*[35 ops] + (1767766952966369/2500000000000000)*[197 ops] + (282842712474619/400000000000000)*[197 ops] - [85 ops]*[49 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[197 ops] - [35 ops]*[105 ops] + u_panda_finger_joint2*[35 ops] + [85 ops]*[49 ops] - (282842712474619/400000000000000)*(-[129 ops] - [100 ops] + [129 ops] - [76 ops]))`
+/// - `panda_rightfinger.alpha_x = (-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + ((282842712474619/400000000000000)*[42 ops] + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[91 ops] + (282842712474619/400000000000000)*[91 ops]) + (-(282842712474619/400000000000000)*(-[36 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[42 ops])*((1767766952966369/2500000000000000)*[91 ops] - (282842712474619/400000000000000)*(-[52 ops] - [44 ops] - [74 ops]))`
+/// - `panda_rightfinger.alpha_y = ((1767766952966369/2500000000000000)*[42 ops] - (282842712474619/400000000000000)*(-[36 ops] - [27 ops]))*((1767766952966369/2500000000000000)*[91 ops] - (282842712474619/400000000000000)*(-[52 ops] - [44 ops] - [74 ops])) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops]) + ((1767766952966369/2500000000000000)*[91 ops] + (282842712474619/400000000000000)*[91 ops])*((1767766952966369/2500000000000000)*[42 ops] + (282842712474619/400000000000000)*[42 ops])`
+/// - `panda_rightfinger.alpha_z = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops]) + (-(282842712474619/400000000000000)*(-[18 ops] - [27 ops]) + (1767766952966369/2500000000000000)*[34 ops])*((1767766952966369/2500000000000000)*[91 ops] - (282842712474619/400000000000000)*(-[52 ops] - [44 ops] - [74 ops])) + ((1767766952966369/2500000000000000)*[91 ops] + (282842712474619/400000000000000)*[91 ops])*((1767766952966369/2500000000000000)*[34 ops] + (282842712474619/400000000000000)*[34 ops])`
+/// - `panda_hand_tcp.ax = (-[1 ops]*[34 ops] - [25 ops]*[1 ops])*(-(263/1250)*(-[52 ops] + [74 ops] + [44 ops]) + [63 ops]*[43 ops] - [1 ops]*[127 ops] + [1 ops]*[127 ops] + [87 ops]*[35 ops] - u_panda_joint7*[75 ops]) + (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*((263/1250)*[91 ops] + [1 ops]*[127 ops] + u_panda_joint7*[75 ops] - [87 ops]*[35 ops] + [127 ops]*[1 ops] - [43 ops]*[63 ops]) - (-(-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - [43 ops]*[87 ops] + [87 ops]*[43 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops])`
+/// - `panda_hand_tcp.ay = -(-(-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - [43 ops]*[87 ops] + [87 ops]*[43 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-(263/1250)*(-[52 ops] + [74 ops] + [44 ops]) + [63 ops]*[43 ops] - [1 ops]*[127 ops] + [1 ops]*[127 ops] + [87 ops]*[35 ops] - u_panda_joint7*[75 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + ((263/1250)*[91 ops] + [1 ops]*[127 ops] + u_panda_joint7*[75 ops] - [87 ops]*[35 ops] + [127 ops]*[1 ops] - [43 ops]*[63 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops])`
+/// - `panda_hand_tcp.az = (-[1 ops]*[16 ops] + [25 ops]*[1 ops])*((263/1250)*[91 ops] + [1 ops]*[127 ops] + u_panda_joint7*[75 ops] - [87 ops]*[35 ops] + [127 ops]*[1 ops] - [43 ops]*[63 ops]) - (-(-[104 ops] + [42 ops] - (11/125)*[50 ops] - [58 ops]) - [43 ops]*[87 ops] + [87 ops]*[43 ops])*(-[1 ops]*[16 ops] + [1 ops]*[9 ops]) + (-[1 ops]*[16 ops] - [1 ops]*[25 ops])*(-(263/1250)*(-[52 ops] + [74 ops] + [44 ops]) + [63 ops]*[43 ops] - [1 ops]*[127 ops] + [1 ops]*[127 ops] + [87 ops]*[35 ops] - u_panda_joint7*[75 ops])`
+/// - `panda_hand_tcp.alpha_x = (-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops])*([1 ops]*[16 ops] - [25 ops]*[1 ops]) + (-[1 ops]*[25 ops] + [34 ops]*[1 ops])*(-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops]) + (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[34 ops] - [25 ops]*[1 ops])`
+/// - `panda_hand_tcp.alpha_y = (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[34 ops] - [1 ops]*[25 ops]) + (-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops])*(-[1 ops]*[25 ops] + [1 ops]*[34 ops]) + ([1 ops]*[16 ops] - [25 ops]*[1 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops])`
+/// - `panda_hand_tcp.alpha_z = (-[1 ops]*[16 ops] + [1 ops]*[9 ops])*(-[1 ops]*[50 ops] - u_panda_joint6*[34 ops] + [1 ops]*[31 ops]) + (-[1 ops]*[50 ops] + [1 ops]*[72 ops] + u_panda_joint7*[43 ops])*(-[1 ops]*[16 ops] + [25 ops]*[1 ops]) + (-[1 ops]*[50 ops] - u_panda_joint7*[43 ops] - [1 ops]*[72 ops])*(-[1 ops]*[16 ops] - [1 ops]*[25 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -5087,2617 +4865,255 @@ pub fn frame_acceleration_bias(
     let u_panda_finger_joint1 = u[7];
     let u_panda_finger_joint2 = u[8];
     let (_k0, _k1) = ::libm::sincos(panda_joint1);
-    let _k2 = u_panda_joint1 * _k1 * _k0;
-    let _k3 = -_k2;
-    let (_k4, _k5) = ::libm::sincos(panda_joint2);
-    let _k6 = u_panda_joint2 * _k0;
-    let _k7 = _k4 * _k6;
-    let _k8 = _k5 * _k7;
-    let _k9 = -(_k8 + _k8);
-    let _k10 = -_k8;
-    let _k11 = u_panda_joint2 * _k1;
-    let _k12 = _k4 * _k11;
-    let _k13 = -(_k12 * _k4);
-    let _k14 = _k5 * _k11;
-    let _k15 = _k1 * _k5;
-    let _k16 = u_panda_joint1 * _k15;
-    let _k17 = -_k16 + _k7;
-    let _k18 = _k5 * _k6;
-    let _k19 = _k1 * _k4;
-    let _k20 = u_panda_joint1 * _k19;
-    let _k21 = _k18 + _k20;
-    let _k22 = _k5 * _k0;
-    let _k23 = u_panda_joint1 * _k22;
-    let _k24 = _k4 * _k0;
-    let _k25 = u_panda_joint1 * _k24;
-    let _k26 = -_k14 + _k25;
-    let _k27 = _k4 * _k26;
-    let _k28 = -_k12 - _k23;
-    let _k29 = _k5 * _k28;
-    let _k30 = -_k18 - _k20;
-    let _k31 = -_k7 + _k16;
-    let _k32 = _k30 * _k15;
-    let _k33 = _k19 * _k31;
-    let (_k34, _k35) = ::libm::sincos(panda_joint3);
-    let _k36 = _k34 * _k0;
-    let _k37 = _k35 * _k5;
-    let _k38 = _k1 * _k37;
-    let _k39 = -_k36 + _k38;
-    let _k40 = _k4 * _k34;
-    let _k41 = u_panda_joint3 * _k40;
-    let _k42 = u_panda_joint2 * _k37;
-    let _k43 = _k41 - _k42;
-    let _k44 = _k34 * _k5;
-    let _k45 = _k44 * _k1;
-    let _k46 = _k35 * _k0;
-    let _k47 = -_k45 - _k46;
-    let _k48 = _k35 * _k4;
-    let _k49 = u_panda_joint3 * _k48;
-    let _k50 = u_panda_joint2 * _k44;
-    let _k51 = _k49 + _k50;
-    let _k52 = _k0 * _k37;
-    let _k53 = _k1 * _k34;
-    let _k54 = _k52 + _k53;
-    let _k55 = u_panda_joint3 * _k44;
-    let _k56 = _k44 * _k0;
-    let _k57 = _k1 * _k35;
-    let _k58 = -_k56 + _k57;
-    let _k59 = u_panda_joint2 * _k40;
-    let _k60 = u_panda_joint3 * _k37;
-    let _k61 = _k40 * _k0;
-    let _k62 = _k48 * _k0;
-    let _k63 = _k58 * _k43;
-    let _k64 = -_k53 - _k52;
-    let _k65 = -_k57 + _k56;
-    let _k66 = u_panda_joint1 * _k65;
-    let _k67 = _k40 * _k11;
-    let _k68 = _k36 - _k38;
-    let _k69 = u_panda_joint3 * _k68;
-    let _k70 = _k66 + _k67 + _k69;
-    let _k71 = u_panda_joint1 * _k61;
-    let _k72 = _k44 * _k11;
-    let _k73 = _k48 * _k1;
-    let _k74 = u_panda_joint3 * _k73;
-    let _k75 = _k40 * _k1;
-    let _k76 = u_panda_joint3 * _k75;
-    let _k77 = _k48 * _k11;
-    let _k78 = -_k77;
-    let _k79 = u_panda_joint3 * _k47;
-    let _k80 = u_panda_joint1 * _k64 + _k78 + _k79;
-    let _k81 = _k14 - _k25;
-    let _k82 = _k48 * _k6;
-    let _k83 = u_panda_joint1 * _k68;
-    let _k84 = u_panda_joint3 * _k65;
-    let _k85 = _k82 + _k83 + _k84;
-    let _k86 = u_panda_joint3 * _k54;
-    let _k87 = _k45 + _k46;
-    let _k88 = u_panda_joint1 * _k87;
-    let _k89 = _k40 * _k6;
-    let _k90 = -_k89;
-    let _k91 = u_panda_joint1 * _k54;
-    let _k92 = u_panda_joint3 * _k87;
-    let _k93 = _k48 * _k70;
-    let _k94 = -_k82;
-    let _k95 = _k94 + u_panda_joint3 * _k58 + u_panda_joint1 * _k39;
-    let _k96 = u_panda_joint1 * _k47;
-    let _k97 = u_panda_joint3 * _k64;
-    let _k98 = _k96 + _k97 + _k89;
-    let _k99 = u_panda_joint1 * _k75;
-    let _k100 = _k44 * _k6;
-    let _k101 = u_panda_joint3 * _k62;
-    let _k102 = u_panda_joint3 * _k61;
-    let _k103 = -(0.316 * _k22);
-    let _k104 = 0.0825 * _k62;
-    let _k105 = _k103 + _k104;
-    let _k106 = 0.0825 * _k68;
-    let _k107 = -(0.316 * _k19);
-    let _k108 = -(0.0825 * _k38);
-    let _k109 = -(0.0825 * _k73);
-    let _k110 = 0.316 * _k15;
-    let _k111 = _k109 + _k110;
-    let _k112 = -(0.0825 * _k52);
-    let _k113 = -(0.316 * _k24);
-    let _k114 = 0.0825 * _k64;
-    let _k115 = -(0.316 * _k5);
-    let _k116 = 0.0825 * _k48;
-    let (_k117, _k118) = ::libm::sincos(panda_joint4);
-    let _k119 = _k118 * _k5;
-    let _k120 = _k48 * _k117;
-    let _k121 = _k119 + _k120;
-    let _k122 = _k40 * _k118;
-    let _k123 = u_panda_joint3 * _k122;
-    let _k124 = _k4 * _k117;
-    let _k125 = _k118 * _k37;
-    let _k126 = -_k124 - _k125;
-    let _k127 = u_panda_joint4 * _k121 + _k123 + u_panda_joint2 * _k126;
-    let _k128 = _k118 * _k39;
-    let _k129 = _k19 * _k117;
-    let _k130 = _k128 + _k129;
-    let _k131 = _k40 * _k117;
-    let _k132 = u_panda_joint3 * _k131;
-    let _k133 = _k117 * _k37;
-    let _k134 = _k133 - _k118 * _k4;
-    let _k135 = u_panda_joint2 * _k134;
-    let _k136 = _k48 * _k118;
-    let _k137 = _k5 * _k117;
-    let _k138 = _k136 - _k137;
-    let _k139 = -_k132 + _k135 + u_panda_joint4 * _k138;
-    let _k140 = _k39 * _k117;
-    let _k141 = _k19 * _k118;
-    let _k142 = -_k140 + _k141;
-    let _k143 = _k139 * _k142;
-    let _k144 = -_k50 - _k49;
-    let _k145 = _k22 * _k117;
-    let _k146 = _k118 * _k62;
-    let _k147 = _k145 - _k146;
-    let _k148 = _k118 * _k22;
-    let _k149 = _k62 * _k117;
-    let _k150 = _k148 + _k149;
-    let _k151 = _k139 * _k150;
-    let _k152 = _k24 * _k117;
-    let _k153 = _k118 * _k54;
-    let _k154 = _k152 + _k153;
-    let _k155 = _k118 * _k44;
-    let _k156 = _k44 * _k117;
-    let _k157 = _k124 + _k125;
-    let _k158 = -_k119 - _k120;
-    let _k159 = _k54 * _k117;
-    let _k160 = _k118 * _k24;
-    let _k161 = -_k159 + _k160;
-    let _k162 = (-(u_panda_joint3 * _k156) + u_panda_joint4 * _k157
-        + u_panda_joint2 * _k158) * _k161;
-    let _k163 = _k118 * _k58;
-    let _k164 = _k58 * _k117;
-    let _k165 = -(_k139 * _k164);
-    let _k166 = (-(u_panda_joint4 * _k122) - u_panda_joint2 * _k156
-        - u_panda_joint3 * _k120) * _k161;
-    let _k167 = (u_panda_joint2 * _k157 - _k123 + u_panda_joint4 * _k158) * _k161;
-    let _k168 = -_k152;
-    let _k169 = -_k153 + _k168;
-    let _k170 = _k139 * _k169;
-    let _k171 = _k118 * _k15 + _k73 * _k117;
-    let _k172 = u_panda_joint2 * _k171;
-    let _k173 = _k64 * _k117;
-    let _k174 = -_k160;
-    let _k175 = -_k173 + _k174;
-    let _k176 = u_panda_joint1 * _k175;
-    let _k177 = _k47 * _k117;
-    let _k178 = u_panda_joint3 * _k177;
-    let _k179 = -_k129;
-    let _k180 = -_k128 + _k179;
-    let _k181 = _k172 + _k176 - _k178 + u_panda_joint4 * _k180;
-    let _k182 = _k181 * _k134;
-    let _k183 = -_k67 - _k66 - _k69;
-    let _k184 = _k118 * _k64;
-    let _k185 = _k168 + _k184;
-    let _k186 = _k117 * _k15;
-    let _k187 = _k118 * _k73;
-    let _k188 = _k186 - _k187;
-    let _k189 = _k118 * _k47;
-    let _k190 = u_panda_joint3 * _k189;
-    let _k191 = u_panda_joint1 * _k185 + u_panda_joint4 * _k142 + u_panda_joint2 * _k188
-        + _k190;
-    let _k192 = _k122 * _k1;
-    let _k193 = -_k145 + _k146;
-    let _k194 = -(_k1 * _k125) + _k179;
-    let _k195 = -_k136 + _k137;
-    let _k196 = -_k149 - _k148;
-    let _k197 = _k187 - _k186;
-    let _k198 = -_k141;
-    let _k199 = _k1 * _k133 + _k198;
-    let _k200 = _k121
-        * (-(_k1 * _k132) + u_panda_joint1 * _k196 + u_panda_joint4 * _k197
-            + u_panda_joint2 * _k199);
-    let _k201 = _k140 + _k198;
-    let _k202 = _k152 - _k184;
-    let _k203 = _k121
-        * (u_panda_joint4 * _k201 + u_panda_joint1 * _k202 + u_panda_joint2 * _k197
-            - _k190);
-    let _k204 = _k181 * _k138;
-    let _k205 = _k65 * _k117;
-    let _k206 = _k117 * _k68;
-    let _k207 = _k121
-        * (-(u_panda_joint4 * _k189) - _k131 * _k11 - u_panda_joint1 * _k205
-            - u_panda_joint3 * _k206);
-    let _k208 = _k118 * _k68;
-    let _k209 = _k118 * _k65;
-    let _k210 = -(_k181 * _k131);
-    let _k211 = -_k206 + _k198;
-    let _k212 = _k121
-        * (u_panda_joint4 * _k202 + u_panda_joint2 * _k196 - u_panda_joint3 * _k205
-            + u_panda_joint1 * _k211);
-    let _k213 = _k208 + _k179;
-    let _k214 = u_panda_joint2 * _k193;
-    let _k215 = _k122 * _k0;
-    let _k216 = -(_k0 * _k125) + _k168;
-    let _k217 = u_panda_joint3 * _k164;
-    let _k218 = u_panda_joint2 * _k150;
-    let _k219 = -_k217 + u_panda_joint1 * _k142 + u_panda_joint4 * _k169 + _k218;
-    let _k220 = _k219 * _k171;
-    let _k221 = _k174 + _k133 * _k0;
-    let _k222 = _k142
-        * (-(_k132 * _k0) + u_panda_joint4 * _k193 + u_panda_joint2 * _k221
-            + u_panda_joint1 * _k171);
-    let _k223 = u_panda_joint3 * _k163;
-    let _k224 = u_panda_joint4 * _k161 + u_panda_joint1 * _k130 + u_panda_joint2 * _k147
-        + _k223;
-    let _k225 = -_k96 + _k90 - _k97;
-    let _k226 = _k175 * _k219;
-    let _k227 = _k142 * _k181;
-    let _k228 = -(_k177 * _k219);
-    let _k229 = _k142
-        * (-(u_panda_joint4 * _k163) - u_panda_joint3 * _k173 - _k131 * _k6
-            - u_panda_joint1 * _k177);
-    let _k230 = _k219 * _k180;
-    let _k231 = _k159 + _k174;
-    let _k232 = _k142
-        * (u_panda_joint4 * _k231 - _k223 + _k214 + u_panda_joint1 * _k180);
-    let _k233 = 0.384 * _k202;
-    let _k234 = -(0.0825 * _k175);
-    let _k235 = _k233 + _k234;
-    let _k236 = 0.0825 * _k177;
-    let _k237 = -(0.384 * _k189);
-    let _k238 = _k236 + _k237;
-    let _k239 = 0.384 * _k197;
-    let _k240 = -(0.0825 * _k171);
-    let _k241 = _k239 + _k240;
-    let _k242 = -(0.0825 * _k180);
-    let _k243 = 0.384 * _k201;
-    let _k244 = 0.384 * _k211;
-    let _k245 = -(0.0825 * _k213);
-    let _k246 = -(0.0825 * _k209);
-    let _k247 = 0.0825 * _k65;
-    let _k248 = -(0.384 * _k205);
-    let _k249 = _k246 + _k247 + _k248;
-    let _k250 = -(0.0825 * _k193);
-    let _k251 = 0.384 * _k196;
-    let _k252 = _k250 + _k251 + _k103 + _k104;
-    let _k253 = 0.384 * _k199;
-    let _k254 = -(0.0825 * _k194);
-    let _k255 = 0.0825 * _k75;
-    let _k256 = _k1 * _k131;
-    let _k257 = -(0.384 * _k256);
-    let _k258 = -(0.0825 * _k192);
-    let _k259 = _k255 + _k257 + _k258;
-    let _k260 = -(0.0825 * _k208);
-    let _k261 = -(0.384 * _k206);
-    let _k262 = u_panda_joint4
-        * (u_panda_joint1 * _k235 + u_panda_joint3 * _k238 + u_panda_joint2 * _k241
-            + u_panda_joint4 * (_k242 + _k243))
-        + u_panda_joint1
-            * (u_panda_joint1 * (_k106 + _k244 + _k107 + _k245) + u_panda_joint3 * _k249
-                + u_panda_joint4 * _k235 + u_panda_joint2 * _k252)
-        + u_panda_joint2
-            * (u_panda_joint2 * (_k253 + _k108 + _k254 + _k107) + u_panda_joint1 * _k252
-                + u_panda_joint4 * _k241 + u_panda_joint3 * _k259)
-        + u_panda_joint3
-            * (u_panda_joint2 * _k259 + u_panda_joint4 * _k238 + u_panda_joint1 * _k249
-                + u_panda_joint3 * (_k106 + _k260 + _k261));
-    let _k263 = 0.384 * _k193;
-    let _k264 = -(0.0825 * _k150);
-    let _k265 = _k263 + _k264;
-    let _k266 = -(0.0825 * _k142);
-    let _k267 = 0.384 * _k180;
-    let _k268 = _k266 + _k267;
-    let _k269 = 0.0825 * _k164;
-    let _k270 = -(0.384 * _k163);
-    let _k271 = _k269 + _k270;
-    let _k272 = -(0.0825 * _k169);
-    let _k273 = 0.384 * _k231;
-    let _k274 = -(0.384 * _k177);
-    let _k275 = -(0.0825 * _k189);
-    let _k276 = 0.0825 * _k47;
-    let _k277 = _k274 + _k275 + _k276;
-    let _k278 = -(0.0825 * _k185);
-    let _k279 = 0.384 * _k175;
-    let _k280 = 0.384 * _k171;
-    let _k281 = -(0.0825 * _k188);
-    let _k282 = _k280 + _k109 + _k281 + _k110;
-    let _k283 = -(0.0825 * _k216);
-    let _k284 = 0.384 * _k221;
-    let _k285 = -(0.0825 * _k215);
-    let _k286 = 0.0825 * _k61;
-    let _k287 = _k131 * _k0;
-    let _k288 = -(0.384 * _k287);
-    let _k289 = _k285 + _k286 + _k288;
-    let _k290 = -(0.0825 * _k184);
-    let _k291 = -(0.384 * _k173);
-    let _k292 = u_panda_joint4
-        * (u_panda_joint2 * _k265 + u_panda_joint1 * _k268 + u_panda_joint3 * _k271
-            + u_panda_joint4 * (_k272 + _k273))
-        + u_panda_joint1
-            * (u_panda_joint3 * _k277 + u_panda_joint1 * (_k114 + _k278 + _k113 + _k279)
-                + u_panda_joint4 * _k268 + u_panda_joint2 * _k282)
-        + u_panda_joint2
-            * (u_panda_joint2 * (_k283 + _k284 + _k112 + _k113) + u_panda_joint1 * _k282
-                + u_panda_joint4 * _k265 + u_panda_joint3 * _k289)
-        + u_panda_joint3
-            * (u_panda_joint4 * _k271 + u_panda_joint1 * _k277 + u_panda_joint2 * _k289
-                + u_panda_joint3 * (_k290 + _k114 + _k291));
-    let _k293 = 0.384 * _k158;
-    let _k294 = -(0.0825 * _k138);
-    let _k295 = 0.0825 * _k131;
-    let _k296 = -(0.384 * _k122);
-    let _k297 = _k295 + _k296;
-    let _k298 = -(0.0825 * _k134);
-    let _k299 = 0.384 * _k157;
-    let _k300 = _k298 + _k299;
-    let _k301 = -(0.384 * _k156);
-    let _k302 = 0.0825 * _k44;
-    let _k303 = -(0.0825 * _k155);
-    let _k304 = _k301 + _k302 + _k303;
-    let _k305 = -(0.0825 * _k136);
-    let _k306 = -(0.384 * _k120);
-    let _k307 = u_panda_joint4
-        * (u_panda_joint4 * (_k293 + _k294) + u_panda_joint3 * _k297
-            + u_panda_joint2 * _k300)
-        + u_panda_joint3
-            * (u_panda_joint4 * _k297 + u_panda_joint2 * _k304
-                + u_panda_joint3 * (_k305 + _k306 + _k116))
-        + u_panda_joint2
-            * (u_panda_joint2 * (_k293 + _k115 + _k294 + _k116) + u_panda_joint4 * _k300
-                + u_panda_joint3 * _k304);
-    let (_k308, _k309) = ::libm::sincos(panda_joint5);
-    let _k310 = _k48 * _k308;
-    let _k311 = _k122 * _k309;
-    let _k312 = _k310 + _k311;
-    let _k313 = u_panda_joint4 * _k309;
-    let _k314 = _k121 * _k313;
-    let _k315 = _k309 * _k126;
-    let _k316 = _k308 * _k44;
-    let _k317 = _k315 + _k316;
-    let _k318 = _k40 * _k309;
-    let _k319 = _k308 * _k195;
-    let _k320 = _k318 - _k319;
-    let _k321 = u_panda_joint3 * _k312 + _k314 + u_panda_joint2 * _k317
-        + u_panda_joint5 * _k320;
-    let _k322 = _k308 * _k61;
-    let _k323 = _k309 * _k147;
-    let _k324 = _k322 + _k323;
-    let _k325 = -(_k308 * _k155) + _k309 * _k37;
-    let _k326 = u_panda_joint3 * _k325;
-    let _k327 = -_k318;
-    let _k328 = -(_k308 * _k138) + _k327;
-    let _k329 = u_panda_joint2 * _k328;
-    let _k330 = -_k316 - _k315;
-    let _k331 = u_panda_joint5 * _k330;
-    let _k332 = u_panda_joint4 * _k308;
-    let _k333 = _k332 * _k134;
-    let _k334 = _k58 * _k309;
-    let _k335 = _k308 * _k154;
-    let _k336 = _k334 - _k335;
-    let _k337 = _k155 * _k309 + _k308 * _k37;
-    let _k338 = _k40 * _k308;
-    let _k339 = -_k338;
-    let _k340 = _k339 + _k138 * _k309;
-    let _k341 = _k44 * _k309 - _k308 * _k126;
-    let _k342 = _k58 * _k308;
-    let _k343 = _k154 * _k309;
-    let _k344 = _k342 + _k343;
-    let _k345 = _k61 * _k309;
-    let _k346 = -(_k308 * _k147) + _k345;
-    let _k347 = _k309 * _k195;
-    let _k348 = _k339 - _k347;
-    let _k349 = u_panda_joint5 * _k348;
-    let _k350 = _k332 * _k121;
-    let _k351 = -(_k308 * _k122) + _k48 * _k309;
-    let _k352 = u_panda_joint3 * _k351;
-    let _k353 = u_panda_joint2 * _k341;
-    let _k354 = _k349 - _k350 + _k352 + _k353;
-    let _k355 = -_k343 - _k342;
-    let _k356 = -_k311 - _k310;
-    let _k357 = u_panda_joint3 * _k356;
-    let _k358 = u_panda_joint2 * _k330;
-    let _k359 = _k319 + _k327;
-    let _k360 = u_panda_joint5 * _k359;
-    let _k361 = _k308 * _k47;
-    let _k362 = _k130 * _k309;
-    let _k363 = _k361 + _k362;
-    let _k364 = _k308 * _k130;
-    let _k365 = _k47 * _k309;
-    let _k366 = -_k364 + _k365;
-    let _k367 = _k308 * _k135;
-    let _k368 = _k332 * _k138;
-    let _k369 = _k121 * _k309;
-    let _k370 = u_panda_joint5 * _k369;
-    let _k371 = _k308 * _k132;
-    let _k372 = _k309 * _k161;
-    let _k373 = _k308 * _k161;
-    let _k374 = _k308 * _k121;
-    let _k375 = _k339 + _k136 * _k309;
-    let _k376 = _k332 * _k131;
-    let _k377 = -(_k308 * _k136) + _k327;
-    let _k378 = u_panda_joint3 * _k377;
-    let _k379 = u_panda_joint5 * _k356;
-    let _k380 = u_panda_joint2 * _k325;
-    let _k381 = -(_k308 * _k163) + _k64 * _k309;
-    let _k382 = _k308 * _k64;
-    let _k383 = _k163 * _k309;
-    let _k384 = _k382 + _k383;
-    let _k385 = -_k322;
-    let _k386 = _k385 + _k309 * _k193;
-    let _k387 = _k308 * _k87;
-    let _k388 = _k213 * _k309 + _k387;
-    let _k389 = _k308 * _k54 + _k209 * _k309;
-    let _k390 = _k65 * _k309;
-    let _k391 = -(_k308 * _k185) + _k390;
-    let _k392 = _k338 + _k347;
-    let _k393 = -(_k308 * _k209) + _k54 * _k309;
-    let _k394 = u_panda_joint3 * _k393;
-    let _k395 = -(_k308 * _k193) - _k345;
-    let _k396 = u_panda_joint2 * _k395;
-    let _k397 = _k185 * _k309;
-    let _k398 = _k308 * _k65;
-    let _k399 = -_k397 - _k398;
-    let _k400 = u_panda_joint5 * _k399;
-    let _k401 = _k87 * _k309;
-    let _k402 = -(_k308 * _k213) + _k401;
-    let _k403 = u_panda_joint1 * _k402;
-    let _k404 = _k175 * _k332;
-    let _k405 = _k142 * _k309;
-    let _k406 = u_panda_joint5 * _k405;
-    let _k407 = _k308 * _k172;
-    let _k408 = _k308 * _k178;
-    let _k409 = _k308 * _k176;
-    let _k410 = _k332 * _k180;
-    let _k411 = u_panda_joint1 * _k391;
-    let _k412 = -_k362 - _k361;
-    let _k413 = u_panda_joint5 * _k412;
-    let _k414 = -(_k308 * _k188) + _k309 * _k75;
-    let _k415 = u_panda_joint2 * _k414;
-    let _k416 = _k309 * _k68 - _k308 * _k189;
-    let _k417 = u_panda_joint3 * _k416;
-    let _k418 = _k332 * _k142;
-    let _k419 = _k411 + _k413 + _k415 + _k417 - _k418;
-    let _k420 = _k308 * _k142;
-    let _k421 = _k308 * _k75;
-    let _k422 = _k188 * _k309;
-    let _k423 = _k421 + _k422;
-    let _k424 = _k142 * _k313;
-    let _k425 = _k309 * _k189;
-    let _k426 = _k308 * _k68;
-    let _k427 = _k425 + _k426;
-    let _k428 = _k397 + _k398;
-    let _k429 = u_panda_joint2 * _k423 + _k424 + u_panda_joint3 * _k427
-        + u_panda_joint1 * _k428 + u_panda_joint5 * _k366;
-    let _k430 = _k192 * _k309 + _k308 * _k73;
-    let _k431 = _k208 * _k309 + _k387;
-    let _k432 = -(_k308 * _k192) + _k73 * _k309;
-    let _k433 = u_panda_joint2 * _k432;
-    let _k434 = -(_k308 * _k208) + _k401;
-    let _k435 = u_panda_joint3 * _k434;
-    let _k436 = u_panda_joint1 * _k393;
-    let _k437 = -_k425 - _k426;
-    let _k438 = u_panda_joint5 * _k437;
-    let _k439 = _k332 * _k177;
-    let _k440 = _k364 - _k365;
-    let _k441 = u_panda_joint5 * _k440;
-    let _k442 = u_panda_joint1 * _k399;
-    let _k443 = u_panda_joint3 * _k437;
-    let _k444 = -_k421 - _k422;
-    let _k445 = u_panda_joint2 * _k444;
-    let _k446 = -(_k308 * _k194) + _k45 * _k309;
-    let _k447 = u_panda_joint2 * _k446;
-    let _k448 = u_panda_joint5 * _k444;
-    let _k449 = u_panda_joint3 * _k432;
-    let _k450 = _k332 * _k171;
-    let _k451 = u_panda_joint1 * _k395;
-    let _k452 = _k308 * _k45 + _k309 * _k194;
-    let _k453 = _k62 * _k309 - _k308 * _k215;
-    let _k454 = u_panda_joint2 * _k453;
-    let _k455 = _k332 * _k164;
-    let _k456 = u_panda_joint1 * _k416;
-    let _k457 = -_k382 - _k383;
-    let _k458 = u_panda_joint5 * _k457;
-    let _k459 = _k390 - _k308 * _k184;
-    let _k460 = u_panda_joint3 * _k459;
-    let _k461 = _k313 * _k161;
-    let _k462 = _k461 + u_panda_joint1 * _k363 + u_panda_joint2 * _k324
-        + u_panda_joint3 * _k384 + u_panda_joint5 * _k336;
-    let _k463 = _k332 * _k161;
-    let _k464 = u_panda_joint1 * _k366;
-    let _k465 = u_panda_joint2 * _k346;
-    let _k466 = u_panda_joint5 * _k355;
-    let _k467 = u_panda_joint3 * _k381;
-    let _k468 = -_k463 + _k464 + _k465 + _k466 + _k467;
-    let _k469 = _k309 * _k184 + _k398;
-    let _k470 = _k308 * _k62 + _k215 * _k309;
-    let _k471 = -(_k308 * _k216) + _k309 * _k56;
-    let _k472 = u_panda_joint2 * _k471;
-    let _k473 = u_panda_joint3 * _k453;
-    let _k474 = _k332 * _k150;
-    let _k475 = u_panda_joint1 * _k414;
-    let _k476 = _k385 - _k323;
-    let _k477 = u_panda_joint5 * _k476;
-    let _k478 = _k308 * _k56 + _k216 * _k309;
-    let _k479 = -_k334 + _k335;
-    let _k480 = u_panda_joint5 * _k479;
-    let _k481 = u_panda_joint1 * _k412;
-    let _k482 = u_panda_joint3 * _k457;
-    let _k483 = u_panda_joint2 * _k476;
-    let _k484 = _k308 * _k217;
-    let _k485 = _k332 * _k169;
-    let _k486 = _k308 * _k218;
-    let _k487 = u_panda_joint1 * _k420;
-    let _k488 = u_panda_joint5 * _k372;
-    let _k489 = _k350 - _k353 - _k352 - _k349;
-    let (_k490, _k491) = ::libm::sincos(panda_joint6);
-    let _k492 = u_panda_joint3 * _k491;
-    let _k493 = _k351 * _k492;
-    let _k494 = _k491 * _k332;
-    let _k495 = _k121 * _k494;
-    let _k496 = u_panda_joint5 * _k491;
-    let _k497 = _k496 * _k348;
-    let _k498 = _k491 * _k353;
-    let _k499 = _k320 * _k490;
-    let _k500 = u_panda_joint6 * _k499;
-    let _k501 = _k490 * _k161;
-    let _k502 = _k491 * _k344;
-    let _k503 = _k501 + _k502;
-    let _k504 = _k336 * _k490;
-    let _k505 = _k309 * _k490;
-    let _k506 = -(_k121 * _k505) + _k491 * _k138;
-    let _k507 = u_panda_joint4 * _k506;
-    let _k508 = _k121 * _k490;
-    let _k509 = _k491 * _k392;
-    let _k510 = -_k508 - _k509;
-    let _k511 = u_panda_joint6 * _k510;
-    let _k512 = -(_k317 * _k490) + _k491 * _k134;
-    let _k513 = u_panda_joint2 * _k512;
-    let _k514 = u_panda_joint5 * _k490;
-    let _k515 = _k320 * _k514;
-    let _k516 = -(_k491 * _k131) - _k312 * _k490;
-    let _k517 = u_panda_joint3 * _k516;
-    let _k518 = _k507 + _k511 + _k513 - _k515 + _k517;
-    let _k519 = _k131 * _k490;
-    let _k520 = _k491 * _k312;
-    let _k521 = -_k519 + _k520;
-    let _k522 = _k490 * _k392;
-    let _k523 = _k491 * _k121;
-    let _k524 = -_k522 + _k523;
-    let _k525 = _k320 * _k496;
-    let _k526 = _k491 * _k309;
-    let _k527 = _k121 * _k526;
-    let _k528 = _k138 * _k490;
-    let _k529 = _k527 + _k528;
-    let _k530 = _k491 * _k317;
-    let _k531 = _k134 * _k490;
-    let _k532 = _k530 + _k531;
-    let _k533 = u_panda_joint3 * _k521 + u_panda_joint6 * _k524 + _k525
-        + u_panda_joint4 * _k529 + u_panda_joint2 * _k532;
-    let _k534 = _k491 * _k336;
-    let _k535 = _k344 * _k490;
-    let _k536 = _k491 * _k161;
-    let _k537 = -_k535 + _k536;
-    let _k538 = _k332 * _k490;
-    let _k539 = _k121 * _k538;
-    let _k540 = _k514 * _k348;
-    let _k541 = u_panda_joint3 * _k490;
-    let _k542 = _k351 * _k541;
-    let _k543 = _k353 * _k490;
-    let _k544 = _k320 * _k491;
-    let _k545 = u_panda_joint6 * _k544;
-    let _k546 = u_panda_joint6 * _k516;
-    let _k547 = -(_k120 * _k490) + _k491 * _k375;
-    let _k548 = _k491 * _k337 - _k156 * _k490;
-    let _k549 = -(_k122 * _k490) - _k131 * _k526;
-    let _k550 = _k351 * _k496;
-    let _k551 = -(_k491 * _k164) - _k384 * _k490;
-    let _k552 = -(_k491 * _k122) + _k131 * _k505;
-    let _k553 = u_panda_joint4 * _k552;
-    let _k554 = -(_k491 * _k156) - _k337 * _k490;
-    let _k555 = u_panda_joint2 * _k554;
-    let _k556 = _k351 * _k514;
-    let _k557 = -(_k491 * _k120) - _k375 * _k490;
-    let _k558 = u_panda_joint3 * _k557;
-    let _k559 = -_k520 + _k519;
-    let _k560 = u_panda_joint6 * _k559;
-    let _k561 = _k491 * _k384;
-    let _k562 = _k164 * _k490;
-    let _k563 = _k561 - _k562;
-    let _k564 = _k490 * _k363;
-    let _k565 = _k491 * _k142;
-    let _k566 = -_k564 + _k565;
-    let _k567 = _k491 * _k363;
-    let _k568 = _k142 * _k490;
-    let _k569 = _k567 + _k568;
-    let _k570 = _k526 * _k134 + _k157 * _k490;
-    let _k571 = _k374 * _k496;
-    let _k572 = _k158 * _k490;
-    let _k573 = _k572 + _k138 * _k526;
-    let _k574 = u_panda_joint6 * _k506;
-    let _k575 = -(_k505 * _k161) + _k491 * _k169;
-    let _k576 = _k526 * _k161;
-    let _k577 = _k169 * _k490;
-    let _k578 = _k576 + _k577;
-    let _k579 = _k491 * _k158;
-    let _k580 = -(_k138 * _k505) + _k579;
-    let _k581 = u_panda_joint4 * _k580;
-    let _k582 = _k374 * _k514;
-    let _k583 = -_k527 - _k528;
-    let _k584 = u_panda_joint6 * _k583;
-    let _k585 = u_panda_joint3 * _k552;
-    let _k586 = -(_k505 * _k134) + _k491 * _k157;
-    let _k587 = u_panda_joint2 * _k586;
-    let _k588 = -(_k324 * _k490) + _k491 * _k150;
-    let _k589 = u_panda_joint6 * _k512;
-    let _k590 = _k341 * _k496;
-    let _k591 = _k572 + _k491 * _k340;
-    let _k592 = _k341 * _k514;
-    let _k593 = u_panda_joint4 * _k586;
-    let _k594 = u_panda_joint3 * _k554;
-    let _k595 = _k579 - _k340 * _k490;
-    let _k596 = u_panda_joint2 * _k595;
-    let _k597 = -_k531 - _k530;
-    let _k598 = u_panda_joint6 * _k597;
-    let _k599 = _k150 * _k490;
-    let _k600 = _k491 * _k324;
-    let _k601 = _k599 + _k600;
-    let _k602 = -_k501 - _k502;
-    let _k603 = u_panda_joint4 * _k583;
-    let _k604 = _k522 - _k523;
-    let _k605 = u_panda_joint6 * _k604;
-    let _k606 = u_panda_joint2 * _k597;
-    let _k607 = u_panda_joint3 * _k559;
-    let _k608 = _k508 + _k509;
-    let _k609 = _k197 * _k490 + _k526 * _k171;
-    let _k610 = -(_k256 * _k490) + _k491 * _k430;
-    let _k611 = _k491 * _k452 + _k199 * _k490;
-    let _k612 = _k196 * _k490 + _k491 * _k386;
-    let _k613 = _k491 * _k171 - _k423 * _k490;
-    let _k614 = u_panda_joint6 * _k613;
-    let _k615 = _k414 * _k496;
-    let _k616 = -_k415 - _k413 + _k418 - _k411 - _k417;
-    let _k617 = _k490 * _k171;
-    let _k618 = _k491 * _k423;
-    let _k619 = -_k617 - _k618;
-    let _k620 = u_panda_joint6 * _k619;
-    let _k621 = -(_k505 * _k171) + _k491 * _k197;
-    let _k622 = u_panda_joint4 * _k621;
-    let _k623 = _k414 * _k514;
-    let _k624 = _k491 * _k196 - _k490 * _k386;
-    let _k625 = u_panda_joint1 * _k624;
-    let _k626 = -(_k452 * _k490) + _k491 * _k199;
-    let _k627 = u_panda_joint2 * _k626;
-    let _k628 = -(_k430 * _k490) - _k491 * _k256;
-    let _k629 = u_panda_joint3 * _k628;
-    let _k630 = _k177 * _k490;
-    let _k631 = _k491 * _k427;
-    let _k632 = -_k630 + _k631;
-    let _k633 = u_panda_joint6 * _k566;
-    let _k634 = _k175 * _k490;
-    let _k635 = _k491 * _k428;
-    let _k636 = _k634 + _k635;
-    let _k637 = _k180 * _k490;
-    let _k638 = _k142 * _k526;
-    let _k639 = _k637 + _k638;
-    let _k640 = _k617 + _k618;
-    let _k641 = _k496 * _k366;
-    let _k642 = u_panda_joint3 * _k632 + _k633 + u_panda_joint1 * _k636
-        + u_panda_joint4 * _k639 + u_panda_joint2 * _k640 + _k641;
-    let _k643 = -_k567 - _k568;
-    let _k644 = u_panda_joint6 * _k643;
-    let _k645 = -(_k427 * _k490) - _k491 * _k177;
-    let _k646 = u_panda_joint3 * _k645;
-    let _k647 = _k491 * _k180 - _k142 * _k505;
-    let _k648 = u_panda_joint4 * _k647;
-    let _k649 = u_panda_joint2 * _k613;
-    let _k650 = -(_k428 * _k490) + _k491 * _k175;
-    let _k651 = u_panda_joint1 * _k650;
-    let _k652 = _k514 * _k366;
-    let _k653 = _k644 + _k646 + _k648 + _k649 + _k651 - _k652;
-    let _k654 = _k564 - _k565;
-    let _k655 = u_panda_joint6 * _k654;
-    let _k656 = u_panda_joint2 * _k619;
-    let _k657 = -_k631 + _k630;
-    let _k658 = u_panda_joint3 * _k657;
-    let _k659 = -_k634 - _k635;
-    let _k660 = u_panda_joint1 * _k659;
-    let _k661 = -_k637 - _k638;
-    let _k662 = u_panda_joint4 * _k661;
-    let _k663 = _k491 * _k389 - _k205 * _k490;
-    let _k664 = _k491 * _k431 - _k206 * _k490;
-    let _k665 = -(_k189 * _k490) - _k177 * _k526;
-    let _k666 = _k416 * _k496;
-    let _k667 = u_panda_joint6 * _k645;
-    let _k668 = u_panda_joint2 * _k628;
-    let _k669 = _k416 * _k514;
-    let _k670 = u_panda_joint6 * _k657;
-    let _k671 = -(_k490 * _k389) - _k491 * _k205;
-    let _k672 = u_panda_joint1 * _k671;
-    let _k673 = -(_k431 * _k490) - _k491 * _k206;
-    let _k674 = u_panda_joint3 * _k673;
-    let _k675 = _k177 * _k505 - _k491 * _k189;
-    let _k676 = u_panda_joint4 * _k675;
-    let _k677 = u_panda_joint3 * _k671;
-    let _k678 = u_panda_joint6 * _k659;
-    let _k679 = -(_k175 * _k505) + _k491 * _k202;
-    let _k680 = u_panda_joint4 * _k679;
-    let _k681 = u_panda_joint2 * _k624;
-    let _k682 = _k491 * _k211 - _k490 * _k388;
-    let _k683 = u_panda_joint1 * _k682;
-    let _k684 = _k391 * _k514;
-    let _k685 = _k175 * _k526 + _k202 * _k490;
-    let _k686 = _k496 * _k391;
-    let _k687 = u_panda_joint6 * _k650;
-    let _k688 = _k211 * _k490 + _k491 * _k388;
-    let _k689 = _k496 * _k420;
-    let _k690 = u_panda_joint6 * _k647;
-    let _k691 = _k526 * _k180 + _k201 * _k490;
-    let _k692 = u_panda_joint6 * _k661;
-    let _k693 = _k514 * _k420;
-    let _k694 = u_panda_joint2 * _k621;
-    let _k695 = -(_k505 * _k180) + _k491 * _k201;
-    let _k696 = u_panda_joint4 * _k695;
-    let _k697 = u_panda_joint1 * _k679;
-    let _k698 = u_panda_joint3 * _k675;
-    let _k699 = _k415 * _k490;
-    let _k700 = _k416 * _k541;
-    let _k701 = _k491 * _k366;
-    let _k702 = u_panda_joint6 * _k701;
-    let _k703 = _k142 * _k538;
-    let _k704 = _k412 * _k514;
-    let _k705 = _k411 * _k490;
-    let _k706 = _k416 * _k492;
-    let _k707 = _k491 * _k415;
-    let _k708 = _k491 * _k411;
-    let _k709 = _k142 * _k494;
-    let _k710 = _k490 * _k366;
-    let _k711 = u_panda_joint6 * _k710;
-    let _k712 = _k412 * _k496;
-    let _k713 = _k496 * _k336;
-    let _k714 = u_panda_joint3 * _k563 + u_panda_joint4 * _k578 + u_panda_joint6 * _k537
-        + u_panda_joint2 * _k601 + _k713 + u_panda_joint1 * _k569;
-    let _k715 = -_k465 + _k463 - _k466 - _k464 - _k467;
-    let _k716 = _k336 * _k514;
-    let _k717 = u_panda_joint4 * _k575;
-    let _k718 = u_panda_joint1 * _k566;
-    let _k719 = u_panda_joint2 * _k588;
-    let _k720 = u_panda_joint3 * _k551;
-    let _k721 = u_panda_joint6 * _k602;
-    let _k722 = -_k716 + _k717 + _k718 + _k719 + _k720 + _k721;
-    let _k723 = _k505 * _k164 - _k491 * _k163;
-    let _k724 = u_panda_joint3 * _k723;
-    let _k725 = _k491 * _k193 - _k505 * _k150;
-    let _k726 = u_panda_joint2 * _k725;
-    let _k727 = u_panda_joint1 * _k647;
-    let _k728 = _k491 * _k231 - _k505 * _k169;
-    let _k729 = u_panda_joint4 * _k728;
-    let _k730 = -_k577 - _k576;
-    let _k731 = u_panda_joint6 * _k730;
-    let _k732 = _k373 * _k514;
-    let _k733 = _k526 * _k169 + _k231 * _k490;
-    let _k734 = _k490 * _k193 + _k526 * _k150;
-    let _k735 = _k373 * _k496;
-    let _k736 = u_panda_joint6 * _k575;
-    let _k737 = -(_k163 * _k490) - _k526 * _k164;
-    let _k738 = _k465 * _k490;
-    let _k739 = u_panda_joint6 * _k534;
-    let _k740 = _k381 * _k541;
-    let _k741 = u_panda_joint1 * _k710;
-    let _k742 = _k355 * _k514;
-    let _k743 = _k538 * _k161;
-    let _k744 = _k491 * _k465;
-    let _k745 = u_panda_joint6 * _k504;
-    let _k746 = _k494 * _k161;
-    let _k747 = _k355 * _k496;
-    let _k748 = u_panda_joint1 * _k701;
-    let _k749 = _k492 * _k381;
-    let _k750 = _k491 * _k470 - _k287 * _k490;
-    let _k751 = _k346 * _k496;
-    let _k752 = u_panda_joint6 * _k588;
-    let _k753 = _k491 * _k478 + _k221 * _k490;
-    let _k754 = _k346 * _k514;
-    let _k755 = _k491 * _k221 - _k478 * _k490;
-    let _k756 = u_panda_joint2 * _k755;
-    let _k757 = -_k599 - _k600;
-    let _k758 = u_panda_joint6 * _k757;
-    let _k759 = u_panda_joint1 * _k613;
-    let _k760 = u_panda_joint4 * _k725;
-    let _k761 = -(_k470 * _k490) - _k491 * _k287;
-    let _k762 = u_panda_joint3 * _k761;
-    let _k763 = u_panda_joint2 * _k757;
-    let _k764 = _k535 - _k536;
-    let _k765 = u_panda_joint6 * _k764;
-    let _k766 = u_panda_joint4 * _k730;
-    let _k767 = _k562 - _k561;
-    let _k768 = u_panda_joint3 * _k767;
-    let _k769 = u_panda_joint1 * _k643;
-    let _k770 = u_panda_joint6 * _k551;
-    let _k771 = _k491 * _k469 - _k173 * _k490;
-    let _k772 = _k381 * _k496;
-    let _k773 = _k381 * _k514;
-    let _k774 = u_panda_joint6 * _k767;
-    let _k775 = u_panda_joint2 * _k761;
-    let _k776 = u_panda_joint4 * _k723;
-    let _k777 = -(_k469 * _k490) - _k491 * _k173;
-    let _k778 = u_panda_joint3 * _k777;
-    let _k779 = u_panda_joint1 * _k645;
-    let _k780 = 0.088 * _k685;
-    let _k781 = _k233 + _k234 + _k780;
-    let _k782 = 0.088 * _k612;
-    let _k783 = _k250 + _k251 + _k782 + _k103 + _k104;
-    let _k784 = 0.088 * _k688;
-    let _k785 = 0.088 * _k663;
-    let _k786 = _k246 + _k247 + _k248 + _k785;
-    let _k787 = 0.088 * _k609;
-    let _k788 = _k239 + _k787 + _k240;
-    let _k789 = 0.088 * _k691;
-    let _k790 = 0.088 * _k665;
-    let _k791 = _k236 + _k237 + _k790;
-    let _k792 = 0.088 * _k611;
-    let _k793 = 0.088 * _k610;
-    let _k794 = _k255 + _k257 + _k258 + _k793;
-    let _k795 = 0.088 * _k664;
-    let _k796 = 0.088 * _k636;
-    let _k797 = 0.088 * _k640;
-    let _k798 = _k280 + _k109 + _k281 + _k110 + _k797;
-    let _k799 = 0.088 * _k639;
-    let _k800 = _k799 + _k266 + _k267;
-    let _k801 = 0.088 * _k632;
-    let _k802 = _k274 + _k275 + _k276 + _k801;
-    let _k803 = 0.088 * _k734;
-    let _k804 = _k263 + _k803 + _k264;
-    let _k805 = 0.088 * _k750;
-    let _k806 = _k285 + _k286 + _k288 + _k805;
-    let _k807 = 0.088 * _k753;
-    let _k808 = 0.088 * _k733;
-    let _k809 = 0.088 * _k737;
-    let _k810 = _k269 + _k809 + _k270;
-    let _k811 = 0.088 * _k771;
-    let _k812 = 0.088 * _k549;
-    let _k813 = _k295 + _k296 + _k812;
-    let _k814 = 0.088 * _k548;
-    let _k815 = _k301 + _k302 + _k814 + _k303;
-    let _k816 = 0.088 * _k547;
-    let _k817 = 0.088 * _k591;
-    let _k818 = 0.088 * _k570;
-    let _k819 = _k818 + _k298 + _k299;
-    let _k820 = 0.088 * _k573;
-    let (_k821, _k822) = ::libm::sincos(panda_joint7);
-    let _k823 = _k822 * _k503;
-    let _k824 = _k821 * _k336;
-    let _k825 = _k823 - _k824;
-    let _k826 = _k308 * _k822;
-    let _k827 = _k121 * _k826 - _k821 * _k529;
-    let _k828 = u_panda_joint6 * _k821;
-    let _k829 = -(_k821 * _k521) - _k351 * _k822;
-    let _k830 = _k320 * _k821;
-    let _k831 = _k608 * _k822;
-    let _k832 = _k830 - _k831;
-    let _k833 = -(_k341 * _k822) - _k821 * _k532;
-    let _k834 = _k491 * _k821;
-    let _k835 = -(_k320 * _k834) - _k822 * _k348;
-    let _k836 = u_panda_joint4 * _k827 - _k524 * _k828 + u_panda_joint3 * _k829
-        + u_panda_joint7 * _k832 + u_panda_joint2 * _k833 + u_panda_joint5 * _k835;
-    let _k837 = _k821 * _k503;
-    let _k838 = _k822 * _k336;
-    let _k839 = -_k837 - _k838;
-    let _k840 = _k308 * _k821;
-    let _k841 = _k840 * _k121;
-    let _k842 = _k529 * _k822;
-    let _k843 = -_k841 - _k842;
-    let _k844 = _k822 * _k521;
-    let _k845 = _k351 * _k821;
-    let _k846 = -_k844 + _k845;
-    let _k847 = _k821 * _k348;
-    let _k848 = _k491 * _k822;
-    let _k849 = _k320 * _k848;
-    let _k850 = _k847 - _k849;
-    let _k851 = u_panda_joint6 * _k822;
-    let _k852 = _k524 * _k851;
-    let _k853 = _k608 * _k821;
-    let _k854 = _k320 * _k822;
-    let _k855 = _k853 + _k854;
-    let _k856 = _k821 * _k341;
-    let _k857 = _k532 * _k822;
-    let _k858 = _k856 - _k857;
-    let _k859 = _k844 - _k845;
-    let _k860 = -_k854 - _k853;
-    let _k861 = _k857 - _k856;
-    let _k862 = _k841 + _k842;
-    let _k863 = -_k847 + _k849;
-    let _k864 = u_panda_joint3 * _k859 + u_panda_joint7 * _k860 + u_panda_joint2 * _k861
-        + u_panda_joint4 * _k862 + u_panda_joint5 * _k863 + _k852;
-    let _k865 = _k824 - _k823;
-    let _k866 = _k822 * _k369 + _k374 * _k834;
-    let _k867 = -(_k822 * _k356) - _k351 * _k834;
-    let _k868 = -(_k822 * _k330) - _k341 * _k834;
-    let _k869 = -(_k834 * _k348) - _k822 * _k359;
-    let _k870 = -_k513 - _k517 - _k511 + _k515 - _k507;
-    let _k871 = -((_k543 + _k540 + _k542 - _k539 + _k545) * _k537 - _k504 * _k870);
-    let _k872 = -(_k834 * _k336) - _k355 * _k822;
-    let _k873 = _k355 * _k821;
-    let _k874 = _k336 * _k848;
-    let _k875 = -_k873 + _k874;
-    let _k876 = _k341 * _k848 - _k821 * _k330;
-    let _k877 = -(_k821 * _k359) + _k348 * _k848;
-    let _k878 = -(_k821 * _k356) + _k351 * _k848;
-    let _k879 = -(_k374 * _k848) + _k821 * _k369;
-    let _k880 = _k822 * _k537;
-    let _k881 = _k821 * _k537;
-    let _k882 = u_panda_joint3 * _k821;
-    let _k883 = _k524 * _k822;
-    let _k884 = _k821 * _k524;
-    let _k885 = u_panda_joint3 * _k822;
-    let _k886 = -(_k870 * _k602 + (-_k603 - _k606 - _k607 + _k525 - _k605) * _k537);
-    let _k887 = -(_k821 * _k570) + _k826 * _k134;
-    let _k888 = -(_k821 * _k591) - _k328 * _k822;
-    let _k889 = -(_k548 * _k821) - _k325 * _k822;
-    let _k890 = _k840 * _k134 + _k570 * _k822;
-    let _k891 = _k822 * _k591 - _k821 * _k328;
-    let _k892 = _k548 * _k822 - _k821 * _k325;
-    let _k893 = -(_k346 * _k822) - _k821 * _k601;
-    let _k894 = _k821 * _k346;
-    let _k895 = _k601 * _k822;
-    let _k896 = -_k894 + _k895;
-    let _k897 = -((-_k593 - _k594 - _k598 + _k592 - _k596) * _k537 + _k588 * _k870);
-    let _k898 = -(_k821 * _k549) - _k826 * _k131;
-    let _k899 = -(_k377 * _k822) - _k547 * _k821;
-    let _k900 = _k547 * _k822 - _k821 * _k377;
-    let _k901 = -(_k840 * _k131) + _k549 * _k822;
-    let _k902 = _k821 * _k381;
-    let _k903 = _k563 * _k822;
-    let _k904 = -_k902 + _k903;
-    let _k905 = -(_k381 * _k822) - _k563 * _k821;
-    let _k906 = -(_k537 * (-_k555 - _k558 - _k553 - _k560 + _k556) + _k551 * _k870);
-    let _k907 = _k840 * _k138 + _k822 * _k573;
-    let _k908 = -(_k578 * _k821) + _k826 * _k161;
-    let _k909 = _k138 * _k826 - _k821 * _k573;
-    let _k910 = _k840 * _k161;
-    let _k911 = _k578 * _k822;
-    let _k912 = _k910 + _k911;
-    let _k913 = -(_k575 * _k870 + (-_k582 - _k587 - _k585 - _k584 - _k581) * _k537);
-    let _k914 = _k821 * _k366;
-    let _k915 = _k569 * _k822;
-    let _k916 = -_k914 + _k915;
-    let _k917 = -(_k870 * _k566);
-    let _k918 = _k821 * _k569;
-    let _k919 = _k822 * _k366;
-    let _k920 = -_k918 - _k919;
-    let _k921 = u_panda_joint7
-        * (_k825 * _k836
-            + _k839
-                * (u_panda_joint4 * _k843 + u_panda_joint3 * _k846
-                    + u_panda_joint5 * _k850 - _k852 + u_panda_joint7 * _k855
-                    + u_panda_joint2 * _k858) + _k839 * _k864 + _k865 * _k836)
-        + u_panda_joint5
-            * ((u_panda_joint4 * _k866 + u_panda_joint3 * _k867 + u_panda_joint2 * _k868
-                + u_panda_joint7 * _k850 + _k499 * _k828 + u_panda_joint5 * _k869)
-                * _k839 + _k871 + _k872 * _k836 + _k875 * _k864
-                + (u_panda_joint2 * _k876 + u_panda_joint5 * _k877
-                    + u_panda_joint3 * _k878 + u_panda_joint4 * _k879 - _k499 * _k851
-                    + u_panda_joint7 * _k835) * _k825)
-        + u_panda_joint6
-            * (_k864 * _k880 - _k881 * _k836
-                + _k839
-                    * (-(_k516 * _k882) + _k821 * _k515 - u_panda_joint7 * _k883
-                        - _k507 * _k821 - _k821 * _k513 - _k510 * _k828)
-                + (-(u_panda_joint7 * _k884) - _k822 * _k515 + _k510 * _k851
-                    + _k516 * _k885 + _k822 * _k513 + _k507 * _k822) * _k825 + _k886)
-        + u_panda_joint2
-            * ((u_panda_joint4 * _k887 + u_panda_joint2 * _k888 + u_panda_joint7 * _k858
-                + u_panda_joint3 * _k889 - _k828 * _k512 + u_panda_joint5 * _k868)
-                * _k839
-                + (u_panda_joint4 * _k890 + _k512 * _k851 + u_panda_joint2 * _k891
-                    + u_panda_joint3 * _k892 + u_panda_joint7 * _k833
-                    + u_panda_joint5 * _k876) * _k825 + _k836 * _k893 + _k864 * _k896
-                + _k897)
-        + u_panda_joint3
-            * (_k839
-                * (-(_k516 * _k828) + u_panda_joint4 * _k898 + u_panda_joint7 * _k846
-                    + u_panda_joint3 * _k899 + u_panda_joint5 * _k867
-                    + u_panda_joint2 * _k889)
-                + (u_panda_joint2 * _k892 + u_panda_joint5 * _k878
-                    + u_panda_joint7 * _k829 + u_panda_joint3 * _k900 + _k516 * _k851
-                    + u_panda_joint4 * _k901) * _k825 + _k904 * _k864 + _k905 * _k836
-                + _k906)
-        + u_panda_joint4
-            * ((u_panda_joint7 * _k827 + u_panda_joint4 * _k907 + u_panda_joint2 * _k890
-                + _k506 * _k851 + u_panda_joint3 * _k901 + u_panda_joint5 * _k879)
-                * _k825 + _k908 * _k836
-                + _k839
-                    * (-(_k828 * _k506) + u_panda_joint3 * _k898 + u_panda_joint4 * _k909
-                        + u_panda_joint2 * _k887 + u_panda_joint7 * _k843
-                        + u_panda_joint5 * _k866) + _k912 * _k864 + _k913)
-        + u_panda_joint1 * (_k916 * _k864 + _k917 + _k836 * _k920);
-    let _k922 = -(_k414 * _k822) - _k821 * _k640;
-    let _k923 = -(_k822 * _k391) - _k821 * _k636;
-    let _k924 = -(_k821 * _k632) - _k416 * _k822;
-    let _k925 = _k142 * _k826 - _k821 * _k639;
-    let _k926 = -_k915 + _k914;
-    let _k927 = -(_k412 * _k822) - _k834 * _k366;
-    let _k928 = u_panda_joint2 * _k922 + u_panda_joint1 * _k923 + u_panda_joint3 * _k924
-        + u_panda_joint4 * _k925 + u_panda_joint7 * _k926 + u_panda_joint5 * _k927
-        - _k828 * _k566;
-    let _k929 = _k821 * _k566;
-    let _k930 = _k831 - _k830;
-    let _k931 = _k822 * _k566;
-    let _k932 = -_k646 - _k651 - _k648 + _k652 - _k644 - _k649;
-    let _k933 = -(_k524 * (-_k662 - _k660 - _k656 + _k641 - _k655 - _k658)
-        + _k510 * _k932);
-    let _k934 = _k414 * _k821;
-    let _k935 = _k640 * _k822;
-    let _k936 = -_k934 + _k935;
-    let _k937 = _k821 * _k416;
-    let _k938 = _k822 * _k632;
-    let _k939 = -_k937 + _k938;
-    let _k940 = _k821 * _k412;
-    let _k941 = _k366 * _k848;
-    let _k942 = -_k940 + _k941;
-    let _k943 = _k639 * _k822;
-    let _k944 = _k840 * _k142;
-    let _k945 = _k943 + _k944;
-    let _k946 = _k821 * _k391;
-    let _k947 = _k636 * _k822;
-    let _k948 = -_k946 + _k947;
-    let _k949 = _k566 * _k851;
-    let _k950 = u_panda_joint7 * _k920 + u_panda_joint2 * _k936 + u_panda_joint3 * _k939
-        + u_panda_joint5 * _k942 + u_panda_joint4 * _k945 + u_panda_joint1 * _k948
-        + _k949;
-    let _k951 = -(_k821 * _k444) + _k414 * _k848;
-    let _k952 = _k412 * _k848 - _k821 * _k440;
-    let _k953 = _k821 * _k405 - _k848 * _k420;
-    let _k954 = _k416 * _k848 - _k821 * _k437;
-    let _k955 = _k391 * _k848 - _k821 * _k399;
-    let _k956 = -(_k440 * _k822) - _k412 * _k834;
-    let _k957 = -(_k822 * _k437) - _k416 * _k834;
-    let _k958 = -_k941 + _k940;
-    let _k959 = _k834 * _k420 + _k405 * _k822;
-    let _k960 = -(_k414 * _k834) - _k822 * _k444;
-    let _k961 = -(_k399 * _k822) - _k834 * _k391;
-    let _k962 = -(_k524 * (_k699 + _k702 + _k704 + _k700 + _k705 - _k703)
-        - _k499 * _k932);
-    let _k963 = _k822 * _k609 + _k840 * _k171;
-    let _k964 = _k822 * _k611 - _k446 * _k821;
-    let _k965 = -(_k821 * _k432) + _k610 * _k822;
-    let _k966 = -(_k821 * _k395) + _k612 * _k822;
-    let _k967 = -(_k821 * _k611) - _k446 * _k822;
-    let _k968 = _k934 - _k935;
-    let _k969 = -(_k821 * _k610) - _k822 * _k432;
-    let _k970 = -(_k822 * _k395) - _k612 * _k821;
-    let _k971 = -(_k821 * _k609) + _k826 * _k171;
-    let _k972 = -(_k512 * _k932
-        + _k524 * (-_k620 - _k625 - _k622 + _k623 - _k629 - _k627));
-    let _k973 = _k937 - _k938;
-    let _k974 = -(_k826 * _k177) - _k665 * _k821;
-    let _k975 = -(_k821 * _k664) - _k822 * _k434;
-    let _k976 = -(_k821 * _k663) - _k822 * _k393;
-    let _k977 = -(_k516 * _k932
-        + _k524 * (-_k674 - _k668 - _k676 + _k669 - _k672 - _k670));
-    let _k978 = _k663 * _k822 - _k821 * _k393;
-    let _k979 = _k822 * _k664 - _k821 * _k434;
-    let _k980 = _k665 * _k822 - _k840 * _k177;
-    let _k981 = -(_k685 * _k821) + _k175 * _k826;
-    let _k982 = -(_k821 * _k688) - _k402 * _k822;
-    let _k983 = _k946 - _k947;
-    let _k984 = _k175 * _k840 + _k685 * _k822;
-    let _k985 = _k822 * _k688 - _k821 * _k402;
-    let _k986 = -(_k524 * (-_k680 - _k678 - _k677 - _k683 - _k681 + _k684));
-    let _k987 = _k919 + _k918;
-    let _k988 = -_k943 - _k944;
-    let _k989 = -(_k524 * (-_k696 - _k694 - _k693 - _k698 - _k697 - _k692)
-        + _k506 * _k932);
-    let _k990 = -(_k691 * _k821) + _k826 * _k180;
-    let _k991 = _k840 * _k180 + _k691 * _k822;
-    let _k992 = u_panda_joint6
-        * (-(_k928 * _k884)
-            + (-(_k822 * _k652) + _k822 * _k651 - u_panda_joint7 * _k929 + _k643 * _k851
-                + _k885 * _k645 + _k648 * _k822 + _k822 * _k649) * _k930
-            + _k860
-                * (-(_k645 * _k882) + _k821 * _k652 - _k821 * _k649 - _k643 * _k828
-                    - u_panda_joint7 * _k931 - _k821 * _k648 - _k821 * _k651) + _k933
-            + _k950 * _k883)
-        + u_panda_joint5
-            * ((u_panda_joint2 * _k951 + u_panda_joint5 * _k952 + u_panda_joint4 * _k953
-                + u_panda_joint3 * _k954 + u_panda_joint1 * _k955
-                + u_panda_joint7 * _k927 - _k710 * _k851) * _k930
-                + (u_panda_joint5 * _k956 + u_panda_joint3 * _k957
-                    + u_panda_joint7 * _k958 + u_panda_joint4 * _k959
-                    + u_panda_joint2 * _k960 + _k710 * _k828 + u_panda_joint1 * _k961)
-                    * _k860 + _k950 * _k863 + _k928 * _k835 + _k962)
-        + u_panda_joint2
-            * ((u_panda_joint4 * _k963 + _k613 * _k851 + u_panda_joint7 * _k922
-                + u_panda_joint2 * _k964 + u_panda_joint5 * _k951
-                + u_panda_joint3 * _k965 + u_panda_joint1 * _k966) * _k930
-                + _k950 * _k861
-                + _k860
-                    * (u_panda_joint2 * _k967 + u_panda_joint7 * _k968
-                        + u_panda_joint3 * _k969 + u_panda_joint5 * _k960
-                        + u_panda_joint1 * _k970 + u_panda_joint4 * _k971
-                        - _k613 * _k828) + _k972 + _k928 * _k833)
-        + u_panda_joint3
-            * (_k859 * _k950
-                + (-(_k645 * _k828) + u_panda_joint2 * _k969 + u_panda_joint5 * _k957
-                    + u_panda_joint7 * _k973 + u_panda_joint4 * _k974
-                    + u_panda_joint3 * _k975 + u_panda_joint1 * _k976) * _k860
-                + _k928 * _k829 + _k977
-                + (u_panda_joint1 * _k978 + _k645 * _k851 + u_panda_joint3 * _k979
-                    + u_panda_joint7 * _k924 + u_panda_joint5 * _k954
-                    + u_panda_joint4 * _k980 + u_panda_joint2 * _k965) * _k930)
-        + u_panda_joint1
-            * (_k860
-                * (u_panda_joint4 * _k981 - _k650 * _k828 + u_panda_joint3 * _k976
-                    + u_panda_joint1 * _k982 + u_panda_joint7 * _k983
-                    + u_panda_joint2 * _k970 + u_panda_joint5 * _k961)
-                + (u_panda_joint3 * _k978 + u_panda_joint5 * _k955
-                    + u_panda_joint4 * _k984 + u_panda_joint7 * _k923
-                    + u_panda_joint1 * _k985 + _k650 * _k851 + u_panda_joint2 * _k966)
-                    * _k930 + _k986)
-        + u_panda_joint7
-            * (_k950 * _k860 + _k928 * _k832 + _k928 * _k930
-                + (u_panda_joint3 * _k973 + u_panda_joint7 * _k987
-                    + u_panda_joint1 * _k983 + u_panda_joint4 * _k988 - _k949
-                    + u_panda_joint5 * _k958 + u_panda_joint2 * _k968) * _k860)
-        + u_panda_joint4
-            * (_k989
-                + (u_panda_joint4 * _k990 + u_panda_joint2 * _k971
-                    + u_panda_joint7 * _k988 - _k647 * _k828 + u_panda_joint5 * _k959
-                    + u_panda_joint1 * _k981 + u_panda_joint3 * _k974) * _k860
-                + _k862 * _k950 + _k928 * _k827
-                + _k930
-                    * (_k647 * _k851 + u_panda_joint7 * _k925 + u_panda_joint4 * _k991
-                        + u_panda_joint1 * _k984 + u_panda_joint3 * _k980
-                        + u_panda_joint2 * _k963 + u_panda_joint5 * _k953));
-    let _k993 = -(_k821 * _k476) + _k346 * _k848;
-    let _k994 = _k355 * _k848 - _k821 * _k479;
-    let _k995 = -(_k373 * _k848) + _k821 * _k372;
-    let _k996 = _k381 * _k848 - _k821 * _k457;
-    let _k997 = _k873 - _k874;
-    let _k998 = _k373 * _k834 + _k372 * _k822;
-    let _k999 = -(_k355 * _k834) - _k479 * _k822;
-    let _k1000 = -(_k476 * _k822) - _k346 * _k834;
-    let _k1001 = -(_k381 * _k834) - _k457 * _k822;
-    let _k1002 = -_k720 - _k718 + _k716 - _k717 - _k721 - _k719;
-    let _k1003 = -(-(_k710 * _k1002)
-        + (_k741 + _k738 + _k742 + _k740 - _k743 + _k739) * _k566);
-    let _k1004 = u_panda_joint1 * _k920 + u_panda_joint2 * _k893 + u_panda_joint7 * _k865
-        - _k828 * _k537 + u_panda_joint5 * _k872 + u_panda_joint4 * _k908
-        + u_panda_joint3 * _k905;
-    let _k1005 = _k537 * _k851;
-    let _k1006 = u_panda_joint7 * _k839 + u_panda_joint5 * _k875 + u_panda_joint2 * _k896
-        + u_panda_joint1 * _k916 + u_panda_joint4 * _k912 + u_panda_joint3 * _k904
-        + _k1005;
-    let _k1007 = -_k895 + _k894;
-    let _k1008 = _k826 * _k150 - _k821 * _k734;
-    let _k1009 = -(_k821 * _k750) - _k822 * _k453;
-    let _k1010 = -(_k821 * _k753) - _k822 * _k471;
-    let _k1011 = -(_k613 * _k1002
-        + _k566 * (-_k762 - _k756 - _k758 - _k759 + _k754 - _k760));
-    let _k1012 = -(_k821 * _k471) + _k822 * _k753;
-    let _k1013 = _k822 * _k750 - _k821 * _k453;
-    let _k1014 = _k840 * _k150 + _k734 * _k822;
-    let _k1015 = -(_k821 * _k733) + _k826 * _k169;
-    let _k1016 = -(_k826 * _k164) - _k821 * _k737;
-    let _k1017 = -_k910 - _k911;
-    let _k1018 = _k840 * _k169 + _k822 * _k733;
-    let _k1019 = -(_k840 * _k164) + _k822 * _k737;
-    let _k1020 = -((-_k731 - _k732 - _k729 - _k726 - _k727 - _k724) * _k566
-        + _k647 * _k1002);
-    let _k1021 = _k902 - _k903;
-    let _k1022 = _k837 + _k838;
-    let _k1023 = -(_k643 * _k1002
-        + (-_k763 - _k766 + _k713 - _k769 - _k768 - _k765) * _k566);
-    let _k1024 = -(_k650 * _k1002 + _k932 * _k566);
-    let _k1025 = -(_k821 * _k459) + _k771 * _k822;
-    let _k1026 = -(_k821 * _k771) - _k459 * _k822;
-    let _k1027 = -(_k645 * _k1002
-        + (-_k775 + _k773 - _k776 - _k779 - _k774 - _k778) * _k566);
-    let _k1028 = u_panda_joint5
-        * (_k916
-            * (u_panda_joint7 * _k872 + u_panda_joint2 * _k993 + u_panda_joint1 * _k942
-                + u_panda_joint5 * _k994 + u_panda_joint4 * _k995 - _k504 * _k851
-                + u_panda_joint3 * _k996)
-            + (u_panda_joint1 * _k927 + u_panda_joint7 * _k997 + u_panda_joint4 * _k998
-                + u_panda_joint5 * _k999 + u_panda_joint2 * _k1000
-                + u_panda_joint3 * _k1001 + _k504 * _k828) * _k920 + _k1003
-            + _k927 * _k1004 + _k1006 * _k942)
-        + u_panda_joint2
-            * ((u_panda_joint7 * _k1007 + u_panda_joint5 * _k1000 - _k588 * _k828
-                + u_panda_joint1 * _k922 + u_panda_joint4 * _k1008
-                + u_panda_joint3 * _k1009 + u_panda_joint2 * _k1010) * _k920 + _k1011
-                + _k916
-                    * (u_panda_joint2 * _k1012 + u_panda_joint5 * _k993
-                        + u_panda_joint3 * _k1013 + u_panda_joint7 * _k893
-                        + _k588 * _k851 + u_panda_joint1 * _k936
-                        + u_panda_joint4 * _k1014) + _k1004 * _k922 + _k936 * _k1006)
-        + u_panda_joint4
-            * ((u_panda_joint5 * _k998 + u_panda_joint2 * _k1008
-                + u_panda_joint4 * _k1015 + u_panda_joint3 * _k1016
-                + u_panda_joint7 * _k1017 - _k575 * _k828 + u_panda_joint1 * _k925)
-                * _k920 + _k1004 * _k925
-                + _k916
-                    * (u_panda_joint7 * _k908 + _k575 * _k851 + u_panda_joint4 * _k1018
-                        + u_panda_joint5 * _k995 + u_panda_joint1 * _k945
-                        + u_panda_joint3 * _k1019 + u_panda_joint2 * _k1014) + _k1020
-                + _k1006 * _k945)
-        + u_panda_joint7
-            * (_k1004 * _k926 + _k1006 * _k920
-                + (u_panda_joint1 * _k926 + u_panda_joint2 * _k1007
-                    + u_panda_joint5 * _k997 + u_panda_joint3 * _k1021 - _k1005
-                    + u_panda_joint4 * _k1017 + u_panda_joint7 * _k1022) * _k920
-                + _k916 * _k1004)
-        + u_panda_joint6
-            * (_k916
-                * (-(u_panda_joint7 * _k881) + _k885 * _k551 + _k851 * _k602
-                    + _k822 * _k719 - _k716 * _k822 + _k717 * _k822
-                    + u_panda_joint1 * _k931) + _k1006 * _k931 + _k1023 - _k1004 * _k929
-                + (-(u_panda_joint7 * _k880) - _k828 * _k602 - _k821 * _k719
-                    - u_panda_joint1 * _k929 - _k717 * _k821 + _k821 * _k716
-                    - _k551 * _k882) * _k920)
-        + u_panda_joint1
-            * (_k1004 * _k923 + _k916 * _k950 + _k1024 + _k928 * _k920 + _k948 * _k1006)
-        + u_panda_joint3
-            * ((u_panda_joint3 * _k1025 + u_panda_joint5 * _k996
-                + u_panda_joint4 * _k1019 + u_panda_joint7 * _k905
-                + u_panda_joint1 * _k939 + _k551 * _k851 + u_panda_joint2 * _k1013)
-                * _k916 + _k924 * _k1004
-                + (u_panda_joint4 * _k1016 + u_panda_joint3 * _k1026
-                    + u_panda_joint5 * _k1001 + u_panda_joint7 * _k1021 - _k551 * _k828
-                    + u_panda_joint1 * _k924 + u_panda_joint2 * _k1009) * _k920 + _k1027
-                + _k939 * _k1006);
-    let _k1029 = _k391 * _k490;
-    let _k1030 = 0.088 * _k491 * _k391;
-    let _k1031 = 0.107 * _k1029 + _k1030;
-    let _k1032 = -(0.107 * _k671) + _k246 + _k247 + _k248 + _k785;
-    let _k1033 = _k233 + _k234 + _k780 - 0.107 * _k679;
-    let _k1034 = 0.088 * _k650;
-    let _k1035 = -(0.107 * _k659) + _k1034;
-    let _k1036 = _k250 + _k251 + _k782 - 0.107 * _k624 + _k103 + _k104;
-    let _k1037 = _k236 - 0.107 * _k675 + _k237 + _k790;
-    let _k1038 = _k490 * _k420;
-    let _k1039 = -(0.088 * _k491 * _k420);
-    let _k1040 = -(0.107 * _k1038) + _k1039;
-    let _k1041 = _k239 - 0.107 * _k621 + _k787 + _k240;
-    let _k1042 = 0.088 * _k647;
-    let _k1043 = -(0.107 * _k661) + _k1042;
-    let _k1044 = -(0.107 * _k628) + _k255 + _k257 + _k258 + _k793;
-    let _k1045 = _k416 * _k490;
-    let _k1046 = 0.088 * _k491 * _k416;
-    let _k1047 = 0.107 * _k1045 + _k1046;
-    let _k1048 = 0.088 * _k645;
-    let _k1049 = -(0.107 * _k657) + _k1048;
-    let _k1050 = -(0.088 * _k710);
-    let _k1051 = _k1050 + 0.107 * _k701;
-    let _k1052 = 0.088 * _k643;
-    let _k1053 = 0.088 * _k613;
-    let _k1054 = -(0.107 * _k619) + _k1053;
-    let _k1055 = 0.088 * _k491 * _k414;
-    let _k1056 = _k414 * _k490;
-    let _k1057 = _k1055 + 0.107 * _k1056;
-    let _k1058 = 0.088 * _k491 * _k412;
-    let _k1059 = _k412 * _k490;
-    let _k1060 = u_panda_joint1
-        * (u_panda_joint5 * _k1031 + u_panda_joint3 * _k1032 + u_panda_joint4 * _k1033
-            + u_panda_joint1 * (_k106 + _k244 - 0.107 * _k682 + _k784 + _k107 + _k245)
-            + u_panda_joint6 * _k1035 + u_panda_joint2 * _k1036)
-        + u_panda_joint4
-            * (u_panda_joint3 * _k1037 + u_panda_joint5 * _k1040
-                + u_panda_joint2 * _k1041 + u_panda_joint1 * _k1033
-                + u_panda_joint4 * (-(0.107 * _k695) + _k789 + _k242 + _k243)
-                + u_panda_joint6 * _k1043)
-        + u_panda_joint3
-            * (u_panda_joint3 * (_k106 - 0.107 * _k673 + _k795 + _k260 + _k261)
-                + u_panda_joint2 * _k1044 + u_panda_joint4 * _k1037
-                + u_panda_joint1 * _k1032 + u_panda_joint5 * _k1047
-                + u_panda_joint6 * _k1049)
-        + u_panda_joint6
-            * (u_panda_joint3 * _k1049 + u_panda_joint4 * _k1043
-                + u_panda_joint5 * _k1051 + u_panda_joint6 * (-(0.107 * _k654) + _k1052)
-                + u_panda_joint1 * _k1035 + u_panda_joint2 * _k1054)
-        + u_panda_joint2
-            * (u_panda_joint3 * _k1044 + u_panda_joint5 * _k1057
-                + u_panda_joint6 * _k1054 + u_panda_joint1 * _k1036
-                + u_panda_joint4 * _k1041
-                + u_panda_joint2
-                    * (-(0.107 * _k626) + _k253 + _k792 + _k108 + _k254 + _k107))
-        + u_panda_joint5
-            * (u_panda_joint6 * _k1051 + u_panda_joint3 * _k1047
-                + u_panda_joint4 * _k1040 + u_panda_joint2 * _k1057
-                + u_panda_joint5 * (_k1058 + 0.107 * _k1059) + u_panda_joint1 * _k1031);
-    let _k1061 = -(0.107 * _k725) + _k263 + _k803 + _k264;
-    let _k1062 = _k285 + _k286 - 0.107 * _k761 + _k288 + _k805;
-    let _k1063 = 0.088 * _k588;
-    let _k1064 = -(0.107 * _k757) + _k1063;
-    let _k1065 = _k346 * _k490;
-    let _k1066 = 0.088 * _k491 * _k346;
-    let _k1067 = 0.107 * _k1065 + _k1066;
-    let _k1068 = _k280 + _k109 + _k281 + _k110 - 0.107 * _k613 + _k797;
-    let _k1069 = 0.088 * _k551;
-    let _k1070 = -(0.107 * _k767) + _k1069;
-    let _k1071 = 0.088 * _k566;
-    let _k1072 = -(0.107 * _k643) + _k1071;
-    let _k1073 = 0.088 * _k602;
-    let _k1074 = -(0.088 * _k504);
-    let _k1075 = _k1074 + 0.107 * _k534;
-    let _k1076 = 0.088 * _k575;
-    let _k1077 = _k1076 - 0.107 * _k730;
-    let _k1078 = 0.088 * _k701;
-    let _k1079 = _k1078 + 0.107 * _k710;
-    let _k1080 = _k799 - 0.107 * _k647 + _k266 + _k267;
-    let _k1081 = _k274 + _k275 + _k276 + _k801 - 0.107 * _k645;
-    let _k1082 = 0.088 * _k491 * _k381;
-    let _k1083 = _k381 * _k490;
-    let _k1084 = _k1082 + 0.107 * _k1083;
-    let _k1085 = _k269 + _k809 + _k270 - 0.107 * _k723;
-    let _k1086 = _k373 * _k490;
-    let _k1087 = -(0.088 * _k491 * _k373);
-    let _k1088 = -(0.107 * _k1086) + _k1087;
-    let _k1089 = 0.088 * _k491 * _k355;
-    let _k1090 = _k355 * _k490;
-    let _k1091 = u_panda_joint2
-        * (u_panda_joint4 * _k1061 + u_panda_joint3 * _k1062 + u_panda_joint6 * _k1064
-            + u_panda_joint5 * _k1067 + u_panda_joint1 * _k1068
-            + u_panda_joint2
-                * (-(0.107 * _k755) + _k283 + _k284 + _k112 + _k113 + _k807))
-        + u_panda_joint6
-            * (u_panda_joint3 * _k1070 + u_panda_joint1 * _k1072
-                + u_panda_joint6 * (-(0.107 * _k764) + _k1073) + u_panda_joint5 * _k1075
-                + u_panda_joint4 * _k1077 + u_panda_joint2 * _k1064)
-        + u_panda_joint1
-            * (u_panda_joint2 * _k1068 + u_panda_joint5 * _k1079
-                + u_panda_joint6 * _k1072
-                + u_panda_joint1
-                    * (-(0.107 * _k650) + _k114 + _k796 + _k278 + _k113 + _k279)
-                + u_panda_joint4 * _k1080 + u_panda_joint3 * _k1081)
-        + u_panda_joint3
-            * (u_panda_joint1 * _k1081 + u_panda_joint5 * _k1084
-                + u_panda_joint2 * _k1062 + u_panda_joint6 * _k1070
-                + u_panda_joint4 * _k1085
-                + u_panda_joint3 * (_k290 - 0.107 * _k777 + _k811 + _k114 + _k291))
-        + u_panda_joint4
-            * (u_panda_joint6 * _k1077 + u_panda_joint5 * _k1088
-                + u_panda_joint2 * _k1061 + u_panda_joint3 * _k1085
-                + u_panda_joint4 * (_k272 + _k273 + _k808 - 0.107 * _k728)
-                + u_panda_joint1 * _k1080)
-        + u_panda_joint5
-            * (u_panda_joint1 * _k1079 + u_panda_joint3 * _k1084
-                + u_panda_joint2 * _k1067 + u_panda_joint4 * _k1088
-                + u_panda_joint6 * _k1075 + u_panda_joint5 * (_k1089 + 0.107 * _k1090));
-    let _k1092 = -(0.107 * _k586) + _k818 + _k298 + _k299;
-    let _k1093 = _k374 * _k490;
-    let _k1094 = -(0.088 * _k491 * _k374);
-    let _k1095 = -(0.107 * _k1093) + _k1094;
-    let _k1096 = 0.088 * _k506;
-    let _k1097 = -(0.107 * _k583) + _k1096;
-    let _k1098 = -(0.107 * _k552) + _k295 + _k296 + _k812;
-    let _k1099 = _k490 * _k348;
-    let _k1100 = 0.088 * _k491 * _k348;
-    let _k1101 = _k341 * _k490;
-    let _k1102 = 0.088 * _k491 * _k341;
-    let _k1103 = 0.107 * _k1101 + _k1102;
-    let _k1104 = -(0.088 * _k499);
-    let _k1105 = 0.107 * _k544 + _k1104;
-    let _k1106 = _k351 * _k490;
-    let _k1107 = 0.088 * _k491 * _k351;
-    let _k1108 = 0.107 * _k1106 + _k1107;
-    let _k1109 = _k301 - 0.107 * _k554 + _k302 + _k814 + _k303;
-    let _k1110 = 0.088 * _k516;
-    let _k1111 = -(0.107 * _k559) + _k1110;
-    let _k1112 = 0.088 * _k512;
-    let _k1113 = _k1112 - 0.107 * _k597;
-    let _k1114 = 0.088 * _k510;
-    let _k1115 = u_panda_joint4
-        * (u_panda_joint4 * (_k293 - 0.107 * _k580 + _k294 + _k820)
-            + u_panda_joint2 * _k1092 + u_panda_joint5 * _k1095 + u_panda_joint6 * _k1097
-            + u_panda_joint3 * _k1098)
-        + u_panda_joint5
-            * (u_panda_joint4 * _k1095 + u_panda_joint5 * (0.107 * _k1099 + _k1100)
-                + u_panda_joint2 * _k1103 + u_panda_joint6 * _k1105
-                + u_panda_joint3 * _k1108)
-        + u_panda_joint3
-            * (u_panda_joint2 * _k1109 + u_panda_joint5 * _k1108
-                + u_panda_joint3 * (_k816 - 0.107 * _k557 + _k305 + _k306 + _k116)
-                + u_panda_joint4 * _k1098 + u_panda_joint6 * _k1111)
-        + u_panda_joint2
-            * (u_panda_joint4 * _k1092 + u_panda_joint5 * _k1103
-                + u_panda_joint6 * _k1113
-                + u_panda_joint2
-                    * (_k293 + _k115 - 0.107 * _k595 + _k294 + _k817 + _k116)
-                + u_panda_joint3 * _k1109)
-        + u_panda_joint6
-            * (u_panda_joint3 * _k1111 + u_panda_joint2 * _k1113
-                + u_panda_joint5 * _k1105 + u_panda_joint6 * (_k1114 - 0.107 * _k604)
-                + u_panda_joint4 * _k1097);
-    let _k1116 = -(0.7071067811865475 * _k920);
-    let _k1117 = 0.7071067811865476 * _k916 + _k1116;
-    let _k1118 = -(0.7071067811865475 * _k829) + 0.7071067811865476 * _k859;
-    let _k1119 = 0.7071067811865476 * _k883 + 0.7071067811865475 * _k884;
-    let _k1120 = -(0.7071067811865475 * _k827) + 0.7071067811865476 * _k862;
-    let _k1121 = 0.7071067811865476 * _k861 - 0.7071067811865475 * _k833;
-    let _k1122 = 0.7071067811865476 * _k863 - 0.7071067811865475 * _k835;
-    let _k1123 = 0.7071067811865476 * _k860;
-    let _k1124 = _k1123 - 0.7071067811865475 * _k832;
-    let _k1125 = u_panda_joint3 * _k1118 + u_panda_joint6 * _k1119
-        + u_panda_joint4 * _k1120 + u_panda_joint2 * _k1121 + u_panda_joint5 * _k1122
-        + u_panda_joint7 * _k1124;
-    let _k1126 = 0.7071067811865476 * _k920;
-    let _k1127 = _k1126 + 0.7071067811865475 * _k916;
-    let _k1128 = 0.7071067811865476 * _k829;
-    let _k1129 = 0.7071067811865475 * _k859 + _k1128;
-    let _k1130 = 0.7071067811865475 * _k883 - 0.7071067811865476 * _k884;
-    let _k1131 = u_panda_joint6 * _k1130;
-    let _k1132 = 0.7071067811865476 * _k835;
-    let _k1133 = _k1132 + 0.7071067811865475 * _k863;
-    let _k1134 = 0.7071067811865476 * _k833;
-    let _k1135 = 0.7071067811865475 * _k861 + _k1134;
-    let _k1136 = 0.7071067811865476 * _k832;
-    let _k1137 = 0.7071067811865475 * _k860 + _k1136;
-    let _k1138 = 0.7071067811865476 * _k827;
-    let _k1139 = 0.7071067811865475 * _k862 + _k1138;
-    let _k1140 = u_panda_joint3 * _k1129 + _k1131 + u_panda_joint5 * _k1133
-        + u_panda_joint2 * _k1135 + u_panda_joint7 * _k1137 + u_panda_joint4 * _k1139;
-    let _k1141 = 0.7071067811865476 * _k839;
-    let _k1142 = _k1141 + 0.7071067811865475 * _k825;
-    let _k1143 = 0.7071067811865475 * _k833 + 0.7071067811865476 * _k858;
-    let _k1144 = _k822 * _k512;
-    let _k1145 = _k821 * _k512;
-    let _k1146 = 0.7071067811865475 * _k1144 - 0.7071067811865476 * _k1145;
-    let _k1147 = 0.7071067811865475 * _k890 + 0.7071067811865476 * _k887;
-    let _k1148 = 0.7071067811865475 * _k892 + 0.7071067811865476 * _k889;
-    let _k1149 = 0.7071067811865475 * _k876 + 0.7071067811865476 * _k868;
-    let _k1150 = 0.7071067811865476 * _k893;
-    let _k1151 = _k1150 + 0.7071067811865475 * _k896;
-    let _k1152 = 0.7071067811865476 * _k1144 + 0.7071067811865475 * _k1145;
-    let _k1153 = -(0.7071067811865475 * _k858) + _k1134;
-    let _k1154 = -(0.7071067811865475 * _k889) + 0.7071067811865476 * _k892;
-    let _k1155 = -(0.7071067811865475 * _k887) + 0.7071067811865476 * _k890;
-    let _k1156 = -(0.7071067811865475 * _k868) + 0.7071067811865476 * _k876;
-    let _k1157 = -(0.7071067811865475 * _k839);
-    let _k1158 = 0.7071067811865476 * _k825 + _k1157;
-    let _k1159 = -(0.7071067811865475 * _k893) + 0.7071067811865476 * _k896;
-    let _k1160 = 0.7071067811865476 * _k865;
-    let _k1161 = 0.7071067811865475 * _k839 + _k1160;
-    let _k1162 = _k1141 - 0.7071067811865475 * _k865;
-    let _k1163 = _k1132 - 0.7071067811865475 * _k850;
-    let _k1164 = _k1128 - 0.7071067811865475 * _k846;
-    let _k1165 = _k1138 - 0.7071067811865475 * _k843;
-    let _k1166 = 0.7071067811865475 * _k829 + 0.7071067811865476 * _k846;
-    let _k1167 = 0.7071067811865476 * _k850 + 0.7071067811865475 * _k835;
-    let _k1168 = 0.7071067811865475 * _k827 + 0.7071067811865476 * _k843;
-    let _k1169 = -(0.7071067811865476 * _k883) - 0.7071067811865475 * _k884;
-    let _k1170 = -(0.7071067811865475 * _k867) + 0.7071067811865476 * _k878;
-    let _k1171 = _k499 * _k822;
-    let _k1172 = _k821 * _k499;
-    let _k1173 = -(0.7071067811865476 * _k1171) - 0.7071067811865475 * _k1172;
-    let _k1174 = 0.7071067811865476 * _k879 - 0.7071067811865475 * _k866;
-    let _k1175 = -(0.7071067811865475 * _k872) + 0.7071067811865476 * _k875;
-    let _k1176 = 0.7071067811865476 * _k872;
-    let _k1177 = 0.7071067811865475 * _k875 + _k1176;
-    let _k1178 = 0.7071067811865476 * _k866 + 0.7071067811865475 * _k879;
-    let _k1179 = -(0.7071067811865475 * _k1171) + 0.7071067811865476 * _k1172;
-    let _k1180 = 0.7071067811865476 * _k867 + 0.7071067811865475 * _k878;
-    let _k1181 = _k821 * _k506;
-    let _k1182 = _k506 * _k822;
-    let _k1183 = -(0.7071067811865476 * _k1181) + 0.7071067811865475 * _k1182;
-    let _k1184 = 0.7071067811865476 * _k898 + 0.7071067811865475 * _k901;
-    let _k1185 = 0.7071067811865476 * _k908;
-    let _k1186 = _k1185 + 0.7071067811865475 * _k912;
-    let _k1187 = 0.7071067811865475 * _k1181 + 0.7071067811865476 * _k1182;
-    let _k1188 = 0.7071067811865476 * _k901 - 0.7071067811865475 * _k898;
-    let _k1189 = -(0.7071067811865475 * _k908) + 0.7071067811865476 * _k912;
-    let _k1190 = 0.7071067811865476 * _k905;
-    let _k1191 = _k1190 + 0.7071067811865475 * _k904;
-    let _k1192 = 0.7071067811865476 * _k904 - 0.7071067811865475 * _k905;
-    let _k1193 = _k516 * _k821;
-    let _k1194 = _k516 * _k822;
-    let _k1195 = 0.7071067811865475 * _k1193 + 0.7071067811865476 * _k1194;
-    let _k1196 = -(0.7071067811865476 * _k1193) + 0.7071067811865475 * _k1194;
-    let _k1197 = -(0.7071067811865476 * _k881) + 0.7071067811865475 * _k880;
-    let _k1198 = 0.7071067811865475 * _k881 + 0.7071067811865476 * _k880;
-    let _k1199 = _k821 * _k510;
-    let _k1200 = _k510 * _k822;
-    let _k1201 = u_panda_joint1 * (_k917 + _k1117 * _k1125 + _k1127 * _k1140)
-        + u_panda_joint2
-            * (_k1142
-                * (u_panda_joint2
-                    * (0.7071067811865475 * _k891 + 0.7071067811865476 * _k888)
-                    + u_panda_joint7 * _k1143 + u_panda_joint6 * _k1146
-                    + u_panda_joint4 * _k1147 + u_panda_joint3 * _k1148
-                    + u_panda_joint5 * _k1149) + _k1140 * _k1151 + _k897
-                + (u_panda_joint6 * _k1152 + u_panda_joint7 * _k1153
-                    + u_panda_joint2
-                        * (-(0.7071067811865475 * _k888) + 0.7071067811865476 * _k891)
-                    + u_panda_joint3 * _k1154 + u_panda_joint4 * _k1155
-                    + u_panda_joint5 * _k1156) * _k1158 + _k1159 * _k1125)
-        + u_panda_joint7
-            * (_k1161 * _k1140 + _k1162 * _k1125
-                + (u_panda_joint2 * _k1153 + u_panda_joint5 * _k1163 + _k1131
-                    + u_panda_joint3 * _k1164
-                    + u_panda_joint7 * (-(0.7071067811865475 * _k855) + _k1136)
-                    + u_panda_joint4 * _k1165) * _k1158
-                + (u_panda_joint3 * _k1166
-                    + u_panda_joint7
-                        * (0.7071067811865475 * _k832 + 0.7071067811865476 * _k855)
-                    + u_panda_joint5 * _k1167 + u_panda_joint4 * _k1168
-                    + u_panda_joint2 * _k1143 + u_panda_joint6 * _k1169) * _k1142)
-        + u_panda_joint5
-            * (_k1158
-                * (u_panda_joint7 * _k1163 + u_panda_joint3 * _k1170
-                    + u_panda_joint2 * _k1156
-                    + u_panda_joint5
-                        * (0.7071067811865476 * _k877 - 0.7071067811865475 * _k869)
-                    + u_panda_joint6 * _k1173 + u_panda_joint4 * _k1174)
-                + _k1125 * _k1175 + _k1177 * _k1140 + _k871
-                + (u_panda_joint7 * _k1167 + u_panda_joint2 * _k1149
-                    + u_panda_joint5
-                        * (0.7071067811865476 * _k869 + 0.7071067811865475 * _k877)
-                    + u_panda_joint4 * _k1178 + u_panda_joint6 * _k1179
-                    + u_panda_joint3 * _k1180) * _k1142)
-        + u_panda_joint4
-            * ((u_panda_joint5 * _k1178 + u_panda_joint6 * _k1183
-                + u_panda_joint7 * _k1168 + u_panda_joint2 * _k1147
-                + u_panda_joint4
-                    * (0.7071067811865476 * _k909 + 0.7071067811865475 * _k907)
-                + u_panda_joint3 * _k1184) * _k1142 + _k1186 * _k1140
-                + (u_panda_joint2 * _k1155
-                    + u_panda_joint4
-                        * (0.7071067811865476 * _k907 - 0.7071067811865475 * _k909)
-                    + u_panda_joint6 * _k1187 + u_panda_joint7 * _k1165
-                    + u_panda_joint3 * _k1188 + u_panda_joint5 * _k1174) * _k1158
-                + _k1125 * _k1189 + _k913)
-        + u_panda_joint3
-            * (_k1191 * _k1140 + _k1125 * _k1192
-                + _k1158
-                    * (u_panda_joint5 * _k1170 + u_panda_joint2 * _k1154
-                        + u_panda_joint6 * _k1195 + u_panda_joint7 * _k1164
-                        + u_panda_joint3
-                            * (-(0.7071067811865475 * _k899)
-                                + 0.7071067811865476 * _k900) + u_panda_joint4 * _k1188)
-                + (u_panda_joint4 * _k1184 + u_panda_joint2 * _k1148
-                    + u_panda_joint3
-                        * (0.7071067811865475 * _k900 + 0.7071067811865476 * _k899)
-                    + u_panda_joint5 * _k1180 + u_panda_joint6 * _k1196
-                    + u_panda_joint7 * _k1166) * _k1142 + _k906)
-        + u_panda_joint6
-            * (_k1197 * _k1140 + _k1198 * _k1125
-                + _k1142
-                    * (u_panda_joint6
-                        * (-(0.7071067811865476 * _k1199) + 0.7071067811865475 * _k1200)
-                        + u_panda_joint5 * _k1179 + u_panda_joint7 * _k1169
-                        + u_panda_joint2 * _k1146 + u_panda_joint4 * _k1183
-                        + u_panda_joint3 * _k1196) + _k886
-                + _k1158
-                    * (u_panda_joint2 * _k1152 + u_panda_joint7 * _k1130
-                        + u_panda_joint3 * _k1195 + u_panda_joint5 * _k1173
-                        + u_panda_joint4 * _k1187
-                        + u_panda_joint6
-                            * (0.7071067811865475 * _k1199
-                                + 0.7071067811865476 * _k1200)));
-    let _k1202 = -(0.7071067811865475 * _k860);
-    let _k1203 = _k1202 + 0.7071067811865476 * _k930;
-    let _k1204 = _k821 * _k613;
-    let _k1205 = _k613 * _k822;
-    let _k1206 = 0.7071067811865475 * _k1204 + 0.7071067811865476 * _k1205;
-    let _k1207 = 0.7071067811865476 * _k966 - 0.7071067811865475 * _k970;
-    let _k1208 = 0.7071067811865476 * _k922;
-    let _k1209 = -(0.7071067811865475 * _k968) + _k1208;
-    let _k1210 = 0.7071067811865476 * _k965 - 0.7071067811865475 * _k969;
-    let _k1211 = 0.7071067811865476 * _k951 - 0.7071067811865475 * _k960;
-    let _k1212 = 0.7071067811865476 * _k963 - 0.7071067811865475 * _k971;
-    let _k1213 = -(0.7071067811865475 * _k923) + 0.7071067811865476 * _k948;
-    let _k1214 = 0.7071067811865476 * _k936 - 0.7071067811865475 * _k922;
-    let _k1215 = 0.7071067811865475 * _k929 + 0.7071067811865476 * _k931;
-    let _k1216 = -(0.7071067811865475 * _k927) + 0.7071067811865476 * _k942;
-    let _k1217 = 0.7071067811865476 * _k939 - 0.7071067811865475 * _k924;
-    let _k1218 = -(0.7071067811865475 * _k925) + 0.7071067811865476 * _k945;
-    let _k1219 = -(0.7071067811865475 * _k926) + _k1126;
-    let _k1220 = u_panda_joint1 * _k1213 + u_panda_joint2 * _k1214
-        + u_panda_joint6 * _k1215 + u_panda_joint5 * _k1216 + u_panda_joint3 * _k1217
-        + u_panda_joint4 * _k1218 + u_panda_joint7 * _k1219;
-    let _k1221 = 0.7071067811865476 * _k926;
-    let _k1222 = 0.7071067811865475 * _k920 + _k1221;
-    let _k1223 = 0.7071067811865476 * _k925;
-    let _k1224 = 0.7071067811865475 * _k945 + _k1223;
-    let _k1225 = 0.7071067811865476 * _k924;
-    let _k1226 = _k1225 + 0.7071067811865475 * _k939;
-    let _k1227 = 0.7071067811865475 * _k931 - 0.7071067811865476 * _k929;
-    let _k1228 = u_panda_joint6 * _k1227;
-    let _k1229 = 0.7071067811865475 * _k936 + _k1208;
-    let _k1230 = 0.7071067811865476 * _k927;
-    let _k1231 = _k1230 + 0.7071067811865475 * _k942;
-    let _k1232 = 0.7071067811865476 * _k923;
-    let _k1233 = 0.7071067811865475 * _k948 + _k1232;
-    let _k1234 = u_panda_joint7 * _k1222 + u_panda_joint4 * _k1224
-        + u_panda_joint3 * _k1226 + _k1228 + u_panda_joint2 * _k1229
-        + u_panda_joint5 * _k1231 + u_panda_joint1 * _k1233;
-    let _k1235 = 0.7071067811865476 * _k971 + 0.7071067811865475 * _k963;
-    let _k1236 = 0.7071067811865475 * _k965 + 0.7071067811865476 * _k969;
-    let _k1237 = 0.7071067811865475 * _k922 + 0.7071067811865476 * _k968;
-    let _k1238 = 0.7071067811865475 * _k1205 - 0.7071067811865476 * _k1204;
-    let _k1239 = 0.7071067811865475 * _k966 + 0.7071067811865476 * _k970;
-    let _k1240 = 0.7071067811865475 * _k951 + 0.7071067811865476 * _k960;
-    let _k1241 = 0.7071067811865475 * _k930 + _k1123;
-    let _k1242 = 0.7071067811865476 * _k957 + 0.7071067811865475 * _k954;
-    let _k1243 = _k645 * _k822;
-    let _k1244 = _k821 * _k645;
-    let _k1245 = 0.7071067811865475 * _k1243 - 0.7071067811865476 * _k1244;
-    let _k1246 = 0.7071067811865475 * _k980 + 0.7071067811865476 * _k974;
-    let _k1247 = 0.7071067811865475 * _k978 + 0.7071067811865476 * _k976;
-    let _k1248 = 0.7071067811865475 * _k924 + 0.7071067811865476 * _k973;
-    let _k1249 = 0.7071067811865476 * _k1243 + 0.7071067811865475 * _k1244;
-    let _k1250 = -(0.7071067811865475 * _k974) + 0.7071067811865476 * _k980;
-    let _k1251 = 0.7071067811865476 * _k978 - 0.7071067811865475 * _k976;
-    let _k1252 = -(0.7071067811865475 * _k957) + 0.7071067811865476 * _k954;
-    let _k1253 = _k1225 - 0.7071067811865475 * _k973;
-    let _k1254 = 0.7071067811865475 * _k955 + 0.7071067811865476 * _k961;
-    let _k1255 = 0.7071067811865475 * _k923 + 0.7071067811865476 * _k983;
-    let _k1256 = _k821 * _k650;
-    let _k1257 = _k650 * _k822;
-    let _k1258 = -(0.7071067811865476 * _k1256) + 0.7071067811865475 * _k1257;
-    let _k1259 = 0.7071067811865476 * _k981 + 0.7071067811865475 * _k984;
-    let _k1260 = -(0.7071067811865475 * _k981) + 0.7071067811865476 * _k984;
-    let _k1261 = -(0.7071067811865475 * _k983) + _k1232;
-    let _k1262 = 0.7071067811865476 * _k955 - 0.7071067811865475 * _k961;
-    let _k1263 = 0.7071067811865475 * _k1256 + 0.7071067811865476 * _k1257;
-    let _k1264 = 0.7071067811865475 * _k953 + 0.7071067811865476 * _k959;
-    let _k1265 = 0.7071067811865475 * _k925 + 0.7071067811865476 * _k988;
-    let _k1266 = _k647 * _k822;
-    let _k1267 = _k647 * _k821;
-    let _k1268 = 0.7071067811865475 * _k1266 - 0.7071067811865476 * _k1267;
-    let _k1269 = 0.7071067811865475 * _k1267 + 0.7071067811865476 * _k1266;
-    let _k1270 = 0.7071067811865476 * _k953 - 0.7071067811865475 * _k959;
-    let _k1271 = _k1223 - 0.7071067811865475 * _k988;
-    let _k1272 = 0.7071067811865476 * _k958 + 0.7071067811865475 * _k927;
-    let _k1273 = -(0.7071067811865475 * _k929) - 0.7071067811865476 * _k931;
-    let _k1274 = -(0.7071067811865475 * _k958) + _k1230;
-    let _k1275 = _k710 * _k821;
-    let _k1276 = _k710 * _k822;
-    let _k1277 = -(0.7071067811865475 * _k1275) - 0.7071067811865476 * _k1276;
-    let _k1278 = _k643 * _k821;
-    let _k1279 = _k643 * _k822;
-    let _k1280 = -(0.7071067811865475 * _k1276) + 0.7071067811865476 * _k1275;
-    let _k1281 = u_panda_joint2
-        * (_k1203
-            * (u_panda_joint6 * _k1206 + u_panda_joint1 * _k1207
-                + u_panda_joint7 * _k1209
-                + u_panda_joint2
-                    * (-(0.7071067811865475 * _k967) + 0.7071067811865476 * _k964)
-                + u_panda_joint3 * _k1210 + u_panda_joint5 * _k1211
-                + u_panda_joint4 * _k1212) + _k1121 * _k1220 + _k972 + _k1234 * _k1135
-            + (u_panda_joint4 * _k1235 + u_panda_joint3 * _k1236
-                + u_panda_joint2
-                    * (0.7071067811865476 * _k967 + 0.7071067811865475 * _k964)
-                + u_panda_joint7 * _k1237 + u_panda_joint6 * _k1238
-                + u_panda_joint1 * _k1239 + u_panda_joint5 * _k1240) * _k1241)
-        + u_panda_joint3
-            * ((u_panda_joint3
-                * (0.7071067811865476 * _k975 + 0.7071067811865475 * _k979)
-                + u_panda_joint5 * _k1242 + u_panda_joint6 * _k1245
-                + u_panda_joint4 * _k1246 + u_panda_joint1 * _k1247
-                + u_panda_joint7 * _k1248 + u_panda_joint2 * _k1236) * _k1241 + _k977
-                + _k1203
-                    * (u_panda_joint6 * _k1249 + u_panda_joint4 * _k1250
-                        + u_panda_joint1 * _k1251 + u_panda_joint5 * _k1252
-                        + u_panda_joint3
-                            * (0.7071067811865476 * _k979 - 0.7071067811865475 * _k975)
-                        + u_panda_joint2 * _k1210 + u_panda_joint7 * _k1253)
-                + _k1118 * _k1220 + _k1234 * _k1129)
-        + u_panda_joint1
-            * ((u_panda_joint5 * _k1254
-                + u_panda_joint1
-                    * (0.7071067811865476 * _k982 + 0.7071067811865475 * _k985)
-                + u_panda_joint7 * _k1255 + u_panda_joint6 * _k1258
-                + u_panda_joint3 * _k1247 + u_panda_joint4 * _k1259
-                + u_panda_joint2 * _k1239) * _k1241
-                + _k1203
-                    * (u_panda_joint4 * _k1260 + u_panda_joint7 * _k1261
-                        + u_panda_joint5 * _k1262 + u_panda_joint3 * _k1251
-                        + u_panda_joint2 * _k1207
-                        + u_panda_joint1
-                            * (-(0.7071067811865475 * _k982)
-                                + 0.7071067811865476 * _k985) + u_panda_joint6 * _k1263)
-                + _k986)
-        + u_panda_joint4
-            * (_k1234 * _k1139
-                + (u_panda_joint2 * _k1235 + u_panda_joint3 * _k1246
-                    + u_panda_joint5 * _k1264 + u_panda_joint1 * _k1259
-                    + u_panda_joint7 * _k1265
-                    + u_panda_joint4
-                        * (0.7071067811865475 * _k991 + 0.7071067811865476 * _k990)
-                    + u_panda_joint6 * _k1268) * _k1241 + _k989 + _k1120 * _k1220
-                + _k1203
-                    * (u_panda_joint2 * _k1212
-                        + u_panda_joint4
-                            * (0.7071067811865476 * _k991 - 0.7071067811865475 * _k990)
-                        + u_panda_joint6 * _k1269 + u_panda_joint5 * _k1270
-                        + u_panda_joint7 * _k1271 + u_panda_joint1 * _k1260
-                        + u_panda_joint3 * _k1250))
-        + u_panda_joint7
-            * ((u_panda_joint1 * _k1255
-                + u_panda_joint7
-                    * (0.7071067811865475 * _k926 + 0.7071067811865476 * _k987)
-                + u_panda_joint5 * _k1272 + u_panda_joint3 * _k1248
-                + u_panda_joint4 * _k1265 + u_panda_joint2 * _k1237
-                + u_panda_joint6 * _k1273) * _k1241 + _k1124 * _k1220
-                + (u_panda_joint2 * _k1209
-                    + u_panda_joint7 * (-(0.7071067811865475 * _k987) + _k1221)
-                    + u_panda_joint1 * _k1261 + u_panda_joint3 * _k1253 + _k1228
-                    + u_panda_joint4 * _k1271 + u_panda_joint5 * _k1274) * _k1203
-                + _k1234 * _k1137)
-        + u_panda_joint6
-            * ((u_panda_joint5 * _k1277 + u_panda_joint3 * _k1249
-                + u_panda_joint1 * _k1263
-                + u_panda_joint6
-                    * (0.7071067811865475 * _k1278 + 0.7071067811865476 * _k1279)
-                + u_panda_joint4 * _k1269 + u_panda_joint2 * _k1206
-                + u_panda_joint7 * _k1227) * _k1203 + _k1234 * _k1130 + _k1119 * _k1220
-                + (u_panda_joint5 * _k1280 + u_panda_joint2 * _k1238
-                    + u_panda_joint3 * _k1245
-                    + u_panda_joint6
-                        * (0.7071067811865475 * _k1279 - 0.7071067811865476 * _k1278)
-                    + u_panda_joint7 * _k1273 + u_panda_joint1 * _k1258
-                    + u_panda_joint4 * _k1268) * _k1241 + _k933)
-        + u_panda_joint5
-            * (_k1203
-                * (u_panda_joint1 * _k1262 + u_panda_joint7 * _k1274
-                    + u_panda_joint3 * _k1252
-                    + u_panda_joint5
-                        * (-(0.7071067811865475 * _k956) + 0.7071067811865476 * _k952)
-                    + u_panda_joint2 * _k1211 + u_panda_joint4 * _k1270
-                    + u_panda_joint6 * _k1277) + _k1122 * _k1220 + _k1234 * _k1133
-                + (u_panda_joint3 * _k1242 + u_panda_joint1 * _k1254
-                    + u_panda_joint2 * _k1240 + u_panda_joint4 * _k1264
-                    + u_panda_joint6 * _k1280 + u_panda_joint7 * _k1272
-                    + u_panda_joint5
-                        * (0.7071067811865476 * _k956 + 0.7071067811865475 * _k952))
-                    * _k1241 + _k962);
-    let _k1282 = -(0.7071067811865475 * _k1021) + _k1190;
-    let _k1283 = _k1150 - 0.7071067811865475 * _k1007;
-    let _k1284 = -(0.7071067811865475 * _k997) + _k1176;
-    let _k1285 = _k1185 - 0.7071067811865475 * _k1017;
-    let _k1286 = u_panda_joint6 * _k1197;
-    let _k1287 = u_panda_joint5 * _k1175 + u_panda_joint7 * _k1162
-        + u_panda_joint3 * _k1192 + u_panda_joint1 * _k1117 + u_panda_joint6 * _k1198
-        + u_panda_joint4 * _k1189 + u_panda_joint2 * _k1159;
-    let _k1288 = 0.7071067811865476 * _k997 + 0.7071067811865475 * _k872;
-    let _k1289 = 0.7071067811865476 * _k1017 + 0.7071067811865475 * _k908;
-    let _k1290 = -(0.7071067811865475 * _k881) - 0.7071067811865476 * _k880;
-    let _k1291 = 0.7071067811865476 * _k1007 + 0.7071067811865475 * _k893;
-    let _k1292 = 0.7071067811865475 * _k905 + 0.7071067811865476 * _k1021;
-    let _k1293 = u_panda_joint1 * _k1127 + u_panda_joint4 * _k1186
-        + u_panda_joint3 * _k1191 + _k1286 + u_panda_joint2 * _k1151
-        + u_panda_joint7 * _k1161 + u_panda_joint5 * _k1177;
-    let _k1294 = _k575 * _k821;
-    let _k1295 = _k575 * _k822;
-    let _k1296 = -(0.7071067811865476 * _k1294) + 0.7071067811865475 * _k1295;
-    let _k1297 = 0.7071067811865476 * _k1008 + 0.7071067811865475 * _k1014;
-    let _k1298 = 0.7071067811865476 * _k998 + 0.7071067811865475 * _k995;
-    let _k1299 = 0.7071067811865475 * _k1019 + 0.7071067811865476 * _k1016;
-    let _k1300 = -(0.7071067811865475 * _k998) + 0.7071067811865476 * _k995;
-    let _k1301 = 0.7071067811865476 * _k1295 + 0.7071067811865475 * _k1294;
-    let _k1302 = -(0.7071067811865475 * _k1008) + 0.7071067811865476 * _k1014;
-    let _k1303 = -(0.7071067811865475 * _k1016) + 0.7071067811865476 * _k1019;
-    let _k1304 = 0.7071067811865476 * _k1001 + 0.7071067811865475 * _k996;
-    let _k1305 = 0.7071067811865475 * _k993 + 0.7071067811865476 * _k1000;
-    let _k1306 = _k504 * _k822;
-    let _k1307 = _k821 * _k504;
-    let _k1308 = -(0.7071067811865475 * _k1306) + 0.7071067811865476 * _k1307;
-    let _k1309 = -(0.7071067811865475 * _k1000) + 0.7071067811865476 * _k993;
-    let _k1310 = -(0.7071067811865475 * _k1307) - 0.7071067811865476 * _k1306;
-    let _k1311 = -(0.7071067811865475 * _k1001) + 0.7071067811865476 * _k996;
-    let _k1312 = 0.7071067811865476 * _k1013 - 0.7071067811865475 * _k1009;
-    let _k1313 = _k821 * _k551;
-    let _k1314 = _k551 * _k822;
-    let _k1315 = 0.7071067811865475 * _k1313 + 0.7071067811865476 * _k1314;
-    let _k1316 = 0.7071067811865475 * _k1314 - 0.7071067811865476 * _k1313;
-    let _k1317 = 0.7071067811865476 * _k1009 + 0.7071067811865475 * _k1013;
-    let _k1318 = _k588 * _k821;
-    let _k1319 = _k588 * _k822;
-    let _k1320 = -(0.7071067811865476 * _k1318) + 0.7071067811865475 * _k1319;
-    let _k1321 = 0.7071067811865476 * _k1319 + 0.7071067811865475 * _k1318;
-    let _k1322 = _k822 * _k602;
-    let _k1323 = _k821 * _k602;
-    let _k1324 = u_panda_joint7
-        * ((u_panda_joint3 * _k1282
-            + u_panda_joint7 * (-(0.7071067811865475 * _k1022) + _k1160)
-            + u_panda_joint2 * _k1283 + u_panda_joint5 * _k1284 + u_panda_joint4 * _k1285
-            + u_panda_joint1 * _k1219 + _k1286) * _k1117 + _k1219 * _k1287
-            + _k1127
-                * (u_panda_joint1 * _k1222 + u_panda_joint5 * _k1288
-                    + u_panda_joint4 * _k1289 + u_panda_joint6 * _k1290
-                    + u_panda_joint2 * _k1291
-                    + u_panda_joint7
-                        * (0.7071067811865475 * _k865 + 0.7071067811865476 * _k1022)
-                    + u_panda_joint3 * _k1292) + _k1293 * _k1222)
-        + u_panda_joint4
-            * (_k1218 * _k1287
-                + _k1127
-                    * (u_panda_joint6 * _k1296 + u_panda_joint1 * _k1224
-                        + u_panda_joint2 * _k1297
-                        + u_panda_joint4
-                            * (0.7071067811865475 * _k1018 + 0.7071067811865476 * _k1015)
-                        + u_panda_joint7 * _k1289 + u_panda_joint5 * _k1298
-                        + u_panda_joint3 * _k1299) + _k1020 + _k1293 * _k1224
-                + _k1117
-                    * (u_panda_joint1 * _k1218 + u_panda_joint7 * _k1285
-                        + u_panda_joint5 * _k1300 + u_panda_joint6 * _k1301
-                        + u_panda_joint2 * _k1302
-                        + u_panda_joint4
-                            * (-(0.7071067811865475 * _k1015)
-                                + 0.7071067811865476 * _k1018) + u_panda_joint3 * _k1303))
-        + u_panda_joint1
-            * (_k1234 * _k1127 + _k1213 * _k1287 + _k1117 * _k1220 + _k1024
-                + _k1293 * _k1233)
-        + u_panda_joint5
-            * (_k1216 * _k1287
-                + _k1127
-                    * (u_panda_joint3 * _k1304 + u_panda_joint2 * _k1305
-                        + u_panda_joint7 * _k1288
-                        + u_panda_joint5
-                            * (0.7071067811865476 * _k999 + 0.7071067811865475 * _k994)
-                        + u_panda_joint6 * _k1308 + u_panda_joint4 * _k1298
-                        + u_panda_joint1 * _k1231) + _k1293 * _k1231
-                + _k1117
-                    * (u_panda_joint7 * _k1284 + u_panda_joint2 * _k1309
-                        + u_panda_joint6 * _k1310
-                        + u_panda_joint5
-                            * (0.7071067811865476 * _k994 - 0.7071067811865475 * _k999)
-                        + u_panda_joint1 * _k1216 + u_panda_joint3 * _k1311
-                        + u_panda_joint4 * _k1300) + _k1003)
-        + u_panda_joint3
-            * (_k1217 * _k1287 + _k1293 * _k1226
-                + _k1117
-                    * (u_panda_joint2 * _k1312 + u_panda_joint7 * _k1282
-                        + u_panda_joint6 * _k1315 + u_panda_joint1 * _k1217
-                        + u_panda_joint3
-                            * (-(0.7071067811865475 * _k1026)
-                                + 0.7071067811865476 * _k1025) + u_panda_joint4 * _k1303
-                        + u_panda_joint5 * _k1311)
-                + _k1127
-                    * (u_panda_joint7 * _k1292 + u_panda_joint5 * _k1304
-                        + u_panda_joint3
-                            * (0.7071067811865475 * _k1025 + 0.7071067811865476 * _k1026)
-                        + u_panda_joint4 * _k1299 + u_panda_joint1 * _k1226
-                        + u_panda_joint6 * _k1316 + u_panda_joint2 * _k1317) + _k1027)
-        + u_panda_joint2
-            * (_k1214 * _k1287
-                + _k1127
-                    * (u_panda_joint3 * _k1317 + u_panda_joint7 * _k1291
-                        + u_panda_joint6 * _k1320
-                        + u_panda_joint2
-                            * (0.7071067811865475 * _k1012 + 0.7071067811865476 * _k1010)
-                        + u_panda_joint5 * _k1305 + u_panda_joint4 * _k1297
-                        + u_panda_joint1 * _k1229) + _k1011 + _k1293 * _k1229
-                + _k1117
-                    * (u_panda_joint1 * _k1214 + u_panda_joint5 * _k1309
-                        + u_panda_joint4 * _k1302 + u_panda_joint7 * _k1283
-                        + u_panda_joint3 * _k1312
-                        + u_panda_joint2
-                            * (0.7071067811865476 * _k1012 - 0.7071067811865475 * _k1010)
-                        + u_panda_joint6 * _k1321))
-        + u_panda_joint6
-            * (_k1127
-                * (u_panda_joint1 * _k1227 + u_panda_joint5 * _k1308
-                    + u_panda_joint7 * _k1290
-                    + u_panda_joint6
-                        * (0.7071067811865475 * _k1322 - 0.7071067811865476 * _k1323)
-                    + u_panda_joint2 * _k1320 + u_panda_joint3 * _k1316
-                    + u_panda_joint4 * _k1296) + _k1215 * _k1287 + _k1023
-                + _k1293 * _k1227
-                + _k1117
-                    * (u_panda_joint4 * _k1301 + u_panda_joint5 * _k1310
-                        + u_panda_joint6
-                            * (0.7071067811865476 * _k1322 + 0.7071067811865475 * _k1323)
-                        + u_panda_joint2 * _k1321 + u_panda_joint7 * _k1197
-                        + u_panda_joint3 * _k1315 + u_panda_joint1 * _k1215));
-    let _k1325 = -(0.1654 * _k624);
-    let _k1326 = _k1325 + _k250 + _k251
-        + 0.7071067811865476 * panda_finger_joint1 * _k970 + _k782 + _k103 + _k104
-        + 0.7071067811865475 * panda_finger_joint1 * _k966;
-    let _k1327 = panda_finger_joint1 * _k822;
-    let _k1328 = -(0.1654 * _k619);
-    let _k1329 = panda_finger_joint1 * _k821;
-    let _k1330 = 0.7071067811865475 * _k1327 * _k613 + _k1328
-        - 0.7071067811865476 * _k613 * _k1329 + _k1053;
-    let _k1331 = panda_finger_joint1 * _k922;
-    let _k1332 = 0.7071067811865476 * panda_finger_joint1 * _k968
-        + 0.7071067811865475 * _k1331;
-    let _k1333 = 0.1654 * _k1056;
-    let _k1334 = _k1055 + 0.7071067811865475 * panda_finger_joint1 * _k951
-        + 0.7071067811865476 * panda_finger_joint1 * _k960 + _k1333;
-    let _k1335 = -(0.1654 * _k621);
-    let _k1336 = _k239 + 0.7071067811865475 * panda_finger_joint1 * _k963 + _k1335
-        + 0.7071067811865476 * panda_finger_joint1 * _k971 + _k787 + _k240;
-    let _k1337 = -(0.1654 * _k628);
-    let _k1338 = 0.7071067811865476 * panda_finger_joint1 * _k969 + _k1337 + _k255
-        + _k257 + 0.7071067811865475 * panda_finger_joint1 * _k965 + _k258 + _k793;
-    let _k1339 = -(0.1654 * _k626);
-    let _k1340 = 0.1654 * _k701;
-    let _k1341 = _k1340 + _k1050 + 0.7071067811865476 * _k710 * _k1329
-        - 0.7071067811865475 * _k710 * _k1327;
-    let _k1342 = 0.1654 * _k1045;
-    let _k1343 = _k1046 + 0.7071067811865475 * panda_finger_joint1 * _k954 + _k1342
-        + 0.7071067811865476 * panda_finger_joint1 * _k957;
-    let _k1344 = -(0.1654 * _k1038);
-    let _k1345 = 0.7071067811865475 * panda_finger_joint1 * _k953 + _k1039
-        + 0.7071067811865476 * panda_finger_joint1 * _k959 + _k1344;
-    let _k1346 = 0.1654 * _k1029;
-    let _k1347 = _k1346 + 0.7071067811865476 * panda_finger_joint1 * _k961 + _k1030
-        + 0.7071067811865475 * panda_finger_joint1 * _k955;
-    let _k1348 = panda_finger_joint1 * _k927;
-    let _k1349 = 0.7071067811865476 * panda_finger_joint1 * _k958
-        + 0.7071067811865475 * _k1348;
-    let _k1350 = 0.1654 * _k1059;
-    let _k1351 = panda_finger_joint1 * _k924;
-    let _k1352 = 0.7071067811865475 * _k1351
-        + 0.7071067811865476 * panda_finger_joint1 * _k973;
-    let _k1353 = -(0.1654 * _k675);
-    let _k1354 = _k1353 + _k236 + _k237 + _k790
-        + 0.7071067811865475 * panda_finger_joint1 * _k980
-        + 0.7071067811865476 * panda_finger_joint1 * _k974;
-    let _k1355 = -(0.1654 * _k673);
-    let _k1356 = -(0.1654 * _k657);
-    let _k1357 = _k1356 - 0.7071067811865476 * _k645 * _k1329
-        + 0.7071067811865475 * _k1327 * _k645 + _k1048;
-    let _k1358 = -(0.1654 * _k671);
-    let _k1359 = _k246 + _k247 + _k248 + 0.7071067811865476 * panda_finger_joint1 * _k976
-        + _k1358 + _k785 + 0.7071067811865475 * panda_finger_joint1 * _k978;
-    let _k1360 = panda_finger_joint1 * _k923;
-    let _k1361 = 0.7071067811865476 * panda_finger_joint1 * _k983
-        + 0.7071067811865475 * _k1360;
-    let _k1362 = -(0.1654 * _k659);
-    let _k1363 = _k1362 + 0.7071067811865475 * _k1327 * _k650
-        - 0.7071067811865476 * _k650 * _k1329 + _k1034;
-    let _k1364 = -(0.1654 * _k679);
-    let _k1365 = _k233 + _k234 + 0.7071067811865475 * panda_finger_joint1 * _k984 + _k780
-        + _k1364 + 0.7071067811865476 * panda_finger_joint1 * _k981;
-    let _k1366 = -(0.1654 * _k682);
-    let _k1367 = -(0.1654 * _k661);
-    let _k1368 = 0.7071067811865475 * _k647 * _k1327 + _k1042 + _k1367
-        - 0.7071067811865476 * _k647 * _k1329;
-    let _k1369 = -(0.1654 * _k695);
-    let _k1370 = panda_finger_joint1 * _k925;
-    let _k1371 = 0.7071067811865476 * panda_finger_joint1 * _k988
-        + 0.7071067811865475 * _k1370;
-    let _k1372 = _k1329 * _k566;
-    let _k1373 = _k1327 * _k566;
-    let _k1374 = -(0.7071067811865475 * _k1372) - 0.7071067811865476 * _k1373;
-    let _k1375 = -(0.1654 * _k654);
-    let _k1376 = panda_finger_joint1 * _k926;
-    let _k1377 = u_panda_joint2
-        * (u_panda_joint1 * _k1326 + u_panda_joint6 * _k1330 + u_panda_joint7 * _k1332
-            + u_panda_joint5 * _k1334 + u_panda_joint4 * _k1336 + u_panda_joint3 * _k1338
-            + u_panda_joint2
-                * (0.7071067811865475 * panda_finger_joint1 * _k964
-                    + 0.7071067811865476 * panda_finger_joint1 * _k967 + _k253 + _k792
-                    + _k108 + _k254 + _k107 + _k1339) + u_panda_finger_joint1 * _k1229)
-        + u_panda_finger_joint1 * _k1234
-        + u_panda_joint5
-            * (u_panda_finger_joint1 * _k1231 + u_panda_joint6 * _k1341
-                + u_panda_joint2 * _k1334 + u_panda_joint3 * _k1343
-                + u_panda_joint4 * _k1345 + u_panda_joint1 * _k1347
-                + u_panda_joint7 * _k1349
-                + u_panda_joint5
-                    * (0.7071067811865476 * panda_finger_joint1 * _k956 + _k1058 + _k1350
-                        + 0.7071067811865475 * panda_finger_joint1 * _k952))
-        + u_panda_joint3
-            * (u_panda_finger_joint1 * _k1226 + u_panda_joint7 * _k1352
-                + u_panda_joint4 * _k1354 + u_panda_joint2 * _k1338
-                + u_panda_joint3
-                    * (_k106 + _k1355 + _k795
-                        + 0.7071067811865476 * panda_finger_joint1 * _k975 + _k260
-                        + _k261 + 0.7071067811865475 * panda_finger_joint1 * _k979)
-                + u_panda_joint6 * _k1357 + u_panda_joint1 * _k1359
-                + u_panda_joint5 * _k1343)
-        + u_panda_joint1
-            * (u_panda_joint2 * _k1326 + u_panda_joint5 * _k1347
-                + u_panda_joint3 * _k1359 + u_panda_joint7 * _k1361
-                + u_panda_finger_joint1 * _k1233 + u_panda_joint6 * _k1363
-                + u_panda_joint4 * _k1365
-                + u_panda_joint1
-                    * (_k1366 + _k106 + _k244 + _k784 + _k107
-                        + 0.7071067811865476 * panda_finger_joint1 * _k982 + _k245
-                        + 0.7071067811865475 * panda_finger_joint1 * _k985))
-        + u_panda_joint4
-            * (u_panda_joint1 * _k1365 + u_panda_joint6 * _k1368
-                + u_panda_joint4
-                    * (_k1369 + _k789 + 0.7071067811865475 * panda_finger_joint1 * _k991
-                        + _k242 + 0.7071067811865476 * panda_finger_joint1 * _k990
-                        + _k243) + u_panda_joint5 * _k1345 + u_panda_joint2 * _k1336
-                + u_panda_joint7 * _k1371 + u_panda_joint3 * _k1354
-                + u_panda_finger_joint1 * _k1224)
-        + u_panda_joint6
-            * (u_panda_joint4 * _k1368 + u_panda_joint1 * _k1363
-                + u_panda_joint2 * _k1330 + u_panda_joint7 * _k1374
-                + u_panda_joint6
-                    * (0.7071067811865475 * _k643 * _k1327 + _k1375
-                        - 0.7071067811865476 * _k643 * _k1329 + _k1052)
-                + u_panda_finger_joint1 * _k1227 + u_panda_joint5 * _k1341
-                + u_panda_joint3 * _k1357)
-        + u_panda_joint7
-            * (u_panda_joint1 * _k1361 + u_panda_finger_joint1 * _k1222
-                + u_panda_joint5 * _k1349 + u_panda_joint3 * _k1352
-                + u_panda_joint6 * _k1374
-                + u_panda_joint7
-                    * (0.7071067811865475 * _k1376
-                        + 0.7071067811865476 * panda_finger_joint1 * _k987)
-                + u_panda_joint4 * _k1371 + u_panda_joint2 * _k1332);
-    let _k1378 = -(0.1654 * _k761);
-    let _k1379 = _k285 + 0.7071067811865475 * panda_finger_joint1 * _k1013
-        + 0.7071067811865476 * panda_finger_joint1 * _k1009 + _k286 + _k288 + _k1378
-        + _k805;
-    let _k1380 = -(0.1654 * _k613);
-    let _k1381 = 0.7071067811865476 * _k1331 + _k280 + _k109 + _k281 + _k110
-        + 0.7071067811865475 * panda_finger_joint1 * _k936 + _k1380 + _k797;
-    let _k1382 = 0.7071067811865476 * panda_finger_joint1 * _k1007
-        + 0.7071067811865475 * panda_finger_joint1 * _k893;
-    let _k1383 = -(0.1654 * _k757);
-    let _k1384 = -(0.7071067811865476 * _k588 * _k1329) + _k1063
-        + 0.7071067811865475 * _k588 * _k1327 + _k1383;
-    let _k1385 = -(0.1654 * _k725);
-    let _k1386 = 0.7071067811865475 * panda_finger_joint1 * _k1014
-        + 0.7071067811865476 * panda_finger_joint1 * _k1008 + _k263 + _k803 + _k264
-        + _k1385;
-    let _k1387 = -(0.1654 * _k755);
-    let _k1388 = 0.1654 * _k1065;
-    let _k1389 = _k1066 + 0.7071067811865476 * panda_finger_joint1 * _k1000 + _k1388
-        + 0.7071067811865475 * panda_finger_joint1 * _k993;
-    let _k1390 = -(0.1654 * _k647);
-    let _k1391 = _k799 + _k1390 + 0.7071067811865475 * panda_finger_joint1 * _k945
-        + 0.7071067811865476 * _k1370 + _k266 + _k267;
-    let _k1392 = -(0.1654 * _k643);
-    let _k1393 = -(0.7071067811865476 * _k1372) + _k1392 + 0.7071067811865475 * _k1373
-        + _k1071;
-    let _k1394 = 0.1654 * _k710;
-    let _k1395 = _k1394 + _k1078 + 0.7071067811865475 * panda_finger_joint1 * _k942
-        + 0.7071067811865476 * _k1348;
-    let _k1396 = -(0.1654 * _k650);
-    let _k1397 = -(0.1654 * _k645);
-    let _k1398 = 0.7071067811865475 * panda_finger_joint1 * _k939 + _k274 + _k275 + _k276
-        + _k801 + _k1397 + 0.7071067811865476 * _k1351;
-    let _k1399 = 0.7071067811865476 * _k1376
-        + 0.7071067811865475 * panda_finger_joint1 * _k920;
-    let _k1400 = 0.7071067811865476 * panda_finger_joint1 * _k997
-        + 0.7071067811865475 * panda_finger_joint1 * _k872;
-    let _k1401 = -(0.7071067811865476 * _k1327 * _k537)
-        - 0.7071067811865475 * _k1329 * _k537;
-    let _k1402 = 0.7071067811865475 * panda_finger_joint1 * _k908
-        + 0.7071067811865476 * panda_finger_joint1 * _k1017;
-    let _k1403 = 0.7071067811865475 * panda_finger_joint1 * _k905
-        + 0.7071067811865476 * panda_finger_joint1 * _k1021;
-    let _k1404 = 0.1654 * _k1083;
-    let _k1405 = _k1082 + 0.7071067811865475 * panda_finger_joint1 * _k996 + _k1404
-        + 0.7071067811865476 * panda_finger_joint1 * _k1001;
-    let _k1406 = 0.1654 * _k534;
-    let _k1407 = _k1074 - 0.7071067811865475 * _k1327 * _k504
-        + 0.7071067811865476 * _k504 * _k1329 + _k1406;
-    let _k1408 = -(0.1654 * _k1086);
-    let _k1409 = 0.7071067811865476 * panda_finger_joint1 * _k998 + _k1408 + _k1087
-        + 0.7071067811865475 * panda_finger_joint1 * _k995;
-    let _k1410 = 0.1654 * _k1090;
-    let _k1411 = -(0.1654 * _k767);
-    let _k1412 = -(0.7071067811865476 * _k551 * _k1329) + _k1411
-        + 0.7071067811865475 * _k1327 * _k551 + _k1069;
-    let _k1413 = -(0.1654 * _k764);
-    let _k1414 = -(0.1654 * _k730);
-    let _k1415 = _k1414 + _k1076 + 0.7071067811865475 * _k1327 * _k575
-        - 0.7071067811865476 * _k575 * _k1329;
-    let _k1416 = -(0.1654 * _k728);
-    let _k1417 = -(0.1654 * _k723);
-    let _k1418 = _k269 + 0.7071067811865476 * panda_finger_joint1 * _k1016
-        + 0.7071067811865475 * panda_finger_joint1 * _k1019 + _k809 + _k270 + _k1417;
-    let _k1419 = -(0.1654 * _k777);
-    let _k1420 = u_panda_joint2
-        * (u_panda_joint3 * _k1379 + u_panda_joint1 * _k1381 + u_panda_joint7 * _k1382
-            + u_panda_joint6 * _k1384 + u_panda_joint4 * _k1386
-            + u_panda_finger_joint1 * _k1151
-            + u_panda_joint2
-                * (_k283 + _k1387 + _k284 + _k112 + _k113
-                    + 0.7071067811865476 * panda_finger_joint1 * _k1010
-                    + 0.7071067811865475 * panda_finger_joint1 * _k1012 + _k807)
-            + u_panda_joint5 * _k1389)
-        + u_panda_joint1
-            * (u_panda_joint4 * _k1391 + u_panda_joint6 * _k1393
-                + u_panda_joint2 * _k1381 + u_panda_joint5 * _k1395
-                + u_panda_joint1
-                    * (0.7071067811865476 * _k1360
-                        + 0.7071067811865475 * panda_finger_joint1 * _k948 + _k114
-                        + _k796 + _k1396 + _k278 + _k113 + _k279)
-                + u_panda_joint3 * _k1398 + u_panda_joint7 * _k1399
-                + u_panda_finger_joint1 * _k1127)
-        + u_panda_joint7
-            * (u_panda_joint5 * _k1400 + u_panda_joint2 * _k1382
-                + u_panda_joint6 * _k1401 + u_panda_joint4 * _k1402
-                + u_panda_joint1 * _k1399
-                + u_panda_joint7
-                    * (0.7071067811865476 * panda_finger_joint1 * _k1022
-                        + 0.7071067811865475 * panda_finger_joint1 * _k865)
-                + u_panda_joint3 * _k1403 + u_panda_finger_joint1 * _k1161)
-        + u_panda_joint5
-            * (u_panda_joint7 * _k1400 + u_panda_joint3 * _k1405
-                + u_panda_joint1 * _k1395 + u_panda_joint6 * _k1407
-                + u_panda_joint4 * _k1409 + u_panda_finger_joint1 * _k1177
-                + u_panda_joint2 * _k1389
-                + u_panda_joint5
-                    * (_k1089 + _k1410 + 0.7071067811865476 * panda_finger_joint1 * _k999
-                        + 0.7071067811865475 * panda_finger_joint1 * _k994))
-        + u_panda_finger_joint1 * _k1293
-        + u_panda_joint6
-            * (u_panda_joint5 * _k1407 + u_panda_joint3 * _k1412
-                + u_panda_finger_joint1 * _k1197
-                + u_panda_joint6
-                    * (_k1413 + 0.7071067811865475 * _k1327 * _k602
-                        - 0.7071067811865476 * _k1329 * _k602 + _k1073)
-                + u_panda_joint2 * _k1384 + u_panda_joint1 * _k1393
-                + u_panda_joint7 * _k1401 + u_panda_joint4 * _k1415)
-        + u_panda_joint4
-            * (u_panda_joint6 * _k1415
-                + u_panda_joint4
-                    * (_k272 + 0.7071067811865475 * panda_finger_joint1 * _k1018 + _k273
-                        + _k808 + 0.7071067811865476 * panda_finger_joint1 * _k1015
-                        + _k1416) + u_panda_joint3 * _k1418
-                + u_panda_finger_joint1 * _k1186 + u_panda_joint5 * _k1409
-                + u_panda_joint1 * _k1391 + u_panda_joint7 * _k1402
-                + u_panda_joint2 * _k1386)
-        + u_panda_joint3
-            * (u_panda_joint7 * _k1403 + u_panda_joint4 * _k1418
-                + u_panda_joint2 * _k1379 + u_panda_joint6 * _k1412
-                + u_panda_finger_joint1 * _k1191 + u_panda_joint1 * _k1398
-                + u_panda_joint5 * _k1405
-                + u_panda_joint3
-                    * (_k290 + 0.7071067811865475 * panda_finger_joint1 * _k1025 + _k811
-                        + 0.7071067811865476 * panda_finger_joint1 * _k1026 + _k1419
-                        + _k114 + _k291));
-    let _k1421 = 0.7071067811865476 * panda_finger_joint1 * _k858
-        + 0.7071067811865475 * panda_finger_joint1 * _k833;
-    let _k1422 = 0.7071067811865475 * panda_finger_joint1 * _k835
-        + 0.7071067811865476 * panda_finger_joint1 * _k850;
-    let _k1423 = 0.7071067811865475 * panda_finger_joint1 * _k829
-        + 0.7071067811865476 * panda_finger_joint1 * _k846;
-    let _k1424 = 0.7071067811865475 * panda_finger_joint1 * _k827
-        + 0.7071067811865476 * panda_finger_joint1 * _k843;
-    let _k1425 = -(0.7071067811865475 * _k524 * _k1329)
-        - 0.7071067811865476 * _k1327 * _k524;
-    let _k1426 = -(0.1654 * _k586);
-    let _k1427 = _k818 + _k298 + _k1426
-        + 0.7071067811865475 * panda_finger_joint1 * _k890
-        + 0.7071067811865476 * panda_finger_joint1 * _k887 + _k299;
-    let _k1428 = -(0.1654 * _k580);
-    let _k1429 = -(0.1654 * _k1093);
-    let _k1430 = _k1429 + _k1094 + 0.7071067811865476 * panda_finger_joint1 * _k866
-        + 0.7071067811865475 * panda_finger_joint1 * _k879;
-    let _k1431 = -(0.1654 * _k552);
-    let _k1432 = 0.7071067811865476 * panda_finger_joint1 * _k898 + _k295 + _k296 + _k812
-        + 0.7071067811865475 * panda_finger_joint1 * _k901 + _k1431;
-    let _k1433 = -(0.1654 * _k583);
-    let _k1434 = -(0.7071067811865476 * _k1329 * _k506)
-        + 0.7071067811865475 * _k1327 * _k506 + _k1096 + _k1433;
-    let _k1435 = -(0.1654 * _k554);
-    let _k1436 = 0.7071067811865475 * panda_finger_joint1 * _k892 + _k301 + _k302
-        + _k1435 + _k814 + 0.7071067811865476 * panda_finger_joint1 * _k889 + _k303;
-    let _k1437 = -(0.1654 * _k559);
-    let _k1438 = 0.7071067811865475 * _k516 * _k1327
-        - 0.7071067811865476 * _k516 * _k1329 + _k1437 + _k1110;
-    let _k1439 = -(0.1654 * _k557);
-    let _k1440 = 0.1654 * _k1106;
-    let _k1441 = 0.7071067811865476 * panda_finger_joint1 * _k867 + _k1440
-        + 0.7071067811865475 * panda_finger_joint1 * _k878 + _k1107;
-    let _k1442 = 0.1654 * _k544;
-    let _k1443 = -(0.7071067811865475 * _k1327 * _k499) + _k1104 + _k1442
-        + 0.7071067811865476 * _k499 * _k1329;
-    let _k1444 = -(0.1654 * _k604);
-    let _k1445 = -(0.1654 * _k597);
-    let _k1446 = _k1445 + 0.7071067811865475 * _k1327 * _k512 + _k1112
-        - 0.7071067811865476 * _k1329 * _k512;
-    let _k1447 = 0.1654 * _k1101;
-    let _k1448 = 0.7071067811865475 * panda_finger_joint1 * _k876 + _k1102
-        + 0.7071067811865476 * panda_finger_joint1 * _k868 + _k1447;
-    let _k1449 = 0.1654 * _k1099;
-    let _k1450 = -(0.1654 * _k595);
-    let _k1451 = u_panda_joint7
-        * (u_panda_joint2 * _k1421 + u_panda_joint5 * _k1422 + u_panda_joint3 * _k1423
-            + u_panda_joint4 * _k1424 + u_panda_joint6 * _k1425
-            + u_panda_finger_joint1 * _k1137
-            + u_panda_joint7
-                * (0.7071067811865475 * panda_finger_joint1 * _k832
-                    + 0.7071067811865476 * panda_finger_joint1 * _k855))
-        + u_panda_joint4
-            * (u_panda_joint2 * _k1427
-                + u_panda_joint4
-                    * (_k293 + 0.7071067811865476 * panda_finger_joint1 * _k909 + _k294
-                        + 0.7071067811865475 * panda_finger_joint1 * _k907 + _k820
-                        + _k1428) + u_panda_joint5 * _k1430 + u_panda_joint3 * _k1432
-                + u_panda_joint6 * _k1434 + u_panda_joint7 * _k1424
-                + u_panda_finger_joint1 * _k1139) + u_panda_finger_joint1 * _k1140
-        + u_panda_joint3
-            * (u_panda_finger_joint1 * _k1129 + u_panda_joint2 * _k1436
-                + u_panda_joint6 * _k1438
-                + u_panda_joint3
-                    * (_k816 + _k1439 + 0.7071067811865476 * panda_finger_joint1 * _k899
-                        + 0.7071067811865475 * panda_finger_joint1 * _k900 + _k305
-                        + _k306 + _k116) + u_panda_joint4 * _k1432
-                + u_panda_joint5 * _k1441 + u_panda_joint7 * _k1423)
-        + u_panda_joint6
-            * (u_panda_joint5 * _k1443
-                + u_panda_joint6
-                    * (_k1114 - 0.7071067811865476 * _k510 * _k1329
-                        + 0.7071067811865475 * _k1327 * _k510 + _k1444)
-                + u_panda_finger_joint1 * _k1130 + u_panda_joint4 * _k1434
-                + u_panda_joint2 * _k1446 + u_panda_joint3 * _k1438
-                + u_panda_joint7 * _k1425)
-        + u_panda_joint5
-            * (u_panda_joint2 * _k1448 + u_panda_finger_joint1 * _k1133
-                + u_panda_joint6 * _k1443 + u_panda_joint7 * _k1422
-                + u_panda_joint3 * _k1441 + u_panda_joint4 * _k1430
-                + u_panda_joint5
-                    * (_k1100 + _k1449 + 0.7071067811865476 * panda_finger_joint1 * _k869
-                        + 0.7071067811865475 * panda_finger_joint1 * _k877))
-        + u_panda_joint2
-            * (u_panda_joint7 * _k1421 + u_panda_joint4 * _k1427
-                + u_panda_joint3 * _k1436 + u_panda_finger_joint1 * _k1135
-                + u_panda_joint5 * _k1448
-                + u_panda_joint2
-                    * (_k293 + 0.7071067811865476 * panda_finger_joint1 * _k888 + _k1450
-                        + _k115 + _k294 + _k817
-                        + 0.7071067811865475 * panda_finger_joint1 * _k891 + _k116)
-                + u_panda_joint6 * _k1446);
-    let _k1452 = -(0.7071067811865475 * _k942) - 0.7071067811865476 * _k927;
-    let _k1453 = -(0.7071067811865476 * panda_finger_joint2 * _k961) + _k1346
-        - 0.7071067811865475 * panda_finger_joint2 * _k955 + _k1030;
-    let _k1454 = _k1046 + _k1342 - 0.7071067811865475 * panda_finger_joint2 * _k954
-        - 0.7071067811865476 * panda_finger_joint2 * _k957;
-    let _k1455 = -(0.7071067811865475 * panda_finger_joint2 * _k953)
-        - 0.7071067811865476 * panda_finger_joint2 * _k959 + _k1039 + _k1344;
-    let _k1456 = panda_finger_joint2 * _k927;
-    let _k1457 = -(0.7071067811865476 * panda_finger_joint2 * _k958)
-        - 0.7071067811865475 * _k1456;
-    let _k1458 = _k1055 + _k1333 - 0.7071067811865475 * panda_finger_joint2 * _k951
-        - 0.7071067811865476 * panda_finger_joint2 * _k960;
-    let _k1459 = panda_finger_joint2 * _k822;
-    let _k1460 = panda_finger_joint2 * _k821;
-    let _k1461 = _k1340 + _k1050 + 0.7071067811865475 * _k1459 * _k710
-        - 0.7071067811865476 * _k710 * _k1460;
-    let _k1462 = _k239 + _k1335 + _k787
-        - 0.7071067811865475 * panda_finger_joint2 * _k963 + _k240
-        - 0.7071067811865476 * panda_finger_joint2 * _k971;
-    let _k1463 = panda_finger_joint2 * _k925;
-    let _k1464 = -(0.7071067811865475 * _k1463)
-        - 0.7071067811865476 * panda_finger_joint2 * _k988;
-    let _k1465 = _k233 + _k234 - 0.7071067811865476 * panda_finger_joint2 * _k981 + _k780
-        + _k1364 - 0.7071067811865475 * panda_finger_joint2 * _k984;
-    let _k1466 = _k1353 - 0.7071067811865475 * panda_finger_joint2 * _k980 + _k236
-        - 0.7071067811865476 * panda_finger_joint2 * _k974 + _k237 + _k790;
-    let _k1467 = -(0.7071067811865475 * _k945) - 0.7071067811865476 * _k925;
-    let _k1468 = _k1042 + 0.7071067811865476 * _k647 * _k1460
-        - 0.7071067811865475 * _k1459 * _k647 + _k1367;
-    let _k1469 = panda_finger_joint2 * _k922;
-    let _k1470 = -(0.7071067811865476 * panda_finger_joint2 * _k968)
-        - 0.7071067811865475 * _k1469;
-    let _k1471 = -(0.7071067811865475 * _k1459 * _k613)
-        + 0.7071067811865476 * _k1460 * _k613 + _k1328 + _k1053;
-    let _k1472 = -(0.7071067811865476 * _k922) - 0.7071067811865475 * _k936;
-    let _k1473 = _k1325 + _k250 + _k251 + _k782
-        - 0.7071067811865476 * panda_finger_joint2 * _k970 + _k103 + _k104
-        - 0.7071067811865475 * panda_finger_joint2 * _k966;
-    let _k1474 = _k1337 - 0.7071067811865476 * panda_finger_joint2 * _k969 + _k255
-        + _k257 + _k258 + _k793 - 0.7071067811865475 * panda_finger_joint2 * _k965;
-    let _k1475 = panda_finger_joint2 * _k926;
-    let _k1476 = panda_finger_joint2 * _k924;
-    let _k1477 = -(0.7071067811865475 * _k1476)
-        - 0.7071067811865476 * panda_finger_joint2 * _k973;
-    let _k1478 = _k1459 * _k566;
-    let _k1479 = _k1460 * _k566;
-    let _k1480 = 0.7071067811865476 * _k1478 + 0.7071067811865475 * _k1479;
-    let _k1481 = panda_finger_joint2 * _k923;
-    let _k1482 = -(0.7071067811865476 * panda_finger_joint2 * _k983)
-        - 0.7071067811865475 * _k1481;
-    let _k1483 = -(0.7071067811865476 * _k926) + _k1116;
-    let _k1484 = -(0.7071067811865475 * _k948) - 0.7071067811865476 * _k923;
-    let _k1485 = _k1362 - 0.7071067811865475 * _k1459 * _k650
-        + 0.7071067811865476 * _k1460 * _k650 + _k1034;
-    let _k1486 = _k246 + _k247 - 0.7071067811865475 * panda_finger_joint2 * _k978 + _k248
-        + _k1358 + _k785 - 0.7071067811865476 * panda_finger_joint2 * _k976;
-    let _k1487 = _k1356 + 0.7071067811865476 * _k1460 * _k645
-        - 0.7071067811865475 * _k1459 * _k645 + _k1048;
-    let _k1488 = -(0.7071067811865475 * _k931) + 0.7071067811865476 * _k929;
-    let _k1489 = -(0.7071067811865475 * _k939) - 0.7071067811865476 * _k924;
-    let _k1490 = u_panda_joint5
-        * (u_panda_finger_joint2 * _k1452 + u_panda_joint1 * _k1453
-            + u_panda_joint3 * _k1454 + u_panda_joint4 * _k1455 + u_panda_joint7 * _k1457
-            + u_panda_joint2 * _k1458 + u_panda_joint6 * _k1461
-            + u_panda_joint5
-                * (_k1058 + _k1350 - 0.7071067811865476 * panda_finger_joint2 * _k956
-                    - 0.7071067811865475 * panda_finger_joint2 * _k952))
-        + u_panda_joint4
-            * (u_panda_joint2 * _k1462 + u_panda_joint7 * _k1464
-                + u_panda_joint1 * _k1465 + u_panda_joint3 * _k1466
-                + u_panda_finger_joint2 * _k1467 + u_panda_joint6 * _k1468
-                + u_panda_joint5 * _k1455
-                + u_panda_joint4
-                    * (_k1369 - 0.7071067811865476 * panda_finger_joint2 * _k990
-                        - 0.7071067811865475 * panda_finger_joint2 * _k991 + _k789
-                        + _k242 + _k243))
-        + u_panda_joint2
-            * (u_panda_joint7 * _k1470 + u_panda_joint4 * _k1462
-                + u_panda_joint5 * _k1458 + u_panda_joint6 * _k1471
-                + u_panda_joint2
-                    * (-(0.7071067811865475 * panda_finger_joint2 * _k964)
-                        - 0.7071067811865476 * panda_finger_joint2 * _k967 + _k253
-                        + _k792 + _k108 + _k254 + _k107 + _k1339)
-                + u_panda_finger_joint2 * _k1472 + u_panda_joint1 * _k1473
-                + u_panda_joint3 * _k1474)
-        + u_panda_joint7
-            * (u_panda_joint4 * _k1464
-                + u_panda_joint7
-                    * (-(0.7071067811865476 * panda_finger_joint2 * _k987)
-                        - 0.7071067811865475 * _k1475) + u_panda_joint2 * _k1470
-                + u_panda_joint3 * _k1477 + u_panda_joint6 * _k1480
-                + u_panda_joint5 * _k1457 + u_panda_joint1 * _k1482
-                + u_panda_finger_joint2 * _k1483)
-        + u_panda_joint1
-            * (u_panda_joint4 * _k1465 + u_panda_finger_joint2 * _k1484
-                + u_panda_joint1
-                    * (_k1366 + _k106 + _k244
-                        - 0.7071067811865475 * panda_finger_joint2 * _k985 + _k784
-                        + _k107 + _k245
-                        - 0.7071067811865476 * panda_finger_joint2 * _k982)
-                + u_panda_joint6 * _k1485 + u_panda_joint2 * _k1473
-                + u_panda_joint5 * _k1453 + u_panda_joint7 * _k1482
-                + u_panda_joint3 * _k1486)
-        + u_panda_joint6
-            * (u_panda_joint4 * _k1468 + u_panda_joint3 * _k1487
-                + u_panda_joint1 * _k1485 + u_panda_joint5 * _k1461
-                + u_panda_joint7 * _k1480 + u_panda_finger_joint2 * _k1488
-                + u_panda_joint6
-                    * (-(0.7071067811865475 * _k1459 * _k643)
-                        + 0.7071067811865476 * _k643 * _k1460 + _k1375 + _k1052)
-                + u_panda_joint2 * _k1471)
-        + u_panda_finger_joint2
-            * (u_panda_joint2 * _k1472 + u_panda_joint1 * _k1484
-                + u_panda_joint7 * _k1483 + u_panda_joint6 * _k1488
-                + u_panda_joint3 * _k1489 + u_panda_joint5 * _k1452
-                + u_panda_joint4 * _k1467)
-        + u_panda_joint3
-            * (u_panda_joint7 * _k1477
-                + u_panda_joint3
-                    * (_k106 + _k1355 - 0.7071067811865475 * panda_finger_joint2 * _k979
-                        + _k795 - 0.7071067811865476 * panda_finger_joint2 * _k975
-                        + _k260 + _k261) + u_panda_joint6 * _k1487
-                + u_panda_joint1 * _k1486 + u_panda_joint4 * _k1466
-                + u_panda_joint5 * _k1454 + u_panda_joint2 * _k1474
-                + u_panda_finger_joint2 * _k1489);
-    let _k1491 = -(0.7071067811865475 * _k875) - 0.7071067811865476 * _k872;
-    let _k1492 = -(0.7071067811865475 * _k916) - 0.7071067811865476 * _k920;
-    let _k1493 = 0.7071067811865476 * _k881 - 0.7071067811865475 * _k880;
-    let _k1494 = -(0.7071067811865476 * _k908) - 0.7071067811865475 * _k912;
-    let _k1495 = -(0.7071067811865475 * _k896) - 0.7071067811865476 * _k893;
-    let _k1496 = _k1157 - 0.7071067811865476 * _k865;
-    let _k1497 = -(0.7071067811865476 * _k905) - 0.7071067811865475 * _k904;
-    let _k1498 = -(0.7071067811865476 * _k1469) + _k280 + _k109 + _k281
-        - 0.7071067811865475 * panda_finger_joint2 * _k936 + _k110 + _k1380 + _k797;
-    let _k1499 = -(0.7071067811865475 * panda_finger_joint2 * _k920)
-        - 0.7071067811865476 * _k1475;
-    let _k1500 = _k1392 - 0.7071067811865475 * _k1478 + _k1071
-        + 0.7071067811865476 * _k1479;
-    let _k1501 = _k1394 + _k1078 - 0.7071067811865475 * panda_finger_joint2 * _k942
-        - 0.7071067811865476 * _k1456;
-    let _k1502 = _k799 - 0.7071067811865475 * panda_finger_joint2 * _k945 + _k1390
-        - 0.7071067811865476 * _k1463 + _k266 + _k267;
-    let _k1503 = _k274 + _k275 - 0.7071067811865475 * panda_finger_joint2 * _k939
-        - 0.7071067811865476 * _k1476 + _k276 + _k801 + _k1397;
-    let _k1504 = -(0.7071067811865476 * panda_finger_joint2 * _k1001) + _k1082 + _k1404
-        - 0.7071067811865475 * panda_finger_joint2 * _k996;
-    let _k1505 = _k285 - 0.7071067811865475 * panda_finger_joint2 * _k1013
-        - 0.7071067811865476 * panda_finger_joint2 * _k1009 + _k286 + _k288 + _k1378
-        + _k805;
-    let _k1506 = -(0.7071067811865475 * _k1459 * _k551) + _k1411
-        + 0.7071067811865476 * _k1460 * _k551 + _k1069;
-    let _k1507 = _k269 - 0.7071067811865475 * panda_finger_joint2 * _k1019 + _k809
-        + _k270 - 0.7071067811865476 * panda_finger_joint2 * _k1016 + _k1417;
-    let _k1508 = -(0.7071067811865475 * panda_finger_joint2 * _k905)
-        - 0.7071067811865476 * panda_finger_joint2 * _k1021;
-    let _k1509 = -(0.7071067811865475 * panda_finger_joint2 * _k995) + _k1408 + _k1087
-        - 0.7071067811865476 * panda_finger_joint2 * _k998;
-    let _k1510 = -(0.7071067811865476 * panda_finger_joint2 * _k1017)
-        - 0.7071067811865475 * panda_finger_joint2 * _k908;
-    let _k1511 = _k1414 + 0.7071067811865476 * _k575 * _k1460 + _k1076
-        - 0.7071067811865475 * _k1459 * _k575;
-    let _k1512 = -(0.7071067811865475 * panda_finger_joint2 * _k1014) + _k263 + _k803
-        - 0.7071067811865476 * panda_finger_joint2 * _k1008 + _k264 + _k1385;
-    let _k1513 = -(0.7071067811865475 * panda_finger_joint2 * _k872)
-        - 0.7071067811865476 * panda_finger_joint2 * _k997;
-    let _k1514 = 0.7071067811865475 * _k1460 * _k537
-        + 0.7071067811865476 * _k1459 * _k537;
-    let _k1515 = -(0.7071067811865476 * panda_finger_joint2 * _k1007)
-        - 0.7071067811865475 * panda_finger_joint2 * _k893;
-    let _k1516 = -(0.7071067811865476 * _k504 * _k1460) + _k1074 + _k1406
-        + 0.7071067811865475 * _k1459 * _k504;
-    let _k1517 = -(0.7071067811865475 * _k1459 * _k588) + _k1063
-        + 0.7071067811865476 * _k588 * _k1460 + _k1383;
-    let _k1518 = -(0.7071067811865476 * panda_finger_joint2 * _k1000) + _k1066 + _k1388
-        - 0.7071067811865475 * panda_finger_joint2 * _k993;
-    let _k1519 = u_panda_finger_joint2
-        * (u_panda_joint5 * _k1491 + u_panda_joint1 * _k1492 + u_panda_joint6 * _k1493
-            + u_panda_joint4 * _k1494 + u_panda_joint2 * _k1495 + u_panda_joint7 * _k1496
-            + u_panda_joint3 * _k1497)
-        + u_panda_joint1
-            * (u_panda_joint2 * _k1498 + u_panda_finger_joint2 * _k1492
-                + u_panda_joint7 * _k1499 + u_panda_joint6 * _k1500
-                + u_panda_joint5 * _k1501 + u_panda_joint4 * _k1502
-                + u_panda_joint1
-                    * (_k114 - 0.7071067811865476 * _k1481 + _k796
-                        - 0.7071067811865475 * panda_finger_joint2 * _k948 + _k1396
-                        + _k278 + _k113 + _k279) + u_panda_joint3 * _k1503)
-        + u_panda_joint3
-            * (u_panda_joint5 * _k1504 + u_panda_joint2 * _k1505
-                + u_panda_joint6 * _k1506 + u_panda_finger_joint2 * _k1497
-                + u_panda_joint4 * _k1507 + u_panda_joint1 * _k1503
-                + u_panda_joint7 * _k1508
-                + u_panda_joint3
-                    * (_k290 + _k811 + _k1419 + _k114
-                        - 0.7071067811865475 * panda_finger_joint2 * _k1025
-                        - 0.7071067811865476 * panda_finger_joint2 * _k1026 + _k291))
-        + u_panda_joint4
-            * (u_panda_joint4
-                * (_k272 + _k273 + _k808
-                    - 0.7071067811865475 * panda_finger_joint2 * _k1018 + _k1416
-                    - 0.7071067811865476 * panda_finger_joint2 * _k1015)
-                + u_panda_finger_joint2 * _k1494 + u_panda_joint5 * _k1509
-                + u_panda_joint1 * _k1502 + u_panda_joint7 * _k1510
-                + u_panda_joint6 * _k1511 + u_panda_joint3 * _k1507
-                + u_panda_joint2 * _k1512)
-        + u_panda_joint7
-            * (u_panda_joint3 * _k1508 + u_panda_joint5 * _k1513
-                + u_panda_joint6 * _k1514 + u_panda_joint2 * _k1515
-                + u_panda_joint7
-                    * (-(0.7071067811865475 * panda_finger_joint2 * _k865)
-                        - 0.7071067811865476 * panda_finger_joint2 * _k1022)
-                + u_panda_joint4 * _k1510 + u_panda_finger_joint2 * _k1496
-                + u_panda_joint1 * _k1499)
-        + u_panda_joint6
-            * (u_panda_finger_joint2 * _k1493 + u_panda_joint1 * _k1500
-                + u_panda_joint5 * _k1516
-                + u_panda_joint6
-                    * (0.7071067811865476 * _k1460 * _k602 + _k1413 + _k1073
-                        - 0.7071067811865475 * _k1459 * _k602) + u_panda_joint4 * _k1511
-                + u_panda_joint2 * _k1517 + u_panda_joint3 * _k1506
-                + u_panda_joint7 * _k1514)
-        + u_panda_joint5
-            * (u_panda_joint7 * _k1513 + u_panda_joint6 * _k1516
-                + u_panda_joint2 * _k1518 + u_panda_joint1 * _k1501
-                + u_panda_finger_joint2 * _k1491
-                + u_panda_joint5
-                    * (_k1089 - 0.7071067811865476 * panda_finger_joint2 * _k999 + _k1410
-                        - 0.7071067811865475 * panda_finger_joint2 * _k994)
-                + u_panda_joint3 * _k1504 + u_panda_joint4 * _k1509)
-        + u_panda_joint2
-            * (u_panda_finger_joint2 * _k1495 + u_panda_joint5 * _k1518
-                + u_panda_joint1 * _k1498 + u_panda_joint6 * _k1517
-                + u_panda_joint3 * _k1505 + u_panda_joint7 * _k1515
-                + u_panda_joint4 * _k1512
-                + u_panda_joint2
-                    * (-(0.7071067811865476 * panda_finger_joint2 * _k1010)
-                        - 0.7071067811865475 * panda_finger_joint2 * _k1012 + _k283
-                        + _k1387 + _k284 + _k112 + _k113 + _k807));
-    let _k1520 = -(0.7071067811865475 * panda_finger_joint2 * _k833)
-        - 0.7071067811865476 * panda_finger_joint2 * _k858;
-    let _k1521 = 0.7071067811865476 * _k1459 * _k524
-        + 0.7071067811865475 * _k524 * _k1460;
-    let _k1522 = -(0.7071067811865475 * panda_finger_joint2 * _k835)
-        - 0.7071067811865476 * panda_finger_joint2 * _k850;
-    let _k1523 = -(0.7071067811865475 * panda_finger_joint2 * _k827)
-        - 0.7071067811865476 * panda_finger_joint2 * _k843;
-    let _k1524 = -(0.7071067811865475 * panda_finger_joint2 * _k829)
-        - 0.7071067811865476 * panda_finger_joint2 * _k846;
-    let _k1525 = _k1202 - 0.7071067811865476 * _k832;
-    let _k1526 = -(0.7071067811865475 * _k862) - 0.7071067811865476 * _k827;
-    let _k1527 = 0.7071067811865476 * _k1460 * _k506
-        - 0.7071067811865475 * _k1459 * _k506 + _k1096 + _k1433;
-    let _k1528 = _k818 + _k298 + _k1426
-        - 0.7071067811865476 * panda_finger_joint2 * _k887 + _k299
-        - 0.7071067811865475 * panda_finger_joint2 * _k890;
-    let _k1529 = -(0.7071067811865476 * panda_finger_joint2 * _k866) + _k1429 + _k1094
-        - 0.7071067811865475 * panda_finger_joint2 * _k879;
-    let _k1530 = _k295 + _k296 + _k812 - 0.7071067811865476 * panda_finger_joint2 * _k898
-        - 0.7071067811865475 * panda_finger_joint2 * _k901 + _k1431;
-    let _k1531 = _k1440 - 0.7071067811865476 * panda_finger_joint2 * _k867 + _k1107
-        - 0.7071067811865475 * panda_finger_joint2 * _k878;
-    let _k1532 = _k1104 + _k1442 + 0.7071067811865475 * _k1459 * _k499
-        - 0.7071067811865476 * _k1460 * _k499;
-    let _k1533 = -(0.7071067811865475 * _k863) - 0.7071067811865476 * _k835;
-    let _k1534 = _k1102 + _k1447 - 0.7071067811865476 * panda_finger_joint2 * _k868
-        - 0.7071067811865475 * panda_finger_joint2 * _k876;
-    let _k1535 = -(0.7071067811865475 * _k859) - 0.7071067811865476 * _k829;
-    let _k1536 = 0.7071067811865476 * _k884 - 0.7071067811865475 * _k883;
-    let _k1537 = -(0.7071067811865475 * _k861) - 0.7071067811865476 * _k833;
-    let _k1538 = _k1445 - 0.7071067811865475 * _k1459 * _k512 + _k1112
-        + 0.7071067811865476 * _k1460 * _k512;
-    let _k1539 = -(0.7071067811865475 * _k1459 * _k516)
-        + 0.7071067811865476 * _k516 * _k1460 + _k1437 + _k1110;
-    let _k1540 = -(0.7071067811865475 * panda_finger_joint2 * _k892) + _k301 + _k302
-        + _k1435 - 0.7071067811865476 * panda_finger_joint2 * _k889 + _k814 + _k303;
-    let _k1541 = u_panda_joint7
-        * (u_panda_joint2 * _k1520 + u_panda_joint6 * _k1521 + u_panda_joint5 * _k1522
-            + u_panda_joint7
-                * (-(0.7071067811865475 * panda_finger_joint2 * _k832)
-                    - 0.7071067811865476 * panda_finger_joint2 * _k855)
-            + u_panda_joint4 * _k1523 + u_panda_joint3 * _k1524
-            + u_panda_finger_joint2 * _k1525)
-        + u_panda_joint4
-            * (u_panda_finger_joint2 * _k1526 + u_panda_joint6 * _k1527
-                + u_panda_joint2 * _k1528 + u_panda_joint5 * _k1529
-                + u_panda_joint7 * _k1523
-                + u_panda_joint4
-                    * (_k293 + _k294 + _k820 + _k1428
-                        - 0.7071067811865475 * panda_finger_joint2 * _k907
-                        - 0.7071067811865476 * panda_finger_joint2 * _k909)
-                + u_panda_joint3 * _k1530)
-        + u_panda_joint5
-            * (u_panda_joint5
-                * (-(0.7071067811865476 * panda_finger_joint2 * _k869) + _k1100 + _k1449
-                    - 0.7071067811865475 * panda_finger_joint2 * _k877)
-                + u_panda_joint3 * _k1531 + u_panda_joint6 * _k1532
-                + u_panda_joint7 * _k1522 + u_panda_finger_joint2 * _k1533
-                + u_panda_joint4 * _k1529 + u_panda_joint2 * _k1534)
-        + u_panda_finger_joint2
-            * (u_panda_joint3 * _k1535 + u_panda_joint7 * _k1525
-                + u_panda_joint4 * _k1526 + u_panda_joint5 * _k1533
-                + u_panda_joint6 * _k1536 + u_panda_joint2 * _k1537)
-        + u_panda_joint6
-            * (u_panda_joint2 * _k1538 + u_panda_joint5 * _k1532
-                + u_panda_finger_joint2 * _k1536 + u_panda_joint3 * _k1539
-                + u_panda_joint7 * _k1521
-                + u_panda_joint6
-                    * (_k1114 - 0.7071067811865475 * _k1459 * _k510
-                        + 0.7071067811865476 * _k1460 * _k510 + _k1444)
-                + u_panda_joint4 * _k1527)
-        + u_panda_joint2
-            * (u_panda_joint2
-                * (_k293 + _k1450 + _k115
-                    - 0.7071067811865475 * panda_finger_joint2 * _k891 + _k294
-                    - 0.7071067811865476 * panda_finger_joint2 * _k888 + _k817 + _k116)
-                + u_panda_joint6 * _k1538 + u_panda_joint5 * _k1534
-                + u_panda_joint4 * _k1528 + u_panda_finger_joint2 * _k1537
-                + u_panda_joint3 * _k1540 + u_panda_joint7 * _k1520)
-        + u_panda_joint3
-            * (u_panda_joint4 * _k1530
-                + u_panda_joint3
-                    * (_k816 + _k1439 - 0.7071067811865475 * panda_finger_joint2 * _k900
-                        - 0.7071067811865476 * panda_finger_joint2 * _k899 + _k305
-                        + _k306 + _k116) + u_panda_joint2 * _k1540
-                + u_panda_joint7 * _k1524 + u_panda_joint5 * _k1531
-                + u_panda_joint6 * _k1539 + u_panda_finger_joint2 * _k1535);
-    let _k1542 = _k1055 + 0.2104 * _k1056;
-    let _k1543 = -(0.2104 * _k619) + _k1053;
-    let _k1544 = _k239 - 0.2104 * _k621 + _k787 + _k240;
-    let _k1545 = _k250 + _k251 + _k782 + _k103 + _k104 - 0.2104 * _k624;
-    let _k1546 = _k255 + _k257 - 0.2104 * _k628 + _k258 + _k793;
-    let _k1547 = -(0.2104 * _k659) + _k1034;
-    let _k1548 = _k1050 + 0.2104 * _k701;
-    let _k1549 = -(0.2104 * _k657) + _k1048;
-    let _k1550 = _k1042 - 0.2104 * _k661;
-    let _k1551 = _k246 + _k247 + _k248 - 0.2104 * _k671 + _k785;
-    let _k1552 = 0.2104 * _k1045 + _k1046;
-    let _k1553 = _k236 + _k237 + _k790 - 0.2104 * _k675;
-    let _k1554 = _k233 + _k234 + _k780 - 0.2104 * _k679;
-    let _k1555 = _k1039 - 0.2104 * _k1038;
-    let _k1556 = 0.2104 * _k1029 + _k1030;
-    let _k1557 = _k280 + _k109 - 0.2104 * _k613 + _k281 + _k110 + _k797;
-    let _k1558 = _k285 + _k286 + _k288 + _k805 - 0.2104 * _k761;
-    let _k1559 = _k263 + _k803 - 0.2104 * _k725 + _k264;
-    let _k1560 = _k1066 + 0.2104 * _k1065;
-    let _k1561 = -(0.2104 * _k757) + _k1063;
-    let _k1562 = _k269 - 0.2104 * _k723 + _k809 + _k270;
-    let _k1563 = _k274 + _k275 + _k276 + _k801 - 0.2104 * _k645;
-    let _k1564 = _k1069 - 0.2104 * _k767;
-    let _k1565 = _k1082 + 0.2104 * _k1083;
-    let _k1566 = _k1074 + 0.2104 * _k534;
-    let _k1567 = _k1078 + 0.2104 * _k710;
-    let _k1568 = -(0.2104 * _k1086) + _k1087;
-    let _k1569 = -(0.2104 * _k730) + _k1076;
-    let _k1570 = -(0.2104 * _k643) + _k1071;
-    let _k1571 = -(0.2104 * _k647) + _k799 + _k266 + _k267;
-    let _k1572 = _k818 + _k298 - 0.2104 * _k586 + _k299;
-    let _k1573 = -(0.2104 * _k1093) + _k1094;
-    let _k1574 = _k1096 - 0.2104 * _k583;
-    let _k1575 = _k295 + _k296 + _k812 - 0.2104 * _k552;
-    let _k1576 = 0.2104 * _k1101 + _k1102;
-    let _k1577 = -(0.2104 * _k597) + _k1112;
-    let _k1578 = _k301 + _k302 - 0.2104 * _k554 + _k814 + _k303;
-    let _k1579 = _k1110 - 0.2104 * _k559;
-    let _k1580 = 0.2104 * _k1106 + _k1107;
-    let _k1581 = _k1104 + 0.2104 * _k544;
+    let (_k2, _k3) = ::libm::sincos(panda_joint2);
+    let _k4 = _k1 * _k2;
+    let _k5 = u_panda_joint1 * u_panda_joint2;
+    let _k6 = _k2 * _k5;
+    let _k7 = -(_k4 * _k6);
+    let _k8 = _k3 * _k5;
+    let _k9 = _k1 * _k3;
+    let _k10 = _k2 * _k0;
+    let _k11 = -(_k10 * _k6);
+    let _k12 = _k3 * _k0;
+    let _k13 = _k3 * _k6;
+    let _k14 = -_k13;
+    let (_k15, _k16) = ::libm::sincos(panda_joint3);
+    let _k17 = _k16 * _k9 - _k15 * _k0;
+    let _k18 = _k8 * _k15;
+    let _k19 = 0.316 * _k18;
+    let _k20 = u_panda_joint3 + u_panda_joint1 * _k3;
+    let _k21 = u_panda_joint2 * _k15;
+    let _k22 = -(0.316 * _k21);
+    let _k23 = _k16 * _k2;
+    let _k24 = u_panda_joint1 * _k23;
+    let _k25 = 0.316 * _k24;
+    let _k26 = _k22 + _k25;
+    let _k27 = u_panda_joint3 * _k26;
+    let _k28 = _k19 - _k20 * _k26 + _k27;
+    let _k29 = u_panda_joint2 * _k16;
+    let _k30 = _k2 * _k15;
+    let _k31 = u_panda_joint1 * _k30;
+    let _k32 = _k29 + _k31;
+    let _k33 = 0.316 * _k29 + 0.316 * _k31;
+    let _k34 = -_k24 + _k21;
+    let _k35 = -(_k32 * _k33) + _k34 * _k26;
+    let _k36 = -(u_panda_joint3 * _k33);
+    let _k37 = _k8 * _k16;
+    let _k38 = 0.316 * _k37;
+    let _k39 = _k36 + _k38 + _k20 * _k33;
+    let _k40 = -(_k16 * _k0) - _k15 * _k9;
+    let _k41 = -(_k15 * _k12) + _k1 * _k16;
+    let _k42 = _k1 * _k15 + _k16 * _k12;
+    let _k43 = -(u_panda_joint3 * _k34) + _k18;
+    let _k44 = _k43 * _k40;
+    let _k45 = -_k37 + u_panda_joint3 * _k32;
+    let _k46 = _k43 * _k41;
+    let _k47 = _k43 * _k30;
+    let _k48 = -(_k36 + _k38 - 0.0825 * _k6);
+    let (_k49, _k50) = ::libm::sincos(panda_joint4);
+    let _k51 = -(0.0825 * _k32 * _k49);
+    let _k52 = _k50 * _k33;
+    let _k53 = _k51 + _k52;
+    let _k54 = -(_k34 * _k49);
+    let _k55 = _k50 * _k20;
+    let _k56 = _k54 + _k55;
+    let _k57 = -(_k33 * _k49);
+    let _k58 = -(0.0825 * _k50 * _k32);
+    let _k59 = _k57 + _k58;
+    let _k60 = _k20 * _k49 + _k50 * _k34;
+    let _k61 = _k48 - _k53 * _k56 + _k59 * _k60;
+    let _k62 = -(0.0825 * _k43 * _k49);
+    let _k63 = _k19 + _k27;
+    let _k64 = _k50 * _k63;
+    let _k65 = u_panda_joint4 * _k59;
+    let _k66 = u_panda_joint4 - _k32;
+    let _k67 = _k22 + _k25 + 0.0825 * _k20;
+    let _k68 = _k62 + _k64 + _k65 - _k59 * _k66 - _k67 * _k56;
+    let _k69 = _k50 * _k17 + _k4 * _k49;
+    let _k70 = -(_k63 * _k49);
+    let _k71 = -(0.0825 * _k43 * _k50);
+    let _k72 = -(u_panda_joint4 * _k53);
+    let _k73 = _k66 * _k53 + _k67 * _k60 + _k70 + _k71 + _k72;
+    let _k74 = -(_k17 * _k49) + _k4 * _k50;
+    let _k75 = _k10 * _k49 + _k50 * _k42;
+    let _k76 = _k50 * _k10 - _k49 * _k42;
+    let _k77 = _k50 * _k3 + _k23 * _k49;
+    let _k78 = -(_k23 * _k50) + _k3 * _k49;
+    let _k79 = u_panda_joint4 * _k56 - _k49 * _k6 + _k50 * _k45;
+    let _k80 = -(_k50 * _k6) - u_panda_joint4 * _k60 - _k45 * _k49;
+    let _k81 = _k80 * _k74;
+    let _k82 = _k80 * _k76;
+    let _k83 = _k77 * _k80;
+    let (_k84, _k85) = ::libm::sincos(panda_joint5);
+    let _k86 = _k48 - (-(0.0825 * _k80) - 0.384 * _k79);
+    let _k87 = -(_k84 * _k86);
+    let _k88 = _k57 - 0.0825 * _k66 + _k58;
+    let _k89 = -(_k66 * _k85) - _k84 * _k60;
+    let _k90 = _k51 + _k52 - 0.384 * _k66;
+    let _k91 = -_k67 - (-(0.384 * _k60) - 0.0825 * _k56);
+    let _k92 = -(_k84 * _k90) - _k91 * _k85;
+    let _k93 = u_panda_joint5 * _k92;
+    let _k94 = u_panda_joint5 + _k54 + _k55;
+    let _k95 = _k62 + _k64 + 0.384 * _k43 + _k65;
+    let _k96 = _k85 * _k95;
+    let _k97 = _k87 + _k88 * _k89 + _k93 - _k94 * _k92 + _k96;
+    let _k98 = _k85 * _k69 + _k84 * _k40;
+    let _k99 = -(_k84 * _k69) + _k85 * _k40;
+    let _k100 = -(_k84 * _k91) + _k90 * _k85;
+    let _k101 = -(_k84 * _k95);
+    let _k102 = -(_k84 * _k66) + _k60 * _k85;
+    let _k103 = -(u_panda_joint5 * _k100);
+    let _k104 = -(_k86 * _k85);
+    let _k105 = _k94 * _k100 + _k101 - _k88 * _k102 + _k103 + _k104;
+    let _k106 = 0.0825 * _k43;
+    let _k107 = _k102 * _k92 - _k100 * _k89 + _k106 + _k70 + _k71 + _k72;
+    let _k108 = _k85 * _k41 - _k84 * _k75;
+    let _k109 = _k84 * _k41 + _k85 * _k75;
+    let _k110 = _k30 * _k84 + _k85 * _k78;
+    let _k111 = _k30 * _k85 - _k84 * _k78;
+    let _k112 = -(_k84 * _k79) - u_panda_joint5 * _k102 + _k43 * _k85;
+    let _k113 = _k99 * _k112;
+    let _k114 = _k79 * _k85 + u_panda_joint5 * _k89 + _k43 * _k84;
+    let _k115 = _k108 * _k112;
+    let _k116 = _k111 * _k112;
+    let _k117 = _k87 + _k93 + _k96;
+    let (_k118, _k119) = ::libm::sincos(panda_joint6);
+    let _k120 = -(_k117 * _k118);
+    let _k121 = _k106 + _k70 + _k71 + _k72;
+    let _k122 = _k119 * _k121;
+    let _k123 = _k88 * _k118 + _k119 * _k100;
+    let _k124 = -(u_panda_joint6 * _k123);
+    let _k125 = _k94 * _k118 + _k119 * _k102;
+    let _k126 = u_panda_joint6 - _k89;
+    let _k127 = _k120 + _k122 + _k124 + _k92 * _k125 + _k123 * _k126;
+    let _k128 = -(_k98 * _k118) + _k119 * _k74;
+    let _k129 = _k119 * _k98 + _k74 * _k118;
+    let _k130 = _k119 * _k88;
+    let _k131 = -(_k100 * _k118);
+    let _k132 = _k130 + _k131;
+    let _k133 = u_panda_joint6 * _k132;
+    let _k134 = _k119 * _k117;
+    let _k135 = _k121 * _k118;
+    let _k136 = _k119 * _k94 - _k102 * _k118;
+    let _k137 = _k133 + _k134 + _k135 - _k136 * _k92 - _k132 * _k126;
+    let _k138 = -(_k101 + _k103 + _k104);
+    let _k139 = _k132 * _k125 - _k123 * _k136 + _k138;
+    let _k140 = _k119 * _k76 - _k109 * _k118;
+    let _k141 = _k119 * _k109 + _k76 * _k118;
+    let _k142 = _k77 * _k118 + _k119 * _k110;
+    let _k143 = -(_k118 * _k110) + _k119 * _k77;
+    let _k144 = u_panda_joint6 * _k136 + _k80 * _k118 + _k114 * _k119;
+    let _k145 = -(_k114 * _k118) - u_panda_joint6 * _k125 + _k119 * _k80;
+    let _k146 = _k145 * _k128;
+    let _k147 = _k140 * _k145;
+    let _k148 = _k143 * _k145;
+    let (_k149, _k150) = ::libm::sincos(panda_joint7);
+    let _k151 = _k150 * _k125 + _k149 * _k126;
+    let _k152 = 0.088 * _k126 + _k130 + _k131;
+    let _k153 = _k151 * _k152;
+    let _k154 = _k133 + _k134 + _k135;
+    let _k155 = -(_k149 * _k154);
+    let _k156 = -(0.088 * _k136) - _k92;
+    let _k157 = _k149 * _k156;
+    let _k158 = _k123 * _k150;
+    let _k159 = _k157 + _k158;
+    let _k160 = u_panda_joint7 - _k136;
+    let _k161 = -(u_panda_joint7 * _k159);
+    let _k162 = -(0.088 * _k145) + _k138;
+    let _k163 = _k162 * _k150;
+    let _k164 = _k153 + _k155 + _k159 * _k160 + _k161 + _k163;
+    let _k165 = -(_k99 * _k150) - _k149 * _k129;
+    let _k166 = _k162 * _k149;
+    let _k167 = -(_k149 * _k123);
+    let _k168 = _k156 * _k150;
+    let _k169 = _k167 + _k168;
+    let _k170 = u_panda_joint7 * _k169;
+    let _k171 = _k154 * _k150;
+    let _k172 = _k150 * _k126 - _k149 * _k125;
+    let _k173 = -(_k172 * _k152);
+    let _k174 = _k166 + _k170 - _k160 * _k169 + _k171 + _k173;
+    let _k175 = _k129 * _k150 - _k99 * _k149;
+    let _k176 = -(_k120 + _k122 + _k124 - 0.088 * _k112);
+    let _k177 = _k151 * _k169 + _k176 - _k159 * _k172;
+    let _k178 = -(_k149 * _k141) - _k150 * _k108;
+    let _k179 = _k141 * _k150 - _k149 * _k108;
+    let _k180 = -(_k111 * _k150) - _k142 * _k149;
+    let _k181 = _k142 * _k150 - _k111 * _k149;
+    let _k182 = -(u_panda_joint7 * _k151) - _k150 * _k112 - _k144 * _k149;
+    let _k183 = -(_k149 * _k112) + _k144 * _k150 + u_panda_joint7 * _k172;
+    let _k184 = _k182 * _k165 + _k175 * _k183 + _k146;
+    let _k185 = _k182 * _k178 + _k147 + _k179 * _k183;
+    let _k186 = _k182 * _k180 + _k148 + _k181 * _k183;
+    let _k187 = _k167 - 0.107 * _k151 + _k168;
+    let _k188 = _k166 - _k160 * _k187 + 0.107 * _k182 + _k170 + _k171 + _k173;
+    let _k189 = 0.107 * _k172 + _k157 + _k158;
+    let _k190 = _k153 + _k155 - 0.107 * _k183 + _k161 + _k163 + _k160 * _k189;
+    let _k191 = -(_k172 * _k189) + _k176 + _k151 * _k187;
+    let _k192 = _k188 * _k175 + _k190 * _k165 - _k191 * _k128;
+    let _k193 = -(_k191 * _k140) + _k178 * _k190 + _k188 * _k179;
+    let _k194 = _k190 * _k180 - _k143 * _k191 + _k188 * _k181;
+    let _k195 = 0.7071067811865476 * _k151 - 0.7071067811865475 * _k172;
+    let _k196 = panda_finger_joint1 * _k160;
+    let _k197 = -(0.1654 * _k172);
+    let _k198 = _k157 + _k158 - (0.7071067811865476 * _k196 + _k197);
+    let _k199 = 0.1654 * _k151;
+    let _k200 = _k167 - (-(0.7071067811865475 * _k196) + _k199) + _k168;
+    let _k201 = u_panda_finger_joint1 + 0.7071067811865475 * _k198
+        + 0.7071067811865476 * _k200;
+    let _k202 = -(0.7071067811865475 * _k200) + 0.7071067811865476 * _k198;
+    let _k203 = 0.7071067811865476 * _k172 + 0.7071067811865475 * _k151;
+    let _k204 = -(-(0.7071067811865476 * panda_finger_joint1 * _k183)
+        + 0.7071067811865475 * panda_finger_joint1 * _k182)
+        + u_panda_finger_joint1 * _k195 + _k195 * _k201 - _k202 * _k203 + _k176;
+    let _k205 = -(0.7071067811865475 * _k165) + 0.7071067811865476 * _k175;
+    let _k206 = -(0.1654 * _k182);
+    let _k207 = panda_finger_joint1 * _k145;
+    let _k208 = _k166 + _k170 + _k171 - (_k206 - 0.7071067811865476 * _k207);
+    let _k209 = 0.1654 * _k183;
+    let _k210 = _k155 - (0.7071067811865475 * _k207 + _k209) + _k161 + _k163;
+    let _k211 = -_k152;
+    let _k212 = _k211
+        - (0.7071067811865475 * panda_finger_joint1 * _k172
+            - 0.7071067811865476 * panda_finger_joint1 * _k151);
+    let _k213 = 0.7071067811865476 * _k208 - 0.7071067811865475 * _k210 + _k212 * _k203
+        - u_panda_finger_joint1 * _k160 - _k160 * _k201;
+    let _k214 = -(_k195 * _k212) + 0.7071067811865476 * _k210
+        + 0.7071067811865475 * _k208 + _k202 * _k160;
+    let _k215 = 0.7071067811865476 * _k165 + 0.7071067811865475 * _k175;
+    let _k216 = 0.7071067811865476 * _k179 - 0.7071067811865475 * _k178;
+    let _k217 = 0.7071067811865475 * _k179 + 0.7071067811865476 * _k178;
+    let _k218 = -(0.7071067811865475 * _k180) + 0.7071067811865476 * _k181;
+    let _k219 = 0.7071067811865475 * _k181 + 0.7071067811865476 * _k180;
+    let _k220 = 0.7071067811865475 * _k183 + 0.7071067811865476 * _k182;
+    let _k221 = 0.7071067811865476 * _k183 - 0.7071067811865475 * _k182;
+    let _k222 = _k146 + _k220 * _k215 + _k205 * _k221;
+    let _k223 = _k147 + _k217 * _k220 + _k216 * _k221;
+    let _k224 = _k220 * _k219 + _k148 + _k218 * _k221;
+    let _k225 = panda_finger_joint2 * _k145;
+    let _k226 = _k166 + _k170 - (_k206 + 0.7071067811865476 * _k225) + _k171;
+    let _k227 = _k155 - (-(0.7071067811865475 * _k225) + _k209) + _k161 + _k163;
+    let _k228 = _k211
+        - (0.7071067811865476 * panda_finger_joint2 * _k151
+            - 0.7071067811865475 * panda_finger_joint2 * _k172);
+    let _k229 = panda_finger_joint2 * _k160;
+    let _k230 = _k157 + _k158 - (-(0.7071067811865476 * _k229) + _k197);
+    let _k231 = _k167 + _k168 - (_k199 + 0.7071067811865475 * _k229);
+    let _k232 = 0.7071067811865476 * _k230 - 0.7071067811865475 * _k231;
+    let _k233 = 0.7071067811865475 * _k226 + 0.7071067811865476 * _k227 - _k195 * _k228
+        + _k232 * _k160;
+    let _k234 = -u_panda_finger_joint2 + 0.7071067811865476 * _k231
+        + 0.7071067811865475 * _k230;
+    let _k235 = -(_k234 * _k160) + u_panda_finger_joint2 * _k160
+        - 0.7071067811865475 * _k227 + 0.7071067811865476 * _k226 + _k228 * _k203;
+    let _k236 = _k234 * _k195
+        - (0.7071067811865476 * panda_finger_joint2 * _k183
+            - 0.7071067811865475 * panda_finger_joint2 * _k182)
+        - u_panda_finger_joint2 * _k195 + _k176 - _k232 * _k203;
+    let _k237 = 0.2104 * _k172 + _k157 + _k158;
+    let _k238 = _k153 + _k155 - 0.2104 * _k183 + _k161 + _k163 + _k160 * _k237;
+    let _k239 = _k167 - 0.2104 * _k151 + _k168;
+    let _k240 = _k151 * _k239 + _k176 - _k172 * _k237;
+    let _k241 = _k166 + _k170 - _k239 * _k160 + _k171 + _k173 + 0.2104 * _k182;
     _out[0] = 0.0;
     _out[1] = 0.0;
     _out[2] = 0.0;
@@ -7709,436 +5125,73 @@ pub fn frame_acceleration_bias(
     _out[8] = 0.0;
     _out[9] = 0.0;
     _out[10] = 0.0;
-    _out[11] = u_panda_joint1 * (_k3 + _k3 + _k2 + _k2);
+    _out[11] = 0.0;
     _out[12] = 0.0;
     _out[13] = 0.0;
     _out[14] = 0.0;
-    _out[15] = u_panda_joint2 * (_k9 - (_k10 + _k10))
-        + u_panda_joint1 * (_k13 - _k14 * _k5);
-    _out[16] = u_panda_joint1 * (-(_k17 * _k4) - _k21 * _k5)
-        + u_panda_joint2 * (-(_k5 * (_k12 + _k23) - _k27) - (_k27 + _k29));
-    _out[17] = u_panda_joint1
-        * (_k28 * _k15 + _k2 + _k2 - (_k19 * _k26 - _k30 * _k24) - _k22 * _k31)
-        + u_panda_joint2 * (-(_k19 * _k17 + _k32) - _k33 + _k32);
-    _out[18] = u_panda_joint2 * (-(0.316 * _k23) - 0.316 * _k12)
-        + u_panda_joint1 * (-(0.316 * _k20) - 0.316 * _k18);
-    _out[19] = u_panda_joint1 * (-(0.316 * _k25) + 0.316 * _k14)
-        + u_panda_joint2 * (-(0.316 * _k7) + 0.316 * _k16);
-    _out[20] = -(0.316 * u_panda_joint2 * u_panda_joint2 * _k5);
-    _out[21] = u_panda_joint1 * (_k13 + _k39 * _k43 + _k47 * _k51)
-        + u_panda_joint2
-            * (_k54 * (_k55 + u_panda_joint2 * _k48) + _k58 * (-_k59 + _k60)
-                + _k61 * _k51 + _k9 - _k62 * _k43)
-        + u_panda_joint3 * (_k63 + _k54 * _k51 + _k64 * _k51 + _k58 * (-_k41 + _k42));
-    _out[22] = u_panda_joint2
-        * (_k44 * _k70 + _k40 * (-_k71 + _k72 + _k74)
-            - (_k48 * (_k76 + u_panda_joint1 * _k62 - _k11 * _k37) + _k80 * _k37)
-            - _k81 * _k4 + _k29)
-        + u_panda_joint1 * (-(_k48 * _k85) + _k30 * _k5 + _k40 * (_k86 + _k88 + _k90))
-        + u_panda_joint3 * (_k40 * (_k91 + _k92 + _k77) + _k93 - (_k93 - _k40 * _k80));
-    _out[23] = u_panda_joint1
-        * (_k80 * _k39 + _k19 * _k81 + _k95 * _k64 + _k98 * _k65 + _k47 * _k70
-            - _k21 * _k24)
-        + u_panda_joint2
-            * (_k98 * _k75 + _k21 * _k15 + _k47 * (_k99 + _k100 + _k101) - _k95 * _k73
-                + _k39 * (_k102 - u_panda_joint1 * _k73 - _k6 * _k37) + _k33)
-        + u_panda_joint3 * (_k95 * _k47 + _k98 * _k68 + _k47 * _k85 + _k98 * _k39);
-    _out[24] = u_panda_joint3 * (0.0825 * _k69 + 0.0825 * _k67 + 0.0825 * _k66)
-        + u_panda_joint1
-            * (0.0825 * _k84 + u_panda_joint2 * _k105 + u_panda_joint1 * (_k106 + _k107))
-        + u_panda_joint2
-            * (0.0825 * _k76 + u_panda_joint1 * _k105
-                + u_panda_joint2 * (_k108 + _k107));
-    _out[25] = u_panda_joint3 * (0.0825 * _k97 + 0.0825 * _k96 + 0.0825 * _k89)
-        + u_panda_joint2
-            * (u_panda_joint1 * _k111 + 0.0825 * _k102
-                + u_panda_joint2 * (_k112 + _k113))
-        + u_panda_joint1
-            * (u_panda_joint2 * _k111 + u_panda_joint1 * (_k114 + _k113)
-                + 0.0825 * _k79);
-    _out[26] = u_panda_joint2 * (0.0825 * _k55 + u_panda_joint2 * (_k115 + _k116))
-        + u_panda_joint3 * (0.0825 * _k50 + 0.0825 * _k49);
-    _out[27] = u_panda_joint1 * (_k127 * _k130 + _k143 - _k47 * _k144)
-        + u_panda_joint2
-            * (_k127 * _k147 + _k151
-                + _k154
-                    * (u_panda_joint4 * _k134 + u_panda_joint2 * _k138
-                        + u_panda_joint3 * _k155) + _k162
-                - (_k61 * _k144 + _k58 * (-_k60 + _k59)))
-        + u_panda_joint3
-            * (_k163 * _k127 + _k165 - (_k64 * _k144 + _k63) + _k166
-                + _k154
-                    * (-(u_panda_joint4 * _k131) + u_panda_joint3 * _k136
-                        + u_panda_joint2 * _k155))
-        + u_panda_joint4 * (_k127 * _k161 + _k167 + _k170 + _k139 * _k154);
-    _out[28] = u_panda_joint2
-        * (_k182 - (_k40 * (_k71 - _k72 - _k74) + _k44 * _k183) + _k191 * _k126
-            + (u_panda_joint4 * _k171 + u_panda_joint3 * _k192 + u_panda_joint1 * _k193
-                + u_panda_joint2 * _k194) * _k195 + _k200)
-        + u_panda_joint4 * (_k181 * _k195 + _k203 + _k204 + _k191 * _k121)
-        + u_panda_joint3
-            * (_k191 * _k122 + _k207
-                + (_k122 * _k11 - u_panda_joint4 * _k177 + u_panda_joint3 * _k208
-                    + u_panda_joint1 * _k209) * _k195 + _k210
-                - (_k40 * (-_k91 - _k92 + _k78) + _k48 * _k183))
-        + u_panda_joint1
-            * (_k212 - _k40 * (-_k86 + _k89 - _k88)
-                + _k195
-                    * (u_panda_joint3 * _k209 + u_panda_joint1 * _k213 + _k214
-                        + u_panda_joint4 * _k175));
-    _out[29] = u_panda_joint2
-        * (_k130
-            * (u_panda_joint3 * _k215 + u_panda_joint4 * _k150 + u_panda_joint1 * _k188
-                + u_panda_joint2 * _k216) + _k220 + _k222 + _k188 * _k224
-            - (_k225 * _k75 + _k47 * (-_k99 - _k101 - _k100)))
-        + u_panda_joint1
-            * (-(_k183 * _k47 + _k65 * _k225) + _k226 + _k191 * _k130 + _k227
-                + _k185 * _k224)
-        + u_panda_joint3
-            * (_k189 * _k224 + _k228 + _k229
-                - (_k47 * (_k94 - _k83 - _k84) + _k225 * _k68)
-                + (-(u_panda_joint4 * _k164) + u_panda_joint1 * _k189 + _k122 * _k6
-                    + u_panda_joint3 * _k184) * _k130)
-        + u_panda_joint4 * (_k130 * _k219 + _k230 + _k232 + _k142 * _k224);
-    _out[30] = _k262;
-    _out[31] = _k292;
-    _out[32] = _k307;
-    _out[33] = u_panda_joint2
-        * (_k151 + _k162 + _k321 * _k324 + (_k326 + _k329 + _k331 - _k333) * _k336
-            + (_k313 * _k134 + u_panda_joint3 * _k337 + u_panda_joint2 * _k340
-                + u_panda_joint5 * _k341) * _k344 + _k346 * _k354)
-        + u_panda_joint5
-            * (_k355 * _k354 + _k321 * _k336 + (_k357 + _k358 - _k314 + _k360) * _k336
-                + _k354 * _k344)
-        + u_panda_joint1 * (_k321 * _k363 + _k354 * _k366 + _k143)
-        + u_panda_joint4
-            * ((-_k367 - _k368 - _k370 + _k371) * _k336 + _k372 * _k321 - _k354 * _k373
-                + _k344
-                    * (-(u_panda_joint5 * _k374) + _k135 * _k309 + _k138 * _k313
-                        - _k132 * _k309) + _k167 + _k170)
-        + u_panda_joint3
-            * (_k344
-                * (-(_k313 * _k131) + u_panda_joint2 * _k337 + u_panda_joint5 * _k351
-                    + u_panda_joint3 * _k375) + (_k376 + _k378 + _k379 + _k380) * _k336
-                + _k165 + _k381 * _k354 + _k321 * _k384 + _k166);
-    _out[34] = u_panda_joint1
-        * (_k212
-            + (_k175 * _k313 + u_panda_joint2 * _k386 + u_panda_joint1 * _k388
-                + u_panda_joint3 * _k389 + u_panda_joint5 * _k391) * _k392
-            + _k320 * (_k394 + _k396 + _k400 + _k403 - _k404))
-        + u_panda_joint4
-            * (_k320 * (-_k406 - _k407 + _k408 - _k409 - _k410) - _k374 * _k419 + _k203
-                + _k204
-                + (_k172 * _k309 + _k313 * _k180 - u_panda_joint5 * _k420 - _k309 * _k178
-                    + _k176 * _k309) * _k392 + _k369 * _k429)
-        + u_panda_joint3
-            * ((-(_k313 * _k177) + u_panda_joint1 * _k389 + u_panda_joint5 * _k416
-                + u_panda_joint2 * _k430 + u_panda_joint3 * _k431) * _k392 + _k207
-                + _k351 * _k419 + _k312 * _k429 + _k210
-                + _k320 * (_k433 + _k435 + _k436 + _k438 + _k439))
-        + u_panda_joint5
-            * (_k320 * _k429 + _k320 * (-_k424 + _k441 + _k442 + _k443 + _k445)
-                + _k419 * _k348 + _k419 * _k392)
-        + u_panda_joint2
-            * (_k341 * _k419 + _k182 + _k320 * (_k447 + _k448 + _k449 - _k450 + _k451)
-                + (u_panda_joint1 * _k386 + _k313 * _k171 + u_panda_joint5 * _k414
-                    + u_panda_joint3 * _k430 + u_panda_joint2 * _k452) * _k392
-                + _k317 * _k429 + _k200);
-    _out[35] = u_panda_joint3
-        * ((_k454 + _k455 + _k456 + _k458 + _k460) * _k366 + _k228 + _k229
-            + _k462 * _k427 + _k416 * _k468
-            + (u_panda_joint5 * _k381 - _k313 * _k164 + u_panda_joint1 * _k427
-                + u_panda_joint3 * _k469 + u_panda_joint2 * _k470) * _k363)
-        + u_panda_joint2
-            * (_k220 + _k222 + (_k472 + _k473 - _k474 + _k475 + _k477) * _k366
-                + (u_panda_joint3 * _k470 + u_panda_joint5 * _k346
-                    + u_panda_joint1 * _k423 + _k313 * _k150 + u_panda_joint2 * _k478)
-                    * _k363 + _k462 * _k423 + _k414 * _k468)
-        + u_panda_joint1
-            * (_k462 * _k428 + _k226 + _k468 * _k391 + _k419 * _k366 + _k429 * _k363
-                + _k227)
-        + u_panda_joint5
-            * (_k468 * _k363 + (-_k461 + _k480 + _k481 + _k482 + _k483) * _k366
-                + _k412 * _k468 + _k462 * _k366)
-        + u_panda_joint4
-            * ((_k484 - _k485 - _k486 - _k487 - _k488) * _k366
-                + (_k309 * _k218 + _k313 * _k169 + u_panda_joint1 * _k405
-                    - u_panda_joint5 * _k373 - _k217 * _k309) * _k363 + _k230
-                - _k468 * _k420 + _k232 + _k462 * _k405);
-    _out[36] = _k262;
-    _out[37] = _k292;
-    _out[38] = _k307;
-    _out[39] = u_panda_joint5
-        * (-((-_k360 + _k314 - _k358 - _k357) * _k336 + _k355 * _k489)
-            + (_k493 - _k495 + _k497 + _k498 - _k500) * _k503 - _k504 * _k518
-            + _k533 * _k534 + _k537 * (_k539 - _k540 - _k542 - _k543 - _k545))
-        + u_panda_joint3
-            * (_k503
-                * (_k546 + u_panda_joint3 * _k547 + u_panda_joint2 * _k548
-                    + u_panda_joint4 * _k549 + _k550) + _k551 * _k518
-                + _k537 * (_k553 + _k555 - _k556 + _k558 + _k560) + _k563 * _k533
-                - ((-_k380 - _k379 - _k376 - _k378) * _k336 + _k381 * _k489))
-        + u_panda_joint1 * (_k518 * _k566 + _k569 * _k533 - _k366 * _k489)
-        + u_panda_joint4
-            * (_k503
-                * (u_panda_joint2 * _k570 - _k571 + u_panda_joint3 * _k549
-                    + u_panda_joint4 * _k573 + _k574)
-                - (-(_k373 * _k489) + _k336 * (_k367 + _k370 + _k368 - _k371))
-                + _k575 * _k518 + _k578 * _k533
-                + (_k581 + _k582 + _k584 + _k585 + _k587) * _k537)
-        + u_panda_joint2
-            * (_k588 * _k518
-                + _k503
-                    * (_k589 + _k590 + u_panda_joint3 * _k548 + u_panda_joint2 * _k591
-                        + u_panda_joint4 * _k570)
-                + _k537 * (-_k592 + _k593 + _k594 + _k596 + _k598)
-                - (_k346 * _k489 + (_k333 - _k329 - _k326 - _k331) * _k336)
-                + _k601 * _k533)
-        + u_panda_joint6
-            * (_k533 * _k537 + _k518 * _k503 + _k518 * _k602
-                + _k537 * (_k603 + _k605 - _k525 + _k606 + _k607));
-    _out[40] = u_panda_joint2
-        * (_k608
-            * (u_panda_joint4 * _k609 + u_panda_joint3 * _k610 + u_panda_joint2 * _k611
-                + u_panda_joint1 * _k612 + _k614 + _k615)
-            - (_k616 * _k341 + _k320 * (_k450 - _k448 - _k449 - _k447 - _k451))
-            + _k524 * (_k620 + _k622 - _k623 + _k625 + _k627 + _k629) + _k532 * _k642
-            + _k653 * _k512)
-        + u_panda_joint6
-            * (_k608 * _k653 + _k524 * _k642
-                + _k524 * (_k655 + _k656 + _k658 + _k660 - _k641 + _k662)
-                + _k653 * _k510)
-        + u_panda_joint3
-            * (_k521 * _k642
-                + _k608
-                    * (u_panda_joint1 * _k663 + u_panda_joint3 * _k664
-                        + u_panda_joint4 * _k665 + _k666 + _k667
-                        + u_panda_joint2 * _k610) + _k516 * _k653
-                + _k524 * (_k668 - _k669 + _k670 + _k672 + _k674 + _k676)
-                - (_k616 * _k351 + _k320 * (-_k433 - _k436 - _k435 - _k439 - _k438)))
-        + u_panda_joint1
-            * (-(_k320 * (-_k396 - _k394 - _k400 - _k403 + _k404))
-                + _k524 * (_k677 + _k678 + _k680 + _k681 + _k683 - _k684)
-                + _k608
-                    * (u_panda_joint4 * _k685 + u_panda_joint2 * _k612
-                        + u_panda_joint3 * _k663 + _k686 + _k687
-                        + u_panda_joint1 * _k688))
-        + u_panda_joint4
-            * (_k653 * _k506
-                - (_k320 * (-_k408 + _k407 + _k406 + _k410 + _k409) - _k616 * _k374)
-                + _k608
-                    * (-_k689 + _k690 + u_panda_joint4 * _k691 + u_panda_joint2 * _k609
-                        + u_panda_joint1 * _k685 + u_panda_joint3 * _k665)
-                + _k529 * _k642
-                + (_k692 + _k693 + _k694 + _k696 + _k697 + _k698) * _k524)
-        + u_panda_joint5
-            * (_k544 * _k642 - _k653 * _k499
-                - (_k320 * (-_k443 + _k424 - _k441 - _k445 - _k442) + _k616 * _k348)
-                + _k524 * (-_k699 - _k700 - _k702 + _k703 - _k704 - _k705)
-                + _k608 * (_k706 + _k707 + _k708 - _k709 - _k711 + _k712));
-    _out[41] = u_panda_joint4
-        * (_k639 * _k714
-            - (-(_k715 * _k420) + (_k488 + _k486 + _k487 + _k485 - _k484) * _k366)
-            + _k647 * _k722 + _k566 * (_k724 + _k726 + _k727 + _k729 + _k731 + _k732)
-            + _k569
-                * (u_panda_joint4 * _k733 + u_panda_joint2 * _k734 - _k735 + _k736
-                    + u_panda_joint3 * _k737 + u_panda_joint1 * _k639))
-        + u_panda_joint5
-            * ((-_k738 - _k739 - _k740 - _k741 - _k742 + _k743) * _k566 - _k710 * _k722
-                + _k569 * (_k744 - _k745 - _k746 + _k747 + _k748 + _k749)
-                - (_k715 * _k412 + (_k461 - _k480 - _k483 - _k481 - _k482) * _k366)
-                + _k714 * _k701)
-        + u_panda_joint2
-            * (_k569
-                * (u_panda_joint3 * _k750 + _k751 + u_panda_joint1 * _k640 + _k752
-                    + u_panda_joint4 * _k734 + u_panda_joint2 * _k753) + _k640 * _k714
-                - (_k715 * _k414 + (-_k475 + _k474 - _k472 - _k473 - _k477) * _k366)
-                + _k566 * (-_k754 + _k756 + _k758 + _k759 + _k760 + _k762)
-                + _k722 * _k613)
-        + u_panda_joint6
-            * (_k566 * (_k763 + _k765 + _k766 - _k713 + _k768 + _k769) + _k714 * _k566
-                + _k722 * _k569 + _k643 * _k722)
-        + u_panda_joint3
-            * (-(_k715 * _k416 + (-_k456 - _k454 - _k455 - _k458 - _k460) * _k366)
-                + _k714 * _k632
-                + _k569
-                    * (u_panda_joint2 * _k750 + u_panda_joint4 * _k737 + _k770
-                        + u_panda_joint1 * _k632 + u_panda_joint3 * _k771 + _k772)
-                + (-_k773 + _k774 + _k775 + _k776 + _k778 + _k779) * _k566
-                + _k722 * _k645)
-        + u_panda_joint1
-            * (_k653 * _k566 + _k569 * _k642 + _k636 * _k714 + _k722 * _k650
-                - (_k715 * _k391 + _k616 * _k366));
-    _out[42] = u_panda_joint1
-        * (u_panda_joint4 * _k781 + u_panda_joint2 * _k783
-            + u_panda_joint1 * (_k106 + _k244 + _k784 + _k107 + _k245)
-            + u_panda_joint3 * _k786 + 0.088 * _k686 + 0.088 * _k687)
-        + u_panda_joint4
-            * (u_panda_joint2 * _k788 + u_panda_joint4 * (_k789 + _k242 + _k243)
-                + u_panda_joint3 * _k791 - 0.088 * _k689 + 0.088 * _k690
-                + u_panda_joint1 * _k781)
-        + u_panda_joint5
-            * (-(0.088 * _k711) + 0.088 * _k707 + 0.088 * _k708 + 0.088 * _k712
-                - 0.088 * _k709 + 0.088 * _k706)
-        + u_panda_joint2
-            * (0.088 * _k614 + u_panda_joint2 * (_k253 + _k792 + _k108 + _k254 + _k107)
-                + u_panda_joint3 * _k794 + u_panda_joint4 * _k788 + 0.088 * _k615
-                + u_panda_joint1 * _k783)
-        + u_panda_joint6
-            * (0.088 * _k646 + 0.088 * _k651 + 0.088 * _k644 - 0.088 * _k652
-                + 0.088 * _k648 + 0.088 * _k649)
-        + u_panda_joint3
-            * (u_panda_joint1 * _k786 + u_panda_joint2 * _k794 + u_panda_joint4 * _k791
-                + 0.088 * _k667 + 0.088 * _k666
-                + u_panda_joint3 * (_k106 + _k795 + _k260 + _k261));
-    _out[43] = u_panda_joint1
-        * (u_panda_joint1 * (_k114 + _k796 + _k278 + _k113 + _k279)
-            + u_panda_joint2 * _k798 + u_panda_joint4 * _k800 + 0.088 * _k641
-            + u_panda_joint3 * _k802 + 0.088 * _k633)
-        + u_panda_joint6
-            * (0.088 * _k721 + 0.088 * _k720 + 0.088 * _k718 + 0.088 * _k719
-                - 0.088 * _k716 + 0.088 * _k717)
-        + u_panda_joint5
-            * (0.088 * _k748 + 0.088 * _k749 - 0.088 * _k746 + 0.088 * _k747
-                - 0.088 * _k745 + 0.088 * _k744)
-        + u_panda_joint2
-            * (0.088 * _k751 + u_panda_joint4 * _k804 + u_panda_joint3 * _k806
-                + u_panda_joint2 * (_k283 + _k284 + _k112 + _k113 + _k807)
-                + 0.088 * _k752 + u_panda_joint1 * _k798)
-        + u_panda_joint4
-            * (u_panda_joint4 * (_k272 + _k273 + _k808) + u_panda_joint3 * _k810
-                - 0.088 * _k735 + u_panda_joint2 * _k804 + u_panda_joint1 * _k800
-                + 0.088 * _k736)
-        + u_panda_joint3
-            * (u_panda_joint1 * _k802 + 0.088 * _k772
-                + u_panda_joint3 * (_k290 + _k811 + _k114 + _k291)
-                + u_panda_joint4 * _k810 + u_panda_joint2 * _k806 + 0.088 * _k770);
-    _out[44] = u_panda_joint3
-        * (0.088 * _k546 + u_panda_joint4 * _k813 + 0.088 * _k550
-            + u_panda_joint2 * _k815 + u_panda_joint3 * (_k816 + _k305 + _k306 + _k116))
-        + u_panda_joint6
-            * (0.088 * _k513 + 0.088 * _k507 + 0.088 * _k511 - 0.088 * _k515
-                + 0.088 * _k517)
-        + u_panda_joint2
-            * (0.088 * _k590 + u_panda_joint3 * _k815 + 0.088 * _k589
-                + u_panda_joint2 * (_k293 + _k115 + _k294 + _k817 + _k116)
-                + u_panda_joint4 * _k819)
-        + u_panda_joint4
-            * (0.088 * _k574 + u_panda_joint2 * _k819
-                + u_panda_joint4 * (_k293 + _k294 + _k820) + u_panda_joint3 * _k813
-                - 0.088 * _k571)
-        + u_panda_joint5
-            * (0.088 * _k498 - 0.088 * _k500 - 0.088 * _k495 + 0.088 * _k493
-                + 0.088 * _k497);
-    _out[45] = _k921;
-    _out[46] = _k992;
-    _out[47] = _k1028;
-    _out[48] = _k1060;
-    _out[49] = _k1091;
-    _out[50] = _k1115;
-    _out[51] = _k921;
-    _out[52] = _k992;
-    _out[53] = _k1028;
-    _out[54] = _k1060;
-    _out[55] = _k1091;
-    _out[56] = _k1115;
-    _out[57] = _k1201;
-    _out[58] = _k1281;
-    _out[59] = _k1324;
-    _out[60] = _k1377;
-    _out[61] = _k1420;
-    _out[62] = _k1451;
-    _out[63] = _k1201;
-    _out[64] = _k1281;
-    _out[65] = _k1324;
-    _out[66] = _k1490;
-    _out[67] = _k1519;
-    _out[68] = _k1541;
-    _out[69] = _k1201;
-    _out[70] = _k1281;
-    _out[71] = _k1324;
-    _out[72] = u_panda_joint2
-        * (u_panda_joint5 * _k1542 + u_panda_joint6 * _k1543 + u_panda_joint4 * _k1544
-            + u_panda_joint2 * (_k253 + _k792 + _k108 + _k254 + _k107 - 0.2104 * _k626)
-            + u_panda_joint1 * _k1545 + u_panda_joint3 * _k1546)
-        + u_panda_joint6
-            * (u_panda_joint1 * _k1547 + u_panda_joint2 * _k1543
-                + u_panda_joint5 * _k1548 + u_panda_joint3 * _k1549
-                + u_panda_joint6 * (-(0.2104 * _k654) + _k1052)
-                + u_panda_joint4 * _k1550)
-        + u_panda_joint3
-            * (u_panda_joint1 * _k1551
-                + u_panda_joint3 * (_k106 + _k795 - 0.2104 * _k673 + _k260 + _k261)
-                + u_panda_joint5 * _k1552 + u_panda_joint2 * _k1546
-                + u_panda_joint6 * _k1549 + u_panda_joint4 * _k1553)
-        + u_panda_joint4
-            * (u_panda_joint6 * _k1550 + u_panda_joint1 * _k1554
-                + u_panda_joint2 * _k1544
-                + u_panda_joint4 * (_k789 - 0.2104 * _k695 + _k242 + _k243)
-                + u_panda_joint5 * _k1555 + u_panda_joint3 * _k1553)
-        + u_panda_joint5
-            * (u_panda_joint3 * _k1552 + u_panda_joint2 * _k1542
-                + u_panda_joint1 * _k1556 + u_panda_joint5 * (_k1058 + 0.2104 * _k1059)
-                + u_panda_joint6 * _k1548 + u_panda_joint4 * _k1555)
-        + u_panda_joint1
-            * (u_panda_joint5 * _k1556 + u_panda_joint3 * _k1551
-                + u_panda_joint1
-                    * (_k106 + _k244 + _k784 - 0.2104 * _k682 + _k107 + _k245)
-                + u_panda_joint6 * _k1547 + u_panda_joint4 * _k1554
-                + u_panda_joint2 * _k1545);
-    _out[73] = u_panda_joint2
-        * (u_panda_joint1 * _k1557 + u_panda_joint3 * _k1558 + u_panda_joint4 * _k1559
-            + u_panda_joint2 * (_k283 - 0.2104 * _k755 + _k284 + _k112 + _k113 + _k807)
-            + u_panda_joint5 * _k1560 + u_panda_joint6 * _k1561)
-        + u_panda_joint3
-            * (u_panda_joint3 * (_k290 + _k811 + _k114 - 0.2104 * _k777 + _k291)
-                + u_panda_joint4 * _k1562 + u_panda_joint2 * _k1558
-                + u_panda_joint1 * _k1563 + u_panda_joint6 * _k1564
-                + u_panda_joint5 * _k1565)
-        + u_panda_joint5
-            * (u_panda_joint5 * (_k1089 + 0.2104 * _k1090) + u_panda_joint3 * _k1565
-                + u_panda_joint6 * _k1566 + u_panda_joint1 * _k1567
-                + u_panda_joint2 * _k1560 + u_panda_joint4 * _k1568)
-        + u_panda_joint6
-            * (u_panda_joint4 * _k1569 + u_panda_joint1 * _k1570
-                + u_panda_joint2 * _k1561 + u_panda_joint3 * _k1564
-                + u_panda_joint6 * (-(0.2104 * _k764) + _k1073)
-                + u_panda_joint5 * _k1566)
-        + u_panda_joint1
-            * (u_panda_joint6 * _k1570 + u_panda_joint3 * _k1563
-                + u_panda_joint4 * _k1571 + u_panda_joint2 * _k1557
-                + u_panda_joint5 * _k1567
-                + u_panda_joint1
-                    * (_k114 + _k796 + _k278 - 0.2104 * _k650 + _k113 + _k279))
-        + u_panda_joint4
-            * (u_panda_joint5 * _k1568 + u_panda_joint1 * _k1571
-                + u_panda_joint6 * _k1569 + u_panda_joint3 * _k1562
-                + u_panda_joint4 * (_k272 + _k273 - 0.2104 * _k728 + _k808)
-                + u_panda_joint2 * _k1559);
-    _out[74] = u_panda_joint4
-        * (u_panda_joint2 * _k1572 + u_panda_joint5 * _k1573 + u_panda_joint6 * _k1574
-            + u_panda_joint3 * _k1575
-            + u_panda_joint4 * (_k293 - 0.2104 * _k580 + _k294 + _k820))
-        + u_panda_joint2
-            * (u_panda_joint5 * _k1576 + u_panda_joint6 * _k1577
-                + u_panda_joint3 * _k1578 + u_panda_joint4 * _k1572
-                + u_panda_joint2
-                    * (_k293 - 0.2104 * _k595 + _k115 + _k294 + _k817 + _k116))
-        + u_panda_joint3
-            * (u_panda_joint3 * (_k816 - 0.2104 * _k557 + _k305 + _k306 + _k116)
-                + u_panda_joint6 * _k1579 + u_panda_joint4 * _k1575
-                + u_panda_joint5 * _k1580 + u_panda_joint2 * _k1578)
-        + u_panda_joint6
-            * (u_panda_joint4 * _k1574 + u_panda_joint6 * (_k1114 - 0.2104 * _k604)
-                + u_panda_joint5 * _k1581 + u_panda_joint3 * _k1579
-                + u_panda_joint2 * _k1577)
-        + u_panda_joint5
-            * (u_panda_joint5 * (0.2104 * _k1099 + _k1100) + u_panda_joint4 * _k1573
-                + u_panda_joint2 * _k1576 + u_panda_joint6 * _k1581
-                + u_panda_joint3 * _k1580);
-    _out[75] = _k1201;
-    _out[76] = _k1281;
-    _out[77] = _k1324;
+    _out[15] = _k7 - _k8 * _k9;
+    _out[16] = _k11 - _k8 * _k12;
+    _out[17] = _k13 + _k14;
+    _out[18] = _k17 * _k28 + _k4 * _k35 + _k39 * _k40;
+    _out[19] = _k39 * _k41 + _k28 * _k42 + _k10 * _k35;
+    _out[20] = _k30 * _k39 - _k23 * _k28 + _k3 * _k35;
+    _out[21] = _k7 + _k44 + _k45 * _k17;
+    _out[22] = _k46 + _k11 + _k45 * _k42;
+    _out[23] = _k47 - _k23 * _k45 + _k14;
+    _out[24] = -(_k40 * _k61) + _k68 * _k69 + _k73 * _k74;
+    _out[25] = _k68 * _k75 + _k73 * _k76 - _k61 * _k41;
+    _out[26] = -(_k30 * _k61) + _k77 * _k73 + _k68 * _k78;
+    _out[27] = _k79 * _k69 + _k81 + _k44;
+    _out[28] = _k46 + _k82 + _k79 * _k75;
+    _out[29] = _k83 + _k79 * _k78 + _k47;
+    _out[30] = _k97 * _k98 + _k99 * _k105 + _k107 * _k74;
+    _out[31] = _k105 * _k108 + _k109 * _k97 + _k107 * _k76;
+    _out[32] = _k97 * _k110 + _k107 * _k77 + _k111 * _k105;
+    _out[33] = _k81 + _k113 + _k114 * _k98;
+    _out[34] = _k115 + _k82 + _k114 * _k109;
+    _out[35] = _k116 + _k83 + _k114 * _k110;
+    _out[36] = _k127 * _k128 + _k129 * _k137 - _k99 * _k139;
+    _out[37] = _k140 * _k127 + _k137 * _k141 - _k139 * _k108;
+    _out[38] = _k142 * _k137 - _k111 * _k139 + _k143 * _k127;
+    _out[39] = _k113 + _k144 * _k129 + _k146;
+    _out[40] = _k144 * _k141 + _k115 + _k147;
+    _out[41] = _k142 * _k144 + _k116 + _k148;
+    _out[42] = _k164 * _k165 + _k174 * _k175 - _k177 * _k128;
+    _out[43] = -(_k177 * _k140) + _k164 * _k178 + _k174 * _k179;
+    _out[44] = -(_k143 * _k177) + _k164 * _k180 + _k174 * _k181;
+    _out[45] = _k184;
+    _out[46] = _k185;
+    _out[47] = _k186;
+    _out[48] = _k192;
+    _out[49] = _k193;
+    _out[50] = _k194;
+    _out[51] = _k184;
+    _out[52] = _k185;
+    _out[53] = _k186;
+    _out[54] = _k192;
+    _out[55] = _k193;
+    _out[56] = _k194;
+    _out[57] = _k184;
+    _out[58] = _k185;
+    _out[59] = _k186;
+    _out[60] = -(_k204 * _k128) + _k205 * _k213 + _k214 * _k215;
+    _out[61] = _k213 * _k216 + _k217 * _k214 - _k204 * _k140;
+    _out[62] = _k218 * _k213 - _k204 * _k143 + _k214 * _k219;
+    _out[63] = _k222;
+    _out[64] = _k223;
+    _out[65] = _k224;
+    _out[66] = _k233 * _k215 + _k235 * _k205 - _k236 * _k128;
+    _out[67] = _k235 * _k216 - _k140 * _k236 + _k217 * _k233;
+    _out[68] = _k235 * _k218 + _k233 * _k219 - _k143 * _k236;
+    _out[69] = _k222;
+    _out[70] = _k223;
+    _out[71] = _k224;
+    _out[72] = _k238 * _k165 - _k240 * _k128 + _k241 * _k175;
+    _out[73] = _k178 * _k238 + _k241 * _k179 - _k240 * _k140;
+    _out[74] = _k238 * _k180 + _k241 * _k181 - _k143 * _k240;
+    _out[75] = _k184;
+    _out[76] = _k185;
+    _out[77] = _k186;
     commit(_out, out, "frame_acceleration_bias")
 }
 

@@ -8,8 +8,8 @@
 //   gravity: 261 adds, 303 muls, 0 divs, 12 sincos (576 total)
 //   inverse_dynamics: 1225 adds, 1130 muls, 0 divs, 12 sincos (2367 total)
 //   forward_kinematics: 288 adds, 282 muls, 0 divs, 12 sincos (582 total)
-//   frame_jacobian: 2507 adds, 4297 muls, 0 divs, 12 sincos (6816 total)
-//   frame_acceleration_bias: 8322 adds, 11059 muls, 0 divs, 12 sincos (19393 total)
+//   frame_jacobian: 1344 adds, 1048 muls, 0 divs, 12 sincos (2404 total)
+//   frame_acceleration_bias: 625 adds, 825 muls, 0 divs, 12 sincos (1462 total)
 
 /// Model name.
 #[allow(dead_code)]
@@ -5705,14 +5705,14 @@ pub fn forward_kinematics(
 /// inertial-frame axes (Pinocchio's `LOCAL_WORLD_ALIGNED`). Exact derivatives of
 /// [`forward_kinematics`] composed with `q' = C u + D`.
 ///
-/// First levels (676 named quantities left out; `ClosedForms` prints them all):
+/// First levels (207 named quantities left out; `ClosedForms` prints them all):
 ///
 /// - `base_link.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `base_link.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `base_link.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `base_link.Jvx[base_wx] = 0`
-/// - `base_link.Jvx[base_wy] = 0`
-/// - `base_link.Jvx[base_wz] = 0`
+/// - `base_link.Jvx[base_wx] = -2*(base_y - base_y)*(-base_qy*base_qw + base_qx*base_qz) + 2*(base_z - base_z)*([1 ops] + [1 ops])`
+/// - `base_link.Jvx[base_wy] = (base_z - base_z)*(1 - 2*([1 ops] + [1 ops])) - 2*(base_qy*base_qz + base_qx*base_qw)*(base_y - base_y)`
+/// - `base_link.Jvx[base_wz] = 2*([1 ops] - [1 ops])*(base_z - base_z) - (base_y - base_y)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `base_link.Jvx[u_FL_HAA] = 0`
 /// - `base_link.Jvx[u_FL_HFE] = 0`
 /// - `base_link.Jvx[u_FL_KFE] = 0`
@@ -5728,9 +5728,9 @@ pub fn forward_kinematics(
 /// - `base_link.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `base_link.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `base_link.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `base_link.Jvy[base_wx] = 0`
-/// - `base_link.Jvy[base_wy] = 0`
-/// - `base_link.Jvy[base_wz] = 0`
+/// - `base_link.Jvy[base_wx] = -(base_z - base_z)*(1 - 2*([1 ops] + [1 ops])) + 2*(base_x - base_x)*(-[1 ops] + [1 ops])`
+/// - `base_link.Jvy[base_wy] = 2*([1 ops] + [1 ops])*(base_x - base_x) - 2*(base_z - base_z)*(base_qx*base_qy - base_qz*base_qw)`
+/// - `base_link.Jvy[base_wz] = -2*(base_z - base_z)*(base_qy*base_qw + base_qx*base_qz) + (base_x - base_x)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `base_link.Jvy[u_FL_HAA] = 0`
 /// - `base_link.Jvy[u_FL_HFE] = 0`
 /// - `base_link.Jvy[u_FL_KFE] = 0`
@@ -5746,9 +5746,9 @@ pub fn forward_kinematics(
 /// - `base_link.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `base_link.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `base_link.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `base_link.Jvz[base_wx] = 0`
-/// - `base_link.Jvz[base_wy] = 0`
-/// - `base_link.Jvz[base_wz] = 0`
+/// - `base_link.Jvz[base_wx] = (base_y - base_y)*(1 - 2*([1 ops] + [1 ops])) - 2*(base_x - base_x)*(base_qx*base_qy + base_qz*base_qw)`
+/// - `base_link.Jvz[base_wy] = -(base_x - base_x)*(1 - 2*([1 ops] + [1 ops])) + 2*(base_y - base_y)*([1 ops] - [1 ops])`
+/// - `base_link.Jvz[base_wz] = 2*(base_y - base_y)*([1 ops] + [1 ops]) - 2*(base_x - base_x)*(base_qy*base_qz - base_qx*base_qw)`
 /// - `base_link.Jvz[u_FL_HAA] = 0`
 /// - `base_link.Jvz[u_FL_HFE] = 0`
 /// - `base_link.Jvz[u_FL_KFE] = 0`
@@ -5764,9 +5764,9 @@ pub fn forward_kinematics(
 /// - `base_link.Jwx[base_vx] = 0`
 /// - `base_link.Jwx[base_vy] = 0`
 /// - `base_link.Jwx[base_vz] = 0`
-/// - `base_link.Jwx[base_wx] = (base_qw^2 - base_qx^2 + base_qz^2 - base_qy^2)*(1 - 2*([1 ops] + [1 ops])) + 2*(-[2 ops] - [2 ops])*([1 ops] - [1 ops]) + 2*([1 ops] + [1 ops] - [1 ops] - [1 ops])*([1 ops] + [1 ops])`
-/// - `base_link.Jwx[base_wy] = 2*([2 ops] - [2 ops])*([1 ops] - [1 ops]) + 2*(-[1 ops] + [1 ops] + [1 ops] - [1 ops])*([1 ops] + [1 ops]) + (base_qx*base_qy + base_qz*base_qw - base_qx*base_qy - base_qz*base_qw)*(1 - 2*([1 ops] + [1 ops]))`
-/// - `base_link.Jwx[base_wz] = 2*(-[2 ops] + [2 ops])*([1 ops] - [1 ops]) + (base_qy*base_qw + base_qy*base_qw - base_qx*base_qz - base_qx*base_qz)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] + [1 ops])*([1 ops] + [1 ops] + [1 ops] + [1 ops])`
+/// - `base_link.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `base_link.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `base_link.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `base_link.Jwx[u_FL_HAA] = 0`
 /// - `base_link.Jwx[u_FL_HFE] = 0`
 /// - `base_link.Jwx[u_FL_KFE] = 0`
@@ -5782,9 +5782,9 @@ pub fn forward_kinematics(
 /// - `base_link.Jwy[base_vx] = 0`
 /// - `base_link.Jwy[base_vy] = 0`
 /// - `base_link.Jwy[base_vz] = 0`
-/// - `base_link.Jwy[base_wx] = 2*(-[2 ops] + [2 ops])*(-[1 ops] + [1 ops]) + (base_qz*base_qw + base_qz*base_qw - base_qx*base_qy - base_qx*base_qy)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] + [1 ops])*([1 ops] + [1 ops] + [1 ops] + [1 ops])`
-/// - `base_link.Jwy[base_wy] = 2*(-[2 ops] - [2 ops])*(-[1 ops] + [1 ops]) + 2*([1 ops] + [1 ops] - [1 ops] - [1 ops])*([1 ops] + [1 ops]) + (base_qw^2 - base_qz^2 + base_qx^2 - base_qy^2)*(1 - 2*([1 ops] + [1 ops]))`
-/// - `base_link.Jwy[base_wz] = 2*([2 ops] - [2 ops])*(-[1 ops] + [1 ops]) + (base_qy*base_qz + base_qx*base_qw - base_qy*base_qz - base_qx*base_qw)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] + [1 ops])*(-[1 ops] + [1 ops] + [1 ops] - [1 ops])`
+/// - `base_link.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `base_link.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `base_link.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `base_link.Jwy[u_FL_HAA] = 0`
 /// - `base_link.Jwy[u_FL_HFE] = 0`
 /// - `base_link.Jwy[u_FL_KFE] = 0`
@@ -5800,9 +5800,9 @@ pub fn forward_kinematics(
 /// - `base_link.Jwz[base_vx] = 0`
 /// - `base_link.Jwz[base_vy] = 0`
 /// - `base_link.Jwz[base_vz] = 0`
-/// - `base_link.Jwz[base_wx] = 2*([1 ops] + [1 ops])*([1 ops] + [1 ops] - [1 ops] - [1 ops]) + 2*([1 ops] - [1 ops])*(-[2 ops] + [2 ops]) + (1 - 2*([1 ops] + [1 ops]))*(base_qy*base_qw - base_qx*base_qz - base_qy*base_qw + base_qx*base_qz)`
-/// - `base_link.Jwz[base_wy] = 2*([1 ops] - [1 ops])*([2 ops] - [2 ops]) + 2*([1 ops] + [1 ops] + [1 ops] + [1 ops])*([1 ops] + [1 ops]) + (base_qx*base_qw + base_qx*base_qw - base_qy*base_qz - base_qy*base_qz)*(1 - 2*([1 ops] + [1 ops]))`
-/// - `base_link.Jwz[base_wz] = 2*([1 ops] + [1 ops])*([1 ops] - [1 ops] - [1 ops] + [1 ops]) + (base_qw^2 - base_qx^2 - base_qz^2 + base_qy^2)*(1 - 2*([1 ops] + [1 ops])) + 2*(-[2 ops] - [2 ops])*([1 ops] - [1 ops])`
+/// - `base_link.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `base_link.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `base_link.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `base_link.Jwz[u_FL_HAA] = 0`
 /// - `base_link.Jwz[u_FL_HFE] = 0`
 /// - `base_link.Jwz[u_FL_KFE] = 0`
@@ -5818,10 +5818,10 @@ pub fn forward_kinematics(
 /// - `FL_SHOULDER.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `FL_SHOULDER.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `FL_SHOULDER.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `FL_SHOULDER.Jvx[base_wx] = (7/80)*base_qy*base_qw + (7/80)*base_qx*base_qz + base_qz*(-(973/2500)*[1 ops] + [1 ops])/2 - base_qy*(-(973/2500)*(base_qz + base_qz) - (7/40)*base_qw)/2`
-/// - `FL_SHOULDER.Jvx[base_wy] = base_qx*(-(973/2500)*[1 ops] - (7/40)*base_qw)/2 - (7/80)*base_qy*base_qz + (7/80)*base_qy*base_qz + base_qw*(-(973/2500)*[1 ops] + [1 ops])/2`
-/// - `FL_SHOULDER.Jvx[base_wz] = (7/80)*base_qy^2 - base_qx*(-(973/2500)*(base_qy + base_qy) + (7/40)*base_qx)/2 + base_qw*(-(973/2500)*[1 ops] - (7/40)*base_qw)/2 + (7/80)*base_qz^2`
-/// - `FL_SHOULDER.Jvx[u_FL_HAA] = 0`
+/// - `FL_SHOULDER.Jvx[base_wx] = 2*(base_z + [4 ops] - base_z + [4 ops])*([1 ops] + [1 ops]) - 2*(base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - base_y)*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_SHOULDER.Jvx[base_wy] = (base_z + (7/40)*[3 ops] - base_z + (973/2500)*[3 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_qy*base_qz + base_qx*base_qw)*(base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - base_y)`
+/// - `FL_SHOULDER.Jvx[base_wz] = -(base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - base_y)*(1 - 2*([1 ops] + [1 ops])) + 2*(base_z + [4 ops] - base_z + [4 ops])*([1 ops] - [1 ops])`
+/// - `FL_SHOULDER.Jvx[u_FL_HAA] = 2*(base_z - [10 ops] + [4 ops] + [4 ops])*([1 ops] + [1 ops]) - 2*(-base_qy*base_qw + base_qx*base_qz)*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops]) + (7/80)*[5 ops])`
 /// - `FL_SHOULDER.Jvx[u_FL_HFE] = 0`
 /// - `FL_SHOULDER.Jvx[u_FL_KFE] = 0`
 /// - `FL_SHOULDER.Jvx[u_FR_HAA] = 0`
@@ -5836,10 +5836,10 @@ pub fn forward_kinematics(
 /// - `FL_SHOULDER.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `FL_SHOULDER.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `FL_SHOULDER.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `FL_SHOULDER.Jvy[base_wx] = base_qw*([1 ops] - (7/40)*[1 ops])/2 + (973/5000)*base_qx*base_qz - base_qy*(-(7/40)*(base_qz + base_qz) + (973/2500)*base_qw)/2 - (973/5000)*base_qx*base_qz`
-/// - `FL_SHOULDER.Jvy[base_wy] = -(973/5000)*base_qy*base_qz - base_qz*((973/2500)*base_qy - (7/40)*(base_qx + base_qx))/2 + (973/5000)*base_qx*base_qw + base_qx*(-(7/40)*[1 ops] + [1 ops])/2`
-/// - `FL_SHOULDER.Jvy[base_wz] = base_qy*([1 ops] - (7/40)*[1 ops])/2 + base_qw*(-(7/40)*[1 ops] + [1 ops])/2 - (973/5000)*base_qx^2 - (973/5000)*base_qz^2`
-/// - `FL_SHOULDER.Jvy[u_FL_HAA] = 0`
+/// - `FL_SHOULDER.Jvy[base_wx] = -(base_z + (7/40)*[3 ops] - base_z + (973/2500)*[3 ops])*(1 - 2*([1 ops] + [1 ops])) + 2*(base_x + [6 ops] + [4 ops] - base_x)*(-[1 ops] + [1 ops])`
+/// - `FL_SHOULDER.Jvy[base_wy] = -2*(base_z + (7/40)*[3 ops] - base_z + (973/2500)*[3 ops])*(base_qx*base_qy - base_qz*base_qw) + 2*([1 ops] + [1 ops])*(base_x + [6 ops] + [4 ops] - base_x)`
+/// - `FL_SHOULDER.Jvy[base_wz] = (base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - base_x)*(1 - 2*([1 ops] + [1 ops])) - 2*(base_z + (7/40)*[3 ops] - base_z + (973/2500)*[3 ops])*(base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_SHOULDER.Jvy[u_FL_HAA] = 2*(base_x + [6 ops] + [4 ops] - [12 ops])*(-[1 ops] + [1 ops]) - (base_z - (base_z + [4 ops] + [4 ops]) + (7/40)*[3 ops] + (973/2500)*[3 ops])*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FL_SHOULDER.Jvy[u_FL_HFE] = 0`
 /// - `FL_SHOULDER.Jvy[u_FL_KFE] = 0`
 /// - `FL_SHOULDER.Jvy[u_FR_HAA] = 0`
@@ -5854,10 +5854,10 @@ pub fn forward_kinematics(
 /// - `FL_SHOULDER.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `FL_SHOULDER.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `FL_SHOULDER.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `FL_SHOULDER.Jvz[base_wx] = base_qz*([1 ops] - (973/2500)*base_qw)/2 - base_qx*(-(973/2500)*base_qy + (7/40)*base_qx)/2 + base_qw*([1 ops] + [1 ops])/2 - base_qy*((7/40)*base_qy + (973/2500)*base_qx)/2`
-/// - `FL_SHOULDER.Jvz[base_wy] = -base_qy*(-(973/2500)*base_qy + (7/40)*base_qx)/2 - base_qz*((7/40)*base_qw + (973/2500)*base_qz)/2 + base_qx*([1 ops] + [1 ops])/2 + base_qw*([1 ops] - (973/2500)*base_qw)/2`
-/// - `FL_SHOULDER.Jvz[base_wz] = base_qy*([1 ops] + [1 ops])/2 - base_qx*((7/40)*base_qz - (973/2500)*base_qw)/2 - base_qz*(-(973/2500)*base_qy + (7/40)*base_qx)/2 + base_qw*([1 ops] + [1 ops])/2`
-/// - `FL_SHOULDER.Jvz[u_FL_HAA] = 0`
+/// - `FL_SHOULDER.Jvz[base_wx] = -2*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - base_x)*(base_qx*base_qy + base_qz*base_qw) + (1 - 2*([1 ops] + [1 ops]))*(base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - base_y)`
+/// - `FL_SHOULDER.Jvz[base_wy] = -(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - base_x)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] - [1 ops])*(base_y + [4 ops] + [6 ops] - base_y)`
+/// - `FL_SHOULDER.Jvz[base_wz] = -2*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - base_x)*(base_qy*base_qz - base_qx*base_qw) + 2*([1 ops] + [1 ops])*(base_y + [4 ops] + [6 ops] - base_y)`
+/// - `FL_SHOULDER.Jvz[u_FL_HAA] = (1 - 2*([1 ops] + [1 ops]))*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops]) + (7/80)*[5 ops]) - 2*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (base_x + [6 ops] + [4 ops]))*(base_qx*base_qy + base_qz*base_qw)`
 /// - `FL_SHOULDER.Jvz[u_FL_HFE] = 0`
 /// - `FL_SHOULDER.Jvz[u_FL_KFE] = 0`
 /// - `FL_SHOULDER.Jvz[u_FR_HAA] = 0`
@@ -5872,10 +5872,10 @@ pub fn forward_kinematics(
 /// - `FL_SHOULDER.Jwx[base_vx] = 0`
 /// - `FL_SHOULDER.Jwx[base_vy] = 0`
 /// - `FL_SHOULDER.Jwx[base_vz] = 0`
-/// - `FL_SHOULDER.Jwx[base_wx] = (-[5 ops]*[1 ops] + 2*[5 ops])*([9 ops]/2 + base_qx^2*[1 ops] + [9 ops]/2 + base_qy^2*[1 ops]) + (-base_qy^2*[1 ops] - base_qx^2*[1 ops] + [9 ops]/2 + [9 ops]/2)*([5 ops]*[1 ops] + 2*[5 ops]) + 2*([1 ops] + [1 ops] - [1 ops] - [1 ops])*([1 ops] + [1 ops])`
-/// - `FL_SHOULDER.Jwx[base_wy] = (-[5 ops]*[1 ops] + 2*[5 ops])*(-base_qx*base_qy*[1 ops] + [9 ops]/2 - base_qz*[8 ops]/2 + base_qx*base_qy*[1 ops]) + ([9 ops]/2 - base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + base_qx*base_qy*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + 2*(-[1 ops] + [1 ops] + [1 ops] - [1 ops])*([1 ops] + [1 ops])`
-/// - `FL_SHOULDER.Jwx[base_wz] = (-[5 ops]*[1 ops] + 2*[5 ops])*(base_qx*base_qz*[1 ops] - base_qx*[8 ops]/2 - base_qy*base_qw*[1 ops] + [9 ops]/2) + ([5 ops]*[1 ops] + 2*[5 ops])*(-base_qx*base_qz*[1 ops] - base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops] + [9 ops]/2) + 2*([1 ops] + [1 ops])*([1 ops] + [1 ops] + [1 ops] + [1 ops])`
-/// - `FL_SHOULDER.Jwx[u_FL_HAA] = (-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + (-[5 ops]*[1 ops] + 2*[5 ops])*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops])`
+/// - `FL_SHOULDER.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FL_SHOULDER.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `FL_SHOULDER.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_SHOULDER.Jwx[u_FL_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `FL_SHOULDER.Jwx[u_FL_HFE] = 0`
 /// - `FL_SHOULDER.Jwx[u_FL_KFE] = 0`
 /// - `FL_SHOULDER.Jwx[u_FR_HAA] = 0`
@@ -5890,10 +5890,10 @@ pub fn forward_kinematics(
 /// - `FL_SHOULDER.Jwy[base_vx] = 0`
 /// - `FL_SHOULDER.Jwy[base_vy] = 0`
 /// - `FL_SHOULDER.Jwy[base_vz] = 0`
-/// - `FL_SHOULDER.Jwy[base_wx] = (-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])*(-base_qy*[7 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2 + [8 ops]/2) + 2*(-[2 ops] + [2 ops])*(-[1 ops] + [1 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2)`
-/// - `FL_SHOULDER.Jwy[base_wy] = 2*(-[2 ops] - [2 ops])*(-[1 ops] + [1 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*(-base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2) + (-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])*([8 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2 - base_qz*[7 ops]/2)`
-/// - `FL_SHOULDER.Jwy[base_wz] = ([8 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + 2*([2 ops] - [2 ops])*(-[1 ops] + [1 ops]) + (-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])*(-base_qz*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2)`
-/// - `FL_SHOULDER.Jwy[u_FL_HAA] = (-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])*(-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
+/// - `FL_SHOULDER.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FL_SHOULDER.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `FL_SHOULDER.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
+/// - `FL_SHOULDER.Jwy[u_FL_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `FL_SHOULDER.Jwy[u_FL_HFE] = 0`
 /// - `FL_SHOULDER.Jwy[u_FL_KFE] = 0`
 /// - `FL_SHOULDER.Jwy[u_FR_HAA] = 0`
@@ -5908,10 +5908,10 @@ pub fn forward_kinematics(
 /// - `FL_SHOULDER.Jwz[base_vx] = 0`
 /// - `FL_SHOULDER.Jwz[base_vy] = 0`
 /// - `FL_SHOULDER.Jwz[base_vz] = 0`
-/// - `FL_SHOULDER.Jwz[base_wx] = (2*[5 ops] + 2*[5 ops])*(-base_qy*[8 ops]/2 + base_qx^2*[1 ops] + base_qz^2*[1 ops] + [9 ops]/2) + (1 - 2*([1 ops] + [1 ops]))*(base_qy*base_qw - base_qx*base_qz - base_qy*base_qw + base_qx*base_qz) + ([9 ops]/2 + base_qz^2*[1 ops] - base_qy*[8 ops]/2 + base_qx^2*[1 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
-/// - `FL_SHOULDER.Jwz[base_wy] = (2*[5 ops] + 2*[5 ops])*(base_qz*base_qw*[1 ops] + [9 ops]/2 - base_qz*[8 ops]/2 + base_qx*base_qy*[1 ops]) + (-base_qz*[8 ops]/2 + base_qz*base_qw*[1 ops] + [9 ops]/2 + base_qx*base_qy*[1 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (base_qx*base_qw + base_qx*base_qw - base_qy*base_qz - base_qy*base_qz)*(1 - 2*([1 ops] + [1 ops]))`
-/// - `FL_SHOULDER.Jwz[base_wz] = (-base_qx*base_qz*[1 ops] + [9 ops]/2 + base_qx*base_qz*[1 ops] + [9 ops]/2)*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (base_qx*base_qz*[1 ops] - base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2)*(2*[5 ops] + 2*[5 ops]) + (base_qw^2 - base_qx^2 - base_qz^2 + base_qy^2)*(1 - 2*([1 ops] + [1 ops]))`
-/// - `FL_SHOULDER.Jwz[u_FL_HAA] = (-2*[3 ops]*[1 ops] - [5 ops]*[1 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (2*[5 ops] + 2*[5 ops])*(-[5 ops]*[1 ops] + 2*[5 ops])`
+/// - `FL_SHOULDER.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_SHOULDER.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `FL_SHOULDER.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
+/// - `FL_SHOULDER.Jwz[u_FL_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `FL_SHOULDER.Jwz[u_FL_HFE] = 0`
 /// - `FL_SHOULDER.Jwz[u_FL_KFE] = 0`
 /// - `FL_SHOULDER.Jwz[u_FR_HAA] = 0`
@@ -5926,11 +5926,11 @@ pub fn forward_kinematics(
 /// - `FL_UPPER_LEG.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `FL_UPPER_LEG.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `FL_UPPER_LEG.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `FL_UPPER_LEG.Jvx[base_wx] = base_qz*(-(973/2500)*[1 ops] + [8 ops] + [1 ops])/2 + base_qw*([1 ops] + [8 ops])/2 - base_qx*((7/500)*[7 ops] - (7/40)*base_qz)/2 - base_qy*(-(973/2500)*(base_qz + base_qz) + (7/500)*[7 ops] - (7/40)*base_qw)/2`
-/// - `FL_UPPER_LEG.Jvx[base_wy] = base_qx*(-(973/2500)*[1 ops] + [8 ops] - (7/40)*base_qw)/2 - base_qz*((7/40)*base_qy + (7/500)*[7 ops])/2 + base_qw*(-(973/2500)*[1 ops] + [8 ops] + [1 ops])/2 - base_qy*((7/500)*[7 ops] - (7/40)*base_qz)/2`
-/// - `FL_UPPER_LEG.Jvx[base_wz] = -base_qx*(-(973/2500)*(base_qy + base_qy) + (7/500)*[7 ops] + (7/40)*base_qx)/2 + base_qw*(-(973/2500)*[1 ops] + [8 ops] - (7/40)*base_qw)/2 - base_qz*((7/500)*[7 ops] - (7/40)*base_qz)/2 + base_qy*([1 ops] + [8 ops])/2`
-/// - `FL_UPPER_LEG.Jvx[u_FL_HAA] = (7/500)*(-2*([1 ops] - [1 ops])*sin(FL_HAA) + 2*[3 ops]*[1 ops])`
-/// - `FL_UPPER_LEG.Jvx[u_FL_HFE] = 0`
+/// - `FL_UPPER_LEG.Jvx[base_wx] = 2*(base_z + [4 ops] - base_z + [15 ops] + [4 ops])*([1 ops] + [1 ops]) - 2*(base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - base_y + (7/500)*[14 ops])*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_UPPER_LEG.Jvx[base_wy] = (1 - 2*([1 ops] + [1 ops]))*(base_z + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + (973/2500)*[3 ops]) - 2*(base_qy*base_qz + base_qx*base_qw)*(base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - base_y + (7/500)*[14 ops])`
+/// - `FL_UPPER_LEG.Jvx[base_wz] = 2*([1 ops] - [1 ops])*(base_z + [4 ops] - base_z + [15 ops] + [4 ops]) - (base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - base_y + (7/500)*[14 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_UPPER_LEG.Jvx[u_FL_HAA] = -2*(-base_qy*base_qw + base_qx*base_qz)*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops]) + 2*(base_z - [10 ops] + [4 ops] + [15 ops] + [4 ops])*([1 ops] + [1 ops])`
+/// - `FL_UPPER_LEG.Jvx[u_FL_HFE] = ([5 ops]*[1 ops] + 2*[5 ops])*(base_z + (7/40)*[3 ops] + (7/500)*[14 ops] - (base_z + [4 ops] + [15 ops] + [4 ops]) + (973/2500)*[3 ops]) - (2*[5 ops] + [1 ops]*[5 ops])*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops] + [15 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops])`
 /// - `FL_UPPER_LEG.Jvx[u_FL_KFE] = 0`
 /// - `FL_UPPER_LEG.Jvx[u_FR_HAA] = 0`
 /// - `FL_UPPER_LEG.Jvx[u_FR_HFE] = 0`
@@ -5944,11 +5944,11 @@ pub fn forward_kinematics(
 /// - `FL_UPPER_LEG.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `FL_UPPER_LEG.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `FL_UPPER_LEG.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `FL_UPPER_LEG.Jvy[base_wx] = base_qz*([1 ops] + [3 ops])/2 - base_qy*(-(7/40)*(base_qz + base_qz) + (7/500)*[8 ops] + (973/2500)*base_qw)/2 + base_qw*([9 ops] + [1 ops] - (7/40)*[1 ops])/2 - base_qx*((973/2500)*base_qz - (7/250)*base_qx*[1 ops])/2`
-/// - `FL_UPPER_LEG.Jvy[base_wy] = base_qw*([1 ops] + [3 ops])/2 - base_qz*((7/500)*[8 ops] + (973/2500)*base_qy - (7/40)*(base_qx + base_qx))/2 - base_qy*((973/2500)*base_qz - (7/250)*base_qx*[1 ops])/2 + base_qx*(-(7/40)*[1 ops] + [9 ops] + [1 ops])/2`
-/// - `FL_UPPER_LEG.Jvy[base_wz] = base_qw*(-(7/40)*[1 ops] + [9 ops] + [1 ops])/2 - base_qz*((973/2500)*base_qz - (7/250)*base_qx*[1 ops])/2 + base_qy*([9 ops] + [1 ops] - (7/40)*[1 ops])/2 - base_qx*((973/2500)*base_qx + (7/250)*[2 ops])/2`
-/// - `FL_UPPER_LEG.Jvy[u_FL_HAA] = (7/500)*(-(1 - 2*[3 ops])*sin(FL_HAA) + 2*[3 ops]*[1 ops])`
-/// - `FL_UPPER_LEG.Jvy[u_FL_HFE] = 0`
+/// - `FL_UPPER_LEG.Jvy[base_wx] = 2*(base_x + [6 ops] + [4 ops] + [14 ops] - base_x)*(-[1 ops] + [1 ops]) - (base_z + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + (973/2500)*[3 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_UPPER_LEG.Jvy[base_wy] = -2*(base_z + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + (973/2500)*[3 ops])*(base_qx*base_qy - base_qz*base_qw) + 2*([1 ops] + [1 ops])*(base_x + [6 ops] + [4 ops] + [14 ops] - base_x)`
+/// - `FL_UPPER_LEG.Jvy[base_wz] = -2*(base_z + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + (973/2500)*[3 ops])*(base_qy*base_qw + base_qx*base_qz) + (base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] + (7/500)*[13 ops] - base_x)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_UPPER_LEG.Jvy[u_FL_HAA] = 2*(base_x + [6 ops] + [4 ops] + [14 ops] - [12 ops])*(-[1 ops] + [1 ops]) - (1 - 2*([1 ops] + [1 ops]))*(base_z - (base_z + [4 ops] + [4 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops] + (973/2500)*[3 ops])`
+/// - `FL_UPPER_LEG.Jvy[u_FL_HFE] = (base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] + (7/500)*[13 ops] - (base_x + [6 ops] + [4 ops] + [14 ops]))*(2*[5 ops] + [1 ops]*[5 ops]) - (2*[5 ops] + 2*[5 ops])*(base_z + (7/40)*[3 ops] + (7/500)*[14 ops] - (base_z + [4 ops] + [15 ops] + [4 ops]) + (973/2500)*[3 ops])`
 /// - `FL_UPPER_LEG.Jvy[u_FL_KFE] = 0`
 /// - `FL_UPPER_LEG.Jvy[u_FR_HAA] = 0`
 /// - `FL_UPPER_LEG.Jvy[u_FR_HFE] = 0`
@@ -5962,11 +5962,11 @@ pub fn forward_kinematics(
 /// - `FL_UPPER_LEG.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `FL_UPPER_LEG.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `FL_UPPER_LEG.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `FL_UPPER_LEG.Jvz[base_wx] = -base_qx*((7/250)*[2 ops] - (973/2500)*base_qy + (7/40)*base_qx)/2 + base_qz*([1 ops] + [9 ops] - (973/2500)*base_qw)/2 + base_qw*([1 ops] + [1 ops] + [9 ops])/2 - base_qy*((7/40)*base_qy + (7/250)*[2 ops] + (973/2500)*base_qx)/2`
-/// - `FL_UPPER_LEG.Jvz[base_wy] = -base_qy*((7/250)*[2 ops] - (973/2500)*base_qy + (7/40)*base_qx)/2 + base_qw*([1 ops] + [9 ops] - (973/2500)*base_qw)/2 + base_qx*([1 ops] + [3 ops] + [1 ops])/2 - base_qz*((7/40)*base_qw + (973/2500)*base_qz + (7/500)*[8 ops])/2`
-/// - `FL_UPPER_LEG.Jvz[base_wz] = base_qy*([1 ops] + [1 ops] + [9 ops])/2 - base_qx*((7/40)*base_qz + (7/500)*[8 ops] - (973/2500)*base_qw)/2 + base_qw*([1 ops] + [3 ops] + [1 ops])/2 - base_qz*((7/250)*[2 ops] - (973/2500)*base_qy + (7/40)*base_qx)/2`
-/// - `FL_UPPER_LEG.Jvz[u_FL_HAA] = (7/500)*(-2*([1 ops] + [1 ops])*sin(FL_HAA) + cos(FL_HAA)*(1 - 2*[3 ops]))`
-/// - `FL_UPPER_LEG.Jvz[u_FL_HFE] = 0`
+/// - `FL_UPPER_LEG.Jvz[base_wx] = (base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - base_y + (7/500)*[14 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] + (7/500)*[13 ops] - base_x)*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FL_UPPER_LEG.Jvz[base_wy] = -(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] + (7/500)*[13 ops] - base_x)*(1 - 2*([1 ops] + [1 ops])) + 2*(base_y + [4 ops] + [6 ops] - base_y + [15 ops])*([1 ops] - [1 ops])`
+/// - `FL_UPPER_LEG.Jvz[base_wz] = 2*(base_y + [4 ops] + [6 ops] - base_y + [15 ops])*([1 ops] + [1 ops]) - 2*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] + (7/500)*[13 ops] - base_x)*(base_qy*base_qz - base_qx*base_qw)`
+/// - `FL_UPPER_LEG.Jvz[u_FL_HAA] = (1 - 2*([1 ops] + [1 ops]))*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops]) - 2*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] + (7/500)*[13 ops] - (base_x + [6 ops] + [4 ops]))*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FL_UPPER_LEG.Jvz[u_FL_HFE] = -(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] + (7/500)*[13 ops] - (base_x + [6 ops] + [4 ops] + [14 ops]))*([5 ops]*[1 ops] + 2*[5 ops]) + (2*[5 ops] + 2*[5 ops])*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops] + [15 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops])`
 /// - `FL_UPPER_LEG.Jvz[u_FL_KFE] = 0`
 /// - `FL_UPPER_LEG.Jvz[u_FR_HAA] = 0`
 /// - `FL_UPPER_LEG.Jvz[u_FR_HFE] = 0`
@@ -5980,11 +5980,11 @@ pub fn forward_kinematics(
 /// - `FL_UPPER_LEG.Jwx[base_vx] = 0`
 /// - `FL_UPPER_LEG.Jwx[base_vy] = 0`
 /// - `FL_UPPER_LEG.Jwx[base_vz] = 0`
-/// - `FL_UPPER_LEG.Jwx[base_wx] = ([15 ops]/2 + [15 ops]/2 - base_qx*[9 ops]/2 - base_qy*[9 ops]/2)*(-[1 ops]*[14 ops] + 2*[5 ops]) + (2*[5 ops] + [14 ops]*[1 ops])*(-base_qy*[9 ops]/2 + [15 ops]/2 - base_qx*[9 ops]/2 + [15 ops]/2) + (-base_qy^2*[1 ops] - base_qx^2*[1 ops] + [9 ops]/2 + [9 ops]/2)*([5 ops]*[1 ops] + 2*[5 ops])`
-/// - `FL_UPPER_LEG.Jwx[base_wy] = (2*[5 ops] + [14 ops]*[1 ops])*(-base_qy*[9 ops]/2 + [10 ops]/2 - base_qz*[14 ops]/2 + [15 ops]/2) + ([9 ops]/2 - base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + base_qx*base_qy*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + ([10 ops]/2 + [15 ops]/2 - base_qy*[9 ops]/2 - base_qz*[14 ops]/2)*(-[1 ops]*[14 ops] + 2*[5 ops])`
-/// - `FL_UPPER_LEG.Jwx[base_wz] = (-[1 ops]*[14 ops] + 2*[5 ops])*(-base_qz*[9 ops]/2 - base_qx*[14 ops]/2 + [15 ops]/2 + [10 ops]/2) + (2*[5 ops] + [14 ops]*[1 ops])*([10 ops]/2 - base_qz*[9 ops]/2 - base_qx*[14 ops]/2 + [15 ops]/2) + ([5 ops]*[1 ops] + 2*[5 ops])*(-base_qx*base_qz*[1 ops] - base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops] + [9 ops]/2)`
-/// - `FL_UPPER_LEG.Jwx[u_FL_HAA] = -sin(FL_HFE)*(-[1 ops]*[14 ops] + 2*[5 ops])*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops]) + (-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + cos(FL_HFE)*(2*[5 ops] + [14 ops]*[1 ops])*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops])`
-/// - `FL_UPPER_LEG.Jwx[u_FL_HFE] = (-[14 ops]*[1 ops] - 2*[1 ops]*[3 ops])*(-[1 ops]*[14 ops] + 2*[5 ops]) + (2*[5 ops] + [14 ops]*[1 ops])*(2*[5 ops] - [1 ops]*[14 ops])`
+/// - `FL_UPPER_LEG.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FL_UPPER_LEG.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `FL_UPPER_LEG.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_UPPER_LEG.Jwx[u_FL_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FL_UPPER_LEG.Jwx[u_FL_HFE] = 2*([1 ops] - [1 ops])*cos(FL_HAA) + 2*([1 ops] + [1 ops])*sin(FL_HAA)`
 /// - `FL_UPPER_LEG.Jwx[u_FL_KFE] = 0`
 /// - `FL_UPPER_LEG.Jwx[u_FR_HAA] = 0`
 /// - `FL_UPPER_LEG.Jwx[u_FR_HFE] = 0`
@@ -5998,11 +5998,11 @@ pub fn forward_kinematics(
 /// - `FL_UPPER_LEG.Jwy[base_vx] = 0`
 /// - `FL_UPPER_LEG.Jwy[base_vy] = 0`
 /// - `FL_UPPER_LEG.Jwy[base_vz] = 0`
-/// - `FL_UPPER_LEG.Jwy[base_wx] = (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2) + (2*[5 ops] + [14 ops]*[1 ops])*(-base_qx*[1 ops]*[7 ops]/2 + [10 ops]/2 - base_qy*[14 ops]/2 + [15 ops]/2) + (-base_qw*[1 ops]*[7 ops]/2 - base_qy*[14 ops]/2 + [15 ops]/2 + [10 ops]/2)*(2*[5 ops] - [1 ops]*[14 ops])`
-/// - `FL_UPPER_LEG.Jwy[base_wy] = (2*[5 ops] + [1 ops]*[5 ops])*(-base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2) + ([10 ops]/2 + [15 ops]/2 + [10 ops]/2 + [15 ops]/2)*(2*[5 ops] - [1 ops]*[14 ops]) + (2*[5 ops] + [14 ops]*[1 ops])*([15 ops]/2 + [15 ops]/2 - base_qy*[1 ops]*[7 ops]/2 - base_qz*[1 ops]*[7 ops]/2)`
-/// - `FL_UPPER_LEG.Jwy[base_wz] = ([8 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + (-base_qx*[14 ops]/2 + [15 ops]/2 + [10 ops]/2 - base_qy*[1 ops]*[7 ops]/2)*(2*[5 ops] - [1 ops]*[14 ops]) + (2*[5 ops] + [14 ops]*[1 ops])*(-base_qz*[1 ops]*[7 ops]/2 + [10 ops]/2 + [15 ops]/2 - base_qx*[14 ops]/2)`
-/// - `FL_UPPER_LEG.Jwy[u_FL_HAA] = -sin(FL_HFE)*(-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops])*(2*[5 ops] - [1 ops]*[14 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (2*[5 ops] + [14 ops]*[1 ops])*cos(FL_HFE)*(-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops])`
-/// - `FL_UPPER_LEG.Jwy[u_FL_HFE] = (2*[5 ops] + [14 ops]*[1 ops])*([1 ops]*[5 ops] - [1 ops]*[13 ops]) + (-[1 ops]*[5 ops] - [1 ops]*[13 ops])*(2*[5 ops] - [1 ops]*[14 ops])`
+/// - `FL_UPPER_LEG.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FL_UPPER_LEG.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `FL_UPPER_LEG.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
+/// - `FL_UPPER_LEG.Jwy[u_FL_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FL_UPPER_LEG.Jwy[u_FL_HFE] = (1 - 2*([1 ops] + [1 ops]))*cos(FL_HAA) + 2*([1 ops] - [1 ops])*sin(FL_HAA)`
 /// - `FL_UPPER_LEG.Jwy[u_FL_KFE] = 0`
 /// - `FL_UPPER_LEG.Jwy[u_FR_HAA] = 0`
 /// - `FL_UPPER_LEG.Jwy[u_FR_HFE] = 0`
@@ -6016,11 +6016,11 @@ pub fn forward_kinematics(
 /// - `FL_UPPER_LEG.Jwz[base_vx] = 0`
 /// - `FL_UPPER_LEG.Jwz[base_vy] = 0`
 /// - `FL_UPPER_LEG.Jwz[base_vz] = 0`
-/// - `FL_UPPER_LEG.Jwz[base_wx] = (2*[5 ops] + 2*[5 ops])*(-base_qy*[8 ops]/2 + base_qx^2*[1 ops] + base_qz^2*[1 ops] + [9 ops]/2) + ([1 ops]*[5 ops] + [1 ops]*[13 ops])*(-base_qy*[14 ops]/2 + [15 ops]/2 - base_qx*[9 ops]/2 + [10 ops]/2) + (-base_qx*[9 ops]/2 - base_qy*[14 ops]/2 + [10 ops]/2 + [15 ops]/2)*([1 ops]*[5 ops] - [1 ops]*[13 ops])`
-/// - `FL_UPPER_LEG.Jwz[base_wy] = (2*[5 ops] + 2*[5 ops])*(base_qz*base_qw*[1 ops] + [9 ops]/2 - base_qz*[8 ops]/2 + base_qx*base_qy*[1 ops]) + ([15 ops]/2 + [10 ops]/2 - base_qy*[9 ops]/2 - base_qz*[14 ops]/2)*([1 ops]*[5 ops] + [1 ops]*[13 ops]) + ([10 ops]/2 - base_qy*[9 ops]/2 - base_qz*[14 ops]/2 + [15 ops]/2)*([1 ops]*[5 ops] - [1 ops]*[13 ops])`
-/// - `FL_UPPER_LEG.Jwz[base_wz] = (base_qx*base_qz*[1 ops] - base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2)*(2*[5 ops] + 2*[5 ops]) + ([1 ops]*[5 ops] + [1 ops]*[13 ops])*([15 ops]/2 + [15 ops]/2 - base_qx*[9 ops]/2 - base_qz*[9 ops]/2) + (-base_qx*[9 ops]/2 + [15 ops]/2 + [15 ops]/2 - base_qz*[9 ops]/2)*([1 ops]*[5 ops] - [1 ops]*[13 ops])`
-/// - `FL_UPPER_LEG.Jwz[u_FL_HAA] = (2*[5 ops] + 2*[5 ops])*(-[5 ops]*[1 ops] + 2*[5 ops]) + cos(FL_HFE)*(-2*[3 ops]*[1 ops] - [5 ops]*[1 ops])*([1 ops]*[5 ops] + [1 ops]*[13 ops]) - sin(FL_HFE)*(-2*[3 ops]*[1 ops] - [5 ops]*[1 ops])*([1 ops]*[5 ops] - [1 ops]*[13 ops])`
-/// - `FL_UPPER_LEG.Jwz[u_FL_HFE] = (-[1 ops]*[14 ops] + 2*[5 ops])*([1 ops]*[5 ops] + [1 ops]*[13 ops]) + (-2*[1 ops]*[3 ops] - [14 ops]*[1 ops])*([1 ops]*[5 ops] - [1 ops]*[13 ops])`
+/// - `FL_UPPER_LEG.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_UPPER_LEG.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `FL_UPPER_LEG.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
+/// - `FL_UPPER_LEG.Jwz[u_FL_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_UPPER_LEG.Jwz[u_FL_HFE] = 2*([1 ops] + [1 ops])*cos(FL_HAA) + sin(FL_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FL_UPPER_LEG.Jwz[u_FL_KFE] = 0`
 /// - `FL_UPPER_LEG.Jwz[u_FR_HAA] = 0`
 /// - `FL_UPPER_LEG.Jwz[u_FR_HFE] = 0`
@@ -6034,12 +6034,12 @@ pub fn forward_kinematics(
 /// - `FL_LOWER_LEG.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `FL_LOWER_LEG.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `FL_LOWER_LEG.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `FL_LOWER_LEG.Jvx[base_wx] = base_qz*(-(4/25)*[14 ops] - (973/2500)*[1 ops] + [8 ops] + [8 ops] + [1 ops])/2 + base_qw*([1 ops] - (4/25)*[9 ops] + [8 ops] + [8 ops])/2 - base_qx*(-(4/25)*[1 ops]*[7 ops] + (7/500)*[7 ops] + (749/20000)*[7 ops] - (7/40)*base_qz)/2 - base_qy*(-(973/2500)*(base_qz + base_qz) + (7/500)*[7 ops] - (4/25)*([9 ops] - 2*[3 ops]) - (7/40)*base_qw + (749/20000)*[7 ops])/2`
-/// - `FL_LOWER_LEG.Jvx[base_wy] = base_qw*(-(4/25)*[14 ops] - (973/2500)*[1 ops] + [8 ops] + [8 ops] + [1 ops])/2 - base_qz*((7/40)*base_qy - (4/25)*[1 ops]*[7 ops] + (7/500)*[7 ops] + (749/20000)*[7 ops])/2 - base_qy*(-(4/25)*[1 ops]*[7 ops] + (7/500)*[7 ops] + (749/20000)*[7 ops] - (7/40)*base_qz)/2 + base_qx*(-(973/2500)*[1 ops] + [8 ops] - (4/25)*[14 ops] - (7/40)*base_qw + [8 ops])/2`
-/// - `FL_LOWER_LEG.Jvx[base_wz] = base_qw*(-(973/2500)*[1 ops] + [8 ops] - (4/25)*[14 ops] - (7/40)*base_qw + [8 ops])/2 - base_qz*(-(4/25)*[1 ops]*[7 ops] + (7/500)*[7 ops] + (749/20000)*[7 ops] - (7/40)*base_qz)/2 - base_qx*(-(4/25)*([9 ops] - 2*[3 ops]) - (973/2500)*(base_qy + base_qy) + (7/500)*[7 ops] + (749/20000)*[7 ops] + (7/40)*base_qx)/2 + base_qy*([1 ops] - (4/25)*[9 ops] + [8 ops] + [8 ops])/2`
-/// - `FL_LOWER_LEG.Jvx[u_FL_HAA] = -(4/25)*cos(FL_HFE)*(-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops]) + (749/20000)*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (7/500)*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
-/// - `FL_LOWER_LEG.Jvx[u_FL_HFE] = -(4/25)*(cos(FL_HFE)*(1 - 2*[3 ops]) - sin(FL_HFE)*(-2*[5 ops] + [6 ops]))`
-/// - `FL_LOWER_LEG.Jvx[u_FL_KFE] = 0`
+/// - `FL_LOWER_LEG.Jvx[base_wx] = 2*(base_z + [4 ops] - base_z + [15 ops] + [15 ops] + [2 more terms, 30 ops])*([1 ops] + [1 ops]) - 2*(base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + (749/20000)*[14 ops] + [2 more terms, 17 ops])*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_LOWER_LEG.Jvx[base_wy] = (base_z + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + (749/20000)*[14 ops] + [2 more terms, 30 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + (749/20000)*[14 ops] + [2 more terms, 17 ops])*(base_qy*base_qz + base_qx*base_qw)`
+/// - `FL_LOWER_LEG.Jvx[base_wz] = 2*([1 ops] - [1 ops])*(base_z + [4 ops] - base_z + [15 ops] + [15 ops] + [2 more terms, 30 ops]) - (base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + (749/20000)*[14 ops] + [2 more terms, 17 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_LOWER_LEG.Jvx[u_FL_HAA] = 2*(base_z - [10 ops] + [4 ops] + [15 ops] + [15 ops] + [2 more terms, 30 ops])*([1 ops] + [1 ops]) - 2*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [2 more terms, 32 ops])*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_LOWER_LEG.Jvx[u_FL_HFE] = -(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops] + [15 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [2 more terms, 32 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([5 ops]*[1 ops] + 2*[5 ops])*(base_z + (7/40)*[3 ops] + (7/500)*[14 ops] + (749/20000)*[14 ops] - (base_z + [4 ops] + [15 ops] + [4 ops]) + [2 more terms, 30 ops])`
+/// - `FL_LOWER_LEG.Jvx[u_FL_KFE] = (base_z - (base_z + [4 ops] + [15 ops] + [15 ops] - (4/25)*[23 ops] + [4 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops] + (749/20000)*[14 ops] + [2 more terms, 30 ops])*([5 ops]*[1 ops] + 2*[5 ops]) - (base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops] - (4/25)*[23 ops] + [15 ops] + [15 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [2 more terms, 32 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
 /// - `FL_LOWER_LEG.Jvx[u_FR_HAA] = 0`
 /// - `FL_LOWER_LEG.Jvx[u_FR_HFE] = 0`
 /// - `FL_LOWER_LEG.Jvx[u_FR_KFE] = 0`
@@ -6052,12 +6052,12 @@ pub fn forward_kinematics(
 /// - `FL_LOWER_LEG.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `FL_LOWER_LEG.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `FL_LOWER_LEG.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `FL_LOWER_LEG.Jvy[base_wx] = base_qw*([9 ops] - (4/25)*[14 ops] + [1 ops] - (7/40)*[1 ops] + [9 ops])/2 + base_qz*(-(4/25)*[9 ops] + [3 ops] + [1 ops] + [3 ops])/2 - base_qx*(-(4/25)*(-2*[4 ops] + [3 ops]) - (749/10000)*base_qx*[1 ops] + (973/2500)*base_qz - (7/250)*base_qx*[1 ops])/2 - base_qy*(-(7/40)*(base_qz + base_qz) + (749/20000)*[8 ops] - (4/25)*([3 ops] + [10 ops]) + (7/500)*[8 ops] + (973/2500)*base_qw)/2`
-/// - `FL_LOWER_LEG.Jvy[base_wy] = base_qw*(-(4/25)*[9 ops] + [3 ops] + [1 ops] + [3 ops])/2 - base_qz*((7/500)*[8 ops] - (4/25)*([3 ops] + [10 ops]) + (973/2500)*base_qy - (7/40)*(base_qx + base_qx) + (749/20000)*[8 ops])/2 + base_qx*(-(7/40)*[1 ops] + [9 ops] - (4/25)*[14 ops] + [9 ops] + [1 ops])/2 - base_qy*(-(4/25)*(-2*[4 ops] + [3 ops]) - (749/10000)*base_qx*[1 ops] + (973/2500)*base_qz - (7/250)*base_qx*[1 ops])/2`
-/// - `FL_LOWER_LEG.Jvy[base_wz] = base_qy*([9 ops] - (4/25)*[14 ops] + [1 ops] - (7/40)*[1 ops] + [9 ops])/2 + base_qw*(-(7/40)*[1 ops] + [9 ops] - (4/25)*[14 ops] + [9 ops] + [1 ops])/2 - base_qx*(-(4/25)*([3 ops] + [5 ops]) + (749/10000)*[2 ops] + (973/2500)*base_qx + (7/250)*[2 ops])/2 - base_qz*(-(4/25)*(-2*[4 ops] + [3 ops]) - (749/10000)*base_qx*[1 ops] + (973/2500)*base_qz - (7/250)*base_qx*[1 ops])/2`
-/// - `FL_LOWER_LEG.Jvy[u_FL_HAA] = (749/20000)*(-[5 ops]*[1 ops] + 2*[5 ops]) - (4/25)*cos(FL_HFE)*(-2*[3 ops]*[1 ops] - [5 ops]*[1 ops]) + (7/500)*(-[5 ops]*[1 ops] + 2*[5 ops])`
-/// - `FL_LOWER_LEG.Jvy[u_FL_HFE] = -(4/25)*(-sin(FL_HFE)*(-[7 ops] + [6 ops]) + 2*[1 ops]*[3 ops])`
-/// - `FL_LOWER_LEG.Jvy[u_FL_KFE] = 0`
+/// - `FL_LOWER_LEG.Jvy[base_wx] = 2*(base_x + [6 ops] + [4 ops] - (4/25)*[23 ops] + [14 ops] + [2 more terms, 16 ops])*(-[1 ops] + [1 ops]) - (base_z + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + (749/20000)*[14 ops] + [2 more terms, 30 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_LOWER_LEG.Jvy[base_wy] = -2*(base_z + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + (749/20000)*[14 ops] + [2 more terms, 30 ops])*(base_qx*base_qy - base_qz*base_qw) + 2*(base_x + [6 ops] + [4 ops] - (4/25)*[23 ops] + [14 ops] + [2 more terms, 16 ops])*([1 ops] + [1 ops])`
+/// - `FL_LOWER_LEG.Jvy[base_wz] = (base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([7 ops] + [15 ops]) + (7/500)*[13 ops] + [2 more terms, 16 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_z + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + (749/20000)*[14 ops] + [2 more terms, 30 ops])*(base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_LOWER_LEG.Jvy[u_FL_HAA] = 2*(-[1 ops] + [1 ops])*(base_x + [6 ops] + [4 ops] - (4/25)*[23 ops] + [14 ops] + [2 more terms, 28 ops]) - (base_z - (base_z + [4 ops] + [4 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops] + (749/20000)*[14 ops] + [2 more terms, 30 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_LOWER_LEG.Jvy[u_FL_HFE] = -(2*[5 ops] + 2*[5 ops])*(base_z + (7/40)*[3 ops] + (7/500)*[14 ops] + (749/20000)*[14 ops] - (base_z + [4 ops] + [15 ops] + [4 ops]) + [2 more terms, 30 ops]) + (base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([7 ops] + [15 ops]) + (7/500)*[13 ops] + [2 more terms, 40 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FL_LOWER_LEG.Jvy[u_FL_KFE] = -(base_z - (base_z + [4 ops] + [15 ops] + [15 ops] - (4/25)*[23 ops] + [4 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops] + (749/20000)*[14 ops] + [2 more terms, 30 ops])*(2*[5 ops] + 2*[5 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (base_x + [6 ops] + [4 ops] - (4/25)*[23 ops] + [14 ops] + [14 ops]) - (4/25)*([7 ops] + [15 ops]) + [2 more terms, 30 ops])`
 /// - `FL_LOWER_LEG.Jvy[u_FR_HAA] = 0`
 /// - `FL_LOWER_LEG.Jvy[u_FR_HFE] = 0`
 /// - `FL_LOWER_LEG.Jvy[u_FR_KFE] = 0`
@@ -6070,12 +6070,12 @@ pub fn forward_kinematics(
 /// - `FL_LOWER_LEG.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `FL_LOWER_LEG.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `FL_LOWER_LEG.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `FL_LOWER_LEG.Jvz[base_wx] = -base_qx*((7/250)*[2 ops] + (749/10000)*[2 ops] - (973/2500)*base_qy - (4/25)*(-2*[2 ops] - 2*[4 ops]) + (7/40)*base_qx)/2 + base_qz*([1 ops] - (4/25)*[14 ops] + [9 ops] + [9 ops] - (973/2500)*base_qw)/2 - base_qy*((7/40)*base_qy - (4/25)*([3 ops] - 2*[4 ops]) + (7/250)*[2 ops] + (973/2500)*base_qx + (749/10000)*[2 ops])/2 + base_qw*([9 ops] + [1 ops] + [1 ops] + [9 ops] - (4/25)*[14 ops])/2`
-/// - `FL_LOWER_LEG.Jvz[base_wy] = base_qw*([1 ops] - (4/25)*[14 ops] + [9 ops] + [9 ops] - (973/2500)*base_qw)/2 - base_qy*((7/250)*[2 ops] + (749/10000)*[2 ops] - (973/2500)*base_qy - (4/25)*(-2*[2 ops] - 2*[4 ops]) + (7/40)*base_qx)/2 + base_qx*([1 ops] - (4/25)*[9 ops] + [3 ops] + [1 ops] + [3 ops])/2 - base_qz*((749/20000)*[8 ops] + (7/40)*base_qw + (973/2500)*base_qz + (7/500)*[8 ops] - (4/25)*([10 ops] + [3 ops]))/2`
-/// - `FL_LOWER_LEG.Jvz[base_wz] = base_qy*([9 ops] + [1 ops] + [1 ops] + [9 ops] - (4/25)*[14 ops])/2 + base_qw*([1 ops] - (4/25)*[9 ops] + [3 ops] + [1 ops] + [3 ops])/2 - base_qz*((7/250)*[2 ops] + (749/10000)*[2 ops] - (973/2500)*base_qy - (4/25)*(-2*[2 ops] - 2*[4 ops]) + (7/40)*base_qx)/2 - base_qx*((7/40)*base_qz - (4/25)*(-2*[2 ops] + [10 ops]) + (7/500)*[8 ops] + (749/20000)*[8 ops] - (973/2500)*base_qw)/2`
-/// - `FL_LOWER_LEG.Jvz[u_FL_HAA] = (749/20000)*(-2*[3 ops]*[1 ops] + [1 ops]*[5 ops]) - (4/25)*cos(FL_HFE)*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops]) + (7/500)*(-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])`
-/// - `FL_LOWER_LEG.Jvz[u_FL_HFE] = -(4/25)*(2*[1 ops]*[3 ops] - sin(FL_HFE)*(-2*[5 ops] + [7 ops]))`
-/// - `FL_LOWER_LEG.Jvz[u_FL_KFE] = 0`
+/// - `FL_LOWER_LEG.Jvz[base_wx] = (base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + (749/20000)*[14 ops] + [2 more terms, 17 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([7 ops] + [15 ops]) + (7/500)*[13 ops] + [2 more terms, 16 ops])*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FL_LOWER_LEG.Jvz[base_wy] = 2*(base_y + [4 ops] + [6 ops] - (4/25)*[23 ops] + [15 ops] + [2 more terms, 17 ops])*([1 ops] - [1 ops]) - (base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([7 ops] + [15 ops]) + (7/500)*[13 ops] + [2 more terms, 16 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_LOWER_LEG.Jvz[base_wz] = -2*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([7 ops] + [15 ops]) + (7/500)*[13 ops] + [2 more terms, 16 ops])*(base_qy*base_qz - base_qx*base_qw) + 2*(base_y + [4 ops] + [6 ops] - (4/25)*[23 ops] + [15 ops] + [2 more terms, 17 ops])*([1 ops] + [1 ops])`
+/// - `FL_LOWER_LEG.Jvz[u_FL_HAA] = -2*(base_qx*base_qy + base_qz*base_qw)*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([7 ops] + [15 ops]) + (7/500)*[13 ops] + [2 more terms, 28 ops]) + (base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [2 more terms, 32 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_LOWER_LEG.Jvz[u_FL_HFE] = (2*[5 ops] + 2*[5 ops])*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops] + [15 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [2 more terms, 32 ops]) - (base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([7 ops] + [15 ops]) + (7/500)*[13 ops] + [2 more terms, 40 ops])*([5 ops]*[1 ops] + 2*[5 ops])`
+/// - `FL_LOWER_LEG.Jvz[u_FL_KFE] = -([5 ops]*[1 ops] + 2*[5 ops])*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (base_x + [6 ops] + [4 ops] - (4/25)*[23 ops] + [14 ops] + [14 ops]) - (4/25)*([7 ops] + [15 ops]) + [2 more terms, 30 ops]) + (2*[5 ops] + 2*[5 ops])*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops] - (4/25)*[23 ops] + [15 ops] + [15 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [2 more terms, 32 ops])`
 /// - `FL_LOWER_LEG.Jvz[u_FR_HAA] = 0`
 /// - `FL_LOWER_LEG.Jvz[u_FR_HFE] = 0`
 /// - `FL_LOWER_LEG.Jvz[u_FR_KFE] = 0`
@@ -6088,12 +6088,12 @@ pub fn forward_kinematics(
 /// - `FL_LOWER_LEG.Jwx[base_vx] = 0`
 /// - `FL_LOWER_LEG.Jwx[base_vy] = 0`
 /// - `FL_LOWER_LEG.Jwx[base_vz] = 0`
-/// - `FL_LOWER_LEG.Jwx[base_wx] = ([24 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([23 ops]*[1 ops] - [23 ops]*[1 ops])*([24 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2 - base_qy*[20 ops]/2) + (-base_qy^2*[1 ops] - base_qx^2*[1 ops] + [9 ops]/2 + [9 ops]/2)*([5 ops]*[1 ops] + 2*[5 ops])`
-/// - `FL_LOWER_LEG.Jwx[base_wy] = ([9 ops]/2 - base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + base_qx*base_qy*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + ([23 ops]*[1 ops] - [23 ops]*[1 ops])*([21 ops]/2 - base_qz*[23 ops]/2 + [24 ops]/2 - base_qy*[20 ops]/2) + (-base_qz*[23 ops]/2 - base_qy*[20 ops]/2 + [21 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `FL_LOWER_LEG.Jwx[base_wz] = ([21 ops]/2 - base_qz*[20 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([23 ops]*[1 ops] - [23 ops]*[1 ops])*([24 ops]/2 - base_qx*[23 ops]/2 + [21 ops]/2 - base_qz*[20 ops]/2) + ([5 ops]*[1 ops] + 2*[5 ops])*(-base_qx*base_qz*[1 ops] - base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops] + [9 ops]/2)`
-/// - `FL_LOWER_LEG.Jwx[u_FL_HAA] = (-[1 ops]*[14 ops]*[1 ops] + [1 ops]*[1 ops]*[14 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + ([23 ops]*[1 ops] - [23 ops]*[1 ops])*(-[1 ops]*[14 ops]*[1 ops] - [1 ops]*[1 ops]*[14 ops])`
-/// - `FL_LOWER_LEG.Jwx[u_FL_HFE] = ([23 ops]*[1 ops] - [23 ops]*[1 ops])*(-[1 ops]*[23 ops] + [23 ops]*[1 ops]) + ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `FL_LOWER_LEG.Jwx[u_FL_KFE] = (-[1 ops]*[23 ops] - [23 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `FL_LOWER_LEG.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FL_LOWER_LEG.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `FL_LOWER_LEG.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_LOWER_LEG.Jwx[u_FL_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FL_LOWER_LEG.Jwx[u_FL_HFE] = 2*([1 ops] - [1 ops])*cos(FL_HAA) + 2*([1 ops] + [1 ops])*sin(FL_HAA)`
+/// - `FL_LOWER_LEG.Jwx[u_FL_KFE] = 2*([1 ops] - [1 ops])*cos(FL_HAA) + 2*([1 ops] + [1 ops])*sin(FL_HAA)`
 /// - `FL_LOWER_LEG.Jwx[u_FR_HAA] = 0`
 /// - `FL_LOWER_LEG.Jwx[u_FR_HFE] = 0`
 /// - `FL_LOWER_LEG.Jwx[u_FR_KFE] = 0`
@@ -6106,12 +6106,12 @@ pub fn forward_kinematics(
 /// - `FL_LOWER_LEG.Jwy[base_vx] = 0`
 /// - `FL_LOWER_LEG.Jwy[base_vy] = 0`
 /// - `FL_LOWER_LEG.Jwy[base_vz] = 0`
-/// - `FL_LOWER_LEG.Jwy[base_wx] = (-base_qy*[23 ops]/2 + [24 ops]/2 + [17 ops]/2 - base_qx*[16 ops]/2)*(-[23 ops]*[1 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2) + ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([24 ops]/2 + [17 ops]/2 - base_qy*[23 ops]/2 - base_qx*[16 ops]/2)`
-/// - `FL_LOWER_LEG.Jwy[base_wy] = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*(-base_qy*[16 ops]/2 - base_qz*[16 ops]/2 + [24 ops]/2 + [24 ops]/2) + (2*[5 ops] + [1 ops]*[5 ops])*(-base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2) + ([24 ops]/2 - base_qy*[16 ops]/2 - base_qz*[16 ops]/2 + [24 ops]/2)*(-[23 ops]*[1 ops] + [1 ops]*[23 ops])`
-/// - `FL_LOWER_LEG.Jwy[base_wz] = ([8 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([17 ops]/2 - base_qz*[16 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2) + (-base_qz*[16 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2 + [17 ops]/2)*(-[23 ops]*[1 ops] + [1 ops]*[23 ops])`
-/// - `FL_LOWER_LEG.Jwy[u_FL_HAA] = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*(-[1 ops]*[13 ops]*[1 ops] + [1 ops]*[1 ops]*[13 ops]) + (-[1 ops]*[13 ops]*[1 ops] - [1 ops]*[1 ops]*[13 ops])*(-[23 ops]*[1 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
-/// - `FL_LOWER_LEG.Jwy[u_FL_HFE] = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([1 ops]*[23 ops] + [23 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] - [1 ops]*[23 ops])`
-/// - `FL_LOWER_LEG.Jwy[u_FL_KFE] = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([1 ops]*[23 ops] - [23 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*(-[1 ops]*[23 ops] - [1 ops]*[23 ops])`
+/// - `FL_LOWER_LEG.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FL_LOWER_LEG.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `FL_LOWER_LEG.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
+/// - `FL_LOWER_LEG.Jwy[u_FL_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FL_LOWER_LEG.Jwy[u_FL_HFE] = (1 - 2*([1 ops] + [1 ops]))*cos(FL_HAA) + 2*([1 ops] - [1 ops])*sin(FL_HAA)`
+/// - `FL_LOWER_LEG.Jwy[u_FL_KFE] = (1 - 2*([1 ops] + [1 ops]))*cos(FL_HAA) + 2*([1 ops] - [1 ops])*sin(FL_HAA)`
 /// - `FL_LOWER_LEG.Jwy[u_FR_HAA] = 0`
 /// - `FL_LOWER_LEG.Jwy[u_FR_HFE] = 0`
 /// - `FL_LOWER_LEG.Jwy[u_FR_KFE] = 0`
@@ -6124,12 +6124,12 @@ pub fn forward_kinematics(
 /// - `FL_LOWER_LEG.Jwz[base_vx] = 0`
 /// - `FL_LOWER_LEG.Jwz[base_vy] = 0`
 /// - `FL_LOWER_LEG.Jwz[base_vz] = 0`
-/// - `FL_LOWER_LEG.Jwz[base_wx] = ([21 ops]/2 - base_qy*[23 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2)*([1 ops]*[23 ops] - [23 ops]*[1 ops]) + (2*[5 ops] + 2*[5 ops])*(-base_qy*[8 ops]/2 + base_qx^2*[1 ops] + base_qz^2*[1 ops] + [9 ops]/2) + ([24 ops]/2 + [21 ops]/2 - base_qx*[20 ops]/2 - base_qy*[23 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
-/// - `FL_LOWER_LEG.Jwz[base_wy] = (-base_qz*[23 ops]/2 + [24 ops]/2 + [21 ops]/2 - base_qy*[20 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + 2*[5 ops])*(base_qz*base_qw*[1 ops] + [9 ops]/2 - base_qz*[8 ops]/2 + base_qx*base_qy*[1 ops]) + ([1 ops]*[23 ops] - [23 ops]*[1 ops])*([21 ops]/2 - base_qz*[23 ops]/2 + [24 ops]/2 - base_qy*[20 ops]/2)`
-/// - `FL_LOWER_LEG.Jwz[base_wz] = (-base_qx*[20 ops]/2 + [24 ops]/2 + [24 ops]/2 - base_qz*[20 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (base_qx*base_qz*[1 ops] - base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2)*(2*[5 ops] + 2*[5 ops]) + ([1 ops]*[23 ops] - [23 ops]*[1 ops])*(-base_qz*[20 ops]/2 - base_qx*[20 ops]/2 + [24 ops]/2 + [24 ops]/2)`
-/// - `FL_LOWER_LEG.Jwz[u_FL_HAA] = ([1 ops]*[23 ops] - [23 ops]*[1 ops])*(-[1 ops]*[14 ops]*[1 ops] - [1 ops]*[1 ops]*[14 ops]) + ([1 ops]*[1 ops]*[14 ops] - [1 ops]*[14 ops]*[1 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + 2*[5 ops])*(-[5 ops]*[1 ops] + 2*[5 ops])`
-/// - `FL_LOWER_LEG.Jwz[u_FL_HFE] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*([1 ops]*[23 ops] - [23 ops]*[1 ops])`
-/// - `FL_LOWER_LEG.Jwz[u_FL_KFE] = ([1 ops]*[23 ops] - [23 ops]*[1 ops])*(-[23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops])`
+/// - `FL_LOWER_LEG.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_LOWER_LEG.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `FL_LOWER_LEG.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
+/// - `FL_LOWER_LEG.Jwz[u_FL_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_LOWER_LEG.Jwz[u_FL_HFE] = 2*([1 ops] + [1 ops])*cos(FL_HAA) + sin(FL_HAA)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_LOWER_LEG.Jwz[u_FL_KFE] = 2*([1 ops] + [1 ops])*cos(FL_HAA) + sin(FL_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FL_LOWER_LEG.Jwz[u_FR_HAA] = 0`
 /// - `FL_LOWER_LEG.Jwz[u_FR_HFE] = 0`
 /// - `FL_LOWER_LEG.Jwz[u_FR_KFE] = 0`
@@ -6142,12 +6142,12 @@ pub fn forward_kinematics(
 /// - `FL_FOOT.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `FL_FOOT.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `FL_FOOT.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `FL_FOOT.Jvx[base_wx] = base_qz*(-(4/25)*[14 ops] - (4/25)*[23 ops] - (973/2500)*[1 ops] + [8 ops] + [8 ops] + [2 more terms, 11 ops])/2 + base_qw*([1 ops] - (4/25)*[9 ops] + [8 ops] - (4/25)*[16 ops] + [8 ops] + [8 ops])/2 - base_qy*(-(973/2500)*(base_qz + base_qz) + (7/500)*[7 ops] - (4/25)*([16 ops] + [16 ops]) + [7 ops]/125 - (4/25)*([9 ops] - 2*[3 ops]) + [2 more terms, 11 ops])/2 - base_qx*(-(4/25)*[1 ops]*[7 ops] - (4/25)*(-[11 ops] + [11 ops]) + (7/500)*[7 ops] + (749/20000)*[7 ops] + [7 ops]/125 - (7/40)*base_qz)/2`
-/// - `FL_FOOT.Jvx[base_wy] = base_qw*(-(4/25)*[14 ops] - (4/25)*[23 ops] - (973/2500)*[1 ops] + [8 ops] + [8 ops] + [2 more terms, 11 ops])/2 - base_qz*((7/40)*base_qy - (4/25)*[1 ops]*[7 ops] + (7/500)*[7 ops] - (4/25)*([11 ops] - [11 ops]) + (749/20000)*[7 ops] + [7 ops]/125)/2 - base_qy*(-(4/25)*[1 ops]*[7 ops] - (4/25)*(-[11 ops] + [11 ops]) + (7/500)*[7 ops] + (749/20000)*[7 ops] + [7 ops]/125 - (7/40)*base_qz)/2 + base_qx*(-(973/2500)*[1 ops] + [8 ops] - (4/25)*[23 ops] + [8 ops] - (4/25)*[14 ops] + [2 more terms, 11 ops])/2`
-/// - `FL_FOOT.Jvx[base_wz] = base_qy*([1 ops] - (4/25)*[9 ops] + [8 ops] - (4/25)*[16 ops] + [8 ops] + [8 ops])/2 - base_qz*(-(4/25)*[1 ops]*[7 ops] - (4/25)*(-[11 ops] + [11 ops]) + (7/500)*[7 ops] + (749/20000)*[7 ops] + [7 ops]/125 - (7/40)*base_qz)/2 + base_qw*(-(973/2500)*[1 ops] + [8 ops] - (4/25)*[23 ops] + [8 ops] - (4/25)*[14 ops] + [2 more terms, 11 ops])/2 - base_qx*(-(4/25)*([9 ops] - 2*[3 ops]) - (4/25)*([16 ops] + [16 ops]) - (973/2500)*(base_qy + base_qy) + (7/500)*[7 ops] + [7 ops]/125 + [2 more terms, 11 ops])/2`
-/// - `FL_FOOT.Jvx[u_FL_HAA] = -(4/25)*cos(FL_HFE)*(-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops]) + (-2*[3 ops]*[1 ops] + 2*[5 ops])/125 + (749/20000)*(-2*[3 ops]*[1 ops] + 2*[5 ops]) - (4/25)*(-sin(FL_HFE)*(-2*[5 ops] - 2*[5 ops])*sin(FL_KFE) + cos(FL_HFE)*cos(FL_KFE)*(-2*[5 ops] - 2*[5 ops])) + (7/500)*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
-/// - `FL_FOOT.Jvx[u_FL_HFE] = -(4/25)*(cos(FL_HFE)*(1 - 2*[3 ops]) - sin(FL_HFE)*(-2*[5 ops] + [6 ops])) - (4/25)*(cos(FL_KFE)*([7 ops] - [15 ops]) + (-[7 ops] - [15 ops])*sin(FL_KFE))`
-/// - `FL_FOOT.Jvx[u_FL_KFE] = -(4/25)*(cos(FL_KFE)*([7 ops] - [15 ops]) - ([7 ops] + [15 ops])*sin(FL_KFE))`
+/// - `FL_FOOT.Jvx[base_wx] = 2*([1 ops] + [1 ops])*(base_z - (4/25)*[32 ops] + [4 ops] + [15 ops] - base_z + [4 more terms, 62 ops]) - 2*(base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + (749/20000)*[14 ops] + [4 more terms, 67 ops])*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_FOOT.Jvx[base_wy] = (1 - 2*([1 ops] + [1 ops]))*(base_z - (4/25)*([25 ops] + [25 ops]) + (7/40)*[3 ops] + [14 ops]/125 - base_z + [4 more terms, 62 ops]) - 2*(base_qy*base_qz + base_qx*base_qw)*(base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + (749/20000)*[14 ops] + [4 more terms, 67 ops])`
+/// - `FL_FOOT.Jvx[base_wz] = 2*([1 ops] - [1 ops])*(base_z - (4/25)*[32 ops] + [4 ops] + [15 ops] - base_z + [4 more terms, 62 ops]) - (base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + (749/20000)*[14 ops] + [4 more terms, 67 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_FOOT.Jvx[u_FL_HAA] = -2*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [4 more terms, 82 ops])*(-base_qy*base_qw + base_qx*base_qz) + 2*(base_z - (4/25)*[32 ops] - [10 ops] + [4 ops] + [15 ops] + [4 more terms, 62 ops])*([1 ops] + [1 ops])`
+/// - `FL_FOOT.Jvx[u_FL_HFE] = -(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops] + [15 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [4 more terms, 82 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([5 ops]*[1 ops] + 2*[5 ops])*(base_z - (4/25)*([25 ops] + [25 ops]) + (7/40)*[3 ops] + [14 ops]/125 + (7/500)*[14 ops] + [4 more terms, 70 ops])`
+/// - `FL_FOOT.Jvx[u_FL_KFE] = -(2*[5 ops] + [1 ops]*[5 ops])*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops] - (4/25)*[23 ops] + [15 ops] + [15 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [4 more terms, 82 ops]) + ([5 ops]*[1 ops] + 2*[5 ops])*(base_z - (4/25)*([25 ops] + [25 ops]) - (base_z + [4 ops] + [15 ops] + [15 ops] - (4/25)*[23 ops] + [4 ops]) + (7/40)*[3 ops] + [14 ops]/125 + [4 more terms, 62 ops])`
 /// - `FL_FOOT.Jvx[u_FR_HAA] = 0`
 /// - `FL_FOOT.Jvx[u_FR_HFE] = 0`
 /// - `FL_FOOT.Jvx[u_FR_KFE] = 0`
@@ -6160,12 +6160,12 @@ pub fn forward_kinematics(
 /// - `FL_FOOT.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `FL_FOOT.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `FL_FOOT.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `FL_FOOT.Jvy[base_wx] = -base_qy*(-(7/40)*(base_qz + base_qz) + [8 ops]/125 + (749/20000)*[8 ops] - (4/25)*([3 ops] + [10 ops]) - (4/25)*([16 ops] + [16 ops]) + [2 more terms, 12 ops])/2 + base_qz*([3 ops] - (4/25)*[9 ops] + [3 ops] + [1 ops] + [3 ops] - (4/25)*[20 ops])/2 - base_qx*(-(4/25)*(-2*[4 ops] + [3 ops]) - (749/10000)*base_qx*[1 ops] - (2/125)*base_qx*[1 ops] + (973/2500)*base_qz - (7/250)*base_qx*[1 ops] - (4/25)*([11 ops] + [11 ops]))/2 + base_qw*([9 ops] - (4/25)*[14 ops] - (4/25)*[23 ops] + [1 ops] - (7/40)*[1 ops] + [2 more terms, 20 ops])/2`
-/// - `FL_FOOT.Jvy[base_wy] = -base_qy*(-(4/25)*(-2*[4 ops] + [3 ops]) - (749/10000)*base_qx*[1 ops] - (2/125)*base_qx*[1 ops] + (973/2500)*base_qz - (7/250)*base_qx*[1 ops] - (4/25)*([11 ops] + [11 ops]))/2 + base_qx*(-(7/40)*[1 ops] + [9 ops] + [9 ops] - (4/25)*[14 ops] - (4/25)*[23 ops] + [2 more terms, 12 ops])/2 + base_qw*([3 ops] - (4/25)*[9 ops] + [3 ops] + [1 ops] + [3 ops] - (4/25)*[20 ops])/2 - base_qz*((7/500)*[8 ops] - (4/25)*([3 ops] + [10 ops]) - (4/25)*([16 ops] + [16 ops]) + (973/2500)*base_qy - (7/40)*(base_qx + base_qx) + [2 more terms, 20 ops])/2`
-/// - `FL_FOOT.Jvy[base_wz] = -base_qx*((2/125)*[2 ops] - (4/25)*([3 ops] + [5 ops]) + (749/10000)*[2 ops] + (973/2500)*base_qx + (7/250)*[2 ops] - (4/25)*([11 ops] + [11 ops]))/2 - base_qz*(-(4/25)*(-2*[4 ops] + [3 ops]) - (749/10000)*base_qx*[1 ops] - (2/125)*base_qx*[1 ops] + (973/2500)*base_qz - (7/250)*base_qx*[1 ops] - (4/25)*([11 ops] + [11 ops]))/2 + base_qw*(-(7/40)*[1 ops] + [9 ops] + [9 ops] - (4/25)*[14 ops] - (4/25)*[23 ops] + [2 more terms, 12 ops])/2 + base_qy*([9 ops] - (4/25)*[14 ops] - (4/25)*[23 ops] + [1 ops] - (7/40)*[1 ops] + [2 more terms, 20 ops])/2`
-/// - `FL_FOOT.Jvy[u_FL_HAA] = (749/20000)*(-[5 ops]*[1 ops] + 2*[5 ops]) - (4/25)*cos(FL_HFE)*(-2*[3 ops]*[1 ops] - [5 ops]*[1 ops]) + (-[5 ops]*[1 ops] + 2*[5 ops])/125 + (7/500)*(-[5 ops]*[1 ops] + 2*[5 ops]) - (4/25)*(cos(FL_HFE)*cos(FL_KFE)*(-2*[5 ops] - [7 ops]) - sin(FL_HFE)*(-2*[5 ops] - [7 ops])*sin(FL_KFE))`
-/// - `FL_FOOT.Jvy[u_FL_HFE] = -(4/25)*((-2*[5 ops] - [16 ops])*sin(FL_KFE) + (-[16 ops] + [6 ops])*cos(FL_KFE)) - (4/25)*(-sin(FL_HFE)*(-[7 ops] + [6 ops]) + 2*[1 ops]*[3 ops])`
-/// - `FL_FOOT.Jvy[u_FL_KFE] = -(4/25)*((-[16 ops] + [6 ops])*cos(FL_KFE) - ([6 ops] + [16 ops])*sin(FL_KFE))`
+/// - `FL_FOOT.Jvy[base_wx] = 2*(base_x + [6 ops] + [4 ops] - (4/25)*[31 ops] - (4/25)*[23 ops] + [4 more terms, 46 ops])*(-[1 ops] + [1 ops]) - (1 - 2*([1 ops] + [1 ops]))*(base_z - (4/25)*([25 ops] + [25 ops]) + (7/40)*[3 ops] + [14 ops]/125 - base_z + [4 more terms, 62 ops])`
+/// - `FL_FOOT.Jvy[base_wy] = 2*([1 ops] + [1 ops])*(base_x + [6 ops] + [4 ops] - (4/25)*[31 ops] - (4/25)*[23 ops] + [4 more terms, 46 ops]) - 2*(base_qx*base_qy - base_qz*base_qw)*(base_z - (4/25)*([25 ops] + [25 ops]) + (7/40)*[3 ops] + [14 ops]/125 - base_z + [4 more terms, 62 ops])`
+/// - `FL_FOOT.Jvy[base_wz] = -2*(base_qy*base_qw + base_qx*base_qz)*(base_z - (4/25)*([25 ops] + [25 ops]) + (7/40)*[3 ops] + [14 ops]/125 - base_z + [4 more terms, 62 ops]) + (base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) - (4/25)*([7 ops] + [15 ops]) + [4 more terms, 46 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_FOOT.Jvy[u_FL_HAA] = -(base_z - (4/25)*([25 ops] + [25 ops]) - (base_z + [4 ops] + [4 ops]) + (7/40)*[3 ops] + [14 ops]/125 + [4 more terms, 62 ops])*(1 - 2*([1 ops] + [1 ops])) + 2*(base_x + [6 ops] + [4 ops] - (4/25)*[31 ops] - (4/25)*[23 ops] + [4 more terms, 58 ops])*(-[1 ops] + [1 ops])`
+/// - `FL_FOOT.Jvy[u_FL_HFE] = -(2*[5 ops] + 2*[5 ops])*(base_z - (4/25)*([25 ops] + [25 ops]) + (7/40)*[3 ops] + [14 ops]/125 + (7/500)*[14 ops] + [4 more terms, 70 ops]) + (base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) - (4/25)*([7 ops] + [15 ops]) + [4 more terms, 70 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FL_FOOT.Jvy[u_FL_KFE] = (2*[5 ops] + [1 ops]*[5 ops])*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) - (base_x + [6 ops] + [4 ops] - (4/25)*[23 ops] + [14 ops] + [14 ops]) + [4 more terms, 70 ops]) - (2*[5 ops] + 2*[5 ops])*(base_z - (4/25)*([25 ops] + [25 ops]) - (base_z + [4 ops] + [15 ops] + [15 ops] - (4/25)*[23 ops] + [4 ops]) + (7/40)*[3 ops] + [14 ops]/125 + [4 more terms, 62 ops])`
 /// - `FL_FOOT.Jvy[u_FR_HAA] = 0`
 /// - `FL_FOOT.Jvy[u_FR_HFE] = 0`
 /// - `FL_FOOT.Jvy[u_FR_KFE] = 0`
@@ -6178,12 +6178,12 @@ pub fn forward_kinematics(
 /// - `FL_FOOT.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `FL_FOOT.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `FL_FOOT.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `FL_FOOT.Jvz[base_wx] = base_qw*([9 ops] - (4/25)*[23 ops] + [1 ops] + [9 ops] + [1 ops] + [2 more terms, 26 ops])/2 - base_qy*(-(4/25)*([11 ops] + [11 ops]) + (7/40)*base_qy - (4/25)*([3 ops] - 2*[4 ops]) + (7/250)*[2 ops] + (973/2500)*base_qx + [2 more terms, 8 ops])/2 + base_qz*([1 ops] + [9 ops] - (4/25)*[23 ops] - (4/25)*[14 ops] + [9 ops] + [2 more terms, 12 ops])/2 - base_qx*((2/125)*[2 ops] + (7/250)*[2 ops] + (749/10000)*[2 ops] - (973/2500)*base_qy - (4/25)*([11 ops] + [11 ops]) + [2 more terms, 13 ops])/2`
-/// - `FL_FOOT.Jvz[base_wy] = base_qw*([1 ops] + [9 ops] - (4/25)*[23 ops] - (4/25)*[14 ops] + [9 ops] + [2 more terms, 12 ops])/2 - base_qy*((2/125)*[2 ops] + (7/250)*[2 ops] + (749/10000)*[2 ops] - (973/2500)*base_qy - (4/25)*([11 ops] + [11 ops]) + [2 more terms, 13 ops])/2 + base_qx*(-(4/25)*[20 ops] + [1 ops] - (4/25)*[9 ops] + [3 ops] + [1 ops] + [2 more terms, 8 ops])/2 - base_qz*((749/20000)*[8 ops] - (4/25)*([16 ops] + [16 ops]) + (7/40)*base_qw + [8 ops]/125 + (973/2500)*base_qz + [2 more terms, 26 ops])/2`
-/// - `FL_FOOT.Jvz[base_wz] = -base_qx*((7/40)*base_qz + [8 ops]/125 - (4/25)*([16 ops] + [16 ops]) - (4/25)*(-2*[2 ops] + [10 ops]) + (7/500)*[8 ops] + [2 more terms, 12 ops])/2 + base_qy*([9 ops] - (4/25)*[23 ops] + [1 ops] + [9 ops] + [1 ops] + [2 more terms, 26 ops])/2 - base_qz*((2/125)*[2 ops] + (7/250)*[2 ops] + (749/10000)*[2 ops] - (973/2500)*base_qy - (4/25)*([11 ops] + [11 ops]) + [2 more terms, 13 ops])/2 + base_qw*(-(4/25)*[20 ops] + [1 ops] - (4/25)*[9 ops] + [3 ops] + [1 ops] + [2 more terms, 8 ops])/2`
-/// - `FL_FOOT.Jvz[u_FL_HAA] = (749/20000)*(-2*[3 ops]*[1 ops] + [1 ops]*[5 ops]) - (4/25)*(-sin(FL_HFE)*(-2*[5 ops] - [7 ops])*sin(FL_KFE) + cos(FL_HFE)*cos(FL_KFE)*(-2*[5 ops] - [7 ops])) - (4/25)*cos(FL_HFE)*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops]) + (7/500)*(-2*[3 ops]*[1 ops] + [1 ops]*[5 ops]) + (-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])/125`
-/// - `FL_FOOT.Jvz[u_FL_HFE] = -(4/25)*(cos(FL_KFE)*([6 ops] - [16 ops]) + (-[16 ops] - 2*[5 ops])*sin(FL_KFE)) - (4/25)*(2*[1 ops]*[3 ops] - sin(FL_HFE)*(-2*[5 ops] + [7 ops]))`
-/// - `FL_FOOT.Jvz[u_FL_KFE] = -(4/25)*(-([6 ops] + [16 ops])*sin(FL_KFE) + cos(FL_KFE)*([6 ops] - [16 ops]))`
+/// - `FL_FOOT.Jvz[base_wx] = -2*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) - (4/25)*([7 ops] + [15 ops]) + [4 more terms, 46 ops])*(base_qx*base_qy + base_qz*base_qw) + (base_y + (973/2500)*[3 ops] + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + (749/20000)*[14 ops] + [4 more terms, 67 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_FOOT.Jvz[base_wy] = 2*(base_y + [4 ops] + [6 ops] - (4/25)*[23 ops] + [15 ops] + [4 more terms, 67 ops])*([1 ops] - [1 ops]) - (base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) - (4/25)*([7 ops] + [15 ops]) + [4 more terms, 46 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_FOOT.Jvz[base_wz] = 2*(base_y + [4 ops] + [6 ops] - (4/25)*[23 ops] + [15 ops] + [4 more terms, 67 ops])*([1 ops] + [1 ops]) - 2*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) - (4/25)*([7 ops] + [15 ops]) + [4 more terms, 46 ops])*(base_qy*base_qz - base_qx*base_qw)`
+/// - `FL_FOOT.Jvz[u_FL_HAA] = -2*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) - (4/25)*([7 ops] + [15 ops]) + [4 more terms, 58 ops])*(base_qx*base_qy + base_qz*base_qw) + (base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [4 more terms, 82 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_FOOT.Jvz[u_FL_HFE] = (2*[5 ops] + 2*[5 ops])*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops] + [15 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [4 more terms, 82 ops]) - (base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) - (4/25)*([7 ops] + [15 ops]) + [4 more terms, 70 ops])*([5 ops]*[1 ops] + 2*[5 ops])`
+/// - `FL_FOOT.Jvz[u_FL_KFE] = -([5 ops]*[1 ops] + 2*[5 ops])*(base_x + (973/5000)*[5 ops] + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) - (base_x + [6 ops] + [4 ops] - (4/25)*[23 ops] + [14 ops] + [14 ops]) + [4 more terms, 70 ops]) + (2*[5 ops] + 2*[5 ops])*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] + [6 ops] - (4/25)*[23 ops] + [15 ops] + [15 ops]) + (7/80)*[5 ops] - (4/25)*([6 ops] + [16 ops]) + [4 more terms, 82 ops])`
 /// - `FL_FOOT.Jvz[u_FR_HAA] = 0`
 /// - `FL_FOOT.Jvz[u_FR_HFE] = 0`
 /// - `FL_FOOT.Jvz[u_FR_KFE] = 0`
@@ -6196,12 +6196,12 @@ pub fn forward_kinematics(
 /// - `FL_FOOT.Jwx[base_vx] = 0`
 /// - `FL_FOOT.Jwx[base_vy] = 0`
 /// - `FL_FOOT.Jwx[base_vz] = 0`
-/// - `FL_FOOT.Jwx[base_wx] = ([24 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([23 ops]*[1 ops] - [23 ops]*[1 ops])*([24 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2 - base_qy*[20 ops]/2) + (-base_qy^2*[1 ops] - base_qx^2*[1 ops] + [9 ops]/2 + [9 ops]/2)*([5 ops]*[1 ops] + 2*[5 ops])`
-/// - `FL_FOOT.Jwx[base_wy] = ([9 ops]/2 - base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + base_qx*base_qy*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + ([23 ops]*[1 ops] - [23 ops]*[1 ops])*([21 ops]/2 - base_qz*[23 ops]/2 + [24 ops]/2 - base_qy*[20 ops]/2) + (-base_qz*[23 ops]/2 - base_qy*[20 ops]/2 + [21 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `FL_FOOT.Jwx[base_wz] = ([21 ops]/2 - base_qz*[20 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([23 ops]*[1 ops] - [23 ops]*[1 ops])*([24 ops]/2 - base_qx*[23 ops]/2 + [21 ops]/2 - base_qz*[20 ops]/2) + ([5 ops]*[1 ops] + 2*[5 ops])*(-base_qx*base_qz*[1 ops] - base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops] + [9 ops]/2)`
-/// - `FL_FOOT.Jwx[u_FL_HAA] = (-[1 ops]*[14 ops]*[1 ops] + [1 ops]*[1 ops]*[14 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + ([23 ops]*[1 ops] - [23 ops]*[1 ops])*(-[1 ops]*[14 ops]*[1 ops] - [1 ops]*[1 ops]*[14 ops])`
-/// - `FL_FOOT.Jwx[u_FL_HFE] = ([23 ops]*[1 ops] - [23 ops]*[1 ops])*(-[1 ops]*[23 ops] + [23 ops]*[1 ops]) + ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `FL_FOOT.Jwx[u_FL_KFE] = (-[1 ops]*[23 ops] - [23 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `FL_FOOT.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FL_FOOT.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `FL_FOOT.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_FOOT.Jwx[u_FL_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FL_FOOT.Jwx[u_FL_HFE] = 2*([1 ops] - [1 ops])*cos(FL_HAA) + 2*([1 ops] + [1 ops])*sin(FL_HAA)`
+/// - `FL_FOOT.Jwx[u_FL_KFE] = 2*([1 ops] - [1 ops])*cos(FL_HAA) + 2*([1 ops] + [1 ops])*sin(FL_HAA)`
 /// - `FL_FOOT.Jwx[u_FR_HAA] = 0`
 /// - `FL_FOOT.Jwx[u_FR_HFE] = 0`
 /// - `FL_FOOT.Jwx[u_FR_KFE] = 0`
@@ -6214,12 +6214,12 @@ pub fn forward_kinematics(
 /// - `FL_FOOT.Jwy[base_vx] = 0`
 /// - `FL_FOOT.Jwy[base_vy] = 0`
 /// - `FL_FOOT.Jwy[base_vz] = 0`
-/// - `FL_FOOT.Jwy[base_wx] = (-base_qy*[23 ops]/2 + [24 ops]/2 + [17 ops]/2 - base_qx*[16 ops]/2)*(-[23 ops]*[1 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2) + ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([24 ops]/2 + [17 ops]/2 - base_qy*[23 ops]/2 - base_qx*[16 ops]/2)`
-/// - `FL_FOOT.Jwy[base_wy] = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*(-base_qy*[16 ops]/2 - base_qz*[16 ops]/2 + [24 ops]/2 + [24 ops]/2) + (2*[5 ops] + [1 ops]*[5 ops])*(-base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2) + ([24 ops]/2 - base_qy*[16 ops]/2 - base_qz*[16 ops]/2 + [24 ops]/2)*(-[23 ops]*[1 ops] + [1 ops]*[23 ops])`
-/// - `FL_FOOT.Jwy[base_wz] = ([8 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([17 ops]/2 - base_qz*[16 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2) + (-base_qz*[16 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2 + [17 ops]/2)*(-[23 ops]*[1 ops] + [1 ops]*[23 ops])`
-/// - `FL_FOOT.Jwy[u_FL_HAA] = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*(-[1 ops]*[13 ops]*[1 ops] + [1 ops]*[1 ops]*[13 ops]) + (-[1 ops]*[13 ops]*[1 ops] - [1 ops]*[1 ops]*[13 ops])*(-[23 ops]*[1 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
-/// - `FL_FOOT.Jwy[u_FL_HFE] = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([1 ops]*[23 ops] + [23 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] - [1 ops]*[23 ops])`
-/// - `FL_FOOT.Jwy[u_FL_KFE] = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([1 ops]*[23 ops] - [23 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*(-[1 ops]*[23 ops] - [1 ops]*[23 ops])`
+/// - `FL_FOOT.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FL_FOOT.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `FL_FOOT.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
+/// - `FL_FOOT.Jwy[u_FL_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FL_FOOT.Jwy[u_FL_HFE] = (1 - 2*([1 ops] + [1 ops]))*cos(FL_HAA) + 2*([1 ops] - [1 ops])*sin(FL_HAA)`
+/// - `FL_FOOT.Jwy[u_FL_KFE] = (1 - 2*([1 ops] + [1 ops]))*cos(FL_HAA) + 2*([1 ops] - [1 ops])*sin(FL_HAA)`
 /// - `FL_FOOT.Jwy[u_FR_HAA] = 0`
 /// - `FL_FOOT.Jwy[u_FR_HFE] = 0`
 /// - `FL_FOOT.Jwy[u_FR_KFE] = 0`
@@ -6232,12 +6232,12 @@ pub fn forward_kinematics(
 /// - `FL_FOOT.Jwz[base_vx] = 0`
 /// - `FL_FOOT.Jwz[base_vy] = 0`
 /// - `FL_FOOT.Jwz[base_vz] = 0`
-/// - `FL_FOOT.Jwz[base_wx] = ([21 ops]/2 - base_qy*[23 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2)*([1 ops]*[23 ops] - [23 ops]*[1 ops]) + (2*[5 ops] + 2*[5 ops])*(-base_qy*[8 ops]/2 + base_qx^2*[1 ops] + base_qz^2*[1 ops] + [9 ops]/2) + ([24 ops]/2 + [21 ops]/2 - base_qx*[20 ops]/2 - base_qy*[23 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
-/// - `FL_FOOT.Jwz[base_wy] = (-base_qz*[23 ops]/2 + [24 ops]/2 + [21 ops]/2 - base_qy*[20 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + 2*[5 ops])*(base_qz*base_qw*[1 ops] + [9 ops]/2 - base_qz*[8 ops]/2 + base_qx*base_qy*[1 ops]) + ([1 ops]*[23 ops] - [23 ops]*[1 ops])*([21 ops]/2 - base_qz*[23 ops]/2 + [24 ops]/2 - base_qy*[20 ops]/2)`
-/// - `FL_FOOT.Jwz[base_wz] = (-base_qx*[20 ops]/2 + [24 ops]/2 + [24 ops]/2 - base_qz*[20 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (base_qx*base_qz*[1 ops] - base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2)*(2*[5 ops] + 2*[5 ops]) + ([1 ops]*[23 ops] - [23 ops]*[1 ops])*(-base_qz*[20 ops]/2 - base_qx*[20 ops]/2 + [24 ops]/2 + [24 ops]/2)`
-/// - `FL_FOOT.Jwz[u_FL_HAA] = ([1 ops]*[23 ops] - [23 ops]*[1 ops])*(-[1 ops]*[14 ops]*[1 ops] - [1 ops]*[1 ops]*[14 ops]) + ([1 ops]*[1 ops]*[14 ops] - [1 ops]*[14 ops]*[1 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + 2*[5 ops])*(-[5 ops]*[1 ops] + 2*[5 ops])`
-/// - `FL_FOOT.Jwz[u_FL_HFE] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*([1 ops]*[23 ops] - [23 ops]*[1 ops])`
-/// - `FL_FOOT.Jwz[u_FL_KFE] = ([1 ops]*[23 ops] - [23 ops]*[1 ops])*(-[23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops])`
+/// - `FL_FOOT.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_FOOT.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `FL_FOOT.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
+/// - `FL_FOOT.Jwz[u_FL_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FL_FOOT.Jwz[u_FL_HFE] = 2*([1 ops] + [1 ops])*cos(FL_HAA) + sin(FL_HAA)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FL_FOOT.Jwz[u_FL_KFE] = 2*([1 ops] + [1 ops])*cos(FL_HAA) + sin(FL_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FL_FOOT.Jwz[u_FR_HAA] = 0`
 /// - `FL_FOOT.Jwz[u_FR_HFE] = 0`
 /// - `FL_FOOT.Jwz[u_FR_KFE] = 0`
@@ -6250,13 +6250,13 @@ pub fn forward_kinematics(
 /// - `FR_SHOULDER.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `FR_SHOULDER.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `FR_SHOULDER.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `FR_SHOULDER.Jvx[base_wx] = base_qz*(-(973/2500)*[1 ops] - (7/40)*base_qx)/2 - (7/80)*base_qy*base_qw - base_qy*(-(973/2500)*(base_qz + base_qz) + (7/40)*base_qw)/2 - (7/80)*base_qx*base_qz`
-/// - `FR_SHOULDER.Jvx[base_wy] = base_qx*(-(973/2500)*[1 ops] + [1 ops])/2 - (7/80)*base_qy*base_qz + (7/80)*base_qy*base_qz + base_qw*(-(973/2500)*[1 ops] - (7/40)*base_qx)/2`
-/// - `FR_SHOULDER.Jvx[base_wz] = -(7/80)*base_qz^2 - base_qx*(-(973/2500)*(base_qy + base_qy) - (7/40)*base_qx)/2 - (7/80)*base_qy^2 + base_qw*(-(973/2500)*[1 ops] + [1 ops])/2`
+/// - `FR_SHOULDER.Jvx[base_wx] = -2*(base_y + (973/2500)*[3 ops] - base_y - (7/80)*(1 - 2*[3 ops]))*(-base_qy*base_qw + base_qx*base_qz) + 2*([1 ops] + [1 ops])*(base_z - (7/40)*[3 ops] - base_z + [4 ops])`
+/// - `FR_SHOULDER.Jvx[base_wy] = (1 - 2*([1 ops] + [1 ops]))*(base_z - (7/40)*([1 ops] + [1 ops]) - base_z + (973/2500)*[3 ops]) - 2*(base_qy*base_qz + base_qx*base_qw)*(base_y + (973/2500)*[3 ops] - base_y - (7/80)*(1 - 2*[3 ops]))`
+/// - `FR_SHOULDER.Jvx[base_wz] = -(base_y + (973/2500)*[3 ops] - base_y - (7/80)*(1 - 2*[3 ops]))*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] - [1 ops])*(base_z - (7/40)*[3 ops] - base_z + [4 ops])`
 /// - `FR_SHOULDER.Jvx[u_FL_HAA] = 0`
 /// - `FR_SHOULDER.Jvx[u_FL_HFE] = 0`
 /// - `FR_SHOULDER.Jvx[u_FL_KFE] = 0`
-/// - `FR_SHOULDER.Jvx[u_FR_HAA] = 0`
+/// - `FR_SHOULDER.Jvx[u_FR_HAA] = 2*([1 ops] + [1 ops])*(base_z - (7/40)*[3 ops] - [10 ops] + [4 ops]) - 2*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] - (7/80)*[5 ops]) - (7/80)*(1 - 2*[3 ops]))*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `FR_SHOULDER.Jvx[u_FR_HFE] = 0`
 /// - `FR_SHOULDER.Jvx[u_FR_KFE] = 0`
 /// - `FR_SHOULDER.Jvx[u_HL_HAA] = 0`
@@ -6268,13 +6268,13 @@ pub fn forward_kinematics(
 /// - `FR_SHOULDER.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `FR_SHOULDER.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `FR_SHOULDER.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `FR_SHOULDER.Jvy[base_wx] = base_qw*([1 ops] + [2 ops])/2 + (973/5000)*base_qx*base_qz - base_qy*((7/40)*[1 ops] + (973/2500)*base_qw)/2 - (973/5000)*base_qx*base_qz`
-/// - `FR_SHOULDER.Jvy[base_wy] = -(973/5000)*base_qy*base_qz + (973/5000)*base_qx*base_qw - base_qz*((973/2500)*base_qy + (7/40)*[1 ops])/2 + base_qx*([2 ops] + [1 ops])/2`
-/// - `FR_SHOULDER.Jvy[base_wz] = base_qw*([2 ops] + [1 ops])/2 + base_qy*([1 ops] + [2 ops])/2 - (973/5000)*base_qx^2 - (973/5000)*base_qz^2`
+/// - `FR_SHOULDER.Jvy[base_wx] = 2*(base_x + [6 ops] - base_x - (7/40)*[3 ops])*(-[1 ops] + [1 ops]) - (1 - 2*([1 ops] + [1 ops]))*(base_z - (7/40)*([1 ops] + [1 ops]) - base_z + (973/2500)*[3 ops])`
+/// - `FR_SHOULDER.Jvy[base_wy] = -2*(base_qx*base_qy - base_qz*base_qw)*(base_z - (7/40)*([1 ops] + [1 ops]) - base_z + (973/2500)*[3 ops]) + 2*(base_x + [6 ops] - base_x - (7/40)*[3 ops])*([1 ops] + [1 ops])`
+/// - `FR_SHOULDER.Jvy[base_wz] = (base_x + (973/5000)*[5 ops] - base_x - (7/40)*([1 ops] - [1 ops]))*(1 - 2*([1 ops] + [1 ops])) - 2*(base_qy*base_qw + base_qx*base_qz)*(base_z - (7/40)*([1 ops] + [1 ops]) - base_z + (973/2500)*[3 ops])`
 /// - `FR_SHOULDER.Jvy[u_FL_HAA] = 0`
 /// - `FR_SHOULDER.Jvy[u_FL_HFE] = 0`
 /// - `FR_SHOULDER.Jvy[u_FL_KFE] = 0`
-/// - `FR_SHOULDER.Jvy[u_FR_HAA] = 0`
+/// - `FR_SHOULDER.Jvy[u_FR_HAA] = -(1 - 2*([1 ops] + [1 ops]))*(base_z - (7/40)*([1 ops] + [1 ops]) - (base_z - (7/40)*[3 ops] + [4 ops]) + (973/2500)*[3 ops]) + 2*(base_x + [6 ops] - (7/40)*[3 ops] - [12 ops])*(-[1 ops] + [1 ops])`
 /// - `FR_SHOULDER.Jvy[u_FR_HFE] = 0`
 /// - `FR_SHOULDER.Jvy[u_FR_KFE] = 0`
 /// - `FR_SHOULDER.Jvy[u_HL_HAA] = 0`
@@ -6286,13 +6286,13 @@ pub fn forward_kinematics(
 /// - `FR_SHOULDER.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `FR_SHOULDER.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `FR_SHOULDER.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `FR_SHOULDER.Jvz[base_wx] = -base_qy*(-(7/40)*base_qy + (973/2500)*base_qx)/2 + base_qw*(-(7/40)*base_qw + [1 ops])/2 + base_qz*(-(7/40)*base_qz - (973/2500)*base_qw)/2 - base_qx*(-(973/2500)*base_qy - (7/40)*base_qx)/2`
-/// - `FR_SHOULDER.Jvz[base_wy] = base_qx*(-(7/40)*base_qy + [1 ops])/2 + base_qw*(-(7/40)*base_qz - (973/2500)*base_qw)/2 - base_qz*(-(7/40)*base_qw + (973/2500)*base_qz)/2 - base_qy*(-(973/2500)*base_qy - (7/40)*base_qx)/2`
-/// - `FR_SHOULDER.Jvz[base_wz] = base_qy*(-(7/40)*base_qw + [1 ops])/2 + base_qw*(-(7/40)*base_qy + [1 ops])/2 - base_qx*(-(7/40)*base_qz - (973/2500)*base_qw)/2 - base_qz*(-(973/2500)*base_qy - (7/40)*base_qx)/2`
+/// - `FR_SHOULDER.Jvz[base_wx] = -2*(base_x + (973/5000)*[5 ops] - base_x - (7/40)*([1 ops] - [1 ops]))*(base_qx*base_qy + base_qz*base_qw) + (base_y + (973/2500)*[3 ops] - base_y - (7/80)*(1 - 2*[3 ops]))*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_SHOULDER.Jvz[base_wy] = -(base_x + (973/5000)*[5 ops] - base_x - (7/40)*([1 ops] - [1 ops]))*(1 - 2*([1 ops] + [1 ops])) + 2*(base_y + [4 ops] - base_y - (7/80)*[5 ops])*([1 ops] - [1 ops])`
+/// - `FR_SHOULDER.Jvz[base_wz] = 2*(base_y + [4 ops] - base_y - (7/80)*[5 ops])*([1 ops] + [1 ops]) - 2*(base_x + (973/5000)*[5 ops] - base_x - (7/40)*([1 ops] - [1 ops]))*(base_qy*base_qz - base_qx*base_qw)`
 /// - `FR_SHOULDER.Jvz[u_FL_HAA] = 0`
 /// - `FR_SHOULDER.Jvz[u_FL_HFE] = 0`
 /// - `FR_SHOULDER.Jvz[u_FL_KFE] = 0`
-/// - `FR_SHOULDER.Jvz[u_FR_HAA] = 0`
+/// - `FR_SHOULDER.Jvz[u_FR_HAA] = -2*(base_x + (973/5000)*[5 ops] - (7/40)*([1 ops] - [1 ops]) - (base_x + [6 ops] - (7/40)*[3 ops]))*(base_qx*base_qy + base_qz*base_qw) + (base_y + (973/2500)*[3 ops] - (base_y + [4 ops] - (7/80)*[5 ops]) - (7/80)*(1 - 2*[3 ops]))*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_SHOULDER.Jvz[u_FR_HFE] = 0`
 /// - `FR_SHOULDER.Jvz[u_FR_KFE] = 0`
 /// - `FR_SHOULDER.Jvz[u_HL_HAA] = 0`
@@ -6304,13 +6304,13 @@ pub fn forward_kinematics(
 /// - `FR_SHOULDER.Jwx[base_vx] = 0`
 /// - `FR_SHOULDER.Jwx[base_vy] = 0`
 /// - `FR_SHOULDER.Jwx[base_vz] = 0`
-/// - `FR_SHOULDER.Jwx[base_wx] = ([9 ops]/2 - base_qy^2*[1 ops] + [9 ops]/2 - base_qx^2*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (-[5 ops]*[1 ops] + 2*[5 ops])*([9 ops]/2 + [9 ops]/2 + base_qx^2*[1 ops] + base_qy^2*[1 ops]) + 2*([1 ops] + [1 ops] - [1 ops] - [1 ops])*([1 ops] + [1 ops])`
-/// - `FR_SHOULDER.Jwx[base_wy] = (-[5 ops]*[1 ops] + 2*[5 ops])*(-base_qz*[8 ops]/2 + base_qx*base_qy*[1 ops] + [9 ops]/2 - base_qx*base_qy*[1 ops]) + 2*(-[1 ops] + [1 ops] + [1 ops] - [1 ops])*([1 ops] + [1 ops]) + ([9 ops]/2 + base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 - base_qx*base_qy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
-/// - `FR_SHOULDER.Jwx[base_wz] = (2*[5 ops] + [1 ops]*[5 ops])*(-base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops] + [9 ops]/2 - base_qx*base_qz*[1 ops]) + (-[5 ops]*[1 ops] + 2*[5 ops])*(-base_qx*[8 ops]/2 + [9 ops]/2 - base_qy*base_qw*[1 ops] + base_qx*base_qz*[1 ops]) + 2*([1 ops] + [1 ops])*([1 ops] + [1 ops] + [1 ops] + [1 ops])`
+/// - `FR_SHOULDER.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FR_SHOULDER.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `FR_SHOULDER.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `FR_SHOULDER.Jwx[u_FL_HAA] = 0`
 /// - `FR_SHOULDER.Jwx[u_FL_HFE] = 0`
 /// - `FR_SHOULDER.Jwx[u_FL_KFE] = 0`
-/// - `FR_SHOULDER.Jwx[u_FR_HAA] = (-[5 ops]*[1 ops] + 2*[5 ops])*(-[1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FR_SHOULDER.Jwx[u_FR_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `FR_SHOULDER.Jwx[u_FR_HFE] = 0`
 /// - `FR_SHOULDER.Jwx[u_FR_KFE] = 0`
 /// - `FR_SHOULDER.Jwx[u_HL_HAA] = 0`
@@ -6322,13 +6322,13 @@ pub fn forward_kinematics(
 /// - `FR_SHOULDER.Jwy[base_vx] = 0`
 /// - `FR_SHOULDER.Jwy[base_vy] = 0`
 /// - `FR_SHOULDER.Jwy[base_vz] = 0`
-/// - `FR_SHOULDER.Jwy[base_wx] = ([8 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2 - base_qx*[7 ops]/2)*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + ([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + 2*(-[2 ops] + [2 ops])*(-[1 ops] + [1 ops])`
-/// - `FR_SHOULDER.Jwy[base_wy] = ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*(-base_qy*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2) + 2*(-[2 ops] - [2 ops])*(-[1 ops] + [1 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)`
-/// - `FR_SHOULDER.Jwy[base_wz] = 2*([2 ops] - [2 ops])*(-[1 ops] + [1 ops]) + ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*([8 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2 - base_qx*[7 ops]/2) + (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)`
+/// - `FR_SHOULDER.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FR_SHOULDER.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `FR_SHOULDER.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `FR_SHOULDER.Jwy[u_FL_HAA] = 0`
 /// - `FR_SHOULDER.Jwy[u_FL_HFE] = 0`
 /// - `FR_SHOULDER.Jwy[u_FL_KFE] = 0`
-/// - `FR_SHOULDER.Jwy[u_FR_HAA] = (-2*[3 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*(-2*[1 ops]*[3 ops] - 2*[3 ops]*[1 ops])`
+/// - `FR_SHOULDER.Jwy[u_FR_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `FR_SHOULDER.Jwy[u_FR_HFE] = 0`
 /// - `FR_SHOULDER.Jwy[u_FR_KFE] = 0`
 /// - `FR_SHOULDER.Jwy[u_HL_HAA] = 0`
@@ -6340,13 +6340,13 @@ pub fn forward_kinematics(
 /// - `FR_SHOULDER.Jwz[base_vx] = 0`
 /// - `FR_SHOULDER.Jwz[base_vy] = 0`
 /// - `FR_SHOULDER.Jwz[base_vz] = 0`
-/// - `FR_SHOULDER.Jwz[base_wx] = (-base_qy*[8 ops]/2 + [9 ops]/2 + base_qx^2*[1 ops] + base_qz^2*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-2*[3 ops]*[1 ops] + 2*[5 ops])*(base_qx^2*[1 ops] + [9 ops]/2 + base_qz^2*[1 ops] - base_qy*[8 ops]/2) + (1 - 2*([1 ops] + [1 ops]))*(base_qy*base_qw - base_qx*base_qz - base_qy*base_qw + base_qx*base_qz)`
-/// - `FR_SHOULDER.Jwz[base_wy] = (-base_qz*[8 ops]/2 + [9 ops]/2 + base_qz*base_qw*[1 ops] + base_qx*base_qy*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (base_qx*base_qy*[1 ops] + base_qz*base_qw*[1 ops] - base_qz*[8 ops]/2 + [9 ops]/2)*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (base_qx*base_qw + base_qx*base_qw - base_qy*base_qz - base_qy*base_qz)*(1 - 2*([1 ops] + [1 ops]))`
-/// - `FR_SHOULDER.Jwz[base_wz] = ([9 ops]/2 + [9 ops]/2 - base_qx*base_qz*[1 ops] + base_qx*base_qz*[1 ops])*(2*[5 ops] + 2*[5 ops]) + ([9 ops]/2 + [9 ops]/2 + base_qx*base_qz*[1 ops] - base_qx*base_qz*[1 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (base_qw^2 - base_qx^2 - base_qz^2 + base_qy^2)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_SHOULDER.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FR_SHOULDER.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `FR_SHOULDER.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `FR_SHOULDER.Jwz[u_FL_HAA] = 0`
 /// - `FR_SHOULDER.Jwz[u_FL_HFE] = 0`
 /// - `FR_SHOULDER.Jwz[u_FL_KFE] = 0`
-/// - `FR_SHOULDER.Jwz[u_FR_HAA] = (-[5 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + 2*[5 ops]) + (-[1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
+/// - `FR_SHOULDER.Jwz[u_FR_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `FR_SHOULDER.Jwz[u_FR_HFE] = 0`
 /// - `FR_SHOULDER.Jwz[u_FR_KFE] = 0`
 /// - `FR_SHOULDER.Jwz[u_HL_HAA] = 0`
@@ -6358,14 +6358,14 @@ pub fn forward_kinematics(
 /// - `FR_UPPER_LEG.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `FR_UPPER_LEG.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `FR_UPPER_LEG.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `FR_UPPER_LEG.Jvx[base_wx] = base_qz*(-(7/500)*[7 ops] - (973/2500)*[1 ops] - (7/40)*base_qx)/2 - base_qy*(-(973/2500)*(base_qz + base_qz) + (7/40)*base_qw - (7/500)*(-2*[2 ops] + [3 ops]))/2 + base_qw*(-(7/40)*base_qy - (7/500)*[7 ops])/2 - base_qx*((7/40)*base_qz - (7/500)*(-2*[2 ops] + [3 ops]))/2`
-/// - `FR_UPPER_LEG.Jvx[base_wy] = base_qw*(-(7/500)*[7 ops] - (973/2500)*[1 ops] - (7/40)*base_qx)/2 - base_qy*((7/40)*base_qz - (7/500)*(-2*[2 ops] + [3 ops]))/2 + base_qx*(-(973/2500)*[1 ops] + [1 ops] - (7/500)*[7 ops])/2 - base_qz*(-(7/40)*base_qy - (7/500)*([3 ops] + [3 ops]))/2`
-/// - `FR_UPPER_LEG.Jvx[base_wz] = base_qw*(-(973/2500)*[1 ops] + [1 ops] - (7/500)*[7 ops])/2 - base_qz*((7/40)*base_qz - (7/500)*(-2*[2 ops] + [3 ops]))/2 - base_qx*(-(7/500)*([3 ops] + [3 ops]) - (973/2500)*(base_qy + base_qy) - (7/40)*base_qx)/2 + base_qy*(-(7/40)*base_qy - (7/500)*[7 ops])/2`
+/// - `FR_UPPER_LEG.Jvx[base_wx] = 2*(base_z - (7/40)*[3 ops] - base_z - (7/500)*[14 ops] + [4 ops])*([1 ops] + [1 ops]) - 2*(base_y + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - base_y - (7/80)*(1 - 2*[3 ops]))*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FR_UPPER_LEG.Jvx[base_wy] = -2*(base_qy*base_qz + base_qx*base_qw)*(base_y + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - base_y - (7/80)*(1 - 2*[3 ops])) + (base_z - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]) + (973/2500)*[3 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_UPPER_LEG.Jvx[base_wz] = -(base_y + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - base_y - (7/80)*(1 - 2*[3 ops]))*(1 - 2*([1 ops] + [1 ops])) + 2*(base_z - (7/40)*[3 ops] - base_z - (7/500)*[14 ops] + [4 ops])*([1 ops] - [1 ops])`
 /// - `FR_UPPER_LEG.Jvx[u_FL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jvx[u_FL_HFE] = 0`
 /// - `FR_UPPER_LEG.Jvx[u_FL_KFE] = 0`
-/// - `FR_UPPER_LEG.Jvx[u_FR_HAA] = -(7/500)*(-2*([1 ops] - [1 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops])`
-/// - `FR_UPPER_LEG.Jvx[u_FR_HFE] = 0`
+/// - `FR_UPPER_LEG.Jvx[u_FR_HAA] = 2*(base_z - (7/40)*[3 ops] - [10 ops] - (7/500)*[14 ops] + [4 ops])*([1 ops] + [1 ops]) - 2*(base_y + (973/2500)*[3 ops] - (base_y + [4 ops] - (7/80)*[5 ops]) - (7/500)*([6 ops] + [7 ops]) - (7/80)*(1 - 2*[3 ops]))*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FR_UPPER_LEG.Jvx[u_FR_HFE] = -(2*[5 ops] + [1 ops]*[5 ops])*(base_y + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (7/80)*(1 - 2*[3 ops]) - (base_y + [4 ops] - (7/500)*[14 ops] - (7/80)*[5 ops])) + (base_z - (7/40)*([1 ops] + [1 ops]) - (7/500)*([6 ops] + [7 ops]) - (base_z - (7/40)*[3 ops] - (7/500)*[14 ops] + [4 ops]) + (973/2500)*[3 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
 /// - `FR_UPPER_LEG.Jvx[u_FR_KFE] = 0`
 /// - `FR_UPPER_LEG.Jvx[u_HL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jvx[u_HL_HFE] = 0`
@@ -6376,14 +6376,14 @@ pub fn forward_kinematics(
 /// - `FR_UPPER_LEG.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `FR_UPPER_LEG.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `FR_UPPER_LEG.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `FR_UPPER_LEG.Jvy[base_wx] = base_qw*(-(7/500)*[8 ops] + [1 ops] + [2 ops])/2 - base_qx*((7/250)*[2 ops] + (973/2500)*base_qz)/2 + base_qz*(-(7/250)*[2 ops] + [1 ops])/2 - base_qy*(-(7/500)*([3 ops] - 2*[3 ops]) + (7/40)*[1 ops] + (973/2500)*base_qw)/2`
-/// - `FR_UPPER_LEG.Jvy[base_wy] = -base_qy*((7/250)*[2 ops] + (973/2500)*base_qz)/2 - base_qz*(-(7/500)*(-2*[2 ops] - 2*[3 ops]) + (973/2500)*base_qy + (7/40)*[1 ops])/2 + base_qw*(-(7/250)*[2 ops] + [1 ops])/2 + base_qx*(-(7/500)*[8 ops] + [2 ops] + [1 ops])/2`
-/// - `FR_UPPER_LEG.Jvy[base_wz] = base_qw*(-(7/500)*[8 ops] + [2 ops] + [1 ops])/2 - base_qx*(-(7/250)*base_qz*[1 ops] + (973/2500)*base_qx)/2 + base_qy*(-(7/500)*[8 ops] + [1 ops] + [2 ops])/2 - base_qz*((7/250)*[2 ops] + (973/2500)*base_qz)/2`
+/// - `FR_UPPER_LEG.Jvy[base_wx] = 2*(base_x + [6 ops] - (7/500)*[13 ops] - base_x - (7/40)*[3 ops])*(-[1 ops] + [1 ops]) - (base_z - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]) + (973/2500)*[3 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_UPPER_LEG.Jvy[base_wy] = 2*([1 ops] + [1 ops])*(base_x + [6 ops] - (7/500)*[13 ops] - base_x - (7/40)*[3 ops]) - 2*(base_z - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]) + (973/2500)*[3 ops])*(base_qx*base_qy - base_qz*base_qw)`
+/// - `FR_UPPER_LEG.Jvy[base_wz] = -2*(base_z - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]) + (973/2500)*[3 ops])*(base_qy*base_qw + base_qx*base_qz) + (base_x + (973/5000)*[5 ops] - (7/500)*([6 ops] + [6 ops]) - base_x - (7/40)*([1 ops] - [1 ops]))*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_UPPER_LEG.Jvy[u_FL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jvy[u_FL_HFE] = 0`
 /// - `FR_UPPER_LEG.Jvy[u_FL_KFE] = 0`
-/// - `FR_UPPER_LEG.Jvy[u_FR_HAA] = -(7/500)*(-(1 - 2*[3 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops])`
-/// - `FR_UPPER_LEG.Jvy[u_FR_HFE] = 0`
+/// - `FR_UPPER_LEG.Jvy[u_FR_HAA] = -(base_z - (7/40)*([1 ops] + [1 ops]) - (base_z - (7/40)*[3 ops] + [4 ops]) - (7/500)*([6 ops] + [7 ops]) + (973/2500)*[3 ops])*(1 - 2*([1 ops] + [1 ops])) + 2*(base_x + [6 ops] - (7/500)*[13 ops] - (7/40)*[3 ops] - [12 ops])*(-[1 ops] + [1 ops])`
+/// - `FR_UPPER_LEG.Jvy[u_FR_HFE] = (2*[5 ops] + [1 ops]*[5 ops])*(base_x + (973/5000)*[5 ops] - (7/500)*([6 ops] + [6 ops]) - (7/40)*([1 ops] - [1 ops]) - (base_x + [6 ops] - (7/500)*[13 ops] - (7/40)*[3 ops])) - (base_z - (7/40)*([1 ops] + [1 ops]) - (7/500)*([6 ops] + [7 ops]) - (base_z - (7/40)*[3 ops] - (7/500)*[14 ops] + [4 ops]) + (973/2500)*[3 ops])*(2*[5 ops] + 2*[5 ops])`
 /// - `FR_UPPER_LEG.Jvy[u_FR_KFE] = 0`
 /// - `FR_UPPER_LEG.Jvy[u_HL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jvy[u_HL_HFE] = 0`
@@ -6394,14 +6394,14 @@ pub fn forward_kinematics(
 /// - `FR_UPPER_LEG.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `FR_UPPER_LEG.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `FR_UPPER_LEG.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `FR_UPPER_LEG.Jvz[base_wx] = -base_qx*(-(973/2500)*base_qy - (7/40)*base_qx - (7/250)*base_qx*[1 ops])/2 + base_qz*(-(7/500)*[8 ops] - (7/40)*base_qz - (973/2500)*base_qw)/2 - base_qy*(-(7/250)*base_qy*[1 ops] - (7/40)*base_qy + (973/2500)*base_qx)/2 + base_qw*(-(7/40)*base_qw + [1 ops] - (7/500)*[8 ops])/2`
-/// - `FR_UPPER_LEG.Jvz[base_wy] = -base_qy*(-(973/2500)*base_qy - (7/40)*base_qx - (7/250)*base_qx*[1 ops])/2 + base_qx*(-(7/250)*[2 ops] - (7/40)*base_qy + [1 ops])/2 + base_qw*(-(7/500)*[8 ops] - (7/40)*base_qz - (973/2500)*base_qw)/2 - base_qz*(-(7/40)*base_qw + (973/2500)*base_qz - (7/500)*(-2*[3 ops] + [3 ops]))/2`
-/// - `FR_UPPER_LEG.Jvz[base_wz] = -base_qz*(-(973/2500)*base_qy - (7/40)*base_qx - (7/250)*base_qx*[1 ops])/2 + base_qw*(-(7/250)*[2 ops] - (7/40)*base_qy + [1 ops])/2 - base_qx*(-(7/500)*([3 ops] - 2*[3 ops]) - (7/40)*base_qz - (973/2500)*base_qw)/2 + base_qy*(-(7/40)*base_qw + [1 ops] - (7/500)*[8 ops])/2`
+/// - `FR_UPPER_LEG.Jvz[base_wx] = (base_y + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - base_y - (7/80)*(1 - 2*[3 ops]))*(1 - 2*([1 ops] + [1 ops])) - 2*(base_x + (973/5000)*[5 ops] - (7/500)*([6 ops] + [6 ops]) - base_x - (7/40)*([1 ops] - [1 ops]))*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FR_UPPER_LEG.Jvz[base_wy] = 2*(base_y + [4 ops] - (7/500)*[14 ops] - base_y - (7/80)*[5 ops])*([1 ops] - [1 ops]) - (base_x + (973/5000)*[5 ops] - (7/500)*([6 ops] + [6 ops]) - base_x - (7/40)*([1 ops] - [1 ops]))*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_UPPER_LEG.Jvz[base_wz] = -2*(base_x + (973/5000)*[5 ops] - (7/500)*([6 ops] + [6 ops]) - base_x - (7/40)*([1 ops] - [1 ops]))*(base_qy*base_qz - base_qx*base_qw) + 2*([1 ops] + [1 ops])*(base_y + [4 ops] - (7/500)*[14 ops] - base_y - (7/80)*[5 ops])`
 /// - `FR_UPPER_LEG.Jvz[u_FL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jvz[u_FL_HFE] = 0`
 /// - `FR_UPPER_LEG.Jvz[u_FL_KFE] = 0`
-/// - `FR_UPPER_LEG.Jvz[u_FR_HAA] = -(7/500)*(cos(FR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(FR_HAA))`
-/// - `FR_UPPER_LEG.Jvz[u_FR_HFE] = 0`
+/// - `FR_UPPER_LEG.Jvz[u_FR_HAA] = (base_y + (973/2500)*[3 ops] - (base_y + [4 ops] - (7/80)*[5 ops]) - (7/500)*([6 ops] + [7 ops]) - (7/80)*(1 - 2*[3 ops]))*(1 - 2*([1 ops] + [1 ops])) - 2*(base_qx*base_qy + base_qz*base_qw)*(base_x + (973/5000)*[5 ops] - (7/500)*([6 ops] + [6 ops]) - (7/40)*([1 ops] - [1 ops]) - (base_x + [6 ops] - (7/40)*[3 ops]))`
+/// - `FR_UPPER_LEG.Jvz[u_FR_HFE] = -(2*[5 ops] + [1 ops]*[5 ops])*(base_x + (973/5000)*[5 ops] - (7/500)*([6 ops] + [6 ops]) - (7/40)*([1 ops] - [1 ops]) - (base_x + [6 ops] - (7/500)*[13 ops] - (7/40)*[3 ops])) + (base_y + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (7/80)*(1 - 2*[3 ops]) - (base_y + [4 ops] - (7/500)*[14 ops] - (7/80)*[5 ops]))*(2*[5 ops] + 2*[5 ops])`
 /// - `FR_UPPER_LEG.Jvz[u_FR_KFE] = 0`
 /// - `FR_UPPER_LEG.Jvz[u_HL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jvz[u_HL_HFE] = 0`
@@ -6412,14 +6412,14 @@ pub fn forward_kinematics(
 /// - `FR_UPPER_LEG.Jwx[base_vx] = 0`
 /// - `FR_UPPER_LEG.Jwx[base_vy] = 0`
 /// - `FR_UPPER_LEG.Jwx[base_vz] = 0`
-/// - `FR_UPPER_LEG.Jwx[base_wx] = (-[14 ops]*[1 ops] + 2*[5 ops])*(-base_qx*[9 ops]/2 - base_qy*[9 ops]/2 + [15 ops]/2 + [15 ops]/2) + ([9 ops]/2 - base_qy^2*[1 ops] + [9 ops]/2 - base_qx^2*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([14 ops]*[1 ops] + 2*[5 ops])*([15 ops]/2 - base_qy*[9 ops]/2 - base_qx*[9 ops]/2 + [15 ops]/2)`
-/// - `FR_UPPER_LEG.Jwx[base_wy] = (-[14 ops]*[1 ops] + 2*[5 ops])*(-base_qz*[14 ops]/2 - base_qy*[9 ops]/2 + [10 ops]/2 + [15 ops]/2) + ([14 ops]*[1 ops] + 2*[5 ops])*(-base_qz*[14 ops]/2 + [15 ops]/2 - base_qy*[9 ops]/2 + [10 ops]/2) + ([9 ops]/2 + base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 - base_qx*base_qy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
-/// - `FR_UPPER_LEG.Jwx[base_wz] = ([10 ops]/2 + [15 ops]/2 - base_qx*[14 ops]/2 - base_qz*[9 ops]/2)*(-[14 ops]*[1 ops] + 2*[5 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*(-base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops] + [9 ops]/2 - base_qx*base_qz*[1 ops]) + ([14 ops]*[1 ops] + 2*[5 ops])*([15 ops]/2 + [10 ops]/2 - base_qx*[14 ops]/2 - base_qz*[9 ops]/2)`
+/// - `FR_UPPER_LEG.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FR_UPPER_LEG.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `FR_UPPER_LEG.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `FR_UPPER_LEG.Jwx[u_FL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jwx[u_FL_HFE] = 0`
 /// - `FR_UPPER_LEG.Jwx[u_FL_KFE] = 0`
-/// - `FR_UPPER_LEG.Jwx[u_FR_HAA] = cos(FR_HFE)*(-[1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*([14 ops]*[1 ops] + 2*[5 ops]) - sin(FR_HFE)*(-[14 ops]*[1 ops] + 2*[5 ops])*(-[1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
-/// - `FR_UPPER_LEG.Jwx[u_FR_HFE] = (2*[5 ops] - [1 ops]*[14 ops])*([14 ops]*[1 ops] + 2*[5 ops]) + (-[14 ops]*[1 ops] + 2*[5 ops])*(-2*[1 ops]*[3 ops] - [1 ops]*[14 ops])`
+/// - `FR_UPPER_LEG.Jwx[u_FR_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FR_UPPER_LEG.Jwx[u_FR_HFE] = 2*([1 ops] + [1 ops])*sin(FR_HAA) + 2*cos(FR_HAA)*([1 ops] - [1 ops])`
 /// - `FR_UPPER_LEG.Jwx[u_FR_KFE] = 0`
 /// - `FR_UPPER_LEG.Jwx[u_HL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jwx[u_HL_HFE] = 0`
@@ -6430,14 +6430,14 @@ pub fn forward_kinematics(
 /// - `FR_UPPER_LEG.Jwy[base_vx] = 0`
 /// - `FR_UPPER_LEG.Jwy[base_vy] = 0`
 /// - `FR_UPPER_LEG.Jwy[base_vz] = 0`
-/// - `FR_UPPER_LEG.Jwy[base_wx] = (2*[5 ops] - [1 ops]*[14 ops])*([10 ops]/2 - base_qw*[1 ops]*[7 ops]/2 - base_qy*[14 ops]/2 + [15 ops]/2) + ([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + (2*[5 ops] + [1 ops]*[14 ops])*([15 ops]/2 - base_qx*[7 ops]*[1 ops]/2 - base_qy*[14 ops]/2 + [10 ops]/2)`
-/// - `FR_UPPER_LEG.Jwy[base_wy] = (2*[5 ops] - [1 ops]*[14 ops])*([10 ops]/2 + [10 ops]/2 + [15 ops]/2 + [15 ops]/2) + (2*[5 ops] + [1 ops]*[14 ops])*(-base_qz*[1 ops]*[7 ops]/2 - base_qy*[7 ops]*[1 ops]/2 + [15 ops]/2 + [15 ops]/2) + (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)`
-/// - `FR_UPPER_LEG.Jwy[base_wz] = (2*[5 ops] + [1 ops]*[14 ops])*([10 ops]/2 + [15 ops]/2 - base_qz*[7 ops]*[1 ops]/2 - base_qx*[14 ops]/2) + (2*[5 ops] - [1 ops]*[14 ops])*(-base_qx*[14 ops]/2 + [10 ops]/2 + [15 ops]/2 - base_qy*[1 ops]*[7 ops]/2) + (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)`
+/// - `FR_UPPER_LEG.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FR_UPPER_LEG.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `FR_UPPER_LEG.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `FR_UPPER_LEG.Jwy[u_FL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jwy[u_FL_HFE] = 0`
 /// - `FR_UPPER_LEG.Jwy[u_FL_KFE] = 0`
-/// - `FR_UPPER_LEG.Jwy[u_FR_HAA] = (-2*[3 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + [1 ops]*[5 ops]) - (2*[5 ops] - [1 ops]*[14 ops])*sin(FR_HFE)*(-2*[1 ops]*[3 ops] - 2*[3 ops]*[1 ops]) + (2*[5 ops] + [1 ops]*[14 ops])*cos(FR_HFE)*(-2*[1 ops]*[3 ops] - 2*[3 ops]*[1 ops])`
-/// - `FR_UPPER_LEG.Jwy[u_FR_HFE] = (2*[5 ops] + [1 ops]*[14 ops])*([1 ops]*[5 ops] - [1 ops]*[13 ops]) + (2*[5 ops] - [1 ops]*[14 ops])*(-[1 ops]*[5 ops] - [1 ops]*[13 ops])`
+/// - `FR_UPPER_LEG.Jwy[u_FR_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FR_UPPER_LEG.Jwy[u_FR_HFE] = 2*([1 ops] - [1 ops])*sin(FR_HAA) + cos(FR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_UPPER_LEG.Jwy[u_FR_KFE] = 0`
 /// - `FR_UPPER_LEG.Jwy[u_HL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jwy[u_HL_HFE] = 0`
@@ -6448,14 +6448,14 @@ pub fn forward_kinematics(
 /// - `FR_UPPER_LEG.Jwz[base_vx] = 0`
 /// - `FR_UPPER_LEG.Jwz[base_vy] = 0`
 /// - `FR_UPPER_LEG.Jwz[base_vz] = 0`
-/// - `FR_UPPER_LEG.Jwz[base_wx] = ([10 ops]/2 - base_qy*[14 ops]/2 + [15 ops]/2 - base_qx*[9 ops]/2)*([1 ops]*[13 ops] + [1 ops]*[5 ops]) + (-base_qy*[8 ops]/2 + [9 ops]/2 + base_qx^2*[1 ops] + base_qz^2*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-base_qy*[14 ops]/2 + [10 ops]/2 + [15 ops]/2 - base_qx*[9 ops]/2)*([1 ops]*[5 ops] - [1 ops]*[13 ops])`
-/// - `FR_UPPER_LEG.Jwz[base_wy] = ([15 ops]/2 - base_qy*[9 ops]/2 + [10 ops]/2 - base_qz*[14 ops]/2)*([1 ops]*[13 ops] + [1 ops]*[5 ops]) + (-base_qz*[8 ops]/2 + [9 ops]/2 + base_qz*base_qw*[1 ops] + base_qx*base_qy*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-base_qy*[9 ops]/2 - base_qz*[14 ops]/2 + [15 ops]/2 + [10 ops]/2)*([1 ops]*[5 ops] - [1 ops]*[13 ops])`
-/// - `FR_UPPER_LEG.Jwz[base_wz] = ([9 ops]/2 + [9 ops]/2 - base_qx*base_qz*[1 ops] + base_qx*base_qz*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-base_qz*[9 ops]/2 + [15 ops]/2 + [15 ops]/2 - base_qx*[9 ops]/2)*([1 ops]*[13 ops] + [1 ops]*[5 ops]) + (-base_qx*[9 ops]/2 + [15 ops]/2 - base_qz*[9 ops]/2 + [15 ops]/2)*([1 ops]*[5 ops] - [1 ops]*[13 ops])`
+/// - `FR_UPPER_LEG.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FR_UPPER_LEG.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `FR_UPPER_LEG.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `FR_UPPER_LEG.Jwz[u_FL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jwz[u_FL_HFE] = 0`
 /// - `FR_UPPER_LEG.Jwz[u_FL_KFE] = 0`
-/// - `FR_UPPER_LEG.Jwz[u_FR_HAA] = (-[5 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + 2*[5 ops]) - (-[1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*sin(FR_HFE)*([1 ops]*[5 ops] - [1 ops]*[13 ops]) + (-[1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*cos(FR_HFE)*([1 ops]*[13 ops] + [1 ops]*[5 ops])`
-/// - `FR_UPPER_LEG.Jwz[u_FR_HFE] = (-[14 ops]*[1 ops] + 2*[5 ops])*([1 ops]*[13 ops] + [1 ops]*[5 ops]) + (-[14 ops]*[1 ops] - 2*[1 ops]*[3 ops])*([1 ops]*[5 ops] - [1 ops]*[13 ops])`
+/// - `FR_UPPER_LEG.Jwz[u_FR_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FR_UPPER_LEG.Jwz[u_FR_HFE] = 2*([1 ops] + [1 ops])*cos(FR_HAA) + sin(FR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_UPPER_LEG.Jwz[u_FR_KFE] = 0`
 /// - `FR_UPPER_LEG.Jwz[u_HL_HAA] = 0`
 /// - `FR_UPPER_LEG.Jwz[u_HL_HFE] = 0`
@@ -6466,15 +6466,15 @@ pub fn forward_kinematics(
 /// - `FR_LOWER_LEG.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `FR_LOWER_LEG.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `FR_LOWER_LEG.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `FR_LOWER_LEG.Jvx[base_wx] = -base_qy*(-(749/20000)*(-2*[2 ops] + [3 ops]) - (973/2500)*(base_qz + base_qz) + (7/40)*base_qw - (7/500)*(-2*[2 ops] + [3 ops]) - (4/25)*([9 ops] - 2*[3 ops]))/2 + base_qw*(-(4/25)*[9 ops] - (749/20000)*[7 ops] - (7/40)*base_qy - (7/500)*[7 ops])/2 - base_qx*((7/40)*base_qz - (749/20000)*(-2*[2 ops] + [3 ops]) - (7/500)*(-2*[2 ops] + [3 ops]) - (4/25)*[7 ops]*[1 ops])/2 + base_qz*(-(7/500)*[7 ops] - (749/20000)*[7 ops] - (973/2500)*[1 ops] - (7/40)*base_qx - (4/25)*[14 ops])/2`
-/// - `FR_LOWER_LEG.Jvx[base_wy] = -base_qz*(-(4/25)*[1 ops]*[7 ops] - (749/20000)*([3 ops] + [3 ops]) - (7/40)*base_qy - (7/500)*([3 ops] + [3 ops]))/2 + base_qx*(-(749/20000)*[7 ops] - (973/2500)*[1 ops] + [1 ops] - (7/500)*[7 ops] - (4/25)*[14 ops])/2 + base_qw*(-(7/500)*[7 ops] - (749/20000)*[7 ops] - (973/2500)*[1 ops] - (7/40)*base_qx - (4/25)*[14 ops])/2 - base_qy*((7/40)*base_qz - (749/20000)*(-2*[2 ops] + [3 ops]) - (7/500)*(-2*[2 ops] + [3 ops]) - (4/25)*[7 ops]*[1 ops])/2`
-/// - `FR_LOWER_LEG.Jvx[base_wz] = base_qy*(-(4/25)*[9 ops] - (749/20000)*[7 ops] - (7/40)*base_qy - (7/500)*[7 ops])/2 - base_qx*(-(7/500)*([3 ops] + [3 ops]) - (749/20000)*([3 ops] + [3 ops]) - (973/2500)*(base_qy + base_qy) - (7/40)*base_qx - (4/25)*([9 ops] - 2*[3 ops]))/2 + base_qw*(-(749/20000)*[7 ops] - (973/2500)*[1 ops] + [1 ops] - (7/500)*[7 ops] - (4/25)*[14 ops])/2 - base_qz*((7/40)*base_qz - (749/20000)*(-2*[2 ops] + [3 ops]) - (7/500)*(-2*[2 ops] + [3 ops]) - (4/25)*[7 ops]*[1 ops])/2`
+/// - `FR_LOWER_LEG.Jvx[base_wx] = 2*(base_z - (4/25)*[23 ops] - (7/40)*[3 ops] - base_z - (7/500)*[14 ops] + [2 more terms, 21 ops])*([1 ops] + [1 ops]) - 2*(base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([16 ops] + [6 ops]) + [2 more terms, 8 ops])*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FR_LOWER_LEG.Jvx[base_wy] = -2*(base_qy*base_qz + base_qx*base_qw)*(base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([16 ops] + [6 ops]) + [2 more terms, 8 ops]) + (base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]) + [2 more terms, 21 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_LOWER_LEG.Jvx[base_wz] = 2*(base_z - (4/25)*[23 ops] - (7/40)*[3 ops] - base_z - (7/500)*[14 ops] + [2 more terms, 21 ops])*([1 ops] - [1 ops]) - (base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([16 ops] + [6 ops]) + [2 more terms, 8 ops])*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_LOWER_LEG.Jvx[u_FL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jvx[u_FL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jvx[u_FL_KFE] = 0`
-/// - `FR_LOWER_LEG.Jvx[u_FR_HAA] = -(4/25)*cos(FR_HFE)*(-2*[1 ops]*[3 ops] - 2*[3 ops]*[1 ops]) - (749/20000)*(-2*([1 ops] - [1 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops]) - (7/500)*(-2*([1 ops] - [1 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops])`
-/// - `FR_LOWER_LEG.Jvx[u_FR_HFE] = -(4/25)*(cos(FR_HFE)*(1 - 2*[3 ops]) - sin(FR_HFE)*(-2*[5 ops] + [6 ops]))`
-/// - `FR_LOWER_LEG.Jvx[u_FR_KFE] = 0`
+/// - `FR_LOWER_LEG.Jvx[u_FR_HAA] = 2*([1 ops] + [1 ops])*(base_z - (4/25)*[23 ops] - (7/40)*[3 ops] - [10 ops] - (7/500)*[14 ops] + [2 more terms, 21 ops]) - 2*(base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (base_y + [4 ops] - (7/80)*[5 ops]) - (7/500)*([6 ops] + [7 ops]) + [2 more terms, 32 ops])*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FR_LOWER_LEG.Jvx[u_FR_HFE] = (2*[5 ops] + [1 ops]*[5 ops])*(base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - (7/500)*([6 ops] + [7 ops]) - (base_z - (7/40)*[3 ops] - (7/500)*[14 ops] + [4 ops]) + [2 more terms, 21 ops]) - (2*[5 ops] + [1 ops]*[5 ops])*(base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([16 ops] + [6 ops]) + [2 more terms, 31 ops])`
+/// - `FR_LOWER_LEG.Jvx[u_FR_KFE] = (base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - (7/500)*([6 ops] + [7 ops]) - (base_z - (4/25)*[23 ops] - (7/40)*[3 ops] - (7/500)*[14 ops] - (749/20000)*[14 ops] + [4 ops]) + [2 more terms, 21 ops])*(2*[5 ops] + [1 ops]*[5 ops]) - (base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([16 ops] + [6 ops]) + [2 more terms, 45 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
 /// - `FR_LOWER_LEG.Jvx[u_HL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jvx[u_HL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jvx[u_HL_KFE] = 0`
@@ -6484,15 +6484,15 @@ pub fn forward_kinematics(
 /// - `FR_LOWER_LEG.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `FR_LOWER_LEG.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `FR_LOWER_LEG.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `FR_LOWER_LEG.Jvy[base_wx] = base_qw*(-(7/500)*[8 ops] - (749/20000)*[8 ops] + [1 ops] - (4/25)*[14 ops] + [2 ops])/2 - base_qy*(-(7/500)*([3 ops] - 2*[3 ops]) - (749/20000)*([3 ops] - 2*[3 ops]) - (4/25)*([3 ops] + [10 ops]) + (7/40)*[1 ops] + (973/2500)*base_qw)/2 + base_qz*(-(4/25)*[9 ops] - (7/250)*[2 ops] + [1 ops] - (749/10000)*[2 ops])/2 - base_qx*((749/10000)*[2 ops] + (7/250)*[2 ops] + (973/2500)*base_qz - (4/25)*(-2*[4 ops] + [3 ops]))/2`
-/// - `FR_LOWER_LEG.Jvy[base_wy] = -base_qz*(-(7/500)*(-2*[2 ops] - 2*[3 ops]) - (749/20000)*(-2*[2 ops] - 2*[3 ops]) + (973/2500)*base_qy - (4/25)*([3 ops] + [10 ops]) + (7/40)*[1 ops])/2 + base_qw*(-(4/25)*[9 ops] - (7/250)*[2 ops] + [1 ops] - (749/10000)*[2 ops])/2 + base_qx*(-(7/500)*[8 ops] - (749/20000)*[8 ops] - (4/25)*[14 ops] + [2 ops] + [1 ops])/2 - base_qy*((749/10000)*[2 ops] + (7/250)*[2 ops] + (973/2500)*base_qz - (4/25)*(-2*[4 ops] + [3 ops]))/2`
-/// - `FR_LOWER_LEG.Jvy[base_wz] = -base_qz*((749/10000)*[2 ops] + (7/250)*[2 ops] + (973/2500)*base_qz - (4/25)*(-2*[4 ops] + [3 ops]))/2 + base_qy*(-(7/500)*[8 ops] - (749/20000)*[8 ops] + [1 ops] - (4/25)*[14 ops] + [2 ops])/2 + base_qw*(-(7/500)*[8 ops] - (749/20000)*[8 ops] - (4/25)*[14 ops] + [2 ops] + [1 ops])/2 - base_qx*(-(4/25)*([3 ops] + [5 ops]) - (7/250)*base_qz*[1 ops] + (973/2500)*base_qx - (749/10000)*base_qz*[1 ops])/2`
+/// - `FR_LOWER_LEG.Jvy[base_wx] = -(base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]) + [2 more terms, 21 ops])*(1 - 2*([1 ops] + [1 ops])) + 2*(base_x + [6 ops] - (749/20000)*[13 ops] - (4/25)*[23 ops] - (7/500)*[13 ops] + [2 more terms, 6 ops])*(-[1 ops] + [1 ops])`
+/// - `FR_LOWER_LEG.Jvy[base_wy] = -2*(base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]) + [2 more terms, 21 ops])*(base_qx*base_qy - base_qz*base_qw) + 2*([1 ops] + [1 ops])*(base_x + [6 ops] - (749/20000)*[13 ops] - (4/25)*[23 ops] - (7/500)*[13 ops] + [2 more terms, 6 ops])`
+/// - `FR_LOWER_LEG.Jvy[base_wz] = -2*(base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]) + [2 more terms, 21 ops])*(base_qy*base_qw + base_qx*base_qz) + (base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - (7/500)*([6 ops] + [6 ops]) + [2 more terms, 6 ops])*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_LOWER_LEG.Jvy[u_FL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jvy[u_FL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jvy[u_FL_KFE] = 0`
-/// - `FR_LOWER_LEG.Jvy[u_FR_HAA] = -(749/20000)*(-(1 - 2*[3 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops]) - (4/25)*(-[1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*cos(FR_HFE) - (7/500)*(-(1 - 2*[3 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops])`
-/// - `FR_LOWER_LEG.Jvy[u_FR_HFE] = -(4/25)*(-(-[7 ops] + [6 ops])*sin(FR_HFE) + 2*[1 ops]*[3 ops])`
-/// - `FR_LOWER_LEG.Jvy[u_FR_KFE] = 0`
+/// - `FR_LOWER_LEG.Jvy[u_FR_HAA] = 2*(base_x + [6 ops] - (749/20000)*[13 ops] - (4/25)*[23 ops] - (7/500)*[13 ops] + [2 more terms, 18 ops])*(-[1 ops] + [1 ops]) - (1 - 2*([1 ops] + [1 ops]))*(base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - (base_z - (7/40)*[3 ops] + [4 ops]) - (7/500)*([6 ops] + [7 ops]) + [2 more terms, 21 ops])`
+/// - `FR_LOWER_LEG.Jvy[u_FR_HFE] = -(base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - (7/500)*([6 ops] + [7 ops]) - (base_z - (7/40)*[3 ops] - (7/500)*[14 ops] + [4 ops]) + [2 more terms, 21 ops])*(2*[5 ops] + 2*[5 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*(base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - (7/500)*([6 ops] + [6 ops]) + [2 more terms, 30 ops])`
+/// - `FR_LOWER_LEG.Jvy[u_FR_KFE] = -(base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - (7/500)*([6 ops] + [7 ops]) - (base_z - (4/25)*[23 ops] - (7/40)*[3 ops] - (7/500)*[14 ops] - (749/20000)*[14 ops] + [4 ops]) + [2 more terms, 21 ops])*(2*[5 ops] + 2*[5 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*(base_x + (973/5000)*[5 ops] - (base_x + [6 ops] - (749/20000)*[13 ops] - (4/25)*[23 ops] - (7/500)*[13 ops] - (7/40)*[3 ops]) - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) + [2 more terms, 20 ops])`
 /// - `FR_LOWER_LEG.Jvy[u_HL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jvy[u_HL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jvy[u_HL_KFE] = 0`
@@ -6502,15 +6502,15 @@ pub fn forward_kinematics(
 /// - `FR_LOWER_LEG.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `FR_LOWER_LEG.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `FR_LOWER_LEG.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `FR_LOWER_LEG.Jvz[base_wx] = base_qw*(-(749/20000)*[8 ops] - (7/40)*base_qw + [1 ops] - (4/25)*[14 ops] - (7/500)*[8 ops])/2 - base_qx*(-(749/10000)*base_qx*[1 ops] - (973/2500)*base_qy - (4/25)*(-2*[4 ops] - 2*[2 ops]) - (7/40)*base_qx - (7/250)*base_qx*[1 ops])/2 - base_qy*(-(7/250)*base_qy*[1 ops] - (4/25)*([3 ops] - 2*[4 ops]) - (7/40)*base_qy + (973/2500)*base_qx - (749/10000)*base_qy*[1 ops])/2 + base_qz*(-(7/500)*[8 ops] - (749/20000)*[8 ops] - (7/40)*base_qz - (973/2500)*base_qw - (4/25)*[14 ops])/2`
-/// - `FR_LOWER_LEG.Jvz[base_wy] = base_qx*(-(7/250)*[2 ops] - (4/25)*[9 ops] - (7/40)*base_qy + [1 ops] - (749/10000)*[2 ops])/2 + base_qw*(-(7/500)*[8 ops] - (749/20000)*[8 ops] - (7/40)*base_qz - (973/2500)*base_qw - (4/25)*[14 ops])/2 - base_qy*(-(749/10000)*base_qx*[1 ops] - (973/2500)*base_qy - (4/25)*(-2*[4 ops] - 2*[2 ops]) - (7/40)*base_qx - (7/250)*base_qx*[1 ops])/2 - base_qz*(-(749/20000)*(-2*[3 ops] + [3 ops]) - (7/40)*base_qw + (973/2500)*base_qz - (4/25)*([3 ops] + [10 ops]) - (7/500)*(-2*[3 ops] + [3 ops]))/2`
-/// - `FR_LOWER_LEG.Jvz[base_wz] = -base_qx*(-(7/500)*([3 ops] - 2*[3 ops]) - (749/20000)*([3 ops] - 2*[3 ops]) - (7/40)*base_qz - (973/2500)*base_qw - (4/25)*([10 ops] - 2*[2 ops]))/2 + base_qw*(-(7/250)*[2 ops] - (4/25)*[9 ops] - (7/40)*base_qy + [1 ops] - (749/10000)*[2 ops])/2 - base_qz*(-(749/10000)*base_qx*[1 ops] - (973/2500)*base_qy - (4/25)*(-2*[4 ops] - 2*[2 ops]) - (7/40)*base_qx - (7/250)*base_qx*[1 ops])/2 + base_qy*(-(749/20000)*[8 ops] - (7/40)*base_qw + [1 ops] - (4/25)*[14 ops] - (7/500)*[8 ops])/2`
+/// - `FR_LOWER_LEG.Jvz[base_wx] = -2*(base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - (7/500)*([6 ops] + [6 ops]) + [2 more terms, 6 ops])*(base_qx*base_qy + base_qz*base_qw) + (1 - 2*([1 ops] + [1 ops]))*(base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([16 ops] + [6 ops]) + [2 more terms, 8 ops])`
+/// - `FR_LOWER_LEG.Jvz[base_wy] = -(base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - (7/500)*([6 ops] + [6 ops]) + [2 more terms, 6 ops])*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] - [1 ops])*(base_y - (749/20000)*[14 ops] + [4 ops] - (7/500)*[14 ops] - (4/25)*[23 ops] + [2 more terms, 8 ops])`
+/// - `FR_LOWER_LEG.Jvz[base_wz] = -2*(base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - (7/500)*([6 ops] + [6 ops]) + [2 more terms, 6 ops])*(base_qy*base_qz - base_qx*base_qw) + 2*([1 ops] + [1 ops])*(base_y - (749/20000)*[14 ops] + [4 ops] - (7/500)*[14 ops] - (4/25)*[23 ops] + [2 more terms, 8 ops])`
 /// - `FR_LOWER_LEG.Jvz[u_FL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jvz[u_FL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jvz[u_FL_KFE] = 0`
-/// - `FR_LOWER_LEG.Jvz[u_FR_HAA] = -(7/500)*(cos(FR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(FR_HAA)) - (4/25)*cos(FR_HFE)*(-[1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) - (749/20000)*(cos(FR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(FR_HAA))`
-/// - `FR_LOWER_LEG.Jvz[u_FR_HFE] = -(4/25)*(2*[1 ops]*[3 ops] - sin(FR_HFE)*([7 ops] - 2*[5 ops]))`
-/// - `FR_LOWER_LEG.Jvz[u_FR_KFE] = 0`
+/// - `FR_LOWER_LEG.Jvz[u_FR_HAA] = (base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (base_y + [4 ops] - (7/80)*[5 ops]) - (7/500)*([6 ops] + [7 ops]) + [2 more terms, 32 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - (7/500)*([6 ops] + [6 ops]) + [2 more terms, 18 ops])*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FR_LOWER_LEG.Jvz[u_FR_HFE] = -(base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - (7/500)*([6 ops] + [6 ops]) + [2 more terms, 30 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([16 ops] + [6 ops]) + [2 more terms, 31 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `FR_LOWER_LEG.Jvz[u_FR_KFE] = (base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([16 ops] + [6 ops]) + [2 more terms, 45 ops])*(2*[5 ops] + 2*[5 ops]) - (base_x + (973/5000)*[5 ops] - (base_x + [6 ops] - (749/20000)*[13 ops] - (4/25)*[23 ops] - (7/500)*[13 ops] - (7/40)*[3 ops]) - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) + [2 more terms, 20 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
 /// - `FR_LOWER_LEG.Jvz[u_HL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jvz[u_HL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jvz[u_HL_KFE] = 0`
@@ -6520,15 +6520,15 @@ pub fn forward_kinematics(
 /// - `FR_LOWER_LEG.Jwx[base_vx] = 0`
 /// - `FR_LOWER_LEG.Jwx[base_vy] = 0`
 /// - `FR_LOWER_LEG.Jwx[base_vz] = 0`
-/// - `FR_LOWER_LEG.Jwx[base_wx] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-base_qx*[20 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2 + [24 ops]/2) + ([9 ops]/2 - base_qy^2*[1 ops] + [9 ops]/2 - base_qx^2*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*(-base_qx*[20 ops]/2 + [24 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2)`
-/// - `FR_LOWER_LEG.Jwx[base_wy] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-base_qz*[23 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2 + [21 ops]/2) + ([9 ops]/2 + base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 - base_qx*base_qy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*(-base_qz*[23 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2 + [21 ops]/2)`
-/// - `FR_LOWER_LEG.Jwx[base_wz] = ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([24 ops]/2 - base_qz*[20 ops]/2 - base_qx*[23 ops]/2 + [21 ops]/2) + (2*[5 ops] + [1 ops]*[5 ops])*(-base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops] + [9 ops]/2 - base_qx*base_qz*[1 ops]) + ([21 ops]/2 - base_qz*[20 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] - [1 ops]*[23 ops])`
+/// - `FR_LOWER_LEG.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FR_LOWER_LEG.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `FR_LOWER_LEG.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `FR_LOWER_LEG.Jwx[u_FL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jwx[u_FL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jwx[u_FL_KFE] = 0`
-/// - `FR_LOWER_LEG.Jwx[u_FR_HAA] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-[1 ops]*[14 ops]*[1 ops] - [1 ops]*[14 ops]*[1 ops]) + ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (-[1 ops]*[14 ops]*[1 ops] + [1 ops]*[14 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `FR_LOWER_LEG.Jwx[u_FR_HFE] = (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] - [1 ops]*[23 ops]) + ([23 ops]*[1 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `FR_LOWER_LEG.Jwx[u_FR_KFE] = (-[23 ops]*[1 ops] - [23 ops]*[1 ops])*([23 ops]*[1 ops] - [1 ops]*[23 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops])`
+/// - `FR_LOWER_LEG.Jwx[u_FR_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FR_LOWER_LEG.Jwx[u_FR_HFE] = 2*([1 ops] + [1 ops])*sin(FR_HAA) + 2*cos(FR_HAA)*([1 ops] - [1 ops])`
+/// - `FR_LOWER_LEG.Jwx[u_FR_KFE] = 2*([1 ops] + [1 ops])*sin(FR_HAA) + 2*cos(FR_HAA)*([1 ops] - [1 ops])`
 /// - `FR_LOWER_LEG.Jwx[u_HL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jwx[u_HL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jwx[u_HL_KFE] = 0`
@@ -6538,15 +6538,15 @@ pub fn forward_kinematics(
 /// - `FR_LOWER_LEG.Jwy[base_vx] = 0`
 /// - `FR_LOWER_LEG.Jwy[base_vy] = 0`
 /// - `FR_LOWER_LEG.Jwy[base_vz] = 0`
-/// - `FR_LOWER_LEG.Jwy[base_wx] = ([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*(-base_qy*[23 ops]/2 + [17 ops]/2 + [24 ops]/2 - base_qx*[16 ops]/2) + ([24 ops]/2 - base_qy*[23 ops]/2 + [17 ops]/2 - base_qx*[16 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops])`
-/// - `FR_LOWER_LEG.Jwy[base_wy] = ([24 ops]/2 - base_qz*[16 ops]/2 + [24 ops]/2 - base_qy*[16 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([24 ops]/2 - base_qy*[16 ops]/2 + [24 ops]/2 - base_qz*[16 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)`
-/// - `FR_LOWER_LEG.Jwy[base_wz] = (-base_qz*[16 ops]/2 - base_qx*[23 ops]/2 + [17 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([24 ops]/2 - base_qz*[16 ops]/2 - base_qx*[23 ops]/2 + [17 ops]/2) + (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)`
+/// - `FR_LOWER_LEG.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FR_LOWER_LEG.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `FR_LOWER_LEG.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `FR_LOWER_LEG.Jwy[u_FL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jwy[u_FL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jwy[u_FL_KFE] = 0`
-/// - `FR_LOWER_LEG.Jwy[u_FR_HAA] = (-2*[3 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([1 ops]*[13 ops]*[1 ops] - [1 ops]*[1 ops]*[13 ops]) + (-[1 ops]*[1 ops]*[13 ops] - [1 ops]*[13 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops])`
-/// - `FR_LOWER_LEG.Jwy[u_FR_HFE] = (-[1 ops]*[23 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `FR_LOWER_LEG.Jwy[u_FR_KFE] = (-[1 ops]*[23 ops] - [1 ops]*[23 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `FR_LOWER_LEG.Jwy[u_FR_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FR_LOWER_LEG.Jwy[u_FR_HFE] = 2*([1 ops] - [1 ops])*sin(FR_HAA) + cos(FR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_LOWER_LEG.Jwy[u_FR_KFE] = 2*([1 ops] - [1 ops])*sin(FR_HAA) + cos(FR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_LOWER_LEG.Jwy[u_HL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jwy[u_HL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jwy[u_HL_KFE] = 0`
@@ -6556,15 +6556,15 @@ pub fn forward_kinematics(
 /// - `FR_LOWER_LEG.Jwz[base_vx] = 0`
 /// - `FR_LOWER_LEG.Jwz[base_vy] = 0`
 /// - `FR_LOWER_LEG.Jwz[base_vz] = 0`
-/// - `FR_LOWER_LEG.Jwz[base_wx] = ([21 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2 - base_qy*[23 ops]/2)*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-base_qy*[8 ops]/2 + [9 ops]/2 + base_qx^2*[1 ops] + base_qz^2*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-base_qx*[20 ops]/2 + [24 ops]/2 - base_qy*[23 ops]/2 + [21 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
-/// - `FR_LOWER_LEG.Jwz[base_wy] = (-base_qz*[8 ops]/2 + [9 ops]/2 + base_qz*base_qw*[1 ops] + base_qx*base_qy*[1 ops])*(2*[5 ops] + 2*[5 ops]) + ([24 ops]/2 - base_qy*[20 ops]/2 + [21 ops]/2 - base_qz*[23 ops]/2)*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-base_qy*[20 ops]/2 + [21 ops]/2 - base_qz*[23 ops]/2 + [24 ops]/2)`
-/// - `FR_LOWER_LEG.Jwz[base_wz] = ([9 ops]/2 + [9 ops]/2 - base_qx*base_qz*[1 ops] + base_qx*base_qz*[1 ops])*(2*[5 ops] + 2*[5 ops]) + ([24 ops]/2 - base_qz*[20 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*([24 ops]/2 - base_qx*[20 ops]/2 - base_qz*[20 ops]/2 + [24 ops]/2)`
+/// - `FR_LOWER_LEG.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FR_LOWER_LEG.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `FR_LOWER_LEG.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `FR_LOWER_LEG.Jwz[u_FL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jwz[u_FL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jwz[u_FL_KFE] = 0`
-/// - `FR_LOWER_LEG.Jwz[u_FR_HAA] = (-[5 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + 2*[5 ops]) + (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*(-[14 ops]*[1 ops]*[1 ops] - [14 ops]*[1 ops]*[1 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-[14 ops]*[1 ops]*[1 ops] + [14 ops]*[1 ops]*[1 ops])`
-/// - `FR_LOWER_LEG.Jwz[u_FR_HFE] = (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] + [1 ops]*[23 ops])`
-/// - `FR_LOWER_LEG.Jwz[u_FR_KFE] = (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*(-[23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `FR_LOWER_LEG.Jwz[u_FR_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FR_LOWER_LEG.Jwz[u_FR_HFE] = 2*([1 ops] + [1 ops])*cos(FR_HAA) + sin(FR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_LOWER_LEG.Jwz[u_FR_KFE] = 2*([1 ops] + [1 ops])*cos(FR_HAA) + sin(FR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_LOWER_LEG.Jwz[u_HL_HAA] = 0`
 /// - `FR_LOWER_LEG.Jwz[u_HL_HFE] = 0`
 /// - `FR_LOWER_LEG.Jwz[u_HL_KFE] = 0`
@@ -6574,15 +6574,15 @@ pub fn forward_kinematics(
 /// - `FR_FOOT.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `FR_FOOT.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `FR_FOOT.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `FR_FOOT.Jvx[base_wx] = base_qw*(-(4/25)*[9 ops] - (4/25)*[16 ops] - (749/20000)*[7 ops] - (7/40)*base_qy - (7/500)*[7 ops] - [7 ops]/125)/2 - base_qy*(-(749/20000)*(-2*[2 ops] + [3 ops]) - (-2*[2 ops] + [3 ops])/125 - (973/2500)*(base_qz + base_qz) - (4/25)*([16 ops] + [16 ops]) + (7/40)*base_qw + [2 more terms, 25 ops])/2 + base_qz*(-(7/500)*[7 ops] - (749/20000)*[7 ops] - (973/2500)*[1 ops] - (7/40)*base_qx - (4/25)*[14 ops] + [2 more terms, 34 ops])/2 - base_qx*((7/40)*base_qz - (-2*[2 ops] + [3 ops])/125 - (749/20000)*(-2*[2 ops] + [3 ops]) - (4/25)*([11 ops] - [11 ops]) - (7/500)*(-2*[2 ops] + [3 ops]) - (4/25)*[7 ops]*[1 ops])/2`
-/// - `FR_FOOT.Jvx[base_wy] = -base_qy*((7/40)*base_qz - (-2*[2 ops] + [3 ops])/125 - (749/20000)*(-2*[2 ops] + [3 ops]) - (4/25)*([11 ops] - [11 ops]) - (7/500)*(-2*[2 ops] + [3 ops]) - (4/25)*[7 ops]*[1 ops])/2 - base_qz*(-(4/25)*[1 ops]*[7 ops] - (4/25)*(-[11 ops] + [11 ops]) - (749/20000)*([3 ops] + [3 ops]) - (7/40)*base_qy - (7/500)*([3 ops] + [3 ops]) - ([3 ops] + [3 ops])/125)/2 + base_qx*(-(749/20000)*[7 ops] - [7 ops]/125 - (973/2500)*[1 ops] - (4/25)*[23 ops] + [1 ops] + [2 more terms, 25 ops])/2 + base_qw*(-(7/500)*[7 ops] - (749/20000)*[7 ops] - (973/2500)*[1 ops] - (7/40)*base_qx - (4/25)*[14 ops] + [2 more terms, 34 ops])/2`
-/// - `FR_FOOT.Jvx[base_wz] = -base_qz*((7/40)*base_qz - (-2*[2 ops] + [3 ops])/125 - (749/20000)*(-2*[2 ops] + [3 ops]) - (4/25)*([11 ops] - [11 ops]) - (7/500)*(-2*[2 ops] + [3 ops]) - (4/25)*[7 ops]*[1 ops])/2 - base_qx*(-(7/500)*([3 ops] + [3 ops]) - (749/20000)*([3 ops] + [3 ops]) - (973/2500)*(base_qy + base_qy) - (7/40)*base_qx - (4/25)*([9 ops] - 2*[3 ops]) + [2 more terms, 34 ops])/2 + base_qy*(-(4/25)*[9 ops] - (4/25)*[16 ops] - (749/20000)*[7 ops] - (7/40)*base_qy - (7/500)*[7 ops] - [7 ops]/125)/2 + base_qw*(-(749/20000)*[7 ops] - [7 ops]/125 - (973/2500)*[1 ops] - (4/25)*[23 ops] + [1 ops] + [2 more terms, 25 ops])/2`
+/// - `FR_FOOT.Jvx[base_wx] = -2*(base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 49 ops])*(-base_qy*base_qw + base_qx*base_qz) + 2*(base_z - (4/25)*[23 ops] - (7/40)*[3 ops] - [14 ops]/125 - base_z + [4 more terms, 71 ops])*([1 ops] + [1 ops])`
+/// - `FR_FOOT.Jvx[base_wy] = (base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - ([6 ops] + [7 ops])/125 - base_z + [4 more terms, 71 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_qy*base_qz + base_qx*base_qw)*(base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 49 ops])`
+/// - `FR_FOOT.Jvx[base_wz] = 2*(base_z - (4/25)*[23 ops] - (7/40)*[3 ops] - [14 ops]/125 - base_z + [4 more terms, 71 ops])*([1 ops] - [1 ops]) - (base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 49 ops])*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_FOOT.Jvx[u_FL_HAA] = 0`
 /// - `FR_FOOT.Jvx[u_FL_HFE] = 0`
 /// - `FR_FOOT.Jvx[u_FL_KFE] = 0`
-/// - `FR_FOOT.Jvx[u_FR_HAA] = -(4/25)*cos(FR_HFE)*(-2*[1 ops]*[3 ops] - 2*[3 ops]*[1 ops]) - (749/20000)*(-2*([1 ops] - [1 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops]) - (-2*([1 ops] - [1 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops])/125 - (4/25)*(cos(FR_HFE)*(-2*[5 ops] - 2*[5 ops])*cos(FR_KFE) - sin(FR_HFE)*sin(FR_KFE)*(-2*[5 ops] - 2*[5 ops])) - (7/500)*(-2*([1 ops] - [1 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops])`
-/// - `FR_FOOT.Jvx[u_FR_HFE] = -(4/25)*(cos(FR_KFE)*([7 ops] - [15 ops]) + (-[7 ops] - [15 ops])*sin(FR_KFE)) - (4/25)*(cos(FR_HFE)*(1 - 2*[3 ops]) - sin(FR_HFE)*(-2*[5 ops] + [6 ops]))`
-/// - `FR_FOOT.Jvx[u_FR_KFE] = -(4/25)*(-sin(FR_KFE)*([15 ops] + [7 ops]) + cos(FR_KFE)*([7 ops] - [15 ops]))`
+/// - `FR_FOOT.Jvx[u_FR_HAA] = -2*(base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (base_y + [4 ops] - (7/80)*[5 ops]) - (7/500)*([6 ops] + [7 ops]) + [4 more terms, 82 ops])*(-base_qy*base_qw + base_qx*base_qz) + 2*(base_z - (4/25)*[23 ops] - (7/40)*[3 ops] - [14 ops]/125 - [10 ops] + [4 more terms, 71 ops])*([1 ops] + [1 ops])`
+/// - `FR_FOOT.Jvx[u_FR_HFE] = (base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - ([6 ops] + [7 ops])/125 - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 61 ops])*(2*[5 ops] + [1 ops]*[5 ops]) - (2*[5 ops] + [1 ops]*[5 ops])*(base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 72 ops])`
+/// - `FR_FOOT.Jvx[u_FR_KFE] = -(base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 86 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - ([6 ops] + [7 ops])/125 - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 75 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
 /// - `FR_FOOT.Jvx[u_HL_HAA] = 0`
 /// - `FR_FOOT.Jvx[u_HL_HFE] = 0`
 /// - `FR_FOOT.Jvx[u_HL_KFE] = 0`
@@ -6592,15 +6592,15 @@ pub fn forward_kinematics(
 /// - `FR_FOOT.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `FR_FOOT.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `FR_FOOT.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `FR_FOOT.Jvy[base_wx] = base_qz*(-(4/25)*[9 ops] - (2/125)*[2 ops] - (7/250)*[2 ops] + [1 ops] - (4/25)*[20 ops] - (749/10000)*[2 ops])/2 + base_qw*(-(7/500)*[8 ops] - (4/25)*[23 ops] - (749/20000)*[8 ops] + [1 ops] - (4/25)*[14 ops] + [2 more terms, 13 ops])/2 - base_qy*(-(4/25)*([16 ops] + [16 ops]) - (7/500)*([3 ops] - 2*[3 ops]) - (749/20000)*([3 ops] - 2*[3 ops]) - (4/25)*([3 ops] + [10 ops]) - ([3 ops] - 2*[3 ops])/125 + [2 more terms, 5 ops])/2 - base_qx*((749/10000)*[2 ops] + (7/250)*[2 ops] + (973/2500)*base_qz - (4/25)*([11 ops] + [11 ops]) + (2/125)*[2 ops] - (4/25)*(-2*[4 ops] + [3 ops]))/2`
-/// - `FR_FOOT.Jvy[base_wy] = -base_qy*((749/10000)*[2 ops] + (7/250)*[2 ops] + (973/2500)*base_qz - (4/25)*([11 ops] + [11 ops]) + (2/125)*[2 ops] - (4/25)*(-2*[4 ops] + [3 ops]))/2 - base_qz*(-(7/500)*(-2*[2 ops] - 2*[3 ops]) - (4/25)*([16 ops] + [16 ops]) - (749/20000)*(-2*[2 ops] - 2*[3 ops]) + (973/2500)*base_qy - (4/25)*([3 ops] + [10 ops]) + [2 more terms, 13 ops])/2 + base_qx*(-(4/25)*[23 ops] - (7/500)*[8 ops] - (749/20000)*[8 ops] - (4/25)*[14 ops] - [8 ops]/125 + [2 more terms, 5 ops])/2 + base_qw*(-(4/25)*[9 ops] - (2/125)*[2 ops] - (7/250)*[2 ops] + [1 ops] - (4/25)*[20 ops] - (749/10000)*[2 ops])/2`
-/// - `FR_FOOT.Jvy[base_wz] = -base_qx*(-(4/25)*([3 ops] + [5 ops]) - (2/125)*base_qz*[1 ops] - (7/250)*base_qz*[1 ops] + (973/2500)*base_qx - (4/25)*([11 ops] + [11 ops]) - (749/10000)*base_qz*[1 ops])/2 + base_qw*(-(4/25)*[23 ops] - (7/500)*[8 ops] - (749/20000)*[8 ops] - (4/25)*[14 ops] - [8 ops]/125 + [2 more terms, 5 ops])/2 + base_qy*(-(7/500)*[8 ops] - (4/25)*[23 ops] - (749/20000)*[8 ops] + [1 ops] - (4/25)*[14 ops] + [2 more terms, 13 ops])/2 - base_qz*((749/10000)*[2 ops] + (7/250)*[2 ops] + (973/2500)*base_qz - (4/25)*([11 ops] + [11 ops]) + (2/125)*[2 ops] - (4/25)*(-2*[4 ops] + [3 ops]))/2`
+/// - `FR_FOOT.Jvy[base_wx] = 2*(base_x + [6 ops] - (749/20000)*[13 ops] - (4/25)*[23 ops] - [13 ops]/125 + [4 more terms, 54 ops])*(-[1 ops] + [1 ops]) - (base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - ([6 ops] + [7 ops])/125 - base_z + [4 more terms, 71 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_FOOT.Jvy[base_wy] = -2*(base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - ([6 ops] + [7 ops])/125 - base_z + [4 more terms, 71 ops])*(base_qx*base_qy - base_qz*base_qw) + 2*(base_x + [6 ops] - (749/20000)*[13 ops] - (4/25)*[23 ops] - [13 ops]/125 + [4 more terms, 54 ops])*([1 ops] + [1 ops])`
+/// - `FR_FOOT.Jvy[base_wz] = -2*(base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - ([6 ops] + [7 ops])/125 - base_z + [4 more terms, 71 ops])*(base_qy*base_qw + base_qx*base_qz) + (base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - ([6 ops] + [6 ops])/125 + [4 more terms, 54 ops])*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_FOOT.Jvy[u_FL_HAA] = 0`
 /// - `FR_FOOT.Jvy[u_FL_HFE] = 0`
 /// - `FR_FOOT.Jvy[u_FL_KFE] = 0`
-/// - `FR_FOOT.Jvy[u_FR_HAA] = -(4/25)*(-(-[7 ops] - 2*[5 ops])*sin(FR_HFE)*sin(FR_KFE) + (-[7 ops] - 2*[5 ops])*cos(FR_HFE)*cos(FR_KFE)) - (749/20000)*(-(1 - 2*[3 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops]) - (-(1 - 2*[3 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops])/125 - (4/25)*(-[1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*cos(FR_HFE) - (7/500)*(-(1 - 2*[3 ops])*sin(FR_HAA) + 2*[1 ops]*[3 ops])`
-/// - `FR_FOOT.Jvy[u_FR_HFE] = -(4/25)*(-(-[7 ops] + [6 ops])*sin(FR_HFE) + 2*[1 ops]*[3 ops]) - (4/25)*((-[16 ops] + [6 ops])*cos(FR_KFE) + sin(FR_KFE)*(-[16 ops] - 2*[5 ops]))`
-/// - `FR_FOOT.Jvy[u_FR_KFE] = -(4/25)*((-[16 ops] + [6 ops])*cos(FR_KFE) - sin(FR_KFE)*([16 ops] + [6 ops]))`
+/// - `FR_FOOT.Jvy[u_FR_HAA] = 2*(-[1 ops] + [1 ops])*(base_x + [6 ops] - (749/20000)*[13 ops] - (4/25)*[23 ops] - [13 ops]/125 + [4 more terms, 66 ops]) - (base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - ([6 ops] + [7 ops])/125 - (base_z - (7/40)*[3 ops] + [4 ops]) + [4 more terms, 71 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_FOOT.Jvy[u_FR_HFE] = -(base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - ([6 ops] + [7 ops])/125 - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 61 ops])*(2*[5 ops] + 2*[5 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*(base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - ([6 ops] + [6 ops])/125 + [4 more terms, 78 ops])`
+/// - `FR_FOOT.Jvy[u_FR_KFE] = (base_x + (973/5000)*[5 ops] - (base_x + [6 ops] - (749/20000)*[13 ops] - (4/25)*[23 ops] - (7/500)*[13 ops] - (7/40)*[3 ops]) - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) + [4 more terms, 68 ops])*(2*[5 ops] + [1 ops]*[5 ops]) - (base_z - (4/25)*([6 ops] + [16 ops]) - (7/40)*([1 ops] + [1 ops]) - ([6 ops] + [7 ops])/125 - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 75 ops])*(2*[5 ops] + 2*[5 ops])`
 /// - `FR_FOOT.Jvy[u_HL_HAA] = 0`
 /// - `FR_FOOT.Jvy[u_HL_HFE] = 0`
 /// - `FR_FOOT.Jvy[u_HL_KFE] = 0`
@@ -6610,15 +6610,15 @@ pub fn forward_kinematics(
 /// - `FR_FOOT.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `FR_FOOT.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `FR_FOOT.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `FR_FOOT.Jvz[base_wx] = -base_qx*(-(749/10000)*base_qx*[1 ops] - (973/2500)*base_qy - (4/25)*(-2*[4 ops] - 2*[2 ops]) - (7/40)*base_qx - (2/125)*base_qx*[1 ops] + [2 more terms, 26 ops])/2 - base_qy*(-(7/250)*base_qy*[1 ops] - (4/25)*([3 ops] - 2*[4 ops]) - (2/125)*base_qy*[1 ops] - (7/40)*base_qy + (973/2500)*base_qx + [2 more terms, 26 ops])/2 + base_qz*(-(7/500)*[8 ops] - (749/20000)*[8 ops] - (4/25)*[23 ops] - [8 ops]/125 - (7/40)*base_qz + [2 more terms, 18 ops])/2 + base_qw*(-[8 ops]/125 - (749/20000)*[8 ops] - (7/40)*base_qw + [1 ops] - (4/25)*[14 ops] + [2 more terms, 35 ops])/2`
-/// - `FR_FOOT.Jvz[base_wy] = base_qx*(-(7/250)*[2 ops] - (4/25)*[9 ops] - (2/125)*[2 ops] - (7/40)*base_qy + [1 ops] + [2 more terms, 26 ops])/2 - base_qz*(-(-2*[3 ops] + [3 ops])/125 - (749/20000)*(-2*[3 ops] + [3 ops]) - (7/40)*base_qw + (973/2500)*base_qz - (4/25)*([3 ops] + [10 ops]) + [2 more terms, 35 ops])/2 - base_qy*(-(749/10000)*base_qx*[1 ops] - (973/2500)*base_qy - (4/25)*(-2*[4 ops] - 2*[2 ops]) - (7/40)*base_qx - (2/125)*base_qx*[1 ops] + [2 more terms, 26 ops])/2 + base_qw*(-(7/500)*[8 ops] - (749/20000)*[8 ops] - (4/25)*[23 ops] - [8 ops]/125 - (7/40)*base_qz + [2 more terms, 18 ops])/2`
-/// - `FR_FOOT.Jvz[base_wz] = -base_qx*(-(7/500)*([3 ops] - 2*[3 ops]) - (749/20000)*([3 ops] - 2*[3 ops]) - (4/25)*([16 ops] + [16 ops]) - ([3 ops] - 2*[3 ops])/125 - (7/40)*base_qz + [2 more terms, 18 ops])/2 - base_qz*(-(749/10000)*base_qx*[1 ops] - (973/2500)*base_qy - (4/25)*(-2*[4 ops] - 2*[2 ops]) - (7/40)*base_qx - (2/125)*base_qx*[1 ops] + [2 more terms, 26 ops])/2 + base_qw*(-(7/250)*[2 ops] - (4/25)*[9 ops] - (2/125)*[2 ops] - (7/40)*base_qy + [1 ops] + [2 more terms, 26 ops])/2 + base_qy*(-[8 ops]/125 - (749/20000)*[8 ops] - (7/40)*base_qw + [1 ops] - (4/25)*[14 ops] + [2 more terms, 35 ops])/2`
+/// - `FR_FOOT.Jvz[base_wx] = (base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 49 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - ([6 ops] + [6 ops])/125 + [4 more terms, 54 ops])*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FR_FOOT.Jvz[base_wy] = 2*(base_y - (749/20000)*[14 ops] + [4 ops] - (7/500)*[14 ops] - (4/25)*[32 ops] + [4 more terms, 49 ops])*([1 ops] - [1 ops]) - (base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - ([6 ops] + [6 ops])/125 + [4 more terms, 54 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_FOOT.Jvz[base_wz] = -2*(base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - ([6 ops] + [6 ops])/125 + [4 more terms, 54 ops])*(base_qy*base_qz - base_qx*base_qw) + 2*([1 ops] + [1 ops])*(base_y - (749/20000)*[14 ops] + [4 ops] - (7/500)*[14 ops] - (4/25)*[32 ops] + [4 more terms, 49 ops])`
 /// - `FR_FOOT.Jvz[u_FL_HAA] = 0`
 /// - `FR_FOOT.Jvz[u_FL_HFE] = 0`
 /// - `FR_FOOT.Jvz[u_FL_KFE] = 0`
-/// - `FR_FOOT.Jvz[u_FR_HAA] = -(4/25)*(-sin(FR_HFE)*(-[7 ops] - 2*[5 ops])*sin(FR_KFE) + cos(FR_HFE)*(-[7 ops] - 2*[5 ops])*cos(FR_KFE)) - (cos(FR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(FR_HAA))/125 - (7/500)*(cos(FR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(FR_HAA)) - (4/25)*cos(FR_HFE)*(-[1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) - (749/20000)*(cos(FR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(FR_HAA))`
-/// - `FR_FOOT.Jvz[u_FR_HFE] = -(4/25)*(2*[1 ops]*[3 ops] - sin(FR_HFE)*([7 ops] - 2*[5 ops])) - (4/25)*(([6 ops] - [16 ops])*cos(FR_KFE) + sin(FR_KFE)*(-2*[5 ops] - [16 ops]))`
-/// - `FR_FOOT.Jvz[u_FR_KFE] = -(4/25)*(([6 ops] - [16 ops])*cos(FR_KFE) - ([6 ops] + [16 ops])*sin(FR_KFE))`
+/// - `FR_FOOT.Jvz[u_FR_HAA] = (1 - 2*([1 ops] + [1 ops]))*(base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (base_y + [4 ops] - (7/80)*[5 ops]) - (7/500)*([6 ops] + [7 ops]) + [4 more terms, 82 ops]) - 2*(base_qx*base_qy + base_qz*base_qw)*(base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - ([6 ops] + [6 ops])/125 + [4 more terms, 66 ops])`
+/// - `FR_FOOT.Jvz[u_FR_HFE] = (base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 72 ops])*(2*[5 ops] + 2*[5 ops]) - (base_x + (973/5000)*[5 ops] - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) - ([6 ops] + [6 ops])/125 + [4 more terms, 78 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FR_FOOT.Jvz[u_FR_KFE] = -(base_x + (973/5000)*[5 ops] - (base_x + [6 ops] - (749/20000)*[13 ops] - (4/25)*[23 ops] - (7/500)*[13 ops] - (7/40)*[3 ops]) - (749/20000)*([6 ops] + [6 ops]) - (4/25)*([15 ops] + [7 ops]) + [4 more terms, 68 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (base_y - (749/20000)*([6 ops] + [7 ops]) + (973/2500)*[3 ops] - (7/500)*([6 ops] + [7 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 86 ops])*(2*[5 ops] + 2*[5 ops])`
 /// - `FR_FOOT.Jvz[u_HL_HAA] = 0`
 /// - `FR_FOOT.Jvz[u_HL_HFE] = 0`
 /// - `FR_FOOT.Jvz[u_HL_KFE] = 0`
@@ -6628,15 +6628,15 @@ pub fn forward_kinematics(
 /// - `FR_FOOT.Jwx[base_vx] = 0`
 /// - `FR_FOOT.Jwx[base_vy] = 0`
 /// - `FR_FOOT.Jwx[base_vz] = 0`
-/// - `FR_FOOT.Jwx[base_wx] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-base_qx*[20 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2 + [24 ops]/2) + ([9 ops]/2 - base_qy^2*[1 ops] + [9 ops]/2 - base_qx^2*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*(-base_qx*[20 ops]/2 + [24 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2)`
-/// - `FR_FOOT.Jwx[base_wy] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-base_qz*[23 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2 + [21 ops]/2) + ([9 ops]/2 + base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 - base_qx*base_qy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*(-base_qz*[23 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2 + [21 ops]/2)`
-/// - `FR_FOOT.Jwx[base_wz] = ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([24 ops]/2 - base_qz*[20 ops]/2 - base_qx*[23 ops]/2 + [21 ops]/2) + (2*[5 ops] + [1 ops]*[5 ops])*(-base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops] + [9 ops]/2 - base_qx*base_qz*[1 ops]) + ([21 ops]/2 - base_qz*[20 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] - [1 ops]*[23 ops])`
+/// - `FR_FOOT.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FR_FOOT.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `FR_FOOT.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `FR_FOOT.Jwx[u_FL_HAA] = 0`
 /// - `FR_FOOT.Jwx[u_FL_HFE] = 0`
 /// - `FR_FOOT.Jwx[u_FL_KFE] = 0`
-/// - `FR_FOOT.Jwx[u_FR_HAA] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-[1 ops]*[14 ops]*[1 ops] - [1 ops]*[14 ops]*[1 ops]) + ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (-[1 ops]*[14 ops]*[1 ops] + [1 ops]*[14 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `FR_FOOT.Jwx[u_FR_HFE] = (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] - [1 ops]*[23 ops]) + ([23 ops]*[1 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `FR_FOOT.Jwx[u_FR_KFE] = (-[23 ops]*[1 ops] - [23 ops]*[1 ops])*([23 ops]*[1 ops] - [1 ops]*[23 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops])`
+/// - `FR_FOOT.Jwx[u_FR_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `FR_FOOT.Jwx[u_FR_HFE] = 2*([1 ops] + [1 ops])*sin(FR_HAA) + 2*cos(FR_HAA)*([1 ops] - [1 ops])`
+/// - `FR_FOOT.Jwx[u_FR_KFE] = 2*([1 ops] + [1 ops])*sin(FR_HAA) + 2*cos(FR_HAA)*([1 ops] - [1 ops])`
 /// - `FR_FOOT.Jwx[u_HL_HAA] = 0`
 /// - `FR_FOOT.Jwx[u_HL_HFE] = 0`
 /// - `FR_FOOT.Jwx[u_HL_KFE] = 0`
@@ -6646,15 +6646,15 @@ pub fn forward_kinematics(
 /// - `FR_FOOT.Jwy[base_vx] = 0`
 /// - `FR_FOOT.Jwy[base_vy] = 0`
 /// - `FR_FOOT.Jwy[base_vz] = 0`
-/// - `FR_FOOT.Jwy[base_wx] = ([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*(-base_qy*[23 ops]/2 + [17 ops]/2 + [24 ops]/2 - base_qx*[16 ops]/2) + ([24 ops]/2 - base_qy*[23 ops]/2 + [17 ops]/2 - base_qx*[16 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops])`
-/// - `FR_FOOT.Jwy[base_wy] = ([24 ops]/2 - base_qz*[16 ops]/2 + [24 ops]/2 - base_qy*[16 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([24 ops]/2 - base_qy*[16 ops]/2 + [24 ops]/2 - base_qz*[16 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)`
-/// - `FR_FOOT.Jwy[base_wz] = (-base_qz*[16 ops]/2 - base_qx*[23 ops]/2 + [17 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([24 ops]/2 - base_qz*[16 ops]/2 - base_qx*[23 ops]/2 + [17 ops]/2) + (2*[5 ops] + [1 ops]*[5 ops])*([8 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)`
+/// - `FR_FOOT.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FR_FOOT.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `FR_FOOT.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `FR_FOOT.Jwy[u_FL_HAA] = 0`
 /// - `FR_FOOT.Jwy[u_FL_HFE] = 0`
 /// - `FR_FOOT.Jwy[u_FL_KFE] = 0`
-/// - `FR_FOOT.Jwy[u_FR_HAA] = (-2*[3 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([1 ops]*[13 ops]*[1 ops] - [1 ops]*[1 ops]*[13 ops]) + (-[1 ops]*[1 ops]*[13 ops] - [1 ops]*[13 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops])`
-/// - `FR_FOOT.Jwy[u_FR_HFE] = (-[1 ops]*[23 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `FR_FOOT.Jwy[u_FR_KFE] = (-[1 ops]*[23 ops] - [1 ops]*[23 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `FR_FOOT.Jwy[u_FR_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `FR_FOOT.Jwy[u_FR_HFE] = 2*([1 ops] - [1 ops])*sin(FR_HAA) + cos(FR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_FOOT.Jwy[u_FR_KFE] = 2*([1 ops] - [1 ops])*sin(FR_HAA) + cos(FR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_FOOT.Jwy[u_HL_HAA] = 0`
 /// - `FR_FOOT.Jwy[u_HL_HFE] = 0`
 /// - `FR_FOOT.Jwy[u_HL_KFE] = 0`
@@ -6664,15 +6664,15 @@ pub fn forward_kinematics(
 /// - `FR_FOOT.Jwz[base_vx] = 0`
 /// - `FR_FOOT.Jwz[base_vy] = 0`
 /// - `FR_FOOT.Jwz[base_vz] = 0`
-/// - `FR_FOOT.Jwz[base_wx] = ([21 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2 - base_qy*[23 ops]/2)*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-base_qy*[8 ops]/2 + [9 ops]/2 + base_qx^2*[1 ops] + base_qz^2*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-base_qx*[20 ops]/2 + [24 ops]/2 - base_qy*[23 ops]/2 + [21 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
-/// - `FR_FOOT.Jwz[base_wy] = (-base_qz*[8 ops]/2 + [9 ops]/2 + base_qz*base_qw*[1 ops] + base_qx*base_qy*[1 ops])*(2*[5 ops] + 2*[5 ops]) + ([24 ops]/2 - base_qy*[20 ops]/2 + [21 ops]/2 - base_qz*[23 ops]/2)*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-base_qy*[20 ops]/2 + [21 ops]/2 - base_qz*[23 ops]/2 + [24 ops]/2)`
-/// - `FR_FOOT.Jwz[base_wz] = ([9 ops]/2 + [9 ops]/2 - base_qx*base_qz*[1 ops] + base_qx*base_qz*[1 ops])*(2*[5 ops] + 2*[5 ops]) + ([24 ops]/2 - base_qz*[20 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*([24 ops]/2 - base_qx*[20 ops]/2 - base_qz*[20 ops]/2 + [24 ops]/2)`
+/// - `FR_FOOT.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FR_FOOT.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `FR_FOOT.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `FR_FOOT.Jwz[u_FL_HAA] = 0`
 /// - `FR_FOOT.Jwz[u_FL_HFE] = 0`
 /// - `FR_FOOT.Jwz[u_FL_KFE] = 0`
-/// - `FR_FOOT.Jwz[u_FR_HAA] = (-[5 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + 2*[5 ops]) + (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*(-[14 ops]*[1 ops]*[1 ops] - [14 ops]*[1 ops]*[1 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-[14 ops]*[1 ops]*[1 ops] + [14 ops]*[1 ops]*[1 ops])`
-/// - `FR_FOOT.Jwz[u_FR_HFE] = (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] + [1 ops]*[23 ops])`
-/// - `FR_FOOT.Jwz[u_FR_KFE] = (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*(-[23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `FR_FOOT.Jwz[u_FR_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `FR_FOOT.Jwz[u_FR_HFE] = 2*([1 ops] + [1 ops])*cos(FR_HAA) + sin(FR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `FR_FOOT.Jwz[u_FR_KFE] = 2*([1 ops] + [1 ops])*cos(FR_HAA) + sin(FR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `FR_FOOT.Jwz[u_HL_HAA] = 0`
 /// - `FR_FOOT.Jwz[u_HL_HFE] = 0`
 /// - `FR_FOOT.Jwz[u_HL_KFE] = 0`
@@ -6682,16 +6682,16 @@ pub fn forward_kinematics(
 /// - `HL_SHOULDER.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `HL_SHOULDER.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `HL_SHOULDER.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `HL_SHOULDER.Jvx[base_wx] = (7/80)*base_qy*base_qw + base_qz*([2 ops] + [1 ops])/2 + (7/80)*base_qx*base_qz - base_qy*((973/2500)*[1 ops] - (7/40)*base_qw)/2`
-/// - `HL_SHOULDER.Jvx[base_wy] = -(7/80)*base_qy*base_qz + (7/80)*base_qy*base_qz + base_qw*([2 ops] + [1 ops])/2 + base_qx*([2 ops] - (7/40)*base_qw)/2`
-/// - `HL_SHOULDER.Jvx[base_wz] = -base_qx*((973/2500)*[1 ops] + (7/40)*base_qx)/2 + (7/80)*base_qy^2 + base_qw*([2 ops] - (7/40)*base_qw)/2 + (7/80)*base_qz^2`
+/// - `HL_SHOULDER.Jvx[base_wx] = 2*([1 ops] + [1 ops])*(base_z - (973/2500)*[3 ops] + [4 ops] - base_z) - 2*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] - base_y)*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HL_SHOULDER.Jvx[base_wy] = (1 - 2*([1 ops] + [1 ops]))*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z) - 2*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] - base_y)*(base_qy*base_qz + base_qx*base_qw)`
+/// - `HL_SHOULDER.Jvx[base_wz] = -(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] - base_y)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] - [1 ops])*(base_z - (973/2500)*[3 ops] + [4 ops] - base_z)`
 /// - `HL_SHOULDER.Jvx[u_FL_HAA] = 0`
 /// - `HL_SHOULDER.Jvx[u_FL_HFE] = 0`
 /// - `HL_SHOULDER.Jvx[u_FL_KFE] = 0`
 /// - `HL_SHOULDER.Jvx[u_FR_HAA] = 0`
 /// - `HL_SHOULDER.Jvx[u_FR_HFE] = 0`
 /// - `HL_SHOULDER.Jvx[u_FR_KFE] = 0`
-/// - `HL_SHOULDER.Jvx[u_HL_HAA] = 0`
+/// - `HL_SHOULDER.Jvx[u_HL_HAA] = 2*(base_z - [10 ops] - (973/2500)*[3 ops] + [4 ops])*([1 ops] + [1 ops]) - 2*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] - (base_y - (973/2500)*[3 ops] + [6 ops]))*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `HL_SHOULDER.Jvx[u_HL_HFE] = 0`
 /// - `HL_SHOULDER.Jvx[u_HL_KFE] = 0`
 /// - `HL_SHOULDER.Jvx[u_HR_HAA] = 0`
@@ -6700,16 +6700,16 @@ pub fn forward_kinematics(
 /// - `HL_SHOULDER.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `HL_SHOULDER.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `HL_SHOULDER.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `HL_SHOULDER.Jvy[base_wx] = (973/5000)*base_qx*base_qz - base_qy*(-(7/40)*(base_qz + base_qz) - (973/2500)*base_qw)/2 + base_qw*(-(973/2500)*base_qy - (7/40)*[1 ops])/2 - (973/5000)*base_qx*base_qz`
-/// - `HL_SHOULDER.Jvy[base_wy] = -base_qz*(-(973/2500)*base_qy - (7/40)*(base_qx + base_qx))/2 + (973/5000)*base_qy*base_qz - (973/5000)*base_qx*base_qw + base_qx*(-(7/40)*[1 ops] - (973/2500)*base_qw)/2`
-/// - `HL_SHOULDER.Jvy[base_wz] = base_qw*(-(7/40)*[1 ops] - (973/2500)*base_qw)/2 + base_qy*(-(973/2500)*base_qy - (7/40)*[1 ops])/2 + (973/5000)*base_qz^2 + (973/5000)*base_qx^2`
+/// - `HL_SHOULDER.Jvy[base_wx] = 2*(base_x + [4 ops] - (973/5000)*[5 ops] - base_x)*(-[1 ops] + [1 ops]) - (1 - 2*([1 ops] + [1 ops]))*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z)`
+/// - `HL_SHOULDER.Jvy[base_wy] = -2*(base_qx*base_qy - base_qz*base_qw)*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z) + 2*(base_x + [4 ops] - (973/5000)*[5 ops] - base_x)*([1 ops] + [1 ops])`
+/// - `HL_SHOULDER.Jvy[base_wz] = (base_x + (7/40)*[3 ops] - (973/5000)*(1 - 2*[3 ops]) - base_x)*(1 - 2*([1 ops] + [1 ops])) - 2*(base_qy*base_qw + base_qx*base_qz)*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z)`
 /// - `HL_SHOULDER.Jvy[u_FL_HAA] = 0`
 /// - `HL_SHOULDER.Jvy[u_FL_HFE] = 0`
 /// - `HL_SHOULDER.Jvy[u_FL_KFE] = 0`
 /// - `HL_SHOULDER.Jvy[u_FR_HAA] = 0`
 /// - `HL_SHOULDER.Jvy[u_FR_HFE] = 0`
 /// - `HL_SHOULDER.Jvy[u_FR_KFE] = 0`
-/// - `HL_SHOULDER.Jvy[u_HL_HAA] = 0`
+/// - `HL_SHOULDER.Jvy[u_HL_HAA] = -(base_z - (base_z - (973/2500)*[3 ops] + [4 ops]) - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops])*(1 - 2*([1 ops] + [1 ops])) + 2*(base_x + [4 ops] - (973/5000)*[5 ops] - [12 ops])*(-[1 ops] + [1 ops])`
 /// - `HL_SHOULDER.Jvy[u_HL_HFE] = 0`
 /// - `HL_SHOULDER.Jvy[u_HL_KFE] = 0`
 /// - `HL_SHOULDER.Jvy[u_HR_HAA] = 0`
@@ -6718,16 +6718,16 @@ pub fn forward_kinematics(
 /// - `HL_SHOULDER.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `HL_SHOULDER.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `HL_SHOULDER.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `HL_SHOULDER.Jvz[base_wx] = -base_qx*((973/2500)*base_qy + (7/40)*base_qx)/2 - base_qy*((7/40)*base_qy - (973/2500)*base_qx)/2 + base_qw*(-(973/2500)*base_qz + [1 ops])/2 + base_qz*([1 ops] + [1 ops])/2`
-/// - `HL_SHOULDER.Jvz[base_wy] = -base_qy*((973/2500)*base_qy + (7/40)*base_qx)/2 + base_qw*([1 ops] + [1 ops])/2 - base_qz*(-(973/2500)*base_qz + (7/40)*base_qw)/2 + base_qx*([1 ops] - (973/2500)*base_qx)/2`
-/// - `HL_SHOULDER.Jvz[base_wz] = -base_qz*((973/2500)*base_qy + (7/40)*base_qx)/2 + base_qy*(-(973/2500)*base_qz + [1 ops])/2 + base_qw*([1 ops] - (973/2500)*base_qx)/2 - base_qx*((7/40)*base_qz + (973/2500)*base_qw)/2`
+/// - `HL_SHOULDER.Jvz[base_wx] = -2*(base_x + (7/40)*[3 ops] - (973/5000)*(1 - 2*[3 ops]) - base_x)*(base_qx*base_qy + base_qz*base_qw) + (base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] - base_y)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HL_SHOULDER.Jvz[base_wy] = -(base_x + (7/40)*[3 ops] - (973/5000)*(1 - 2*[3 ops]) - base_x)*(1 - 2*([1 ops] + [1 ops])) + 2*(base_y - (973/2500)*[3 ops] + [6 ops] - base_y)*([1 ops] - [1 ops])`
+/// - `HL_SHOULDER.Jvz[base_wz] = -2*(base_x + (7/40)*[3 ops] - (973/5000)*(1 - 2*[3 ops]) - base_x)*(base_qy*base_qz - base_qx*base_qw) + 2*(base_y - (973/2500)*[3 ops] + [6 ops] - base_y)*([1 ops] + [1 ops])`
 /// - `HL_SHOULDER.Jvz[u_FL_HAA] = 0`
 /// - `HL_SHOULDER.Jvz[u_FL_HFE] = 0`
 /// - `HL_SHOULDER.Jvz[u_FL_KFE] = 0`
 /// - `HL_SHOULDER.Jvz[u_FR_HAA] = 0`
 /// - `HL_SHOULDER.Jvz[u_FR_HFE] = 0`
 /// - `HL_SHOULDER.Jvz[u_FR_KFE] = 0`
-/// - `HL_SHOULDER.Jvz[u_HL_HAA] = 0`
+/// - `HL_SHOULDER.Jvz[u_HL_HAA] = -2*(base_x + (7/40)*[3 ops] - (973/5000)*(1 - 2*[3 ops]) - (base_x + [4 ops] - (973/5000)*[5 ops]))*(base_qx*base_qy + base_qz*base_qw) + (base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] - (base_y - (973/2500)*[3 ops] + [6 ops]))*(1 - 2*([1 ops] + [1 ops]))`
 /// - `HL_SHOULDER.Jvz[u_HL_HFE] = 0`
 /// - `HL_SHOULDER.Jvz[u_HL_KFE] = 0`
 /// - `HL_SHOULDER.Jvz[u_HR_HAA] = 0`
@@ -6736,16 +6736,16 @@ pub fn forward_kinematics(
 /// - `HL_SHOULDER.Jwx[base_vx] = 0`
 /// - `HL_SHOULDER.Jwx[base_vy] = 0`
 /// - `HL_SHOULDER.Jwx[base_vz] = 0`
-/// - `HL_SHOULDER.Jwx[base_wx] = (2*[5 ops] - [5 ops]*[1 ops])*(base_qy^2*[1 ops] + [9 ops]/2 + [9 ops]/2 + base_qx^2*[1 ops]) + (2*[5 ops] + [5 ops]*[1 ops])*([9 ops]/2 + [9 ops]/2 - base_qx^2*[1 ops] - base_qy^2*[1 ops]) + 2*([1 ops] + [1 ops] - [1 ops] - [1 ops])*([1 ops] + [1 ops])`
-/// - `HL_SHOULDER.Jwx[base_wy] = (2*[5 ops] + [5 ops]*[1 ops])*(-base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + [9 ops]/2 + base_qx*base_qy*[1 ops]) + (2*[5 ops] - [5 ops]*[1 ops])*(base_qx*base_qy*[1 ops] - base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + [9 ops]/2) + 2*(-[1 ops] + [1 ops] + [1 ops] - [1 ops])*([1 ops] + [1 ops])`
-/// - `HL_SHOULDER.Jwx[base_wz] = (2*[5 ops] - [5 ops]*[1 ops])*(-base_qx*[8 ops]/2 - base_qy*base_qw*[1 ops] + base_qx*base_qz*[1 ops] + [9 ops]/2) + (2*[5 ops] + [5 ops]*[1 ops])*(-base_qx*base_qz*[1 ops] + [9 ops]/2 - base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops]) + 2*([1 ops] + [1 ops])*([1 ops] + [1 ops] + [1 ops] + [1 ops])`
+/// - `HL_SHOULDER.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HL_SHOULDER.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `HL_SHOULDER.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `HL_SHOULDER.Jwx[u_FL_HAA] = 0`
 /// - `HL_SHOULDER.Jwx[u_FL_HFE] = 0`
 /// - `HL_SHOULDER.Jwx[u_FL_KFE] = 0`
 /// - `HL_SHOULDER.Jwx[u_FR_HAA] = 0`
 /// - `HL_SHOULDER.Jwx[u_FR_HFE] = 0`
 /// - `HL_SHOULDER.Jwx[u_FR_KFE] = 0`
-/// - `HL_SHOULDER.Jwx[u_HL_HAA] = (2*[5 ops] - [5 ops]*[1 ops])*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops]) + (2*[5 ops] + [5 ops]*[1 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])`
+/// - `HL_SHOULDER.Jwx[u_HL_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `HL_SHOULDER.Jwx[u_HL_HFE] = 0`
 /// - `HL_SHOULDER.Jwx[u_HL_KFE] = 0`
 /// - `HL_SHOULDER.Jwx[u_HR_HAA] = 0`
@@ -6754,16 +6754,16 @@ pub fn forward_kinematics(
 /// - `HL_SHOULDER.Jwy[base_vx] = 0`
 /// - `HL_SHOULDER.Jwy[base_vy] = 0`
 /// - `HL_SHOULDER.Jwy[base_vz] = 0`
-/// - `HL_SHOULDER.Jwy[base_wx] = ([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops]) + 2*(-[2 ops] + [2 ops])*(-[1 ops] + [1 ops]) + ([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])`
-/// - `HL_SHOULDER.Jwy[base_wy] = 2*(-[2 ops] - [2 ops])*(-[1 ops] + [1 ops]) + ([8 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2 - base_qz*[7 ops]/2)*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + (-base_qy*[7 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops])`
-/// - `HL_SHOULDER.Jwy[base_wz] = ([8 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops]) + (-base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + 2*([2 ops] - [2 ops])*(-[1 ops] + [1 ops])`
+/// - `HL_SHOULDER.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HL_SHOULDER.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `HL_SHOULDER.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `HL_SHOULDER.Jwy[u_FL_HAA] = 0`
 /// - `HL_SHOULDER.Jwy[u_FL_HFE] = 0`
 /// - `HL_SHOULDER.Jwy[u_FL_KFE] = 0`
 /// - `HL_SHOULDER.Jwy[u_FR_HAA] = 0`
 /// - `HL_SHOULDER.Jwy[u_FR_HFE] = 0`
 /// - `HL_SHOULDER.Jwy[u_FR_KFE] = 0`
-/// - `HL_SHOULDER.Jwy[u_HL_HAA] = (-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + ([1 ops]*[5 ops] + 2*[5 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
+/// - `HL_SHOULDER.Jwy[u_HL_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `HL_SHOULDER.Jwy[u_HL_HFE] = 0`
 /// - `HL_SHOULDER.Jwy[u_HL_KFE] = 0`
 /// - `HL_SHOULDER.Jwy[u_HR_HAA] = 0`
@@ -6772,16 +6772,16 @@ pub fn forward_kinematics(
 /// - `HL_SHOULDER.Jwz[base_vx] = 0`
 /// - `HL_SHOULDER.Jwz[base_vy] = 0`
 /// - `HL_SHOULDER.Jwz[base_vz] = 0`
-/// - `HL_SHOULDER.Jwz[base_wx] = (1 - 2*([1 ops] + [1 ops]))*(base_qy*base_qw - base_qx*base_qz - base_qy*base_qw + base_qx*base_qz) + (base_qz^2*[1 ops] + [9 ops]/2 - base_qy*[8 ops]/2 + base_qx^2*[1 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (base_qz^2*[1 ops] - base_qy*[8 ops]/2 + [9 ops]/2 + base_qx^2*[1 ops])*(2*[5 ops] + 2*[5 ops])`
-/// - `HL_SHOULDER.Jwz[base_wy] = ([9 ops]/2 + base_qz*base_qw*[1 ops] - base_qz*[8 ops]/2 + base_qx*base_qy*[1 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + [9 ops]/2 + base_qz*base_qw*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (base_qx*base_qw + base_qx*base_qw - base_qy*base_qz - base_qy*base_qz)*(1 - 2*([1 ops] + [1 ops]))`
-/// - `HL_SHOULDER.Jwz[base_wz] = (base_qw^2 - base_qx^2 - base_qz^2 + base_qy^2)*(1 - 2*([1 ops] + [1 ops])) + (-base_qx*base_qz*[1 ops] + base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2)*(2*[5 ops] + 2*[5 ops]) + (-base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2 + base_qx*base_qz*[1 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
+/// - `HL_SHOULDER.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HL_SHOULDER.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `HL_SHOULDER.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `HL_SHOULDER.Jwz[u_FL_HAA] = 0`
 /// - `HL_SHOULDER.Jwz[u_FL_HFE] = 0`
 /// - `HL_SHOULDER.Jwz[u_FL_KFE] = 0`
 /// - `HL_SHOULDER.Jwz[u_FR_HAA] = 0`
 /// - `HL_SHOULDER.Jwz[u_FR_HFE] = 0`
 /// - `HL_SHOULDER.Jwz[u_FR_KFE] = 0`
-/// - `HL_SHOULDER.Jwz[u_HL_HAA] = (-2*[3 ops]*[1 ops] - [5 ops]*[1 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (2*[5 ops] - [5 ops]*[1 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `HL_SHOULDER.Jwz[u_HL_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `HL_SHOULDER.Jwz[u_HL_HFE] = 0`
 /// - `HL_SHOULDER.Jwz[u_HL_KFE] = 0`
 /// - `HL_SHOULDER.Jwz[u_HR_HAA] = 0`
@@ -6790,17 +6790,17 @@ pub fn forward_kinematics(
 /// - `HL_UPPER_LEG.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `HL_UPPER_LEG.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `HL_UPPER_LEG.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `HL_UPPER_LEG.Jvx[base_wx] = base_qw*([1 ops] + [8 ops])/2 + base_qz*([2 ops] + [1 ops] + [8 ops])/2 - base_qy*((7/500)*[7 ops] + (973/2500)*[1 ops] - (7/40)*base_qw)/2 - base_qx*(-(7/40)*base_qz + (7/500)*[7 ops])/2`
-/// - `HL_UPPER_LEG.Jvx[base_wy] = base_qw*([2 ops] + [1 ops] + [8 ops])/2 - base_qz*((7/40)*base_qy + (7/500)*[7 ops])/2 - base_qy*(-(7/40)*base_qz + (7/500)*[7 ops])/2 + base_qx*([8 ops] + [2 ops] - (7/40)*base_qw)/2`
-/// - `HL_UPPER_LEG.Jvx[base_wz] = -base_qz*(-(7/40)*base_qz + (7/500)*[7 ops])/2 + base_qw*([8 ops] + [2 ops] - (7/40)*base_qw)/2 - base_qx*((973/2500)*[1 ops] + (7/40)*base_qx + (7/500)*[7 ops])/2 + base_qy*([1 ops] + [8 ops])/2`
+/// - `HL_UPPER_LEG.Jvx[base_wx] = -2*(-base_qy*base_qw + base_qx*base_qz)*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops] - base_y) + 2*([1 ops] + [1 ops])*(base_z - (973/2500)*[3 ops] + [4 ops] - base_z + [15 ops])`
+/// - `HL_UPPER_LEG.Jvx[base_wy] = -2*(base_qy*base_qz + base_qx*base_qw)*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops] - base_y) + (1 - 2*([1 ops] + [1 ops]))*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + (7/500)*[14 ops])`
+/// - `HL_UPPER_LEG.Jvx[base_wz] = -(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops] - base_y)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] - [1 ops])*(base_z - (973/2500)*[3 ops] + [4 ops] - base_z + [15 ops])`
 /// - `HL_UPPER_LEG.Jvx[u_FL_HAA] = 0`
 /// - `HL_UPPER_LEG.Jvx[u_FL_HFE] = 0`
 /// - `HL_UPPER_LEG.Jvx[u_FL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jvx[u_FR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jvx[u_FR_HFE] = 0`
 /// - `HL_UPPER_LEG.Jvx[u_FR_KFE] = 0`
-/// - `HL_UPPER_LEG.Jvx[u_HL_HAA] = (7/500)*(-2*([1 ops] - [1 ops])*sin(HL_HAA) + 2*[3 ops]*[1 ops])`
-/// - `HL_UPPER_LEG.Jvx[u_HL_HFE] = 0`
+/// - `HL_UPPER_LEG.Jvx[u_HL_HAA] = -2*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops] - (base_y - (973/2500)*[3 ops] + [6 ops]))*(-base_qy*base_qw + base_qx*base_qz) + 2*([1 ops] + [1 ops])*(base_z - [10 ops] - (973/2500)*[3 ops] + [4 ops] + [15 ops])`
+/// - `HL_UPPER_LEG.Jvx[u_HL_HFE] = -(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops] - (base_y - (973/2500)*[3 ops] + [6 ops] + [15 ops]))*([1 ops]*[5 ops] + 2*[5 ops]) + (2*[5 ops] + [5 ops]*[1 ops])*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops] - (base_z - (973/2500)*[3 ops] + [4 ops] + [15 ops]))`
 /// - `HL_UPPER_LEG.Jvx[u_HL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jvx[u_HR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jvx[u_HR_HFE] = 0`
@@ -6808,17 +6808,17 @@ pub fn forward_kinematics(
 /// - `HL_UPPER_LEG.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `HL_UPPER_LEG.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `HL_UPPER_LEG.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `HL_UPPER_LEG.Jvy[base_wx] = base_qw*(-(973/2500)*base_qy - (7/40)*[1 ops] + [9 ops])/2 - base_qy*(-(7/40)*(base_qz + base_qz) + (7/500)*[8 ops] - (973/2500)*base_qw)/2 + base_qz*([3 ops] - (973/2500)*base_qx)/2 - base_qx*(-(973/2500)*base_qz - (7/250)*base_qx*[1 ops])/2`
-/// - `HL_UPPER_LEG.Jvy[base_wy] = base_qx*(-(7/40)*[1 ops] + [9 ops] - (973/2500)*base_qw)/2 - base_qz*(-(973/2500)*base_qy - (7/40)*(base_qx + base_qx) + (7/500)*[8 ops])/2 + base_qw*([3 ops] - (973/2500)*base_qx)/2 - base_qy*(-(973/2500)*base_qz - (7/250)*base_qx*[1 ops])/2`
-/// - `HL_UPPER_LEG.Jvy[base_wz] = -base_qx*((7/250)*[2 ops] - (973/2500)*base_qx)/2 + base_qy*(-(973/2500)*base_qy - (7/40)*[1 ops] + [9 ops])/2 + base_qw*(-(7/40)*[1 ops] + [9 ops] - (973/2500)*base_qw)/2 - base_qz*(-(973/2500)*base_qz - (7/250)*base_qx*[1 ops])/2`
+/// - `HL_UPPER_LEG.Jvy[base_wx] = 2*(-[1 ops] + [1 ops])*(base_x + [4 ops] + [14 ops] - (973/5000)*[5 ops] - base_x) - (1 - 2*([1 ops] + [1 ops]))*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + (7/500)*[14 ops])`
+/// - `HL_UPPER_LEG.Jvy[base_wy] = -2*(base_qx*base_qy - base_qz*base_qw)*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + (7/500)*[14 ops]) + 2*([1 ops] + [1 ops])*(base_x + [4 ops] + [14 ops] - (973/5000)*[5 ops] - base_x)`
+/// - `HL_UPPER_LEG.Jvy[base_wz] = (base_x + (7/40)*[3 ops] + (7/500)*[13 ops] - (973/5000)*(1 - 2*[3 ops]) - base_x)*(1 - 2*([1 ops] + [1 ops])) - 2*(base_qy*base_qw + base_qx*base_qz)*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + (7/500)*[14 ops])`
 /// - `HL_UPPER_LEG.Jvy[u_FL_HAA] = 0`
 /// - `HL_UPPER_LEG.Jvy[u_FL_HFE] = 0`
 /// - `HL_UPPER_LEG.Jvy[u_FL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jvy[u_FR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jvy[u_FR_HFE] = 0`
 /// - `HL_UPPER_LEG.Jvy[u_FR_KFE] = 0`
-/// - `HL_UPPER_LEG.Jvy[u_HL_HAA] = (7/500)*(2*[3 ops]*[1 ops] - (1 - 2*[3 ops])*sin(HL_HAA))`
-/// - `HL_UPPER_LEG.Jvy[u_HL_HFE] = 0`
+/// - `HL_UPPER_LEG.Jvy[u_HL_HAA] = 2*(base_x + [4 ops] + [14 ops] - (973/5000)*[5 ops] - [12 ops])*(-[1 ops] + [1 ops]) - (1 - 2*([1 ops] + [1 ops]))*(base_z - (base_z - (973/2500)*[3 ops] + [4 ops]) - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops])`
+/// - `HL_UPPER_LEG.Jvy[u_HL_HFE] = (base_x + (7/40)*[3 ops] + (7/500)*[13 ops] - (973/5000)*(1 - 2*[3 ops]) - (base_x + [4 ops] + [14 ops] - (973/5000)*[5 ops]))*([1 ops]*[5 ops] + 2*[5 ops]) - (2*[5 ops] + 2*[5 ops])*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops] - (base_z - (973/2500)*[3 ops] + [4 ops] + [15 ops]))`
 /// - `HL_UPPER_LEG.Jvy[u_HL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jvy[u_HR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jvy[u_HR_HFE] = 0`
@@ -6826,17 +6826,17 @@ pub fn forward_kinematics(
 /// - `HL_UPPER_LEG.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `HL_UPPER_LEG.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `HL_UPPER_LEG.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `HL_UPPER_LEG.Jvz[base_wx] = -base_qx*((973/2500)*base_qy + (7/250)*[2 ops] + (7/40)*base_qx)/2 - base_qy*((7/250)*[2 ops] + (7/40)*base_qy - (973/2500)*base_qx)/2 + base_qz*([1 ops] + [9 ops] + [1 ops])/2 + base_qw*(-(973/2500)*base_qz + [1 ops] + [9 ops])/2`
-/// - `HL_UPPER_LEG.Jvz[base_wy] = -base_qy*((973/2500)*base_qy + (7/250)*[2 ops] + (7/40)*base_qx)/2 - base_qz*(-(973/2500)*base_qz + (7/40)*base_qw + (7/500)*[8 ops])/2 + base_qx*([3 ops] + [1 ops] - (973/2500)*base_qx)/2 + base_qw*([1 ops] + [9 ops] + [1 ops])/2`
-/// - `HL_UPPER_LEG.Jvz[base_wz] = base_qw*([3 ops] + [1 ops] - (973/2500)*base_qx)/2 - base_qx*((7/40)*base_qz + (7/500)*[8 ops] + (973/2500)*base_qw)/2 - base_qz*((973/2500)*base_qy + (7/250)*[2 ops] + (7/40)*base_qx)/2 + base_qy*(-(973/2500)*base_qz + [1 ops] + [9 ops])/2`
+/// - `HL_UPPER_LEG.Jvz[base_wx] = (1 - 2*([1 ops] + [1 ops]))*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops] - base_y) - 2*(base_qx*base_qy + base_qz*base_qw)*(base_x + (7/40)*[3 ops] + (7/500)*[13 ops] - (973/5000)*(1 - 2*[3 ops]) - base_x)`
+/// - `HL_UPPER_LEG.Jvz[base_wy] = -(1 - 2*([1 ops] + [1 ops]))*(base_x + (7/40)*[3 ops] + (7/500)*[13 ops] - (973/5000)*(1 - 2*[3 ops]) - base_x) + 2*([1 ops] - [1 ops])*(base_y - (973/2500)*[3 ops] + [6 ops] + [15 ops] - base_y)`
+/// - `HL_UPPER_LEG.Jvz[base_wz] = -2*(base_qy*base_qz - base_qx*base_qw)*(base_x + (7/40)*[3 ops] + (7/500)*[13 ops] - (973/5000)*(1 - 2*[3 ops]) - base_x) + 2*([1 ops] + [1 ops])*(base_y - (973/2500)*[3 ops] + [6 ops] + [15 ops] - base_y)`
 /// - `HL_UPPER_LEG.Jvz[u_FL_HAA] = 0`
 /// - `HL_UPPER_LEG.Jvz[u_FL_HFE] = 0`
 /// - `HL_UPPER_LEG.Jvz[u_FL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jvz[u_FR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jvz[u_FR_HFE] = 0`
 /// - `HL_UPPER_LEG.Jvz[u_FR_KFE] = 0`
-/// - `HL_UPPER_LEG.Jvz[u_HL_HAA] = (7/500)*(cos(HL_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(HL_HAA))`
-/// - `HL_UPPER_LEG.Jvz[u_HL_HFE] = 0`
+/// - `HL_UPPER_LEG.Jvz[u_HL_HAA] = -2*(base_x + (7/40)*[3 ops] + (7/500)*[13 ops] - (973/5000)*(1 - 2*[3 ops]) - (base_x + [4 ops] - (973/5000)*[5 ops]))*(base_qx*base_qy + base_qz*base_qw) + (1 - 2*([1 ops] + [1 ops]))*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops] - (base_y - (973/2500)*[3 ops] + [6 ops]))`
+/// - `HL_UPPER_LEG.Jvz[u_HL_HFE] = (2*[5 ops] + 2*[5 ops])*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (7/500)*[14 ops] - (base_y - (973/2500)*[3 ops] + [6 ops] + [15 ops])) - (2*[5 ops] + [5 ops]*[1 ops])*(base_x + (7/40)*[3 ops] + (7/500)*[13 ops] - (973/5000)*(1 - 2*[3 ops]) - (base_x + [4 ops] + [14 ops] - (973/5000)*[5 ops]))`
 /// - `HL_UPPER_LEG.Jvz[u_HL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jvz[u_HR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jvz[u_HR_HFE] = 0`
@@ -6844,17 +6844,17 @@ pub fn forward_kinematics(
 /// - `HL_UPPER_LEG.Jwx[base_vx] = 0`
 /// - `HL_UPPER_LEG.Jwx[base_vy] = 0`
 /// - `HL_UPPER_LEG.Jwx[base_vz] = 0`
-/// - `HL_UPPER_LEG.Jwx[base_wx] = (2*[5 ops] + [5 ops]*[1 ops])*([9 ops]/2 + [9 ops]/2 - base_qx^2*[1 ops] - base_qy^2*[1 ops]) + (2*[5 ops] - [14 ops]*[1 ops])*(-base_qx*[9 ops]/2 - base_qy*[9 ops]/2 + [15 ops]/2 + [15 ops]/2) + ([1 ops]*[14 ops] + 2*[5 ops])*(-base_qx*[9 ops]/2 + [15 ops]/2 + [15 ops]/2 - base_qy*[9 ops]/2)`
-/// - `HL_UPPER_LEG.Jwx[base_wy] = (2*[5 ops] + [5 ops]*[1 ops])*(-base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + [9 ops]/2 + base_qx*base_qy*[1 ops]) + ([1 ops]*[14 ops] + 2*[5 ops])*(-base_qz*[14 ops]/2 + [10 ops]/2 - base_qy*[9 ops]/2 + [15 ops]/2) + (2*[5 ops] - [14 ops]*[1 ops])*([15 ops]/2 + [10 ops]/2 - base_qz*[14 ops]/2 - base_qy*[9 ops]/2)`
-/// - `HL_UPPER_LEG.Jwx[base_wz] = ([1 ops]*[14 ops] + 2*[5 ops])*([10 ops]/2 - base_qx*[14 ops]/2 - base_qz*[9 ops]/2 + [15 ops]/2) + (2*[5 ops] + [5 ops]*[1 ops])*(-base_qx*base_qz*[1 ops] + [9 ops]/2 - base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops]) + (2*[5 ops] - [14 ops]*[1 ops])*([15 ops]/2 - base_qx*[14 ops]/2 - base_qz*[9 ops]/2 + [10 ops]/2)`
+/// - `HL_UPPER_LEG.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HL_UPPER_LEG.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `HL_UPPER_LEG.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `HL_UPPER_LEG.Jwx[u_FL_HAA] = 0`
 /// - `HL_UPPER_LEG.Jwx[u_FL_HFE] = 0`
 /// - `HL_UPPER_LEG.Jwx[u_FL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jwx[u_FR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jwx[u_FR_HFE] = 0`
 /// - `HL_UPPER_LEG.Jwx[u_FR_KFE] = 0`
-/// - `HL_UPPER_LEG.Jwx[u_HL_HAA] = (2*[5 ops] + [5 ops]*[1 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + ([1 ops]*[14 ops] + 2*[5 ops])*cos(HL_HFE)*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops]) - (2*[5 ops] - [14 ops]*[1 ops])*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops])*sin(HL_HFE)`
-/// - `HL_UPPER_LEG.Jwx[u_HL_HFE] = ([1 ops]*[14 ops] + 2*[5 ops])*(-[14 ops]*[1 ops] + 2*[5 ops]) + (-[1 ops]*[14 ops] - 2*[3 ops]*[1 ops])*(2*[5 ops] - [14 ops]*[1 ops])`
+/// - `HL_UPPER_LEG.Jwx[u_HL_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HL_UPPER_LEG.Jwx[u_HL_HFE] = 2*([1 ops] + [1 ops])*sin(HL_HAA) + 2*([1 ops] - [1 ops])*cos(HL_HAA)`
 /// - `HL_UPPER_LEG.Jwx[u_HL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jwx[u_HR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jwx[u_HR_HFE] = 0`
@@ -6862,17 +6862,17 @@ pub fn forward_kinematics(
 /// - `HL_UPPER_LEG.Jwy[base_vx] = 0`
 /// - `HL_UPPER_LEG.Jwy[base_vy] = 0`
 /// - `HL_UPPER_LEG.Jwy[base_vz] = 0`
-/// - `HL_UPPER_LEG.Jwy[base_wx] = ([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops]) + (-base_qw*[7 ops]*[1 ops]/2 - base_qy*[14 ops]/2 + [15 ops]/2 + [10 ops]/2)*(-[14 ops]*[1 ops] + 2*[5 ops]) + (-base_qx*[1 ops]*[7 ops]/2 + [15 ops]/2 + [10 ops]/2 - base_qy*[14 ops]/2)*([1 ops]*[14 ops] + 2*[5 ops])`
-/// - `HL_UPPER_LEG.Jwy[base_wy] = ([15 ops]/2 + [10 ops]/2 + [10 ops]/2 + [15 ops]/2)*(-[14 ops]*[1 ops] + 2*[5 ops]) + ([1 ops]*[14 ops] + 2*[5 ops])*(-base_qy*[1 ops]*[7 ops]/2 - base_qz*[1 ops]*[7 ops]/2 + [15 ops]/2 + [15 ops]/2) + (-base_qy*[7 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops])`
-/// - `HL_UPPER_LEG.Jwy[base_wz] = ([8 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops]) + ([15 ops]/2 - base_qz*[1 ops]*[7 ops]/2 + [10 ops]/2 - base_qx*[14 ops]/2)*([1 ops]*[14 ops] + 2*[5 ops]) + (-[14 ops]*[1 ops] + 2*[5 ops])*([15 ops]/2 - base_qx*[14 ops]/2 + [10 ops]/2 - base_qy*[7 ops]*[1 ops]/2)`
+/// - `HL_UPPER_LEG.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HL_UPPER_LEG.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `HL_UPPER_LEG.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `HL_UPPER_LEG.Jwy[u_FL_HAA] = 0`
 /// - `HL_UPPER_LEG.Jwy[u_FL_HFE] = 0`
 /// - `HL_UPPER_LEG.Jwy[u_FL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jwy[u_FR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jwy[u_FR_HFE] = 0`
 /// - `HL_UPPER_LEG.Jwy[u_FR_KFE] = 0`
-/// - `HL_UPPER_LEG.Jwy[u_HL_HAA] = cos(HL_HFE)*(-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops])*([1 ops]*[14 ops] + 2*[5 ops]) - (-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops])*(-[14 ops]*[1 ops] + 2*[5 ops])*sin(HL_HFE) + ([1 ops]*[5 ops] + 2*[5 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
-/// - `HL_UPPER_LEG.Jwy[u_HL_HFE] = ([1 ops]*[5 ops] - [1 ops]*[13 ops])*([1 ops]*[14 ops] + 2*[5 ops]) + (-[1 ops]*[13 ops] - [5 ops]*[1 ops])*(-[14 ops]*[1 ops] + 2*[5 ops])`
+/// - `HL_UPPER_LEG.Jwy[u_HL_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HL_UPPER_LEG.Jwy[u_HL_HFE] = 2*([1 ops] - [1 ops])*sin(HL_HAA) + (1 - 2*([1 ops] + [1 ops]))*cos(HL_HAA)`
 /// - `HL_UPPER_LEG.Jwy[u_HL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jwy[u_HR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jwy[u_HR_HFE] = 0`
@@ -6880,17 +6880,17 @@ pub fn forward_kinematics(
 /// - `HL_UPPER_LEG.Jwz[base_vx] = 0`
 /// - `HL_UPPER_LEG.Jwz[base_vy] = 0`
 /// - `HL_UPPER_LEG.Jwz[base_vz] = 0`
-/// - `HL_UPPER_LEG.Jwz[base_wx] = ([1 ops]*[5 ops] - [1 ops]*[13 ops])*([10 ops]/2 - base_qx*[9 ops]/2 + [15 ops]/2 - base_qy*[14 ops]/2) + (-base_qy*[14 ops]/2 + [10 ops]/2 - base_qx*[9 ops]/2 + [15 ops]/2)*([1 ops]*[13 ops] + [5 ops]*[1 ops]) + (base_qz^2*[1 ops] - base_qy*[8 ops]/2 + [9 ops]/2 + base_qx^2*[1 ops])*(2*[5 ops] + 2*[5 ops])`
-/// - `HL_UPPER_LEG.Jwz[base_wy] = (-base_qy*[9 ops]/2 + [10 ops]/2 - base_qz*[14 ops]/2 + [15 ops]/2)*([1 ops]*[13 ops] + [5 ops]*[1 ops]) + (base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + [9 ops]/2 + base_qz*base_qw*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-base_qy*[9 ops]/2 + [15 ops]/2 - base_qz*[14 ops]/2 + [10 ops]/2)*([1 ops]*[5 ops] - [1 ops]*[13 ops])`
-/// - `HL_UPPER_LEG.Jwz[base_wz] = ([15 ops]/2 - base_qx*[9 ops]/2 + [15 ops]/2 - base_qz*[9 ops]/2)*([1 ops]*[5 ops] - [1 ops]*[13 ops]) + (-base_qx*[9 ops]/2 - base_qz*[9 ops]/2 + [15 ops]/2 + [15 ops]/2)*([1 ops]*[13 ops] + [5 ops]*[1 ops]) + (-base_qx*base_qz*[1 ops] + base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2)*(2*[5 ops] + 2*[5 ops])`
+/// - `HL_UPPER_LEG.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HL_UPPER_LEG.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `HL_UPPER_LEG.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `HL_UPPER_LEG.Jwz[u_FL_HAA] = 0`
 /// - `HL_UPPER_LEG.Jwz[u_FL_HFE] = 0`
 /// - `HL_UPPER_LEG.Jwz[u_FL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jwz[u_FR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jwz[u_FR_HFE] = 0`
 /// - `HL_UPPER_LEG.Jwz[u_FR_KFE] = 0`
-/// - `HL_UPPER_LEG.Jwz[u_HL_HAA] = (2*[5 ops] - [5 ops]*[1 ops])*(2*[5 ops] + 2*[5 ops]) + cos(HL_HFE)*(-2*[3 ops]*[1 ops] - [5 ops]*[1 ops])*([1 ops]*[13 ops] + [5 ops]*[1 ops]) - ([1 ops]*[5 ops] - [1 ops]*[13 ops])*(-2*[3 ops]*[1 ops] - [5 ops]*[1 ops])*sin(HL_HFE)`
-/// - `HL_UPPER_LEG.Jwz[u_HL_HFE] = (2*[5 ops] - [14 ops]*[1 ops])*([1 ops]*[13 ops] + [5 ops]*[1 ops]) + ([1 ops]*[5 ops] - [1 ops]*[13 ops])*(-2*[3 ops]*[1 ops] - [1 ops]*[14 ops])`
+/// - `HL_UPPER_LEG.Jwz[u_HL_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HL_UPPER_LEG.Jwz[u_HL_HFE] = sin(HL_HAA)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] + [1 ops])*cos(HL_HAA)`
 /// - `HL_UPPER_LEG.Jwz[u_HL_KFE] = 0`
 /// - `HL_UPPER_LEG.Jwz[u_HR_HAA] = 0`
 /// - `HL_UPPER_LEG.Jwz[u_HR_HFE] = 0`
@@ -6898,225 +6898,225 @@ pub fn forward_kinematics(
 /// - `HL_LOWER_LEG.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `HL_LOWER_LEG.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `HL_LOWER_LEG.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `HL_LOWER_LEG.Jvx[base_wx] = base_qw*([1 ops] + [8 ops] + [8 ops] - (4/25)*[9 ops])/2 - base_qy*((7/500)*[7 ops] + (973/2500)*[1 ops] + (749/20000)*[7 ops] - (7/40)*base_qw - (4/25)*(-2*[3 ops] + [9 ops]))/2 - base_qx*((749/20000)*[7 ops] - (4/25)*[1 ops]*[7 ops] - (7/40)*base_qz + (7/500)*[7 ops])/2 + base_qz*([8 ops] + [2 ops] - (4/25)*[14 ops] + [1 ops] + [8 ops])/2`
-/// - `HL_LOWER_LEG.Jvx[base_wy] = -base_qz*((7/40)*base_qy + (749/20000)*[7 ops] + (7/500)*[7 ops] - (4/25)*[1 ops]*[7 ops])/2 - base_qy*((749/20000)*[7 ops] - (4/25)*[1 ops]*[7 ops] - (7/40)*base_qz + (7/500)*[7 ops])/2 + base_qx*([8 ops] + [2 ops] + [8 ops] - (7/40)*base_qw - (4/25)*[14 ops])/2 + base_qw*([8 ops] + [2 ops] - (4/25)*[14 ops] + [1 ops] + [8 ops])/2`
-/// - `HL_LOWER_LEG.Jvx[base_wz] = base_qw*([8 ops] + [2 ops] + [8 ops] - (7/40)*base_qw - (4/25)*[14 ops])/2 - base_qz*((749/20000)*[7 ops] - (4/25)*[1 ops]*[7 ops] - (7/40)*base_qz + (7/500)*[7 ops])/2 + base_qy*([1 ops] + [8 ops] + [8 ops] - (4/25)*[9 ops])/2 - base_qx*((749/20000)*[7 ops] + (973/2500)*[1 ops] - (4/25)*([9 ops] - 2*[3 ops]) + (7/40)*base_qx + (7/500)*[7 ops])/2`
+/// - `HL_LOWER_LEG.Jvx[base_wx] = -2*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + (7/500)*[14 ops] + [2 more terms, 26 ops])*(-base_qy*base_qw + base_qx*base_qz) + 2*([1 ops] + [1 ops])*(base_z - (973/2500)*[3 ops] + [4 ops] - base_z + [15 ops] + [2 more terms, 41 ops])`
+/// - `HL_LOWER_LEG.Jvx[base_wy] = -2*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + (7/500)*[14 ops] + [2 more terms, 26 ops])*(base_qy*base_qz + base_qx*base_qw) + (1 - 2*([1 ops] + [1 ops]))*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + [2 more terms, 41 ops])`
+/// - `HL_LOWER_LEG.Jvx[base_wz] = -(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + (7/500)*[14 ops] + [2 more terms, 26 ops])*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] - [1 ops])*(base_z - (973/2500)*[3 ops] + [4 ops] - base_z + [15 ops] + [2 more terms, 41 ops])`
 /// - `HL_LOWER_LEG.Jvx[u_FL_HAA] = 0`
 /// - `HL_LOWER_LEG.Jvx[u_FL_HFE] = 0`
 /// - `HL_LOWER_LEG.Jvx[u_FL_KFE] = 0`
 /// - `HL_LOWER_LEG.Jvx[u_FR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jvx[u_FR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jvx[u_FR_KFE] = 0`
-/// - `HL_LOWER_LEG.Jvx[u_HL_HAA] = -(4/25)*cos(HL_HFE)*(-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops]) + (749/20000)*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (7/500)*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
-/// - `HL_LOWER_LEG.Jvx[u_HL_HFE] = -(4/25)*(cos(HL_HFE)*(1 - 2*[3 ops]) - sin(HL_HFE)*(-2*[5 ops] + [6 ops]))`
-/// - `HL_LOWER_LEG.Jvx[u_HL_KFE] = 0`
+/// - `HL_LOWER_LEG.Jvx[u_HL_HAA] = 2*([1 ops] + [1 ops])*(base_z - [10 ops] - (973/2500)*[3 ops] + [4 ops] + [15 ops] + [2 more terms, 41 ops]) - 2*(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + (7/500)*[14 ops] + [2 more terms, 38 ops])*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HL_LOWER_LEG.Jvx[u_HL_HFE] = -(base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + (7/500)*[14 ops] + [2 more terms, 49 ops])*([1 ops]*[5 ops] + 2*[5 ops]) + (2*[5 ops] + [5 ops]*[1 ops])*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops] - (base_z - (973/2500)*[3 ops] + [4 ops] + [15 ops]) + [2 more terms, 41 ops])`
+/// - `HL_LOWER_LEG.Jvx[u_HL_KFE] = (2*[5 ops] + [5 ops]*[1 ops])*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops] - (base_z - (973/2500)*[3 ops] + [4 ops] + [15 ops] + [15 ops] - (4/25)*[23 ops]) + [2 more terms, 41 ops]) - (base_y - (973/2500)*([1 ops] + [1 ops]) - (base_y - (973/2500)*[3 ops] + [6 ops] + [15 ops] + [15 ops] - (4/25)*[23 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + [2 more terms, 41 ops])*([1 ops]*[5 ops] + 2*[5 ops])`
 /// - `HL_LOWER_LEG.Jvx[u_HR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jvx[u_HR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jvx[u_HR_KFE] = 0`
 /// - `HL_LOWER_LEG.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `HL_LOWER_LEG.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `HL_LOWER_LEG.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `HL_LOWER_LEG.Jvy[base_wx] = -base_qx*(-(973/2500)*base_qz - (749/10000)*base_qx*[1 ops] - (4/25)*([3 ops] - 2*[4 ops]) - (7/250)*base_qx*[1 ops])/2 - base_qy*(-(7/40)*(base_qz + base_qz) + (7/500)*[8 ops] + (749/20000)*[8 ops] - (4/25)*([10 ops] + [3 ops]) - (973/2500)*base_qw)/2 + base_qz*([3 ops] + [3 ops] - (4/25)*[9 ops] - (973/2500)*base_qx)/2 + base_qw*(-(4/25)*[14 ops] - (973/2500)*base_qy + [9 ops] - (7/40)*[1 ops] + [9 ops])/2`
-/// - `HL_LOWER_LEG.Jvy[base_wy] = base_qx*(-(7/40)*[1 ops] + [9 ops] + [9 ops] - (4/25)*[14 ops] - (973/2500)*base_qw)/2 - base_qz*(-(4/25)*([10 ops] + [3 ops]) - (973/2500)*base_qy + (749/20000)*[8 ops] - (7/40)*(base_qx + base_qx) + (7/500)*[8 ops])/2 + base_qw*([3 ops] + [3 ops] - (4/25)*[9 ops] - (973/2500)*base_qx)/2 - base_qy*(-(973/2500)*base_qz - (749/10000)*base_qx*[1 ops] - (4/25)*([3 ops] - 2*[4 ops]) - (7/250)*base_qx*[1 ops])/2`
-/// - `HL_LOWER_LEG.Jvy[base_wz] = base_qy*(-(4/25)*[14 ops] - (973/2500)*base_qy + [9 ops] - (7/40)*[1 ops] + [9 ops])/2 - base_qz*(-(973/2500)*base_qz - (749/10000)*base_qx*[1 ops] - (4/25)*([3 ops] - 2*[4 ops]) - (7/250)*base_qx*[1 ops])/2 + base_qw*(-(7/40)*[1 ops] + [9 ops] + [9 ops] - (4/25)*[14 ops] - (973/2500)*base_qw)/2 - base_qx*((749/10000)*[2 ops] + (7/250)*[2 ops] - (4/25)*([5 ops] + [3 ops]) - (973/2500)*base_qx)/2`
+/// - `HL_LOWER_LEG.Jvy[base_wx] = 2*(base_x - (4/25)*[23 ops] + [4 ops] + [14 ops] + [14 ops] + [2 more terms, 8 ops])*(-[1 ops] + [1 ops]) - (1 - 2*([1 ops] + [1 ops]))*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + [2 more terms, 41 ops])`
+/// - `HL_LOWER_LEG.Jvy[base_wy] = 2*([1 ops] + [1 ops])*(base_x - (4/25)*[23 ops] + [4 ops] + [14 ops] + [14 ops] + [2 more terms, 8 ops]) - 2*(base_qx*base_qy - base_qz*base_qw)*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + [2 more terms, 41 ops])`
+/// - `HL_LOWER_LEG.Jvy[base_wz] = (base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + (749/20000)*[13 ops] + (7/500)*[13 ops] + [2 more terms, 8 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_qy*base_qw + base_qx*base_qz)*(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + (7/500)*[14 ops] + [2 more terms, 41 ops])`
 /// - `HL_LOWER_LEG.Jvy[u_FL_HAA] = 0`
 /// - `HL_LOWER_LEG.Jvy[u_FL_HFE] = 0`
 /// - `HL_LOWER_LEG.Jvy[u_FL_KFE] = 0`
 /// - `HL_LOWER_LEG.Jvy[u_FR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jvy[u_FR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jvy[u_FR_KFE] = 0`
-/// - `HL_LOWER_LEG.Jvy[u_HL_HAA] = (749/20000)*(2*[5 ops] - [5 ops]*[1 ops]) - (4/25)*cos(HL_HFE)*(-2*[3 ops]*[1 ops] - [5 ops]*[1 ops]) + (7/500)*(2*[5 ops] - [5 ops]*[1 ops])`
-/// - `HL_LOWER_LEG.Jvy[u_HL_HFE] = -(4/25)*(2*[1 ops]*[3 ops] - ([6 ops] - [7 ops])*sin(HL_HFE))`
-/// - `HL_LOWER_LEG.Jvy[u_HL_KFE] = 0`
+/// - `HL_LOWER_LEG.Jvy[u_HL_HAA] = 2*(base_x - (4/25)*[23 ops] + [4 ops] + [14 ops] + [14 ops] + [2 more terms, 20 ops])*(-[1 ops] + [1 ops]) - (1 - 2*([1 ops] + [1 ops]))*(base_z - (base_z - (973/2500)*[3 ops] + [4 ops]) - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops] + [2 more terms, 41 ops])`
+/// - `HL_LOWER_LEG.Jvy[u_HL_HFE] = -(base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops] - (base_z - (973/2500)*[3 ops] + [4 ops] + [15 ops]) + [2 more terms, 41 ops])*(2*[5 ops] + 2*[5 ops]) + (base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + (749/20000)*[13 ops] + (7/500)*[13 ops] + [2 more terms, 32 ops])*([1 ops]*[5 ops] + 2*[5 ops])`
+/// - `HL_LOWER_LEG.Jvy[u_HL_KFE] = ([1 ops]*[5 ops] + 2*[5 ops])*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + (749/20000)*[13 ops] - (base_x - (4/25)*[23 ops] + [4 ops] + [14 ops] + [14 ops] - (973/5000)*[5 ops]) + [2 more terms, 22 ops]) - (base_z - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] + (7/500)*[14 ops] - (base_z - (973/2500)*[3 ops] + [4 ops] + [15 ops] + [15 ops] - (4/25)*[23 ops]) + [2 more terms, 41 ops])*(2*[5 ops] + 2*[5 ops])`
 /// - `HL_LOWER_LEG.Jvy[u_HR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jvy[u_HR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jvy[u_HR_KFE] = 0`
 /// - `HL_LOWER_LEG.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `HL_LOWER_LEG.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `HL_LOWER_LEG.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `HL_LOWER_LEG.Jvz[base_wx] = -base_qx*((973/2500)*base_qy + (749/10000)*[2 ops] - (4/25)*(-2*[2 ops] - 2*[4 ops]) + (7/250)*[2 ops] + (7/40)*base_qx)/2 + base_qw*(-(973/2500)*base_qz + [1 ops] + [9 ops] + [9 ops] - (4/25)*[14 ops])/2 + base_qz*([1 ops] + [9 ops] - (4/25)*[14 ops] + [9 ops] + [1 ops])/2 - base_qy*((7/250)*[2 ops] + (7/40)*base_qy + (749/10000)*[2 ops] - (973/2500)*base_qx - (4/25)*(-2*[4 ops] + [3 ops]))/2`
-/// - `HL_LOWER_LEG.Jvz[base_wy] = base_qx*([3 ops] + [1 ops] + [3 ops] - (973/2500)*base_qx - (4/25)*[9 ops])/2 - base_qy*((973/2500)*base_qy + (749/10000)*[2 ops] - (4/25)*(-2*[2 ops] - 2*[4 ops]) + (7/250)*[2 ops] + (7/40)*base_qx)/2 + base_qw*([1 ops] + [9 ops] - (4/25)*[14 ops] + [9 ops] + [1 ops])/2 - base_qz*(-(973/2500)*base_qz + (7/40)*base_qw + (749/20000)*[8 ops] + (7/500)*[8 ops] - (4/25)*([3 ops] + [10 ops]))/2`
-/// - `HL_LOWER_LEG.Jvz[base_wz] = base_qy*(-(973/2500)*base_qz + [1 ops] + [9 ops] + [9 ops] - (4/25)*[14 ops])/2 - base_qz*((973/2500)*base_qy + (749/10000)*[2 ops] - (4/25)*(-2*[2 ops] - 2*[4 ops]) + (7/250)*[2 ops] + (7/40)*base_qx)/2 - base_qx*((7/40)*base_qz + (7/500)*[8 ops] - (4/25)*(-2*[2 ops] + [10 ops]) + (749/20000)*[8 ops] + (973/2500)*base_qw)/2 + base_qw*([3 ops] + [1 ops] + [3 ops] - (973/2500)*base_qx - (4/25)*[9 ops])/2`
+/// - `HL_LOWER_LEG.Jvz[base_wx] = -2*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + (749/20000)*[13 ops] + (7/500)*[13 ops] + [2 more terms, 8 ops])*(base_qx*base_qy + base_qz*base_qw) + (base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + (7/500)*[14 ops] + [2 more terms, 26 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HL_LOWER_LEG.Jvz[base_wy] = 2*(base_y - (973/2500)*[3 ops] + [6 ops] + [15 ops] + [15 ops] + [2 more terms, 26 ops])*([1 ops] - [1 ops]) - (base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + (749/20000)*[13 ops] + (7/500)*[13 ops] + [2 more terms, 8 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HL_LOWER_LEG.Jvz[base_wz] = 2*(base_y - (973/2500)*[3 ops] + [6 ops] + [15 ops] + [15 ops] + [2 more terms, 26 ops])*([1 ops] + [1 ops]) - 2*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + (749/20000)*[13 ops] + (7/500)*[13 ops] + [2 more terms, 8 ops])*(base_qy*base_qz - base_qx*base_qw)`
 /// - `HL_LOWER_LEG.Jvz[u_FL_HAA] = 0`
 /// - `HL_LOWER_LEG.Jvz[u_FL_HFE] = 0`
 /// - `HL_LOWER_LEG.Jvz[u_FL_KFE] = 0`
 /// - `HL_LOWER_LEG.Jvz[u_FR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jvz[u_FR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jvz[u_FR_KFE] = 0`
-/// - `HL_LOWER_LEG.Jvz[u_HL_HAA] = (749/20000)*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + (7/500)*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) - (4/25)*cos(HL_HFE)*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops])`
-/// - `HL_LOWER_LEG.Jvz[u_HL_HFE] = -(4/25)*(-([7 ops] - 2*[5 ops])*sin(HL_HFE) + 2*[1 ops]*[3 ops])`
-/// - `HL_LOWER_LEG.Jvz[u_HL_KFE] = 0`
+/// - `HL_LOWER_LEG.Jvz[u_HL_HAA] = (base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + (7/500)*[14 ops] + [2 more terms, 38 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + (749/20000)*[13 ops] + (7/500)*[13 ops] + [2 more terms, 20 ops])*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HL_LOWER_LEG.Jvz[u_HL_HFE] = -(2*[5 ops] + [5 ops]*[1 ops])*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + (749/20000)*[13 ops] + (7/500)*[13 ops] + [2 more terms, 32 ops]) + (base_y - (973/2500)*([1 ops] + [1 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + (7/500)*[14 ops] + [2 more terms, 49 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `HL_LOWER_LEG.Jvz[u_HL_KFE] = (base_y - (973/2500)*([1 ops] + [1 ops]) - (base_y - (973/2500)*[3 ops] + [6 ops] + [15 ops] + [15 ops] - (4/25)*[23 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + [2 more terms, 41 ops])*(2*[5 ops] + 2*[5 ops]) - (2*[5 ops] + [5 ops]*[1 ops])*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + (749/20000)*[13 ops] - (base_x - (4/25)*[23 ops] + [4 ops] + [14 ops] + [14 ops] - (973/5000)*[5 ops]) + [2 more terms, 22 ops])`
 /// - `HL_LOWER_LEG.Jvz[u_HR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jvz[u_HR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jvz[u_HR_KFE] = 0`
 /// - `HL_LOWER_LEG.Jwx[base_vx] = 0`
 /// - `HL_LOWER_LEG.Jwx[base_vy] = 0`
 /// - `HL_LOWER_LEG.Jwx[base_vz] = 0`
-/// - `HL_LOWER_LEG.Jwx[base_wx] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*(-base_qy*[20 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2 + [24 ops]/2) + (2*[5 ops] + [5 ops]*[1 ops])*([9 ops]/2 + [9 ops]/2 - base_qx^2*[1 ops] - base_qy^2*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([24 ops]/2 - base_qx*[20 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2)`
-/// - `HL_LOWER_LEG.Jwx[base_wy] = ([24 ops]/2 - base_qy*[20 ops]/2 + [21 ops]/2 - base_qz*[23 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (2*[5 ops] + [5 ops]*[1 ops])*(-base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + [9 ops]/2 + base_qx*base_qy*[1 ops]) + (-base_qy*[20 ops]/2 + [24 ops]/2 - base_qz*[23 ops]/2 + [21 ops]/2)*(-[23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_LOWER_LEG.Jwx[base_wz] = (-base_qz*[20 ops]/2 + [21 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (2*[5 ops] + [5 ops]*[1 ops])*(-base_qx*base_qz*[1 ops] + [9 ops]/2 - base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops]) + (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*([21 ops]/2 + [24 ops]/2 - base_qz*[20 ops]/2 - base_qx*[23 ops]/2)`
+/// - `HL_LOWER_LEG.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HL_LOWER_LEG.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `HL_LOWER_LEG.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `HL_LOWER_LEG.Jwx[u_FL_HAA] = 0`
 /// - `HL_LOWER_LEG.Jwx[u_FL_HFE] = 0`
 /// - `HL_LOWER_LEG.Jwx[u_FL_KFE] = 0`
 /// - `HL_LOWER_LEG.Jwx[u_FR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jwx[u_FR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jwx[u_FR_KFE] = 0`
-/// - `HL_LOWER_LEG.Jwx[u_HL_HAA] = (2*[5 ops] + [5 ops]*[1 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + (-[1 ops]*[14 ops]*[1 ops] - [14 ops]*[1 ops]*[1 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([1 ops]*[14 ops]*[1 ops] - [14 ops]*[1 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_LOWER_LEG.Jwx[u_HL_HFE] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_LOWER_LEG.Jwx[u_HL_KFE] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-[23 ops]*[1 ops] - [1 ops]*[23 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `HL_LOWER_LEG.Jwx[u_HL_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HL_LOWER_LEG.Jwx[u_HL_HFE] = 2*([1 ops] + [1 ops])*sin(HL_HAA) + 2*([1 ops] - [1 ops])*cos(HL_HAA)`
+/// - `HL_LOWER_LEG.Jwx[u_HL_KFE] = 2*([1 ops] + [1 ops])*sin(HL_HAA) + 2*([1 ops] - [1 ops])*cos(HL_HAA)`
 /// - `HL_LOWER_LEG.Jwx[u_HR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jwx[u_HR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jwx[u_HR_KFE] = 0`
 /// - `HL_LOWER_LEG.Jwy[base_vx] = 0`
 /// - `HL_LOWER_LEG.Jwy[base_vy] = 0`
 /// - `HL_LOWER_LEG.Jwy[base_vz] = 0`
-/// - `HL_LOWER_LEG.Jwy[base_wx] = ([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops]) + ([24 ops]/2 + [17 ops]/2 - base_qy*[23 ops]/2 - base_qx*[16 ops]/2)*([23 ops]*[1 ops] + [1 ops]*[23 ops]) + ([24 ops]/2 - base_qx*[16 ops]/2 + [17 ops]/2 - base_qy*[23 ops]/2)*(-[23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_LOWER_LEG.Jwy[base_wy] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*([24 ops]/2 - base_qz*[16 ops]/2 - base_qy*[16 ops]/2 + [24 ops]/2) + ([23 ops]*[1 ops] + [1 ops]*[23 ops])*([24 ops]/2 - base_qy*[16 ops]/2 + [24 ops]/2 - base_qz*[16 ops]/2) + (-base_qy*[7 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops])`
-/// - `HL_LOWER_LEG.Jwy[base_wz] = (-base_qz*[16 ops]/2 + [17 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2)*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([8 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops]) + ([23 ops]*[1 ops] + [1 ops]*[23 ops])*([24 ops]/2 - base_qx*[23 ops]/2 - base_qz*[16 ops]/2 + [17 ops]/2)`
+/// - `HL_LOWER_LEG.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HL_LOWER_LEG.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `HL_LOWER_LEG.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `HL_LOWER_LEG.Jwy[u_FL_HAA] = 0`
 /// - `HL_LOWER_LEG.Jwy[u_FL_HFE] = 0`
 /// - `HL_LOWER_LEG.Jwy[u_FL_KFE] = 0`
 /// - `HL_LOWER_LEG.Jwy[u_FR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jwy[u_FR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jwy[u_FR_KFE] = 0`
-/// - `HL_LOWER_LEG.Jwy[u_HL_HAA] = (-[13 ops]*[1 ops]*[1 ops] + [1 ops]*[13 ops]*[1 ops])*([23 ops]*[1 ops] + [1 ops]*[23 ops]) + (-[13 ops]*[1 ops]*[1 ops] - [1 ops]*[13 ops]*[1 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([1 ops]*[5 ops] + 2*[5 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
-/// - `HL_LOWER_LEG.Jwy[u_HL_HFE] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [1 ops]*[23 ops])`
-/// - `HL_LOWER_LEG.Jwy[u_HL_KFE] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*(-[23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops])`
+/// - `HL_LOWER_LEG.Jwy[u_HL_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HL_LOWER_LEG.Jwy[u_HL_HFE] = 2*([1 ops] - [1 ops])*sin(HL_HAA) + (1 - 2*([1 ops] + [1 ops]))*cos(HL_HAA)`
+/// - `HL_LOWER_LEG.Jwy[u_HL_KFE] = 2*([1 ops] - [1 ops])*sin(HL_HAA) + (1 - 2*([1 ops] + [1 ops]))*cos(HL_HAA)`
 /// - `HL_LOWER_LEG.Jwy[u_HR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jwy[u_HR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jwy[u_HR_KFE] = 0`
 /// - `HL_LOWER_LEG.Jwz[base_vx] = 0`
 /// - `HL_LOWER_LEG.Jwz[base_vy] = 0`
 /// - `HL_LOWER_LEG.Jwz[base_vz] = 0`
-/// - `HL_LOWER_LEG.Jwz[base_wx] = (-base_qy*[23 ops]/2 + [21 ops]/2 - base_qx*[20 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-base_qx*[20 ops]/2 - base_qy*[23 ops]/2 + [21 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (base_qz^2*[1 ops] - base_qy*[8 ops]/2 + [9 ops]/2 + base_qx^2*[1 ops])*(2*[5 ops] + 2*[5 ops])`
-/// - `HL_LOWER_LEG.Jwz[base_wy] = (-base_qz*[23 ops]/2 + [21 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + [9 ops]/2 + base_qz*base_qw*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-base_qy*[20 ops]/2 - base_qz*[23 ops]/2 + [21 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_LOWER_LEG.Jwz[base_wz] = (-base_qx*[20 ops]/2 + [24 ops]/2 - base_qz*[20 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([24 ops]/2 - base_qx*[20 ops]/2 + [24 ops]/2 - base_qz*[20 ops]/2) + (-base_qx*base_qz*[1 ops] + base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2)*(2*[5 ops] + 2*[5 ops])`
+/// - `HL_LOWER_LEG.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HL_LOWER_LEG.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `HL_LOWER_LEG.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `HL_LOWER_LEG.Jwz[u_FL_HAA] = 0`
 /// - `HL_LOWER_LEG.Jwz[u_FL_HFE] = 0`
 /// - `HL_LOWER_LEG.Jwz[u_FL_KFE] = 0`
 /// - `HL_LOWER_LEG.Jwz[u_FR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jwz[u_FR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jwz[u_FR_KFE] = 0`
-/// - `HL_LOWER_LEG.Jwz[u_HL_HAA] = (-[14 ops]*[1 ops]*[1 ops] - [1 ops]*[14 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (2*[5 ops] - [5 ops]*[1 ops])*(2*[5 ops] + 2*[5 ops]) + ([1 ops]*[14 ops]*[1 ops] - [14 ops]*[1 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_LOWER_LEG.Jwz[u_HL_HFE] = ([23 ops]*[1 ops] - [23 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_LOWER_LEG.Jwz[u_HL_KFE] = (-[23 ops]*[1 ops] - [23 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `HL_LOWER_LEG.Jwz[u_HL_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HL_LOWER_LEG.Jwz[u_HL_HFE] = sin(HL_HAA)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] + [1 ops])*cos(HL_HAA)`
+/// - `HL_LOWER_LEG.Jwz[u_HL_KFE] = sin(HL_HAA)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] + [1 ops])*cos(HL_HAA)`
 /// - `HL_LOWER_LEG.Jwz[u_HR_HAA] = 0`
 /// - `HL_LOWER_LEG.Jwz[u_HR_HFE] = 0`
 /// - `HL_LOWER_LEG.Jwz[u_HR_KFE] = 0`
 /// - `HL_FOOT.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `HL_FOOT.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `HL_FOOT.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `HL_FOOT.Jvx[base_wx] = base_qw*([1 ops] + [8 ops] + [8 ops] + [8 ops] - (4/25)*[16 ops] - (4/25)*[9 ops])/2 + base_qz*([8 ops] - (4/25)*[23 ops] + [2 ops] - (4/25)*[14 ops] + [8 ops] + [2 more terms, 11 ops])/2 - base_qx*((749/20000)*[7 ops] - (4/25)*[1 ops]*[7 ops] + [7 ops]/125 - (7/40)*base_qz + (7/500)*[7 ops] - (4/25)*(-[11 ops] + [11 ops]))/2 - base_qy*((7/500)*[7 ops] + (973/2500)*[1 ops] + (749/20000)*[7 ops] + [7 ops]/125 - (7/40)*base_qw + [2 more terms, 41 ops])/2`
-/// - `HL_FOOT.Jvx[base_wy] = base_qx*([8 ops] + [2 ops] + [8 ops] + [8 ops] - (7/40)*base_qw + [2 more terms, 41 ops])/2 + base_qw*([8 ops] - (4/25)*[23 ops] + [2 ops] - (4/25)*[14 ops] + [8 ops] + [2 more terms, 11 ops])/2 - base_qy*((749/20000)*[7 ops] - (4/25)*[1 ops]*[7 ops] + [7 ops]/125 - (7/40)*base_qz + (7/500)*[7 ops] - (4/25)*(-[11 ops] + [11 ops]))/2 - base_qz*((7/40)*base_qy + (749/20000)*[7 ops] + (7/500)*[7 ops] + [7 ops]/125 - (4/25)*(-[11 ops] + [11 ops]) - (4/25)*[1 ops]*[7 ops])/2`
-/// - `HL_FOOT.Jvx[base_wz] = base_qw*([8 ops] + [2 ops] + [8 ops] + [8 ops] - (7/40)*base_qw + [2 more terms, 41 ops])/2 - base_qz*((749/20000)*[7 ops] - (4/25)*[1 ops]*[7 ops] + [7 ops]/125 - (7/40)*base_qz + (7/500)*[7 ops] - (4/25)*(-[11 ops] + [11 ops]))/2 - base_qx*((749/20000)*[7 ops] - (4/25)*([16 ops] + [16 ops]) + (973/2500)*[1 ops] - (4/25)*([9 ops] - 2*[3 ops]) + [7 ops]/125 + [2 more terms, 11 ops])/2 + base_qy*([1 ops] + [8 ops] + [8 ops] + [8 ops] - (4/25)*[16 ops] - (4/25)*[9 ops])/2`
+/// - `HL_FOOT.Jvx[base_wx] = -2*(base_y - (973/2500)*([1 ops] + [1 ops]) - (4/25)*([25 ops] + [25 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + [4 more terms, 58 ops])*(-base_qy*base_qw + base_qx*base_qz) + 2*(base_z + [15 ops] - (973/2500)*[3 ops] + [4 ops] - base_z + [4 more terms, 91 ops])*([1 ops] + [1 ops])`
+/// - `HL_FOOT.Jvx[base_wy] = (base_z + [14 ops]/125 - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + [4 more terms, 91 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_qy*base_qz + base_qx*base_qw)*(base_y - (973/2500)*([1 ops] + [1 ops]) - (4/25)*([25 ops] + [25 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + [4 more terms, 58 ops])`
+/// - `HL_FOOT.Jvx[base_wz] = 2*(base_z + [15 ops] - (973/2500)*[3 ops] + [4 ops] - base_z + [4 more terms, 91 ops])*([1 ops] - [1 ops]) - (base_y - (973/2500)*([1 ops] + [1 ops]) - (4/25)*([25 ops] + [25 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + [4 more terms, 58 ops])*(1 - 2*([1 ops] + [1 ops]))`
 /// - `HL_FOOT.Jvx[u_FL_HAA] = 0`
 /// - `HL_FOOT.Jvx[u_FL_HFE] = 0`
 /// - `HL_FOOT.Jvx[u_FL_KFE] = 0`
 /// - `HL_FOOT.Jvx[u_FR_HAA] = 0`
 /// - `HL_FOOT.Jvx[u_FR_HFE] = 0`
 /// - `HL_FOOT.Jvx[u_FR_KFE] = 0`
-/// - `HL_FOOT.Jvx[u_HL_HAA] = -(4/25)*(-(-2*[5 ops] - 2*[5 ops])*sin(HL_HFE)*sin(HL_KFE) + cos(HL_HFE)*(-2*[5 ops] - 2*[5 ops])*cos(HL_KFE)) - (4/25)*cos(HL_HFE)*(-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops]) + (749/20000)*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (7/500)*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (-2*[3 ops]*[1 ops] + 2*[5 ops])/125`
-/// - `HL_FOOT.Jvx[u_HL_HFE] = -(4/25)*((-[15 ops] - [7 ops])*sin(HL_KFE) + ([7 ops] - [15 ops])*cos(HL_KFE)) - (4/25)*(cos(HL_HFE)*(1 - 2*[3 ops]) - sin(HL_HFE)*(-2*[5 ops] + [6 ops]))`
-/// - `HL_FOOT.Jvx[u_HL_KFE] = -(4/25)*(([7 ops] - [15 ops])*cos(HL_KFE) - ([15 ops] + [7 ops])*sin(HL_KFE))`
+/// - `HL_FOOT.Jvx[u_HL_HAA] = 2*([1 ops] + [1 ops])*(base_z - [10 ops] + [15 ops] - (973/2500)*[3 ops] + [4 ops] + [4 more terms, 91 ops]) - 2*(base_y - (973/2500)*([1 ops] + [1 ops]) - (4/25)*([25 ops] + [25 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + [4 more terms, 70 ops])*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HL_FOOT.Jvx[u_HL_HFE] = (2*[5 ops] + [5 ops]*[1 ops])*(base_z + [14 ops]/125 - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 81 ops]) - (base_y - (973/2500)*([1 ops] + [1 ops]) - (4/25)*([25 ops] + [25 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + [4 more terms, 81 ops])*([1 ops]*[5 ops] + 2*[5 ops])`
+/// - `HL_FOOT.Jvx[u_HL_KFE] = (base_z + [14 ops]/125 - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 95 ops])*(2*[5 ops] + [5 ops]*[1 ops]) - (base_y - (973/2500)*([1 ops] + [1 ops]) - (4/25)*([25 ops] + [25 ops]) - (base_y - (973/2500)*[3 ops] + [6 ops] + [15 ops] + [15 ops] - (4/25)*[23 ops]) + (7/80)*[5 ops] + [4 more terms, 73 ops])*([1 ops]*[5 ops] + 2*[5 ops])`
 /// - `HL_FOOT.Jvx[u_HR_HAA] = 0`
 /// - `HL_FOOT.Jvx[u_HR_HFE] = 0`
 /// - `HL_FOOT.Jvx[u_HR_KFE] = 0`
 /// - `HL_FOOT.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `HL_FOOT.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `HL_FOOT.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `HL_FOOT.Jvy[base_wx] = base_qw*(-(4/25)*[14 ops] - (973/2500)*base_qy + [9 ops] - (7/40)*[1 ops] + [9 ops] + [2 more terms, 35 ops])/2 - base_qy*(-(7/40)*(base_qz + base_qz) + [8 ops]/125 + (7/500)*[8 ops] - (4/25)*([16 ops] + [16 ops]) + (749/20000)*[8 ops] + [2 more terms, 18 ops])/2 + base_qz*([3 ops] + [3 ops] + [3 ops] - (4/25)*[20 ops] - (4/25)*[9 ops] - (973/2500)*base_qx)/2 - base_qx*(-(4/25)*([11 ops] + [11 ops]) - (973/2500)*base_qz - (749/10000)*base_qx*[1 ops] - (4/25)*([3 ops] - 2*[4 ops]) - (7/250)*base_qx*[1 ops] - (2/125)*base_qx*[1 ops])/2`
-/// - `HL_FOOT.Jvy[base_wy] = -base_qy*(-(4/25)*([11 ops] + [11 ops]) - (973/2500)*base_qz - (749/10000)*base_qx*[1 ops] - (4/25)*([3 ops] - 2*[4 ops]) - (7/250)*base_qx*[1 ops] - (2/125)*base_qx*[1 ops])/2 + base_qx*(-(7/40)*[1 ops] + [9 ops] + [9 ops] - (4/25)*[23 ops] + [9 ops] + [2 more terms, 18 ops])/2 + base_qw*([3 ops] + [3 ops] + [3 ops] - (4/25)*[20 ops] - (4/25)*[9 ops] - (973/2500)*base_qx)/2 - base_qz*(-(4/25)*([10 ops] + [3 ops]) - (973/2500)*base_qy + (749/20000)*[8 ops] - (7/40)*(base_qx + base_qx) + (7/500)*[8 ops] + [2 more terms, 35 ops])/2`
-/// - `HL_FOOT.Jvy[base_wz] = base_qy*(-(4/25)*[14 ops] - (973/2500)*base_qy + [9 ops] - (7/40)*[1 ops] + [9 ops] + [2 more terms, 35 ops])/2 - base_qz*(-(4/25)*([11 ops] + [11 ops]) - (973/2500)*base_qz - (749/10000)*base_qx*[1 ops] - (4/25)*([3 ops] - 2*[4 ops]) - (7/250)*base_qx*[1 ops] - (2/125)*base_qx*[1 ops])/2 - base_qx*((749/10000)*[2 ops] + (2/125)*[2 ops] + (7/250)*[2 ops] - (4/25)*([11 ops] + [11 ops]) - (4/25)*([5 ops] + [3 ops]) - (973/2500)*base_qx)/2 + base_qw*(-(7/40)*[1 ops] + [9 ops] + [9 ops] - (4/25)*[23 ops] + [9 ops] + [2 more terms, 18 ops])/2`
+/// - `HL_FOOT.Jvy[base_wx] = -(base_z + [14 ops]/125 - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + [4 more terms, 91 ops])*(1 - 2*([1 ops] + [1 ops])) + 2*(-[1 ops] + [1 ops])*(base_x - (4/25)*[23 ops] + [4 ops] + [14 ops] + [14 ops] + [4 more terms, 56 ops])`
+/// - `HL_FOOT.Jvy[base_wy] = -2*(base_z + [14 ops]/125 - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + [4 more terms, 91 ops])*(base_qx*base_qy - base_qz*base_qw) + 2*([1 ops] + [1 ops])*(base_x - (4/25)*[23 ops] + [4 ops] + [14 ops] + [14 ops] + [4 more terms, 56 ops])`
+/// - `HL_FOOT.Jvy[base_wz] = -2*(base_z + [14 ops]/125 - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - base_z + [4 more terms, 91 ops])*(base_qy*base_qw + base_qx*base_qz) + (1 - 2*([1 ops] + [1 ops]))*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + [13 ops]/125 + (749/20000)*[13 ops] + [4 more terms, 56 ops])`
 /// - `HL_FOOT.Jvy[u_FL_HAA] = 0`
 /// - `HL_FOOT.Jvy[u_FL_HFE] = 0`
 /// - `HL_FOOT.Jvy[u_FL_KFE] = 0`
 /// - `HL_FOOT.Jvy[u_FR_HAA] = 0`
 /// - `HL_FOOT.Jvy[u_FR_HFE] = 0`
 /// - `HL_FOOT.Jvy[u_FR_KFE] = 0`
-/// - `HL_FOOT.Jvy[u_HL_HAA] = -(4/25)*(cos(HL_HFE)*(-2*[5 ops] - [7 ops])*cos(HL_KFE) - (-2*[5 ops] - [7 ops])*sin(HL_HFE)*sin(HL_KFE)) + (2*[5 ops] - [5 ops]*[1 ops])/125 + (749/20000)*(2*[5 ops] - [5 ops]*[1 ops]) - (4/25)*cos(HL_HFE)*(-2*[3 ops]*[1 ops] - [5 ops]*[1 ops]) + (7/500)*(2*[5 ops] - [5 ops]*[1 ops])`
-/// - `HL_FOOT.Jvy[u_HL_HFE] = -(4/25)*(2*[1 ops]*[3 ops] - ([6 ops] - [7 ops])*sin(HL_HFE)) - (4/25)*((-2*[5 ops] - [16 ops])*sin(HL_KFE) + ([6 ops] - [16 ops])*cos(HL_KFE))`
-/// - `HL_FOOT.Jvy[u_HL_KFE] = -(4/25)*(-([16 ops] + [6 ops])*sin(HL_KFE) + ([6 ops] - [16 ops])*cos(HL_KFE))`
+/// - `HL_FOOT.Jvy[u_HL_HAA] = 2*(base_x - (4/25)*[23 ops] + [4 ops] + [14 ops] + [14 ops] + [4 more terms, 68 ops])*(-[1 ops] + [1 ops]) - (1 - 2*([1 ops] + [1 ops]))*(base_z - (base_z - (973/2500)*[3 ops] + [4 ops]) + [14 ops]/125 - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] + [4 more terms, 91 ops])`
+/// - `HL_FOOT.Jvy[u_HL_HFE] = (base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + [13 ops]/125 + (749/20000)*[13 ops] + [4 more terms, 80 ops])*([1 ops]*[5 ops] + 2*[5 ops]) - (2*[5 ops] + 2*[5 ops])*(base_z + [14 ops]/125 - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 81 ops])`
+/// - `HL_FOOT.Jvy[u_HL_KFE] = -(base_z + [14 ops]/125 - (973/2500)*(-[1 ops] + [1 ops]) + (7/40)*[3 ops] - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 95 ops])*(2*[5 ops] + 2*[5 ops]) + (base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + [13 ops]/125 + (749/20000)*[13 ops] + [4 more terms, 94 ops])*([1 ops]*[5 ops] + 2*[5 ops])`
 /// - `HL_FOOT.Jvy[u_HR_HAA] = 0`
 /// - `HL_FOOT.Jvy[u_HR_HFE] = 0`
 /// - `HL_FOOT.Jvy[u_HR_KFE] = 0`
 /// - `HL_FOOT.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `HL_FOOT.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `HL_FOOT.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `HL_FOOT.Jvz[base_wx] = base_qw*(-(973/2500)*base_qz + [1 ops] + [9 ops] + [9 ops] - (4/25)*[14 ops] + [2 more terms, 35 ops])/2 + base_qz*([1 ops] + [9 ops] - (4/25)*[14 ops] - (4/25)*[23 ops] + [9 ops] + [2 more terms, 12 ops])/2 - base_qy*((7/250)*[2 ops] + (7/40)*base_qy - (4/25)*([11 ops] + [11 ops]) + (749/10000)*[2 ops] + (2/125)*[2 ops] + [2 more terms, 13 ops])/2 - base_qx*(-(4/25)*([11 ops] + [11 ops]) + (973/2500)*base_qy + (749/10000)*[2 ops] - (4/25)*(-2*[2 ops] - 2*[4 ops]) + (2/125)*[2 ops] + [2 more terms, 6 ops])/2`
-/// - `HL_FOOT.Jvz[base_wy] = -base_qz*(-(973/2500)*base_qz + (7/40)*base_qw + (749/20000)*[8 ops] + (7/500)*[8 ops] - (4/25)*([3 ops] + [10 ops]) + [2 more terms, 35 ops])/2 + base_qx*([3 ops] + [1 ops] - (4/25)*[20 ops] + [3 ops] + [3 ops] + [2 more terms, 13 ops])/2 - base_qy*(-(4/25)*([11 ops] + [11 ops]) + (973/2500)*base_qy + (749/10000)*[2 ops] - (4/25)*(-2*[2 ops] - 2*[4 ops]) + (2/125)*[2 ops] + [2 more terms, 6 ops])/2 + base_qw*([1 ops] + [9 ops] - (4/25)*[14 ops] - (4/25)*[23 ops] + [9 ops] + [2 more terms, 12 ops])/2`
-/// - `HL_FOOT.Jvz[base_wz] = base_qw*([3 ops] + [1 ops] - (4/25)*[20 ops] + [3 ops] + [3 ops] + [2 more terms, 13 ops])/2 - base_qx*((7/40)*base_qz + (7/500)*[8 ops] - (4/25)*(-2*[2 ops] + [10 ops]) - (4/25)*([16 ops] + [16 ops]) + (749/20000)*[8 ops] + [2 more terms, 12 ops])/2 + base_qy*(-(973/2500)*base_qz + [1 ops] + [9 ops] + [9 ops] - (4/25)*[14 ops] + [2 more terms, 35 ops])/2 - base_qz*(-(4/25)*([11 ops] + [11 ops]) + (973/2500)*base_qy + (749/10000)*[2 ops] - (4/25)*(-2*[2 ops] - 2*[4 ops]) + (2/125)*[2 ops] + [2 more terms, 6 ops])/2`
+/// - `HL_FOOT.Jvz[base_wx] = (base_y - (973/2500)*([1 ops] + [1 ops]) - (4/25)*([25 ops] + [25 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + [4 more terms, 58 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_qx*base_qy + base_qz*base_qw)*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + [13 ops]/125 + (749/20000)*[13 ops] + [4 more terms, 56 ops])`
+/// - `HL_FOOT.Jvz[base_wy] = -(1 - 2*([1 ops] + [1 ops]))*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + [13 ops]/125 + (749/20000)*[13 ops] + [4 more terms, 56 ops]) + 2*(base_y - (973/2500)*[3 ops] - (4/25)*[32 ops] + [6 ops] + [15 ops] + [4 more terms, 58 ops])*([1 ops] - [1 ops])`
+/// - `HL_FOOT.Jvz[base_wz] = 2*(base_y - (973/2500)*[3 ops] - (4/25)*[32 ops] + [6 ops] + [15 ops] + [4 more terms, 58 ops])*([1 ops] + [1 ops]) - 2*(base_qy*base_qz - base_qx*base_qw)*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + [13 ops]/125 + (749/20000)*[13 ops] + [4 more terms, 56 ops])`
 /// - `HL_FOOT.Jvz[u_FL_HAA] = 0`
 /// - `HL_FOOT.Jvz[u_FL_HFE] = 0`
 /// - `HL_FOOT.Jvz[u_FL_KFE] = 0`
 /// - `HL_FOOT.Jvz[u_FR_HAA] = 0`
 /// - `HL_FOOT.Jvz[u_FR_HFE] = 0`
 /// - `HL_FOOT.Jvz[u_FR_KFE] = 0`
-/// - `HL_FOOT.Jvz[u_HL_HAA] = (749/20000)*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + (7/500)*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) - (4/25)*cos(HL_HFE)*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops]) + ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])/125 - (4/25)*(cos(HL_HFE)*(-2*[5 ops] - [7 ops])*cos(HL_KFE) - (-2*[5 ops] - [7 ops])*sin(HL_HFE)*sin(HL_KFE))`
-/// - `HL_FOOT.Jvz[u_HL_HFE] = -(4/25)*((-[16 ops] - 2*[5 ops])*sin(HL_KFE) + (-[16 ops] + [6 ops])*cos(HL_KFE)) - (4/25)*(-([7 ops] - 2*[5 ops])*sin(HL_HFE) + 2*[1 ops]*[3 ops])`
-/// - `HL_FOOT.Jvz[u_HL_KFE] = -(4/25)*(-([16 ops] + [6 ops])*sin(HL_KFE) + (-[16 ops] + [6 ops])*cos(HL_KFE))`
+/// - `HL_FOOT.Jvz[u_HL_HAA] = -2*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + [13 ops]/125 + (749/20000)*[13 ops] + [4 more terms, 68 ops])*(base_qx*base_qy + base_qz*base_qw) + (base_y - (973/2500)*([1 ops] + [1 ops]) - (4/25)*([25 ops] + [25 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + [4 more terms, 70 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HL_FOOT.Jvz[u_HL_HFE] = (2*[5 ops] + 2*[5 ops])*(base_y - (973/2500)*([1 ops] + [1 ops]) - (4/25)*([25 ops] + [25 ops]) + (7/80)*[5 ops] + (749/20000)*[14 ops] + [4 more terms, 81 ops]) - (2*[5 ops] + [5 ops]*[1 ops])*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + [13 ops]/125 + (749/20000)*[13 ops] + [4 more terms, 80 ops])`
+/// - `HL_FOOT.Jvz[u_HL_KFE] = -(2*[5 ops] + [5 ops]*[1 ops])*(base_x - (4/25)*([15 ops] + [7 ops]) + (7/40)*[3 ops] + [13 ops]/125 + (749/20000)*[13 ops] + [4 more terms, 94 ops]) + (2*[5 ops] + 2*[5 ops])*(base_y - (973/2500)*([1 ops] + [1 ops]) - (4/25)*([25 ops] + [25 ops]) - (base_y - (973/2500)*[3 ops] + [6 ops] + [15 ops] + [15 ops] - (4/25)*[23 ops]) + (7/80)*[5 ops] + [4 more terms, 73 ops])`
 /// - `HL_FOOT.Jvz[u_HR_HAA] = 0`
 /// - `HL_FOOT.Jvz[u_HR_HFE] = 0`
 /// - `HL_FOOT.Jvz[u_HR_KFE] = 0`
 /// - `HL_FOOT.Jwx[base_vx] = 0`
 /// - `HL_FOOT.Jwx[base_vy] = 0`
 /// - `HL_FOOT.Jwx[base_vz] = 0`
-/// - `HL_FOOT.Jwx[base_wx] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*(-base_qy*[20 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2 + [24 ops]/2) + (2*[5 ops] + [5 ops]*[1 ops])*([9 ops]/2 + [9 ops]/2 - base_qx^2*[1 ops] - base_qy^2*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([24 ops]/2 - base_qx*[20 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2)`
-/// - `HL_FOOT.Jwx[base_wy] = ([24 ops]/2 - base_qy*[20 ops]/2 + [21 ops]/2 - base_qz*[23 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (2*[5 ops] + [5 ops]*[1 ops])*(-base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + [9 ops]/2 + base_qx*base_qy*[1 ops]) + (-base_qy*[20 ops]/2 + [24 ops]/2 - base_qz*[23 ops]/2 + [21 ops]/2)*(-[23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_FOOT.Jwx[base_wz] = (-base_qz*[20 ops]/2 + [21 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (2*[5 ops] + [5 ops]*[1 ops])*(-base_qx*base_qz*[1 ops] + [9 ops]/2 - base_qx*[8 ops]/2 + base_qy*base_qw*[1 ops]) + (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*([21 ops]/2 + [24 ops]/2 - base_qz*[20 ops]/2 - base_qx*[23 ops]/2)`
+/// - `HL_FOOT.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HL_FOOT.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `HL_FOOT.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `HL_FOOT.Jwx[u_FL_HAA] = 0`
 /// - `HL_FOOT.Jwx[u_FL_HFE] = 0`
 /// - `HL_FOOT.Jwx[u_FL_KFE] = 0`
 /// - `HL_FOOT.Jwx[u_FR_HAA] = 0`
 /// - `HL_FOOT.Jwx[u_FR_HFE] = 0`
 /// - `HL_FOOT.Jwx[u_FR_KFE] = 0`
-/// - `HL_FOOT.Jwx[u_HL_HAA] = (2*[5 ops] + [5 ops]*[1 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + (-[1 ops]*[14 ops]*[1 ops] - [14 ops]*[1 ops]*[1 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([1 ops]*[14 ops]*[1 ops] - [14 ops]*[1 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_FOOT.Jwx[u_HL_HFE] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_FOOT.Jwx[u_HL_KFE] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-[23 ops]*[1 ops] - [1 ops]*[23 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `HL_FOOT.Jwx[u_HL_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HL_FOOT.Jwx[u_HL_HFE] = 2*([1 ops] + [1 ops])*sin(HL_HAA) + 2*([1 ops] - [1 ops])*cos(HL_HAA)`
+/// - `HL_FOOT.Jwx[u_HL_KFE] = 2*([1 ops] + [1 ops])*sin(HL_HAA) + 2*([1 ops] - [1 ops])*cos(HL_HAA)`
 /// - `HL_FOOT.Jwx[u_HR_HAA] = 0`
 /// - `HL_FOOT.Jwx[u_HR_HFE] = 0`
 /// - `HL_FOOT.Jwx[u_HR_KFE] = 0`
 /// - `HL_FOOT.Jwy[base_vx] = 0`
 /// - `HL_FOOT.Jwy[base_vy] = 0`
 /// - `HL_FOOT.Jwy[base_vz] = 0`
-/// - `HL_FOOT.Jwy[base_wx] = ([8 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops]) + ([24 ops]/2 + [17 ops]/2 - base_qy*[23 ops]/2 - base_qx*[16 ops]/2)*([23 ops]*[1 ops] + [1 ops]*[23 ops]) + ([24 ops]/2 - base_qx*[16 ops]/2 + [17 ops]/2 - base_qy*[23 ops]/2)*(-[23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_FOOT.Jwy[base_wy] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*([24 ops]/2 - base_qz*[16 ops]/2 - base_qy*[16 ops]/2 + [24 ops]/2) + ([23 ops]*[1 ops] + [1 ops]*[23 ops])*([24 ops]/2 - base_qy*[16 ops]/2 + [24 ops]/2 - base_qz*[16 ops]/2) + (-base_qy*[7 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops])`
-/// - `HL_FOOT.Jwy[base_wz] = (-base_qz*[16 ops]/2 + [17 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2)*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([8 ops]/2 - base_qz*[7 ops]/2 + [8 ops]/2 - base_qx*[7 ops]/2)*([1 ops]*[5 ops] + 2*[5 ops]) + ([23 ops]*[1 ops] + [1 ops]*[23 ops])*([24 ops]/2 - base_qx*[23 ops]/2 - base_qz*[16 ops]/2 + [17 ops]/2)`
+/// - `HL_FOOT.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HL_FOOT.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `HL_FOOT.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `HL_FOOT.Jwy[u_FL_HAA] = 0`
 /// - `HL_FOOT.Jwy[u_FL_HFE] = 0`
 /// - `HL_FOOT.Jwy[u_FL_KFE] = 0`
 /// - `HL_FOOT.Jwy[u_FR_HAA] = 0`
 /// - `HL_FOOT.Jwy[u_FR_HFE] = 0`
 /// - `HL_FOOT.Jwy[u_FR_KFE] = 0`
-/// - `HL_FOOT.Jwy[u_HL_HAA] = (-[13 ops]*[1 ops]*[1 ops] + [1 ops]*[13 ops]*[1 ops])*([23 ops]*[1 ops] + [1 ops]*[23 ops]) + (-[13 ops]*[1 ops]*[1 ops] - [1 ops]*[13 ops]*[1 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([1 ops]*[5 ops] + 2*[5 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops])`
-/// - `HL_FOOT.Jwy[u_HL_HFE] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [1 ops]*[23 ops])`
-/// - `HL_FOOT.Jwy[u_HL_KFE] = (-[23 ops]*[1 ops] + [23 ops]*[1 ops])*(-[23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [1 ops]*[23 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops])`
+/// - `HL_FOOT.Jwy[u_HL_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HL_FOOT.Jwy[u_HL_HFE] = 2*([1 ops] - [1 ops])*sin(HL_HAA) + (1 - 2*([1 ops] + [1 ops]))*cos(HL_HAA)`
+/// - `HL_FOOT.Jwy[u_HL_KFE] = 2*([1 ops] - [1 ops])*sin(HL_HAA) + (1 - 2*([1 ops] + [1 ops]))*cos(HL_HAA)`
 /// - `HL_FOOT.Jwy[u_HR_HAA] = 0`
 /// - `HL_FOOT.Jwy[u_HR_HFE] = 0`
 /// - `HL_FOOT.Jwy[u_HR_KFE] = 0`
 /// - `HL_FOOT.Jwz[base_vx] = 0`
 /// - `HL_FOOT.Jwz[base_vy] = 0`
 /// - `HL_FOOT.Jwz[base_vz] = 0`
-/// - `HL_FOOT.Jwz[base_wx] = (-base_qy*[23 ops]/2 + [21 ops]/2 - base_qx*[20 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-base_qx*[20 ops]/2 - base_qy*[23 ops]/2 + [21 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (base_qz^2*[1 ops] - base_qy*[8 ops]/2 + [9 ops]/2 + base_qx^2*[1 ops])*(2*[5 ops] + 2*[5 ops])`
-/// - `HL_FOOT.Jwz[base_wy] = (-base_qz*[23 ops]/2 + [21 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + [9 ops]/2 + base_qz*base_qw*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-base_qy*[20 ops]/2 - base_qz*[23 ops]/2 + [21 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_FOOT.Jwz[base_wz] = (-base_qx*[20 ops]/2 + [24 ops]/2 - base_qz*[20 ops]/2 + [24 ops]/2)*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([24 ops]/2 - base_qx*[20 ops]/2 + [24 ops]/2 - base_qz*[20 ops]/2) + (-base_qx*base_qz*[1 ops] + base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2)*(2*[5 ops] + 2*[5 ops])`
+/// - `HL_FOOT.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HL_FOOT.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `HL_FOOT.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `HL_FOOT.Jwz[u_FL_HAA] = 0`
 /// - `HL_FOOT.Jwz[u_FL_HFE] = 0`
 /// - `HL_FOOT.Jwz[u_FL_KFE] = 0`
 /// - `HL_FOOT.Jwz[u_FR_HAA] = 0`
 /// - `HL_FOOT.Jwz[u_FR_HFE] = 0`
 /// - `HL_FOOT.Jwz[u_FR_KFE] = 0`
-/// - `HL_FOOT.Jwz[u_HL_HAA] = (-[14 ops]*[1 ops]*[1 ops] - [1 ops]*[14 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (2*[5 ops] - [5 ops]*[1 ops])*(2*[5 ops] + 2*[5 ops]) + ([1 ops]*[14 ops]*[1 ops] - [14 ops]*[1 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_FOOT.Jwz[u_HL_HFE] = ([23 ops]*[1 ops] - [23 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
-/// - `HL_FOOT.Jwz[u_HL_KFE] = (-[23 ops]*[1 ops] - [23 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `HL_FOOT.Jwz[u_HL_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HL_FOOT.Jwz[u_HL_HFE] = sin(HL_HAA)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] + [1 ops])*cos(HL_HAA)`
+/// - `HL_FOOT.Jwz[u_HL_KFE] = sin(HL_HAA)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] + [1 ops])*cos(HL_HAA)`
 /// - `HL_FOOT.Jwz[u_HR_HAA] = 0`
 /// - `HL_FOOT.Jwz[u_HR_HFE] = 0`
 /// - `HL_FOOT.Jwz[u_HR_KFE] = 0`
 /// - `HR_SHOULDER.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `HR_SHOULDER.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `HR_SHOULDER.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `HR_SHOULDER.Jvx[base_wx] = -base_qy*((973/2500)*[1 ops] + (7/40)*base_qw)/2 + base_qz*([2 ops] - (7/40)*base_qx)/2 - (7/80)*base_qy*base_qw - (7/80)*base_qx*base_qz`
-/// - `HR_SHOULDER.Jvx[base_wy] = -(7/80)*base_qy*base_qz + (7/80)*base_qy*base_qz + base_qx*([2 ops] + [1 ops])/2 + base_qw*([2 ops] - (7/40)*base_qx)/2`
-/// - `HR_SHOULDER.Jvx[base_wz] = -base_qx*((973/2500)*[1 ops] - (7/40)*base_qx)/2 - (7/80)*base_qz^2 + base_qw*([2 ops] + [1 ops])/2 - (7/80)*base_qy^2`
+/// - `HR_SHOULDER.Jvx[base_wx] = -2*(base_y - (973/2500)*([1 ops] + [1 ops]) - base_y - (7/80)*(1 - 2*[3 ops]))*(-base_qy*base_qw + base_qx*base_qz) + 2*(base_z - (973/2500)*[3 ops] - (7/40)*[3 ops] - base_z)*([1 ops] + [1 ops])`
+/// - `HR_SHOULDER.Jvx[base_wy] = -2*(base_y - (973/2500)*([1 ops] + [1 ops]) - base_y - (7/80)*(1 - 2*[3 ops]))*(base_qy*base_qz + base_qx*base_qw) + (base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_SHOULDER.Jvx[base_wz] = -(base_y - (973/2500)*([1 ops] + [1 ops]) - base_y - (7/80)*(1 - 2*[3 ops]))*(1 - 2*([1 ops] + [1 ops])) + 2*(base_z - (973/2500)*[3 ops] - (7/40)*[3 ops] - base_z)*([1 ops] - [1 ops])`
 /// - `HR_SHOULDER.Jvx[u_FL_HAA] = 0`
 /// - `HR_SHOULDER.Jvx[u_FL_HFE] = 0`
 /// - `HR_SHOULDER.Jvx[u_FL_KFE] = 0`
@@ -7126,15 +7126,15 @@ pub fn forward_kinematics(
 /// - `HR_SHOULDER.Jvx[u_HL_HAA] = 0`
 /// - `HR_SHOULDER.Jvx[u_HL_HFE] = 0`
 /// - `HR_SHOULDER.Jvx[u_HL_KFE] = 0`
-/// - `HR_SHOULDER.Jvx[u_HR_HAA] = 0`
+/// - `HR_SHOULDER.Jvx[u_HR_HAA] = -2*(base_y - (base_y - (973/2500)*[3 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/80)*(1 - 2*[3 ops]))*(-base_qy*base_qw + base_qx*base_qz) + 2*(base_z - (973/2500)*[3 ops] - (7/40)*[3 ops] - [10 ops])*([1 ops] + [1 ops])`
 /// - `HR_SHOULDER.Jvx[u_HR_HFE] = 0`
 /// - `HR_SHOULDER.Jvx[u_HR_KFE] = 0`
 /// - `HR_SHOULDER.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `HR_SHOULDER.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `HR_SHOULDER.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `HR_SHOULDER.Jvy[base_wx] = (973/5000)*base_qx*base_qz - base_qy*((7/40)*[1 ops] - (973/2500)*base_qw)/2 + base_qw*(-(973/2500)*base_qy + [2 ops])/2 - (973/5000)*base_qx*base_qz`
-/// - `HR_SHOULDER.Jvy[base_wy] = base_qx*([2 ops] - (973/2500)*base_qw)/2 - base_qz*(-(973/2500)*base_qy + (7/40)*[1 ops])/2 + (973/5000)*base_qy*base_qz - (973/5000)*base_qx*base_qw`
-/// - `HR_SHOULDER.Jvy[base_wz] = base_qy*(-(973/2500)*base_qy + [2 ops])/2 + base_qw*([2 ops] - (973/2500)*base_qw)/2 + (973/5000)*base_qz^2 + (973/5000)*base_qx^2`
+/// - `HR_SHOULDER.Jvy[base_wx] = 2*(base_x - (973/5000)*[5 ops] - base_x - (7/40)*[3 ops])*(-[1 ops] + [1 ops]) - (base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_SHOULDER.Jvy[base_wy] = 2*([1 ops] + [1 ops])*(base_x - (973/5000)*[5 ops] - base_x - (7/40)*[3 ops]) - 2*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z)*(base_qx*base_qy - base_qz*base_qw)`
+/// - `HR_SHOULDER.Jvy[base_wz] = (base_x - (973/5000)*(1 - 2*[3 ops]) - base_x - (7/40)*([1 ops] - [1 ops]))*(1 - 2*([1 ops] + [1 ops])) - 2*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z)*(base_qy*base_qw + base_qx*base_qz)`
 /// - `HR_SHOULDER.Jvy[u_FL_HAA] = 0`
 /// - `HR_SHOULDER.Jvy[u_FL_HFE] = 0`
 /// - `HR_SHOULDER.Jvy[u_FL_KFE] = 0`
@@ -7144,15 +7144,15 @@ pub fn forward_kinematics(
 /// - `HR_SHOULDER.Jvy[u_HL_HAA] = 0`
 /// - `HR_SHOULDER.Jvy[u_HL_HFE] = 0`
 /// - `HR_SHOULDER.Jvy[u_HL_KFE] = 0`
-/// - `HR_SHOULDER.Jvy[u_HR_HAA] = 0`
+/// - `HR_SHOULDER.Jvy[u_HR_HAA] = -(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - (base_z - (973/2500)*[3 ops] - (7/40)*[3 ops]))*(1 - 2*([1 ops] + [1 ops])) + 2*(base_x - (973/5000)*[5 ops] - [12 ops] - (7/40)*[3 ops])*(-[1 ops] + [1 ops])`
 /// - `HR_SHOULDER.Jvy[u_HR_HFE] = 0`
 /// - `HR_SHOULDER.Jvy[u_HR_KFE] = 0`
 /// - `HR_SHOULDER.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `HR_SHOULDER.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `HR_SHOULDER.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `HR_SHOULDER.Jvz[base_wx] = -base_qy*(-(7/40)*base_qy - (973/2500)*base_qx)/2 + base_qz*(-(7/40)*base_qz + [1 ops])/2 - base_qx*((973/2500)*base_qy - (7/40)*base_qx)/2 + base_qw*(-(973/2500)*base_qz - (7/40)*base_qw)/2`
-/// - `HR_SHOULDER.Jvz[base_wy] = -base_qz*(-(973/2500)*base_qz - (7/40)*base_qw)/2 + base_qw*(-(7/40)*base_qz + [1 ops])/2 + base_qx*(-(7/40)*base_qy - (973/2500)*base_qx)/2 - base_qy*((973/2500)*base_qy - (7/40)*base_qx)/2`
-/// - `HR_SHOULDER.Jvz[base_wz] = base_qy*(-(973/2500)*base_qz - (7/40)*base_qw)/2 - base_qx*(-(7/40)*base_qz + (973/2500)*base_qw)/2 + base_qw*(-(7/40)*base_qy - (973/2500)*base_qx)/2 - base_qz*((973/2500)*base_qy - (7/40)*base_qx)/2`
+/// - `HR_SHOULDER.Jvz[base_wx] = -2*(base_x - (973/5000)*(1 - 2*[3 ops]) - base_x - (7/40)*([1 ops] - [1 ops]))*(base_qx*base_qy + base_qz*base_qw) + (base_y - (973/2500)*([1 ops] + [1 ops]) - base_y - (7/80)*(1 - 2*[3 ops]))*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_SHOULDER.Jvz[base_wy] = -(1 - 2*([1 ops] + [1 ops]))*(base_x - (973/5000)*(1 - 2*[3 ops]) - base_x - (7/40)*([1 ops] - [1 ops])) + 2*(base_y - (973/2500)*[3 ops] - base_y - (7/80)*[5 ops])*([1 ops] - [1 ops])`
+/// - `HR_SHOULDER.Jvz[base_wz] = 2*(base_y - (973/2500)*[3 ops] - base_y - (7/80)*[5 ops])*([1 ops] + [1 ops]) - 2*(base_qy*base_qz - base_qx*base_qw)*(base_x - (973/5000)*(1 - 2*[3 ops]) - base_x - (7/40)*([1 ops] - [1 ops]))`
 /// - `HR_SHOULDER.Jvz[u_FL_HAA] = 0`
 /// - `HR_SHOULDER.Jvz[u_FL_HFE] = 0`
 /// - `HR_SHOULDER.Jvz[u_FL_KFE] = 0`
@@ -7162,15 +7162,15 @@ pub fn forward_kinematics(
 /// - `HR_SHOULDER.Jvz[u_HL_HAA] = 0`
 /// - `HR_SHOULDER.Jvz[u_HL_HFE] = 0`
 /// - `HR_SHOULDER.Jvz[u_HL_KFE] = 0`
-/// - `HR_SHOULDER.Jvz[u_HR_HAA] = 0`
+/// - `HR_SHOULDER.Jvz[u_HR_HAA] = -2*(base_qx*base_qy + base_qz*base_qw)*(base_x - (973/5000)*(1 - 2*[3 ops]) - (base_x - (973/5000)*[5 ops] - (7/40)*[3 ops]) - (7/40)*([1 ops] - [1 ops])) + (base_y - (base_y - (973/2500)*[3 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/80)*(1 - 2*[3 ops]))*(1 - 2*([1 ops] + [1 ops]))`
 /// - `HR_SHOULDER.Jvz[u_HR_HFE] = 0`
 /// - `HR_SHOULDER.Jvz[u_HR_KFE] = 0`
 /// - `HR_SHOULDER.Jwx[base_vx] = 0`
 /// - `HR_SHOULDER.Jwx[base_vy] = 0`
 /// - `HR_SHOULDER.Jwx[base_vz] = 0`
-/// - `HR_SHOULDER.Jwx[base_wx] = ([9 ops]/2 - base_qx^2*[1 ops] - base_qy^2*[1 ops] + [9 ops]/2)*([5 ops]*[1 ops] + 2*[5 ops]) + (base_qy^2*[1 ops] + base_qx^2*[1 ops] + [9 ops]/2 + [9 ops]/2)*(-[5 ops]*[1 ops] + 2*[5 ops]) + 2*([1 ops] + [1 ops] - [1 ops] - [1 ops])*([1 ops] + [1 ops])`
-/// - `HR_SHOULDER.Jwx[base_wy] = 2*(-[1 ops] + [1 ops] + [1 ops] - [1 ops])*([1 ops] + [1 ops]) + (-base_qx*base_qy*[1 ops] + base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 + [9 ops]/2)*(-[5 ops]*[1 ops] + 2*[5 ops]) + ([5 ops]*[1 ops] + 2*[5 ops])*([9 ops]/2 + base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 - base_qx*base_qy*[1 ops])`
-/// - `HR_SHOULDER.Jwx[base_wz] = (-base_qx*[8 ops]/2 - base_qy*base_qw*[1 ops] + [9 ops]/2 + base_qx*base_qz*[1 ops])*(-[5 ops]*[1 ops] + 2*[5 ops]) + (base_qy*base_qw*[1 ops] + [9 ops]/2 - base_qx*[8 ops]/2 - base_qx*base_qz*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + 2*([1 ops] + [1 ops])*([1 ops] + [1 ops] + [1 ops] + [1 ops])`
+/// - `HR_SHOULDER.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HR_SHOULDER.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `HR_SHOULDER.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `HR_SHOULDER.Jwx[u_FL_HAA] = 0`
 /// - `HR_SHOULDER.Jwx[u_FL_HFE] = 0`
 /// - `HR_SHOULDER.Jwx[u_FL_KFE] = 0`
@@ -7180,15 +7180,15 @@ pub fn forward_kinematics(
 /// - `HR_SHOULDER.Jwx[u_HL_HAA] = 0`
 /// - `HR_SHOULDER.Jwx[u_HL_HFE] = 0`
 /// - `HR_SHOULDER.Jwx[u_HL_KFE] = 0`
-/// - `HR_SHOULDER.Jwx[u_HR_HAA] = (-2*[3 ops]*[1 ops] - [1 ops]*[5 ops])*(-[5 ops]*[1 ops] + 2*[5 ops]) + ([5 ops]*[1 ops] + 2*[5 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])`
+/// - `HR_SHOULDER.Jwx[u_HR_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `HR_SHOULDER.Jwx[u_HR_HFE] = 0`
 /// - `HR_SHOULDER.Jwx[u_HR_KFE] = 0`
 /// - `HR_SHOULDER.Jwy[base_vx] = 0`
 /// - `HR_SHOULDER.Jwy[base_vy] = 0`
 /// - `HR_SHOULDER.Jwy[base_vz] = 0`
-/// - `HR_SHOULDER.Jwy[base_wx] = ([8 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2)*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + 2*(-[2 ops] + [2 ops])*(-[1 ops] + [1 ops]) + (-base_qx*[7 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 + [8 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops])`
-/// - `HR_SHOULDER.Jwy[base_wy] = 2*(-[2 ops] - [2 ops])*(-[1 ops] + [1 ops]) + ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*([8 ops]/2 - base_qz*[7 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2) + (-base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops])`
-/// - `HR_SHOULDER.Jwy[base_wz] = (-base_qx*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + 2*([2 ops] - [2 ops])*(-[1 ops] + [1 ops]) + ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*(-base_qz*[7 ops]/2 - base_qx*[7 ops]/2 + [8 ops]/2 + [8 ops]/2)`
+/// - `HR_SHOULDER.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HR_SHOULDER.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `HR_SHOULDER.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `HR_SHOULDER.Jwy[u_FL_HAA] = 0`
 /// - `HR_SHOULDER.Jwy[u_FL_HFE] = 0`
 /// - `HR_SHOULDER.Jwy[u_FL_KFE] = 0`
@@ -7198,15 +7198,15 @@ pub fn forward_kinematics(
 /// - `HR_SHOULDER.Jwy[u_HL_HAA] = 0`
 /// - `HR_SHOULDER.Jwy[u_HL_HFE] = 0`
 /// - `HR_SHOULDER.Jwy[u_HL_KFE] = 0`
-/// - `HR_SHOULDER.Jwy[u_HR_HAA] = (-2*[3 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])`
+/// - `HR_SHOULDER.Jwy[u_HR_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `HR_SHOULDER.Jwy[u_HR_HFE] = 0`
 /// - `HR_SHOULDER.Jwy[u_HR_KFE] = 0`
 /// - `HR_SHOULDER.Jwz[base_vx] = 0`
 /// - `HR_SHOULDER.Jwz[base_vy] = 0`
 /// - `HR_SHOULDER.Jwz[base_vz] = 0`
-/// - `HR_SHOULDER.Jwz[base_wx] = (-base_qy*[8 ops]/2 + base_qz^2*[1 ops] + base_qx^2*[1 ops] + [9 ops]/2)*(2*[5 ops] + 2*[5 ops]) + (base_qx^2*[1 ops] + [9 ops]/2 + base_qz^2*[1 ops] - base_qy*[8 ops]/2)*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (1 - 2*([1 ops] + [1 ops]))*(base_qy*base_qw - base_qx*base_qz - base_qy*base_qw + base_qx*base_qz)`
-/// - `HR_SHOULDER.Jwz[base_wy] = (-2*[3 ops]*[1 ops] + 2*[5 ops])*(-base_qz*[8 ops]/2 + base_qz*base_qw*[1 ops] + base_qx*base_qy*[1 ops] + [9 ops]/2) + (base_qz*base_qw*[1 ops] + base_qx*base_qy*[1 ops] + [9 ops]/2 - base_qz*[8 ops]/2)*(2*[5 ops] + 2*[5 ops]) + (base_qx*base_qw + base_qx*base_qw - base_qy*base_qz - base_qy*base_qz)*(1 - 2*([1 ops] + [1 ops]))`
-/// - `HR_SHOULDER.Jwz[base_wz] = (base_qw^2 - base_qx^2 - base_qz^2 + base_qy^2)*(1 - 2*([1 ops] + [1 ops])) + (-base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2 + base_qx*base_qz*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-2*[3 ops]*[1 ops] + 2*[5 ops])*([9 ops]/2 + base_qx*base_qz*[1 ops] - base_qx*base_qz*[1 ops] + [9 ops]/2)`
+/// - `HR_SHOULDER.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HR_SHOULDER.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `HR_SHOULDER.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `HR_SHOULDER.Jwz[u_FL_HAA] = 0`
 /// - `HR_SHOULDER.Jwz[u_FL_HFE] = 0`
 /// - `HR_SHOULDER.Jwz[u_FL_KFE] = 0`
@@ -7216,15 +7216,15 @@ pub fn forward_kinematics(
 /// - `HR_SHOULDER.Jwz[u_HL_HAA] = 0`
 /// - `HR_SHOULDER.Jwz[u_HL_HFE] = 0`
 /// - `HR_SHOULDER.Jwz[u_HL_KFE] = 0`
-/// - `HR_SHOULDER.Jwz[u_HR_HAA] = (-2*[3 ops]*[1 ops] + 2*[5 ops])*(-[5 ops]*[1 ops] - 2*[3 ops]*[1 ops]) + (2*[5 ops] + 2*[5 ops])*(-[5 ops]*[1 ops] + 2*[5 ops])`
+/// - `HR_SHOULDER.Jwz[u_HR_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `HR_SHOULDER.Jwz[u_HR_HFE] = 0`
 /// - `HR_SHOULDER.Jwz[u_HR_KFE] = 0`
 /// - `HR_UPPER_LEG.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `HR_UPPER_LEG.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `HR_UPPER_LEG.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `HR_UPPER_LEG.Jvx[base_wx] = -base_qx*((7/40)*base_qz - (7/500)*([3 ops] - 2*[2 ops]))/2 - base_qy*((973/2500)*[1 ops] + (7/40)*base_qw - (7/500)*([3 ops] - 2*[2 ops]))/2 + base_qz*(-(7/500)*[7 ops] + [2 ops] - (7/40)*base_qx)/2 + base_qw*(-(7/40)*base_qy - (7/500)*[7 ops])/2`
-/// - `HR_UPPER_LEG.Jvx[base_wy] = -base_qy*((7/40)*base_qz - (7/500)*([3 ops] - 2*[2 ops]))/2 + base_qw*(-(7/500)*[7 ops] + [2 ops] - (7/40)*base_qx)/2 + base_qx*([2 ops] + [1 ops] - (7/500)*[7 ops])/2 - base_qz*(-(7/40)*base_qy - (7/500)*([3 ops] + [3 ops]))/2`
-/// - `HR_UPPER_LEG.Jvx[base_wz] = base_qy*(-(7/40)*base_qy - (7/500)*[7 ops])/2 - base_qz*((7/40)*base_qz - (7/500)*([3 ops] - 2*[2 ops]))/2 - base_qx*(-(7/500)*([3 ops] + [3 ops]) + (973/2500)*[1 ops] - (7/40)*base_qx)/2 + base_qw*([2 ops] + [1 ops] - (7/500)*[7 ops])/2`
+/// - `HR_UPPER_LEG.Jvx[base_wx] = 2*(base_z - (973/2500)*[3 ops] - (7/40)*[3 ops] - base_z - (7/500)*[14 ops])*([1 ops] + [1 ops]) - 2*(-base_qy*base_qw + base_qx*base_qz)*(base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - base_y - (7/80)*(1 - 2*[3 ops]))`
+/// - `HR_UPPER_LEG.Jvx[base_wy] = -2*(base_qy*base_qz + base_qx*base_qw)*(base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - base_y - (7/80)*(1 - 2*[3 ops])) + (base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]))*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_UPPER_LEG.Jvx[base_wz] = 2*(base_z - (973/2500)*[3 ops] - (7/40)*[3 ops] - base_z - (7/500)*[14 ops])*([1 ops] - [1 ops]) - (base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - base_y - (7/80)*(1 - 2*[3 ops]))*(1 - 2*([1 ops] + [1 ops]))`
 /// - `HR_UPPER_LEG.Jvx[u_FL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jvx[u_FL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jvx[u_FL_KFE] = 0`
@@ -7234,15 +7234,15 @@ pub fn forward_kinematics(
 /// - `HR_UPPER_LEG.Jvx[u_HL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jvx[u_HL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jvx[u_HL_KFE] = 0`
-/// - `HR_UPPER_LEG.Jvx[u_HR_HAA] = -(7/500)*(-2*([1 ops] - [1 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops])`
-/// - `HR_UPPER_LEG.Jvx[u_HR_HFE] = 0`
+/// - `HR_UPPER_LEG.Jvx[u_HR_HAA] = -2*(base_y - (base_y - (973/2500)*[3 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (7/80)*(1 - 2*[3 ops]))*(-base_qy*base_qw + base_qx*base_qz) + 2*(base_z - (973/2500)*[3 ops] - (7/40)*[3 ops] - [10 ops] - (7/500)*[14 ops])*([1 ops] + [1 ops])`
+/// - `HR_UPPER_LEG.Jvx[u_HR_HFE] = ([5 ops]*[1 ops] + 2*[5 ops])*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - (7/500)*([6 ops] + [7 ops]) - (base_z - (973/2500)*[3 ops] - (7/40)*[3 ops] - (7/500)*[14 ops])) - (base_y - (base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (7/80)*(1 - 2*[3 ops]))*(2*[5 ops] + [1 ops]*[5 ops])`
 /// - `HR_UPPER_LEG.Jvx[u_HR_KFE] = 0`
 /// - `HR_UPPER_LEG.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `HR_UPPER_LEG.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `HR_UPPER_LEG.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `HR_UPPER_LEG.Jvy[base_wx] = base_qz*(-(7/250)*[2 ops] - (973/2500)*base_qx)/2 + base_qw*(-(7/500)*[8 ops] - (973/2500)*base_qy + [2 ops])/2 - base_qy*(-(7/500)*([3 ops] - 2*[3 ops]) + (7/40)*[1 ops] - (973/2500)*base_qw)/2 - base_qx*(-(973/2500)*base_qz + (7/250)*[2 ops])/2`
-/// - `HR_UPPER_LEG.Jvy[base_wy] = -base_qy*(-(973/2500)*base_qz + (7/250)*[2 ops])/2 + base_qw*(-(7/250)*[2 ops] - (973/2500)*base_qx)/2 - base_qz*(-(7/500)*(-2*[3 ops] - 2*[2 ops]) - (973/2500)*base_qy + (7/40)*[1 ops])/2 + base_qx*(-(7/500)*[8 ops] + [2 ops] - (973/2500)*base_qw)/2`
-/// - `HR_UPPER_LEG.Jvy[base_wz] = -base_qz*(-(973/2500)*base_qz + (7/250)*[2 ops])/2 + base_qy*(-(7/500)*[8 ops] - (973/2500)*base_qy + [2 ops])/2 + base_qw*(-(7/500)*[8 ops] + [2 ops] - (973/2500)*base_qw)/2 - base_qx*(-(7/250)*base_qz*[1 ops] - (973/2500)*base_qx)/2`
+/// - `HR_UPPER_LEG.Jvy[base_wx] = 2*(base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - base_x - (7/40)*[3 ops])*(-[1 ops] + [1 ops]) - (base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]))*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_UPPER_LEG.Jvy[base_wy] = 2*([1 ops] + [1 ops])*(base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - base_x - (7/40)*[3 ops]) - 2*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]))*(base_qx*base_qy - base_qz*base_qw)`
+/// - `HR_UPPER_LEG.Jvy[base_wz] = -2*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z - (7/500)*([6 ops] + [7 ops]))*(base_qy*base_qw + base_qx*base_qz) + (base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - base_x - (7/40)*([1 ops] - [1 ops]))*(1 - 2*([1 ops] + [1 ops]))`
 /// - `HR_UPPER_LEG.Jvy[u_FL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jvy[u_FL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jvy[u_FL_KFE] = 0`
@@ -7252,15 +7252,15 @@ pub fn forward_kinematics(
 /// - `HR_UPPER_LEG.Jvy[u_HL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jvy[u_HL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jvy[u_HL_KFE] = 0`
-/// - `HR_UPPER_LEG.Jvy[u_HR_HAA] = -(7/500)*(-(1 - 2*[3 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops])`
-/// - `HR_UPPER_LEG.Jvy[u_HR_HFE] = 0`
+/// - `HR_UPPER_LEG.Jvy[u_HR_HAA] = 2*(-[1 ops] + [1 ops])*(base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - [12 ops] - (7/40)*[3 ops]) - (base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - (base_z - (973/2500)*[3 ops] - (7/40)*[3 ops]) - (7/500)*([6 ops] + [7 ops]))*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_UPPER_LEG.Jvy[u_HR_HFE] = -(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (7/40)*([1 ops] + [1 ops]) - (7/500)*([6 ops] + [7 ops]) - (base_z - (973/2500)*[3 ops] - (7/40)*[3 ops] - (7/500)*[14 ops]))*(2*[5 ops] + 2*[5 ops]) + (base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (7/40)*[3 ops]) - (7/40)*([1 ops] - [1 ops]))*(2*[5 ops] + [1 ops]*[5 ops])`
 /// - `HR_UPPER_LEG.Jvy[u_HR_KFE] = 0`
 /// - `HR_UPPER_LEG.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `HR_UPPER_LEG.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `HR_UPPER_LEG.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `HR_UPPER_LEG.Jvz[base_wx] = base_qw*(-(973/2500)*base_qz - (7/500)*[8 ops] - (7/40)*base_qw)/2 - base_qx*((973/2500)*base_qy - (7/250)*base_qx*[1 ops] - (7/40)*base_qx)/2 + base_qz*(-(7/500)*[8 ops] - (7/40)*base_qz + [1 ops])/2 - base_qy*(-(7/40)*base_qy - (7/250)*base_qy*[1 ops] - (973/2500)*base_qx)/2`
-/// - `HR_UPPER_LEG.Jvz[base_wy] = base_qx*(-(7/40)*base_qy - (7/250)*[2 ops] - (973/2500)*base_qx)/2 - base_qz*(-(973/2500)*base_qz - (7/500)*(-2*[3 ops] + [3 ops]) - (7/40)*base_qw)/2 - base_qy*((973/2500)*base_qy - (7/250)*base_qx*[1 ops] - (7/40)*base_qx)/2 + base_qw*(-(7/500)*[8 ops] - (7/40)*base_qz + [1 ops])/2`
-/// - `HR_UPPER_LEG.Jvz[base_wz] = -base_qx*(-(7/500)*([3 ops] - 2*[3 ops]) - (7/40)*base_qz + (973/2500)*base_qw)/2 + base_qw*(-(7/40)*base_qy - (7/250)*[2 ops] - (973/2500)*base_qx)/2 - base_qz*((973/2500)*base_qy - (7/250)*base_qx*[1 ops] - (7/40)*base_qx)/2 + base_qy*(-(973/2500)*base_qz - (7/500)*[8 ops] - (7/40)*base_qw)/2`
+/// - `HR_UPPER_LEG.Jvz[base_wx] = -2*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - base_x - (7/40)*([1 ops] - [1 ops]))*(base_qx*base_qy + base_qz*base_qw) + (1 - 2*([1 ops] + [1 ops]))*(base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - base_y - (7/80)*(1 - 2*[3 ops]))`
+/// - `HR_UPPER_LEG.Jvz[base_wy] = 2*([1 ops] - [1 ops])*(base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - base_y - (7/80)*[5 ops]) - (base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - base_x - (7/40)*([1 ops] - [1 ops]))*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_UPPER_LEG.Jvz[base_wz] = 2*([1 ops] + [1 ops])*(base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - base_y - (7/80)*[5 ops]) - 2*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - base_x - (7/40)*([1 ops] - [1 ops]))*(base_qy*base_qz - base_qx*base_qw)`
 /// - `HR_UPPER_LEG.Jvz[u_FL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jvz[u_FL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jvz[u_FL_KFE] = 0`
@@ -7270,15 +7270,15 @@ pub fn forward_kinematics(
 /// - `HR_UPPER_LEG.Jvz[u_HL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jvz[u_HL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jvz[u_HL_KFE] = 0`
-/// - `HR_UPPER_LEG.Jvz[u_HR_HAA] = -(7/500)*(cos(HR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(HR_HAA))`
-/// - `HR_UPPER_LEG.Jvz[u_HR_HFE] = 0`
+/// - `HR_UPPER_LEG.Jvz[u_HR_HAA] = (1 - 2*([1 ops] + [1 ops]))*(base_y - (base_y - (973/2500)*[3 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (7/80)*(1 - 2*[3 ops])) - 2*(base_qx*base_qy + base_qz*base_qw)*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (base_x - (973/5000)*[5 ops] - (7/40)*[3 ops]) - (7/40)*([1 ops] - [1 ops]))`
+/// - `HR_UPPER_LEG.Jvz[u_HR_HFE] = -([5 ops]*[1 ops] + 2*[5 ops])*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (7/40)*[3 ops]) - (7/40)*([1 ops] - [1 ops])) + (base_y - (base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (7/80)*(1 - 2*[3 ops]))*(2*[5 ops] + 2*[5 ops])`
 /// - `HR_UPPER_LEG.Jvz[u_HR_KFE] = 0`
 /// - `HR_UPPER_LEG.Jwx[base_vx] = 0`
 /// - `HR_UPPER_LEG.Jwx[base_vy] = 0`
 /// - `HR_UPPER_LEG.Jwx[base_vz] = 0`
-/// - `HR_UPPER_LEG.Jwx[base_wx] = ([9 ops]/2 - base_qx^2*[1 ops] - base_qy^2*[1 ops] + [9 ops]/2)*([5 ops]*[1 ops] + 2*[5 ops]) + (2*[5 ops] - [1 ops]*[14 ops])*(-base_qy*[9 ops]/2 + [15 ops]/2 + [15 ops]/2 - base_qx*[9 ops]/2) + ([1 ops]*[14 ops] + 2*[5 ops])*(-base_qy*[9 ops]/2 + [15 ops]/2 + [15 ops]/2 - base_qx*[9 ops]/2)`
-/// - `HR_UPPER_LEG.Jwx[base_wy] = (2*[5 ops] - [1 ops]*[14 ops])*(-base_qz*[14 ops]/2 + [10 ops]/2 - base_qy*[9 ops]/2 + [15 ops]/2) + ([5 ops]*[1 ops] + 2*[5 ops])*([9 ops]/2 + base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 - base_qx*base_qy*[1 ops]) + ([1 ops]*[14 ops] + 2*[5 ops])*(-base_qz*[14 ops]/2 - base_qy*[9 ops]/2 + [15 ops]/2 + [10 ops]/2)`
-/// - `HR_UPPER_LEG.Jwx[base_wz] = (base_qy*base_qw*[1 ops] + [9 ops]/2 - base_qx*[8 ops]/2 - base_qx*base_qz*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + (-base_qx*[14 ops]/2 + [15 ops]/2 - base_qz*[9 ops]/2 + [10 ops]/2)*([1 ops]*[14 ops] + 2*[5 ops]) + (2*[5 ops] - [1 ops]*[14 ops])*([10 ops]/2 - base_qz*[9 ops]/2 + [15 ops]/2 - base_qx*[14 ops]/2)`
+/// - `HR_UPPER_LEG.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HR_UPPER_LEG.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `HR_UPPER_LEG.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `HR_UPPER_LEG.Jwx[u_FL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jwx[u_FL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jwx[u_FL_KFE] = 0`
@@ -7288,15 +7288,15 @@ pub fn forward_kinematics(
 /// - `HR_UPPER_LEG.Jwx[u_HL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jwx[u_HL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jwx[u_HL_KFE] = 0`
-/// - `HR_UPPER_LEG.Jwx[u_HR_HAA] = -(2*[5 ops] - [1 ops]*[14 ops])*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops])*sin(HR_HFE) + ([5 ops]*[1 ops] + 2*[5 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + (-2*[3 ops]*[1 ops] - [1 ops]*[5 ops])*([1 ops]*[14 ops] + 2*[5 ops])*cos(HR_HFE)`
-/// - `HR_UPPER_LEG.Jwx[u_HR_HFE] = (2*[5 ops] - [1 ops]*[14 ops])*(-[1 ops]*[14 ops] - 2*[1 ops]*[3 ops]) + ([1 ops]*[14 ops] + 2*[5 ops])*(-[1 ops]*[14 ops] + 2*[5 ops])`
+/// - `HR_UPPER_LEG.Jwx[u_HR_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HR_UPPER_LEG.Jwx[u_HR_HFE] = 2*([1 ops] + [1 ops])*sin(HR_HAA) + 2*([1 ops] - [1 ops])*cos(HR_HAA)`
 /// - `HR_UPPER_LEG.Jwx[u_HR_KFE] = 0`
 /// - `HR_UPPER_LEG.Jwy[base_vx] = 0`
 /// - `HR_UPPER_LEG.Jwy[base_vy] = 0`
 /// - `HR_UPPER_LEG.Jwy[base_vz] = 0`
-/// - `HR_UPPER_LEG.Jwy[base_wx] = (-base_qx*[7 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 + [8 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + (-base_qy*[14 ops]/2 - base_qw*[1 ops]*[7 ops]/2 + [10 ops]/2 + [15 ops]/2)*(-[1 ops]*[14 ops] + 2*[5 ops]) + ([15 ops]/2 - base_qy*[14 ops]/2 - base_qx*[7 ops]*[1 ops]/2 + [10 ops]/2)*([1 ops]*[14 ops] + 2*[5 ops])`
-/// - `HR_UPPER_LEG.Jwy[base_wy] = (-[1 ops]*[14 ops] + 2*[5 ops])*([10 ops]/2 + [10 ops]/2 + [15 ops]/2 + [15 ops]/2) + (-base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + (-base_qy*[7 ops]*[1 ops]/2 + [15 ops]/2 + [15 ops]/2 - base_qz*[1 ops]*[7 ops]/2)*([1 ops]*[14 ops] + 2*[5 ops])`
-/// - `HR_UPPER_LEG.Jwy[base_wz] = (-base_qx*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + ([15 ops]/2 + [10 ops]/2 - base_qz*[7 ops]*[1 ops]/2 - base_qx*[14 ops]/2)*([1 ops]*[14 ops] + 2*[5 ops]) + (-base_qx*[14 ops]/2 - base_qy*[1 ops]*[7 ops]/2 + [10 ops]/2 + [15 ops]/2)*(-[1 ops]*[14 ops] + 2*[5 ops])`
+/// - `HR_UPPER_LEG.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HR_UPPER_LEG.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `HR_UPPER_LEG.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `HR_UPPER_LEG.Jwy[u_FL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jwy[u_FL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jwy[u_FL_KFE] = 0`
@@ -7306,15 +7306,15 @@ pub fn forward_kinematics(
 /// - `HR_UPPER_LEG.Jwy[u_HL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jwy[u_HL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jwy[u_HL_KFE] = 0`
-/// - `HR_UPPER_LEG.Jwy[u_HR_HAA] = (-2*[3 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops])*cos(HR_HFE)*([1 ops]*[14 ops] + 2*[5 ops]) - (-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops])*sin(HR_HFE)*(-[1 ops]*[14 ops] + 2*[5 ops])`
-/// - `HR_UPPER_LEG.Jwy[u_HR_HFE] = (-[1 ops]*[14 ops] + 2*[5 ops])*(-[1 ops]*[5 ops] - [13 ops]*[1 ops]) + (-[13 ops]*[1 ops] + [1 ops]*[5 ops])*([1 ops]*[14 ops] + 2*[5 ops])`
+/// - `HR_UPPER_LEG.Jwy[u_HR_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HR_UPPER_LEG.Jwy[u_HR_HFE] = (1 - 2*([1 ops] + [1 ops]))*cos(HR_HAA) + 2*([1 ops] - [1 ops])*sin(HR_HAA)`
 /// - `HR_UPPER_LEG.Jwy[u_HR_KFE] = 0`
 /// - `HR_UPPER_LEG.Jwz[base_vx] = 0`
 /// - `HR_UPPER_LEG.Jwz[base_vy] = 0`
 /// - `HR_UPPER_LEG.Jwz[base_vz] = 0`
-/// - `HR_UPPER_LEG.Jwz[base_wx] = (-base_qy*[8 ops]/2 + base_qz^2*[1 ops] + base_qx^2*[1 ops] + [9 ops]/2)*(2*[5 ops] + 2*[5 ops]) + ([10 ops]/2 - base_qy*[14 ops]/2 - base_qx*[9 ops]/2 + [15 ops]/2)*(-[13 ops]*[1 ops] + [1 ops]*[5 ops]) + ([13 ops]*[1 ops] + [1 ops]*[5 ops])*([10 ops]/2 + [15 ops]/2 - base_qy*[14 ops]/2 - base_qx*[9 ops]/2)`
-/// - `HR_UPPER_LEG.Jwz[base_wy] = ([10 ops]/2 - base_qy*[9 ops]/2 - base_qz*[14 ops]/2 + [15 ops]/2)*(-[13 ops]*[1 ops] + [1 ops]*[5 ops]) + ([13 ops]*[1 ops] + [1 ops]*[5 ops])*([15 ops]/2 - base_qz*[14 ops]/2 + [10 ops]/2 - base_qy*[9 ops]/2) + (base_qz*base_qw*[1 ops] + base_qx*base_qy*[1 ops] + [9 ops]/2 - base_qz*[8 ops]/2)*(2*[5 ops] + 2*[5 ops])`
-/// - `HR_UPPER_LEG.Jwz[base_wz] = (-[13 ops]*[1 ops] + [1 ops]*[5 ops])*([15 ops]/2 - base_qx*[9 ops]/2 + [15 ops]/2 - base_qz*[9 ops]/2) + (-base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2 + base_qx*base_qz*[1 ops])*(2*[5 ops] + 2*[5 ops]) + ([13 ops]*[1 ops] + [1 ops]*[5 ops])*([15 ops]/2 + [15 ops]/2 - base_qz*[9 ops]/2 - base_qx*[9 ops]/2)`
+/// - `HR_UPPER_LEG.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HR_UPPER_LEG.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `HR_UPPER_LEG.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `HR_UPPER_LEG.Jwz[u_FL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jwz[u_FL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jwz[u_FL_KFE] = 0`
@@ -7324,15 +7324,15 @@ pub fn forward_kinematics(
 /// - `HR_UPPER_LEG.Jwz[u_HL_HAA] = 0`
 /// - `HR_UPPER_LEG.Jwz[u_HL_HFE] = 0`
 /// - `HR_UPPER_LEG.Jwz[u_HL_KFE] = 0`
-/// - `HR_UPPER_LEG.Jwz[u_HR_HAA] = ([13 ops]*[1 ops] + [1 ops]*[5 ops])*cos(HR_HFE)*(-[5 ops]*[1 ops] - 2*[3 ops]*[1 ops]) - sin(HR_HFE)*(-[13 ops]*[1 ops] + [1 ops]*[5 ops])*(-[5 ops]*[1 ops] - 2*[3 ops]*[1 ops]) + (2*[5 ops] + 2*[5 ops])*(-[5 ops]*[1 ops] + 2*[5 ops])`
-/// - `HR_UPPER_LEG.Jwz[u_HR_HFE] = (-[1 ops]*[14 ops] - 2*[1 ops]*[3 ops])*(-[13 ops]*[1 ops] + [1 ops]*[5 ops]) + (2*[5 ops] - [1 ops]*[14 ops])*([13 ops]*[1 ops] + [1 ops]*[5 ops])`
+/// - `HR_UPPER_LEG.Jwz[u_HR_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HR_UPPER_LEG.Jwz[u_HR_HFE] = 2*([1 ops] + [1 ops])*cos(HR_HAA) + sin(HR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `HR_UPPER_LEG.Jwz[u_HR_KFE] = 0`
 /// - `HR_LOWER_LEG.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `HR_LOWER_LEG.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `HR_LOWER_LEG.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `HR_LOWER_LEG.Jvx[base_wx] = -base_qx*((7/40)*base_qz - (4/25)*[7 ops]*[1 ops] - (749/20000)*([3 ops] - 2*[2 ops]) - (7/500)*([3 ops] - 2*[2 ops]))/2 + base_qz*(-(7/500)*[7 ops] - (4/25)*[14 ops] + [2 ops] - (7/40)*base_qx - (749/20000)*[7 ops])/2 + base_qw*(-(4/25)*[9 ops] - (7/40)*base_qy - (7/500)*[7 ops] - (749/20000)*[7 ops])/2 - base_qy*((973/2500)*[1 ops] - (749/20000)*([3 ops] - 2*[2 ops]) + (7/40)*base_qw - (4/25)*([9 ops] - 2*[3 ops]) - (7/500)*([3 ops] - 2*[2 ops]))/2`
-/// - `HR_LOWER_LEG.Jvx[base_wy] = base_qx*([2 ops] - (749/20000)*[7 ops] + [1 ops] - (4/25)*[14 ops] - (7/500)*[7 ops])/2 + base_qw*(-(7/500)*[7 ops] - (4/25)*[14 ops] + [2 ops] - (7/40)*base_qx - (749/20000)*[7 ops])/2 - base_qz*(-(4/25)*[1 ops]*[7 ops] - (7/40)*base_qy - (7/500)*([3 ops] + [3 ops]) - (749/20000)*([3 ops] + [3 ops]))/2 - base_qy*((7/40)*base_qz - (4/25)*[7 ops]*[1 ops] - (749/20000)*([3 ops] - 2*[2 ops]) - (7/500)*([3 ops] - 2*[2 ops]))/2`
-/// - `HR_LOWER_LEG.Jvx[base_wz] = base_qy*(-(4/25)*[9 ops] - (7/40)*base_qy - (7/500)*[7 ops] - (749/20000)*[7 ops])/2 - base_qx*(-(7/500)*([3 ops] + [3 ops]) - (4/25)*([9 ops] - 2*[3 ops]) + (973/2500)*[1 ops] - (7/40)*base_qx - (749/20000)*([3 ops] + [3 ops]))/2 + base_qw*([2 ops] - (749/20000)*[7 ops] + [1 ops] - (4/25)*[14 ops] - (7/500)*[7 ops])/2 - base_qz*((7/40)*base_qz - (4/25)*[7 ops]*[1 ops] - (749/20000)*([3 ops] - 2*[2 ops]) - (7/500)*([3 ops] - 2*[2 ops]))/2`
+/// - `HR_LOWER_LEG.Jvx[base_wx] = 2*([1 ops] + [1 ops])*(base_z - (973/2500)*[3 ops] - (749/20000)*[14 ops] - (7/40)*[3 ops] - base_z + [2 more terms, 41 ops]) - 2*(-base_qy*base_qw + base_qx*base_qz)*(base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - base_y - (7/80)*(1 - 2*[3 ops]) + [2 more terms, 41 ops])`
+/// - `HR_LOWER_LEG.Jvx[base_wy] = (1 - 2*([1 ops] + [1 ops]))*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z + [2 more terms, 41 ops]) - 2*(base_qy*base_qz + base_qx*base_qw)*(base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - base_y - (7/80)*(1 - 2*[3 ops]) + [2 more terms, 41 ops])`
+/// - `HR_LOWER_LEG.Jvx[base_wz] = -(base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - base_y - (7/80)*(1 - 2*[3 ops]) + [2 more terms, 41 ops])*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] - [1 ops])*(base_z - (973/2500)*[3 ops] - (749/20000)*[14 ops] - (7/40)*[3 ops] - base_z + [2 more terms, 41 ops])`
 /// - `HR_LOWER_LEG.Jvx[u_FL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jvx[u_FL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jvx[u_FL_KFE] = 0`
@@ -7342,15 +7342,15 @@ pub fn forward_kinematics(
 /// - `HR_LOWER_LEG.Jvx[u_HL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jvx[u_HL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jvx[u_HL_KFE] = 0`
-/// - `HR_LOWER_LEG.Jvx[u_HR_HAA] = -(749/20000)*(-2*([1 ops] - [1 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops]) - (4/25)*(-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops])*cos(HR_HFE) - (7/500)*(-2*([1 ops] - [1 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops])`
-/// - `HR_LOWER_LEG.Jvx[u_HR_HFE] = -(4/25)*(-(-2*[5 ops] + [6 ops])*sin(HR_HFE) + cos(HR_HFE)*(1 - 2*[3 ops]))`
-/// - `HR_LOWER_LEG.Jvx[u_HR_KFE] = 0`
+/// - `HR_LOWER_LEG.Jvx[u_HR_HAA] = 2*(base_z - (973/2500)*[3 ops] - (749/20000)*[14 ops] - (7/40)*[3 ops] - [10 ops] + [2 more terms, 41 ops])*([1 ops] + [1 ops]) - 2*(base_y - (base_y - (973/2500)*[3 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (7/80)*(1 - 2*[3 ops]) + [2 more terms, 41 ops])*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HR_LOWER_LEG.Jvx[u_HR_HFE] = (base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - (4/25)*([16 ops] + [6 ops]) + [2 more terms, 40 ops])*([5 ops]*[1 ops] + 2*[5 ops]) - (base_y - (base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (7/80)*(1 - 2*[3 ops]) + [2 more terms, 41 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `HR_LOWER_LEG.Jvx[u_HR_KFE] = ([5 ops]*[1 ops] + 2*[5 ops])*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - (base_z - (973/2500)*[3 ops] - (749/20000)*[14 ops] - (7/40)*[3 ops] - (4/25)*[23 ops] - (7/500)*[14 ops]) + [2 more terms, 41 ops]) - (base_y - (base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (7/80)*[5 ops] - (749/20000)*[14 ops] - (4/25)*[23 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (7/80)*(1 - 2*[3 ops]) + [2 more terms, 41 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
 /// - `HR_LOWER_LEG.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `HR_LOWER_LEG.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `HR_LOWER_LEG.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `HR_LOWER_LEG.Jvy[base_wx] = -base_qy*(-(7/500)*([3 ops] - 2*[3 ops]) + (7/40)*[1 ops] - (749/20000)*([3 ops] - 2*[3 ops]) - (973/2500)*base_qw - (4/25)*([10 ops] + [3 ops]))/2 - base_qx*(-(973/2500)*base_qz + (749/10000)*[2 ops] + (7/250)*[2 ops] - (4/25)*(-2*[4 ops] + [3 ops]))/2 + base_qz*(-(4/25)*[9 ops] - (749/10000)*[2 ops] - (7/250)*[2 ops] - (973/2500)*base_qx)/2 + base_qw*(-(7/500)*[8 ops] - (973/2500)*base_qy - (4/25)*[14 ops] + [2 ops] - (749/20000)*[8 ops])/2`
-/// - `HR_LOWER_LEG.Jvy[base_wy] = -base_qy*(-(973/2500)*base_qz + (749/10000)*[2 ops] + (7/250)*[2 ops] - (4/25)*(-2*[4 ops] + [3 ops]))/2 + base_qx*(-(7/500)*[8 ops] + [2 ops] - (749/20000)*[8 ops] - (973/2500)*base_qw - (4/25)*[14 ops])/2 - base_qz*(-(7/500)*(-2*[3 ops] - 2*[2 ops]) - (973/2500)*base_qy - (4/25)*([10 ops] + [3 ops]) + (7/40)*[1 ops] - (749/20000)*(-2*[3 ops] - 2*[2 ops]))/2 + base_qw*(-(4/25)*[9 ops] - (749/10000)*[2 ops] - (7/250)*[2 ops] - (973/2500)*base_qx)/2`
-/// - `HR_LOWER_LEG.Jvy[base_wz] = -base_qx*(-(4/25)*([3 ops] + [5 ops]) - (749/10000)*base_qz*[1 ops] - (7/250)*base_qz*[1 ops] - (973/2500)*base_qx)/2 + base_qw*(-(7/500)*[8 ops] + [2 ops] - (749/20000)*[8 ops] - (973/2500)*base_qw - (4/25)*[14 ops])/2 + base_qy*(-(7/500)*[8 ops] - (973/2500)*base_qy - (4/25)*[14 ops] + [2 ops] - (749/20000)*[8 ops])/2 - base_qz*(-(973/2500)*base_qz + (749/10000)*[2 ops] + (7/250)*[2 ops] - (4/25)*(-2*[4 ops] + [3 ops]))/2`
+/// - `HR_LOWER_LEG.Jvy[base_wx] = 2*(base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (4/25)*[23 ops] - (749/20000)*[13 ops] + [2 more terms, 6 ops])*(-[1 ops] + [1 ops]) - (1 - 2*([1 ops] + [1 ops]))*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z + [2 more terms, 41 ops])`
+/// - `HR_LOWER_LEG.Jvy[base_wy] = -2*(base_qx*base_qy - base_qz*base_qw)*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z + [2 more terms, 41 ops]) + 2*(base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (4/25)*[23 ops] - (749/20000)*[13 ops] + [2 more terms, 6 ops])*([1 ops] + [1 ops])`
+/// - `HR_LOWER_LEG.Jvy[base_wz] = -2*(base_qy*base_qw + base_qx*base_qz)*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z + [2 more terms, 41 ops]) + (base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - (749/20000)*([6 ops] + [6 ops]) + [2 more terms, 6 ops])*(1 - 2*([1 ops] + [1 ops]))`
 /// - `HR_LOWER_LEG.Jvy[u_FL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jvy[u_FL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jvy[u_FL_KFE] = 0`
@@ -7360,15 +7360,15 @@ pub fn forward_kinematics(
 /// - `HR_LOWER_LEG.Jvy[u_HL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jvy[u_HL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jvy[u_HL_KFE] = 0`
-/// - `HR_LOWER_LEG.Jvy[u_HR_HAA] = -(7/500)*(-(1 - 2*[3 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops]) - (749/20000)*(-(1 - 2*[3 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops]) - (4/25)*cos(HR_HFE)*(-[5 ops]*[1 ops] - 2*[3 ops]*[1 ops])`
-/// - `HR_LOWER_LEG.Jvy[u_HR_HFE] = -(4/25)*(2*[1 ops]*[3 ops] - sin(HR_HFE)*(-[7 ops] + [6 ops]))`
-/// - `HR_LOWER_LEG.Jvy[u_HR_KFE] = 0`
+/// - `HR_LOWER_LEG.Jvy[u_HR_HAA] = 2*(base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (4/25)*[23 ops] - [12 ops] + [2 more terms, 20 ops])*(-[1 ops] + [1 ops]) - (base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - (base_z - (973/2500)*[3 ops] - (7/40)*[3 ops]) + [2 more terms, 41 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_LOWER_LEG.Jvy[u_HR_HFE] = -(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - (4/25)*([16 ops] + [6 ops]) + [2 more terms, 40 ops])*(2*[5 ops] + 2*[5 ops]) + (base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - (base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (7/40)*[3 ops]) + [2 more terms, 20 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `HR_LOWER_LEG.Jvy[u_HR_KFE] = (base_x - (base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (4/25)*[23 ops] - (749/20000)*[13 ops] - (7/40)*[3 ops]) - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) + [2 more terms, 20 ops])*(2*[5 ops] + [1 ops]*[5 ops]) - (base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - (base_z - (973/2500)*[3 ops] - (749/20000)*[14 ops] - (7/40)*[3 ops] - (4/25)*[23 ops] - (7/500)*[14 ops]) + [2 more terms, 41 ops])*(2*[5 ops] + 2*[5 ops])`
 /// - `HR_LOWER_LEG.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `HR_LOWER_LEG.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `HR_LOWER_LEG.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `HR_LOWER_LEG.Jvz[base_wx] = -base_qy*(-(749/10000)*base_qy*[1 ops] - (7/40)*base_qy - (4/25)*([3 ops] - 2*[4 ops]) - (7/250)*base_qy*[1 ops] - (973/2500)*base_qx)/2 + base_qz*(-(749/20000)*[8 ops] - (7/500)*[8 ops] - (7/40)*base_qz - (4/25)*[14 ops] + [1 ops])/2 - base_qx*(-(4/25)*(-2*[4 ops] - 2*[2 ops]) + (973/2500)*base_qy - (7/250)*base_qx*[1 ops] - (7/40)*base_qx - (749/10000)*base_qx*[1 ops])/2 + base_qw*(-(4/25)*[14 ops] - (973/2500)*base_qz - (7/500)*[8 ops] - (7/40)*base_qw - (749/20000)*[8 ops])/2`
-/// - `HR_LOWER_LEG.Jvz[base_wy] = base_qx*(-(749/10000)*[2 ops] - (7/40)*base_qy - (4/25)*[9 ops] - (7/250)*[2 ops] - (973/2500)*base_qx)/2 - base_qy*(-(4/25)*(-2*[4 ops] - 2*[2 ops]) + (973/2500)*base_qy - (7/250)*base_qx*[1 ops] - (7/40)*base_qx - (749/10000)*base_qx*[1 ops])/2 - base_qz*(-(4/25)*([10 ops] + [3 ops]) - (973/2500)*base_qz - (7/500)*(-2*[3 ops] + [3 ops]) - (7/40)*base_qw - (749/20000)*(-2*[3 ops] + [3 ops]))/2 + base_qw*(-(749/20000)*[8 ops] - (7/500)*[8 ops] - (7/40)*base_qz - (4/25)*[14 ops] + [1 ops])/2`
-/// - `HR_LOWER_LEG.Jvz[base_wz] = -base_qx*(-(749/20000)*([3 ops] - 2*[3 ops]) - (7/500)*([3 ops] - 2*[3 ops]) - (7/40)*base_qz - (4/25)*([10 ops] - 2*[2 ops]) + (973/2500)*base_qw)/2 + base_qw*(-(749/10000)*[2 ops] - (7/40)*base_qy - (4/25)*[9 ops] - (7/250)*[2 ops] - (973/2500)*base_qx)/2 + base_qy*(-(4/25)*[14 ops] - (973/2500)*base_qz - (7/500)*[8 ops] - (7/40)*base_qw - (749/20000)*[8 ops])/2 - base_qz*(-(4/25)*(-2*[4 ops] - 2*[2 ops]) + (973/2500)*base_qy - (7/250)*base_qx*[1 ops] - (7/40)*base_qx - (749/10000)*base_qx*[1 ops])/2`
+/// - `HR_LOWER_LEG.Jvz[base_wx] = (1 - 2*([1 ops] + [1 ops]))*(base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - base_y - (7/80)*(1 - 2*[3 ops]) + [2 more terms, 41 ops]) - 2*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - (749/20000)*([6 ops] + [6 ops]) + [2 more terms, 6 ops])*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HR_LOWER_LEG.Jvz[base_wy] = 2*([1 ops] - [1 ops])*(base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - base_y - (7/80)*[5 ops] + [2 more terms, 41 ops]) - (base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - (749/20000)*([6 ops] + [6 ops]) + [2 more terms, 6 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_LOWER_LEG.Jvz[base_wz] = -2*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - (749/20000)*([6 ops] + [6 ops]) + [2 more terms, 6 ops])*(base_qy*base_qz - base_qx*base_qw) + 2*([1 ops] + [1 ops])*(base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - base_y - (7/80)*[5 ops] + [2 more terms, 41 ops])`
 /// - `HR_LOWER_LEG.Jvz[u_FL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jvz[u_FL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jvz[u_FL_KFE] = 0`
@@ -7378,15 +7378,15 @@ pub fn forward_kinematics(
 /// - `HR_LOWER_LEG.Jvz[u_HL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jvz[u_HL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jvz[u_HL_KFE] = 0`
-/// - `HR_LOWER_LEG.Jvz[u_HR_HAA] = -(4/25)*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops])*cos(HR_HFE) - (7/500)*(cos(HR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(HR_HAA)) - (749/20000)*(cos(HR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(HR_HAA))`
-/// - `HR_LOWER_LEG.Jvz[u_HR_HFE] = -(4/25)*(-sin(HR_HFE)*([7 ops] - 2*[5 ops]) + 2*[1 ops]*[3 ops])`
-/// - `HR_LOWER_LEG.Jvz[u_HR_KFE] = 0`
+/// - `HR_LOWER_LEG.Jvz[u_HR_HAA] = -2*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - (base_x - (973/5000)*[5 ops] - (7/40)*[3 ops]) + [2 more terms, 20 ops])*(base_qx*base_qy + base_qz*base_qw) + (base_y - (base_y - (973/2500)*[3 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (7/80)*(1 - 2*[3 ops]) + [2 more terms, 41 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_LOWER_LEG.Jvz[u_HR_HFE] = (base_y - (base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (7/80)*(1 - 2*[3 ops]) + [2 more terms, 41 ops])*(2*[5 ops] + 2*[5 ops]) - ([5 ops]*[1 ops] + 2*[5 ops])*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - (base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (7/40)*[3 ops]) + [2 more terms, 20 ops])`
+/// - `HR_LOWER_LEG.Jvz[u_HR_KFE] = (base_y - (base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (7/80)*[5 ops] - (749/20000)*[14 ops] - (4/25)*[23 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (7/80)*(1 - 2*[3 ops]) + [2 more terms, 41 ops])*(2*[5 ops] + 2*[5 ops]) - ([5 ops]*[1 ops] + 2*[5 ops])*(base_x - (base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (4/25)*[23 ops] - (749/20000)*[13 ops] - (7/40)*[3 ops]) - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) + [2 more terms, 20 ops])`
 /// - `HR_LOWER_LEG.Jwx[base_vx] = 0`
 /// - `HR_LOWER_LEG.Jwx[base_vy] = 0`
 /// - `HR_LOWER_LEG.Jwx[base_vz] = 0`
-/// - `HR_LOWER_LEG.Jwx[base_wx] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-base_qx*[20 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2 + [24 ops]/2) + ([9 ops]/2 - base_qx^2*[1 ops] - base_qy^2*[1 ops] + [9 ops]/2)*([5 ops]*[1 ops] + 2*[5 ops]) + ([24 ops]/2 + [24 ops]/2 - base_qy*[20 ops]/2 - base_qx*[20 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
-/// - `HR_LOWER_LEG.Jwx[base_wy] = ([21 ops]/2 - base_qy*[20 ops]/2 - base_qz*[23 ops]/2 + [24 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*([24 ops]/2 - base_qy*[20 ops]/2 - base_qz*[23 ops]/2 + [21 ops]/2) + ([5 ops]*[1 ops] + 2*[5 ops])*([9 ops]/2 + base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 - base_qx*base_qy*[1 ops])`
-/// - `HR_LOWER_LEG.Jwx[base_wz] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*([21 ops]/2 - base_qx*[23 ops]/2 - base_qz*[20 ops]/2 + [24 ops]/2) + (base_qy*base_qw*[1 ops] + [9 ops]/2 - base_qx*[8 ops]/2 - base_qx*base_qz*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + ([21 ops]/2 - base_qz*[20 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_LOWER_LEG.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HR_LOWER_LEG.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `HR_LOWER_LEG.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `HR_LOWER_LEG.Jwx[u_FL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jwx[u_FL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jwx[u_FL_KFE] = 0`
@@ -7396,15 +7396,15 @@ pub fn forward_kinematics(
 /// - `HR_LOWER_LEG.Jwx[u_HL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jwx[u_HL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jwx[u_HL_KFE] = 0`
-/// - `HR_LOWER_LEG.Jwx[u_HR_HAA] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-[1 ops]*[14 ops]*[1 ops] - [1 ops]*[14 ops]*[1 ops]) + (-[1 ops]*[14 ops]*[1 ops] + [1 ops]*[14 ops]*[1 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([5 ops]*[1 ops] + 2*[5 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])`
-/// - `HR_LOWER_LEG.Jwx[u_HR_HFE] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*([1 ops]*[23 ops] - [1 ops]*[23 ops])`
-/// - `HR_LOWER_LEG.Jwx[u_HR_KFE] = ([1 ops]*[23 ops] - [1 ops]*[23 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-[1 ops]*[23 ops] - [1 ops]*[23 ops])`
+/// - `HR_LOWER_LEG.Jwx[u_HR_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HR_LOWER_LEG.Jwx[u_HR_HFE] = 2*([1 ops] + [1 ops])*sin(HR_HAA) + 2*([1 ops] - [1 ops])*cos(HR_HAA)`
+/// - `HR_LOWER_LEG.Jwx[u_HR_KFE] = 2*([1 ops] + [1 ops])*sin(HR_HAA) + 2*([1 ops] - [1 ops])*cos(HR_HAA)`
 /// - `HR_LOWER_LEG.Jwy[base_vx] = 0`
 /// - `HR_LOWER_LEG.Jwy[base_vy] = 0`
 /// - `HR_LOWER_LEG.Jwy[base_vz] = 0`
-/// - `HR_LOWER_LEG.Jwy[base_wx] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-base_qx*[16 ops]/2 + [24 ops]/2 + [17 ops]/2 - base_qy*[23 ops]/2) + (-base_qx*[7 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 + [8 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + (-base_qy*[23 ops]/2 + [17 ops]/2 + [24 ops]/2 - base_qx*[16 ops]/2)*([1 ops]*[23 ops] - [1 ops]*[23 ops])`
-/// - `HR_LOWER_LEG.Jwy[base_wy] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([24 ops]/2 + [24 ops]/2 - base_qz*[16 ops]/2 - base_qy*[16 ops]/2) + (-base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + ([1 ops]*[23 ops] - [1 ops]*[23 ops])*([24 ops]/2 - base_qz*[16 ops]/2 - base_qy*[16 ops]/2 + [24 ops]/2)`
-/// - `HR_LOWER_LEG.Jwy[base_wz] = (-base_qx*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + ([17 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2 - base_qz*[16 ops]/2)*([1 ops]*[23 ops] - [1 ops]*[23 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-base_qx*[23 ops]/2 + [17 ops]/2 - base_qz*[16 ops]/2 + [24 ops]/2)`
+/// - `HR_LOWER_LEG.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HR_LOWER_LEG.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `HR_LOWER_LEG.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `HR_LOWER_LEG.Jwy[u_FL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jwy[u_FL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jwy[u_FL_KFE] = 0`
@@ -7414,15 +7414,15 @@ pub fn forward_kinematics(
 /// - `HR_LOWER_LEG.Jwy[u_HL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jwy[u_HL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jwy[u_HL_KFE] = 0`
-/// - `HR_LOWER_LEG.Jwy[u_HR_HAA] = (-2*[3 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (-[13 ops]*[1 ops]*[1 ops] - [1 ops]*[13 ops]*[1 ops])*([1 ops]*[23 ops] - [1 ops]*[23 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-[1 ops]*[13 ops]*[1 ops] + [13 ops]*[1 ops]*[1 ops])`
-/// - `HR_LOWER_LEG.Jwy[u_HR_HFE] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*([1 ops]*[23 ops] - [1 ops]*[23 ops])`
-/// - `HR_LOWER_LEG.Jwy[u_HR_KFE] = (-[1 ops]*[23 ops] - [1 ops]*[23 ops])*([1 ops]*[23 ops] - [1 ops]*[23 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_LOWER_LEG.Jwy[u_HR_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HR_LOWER_LEG.Jwy[u_HR_HFE] = (1 - 2*([1 ops] + [1 ops]))*cos(HR_HAA) + 2*([1 ops] - [1 ops])*sin(HR_HAA)`
+/// - `HR_LOWER_LEG.Jwy[u_HR_KFE] = (1 - 2*([1 ops] + [1 ops]))*cos(HR_HAA) + 2*([1 ops] - [1 ops])*sin(HR_HAA)`
 /// - `HR_LOWER_LEG.Jwz[base_vx] = 0`
 /// - `HR_LOWER_LEG.Jwz[base_vy] = 0`
 /// - `HR_LOWER_LEG.Jwz[base_vz] = 0`
-/// - `HR_LOWER_LEG.Jwz[base_wx] = (-base_qy*[23 ops]/2 + [21 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2)*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-base_qy*[8 ops]/2 + base_qz^2*[1 ops] + base_qx^2*[1 ops] + [9 ops]/2)*(2*[5 ops] + 2*[5 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([24 ops]/2 - base_qx*[20 ops]/2 - base_qy*[23 ops]/2 + [21 ops]/2)`
-/// - `HR_LOWER_LEG.Jwz[base_wy] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-base_qz*[23 ops]/2 + [24 ops]/2 - base_qy*[20 ops]/2 + [21 ops]/2) + (-base_qy*[20 ops]/2 + [24 ops]/2 + [21 ops]/2 - base_qz*[23 ops]/2)*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + (base_qz*base_qw*[1 ops] + base_qx*base_qy*[1 ops] + [9 ops]/2 - base_qz*[8 ops]/2)*(2*[5 ops] + 2*[5 ops])`
-/// - `HR_LOWER_LEG.Jwz[base_wz] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([24 ops]/2 + [24 ops]/2 - base_qz*[20 ops]/2 - base_qx*[20 ops]/2) + (-base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2 + base_qx*base_qz*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-base_qz*[20 ops]/2 - base_qx*[20 ops]/2 + [24 ops]/2 + [24 ops]/2)*(-[1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_LOWER_LEG.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HR_LOWER_LEG.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `HR_LOWER_LEG.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `HR_LOWER_LEG.Jwz[u_FL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jwz[u_FL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jwz[u_FL_KFE] = 0`
@@ -7432,15 +7432,15 @@ pub fn forward_kinematics(
 /// - `HR_LOWER_LEG.Jwz[u_HL_HAA] = 0`
 /// - `HR_LOWER_LEG.Jwz[u_HL_HFE] = 0`
 /// - `HR_LOWER_LEG.Jwz[u_HL_KFE] = 0`
-/// - `HR_LOWER_LEG.Jwz[u_HR_HAA] = (-[1 ops]*[1 ops]*[14 ops] - [1 ops]*[1 ops]*[14 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([1 ops]*[1 ops]*[14 ops] - [1 ops]*[1 ops]*[14 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + 2*[5 ops])*(-[5 ops]*[1 ops] + 2*[5 ops])`
-/// - `HR_LOWER_LEG.Jwz[u_HR_HFE] = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops])`
-/// - `HR_LOWER_LEG.Jwz[u_HR_KFE] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-[1 ops]*[23 ops] - [1 ops]*[23 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_LOWER_LEG.Jwz[u_HR_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HR_LOWER_LEG.Jwz[u_HR_HFE] = 2*([1 ops] + [1 ops])*cos(HR_HAA) + sin(HR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_LOWER_LEG.Jwz[u_HR_KFE] = 2*([1 ops] + [1 ops])*cos(HR_HAA) + sin(HR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 /// - `HR_FOOT.Jvx[base_vx] = 1 - 2*(base_qz^2 + base_qy^2)`
 /// - `HR_FOOT.Jvx[base_vy] = 2*(base_qx*base_qy - base_qz*base_qw)`
 /// - `HR_FOOT.Jvx[base_vz] = 2*(base_qy*base_qw + base_qx*base_qz)`
-/// - `HR_FOOT.Jvx[base_wx] = -base_qy*(-([3 ops] - 2*[2 ops])/125 + (973/2500)*[1 ops] - (749/20000)*([3 ops] - 2*[2 ops]) + (7/40)*base_qw - (4/25)*([9 ops] - 2*[3 ops]) + [2 more terms, 34 ops])/2 + base_qz*(-[7 ops]/125 - (7/500)*[7 ops] - (4/25)*[23 ops] - (4/25)*[14 ops] + [2 ops] + [2 more terms, 11 ops])/2 + base_qw*(-(4/25)*[9 ops] - [7 ops]/125 - (4/25)*[16 ops] - (7/40)*base_qy - (7/500)*[7 ops] - (749/20000)*[7 ops])/2 - base_qx*((7/40)*base_qz - (4/25)*[7 ops]*[1 ops] - (749/20000)*([3 ops] - 2*[2 ops]) - (7/500)*([3 ops] - 2*[2 ops]) - (4/25)*([11 ops] - [11 ops]) - ([3 ops] - 2*[2 ops])/125)/2`
-/// - `HR_FOOT.Jvx[base_wy] = -base_qz*(-(4/25)*[1 ops]*[7 ops] - ([3 ops] + [3 ops])/125 - (4/25)*(-[11 ops] + [11 ops]) - (7/40)*base_qy - (7/500)*([3 ops] + [3 ops]) - (749/20000)*([3 ops] + [3 ops]))/2 - base_qy*((7/40)*base_qz - (4/25)*[7 ops]*[1 ops] - (749/20000)*([3 ops] - 2*[2 ops]) - (7/500)*([3 ops] - 2*[2 ops]) - (4/25)*([11 ops] - [11 ops]) - ([3 ops] - 2*[2 ops])/125)/2 + base_qw*(-[7 ops]/125 - (7/500)*[7 ops] - (4/25)*[23 ops] - (4/25)*[14 ops] + [2 ops] + [2 more terms, 11 ops])/2 + base_qx*(-[7 ops]/125 + [2 ops] - (749/20000)*[7 ops] + [1 ops] - (4/25)*[14 ops] + [2 more terms, 34 ops])/2`
-/// - `HR_FOOT.Jvx[base_wz] = base_qy*(-(4/25)*[9 ops] - [7 ops]/125 - (4/25)*[16 ops] - (7/40)*base_qy - (7/500)*[7 ops] - (749/20000)*[7 ops])/2 + base_qw*(-[7 ops]/125 + [2 ops] - (749/20000)*[7 ops] + [1 ops] - (4/25)*[14 ops] + [2 more terms, 34 ops])/2 - base_qx*(-([3 ops] + [3 ops])/125 - (7/500)*([3 ops] + [3 ops]) - (4/25)*([16 ops] + [16 ops]) - (4/25)*([9 ops] - 2*[3 ops]) + (973/2500)*[1 ops] + [2 more terms, 11 ops])/2 - base_qz*((7/40)*base_qz - (4/25)*[7 ops]*[1 ops] - (749/20000)*([3 ops] - 2*[2 ops]) - (7/500)*([3 ops] - 2*[2 ops]) - (4/25)*([11 ops] - [11 ops]) - ([3 ops] - 2*[2 ops])/125)/2`
+/// - `HR_FOOT.Jvx[base_wx] = -2*(base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (4/25)*([25 ops] + [25 ops]) - ([7 ops] + [6 ops])/125 + [4 more terms, 49 ops])*(-base_qy*base_qw + base_qx*base_qz) + 2*([1 ops] + [1 ops])*(base_z - (973/2500)*[3 ops] - (749/20000)*[14 ops] - (7/40)*[3 ops] - base_z + [4 more terms, 91 ops])`
+/// - `HR_FOOT.Jvx[base_wy] = -2*(base_qy*base_qz + base_qx*base_qw)*(base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (4/25)*([25 ops] + [25 ops]) - ([7 ops] + [6 ops])/125 + [4 more terms, 49 ops]) + (1 - 2*([1 ops] + [1 ops]))*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z + [4 more terms, 91 ops])`
+/// - `HR_FOOT.Jvx[base_wz] = -(base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (4/25)*([25 ops] + [25 ops]) - ([7 ops] + [6 ops])/125 + [4 more terms, 49 ops])*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] - [1 ops])*(base_z - (973/2500)*[3 ops] - (749/20000)*[14 ops] - (7/40)*[3 ops] - base_z + [4 more terms, 91 ops])`
 /// - `HR_FOOT.Jvx[u_FL_HAA] = 0`
 /// - `HR_FOOT.Jvx[u_FL_HFE] = 0`
 /// - `HR_FOOT.Jvx[u_FL_KFE] = 0`
@@ -7450,15 +7450,15 @@ pub fn forward_kinematics(
 /// - `HR_FOOT.Jvx[u_HL_HAA] = 0`
 /// - `HR_FOOT.Jvx[u_HL_HFE] = 0`
 /// - `HR_FOOT.Jvx[u_HL_KFE] = 0`
-/// - `HR_FOOT.Jvx[u_HR_HAA] = -(749/20000)*(-2*([1 ops] - [1 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops]) - (-2*([1 ops] - [1 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops])/125 - (4/25)*(-2*[3 ops]*[1 ops] - 2*[3 ops]*[1 ops])*cos(HR_HFE) - (7/500)*(-2*([1 ops] - [1 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops]) - (4/25)*(-sin(HR_KFE)*(-2*[5 ops] - 2*[5 ops])*sin(HR_HFE) + (-2*[5 ops] - 2*[5 ops])*cos(HR_KFE)*cos(HR_HFE))`
-/// - `HR_FOOT.Jvx[u_HR_HFE] = -(4/25)*(sin(HR_KFE)*(-[7 ops] - [15 ops]) + cos(HR_KFE)*(-[15 ops] + [7 ops])) - (4/25)*(-(-2*[5 ops] + [6 ops])*sin(HR_HFE) + cos(HR_HFE)*(1 - 2*[3 ops]))`
-/// - `HR_FOOT.Jvx[u_HR_KFE] = -(4/25)*(-sin(HR_KFE)*([15 ops] + [7 ops]) + cos(HR_KFE)*(-[15 ops] + [7 ops]))`
+/// - `HR_FOOT.Jvx[u_HR_HAA] = 2*(base_z - (973/2500)*[3 ops] - (749/20000)*[14 ops] - (7/40)*[3 ops] - [10 ops] + [4 more terms, 91 ops])*([1 ops] + [1 ops]) - 2*(base_y - (base_y - (973/2500)*[3 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 64 ops])*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HR_FOOT.Jvx[u_HR_HFE] = ([5 ops]*[1 ops] + 2*[5 ops])*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - (4/25)*([16 ops] + [6 ops]) + [4 more terms, 90 ops]) - (base_y - (base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 64 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `HR_FOOT.Jvx[u_HR_KFE] = ([5 ops]*[1 ops] + 2*[5 ops])*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - (base_z - (973/2500)*[3 ops] - (749/20000)*[14 ops] - (7/40)*[3 ops] - (4/25)*[23 ops] - (7/500)*[14 ops]) + [4 more terms, 91 ops]) - (base_y - (base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (7/80)*[5 ops] - (749/20000)*[14 ops] - (4/25)*[23 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 64 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
 /// - `HR_FOOT.Jvy[base_vx] = 2*(base_qx*base_qy + base_qz*base_qw)`
 /// - `HR_FOOT.Jvy[base_vy] = 1 - 2*(base_qz^2 + base_qx^2)`
 /// - `HR_FOOT.Jvy[base_vz] = 2*(base_qy*base_qz - base_qx*base_qw)`
-/// - `HR_FOOT.Jvy[base_wx] = base_qz*(-(4/25)*[9 ops] - (749/10000)*[2 ops] - (4/25)*[20 ops] - (7/250)*[2 ops] - (2/125)*[2 ops] - (973/2500)*base_qx)/2 - base_qy*(-(4/25)*([16 ops] + [16 ops]) - ([3 ops] - 2*[3 ops])/125 - (7/500)*([3 ops] - 2*[3 ops]) + (7/40)*[1 ops] - (749/20000)*([3 ops] - 2*[3 ops]) + [2 more terms, 18 ops])/2 + base_qw*(-(7/500)*[8 ops] - (973/2500)*base_qy - (4/25)*[14 ops] - [8 ops]/125 + [2 ops] + [2 more terms, 35 ops])/2 - base_qx*((2/125)*[2 ops] - (973/2500)*base_qz - (4/25)*([11 ops] + [11 ops]) + (749/10000)*[2 ops] + (7/250)*[2 ops] - (4/25)*(-2*[4 ops] + [3 ops]))/2`
-/// - `HR_FOOT.Jvy[base_wy] = -base_qy*((2/125)*[2 ops] - (973/2500)*base_qz - (4/25)*([11 ops] + [11 ops]) + (749/10000)*[2 ops] + (7/250)*[2 ops] - (4/25)*(-2*[4 ops] + [3 ops]))/2 + base_qw*(-(4/25)*[9 ops] - (749/10000)*[2 ops] - (4/25)*[20 ops] - (7/250)*[2 ops] - (2/125)*[2 ops] - (973/2500)*base_qx)/2 + base_qx*(-(4/25)*[23 ops] - [8 ops]/125 - (7/500)*[8 ops] + [2 ops] - (749/20000)*[8 ops] + [2 more terms, 18 ops])/2 - base_qz*(-(7/500)*(-2*[3 ops] - 2*[2 ops]) - (973/2500)*base_qy - (4/25)*([10 ops] + [3 ops]) - (-2*[3 ops] - 2*[2 ops])/125 + (7/40)*[1 ops] + [2 more terms, 35 ops])/2`
-/// - `HR_FOOT.Jvy[base_wz] = -base_qx*(-(4/25)*([3 ops] + [5 ops]) - (749/10000)*base_qz*[1 ops] - (4/25)*([11 ops] + [11 ops]) - (7/250)*base_qz*[1 ops] - (2/125)*base_qz*[1 ops] - (973/2500)*base_qx)/2 + base_qy*(-(7/500)*[8 ops] - (973/2500)*base_qy - (4/25)*[14 ops] - [8 ops]/125 + [2 ops] + [2 more terms, 35 ops])/2 + base_qw*(-(4/25)*[23 ops] - [8 ops]/125 - (7/500)*[8 ops] + [2 ops] - (749/20000)*[8 ops] + [2 more terms, 18 ops])/2 - base_qz*((2/125)*[2 ops] - (973/2500)*base_qz - (4/25)*([11 ops] + [11 ops]) + (749/10000)*[2 ops] + (7/250)*[2 ops] - (4/25)*(-2*[4 ops] + [3 ops]))/2`
+/// - `HR_FOOT.Jvy[base_wx] = -(1 - 2*([1 ops] + [1 ops]))*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z + [4 more terms, 91 ops]) + 2*(base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (4/25)*[23 ops] - [13 ops]/125 + [4 more terms, 54 ops])*(-[1 ops] + [1 ops])`
+/// - `HR_FOOT.Jvy[base_wy] = -2*(base_qx*base_qy - base_qz*base_qw)*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z + [4 more terms, 91 ops]) + 2*([1 ops] + [1 ops])*(base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (4/25)*[23 ops] - [13 ops]/125 + [4 more terms, 54 ops])`
+/// - `HR_FOOT.Jvy[base_wz] = -2*(base_qy*base_qw + base_qx*base_qz)*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - base_z + [4 more terms, 91 ops]) + (base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - ([6 ops] + [6 ops])/125 + [4 more terms, 54 ops])*(1 - 2*([1 ops] + [1 ops]))`
 /// - `HR_FOOT.Jvy[u_FL_HAA] = 0`
 /// - `HR_FOOT.Jvy[u_FL_HFE] = 0`
 /// - `HR_FOOT.Jvy[u_FL_KFE] = 0`
@@ -7468,15 +7468,15 @@ pub fn forward_kinematics(
 /// - `HR_FOOT.Jvy[u_HL_HAA] = 0`
 /// - `HR_FOOT.Jvy[u_HL_HFE] = 0`
 /// - `HR_FOOT.Jvy[u_HL_KFE] = 0`
-/// - `HR_FOOT.Jvy[u_HR_HAA] = -(7/500)*(-(1 - 2*[3 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops]) - (-(1 - 2*[3 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops])/125 - (4/25)*(cos(HR_KFE)*cos(HR_HFE)*(-[7 ops] - 2*[5 ops]) - sin(HR_KFE)*sin(HR_HFE)*(-[7 ops] - 2*[5 ops])) - (749/20000)*(-(1 - 2*[3 ops])*sin(HR_HAA) + 2*[3 ops]*[1 ops]) - (4/25)*cos(HR_HFE)*(-[5 ops]*[1 ops] - 2*[3 ops]*[1 ops])`
-/// - `HR_FOOT.Jvy[u_HR_HFE] = -(4/25)*(sin(HR_KFE)*(-[16 ops] - 2*[5 ops]) + ([6 ops] - [16 ops])*cos(HR_KFE)) - (4/25)*(2*[1 ops]*[3 ops] - sin(HR_HFE)*(-[7 ops] + [6 ops]))`
-/// - `HR_FOOT.Jvy[u_HR_KFE] = -(4/25)*(([6 ops] - [16 ops])*cos(HR_KFE) - sin(HR_KFE)*([16 ops] + [6 ops]))`
+/// - `HR_FOOT.Jvy[u_HR_HAA] = 2*(base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (4/25)*[23 ops] - [12 ops] + [4 more terms, 68 ops])*(-[1 ops] + [1 ops]) - (base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - (base_z - (973/2500)*[3 ops] - (7/40)*[3 ops]) + [4 more terms, 91 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_FOOT.Jvy[u_HR_HFE] = -(2*[5 ops] + 2*[5 ops])*(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - (4/25)*([16 ops] + [6 ops]) + [4 more terms, 90 ops]) + (base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - (base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (7/40)*[3 ops]) + [4 more terms, 68 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `HR_FOOT.Jvy[u_HR_KFE] = -(base_z - (973/2500)*(-[1 ops] + [1 ops]) - (749/20000)*([6 ops] + [7 ops]) - (7/40)*([1 ops] + [1 ops]) - (base_z - (973/2500)*[3 ops] - (749/20000)*[14 ops] - (7/40)*[3 ops] - (4/25)*[23 ops] - (7/500)*[14 ops]) + [4 more terms, 91 ops])*(2*[5 ops] + 2*[5 ops]) + (base_x - (base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (4/25)*[23 ops] - (749/20000)*[13 ops] - (7/40)*[3 ops]) - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) + [4 more terms, 68 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
 /// - `HR_FOOT.Jvz[base_vx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
 /// - `HR_FOOT.Jvz[base_vy] = 2*(base_qy*base_qz + base_qx*base_qw)`
 /// - `HR_FOOT.Jvz[base_vz] = 1 - 2*(base_qx^2 + base_qy^2)`
-/// - `HR_FOOT.Jvz[base_wx] = -base_qy*(-(749/10000)*base_qy*[1 ops] - (7/40)*base_qy - (4/25)*([3 ops] - 2*[4 ops]) - (4/25)*([11 ops] + [11 ops]) - (7/250)*base_qy*[1 ops] + [2 more terms, 6 ops])/2 - base_qx*(-(4/25)*(-2*[4 ops] - 2*[2 ops]) + (973/2500)*base_qy - (4/25)*([11 ops] + [11 ops]) - (7/250)*base_qx*[1 ops] - (2/125)*base_qx*[1 ops] + [2 more terms, 6 ops])/2 + base_qw*(-(4/25)*[23 ops] - (4/25)*[14 ops] - (973/2500)*base_qz - (7/500)*[8 ops] - (7/40)*base_qw + [2 more terms, 20 ops])/2 + base_qz*(-(749/20000)*[8 ops] - (7/500)*[8 ops] - (7/40)*base_qz - (4/25)*[14 ops] + [1 ops] + [2 more terms, 35 ops])/2`
-/// - `HR_FOOT.Jvz[base_wy] = -base_qy*(-(4/25)*(-2*[4 ops] - 2*[2 ops]) + (973/2500)*base_qy - (4/25)*([11 ops] + [11 ops]) - (7/250)*base_qx*[1 ops] - (2/125)*base_qx*[1 ops] + [2 more terms, 6 ops])/2 + base_qw*(-(749/20000)*[8 ops] - (7/500)*[8 ops] - (7/40)*base_qz - (4/25)*[14 ops] + [1 ops] + [2 more terms, 35 ops])/2 + base_qx*(-(749/10000)*[2 ops] - (7/40)*base_qy - (4/25)*[9 ops] - (4/25)*[20 ops] - (7/250)*[2 ops] + [2 more terms, 6 ops])/2 - base_qz*(-(4/25)*([16 ops] + [16 ops]) - (4/25)*([10 ops] + [3 ops]) - (973/2500)*base_qz - (7/500)*(-2*[3 ops] + [3 ops]) - (7/40)*base_qw + [2 more terms, 20 ops])/2`
-/// - `HR_FOOT.Jvz[base_wz] = -base_qx*(-(749/20000)*([3 ops] - 2*[3 ops]) - (7/500)*([3 ops] - 2*[3 ops]) - (7/40)*base_qz - (4/25)*([10 ops] - 2*[2 ops]) + (973/2500)*base_qw + [2 more terms, 35 ops])/2 + base_qw*(-(749/10000)*[2 ops] - (7/40)*base_qy - (4/25)*[9 ops] - (4/25)*[20 ops] - (7/250)*[2 ops] + [2 more terms, 6 ops])/2 + base_qy*(-(4/25)*[23 ops] - (4/25)*[14 ops] - (973/2500)*base_qz - (7/500)*[8 ops] - (7/40)*base_qw + [2 more terms, 20 ops])/2 - base_qz*(-(4/25)*(-2*[4 ops] - 2*[2 ops]) + (973/2500)*base_qy - (4/25)*([11 ops] + [11 ops]) - (7/250)*base_qx*[1 ops] - (2/125)*base_qx*[1 ops] + [2 more terms, 6 ops])/2`
+/// - `HR_FOOT.Jvz[base_wx] = -2*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - ([6 ops] + [6 ops])/125 + [4 more terms, 54 ops])*(base_qx*base_qy + base_qz*base_qw) + (base_y - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (4/25)*([25 ops] + [25 ops]) - ([7 ops] + [6 ops])/125 + [4 more terms, 49 ops])*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_FOOT.Jvz[base_wy] = 2*(base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (4/25)*[32 ops] - [14 ops]/125 + [4 more terms, 49 ops])*([1 ops] - [1 ops]) - (1 - 2*([1 ops] + [1 ops]))*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - ([6 ops] + [6 ops])/125 + [4 more terms, 54 ops])`
+/// - `HR_FOOT.Jvz[base_wz] = 2*(base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (4/25)*[32 ops] - [14 ops]/125 + [4 more terms, 49 ops])*([1 ops] + [1 ops]) - 2*(base_qy*base_qz - base_qx*base_qw)*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - ([6 ops] + [6 ops])/125 + [4 more terms, 54 ops])`
 /// - `HR_FOOT.Jvz[u_FL_HAA] = 0`
 /// - `HR_FOOT.Jvz[u_FL_HFE] = 0`
 /// - `HR_FOOT.Jvz[u_FL_KFE] = 0`
@@ -7486,15 +7486,15 @@ pub fn forward_kinematics(
 /// - `HR_FOOT.Jvz[u_HL_HAA] = 0`
 /// - `HR_FOOT.Jvz[u_HL_HFE] = 0`
 /// - `HR_FOOT.Jvz[u_HL_KFE] = 0`
-/// - `HR_FOOT.Jvz[u_HR_HAA] = -(4/25)*(-sin(HR_KFE)*(-2*[5 ops] - [7 ops])*sin(HR_HFE) + cos(HR_KFE)*(-2*[5 ops] - [7 ops])*cos(HR_HFE)) - (4/25)*(-2*[3 ops]*[1 ops] - [1 ops]*[5 ops])*cos(HR_HFE) - (7/500)*(cos(HR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(HR_HAA)) - (749/20000)*(cos(HR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(HR_HAA)) - (cos(HR_HAA)*(1 - 2*[3 ops]) - 2*([1 ops] + [1 ops])*sin(HR_HAA))/125`
-/// - `HR_FOOT.Jvz[u_HR_HFE] = -(4/25)*(-sin(HR_HFE)*([7 ops] - 2*[5 ops]) + 2*[1 ops]*[3 ops]) - (4/25)*(sin(HR_KFE)*(-[16 ops] - 2*[5 ops]) + cos(HR_KFE)*(-[16 ops] + [6 ops]))`
-/// - `HR_FOOT.Jvz[u_HR_KFE] = -(4/25)*(cos(HR_KFE)*(-[16 ops] + [6 ops]) - sin(HR_KFE)*([16 ops] + [6 ops]))`
+/// - `HR_FOOT.Jvz[u_HR_HAA] = (base_y - (base_y - (973/2500)*[3 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 64 ops])*(1 - 2*([1 ops] + [1 ops])) - 2*(base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - (base_x - (973/5000)*[5 ops] - (7/40)*[3 ops]) + [4 more terms, 68 ops])*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HR_FOOT.Jvz[u_HR_HFE] = (base_y - (base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (7/80)*[5 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 64 ops])*(2*[5 ops] + 2*[5 ops]) - (base_x - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) - (base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (7/40)*[3 ops]) + [4 more terms, 68 ops])*([5 ops]*[1 ops] + 2*[5 ops])`
+/// - `HR_FOOT.Jvz[u_HR_KFE] = (base_y - (base_y - (973/2500)*[3 ops] - (7/500)*[14 ops] - (7/80)*[5 ops] - (749/20000)*[14 ops] - (4/25)*[23 ops]) - (973/2500)*([1 ops] + [1 ops]) - (7/500)*([7 ops] + [6 ops]) - (4/25)*([25 ops] + [25 ops]) + [4 more terms, 64 ops])*(2*[5 ops] + 2*[5 ops]) - ([5 ops]*[1 ops] + 2*[5 ops])*(base_x - (base_x - (7/500)*[13 ops] - (973/5000)*[5 ops] - (4/25)*[23 ops] - (749/20000)*[13 ops] - (7/40)*[3 ops]) - (7/500)*([6 ops] + [6 ops]) - (973/5000)*(1 - 2*[3 ops]) - (4/25)*([15 ops] + [7 ops]) + [4 more terms, 68 ops])`
 /// - `HR_FOOT.Jwx[base_vx] = 0`
 /// - `HR_FOOT.Jwx[base_vy] = 0`
 /// - `HR_FOOT.Jwx[base_vz] = 0`
-/// - `HR_FOOT.Jwx[base_wx] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-base_qx*[20 ops]/2 - base_qy*[20 ops]/2 + [24 ops]/2 + [24 ops]/2) + ([9 ops]/2 - base_qx^2*[1 ops] - base_qy^2*[1 ops] + [9 ops]/2)*([5 ops]*[1 ops] + 2*[5 ops]) + ([24 ops]/2 + [24 ops]/2 - base_qy*[20 ops]/2 - base_qx*[20 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
-/// - `HR_FOOT.Jwx[base_wy] = ([21 ops]/2 - base_qy*[20 ops]/2 - base_qz*[23 ops]/2 + [24 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*([24 ops]/2 - base_qy*[20 ops]/2 - base_qz*[23 ops]/2 + [21 ops]/2) + ([5 ops]*[1 ops] + 2*[5 ops])*([9 ops]/2 + base_qx*base_qy*[1 ops] - base_qz*[8 ops]/2 - base_qx*base_qy*[1 ops])`
-/// - `HR_FOOT.Jwx[base_wz] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*([21 ops]/2 - base_qx*[23 ops]/2 - base_qz*[20 ops]/2 + [24 ops]/2) + (base_qy*base_qw*[1 ops] + [9 ops]/2 - base_qx*[8 ops]/2 - base_qx*base_qz*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + ([21 ops]/2 - base_qz*[20 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2)*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_FOOT.Jwx[base_wx] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HR_FOOT.Jwx[base_wy] = 2*(base_qx*base_qy - base_qz*base_qw)`
+/// - `HR_FOOT.Jwx[base_wz] = 2*(base_qy*base_qw + base_qx*base_qz)`
 /// - `HR_FOOT.Jwx[u_FL_HAA] = 0`
 /// - `HR_FOOT.Jwx[u_FL_HFE] = 0`
 /// - `HR_FOOT.Jwx[u_FL_KFE] = 0`
@@ -7504,15 +7504,15 @@ pub fn forward_kinematics(
 /// - `HR_FOOT.Jwx[u_HL_HAA] = 0`
 /// - `HR_FOOT.Jwx[u_HL_HFE] = 0`
 /// - `HR_FOOT.Jwx[u_HL_KFE] = 0`
-/// - `HR_FOOT.Jwx[u_HR_HAA] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-[1 ops]*[14 ops]*[1 ops] - [1 ops]*[14 ops]*[1 ops]) + (-[1 ops]*[14 ops]*[1 ops] + [1 ops]*[14 ops]*[1 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([5 ops]*[1 ops] + 2*[5 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])`
-/// - `HR_FOOT.Jwx[u_HR_HFE] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*([1 ops]*[23 ops] - [1 ops]*[23 ops])`
-/// - `HR_FOOT.Jwx[u_HR_KFE] = ([1 ops]*[23 ops] - [1 ops]*[23 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-[1 ops]*[23 ops] - [1 ops]*[23 ops])`
+/// - `HR_FOOT.Jwx[u_HR_HAA] = 1 - 2*(base_qz^2 + base_qy^2)`
+/// - `HR_FOOT.Jwx[u_HR_HFE] = 2*([1 ops] + [1 ops])*sin(HR_HAA) + 2*([1 ops] - [1 ops])*cos(HR_HAA)`
+/// - `HR_FOOT.Jwx[u_HR_KFE] = 2*([1 ops] + [1 ops])*sin(HR_HAA) + 2*([1 ops] - [1 ops])*cos(HR_HAA)`
 /// - `HR_FOOT.Jwy[base_vx] = 0`
 /// - `HR_FOOT.Jwy[base_vy] = 0`
 /// - `HR_FOOT.Jwy[base_vz] = 0`
-/// - `HR_FOOT.Jwy[base_wx] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-base_qx*[16 ops]/2 + [24 ops]/2 + [17 ops]/2 - base_qy*[23 ops]/2) + (-base_qx*[7 ops]/2 - base_qy*[7 ops]/2 + [8 ops]/2 + [8 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + (-base_qy*[23 ops]/2 + [17 ops]/2 + [24 ops]/2 - base_qx*[16 ops]/2)*([1 ops]*[23 ops] - [1 ops]*[23 ops])`
-/// - `HR_FOOT.Jwy[base_wy] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([24 ops]/2 + [24 ops]/2 - base_qz*[16 ops]/2 - base_qy*[16 ops]/2) + (-base_qz*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qy*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + ([1 ops]*[23 ops] - [1 ops]*[23 ops])*([24 ops]/2 - base_qz*[16 ops]/2 - base_qy*[16 ops]/2 + [24 ops]/2)`
-/// - `HR_FOOT.Jwy[base_wz] = (-base_qx*[7 ops]/2 + [8 ops]/2 + [8 ops]/2 - base_qz*[7 ops]/2)*(2*[5 ops] + [1 ops]*[5 ops]) + ([17 ops]/2 - base_qx*[23 ops]/2 + [24 ops]/2 - base_qz*[16 ops]/2)*([1 ops]*[23 ops] - [1 ops]*[23 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-base_qx*[23 ops]/2 + [17 ops]/2 - base_qz*[16 ops]/2 + [24 ops]/2)`
+/// - `HR_FOOT.Jwy[base_wx] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HR_FOOT.Jwy[base_wy] = 1 - 2*(base_qz^2 + base_qx^2)`
+/// - `HR_FOOT.Jwy[base_wz] = 2*(base_qy*base_qz - base_qx*base_qw)`
 /// - `HR_FOOT.Jwy[u_FL_HAA] = 0`
 /// - `HR_FOOT.Jwy[u_FL_HFE] = 0`
 /// - `HR_FOOT.Jwy[u_FL_KFE] = 0`
@@ -7522,15 +7522,15 @@ pub fn forward_kinematics(
 /// - `HR_FOOT.Jwy[u_HL_HAA] = 0`
 /// - `HR_FOOT.Jwy[u_HL_HFE] = 0`
 /// - `HR_FOOT.Jwy[u_HL_KFE] = 0`
-/// - `HR_FOOT.Jwy[u_HR_HAA] = (-2*[3 ops]*[1 ops] + 2*[5 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (-[13 ops]*[1 ops]*[1 ops] - [1 ops]*[13 ops]*[1 ops])*([1 ops]*[23 ops] - [1 ops]*[23 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-[1 ops]*[13 ops]*[1 ops] + [13 ops]*[1 ops]*[1 ops])`
-/// - `HR_FOOT.Jwy[u_HR_HFE] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*([1 ops]*[23 ops] - [1 ops]*[23 ops])`
-/// - `HR_FOOT.Jwy[u_HR_KFE] = (-[1 ops]*[23 ops] - [1 ops]*[23 ops])*([1 ops]*[23 ops] - [1 ops]*[23 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_FOOT.Jwy[u_HR_HAA] = 2*(base_qx*base_qy + base_qz*base_qw)`
+/// - `HR_FOOT.Jwy[u_HR_HFE] = (1 - 2*([1 ops] + [1 ops]))*cos(HR_HAA) + 2*([1 ops] - [1 ops])*sin(HR_HAA)`
+/// - `HR_FOOT.Jwy[u_HR_KFE] = (1 - 2*([1 ops] + [1 ops]))*cos(HR_HAA) + 2*([1 ops] - [1 ops])*sin(HR_HAA)`
 /// - `HR_FOOT.Jwz[base_vx] = 0`
 /// - `HR_FOOT.Jwz[base_vy] = 0`
 /// - `HR_FOOT.Jwz[base_vz] = 0`
-/// - `HR_FOOT.Jwz[base_wx] = (-base_qy*[23 ops]/2 + [21 ops]/2 + [24 ops]/2 - base_qx*[20 ops]/2)*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-base_qy*[8 ops]/2 + base_qz^2*[1 ops] + base_qx^2*[1 ops] + [9 ops]/2)*(2*[5 ops] + 2*[5 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([24 ops]/2 - base_qx*[20 ops]/2 - base_qy*[23 ops]/2 + [21 ops]/2)`
-/// - `HR_FOOT.Jwz[base_wy] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(-base_qz*[23 ops]/2 + [24 ops]/2 - base_qy*[20 ops]/2 + [21 ops]/2) + (-base_qy*[20 ops]/2 + [24 ops]/2 + [21 ops]/2 - base_qz*[23 ops]/2)*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + (base_qz*base_qw*[1 ops] + base_qx*base_qy*[1 ops] + [9 ops]/2 - base_qz*[8 ops]/2)*(2*[5 ops] + 2*[5 ops])`
-/// - `HR_FOOT.Jwz[base_wz] = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([24 ops]/2 + [24 ops]/2 - base_qz*[20 ops]/2 - base_qx*[20 ops]/2) + (-base_qx*base_qz*[1 ops] + [9 ops]/2 + [9 ops]/2 + base_qx*base_qz*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-base_qz*[20 ops]/2 - base_qx*[20 ops]/2 + [24 ops]/2 + [24 ops]/2)*(-[1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_FOOT.Jwz[base_wx] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HR_FOOT.Jwz[base_wy] = 2*(base_qy*base_qz + base_qx*base_qw)`
+/// - `HR_FOOT.Jwz[base_wz] = 1 - 2*(base_qx^2 + base_qy^2)`
 /// - `HR_FOOT.Jwz[u_FL_HAA] = 0`
 /// - `HR_FOOT.Jwz[u_FL_HFE] = 0`
 /// - `HR_FOOT.Jwz[u_FL_KFE] = 0`
@@ -7540,9 +7540,9 @@ pub fn forward_kinematics(
 /// - `HR_FOOT.Jwz[u_HL_HAA] = 0`
 /// - `HR_FOOT.Jwz[u_HL_HFE] = 0`
 /// - `HR_FOOT.Jwz[u_HL_KFE] = 0`
-/// - `HR_FOOT.Jwz[u_HR_HAA] = (-[1 ops]*[1 ops]*[14 ops] - [1 ops]*[1 ops]*[14 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([1 ops]*[1 ops]*[14 ops] - [1 ops]*[1 ops]*[14 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + 2*[5 ops])*(-[5 ops]*[1 ops] + 2*[5 ops])`
-/// - `HR_FOOT.Jwz[u_HR_HFE] = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops])`
-/// - `HR_FOOT.Jwz[u_HR_KFE] = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-[1 ops]*[23 ops] - [1 ops]*[23 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_FOOT.Jwz[u_HR_HAA] = 2*(-base_qy*base_qw + base_qx*base_qz)`
+/// - `HR_FOOT.Jwz[u_HR_HFE] = 2*([1 ops] + [1 ops])*cos(HR_HAA) + sin(HR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `HR_FOOT.Jwz[u_HR_KFE] = 2*([1 ops] + [1 ops])*cos(HR_HAA) + sin(HR_HAA)*(1 - 2*([1 ops] + [1 ops]))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -7562,6 +7562,9 @@ pub fn frame_jacobian(
     out: &mut [f64; 6 * NU * NF],
 ) -> Result<(), EvalError> {
     let mut _out = [0.0; 6 * NU * NF];
+    let base_x = q[0];
+    let base_y = q[1];
+    let base_z = q[2];
     let base_qx = q[3];
     let base_qy = q[4];
     let base_qz = q[5];
@@ -7583,1414 +7586,352 @@ pub fn frame_jacobian(
     let _k2 = 1.0 - 2.0 * (_k0 + _k1);
     let _k3 = base_qx * base_qy;
     let _k4 = base_qz * base_qw;
-    let _k5 = -_k4;
-    let _k6 = _k3 + _k5;
-    let _k7 = 2.0 * _k6;
-    let _k8 = base_qy * base_qw;
-    let _k9 = base_qx * base_qz;
-    let _k10 = _k8 + _k9;
-    let _k11 = 2.0 * _k10;
-    let _k12 = _k3 + _k4;
-    let _k13 = 2.0 * _k12;
-    let _k14 = base_qx * base_qx;
-    let _k15 = 1.0 - 2.0 * (_k0 + _k14);
-    let _k16 = base_qy * base_qz;
-    let _k17 = base_qx * base_qw;
-    let _k18 = -_k17;
-    let _k19 = _k16 + _k18;
-    let _k20 = 2.0 * _k19;
-    let _k21 = -_k8;
-    let _k22 = _k21 + _k9;
-    let _k23 = 2.0 * _k22;
-    let _k24 = _k16 + _k17;
-    let _k25 = 2.0 * _k24;
-    let _k26 = 1.0 - 2.0 * (_k14 + _k1);
-    let _k27 = base_qw * base_qw;
-    let _k28 = -_k14;
-    let _k29 = -_k1;
-    let _k30 = base_qx + base_qx;
-    let _k31 = -(base_qw * _k30);
-    let _k32 = base_qy + base_qy;
-    let _k33 = -(base_qz * _k32);
-    let _k34 = -_k3;
-    let _k35 = _k3 + _k4 + _k34 + _k5;
-    let _k36 = 2.0 * _k35 * _k12;
-    let _k37 = base_qz * _k30;
-    let _k38 = -(base_qw * _k32);
-    let _k39 = -_k0;
-    let _k40 = -_k27;
-    let _k41 = 2.0 * (_k39 + _k14 + _k1 + _k40) * _k12;
-    let _k42 = -(base_qy * _k30);
-    let _k43 = base_qx * _k32;
-    let _k44 = -_k9;
-    let _k45 = 2.0 * _k12 * (_k16 + _k16 + _k17 + _k17);
-    let _k46 = base_qz + base_qz;
-    let _k47 = base_qy * _k46;
-    let _k48 = 2.0 * (_k33 + _k47) * _k22;
-    let _k49 = -(base_qx * _k46);
-    let _k50 = 2.0 * (_k38 + _k49) * _k22;
-    let _k51 = -_k16;
-    let _k52 = _k16 + _k17 + _k51 + _k18;
-    let _k53 = -(base_qw * _k46);
-    let _k54 = 2.0 * (_k43 + _k53) * _k22;
-    let _k55 = _k8 + _k44 + _k21 + _k9;
-    let _k56 = _k2 * _k55;
-    let _k57 = (_k17 + _k17 + _k51 + _k51) * _k2;
-    let _k58 = (_k27 + _k28 + _k39 + _k1) * _k2;
-    let _k59 = 0.0875 * _k8;
-    let _k60 = 0.0875 * _k9;
-    let _k61 = -(0.3892 * _k32);
-    let _k62 = 0.175 * base_qx;
-    let _k63 = _k61 + _k62;
-    let _k64 = -(0.3892 * _k46);
-    let _k65 = -(0.175 * base_qw);
-    let _k66 = _k64 + _k65;
-    let _k67 = -(0.0875 * _k16);
-    let _k68 = 0.0875 * _k16;
-    let _k69 = 0.0875 * _k1;
-    let _k70 = 0.0875 * _k0;
-    let _k71 = 0.3892 * base_qy;
-    let _k72 = -(0.175 * _k30);
-    let _k73 = _k71 + _k72;
-    let _k74 = 0.1946 * _k9;
-    let _k75 = -(0.175 * _k46);
-    let _k76 = 0.3892 * base_qw;
-    let _k77 = _k75 + _k76;
-    let _k78 = -(0.1946 * _k9);
-    let _k79 = -(0.1946 * _k16);
-    let _k80 = 0.1946 * _k17;
-    let _k81 = -(0.1946 * _k14);
-    let _k82 = -(0.1946 * _k0);
-    let _k83 = 0.175 * base_qz;
-    let _k84 = -(0.3892 * base_qw);
-    let _k85 = _k83 + _k84;
-    let _k86 = -(0.3892 * base_qy);
-    let _k87 = _k86 + _k62;
-    let _k88 = 0.175 * base_qw;
-    let _k89 = 0.3892 * base_qz;
-    let _k90 = _k88 + _k89;
-    let _k91 = 0.175 * base_qy;
-    let _k92 = 0.3892 * base_qx;
-    let _k93 = _k91 + _k92;
-    let (_k94, _k95) = ::libm::sincos(FL_HAA);
-    let _k96 = _k14 * _k95;
-    let _k97 = base_qw * _k95;
-    let _k98 = 2.0 * _k97;
-    let _k99 = _k30 * _k94;
-    let _k100 = _k98 - 2.0 * _k99;
-    let _k101 = base_qz * _k95;
-    let _k102 = 2.0 * _k101;
-    let _k103 = -(2.0 * _k94 * _k32) + _k102;
-    let _k104 = _k15 * _k95;
-    let _k105 = _k19 * _k94;
-    let _k106 = _k104 + 2.0 * _k105;
-    let _k107 = (-_k96 + 0.5 * base_qw * _k100 - _k95 * _k1 + 0.5 * base_qz * _k103)
-        * _k106;
-    let _k108 = -(_k15 * _k94) + 2.0 * _k19 * _k95;
-    let _k109 = base_qz * _k94;
-    let _k110 = -(2.0 * _k109) - 2.0 * _k95 * _k32;
-    let _k111 = _k14 * _k94;
-    let _k112 = base_qw * _k94;
-    let _k113 = -(2.0 * _k30 * _k95) - 2.0 * _k112;
-    let _k114 = 0.5 * base_qw * _k113;
-    let _k115 = _k3 * _k95;
-    let _k116 = (-_k115 + 0.5 * base_qw * _k103 + _k115 - 0.5 * base_qz * _k100) * _k106;
-    let _k117 = _k3 * _k94;
-    let _k118 = -(0.5 * base_qz * _k113);
-    let _k119 = 0.5 * base_qy * _k113;
-    let _k120 = _k94 * _k9;
-    let _k121 = _k9 * _k95;
-    let _k122 = -_k121;
-    let _k123 = _k106
-        * (_k8 * _k95 - 0.5 * base_qx * _k103 + _k122 + 0.5 * base_qy * _k100);
-    let _k124 = -(2.0 * _k24 * _k94) + _k95 * _k26;
-    let _k125 = _k124 * _k106;
-    let _k126 = _k24 * _k95;
-    let _k127 = _k94 * _k26;
-    let _k128 = -(2.0 * _k126) - _k127;
-    let _k129 = base_qx * _k95;
-    let _k130 = 2.0 * _k129 + 2.0 * _k112;
-    let _k131 = base_qy * _k95;
-    let _k132 = 2.0 * _k131;
-    let _k133 = 2.0 * _k109 + _k132;
-    let _k134 = base_qx * _k94;
-    let _k135 = -(2.0 * _k134) + _k98;
-    let _k136 = base_qy * _k94;
-    let _k137 = -(2.0 * _k136) + _k102;
-    let _k138 = 2.0 * _k126 + _k127;
-    let _k139 = 2.0 * _k136;
-    let _k140 = _k139 - 2.0 * _k101;
-    let _k141 = -(2.0 * _k97);
-    let _k142 = _k141 + 2.0 * _k134;
-    let _k143 = _k138
-        * (0.5 * base_qz * _k130 - 0.5 * base_qx * _k140 + 0.5 * base_qw * _k133
-            - 0.5 * base_qy * _k142);
-    let _k144 = -(0.5 * base_qz * _k133);
-    let _k145 = 0.5 * base_qw * _k130;
-    let _k146 = _k138 * (_k144 + 0.5 * base_qx * _k142 + _k145 - 0.5 * base_qy * _k140);
-    let _k147 = base_qx * _k130;
-    let _k148 = base_qy * _k133;
-    let _k149 = (0.5 * _k148 - 0.5 * _k147 + 0.5 * base_qw * _k142
-        - 0.5 * base_qz * _k140) * _k138;
-    let _k150 = _k6 * _k95;
-    let _k151 = _k10 * _k94;
-    let _k152 = -(2.0 * _k150) - 2.0 * _k151;
-    let _k153 = -(2.0 * _k6 * _k94) + 2.0 * _k10 * _k95;
-    let _k154 = _k138 * _k153;
-    let _k155 = 2.0 * _k150 + 2.0 * _k151;
-    let _k156 = _k139 - 2.0 * _k46 * _k95;
-    let _k157 = _k155 * (-(0.5 * base_qy * _k156) + _k0 * _k94 + _k111 + _k114);
-    let _k158 = _k141 + 2.0 * _k99;
-    let _k159 = _k132 + 2.0 * _k46 * _k94;
-    let _k160 = (_k117 + _k4 * _k94 + 0.5 * base_qx * _k156 + _k118) * _k155;
-    let _k161 = _k155 * (0.5 * base_qw * _k156 + _k119 + _k120 - _k120);
-    let _k162 = -(2.0 * _k105) - _k104;
-    let _k163 = _k155 * _k108;
-    let _k164 = 0.014 * _k130;
-    let _k165 = _k61 + _k164 + _k62;
-    let _k166 = 0.014 * _k133;
-    let _k167 = _k91 + _k166;
-    let _k168 = 0.014 * _k140;
-    let _k169 = -(0.175 * base_qz);
-    let _k170 = _k168 + _k169;
-    let _k171 = 0.014 * _k142;
-    let _k172 = _k64 + _k171 + _k65;
-    let _k173 = 0.014 * _k153;
-    let _k174 = 0.028 * _k109;
-    let _k175 = _k92 + _k174;
-    let _k176 = 0.014 * _k156;
-    let _k177 = _k75 + _k176 + _k76;
-    let _k178 = 0.014 * _k113;
-    let _k179 = _k178 + _k71 + _k72;
-    let _k180 = -(0.028 * _k134);
-    let _k181 = _k89 + _k180;
-    let _k182 = 0.014 * _k108;
-    let _k183 = 0.028 * _k129;
-    let _k184 = _k183 + _k86 + _k62;
-    let _k185 = 0.014 * _k103;
-    let _k186 = _k83 + _k185 + _k84;
-    let _k187 = 0.014 * _k100;
-    let _k188 = _k88 + _k89 + _k187;
-    let _k189 = 0.028 * _k131;
-    let _k190 = _k91 + _k189 + _k92;
-    let _k191 = 0.014 * _k124;
-    let (_k192, _k193) = ::libm::sincos(FL_HFE);
-    let _k194 = _k192 * _k12;
-    let _k195 = _k108 * _k193;
-    let _k196 = 2.0 * _k194 + _k195;
-    let _k197 = base_qw * _k192;
-    let _k198 = -(2.0 * _k197) + _k193 * _k110;
-    let _k199 = base_qy * _k192;
-    let _k200 = -(2.0 * _k193 * _k134) - 2.0 * _k199;
-    let _k201 = 2.0 * base_qx * _k192;
-    let _k202 = _k201 - 2.0 * _k193 * _k136;
-    let _k203 = 2.0 * base_qz * _k192;
-    let _k204 = _k193 * _k113 + _k203;
-    let _k205 = -(_k192 * _k108) + 2.0 * _k193 * _k12;
-    let _k206 = base_qw * _k193;
-    let _k207 = -(_k192 * _k110) - 2.0 * _k206;
-    let _k208 = 2.0 * base_qz * _k193;
-    let _k209 = -(_k192 * _k113) + _k208;
-    let _k210 = 2.0 * base_qx * _k193;
-    let _k211 = _k210 + 2.0 * _k192 * _k136;
-    let _k212 = base_qy * _k193;
-    let _k213 = -(2.0 * _k212) + 2.0 * _k192 * _k134;
-    let _k214 = _k193 * _k128;
-    let _k215 = _k192 * _k128;
-    let _k216 = _k124 * _k193;
-    let _k217 = _k192 * _k22;
-    let _k218 = -_k216 - 2.0 * _k217;
-    let _k219 = 2.0 * _k193 * _k22 - _k192 * _k124;
-    let _k220 = 2.0 * _k217 + _k216;
-    let _k221 = _k193 * _k133;
-    let _k222 = _k193 * _k137;
-    let _k223 = _k193 * _k130 - 2.0 * _k192 * _k46;
-    let _k224 = _k193 * _k135 - 2.0 * _k192 * _k32;
-    let _k225 = _k192 * _k137;
-    let _k226 = _k192 * _k133;
-    let _k227 = -(2.0 * _k193 * _k46) - _k192 * _k130;
-    let _k228 = -(2.0 * _k193 * _k32) - _k192 * _k135;
-    let _k229 = _k193 * _k152;
-    let _k230 = _k192 * _k152;
-    let _k231 = _k193 * _k2 - _k192 * _k153;
-    let _k232 = _k192 * _k2;
-    let _k233 = _k193 * _k153;
-    let _k234 = -_k232 - _k233;
-    let _k235 = _k208 + 2.0 * _k192 * _k129;
-    let _k236 = -(2.0 * _k192 * _k101) + _k210;
-    let _k237 = 2.0 * _k206 - _k192 * _k159;
-    let _k238 = 2.0 * _k212 - _k192 * _k158;
-    let _k239 = _k201 + 2.0 * _k193 * _k101;
-    let _k240 = 2.0 * _k197 + _k193 * _k159;
-    let _k241 = 2.0 * _k199 + _k193 * _k158;
-    let _k242 = -(2.0 * _k193 * _k129) + _k203;
-    let _k243 = _k232 + _k233;
-    let _k244 = _k192 * _k162;
-    let _k245 = _k193 * _k162;
-    let _k246 = -(2.0 * _k194) - _k195;
-    let _k247 = -(0.16 * _k224);
-    let _k248 = 0.03745 * _k130;
-    let _k249 = _k247 + _k61 + _k164 + _k248 + _k62;
-    let _k250 = -(0.16 * _k222);
-    let _k251 = 0.03745 * _k133;
-    let _k252 = _k91 + _k250 + _k166 + _k251;
-    let _k253 = -(0.16 * _k221);
-    let _k254 = 0.03745 * _k140;
-    let _k255 = _k253 + _k168 + _k254 + _k169;
-    let _k256 = -(0.16 * _k223);
-    let _k257 = 0.03745 * _k142;
-    let _k258 = _k64 + _k171 + _k256 + _k65 + _k257;
-    let _k259 = -(0.16 * _k229);
-    let _k260 = 0.03745 * _k153;
-    let _k261 = -(0.16 * _k231);
-    let _k262 = -(0.16 * _k241);
-    let _k263 = 0.03745 * _k113;
-    let _k264 = _k178 + _k262 + _k71 + _k72 + _k263;
-    let _k265 = -(0.0749 * _k134);
-    let _k266 = -(0.16 * _k242);
-    let _k267 = _k265 + _k266 + _k89 + _k180;
-    let _k268 = -(0.16 * _k239);
-    let _k269 = 0.0749 * _k109;
-    let _k270 = _k268 + _k269 + _k92 + _k174;
-    let _k271 = 0.03745 * _k156;
-    let _k272 = -(0.16 * _k240);
-    let _k273 = _k75 + _k271 + _k272 + _k176 + _k76;
-    let _k274 = 0.03745 * _k108;
-    let _k275 = -(0.16 * _k245);
-    let _k276 = -(0.16 * _k205);
-    let _k277 = -(0.16 * _k202);
-    let _k278 = 0.0749 * _k131;
-    let _k279 = _k91 + _k277 + _k189 + _k92 + _k278;
-    let _k280 = -(0.16 * _k200);
-    let _k281 = 0.0749 * _k129;
-    let _k282 = _k280 + _k183 + _k281 + _k86 + _k62;
-    let _k283 = -(0.16 * _k198);
-    let _k284 = 0.03745 * _k103;
-    let _k285 = _k83 + _k283 + _k185 + _k284 + _k84;
-    let _k286 = 0.03745 * _k100;
-    let _k287 = -(0.16 * _k204);
-    let _k288 = _k286 + _k88 + _k89 + _k187 + _k287;
-    let _k289 = 0.03745 * _k124;
-    let _k290 = -(0.16 * _k214);
-    let _k291 = -(0.16 * _k219);
-    let (_k292, _k293) = ::libm::sincos(FL_KFE);
-    let _k294 = _k196 * _k293;
-    let _k295 = _k205 * _k292;
-    let _k296 = _k294 + _k295;
-    let _k297 = _k293 * _k198 + _k207 * _k292;
-    let _k298 = _k293 * _k204 + _k209 * _k292;
-    let _k299 = _k202 * _k293 + _k211 * _k292;
-    let _k300 = _k293 * _k200 + _k213 * _k292;
-    let _k301 = _k205 * _k293;
-    let _k302 = _k301 - _k196 * _k292;
-    let _k303 = -(_k198 * _k292) + _k207 * _k293;
-    let _k304 = _k211 * _k293 - _k202 * _k292;
-    let _k305 = _k293 * _k209 - _k292 * _k204;
-    let _k306 = -(_k292 * _k200) + _k213 * _k293;
-    let _k307 = _k296
-        * (0.5 * base_qz * _k297 + 0.5 * base_qw * _k298 - 0.5 * base_qy * _k299
-            - 0.5 * base_qx * _k300)
-        + _k302
-            * (0.5 * base_qz * _k303 - 0.5 * base_qy * _k304 + 0.5 * base_qw * _k305
-                - 0.5 * base_qx * _k306) + _k107;
-    let _k308 = _k116
-        + (-(0.5 * base_qz * _k298) - 0.5 * base_qy * _k300 + 0.5 * base_qx * _k299
-            + 0.5 * base_qw * _k297) * _k296
-        + (0.5 * base_qx * _k304 - 0.5 * base_qy * _k306 - 0.5 * base_qz * _k305
-            + 0.5 * base_qw * _k303) * _k302;
-    let _k309 = (0.5 * base_qw * _k304 - 0.5 * base_qz * _k306 + 0.5 * base_qy * _k305
-        - 0.5 * base_qx * _k303) * _k302
-        + (-(0.5 * base_qz * _k300) - 0.5 * base_qx * _k297 + 0.5 * base_qw * _k299
-            + 0.5 * base_qy * _k298) * _k296 + _k123;
-    let _k310 = _k293 * _k214 - _k215 * _k292;
-    let _k311 = _k310 * _k296 + _k125 + _k302 * (-(_k293 * _k215) - _k214 * _k292);
-    let _k312 = _k292 * _k219;
-    let _k313 = -_k312;
-    let _k314 = _k293 * _k219;
-    let _k315 = _k314 + _k218 * _k292;
-    let _k316 = _k302 * (_k313 + _k218 * _k293) + _k315 * _k296;
-    let _k317 = _k220 * _k293;
-    let _k318 = -(_k220 * _k292) + _k314;
-    let _k319 = (_k313 - _k317) * _k302 + _k318 * _k296;
-    let _k320 = _k312 + _k317;
-    let _k321 = _k293 * _k224 + _k228 * _k292;
-    let _k322 = -(_k225 * _k292) + _k222 * _k293;
-    let _k323 = _k293 * _k221 - _k292 * _k226;
-    let _k324 = _k223 * _k293 + _k227 * _k292;
-    let _k325 = -(_k223 * _k292) + _k293 * _k227;
-    let _k326 = _k228 * _k293 - _k224 * _k292;
-    let _k327 = -(_k293 * _k225) - _k222 * _k292;
-    let _k328 = -(_k293 * _k226) - _k221 * _k292;
-    let _k329 = _k320
-        * (0.5 * base_qz * _k321 + 0.5 * base_qw * _k322 - 0.5 * base_qx * _k323
-            - 0.5 * base_qy * _k324) + _k143
-        + (-(0.5 * base_qy * _k325) + 0.5 * base_qz * _k326 + 0.5 * base_qw * _k327
-            - 0.5 * base_qx * _k328) * _k318;
-    let _k330 = _k320
-        * (-(0.5 * base_qz * _k322) + 0.5 * base_qx * _k324 + 0.5 * base_qw * _k321
-            - 0.5 * base_qy * _k323)
-        + (0.5 * base_qw * _k326 - 0.5 * base_qz * _k327 + 0.5 * base_qx * _k325
-            - 0.5 * base_qy * _k328) * _k318 + _k146;
-    let _k331 = _k149
-        + _k320
-            * (-(0.5 * base_qx * _k321) + 0.5 * base_qy * _k322 + 0.5 * base_qw * _k324
-                - 0.5 * base_qz * _k323)
-        + (0.5 * base_qy * _k327 - 0.5 * base_qz * _k328 - 0.5 * base_qx * _k326
-            + 0.5 * base_qw * _k325) * _k318;
-    let _k332 = _k293 * _k229 - _k230 * _k292;
-    let _k333 = _k320 * _k332 + _k318 * (-(_k293 * _k230) - _k292 * _k229) + _k154;
-    let _k334 = _k293 * _k231;
-    let _k335 = _k334 + _k234 * _k292;
-    let _k336 = _k292 * _k231;
-    let _k337 = -_k336;
-    let _k338 = _k320 * _k335 + _k318 * (_k234 * _k293 + _k337);
-    let _k339 = _k334 - _k243 * _k292;
-    let _k340 = _k293 * _k243;
-    let _k341 = _k320 * _k339 + _k318 * (-_k340 + _k337);
-    let _k342 = _k293 * _k235 - _k242 * _k292;
-    let _k343 = _k236 * _k293 - _k239 * _k292;
-    let _k344 = _k293 * _k237 - _k240 * _k292;
-    let _k345 = _k293 * _k238 - _k241 * _k292;
-    let _k346 = _k340 + _k336;
-    let _k347 = _k238 * _k292 + _k293 * _k241;
-    let _k348 = _k239 * _k293 + _k236 * _k292;
-    let _k349 = _k293 * _k240 + _k237 * _k292;
-    let _k350 = _k235 * _k292 + _k242 * _k293;
-    let _k351 = _k339
-        * (-(0.5 * base_qx * _k342) + 0.5 * base_qz * _k343 - 0.5 * base_qy * _k344
-            + 0.5 * base_qw * _k345) + _k157
-        + _k346
-            * (0.5 * base_qw * _k347 + 0.5 * base_qz * _k348 - 0.5 * base_qy * _k349
-                - 0.5 * base_qx * _k350);
-    let _k352 = _k339
-        * (0.5 * base_qw * _k343 - 0.5 * base_qz * _k345 - 0.5 * base_qy * _k342
-            + 0.5 * base_qx * _k344) + _k160
-        + (-(0.5 * base_qz * _k347) - 0.5 * base_qy * _k350 + 0.5 * base_qx * _k349
-            + 0.5 * base_qw * _k348) * _k346;
-    let _k353 = _k161
-        + (-(0.5 * base_qx * _k343) + 0.5 * base_qw * _k344 - 0.5 * base_qz * _k342
-            + 0.5 * base_qy * _k345) * _k339
-        + (0.5 * base_qy * _k347 - 0.5 * base_qx * _k348 + 0.5 * base_qw * _k349
-            - 0.5 * base_qz * _k350) * _k346;
-    let _k354 = -(_k292 * _k244) + _k293 * _k245;
-    let _k355 = _k339 * (-(_k292 * _k245) - _k293 * _k244) + _k346 * _k354 + _k163;
-    let _k356 = _k246 * _k292 + _k301;
-    let _k357 = -_k295;
-    let _k358 = _k346 * _k356 + (_k357 + _k293 * _k246) * _k339;
-    let _k359 = _k339 * (_k357 - _k294) + _k346 * _k302;
-    let _k360 = _k247 - 0.16 * _k321 + _k61 + _k164 + 0.008 * _k130 + _k248 + _k62;
-    let _k361 = _k253 + _k168 + _k254 + 0.008 * _k140 + _k169 - 0.16 * _k323;
-    let _k362 = -(0.16 * _k322) + _k91 + _k250 + _k166 + _k251 + 0.008 * _k133;
-    let _k363 = _k64 + _k171 - 0.16 * _k324 + 0.008 * _k142 + _k256 + _k65 + _k257;
-    let _k364 = _k265 - 0.016 * _k134 - 0.16 * _k350 + _k266 + _k89 + _k180;
-    let _k365 = _k75 + 0.008 * _k156 + _k271 + _k272 - 0.16 * _k349 + _k176 + _k76;
-    let _k366 = 0.016 * _k109 - 0.16 * _k348 + _k268 + _k269 + _k92 + _k174;
-    let _k367 = _k178 + _k262 - 0.16 * _k347 + _k71 + _k72 + 0.008 * _k113 + _k263;
-    let _k368 = -(0.16 * _k300) + 0.016 * _k129 + _k280 + _k183 + _k281 + _k86 + _k62;
-    let _k369 = _k286 - 0.16 * _k298 + _k88 + 0.008 * _k100 + _k89 + _k187 + _k287;
-    let _k370 = _k91 + _k277 + _k189 + _k92 + _k278 + 0.016 * _k131 - 0.16 * _k299;
-    let _k371 = _k83 + 0.008 * _k103 - 0.16 * _k297 + _k283 + _k185 + _k284 + _k84;
-    let _k372 = -(0.175 * base_qx);
-    let _k373 = _k61 + _k372;
-    let _k374 = -(0.0875 * _k8);
-    let _k375 = _k64 + _k88;
-    let _k376 = -(0.0875 * _k9);
-    let _k377 = -(0.0875 * _k0);
-    let _k378 = -(0.0875 * _k1);
-    let _k379 = 0.175 * _k30;
-    let _k380 = _k71 + _k379;
-    let _k381 = 0.175 * _k46;
-    let _k382 = _k381 + _k76;
-    let _k383 = -(0.175 * base_qy);
-    let _k384 = _k383 + _k92;
-    let _k385 = _k65 + _k89;
-    let _k386 = _k169 + _k84;
-    let _k387 = _k86 + _k372;
-    let (_k388, _k389) = ::libm::sincos(FR_HAA);
-    let _k390 = -(_k15 * _k388) + 2.0 * _k389 * _k19;
-    let _k391 = base_qz * _k388;
-    let _k392 = -(2.0 * _k391) - 2.0 * _k389 * _k32;
-    let _k393 = base_qw * _k388;
-    let _k394 = -(2.0 * _k393) - 2.0 * _k389 * _k30;
-    let _k395 = 0.5 * base_qw * _k394;
-    let _k396 = _k14 * _k388;
-    let _k397 = base_qz * _k389;
-    let _k398 = 2.0 * _k397;
-    let _k399 = _k398 - 2.0 * _k388 * _k32;
-    let _k400 = _k30 * _k388;
-    let _k401 = base_qw * _k389;
-    let _k402 = 2.0 * _k401;
-    let _k403 = -(2.0 * _k400) + _k402;
-    let _k404 = _k389 * _k14;
-    let _k405 = _k19 * _k388;
-    let _k406 = _k389 * _k15;
-    let _k407 = 2.0 * _k405 + _k406;
-    let _k408 = (0.5 * base_qz * _k399 + 0.5 * base_qw * _k403 - _k404 - _k389 * _k1)
-        * _k407;
-    let _k409 = _k3 * _k389;
-    let _k410 = (0.5 * base_qw * _k399 - 0.5 * base_qz * _k403 + _k409 - _k409) * _k407;
-    let _k411 = -(0.5 * base_qz * _k394);
-    let _k412 = _k3 * _k388;
-    let _k413 = 0.5 * base_qy * _k394;
-    let _k414 = _k9 * _k388;
-    let _k415 = _k389 * _k9;
-    let _k416 = -_k415;
-    let _k417 = (_k416 + _k8 * _k389 - 0.5 * base_qx * _k399 + 0.5 * base_qy * _k403)
-        * _k407;
-    let _k418 = _k388 * _k26;
-    let _k419 = _k24 * _k389;
-    let _k420 = -_k418 - 2.0 * _k419;
-    let _k421 = _k389 * _k26 - 2.0 * _k24 * _k388;
-    let _k422 = _k421 * _k407;
-    let _k423 = base_qx * _k388;
-    let _k424 = _k402 - 2.0 * _k423;
-    let _k425 = base_qy * _k388;
-    let _k426 = -(2.0 * _k425) + _k398;
-    let _k427 = base_qw * _k426;
-    let _k428 = base_qx * _k389;
-    let _k429 = 2.0 * _k428 + 2.0 * _k393;
-    let _k430 = base_qy * _k389;
-    let _k431 = 2.0 * _k430;
-    let _k432 = 2.0 * _k391 + _k431;
-    let _k433 = -(2.0 * _k401);
-    let _k434 = _k433 + 2.0 * _k423;
-    let _k435 = 2.0 * _k425;
-    let _k436 = -(2.0 * _k397) + _k435;
-    let _k437 = 2.0 * _k419 + _k418;
-    let _k438 = (0.5 * base_qz * _k429 - 0.5 * base_qy * _k434 + 0.5 * base_qw * _k432
-        - 0.5 * base_qx * _k436) * _k437;
-    let _k439 = base_qy * _k432;
-    let _k440 = base_qx * _k429;
-    let _k441 = 0.5 * base_qw * _k429;
-    let _k442 = -(0.5 * base_qz * _k432);
-    let _k443 = _k437 * (_k441 - 0.5 * base_qy * _k436 + 0.5 * base_qx * _k434 + _k442);
-    let _k444 = _k437
-        * (0.5 * _k439 - 0.5 * base_qz * _k436 + 0.5 * base_qw * _k434 - 0.5 * _k440);
-    let _k445 = -(2.0 * _k6 * _k388) + 2.0 * _k389 * _k10;
-    let _k446 = _k445 * _k437;
-    let _k447 = _k389 * _k6;
-    let _k448 = _k10 * _k388;
-    let _k449 = -(2.0 * _k447) - 2.0 * _k448;
-    let _k450 = _k433 + 2.0 * _k400;
-    let _k451 = _k431 + 2.0 * _k46 * _k388;
-    let _k452 = _k435 - 2.0 * _k46 * _k389;
-    let _k453 = 2.0 * _k448 + 2.0 * _k447;
-    let _k454 = (-(0.5 * base_qy * _k452) + _k0 * _k388 + _k395 + _k396) * _k453;
-    let _k455 = (_k411 + _k4 * _k388 + 0.5 * base_qx * _k452 + _k412) * _k453;
-    let _k456 = (0.5 * base_qw * _k452 + _k413 - _k414 + _k414) * _k453;
-    let _k457 = _k390 * _k453;
-    let _k458 = -_k406 - 2.0 * _k405;
-    let _k459 = -(0.014 * _k429);
-    let _k460 = _k459 + _k61 + _k372;
-    let _k461 = -(0.014 * _k434);
-    let _k462 = _k64 + _k88 + _k461;
-    let _k463 = -(0.014 * _k432);
-    let _k464 = _k383 + _k463;
-    let _k465 = -(0.014 * _k436);
-    let _k466 = _k83 + _k465;
-    let _k467 = -(0.014 * _k445);
-    let _k468 = -(0.014 * _k394);
-    let _k469 = _k468 + _k71 + _k379;
-    let _k470 = 0.028 * _k423;
-    let _k471 = _k470 + _k89;
-    let _k472 = -(0.028 * _k391);
-    let _k473 = _k472 + _k92;
-    let _k474 = -(0.014 * _k452);
-    let _k475 = _k474 + _k381 + _k76;
-    let _k476 = -(0.014 * _k390);
-    let _k477 = -(0.028 * _k428);
-    let _k478 = _k86 + _k372 + _k477;
-    let _k479 = -(0.014 * _k399);
-    let _k480 = _k479 + _k169 + _k84;
-    let _k481 = -(0.028 * _k430);
-    let _k482 = _k481 + _k383 + _k92;
-    let _k483 = -(0.014 * _k403);
-    let _k484 = _k65 + _k89 + _k483;
-    let _k485 = -(0.014 * _k421);
-    let (_k486, _k487) = ::libm::sincos(FR_HFE);
-    let _k488 = base_qz * _k486;
-    let _k489 = 2.0 * _k488;
-    let _k490 = _k489 + _k487 * _k394;
-    let _k491 = base_qw * _k486;
-    let _k492 = _k487 * _k392 - 2.0 * _k491;
-    let _k493 = base_qx * _k487;
-    let _k494 = base_qy * _k486;
-    let _k495 = -(2.0 * _k493 * _k388) - 2.0 * _k494;
-    let _k496 = base_qx * _k486;
-    let _k497 = 2.0 * _k496;
-    let _k498 = base_qy * _k487;
-    let _k499 = _k497 - 2.0 * _k498 * _k388;
-    let _k500 = _k390 * _k487;
-    let _k501 = _k486 * _k12;
-    let _k502 = _k500 + 2.0 * _k501;
-    let _k503 = 2.0 * _k493;
-    let _k504 = 2.0 * _k494 * _k388 + _k503;
-    let _k505 = base_qw * _k487;
-    let _k506 = -(_k486 * _k392) - 2.0 * _k505;
-    let _k507 = 2.0 * _k496 * _k388 - 2.0 * _k498;
-    let _k508 = base_qz * _k487;
-    let _k509 = 2.0 * _k508;
-    let _k510 = _k509 - _k486 * _k394;
-    let _k511 = -(_k390 * _k486) + 2.0 * _k487 * _k12;
-    let _k512 = _k487 * _k420;
-    let _k513 = 2.0 * _k487 * _k22 - _k486 * _k421;
-    let _k514 = _k486 * _k22;
-    let _k515 = _k487 * _k421;
-    let _k516 = -(2.0 * _k514) - _k515;
-    let _k517 = -(_k486 * _k429) - 2.0 * _k487 * _k46;
-    let _k518 = -(2.0 * _k487 * _k32) - _k486 * _k424;
-    let _k519 = 2.0 * _k514 + _k515;
-    let _k520 = _k487 * _k424 - 2.0 * _k486 * _k32;
-    let _k521 = _k432 * _k487;
-    let _k522 = _k487 * _k426;
-    let _k523 = _k487 * _k429 - 2.0 * _k486 * _k46;
-    let _k524 = _k487 * _k449;
-    let _k525 = _k487 * _k2 - _k486 * _k445;
-    let _k526 = _k486 * _k2;
-    let _k527 = _k487 * _k445;
-    let _k528 = -_k526 - _k527;
-    let _k529 = _k527 + _k526;
-    let _k530 = -(2.0 * _k389 * _k493) + _k489;
-    let _k531 = _k497 + 2.0 * _k508 * _k389;
-    let _k532 = 2.0 * _k491 + _k487 * _k451;
-    let _k533 = 2.0 * _k494 + _k487 * _k450;
-    let _k534 = 2.0 * _k505 - _k486 * _k451;
-    let _k535 = _k509 + 2.0 * _k496 * _k389;
-    let _k536 = -(_k486 * _k450) + 2.0 * _k498;
-    let _k537 = _k503 - 2.0 * _k488 * _k389;
-    let _k538 = _k458 * _k487;
-    let _k539 = -_k500 - 2.0 * _k501;
-    let _k540 = -(0.03745 * _k434);
-    let _k541 = -(0.16 * _k523);
-    let _k542 = _k540 + _k64 + _k88 + _k461 + _k541;
-    let _k543 = -(0.16 * _k522);
-    let _k544 = -(0.03745 * _k432);
-    let _k545 = _k543 + _k544 + _k383 + _k463;
-    let _k546 = -(0.03745 * _k436);
-    let _k547 = -(0.16 * _k521);
-    let _k548 = _k83 + _k546 + _k465 + _k547;
-    let _k549 = -(0.03745 * _k429);
-    let _k550 = -(0.16 * _k520);
-    let _k551 = _k459 + _k549 + _k61 + _k372 + _k550;
-    let _k552 = -(0.16 * _k524);
-    let _k553 = -(0.03745 * _k445);
-    let _k554 = -(0.16 * _k525);
-    let _k555 = -(0.03745 * _k394);
-    let _k556 = -(0.16 * _k533);
-    let _k557 = _k468 + _k555 + _k71 + _k556 + _k379;
-    let _k558 = -(0.03745 * _k452);
-    let _k559 = -(0.16 * _k532);
-    let _k560 = _k474 + _k558 + _k559 + _k381 + _k76;
-    let _k561 = 0.0749 * _k423;
-    let _k562 = -(0.16 * _k530);
-    let _k563 = _k561 + _k470 + _k89 + _k562;
-    let _k564 = -(0.16 * _k531);
-    let _k565 = -(0.0749 * _k391);
-    let _k566 = _k472 + _k92 + _k564 + _k565;
-    let _k567 = -(0.03745 * _k390);
-    let _k568 = -(0.16 * _k538);
-    let _k569 = -(0.16 * _k511);
-    let _k570 = -(0.0749 * _k428);
-    let _k571 = -(0.16 * _k495);
-    let _k572 = _k570 + _k571 + _k86 + _k372 + _k477;
-    let _k573 = -(0.16 * _k499);
-    let _k574 = -(0.0749 * _k430);
-    let _k575 = _k481 + _k573 + _k383 + _k92 + _k574;
-    let _k576 = -(0.03745 * _k403);
-    let _k577 = -(0.16 * _k490);
-    let _k578 = _k576 + _k65 + _k89 + _k577 + _k483;
-    let _k579 = -(0.03745 * _k399);
-    let _k580 = -(0.16 * _k492);
-    let _k581 = _k479 + _k579 + _k169 + _k84 + _k580;
-    let _k582 = -(0.16 * _k512);
-    let _k583 = -(0.03745 * _k421);
-    let _k584 = -(0.16 * _k513);
-    let (_k585, _k586) = ::libm::sincos(FR_KFE);
-    let _k587 = _k502 * _k586;
-    let _k588 = _k511 * _k585;
-    let _k589 = _k587 + _k588;
-    let _k590 = _k585 * _k504 + _k499 * _k586;
-    let _k591 = _k585 * _k507 + _k495 * _k586;
-    let _k592 = _k492 * _k586 + _k585 * _k506;
-    let _k593 = _k586 * _k490 + _k585 * _k510;
-    let _k594 = -(_k492 * _k585) + _k586 * _k506;
-    let _k595 = _k586 * _k507 - _k495 * _k585;
-    let _k596 = -(_k585 * _k499) + _k504 * _k586;
-    let _k597 = _k586 * _k510 - _k585 * _k490;
-    let _k598 = _k511 * _k586;
-    let _k599 = _k598 - _k585 * _k502;
-    let _k600 = _k589
-        * (-(0.5 * base_qy * _k590) - 0.5 * base_qx * _k591 + 0.5 * base_qz * _k592
-            + 0.5 * base_qw * _k593)
-        + (0.5 * base_qz * _k594 - 0.5 * base_qx * _k595 - 0.5 * base_qy * _k596
-            + 0.5 * base_qw * _k597) * _k599 + _k408;
-    let _k601 = _k410
-        + (-(0.5 * base_qz * _k597) - 0.5 * base_qy * _k595 + 0.5 * base_qx * _k596
-            + 0.5 * base_qw * _k594) * _k599
-        + (-(0.5 * base_qz * _k593) + 0.5 * base_qx * _k590 - 0.5 * base_qy * _k591
-            + 0.5 * base_qw * _k592) * _k589;
-    let _k602 = (0.5 * base_qy * _k593 + 0.5 * base_qw * _k590 - 0.5 * base_qx * _k592
-        - 0.5 * base_qz * _k591) * _k589 + _k417
-        + (0.5 * base_qw * _k596 - 0.5 * base_qx * _k594 + 0.5 * base_qy * _k597
-            - 0.5 * base_qz * _k595) * _k599;
-    let _k603 = _k486 * _k585;
-    let _k604 = -(_k420 * _k603) + _k512 * _k586;
-    let _k605 = _k486 * _k586;
-    let _k606 = _k422 + _k589 * _k604 + _k599 * (-(_k420 * _k605) - _k512 * _k585);
-    let _k607 = _k513 * _k585;
-    let _k608 = -_k607;
-    let _k609 = _k513 * _k586;
-    let _k610 = _k609 + _k585 * _k516;
-    let _k611 = (_k608 + _k586 * _k516) * _k599 + _k610 * _k589;
-    let _k612 = _k519 * _k586;
-    let _k613 = _k609 - _k519 * _k585;
-    let _k614 = (_k608 - _k612) * _k599 + _k589 * _k613;
-    let _k615 = -(_k520 * _k585) + _k518 * _k586;
-    let _k616 = -(_k585 * _k523) + _k517 * _k586;
-    let _k617 = -(_k605 * _k426) - _k585 * _k522;
-    let _k618 = -(_k585 * _k521) - _k432 * _k605;
-    let _k619 = _k521 * _k586 - _k432 * _k603;
-    let _k620 = _k517 * _k585 + _k523 * _k586;
-    let _k621 = _k522 * _k586 - _k426 * _k603;
-    let _k622 = _k520 * _k586 + _k518 * _k585;
-    let _k623 = _k612 + _k607;
-    let _k624 = (0.5 * base_qz * _k615 - 0.5 * base_qy * _k616 + 0.5 * base_qw * _k617
-        - 0.5 * base_qx * _k618) * _k613
-        + (-(0.5 * base_qx * _k619) - 0.5 * base_qy * _k620 + 0.5 * base_qw * _k621
-            + 0.5 * base_qz * _k622) * _k623 + _k438;
-    let _k625 = (-(0.5 * base_qy * _k618) + 0.5 * base_qw * _k615 + 0.5 * base_qx * _k616
-        - 0.5 * base_qz * _k617) * _k613
-        + (0.5 * base_qw * _k622 - 0.5 * base_qy * _k619 + 0.5 * base_qx * _k620
-            - 0.5 * base_qz * _k621) * _k623 + _k443;
-    let _k626 = _k613
-        * (-(0.5 * base_qx * _k615) - 0.5 * base_qz * _k618 + 0.5 * base_qy * _k617
-            + 0.5 * base_qw * _k616)
-        + _k623
-            * (-(0.5 * base_qz * _k619) + 0.5 * base_qw * _k620 + 0.5 * base_qy * _k621
-                - 0.5 * base_qx * _k622) + _k444;
-    let _k627 = _k586 * _k524 - _k449 * _k603;
-    let _k628 = _k627 * _k623 + _k446 + (-(_k585 * _k524) - _k605 * _k449) * _k613;
-    let _k629 = _k585 * _k525;
-    let _k630 = -_k629;
-    let _k631 = _k586 * _k525;
-    let _k632 = _k631 + _k528 * _k585;
-    let _k633 = (_k630 + _k528 * _k586) * _k613 + _k632 * _k623;
-    let _k634 = _k586 * _k529;
-    let _k635 = -(_k585 * _k529) + _k631;
-    let _k636 = (_k630 - _k634) * _k613 + _k635 * _k623;
-    let _k637 = -(_k585 * _k533) + _k536 * _k586;
-    let _k638 = _k586 * _k537 - _k585 * _k531;
-    let _k639 = _k535 * _k586 - _k530 * _k585;
-    let _k640 = -(_k585 * _k532) + _k586 * _k534;
-    let _k641 = _k585 * _k536 + _k533 * _k586;
-    let _k642 = _k586 * _k532 + _k585 * _k534;
-    let _k643 = _k585 * _k535 + _k530 * _k586;
-    let _k644 = _k586 * _k531 + _k585 * _k537;
-    let _k645 = _k634 + _k629;
-    let _k646 = _k454
-        + _k635
-            * (0.5 * base_qw * _k637 + 0.5 * base_qz * _k638 - 0.5 * base_qx * _k639
-                - 0.5 * base_qy * _k640)
-        + (0.5 * base_qw * _k641 - 0.5 * base_qy * _k642 - 0.5 * base_qx * _k643
-            + 0.5 * base_qz * _k644) * _k645;
-    let _k647 = (0.5 * base_qw * _k644 - 0.5 * base_qz * _k641 - 0.5 * base_qy * _k643
-        + 0.5 * base_qx * _k642) * _k645
-        + _k635
-            * (0.5 * base_qx * _k640 - 0.5 * base_qy * _k639 + 0.5 * base_qw * _k638
-                - 0.5 * base_qz * _k637) + _k455;
-    let _k648 = _k645
-        * (0.5 * base_qw * _k642 + 0.5 * base_qy * _k641 - 0.5 * base_qx * _k644
-            - 0.5 * base_qz * _k643)
-        + (0.5 * base_qy * _k637 + 0.5 * base_qw * _k640 - 0.5 * base_qz * _k639
-            - 0.5 * base_qx * _k638) * _k635 + _k456;
-    let _k649 = -(_k458 * _k603) + _k538 * _k586;
-    let _k650 = _k457 + _k649 * _k645 + (-(_k458 * _k605) - _k585 * _k538) * _k635;
-    let _k651 = -_k588;
-    let _k652 = _k598 + _k585 * _k539;
-    let _k653 = _k635 * (_k539 * _k586 + _k651) + _k645 * _k652;
-    let _k654 = _k635 * (-_k587 + _k651) + _k599 * _k645;
-    let _k655 = _k540 - 0.008 * _k434 + _k64 - 0.16 * _k620 + _k88 + _k461 + _k541;
-    let _k656 = _k543 - 0.16 * _k621 + _k544 + _k383 + _k463 - 0.008 * _k432;
-    let _k657 = _k459 + _k549 + _k61 + _k372 + _k550 - 0.008 * _k429 - 0.16 * _k622;
-    let _k658 = _k83 - 0.008 * _k436 - 0.16 * _k619 + _k546 + _k465 + _k547;
-    let _k659 = -(0.016 * _k391) + _k472 + _k92 - 0.16 * _k644 + _k564 + _k565;
-    let _k660 = _k468 - 0.16 * _k641 + _k555 + _k71 + _k556 + _k379 - 0.008 * _k394;
-    let _k661 = -(0.16 * _k642) + _k474 + _k558 + _k559 - 0.008 * _k452 + _k381 + _k76;
-    let _k662 = -(0.16 * _k643) + _k561 + _k470 + _k89 + 0.016 * _k423 + _k562;
-    let _k663 = _k570 + _k571 + _k86 + _k372 - 0.016 * _k428 - 0.16 * _k591 + _k477;
-    let _k664 = _k481 - 0.16 * _k590 - 0.016 * _k430 + _k573 + _k383 + _k92 + _k574;
-    let _k665 = _k479 + _k579 - 0.16 * _k592 - 0.008 * _k399 + _k169 + _k84 + _k580;
-    let _k666 = -(0.008 * _k403) + _k576 + _k65 + _k89 + _k577 - 0.16 * _k593 + _k483;
-    let _k667 = 0.3892 * _k32;
-    let _k668 = _k667 + _k62;
-    let _k669 = 0.3892 * _k46;
-    let _k670 = _k669 + _k65;
-    let _k671 = _k75 + _k84;
-    let _k672 = _k86 + _k72;
-    let _k673 = 0.1946 * _k16;
-    let _k674 = -(0.1946 * _k17);
-    let _k675 = 0.1946 * _k0;
-    let _k676 = 0.1946 * _k14;
-    let _k677 = _k71 + _k62;
-    let _k678 = -(0.3892 * base_qx);
-    let _k679 = _k91 + _k678;
-    let _k680 = -(0.3892 * base_qz);
-    let _k681 = _k680 + _k88;
-    let _k682 = _k83 + _k76;
-    let (_k683, _k684) = ::libm::sincos(HL_HAA);
-    let _k685 = _k19 * _k683;
-    let _k686 = _k15 * _k684;
-    let _k687 = 2.0 * _k685 + _k686;
-    let _k688 = base_qw * _k684;
-    let _k689 = 2.0 * _k688;
-    let _k690 = _k30 * _k683;
-    let _k691 = _k689 - 2.0 * _k690;
-    let _k692 = base_qz * _k684;
-    let _k693 = 2.0 * _k692;
-    let _k694 = -(2.0 * _k683 * _k32) + _k693;
-    let _k695 = _k14 * _k684;
-    let _k696 = _k687
-        * (0.5 * base_qw * _k691 + 0.5 * base_qz * _k694 - _k695 - _k684 * _k1);
-    let _k697 = _k14 * _k683;
-    let _k698 = base_qz * _k683;
-    let _k699 = -(2.0 * _k684 * _k32) - 2.0 * _k698;
-    let _k700 = base_qw * _k683;
-    let _k701 = -(2.0 * _k700) - 2.0 * _k30 * _k684;
-    let _k702 = 0.5 * base_qw * _k701;
-    let _k703 = 2.0 * _k19 * _k684 - _k15 * _k683;
-    let _k704 = _k3 * _k683;
-    let _k705 = -(0.5 * base_qz * _k701);
-    let _k706 = _k3 * _k684;
-    let _k707 = _k687
-        * (-(0.5 * base_qz * _k691) + 0.5 * base_qw * _k694 - _k706 + _k706);
-    let _k708 = _k683 * _k9;
-    let _k709 = 0.5 * base_qy * _k701;
-    let _k710 = _k684 * _k9;
-    let _k711 = -_k710;
-    let _k712 = _k687
-        * (_k8 * _k684 + _k711 + 0.5 * base_qy * _k691 - 0.5 * base_qx * _k694);
-    let _k713 = _k24 * _k684;
-    let _k714 = _k683 * _k26;
-    let _k715 = -(2.0 * _k713) - _k714;
-    let _k716 = _k684 * _k26 - 2.0 * _k24 * _k683;
-    let _k717 = _k687 * _k716;
-    let _k718 = base_qx * _k684;
-    let _k719 = 2.0 * _k700 + 2.0 * _k718;
-    let _k720 = base_qx * _k683;
-    let _k721 = -(2.0 * _k688);
-    let _k722 = 2.0 * _k720 + _k721;
-    let _k723 = base_qy * _k684;
-    let _k724 = 2.0 * _k723;
-    let _k725 = 2.0 * _k698 + _k724;
-    let _k726 = base_qy * _k683;
-    let _k727 = 2.0 * _k726;
-    let _k728 = -(2.0 * _k692) + _k727;
-    let _k729 = _k714 + 2.0 * _k713;
-    let _k730 = (0.5 * base_qz * _k719 - 0.5 * base_qy * _k722 + 0.5 * base_qw * _k725
-        - 0.5 * base_qx * _k728) * _k729;
-    let _k731 = _k693 - 2.0 * _k726;
-    let _k732 = _k689 - 2.0 * _k720;
-    let _k733 = base_qx * _k719;
-    let _k734 = base_qy * _k725;
-    let _k735 = -(0.5 * base_qz * _k725);
-    let _k736 = 0.5 * base_qw * _k719;
-    let _k737 = (-(0.5 * base_qy * _k728) + _k735 + 0.5 * base_qx * _k722 + _k736)
-        * _k729;
-    let _k738 = (0.5 * base_qw * _k722 - 0.5 * base_qz * _k728 + 0.5 * _k734
-        - 0.5 * _k733) * _k729;
-    let _k739 = _k6 * _k684;
-    let _k740 = _k10 * _k683;
-    let _k741 = -(2.0 * _k739) - 2.0 * _k740;
-    let _k742 = -(2.0 * _k6 * _k683) + 2.0 * _k10 * _k684;
-    let _k743 = _k729 * _k742;
-    let _k744 = 2.0 * _k690 + _k721;
-    let _k745 = _k724 + 2.0 * _k46 * _k683;
-    let _k746 = _k727 - 2.0 * _k46 * _k684;
-    let _k747 = 2.0 * _k740 + 2.0 * _k739;
-    let _k748 = (_k0 * _k683 + _k697 - 0.5 * base_qy * _k746 + _k702) * _k747;
-    let _k749 = (_k705 + 0.5 * base_qx * _k746 + _k704 + _k4 * _k683) * _k747;
-    let _k750 = _k747 * (-_k708 + _k708 + 0.5 * base_qw * _k746 + _k709);
-    let _k751 = -(2.0 * _k685) - _k686;
-    let _k752 = _k703 * _k747;
-    let _k753 = 0.014 * _k725;
-    let _k754 = _k91 + _k753;
-    let _k755 = 0.014 * _k719;
-    let _k756 = _k667 + _k62 + _k755;
-    let _k757 = 0.014 * _k722;
-    let _k758 = _k757 + _k669 + _k65;
-    let _k759 = 0.014 * _k728;
-    let _k760 = _k169 + _k759;
-    let _k761 = 0.014 * _k742;
-    let _k762 = 0.014 * _k701;
-    let _k763 = _k86 + _k72 + _k762;
-    let _k764 = 0.014 * _k746;
-    let _k765 = _k75 + _k764 + _k84;
-    let _k766 = 0.028 * _k698;
-    let _k767 = _k766 + _k678;
-    let _k768 = -(0.028 * _k720);
-    let _k769 = _k680 + _k768;
-    let _k770 = 0.014 * _k703;
-    let _k771 = 0.028 * _k718;
-    let _k772 = _k71 + _k771 + _k62;
-    let _k773 = 0.028 * _k723;
-    let _k774 = _k773 + _k91 + _k678;
-    let _k775 = 0.014 * _k694;
-    let _k776 = _k83 + _k775 + _k76;
-    let _k777 = 0.014 * _k691;
-    let _k778 = _k680 + _k88 + _k777;
-    let _k779 = 0.014 * _k716;
-    let (_k780, _k781) = ::libm::sincos(HL_HFE);
-    let _k782 = 2.0 * base_qz * _k781;
-    let _k783 = -(_k701 * _k780) + _k782;
-    let _k784 = base_qx * _k781;
-    let _k785 = 2.0 * _k784;
-    let _k786 = 2.0 * _k726 * _k780 + _k785;
-    let _k787 = base_qx * _k780;
-    let _k788 = base_qy * _k781;
-    let _k789 = 2.0 * _k683 * _k787 - 2.0 * _k788;
-    let _k790 = base_qw * _k781;
-    let _k791 = -(2.0 * _k790) - _k699 * _k780;
-    let _k792 = 2.0 * _k781 * _k12 - _k703 * _k780;
-    let _k793 = _k781 * _k703;
-    let _k794 = _k12 * _k780;
-    let _k795 = _k793 + 2.0 * _k794;
-    let _k796 = base_qy * _k780;
-    let _k797 = -(2.0 * _k784 * _k683) - 2.0 * _k796;
-    let _k798 = 2.0 * base_qz * _k780;
-    let _k799 = _k798 + _k701 * _k781;
-    let _k800 = base_qw * _k780;
-    let _k801 = -(2.0 * _k800) + _k781 * _k699;
-    let _k802 = 2.0 * _k787;
-    let _k803 = -(2.0 * _k781 * _k726) + _k802;
-    let _k804 = _k715 * _k780;
-    let _k805 = _k781 * _k715;
-    let _k806 = -(_k716 * _k780) + 2.0 * _k781 * _k22;
-    let _k807 = _k781 * _k716;
-    let _k808 = _k22 * _k780;
-    let _k809 = -_k807 - 2.0 * _k808;
-    let _k810 = _k781 * _k732 - 2.0 * _k780 * _k32;
-    let _k811 = _k781 * _k731;
-    let _k812 = -(2.0 * _k46 * _k780) + _k781 * _k719;
-    let _k813 = _k781 * _k725;
-    let _k814 = _k807 + 2.0 * _k808;
-    let _k815 = -(_k780 * _k719) - 2.0 * _k781 * _k46;
-    let _k816 = _k725 * _k780;
-    let _k817 = _k731 * _k780;
-    let _k818 = -(2.0 * _k781 * _k32) - _k780 * _k732;
-    let _k819 = _k781 * _k741;
-    let _k820 = _k741 * _k780;
-    let _k821 = _k781 * _k2 - _k780 * _k742;
-    let _k822 = _k781 * _k742;
-    let _k823 = _k2 * _k780;
-    let _k824 = -_k822 - _k823;
-    let _k825 = 2.0 * _k781 * _k692 + _k802;
-    let _k826 = _k781 * _k745 + 2.0 * _k800;
-    let _k827 = _k744 * _k781 + 2.0 * _k796;
-    let _k828 = -(2.0 * _k784 * _k684) + _k798;
-    let _k829 = _k822 + _k823;
-    let _k830 = 2.0 * _k684 * _k787 + _k782;
-    let _k831 = 2.0 * _k788 - _k744 * _k780;
-    let _k832 = -(_k745 * _k780) + 2.0 * _k790;
-    let _k833 = _k785 - 2.0 * _k692 * _k780;
-    let _k834 = _k751 * _k780;
-    let _k835 = _k781 * _k751;
-    let _k836 = -(2.0 * _k794) - _k793;
-    let _k837 = 0.03745 * _k725;
-    let _k838 = -(0.16 * _k811);
-    let _k839 = _k91 + _k837 + _k753 + _k838;
-    let _k840 = 0.03745 * _k722;
-    let _k841 = -(0.16 * _k812);
-    let _k842 = _k757 + _k669 + _k840 + _k65 + _k841;
-    let _k843 = 0.03745 * _k728;
-    let _k844 = -(0.16 * _k813);
-    let _k845 = _k843 + _k844 + _k169 + _k759;
-    let _k846 = 0.03745 * _k719;
-    let _k847 = -(0.16 * _k810);
-    let _k848 = _k846 + _k667 + _k847 + _k62 + _k755;
-    let _k849 = -(0.16 * _k819);
-    let _k850 = 0.03745 * _k742;
-    let _k851 = -(0.16 * _k821);
-    let _k852 = -(0.0749 * _k720);
-    let _k853 = -(0.16 * _k828);
-    let _k854 = _k680 + _k852 + _k853 + _k768;
-    let _k855 = 0.03745 * _k746;
-    let _k856 = -(0.16 * _k826);
-    let _k857 = _k75 + _k764 + _k855 + _k856 + _k84;
-    let _k858 = -(0.16 * _k827);
-    let _k859 = 0.03745 * _k701;
-    let _k860 = _k858 + _k86 + _k859 + _k72 + _k762;
-    let _k861 = 0.0749 * _k698;
-    let _k862 = -(0.16 * _k825);
-    let _k863 = _k861 + _k766 + _k678 + _k862;
-    let _k864 = 0.03745 * _k703;
-    let _k865 = -(0.16 * _k835);
-    let _k866 = -(0.16 * _k792);
-    let _k867 = 0.0749 * _k718;
-    let _k868 = -(0.16 * _k797);
-    let _k869 = _k71 + _k867 + _k868 + _k771 + _k62;
-    let _k870 = 0.03745 * _k691;
-    let _k871 = -(0.16 * _k799);
-    let _k872 = _k680 + _k88 + _k870 + _k777 + _k871;
-    let _k873 = -(0.16 * _k801);
-    let _k874 = 0.03745 * _k694;
-    let _k875 = _k83 + _k775 + _k873 + _k874 + _k76;
-    let _k876 = -(0.16 * _k803);
-    let _k877 = 0.0749 * _k723;
-    let _k878 = _k773 + _k91 + _k876 + _k877 + _k678;
-    let _k879 = 0.03745 * _k716;
-    let _k880 = -(0.16 * _k805);
-    let _k881 = -(0.16 * _k806);
-    let (_k882, _k883) = ::libm::sincos(HL_KFE);
-    let _k884 = -(_k797 * _k882) + _k789 * _k883;
-    let _k885 = _k791 * _k883 - _k882 * _k801;
-    let _k886 = _k786 * _k883 - _k882 * _k803;
-    let _k887 = _k783 * _k883 - _k799 * _k882;
-    let _k888 = _k792 * _k883;
-    let _k889 = -(_k795 * _k882) + _k888;
-    let _k890 = _k783 * _k882 + _k799 * _k883;
-    let _k891 = _k789 * _k882 + _k797 * _k883;
-    let _k892 = _k791 * _k882 + _k883 * _k801;
-    let _k893 = _k883 * _k803 + _k786 * _k882;
-    let _k894 = _k792 * _k882;
-    let _k895 = _k795 * _k883;
-    let _k896 = _k894 + _k895;
-    let _k897 = (-(0.5 * base_qx * _k884) + 0.5 * base_qz * _k885 - 0.5 * base_qy * _k886
-        + 0.5 * base_qw * _k887) * _k889 + _k696
-        + (0.5 * base_qw * _k890 - 0.5 * base_qx * _k891 + 0.5 * base_qz * _k892
-            - 0.5 * base_qy * _k893) * _k896;
-    let _k898 = (0.5 * base_qw * _k892 + 0.5 * base_qx * _k893 - 0.5 * base_qy * _k891
-        - 0.5 * base_qz * _k890) * _k896
-        + (-(0.5 * base_qy * _k884) + 0.5 * base_qx * _k886 + 0.5 * base_qw * _k885
-            - 0.5 * base_qz * _k887) * _k889 + _k707;
-    let _k899 = (-(0.5 * base_qx * _k892) + 0.5 * base_qy * _k890 - 0.5 * base_qz * _k891
-        + 0.5 * base_qw * _k893) * _k896
-        + _k889
-            * (0.5 * base_qy * _k887 - 0.5 * base_qx * _k885 + 0.5 * base_qw * _k886
-                - 0.5 * base_qz * _k884) + _k712;
-    let _k900 = -(_k804 * _k882) + _k805 * _k883;
-    let _k901 = _k717 + _k896 * _k900 + (-(_k805 * _k882) - _k804 * _k883) * _k889;
-    let _k902 = _k806 * _k882;
-    let _k903 = -_k902;
-    let _k904 = _k806 * _k883;
-    let _k905 = _k809 * _k882 + _k904;
-    let _k906 = (_k903 + _k809 * _k883) * _k889 + _k905 * _k896;
-    let _k907 = -(_k814 * _k882) + _k904;
-    let _k908 = _k883 * _k814;
-    let _k909 = _k907 * _k896 + (_k903 - _k908) * _k889;
-    let _k910 = _k810 * _k883 + _k882 * _k818;
-    let _k911 = _k812 * _k883 + _k815 * _k882;
-    let _k912 = _k813 * _k883 - _k882 * _k816;
-    let _k913 = _k811 * _k883 - _k817 * _k882;
-    let _k914 = _k902 + _k908;
-    let _k915 = -(_k883 * _k816) - _k813 * _k882;
-    let _k916 = _k883 * _k818 - _k810 * _k882;
-    let _k917 = -(_k817 * _k883) - _k811 * _k882;
-    let _k918 = -(_k812 * _k882) + _k815 * _k883;
-    let _k919 = _k730
-        + (0.5 * base_qz * _k910 - 0.5 * base_qy * _k911 - 0.5 * base_qx * _k912
-            + 0.5 * base_qw * _k913) * _k914
-        + _k907
-            * (-(0.5 * base_qx * _k915) + 0.5 * base_qz * _k916 + 0.5 * base_qw * _k917
-                - 0.5 * base_qy * _k918);
-    let _k920 = (0.5 * base_qw * _k916 - 0.5 * base_qy * _k915 - 0.5 * base_qz * _k917
-        + 0.5 * base_qx * _k918) * _k907
-        + (0.5 * base_qw * _k910 - 0.5 * base_qy * _k912 + 0.5 * base_qx * _k911
-            - 0.5 * base_qz * _k913) * _k914 + _k737;
-    let _k921 = (-(0.5 * base_qz * _k915) + 0.5 * base_qy * _k917 - 0.5 * base_qx * _k916
-        + 0.5 * base_qw * _k918) * _k907 + _k738
-        + (-(0.5 * base_qz * _k912) + 0.5 * base_qy * _k913 + 0.5 * base_qw * _k911
-            - 0.5 * base_qx * _k910) * _k914;
-    let _k922 = -(_k820 * _k882) + _k819 * _k883;
-    let _k923 = (-(_k820 * _k883) - _k819 * _k882) * _k907 + _k914 * _k922 + _k743;
-    let _k924 = _k821 * _k882;
-    let _k925 = -_k924;
-    let _k926 = _k821 * _k883;
-    let _k927 = _k824 * _k882 + _k926;
-    let _k928 = (_k925 + _k824 * _k883) * _k907 + _k927 * _k914;
-    let _k929 = _k829 * _k883;
-    let _k930 = _k926 - _k829 * _k882;
-    let _k931 = _k907 * (_k925 - _k929) + _k914 * _k930;
-    let _k932 = _k924 + _k929;
-    let _k933 = _k832 * _k882 + _k826 * _k883;
-    let _k934 = _k833 * _k882 + _k825 * _k883;
-    let _k935 = _k882 * _k830 + _k828 * _k883;
-    let _k936 = _k831 * _k882 + _k827 * _k883;
-    let _k937 = -(_k826 * _k882) + _k883 * _k832;
-    let _k938 = -(_k828 * _k882) + _k883 * _k830;
-    let _k939 = _k833 * _k883 - _k825 * _k882;
-    let _k940 = _k831 * _k883 - _k827 * _k882;
-    let _k941 = _k932
-        * (-(0.5 * base_qy * _k933) + 0.5 * base_qz * _k934 - 0.5 * base_qx * _k935
-            + 0.5 * base_qw * _k936)
-        + (-(0.5 * base_qy * _k937) - 0.5 * base_qx * _k938 + 0.5 * base_qz * _k939
-            + 0.5 * base_qw * _k940) * _k930 + _k748;
-    let _k942 = _k749
-        + (-(0.5 * base_qy * _k938) - 0.5 * base_qz * _k940 + 0.5 * base_qw * _k939
-            + 0.5 * base_qx * _k937) * _k930
-        + _k932
-            * (-(0.5 * base_qz * _k936) - 0.5 * base_qy * _k935 + 0.5 * base_qx * _k933
-                + 0.5 * base_qw * _k934);
-    let _k943 = (0.5 * base_qy * _k936 + 0.5 * base_qw * _k933 - 0.5 * base_qx * _k934
-        - 0.5 * base_qz * _k935) * _k932
-        + (0.5 * base_qy * _k940 - 0.5 * base_qx * _k939 - 0.5 * base_qz * _k938
-            + 0.5 * base_qw * _k937) * _k930 + _k750;
-    let _k944 = -(_k882 * _k834) + _k835 * _k883;
-    let _k945 = _k944 * _k932 + (-(_k835 * _k882) - _k883 * _k834) * _k930 + _k752;
-    let _k946 = -_k894;
-    let _k947 = _k836 * _k882 + _k888;
-    let _k948 = (_k836 * _k883 + _k946) * _k930 + _k947 * _k932;
-    let _k949 = (_k946 - _k895) * _k930 + _k932 * _k889;
-    let _k950 = _k843 + _k844 + 0.008 * _k728 + _k169 - 0.16 * _k912 + _k759;
-    let _k951 = _k846 - 0.16 * _k910 + _k667 + _k847 + 0.008 * _k719 + _k62 + _k755;
-    let _k952 = _k91 - 0.16 * _k913 + _k837 + _k753 + 0.008 * _k725 + _k838;
-    let _k953 = _k757 + _k669 + _k840 + 0.008 * _k722 + _k65 + _k841 - 0.16 * _k911;
-    let _k954 = _k858 + _k86 + _k859 + _k72 + _k762 - 0.16 * _k936 + 0.008 * _k701;
-    let _k955 = _k75 + 0.008 * _k746 + _k764 - 0.16 * _k933 + _k855 + _k856 + _k84;
-    let _k956 = _k861 + 0.016 * _k698 + _k766 - 0.16 * _k934 + _k678 + _k862;
-    let _k957 = _k680 + _k852 + _k853 - 0.16 * _k935 + _k768 - 0.016 * _k720;
-    let _k958 = -(0.16 * _k891) + _k71 + _k867 + 0.016 * _k718 + _k868 + _k771 + _k62;
-    let _k959 = _k680 + _k88 + _k870 + _k777 + _k871 - 0.16 * _k890 + 0.008 * _k691;
-    let _k960 = _k773 + _k91 + _k876 + _k877 + 0.016 * _k723 - 0.16 * _k893 + _k678;
-    let _k961 = _k83 + _k775 + _k873 - 0.16 * _k892 + _k874 + _k76 + 0.008 * _k694;
-    let _k962 = _k669 + _k88;
-    let _k963 = _k667 + _k372;
-    let _k964 = _k381 + _k84;
-    let _k965 = _k86 + _k379;
-    let _k966 = _k383 + _k678;
-    let _k967 = _k169 + _k76;
-    let _k968 = _k71 + _k372;
-    let _k969 = _k680 + _k65;
-    let (_k970, _k971) = ::libm::sincos(HR_HAA);
-    let _k972 = base_qz * _k971;
-    let _k973 = 2.0 * _k972;
-    let _k974 = _k973 - 2.0 * _k970 * _k32;
-    let _k975 = _k14 * _k971;
-    let _k976 = _k30 * _k970;
-    let _k977 = base_qw * _k971;
-    let _k978 = 2.0 * _k977;
-    let _k979 = -(2.0 * _k976) + _k978;
-    let _k980 = _k15 * _k971;
-    let _k981 = _k19 * _k970;
-    let _k982 = _k980 + 2.0 * _k981;
-    let _k983 = (0.5 * base_qz * _k974 - _k1 * _k971 - _k975 + 0.5 * base_qw * _k979)
-        * _k982;
-    let _k984 = -(_k15 * _k970) + 2.0 * _k19 * _k971;
-    let _k985 = _k14 * _k970;
-    let _k986 = base_qw * _k970;
-    let _k987 = -(2.0 * _k30 * _k971) - 2.0 * _k986;
-    let _k988 = 0.5 * base_qw * _k987;
-    let _k989 = base_qz * _k970;
-    let _k990 = -(2.0 * _k989) - 2.0 * _k971 * _k32;
-    let _k991 = _k3 * _k971;
-    let _k992 = (-_k991 + 0.5 * base_qw * _k974 + _k991 - 0.5 * base_qz * _k979) * _k982;
-    let _k993 = _k3 * _k970;
-    let _k994 = -(0.5 * base_qz * _k987);
-    let _k995 = _k9 * _k970;
-    let _k996 = 0.5 * base_qy * _k987;
-    let _k997 = _k9 * _k971;
-    let _k998 = -_k997;
-    let _k999 = (_k8 * _k971 + _k998 + 0.5 * base_qy * _k979 - 0.5 * base_qx * _k974)
-        * _k982;
-    let _k1000 = _k24 * _k971;
-    let _k1001 = _k970 * _k26;
-    let _k1002 = -(2.0 * _k1000) - _k1001;
-    let _k1003 = _k971 * _k26 - 2.0 * _k24 * _k970;
-    let _k1004 = _k982 * _k1003;
-    let _k1005 = base_qx * _k970;
-    let _k1006 = -(2.0 * _k1005) + _k978;
-    let _k1007 = base_qy * _k971;
-    let _k1008 = 2.0 * _k1007;
-    let _k1009 = 2.0 * _k989 + _k1008;
-    let _k1010 = base_qy * _k970;
-    let _k1011 = -(2.0 * _k1010) + _k973;
-    let _k1012 = base_qx * _k971;
-    let _k1013 = 2.0 * _k986 + 2.0 * _k1012;
-    let _k1014 = 2.0 * _k1010;
-    let _k1015 = _k1014 - 2.0 * _k972;
-    let _k1016 = -(2.0 * _k977);
-    let _k1017 = 2.0 * _k1005 + _k1016;
-    let _k1018 = 2.0 * _k1000 + _k1001;
-    let _k1019 = (-(0.5 * base_qx * _k1015) - 0.5 * base_qy * _k1017
-        + 0.5 * base_qz * _k1013 + 0.5 * base_qw * _k1009) * _k1018;
-    let _k1020 = base_qx * _k1013;
-    let _k1021 = base_qy * _k1009;
-    let _k1022 = -(0.5 * base_qz * _k1009);
-    let _k1023 = 0.5 * base_qw * _k1013;
-    let _k1024 = (_k1022 + 0.5 * base_qx * _k1017 + _k1023 - 0.5 * base_qy * _k1015)
-        * _k1018;
-    let _k1025 = (-(0.5 * _k1020) + 0.5 * base_qw * _k1017 + 0.5 * _k1021
-        - 0.5 * base_qz * _k1015) * _k1018;
-    let _k1026 = -(2.0 * _k6 * _k970) + 2.0 * _k10 * _k971;
-    let _k1027 = _k1026 * _k1018;
-    let _k1028 = _k6 * _k971;
-    let _k1029 = _k10 * _k970;
-    let _k1030 = -(2.0 * _k1028) - 2.0 * _k1029;
-    let _k1031 = _k1014 - 2.0 * _k46 * _k971;
-    let _k1032 = 2.0 * _k1029 + 2.0 * _k1028;
-    let _k1033 = (_k0 * _k970 - 0.5 * base_qy * _k1031 + _k985 + _k988) * _k1032;
-    let _k1034 = 2.0 * _k976 + _k1016;
-    let _k1035 = 2.0 * _k46 * _k970 + _k1008;
-    let _k1036 = (_k993 + 0.5 * base_qx * _k1031 + _k994 + _k4 * _k970) * _k1032;
-    let _k1037 = (-_k995 + _k995 + _k996 + 0.5 * base_qw * _k1031) * _k1032;
-    let _k1038 = -_k980 - 2.0 * _k981;
-    let _k1039 = _k1032 * _k984;
-    let _k1040 = -(0.014 * _k1015);
-    let _k1041 = _k83 + _k1040;
-    let _k1042 = -(0.014 * _k1017);
-    let _k1043 = _k669 + _k88 + _k1042;
-    let _k1044 = -(0.014 * _k1013);
-    let _k1045 = _k1044 + _k667 + _k372;
-    let _k1046 = -(0.014 * _k1009);
-    let _k1047 = _k383 + _k1046;
-    let _k1048 = -(0.014 * _k1026);
-    let _k1049 = -(0.028 * _k989);
-    let _k1050 = _k1049 + _k678;
-    let _k1051 = -(0.014 * _k987);
-    let _k1052 = _k1051 + _k86 + _k379;
-    let _k1053 = -(0.014 * _k1031);
-    let _k1054 = _k1053 + _k381 + _k84;
-    let _k1055 = 0.028 * _k1005;
-    let _k1056 = _k680 + _k1055;
-    let _k1057 = -(0.014 * _k984);
-    let _k1058 = -(0.014 * _k979);
-    let _k1059 = _k680 + _k1058 + _k65;
-    let _k1060 = -(0.028 * _k1012);
-    let _k1061 = _k71 + _k1060 + _k372;
-    let _k1062 = -(0.014 * _k974);
-    let _k1063 = _k1062 + _k169 + _k76;
-    let _k1064 = -(0.028 * _k1007);
-    let _k1065 = _k383 + _k1064 + _k678;
-    let _k1066 = -(0.014 * _k1003);
-    let (_k1067, _k1068) = ::libm::sincos(HR_HFE);
-    let _k1069 = 2.0 * _k1068 * _k12 - _k1067 * _k984;
-    let _k1070 = 2.0 * base_qx * _k1068;
-    let _k1071 = _k1070 + 2.0 * _k1067 * _k1010;
-    let _k1072 = base_qw * _k1068;
-    let _k1073 = -(2.0 * _k1072) - _k990 * _k1067;
-    let _k1074 = base_qy * _k1068;
-    let _k1075 = -(2.0 * _k1074) + 2.0 * _k1067 * _k1005;
-    let _k1076 = 2.0 * base_qz * _k1068;
-    let _k1077 = -(_k987 * _k1067) + _k1076;
-    let _k1078 = _k1068 * _k984;
-    let _k1079 = _k1067 * _k12;
-    let _k1080 = _k1078 + 2.0 * _k1079;
-    let _k1081 = base_qw * _k1067;
-    let _k1082 = _k990 * _k1068 - 2.0 * _k1081;
-    let _k1083 = 2.0 * base_qx * _k1067;
-    let _k1084 = _k1083 - 2.0 * _k1068 * _k1010;
-    let _k1085 = base_qy * _k1067;
-    let _k1086 = -(2.0 * _k1085) - 2.0 * _k1068 * _k1005;
-    let _k1087 = 2.0 * base_qz * _k1067;
-    let _k1088 = _k987 * _k1068 + _k1087;
-    let _k1089 = _k1002 * _k1067;
-    let _k1090 = _k1002 * _k1068;
-    let _k1091 = _k1068 * _k1003;
-    let _k1092 = _k1067 * _k22;
-    let _k1093 = -_k1091 - 2.0 * _k1092;
-    let _k1094 = -(_k1067 * _k1003) + 2.0 * _k1068 * _k22;
-    let _k1095 = _k1009 * _k1067;
-    let _k1096 = _k1067 * _k1011;
-    let _k1097 = -(2.0 * _k46 * _k1068) - _k1013 * _k1067;
-    let _k1098 = -(_k1067 * _k1006) - 2.0 * _k1068 * _k32;
-    let _k1099 = _k1068 * _k1006 - 2.0 * _k1067 * _k32;
-    let _k1100 = _k1013 * _k1068 - 2.0 * _k46 * _k1067;
-    let _k1101 = _k1068 * _k1011;
-    let _k1102 = _k1009 * _k1068;
-    let _k1103 = _k1091 + 2.0 * _k1092;
-    let _k1104 = _k1030 * _k1067;
-    let _k1105 = _k1030 * _k1068;
-    let _k1106 = _k1067 * _k2;
-    let _k1107 = _k1026 * _k1068;
-    let _k1108 = -_k1106 - _k1107;
-    let _k1109 = -(_k1026 * _k1067) + _k1068 * _k2;
-    let _k1110 = _k1107 + _k1106;
-    let _k1111 = -(2.0 * _k1012 * _k1068) + _k1087;
-    let _k1112 = _k1034 * _k1068 + 2.0 * _k1085;
-    let _k1113 = _k1068 * _k1035 + 2.0 * _k1081;
-    let _k1114 = _k1083 + 2.0 * _k972 * _k1068;
-    let _k1115 = _k1076 + 2.0 * _k1012 * _k1067;
-    let _k1116 = 2.0 * _k1072 - _k1067 * _k1035;
-    let _k1117 = -(2.0 * _k972 * _k1067) + _k1070;
-    let _k1118 = -(_k1034 * _k1067) + 2.0 * _k1074;
-    let _k1119 = _k1068 * _k1038;
-    let _k1120 = _k1067 * _k1038;
-    let _k1121 = -_k1078 - 2.0 * _k1079;
-    let _k1122 = -(0.16 * _k1102);
-    let _k1123 = -(0.03745 * _k1015);
-    let _k1124 = _k83 + _k1122 + _k1123 + _k1040;
-    let _k1125 = -(0.16 * _k1099);
-    let _k1126 = -(0.03745 * _k1013);
-    let _k1127 = _k1044 + _k1125 + _k667 + _k372 + _k1126;
-    let _k1128 = -(0.16 * _k1101);
-    let _k1129 = -(0.03745 * _k1009);
-    let _k1130 = _k1128 + _k383 + _k1046 + _k1129;
-    let _k1131 = -(0.03745 * _k1017);
-    let _k1132 = -(0.16 * _k1100);
-    let _k1133 = _k669 + _k1131 + _k88 + _k1132 + _k1042;
-    let _k1134 = -(0.03745 * _k1026);
-    let _k1135 = -(0.16 * _k1105);
-    let _k1136 = -(0.16 * _k1109);
-    let _k1137 = -(0.03745 * _k1031);
-    let _k1138 = -(0.16 * _k1113);
-    let _k1139 = _k1053 + _k381 + _k1137 + _k84 + _k1138;
-    let _k1140 = -(0.16 * _k1112);
-    let _k1141 = -(0.03745 * _k987);
-    let _k1142 = _k1051 + _k86 + _k1140 + _k379 + _k1141;
-    let _k1143 = -(0.0749 * _k989);
-    let _k1144 = -(0.16 * _k1114);
-    let _k1145 = _k1143 + _k1049 + _k1144 + _k678;
-    let _k1146 = -(0.16 * _k1111);
-    let _k1147 = 0.0749 * _k1005;
-    let _k1148 = _k680 + _k1146 + _k1147 + _k1055;
-    let _k1149 = -(0.03745 * _k984);
-    let _k1150 = -(0.16 * _k1119);
-    let _k1151 = -(0.16 * _k1069);
-    let _k1152 = -(0.0749 * _k1007);
-    let _k1153 = -(0.16 * _k1084);
-    let _k1154 = _k1152 + _k383 + _k1064 + _k1153 + _k678;
-    let _k1155 = -(0.03745 * _k974);
-    let _k1156 = -(0.16 * _k1082);
-    let _k1157 = _k1155 + _k1062 + _k169 + _k1156 + _k76;
-    let _k1158 = -(0.16 * _k1088);
-    let _k1159 = -(0.03745 * _k979);
-    let _k1160 = _k1158 + _k680 + _k1058 + _k65 + _k1159;
-    let _k1161 = -(0.16 * _k1086);
-    let _k1162 = -(0.0749 * _k1012);
-    let _k1163 = _k1161 + _k71 + _k1060 + _k372 + _k1162;
-    let _k1164 = -(0.16 * _k1090);
-    let _k1165 = -(0.03745 * _k1003);
-    let _k1166 = -(0.16 * _k1094);
-    let (_k1167, _k1168) = ::libm::sincos(HR_KFE);
-    let _k1169 = _k1088 * _k1168 + _k1167 * _k1077;
-    let _k1170 = _k1168 * _k1086 + _k1167 * _k1075;
-    let _k1171 = _k1167 * _k1071 + _k1168 * _k1084;
-    let _k1172 = _k1167 * _k1073 + _k1168 * _k1082;
-    let _k1173 = _k1167 * _k1069;
-    let _k1174 = _k1168 * _k1080;
-    let _k1175 = _k1173 + _k1174;
-    let _k1176 = _k1069 * _k1168;
-    let _k1177 = _k1176 - _k1167 * _k1080;
-    let _k1178 = _k1168 * _k1075 - _k1167 * _k1086;
-    let _k1179 = -(_k1167 * _k1082) + _k1168 * _k1073;
-    let _k1180 = _k1168 * _k1071 - _k1167 * _k1084;
-    let _k1181 = -(_k1167 * _k1088) + _k1168 * _k1077;
-    let _k1182 = (0.5 * base_qw * _k1169 - 0.5 * base_qx * _k1170
-        - 0.5 * base_qy * _k1171 + 0.5 * base_qz * _k1172) * _k1175
-        + _k1177
-            * (-(0.5 * base_qx * _k1178) + 0.5 * base_qz * _k1179
-                - 0.5 * base_qy * _k1180 + 0.5 * base_qw * _k1181) + _k983;
-    let _k1183 = _k1175
-        * (0.5 * base_qx * _k1171 - 0.5 * base_qy * _k1170 - 0.5 * base_qz * _k1169
-            + 0.5 * base_qw * _k1172) + _k992
-        + _k1177
-            * (-(0.5 * base_qy * _k1178) + 0.5 * base_qx * _k1180
-                + 0.5 * base_qw * _k1179 - 0.5 * base_qz * _k1181);
-    let _k1184 = _k1177
-        * (0.5 * base_qw * _k1180 - 0.5 * base_qx * _k1179 - 0.5 * base_qz * _k1178
-            + 0.5 * base_qy * _k1181)
-        + (0.5 * base_qw * _k1171 - 0.5 * base_qz * _k1170 - 0.5 * base_qx * _k1172
-            + 0.5 * base_qy * _k1169) * _k1175 + _k999;
-    let _k1185 = -(_k1167 * _k1089) + _k1168 * _k1090;
-    let _k1186 = _k1177 * (-(_k1167 * _k1090) - _k1168 * _k1089) + _k1185 * _k1175
-        + _k1004;
-    let _k1187 = _k1168 * _k1094;
-    let _k1188 = _k1167 * _k1093 + _k1187;
-    let _k1189 = _k1167 * _k1094;
-    let _k1190 = -_k1189;
-    let _k1191 = _k1175 * _k1188 + _k1177 * (_k1168 * _k1093 + _k1190);
-    let _k1192 = _k1187 - _k1167 * _k1103;
-    let _k1193 = _k1168 * _k1103;
-    let _k1194 = _k1192 * _k1175 + _k1177 * (-_k1193 + _k1190);
-    let _k1195 = _k1167 * _k1098 + _k1168 * _k1099;
-    let _k1196 = _k1102 * _k1168 - _k1167 * _k1095;
-    let _k1197 = -(_k1167 * _k1096) + _k1168 * _k1101;
-    let _k1198 = _k1167 * _k1097 + _k1168 * _k1100;
-    let _k1199 = _k1189 + _k1193;
-    let _k1200 = -(_k1167 * _k1100) + _k1168 * _k1097;
-    let _k1201 = _k1168 * _k1098 - _k1167 * _k1099;
-    let _k1202 = -(_k1167 * _k1102) - _k1168 * _k1095;
-    let _k1203 = -(_k1096 * _k1168) - _k1167 * _k1101;
-    let _k1204 = (0.5 * base_qz * _k1195 - 0.5 * base_qx * _k1196
-        + 0.5 * base_qw * _k1197 - 0.5 * base_qy * _k1198) * _k1199 + _k1019
-        + (-(0.5 * base_qy * _k1200) + 0.5 * base_qz * _k1201 - 0.5 * base_qx * _k1202
-            + 0.5 * base_qw * _k1203) * _k1192;
-    let _k1205 = _k1199
-        * (0.5 * base_qx * _k1198 + 0.5 * base_qw * _k1195 - 0.5 * base_qy * _k1196
-            - 0.5 * base_qz * _k1197) + _k1024
-        + _k1192
-            * (0.5 * base_qx * _k1200 - 0.5 * base_qz * _k1203 - 0.5 * base_qy * _k1202
-                + 0.5 * base_qw * _k1201);
-    let _k1206 = _k1025
-        + _k1199
-            * (-(0.5 * base_qz * _k1196) - 0.5 * base_qx * _k1195
-                + 0.5 * base_qy * _k1197 + 0.5 * base_qw * _k1198)
-        + (-(0.5 * base_qx * _k1201) - 0.5 * base_qz * _k1202 + 0.5 * base_qw * _k1200
-            + 0.5 * base_qy * _k1203) * _k1192;
-    let _k1207 = _k1105 * _k1168 - _k1167 * _k1104;
-    let _k1208 = (-(_k1168 * _k1104) - _k1167 * _k1105) * _k1192 + _k1027
-        + _k1199 * _k1207;
-    let _k1209 = _k1168 * _k1109;
-    let _k1210 = _k1167 * _k1108 + _k1209;
-    let _k1211 = _k1167 * _k1109;
-    let _k1212 = -_k1211;
-    let _k1213 = _k1210 * _k1199 + (_k1212 + _k1168 * _k1108) * _k1192;
-    let _k1214 = _k1168 * _k1110;
-    let _k1215 = -(_k1167 * _k1110) + _k1209;
-    let _k1216 = (_k1212 - _k1214) * _k1192 + _k1199 * _k1215;
-    let _k1217 = _k1211 + _k1214;
-    let _k1218 = _k1168 * _k1114 + _k1167 * _k1117;
-    let _k1219 = _k1167 * _k1118 + _k1168 * _k1112;
-    let _k1220 = _k1167 * _k1115 + _k1168 * _k1111;
-    let _k1221 = _k1167 * _k1116 + _k1113 * _k1168;
-    let _k1222 = _k1168 * _k1115 - _k1167 * _k1111;
-    let _k1223 = -(_k1167 * _k1113) + _k1168 * _k1116;
-    let _k1224 = _k1168 * _k1117 - _k1167 * _k1114;
-    let _k1225 = -(_k1167 * _k1112) + _k1168 * _k1118;
-    let _k1226 = _k1033
-        + _k1217
-            * (0.5 * base_qz * _k1218 + 0.5 * base_qw * _k1219 - 0.5 * base_qx * _k1220
-                - 0.5 * base_qy * _k1221)
-        + (-(0.5 * base_qx * _k1222) - 0.5 * base_qy * _k1223 + 0.5 * base_qz * _k1224
-            + 0.5 * base_qw * _k1225) * _k1215;
-    let _k1227 = (0.5 * base_qw * _k1224 - 0.5 * base_qy * _k1222
-        + 0.5 * base_qx * _k1223 - 0.5 * base_qz * _k1225) * _k1215 + _k1036
-        + (0.5 * base_qw * _k1218 - 0.5 * base_qz * _k1219 + 0.5 * base_qx * _k1221
-            - 0.5 * base_qy * _k1220) * _k1217;
-    let _k1228 = (0.5 * base_qw * _k1221 + 0.5 * base_qy * _k1219
-        - 0.5 * base_qz * _k1220 - 0.5 * base_qx * _k1218) * _k1217
-        + (-(0.5 * base_qz * _k1222) + 0.5 * base_qw * _k1223 - 0.5 * base_qx * _k1224
-            + 0.5 * base_qy * _k1225) * _k1215 + _k1037;
-    let _k1229 = _k1168 * _k1119 - _k1167 * _k1120;
-    let _k1230 = _k1217 * _k1229 + (-(_k1168 * _k1120) - _k1167 * _k1119) * _k1215
-        + _k1039;
-    let _k1231 = _k1167 * _k1121 + _k1176;
-    let _k1232 = -_k1173;
-    let _k1233 = _k1231 * _k1217 + (_k1121 * _k1168 + _k1232) * _k1215;
-    let _k1234 = _k1177 * _k1217 + (-_k1174 + _k1232) * _k1215;
-    let _k1235 = -(0.008 * _k1017) + _k669 + _k1131 + _k88 + _k1132 + _k1042
-        - 0.16 * _k1198;
-    let _k1236 = -(0.008 * _k1013) + _k1044 - 0.16 * _k1195 + _k1125 + _k667 + _k372
-        + _k1126;
-    let _k1237 = _k1128 - 0.008 * _k1009 + _k383 + _k1046 + _k1129 - 0.16 * _k1197;
-    let _k1238 = _k83 + _k1122 - 0.16 * _k1196 + _k1123 + _k1040 - 0.008 * _k1015;
-    let _k1239 = 0.016 * _k1005 + _k680 + _k1146 - 0.16 * _k1220 + _k1147 + _k1055;
-    let _k1240 = -(0.16 * _k1221) - 0.008 * _k1031 + _k1053 + _k381 + _k1137 + _k84
-        + _k1138;
-    let _k1241 = _k1051 + _k86 + _k1140 - 0.008 * _k987 + _k379 - 0.16 * _k1219 + _k1141;
-    let _k1242 = _k1143 + _k1049 - 0.16 * _k1218 + _k1144 - 0.016 * _k989 + _k678;
-    let _k1243 = -(0.16 * _k1169) + _k1158 + _k680 + _k1058 + _k65 + _k1159
-        - 0.008 * _k979;
-    let _k1244 = _k1161 + _k71 - 0.16 * _k1170 + _k1060 - 0.016 * _k1012 + _k372
-        + _k1162;
-    let _k1245 = _k1155 + _k1062 + _k169 + _k1156 + _k76 - 0.16 * _k1172 - 0.008 * _k974;
-    let _k1246 = _k1152 - 0.16 * _k1171 + _k383 + _k1064 + _k1153 - 0.016 * _k1007
-        + _k678;
+    let _k5 = _k3 - _k4;
+    let _k6 = 2.0 * _k5;
+    let _k7 = base_qy * base_qw;
+    let _k8 = base_qx * base_qz;
+    let _k9 = _k7 + _k8;
+    let _k10 = 2.0 * _k9;
+    let _k11 = -base_y;
+    let _k12 = base_y + _k11;
+    let _k13 = -_k7 + _k8;
+    let _k14 = -base_z;
+    let _k15 = base_z + _k14;
+    let _k16 = _k3 + _k4;
+    let _k17 = base_qx * base_qx;
+    let _k18 = 1.0 - 2.0 * (_k0 + _k17);
+    let _k19 = base_qy * base_qz;
+    let _k20 = base_qx * base_qw;
+    let _k21 = _k19 + _k20;
+    let _k22 = _k19 - _k20;
+    let _k23 = 1.0 - 2.0 * (_k17 + _k1);
+    let _k24 = 2.0 * _k16;
+    let _k25 = 2.0 * _k22;
+    let _k26 = -base_x;
+    let _k27 = base_x + _k26;
+    let _k28 = 2.0 * _k13;
+    let _k29 = 2.0 * _k21;
+    let _k30 = 0.175 * _k21;
+    let _k31 = 0.3892 * _k13;
+    let _k32 = base_z + _k30 + _k14 + _k31;
+    let _k33 = 0.3892 * _k16;
+    let _k34 = 0.0875 * _k18;
+    let _k35 = base_y + _k33 + _k34 + _k11;
+    let _k36 = -(base_z + _k30 + _k31);
+    let _k37 = base_z + _k36 + _k30 + _k31;
+    let _k38 = -(base_y + _k33 + _k34);
+    let _k39 = base_y + _k33 + _k38 + _k34;
+    let _k40 = 0.1946 * _k2;
+    let _k41 = 0.175 * _k5;
+    let _k42 = base_x + _k40 + _k41 + _k26;
+    let _k43 = -(base_x + _k40 + _k41);
+    let _k44 = base_x + _k40 + _k41 + _k43;
+    let (_k45, _k46) = ::libm::sincos(FL_HAA);
+    let _k47 = 2.0 * _k21 * _k46 + _k45 * _k23;
+    let _k48 = 0.014 * _k47;
+    let _k49 = base_z + _k30 + _k14 + _k48 + _k31;
+    let _k50 = _k18 * _k46 + 2.0 * _k22 * _k45;
+    let _k51 = 0.014 * _k50;
+    let _k52 = base_y + _k33 + _k34 + _k11 + _k51;
+    let _k53 = base_y + _k33 + _k38 + _k34 + _k51;
+    let _k54 = base_z + _k36 + _k30 + _k48 + _k31;
+    let _k55 = -(base_z + _k30 + _k48 + _k31);
+    let _k56 = base_z + _k30 + _k48 + _k55 + _k31;
+    let _k57 = -(base_y + _k33 + _k34 + _k51);
+    let _k58 = base_y + _k33 + _k57 + _k34 + _k51;
+    let _k59 = 2.0 * _k5 * _k46 + 2.0 * _k9 * _k45;
+    let _k60 = 0.014 * _k59;
+    let _k61 = base_x + _k40 + _k41 + _k60 + _k26;
+    let _k62 = base_x + _k40 + _k41 + _k60 + _k43;
+    let _k63 = -(base_x + _k40 + _k41 + _k60);
+    let _k64 = base_x + _k40 + _k41 + _k60 + _k63;
+    let _k65 = 0.03745 * _k47;
+    let (_k66, _k67) = ::libm::sincos(FL_HFE);
+    let _k68 = -(2.0 * _k21 * _k45) + _k46 * _k23;
+    let _k69 = 2.0 * _k66 * _k13 + _k68 * _k67;
+    let _k70 = -(0.16 * _k69);
+    let _k71 = base_z + _k30 + _k14 + _k48 + _k65 + _k70 + _k31;
+    let _k72 = -(_k18 * _k45) + 2.0 * _k22 * _k46;
+    let _k73 = 2.0 * _k66 * _k16 + _k72 * _k67;
+    let _k74 = -(0.16 * _k73);
+    let _k75 = 0.03745 * _k50;
+    let _k76 = base_y + _k33 + _k34 + _k74 + _k75 + _k11 + _k51;
+    let _k77 = base_z + _k36 + _k30 + _k48 + _k65 + _k70 + _k31;
+    let _k78 = base_y + _k33 + _k38 + _k34 + _k74 + _k75 + _k51;
+    let _k79 = base_y + _k33 + _k57 + _k34 + _k74 + _k75 + _k51;
+    let _k80 = base_z + _k30 + _k48 + _k65 + _k55 + _k70 + _k31;
+    let _k81 = -(base_z + _k30 + _k48 + _k65 + _k70 + _k31);
+    let _k82 = base_z + _k81 + _k30 + _k48 + _k65 + _k70 + _k31;
+    let _k83 = -(base_y + _k33 + _k34 + _k74 + _k75 + _k51);
+    let _k84 = base_y + _k33 + _k83 + _k34 + _k74 + _k75 + _k51;
+    let _k85 = -(2.0 * _k5 * _k45) + 2.0 * _k9 * _k46;
+    let _k86 = _k66 * _k2 + _k67 * _k85;
+    let _k87 = -(0.16 * _k86);
+    let _k88 = 0.03745 * _k59;
+    let _k89 = base_x + _k40 + _k41 + _k87 + _k60 + _k26 + _k88;
+    let _k90 = base_x + _k40 + _k41 + _k87 + _k60 + _k43 + _k88;
+    let _k91 = base_x + _k40 + _k41 + _k87 + _k60 + _k88 + _k63;
+    let _k92 = -(base_x + _k40 + _k41 + _k87 + _k60 + _k88);
+    let _k93 = base_x + _k40 + _k41 + _k92 + _k87 + _k60 + _k88;
+    let (_k94, _k95) = ::libm::sincos(FL_KFE);
+    let _k96 = -(0.16 * (_k94 * (2.0 * _k67 * _k13 - _k66 * _k68) + _k69 * _k95));
+    let _k97 = 0.008 * _k47;
+    let _k98 = base_z + _k96 + _k30 + _k97 + _k14 + _k48 + _k65 + _k70 + _k31;
+    let _k99 = -(0.16 * (_k73 * _k95 + (-(_k66 * _k72) + 2.0 * _k67 * _k16) * _k94));
+    let _k100 = 0.008 * _k50;
+    let _k101 = base_y + _k33 + _k34 + _k74 + _k75 + _k11 + _k99 + _k100 + _k51;
+    let _k102 = base_y + _k33 + _k38 + _k34 + _k74 + _k75 + _k99 + _k100 + _k51;
+    let _k103 = base_z + _k96 + _k36 + _k30 + _k97 + _k48 + _k65 + _k70 + _k31;
+    let _k104 = base_y + _k33 + _k57 + _k34 + _k74 + _k75 + _k99 + _k100 + _k51;
+    let _k105 = base_z + _k96 + _k30 + _k97 + _k48 + _k65 + _k55 + _k70 + _k31;
+    let _k106 = base_y + _k33 + _k83 + _k34 + _k74 + _k75 + _k99 + _k100 + _k51;
+    let _k107 = base_z + _k96 + _k81 + _k30 + _k97 + _k48 + _k65 + _k70 + _k31;
+    let _k108 = -(0.16 * (_k95 * _k86 + _k94 * (_k67 * _k2 - _k66 * _k85)));
+    let _k109 = 0.008 * _k59;
+    let _k110 = base_x + _k40 + _k41 + _k108 + _k87 + _k60 + _k26 + _k88 + _k109;
+    let _k111 = base_x + _k40 + _k41 + _k108 + _k87 + _k60 + _k43 + _k88 + _k109;
+    let _k112 = base_x + _k40 + _k41 + _k108 + _k87 + _k60 + _k88 + _k63 + _k109;
+    let _k113 = base_x + _k40 + _k41 + _k108 + _k92 + _k87 + _k60 + _k88 + _k109;
+    let _k114 = -(0.0875 * _k18);
+    let _k115 = base_y + _k33 + _k11 + _k114;
+    let _k116 = -(0.175 * _k21);
+    let _k117 = base_z + _k116 + _k14 + _k31;
+    let _k118 = -(base_z + _k116 + _k31);
+    let _k119 = base_z + _k116 + _k118 + _k31;
+    let _k120 = -(base_y + _k33 + _k114);
+    let _k121 = base_y + _k33 + _k120 + _k114;
+    let _k122 = -(0.175 * _k5);
+    let _k123 = base_x + _k40 + _k26 + _k122;
+    let _k124 = -(base_x + _k40 + _k122);
+    let _k125 = base_x + _k40 + _k122 + _k124;
+    let (_k126, _k127) = ::libm::sincos(FR_HAA);
+    let _k128 = 2.0 * _k21 * _k127 + _k126 * _k23;
+    let _k129 = -(0.014 * _k128);
+    let _k130 = base_z + _k116 + _k14 + _k129 + _k31;
+    let _k131 = 2.0 * _k22 * _k126 + _k127 * _k18;
+    let _k132 = -(0.014 * _k131);
+    let _k133 = base_y + _k33 + _k132 + _k11 + _k114;
+    let _k134 = base_z + _k116 + _k118 + _k129 + _k31;
+    let _k135 = base_y + _k33 + _k120 + _k132 + _k114;
+    let _k136 = -(base_y + _k33 + _k132 + _k114);
+    let _k137 = base_y + _k33 + _k132 + _k114 + _k136;
+    let _k138 = -(base_z + _k116 + _k129 + _k31);
+    let _k139 = base_z + _k116 + _k129 + _k138 + _k31;
+    let _k140 = 2.0 * _k9 * _k126 + 2.0 * _k127 * _k5;
+    let _k141 = -(0.014 * _k140);
+    let _k142 = base_x + _k40 + _k141 + _k26 + _k122;
+    let _k143 = base_x + _k40 + _k141 + _k122 + _k124;
+    let _k144 = -(base_x + _k40 + _k141 + _k122);
+    let _k145 = base_x + _k40 + _k141 + _k122 + _k144;
+    let (_k146, _k147) = ::libm::sincos(FR_HFE);
+    let _k148 = _k127 * _k23 - 2.0 * _k21 * _k126;
+    let _k149 = 2.0 * _k146 * _k13 + _k147 * _k148;
+    let _k150 = -(0.16 * _k149);
+    let _k151 = -(0.03745 * _k128);
+    let _k152 = base_z + _k150 + _k116 + _k14 + _k129 + _k151 + _k31;
+    let _k153 = -(0.03745 * _k131);
+    let _k154 = -(_k18 * _k126) + 2.0 * _k127 * _k22;
+    let _k155 = _k154 * _k147 + 2.0 * _k146 * _k16;
+    let _k156 = -(0.16 * _k155);
+    let _k157 = base_y + _k153 + _k33 + _k132 + _k156 + _k11 + _k114;
+    let _k158 = base_z + _k150 + _k116 + _k118 + _k129 + _k151 + _k31;
+    let _k159 = base_y + _k153 + _k33 + _k120 + _k132 + _k156 + _k114;
+    let _k160 = base_z + _k150 + _k116 + _k129 + _k138 + _k151 + _k31;
+    let _k161 = base_y + _k153 + _k33 + _k132 + _k156 + _k114 + _k136;
+    let _k162 = -(base_z + _k150 + _k116 + _k129 + _k151 + _k31);
+    let _k163 = base_z + _k150 + _k116 + _k129 + _k162 + _k151 + _k31;
+    let _k164 = -(base_y + _k153 + _k33 + _k132 + _k156 + _k114);
+    let _k165 = base_y + _k153 + _k33 + _k132 + _k156 + _k114 + _k164;
+    let _k166 = -(0.03745 * _k140);
+    let _k167 = -(2.0 * _k5 * _k126) + 2.0 * _k127 * _k9;
+    let _k168 = _k147 * _k167 + _k146 * _k2;
+    let _k169 = -(0.16 * _k168);
+    let _k170 = base_x + _k40 + _k166 + _k169 + _k141 + _k26 + _k122;
+    let _k171 = base_x + _k40 + _k166 + _k169 + _k141 + _k122 + _k124;
+    let _k172 = base_x + _k40 + _k166 + _k169 + _k141 + _k122 + _k144;
+    let _k173 = -(base_x + _k40 + _k166 + _k169 + _k141 + _k122);
+    let _k174 = base_x + _k40 + _k173 + _k166 + _k169 + _k141 + _k122;
+    let (_k175, _k176) = ::libm::sincos(FR_KFE);
+    let _k177 = -(0.16
+        * (_k155 * _k176 + (-(_k154 * _k146) + 2.0 * _k147 * _k16) * _k175));
+    let _k178 = -(0.008 * _k131);
+    let _k179 = base_y + _k153 + _k33 + _k132 + _k177 + _k156 + _k178 + _k11 + _k114;
+    let _k180 = -(0.008 * _k128);
+    let _k181 = -(0.16 * (_k149 * _k176 + (2.0 * _k147 * _k13 - _k146 * _k148) * _k175));
+    let _k182 = base_z + _k150 + _k116 + _k180 + _k14 + _k181 + _k129 + _k151 + _k31;
+    let _k183 = base_y + _k153 + _k33 + _k120 + _k132 + _k177 + _k156 + _k178 + _k114;
+    let _k184 = base_z + _k150 + _k116 + _k180 + _k118 + _k181 + _k129 + _k151 + _k31;
+    let _k185 = base_z + _k150 + _k116 + _k180 + _k181 + _k129 + _k138 + _k151 + _k31;
+    let _k186 = base_y + _k153 + _k33 + _k132 + _k177 + _k156 + _k178 + _k114 + _k136;
+    let _k187 = base_y + _k153 + _k33 + _k132 + _k177 + _k156 + _k178 + _k114 + _k164;
+    let _k188 = base_z + _k150 + _k116 + _k180 + _k181 + _k129 + _k162 + _k151 + _k31;
+    let _k189 = -(0.008 * _k140);
+    let _k190 = -(0.16 * (_k176 * _k168 + _k175 * (_k147 * _k2 - _k146 * _k167)));
+    let _k191 = base_x + _k40 + _k166 + _k169 + _k189 + _k190 + _k141 + _k26 + _k122;
+    let _k192 = base_x + _k40 + _k166 + _k169 + _k189 + _k190 + _k141 + _k122 + _k124;
+    let _k193 = base_x + _k40 + _k166 + _k169 + _k189 + _k190 + _k141 + _k122 + _k144;
+    let _k194 = base_x + _k40 + _k173 + _k166 + _k169 + _k189 + _k190 + _k141 + _k122;
+    let _k195 = -(0.3892 * _k13);
+    let _k196 = base_z + _k195 + _k30 + _k14;
+    let _k197 = -(0.3892 * _k16);
+    let _k198 = base_y + _k197 + _k34 + _k11;
+    let _k199 = -(base_z + _k195 + _k30);
+    let _k200 = base_z + _k199 + _k195 + _k30;
+    let _k201 = -(base_y + _k197 + _k34);
+    let _k202 = base_y + _k197 + _k34 + _k201;
+    let _k203 = -(0.1946 * _k2);
+    let _k204 = base_x + _k41 + _k203 + _k26;
+    let _k205 = -(base_x + _k41 + _k203);
+    let _k206 = base_x + _k41 + _k203 + _k205;
+    let (_k207, _k208) = ::libm::sincos(HL_HAA);
+    let _k209 = 2.0 * _k22 * _k207 + _k18 * _k208;
+    let _k210 = 0.014 * _k209;
+    let _k211 = base_y + _k197 + _k34 + _k210 + _k11;
+    let _k212 = _k207 * _k23 + 2.0 * _k21 * _k208;
+    let _k213 = 0.014 * _k212;
+    let _k214 = base_z + _k195 + _k30 + _k14 + _k213;
+    let _k215 = base_y + _k197 + _k34 + _k210 + _k201;
+    let _k216 = base_z + _k199 + _k195 + _k30 + _k213;
+    let _k217 = -(base_y + _k197 + _k34 + _k210);
+    let _k218 = base_y + _k197 + _k34 + _k210 + _k217;
+    let _k219 = -(base_z + _k195 + _k30 + _k213);
+    let _k220 = base_z + _k195 + _k30 + _k213 + _k219;
+    let _k221 = 2.0 * _k9 * _k207 + 2.0 * _k5 * _k208;
+    let _k222 = 0.014 * _k221;
+    let _k223 = base_x + _k41 + _k222 + _k203 + _k26;
+    let _k224 = base_x + _k41 + _k222 + _k203 + _k205;
+    let _k225 = -(base_x + _k41 + _k222 + _k203);
+    let _k226 = base_x + _k41 + _k222 + _k203 + _k225;
+    let _k227 = 0.03745 * _k209;
+    let (_k228, _k229) = ::libm::sincos(HL_HFE);
+    let _k230 = 2.0 * _k22 * _k208 - _k18 * _k207;
+    let _k231 = _k229 * _k230 + 2.0 * _k16 * _k228;
+    let _k232 = -(0.16 * _k231);
+    let _k233 = base_y + _k197 + _k34 + _k227 + _k210 + _k11 + _k232;
+    let _k234 = 0.03745 * _k212;
+    let _k235 = _k208 * _k23 - 2.0 * _k21 * _k207;
+    let _k236 = _k229 * _k235 + 2.0 * _k13 * _k228;
+    let _k237 = -(0.16 * _k236);
+    let _k238 = base_z + _k195 + _k30 + _k14 + _k213 + _k234 + _k237;
+    let _k239 = base_z + _k199 + _k195 + _k30 + _k213 + _k234 + _k237;
+    let _k240 = base_y + _k197 + _k34 + _k227 + _k210 + _k201 + _k232;
+    let _k241 = base_y + _k197 + _k34 + _k227 + _k210 + _k232 + _k217;
+    let _k242 = base_z + _k195 + _k30 + _k213 + _k219 + _k234 + _k237;
+    let _k243 = -(base_z + _k195 + _k30 + _k213 + _k234 + _k237);
+    let _k244 = base_z + _k195 + _k30 + _k213 + _k243 + _k234 + _k237;
+    let _k245 = -(base_y + _k197 + _k34 + _k227 + _k210 + _k232);
+    let _k246 = base_y + _k197 + _k245 + _k34 + _k227 + _k210 + _k232;
+    let _k247 = -(2.0 * _k5 * _k207) + 2.0 * _k9 * _k208;
+    let _k248 = _k229 * _k247 + _k2 * _k228;
+    let _k249 = -(0.16 * _k248);
+    let _k250 = 0.03745 * _k221;
+    let _k251 = base_x + _k249 + _k41 + _k250 + _k222 + _k203 + _k26;
+    let _k252 = base_x + _k249 + _k41 + _k250 + _k222 + _k203 + _k205;
+    let _k253 = base_x + _k249 + _k41 + _k250 + _k222 + _k203 + _k225;
+    let _k254 = -(base_x + _k249 + _k41 + _k250 + _k222 + _k203);
+    let _k255 = base_x + _k249 + _k41 + _k250 + _k254 + _k222 + _k203;
+    let (_k256, _k257) = ::libm::sincos(HL_KFE);
+    let _k258 = -(0.16 * ((2.0 * _k229 * _k16 - _k230 * _k228) * _k256 + _k231 * _k257));
+    let _k259 = 0.008 * _k209;
+    let _k260 = base_y + _k197 + _k258 + _k34 + _k227 + _k259 + _k210 + _k11 + _k232;
+    let _k261 = 0.008 * _k212;
+    let _k262 = -(0.16
+        * ((-(_k235 * _k228) + 2.0 * _k229 * _k13) * _k256 + _k257 * _k236));
+    let _k263 = base_z + _k261 + _k195 + _k30 + _k14 + _k262 + _k213 + _k234 + _k237;
+    let _k264 = base_z + _k199 + _k261 + _k195 + _k30 + _k262 + _k213 + _k234 + _k237;
+    let _k265 = base_y + _k197 + _k258 + _k34 + _k227 + _k259 + _k210 + _k201 + _k232;
+    let _k266 = base_z + _k261 + _k195 + _k30 + _k262 + _k213 + _k219 + _k234 + _k237;
+    let _k267 = base_y + _k197 + _k258 + _k34 + _k227 + _k259 + _k210 + _k232 + _k217;
+    let _k268 = base_z + _k261 + _k195 + _k30 + _k262 + _k213 + _k243 + _k234 + _k237;
+    let _k269 = base_y + _k197 + _k258 + _k245 + _k34 + _k227 + _k259 + _k210 + _k232;
+    let _k270 = 0.008 * _k221;
+    let _k271 = -(0.16 * ((_k229 * _k2 - _k228 * _k247) * _k256 + _k248 * _k257));
+    let _k272 = base_x + _k249 + _k41 + _k270 + _k250 + _k222 + _k203 + _k26 + _k271;
+    let _k273 = base_x + _k249 + _k41 + _k270 + _k250 + _k222 + _k203 + _k205 + _k271;
+    let _k274 = base_x + _k249 + _k41 + _k270 + _k250 + _k222 + _k203 + _k225 + _k271;
+    let _k275 = base_x + _k249 + _k41 + _k270 + _k250 + _k254 + _k222 + _k203 + _k271;
+    let _k276 = base_y + _k197 + _k11 + _k114;
+    let _k277 = base_z + _k195 + _k116 + _k14;
+    let _k278 = -(base_y + _k197 + _k114);
+    let _k279 = base_y + _k278 + _k197 + _k114;
+    let _k280 = -(base_z + _k195 + _k116);
+    let _k281 = base_z + _k195 + _k116 + _k280;
+    let _k282 = base_x + _k203 + _k26 + _k122;
+    let _k283 = -(base_x + _k203 + _k122);
+    let _k284 = base_x + _k203 + _k283 + _k122;
+    let (_k285, _k286) = ::libm::sincos(HR_HAA);
+    let _k287 = 2.0 * _k21 * _k286 + _k285 * _k23;
+    let _k288 = -(0.014 * _k287);
+    let _k289 = base_z + _k195 + _k116 + _k14 + _k288;
+    let _k290 = _k18 * _k286 + 2.0 * _k22 * _k285;
+    let _k291 = -(0.014 * _k290);
+    let _k292 = base_y + _k197 + _k291 + _k11 + _k114;
+    let _k293 = base_y + _k278 + _k197 + _k291 + _k114;
+    let _k294 = base_z + _k195 + _k116 + _k280 + _k288;
+    let _k295 = -(base_z + _k195 + _k116 + _k288);
+    let _k296 = base_z + _k195 + _k116 + _k288 + _k295;
+    let _k297 = -(base_y + _k197 + _k291 + _k114);
+    let _k298 = base_y + _k297 + _k197 + _k291 + _k114;
+    let _k299 = 2.0 * _k9 * _k285 + 2.0 * _k5 * _k286;
+    let _k300 = -(0.014 * _k299);
+    let _k301 = base_x + _k300 + _k203 + _k26 + _k122;
+    let _k302 = base_x + _k300 + _k203 + _k283 + _k122;
+    let _k303 = -(base_x + _k300 + _k203 + _k122);
+    let _k304 = base_x + _k300 + _k203 + _k303 + _k122;
+    let _k305 = -(0.03745 * _k287);
+    let (_k306, _k307) = ::libm::sincos(HR_HFE);
+    let _k308 = _k286 * _k23 - 2.0 * _k21 * _k285;
+    let _k309 = _k307 * _k308 + 2.0 * _k306 * _k13;
+    let _k310 = -(0.16 * _k309);
+    let _k311 = base_z + _k195 + _k305 + _k116 + _k14 + _k310 + _k288;
+    let _k312 = -(0.03745 * _k290);
+    let _k313 = -(_k18 * _k285) + 2.0 * _k22 * _k286;
+    let _k314 = _k307 * _k313 + 2.0 * _k306 * _k16;
+    let _k315 = -(0.16 * _k314);
+    let _k316 = base_y + _k197 + _k291 + _k11 + _k114 + _k312 + _k315;
+    let _k317 = base_z + _k195 + _k305 + _k116 + _k280 + _k310 + _k288;
+    let _k318 = base_y + _k278 + _k197 + _k291 + _k114 + _k312 + _k315;
+    let _k319 = base_z + _k195 + _k305 + _k116 + _k310 + _k288 + _k295;
+    let _k320 = base_y + _k297 + _k197 + _k291 + _k114 + _k312 + _k315;
+    let _k321 = -(base_z + _k195 + _k305 + _k116 + _k310 + _k288);
+    let _k322 = base_z + _k195 + _k305 + _k116 + _k321 + _k310 + _k288;
+    let _k323 = -(base_y + _k197 + _k291 + _k114 + _k312 + _k315);
+    let _k324 = base_y + _k323 + _k197 + _k291 + _k114 + _k312 + _k315;
+    let _k325 = -(2.0 * _k5 * _k285) + 2.0 * _k9 * _k286;
+    let _k326 = _k325 * _k307 + _k306 * _k2;
+    let _k327 = -(0.16 * _k326);
+    let _k328 = -(0.03745 * _k299);
+    let _k329 = base_x + _k300 + _k203 + _k327 + _k328 + _k26 + _k122;
+    let _k330 = base_x + _k300 + _k203 + _k327 + _k283 + _k328 + _k122;
+    let _k331 = base_x + _k300 + _k203 + _k327 + _k303 + _k328 + _k122;
+    let _k332 = -(base_x + _k300 + _k203 + _k327 + _k328 + _k122);
+    let _k333 = base_x + _k332 + _k300 + _k203 + _k327 + _k328 + _k122;
+    let (_k334, _k335) = ::libm::sincos(HR_KFE);
+    let _k336 = -(0.16 * (_k334 * (2.0 * _k307 * _k16 - _k306 * _k313) + _k335 * _k314));
+    let _k337 = -(0.008 * _k290);
+    let _k338 = base_y + _k197 + _k291 + _k336 + _k337 + _k11 + _k114 + _k312 + _k315;
+    let _k339 = -(0.008 * _k287);
+    let _k340 = -(0.16
+        * (_k334 * (-(_k306 * _k308) + 2.0 * _k307 * _k13) + _k335 * _k309));
+    let _k341 = base_z + _k195 + _k305 + _k116 + _k14 + _k310 + _k288 + _k339 + _k340;
+    let _k342 = base_z + _k195 + _k305 + _k116 + _k280 + _k310 + _k288 + _k339 + _k340;
+    let _k343 = base_y + _k278 + _k197 + _k291 + _k336 + _k337 + _k114 + _k312 + _k315;
+    let _k344 = base_z + _k195 + _k305 + _k116 + _k310 + _k288 + _k339 + _k295 + _k340;
+    let _k345 = base_y + _k297 + _k197 + _k291 + _k336 + _k337 + _k114 + _k312 + _k315;
+    let _k346 = base_z + _k195 + _k305 + _k116 + _k321 + _k310 + _k288 + _k339 + _k340;
+    let _k347 = base_y + _k323 + _k197 + _k291 + _k336 + _k337 + _k114 + _k312 + _k315;
+    let _k348 = -(0.008 * _k299);
+    let _k349 = -(0.16 * (_k334 * (-(_k325 * _k306) + _k307 * _k2) + _k335 * _k326));
+    let _k350 = base_x + _k300 + _k203 + _k327 + _k348 + _k328 + _k26 + _k349 + _k122;
+    let _k351 = base_x + _k300 + _k203 + _k327 + _k283 + _k348 + _k328 + _k349 + _k122;
+    let _k352 = base_x + _k300 + _k203 + _k327 + _k303 + _k348 + _k328 + _k349 + _k122;
+    let _k353 = base_x + _k332 + _k300 + _k203 + _k327 + _k348 + _k328 + _k349 + _k122;
     _out[0] = _k2;
-    _out[1] = _k7;
-    _out[2] = _k11;
-    _out[3] = 0.0;
-    _out[4] = 0.0;
-    _out[5] = 0.0;
+    _out[1] = _k6;
+    _out[2] = _k10;
+    _out[3] = -(2.0 * _k12 * _k13) + 2.0 * _k15 * _k16;
+    _out[4] = _k15 * _k18 - 2.0 * _k21 * _k12;
+    _out[5] = 2.0 * _k22 * _k15 - _k12 * _k23;
     _out[6] = 0.0;
     _out[7] = 0.0;
     _out[8] = 0.0;
@@ -9003,12 +7944,12 @@ pub fn frame_jacobian(
     _out[15] = 0.0;
     _out[16] = 0.0;
     _out[17] = 0.0;
-    _out[18] = _k13;
-    _out[19] = _k15;
-    _out[20] = _k20;
-    _out[21] = 0.0;
-    _out[22] = 0.0;
-    _out[23] = 0.0;
+    _out[18] = _k24;
+    _out[19] = _k18;
+    _out[20] = _k25;
+    _out[21] = -(_k15 * _k2) + 2.0 * _k27 * _k13;
+    _out[22] = 2.0 * _k21 * _k27 - 2.0 * _k15 * _k5;
+    _out[23] = -(2.0 * _k15 * _k9) + _k27 * _k23;
     _out[24] = 0.0;
     _out[25] = 0.0;
     _out[26] = 0.0;
@@ -9021,12 +7962,12 @@ pub fn frame_jacobian(
     _out[33] = 0.0;
     _out[34] = 0.0;
     _out[35] = 0.0;
-    _out[36] = _k23;
-    _out[37] = _k25;
-    _out[38] = _k26;
-    _out[39] = 0.0;
-    _out[40] = 0.0;
-    _out[41] = 0.0;
+    _out[36] = _k28;
+    _out[37] = _k29;
+    _out[38] = _k23;
+    _out[39] = _k12 * _k2 - 2.0 * _k27 * _k16;
+    _out[40] = -(_k27 * _k18) + 2.0 * _k12 * _k5;
+    _out[41] = 2.0 * _k12 * _k9 - 2.0 * _k27 * _k22;
     _out[42] = 0.0;
     _out[43] = 0.0;
     _out[44] = 0.0;
@@ -9042,9 +7983,9 @@ pub fn frame_jacobian(
     _out[54] = 0.0;
     _out[55] = 0.0;
     _out[56] = 0.0;
-    _out[57] = (_k27 + _k28 + _k0 + _k29) * _k15 + 2.0 * (_k31 + _k33) * _k19 + _k36;
-    _out[58] = 2.0 * (_k37 + _k38) * _k19 + _k41 + _k35 * _k15;
-    _out[59] = 2.0 * (_k42 + _k43) * _k19 + (_k8 + _k8 + _k44 + _k44) * _k15 + _k45;
+    _out[57] = _k2;
+    _out[58] = _k6;
+    _out[59] = _k10;
     _out[60] = 0.0;
     _out[61] = 0.0;
     _out[62] = 0.0;
@@ -9060,10 +8001,9 @@ pub fn frame_jacobian(
     _out[72] = 0.0;
     _out[73] = 0.0;
     _out[74] = 0.0;
-    _out[75] = _k48 + (_k4 + _k4 + _k34 + _k34) * _k26
-        + 2.0 * _k24 * (_k8 + _k8 + _k9 + _k9);
-    _out[76] = _k50 + 2.0 * _k52 * _k24 + (_k27 + _k39 + _k14 + _k29) * _k26;
-    _out[77] = _k54 + _k52 * _k26 + 2.0 * _k24 * (_k28 + _k0 + _k1 + _k40);
+    _out[75] = _k24;
+    _out[76] = _k18;
+    _out[77] = _k25;
     _out[78] = 0.0;
     _out[79] = 0.0;
     _out[80] = 0.0;
@@ -9079,10 +8019,9 @@ pub fn frame_jacobian(
     _out[90] = 0.0;
     _out[91] = 0.0;
     _out[92] = 0.0;
-    _out[93] = 2.0 * _k10 * (_k0 + _k14 + _k29 + _k40) + 2.0 * _k6 * (_k31 + _k47)
-        + _k56;
-    _out[94] = 2.0 * _k6 * (_k37 + _k49) + 2.0 * (_k3 + _k3 + _k4 + _k4) * _k10 + _k57;
-    _out[95] = 2.0 * _k10 * _k55 + _k58 + 2.0 * (_k42 + _k53) * _k6;
+    _out[93] = _k28;
+    _out[94] = _k29;
+    _out[95] = _k23;
     _out[96] = 0.0;
     _out[97] = 0.0;
     _out[98] = 0.0;
@@ -9096,12 +8035,12 @@ pub fn frame_jacobian(
     _out[106] = 0.0;
     _out[107] = 0.0;
     _out[108] = _k2;
-    _out[109] = _k7;
-    _out[110] = _k11;
-    _out[111] = _k59 + _k60 + 0.5 * base_qz * _k63 - 0.5 * base_qy * _k66;
-    _out[112] = 0.5 * base_qx * _k66 + _k67 + _k68 + 0.5 * base_qw * _k63;
-    _out[113] = _k69 - 0.5 * base_qx * _k63 + 0.5 * base_qw * _k66 + _k70;
-    _out[114] = 0.0;
+    _out[109] = _k6;
+    _out[110] = _k10;
+    _out[111] = 2.0 * _k32 * _k16 - 2.0 * _k35 * _k13;
+    _out[112] = _k32 * _k18 - 2.0 * _k21 * _k35;
+    _out[113] = -(_k35 * _k23) + 2.0 * _k32 * _k22;
+    _out[114] = 2.0 * _k37 * _k16 - 2.0 * _k13 * _k39;
     _out[115] = 0.0;
     _out[116] = 0.0;
     _out[117] = 0.0;
@@ -9113,13 +8052,13 @@ pub fn frame_jacobian(
     _out[123] = 0.0;
     _out[124] = 0.0;
     _out[125] = 0.0;
-    _out[126] = _k13;
-    _out[127] = _k15;
-    _out[128] = _k20;
-    _out[129] = 0.5 * base_qw * _k73 + _k74 - 0.5 * base_qy * _k77 + _k78;
-    _out[130] = _k79 - 0.5 * base_qz * _k73 + _k80 + 0.5 * base_qx * _k77;
-    _out[131] = 0.5 * base_qy * _k73 + 0.5 * base_qw * _k77 + _k81 + _k82;
-    _out[132] = 0.0;
+    _out[126] = _k24;
+    _out[127] = _k18;
+    _out[128] = _k25;
+    _out[129] = -(_k32 * _k2) + 2.0 * _k42 * _k13;
+    _out[130] = -(2.0 * _k32 * _k5) + 2.0 * _k21 * _k42;
+    _out[131] = _k42 * _k23 - 2.0 * _k32 * _k9;
+    _out[132] = 2.0 * _k44 * _k13 - _k37 * _k2;
     _out[133] = 0.0;
     _out[134] = 0.0;
     _out[135] = 0.0;
@@ -9131,16 +8070,13 @@ pub fn frame_jacobian(
     _out[141] = 0.0;
     _out[142] = 0.0;
     _out[143] = 0.0;
-    _out[144] = _k23;
-    _out[145] = _k25;
-    _out[146] = _k26;
-    _out[147] = 0.5 * base_qz * _k85 - 0.5 * base_qx * _k87 + 0.5 * base_qw * _k90
-        - 0.5 * base_qy * _k93;
-    _out[148] = -(0.5 * base_qy * _k87) - 0.5 * base_qz * _k90 + 0.5 * base_qx * _k93
-        + 0.5 * base_qw * _k85;
-    _out[149] = 0.5 * base_qy * _k90 - 0.5 * base_qx * _k85 - 0.5 * base_qz * _k87
-        + 0.5 * base_qw * _k93;
-    _out[150] = 0.0;
+    _out[144] = _k28;
+    _out[145] = _k29;
+    _out[146] = _k23;
+    _out[147] = -(2.0 * _k42 * _k16) + _k2 * _k35;
+    _out[148] = -(_k42 * _k18) + 2.0 * _k5 * _k35;
+    _out[149] = -(2.0 * _k42 * _k22) + 2.0 * _k9 * _k35;
+    _out[150] = _k2 * _k39 - 2.0 * _k44 * _k16;
     _out[151] = 0.0;
     _out[152] = 0.0;
     _out[153] = 0.0;
@@ -9155,12 +8091,10 @@ pub fn frame_jacobian(
     _out[162] = 0.0;
     _out[163] = 0.0;
     _out[164] = 0.0;
-    _out[165] = _k107 + _k36
-        + _k108 * (0.5 * base_qz * _k110 + _k111 + _k94 * _k1 + _k114);
-    _out[166] = _k116 + _k41 + _k108 * (-_k117 + _k117 + 0.5 * base_qw * _k110 + _k118);
-    _out[167] = _k108 * (-(0.5 * base_qx * _k110) + _k119 + _k120 - _k8 * _k94) + _k45
-        + _k123;
-    _out[168] = _k125 + _k108 * _k128;
+    _out[165] = _k2;
+    _out[166] = _k6;
+    _out[167] = _k10;
+    _out[168] = _k2;
     _out[169] = 0.0;
     _out[170] = 0.0;
     _out[171] = 0.0;
@@ -9175,16 +8109,10 @@ pub fn frame_jacobian(
     _out[180] = 0.0;
     _out[181] = 0.0;
     _out[182] = 0.0;
-    _out[183] = _k124
-        * (-(0.5 * base_qy * _k130) - 0.5 * base_qx * _k133 + 0.5 * base_qz * _k135
-            + 0.5 * base_qw * _k137) + _k48 + _k143;
-    _out[184] = _k50 + _k146
-        + _k124
-            * (0.5 * _k147 + 0.5 * base_qw * _k135 - 0.5 * _k148
-                - 0.5 * base_qz * _k137);
-    _out[185] = _k149 + _k54
-        + _k124 * (_k144 + _k145 - 0.5 * base_qx * _k135 + 0.5 * base_qy * _k137);
-    _out[186] = _k124 * _k152 + _k154;
+    _out[183] = _k24;
+    _out[184] = _k18;
+    _out[185] = _k25;
+    _out[186] = _k24;
     _out[187] = 0.0;
     _out[188] = 0.0;
     _out[189] = 0.0;
@@ -9199,14 +8127,10 @@ pub fn frame_jacobian(
     _out[198] = 0.0;
     _out[199] = 0.0;
     _out[200] = 0.0;
-    _out[201] = _k56 + _k157
-        + (_k96 + 0.5 * base_qw * _k158 - 0.5 * base_qy * _k159 + _k0 * _k95) * _k153;
-    _out[202] = _k160
-        + (_k4 * _k95 - 0.5 * base_qz * _k158 + _k115 + 0.5 * base_qx * _k159) * _k153
-        + _k57;
-    _out[203] = _k161
-        + (_k121 + 0.5 * base_qy * _k158 + _k122 + 0.5 * base_qw * _k159) * _k153 + _k58;
-    _out[204] = _k162 * _k153 + _k163;
+    _out[201] = _k28;
+    _out[202] = _k29;
+    _out[203] = _k23;
+    _out[204] = _k28;
     _out[205] = 0.0;
     _out[206] = 0.0;
     _out[207] = 0.0;
@@ -9219,16 +8143,13 @@ pub fn frame_jacobian(
     _out[214] = 0.0;
     _out[215] = 0.0;
     _out[216] = _k2;
-    _out[217] = _k7;
-    _out[218] = _k11;
-    _out[219] = 0.5 * base_qz * _k165 + 0.5 * base_qw * _k167 - 0.5 * base_qx * _k170
-        - 0.5 * base_qy * _k172;
-    _out[220] = 0.5 * base_qx * _k172 - 0.5 * base_qz * _k167 + 0.5 * base_qw * _k165
-        - 0.5 * base_qy * _k170;
-    _out[221] = -(0.5 * base_qx * _k165) + 0.5 * base_qw * _k172 - 0.5 * base_qz * _k170
-        + 0.5 * base_qy * _k167;
-    _out[222] = _k173;
-    _out[223] = 0.0;
+    _out[217] = _k6;
+    _out[218] = _k10;
+    _out[219] = 2.0 * _k49 * _k16 - 2.0 * _k52 * _k13;
+    _out[220] = _k18 * _k49 - 2.0 * _k21 * _k52;
+    _out[221] = 2.0 * _k22 * _k49 - _k52 * _k23;
+    _out[222] = -(2.0 * _k13 * _k53) + 2.0 * _k54 * _k16;
+    _out[223] = _k50 * _k56 - _k47 * _k58;
     _out[224] = 0.0;
     _out[225] = 0.0;
     _out[226] = 0.0;
@@ -9239,17 +8160,14 @@ pub fn frame_jacobian(
     _out[231] = 0.0;
     _out[232] = 0.0;
     _out[233] = 0.0;
-    _out[234] = _k13;
-    _out[235] = _k15;
-    _out[236] = _k20;
-    _out[237] = 0.5 * base_qz * _k175 - 0.5 * base_qy * _k177 + 0.5 * base_qw * _k179
-        - 0.5 * base_qx * _k181;
-    _out[238] = 0.5 * base_qw * _k175 - 0.5 * base_qz * _k179 - 0.5 * base_qy * _k181
-        + 0.5 * base_qx * _k177;
-    _out[239] = 0.5 * base_qw * _k177 - 0.5 * base_qz * _k181 + 0.5 * base_qy * _k179
-        - 0.5 * base_qx * _k175;
-    _out[240] = _k182;
-    _out[241] = 0.0;
+    _out[234] = _k24;
+    _out[235] = _k18;
+    _out[236] = _k25;
+    _out[237] = 2.0 * _k61 * _k13 - _k49 * _k2;
+    _out[238] = -(2.0 * _k49 * _k5) + 2.0 * _k21 * _k61;
+    _out[239] = -(2.0 * _k49 * _k9) + _k61 * _k23;
+    _out[240] = 2.0 * _k62 * _k13 - _k2 * _k54;
+    _out[241] = _k64 * _k47 - _k59 * _k56;
     _out[242] = 0.0;
     _out[243] = 0.0;
     _out[244] = 0.0;
@@ -9260,17 +8178,14 @@ pub fn frame_jacobian(
     _out[249] = 0.0;
     _out[250] = 0.0;
     _out[251] = 0.0;
-    _out[252] = _k23;
-    _out[253] = _k25;
-    _out[254] = _k26;
-    _out[255] = -(0.5 * base_qx * _k184) + 0.5 * base_qz * _k186 + 0.5 * base_qw * _k188
-        - 0.5 * base_qy * _k190;
-    _out[256] = -(0.5 * base_qy * _k184) + 0.5 * base_qw * _k186 + 0.5 * base_qx * _k190
-        - 0.5 * base_qz * _k188;
-    _out[257] = 0.5 * base_qy * _k188 - 0.5 * base_qx * _k186 + 0.5 * base_qw * _k190
-        - 0.5 * base_qz * _k184;
-    _out[258] = _k191;
-    _out[259] = 0.0;
+    _out[252] = _k28;
+    _out[253] = _k29;
+    _out[254] = _k23;
+    _out[255] = _k52 * _k2 - 2.0 * _k61 * _k16;
+    _out[256] = -(_k61 * _k18) + 2.0 * _k52 * _k5;
+    _out[257] = 2.0 * _k52 * _k9 - 2.0 * _k61 * _k22;
+    _out[258] = _k2 * _k53 - 2.0 * _k62 * _k16;
+    _out[259] = -(_k64 * _k50) + _k59 * _k58;
     _out[260] = 0.0;
     _out[261] = 0.0;
     _out[262] = 0.0;
@@ -9284,25 +8199,11 @@ pub fn frame_jacobian(
     _out[270] = 0.0;
     _out[271] = 0.0;
     _out[272] = 0.0;
-    _out[273] = _k196
-        * (0.5 * base_qz * _k198 - 0.5 * base_qx * _k200 - 0.5 * base_qy * _k202
-            + 0.5 * base_qw * _k204) + _k107
-        + _k205
-            * (0.5 * base_qz * _k207 + 0.5 * base_qw * _k209 - 0.5 * base_qy * _k211
-                - 0.5 * base_qx * _k213);
-    _out[274] = _k205
-        * (-(0.5 * base_qy * _k213) + 0.5 * base_qw * _k207 + 0.5 * base_qx * _k211
-            - 0.5 * base_qz * _k209) + _k116
-        + _k196
-            * (0.5 * base_qx * _k202 - 0.5 * base_qy * _k200 - 0.5 * base_qz * _k204
-                + 0.5 * base_qw * _k198);
-    _out[275] = (0.5 * base_qw * _k211 - 0.5 * base_qz * _k213 - 0.5 * base_qx * _k207
-        + 0.5 * base_qy * _k209) * _k205
-        + _k196
-            * (-(0.5 * base_qx * _k198) + 0.5 * base_qy * _k204 + 0.5 * base_qw * _k202
-                - 0.5 * base_qz * _k200) + _k123;
-    _out[276] = _k196 * _k214 + _k125 - _k205 * _k215;
-    _out[277] = _k218 * _k205 + _k196 * _k219;
+    _out[273] = _k2;
+    _out[274] = _k6;
+    _out[275] = _k10;
+    _out[276] = _k2;
+    _out[277] = _k59;
     _out[278] = 0.0;
     _out[279] = 0.0;
     _out[280] = 0.0;
@@ -9316,24 +8217,11 @@ pub fn frame_jacobian(
     _out[288] = 0.0;
     _out[289] = 0.0;
     _out[290] = 0.0;
-    _out[291] = _k220
-        * (-(0.5 * base_qx * _k221) + 0.5 * base_qw * _k222 - 0.5 * base_qy * _k223
-            + 0.5 * base_qz * _k224) + _k143
-        + (-(0.5 * base_qw * _k225) + 0.5 * base_qx * _k226 - 0.5 * base_qy * _k227
-            + 0.5 * base_qz * _k228) * _k219;
-    _out[292] = (0.5 * base_qz * _k225 + 0.5 * base_qx * _k227 + 0.5 * base_qy * _k226
-        + 0.5 * base_qw * _k228) * _k219
-        + _k220
-            * (-(0.5 * base_qy * _k221) + 0.5 * base_qx * _k223 - 0.5 * base_qz * _k222
-                + 0.5 * base_qw * _k224) + _k146;
-    _out[293] = _k149
-        + (-(0.5 * base_qy * _k225) - 0.5 * base_qx * _k228 + 0.5 * base_qw * _k227
-            + 0.5 * base_qz * _k226) * _k219
-        + _k220
-            * (0.5 * base_qy * _k222 - 0.5 * base_qz * _k221 + 0.5 * base_qw * _k223
-                - 0.5 * base_qx * _k224);
-    _out[294] = _k220 * _k229 - _k230 * _k219 + _k154;
-    _out[295] = _k220 * _k231 + _k234 * _k219;
+    _out[291] = _k24;
+    _out[292] = _k18;
+    _out[293] = _k25;
+    _out[294] = _k24;
+    _out[295] = _k50;
     _out[296] = 0.0;
     _out[297] = 0.0;
     _out[298] = 0.0;
@@ -9347,22 +8235,11 @@ pub fn frame_jacobian(
     _out[306] = 0.0;
     _out[307] = 0.0;
     _out[308] = 0.0;
-    _out[309] = (-(0.5 * base_qx * _k235) + 0.5 * base_qz * _k236 - 0.5 * base_qy * _k237
-        + 0.5 * base_qw * _k238) * _k231
-        + (0.5 * base_qz * _k239 - 0.5 * base_qy * _k240 + 0.5 * base_qw * _k241
-            - 0.5 * base_qx * _k242) * _k243 + _k157;
-    _out[310] = (0.5 * base_qw * _k236 - 0.5 * base_qy * _k235 - 0.5 * base_qz * _k238
-        + 0.5 * base_qx * _k237) * _k231 + _k160
-        + _k243
-            * (0.5 * base_qx * _k240 + 0.5 * base_qw * _k239 - 0.5 * base_qy * _k242
-                - 0.5 * base_qz * _k241);
-    _out[311] = _k161
-        + (-(0.5 * base_qz * _k235) - 0.5 * base_qx * _k236 + 0.5 * base_qy * _k238
-            + 0.5 * base_qw * _k237) * _k231
-        + (0.5 * base_qy * _k241 + 0.5 * base_qw * _k240 - 0.5 * base_qx * _k239
-            - 0.5 * base_qz * _k242) * _k243;
-    _out[312] = -(_k231 * _k244) + _k243 * _k245 + _k163;
-    _out[313] = _k205 * _k243 + _k246 * _k231;
+    _out[309] = _k28;
+    _out[310] = _k29;
+    _out[311] = _k23;
+    _out[312] = _k28;
+    _out[313] = _k47;
     _out[314] = 0.0;
     _out[315] = 0.0;
     _out[316] = 0.0;
@@ -9374,17 +8251,14 @@ pub fn frame_jacobian(
     _out[322] = 0.0;
     _out[323] = 0.0;
     _out[324] = _k2;
-    _out[325] = _k7;
-    _out[326] = _k11;
-    _out[327] = 0.5 * base_qz * _k249 + 0.5 * base_qw * _k252 - 0.5 * base_qx * _k255
-        - 0.5 * base_qy * _k258;
-    _out[328] = 0.5 * base_qw * _k249 - 0.5 * base_qz * _k252 - 0.5 * base_qy * _k255
-        + 0.5 * base_qx * _k258;
-    _out[329] = 0.5 * base_qw * _k258 - 0.5 * base_qz * _k255 - 0.5 * base_qx * _k249
-        + 0.5 * base_qy * _k252;
-    _out[330] = _k259 + _k260 + _k173;
-    _out[331] = _k261;
-    _out[332] = 0.0;
+    _out[325] = _k6;
+    _out[326] = _k10;
+    _out[327] = 2.0 * _k71 * _k16 - 2.0 * _k76 * _k13;
+    _out[328] = _k71 * _k18 - 2.0 * _k76 * _k21;
+    _out[329] = 2.0 * _k22 * _k71 - _k76 * _k23;
+    _out[330] = 2.0 * _k77 * _k16 - 2.0 * _k78 * _k13;
+    _out[331] = -(_k79 * _k47) + _k50 * _k80;
+    _out[332] = _k82 * _k50 - _k84 * _k47;
     _out[333] = 0.0;
     _out[334] = 0.0;
     _out[335] = 0.0;
@@ -9394,18 +8268,15 @@ pub fn frame_jacobian(
     _out[339] = 0.0;
     _out[340] = 0.0;
     _out[341] = 0.0;
-    _out[342] = _k13;
-    _out[343] = _k15;
-    _out[344] = _k20;
-    _out[345] = 0.5 * base_qw * _k264 - 0.5 * base_qx * _k267 + 0.5 * base_qz * _k270
-        - 0.5 * base_qy * _k273;
-    _out[346] = 0.5 * base_qw * _k270 - 0.5 * base_qz * _k264 + 0.5 * base_qx * _k273
-        - 0.5 * base_qy * _k267;
-    _out[347] = -(0.5 * base_qz * _k267) - 0.5 * base_qx * _k270 + 0.5 * base_qy * _k264
-        + 0.5 * base_qw * _k273;
-    _out[348] = _k274 + _k275 + _k182;
-    _out[349] = _k276;
-    _out[350] = 0.0;
+    _out[342] = _k24;
+    _out[343] = _k18;
+    _out[344] = _k25;
+    _out[345] = 2.0 * _k89 * _k13 - _k71 * _k2;
+    _out[346] = -(2.0 * _k71 * _k5) + 2.0 * _k89 * _k21;
+    _out[347] = _k89 * _k23 - 2.0 * _k71 * _k9;
+    _out[348] = 2.0 * _k13 * _k90 - _k77 * _k2;
+    _out[349] = -(_k59 * _k80) + _k91 * _k47;
+    _out[350] = -(_k82 * _k59) + _k47 * _k93;
     _out[351] = 0.0;
     _out[352] = 0.0;
     _out[353] = 0.0;
@@ -9415,18 +8286,15 @@ pub fn frame_jacobian(
     _out[357] = 0.0;
     _out[358] = 0.0;
     _out[359] = 0.0;
-    _out[360] = _k23;
-    _out[361] = _k25;
-    _out[362] = _k26;
-    _out[363] = -(0.5 * base_qy * _k279) - 0.5 * base_qx * _k282 + 0.5 * base_qz * _k285
-        + 0.5 * base_qw * _k288;
-    _out[364] = 0.5 * base_qx * _k279 - 0.5 * base_qy * _k282 + 0.5 * base_qw * _k285
-        - 0.5 * base_qz * _k288;
-    _out[365] = 0.5 * base_qy * _k288 + 0.5 * base_qw * _k279 - 0.5 * base_qx * _k285
-        - 0.5 * base_qz * _k282;
-    _out[366] = _k289 + _k290 + _k191;
-    _out[367] = _k291;
-    _out[368] = 0.0;
+    _out[360] = _k28;
+    _out[361] = _k29;
+    _out[362] = _k23;
+    _out[363] = _k76 * _k2 - 2.0 * _k89 * _k16;
+    _out[364] = 2.0 * _k76 * _k5 - _k89 * _k18;
+    _out[365] = -(2.0 * _k89 * _k22) + 2.0 * _k76 * _k9;
+    _out[366] = -(2.0 * _k16 * _k90) + _k78 * _k2;
+    _out[367] = _k59 * _k79 - _k91 * _k50;
+    _out[368] = -(_k50 * _k93) + _k59 * _k84;
     _out[369] = 0.0;
     _out[370] = 0.0;
     _out[371] = 0.0;
@@ -9439,12 +8307,12 @@ pub fn frame_jacobian(
     _out[378] = 0.0;
     _out[379] = 0.0;
     _out[380] = 0.0;
-    _out[381] = _k307;
-    _out[382] = _k308;
-    _out[383] = _k309;
-    _out[384] = _k311;
-    _out[385] = _k316;
-    _out[386] = _k319;
+    _out[381] = _k2;
+    _out[382] = _k6;
+    _out[383] = _k10;
+    _out[384] = _k2;
+    _out[385] = _k59;
+    _out[386] = _k59;
     _out[387] = 0.0;
     _out[388] = 0.0;
     _out[389] = 0.0;
@@ -9457,12 +8325,12 @@ pub fn frame_jacobian(
     _out[396] = 0.0;
     _out[397] = 0.0;
     _out[398] = 0.0;
-    _out[399] = _k329;
-    _out[400] = _k330;
-    _out[401] = _k331;
-    _out[402] = _k333;
-    _out[403] = _k338;
-    _out[404] = _k341;
+    _out[399] = _k24;
+    _out[400] = _k18;
+    _out[401] = _k25;
+    _out[402] = _k24;
+    _out[403] = _k50;
+    _out[404] = _k50;
     _out[405] = 0.0;
     _out[406] = 0.0;
     _out[407] = 0.0;
@@ -9475,12 +8343,12 @@ pub fn frame_jacobian(
     _out[414] = 0.0;
     _out[415] = 0.0;
     _out[416] = 0.0;
-    _out[417] = _k351;
-    _out[418] = _k352;
-    _out[419] = _k353;
-    _out[420] = _k355;
-    _out[421] = _k358;
-    _out[422] = _k359;
+    _out[417] = _k28;
+    _out[418] = _k29;
+    _out[419] = _k23;
+    _out[420] = _k28;
+    _out[421] = _k47;
+    _out[422] = _k47;
     _out[423] = 0.0;
     _out[424] = 0.0;
     _out[425] = 0.0;
@@ -9491,17 +8359,14 @@ pub fn frame_jacobian(
     _out[430] = 0.0;
     _out[431] = 0.0;
     _out[432] = _k2;
-    _out[433] = _k7;
-    _out[434] = _k11;
-    _out[435] = 0.5 * base_qz * _k360 - 0.5 * base_qx * _k361 + 0.5 * base_qw * _k362
-        - 0.5 * base_qy * _k363;
-    _out[436] = 0.5 * base_qw * _k360 - 0.5 * base_qy * _k361 - 0.5 * base_qz * _k362
-        + 0.5 * base_qx * _k363;
-    _out[437] = -(0.5 * base_qz * _k361) + 0.5 * base_qy * _k362 + 0.5 * base_qw * _k363
-        - 0.5 * base_qx * _k360;
-    _out[438] = -(0.16 * _k332) + _k259 + 0.008 * _k153 + _k260 + _k173;
-    _out[439] = _k261 - 0.16 * _k335;
-    _out[440] = -(0.16 * _k339);
+    _out[433] = _k6;
+    _out[434] = _k10;
+    _out[435] = 2.0 * _k16 * _k98 - 2.0 * _k101 * _k13;
+    _out[436] = _k18 * _k98 - 2.0 * _k21 * _k101;
+    _out[437] = 2.0 * _k22 * _k98 - _k101 * _k23;
+    _out[438] = -(2.0 * _k102 * _k13) + 2.0 * _k103 * _k16;
+    _out[439] = -(_k104 * _k47) + _k50 * _k105;
+    _out[440] = -(_k47 * _k106) + _k50 * _k107;
     _out[441] = 0.0;
     _out[442] = 0.0;
     _out[443] = 0.0;
@@ -9511,18 +8376,15 @@ pub fn frame_jacobian(
     _out[447] = 0.0;
     _out[448] = 0.0;
     _out[449] = 0.0;
-    _out[450] = _k13;
-    _out[451] = _k15;
-    _out[452] = _k20;
-    _out[453] = -(0.5 * base_qx * _k364) - 0.5 * base_qy * _k365 + 0.5 * base_qz * _k366
-        + 0.5 * base_qw * _k367;
-    _out[454] = 0.5 * base_qx * _k365 - 0.5 * base_qy * _k364 - 0.5 * base_qz * _k367
-        + 0.5 * base_qw * _k366;
-    _out[455] = -(0.5 * base_qx * _k366) - 0.5 * base_qz * _k364 + 0.5 * base_qw * _k365
-        + 0.5 * base_qy * _k367;
-    _out[456] = _k274 + _k275 + 0.008 * _k108 + _k182 - 0.16 * _k354;
-    _out[457] = -(0.16 * _k356) + _k276;
-    _out[458] = -(0.16 * _k302);
+    _out[450] = _k24;
+    _out[451] = _k18;
+    _out[452] = _k25;
+    _out[453] = 2.0 * _k110 * _k13 - _k2 * _k98;
+    _out[454] = 2.0 * _k21 * _k110 - 2.0 * _k5 * _k98;
+    _out[455] = -(2.0 * _k9 * _k98) + _k110 * _k23;
+    _out[456] = -(_k103 * _k2) + 2.0 * _k111 * _k13;
+    _out[457] = -(_k59 * _k105) + _k112 * _k47;
+    _out[458] = _k47 * _k113 - _k59 * _k107;
     _out[459] = 0.0;
     _out[460] = 0.0;
     _out[461] = 0.0;
@@ -9532,18 +8394,15 @@ pub fn frame_jacobian(
     _out[465] = 0.0;
     _out[466] = 0.0;
     _out[467] = 0.0;
-    _out[468] = _k23;
-    _out[469] = _k25;
-    _out[470] = _k26;
-    _out[471] = -(0.5 * base_qx * _k368) + 0.5 * base_qw * _k369 - 0.5 * base_qy * _k370
-        + 0.5 * base_qz * _k371;
-    _out[472] = 0.5 * base_qw * _k371 + 0.5 * base_qx * _k370 - 0.5 * base_qy * _k368
-        - 0.5 * base_qz * _k369;
-    _out[473] = -(0.5 * base_qx * _k371) + 0.5 * base_qw * _k370 + 0.5 * base_qy * _k369
-        - 0.5 * base_qz * _k368;
-    _out[474] = _k289 - 0.16 * _k310 + _k290 + _k191 + 0.008 * _k124;
-    _out[475] = -(0.16 * _k315) + _k291;
-    _out[476] = -(0.16 * _k318);
+    _out[468] = _k28;
+    _out[469] = _k29;
+    _out[470] = _k23;
+    _out[471] = -(2.0 * _k110 * _k16) + _k101 * _k2;
+    _out[472] = 2.0 * _k101 * _k5 - _k110 * _k18;
+    _out[473] = 2.0 * _k101 * _k9 - 2.0 * _k110 * _k22;
+    _out[474] = -(2.0 * _k111 * _k16) + _k102 * _k2;
+    _out[475] = _k59 * _k104 - _k112 * _k50;
+    _out[476] = -(_k50 * _k113) + _k59 * _k106;
     _out[477] = 0.0;
     _out[478] = 0.0;
     _out[479] = 0.0;
@@ -9556,12 +8415,12 @@ pub fn frame_jacobian(
     _out[486] = 0.0;
     _out[487] = 0.0;
     _out[488] = 0.0;
-    _out[489] = _k307;
-    _out[490] = _k308;
-    _out[491] = _k309;
-    _out[492] = _k311;
-    _out[493] = _k316;
-    _out[494] = _k319;
+    _out[489] = _k2;
+    _out[490] = _k6;
+    _out[491] = _k10;
+    _out[492] = _k2;
+    _out[493] = _k59;
+    _out[494] = _k59;
     _out[495] = 0.0;
     _out[496] = 0.0;
     _out[497] = 0.0;
@@ -9574,12 +8433,12 @@ pub fn frame_jacobian(
     _out[504] = 0.0;
     _out[505] = 0.0;
     _out[506] = 0.0;
-    _out[507] = _k329;
-    _out[508] = _k330;
-    _out[509] = _k331;
-    _out[510] = _k333;
-    _out[511] = _k338;
-    _out[512] = _k341;
+    _out[507] = _k24;
+    _out[508] = _k18;
+    _out[509] = _k25;
+    _out[510] = _k24;
+    _out[511] = _k50;
+    _out[512] = _k50;
     _out[513] = 0.0;
     _out[514] = 0.0;
     _out[515] = 0.0;
@@ -9592,12 +8451,12 @@ pub fn frame_jacobian(
     _out[522] = 0.0;
     _out[523] = 0.0;
     _out[524] = 0.0;
-    _out[525] = _k351;
-    _out[526] = _k352;
-    _out[527] = _k353;
-    _out[528] = _k355;
-    _out[529] = _k358;
-    _out[530] = _k359;
+    _out[525] = _k28;
+    _out[526] = _k29;
+    _out[527] = _k23;
+    _out[528] = _k28;
+    _out[529] = _k47;
+    _out[530] = _k47;
     _out[531] = 0.0;
     _out[532] = 0.0;
     _out[533] = 0.0;
@@ -9608,15 +8467,15 @@ pub fn frame_jacobian(
     _out[538] = 0.0;
     _out[539] = 0.0;
     _out[540] = _k2;
-    _out[541] = _k7;
-    _out[542] = _k11;
-    _out[543] = 0.5 * base_qz * _k373 + _k374 - 0.5 * base_qy * _k375 + _k376;
-    _out[544] = 0.5 * base_qx * _k375 + _k67 + _k68 + 0.5 * base_qw * _k373;
-    _out[545] = _k377 - 0.5 * base_qx * _k373 + _k378 + 0.5 * base_qw * _k375;
+    _out[541] = _k6;
+    _out[542] = _k10;
+    _out[543] = -(2.0 * _k115 * _k13) + 2.0 * _k16 * _k117;
+    _out[544] = _k18 * _k117 - 2.0 * _k21 * _k115;
+    _out[545] = -(_k115 * _k23) + 2.0 * _k22 * _k117;
     _out[546] = 0.0;
     _out[547] = 0.0;
     _out[548] = 0.0;
-    _out[549] = 0.0;
+    _out[549] = 2.0 * _k16 * _k119 - 2.0 * _k121 * _k13;
     _out[550] = 0.0;
     _out[551] = 0.0;
     _out[552] = 0.0;
@@ -9625,16 +8484,16 @@ pub fn frame_jacobian(
     _out[555] = 0.0;
     _out[556] = 0.0;
     _out[557] = 0.0;
-    _out[558] = _k13;
-    _out[559] = _k15;
-    _out[560] = _k20;
-    _out[561] = 0.5 * base_qw * _k380 + _k74 - 0.5 * base_qy * _k382 + _k78;
-    _out[562] = _k79 + _k80 - 0.5 * base_qz * _k380 + 0.5 * base_qx * _k382;
-    _out[563] = 0.5 * base_qw * _k382 + 0.5 * base_qy * _k380 + _k81 + _k82;
+    _out[558] = _k24;
+    _out[559] = _k18;
+    _out[560] = _k25;
+    _out[561] = 2.0 * _k123 * _k13 - _k2 * _k117;
+    _out[562] = -(2.0 * _k5 * _k117) + 2.0 * _k123 * _k21;
+    _out[563] = _k123 * _k23 - 2.0 * _k9 * _k117;
     _out[564] = 0.0;
     _out[565] = 0.0;
     _out[566] = 0.0;
-    _out[567] = 0.0;
+    _out[567] = -(_k2 * _k119) + 2.0 * _k125 * _k13;
     _out[568] = 0.0;
     _out[569] = 0.0;
     _out[570] = 0.0;
@@ -9643,19 +8502,16 @@ pub fn frame_jacobian(
     _out[573] = 0.0;
     _out[574] = 0.0;
     _out[575] = 0.0;
-    _out[576] = _k23;
-    _out[577] = _k25;
-    _out[578] = _k26;
-    _out[579] = -(0.5 * base_qy * _k384) + 0.5 * base_qw * _k385 + 0.5 * base_qz * _k386
-        - 0.5 * base_qx * _k387;
-    _out[580] = 0.5 * base_qx * _k384 + 0.5 * base_qw * _k386 - 0.5 * base_qz * _k385
-        - 0.5 * base_qy * _k387;
-    _out[581] = 0.5 * base_qy * _k385 + 0.5 * base_qw * _k384 - 0.5 * base_qx * _k386
-        - 0.5 * base_qz * _k387;
+    _out[576] = _k28;
+    _out[577] = _k29;
+    _out[578] = _k23;
+    _out[579] = -(2.0 * _k123 * _k16) + _k115 * _k2;
+    _out[580] = -(_k123 * _k18) + 2.0 * _k115 * _k5;
+    _out[581] = 2.0 * _k115 * _k9 - 2.0 * _k123 * _k22;
     _out[582] = 0.0;
     _out[583] = 0.0;
     _out[584] = 0.0;
-    _out[585] = 0.0;
+    _out[585] = -(2.0 * _k125 * _k16) + _k121 * _k2;
     _out[586] = 0.0;
     _out[587] = 0.0;
     _out[588] = 0.0;
@@ -9667,15 +8523,13 @@ pub fn frame_jacobian(
     _out[594] = 0.0;
     _out[595] = 0.0;
     _out[596] = 0.0;
-    _out[597] = _k390 * (0.5 * base_qz * _k392 + _k395 + _k1 * _k388 + _k396) + _k36
-        + _k408;
-    _out[598] = _k410 + _k41 + _k390 * (_k411 + _k412 - _k412 + 0.5 * base_qw * _k392);
-    _out[599] = _k390 * (-(_k8 * _k388) - 0.5 * base_qx * _k392 + _k413 + _k414) + _k417
-        + _k45;
+    _out[597] = _k2;
+    _out[598] = _k6;
+    _out[599] = _k10;
     _out[600] = 0.0;
     _out[601] = 0.0;
     _out[602] = 0.0;
-    _out[603] = _k390 * _k420 + _k422;
+    _out[603] = _k2;
     _out[604] = 0.0;
     _out[605] = 0.0;
     _out[606] = 0.0;
@@ -9687,18 +8541,13 @@ pub fn frame_jacobian(
     _out[612] = 0.0;
     _out[613] = 0.0;
     _out[614] = 0.0;
-    _out[615] = (0.5 * base_qz * _k424 + 0.5 * _k427 - 0.5 * base_qy * _k429
-        - 0.5 * base_qx * _k432) * _k421 + _k438 + _k48;
-    _out[616] = _k421
-        * (-(0.5 * _k439) + 0.5 * base_qw * _k424 + 0.5 * _k440 - 0.5 * base_qz * _k426)
-        + _k50 + _k443;
-    _out[617] = _k54
-        + _k421 * (_k441 + 0.5 * base_qy * _k426 + _k442 - 0.5 * base_qx * _k424)
-        + _k444;
+    _out[615] = _k24;
+    _out[616] = _k18;
+    _out[617] = _k25;
     _out[618] = 0.0;
     _out[619] = 0.0;
     _out[620] = 0.0;
-    _out[621] = _k446 + _k421 * _k449;
+    _out[621] = _k24;
     _out[622] = 0.0;
     _out[623] = 0.0;
     _out[624] = 0.0;
@@ -9710,18 +8559,13 @@ pub fn frame_jacobian(
     _out[630] = 0.0;
     _out[631] = 0.0;
     _out[632] = 0.0;
-    _out[633] = _k445
-        * (_k0 * _k389 + 0.5 * base_qw * _k450 + _k404 - 0.5 * base_qy * _k451) + _k56
-        + _k454;
-    _out[634] = _k445
-        * (_k409 - 0.5 * base_qz * _k450 + _k4 * _k389 + 0.5 * base_qx * _k451) + _k455
-        + _k57;
-    _out[635] = _k58 + _k456
-        + _k445 * (0.5 * base_qw * _k451 + _k416 + 0.5 * base_qy * _k450 + _k415);
+    _out[633] = _k28;
+    _out[634] = _k29;
+    _out[635] = _k23;
     _out[636] = 0.0;
     _out[637] = 0.0;
     _out[638] = 0.0;
-    _out[639] = _k457 + _k458 * _k445;
+    _out[639] = _k28;
     _out[640] = 0.0;
     _out[641] = 0.0;
     _out[642] = 0.0;
@@ -9731,19 +8575,16 @@ pub fn frame_jacobian(
     _out[646] = 0.0;
     _out[647] = 0.0;
     _out[648] = _k2;
-    _out[649] = _k7;
-    _out[650] = _k11;
-    _out[651] = 0.5 * base_qz * _k460 - 0.5 * base_qy * _k462 + 0.5 * base_qw * _k464
-        - 0.5 * base_qx * _k466;
-    _out[652] = 0.5 * base_qw * _k460 - 0.5 * base_qy * _k466 + 0.5 * base_qx * _k462
-        - 0.5 * base_qz * _k464;
-    _out[653] = 0.5 * base_qw * _k462 - 0.5 * base_qz * _k466 - 0.5 * base_qx * _k460
-        + 0.5 * base_qy * _k464;
+    _out[649] = _k6;
+    _out[650] = _k10;
+    _out[651] = 2.0 * _k130 * _k16 - 2.0 * _k133 * _k13;
+    _out[652] = -(2.0 * _k21 * _k133) + _k130 * _k18;
+    _out[653] = -(_k133 * _k23) + 2.0 * _k130 * _k22;
     _out[654] = 0.0;
     _out[655] = 0.0;
     _out[656] = 0.0;
-    _out[657] = _k467;
-    _out[658] = 0.0;
+    _out[657] = 2.0 * _k134 * _k16 - 2.0 * _k135 * _k13;
+    _out[658] = -(_k128 * _k137) + _k139 * _k131;
     _out[659] = 0.0;
     _out[660] = 0.0;
     _out[661] = 0.0;
@@ -9751,20 +8592,17 @@ pub fn frame_jacobian(
     _out[663] = 0.0;
     _out[664] = 0.0;
     _out[665] = 0.0;
-    _out[666] = _k13;
-    _out[667] = _k15;
-    _out[668] = _k20;
-    _out[669] = 0.5 * base_qw * _k469 - 0.5 * base_qx * _k471 + 0.5 * base_qz * _k473
-        - 0.5 * base_qy * _k475;
-    _out[670] = -(0.5 * base_qy * _k471) - 0.5 * base_qz * _k469 + 0.5 * base_qw * _k473
-        + 0.5 * base_qx * _k475;
-    _out[671] = 0.5 * base_qw * _k475 - 0.5 * base_qx * _k473 + 0.5 * base_qy * _k469
-        - 0.5 * base_qz * _k471;
+    _out[666] = _k24;
+    _out[667] = _k18;
+    _out[668] = _k25;
+    _out[669] = 2.0 * _k142 * _k13 - _k130 * _k2;
+    _out[670] = 2.0 * _k21 * _k142 - 2.0 * _k130 * _k5;
+    _out[671] = -(2.0 * _k130 * _k9) + _k142 * _k23;
     _out[672] = 0.0;
     _out[673] = 0.0;
     _out[674] = 0.0;
-    _out[675] = _k476;
-    _out[676] = 0.0;
+    _out[675] = -(_k134 * _k2) + 2.0 * _k143 * _k13;
+    _out[676] = _k128 * _k145 - _k139 * _k140;
     _out[677] = 0.0;
     _out[678] = 0.0;
     _out[679] = 0.0;
@@ -9772,20 +8610,17 @@ pub fn frame_jacobian(
     _out[681] = 0.0;
     _out[682] = 0.0;
     _out[683] = 0.0;
-    _out[684] = _k23;
-    _out[685] = _k25;
-    _out[686] = _k26;
-    _out[687] = -(0.5 * base_qx * _k478) + 0.5 * base_qz * _k480 - 0.5 * base_qy * _k482
-        + 0.5 * base_qw * _k484;
-    _out[688] = -(0.5 * base_qy * _k478) + 0.5 * base_qx * _k482 + 0.5 * base_qw * _k480
-        - 0.5 * base_qz * _k484;
-    _out[689] = -(0.5 * base_qz * _k478) + 0.5 * base_qw * _k482 - 0.5 * base_qx * _k480
-        + 0.5 * base_qy * _k484;
+    _out[684] = _k28;
+    _out[685] = _k29;
+    _out[686] = _k23;
+    _out[687] = _k133 * _k2 - 2.0 * _k142 * _k16;
+    _out[688] = 2.0 * _k133 * _k5 - _k142 * _k18;
+    _out[689] = -(2.0 * _k142 * _k22) + 2.0 * _k9 * _k133;
     _out[690] = 0.0;
     _out[691] = 0.0;
     _out[692] = 0.0;
-    _out[693] = _k485;
-    _out[694] = 0.0;
+    _out[693] = _k135 * _k2 - 2.0 * _k16 * _k143;
+    _out[694] = -(_k131 * _k145) + _k137 * _k140;
     _out[695] = 0.0;
     _out[696] = 0.0;
     _out[697] = 0.0;
@@ -9796,28 +8631,14 @@ pub fn frame_jacobian(
     _out[702] = 0.0;
     _out[703] = 0.0;
     _out[704] = 0.0;
-    _out[705] = (0.5 * base_qw * _k490 + 0.5 * base_qz * _k492 - 0.5 * base_qx * _k495
-        - 0.5 * base_qy * _k499) * _k502 + _k408
-        + (-(0.5 * base_qy * _k504) + 0.5 * base_qz * _k506 - 0.5 * base_qx * _k507
-            + 0.5 * base_qw * _k510) * _k511;
-    _out[706] = _k410
-        + _k511
-            * (-(0.5 * base_qy * _k507) - 0.5 * base_qz * _k510 + 0.5 * base_qw * _k506
-                + 0.5 * base_qx * _k504)
-        + _k502
-            * (-(0.5 * base_qz * _k490) + 0.5 * base_qw * _k492 - 0.5 * base_qy * _k495
-                + 0.5 * base_qx * _k499);
-    _out[707] = _k502
-        * (0.5 * base_qw * _k499 + 0.5 * base_qy * _k490 - 0.5 * base_qz * _k495
-            - 0.5 * base_qx * _k492)
-        + _k511
-            * (0.5 * base_qw * _k504 - 0.5 * base_qz * _k507 + 0.5 * base_qy * _k510
-                - 0.5 * base_qx * _k506) + _k417;
+    _out[705] = _k2;
+    _out[706] = _k6;
+    _out[707] = _k10;
     _out[708] = 0.0;
     _out[709] = 0.0;
     _out[710] = 0.0;
-    _out[711] = _k512 * _k502 - _k486 * _k511 * _k420 + _k422;
-    _out[712] = _k513 * _k502 + _k511 * _k516;
+    _out[711] = _k2;
+    _out[712] = _k140;
     _out[713] = 0.0;
     _out[714] = 0.0;
     _out[715] = 0.0;
@@ -9828,29 +8649,14 @@ pub fn frame_jacobian(
     _out[720] = 0.0;
     _out[721] = 0.0;
     _out[722] = 0.0;
-    _out[723] = _k513
-        * (0.5 * _k432 * _k496 - 0.5 * _k486 * _k427 - 0.5 * base_qy * _k517
-            + 0.5 * base_qz * _k518) + _k438
-        + _k519
-            * (0.5 * base_qz * _k520 - 0.5 * base_qx * _k521 + 0.5 * base_qw * _k522
-                - 0.5 * base_qy * _k523);
-    _out[724] = _k519
-        * (-(0.5 * base_qy * _k521) - 0.5 * base_qz * _k522 + 0.5 * base_qx * _k523
-            + 0.5 * base_qw * _k520)
-        + _k513
-            * (0.5 * _k432 * _k494 + 0.5 * base_qw * _k518 + 0.5 * _k488 * _k426
-                + 0.5 * base_qx * _k517) + _k443;
-    _out[725] = _k519
-        * (0.5 * base_qw * _k523 - 0.5 * base_qz * _k521 - 0.5 * base_qx * _k520
-            + 0.5 * base_qy * _k522)
-        + _k513
-            * (-(0.5 * base_qx * _k518) + 0.5 * _k432 * _k488 - 0.5 * _k494 * _k426
-                + 0.5 * base_qw * _k517) + _k444;
+    _out[723] = _k24;
+    _out[724] = _k18;
+    _out[725] = _k25;
     _out[726] = 0.0;
     _out[727] = 0.0;
     _out[728] = 0.0;
-    _out[729] = _k446 + _k519 * _k524 - _k513 * _k486 * _k449;
-    _out[730] = _k519 * _k525 + _k513 * _k528;
+    _out[729] = _k24;
+    _out[730] = _k131;
     _out[731] = 0.0;
     _out[732] = 0.0;
     _out[733] = 0.0;
@@ -9861,24 +8667,14 @@ pub fn frame_jacobian(
     _out[738] = 0.0;
     _out[739] = 0.0;
     _out[740] = 0.0;
-    _out[741] = _k529
-        * (-(0.5 * base_qx * _k530) + 0.5 * base_qz * _k531 - 0.5 * base_qy * _k532
-            + 0.5 * base_qw * _k533) + _k454
-        + (-(0.5 * base_qy * _k534) - 0.5 * base_qx * _k535 + 0.5 * base_qw * _k536
-            + 0.5 * base_qz * _k537) * _k525;
-    _out[742] = (-(0.5 * base_qz * _k536) + 0.5 * base_qw * _k537 - 0.5 * base_qy * _k535
-        + 0.5 * base_qx * _k534) * _k525
-        + (-(0.5 * base_qy * _k530) + 0.5 * base_qx * _k532 + 0.5 * base_qw * _k531
-            - 0.5 * base_qz * _k533) * _k529 + _k455;
-    _out[743] = (-(0.5 * base_qx * _k537) + 0.5 * base_qy * _k536 - 0.5 * base_qz * _k535
-        + 0.5 * base_qw * _k534) * _k525
-        + (-(0.5 * base_qx * _k531) + 0.5 * base_qw * _k532 + 0.5 * base_qy * _k533
-            - 0.5 * base_qz * _k530) * _k529 + _k456;
+    _out[741] = _k28;
+    _out[742] = _k29;
+    _out[743] = _k23;
     _out[744] = 0.0;
     _out[745] = 0.0;
     _out[746] = 0.0;
-    _out[747] = _k457 - _k458 * _k486 * _k525 + _k538 * _k529;
-    _out[748] = _k511 * _k529 + _k539 * _k525;
+    _out[747] = _k28;
+    _out[748] = _k128;
     _out[749] = 0.0;
     _out[750] = 0.0;
     _out[751] = 0.0;
@@ -9887,62 +8683,53 @@ pub fn frame_jacobian(
     _out[754] = 0.0;
     _out[755] = 0.0;
     _out[756] = _k2;
-    _out[757] = _k7;
-    _out[758] = _k11;
-    _out[759] = -(0.5 * base_qy * _k542) + 0.5 * base_qw * _k545 - 0.5 * base_qx * _k548
-        + 0.5 * base_qz * _k551;
-    _out[760] = -(0.5 * base_qz * _k545) + 0.5 * base_qx * _k542 + 0.5 * base_qw * _k551
-        - 0.5 * base_qy * _k548;
-    _out[761] = 0.5 * base_qy * _k545 - 0.5 * base_qx * _k551 + 0.5 * base_qw * _k542
-        - 0.5 * base_qz * _k548;
+    _out[757] = _k6;
+    _out[758] = _k10;
+    _out[759] = 2.0 * _k152 * _k16 - 2.0 * _k157 * _k13;
+    _out[760] = -(2.0 * _k21 * _k157) + _k152 * _k18;
+    _out[761] = 2.0 * _k152 * _k22 - _k157 * _k23;
     _out[762] = 0.0;
     _out[763] = 0.0;
     _out[764] = 0.0;
-    _out[765] = _k552 + _k553 + _k467;
-    _out[766] = _k554;
-    _out[767] = 0.0;
+    _out[765] = 2.0 * _k16 * _k158 - 2.0 * _k159 * _k13;
+    _out[766] = _k131 * _k160 - _k128 * _k161;
+    _out[767] = _k163 * _k131 - _k165 * _k128;
     _out[768] = 0.0;
     _out[769] = 0.0;
     _out[770] = 0.0;
     _out[771] = 0.0;
     _out[772] = 0.0;
     _out[773] = 0.0;
-    _out[774] = _k13;
-    _out[775] = _k15;
-    _out[776] = _k20;
-    _out[777] = 0.5 * base_qw * _k557 - 0.5 * base_qy * _k560 - 0.5 * base_qx * _k563
-        + 0.5 * base_qz * _k566;
-    _out[778] = -(0.5 * base_qy * _k563) - 0.5 * base_qz * _k557 + 0.5 * base_qx * _k560
-        + 0.5 * base_qw * _k566;
-    _out[779] = -(0.5 * base_qx * _k566) + 0.5 * base_qy * _k557 + 0.5 * base_qw * _k560
-        - 0.5 * base_qz * _k563;
+    _out[774] = _k24;
+    _out[775] = _k18;
+    _out[776] = _k25;
+    _out[777] = -(_k152 * _k2) + 2.0 * _k170 * _k13;
+    _out[778] = -(2.0 * _k152 * _k5) + 2.0 * _k21 * _k170;
+    _out[779] = -(2.0 * _k152 * _k9) + _k170 * _k23;
     _out[780] = 0.0;
     _out[781] = 0.0;
     _out[782] = 0.0;
-    _out[783] = _k567 + _k568 + _k476;
-    _out[784] = _k569;
-    _out[785] = 0.0;
+    _out[783] = 2.0 * _k171 * _k13 - _k2 * _k158;
+    _out[784] = -(_k160 * _k140) + _k128 * _k172;
+    _out[785] = -(_k163 * _k140) + _k128 * _k174;
     _out[786] = 0.0;
     _out[787] = 0.0;
     _out[788] = 0.0;
     _out[789] = 0.0;
     _out[790] = 0.0;
     _out[791] = 0.0;
-    _out[792] = _k23;
-    _out[793] = _k25;
-    _out[794] = _k26;
-    _out[795] = -(0.5 * base_qx * _k572) - 0.5 * base_qy * _k575 + 0.5 * base_qw * _k578
-        + 0.5 * base_qz * _k581;
-    _out[796] = 0.5 * base_qw * _k581 + 0.5 * base_qx * _k575 - 0.5 * base_qy * _k572
-        - 0.5 * base_qz * _k578;
-    _out[797] = -(0.5 * base_qx * _k581) + 0.5 * base_qw * _k575 - 0.5 * base_qz * _k572
-        + 0.5 * base_qy * _k578;
+    _out[792] = _k28;
+    _out[793] = _k29;
+    _out[794] = _k23;
+    _out[795] = -(2.0 * _k170 * _k16) + _k2 * _k157;
+    _out[796] = -(_k170 * _k18) + 2.0 * _k5 * _k157;
+    _out[797] = -(2.0 * _k170 * _k22) + 2.0 * _k9 * _k157;
     _out[798] = 0.0;
     _out[799] = 0.0;
     _out[800] = 0.0;
-    _out[801] = _k485 + _k582 + _k583;
-    _out[802] = _k584;
-    _out[803] = 0.0;
+    _out[801] = _k159 * _k2 - 2.0 * _k171 * _k16;
+    _out[802] = -(_k172 * _k131) + _k161 * _k140;
+    _out[803] = _k165 * _k140 - _k174 * _k131;
     _out[804] = 0.0;
     _out[805] = 0.0;
     _out[806] = 0.0;
@@ -9952,15 +8739,15 @@ pub fn frame_jacobian(
     _out[810] = 0.0;
     _out[811] = 0.0;
     _out[812] = 0.0;
-    _out[813] = _k600;
-    _out[814] = _k601;
-    _out[815] = _k602;
+    _out[813] = _k2;
+    _out[814] = _k6;
+    _out[815] = _k10;
     _out[816] = 0.0;
     _out[817] = 0.0;
     _out[818] = 0.0;
-    _out[819] = _k606;
-    _out[820] = _k611;
-    _out[821] = _k614;
+    _out[819] = _k2;
+    _out[820] = _k140;
+    _out[821] = _k140;
     _out[822] = 0.0;
     _out[823] = 0.0;
     _out[824] = 0.0;
@@ -9970,15 +8757,15 @@ pub fn frame_jacobian(
     _out[828] = 0.0;
     _out[829] = 0.0;
     _out[830] = 0.0;
-    _out[831] = _k624;
-    _out[832] = _k625;
-    _out[833] = _k626;
+    _out[831] = _k24;
+    _out[832] = _k18;
+    _out[833] = _k25;
     _out[834] = 0.0;
     _out[835] = 0.0;
     _out[836] = 0.0;
-    _out[837] = _k628;
-    _out[838] = _k633;
-    _out[839] = _k636;
+    _out[837] = _k24;
+    _out[838] = _k131;
+    _out[839] = _k131;
     _out[840] = 0.0;
     _out[841] = 0.0;
     _out[842] = 0.0;
@@ -9988,15 +8775,15 @@ pub fn frame_jacobian(
     _out[846] = 0.0;
     _out[847] = 0.0;
     _out[848] = 0.0;
-    _out[849] = _k646;
-    _out[850] = _k647;
-    _out[851] = _k648;
+    _out[849] = _k28;
+    _out[850] = _k29;
+    _out[851] = _k23;
     _out[852] = 0.0;
     _out[853] = 0.0;
     _out[854] = 0.0;
-    _out[855] = _k650;
-    _out[856] = _k653;
-    _out[857] = _k654;
+    _out[855] = _k28;
+    _out[856] = _k128;
+    _out[857] = _k128;
     _out[858] = 0.0;
     _out[859] = 0.0;
     _out[860] = 0.0;
@@ -10004,62 +8791,53 @@ pub fn frame_jacobian(
     _out[862] = 0.0;
     _out[863] = 0.0;
     _out[864] = _k2;
-    _out[865] = _k7;
-    _out[866] = _k11;
-    _out[867] = -(0.5 * base_qy * _k655) + 0.5 * base_qw * _k656 + 0.5 * base_qz * _k657
-        - 0.5 * base_qx * _k658;
-    _out[868] = -(0.5 * base_qy * _k658) - 0.5 * base_qz * _k656 + 0.5 * base_qx * _k655
-        + 0.5 * base_qw * _k657;
-    _out[869] = 0.5 * base_qy * _k656 - 0.5 * base_qz * _k658 - 0.5 * base_qx * _k657
-        + 0.5 * base_qw * _k655;
+    _out[865] = _k6;
+    _out[866] = _k10;
+    _out[867] = -(2.0 * _k179 * _k13) + 2.0 * _k182 * _k16;
+    _out[868] = _k182 * _k18 - 2.0 * _k21 * _k179;
+    _out[869] = 2.0 * _k182 * _k22 - _k179 * _k23;
     _out[870] = 0.0;
     _out[871] = 0.0;
     _out[872] = 0.0;
-    _out[873] = _k552 + _k553 - 0.008 * _k445 - 0.16 * _k627 + _k467;
-    _out[874] = -(0.16 * _k632) + _k554;
-    _out[875] = -(0.16 * _k635);
+    _out[873] = -(2.0 * _k183 * _k13) + 2.0 * _k184 * _k16;
+    _out[874] = _k185 * _k131 - _k128 * _k186;
+    _out[875] = -(_k187 * _k128) + _k188 * _k131;
     _out[876] = 0.0;
     _out[877] = 0.0;
     _out[878] = 0.0;
     _out[879] = 0.0;
     _out[880] = 0.0;
     _out[881] = 0.0;
-    _out[882] = _k13;
-    _out[883] = _k15;
-    _out[884] = _k20;
-    _out[885] = 0.5 * base_qz * _k659 + 0.5 * base_qw * _k660 - 0.5 * base_qy * _k661
-        - 0.5 * base_qx * _k662;
-    _out[886] = -(0.5 * base_qz * _k660) - 0.5 * base_qy * _k662 + 0.5 * base_qx * _k661
-        + 0.5 * base_qw * _k659;
-    _out[887] = -(0.5 * base_qz * _k662) - 0.5 * base_qx * _k659 + 0.5 * base_qw * _k661
-        + 0.5 * base_qy * _k660;
+    _out[882] = _k24;
+    _out[883] = _k18;
+    _out[884] = _k25;
+    _out[885] = 2.0 * _k191 * _k13 - _k182 * _k2;
+    _out[886] = -(2.0 * _k182 * _k5) + 2.0 * _k191 * _k21;
+    _out[887] = -(2.0 * _k182 * _k9) + _k191 * _k23;
     _out[888] = 0.0;
     _out[889] = 0.0;
     _out[890] = 0.0;
-    _out[891] = _k567 - 0.008 * _k390 + _k568 - 0.16 * _k649 + _k476;
-    _out[892] = _k569 - 0.16 * _k652;
-    _out[893] = -(0.16 * _k599);
+    _out[891] = 2.0 * _k13 * _k192 - _k184 * _k2;
+    _out[892] = -(_k185 * _k140) + _k128 * _k193;
+    _out[893] = _k194 * _k128 - _k188 * _k140;
     _out[894] = 0.0;
     _out[895] = 0.0;
     _out[896] = 0.0;
     _out[897] = 0.0;
     _out[898] = 0.0;
     _out[899] = 0.0;
-    _out[900] = _k23;
-    _out[901] = _k25;
-    _out[902] = _k26;
-    _out[903] = -(0.5 * base_qx * _k663) - 0.5 * base_qy * _k664 + 0.5 * base_qz * _k665
-        + 0.5 * base_qw * _k666;
-    _out[904] = 0.5 * base_qx * _k664 - 0.5 * base_qz * _k666 + 0.5 * base_qw * _k665
-        - 0.5 * base_qy * _k663;
-    _out[905] = -(0.5 * base_qx * _k665) + 0.5 * base_qy * _k666 - 0.5 * base_qz * _k663
-        + 0.5 * base_qw * _k664;
+    _out[900] = _k28;
+    _out[901] = _k29;
+    _out[902] = _k23;
+    _out[903] = _k179 * _k2 - 2.0 * _k191 * _k16;
+    _out[904] = 2.0 * _k179 * _k5 - _k191 * _k18;
+    _out[905] = -(2.0 * _k191 * _k22) + 2.0 * _k9 * _k179;
     _out[906] = 0.0;
     _out[907] = 0.0;
     _out[908] = 0.0;
-    _out[909] = -(0.008 * _k421) - 0.16 * _k604 + _k485 + _k582 + _k583;
-    _out[910] = _k584 - 0.16 * _k610;
-    _out[911] = -(0.16 * _k613);
+    _out[909] = _k2 * _k183 - 2.0 * _k16 * _k192;
+    _out[910] = _k186 * _k140 - _k193 * _k131;
+    _out[911] = -(_k194 * _k131) + _k187 * _k140;
     _out[912] = 0.0;
     _out[913] = 0.0;
     _out[914] = 0.0;
@@ -10069,15 +8847,15 @@ pub fn frame_jacobian(
     _out[918] = 0.0;
     _out[919] = 0.0;
     _out[920] = 0.0;
-    _out[921] = _k600;
-    _out[922] = _k601;
-    _out[923] = _k602;
+    _out[921] = _k2;
+    _out[922] = _k6;
+    _out[923] = _k10;
     _out[924] = 0.0;
     _out[925] = 0.0;
     _out[926] = 0.0;
-    _out[927] = _k606;
-    _out[928] = _k611;
-    _out[929] = _k614;
+    _out[927] = _k2;
+    _out[928] = _k140;
+    _out[929] = _k140;
     _out[930] = 0.0;
     _out[931] = 0.0;
     _out[932] = 0.0;
@@ -10087,15 +8865,15 @@ pub fn frame_jacobian(
     _out[936] = 0.0;
     _out[937] = 0.0;
     _out[938] = 0.0;
-    _out[939] = _k624;
-    _out[940] = _k625;
-    _out[941] = _k626;
+    _out[939] = _k24;
+    _out[940] = _k18;
+    _out[941] = _k25;
     _out[942] = 0.0;
     _out[943] = 0.0;
     _out[944] = 0.0;
-    _out[945] = _k628;
-    _out[946] = _k633;
-    _out[947] = _k636;
+    _out[945] = _k24;
+    _out[946] = _k131;
+    _out[947] = _k131;
     _out[948] = 0.0;
     _out[949] = 0.0;
     _out[950] = 0.0;
@@ -10105,15 +8883,15 @@ pub fn frame_jacobian(
     _out[954] = 0.0;
     _out[955] = 0.0;
     _out[956] = 0.0;
-    _out[957] = _k646;
-    _out[958] = _k647;
-    _out[959] = _k648;
+    _out[957] = _k28;
+    _out[958] = _k29;
+    _out[959] = _k23;
     _out[960] = 0.0;
     _out[961] = 0.0;
     _out[962] = 0.0;
-    _out[963] = _k650;
-    _out[964] = _k653;
-    _out[965] = _k654;
+    _out[963] = _k28;
+    _out[964] = _k128;
+    _out[965] = _k128;
     _out[966] = 0.0;
     _out[967] = 0.0;
     _out[968] = 0.0;
@@ -10121,57 +8899,54 @@ pub fn frame_jacobian(
     _out[970] = 0.0;
     _out[971] = 0.0;
     _out[972] = _k2;
-    _out[973] = _k7;
-    _out[974] = _k11;
-    _out[975] = _k59 + 0.5 * base_qz * _k668 + _k60 - 0.5 * base_qy * _k670;
-    _out[976] = _k67 + _k68 + 0.5 * base_qw * _k668 + 0.5 * base_qx * _k670;
-    _out[977] = -(0.5 * base_qx * _k668) + _k69 + 0.5 * base_qw * _k670 + _k70;
+    _out[973] = _k6;
+    _out[974] = _k10;
+    _out[975] = 2.0 * _k16 * _k196 - 2.0 * _k198 * _k13;
+    _out[976] = _k18 * _k196 - 2.0 * _k198 * _k21;
+    _out[977] = -(_k198 * _k23) + 2.0 * _k22 * _k196;
     _out[978] = 0.0;
     _out[979] = 0.0;
     _out[980] = 0.0;
     _out[981] = 0.0;
     _out[982] = 0.0;
     _out[983] = 0.0;
-    _out[984] = 0.0;
+    _out[984] = 2.0 * _k200 * _k16 - 2.0 * _k202 * _k13;
     _out[985] = 0.0;
     _out[986] = 0.0;
     _out[987] = 0.0;
     _out[988] = 0.0;
     _out[989] = 0.0;
-    _out[990] = _k13;
-    _out[991] = _k15;
-    _out[992] = _k20;
-    _out[993] = _k74 - 0.5 * base_qy * _k671 + 0.5 * base_qw * _k672 + _k78;
-    _out[994] = -(0.5 * base_qz * _k672) + _k673 + _k674 + 0.5 * base_qx * _k671;
-    _out[995] = 0.5 * base_qw * _k671 + 0.5 * base_qy * _k672 + _k675 + _k676;
+    _out[990] = _k24;
+    _out[991] = _k18;
+    _out[992] = _k25;
+    _out[993] = 2.0 * _k204 * _k13 - _k2 * _k196;
+    _out[994] = -(2.0 * _k5 * _k196) + 2.0 * _k204 * _k21;
+    _out[995] = _k204 * _k23 - 2.0 * _k9 * _k196;
     _out[996] = 0.0;
     _out[997] = 0.0;
     _out[998] = 0.0;
     _out[999] = 0.0;
     _out[1000] = 0.0;
     _out[1001] = 0.0;
-    _out[1002] = 0.0;
+    _out[1002] = -(_k200 * _k2) + 2.0 * _k206 * _k13;
     _out[1003] = 0.0;
     _out[1004] = 0.0;
     _out[1005] = 0.0;
     _out[1006] = 0.0;
     _out[1007] = 0.0;
-    _out[1008] = _k23;
-    _out[1009] = _k25;
-    _out[1010] = _k26;
-    _out[1011] = -(0.5 * base_qx * _k677) - 0.5 * base_qy * _k679 + 0.5 * base_qw * _k681
-        + 0.5 * base_qz * _k682;
-    _out[1012] = -(0.5 * base_qy * _k677) + 0.5 * base_qw * _k682 - 0.5 * base_qz * _k681
-        + 0.5 * base_qx * _k679;
-    _out[1013] = -(0.5 * base_qz * _k677) + 0.5 * base_qy * _k681 + 0.5 * base_qw * _k679
-        - 0.5 * base_qx * _k682;
+    _out[1008] = _k28;
+    _out[1009] = _k29;
+    _out[1010] = _k23;
+    _out[1011] = -(2.0 * _k204 * _k16) + _k198 * _k2;
+    _out[1012] = -(_k204 * _k18) + 2.0 * _k198 * _k5;
+    _out[1013] = -(2.0 * _k204 * _k22) + 2.0 * _k198 * _k9;
     _out[1014] = 0.0;
     _out[1015] = 0.0;
     _out[1016] = 0.0;
     _out[1017] = 0.0;
     _out[1018] = 0.0;
     _out[1019] = 0.0;
-    _out[1020] = 0.0;
+    _out[1020] = -(2.0 * _k206 * _k16) + _k202 * _k2;
     _out[1021] = 0.0;
     _out[1022] = 0.0;
     _out[1023] = 0.0;
@@ -10180,18 +8955,16 @@ pub fn frame_jacobian(
     _out[1026] = 0.0;
     _out[1027] = 0.0;
     _out[1028] = 0.0;
-    _out[1029] = _k696 + (_k683 * _k1 + _k697 + 0.5 * base_qz * _k699 + _k702) * _k703
-        + _k36;
-    _out[1030] = _k703 * (-_k704 + _k705 + 0.5 * base_qw * _k699 + _k704) + _k41 + _k707;
-    _out[1031] = _k703 * (-(0.5 * base_qx * _k699) + _k708 - _k8 * _k683 + _k709) + _k712
-        + _k45;
+    _out[1029] = _k2;
+    _out[1030] = _k6;
+    _out[1031] = _k10;
     _out[1032] = 0.0;
     _out[1033] = 0.0;
     _out[1034] = 0.0;
     _out[1035] = 0.0;
     _out[1036] = 0.0;
     _out[1037] = 0.0;
-    _out[1038] = _k703 * _k715 + _k717;
+    _out[1038] = _k2;
     _out[1039] = 0.0;
     _out[1040] = 0.0;
     _out[1041] = 0.0;
@@ -10200,21 +8973,16 @@ pub fn frame_jacobian(
     _out[1044] = 0.0;
     _out[1045] = 0.0;
     _out[1046] = 0.0;
-    _out[1047] = _k730 + _k48
-        + (0.5 * base_qw * _k731 - 0.5 * base_qy * _k719 + 0.5 * base_qz * _k732
-            - 0.5 * base_qx * _k725) * _k716;
-    _out[1048] = _k50
-        + (0.5 * _k733 + 0.5 * base_qw * _k732 - 0.5 * _k734 - 0.5 * base_qz * _k731)
-            * _k716 + _k737;
-    _out[1049] = _k738
-        + (_k735 + 0.5 * base_qy * _k731 + _k736 - 0.5 * base_qx * _k732) * _k716 + _k54;
+    _out[1047] = _k24;
+    _out[1048] = _k18;
+    _out[1049] = _k25;
     _out[1050] = 0.0;
     _out[1051] = 0.0;
     _out[1052] = 0.0;
     _out[1053] = 0.0;
     _out[1054] = 0.0;
     _out[1055] = 0.0;
-    _out[1056] = _k741 * _k716 + _k743;
+    _out[1056] = _k24;
     _out[1057] = 0.0;
     _out[1058] = 0.0;
     _out[1059] = 0.0;
@@ -10223,84 +8991,71 @@ pub fn frame_jacobian(
     _out[1062] = 0.0;
     _out[1063] = 0.0;
     _out[1064] = 0.0;
-    _out[1065] = _k742
-        * (0.5 * base_qw * _k744 - 0.5 * base_qy * _k745 + _k0 * _k684 + _k695) + _k56
-        + _k748;
-    _out[1066] = (0.5 * base_qx * _k745 + _k706 + _k4 * _k684 - 0.5 * base_qz * _k744)
-        * _k742 + _k749 + _k57;
-    _out[1067] = (_k710 + 0.5 * base_qy * _k744 + _k711 + 0.5 * base_qw * _k745) * _k742
-        + _k58 + _k750;
+    _out[1065] = _k28;
+    _out[1066] = _k29;
+    _out[1067] = _k23;
     _out[1068] = 0.0;
     _out[1069] = 0.0;
     _out[1070] = 0.0;
     _out[1071] = 0.0;
     _out[1072] = 0.0;
     _out[1073] = 0.0;
-    _out[1074] = _k751 * _k742 + _k752;
+    _out[1074] = _k28;
     _out[1075] = 0.0;
     _out[1076] = 0.0;
     _out[1077] = 0.0;
     _out[1078] = 0.0;
     _out[1079] = 0.0;
     _out[1080] = _k2;
-    _out[1081] = _k7;
-    _out[1082] = _k11;
-    _out[1083] = 0.5 * base_qw * _k754 + 0.5 * base_qz * _k756 - 0.5 * base_qy * _k758
-        - 0.5 * base_qx * _k760;
-    _out[1084] = 0.5 * base_qw * _k756 - 0.5 * base_qz * _k754 - 0.5 * base_qy * _k760
-        + 0.5 * base_qx * _k758;
-    _out[1085] = -(0.5 * base_qz * _k760) + 0.5 * base_qw * _k758 - 0.5 * base_qx * _k756
-        + 0.5 * base_qy * _k754;
+    _out[1081] = _k6;
+    _out[1082] = _k10;
+    _out[1083] = -(2.0 * _k13 * _k211) + 2.0 * _k16 * _k214;
+    _out[1084] = -(2.0 * _k21 * _k211) + _k18 * _k214;
+    _out[1085] = -(_k211 * _k23) + 2.0 * _k22 * _k214;
     _out[1086] = 0.0;
     _out[1087] = 0.0;
     _out[1088] = 0.0;
     _out[1089] = 0.0;
     _out[1090] = 0.0;
     _out[1091] = 0.0;
-    _out[1092] = _k761;
-    _out[1093] = 0.0;
+    _out[1092] = -(2.0 * _k215 * _k13) + 2.0 * _k16 * _k216;
+    _out[1093] = -(_k218 * _k212) + _k209 * _k220;
     _out[1094] = 0.0;
     _out[1095] = 0.0;
     _out[1096] = 0.0;
     _out[1097] = 0.0;
-    _out[1098] = _k13;
-    _out[1099] = _k15;
-    _out[1100] = _k20;
-    _out[1101] = 0.5 * base_qw * _k763 - 0.5 * base_qy * _k765 + 0.5 * base_qz * _k767
-        - 0.5 * base_qx * _k769;
-    _out[1102] = 0.5 * base_qx * _k765 - 0.5 * base_qz * _k763 + 0.5 * base_qw * _k767
-        - 0.5 * base_qy * _k769;
-    _out[1103] = -(0.5 * base_qx * _k767) + 0.5 * base_qy * _k763 + 0.5 * base_qw * _k765
-        - 0.5 * base_qz * _k769;
+    _out[1098] = _k24;
+    _out[1099] = _k18;
+    _out[1100] = _k25;
+    _out[1101] = 2.0 * _k13 * _k223 - _k2 * _k214;
+    _out[1102] = -(2.0 * _k5 * _k214) + 2.0 * _k21 * _k223;
+    _out[1103] = _k223 * _k23 - 2.0 * _k9 * _k214;
     _out[1104] = 0.0;
     _out[1105] = 0.0;
     _out[1106] = 0.0;
     _out[1107] = 0.0;
     _out[1108] = 0.0;
     _out[1109] = 0.0;
-    _out[1110] = _k770;
-    _out[1111] = 0.0;
+    _out[1110] = 2.0 * _k224 * _k13 - _k2 * _k216;
+    _out[1111] = _k226 * _k212 - _k221 * _k220;
     _out[1112] = 0.0;
     _out[1113] = 0.0;
     _out[1114] = 0.0;
     _out[1115] = 0.0;
-    _out[1116] = _k23;
-    _out[1117] = _k25;
-    _out[1118] = _k26;
-    _out[1119] = -(0.5 * base_qx * _k772) - 0.5 * base_qy * _k774 + 0.5 * base_qz * _k776
-        + 0.5 * base_qw * _k778;
-    _out[1120] = -(0.5 * base_qy * _k772) - 0.5 * base_qz * _k778 + 0.5 * base_qx * _k774
-        + 0.5 * base_qw * _k776;
-    _out[1121] = 0.5 * base_qw * _k774 - 0.5 * base_qx * _k776 - 0.5 * base_qz * _k772
-        + 0.5 * base_qy * _k778;
+    _out[1116] = _k28;
+    _out[1117] = _k29;
+    _out[1118] = _k23;
+    _out[1119] = _k2 * _k211 - 2.0 * _k16 * _k223;
+    _out[1120] = -(_k18 * _k223) + 2.0 * _k5 * _k211;
+    _out[1121] = -(2.0 * _k22 * _k223) + 2.0 * _k9 * _k211;
     _out[1122] = 0.0;
     _out[1123] = 0.0;
     _out[1124] = 0.0;
     _out[1125] = 0.0;
     _out[1126] = 0.0;
     _out[1127] = 0.0;
-    _out[1128] = _k779;
-    _out[1129] = 0.0;
+    _out[1128] = -(2.0 * _k224 * _k16) + _k2 * _k215;
+    _out[1129] = _k221 * _k218 - _k209 * _k226;
     _out[1130] = 0.0;
     _out[1131] = 0.0;
     _out[1132] = 0.0;
@@ -10308,31 +9063,17 @@ pub fn frame_jacobian(
     _out[1134] = 0.0;
     _out[1135] = 0.0;
     _out[1136] = 0.0;
-    _out[1137] = (0.5 * base_qw * _k783 - 0.5 * base_qy * _k786 - 0.5 * base_qx * _k789
-        + 0.5 * base_qz * _k791) * _k792 + _k696
-        + _k795
-            * (-(0.5 * base_qx * _k797) + 0.5 * base_qw * _k799 + 0.5 * base_qz * _k801
-                - 0.5 * base_qy * _k803);
-    _out[1138] = _k795
-        * (0.5 * base_qx * _k803 - 0.5 * base_qz * _k799 + 0.5 * base_qw * _k801
-            - 0.5 * base_qy * _k797)
-        + _k792
-            * (0.5 * base_qw * _k791 - 0.5 * base_qz * _k783 + 0.5 * base_qx * _k786
-                - 0.5 * base_qy * _k789) + _k707;
-    _out[1139] = _k792
-        * (0.5 * base_qy * _k783 - 0.5 * base_qx * _k791 - 0.5 * base_qz * _k789
-            + 0.5 * base_qw * _k786)
-        + _k795
-            * (-(0.5 * base_qz * _k797) - 0.5 * base_qx * _k801 + 0.5 * base_qw * _k803
-                + 0.5 * base_qy * _k799) + _k712;
+    _out[1137] = _k2;
+    _out[1138] = _k6;
+    _out[1139] = _k10;
     _out[1140] = 0.0;
     _out[1141] = 0.0;
     _out[1142] = 0.0;
     _out[1143] = 0.0;
     _out[1144] = 0.0;
     _out[1145] = 0.0;
-    _out[1146] = -(_k792 * _k804) + _k795 * _k805 + _k717;
-    _out[1147] = _k795 * _k806 + _k809 * _k792;
+    _out[1146] = _k2;
+    _out[1147] = _k221;
     _out[1148] = 0.0;
     _out[1149] = 0.0;
     _out[1150] = 0.0;
@@ -10340,27 +9081,17 @@ pub fn frame_jacobian(
     _out[1152] = 0.0;
     _out[1153] = 0.0;
     _out[1154] = 0.0;
-    _out[1155] = (0.5 * base_qz * _k810 + 0.5 * base_qw * _k811 - 0.5 * base_qy * _k812
-        - 0.5 * base_qx * _k813) * _k814 + _k730
-        + (-(0.5 * base_qy * _k815) + 0.5 * base_qx * _k816 - 0.5 * base_qw * _k817
-            + 0.5 * base_qz * _k818) * _k806;
-    _out[1156] = (0.5 * base_qy * _k816 + 0.5 * base_qw * _k818 + 0.5 * base_qz * _k817
-        + 0.5 * base_qx * _k815) * _k806 + _k737
-        + (-(0.5 * base_qz * _k811) - 0.5 * base_qy * _k813 + 0.5 * base_qw * _k810
-            + 0.5 * base_qx * _k812) * _k814;
-    _out[1157] = _k738
-        + (-(0.5 * base_qy * _k817) + 0.5 * base_qw * _k815 - 0.5 * base_qx * _k818
-            + 0.5 * base_qz * _k816) * _k806
-        + (-(0.5 * base_qz * _k813) + 0.5 * base_qw * _k812 - 0.5 * base_qx * _k810
-            + 0.5 * base_qy * _k811) * _k814;
+    _out[1155] = _k24;
+    _out[1156] = _k18;
+    _out[1157] = _k25;
     _out[1158] = 0.0;
     _out[1159] = 0.0;
     _out[1160] = 0.0;
     _out[1161] = 0.0;
     _out[1162] = 0.0;
     _out[1163] = 0.0;
-    _out[1164] = _k819 * _k814 + _k743 - _k820 * _k806;
-    _out[1165] = _k821 * _k814 + _k824 * _k806;
+    _out[1164] = _k24;
+    _out[1165] = _k209;
     _out[1166] = 0.0;
     _out[1167] = 0.0;
     _out[1168] = 0.0;
@@ -10368,275 +9099,243 @@ pub fn frame_jacobian(
     _out[1170] = 0.0;
     _out[1171] = 0.0;
     _out[1172] = 0.0;
-    _out[1173] = (0.5 * base_qz * _k825 - 0.5 * base_qy * _k826 + 0.5 * base_qw * _k827
-        - 0.5 * base_qx * _k828) * _k829
-        + _k821
-            * (-(0.5 * base_qx * _k830) + 0.5 * base_qw * _k831 - 0.5 * base_qy * _k832
-                + 0.5 * base_qz * _k833) + _k748;
-    _out[1174] = _k749
-        + _k829
-            * (-(0.5 * base_qy * _k828) + 0.5 * base_qw * _k825 - 0.5 * base_qz * _k827
-                + 0.5 * base_qx * _k826)
-        + _k821
-            * (0.5 * base_qx * _k832 + 0.5 * base_qw * _k833 - 0.5 * base_qz * _k831
-                - 0.5 * base_qy * _k830);
-    _out[1175] = _k821
-        * (0.5 * base_qy * _k831 + 0.5 * base_qw * _k832 - 0.5 * base_qx * _k833
-            - 0.5 * base_qz * _k830)
-        + (0.5 * base_qy * _k827 - 0.5 * base_qx * _k825 + 0.5 * base_qw * _k826
-            - 0.5 * base_qz * _k828) * _k829 + _k750;
+    _out[1173] = _k28;
+    _out[1174] = _k29;
+    _out[1175] = _k23;
     _out[1176] = 0.0;
     _out[1177] = 0.0;
     _out[1178] = 0.0;
     _out[1179] = 0.0;
     _out[1180] = 0.0;
     _out[1181] = 0.0;
-    _out[1182] = -(_k821 * _k834) + _k835 * _k829 + _k752;
-    _out[1183] = _k792 * _k829 + _k821 * _k836;
+    _out[1182] = _k28;
+    _out[1183] = _k212;
     _out[1184] = 0.0;
     _out[1185] = 0.0;
     _out[1186] = 0.0;
     _out[1187] = 0.0;
     _out[1188] = _k2;
-    _out[1189] = _k7;
-    _out[1190] = _k11;
-    _out[1191] = 0.5 * base_qw * _k839 - 0.5 * base_qy * _k842 - 0.5 * base_qx * _k845
-        + 0.5 * base_qz * _k848;
-    _out[1192] = -(0.5 * base_qz * _k839) - 0.5 * base_qy * _k845 + 0.5 * base_qx * _k842
-        + 0.5 * base_qw * _k848;
-    _out[1193] = 0.5 * base_qw * _k842 - 0.5 * base_qz * _k845 + 0.5 * base_qy * _k839
-        - 0.5 * base_qx * _k848;
+    _out[1189] = _k6;
+    _out[1190] = _k10;
+    _out[1191] = -(2.0 * _k233 * _k13) + 2.0 * _k16 * _k238;
+    _out[1192] = -(2.0 * _k233 * _k21) + _k18 * _k238;
+    _out[1193] = -(_k233 * _k23) + 2.0 * _k22 * _k238;
     _out[1194] = 0.0;
     _out[1195] = 0.0;
     _out[1196] = 0.0;
     _out[1197] = 0.0;
     _out[1198] = 0.0;
     _out[1199] = 0.0;
-    _out[1200] = _k849 + _k850 + _k761;
-    _out[1201] = _k851;
-    _out[1202] = 0.0;
+    _out[1200] = 2.0 * _k16 * _k239 - 2.0 * _k240 * _k13;
+    _out[1201] = -(_k241 * _k212) + _k209 * _k242;
+    _out[1202] = _k209 * _k244 - _k246 * _k212;
     _out[1203] = 0.0;
     _out[1204] = 0.0;
     _out[1205] = 0.0;
-    _out[1206] = _k13;
-    _out[1207] = _k15;
-    _out[1208] = _k20;
-    _out[1209] = -(0.5 * base_qx * _k854) - 0.5 * base_qy * _k857 + 0.5 * base_qw * _k860
-        + 0.5 * base_qz * _k863;
-    _out[1210] = 0.5 * base_qx * _k857 - 0.5 * base_qz * _k860 - 0.5 * base_qy * _k854
-        + 0.5 * base_qw * _k863;
-    _out[1211] = 0.5 * base_qy * _k860 - 0.5 * base_qz * _k854 + 0.5 * base_qw * _k857
-        - 0.5 * base_qx * _k863;
+    _out[1206] = _k24;
+    _out[1207] = _k18;
+    _out[1208] = _k25;
+    _out[1209] = 2.0 * _k251 * _k13 - _k2 * _k238;
+    _out[1210] = 2.0 * _k21 * _k251 - 2.0 * _k5 * _k238;
+    _out[1211] = _k251 * _k23 - 2.0 * _k9 * _k238;
     _out[1212] = 0.0;
     _out[1213] = 0.0;
     _out[1214] = 0.0;
     _out[1215] = 0.0;
     _out[1216] = 0.0;
     _out[1217] = 0.0;
-    _out[1218] = _k864 + _k865 + _k770;
-    _out[1219] = _k866;
-    _out[1220] = 0.0;
+    _out[1218] = 2.0 * _k252 * _k13 - _k2 * _k239;
+    _out[1219] = -(_k242 * _k221) + _k253 * _k212;
+    _out[1220] = _k212 * _k255 - _k244 * _k221;
     _out[1221] = 0.0;
     _out[1222] = 0.0;
     _out[1223] = 0.0;
-    _out[1224] = _k23;
-    _out[1225] = _k25;
-    _out[1226] = _k26;
-    _out[1227] = -(0.5 * base_qx * _k869) + 0.5 * base_qw * _k872 + 0.5 * base_qz * _k875
-        - 0.5 * base_qy * _k878;
-    _out[1228] = -(0.5 * base_qy * _k869) + 0.5 * base_qw * _k875 + 0.5 * base_qx * _k878
-        - 0.5 * base_qz * _k872;
-    _out[1229] = 0.5 * base_qy * _k872 + 0.5 * base_qw * _k878 - 0.5 * base_qx * _k875
-        - 0.5 * base_qz * _k869;
+    _out[1224] = _k28;
+    _out[1225] = _k29;
+    _out[1226] = _k23;
+    _out[1227] = -(2.0 * _k251 * _k16) + _k233 * _k2;
+    _out[1228] = 2.0 * _k233 * _k5 - _k251 * _k18;
+    _out[1229] = 2.0 * _k233 * _k9 - 2.0 * _k251 * _k22;
     _out[1230] = 0.0;
     _out[1231] = 0.0;
     _out[1232] = 0.0;
     _out[1233] = 0.0;
     _out[1234] = 0.0;
     _out[1235] = 0.0;
-    _out[1236] = _k879 + _k779 + _k880;
-    _out[1237] = _k881;
-    _out[1238] = 0.0;
+    _out[1236] = _k240 * _k2 - 2.0 * _k252 * _k16;
+    _out[1237] = -(_k209 * _k253) + _k241 * _k221;
+    _out[1238] = _k246 * _k221 - _k209 * _k255;
     _out[1239] = 0.0;
     _out[1240] = 0.0;
     _out[1241] = 0.0;
     _out[1242] = 0.0;
     _out[1243] = 0.0;
     _out[1244] = 0.0;
-    _out[1245] = _k897;
-    _out[1246] = _k898;
-    _out[1247] = _k899;
+    _out[1245] = _k2;
+    _out[1246] = _k6;
+    _out[1247] = _k10;
     _out[1248] = 0.0;
     _out[1249] = 0.0;
     _out[1250] = 0.0;
     _out[1251] = 0.0;
     _out[1252] = 0.0;
     _out[1253] = 0.0;
-    _out[1254] = _k901;
-    _out[1255] = _k906;
-    _out[1256] = _k909;
+    _out[1254] = _k2;
+    _out[1255] = _k221;
+    _out[1256] = _k221;
     _out[1257] = 0.0;
     _out[1258] = 0.0;
     _out[1259] = 0.0;
     _out[1260] = 0.0;
     _out[1261] = 0.0;
     _out[1262] = 0.0;
-    _out[1263] = _k919;
-    _out[1264] = _k920;
-    _out[1265] = _k921;
+    _out[1263] = _k24;
+    _out[1264] = _k18;
+    _out[1265] = _k25;
     _out[1266] = 0.0;
     _out[1267] = 0.0;
     _out[1268] = 0.0;
     _out[1269] = 0.0;
     _out[1270] = 0.0;
     _out[1271] = 0.0;
-    _out[1272] = _k923;
-    _out[1273] = _k928;
-    _out[1274] = _k931;
+    _out[1272] = _k24;
+    _out[1273] = _k209;
+    _out[1274] = _k209;
     _out[1275] = 0.0;
     _out[1276] = 0.0;
     _out[1277] = 0.0;
     _out[1278] = 0.0;
     _out[1279] = 0.0;
     _out[1280] = 0.0;
-    _out[1281] = _k941;
-    _out[1282] = _k942;
-    _out[1283] = _k943;
+    _out[1281] = _k28;
+    _out[1282] = _k29;
+    _out[1283] = _k23;
     _out[1284] = 0.0;
     _out[1285] = 0.0;
     _out[1286] = 0.0;
     _out[1287] = 0.0;
     _out[1288] = 0.0;
     _out[1289] = 0.0;
-    _out[1290] = _k945;
-    _out[1291] = _k948;
-    _out[1292] = _k949;
+    _out[1290] = _k28;
+    _out[1291] = _k212;
+    _out[1292] = _k212;
     _out[1293] = 0.0;
     _out[1294] = 0.0;
     _out[1295] = 0.0;
     _out[1296] = _k2;
-    _out[1297] = _k7;
-    _out[1298] = _k11;
-    _out[1299] = -(0.5 * base_qx * _k950) + 0.5 * base_qz * _k951 + 0.5 * base_qw * _k952
-        - 0.5 * base_qy * _k953;
-    _out[1300] = -(0.5 * base_qy * _k950) + 0.5 * base_qx * _k953 + 0.5 * base_qw * _k951
-        - 0.5 * base_qz * _k952;
-    _out[1301] = 0.5 * base_qw * _k953 - 0.5 * base_qz * _k950 - 0.5 * base_qx * _k951
-        + 0.5 * base_qy * _k952;
+    _out[1297] = _k6;
+    _out[1298] = _k10;
+    _out[1299] = -(2.0 * _k260 * _k13) + 2.0 * _k263 * _k16;
+    _out[1300] = _k263 * _k18 - 2.0 * _k21 * _k260;
+    _out[1301] = 2.0 * _k263 * _k22 - _k260 * _k23;
     _out[1302] = 0.0;
     _out[1303] = 0.0;
     _out[1304] = 0.0;
     _out[1305] = 0.0;
     _out[1306] = 0.0;
     _out[1307] = 0.0;
-    _out[1308] = _k849 + _k850 - 0.16 * _k922 + _k761 + 0.008 * _k742;
-    _out[1309] = -(0.16 * _k927) + _k851;
-    _out[1310] = -(0.16 * _k930);
+    _out[1308] = 2.0 * _k16 * _k264 - 2.0 * _k265 * _k13;
+    _out[1309] = _k209 * _k266 - _k267 * _k212;
+    _out[1310] = _k268 * _k209 - _k269 * _k212;
     _out[1311] = 0.0;
     _out[1312] = 0.0;
     _out[1313] = 0.0;
-    _out[1314] = _k13;
-    _out[1315] = _k15;
-    _out[1316] = _k20;
-    _out[1317] = 0.5 * base_qw * _k954 - 0.5 * base_qy * _k955 + 0.5 * base_qz * _k956
-        - 0.5 * base_qx * _k957;
-    _out[1318] = 0.5 * base_qx * _k955 + 0.5 * base_qw * _k956 - 0.5 * base_qy * _k957
-        - 0.5 * base_qz * _k954;
-    _out[1319] = 0.5 * base_qy * _k954 - 0.5 * base_qx * _k956 - 0.5 * base_qz * _k957
-        + 0.5 * base_qw * _k955;
+    _out[1314] = _k24;
+    _out[1315] = _k18;
+    _out[1316] = _k25;
+    _out[1317] = -(_k263 * _k2) + 2.0 * _k13 * _k272;
+    _out[1318] = -(2.0 * _k263 * _k5) + 2.0 * _k21 * _k272;
+    _out[1319] = -(2.0 * _k263 * _k9) + _k23 * _k272;
     _out[1320] = 0.0;
     _out[1321] = 0.0;
     _out[1322] = 0.0;
     _out[1323] = 0.0;
     _out[1324] = 0.0;
     _out[1325] = 0.0;
-    _out[1326] = -(0.16 * _k944) + 0.008 * _k703 + _k864 + _k865 + _k770;
-    _out[1327] = _k866 - 0.16 * _k947;
-    _out[1328] = -(0.16 * _k889);
+    _out[1326] = 2.0 * _k273 * _k13 - _k2 * _k264;
+    _out[1327] = _k274 * _k212 - _k221 * _k266;
+    _out[1328] = -(_k268 * _k221) + _k275 * _k212;
     _out[1329] = 0.0;
     _out[1330] = 0.0;
     _out[1331] = 0.0;
-    _out[1332] = _k23;
-    _out[1333] = _k25;
-    _out[1334] = _k26;
-    _out[1335] = -(0.5 * base_qx * _k958) + 0.5 * base_qw * _k959 - 0.5 * base_qy * _k960
-        + 0.5 * base_qz * _k961;
-    _out[1336] = 0.5 * base_qx * _k960 - 0.5 * base_qz * _k959 - 0.5 * base_qy * _k958
-        + 0.5 * base_qw * _k961;
-    _out[1337] = -(0.5 * base_qx * _k961) - 0.5 * base_qz * _k958 + 0.5 * base_qy * _k959
-        + 0.5 * base_qw * _k960;
+    _out[1332] = _k28;
+    _out[1333] = _k29;
+    _out[1334] = _k23;
+    _out[1335] = _k260 * _k2 - 2.0 * _k16 * _k272;
+    _out[1336] = -(_k18 * _k272) + 2.0 * _k260 * _k5;
+    _out[1337] = 2.0 * _k260 * _k9 - 2.0 * _k22 * _k272;
     _out[1338] = 0.0;
     _out[1339] = 0.0;
     _out[1340] = 0.0;
     _out[1341] = 0.0;
     _out[1342] = 0.0;
     _out[1343] = 0.0;
-    _out[1344] = _k879 + _k779 + _k880 + 0.008 * _k716 - 0.16 * _k900;
-    _out[1345] = -(0.16 * _k905) + _k881;
-    _out[1346] = -(0.16 * _k907);
+    _out[1344] = -(2.0 * _k273 * _k16) + _k265 * _k2;
+    _out[1345] = _k221 * _k267 - _k209 * _k274;
+    _out[1346] = -(_k209 * _k275) + _k221 * _k269;
     _out[1347] = 0.0;
     _out[1348] = 0.0;
     _out[1349] = 0.0;
     _out[1350] = 0.0;
     _out[1351] = 0.0;
     _out[1352] = 0.0;
-    _out[1353] = _k897;
-    _out[1354] = _k898;
-    _out[1355] = _k899;
+    _out[1353] = _k2;
+    _out[1354] = _k6;
+    _out[1355] = _k10;
     _out[1356] = 0.0;
     _out[1357] = 0.0;
     _out[1358] = 0.0;
     _out[1359] = 0.0;
     _out[1360] = 0.0;
     _out[1361] = 0.0;
-    _out[1362] = _k901;
-    _out[1363] = _k906;
-    _out[1364] = _k909;
+    _out[1362] = _k2;
+    _out[1363] = _k221;
+    _out[1364] = _k221;
     _out[1365] = 0.0;
     _out[1366] = 0.0;
     _out[1367] = 0.0;
     _out[1368] = 0.0;
     _out[1369] = 0.0;
     _out[1370] = 0.0;
-    _out[1371] = _k919;
-    _out[1372] = _k920;
-    _out[1373] = _k921;
+    _out[1371] = _k24;
+    _out[1372] = _k18;
+    _out[1373] = _k25;
     _out[1374] = 0.0;
     _out[1375] = 0.0;
     _out[1376] = 0.0;
     _out[1377] = 0.0;
     _out[1378] = 0.0;
     _out[1379] = 0.0;
-    _out[1380] = _k923;
-    _out[1381] = _k928;
-    _out[1382] = _k931;
+    _out[1380] = _k24;
+    _out[1381] = _k209;
+    _out[1382] = _k209;
     _out[1383] = 0.0;
     _out[1384] = 0.0;
     _out[1385] = 0.0;
     _out[1386] = 0.0;
     _out[1387] = 0.0;
     _out[1388] = 0.0;
-    _out[1389] = _k941;
-    _out[1390] = _k942;
-    _out[1391] = _k943;
+    _out[1389] = _k28;
+    _out[1390] = _k29;
+    _out[1391] = _k23;
     _out[1392] = 0.0;
     _out[1393] = 0.0;
     _out[1394] = 0.0;
     _out[1395] = 0.0;
     _out[1396] = 0.0;
     _out[1397] = 0.0;
-    _out[1398] = _k945;
-    _out[1399] = _k948;
-    _out[1400] = _k949;
+    _out[1398] = _k28;
+    _out[1399] = _k212;
+    _out[1400] = _k212;
     _out[1401] = 0.0;
     _out[1402] = 0.0;
     _out[1403] = 0.0;
     _out[1404] = _k2;
-    _out[1405] = _k7;
-    _out[1406] = _k11;
-    _out[1407] = -(0.5 * base_qy * _k962) + 0.5 * base_qz * _k963 + _k374 + _k376;
-    _out[1408] = _k67 + _k68 + 0.5 * base_qx * _k962 + 0.5 * base_qw * _k963;
-    _out[1409] = -(0.5 * base_qx * _k963) + _k377 + 0.5 * base_qw * _k962 + _k378;
+    _out[1405] = _k6;
+    _out[1406] = _k10;
+    _out[1407] = -(2.0 * _k276 * _k13) + 2.0 * _k277 * _k16;
+    _out[1408] = -(2.0 * _k276 * _k21) + _k277 * _k18;
+    _out[1409] = -(_k276 * _k23) + 2.0 * _k277 * _k22;
     _out[1410] = 0.0;
     _out[1411] = 0.0;
     _out[1412] = 0.0;
@@ -10646,15 +9345,15 @@ pub fn frame_jacobian(
     _out[1416] = 0.0;
     _out[1417] = 0.0;
     _out[1418] = 0.0;
-    _out[1419] = 0.0;
+    _out[1419] = -(2.0 * _k279 * _k13) + 2.0 * _k281 * _k16;
     _out[1420] = 0.0;
     _out[1421] = 0.0;
-    _out[1422] = _k13;
-    _out[1423] = _k15;
-    _out[1424] = _k20;
-    _out[1425] = _k74 - 0.5 * base_qy * _k964 + 0.5 * base_qw * _k965 + _k78;
-    _out[1426] = 0.5 * base_qx * _k964 - 0.5 * base_qz * _k965 + _k673 + _k674;
-    _out[1427] = 0.5 * base_qy * _k965 + 0.5 * base_qw * _k964 + _k675 + _k676;
+    _out[1422] = _k24;
+    _out[1423] = _k18;
+    _out[1424] = _k25;
+    _out[1425] = 2.0 * _k282 * _k13 - _k277 * _k2;
+    _out[1426] = 2.0 * _k21 * _k282 - 2.0 * _k277 * _k5;
+    _out[1427] = _k282 * _k23 - 2.0 * _k277 * _k9;
     _out[1428] = 0.0;
     _out[1429] = 0.0;
     _out[1430] = 0.0;
@@ -10664,18 +9363,15 @@ pub fn frame_jacobian(
     _out[1434] = 0.0;
     _out[1435] = 0.0;
     _out[1436] = 0.0;
-    _out[1437] = 0.0;
+    _out[1437] = -(_k281 * _k2) + 2.0 * _k284 * _k13;
     _out[1438] = 0.0;
     _out[1439] = 0.0;
-    _out[1440] = _k23;
-    _out[1441] = _k25;
-    _out[1442] = _k26;
-    _out[1443] = -(0.5 * base_qy * _k966) + 0.5 * base_qz * _k967 - 0.5 * base_qx * _k968
-        + 0.5 * base_qw * _k969;
-    _out[1444] = -(0.5 * base_qz * _k969) + 0.5 * base_qw * _k967 + 0.5 * base_qx * _k966
-        - 0.5 * base_qy * _k968;
-    _out[1445] = 0.5 * base_qy * _k969 - 0.5 * base_qx * _k967 + 0.5 * base_qw * _k966
-        - 0.5 * base_qz * _k968;
+    _out[1440] = _k28;
+    _out[1441] = _k29;
+    _out[1442] = _k23;
+    _out[1443] = -(2.0 * _k282 * _k16) + _k276 * _k2;
+    _out[1444] = -(_k18 * _k282) + 2.0 * _k276 * _k5;
+    _out[1445] = 2.0 * _k276 * _k9 - 2.0 * _k22 * _k282;
     _out[1446] = 0.0;
     _out[1447] = 0.0;
     _out[1448] = 0.0;
@@ -10685,17 +9381,15 @@ pub fn frame_jacobian(
     _out[1452] = 0.0;
     _out[1453] = 0.0;
     _out[1454] = 0.0;
-    _out[1455] = 0.0;
+    _out[1455] = -(2.0 * _k16 * _k284) + _k279 * _k2;
     _out[1456] = 0.0;
     _out[1457] = 0.0;
     _out[1458] = 0.0;
     _out[1459] = 0.0;
     _out[1460] = 0.0;
-    _out[1461] = _k983 + _k36
-        + _k984 * (_k985 + _k988 + _k1 * _k970 + 0.5 * base_qz * _k990);
-    _out[1462] = _k992 + _k41 + (_k993 - _k993 + _k994 + 0.5 * base_qw * _k990) * _k984;
-    _out[1463] = _k984 * (-(0.5 * base_qx * _k990) - _k8 * _k970 + _k995 + _k996) + _k999
-        + _k45;
+    _out[1461] = _k2;
+    _out[1462] = _k6;
+    _out[1463] = _k10;
     _out[1464] = 0.0;
     _out[1465] = 0.0;
     _out[1466] = 0.0;
@@ -10705,20 +9399,15 @@ pub fn frame_jacobian(
     _out[1470] = 0.0;
     _out[1471] = 0.0;
     _out[1472] = 0.0;
-    _out[1473] = _k1002 * _k984 + _k1004;
+    _out[1473] = _k2;
     _out[1474] = 0.0;
     _out[1475] = 0.0;
     _out[1476] = 0.0;
     _out[1477] = 0.0;
     _out[1478] = 0.0;
-    _out[1479] = (0.5 * base_qz * _k1006 - 0.5 * base_qx * _k1009
-        + 0.5 * base_qw * _k1011 - 0.5 * base_qy * _k1013) * _k1003 + _k48 + _k1019;
-    _out[1480] = _k50
-        + _k1003
-            * (0.5 * _k1020 - 0.5 * base_qz * _k1011 - 0.5 * _k1021
-                + 0.5 * base_qw * _k1006) + _k1024;
-    _out[1481] = _k1025 + _k54
-        + _k1003 * (_k1022 - 0.5 * base_qx * _k1006 + 0.5 * base_qy * _k1011 + _k1023);
+    _out[1479] = _k24;
+    _out[1480] = _k18;
+    _out[1481] = _k25;
     _out[1482] = 0.0;
     _out[1483] = 0.0;
     _out[1484] = 0.0;
@@ -10728,20 +9417,15 @@ pub fn frame_jacobian(
     _out[1488] = 0.0;
     _out[1489] = 0.0;
     _out[1490] = 0.0;
-    _out[1491] = _k1027 + _k1030 * _k1003;
+    _out[1491] = _k24;
     _out[1492] = 0.0;
     _out[1493] = 0.0;
     _out[1494] = 0.0;
     _out[1495] = 0.0;
     _out[1496] = 0.0;
-    _out[1497] = _k56 + _k1033
-        + _k1026
-            * (0.5 * base_qw * _k1034 - 0.5 * base_qy * _k1035 + _k0 * _k971 + _k975);
-    _out[1498] = _k1036 + _k57
-        + _k1026
-            * (-(0.5 * base_qz * _k1034) + _k991 + 0.5 * base_qx * _k1035 + _k4 * _k971);
-    _out[1499] = _k58 + _k1037
-        + _k1026 * (_k998 + 0.5 * base_qw * _k1035 + _k997 + 0.5 * base_qy * _k1034);
+    _out[1497] = _k28;
+    _out[1498] = _k29;
+    _out[1499] = _k23;
     _out[1500] = 0.0;
     _out[1501] = 0.0;
     _out[1502] = 0.0;
@@ -10751,18 +9435,15 @@ pub fn frame_jacobian(
     _out[1506] = 0.0;
     _out[1507] = 0.0;
     _out[1508] = 0.0;
-    _out[1509] = _k1026 * _k1038 + _k1039;
+    _out[1509] = _k28;
     _out[1510] = 0.0;
     _out[1511] = 0.0;
     _out[1512] = _k2;
-    _out[1513] = _k7;
-    _out[1514] = _k11;
-    _out[1515] = -(0.5 * base_qx * _k1041) - 0.5 * base_qy * _k1043
-        + 0.5 * base_qz * _k1045 + 0.5 * base_qw * _k1047;
-    _out[1516] = -(0.5 * base_qy * _k1041) + 0.5 * base_qw * _k1045
-        + 0.5 * base_qx * _k1043 - 0.5 * base_qz * _k1047;
-    _out[1517] = 0.5 * base_qy * _k1047 - 0.5 * base_qz * _k1041 - 0.5 * base_qx * _k1045
-        + 0.5 * base_qw * _k1043;
+    _out[1513] = _k6;
+    _out[1514] = _k10;
+    _out[1515] = 2.0 * _k289 * _k16 - 2.0 * _k13 * _k292;
+    _out[1516] = -(2.0 * _k21 * _k292) + _k289 * _k18;
+    _out[1517] = 2.0 * _k289 * _k22 - _k292 * _k23;
     _out[1518] = 0.0;
     _out[1519] = 0.0;
     _out[1520] = 0.0;
@@ -10772,18 +9453,15 @@ pub fn frame_jacobian(
     _out[1524] = 0.0;
     _out[1525] = 0.0;
     _out[1526] = 0.0;
-    _out[1527] = _k1048;
-    _out[1528] = 0.0;
+    _out[1527] = -(2.0 * _k293 * _k13) + 2.0 * _k294 * _k16;
+    _out[1528] = _k290 * _k296 - _k298 * _k287;
     _out[1529] = 0.0;
-    _out[1530] = _k13;
-    _out[1531] = _k15;
-    _out[1532] = _k20;
-    _out[1533] = 0.5 * base_qz * _k1050 + 0.5 * base_qw * _k1052 - 0.5 * base_qy * _k1054
-        - 0.5 * base_qx * _k1056;
-    _out[1534] = -(0.5 * base_qy * _k1056) + 0.5 * base_qw * _k1050
-        - 0.5 * base_qz * _k1052 + 0.5 * base_qx * _k1054;
-    _out[1535] = -(0.5 * base_qz * _k1056) + 0.5 * base_qy * _k1052
-        + 0.5 * base_qw * _k1054 - 0.5 * base_qx * _k1050;
+    _out[1530] = _k24;
+    _out[1531] = _k18;
+    _out[1532] = _k25;
+    _out[1533] = 2.0 * _k301 * _k13 - _k289 * _k2;
+    _out[1534] = 2.0 * _k21 * _k301 - 2.0 * _k289 * _k5;
+    _out[1535] = -(2.0 * _k289 * _k9) + _k301 * _k23;
     _out[1536] = 0.0;
     _out[1537] = 0.0;
     _out[1538] = 0.0;
@@ -10793,18 +9471,15 @@ pub fn frame_jacobian(
     _out[1542] = 0.0;
     _out[1543] = 0.0;
     _out[1544] = 0.0;
-    _out[1545] = _k1057;
-    _out[1546] = 0.0;
+    _out[1545] = 2.0 * _k13 * _k302 - _k294 * _k2;
+    _out[1546] = -(_k296 * _k299) + _k304 * _k287;
     _out[1547] = 0.0;
-    _out[1548] = _k23;
-    _out[1549] = _k25;
-    _out[1550] = _k26;
-    _out[1551] = 0.5 * base_qw * _k1059 - 0.5 * base_qx * _k1061 + 0.5 * base_qz * _k1063
-        - 0.5 * base_qy * _k1065;
-    _out[1552] = 0.5 * base_qx * _k1065 - 0.5 * base_qz * _k1059 - 0.5 * base_qy * _k1061
-        + 0.5 * base_qw * _k1063;
-    _out[1553] = -(0.5 * base_qx * _k1063) + 0.5 * base_qw * _k1065
-        - 0.5 * base_qz * _k1061 + 0.5 * base_qy * _k1059;
+    _out[1548] = _k28;
+    _out[1549] = _k29;
+    _out[1550] = _k23;
+    _out[1551] = -(2.0 * _k301 * _k16) + _k2 * _k292;
+    _out[1552] = 2.0 * _k5 * _k292 - _k301 * _k18;
+    _out[1553] = 2.0 * _k9 * _k292 - 2.0 * _k301 * _k22;
     _out[1554] = 0.0;
     _out[1555] = 0.0;
     _out[1556] = 0.0;
@@ -10814,31 +9489,15 @@ pub fn frame_jacobian(
     _out[1560] = 0.0;
     _out[1561] = 0.0;
     _out[1562] = 0.0;
-    _out[1563] = _k1066;
-    _out[1564] = 0.0;
+    _out[1563] = _k2 * _k293 - 2.0 * _k16 * _k302;
+    _out[1564] = -(_k290 * _k304) + _k298 * _k299;
     _out[1565] = 0.0;
     _out[1566] = 0.0;
     _out[1567] = 0.0;
     _out[1568] = 0.0;
-    _out[1569] = _k1069
-        * (-(0.5 * base_qy * _k1071) + 0.5 * base_qz * _k1073 - 0.5 * base_qx * _k1075
-            + 0.5 * base_qw * _k1077) + _k983
-        + _k1080
-            * (0.5 * base_qz * _k1082 - 0.5 * base_qy * _k1084 - 0.5 * base_qx * _k1086
-                + 0.5 * base_qw * _k1088);
-    _out[1570] = _k992
-        + _k1069
-            * (-(0.5 * base_qz * _k1077) - 0.5 * base_qy * _k1075
-                + 0.5 * base_qx * _k1071 + 0.5 * base_qw * _k1073)
-        + _k1080
-            * (-(0.5 * base_qz * _k1088) + 0.5 * base_qw * _k1082
-                + 0.5 * base_qx * _k1084 - 0.5 * base_qy * _k1086);
-    _out[1571] = _k999
-        + (-(0.5 * base_qz * _k1086) - 0.5 * base_qx * _k1082 + 0.5 * base_qw * _k1084
-            + 0.5 * base_qy * _k1088) * _k1080
-        + _k1069
-            * (-(0.5 * base_qz * _k1075) + 0.5 * base_qw * _k1071
-                + 0.5 * base_qy * _k1077 - 0.5 * base_qx * _k1073);
+    _out[1569] = _k2;
+    _out[1570] = _k6;
+    _out[1571] = _k10;
     _out[1572] = 0.0;
     _out[1573] = 0.0;
     _out[1574] = 0.0;
@@ -10848,27 +9507,15 @@ pub fn frame_jacobian(
     _out[1578] = 0.0;
     _out[1579] = 0.0;
     _out[1580] = 0.0;
-    _out[1581] = -(_k1069 * _k1089) + _k1090 * _k1080 + _k1004;
-    _out[1582] = _k1069 * _k1093 + _k1080 * _k1094;
+    _out[1581] = _k2;
+    _out[1582] = _k299;
     _out[1583] = 0.0;
     _out[1584] = 0.0;
     _out[1585] = 0.0;
     _out[1586] = 0.0;
-    _out[1587] = (0.5 * base_qx * _k1095 - 0.5 * base_qw * _k1096
-        - 0.5 * base_qy * _k1097 + 0.5 * base_qz * _k1098) * _k1094
-        + (0.5 * base_qz * _k1099 - 0.5 * base_qy * _k1100 + 0.5 * base_qw * _k1101
-            - 0.5 * base_qx * _k1102) * _k1103 + _k1019;
-    _out[1588] = _k1024
-        + _k1103
-            * (-(0.5 * base_qy * _k1102) - 0.5 * base_qz * _k1101
-                + 0.5 * base_qw * _k1099 + 0.5 * base_qx * _k1100)
-        + (0.5 * base_qy * _k1095 + 0.5 * base_qz * _k1096 + 0.5 * base_qw * _k1098
-            + 0.5 * base_qx * _k1097) * _k1094;
-    _out[1589] = _k1025
-        + (-(0.5 * base_qx * _k1098) + 0.5 * base_qz * _k1095 - 0.5 * base_qy * _k1096
-            + 0.5 * base_qw * _k1097) * _k1094
-        + (0.5 * base_qw * _k1100 + 0.5 * base_qy * _k1101 - 0.5 * base_qz * _k1102
-            - 0.5 * base_qx * _k1099) * _k1103;
+    _out[1587] = _k24;
+    _out[1588] = _k18;
+    _out[1589] = _k25;
     _out[1590] = 0.0;
     _out[1591] = 0.0;
     _out[1592] = 0.0;
@@ -10878,28 +9525,15 @@ pub fn frame_jacobian(
     _out[1596] = 0.0;
     _out[1597] = 0.0;
     _out[1598] = 0.0;
-    _out[1599] = -(_k1104 * _k1094) + _k1027 + _k1105 * _k1103;
-    _out[1600] = _k1094 * _k1108 + _k1109 * _k1103;
+    _out[1599] = _k24;
+    _out[1600] = _k290;
     _out[1601] = 0.0;
     _out[1602] = 0.0;
     _out[1603] = 0.0;
     _out[1604] = 0.0;
-    _out[1605] = _k1110
-        * (-(0.5 * base_qx * _k1111) + 0.5 * base_qw * _k1112 - 0.5 * base_qy * _k1113
-            + 0.5 * base_qz * _k1114) + _k1033
-        + _k1109
-            * (-(0.5 * base_qx * _k1115) - 0.5 * base_qy * _k1116
-                + 0.5 * base_qz * _k1117 + 0.5 * base_qw * _k1118);
-    _out[1606] = (0.5 * base_qx * _k1113 - 0.5 * base_qz * _k1112
-        - 0.5 * base_qy * _k1111 + 0.5 * base_qw * _k1114) * _k1110 + _k1036
-        + _k1109
-            * (0.5 * base_qw * _k1117 - 0.5 * base_qz * _k1118 - 0.5 * base_qy * _k1115
-                + 0.5 * base_qx * _k1116);
-    _out[1607] = (-(0.5 * base_qz * _k1115) + 0.5 * base_qy * _k1118
-        - 0.5 * base_qx * _k1117 + 0.5 * base_qw * _k1116) * _k1109 + _k1037
-        + _k1110
-            * (-(0.5 * base_qz * _k1111) - 0.5 * base_qx * _k1114
-                + 0.5 * base_qw * _k1113 + 0.5 * base_qy * _k1112);
+    _out[1605] = _k28;
+    _out[1606] = _k29;
+    _out[1607] = _k23;
     _out[1608] = 0.0;
     _out[1609] = 0.0;
     _out[1610] = 0.0;
@@ -10909,18 +9543,15 @@ pub fn frame_jacobian(
     _out[1614] = 0.0;
     _out[1615] = 0.0;
     _out[1616] = 0.0;
-    _out[1617] = _k1110 * _k1119 - _k1120 * _k1109 + _k1039;
-    _out[1618] = _k1121 * _k1109 + _k1069 * _k1110;
+    _out[1617] = _k28;
+    _out[1618] = _k287;
     _out[1619] = 0.0;
     _out[1620] = _k2;
-    _out[1621] = _k7;
-    _out[1622] = _k11;
-    _out[1623] = -(0.5 * base_qx * _k1124) + 0.5 * base_qz * _k1127
-        + 0.5 * base_qw * _k1130 - 0.5 * base_qy * _k1133;
-    _out[1624] = 0.5 * base_qx * _k1133 + 0.5 * base_qw * _k1127 - 0.5 * base_qz * _k1130
-        - 0.5 * base_qy * _k1124;
-    _out[1625] = 0.5 * base_qy * _k1130 - 0.5 * base_qx * _k1127 + 0.5 * base_qw * _k1133
-        - 0.5 * base_qz * _k1124;
+    _out[1621] = _k6;
+    _out[1622] = _k10;
+    _out[1623] = 2.0 * _k16 * _k311 - 2.0 * _k13 * _k316;
+    _out[1624] = _k18 * _k311 - 2.0 * _k21 * _k316;
+    _out[1625] = -(_k316 * _k23) + 2.0 * _k22 * _k311;
     _out[1626] = 0.0;
     _out[1627] = 0.0;
     _out[1628] = 0.0;
@@ -10930,18 +9561,15 @@ pub fn frame_jacobian(
     _out[1632] = 0.0;
     _out[1633] = 0.0;
     _out[1634] = 0.0;
-    _out[1635] = _k1134 + _k1135 + _k1048;
-    _out[1636] = _k1136;
-    _out[1637] = 0.0;
-    _out[1638] = _k13;
-    _out[1639] = _k15;
-    _out[1640] = _k20;
-    _out[1641] = -(0.5 * base_qy * _k1139) + 0.5 * base_qw * _k1142
-        + 0.5 * base_qz * _k1145 - 0.5 * base_qx * _k1148;
-    _out[1642] = 0.5 * base_qx * _k1139 - 0.5 * base_qy * _k1148 - 0.5 * base_qz * _k1142
-        + 0.5 * base_qw * _k1145;
-    _out[1643] = -(0.5 * base_qz * _k1148) + 0.5 * base_qw * _k1139
-        + 0.5 * base_qy * _k1142 - 0.5 * base_qx * _k1145;
+    _out[1635] = 2.0 * _k317 * _k16 - 2.0 * _k318 * _k13;
+    _out[1636] = _k319 * _k290 - _k320 * _k287;
+    _out[1637] = _k290 * _k322 - _k324 * _k287;
+    _out[1638] = _k24;
+    _out[1639] = _k18;
+    _out[1640] = _k25;
+    _out[1641] = 2.0 * _k329 * _k13 - _k2 * _k311;
+    _out[1642] = -(2.0 * _k5 * _k311) + 2.0 * _k329 * _k21;
+    _out[1643] = -(2.0 * _k9 * _k311) + _k329 * _k23;
     _out[1644] = 0.0;
     _out[1645] = 0.0;
     _out[1646] = 0.0;
@@ -10951,18 +9579,15 @@ pub fn frame_jacobian(
     _out[1650] = 0.0;
     _out[1651] = 0.0;
     _out[1652] = 0.0;
-    _out[1653] = _k1057 + _k1149 + _k1150;
-    _out[1654] = _k1151;
-    _out[1655] = 0.0;
-    _out[1656] = _k23;
-    _out[1657] = _k25;
-    _out[1658] = _k26;
-    _out[1659] = -(0.5 * base_qy * _k1154) + 0.5 * base_qz * _k1157
-        + 0.5 * base_qw * _k1160 - 0.5 * base_qx * _k1163;
-    _out[1660] = 0.5 * base_qx * _k1154 - 0.5 * base_qz * _k1160 - 0.5 * base_qy * _k1163
-        + 0.5 * base_qw * _k1157;
-    _out[1661] = -(0.5 * base_qx * _k1157) + 0.5 * base_qw * _k1154
-        - 0.5 * base_qz * _k1163 + 0.5 * base_qy * _k1160;
+    _out[1653] = 2.0 * _k330 * _k13 - _k317 * _k2;
+    _out[1654] = -(_k319 * _k299) + _k331 * _k287;
+    _out[1655] = _k333 * _k287 - _k322 * _k299;
+    _out[1656] = _k28;
+    _out[1657] = _k29;
+    _out[1658] = _k23;
+    _out[1659] = _k2 * _k316 - 2.0 * _k329 * _k16;
+    _out[1660] = 2.0 * _k5 * _k316 - _k329 * _k18;
+    _out[1661] = -(2.0 * _k329 * _k22) + 2.0 * _k9 * _k316;
     _out[1662] = 0.0;
     _out[1663] = 0.0;
     _out[1664] = 0.0;
@@ -10972,15 +9597,15 @@ pub fn frame_jacobian(
     _out[1668] = 0.0;
     _out[1669] = 0.0;
     _out[1670] = 0.0;
-    _out[1671] = _k1164 + _k1066 + _k1165;
-    _out[1672] = _k1166;
-    _out[1673] = 0.0;
+    _out[1671] = -(2.0 * _k330 * _k16) + _k318 * _k2;
+    _out[1672] = _k320 * _k299 - _k290 * _k331;
+    _out[1673] = _k324 * _k299 - _k290 * _k333;
     _out[1674] = 0.0;
     _out[1675] = 0.0;
     _out[1676] = 0.0;
-    _out[1677] = _k1182;
-    _out[1678] = _k1183;
-    _out[1679] = _k1184;
+    _out[1677] = _k2;
+    _out[1678] = _k6;
+    _out[1679] = _k10;
     _out[1680] = 0.0;
     _out[1681] = 0.0;
     _out[1682] = 0.0;
@@ -10990,15 +9615,15 @@ pub fn frame_jacobian(
     _out[1686] = 0.0;
     _out[1687] = 0.0;
     _out[1688] = 0.0;
-    _out[1689] = _k1186;
-    _out[1690] = _k1191;
-    _out[1691] = _k1194;
+    _out[1689] = _k2;
+    _out[1690] = _k299;
+    _out[1691] = _k299;
     _out[1692] = 0.0;
     _out[1693] = 0.0;
     _out[1694] = 0.0;
-    _out[1695] = _k1204;
-    _out[1696] = _k1205;
-    _out[1697] = _k1206;
+    _out[1695] = _k24;
+    _out[1696] = _k18;
+    _out[1697] = _k25;
     _out[1698] = 0.0;
     _out[1699] = 0.0;
     _out[1700] = 0.0;
@@ -11008,15 +9633,15 @@ pub fn frame_jacobian(
     _out[1704] = 0.0;
     _out[1705] = 0.0;
     _out[1706] = 0.0;
-    _out[1707] = _k1208;
-    _out[1708] = _k1213;
-    _out[1709] = _k1216;
+    _out[1707] = _k24;
+    _out[1708] = _k290;
+    _out[1709] = _k290;
     _out[1710] = 0.0;
     _out[1711] = 0.0;
     _out[1712] = 0.0;
-    _out[1713] = _k1226;
-    _out[1714] = _k1227;
-    _out[1715] = _k1228;
+    _out[1713] = _k28;
+    _out[1714] = _k29;
+    _out[1715] = _k23;
     _out[1716] = 0.0;
     _out[1717] = 0.0;
     _out[1718] = 0.0;
@@ -11026,18 +9651,15 @@ pub fn frame_jacobian(
     _out[1722] = 0.0;
     _out[1723] = 0.0;
     _out[1724] = 0.0;
-    _out[1725] = _k1230;
-    _out[1726] = _k1233;
-    _out[1727] = _k1234;
+    _out[1725] = _k28;
+    _out[1726] = _k287;
+    _out[1727] = _k287;
     _out[1728] = _k2;
-    _out[1729] = _k7;
-    _out[1730] = _k11;
-    _out[1731] = -(0.5 * base_qy * _k1235) + 0.5 * base_qz * _k1236
-        + 0.5 * base_qw * _k1237 - 0.5 * base_qx * _k1238;
-    _out[1732] = -(0.5 * base_qz * _k1237) - 0.5 * base_qy * _k1238
-        + 0.5 * base_qw * _k1236 + 0.5 * base_qx * _k1235;
-    _out[1733] = -(0.5 * base_qz * _k1238) + 0.5 * base_qy * _k1237
-        + 0.5 * base_qw * _k1235 - 0.5 * base_qx * _k1236;
+    _out[1729] = _k6;
+    _out[1730] = _k10;
+    _out[1731] = -(2.0 * _k338 * _k13) + 2.0 * _k16 * _k341;
+    _out[1732] = -(2.0 * _k21 * _k338) + _k18 * _k341;
+    _out[1733] = -(_k338 * _k23) + 2.0 * _k22 * _k341;
     _out[1734] = 0.0;
     _out[1735] = 0.0;
     _out[1736] = 0.0;
@@ -11047,18 +9669,15 @@ pub fn frame_jacobian(
     _out[1740] = 0.0;
     _out[1741] = 0.0;
     _out[1742] = 0.0;
-    _out[1743] = _k1134 - 0.008 * _k1026 + _k1135 + _k1048 - 0.16 * _k1207;
-    _out[1744] = -(0.16 * _k1210) + _k1136;
-    _out[1745] = -(0.16 * _k1215);
-    _out[1746] = _k13;
-    _out[1747] = _k15;
-    _out[1748] = _k20;
-    _out[1749] = -(0.5 * base_qx * _k1239) - 0.5 * base_qy * _k1240
-        + 0.5 * base_qw * _k1241 + 0.5 * base_qz * _k1242;
-    _out[1750] = -(0.5 * base_qy * _k1239) + 0.5 * base_qw * _k1242
-        + 0.5 * base_qx * _k1240 - 0.5 * base_qz * _k1241;
-    _out[1751] = -(0.5 * base_qz * _k1239) + 0.5 * base_qy * _k1241
-        - 0.5 * base_qx * _k1242 + 0.5 * base_qw * _k1240;
+    _out[1743] = 2.0 * _k342 * _k16 - 2.0 * _k343 * _k13;
+    _out[1744] = _k290 * _k344 - _k345 * _k287;
+    _out[1745] = _k290 * _k346 - _k347 * _k287;
+    _out[1746] = _k24;
+    _out[1747] = _k18;
+    _out[1748] = _k25;
+    _out[1749] = -(_k2 * _k341) + 2.0 * _k350 * _k13;
+    _out[1750] = -(2.0 * _k5 * _k341) + 2.0 * _k21 * _k350;
+    _out[1751] = -(2.0 * _k9 * _k341) + _k350 * _k23;
     _out[1752] = 0.0;
     _out[1753] = 0.0;
     _out[1754] = 0.0;
@@ -11068,18 +9687,15 @@ pub fn frame_jacobian(
     _out[1758] = 0.0;
     _out[1759] = 0.0;
     _out[1760] = 0.0;
-    _out[1761] = _k1057 - 0.008 * _k984 + _k1149 - 0.16 * _k1229 + _k1150;
-    _out[1762] = -(0.16 * _k1231) + _k1151;
-    _out[1763] = -(0.16 * _k1177);
-    _out[1764] = _k23;
-    _out[1765] = _k25;
-    _out[1766] = _k26;
-    _out[1767] = 0.5 * base_qw * _k1243 - 0.5 * base_qx * _k1244 + 0.5 * base_qz * _k1245
-        - 0.5 * base_qy * _k1246;
-    _out[1768] = 0.5 * base_qw * _k1245 + 0.5 * base_qx * _k1246 - 0.5 * base_qz * _k1243
-        - 0.5 * base_qy * _k1244;
-    _out[1769] = -(0.5 * base_qx * _k1245) + 0.5 * base_qy * _k1243
-        - 0.5 * base_qz * _k1244 + 0.5 * base_qw * _k1246;
+    _out[1761] = 2.0 * _k351 * _k13 - _k342 * _k2;
+    _out[1762] = -(_k299 * _k344) + _k352 * _k287;
+    _out[1763] = -(_k346 * _k299) + _k353 * _k287;
+    _out[1764] = _k28;
+    _out[1765] = _k29;
+    _out[1766] = _k23;
+    _out[1767] = -(2.0 * _k350 * _k16) + _k338 * _k2;
+    _out[1768] = 2.0 * _k338 * _k5 - _k18 * _k350;
+    _out[1769] = 2.0 * _k338 * _k9 - 2.0 * _k22 * _k350;
     _out[1770] = 0.0;
     _out[1771] = 0.0;
     _out[1772] = 0.0;
@@ -11089,15 +9705,15 @@ pub fn frame_jacobian(
     _out[1776] = 0.0;
     _out[1777] = 0.0;
     _out[1778] = 0.0;
-    _out[1779] = _k1164 - 0.16 * _k1185 + _k1066 + _k1165 - 0.008 * _k1003;
-    _out[1780] = _k1166 - 0.16 * _k1188;
-    _out[1781] = -(0.16 * _k1192);
+    _out[1779] = _k343 * _k2 - 2.0 * _k351 * _k16;
+    _out[1780] = _k345 * _k299 - _k352 * _k290;
+    _out[1781] = _k347 * _k299 - _k290 * _k353;
     _out[1782] = 0.0;
     _out[1783] = 0.0;
     _out[1784] = 0.0;
-    _out[1785] = _k1182;
-    _out[1786] = _k1183;
-    _out[1787] = _k1184;
+    _out[1785] = _k2;
+    _out[1786] = _k6;
+    _out[1787] = _k10;
     _out[1788] = 0.0;
     _out[1789] = 0.0;
     _out[1790] = 0.0;
@@ -11107,15 +9723,15 @@ pub fn frame_jacobian(
     _out[1794] = 0.0;
     _out[1795] = 0.0;
     _out[1796] = 0.0;
-    _out[1797] = _k1186;
-    _out[1798] = _k1191;
-    _out[1799] = _k1194;
+    _out[1797] = _k2;
+    _out[1798] = _k299;
+    _out[1799] = _k299;
     _out[1800] = 0.0;
     _out[1801] = 0.0;
     _out[1802] = 0.0;
-    _out[1803] = _k1204;
-    _out[1804] = _k1205;
-    _out[1805] = _k1206;
+    _out[1803] = _k24;
+    _out[1804] = _k18;
+    _out[1805] = _k25;
     _out[1806] = 0.0;
     _out[1807] = 0.0;
     _out[1808] = 0.0;
@@ -11125,15 +9741,15 @@ pub fn frame_jacobian(
     _out[1812] = 0.0;
     _out[1813] = 0.0;
     _out[1814] = 0.0;
-    _out[1815] = _k1208;
-    _out[1816] = _k1213;
-    _out[1817] = _k1216;
+    _out[1815] = _k24;
+    _out[1816] = _k290;
+    _out[1817] = _k290;
     _out[1818] = 0.0;
     _out[1819] = 0.0;
     _out[1820] = 0.0;
-    _out[1821] = _k1226;
-    _out[1822] = _k1227;
-    _out[1823] = _k1228;
+    _out[1821] = _k28;
+    _out[1822] = _k29;
+    _out[1823] = _k23;
     _out[1824] = 0.0;
     _out[1825] = 0.0;
     _out[1826] = 0.0;
@@ -11143,9 +9759,9 @@ pub fn frame_jacobian(
     _out[1830] = 0.0;
     _out[1831] = 0.0;
     _out[1832] = 0.0;
-    _out[1833] = _k1230;
-    _out[1834] = _k1233;
-    _out[1835] = _k1234;
+    _out[1833] = _k28;
+    _out[1834] = _k287;
+    _out[1835] = _k287;
     commit(_out, out, "frame_jacobian")
 }
 
@@ -11153,110 +9769,110 @@ pub fn frame_jacobian(
 /// the frame's classical acceleration at `u' = 0`, so that its acceleration is
 /// `J u' + J' u` (for operational-space control).
 ///
-/// First levels (1469 named quantities left out; `ClosedForms` prints them all):
+/// First levels (264 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `base_link.ax = ([2 ops] + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-2*[1 ops] - 2*[2 ops] + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([2 ops] - 2*[2 ops] + [2 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] - 2*[1 ops])/2`
-/// - `base_link.ay = (-2*[1 ops] - 2*[2 ops] + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] - 2*[1 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*([2 ops] - 2*[2 ops] + [2 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([2 ops] + [2 ops])/2`
-/// - `base_link.az = ([2 ops] + [2 ops] - 2*[2 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([2 ops] - 2*[1 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + (-2*[1 ops] + [2 ops] - 2*[2 ops])*([1 ops] - [1 ops] + [1 ops])/2 + ([2 ops] + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `base_link.alpha_x = (-[1 ops] - [1 ops] - [1 ops])*([25 ops] + [39 ops] + [14 ops])/2 + ([39 ops] + [14 ops] + [25 ops])*([1 ops] - [1 ops] + [1 ops])/2 + (-2*[29 ops] + [25 ops] + [39 ops] + [14 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([25 ops] - 2*[29 ops] + [39 ops] + [14 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `base_link.alpha_y = ([25 ops] + [39 ops] + [14 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([25 ops] + [14 ops] + [39 ops] - 2*[29 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([25 ops] + [14 ops] + [39 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([14 ops] + [39 ops] + [25 ops] - 2*[29 ops])/2`
-/// - `base_link.alpha_z = ([1 ops] - [1 ops] + [1 ops])*(-2*[29 ops] + [25 ops] + [39 ops] + [14 ops])/2 + ([25 ops] + [39 ops] + [14 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + (-2*[29 ops] + [14 ops] + [39 ops] + [25 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([14 ops] + [25 ops] + [39 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FL_SHOULDER.ax = (-(7/80)*[1 ops] - 2*[1 ops] - 2*[2 ops] - (973/2500)*[5 ops] + [2 ops] + [2 more terms, 15 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([2 ops] + [6 ops] + [13 ops] + [2 ops] + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] + [13 ops] + [6 ops] - 2*[1 ops] + [2 ops])/2 + (-[5 ops]/2 + [7 ops] - (973/2500)*[5 ops] + [2 ops] - 2*[2 ops] + [2 more terms, 6 ops])*([1 ops] - [1 ops] + [1 ops])/2`
-/// - `FL_SHOULDER.ay = ([2 ops] - 2*[2 ops] + [2 ops] - [5 ops]/2 + [2 ops] + [2 more terms, 15 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*(-[5 ops]/2 - (973/5000)*[1 ops] + [13 ops] + [2 ops] + [2 ops])/2 + (-2*[1 ops] - (7/40)*[5 ops] - 2*[2 ops] - (973/5000)*[1 ops] + [6 ops] + [2 more terms, 11 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([6 ops] + [13 ops] + [2 ops] + [2 ops] - 2*[1 ops])/2`
-/// - `FL_SHOULDER.az = ([12 ops] + [2 ops] - [4 ops]/2 + [12 ops] + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([2 ops] + [12 ops] - [4 ops]/2 + [2 ops] - 2*[2 ops] + [12 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*(-2*[1 ops] + [12 ops] + [2 ops] + [12 ops] - 2*[2 ops] + [5 ops])/2 + ([2 ops] + [5 ops] + [12 ops] - 2*[1 ops] + [12 ops])*(-[1 ops] - [1 ops] - [1 ops])/2`
-/// - `FL_SHOULDER.alpha_x = u_FL_HAA*([14 ops]*[59 ops] + [14 ops]*[59 ops] + [59 ops]*[14 ops] + [14 ops]*[59 ops]) + ([39 ops] + [47 ops] + [47 ops] - 2*[61 ops] - 2*[61 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + ([66 ops] + [47 ops] + [66 ops] + [39 ops] + [47 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([52 ops] + [39 ops] + [65 ops] + [52 ops] + [65 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([62 ops] + [62 ops] + [39 ops] + [52 ops] + [52 ops])/2`
-/// - `FL_SHOULDER.alpha_y = ([59 ops] + [25 ops] + [72 ops] + [59 ops] + [72 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([25 ops] + [69 ops] + [56 ops] - 2*[68 ops] + [56 ops])/2 + u_FL_HAA*([14 ops]*[66 ops] + [66 ops]*[14 ops] + [14 ops]*[66 ops] + [14 ops]*[66 ops]) + ([56 ops] + [69 ops] + [25 ops] - 2*[68 ops] + [56 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([72 ops] + [59 ops] + [25 ops] + [72 ops] + [59 ops])/2`
-/// - `FL_SHOULDER.alpha_z = u_FL_HAA*([59 ops]*[13 ops] + [59 ops]*[13 ops] + [13 ops]*[59 ops] + [13 ops]*[59 ops]) + ([14 ops] + [65 ops] + [65 ops] + [51 ops] + [51 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-2*[29 ops] + [51 ops] + [14 ops] + [65 ops] + [65 ops] + [51 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([46 ops] + [63 ops] + [63 ops] + [46 ops] + [14 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([46 ops] - 2*[29 ops] + [64 ops] + [14 ops] + [64 ops] + [46 ops])/2`
-/// - `FL_UPPER_LEG.ax = (-[1 ops] - [1 ops] - [1 ops])*([12 ops] + [2 ops] + [9 ops] + [23 ops] + [24 ops] - 2*[1 ops])/2 + (-[14 ops]/2 + [9 ops] - (973/2500)*[5 ops] + [2 ops] + [21 ops] + [3 more terms, 28 ops])*([1 ops] - [1 ops] + [1 ops])/2 + ([23 ops] + [24 ops] + [2 ops] + [9 ops] - [11 ops]/2 + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FL_HAA*((7/1000)*[13 ops] + (7/1000)*[13 ops] + (7/500)*[14 ops] + (7/1000)*[13 ops] + (7/1000)*[13 ops]) + (-2*[1 ops] - 2*[2 ops] - (973/2500)*[5 ops] + [20 ops] + [2 ops] + [3 more terms, 48 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FL_UPPER_LEG.ay = (-2*[1 ops] - 2*[2 ops] + [15 ops] + [14 ops] + [10 ops] + [3 more terms, 30 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([23 ops] + [22 ops] - [6 ops]/2 + [2 ops] + [4 ops] + [2 ops])/2 + u_FL_HAA*(-(7/500)*base_qx*[5 ops]*[1 ops] + (7/1000)*[14 ops] + (7/500)*[15 ops] + (7/500)*[8 ops] + (7/1000)*[14 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([23 ops] + [2 ops] + [22 ops] - (7/250)*[3 ops] - 2*[1 ops] + [7 ops])/2 + ([2 ops] - 2*[2 ops] - [14 ops]/2 + [10 ops] + [10 ops] + [3 more terms, 34 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FL_UPPER_LEG.az = (-[1 ops] - [1 ops] - [1 ops])*([22 ops] + [9 ops] + [24 ops] + [2 ops] - (7/250)*[3 ops] - 2*[1 ops])/2 + u_FL_HAA*((7/1000)*[14 ops] - (7/500)*base_qy*[1 ops]*[5 ops] + (7/1000)*[14 ops] + (7/500)*[15 ops] - (7/500)*base_qx*[5 ops]*[1 ops]) + ([2 ops] - [14 ops]/2 - (7/250)*[7 ops] + [18 ops] + [2 ops] + [3 more terms, 32 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*(-(7/250)*[3 ops] + [2 ops] - [8 ops]/2 + [2 ops] + [24 ops] + [22 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([10 ops] - (7/250)*[7 ops] - 2*[1 ops] + [2 ops] - 2*[2 ops] + [3 more terms, 52 ops])/2`
-/// - `FL_UPPER_LEG.alpha_x = u_FL_HAA*([95 ops]*[1 ops]*[14 ops] + [73 ops]*[23 ops] + [59 ops]*[14 ops] + [14 ops]*[59 ops] + [23 ops]*[73 ops] - [1 ops]*[95 ops]*[14 ops]) + ([100 ops] + [104 ops] + [52 ops] + [104 ops] + [65 ops] + [100 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([88 ops] + [47 ops] + [88 ops] - 2*[61 ops] + [100 ops] + [100 ops])/2 + ([100 ops] + [62 ops] + [100 ops] + [100 ops] + [100 ops] + [52 ops])*([1 ops] - [1 ops] + [1 ops])/2 + ([88 ops] + [88 ops] + [66 ops] + [105 ops] + [105 ops] + [47 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FL_HFE*([95 ops]*[23 ops] + [95 ops]*[23 ops] + [95 ops]*[23 ops] + [95 ops]*[23 ops])`
-/// - `FL_UPPER_LEG.alpha_y = u_FL_HFE*([23 ops]*[96 ops] + [96 ops]*[23 ops] + [23 ops]*[96 ops] + [96 ops]*[23 ops]) + ([69 ops] + [87 ops] + [56 ops] + [103 ops] + [87 ops] + [103 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + ([90 ops] + [72 ops] + [106 ops] + [90 ops] + [59 ops] + [106 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([105 ops] + [72 ops] + [98 ops] + [98 ops] + [59 ops] + [105 ops])/2 + u_FL_HAA*(-[1 ops]*[14 ops]*[96 ops] + [14 ops]*[66 ops] + [81 ops]*[23 ops] + [1 ops]*[14 ops]*[96 ops] + [14 ops]*[66 ops] + [23 ops]*[81 ops]) + ([1 ops] + [1 ops] - [1 ops])*([56 ops] + [69 ops] + [103 ops] + [95 ops] + [95 ops] + [103 ops])/2`
-/// - `FL_UPPER_LEG.alpha_z = u_FL_HFE*([95 ops]*[23 ops] + [23 ops]*[95 ops] + [95 ops]*[23 ops] + [95 ops]*[23 ops]) + ([100 ops] + [102 ops] + [65 ops] + [100 ops] - [102 ops] + [51 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FL_HAA*([59 ops]*[13 ops] + [73 ops]*[23 ops] - [1 ops]*[95 ops]*[13 ops] + [1 ops]*[13 ops]*[95 ops] + [13 ops]*[59 ops] + [73 ops]*[23 ops]) + ([1 ops] - [1 ops] + [1 ops])*([88 ops] + [105 ops] + [105 ops] + [88 ops] + [64 ops] + [46 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([88 ops] + [63 ops] + [88 ops] + [100 ops] - [100 ops] + [46 ops])/2 + ([100 ops] + [105 ops] + [100 ops] + [105 ops] + [65 ops] + [51 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FL_LOWER_LEG.ax = u_FL_HFE*((4/25)*[16 ops] + (2/25)*[15 ops] - (2/25)*[14 ops]*[5 ops] - (4/25)*u_FL_HFE*[23 ops] - (2/25)*[14 ops]*[5 ops] + (2/25)*[15 ops]) + u_FL_HAA*([25 ops]/2 + (4/25)*[16 ops] + u_FL_HAA*[25 ops] + [25 ops]/2 + [25 ops]/2 + [25 ops]/2) + ([36 ops] + [10 ops] + [20 ops] - 2*[1 ops] + [37 ops] + [4 more terms, 55 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([20 ops] + [43 ops] + [2 ops] - [22 ops]/2 + [11 ops] + [2 more terms, 48 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([23 ops] + [2 ops] + [43 ops] + [44 ops] + [11 ops] + [2 more terms, 24 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + (-(4/25)*[15 ops] + [10 ops] - [29 ops]/2 + [20 ops] + [2 ops] + [4 more terms, 82 ops])*([1 ops] - [1 ops] + [1 ops])/2`
-/// - `FL_LOWER_LEG.ay = (-[1 ops] - [1 ops] - [1 ops])*(-(4/25)*[10 ops] + [43 ops] + [2 ops] + [39 ops] - 2*[1 ops] + [2 more terms, 34 ops])/2 + ([2 ops] - 2*[2 ops] - [29 ops]/2 + [2 ops] + [29 ops] + [4 more terms, 91 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-2*[1 ops] + [30 ops] + [21 ops] - 2*[2 ops] + [17 ops] + [4 more terms, 84 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([39 ops] + [43 ops] + [12 ops] - [19 ops]/2 + [2 ops] + [2 more terms, 15 ops])/2 + u_FL_HAA*([26 ops]/2 + [17 ops]/2 + [17 ops]/2 + [26 ops]/2 + (4/25)*[17 ops] + u_FL_HAA*[25 ops]) + u_FL_HFE*(-(2/25)*[14 ops]*[5 ops] - (4/25)*u_FL_HFE*[23 ops] - (2/25)*[14 ops]*[5 ops] - (2/25)*[5 ops]*[9 ops] - (2/25)*[5 ops]*[9 ops] + (4/25)*[17 ops])`
-/// - `FL_LOWER_LEG.az = (-(4/25)*[10 ops] + [39 ops] + [12 ops] + [2 ops] + [44 ops] + [2 more terms, 26 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FL_HFE*(-(2/25)*[9 ops]*[5 ops] - (4/25)*u_FL_HFE*[23 ops] - (2/25)*[14 ops]*[5 ops] - (2/25)*[14 ops]*[5 ops] + (4/25)*[17 ops] - (2/25)*[5 ops]*[9 ops]) + u_FL_HAA*((4/25)*[17 ops] + [26 ops]/2 + [26 ops]/2 + [17 ops]/2 + [17 ops]/2 + u_FL_HAA*[25 ops]) + (-(4/25)*[15 ops] + [16 ops] + [21 ops] + [2 ops] - [29 ops]/2 + [4 more terms, 76 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([21 ops] - (4/25)*[15 ops] + [36 ops] - 2*[1 ops] + [16 ops] + [4 more terms, 70 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([12 ops] + [2 ops] + [22 ops] - (4/25)*[10 ops] + [44 ops] + [2 more terms, 43 ops])/2`
-/// - `FL_LOWER_LEG.alpha_x = u_FL_KFE*([32 ops]*[146 ops] + [32 ops]*[146 ops] + [32 ops]*[146 ops] + [32 ops]*[146 ops]) + u_FL_HFE*([146 ops]*[32 ops] + [32 ops]*[146 ops] + [146 ops]*[32 ops] + [146 ops]*[32 ops]) + ([151 ops] + [151 ops] + [66 ops] + [162 ops] + [162 ops] + [47 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([158 ops] + [47 ops] + [151 ops] - 2*[61 ops] + [158 ops] + [151 ops])/2 + ([161 ops] + [166 ops] + [161 ops] + [52 ops] + [166 ops] + [65 ops])*([1 ops] + [1 ops] - [1 ops])/2 + [2 more terms, 768 ops]`
-/// - `FL_LOWER_LEG.alpha_y = u_FL_HAA*([109 ops]*[32 ops] + [32 ops]*[109 ops] + [14 ops]*[66 ops] + [135 ops]*[23 ops] + [23 ops]*[135 ops] + [14 ops]*[66 ops]) + ([1 ops] + [1 ops] - [1 ops])*([151 ops] + [56 ops] + [69 ops] + [151 ops] + [151 ops] + [151 ops])/2 + u_FL_HFE*([32 ops]*[135 ops] + [135 ops]*[32 ops] + [32 ops]*[135 ops] + [32 ops]*[135 ops]) + ([137 ops] + [137 ops] + [72 ops] + [152 ops] + [152 ops] + [59 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([151 ops] + [72 ops] + [154 ops] + [151 ops] + [154 ops] + [59 ops])/2 + [2 more terms, 580 ops]`
-/// - `FL_LOWER_LEG.alpha_z = ([165 ops] + [165 ops] + [157 ops] + [65 ops] + [51 ops] + [157 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([163 ops] + [163 ops] + [65 ops] + [165 ops] + [51 ops] + [165 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FL_HAA*([59 ops]*[13 ops] + [31 ops]*[109 ops] + [22 ops]*[146 ops] + [13 ops]*[59 ops] + [109 ops]*[31 ops] + [22 ops]*[146 ops]) + u_FL_KFE*([146 ops]*[31 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops] + [31 ops]*[146 ops]) + ([1 ops] - [1 ops] + [1 ops])*([163 ops] + [150 ops] + [163 ops] + [150 ops] + [64 ops] + [46 ops])/2 + [2 more terms, 660 ops]`
-/// - `FL_FOOT.ax = ([27 ops] - (4/25)*[24 ops] + [60 ops] - 2*[1 ops] - 2*[2 ops] + [5 more terms, 161 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([27 ops] + [20 ops] - [42 ops]/2 - (4/25)*[24 ops] + [32 ops] + [5 more terms, 131 ops])*([1 ops] - [1 ops] + [1 ops])/2 + u_FL_HFE*([26 ops]/2 + u_FL_HFE*[34 ops] + u_FL_HAA*[26 ops] + [32 ops]/2 + [32 ops]/2 + [2 more terms, 62 ops]) + ([32 ops] - (4/25)*[17 ops] - [34 ops]/2 + [2 ops] + [21 ops] + [3 more terms, 140 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FL_KFE*(-(4/25)*u_FL_HFE*[31 ops] - (2/25)*[5 ops]*[16 ops] - (2/25)*[16 ops]*[5 ops] - (4/25)*u_FL_KFE*[31 ops] - (2/25)*[23 ops]*[5 ops] + [2 more terms, 56 ops]) + [2 more terms, 359 ops]`
-/// - `FL_FOOT.ay = u_FL_HFE*(-(4/25)*u_FL_KFE*[32 ops] + [29 ops]/2 + [32 ops]/2 + [29 ops]/2 + u_FL_HAA*[27 ops] + [2 more terms, 71 ops]) + u_FL_HAA*([38 ops]/2 + [33 ops]/2 + u_FL_HFE*[27 ops] + u_FL_HAA*[37 ops] - (4/25)*u_FL_KFE*[23 ops] + [2 more terms, 75 ops]) + ([1 ops] + [1 ops] - [1 ops])*([2 ops] - 2*[2 ops] + [59 ops] - [42 ops]/2 - (4/25)*[24 ops] + [5 more terms, 149 ops])/2 + (-2*[1 ops] + [59 ops] + [31 ops] + [51 ops] + [27 ops] + [5 more terms, 111 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([59 ops] - (4/25)*[21 ops] + [28 ops] + [67 ops] + [2 ops] + [3 more terms, 64 ops])/2 + [2 more terms, 367 ops]`
-/// - `FL_FOOT.az = ([1 ops] + [1 ops] - [1 ops])*(-[36 ops]/2 + [24 ops] + [2 ops] - (4/25)*[21 ops] + [68 ops] + [3 more terms, 92 ops])/2 + ([27 ops] - (4/25)*[24 ops] + [2 ops] + [53 ops] - [42 ops]/2 + [5 more terms, 135 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([33 ops] + [27 ops] - 2*[1 ops] + [53 ops] + [2 ops] + [5 more terms, 168 ops])/2 + u_FL_KFE*(-(4/25)*u_FL_HFE*[32 ops] - (4/25)*u_FL_HAA*[23 ops] - (2/25)*[5 ops]*[20 ops] - (4/25)*u_FL_KFE*[32 ops] - (2/25)*[23 ops]*[5 ops] + [2 more terms, 59 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([28 ops] + [59 ops] + [2 ops] + [68 ops] - 2*[1 ops] + [3 more terms, 86 ops])/2 + [2 more terms, 348 ops]`
-/// - `FL_FOOT.alpha_x = u_FL_KFE*([32 ops]*[146 ops] + [32 ops]*[146 ops] + [32 ops]*[146 ops] + [32 ops]*[146 ops]) + u_FL_HFE*([146 ops]*[32 ops] + [32 ops]*[146 ops] + [146 ops]*[32 ops] + [146 ops]*[32 ops]) + ([151 ops] + [151 ops] + [66 ops] + [162 ops] + [162 ops] + [47 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([158 ops] + [47 ops] + [151 ops] - 2*[61 ops] + [158 ops] + [151 ops])/2 + ([161 ops] + [166 ops] + [161 ops] + [52 ops] + [166 ops] + [65 ops])*([1 ops] + [1 ops] - [1 ops])/2 + [2 more terms, 768 ops]`
-/// - `FL_FOOT.alpha_y = u_FL_HAA*([109 ops]*[32 ops] + [32 ops]*[109 ops] + [14 ops]*[66 ops] + [135 ops]*[23 ops] + [23 ops]*[135 ops] + [14 ops]*[66 ops]) + ([1 ops] + [1 ops] - [1 ops])*([151 ops] + [56 ops] + [69 ops] + [151 ops] + [151 ops] + [151 ops])/2 + u_FL_HFE*([32 ops]*[135 ops] + [135 ops]*[32 ops] + [32 ops]*[135 ops] + [32 ops]*[135 ops]) + ([137 ops] + [137 ops] + [72 ops] + [152 ops] + [152 ops] + [59 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([151 ops] + [72 ops] + [154 ops] + [151 ops] + [154 ops] + [59 ops])/2 + [2 more terms, 580 ops]`
-/// - `FL_FOOT.alpha_z = ([165 ops] + [165 ops] + [157 ops] + [65 ops] + [51 ops] + [157 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([163 ops] + [163 ops] + [65 ops] + [165 ops] + [51 ops] + [165 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FL_HAA*([59 ops]*[13 ops] + [31 ops]*[109 ops] + [22 ops]*[146 ops] + [13 ops]*[59 ops] + [109 ops]*[31 ops] + [22 ops]*[146 ops]) + u_FL_KFE*([146 ops]*[31 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops] + [31 ops]*[146 ops]) + ([1 ops] - [1 ops] + [1 ops])*([163 ops] + [150 ops] + [163 ops] + [150 ops] + [64 ops] + [46 ops])/2 + [2 more terms, 660 ops]`
-/// - `FR_SHOULDER.ax = (-[1 ops] - [1 ops] - [1 ops])*([2 ops] + [13 ops] - (7/80)*[1 ops] + [6 ops] - 2*[1 ops])/2 + ([13 ops] - (7/80)*[1 ops] + [2 ops] + [6 ops] + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-(973/2500)*[5 ops] - (7/80)*[6 ops] + [2 ops] - (7/80)*[1 ops] - [5 ops]/2 + [2 more terms, 7 ops])*([1 ops] - [1 ops] + [1 ops])/2 + (-2*[1 ops] - 2*[2 ops] - (973/2500)*[5 ops] + [6 ops] + [2 ops] + [2 more terms, 11 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FR_SHOULDER.ay = ([13 ops] + [2 ops] + [2 ops] + [6 ops] - 2*[1 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + ([2 ops] - 2*[2 ops] + [6 ops] + [2 ops] + [2 ops] + [2 more terms, 15 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-2*[1 ops] + [6 ops] - 2*[2 ops] - (973/5000)*[1 ops] + [7 ops] + [2 more terms, 10 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*(-[5 ops]/2 - (973/5000)*[1 ops] + [2 ops] + [13 ops] + [2 ops])/2`
-/// - `FR_SHOULDER.az = (-[1 ops] - [1 ops] - [1 ops])*([12 ops] + [5 ops] + [2 ops] + [12 ops] - 2*[1 ops])/2 + ([12 ops] + [12 ops] + [2 ops] + [2 ops] - [4 ops]/2)*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([12 ops] + [12 ops] - 2*[1 ops] + [2 ops] - 2*[2 ops] + [5 ops])/2 + ([12 ops] - [4 ops]/2 + [2 ops] + [2 ops] - 2*[2 ops] + [12 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FR_SHOULDER.alpha_x = u_FR_HAA*([59 ops]*[14 ops] + [14 ops]*[59 ops] + [14 ops]*[59 ops] + [14 ops]*[59 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([39 ops] - 2*[61 ops] - 2*[61 ops] + [47 ops] + [47 ops])/2 + ([52 ops] + [52 ops] + [65 ops] + [39 ops] + [65 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([62 ops] + [62 ops] + [39 ops] + [52 ops] + [52 ops])*([1 ops] - [1 ops] + [1 ops])/2 + ([66 ops] + [47 ops] + [47 ops] + [66 ops] + [39 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FR_SHOULDER.alpha_y = u_FR_HAA*([66 ops]*[14 ops] + [14 ops]*[66 ops] + [66 ops]*[14 ops] + [66 ops]*[14 ops]) + ([1 ops] - [1 ops] + [1 ops])*([59 ops] + [72 ops] + [59 ops] + [25 ops] + [72 ops])/2 + ([72 ops] + [59 ops] + [25 ops] + [72 ops] + [59 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([25 ops] + [69 ops] + [56 ops] + [56 ops] - 2*[68 ops])/2 + ([25 ops] - 2*[68 ops] + [56 ops] + [56 ops] + [69 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FR_SHOULDER.alpha_z = ([1 ops] - [1 ops] + [1 ops])*([64 ops] - 2*[29 ops] + [46 ops] + [64 ops] + [14 ops] + [46 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([46 ops] + [63 ops] + [46 ops] + [14 ops] + [63 ops])/2 + ([14 ops] + [51 ops] + [65 ops] + [65 ops] + [51 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FR_HAA*([59 ops]*[13 ops] + [13 ops]*[59 ops] + [13 ops]*[59 ops] + [13 ops]*[59 ops]) + ([65 ops] + [51 ops] - 2*[29 ops] + [65 ops] + [14 ops] + [51 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FR_UPPER_LEG.ax = ([20 ops] - 2*[1 ops] - 2*[2 ops] + [21 ops] - (973/2500)*[5 ops] + [3 more terms, 29 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] + [24 ops] + [12 ops] + [23 ops] - (7/500)*[8 ops] - 2*[1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([20 ops] + [21 ops] - (973/2500)*[5 ops] - [14 ops]/2 + [2 ops] + [3 more terms, 17 ops])/2 + (-[11 ops]/2 + [2 ops] + [24 ops] + [23 ops] - (7/500)*[8 ops] + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FR_HAA*(-(7/1000)*[7 ops]*[5 ops] - (7/1000)*[7 ops]*[5 ops] - (7/500)*u_FR_HAA*[13 ops] - (7/1000)*[5 ops]*[7 ops] - (7/1000)*[7 ops]*[5 ops])`
-/// - `FR_UPPER_LEG.ay = (-[1 ops] - [1 ops] - [1 ops])*([23 ops] + [4 ops] + [2 ops] + [7 ops] - 2*[1 ops] + [22 ops])/2 + ([14 ops] - 2*[1 ops] + [15 ops] + [15 ops] - 2*[2 ops] + [3 more terms, 25 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*(-(7/250)*[3 ops] + [22 ops] + [23 ops] - [6 ops]/2 + [2 ops] + [2 ops])/2 + u_FR_HAA*(-(7/1000)*[8 ops]*[5 ops] - (7/500)*u_FR_HAA*[14 ops] - (7/1000)*[8 ops]*[5 ops] + (7/500)*[8 ops] - (7/500)*base_qz*[5 ops]*[1 ops]) + ([2 ops] - 2*[2 ops] + [10 ops] - (7/500)*[9 ops] + [14 ops] + [3 more terms, 35 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FR_UPPER_LEG.az = u_FR_HAA*(-(7/1000)*[5 ops]*[8 ops] - (7/1000)*[8 ops]*[5 ops] + (7/500)*[8 ops] + (7/500)*[8 ops] - (7/500)*u_FR_HAA*[14 ops]) + ([1 ops] - [1 ops] + [1 ops])*(-2*[1 ops] + [16 ops] + [2 ops] - (7/500)*[9 ops] - 2*[2 ops] + [3 more terms, 44 ops])/2 + ([2 ops] + [24 ops] + [4 ops] + [2 ops] - [8 ops]/2 + [22 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([8 ops] + [2 ops] + [16 ops] + [2 ops] - 2*[2 ops] + [3 more terms, 46 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([9 ops] + [4 ops] + [2 ops] + [24 ops] - 2*[1 ops] + [22 ops])/2`
-/// - `FR_UPPER_LEG.alpha_x = (-[1 ops] - [1 ops] - [1 ops])*([88 ops] + [100 ops] - 2*[61 ops] + [88 ops] + [47 ops] + [100 ops])/2 + ([52 ops] + [100 ops] + [104 ops] + [104 ops] + [100 ops] + [65 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([100 ops] + [100 ops] + [100 ops] + [62 ops] + [52 ops] + [100 ops])/2 + u_FR_HFE*([23 ops]*[95 ops] + [95 ops]*[23 ops] + [95 ops]*[23 ops] + [95 ops]*[23 ops]) + u_FR_HAA*([59 ops]*[14 ops] + [14 ops]*[59 ops] + [73 ops]*[23 ops] - [14 ops]*[1 ops]*[95 ops] + [14 ops]*[1 ops]*[95 ops] + [23 ops]*[73 ops]) + ([66 ops] + [47 ops] + [105 ops] + [88 ops] + [88 ops] + [105 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FR_UPPER_LEG.alpha_y = u_FR_HAA*([23 ops]*[81 ops] + [14 ops]*[66 ops] + [81 ops]*[23 ops] + [66 ops]*[14 ops] - [1 ops]*[96 ops]*[14 ops] + [1 ops]*[14 ops]*[96 ops]) + ([1 ops] - [1 ops] + [1 ops])*([98 ops] + [105 ops] + [59 ops] + [105 ops] + [98 ops] + [72 ops])/2 + u_FR_HFE*([23 ops]*[96 ops] + [96 ops]*[23 ops] + [23 ops]*[96 ops] + [23 ops]*[96 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([87 ops] + [69 ops] + [56 ops] + [103 ops] + [87 ops] + [103 ops])/2 + ([103 ops] + [103 ops] + [95 ops] + [95 ops] + [56 ops] + [69 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([90 ops] + [106 ops] + [72 ops] + [59 ops] + [106 ops] + [90 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FR_UPPER_LEG.alpha_z = u_FR_HAA*([13 ops]*[59 ops] + [73 ops]*[23 ops] + [73 ops]*[23 ops] + [13 ops]*[59 ops] + [1 ops]*[13 ops]*[95 ops] - [95 ops]*[1 ops]*[13 ops]) + ([51 ops] + [100 ops] + [105 ops] + [65 ops] + [105 ops] + [100 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FR_HFE*([95 ops]*[23 ops] + [95 ops]*[23 ops] + [95 ops]*[23 ops] + [95 ops]*[23 ops]) + ([1 ops] - [1 ops] + [1 ops])*([88 ops] + [105 ops] + [105 ops] + [88 ops] + [64 ops] + [46 ops])/2 + ([88 ops] + [88 ops] + [46 ops] + [100 ops] - [100 ops] + [63 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + ([65 ops] - [102 ops] + [102 ops] + [100 ops] + [100 ops] + [51 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `FR_LOWER_LEG.ax = ([37 ops] + [10 ops] + [20 ops] - 2*[1 ops] - 2*[2 ops] + [4 more terms, 88 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FR_HAA*([25 ops]/2 + [25 ops]/2 + [25 ops]/2 + (4/25)*[16 ops] + [25 ops]/2 + u_FR_HAA*[25 ops]) + ([10 ops] + [2 ops] - [29 ops]/2 + [20 ops] + [36 ops] + [4 more terms, 62 ops])*([1 ops] - [1 ops] + [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] + [20 ops] + [11 ops] + [23 ops] + [44 ops] + [2 more terms, 47 ops])/2 + ([11 ops] + [2 ops] + [44 ops] + [20 ops] - [22 ops]/2 + [2 more terms, 47 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FR_HFE*(-(4/25)*u_FR_HFE*[23 ops] + (2/25)*[15 ops] + (4/25)*[16 ops] - (2/25)*[14 ops]*[5 ops] + (2/25)*[15 ops] - (2/25)*[14 ops]*[5 ops])`
-/// - `FR_LOWER_LEG.ay = u_FR_HFE*(-(4/25)*u_FR_HFE*[23 ops] + (4/25)*[17 ops] - (2/25)*[14 ops]*[5 ops] - (2/25)*[5 ops]*[9 ops] - (2/25)*[5 ops]*[9 ops] - (2/25)*[5 ops]*[14 ops]) + (-2*[1 ops] - (4/25)*[15 ops] + [21 ops] + [30 ops] - 2*[2 ops] + [4 more terms, 85 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([2 ops] - 2*[2 ops] - (4/25)*[15 ops] + [17 ops] + [2 ops] + [4 more terms, 117 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FR_HAA*(u_FR_HAA*[25 ops] + [26 ops]/2 + [26 ops]/2 + (4/25)*[17 ops] + [17 ops]/2 + [17 ops]/2) + ([1 ops] - [1 ops] + [1 ops])*([39 ops] - [19 ops]/2 + [12 ops] - (4/25)*[10 ops] + [43 ops] + [2 more terms, 6 ops])/2 + (-(4/25)*[10 ops] + [43 ops] + [2 ops] + [12 ops] - 2*[1 ops] + [2 more terms, 61 ops])*(-[1 ops] - [1 ops] - [1 ops])/2`
-/// - `FR_LOWER_LEG.az = u_FR_HAA*([17 ops]/2 + u_FR_HAA*[25 ops] + [17 ops]/2 + [26 ops]/2 + [26 ops]/2 + (4/25)*[17 ops]) + ([1 ops] + [1 ops] - [1 ops])*([2 ops] - [29 ops]/2 - (4/25)*[15 ops] + [16 ops] + [2 ops] + [4 more terms, 95 ops])/2 + ([12 ops] - (4/25)*[10 ops] + [44 ops] + [2 ops] - [21 ops]/2 + [2 more terms, 43 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([30 ops] + [36 ops] - (4/25)*[15 ops] - 2*[1 ops] + [2 ops] + [4 more terms, 75 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([39 ops] - (4/25)*[10 ops] + [22 ops] + [12 ops] + [2 ops] + [2 more terms, 48 ops])/2 + u_FR_HFE*(-(4/25)*u_FR_HFE*[23 ops] + (4/25)*[17 ops] - (2/25)*[5 ops]*[9 ops] - (2/25)*[14 ops]*[5 ops] - (2/25)*[9 ops]*[5 ops] - (2/25)*[5 ops]*[14 ops])`
-/// - `FR_LOWER_LEG.alpha_x = ([52 ops] + [166 ops] + [166 ops] + [161 ops] + [161 ops] + [65 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FR_KFE*([32 ops]*[146 ops] + [32 ops]*[146 ops] + [146 ops]*[32 ops] + [146 ops]*[32 ops]) + u_FR_HAA*([32 ops]*[109 ops] + [23 ops]*[146 ops] + [59 ops]*[14 ops] + [14 ops]*[59 ops] + [146 ops]*[23 ops] + [109 ops]*[32 ops]) + ([151 ops] + [66 ops] + [47 ops] + [162 ops] + [162 ops] + [151 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([158 ops] + [151 ops] - 2*[61 ops] + [151 ops] + [158 ops] + [47 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + [2 more terms, 676 ops]`
-/// - `FR_LOWER_LEG.alpha_y = u_FR_KFE*([32 ops]*[135 ops] + [135 ops]*[32 ops] + [135 ops]*[32 ops] + [135 ops]*[32 ops]) + u_FR_HAA*([135 ops]*[23 ops] + [14 ops]*[66 ops] + [109 ops]*[32 ops] + [23 ops]*[135 ops] + [66 ops]*[14 ops] + [109 ops]*[32 ops]) + ([1 ops] - [1 ops] + [1 ops])*([151 ops] + [154 ops] + [154 ops] + [151 ops] + [59 ops] + [72 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*([137 ops] + [72 ops] + [137 ops] + [59 ops] + [152 ops] + [152 ops])/2 + u_FR_HFE*([135 ops]*[32 ops] + [135 ops]*[32 ops] + [32 ops]*[135 ops] + [135 ops]*[32 ops]) + [2 more terms, 716 ops]`
-/// - `FR_LOWER_LEG.alpha_z = ([1 ops] - [1 ops] + [1 ops])*([163 ops] + [150 ops] + [150 ops] + [64 ops] + [163 ops] + [46 ops])/2 + u_FR_HFE*([31 ops]*[146 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops] + [31 ops]*[146 ops]) + ([65 ops] + [157 ops] + [165 ops] + [157 ops] + [165 ops] + [51 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FR_HAA*([109 ops]*[31 ops] + [13 ops]*[59 ops] + [146 ops]*[22 ops] + [31 ops]*[109 ops] + [146 ops]*[22 ops] + [13 ops]*[59 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([150 ops] + [155 ops] + [150 ops] + [46 ops] + [155 ops] + [63 ops])/2 + [2 more terms, 632 ops]`
-/// - `FR_FOOT.ax = (-(4/25)*[24 ops] + [59 ops] + [20 ops] - [42 ops]/2 + [2 ops] + [5 more terms, 129 ops])*([1 ops] - [1 ops] + [1 ops])/2 + u_FR_HFE*(u_FR_HAA*[26 ops] + [32 ops]/2 + [26 ops]/2 + [32 ops]/2 - (4/25)*u_FR_KFE*[31 ops] + [2 more terms, 64 ops]) + ([1 ops] + [1 ops] - [1 ops])*([32 ops] + [27 ops] - (4/25)*[24 ops] - 2*[1 ops] - 2*[2 ops] + [5 more terms, 189 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] + [67 ops] + [21 ops] + [68 ops] + [35 ops] + [3 more terms, 55 ops])/2 + u_FR_KFE*(-(2/25)*[23 ops]*[5 ops] - (2/25)*[16 ops]*[5 ops] - (2/25)*[5 ops]*[23 ops] - (2/25)*[16 ops]*[5 ops] - (4/25)*u_FR_KFE*[31 ops] + [2 more terms, 59 ops]) + [2 more terms, 376 ops]`
-/// - `FR_FOOT.ay = (-[1 ops] - [1 ops] - [1 ops])*([35 ops] + [28 ops] - (4/25)*[21 ops] + [24 ops] + [2 ops] + [3 more terms, 131 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([59 ops] + [67 ops] + [28 ops] + [24 ops] - [34 ops]/2 + [3 more terms, 29 ops])/2 + (-2*[1 ops] + [33 ops] + [51 ops] - (4/25)*[24 ops] + [59 ops] + [5 more terms, 111 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FR_KFE*(-(4/25)*u_FR_HFE*[32 ops] - (4/25)*u_FR_HAA*[23 ops] - (4/25)*u_FR_KFE*[32 ops] - (2/25)*[23 ops]*[5 ops] - (2/25)*[5 ops]*[20 ops] + [2 more terms, 59 ops]) + u_FR_HAA*(-(4/25)*u_FR_KFE*[23 ops] + [38 ops]/2 + [38 ops]/2 + [33 ops]/2 + u_FR_HFE*[27 ops] + [2 more terms, 74 ops]) + [2 more terms, 400 ops]`
-/// - `FR_FOOT.az = ([1 ops] + [1 ops] - [1 ops])*([2 ops] - (4/25)*[21 ops] + [68 ops] + [24 ops] + [28 ops] + [3 more terms, 101 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*([30 ops] + [27 ops] + [2 ops] + [53 ops] + [33 ops] + [5 more terms, 140 ops])/2 + u_FR_HAA*(-(4/25)*u_FR_KFE*[23 ops] + [33 ops]/2 + u_FR_HAA*[37 ops] + u_FR_HFE*[27 ops] + [33 ops]/2 + [2 more terms, 80 ops]) + u_FR_KFE*(-(4/25)*u_FR_KFE*[32 ops] - (2/25)*[20 ops]*[5 ops] - (4/25)*u_FR_HAA*[23 ops] - (2/25)*[20 ops]*[5 ops] - (2/25)*[23 ops]*[5 ops] + [2 more terms, 66 ops]) + (-[1 ops] - [1 ops] - [1 ops])*(-(4/25)*[21 ops] + [28 ops] + [24 ops] + [68 ops] + [37 ops] + [3 more terms, 66 ops])/2 + [2 more terms, 404 ops]`
-/// - `FR_FOOT.alpha_x = ([52 ops] + [166 ops] + [166 ops] + [161 ops] + [161 ops] + [65 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FR_KFE*([32 ops]*[146 ops] + [32 ops]*[146 ops] + [146 ops]*[32 ops] + [146 ops]*[32 ops]) + u_FR_HAA*([32 ops]*[109 ops] + [23 ops]*[146 ops] + [59 ops]*[14 ops] + [14 ops]*[59 ops] + [146 ops]*[23 ops] + [109 ops]*[32 ops]) + ([151 ops] + [66 ops] + [47 ops] + [162 ops] + [162 ops] + [151 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([158 ops] + [151 ops] - 2*[61 ops] + [151 ops] + [158 ops] + [47 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + [2 more terms, 676 ops]`
-/// - `FR_FOOT.alpha_y = u_FR_KFE*([32 ops]*[135 ops] + [135 ops]*[32 ops] + [135 ops]*[32 ops] + [135 ops]*[32 ops]) + u_FR_HAA*([135 ops]*[23 ops] + [14 ops]*[66 ops] + [109 ops]*[32 ops] + [23 ops]*[135 ops] + [66 ops]*[14 ops] + [109 ops]*[32 ops]) + ([1 ops] - [1 ops] + [1 ops])*([151 ops] + [154 ops] + [154 ops] + [151 ops] + [59 ops] + [72 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*([137 ops] + [72 ops] + [137 ops] + [59 ops] + [152 ops] + [152 ops])/2 + u_FR_HFE*([135 ops]*[32 ops] + [135 ops]*[32 ops] + [32 ops]*[135 ops] + [135 ops]*[32 ops]) + [2 more terms, 716 ops]`
-/// - `FR_FOOT.alpha_z = ([1 ops] - [1 ops] + [1 ops])*([163 ops] + [150 ops] + [150 ops] + [64 ops] + [163 ops] + [46 ops])/2 + u_FR_HFE*([31 ops]*[146 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops] + [31 ops]*[146 ops]) + ([65 ops] + [157 ops] + [165 ops] + [157 ops] + [165 ops] + [51 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_FR_HAA*([109 ops]*[31 ops] + [13 ops]*[59 ops] + [146 ops]*[22 ops] + [31 ops]*[109 ops] + [146 ops]*[22 ops] + [13 ops]*[59 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([150 ops] + [155 ops] + [150 ops] + [46 ops] + [155 ops] + [63 ops])/2 + [2 more terms, 632 ops]`
-/// - `HL_SHOULDER.ax = (-[1 ops] - [1 ops] - [1 ops])*([2 ops] + [6 ops] + [13 ops] - 2*[1 ops] + [2 ops])/2 + (-(7/80)*[1 ops] - 2*[1 ops] - 2*[2 ops] + [6 ops] + [2 ops] + [2 more terms, 15 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([7 ops] + [6 ops] - [5 ops]/2 + [2 ops] - 2*[2 ops] + [2 more terms, 6 ops])/2 + ([13 ops] + [2 ops] + [2 ops] + [6 ops] + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `HL_SHOULDER.ay = ([13 ops] + [2 ops] - [5 ops]/2 + [2 ops] + [2 ops])*([1 ops] - [1 ops] + [1 ops])/2 + ([2 ops] - 2*[2 ops] - (973/5000)*[1 ops] + [2 ops] - (7/40)*[5 ops] + [2 more terms, 15 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-2*[1 ops] - (7/40)*[5 ops] + [6 ops] - 2*[2 ops] - (973/5000)*[6 ops] + [2 more terms, 6 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([13 ops] - (973/5000)*[1 ops] + [2 ops] - 2*[1 ops] + [6 ops])/2`
-/// - `HL_SHOULDER.az = ([1 ops] + [1 ops] - [1 ops])*([2 ops] + [12 ops] + [12 ops] + [2 ops] - [4 ops]/2)/2 + ([1 ops] - [1 ops] + [1 ops])*([12 ops] - 2*[1 ops] + [12 ops] + [2 ops] + [5 ops] - 2*[2 ops])/2 + ([12 ops] + [2 ops] + [12 ops] - [4 ops]/2 + [2 ops] - 2*[2 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([12 ops] + [2 ops] + [5 ops] + [12 ops] - 2*[1 ops])/2`
-/// - `HL_SHOULDER.alpha_x = ([47 ops] + [66 ops] + [47 ops] + [39 ops] + [66 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([65 ops] + [39 ops] + [65 ops] + [52 ops] + [52 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HL_HAA*([14 ops]*[59 ops] + [14 ops]*[59 ops] + [14 ops]*[59 ops] + [14 ops]*[59 ops]) + ([39 ops] + [47 ops] - 2*[61 ops] + [47 ops] - 2*[61 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([62 ops] + [52 ops] + [39 ops] + [52 ops] + [62 ops])/2`
-/// - `HL_SHOULDER.alpha_y = u_HL_HAA*([66 ops]*[14 ops] + [66 ops]*[14 ops] + [14 ops]*[66 ops] + [14 ops]*[66 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([25 ops] + [56 ops] - 2*[68 ops] + [69 ops] + [56 ops])/2 + ([69 ops] + [56 ops] - 2*[68 ops] + [25 ops] + [56 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([72 ops] + [25 ops] + [59 ops] + [59 ops] + [72 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([59 ops] + [72 ops] + [59 ops] + [25 ops] + [72 ops])*([1 ops] - [1 ops] + [1 ops])/2`
-/// - `HL_SHOULDER.alpha_z = ([1 ops] - [1 ops] + [1 ops])*([64 ops] - 2*[29 ops] + [46 ops] + [46 ops] + [14 ops] + [64 ops])/2 + u_HL_HAA*([59 ops]*[13 ops] + [59 ops]*[13 ops] + [59 ops]*[13 ops] + [59 ops]*[13 ops]) + ([65 ops] + [65 ops] - 2*[29 ops] + [14 ops] + [51 ops] + [51 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([63 ops] + [46 ops] + [63 ops] + [46 ops] + [14 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*([14 ops] + [65 ops] + [65 ops] + [51 ops] + [51 ops])/2`
-/// - `HL_UPPER_LEG.ax = ([1 ops] - [1 ops] + [1 ops])*([6 ops] + [9 ops] + [21 ops] + [2 ops] - [14 ops]/2 + [3 more terms, 28 ops])/2 + ([2 ops] + [23 ops] + [9 ops] + [2 ops] + [24 ops] - [11 ops]/2)*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([24 ops] + [2 ops] + [9 ops] + [23 ops] - 2*[1 ops] + [12 ops])/2 + u_HL_HAA*((7/1000)*[13 ops] + (7/500)*[14 ops] + (7/1000)*[13 ops] + (7/1000)*[13 ops] + (7/1000)*[13 ops]) + (-2*[1 ops] - 2*[2 ops] + [15 ops] + [21 ops] + [9 ops] + [3 more terms, 31 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `HL_UPPER_LEG.ay = ([4 ops] + [23 ops] + [2 ops] + [2 ops] + [22 ops] - [6 ops]/2)*([1 ops] - [1 ops] + [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] - (7/250)*[3 ops] + [7 ops] + [22 ops] - 2*[1 ops] + [23 ops])/2 + (-2*[1 ops] + [15 ops] - 2*[2 ops] + [14 ops] + [15 ops] + [3 more terms, 25 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([2 ops] - 2*[2 ops] + [15 ops] + [10 ops] + [2 ops] + [3 more terms, 42 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HL_HAA*(-(7/500)*base_qx*[5 ops]*[1 ops] + (7/1000)*[14 ops] + (7/500)*[15 ops] + (7/1000)*[14 ops] + (7/500)*[8 ops])`
-/// - `HL_UPPER_LEG.az = u_HL_HAA*((7/500)*[15 ops] + (7/1000)*[14 ops] + (7/1000)*[14 ops] - (7/500)*base_qy*[1 ops]*[5 ops] - (7/500)*base_qx*[5 ops]*[1 ops]) + ([1 ops] - [1 ops] + [1 ops])*([15 ops] + [16 ops] - (7/250)*[7 ops] - 2*[1 ops] + [2 ops] + [3 more terms, 34 ops])/2 + ([2 ops] - (7/250)*[7 ops] + [2 ops] - 2*[2 ops] - [14 ops]/2 + [3 more terms, 47 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*(-[8 ops]/2 + [22 ops] - (7/250)*[3 ops] + [2 ops] + [24 ops] + [2 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([24 ops] + [2 ops] + [22 ops] - (7/250)*[3 ops] - 2*[1 ops] + [9 ops])/2`
-/// - `HL_UPPER_LEG.alpha_x = ([104 ops] + [65 ops] + [100 ops] + [100 ops] + [104 ops] + [52 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*([105 ops] + [88 ops] + [47 ops] + [66 ops] + [88 ops] + [105 ops])/2 + u_HL_HAA*([14 ops]*[59 ops] + [73 ops]*[23 ops] + [23 ops]*[73 ops] - [95 ops]*[14 ops]*[1 ops] + [14 ops]*[59 ops] + [1 ops]*[14 ops]*[95 ops]) + u_HL_HFE*([23 ops]*[95 ops] + [23 ops]*[95 ops] + [95 ops]*[23 ops] + [23 ops]*[95 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([88 ops] + [100 ops] + [100 ops] - 2*[61 ops] + [47 ops] + [88 ops])/2 + ([100 ops] + [62 ops] + [100 ops] + [100 ops] + [52 ops] + [100 ops])*([1 ops] - [1 ops] + [1 ops])/2`
-/// - `HL_UPPER_LEG.alpha_y = ([69 ops] + [56 ops] + [103 ops] + [95 ops] + [103 ops] + [95 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HL_HAA*([66 ops]*[14 ops] + [66 ops]*[14 ops] + [1 ops]*[14 ops]*[96 ops] + [81 ops]*[23 ops] + [23 ops]*[81 ops] - [96 ops]*[14 ops]*[1 ops]) + u_HL_HFE*([23 ops]*[96 ops] + [23 ops]*[96 ops] + [96 ops]*[23 ops] + [23 ops]*[96 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([103 ops] + [103 ops] + [56 ops] + [87 ops] + [87 ops] + [69 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*([90 ops] + [59 ops] + [90 ops] + [72 ops] + [106 ops] + [106 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([98 ops] + [72 ops] + [98 ops] + [59 ops] + [105 ops] + [105 ops])/2`
-/// - `HL_UPPER_LEG.alpha_z = ([100 ops] + [65 ops] - [102 ops] + [100 ops] + [51 ops] + [102 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([105 ops] + [46 ops] + [88 ops] + [88 ops] + [64 ops] + [105 ops])/2 + ([105 ops] + [65 ops] + [100 ops] + [105 ops] + [51 ops] + [100 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([46 ops] + [88 ops] + [63 ops] + [88 ops] + [100 ops] - [100 ops])/2 + u_HL_HAA*([73 ops]*[23 ops] + [1 ops]*[95 ops]*[13 ops] + [59 ops]*[13 ops] - [13 ops]*[1 ops]*[95 ops] + [23 ops]*[73 ops] + [59 ops]*[13 ops]) + u_HL_HFE*([23 ops]*[95 ops] + [23 ops]*[95 ops] + [23 ops]*[95 ops] + [23 ops]*[95 ops])`
-/// - `HL_LOWER_LEG.ax = ([1 ops] + [1 ops] - [1 ops])*([10 ops] - 2*[1 ops] + [20 ops] - 2*[2 ops] + [36 ops] + [4 more terms, 89 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([36 ops] - [29 ops]/2 - (4/25)*[15 ops] + [10 ops] + [20 ops] + [4 more terms, 48 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] + [43 ops] + [23 ops] + [44 ops] + [20 ops] + [2 more terms, 15 ops])/2 + ([20 ops] + [2 ops] - [22 ops]/2 + [44 ops] + [43 ops] + [2 more terms, 15 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HL_HFE*((2/25)*[15 ops] + (4/25)*[16 ops] - (2/25)*[5 ops]*[14 ops] + (2/25)*[15 ops] - (2/25)*[14 ops]*[5 ops] - (4/25)*u_HL_HFE*[23 ops]) + u_HL_HAA*((4/25)*[16 ops] + [25 ops]/2 + [25 ops]/2 + u_HL_HAA*[25 ops] + [25 ops]/2 + [25 ops]/2)`
-/// - `HL_LOWER_LEG.ay = ([1 ops] + [1 ops] - [1 ops])*([2 ops] - 2*[2 ops] - [29 ops]/2 - (4/25)*[15 ops] + [2 ops] + [4 more terms, 104 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([12 ops] + [39 ops] - [19 ops]/2 + [43 ops] + [2 ops] + [2 more terms, 15 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([43 ops] + [39 ops] + [2 ops] - (4/25)*[10 ops] - 2*[1 ops] + [2 more terms, 34 ops])/2 + (-2*[1 ops] + [30 ops] + [21 ops] - 2*[2 ops] + [2 ops] + [4 more terms, 99 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HL_HAA*([26 ops]/2 + u_HL_HAA*[25 ops] + [17 ops]/2 + (4/25)*[17 ops] + [17 ops]/2 + [26 ops]/2) + u_HL_HFE*(-(2/25)*[5 ops]*[14 ops] - (2/25)*[9 ops]*[5 ops] - (2/25)*[14 ops]*[5 ops] - (2/25)*[5 ops]*[9 ops] - (4/25)*u_HL_HFE*[23 ops] + (4/25)*[17 ops])`
-/// - `HL_LOWER_LEG.az = u_HL_HAA*([17 ops]/2 + u_HL_HAA*[25 ops] + [26 ops]/2 + [26 ops]/2 + [17 ops]/2 + (4/25)*[17 ops]) + (-(4/25)*[15 ops] + [36 ops] - 2*[1 ops] + [2 ops] + [31 ops] + [4 more terms, 74 ops])*([1 ops] - [1 ops] + [1 ops])/2 + ([39 ops] + [12 ops] - (4/25)*[10 ops] + [2 ops] + [22 ops] + [2 more terms, 48 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*([44 ops] - (4/25)*[10 ops] + [2 ops] - [21 ops]/2 + [12 ops] + [2 more terms, 43 ops])/2 + (-[29 ops]/2 + [2 ops] + [31 ops] + [2 ops] - 2*[2 ops] + [4 more terms, 93 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HL_HFE*(-(2/25)*[14 ops]*[5 ops] - (2/25)*[9 ops]*[5 ops] - (2/25)*[14 ops]*[5 ops] + (4/25)*[17 ops] - (4/25)*u_HL_HFE*[23 ops] - (2/25)*[5 ops]*[9 ops])`
-/// - `HL_LOWER_LEG.alpha_x = u_HL_HAA*([14 ops]*[59 ops] + [146 ops]*[23 ops] + [14 ops]*[59 ops] + [109 ops]*[32 ops] + [23 ops]*[146 ops] + [109 ops]*[32 ops]) + ([62 ops] + [166 ops] + [166 ops] + [52 ops] + [158 ops] + [158 ops])*([1 ops] - [1 ops] + [1 ops])/2 + u_HL_HFE*([32 ops]*[146 ops] + [32 ops]*[146 ops] + [146 ops]*[32 ops] + [32 ops]*[146 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([158 ops] + [158 ops] - 2*[61 ops] + [151 ops] + [47 ops] + [151 ops])/2 + u_HL_KFE*([32 ops]*[146 ops] + [146 ops]*[32 ops] + [146 ops]*[32 ops] + [32 ops]*[146 ops]) + [2 more terms, 755 ops]`
-/// - `HL_LOWER_LEG.alpha_y = ([1 ops] + [1 ops] - [1 ops])*([151 ops] + [69 ops] + [56 ops] + [151 ops] + [151 ops] + [151 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([129 ops] + [151 ops] + [56 ops] + [69 ops] + [129 ops] + [151 ops])/2 + ([152 ops] + [59 ops] + [152 ops] + [137 ops] + [72 ops] + [137 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HL_KFE*([135 ops]*[32 ops] + [135 ops]*[32 ops] + [32 ops]*[135 ops] + [32 ops]*[135 ops]) + u_HL_HAA*([23 ops]*[135 ops] + [66 ops]*[14 ops] + [66 ops]*[14 ops] + [32 ops]*[109 ops] + [135 ops]*[23 ops] + [109 ops]*[32 ops]) + [2 more terms, 647 ops]`
-/// - `HL_LOWER_LEG.alpha_z = ([1 ops] - [1 ops] + [1 ops])*([163 ops] + [150 ops] + [163 ops] + [46 ops] + [64 ops] + [150 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([150 ops] + [150 ops] + [155 ops] + [46 ops] + [63 ops] + [155 ops])/2 + u_HL_HFE*([146 ops]*[31 ops] + [31 ops]*[146 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops]) + ([1 ops] + [1 ops] - [1 ops])*([163 ops] + [165 ops] + [65 ops] + [163 ops] + [165 ops] + [51 ops])/2 + u_HL_KFE*([146 ops]*[31 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops]) + [2 more terms, 770 ops]`
-/// - `HL_FOOT.ax = u_HL_HFE*([32 ops]/2 + u_HL_HAA*[26 ops] - (4/25)*u_HL_KFE*[31 ops] + [32 ops]/2 + [26 ops]/2 + [2 more terms, 64 ops]) + ([21 ops] + [68 ops] + [2 ops] + [32 ops] - (4/25)*[17 ops] + [3 more terms, 107 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HL_KFE*(-(2/25)*[23 ops]*[5 ops] - (4/25)*u_HL_HFE*[31 ops] - (2/25)*[23 ops]*[5 ops] - (2/25)*[5 ops]*[16 ops] - (2/25)*[16 ops]*[5 ops] + [2 more terms, 59 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] - (4/25)*[17 ops] + [68 ops] + [67 ops] + [21 ops] + [3 more terms, 72 ops])/2 + ([43 ops] + [20 ops] - 2*[1 ops] - 2*[2 ops] + [27 ops] + [5 more terms, 183 ops])*([1 ops] + [1 ops] - [1 ops])/2 + [2 more terms, 393 ops]`
-/// - `HL_FOOT.ay = ([2 ops] - 2*[2 ops] + [33 ops] - (4/25)*[24 ops] + [27 ops] + [5 more terms, 191 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([35 ops] + [67 ops] + [24 ops] + [2 ops] + [28 ops] + [3 more terms, 86 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + u_HL_KFE*(-(4/25)*u_HL_HAA*[23 ops] - (2/25)*[5 ops]*[20 ops] - (2/25)*[5 ops]*[20 ops] - (4/25)*u_HL_HFE*[32 ops] - (4/25)*u_HL_KFE*[32 ops] + [2 more terms, 62 ops]) + u_HL_HAA*([38 ops]/2 + [38 ops]/2 + [33 ops]/2 - (4/25)*u_HL_KFE*[23 ops] + [33 ops]/2 + [2 more terms, 68 ops]) + ([1 ops] - [1 ops] + [1 ops])*([24 ops] + [28 ops] - (4/25)*[21 ops] + [59 ops] + [2 ops] + [3 more terms, 107 ops])/2 + [2 more terms, 400 ops]`
-/// - `HL_FOOT.az = ([53 ops] + [2 ops] + [30 ops] + [27 ops] + [2 ops] + [5 more terms, 171 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HL_KFE*(-(2/25)*[23 ops]*[5 ops] - (2/25)*[23 ops]*[5 ops] - (2/25)*[20 ops]*[5 ops] - (4/25)*u_HL_HFE*[32 ops] - (2/25)*[20 ops]*[5 ops] + [2 more terms, 61 ops]) + u_HL_HFE*([32 ops]/2 + [29 ops]/2 + u_HL_HAA*[27 ops] - (4/25)*u_HL_KFE*[32 ops] + [29 ops]/2 + [2 more terms, 71 ops]) + ([1 ops] - [1 ops] + [1 ops])*([33 ops] + [27 ops] + [53 ops] - 2*[1 ops] + [2 ops] + [5 more terms, 168 ops])/2 + ([2 ops] - [36 ops]/2 + [68 ops] + [59 ops] - (4/25)*[21 ops] + [3 more terms, 57 ops])*([1 ops] + [1 ops] - [1 ops])/2 + [2 more terms, 399 ops]`
-/// - `HL_FOOT.alpha_x = u_HL_HAA*([14 ops]*[59 ops] + [146 ops]*[23 ops] + [14 ops]*[59 ops] + [109 ops]*[32 ops] + [23 ops]*[146 ops] + [109 ops]*[32 ops]) + ([62 ops] + [166 ops] + [166 ops] + [52 ops] + [158 ops] + [158 ops])*([1 ops] - [1 ops] + [1 ops])/2 + u_HL_HFE*([32 ops]*[146 ops] + [32 ops]*[146 ops] + [146 ops]*[32 ops] + [32 ops]*[146 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([158 ops] + [158 ops] - 2*[61 ops] + [151 ops] + [47 ops] + [151 ops])/2 + u_HL_KFE*([32 ops]*[146 ops] + [146 ops]*[32 ops] + [146 ops]*[32 ops] + [32 ops]*[146 ops]) + [2 more terms, 755 ops]`
-/// - `HL_FOOT.alpha_y = ([1 ops] + [1 ops] - [1 ops])*([151 ops] + [69 ops] + [56 ops] + [151 ops] + [151 ops] + [151 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([129 ops] + [151 ops] + [56 ops] + [69 ops] + [129 ops] + [151 ops])/2 + ([152 ops] + [59 ops] + [152 ops] + [137 ops] + [72 ops] + [137 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HL_KFE*([135 ops]*[32 ops] + [135 ops]*[32 ops] + [32 ops]*[135 ops] + [32 ops]*[135 ops]) + u_HL_HAA*([23 ops]*[135 ops] + [66 ops]*[14 ops] + [66 ops]*[14 ops] + [32 ops]*[109 ops] + [135 ops]*[23 ops] + [109 ops]*[32 ops]) + [2 more terms, 647 ops]`
-/// - `HL_FOOT.alpha_z = ([1 ops] - [1 ops] + [1 ops])*([163 ops] + [150 ops] + [163 ops] + [46 ops] + [64 ops] + [150 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([150 ops] + [150 ops] + [155 ops] + [46 ops] + [63 ops] + [155 ops])/2 + u_HL_HFE*([146 ops]*[31 ops] + [31 ops]*[146 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops]) + ([1 ops] + [1 ops] - [1 ops])*([163 ops] + [165 ops] + [65 ops] + [163 ops] + [165 ops] + [51 ops])/2 + u_HL_KFE*([146 ops]*[31 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops]) + [2 more terms, 770 ops]`
-/// - `HR_SHOULDER.ax = ([1 ops] - [1 ops] + [1 ops])*([6 ops] - (7/80)*[6 ops] - [5 ops]/2 + [2 ops] - (7/80)*[1 ops] + [2 more terms, 7 ops])/2 + ([6 ops] - 2*[1 ops] - 2*[2 ops] + [2 ops] + [2 ops] + [2 more terms, 15 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] - (7/80)*[1 ops] + [6 ops] + [13 ops] - 2*[1 ops])/2 + ([6 ops] - (7/80)*[1 ops] + [2 ops] + [13 ops] + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `HR_SHOULDER.ay = (-(973/5000)*[1 ops] + [6 ops] + [2 ops] - 2*[1 ops] + [13 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*([2 ops] - 2*[2 ops] - (973/5000)*[1 ops] + [6 ops] + [2 ops] + [2 more terms, 15 ops])/2 + (-2*[1 ops] + [6 ops] + [6 ops] - 2*[2 ops] - (973/5000)*[6 ops] + [2 more terms, 6 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([13 ops] + [2 ops] + [2 ops] - [5 ops]/2 + [2 ops])*([1 ops] - [1 ops] + [1 ops])/2`
-/// - `HR_SHOULDER.az = ([12 ops] - [4 ops]/2 + [2 ops] + [12 ops] + [2 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[4 ops]/2 + [2 ops] + [2 ops] - 2*[2 ops] + [12 ops] + [12 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([5 ops] + [12 ops] - 2*[1 ops] + [2 ops] - 2*[2 ops] + [12 ops])*([1 ops] - [1 ops] + [1 ops])/2 + ([2 ops] + [5 ops] + [12 ops] - 2*[1 ops] + [12 ops])*(-[1 ops] - [1 ops] - [1 ops])/2`
-/// - `HR_SHOULDER.alpha_x = ([39 ops] + [65 ops] + [65 ops] + [52 ops] + [52 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([47 ops] - 2*[61 ops] + [47 ops] + [39 ops] - 2*[61 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + ([62 ops] + [52 ops] + [39 ops] + [52 ops] + [62 ops])*([1 ops] - [1 ops] + [1 ops])/2 + u_HR_HAA*([59 ops]*[14 ops] + [59 ops]*[14 ops] + [59 ops]*[14 ops] + [59 ops]*[14 ops]) + ([66 ops] + [47 ops] + [39 ops] + [47 ops] + [66 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `HR_SHOULDER.alpha_y = ([1 ops] - [1 ops] + [1 ops])*([59 ops] + [72 ops] + [25 ops] + [59 ops] + [72 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*(-2*[68 ops] + [56 ops] + [25 ops] + [56 ops] + [69 ops])/2 + u_HR_HAA*([14 ops]*[66 ops] + [14 ops]*[66 ops] + [66 ops]*[14 ops] + [66 ops]*[14 ops]) + ([25 ops] + [59 ops] + [59 ops] + [72 ops] + [72 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*(-2*[68 ops] + [25 ops] + [69 ops] + [56 ops] + [56 ops])/2`
-/// - `HR_SHOULDER.alpha_z = u_HR_HAA*([13 ops]*[59 ops] + [13 ops]*[59 ops] + [59 ops]*[13 ops] + [59 ops]*[13 ops]) + ([1 ops] - [1 ops] + [1 ops])*([64 ops] - 2*[29 ops] + [46 ops] + [46 ops] + [64 ops] + [14 ops])/2 + ([1 ops] + [1 ops] - [1 ops])*([51 ops] - 2*[29 ops] + [65 ops] + [14 ops] + [51 ops] + [65 ops])/2 + ([14 ops] + [51 ops] + [51 ops] + [65 ops] + [65 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([63 ops] + [46 ops] + [63 ops] + [46 ops] + [14 ops])/2`
-/// - `HR_UPPER_LEG.ax = ([20 ops] - (7/500)*[8 ops] - 2*[1 ops] - 2*[2 ops] + [15 ops] + [3 more terms, 32 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HR_HAA*(-(7/1000)*[7 ops]*[5 ops] - (7/1000)*[7 ops]*[5 ops] - (7/500)*u_HR_HAA*[13 ops] - (7/1000)*[7 ops]*[5 ops] - (7/1000)*[5 ops]*[7 ops]) + ([1 ops] - [1 ops] + [1 ops])*([6 ops] + [21 ops] + [20 ops] + [2 ops] - 2*[2 ops] + [3 more terms, 29 ops])/2 + ([2 ops] - [11 ops]/2 + [24 ops] + [23 ops] + [2 ops] - (7/500)*[8 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([2 ops] + [23 ops] + [24 ops] - 2*[1 ops] - (7/500)*[8 ops] + [12 ops])*(-[1 ops] - [1 ops] - [1 ops])/2`
-/// - `HR_UPPER_LEG.ay = (-2*[1 ops] + [15 ops] - 2*[2 ops] + [10 ops] + [15 ops] + [3 more terms, 29 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([2 ops] - 2*[2 ops] + [15 ops] + [2 ops] - (7/500)*[9 ops] + [3 more terms, 42 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HR_HAA*(-(7/1000)*[5 ops]*[8 ops] + (7/500)*[8 ops] - (7/1000)*[8 ops]*[5 ops] - (7/500)*base_qz*[5 ops]*[1 ops] - (7/500)*u_HR_HAA*[14 ops]) + ([1 ops] - [1 ops] + [1 ops])*([23 ops] - (7/250)*[3 ops] - [6 ops]/2 + [2 ops] + [2 ops] + [22 ops])/2 + ([23 ops] + [2 ops] + [4 ops] + [7 ops] - 2*[1 ops] + [22 ops])*(-[1 ops] - [1 ops] - [1 ops])/2`
-/// - `HR_UPPER_LEG.az = ([2 ops] + [18 ops] + [2 ops] - 2*[2 ops] - [14 ops]/2 + [3 more terms, 37 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HR_HAA*(-(7/1000)*[8 ops]*[5 ops] + (7/500)*[8 ops] - (7/1000)*[5 ops]*[8 ops] - (7/500)*u_HR_HAA*[14 ops] + (7/500)*[8 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([9 ops] + [24 ops] + [2 ops] - 2*[1 ops] + [22 ops] + [4 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([8 ops] + [16 ops] + [15 ops] - 2*[1 ops] + [18 ops] + [3 more terms, 18 ops])/2 + ([4 ops] + [2 ops] - [8 ops]/2 + [2 ops] + [24 ops] + [22 ops])*([1 ops] + [1 ops] - [1 ops])/2`
-/// - `HR_UPPER_LEG.alpha_x = ([104 ops] + [65 ops] + [100 ops] + [104 ops] + [52 ops] + [100 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([52 ops] + [62 ops] + [100 ops] + [100 ops] + [100 ops] + [100 ops])*([1 ops] - [1 ops] + [1 ops])/2 + u_HR_HAA*([1 ops]*[95 ops]*[14 ops] + [23 ops]*[73 ops] + [59 ops]*[14 ops] + [73 ops]*[23 ops] - [95 ops]*[1 ops]*[14 ops] + [59 ops]*[14 ops]) + ([88 ops] + [47 ops] + [100 ops] - 2*[61 ops] + [100 ops] + [88 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + ([105 ops] + [88 ops] + [88 ops] + [47 ops] + [105 ops] + [66 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HR_HFE*([23 ops]*[95 ops] + [23 ops]*[95 ops] + [23 ops]*[95 ops] + [23 ops]*[95 ops])`
-/// - `HR_UPPER_LEG.alpha_y = u_HR_HAA*([14 ops]*[66 ops] + [81 ops]*[23 ops] - [96 ops]*[14 ops]*[1 ops] + [23 ops]*[81 ops] + [66 ops]*[14 ops] + [14 ops]*[1 ops]*[96 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([103 ops] + [87 ops] + [69 ops] + [87 ops] + [103 ops] + [56 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([98 ops] + [59 ops] + [105 ops] + [105 ops] + [72 ops] + [98 ops])/2 + ([103 ops] + [103 ops] + [95 ops] + [56 ops] + [69 ops] + [95 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([90 ops] + [106 ops] + [90 ops] + [59 ops] + [106 ops] + [72 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HR_HFE*([96 ops]*[23 ops] + [96 ops]*[23 ops] + [96 ops]*[23 ops] + [96 ops]*[23 ops])`
-/// - `HR_UPPER_LEG.alpha_z = ([100 ops] + [102 ops] + [51 ops] + [100 ops] + [65 ops] - [102 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([100 ops] + [100 ops] + [105 ops] + [105 ops] + [51 ops] + [65 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([63 ops] + [46 ops] - [100 ops] + [88 ops] + [88 ops] + [100 ops])/2 + u_HR_HAA*([13 ops]*[95 ops]*[1 ops] + [13 ops]*[59 ops] + [73 ops]*[23 ops] + [23 ops]*[73 ops] + [59 ops]*[13 ops] - [13 ops]*[95 ops]*[1 ops]) + ([1 ops] - [1 ops] + [1 ops])*([88 ops] + [88 ops] + [46 ops] + [105 ops] + [64 ops] + [105 ops])/2 + u_HR_HFE*([95 ops]*[23 ops] + [23 ops]*[95 ops] + [95 ops]*[23 ops] + [95 ops]*[23 ops])`
-/// - `HR_LOWER_LEG.ax = ([1 ops] + [1 ops] - [1 ops])*(-[22 ops]/2 + [2 ops] + [44 ops] + [43 ops] + [20 ops] + [2 more terms, 15 ops])/2 + u_HR_HAA*([25 ops]/2 + [25 ops]/2 + u_HR_HAA*[25 ops] + [25 ops]/2 + (4/25)*[16 ops] + [25 ops]/2) + u_HR_HFE*(-(4/25)*u_HR_HFE*[23 ops] - (2/25)*[5 ops]*[14 ops] + (4/25)*[16 ops] - (2/25)*[5 ops]*[14 ops] + (2/25)*[15 ops] + (2/25)*[15 ops]) + ([1 ops] - [1 ops] + [1 ops])*(-(4/25)*[15 ops] + [10 ops] + [37 ops] - [29 ops]/2 + [2 ops] + [4 more terms, 65 ops])/2 + ([20 ops] - 2*[1 ops] + [37 ops] + [36 ops] - 2*[2 ops] + [4 more terms, 62 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] + [11 ops] + [20 ops] + [43 ops] + [44 ops] + [2 more terms, 27 ops])/2`
-/// - `HR_LOWER_LEG.ay = (-[1 ops] - [1 ops] - [1 ops])*([20 ops] + [2 ops] - 2*[1 ops] + [43 ops] - (4/25)*[10 ops] + [2 more terms, 53 ops])/2 + u_HR_HAA*((4/25)*[17 ops] + [26 ops]/2 + [17 ops]/2 + u_HR_HAA*[25 ops] + [26 ops]/2 + [17 ops]/2) + u_HR_HFE*(-(2/25)*[5 ops]*[9 ops] - (2/25)*[14 ops]*[5 ops] - (4/25)*u_HR_HFE*[23 ops] + (4/25)*[17 ops] - (2/25)*[14 ops]*[5 ops] - (2/25)*[5 ops]*[9 ops]) + (-2*[1 ops] + [33 ops] - 2*[2 ops] + [21 ops] + [30 ops] + [4 more terms, 68 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([2 ops] - 2*[2 ops] + [29 ops] - (4/25)*[15 ops] + [2 ops] + [4 more terms, 105 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([43 ops] - (4/25)*[10 ops] - [19 ops]/2 + [39 ops] + [12 ops] + [2 more terms, 6 ops])/2`
-/// - `HR_LOWER_LEG.az = u_HR_HAA*(u_HR_HAA*[25 ops] + [26 ops]/2 + [17 ops]/2 + [26 ops]/2 + [17 ops]/2 + (4/25)*[17 ops]) + ([30 ops] - (4/25)*[15 ops] + [31 ops] - 2*[1 ops] + [21 ops] + [4 more terms, 61 ops])*([1 ops] - [1 ops] + [1 ops])/2 + ([2 ops] + [31 ops] + [21 ops] - [29 ops]/2 + [2 ops] + [4 more terms, 75 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[21 ops]/2 - (4/25)*[10 ops] + [44 ops] + [2 ops] + [39 ops] + [2 more terms, 16 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([39 ops] + [44 ops] + [2 ops] + [12 ops] + [22 ops] + [2 more terms, 15 ops])/2 + u_HR_HFE*(-(2/25)*[9 ops]*[5 ops] - (4/25)*u_HR_HFE*[23 ops] - (2/25)*[5 ops]*[14 ops] - (2/25)*[14 ops]*[5 ops] - (2/25)*[5 ops]*[9 ops] + (4/25)*[17 ops])`
-/// - `HR_LOWER_LEG.alpha_x = ([162 ops] + [47 ops] + [151 ops] + [151 ops] + [162 ops] + [66 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HR_HAA*([109 ops]*[32 ops] + [23 ops]*[146 ops] + [59 ops]*[14 ops] + [59 ops]*[14 ops] + [146 ops]*[23 ops] + [109 ops]*[32 ops]) + u_HR_HFE*([146 ops]*[32 ops] + [146 ops]*[32 ops] + [32 ops]*[146 ops] + [146 ops]*[32 ops]) + u_HR_KFE*([32 ops]*[146 ops] + [32 ops]*[146 ops] + [146 ops]*[32 ops] + [146 ops]*[32 ops]) + ([1 ops] - [1 ops] + [1 ops])*([158 ops] + [52 ops] + [166 ops] + [158 ops] + [62 ops] + [166 ops])/2 + [2 more terms, 748 ops]`
-/// - `HR_LOWER_LEG.alpha_y = (-[1 ops] - [1 ops] - [1 ops])*([69 ops] + [151 ops] + [151 ops] + [129 ops] + [129 ops] + [56 ops])/2 + ([152 ops] + [137 ops] + [59 ops] + [152 ops] + [137 ops] + [72 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([154 ops] + [59 ops] + [154 ops] + [72 ops] + [151 ops] + [151 ops])/2 + u_HR_KFE*([135 ops]*[32 ops] + [135 ops]*[32 ops] + [32 ops]*[135 ops] + [135 ops]*[32 ops]) + u_HR_HAA*([32 ops]*[109 ops] + [14 ops]*[66 ops] + [109 ops]*[32 ops] + [66 ops]*[14 ops] + [135 ops]*[23 ops] + [135 ops]*[23 ops]) + [2 more terms, 643 ops]`
-/// - `HR_LOWER_LEG.alpha_z = ([163 ops] + [165 ops] + [51 ops] + [165 ops] + [65 ops] + [163 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HR_KFE*([146 ops]*[31 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([63 ops] + [155 ops] + [46 ops] + [150 ops] + [150 ops] + [155 ops])/2 + u_HR_HAA*([109 ops]*[31 ops] + [13 ops]*[59 ops] + [59 ops]*[13 ops] + [109 ops]*[31 ops] + [146 ops]*[22 ops] + [22 ops]*[146 ops]) + ([1 ops] - [1 ops] + [1 ops])*([150 ops] + [150 ops] + [46 ops] + [163 ops] + [163 ops] + [64 ops])/2 + [2 more terms, 675 ops]`
-/// - `HR_FOOT.ax = u_HR_KFE*(-(2/25)*[16 ops]*[5 ops] - (2/25)*[23 ops]*[5 ops] - (4/25)*u_HR_HFE*[31 ops] - (4/25)*u_HR_KFE*[31 ops] - (2/25)*[5 ops]*[16 ops] + [2 more terms, 56 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([2 ops] + [67 ops] + [32 ops] - (4/25)*[17 ops] + [21 ops] + [3 more terms, 108 ops])/2 + u_HR_HAA*([37 ops]/2 + [37 ops]/2 + [37 ops]/2 + [37 ops]/2 + u_HR_HAA*[37 ops] + [2 more terms, 53 ops]) + ([1 ops] - [1 ops] + [1 ops])*(-[42 ops]/2 + [60 ops] + [27 ops] + [2 ops] - (4/25)*[24 ops] + [5 more terms, 121 ops])/2 + ([68 ops] + [67 ops] - (4/25)*[17 ops] + [32 ops] + [21 ops] + [3 more terms, 42 ops])*([1 ops] + [1 ops] - [1 ops])/2 + [2 more terms, 370 ops]`
-/// - `HR_FOOT.ay = (-(4/25)*[21 ops] + [59 ops] - [34 ops]/2 + [67 ops] + [2 ops] + [3 more terms, 57 ops])*([1 ops] - [1 ops] + [1 ops])/2 + u_HR_HFE*([29 ops]/2 + [32 ops]/2 + u_HR_HFE*[35 ops] - (4/25)*u_HR_KFE*[32 ops] + u_HR_HAA*[27 ops] + [2 more terms, 65 ops]) + ([2 ops] - 2*[2 ops] + [27 ops] + [59 ops] + [31 ops] + [5 more terms, 159 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([28 ops] + [67 ops] + [35 ops] + [2 ops] + [24 ops] + [3 more terms, 86 ops])*(-[1 ops] - [1 ops] - [1 ops])/2 + u_HR_KFE*(-(2/25)*[20 ops]*[5 ops] - (4/25)*u_HR_HAA*[23 ops] - (2/25)*[23 ops]*[5 ops] - (2/25)*[5 ops]*[23 ops] - (2/25)*[5 ops]*[20 ops] + [2 more terms, 70 ops]) + [2 more terms, 412 ops]`
-/// - `HR_FOOT.az = u_HR_HFE*([32 ops]/2 + [29 ops]/2 + u_HR_HAA*[27 ops] + [29 ops]/2 + u_HR_HFE*[35 ops] + [2 more terms, 69 ops]) + ([68 ops] + [28 ops] + [2 ops] - [36 ops]/2 - (4/25)*[21 ops] + [3 more terms, 88 ops])*([1 ops] + [1 ops] - [1 ops])/2 + (-[1 ops] - [1 ops] - [1 ops])*([59 ops] + [68 ops] + [2 ops] + [24 ops] + [37 ops] + [3 more terms, 55 ops])/2 + u_HR_HAA*([38 ops]/2 + u_HR_HFE*[27 ops] - (4/25)*u_HR_KFE*[23 ops] + u_HR_HAA*[37 ops] + [33 ops]/2 + [2 more terms, 75 ops]) + u_HR_KFE*(-(4/25)*u_HR_HAA*[23 ops] - (2/25)*[20 ops]*[5 ops] - (2/25)*[20 ops]*[5 ops] - (4/25)*u_HR_HFE*[32 ops] - (4/25)*u_HR_KFE*[32 ops] + [2 more terms, 62 ops]) + [2 more terms, 472 ops]`
-/// - `HR_FOOT.alpha_x = ([162 ops] + [47 ops] + [151 ops] + [151 ops] + [162 ops] + [66 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HR_HAA*([109 ops]*[32 ops] + [23 ops]*[146 ops] + [59 ops]*[14 ops] + [59 ops]*[14 ops] + [146 ops]*[23 ops] + [109 ops]*[32 ops]) + u_HR_HFE*([146 ops]*[32 ops] + [146 ops]*[32 ops] + [32 ops]*[146 ops] + [146 ops]*[32 ops]) + u_HR_KFE*([32 ops]*[146 ops] + [32 ops]*[146 ops] + [146 ops]*[32 ops] + [146 ops]*[32 ops]) + ([1 ops] - [1 ops] + [1 ops])*([158 ops] + [52 ops] + [166 ops] + [158 ops] + [62 ops] + [166 ops])/2 + [2 more terms, 748 ops]`
-/// - `HR_FOOT.alpha_y = (-[1 ops] - [1 ops] - [1 ops])*([69 ops] + [151 ops] + [151 ops] + [129 ops] + [129 ops] + [56 ops])/2 + ([152 ops] + [137 ops] + [59 ops] + [152 ops] + [137 ops] + [72 ops])*([1 ops] + [1 ops] - [1 ops])/2 + ([1 ops] - [1 ops] + [1 ops])*([154 ops] + [59 ops] + [154 ops] + [72 ops] + [151 ops] + [151 ops])/2 + u_HR_KFE*([135 ops]*[32 ops] + [135 ops]*[32 ops] + [32 ops]*[135 ops] + [135 ops]*[32 ops]) + u_HR_HAA*([32 ops]*[109 ops] + [14 ops]*[66 ops] + [109 ops]*[32 ops] + [66 ops]*[14 ops] + [135 ops]*[23 ops] + [135 ops]*[23 ops]) + [2 more terms, 643 ops]`
-/// - `HR_FOOT.alpha_z = ([163 ops] + [165 ops] + [51 ops] + [165 ops] + [65 ops] + [163 ops])*([1 ops] + [1 ops] - [1 ops])/2 + u_HR_KFE*([146 ops]*[31 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops] + [146 ops]*[31 ops]) + (-[1 ops] - [1 ops] - [1 ops])*([63 ops] + [155 ops] + [46 ops] + [150 ops] + [150 ops] + [155 ops])/2 + u_HR_HAA*([109 ops]*[31 ops] + [13 ops]*[59 ops] + [59 ops]*[13 ops] + [109 ops]*[31 ops] + [146 ops]*[22 ops] + [22 ops]*[146 ops]) + ([1 ops] - [1 ops] + [1 ops])*([150 ops] + [150 ops] + [46 ops] + [163 ops] + [163 ops] + [64 ops])/2 + [2 more terms, 675 ops]`
+/// - `base_link.ax = 2*([1 ops] - [1 ops])*([1 ops] + [1 ops]) + (-base_vy*base_wz + base_vz*base_wy)*(1 - 2*([1 ops] + [1 ops])) + 2*([1 ops] - [1 ops])*([1 ops] - [1 ops])`
+/// - `base_link.ay = 2*(-[1 ops] + [1 ops])*([1 ops] + [1 ops]) + 2*([1 ops] - [1 ops])*([1 ops] - [1 ops]) + (base_vx*base_wz - base_vz*base_wx)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `base_link.az = 2*(-[1 ops] + [1 ops])*(-[1 ops] + [1 ops]) + 2*([1 ops] + [1 ops])*([1 ops] - [1 ops]) + (base_vy*base_wx - base_vx*base_wy)*(1 - 2*([1 ops] + [1 ops]))`
+/// - `base_link.alpha_x = 0`
+/// - `base_link.alpha_y = 0`
+/// - `base_link.alpha_z = 0`
+/// - `FL_SHOULDER.ax = (1 - 2*([1 ops] + [1 ops]))*([11 ops]*[5 ops] - [5 ops]*[11 ops]) + (-u_FL_HAA*[11 ops] + [1 ops]*[11 ops] - [2 ops]*[5 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (2*[5 ops] + 2*[5 ops])*([5 ops]*[2 ops] - [11 ops]*[1 ops] + u_FL_HAA*[11 ops])`
+/// - `FL_SHOULDER.ay = ([5 ops]*[2 ops] - [11 ops]*[1 ops] + u_FL_HAA*[11 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + 2*([1 ops] + [1 ops])*([15 ops] - [15 ops]) + (-u_FL_HAA*[11 ops] + [1 ops]*[11 ops] - [2 ops]*[5 ops])*(-[5 ops]*[1 ops] + 2*[5 ops])`
+/// - `FL_SHOULDER.az = (-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])*(-u_FL_HAA*[11 ops] + [1 ops]*[11 ops] - [2 ops]*[5 ops]) + 2*(-[1 ops] + [1 ops])*([15 ops] - [15 ops]) + ([5 ops]*[2 ops] - [11 ops]*[1 ops] + u_FL_HAA*[11 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FL_SHOULDER.alpha_x = -u_FL_HAA*(base_wy*[1 ops] + base_wz*[1 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + u_FL_HAA*(2*[5 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops])`
+/// - `FL_SHOULDER.alpha_y = -u_FL_HAA*(-[5 ops]*[1 ops] + 2*[5 ops])*(base_wy*[1 ops] + base_wz*[1 ops]) + u_FL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops])`
+/// - `FL_SHOULDER.alpha_z = u_FL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) - u_FL_HAA*(-2*[3 ops]*[1 ops] + [1 ops]*[5 ops])*(base_wy*[1 ops] + base_wz*[1 ops])`
+/// - `FL_UPPER_LEG.ax = ([1 ops]*[5 ops] + [1 ops]*[13 ops])*(u_FL_HFE*[26 ops] - [26 ops]*[6 ops] - u_FL_HAA*[1 ops]*[11 ops] + [11 ops]*[11 ops] + (7/500)*[8 ops]) + ([26 ops]*[6 ops] + u_FL_HAA*[1 ops]*[11 ops] + (7/500)*[8 ops] - u_FL_HFE*[26 ops] - [11 ops]*[11 ops])*([1 ops]*[5 ops] - [1 ops]*[13 ops]) + ([26 ops]*[11 ops] - [26 ops]*[11 ops] + u_FL_HAA*[11 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `FL_UPPER_LEG.ay = ([26 ops]*[11 ops] - [26 ops]*[11 ops] + u_FL_HAA*[11 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + (2*[5 ops] + [14 ops]*[1 ops])*(u_FL_HFE*[26 ops] - [26 ops]*[6 ops] - u_FL_HAA*[1 ops]*[11 ops] + [11 ops]*[11 ops] + (7/500)*[8 ops]) + (-[1 ops]*[14 ops] + 2*[5 ops])*([26 ops]*[6 ops] + u_FL_HAA*[1 ops]*[11 ops] + (7/500)*[8 ops] - u_FL_HFE*[26 ops] - [11 ops]*[11 ops])`
+/// - `FL_UPPER_LEG.az = (2*[5 ops] + [14 ops]*[1 ops])*(u_FL_HFE*[26 ops] - [26 ops]*[6 ops] - u_FL_HAA*[1 ops]*[11 ops] + [11 ops]*[11 ops] + (7/500)*[8 ops]) + ([26 ops]*[6 ops] + u_FL_HAA*[1 ops]*[11 ops] + (7/500)*[8 ops] - u_FL_HFE*[26 ops] - [11 ops]*[11 ops])*(2*[5 ops] - [1 ops]*[14 ops]) + ([26 ops]*[11 ops] - [26 ops]*[11 ops] + u_FL_HAA*[11 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FL_UPPER_LEG.alpha_x = (-u_FL_HFE*[11 ops] + u_FL_HAA*[1 ops]*[5 ops])*([1 ops]*[5 ops] - [1 ops]*[13 ops]) + (u_FL_HFE*[11 ops] - u_FL_HAA*[1 ops]*[5 ops])*([1 ops]*[5 ops] + [1 ops]*[13 ops]) + u_FL_HAA*(2*[5 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops])`
+/// - `FL_UPPER_LEG.alpha_y = (2*[5 ops] + [14 ops]*[1 ops])*(u_FL_HFE*[11 ops] - u_FL_HAA*[1 ops]*[5 ops]) + (-u_FL_HFE*[11 ops] + u_FL_HAA*[1 ops]*[5 ops])*(-[1 ops]*[14 ops] + 2*[5 ops]) + u_FL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops])`
+/// - `FL_UPPER_LEG.alpha_z = (2*[5 ops] + [14 ops]*[1 ops])*(u_FL_HFE*[11 ops] - u_FL_HAA*[1 ops]*[5 ops]) + (-u_FL_HFE*[11 ops] + u_FL_HAA*[1 ops]*[5 ops])*(2*[5 ops] - [1 ops]*[14 ops]) + u_FL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FL_LOWER_LEG.ax = ([50 ops]*[1 ops] + [22 ops]*[19 ops] + [1 ops]*[47 ops] + u_FL_KFE*[50 ops] - [7 ops]*[50 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + 2*[5 ops])*([50 ops]*[19 ops] + (4/25)*[18 ops] - [50 ops]*[19 ops] + u_FL_HAA*[11 ops]) + ([1 ops]*[50 ops] + [7 ops]*[50 ops] - [47 ops]*[1 ops] - [22 ops]*[19 ops] - u_FL_KFE*[50 ops])*([1 ops]*[23 ops] - [23 ops]*[1 ops])`
+/// - `FL_LOWER_LEG.ay = ([50 ops]*[1 ops] + [22 ops]*[19 ops] + [1 ops]*[47 ops] + u_FL_KFE*[50 ops] - [7 ops]*[50 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([1 ops]*[50 ops] + [7 ops]*[50 ops] - [47 ops]*[1 ops] - [22 ops]*[19 ops] - u_FL_KFE*[50 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([50 ops]*[19 ops] + (4/25)*[18 ops] - [50 ops]*[19 ops] + u_FL_HAA*[11 ops])*([5 ops]*[1 ops] + 2*[5 ops])`
+/// - `FL_LOWER_LEG.az = ([50 ops]*[19 ops] + (4/25)*[18 ops] - [50 ops]*[19 ops] + u_FL_HAA*[11 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([1 ops]*[50 ops] + [7 ops]*[50 ops] - [47 ops]*[1 ops] - [22 ops]*[19 ops] - u_FL_KFE*[50 ops])*(-[23 ops]*[1 ops] + [1 ops]*[23 ops]) + ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([50 ops]*[1 ops] + [22 ops]*[19 ops] + [1 ops]*[47 ops] + u_FL_KFE*[50 ops] - [7 ops]*[50 ops])`
+/// - `FL_LOWER_LEG.alpha_x = ([1 ops]*[23 ops] - [23 ops]*[1 ops])*([18 ops]*[1 ops] - [18 ops]*[1 ops] - u_FL_KFE*[19 ops]) + u_FL_HAA*(2*[5 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops]) + ([18 ops]*[1 ops] + u_FL_KFE*[19 ops] + [18 ops]*[1 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `FL_LOWER_LEG.alpha_y = ([18 ops]*[1 ops] + u_FL_KFE*[19 ops] + [18 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + u_FL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + ([23 ops]*[1 ops] - [23 ops]*[1 ops])*([18 ops]*[1 ops] - [18 ops]*[1 ops] - u_FL_KFE*[19 ops])`
+/// - `FL_LOWER_LEG.alpha_z = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([18 ops]*[1 ops] + u_FL_KFE*[19 ops] + [18 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*([18 ops]*[1 ops] - [18 ops]*[1 ops] - u_FL_KFE*[19 ops]) + u_FL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FL_FOOT.ax = ([1 ops]*[23 ops] - [23 ops]*[1 ops])*(-(4/25)*u_FL_HAA*[5 ops] + [1 ops]*[50 ops] - [47 ops]*[1 ops] + [7 ops]*[55 ops] - ([20 ops] + [20 ops] + [20 ops])/125 + [2 more terms, 89 ops]) + (2*[5 ops] + 2*[5 ops])*((4/25)*[35 ops] + (4/25)*[18 ops] - [19 ops]*[55 ops] + u_FL_HAA*[11 ops] + [60 ops]*[19 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([50 ops]*[1 ops] + [1 ops]*[47 ops] - [7 ops]*[60 ops] + [35 ops]/125 + u_FL_KFE*[50 ops] + [32 ops]*[19 ops])`
+/// - `FL_FOOT.ay = ([5 ops]*[1 ops] + 2*[5 ops])*((4/25)*[35 ops] + (4/25)*[18 ops] - [19 ops]*[55 ops] + u_FL_HAA*[11 ops] + [60 ops]*[19 ops]) + ([50 ops]*[1 ops] + [1 ops]*[47 ops] - [7 ops]*[60 ops] + [35 ops]/125 + u_FL_KFE*[50 ops] + [32 ops]*[19 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-(4/25)*u_FL_HAA*[5 ops] + [1 ops]*[50 ops] - [47 ops]*[1 ops] + [7 ops]*[55 ops] - ([20 ops] + [20 ops] + [20 ops])/125 + [2 more terms, 89 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops])`
+/// - `FL_FOOT.az = (-(4/25)*u_FL_HAA*[5 ops] + [1 ops]*[50 ops] - [47 ops]*[1 ops] + [7 ops]*[55 ops] - ([20 ops] + [20 ops] + [20 ops])/125 + [2 more terms, 89 ops])*(-[23 ops]*[1 ops] + [1 ops]*[23 ops]) + ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([50 ops]*[1 ops] + [1 ops]*[47 ops] - [7 ops]*[60 ops] + [35 ops]/125 + u_FL_KFE*[50 ops] + [32 ops]*[19 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*((4/25)*[35 ops] + (4/25)*[18 ops] - [19 ops]*[55 ops] + u_FL_HAA*[11 ops] + [60 ops]*[19 ops])`
+/// - `FL_FOOT.alpha_x = ([1 ops]*[23 ops] - [23 ops]*[1 ops])*([18 ops]*[1 ops] - [18 ops]*[1 ops] - u_FL_KFE*[19 ops]) + u_FL_HAA*(2*[5 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops]) + ([18 ops]*[1 ops] + u_FL_KFE*[19 ops] + [18 ops]*[1 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `FL_FOOT.alpha_y = ([18 ops]*[1 ops] + u_FL_KFE*[19 ops] + [18 ops]*[1 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + u_FL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*([5 ops]*[1 ops] + 2*[5 ops]) + ([23 ops]*[1 ops] - [23 ops]*[1 ops])*([18 ops]*[1 ops] - [18 ops]*[1 ops] - u_FL_KFE*[19 ops])`
+/// - `FL_FOOT.alpha_z = ([1 ops]*[23 ops] + [23 ops]*[1 ops])*([18 ops]*[1 ops] + u_FL_KFE*[19 ops] + [18 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[23 ops])*([18 ops]*[1 ops] - [18 ops]*[1 ops] - u_FL_KFE*[19 ops]) + u_FL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FR_SHOULDER.ax = (-u_FR_HAA*[11 ops] + [1 ops]*[11 ops] - [2 ops]*[5 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (u_FR_HAA*[11 ops] + [5 ops]*[2 ops] - [11 ops]*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (1 - 2*([1 ops] + [1 ops]))*([11 ops]*[5 ops] - [5 ops]*[11 ops])`
+/// - `FR_SHOULDER.ay = 2*([1 ops] + [1 ops])*([15 ops] - [15 ops]) + (-[5 ops]*[1 ops] + 2*[5 ops])*(-u_FR_HAA*[11 ops] + [1 ops]*[11 ops] - [2 ops]*[5 ops]) + (u_FR_HAA*[11 ops] + [5 ops]*[2 ops] - [11 ops]*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FR_SHOULDER.az = (2*[5 ops] + [1 ops]*[5 ops])*(u_FR_HAA*[11 ops] + [5 ops]*[2 ops] - [11 ops]*[1 ops]) + (-u_FR_HAA*[11 ops] + [1 ops]*[11 ops] - [2 ops]*[5 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + 2*([15 ops] - [15 ops])*(-[1 ops] + [1 ops])`
+/// - `FR_SHOULDER.alpha_x = -u_FR_HAA*(-2*[3 ops]*[1 ops] + 2*[5 ops])*(base_wy*[1 ops] + base_wz*[1 ops]) + u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `FR_SHOULDER.alpha_y = -u_FR_HAA*(-[5 ops]*[1 ops] + 2*[5 ops])*(base_wy*[1 ops] + base_wz*[1 ops]) + u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FR_SHOULDER.alpha_z = -u_FR_HAA*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*(base_wy*[1 ops] + base_wz*[1 ops]) + u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FR_UPPER_LEG.ax = (-u_FR_HAA*[1 ops]*[11 ops] + [11 ops]*[11 ops] + u_FR_HFE*[26 ops] - [26 ops]*[6 ops] - (7/500)*u_FR_HAA*[1 ops]*[5 ops])*([1 ops]*[13 ops] + [1 ops]*[5 ops]) + ([6 ops]*[26 ops] - [11 ops]*[11 ops] - u_FR_HFE*[26 ops] - (7/500)*u_FR_HAA*[1 ops]*[5 ops] + u_FR_HAA*[1 ops]*[11 ops])*([1 ops]*[5 ops] - [1 ops]*[13 ops]) + (u_FR_HAA*[11 ops] + [26 ops]*[11 ops] - [11 ops]*[26 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `FR_UPPER_LEG.ay = (u_FR_HAA*[11 ops] + [26 ops]*[11 ops] - [11 ops]*[26 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (-u_FR_HAA*[1 ops]*[11 ops] + [11 ops]*[11 ops] + u_FR_HFE*[26 ops] - [26 ops]*[6 ops] - (7/500)*u_FR_HAA*[1 ops]*[5 ops])*([14 ops]*[1 ops] + 2*[5 ops]) + (-[14 ops]*[1 ops] + 2*[5 ops])*([6 ops]*[26 ops] - [11 ops]*[11 ops] - u_FR_HFE*[26 ops] - (7/500)*u_FR_HAA*[1 ops]*[5 ops] + u_FR_HAA*[1 ops]*[11 ops])`
+/// - `FR_UPPER_LEG.az = (u_FR_HAA*[11 ops] + [26 ops]*[11 ops] - [11 ops]*[26 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (2*[5 ops] + [1 ops]*[14 ops])*(-u_FR_HAA*[1 ops]*[11 ops] + [11 ops]*[11 ops] + u_FR_HFE*[26 ops] - [26 ops]*[6 ops] - (7/500)*u_FR_HAA*[1 ops]*[5 ops]) + (2*[5 ops] - [1 ops]*[14 ops])*([6 ops]*[26 ops] - [11 ops]*[11 ops] - u_FR_HFE*[26 ops] - (7/500)*u_FR_HAA*[1 ops]*[5 ops] + u_FR_HAA*[1 ops]*[11 ops])`
+/// - `FR_UPPER_LEG.alpha_x = (-u_FR_HAA*[1 ops]*[5 ops] + u_FR_HFE*[11 ops])*([1 ops]*[13 ops] + [1 ops]*[5 ops]) + (-u_FR_HFE*[11 ops] + u_FR_HAA*[1 ops]*[5 ops])*([1 ops]*[5 ops] - [1 ops]*[13 ops]) + u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `FR_UPPER_LEG.alpha_y = (-u_FR_HFE*[11 ops] + u_FR_HAA*[1 ops]*[5 ops])*(-[14 ops]*[1 ops] + 2*[5 ops]) + u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (-u_FR_HAA*[1 ops]*[5 ops] + u_FR_HFE*[11 ops])*([14 ops]*[1 ops] + 2*[5 ops])`
+/// - `FR_UPPER_LEG.alpha_z = u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (2*[5 ops] - [1 ops]*[14 ops])*(-u_FR_HFE*[11 ops] + u_FR_HAA*[1 ops]*[5 ops]) + (2*[5 ops] + [1 ops]*[14 ops])*(-u_FR_HAA*[1 ops]*[5 ops] + u_FR_HFE*[11 ops])`
+/// - `FR_LOWER_LEG.ax = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*([1 ops]*[50 ops] + [47 ops]*[1 ops] + u_FR_KFE*[50 ops] - [7 ops]*[50 ops] + [22 ops]*[19 ops]) + ([19 ops]*[50 ops] + u_FR_HAA*[11 ops] + (4/25)*[18 ops] - [50 ops]*[19 ops])*(2*[5 ops] + 2*[5 ops]) + (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*(-u_FR_KFE*[50 ops] - [1 ops]*[47 ops] - [22 ops]*[19 ops] + [1 ops]*[50 ops] + [50 ops]*[7 ops])`
+/// - `FR_LOWER_LEG.ay = ([19 ops]*[50 ops] + u_FR_HAA*[11 ops] + (4/25)*[18 ops] - [50 ops]*[19 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-u_FR_KFE*[50 ops] - [1 ops]*[47 ops] - [22 ops]*[19 ops] + [1 ops]*[50 ops] + [50 ops]*[7 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([1 ops]*[50 ops] + [47 ops]*[1 ops] + u_FR_KFE*[50 ops] - [7 ops]*[50 ops] + [22 ops]*[19 ops])`
+/// - `FR_LOWER_LEG.az = ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([1 ops]*[50 ops] + [47 ops]*[1 ops] + u_FR_KFE*[50 ops] - [7 ops]*[50 ops] + [22 ops]*[19 ops]) + (-u_FR_KFE*[50 ops] - [1 ops]*[47 ops] - [22 ops]*[19 ops] + [1 ops]*[50 ops] + [50 ops]*[7 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([19 ops]*[50 ops] + u_FR_HAA*[11 ops] + (4/25)*[18 ops] - [50 ops]*[19 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FR_LOWER_LEG.alpha_x = u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*(-u_FR_KFE*[19 ops] - [1 ops]*[18 ops] + [18 ops]*[1 ops]) + ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_FR_KFE*[19 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `FR_LOWER_LEG.alpha_y = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-u_FR_KFE*[19 ops] - [1 ops]*[18 ops] + [18 ops]*[1 ops]) + u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_FR_KFE*[19 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `FR_LOWER_LEG.alpha_z = ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_FR_KFE*[19 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-u_FR_KFE*[19 ops] - [1 ops]*[18 ops] + [18 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FR_FOOT.ax = (-(4/25)*u_FR_HAA*[5 ops] - [19 ops]*[32 ops] - u_FR_KFE*[50 ops] - [1 ops]*[47 ops] + [1 ops]*[50 ops] + [2 more terms, 97 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([19 ops]*[60 ops] - [55 ops]*[19 ops] + (4/25)*[35 ops] + u_FR_HAA*[11 ops] + (4/25)*[18 ops])*(2*[5 ops] + 2*[5 ops]) + (-(-[20 ops] - [20 ops] + [20 ops])/125 + [1 ops]*[50 ops] + [47 ops]*[1 ops] + [19 ops]*[32 ops] + u_FR_KFE*[50 ops] - [7 ops]*[60 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `FR_FOOT.ay = (-(-[20 ops] - [20 ops] + [20 ops])/125 + [1 ops]*[50 ops] + [47 ops]*[1 ops] + [19 ops]*[32 ops] + u_FR_KFE*[50 ops] - [7 ops]*[60 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-(4/25)*u_FR_HAA*[5 ops] - [19 ops]*[32 ops] - u_FR_KFE*[50 ops] - [1 ops]*[47 ops] + [1 ops]*[50 ops] + [2 more terms, 97 ops])*([23 ops]*[1 ops] - [1 ops]*[23 ops]) + ([19 ops]*[60 ops] - [55 ops]*[19 ops] + (4/25)*[35 ops] + u_FR_HAA*[11 ops] + (4/25)*[18 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FR_FOOT.az = (-(4/25)*u_FR_HAA*[5 ops] - [19 ops]*[32 ops] - u_FR_KFE*[50 ops] - [1 ops]*[47 ops] + [1 ops]*[50 ops] + [2 more terms, 97 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (-(-[20 ops] - [20 ops] + [20 ops])/125 + [1 ops]*[50 ops] + [47 ops]*[1 ops] + [19 ops]*[32 ops] + u_FR_KFE*[50 ops] - [7 ops]*[60 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([19 ops]*[60 ops] - [55 ops]*[19 ops] + (4/25)*[35 ops] + u_FR_HAA*[11 ops] + (4/25)*[18 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `FR_FOOT.alpha_x = u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-[1 ops]*[23 ops] + [1 ops]*[23 ops])*(-u_FR_KFE*[19 ops] - [1 ops]*[18 ops] + [18 ops]*[1 ops]) + ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_FR_KFE*[19 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `FR_FOOT.alpha_y = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-u_FR_KFE*[19 ops] - [1 ops]*[18 ops] + [18 ops]*[1 ops]) + u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_FR_KFE*[19 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `FR_FOOT.alpha_z = ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_FR_KFE*[19 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-u_FR_KFE*[19 ops] - [1 ops]*[18 ops] + [18 ops]*[1 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + u_FR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `HL_SHOULDER.ax = (-u_HL_HAA*[11 ops] - [5 ops]*[2 ops] + [1 ops]*[11 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + (1 - 2*([1 ops] + [1 ops]))*([11 ops]*[5 ops] - [11 ops]*[5 ops]) + (-[11 ops]*[1 ops] + u_HL_HAA*[11 ops] + [2 ops]*[5 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `HL_SHOULDER.ay = 2*([1 ops] + [1 ops])*([15 ops] - [15 ops]) + (2*[5 ops] + [5 ops]*[1 ops])*(-[11 ops]*[1 ops] + u_HL_HAA*[11 ops] + [2 ops]*[5 ops]) + (2*[5 ops] - [5 ops]*[1 ops])*(-u_HL_HAA*[11 ops] - [5 ops]*[2 ops] + [1 ops]*[11 ops])`
+/// - `HL_SHOULDER.az = (-[11 ops]*[1 ops] + u_HL_HAA*[11 ops] + [2 ops]*[5 ops])*([1 ops]*[5 ops] + 2*[5 ops]) + ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*(-u_HL_HAA*[11 ops] - [5 ops]*[2 ops] + [1 ops]*[11 ops]) + 2*(-[1 ops] + [1 ops])*([15 ops] - [15 ops])`
+/// - `HL_SHOULDER.alpha_x = -u_HL_HAA*(base_wy*[1 ops] + base_wz*[1 ops])*(-2*[3 ops]*[1 ops] + 2*[5 ops]) + u_HL_HAA*(2*[5 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops])`
+/// - `HL_SHOULDER.alpha_y = u_HL_HAA*(2*[5 ops] + [5 ops]*[1 ops])*(base_wz*[1 ops] - base_wy*[1 ops]) - u_HL_HAA*(2*[5 ops] - [5 ops]*[1 ops])*(base_wy*[1 ops] + base_wz*[1 ops])`
+/// - `HL_SHOULDER.alpha_z = -u_HL_HAA*(base_wy*[1 ops] + base_wz*[1 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + u_HL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*([1 ops]*[5 ops] + 2*[5 ops])`
+/// - `HL_UPPER_LEG.ax = (-[26 ops]*[11 ops] + u_HL_HAA*[11 ops] + [11 ops]*[26 ops])*(2*[5 ops] + 2*[5 ops]) + (u_HL_HFE*[26 ops] - [6 ops]*[26 ops] + [11 ops]*[11 ops] - u_HL_HAA*[1 ops]*[11 ops] + (7/500)*[8 ops])*([1 ops]*[13 ops] + [5 ops]*[1 ops]) + ([1 ops]*[5 ops] - [1 ops]*[13 ops])*(u_HL_HAA*[11 ops]*[1 ops] + (7/500)*[8 ops] - [11 ops]*[11 ops] + [6 ops]*[26 ops] - u_HL_HFE*[26 ops])`
+/// - `HL_UPPER_LEG.ay = (2*[5 ops] + [5 ops]*[1 ops])*(-[26 ops]*[11 ops] + u_HL_HAA*[11 ops] + [11 ops]*[26 ops]) + ([1 ops]*[14 ops] + 2*[5 ops])*(u_HL_HFE*[26 ops] - [6 ops]*[26 ops] + [11 ops]*[11 ops] - u_HL_HAA*[1 ops]*[11 ops] + (7/500)*[8 ops]) + (u_HL_HAA*[11 ops]*[1 ops] + (7/500)*[8 ops] - [11 ops]*[11 ops] + [6 ops]*[26 ops] - u_HL_HFE*[26 ops])*(2*[5 ops] - [14 ops]*[1 ops])`
+/// - `HL_UPPER_LEG.az = (u_HL_HFE*[26 ops] - [6 ops]*[26 ops] + [11 ops]*[11 ops] - u_HL_HAA*[1 ops]*[11 ops] + (7/500)*[8 ops])*([1 ops]*[14 ops] + 2*[5 ops]) + (-[14 ops]*[1 ops] + 2*[5 ops])*(u_HL_HAA*[11 ops]*[1 ops] + (7/500)*[8 ops] - [11 ops]*[11 ops] + [6 ops]*[26 ops] - u_HL_HFE*[26 ops]) + (-[26 ops]*[11 ops] + u_HL_HAA*[11 ops] + [11 ops]*[26 ops])*([1 ops]*[5 ops] + 2*[5 ops])`
+/// - `HL_UPPER_LEG.alpha_x = u_HL_HAA*(2*[5 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops]) + (u_HL_HFE*[11 ops] - u_HL_HAA*[1 ops]*[5 ops])*([1 ops]*[13 ops] + [5 ops]*[1 ops]) + ([1 ops]*[5 ops] - [1 ops]*[13 ops])*(u_HL_HAA*[5 ops]*[1 ops] - u_HL_HFE*[11 ops])`
+/// - `HL_UPPER_LEG.alpha_y = u_HL_HAA*(2*[5 ops] + [5 ops]*[1 ops])*(base_wz*[1 ops] - base_wy*[1 ops]) + ([1 ops]*[14 ops] + 2*[5 ops])*(u_HL_HFE*[11 ops] - u_HL_HAA*[1 ops]*[5 ops]) + (2*[5 ops] - [14 ops]*[1 ops])*(u_HL_HAA*[5 ops]*[1 ops] - u_HL_HFE*[11 ops])`
+/// - `HL_UPPER_LEG.alpha_z = (u_HL_HFE*[11 ops] - u_HL_HAA*[1 ops]*[5 ops])*([1 ops]*[14 ops] + 2*[5 ops]) + u_HL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*([1 ops]*[5 ops] + 2*[5 ops]) + (-[14 ops]*[1 ops] + 2*[5 ops])*(u_HL_HAA*[5 ops]*[1 ops] - u_HL_HFE*[11 ops])`
+/// - `HL_LOWER_LEG.ax = ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([50 ops]*[1 ops] - [7 ops]*[50 ops] + [47 ops]*[1 ops] + u_HL_KFE*[50 ops] + [19 ops]*[22 ops]) + (-u_HL_KFE*[50 ops] + [1 ops]*[50 ops] - [19 ops]*[22 ops] - [47 ops]*[1 ops] + [7 ops]*[50 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + (-[19 ops]*[50 ops] + u_HL_HAA*[11 ops] + [19 ops]*[50 ops] + (4/25)*[18 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `HL_LOWER_LEG.ay = (-u_HL_KFE*[50 ops] + [1 ops]*[50 ops] - [19 ops]*[22 ops] - [47 ops]*[1 ops] + [7 ops]*[50 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + (2*[5 ops] + [5 ops]*[1 ops])*(-[19 ops]*[50 ops] + u_HL_HAA*[11 ops] + [19 ops]*[50 ops] + (4/25)*[18 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([50 ops]*[1 ops] - [7 ops]*[50 ops] + [47 ops]*[1 ops] + u_HL_KFE*[50 ops] + [19 ops]*[22 ops])`
+/// - `HL_LOWER_LEG.az = (-u_HL_KFE*[50 ops] + [1 ops]*[50 ops] - [19 ops]*[22 ops] - [47 ops]*[1 ops] + [7 ops]*[50 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + (-[19 ops]*[50 ops] + u_HL_HAA*[11 ops] + [19 ops]*[50 ops] + (4/25)*[18 ops])*([1 ops]*[5 ops] + 2*[5 ops]) + ([23 ops]*[1 ops] + [1 ops]*[23 ops])*([50 ops]*[1 ops] - [7 ops]*[50 ops] + [47 ops]*[1 ops] + u_HL_KFE*[50 ops] + [19 ops]*[22 ops])`
+/// - `HL_LOWER_LEG.alpha_x = (-[18 ops]*[1 ops] + [1 ops]*[18 ops] - u_HL_KFE*[19 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_HL_KFE*[19 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + u_HL_HAA*(2*[5 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops])`
+/// - `HL_LOWER_LEG.alpha_y = u_HL_HAA*(2*[5 ops] + [5 ops]*[1 ops])*(base_wz*[1 ops] - base_wy*[1 ops]) + (-[18 ops]*[1 ops] + [1 ops]*[18 ops] - u_HL_KFE*[19 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_HL_KFE*[19 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `HL_LOWER_LEG.alpha_z = (-[18 ops]*[1 ops] + [1 ops]*[18 ops] - u_HL_KFE*[19 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_HL_KFE*[19 ops])*([23 ops]*[1 ops] + [1 ops]*[23 ops]) + u_HL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*([1 ops]*[5 ops] + 2*[5 ops])`
+/// - `HL_FOOT.ax = ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([50 ops]*[1 ops] - [7 ops]*[60 ops] + [47 ops]*[1 ops] + u_HL_KFE*[50 ops] + [35 ops]/125 + [32 ops]*[19 ops]) + (-([20 ops] + [20 ops] + [20 ops])/125 + [55 ops]*[7 ops] - u_HL_KFE*[50 ops] + [1 ops]*[50 ops] - [47 ops]*[1 ops] + [2 more terms, 45 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ((4/25)*[35 ops] - [19 ops]*[55 ops] + u_HL_HAA*[11 ops] + [19 ops]*[60 ops] + (4/25)*[18 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `HL_FOOT.ay = ([23 ops]*[1 ops] + [23 ops]*[1 ops])*([50 ops]*[1 ops] - [7 ops]*[60 ops] + [47 ops]*[1 ops] + u_HL_KFE*[50 ops] + [35 ops]/125 + [32 ops]*[19 ops]) + (-([20 ops] + [20 ops] + [20 ops])/125 + [55 ops]*[7 ops] - u_HL_KFE*[50 ops] + [1 ops]*[50 ops] - [47 ops]*[1 ops] + [2 more terms, 45 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + (2*[5 ops] + [5 ops]*[1 ops])*((4/25)*[35 ops] - [19 ops]*[55 ops] + u_HL_HAA*[11 ops] + [19 ops]*[60 ops] + (4/25)*[18 ops])`
+/// - `HL_FOOT.az = (-([20 ops] + [20 ops] + [20 ops])/125 + [55 ops]*[7 ops] - u_HL_KFE*[50 ops] + [1 ops]*[50 ops] - [47 ops]*[1 ops] + [2 more terms, 45 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ((4/25)*[35 ops] - [19 ops]*[55 ops] + u_HL_HAA*[11 ops] + [19 ops]*[60 ops] + (4/25)*[18 ops])*([1 ops]*[5 ops] + 2*[5 ops]) + ([23 ops]*[1 ops] + [1 ops]*[23 ops])*([50 ops]*[1 ops] - [7 ops]*[60 ops] + [47 ops]*[1 ops] + u_HL_KFE*[50 ops] + [35 ops]/125 + [32 ops]*[19 ops])`
+/// - `HL_FOOT.alpha_x = (-[18 ops]*[1 ops] + [1 ops]*[18 ops] - u_HL_KFE*[19 ops])*([23 ops]*[1 ops] - [23 ops]*[1 ops]) + ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_HL_KFE*[19 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + u_HL_HAA*(2*[5 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops])`
+/// - `HL_FOOT.alpha_y = u_HL_HAA*(2*[5 ops] + [5 ops]*[1 ops])*(base_wz*[1 ops] - base_wy*[1 ops]) + (-[18 ops]*[1 ops] + [1 ops]*[18 ops] - u_HL_KFE*[19 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_HL_KFE*[19 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops])`
+/// - `HL_FOOT.alpha_z = (-[18 ops]*[1 ops] + [1 ops]*[18 ops] - u_HL_KFE*[19 ops])*(-[23 ops]*[1 ops] + [23 ops]*[1 ops]) + ([18 ops]*[1 ops] + [18 ops]*[1 ops] + u_HL_KFE*[19 ops])*([23 ops]*[1 ops] + [1 ops]*[23 ops]) + u_HL_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*([1 ops]*[5 ops] + 2*[5 ops])`
+/// - `HR_SHOULDER.ax = (u_HR_HAA*[11 ops] + [2 ops]*[5 ops] - [1 ops]*[11 ops])*(2*[5 ops] + 2*[5 ops]) + (-2*[3 ops]*[1 ops] + 2*[5 ops])*(-[2 ops]*[5 ops] + [1 ops]*[11 ops] - u_HR_HAA*[11 ops]) + (1 - 2*([1 ops] + [1 ops]))*(-[11 ops]*[5 ops] + [5 ops]*[11 ops])`
+/// - `HR_SHOULDER.ay = 2*([1 ops] + [1 ops])*(-[15 ops] + [15 ops]) + (-[2 ops]*[5 ops] + [1 ops]*[11 ops] - u_HR_HAA*[11 ops])*(-[5 ops]*[1 ops] + 2*[5 ops]) + ([5 ops]*[1 ops] + 2*[5 ops])*(u_HR_HAA*[11 ops] + [2 ops]*[5 ops] - [1 ops]*[11 ops])`
+/// - `HR_SHOULDER.az = 2*(-[1 ops] + [1 ops])*(-[15 ops] + [15 ops]) + (u_HR_HAA*[11 ops] + [2 ops]*[5 ops] - [1 ops]*[11 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([1 ops]*[5 ops] - 2*[3 ops]*[1 ops])*(-[2 ops]*[5 ops] + [1 ops]*[11 ops] - u_HR_HAA*[11 ops])`
+/// - `HR_SHOULDER.alpha_x = -u_HR_HAA*(-2*[3 ops]*[1 ops] + 2*[5 ops])*(base_wy*[1 ops] + base_wz*[1 ops]) + u_HR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `HR_SHOULDER.alpha_y = u_HR_HAA*([5 ops]*[1 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops]) - u_HR_HAA*(base_wy*[1 ops] + base_wz*[1 ops])*(-[5 ops]*[1 ops] + 2*[5 ops])`
+/// - `HR_SHOULDER.alpha_z = -u_HR_HAA*(base_wy*[1 ops] + base_wz*[1 ops])*([1 ops]*[5 ops] - 2*[3 ops]*[1 ops]) + u_HR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops])`
+/// - `HR_UPPER_LEG.ax = (-[13 ops]*[1 ops] + [1 ops]*[5 ops])*(u_HR_HAA*[11 ops]*[1 ops] + [26 ops]*[6 ops] - [11 ops]*[11 ops] - (7/500)*u_HR_HAA*[5 ops]*[1 ops] - u_HR_HFE*[26 ops]) + ([13 ops]*[1 ops] + [1 ops]*[5 ops])*(-[26 ops]*[6 ops] - u_HR_HAA*[11 ops]*[1 ops] - (7/500)*u_HR_HAA*[5 ops]*[1 ops] + [11 ops]*[11 ops] + u_HR_HFE*[26 ops]) + (u_HR_HAA*[11 ops] - [26 ops]*[11 ops] + [11 ops]*[26 ops])*(2*[5 ops] + 2*[5 ops])`
+/// - `HR_UPPER_LEG.ay = ([1 ops]*[14 ops] + 2*[5 ops])*(-[26 ops]*[6 ops] - u_HR_HAA*[11 ops]*[1 ops] - (7/500)*u_HR_HAA*[5 ops]*[1 ops] + [11 ops]*[11 ops] + u_HR_HFE*[26 ops]) + (2*[5 ops] - [1 ops]*[14 ops])*(u_HR_HAA*[11 ops]*[1 ops] + [26 ops]*[6 ops] - [11 ops]*[11 ops] - (7/500)*u_HR_HAA*[5 ops]*[1 ops] - u_HR_HFE*[26 ops]) + (u_HR_HAA*[11 ops] - [26 ops]*[11 ops] + [11 ops]*[26 ops])*([5 ops]*[1 ops] + 2*[5 ops])`
+/// - `HR_UPPER_LEG.az = (u_HR_HAA*[11 ops] - [26 ops]*[11 ops] + [11 ops]*[26 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([1 ops]*[14 ops] + 2*[5 ops])*(-[26 ops]*[6 ops] - u_HR_HAA*[11 ops]*[1 ops] - (7/500)*u_HR_HAA*[5 ops]*[1 ops] + [11 ops]*[11 ops] + u_HR_HFE*[26 ops]) + (u_HR_HAA*[11 ops]*[1 ops] + [26 ops]*[6 ops] - [11 ops]*[11 ops] - (7/500)*u_HR_HAA*[5 ops]*[1 ops] - u_HR_HFE*[26 ops])*(-[1 ops]*[14 ops] + 2*[5 ops])`
+/// - `HR_UPPER_LEG.alpha_x = (-u_HR_HAA*[5 ops]*[1 ops] + u_HR_HFE*[11 ops])*([13 ops]*[1 ops] + [1 ops]*[5 ops]) + u_HR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-u_HR_HFE*[11 ops] + u_HR_HAA*[5 ops]*[1 ops])*(-[13 ops]*[1 ops] + [1 ops]*[5 ops])`
+/// - `HR_UPPER_LEG.alpha_y = u_HR_HAA*([5 ops]*[1 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops]) + (2*[5 ops] - [1 ops]*[14 ops])*(-u_HR_HFE*[11 ops] + u_HR_HAA*[5 ops]*[1 ops]) + (-u_HR_HAA*[5 ops]*[1 ops] + u_HR_HFE*[11 ops])*([1 ops]*[14 ops] + 2*[5 ops])`
+/// - `HR_UPPER_LEG.alpha_z = u_HR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (-u_HR_HFE*[11 ops] + u_HR_HAA*[5 ops]*[1 ops])*(-[1 ops]*[14 ops] + 2*[5 ops]) + (-u_HR_HAA*[5 ops]*[1 ops] + u_HR_HFE*[11 ops])*([1 ops]*[14 ops] + 2*[5 ops])`
+/// - `HR_LOWER_LEG.ax = (u_HR_HAA*[11 ops] + (4/25)*[18 ops] - [50 ops]*[19 ops] + [50 ops]*[19 ops])*(2*[5 ops] + 2*[5 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(u_HR_KFE*[50 ops] - [50 ops]*[7 ops] + [1 ops]*[47 ops] + [1 ops]*[50 ops] + [22 ops]*[19 ops]) + (-u_HR_KFE*[50 ops] - [1 ops]*[47 ops] + [1 ops]*[50 ops] + [50 ops]*[7 ops] - [22 ops]*[19 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_LOWER_LEG.ay = ([5 ops]*[1 ops] + 2*[5 ops])*(u_HR_HAA*[11 ops] + (4/25)*[18 ops] - [50 ops]*[19 ops] + [50 ops]*[19 ops]) + (u_HR_KFE*[50 ops] - [50 ops]*[7 ops] + [1 ops]*[47 ops] + [1 ops]*[50 ops] + [22 ops]*[19 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-u_HR_KFE*[50 ops] - [1 ops]*[47 ops] + [1 ops]*[50 ops] + [50 ops]*[7 ops] - [22 ops]*[19 ops])`
+/// - `HR_LOWER_LEG.az = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(u_HR_KFE*[50 ops] - [50 ops]*[7 ops] + [1 ops]*[47 ops] + [1 ops]*[50 ops] + [22 ops]*[19 ops]) + (u_HR_HAA*[11 ops] + (4/25)*[18 ops] - [50 ops]*[19 ops] + [50 ops]*[19 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + (-u_HR_KFE*[50 ops] - [1 ops]*[47 ops] + [1 ops]*[50 ops] + [50 ops]*[7 ops] - [22 ops]*[19 ops])*([1 ops]*[23 ops] - [1 ops]*[23 ops])`
+/// - `HR_LOWER_LEG.alpha_x = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(u_HR_KFE*[19 ops] + [1 ops]*[18 ops] + [18 ops]*[1 ops]) + u_HR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-u_HR_KFE*[19 ops] + [18 ops]*[1 ops] - [1 ops]*[18 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_LOWER_LEG.alpha_y = u_HR_HAA*([5 ops]*[1 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops]) + (u_HR_KFE*[19 ops] + [1 ops]*[18 ops] + [18 ops]*[1 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-u_HR_KFE*[19 ops] + [18 ops]*[1 ops] - [1 ops]*[18 ops])`
+/// - `HR_LOWER_LEG.alpha_z = u_HR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([1 ops]*[23 ops] - [1 ops]*[23 ops])*(-u_HR_KFE*[19 ops] + [18 ops]*[1 ops] - [1 ops]*[18 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(u_HR_KFE*[19 ops] + [1 ops]*[18 ops] + [18 ops]*[1 ops])`
+/// - `HR_FOOT.ax = (-[60 ops]*[7 ops] - (-[20 ops] + [20 ops] - [20 ops])/125 + u_HR_KFE*[50 ops] + [32 ops]*[19 ops] + [1 ops]*[47 ops] + [1 ops]*[50 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-(4/25)*u_HR_HAA*[5 ops] + [35 ops]/125 + [55 ops]*[7 ops] - u_HR_KFE*[50 ops] - [32 ops]*[19 ops] + [2 more terms, 103 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops]) + (2*[5 ops] + 2*[5 ops])*(u_HR_HAA*[11 ops] + (4/25)*[18 ops] + (4/25)*[35 ops] - [55 ops]*[19 ops] + [60 ops]*[19 ops])`
+/// - `HR_FOOT.ay = ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-(4/25)*u_HR_HAA*[5 ops] + [35 ops]/125 + [55 ops]*[7 ops] - u_HR_KFE*[50 ops] - [32 ops]*[19 ops] + [2 more terms, 103 ops]) + ([5 ops]*[1 ops] + 2*[5 ops])*(u_HR_HAA*[11 ops] + (4/25)*[18 ops] + (4/25)*[35 ops] - [55 ops]*[19 ops] + [60 ops]*[19 ops]) + (-[60 ops]*[7 ops] - (-[20 ops] + [20 ops] - [20 ops])/125 + u_HR_KFE*[50 ops] + [32 ops]*[19 ops] + [1 ops]*[47 ops] + [1 ops]*[50 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_FOOT.az = (-[60 ops]*[7 ops] - (-[20 ops] + [20 ops] - [20 ops])/125 + u_HR_KFE*[50 ops] + [32 ops]*[19 ops] + [1 ops]*[47 ops] + [1 ops]*[50 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + (-(4/25)*u_HR_HAA*[5 ops] + [35 ops]/125 + [55 ops]*[7 ops] - u_HR_KFE*[50 ops] - [32 ops]*[19 ops] + [2 more terms, 103 ops])*([1 ops]*[23 ops] - [1 ops]*[23 ops]) + (2*[5 ops] + [1 ops]*[5 ops])*(u_HR_HAA*[11 ops] + (4/25)*[18 ops] + (4/25)*[35 ops] - [55 ops]*[19 ops] + [60 ops]*[19 ops])`
+/// - `HR_FOOT.alpha_x = ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(u_HR_KFE*[19 ops] + [1 ops]*[18 ops] + [18 ops]*[1 ops]) + u_HR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + 2*[5 ops]) + (-u_HR_KFE*[19 ops] + [18 ops]*[1 ops] - [1 ops]*[18 ops])*(-[1 ops]*[23 ops] + [1 ops]*[23 ops])`
+/// - `HR_FOOT.alpha_y = u_HR_HAA*([5 ops]*[1 ops] + 2*[5 ops])*(base_wz*[1 ops] - base_wy*[1 ops]) + (u_HR_KFE*[19 ops] + [1 ops]*[18 ops] + [18 ops]*[1 ops])*([1 ops]*[23 ops] + [1 ops]*[23 ops]) + ([23 ops]*[1 ops] - [1 ops]*[23 ops])*(-u_HR_KFE*[19 ops] + [18 ops]*[1 ops] - [1 ops]*[18 ops])`
+/// - `HR_FOOT.alpha_z = u_HR_HAA*(base_wz*[1 ops] - base_wy*[1 ops])*(2*[5 ops] + [1 ops]*[5 ops]) + ([1 ops]*[23 ops] - [1 ops]*[23 ops])*(-u_HR_KFE*[19 ops] + [18 ops]*[1 ops] - [1 ops]*[18 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops])*(u_HR_KFE*[19 ops] + [1 ops]*[18 ops] + [18 ops]*[1 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -11312,6946 +9928,555 @@ pub fn frame_acceleration_bias(
     let u_HR_HAA = u[15];
     let u_HR_HFE = u[16];
     let u_HR_KFE = u[17];
-    let mut _kk = [0.0; 3650];
-    _kk[0] = 2.0 * base_qy * base_vy;
-    _kk[1] = 2.0 * base_qz * base_vz;
-    _kk[2] = base_qw * base_wx;
-    _kk[3] = base_qy * base_wz;
-    _kk[4] = base_qz * base_wy;
-    _kk[5] = -_kk[4];
-    _kk[6] = _kk[2] + _kk[3] + _kk[5];
-    _kk[7] = base_qw * base_vy;
-    _kk[8] = -(2.0 * _kk[7]);
-    _kk[9] = base_qz + base_qz;
-    _kk[10] = -(2.0 * base_vx * _kk[9]);
-    _kk[11] = base_qx * base_vz;
-    _kk[12] = 2.0 * _kk[11];
-    _kk[13] = base_qw * base_wz;
-    _kk[14] = base_qx * base_wy;
-    _kk[15] = base_qy * base_wx;
-    _kk[16] = -_kk[15];
-    _kk[17] = _kk[13] + _kk[14] + _kk[16];
-    _kk[18] = base_qz * base_wx;
-    _kk[19] = base_qx * base_wz;
-    _kk[20] = -_kk[19];
-    _kk[21] = base_qw * base_wy;
-    _kk[22] = _kk[18] + _kk[20] + _kk[21];
-    _kk[23] = 2.0 * base_qx * base_vy;
-    _kk[24] = base_qy + base_qy;
-    _kk[25] = -(2.0 * base_vx * _kk[24]);
-    _kk[26] = base_qw * base_vz;
-    _kk[27] = 2.0 * _kk[26];
-    _kk[28] = base_qz * base_wz;
-    _kk[29] = -_kk[28];
-    _kk[30] = base_qy * base_wy;
-    _kk[31] = -_kk[30];
-    _kk[32] = base_qx * base_wx;
-    _kk[33] = -_kk[32];
-    _kk[34] = _kk[29] + _kk[31] + _kk[33];
-    _kk[35] = 2.0 * base_qy * base_vz;
-    _kk[36] = base_qz * base_vy;
-    _kk[37] = -(2.0 * _kk[36]);
-    _kk[38] = -(2.0 * _kk[26]);
-    _kk[39] = base_qx + base_qx;
-    _kk[40] = -(2.0 * base_vy * _kk[39]);
-    _kk[41] = base_qy * base_vx;
-    _kk[42] = 2.0 * _kk[41];
-    _kk[43] = 2.0 * base_qz * base_vx;
-    _kk[44] = -(2.0 * _kk[11]);
-    _kk[45] = -(2.0 * base_vy * _kk[9]);
-    _kk[46] = base_qw * base_vx;
-    _kk[47] = 2.0 * _kk[46];
-    _kk[48] = 2.0 * base_qx * base_vx;
-    _kk[49] = 2.0 * _kk[7];
-    _kk[50] = -(2.0 * base_vz * _kk[39]);
-    _kk[51] = -(2.0 * _kk[41]);
-    _kk[52] = -(2.0 * _kk[46]);
-    _kk[53] = 2.0 * _kk[36];
-    _kk[54] = -(2.0 * base_vz * _kk[24]);
-    _kk[55] = -(_kk[39] * _kk[6]);
-    _kk[56] = -(_kk[22] * _kk[24]);
-    _kk[57] = _kk[55] + _kk[56];
-    _kk[58] = -(base_wy * _kk[24]);
-    _kk[59] = -(base_wx * _kk[39]);
-    _kk[60] = base_qy * base_qz;
-    _kk[61] = base_qx * base_qw;
-    _kk[62] = _kk[60] - _kk[61];
-    _kk[63] = base_qx * base_qy;
-    _kk[64] = base_qz * base_qw;
-    _kk[65] = _kk[63] + _kk[64];
-    _kk[66] = base_qx * _kk[17];
-    _kk[67] = base_qz * _kk[6];
-    _kk[68] = base_qw * _kk[22];
-    _kk[69] = base_qy * _kk[34];
-    _kk[70] = _kk[66] + _kk[67] - _kk[68] - _kk[69];
-    _kk[71] = 2.0
-        * ((_kk[18] - (_kk[18] + _kk[20] + _kk[21] + _kk[21]) + _kk[19]) * _kk[65]
-            + base_qz * _kk[70]);
-    _kk[72] = _kk[2] + _kk[2] + _kk[3] + _kk[3] + _kk[4] + _kk[5];
-    _kk[73] = base_qz * base_qz;
-    _kk[74] = base_qx * base_qx;
-    _kk[75] = 1.0 - 2.0 * (_kk[73] + _kk[74]);
-    _kk[76] = 2.0
-        * ((_kk[28] + _kk[33] - (_kk[29] + _kk[31] + _kk[31] + _kk[33])) * _kk[65]
-            + base_qx * _kk[70]);
-    _kk[77] = -(2.0 * _kk[22]);
-    _kk[78] = -(base_wz * _kk[39]);
-    _kk[79] = base_qz * _kk[22];
-    _kk[80] = base_qx * _kk[34];
-    _kk[81] = base_qy * _kk[17];
-    _kk[82] = base_qw * _kk[6];
-    _kk[83] = _kk[79] + _kk[80] + _kk[81] + _kk[82];
-    _kk[84] = -(base_wx * _kk[24]);
-    _kk[85] = base_wy * _kk[39];
-    _kk[86] = _kk[2] + _kk[3] + _kk[3] - _kk[2] + _kk[5] + _kk[5];
-    _kk[87] = 2.0 * (_kk[86] * _kk[65] + base_qw * _kk[70]);
-    _kk[88] = _kk[18] + _kk[18] + _kk[20] + _kk[20] + _kk[21] - _kk[21];
-    _kk[89] = base_wz * _kk[24];
-    _kk[90] = -(2.0 * _kk[6]);
-    _kk[91] = _kk[13] + _kk[13] + _kk[14] + _kk[14] + _kk[16] + _kk[15];
-    _kk[92] = 2.0 * (_kk[91] * _kk[65] + base_qy * _kk[70]);
-    _kk[93] = base_qy * base_qw;
-    _kk[94] = base_qx * base_qz;
-    _kk[95] = -_kk[93] + _kk[94];
-    _kk[96] = -(2.0 * _kk[17]);
-    _kk[97] = -(_kk[9] * _kk[17]);
-    _kk[98] = _kk[97] + _kk[56];
-    _kk[99] = 2.0 * (_kk[95] * (_kk[96] + _kk[84]) + base_qx * _kk[98]);
-    _kk[100] = _kk[29] + _kk[29] + _kk[31] + _kk[33];
-    _kk[101] = _kk[60] + _kk[61];
-    _kk[102] = base_qw * _kk[17];
-    _kk[103] = base_qx * _kk[22];
-    _kk[104] = base_qy * _kk[6];
-    _kk[105] = base_qz * _kk[34];
-    _kk[106] = -_kk[102] + _kk[103] + _kk[104] - _kk[105];
-    _kk[107] = base_qy * base_qy;
-    _kk[108] = 1.0 - 2.0 * (_kk[74] + _kk[107]);
-    _kk[109] = -(base_wy * _kk[9]);
-    _kk[110] = 2.0 * (_kk[95] * (_kk[89] + _kk[109]) + base_qz * _kk[98]);
-    _kk[111] = _kk[13] + _kk[14] + _kk[14] + _kk[16] + _kk[16] - _kk[13];
-    _kk[112] = _kk[66] + _kk[67] + _kk[68] + _kk[69];
-    _kk[113] = -(base_wz * _kk[9]);
-    _kk[114] = 2.0 * (-(base_qy * _kk[98]) + (_kk[58] + _kk[113]) * _kk[95]);
-    _kk[115] = _kk[18] + _kk[18] + _kk[20] + _kk[21] + _kk[21] + _kk[19];
-    _kk[116] = base_wx * _kk[9];
-    _kk[117] = 2.0 * ((_kk[116] + _kk[77]) * _kk[95] - base_qw * _kk[98]);
-    _kk[118] = _kk[103] + _kk[104] + _kk[102] + _kk[105];
-    _kk[119] = -(2.0 * _kk[118] * _kk[24]);
-    _kk[120] = _kk[55] + _kk[97];
-    _kk[121] = _kk[63] - _kk[64];
-    _kk[122] = _kk[79] - _kk[80] + _kk[81] - _kk[82];
-    _kk[123] = _kk[93] + _kk[94];
-    _kk[124] = 1.0 - 2.0 * (_kk[73] + _kk[107]);
-    _kk[125] = _kk[86] * _kk[124];
-    _kk[126] = _kk[91] * _kk[124];
-    _kk[127] = -(2.0 * _kk[118] * _kk[9]);
-    _kk[128] = _kk[124] * (_kk[29] + _kk[29] + _kk[32] + _kk[31] + _kk[31] + _kk[33]);
-    _kk[129] = (-_kk[18] + _kk[18] + _kk[20] + _kk[20] + _kk[21] + _kk[21]) * _kk[124];
-    _kk[130] = -(0.0875 * _kk[30]);
-    _kk[131] = -(0.3892 * _kk[17]);
-    _kk[132] = -(0.3892 * _kk[24]);
-    _kk[133] = 0.175 * base_qx;
-    _kk[134] = _kk[132] + _kk[133];
-    _kk[135] = -(0.0875 * _kk[100]);
-    _kk[136] = -(0.3892 * _kk[9]);
-    _kk[137] = -(0.175 * base_qw);
-    _kk[138] = _kk[136] + _kk[137];
-    _kk[139] = 0.175 * _kk[22];
-    _kk[140] = 0.0875 * _kk[18];
-    _kk[141] = -(0.175 * _kk[17]);
-    _kk[142] = 0.0875 * _kk[15];
-    _kk[143] = _kk[2] + _kk[3] + _kk[3] + _kk[5];
-    _kk[144] = 0.0875 * _kk[143];
-    _kk[145] = -(0.3892 * _kk[22]);
-    _kk[146] = 0.0875 * _kk[4];
-    _kk[147] = 0.3892 * base_qy;
-    _kk[148] = -(0.175 * _kk[39]);
-    _kk[149] = _kk[147] + _kk[148];
-    _kk[150] = 0.1946 * _kk[32];
-    _kk[151] = 0.1946 * _kk[100];
-    _kk[152] = -(0.175 * _kk[9]);
-    _kk[153] = 0.3892 * base_qw;
-    _kk[154] = _kk[152] + _kk[153];
-    _kk[155] = -(0.1946 * _kk[4]);
-    _kk[156] = 0.3892 * _kk[6];
-    _kk[157] = -(0.175 * _kk[6]);
-    _kk[158] = -(0.1946 * _kk[18]);
-    _kk[159] = _kk[18] + _kk[20] + _kk[20] + _kk[21];
-    _kk[160] = 0.1946 * _kk[159];
-    _kk[161] = 0.3892 * _kk[17];
-    _kk[162] = 0.1946 * _kk[14];
-    _kk[163] = 0.175 * base_qw;
-    _kk[164] = 0.3892 * base_qz;
-    _kk[165] = _kk[163] + _kk[164];
-    _kk[166] = -(0.3892 * base_qy);
-    _kk[167] = _kk[166] + _kk[133];
-    _kk[168] = 0.175 * base_qz;
-    _kk[169] = -(0.3892 * base_qw);
-    _kk[170] = _kk[168] + _kk[169];
-    _kk[171] = 0.175 * _kk[34];
-    _kk[172] = 0.175 * base_qy;
-    _kk[173] = 0.3892 * base_qx;
-    _kk[174] = _kk[172] + _kk[173];
-    _kk[175] = 0.175 * _kk[17];
-    _kk[176] = -(0.3892 * _kk[34]);
-    _kk[177] = 0.175 * _kk[6];
-    (_kk[178], _kk[179]) = ::libm::sincos(FL_HAA);
-    _kk[180] = _kk[178] * _kk[24];
-    _kk[181] = base_qz * _kk[179];
-    _kk[182] = 2.0 * _kk[181];
-    _kk[183] = -(2.0 * _kk[180]) + _kk[182];
-    _kk[184] = _kk[101] * _kk[178];
-    _kk[185] = _kk[179] * _kk[108];
-    _kk[186] = -(2.0 * _kk[184]) + _kk[185];
-    _kk[187] = _kk[179] * _kk[81];
-    _kk[188] = base_qw * _kk[179];
-    _kk[189] = 2.0 * _kk[188];
-    _kk[190] = _kk[39] * _kk[178];
-    _kk[191] = _kk[189] - 2.0 * _kk[190];
-    _kk[192] = _kk[80] * _kk[179];
-    _kk[193] = 0.5 * _kk[22] * _kk[183] + u_FL_HAA * _kk[186] + _kk[187]
-        + 0.5 * _kk[191] * _kk[6] + _kk[192];
-    _kk[194] = base_qy * _kk[178];
-    _kk[195] = 2.0 * _kk[194];
-    _kk[196] = _kk[9] * _kk[179];
-    _kk[197] = _kk[195] - 2.0 * _kk[196];
-    _kk[198] = _kk[193] * _kk[197];
-    _kk[199] = u_FL_HAA * _kk[194];
-    _kk[200] = _kk[22] * _kk[179];
-    _kk[201] = 2.0 * _kk[200];
-    _kk[202] = base_qx * _kk[179];
-    _kk[203] = base_wz * _kk[202];
-    _kk[204] = _kk[75] * _kk[179];
-    _kk[205] = _kk[62] * _kk[178];
-    _kk[206] = _kk[204] + 2.0 * _kk[205];
-    _kk[207] = (-(2.0 * _kk[199]) + 0.5 * (base_wx * _kk[183] + _kk[201]) - _kk[203]
-        - 0.5 * base_wy * _kk[191]) * _kk[206];
-    _kk[208] = _kk[75] * _kk[178];
-    _kk[209] = _kk[62] * _kk[179];
-    _kk[210] = -_kk[208] + 2.0 * _kk[209];
-    _kk[211] = base_qx * _kk[178];
-    _kk[212] = base_wz * _kk[211];
-    _kk[213] = base_qz * _kk[178];
-    _kk[214] = -(2.0 * _kk[213]);
-    _kk[215] = _kk[214] - 2.0 * _kk[179] * _kk[24];
-    _kk[216] = _kk[22] * _kk[178];
-    _kk[217] = -(2.0 * _kk[216]);
-    _kk[218] = _kk[39] * _kk[179];
-    _kk[219] = base_qw * _kk[178];
-    _kk[220] = -(2.0 * _kk[219]);
-    _kk[221] = -(2.0 * _kk[218]) + _kk[220];
-    _kk[222] = -(0.5 * base_wy * _kk[221]);
-    _kk[223] = base_qy * _kk[179];
-    _kk[224] = 2.0 * _kk[223];
-    _kk[225] = _kk[224] + 2.0 * _kk[9] * _kk[178];
-    _kk[226] = _kk[6] * _kk[221];
-    _kk[227] = 0.5 * _kk[226];
-    _kk[228] = _kk[22] * _kk[215];
-    _kk[229] = _kk[101] * _kk[179];
-    _kk[230] = _kk[178] * _kk[108];
-    _kk[231] = -(2.0 * _kk[229]) - _kk[230];
-    _kk[232] = u_FL_HAA * _kk[231];
-    _kk[233] = _kk[80] * _kk[178];
-    _kk[234] = -_kk[233];
-    _kk[235] = _kk[178] * _kk[81];
-    _kk[236] = _kk[227] + 0.5 * _kk[228] + _kk[232] + _kk[234] - _kk[235];
-    _kk[237] = 2.0 * _kk[193] * _kk[213];
-    _kk[238] = u_FL_HAA * _kk[215];
-    _kk[239] = base_wy * _kk[202];
-    _kk[240] = _kk[179] * _kk[17];
-    _kk[241] = _kk[206]
-        * (-(base_wx * _kk[223]) + _kk[238] + 0.5 * base_wz * _kk[191] - _kk[239]
-            + _kk[217] + _kk[240]);
-    _kk[242] = -(2.0 * _kk[181]);
-    _kk[243] = 2.0 * _kk[180] + _kk[242];
-    _kk[244] = base_wy * _kk[211];
-    _kk[245] = _kk[178] * _kk[17];
-    _kk[246] = 0.5 * base_wz * _kk[221];
-    _kk[247] = -(2.0 * _kk[188]);
-    _kk[248] = _kk[247] + 2.0 * _kk[190];
-    _kk[249] = u_FL_HAA * _kk[248];
-    _kk[250] = _kk[34] * _kk[178];
-    _kk[251] = -(_kk[250] - base_wx * _kk[211]);
-    _kk[252] = _kk[179] * _kk[6];
-    _kk[253] = -(2.0 * _kk[252]);
-    _kk[254] = _kk[193] * _kk[221];
-    _kk[255] = -(base_wx * _kk[202]);
-    _kk[256] = _kk[178] * _kk[6];
-    _kk[257] = -(2.0 * _kk[256]);
-    _kk[258] = _kk[34] * _kk[179];
-    _kk[259] = u_FL_HAA * _kk[221];
-    _kk[260] = _kk[206]
-        * (base_wy * _kk[223] + _kk[255] + _kk[257] + _kk[258] - 0.5 * base_wz * _kk[183]
-            + _kk[259]);
-    _kk[261] = _kk[210] * _kk[193];
-    _kk[262] = 2.0 * _kk[184] - _kk[185];
-    _kk[263] = -_kk[192];
-    _kk[264] = _kk[248] * _kk[6];
-    _kk[265] = 0.5 * _kk[264];
-    _kk[266] = _kk[206] * _kk[236];
-    _kk[267] = -(2.0 * _kk[205]) - _kk[204];
-    _kk[268] = 2.0 * _kk[252];
-    _kk[269] = u_FL_HAA * _kk[211];
-    _kk[270] = (base_wz * _kk[223] + 0.5 * (base_wx * _kk[191] + _kk[268])
-        + 0.5 * base_wy * _kk[183] - 2.0 * _kk[269]) * _kk[206];
-    _kk[271] = 0.5 * (base_wx * _kk[221] + _kk[257]);
-    _kk[272] = u_FL_HAA * _kk[202];
-    _kk[273] = -(2.0 * _kk[272]);
-    _kk[274] = -(2.0 * _kk[193] * _kk[211]);
-    _kk[275] = 0.5
-        * (_kk[198] + _kk[207]
-            + _kk[210]
-                * (_kk[212] + 0.5 * (base_wx * _kk[215] + _kk[217]) + _kk[222]
-                    - 2.0 * u_FL_HAA * _kk[223]) + _kk[225] * _kk[236] + _kk[87])
-        * _kk[17]
-        + 0.5
-            * (_kk[237] + _kk[76] + _kk[241]
-                + _kk[210]
-                    * (u_FL_HAA * _kk[243] + _kk[244]
-                        - (-(base_wx * _kk[194]) + _kk[245]) - 2.0 * _kk[200] + _kk[246])
-                + 2.0 * _kk[181] * _kk[236]) * _kk[22]
-        + 0.5
-            * ((-(base_wy * _kk[194]) - 0.5 * base_wz * _kk[215] + _kk[249] + _kk[251]
-                + _kk[253]) * _kk[210] + _kk[254] + _kk[92] + _kk[248] * _kk[236]
-                + _kk[260]) * _kk[6]
-        + u_FL_HAA
-            * (_kk[261]
-                + _kk[210]
-                    * (-_kk[187] + u_FL_HAA * _kk[262] + 0.5 * _kk[22] * _kk[243]
-                        + _kk[263] + _kk[265]) + _kk[266] + _kk[267] * _kk[236])
-        + 0.5 * _kk[34]
-            * (_kk[270]
-                + _kk[210]
-                    * (0.5 * base_wy * _kk[215] + _kk[271] + _kk[273]
-                        - base_wz * _kk[194]) + _kk[71] + _kk[274]
-                - 2.0 * _kk[236] * _kk[202]);
-    _kk[276] = 2.0 * _kk[213] + _kk[224];
-    _kk[277] = base_wx * _kk[276];
-    _kk[278] = -(2.0 * _kk[211]) + _kk[189];
-    _kk[279] = 2.0 * _kk[240];
-    _kk[280] = 2.0 * _kk[219];
-    _kk[281] = 2.0 * _kk[202] + _kk[280];
-    _kk[282] = base_wy * _kk[281];
-    _kk[283] = -(2.0 * _kk[223]) + _kk[214];
-    _kk[284] = _kk[247] + 2.0 * _kk[211];
-    _kk[285] = _kk[121] * _kk[178];
-    _kk[286] = _kk[123] * _kk[179];
-    _kk[287] = -(2.0 * _kk[285]) + 2.0 * _kk[286];
-    _kk[288] = _kk[195] + _kk[242];
-    _kk[289] = 0.5 * _kk[284] * _kk[17] + u_FL_HAA * _kk[287] + 0.5 * _kk[22] * _kk[281]
-        + 0.5 * _kk[276] * _kk[6] + 0.5 * _kk[34] * _kk[288];
-    _kk[290] = _kk[191] * _kk[289];
-    _kk[291] = base_wz * _kk[281];
-    _kk[292] = 2.0 * _kk[245];
-    _kk[293] = -(2.0 * _kk[194]);
-    _kk[294] = _kk[293] + _kk[182];
-    _kk[295] = u_FL_HAA * _kk[294];
-    _kk[296] = 2.0 * _kk[229] + _kk[230];
-    _kk[297] = (0.5 * (-_kk[291] + _kk[201]) + 0.5 * (base_wy * _kk[284] + _kk[292])
-        - 0.5 * base_wx * _kk[288] + _kk[295]) * _kk[296];
-    _kk[298] = _kk[34] * _kk[276];
-    _kk[299] = _kk[294] * _kk[6];
-    _kk[300] = _kk[121] * _kk[179];
-    _kk[301] = _kk[123] * _kk[178];
-    _kk[302] = -(2.0 * _kk[300]) - 2.0 * _kk[301];
-    _kk[303] = u_FL_HAA * _kk[302];
-    _kk[304] = _kk[281] * _kk[17];
-    _kk[305] = _kk[22] * _kk[278];
-    _kk[306] = 0.5 * _kk[298] + 0.5 * _kk[299] + _kk[303] + 0.5 * _kk[304]
-        + 0.5 * _kk[305];
-    _kk[307] = -(2.0 * _kk[240]);
-    _kk[308] = u_FL_HAA * _kk[276];
-    _kk[309] = (0.5 * _kk[277] + 0.5 * (2.0 * _kk[216] + _kk[282])
-        + 0.5 * (_kk[307] + base_wz * _kk[284]) + _kk[308]) * _kk[296];
-    _kk[310] = 2.0 * _kk[289] * _kk[202];
-    _kk[311] = _kk[296] * _kk[306];
-    _kk[312] = -(2.0 * _kk[286]) + 2.0 * _kk[285];
-    _kk[313] = -(2.0 * _kk[202]) + _kk[220];
-    _kk[314] = _kk[186] * _kk[289];
-    _kk[315] = 2.0 * _kk[223] * _kk[289];
-    _kk[316] = u_FL_HAA * _kk[281];
-    _kk[317] = base_wx * _kk[281];
-    _kk[318] = -(base_wy * _kk[276]);
-    _kk[319] = 2.0 * _kk[256];
-    _kk[320] = (0.5 * (-(base_wz * _kk[288]) - 2.0 * _kk[258]) + _kk[316]
-        + 0.5 * _kk[317] + 0.5 * (_kk[318] + _kk[319])) * _kk[296];
-    _kk[321] = u_FL_HAA * _kk[278];
-    _kk[322] = base_wz * _kk[276];
-    _kk[323] = 2.0 * _kk[250];
-    _kk[324] = _kk[183] * _kk[289];
-    _kk[325] = (0.5 * (_kk[322] + _kk[268]) + _kk[321]
-        + 0.5 * (_kk[323] - base_wy * _kk[288]) - 0.5 * base_wx * _kk[284]) * _kk[296];
-    _kk[326] = 0.5
-        * (_kk[186]
-            * (-(0.5 * _kk[277]) + 0.5 * (_kk[217] - base_wz * _kk[278])
-                + 0.5 * (_kk[279] + _kk[282]) + u_FL_HAA * _kk[283]) + _kk[110]
-            + _kk[290] + _kk[297] + _kk[306] * _kk[221]) * _kk[6]
-        + 0.5
-            * (_kk[114] + _kk[309] + _kk[310] - 2.0 * _kk[306] * _kk[211]
-                + _kk[186]
-                    * (_kk[295] + 0.5 * (_kk[292] + _kk[291]) + 0.5 * base_wx * _kk[294]
-                        + 0.5 * (base_wy * _kk[278] + _kk[201]))) * _kk[34]
-        + u_FL_HAA
-            * (_kk[311]
-                + (0.5 * _kk[283] * _kk[6] + 0.5 * _kk[17] * _kk[278]
-                    + 0.5 * _kk[34] * _kk[294] + u_FL_HAA * _kk[312]
-                    + 0.5 * _kk[22] * _kk[313]) * _kk[186] + _kk[314]
-                + _kk[231] * _kk[306])
-        + 0.5
-            * (_kk[315] + _kk[320] + _kk[99]
-                + _kk[186]
-                    * (_kk[321] + 0.5 * (-(base_wy * _kk[294]) + _kk[268])
-                        + 0.5 * (-_kk[322] + _kk[323]) + 0.5 * base_wx * _kk[278])
-                - 2.0 * _kk[194] * _kk[306]) * _kk[17]
-        + 0.5 * _kk[22]
-            * (_kk[324]
-                + _kk[186]
-                    * (-(0.5 * _kk[317]) + u_FL_HAA * _kk[313]
-                        + 0.5 * (_kk[318] + 2.0 * _kk[258])
-                        + 0.5 * (_kk[257] + base_wz * _kk[294])) + _kk[117]
-                + _kk[215] * _kk[306] + _kk[325]);
-    _kk[327] = _kk[79] * _kk[178];
-    _kk[328] = _kk[227] + 0.5 * _kk[197] * _kk[17] + u_FL_HAA * _kk[210] + _kk[327]
-        + _kk[234];
-    _kk[329] = _kk[328] * _kk[288];
-    _kk[330] = 2.0 * _kk[300] + 2.0 * _kk[301];
-    _kk[331] = _kk[330]
-        * (_kk[271] + 0.5 * base_wz * _kk[197] + _kk[273] + base_wy * _kk[213]);
-    _kk[332] = _kk[79] * _kk[179];
-    _kk[333] = _kk[225] * _kk[17];
-    _kk[334] = u_FL_HAA * _kk[267];
-    _kk[335] = _kk[332] + _kk[263] + 0.5 * _kk[333] + _kk[265] + _kk[334];
-    _kk[336] = _kk[330]
-        * (_kk[249] + _kk[251] - base_wz * _kk[213] + _kk[253]
-            + 0.5 * base_wy * _kk[197]);
-    _kk[337] = _kk[328] * _kk[276];
-    _kk[338] = 2.0 * _kk[218] + _kk[280];
-    _kk[339] = u_FL_HAA * _kk[225];
-    _kk[340] = _kk[330]
-        * (_kk[212] + _kk[307] + _kk[222] + base_wx * _kk[213] + _kk[339] + _kk[216]);
-    _kk[341] = _kk[293] + 2.0 * _kk[196];
-    _kk[342] = _kk[328] * _kk[284];
-    _kk[343] = u_FL_HAA * _kk[181];
-    _kk[344] = (_kk[244] + 2.0 * _kk[343] + 0.5 * (-(base_wx * _kk[197]) + _kk[292])
-        + _kk[246]) * _kk[330];
-    _kk[345] = _kk[281] * _kk[328];
-    _kk[346] = _kk[330] * _kk[335];
-    _kk[347] = _kk[328] * _kk[287];
-    _kk[348] = _kk[208] - 2.0 * _kk[209];
-    _kk[349] = 0.5
-        * (_kk[329] + _kk[331]
-            + (base_wy * _kk[181] + 0.5 * (_kk[253] + base_wx * _kk[248])
-                + 2.0 * _kk[269] + 0.5 * base_wz * _kk[225]) * _kk[287]
-            + _kk[276] * _kk[335] + _kk[126]) * _kk[34]
-        + 0.5 * _kk[6]
-            * (_kk[336] + _kk[337] + _kk[129] + _kk[294] * _kk[335]
-                + (_kk[319] + 0.5 * base_wy * _kk[225] + u_FL_HAA * _kk[338]
-                    - (_kk[255] + _kk[258]) - base_wz * _kk[181]) * _kk[287])
-        + 0.5 * _kk[17]
-            * (_kk[127] + _kk[340] + _kk[281] * _kk[335] + _kk[128]
-                + (u_FL_HAA * _kk[341] + base_wx * _kk[181] + _kk[292] + _kk[200]
-                    - 0.5 * base_wy * _kk[248] + _kk[203]) * _kk[287] + _kk[342])
-        + 0.5 * _kk[22]
-            * (_kk[119] + _kk[278] * _kk[335]
-                + (0.5 * (-(base_wx * _kk[225]) + _kk[279]) - 2.0 * u_FL_HAA * _kk[213]
-                    + _kk[239] + 0.5 * base_wz * _kk[248]) * _kk[287] + _kk[344]
-                + _kk[345] + _kk[125])
-        + u_FL_HAA
-            * (_kk[346] + _kk[347] + _kk[302] * _kk[335]
-                + (0.5 * _kk[17] * _kk[341] + 0.5 * _kk[338] * _kk[6] - _kk[327]
-                    + u_FL_HAA * _kk[348] + _kk[233]) * _kk[287]);
-    _kk[350] = 0.014 * _kk[276];
-    _kk[351] = _kk[172] + _kk[350];
-    _kk[352] = 0.014 * _kk[281];
-    _kk[353] = _kk[132] + _kk[352] + _kk[133];
-    _kk[354] = 0.028 * _kk[216];
-    _kk[355] = 0.014 * _kk[284];
-    _kk[356] = _kk[136] + _kk[355] + _kk[137];
-    _kk[357] = -(0.028 * _kk[179]);
-    _kk[358] = -0.175 + _kk[357];
-    _kk[359] = 0.028 * _kk[179];
-    _kk[360] = 0.175 + _kk[359];
-    _kk[361] = _kk[360] * _kk[6];
-    _kk[362] = 0.014 * _kk[288];
-    _kk[363] = -(0.175 * base_qz);
-    _kk[364] = _kk[362] + _kk[363];
-    _kk[365] = 0.028 * _kk[245];
-    _kk[366] = _kk[22] * _kk[360];
-    _kk[367] = -(0.028 * _kk[211]);
-    _kk[368] = _kk[164] + _kk[367];
-    _kk[369] = 0.3892 * _kk[22];
-    _kk[370] = 0.028 * _kk[213];
-    _kk[371] = _kk[173] + _kk[370];
-    _kk[372] = -(0.056 * _kk[179]);
-    _kk[373] = -0.35 + _kk[372];
-    _kk[374] = 0.014 * _kk[197];
-    _kk[375] = _kk[152] + _kk[374] + _kk[153];
-    _kk[376] = 0.014 * _kk[221];
-    _kk[377] = _kk[376] + _kk[147] + _kk[148];
-    _kk[378] = -(0.028 * _kk[256]);
-    _kk[379] = 0.3892 * _kk[34];
-    _kk[380] = 0.014 * _kk[183];
-    _kk[381] = _kk[168] + _kk[380] + _kk[169];
-    _kk[382] = 0.028 * _kk[202];
-    _kk[383] = _kk[382] + _kk[166] + _kk[133];
-    _kk[384] = 0.028 * _kk[223];
-    _kk[385] = _kk[172] + _kk[384] + _kk[173];
-    _kk[386] = 0.014 * _kk[191];
-    _kk[387] = _kk[163] + _kk[164] + _kk[386];
-    (_kk[388], _kk[389]) = ::libm::sincos(FL_HFE);
-    _kk[390] = _kk[186] * _kk[389];
-    _kk[391] = _kk[388] * _kk[95];
-    _kk[392] = -_kk[390] - 2.0 * _kk[391];
-    _kk[393] = u_FL_HFE * _kk[392];
-    _kk[394] = 2.0 * base_qx * _kk[389];
-    _kk[395] = _kk[394] + 2.0 * _kk[388] * _kk[194];
-    _kk[396] = _kk[395] * _kk[17];
-    _kk[397] = base_qw * _kk[389];
-    _kk[398] = -(_kk[388] * _kk[215]) - 2.0 * _kk[397];
-    _kk[399] = _kk[398] * _kk[22];
-    _kk[400] = 2.0 * base_qz * _kk[389];
-    _kk[401] = -(_kk[388] * _kk[221]) + _kk[400];
-    _kk[402] = _kk[401] * _kk[6];
-    _kk[403] = u_FL_HAA * _kk[388];
-    _kk[404] = _kk[231] * _kk[403];
-    _kk[405] = base_qy * _kk[389];
-    _kk[406] = -(2.0 * _kk[405]) + 2.0 * _kk[388] * _kk[211];
-    _kk[407] = _kk[406] * _kk[34];
-    _kk[408] = _kk[393] + 0.5 * _kk[396] + 0.5 * _kk[399] + 0.5 * _kk[402] - _kk[404]
-        + 0.5 * _kk[407];
-    _kk[409] = 2.0 * _kk[405] - _kk[388] * _kk[248];
-    _kk[410] = _kk[389] * _kk[179];
-    _kk[411] = _kk[6] * _kk[410];
-    _kk[412] = -(2.0 * _kk[411]);
-    _kk[413] = _kk[388] * _kk[17];
-    _kk[414] = 2.0 * _kk[413];
-    _kk[415] = base_qx * _kk[388];
-    _kk[416] = 2.0 * _kk[415];
-    _kk[417] = _kk[389] * _kk[194];
-    _kk[418] = _kk[416] - 2.0 * _kk[417];
-    _kk[419] = u_FL_HFE * _kk[401];
-    _kk[420] = u_FL_HAA * _kk[389];
-    _kk[421] = _kk[389] * _kk[211];
-    _kk[422] = base_qy * _kk[388];
-    _kk[423] = -(2.0 * _kk[422]);
-    _kk[424] = -(2.0 * _kk[421]) + _kk[423];
-    _kk[425] = _kk[389] * _kk[178];
-    _kk[426] = _kk[425] * _kk[34];
-    _kk[427] = base_qw * _kk[388];
-    _kk[428] = -(2.0 * _kk[427]);
-    _kk[429] = _kk[389] * _kk[215];
-    _kk[430] = _kk[428] + _kk[429];
-    _kk[431] = _kk[388] * _kk[65];
-    _kk[432] = _kk[210] * _kk[389];
-    _kk[433] = 2.0 * _kk[431] + _kk[432];
-    _kk[434] = 2.0 * _kk[422];
-    _kk[435] = _kk[389] * _kk[248];
-    _kk[436] = _kk[434] + _kk[435];
-    _kk[437] = _kk[231] * _kk[420];
-    _kk[438] = _kk[389] * _kk[95];
-    _kk[439] = _kk[388] * _kk[186];
-    _kk[440] = 2.0 * _kk[438] - _kk[439];
-    _kk[441] = _kk[389] * _kk[221];
-    _kk[442] = base_qz * _kk[388];
-    _kk[443] = 2.0 * _kk[442];
-    _kk[444] = _kk[441] + _kk[443];
-    _kk[445] = 0.5 * _kk[34] * _kk[424] + _kk[437] + u_FL_HFE * _kk[440]
-        + 0.5 * _kk[444] * _kk[6] + 0.5 * _kk[22] * _kk[430] + 0.5 * _kk[418] * _kk[17];
-    _kk[446] = _kk[388] * _kk[210];
-    _kk[447] = _kk[389] * _kk[65];
-    _kk[448] = -_kk[446] + 2.0 * _kk[447];
-    _kk[449] = -(2.0 * _kk[442]);
-    _kk[450] = -_kk[441] + _kk[449];
-    _kk[451] = _kk[388] * _kk[6];
-    _kk[452] = 2.0 * _kk[451] * _kk[179];
-    _kk[453] = _kk[389] * _kk[17];
-    _kk[454] = 2.0 * _kk[453];
-    _kk[455] = _kk[388] * _kk[178];
-    _kk[456] = 2.0 * _kk[34] * _kk[455];
-    _kk[457] = u_FL_HFE * _kk[398];
-    _kk[458] = _kk[388] * _kk[34];
-    _kk[459] = _kk[425] * _kk[17];
-    _kk[460] = _kk[22] * _kk[410];
-    _kk[461] = base_qz * _kk[410];
-    _kk[462] = _kk[416] + 2.0 * _kk[461];
-    _kk[463] = -(2.0 * _kk[388] * _kk[181]) + _kk[394];
-    _kk[464] = _kk[389] * _kk[34];
-    _kk[465] = 2.0 * _kk[427];
-    _kk[466] = _kk[465] - _kk[429];
-    _kk[467] = _kk[413] * _kk[178];
-    _kk[468] = _kk[388] * _kk[22];
-    _kk[469] = _kk[468] * _kk[179];
-    _kk[470] = u_FL_HFE * _kk[389];
-    _kk[471] = _kk[388] * _kk[179];
-    _kk[472] = _kk[388] * _kk[267];
-    _kk[473] = _kk[389] * _kk[6];
-    _kk[474] = _kk[389] * _kk[22];
-    _kk[475] = u_FL_HFE * _kk[388];
-    _kk[476] = _kk[231] * _kk[475];
-    _kk[477] = _kk[425] * _kk[6];
-    _kk[478] = -(2.0 * _kk[477]);
-    _kk[479] = -(2.0 * _kk[468]);
-    _kk[480] = u_FL_HFE * _kk[406];
-    _kk[481] = -(2.0 * _kk[474]);
-    _kk[482] = _kk[451] * _kk[178];
-    _kk[483] = 2.0 * _kk[421] + _kk[434];
-    _kk[484] = _kk[400] + 2.0 * _kk[388] * _kk[202];
-    _kk[485] = _kk[389] * _kk[202];
-    _kk[486] = -(2.0 * _kk[485]) + _kk[443];
-    _kk[487] = -(2.0 * _kk[431]) - _kk[432];
-    _kk[488] = -(2.0 * _kk[438]) + _kk[439];
-    _kk[489] = -(2.0 * _kk[415]);
-    _kk[490] = 2.0 * _kk[417] + _kk[489];
-    _kk[491] = _kk[389] * _kk[225];
-    _kk[492] = _kk[465] + _kk[491];
-    _kk[493] = 2.0 * _kk[397] - _kk[388] * _kk[225];
-    _kk[494] = 2.0 * _kk[473];
-    _kk[495] = 2.0 * _kk[178] * _kk[468];
-    _kk[496] = -(2.0 * _kk[425] * _kk[22]);
-    _kk[497] = 2.0 * _kk[451];
-    _kk[498] = u_FL_HFE * _kk[395];
-    _kk[499] = 0.5
-        * (_kk[408] * _kk[409] + _kk[254]
-            + (_kk[412] + 0.5 * (_kk[414] + base_wy * _kk[418]) + _kk[419]
-                + _kk[420] * _kk[248] + 0.5 * (-(base_wx * _kk[424]) - 2.0 * _kk[426])
-                - 0.5 * base_wz * _kk[430]) * _kk[433] + _kk[436] * _kk[445]
-            + _kk[448]
-                * (u_FL_HFE * _kk[450] - 0.5 * base_wz * _kk[398] + _kk[452]
-                    + 0.5 * (base_wy * _kk[395] + _kk[454]) - _kk[248] * _kk[403]
-                    + 0.5 * (_kk[456] - base_wx * _kk[406])) + _kk[260]) * _kk[6]
-        + 0.5
-            * (_kk[433]
-                * (_kk[457] + 0.5 * (-(base_wy * _kk[424]) - 2.0 * _kk[458])
-                    + 0.5 * (-(2.0 * _kk[459]) - base_wx * _kk[418]) - 2.0 * _kk[460]
-                    + _kk[243] * _kk[420] + 0.5 * base_wz * _kk[444]) + _kk[237]
-                + _kk[241] + _kk[462] * _kk[445] + _kk[408] * _kk[463]
-                + _kk[448]
-                    * (-(_kk[243] * _kk[403])
-                        + 0.5 * (-(base_wy * _kk[406]) - 2.0 * _kk[464])
-                        + u_FL_HFE * _kk[466]
-                        + 0.5 * (2.0 * _kk[467] - base_wx * _kk[395])
-                        + 0.5 * base_wz * _kk[401] + 2.0 * _kk[469])) * _kk[22]
-        + u_FL_HAA
-            * (_kk[448]
-                * (-(0.5 * _kk[243] * _kk[468]) - _kk[231] * _kk[470]
-                    + _kk[471] * _kk[81] - _kk[262] * _kk[403] + _kk[471] * _kk[80]
-                    - 0.5 * _kk[451] * _kk[248]) + _kk[389] * _kk[267] * _kk[445]
-                + _kk[261] + _kk[266] - _kk[408] * _kk[472]
-                + _kk[433]
-                    * (-(_kk[80] * _kk[410]) + 0.5 * _kk[248] * _kk[473]
-                        + 0.5 * _kk[474] * _kk[243] - _kk[81] * _kk[410] - _kk[476]
-                        + _kk[262] * _kk[420]))
-        + 0.5 * _kk[34]
-            * (_kk[433]
-                * (0.5 * base_wz * _kk[418] + 0.5 * (_kk[478] + base_wx * _kk[444])
-                    - 2.0 * _kk[420] * _kk[202] + 0.5 * (base_wy * _kk[430] + _kk[479])
-                    + _kk[480])
-                + _kk[448]
-                    * (2.0 * _kk[403] * _kk[202] + 0.5 * (_kk[481] + base_wy * _kk[398])
-                        + 0.5 * (base_wx * _kk[401] + 2.0 * _kk[482])
-                        + 0.5 * base_wz * _kk[395] + u_FL_HFE * _kk[483]) + _kk[270]
-                + _kk[274] + _kk[408] * _kk[484] + _kk[486] * _kk[445])
-        + u_FL_HFE
-            * (_kk[408] * _kk[487] + _kk[448] * _kk[445]
-                + _kk[448]
-                    * (0.5 * _kk[22] * _kk[466] + 0.5 * _kk[450] * _kk[6]
-                        + u_FL_HFE * _kk[488] + 0.5 * _kk[34] * _kk[483]
-                        + 0.5 * _kk[490] * _kk[17] - _kk[437]) + _kk[408] * _kk[433])
-        + 0.5
-            * (_kk[198] + _kk[207] + _kk[492] * _kk[445] + _kk[408] * _kk[493]
-                + _kk[448]
-                    * (u_FL_HFE * _kk[490] - 0.5 * base_wz * _kk[406]
-                        + 0.5 * (-(base_wy * _kk[401]) + _kk[494])
-                        + 2.0 * _kk[223] * _kk[403]
-                        + 0.5 * (base_wx * _kk[398] + _kk[495]))
-                + _kk[433]
-                    * (0.5 * (_kk[496] + base_wx * _kk[430])
-                        + 0.5 * (-(base_wy * _kk[444]) + _kk[497])
-                        - 2.0 * _kk[223] * _kk[420] - 0.5 * base_wz * _kk[424]
-                        + _kk[498])) * _kk[17];
-    _kk[500] = _kk[302] * _kk[420];
-    _kk[501] = _kk[389] * _kk[294];
-    _kk[502] = _kk[501] * _kk[6];
-    _kk[503] = _kk[389] * _kk[278];
-    _kk[504] = _kk[388] * _kk[24];
-    _kk[505] = _kk[503] - 2.0 * _kk[504];
-    _kk[506] = _kk[389] * _kk[276];
-    _kk[507] = _kk[34] * _kk[506];
-    _kk[508] = _kk[389] * _kk[124];
-    _kk[509] = _kk[388] * _kk[287];
-    _kk[510] = _kk[508] - _kk[509];
-    _kk[511] = _kk[389] * _kk[281];
-    _kk[512] = _kk[388] * _kk[9];
-    _kk[513] = _kk[511] - 2.0 * _kk[512];
-    _kk[514] = _kk[500] + 0.5 * _kk[502] + 0.5 * _kk[22] * _kk[505] + 0.5 * _kk[507]
-        + u_FL_HFE * _kk[510] + 0.5 * _kk[513] * _kk[17];
-    _kk[515] = _kk[388] * _kk[124];
-    _kk[516] = _kk[389] * _kk[287];
-    _kk[517] = -_kk[515] - _kk[516];
-    _kk[518] = u_FL_HFE * _kk[517];
-    _kk[519] = -(2.0 * _kk[389] * _kk[24]) - _kk[388] * _kk[278];
-    _kk[520] = _kk[519] * _kk[22];
-    _kk[521] = -(2.0 * _kk[389] * _kk[9]) - _kk[388] * _kk[281];
-    _kk[522] = _kk[521] * _kk[17];
-    _kk[523] = _kk[388] * _kk[276];
-    _kk[524] = _kk[34] * _kk[523];
-    _kk[525] = _kk[388] * _kk[294];
-    _kk[526] = _kk[525] * _kk[6];
-    _kk[527] = _kk[302] * _kk[403];
-    _kk[528] = _kk[518] + 0.5 * _kk[520] + 0.5 * _kk[522] - 0.5 * _kk[524]
-        - 0.5 * _kk[526] - _kk[527];
-    _kk[529] = 2.0 * _kk[391] + _kk[390];
-    _kk[530] = _kk[34] * _kk[410];
-    _kk[531] = u_FL_HFE * _kk[519];
-    _kk[532] = -_kk[503] + 2.0 * _kk[504];
-    _kk[533] = -(2.0 * _kk[482]);
-    _kk[534] = 2.0 * _kk[34] * _kk[471];
-    _kk[535] = _kk[509] - _kk[508];
-    _kk[536] = 2.0 * _kk[512] - _kk[511];
-    _kk[537] = _kk[388] * _kk[231];
-    _kk[538] = _kk[302] * _kk[475];
-    _kk[539] = u_FL_HFE * _kk[525];
-    _kk[540] = 2.0 * _kk[17] * _kk[410];
-    _kk[541] = -(2.0 * _kk[413] * _kk[179]);
-    _kk[542] = -(2.0 * _kk[467]);
-    _kk[543] = -(2.0 * _kk[469]);
-    _kk[544] = u_FL_HFE * _kk[523];
-    _kk[545] = 2.0 * _kk[459];
-    _kk[546] = 2.0 * _kk[460];
-    _kk[547] = u_FL_HFE * _kk[521];
-    _kk[548] = 0.5 * _kk[22]
-        * (_kk[324] + _kk[430] * _kk[514] + _kk[398] * _kk[528]
-            + _kk[529]
-                * (-(0.5 * base_wx * _kk[513])
-                    + 0.5 * (2.0 * _kk[530] - base_wy * _kk[506]) + _kk[479]
-                    + _kk[313] * _kk[420] + _kk[531]
-                    + 0.5 * (_kk[478] + base_wz * _kk[501])) + _kk[325]
-            + (_kk[481] - 0.5 * base_wx * _kk[521] + u_FL_HFE * _kk[532]
-                - 0.5 * (_kk[533] + base_wz * _kk[525])
-                - 0.5 * (-(base_wy * _kk[523]) + _kk[534]) - _kk[313] * _kk[403])
-                * _kk[440])
-        + u_FL_HFE
-            * ((-_kk[500] + 0.5 * _kk[22] * _kk[532] + u_FL_HFE * _kk[535]
-                + 0.5 * _kk[536] * _kk[17] - 0.5 * _kk[507] - 0.5 * _kk[502]) * _kk[440]
-                + _kk[514] * _kk[440] + _kk[529] * _kk[528] + _kk[392] * _kk[528])
-        + u_FL_HAA
-            * (_kk[311] - _kk[537] * _kk[528] + _kk[389] * _kk[231] * _kk[514]
-                + _kk[529]
-                    * (_kk[420] * _kk[312] + 0.5 * _kk[283] * _kk[473] - _kk[538]
-                        + 0.5 * _kk[278] * _kk[453] + 0.5 * _kk[501] * _kk[34]
-                        + 0.5 * _kk[474] * _kk[313])
-                + (-(0.5 * _kk[413] * _kk[278]) - 0.5 * _kk[313] * _kk[468]
-                    - 0.5 * _kk[34] * _kk[525] - 0.5 * _kk[283] * _kk[451]
-                    - _kk[302] * _kk[470] - _kk[312] * _kk[403]) * _kk[440] + _kk[314])
-        + 0.5
-            * (_kk[290] + _kk[401] * _kk[528]
-                + _kk[529]
-                    * (_kk[283] * _kk[420] - _kk[539]
-                        + 0.5 * (_kk[540] + base_wy * _kk[513])
-                        + 0.5 * (_kk[496] - base_wz * _kk[505])
-                        - 0.5 * base_wx * _kk[506])
-                + (0.5 * (-(base_wz * _kk[519]) + _kk[495]) + 0.5 * base_wx * _kk[523]
-                    + 0.5 * (_kk[541] + base_wy * _kk[521]) - _kk[283] * _kk[403]
-                    - u_FL_HFE * _kk[501]) * _kk[440] + _kk[297] + _kk[444] * _kk[514])
-            * _kk[6]
-        + 0.5 * _kk[34]
-            * ((0.5 * (_kk[542] + base_wz * _kk[521]) - u_FL_HFE * _kk[506]
-                - 0.5 * base_wx * _kk[525] + 0.5 * (base_wy * _kk[519] + _kk[543])
-                - _kk[294] * _kk[403]) * _kk[440]
-                + _kk[529]
-                    * (-_kk[544] + 0.5 * (_kk[545] + base_wz * _kk[513])
-                        + 0.5 * (base_wy * _kk[505] + _kk[546]) + _kk[294] * _kk[420]
-                        + 0.5 * base_wx * _kk[501]) + _kk[309] + _kk[406] * _kk[528]
-                + _kk[310] + _kk[514] * _kk[424])
-        + 0.5
-            * (_kk[315] + _kk[320] + _kk[395] * _kk[528]
-                + _kk[529]
-                    * (-(2.0 * _kk[413]) + _kk[547]
-                        + 0.5 * (-(base_wz * _kk[506]) + 2.0 * _kk[426])
-                        + 0.5 * (-(base_wy * _kk[501]) + 2.0 * _kk[411])
-                        + 0.5 * base_wx * _kk[505] + _kk[420] * _kk[278])
-                + _kk[418] * _kk[514]
-                + (-(0.5 * (-(base_wz * _kk[523]) + _kk[456])) + 0.5 * base_wx * _kk[519]
-                    - 0.5 * (_kk[452] - base_wy * _kk[525]) - _kk[403] * _kk[278]
-                    + u_FL_HFE * _kk[536] - 2.0 * _kk[453]) * _kk[440]) * _kk[17];
-    _kk[549] = _kk[515] + _kk[516];
-    _kk[550] = u_FL_HFE * _kk[409];
-    _kk[551] = u_FL_HFE * _kk[487];
-    _kk[552] = _kk[34] * _kk[484];
-    _kk[553] = _kk[493] * _kk[17];
-    _kk[554] = _kk[409] * _kk[6];
-    _kk[555] = _kk[267] * _kk[403];
-    _kk[556] = _kk[463] * _kk[22];
-    _kk[557] = _kk[551] + 0.5 * _kk[552] + 0.5 * _kk[553] + 0.5 * _kk[554] - _kk[555]
-        + 0.5 * _kk[556];
-    _kk[558] = _kk[267] * _kk[420];
-    _kk[559] = 0.5 * _kk[22] * _kk[462] + _kk[558] + 0.5 * _kk[492] * _kk[17]
-        + 0.5 * _kk[486] * _kk[34] + u_FL_HFE * _kk[448] + 0.5 * _kk[436] * _kk[6];
-    _kk[560] = _kk[423] - _kk[435];
-    _kk[561] = u_FL_HFE * _kk[493];
-    _kk[562] = _kk[428] - _kk[491];
-    _kk[563] = -(2.0 * _kk[447]) + _kk[446];
-    _kk[564] = 2.0 * _kk[485] + _kk[449];
-    _kk[565] = -(2.0 * _kk[461]) + _kk[489];
-    _kk[566] = _kk[388] * _kk[302];
-    _kk[567] = _kk[475] * _kk[267];
-    _kk[568] = u_FL_HFE * _kk[484];
-    _kk[569] = u_FL_HFE * _kk[463];
-    _kk[570] = 0.5 * _kk[6]
-        * (_kk[336] + _kk[337]
-            + _kk[549]
-                * (_kk[338] * _kk[420] + _kk[550] + 0.5 * base_wy * _kk[492]
-                    + 2.0 * _kk[477] + 0.5 * (-(base_wz * _kk[462]) + 2.0 * _kk[468])
-                    + 0.5 * (-(base_wx * _kk[486]) - 2.0 * _kk[530]))
-            - _kk[525] * _kk[557] + _kk[501] * _kk[559]
-            + (0.5 * (-(base_wx * _kk[484]) + _kk[534]) + _kk[533]
-                + 0.5 * base_wy * _kk[493] + u_FL_HFE * _kk[560] - _kk[338] * _kk[403]
-                + 0.5 * (-(base_wz * _kk[463]) + 2.0 * _kk[474])) * _kk[510])
-        + 0.5
-            * (_kk[521] * _kk[557]
-                + _kk[549]
-                    * (_kk[545] + 0.5 * (-(base_wz * _kk[486]) + 2.0 * _kk[458])
-                        + 0.5 * (_kk[546] + base_wx * _kk[462])
-                        - 0.5 * base_wy * _kk[436] + _kk[561] + _kk[420] * _kk[341])
-                + _kk[340] + _kk[513] * _kk[559]
-                + _kk[510]
-                    * (u_FL_HFE * _kk[562] + _kk[542] - 0.5 * base_wy * _kk[409]
-                        + 0.5 * (base_wx * _kk[463] + _kk[543])
-                        + 0.5 * (2.0 * _kk[464] - base_wz * _kk[484])
-                        - _kk[403] * _kk[341]) + _kk[342]) * _kk[17]
-        + u_FL_HFE
-            * (_kk[549] * _kk[557] + _kk[517] * _kk[557] + _kk[559] * _kk[510]
-                + _kk[510]
-                    * (0.5 * _kk[6] * _kk[560] + u_FL_HFE * _kk[563]
-                        + 0.5 * _kk[562] * _kk[17] + 0.5 * _kk[34] * _kk[564]
-                        + 0.5 * _kk[22] * _kk[565] - _kk[558]))
-        + u_FL_HAA
-            * (_kk[389] * _kk[302] * _kk[559] - _kk[566] * _kk[557]
-                + (0.5 * _kk[341] * _kk[453] + 0.5 * _kk[338] * _kk[473]
-                    + _kk[425] * _kk[80] + _kk[348] * _kk[420] - _kk[567]
-                    - _kk[79] * _kk[425]) * _kk[549] + _kk[346] + _kk[347]
-                + (-(_kk[348] * _kk[403]) + _kk[79] * _kk[455]
-                    - 0.5 * _kk[338] * _kk[451] - _kk[80] * _kk[455]
-                    - 0.5 * _kk[413] * _kk[341] - _kk[267] * _kk[470]) * _kk[510])
-        + 0.5 * _kk[34]
-            * (_kk[329] + _kk[331] - _kk[557] * _kk[523]
-                + (0.5 * base_wy * _kk[463] + 0.5 * (_kk[452] + base_wx * _kk[409])
-                    + u_FL_HFE * _kk[564] + 0.5 * (base_wz * _kk[493] + _kk[454])
-                    - 2.0 * _kk[211] * _kk[403]) * _kk[510] + _kk[506] * _kk[559]
-                + (0.5 * (_kk[412] + base_wx * _kk[436]) + _kk[568]
-                    + 2.0 * _kk[211] * _kk[420] + 0.5 * (_kk[414] + base_wz * _kk[492])
-                    + 0.5 * base_wy * _kk[462]) * _kk[549])
-        + 0.5 * _kk[22]
-            * (_kk[549]
-                * (0.5 * (base_wz * _kk[436] + _kk[497]) - 0.5 * base_wy * _kk[486]
-                    + _kk[569] + 0.5 * (-(base_wx * _kk[492]) + _kk[540])
-                    - 2.0 * _kk[213] * _kk[420]) + _kk[505] * _kk[559] + _kk[344]
-                + (u_FL_HFE * _kk[565] + 0.5 * (_kk[494] + base_wz * _kk[409])
-                    + 2.0 * _kk[213] * _kk[403] - 0.5 * base_wy * _kk[484]
-                    + 0.5 * (_kk[541] - base_wx * _kk[493])) * _kk[510] + _kk[345]
-                + _kk[519] * _kk[557]);
-    _kk[571] = 0.014 * _kk[294];
-    _kk[572] = -(0.16 * _kk[389] * _kk[283]);
-    _kk[573] = 0.03745 * _kk[294];
-    _kk[574] = _kk[571] + _kk[572] + _kk[573];
-    _kk[575] = 0.028 * _kk[178];
-    _kk[576] = 0.0749 * _kk[178];
-    _kk[577] = -(0.32 * _kk[410]);
-    _kk[578] = _kk[575] + _kk[576] + _kk[577];
-    _kk[579] = _kk[578] * _kk[17];
-    _kk[580] = -(0.16 * _kk[513]);
-    _kk[581] = 0.03745 * _kk[284];
-    _kk[582] = _kk[136] + _kk[355] + _kk[580] + _kk[137] + _kk[581];
-    _kk[583] = -(0.16 * _kk[506]);
-    _kk[584] = 0.03745 * _kk[288];
-    _kk[585] = _kk[583] + _kk[362] + _kk[584] + _kk[363];
-    _kk[586] = 0.32 * _kk[425];
-    _kk[587] = 0.0749 * _kk[179];
-    _kk[588] = 0.175 + _kk[586] + _kk[359] + _kk[587];
-    _kk[589] = _kk[22] * _kk[588];
-    _kk[590] = -(0.16 * _kk[505]);
-    _kk[591] = 0.03745 * _kk[281];
-    _kk[592] = _kk[590] + _kk[132] + _kk[352] + _kk[591] + _kk[133];
-    _kk[593] = -(0.16 * _kk[501]);
-    _kk[594] = 0.03745 * _kk[276];
-    _kk[595] = _kk[172] + _kk[593] + _kk[350] + _kk[594];
-    _kk[596] = _kk[578] * _kk[22];
-    _kk[597] = -(0.0749 * _kk[179]);
-    _kk[598] = -(0.32 * _kk[425]);
-    _kk[599] = -0.175 + _kk[597] + _kk[357] + _kk[598];
-    _kk[600] = _kk[593] + _kk[350] + _kk[594];
-    _kk[601] = 0.64 * _kk[388];
-    _kk[602] = -0.7784 + _kk[601];
-    _kk[603] = -(0.16 * _kk[503]);
-    _kk[604] = _kk[603] + _kk[352] + _kk[591];
-    _kk[605] = 0.03745 * _kk[302];
-    _kk[606] = 0.014 * _kk[302];
-    _kk[607] = -(0.16 * _kk[389] * _kk[312]);
-    _kk[608] = 0.03745 * _kk[278];
-    _kk[609] = -(0.16 * _kk[389] * _kk[313]);
-    _kk[610] = 0.014 * _kk[278];
-    _kk[611] = _kk[608] + _kk[609] + _kk[610];
-    _kk[612] = _kk[588] * _kk[6];
-    _kk[613] = -(0.16 * _kk[436]);
-    _kk[614] = 0.03745 * _kk[221];
-    _kk[615] = _kk[376] + _kk[613] + _kk[147] + _kk[148] + _kk[614];
-    _kk[616] = -(0.0749 * _kk[211]);
-    _kk[617] = -(0.16 * _kk[486]);
-    _kk[618] = _kk[616] + _kk[617] + _kk[164] + _kk[367];
-    _kk[619] = -(0.32 * _kk[388]);
-    _kk[620] = 0.3892 + _kk[619];
-    _kk[621] = 0.03745 * _kk[225];
-    _kk[622] = 0.014 * _kk[225];
-    _kk[623] = -(0.16 * _kk[389] * _kk[341]);
-    _kk[624] = _kk[621] + _kk[622] + _kk[623];
-    _kk[625] = -(0.16 * _kk[462]);
-    _kk[626] = 0.0749 * _kk[213];
-    _kk[627] = _kk[625] + _kk[626] + _kk[173] + _kk[370];
-    _kk[628] = -(0.64 * _kk[425]);
-    _kk[629] = -(0.1498 * _kk[179]);
-    _kk[630] = -0.35 + _kk[628] + _kk[372] + _kk[629];
-    _kk[631] = -(0.028 * _kk[178]);
-    _kk[632] = -(0.0749 * _kk[178]);
-    _kk[633] = 0.32 * _kk[410];
-    _kk[634] = _kk[631] + _kk[632] + _kk[633];
-    _kk[635] = _kk[17] * _kk[620];
-    _kk[636] = 0.03745 * _kk[197];
-    _kk[637] = -(0.16 * _kk[492]);
-    _kk[638] = _kk[152] + _kk[636] + _kk[637] + _kk[374] + _kk[153];
-    _kk[639] = -(0.028 * _kk[202]);
-    _kk[640] = -(0.32 * _kk[421]);
-    _kk[641] = -(0.0749 * _kk[202]);
-    _kk[642] = _kk[639] + _kk[640] + _kk[641];
-    _kk[643] = 0.0749 * _kk[181];
-    _kk[644] = 0.028 * _kk[181];
-    _kk[645] = 0.32 * _kk[389] * _kk[213];
-    _kk[646] = _kk[643] + _kk[644] + _kk[645];
-    _kk[647] = -(0.16 * _kk[338] * _kk[389]);
-    _kk[648] = 0.014 * _kk[248];
-    _kk[649] = 0.03745 * _kk[248];
-    _kk[650] = _kk[647] + _kk[648] + _kk[649];
-    _kk[651] = -(0.16 * _kk[389] * _kk[348]);
-    _kk[652] = 0.014 * _kk[267];
-    _kk[653] = 0.03745 * _kk[267];
-    _kk[654] = _kk[620] * _kk[6];
-    _kk[655] = 0.32 * _kk[485];
-    _kk[656] = _kk[655] + _kk[616] + _kk[367];
-    _kk[657] = -(0.16 * _kk[435]);
-    _kk[658] = _kk[376] + _kk[657] + _kk[614];
-    _kk[659] = 0.014 * _kk[215];
-    _kk[660] = -(0.16 * _kk[389] * _kk[243]);
-    _kk[661] = 0.03745 * _kk[215];
-    _kk[662] = _kk[659] + _kk[660] + _kk[661];
-    _kk[663] = 0.014 * _kk[231];
-    _kk[664] = 0.03745 * _kk[231];
-    _kk[665] = -(0.16 * _kk[389] * _kk[262]);
-    _kk[666] = 0.32 * _kk[389] * _kk[223];
-    _kk[667] = -(0.028 * _kk[194]);
-    _kk[668] = -(0.0749 * _kk[194]);
-    _kk[669] = _kk[666] + _kk[667] + _kk[668];
-    _kk[670] = 0.03745 * _kk[191];
-    _kk[671] = -(0.16 * _kk[444]);
-    _kk[672] = _kk[670] + _kk[163] + _kk[164] + _kk[386] + _kk[671];
-    _kk[673] = -(0.16 * _kk[430]);
-    _kk[674] = 0.03745 * _kk[183];
-    _kk[675] = _kk[168] + _kk[673] + _kk[380] + _kk[674] + _kk[169];
-    _kk[676] = 0.32 * _kk[388];
-    _kk[677] = -0.3892 + _kk[676];
-    _kk[678] = -(0.16 * _kk[418]);
-    _kk[679] = 0.0749 * _kk[223];
-    _kk[680] = _kk[172] + _kk[678] + _kk[384] + _kk[173] + _kk[679];
-    _kk[681] = 0.64 * _kk[410];
-    _kk[682] = -(0.1498 * _kk[178]);
-    _kk[683] = -(0.056 * _kk[178]);
-    _kk[684] = _kk[681] + _kk[682] + _kk[683];
-    _kk[685] = -(0.16 * _kk[424]);
-    _kk[686] = 0.0749 * _kk[202];
-    _kk[687] = _kk[685] + _kk[382] + _kk[686] + _kk[166] + _kk[133];
-    (_kk[688], _kk[689]) = ::libm::sincos(FL_KFE);
-    _kk[690] = _kk[529] * _kk[688];
-    _kk[691] = _kk[689] * _kk[440];
-    _kk[692] = -_kk[690] + _kk[691];
-    _kk[693] = _kk[418] * _kk[689];
-    _kk[694] = _kk[395] * _kk[688];
-    _kk[695] = _kk[693] + _kk[694];
-    _kk[696] = _kk[689] * _kk[430];
-    _kk[697] = _kk[398] * _kk[688];
-    _kk[698] = _kk[696] + _kk[697];
-    _kk[699] = _kk[689] * _kk[444];
-    _kk[700] = _kk[401] * _kk[688];
-    _kk[701] = _kk[699] + _kk[700];
-    _kk[702] = _kk[392] * _kk[688];
-    _kk[703] = _kk[691] + _kk[702];
-    _kk[704] = _kk[388] * _kk[688];
-    _kk[705] = _kk[231] * _kk[704];
-    _kk[706] = _kk[389] * _kk[689];
-    _kk[707] = _kk[231] * _kk[706];
-    _kk[708] = -_kk[705] + _kk[707];
-    _kk[709] = _kk[689] * _kk[424];
-    _kk[710] = _kk[406] * _kk[688];
-    _kk[711] = _kk[709] + _kk[710];
-    _kk[712] = u_FL_KFE * _kk[692] + 0.5 * _kk[695] * _kk[17] + 0.5 * _kk[698] * _kk[22]
-        + 0.5 * _kk[701] * _kk[6] + u_FL_HFE * _kk[703] + u_FL_HAA * _kk[708]
-        + 0.5 * _kk[34] * _kk[711];
-    _kk[713] = _kk[689] * _kk[492];
-    _kk[714] = _kk[493] * _kk[688];
-    _kk[715] = _kk[713] + _kk[714];
-    _kk[716] = 2.0 * _kk[223] * _kk[704] - 2.0 * _kk[223] * _kk[706];
-    _kk[717] = _kk[395] * _kk[689];
-    _kk[718] = _kk[490] * _kk[688] + _kk[717];
-    _kk[719] = _kk[178] * _kk[706];
-    _kk[720] = _kk[178] * _kk[704];
-    _kk[721] = -(2.0 * _kk[719]) + 2.0 * _kk[720];
-    _kk[722] = _kk[22] * _kk[721];
-    _kk[723] = _kk[717] - _kk[418] * _kk[688];
-    _kk[724] = u_FL_KFE * _kk[723];
-    _kk[725] = _kk[388] * _kk[689];
-    _kk[726] = _kk[389] * _kk[688];
-    _kk[727] = 2.0 * _kk[725] + 2.0 * _kk[726];
-    _kk[728] = _kk[727] * _kk[6];
-    _kk[729] = _kk[433] * _kk[689];
-    _kk[730] = _kk[448] * _kk[688];
-    _kk[731] = _kk[729] + _kk[730];
-    _kk[732] = _kk[448] * _kk[689];
-    _kk[733] = _kk[433] * _kk[688];
-    _kk[734] = _kk[732] - _kk[733];
-    _kk[735] = 2.0 * _kk[726] * _kk[223] + 2.0 * _kk[725] * _kk[223];
-    _kk[736] = _kk[406] * _kk[689];
-    _kk[737] = -(_kk[688] * _kk[424]) + _kk[736];
-    _kk[738] = -_kk[694];
-    _kk[739] = _kk[689] * _kk[490] + _kk[738];
-    _kk[740] = _kk[738] - _kk[693];
-    _kk[741] = _kk[725] * _kk[178];
-    _kk[742] = _kk[726] * _kk[178];
-    _kk[743] = 2.0 * _kk[741] + 2.0 * _kk[742];
-    _kk[744] = _kk[743] * _kk[22];
-    _kk[745] = _kk[398] * _kk[689];
-    _kk[746] = -(_kk[430] * _kk[688]) + _kk[745];
-    _kk[747] = _kk[689] * _kk[401];
-    _kk[748] = _kk[747] - _kk[688] * _kk[444];
-    _kk[749] = -(2.0 * _kk[704]) + 2.0 * _kk[706];
-    _kk[750] = _kk[749] * _kk[6];
-    _kk[751] = _kk[746] * _kk[22];
-    _kk[752] = _kk[688] * _kk[440];
-    _kk[753] = -_kk[752];
-    _kk[754] = _kk[529] * _kk[689];
-    _kk[755] = _kk[753] - _kk[754];
-    _kk[756] = u_FL_KFE * _kk[755];
-    _kk[757] = _kk[723] * _kk[17];
-    _kk[758] = _kk[748] * _kk[6];
-    _kk[759] = -(_kk[231] * _kk[726]) - _kk[725] * _kk[231];
-    _kk[760] = u_FL_HAA * _kk[759];
-    _kk[761] = _kk[392] * _kk[689];
-    _kk[762] = _kk[753] + _kk[761];
-    _kk[763] = u_FL_HFE * _kk[762];
-    _kk[764] = _kk[34] * _kk[737];
-    _kk[765] = 0.5 * _kk[751] + _kk[756] + 0.5 * _kk[757] + 0.5 * _kk[758] + _kk[760]
-        + _kk[763] + 0.5 * _kk[764];
-    _kk[766] = _kk[689] * _kk[493];
-    _kk[767] = _kk[766] - _kk[492] * _kk[688];
-    _kk[768] = -_kk[707] + _kk[705];
-    _kk[769] = -(_kk[726] * _kk[243]) - _kk[725] * _kk[243];
-    _kk[770] = -(_kk[725] * _kk[248]) - _kk[726] * _kk[248];
-    _kk[771] = 2.0 * _kk[726] * _kk[202] + 2.0 * _kk[725] * _kk[202];
-    _kk[772] = _kk[267] * _kk[704];
-    _kk[773] = _kk[267] * _kk[706];
-    _kk[774] = -_kk[772] + _kk[773];
-    _kk[775] = -(_kk[726] * _kk[267]) - _kk[725] * _kk[267];
-    _kk[776] = -(_kk[704] * _kk[248]) + _kk[248] * _kk[706];
-    _kk[777] = -(2.0 * _kk[706] * _kk[202]) + 2.0 * _kk[704] * _kk[202];
-    _kk[778] = _kk[262] * _kk[706] - _kk[262] * _kk[704];
-    _kk[779] = _kk[243] * _kk[706] - _kk[243] * _kk[704];
-    _kk[780] = u_FL_KFE * _kk[759];
-    _kk[781] = -_kk[730];
-    _kk[782] = _kk[781] - _kk[729];
-    _kk[783] = -_kk[702];
-    _kk[784] = -_kk[691];
-    _kk[785] = _kk[783] + _kk[784];
-    _kk[786] = -_kk[710];
-    _kk[787] = _kk[786] - _kk[709];
-    _kk[788] = u_FL_HAA * _kk[768];
-    _kk[789] = -_kk[697];
-    _kk[790] = -_kk[696] + _kk[789];
-    _kk[791] = -_kk[700];
-    _kk[792] = _kk[791] - _kk[699];
-    _kk[793] = _kk[749] * _kk[17];
-    _kk[794] = _kk[791] + _kk[450] * _kk[689];
-    _kk[795] = _kk[725] * _kk[179];
-    _kk[796] = _kk[726] * _kk[179];
-    _kk[797] = 4.0 * _kk[795] + 4.0 * _kk[796];
-    _kk[798] = _kk[689] * _kk[409];
-    _kk[799] = _kk[798] - _kk[436] * _kk[688];
-    _kk[800] = _kk[409] * _kk[688];
-    _kk[801] = _kk[689] * _kk[436];
-    _kk[802] = _kk[800] + _kk[801];
-    _kk[803] = _kk[747] + _kk[450] * _kk[688];
-    _kk[804] = u_FL_KFE * _kk[748];
-    _kk[805] = _kk[17] * _kk[727];
-    _kk[806] = _kk[704] * _kk[179];
-    _kk[807] = _kk[179] * _kk[706];
-    _kk[808] = 4.0 * _kk[806] - 4.0 * _kk[807];
-    _kk[809] = u_FL_KFE * _kk[737];
-    _kk[810] = _kk[721] * _kk[6];
-    _kk[811] = -(2.0 * _kk[726]) - 2.0 * _kk[725];
-    _kk[812] = _kk[483] * _kk[688] + _kk[736];
-    _kk[813] = _kk[484] * _kk[688];
-    _kk[814] = _kk[486] * _kk[689];
-    _kk[815] = _kk[813] + _kk[814];
-    _kk[816] = _kk[689] * _kk[484];
-    _kk[817] = _kk[816] - _kk[486] * _kk[688];
-    _kk[818] = _kk[786] + _kk[483] * _kk[689];
-    _kk[819] = 2.0 * _kk[704] - 2.0 * _kk[706];
-    _kk[820] = _kk[743] * _kk[6];
-    _kk[821] = _kk[463] * _kk[689];
-    _kk[822] = -(_kk[688] * _kk[462]) + _kk[821];
-    _kk[823] = _kk[689] * _kk[466] + _kk[789];
-    _kk[824] = _kk[466] * _kk[688] + _kk[745];
-    _kk[825] = u_FL_KFE * _kk[746];
-    _kk[826] = _kk[463] * _kk[688];
-    _kk[827] = _kk[689] * _kk[462];
-    _kk[828] = _kk[826] + _kk[827];
-    _kk[829] = _kk[487] * _kk[688];
-    _kk[830] = _kk[829] + _kk[732];
-    _kk[831] = _kk[761] + _kk[488] * _kk[688];
-    _kk[832] = u_FL_KFE * _kk[762];
-    _kk[833] = _kk[689] * _kk[487];
-    _kk[834] = _kk[781] + _kk[833];
-    _kk[835] = 0.5
-        * (_kk[198] + _kk[207] + _kk[712] * _kk[715]
-            + (-(0.5 * base_wz * _kk[711]) + u_FL_HAA * _kk[716] + u_FL_HFE * _kk[718]
-                + 0.5 * (base_wx * _kk[698] + _kk[722]) + _kk[724]
-                + 0.5 * (-(base_wy * _kk[701]) + _kk[728])) * _kk[731]
-            + _kk[734]
-                * (u_FL_HAA * _kk[735] - 0.5 * base_wz * _kk[737] + u_FL_HFE * _kk[739]
-                    + u_FL_KFE * _kk[740] + 0.5 * (_kk[744] + base_wx * _kk[746])
-                    + 0.5 * (-(base_wy * _kk[748]) + _kk[750])) + _kk[765] * _kk[767])
-        * _kk[17]
-        + u_FL_HAA
-            * (_kk[261]
-                + _kk[734]
-                    * (u_FL_HFE * _kk[768] + u_FL_KFE * _kk[768]
-                        + 0.5 * _kk[769] * _kk[22] + 0.5 * _kk[770] * _kk[6]
-                        + 0.5 * _kk[771] * _kk[34]
-                        + u_FL_HAA * (-(_kk[262] * _kk[726]) - _kk[725] * _kk[262])
-                        + 0.5 * _kk[735] * _kk[17]) + _kk[774] * _kk[712] + _kk[266]
-                + _kk[765] * _kk[775]
-                + (0.5 * _kk[776] * _kk[6] + 0.5 * _kk[34] * _kk[777]
-                    + u_FL_HAA * _kk[778] + 0.5 * _kk[22] * _kk[779]
-                    + 0.5 * _kk[716] * _kk[17] + _kk[780] + u_FL_HFE * _kk[759])
-                    * _kk[731])
-        + u_FL_KFE
-            * (_kk[765] * _kk[782] + _kk[712] * _kk[734] + _kk[765] * _kk[731]
-                + _kk[734]
-                    * (u_FL_HFE * _kk[785] + 0.5 * _kk[787] * _kk[34] + _kk[788]
-                        + u_FL_KFE * (_kk[690] + _kk[784]) + 0.5 * _kk[740] * _kk[17]
-                        + 0.5 * _kk[790] * _kk[22] + 0.5 * _kk[792] * _kk[6]))
-        + 0.5
-            * (_kk[734]
-                * (u_FL_KFE * _kk[792] + 0.5 * (_kk[743] * _kk[34] - base_wx * _kk[737])
-                    + 0.5 * (_kk[793] + base_wy * _kk[723]) + u_FL_HFE * _kk[794]
-                    + 0.5 * _kk[797] * _kk[6] + u_FL_HAA * _kk[770]
-                    - 0.5 * base_wz * _kk[746]) + _kk[765] * _kk[799] + _kk[254]
-                + _kk[712] * _kk[802]
-                + _kk[731]
-                    * (u_FL_HFE * _kk[803] + _kk[804] + u_FL_HAA * _kk[776]
-                        - 0.5 * base_wz * _kk[698]
-                        + 0.5 * (-(base_wx * _kk[711]) + _kk[34] * _kk[721])
-                        + 0.5 * (base_wy * _kk[695] + _kk[805])
-                        + 0.5 * _kk[808] * _kk[6]) + _kk[260]) * _kk[6]
-        + 0.5 * _kk[34]
-            * ((_kk[809] + u_FL_HAA * _kk[777] + 0.5 * (_kk[810] + base_wx * _kk[701])
-                + 0.5 * (base_wy * _kk[698] + _kk[22] * _kk[811]) + u_FL_HFE * _kk[812]
-                + 0.5 * base_wz * _kk[695]) * _kk[731] + _kk[270] + _kk[274]
-                + _kk[712] * _kk[815] + _kk[765] * _kk[817]
-                + _kk[734]
-                    * (u_FL_HFE * _kk[818] + u_FL_KFE * _kk[787]
-                        + 0.5 * (base_wy * _kk[746] + _kk[22] * _kk[819])
-                        + 0.5 * base_wz * _kk[723]
-                        + 0.5 * (_kk[820] + base_wx * _kk[748]) + u_FL_HAA * _kk[771]))
-        + 0.5 * _kk[22]
-            * (_kk[765] * _kk[822] + _kk[237]
-                + _kk[734]
-                    * (0.5 * (-(base_wy * _kk[737]) + _kk[34] * _kk[819])
-                        + 0.5 * (_kk[743] * _kk[17] - base_wx * _kk[723])
-                        + 0.5 * _kk[797] * _kk[22] + 0.5 * base_wz * _kk[748]
-                        + u_FL_HFE * _kk[823] + u_FL_KFE * _kk[790]
-                        + u_FL_HAA * _kk[769])
-                + (0.5 * (_kk[34] * _kk[811] - base_wy * _kk[711])
-                    + 0.5 * base_wz * _kk[701]
-                    + 0.5 * (_kk[721] * _kk[17] - base_wx * _kk[695])
-                    + 0.5 * _kk[22] * _kk[808] + u_FL_HFE * _kk[824]
-                    + u_FL_HAA * _kk[779] + _kk[825]) * _kk[731] + _kk[241]
-                + _kk[828] * _kk[712])
-        + u_FL_HFE
-            * (_kk[712] * _kk[830]
-                + (0.5 * _kk[718] * _kk[17] + u_FL_HFE * _kk[831] + _kk[832]
-                    + 0.5 * _kk[34] * _kk[812] + _kk[760] + 0.5 * _kk[803] * _kk[6]
-                    + 0.5 * _kk[22] * _kk[824]) * _kk[731]
-                + _kk[734]
-                    * (0.5 * _kk[794] * _kk[6] + 0.5 * _kk[34] * _kk[818]
-                        + 0.5 * _kk[823] * _kk[22] + u_FL_KFE * _kk[785] + _kk[788]
-                        + u_FL_HFE * (_kk[783] + _kk[689] * _kk[488])
-                        + 0.5 * _kk[739] * _kk[17]) + _kk[765] * _kk[834]);
-    _kk[836] = _kk[689] * _kk[549];
-    _kk[837] = _kk[688] * _kk[510];
-    _kk[838] = -_kk[837];
-    _kk[839] = -_kk[836] + _kk[838];
-    _kk[840] = u_FL_KFE * _kk[839];
-    _kk[841] = -(_kk[294] * _kk[726]) - _kk[725] * _kk[294];
-    _kk[842] = _kk[841] * _kk[6];
-    _kk[843] = 0.5 * _kk[842];
-    _kk[844] = _kk[519] * _kk[689];
-    _kk[845] = _kk[844] - _kk[505] * _kk[688];
-    _kk[846] = _kk[22] * _kk[845];
-    _kk[847] = _kk[517] * _kk[689];
-    _kk[848] = _kk[847] + _kk[838];
-    _kk[849] = u_FL_HFE * _kk[848];
-    _kk[850] = _kk[689] * _kk[521];
-    _kk[851] = -(_kk[513] * _kk[688]) + _kk[850];
-    _kk[852] = _kk[851] * _kk[17];
-    _kk[853] = -(_kk[302] * _kk[726]) - _kk[725] * _kk[302];
-    _kk[854] = u_FL_HAA * _kk[853];
-    _kk[855] = -(_kk[726] * _kk[276]) - _kk[725] * _kk[276];
-    _kk[856] = _kk[34] * _kk[855];
-    _kk[857] = 0.5 * _kk[856];
-    _kk[858] = _kk[840] + _kk[843] + 0.5 * _kk[846] + _kk[849] + 0.5 * _kk[852]
-        + _kk[854] + _kk[857];
-    _kk[859] = -(2.0 * _kk[796]) - 2.0 * _kk[795];
-    _kk[860] = _kk[859] * _kk[17];
-    _kk[861] = _kk[294] * _kk[704];
-    _kk[862] = _kk[294] * _kk[706];
-    _kk[863] = _kk[861] - _kk[862];
-    _kk[864] = -(_kk[725] * _kk[283]) - _kk[283] * _kk[726];
-    _kk[865] = _kk[752] + _kk[754];
-    _kk[866] = _kk[704] * _kk[276];
-    _kk[867] = _kk[276] * _kk[706];
-    _kk[868] = -_kk[866] + _kk[867];
-    _kk[869] = -(_kk[283] * _kk[704]) + _kk[283] * _kk[706];
-    _kk[870] = _kk[689] * _kk[505];
-    _kk[871] = _kk[519] * _kk[688];
-    _kk[872] = _kk[870] + _kk[871];
-    _kk[873] = -(2.0 * _kk[806]) + 2.0 * _kk[807];
-    _kk[874] = _kk[873] * _kk[17];
-    _kk[875] = _kk[513] * _kk[689];
-    _kk[876] = _kk[521] * _kk[688];
-    _kk[877] = _kk[875] + _kk[876];
-    _kk[878] = u_FL_KFE * _kk[841];
-    _kk[879] = _kk[302] * _kk[706];
-    _kk[880] = _kk[302] * _kk[704];
-    _kk[881] = _kk[879] - _kk[880];
-    _kk[882] = _kk[689] * _kk[510];
-    _kk[883] = _kk[517] * _kk[688];
-    _kk[884] = _kk[882] + _kk[883];
-    _kk[885] = _kk[549] * _kk[688];
-    _kk[886] = _kk[882] - _kk[885];
-    _kk[887] = _kk[862] - _kk[861];
-    _kk[888] = 0.5 * _kk[34] * _kk[868] + u_FL_HAA * _kk[881] + 0.5 * _kk[877] * _kk[17]
-        + 0.5 * _kk[22] * _kk[872] + u_FL_HFE * _kk[884] + u_FL_KFE * _kk[886]
-        + 0.5 * _kk[887] * _kk[6];
-    _kk[889] = 2.0 * _kk[719] - 2.0 * _kk[720];
-    _kk[890] = _kk[706] * _kk[278] - _kk[704] * _kk[278];
-    _kk[891] = -(4.0 * _kk[725]) - 4.0 * _kk[726];
-    _kk[892] = _kk[850] + _kk[536] * _kk[688];
-    _kk[893] = u_FL_KFE * _kk[851];
-    _kk[894] = -_kk[876];
-    _kk[895] = _kk[894] + _kk[689] * _kk[536];
-    _kk[896] = _kk[894] - _kk[875];
-    _kk[897] = -(2.0 * _kk[742]) - 2.0 * _kk[741];
-    _kk[898] = -(4.0 * _kk[706]) + 4.0 * _kk[704];
-    _kk[899] = -(_kk[726] * _kk[278]) - _kk[725] * _kk[278];
-    _kk[900] = _kk[844] + _kk[688] * _kk[532];
-    _kk[901] = u_FL_KFE * _kk[845];
-    _kk[902] = _kk[313] * _kk[706] - _kk[313] * _kk[704];
-    _kk[903] = -_kk[871];
-    _kk[904] = _kk[903] + _kk[689] * _kk[532];
-    _kk[905] = _kk[903] - _kk[870];
-    _kk[906] = -(_kk[726] * _kk[313]) - _kk[725] * _kk[313];
-    _kk[907] = _kk[866] - _kk[867];
-    _kk[908] = _kk[859] * _kk[22];
-    _kk[909] = u_FL_KFE * _kk[855];
-    _kk[910] = _kk[22] * _kk[873];
-    _kk[911] = -_kk[883];
-    _kk[912] = 0.5 * _kk[907] * _kk[34];
-    _kk[913] = -_kk[882];
-    _kk[914] = _kk[913] + _kk[911];
-    _kk[915] = 0.5 * _kk[863] * _kk[6];
-    _kk[916] = _kk[880] - _kk[879];
-    _kk[917] = u_FL_HAA * _kk[916];
-    _kk[918] = u_FL_KFE * _kk[848];
-    _kk[919] = _kk[535] * _kk[688] + _kk[847];
-    _kk[920] = _kk[312] * _kk[706] - _kk[704] * _kk[312];
-    _kk[921] = u_FL_KFE * _kk[853];
-    _kk[922] = 0.5
-        * (_kk[748] * _kk[858] + _kk[290] + _kk[297]
-            + _kk[692]
-                * (-(0.5 * base_wx * _kk[855]) + 0.5 * (_kk[744] - base_wz * _kk[845])
-                    + 0.5 * (base_wy * _kk[851] + _kk[860]) + u_FL_KFE * _kk[863]
-                    + u_FL_HAA * _kk[864] + u_FL_HFE * _kk[863])
-            + _kk[865]
-                * (-(0.5 * base_wx * _kk[868]) + u_FL_HAA * _kk[869]
-                    + 0.5 * (_kk[722] - base_wz * _kk[872])
-                    + 0.5 * (_kk[874] + base_wy * _kk[877]) + u_FL_HFE * _kk[841]
-                    + _kk[878]) + _kk[701] * _kk[888]) * _kk[6]
-        + 0.5
-            * (_kk[865]
-                * (0.5 * (_kk[34] * _kk[889] - base_wz * _kk[868]) + u_FL_HAA * _kk[890]
-                    + 0.5 * base_wx * _kk[872]
-                    + 0.5 * (-(base_wy * _kk[887]) + _kk[873] * _kk[6])
-                    + 0.5 * _kk[891] * _kk[17] + u_FL_HFE * _kk[892] + _kk[893])
-                + _kk[315] + _kk[320] + _kk[695] * _kk[888] + _kk[723] * _kk[858]
-                + (0.5 * (-(base_wy * _kk[841]) + _kk[859] * _kk[6])
-                    + u_FL_HFE * _kk[895] + 0.5 * base_wx * _kk[845]
-                    + u_FL_KFE * _kk[896]
-                    + 0.5 * (_kk[34] * _kk[897] - base_wz * _kk[855])
-                    + 0.5 * _kk[898] * _kk[17] + u_FL_HAA * _kk[899]) * _kk[692])
-            * _kk[17]
-        + 0.5
-            * (_kk[746] * _kk[858] + _kk[324] + _kk[698] * _kk[888]
-                + _kk[865]
-                    * (0.5 * (-(base_wy * _kk[868]) + _kk[34] * _kk[873])
-                        + u_FL_HFE * _kk[900] - 0.5 * base_wx * _kk[877] + _kk[901]
-                        + 0.5 * _kk[22] * _kk[891] + u_FL_HAA * _kk[902]
-                        + 0.5 * (_kk[810] + base_wz * _kk[887]))
-                + (u_FL_HFE * _kk[904] + u_FL_KFE * _kk[905]
-                    + 0.5 * (_kk[859] * _kk[34] - base_wy * _kk[855])
-                    + 0.5 * _kk[22] * _kk[898] + 0.5 * (_kk[820] + base_wz * _kk[841])
-                    - 0.5 * base_wx * _kk[851] + u_FL_HAA * _kk[906]) * _kk[692]
-                + _kk[325]) * _kk[22]
-        + 0.5
-            * (_kk[737] * _kk[858]
-                + (u_FL_KFE * _kk[907] + u_FL_HAA * _kk[841] + 0.5 * base_wx * _kk[841]
-                    + 0.5 * (base_wz * _kk[851] + _kk[897] * _kk[17])
-                    + 0.5 * (_kk[908] + base_wy * _kk[845]) + u_FL_HFE * _kk[907])
-                    * _kk[692] + _kk[309]
-                + (_kk[909] + 0.5 * (base_wy * _kk[872] + _kk[910]) + u_FL_HFE * _kk[855]
-                    + 0.5 * (base_wz * _kk[877] + _kk[889] * _kk[17])
-                    + u_FL_HAA * _kk[887] + 0.5 * base_wx * _kk[887]) * _kk[865]
-                + _kk[310] + _kk[711] * _kk[888]) * _kk[34]
-        + u_FL_HFE
-            * (_kk[703] * _kk[888] + _kk[762] * _kk[858]
-                + (u_FL_HFE * (_kk[689] * _kk[535] + _kk[911]) + _kk[912]
-                    + 0.5 * _kk[904] * _kk[22] + u_FL_KFE * _kk[914] + _kk[915]
-                    + _kk[917] + 0.5 * _kk[895] * _kk[17]) * _kk[692]
-                + _kk[865]
-                    * (_kk[843] + _kk[918] + 0.5 * _kk[22] * _kk[900]
-                        + 0.5 * _kk[892] * _kk[17] + u_FL_HFE * _kk[919] + _kk[854]
-                        + _kk[857]))
-        + u_FL_KFE
-            * (_kk[865] * _kk[858] + _kk[755] * _kk[858]
-                + (u_FL_KFE * (_kk[913] + _kk[885]) + _kk[912] + 0.5 * _kk[896] * _kk[17]
-                    + 0.5 * _kk[905] * _kk[22] + _kk[915] + _kk[917]
-                    + u_FL_HFE * _kk[914]) * _kk[692] + _kk[692] * _kk[888])
-        + u_FL_HAA
-            * ((0.5 * _kk[864] * _kk[6]
-                + u_FL_HAA * (-(_kk[726] * _kk[312]) - _kk[725] * _kk[312])
-                + 0.5 * _kk[899] * _kk[17] + u_FL_HFE * _kk[916] + u_FL_KFE * _kk[916]
-                + 0.5 * _kk[34] * _kk[841] + 0.5 * _kk[906] * _kk[22]) * _kk[692]
-                + _kk[708] * _kk[888]
-                + (u_FL_HAA * _kk[920] + _kk[921] + 0.5 * _kk[890] * _kk[17]
-                    + 0.5 * _kk[902] * _kk[22] + 0.5 * _kk[34] * _kk[887]
-                    + u_FL_HFE * _kk[853] + 0.5 * _kk[869] * _kk[6]) * _kk[865]
-                + _kk[311] + _kk[759] * _kk[858] + _kk[314]);
-    _kk[923] = 0.5 * _kk[34] * _kk[815] + 0.5 * _kk[17] * _kk[715] + u_FL_HAA * _kk[774]
-        + 0.5 * _kk[828] * _kk[22] + 0.5 * _kk[802] * _kk[6] + u_FL_KFE * _kk[734]
-        + u_FL_HFE * _kk[830];
-    _kk[924] = 2.0 * _kk[725] * _kk[213] + 2.0 * _kk[726] * _kk[213];
-    _kk[925] = -_kk[826];
-    _kk[926] = -_kk[827] + _kk[925];
-    _kk[927] = _kk[925] + _kk[689] * _kk[565];
-    _kk[928] = _kk[821] + _kk[565] * _kk[688];
-    _kk[929] = 2.0 * _kk[213] * _kk[704] - 2.0 * _kk[213] * _kk[706];
-    _kk[930] = u_FL_KFE * _kk[822];
-    _kk[931] = _kk[836] + _kk[837];
-    _kk[932] = u_FL_HFE * _kk[834];
-    _kk[933] = _kk[822] * _kk[22];
-    _kk[934] = u_FL_KFE * _kk[782];
-    _kk[935] = _kk[799] * _kk[6];
-    _kk[936] = u_FL_HAA * _kk[775];
-    _kk[937] = _kk[34] * _kk[817];
-    _kk[938] = _kk[767] * _kk[17];
-    _kk[939] = _kk[932] + 0.5 * _kk[933] + _kk[934] + 0.5 * _kk[935] + _kk[936]
-        + 0.5 * _kk[937] + 0.5 * _kk[938];
-    _kk[940] = -_kk[714];
-    _kk[941] = _kk[940] - _kk[713];
-    _kk[942] = _kk[772] - _kk[773];
-    _kk[943] = u_FL_HAA * _kk[942];
-    _kk[944] = -_kk[813];
-    _kk[945] = -_kk[814] + _kk[944];
-    _kk[946] = -_kk[800];
-    _kk[947] = _kk[946] - _kk[801];
-    _kk[948] = -_kk[829];
-    _kk[949] = -_kk[732];
-    _kk[950] = _kk[948] + _kk[949];
-    _kk[951] = -(2.0 * _kk[726] * _kk[211]) - 2.0 * _kk[725] * _kk[211];
-    _kk[952] = -(_kk[726] * _kk[341]) - _kk[725] * _kk[341];
-    _kk[953] = -(_kk[338] * _kk[726]) - _kk[338] * _kk[725];
-    _kk[954] = _kk[338] * _kk[706] - _kk[338] * _kk[704];
-    _kk[955] = u_FL_KFE * _kk[775];
-    _kk[956] = -(2.0 * _kk[211] * _kk[704]) + 2.0 * _kk[211] * _kk[706];
-    _kk[957] = -(_kk[704] * _kk[341]) + _kk[341] * _kk[706];
-    _kk[958] = _kk[348] * _kk[706] - _kk[348] * _kk[704];
-    _kk[959] = u_FL_KFE * _kk[799];
-    _kk[960] = _kk[798] + _kk[688] * _kk[560];
-    _kk[961] = 2.0 * _kk[806] - 2.0 * _kk[807];
-    _kk[962] = -(4.0 * _kk[720]) + 4.0 * _kk[719];
-    _kk[963] = -(4.0 * _kk[741]) - 4.0 * _kk[742];
-    _kk[964] = 2.0 * _kk[796] + 2.0 * _kk[795];
-    _kk[965] = _kk[946] + _kk[689] * _kk[560];
-    _kk[966] = _kk[689] * _kk[564] + _kk[944];
-    _kk[967] = _kk[564] * _kk[688] + _kk[816];
-    _kk[968] = u_FL_KFE * _kk[817];
-    _kk[969] = _kk[940] + _kk[562] * _kk[689];
-    _kk[970] = _kk[766] + _kk[562] * _kk[688];
-    _kk[971] = u_FL_KFE * _kk[767];
-    _kk[972] = _kk[563] * _kk[688] + _kk[833];
-    _kk[973] = u_FL_KFE * _kk[834];
-    _kk[974] = 0.5
-        * (_kk[923] * _kk[872] + _kk[344]
-            + _kk[886]
-                * (u_FL_HAA * _kk[924] + 0.5 * (-(base_wx * _kk[767]) + _kk[860])
-                    + 0.5 * (base_wz * _kk[799] + _kk[750]) - 0.5 * base_wy * _kk[817]
-                    + u_FL_KFE * _kk[926] + u_FL_HFE * _kk[927]) + _kk[345]
-            + (u_FL_HFE * _kk[928] + 0.5 * (base_wz * _kk[802] + _kk[728])
-                + u_FL_HAA * _kk[929] + 0.5 * (_kk[874] - base_wx * _kk[715]) + _kk[930]
-                - 0.5 * base_wy * _kk[815]) * _kk[931] + _kk[845] * _kk[939]) * _kk[22]
-        + u_FL_KFE
-            * (_kk[939] * _kk[839]
-                + (0.5 * _kk[941] * _kk[17] + _kk[943] + 0.5 * _kk[34] * _kk[945]
-                    + 0.5 * _kk[947] * _kk[6] + u_FL_HFE * _kk[950]
-                    + 0.5 * _kk[22] * _kk[926] + u_FL_KFE * (_kk[733] + _kk[949]))
-                    * _kk[886] + _kk[923] * _kk[886] + _kk[939] * _kk[931])
-        + u_FL_HAA
-            * (_kk[346] + _kk[923] * _kk[881] + _kk[347] + _kk[939] * _kk[853]
-                + (u_FL_HFE * _kk[942] + 0.5 * _kk[924] * _kk[22] + u_FL_KFE * _kk[942]
-                    + 0.5 * _kk[34] * _kk[951] + 0.5 * _kk[952] * _kk[17]
-                    + u_FL_HAA * (-(_kk[725] * _kk[348]) - _kk[348] * _kk[726])
-                    + 0.5 * _kk[953] * _kk[6]) * _kk[886]
-                + _kk[931]
-                    * (0.5 * _kk[954] * _kk[6] + _kk[955] + 0.5 * _kk[34] * _kk[956]
-                        + 0.5 * _kk[957] * _kk[17] + 0.5 * _kk[22] * _kk[929]
-                        + u_FL_HAA * _kk[958] + u_FL_HFE * _kk[775]))
-        + 0.5
-            * (_kk[336] + _kk[337] + _kk[939] * _kk[841]
-                + _kk[931]
-                    * (_kk[959] + u_FL_HAA * _kk[954] + u_FL_HFE * _kk[960]
-                        + 0.5 * base_wy * _kk[715]
-                        + 0.5 * (-(base_wx * _kk[815]) + _kk[34] * _kk[961])
-                        + 0.5 * _kk[962] * _kk[6]
-                        + 0.5 * (_kk[22] * _kk[727] - base_wz * _kk[828]))
-                + _kk[886]
-                    * (u_FL_KFE * _kk[947] + 0.5 * _kk[963] * _kk[6]
-                        + 0.5 * (-(base_wz * _kk[822]) + _kk[22] * _kk[749])
-                        + 0.5 * (_kk[34] * _kk[964] - base_wx * _kk[817])
-                        + u_FL_HAA * _kk[953] + 0.5 * base_wy * _kk[767]
-                        + u_FL_HFE * _kk[965]) + _kk[923] * _kk[887]) * _kk[6]
-        + 0.5
-            * (_kk[329] + _kk[331] + _kk[868] * _kk[923]
-                + _kk[886]
-                    * (0.5 * (_kk[793] + base_wz * _kk[767]) + u_FL_KFE * _kk[945]
-                        + u_FL_HFE * _kk[966] + 0.5 * base_wy * _kk[822]
-                        + u_FL_HAA * _kk[951]
-                        + 0.5 * (base_wx * _kk[799] + _kk[964] * _kk[6]))
-                + (0.5 * (_kk[961] * _kk[6] + base_wx * _kk[802]) + u_FL_HFE * _kk[967]
-                    + 0.5 * (base_wz * _kk[715] + _kk[805]) + _kk[968]
-                    + 0.5 * base_wy * _kk[828] + u_FL_HAA * _kk[956]) * _kk[931]
-                + _kk[939] * _kk[855]) * _kk[34]
-        + 0.5
-            * (_kk[851] * _kk[939]
-                + (-(0.5 * base_wy * _kk[799])
-                    + 0.5 * (_kk[34] * _kk[749] - base_wz * _kk[817])
-                    + u_FL_HAA * _kk[952] + 0.5 * (base_wx * _kk[822] + _kk[908])
-                    + u_FL_HFE * _kk[969] + 0.5 * _kk[963] * _kk[17]
-                    + u_FL_KFE * _kk[941]) * _kk[886] + _kk[340] + _kk[877] * _kk[923]
-                + _kk[931]
-                    * (0.5 * (_kk[910] + base_wx * _kk[828]) - 0.5 * base_wy * _kk[802]
-                        + 0.5 * (_kk[34] * _kk[727] - base_wz * _kk[815])
-                        + u_FL_HFE * _kk[970] + _kk[971] + u_FL_HAA * _kk[957]
-                        + 0.5 * _kk[962] * _kk[17]) + _kk[342]) * _kk[17]
-        + u_FL_HFE
-            * (_kk[931]
-                * (0.5 * _kk[960] * _kk[6] + 0.5 * _kk[970] * _kk[17]
-                    + 0.5 * _kk[34] * _kk[967] + u_FL_HFE * _kk[972] + _kk[936]
-                    + _kk[973] + 0.5 * _kk[22] * _kk[928]) + _kk[939] * _kk[848]
-                + _kk[923] * _kk[884]
-                + _kk[886]
-                    * (_kk[943] + 0.5 * _kk[966] * _kk[34] + u_FL_KFE * _kk[950]
-                        + 0.5 * _kk[965] * _kk[6] + 0.5 * _kk[22] * _kk[927]
-                        + 0.5 * _kk[969] * _kk[17]
-                        + u_FL_HFE * (_kk[948] + _kk[689] * _kk[563])));
-    _kk[975] = 0.175 + _kk[586] - 0.16 * _kk[721] + 0.016 * _kk[179] + _kk[359]
-        + _kk[587];
-    _kk[976] = _kk[22] * _kk[975];
-    _kk[977] = 0.008 * _kk[281];
-    _kk[978] = _kk[590] - 0.16 * _kk[872] + _kk[132] + _kk[352] + _kk[977] + _kk[591]
-        + _kk[133];
-    _kk[979] = 0.008 * _kk[294] + _kk[571] + _kk[572] + _kk[573] - 0.16 * _kk[869];
-    _kk[980] = 0.16 * _kk[525] - 0.16 * _kk[841];
-    _kk[981] = _kk[575] + 0.016 * _kk[178] + _kk[576] - 0.16 * _kk[873] + _kk[577];
-    _kk[982] = _kk[981] * _kk[17];
-    _kk[983] = _kk[136] + _kk[355] - 0.16 * _kk[877] + 0.008 * _kk[284] + _kk[580]
-        + _kk[137] + _kk[581];
-    _kk[984] = _kk[583] + _kk[362] + _kk[584] - 0.16 * _kk[868] + 0.008 * _kk[288]
-        + _kk[363];
-    _kk[985] = _kk[975] * _kk[6];
-    _kk[986] = -(0.16 * _kk[887]);
-    _kk[987] = 0.008 * _kk[276];
-    _kk[988] = _kk[172] + _kk[593] + _kk[986] + _kk[350] + _kk[594] + _kk[987];
-    _kk[989] = -(0.16 * _kk[519]) - 0.16 * _kk[900];
-    _kk[990] = -0.7784 - 0.16 * _kk[891] + _kk[601];
-    _kk[991] = -(0.16 * _kk[902]) + _kk[608] + 0.008 * _kk[278] + _kk[609] + _kk[610];
-    _kk[992] = -(0.16 * _kk[892]) - 0.16 * _kk[521];
-    _kk[993] = 0.16 * _kk[523] - 0.16 * _kk[855];
-    _kk[994] = 0.16 * _kk[566] - 0.16 * _kk[853];
-    _kk[995] = -0.175 + _kk[597] - 0.16 * _kk[889] + _kk[357] - 0.016 * _kk[179]
-        + _kk[598];
-    _kk[996] = -(0.16 * _kk[890]) + _kk[603] + _kk[352] + _kk[977] + _kk[591];
-    _kk[997] = _kk[22] * _kk[981];
-    _kk[998] = _kk[593] + _kk[986] + _kk[350] + _kk[594] + _kk[987];
-    _kk[999] = 0.5
-        * (0.5 * (_kk[976] - base_wz * _kk[978]) + _kk[0] + u_FL_HAA * _kk[979]
-            + u_FL_HFE * _kk[980] - 0.16 * _kk[878]
-            + 0.5 * (_kk[982] + base_wy * _kk[983]) - 0.5 * base_wx * _kk[984] + _kk[1])
-        * _kk[6]
-        + u_FL_KFE
-            * (-(0.16 * _kk[849]) - 0.16 * _kk[840] - 0.08 * _kk[852] - 0.08 * _kk[856]
-                - 0.16 * _kk[854] - 0.08 * _kk[846] - 0.08 * _kk[842])
-        + 0.5
-            * (0.5 * (_kk[985] + base_wz * _kk[988]) + u_FL_HFE * _kk[989]
-                + 0.5 * _kk[22] * _kk[990] - 0.5 * base_wx * _kk[983] - 0.16 * _kk[901]
-                + u_FL_HAA * _kk[991] + _kk[23] + _kk[25] + _kk[27]
-                + 0.5 * (-(base_wy * _kk[984]) + _kk[34] * _kk[981])) * _kk[22]
-        + u_FL_HFE
-            * (u_FL_HFE * (-(0.16 * _kk[919]) - 0.16 * _kk[517])
-                + 0.5 * _kk[992] * _kk[17] + 0.5 * _kk[989] * _kk[22]
-                + 0.5 * _kk[980] * _kk[6] + 0.5 * _kk[34] * _kk[993] - 0.16 * _kk[918]
-                + u_FL_HAA * _kk[994])
-        + 0.5
-            * (u_FL_HFE * _kk[992] + 0.5 * (-(base_wy * _kk[988]) + _kk[981] * _kk[6])
-                - 0.16 * _kk[893] + _kk[8]
-                + 0.5 * (_kk[34] * _kk[995] - base_wz * _kk[984]) + _kk[10]
-                + 0.5 * _kk[990] * _kk[17] + _kk[12] + u_FL_HAA * _kk[996]
-                + 0.5 * base_wx * _kk[978]) * _kk[17]
-        + 0.5
-            * (_kk[35] + 0.5 * (base_wy * _kk[978] + _kk[997])
-                + 0.5 * (base_wz * _kk[983] + _kk[995] * _kk[17]) - 0.16 * _kk[909]
-                + u_FL_HFE * _kk[993] + u_FL_HAA * _kk[998] + _kk[37]
-                + 0.5 * base_wx * _kk[988]) * _kk[34]
-        + u_FL_HAA
-            * (0.5 * _kk[979] * _kk[6] + 0.5 * _kk[34] * _kk[998] - 0.16 * _kk[921]
-                + u_FL_HAA
-                    * (_kk[605] + _kk[606] - 0.16 * _kk[920] + _kk[607]
-                        + 0.008 * _kk[302]) + 0.5 * _kk[991] * _kk[22]
-                + 0.5 * _kk[996] * _kk[17] + u_FL_HFE * _kk[994]);
-    _kk[1000] = -(0.16 * _kk[928]) - 0.16 * _kk[463];
-    _kk[1001] = -(0.16 * _kk[967]) - 0.16 * _kk[484];
-    _kk[1002] = -(0.16 * _kk[493]) - 0.16 * _kk[970];
-    _kk[1003] = -(0.16 * _kk[409]) - 0.16 * _kk[960];
-    _kk[1004] = 0.16 * _kk[472] - 0.16 * _kk[775];
-    _kk[1005] = _kk[647] + _kk[648] + _kk[649] - 0.16 * _kk[954] + 0.008 * _kk[248];
-    _kk[1006] = _kk[639] + _kk[640] + _kk[641] - 0.016 * _kk[202] - 0.16 * _kk[956];
-    _kk[1007] = -(0.16 * _kk[957]) + _kk[621] + _kk[622] + 0.008 * _kk[225] + _kk[623];
-    _kk[1008] = 0.016 * _kk[181] + _kk[643] + _kk[644] + _kk[645] - 0.16 * _kk[929];
-    _kk[1009] = -(0.016 * _kk[178]) + _kk[631] - 0.16 * _kk[961] + _kk[632] + _kk[633];
-    _kk[1010] = -(0.016 * _kk[211]);
-    _kk[1011] = _kk[616] + _kk[1010] - 0.16 * _kk[815] + _kk[617] + _kk[164] + _kk[367];
-    _kk[1012] = -0.35 + _kk[628] + _kk[372] + _kk[629] - 0.16 * _kk[962]
-        - 0.032 * _kk[179];
-    _kk[1013] = 0.016 * _kk[213] + _kk[625] - 0.16 * _kk[828] + _kk[626] + _kk[173]
-        + _kk[370];
-    _kk[1014] = 0.3892 + _kk[619] - 0.16 * _kk[727];
-    _kk[1015] = _kk[152] + 0.008 * _kk[197] + _kk[636] + _kk[637] - 0.16 * _kk[715]
-        + _kk[374] + _kk[153];
-    _kk[1016] = _kk[1014] * _kk[17];
-    _kk[1017] = 0.008 * _kk[221];
-    _kk[1018] = _kk[376] + _kk[613] - 0.16 * _kk[802] + _kk[147] + _kk[148] + _kk[1017]
-        + _kk[614];
-    _kk[1019] = _kk[1014] * _kk[6];
-    _kk[1020] = u_FL_HFE
-        * (-(0.16 * _kk[973]) + 0.5 * _kk[22] * _kk[1000] + 0.5 * _kk[1001] * _kk[34]
-            + 0.5 * _kk[17] * _kk[1002] + 0.5 * _kk[1003] * _kk[6] + u_FL_HAA * _kk[1004]
-            + u_FL_HFE * (-(0.16 * _kk[487]) - 0.16 * _kk[972]))
-        + u_FL_KFE
-            * (-(0.08 * _kk[937]) - 0.08 * _kk[935] - 0.16 * _kk[932] - 0.16 * _kk[934]
-                - 0.08 * _kk[933] - 0.16 * _kk[936] - 0.08 * _kk[938])
-        + u_FL_HAA
-            * (u_FL_HAA
-                * (-(0.16 * _kk[958]) + _kk[651] + _kk[652] + 0.008 * _kk[267]
-                    + _kk[653]) - 0.16 * _kk[955] + 0.5 * _kk[1005] * _kk[6]
-                + 0.5 * _kk[34] * _kk[1006] + u_FL_HFE * _kk[1004]
-                + 0.5 * _kk[1007] * _kk[17] + 0.5 * _kk[22] * _kk[1008])
-        + 0.5
-            * (0.5 * (_kk[1009] * _kk[34] - base_wx * _kk[1011]) + _kk[38]
-                + u_FL_HAA * _kk[1005] + 0.5 * _kk[1012] * _kk[6] + u_FL_HFE * _kk[1003]
-                + _kk[40] + 0.5 * (-(base_wz * _kk[1013]) + _kk[22] * _kk[1014])
-                - 0.16 * _kk[959] + _kk[42] + 0.5 * base_wy * _kk[1015]) * _kk[6]
-        + 0.5 * _kk[34]
-            * (u_FL_HAA * _kk[1006] + 0.5 * (base_wz * _kk[1015] + _kk[1016]) + _kk[43]
-                + 0.5 * (base_wx * _kk[1018] + _kk[1009] * _kk[6])
-                + 0.5 * base_wy * _kk[1013] + _kk[44] + u_FL_HFE * _kk[1001]
-                - 0.16 * _kk[968])
-        + 0.5
-            * (u_FL_HFE * _kk[1000] + 0.5 * (_kk[1019] + base_wz * _kk[1018])
-                + 0.5 * (-(base_wx * _kk[1015]) + _kk[982]) + u_FL_HAA * _kk[1008]
-                - 0.5 * base_wy * _kk[1011] + _kk[48] + _kk[1] - 0.16 * _kk[930])
-            * _kk[22]
-        + 0.5
-            * (_kk[35] + _kk[45] + 0.5 * (_kk[997] + base_wx * _kk[1013])
-                - 0.5 * base_wy * _kk[1018] + 0.5 * _kk[1012] * _kk[17] - 0.16 * _kk[971]
-                + u_FL_HAA * _kk[1007] + _kk[47] + u_FL_HFE * _kk[1002]
-                + 0.5 * (-(base_wz * _kk[1011]) + _kk[34] * _kk[1014])) * _kk[17];
-    _kk[1021] = -(0.16 * _kk[759]) + 0.16 * _kk[537];
-    _kk[1022] = _kk[655] + _kk[616] + _kk[1010] - 0.16 * _kk[777] + _kk[367];
-    _kk[1023] = _kk[666] + _kk[667] + _kk[668] - 0.16 * _kk[716] - 0.016 * _kk[194];
-    _kk[1024] = _kk[376] + _kk[657] + _kk[1017] - 0.16 * _kk[776] + _kk[614];
-    _kk[1025] = -(0.16 * _kk[779]) + _kk[659] + _kk[660] + _kk[661] + 0.008 * _kk[215];
-    _kk[1026] = -(0.16 * _kk[406]) - 0.16 * _kk[812];
-    _kk[1027] = -(0.16 * _kk[718]) - 0.16 * _kk[395];
-    _kk[1028] = -(0.16 * _kk[803]) - 0.16 * _kk[401];
-    _kk[1029] = -(0.16 * _kk[824]) - 0.16 * _kk[398];
-    _kk[1030] = -(0.032 * _kk[178]) + _kk[681] - 0.16 * _kk[808] + _kk[682] + _kk[683];
-    _kk[1031] = -(0.16 * _kk[711]) + 0.016 * _kk[202] + _kk[685] + _kk[382] + _kk[686]
-        + _kk[166] + _kk[133];
-    _kk[1032] = -0.3892 + _kk[676] - 0.16 * _kk[811];
-    _kk[1033] = _kk[172] + _kk[678] + _kk[384] + _kk[173] + _kk[679] + 0.016 * _kk[223]
-        - 0.16 * _kk[695];
-    _kk[1034] = _kk[670] - 0.16 * _kk[701] + _kk[163] + 0.008 * _kk[191] + _kk[164]
-        + _kk[386] + _kk[671];
-    _kk[1035] = _kk[168] + 0.008 * _kk[183] - 0.16 * _kk[698] + _kk[673] + _kk[380]
-        + _kk[674] + _kk[169];
-    _kk[1036] = u_FL_HAA
-        * (u_FL_HFE * _kk[1021] - 0.16 * _kk[780]
-            + u_FL_HAA
-                * (-(0.16 * _kk[778]) + _kk[663] + _kk[664] + _kk[665]
-                    + 0.008 * _kk[231]) + 0.5 * _kk[34] * _kk[1022]
-            + 0.5 * _kk[1023] * _kk[17] + 0.5 * _kk[1024] * _kk[6]
-            + 0.5 * _kk[1025] * _kk[22])
-        + u_FL_HFE
-            * (-(0.16 * _kk[832]) + 0.5 * _kk[34] * _kk[1026] + 0.5 * _kk[1027] * _kk[17]
-                + u_FL_HAA * _kk[1021] + 0.5 * _kk[1028] * _kk[6]
-                + u_FL_HFE * (-(0.16 * _kk[831]) - 0.16 * _kk[392])
-                + 0.5 * _kk[22] * _kk[1029])
-        + 0.5 * _kk[22]
-            * (0.5 * _kk[1030] * _kk[22] + u_FL_HFE * _kk[1029] + _kk[52] + _kk[53]
-                + _kk[54] + 0.5 * (-(base_wy * _kk[1031]) + _kk[34] * _kk[1032])
-                + u_FL_HAA * _kk[1025]
-                + 0.5 * (-(base_wx * _kk[1033]) + _kk[975] * _kk[17])
-                + 0.5 * base_wz * _kk[1034] - 0.16 * _kk[825])
-        + 0.5
-            * (u_FL_HFE * _kk[1028] - 0.16 * _kk[804] + _kk[49] + u_FL_HAA * _kk[1024]
-                + 0.5 * (_kk[34] * _kk[975] - base_wx * _kk[1031])
-                + 0.5 * (_kk[1016] + base_wy * _kk[1033]) - 0.5 * base_wz * _kk[1035]
-                + _kk[43] + _kk[50] + 0.5 * _kk[1030] * _kk[6]) * _kk[6]
-        + 0.5 * _kk[34]
-            * (0.5 * (_kk[985] + base_wx * _kk[1034]) + u_FL_HAA * _kk[1022]
-                + 0.5 * (base_wy * _kk[1035] + _kk[22] * _kk[1032]) - 0.16 * _kk[809]
-                + _kk[23] + u_FL_HFE * _kk[1026] + 0.5 * base_wz * _kk[1033] + _kk[51])
-        + u_FL_KFE
-            * (-(0.16 * _kk[763]) - 0.08 * _kk[757] - 0.16 * _kk[756] - 0.08 * _kk[758]
-                - 0.08 * _kk[764] - 0.08 * _kk[751] - 0.16 * _kk[760])
-        + 0.5
-            * (-(0.5 * base_wz * _kk[1031]) + u_FL_HAA * _kk[1023] + _kk[0]
-                + u_FL_HFE * _kk[1027] + 0.5 * (_kk[976] + base_wx * _kk[1035]) + _kk[48]
-                + 0.5 * (_kk[1019] - base_wy * _kk[1034]) - 0.16 * _kk[724]) * _kk[17];
-    _kk[1037] = _kk[136] + _kk[163];
-    _kk[1038] = -(0.0875 * _kk[15]);
-    _kk[1039] = -(0.175 * base_qx);
-    _kk[1040] = _kk[132] + _kk[1039];
-    _kk[1041] = -(0.175 * _kk[22]);
-    _kk[1042] = -(0.0875 * _kk[18]);
-    _kk[1043] = -(0.0875 * _kk[143]);
-    _kk[1044] = -(0.0875 * _kk[4]);
-    _kk[1045] = 0.0875 * _kk[30];
-    _kk[1046] = 0.0875 * _kk[100];
-    _kk[1047] = 0.175 * _kk[9];
-    _kk[1048] = _kk[1047] + _kk[153];
-    _kk[1049] = 0.175 * _kk[39];
-    _kk[1050] = _kk[147] + _kk[1049];
-    _kk[1051] = _kk[137] + _kk[164];
-    _kk[1052] = -(0.175 * base_qy);
-    _kk[1053] = _kk[1052] + _kk[173];
-    _kk[1054] = _kk[363] + _kk[169];
-    _kk[1055] = _kk[166] + _kk[1039];
-    _kk[1056] = -(0.175 * _kk[34]);
-    (_kk[1057], _kk[1058]) = ::libm::sincos(FR_HAA);
-    _kk[1059] = _kk[81] * _kk[1057];
-    _kk[1060] = base_qz * _kk[1057];
-    _kk[1061] = -(2.0 * _kk[1060]);
-    _kk[1062] = _kk[1061] - 2.0 * _kk[1058] * _kk[24];
-    _kk[1063] = _kk[22] * _kk[1062];
-    _kk[1064] = base_qw * _kk[1057];
-    _kk[1065] = -(2.0 * _kk[1064]);
-    _kk[1066] = _kk[1058] * _kk[39];
-    _kk[1067] = _kk[1065] - 2.0 * _kk[1066];
-    _kk[1068] = _kk[1067] * _kk[6];
-    _kk[1069] = 0.5 * _kk[1068];
-    _kk[1070] = _kk[80] * _kk[1057];
-    _kk[1071] = -_kk[1070];
-    _kk[1072] = _kk[1057] * _kk[108];
-    _kk[1073] = _kk[101] * _kk[1058];
-    _kk[1074] = -_kk[1072] - 2.0 * _kk[1073];
-    _kk[1075] = u_FR_HAA * _kk[1074];
-    _kk[1076] = -_kk[1059] + 0.5 * _kk[1063] + _kk[1069] + _kk[1071] + _kk[1075];
-    _kk[1077] = base_qz * _kk[1058];
-    _kk[1078] = _kk[1058] * _kk[80];
-    _kk[1079] = _kk[39] * _kk[1057];
-    _kk[1080] = base_qw * _kk[1058];
-    _kk[1081] = 2.0 * _kk[1080];
-    _kk[1082] = -(2.0 * _kk[1079]) + _kk[1081];
-    _kk[1083] = 2.0 * _kk[1077];
-    _kk[1084] = _kk[1057] * _kk[24];
-    _kk[1085] = _kk[1083] - 2.0 * _kk[1084];
-    _kk[1086] = _kk[1058] * _kk[108];
-    _kk[1087] = _kk[101] * _kk[1057];
-    _kk[1088] = _kk[1086] - 2.0 * _kk[1087];
-    _kk[1089] = _kk[1058] * _kk[81];
-    _kk[1090] = _kk[1078] + 0.5 * _kk[1082] * _kk[6] + 0.5 * _kk[22] * _kk[1085]
-        + u_FR_HAA * _kk[1088] + _kk[1089];
-    _kk[1091] = 2.0 * _kk[1090] * _kk[1060];
-    _kk[1092] = _kk[22] * _kk[1057];
-    _kk[1093] = -(2.0 * _kk[1092]);
-    _kk[1094] = base_qx * _kk[1058];
-    _kk[1095] = base_wy * _kk[1094];
-    _kk[1096] = u_FR_HAA * _kk[1062];
-    _kk[1097] = _kk[1058] * _kk[17];
-    _kk[1098] = base_qy * _kk[1058];
-    _kk[1099] = _kk[62] * _kk[1057];
-    _kk[1100] = _kk[1058] * _kk[75];
-    _kk[1101] = 2.0 * _kk[1099] + _kk[1100];
-    _kk[1102] = (_kk[1093] + 0.5 * base_wz * _kk[1082] - _kk[1095] + _kk[1096]
-        + _kk[1097] - base_wx * _kk[1098]) * _kk[1101];
-    _kk[1103] = _kk[75] * _kk[1057];
-    _kk[1104] = _kk[1058] * _kk[62];
-    _kk[1105] = -_kk[1103] + 2.0 * _kk[1104];
-    _kk[1106] = 0.5 * base_wz * _kk[1067];
-    _kk[1107] = _kk[22] * _kk[1058];
-    _kk[1108] = base_qx * _kk[1057];
-    _kk[1109] = base_wy * _kk[1108];
-    _kk[1110] = _kk[17] * _kk[1057];
-    _kk[1111] = base_qy * _kk[1057];
-    _kk[1112] = -(2.0 * _kk[1077]);
-    _kk[1113] = 2.0 * _kk[1084] + _kk[1112];
-    _kk[1114] = 2.0 * _kk[1098];
-    _kk[1115] = _kk[1114] + 2.0 * _kk[9] * _kk[1057];
-    _kk[1116] = base_wz * _kk[1094];
-    _kk[1117] = u_FR_HAA * _kk[1111];
-    _kk[1118] = 2.0 * _kk[1107];
-    _kk[1119] = (-_kk[1116] - 0.5 * base_wy * _kk[1082] - 2.0 * _kk[1117]
-        + 0.5 * (base_wx * _kk[1085] + _kk[1118])) * _kk[1101];
-    _kk[1120] = 2.0 * _kk[1111];
-    _kk[1121] = _kk[9] * _kk[1058];
-    _kk[1122] = _kk[1120] - 2.0 * _kk[1121];
-    _kk[1123] = _kk[1090] * _kk[1122];
-    _kk[1124] = -(0.5 * base_wy * _kk[1067]);
-    _kk[1125] = base_wz * _kk[1108];
-    _kk[1126] = -(2.0 * _kk[1080]);
-    _kk[1127] = _kk[1126] + 2.0 * _kk[1079];
-    _kk[1128] = _kk[1090] * _kk[1067];
-    _kk[1129] = u_FR_HAA * _kk[1127];
-    _kk[1130] = _kk[1058] * _kk[6];
-    _kk[1131] = -(2.0 * _kk[1130]);
-    _kk[1132] = _kk[34] * _kk[1057];
-    _kk[1133] = -(_kk[1132] - base_wx * _kk[1108]);
-    _kk[1134] = u_FR_HAA * _kk[1067];
-    _kk[1135] = _kk[1057] * _kk[6];
-    _kk[1136] = -(2.0 * _kk[1135]);
-    _kk[1137] = -(base_wx * _kk[1094]);
-    _kk[1138] = _kk[34] * _kk[1058];
-    _kk[1139] = (-(0.5 * base_wz * _kk[1085]) + _kk[1134] + base_wy * _kk[1098]
-        + _kk[1136] + _kk[1137] + _kk[1138]) * _kk[1101];
-    _kk[1140] = -(2.0 * _kk[1108] * _kk[1090]);
-    _kk[1141] = 0.5 * (base_wx * _kk[1067] + _kk[1136]);
-    _kk[1142] = u_FR_HAA * _kk[1094];
-    _kk[1143] = -(2.0 * _kk[1142]);
-    _kk[1144] = u_FR_HAA * _kk[1108];
-    _kk[1145] = 2.0 * _kk[1130];
-    _kk[1146] = (base_wz * _kk[1098] - 2.0 * _kk[1144]
-        + 0.5 * (base_wx * _kk[1082] + _kk[1145]) + 0.5 * base_wy * _kk[1085])
-        * _kk[1101];
-    _kk[1147] = _kk[1105] * _kk[1090];
-    _kk[1148] = -_kk[1100] - 2.0 * _kk[1099];
-    _kk[1149] = _kk[1127] * _kk[6];
-    _kk[1150] = 0.5 * _kk[1149];
-    _kk[1151] = -_kk[1086] + 2.0 * _kk[1087];
-    _kk[1152] = -_kk[1078];
-    _kk[1153] = _kk[1076] * _kk[1101];
-    _kk[1154] = 0.5
-        * (2.0 * _kk[1076] * _kk[1077] + _kk[1091] + _kk[1102] + _kk[76]
-            + _kk[1105]
-                * (_kk[1106] - 2.0 * _kk[1107] + _kk[1109]
-                    - (_kk[1110] - base_wx * _kk[1111]) + u_FR_HAA * _kk[1113]))
-        * _kk[22]
-        + 0.5
-            * (_kk[1076] * _kk[1115] + _kk[1119] + _kk[87] + _kk[1123]
-                + _kk[1105]
-                    * (0.5 * (_kk[1093] + base_wx * _kk[1062]) + _kk[1124] + _kk[1125]
-                        - 2.0 * u_FR_HAA * _kk[1098])) * _kk[17]
-        + 0.5
-            * (_kk[1076] * _kk[1127] + _kk[92] + _kk[1128]
-                + _kk[1105]
-                    * (-(base_wy * _kk[1111]) + _kk[1129] + _kk[1131]
-                        - 0.5 * base_wz * _kk[1062] + _kk[1133]) + _kk[1139]) * _kk[6]
-        + 0.5
-            * (_kk[1140] - 2.0 * _kk[1076] * _kk[1094]
-                + _kk[1105]
-                    * (_kk[1141] - base_wz * _kk[1111] + _kk[1143]
-                        + 0.5 * base_wy * _kk[1062]) + _kk[71] + _kk[1146]) * _kk[34]
-        + u_FR_HAA
-            * (_kk[1147] + _kk[1148] * _kk[1076]
-                + _kk[1105]
-                    * (_kk[1150] + u_FR_HAA * _kk[1151] + 0.5 * _kk[1113] * _kk[22]
-                        - _kk[1089] + _kk[1152]) + _kk[1153]);
-    _kk[1155] = 2.0 * _kk[1064];
-    _kk[1156] = 2.0 * _kk[1094] + _kk[1155];
-    _kk[1157] = 2.0 * _kk[1060] + _kk[1114];
-    _kk[1158] = _kk[1126] + 2.0 * _kk[1108];
-    _kk[1159] = _kk[121] * _kk[1057];
-    _kk[1160] = _kk[1058] * _kk[123];
-    _kk[1161] = -(2.0 * _kk[1159]) + 2.0 * _kk[1160];
-    _kk[1162] = _kk[1112] + _kk[1120];
-    _kk[1163] = 0.5 * _kk[1156] * _kk[22] + 0.5 * _kk[1157] * _kk[6]
-        + 0.5 * _kk[1158] * _kk[17] + u_FR_HAA * _kk[1161] + 0.5 * _kk[34] * _kk[1162];
-    _kk[1164] = 2.0 * _kk[1163] * _kk[1098];
-    _kk[1165] = 2.0 * _kk[1132];
-    _kk[1166] = base_wz * _kk[1157];
-    _kk[1167] = _kk[1081] - 2.0 * _kk[1108];
-    _kk[1168] = -(2.0 * _kk[1111]);
-    _kk[1169] = _kk[1168] + _kk[1083];
-    _kk[1170] = u_FR_HAA * _kk[1167];
-    _kk[1171] = _kk[1156] * _kk[17];
-    _kk[1172] = _kk[22] * _kk[1167];
-    _kk[1173] = _kk[1058] * _kk[121];
-    _kk[1174] = _kk[123] * _kk[1057];
-    _kk[1175] = -(2.0 * _kk[1173]) - 2.0 * _kk[1174];
-    _kk[1176] = u_FR_HAA * _kk[1175];
-    _kk[1177] = _kk[1157] * _kk[34];
-    _kk[1178] = _kk[1169] * _kk[6];
-    _kk[1179] = 0.5 * _kk[1171] + 0.5 * _kk[1172] + _kk[1176] + 0.5 * _kk[1177]
-        + 0.5 * _kk[1178];
-    _kk[1180] = 2.0 * _kk[1073] + _kk[1072];
-    _kk[1181] = base_wx * _kk[1156];
-    _kk[1182] = -(base_wy * _kk[1157]);
-    _kk[1183] = 2.0 * _kk[1135];
-    _kk[1184] = u_FR_HAA * _kk[1156];
-    _kk[1185] = _kk[1180]
-        * (0.5 * _kk[1181] + 0.5 * (_kk[1182] + _kk[1183]) + _kk[1184]
-            + 0.5 * (-(2.0 * _kk[1138]) - base_wz * _kk[1162]));
-    _kk[1186] = _kk[1088] * _kk[1163];
-    _kk[1187] = _kk[1179] * _kk[1180];
-    _kk[1188] = _kk[1065] - 2.0 * _kk[1094];
-    _kk[1189] = _kk[1061] - 2.0 * _kk[1098];
-    _kk[1190] = -(2.0 * _kk[1160]) + 2.0 * _kk[1159];
-    _kk[1191] = _kk[1180]
-        * (0.5 * (_kk[1165] - base_wy * _kk[1162]) - 0.5 * base_wx * _kk[1158]
-            + _kk[1170] + 0.5 * (_kk[1145] + _kk[1166]));
-    _kk[1192] = _kk[1163] * _kk[1085];
-    _kk[1193] = u_FR_HAA * _kk[1157];
-    _kk[1194] = base_wy * _kk[1156];
-    _kk[1195] = -(2.0 * _kk[1097]);
-    _kk[1196] = base_wx * _kk[1157];
-    _kk[1197] = _kk[1180]
-        * (_kk[1193] + 0.5 * (_kk[1194] + 2.0 * _kk[1092])
-            + 0.5 * (base_wz * _kk[1158] + _kk[1195]) + 0.5 * _kk[1196]);
-    _kk[1198] = 2.0 * _kk[1110];
-    _kk[1199] = base_wz * _kk[1156];
-    _kk[1200] = u_FR_HAA * _kk[1169];
-    _kk[1201] = 2.0 * _kk[1094] * _kk[1163];
-    _kk[1202] = 2.0 * _kk[1097];
-    _kk[1203] = _kk[1163] * _kk[1082];
-    _kk[1204] = (-(0.5 * base_wx * _kk[1162]) + 0.5 * (_kk[1118] - _kk[1199])
-        + 0.5 * (base_wy * _kk[1158] + _kk[1198]) + _kk[1200]) * _kk[1180];
-    _kk[1205] = 0.5
-        * (_kk[99] + _kk[1164]
-            + _kk[1088]
-                * (0.5 * (_kk[1165] - _kk[1166]) + 0.5 * base_wx * _kk[1167]
-                    + 0.5 * (-(base_wy * _kk[1169]) + _kk[1145]) + _kk[1170])
-            - 2.0 * _kk[1179] * _kk[1111] + _kk[1185]) * _kk[17]
-        + u_FR_HAA
-            * (_kk[1179] * _kk[1074] + _kk[1186] + _kk[1187]
-                + (0.5 * _kk[34] * _kk[1169] + 0.5 * _kk[22] * _kk[1188]
-                    + 0.5 * _kk[1189] * _kk[6] + 0.5 * _kk[17] * _kk[1167]
-                    + u_FR_HAA * _kk[1190]) * _kk[1088])
-        + 0.5 * _kk[22]
-            * (_kk[1088]
-                * (0.5 * (base_wz * _kk[1169] + _kk[1136]) - 0.5 * _kk[1181]
-                    + u_FR_HAA * _kk[1188] + 0.5 * (_kk[1182] + 2.0 * _kk[1138]))
-                + _kk[1179] * _kk[1062] + _kk[1191] + _kk[117] + _kk[1192])
-        + 0.5 * _kk[34]
-            * (_kk[114] + _kk[1197]
-                + _kk[1088]
-                    * (0.5 * (base_wy * _kk[1167] + _kk[1118])
-                        + 0.5 * (_kk[1198] + _kk[1199]) + 0.5 * base_wx * _kk[1169]
-                        + _kk[1200]) + _kk[1201] - 2.0 * _kk[1108] * _kk[1179])
-        + 0.5
-            * (_kk[1179] * _kk[1067]
-                + (-(0.5 * _kk[1196]) + u_FR_HAA * _kk[1189]
-                    + 0.5 * (_kk[1202] + _kk[1194])
-                    + 0.5 * (_kk[1093] - base_wz * _kk[1167])) * _kk[1088] + _kk[110]
-                + _kk[1203] + _kk[1204]) * _kk[6];
-    _kk[1206] = _kk[79] * _kk[1057];
-    _kk[1207] = u_FR_HAA * _kk[1105] + 0.5 * _kk[1122] * _kk[17] + _kk[1069] + _kk[1206]
-        + _kk[1071];
-    _kk[1208] = _kk[1156] * _kk[1207];
-    _kk[1209] = u_FR_HAA * _kk[1148];
-    _kk[1210] = _kk[1115] * _kk[17];
-    _kk[1211] = _kk[79] * _kk[1058];
-    _kk[1212] = _kk[1209] + _kk[1150] + 0.5 * _kk[1210] + _kk[1211] + _kk[1152];
-    _kk[1213] = u_FR_HAA * _kk[1077];
-    _kk[1214] = 2.0 * _kk[1174] + 2.0 * _kk[1173];
-    _kk[1215] = (_kk[1106] + 0.5 * (-(base_wx * _kk[1122]) + _kk[1198]) + 2.0 * _kk[1213]
-        + _kk[1109]) * _kk[1214];
-    _kk[1216] = _kk[1161] * _kk[1207];
-    _kk[1217] = -(2.0 * _kk[1104]) + _kk[1103];
-    _kk[1218] = 2.0 * _kk[1066] + _kk[1155];
-    _kk[1219] = _kk[1168] + 2.0 * _kk[1121];
-    _kk[1220] = _kk[1212] * _kk[1214];
-    _kk[1221] = _kk[1158] * _kk[1207];
-    _kk[1222] = u_FR_HAA * _kk[1115];
-    _kk[1223] = (_kk[1222] + base_wx * _kk[1060] + _kk[1124] + _kk[1092] + _kk[1125]
-        + _kk[1195]) * _kk[1214];
-    _kk[1224] = _kk[1157] * _kk[1207];
-    _kk[1225] = (_kk[1129] - base_wz * _kk[1060] + _kk[1131] + 0.5 * base_wy * _kk[1122]
-        + _kk[1133]) * _kk[1214];
-    _kk[1226] = (0.5 * base_wz * _kk[1122] + _kk[1141] + base_wy * _kk[1060] + _kk[1143])
-        * _kk[1214];
-    _kk[1227] = _kk[1162] * _kk[1207];
-    _kk[1228] = 0.5 * _kk[22]
-        * (_kk[1208] + _kk[1212] * _kk[1167] + _kk[1215] + _kk[119]
-            + (-(2.0 * u_FR_HAA * _kk[1060]) + 0.5 * (_kk[1202] - base_wx * _kk[1115])
-                + _kk[1095] + 0.5 * base_wz * _kk[1127]) * _kk[1161] + _kk[125])
-        + u_FR_HAA
-            * (_kk[1216]
-                + _kk[1161]
-                    * (-_kk[1206] + u_FR_HAA * _kk[1217] + 0.5 * _kk[1218] * _kk[6]
-                        + _kk[1070] + 0.5 * _kk[1219] * _kk[17]) + _kk[1175] * _kk[1212]
-                + _kk[1220])
-        + 0.5 * _kk[17]
-            * (_kk[1221] + _kk[127] + _kk[128] + _kk[1223]
-                + _kk[1161]
-                    * (_kk[1116] - 0.5 * base_wy * _kk[1127] + _kk[1198]
-                        + base_wx * _kk[1077] + u_FR_HAA * _kk[1219] + _kk[1107])
-                + _kk[1156] * _kk[1212])
-        + 0.5
-            * (_kk[1169] * _kk[1212] + _kk[129]
-                + _kk[1161]
-                    * (-(base_wz * _kk[1077]) + 0.5 * base_wy * _kk[1115] + _kk[1183]
-                        + u_FR_HAA * _kk[1218] - (_kk[1137] + _kk[1138])) + _kk[1224]
-                + _kk[1225]) * _kk[6]
-        + 0.5 * _kk[34]
-            * ((0.5 * base_wz * _kk[1115] + base_wy * _kk[1077] + 2.0 * _kk[1144]
-                + 0.5 * (base_wx * _kk[1127] + _kk[1131])) * _kk[1161] + _kk[1226]
-                + _kk[1227] + _kk[1157] * _kk[1212] + _kk[126]);
-    _kk[1229] = -(0.014 * _kk[1157]);
-    _kk[1230] = _kk[1052] + _kk[1229];
-    _kk[1231] = -(0.014 * _kk[1162]);
-    _kk[1232] = _kk[168] + _kk[1231];
-    _kk[1233] = 0.028 * _kk[1058];
-    _kk[1234] = 0.175 + _kk[1233];
-    _kk[1235] = -(0.014 * _kk[1156]);
-    _kk[1236] = _kk[1235] + _kk[132] + _kk[1039];
-    _kk[1237] = -(0.014 * _kk[1158]);
-    _kk[1238] = _kk[136] + _kk[163] + _kk[1237];
-    _kk[1239] = -(0.028 * _kk[1092]);
-    _kk[1240] = -(0.028 * _kk[1058]);
-    _kk[1241] = -0.175 + _kk[1240];
-    _kk[1242] = _kk[6] * _kk[1241];
-    _kk[1243] = _kk[22] * _kk[1241];
-    _kk[1244] = -(0.028 * _kk[1110]);
-    _kk[1245] = 0.028 * _kk[1135];
-    _kk[1246] = -(0.014 * _kk[1067]);
-    _kk[1247] = _kk[1246] + _kk[147] + _kk[1049];
-    _kk[1248] = -(0.028 * _kk[1060]);
-    _kk[1249] = _kk[1248] + _kk[173];
-    _kk[1250] = -(0.014 * _kk[1122]);
-    _kk[1251] = _kk[1250] + _kk[1047] + _kk[153];
-    _kk[1252] = 0.028 * _kk[1108];
-    _kk[1253] = _kk[1252] + _kk[164];
-    _kk[1254] = 0.056 * _kk[1058];
-    _kk[1255] = 0.35 + _kk[1254];
-    _kk[1256] = -(0.028 * _kk[1094]);
-    _kk[1257] = _kk[166] + _kk[1039] + _kk[1256];
-    _kk[1258] = -(0.028 * _kk[1098]);
-    _kk[1259] = _kk[1258] + _kk[1052] + _kk[173];
-    _kk[1260] = -(0.014 * _kk[1082]);
-    _kk[1261] = _kk[137] + _kk[164] + _kk[1260];
-    _kk[1262] = -(0.014 * _kk[1085]);
-    _kk[1263] = _kk[1262] + _kk[363] + _kk[169];
-    (_kk[1264], _kk[1265]) = ::libm::sincos(FR_HFE);
-    _kk[1266] = _kk[1105] * _kk[1264];
-    _kk[1267] = _kk[1265] * _kk[65];
-    _kk[1268] = -_kk[1266] + 2.0 * _kk[1267];
-    _kk[1269] = _kk[1264] * _kk[22];
-    _kk[1270] = _kk[1264] * _kk[1058];
-    _kk[1271] = _kk[1264] * _kk[6];
-    _kk[1272] = u_FR_HFE * _kk[1265];
-    _kk[1273] = u_FR_HAA * _kk[1264];
-    _kk[1274] = _kk[1148] * _kk[1264];
-    _kk[1275] = base_qw * _kk[1265];
-    _kk[1276] = -(_kk[1264] * _kk[1062]) - 2.0 * _kk[1275];
-    _kk[1277] = _kk[22] * _kk[1276];
-    _kk[1278] = _kk[1264] * _kk[95];
-    _kk[1279] = _kk[1265] * _kk[1088];
-    _kk[1280] = -(2.0 * _kk[1278]) - _kk[1279];
-    _kk[1281] = u_FR_HFE * _kk[1280];
-    _kk[1282] = _kk[1074] * _kk[1273];
-    _kk[1283] = 2.0 * base_qz * _kk[1265];
-    _kk[1284] = _kk[1283] - _kk[1264] * _kk[1067];
-    _kk[1285] = _kk[1284] * _kk[6];
-    _kk[1286] = 2.0 * base_qx * _kk[1265];
-    _kk[1287] = 2.0 * _kk[1264] * _kk[1111] + _kk[1286];
-    _kk[1288] = _kk[1287] * _kk[17];
-    _kk[1289] = base_qy * _kk[1265];
-    _kk[1290] = 2.0 * _kk[1108] * _kk[1264] - 2.0 * _kk[1289];
-    _kk[1291] = _kk[1290] * _kk[34];
-    _kk[1292] = 0.5 * _kk[1277] + _kk[1281] - _kk[1282] + 0.5 * _kk[1285]
-        + 0.5 * _kk[1288] + 0.5 * _kk[1291];
-    _kk[1293] = base_qz * _kk[1264];
-    _kk[1294] = 2.0 * _kk[1293];
-    _kk[1295] = _kk[1265] * _kk[1067];
-    _kk[1296] = _kk[1294] + _kk[1295];
-    _kk[1297] = base_qx * _kk[1264];
-    _kk[1298] = 2.0 * _kk[1297];
-    _kk[1299] = _kk[1265] * _kk[1111];
-    _kk[1300] = _kk[1298] - 2.0 * _kk[1299];
-    _kk[1301] = base_qy * _kk[1264];
-    _kk[1302] = -(2.0 * _kk[1301]);
-    _kk[1303] = _kk[1108] * _kk[1265];
-    _kk[1304] = _kk[1302] - 2.0 * _kk[1303];
-    _kk[1305] = u_FR_HAA * _kk[1265];
-    _kk[1306] = _kk[1074] * _kk[1305];
-    _kk[1307] = _kk[1265] * _kk[95];
-    _kk[1308] = _kk[1264] * _kk[1088];
-    _kk[1309] = 2.0 * _kk[1307] - _kk[1308];
-    _kk[1310] = _kk[1265] * _kk[1062];
-    _kk[1311] = base_qw * _kk[1264];
-    _kk[1312] = -(2.0 * _kk[1311]);
-    _kk[1313] = _kk[1310] + _kk[1312];
-    _kk[1314] = 0.5 * _kk[1296] * _kk[6] + 0.5 * _kk[1300] * _kk[17]
-        + 0.5 * _kk[34] * _kk[1304] + _kk[1306] + u_FR_HFE * _kk[1309]
-        + 0.5 * _kk[1313] * _kk[22];
-    _kk[1315] = _kk[1265] * _kk[22];
-    _kk[1316] = u_FR_HFE * _kk[1264];
-    _kk[1317] = _kk[1316] * _kk[1074];
-    _kk[1318] = _kk[1265] * _kk[1058];
-    _kk[1319] = _kk[1265] * _kk[6];
-    _kk[1320] = _kk[1105] * _kk[1265];
-    _kk[1321] = _kk[1264] * _kk[65];
-    _kk[1322] = _kk[1320] + 2.0 * _kk[1321];
-    _kk[1323] = _kk[1265] * _kk[1094];
-    _kk[1324] = _kk[1294] - 2.0 * _kk[1323];
-    _kk[1325] = 2.0 * _kk[1264] * _kk[1094] + _kk[1283];
-    _kk[1326] = _kk[1264] * _kk[1057];
-    _kk[1327] = _kk[1326] * _kk[6];
-    _kk[1328] = -(2.0 * _kk[1315]);
-    _kk[1329] = 2.0 * _kk[1301];
-    _kk[1330] = _kk[1329] + 2.0 * _kk[1303];
-    _kk[1331] = _kk[1265] * _kk[1057];
-    _kk[1332] = _kk[1331] * _kk[6];
-    _kk[1333] = -(2.0 * _kk[1332]);
-    _kk[1334] = -(2.0 * _kk[1269]);
-    _kk[1335] = u_FR_HFE * _kk[1290];
-    _kk[1336] = 2.0 * _kk[1319];
-    _kk[1337] = 2.0 * _kk[22] * _kk[1326];
-    _kk[1338] = -(2.0 * _kk[1297]);
-    _kk[1339] = 2.0 * _kk[1299] + _kk[1338];
-    _kk[1340] = 2.0 * _kk[1311];
-    _kk[1341] = _kk[1265] * _kk[1115];
-    _kk[1342] = _kk[1340] + _kk[1341];
-    _kk[1343] = 2.0 * _kk[1275] - _kk[1264] * _kk[1115];
-    _kk[1344] = u_FR_HFE * _kk[1287];
-    _kk[1345] = -(2.0 * _kk[22] * _kk[1331]);
-    _kk[1346] = 2.0 * _kk[1271];
-    _kk[1347] = -(2.0 * base_qz * _kk[1270]) + _kk[1286];
-    _kk[1348] = _kk[1326] * _kk[17];
-    _kk[1349] = _kk[1340] - _kk[1310];
-    _kk[1350] = _kk[22] * _kk[1270];
-    _kk[1351] = _kk[1265] * _kk[34];
-    _kk[1352] = _kk[22] * _kk[1318];
-    _kk[1353] = u_FR_HFE * _kk[1276];
-    _kk[1354] = _kk[1331] * _kk[17];
-    _kk[1355] = _kk[1264] * _kk[34];
-    _kk[1356] = base_qz * _kk[1318];
-    _kk[1357] = _kk[1298] + 2.0 * _kk[1356];
-    _kk[1358] = -(2.0 * _kk[1307]) + _kk[1308];
-    _kk[1359] = -(2.0 * _kk[1293]);
-    _kk[1360] = _kk[1359] - _kk[1295];
-    _kk[1361] = -_kk[1320] - 2.0 * _kk[1321];
-    _kk[1362] = _kk[34] * _kk[1331];
-    _kk[1363] = _kk[1318] * _kk[6];
-    _kk[1364] = -(2.0 * _kk[1363]);
-    _kk[1365] = _kk[1264] * _kk[17];
-    _kk[1366] = 2.0 * _kk[1365];
-    _kk[1367] = u_FR_HFE * _kk[1284];
-    _kk[1368] = -(_kk[1264] * _kk[1127]) + 2.0 * _kk[1289];
-    _kk[1369] = _kk[1265] * _kk[1127];
-    _kk[1370] = _kk[1329] + _kk[1369];
-    _kk[1371] = 2.0 * _kk[34] * _kk[1326];
-    _kk[1372] = 2.0 * _kk[1270] * _kk[6];
-    _kk[1373] = _kk[1265] * _kk[17];
-    _kk[1374] = 2.0 * _kk[1373];
-    _kk[1375] = u_FR_HAA
-        * (_kk[1268]
-            * (-(0.5 * _kk[1113] * _kk[1269]) + _kk[80] * _kk[1270] + _kk[1270] * _kk[81]
-                - 0.5 * _kk[1271] * _kk[1127] - _kk[1272] * _kk[1074]
-                - _kk[1151] * _kk[1273]) + _kk[1147] - _kk[1274] * _kk[1292]
-            + _kk[1148] * _kk[1314] * _kk[1265]
-            + (0.5 * _kk[1113] * _kk[1315] + _kk[1305] * _kk[1151] - _kk[1317]
-                - _kk[1318] * _kk[81] + 0.5 * _kk[1319] * _kk[1127]
-                - _kk[80] * _kk[1318]) * _kk[1322] + _kk[1153])
-        + 0.5
-            * (_kk[1314] * _kk[1324] + _kk[1140] + _kk[1325] * _kk[1292] + _kk[1146]
-                + _kk[1268]
-                    * (0.5 * (2.0 * _kk[1327] + base_wx * _kk[1284])
-                        + 0.5 * (_kk[1328] + base_wy * _kk[1276]) + u_FR_HFE * _kk[1330]
-                        + 2.0 * _kk[1094] * _kk[1273] + 0.5 * base_wz * _kk[1287])
-                + (0.5 * (_kk[1333] + base_wx * _kk[1296])
-                    + 0.5 * (base_wy * _kk[1313] + _kk[1334]) + _kk[1335]
-                    + 0.5 * base_wz * _kk[1300] - 2.0 * _kk[1094] * _kk[1305])
-                    * _kk[1322]) * _kk[34]
-        + 0.5
-            * (_kk[1268]
-                * (2.0 * _kk[1273] * _kk[1098] - 0.5 * base_wz * _kk[1290]
-                    + 0.5 * (-(base_wy * _kk[1284]) + _kk[1336])
-                    + 0.5 * (_kk[1337] + base_wx * _kk[1276]) + u_FR_HFE * _kk[1339])
-                + _kk[1314] * _kk[1342] + _kk[1292] * _kk[1343]
-                + (_kk[1344] + 0.5 * (base_wx * _kk[1313] + _kk[1345])
-                    - 2.0 * _kk[1305] * _kk[1098] - 0.5 * base_wz * _kk[1304]
-                    + 0.5 * (_kk[1346] - base_wy * _kk[1296])) * _kk[1322] + _kk[1119]
-                + _kk[1123]) * _kk[17]
-        + 0.5 * _kk[22]
-            * (_kk[1091] + _kk[1102] + _kk[1347] * _kk[1292]
-                + _kk[1268]
-                    * (0.5 * (2.0 * _kk[1348] - base_wx * _kk[1287])
-                        + u_FR_HFE * _kk[1349] + 2.0 * _kk[1350]
-                        + 0.5 * base_wz * _kk[1284]
-                        + 0.5 * (-(base_wy * _kk[1290]) - 2.0 * _kk[1351])
-                        - _kk[1113] * _kk[1273])
-                + (-(2.0 * _kk[1352]) + _kk[1353] + 0.5 * base_wz * _kk[1296]
-                    + _kk[1113] * _kk[1305]
-                    + 0.5 * (-(2.0 * _kk[1354]) - base_wx * _kk[1300])
-                    + 0.5 * (-(base_wy * _kk[1304]) - 2.0 * _kk[1355])) * _kk[1322]
-                + _kk[1314] * _kk[1357])
-        + u_FR_HFE
-            * (_kk[1322] * _kk[1292] + _kk[1314] * _kk[1268]
-                + _kk[1268]
-                    * (u_FR_HFE * _kk[1358] + 0.5 * _kk[1360] * _kk[6]
-                        + 0.5 * _kk[1339] * _kk[17] + 0.5 * _kk[22] * _kk[1349]
-                        - _kk[1306] + 0.5 * _kk[34] * _kk[1330]) + _kk[1361] * _kk[1292])
-        + 0.5
-            * (_kk[1322]
-                * (0.5 * (-(2.0 * _kk[1362]) - base_wx * _kk[1304]) + _kk[1364]
-                    + 0.5 * (_kk[1366] + base_wy * _kk[1300]) + _kk[1367]
-                    + _kk[1305] * _kk[1127] - 0.5 * base_wz * _kk[1313])
-                + _kk[1368] * _kk[1292] + _kk[1314] * _kk[1370]
-                + _kk[1268]
-                    * (u_FR_HFE * _kk[1360] + 0.5 * (_kk[1371] - base_wx * _kk[1290])
-                        - _kk[1273] * _kk[1127] + _kk[1372] - 0.5 * base_wz * _kk[1276]
-                        + 0.5 * (base_wy * _kk[1287] + _kk[1374])) + _kk[1128]
-                + _kk[1139]) * _kk[6];
-    _kk[1376] = _kk[1264] * _kk[1161];
-    _kk[1377] = _kk[1265] * _kk[124];
-    _kk[1378] = _kk[1376] - _kk[1377];
-    _kk[1379] = _kk[1157] * _kk[1265];
-    _kk[1380] = _kk[34] * _kk[1379];
-    _kk[1381] = _kk[1265] * _kk[1167];
-    _kk[1382] = _kk[1264] * _kk[24];
-    _kk[1383] = -_kk[1381] + 2.0 * _kk[1382];
-    _kk[1384] = _kk[1265] * _kk[1169];
-    _kk[1385] = _kk[1384] * _kk[6];
-    _kk[1386] = _kk[1305] * _kk[1175];
-    _kk[1387] = _kk[1264] * _kk[9];
-    _kk[1388] = _kk[1265] * _kk[1156];
-    _kk[1389] = 2.0 * _kk[1387] - _kk[1388];
-    _kk[1390] = _kk[1377] - _kk[1376];
-    _kk[1391] = _kk[1381] - 2.0 * _kk[1382];
-    _kk[1392] = _kk[1388] - 2.0 * _kk[1387];
-    _kk[1393] = _kk[1386] + u_FR_HFE * _kk[1390] + 0.5 * _kk[1385] + 0.5 * _kk[1380]
-        + 0.5 * _kk[22] * _kk[1391] + 0.5 * _kk[1392] * _kk[17];
-    _kk[1394] = 2.0 * _kk[1278] + _kk[1279];
-    _kk[1395] = _kk[1175] * _kk[1273];
-    _kk[1396] = -(2.0 * _kk[1265] * _kk[24]) - _kk[1264] * _kk[1167];
-    _kk[1397] = _kk[1396] * _kk[22];
-    _kk[1398] = _kk[1157] * _kk[1264];
-    _kk[1399] = _kk[34] * _kk[1398];
-    _kk[1400] = -(_kk[1264] * _kk[1156]) - 2.0 * _kk[1265] * _kk[9];
-    _kk[1401] = _kk[1400] * _kk[17];
-    _kk[1402] = _kk[1264] * _kk[1169];
-    _kk[1403] = _kk[1402] * _kk[6];
-    _kk[1404] = _kk[1264] * _kk[124];
-    _kk[1405] = _kk[1265] * _kk[1161];
-    _kk[1406] = -_kk[1404] - _kk[1405];
-    _kk[1407] = u_FR_HFE * _kk[1406];
-    _kk[1408] = -_kk[1395] + 0.5 * _kk[1397] - 0.5 * _kk[1399] + 0.5 * _kk[1401]
-        - 0.5 * _kk[1403] + _kk[1407];
-    _kk[1409] = u_FR_HFE * _kk[1400];
-    _kk[1410] = -(2.0 * _kk[1270] * _kk[17]);
-    _kk[1411] = 2.0 * _kk[1318] * _kk[17];
-    _kk[1412] = u_FR_HFE * _kk[1402];
-    _kk[1413] = u_FR_HFE * _kk[1396];
-    _kk[1414] = _kk[34] * _kk[1318];
-    _kk[1415] = 2.0 * _kk[34] * _kk[1270];
-    _kk[1416] = -(2.0 * _kk[1327]);
-    _kk[1417] = u_FR_HFE * _kk[1398];
-    _kk[1418] = 2.0 * _kk[1352];
-    _kk[1419] = 2.0 * _kk[1354];
-    _kk[1420] = -(2.0 * _kk[1350]);
-    _kk[1421] = -(2.0 * _kk[1348]);
-    _kk[1422] = _kk[1264] * _kk[1074];
-    _kk[1423] = _kk[1316] * _kk[1175];
-    _kk[1424] = u_FR_HFE
-        * (_kk[1309]
-            * (u_FR_HFE * _kk[1378] - 0.5 * _kk[1380] + 0.5 * _kk[22] * _kk[1383]
-                - 0.5 * _kk[1385] - _kk[1386] + 0.5 * _kk[1389] * _kk[17])
-            + _kk[1309] * _kk[1393] + _kk[1394] * _kk[1408] + _kk[1408] * _kk[1280])
-        + 0.5
-            * (_kk[1309]
-                * (-(0.5 * (_kk[1371] - base_wz * _kk[1398])) + 0.5 * base_wx * _kk[1396]
-                    + u_FR_HFE * _kk[1389] - 2.0 * _kk[1373]
-                    - 0.5 * (-(base_wy * _kk[1402]) + _kk[1372]) - _kk[1273] * _kk[1167])
-                + _kk[1164] + _kk[1300] * _kk[1393] + _kk[1287] * _kk[1408]
-                + _kk[1394]
-                    * (0.5 * (2.0 * _kk[1363] - base_wy * _kk[1384]) - 2.0 * _kk[1365]
-                        + 0.5 * (2.0 * _kk[1362] - base_wz * _kk[1379]) + _kk[1409]
-                        + 0.5 * base_wx * _kk[1391] + _kk[1305] * _kk[1167]) + _kk[1185])
-            * _kk[17]
-        + 0.5
-            * (_kk[1393] * _kk[1296] + _kk[1203] + _kk[1204]
-                + _kk[1309]
-                    * (-(_kk[1189] * _kk[1273]) + 0.5 * (_kk[1410] + base_wy * _kk[1400])
-                        + 0.5 * (_kk[1337] - base_wz * _kk[1396]) - u_FR_HFE * _kk[1384]
-                        + 0.5 * base_wx * _kk[1398]) + _kk[1408] * _kk[1284]
-                + _kk[1394]
-                    * (_kk[1189] * _kk[1305] - 0.5 * base_wx * _kk[1379]
-                        + 0.5 * (_kk[1345] - base_wz * _kk[1391])
-                        + 0.5 * (_kk[1411] + base_wy * _kk[1392]) - _kk[1412])) * _kk[6]
-        + 0.5 * _kk[22]
-            * (_kk[1408] * _kk[1276]
-                + _kk[1394]
-                    * (_kk[1413] + 0.5 * (_kk[1333] + base_wz * _kk[1384])
-                        + 0.5 * (-(base_wy * _kk[1379]) + 2.0 * _kk[1414]) + _kk[1334]
-                        + _kk[1305] * _kk[1188] - 0.5 * base_wx * _kk[1392]) + _kk[1191]
-                + _kk[1313] * _kk[1393]
-                + _kk[1309]
-                    * (u_FR_HFE * _kk[1383] + _kk[1328]
-                        - 0.5 * (_kk[1415] - base_wy * _kk[1398])
-                        - 0.5 * (base_wz * _kk[1402] + _kk[1416]) - _kk[1273] * _kk[1188]
-                        - 0.5 * base_wx * _kk[1400]) + _kk[1192])
-        + 0.5 * _kk[34]
-            * (_kk[1197]
-                + _kk[1394]
-                    * (0.5 * base_wx * _kk[1384] - _kk[1417] + _kk[1305] * _kk[1169]
-                        + 0.5 * (base_wy * _kk[1391] + _kk[1418])
-                        + 0.5 * (_kk[1419] + base_wz * _kk[1392]))
-                + (0.5 * (base_wy * _kk[1396] + _kk[1420]) - u_FR_HFE * _kk[1379]
-                    - 0.5 * base_wx * _kk[1402] - _kk[1169] * _kk[1273]
-                    + 0.5 * (base_wz * _kk[1400] + _kk[1421])) * _kk[1309]
-                + _kk[1290] * _kk[1408] + _kk[1201] + _kk[1393] * _kk[1304])
-        + u_FR_HAA
-            * (_kk[1186] - _kk[1408] * _kk[1422] + _kk[1265] * _kk[1393] * _kk[1074]
-                + _kk[1187]
-                + _kk[1309]
-                    * (-(_kk[1190] * _kk[1273]) - _kk[1272] * _kk[1175]
-                        - 0.5 * _kk[1365] * _kk[1167] - 0.5 * _kk[34] * _kk[1402]
-                        - 0.5 * _kk[1269] * _kk[1188] - 0.5 * _kk[1189] * _kk[1271])
-                + _kk[1394]
-                    * (0.5 * _kk[34] * _kk[1384] + 0.5 * _kk[1189] * _kk[1319]
-                        + _kk[1305] * _kk[1190] + 0.5 * _kk[1315] * _kk[1188] - _kk[1423]
-                        + 0.5 * _kk[1373] * _kk[1167]));
-    _kk[1425] = -(2.0 * _kk[1356]) + _kk[1338];
-    _kk[1426] = _kk[1312] - _kk[1341];
-    _kk[1427] = 2.0 * _kk[1323] + _kk[1359];
-    _kk[1428] = _kk[1148] * _kk[1305];
-    _kk[1429] = _kk[1266] - 2.0 * _kk[1267];
-    _kk[1430] = _kk[1302] - _kk[1369];
-    _kk[1431] = u_FR_HFE * _kk[1361];
-    _kk[1432] = _kk[17] * _kk[1343];
-    _kk[1433] = _kk[1148] * _kk[1273];
-    _kk[1434] = _kk[1368] * _kk[6];
-    _kk[1435] = _kk[34] * _kk[1325];
-    _kk[1436] = _kk[22] * _kk[1347];
-    _kk[1437] = _kk[1431] + 0.5 * _kk[1432] - _kk[1433] + 0.5 * _kk[1434]
-        + 0.5 * _kk[1435] + 0.5 * _kk[1436];
-    _kk[1438] = _kk[1405] + _kk[1404];
-    _kk[1439] = 0.5 * _kk[34] * _kk[1324] + 0.5 * _kk[22] * _kk[1357]
-        + 0.5 * _kk[1370] * _kk[6] + 0.5 * _kk[17] * _kk[1342] + u_FR_HFE * _kk[1268]
-        + _kk[1428];
-    _kk[1440] = u_FR_HFE * _kk[1368];
-    _kk[1441] = _kk[1264] * _kk[1175];
-    _kk[1442] = _kk[1148] * _kk[1316];
-    _kk[1443] = u_FR_HFE * _kk[1325];
-    _kk[1444] = u_FR_HFE * _kk[1347];
-    _kk[1445] = u_FR_HFE * _kk[1343];
-    _kk[1446] = u_FR_HFE
-        * ((0.5 * _kk[22] * _kk[1425] + 0.5 * _kk[17] * _kk[1426]
-            + 0.5 * _kk[34] * _kk[1427] - _kk[1428] + u_FR_HFE * _kk[1429]
-            + 0.5 * _kk[1430] * _kk[6]) * _kk[1390] + _kk[1406] * _kk[1437]
-            + _kk[1437] * _kk[1438] + _kk[1439] * _kk[1390])
-        + 0.5
-            * ((0.5 * (_kk[1415] - base_wx * _kk[1325]) + 0.5 * base_wy * _kk[1343]
-                + 0.5 * (2.0 * _kk[1315] - base_wz * _kk[1347]) + u_FR_HFE * _kk[1430]
-                + _kk[1416] - _kk[1218] * _kk[1273]) * _kk[1390] + _kk[1224]
-                + (0.5 * (-(base_wz * _kk[1357]) + 2.0 * _kk[1269])
-                    + 0.5 * base_wy * _kk[1342] + 2.0 * _kk[1332] + _kk[1440]
-                    + 0.5 * (-(base_wx * _kk[1324]) - 2.0 * _kk[1414])
-                    + _kk[1305] * _kk[1218]) * _kk[1438] - _kk[1402] * _kk[1437]
-                + _kk[1225] + _kk[1384] * _kk[1439]) * _kk[6]
-        + u_FR_HAA
-            * (-(_kk[1441] * _kk[1437])
-                + (-(0.5 * _kk[1271] * _kk[1218]) + _kk[79] * _kk[1326]
-                    - 0.5 * _kk[1365] * _kk[1219] - _kk[1326] * _kk[80]
-                    - _kk[1273] * _kk[1217] - _kk[1148] * _kk[1272]) * _kk[1390]
-                + (_kk[1305] * _kk[1217] + _kk[1331] * _kk[80] - _kk[79] * _kk[1331]
-                    - _kk[1442] + 0.5 * _kk[1219] * _kk[1373]
-                    + 0.5 * _kk[1319] * _kk[1218]) * _kk[1438] + _kk[1216]
-                + _kk[1265] * _kk[1439] * _kk[1175] + _kk[1220])
-        + 0.5
-            * (-(_kk[1398] * _kk[1437])
-                + (_kk[1443] + 2.0 * _kk[1108] * _kk[1305] + 0.5 * base_wy * _kk[1357]
-                    + 0.5 * (_kk[1364] + base_wx * _kk[1370])
-                    + 0.5 * (_kk[1366] + base_wz * _kk[1342])) * _kk[1438]
-                + _kk[1379] * _kk[1439] + _kk[1226] + _kk[1227]
-                + (0.5 * (_kk[1374] + base_wz * _kk[1343])
-                    + 0.5 * (base_wx * _kk[1368] + _kk[1372]) + 0.5 * base_wy * _kk[1347]
-                    - 2.0 * _kk[1108] * _kk[1273] + u_FR_HFE * _kk[1427]) * _kk[1390])
-            * _kk[34]
-        + 0.5
-            * (_kk[1208] + _kk[1215] + _kk[1391] * _kk[1439] + _kk[1396] * _kk[1437]
-                + (-(0.5 * base_wy * _kk[1324])
-                    + 0.5 * (-(base_wx * _kk[1342]) + _kk[1411]) + _kk[1444]
-                    - 2.0 * _kk[1305] * _kk[1060]
-                    + 0.5 * (_kk[1346] + base_wz * _kk[1370])) * _kk[1438]
-                + (0.5 * (base_wz * _kk[1368] + _kk[1336])
-                    + 0.5 * (-(base_wx * _kk[1343]) + _kk[1410])
-                    + 2.0 * _kk[1273] * _kk[1060] - 0.5 * base_wy * _kk[1325]
-                    + u_FR_HFE * _kk[1425]) * _kk[1390]) * _kk[22]
-        + 0.5 * _kk[17]
-            * (_kk[1221]
-                + (0.5 * (_kk[1420] + base_wx * _kk[1347]) - 0.5 * base_wy * _kk[1368]
-                    + 0.5 * (2.0 * _kk[1351] - base_wz * _kk[1325])
-                    + u_FR_HFE * _kk[1426] - _kk[1219] * _kk[1273] + _kk[1421])
-                    * _kk[1390] + _kk[1439] * _kk[1392] + _kk[1400] * _kk[1437]
-                + _kk[1223]
-                + (0.5 * (-(base_wz * _kk[1324]) + 2.0 * _kk[1355]) + _kk[1419]
-                    - 0.5 * base_wy * _kk[1370] + 0.5 * (base_wx * _kk[1357] + _kk[1418])
-                    + _kk[1219] * _kk[1305] + _kk[1445]) * _kk[1438]);
-    _kk[1447] = -(0.03745 * _kk[1156]);
-    _kk[1448] = -(0.16 * _kk[1391]);
-    _kk[1449] = _kk[1235] + _kk[1447] + _kk[132] + _kk[1039] + _kk[1448];
-    _kk[1450] = 0.32 * _kk[1331];
-    _kk[1451] = -(0.0749 * _kk[1058]);
-    _kk[1452] = -0.175 + _kk[1240] + _kk[1450] + _kk[1451];
-    _kk[1453] = _kk[1452] * _kk[22];
-    _kk[1454] = -(0.03745 * _kk[1169]);
-    _kk[1455] = -(0.16 * _kk[1189] * _kk[1265]);
-    _kk[1456] = -(0.014 * _kk[1169]);
-    _kk[1457] = _kk[1454] + _kk[1455] + _kk[1456];
-    _kk[1458] = -(0.03745 * _kk[1162]);
-    _kk[1459] = -(0.16 * _kk[1379]);
-    _kk[1460] = _kk[168] + _kk[1458] + _kk[1231] + _kk[1459];
-    _kk[1461] = -(0.03745 * _kk[1158]);
-    _kk[1462] = -(0.16 * _kk[1392]);
-    _kk[1463] = _kk[1461] + _kk[136] + _kk[163] + _kk[1237] + _kk[1462];
-    _kk[1464] = -(0.028 * _kk[1057]);
-    _kk[1465] = -(0.32 * _kk[1318]);
-    _kk[1466] = -(0.0749 * _kk[1057]);
-    _kk[1467] = _kk[1464] + _kk[1465] + _kk[1466];
-    _kk[1468] = _kk[1467] * _kk[17];
-    _kk[1469] = -(0.014 * _kk[1167]);
-    _kk[1470] = -(0.16 * _kk[1265] * _kk[1188]);
-    _kk[1471] = -(0.03745 * _kk[1167]);
-    _kk[1472] = _kk[1469] + _kk[1470] + _kk[1471];
-    _kk[1473] = -(0.16 * _kk[1384]);
-    _kk[1474] = -(0.03745 * _kk[1157]);
-    _kk[1475] = _kk[1473] + _kk[1474] + _kk[1229];
-    _kk[1476] = -(0.16 * _kk[1381]);
-    _kk[1477] = _kk[1235] + _kk[1447] + _kk[1476];
-    _kk[1478] = -(0.014 * _kk[1175]);
-    _kk[1479] = -(0.16 * _kk[1265] * _kk[1190]);
-    _kk[1480] = -(0.03745 * _kk[1175]);
-    _kk[1481] = -(0.32 * _kk[1331]);
-    _kk[1482] = 0.0749 * _kk[1058];
-    _kk[1483] = 0.175 + _kk[1481] + _kk[1233] + _kk[1482];
-    _kk[1484] = 0.64 * _kk[1264];
-    _kk[1485] = -0.7784 + _kk[1484];
-    _kk[1486] = _kk[1473] + _kk[1474] + _kk[1052] + _kk[1229];
-    _kk[1487] = _kk[1452] * _kk[6];
-    _kk[1488] = _kk[1467] * _kk[22];
-    _kk[1489] = -(0.0749 * _kk[1077]);
-    _kk[1490] = 0.32 * _kk[1265] * _kk[1060];
-    _kk[1491] = -(0.028 * _kk[1077]);
-    _kk[1492] = _kk[1489] + _kk[1490] + _kk[1491];
-    _kk[1493] = -(0.32 * _kk[1264]);
-    _kk[1494] = 0.3892 + _kk[1493];
-    _kk[1495] = _kk[1494] * _kk[6];
-    _kk[1496] = -(0.03745 * _kk[1067]);
-    _kk[1497] = -(0.16 * _kk[1370]);
-    _kk[1498] = _kk[1246] + _kk[1496] + _kk[147] + _kk[1497] + _kk[1049];
-    _kk[1499] = -(0.16 * _kk[1324]);
-    _kk[1500] = 0.0749 * _kk[1108];
-    _kk[1501] = _kk[1499] + _kk[1500] + _kk[1252] + _kk[164];
-    _kk[1502] = -(0.03745 * _kk[1122]);
-    _kk[1503] = -(0.16 * _kk[1342]);
-    _kk[1504] = _kk[1250] + _kk[1502] + _kk[1503] + _kk[1047] + _kk[153];
-    _kk[1505] = -(0.16 * _kk[1265] * _kk[1218]);
-    _kk[1506] = -(0.014 * _kk[1127]);
-    _kk[1507] = -(0.03745 * _kk[1127]);
-    _kk[1508] = _kk[1505] + _kk[1506] + _kk[1507];
-    _kk[1509] = 0.0749 * _kk[1057];
-    _kk[1510] = 0.32 * _kk[1318];
-    _kk[1511] = 0.028 * _kk[1057];
-    _kk[1512] = _kk[1509] + _kk[1510] + _kk[1511];
-    _kk[1513] = 0.1498 * _kk[1058];
-    _kk[1514] = -(0.64 * _kk[1331]);
-    _kk[1515] = 0.35 + _kk[1513] + _kk[1254] + _kk[1514];
-    _kk[1516] = -(0.16 * _kk[1357]);
-    _kk[1517] = -(0.0749 * _kk[1060]);
-    _kk[1518] = _kk[1248] + _kk[173] + _kk[1516] + _kk[1517];
-    _kk[1519] = 0.028 * _kk[1094];
-    _kk[1520] = 0.0749 * _kk[1094];
-    _kk[1521] = -(0.32 * _kk[1303]);
-    _kk[1522] = _kk[1519] + _kk[1520] + _kk[1521];
-    _kk[1523] = _kk[1494] * _kk[17];
-    _kk[1524] = -(0.03745 * _kk[1115]);
-    _kk[1525] = -(0.16 * _kk[1265] * _kk[1219]);
-    _kk[1526] = -(0.014 * _kk[1115]);
-    _kk[1527] = _kk[1524] + _kk[1525] + _kk[1526];
-    _kk[1528] = -(0.16 * _kk[1265] * _kk[1217]);
-    _kk[1529] = -(0.03745 * _kk[1148]);
-    _kk[1530] = -(0.014 * _kk[1148]);
-    _kk[1531] = -(0.03745 * _kk[1082]);
-    _kk[1532] = -(0.16 * _kk[1296]);
-    _kk[1533] = _kk[1531] + _kk[137] + _kk[164] + _kk[1532] + _kk[1260];
-    _kk[1534] = -(0.16 * _kk[1300]);
-    _kk[1535] = -(0.0749 * _kk[1098]);
-    _kk[1536] = _kk[1258] + _kk[1534] + _kk[1052] + _kk[173] + _kk[1535];
-    _kk[1537] = -(0.0749 * _kk[1094]);
-    _kk[1538] = -(0.16 * _kk[1304]);
-    _kk[1539] = _kk[1537] + _kk[166] + _kk[1538] + _kk[1039] + _kk[1256];
-    _kk[1540] = 0.32 * _kk[1264];
-    _kk[1541] = -0.3892 + _kk[1540];
-    _kk[1542] = -(0.16 * _kk[1265] * _kk[1113]);
-    _kk[1543] = -(0.014 * _kk[1062]);
-    _kk[1544] = -(0.03745 * _kk[1062]);
-    _kk[1545] = _kk[1542] + _kk[1543] + _kk[1544];
-    _kk[1546] = 0.1498 * _kk[1057];
-    _kk[1547] = 0.64 * _kk[1318];
-    _kk[1548] = 0.056 * _kk[1057];
-    _kk[1549] = _kk[1546] + _kk[1547] + _kk[1548];
-    _kk[1550] = 0.32 * _kk[1265] * _kk[1098];
-    _kk[1551] = 0.0749 * _kk[1111];
-    _kk[1552] = 0.028 * _kk[1111];
-    _kk[1553] = _kk[1550] + _kk[1551] + _kk[1552];
-    _kk[1554] = -(0.16 * _kk[1265] * _kk[1151]);
-    _kk[1555] = -(0.014 * _kk[1074]);
-    _kk[1556] = -(0.03745 * _kk[1074]);
-    _kk[1557] = 0.32 * _kk[1323];
-    _kk[1558] = _kk[1500] + _kk[1557] + _kk[1252];
-    _kk[1559] = -(0.16 * _kk[1369]);
-    _kk[1560] = _kk[1246] + _kk[1496] + _kk[1559];
-    _kk[1561] = -(0.03745 * _kk[1085]);
-    _kk[1562] = -(0.16 * _kk[1313]);
-    _kk[1563] = _kk[1262] + _kk[1561] + _kk[363] + _kk[169] + _kk[1562];
-    (_kk[1564], _kk[1565]) = ::libm::sincos(FR_KFE);
-    _kk[1566] = _kk[1264] * _kk[1564];
-    _kk[1567] = _kk[1265] * _kk[1565];
-    _kk[1568] = -(_kk[1566] * _kk[1127]) + _kk[1127] * _kk[1567];
-    _kk[1569] = 2.0 * _kk[1098] * _kk[1566] - 2.0 * _kk[1098] * _kk[1567];
-    _kk[1570] = _kk[1265] * _kk[1564];
-    _kk[1571] = _kk[1264] * _kk[1565];
-    _kk[1572] = -(_kk[1570] * _kk[1074]) - _kk[1074] * _kk[1571];
-    _kk[1573] = u_FR_KFE * _kk[1572];
-    _kk[1574] = _kk[1151] * _kk[1567] - _kk[1151] * _kk[1566];
-    _kk[1575] = -(2.0 * _kk[1094] * _kk[1567]) + 2.0 * _kk[1094] * _kk[1566];
-    _kk[1576] = -(_kk[1113] * _kk[1566]) + _kk[1113] * _kk[1567];
-    _kk[1577] = _kk[1322] * _kk[1565];
-    _kk[1578] = _kk[1268] * _kk[1564];
-    _kk[1579] = _kk[1577] + _kk[1578];
-    _kk[1580] = -(_kk[1570] * _kk[1148]) - _kk[1148] * _kk[1571];
-    _kk[1581] = _kk[1309] * _kk[1564];
-    _kk[1582] = -_kk[1581];
-    _kk[1583] = _kk[1394] * _kk[1565];
-    _kk[1584] = _kk[1582] - _kk[1583];
-    _kk[1585] = u_FR_KFE * _kk[1584];
-    _kk[1586] = _kk[1565] * _kk[1276];
-    _kk[1587] = -(_kk[1313] * _kk[1564]) + _kk[1586];
-    _kk[1588] = _kk[1587] * _kk[22];
-    _kk[1589] = _kk[1565] * _kk[1280];
-    _kk[1590] = _kk[1582] + _kk[1589];
-    _kk[1591] = u_FR_HFE * _kk[1590];
-    _kk[1592] = u_FR_HAA * _kk[1572];
-    _kk[1593] = _kk[1290] * _kk[1565];
-    _kk[1594] = _kk[1593] - _kk[1564] * _kk[1304];
-    _kk[1595] = _kk[34] * _kk[1594];
-    _kk[1596] = _kk[1287] * _kk[1565];
-    _kk[1597] = _kk[1596] - _kk[1300] * _kk[1564];
-    _kk[1598] = _kk[1597] * _kk[17];
-    _kk[1599] = _kk[1565] * _kk[1284];
-    _kk[1600] = _kk[1599] - _kk[1564] * _kk[1296];
-    _kk[1601] = _kk[1600] * _kk[6];
-    _kk[1602] = _kk[1585] + 0.5 * _kk[1588] + _kk[1591] + _kk[1592] + 0.5 * _kk[1595]
-        + 0.5 * _kk[1598] + 0.5 * _kk[1601];
-    _kk[1603] = _kk[1148] * _kk[1566];
-    _kk[1604] = _kk[1148] * _kk[1567];
-    _kk[1605] = -_kk[1603] + _kk[1604];
-    _kk[1606] = _kk[1074] * _kk[1566];
-    _kk[1607] = _kk[1074] * _kk[1567];
-    _kk[1608] = -_kk[1606] + _kk[1607];
-    _kk[1609] = _kk[1565] * _kk[1296];
-    _kk[1610] = _kk[1564] * _kk[1284];
-    _kk[1611] = _kk[1609] + _kk[1610];
-    _kk[1612] = _kk[1313] * _kk[1565];
-    _kk[1613] = _kk[1564] * _kk[1276];
-    _kk[1614] = _kk[1612] + _kk[1613];
-    _kk[1615] = _kk[1300] * _kk[1565];
-    _kk[1616] = _kk[1564] * _kk[1287];
-    _kk[1617] = _kk[1615] + _kk[1616];
-    _kk[1618] = _kk[1309] * _kk[1565];
-    _kk[1619] = _kk[1394] * _kk[1564];
-    _kk[1620] = _kk[1618] - _kk[1619];
-    _kk[1621] = _kk[1564] * _kk[1280];
-    _kk[1622] = _kk[1618] + _kk[1621];
-    _kk[1623] = _kk[1304] * _kk[1565];
-    _kk[1624] = _kk[1290] * _kk[1564];
-    _kk[1625] = _kk[1623] + _kk[1624];
-    _kk[1626] = u_FR_HAA * _kk[1608] + 0.5 * _kk[1611] * _kk[6]
-        + 0.5 * _kk[1614] * _kk[22] + 0.5 * _kk[1617] * _kk[17] + u_FR_KFE * _kk[1620]
-        + u_FR_HFE * _kk[1622] + 0.5 * _kk[1625] * _kk[34];
-    _kk[1627] = _kk[1268] * _kk[1565];
-    _kk[1628] = _kk[1564] * _kk[1322];
-    _kk[1629] = _kk[1627] - _kk[1628];
-    _kk[1630] = -(_kk[1570] * _kk[1127]) - _kk[1571] * _kk[1127];
-    _kk[1631] = -_kk[1607] + _kk[1606];
-    _kk[1632] = 2.0 * _kk[1570] * _kk[1098] + 2.0 * _kk[1571] * _kk[1098];
-    _kk[1633] = 2.0 * _kk[1094] * _kk[1571] + 2.0 * _kk[1570] * _kk[1094];
-    _kk[1634] = -(_kk[1113] * _kk[1571]) - _kk[1570] * _kk[1113];
-    _kk[1635] = _kk[1564] * _kk[1361];
-    _kk[1636] = _kk[1627] + _kk[1635];
-    _kk[1637] = _kk[1361] * _kk[1565];
-    _kk[1638] = -_kk[1578];
-    _kk[1639] = _kk[1637] + _kk[1638];
-    _kk[1640] = _kk[1599] + _kk[1564] * _kk[1360];
-    _kk[1641] = _kk[1586] + _kk[1564] * _kk[1349];
-    _kk[1642] = _kk[1564] * _kk[1358] + _kk[1589];
-    _kk[1643] = _kk[1593] + _kk[1564] * _kk[1330];
-    _kk[1644] = _kk[1596] + _kk[1564] * _kk[1339];
-    _kk[1645] = u_FR_KFE * _kk[1590];
-    _kk[1646] = u_FR_HAA * _kk[1631];
-    _kk[1647] = -_kk[1621];
-    _kk[1648] = -_kk[1624];
-    _kk[1649] = _kk[1648] + _kk[1330] * _kk[1565];
-    _kk[1650] = -_kk[1616];
-    _kk[1651] = _kk[1650] + _kk[1339] * _kk[1565];
-    _kk[1652] = -_kk[1618];
-    _kk[1653] = _kk[1647] + _kk[1652];
-    _kk[1654] = -_kk[1613];
-    _kk[1655] = _kk[1349] * _kk[1565] + _kk[1654];
-    _kk[1656] = -_kk[1610];
-    _kk[1657] = _kk[1656] + _kk[1360] * _kk[1565];
-    _kk[1658] = -_kk[1577] + _kk[1638];
-    _kk[1659] = -_kk[1615] + _kk[1650];
-    _kk[1660] = _kk[1648] - _kk[1623];
-    _kk[1661] = _kk[1654] - _kk[1612];
-    _kk[1662] = _kk[1656] - _kk[1609];
-    _kk[1663] = _kk[1566] * _kk[1057];
-    _kk[1664] = _kk[1057] * _kk[1567];
-    _kk[1665] = 2.0 * _kk[1663] - 2.0 * _kk[1664];
-    _kk[1666] = u_FR_KFE * _kk[1587];
-    _kk[1667] = -(2.0 * _kk[1570]) - 2.0 * _kk[1571];
-    _kk[1668] = _kk[1058] * _kk[1566];
-    _kk[1669] = _kk[1058] * _kk[1567];
-    _kk[1670] = 4.0 * _kk[1668] - 4.0 * _kk[1669];
-    _kk[1671] = _kk[1347] * _kk[1565];
-    _kk[1672] = _kk[1671] - _kk[1564] * _kk[1357];
-    _kk[1673] = _kk[1570] * _kk[1058];
-    _kk[1674] = _kk[1058] * _kk[1571];
-    _kk[1675] = 4.0 * _kk[1673] + 4.0 * _kk[1674];
-    _kk[1676] = _kk[1570] * _kk[1057];
-    _kk[1677] = _kk[1571] * _kk[1057];
-    _kk[1678] = 2.0 * _kk[1676] + 2.0 * _kk[1677];
-    _kk[1679] = 2.0 * _kk[1566] - 2.0 * _kk[1567];
-    _kk[1680] = _kk[1357] * _kk[1565];
-    _kk[1681] = _kk[1564] * _kk[1347];
-    _kk[1682] = _kk[1680] + _kk[1681];
-    _kk[1683] = -(2.0 * _kk[1566]) + 2.0 * _kk[1567];
-    _kk[1684] = _kk[1683] * _kk[6];
-    _kk[1685] = _kk[22] * _kk[1678];
-    _kk[1686] = _kk[1565] * _kk[1342];
-    _kk[1687] = _kk[1564] * _kk[1343];
-    _kk[1688] = _kk[1686] + _kk[1687];
-    _kk[1689] = 2.0 * _kk[1570] + 2.0 * _kk[1571];
-    _kk[1690] = _kk[1689] * _kk[6];
-    _kk[1691] = u_FR_KFE * _kk[1597];
-    _kk[1692] = _kk[1665] * _kk[22];
-    _kk[1693] = _kk[1565] * _kk[1343];
-    _kk[1694] = -(_kk[1564] * _kk[1342]) + _kk[1693];
-    _kk[1695] = _kk[1564] * _kk[1368];
-    _kk[1696] = _kk[1370] * _kk[1565];
-    _kk[1697] = _kk[1695] + _kk[1696];
-    _kk[1698] = _kk[1368] * _kk[1565];
-    _kk[1699] = -(_kk[1564] * _kk[1370]) + _kk[1698];
-    _kk[1700] = u_FR_KFE * _kk[1600];
-    _kk[1701] = _kk[1689] * _kk[17];
-    _kk[1702] = _kk[1683] * _kk[17];
-    _kk[1703] = _kk[1325] * _kk[1565];
-    _kk[1704] = -(_kk[1564] * _kk[1324]) + _kk[1703];
-    _kk[1705] = _kk[1325] * _kk[1564];
-    _kk[1706] = _kk[1565] * _kk[1324];
-    _kk[1707] = _kk[1705] + _kk[1706];
-    _kk[1708] = _kk[1678] * _kk[6];
-    _kk[1709] = _kk[1665] * _kk[6];
-    _kk[1710] = u_FR_KFE * _kk[1594];
-    _kk[1711] = u_FR_HAA
-        * (_kk[1147] + _kk[1153]
-            + (0.5 * _kk[1568] * _kk[6] + 0.5 * _kk[1569] * _kk[17] + _kk[1573]
-                + u_FR_HAA * _kk[1574] + u_FR_HFE * _kk[1572] + 0.5 * _kk[1575] * _kk[34]
-                + 0.5 * _kk[22] * _kk[1576]) * _kk[1579] + _kk[1580] * _kk[1602]
-            + _kk[1605] * _kk[1626]
-            + _kk[1629]
-                * (0.5 * _kk[1630] * _kk[6] + u_FR_KFE * _kk[1631]
-                    + 0.5 * _kk[17] * _kk[1632]
-                    + u_FR_HAA * (-(_kk[1571] * _kk[1151]) - _kk[1570] * _kk[1151])
-                    + 0.5 * _kk[34] * _kk[1633] + u_FR_HFE * _kk[1631]
-                    + 0.5 * _kk[22] * _kk[1634]))
-        + u_FR_HFE
-            * (_kk[1636] * _kk[1626] + _kk[1602] * _kk[1639]
-                + (0.5 * _kk[1640] * _kk[6] + 0.5 * _kk[22] * _kk[1641]
-                    + u_FR_HFE * _kk[1642] + _kk[1592] + 0.5 * _kk[34] * _kk[1643]
-                    + 0.5 * _kk[1644] * _kk[17] + _kk[1645]) * _kk[1579]
-                + _kk[1629]
-                    * (_kk[1646] + u_FR_HFE * (_kk[1647] + _kk[1358] * _kk[1565])
-                        + 0.5 * _kk[1649] * _kk[34] + 0.5 * _kk[1651] * _kk[17]
-                        + u_FR_KFE * _kk[1653] + 0.5 * _kk[1655] * _kk[22]
-                        + 0.5 * _kk[1657] * _kk[6]))
-        + u_FR_KFE
-            * (_kk[1602] * _kk[1658]
-                + _kk[1629]
-                    * (_kk[1646] + 0.5 * _kk[1659] * _kk[17] + 0.5 * _kk[34] * _kk[1660]
-                        + u_FR_HFE * _kk[1653] + u_FR_KFE * (_kk[1652] + _kk[1619])
-                        + 0.5 * _kk[22] * _kk[1661] + 0.5 * _kk[1662] * _kk[6])
-                + _kk[1602] * _kk[1579] + _kk[1629] * _kk[1626])
-        + 0.5 * _kk[22]
-            * (_kk[1091] + _kk[1102]
-                + (0.5 * (-(base_wx * _kk[1617]) + _kk[1665] * _kk[17])
-                    + 0.5 * base_wz * _kk[1611] + u_FR_HAA * _kk[1576]
-                    + u_FR_HFE * _kk[1641] + _kk[1666]
-                    + 0.5 * (_kk[34] * _kk[1667] - base_wy * _kk[1625])
-                    + 0.5 * _kk[22] * _kk[1670]) * _kk[1579] + _kk[1602] * _kk[1672]
-                + _kk[1629]
-                    * (0.5 * _kk[22] * _kk[1675] + u_FR_KFE * _kk[1661]
-                        + 0.5 * (-(base_wx * _kk[1597]) + _kk[1678] * _kk[17])
-                        + 0.5 * (_kk[34] * _kk[1679] - base_wy * _kk[1594])
-                        + u_FR_HAA * _kk[1634] + u_FR_HFE * _kk[1655]
-                        + 0.5 * base_wz * _kk[1600]) + _kk[1682] * _kk[1626])
-        + 0.5
-            * ((u_FR_HAA * _kk[1632] + u_FR_HFE * _kk[1651] - 0.5 * base_wz * _kk[1594]
-                + u_FR_KFE * _kk[1659] + 0.5 * (-(base_wy * _kk[1600]) + _kk[1684])
-                + 0.5 * (_kk[1685] + base_wx * _kk[1587])) * _kk[1629] + _kk[1119]
-                + _kk[1123] + _kk[1688] * _kk[1626]
-                + (-(0.5 * base_wz * _kk[1625]) + 0.5 * (_kk[1690] - base_wy * _kk[1611])
-                    + u_FR_HFE * _kk[1644] + _kk[1691]
-                    + 0.5 * (base_wx * _kk[1614] + _kk[1692]) + u_FR_HAA * _kk[1569])
-                    * _kk[1579] + _kk[1602] * _kk[1694]) * _kk[17]
-        + 0.5
-            * (_kk[1697] * _kk[1626] + _kk[1602] * _kk[1699]
-                + (u_FR_HAA * _kk[1568] - 0.5 * base_wz * _kk[1614]
-                    + u_FR_HFE * _kk[1640] + 0.5 * _kk[1670] * _kk[6] + _kk[1700]
-                    + 0.5 * (_kk[1665] * _kk[34] - base_wx * _kk[1625])
-                    + 0.5 * (base_wy * _kk[1617] + _kk[1701])) * _kk[1579] + _kk[1128]
-                + _kk[1139]
-                + _kk[1629]
-                    * (0.5 * (_kk[34] * _kk[1678] - base_wx * _kk[1594])
-                        + u_FR_HFE * _kk[1657] + 0.5 * (base_wy * _kk[1597] + _kk[1702])
-                        + 0.5 * _kk[1675] * _kk[6] + u_FR_HAA * _kk[1630]
-                        - 0.5 * base_wz * _kk[1587] + u_FR_KFE * _kk[1662])) * _kk[6]
-        + 0.5 * _kk[34]
-            * (_kk[1602] * _kk[1704] + _kk[1140] + _kk[1707] * _kk[1626] + _kk[1146]
-                + (0.5 * base_wz * _kk[1597] + u_FR_KFE * _kk[1660]
-                    + u_FR_HFE * _kk[1649] + u_FR_HAA * _kk[1633]
-                    + 0.5 * (base_wy * _kk[1587] + _kk[22] * _kk[1679])
-                    + 0.5 * (_kk[1708] + base_wx * _kk[1600])) * _kk[1629]
-                + (0.5 * (base_wy * _kk[1614] + _kk[22] * _kk[1667])
-                    + 0.5 * (_kk[1709] + base_wx * _kk[1611]) + u_FR_HFE * _kk[1643]
-                    + _kk[1710] + u_FR_HAA * _kk[1575] + 0.5 * base_wz * _kk[1617])
-                    * _kk[1579]);
-    _kk[1712] = _kk[1564] * _kk[1438];
-    _kk[1713] = _kk[1565] * _kk[1390];
-    _kk[1714] = -_kk[1712] + _kk[1713];
-    _kk[1715] = _kk[1391] * _kk[1565];
-    _kk[1716] = _kk[1396] * _kk[1564];
-    _kk[1717] = _kk[1715] + _kk[1716];
-    _kk[1718] = _kk[1157] * _kk[1566];
-    _kk[1719] = _kk[1157] * _kk[1567];
-    _kk[1720] = -_kk[1718] + _kk[1719];
-    _kk[1721] = _kk[1400] * _kk[1564];
-    _kk[1722] = _kk[1392] * _kk[1565];
-    _kk[1723] = _kk[1721] + _kk[1722];
-    _kk[1724] = _kk[1169] * _kk[1566];
-    _kk[1725] = _kk[1169] * _kk[1567];
-    _kk[1726] = -_kk[1724] + _kk[1725];
-    _kk[1727] = _kk[1175] * _kk[1567];
-    _kk[1728] = _kk[1175] * _kk[1566];
-    _kk[1729] = _kk[1727] - _kk[1728];
-    _kk[1730] = _kk[1406] * _kk[1564];
-    _kk[1731] = _kk[1713] + _kk[1730];
-    _kk[1732] = u_FR_KFE * _kk[1714] + 0.5 * _kk[22] * _kk[1717]
-        + 0.5 * _kk[1720] * _kk[34] + 0.5 * _kk[1723] * _kk[17]
-        + 0.5 * _kk[1726] * _kk[6] + u_FR_HAA * _kk[1729] + u_FR_HFE * _kk[1731];
-    _kk[1733] = -_kk[1716];
-    _kk[1734] = _kk[1565] * _kk[1383] + _kk[1733];
-    _kk[1735] = -_kk[1730];
-    _kk[1736] = -_kk[1713];
-    _kk[1737] = _kk[1735] + _kk[1736];
-    _kk[1738] = -_kk[1721];
-    _kk[1739] = _kk[1389] * _kk[1565] + _kk[1738];
-    _kk[1740] = -_kk[1719] + _kk[1718];
-    _kk[1741] = 0.5 * _kk[34] * _kk[1740];
-    _kk[1742] = -_kk[1725] + _kk[1724];
-    _kk[1743] = 0.5 * _kk[1742] * _kk[6];
-    _kk[1744] = -_kk[1727] + _kk[1728];
-    _kk[1745] = u_FR_HAA * _kk[1744];
-    _kk[1746] = -(_kk[1571] * _kk[1169]) - _kk[1570] * _kk[1169];
-    _kk[1747] = _kk[1746] * _kk[6];
-    _kk[1748] = 0.5 * _kk[1747];
-    _kk[1749] = -(_kk[1570] * _kk[1157]) - _kk[1157] * _kk[1571];
-    _kk[1750] = _kk[34] * _kk[1749];
-    _kk[1751] = 0.5 * _kk[1750];
-    _kk[1752] = _kk[1400] * _kk[1565];
-    _kk[1753] = -(_kk[1564] * _kk[1392]) + _kk[1752];
-    _kk[1754] = _kk[1753] * _kk[17];
-    _kk[1755] = _kk[1564] * _kk[1390];
-    _kk[1756] = -_kk[1755];
-    _kk[1757] = _kk[1565] * _kk[1438];
-    _kk[1758] = _kk[1756] - _kk[1757];
-    _kk[1759] = u_FR_KFE * _kk[1758];
-    _kk[1760] = -(_kk[1570] * _kk[1175]) - _kk[1571] * _kk[1175];
-    _kk[1761] = u_FR_HAA * _kk[1760];
-    _kk[1762] = _kk[1396] * _kk[1565];
-    _kk[1763] = -(_kk[1391] * _kk[1564]) + _kk[1762];
-    _kk[1764] = _kk[22] * _kk[1763];
-    _kk[1765] = _kk[1406] * _kk[1565];
-    _kk[1766] = _kk[1756] + _kk[1765];
-    _kk[1767] = u_FR_HFE * _kk[1766];
-    _kk[1768] = _kk[1748] + _kk[1751] + 0.5 * _kk[1754] + _kk[1759] + _kk[1761]
-        + 0.5 * _kk[1764] + _kk[1767];
-    _kk[1769] = _kk[1564] * _kk[1378] + _kk[1765];
-    _kk[1770] = _kk[1564] * _kk[1389] + _kk[1752];
-    _kk[1771] = u_FR_KFE * _kk[1766];
-    _kk[1772] = _kk[1762] + _kk[1564] * _kk[1383];
-    _kk[1773] = _kk[1583] + _kk[1581];
-    _kk[1774] = -(2.0 * _kk[1677]) - 2.0 * _kk[1676];
-    _kk[1775] = -(2.0 * _kk[1674]) - 2.0 * _kk[1673];
-    _kk[1776] = _kk[22] * _kk[1775];
-    _kk[1777] = 2.0 * _kk[1664] - 2.0 * _kk[1663];
-    _kk[1778] = u_FR_KFE * _kk[1749];
-    _kk[1779] = 2.0 * _kk[1669] - 2.0 * _kk[1668];
-    _kk[1780] = _kk[1779] * _kk[22];
-    _kk[1781] = -(4.0 * _kk[1571]) - 4.0 * _kk[1570];
-    _kk[1782] = u_FR_KFE * _kk[1763];
-    _kk[1783] = -(_kk[1566] * _kk[1188]) + _kk[1188] * _kk[1567];
-    _kk[1784] = -(_kk[1570] * _kk[1188]) - _kk[1571] * _kk[1188];
-    _kk[1785] = _kk[1733] - _kk[1715];
-    _kk[1786] = -(4.0 * _kk[1567]) + 4.0 * _kk[1566];
-    _kk[1787] = -(_kk[1189] * _kk[1571]) - _kk[1570] * _kk[1189];
-    _kk[1788] = -(_kk[1571] * _kk[1167]) - _kk[1570] * _kk[1167];
-    _kk[1789] = _kk[1567] * _kk[1167] - _kk[1566] * _kk[1167];
-    _kk[1790] = -(_kk[1190] * _kk[1566]) + _kk[1190] * _kk[1567];
-    _kk[1791] = u_FR_KFE * _kk[1760];
-    _kk[1792] = _kk[1189] * _kk[1567] - _kk[1189] * _kk[1566];
-    _kk[1793] = _kk[1738] - _kk[1722];
-    _kk[1794] = u_FR_KFE * _kk[1753];
-    _kk[1795] = _kk[1779] * _kk[17];
-    _kk[1796] = u_FR_KFE * _kk[1746];
-    _kk[1797] = _kk[1775] * _kk[17];
-    _kk[1798] = u_FR_HFE
-        * (_kk[1732] * _kk[1622]
-            + (0.5 * _kk[1734] * _kk[22] + u_FR_KFE * _kk[1737]
-                + 0.5 * _kk[1739] * _kk[17] + _kk[1741]
-                + u_FR_HFE * (_kk[1378] * _kk[1565] + _kk[1735]) + _kk[1743] + _kk[1745])
-                * _kk[1620] + _kk[1768] * _kk[1590]
-            + (_kk[1748] + u_FR_HFE * _kk[1769] + _kk[1751] + 0.5 * _kk[1770] * _kk[17]
-                + _kk[1771] + _kk[1761] + 0.5 * _kk[1772] * _kk[22]) * _kk[1773])
-        + 0.5 * _kk[34]
-            * (_kk[1768] * _kk[1594] + _kk[1197] + _kk[1625] * _kk[1732] + _kk[1201]
-                + (0.5 * base_wx * _kk[1746] + u_FR_HAA * _kk[1746]
-                    + 0.5 * (base_wz * _kk[1753] + _kk[1774] * _kk[17])
-                    + u_FR_KFE * _kk[1740] + u_FR_HFE * _kk[1740]
-                    + 0.5 * (base_wy * _kk[1763] + _kk[1776])) * _kk[1620]
-                + (0.5 * (base_wz * _kk[1723] + _kk[1777] * _kk[17]) + _kk[1778]
-                    + 0.5 * base_wx * _kk[1726] + u_FR_HAA * _kk[1726]
-                    + u_FR_HFE * _kk[1749] + 0.5 * (_kk[1780] + base_wy * _kk[1717]))
-                    * _kk[1773])
-        + 0.5 * _kk[22]
-            * ((u_FR_HFE * _kk[1772] + 0.5 * _kk[1781] * _kk[22]
-                + 0.5 * (base_wz * _kk[1726] + _kk[1709])
-                + 0.5 * (_kk[1779] * _kk[34] - base_wy * _kk[1720]) + _kk[1782]
-                - 0.5 * base_wx * _kk[1723] + u_FR_HAA * _kk[1783]) * _kk[1773]
-                + (u_FR_HAA * _kk[1784] + 0.5 * (base_wz * _kk[1746] + _kk[1708])
-                    - 0.5 * base_wx * _kk[1753] + u_FR_KFE * _kk[1785]
-                    + 0.5 * _kk[22] * _kk[1786] + u_FR_HFE * _kk[1734]
-                    + 0.5 * (_kk[34] * _kk[1775] - base_wy * _kk[1749])) * _kk[1620]
-                + _kk[1768] * _kk[1587] + _kk[1614] * _kk[1732] + _kk[1191] + _kk[1192])
-        + u_FR_HAA
-            * (_kk[1186]
-                + (0.5 * _kk[1787] * _kk[6] + 0.5 * _kk[34] * _kk[1746]
-                    + 0.5 * _kk[1784] * _kk[22] + 0.5 * _kk[1788] * _kk[17]
-                    + u_FR_HAA * (-(_kk[1190] * _kk[1571]) - _kk[1570] * _kk[1190])
-                    + u_FR_HFE * _kk[1744] + u_FR_KFE * _kk[1744]) * _kk[1620]
-                + (0.5 * _kk[1789] * _kk[17] + 0.5 * _kk[34] * _kk[1726]
-                    + u_FR_HAA * _kk[1790] + u_FR_HFE * _kk[1760] + _kk[1791]
-                    + 0.5 * _kk[1792] * _kk[6] + 0.5 * _kk[22] * _kk[1783]) * _kk[1773]
-                + _kk[1768] * _kk[1572] + _kk[1732] * _kk[1608] + _kk[1187])
-        + u_FR_KFE
-            * (_kk[1768] * _kk[1773] + _kk[1584] * _kk[1768]
-                + (0.5 * _kk[22] * _kk[1785] + _kk[1741]
-                    + u_FR_KFE * (_kk[1712] + _kk[1736]) + _kk[1743]
-                    + 0.5 * _kk[1793] * _kk[17] + _kk[1745] + u_FR_HFE * _kk[1737])
-                    * _kk[1620] + _kk[1732] * _kk[1620])
-        + 0.5
-            * (_kk[1617] * _kk[1732] + _kk[1164]
-                + (_kk[1794] + 0.5 * (_kk[34] * _kk[1777] - base_wz * _kk[1720])
-                    + 0.5 * (-(base_wy * _kk[1726]) + _kk[1779] * _kk[6])
-                    + 0.5 * _kk[1781] * _kk[17] + u_FR_HFE * _kk[1770]
-                    + u_FR_HAA * _kk[1789] + 0.5 * base_wx * _kk[1717]) * _kk[1773]
-                + (0.5 * (_kk[1775] * _kk[6] - base_wy * _kk[1746])
-                    + u_FR_KFE * _kk[1793] + u_FR_HFE * _kk[1739]
-                    + 0.5 * _kk[1786] * _kk[17]
-                    + 0.5 * (-(base_wz * _kk[1749]) + _kk[1774] * _kk[34])
-                    + u_FR_HAA * _kk[1788] + 0.5 * base_wx * _kk[1763]) * _kk[1620]
-                + _kk[1597] * _kk[1768] + _kk[1185]) * _kk[17]
-        + 0.5
-            * (_kk[1611] * _kk[1732] + _kk[1203]
-                + (-(0.5 * base_wx * _kk[1720]) + u_FR_HAA * _kk[1792]
-                    + 0.5 * (base_wy * _kk[1723] + _kk[1795])
-                    + 0.5 * (-(base_wz * _kk[1717]) + _kk[1692]) + u_FR_HFE * _kk[1746]
-                    + _kk[1796]) * _kk[1773] + _kk[1204] + _kk[1768] * _kk[1600]
-                + (u_FR_KFE * _kk[1742] + u_FR_HAA * _kk[1787]
-                    + 0.5 * (_kk[1685] - base_wz * _kk[1763]) + u_FR_HFE * _kk[1742]
-                    + 0.5 * (_kk[1797] + base_wy * _kk[1753])
-                    - 0.5 * base_wx * _kk[1749]) * _kk[1620]) * _kk[6];
-    _kk[1799] = 0.5 * _kk[17] * _kk[1688] + 0.5 * _kk[1697] * _kk[6]
-        + 0.5 * _kk[22] * _kk[1682] + 0.5 * _kk[1707] * _kk[34] + u_FR_KFE * _kk[1629]
-        + u_FR_HAA * _kk[1605] + u_FR_HFE * _kk[1636];
-    _kk[1800] = -_kk[1695];
-    _kk[1801] = _kk[1800] - _kk[1696];
-    _kk[1802] = -_kk[1627];
-    _kk[1803] = -_kk[1681];
-    _kk[1804] = _kk[1803] - _kk[1680];
-    _kk[1805] = -_kk[1687];
-    _kk[1806] = _kk[1805] - _kk[1686];
-    _kk[1807] = _kk[1603] - _kk[1604];
-    _kk[1808] = u_FR_HAA * _kk[1807];
-    _kk[1809] = -_kk[1705];
-    _kk[1810] = _kk[1809] - _kk[1706];
-    _kk[1811] = -_kk[1635];
-    _kk[1812] = _kk[1811] + _kk[1802];
-    _kk[1813] = _kk[1757] + _kk[1755];
-    _kk[1814] = _kk[1694] * _kk[17];
-    _kk[1815] = u_FR_HAA * _kk[1580];
-    _kk[1816] = _kk[1699] * _kk[6];
-    _kk[1817] = _kk[34] * _kk[1704];
-    _kk[1818] = _kk[22] * _kk[1672];
-    _kk[1819] = u_FR_KFE * _kk[1658];
-    _kk[1820] = u_FR_HFE * _kk[1639];
-    _kk[1821] = 0.5 * _kk[1814] + _kk[1815] + 0.5 * _kk[1816] + 0.5 * _kk[1817]
-        + 0.5 * _kk[1818] + _kk[1819] + _kk[1820];
-    _kk[1822] = _kk[1637] + _kk[1564] * _kk[1429];
-    _kk[1823] = _kk[1564] * _kk[1426] + _kk[1693];
-    _kk[1824] = _kk[1425] * _kk[1564] + _kk[1671];
-    _kk[1825] = u_FR_KFE * _kk[1639];
-    _kk[1826] = _kk[1698] + _kk[1564] * _kk[1430];
-    _kk[1827] = _kk[1703] + _kk[1427] * _kk[1564];
-    _kk[1828] = _kk[1809] + _kk[1427] * _kk[1565];
-    _kk[1829] = _kk[1425] * _kk[1565] + _kk[1803];
-    _kk[1830] = _kk[1565] * _kk[1426] + _kk[1805];
-    _kk[1831] = _kk[1800] + _kk[1565] * _kk[1430];
-    _kk[1832] = _kk[1218] * _kk[1567] - _kk[1218] * _kk[1566];
-    _kk[1833] = 2.0 * _kk[1108] * _kk[1567] - 2.0 * _kk[1108] * _kk[1566];
-    _kk[1834] = -(_kk[1566] * _kk[1217]) + _kk[1217] * _kk[1567];
-    _kk[1835] = -(_kk[1219] * _kk[1566]) + _kk[1219] * _kk[1567];
-    _kk[1836] = 2.0 * _kk[1060] * _kk[1566] - 2.0 * _kk[1060] * _kk[1567];
-    _kk[1837] = u_FR_KFE * _kk[1580];
-    _kk[1838] = -(_kk[1570] * _kk[1219]) - _kk[1219] * _kk[1571];
-    _kk[1839] = -(2.0 * _kk[1108] * _kk[1571]) - 2.0 * _kk[1570] * _kk[1108];
-    _kk[1840] = -(_kk[1571] * _kk[1218]) - _kk[1570] * _kk[1218];
-    _kk[1841] = 2.0 * _kk[1571] * _kk[1060] + 2.0 * _kk[1570] * _kk[1060];
-    _kk[1842] = -(4.0 * _kk[1676]) - 4.0 * _kk[1677];
-    _kk[1843] = 4.0 * _kk[1664] - 4.0 * _kk[1663];
-    _kk[1844] = u_FR_KFE * _kk[1694];
-    _kk[1845] = 2.0 * _kk[1673] + 2.0 * _kk[1674];
-    _kk[1846] = -(2.0 * _kk[1669]) + 2.0 * _kk[1668];
-    _kk[1847] = u_FR_KFE * _kk[1699];
-    _kk[1848] = u_FR_KFE * _kk[1672];
-    _kk[1849] = u_FR_KFE * _kk[1704];
-    _kk[1850] = u_FR_KFE
-        * (_kk[1714] * _kk[1799]
-            + (0.5 * _kk[1801] * _kk[6] + u_FR_KFE * (_kk[1802] + _kk[1628])
-                + 0.5 * _kk[22] * _kk[1804] + 0.5 * _kk[1806] * _kk[17] + _kk[1808]
-                + 0.5 * _kk[1810] * _kk[34] + u_FR_HFE * _kk[1812]) * _kk[1714]
-            + _kk[1813] * _kk[1821] + _kk[1758] * _kk[1821])
-        + u_FR_HFE
-            * (_kk[1821] * _kk[1766] + _kk[1731] * _kk[1799]
-                + (u_FR_HFE * _kk[1822] + _kk[1815] + 0.5 * _kk[1823] * _kk[17]
-                    + 0.5 * _kk[22] * _kk[1824] + _kk[1825] + 0.5 * _kk[1826] * _kk[6]
-                    + 0.5 * _kk[34] * _kk[1827]) * _kk[1813]
-                + (u_FR_KFE * _kk[1812] + 0.5 * _kk[1828] * _kk[34]
-                    + u_FR_HFE * (_kk[1811] + _kk[1429] * _kk[1565])
-                    + 0.5 * _kk[22] * _kk[1829] + _kk[1808] + 0.5 * _kk[17] * _kk[1830]
-                    + 0.5 * _kk[1831] * _kk[6]) * _kk[1714])
-        + u_FR_HAA
-            * (_kk[1729] * _kk[1799] + _kk[1216] + _kk[1760] * _kk[1821]
-                + (0.5 * _kk[1832] * _kk[6] + 0.5 * _kk[34] * _kk[1833]
-                    + u_FR_HAA * _kk[1834] + 0.5 * _kk[1835] * _kk[17]
-                    + 0.5 * _kk[22] * _kk[1836] + _kk[1837] + u_FR_HFE * _kk[1580])
-                    * _kk[1813]
-                + _kk[1714]
-                    * (0.5 * _kk[1838] * _kk[17]
-                        + u_FR_HAA * (-(_kk[1571] * _kk[1217]) - _kk[1570] * _kk[1217])
-                        + 0.5 * _kk[34] * _kk[1839] + u_FR_HFE * _kk[1807]
-                        + 0.5 * _kk[1840] * _kk[6] + u_FR_KFE * _kk[1807]
-                        + 0.5 * _kk[22] * _kk[1841]) + _kk[1220])
-        + 0.5 * _kk[17]
-            * (_kk[1753] * _kk[1821] + _kk[1221]
-                + (u_FR_HAA * _kk[1838] + 0.5 * _kk[1842] * _kk[17]
-                    + u_FR_HFE * _kk[1830] + u_FR_KFE * _kk[1806]
-                    + 0.5 * (_kk[1776] + base_wx * _kk[1672])
-                    + 0.5 * (-(base_wz * _kk[1704]) + _kk[34] * _kk[1683])
-                    - 0.5 * base_wy * _kk[1699]) * _kk[1714]
-                + (0.5 * (_kk[34] * _kk[1689] - base_wz * _kk[1707])
-                    + 0.5 * (_kk[1780] + base_wx * _kk[1682]) - 0.5 * base_wy * _kk[1697]
-                    + 0.5 * _kk[1843] * _kk[17] + u_FR_HAA * _kk[1835]
-                    + u_FR_HFE * _kk[1823] + _kk[1844]) * _kk[1813]
-                + _kk[1723] * _kk[1799] + _kk[1223])
-        + 0.5
-            * (_kk[1714]
-                * (0.5 * _kk[1842] * _kk[6] + 0.5 * base_wy * _kk[1694]
-                    + u_FR_HAA * _kk[1840] + u_FR_KFE * _kk[1801]
-                    + 0.5 * (-(base_wx * _kk[1704]) + _kk[34] * _kk[1845])
-                    + 0.5 * (-(base_wz * _kk[1672]) + _kk[22] * _kk[1683])
-                    + u_FR_HFE * _kk[1831]) + _kk[1224]
-                + (0.5 * (_kk[34] * _kk[1846] - base_wx * _kk[1707])
-                    + 0.5 * base_wy * _kk[1688] + u_FR_HAA * _kk[1832]
-                    + 0.5 * (_kk[22] * _kk[1689] - base_wz * _kk[1682])
-                    + 0.5 * _kk[1843] * _kk[6] + _kk[1847] + u_FR_HFE * _kk[1826])
-                    * _kk[1813] + _kk[1726] * _kk[1799] + _kk[1225]
-                + _kk[1746] * _kk[1821]) * _kk[6]
-        + 0.5 * _kk[22]
-            * (_kk[1208]
-                + (0.5 * (base_wz * _kk[1697] + _kk[1690]) + u_FR_HAA * _kk[1836]
-                    + 0.5 * (-(base_wx * _kk[1688]) + _kk[1795]) + u_FR_HFE * _kk[1824]
-                    - 0.5 * base_wy * _kk[1707] + _kk[1848]) * _kk[1813]
-                + (u_FR_HAA * _kk[1841] + u_FR_KFE * _kk[1804] + u_FR_HFE * _kk[1829]
-                    + 0.5 * (base_wz * _kk[1699] + _kk[1684])
-                    + 0.5 * (-(base_wx * _kk[1694]) + _kk[1797])
-                    - 0.5 * base_wy * _kk[1704]) * _kk[1714] + _kk[1215]
-                + _kk[1763] * _kk[1821] + _kk[1717] * _kk[1799])
-        + 0.5 * _kk[34]
-            * ((0.5 * base_wy * _kk[1672] + u_FR_HAA * _kk[1839] + u_FR_HFE * _kk[1828]
-                + 0.5 * (base_wz * _kk[1694] + _kk[1702])
-                + 0.5 * (base_wx * _kk[1699] + _kk[1845] * _kk[6])
-                + u_FR_KFE * _kk[1810]) * _kk[1714]
-                + _kk[1813]
-                    * (u_FR_HAA * _kk[1833] + 0.5 * (_kk[1701] + base_wz * _kk[1688])
-                        + u_FR_HFE * _kk[1827]
-                        + 0.5 * (_kk[1846] * _kk[6] + base_wx * _kk[1697])
-                        + 0.5 * base_wy * _kk[1682] + _kk[1849]) + _kk[1749] * _kk[1821]
-                + _kk[1720] * _kk[1799] + _kk[1226] + _kk[1227]);
-    _kk[1851] = _kk[1461] - 0.008 * _kk[1158] + _kk[136] - 0.16 * _kk[1723] + _kk[163]
-        + _kk[1237] + _kk[1462];
-    _kk[1852] = 0.175 + _kk[1481] + _kk[1233] + 0.016 * _kk[1058] + _kk[1482]
-        - 0.16 * _kk[1777];
-    _kk[1853] = -(0.008 * _kk[1156]);
-    _kk[1854] = _kk[1235] + _kk[1447] + _kk[132] + _kk[1039] + _kk[1448] + _kk[1853]
-        - 0.16 * _kk[1717];
-    _kk[1855] = _kk[1464] - 0.016 * _kk[1057] - 0.16 * _kk[1779] + _kk[1465] + _kk[1466];
-    _kk[1856] = _kk[22] * _kk[1855];
-    _kk[1857] = -(0.16 * _kk[1726]);
-    _kk[1858] = -(0.008 * _kk[1157]);
-    _kk[1859] = _kk[1473] + _kk[1474] + _kk[1052] + _kk[1229] + _kk[1857] + _kk[1858];
-    _kk[1860] = _kk[1473] + _kk[1474] + _kk[1229] + _kk[1857] + _kk[1858];
-    _kk[1861] = 0.16 * _kk[1398] - 0.16 * _kk[1749];
-    _kk[1862] = -(0.16 * _kk[1400]) - 0.16 * _kk[1770];
-    _kk[1863] = _kk[168] - 0.008 * _kk[1162] + _kk[1458] + _kk[1231] - 0.16 * _kk[1720]
-        + _kk[1459];
-    _kk[1864] = _kk[1235] + _kk[1447] + _kk[1476] + _kk[1853] - 0.16 * _kk[1789];
-    _kk[1865] = -0.7784 + _kk[1484] - 0.16 * _kk[1781];
-    _kk[1866] = 0.16 * _kk[1402] - 0.16 * _kk[1746];
-    _kk[1867] = -(0.16 * _kk[1772]) - 0.16 * _kk[1396];
-    _kk[1868] = 0.16 * _kk[1441] - 0.16 * _kk[1760];
-    _kk[1869] = -(0.008 * _kk[1167]) + _kk[1469] - 0.16 * _kk[1783] + _kk[1470]
-        + _kk[1471];
-    _kk[1870] = _kk[1454] - 0.16 * _kk[1792] - 0.008 * _kk[1169] + _kk[1455] + _kk[1456];
-    _kk[1871] = -0.175 - 0.016 * _kk[1058] + _kk[1240] + _kk[1450] + _kk[1451]
-        - 0.16 * _kk[1665];
-    _kk[1872] = _kk[22] * _kk[1871];
-    _kk[1873] = _kk[17] * _kk[1855];
-    _kk[1874] = _kk[1871] * _kk[6];
-    _kk[1875] = 0.5
-        * (_kk[35] - 0.16 * _kk[1778] + 0.5 * (base_wz * _kk[1851] + _kk[1852] * _kk[17])
-            + 0.5 * (base_wy * _kk[1854] + _kk[1856]) + 0.5 * base_wx * _kk[1859]
-            + _kk[37] + u_FR_HAA * _kk[1860] + u_FR_HFE * _kk[1861]) * _kk[34]
-        + 0.5
-            * (u_FR_HFE * _kk[1862] + 0.5 * (_kk[1852] * _kk[34] - base_wz * _kk[1863])
-                + u_FR_HAA * _kk[1864] - 0.16 * _kk[1794] + _kk[8] + _kk[10]
-                + 0.5 * (_kk[1855] * _kk[6] - base_wy * _kk[1859])
-                + 0.5 * base_wx * _kk[1854] + _kk[12] + 0.5 * _kk[1865] * _kk[17])
-            * _kk[17]
-        + u_FR_HFE
-            * (0.5 * _kk[1862] * _kk[17] + 0.5 * _kk[34] * _kk[1861]
-                + 0.5 * _kk[1866] * _kk[6] + 0.5 * _kk[1867] * _kk[22] - 0.16 * _kk[1771]
-                + u_FR_HFE * (-(0.16 * _kk[1406]) - 0.16 * _kk[1769])
-                + u_FR_HAA * _kk[1868])
-        + u_FR_HAA
-            * (0.5 * _kk[22] * _kk[1869] + 0.5 * _kk[34] * _kk[1860]
-                + u_FR_HAA
-                    * (_kk[1478] - 0.16 * _kk[1790] + _kk[1479] + _kk[1480]
-                        - 0.008 * _kk[1175]) + 0.5 * _kk[17] * _kk[1864]
-                + u_FR_HFE * _kk[1868] - 0.16 * _kk[1791] + 0.5 * _kk[1870] * _kk[6])
-        + 0.5
-            * (u_FR_HFE * _kk[1866] - 0.16 * _kk[1796] + _kk[0]
-                - 0.5 * base_wx * _kk[1863] + u_FR_HAA * _kk[1870] + _kk[1]
-                + 0.5 * (-(base_wz * _kk[1854]) + _kk[1872])
-                + 0.5 * (base_wy * _kk[1851] + _kk[1873])) * _kk[6]
-        + 0.5 * _kk[22]
-            * (-(0.16 * _kk[1782]) + 0.5 * _kk[22] * _kk[1865]
-                - 0.5 * base_wx * _kk[1851] + _kk[23]
-                + 0.5 * (-(base_wy * _kk[1863]) + _kk[34] * _kk[1855])
-                + u_FR_HFE * _kk[1867] + _kk[25]
-                + 0.5 * (_kk[1874] + base_wz * _kk[1859]) + _kk[27]
-                + u_FR_HAA * _kk[1869])
-        + u_FR_KFE
-            * (-(0.16 * _kk[1761]) - 0.08 * _kk[1754] - 0.08 * _kk[1764]
-                - 0.08 * _kk[1750] - 0.16 * _kk[1759] - 0.08 * _kk[1747]
-                - 0.16 * _kk[1767]);
-    _kk[1876] = 0.35 + _kk[1513] + _kk[1254] + 0.032 * _kk[1058] - 0.16 * _kk[1843]
-        + _kk[1514];
-    _kk[1877] = -(0.16 * _kk[1368]) - 0.16 * _kk[1826];
-    _kk[1878] = 0.016 * _kk[1108];
-    _kk[1879] = _kk[1499] + _kk[1500] - 0.16 * _kk[1707] + _kk[1252] + _kk[164]
-        + _kk[1878];
-    _kk[1880] = _kk[1509] + 0.016 * _kk[1057] - 0.16 * _kk[1846] + _kk[1510] + _kk[1511];
-    _kk[1881] = _kk[1505] + _kk[1506] - 0.008 * _kk[1127] - 0.16 * _kk[1832] + _kk[1507];
-    _kk[1882] = -(0.16 * _kk[1688]) + _kk[1250] + _kk[1502] + _kk[1503]
-        - 0.008 * _kk[1122] + _kk[1047] + _kk[153];
-    _kk[1883] = -(0.016 * _kk[1060]) + _kk[1248] + _kk[173] + _kk[1516] + _kk[1517]
-        - 0.16 * _kk[1682];
-    _kk[1884] = 0.3892 + _kk[1493] - 0.16 * _kk[1689];
-    _kk[1885] = _kk[1884] * _kk[6];
-    _kk[1886] = -(0.008 * _kk[1067]);
-    _kk[1887] = _kk[1246] - 0.16 * _kk[1697] + _kk[1496] + _kk[147] + _kk[1497]
-        + _kk[1049] + _kk[1886];
-    _kk[1888] = _kk[1489] + _kk[1490] - 0.16 * _kk[1836] - 0.016 * _kk[1077] + _kk[1491];
-    _kk[1889] = -(0.16 * _kk[1347]) - 0.16 * _kk[1824];
-    _kk[1890] = -(0.16 * _kk[1827]) - 0.16 * _kk[1325];
-    _kk[1891] = -(0.16 * _kk[1823]) - 0.16 * _kk[1343];
-    _kk[1892] = 0.16 * _kk[1274] - 0.16 * _kk[1580];
-    _kk[1893] = -(0.008 * _kk[1115]) + _kk[1524] + _kk[1525] - 0.16 * _kk[1835]
-        + _kk[1526];
-    _kk[1894] = _kk[1519] + _kk[1520] + _kk[1521] - 0.16 * _kk[1833] + 0.016 * _kk[1094];
-    _kk[1895] = _kk[1884] * _kk[17];
-    _kk[1896] = 0.5
-        * (_kk[38] - 0.16 * _kk[1847] + 0.5 * _kk[1876] * _kk[6] + _kk[40]
-            + u_FR_HFE * _kk[1877] + 0.5 * (-(base_wx * _kk[1879]) + _kk[34] * _kk[1880])
-            + _kk[42] + u_FR_HAA * _kk[1881] + 0.5 * base_wy * _kk[1882]
-            + 0.5 * (-(base_wz * _kk[1883]) + _kk[22] * _kk[1884])) * _kk[6]
-        + 0.5
-            * (0.5 * (_kk[1885] + base_wz * _kk[1887])
-                + 0.5 * (-(base_wx * _kk[1882]) + _kk[1873]) - 0.5 * base_wy * _kk[1879]
-                + u_FR_HAA * _kk[1888] + _kk[48] + u_FR_HFE * _kk[1889] + _kk[1]
-                - 0.16 * _kk[1848]) * _kk[22]
-        + u_FR_HFE
-            * (0.5 * _kk[1877] * _kk[6] + 0.5 * _kk[22] * _kk[1889]
-                + 0.5 * _kk[34] * _kk[1890]
-                + u_FR_HFE * (-(0.16 * _kk[1361]) - 0.16 * _kk[1822])
-                + 0.5 * _kk[1891] * _kk[17] - 0.16 * _kk[1825] + u_FR_HAA * _kk[1892])
-        + u_FR_HAA
-            * (0.5 * _kk[1881] * _kk[6] - 0.16 * _kk[1837] + 0.5 * _kk[1893] * _kk[17]
-                + u_FR_HFE * _kk[1892] + 0.5 * _kk[22] * _kk[1888]
-                + u_FR_HAA
-                    * (_kk[1528] + _kk[1529] + _kk[1530] - 0.16 * _kk[1834]
-                        - 0.008 * _kk[1148]) + 0.5 * _kk[34] * _kk[1894])
-        + u_FR_KFE
-            * (-(0.08 * _kk[1817]) - 0.16 * _kk[1820] - 0.16 * _kk[1819]
-                - 0.16 * _kk[1815] - 0.08 * _kk[1818] - 0.08 * _kk[1816]
-                - 0.08 * _kk[1814])
-        + 0.5
-            * (_kk[35] + _kk[45] + 0.5 * (_kk[1856] + base_wx * _kk[1883])
-                + 0.5 * (_kk[34] * _kk[1884] - base_wz * _kk[1879])
-                + u_FR_HFE * _kk[1891] - 0.5 * base_wy * _kk[1887] + _kk[47]
-                - 0.16 * _kk[1844] + 0.5 * _kk[1876] * _kk[17] + u_FR_HAA * _kk[1893])
-            * _kk[17]
-        + 0.5 * _kk[34]
-            * (0.5 * (_kk[1880] * _kk[6] + base_wx * _kk[1887]) + _kk[43]
-                + 0.5 * base_wy * _kk[1883] + 0.5 * (_kk[1895] + base_wz * _kk[1882])
-                - 0.16 * _kk[1849] + u_FR_HAA * _kk[1894] + _kk[44]
-                + u_FR_HFE * _kk[1890]);
-    _kk[1897] = _kk[1500] + _kk[1557] + _kk[1252] + _kk[1878] - 0.16 * _kk[1575];
-    _kk[1898] = _kk[1262] + _kk[1561] - 0.16 * _kk[1614] - 0.008 * _kk[1085] + _kk[363]
-        + _kk[169] + _kk[1562];
-    _kk[1899] = -0.3892 - 0.16 * _kk[1667] + _kk[1540];
-    _kk[1900] = _kk[1258] + _kk[1534] - 0.016 * _kk[1098] + _kk[1052] + _kk[173]
-        + _kk[1535] - 0.16 * _kk[1617];
-    _kk[1901] = -(0.008 * _kk[1082]) + _kk[1531] + _kk[137] + _kk[164] + _kk[1532]
-        - 0.16 * _kk[1611] + _kk[1260];
-    _kk[1902] = -(0.16 * _kk[1290]) - 0.16 * _kk[1643];
-    _kk[1903] = -(0.16 * _kk[1284]) - 0.16 * _kk[1640];
-    _kk[1904] = _kk[1246] + _kk[1496] + _kk[1559] - 0.16 * _kk[1568] + _kk[1886];
-    _kk[1905] = _kk[1546] + _kk[1547] + 0.032 * _kk[1057] - 0.16 * _kk[1670] + _kk[1548];
-    _kk[1906] = _kk[1537] + _kk[166] + _kk[1538] + _kk[1039] - 0.016 * _kk[1094]
-        - 0.16 * _kk[1625] + _kk[1256];
-    _kk[1907] = 0.16 * _kk[1422] - 0.16 * _kk[1572];
-    _kk[1908] = -(0.16 * _kk[1641]) - 0.16 * _kk[1276];
-    _kk[1909] = -(0.16 * _kk[1287]) - 0.16 * _kk[1644];
-    _kk[1910] = -(0.16 * _kk[1569]) + _kk[1550] + _kk[1551] + 0.016 * _kk[1111]
-        + _kk[1552];
-    _kk[1911] = -(0.008 * _kk[1062]) - 0.16 * _kk[1576] + _kk[1542] + _kk[1543]
-        + _kk[1544];
-    _kk[1912] = 0.5 * _kk[34]
-        * (u_FR_HAA * _kk[1897] - 0.16 * _kk[1710]
-            + 0.5 * (base_wy * _kk[1898] + _kk[22] * _kk[1899])
-            + 0.5 * base_wz * _kk[1900] + _kk[23]
-            + 0.5 * (base_wx * _kk[1901] + _kk[1874]) + u_FR_HFE * _kk[1902] + _kk[51])
-        + u_FR_KFE
-            * (-(0.08 * _kk[1595]) - 0.16 * _kk[1585] - 0.16 * _kk[1592]
-                - 0.08 * _kk[1601] - 0.08 * _kk[1598] - 0.08 * _kk[1588]
-                - 0.16 * _kk[1591])
-        + 0.5
-            * (u_FR_HFE * _kk[1903] + _kk[49] + u_FR_HAA * _kk[1904] + _kk[43] + _kk[50]
-                + 0.5 * (_kk[1895] + base_wy * _kk[1900]) + 0.5 * _kk[1905] * _kk[6]
-                - 0.16 * _kk[1700] - 0.5 * base_wz * _kk[1898]
-                + 0.5 * (-(base_wx * _kk[1906]) + _kk[34] * _kk[1871])) * _kk[6]
-        + u_FR_HFE
-            * (0.5 * _kk[1903] * _kk[6] + 0.5 * _kk[34] * _kk[1902]
-                + u_FR_HFE * (-(0.16 * _kk[1642]) - 0.16 * _kk[1280])
-                + u_FR_HAA * _kk[1907] - 0.16 * _kk[1645] + 0.5 * _kk[1908] * _kk[22]
-                + 0.5 * _kk[1909] * _kk[17])
-        + u_FR_HAA
-            * (u_FR_HAA
-                * (_kk[1554] + _kk[1555] - 0.16 * _kk[1574] - 0.008 * _kk[1074]
-                    + _kk[1556]) + u_FR_HFE * _kk[1907] + 0.5 * _kk[1904] * _kk[6]
-                - 0.16 * _kk[1573] + 0.5 * _kk[1910] * _kk[17]
-                + 0.5 * _kk[22] * _kk[1911] + 0.5 * _kk[34] * _kk[1897])
-        + 0.5
-            * (-(0.16 * _kk[1691]) + 0.5 * (base_wx * _kk[1898] + _kk[1872])
-                + u_FR_HFE * _kk[1909] + _kk[0] - 0.5 * base_wz * _kk[1906]
-                + u_FR_HAA * _kk[1910] + _kk[48]
-                + 0.5 * (_kk[1885] - base_wy * _kk[1901])) * _kk[17]
-        + 0.5 * _kk[22]
-            * (0.5 * base_wz * _kk[1901] + _kk[52] + u_FR_HAA * _kk[1911] + _kk[53]
-                + u_FR_HFE * _kk[1908]
-                + 0.5 * (-(base_wy * _kk[1906]) + _kk[34] * _kk[1899]) + _kk[54]
-                - 0.16 * _kk[1666] + 0.5 * (_kk[17] * _kk[1871] - base_wx * _kk[1900])
-                + 0.5 * _kk[1905] * _kk[22]);
-    _kk[1913] = 0.3892 * _kk[24];
-    _kk[1914] = _kk[1913] + _kk[133];
-    _kk[1915] = 0.3892 * _kk[9];
-    _kk[1916] = _kk[1915] + _kk[137];
-    _kk[1917] = _kk[166] + _kk[148];
-    _kk[1918] = -(0.3892 * _kk[6]);
-    _kk[1919] = 0.1946 * _kk[4];
-    _kk[1920] = _kk[152] + _kk[169];
-    _kk[1921] = -(0.1946 * _kk[32]);
-    _kk[1922] = -(0.1946 * _kk[100]);
-    _kk[1923] = -(0.1946 * _kk[159]);
-    _kk[1924] = 0.1946 * _kk[18];
-    _kk[1925] = -(0.1946 * _kk[14]);
-    _kk[1926] = _kk[168] + _kk[153];
-    _kk[1927] = -(0.3892 * base_qz);
-    _kk[1928] = _kk[1927] + _kk[163];
-    _kk[1929] = _kk[147] + _kk[133];
-    _kk[1930] = -(0.3892 * base_qx);
-    _kk[1931] = _kk[172] + _kk[1930];
-    (_kk[1932], _kk[1933]) = ::libm::sincos(HL_HAA);
-    _kk[1934] = base_qz * _kk[1932];
-    _kk[1935] = _kk[1933] * _kk[108];
-    _kk[1936] = _kk[101] * _kk[1932];
-    _kk[1937] = _kk[1935] - 2.0 * _kk[1936];
-    _kk[1938] = base_qw * _kk[1933];
-    _kk[1939] = 2.0 * _kk[1938];
-    _kk[1940] = _kk[39] * _kk[1932];
-    _kk[1941] = _kk[1939] - 2.0 * _kk[1940];
-    _kk[1942] = _kk[1933] * _kk[81];
-    _kk[1943] = _kk[1932] * _kk[24];
-    _kk[1944] = base_qz * _kk[1933];
-    _kk[1945] = 2.0 * _kk[1944];
-    _kk[1946] = -(2.0 * _kk[1943]) + _kk[1945];
-    _kk[1947] = _kk[80] * _kk[1933];
-    _kk[1948] = u_HL_HAA * _kk[1937] + 0.5 * _kk[1941] * _kk[6] + _kk[1942]
-        + 0.5 * _kk[22] * _kk[1946] + _kk[1947];
-    _kk[1949] = 2.0 * _kk[1934] * _kk[1948];
-    _kk[1950] = _kk[62] * _kk[1932];
-    _kk[1951] = _kk[75] * _kk[1933];
-    _kk[1952] = 2.0 * _kk[1950] + _kk[1951];
-    _kk[1953] = -(2.0 * _kk[1934]);
-    _kk[1954] = -(2.0 * _kk[1933] * _kk[24]) + _kk[1953];
-    _kk[1955] = u_HL_HAA * _kk[1954];
-    _kk[1956] = base_qy * _kk[1933];
-    _kk[1957] = _kk[1933] * _kk[17];
-    _kk[1958] = _kk[22] * _kk[1932];
-    _kk[1959] = -(2.0 * _kk[1958]);
-    _kk[1960] = base_qx * _kk[1933];
-    _kk[1961] = base_wy * _kk[1960];
-    _kk[1962] = _kk[1952]
-        * (_kk[1955] - base_wx * _kk[1956] + _kk[1957] + _kk[1959]
-            + 0.5 * base_wz * _kk[1941] - _kk[1961]);
-    _kk[1963] = base_qw * _kk[1932];
-    _kk[1964] = -(2.0 * _kk[1963]);
-    _kk[1965] = _kk[39] * _kk[1933];
-    _kk[1966] = _kk[1964] - 2.0 * _kk[1965];
-    _kk[1967] = _kk[1966] * _kk[6];
-    _kk[1968] = 0.5 * _kk[1967];
-    _kk[1969] = _kk[1932] * _kk[81];
-    _kk[1970] = _kk[101] * _kk[1933];
-    _kk[1971] = _kk[1932] * _kk[108];
-    _kk[1972] = -(2.0 * _kk[1970]) - _kk[1971];
-    _kk[1973] = u_HL_HAA * _kk[1972];
-    _kk[1974] = _kk[80] * _kk[1932];
-    _kk[1975] = -_kk[1974];
-    _kk[1976] = _kk[22] * _kk[1954];
-    _kk[1977] = _kk[1968] - _kk[1969] + _kk[1973] + _kk[1975] + 0.5 * _kk[1976];
-    _kk[1978] = _kk[62] * _kk[1933];
-    _kk[1979] = _kk[75] * _kk[1932];
-    _kk[1980] = 2.0 * _kk[1978] - _kk[1979];
-    _kk[1981] = base_qx * _kk[1932];
-    _kk[1982] = base_wy * _kk[1981];
-    _kk[1983] = _kk[22] * _kk[1933];
-    _kk[1984] = -(2.0 * _kk[1944]);
-    _kk[1985] = 2.0 * _kk[1943] + _kk[1984];
-    _kk[1986] = 0.5 * base_wz * _kk[1966];
-    _kk[1987] = base_qy * _kk[1932];
-    _kk[1988] = _kk[1932] * _kk[17];
-    _kk[1989] = _kk[1980] * _kk[1948];
-    _kk[1990] = _kk[1952] * _kk[1977];
-    _kk[1991] = -(2.0 * _kk[1950]) - _kk[1951];
-    _kk[1992] = -(2.0 * _kk[1938]);
-    _kk[1993] = 2.0 * _kk[1940] + _kk[1992];
-    _kk[1994] = _kk[1993] * _kk[6];
-    _kk[1995] = 0.5 * _kk[1994];
-    _kk[1996] = -_kk[1947];
-    _kk[1997] = 2.0 * _kk[1936] - _kk[1935];
-    _kk[1998] = 2.0 * _kk[1987];
-    _kk[1999] = _kk[9] * _kk[1933];
-    _kk[2000] = _kk[1998] - 2.0 * _kk[1999];
-    _kk[2001] = _kk[1948] * _kk[2000];
-    _kk[2002] = -(0.5 * base_wy * _kk[1966]);
-    _kk[2003] = base_wz * _kk[1981];
-    _kk[2004] = 2.0 * _kk[1956];
-    _kk[2005] = _kk[2004] + 2.0 * _kk[9] * _kk[1932];
-    _kk[2006] = u_HL_HAA * _kk[1987];
-    _kk[2007] = base_wz * _kk[1960];
-    _kk[2008] = 2.0 * _kk[1983];
-    _kk[2009] = _kk[1952]
-        * (-(2.0 * _kk[2006]) - _kk[2007] - 0.5 * base_wy * _kk[1941]
-            + 0.5 * (base_wx * _kk[1946] + _kk[2008]));
-    _kk[2010] = -(2.0 * _kk[1981] * _kk[1948]);
-    _kk[2011] = u_HL_HAA * _kk[1981];
-    _kk[2012] = _kk[1933] * _kk[6];
-    _kk[2013] = 2.0 * _kk[2012];
-    _kk[2014] = _kk[1952]
-        * (-(2.0 * _kk[2011]) + 0.5 * base_wy * _kk[1946] + base_wz * _kk[1956]
-            + 0.5 * (_kk[2013] + base_wx * _kk[1941]));
-    _kk[2015] = u_HL_HAA * _kk[1960];
-    _kk[2016] = -(2.0 * _kk[2015]);
-    _kk[2017] = _kk[1932] * _kk[6];
-    _kk[2018] = -(2.0 * _kk[2017]);
-    _kk[2019] = 0.5 * (base_wx * _kk[1966] + _kk[2018]);
-    _kk[2020] = u_HL_HAA * _kk[1966];
-    _kk[2021] = -(base_wx * _kk[1960]);
-    _kk[2022] = _kk[34] * _kk[1933];
-    _kk[2023] = (_kk[2020] - 0.5 * base_wz * _kk[1946] + _kk[2021] + _kk[2018]
-        + _kk[2022] + base_wy * _kk[1956]) * _kk[1952];
-    _kk[2024] = _kk[34] * _kk[1932];
-    _kk[2025] = -(-(base_wx * _kk[1981]) + _kk[2024]);
-    _kk[2026] = -(2.0 * _kk[2012]);
-    _kk[2027] = u_HL_HAA * _kk[1993];
-    _kk[2028] = _kk[1966] * _kk[1948];
-    _kk[2029] = 0.5 * _kk[22]
-        * (_kk[1949] + _kk[1962] + _kk[76] + 2.0 * _kk[1944] * _kk[1977]
-            + _kk[1980]
-                * (_kk[1982] - 2.0 * _kk[1983] + u_HL_HAA * _kk[1985] + _kk[1986]
-                    - (-(base_wx * _kk[1987]) + _kk[1988])))
-        + u_HL_HAA
-            * (_kk[1989] + _kk[1990] + _kk[1977] * _kk[1991]
-                + _kk[1980]
-                    * (_kk[1995] + _kk[1996] + 0.5 * _kk[1985] * _kk[22] - _kk[1942]
-                        + u_HL_HAA * _kk[1997]))
-        + 0.5
-            * (_kk[2001]
-                + (_kk[2002] + 0.5 * (_kk[1959] + base_wx * _kk[1954]) + _kk[2003]
-                    - 2.0 * u_HL_HAA * _kk[1956]) * _kk[1980] + _kk[87]
-                + _kk[2005] * _kk[1977] + _kk[2009]) * _kk[17]
-        + 0.5
-            * (_kk[2010] + _kk[71] - 2.0 * _kk[1960] * _kk[1977] + _kk[2014]
-                + _kk[1980]
-                    * (-(base_wz * _kk[1987]) + 0.5 * base_wy * _kk[1954] + _kk[2016]
-                        + _kk[2019])) * _kk[34]
-        + 0.5
-            * (_kk[2023] + _kk[92] + _kk[1993] * _kk[1977]
-                + _kk[1980]
-                    * (_kk[2025] + _kk[2026] + _kk[2027] - base_wy * _kk[1987]
-                        - 0.5 * base_wz * _kk[1954]) + _kk[2028]) * _kk[6];
-    _kk[2030] = _kk[121] * _kk[1933];
-    _kk[2031] = _kk[123] * _kk[1932];
-    _kk[2032] = -(2.0 * _kk[2030]) - 2.0 * _kk[2031];
-    _kk[2033] = u_HL_HAA * _kk[2032];
-    _kk[2034] = _kk[1939] - 2.0 * _kk[1981];
-    _kk[2035] = _kk[22] * _kk[2034];
-    _kk[2036] = 2.0 * _kk[1963];
-    _kk[2037] = _kk[2036] + 2.0 * _kk[1960];
-    _kk[2038] = _kk[17] * _kk[2037];
-    _kk[2039] = 2.0 * _kk[1934] + _kk[2004];
-    _kk[2040] = _kk[34] * _kk[2039];
-    _kk[2041] = -(2.0 * _kk[1987]);
-    _kk[2042] = _kk[1945] + _kk[2041];
-    _kk[2043] = _kk[2042] * _kk[6];
-    _kk[2044] = _kk[2033] + 0.5 * _kk[2035] + 0.5 * _kk[2038] + 0.5 * _kk[2040]
-        + 0.5 * _kk[2043];
-    _kk[2045] = _kk[1971] + 2.0 * _kk[1970];
-    _kk[2046] = _kk[2044] * _kk[2045];
-    _kk[2047] = _kk[1984] + _kk[1998];
-    _kk[2048] = 2.0 * _kk[1981] + _kk[1992];
-    _kk[2049] = _kk[121] * _kk[1932];
-    _kk[2050] = _kk[123] * _kk[1933];
-    _kk[2051] = -(2.0 * _kk[2049]) + 2.0 * _kk[2050];
-    _kk[2052] = 0.5 * _kk[34] * _kk[2047] + 0.5 * _kk[2039] * _kk[6]
-        + 0.5 * _kk[2048] * _kk[17] + u_HL_HAA * _kk[2051] + 0.5 * _kk[22] * _kk[2037];
-    _kk[2053] = _kk[2052] * _kk[1937];
-    _kk[2054] = -(2.0 * _kk[2050]) + 2.0 * _kk[2049];
-    _kk[2055] = -(2.0 * _kk[1960]) + _kk[1964];
-    _kk[2056] = -(2.0 * _kk[1956]) + _kk[1953];
-    _kk[2057] = 2.0 * _kk[2052] * _kk[1960];
-    _kk[2058] = base_wx * _kk[2039];
-    _kk[2059] = base_wy * _kk[2037];
-    _kk[2060] = u_HL_HAA * _kk[2039];
-    _kk[2061] = -(2.0 * _kk[1957]);
-    _kk[2062] = (0.5 * _kk[2058] + 0.5 * (2.0 * _kk[1958] + _kk[2059]) + _kk[2060]
-        + 0.5 * (base_wz * _kk[2048] + _kk[2061])) * _kk[2045];
-    _kk[2063] = u_HL_HAA * _kk[2042];
-    _kk[2064] = 2.0 * _kk[1988];
-    _kk[2065] = base_wz * _kk[2037];
-    _kk[2066] = 2.0 * _kk[2052] * _kk[1956];
-    _kk[2067] = base_wx * _kk[2037];
-    _kk[2068] = u_HL_HAA * _kk[2037];
-    _kk[2069] = -(base_wy * _kk[2039]);
-    _kk[2070] = 2.0 * _kk[2017];
-    _kk[2071] = (0.5 * (-(2.0 * _kk[2022]) - base_wz * _kk[2047]) + 0.5 * _kk[2067]
-        + _kk[2068] + 0.5 * (_kk[2069] + _kk[2070])) * _kk[2045];
-    _kk[2072] = base_wz * _kk[2039];
-    _kk[2073] = 2.0 * _kk[2024];
-    _kk[2074] = u_HL_HAA * _kk[2034];
-    _kk[2075] = (_kk[2063] + 0.5 * (-_kk[2065] + _kk[2008])
-        + 0.5 * (_kk[2064] + base_wy * _kk[2048]) - 0.5 * base_wx * _kk[2047])
-        * _kk[2045];
-    _kk[2076] = 2.0 * _kk[1957];
-    _kk[2077] = _kk[1941] * _kk[2052];
-    _kk[2078] = _kk[2052] * _kk[1946];
-    _kk[2079] = (0.5 * (-(base_wy * _kk[2047]) + _kk[2073]) - 0.5 * base_wx * _kk[2048]
-        + 0.5 * (_kk[2013] + _kk[2072]) + _kk[2074]) * _kk[2045];
-    _kk[2080] = u_HL_HAA
-        * (_kk[2046] + _kk[2053]
-            + _kk[1937]
-                * (u_HL_HAA * _kk[2054] + 0.5 * _kk[2055] * _kk[22]
-                    + 0.5 * _kk[34] * _kk[2042] + 0.5 * _kk[2056] * _kk[6]
-                    + 0.5 * _kk[17] * _kk[2034]) + _kk[1972] * _kk[2044])
-        + 0.5 * _kk[34]
-            * (_kk[2057] + _kk[114] + _kk[2062] - 2.0 * _kk[1981] * _kk[2044]
-                + (0.5 * base_wx * _kk[2042] + _kk[2063]
-                    + 0.5 * (base_wy * _kk[2034] + _kk[2008])
-                    + 0.5 * (_kk[2064] + _kk[2065])) * _kk[1937])
-        + 0.5
-            * (_kk[2066] + _kk[2071] + _kk[99]
-                + _kk[1937]
-                    * (0.5 * (-_kk[2072] + _kk[2073])
-                        + 0.5 * (_kk[2013] - base_wy * _kk[2042])
-                        + 0.5 * base_wx * _kk[2034] + _kk[2074])
-                - 2.0 * _kk[1987] * _kk[2044]) * _kk[17]
-        + 0.5
-            * (_kk[1966] * _kk[2044] + _kk[110] + _kk[2075]
-                + (0.5 * (_kk[2076] + _kk[2059]) - 0.5 * _kk[2058] + u_HL_HAA * _kk[2056]
-                    + 0.5 * (_kk[1959] - base_wz * _kk[2034])) * _kk[1937] + _kk[2077])
-            * _kk[6]
-        + 0.5
-            * (_kk[1937]
-                * (0.5 * (_kk[2069] + 2.0 * _kk[2022]) + u_HL_HAA * _kk[2055]
-                    - 0.5 * _kk[2067] + 0.5 * (base_wz * _kk[2042] + _kk[2018]))
-                + _kk[2078] + _kk[2079] + _kk[117] + _kk[2044] * _kk[1954]) * _kk[22];
-    _kk[2081] = _kk[79] * _kk[1932];
-    _kk[2082] = _kk[1968] + _kk[2081] + 0.5 * _kk[2000] * _kk[17] + u_HL_HAA * _kk[1980]
-        + _kk[1975];
-    _kk[2083] = _kk[2082] * _kk[2051];
-    _kk[2084] = _kk[79] * _kk[1933];
-    _kk[2085] = u_HL_HAA * _kk[1991];
-    _kk[2086] = _kk[2005] * _kk[17];
-    _kk[2087] = _kk[1995] + _kk[1996] + _kk[2084] + _kk[2085] + 0.5 * _kk[2086];
-    _kk[2088] = 2.0 * _kk[2031] + 2.0 * _kk[2030];
-    _kk[2089] = _kk[2088] * _kk[2087];
-    _kk[2090] = 2.0 * _kk[1999] + _kk[2041];
-    _kk[2091] = -(2.0 * _kk[1978]) + _kk[1979];
-    _kk[2092] = 2.0 * _kk[1965] + _kk[2036];
-    _kk[2093] = _kk[2082] * _kk[2039];
-    _kk[2094] = _kk[2088]
-        * (_kk[2025] + _kk[2026] + _kk[2027] + 0.5 * base_wy * _kk[2000]
-            - base_wz * _kk[1934]);
-    _kk[2095] = _kk[2082] * _kk[2037];
-    _kk[2096] = u_HL_HAA * _kk[1944];
-    _kk[2097] = (_kk[1982] + 0.5 * (_kk[2064] - base_wx * _kk[2000]) + _kk[1986]
-        + 2.0 * _kk[2096]) * _kk[2088];
-    _kk[2098] = _kk[2082] * _kk[2047];
-    _kk[2099] = (base_wy * _kk[1934] + 0.5 * base_wz * _kk[2000] + _kk[2016] + _kk[2019])
-        * _kk[2088];
-    _kk[2100] = u_HL_HAA * _kk[2005];
-    _kk[2101] = (_kk[2002] + _kk[2100] + _kk[2061] + base_wx * _kk[1934] + _kk[2003]
-        + _kk[1958]) * _kk[2088];
-    _kk[2102] = _kk[2048] * _kk[2082];
-    _kk[2103] = u_HL_HAA
-        * (_kk[2083] + _kk[2032] * _kk[2087] + _kk[2089]
-            + (0.5 * _kk[17] * _kk[2090] + _kk[1974] - _kk[2081] + u_HL_HAA * _kk[2091]
-                + 0.5 * _kk[2092] * _kk[6]) * _kk[2051])
-        + 0.5
-            * (_kk[129] + _kk[2042] * _kk[2087] + _kk[2093] + _kk[2094]
-                + (u_HL_HAA * _kk[2092] - (_kk[2021] + _kk[2022]) - base_wz * _kk[1944]
-                    + _kk[2070] + 0.5 * base_wy * _kk[2005]) * _kk[2051]) * _kk[6]
-        + 0.5 * _kk[22]
-            * (_kk[119]
-                + (0.5 * base_wz * _kk[1993] + _kk[1961] - 2.0 * u_HL_HAA * _kk[1934]
-                    + 0.5 * (_kk[2076] - base_wx * _kk[2005])) * _kk[2051] + _kk[2095]
-                + _kk[2097] + _kk[125] + _kk[2087] * _kk[2034])
-        + 0.5
-            * (_kk[2098] + _kk[2039] * _kk[2087] + _kk[2099]
-                + (0.5 * base_wz * _kk[2005] + 0.5 * (_kk[2026] + base_wx * _kk[1993])
-                    + 2.0 * _kk[2011] + base_wy * _kk[1944]) * _kk[2051] + _kk[126])
-            * _kk[34]
-        + 0.5
-            * (_kk[127]
-                + (_kk[2064] + base_wx * _kk[1944] + _kk[1983] + _kk[2007]
-                    + u_HL_HAA * _kk[2090] - 0.5 * base_wy * _kk[1993]) * _kk[2051]
-                + _kk[128] + _kk[2101] + _kk[2087] * _kk[2037] + _kk[2102]) * _kk[17];
-    _kk[2104] = 0.014 * _kk[2039];
-    _kk[2105] = _kk[172] + _kk[2104];
-    _kk[2106] = 0.028 * _kk[1933];
-    _kk[2107] = 0.175 + _kk[2106];
-    _kk[2108] = _kk[2107] * _kk[6];
-    _kk[2109] = 0.014 * _kk[2048];
-    _kk[2110] = _kk[2109] + _kk[1915] + _kk[137];
-    _kk[2111] = 0.014 * _kk[2047];
-    _kk[2112] = _kk[363] + _kk[2111];
-    _kk[2113] = 0.028 * _kk[1988];
-    _kk[2114] = _kk[22] * _kk[2107];
-    _kk[2115] = 0.014 * _kk[2037];
-    _kk[2116] = _kk[1913] + _kk[133] + _kk[2115];
-    _kk[2117] = -(0.028 * _kk[1933]);
-    _kk[2118] = -0.175 + _kk[2117];
-    _kk[2119] = 0.028 * _kk[1958];
-    _kk[2120] = 0.014 * _kk[2000];
-    _kk[2121] = _kk[152] + _kk[2120] + _kk[169];
-    _kk[2122] = 0.014 * _kk[1966];
-    _kk[2123] = _kk[166] + _kk[148] + _kk[2122];
-    _kk[2124] = -(0.028 * _kk[1981]);
-    _kk[2125] = _kk[1927] + _kk[2124];
-    _kk[2126] = 0.028 * _kk[1934];
-    _kk[2127] = _kk[2126] + _kk[1930];
-    _kk[2128] = -(0.056 * _kk[1933]);
-    _kk[2129] = -0.35 + _kk[2128];
-    _kk[2130] = -(0.028 * _kk[2017]);
-    _kk[2131] = 0.028 * _kk[1960];
-    _kk[2132] = _kk[147] + _kk[2131] + _kk[133];
-    _kk[2133] = 0.014 * _kk[1941];
-    _kk[2134] = _kk[1927] + _kk[163] + _kk[2133];
-    _kk[2135] = 0.014 * _kk[1946];
-    _kk[2136] = _kk[168] + _kk[2135] + _kk[153];
-    _kk[2137] = 0.028 * _kk[1956];
-    _kk[2138] = _kk[2137] + _kk[172] + _kk[1930];
-    (_kk[2139], _kk[2140]) = ::libm::sincos(HL_HFE);
-    _kk[2141] = base_qz * _kk[2139];
-    _kk[2142] = -(2.0 * _kk[2141]);
-    _kk[2143] = _kk[1966] * _kk[2140];
-    _kk[2144] = _kk[2142] - _kk[2143];
-    _kk[2145] = _kk[2140] * _kk[17];
-    _kk[2146] = 2.0 * _kk[2145];
-    _kk[2147] = _kk[1932] * _kk[2139];
-    _kk[2148] = 2.0 * base_qx * _kk[2140];
-    _kk[2149] = 2.0 * base_qy * _kk[2147] + _kk[2148];
-    _kk[2150] = u_HL_HAA * _kk[2139];
-    _kk[2151] = 2.0 * _kk[34] * _kk[2147];
-    _kk[2152] = base_qy * _kk[2140];
-    _kk[2153] = -(2.0 * _kk[2152]) + 2.0 * _kk[1981] * _kk[2139];
-    _kk[2154] = _kk[1933] * _kk[2139];
-    _kk[2155] = 2.0 * _kk[2154] * _kk[6];
-    _kk[2156] = base_qw * _kk[2140];
-    _kk[2157] = -(2.0 * _kk[2156]) - _kk[1954] * _kk[2139];
-    _kk[2158] = _kk[2140] * _kk[65];
-    _kk[2159] = _kk[1980] * _kk[2139];
-    _kk[2160] = 2.0 * _kk[2158] - _kk[2159];
-    _kk[2161] = _kk[2140] * _kk[1980];
-    _kk[2162] = _kk[65] * _kk[2139];
-    _kk[2163] = _kk[2161] + 2.0 * _kk[2162];
-    _kk[2164] = base_qy * _kk[2139];
-    _kk[2165] = -(2.0 * _kk[2164]);
-    _kk[2166] = _kk[2140] * _kk[1981];
-    _kk[2167] = _kk[2165] - 2.0 * _kk[2166];
-    _kk[2168] = _kk[2140] * _kk[1932];
-    _kk[2169] = _kk[34] * _kk[2168];
-    _kk[2170] = base_qy * _kk[2168];
-    _kk[2171] = base_qx * _kk[2139];
-    _kk[2172] = 2.0 * _kk[2171];
-    _kk[2173] = -(2.0 * _kk[2170]) + _kk[2172];
-    _kk[2174] = _kk[17] * _kk[2139];
-    _kk[2175] = 2.0 * _kk[2174];
-    _kk[2176] = _kk[2140] * _kk[1933];
-    _kk[2177] = _kk[2176] * _kk[6];
-    _kk[2178] = -(2.0 * _kk[2177]);
-    _kk[2179] = u_HL_HAA * _kk[2140];
-    _kk[2180] = 2.0 * base_qz * _kk[2140];
-    _kk[2181] = -(_kk[1966] * _kk[2139]) + _kk[2180];
-    _kk[2182] = u_HL_HFE * _kk[2181];
-    _kk[2183] = base_qw * _kk[2139];
-    _kk[2184] = -(2.0 * _kk[2183]);
-    _kk[2185] = _kk[2140] * _kk[1954];
-    _kk[2186] = _kk[2184] + _kk[2185];
-    _kk[2187] = 2.0 * _kk[2152] - _kk[1993] * _kk[2139];
-    _kk[2188] = _kk[2157] * _kk[22];
-    _kk[2189] = _kk[2140] * _kk[1937];
-    _kk[2190] = _kk[95] * _kk[2139];
-    _kk[2191] = -_kk[2189] - 2.0 * _kk[2190];
-    _kk[2192] = u_HL_HFE * _kk[2191];
-    _kk[2193] = _kk[2150] * _kk[1972];
-    _kk[2194] = _kk[2181] * _kk[6];
-    _kk[2195] = _kk[34] * _kk[2153];
-    _kk[2196] = _kk[2149] * _kk[17];
-    _kk[2197] = 0.5 * _kk[2188] + _kk[2192] - _kk[2193] + 0.5 * _kk[2194]
-        + 0.5 * _kk[2195] + 0.5 * _kk[2196];
-    _kk[2198] = _kk[1993] * _kk[2140];
-    _kk[2199] = 2.0 * _kk[2164];
-    _kk[2200] = _kk[2198] + _kk[2199];
-    _kk[2201] = 2.0 * _kk[2141];
-    _kk[2202] = _kk[2201] + _kk[2143];
-    _kk[2203] = _kk[1937] * _kk[2139];
-    _kk[2204] = _kk[2140] * _kk[95];
-    _kk[2205] = -_kk[2203] + 2.0 * _kk[2204];
-    _kk[2206] = _kk[2179] * _kk[1972];
-    _kk[2207] = 0.5 * _kk[2202] * _kk[6] + u_HL_HFE * _kk[2205]
-        + 0.5 * _kk[34] * _kk[2167] + 0.5 * _kk[22] * _kk[2186] + _kk[2206]
-        + 0.5 * _kk[2173] * _kk[17];
-    _kk[2208] = 2.0 * _kk[2183];
-    _kk[2209] = -_kk[2185] + _kk[2208];
-    _kk[2210] = _kk[2147] * _kk[17];
-    _kk[2211] = _kk[2140] * _kk[34];
-    _kk[2212] = _kk[22] * _kk[2154];
-    _kk[2213] = base_qz * _kk[2176];
-    _kk[2214] = 2.0 * _kk[2213] + _kk[2172];
-    _kk[2215] = -(2.0 * base_qz * _kk[2154]) + _kk[2148];
-    _kk[2216] = _kk[2168] * _kk[17];
-    _kk[2217] = _kk[34] * _kk[2139];
-    _kk[2218] = _kk[22] * _kk[2176];
-    _kk[2219] = u_HL_HFE * _kk[2157];
-    _kk[2220] = 2.0 * _kk[1960] * _kk[2139] + _kk[2180];
-    _kk[2221] = 2.0 * _kk[2166] + _kk[2199];
-    _kk[2222] = _kk[2147] * _kk[6];
-    _kk[2223] = _kk[2140] * _kk[22];
-    _kk[2224] = -(2.0 * _kk[2223]);
-    _kk[2225] = _kk[22] * _kk[2139];
-    _kk[2226] = -(2.0 * _kk[2225]);
-    _kk[2227] = _kk[2168] * _kk[6];
-    _kk[2228] = -(2.0 * _kk[2227]);
-    _kk[2229] = u_HL_HFE * _kk[2153];
-    _kk[2230] = _kk[2140] * _kk[1960];
-    _kk[2231] = _kk[2201] - 2.0 * _kk[2230];
-    _kk[2232] = -(2.0 * _kk[2171]);
-    _kk[2233] = _kk[2232] + 2.0 * _kk[2170];
-    _kk[2234] = _kk[2203] - 2.0 * _kk[2204];
-    _kk[2235] = -(2.0 * _kk[2162]) - _kk[2161];
-    _kk[2236] = _kk[2139] * _kk[6];
-    _kk[2237] = u_HL_HFE * _kk[2140];
-    _kk[2238] = _kk[1991] * _kk[2139];
-    _kk[2239] = _kk[1972] * _kk[2139];
-    _kk[2240] = u_HL_HFE * _kk[2239];
-    _kk[2241] = _kk[2140] * _kk[6];
-    _kk[2242] = u_HL_HFE * _kk[2149];
-    _kk[2243] = 2.0 * _kk[2236];
-    _kk[2244] = -(2.0 * _kk[2168] * _kk[22]);
-    _kk[2245] = 2.0 * _kk[22] * _kk[2147];
-    _kk[2246] = 2.0 * _kk[2241];
-    _kk[2247] = _kk[2140] * _kk[2005];
-    _kk[2248] = _kk[2247] + _kk[2208];
-    _kk[2249] = -(_kk[2005] * _kk[2139]) + 2.0 * _kk[2156];
-    _kk[2250] = 0.5
-        * (_kk[2023] + _kk[2028]
-            + (u_HL_HFE * _kk[2144] + 0.5 * (_kk[2146] + base_wy * _kk[2149])
-                - _kk[1993] * _kk[2150] + 0.5 * (_kk[2151] - base_wx * _kk[2153])
-                + _kk[2155] - 0.5 * base_wz * _kk[2157]) * _kk[2160]
-            + _kk[2163]
-                * (0.5 * (-(base_wx * _kk[2167]) - 2.0 * _kk[2169])
-                    + 0.5 * (base_wy * _kk[2173] + _kk[2175]) + _kk[2178]
-                    + _kk[1993] * _kk[2179] + _kk[2182] - 0.5 * base_wz * _kk[2186])
-            + _kk[2187] * _kk[2197] + _kk[2200] * _kk[2207]) * _kk[6]
-        + 0.5 * _kk[22]
-            * (_kk[1949] + _kk[1962]
-                + (u_HL_HFE * _kk[2209] - _kk[1985] * _kk[2150]
-                    + 0.5 * (2.0 * _kk[2210] - base_wx * _kk[2149])
-                    + 0.5 * base_wz * _kk[2181]
-                    + 0.5 * (-(base_wy * _kk[2153]) - 2.0 * _kk[2211]) + 2.0 * _kk[2212])
-                    * _kk[2160] + _kk[2214] * _kk[2207] + _kk[2215] * _kk[2197]
-                + _kk[2163]
-                    * (0.5 * (-(base_wx * _kk[2173]) - 2.0 * _kk[2216])
-                        + 0.5 * base_wz * _kk[2202]
-                        + 0.5 * (-(2.0 * _kk[2217]) - base_wy * _kk[2167])
-                        - 2.0 * _kk[2218] + _kk[1985] * _kk[2179] + _kk[2219]))
-        + 0.5 * _kk[34]
-            * (_kk[2010] + _kk[2220] * _kk[2197]
-                + (2.0 * _kk[1960] * _kk[2150] + u_HL_HFE * _kk[2221]
-                    + 0.5 * (base_wx * _kk[2181] + 2.0 * _kk[2222])
-                    + 0.5 * (base_wy * _kk[2157] + _kk[2224])
-                    + 0.5 * base_wz * _kk[2149]) * _kk[2160]
-                + _kk[2163]
-                    * (0.5 * base_wz * _kk[2173] - 2.0 * _kk[1960] * _kk[2179]
-                        + 0.5 * (_kk[2226] + base_wy * _kk[2186])
-                        + 0.5 * (_kk[2228] + base_wx * _kk[2202]) + _kk[2229])
-                + _kk[2014] + _kk[2231] * _kk[2207])
-        + u_HL_HFE
-            * (_kk[2163] * _kk[2197] + _kk[2160] * _kk[2207]
-                + (0.5 * _kk[2233] * _kk[17] - _kk[2206] + 0.5 * _kk[22] * _kk[2209]
-                    + 0.5 * _kk[2221] * _kk[34] + u_HL_HFE * _kk[2234]
-                    + 0.5 * _kk[2144] * _kk[6]) * _kk[2160] + _kk[2235] * _kk[2197])
-        + u_HL_HAA
-            * (_kk[2160]
-                * (-(0.5 * _kk[1993] * _kk[2236]) + _kk[81] * _kk[2154]
-                    - _kk[2150] * _kk[1997] - 0.5 * _kk[1985] * _kk[2225]
-                    - _kk[1972] * _kk[2237] + _kk[80] * _kk[2154]) + _kk[1989]
-                + _kk[2140] * _kk[1991] * _kk[2207] + _kk[1990] - _kk[2197] * _kk[2238]
-                + _kk[2163]
-                    * (-_kk[2240] - _kk[80] * _kk[2176] + 0.5 * _kk[1993] * _kk[2241]
-                        + _kk[1997] * _kk[2179] - _kk[2176] * _kk[81]
-                        + 0.5 * _kk[1985] * _kk[2223]))
-        + 0.5
-            * (_kk[2001]
-                + _kk[2163]
-                    * (-(2.0 * _kk[2179] * _kk[1956]) + _kk[2242]
-                        + 0.5 * (_kk[2243] - base_wy * _kk[2202])
-                        + 0.5 * (base_wx * _kk[2186] + _kk[2244])
-                        - 0.5 * base_wz * _kk[2167])
-                + (u_HL_HFE * _kk[2233] + 0.5 * (base_wx * _kk[2157] + _kk[2245])
-                    + 2.0 * _kk[2150] * _kk[1956]
-                    + 0.5 * (-(base_wy * _kk[2181]) + _kk[2246])
-                    - 0.5 * base_wz * _kk[2153]) * _kk[2160] + _kk[2248] * _kk[2207]
-                + _kk[2009] + _kk[2249] * _kk[2197]) * _kk[17];
-    _kk[2251] = _kk[2042] * _kk[2139];
-    _kk[2252] = _kk[2140] * _kk[2039];
-    _kk[2253] = -(_kk[2139] * _kk[2037]) - 2.0 * _kk[2140] * _kk[9];
-    _kk[2254] = -(2.0 * _kk[2210]);
-    _kk[2255] = -(2.0 * _kk[2212]);
-    _kk[2256] = -(2.0 * _kk[2140] * _kk[24]) - _kk[2139] * _kk[2034];
-    _kk[2257] = _kk[2140] * _kk[2051];
-    _kk[2258] = _kk[124] * _kk[2139];
-    _kk[2259] = -_kk[2257] - _kk[2258];
-    _kk[2260] = u_HL_HFE * _kk[2259];
-    _kk[2261] = _kk[2150] * _kk[2032];
-    _kk[2262] = _kk[22] * _kk[2256];
-    _kk[2263] = _kk[2251] * _kk[6];
-    _kk[2264] = _kk[2253] * _kk[17];
-    _kk[2265] = _kk[2039] * _kk[2139];
-    _kk[2266] = _kk[34] * _kk[2265];
-    _kk[2267] = _kk[2260] - _kk[2261] + 0.5 * _kk[2262] - 0.5 * _kk[2263]
-        + 0.5 * _kk[2264] - 0.5 * _kk[2266];
-    _kk[2268] = _kk[2189] + 2.0 * _kk[2190];
-    _kk[2269] = u_HL_HFE * _kk[2265];
-    _kk[2270] = _kk[2140] * _kk[2034];
-    _kk[2271] = _kk[2139] * _kk[24];
-    _kk[2272] = _kk[2270] - 2.0 * _kk[2271];
-    _kk[2273] = 2.0 * _kk[2218];
-    _kk[2274] = _kk[2140] * _kk[2042];
-    _kk[2275] = _kk[9] * _kk[2139];
-    _kk[2276] = _kk[2140] * _kk[2037];
-    _kk[2277] = -(2.0 * _kk[2275]) + _kk[2276];
-    _kk[2278] = 2.0 * _kk[2216];
-    _kk[2279] = _kk[2032] * _kk[2179];
-    _kk[2280] = _kk[2274] * _kk[6];
-    _kk[2281] = _kk[2140] * _kk[124];
-    _kk[2282] = _kk[2139] * _kk[2051];
-    _kk[2283] = _kk[2281] - _kk[2282];
-    _kk[2284] = _kk[2252] * _kk[34];
-    _kk[2285] = _kk[2279] + 0.5 * _kk[2280] + 0.5 * _kk[22] * _kk[2272]
-        + 0.5 * _kk[2277] * _kk[17] + u_HL_HFE * _kk[2283] + 0.5 * _kk[2284];
-    _kk[2286] = -_kk[2270] + 2.0 * _kk[2271];
-    _kk[2287] = 2.0 * _kk[2275] - _kk[2276];
-    _kk[2288] = _kk[2282] - _kk[2281];
-    _kk[2289] = _kk[2032] * _kk[2139];
-    _kk[2290] = u_HL_HFE * _kk[2289];
-    _kk[2291] = -(2.0 * _kk[2222]);
-    _kk[2292] = 2.0 * _kk[34] * _kk[2154];
-    _kk[2293] = _kk[34] * _kk[2176];
-    _kk[2294] = u_HL_HFE * _kk[2256];
-    _kk[2295] = u_HL_HFE * _kk[2253];
-    _kk[2296] = -(2.0 * _kk[17] * _kk[2154]);
-    _kk[2297] = 2.0 * _kk[17] * _kk[2176];
-    _kk[2298] = u_HL_HFE * _kk[2251];
-    _kk[2299] = 0.5 * _kk[34]
-        * (_kk[2057]
-            + _kk[2205]
-                * (-(0.5 * base_wx * _kk[2251]) - u_HL_HFE * _kk[2252]
-                    + 0.5 * (base_wz * _kk[2253] + _kk[2254])
-                    + 0.5 * (_kk[2255] + base_wy * _kk[2256]) - _kk[2150] * _kk[2042])
-            + _kk[2062] + _kk[2267] * _kk[2153]
-            + _kk[2268]
-                * (-_kk[2269] + 0.5 * (base_wy * _kk[2272] + _kk[2273])
-                    + 0.5 * base_wx * _kk[2274] + 0.5 * (base_wz * _kk[2277] + _kk[2278])
-                    + _kk[2042] * _kk[2179]) + _kk[2167] * _kk[2285])
-        + u_HL_HFE
-            * (_kk[2267] * _kk[2268]
-                + (-(0.5 * _kk[2280]) + 0.5 * _kk[22] * _kk[2286] - 0.5 * _kk[2284]
-                    + 0.5 * _kk[2287] * _kk[17] + u_HL_HFE * _kk[2288] - _kk[2279])
-                    * _kk[2205] + _kk[2191] * _kk[2267] + _kk[2205] * _kk[2285])
-        + u_HL_HAA
-            * (_kk[2046] - _kk[2267] * _kk[2239] + _kk[2053]
-                + _kk[2205]
-                    * (-(0.5 * _kk[2236] * _kk[2056]) - 0.5 * _kk[34] * _kk[2251]
-                        - _kk[2150] * _kk[2054] - 0.5 * _kk[2174] * _kk[2034]
-                        - _kk[2032] * _kk[2237] - 0.5 * _kk[2055] * _kk[2225])
-                + _kk[2140] * _kk[1972] * _kk[2285]
-                + (0.5 * _kk[2241] * _kk[2056] + _kk[2179] * _kk[2054]
-                    + 0.5 * _kk[2145] * _kk[2034] - _kk[2290]
-                    + 0.5 * _kk[2055] * _kk[2223] + 0.5 * _kk[2274] * _kk[34])
-                    * _kk[2268])
-        + 0.5 * _kk[22]
-            * ((-(_kk[2055] * _kk[2150]) - 0.5 * base_wx * _kk[2253]
-                - 0.5 * (_kk[2291] + base_wz * _kk[2251]) + u_HL_HFE * _kk[2286]
-                - 0.5 * (-(base_wy * _kk[2265]) + _kk[2292]) + _kk[2224]) * _kk[2205]
-                + _kk[2078] + _kk[2079]
-                + (_kk[2226] + 0.5 * (-(base_wy * _kk[2252]) + 2.0 * _kk[2293])
-                    + _kk[2055] * _kk[2179] - 0.5 * base_wx * _kk[2277] + _kk[2294]
-                    + 0.5 * (base_wz * _kk[2274] + _kk[2228])) * _kk[2268]
-                + _kk[2285] * _kk[2186] + _kk[2157] * _kk[2267])
-        + 0.5
-            * (_kk[2066] + _kk[2071] + _kk[2173] * _kk[2285]
-                + _kk[2205]
-                    * (0.5 * base_wx * _kk[2256] - _kk[2150] * _kk[2034]
-                        - 2.0 * _kk[2145] - 0.5 * (-(base_wy * _kk[2251]) + _kk[2155])
-                        + u_HL_HFE * _kk[2287] - 0.5 * (_kk[2151] - base_wz * _kk[2265]))
-                + _kk[2149] * _kk[2267]
-                + (_kk[2295] + _kk[2179] * _kk[2034] + 0.5 * base_wx * _kk[2272]
-                    + 0.5 * (2.0 * _kk[2169] - base_wz * _kk[2252]) - 2.0 * _kk[2174]
-                    + 0.5 * (2.0 * _kk[2177] - base_wy * _kk[2274])) * _kk[2268])
-            * _kk[17]
-        + 0.5
-            * (_kk[2075]
-                + _kk[2205]
-                    * (-(u_HL_HFE * _kk[2274])
-                        + 0.5 * (-(base_wz * _kk[2256]) + _kk[2245])
-                        - _kk[2150] * _kk[2056] + 0.5 * (_kk[2296] + base_wy * _kk[2253])
-                        + 0.5 * base_wx * _kk[2265]) + _kk[2077] + _kk[2202] * _kk[2285]
-                + _kk[2181] * _kk[2267]
-                + (-(0.5 * base_wx * _kk[2252]) + _kk[2056] * _kk[2179]
-                    + 0.5 * (_kk[2297] + base_wy * _kk[2277])
-                    + 0.5 * (-(base_wz * _kk[2272]) + _kk[2244]) - _kk[2298])
-                    * _kk[2268]) * _kk[6];
-    _kk[2300] = u_HL_HFE * _kk[2215];
-    _kk[2301] = _kk[2257] + _kk[2258];
-    _kk[2302] = _kk[2232] - 2.0 * _kk[2213];
-    _kk[2303] = _kk[1991] * _kk[2179];
-    _kk[2304] = 0.5 * _kk[34] * _kk[2231] + 0.5 * _kk[2248] * _kk[17] + _kk[2303]
-        + u_HL_HFE * _kk[2160] + 0.5 * _kk[2200] * _kk[6] + 0.5 * _kk[2214] * _kk[22];
-    _kk[2305] = u_HL_HFE * _kk[2235];
-    _kk[2306] = _kk[2187] * _kk[6];
-    _kk[2307] = _kk[2150] * _kk[1991];
-    _kk[2308] = _kk[17] * _kk[2249];
-    _kk[2309] = _kk[22] * _kk[2215];
-    _kk[2310] = _kk[2220] * _kk[34];
-    _kk[2311] = _kk[2305] + 0.5 * _kk[2306] - _kk[2307] + 0.5 * _kk[2308]
-        + 0.5 * _kk[2309] + 0.5 * _kk[2310];
-    _kk[2312] = u_HL_HFE * _kk[2238];
-    _kk[2313] = _kk[2142] + 2.0 * _kk[2230];
-    _kk[2314] = -_kk[2198] + _kk[2165];
-    _kk[2315] = -_kk[2247] + _kk[2184];
-    _kk[2316] = -(2.0 * _kk[2158]) + _kk[2159];
-    _kk[2317] = u_HL_HFE * _kk[2187];
-    _kk[2318] = u_HL_HFE * _kk[2220];
-    _kk[2319] = u_HL_HFE * _kk[2249];
-    _kk[2320] = 0.5 * _kk[22]
-        * ((0.5 * (_kk[2243] + base_wz * _kk[2200]) + _kk[2300]
-            - 0.5 * base_wy * _kk[2231] - 2.0 * _kk[1934] * _kk[2179]
-            + 0.5 * (_kk[2297] - base_wx * _kk[2248])) * _kk[2301]
-            + _kk[2283]
-                * (-(0.5 * base_wy * _kk[2220]) + 0.5 * (_kk[2246] + base_wz * _kk[2187])
-                    + u_HL_HFE * _kk[2302] + 2.0 * _kk[2150] * _kk[1934]
-                    + 0.5 * (_kk[2296] - base_wx * _kk[2249])) + _kk[2272] * _kk[2304]
-            + _kk[2095] + _kk[2097] + _kk[2311] * _kk[2256])
-        + u_HL_HAA
-            * (_kk[2083] - _kk[2289] * _kk[2311] + _kk[2140] * _kk[2032] * _kk[2304]
-                + _kk[2301]
-                    * (0.5 * _kk[2145] * _kk[2090] + _kk[2168] * _kk[80] - _kk[2312]
-                        + _kk[2179] * _kk[2091] - _kk[79] * _kk[2168]
-                        + 0.5 * _kk[2241] * _kk[2092])
-                + _kk[2283]
-                    * (-(_kk[80] * _kk[2147]) - 0.5 * _kk[2236] * _kk[2092]
-                        - _kk[2150] * _kk[2091] - _kk[1991] * _kk[2237]
-                        + _kk[79] * _kk[2147] - 0.5 * _kk[2174] * _kk[2090]) + _kk[2089])
-        + u_HL_HFE
-            * (_kk[2283]
-                * (-_kk[2303] + 0.5 * _kk[34] * _kk[2313] + 0.5 * _kk[2314] * _kk[6]
-                    + 0.5 * _kk[2315] * _kk[17] + 0.5 * _kk[22] * _kk[2302]
-                    + u_HL_HFE * _kk[2316]) + _kk[2283] * _kk[2304]
-                + _kk[2301] * _kk[2311] + _kk[2259] * _kk[2311])
-        + 0.5
-            * (_kk[2274] * _kk[2304] + _kk[2093] + _kk[2094]
-                + _kk[2301]
-                    * (0.5 * base_wy * _kk[2248]
-                        + 0.5 * (2.0 * _kk[2225] - base_wz * _kk[2214]) + 2.0 * _kk[2227]
-                        + 0.5 * (-(2.0 * _kk[2293]) - base_wx * _kk[2231]) + _kk[2317]
-                        + _kk[2179] * _kk[2092])
-                + _kk[2283]
-                    * (_kk[2291] + u_HL_HFE * _kk[2314] + 0.5 * base_wy * _kk[2249]
-                        + 0.5 * (-(base_wx * _kk[2220]) + _kk[2292])
-                        + 0.5 * (-(base_wz * _kk[2215]) + 2.0 * _kk[2223])
-                        - _kk[2150] * _kk[2092]) - _kk[2251] * _kk[2311]) * _kk[6]
-        + 0.5 * _kk[34]
-            * (_kk[2098] + _kk[2252] * _kk[2304] - _kk[2311] * _kk[2265] + _kk[2099]
-                + _kk[2283]
-                    * (0.5 * base_wy * _kk[2215]
-                        + 0.5 * (_kk[2146] + base_wz * _kk[2249])
-                        - 2.0 * _kk[2150] * _kk[1981] + u_HL_HFE * _kk[2313]
-                        + 0.5 * (base_wx * _kk[2187] + _kk[2155]))
-                + (2.0 * _kk[1981] * _kk[2179] + 0.5 * (base_wz * _kk[2248] + _kk[2175])
-                    + 0.5 * base_wy * _kk[2214] + _kk[2318]
-                    + 0.5 * (base_wx * _kk[2200] + _kk[2178])) * _kk[2301])
-        + 0.5
-            * (_kk[2283]
-                * (-(_kk[2150] * _kk[2090]) + 0.5 * (_kk[2255] + base_wx * _kk[2215])
-                    - 0.5 * base_wy * _kk[2187] + u_HL_HFE * _kk[2315]
-                    + 0.5 * (-(base_wz * _kk[2220]) + 2.0 * _kk[2211]) + _kk[2254])
-                + _kk[2101]
-                + (_kk[2179] * _kk[2090] + 0.5 * (base_wx * _kk[2214] + _kk[2273])
-                    + _kk[2319] + _kk[2278]
-                    + 0.5 * (-(base_wz * _kk[2231]) + 2.0 * _kk[2217])
-                    - 0.5 * base_wy * _kk[2200]) * _kk[2301] + _kk[2277] * _kk[2304]
-                + _kk[2102] + _kk[2253] * _kk[2311]) * _kk[17];
-    _kk[2321] = 0.64 * _kk[2139];
-    _kk[2322] = 0.7784 + _kk[2321];
-    _kk[2323] = 0.03745 * _kk[2037];
-    _kk[2324] = -(0.16 * _kk[2270]);
-    _kk[2325] = _kk[2323] + _kk[2324] + _kk[2115];
-    _kk[2326] = 0.0749 * _kk[1932];
-    _kk[2327] = 0.028 * _kk[1932];
-    _kk[2328] = -(0.32 * _kk[2176]);
-    _kk[2329] = _kk[2326] + _kk[2327] + _kk[2328];
-    _kk[2330] = 0.03745 * _kk[2039];
-    _kk[2331] = -(0.16 * _kk[2274]);
-    _kk[2332] = _kk[172] + _kk[2330] + _kk[2104] + _kk[2331];
-    _kk[2333] = -(0.16 * _kk[2272]);
-    _kk[2334] = _kk[2323] + _kk[1913] + _kk[2333] + _kk[133] + _kk[2115];
-    _kk[2335] = 0.03745 * _kk[2047];
-    _kk[2336] = -(0.16 * _kk[2252]);
-    _kk[2337] = _kk[2335] + _kk[2336] + _kk[363] + _kk[2111];
-    _kk[2338] = -(0.32 * _kk[2168]);
-    _kk[2339] = -(0.0749 * _kk[1933]);
-    _kk[2340] = -0.175 + _kk[2338] + _kk[2117] + _kk[2339];
-    _kk[2341] = _kk[22] * _kk[2329];
-    _kk[2342] = 0.03745 * _kk[2048];
-    _kk[2343] = -(0.16 * _kk[2277]);
-    _kk[2344] = _kk[2109] + _kk[1915] + _kk[2342] + _kk[137] + _kk[2343];
-    _kk[2345] = _kk[2330] + _kk[2104] + _kk[2331];
-    _kk[2346] = -(0.16 * _kk[2055] * _kk[2140]);
-    _kk[2347] = 0.03745 * _kk[2034];
-    _kk[2348] = 0.014 * _kk[2034];
-    _kk[2349] = _kk[2346] + _kk[2347] + _kk[2348];
-    _kk[2350] = 0.32 * _kk[2168];
-    _kk[2351] = 0.0749 * _kk[1933];
-    _kk[2352] = 0.175 + _kk[2350] + _kk[2106] + _kk[2351];
-    _kk[2353] = _kk[2352] * _kk[6];
-    _kk[2354] = -(0.16 * _kk[2140] * _kk[2054]);
-    _kk[2355] = 0.03745 * _kk[2032];
-    _kk[2356] = 0.014 * _kk[2032];
-    _kk[2357] = 0.014 * _kk[2042];
-    _kk[2358] = 0.03745 * _kk[2042];
-    _kk[2359] = -(0.16 * _kk[2140] * _kk[2056]);
-    _kk[2360] = _kk[2357] + _kk[2358] + _kk[2359];
-    _kk[2361] = _kk[22] * _kk[2352];
-    _kk[2362] = _kk[2329] * _kk[17];
-    _kk[2363] = 0.03745 * _kk[2000];
-    _kk[2364] = -(0.16 * _kk[2248]);
-    _kk[2365] = _kk[152] + _kk[2120] + _kk[2363] + _kk[2364] + _kk[169];
-    _kk[2366] = 0.014 * _kk[1993];
-    _kk[2367] = -(0.16 * _kk[2140] * _kk[2092]);
-    _kk[2368] = 0.03745 * _kk[1993];
-    _kk[2369] = _kk[2366] + _kk[2367] + _kk[2368];
-    _kk[2370] = -(0.028 * _kk[1932]);
-    _kk[2371] = -(0.0749 * _kk[1932]);
-    _kk[2372] = 0.32 * _kk[2176];
-    _kk[2373] = _kk[2370] + _kk[2371] + _kk[2372];
-    _kk[2374] = -(0.0749 * _kk[1981]);
-    _kk[2375] = -(0.16 * _kk[2231]);
-    _kk[2376] = _kk[1927] + _kk[2374] + _kk[2375] + _kk[2124];
-    _kk[2377] = -(0.32 * _kk[2139]);
-    _kk[2378] = -0.3892 + _kk[2377];
-    _kk[2379] = 0.0749 * _kk[1934];
-    _kk[2380] = -(0.16 * _kk[2214]);
-    _kk[2381] = _kk[2379] + _kk[2126] + _kk[2380] + _kk[1930];
-    _kk[2382] = -(0.1498 * _kk[1933]);
-    _kk[2383] = -(0.64 * _kk[2168]);
-    _kk[2384] = -0.35 + _kk[2382] + _kk[2383] + _kk[2128];
-    _kk[2385] = -(0.16 * _kk[2200]);
-    _kk[2386] = 0.03745 * _kk[1966];
-    _kk[2387] = _kk[2385] + _kk[166] + _kk[2386] + _kk[148] + _kk[2122];
-    _kk[2388] = -(0.16 * _kk[2140] * _kk[2090]);
-    _kk[2389] = 0.03745 * _kk[2005];
-    _kk[2390] = 0.014 * _kk[2005];
-    _kk[2391] = _kk[2388] + _kk[2389] + _kk[2390];
-    _kk[2392] = 0.028 * _kk[1944];
-    _kk[2393] = 0.0749 * _kk[1944];
-    _kk[2394] = 0.32 * _kk[2140] * _kk[1934];
-    _kk[2395] = _kk[2392] + _kk[2393] + _kk[2394];
-    _kk[2396] = _kk[2378] * _kk[6];
-    _kk[2397] = 0.03745 * _kk[1991];
-    _kk[2398] = -(0.16 * _kk[2140] * _kk[2091]);
-    _kk[2399] = 0.014 * _kk[1991];
-    _kk[2400] = -(0.32 * _kk[2166]);
-    _kk[2401] = -(0.028 * _kk[1960]);
-    _kk[2402] = -(0.0749 * _kk[1960]);
-    _kk[2403] = _kk[2400] + _kk[2401] + _kk[2402];
-    _kk[2404] = _kk[2378] * _kk[17];
-    _kk[2405] = -(0.16 * _kk[2186]);
-    _kk[2406] = 0.03745 * _kk[1946];
-    _kk[2407] = _kk[168] + _kk[2135] + _kk[2405] + _kk[2406] + _kk[153];
-    _kk[2408] = 0.0749 * _kk[1960];
-    _kk[2409] = -(0.16 * _kk[2167]);
-    _kk[2410] = _kk[147] + _kk[2408] + _kk[2409] + _kk[2131] + _kk[133];
-    _kk[2411] = 0.0749 * _kk[1956];
-    _kk[2412] = -(0.16 * _kk[2173]);
-    _kk[2413] = _kk[2137] + _kk[172] + _kk[2411] + _kk[2412] + _kk[1930];
-    _kk[2414] = 0.64 * _kk[2176];
-    _kk[2415] = -(0.056 * _kk[1932]);
-    _kk[2416] = -(0.1498 * _kk[1932]);
-    _kk[2417] = _kk[2414] + _kk[2415] + _kk[2416];
-    _kk[2418] = -(0.16 * _kk[2198]);
-    _kk[2419] = _kk[2386] + _kk[2122] + _kk[2418];
-    _kk[2420] = 0.32 * _kk[2139];
-    _kk[2421] = 0.3892 + _kk[2420];
-    _kk[2422] = 0.03745 * _kk[1941];
-    _kk[2423] = -(0.16 * _kk[2202]);
-    _kk[2424] = _kk[1927] + _kk[163] + _kk[2422] + _kk[2133] + _kk[2423];
-    _kk[2425] = 0.03745 * _kk[1954];
-    _kk[2426] = -(0.16 * _kk[2140] * _kk[1985]);
-    _kk[2427] = 0.014 * _kk[1954];
-    _kk[2428] = _kk[2425] + _kk[2426] + _kk[2427];
-    _kk[2429] = 0.32 * _kk[2230];
-    _kk[2430] = _kk[2374] + _kk[2429] + _kk[2124];
-    _kk[2431] = -(0.0749 * _kk[1987]);
-    _kk[2432] = 0.32 * _kk[2140] * _kk[1956];
-    _kk[2433] = -(0.028 * _kk[1987]);
-    _kk[2434] = _kk[2431] + _kk[2432] + _kk[2433];
-    _kk[2435] = -(0.16 * _kk[2140] * _kk[1997]);
-    _kk[2436] = 0.03745 * _kk[1972];
-    _kk[2437] = 0.014 * _kk[1972];
-    (_kk[2438], _kk[2439]) = ::libm::sincos(HL_KFE);
-    _kk[2440] = _kk[2205] * _kk[2438];
-    _kk[2441] = -_kk[2440];
-    _kk[2442] = _kk[2439] * _kk[2268];
-    _kk[2443] = _kk[2441] - _kk[2442];
-    _kk[2444] = u_HL_KFE * _kk[2443];
-    _kk[2445] = _kk[2140] * _kk[2438];
-    _kk[2446] = _kk[2439] * _kk[2139];
-    _kk[2447] = -(_kk[1972] * _kk[2445]) - _kk[2446] * _kk[1972];
-    _kk[2448] = u_HL_HAA * _kk[2447];
-    _kk[2449] = _kk[2153] * _kk[2439];
-    _kk[2450] = -(_kk[2167] * _kk[2438]) + _kk[2449];
-    _kk[2451] = _kk[34] * _kk[2450];
-    _kk[2452] = _kk[2181] * _kk[2439];
-    _kk[2453] = _kk[2452] - _kk[2202] * _kk[2438];
-    _kk[2454] = _kk[2453] * _kk[6];
-    _kk[2455] = _kk[2191] * _kk[2439];
-    _kk[2456] = _kk[2441] + _kk[2455];
-    _kk[2457] = u_HL_HFE * _kk[2456];
-    _kk[2458] = _kk[2157] * _kk[2439];
-    _kk[2459] = _kk[2458] - _kk[2438] * _kk[2186];
-    _kk[2460] = _kk[2459] * _kk[22];
-    _kk[2461] = _kk[2149] * _kk[2439];
-    _kk[2462] = _kk[2461] - _kk[2173] * _kk[2438];
-    _kk[2463] = _kk[2462] * _kk[17];
-    _kk[2464] = _kk[2444] + _kk[2448] + 0.5 * _kk[2451] + 0.5 * _kk[2454] + _kk[2457]
-        + 0.5 * _kk[2460] + 0.5 * _kk[2463];
-    _kk[2465] = -(_kk[2446] * _kk[1991]) - _kk[1991] * _kk[2445];
-    _kk[2466] = _kk[2160] * _kk[2438];
-    _kk[2467] = _kk[2163] * _kk[2439];
-    _kk[2468] = _kk[2466] + _kk[2467];
-    _kk[2469] = _kk[2139] * _kk[2438];
-    _kk[2470] = _kk[2140] * _kk[2439];
-    _kk[2471] = 2.0 * _kk[1960] * _kk[2469] - 2.0 * _kk[1960] * _kk[2470];
-    _kk[2472] = -(2.0 * _kk[2470] * _kk[1956]) + 2.0 * _kk[2469] * _kk[1956];
-    _kk[2473] = -(_kk[1997] * _kk[2469]) + _kk[2470] * _kk[1997];
-    _kk[2474] = u_HL_KFE * _kk[2447];
-    _kk[2475] = _kk[1985] * _kk[2470] - _kk[1985] * _kk[2469];
-    _kk[2476] = -(_kk[1993] * _kk[2469]) + _kk[1993] * _kk[2470];
-    _kk[2477] = _kk[2163] * _kk[2438];
-    _kk[2478] = _kk[2160] * _kk[2439];
-    _kk[2479] = -_kk[2477] + _kk[2478];
-    _kk[2480] = _kk[2470] * _kk[1972];
-    _kk[2481] = _kk[2469] * _kk[1972];
-    _kk[2482] = -_kk[2480] + _kk[2481];
-    _kk[2483] = 2.0 * _kk[2446] * _kk[1960] + 2.0 * _kk[1960] * _kk[2445];
-    _kk[2484] = 2.0 * _kk[2446] * _kk[1956] + 2.0 * _kk[2445] * _kk[1956];
-    _kk[2485] = -(_kk[1985] * _kk[2445]) - _kk[2446] * _kk[1985];
-    _kk[2486] = -(_kk[1993] * _kk[2446]) - _kk[1993] * _kk[2445];
-    _kk[2487] = _kk[2470] * _kk[1991];
-    _kk[2488] = _kk[2469] * _kk[1991];
-    _kk[2489] = _kk[2487] - _kk[2488];
-    _kk[2490] = _kk[2167] * _kk[2439];
-    _kk[2491] = _kk[2153] * _kk[2438];
-    _kk[2492] = _kk[2490] + _kk[2491];
-    _kk[2493] = _kk[2268] * _kk[2438];
-    _kk[2494] = _kk[2205] * _kk[2439];
-    _kk[2495] = -_kk[2493] + _kk[2494];
-    _kk[2496] = _kk[2191] * _kk[2438];
-    _kk[2497] = _kk[2496] + _kk[2494];
-    _kk[2498] = _kk[2157] * _kk[2438];
-    _kk[2499] = _kk[2439] * _kk[2186];
-    _kk[2500] = _kk[2498] + _kk[2499];
-    _kk[2501] = _kk[2181] * _kk[2438];
-    _kk[2502] = _kk[2202] * _kk[2439];
-    _kk[2503] = _kk[2501] + _kk[2502];
-    _kk[2504] = _kk[2173] * _kk[2439];
-    _kk[2505] = _kk[2149] * _kk[2438];
-    _kk[2506] = _kk[2504] + _kk[2505];
-    _kk[2507] = -_kk[2481] + _kk[2480];
-    _kk[2508] = 0.5 * _kk[2492] * _kk[34] + u_HL_KFE * _kk[2495] + u_HL_HFE * _kk[2497]
-        + 0.5 * _kk[2500] * _kk[22] + 0.5 * _kk[2503] * _kk[6]
-        + 0.5 * _kk[2506] * _kk[17] + u_HL_HAA * _kk[2507];
-    _kk[2509] = _kk[2187] * _kk[2439];
-    _kk[2510] = _kk[2509] - _kk[2200] * _kk[2438];
-    _kk[2511] = _kk[2446] * _kk[1932];
-    _kk[2512] = _kk[1932] * _kk[2445];
-    _kk[2513] = 2.0 * _kk[2511] + 2.0 * _kk[2512];
-    _kk[2514] = _kk[2446] * _kk[1933];
-    _kk[2515] = _kk[1933] * _kk[2445];
-    _kk[2516] = 4.0 * _kk[2514] + 4.0 * _kk[2515];
-    _kk[2517] = -(2.0 * _kk[2469]) + 2.0 * _kk[2470];
-    _kk[2518] = _kk[2517] * _kk[17];
-    _kk[2519] = -_kk[2501];
-    _kk[2520] = -_kk[2502] + _kk[2519];
-    _kk[2521] = _kk[2144] * _kk[2439] + _kk[2519];
-    _kk[2522] = _kk[2187] * _kk[2438];
-    _kk[2523] = _kk[2200] * _kk[2439];
-    _kk[2524] = _kk[2522] + _kk[2523];
-    _kk[2525] = 2.0 * _kk[2445] + 2.0 * _kk[2446];
-    _kk[2526] = _kk[2525] * _kk[17];
-    _kk[2527] = _kk[2470] * _kk[1933];
-    _kk[2528] = _kk[2469] * _kk[1933];
-    _kk[2529] = -(4.0 * _kk[2527]) + 4.0 * _kk[2528];
-    _kk[2530] = u_HL_KFE * _kk[2453];
-    _kk[2531] = _kk[2452] + _kk[2144] * _kk[2438];
-    _kk[2532] = _kk[2470] * _kk[1932];
-    _kk[2533] = _kk[2469] * _kk[1932];
-    _kk[2534] = -(2.0 * _kk[2532]) + 2.0 * _kk[2533];
-    _kk[2535] = -_kk[2466];
-    _kk[2536] = _kk[2535] - _kk[2467];
-    _kk[2537] = -_kk[2491];
-    _kk[2538] = -_kk[2490] + _kk[2537];
-    _kk[2539] = -_kk[2494];
-    _kk[2540] = u_HL_HAA * _kk[2482];
-    _kk[2541] = -_kk[2496];
-    _kk[2542] = _kk[2541] + _kk[2539];
-    _kk[2543] = -_kk[2505];
-    _kk[2544] = _kk[2543] - _kk[2504];
-    _kk[2545] = -_kk[2498];
-    _kk[2546] = _kk[2545] - _kk[2499];
-    _kk[2547] = -(2.0 * _kk[2445]) - 2.0 * _kk[2446];
-    _kk[2548] = u_HL_KFE * _kk[2450];
-    _kk[2549] = _kk[2534] * _kk[6];
-    _kk[2550] = _kk[2449] + _kk[2221] * _kk[2438];
-    _kk[2551] = _kk[2231] * _kk[2439];
-    _kk[2552] = _kk[2220] * _kk[2438];
-    _kk[2553] = _kk[2551] + _kk[2552];
-    _kk[2554] = _kk[2513] * _kk[6];
-    _kk[2555] = _kk[2221] * _kk[2439] + _kk[2537];
-    _kk[2556] = 2.0 * _kk[2469] - 2.0 * _kk[2470];
-    _kk[2557] = _kk[2220] * _kk[2439];
-    _kk[2558] = -(_kk[2231] * _kk[2438]) + _kk[2557];
-    _kk[2559] = _kk[2215] * _kk[2439];
-    _kk[2560] = -(_kk[2214] * _kk[2438]) + _kk[2559];
-    _kk[2561] = _kk[2209] * _kk[2438] + _kk[2458];
-    _kk[2562] = u_HL_KFE * _kk[2459];
-    _kk[2563] = _kk[2545] + _kk[2209] * _kk[2439];
-    _kk[2564] = _kk[2215] * _kk[2438];
-    _kk[2565] = _kk[2214] * _kk[2439];
-    _kk[2566] = _kk[2564] + _kk[2565];
-    _kk[2567] = _kk[2235] * _kk[2438];
-    _kk[2568] = _kk[2567] + _kk[2478];
-    _kk[2569] = _kk[2455] + _kk[2234] * _kk[2438];
-    _kk[2570] = u_HL_KFE * _kk[2456];
-    _kk[2571] = _kk[2233] * _kk[2438] + _kk[2461];
-    _kk[2572] = _kk[2235] * _kk[2439];
-    _kk[2573] = _kk[2572] + _kk[2535];
-    _kk[2574] = _kk[2543] + _kk[2233] * _kk[2439];
-    _kk[2575] = _kk[22] * _kk[2534];
-    _kk[2576] = _kk[2525] * _kk[6];
-    _kk[2577] = u_HL_KFE * _kk[2462];
-    _kk[2578] = _kk[2249] * _kk[2438];
-    _kk[2579] = _kk[2248] * _kk[2439];
-    _kk[2580] = _kk[2578] + _kk[2579];
-    _kk[2581] = _kk[22] * _kk[2513];
-    _kk[2582] = _kk[2517] * _kk[6];
-    _kk[2583] = _kk[2439] * _kk[2249];
-    _kk[2584] = -(_kk[2248] * _kk[2438]) + _kk[2583];
-    _kk[2585] = u_HL_HAA
-        * (_kk[2464] * _kk[2465]
-            + _kk[2468]
-                * (0.5 * _kk[34] * _kk[2471] + 0.5 * _kk[2472] * _kk[17]
-                    + u_HL_HFE * _kk[2447] + u_HL_HAA * _kk[2473] + _kk[2474]
-                    + 0.5 * _kk[2475] * _kk[22] + 0.5 * _kk[6] * _kk[2476]) + _kk[1989]
-            + _kk[1990]
-            + _kk[2479]
-                * (u_HL_HFE * _kk[2482] + 0.5 * _kk[34] * _kk[2483]
-                    + u_HL_HAA * (-(_kk[1997] * _kk[2445]) - _kk[2446] * _kk[1997])
-                    + 0.5 * _kk[2484] * _kk[17] + u_HL_KFE * _kk[2482]
-                    + 0.5 * _kk[22] * _kk[2485] + 0.5 * _kk[2486] * _kk[6])
-            + _kk[2489] * _kk[2508])
-        + 0.5
-            * (_kk[2464] * _kk[2510]
-                + (0.5 * (-(base_wx * _kk[2450]) + _kk[34] * _kk[2513])
-                    + 0.5 * _kk[2516] * _kk[6] + 0.5 * (_kk[2518] + base_wy * _kk[2462])
-                    + u_HL_KFE * _kk[2520] + u_HL_HAA * _kk[2486] + u_HL_HFE * _kk[2521]
-                    - 0.5 * base_wz * _kk[2459]) * _kk[2479] + _kk[2023]
-                + _kk[2508] * _kk[2524] + _kk[2028]
-                + (0.5 * (_kk[2526] + base_wy * _kk[2506]) + 0.5 * _kk[2529] * _kk[6]
-                    + _kk[2530] + u_HL_HAA * _kk[2476] - 0.5 * base_wz * _kk[2500]
-                    + u_HL_HFE * _kk[2531]
-                    + 0.5 * (-(base_wx * _kk[2492]) + _kk[34] * _kk[2534])) * _kk[2468])
-            * _kk[6]
-        + u_HL_KFE
-            * (_kk[2536] * _kk[2464] + _kk[2464] * _kk[2468] + _kk[2508] * _kk[2479]
-                + _kk[2479]
-                    * (0.5 * _kk[34] * _kk[2538] + 0.5 * _kk[2520] * _kk[6]
-                        + u_HL_KFE * (_kk[2493] + _kk[2539]) + _kk[2540]
-                        + u_HL_HFE * _kk[2542] + 0.5 * _kk[2544] * _kk[17]
-                        + 0.5 * _kk[22] * _kk[2546]))
-        + 0.5 * _kk[34]
-            * (_kk[2010]
-                + (0.5 * (base_wy * _kk[2500] + _kk[22] * _kk[2547]) + _kk[2548]
-                    + 0.5 * (base_wx * _kk[2503] + _kk[2549]) + u_HL_HAA * _kk[2471]
-                    + u_HL_HFE * _kk[2550] + 0.5 * base_wz * _kk[2506]) * _kk[2468]
-                + _kk[2553] * _kk[2508] + _kk[2014]
-                + (0.5 * (_kk[2554] + base_wx * _kk[2453]) + u_HL_KFE * _kk[2538]
-                    + u_HL_HFE * _kk[2555] + u_HL_HAA * _kk[2483]
-                    + 0.5 * base_wz * _kk[2462]
-                    + 0.5 * (base_wy * _kk[2459] + _kk[22] * _kk[2556])) * _kk[2479]
-                + _kk[2464] * _kk[2558])
-        + 0.5
-            * (_kk[2464] * _kk[2560]
-                + (0.5 * (-(base_wx * _kk[2506]) + _kk[2534] * _kk[17])
-                    + 0.5 * (_kk[34] * _kk[2547] - base_wy * _kk[2492])
-                    + u_HL_HFE * _kk[2561] + u_HL_HAA * _kk[2475] + _kk[2562]
-                    + 0.5 * base_wz * _kk[2503] + 0.5 * _kk[2529] * _kk[22]) * _kk[2468]
-                + _kk[1949] + _kk[1962]
-                + (0.5 * (-(base_wx * _kk[2462]) + _kk[17] * _kk[2513])
-                    + 0.5 * _kk[22] * _kk[2516]
-                    + 0.5 * (_kk[34] * _kk[2556] - base_wy * _kk[2450])
-                    + u_HL_KFE * _kk[2546] + u_HL_HAA * _kk[2485]
-                    + 0.5 * base_wz * _kk[2453] + u_HL_HFE * _kk[2563]) * _kk[2479]
-                + _kk[2508] * _kk[2566]) * _kk[22]
-        + u_HL_HFE
-            * (_kk[2568] * _kk[2508]
-                + (u_HL_HFE * _kk[2569] + 0.5 * _kk[34] * _kk[2550] + _kk[2448]
-                    + 0.5 * _kk[2531] * _kk[6] + 0.5 * _kk[22] * _kk[2561] + _kk[2570]
-                    + 0.5 * _kk[2571] * _kk[17]) * _kk[2468] + _kk[2464] * _kk[2573]
-                + (u_HL_KFE * _kk[2542] + 0.5 * _kk[17] * _kk[2574]
-                    + 0.5 * _kk[34] * _kk[2555] + 0.5 * _kk[2521] * _kk[6]
-                    + 0.5 * _kk[2563] * _kk[22] + _kk[2540]
-                    + u_HL_HFE * (_kk[2234] * _kk[2439] + _kk[2541])) * _kk[2479])
-        + 0.5
-            * (_kk[2001]
-                + (u_HL_HAA * _kk[2472] + u_HL_HFE * _kk[2571]
-                    + 0.5 * (_kk[2575] + base_wx * _kk[2500]) - 0.5 * base_wz * _kk[2492]
-                    + 0.5 * (_kk[2576] - base_wy * _kk[2503]) + _kk[2577]) * _kk[2468]
-                + _kk[2580] * _kk[2508]
-                + _kk[2479]
-                    * (u_HL_HAA * _kk[2484] + 0.5 * (_kk[2581] + base_wx * _kk[2459])
-                        + u_HL_KFE * _kk[2544] + u_HL_HFE * _kk[2574]
-                        + 0.5 * (-(base_wy * _kk[2453]) + _kk[2582])
-                        - 0.5 * base_wz * _kk[2450]) + _kk[2584] * _kk[2464] + _kk[2009])
-            * _kk[17];
-    _kk[2586] = _kk[2272] * _kk[2439];
-    _kk[2587] = _kk[2438] * _kk[2256];
-    _kk[2588] = _kk[2586] + _kk[2587];
-    _kk[2589] = _kk[2469] * _kk[2042];
-    _kk[2590] = _kk[2470] * _kk[2042];
-    _kk[2591] = -_kk[2589] + _kk[2590];
-    _kk[2592] = _kk[2277] * _kk[2439];
-    _kk[2593] = _kk[2253] * _kk[2438];
-    _kk[2594] = _kk[2592] + _kk[2593];
-    _kk[2595] = _kk[2469] * _kk[2032];
-    _kk[2596] = _kk[2470] * _kk[2032];
-    _kk[2597] = -_kk[2595] + _kk[2596];
-    _kk[2598] = _kk[2470] * _kk[2039];
-    _kk[2599] = _kk[2469] * _kk[2039];
-    _kk[2600] = _kk[2598] - _kk[2599];
-    _kk[2601] = _kk[2283] * _kk[2439];
-    _kk[2602] = _kk[2301] * _kk[2438];
-    _kk[2603] = _kk[2601] - _kk[2602];
-    _kk[2604] = _kk[2259] * _kk[2438];
-    _kk[2605] = _kk[2604] + _kk[2601];
-    _kk[2606] = 0.5 * _kk[22] * _kk[2588] + 0.5 * _kk[2591] * _kk[6]
-        + 0.5 * _kk[2594] * _kk[17] + u_HL_HAA * _kk[2597] + 0.5 * _kk[34] * _kk[2600]
-        + u_HL_KFE * _kk[2603] + u_HL_HFE * _kk[2605];
-    _kk[2607] = _kk[2283] * _kk[2438];
-    _kk[2608] = -_kk[2607];
-    _kk[2609] = _kk[2259] * _kk[2439];
-    _kk[2610] = _kk[2608] + _kk[2609];
-    _kk[2611] = u_HL_HFE * _kk[2610];
-    _kk[2612] = -(_kk[2446] * _kk[2039]) - _kk[2039] * _kk[2445];
-    _kk[2613] = _kk[34] * _kk[2612];
-    _kk[2614] = 0.5 * _kk[2613];
-    _kk[2615] = -(_kk[2446] * _kk[2042]) - _kk[2042] * _kk[2445];
-    _kk[2616] = _kk[2615] * _kk[6];
-    _kk[2617] = 0.5 * _kk[2616];
-    _kk[2618] = _kk[2439] * _kk[2256];
-    _kk[2619] = _kk[2618] - _kk[2272] * _kk[2438];
-    _kk[2620] = _kk[2619] * _kk[22];
-    _kk[2621] = -(_kk[2446] * _kk[2032]) - _kk[2032] * _kk[2445];
-    _kk[2622] = u_HL_HAA * _kk[2621];
-    _kk[2623] = _kk[2253] * _kk[2439];
-    _kk[2624] = -(_kk[2277] * _kk[2438]) + _kk[2623];
-    _kk[2625] = _kk[2624] * _kk[17];
-    _kk[2626] = _kk[2301] * _kk[2439];
-    _kk[2627] = _kk[2608] - _kk[2626];
-    _kk[2628] = u_HL_KFE * _kk[2627];
-    _kk[2629] = _kk[2611] + _kk[2614] + _kk[2617] + 0.5 * _kk[2620] + _kk[2622]
-        + 0.5 * _kk[2625] + _kk[2628];
-    _kk[2630] = _kk[2440] + _kk[2442];
-    _kk[2631] = _kk[2287] * _kk[2438] + _kk[2623];
-    _kk[2632] = u_HL_KFE * _kk[2610];
-    _kk[2633] = _kk[2288] * _kk[2438] + _kk[2609];
-    _kk[2634] = _kk[2618] + _kk[2286] * _kk[2438];
-    _kk[2635] = -_kk[2604];
-    _kk[2636] = -_kk[2593];
-    _kk[2637] = _kk[2287] * _kk[2439] + _kk[2636];
-    _kk[2638] = _kk[2589] - _kk[2590];
-    _kk[2639] = 0.5 * _kk[2638] * _kk[6];
-    _kk[2640] = _kk[2599] - _kk[2598];
-    _kk[2641] = 0.5 * _kk[34] * _kk[2640];
-    _kk[2642] = -_kk[2587];
-    _kk[2643] = _kk[2642] + _kk[2439] * _kk[2286];
-    _kk[2644] = _kk[2595] - _kk[2596];
-    _kk[2645] = u_HL_HAA * _kk[2644];
-    _kk[2646] = -_kk[2601];
-    _kk[2647] = _kk[2646] + _kk[2635];
-    _kk[2648] = -_kk[2592] + _kk[2636];
-    _kk[2649] = -(2.0 * _kk[2511]) - 2.0 * _kk[2512];
-    _kk[2650] = -(2.0 * _kk[2514]) - 2.0 * _kk[2515];
-    _kk[2651] = -(4.0 * _kk[2470]) + 4.0 * _kk[2469];
-    _kk[2652] = -(_kk[2445] * _kk[2034]) - _kk[2446] * _kk[2034];
-    _kk[2653] = -(_kk[2469] * _kk[2034]) + _kk[2470] * _kk[2034];
-    _kk[2654] = -(4.0 * _kk[2445]) - 4.0 * _kk[2446];
-    _kk[2655] = 2.0 * _kk[2532] - 2.0 * _kk[2533];
-    _kk[2656] = -(2.0 * _kk[2528]) + 2.0 * _kk[2527];
-    _kk[2657] = u_HL_KFE * _kk[2624];
-    _kk[2658] = -_kk[2586] + _kk[2642];
-    _kk[2659] = -(_kk[2055] * _kk[2446]) - _kk[2055] * _kk[2445];
-    _kk[2660] = _kk[2055] * _kk[2470] - _kk[2055] * _kk[2469];
-    _kk[2661] = u_HL_KFE * _kk[2619];
-    _kk[2662] = -(_kk[2469] * _kk[2056]) + _kk[2470] * _kk[2056];
-    _kk[2663] = u_HL_KFE * _kk[2615];
-    _kk[2664] = _kk[2656] * _kk[17];
-    _kk[2665] = -(_kk[2056] * _kk[2445]) - _kk[2446] * _kk[2056];
-    _kk[2666] = _kk[2650] * _kk[17];
-    _kk[2667] = u_HL_KFE * _kk[2612];
-    _kk[2668] = _kk[2656] * _kk[22];
-    _kk[2669] = _kk[22] * _kk[2650];
-    _kk[2670] = _kk[2470] * _kk[2054] - _kk[2469] * _kk[2054];
-    _kk[2671] = u_HL_KFE * _kk[2621];
-    _kk[2672] = u_HL_HFE
-        * (_kk[2606] * _kk[2497] + _kk[2456] * _kk[2629]
-            + _kk[2630]
-                * (0.5 * _kk[17] * _kk[2631] + _kk[2632] + u_HL_HFE * _kk[2633]
-                    + _kk[2614] + _kk[2617] + 0.5 * _kk[22] * _kk[2634] + _kk[2622])
-            + (u_HL_HFE * (_kk[2288] * _kk[2439] + _kk[2635]) + 0.5 * _kk[2637] * _kk[17]
-                + _kk[2639] + _kk[2641] + 0.5 * _kk[2643] * _kk[22] + _kk[2645]
-                + u_HL_KFE * _kk[2647]) * _kk[2495])
-        + 0.5
-            * (_kk[2066] + _kk[2071] + _kk[2506] * _kk[2606]
-                + (u_HL_KFE * _kk[2648]
-                    + 0.5 * (_kk[2649] * _kk[34] - base_wz * _kk[2612])
-                    + 0.5 * (_kk[2650] * _kk[6] - base_wy * _kk[2615])
-                    + u_HL_HFE * _kk[2637] + 0.5 * _kk[2651] * _kk[17]
-                    + u_HL_HAA * _kk[2652] + 0.5 * base_wx * _kk[2619]) * _kk[2495]
-                + _kk[2462] * _kk[2629]
-                + _kk[2630]
-                    * (u_HL_HAA * _kk[2653] + 0.5 * base_wx * _kk[2588]
-                        + 0.5 * _kk[2654] * _kk[17] + u_HL_HFE * _kk[2631]
-                        + 0.5 * (_kk[2655] * _kk[34] - base_wz * _kk[2600])
-                        + 0.5 * (_kk[2656] * _kk[6] - base_wy * _kk[2591]) + _kk[2657]))
-            * _kk[17]
-        + 0.5 * _kk[22]
-            * (_kk[2500] * _kk[2606] + _kk[2078] + _kk[2079]
-                + _kk[2495]
-                    * (0.5 * _kk[22] * _kk[2651]
-                        + 0.5 * (_kk[34] * _kk[2650] - base_wy * _kk[2612])
-                        - 0.5 * base_wx * _kk[2624]
-                        + 0.5 * (_kk[2554] + base_wz * _kk[2615]) + u_HL_HFE * _kk[2643]
-                        + u_HL_KFE * _kk[2658] + u_HL_HAA * _kk[2659])
-                + _kk[2459] * _kk[2629]
-                + (0.5 * (base_wz * _kk[2591] + _kk[2549]) + u_HL_HAA * _kk[2660]
-                    + u_HL_HFE * _kk[2634] - 0.5 * base_wx * _kk[2594] + _kk[2661]
-                    + 0.5 * (_kk[2656] * _kk[34] - base_wy * _kk[2600])
-                    + 0.5 * _kk[22] * _kk[2654]) * _kk[2630])
-        + 0.5
-            * (_kk[2630]
-                * (u_HL_HAA * _kk[2662] + _kk[2663]
-                    + 0.5 * (base_wy * _kk[2594] + _kk[2664]) - 0.5 * base_wx * _kk[2600]
-                    + u_HL_HFE * _kk[2615] + 0.5 * (_kk[2575] - base_wz * _kk[2588]))
-                + _kk[2075]
-                + (u_HL_KFE * _kk[2638] + u_HL_HAA * _kk[2665]
-                    + 0.5 * (-(base_wz * _kk[2619]) + _kk[2581])
-                    + 0.5 * (base_wy * _kk[2624] + _kk[2666]) - 0.5 * base_wx * _kk[2612]
-                    + u_HL_HFE * _kk[2638]) * _kk[2495] + _kk[2077]
-                + _kk[2503] * _kk[2606] + _kk[2629] * _kk[2453]) * _kk[6]
-        + 0.5
-            * (_kk[2057]
-                + _kk[2630]
-                    * (u_HL_HAA * _kk[2591] + _kk[2667] + 0.5 * base_wx * _kk[2591]
-                        + 0.5 * (_kk[2668] + base_wy * _kk[2588]) + u_HL_HFE * _kk[2612]
-                        + 0.5 * (_kk[2655] * _kk[17] + base_wz * _kk[2594])) + _kk[2062]
-                + _kk[2629] * _kk[2450]
-                + _kk[2495]
-                    * (u_HL_HAA * _kk[2615] + 0.5 * (base_wy * _kk[2619] + _kk[2669])
-                        + 0.5 * base_wx * _kk[2615] + u_HL_HFE * _kk[2640]
-                        + 0.5 * (_kk[2649] * _kk[17] + base_wz * _kk[2624])
-                        + u_HL_KFE * _kk[2640]) + _kk[2492] * _kk[2606]) * _kk[34]
-        + u_HL_KFE
-            * (_kk[2606] * _kk[2495] + _kk[2443] * _kk[2629]
-                + (u_HL_HFE * _kk[2647] + _kk[2639] + u_HL_KFE * (_kk[2602] + _kk[2646])
-                    + _kk[2641] + 0.5 * _kk[2648] * _kk[17] + _kk[2645]
-                    + 0.5 * _kk[22] * _kk[2658]) * _kk[2495] + _kk[2630] * _kk[2629])
-        + u_HL_HAA
-            * ((u_HL_HFE * _kk[2644]
-                + u_HL_HAA * (-(_kk[2445] * _kk[2054]) - _kk[2446] * _kk[2054])
-                + 0.5 * _kk[2615] * _kk[34] + 0.5 * _kk[2659] * _kk[22]
-                + 0.5 * _kk[2665] * _kk[6] + u_HL_KFE * _kk[2644]
-                + 0.5 * _kk[17] * _kk[2652]) * _kk[2495] + _kk[2046] + _kk[2053]
-                + _kk[2629] * _kk[2447]
-                + _kk[2630]
-                    * (u_HL_HAA * _kk[2670] + 0.5 * _kk[34] * _kk[2591]
-                        + u_HL_HFE * _kk[2621] + 0.5 * _kk[2653] * _kk[17] + _kk[2671]
-                        + 0.5 * _kk[2662] * _kk[6] + 0.5 * _kk[22] * _kk[2660])
-                + _kk[2606] * _kk[2507]);
-    _kk[2673] = _kk[2315] * _kk[2438] + _kk[2583];
-    _kk[2674] = u_HL_KFE * _kk[2584];
-    _kk[2675] = -(4.0 * _kk[2533]) + 4.0 * _kk[2532];
-    _kk[2676] = _kk[2470] * _kk[2090] - _kk[2469] * _kk[2090];
-    _kk[2677] = _kk[2607] + _kk[2626];
-    _kk[2678] = 0.5 * _kk[22] * _kk[2566] + u_HL_HFE * _kk[2568] + u_HL_HAA * _kk[2489]
-        + 0.5 * _kk[2580] * _kk[17] + u_HL_KFE * _kk[2479] + 0.5 * _kk[2524] * _kk[6]
-        + 0.5 * _kk[34] * _kk[2553];
-    _kk[2679] = u_HL_HFE * _kk[2573];
-    _kk[2680] = _kk[2510] * _kk[6];
-    _kk[2681] = u_HL_KFE * _kk[2536];
-    _kk[2682] = _kk[22] * _kk[2560];
-    _kk[2683] = _kk[2584] * _kk[17];
-    _kk[2684] = _kk[34] * _kk[2558];
-    _kk[2685] = u_HL_HAA * _kk[2465];
-    _kk[2686] = _kk[2679] + 0.5 * _kk[2680] + _kk[2681] + 0.5 * _kk[2682]
-        + 0.5 * _kk[2683] + 0.5 * _kk[2684] + _kk[2685];
-    _kk[2687] = -_kk[2578];
-    _kk[2688] = _kk[2687] + _kk[2315] * _kk[2439];
-    _kk[2689] = _kk[2687] - _kk[2579];
-    _kk[2690] = -(4.0 * _kk[2511]) - 4.0 * _kk[2512];
-    _kk[2691] = -(_kk[2446] * _kk[2090]) - _kk[2445] * _kk[2090];
-    _kk[2692] = -_kk[2552];
-    _kk[2693] = _kk[2692] - _kk[2551];
-    _kk[2694] = _kk[2692] + _kk[2313] * _kk[2439];
-    _kk[2695] = -(2.0 * _kk[1981] * _kk[2445]) - 2.0 * _kk[2446] * _kk[1981];
-    _kk[2696] = 2.0 * _kk[2515] + 2.0 * _kk[2514];
-    _kk[2697] = -(2.0 * _kk[2469] * _kk[1981]) + 2.0 * _kk[2470] * _kk[1981];
-    _kk[2698] = _kk[2313] * _kk[2438] + _kk[2557];
-    _kk[2699] = u_HL_KFE * _kk[2558];
-    _kk[2700] = 2.0 * _kk[2528] - 2.0 * _kk[2527];
-    _kk[2701] = -_kk[2478];
-    _kk[2702] = -_kk[2567];
-    _kk[2703] = _kk[2701] + _kk[2702];
-    _kk[2704] = -_kk[2564];
-    _kk[2705] = _kk[2704] - _kk[2565];
-    _kk[2706] = _kk[2488] - _kk[2487];
-    _kk[2707] = u_HL_HAA * _kk[2706];
-    _kk[2708] = -_kk[2522];
-    _kk[2709] = -_kk[2523] + _kk[2708];
-    _kk[2710] = _kk[2559] + _kk[2302] * _kk[2438];
-    _kk[2711] = u_HL_KFE * _kk[2560];
-    _kk[2712] = -(2.0 * _kk[2470] * _kk[1934]) + 2.0 * _kk[2469] * _kk[1934];
-    _kk[2713] = 2.0 * _kk[1934] * _kk[2445] + 2.0 * _kk[2446] * _kk[1934];
-    _kk[2714] = _kk[2704] + _kk[2302] * _kk[2439];
-    _kk[2715] = -(_kk[2092] * _kk[2445]) - _kk[2446] * _kk[2092];
-    _kk[2716] = -(_kk[2469] * _kk[2091]) + _kk[2470] * _kk[2091];
-    _kk[2717] = u_HL_KFE * _kk[2465];
-    _kk[2718] = -(_kk[2469] * _kk[2092]) + _kk[2470] * _kk[2092];
-    _kk[2719] = _kk[2314] * _kk[2439] + _kk[2708];
-    _kk[2720] = u_HL_KFE * _kk[2573];
-    _kk[2721] = _kk[2314] * _kk[2438] + _kk[2509];
-    _kk[2722] = _kk[2572] + _kk[2316] * _kk[2438];
-    _kk[2723] = u_HL_KFE * _kk[2510];
-    _kk[2724] = 0.5
-        * ((0.5 * (-(base_wz * _kk[2553]) + _kk[34] * _kk[2525])
-            - 0.5 * base_wy * _kk[2524] + 0.5 * (_kk[2668] + base_wx * _kk[2566])
-            + u_HL_HFE * _kk[2673] + _kk[2674] + 0.5 * _kk[2675] * _kk[17]
-            + u_HL_HAA * _kk[2676]) * _kk[2677] + _kk[2101] + _kk[2594] * _kk[2678]
-            + _kk[2686] * _kk[2624]
-            + (u_HL_HFE * _kk[2688] + u_HL_KFE * _kk[2689]
-                + 0.5 * (_kk[2669] + base_wx * _kk[2560]) + 0.5 * _kk[2690] * _kk[17]
-                + 0.5 * (-(base_wz * _kk[2558]) + _kk[34] * _kk[2517])
-                - 0.5 * base_wy * _kk[2510] + u_HL_HAA * _kk[2691]) * _kk[2603]
-            + _kk[2102]) * _kk[17]
-        + 0.5
-            * ((u_HL_KFE * _kk[2693] + u_HL_HFE * _kk[2694]
-                + 0.5 * (base_wz * _kk[2584] + _kk[2518]) + 0.5 * base_wy * _kk[2560]
-                + u_HL_HAA * _kk[2695]
-                + 0.5 * (base_wx * _kk[2510] + _kk[2696] * _kk[6])) * _kk[2603]
-                + _kk[2686] * _kk[2612] + _kk[2098]
-                + _kk[2677]
-                    * (u_HL_HAA * _kk[2697] + u_HL_HFE * _kk[2698] + _kk[2699]
-                        + 0.5 * base_wy * _kk[2566]
-                        + 0.5 * (_kk[2526] + base_wz * _kk[2580])
-                        + 0.5 * (base_wx * _kk[2524] + _kk[2700] * _kk[6])) + _kk[2099]
-                + _kk[2600] * _kk[2678]) * _kk[34]
-        + u_HL_KFE
-            * ((u_HL_HFE * _kk[2703] + 0.5 * _kk[2705] * _kk[22]
-                + u_HL_KFE * (_kk[2477] + _kk[2701]) + 0.5 * _kk[2689] * _kk[17]
-                + 0.5 * _kk[34] * _kk[2693] + _kk[2707] + 0.5 * _kk[2709] * _kk[6])
-                * _kk[2603] + _kk[2678] * _kk[2603] + _kk[2686] * _kk[2677]
-                + _kk[2686] * _kk[2627])
-        + 0.5 * _kk[22]
-            * (_kk[2677]
-                * (0.5 * (-(base_wx * _kk[2580]) + _kk[2664]) + u_HL_HFE * _kk[2710]
-                    + 0.5 * (base_wz * _kk[2524] + _kk[2576]) - 0.5 * base_wy * _kk[2553]
-                    + _kk[2711] + u_HL_HAA * _kk[2712])
-                + (u_HL_HAA * _kk[2713] + u_HL_HFE * _kk[2714]
-                    - 0.5 * base_wy * _kk[2558] + 0.5 * (base_wz * _kk[2510] + _kk[2582])
-                    + 0.5 * (-(base_wx * _kk[2584]) + _kk[2666]) + u_HL_KFE * _kk[2705])
-                    * _kk[2603] + _kk[2095] + _kk[2097] + _kk[2619] * _kk[2686]
-                + _kk[2588] * _kk[2678])
-        + u_HL_HAA
-            * (_kk[2083] + _kk[2678] * _kk[2597]
-                + (0.5 * _kk[34] * _kk[2695]
-                    + u_HL_HAA * (-(_kk[2446] * _kk[2091]) - _kk[2091] * _kk[2445])
-                    + 0.5 * _kk[2715] * _kk[6] + 0.5 * _kk[22] * _kk[2713]
-                    + u_HL_HFE * _kk[2706] + u_HL_KFE * _kk[2706]
-                    + 0.5 * _kk[2691] * _kk[17]) * _kk[2603]
-                + _kk[2677]
-                    * (u_HL_HAA * _kk[2716] + 0.5 * _kk[34] * _kk[2697]
-                        + 0.5 * _kk[2676] * _kk[17] + u_HL_HFE * _kk[2465]
-                        + 0.5 * _kk[22] * _kk[2712] + _kk[2717]
-                        + 0.5 * _kk[2718] * _kk[6]) + _kk[2686] * _kk[2621] + _kk[2089])
-        + u_HL_HFE
-            * (_kk[2610] * _kk[2686] + _kk[2605] * _kk[2678]
-                + (0.5 * _kk[17] * _kk[2688] + 0.5 * _kk[2714] * _kk[22]
-                    + u_HL_HFE * (_kk[2316] * _kk[2439] + _kk[2702])
-                    + 0.5 * _kk[2719] * _kk[6] + u_HL_KFE * _kk[2703] + _kk[2707]
-                    + 0.5 * _kk[2694] * _kk[34]) * _kk[2603]
-                + (_kk[2720] + 0.5 * _kk[2721] * _kk[6] + 0.5 * _kk[22] * _kk[2710]
-                    + 0.5 * _kk[34] * _kk[2698] + 0.5 * _kk[17] * _kk[2673]
-                    + u_HL_HFE * _kk[2722] + _kk[2685]) * _kk[2677])
-        + 0.5
-            * (_kk[2093] + _kk[2094] + _kk[2615] * _kk[2686]
-                + (u_HL_HFE * _kk[2719] + 0.5 * base_wy * _kk[2584]
-                    + 0.5 * (-(base_wz * _kk[2560]) + _kk[2517] * _kk[22])
-                    + u_HL_KFE * _kk[2709] + 0.5 * _kk[2690] * _kk[6]
-                    + u_HL_HAA * _kk[2715]
-                    + 0.5 * (_kk[2696] * _kk[34] - base_wx * _kk[2558])) * _kk[2603]
-                + _kk[2677]
-                    * (0.5 * (-(base_wz * _kk[2566]) + _kk[22] * _kk[2525])
-                        + 0.5 * base_wy * _kk[2580] + u_HL_HAA * _kk[2718]
-                        + 0.5 * (_kk[34] * _kk[2700] - base_wx * _kk[2553])
-                        + 0.5 * _kk[2675] * _kk[6] + u_HL_HFE * _kk[2721] + _kk[2723])
-                + _kk[2678] * _kk[2591]) * _kk[6];
-    _kk[2725] = 0.008 * _kk[2037];
-    _kk[2726] = _kk[2323] - 0.16 * _kk[2588] + _kk[1913] + _kk[2333] + _kk[2725]
-        + _kk[133] + _kk[2115];
-    _kk[2727] = _kk[2323] + _kk[2324] - 0.16 * _kk[2653] + _kk[2725] + _kk[2115];
-    _kk[2728] = 0.7784 - 0.16 * _kk[2654] + _kk[2321];
-    _kk[2729] = -(0.16 * _kk[2631]) - 0.16 * _kk[2253];
-    _kk[2730] = -0.175 + _kk[2338] + _kk[2117] + _kk[2339] - 0.16 * _kk[2655]
-        - 0.016 * _kk[1933];
-    _kk[2731] = _kk[2335] + _kk[2336] + 0.008 * _kk[2047] + _kk[363] - 0.16 * _kk[2600]
-        + _kk[2111];
-    _kk[2732] = 0.008 * _kk[2039];
-    _kk[2733] = -(0.16 * _kk[2591]);
-    _kk[2734] = _kk[172] + _kk[2330] + _kk[2104] + _kk[2732] + _kk[2331] + _kk[2733];
-    _kk[2735] = -(0.16 * _kk[2656]) + 0.016 * _kk[1932] + _kk[2326] + _kk[2327]
-        + _kk[2328];
-    _kk[2736] = 0.16 * _kk[2265] - 0.16 * _kk[2612];
-    _kk[2737] = -(0.16 * _kk[2615]) + 0.16 * _kk[2251];
-    _kk[2738] = -(0.16 * _kk[2256]) - 0.16 * _kk[2634];
-    _kk[2739] = -(0.16 * _kk[2621]) + 0.16 * _kk[2289];
-    _kk[2740] = 0.008 * _kk[2034] - 0.16 * _kk[2660] + _kk[2346] + _kk[2347] + _kk[2348];
-    _kk[2741] = -(0.16 * _kk[2662]) + _kk[2357] + 0.008 * _kk[2042] + _kk[2358]
-        + _kk[2359];
-    _kk[2742] = _kk[2330] + _kk[2104] + _kk[2732] + _kk[2331] + _kk[2733];
-    _kk[2743] = _kk[2109] + _kk[1915] + _kk[2342] + 0.008 * _kk[2048] + _kk[137]
-        + _kk[2343] - 0.16 * _kk[2594];
-    _kk[2744] = _kk[2735] * _kk[22];
-    _kk[2745] = 0.175 + 0.016 * _kk[1933] + _kk[2350] + _kk[2106] - 0.16 * _kk[2534]
-        + _kk[2351];
-    _kk[2746] = _kk[22] * _kk[2745];
-    _kk[2747] = _kk[2735] * _kk[17];
-    _kk[2748] = _kk[2745] * _kk[6];
-    _kk[2749] = 0.5 * _kk[17]
-        * (0.5 * base_wx * _kk[2726] + u_HL_HAA * _kk[2727] + 0.5 * _kk[2728] * _kk[17]
-            + _kk[8] + _kk[10] + u_HL_HFE * _kk[2729]
-            + 0.5 * (_kk[34] * _kk[2730] - base_wz * _kk[2731]) - 0.16 * _kk[2657]
-            + _kk[12] + 0.5 * (-(base_wy * _kk[2734]) + _kk[2735] * _kk[6]))
-        + u_HL_KFE
-            * (-(0.08 * _kk[2613]) - 0.08 * _kk[2625] - 0.16 * _kk[2611]
-                - 0.08 * _kk[2620] - 0.16 * _kk[2628] - 0.08 * _kk[2616]
-                - 0.16 * _kk[2622])
-        + u_HL_HFE
-            * (0.5 * _kk[2729] * _kk[17] + 0.5 * _kk[34] * _kk[2736]
-                + 0.5 * _kk[2737] * _kk[6] - 0.16 * _kk[2632] + 0.5 * _kk[22] * _kk[2738]
-                + u_HL_HAA * _kk[2739]
-                + u_HL_HFE * (-(0.16 * _kk[2633]) - 0.16 * _kk[2259]))
-        + u_HL_HAA
-            * (0.5 * _kk[2740] * _kk[22]
-                + u_HL_HAA
-                    * (0.008 * _kk[2032] + _kk[2354] + _kk[2355] - 0.16 * _kk[2670]
-                        + _kk[2356]) - 0.16 * _kk[2671] + u_HL_HFE * _kk[2739]
-                + 0.5 * _kk[2741] * _kk[6] + 0.5 * _kk[2727] * _kk[17]
-                + 0.5 * _kk[2742] * _kk[34])
-        + 0.5
-            * (_kk[35] + 0.5 * base_wx * _kk[2734] + u_HL_HFE * _kk[2736]
-                + 0.5 * (_kk[17] * _kk[2730] + base_wz * _kk[2743]) - 0.16 * _kk[2667]
-                + _kk[37] + u_HL_HAA * _kk[2742]
-                + 0.5 * (base_wy * _kk[2726] + _kk[2744])) * _kk[34]
-        + 0.5
-            * (0.5 * (_kk[2746] - base_wz * _kk[2726]) - 0.5 * base_wx * _kk[2731]
-                + u_HL_HFE * _kk[2737] + _kk[0] + 0.5 * (_kk[2747] + base_wy * _kk[2743])
-                + u_HL_HAA * _kk[2741] + _kk[1] - 0.16 * _kk[2663]) * _kk[6]
-        + 0.5
-            * (-(0.16 * _kk[2661]) + u_HL_HFE * _kk[2738]
-                + 0.5 * (_kk[2735] * _kk[34] - base_wy * _kk[2731])
-                + 0.5 * (base_wz * _kk[2734] + _kk[2748]) + 0.5 * _kk[2728] * _kk[22]
-                + _kk[23] - 0.5 * base_wx * _kk[2743] + _kk[25] + _kk[27]
-                + u_HL_HAA * _kk[2740]) * _kk[22];
-    _kk[2750] = -0.3892 - 0.16 * _kk[2525] + _kk[2377];
-    _kk[2751] = -(0.016 * _kk[1981]);
-    _kk[2752] = -(0.16 * _kk[2553]) + _kk[1927] + _kk[2374] + _kk[2375] + _kk[2124]
-        + _kk[2751];
-    _kk[2753] = -0.35 - 0.16 * _kk[2675] + _kk[2382] - 0.032 * _kk[1933] + _kk[2383]
-        + _kk[2128];
-    _kk[2754] = -(0.16 * _kk[2673]) - 0.16 * _kk[2249];
-    _kk[2755] = _kk[2379] + 0.016 * _kk[1934] + _kk[2126] + _kk[2380] - 0.16 * _kk[2566]
-        + _kk[1930];
-    _kk[2756] = _kk[2388] + _kk[2389] + _kk[2390] - 0.16 * _kk[2676] + 0.008 * _kk[2005];
-    _kk[2757] = 0.008 * _kk[1966];
-    _kk[2758] = _kk[2385] + _kk[166] + _kk[2386] + _kk[148] + _kk[2122]
-        - 0.16 * _kk[2524] + _kk[2757];
-    _kk[2759] = -(0.16 * _kk[2187]) - 0.16 * _kk[2721];
-    _kk[2760] = -(0.16 * _kk[2698]) - 0.16 * _kk[2220];
-    _kk[2761] = 0.16 * _kk[2238] - 0.16 * _kk[2465];
-    _kk[2762] = -(0.16 * _kk[2710]) - 0.16 * _kk[2215];
-    _kk[2763] = -(0.16 * _kk[2697]) + _kk[2400] + _kk[2401] + _kk[2402]
-        - 0.016 * _kk[1960];
-    _kk[2764] = -(0.016 * _kk[1932]) + _kk[2370] + _kk[2371] + _kk[2372]
-        - 0.16 * _kk[2700];
-    _kk[2765] = _kk[152] + 0.008 * _kk[2000] + _kk[2120] - 0.16 * _kk[2580] + _kk[2363]
-        + _kk[2364] + _kk[169];
-    _kk[2766] = _kk[2750] * _kk[17];
-    _kk[2767] = _kk[2392] + _kk[2393] + 0.016 * _kk[1944] + _kk[2394] - 0.16 * _kk[2712];
-    _kk[2768] = _kk[2750] * _kk[6];
-    _kk[2769] = _kk[2366] + _kk[2367] + 0.008 * _kk[1993] - 0.16 * _kk[2718] + _kk[2368];
-    _kk[2770] = u_HL_KFE
-        * (-(0.16 * _kk[2679]) - 0.16 * _kk[2681] - 0.08 * _kk[2683] - 0.16 * _kk[2685]
-            - 0.08 * _kk[2682] - 0.08 * _kk[2684] - 0.08 * _kk[2680])
-        + 0.5
-            * (0.5 * (_kk[34] * _kk[2750] - base_wz * _kk[2752]) + _kk[35] + _kk[45]
-                + 0.5 * _kk[2753] * _kk[17] - 0.16 * _kk[2674] + u_HL_HFE * _kk[2754]
-                + 0.5 * (base_wx * _kk[2755] + _kk[2744]) + _kk[47]
-                + u_HL_HAA * _kk[2756] - 0.5 * base_wy * _kk[2758]) * _kk[17]
-        + u_HL_HFE
-            * (u_HL_HFE * (-(0.16 * _kk[2235]) - 0.16 * _kk[2722])
-                + 0.5 * _kk[2754] * _kk[17] + 0.5 * _kk[2759] * _kk[6]
-                + 0.5 * _kk[34] * _kk[2760] + u_HL_HAA * _kk[2761] - 0.16 * _kk[2720]
-                + 0.5 * _kk[22] * _kk[2762])
-        + 0.5 * _kk[34]
-            * (u_HL_HAA * _kk[2763] + 0.5 * (_kk[2764] * _kk[6] + base_wx * _kk[2758])
-                + 0.5 * base_wy * _kk[2755] + _kk[43] - 0.16 * _kk[2699] + _kk[44]
-                + 0.5 * (base_wz * _kk[2765] + _kk[2766]) + u_HL_HFE * _kk[2760])
-        + 0.5 * _kk[22]
-            * (u_HL_HAA * _kk[2767] + u_HL_HFE * _kk[2762]
-                + 0.5 * (_kk[2768] + base_wz * _kk[2758]) - 0.16 * _kk[2711] + _kk[48]
-                + 0.5 * (_kk[2747] - base_wx * _kk[2765]) - 0.5 * base_wy * _kk[2752]
-                + _kk[1])
-        + u_HL_HAA
-            * (0.5 * _kk[2756] * _kk[17] + 0.5 * _kk[2769] * _kk[6]
-                + 0.5 * _kk[2767] * _kk[22] + u_HL_HFE * _kk[2761]
-                + 0.5 * _kk[34] * _kk[2763] - 0.16 * _kk[2717]
-                + u_HL_HAA
-                    * (-(0.16 * _kk[2716]) + _kk[2397] + _kk[2398] + 0.008 * _kk[1991]
-                        + _kk[2399]))
-        + 0.5
-            * (_kk[38] + u_HL_HAA * _kk[2769] + 0.5 * _kk[2753] * _kk[6]
-                + 0.5 * (-(base_wx * _kk[2752]) + _kk[34] * _kk[2764]) + _kk[40]
-                + 0.5 * base_wy * _kk[2765] - 0.16 * _kk[2723] + u_HL_HFE * _kk[2759]
-                + _kk[42] + 0.5 * (-(base_wz * _kk[2755]) + _kk[22] * _kk[2750]))
-            * _kk[6];
-    _kk[2771] = -(0.16 * _kk[2153]) - 0.16 * _kk[2550];
-    _kk[2772] = _kk[2137] + _kk[172] + _kk[2411] + 0.016 * _kk[1956] - 0.16 * _kk[2506]
-        + _kk[2412] + _kk[1930];
-    _kk[2773] = _kk[2374] + _kk[2429] + _kk[2124] - 0.16 * _kk[2471] + _kk[2751];
-    _kk[2774] = _kk[168] + _kk[2135] + _kk[2405] - 0.16 * _kk[2500] + _kk[2406]
-        + _kk[153] + 0.008 * _kk[1946];
-    _kk[2775] = 0.3892 + _kk[2420] - 0.16 * _kk[2547];
-    _kk[2776] = _kk[1927] + _kk[163] + _kk[2422] + _kk[2133] + _kk[2423]
-        - 0.16 * _kk[2503] + 0.008 * _kk[1941];
-    _kk[2777] = _kk[2431] + _kk[2432] + _kk[2433] - 0.016 * _kk[1987] - 0.16 * _kk[2472];
-    _kk[2778] = _kk[2425] + _kk[2426] + _kk[2427] - 0.16 * _kk[2475] + 0.008 * _kk[1954];
-    _kk[2779] = 0.16 * _kk[2239] - 0.16 * _kk[2447];
-    _kk[2780] = -(0.16 * _kk[2476]) + _kk[2386] + _kk[2122] + _kk[2757] + _kk[2418];
-    _kk[2781] = -(0.16 * _kk[2181]) - 0.16 * _kk[2531];
-    _kk[2782] = _kk[147] + _kk[2408] + 0.016 * _kk[1960] - 0.16 * _kk[2492] + _kk[2409]
-        + _kk[2131] + _kk[133];
-    _kk[2783] = -(0.16 * _kk[2529]) + _kk[2414] + _kk[2415] - 0.032 * _kk[1932]
-        + _kk[2416];
-    _kk[2784] = -(0.16 * _kk[2157]) - 0.16 * _kk[2561];
-    _kk[2785] = -(0.16 * _kk[2149]) - 0.16 * _kk[2571];
-    _kk[2786] = 0.5
-        * (u_HL_HFE * _kk[2771] + 0.5 * base_wz * _kk[2772] + u_HL_HAA * _kk[2773]
-            + 0.5 * (base_wy * _kk[2774] + _kk[22] * _kk[2775]) + _kk[23]
-            + 0.5 * (_kk[2748] + base_wx * _kk[2776]) - 0.16 * _kk[2548] + _kk[51])
-        * _kk[34]
-        + u_HL_HAA
-            * (-(0.16 * _kk[2474]) + 0.5 * _kk[2777] * _kk[17]
-                + 0.5 * _kk[22] * _kk[2778] + 0.5 * _kk[34] * _kk[2773]
-                + u_HL_HFE * _kk[2779] + 0.5 * _kk[2780] * _kk[6]
-                + u_HL_HAA
-                    * (_kk[2435] + _kk[2436] + _kk[2437] - 0.16 * _kk[2473]
-                        + 0.008 * _kk[1972]))
-        + 0.5
-            * (_kk[49] + u_HL_HFE * _kk[2781]
-                + 0.5 * (-(base_wx * _kk[2782]) + _kk[34] * _kk[2745]) + _kk[43]
-                + _kk[50] + u_HL_HAA * _kk[2780] - 0.16 * _kk[2530]
-                + 0.5 * (base_wy * _kk[2772] + _kk[2766]) - 0.5 * base_wz * _kk[2774]
-                + 0.5 * _kk[2783] * _kk[6]) * _kk[6]
-        + u_HL_KFE
-            * (-(0.08 * _kk[2451]) - 0.08 * _kk[2460] - 0.16 * _kk[2448]
-                - 0.08 * _kk[2454] - 0.16 * _kk[2457] - 0.08 * _kk[2463]
-                - 0.16 * _kk[2444])
-        + 0.5 * _kk[22]
-            * (u_HL_HFE * _kk[2784] + 0.5 * (_kk[34] * _kk[2775] - base_wy * _kk[2782])
-                + _kk[52] + 0.5 * (-(base_wx * _kk[2772]) + _kk[2745] * _kk[17])
-                + u_HL_HAA * _kk[2778] + _kk[53] + 0.5 * _kk[22] * _kk[2783] + _kk[54]
-                - 0.16 * _kk[2562] + 0.5 * base_wz * _kk[2776])
-        + u_HL_HFE
-            * (0.5 * _kk[2781] * _kk[6] - 0.16 * _kk[2570] + 0.5 * _kk[2785] * _kk[17]
-                + 0.5 * _kk[34] * _kk[2771] + 0.5 * _kk[2784] * _kk[22]
-                + u_HL_HFE * (-(0.16 * _kk[2191]) - 0.16 * _kk[2569])
-                + u_HL_HAA * _kk[2779])
-        + 0.5
-            * (u_HL_HFE * _kk[2785] + _kk[0] - 0.5 * base_wz * _kk[2782]
-                + 0.5 * (_kk[2768] - base_wy * _kk[2776]) + _kk[48]
-                + u_HL_HAA * _kk[2777] - 0.16 * _kk[2577]
-                + 0.5 * (_kk[2746] + base_wx * _kk[2774])) * _kk[17];
-    _kk[2787] = _kk[1915] + _kk[163];
-    _kk[2788] = _kk[1913] + _kk[1039];
-    _kk[2789] = _kk[166] + _kk[1049];
-    _kk[2790] = _kk[1047] + _kk[169];
-    _kk[2791] = _kk[363] + _kk[153];
-    _kk[2792] = _kk[147] + _kk[1039];
-    _kk[2793] = _kk[1927] + _kk[137];
-    _kk[2794] = _kk[1052] + _kk[1930];
-    (_kk[2795], _kk[2796]) = ::libm::sincos(HR_HAA);
-    _kk[2797] = _kk[39] * _kk[2796];
-    _kk[2798] = base_qw * _kk[2795];
-    _kk[2799] = -(2.0 * _kk[2798]);
-    _kk[2800] = -(2.0 * _kk[2797]) + _kk[2799];
-    _kk[2801] = _kk[2796] * _kk[81];
-    _kk[2802] = _kk[2796] * _kk[108];
-    _kk[2803] = _kk[101] * _kk[2795];
-    _kk[2804] = _kk[2802] - 2.0 * _kk[2803];
-    _kk[2805] = _kk[80] * _kk[2796];
-    _kk[2806] = _kk[39] * _kk[2795];
-    _kk[2807] = base_qw * _kk[2796];
-    _kk[2808] = 2.0 * _kk[2807];
-    _kk[2809] = -(2.0 * _kk[2806]) + _kk[2808];
-    _kk[2810] = base_qz * _kk[2796];
-    _kk[2811] = 2.0 * _kk[2810];
-    _kk[2812] = _kk[2795] * _kk[24];
-    _kk[2813] = _kk[2811] - 2.0 * _kk[2812];
-    _kk[2814] = _kk[2801] + u_HR_HAA * _kk[2804] + _kk[2805] + 0.5 * _kk[2809] * _kk[6]
-        + 0.5 * _kk[22] * _kk[2813];
-    _kk[2815] = _kk[2800] * _kk[2814];
-    _kk[2816] = -(2.0 * _kk[2807]);
-    _kk[2817] = 2.0 * _kk[2806] + _kk[2816];
-    _kk[2818] = _kk[2800] * _kk[6];
-    _kk[2819] = 0.5 * _kk[2818];
-    _kk[2820] = _kk[101] * _kk[2796];
-    _kk[2821] = _kk[2795] * _kk[108];
-    _kk[2822] = -(2.0 * _kk[2820]) - _kk[2821];
-    _kk[2823] = u_HR_HAA * _kk[2822];
-    _kk[2824] = base_qz * _kk[2795];
-    _kk[2825] = -(2.0 * _kk[2824]);
-    _kk[2826] = _kk[2825] - 2.0 * _kk[2796] * _kk[24];
-    _kk[2827] = _kk[22] * _kk[2826];
-    _kk[2828] = _kk[2795] * _kk[81];
-    _kk[2829] = _kk[80] * _kk[2795];
-    _kk[2830] = -_kk[2829];
-    _kk[2831] = _kk[2819] + _kk[2823] + 0.5 * _kk[2827] - _kk[2828] + _kk[2830];
-    _kk[2832] = _kk[2796] * _kk[6];
-    _kk[2833] = -(2.0 * _kk[2832]);
-    _kk[2834] = base_qx * _kk[2795];
-    _kk[2835] = _kk[34] * _kk[2795];
-    _kk[2836] = -(-(base_wx * _kk[2834]) + _kk[2835]);
-    _kk[2837] = base_qy * _kk[2795];
-    _kk[2838] = u_HR_HAA * _kk[2817];
-    _kk[2839] = _kk[75] * _kk[2795];
-    _kk[2840] = _kk[62] * _kk[2796];
-    _kk[2841] = -_kk[2839] + 2.0 * _kk[2840];
-    _kk[2842] = base_qx * _kk[2796];
-    _kk[2843] = -(base_wx * _kk[2842]);
-    _kk[2844] = base_qy * _kk[2796];
-    _kk[2845] = _kk[2795] * _kk[6];
-    _kk[2846] = -(2.0 * _kk[2845]);
-    _kk[2847] = _kk[34] * _kk[2796];
-    _kk[2848] = u_HR_HAA * _kk[2800];
-    _kk[2849] = _kk[75] * _kk[2796];
-    _kk[2850] = _kk[62] * _kk[2795];
-    _kk[2851] = _kk[2849] + 2.0 * _kk[2850];
-    _kk[2852] = (_kk[2843] - 0.5 * base_wz * _kk[2813] + base_wy * _kk[2844] + _kk[2846]
-        + _kk[2847] + _kk[2848]) * _kk[2851];
-    _kk[2853] = base_wz * _kk[2834];
-    _kk[2854] = -(0.5 * base_wy * _kk[2800]);
-    _kk[2855] = _kk[22] * _kk[2795];
-    _kk[2856] = -(2.0 * _kk[2855]);
-    _kk[2857] = 2.0 * _kk[2844];
-    _kk[2858] = 2.0 * _kk[9] * _kk[2795] + _kk[2857];
-    _kk[2859] = u_HR_HAA * _kk[2837];
-    _kk[2860] = base_wz * _kk[2842];
-    _kk[2861] = _kk[22] * _kk[2796];
-    _kk[2862] = 2.0 * _kk[2861];
-    _kk[2863] = _kk[2851]
-        * (-(0.5 * base_wy * _kk[2809]) - 2.0 * _kk[2859] - _kk[2860]
-            + 0.5 * (base_wx * _kk[2813] + _kk[2862]));
-    _kk[2864] = 2.0 * _kk[2837];
-    _kk[2865] = _kk[9] * _kk[2796];
-    _kk[2866] = _kk[2864] - 2.0 * _kk[2865];
-    _kk[2867] = _kk[2866] * _kk[2814];
-    _kk[2868] = _kk[17] * _kk[2796];
-    _kk[2869] = u_HR_HAA * _kk[2826];
-    _kk[2870] = base_wy * _kk[2842];
-    _kk[2871] = _kk[2851]
-        * (0.5 * base_wz * _kk[2809] + _kk[2868] + _kk[2869] - _kk[2870] + _kk[2856]
-            - base_wx * _kk[2844]);
-    _kk[2872] = 2.0 * _kk[2814] * _kk[2824];
-    _kk[2873] = _kk[17] * _kk[2795];
-    _kk[2874] = base_wy * _kk[2834];
-    _kk[2875] = 0.5 * base_wz * _kk[2800];
-    _kk[2876] = -(2.0 * _kk[2810]);
-    _kk[2877] = _kk[2876] + 2.0 * _kk[2812];
-    _kk[2878] = _kk[2817] * _kk[6];
-    _kk[2879] = 0.5 * _kk[2878];
-    _kk[2880] = -_kk[2805];
-    _kk[2881] = 2.0 * _kk[2803] - _kk[2802];
-    _kk[2882] = _kk[2851] * _kk[2831];
-    _kk[2883] = _kk[2814] * _kk[2841];
-    _kk[2884] = -_kk[2849] - 2.0 * _kk[2850];
-    _kk[2885] = -(2.0 * _kk[2814] * _kk[2834]);
-    _kk[2886] = 2.0 * _kk[2832];
-    _kk[2887] = u_HR_HAA * _kk[2834];
-    _kk[2888] = (0.5 * (_kk[2886] + base_wx * _kk[2809]) + base_wz * _kk[2844]
-        + 0.5 * base_wy * _kk[2813] - 2.0 * _kk[2887]) * _kk[2851];
-    _kk[2889] = u_HR_HAA * _kk[2842];
-    _kk[2890] = -(2.0 * _kk[2889]);
-    _kk[2891] = 0.5 * (base_wx * _kk[2800] + _kk[2846]);
-    _kk[2892] = 0.5
-        * (_kk[2815] + _kk[2817] * _kk[2831] + _kk[92]
-            + (_kk[2833] + _kk[2836] - base_wy * _kk[2837] - 0.5 * base_wz * _kk[2826]
-                + _kk[2838]) * _kk[2841] + _kk[2852]) * _kk[6]
-        + 0.5
-            * ((_kk[2853] + _kk[2854] + 0.5 * (base_wx * _kk[2826] + _kk[2856])
-                - 2.0 * u_HR_HAA * _kk[2844]) * _kk[2841] + _kk[2858] * _kk[2831]
-                + _kk[2863] + _kk[87] + _kk[2867]) * _kk[17]
-        + 0.5 * _kk[22]
-            * (_kk[2871] + _kk[2872] + _kk[76]
-                + (-(2.0 * _kk[2861]) - (_kk[2873] - base_wx * _kk[2837]) + _kk[2874]
-                    + _kk[2875] + u_HR_HAA * _kk[2877]) * _kk[2841]
-                + 2.0 * _kk[2810] * _kk[2831])
-        + u_HR_HAA
-            * ((-_kk[2801] + _kk[2879] + _kk[2880] + u_HR_HAA * _kk[2881]
-                + 0.5 * _kk[2877] * _kk[22]) * _kk[2841] + _kk[2882] + _kk[2883]
-                + _kk[2884] * _kk[2831])
-        + 0.5 * _kk[34]
-            * (-(2.0 * _kk[2842] * _kk[2831]) + _kk[2885] + _kk[71] + _kk[2888]
-                + (0.5 * base_wy * _kk[2826] + _kk[2890] + _kk[2891]
-                    - base_wz * _kk[2837]) * _kk[2841]);
-    _kk[2893] = -(2.0 * _kk[2837]);
-    _kk[2894] = _kk[2893] + _kk[2811];
-    _kk[2895] = -(2.0 * _kk[2834]) + _kk[2808];
-    _kk[2896] = u_HR_HAA * _kk[2895];
-    _kk[2897] = 2.0 * _kk[2824] + _kk[2857];
-    _kk[2898] = base_wz * _kk[2897];
-    _kk[2899] = 2.0 * _kk[2835];
-    _kk[2900] = 2.0 * _kk[2798];
-    _kk[2901] = _kk[2900] + 2.0 * _kk[2842];
-    _kk[2902] = u_HR_HAA * _kk[2901];
-    _kk[2903] = base_wx * _kk[2901];
-    _kk[2904] = 2.0 * _kk[2845];
-    _kk[2905] = -(base_wy * _kk[2897]);
-    _kk[2906] = _kk[2864] + _kk[2876];
-    _kk[2907] = 2.0 * _kk[2820] + _kk[2821];
-    _kk[2908] = (_kk[2902] + 0.5 * _kk[2903] + 0.5 * (_kk[2904] + _kk[2905])
-        + 0.5 * (-(2.0 * _kk[2847]) - base_wz * _kk[2906])) * _kk[2907];
-    _kk[2909] = _kk[2897] * _kk[34];
-    _kk[2910] = _kk[2894] * _kk[6];
-    _kk[2911] = _kk[2901] * _kk[17];
-    _kk[2912] = _kk[22] * _kk[2895];
-    _kk[2913] = _kk[121] * _kk[2796];
-    _kk[2914] = _kk[123] * _kk[2795];
-    _kk[2915] = -(2.0 * _kk[2913]) - 2.0 * _kk[2914];
-    _kk[2916] = u_HR_HAA * _kk[2915];
-    _kk[2917] = 0.5 * _kk[2909] + 0.5 * _kk[2910] + 0.5 * _kk[2911] + 0.5 * _kk[2912]
-        + _kk[2916];
-    _kk[2918] = _kk[121] * _kk[2795];
-    _kk[2919] = _kk[123] * _kk[2796];
-    _kk[2920] = -(2.0 * _kk[2918]) + 2.0 * _kk[2919];
-    _kk[2921] = 2.0 * _kk[2834] + _kk[2816];
-    _kk[2922] = u_HR_HAA * _kk[2920] + 0.5 * _kk[2897] * _kk[6]
-        + 0.5 * _kk[2901] * _kk[22] + 0.5 * _kk[2921] * _kk[17]
-        + 0.5 * _kk[34] * _kk[2906];
-    _kk[2923] = 2.0 * _kk[2844] * _kk[2922];
-    _kk[2924] = (0.5 * (_kk[2899] - base_wy * _kk[2906]) + _kk[2896]
-        + 0.5 * (_kk[2886] + _kk[2898]) - 0.5 * base_wx * _kk[2921]) * _kk[2907];
-    _kk[2925] = -(2.0 * _kk[2842]) + _kk[2799];
-    _kk[2926] = _kk[2922] * _kk[2813];
-    _kk[2927] = _kk[2804] * _kk[2922];
-    _kk[2928] = -(2.0 * _kk[2919]) + 2.0 * _kk[2918];
-    _kk[2929] = -(2.0 * _kk[2844]) + _kk[2825];
-    _kk[2930] = _kk[2917] * _kk[2907];
-    _kk[2931] = 2.0 * _kk[2868];
-    _kk[2932] = base_wy * _kk[2901];
-    _kk[2933] = base_wx * _kk[2897];
-    _kk[2934] = 2.0 * _kk[2873];
-    _kk[2935] = base_wz * _kk[2901];
-    _kk[2936] = u_HR_HAA * _kk[2894];
-    _kk[2937] = (0.5 * (base_wy * _kk[2921] + _kk[2934]) - 0.5 * base_wx * _kk[2906]
-        + 0.5 * (-_kk[2935] + _kk[2862]) + _kk[2936]) * _kk[2907];
-    _kk[2938] = _kk[2809] * _kk[2922];
-    _kk[2939] = 2.0 * _kk[2842] * _kk[2922];
-    _kk[2940] = u_HR_HAA * _kk[2897];
-    _kk[2941] = -(2.0 * _kk[2868]);
-    _kk[2942] = (_kk[2940] + 0.5 * (base_wz * _kk[2921] + _kk[2941]) + 0.5 * _kk[2933]
-        + 0.5 * (2.0 * _kk[2855] + _kk[2932])) * _kk[2907];
-    _kk[2943] = 0.5 * _kk[17]
-        * ((0.5 * (_kk[2886] - base_wy * _kk[2894]) + _kk[2896]
-            + 0.5 * base_wx * _kk[2895] + 0.5 * (-_kk[2898] + _kk[2899])) * _kk[2804]
-            + _kk[99] + _kk[2908] - 2.0 * _kk[2917] * _kk[2837] + _kk[2923])
-        + 0.5 * _kk[22]
-            * (_kk[2924] + _kk[2917] * _kk[2826] + _kk[117]
-                + _kk[2804]
-                    * (0.5 * (2.0 * _kk[2847] + _kk[2905]) + u_HR_HAA * _kk[2925]
-                        - 0.5 * _kk[2903] + 0.5 * (base_wz * _kk[2894] + _kk[2846]))
-                + _kk[2926])
-        + u_HR_HAA
-            * (_kk[2927] + _kk[2822] * _kk[2917]
-                + (u_HR_HAA * _kk[2928] + 0.5 * _kk[17] * _kk[2895]
-                    + 0.5 * _kk[2929] * _kk[6] + 0.5 * _kk[34] * _kk[2894]
-                    + 0.5 * _kk[2925] * _kk[22]) * _kk[2804] + _kk[2930])
-        + 0.5
-            * (_kk[110]
-                + (0.5 * (_kk[2931] + _kk[2932]) + u_HR_HAA * _kk[2929] - 0.5 * _kk[2933]
-                    + 0.5 * (-(base_wz * _kk[2895]) + _kk[2856])) * _kk[2804] + _kk[2937]
-                + _kk[2800] * _kk[2917] + _kk[2938]) * _kk[6]
-        + 0.5 * _kk[34]
-            * (_kk[114] - 2.0 * _kk[2917] * _kk[2834] + _kk[2939]
-                + (0.5 * base_wx * _kk[2894] + 0.5 * (_kk[2935] + _kk[2934])
-                    + 0.5 * (base_wy * _kk[2895] + _kk[2862]) + _kk[2936]) * _kk[2804]
-                + _kk[2942]);
-    _kk[2944] = _kk[17] * _kk[2858];
-    _kk[2945] = u_HR_HAA * _kk[2884];
-    _kk[2946] = _kk[79] * _kk[2796];
-    _kk[2947] = _kk[2879] + 0.5 * _kk[2944] + _kk[2880] + _kk[2945] + _kk[2946];
-    _kk[2948] = 2.0 * _kk[2914] + 2.0 * _kk[2913];
-    _kk[2949] = (_kk[2890] + 0.5 * base_wz * _kk[2866] + _kk[2891] + base_wy * _kk[2824])
-        * _kk[2948];
-    _kk[2950] = _kk[79] * _kk[2795];
-    _kk[2951] = _kk[2819] + _kk[2950] + _kk[2830] + u_HR_HAA * _kk[2841]
-        + 0.5 * _kk[2866] * _kk[17];
-    _kk[2952] = _kk[2951] * _kk[2906];
-    _kk[2953] = _kk[2893] + 2.0 * _kk[2865];
-    _kk[2954] = 2.0 * _kk[2797] + _kk[2900];
-    _kk[2955] = -(2.0 * _kk[2840]) + _kk[2839];
-    _kk[2956] = _kk[2920] * _kk[2951];
-    _kk[2957] = _kk[2947] * _kk[2948];
-    _kk[2958] = u_HR_HAA * _kk[2810];
-    _kk[2959] = (2.0 * _kk[2958] + 0.5 * (-(base_wx * _kk[2866]) + _kk[2934]) + _kk[2874]
-        + _kk[2875]) * _kk[2948];
-    _kk[2960] = _kk[2901] * _kk[2951];
-    _kk[2961] = u_HR_HAA * _kk[2858];
-    _kk[2962] = (_kk[2853] + _kk[2855] + _kk[2961] + _kk[2941] + _kk[2854]
-        + base_wx * _kk[2824]) * _kk[2948];
-    _kk[2963] = _kk[2921] * _kk[2951];
-    _kk[2964] = _kk[2897] * _kk[2951];
-    _kk[2965] = (_kk[2833] + _kk[2836] + 0.5 * base_wy * _kk[2866] - base_wz * _kk[2824]
-        + _kk[2838]) * _kk[2948];
-    _kk[2966] = 0.5 * _kk[34]
-        * ((2.0 * _kk[2887] + base_wy * _kk[2810] + 0.5 * base_wz * _kk[2858]
-            + 0.5 * (_kk[2833] + base_wx * _kk[2817])) * _kk[2920]
-            + _kk[2897] * _kk[2947] + _kk[2949] + _kk[2952] + _kk[126])
-        + u_HR_HAA
-            * (_kk[2920]
-                * (0.5 * _kk[2953] * _kk[17] + _kk[2829] - _kk[2950]
-                    + 0.5 * _kk[2954] * _kk[6] + u_HR_HAA * _kk[2955]) + _kk[2956]
-                + _kk[2957] + _kk[2915] * _kk[2947])
-        + 0.5
-            * ((0.5 * base_wz * _kk[2817] + _kk[2870]
-                + 0.5 * (_kk[2931] - base_wx * _kk[2858]) - 2.0 * u_HR_HAA * _kk[2824])
-                * _kk[2920] + _kk[2959] + _kk[119] + _kk[2960] + _kk[2947] * _kk[2895]
-                + _kk[125]) * _kk[22]
-        + 0.5
-            * (_kk[127] + _kk[2962] + _kk[2901] * _kk[2947] + _kk[2963] + _kk[128]
-                + _kk[2920]
-                    * (-(0.5 * base_wy * _kk[2817]) + _kk[2860] + _kk[2861]
-                        + u_HR_HAA * _kk[2953] + _kk[2934] + base_wx * _kk[2810]))
-            * _kk[17]
-        + 0.5
-            * (_kk[129]
-                + _kk[2920]
-                    * (_kk[2904] + 0.5 * base_wy * _kk[2858] - (_kk[2843] + _kk[2847])
-                        - base_wz * _kk[2810] + u_HR_HAA * _kk[2954])
-                + _kk[2894] * _kk[2947] + _kk[2964] + _kk[2965]) * _kk[6];
-    _kk[2967] = -(0.014 * _kk[2897]);
-    _kk[2968] = _kk[1052] + _kk[2967];
-    _kk[2969] = -(0.014 * _kk[2901]);
-    _kk[2970] = _kk[2969] + _kk[1913] + _kk[1039];
-    _kk[2971] = -(0.014 * _kk[2906]);
-    _kk[2972] = _kk[168] + _kk[2971];
-    _kk[2973] = 0.028 * _kk[2796];
-    _kk[2974] = 0.175 + _kk[2973];
-    _kk[2975] = -(0.028 * _kk[2796]);
-    _kk[2976] = -0.175 + _kk[2975];
-    _kk[2977] = _kk[2976] * _kk[6];
-    _kk[2978] = -(0.014 * _kk[2921]);
-    _kk[2979] = _kk[1915] + _kk[163] + _kk[2978];
-    _kk[2980] = _kk[22] * _kk[2976];
-    _kk[2981] = -(0.028 * _kk[2873]);
-    _kk[2982] = -(0.028 * _kk[2855]);
-    _kk[2983] = 0.028 * _kk[2845];
-    _kk[2984] = -(0.014 * _kk[2800]);
-    _kk[2985] = _kk[2984] + _kk[166] + _kk[1049];
-    _kk[2986] = -(0.028 * _kk[2824]);
-    _kk[2987] = _kk[2986] + _kk[1930];
-    _kk[2988] = -(0.014 * _kk[2866]);
-    _kk[2989] = _kk[2988] + _kk[1047] + _kk[169];
-    _kk[2990] = 0.028 * _kk[2834];
-    _kk[2991] = _kk[1927] + _kk[2990];
-    _kk[2992] = 0.056 * _kk[2796];
-    _kk[2993] = 0.35 + _kk[2992];
-    _kk[2994] = -(0.028 * _kk[2844]);
-    _kk[2995] = _kk[1052] + _kk[2994] + _kk[1930];
-    _kk[2996] = -(0.014 * _kk[2809]);
-    _kk[2997] = _kk[1927] + _kk[2996] + _kk[137];
-    _kk[2998] = -(0.014 * _kk[2813]);
-    _kk[2999] = _kk[2998] + _kk[363] + _kk[153];
-    _kk[3000] = -(0.028 * _kk[2842]);
-    _kk[3001] = _kk[147] + _kk[3000] + _kk[1039];
-    (_kk[3002], _kk[3003]) = ::libm::sincos(HR_HFE);
-    _kk[3004] = 2.0 * base_qx * _kk[3003];
-    _kk[3005] = _kk[3002] * _kk[2796];
-    _kk[3006] = _kk[3004] - 2.0 * base_qz * _kk[3005];
-    _kk[3007] = base_qy * _kk[3003];
-    _kk[3008] = -(2.0 * _kk[3007]) + 2.0 * _kk[3002] * _kk[2834];
-    _kk[3009] = _kk[34] * _kk[3008];
-    _kk[3010] = _kk[3003] * _kk[2804];
-    _kk[3011] = _kk[3002] * _kk[95];
-    _kk[3012] = -_kk[3010] - 2.0 * _kk[3011];
-    _kk[3013] = u_HR_HFE * _kk[3012];
-    _kk[3014] = base_qw * _kk[3003];
-    _kk[3015] = -(2.0 * _kk[3014]) - _kk[2826] * _kk[3002];
-    _kk[3016] = _kk[22] * _kk[3015];
-    _kk[3017] = _kk[3004] + 2.0 * _kk[3002] * _kk[2837];
-    _kk[3018] = _kk[3017] * _kk[17];
-    _kk[3019] = 2.0 * base_qz * _kk[3003];
-    _kk[3020] = -(_kk[2800] * _kk[3002]) + _kk[3019];
-    _kk[3021] = _kk[3020] * _kk[6];
-    _kk[3022] = u_HR_HAA * _kk[3002];
-    _kk[3023] = _kk[2822] * _kk[3022];
-    _kk[3024] = 0.5 * _kk[3009] + _kk[3013] + 0.5 * _kk[3016] + 0.5 * _kk[3018]
-        + 0.5 * _kk[3021] - _kk[3023];
-    _kk[3025] = _kk[3003] * _kk[2841];
-    _kk[3026] = _kk[3002] * _kk[65];
-    _kk[3027] = _kk[3025] + 2.0 * _kk[3026];
-    _kk[3028] = _kk[2800] * _kk[3003];
-    _kk[3029] = base_qz * _kk[3002];
-    _kk[3030] = 2.0 * _kk[3029];
-    _kk[3031] = _kk[3028] + _kk[3030];
-    _kk[3032] = u_HR_HAA * _kk[3003];
-    _kk[3033] = base_qx * _kk[3002];
-    _kk[3034] = 2.0 * _kk[3033];
-    _kk[3035] = _kk[3003] * _kk[2795];
-    _kk[3036] = base_qy * _kk[3035];
-    _kk[3037] = _kk[3034] - 2.0 * _kk[3036];
-    _kk[3038] = _kk[3035] * _kk[17];
-    _kk[3039] = _kk[34] * _kk[3002];
-    _kk[3040] = base_qy * _kk[3002];
-    _kk[3041] = -(2.0 * _kk[3040]);
-    _kk[3042] = _kk[3003] * _kk[2834];
-    _kk[3043] = _kk[3041] - 2.0 * _kk[3042];
-    _kk[3044] = u_HR_HFE * _kk[3015];
-    _kk[3045] = _kk[3003] * _kk[2796];
-    _kk[3046] = _kk[22] * _kk[3045];
-    _kk[3047] = _kk[3002] * _kk[2804];
-    _kk[3048] = _kk[3003] * _kk[95];
-    _kk[3049] = -_kk[3047] + 2.0 * _kk[3048];
-    _kk[3050] = _kk[2822] * _kk[3032];
-    _kk[3051] = _kk[2826] * _kk[3003];
-    _kk[3052] = base_qw * _kk[3002];
-    _kk[3053] = -(2.0 * _kk[3052]);
-    _kk[3054] = _kk[3051] + _kk[3053];
-    _kk[3055] = 0.5 * _kk[17] * _kk[3037] + u_HR_HFE * _kk[3049] + _kk[3050]
-        + 0.5 * _kk[34] * _kk[3043] + 0.5 * _kk[3031] * _kk[6]
-        + 0.5 * _kk[22] * _kk[3054];
-    _kk[3056] = base_qz * _kk[3045];
-    _kk[3057] = _kk[3034] + 2.0 * _kk[3056];
-    _kk[3058] = _kk[3003] * _kk[65];
-    _kk[3059] = _kk[3002] * _kk[2841];
-    _kk[3060] = 2.0 * _kk[3058] - _kk[3059];
-    _kk[3061] = _kk[22] * _kk[3005];
-    _kk[3062] = _kk[3002] * _kk[2795];
-    _kk[3063] = _kk[3062] * _kk[17];
-    _kk[3064] = _kk[34] * _kk[3003];
-    _kk[3065] = 2.0 * _kk[3052];
-    _kk[3066] = _kk[3065] - _kk[3051];
-    _kk[3067] = _kk[3003] * _kk[2858];
-    _kk[3068] = _kk[3067] + _kk[3065];
-    _kk[3069] = 2.0 * _kk[3014] - _kk[3002] * _kk[2858];
-    _kk[3070] = _kk[3003] * _kk[6];
-    _kk[3071] = 2.0 * _kk[3070];
-    _kk[3072] = -(2.0 * _kk[3033]);
-    _kk[3073] = 2.0 * _kk[3036] + _kk[3072];
-    _kk[3074] = 2.0 * _kk[22] * _kk[3062];
-    _kk[3075] = -(2.0 * _kk[22] * _kk[3035]);
-    _kk[3076] = _kk[3002] * _kk[6];
-    _kk[3077] = 2.0 * _kk[3076];
-    _kk[3078] = u_HR_HFE * _kk[3017];
-    _kk[3079] = -(2.0 * _kk[3029]);
-    _kk[3080] = _kk[3079] - _kk[3028];
-    _kk[3081] = _kk[3047] - 2.0 * _kk[3048];
-    _kk[3082] = 2.0 * _kk[3040];
-    _kk[3083] = 2.0 * _kk[3042] + _kk[3082];
-    _kk[3084] = -_kk[3025] - 2.0 * _kk[3026];
-    _kk[3085] = _kk[2842] * _kk[3003];
-    _kk[3086] = -(2.0 * _kk[3085]) + _kk[3030];
-    _kk[3087] = _kk[22] * _kk[3003];
-    _kk[3088] = -(2.0 * _kk[3087]);
-    _kk[3089] = _kk[3062] * _kk[6];
-    _kk[3090] = _kk[3035] * _kk[6];
-    _kk[3091] = -(2.0 * _kk[3090]);
-    _kk[3092] = _kk[22] * _kk[3002];
-    _kk[3093] = -(2.0 * _kk[3092]);
-    _kk[3094] = u_HR_HFE * _kk[3008];
-    _kk[3095] = _kk[3019] + 2.0 * _kk[2842] * _kk[3002];
-    _kk[3096] = -(_kk[2817] * _kk[3002]) + 2.0 * _kk[3007];
-    _kk[3097] = 2.0 * _kk[3005] * _kk[6];
-    _kk[3098] = _kk[3003] * _kk[17];
-    _kk[3099] = 2.0 * _kk[3098];
-    _kk[3100] = 2.0 * _kk[34] * _kk[3062];
-    _kk[3101] = _kk[2817] * _kk[3003];
-    _kk[3102] = _kk[3101] + _kk[3082];
-    _kk[3103] = _kk[34] * _kk[3035];
-    _kk[3104] = u_HR_HFE * _kk[3020];
-    _kk[3105] = _kk[3045] * _kk[6];
-    _kk[3106] = -(2.0 * _kk[3105]);
-    _kk[3107] = _kk[3002] * _kk[17];
-    _kk[3108] = 2.0 * _kk[3107];
-    _kk[3109] = _kk[3002] * _kk[2884];
-    _kk[3110] = _kk[2822] * _kk[3002];
-    _kk[3111] = u_HR_HFE * _kk[3110];
-    _kk[3112] = u_HR_HFE * _kk[3003];
-    _kk[3113] = 0.5 * _kk[22]
-        * (_kk[2871] + _kk[2872] + _kk[3006] * _kk[3024]
-            + _kk[3027]
-                * (0.5 * base_wz * _kk[3031] + _kk[2877] * _kk[3032]
-                    + 0.5 * (-(base_wx * _kk[3037]) - 2.0 * _kk[3038])
-                    + 0.5 * (-(2.0 * _kk[3039]) - base_wy * _kk[3043]) + _kk[3044]
-                    - 2.0 * _kk[3046]) + _kk[3055] * _kk[3057]
-            + _kk[3060]
-                * (2.0 * _kk[3061] + 0.5 * (2.0 * _kk[3063] - base_wx * _kk[3017])
-                    - _kk[2877] * _kk[3022] + 0.5 * base_wz * _kk[3020]
-                    + 0.5 * (-(base_wy * _kk[3008]) - 2.0 * _kk[3064])
-                    + u_HR_HFE * _kk[3066]))
-        + 0.5
-            * (_kk[3068] * _kk[3055] + _kk[3069] * _kk[3024]
-                + _kk[3060]
-                    * (2.0 * _kk[2844] * _kk[3022]
-                        + 0.5 * (-(base_wy * _kk[3020]) + _kk[3071])
-                        - 0.5 * base_wz * _kk[3008] + u_HR_HFE * _kk[3073]
-                        + 0.5 * (_kk[3074] + base_wx * _kk[3015]))
-                + (0.5 * (base_wx * _kk[3054] + _kk[3075])
-                    + 0.5 * (-(base_wy * _kk[3031]) + _kk[3077])
-                    - 0.5 * base_wz * _kk[3043] - 2.0 * _kk[2844] * _kk[3032]
-                    + _kk[3078]) * _kk[3027] + _kk[2863] + _kk[2867]) * _kk[17]
-        + u_HR_HFE
-            * (_kk[3060]
-                * (-_kk[3050] + 0.5 * _kk[3080] * _kk[6] + 0.5 * _kk[22] * _kk[3066]
-                    + u_HR_HFE * _kk[3081] + 0.5 * _kk[3073] * _kk[17]
-                    + 0.5 * _kk[34] * _kk[3083]) + _kk[3027] * _kk[3024]
-                + _kk[3060] * _kk[3055] + _kk[3084] * _kk[3024])
-        + 0.5
-            * (_kk[3055] * _kk[3086] + _kk[2885] + _kk[2888]
-                + _kk[3060]
-                    * (u_HR_HFE * _kk[3083] + 0.5 * (_kk[3088] + base_wy * _kk[3015])
-                        + 0.5 * (2.0 * _kk[3089] + base_wx * _kk[3020])
-                        + 2.0 * _kk[2842] * _kk[3022] + 0.5 * base_wz * _kk[3017])
-                + (0.5 * (_kk[3091] + base_wx * _kk[3031]) + 0.5 * base_wz * _kk[3037]
-                    + 0.5 * (base_wy * _kk[3054] + _kk[3093]) + _kk[3094]
-                    - 2.0 * _kk[2842] * _kk[3032]) * _kk[3027] + _kk[3024] * _kk[3095])
-            * _kk[34]
-        + 0.5
-            * (_kk[2815] + _kk[3096] * _kk[3024]
-                + _kk[3060]
-                    * (-(_kk[2817] * _kk[3022]) + _kk[3097] - 0.5 * base_wz * _kk[3015]
-                        + u_HR_HFE * _kk[3080] + 0.5 * (_kk[3099] + base_wy * _kk[3017])
-                        + 0.5 * (_kk[3100] - base_wx * _kk[3008]))
-                + _kk[3055] * _kk[3102]
-                + (0.5 * (-(base_wx * _kk[3043]) - 2.0 * _kk[3103]) + _kk[3104]
-                    - 0.5 * base_wz * _kk[3054] + _kk[3106]
-                    + 0.5 * (base_wy * _kk[3037] + _kk[3108]) + _kk[2817] * _kk[3032])
-                    * _kk[3027] + _kk[2852]) * _kk[6]
-        + u_HR_HAA
-            * (_kk[2882] + _kk[2883] - _kk[3109] * _kk[3024]
-                + (0.5 * _kk[2877] * _kk[3087] + _kk[3032] * _kk[2881] - _kk[3111]
-                    - _kk[3045] * _kk[81] - _kk[3045] * _kk[80]
-                    + 0.5 * _kk[3070] * _kk[2817]) * _kk[3027]
-                + _kk[3055] * _kk[3003] * _kk[2884]
-                + _kk[3060]
-                    * (_kk[3005] * _kk[81] - 0.5 * _kk[2877] * _kk[3092]
-                        - _kk[3022] * _kk[2881] - _kk[3112] * _kk[2822]
-                        + _kk[80] * _kk[3005] - 0.5 * _kk[3076] * _kk[2817]));
-    _kk[3114] = _kk[3002] * _kk[124];
-    _kk[3115] = _kk[2920] * _kk[3003];
-    _kk[3116] = -_kk[3114] - _kk[3115];
-    _kk[3117] = u_HR_HFE * _kk[3116];
-    _kk[3118] = _kk[3002] * _kk[2894];
-    _kk[3119] = _kk[3118] * _kk[6];
-    _kk[3120] = _kk[2897] * _kk[3002];
-    _kk[3121] = _kk[34] * _kk[3120];
-    _kk[3122] = -(_kk[3002] * _kk[2895]) - 2.0 * _kk[3003] * _kk[24];
-    _kk[3123] = _kk[22] * _kk[3122];
-    _kk[3124] = _kk[2915] * _kk[3022];
-    _kk[3125] = -(2.0 * _kk[9] * _kk[3003]) - _kk[2901] * _kk[3002];
-    _kk[3126] = _kk[17] * _kk[3125];
-    _kk[3127] = _kk[3117] - 0.5 * _kk[3119] - 0.5 * _kk[3121] + 0.5 * _kk[3123]
-        - _kk[3124] + 0.5 * _kk[3126];
-    _kk[3128] = -(2.0 * _kk[3089]);
-    _kk[3129] = _kk[3002] * _kk[24];
-    _kk[3130] = _kk[3003] * _kk[2895];
-    _kk[3131] = 2.0 * _kk[3129] - _kk[3130];
-    _kk[3132] = 2.0 * _kk[34] * _kk[3005];
-    _kk[3133] = _kk[3003] * _kk[2894];
-    _kk[3134] = _kk[3133] * _kk[6];
-    _kk[3135] = _kk[2920] * _kk[3002];
-    _kk[3136] = _kk[3003] * _kk[124];
-    _kk[3137] = -_kk[3135] + _kk[3136];
-    _kk[3138] = _kk[3130] - 2.0 * _kk[3129];
-    _kk[3139] = _kk[2915] * _kk[3032];
-    _kk[3140] = _kk[2901] * _kk[3003];
-    _kk[3141] = _kk[9] * _kk[3002];
-    _kk[3142] = _kk[3140] - 2.0 * _kk[3141];
-    _kk[3143] = _kk[2897] * _kk[3003];
-    _kk[3144] = _kk[3143] * _kk[34];
-    _kk[3145] = 0.5 * _kk[3134] + u_HR_HFE * _kk[3137] + 0.5 * _kk[22] * _kk[3138]
-        + _kk[3139] + 0.5 * _kk[3142] * _kk[17] + 0.5 * _kk[3144];
-    _kk[3146] = _kk[34] * _kk[3045];
-    _kk[3147] = u_HR_HFE * _kk[3122];
-    _kk[3148] = _kk[3010] + 2.0 * _kk[3011];
-    _kk[3149] = -_kk[3140] + 2.0 * _kk[3141];
-    _kk[3150] = _kk[3135] - _kk[3136];
-    _kk[3151] = u_HR_HFE * _kk[3125];
-    _kk[3152] = _kk[2915] * _kk[3002];
-    _kk[3153] = u_HR_HFE * _kk[3152];
-    _kk[3154] = -(2.0 * _kk[3005] * _kk[17]);
-    _kk[3155] = u_HR_HFE * _kk[3118];
-    _kk[3156] = 2.0 * _kk[3045] * _kk[17];
-    _kk[3157] = -(2.0 * _kk[3063]);
-    _kk[3158] = -(2.0 * _kk[3061]);
-    _kk[3159] = u_HR_HFE * _kk[3120];
-    _kk[3160] = 2.0 * _kk[3038];
-    _kk[3161] = 2.0 * _kk[3046];
-    _kk[3162] = 0.5 * _kk[22]
-        * (_kk[3015] * _kk[3127]
-            + (-(0.5 * (base_wz * _kk[3118] + _kk[3128])) + _kk[3088]
-                - 0.5 * base_wx * _kk[3125] - _kk[2925] * _kk[3022]
-                + u_HR_HFE * _kk[3131] - 0.5 * (_kk[3132] - base_wy * _kk[3120]))
-                * _kk[3049] + _kk[2924] + _kk[3145] * _kk[3054]
-            + (0.5 * (-(base_wy * _kk[3143]) + 2.0 * _kk[3146]) + _kk[3147]
-                - 0.5 * base_wx * _kk[3142] + _kk[3093]
-                + 0.5 * (base_wz * _kk[3133] + _kk[3091]) + _kk[2925] * _kk[3032])
-                * _kk[3148] + _kk[2926])
-        + u_HR_HFE
-            * (_kk[3148] * _kk[3127] + _kk[3145] * _kk[3049]
-                + (-(0.5 * _kk[3144]) + 0.5 * _kk[17] * _kk[3149] - 0.5 * _kk[3134]
-                    - _kk[3139] + u_HR_HFE * _kk[3150] + 0.5 * _kk[22] * _kk[3131])
-                    * _kk[3049] + _kk[3127] * _kk[3012])
-        + 0.5
-            * (_kk[3017] * _kk[3127] + _kk[3145] * _kk[3037] + _kk[2908] + _kk[2923]
-                + (u_HR_HFE * _kk[3149] - _kk[3022] * _kk[2895]
-                    - 0.5 * (_kk[3097] - base_wy * _kk[3118]) + 0.5 * base_wx * _kk[3122]
-                    - 2.0 * _kk[3098] - 0.5 * (-(base_wz * _kk[3120]) + _kk[3100]))
-                    * _kk[3049]
-                + (0.5 * (-(base_wy * _kk[3133]) + 2.0 * _kk[3105]) + _kk[3151]
-                    + _kk[3032] * _kk[2895]
-                    + 0.5 * (2.0 * _kk[3103] - base_wz * _kk[3143])
-                    + 0.5 * base_wx * _kk[3138] - 2.0 * _kk[3107]) * _kk[3148]) * _kk[17]
-        + u_HR_HAA
-            * ((-(0.5 * _kk[3076] * _kk[2929]) - 0.5 * _kk[3118] * _kk[34]
-                - _kk[3022] * _kk[2928] - 0.5 * _kk[3107] * _kk[2895]
-                - 0.5 * _kk[2925] * _kk[3092] - _kk[2915] * _kk[3112]) * _kk[3049]
-                + _kk[2927]
-                + (0.5 * _kk[2925] * _kk[3087] + 0.5 * _kk[3070] * _kk[2929] - _kk[3153]
-                    + 0.5 * _kk[2895] * _kk[3098] + _kk[3032] * _kk[2928]
-                    + 0.5 * _kk[34] * _kk[3133]) * _kk[3148] - _kk[3110] * _kk[3127]
-                + _kk[2930] + _kk[3145] * _kk[2822] * _kk[3003])
-        + 0.5
-            * ((-(u_HR_HFE * _kk[3133]) + 0.5 * base_wx * _kk[3120]
-                + 0.5 * (-(base_wz * _kk[3122]) + _kk[3074]) - _kk[3022] * _kk[2929]
-                + 0.5 * (base_wy * _kk[3125] + _kk[3154])) * _kk[3049] + _kk[2937]
-                + _kk[3145] * _kk[3031] + _kk[2938]
-                + _kk[3148]
-                    * (-(0.5 * base_wx * _kk[3143]) - _kk[3155]
-                        + 0.5 * (_kk[3156] + base_wy * _kk[3142]) + _kk[3032] * _kk[2929]
-                        + 0.5 * (-(base_wz * _kk[3138]) + _kk[3075]))
-                + _kk[3020] * _kk[3127]) * _kk[6]
-        + 0.5 * _kk[34]
-            * ((0.5 * (_kk[3157] + base_wz * _kk[3125]) - 0.5 * base_wx * _kk[3118]
-                - _kk[3022] * _kk[2894] - u_HR_HFE * _kk[3143]
-                + 0.5 * (base_wy * _kk[3122] + _kk[3158])) * _kk[3049]
-                + _kk[3145] * _kk[3043] + _kk[2939]
-                + _kk[3148]
-                    * (-_kk[3159] + 0.5 * (_kk[3160] + base_wz * _kk[3142])
-                        + _kk[2894] * _kk[3032] + 0.5 * (base_wy * _kk[3138] + _kk[3161])
-                        + 0.5 * base_wx * _kk[3133]) + _kk[3008] * _kk[3127]
-                + _kk[2942]);
-    _kk[3163] = _kk[3115] + _kk[3114];
-    _kk[3164] = u_HR_HFE * _kk[3095];
-    _kk[3165] = _kk[3022] * _kk[2884];
-    _kk[3166] = _kk[3006] * _kk[22];
-    _kk[3167] = _kk[34] * _kk[3095];
-    _kk[3168] = u_HR_HFE * _kk[3084];
-    _kk[3169] = _kk[3096] * _kk[6];
-    _kk[3170] = _kk[3069] * _kk[17];
-    _kk[3171] = -_kk[3165] + 0.5 * _kk[3166] + 0.5 * _kk[3167] + _kk[3168]
-        + 0.5 * _kk[3169] + 0.5 * _kk[3170];
-    _kk[3172] = _kk[3032] * _kk[2884];
-    _kk[3173] = 0.5 * _kk[34] * _kk[3086] + _kk[3172] + u_HR_HFE * _kk[3060]
-        + 0.5 * _kk[3102] * _kk[6] + 0.5 * _kk[3068] * _kk[17]
-        + 0.5 * _kk[22] * _kk[3057];
-    _kk[3174] = _kk[3079] + 2.0 * _kk[3085];
-    _kk[3175] = -_kk[3067] + _kk[3053];
-    _kk[3176] = _kk[3041] - _kk[3101];
-    _kk[3177] = -(2.0 * _kk[3058]) + _kk[3059];
-    _kk[3178] = -(2.0 * _kk[3056]) + _kk[3072];
-    _kk[3179] = u_HR_HFE * _kk[3006];
-    _kk[3180] = u_HR_HFE * _kk[3069];
-    _kk[3181] = u_HR_HFE * _kk[3109];
-    _kk[3182] = u_HR_HFE * _kk[3096];
-    _kk[3183] = 0.5 * _kk[34]
-        * (_kk[3163]
-            * (2.0 * _kk[3032] * _kk[2834] + _kk[3164]
-                + 0.5 * (base_wz * _kk[3068] + _kk[3108]) + 0.5 * base_wy * _kk[3057]
-                + 0.5 * (_kk[3106] + base_wx * _kk[3102])) - _kk[3171] * _kk[3120]
-            + _kk[3143] * _kk[3173] + _kk[2949]
-            + (0.5 * (base_wx * _kk[3096] + _kk[3097]) + 0.5 * base_wy * _kk[3006]
-                + u_HR_HFE * _kk[3174] + 0.5 * (_kk[3099] + base_wz * _kk[3069])
-                - 2.0 * _kk[3022] * _kk[2834]) * _kk[3137] + _kk[2952])
-        + u_HR_HFE
-            * ((0.5 * _kk[3175] * _kk[17] + 0.5 * _kk[34] * _kk[3174]
-                + 0.5 * _kk[3176] * _kk[6] + u_HR_HFE * _kk[3177]
-                + 0.5 * _kk[22] * _kk[3178] - _kk[3172]) * _kk[3137]
-                + _kk[3171] * _kk[3116] + _kk[3171] * _kk[3163] + _kk[3173] * _kk[3137])
-        + 0.5 * _kk[22]
-            * (_kk[2959]
-                + (u_HR_HFE * _kk[3178] + 0.5 * (-(base_wx * _kk[3069]) + _kk[3154])
-                    + 2.0 * _kk[2824] * _kk[3022] - 0.5 * base_wy * _kk[3095]
-                    + 0.5 * (_kk[3071] + base_wz * _kk[3096])) * _kk[3137]
-                + _kk[3171] * _kk[3122] + _kk[2960] + _kk[3173] * _kk[3138]
-                + _kk[3163]
-                    * (0.5 * (_kk[3156] - base_wx * _kk[3068]) + _kk[3179]
-                        - 0.5 * base_wy * _kk[3086] - 2.0 * _kk[2824] * _kk[3032]
-                        + 0.5 * (_kk[3077] + base_wz * _kk[3102])))
-        + 0.5 * _kk[17]
-            * (_kk[2962] + _kk[2963] + _kk[3173] * _kk[3142]
-                + _kk[3137]
-                    * (-(_kk[2953] * _kk[3022]) - 0.5 * base_wy * _kk[3096] + _kk[3157]
-                        + 0.5 * (_kk[3158] + base_wx * _kk[3006])
-                        + 0.5 * (-(base_wz * _kk[3095]) + 2.0 * _kk[3064])
-                        + u_HR_HFE * _kk[3175])
-                + _kk[3163]
-                    * (_kk[2953] * _kk[3032] + _kk[3180] + _kk[3160]
-                        + 0.5 * (2.0 * _kk[3039] - base_wz * _kk[3086])
-                        + 0.5 * (base_wx * _kk[3057] + _kk[3161])
-                        - 0.5 * base_wy * _kk[3102]) + _kk[3171] * _kk[3125])
-        + u_HR_HAA
-            * ((-(0.5 * _kk[2953] * _kk[3107]) - _kk[3062] * _kk[80]
-                + _kk[79] * _kk[3062] - _kk[3022] * _kk[2955] - _kk[3112] * _kk[2884]
-                - 0.5 * _kk[3076] * _kk[2954]) * _kk[3137]
-                + (-_kk[3181] - _kk[79] * _kk[3035] + _kk[2955] * _kk[3032]
-                    + _kk[80] * _kk[3035] + 0.5 * _kk[2953] * _kk[3098]
-                    + 0.5 * _kk[3070] * _kk[2954]) * _kk[3163] + _kk[2956]
-                - _kk[3171] * _kk[3152] + _kk[2957] + _kk[2915] * _kk[3173] * _kk[3003])
-        + 0.5
-            * (-(_kk[3118] * _kk[3171]) + _kk[3173] * _kk[3133]
-                + (-(_kk[3022] * _kk[2954])
-                    + 0.5 * (-(base_wz * _kk[3006]) + 2.0 * _kk[3087]) + _kk[3128]
-                    + 0.5 * base_wy * _kk[3069] + u_HR_HFE * _kk[3176]
-                    + 0.5 * (_kk[3132] - base_wx * _kk[3095])) * _kk[3137] + _kk[2964]
-                + _kk[2965]
-                + (0.5 * base_wy * _kk[3068] + _kk[3182]
-                    + 0.5 * (-(base_wz * _kk[3057]) + 2.0 * _kk[3092]) + 2.0 * _kk[3090]
-                    + _kk[3032] * _kk[2954]
-                    + 0.5 * (-(2.0 * _kk[3146]) - base_wx * _kk[3086])) * _kk[3163])
-            * _kk[6];
-    _kk[3184] = -(0.16 * _kk[3143]);
-    _kk[3185] = -(0.03745 * _kk[2906]);
-    _kk[3186] = _kk[168] + _kk[3184] + _kk[3185] + _kk[2971];
-    _kk[3187] = 0.32 * _kk[3035];
-    _kk[3188] = -(0.0749 * _kk[2796]);
-    _kk[3189] = -0.175 + _kk[2975] + _kk[3187] + _kk[3188];
-    _kk[3190] = _kk[3189] * _kk[22];
-    _kk[3191] = -(0.16 * _kk[3138]);
-    _kk[3192] = -(0.03745 * _kk[2901]);
-    _kk[3193] = _kk[2969] + _kk[3191] + _kk[1913] + _kk[1039] + _kk[3192];
-    _kk[3194] = -(0.03745 * _kk[2921]);
-    _kk[3195] = -(0.16 * _kk[3142]);
-    _kk[3196] = _kk[1915] + _kk[3194] + _kk[163] + _kk[3195] + _kk[2978];
-    _kk[3197] = -(0.028 * _kk[2795]);
-    _kk[3198] = -(0.0749 * _kk[2795]);
-    _kk[3199] = -(0.32 * _kk[3045]);
-    _kk[3200] = _kk[3197] + _kk[3198] + _kk[3199];
-    _kk[3201] = _kk[3200] * _kk[17];
-    _kk[3202] = -(0.16 * _kk[3003] * _kk[2929]);
-    _kk[3203] = -(0.03745 * _kk[2894]);
-    _kk[3204] = -(0.014 * _kk[2894]);
-    _kk[3205] = _kk[3202] + _kk[3203] + _kk[3204];
-    _kk[3206] = 0.64 * _kk[3002];
-    _kk[3207] = 0.7784 + _kk[3206];
-    _kk[3208] = -(0.16 * _kk[3133]);
-    _kk[3209] = -(0.03745 * _kk[2897]);
-    _kk[3210] = _kk[3208] + _kk[1052] + _kk[2967] + _kk[3209];
-    _kk[3211] = _kk[3189] * _kk[6];
-    _kk[3212] = -(0.014 * _kk[2895]);
-    _kk[3213] = -(0.03745 * _kk[2895]);
-    _kk[3214] = -(0.16 * _kk[2925] * _kk[3003]);
-    _kk[3215] = _kk[3212] + _kk[3213] + _kk[3214];
-    _kk[3216] = _kk[3208] + _kk[2967] + _kk[3209];
-    _kk[3217] = -(0.16 * _kk[3003] * _kk[2928]);
-    _kk[3218] = -(0.014 * _kk[2915]);
-    _kk[3219] = -(0.03745 * _kk[2915]);
-    _kk[3220] = -(0.16 * _kk[3130]);
-    _kk[3221] = _kk[2969] + _kk[3192] + _kk[3220];
-    _kk[3222] = _kk[22] * _kk[3200];
-    _kk[3223] = -(0.32 * _kk[3035]);
-    _kk[3224] = 0.0749 * _kk[2796];
-    _kk[3225] = 0.175 + _kk[3223] + _kk[2973] + _kk[3224];
-    _kk[3226] = -(0.16 * _kk[3102]);
-    _kk[3227] = -(0.03745 * _kk[2800]);
-    _kk[3228] = _kk[2984] + _kk[166] + _kk[3226] + _kk[1049] + _kk[3227];
-    _kk[3229] = 0.1498 * _kk[2796];
-    _kk[3230] = -(0.64 * _kk[3035]);
-    _kk[3231] = 0.35 + _kk[3229] + _kk[2992] + _kk[3230];
-    _kk[3232] = -(0.0749 * _kk[2824]);
-    _kk[3233] = -(0.16 * _kk[3057]);
-    _kk[3234] = _kk[3232] + _kk[2986] + _kk[3233] + _kk[1930];
-    _kk[3235] = -(0.32 * _kk[3002]);
-    _kk[3236] = -0.3892 + _kk[3235];
-    _kk[3237] = -(0.16 * _kk[3086]);
-    _kk[3238] = 0.0749 * _kk[2834];
-    _kk[3239] = _kk[1927] + _kk[3237] + _kk[3238] + _kk[2990];
-    _kk[3240] = -(0.03745 * _kk[2858]);
-    _kk[3241] = -(0.16 * _kk[2953] * _kk[3003]);
-    _kk[3242] = -(0.014 * _kk[2858]);
-    _kk[3243] = _kk[3240] + _kk[3241] + _kk[3242];
-    _kk[3244] = -(0.16 * _kk[3003] * _kk[2954]);
-    _kk[3245] = -(0.03745 * _kk[2817]);
-    _kk[3246] = -(0.014 * _kk[2817]);
-    _kk[3247] = _kk[3244] + _kk[3245] + _kk[3246];
-    _kk[3248] = -(0.03745 * _kk[2866]);
-    _kk[3249] = -(0.16 * _kk[3068]);
-    _kk[3250] = _kk[2988] + _kk[1047] + _kk[3248] + _kk[169] + _kk[3249];
-    _kk[3251] = 0.32 * _kk[3045];
-    _kk[3252] = 0.028 * _kk[2795];
-    _kk[3253] = 0.0749 * _kk[2795];
-    _kk[3254] = _kk[3251] + _kk[3252] + _kk[3253];
-    _kk[3255] = _kk[3236] * _kk[6];
-    _kk[3256] = -(0.028 * _kk[2810]);
-    _kk[3257] = -(0.0749 * _kk[2810]);
-    _kk[3258] = 0.32 * _kk[3003] * _kk[2824];
-    _kk[3259] = _kk[3256] + _kk[3257] + _kk[3258];
-    _kk[3260] = 0.0749 * _kk[2842];
-    _kk[3261] = -(0.32 * _kk[3042]);
-    _kk[3262] = 0.028 * _kk[2842];
-    _kk[3263] = _kk[3260] + _kk[3261] + _kk[3262];
-    _kk[3264] = _kk[3236] * _kk[17];
-    _kk[3265] = -(0.16 * _kk[3003] * _kk[2955]);
-    _kk[3266] = -(0.03745 * _kk[2884]);
-    _kk[3267] = -(0.014 * _kk[2884]);
-    _kk[3268] = -(0.0749 * _kk[2844]);
-    _kk[3269] = -(0.16 * _kk[3037]);
-    _kk[3270] = _kk[3268] + _kk[1052] + _kk[3269] + _kk[2994] + _kk[1930];
-    _kk[3271] = -(0.16 * _kk[3101]);
-    _kk[3272] = _kk[2984] + _kk[3271] + _kk[3227];
-    _kk[3273] = -(0.03745 * _kk[2813]);
-    _kk[3274] = -(0.16 * _kk[3054]);
-    _kk[3275] = _kk[3273] + _kk[2998] + _kk[363] + _kk[3274] + _kk[153];
-    _kk[3276] = 0.64 * _kk[3045];
-    _kk[3277] = 0.056 * _kk[2795];
-    _kk[3278] = 0.1498 * _kk[2795];
-    _kk[3279] = _kk[3276] + _kk[3277] + _kk[3278];
-    _kk[3280] = -(0.16 * _kk[3043]);
-    _kk[3281] = -(0.0749 * _kk[2842]);
-    _kk[3282] = _kk[3280] + _kk[147] + _kk[3000] + _kk[1039] + _kk[3281];
-    _kk[3283] = -(0.16 * _kk[3031]);
-    _kk[3284] = -(0.03745 * _kk[2809]);
-    _kk[3285] = _kk[3283] + _kk[1927] + _kk[2996] + _kk[137] + _kk[3284];
-    _kk[3286] = -(0.16 * _kk[2877] * _kk[3003]);
-    _kk[3287] = -(0.014 * _kk[2826]);
-    _kk[3288] = -(0.03745 * _kk[2826]);
-    _kk[3289] = _kk[3286] + _kk[3287] + _kk[3288];
-    _kk[3290] = 0.32 * _kk[3002];
-    _kk[3291] = 0.3892 + _kk[3290];
-    _kk[3292] = 0.32 * _kk[2844] * _kk[3003];
-    _kk[3293] = 0.028 * _kk[2837];
-    _kk[3294] = 0.0749 * _kk[2837];
-    _kk[3295] = _kk[3292] + _kk[3293] + _kk[3294];
-    _kk[3296] = -(0.16 * _kk[3003] * _kk[2881]);
-    _kk[3297] = -(0.03745 * _kk[2822]);
-    _kk[3298] = -(0.014 * _kk[2822]);
-    _kk[3299] = 0.32 * _kk[3085];
-    _kk[3300] = _kk[3299] + _kk[3238] + _kk[2990];
-    (_kk[3301], _kk[3302]) = ::libm::sincos(HR_KFE);
-    _kk[3303] = _kk[3060] * _kk[3302];
-    _kk[3304] = _kk[3301] * _kk[3027];
-    _kk[3305] = _kk[3303] - _kk[3304];
-    _kk[3306] = _kk[3301] * _kk[3002];
-    _kk[3307] = _kk[2822] * _kk[3306];
-    _kk[3308] = _kk[3302] * _kk[3003];
-    _kk[3309] = _kk[2822] * _kk[3308];
-    _kk[3310] = _kk[3307] - _kk[3309];
-    _kk[3311] = u_HR_HAA * _kk[3310];
-    _kk[3312] = _kk[3301] * _kk[3020];
-    _kk[3313] = -_kk[3312];
-    _kk[3314] = _kk[3313] + _kk[3302] * _kk[3080];
-    _kk[3315] = _kk[3301] * _kk[3012];
-    _kk[3316] = -_kk[3315];
-    _kk[3317] = _kk[3302] * _kk[3049];
-    _kk[3318] = -_kk[3317];
-    _kk[3319] = _kk[3316] + _kk[3318];
-    _kk[3320] = _kk[3301] * _kk[3015];
-    _kk[3321] = -_kk[3320];
-    _kk[3322] = _kk[3321] + _kk[3302] * _kk[3066];
-    _kk[3323] = _kk[3301] * _kk[3017];
-    _kk[3324] = -_kk[3323];
-    _kk[3325] = _kk[3073] * _kk[3302] + _kk[3324];
-    _kk[3326] = _kk[3301] * _kk[3008];
-    _kk[3327] = -_kk[3326];
-    _kk[3328] = _kk[3302] * _kk[3083] + _kk[3327];
-    _kk[3329] = _kk[3315] + _kk[3317];
-    _kk[3330] = _kk[3302] * _kk[3054];
-    _kk[3331] = _kk[3320] + _kk[3330];
-    _kk[3332] = -_kk[3307] + _kk[3309];
-    _kk[3333] = _kk[3031] * _kk[3302];
-    _kk[3334] = _kk[3333] + _kk[3312];
-    _kk[3335] = _kk[3301] * _kk[3148];
-    _kk[3336] = _kk[3317] - _kk[3335];
-    _kk[3337] = _kk[3302] * _kk[3043];
-    _kk[3338] = _kk[3337] + _kk[3326];
-    _kk[3339] = _kk[3302] * _kk[3037];
-    _kk[3340] = _kk[3323] + _kk[3339];
-    _kk[3341] = u_HR_HFE * _kk[3329] + 0.5 * _kk[22] * _kk[3331] + u_HR_HAA * _kk[3332]
-        + 0.5 * _kk[3334] * _kk[6] + u_HR_KFE * _kk[3336] + 0.5 * _kk[34] * _kk[3338]
-        + 0.5 * _kk[3340] * _kk[17];
-    _kk[3342] = _kk[3301] * _kk[3084];
-    _kk[3343] = _kk[3342] + _kk[3303];
-    _kk[3344] = _kk[3301] * _kk[3003];
-    _kk[3345] = _kk[3302] * _kk[3002];
-    _kk[3346] = -(_kk[2822] * _kk[3344]) - _kk[3345] * _kk[2822];
-    _kk[3347] = u_HR_HAA * _kk[3346];
-    _kk[3348] = _kk[3302] * _kk[3012];
-    _kk[3349] = _kk[3348] + _kk[3301] * _kk[3081];
-    _kk[3350] = _kk[3302] * _kk[3020];
-    _kk[3351] = _kk[3301] * _kk[3080] + _kk[3350];
-    _kk[3352] = _kk[3302] * _kk[3008];
-    _kk[3353] = _kk[3301] * _kk[3083] + _kk[3352];
-    _kk[3354] = _kk[3302] * _kk[3017];
-    _kk[3355] = _kk[3354] + _kk[3301] * _kk[3073];
-    _kk[3356] = _kk[3301] * _kk[3049];
-    _kk[3357] = -_kk[3356];
-    _kk[3358] = _kk[3348] + _kk[3357];
-    _kk[3359] = u_HR_KFE * _kk[3358];
-    _kk[3360] = _kk[3302] * _kk[3015];
-    _kk[3361] = _kk[3360] + _kk[3301] * _kk[3066];
-    _kk[3362] = _kk[3301] * _kk[3060];
-    _kk[3363] = _kk[3302] * _kk[3027];
-    _kk[3364] = _kk[3362] + _kk[3363];
-    _kk[3365] = _kk[3084] * _kk[3302];
-    _kk[3366] = -_kk[3362];
-    _kk[3367] = _kk[3365] + _kk[3366];
-    _kk[3368] = -(_kk[3301] * _kk[3031]) + _kk[3350];
-    _kk[3369] = _kk[3368] * _kk[6];
-    _kk[3370] = -(_kk[3301] * _kk[3037]) + _kk[3354];
-    _kk[3371] = _kk[3370] * _kk[17];
-    _kk[3372] = -(_kk[3301] * _kk[3054]) + _kk[3360];
-    _kk[3373] = _kk[22] * _kk[3372];
-    _kk[3374] = u_HR_HFE * _kk[3358];
-    _kk[3375] = _kk[3352] - _kk[3301] * _kk[3043];
-    _kk[3376] = _kk[34] * _kk[3375];
-    _kk[3377] = _kk[3302] * _kk[3148];
-    _kk[3378] = -_kk[3377] + _kk[3357];
-    _kk[3379] = u_HR_KFE * _kk[3378];
-    _kk[3380] = _kk[3347] + 0.5 * _kk[3369] + 0.5 * _kk[3371] + 0.5 * _kk[3373]
-        + _kk[3374] + 0.5 * _kk[3376] + _kk[3379];
-    _kk[3381] = _kk[3308] * _kk[2795];
-    _kk[3382] = _kk[3306] * _kk[2795];
-    _kk[3383] = -(2.0 * _kk[3381]) + 2.0 * _kk[3382];
-    _kk[3384] = _kk[2877] * _kk[3308] - _kk[2877] * _kk[3306];
-    _kk[3385] = -(2.0 * _kk[3345]) - 2.0 * _kk[3344];
-    _kk[3386] = u_HR_KFE * _kk[3372];
-    _kk[3387] = _kk[3308] * _kk[2796];
-    _kk[3388] = _kk[3306] * _kk[2796];
-    _kk[3389] = -(4.0 * _kk[3387]) + 4.0 * _kk[3388];
-    _kk[3390] = _kk[3321] - _kk[3330];
-    _kk[3391] = -(_kk[2877] * _kk[3344]) - _kk[2877] * _kk[3345];
-    _kk[3392] = _kk[3345] * _kk[2796];
-    _kk[3393] = _kk[3344] * _kk[2796];
-    _kk[3394] = 4.0 * _kk[3392] + 4.0 * _kk[3393];
-    _kk[3395] = 2.0 * _kk[3306] - 2.0 * _kk[3308];
-    _kk[3396] = _kk[3345] * _kk[2795];
-    _kk[3397] = _kk[3344] * _kk[2795];
-    _kk[3398] = 2.0 * _kk[3396] + 2.0 * _kk[3397];
-    _kk[3399] = _kk[3006] * _kk[3302];
-    _kk[3400] = -(_kk[3301] * _kk[3057]) + _kk[3399];
-    _kk[3401] = _kk[3302] * _kk[3057];
-    _kk[3402] = _kk[3301] * _kk[3006];
-    _kk[3403] = _kk[3401] + _kk[3402];
-    _kk[3404] = -(2.0 * _kk[2842] * _kk[3308]) + 2.0 * _kk[3306] * _kk[2842];
-    _kk[3405] = _kk[3308] * _kk[2881] - _kk[3306] * _kk[2881];
-    _kk[3406] = u_HR_KFE * _kk[3346];
-    _kk[3407] = -(_kk[3306] * _kk[2817]) + _kk[2817] * _kk[3308];
-    _kk[3408] = 2.0 * _kk[2844] * _kk[3306] - 2.0 * _kk[2844] * _kk[3308];
-    _kk[3409] = -(_kk[3345] * _kk[2817]) - _kk[3344] * _kk[2817];
-    _kk[3410] = 2.0 * _kk[3345] * _kk[2842] + 2.0 * _kk[3344] * _kk[2842];
-    _kk[3411] = 2.0 * _kk[3345] * _kk[2844] + 2.0 * _kk[3344] * _kk[2844];
-    _kk[3412] = -(_kk[3345] * _kk[2884]) - _kk[3344] * _kk[2884];
-    _kk[3413] = _kk[3306] * _kk[2884];
-    _kk[3414] = _kk[3308] * _kk[2884];
-    _kk[3415] = -_kk[3413] + _kk[3414];
-    _kk[3416] = u_HR_KFE * _kk[3368];
-    _kk[3417] = 2.0 * _kk[3345] + 2.0 * _kk[3344];
-    _kk[3418] = _kk[3417] * _kk[17];
-    _kk[3419] = _kk[3313] - _kk[3333];
-    _kk[3420] = 2.0 * _kk[3308] - 2.0 * _kk[3306];
-    _kk[3421] = _kk[17] * _kk[3420];
-    _kk[3422] = _kk[3301] * _kk[3096];
-    _kk[3423] = _kk[3302] * _kk[3102];
-    _kk[3424] = _kk[3422] + _kk[3423];
-    _kk[3425] = _kk[3302] * _kk[3096];
-    _kk[3426] = -(_kk[3301] * _kk[3102]) + _kk[3425];
-    _kk[3427] = -_kk[3363] + _kk[3366];
-    _kk[3428] = _kk[3324] - _kk[3339];
-    _kk[3429] = -_kk[3337] + _kk[3327];
-    _kk[3430] = _kk[3301] * _kk[3095];
-    _kk[3431] = _kk[3302] * _kk[3086];
-    _kk[3432] = _kk[3430] + _kk[3431];
-    _kk[3433] = _kk[3398] * _kk[6];
-    _kk[3434] = _kk[3302] * _kk[3095];
-    _kk[3435] = _kk[3434] - _kk[3301] * _kk[3086];
-    _kk[3436] = _kk[3383] * _kk[6];
-    _kk[3437] = u_HR_KFE * _kk[3375];
-    _kk[3438] = _kk[22] * _kk[3383];
-    _kk[3439] = u_HR_KFE * _kk[3370];
-    _kk[3440] = _kk[3417] * _kk[6];
-    _kk[3441] = _kk[3301] * _kk[3069];
-    _kk[3442] = _kk[3068] * _kk[3302];
-    _kk[3443] = _kk[3441] + _kk[3442];
-    _kk[3444] = _kk[3302] * _kk[3069];
-    _kk[3445] = -(_kk[3301] * _kk[3068]) + _kk[3444];
-    _kk[3446] = _kk[22] * _kk[3398];
-    _kk[3447] = _kk[3420] * _kk[6];
-    _kk[3448] = u_HR_HFE
-        * (_kk[3305]
-            * (_kk[3311] + 0.5 * _kk[3314] * _kk[6] + u_HR_KFE * _kk[3319]
-                + 0.5 * _kk[22] * _kk[3322] + 0.5 * _kk[3325] * _kk[17]
-                + 0.5 * _kk[3328] * _kk[34]
-                + u_HR_HFE * (_kk[3302] * _kk[3081] + _kk[3316])) + _kk[3341] * _kk[3343]
-            + (_kk[3347] + u_HR_HFE * _kk[3349] + 0.5 * _kk[3351] * _kk[6]
-                + 0.5 * _kk[34] * _kk[3353] + 0.5 * _kk[3355] * _kk[17] + _kk[3359]
-                + 0.5 * _kk[22] * _kk[3361]) * _kk[3364] + _kk[3367] * _kk[3380])
-        + 0.5 * _kk[22]
-            * (_kk[2871] + _kk[2872]
-                + (0.5 * (-(base_wx * _kk[3340]) + _kk[3383] * _kk[17])
-                    + u_HR_HAA * _kk[3384] + u_HR_HFE * _kk[3361]
-                    + 0.5 * (-(base_wy * _kk[3338]) + _kk[3385] * _kk[34]) + _kk[3386]
-                    + 0.5 * _kk[3389] * _kk[22] + 0.5 * base_wz * _kk[3334]) * _kk[3364]
-                + _kk[3305]
-                    * (u_HR_KFE * _kk[3390] + u_HR_HAA * _kk[3391]
-                        + 0.5 * _kk[22] * _kk[3394]
-                        + 0.5 * (_kk[3395] * _kk[34] - base_wy * _kk[3375])
-                        + 0.5 * (_kk[3398] * _kk[17] - base_wx * _kk[3370])
-                        + u_HR_HFE * _kk[3322] + 0.5 * base_wz * _kk[3368])
-                + _kk[3400] * _kk[3380] + _kk[3403] * _kk[3341])
-        + u_HR_HAA
-            * ((0.5 * _kk[22] * _kk[3384] + 0.5 * _kk[34] * _kk[3404]
-                + u_HR_HAA * _kk[3405] + _kk[3406] + 0.5 * _kk[3407] * _kk[6]
-                + 0.5 * _kk[17] * _kk[3408] + u_HR_HFE * _kk[3346]) * _kk[3364]
-                + _kk[3305]
-                    * (u_HR_HFE * _kk[3310] + u_HR_KFE * _kk[3310]
-                        + 0.5 * _kk[3409] * _kk[6]
-                        + u_HR_HAA * (-(_kk[3345] * _kk[2881]) - _kk[3344] * _kk[2881])
-                        + 0.5 * _kk[34] * _kk[3410] + 0.5 * _kk[3411] * _kk[17]
-                        + 0.5 * _kk[22] * _kk[3391]) + _kk[2882] + _kk[3412] * _kk[3380]
-                + _kk[2883] + _kk[3341] * _kk[3415])
-        + 0.5
-            * (_kk[2815]
-                + (_kk[3416] - 0.5 * base_wz * _kk[3331] + u_HR_HFE * _kk[3351]
-                    + 0.5 * (_kk[34] * _kk[3383] - base_wx * _kk[3338])
-                    + u_HR_HAA * _kk[3407] + 0.5 * _kk[3389] * _kk[6]
-                    + 0.5 * (base_wy * _kk[3340] + _kk[3418])) * _kk[3364]
-                + _kk[3305]
-                    * (u_HR_HAA * _kk[3409] - 0.5 * base_wz * _kk[3372]
-                        + 0.5 * _kk[3394] * _kk[6] + u_HR_HFE * _kk[3314]
-                        + u_HR_KFE * _kk[3419] + 0.5 * (base_wy * _kk[3370] + _kk[3421])
-                        + 0.5 * (_kk[34] * _kk[3398] - base_wx * _kk[3375]))
-                + _kk[3341] * _kk[3424] + _kk[3426] * _kk[3380] + _kk[2852]) * _kk[6]
-        + u_HR_KFE
-            * (_kk[3427] * _kk[3380] + _kk[3364] * _kk[3380] + _kk[3341] * _kk[3305]
-                + (0.5 * _kk[3390] * _kk[22] + _kk[3311]
-                    + u_HR_KFE * (_kk[3318] + _kk[3335]) + 0.5 * _kk[3428] * _kk[17]
-                    + u_HR_HFE * _kk[3319] + 0.5 * _kk[3419] * _kk[6]
-                    + 0.5 * _kk[34] * _kk[3429]) * _kk[3305])
-        + 0.5
-            * (_kk[3341] * _kk[3432]
-                + _kk[3305]
-                    * (u_HR_HFE * _kk[3328]
-                        + 0.5 * (_kk[3395] * _kk[22] + base_wy * _kk[3372])
-                        + u_HR_HAA * _kk[3410] + u_HR_KFE * _kk[3429]
-                        + 0.5 * (base_wx * _kk[3368] + _kk[3433])
-                        + 0.5 * base_wz * _kk[3370]) + _kk[2885] + _kk[3435] * _kk[3380]
-                + _kk[2888]
-                + (0.5 * (_kk[3436] + base_wx * _kk[3334]) + 0.5 * base_wz * _kk[3340]
-                    + u_HR_HFE * _kk[3353] + _kk[3437]
-                    + 0.5 * (base_wy * _kk[3331] + _kk[3385] * _kk[22])
-                    + u_HR_HAA * _kk[3404]) * _kk[3364]) * _kk[34]
-        + 0.5
-            * ((-(0.5 * base_wz * _kk[3338]) + u_HR_HFE * _kk[3355]
-                + 0.5 * (base_wx * _kk[3331] + _kk[3438]) + _kk[3439]
-                + u_HR_HAA * _kk[3408] + 0.5 * (_kk[3440] - base_wy * _kk[3334]))
-                * _kk[3364] + _kk[3341] * _kk[3443] + _kk[2863] + _kk[3445] * _kk[3380]
-                + _kk[3305]
-                    * (u_HR_HAA * _kk[3411] + 0.5 * (_kk[3446] + base_wx * _kk[3372])
-                        + u_HR_HFE * _kk[3325]
-                        + 0.5 * (-(base_wy * _kk[3368]) + _kk[3447])
-                        + u_HR_KFE * _kk[3428] - 0.5 * base_wz * _kk[3375]) + _kk[2867])
-            * _kk[17];
-    _kk[3449] = _kk[2897] * _kk[3308];
-    _kk[3450] = _kk[2897] * _kk[3306];
-    _kk[3451] = _kk[3449] - _kk[3450];
-    _kk[3452] = _kk[2915] * _kk[3306];
-    _kk[3453] = _kk[2915] * _kk[3308];
-    _kk[3454] = -_kk[3452] + _kk[3453];
-    _kk[3455] = _kk[3301] * _kk[3122];
-    _kk[3456] = _kk[3302] * _kk[3138];
-    _kk[3457] = _kk[3455] + _kk[3456];
-    _kk[3458] = _kk[3301] * _kk[3163];
-    _kk[3459] = _kk[3302] * _kk[3137];
-    _kk[3460] = -_kk[3458] + _kk[3459];
-    _kk[3461] = _kk[2894] * _kk[3308];
-    _kk[3462] = _kk[3306] * _kk[2894];
-    _kk[3463] = _kk[3461] - _kk[3462];
-    _kk[3464] = _kk[3301] * _kk[3125];
-    _kk[3465] = _kk[3302] * _kk[3142];
-    _kk[3466] = _kk[3464] + _kk[3465];
-    _kk[3467] = _kk[3301] * _kk[3116];
-    _kk[3468] = _kk[3467] + _kk[3459];
-    _kk[3469] = 0.5 * _kk[34] * _kk[3451] + u_HR_HAA * _kk[3454]
-        + 0.5 * _kk[22] * _kk[3457] + u_HR_KFE * _kk[3460] + 0.5 * _kk[6] * _kk[3463]
-        + 0.5 * _kk[17] * _kk[3466] + u_HR_HFE * _kk[3468];
-    _kk[3470] = -(_kk[3345] * _kk[2894]) - _kk[3344] * _kk[2894];
-    _kk[3471] = _kk[3302] * _kk[3125];
-    _kk[3472] = -(_kk[3301] * _kk[3142]) + _kk[3471];
-    _kk[3473] = -(2.0 * _kk[3397]) - 2.0 * _kk[3396];
-    _kk[3474] = -_kk[3449] + _kk[3450];
-    _kk[3475] = _kk[3302] * _kk[3122];
-    _kk[3476] = _kk[3475] - _kk[3301] * _kk[3138];
-    _kk[3477] = -(2.0 * _kk[3393]) - 2.0 * _kk[3392];
-    _kk[3478] = _kk[22] * _kk[3477];
-    _kk[3479] = _kk[3301] * _kk[3137];
-    _kk[3480] = -_kk[3479];
-    _kk[3481] = _kk[3302] * _kk[3163];
-    _kk[3482] = _kk[3480] - _kk[3481];
-    _kk[3483] = u_HR_KFE * _kk[3482];
-    _kk[3484] = _kk[3470] * _kk[6];
-    _kk[3485] = 0.5 * _kk[3484];
-    _kk[3486] = -(_kk[2915] * _kk[3344]) - _kk[2915] * _kk[3345];
-    _kk[3487] = u_HR_HAA * _kk[3486];
-    _kk[3488] = -(_kk[2897] * _kk[3345]) - _kk[2897] * _kk[3344];
-    _kk[3489] = _kk[3488] * _kk[34];
-    _kk[3490] = 0.5 * _kk[3489];
-    _kk[3491] = _kk[3302] * _kk[3116];
-    _kk[3492] = _kk[3480] + _kk[3491];
-    _kk[3493] = u_HR_HFE * _kk[3492];
-    _kk[3494] = _kk[3472] * _kk[17];
-    _kk[3495] = _kk[3476] * _kk[22];
-    _kk[3496] = _kk[3483] + _kk[3485] + _kk[3487] + _kk[3490] + _kk[3493]
-        + 0.5 * _kk[3494] + 0.5 * _kk[3495];
-    _kk[3497] = _kk[3356] + _kk[3377];
-    _kk[3498] = u_HR_KFE * _kk[3488];
-    _kk[3499] = 2.0 * _kk[3381] - 2.0 * _kk[3382];
-    _kk[3500] = 2.0 * _kk[3387] - 2.0 * _kk[3388];
-    _kk[3501] = _kk[3500] * _kk[22];
-    _kk[3502] = -_kk[3453] + _kk[3452];
-    _kk[3503] = u_HR_HAA * _kk[3502];
-    _kk[3504] = -_kk[3467];
-    _kk[3505] = -_kk[3459];
-    _kk[3506] = _kk[3504] + _kk[3505];
-    _kk[3507] = -_kk[3464];
-    _kk[3508] = _kk[3507] - _kk[3465];
-    _kk[3509] = 0.5 * _kk[34] * _kk[3474];
-    _kk[3510] = -_kk[3461] + _kk[3462];
-    _kk[3511] = 0.5 * _kk[3510] * _kk[6];
-    _kk[3512] = -_kk[3455];
-    _kk[3513] = _kk[3512] - _kk[3456];
-    _kk[3514] = -(4.0 * _kk[3345]) - 4.0 * _kk[3344];
-    _kk[3515] = _kk[3475] + _kk[3301] * _kk[3131];
-    _kk[3516] = u_HR_KFE * _kk[3476];
-    _kk[3517] = -(_kk[2925] * _kk[3306]) + _kk[2925] * _kk[3308];
-    _kk[3518] = -(_kk[3345] * _kk[2925]) - _kk[2925] * _kk[3344];
-    _kk[3519] = 4.0 * _kk[3306] - 4.0 * _kk[3308];
-    _kk[3520] = _kk[3512] + _kk[3302] * _kk[3131];
-    _kk[3521] = _kk[3308] * _kk[2929] - _kk[3306] * _kk[2929];
-    _kk[3522] = _kk[3500] * _kk[17];
-    _kk[3523] = u_HR_KFE * _kk[3470];
-    _kk[3524] = -(_kk[3344] * _kk[2929]) - _kk[3345] * _kk[2929];
-    _kk[3525] = _kk[17] * _kk[3477];
-    _kk[3526] = _kk[3491] + _kk[3301] * _kk[3150];
-    _kk[3527] = _kk[3301] * _kk[3149] + _kk[3471];
-    _kk[3528] = u_HR_KFE * _kk[3492];
-    _kk[3529] = _kk[3302] * _kk[3149] + _kk[3507];
-    _kk[3530] = u_HR_KFE * _kk[3486];
-    _kk[3531] = -(_kk[3306] * _kk[2895]) + _kk[3308] * _kk[2895];
-    _kk[3532] = _kk[3308] * _kk[2928] - _kk[3306] * _kk[2928];
-    _kk[3533] = -(_kk[3345] * _kk[2895]) - _kk[3344] * _kk[2895];
-    _kk[3534] = u_HR_KFE * _kk[3472];
-    _kk[3535] = 0.5 * _kk[34]
-        * (_kk[3469] * _kk[3338] + _kk[2939]
-            + (0.5 * base_wx * _kk[3470]
-                + 0.5 * (base_wz * _kk[3472] + _kk[3473] * _kk[17])
-                + u_HR_HAA * _kk[3470] + u_HR_HFE * _kk[3474] + u_HR_KFE * _kk[3474]
-                + 0.5 * (base_wy * _kk[3476] + _kk[3478])) * _kk[3336]
-            + _kk[3496] * _kk[3375]
-            + _kk[3497]
-                * (_kk[3498] + u_HR_HAA * _kk[3463] + u_HR_HFE * _kk[3488]
-                    + 0.5 * base_wx * _kk[3463]
-                    + 0.5 * (_kk[3499] * _kk[17] + base_wz * _kk[3466])
-                    + 0.5 * (_kk[3501] + base_wy * _kk[3457])) + _kk[2942])
-        + u_HR_KFE
-            * (_kk[3336] * _kk[3469] + _kk[3497] * _kk[3496]
-                + (_kk[3503] + u_HR_HFE * _kk[3506] + u_HR_KFE * (_kk[3458] + _kk[3505])
-                    + 0.5 * _kk[3508] * _kk[17] + _kk[3509] + _kk[3511]
-                    + 0.5 * _kk[22] * _kk[3513]) * _kk[3336] + _kk[3496] * _kk[3378])
-        + 0.5
-            * (_kk[3469] * _kk[3331] + _kk[2924] + _kk[3372] * _kk[3496] + _kk[2926]
-                + _kk[3497]
-                    * (0.5 * _kk[22] * _kk[3514]
-                        + 0.5 * (_kk[3500] * _kk[34] - base_wy * _kk[3451])
-                        + u_HR_HFE * _kk[3515] + 0.5 * (_kk[3436] + base_wz * _kk[3463])
-                        + _kk[3516] + u_HR_HAA * _kk[3517] - 0.5 * base_wx * _kk[3466])
-                + (u_HR_KFE * _kk[3513] + u_HR_HAA * _kk[3518]
-                    + 0.5 * _kk[22] * _kk[3519] + 0.5 * (base_wz * _kk[3470] + _kk[3433])
-                    + 0.5 * (-(base_wy * _kk[3488]) + _kk[34] * _kk[3477])
-                    + u_HR_HFE * _kk[3520] - 0.5 * base_wx * _kk[3472]) * _kk[3336])
-            * _kk[22]
-        + 0.5
-            * ((0.5 * (-(base_wz * _kk[3457]) + _kk[3438]) + u_HR_HAA * _kk[3521]
-                - 0.5 * base_wx * _kk[3451] + 0.5 * (_kk[3522] + base_wy * _kk[3466])
-                + u_HR_HFE * _kk[3470] + _kk[3523]) * _kk[3497]
-                + (0.5 * (_kk[3446] - base_wz * _kk[3476]) + u_HR_HFE * _kk[3510]
-                    + u_HR_HAA * _kk[3524] + u_HR_KFE * _kk[3510]
-                    + 0.5 * (_kk[3525] + base_wy * _kk[3472])
-                    - 0.5 * base_wx * _kk[3488]) * _kk[3336] + _kk[3368] * _kk[3496]
-                + _kk[2937] + _kk[3334] * _kk[3469] + _kk[2938]) * _kk[6]
-        + u_HR_HFE
-            * (_kk[3358] * _kk[3496] + _kk[3329] * _kk[3469]
-                + _kk[3497]
-                    * (0.5 * _kk[22] * _kk[3515] + u_HR_HFE * _kk[3526] + _kk[3485]
-                        + _kk[3487] + _kk[3490] + 0.5 * _kk[3527] * _kk[17] + _kk[3528])
-                + (_kk[3503] + 0.5 * _kk[22] * _kk[3520] + _kk[3509]
-                    + u_HR_KFE * _kk[3506]
-                    + u_HR_HFE * (_kk[3504] + _kk[3302] * _kk[3150]) + _kk[3511]
-                    + 0.5 * _kk[3529] * _kk[17]) * _kk[3336])
-        + u_HR_HAA
-            * (_kk[2927] + _kk[2930] + _kk[3332] * _kk[3469]
-                + (_kk[3530] + 0.5 * _kk[3521] * _kk[6] + 0.5 * _kk[3531] * _kk[17]
-                    + 0.5 * _kk[34] * _kk[3463] + u_HR_HFE * _kk[3486]
-                    + 0.5 * _kk[3517] * _kk[22] + u_HR_HAA * _kk[3532]) * _kk[3497]
-                + (0.5 * _kk[3470] * _kk[34]
-                    + u_HR_HAA * (-(_kk[3344] * _kk[2928]) - _kk[3345] * _kk[2928])
-                    + u_HR_HFE * _kk[3502] + 0.5 * _kk[3524] * _kk[6]
-                    + 0.5 * _kk[22] * _kk[3518] + 0.5 * _kk[3533] * _kk[17]
-                    + u_HR_KFE * _kk[3502]) * _kk[3336] + _kk[3496] * _kk[3346])
-        + 0.5
-            * (_kk[2908]
-                + (0.5 * (-(base_wz * _kk[3488]) + _kk[34] * _kk[3473])
-                    + 0.5 * _kk[3519] * _kk[17] + 0.5 * base_wx * _kk[3476]
-                    + u_HR_KFE * _kk[3508] + u_HR_HFE * _kk[3529] + u_HR_HAA * _kk[3533]
-                    + 0.5 * (_kk[3477] * _kk[6] - base_wy * _kk[3470])) * _kk[3336]
-                + _kk[3340] * _kk[3469] + _kk[2923]
-                + _kk[3497]
-                    * (0.5 * (-(base_wy * _kk[3463]) + _kk[3500] * _kk[6])
-                        + 0.5 * (-(base_wz * _kk[3451]) + _kk[34] * _kk[3499])
-                        + u_HR_HFE * _kk[3527] + 0.5 * _kk[17] * _kk[3514] + _kk[3534]
-                        + u_HR_HAA * _kk[3531] + 0.5 * base_wx * _kk[3457])
-                + _kk[3370] * _kk[3496]) * _kk[17];
-    _kk[3536] = -(_kk[3345] * _kk[2954]) - _kk[3344] * _kk[2954];
-    _kk[3537] = -(4.0 * _kk[3396]) - 4.0 * _kk[3397];
-    _kk[3538] = -_kk[3422];
-    _kk[3539] = _kk[3302] * _kk[3176] + _kk[3538];
-    _kk[3540] = 2.0 * _kk[3393] + 2.0 * _kk[3392];
-    _kk[3541] = -_kk[3423] + _kk[3538];
-    _kk[3542] = 0.5 * _kk[3443] * _kk[17] + u_HR_HFE * _kk[3343]
-        + 0.5 * _kk[34] * _kk[3432] + u_HR_KFE * _kk[3305] + 0.5 * _kk[3424] * _kk[6]
-        + 0.5 * _kk[3403] * _kk[22] + u_HR_HAA * _kk[3415];
-    _kk[3543] = -(2.0 * _kk[3387]) + 2.0 * _kk[3388];
-    _kk[3544] = 4.0 * _kk[3381] - 4.0 * _kk[3382];
-    _kk[3545] = _kk[3425] + _kk[3301] * _kk[3176];
-    _kk[3546] = -(_kk[3306] * _kk[2954]) + _kk[2954] * _kk[3308];
-    _kk[3547] = u_HR_KFE * _kk[3426];
-    _kk[3548] = _kk[3479] + _kk[3481];
-    _kk[3549] = u_HR_HFE * _kk[3367];
-    _kk[3550] = _kk[3426] * _kk[6];
-    _kk[3551] = u_HR_HAA * _kk[3412];
-    _kk[3552] = _kk[22] * _kk[3400];
-    _kk[3553] = _kk[17] * _kk[3445];
-    _kk[3554] = _kk[34] * _kk[3435];
-    _kk[3555] = u_HR_KFE * _kk[3427];
-    _kk[3556] = _kk[3549] + 0.5 * _kk[3550] + _kk[3551] + 0.5 * _kk[3552]
-        + 0.5 * _kk[3553] + 0.5 * _kk[3554] + _kk[3555];
-    _kk[3557] = -_kk[3402];
-    _kk[3558] = _kk[3557] + _kk[3302] * _kk[3178];
-    _kk[3559] = -_kk[3441];
-    _kk[3560] = _kk[3559] + _kk[3175] * _kk[3302];
-    _kk[3561] = -_kk[3342];
-    _kk[3562] = -_kk[3303];
-    _kk[3563] = _kk[3562] + _kk[3561];
-    _kk[3564] = -_kk[3430];
-    _kk[3565] = _kk[3564] + _kk[3302] * _kk[3174];
-    _kk[3566] = _kk[3413] - _kk[3414];
-    _kk[3567] = u_HR_HAA * _kk[3566];
-    _kk[3568] = _kk[3301] * _kk[3174] + _kk[3434];
-    _kk[3569] = _kk[3365] + _kk[3301] * _kk[3177];
-    _kk[3570] = u_HR_KFE * _kk[3367];
-    _kk[3571] = _kk[3301] * _kk[3178] + _kk[3399];
-    _kk[3572] = _kk[3301] * _kk[3175] + _kk[3444];
-    _kk[3573] = _kk[2953] * _kk[3308] - _kk[2953] * _kk[3306];
-    _kk[3574] = _kk[2955] * _kk[3308] - _kk[3306] * _kk[2955];
-    _kk[3575] = 2.0 * _kk[3308] * _kk[2834] - 2.0 * _kk[3306] * _kk[2834];
-    _kk[3576] = u_HR_KFE * _kk[3412];
-    _kk[3577] = -(2.0 * _kk[2824] * _kk[3308]) + 2.0 * _kk[3306] * _kk[2824];
-    _kk[3578] = -(2.0 * _kk[3345] * _kk[2834]) - 2.0 * _kk[3344] * _kk[2834];
-    _kk[3579] = -(_kk[2953] * _kk[3344]) - _kk[2953] * _kk[3345];
-    _kk[3580] = 2.0 * _kk[3344] * _kk[2824] + 2.0 * _kk[3345] * _kk[2824];
-    _kk[3581] = u_HR_KFE * _kk[3435];
-    _kk[3582] = _kk[3564] - _kk[3431];
-    _kk[3583] = _kk[3559] - _kk[3442];
-    _kk[3584] = u_HR_KFE * _kk[3445];
-    _kk[3585] = u_HR_KFE * _kk[3400];
-    _kk[3586] = -_kk[3401] + _kk[3557];
-    _kk[3587] = 0.5
-        * ((u_HR_HAA * _kk[3536] + 0.5 * base_wy * _kk[3445] + 0.5 * _kk[3537] * _kk[6]
-            + u_HR_HFE * _kk[3539] + 0.5 * (-(base_wx * _kk[3435]) + _kk[34] * _kk[3540])
-            + 0.5 * (-(base_wz * _kk[3400]) + _kk[22] * _kk[3420])
-            + u_HR_KFE * _kk[3541]) * _kk[3460] + _kk[3542] * _kk[3463]
-            + (0.5 * (-(base_wx * _kk[3432]) + _kk[34] * _kk[3543])
-                + 0.5 * (-(base_wz * _kk[3403]) + _kk[22] * _kk[3417])
-                + 0.5 * base_wy * _kk[3443] + 0.5 * _kk[3544] * _kk[6]
-                + u_HR_HFE * _kk[3545] + u_HR_HAA * _kk[3546] + _kk[3547]) * _kk[3548]
-            + _kk[2964] + _kk[2965] + _kk[3470] * _kk[3556]) * _kk[6]
-        + u_HR_HFE
-            * (_kk[3468] * _kk[3542]
-                + (0.5 * _kk[22] * _kk[3558] + 0.5 * _kk[3539] * _kk[6]
-                    + 0.5 * _kk[3560] * _kk[17]
-                    + u_HR_HFE * (_kk[3302] * _kk[3177] + _kk[3561])
-                    + u_HR_KFE * _kk[3563] + 0.5 * _kk[34] * _kk[3565] + _kk[3567])
-                    * _kk[3460] + _kk[3492] * _kk[3556]
-                + _kk[3548]
-                    * (0.5 * _kk[3568] * _kk[34] + u_HR_HFE * _kk[3569] + _kk[3551]
-                        + 0.5 * _kk[3545] * _kk[6] + _kk[3570]
-                        + 0.5 * _kk[22] * _kk[3571] + 0.5 * _kk[3572] * _kk[17]))
-        + u_HR_HAA
-            * (_kk[2956] + _kk[3556] * _kk[3486] + _kk[2957]
-                + (u_HR_HFE * _kk[3412] + 0.5 * _kk[3573] * _kk[17]
-                    + u_HR_HAA * _kk[3574] + 0.5 * _kk[3575] * _kk[34] + _kk[3576]
-                    + 0.5 * _kk[3546] * _kk[6] + 0.5 * _kk[3577] * _kk[22]) * _kk[3548]
-                + _kk[3542] * _kk[3454]
-                + (0.5 * _kk[3536] * _kk[6] + 0.5 * _kk[34] * _kk[3578]
-                    + 0.5 * _kk[3579] * _kk[17] + u_HR_HFE * _kk[3566]
-                    + u_HR_KFE * _kk[3566]
-                    + u_HR_HAA * (-(_kk[3344] * _kk[2955]) - _kk[3345] * _kk[2955])
-                    + 0.5 * _kk[22] * _kk[3580]) * _kk[3460])
-        + 0.5 * _kk[34]
-            * (_kk[3548]
-                * (0.5 * (_kk[3418] + base_wz * _kk[3443]) + 0.5 * base_wy * _kk[3403]
-                    + u_HR_HAA * _kk[3575] + u_HR_HFE * _kk[3568]
-                    + 0.5 * (_kk[3543] * _kk[6] + base_wx * _kk[3424]) + _kk[3581])
-                + _kk[2949] + _kk[3488] * _kk[3556]
-                + (u_HR_HFE * _kk[3565] + 0.5 * (base_wz * _kk[3445] + _kk[3421])
-                    + 0.5 * base_wy * _kk[3400] + u_HR_HAA * _kk[3578]
-                    + u_HR_KFE * _kk[3582]
-                    + 0.5 * (_kk[3540] * _kk[6] + base_wx * _kk[3426])) * _kk[3460]
-                + _kk[3451] * _kk[3542] + _kk[2952])
-        + 0.5
-            * (_kk[3542] * _kk[3466] + _kk[2962] + _kk[2963]
-                + (u_HR_HFE * _kk[3560] + u_HR_HAA * _kk[3579]
-                    + 0.5 * _kk[3537] * _kk[17] - 0.5 * base_wy * _kk[3426]
-                    + 0.5 * (_kk[34] * _kk[3420] - base_wz * _kk[3435])
-                    + 0.5 * (base_wx * _kk[3400] + _kk[3478]) + u_HR_KFE * _kk[3583])
-                    * _kk[3460]
-                + _kk[3548]
-                    * (u_HR_HAA * _kk[3573] + 0.5 * _kk[3544] * _kk[17]
-                        + 0.5 * (_kk[3501] + base_wx * _kk[3403]) + _kk[3584]
-                        + 0.5 * (_kk[34] * _kk[3417] - base_wz * _kk[3432])
-                        + u_HR_HFE * _kk[3572] - 0.5 * base_wy * _kk[3424])
-                + _kk[3472] * _kk[3556]) * _kk[17]
-        + 0.5 * _kk[22]
-            * (_kk[2959] + _kk[3476] * _kk[3556] + _kk[2960] + _kk[3542] * _kk[3457]
-                + (0.5 * (_kk[3522] - base_wx * _kk[3443]) + u_HR_HFE * _kk[3571]
-                    + 0.5 * (_kk[3440] + base_wz * _kk[3424]) - 0.5 * base_wy * _kk[3432]
-                    + _kk[3585] + u_HR_HAA * _kk[3577]) * _kk[3548]
-                + (u_HR_HAA * _kk[3580] + u_HR_HFE * _kk[3558] + u_HR_KFE * _kk[3586]
-                    + 0.5 * (-(base_wx * _kk[3445]) + _kk[3525])
-                    - 0.5 * base_wy * _kk[3435]
-                    + 0.5 * (base_wz * _kk[3426] + _kk[3447])) * _kk[3460])
-        + u_HR_KFE
-            * (_kk[3482] * _kk[3556]
-                + (u_HR_HFE * _kk[3563] + 0.5 * _kk[22] * _kk[3586]
-                    + u_HR_KFE * (_kk[3562] + _kk[3304]) + 0.5 * _kk[3583] * _kk[17]
-                    + 0.5 * _kk[3541] * _kk[6] + 0.5 * _kk[3582] * _kk[34] + _kk[3567])
-                    * _kk[3460] + _kk[3542] * _kk[3460] + _kk[3556] * _kk[3548]);
-    _kk[3588] = -(0.16 * _kk[3463]);
-    _kk[3589] = -(0.008 * _kk[2897]);
-    _kk[3590] = _kk[3588] + _kk[3208] + _kk[3589] + _kk[2967] + _kk[3209];
-    _kk[3591] = -(0.16 * _kk[3521]) - 0.008 * _kk[2894] + _kk[3202] + _kk[3203]
-        + _kk[3204];
-    _kk[3592] = -(0.16 * _kk[3486]) + 0.16 * _kk[3152];
-    _kk[3593] = _kk[3212] + _kk[3213] - 0.008 * _kk[2895] - 0.16 * _kk[3517] + _kk[3214];
-    _kk[3594] = -(0.008 * _kk[2901]);
-    _kk[3595] = _kk[3594] + _kk[2969] - 0.16 * _kk[3531] + _kk[3192] + _kk[3220];
-    _kk[3596] = -(0.016 * _kk[2795]) + _kk[3197] - 0.16 * _kk[3500] + _kk[3198]
-        + _kk[3199];
-    _kk[3597] = _kk[17] * _kk[3596];
-    _kk[3598] = -(0.008 * _kk[2921]) + _kk[1915] + _kk[3194] + _kk[163] + _kk[3195]
-        + _kk[2978] - 0.16 * _kk[3466];
-    _kk[3599] = _kk[168] + _kk[3184] + _kk[3185] + _kk[2971] - 0.16 * _kk[3451]
-        - 0.008 * _kk[2906];
-    _kk[3600] = 0.16 * _kk[3118] - 0.16 * _kk[3470];
-    _kk[3601] = -0.175 - 0.16 * _kk[3383] - 0.016 * _kk[2796] + _kk[2975] + _kk[3187]
-        + _kk[3188];
-    _kk[3602] = _kk[22] * _kk[3601];
-    _kk[3603] = _kk[3594] + _kk[2969] - 0.16 * _kk[3457] + _kk[3191] + _kk[1913]
-        + _kk[1039] + _kk[3192];
-    _kk[3604] = -(0.16 * _kk[3125]) - 0.16 * _kk[3527];
-    _kk[3605] = 0.7784 + _kk[3206] - 0.16 * _kk[3514];
-    _kk[3606] = 0.175 + 0.016 * _kk[2796] + _kk[3223] + _kk[2973] - 0.16 * _kk[3499]
-        + _kk[3224];
-    _kk[3607] = _kk[3588] + _kk[3208] + _kk[3589] + _kk[1052] + _kk[2967] + _kk[3209];
-    _kk[3608] = _kk[22] * _kk[3596];
-    _kk[3609] = -(0.16 * _kk[3488]) + 0.16 * _kk[3120];
-    _kk[3610] = -(0.16 * _kk[3122]) - 0.16 * _kk[3515];
-    _kk[3611] = _kk[3601] * _kk[6];
-    _kk[3612] = u_HR_HAA
-        * (u_HR_HAA
-            * (-(0.16 * _kk[3532]) + _kk[3217] + _kk[3218] - 0.008 * _kk[2915]
-                + _kk[3219]) + 0.5 * _kk[34] * _kk[3590] + 0.5 * _kk[3591] * _kk[6]
-            + u_HR_HFE * _kk[3592] - 0.16 * _kk[3530] + 0.5 * _kk[22] * _kk[3593]
-            + 0.5 * _kk[3595] * _kk[17])
-        + 0.5
-            * (0.5 * (_kk[3597] + base_wy * _kk[3598]) + _kk[0]
-                - 0.5 * base_wx * _kk[3599] + u_HR_HAA * _kk[3591] + u_HR_HFE * _kk[3600]
-                - 0.16 * _kk[3523] + 0.5 * (_kk[3602] - base_wz * _kk[3603]) + _kk[1])
-            * _kk[6]
-        + 0.5
-            * (-(0.16 * _kk[3534]) + _kk[8] + _kk[10] + u_HR_HAA * _kk[3595]
-                + 0.5 * base_wx * _kk[3603] + u_HR_HFE * _kk[3604]
-                + 0.5 * _kk[3605] * _kk[17]
-                + 0.5 * (-(base_wz * _kk[3599]) + _kk[34] * _kk[3606]) + _kk[12]
-                + 0.5 * (-(base_wy * _kk[3607]) + _kk[3596] * _kk[6])) * _kk[17]
-        + 0.5
-            * (u_HR_HAA * _kk[3590] + _kk[35] - 0.16 * _kk[3498]
-                + 0.5 * base_wx * _kk[3607]
-                + 0.5 * (base_wz * _kk[3598] + _kk[3606] * _kk[17])
-                + 0.5 * (_kk[3608] + base_wy * _kk[3603]) + u_HR_HFE * _kk[3609]
-                + _kk[37]) * _kk[34]
-        + u_HR_KFE
-            * (-(0.08 * _kk[3489]) - 0.08 * _kk[3495] - 0.16 * _kk[3493]
-                - 0.16 * _kk[3483] - 0.08 * _kk[3484] - 0.08 * _kk[3494]
-                - 0.16 * _kk[3487])
-        + u_HR_HFE
-            * (u_HR_HAA * _kk[3592] + 0.5 * _kk[3600] * _kk[6]
-                + 0.5 * _kk[3604] * _kk[17]
-                + u_HR_HFE * (-(0.16 * _kk[3526]) - 0.16 * _kk[3116])
-                + 0.5 * _kk[34] * _kk[3609] - 0.16 * _kk[3528]
-                + 0.5 * _kk[22] * _kk[3610])
-        + 0.5 * _kk[22]
-            * (-(0.5 * base_wx * _kk[3598]) + u_HR_HAA * _kk[3593] + u_HR_HFE * _kk[3610]
-                + 0.5 * (-(base_wy * _kk[3599]) + _kk[34] * _kk[3596]) + _kk[23]
-                - 0.16 * _kk[3516] + _kk[25] + _kk[27] + 0.5 * _kk[22] * _kk[3605]
-                + 0.5 * (base_wz * _kk[3607] + _kk[3611]));
-    _kk[3613] = -(0.16 * _kk[3069]) - 0.16 * _kk[3572];
-    _kk[3614] = _kk[3240] + _kk[3241] - 0.008 * _kk[2858] + _kk[3242] - 0.16 * _kk[3573];
-    _kk[3615] = 0.016 * _kk[2834];
-    _kk[3616] = _kk[3615] + _kk[1927] + _kk[3237] - 0.16 * _kk[3432] + _kk[3238]
-        + _kk[2990];
-    _kk[3617] = -0.3892 + _kk[3235] - 0.16 * _kk[3417];
-    _kk[3618] = 0.35 + _kk[3229] - 0.16 * _kk[3544] + _kk[2992] + 0.032 * _kk[2796]
-        + _kk[3230];
-    _kk[3619] = _kk[3232] + _kk[2986] - 0.16 * _kk[3403] - 0.016 * _kk[2824] + _kk[3233]
-        + _kk[1930];
-    _kk[3620] = -(0.008 * _kk[2800]);
-    _kk[3621] = _kk[2984] + _kk[166] + _kk[3226] + _kk[3620] + _kk[1049]
-        - 0.16 * _kk[3424] + _kk[3227];
-    _kk[3622] = 0.016 * _kk[2795] - 0.16 * _kk[3543] + _kk[3251] + _kk[3252] + _kk[3253];
-    _kk[3623] = -(0.16 * _kk[3546]) + _kk[3244] - 0.008 * _kk[2817] + _kk[3245]
-        + _kk[3246];
-    _kk[3624] = -(0.16 * _kk[3545]) - 0.16 * _kk[3096];
-    _kk[3625] = -(0.16 * _kk[3443]) - 0.008 * _kk[2866] + _kk[2988] + _kk[1047]
-        + _kk[3248] + _kk[169] + _kk[3249];
-    _kk[3626] = -(0.16 * _kk[3006]) - 0.16 * _kk[3571];
-    _kk[3627] = -(0.16 * _kk[3568]) - 0.16 * _kk[3095];
-    _kk[3628] = -(0.16 * _kk[3412]) + 0.16 * _kk[3109];
-    _kk[3629] = -(0.16 * _kk[3577]) + _kk[3256] + _kk[3257] - 0.016 * _kk[2810]
-        + _kk[3258];
-    _kk[3630] = 0.016 * _kk[2842] + _kk[3260] - 0.16 * _kk[3575] + _kk[3261] + _kk[3262];
-    _kk[3631] = _kk[3617] * _kk[6];
-    _kk[3632] = _kk[3617] * _kk[17];
-    _kk[3633] = 0.5 * _kk[17]
-        * (_kk[35] + _kk[45] + u_HR_HFE * _kk[3613] + u_HR_HAA * _kk[3614]
-            + 0.5 * (-(base_wz * _kk[3616]) + _kk[3617] * _kk[34]) + _kk[47]
-            + 0.5 * _kk[3618] * _kk[17] - 0.16 * _kk[3584]
-            + 0.5 * (_kk[3608] + base_wx * _kk[3619]) - 0.5 * base_wy * _kk[3621])
-        + u_HR_KFE
-            * (-(0.08 * _kk[3554]) - 0.16 * _kk[3551] - 0.08 * _kk[3550]
-                - 0.08 * _kk[3553] - 0.16 * _kk[3549] - 0.08 * _kk[3552]
-                - 0.16 * _kk[3555])
-        + 0.5
-            * (0.5 * (_kk[34] * _kk[3622] - base_wx * _kk[3616]) + _kk[38]
-                + 0.5 * _kk[3618] * _kk[6] + u_HR_HAA * _kk[3623] - 0.16 * _kk[3547]
-                + _kk[40] + u_HR_HFE * _kk[3624] + _kk[42]
-                + 0.5 * (-(base_wz * _kk[3619]) + _kk[3617] * _kk[22])
-                + 0.5 * base_wy * _kk[3625]) * _kk[6]
-        + u_HR_HFE
-            * (0.5 * _kk[3626] * _kk[22] + 0.5 * _kk[3624] * _kk[6]
-                + 0.5 * _kk[34] * _kk[3627]
-                + u_HR_HFE * (-(0.16 * _kk[3569]) - 0.16 * _kk[3084])
-                + u_HR_HAA * _kk[3628] - 0.16 * _kk[3570] + 0.5 * _kk[3613] * _kk[17])
-        + u_HR_HAA
-            * (u_HR_HFE * _kk[3628]
-                + u_HR_HAA
-                    * (_kk[3265] + _kk[3266] - 0.16 * _kk[3574] - 0.008 * _kk[2884]
-                        + _kk[3267]) + 0.5 * _kk[3623] * _kk[6] - 0.16 * _kk[3576]
-                + 0.5 * _kk[3629] * _kk[22] + 0.5 * _kk[34] * _kk[3630]
-                + 0.5 * _kk[3614] * _kk[17])
-        + 0.5
-            * (u_HR_HFE * _kk[3626] + 0.5 * (base_wz * _kk[3621] + _kk[3631])
-                - 0.5 * base_wy * _kk[3616] - 0.16 * _kk[3585] + _kk[48]
-                + u_HR_HAA * _kk[3629] + 0.5 * (_kk[3597] - base_wx * _kk[3625])
-                + _kk[1]) * _kk[22]
-        + 0.5 * _kk[34]
-            * (_kk[43] + 0.5 * base_wy * _kk[3619] + u_HR_HFE * _kk[3627]
-                + 0.5 * (_kk[3622] * _kk[6] + base_wx * _kk[3621]) + u_HR_HAA * _kk[3630]
-                + _kk[44] - 0.16 * _kk[3581] + 0.5 * (base_wz * _kk[3625] + _kk[3632]));
-    _kk[3634] = -(0.16 * _kk[3351]) - 0.16 * _kk[3020];
-    _kk[3635] = -(0.16 * _kk[3017]) - 0.16 * _kk[3355];
-    _kk[3636] = -(0.16 * _kk[3346]) + 0.16 * _kk[3110];
-    _kk[3637] = -(0.16 * _kk[3008]) - 0.16 * _kk[3353];
-    _kk[3638] = -(0.16 * _kk[3015]) - 0.16 * _kk[3361];
-    _kk[3639] = _kk[3273] + _kk[2998] + _kk[363] + _kk[3274] + _kk[153]
-        - 0.16 * _kk[3331] - 0.008 * _kk[2813];
-    _kk[3640] = _kk[3268] - 0.16 * _kk[3340] + _kk[1052] + _kk[3269] + _kk[2994]
-        - 0.016 * _kk[2844] + _kk[1930];
-    _kk[3641] = _kk[3276] + 0.032 * _kk[2795] + _kk[3277] + _kk[3278] - 0.16 * _kk[3389];
-    _kk[3642] = -(0.16 * _kk[3407]) + _kk[2984] + _kk[3620] + _kk[3271] + _kk[3227];
-    _kk[3643] = _kk[3280] + _kk[147] - 0.16 * _kk[3338] + _kk[3000] - 0.016 * _kk[2842]
-        + _kk[1039] + _kk[3281];
-    _kk[3644] = _kk[3615] - 0.16 * _kk[3404] + _kk[3299] + _kk[3238] + _kk[2990];
-    _kk[3645] = _kk[3292] + 0.016 * _kk[2837] + _kk[3293] - 0.16 * _kk[3408] + _kk[3294];
-    _kk[3646] = _kk[3286] - 0.008 * _kk[2826] - 0.16 * _kk[3384] + _kk[3287] + _kk[3288];
-    _kk[3647] = -(0.16 * _kk[3334]) + _kk[3283] + _kk[1927] + _kk[2996] + _kk[137]
-        + _kk[3284] - 0.008 * _kk[2809];
-    _kk[3648] = 0.3892 + _kk[3290] - 0.16 * _kk[3385];
-    _kk[3649] = u_HR_HFE
-        * (0.5 * _kk[6] * _kk[3634] + 0.5 * _kk[3635] * _kk[17] + u_HR_HAA * _kk[3636]
-            + u_HR_HFE * (-(0.16 * _kk[3349]) - 0.16 * _kk[3012])
-            + 0.5 * _kk[34] * _kk[3637] - 0.16 * _kk[3359] + 0.5 * _kk[3638] * _kk[22])
-        + 0.5 * _kk[6]
-            * (_kk[49] - 0.16 * _kk[3416] + _kk[43] + _kk[50] + u_HR_HFE * _kk[3634]
-                - 0.5 * base_wz * _kk[3639] + 0.5 * (base_wy * _kk[3640] + _kk[3632])
-                + 0.5 * _kk[3641] * _kk[6] + u_HR_HAA * _kk[3642]
-                + 0.5 * (-(base_wx * _kk[3643]) + _kk[34] * _kk[3601]))
-        + u_HR_HAA
-            * (u_HR_HAA
-                * (-(0.16 * _kk[3405]) + _kk[3296] + _kk[3297] - 0.008 * _kk[2822]
-                    + _kk[3298]) + 0.5 * _kk[34] * _kk[3644] + u_HR_HFE * _kk[3636]
-                + 0.5 * _kk[3645] * _kk[17] - 0.16 * _kk[3406] + 0.5 * _kk[3642] * _kk[6]
-                + 0.5 * _kk[22] * _kk[3646])
-        + 0.5
-            * (-(0.16 * _kk[3439]) + _kk[0] + u_HR_HAA * _kk[3645] + u_HR_HFE * _kk[3635]
-                + _kk[48] + 0.5 * (base_wx * _kk[3639] + _kk[3602])
-                - 0.5 * base_wz * _kk[3643] + 0.5 * (-(base_wy * _kk[3647]) + _kk[3631]))
-            * _kk[17]
-        + u_HR_KFE
-            * (-(0.16 * _kk[3347]) - 0.08 * _kk[3376] - 0.16 * _kk[3374]
-                - 0.08 * _kk[3371] - 0.16 * _kk[3379] - 0.08 * _kk[3369]
-                - 0.08 * _kk[3373])
-        + 0.5 * _kk[22]
-            * (0.5 * base_wz * _kk[3647]
-                + 0.5 * (-(base_wx * _kk[3640]) + _kk[3601] * _kk[17]) + _kk[52]
-                - 0.16 * _kk[3386] + _kk[53] + _kk[54] + 0.5 * _kk[22] * _kk[3641]
-                + u_HR_HAA * _kk[3646]
-                + 0.5 * (-(base_wy * _kk[3643]) + _kk[34] * _kk[3648])
-                + u_HR_HFE * _kk[3638])
-        + 0.5
-            * (0.5 * (_kk[22] * _kk[3648] + base_wy * _kk[3639]) + u_HR_HFE * _kk[3637]
-                + u_HR_HAA * _kk[3644] + 0.5 * base_wz * _kk[3640] - 0.16 * _kk[3437]
-                + _kk[23] + _kk[51] + 0.5 * (base_wx * _kk[3647] + _kk[3611])) * _kk[34];
-    _out[0] = 0.5 * (_kk[0] + _kk[1]) * _kk[6]
-        + 0.5 * (_kk[8] + _kk[10] + _kk[12]) * _kk[17]
-        + 0.5 * _kk[22] * (_kk[23] + _kk[25] + _kk[27])
-        + 0.5 * _kk[34] * (_kk[35] + _kk[37]);
-    _out[1] = 0.5 * (_kk[38] + _kk[40] + _kk[42]) * _kk[6]
-        + 0.5 * _kk[34] * (_kk[43] + _kk[44])
-        + 0.5 * _kk[17] * (_kk[35] + _kk[45] + _kk[47])
-        + 0.5 * _kk[22] * (_kk[48] + _kk[1]);
-    _out[2] = 0.5 * (_kk[49] + _kk[43] + _kk[50]) * _kk[6]
-        + 0.5 * (_kk[23] + _kk[51]) * _kk[34]
-        + 0.5 * (_kk[52] + _kk[53] + _kk[54]) * _kk[22]
-        + 0.5 * (_kk[0] + _kk[48]) * _kk[17];
-    _out[3] = 0.5 * _kk[34]
-        * (2.0 * (-(base_qx * _kk[57]) + (_kk[58] + _kk[59]) * _kk[62]) + _kk[71]
-            + _kk[72] * _kk[75])
-        + 0.5
-            * (_kk[76]
-                + _kk[75] * (_kk[13] + _kk[13] + _kk[14] - _kk[14] + _kk[16] + _kk[16])
-                + 2.0 * (base_qz * _kk[57] + _kk[62] * (_kk[77] + _kk[78]))) * _kk[22]
-        + 0.5
-            * (-(2.0 * _kk[9] * _kk[83])
-                + 2.0 * ((_kk[84] + _kk[85]) * _kk[62] + base_qy * _kk[57]) + _kk[87]
-                + _kk[88] * _kk[75]) * _kk[17]
-        + 0.5
-            * (2.0 * (_kk[62] * (_kk[89] + _kk[90]) - base_qw * _kk[57])
-                - 2.0 * _kk[83] * _kk[39] + _kk[92]
-                + (_kk[29] + _kk[29] + _kk[31] + _kk[33] + _kk[33] + _kk[30]) * _kk[75])
-            * _kk[6];
-    _out[4] = 0.5
-        * (_kk[99]
-            + 2.0 * ((_kk[32] + _kk[31] - _kk[100]) * _kk[101] + base_qy * _kk[106])
-            + (_kk[2] + _kk[2] + _kk[3] - _kk[3] + _kk[5] + _kk[5]) * _kk[108]) * _kk[17]
-        + 0.5
-            * (_kk[110] + _kk[111] * _kk[108]
-                + 2.0 * (_kk[88] * _kk[101] + base_qw * _kk[106])
-                - 2.0 * _kk[39] * _kk[112]) * _kk[6]
-        + 0.5 * _kk[34]
-            * (_kk[114] + _kk[115] * _kk[108]
-                + 2.0
-                    * (base_qx * _kk[106]
-                        + (_kk[14] - (_kk[13] + _kk[13] + _kk[14] + _kk[16]) + _kk[15])
-                            * _kk[101]))
-        + 0.5 * _kk[22]
-            * ((_kk[29] + _kk[28] + _kk[31] + _kk[31] + _kk[33] + _kk[33]) * _kk[108]
-                + 2.0 * (_kk[101] * _kk[72] + base_qz * _kk[106]) + _kk[117]
-                - 2.0 * _kk[112] * _kk[24]);
-    _out[5] = 0.5 * _kk[22]
-        * (_kk[119] + 2.0 * (base_qx * _kk[120] + _kk[121] * (_kk[116] + _kk[78]))
-            + 2.0 * (base_qw * _kk[122] + _kk[111] * _kk[123]) + _kk[125])
-        + 0.5
-            * (2.0 * (-(base_qz * _kk[120]) + (_kk[59] + _kk[113]) * _kk[121])
-                + 2.0
-                    * (base_qy * _kk[122]
-                        + (_kk[3] - (_kk[2] + _kk[2] + _kk[3] + _kk[5]) + _kk[4])
-                            * _kk[123]) + _kk[126]) * _kk[34]
-        + 0.5
-            * (_kk[127] + _kk[128] + 2.0 * (base_qx * _kk[122] + _kk[123] * _kk[115])
-                + 2.0 * (-(base_qw * _kk[120]) + _kk[121] * (_kk[96] + _kk[85])))
-            * _kk[17]
-        + 0.5
-            * (_kk[129] + 2.0 * (_kk[121] * (_kk[90] + _kk[109]) + base_qy * _kk[120])
-                + 2.0
-                    * ((_kk[29] - (_kk[29] + _kk[31] + _kk[33] + _kk[33]) + _kk[30])
-                        * _kk[123] + base_qz * _kk[122])) * _kk[6];
-    _out[6] = 0.5
-        * (_kk[130] + _kk[8] + _kk[10] + _kk[131] + _kk[12] + 0.5 * base_wx * _kk[134]
-            + _kk[135]) * _kk[17]
-        + 0.5
-            * (_kk[0] + 0.5 * base_wy * _kk[138]
-                + 0.5 * (-(base_wz * _kk[134]) + _kk[139]) + _kk[1] + _kk[140]) * _kk[6]
-        + 0.5 * _kk[34]
-            * (_kk[35] + 0.5 * (_kk[141] + base_wz * _kk[138]) + 0.5 * base_wy * _kk[134]
-                + _kk[37] + _kk[142])
-        + 0.5
-            * (-(0.5 * base_wx * _kk[138]) + _kk[144] + _kk[145] + _kk[23] + _kk[25]
-                + _kk[27] + _kk[146]) * _kk[22];
-    _out[7] = 0.5
-        * (_kk[35] + _kk[45] + _kk[47] - 0.5 * base_wy * _kk[149] + _kk[150] + _kk[141]
-            + _kk[151]) * _kk[17]
-        + 0.5 * _kk[22]
-            * (-(0.5 * base_wx * _kk[154]) + _kk[155]
-                + 0.5 * (_kk[156] + base_wz * _kk[149]) + _kk[48] + _kk[1])
-        + 0.5
-            * (_kk[38] + _kk[157] + _kk[40] + _kk[158] + 0.5 * base_wy * _kk[154]
-                + _kk[160] + _kk[42]) * _kk[6]
-        + 0.5 * _kk[34]
-            * (0.5 * base_wx * _kk[149] + 0.5 * (base_wz * _kk[154] + _kk[161]) + _kk[43]
-                + _kk[162] + _kk[44]);
-    _out[8] = 0.5
-        * (0.5 * (_kk[156] - base_wy * _kk[165]) + _kk[0] - 0.5 * base_wz * _kk[167]
-            + 0.5 * (_kk[139] + base_wx * _kk[170]) + _kk[48]) * _kk[17]
-        + 0.5
-            * (_kk[49] + 0.5 * (_kk[171] - base_wx * _kk[167]) - 0.5 * base_wz * _kk[170]
-                + _kk[43] + _kk[50] + 0.5 * (base_wy * _kk[174] + _kk[161])) * _kk[6]
-        + 0.5 * _kk[22]
-            * (_kk[52] + 0.5 * (_kk[175] - base_wx * _kk[174]) + _kk[53]
-                + 0.5 * (_kk[176] - base_wy * _kk[167]) + _kk[54]
-                + 0.5 * base_wz * _kk[165])
-        + 0.5
-            * (_kk[23] + 0.5 * base_wz * _kk[174] + 0.5 * (_kk[145] + base_wy * _kk[170])
-                + _kk[51] + 0.5 * (_kk[177] + base_wx * _kk[165])) * _kk[34];
-    _out[9] = _kk[275];
-    _out[10] = _kk[326];
-    _out[11] = _kk[349];
-    _out[12] = 0.5 * _kk[34]
-        * (0.5 * base_wx * _kk[351] + _kk[35] + 0.014 * _kk[308]
-            + 0.5 * (base_wy * _kk[353] + _kk[354])
-            + 0.5 * (base_wz * _kk[356] + _kk[358] * _kk[17]) + _kk[37])
-        + 0.5
-            * (-(0.5 * base_wx * _kk[356]) + 0.014 * _kk[321] + _kk[145] + _kk[23]
-                + 0.5 * (base_wz * _kk[351] + _kk[361]) + _kk[25]
-                + 0.5 * (-(base_wy * _kk[364]) + 0.028 * _kk[250]) + _kk[27]) * _kk[22]
-        + 0.5
-            * (0.5 * (_kk[365] + base_wy * _kk[356])
-                + 0.5 * (_kk[366] - base_wz * _kk[353]) + _kk[0] + 0.014 * _kk[295]
-                - 0.5 * base_wx * _kk[364] + _kk[1]) * _kk[6]
-        + u_FL_HAA
-            * (0.007 * _kk[298] + 0.007 * _kk[305] + 0.014 * _kk[303] + 0.007 * _kk[299]
-                + 0.007 * _kk[304])
-        + 0.5
-            * (_kk[8] + _kk[10] + _kk[131]
-                + 0.5 * (0.028 * _kk[256] - base_wy * _kk[351]) + _kk[12]
-                + 0.5 * base_wx * _kk[353]
-                + 0.5 * (-(base_wz * _kk[364]) + _kk[34] * _kk[358]) + 0.014 * _kk[316])
-            * _kk[17];
-    _out[13] = 0.5
-        * (_kk[38] + _kk[40] + 0.5 * (-(0.028 * _kk[250]) - base_wx * _kk[368])
-            + 0.5 * (_kk[369] - base_wz * _kk[371]) + 0.5 * _kk[373] * _kk[6]
-            + 0.5 * base_wy * _kk[375] + _kk[42] + 0.014 * _kk[249]) * _kk[6]
-        + u_FL_HAA
-            * (0.007 * _kk[264] - 0.014 * _kk[192] + 0.014 * _kk[334] + 0.007 * _kk[333]
-                + 0.014 * _kk[332])
-        + 0.5 * _kk[22]
-            * (0.5 * (_kk[365] - base_wx * _kk[375])
-                + 0.5 * (base_wz * _kk[377] + _kk[156]) + 0.028 * _kk[343]
-                - 0.5 * base_wy * _kk[368] + _kk[48] + _kk[1])
-        + 0.5 * _kk[34]
-            * (-(0.028 * _kk[272]) + 0.5 * (_kk[378] + base_wx * _kk[377]) + _kk[43]
-                + 0.5 * (base_wz * _kk[375] + _kk[161]) + _kk[44]
-                + 0.5 * base_wy * _kk[371])
-        + 0.5
-            * (_kk[35] + _kk[45] - 0.5 * base_wy * _kk[377] + 0.5 * _kk[373] * _kk[17]
-                + 0.014 * _kk[339] + 0.5 * (_kk[354] + base_wx * _kk[371]) + _kk[47]
-                + 0.5 * (-(base_wz * _kk[368]) + _kk[379])) * _kk[17];
-    _out[14] = 0.5
-        * (_kk[49] - 0.5 * base_wz * _kk[381] + _kk[378]
-            + 0.5 * (_kk[34] * _kk[360] - base_wx * _kk[383]) + _kk[43] + _kk[50]
-            + 0.014 * _kk[259] + 0.5 * (base_wy * _kk[385] + _kk[161])) * _kk[6]
-        + u_FL_HAA
-            * (-(0.014 * _kk[233]) + 0.007 * _kk[226] - 0.014 * _kk[235]
-                + 0.007 * _kk[228] + 0.014 * _kk[232])
-        + 0.5
-            * (_kk[0] - 0.028 * _kk[199] - 0.5 * base_wz * _kk[383] + _kk[48]
-                + 0.5 * (base_wx * _kk[381] + _kk[366])
-                + 0.5 * (-(base_wy * _kk[387]) + _kk[156])) * _kk[17]
-        + 0.5 * _kk[34]
-            * (0.5 * (_kk[145] + base_wy * _kk[381]) + 0.5 * base_wz * _kk[385]
-                + 0.5 * (base_wx * _kk[387] + _kk[361]) + _kk[23] - 0.028 * _kk[269]
-                + _kk[51])
-        + 0.5 * _kk[22]
-            * (0.014 * _kk[238] - 0.028 * _kk[216] + _kk[52] + _kk[53] + _kk[54]
-                + 0.5 * (_kk[176] - base_wy * _kk[383]) + 0.5 * base_wz * _kk[387]
-                + 0.5 * (_kk[17] * _kk[360] - base_wx * _kk[385]));
-    _out[15] = _kk[499];
-    _out[16] = _kk[548];
-    _out[17] = _kk[570];
-    _out[18] = 0.5
-        * (u_FL_HAA * _kk[574] + 0.5 * (_kk[579] + base_wy * _kk[582]) + _kk[0]
-            - 0.5 * base_wx * _kk[585] + 0.16 * _kk[539]
-            + 0.5 * (_kk[589] - base_wz * _kk[592]) + _kk[1]) * _kk[6]
-        + 0.5
-            * (0.5 * base_wx * _kk[595] + _kk[35] + 0.5 * (base_wy * _kk[592] + _kk[596])
-                + 0.16 * _kk[544] + 0.5 * (_kk[599] * _kk[17] + base_wz * _kk[582])
-                + u_FL_HAA * _kk[600] + _kk[37]) * _kk[34]
-        + u_FL_HFE
-            * (0.08 * _kk[524] - 0.08 * _kk[520] - 0.16 * _kk[518] + 0.08 * _kk[526]
-                + 0.16 * _kk[527] - 0.08 * _kk[522])
-        + 0.5
-            * (0.5 * (_kk[578] * _kk[6] - base_wy * _kk[595]) + 0.5 * _kk[602] * _kk[17]
-                + u_FL_HAA * _kk[604] + _kk[8]
-                + 0.5 * (_kk[34] * _kk[599] - base_wz * _kk[585]) + _kk[10]
-                - 0.16 * _kk[547] + _kk[12] + 0.5 * base_wx * _kk[592]) * _kk[17]
-        + u_FL_HAA
-            * (0.5 * _kk[574] * _kk[6] + u_FL_HAA * (_kk[605] + _kk[606] + _kk[607])
-                + 0.16 * _kk[538] + 0.5 * _kk[34] * _kk[600] + 0.5 * _kk[611] * _kk[22]
-                + 0.5 * _kk[17] * _kk[604])
-        + 0.5
-            * (-(0.16 * _kk[531]) + 0.5 * _kk[22] * _kk[602] - 0.5 * base_wx * _kk[582]
-                + u_FL_HAA * _kk[611] + _kk[23] + 0.5 * (base_wz * _kk[595] + _kk[612])
-                + _kk[25] + 0.5 * (-(base_wy * _kk[585]) + _kk[578] * _kk[34]) + _kk[27])
-            * _kk[22];
-    _out[19] = 0.5
-        * (_kk[35] + _kk[45] - 0.5 * base_wy * _kk[615]
-            + 0.5 * (-(base_wz * _kk[618]) + _kk[34] * _kk[620]) + _kk[47]
-            + u_FL_HAA * _kk[624] + 0.5 * (base_wx * _kk[627] + _kk[596])
-            + 0.5 * _kk[630] * _kk[17] - 0.16 * _kk[561]) * _kk[17]
-        + 0.5 * _kk[34]
-            * (0.5 * base_wy * _kk[627] + 0.5 * (base_wx * _kk[615] + _kk[634] * _kk[6])
-                + _kk[43] + 0.5 * (_kk[635] + base_wz * _kk[638]) + u_FL_HAA * _kk[642]
-                + _kk[44] - 0.16 * _kk[568])
-        + u_FL_HAA
-            * (0.5 * _kk[34] * _kk[642] + 0.5 * _kk[22] * _kk[646]
-                + 0.5 * _kk[624] * _kk[17] + 0.5 * _kk[650] * _kk[6] + 0.16 * _kk[567]
-                + u_FL_HAA * (_kk[651] + _kk[652] + _kk[653]))
-        + 0.5
-            * (_kk[38] + 0.5 * (-(base_wz * _kk[627]) + _kk[22] * _kk[620])
-                + 0.5 * base_wy * _kk[638] + u_FL_HAA * _kk[650] + _kk[40]
-                + 0.5 * _kk[630] * _kk[6] - 0.16 * _kk[550]
-                + 0.5 * (-(base_wx * _kk[618]) + _kk[34] * _kk[634]) + _kk[42]) * _kk[6]
-        + 0.5 * _kk[22]
-            * (0.5 * (_kk[654] + base_wz * _kk[615])
-                + 0.5 * (_kk[579] - base_wx * _kk[638]) - 0.16 * _kk[569]
-                - 0.5 * base_wy * _kk[618] + _kk[48] + _kk[1] + u_FL_HAA * _kk[646])
-        + u_FL_HFE
-            * (-(0.08 * _kk[552]) - 0.08 * _kk[554] - 0.16 * _kk[551] - 0.08 * _kk[553]
-                - 0.08 * _kk[556] + 0.16 * _kk[555]);
-    _out[20] = u_FL_HAA
-        * (0.5 * _kk[34] * _kk[656] + 0.5 * _kk[6] * _kk[658] + 0.5 * _kk[662] * _kk[22]
-            + 0.16 * _kk[476] + u_FL_HAA * (_kk[663] + _kk[664] + _kk[665])
-            + 0.5 * _kk[669] * _kk[17])
-        + 0.5 * _kk[34]
-            * (u_FL_HAA * _kk[656] + _kk[23] - 0.16 * _kk[480]
-                + 0.5 * (base_wx * _kk[672] + _kk[612])
-                + 0.5 * (base_wy * _kk[675] + _kk[677] * _kk[22])
-                + 0.5 * base_wz * _kk[680] + _kk[51])
-        + 0.5
-            * (-(0.16 * _kk[419]) + 0.5 * _kk[684] * _kk[6] + u_FL_HAA * _kk[658]
-                + 0.5 * (-(base_wx * _kk[687]) + _kk[34] * _kk[588]) + _kk[49]
-                - 0.5 * base_wz * _kk[675] + _kk[43] + _kk[50]
-                + 0.5 * (_kk[635] + base_wy * _kk[680])) * _kk[6]
-        + 0.5 * _kk[17]
-            * (u_FL_HAA * _kk[669] + 0.5 * (_kk[654] - base_wy * _kk[672]) + _kk[0]
-                + 0.5 * (base_wx * _kk[675] + _kk[589]) + _kk[48] - 0.16 * _kk[498]
-                - 0.5 * base_wz * _kk[687])
-        + u_FL_HFE
-            * (-(0.08 * _kk[407]) - 0.08 * _kk[396] - 0.16 * _kk[393] - 0.08 * _kk[399]
-                + 0.16 * _kk[404] - 0.08 * _kk[402])
-        + 0.5 * _kk[22]
-            * (0.5 * (-(base_wy * _kk[687]) + _kk[677] * _kk[34]) + u_FL_HAA * _kk[662]
-                - 0.16 * _kk[457] + 0.5 * (_kk[588] * _kk[17] - base_wx * _kk[680])
-                + _kk[52] + 0.5 * _kk[684] * _kk[22] + _kk[53] + 0.5 * base_wz * _kk[672]
-                + _kk[54]);
-    _out[21] = _kk[835];
-    _out[22] = _kk[922];
-    _out[23] = _kk[974];
-    _out[24] = _kk[999];
-    _out[25] = _kk[1020];
-    _out[26] = _kk[1036];
-    _out[27] = _kk[835];
-    _out[28] = _kk[922];
-    _out[29] = _kk[974];
-    _out[30] = 0.5 * _kk[34]
-        * (_kk[35] + 0.5 * (_kk[175] + base_wz * _kk[1037]) + _kk[1038]
-            + 0.5 * base_wy * _kk[1040] + _kk[37])
-        + 0.5
-            * (0.5 * (-(base_wz * _kk[1040]) + _kk[1041]) + _kk[1042] + _kk[0]
-                + 0.5 * base_wy * _kk[1037] + _kk[1]) * _kk[6]
-        + 0.5
-            * (_kk[145] + _kk[1043] + _kk[23] + _kk[1044] - 0.5 * base_wx * _kk[1037]
-                + _kk[25] + _kk[27]) * _kk[22]
-        + 0.5
-            * (_kk[8] + _kk[10] + _kk[131] + 0.5 * base_wx * _kk[1040] + _kk[1045]
-                + _kk[12] + _kk[1046]) * _kk[17];
-    _out[31] = 0.5
-        * (0.5 * (base_wz * _kk[1048] + _kk[161]) + _kk[43] + _kk[162]
-            + 0.5 * base_wx * _kk[1050] + _kk[44]) * _kk[34]
-        + 0.5
-            * (_kk[35] + _kk[45] + _kk[175] + _kk[47] + _kk[150] + _kk[151]
-                - 0.5 * base_wy * _kk[1050]) * _kk[17]
-        + 0.5
-            * (_kk[38] + _kk[177] + _kk[40] + _kk[158] + _kk[160] + _kk[42]
-                + 0.5 * base_wy * _kk[1048]) * _kk[6]
-        + 0.5 * _kk[22]
-            * (-(0.5 * base_wx * _kk[1048]) + _kk[155] + _kk[48]
-                + 0.5 * (_kk[156] + base_wz * _kk[1050]) + _kk[1]);
-    _out[32] = 0.5 * _kk[34]
-        * (0.5 * (_kk[157] + base_wx * _kk[1051]) + 0.5 * base_wz * _kk[1053] + _kk[23]
-            + 0.5 * (base_wy * _kk[1054] + _kk[145]) + _kk[51])
-        + 0.5
-            * (0.5 * (_kk[1041] + base_wx * _kk[1054])
-                + 0.5 * (_kk[156] - base_wy * _kk[1051]) + _kk[0] + _kk[48]
-                - 0.5 * base_wz * _kk[1055]) * _kk[17]
-        + 0.5 * _kk[22]
-            * (0.5 * (_kk[176] - base_wy * _kk[1055])
-                + 0.5 * (_kk[141] - base_wx * _kk[1053]) + _kk[52] + _kk[53] + _kk[54]
-                + 0.5 * base_wz * _kk[1051])
-        + 0.5
-            * (0.5 * (base_wy * _kk[1053] + _kk[161]) - 0.5 * base_wz * _kk[1054]
-                + _kk[49] + _kk[43] + _kk[50] + 0.5 * (_kk[1056] - base_wx * _kk[1055]))
-            * _kk[6];
-    _out[33] = _kk[1154];
-    _out[34] = _kk[1205];
-    _out[35] = _kk[1228];
-    _out[36] = 0.5
-        * (0.5 * (-(base_wy * _kk[1230]) - 0.028 * _kk[1135]) + _kk[8] + _kk[10]
-            + 0.5 * (-(base_wz * _kk[1232]) + _kk[34] * _kk[1234]) + _kk[131]
-            + 0.5 * base_wx * _kk[1236] - 0.014 * _kk[1184] + _kk[12]) * _kk[17]
-        + 0.5 * _kk[34]
-            * (_kk[35] + 0.5 * (_kk[17] * _kk[1234] + base_wz * _kk[1238])
-                + 0.5 * base_wx * _kk[1230] + 0.5 * (_kk[1239] + base_wy * _kk[1236])
-                - 0.014 * _kk[1193] + _kk[37])
-        + 0.5 * _kk[22]
-            * (0.5 * (-(0.028 * _kk[1132]) - base_wy * _kk[1232])
-                + 0.5 * (base_wz * _kk[1230] + _kk[1242]) + _kk[145]
-                - 0.5 * base_wx * _kk[1238] + _kk[23] - 0.014 * _kk[1170] + _kk[25]
-                + _kk[27])
-        + 0.5
-            * (-(0.5 * base_wx * _kk[1232]) + _kk[0]
-                + 0.5 * (_kk[1243] - base_wz * _kk[1236])
-                + 0.5 * (base_wy * _kk[1238] + _kk[1244]) - 0.014 * _kk[1200] + _kk[1])
-            * _kk[6]
-        + u_FR_HAA
-            * (-(0.007 * _kk[1178]) - 0.007 * _kk[1171] - 0.014 * _kk[1176]
-                - 0.007 * _kk[1172] - 0.007 * _kk[1177]);
-    _out[37] = 0.5 * _kk[34]
-        * (0.028 * _kk[1142] + 0.5 * (_kk[1245] + base_wx * _kk[1247]) + _kk[43]
-            + 0.5 * base_wy * _kk[1249] + _kk[44]
-            + 0.5 * (base_wz * _kk[1251] + _kk[161]))
-        + 0.5
-            * (0.5 * (-(base_wz * _kk[1249]) + _kk[369]) + _kk[38]
-                + 0.5 * base_wy * _kk[1251]
-                + 0.5 * (0.028 * _kk[1132] - base_wx * _kk[1253]) + _kk[40]
-                + 0.5 * _kk[1255] * _kk[6] + _kk[42] - 0.014 * _kk[1129]) * _kk[6]
-        + u_FR_HAA
-            * (-(0.007 * _kk[1149]) + 0.014 * _kk[1078] - 0.014 * _kk[1209]
-                - 0.007 * _kk[1210] - 0.014 * _kk[1211])
-        + 0.5 * _kk[22]
-            * (-(0.028 * _kk[1213]) + 0.5 * (base_wz * _kk[1247] + _kk[156])
-                + 0.5 * (-(base_wx * _kk[1251]) + _kk[1244]) - 0.5 * base_wy * _kk[1253]
-                + _kk[48] + _kk[1])
-        + 0.5
-            * (_kk[35] + _kk[45] + 0.5 * _kk[1255] * _kk[17] - 0.014 * _kk[1222]
-                + 0.5 * (-(base_wz * _kk[1253]) + _kk[379]) - 0.5 * base_wy * _kk[1247]
-                + _kk[47] + 0.5 * (_kk[1239] + base_wx * _kk[1249])) * _kk[17];
-    _out[38] = u_FR_HAA
-        * (0.014 * _kk[1059] - 0.007 * _kk[1063] - 0.007 * _kk[1068] - 0.014 * _kk[1075]
-            + 0.014 * _kk[1070])
-        + 0.5 * _kk[22]
-            * (_kk[52] + 0.5 * (_kk[176] - base_wy * _kk[1257]) + _kk[53]
-                - 0.014 * _kk[1096] + _kk[54] + 0.028 * _kk[1092]
-                + 0.5 * (_kk[17] * _kk[1241] - base_wx * _kk[1259])
-                + 0.5 * base_wz * _kk[1261])
-        + 0.5 * _kk[34]
-            * (0.5 * base_wz * _kk[1259] + 0.028 * _kk[1144] + _kk[23]
-                + 0.5 * (base_wx * _kk[1261] + _kk[1242]) + _kk[51]
-                + 0.5 * (_kk[145] + base_wy * _kk[1263]))
-        + 0.5
-            * (_kk[1245] + _kk[49] + 0.5 * (base_wy * _kk[1259] + _kk[161]) + _kk[43]
-                + _kk[50] - 0.5 * base_wz * _kk[1263]
-                + 0.5 * (-(base_wx * _kk[1257]) + _kk[34] * _kk[1241])
-                - 0.014 * _kk[1134]) * _kk[6]
-        + 0.5
-            * (_kk[0] + 0.5 * (_kk[1243] + base_wx * _kk[1263]) + _kk[48]
-                - 0.5 * base_wz * _kk[1257] + 0.028 * _kk[1117]
-                + 0.5 * (_kk[156] - base_wy * _kk[1261])) * _kk[17];
-    _out[39] = _kk[1375];
-    _out[40] = _kk[1424];
-    _out[41] = _kk[1446];
-    _out[42] = 0.5
-        * (_kk[0] + 0.5 * (-(base_wz * _kk[1449]) + _kk[1453]) + 0.16 * _kk[1412]
-            + u_FR_HAA * _kk[1457] - 0.5 * base_wx * _kk[1460]
-            + 0.5 * (base_wy * _kk[1463] + _kk[1468]) + _kk[1]) * _kk[6]
-        + u_FR_HAA
-            * (0.5 * _kk[1457] * _kk[6] + 0.5 * _kk[1472] * _kk[22]
-                + 0.5 * _kk[34] * _kk[1475] + 0.5 * _kk[17] * _kk[1477]
-                + u_FR_HAA * (_kk[1478] + _kk[1479] + _kk[1480]) + 0.16 * _kk[1423])
-        + 0.5
-            * (0.5 * (-(base_wz * _kk[1460]) + _kk[34] * _kk[1483])
-                + 0.5 * _kk[1485] * _kk[17] + u_FR_HAA * _kk[1477] + _kk[8] + _kk[10]
-                + 0.5 * base_wx * _kk[1449]
-                + 0.5 * (-(base_wy * _kk[1486]) + _kk[1467] * _kk[6]) - 0.16 * _kk[1409]
-                + _kk[12]) * _kk[17]
-        + u_FR_HFE
-            * (0.08 * _kk[1403] - 0.16 * _kk[1407] + 0.16 * _kk[1395] + 0.08 * _kk[1399]
-                - 0.08 * _kk[1401] - 0.08 * _kk[1397])
-        + 0.5
-            * (0.5 * _kk[1485] * _kk[22] + _kk[23] - 0.5 * base_wx * _kk[1463]
-                + u_FR_HAA * _kk[1472]
-                + 0.5 * (_kk[1467] * _kk[34] - base_wy * _kk[1460])
-                + 0.5 * (_kk[1487] + base_wz * _kk[1486]) + _kk[25] + _kk[27]
-                - 0.16 * _kk[1413]) * _kk[22]
-        + 0.5 * _kk[34]
-            * (_kk[35] + 0.16 * _kk[1417] + u_FR_HAA * _kk[1475]
-                + 0.5 * base_wx * _kk[1486]
-                + 0.5 * (_kk[1483] * _kk[17] + base_wz * _kk[1463]) + _kk[37]
-                + 0.5 * (_kk[1488] + base_wy * _kk[1449]));
-    _out[43] = 0.5 * _kk[22]
-        * (u_FR_HAA * _kk[1492] + 0.5 * (_kk[1495] + base_wz * _kk[1498])
-            - 0.5 * base_wy * _kk[1501] + 0.5 * (_kk[1468] - base_wx * _kk[1504])
-            + _kk[48] - 0.16 * _kk[1444] + _kk[1])
-        + 0.5
-            * (_kk[38] - 0.16 * _kk[1440] + u_FR_HAA * _kk[1508]
-                + 0.5 * base_wy * _kk[1504]
-                + 0.5 * (-(base_wx * _kk[1501]) + _kk[34] * _kk[1512]) + _kk[40]
-                + 0.5 * _kk[1515] * _kk[6]
-                + 0.5 * (-(base_wz * _kk[1518]) + _kk[22] * _kk[1494]) + _kk[42])
-            * _kk[6]
-        + 0.5
-            * (u_FR_HAA * _kk[1522] + 0.5 * (_kk[1512] * _kk[6] + base_wx * _kk[1498])
-                + _kk[43] + 0.5 * base_wy * _kk[1518] + _kk[44] - 0.16 * _kk[1443]
-                + 0.5 * (base_wz * _kk[1504] + _kk[1523])) * _kk[34]
-        + 0.5 * _kk[17]
-            * (_kk[35] + _kk[45] + 0.5 * (base_wx * _kk[1518] + _kk[1488])
-                - 0.16 * _kk[1445] + 0.5 * _kk[1515] * _kk[17] + _kk[47]
-                + 0.5 * (-(base_wz * _kk[1501]) + _kk[34] * _kk[1494])
-                - 0.5 * base_wy * _kk[1498] + u_FR_HAA * _kk[1527])
-        + u_FR_HAA
-            * (u_FR_HAA * (_kk[1528] + _kk[1529] + _kk[1530]) + 0.5 * _kk[1527] * _kk[17]
-                + 0.16 * _kk[1442] + 0.5 * _kk[22] * _kk[1492] + 0.5 * _kk[1508] * _kk[6]
-                + 0.5 * _kk[34] * _kk[1522])
-        + u_FR_HFE
-            * (-(0.16 * _kk[1431]) - 0.08 * _kk[1434] - 0.08 * _kk[1436]
-                + 0.16 * _kk[1433] - 0.08 * _kk[1432] - 0.08 * _kk[1435]);
-    _out[44] = u_FR_HFE
-        * (-(0.08 * _kk[1291]) - 0.16 * _kk[1281] + 0.16 * _kk[1282] - 0.08 * _kk[1285]
-            - 0.08 * _kk[1277] - 0.08 * _kk[1288])
-        + 0.5
-            * (0.5 * base_wz * _kk[1533] - 0.16 * _kk[1353] + _kk[52]
-                + 0.5 * (-(base_wx * _kk[1536]) + _kk[1452] * _kk[17])
-                + 0.5 * (-(base_wy * _kk[1539]) + _kk[1541] * _kk[34]) + _kk[53]
-                + _kk[54] + u_FR_HAA * _kk[1545] + 0.5 * _kk[1549] * _kk[22]) * _kk[22]
-        + u_FR_HAA
-            * (0.5 * _kk[1553] * _kk[17] + 0.16 * _kk[1317]
-                + u_FR_HAA * (_kk[1554] + _kk[1555] + _kk[1556])
-                + 0.5 * _kk[34] * _kk[1558] + 0.5 * _kk[22] * _kk[1545]
-                + 0.5 * _kk[1560] * _kk[6])
-        + 0.5 * _kk[17]
-            * (-(0.16 * _kk[1344]) + 0.5 * (_kk[1453] + base_wx * _kk[1563]) + _kk[0]
-                + 0.5 * (-(base_wy * _kk[1533]) + _kk[1495]) + u_FR_HAA * _kk[1553]
-                + _kk[48] - 0.5 * base_wz * _kk[1539])
-        + 0.5 * _kk[34]
-            * (0.5 * (_kk[1541] * _kk[22] + base_wy * _kk[1563]) - 0.16 * _kk[1335]
-                + u_FR_HAA * _kk[1558] + _kk[23]
-                + 0.5 * (_kk[1487] + base_wx * _kk[1533]) + 0.5 * base_wz * _kk[1536]
-                + _kk[51])
-        + 0.5
-            * (_kk[49] - 0.5 * base_wz * _kk[1563] - 0.16 * _kk[1367]
-                + 0.5 * _kk[1549] * _kk[6] + _kk[43] + _kk[50]
-                + 0.5 * (base_wy * _kk[1536] + _kk[1523])
-                + 0.5 * (-(base_wx * _kk[1539]) + _kk[1452] * _kk[34])
-                + u_FR_HAA * _kk[1560]) * _kk[6];
-    _out[45] = _kk[1711];
-    _out[46] = _kk[1798];
-    _out[47] = _kk[1850];
-    _out[48] = _kk[1875];
-    _out[49] = _kk[1896];
-    _out[50] = _kk[1912];
-    _out[51] = _kk[1711];
-    _out[52] = _kk[1798];
-    _out[53] = _kk[1850];
-    _out[54] = 0.5 * _kk[34]
-        * (_kk[35] + 0.5 * base_wy * _kk[1914] + 0.5 * (_kk[141] + base_wz * _kk[1916])
-            + _kk[37] + _kk[142])
-        + 0.5
-            * (_kk[130] + _kk[8] + _kk[10] + 0.5 * base_wx * _kk[1914] + _kk[12]
-                + _kk[161] + _kk[135]) * _kk[17]
-        + 0.5 * _kk[22]
-            * (_kk[144] + _kk[369] - 0.5 * base_wx * _kk[1916] + _kk[23] + _kk[25]
-                + _kk[27] + _kk[146])
-        + 0.5
-            * (0.5 * (_kk[139] - base_wz * _kk[1914]) + _kk[0] + _kk[1]
-                + 0.5 * base_wy * _kk[1916] + _kk[140]) * _kk[6];
-    _out[55] = 0.5
-        * (0.5 * (base_wz * _kk[1917] + _kk[1918]) + _kk[1919]
-            - 0.5 * base_wx * _kk[1920] + _kk[48] + _kk[1]) * _kk[22]
-        + 0.5
-            * (_kk[35] + _kk[45] + _kk[1921] + _kk[47] + _kk[141]
-                - 0.5 * base_wy * _kk[1917] + _kk[1922]) * _kk[17]
-        + 0.5
-            * (_kk[38] + _kk[157] + 0.5 * base_wy * _kk[1920] + _kk[40] + _kk[1923]
-                + _kk[42] + _kk[1924]) * _kk[6]
-        + 0.5 * _kk[34]
-            * (0.5 * (_kk[131] + base_wz * _kk[1920]) + _kk[1925] + _kk[43] + _kk[44]
-                + 0.5 * base_wx * _kk[1917]);
-    _out[56] = 0.5 * _kk[17]
-        * (_kk[0] + 0.5 * (base_wx * _kk[1926] + _kk[139])
-            + 0.5 * (_kk[1918] - base_wy * _kk[1928]) + _kk[48]
-            - 0.5 * base_wz * _kk[1929])
-        + 0.5 * _kk[22]
-            * (0.5 * (_kk[175] - base_wx * _kk[1931]) + _kk[52]
-                + 0.5 * (-(base_wy * _kk[1929]) + _kk[379]) + _kk[53]
-                + 0.5 * base_wz * _kk[1928] + _kk[54])
-        + 0.5
-            * (0.5 * (base_wy * _kk[1931] + _kk[131]) + _kk[49]
-                + 0.5 * (-(base_wx * _kk[1929]) + _kk[171]) - 0.5 * base_wz * _kk[1926]
-                + _kk[43] + _kk[50]) * _kk[6]
-        + 0.5 * _kk[34]
-            * (0.5 * (_kk[177] + base_wx * _kk[1928]) + _kk[23]
-                + 0.5 * base_wz * _kk[1931] + 0.5 * (base_wy * _kk[1926] + _kk[369])
-                + _kk[51]);
-    _out[57] = _kk[2029];
-    _out[58] = _kk[2080];
-    _out[59] = _kk[2103];
-    _out[60] = 0.5 * _kk[22]
-        * (_kk[369] + 0.014 * _kk[2074] + 0.5 * (base_wz * _kk[2105] + _kk[2108])
-            + _kk[23] - 0.5 * base_wx * _kk[2110]
-            + 0.5 * (-(base_wy * _kk[2112]) + 0.028 * _kk[2024]) + _kk[25] + _kk[27])
-        + 0.5
-            * (_kk[0] + 0.5 * (_kk[2113] + base_wy * _kk[2110]) + 0.014 * _kk[2063]
-                + _kk[1] + 0.5 * (_kk[2114] - base_wz * _kk[2116])
-                - 0.5 * base_wx * _kk[2112]) * _kk[6]
-        + 0.5 * _kk[34]
-            * (0.5 * (_kk[17] * _kk[2118] + base_wz * _kk[2110]) + _kk[35]
-                + 0.014 * _kk[2060] + 0.5 * (base_wy * _kk[2116] + _kk[2119]) + _kk[37]
-                + 0.5 * base_wx * _kk[2105])
-        + u_HL_HAA
-            * (0.007 * _kk[2043] + 0.014 * _kk[2033] + 0.007 * _kk[2038]
-                + 0.007 * _kk[2035] + 0.007 * _kk[2040])
-        + 0.5
-            * (_kk[8] + _kk[10] + 0.5 * base_wx * _kk[2116]
-                + 0.5 * (-(base_wz * _kk[2112]) + _kk[34] * _kk[2118])
-                + 0.014 * _kk[2068] + _kk[12] + _kk[161]
-                + 0.5 * (0.028 * _kk[2017] - base_wy * _kk[2105])) * _kk[17];
-    _out[61] = u_HL_HAA
-        * (0.007 * _kk[1994] + 0.014 * _kk[2084] - 0.014 * _kk[1947] + 0.014 * _kk[2085]
-            + 0.007 * _kk[2086])
-        + 0.5
-            * (0.028 * _kk[2096] + 0.5 * (_kk[2113] - base_wx * _kk[2121]) + _kk[48]
-                + _kk[1] + 0.5 * (base_wz * _kk[2123] + _kk[1918])
-                - 0.5 * base_wy * _kk[2125]) * _kk[22]
-        + 0.5
-            * (_kk[38] + 0.5 * base_wy * _kk[2121] + _kk[40]
-                + 0.5 * (_kk[145] - base_wz * _kk[2127])
-                + 0.5 * (-(0.028 * _kk[2024]) - base_wx * _kk[2125])
-                + 0.5 * _kk[2129] * _kk[6] + 0.014 * _kk[2027] + _kk[42]) * _kk[6]
-        + 0.5
-            * (_kk[35] + _kk[45] + 0.5 * (_kk[2119] + base_wx * _kk[2127])
-                + 0.5 * _kk[2129] * _kk[17] + _kk[47] - 0.5 * base_wy * _kk[2123]
-                + 0.014 * _kk[2100] + 0.5 * (_kk[176] - base_wz * _kk[2125])) * _kk[17]
-        + 0.5 * _kk[34]
-            * (_kk[43] + 0.5 * base_wy * _kk[2127]
-                + 0.5 * (_kk[131] + base_wz * _kk[2121]) + _kk[44]
-                + 0.5 * (_kk[2130] + base_wx * _kk[2123]) - 0.028 * _kk[2015]);
-    _out[62] = 0.5
-        * (-(0.5 * base_wz * _kk[2132]) + 0.5 * (-(base_wy * _kk[2134]) + _kk[1918])
-            + _kk[0] + 0.5 * (_kk[2114] + base_wx * _kk[2136]) + _kk[48]
-            - 0.028 * _kk[2006]) * _kk[17]
-        + 0.5 * _kk[22]
-            * (0.5 * base_wz * _kk[2134] + 0.5 * (-(base_wy * _kk[2132]) + _kk[379])
-                - 0.028 * _kk[1958] + _kk[52] + _kk[53] + 0.014 * _kk[1955] + _kk[54]
-                + 0.5 * (_kk[17] * _kk[2107] - base_wx * _kk[2138]))
-        + 0.5
-            * (_kk[49] + _kk[2130] + _kk[43] + _kk[50] - 0.5 * base_wz * _kk[2136]
-                + 0.5 * (_kk[34] * _kk[2107] - base_wx * _kk[2132]) + 0.014 * _kk[2020]
-                + 0.5 * (_kk[131] + base_wy * _kk[2138])) * _kk[6]
-        + u_HL_HAA
-            * (0.014 * _kk[1973] + 0.007 * _kk[1976] - 0.014 * _kk[1974]
-                + 0.007 * _kk[1967] - 0.014 * _kk[1969])
-        + 0.5 * _kk[34]
-            * (0.5 * (_kk[2108] + base_wx * _kk[2134]) + _kk[23]
-                + 0.5 * (_kk[369] + base_wy * _kk[2136]) + _kk[51] - 0.028 * _kk[2011]
-                + 0.5 * base_wz * _kk[2138]);
-    _out[63] = _kk[2250];
-    _out[64] = _kk[2299];
-    _out[65] = _kk[2320];
-    _out[66] = 0.5 * _kk[17]
-        * (0.5 * _kk[17] * _kk[2322] + _kk[8] + u_HL_HAA * _kk[2325] + _kk[10]
-            + 0.5 * (_kk[2329] * _kk[6] - base_wy * _kk[2332]) - 0.16 * _kk[2295]
-            + _kk[12] + 0.5 * base_wx * _kk[2334]
-            + 0.5 * (-(base_wz * _kk[2337]) + _kk[2340] * _kk[34]))
-        + 0.5 * _kk[34]
-            * (_kk[35] + 0.16 * _kk[2269] + 0.5 * (_kk[2341] + base_wy * _kk[2334])
-                + 0.5 * base_wx * _kk[2332]
-                + 0.5 * (_kk[2340] * _kk[17] + base_wz * _kk[2344])
-                + u_HL_HAA * _kk[2345] + _kk[37])
-        + 0.5 * _kk[22]
-            * (0.5 * (-(base_wy * _kk[2337]) + _kk[34] * _kk[2329])
-                - 0.5 * base_wx * _kk[2344] - 0.16 * _kk[2294]
-                + 0.5 * _kk[22] * _kk[2322] + u_HL_HAA * _kk[2349] + _kk[23]
-                + 0.5 * (base_wz * _kk[2332] + _kk[2353]) + _kk[25] + _kk[27])
-        + u_HL_HAA
-            * (0.5 * _kk[34] * _kk[2345] + 0.5 * _kk[22] * _kk[2349]
-                + u_HL_HAA * (_kk[2354] + _kk[2355] + _kk[2356])
-                + 0.5 * _kk[2325] * _kk[17] + 0.16 * _kk[2290]
-                + 0.5 * _kk[2360] * _kk[6])
-        + u_HL_HFE
-            * (0.16 * _kk[2261] + 0.08 * _kk[2266] - 0.08 * _kk[2262] - 0.08 * _kk[2264]
-                + 0.08 * _kk[2263] - 0.16 * _kk[2260])
-        + 0.5
-            * (0.16 * _kk[2298] + u_HL_HAA * _kk[2360] + _kk[0]
-                - 0.5 * base_wx * _kk[2337] + 0.5 * (-(base_wz * _kk[2334]) + _kk[2361])
-                + 0.5 * (_kk[2362] + base_wy * _kk[2344]) + _kk[1]) * _kk[6];
-    _out[67] = 0.5
-        * (_kk[38] + 0.5 * base_wy * _kk[2365] + u_HL_HAA * _kk[2369] + _kk[40] + _kk[42]
-            + 0.5 * (_kk[34] * _kk[2373] - base_wx * _kk[2376])
-            + 0.5 * (_kk[22] * _kk[2378] - base_wz * _kk[2381]) - 0.16 * _kk[2317]
-            + 0.5 * _kk[2384] * _kk[6]) * _kk[6]
-        + 0.5
-            * (_kk[35] + _kk[45] - 0.5 * base_wy * _kk[2387] - 0.16 * _kk[2319]
-                + 0.5 * (-(base_wz * _kk[2376]) + _kk[34] * _kk[2378]) + _kk[47]
-                + 0.5 * (_kk[2341] + base_wx * _kk[2381]) + 0.5 * _kk[2384] * _kk[17]
-                + u_HL_HAA * _kk[2391]) * _kk[17]
-        + 0.5 * _kk[22]
-            * (u_HL_HAA * _kk[2395] + 0.5 * (base_wz * _kk[2387] + _kk[2396])
-                - 0.16 * _kk[2300] + 0.5 * (_kk[2362] - base_wx * _kk[2365]) + _kk[48]
-                - 0.5 * base_wy * _kk[2376] + _kk[1])
-        + u_HL_HAA
-            * (0.5 * _kk[2369] * _kk[6] + 0.16 * _kk[2312]
-                + u_HL_HAA * (_kk[2397] + _kk[2398] + _kk[2399])
-                + 0.5 * _kk[22] * _kk[2395] + 0.5 * _kk[17] * _kk[2391]
-                + 0.5 * _kk[2403] * _kk[34])
-        + u_HL_HFE
-            * (-(0.08 * _kk[2308]) - 0.08 * _kk[2309] - 0.08 * _kk[2306]
-                - 0.16 * _kk[2305] + 0.16 * _kk[2307] - 0.08 * _kk[2310])
-        + 0.5 * _kk[34]
-            * (0.5 * (base_wx * _kk[2387] + _kk[2373] * _kk[6])
-                + 0.5 * (base_wz * _kk[2365] + _kk[2404]) + _kk[43]
-                + 0.5 * base_wy * _kk[2381] - 0.16 * _kk[2318] + _kk[44]
-                + u_HL_HAA * _kk[2403]);
-    _out[68] = 0.5 * _kk[6]
-        * (-(0.5 * base_wz * _kk[2407]) + _kk[49] + _kk[43] + _kk[50] - 0.16 * _kk[2182]
-            + 0.5 * (_kk[34] * _kk[2352] - base_wx * _kk[2410])
-            + 0.5 * (base_wy * _kk[2413] + _kk[2404]) + 0.5 * _kk[2417] * _kk[6]
-            + u_HL_HAA * _kk[2419])
-        + u_HL_HFE
-            * (-(0.08 * _kk[2195]) - 0.08 * _kk[2188] - 0.08 * _kk[2194]
-                - 0.08 * _kk[2196] + 0.16 * _kk[2193] - 0.16 * _kk[2192])
-        + 0.5 * _kk[22]
-            * (-(0.16 * _kk[2219]) + _kk[52] + _kk[53]
-                + 0.5 * (-(base_wy * _kk[2410]) + _kk[34] * _kk[2421])
-                + 0.5 * base_wz * _kk[2424] + _kk[54] + u_HL_HAA * _kk[2428]
-                + 0.5 * (_kk[2352] * _kk[17] - base_wx * _kk[2413])
-                + 0.5 * _kk[2417] * _kk[22])
-        + 0.5 * _kk[34]
-            * (0.5 * (base_wy * _kk[2407] + _kk[22] * _kk[2421]) + u_HL_HAA * _kk[2430]
-                - 0.16 * _kk[2229] + _kk[23] + 0.5 * (_kk[2353] + base_wx * _kk[2424])
-                + 0.5 * base_wz * _kk[2413] + _kk[51])
-        + 0.5
-            * (0.5 * (base_wx * _kk[2407] + _kk[2361]) - 0.5 * base_wz * _kk[2410]
-                + u_HL_HAA * _kk[2434] + _kk[0]
-                + 0.5 * (-(base_wy * _kk[2424]) + _kk[2396]) + _kk[48]
-                - 0.16 * _kk[2242]) * _kk[17]
-        + u_HL_HAA
-            * (u_HL_HAA * (_kk[2435] + _kk[2436] + _kk[2437]) + 0.5 * _kk[2428] * _kk[22]
-                + 0.5 * _kk[2419] * _kk[6] + 0.5 * _kk[2430] * _kk[34]
-                + 0.5 * _kk[2434] * _kk[17] + 0.16 * _kk[2240]);
-    _out[69] = _kk[2585];
-    _out[70] = _kk[2672];
-    _out[71] = _kk[2724];
-    _out[72] = _kk[2749];
-    _out[73] = _kk[2770];
-    _out[74] = _kk[2786];
-    _out[75] = _kk[2585];
-    _out[76] = _kk[2672];
-    _out[77] = _kk[2724];
-    _out[78] = 0.5 * _kk[22]
-        * (_kk[369] + _kk[1043] - 0.5 * base_wx * _kk[2787] + _kk[23] + _kk[1044]
-            + _kk[25] + _kk[27])
-        + 0.5
-            * (0.5 * base_wx * _kk[2788] + _kk[8] + _kk[10] + _kk[1045] + _kk[12]
-                + _kk[161] + _kk[1046]) * _kk[17]
-        + 0.5 * _kk[34]
-            * (_kk[35] + _kk[1038] + 0.5 * base_wy * _kk[2788]
-                + 0.5 * (_kk[175] + base_wz * _kk[2787]) + _kk[37])
-        + 0.5
-            * (0.5 * base_wy * _kk[2787] + _kk[1042] + _kk[0]
-                + 0.5 * (-(base_wz * _kk[2788]) + _kk[1041]) + _kk[1]) * _kk[6];
-    _out[79] = 0.5
-        * (_kk[1925] + 0.5 * base_wx * _kk[2789] + _kk[43] + _kk[44]
-            + 0.5 * (_kk[131] + base_wz * _kk[2790])) * _kk[34]
-        + 0.5 * _kk[17]
-            * (_kk[35] + _kk[45] + _kk[1921] + _kk[175] + _kk[47]
-                - 0.5 * base_wy * _kk[2789] + _kk[1922])
-        + 0.5
-            * (_kk[38] + _kk[177] + 0.5 * base_wy * _kk[2790] + _kk[40] + _kk[1923]
-                + _kk[42] + _kk[1924]) * _kk[6]
-        + 0.5
-            * (0.5 * (base_wz * _kk[2789] + _kk[1918]) + _kk[1919] + _kk[48]
-                - 0.5 * base_wx * _kk[2790] + _kk[1]) * _kk[22];
-    _out[80] = 0.5
-        * (0.5 * (base_wx * _kk[2791] + _kk[1041]) - 0.5 * base_wz * _kk[2792] + _kk[0]
-            + 0.5 * (_kk[1918] - base_wy * _kk[2793]) + _kk[48]) * _kk[17]
-        + 0.5
-            * (-(0.5 * base_wz * _kk[2791]) + _kk[49] + _kk[43] + _kk[50]
-                + 0.5 * (_kk[1056] - base_wx * _kk[2792])
-                + 0.5 * (base_wy * _kk[2794] + _kk[131])) * _kk[6]
-        + 0.5
-            * (0.5 * base_wz * _kk[2793] + 0.5 * (-(base_wy * _kk[2792]) + _kk[379])
-                + _kk[52] + _kk[53] + _kk[54] + 0.5 * (_kk[141] - base_wx * _kk[2794]))
-            * _kk[22]
-        + 0.5
-            * (_kk[23] + 0.5 * base_wz * _kk[2794]
-                + 0.5 * (base_wx * _kk[2793] + _kk[157]) + _kk[51]
-                + 0.5 * (_kk[369] + base_wy * _kk[2791])) * _kk[34];
-    _out[81] = _kk[2892];
-    _out[82] = _kk[2943];
-    _out[83] = _kk[2966];
-    _out[84] = 0.5
-        * (0.5 * (-(base_wy * _kk[2968]) - 0.028 * _kk[2845]) - 0.014 * _kk[2902]
-            + _kk[8] + _kk[10] + 0.5 * base_wx * _kk[2970]
-            + 0.5 * (-(base_wz * _kk[2972]) + _kk[2974] * _kk[34]) + _kk[12] + _kk[161])
-        * _kk[17]
-        + u_HR_HAA
-            * (-(0.007 * _kk[2910]) - 0.007 * _kk[2911] - 0.014 * _kk[2916]
-                - 0.007 * _kk[2909] - 0.007 * _kk[2912])
-        + 0.5 * _kk[22]
-            * (_kk[369] + 0.5 * (_kk[2977] + base_wz * _kk[2968])
-                + 0.5 * (-(base_wy * _kk[2972]) - 0.028 * _kk[2835]) + _kk[23] + _kk[25]
-                - 0.5 * base_wx * _kk[2979] + _kk[27] - 0.014 * _kk[2896])
-        + 0.5
-            * (_kk[0] - 0.5 * base_wx * _kk[2972]
-                + 0.5 * (-(base_wz * _kk[2970]) + _kk[2980])
-                + 0.5 * (base_wy * _kk[2979] + _kk[2981]) + _kk[1] - 0.014 * _kk[2936])
-            * _kk[6]
-        + 0.5
-            * (_kk[35] + 0.5 * (_kk[2982] + base_wy * _kk[2970])
-                + 0.5 * (_kk[2974] * _kk[17] + base_wz * _kk[2979]) + _kk[37]
-                - 0.014 * _kk[2940] + 0.5 * base_wx * _kk[2968]) * _kk[34];
-    _out[85] = 0.5
-        * (0.028 * _kk[2889] + 0.5 * (_kk[2983] + base_wx * _kk[2985]) + _kk[43]
-            + 0.5 * base_wy * _kk[2987] + _kk[44]
-            + 0.5 * (base_wz * _kk[2989] + _kk[131])) * _kk[34]
-        + 0.5
-            * (_kk[38] + 0.5 * (-(base_wx * _kk[2991]) + 0.028 * _kk[2835]) + _kk[40]
-                + 0.5 * _kk[2993] * _kk[6] + 0.5 * base_wy * _kk[2989] + _kk[42]
-                + 0.5 * (_kk[145] - base_wz * _kk[2987]) - 0.014 * _kk[2838]) * _kk[6]
-        + 0.5
-            * (_kk[35] + _kk[45] + 0.5 * (_kk[2982] + base_wx * _kk[2987]) + _kk[47]
-                - 0.014 * _kk[2961] + 0.5 * _kk[2993] * _kk[17]
-                - 0.5 * base_wy * _kk[2985] + 0.5 * (-(base_wz * _kk[2991]) + _kk[176]))
-            * _kk[17]
-        + u_HR_HAA
-            * (-(0.007 * _kk[2944]) - 0.007 * _kk[2878] + 0.014 * _kk[2805]
-                - 0.014 * _kk[2945] - 0.014 * _kk[2946])
-        + 0.5 * _kk[22]
-            * (0.5 * (_kk[2981] - base_wx * _kk[2989]) - 0.5 * base_wy * _kk[2991]
-                + _kk[48] - 0.028 * _kk[2958] + _kk[1]
-                + 0.5 * (base_wz * _kk[2985] + _kk[1918]));
-    _out[86] = 0.5 * _kk[34]
-        * (0.028 * _kk[2887] + 0.5 * base_wz * _kk[2995]
-            + 0.5 * (_kk[2977] + base_wx * _kk[2997]) + _kk[23] + _kk[51]
-            + 0.5 * (_kk[369] + base_wy * _kk[2999]))
-        + 0.5
-            * (0.028 * _kk[2859] + _kk[0] - 0.5 * base_wz * _kk[3001] + _kk[48]
-                + 0.5 * (_kk[2980] + base_wx * _kk[2999])
-                + 0.5 * (-(base_wy * _kk[2997]) + _kk[1918])) * _kk[17]
-        + 0.5
-            * (_kk[49] + 0.5 * (_kk[34] * _kk[2976] - base_wx * _kk[3001]) + _kk[43]
-                + _kk[50] - 0.5 * base_wz * _kk[2999]
-                + 0.5 * (base_wy * _kk[2995] + _kk[131]) - 0.014 * _kk[2848] + _kk[2983])
-            * _kk[6]
-        + 0.5 * _kk[22]
-            * (0.028 * _kk[2855] + 0.5 * (-(base_wy * _kk[3001]) + _kk[379])
-                + 0.5 * base_wz * _kk[2997] + _kk[52]
-                + 0.5 * (-(base_wx * _kk[2995]) + _kk[2976] * _kk[17]) + _kk[53]
-                + _kk[54] - 0.014 * _kk[2869])
-        + u_HR_HAA
-            * (-(0.007 * _kk[2818]) + 0.014 * _kk[2828] - 0.007 * _kk[2827]
-                - 0.014 * _kk[2823] + 0.014 * _kk[2829]);
-    _out[87] = _kk[3113];
-    _out[88] = _kk[3162];
-    _out[89] = _kk[3183];
-    _out[90] = u_HR_HFE
-        * (-(0.16 * _kk[3117]) + 0.08 * _kk[3119] + 0.08 * _kk[3121] - 0.08 * _kk[3126]
-            - 0.08 * _kk[3123] + 0.16 * _kk[3124])
-        + 0.5
-            * (-(0.5 * base_wx * _kk[3186]) + _kk[0]
-                + 0.5 * (_kk[3190] - base_wz * _kk[3193])
-                + 0.5 * (base_wy * _kk[3196] + _kk[3201]) + u_HR_HAA * _kk[3205] + _kk[1]
-                + 0.16 * _kk[3155]) * _kk[6]
-        + 0.5 * _kk[22]
-            * (-(0.16 * _kk[3147]) + 0.5 * _kk[22] * _kk[3207]
-                + 0.5 * (base_wz * _kk[3210] + _kk[3211]) - 0.5 * base_wx * _kk[3196]
-                + _kk[23] + u_HR_HAA * _kk[3215] + _kk[25]
-                + 0.5 * (_kk[34] * _kk[3200] - base_wy * _kk[3186]) + _kk[27])
-        + u_HR_HAA
-            * (0.5 * _kk[6] * _kk[3205] + 0.5 * _kk[34] * _kk[3216]
-                + u_HR_HAA * (_kk[3217] + _kk[3218] + _kk[3219])
-                + 0.5 * _kk[3221] * _kk[17] + 0.16 * _kk[3153]
-                + 0.5 * _kk[3215] * _kk[22])
-        + 0.5 * _kk[34]
-            * (_kk[35] + u_HR_HAA * _kk[3216] + 0.5 * (base_wy * _kk[3193] + _kk[3222])
-                + 0.5 * (_kk[3225] * _kk[17] + base_wz * _kk[3196])
-                + 0.5 * base_wx * _kk[3210] + _kk[37] + 0.16 * _kk[3159])
-        + 0.5
-            * (u_HR_HAA * _kk[3221] + _kk[8]
-                + 0.5 * (-(base_wz * _kk[3186]) + _kk[3225] * _kk[34])
-                + 0.5 * (_kk[3200] * _kk[6] - base_wy * _kk[3210]) + _kk[10]
-                + 0.5 * base_wx * _kk[3193] + _kk[12] + 0.5 * _kk[3207] * _kk[17]
-                - 0.16 * _kk[3151]) * _kk[17];
-    _out[91] = 0.5
-        * (_kk[35] + _kk[45] - 0.16 * _kk[3180] + _kk[47] - 0.5 * base_wy * _kk[3228]
-            + 0.5 * _kk[3231] * _kk[17] + 0.5 * (base_wx * _kk[3234] + _kk[3222])
-            + 0.5 * (_kk[34] * _kk[3236] - base_wz * _kk[3239]) + u_HR_HAA * _kk[3243])
-        * _kk[17]
-        + u_HR_HFE
-            * (-(0.08 * _kk[3166]) + 0.16 * _kk[3165] - 0.08 * _kk[3169]
-                - 0.16 * _kk[3168] - 0.08 * _kk[3170] - 0.08 * _kk[3167])
-        + 0.5 * _kk[6]
-            * (_kk[38] + 0.5 * (_kk[22] * _kk[3236] - base_wz * _kk[3234]) + _kk[40]
-                + u_HR_HAA * _kk[3247] + 0.5 * base_wy * _kk[3250] - 0.16 * _kk[3182]
-                + _kk[42] + 0.5 * _kk[3231] * _kk[6]
-                + 0.5 * (_kk[34] * _kk[3254] - base_wx * _kk[3239]))
-        + 0.5 * _kk[22]
-            * (0.5 * (-(base_wx * _kk[3250]) + _kk[3201]) - 0.5 * base_wy * _kk[3239]
-                + 0.5 * (base_wz * _kk[3228] + _kk[3255]) - 0.16 * _kk[3179]
-                + u_HR_HAA * _kk[3259] + _kk[48] + _kk[1])
-        + 0.5 * _kk[34]
-            * (u_HR_HAA * _kk[3263] + _kk[43] + 0.5 * base_wy * _kk[3234]
-                - 0.16 * _kk[3164] + _kk[44]
-                + 0.5 * (base_wx * _kk[3228] + _kk[3254] * _kk[6])
-                + 0.5 * (_kk[3264] + base_wz * _kk[3250]))
-        + u_HR_HAA
-            * (0.5 * _kk[3247] * _kk[6] + 0.5 * _kk[3263] * _kk[34]
-                + 0.5 * _kk[3259] * _kk[22]
-                + u_HR_HAA * (_kk[3265] + _kk[3266] + _kk[3267])
-                + 0.5 * _kk[3243] * _kk[17] + 0.16 * _kk[3181]);
-    _out[92] = 0.5
-        * (0.5 * (base_wy * _kk[3270] + _kk[3264]) + _kk[49] + u_HR_HAA * _kk[3272]
-            - 0.5 * base_wz * _kk[3275] + _kk[43] + _kk[50] + 0.5 * _kk[3279] * _kk[6]
-            - 0.16 * _kk[3104] + 0.5 * (_kk[3189] * _kk[34] - base_wx * _kk[3282]))
-        * _kk[6]
-        + 0.5 * _kk[22]
-            * (0.5 * base_wz * _kk[3285] - 0.16 * _kk[3044] + _kk[52]
-                + u_HR_HAA * _kk[3289]
-                + 0.5 * (_kk[34] * _kk[3291] - base_wy * _kk[3282]) + _kk[53] + _kk[54]
-                + 0.5 * _kk[22] * _kk[3279]
-                + 0.5 * (-(base_wx * _kk[3270]) + _kk[3189] * _kk[17]))
-        + 0.5
-            * (-(0.16 * _kk[3078]) + 0.5 * (_kk[3190] + base_wx * _kk[3275]) + _kk[0]
-                + 0.5 * (-(base_wy * _kk[3285]) + _kk[3255]) + _kk[48]
-                + u_HR_HAA * _kk[3295] - 0.5 * base_wz * _kk[3282]) * _kk[17]
-        + u_HR_HAA
-            * (u_HR_HAA * (_kk[3296] + _kk[3297] + _kk[3298]) + 0.5 * _kk[17] * _kk[3295]
-                + 0.5 * _kk[22] * _kk[3289] + 0.16 * _kk[3111] + 0.5 * _kk[3272] * _kk[6]
-                + 0.5 * _kk[34] * _kk[3300])
-        + u_HR_HFE
-            * (-(0.08 * _kk[3018]) + 0.16 * _kk[3023] - 0.16 * _kk[3013]
-                - 0.08 * _kk[3016] - 0.08 * _kk[3021] - 0.08 * _kk[3009])
-        + 0.5 * _kk[34]
-            * (0.5 * (_kk[22] * _kk[3291] + base_wy * _kk[3275]) - 0.16 * _kk[3094]
-                + 0.5 * (base_wx * _kk[3285] + _kk[3211]) + _kk[23]
-                + u_HR_HAA * _kk[3300] + _kk[51] + 0.5 * base_wz * _kk[3270]);
-    _out[93] = _kk[3448];
-    _out[94] = _kk[3535];
-    _out[95] = _kk[3587];
-    _out[96] = _kk[3612];
-    _out[97] = _kk[3633];
-    _out[98] = _kk[3649];
-    _out[99] = _kk[3448];
-    _out[100] = _kk[3535];
-    _out[101] = _kk[3587];
+    let _k0 = base_vy * base_wx - base_vx * base_wy;
+    let _k1 = base_qy * base_qw;
+    let _k2 = base_qx * base_qz;
+    let _k3 = _k1 + _k2;
+    let _k4 = -(base_vy * base_wz) + base_vz * base_wy;
+    let _k5 = base_qz * base_qz;
+    let _k6 = base_qy * base_qy;
+    let _k7 = 1.0 - 2.0 * (_k5 + _k6);
+    let _k8 = base_vx * base_wz - base_vz * base_wx;
+    let _k9 = base_qx * base_qy;
+    let _k10 = base_qz * base_qw;
+    let _k11 = _k9 - _k10;
+    let _k12 = _k9 + _k10;
+    let _k13 = base_qy * base_qz;
+    let _k14 = base_qx * base_qw;
+    let _k15 = _k13 - _k14;
+    let _k16 = base_qx * base_qx;
+    let _k17 = 1.0 - 2.0 * (_k5 + _k16);
+    let _k18 = -_k1 + _k2;
+    let _k19 = _k13 + _k14;
+    let _k20 = 1.0 - 2.0 * (_k16 + _k6);
+    let _k21 = base_vy + 0.1946 * base_wz;
+    let (_k22, _k23) = ::libm::sincos(FL_HAA);
+    let _k24 = -(_k21 * _k22);
+    let _k25 = -(0.0875 * base_wx);
+    let _k26 = 0.1946 * base_wy;
+    let _k27 = base_vz - (_k25 + _k26);
+    let _k28 = _k27 * _k23;
+    let _k29 = _k24 + _k28;
+    let _k30 = base_wy * _k23;
+    let _k31 = base_wz * _k22;
+    let _k32 = _k30 + _k31;
+    let _k33 = base_wz * _k23 - base_wy * _k22;
+    let _k34 = _k21 * _k23;
+    let _k35 = _k27 * _k22;
+    let _k36 = _k34 + _k35;
+    let _k37 = _k29 * _k32 - _k33 * _k36;
+    let _k38 = u_FL_HAA * _k36;
+    let _k39 = base_wx + u_FL_HAA;
+    let _k40 = -(0.0875 * base_wz);
+    let _k41 = base_vx + _k40;
+    let _k42 = -_k38 + _k39 * _k36 - _k41 * _k32;
+    let _k43 = -(2.0 * _k11 * _k22) + 2.0 * _k3 * _k23;
+    let _k44 = 2.0 * _k11 * _k23 + 2.0 * _k3 * _k22;
+    let _k45 = u_FL_HAA * _k29;
+    let _k46 = _k33 * _k41 - _k29 * _k39 + _k45;
+    let _k47 = _k17 * _k23 + 2.0 * _k15 * _k22;
+    let _k48 = -(_k17 * _k22) + 2.0 * _k15 * _k23;
+    let _k49 = -(2.0 * _k19 * _k22) + _k23 * _k20;
+    let _k50 = 2.0 * _k19 * _k23 + _k22 * _k20;
+    let _k51 = u_FL_HAA * _k33;
+    let _k52 = _k44 * _k51;
+    let _k53 = u_FL_HAA * _k32;
+    let _k54 = _k51 * _k47;
+    let _k55 = _k51 * _k50;
+    let (_k56, _k57) = ::libm::sincos(FL_HFE);
+    let _k58 = _k57 * _k7 - _k56 * _k43;
+    let _k59 = _k24 + 0.014 * _k39 + _k28;
+    let _k60 = _k57 * _k59;
+    let _k61 = base_vx + _k40 - 0.014 * _k33;
+    let _k62 = _k56 * _k61;
+    let _k63 = _k60 + _k62;
+    let _k64 = u_FL_HFE + _k30 + _k31;
+    let _k65 = _k56 * _k38;
+    let _k66 = _k57 * _k53;
+    let _k67 = 0.014 * _k66;
+    let _k68 = -(u_FL_HFE * _k63);
+    let _k69 = _k57 * _k33 + _k56 * _k39;
+    let _k70 = _k63 * _k64 + _k65 + _k67 + _k68 - _k36 * _k69;
+    let _k71 = _k56 * _k7 + _k57 * _k43;
+    let _k72 = _k57 * _k61;
+    let _k73 = -(_k56 * _k59);
+    let _k74 = _k72 + _k73;
+    let _k75 = u_FL_HFE * _k74;
+    let _k76 = _k56 * _k53;
+    let _k77 = 0.014 * _k76;
+    let _k78 = -(_k57 * _k38);
+    let _k79 = -(_k56 * _k33) + _k57 * _k39;
+    let _k80 = _k75 - _k74 * _k64 + _k77 + _k78 + _k36 * _k79;
+    let _k81 = _k74 * _k69 - _k63 * _k79 + _k45;
+    let _k82 = -(_k56 * _k48) + 2.0 * _k57 * _k12;
+    let _k83 = 2.0 * _k56 * _k12 + _k48 * _k57;
+    let _k84 = 2.0 * _k57 * _k18 - _k56 * _k49;
+    let _k85 = 2.0 * _k56 * _k18 + _k49 * _k57;
+    let _k86 = -_k66 + u_FL_HFE * _k79;
+    let _k87 = -(u_FL_HFE * _k69) + _k76;
+    let (_k88, _k89) = ::libm::sincos(FL_KFE);
+    let _k90 = _k89 * _k71 + _k88 * _k58;
+    let _k91 = 0.16 * _k79;
+    let _k92 = _k34 + _k35 + _k91;
+    let _k93 = _k89 * _k79 - _k88 * _k69;
+    let _k94 = _k75 + _k77 + _k78 + 0.03745 * _k87;
+    let _k95 = _k89 * _k94;
+    let _k96 = _k65 + _k67 - (0.16 * _k51 + 0.03745 * _k86) + _k68;
+    let _k97 = _k96 * _k88;
+    let _k98 = _k72 - (0.03745 * _k69 + 0.16 * _k64) + _k73;
+    let _k99 = _k98 * _k89;
+    let _k100 = 0.03745 * _k79 + _k60 + _k62;
+    let _k101 = -(_k100 * _k88);
+    let _k102 = _k99 + _k101;
+    let _k103 = u_FL_KFE * _k102;
+    let _k104 = u_FL_HFE + u_FL_KFE + _k30 + _k31;
+    let _k105 = _k92 * _k93 + _k95 + _k97 + _k103 - _k104 * _k102;
+    let _k106 = _k89 * _k58 - _k71 * _k88;
+    let _k107 = _k100 * _k89;
+    let _k108 = _k98 * _k88;
+    let _k109 = _k107 + _k108;
+    let _k110 = _k89 * _k96;
+    let _k111 = -(_k94 * _k88);
+    let _k112 = _k89 * _k69 + _k88 * _k79;
+    let _k113 = -(u_FL_KFE * _k109);
+    let _k114 = _k104 * _k109 + _k110 + _k111 - _k92 * _k112 + _k113;
+    let _k115 = 0.16 * _k87;
+    let _k116 = _k102 * _k112 + _k115 - _k109 * _k93 + _k45;
+    let _k117 = _k82 * _k89 - _k83 * _k88;
+    let _k118 = _k83 * _k89 + _k82 * _k88;
+    let _k119 = -(_k85 * _k88) + _k89 * _k84;
+    let _k120 = _k88 * _k84 + _k85 * _k89;
+    let _k121 = _k87 * _k88 + u_FL_KFE * _k93 + _k86 * _k89;
+    let _k122 = -(_k86 * _k88) + _k87 * _k89 - u_FL_KFE * _k112;
+    let _k123 = _k90 * _k121 + _k52 + _k106 * _k122;
+    let _k124 = _k54 + _k118 * _k121 + _k117 * _k122;
+    let _k125 = _k120 * _k121 + _k119 * _k122 + _k55;
+    let _k126 = -(0.16 * _k104) - 0.008 * _k112 + _k99 + _k101;
+    let _k127 = _k34 + _k35 + _k91 + 0.16 * _k93;
+    let _k128 = 0.008 * _k122 + _k95 + _k97 - _k104 * _k126 + _k103 + _k127 * _k93;
+    let _k129 = 0.008 * _k93 + _k107 + _k108;
+    let _k130 = _k115 + 0.16 * _k122 - _k93 * _k129 + _k45 + _k126 * _k112;
+    let _k131 = -(0.16 * _k51) - 0.008 * _k121 + _k104 * _k129 + _k110 + _k111
+        - _k127 * _k112 + _k113;
+    let _k132 = 0.0875 * base_wx;
+    let _k133 = base_vz - (_k132 + _k26);
+    let (_k134, _k135) = ::libm::sincos(FR_HAA);
+    let _k136 = _k133 * _k134;
+    let _k137 = _k135 * _k21;
+    let _k138 = _k136 + _k137;
+    let _k139 = u_FR_HAA * _k138;
+    let _k140 = base_wx + u_FR_HAA;
+    let _k141 = 0.0875 * base_wz;
+    let _k142 = base_vx + _k141;
+    let _k143 = base_wy * _k135;
+    let _k144 = base_wz * _k134;
+    let _k145 = _k143 + _k144;
+    let _k146 = -_k139 + _k140 * _k138 - _k142 * _k145;
+    let _k147 = -(2.0 * _k11 * _k134) + 2.0 * _k135 * _k3;
+    let _k148 = -(_k21 * _k134);
+    let _k149 = _k133 * _k135;
+    let _k150 = _k148 + _k149;
+    let _k151 = u_FR_HAA * _k150;
+    let _k152 = base_wz * _k135 - base_wy * _k134;
+    let _k153 = _k151 + _k152 * _k142 - _k150 * _k140;
+    let _k154 = 2.0 * _k3 * _k134 + 2.0 * _k135 * _k11;
+    let _k155 = _k150 * _k145 - _k152 * _k138;
+    let _k156 = -(_k17 * _k134) + 2.0 * _k135 * _k15;
+    let _k157 = 2.0 * _k15 * _k134 + _k135 * _k17;
+    let _k158 = 2.0 * _k19 * _k135 + _k134 * _k20;
+    let _k159 = _k135 * _k20 - 2.0 * _k19 * _k134;
+    let _k160 = u_FR_HAA * _k145;
+    let _k161 = u_FR_HAA * _k152;
+    let _k162 = _k161 * _k154;
+    let _k163 = _k161 * _k157;
+    let _k164 = _k161 * _k158;
+    let (_k165, _k166) = ::libm::sincos(FR_HFE);
+    let _k167 = _k166 * _k140 - _k152 * _k165;
+    let _k168 = _k148 - 0.014 * _k140 + _k149;
+    let _k169 = -(_k165 * _k168);
+    let _k170 = base_vx + 0.014 * _k152 + _k141;
+    let _k171 = _k166 * _k170;
+    let _k172 = _k169 + _k171;
+    let _k173 = u_FR_HFE * _k172;
+    let _k174 = -(_k166 * _k139);
+    let _k175 = u_FR_HFE + _k143 + _k144;
+    let _k176 = _k165 * _k160;
+    let _k177 = -(0.014 * _k176);
+    let _k178 = _k167 * _k138 + _k173 + _k174 - _k172 * _k175 + _k177;
+    let _k179 = _k166 * _k147 + _k165 * _k7;
+    let _k180 = _k168 * _k166;
+    let _k181 = _k165 * _k170;
+    let _k182 = _k180 + _k181;
+    let _k183 = _k165 * _k140 + _k152 * _k166;
+    let _k184 = -(u_FR_HFE * _k182);
+    let _k185 = _k166 * _k160;
+    let _k186 = -(0.014 * _k185);
+    let _k187 = _k165 * _k139;
+    let _k188 = _k175 * _k182 - _k138 * _k183 + _k184 + _k186 + _k187;
+    let _k189 = _k166 * _k7 - _k165 * _k147;
+    let _k190 = _k151 + _k172 * _k183 - _k167 * _k182;
+    let _k191 = _k156 * _k166 + 2.0 * _k165 * _k12;
+    let _k192 = -(_k156 * _k165) + 2.0 * _k166 * _k12;
+    let _k193 = 2.0 * _k166 * _k18 - _k165 * _k159;
+    let _k194 = 2.0 * _k165 * _k18 + _k166 * _k159;
+    let _k195 = _k176 - u_FR_HFE * _k183;
+    let _k196 = -_k185 + u_FR_HFE * _k167;
+    let (_k197, _k198) = ::libm::sincos(FR_KFE);
+    let _k199 = _k180 + _k181 - 0.03745 * _k167;
+    let _k200 = -(_k197 * _k199);
+    let _k201 = _k169 - (0.16 * _k175 - 0.03745 * _k183) + _k171;
+    let _k202 = _k201 * _k198;
+    let _k203 = _k200 + _k202;
+    let _k204 = u_FR_KFE * _k203;
+    let _k205 = _k173 + _k174 - 0.03745 * _k195 + _k177;
+    let _k206 = _k205 * _k198;
+    let _k207 = _k184 - (-(0.03745 * _k196) + 0.16 * _k161) + _k186 + _k187;
+    let _k208 = _k197 * _k207;
+    let _k209 = u_FR_HFE + u_FR_KFE + _k143 + _k144;
+    let _k210 = 0.16 * _k167;
+    let _k211 = _k136 + _k137 + _k210;
+    let _k212 = _k167 * _k198 - _k197 * _k183;
+    let _k213 = _k204 + _k206 + _k208 - _k209 * _k203 + _k211 * _k212;
+    let _k214 = _k198 * _k179 + _k197 * _k189;
+    let _k215 = _k167 * _k197 + _k183 * _k198;
+    let _k216 = 0.16 * _k195;
+    let _k217 = _k199 * _k198;
+    let _k218 = _k201 * _k197;
+    let _k219 = _k217 + _k218;
+    let _k220 = _k215 * _k203 + _k151 + _k216 - _k219 * _k212;
+    let _k221 = -(_k197 * _k179) + _k198 * _k189;
+    let _k222 = -(u_FR_KFE * _k219);
+    let _k223 = _k207 * _k198;
+    let _k224 = -(_k205 * _k197);
+    let _k225 = _k222 + _k223 - _k211 * _k215 + _k219 * _k209 + _k224;
+    let _k226 = _k191 * _k198 + _k192 * _k197;
+    let _k227 = _k192 * _k198 - _k197 * _k191;
+    let _k228 = _k194 * _k198 + _k193 * _k197;
+    let _k229 = _k193 * _k198 - _k194 * _k197;
+    let _k230 = _k196 * _k198 + _k197 * _k195 + u_FR_KFE * _k212;
+    let _k231 = -(_k196 * _k197) + _k198 * _k195 - u_FR_KFE * _k215;
+    let _k232 = _k230 * _k214 + _k162 + _k221 * _k231;
+    let _k233 = _k227 * _k231 + _k230 * _k226 + _k163;
+    let _k234 = _k164 + _k230 * _k228 + _k231 * _k229;
+    let _k235 = -(0.16 * _k209) + _k200 + 0.008 * _k215 + _k202;
+    let _k236 = _k217 + _k218 - 0.008 * _k212;
+    let _k237 = _k215 * _k235 - _k236 * _k212 + _k151 + 0.16 * _k231 + _k216;
+    let _k238 = _k136 + 0.16 * _k212 + _k137 + _k210;
+    let _k239 = _k212 * _k238 + _k204 + _k206 + _k208 - 0.008 * _k231 - _k209 * _k235;
+    let _k240 = -(0.16 * _k161) - _k215 * _k238 + _k222 + _k223 + 0.008 * _k230
+        + _k209 * _k236 + _k224;
+    let _k241 = base_vy - 0.1946 * base_wz;
+    let (_k242, _k243) = ::libm::sincos(HL_HAA);
+    let _k244 = _k241 * _k243;
+    let _k245 = -(0.1946 * base_wy);
+    let _k246 = base_vz - (_k25 + _k245);
+    let _k247 = _k246 * _k242;
+    let _k248 = _k244 + _k247;
+    let _k249 = u_HL_HAA * _k248;
+    let _k250 = base_wy * _k243;
+    let _k251 = base_wz * _k242;
+    let _k252 = _k250 + _k251;
+    let _k253 = base_wx + u_HL_HAA;
+    let _k254 = -_k249 - _k252 * _k41 + _k253 * _k248;
+    let _k255 = -(2.0 * _k11 * _k242) + 2.0 * _k3 * _k243;
+    let _k256 = _k246 * _k243;
+    let _k257 = -(_k241 * _k242);
+    let _k258 = _k256 + _k257;
+    let _k259 = base_wz * _k243 - base_wy * _k242;
+    let _k260 = _k258 * _k252 - _k248 * _k259;
+    let _k261 = u_HL_HAA * _k258;
+    let _k262 = -(_k258 * _k253) + _k261 + _k41 * _k259;
+    let _k263 = 2.0 * _k3 * _k242 + 2.0 * _k11 * _k243;
+    let _k264 = 2.0 * _k15 * _k242 + _k17 * _k243;
+    let _k265 = 2.0 * _k15 * _k243 - _k17 * _k242;
+    let _k266 = _k242 * _k20 + 2.0 * _k19 * _k243;
+    let _k267 = _k243 * _k20 - 2.0 * _k19 * _k242;
+    let _k268 = u_HL_HAA * _k252;
+    let _k269 = u_HL_HAA * _k259;
+    let _k270 = _k269 * _k263;
+    let _k271 = _k264 * _k269;
+    let _k272 = _k269 * _k266;
+    let _k273 = base_vx + _k40 - 0.014 * _k259;
+    let (_k274, _k275) = ::libm::sincos(HL_HFE);
+    let _k276 = _k273 * _k274;
+    let _k277 = _k256 + _k257 + 0.014 * _k253;
+    let _k278 = _k275 * _k277;
+    let _k279 = _k276 + _k278;
+    let _k280 = -(_k259 * _k274) + _k275 * _k253;
+    let _k281 = _k253 * _k274 + _k275 * _k259;
+    let _k282 = -(_k277 * _k274);
+    let _k283 = _k275 * _k273;
+    let _k284 = _k282 + _k283;
+    let _k285 = -(_k279 * _k280) + _k261 + _k281 * _k284;
+    let _k286 = _k275 * _k7 - _k274 * _k255;
+    let _k287 = _k249 * _k274;
+    let _k288 = _k275 * _k268;
+    let _k289 = 0.014 * _k288;
+    let _k290 = u_HL_HFE + _k250 + _k251;
+    let _k291 = -(u_HL_HFE * _k279);
+    let _k292 = _k287 + _k289 - _k281 * _k248 + _k290 * _k279 + _k291;
+    let _k293 = _k268 * _k274;
+    let _k294 = 0.014 * _k293;
+    let _k295 = u_HL_HFE * _k284;
+    let _k296 = -(_k275 * _k249);
+    let _k297 = _k294 + _k295 + _k296 - _k290 * _k284 + _k280 * _k248;
+    let _k298 = _k275 * _k255 + _k7 * _k274;
+    let _k299 = 2.0 * _k275 * _k12 - _k265 * _k274;
+    let _k300 = _k275 * _k265 + 2.0 * _k12 * _k274;
+    let _k301 = _k275 * _k267 + 2.0 * _k18 * _k274;
+    let _k302 = -(_k267 * _k274) + 2.0 * _k275 * _k18;
+    let _k303 = -_k288 + u_HL_HFE * _k280;
+    let _k304 = _k293 - u_HL_HFE * _k281;
+    let (_k305, _k306) = ::libm::sincos(HL_KFE);
+    let _k307 = _k286 * _k305 + _k298 * _k306;
+    let _k308 = _k294 + _k295 + _k296 + 0.03745 * _k304;
+    let _k309 = _k308 * _k306;
+    let _k310 = u_HL_HFE + u_HL_KFE + _k250 + _k251;
+    let _k311 = _k276 + 0.03745 * _k280 + _k278;
+    let _k312 = -(_k305 * _k311);
+    let _k313 = _k282 + _k283 - (0.16 * _k290 + 0.03745 * _k281);
+    let _k314 = _k306 * _k313;
+    let _k315 = _k312 + _k314;
+    let _k316 = _k287 + _k289 - (0.03745 * _k303 + 0.16 * _k269) + _k291;
+    let _k317 = _k316 * _k305;
+    let _k318 = u_HL_KFE * _k315;
+    let _k319 = _k306 * _k280 - _k281 * _k305;
+    let _k320 = 0.16 * _k280;
+    let _k321 = _k244 + _k320 + _k247;
+    let _k322 = _k309 - _k310 * _k315 + _k317 + _k318 + _k319 * _k321;
+    let _k323 = _k305 * _k313;
+    let _k324 = _k306 * _k311;
+    let _k325 = _k323 + _k324;
+    let _k326 = 0.16 * _k304;
+    let _k327 = _k280 * _k305 + _k281 * _k306;
+    let _k328 = -(_k319 * _k325) + _k261 + _k326 + _k327 * _k315;
+    let _k329 = -(_k308 * _k305);
+    let _k330 = _k306 * _k316;
+    let _k331 = -(u_HL_KFE * _k325);
+    let _k332 = _k329 + _k330 + _k331 - _k327 * _k321 + _k310 * _k325;
+    let _k333 = _k286 * _k306 - _k298 * _k305;
+    let _k334 = -(_k300 * _k305) + _k299 * _k306;
+    let _k335 = _k299 * _k305 + _k300 * _k306;
+    let _k336 = _k302 * _k305 + _k306 * _k301;
+    let _k337 = -(_k301 * _k305) + _k302 * _k306;
+    let _k338 = _k304 * _k305 + _k306 * _k303 + u_HL_KFE * _k319;
+    let _k339 = -(_k305 * _k303) - u_HL_KFE * _k327 + _k304 * _k306;
+    let _k340 = _k338 * _k307 + _k339 * _k333 + _k270;
+    let _k341 = _k339 * _k334 + _k338 * _k335 + _k271;
+    let _k342 = _k338 * _k336 + _k272 + _k339 * _k337;
+    let _k343 = _k323 + _k324 + 0.008 * _k319;
+    let _k344 = _k244 + _k320 + 0.16 * _k319 + _k247;
+    let _k345 = _k329 + _k343 * _k310 + _k330 + _k331 - _k344 * _k327 - 0.16 * _k269
+        - 0.008 * _k338;
+    let _k346 = _k312 - 0.16 * _k310 + _k314 - 0.008 * _k327;
+    let _k347 = _k309 - _k310 * _k346 + _k317 + _k318 + _k344 * _k319 + 0.008 * _k339;
+    let _k348 = -(_k319 * _k343) + _k261 + _k326 + _k327 * _k346 + 0.16 * _k339;
+    let _k349 = base_vz - (_k132 + _k245);
+    let (_k350, _k351) = ::libm::sincos(HR_HAA);
+    let _k352 = _k349 * _k351;
+    let _k353 = -(_k241 * _k350);
+    let _k354 = _k352 + _k353;
+    let _k355 = u_HR_HAA * _k354;
+    let _k356 = base_wz * _k351 - base_wy * _k350;
+    let _k357 = base_wx + u_HR_HAA;
+    let _k358 = _k355 + _k142 * _k356 - _k357 * _k354;
+    let _k359 = 2.0 * _k3 * _k350 + 2.0 * _k11 * _k351;
+    let _k360 = -(2.0 * _k11 * _k350) + 2.0 * _k3 * _k351;
+    let _k361 = base_wy * _k351;
+    let _k362 = base_wz * _k350;
+    let _k363 = _k361 + _k362;
+    let _k364 = _k349 * _k350;
+    let _k365 = _k241 * _k351;
+    let _k366 = _k364 + _k365;
+    let _k367 = u_HR_HAA * _k366;
+    let _k368 = -(_k142 * _k363) + _k357 * _k366 - _k367;
+    let _k369 = -(_k366 * _k356) + _k363 * _k354;
+    let _k370 = -(_k17 * _k350) + 2.0 * _k15 * _k351;
+    let _k371 = _k17 * _k351 + 2.0 * _k15 * _k350;
+    let _k372 = 2.0 * _k19 * _k351 + _k350 * _k20;
+    let _k373 = _k351 * _k20 - 2.0 * _k19 * _k350;
+    let _k374 = u_HR_HAA * _k363;
+    let _k375 = u_HR_HAA * _k356;
+    let _k376 = _k375 * _k359;
+    let _k377 = _k375 * _k371;
+    let _k378 = _k375 * _k372;
+    let (_k379, _k380) = ::libm::sincos(HR_HFE);
+    let _k381 = _k380 * _k374;
+    let _k382 = -(0.014 * _k381);
+    let _k383 = _k352 - 0.014 * _k357 + _k353;
+    let _k384 = _k383 * _k380;
+    let _k385 = base_vx + 0.014 * _k356 + _k141;
+    let _k386 = _k385 * _k379;
+    let _k387 = _k384 + _k386;
+    let _k388 = u_HR_HFE + _k361 + _k362;
+    let _k389 = _k380 * _k356 + _k357 * _k379;
+    let _k390 = -(u_HR_HFE * _k387);
+    let _k391 = _k379 * _k367;
+    let _k392 = _k382 + _k387 * _k388 - _k389 * _k366 + _k390 + _k391;
+    let _k393 = -(_k360 * _k379) + _k380 * _k7;
+    let _k394 = _k385 * _k380;
+    let _k395 = -(_k383 * _k379);
+    let _k396 = _k394 + _k395;
+    let _k397 = _k379 * _k374;
+    let _k398 = -(0.014 * _k397);
+    let _k399 = -(_k379 * _k356) + _k357 * _k380;
+    let _k400 = u_HR_HFE * _k396;
+    let _k401 = -(_k380 * _k367);
+    let _k402 = -(_k396 * _k388) + _k398 + _k366 * _k399 + _k400 + _k401;
+    let _k403 = _k360 * _k380 + _k379 * _k7;
+    let _k404 = _k355 - _k387 * _k399 + _k389 * _k396;
+    let _k405 = _k380 * _k370 + 2.0 * _k379 * _k12;
+    let _k406 = 2.0 * _k380 * _k12 - _k379 * _k370;
+    let _k407 = _k380 * _k373 + 2.0 * _k379 * _k18;
+    let _k408 = -(_k379 * _k373) + 2.0 * _k380 * _k18;
+    let _k409 = -(u_HR_HFE * _k389) + _k397;
+    let _k410 = u_HR_HFE * _k399 - _k381;
+    let (_k411, _k412) = ::libm::sincos(HR_KFE);
+    let _k413 = _k398 + _k400 + _k401 - 0.03745 * _k409;
+    let _k414 = _k412 * _k413;
+    let _k415 = -(0.03745 * _k399) + _k384 + _k386;
+    let _k416 = -(_k411 * _k415);
+    let _k417 = -(0.16 * _k388 - 0.03745 * _k389) + _k394 + _k395;
+    let _k418 = _k412 * _k417;
+    let _k419 = _k416 + _k418;
+    let _k420 = u_HR_KFE * _k419;
+    let _k421 = u_HR_HFE + u_HR_KFE + _k361 + _k362;
+    let _k422 = _k382 - (0.16 * _k375 - 0.03745 * _k410) + _k390 + _k391;
+    let _k423 = _k411 * _k422;
+    let _k424 = 0.16 * _k399;
+    let _k425 = _k424 + _k364 + _k365;
+    let _k426 = _k412 * _k399 - _k411 * _k389;
+    let _k427 = _k414 + _k420 - _k419 * _k421 + _k423 + _k425 * _k426;
+    let _k428 = _k411 * _k393 + _k412 * _k403;
+    let _k429 = _k411 * _k417;
+    let _k430 = _k412 * _k415;
+    let _k431 = _k429 + _k430;
+    let _k432 = -(u_HR_KFE * _k431);
+    let _k433 = _k412 * _k422;
+    let _k434 = _k389 * _k412 + _k411 * _k399;
+    let _k435 = -(_k411 * _k413);
+    let _k436 = _k432 + _k431 * _k421 + _k433 - _k425 * _k434 + _k435;
+    let _k437 = -(_k411 * _k403) + _k412 * _k393;
+    let _k438 = 0.16 * _k409;
+    let _k439 = _k355 - _k431 * _k426 + _k419 * _k434 + _k438;
+    let _k440 = _k406 * _k412 - _k411 * _k405;
+    let _k441 = _k411 * _k406 + _k412 * _k405;
+    let _k442 = _k412 * _k408 - _k411 * _k407;
+    let _k443 = _k411 * _k408 + _k412 * _k407;
+    let _k444 = -(u_HR_KFE * _k434) + _k409 * _k412 - _k411 * _k410;
+    let _k445 = u_HR_KFE * _k426 + _k411 * _k409 + _k412 * _k410;
+    let _k446 = _k444 * _k437 + _k376 + _k445 * _k428;
+    let _k447 = _k440 * _k444 + _k377 + _k445 * _k441;
+    let _k448 = _k442 * _k444 + _k443 * _k445 + _k378;
+    let _k449 = _k429 - 0.008 * _k426 + _k430;
+    let _k450 = _k416 - 0.16 * _k421 + _k418 + 0.008 * _k434;
+    let _k451 = _k355 - _k449 * _k426 + _k438 + 0.16 * _k444 + _k450 * _k434;
+    let _k452 = _k424 + 0.16 * _k426 + _k364 + _k365;
+    let _k453 = -(0.16 * _k375) + _k449 * _k421 + 0.008 * _k445 + _k432 - _k452 * _k434
+        + _k433 + _k435;
+    let _k454 = -(_k450 * _k421) - 0.008 * _k444 + _k414 + _k420 + _k452 * _k426 + _k423;
+    _out[0] = 2.0 * _k0 * _k3 + _k4 * _k7 + 2.0 * _k8 * _k11;
+    _out[1] = 2.0 * _k4 * _k12 + 2.0 * _k0 * _k15 + _k8 * _k17;
+    _out[2] = 2.0 * _k4 * _k18 + 2.0 * _k19 * _k8 + _k0 * _k20;
+    _out[3] = 0.0;
+    _out[4] = 0.0;
+    _out[5] = 0.0;
+    _out[6] = _k7 * _k37 + _k42 * _k43 + _k44 * _k46;
+    _out[7] = _k46 * _k47 + 2.0 * _k12 * _k37 + _k42 * _k48;
+    _out[8] = _k49 * _k42 + 2.0 * _k18 * _k37 + _k46 * _k50;
+    _out[9] = _k52 - _k53 * _k43;
+    _out[10] = _k54 - _k48 * _k53;
+    _out[11] = _k55 - _k49 * _k53;
+    _out[12] = _k58 * _k70 + _k71 * _k80 + _k81 * _k44;
+    _out[13] = _k81 * _k47 + _k82 * _k70 + _k83 * _k80;
+    _out[14] = _k70 * _k84 + _k85 * _k80 + _k81 * _k50;
+    _out[15] = _k52 + _k86 * _k71 + _k87 * _k58;
+    _out[16] = _k86 * _k83 + _k54 + _k87 * _k82;
+    _out[17] = _k87 * _k84 + _k86 * _k85 + _k55;
+    _out[18] = _k90 * _k105 + _k106 * _k114 + _k44 * _k116;
+    _out[19] = _k117 * _k114 + _k47 * _k116 + _k105 * _k118;
+    _out[20] = _k114 * _k119 + _k116 * _k50 + _k120 * _k105;
+    _out[21] = _k123;
+    _out[22] = _k124;
+    _out[23] = _k125;
+    _out[24] = _k128 * _k90 + _k44 * _k130 + _k106 * _k131;
+    _out[25] = _k128 * _k118 + _k117 * _k131 + _k130 * _k47;
+    _out[26] = _k131 * _k119 + _k120 * _k128 + _k130 * _k50;
+    _out[27] = _k123;
+    _out[28] = _k124;
+    _out[29] = _k125;
+    _out[30] = _k146 * _k147 + _k153 * _k154 + _k7 * _k155;
+    _out[31] = 2.0 * _k12 * _k155 + _k156 * _k146 + _k153 * _k157;
+    _out[32] = _k158 * _k153 + _k146 * _k159 + 2.0 * _k155 * _k18;
+    _out[33] = -(_k147 * _k160) + _k162;
+    _out[34] = -(_k156 * _k160) + _k163;
+    _out[35] = -(_k159 * _k160) + _k164;
+    _out[36] = _k178 * _k179 + _k188 * _k189 + _k190 * _k154;
+    _out[37] = _k178 * _k191 + _k190 * _k157 + _k192 * _k188;
+    _out[38] = _k190 * _k158 + _k193 * _k188 + _k194 * _k178;
+    _out[39] = _k195 * _k189 + _k196 * _k179 + _k162;
+    _out[40] = _k192 * _k195 + _k196 * _k191 + _k163;
+    _out[41] = _k164 + _k193 * _k195 + _k194 * _k196;
+    _out[42] = _k213 * _k214 + _k220 * _k154 + _k221 * _k225;
+    _out[43] = _k220 * _k157 + _k213 * _k226 + _k227 * _k225;
+    _out[44] = _k213 * _k228 + _k225 * _k229 + _k220 * _k158;
+    _out[45] = _k232;
+    _out[46] = _k233;
+    _out[47] = _k234;
+    _out[48] = _k237 * _k154 + _k214 * _k239 + _k240 * _k221;
+    _out[49] = _k157 * _k237 + _k240 * _k227 + _k226 * _k239;
+    _out[50] = _k240 * _k229 + _k158 * _k237 + _k239 * _k228;
+    _out[51] = _k232;
+    _out[52] = _k233;
+    _out[53] = _k234;
+    _out[54] = _k254 * _k255 + _k7 * _k260 + _k262 * _k263;
+    _out[55] = 2.0 * _k12 * _k260 + _k264 * _k262 + _k265 * _k254;
+    _out[56] = _k262 * _k266 + _k267 * _k254 + 2.0 * _k18 * _k260;
+    _out[57] = -(_k268 * _k255) + _k270;
+    _out[58] = -(_k265 * _k268) + _k271;
+    _out[59] = _k272 - _k268 * _k267;
+    _out[60] = _k285 * _k263 + _k286 * _k292 + _k297 * _k298;
+    _out[61] = _k264 * _k285 + _k299 * _k292 + _k300 * _k297;
+    _out[62] = _k297 * _k301 + _k285 * _k266 + _k302 * _k292;
+    _out[63] = _k298 * _k303 + _k286 * _k304 + _k270;
+    _out[64] = _k304 * _k299 + _k300 * _k303 + _k271;
+    _out[65] = _k304 * _k302 + _k301 * _k303 + _k272;
+    _out[66] = _k307 * _k322 + _k328 * _k263 + _k332 * _k333;
+    _out[67] = _k332 * _k334 + _k322 * _k335 + _k264 * _k328;
+    _out[68] = _k328 * _k266 + _k336 * _k322 + _k332 * _k337;
+    _out[69] = _k340;
+    _out[70] = _k341;
+    _out[71] = _k342;
+    _out[72] = _k345 * _k333 + _k347 * _k307 + _k263 * _k348;
+    _out[73] = _k347 * _k335 + _k264 * _k348 + _k334 * _k345;
+    _out[74] = _k348 * _k266 + _k336 * _k347 + _k337 * _k345;
+    _out[75] = _k340;
+    _out[76] = _k341;
+    _out[77] = _k342;
+    _out[78] = _k358 * _k359 + _k360 * _k368 + _k7 * _k369;
+    _out[79] = 2.0 * _k12 * _k369 + _k368 * _k370 + _k371 * _k358;
+    _out[80] = 2.0 * _k18 * _k369 + _k358 * _k372 + _k373 * _k368;
+    _out[81] = -(_k360 * _k374) + _k376;
+    _out[82] = _k377 - _k374 * _k370;
+    _out[83] = -(_k373 * _k374) + _k378;
+    _out[84] = _k392 * _k393 + _k402 * _k403 + _k404 * _k359;
+    _out[85] = _k402 * _k405 + _k404 * _k371 + _k406 * _k392;
+    _out[86] = _k404 * _k372 + _k402 * _k407 + _k392 * _k408;
+    _out[87] = _k409 * _k393 + _k376 + _k403 * _k410;
+    _out[88] = _k377 + _k405 * _k410 + _k406 * _k409;
+    _out[89] = _k407 * _k410 + _k378 + _k409 * _k408;
+    _out[90] = _k427 * _k428 + _k436 * _k437 + _k439 * _k359;
+    _out[91] = _k439 * _k371 + _k440 * _k436 + _k427 * _k441;
+    _out[92] = _k436 * _k442 + _k427 * _k443 + _k439 * _k372;
+    _out[93] = _k446;
+    _out[94] = _k447;
+    _out[95] = _k448;
+    _out[96] = _k451 * _k359 + _k453 * _k437 + _k428 * _k454;
+    _out[97] = _k454 * _k441 + _k451 * _k371 + _k453 * _k440;
+    _out[98] = _k453 * _k442 + _k443 * _k454 + _k451 * _k372;
+    _out[99] = _k446;
+    _out[100] = _k447;
+    _out[101] = _k448;
     commit(_out, out, "frame_acceleration_bias")
 }
 

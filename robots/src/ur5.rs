@@ -8,8 +8,8 @@
 //   gravity: 58 adds, 83 muls, 0 divs, 5 sincos (146 total)
 //   inverse_dynamics: 308 adds, 351 muls, 0 divs, 5 sincos (664 total)
 //   forward_kinematics: 94 adds, 81 muls, 0 divs, 6 sincos (181 total)
-//   frame_jacobian: 380 adds, 430 muls, 0 divs, 6 sincos (816 total)
-//   frame_acceleration_bias: 1831 adds, 2062 muls, 0 divs, 6 sincos (3899 total)
+//   frame_jacobian: 353 adds, 137 muls, 0 divs, 5 sincos (495 total)
+//   frame_acceleration_bias: 218 adds, 281 muls, 0 divs, 6 sincos (505 total)
 
 /// Model name.
 #[allow(dead_code)]
@@ -1865,7 +1865,7 @@ pub fn forward_kinematics(
 /// inertial-frame axes (Pinocchio's `LOCAL_WORLD_ALIGNED`). Exact derivatives of
 /// [`forward_kinematics`] composed with `q' = C u + D`.
 ///
-/// First levels (129 named quantities left out; `ClosedForms` prints them all):
+/// First levels (77 named quantities left out; `ClosedForms` prints them all):
 ///
 /// - `world.Jvx[u_shoulder_pan_joint] = 0`
 /// - `world.Jvx[u_shoulder_lift_joint] = 0`
@@ -2005,7 +2005,7 @@ pub fn forward_kinematics(
 /// - `shoulder_link.Jwy[u_wrist_1_joint] = 0`
 /// - `shoulder_link.Jwy[u_wrist_2_joint] = 0`
 /// - `shoulder_link.Jwy[u_wrist_3_joint] = 0`
-/// - `shoulder_link.Jwz[u_shoulder_pan_joint] = sin(shoulder_pan_joint)^2 + cos(shoulder_pan_joint)^2`
+/// - `shoulder_link.Jwz[u_shoulder_pan_joint] = 1`
 /// - `shoulder_link.Jwz[u_shoulder_lift_joint] = 0`
 /// - `shoulder_link.Jwz[u_elbow_joint] = 0`
 /// - `shoulder_link.Jwz[u_wrist_1_joint] = 0`
@@ -2024,245 +2024,245 @@ pub fn forward_kinematics(
 /// - `upper_arm_link.Jvy[u_wrist_2_joint] = 0`
 /// - `upper_arm_link.Jvy[u_wrist_3_joint] = 0`
 /// - `upper_arm_link.Jvz[u_shoulder_pan_joint] = 0`
-/// - `upper_arm_link.Jvz[u_shoulder_lift_joint] = 0`
+/// - `upper_arm_link.Jvz[u_shoulder_lift_joint] = -(-(2717/20000)*cos(shoulder_pan_joint) + (2717/20000)*[1 ops])*sin(shoulder_pan_joint) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (2717/20000)*[1 ops])`
 /// - `upper_arm_link.Jvz[u_elbow_joint] = 0`
 /// - `upper_arm_link.Jvz[u_wrist_1_joint] = 0`
 /// - `upper_arm_link.Jvz[u_wrist_2_joint] = 0`
 /// - `upper_arm_link.Jvz[u_wrist_3_joint] = 0`
 /// - `upper_arm_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `upper_arm_link.Jwx[u_shoulder_lift_joint] = (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*(sin(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*sin(shoulder_pan_joint) + (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint)`
+/// - `upper_arm_link.Jwx[u_shoulder_lift_joint] = -sin(shoulder_pan_joint)`
 /// - `upper_arm_link.Jwx[u_elbow_joint] = 0`
 /// - `upper_arm_link.Jwx[u_wrist_1_joint] = 0`
 /// - `upper_arm_link.Jwx[u_wrist_2_joint] = 0`
 /// - `upper_arm_link.Jwx[u_wrist_3_joint] = 0`
-/// - `upper_arm_link.Jwy[u_shoulder_pan_joint] = -(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) - (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*sin(shoulder_pan_joint)`
-/// - `upper_arm_link.Jwy[u_shoulder_lift_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])^2*cos(shoulder_pan_joint) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))^2*cos(shoulder_pan_joint)`
+/// - `upper_arm_link.Jwy[u_shoulder_pan_joint] = 0`
+/// - `upper_arm_link.Jwy[u_shoulder_lift_joint] = cos(shoulder_pan_joint)`
 /// - `upper_arm_link.Jwy[u_elbow_joint] = 0`
 /// - `upper_arm_link.Jwy[u_wrist_1_joint] = 0`
 /// - `upper_arm_link.Jwy[u_wrist_2_joint] = 0`
 /// - `upper_arm_link.Jwy[u_wrist_3_joint] = 0`
-/// - `upper_arm_link.Jwz[u_shoulder_pan_joint] = cos(shoulder_pan_joint)^2*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))^2 + sin(shoulder_pan_joint)^2 + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))^2*cos(shoulder_pan_joint)^2`
-/// - `upper_arm_link.Jwz[u_shoulder_lift_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*cos(shoulder_pan_joint)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint)`
+/// - `upper_arm_link.Jwz[u_shoulder_pan_joint] = 1`
+/// - `upper_arm_link.Jwz[u_shoulder_lift_joint] = 0`
 /// - `upper_arm_link.Jwz[u_elbow_joint] = 0`
 /// - `upper_arm_link.Jwz[u_wrist_1_joint] = 0`
 /// - `upper_arm_link.Jwz[u_wrist_2_joint] = 0`
 /// - `upper_arm_link.Jwz[u_wrist_3_joint] = 0`
-/// - `forearm_link.Jvx[u_shoulder_pan_joint] = -(2717/20000)*cos(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint)`
-/// - `forearm_link.Jvx[u_shoulder_lift_joint] = (17/40)*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*cos(shoulder_pan_joint)`
-/// - `forearm_link.Jvx[u_elbow_joint] = 0`
+/// - `forearm_link.Jvx[u_shoulder_pan_joint] = -(17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (2717/20000)*cos(shoulder_pan_joint)`
+/// - `forearm_link.Jvx[u_shoulder_lift_joint] = (-89159/1000000 + 89159/1000000 + (17/40)*([2 ops] - [1 ops]))*cos(shoulder_pan_joint)`
+/// - `forearm_link.Jvx[u_elbow_joint] = cos(shoulder_pan_joint)*(89159/1000000 - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]))`
 /// - `forearm_link.Jvx[u_wrist_1_joint] = 0`
 /// - `forearm_link.Jvx[u_wrist_2_joint] = 0`
 /// - `forearm_link.Jvx[u_wrist_3_joint] = 0`
 /// - `forearm_link.Jvy[u_shoulder_pan_joint] = -(2717/20000)*sin(shoulder_pan_joint) + (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1197/10000)*sin(shoulder_pan_joint)`
-/// - `forearm_link.Jvy[u_shoulder_lift_joint] = (17/40)*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*sin(shoulder_pan_joint)`
-/// - `forearm_link.Jvy[u_elbow_joint] = 0`
+/// - `forearm_link.Jvy[u_shoulder_lift_joint] = (-89159/1000000 + 89159/1000000 + (17/40)*([2 ops] - [1 ops]))*sin(shoulder_pan_joint)`
+/// - `forearm_link.Jvy[u_elbow_joint] = sin(shoulder_pan_joint)*(89159/1000000 - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]))`
 /// - `forearm_link.Jvy[u_wrist_1_joint] = 0`
 /// - `forearm_link.Jvy[u_wrist_2_joint] = 0`
 /// - `forearm_link.Jvy[u_wrist_3_joint] = 0`
 /// - `forearm_link.Jvz[u_shoulder_pan_joint] = 0`
-/// - `forearm_link.Jvz[u_shoulder_lift_joint] = (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*sin(shoulder_lift_joint))`
-/// - `forearm_link.Jvz[u_elbow_joint] = 0`
+/// - `forearm_link.Jvz[u_shoulder_lift_joint] = -((17/40)*[6 ops] - (2717/20000)*cos(shoulder_pan_joint) - (1197/10000)*cos(shoulder_pan_joint) + (2717/20000)*[1 ops])*sin(shoulder_pan_joint) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (2717/20000)*[1 ops] + (1197/10000)*[1 ops])`
+/// - `forearm_link.Jvz[u_elbow_joint] = -((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) - ([7 ops] - (1197/10000)*[1 ops] + [2 ops]) + (2717/20000)*[1 ops])*sin(shoulder_pan_joint) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [2 ops]) + (1197/10000)*[1 ops])`
 /// - `forearm_link.Jvz[u_wrist_1_joint] = 0`
 /// - `forearm_link.Jvz[u_wrist_2_joint] = 0`
 /// - `forearm_link.Jvz[u_wrist_3_joint] = 0`
 /// - `forearm_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `forearm_link.Jwx[u_shoulder_lift_joint] = (-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*(-[4 ops]*[1 ops] + [4 ops]*[1 ops]) + ([4 ops]*[1 ops] + [4 ops]*[1 ops])*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
-/// - `forearm_link.Jwx[u_elbow_joint] = (-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*(-[4 ops]*[1 ops] - [4 ops]*[1 ops]) + ([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*([4 ops]*[1 ops] - [4 ops]*[1 ops])`
+/// - `forearm_link.Jwx[u_shoulder_lift_joint] = -sin(shoulder_pan_joint)`
+/// - `forearm_link.Jwx[u_elbow_joint] = -sin(shoulder_pan_joint)`
 /// - `forearm_link.Jwx[u_wrist_1_joint] = 0`
 /// - `forearm_link.Jwx[u_wrist_2_joint] = 0`
 /// - `forearm_link.Jwx[u_wrist_3_joint] = 0`
-/// - `forearm_link.Jwy[u_shoulder_pan_joint] = ([4 ops]*[1 ops]*[1 ops] - [4 ops]*[1 ops]*[1 ops])*([4 ops]*[1 ops] - [4 ops]*[1 ops]) + (-[4 ops]*[1 ops]*[1 ops] - [4 ops]*[1 ops]*[1 ops])*([4 ops]*[1 ops] + [4 ops]*[1 ops])`
-/// - `forearm_link.Jwy[u_shoulder_lift_joint] = ([4 ops]*[1 ops] + [4 ops]*[1 ops])*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*([4 ops]*[1 ops] - [4 ops]*[1 ops])`
-/// - `forearm_link.Jwy[u_elbow_joint] = (-[4 ops]*[1 ops]*[1 ops] - [1 ops]*[4 ops]*[1 ops])*([4 ops]*[1 ops] - [4 ops]*[1 ops]) + ([4 ops]*[1 ops] + [4 ops]*[1 ops])*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
+/// - `forearm_link.Jwy[u_shoulder_pan_joint] = 0`
+/// - `forearm_link.Jwy[u_shoulder_lift_joint] = cos(shoulder_pan_joint)`
+/// - `forearm_link.Jwy[u_elbow_joint] = cos(shoulder_pan_joint)`
 /// - `forearm_link.Jwy[u_wrist_1_joint] = 0`
 /// - `forearm_link.Jwy[u_wrist_2_joint] = 0`
 /// - `forearm_link.Jwy[u_wrist_3_joint] = 0`
-/// - `forearm_link.Jwz[u_shoulder_pan_joint] = (-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])^2 + ([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops])^2 + sin(shoulder_pan_joint)^2`
-/// - `forearm_link.Jwz[u_shoulder_lift_joint] = ([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops])*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + ([4 ops]*[1 ops]*[1 ops] - [4 ops]*[1 ops]*[1 ops])*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
-/// - `forearm_link.Jwz[u_elbow_joint] = (-[4 ops]*[1 ops]*[1 ops] - [4 ops]*[1 ops]*[1 ops])*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops])`
+/// - `forearm_link.Jwz[u_shoulder_pan_joint] = 1`
+/// - `forearm_link.Jwz[u_shoulder_lift_joint] = 0`
+/// - `forearm_link.Jwz[u_elbow_joint] = 0`
 /// - `forearm_link.Jwz[u_wrist_1_joint] = 0`
 /// - `forearm_link.Jwz[u_wrist_2_joint] = 0`
 /// - `forearm_link.Jwz[u_wrist_3_joint] = 0`
-/// - `wrist_1_link.Jvx[u_shoulder_pan_joint] = -(2717/20000)*cos(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) + (1569/4000)*(-[4 ops]*[1 ops]*[1 ops] - [4 ops]*[1 ops]*[1 ops])`
-/// - `wrist_1_link.Jvx[u_shoulder_lift_joint] = (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (17/40)*([2 ops] - [1 ops])*cos(shoulder_pan_joint)`
-/// - `wrist_1_link.Jvx[u_elbow_joint] = (1569/4000)*(-cos(shoulder_pan_joint)*([2 ops] + [1 ops])*sin(elbow_joint) + ([2 ops] - [1 ops])*cos(shoulder_pan_joint)*cos(elbow_joint))`
-/// - `wrist_1_link.Jvx[u_wrist_1_joint] = 0`
+/// - `wrist_1_link.Jvx[u_shoulder_pan_joint] = -(17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (2717/20000)*cos(shoulder_pan_joint) - (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
+/// - `wrist_1_link.Jvx[u_shoulder_lift_joint] = (-89159/1000000 + 89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) + (17/40)*([2 ops] - [1 ops]))*cos(shoulder_pan_joint)`
+/// - `wrist_1_link.Jvx[u_elbow_joint] = cos(shoulder_pan_joint)*(89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]))`
+/// - `wrist_1_link.Jvx[u_wrist_1_joint] = (89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]))*cos(shoulder_pan_joint)`
 /// - `wrist_1_link.Jvx[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jvx[u_wrist_3_joint] = 0`
 /// - `wrist_1_link.Jvy[u_shoulder_pan_joint] = -(2717/20000)*sin(shoulder_pan_joint) + (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops]) + (1197/10000)*sin(shoulder_pan_joint)`
-/// - `wrist_1_link.Jvy[u_shoulder_lift_joint] = (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (17/40)*([2 ops] - [1 ops])*sin(shoulder_pan_joint)`
-/// - `wrist_1_link.Jvy[u_elbow_joint] = (1569/4000)*(-([2 ops] + [1 ops])*sin(shoulder_pan_joint)*sin(elbow_joint) + ([2 ops] - [1 ops])*sin(shoulder_pan_joint)*cos(elbow_joint))`
-/// - `wrist_1_link.Jvy[u_wrist_1_joint] = 0`
+/// - `wrist_1_link.Jvy[u_shoulder_lift_joint] = (-89159/1000000 + 89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) + (17/40)*([2 ops] - [1 ops]))*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.Jvy[u_elbow_joint] = sin(shoulder_pan_joint)*(89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]))`
+/// - `wrist_1_link.Jvy[u_wrist_1_joint] = (89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]))*sin(shoulder_pan_joint)`
 /// - `wrist_1_link.Jvy[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jvy[u_wrist_3_joint] = 0`
 /// - `wrist_1_link.Jvz[u_shoulder_pan_joint] = 0`
-/// - `wrist_1_link.Jvz[u_shoulder_lift_joint] = (1569/4000)*([4 ops]*[1 ops] + [4 ops]*[1 ops]) + (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])`
-/// - `wrist_1_link.Jvz[u_elbow_joint] = (1569/4000)*((-[1 ops] - [2 ops])*cos(elbow_joint) - ([2 ops] - [1 ops])*sin(elbow_joint))`
-/// - `wrist_1_link.Jvz[u_wrist_1_joint] = 0`
+/// - `wrist_1_link.Jvz[u_shoulder_lift_joint] = -sin(shoulder_pan_joint)*((17/40)*[6 ops] - (2717/20000)*cos(shoulder_pan_joint) - (1197/10000)*cos(shoulder_pan_joint) + (2717/20000)*[1 ops] + (1569/4000)*[14 ops]) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (2717/20000)*[1 ops] + (1569/4000)*[14 ops] + (1197/10000)*[1 ops])`
+/// - `wrist_1_link.Jvz[u_elbow_joint] = -cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [2 ops]) + (1569/4000)*[14 ops] + (1197/10000)*[1 ops]) - ((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) - ([7 ops] - (1197/10000)*[1 ops] + [2 ops]) + (2717/20000)*[1 ops] + (1569/4000)*[14 ops])*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.Jvz[u_wrist_1_joint] = -(-([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [15 ops]) + (17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (2717/20000)*[1 ops] + (1569/4000)*[14 ops])*sin(shoulder_pan_joint) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] + (1197/10000)*[1 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [2 ops]))`
 /// - `wrist_1_link.Jvz[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jvz[u_wrist_3_joint] = 0`
 /// - `wrist_1_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `wrist_1_link.Jwx[u_shoulder_lift_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([11 ops]*[4 ops] + [11 ops]*[4 ops])`
-/// - `wrist_1_link.Jwx[u_elbow_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [4 ops]*[11 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [4 ops]*[11 ops])`
-/// - `wrist_1_link.Jwx[u_wrist_1_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops])`
+/// - `wrist_1_link.Jwx[u_shoulder_lift_joint] = -sin(shoulder_pan_joint)`
+/// - `wrist_1_link.Jwx[u_elbow_joint] = -sin(shoulder_pan_joint)`
+/// - `wrist_1_link.Jwx[u_wrist_1_joint] = -sin(shoulder_pan_joint)`
 /// - `wrist_1_link.Jwx[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jwx[u_wrist_3_joint] = 0`
-/// - `wrist_1_link.Jwy[u_shoulder_pan_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops])`
-/// - `wrist_1_link.Jwy[u_shoulder_lift_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `wrist_1_link.Jwy[u_elbow_joint] = ([4 ops]*[14 ops] + [14 ops]*[4 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `wrist_1_link.Jwy[u_wrist_1_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([11 ops]*[4 ops] + [4 ops]*[11 ops])*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
+/// - `wrist_1_link.Jwy[u_shoulder_pan_joint] = 0`
+/// - `wrist_1_link.Jwy[u_shoulder_lift_joint] = cos(shoulder_pan_joint)`
+/// - `wrist_1_link.Jwy[u_elbow_joint] = cos(shoulder_pan_joint)`
+/// - `wrist_1_link.Jwy[u_wrist_1_joint] = cos(shoulder_pan_joint)`
 /// - `wrist_1_link.Jwy[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jwy[u_wrist_3_joint] = 0`
-/// - `wrist_1_link.Jwz[u_shoulder_pan_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])^2 + ([14 ops]*[4 ops] + [4 ops]*[14 ops])^2 + sin(shoulder_pan_joint)^2`
-/// - `wrist_1_link.Jwz[u_shoulder_lift_joint] = ([14 ops]*[4 ops] + [4 ops]*[14 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
-/// - `wrist_1_link.Jwz[u_elbow_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([14 ops]*[4 ops] + [14 ops]*[4 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops])`
-/// - `wrist_1_link.Jwz[u_wrist_1_joint] = ([14 ops]*[4 ops] + [4 ops]*[14 ops])*([14 ops]*[4 ops] + [14 ops]*[4 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops])`
+/// - `wrist_1_link.Jwz[u_shoulder_pan_joint] = 1`
+/// - `wrist_1_link.Jwz[u_shoulder_lift_joint] = 0`
+/// - `wrist_1_link.Jwz[u_elbow_joint] = 0`
+/// - `wrist_1_link.Jwz[u_wrist_1_joint] = 0`
 /// - `wrist_1_link.Jwz[u_wrist_2_joint] = 0`
 /// - `wrist_1_link.Jwz[u_wrist_3_joint] = 0`
-/// - `wrist_2_link.Jvx[u_shoulder_pan_joint] = -(2717/20000)*cos(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) + (1569/4000)*(-[4 ops]*[1 ops]*[1 ops] - [4 ops]*[1 ops]*[1 ops]) - (93/1000)*cos(shoulder_pan_joint)`
-/// - `wrist_2_link.Jvx[u_shoulder_lift_joint] = (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (17/40)*([2 ops] - [1 ops])*cos(shoulder_pan_joint)`
-/// - `wrist_2_link.Jvx[u_elbow_joint] = (1569/4000)*(-cos(shoulder_pan_joint)*([2 ops] + [1 ops])*sin(elbow_joint) + ([2 ops] - [1 ops])*cos(shoulder_pan_joint)*cos(elbow_joint))`
-/// - `wrist_2_link.Jvx[u_wrist_1_joint] = 0`
-/// - `wrist_2_link.Jvx[u_wrist_2_joint] = 0`
+/// - `wrist_2_link.Jvx[u_shoulder_pan_joint] = -(17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (93/1000)*cos(shoulder_pan_joint) - (2717/20000)*cos(shoulder_pan_joint) - (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
+/// - `wrist_2_link.Jvx[u_shoulder_lift_joint] = (-89159/1000000 + 89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) + (17/40)*([2 ops] - [1 ops]))*cos(shoulder_pan_joint)`
+/// - `wrist_2_link.Jvx[u_elbow_joint] = cos(shoulder_pan_joint)*(89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]))`
+/// - `wrist_2_link.Jvx[u_wrist_1_joint] = (89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]))*cos(shoulder_pan_joint)`
+/// - `wrist_2_link.Jvx[u_wrist_2_joint] = -((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops]) + (2717/20000)*[1 ops] + (1569/4000)*[14 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + (89159/1000000 + (1569/4000)*[11 ops] - (89159/1000000 + [12 ops] + [5 ops]) + (17/40)*[4 ops])*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
 /// - `wrist_2_link.Jvx[u_wrist_3_joint] = 0`
 /// - `wrist_2_link.Jvy[u_shoulder_pan_joint] = -(2717/20000)*sin(shoulder_pan_joint) + (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops]) - (93/1000)*sin(shoulder_pan_joint) + (1197/10000)*sin(shoulder_pan_joint)`
-/// - `wrist_2_link.Jvy[u_shoulder_lift_joint] = (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (17/40)*([2 ops] - [1 ops])*sin(shoulder_pan_joint)`
-/// - `wrist_2_link.Jvy[u_elbow_joint] = (1569/4000)*(-([2 ops] + [1 ops])*sin(shoulder_pan_joint)*sin(elbow_joint) + ([2 ops] - [1 ops])*sin(shoulder_pan_joint)*cos(elbow_joint))`
-/// - `wrist_2_link.Jvy[u_wrist_1_joint] = 0`
-/// - `wrist_2_link.Jvy[u_wrist_2_joint] = 0`
+/// - `wrist_2_link.Jvy[u_shoulder_lift_joint] = (-89159/1000000 + 89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) + (17/40)*([2 ops] - [1 ops]))*sin(shoulder_pan_joint)`
+/// - `wrist_2_link.Jvy[u_elbow_joint] = sin(shoulder_pan_joint)*(89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]))`
+/// - `wrist_2_link.Jvy[u_wrist_1_joint] = (89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]))*sin(shoulder_pan_joint)`
+/// - `wrist_2_link.Jvy[u_wrist_2_joint] = ([11 ops]*[4 ops] + [4 ops]*[11 ops])*(-(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [2 ops]) - (2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + (1197/10000)*[1 ops]) - (89159/1000000 + (1569/4000)*[11 ops] - (89159/1000000 + [12 ops] + [5 ops]) + (17/40)*[4 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops])`
 /// - `wrist_2_link.Jvy[u_wrist_3_joint] = 0`
 /// - `wrist_2_link.Jvz[u_shoulder_pan_joint] = 0`
-/// - `wrist_2_link.Jvz[u_shoulder_lift_joint] = (1569/4000)*([4 ops]*[1 ops] + [4 ops]*[1 ops]) + (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])`
-/// - `wrist_2_link.Jvz[u_elbow_joint] = (1569/4000)*((-[1 ops] - [2 ops])*cos(elbow_joint) - ([2 ops] - [1 ops])*sin(elbow_joint))`
-/// - `wrist_2_link.Jvz[u_wrist_1_joint] = 0`
-/// - `wrist_2_link.Jvz[u_wrist_2_joint] = 0`
+/// - `wrist_2_link.Jvz[u_shoulder_lift_joint] = -((17/40)*[6 ops] - (2717/20000)*cos(shoulder_pan_joint) - (1197/10000)*cos(shoulder_pan_joint) + (93/1000)*[1 ops] + (2717/20000)*[1 ops] + (1569/4000)*[14 ops])*sin(shoulder_pan_joint) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (2717/20000)*[1 ops] + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + (1197/10000)*[1 ops])`
+/// - `wrist_2_link.Jvz[u_elbow_joint] = -((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) - ([7 ops] - (1197/10000)*[1 ops] + [2 ops]) + (93/1000)*[1 ops] + (2717/20000)*[1 ops] + (1569/4000)*[14 ops])*sin(shoulder_pan_joint) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [2 ops]) + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + (1197/10000)*[1 ops])`
+/// - `wrist_2_link.Jvz[u_wrist_1_joint] = -(-([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [15 ops]) + (17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (93/1000)*[1 ops] + (2717/20000)*[1 ops] + (1569/4000)*[14 ops])*sin(shoulder_pan_joint) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + (1197/10000)*[1 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [2 ops]))`
+/// - `wrist_2_link.Jvz[u_wrist_2_joint] = -([14 ops]*[4 ops] + [14 ops]*[4 ops])*(-(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [2 ops]) - (2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + (1197/10000)*[1 ops]) + ((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops]) + (2717/20000)*[1 ops] + (1569/4000)*[14 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops])`
 /// - `wrist_2_link.Jvz[u_wrist_3_joint] = 0`
 /// - `wrist_2_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `wrist_2_link.Jwx[u_shoulder_lift_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + cos(wrist_2_joint)*([11 ops]*[4 ops] + [11 ops]*[4 ops])*([1 ops]*[1 ops] + [28 ops]*[1 ops]) - sin(wrist_2_joint)*([1 ops]*[1 ops] - [28 ops]*[1 ops])*([11 ops]*[4 ops] + [11 ops]*[4 ops])`
-/// - `wrist_2_link.Jwx[u_elbow_joint] = -([4 ops]*[11 ops] + [4 ops]*[11 ops])*sin(wrist_2_joint)*([1 ops]*[1 ops] - [28 ops]*[1 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [4 ops]*[11 ops]) + ([4 ops]*[11 ops] + [4 ops]*[11 ops])*cos(wrist_2_joint)*([1 ops]*[1 ops] + [28 ops]*[1 ops])`
-/// - `wrist_2_link.Jwx[u_wrist_1_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) - ([11 ops]*[4 ops] + [4 ops]*[11 ops])*sin(wrist_2_joint)*([1 ops]*[1 ops] - [28 ops]*[1 ops]) + ([11 ops]*[4 ops] + [4 ops]*[11 ops])*cos(wrist_2_joint)*([1 ops]*[1 ops] + [28 ops]*[1 ops])`
-/// - `wrist_2_link.Jwx[u_wrist_2_joint] = -cos(wrist_2_joint)*([1 ops]*[1 ops] - [28 ops]*[1 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) - sin(wrist_2_joint)*([1 ops]*[1 ops] + [28 ops]*[1 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
+/// - `wrist_2_link.Jwx[u_shoulder_lift_joint] = -sin(shoulder_pan_joint)`
+/// - `wrist_2_link.Jwx[u_elbow_joint] = -sin(shoulder_pan_joint)`
+/// - `wrist_2_link.Jwx[u_wrist_1_joint] = -sin(shoulder_pan_joint)`
+/// - `wrist_2_link.Jwx[u_wrist_2_joint] = ([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops]) + (4.896588860146748e-12*[1 ops] + cos(wrist_1_joint))*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
 /// - `wrist_2_link.Jwx[u_wrist_3_joint] = 0`
-/// - `wrist_2_link.Jwy[u_shoulder_pan_joint] = -sin(wrist_2_joint)*(-[28 ops]*[1 ops] - [1 ops]*[1 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + cos(wrist_2_joint)*(-[1 ops]*[1 ops] + [28 ops]*[1 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `wrist_2_link.Jwy[u_shoulder_lift_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*cos(wrist_2_joint)^2*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint)^2*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `wrist_2_link.Jwy[u_elbow_joint] = ([4 ops]*[14 ops] + [14 ops]*[4 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*cos(wrist_2_joint)^2*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint)^2*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `wrist_2_link.Jwy[u_wrist_1_joint] = cos(wrist_2_joint)^2*([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + sin(wrist_2_joint)^2*([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([11 ops]*[4 ops] + [4 ops]*[11 ops])*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
-/// - `wrist_2_link.Jwy[u_wrist_2_joint] = -sin(wrist_2_joint)*(-[1 ops]*[28 ops] + [1 ops]*[1 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*cos(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
+/// - `wrist_2_link.Jwy[u_shoulder_pan_joint] = 0`
+/// - `wrist_2_link.Jwy[u_shoulder_lift_joint] = cos(shoulder_pan_joint)`
+/// - `wrist_2_link.Jwy[u_elbow_joint] = cos(shoulder_pan_joint)`
+/// - `wrist_2_link.Jwy[u_wrist_1_joint] = cos(shoulder_pan_joint)`
+/// - `wrist_2_link.Jwy[u_wrist_2_joint] = (-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*(4.896588860146748e-12*[1 ops] + cos(wrist_1_joint)) + ([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops])`
 /// - `wrist_2_link.Jwy[u_wrist_3_joint] = 0`
-/// - `wrist_2_link.Jwz[u_shoulder_pan_joint] = (-[1 ops]*[1 ops] - [1 ops]*[28 ops])^2 + ([14 ops]*[4 ops] + [4 ops]*[14 ops])^2 + ([1 ops]*[28 ops] - [1 ops]*[1 ops])^2`
-/// - `wrist_2_link.Jwz[u_shoulder_lift_joint] = ([14 ops]*[4 ops] + [4 ops]*[14 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) - (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint) + ([1 ops]*[28 ops] - [1 ops]*[1 ops])*([14 ops]*[4 ops] + [14 ops]*[4 ops])*cos(wrist_2_joint)`
-/// - `wrist_2_link.Jwz[u_elbow_joint] = ([1 ops]*[28 ops] - [1 ops]*[1 ops])*cos(wrist_2_joint)*([14 ops]*[4 ops] + [14 ops]*[4 ops]) - (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*sin(wrist_2_joint)*([14 ops]*[4 ops] + [14 ops]*[4 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops])`
-/// - `wrist_2_link.Jwz[u_wrist_1_joint] = -([14 ops]*[4 ops] + [4 ops]*[14 ops])*(-[1 ops]*[1 ops] - [1 ops]*[28 ops])*sin(wrist_2_joint) + ([14 ops]*[4 ops] + [4 ops]*[14 ops])*([1 ops]*[28 ops] - [1 ops]*[1 ops])*cos(wrist_2_joint) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops])`
-/// - `wrist_2_link.Jwz[u_wrist_2_joint] = ([1 ops]*[28 ops] - [1 ops]*[1 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops]) + (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(-[1 ops]*[1 ops] - [28 ops]*[1 ops])`
+/// - `wrist_2_link.Jwz[u_shoulder_pan_joint] = 1`
+/// - `wrist_2_link.Jwz[u_shoulder_lift_joint] = 0`
+/// - `wrist_2_link.Jwz[u_elbow_joint] = 0`
+/// - `wrist_2_link.Jwz[u_wrist_1_joint] = 0`
+/// - `wrist_2_link.Jwz[u_wrist_2_joint] = ([4 ops]*[1 ops] + [4 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops]) + (4.896588860146748e-12*[1 ops] + cos(wrist_1_joint))*([4 ops]*[1 ops] - [4 ops]*[1 ops])`
 /// - `wrist_2_link.Jwz[u_wrist_3_joint] = 0`
-/// - `wrist_3_link.Jvx[u_shoulder_pan_joint] = -(2717/20000)*cos(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) + (1569/4000)*(-[4 ops]*[1 ops]*[1 ops] - [4 ops]*[1 ops]*[1 ops]) - (93/1000)*cos(shoulder_pan_joint) + (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
-/// - `wrist_3_link.Jvx[u_shoulder_lift_joint] = (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops]) + (17/40)*([2 ops] - [1 ops])*cos(shoulder_pan_joint)`
-/// - `wrist_3_link.Jvx[u_elbow_joint] = (1893/20000)*([4 ops]*[14 ops] + [14 ops]*[4 ops]) + (1569/4000)*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
-/// - `wrist_3_link.Jvx[u_wrist_1_joint] = (1893/20000)*((-[8 ops] + [8 ops])*(-[1 ops] + [2 ops]) + ([8 ops] + [8 ops])*(-[1 ops] - [2 ops]))`
-/// - `wrist_3_link.Jvx[u_wrist_2_joint] = 0`
-/// - `wrist_3_link.Jvx[u_wrist_3_joint] = 0`
+/// - `wrist_3_link.Jvx[u_shoulder_pan_joint] = -(17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (93/1000)*cos(shoulder_pan_joint) - (2717/20000)*cos(shoulder_pan_joint) - (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) - (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
+/// - `wrist_3_link.Jvx[u_shoulder_lift_joint] = cos(shoulder_pan_joint)*(-89159/1000000 + 89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]))`
+/// - `wrist_3_link.Jvx[u_elbow_joint] = cos(shoulder_pan_joint)*(89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]))`
+/// - `wrist_3_link.Jvx[u_wrist_1_joint] = cos(shoulder_pan_joint)*(89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]))`
+/// - `wrist_3_link.Jvx[u_wrist_2_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*(89159/1000000 + (1569/4000)*[11 ops] - (89159/1000000 + [12 ops] + [5 ops]) + (17/40)*[4 ops] + (1893/20000)*[23 ops]) - ([11 ops]*[4 ops] + [4 ops]*[11 ops])*((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops]) + (2717/20000)*[1 ops] + [2 more terms, 46 ops])`
+/// - `wrist_3_link.Jvx[u_wrist_3_joint] = ((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops] + [29 ops]) + (2717/20000)*[1 ops] + [2 more terms, 46 ops])*sin(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([1 ops]*[1 ops] - [28 ops]*[1 ops])*(89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops] - (89159/1000000 + [12 ops] + [5 ops] + [24 ops]) + (1893/20000)*[23 ops])`
 /// - `wrist_3_link.Jvy[u_shoulder_pan_joint] = -(2717/20000)*sin(shoulder_pan_joint) + (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops]) - (93/1000)*sin(shoulder_pan_joint) + (1893/20000)*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + (1197/10000)*sin(shoulder_pan_joint)`
-/// - `wrist_3_link.Jvy[u_shoulder_lift_joint] = (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (1893/20000)*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + (17/40)*([2 ops] - [1 ops])*sin(shoulder_pan_joint)`
-/// - `wrist_3_link.Jvy[u_elbow_joint] = (1569/4000)*(-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
-/// - `wrist_3_link.Jvy[u_wrist_1_joint] = (1893/20000)*((-[8 ops] + [8 ops])*(-[1 ops] + [2 ops]) + ([8 ops] + [8 ops])*(-[1 ops] - [2 ops]))`
-/// - `wrist_3_link.Jvy[u_wrist_2_joint] = 0`
-/// - `wrist_3_link.Jvy[u_wrist_3_joint] = 0`
+/// - `wrist_3_link.Jvy[u_shoulder_lift_joint] = sin(shoulder_pan_joint)*(-89159/1000000 + 89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]))`
+/// - `wrist_3_link.Jvy[u_elbow_joint] = sin(shoulder_pan_joint)*(89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]))`
+/// - `wrist_3_link.Jvy[u_wrist_1_joint] = (89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]))*sin(shoulder_pan_joint)`
+/// - `wrist_3_link.Jvy[u_wrist_2_joint] = -(89159/1000000 + (1569/4000)*[11 ops] - (89159/1000000 + [12 ops] + [5 ops]) + (17/40)*[4 ops] + (1893/20000)*[23 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + ([11 ops]*[4 ops] + [4 ops]*[11 ops])*(-(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [2 ops]) - (2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + [2 more terms, 33 ops])`
+/// - `wrist_3_link.Jvy[u_wrist_3_joint] = -(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [29 ops] + [2 ops]) + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + [2 more terms, 33 ops])*sin(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops]) - (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops] - (89159/1000000 + [12 ops] + [5 ops] + [24 ops]) + (1893/20000)*[23 ops])`
 /// - `wrist_3_link.Jvz[u_shoulder_pan_joint] = 0`
-/// - `wrist_3_link.Jvz[u_shoulder_lift_joint] = (1569/4000)*([4 ops]*[1 ops] + [4 ops]*[1 ops]) + (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops]) + (1893/20000)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `wrist_3_link.Jvz[u_elbow_joint] = (1569/4000)*([4 ops]*[1 ops] - [4 ops]*[1 ops]) + (1893/20000)*([4 ops]*[11 ops] + [4 ops]*[11 ops])`
-/// - `wrist_3_link.Jvz[u_wrist_1_joint] = (1893/20000)*((-[1 ops] + [2 ops])*([6 ops] - [6 ops]) + ([6 ops] + [6 ops])*(-[1 ops] - [2 ops]))`
-/// - `wrist_3_link.Jvz[u_wrist_2_joint] = 0`
-/// - `wrist_3_link.Jvz[u_wrist_3_joint] = 0`
+/// - `wrist_3_link.Jvz[u_shoulder_lift_joint] = -cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (2717/20000)*[1 ops] + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + [2 more terms, 33 ops]) - ((17/40)*[6 ops] - (2717/20000)*cos(shoulder_pan_joint) - (1197/10000)*cos(shoulder_pan_joint) + (93/1000)*[1 ops] + (2717/20000)*[1 ops] + [2 more terms, 46 ops])*sin(shoulder_pan_joint)`
+/// - `wrist_3_link.Jvz[u_elbow_joint] = -((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) - ([7 ops] - (1197/10000)*[1 ops] + [2 ops]) + (93/1000)*[1 ops] + (2717/20000)*[1 ops] + [2 more terms, 46 ops])*sin(shoulder_pan_joint) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [2 ops]) + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + [2 more terms, 33 ops])`
+/// - `wrist_3_link.Jvz[u_wrist_1_joint] = -(-([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [15 ops]) + (17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (93/1000)*[1 ops] + (2717/20000)*[1 ops] + [2 more terms, 46 ops])*sin(shoulder_pan_joint) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + (1893/20000)*[28 ops] + [2 more terms, 27 ops])`
+/// - `wrist_3_link.Jvz[u_wrist_2_joint] = ((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops]) + (2717/20000)*[1 ops] + [2 more terms, 46 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) - ([14 ops]*[4 ops] + [14 ops]*[4 ops])*(-(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [2 ops]) - (2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + [2 more terms, 33 ops])`
+/// - `wrist_3_link.Jvz[u_wrist_3_joint] = ((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops] + [29 ops]) + (2717/20000)*[1 ops] + [2 more terms, 46 ops])*(-[1 ops]*[1 ops] - [1 ops]*[28 ops]) - (-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [29 ops] + [2 ops]) + (1569/4000)*[14 ops] - (93/1000)*sin(shoulder_pan_joint) + [2 more terms, 33 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops])`
 /// - `wrist_3_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `wrist_3_link.Jwx[u_shoulder_lift_joint] = ([1 ops]*[34 ops] - [28 ops]*[1 ops])*(-[1 ops]*[23 ops] + [1 ops]*[1 ops]*[23 ops]) - sin(wrist_2_joint)*([1 ops]*[1 ops] - [28 ops]*[1 ops])*([11 ops]*[4 ops] + [11 ops]*[4 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops]*[1 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops])`
-/// - `wrist_3_link.Jwx[u_elbow_joint] = ([1 ops]*[23 ops] + [23 ops]*[1 ops]*[1 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops]) - ([4 ops]*[11 ops] + [4 ops]*[11 ops])*sin(wrist_2_joint)*([1 ops]*[1 ops] - [28 ops]*[1 ops]) + (-[1 ops]*[23 ops] + [23 ops]*[1 ops]*[1 ops])*([1 ops]*[34 ops] - [28 ops]*[1 ops])`
-/// - `wrist_3_link.Jwx[u_wrist_1_joint] = ([23 ops]*[1 ops]*[1 ops] + [1 ops]*[23 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops]) - ([11 ops]*[4 ops] + [4 ops]*[11 ops])*sin(wrist_2_joint)*([1 ops]*[1 ops] - [28 ops]*[1 ops]) + ([23 ops]*[1 ops]*[1 ops] - [1 ops]*[23 ops])*([1 ops]*[34 ops] - [28 ops]*[1 ops])`
-/// - `wrist_3_link.Jwx[u_wrist_2_joint] = -cos(wrist_2_joint)*([1 ops]*[1 ops] - [28 ops]*[1 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) - sin(wrist_2_joint)*([34 ops]*[1 ops] + [28 ops]*[1 ops])*sin(wrist_3_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops]) - sin(wrist_2_joint)*cos(wrist_3_joint)*([1 ops]*[34 ops] - [28 ops]*[1 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `wrist_3_link.Jwx[u_wrist_3_joint] = ([1 ops]*[34 ops] - [28 ops]*[1 ops])*(-[23 ops]*[1 ops] - [1 ops]*[1 ops]*[23 ops]) + ([34 ops]*[1 ops] + [28 ops]*[1 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])`
-/// - `wrist_3_link.Jwy[u_shoulder_pan_joint] = (-[28 ops]*[1 ops] + [1 ops]*[34 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) - sin(wrist_2_joint)*(-[28 ops]*[1 ops] - [1 ops]*[1 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops])`
-/// - `wrist_3_link.Jwy[u_shoulder_lift_joint] = ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([28 ops]*[1 ops]*[1 ops] + [28 ops]*[1 ops]) + (-[28 ops]*[1 ops] + [28 ops]*[1 ops]*[1 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint)^2*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `wrist_3_link.Jwy[u_elbow_joint] = ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([28 ops]*[1 ops] + [28 ops]*[1 ops]*[1 ops]) + ([28 ops]*[1 ops]*[1 ops] - [28 ops]*[1 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint)^2*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `wrist_3_link.Jwy[u_wrist_1_joint] = ([1 ops]*[28 ops]*[1 ops] - [28 ops]*[1 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) + sin(wrist_2_joint)^2*([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([1 ops]*[28 ops]*[1 ops] + [1 ops]*[28 ops])`
-/// - `wrist_3_link.Jwy[u_wrist_2_joint] = (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*cos(wrist_3_joint)*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) + ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*(-[1 ops]*[1 ops] - [1 ops]*[28 ops])*sin(wrist_3_joint) - sin(wrist_2_joint)*(-[1 ops]*[28 ops] + [1 ops]*[1 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `wrist_3_link.Jwy[u_wrist_3_joint] = (-[34 ops]*[1 ops] - [1 ops]*[28 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) + ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([34 ops]*[1 ops] - [1 ops]*[28 ops])`
-/// - `wrist_3_link.Jwz[u_shoulder_pan_joint] = (-[1 ops]*[1 ops] - [1 ops]*[28 ops])^2 + ([34 ops]*[1 ops] + [1 ops]*[28 ops])^2 + ([34 ops]*[1 ops] - [1 ops]*[28 ops])^2`
-/// - `wrist_3_link.Jwz[u_shoulder_lift_joint] = ([34 ops]*[1 ops] - [1 ops]*[28 ops])*(-[28 ops]*[1 ops] + [28 ops]*[1 ops]*[1 ops]) - (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint) + ([1 ops]*[28 ops] + [28 ops]*[1 ops]*[1 ops])*([34 ops]*[1 ops] + [1 ops]*[28 ops])`
-/// - `wrist_3_link.Jwz[u_elbow_joint] = ([28 ops]*[1 ops] + [1 ops]*[28 ops]*[1 ops])*([34 ops]*[1 ops] + [1 ops]*[28 ops]) - (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*sin(wrist_2_joint)*([14 ops]*[4 ops] + [14 ops]*[4 ops]) + ([1 ops]*[28 ops]*[1 ops] - [28 ops]*[1 ops])*([34 ops]*[1 ops] - [1 ops]*[28 ops])`
-/// - `wrist_3_link.Jwz[u_wrist_1_joint] = ([34 ops]*[1 ops] - [1 ops]*[28 ops])*([28 ops]*[1 ops]*[1 ops] - [28 ops]*[1 ops]) - ([14 ops]*[4 ops] + [4 ops]*[14 ops])*(-[1 ops]*[1 ops] - [1 ops]*[28 ops])*sin(wrist_2_joint) + ([34 ops]*[1 ops] + [1 ops]*[28 ops])*([28 ops]*[1 ops] + [28 ops]*[1 ops]*[1 ops])`
-/// - `wrist_3_link.Jwz[u_wrist_2_joint] = ([34 ops]*[1 ops] - [1 ops]*[28 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops])*cos(wrist_3_joint) + ([34 ops]*[1 ops] + [1 ops]*[28 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops])*sin(wrist_3_joint) + (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(-[1 ops]*[1 ops] - [28 ops]*[1 ops])`
-/// - `wrist_3_link.Jwz[u_wrist_3_joint] = ([34 ops]*[1 ops] + [1 ops]*[28 ops])*([1 ops]*[34 ops] - [28 ops]*[1 ops]) + ([34 ops]*[1 ops] - [1 ops]*[28 ops])*(-[28 ops]*[1 ops] - [34 ops]*[1 ops])`
-/// - `ee_link.Jvx[u_shoulder_pan_joint] = (823/10000)*(-[28 ops]*[1 ops] - [1 ops]*[1 ops]) - (2717/20000)*cos(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) + (1569/4000)*(-[4 ops]*[1 ops]*[1 ops] - [4 ops]*[1 ops]*[1 ops]) + [2 more terms, 33 ops]`
-/// - `ee_link.Jvx[u_shoulder_lift_joint] = -(823/10000)*([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint) + (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops]) + (17/40)*([2 ops] - [1 ops])*cos(shoulder_pan_joint)`
-/// - `ee_link.Jvx[u_elbow_joint] = (1893/20000)*([4 ops]*[14 ops] + [14 ops]*[4 ops]) + (1569/4000)*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) - (823/10000)*([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint)`
-/// - `ee_link.Jvx[u_wrist_1_joint] = (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops]) - (823/10000)*sin(wrist_2_joint)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
-/// - `ee_link.Jvx[u_wrist_2_joint] = (823/10000)*(-cos(wrist_2_joint)*([19 ops] + [19 ops]) + sin(wrist_2_joint)*sin(shoulder_pan_joint))`
-/// - `ee_link.Jvx[u_wrist_3_joint] = 0`
+/// - `wrist_3_link.Jwx[u_shoulder_lift_joint] = -sin(shoulder_pan_joint)`
+/// - `wrist_3_link.Jwx[u_elbow_joint] = -sin(shoulder_pan_joint)`
+/// - `wrist_3_link.Jwx[u_wrist_1_joint] = -sin(shoulder_pan_joint)`
+/// - `wrist_3_link.Jwx[u_wrist_2_joint] = ([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops]) + (4.896588860146748e-12*[1 ops] + cos(wrist_1_joint))*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
+/// - `wrist_3_link.Jwx[u_wrist_3_joint] = -cos(wrist_2_joint)*sin(shoulder_pan_joint) - sin(wrist_2_joint)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
+/// - `wrist_3_link.Jwy[u_shoulder_pan_joint] = 0`
+/// - `wrist_3_link.Jwy[u_shoulder_lift_joint] = cos(shoulder_pan_joint)`
+/// - `wrist_3_link.Jwy[u_elbow_joint] = cos(shoulder_pan_joint)`
+/// - `wrist_3_link.Jwy[u_wrist_1_joint] = cos(shoulder_pan_joint)`
+/// - `wrist_3_link.Jwy[u_wrist_2_joint] = (-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*(4.896588860146748e-12*[1 ops] + cos(wrist_1_joint)) + ([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops])`
+/// - `wrist_3_link.Jwy[u_wrist_3_joint] = cos(shoulder_pan_joint)*cos(wrist_2_joint) - ([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint)`
+/// - `wrist_3_link.Jwz[u_shoulder_pan_joint] = 1`
+/// - `wrist_3_link.Jwz[u_shoulder_lift_joint] = 0`
+/// - `wrist_3_link.Jwz[u_elbow_joint] = 0`
+/// - `wrist_3_link.Jwz[u_wrist_1_joint] = 0`
+/// - `wrist_3_link.Jwz[u_wrist_2_joint] = ([4 ops]*[1 ops] + [4 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops]) + (4.896588860146748e-12*[1 ops] + cos(wrist_1_joint))*([4 ops]*[1 ops] - [4 ops]*[1 ops])`
+/// - `wrist_3_link.Jwz[u_wrist_3_joint] = -sin(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
+/// - `ee_link.Jvx[u_shoulder_pan_joint] = -(17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (823/10000)*([1 ops]*[1 ops] - [28 ops]*[1 ops]) - (93/1000)*cos(shoulder_pan_joint) - (2717/20000)*cos(shoulder_pan_joint) - [2 more terms, 46 ops]`
+/// - `ee_link.Jvx[u_shoulder_lift_joint] = (-89159/1000000 + 89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))*cos(shoulder_pan_joint)`
+/// - `ee_link.Jvx[u_elbow_joint] = cos(shoulder_pan_joint)*(89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))`
+/// - `ee_link.Jvx[u_wrist_1_joint] = cos(shoulder_pan_joint)*(89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))`
+/// - `ee_link.Jvx[u_wrist_2_joint] = -((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops]) + [3 more terms, 49 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*(89159/1000000 + (1569/4000)*[11 ops] - (89159/1000000 + [12 ops] + [5 ops]) + (17/40)*[4 ops] + (1893/20000)*[23 ops] - (823/10000)*[1 ops]*[23 ops])`
+/// - `ee_link.Jvx[u_wrist_3_joint] = ([1 ops]*[1 ops] - [28 ops]*[1 ops])*(89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops] - (89159/1000000 + [12 ops] + [5 ops] + [24 ops]) + (1893/20000)*[23 ops] - (823/10000)*[1 ops]*[23 ops]) + sin(wrist_2_joint)*((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops] + [29 ops]) + [3 more terms, 49 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
 /// - `ee_link.Jvy[u_shoulder_pan_joint] = -(2717/20000)*sin(shoulder_pan_joint) + (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops]) + (823/10000)*(-[1 ops]*[1 ops] - [1 ops]*[28 ops]) - (93/1000)*sin(shoulder_pan_joint) + [2 more terms, 33 ops]`
-/// - `ee_link.Jvy[u_shoulder_lift_joint] = (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) - (823/10000)*([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint) + (1893/20000)*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + (17/40)*([2 ops] - [1 ops])*sin(shoulder_pan_joint)`
-/// - `ee_link.Jvy[u_elbow_joint] = (1569/4000)*(-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops]) - (823/10000)*sin(wrist_2_joint)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
-/// - `ee_link.Jvy[u_wrist_1_joint] = -(823/10000)*([14 ops]*[4 ops] + [4 ops]*[14 ops])*sin(wrist_2_joint) + (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
-/// - `ee_link.Jvy[u_wrist_2_joint] = (823/10000)*(-cos(shoulder_pan_joint)*sin(wrist_2_joint) - ([19 ops] + [19 ops])*cos(wrist_2_joint))`
-/// - `ee_link.Jvy[u_wrist_3_joint] = 0`
+/// - `ee_link.Jvy[u_shoulder_lift_joint] = (-89159/1000000 + 89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))*sin(shoulder_pan_joint)`
+/// - `ee_link.Jvy[u_elbow_joint] = (89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))*sin(shoulder_pan_joint)`
+/// - `ee_link.Jvy[u_wrist_1_joint] = (89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))*sin(shoulder_pan_joint)`
+/// - `ee_link.Jvy[u_wrist_2_joint] = ([11 ops]*[4 ops] + [4 ops]*[11 ops])*(-(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [2 ops]) - (2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops]) - (89159/1000000 + (1569/4000)*[11 ops] - (89159/1000000 + [12 ops] + [5 ops]) + (17/40)*[4 ops] + (1893/20000)*[23 ops] - (823/10000)*[1 ops]*[23 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops])`
+/// - `ee_link.Jvy[u_wrist_3_joint] = -(-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops] - (89159/1000000 + [12 ops] + [5 ops] + [24 ops]) + (1893/20000)*[23 ops] - (823/10000)*[1 ops]*[23 ops]) - (-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [29 ops] + [2 ops]) + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops])*sin(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
 /// - `ee_link.Jvz[u_shoulder_pan_joint] = 0`
-/// - `ee_link.Jvz[u_shoulder_lift_joint] = -(823/10000)*sin(wrist_2_joint)*([11 ops]*[4 ops] + [11 ops]*[4 ops]) + (1569/4000)*([4 ops]*[1 ops] + [4 ops]*[1 ops]) + (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops]) + (1893/20000)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `ee_link.Jvz[u_elbow_joint] = (1569/4000)*([4 ops]*[1 ops] - [4 ops]*[1 ops]) - (823/10000)*([4 ops]*[11 ops] + [4 ops]*[11 ops])*sin(wrist_2_joint) + (1893/20000)*([4 ops]*[11 ops] + [4 ops]*[11 ops])`
-/// - `ee_link.Jvz[u_wrist_1_joint] = -(823/10000)*([11 ops]*[4 ops] + [4 ops]*[11 ops])*sin(wrist_2_joint) + (1893/20000)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `ee_link.Jvz[u_wrist_2_joint] = -(823/10000)*cos(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `ee_link.Jvz[u_wrist_3_joint] = 0`
+/// - `ee_link.Jvz[u_shoulder_lift_joint] = -((17/40)*[6 ops] - (2717/20000)*cos(shoulder_pan_joint) - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] + [3 more terms, 49 ops])*sin(shoulder_pan_joint) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (2717/20000)*[1 ops] + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops])`
+/// - `ee_link.Jvz[u_elbow_joint] = -((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops]) + (93/1000)*[1 ops] + [3 more terms, 49 ops])*sin(shoulder_pan_joint) - (-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [2 ops]) + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops])*cos(shoulder_pan_joint)`
+/// - `ee_link.Jvz[u_wrist_1_joint] = -cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] + (823/10000)*[34 ops] - (93/1000)*sin(shoulder_pan_joint) + [3 more terms, 57 ops]) - sin(shoulder_pan_joint)*(-([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [15 ops]) + (17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] + [3 more terms, 49 ops])`
+/// - `ee_link.Jvz[u_wrist_2_joint] = -([14 ops]*[4 ops] + [14 ops]*[4 ops])*(-(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [2 ops]) - (2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops]) + ((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops]) + [3 more terms, 49 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops])`
+/// - `ee_link.Jvz[u_wrist_3_joint] = (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops] + [29 ops]) + [3 more terms, 49 ops]) - (-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [29 ops] + [2 ops]) + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops])`
 /// - `ee_link.Jwx[u_shoulder_pan_joint] = 0`
-/// - `ee_link.Jwx[u_shoulder_lift_joint] = (-([36 ops] - [30 ops]) + 4.896588860146748e-12*[34 ops])*(-4.896588860146748e-12*[1 ops]*[23 ops] - (-[25 ops] + [27 ops])) + (4.896588860146748e-12*[43 ops] + [1 ops]*[1 ops] - [28 ops]*[1 ops])*(-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops]) + ([1 ops]*[23 ops] + [1 ops]*[23 ops]*[1 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops])`
-/// - `ee_link.Jwx[u_elbow_joint] = ([1 ops]*[23 ops] + [23 ops]*[1 ops]*[1 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops]) + (-([36 ops] - [30 ops]) + 4.896588860146748e-12*[34 ops])*(-(-[25 ops] + [27 ops]) - 4.896588860146748e-12*[23 ops]*[1 ops]) + (4.896588860146748e-12*[43 ops] + [1 ops]*[1 ops] - [28 ops]*[1 ops])*(-[23 ops]*[1 ops] + 4.896588860146748e-12*[34 ops])`
-/// - `ee_link.Jwx[u_wrist_1_joint] = (4.896588860146748e-12*[43 ops] + [1 ops]*[1 ops] - [28 ops]*[1 ops])*(-[23 ops]*[1 ops] + 4.896588860146748e-12*[34 ops]) + ([23 ops]*[1 ops]*[1 ops] + [1 ops]*[23 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops]) + (-([36 ops] - [30 ops]) + 4.896588860146748e-12*[34 ops])*(-([27 ops] - [25 ops]) - 4.896588860146748e-12*[23 ops]*[1 ops])`
-/// - `ee_link.Jwx[u_wrist_2_joint] = (-([36 ops] - [30 ops]) + 4.896588860146748e-12*[34 ops])*(-4.896588860146748e-12*[1 ops]*[23 ops] + [1 ops]*[1 ops]*[23 ops]) - sin(wrist_2_joint)*([34 ops]*[1 ops] + [28 ops]*[1 ops])*sin(wrist_3_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + (4.896588860146748e-12*[43 ops] + [1 ops]*[1 ops] - [28 ops]*[1 ops])*(-[1 ops]*[23 ops] - 4.896588860146748e-12*[1 ops]*[1 ops]*[23 ops])`
-/// - `ee_link.Jwx[u_wrist_3_joint] = -(-([36 ops] - [30 ops]) + 4.896588860146748e-12*[34 ops])*(-[23 ops]*[1 ops] - [1 ops]*[1 ops]*[23 ops]) + ([34 ops]*[1 ops] + [28 ops]*[1 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) + 4.896588860146748e-12*(4.896588860146748e-12*[43 ops] + [1 ops]*[1 ops] - [28 ops]*[1 ops])*(-[23 ops]*[1 ops] - [1 ops]*[1 ops]*[23 ops])`
-/// - `ee_link.Jwy[u_shoulder_pan_joint] = (-(-[30 ops] + [36 ops]) + 4.896588860146748e-12*[34 ops])*(-4.896588860146748e-12*[1 ops]*[23 ops] - (-[25 ops] + [27 ops])) + ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops]) + (-[28 ops]*[1 ops] - [1 ops]*[1 ops] + 4.896588860146748e-12*[43 ops])*(-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops])`
-/// - `ee_link.Jwy[u_shoulder_lift_joint] = ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([28 ops]*[1 ops]*[1 ops] + [28 ops]*[1 ops]) + (-[28 ops]*[1 ops] + 4.896588860146748e-12*[39 ops])*(-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops]) + (-4.896588860146748e-12*[1 ops]*[23 ops] - (-[25 ops] + [27 ops]))*(-(-[30 ops] + [32 ops]) - 4.896588860146748e-12*[28 ops]*[1 ops])`
-/// - `ee_link.Jwy[u_elbow_joint] = ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([28 ops]*[1 ops] + [28 ops]*[1 ops]*[1 ops]) + (4.896588860146748e-12*[39 ops] - [28 ops]*[1 ops])*(-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops]) + (-4.896588860146748e-12*[1 ops]*[23 ops] - (-[25 ops] + [27 ops]))*(-4.896588860146748e-12*[28 ops]*[1 ops] - ([32 ops] - [30 ops]))`
-/// - `ee_link.Jwy[u_wrist_1_joint] = (-4.896588860146748e-12*[1 ops]*[23 ops] - (-[25 ops] + [27 ops]))*(-4.896588860146748e-12*[1 ops]*[28 ops] - ([32 ops] - [30 ops])) + (-[1 ops]*[28 ops] + 4.896588860146748e-12*[39 ops])*(-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops]) + ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([1 ops]*[28 ops]*[1 ops] + [1 ops]*[28 ops])`
-/// - `ee_link.Jwy[u_wrist_2_joint] = ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*(-[1 ops]*[1 ops] - [1 ops]*[28 ops])*sin(wrist_3_joint) + (-4.896588860146748e-12*[1 ops]*[23 ops] - (-[25 ops] + [27 ops]))*(4.896588860146748e-12*[34 ops] - [34 ops]*[1 ops]) + (4.896588860146748e-12*[34 ops]*[1 ops] - [1 ops]*[28 ops] + [1 ops]*[1 ops])*(-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops])`
-/// - `ee_link.Jwy[u_wrist_3_joint] = -(-4.896588860146748e-12*[1 ops]*[23 ops] - (-[25 ops] + [27 ops]))*(-[34 ops]*[1 ops] - [1 ops]*[28 ops]) + ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([34 ops]*[1 ops] - [1 ops]*[28 ops]) + 4.896588860146748e-12*(-[34 ops]*[1 ops] - [1 ops]*[28 ops])*(-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops])`
-/// - `ee_link.Jwz[u_shoulder_pan_joint] = ([34 ops]*[1 ops] + [1 ops]*[28 ops])^2 + (4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops])^2 + (4.896588860146748e-12*[34 ops] - ([36 ops] - [30 ops]))^2`
-/// - `ee_link.Jwz[u_shoulder_lift_joint] = (4.896588860146748e-12*[34 ops] - ([36 ops] - [30 ops]))*(-4.896588860146748e-12*[28 ops]*[1 ops] - (-[30 ops] + [32 ops])) + (-[28 ops]*[1 ops] + 4.896588860146748e-12*[39 ops])*(4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops]) + ([1 ops]*[28 ops] + [28 ops]*[1 ops]*[1 ops])*([34 ops]*[1 ops] + [1 ops]*[28 ops])`
-/// - `ee_link.Jwz[u_elbow_joint] = ([28 ops]*[1 ops] + [1 ops]*[28 ops]*[1 ops])*([34 ops]*[1 ops] + [1 ops]*[28 ops]) + (4.896588860146748e-12*[39 ops] - [1 ops]*[28 ops])*(4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops]) + (4.896588860146748e-12*[34 ops] - ([36 ops] - [30 ops]))*(-([32 ops] - [30 ops]) - 4.896588860146748e-12*[1 ops]*[28 ops])`
-/// - `ee_link.Jwz[u_wrist_1_joint] = (4.896588860146748e-12*[34 ops] - ([36 ops] - [30 ops]))*(-([32 ops] - [30 ops]) - 4.896588860146748e-12*[28 ops]*[1 ops]) + (4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops])*(4.896588860146748e-12*[39 ops] - [28 ops]*[1 ops]) + ([34 ops]*[1 ops] + [1 ops]*[28 ops])*([28 ops]*[1 ops] + [28 ops]*[1 ops]*[1 ops])`
-/// - `ee_link.Jwz[u_wrist_2_joint] = (-[1 ops]*[1 ops] + 4.896588860146748e-12*[34 ops]*[1 ops] - [28 ops]*[1 ops])*(4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops]) + (4.896588860146748e-12*[34 ops] - ([36 ops] - [30 ops]))*(4.896588860146748e-12*[34 ops] - [34 ops]*[1 ops]) + ([34 ops]*[1 ops] + [1 ops]*[28 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops])*sin(wrist_3_joint)`
-/// - `ee_link.Jwz[u_wrist_3_joint] = ([34 ops]*[1 ops] + [1 ops]*[28 ops])*([1 ops]*[34 ops] - [28 ops]*[1 ops]) + 4.896588860146748e-12*(-[28 ops]*[1 ops] - [34 ops]*[1 ops])*(4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops]) - (4.896588860146748e-12*[34 ops] - ([36 ops] - [30 ops]))*(-[28 ops]*[1 ops] - [34 ops]*[1 ops])`
-/// - `tool0.Jvx[u_shoulder_pan_joint] = (823/10000)*(-[28 ops]*[1 ops] - [1 ops]*[1 ops]) - (2717/20000)*cos(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (17/40)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) + (1569/4000)*(-[4 ops]*[1 ops]*[1 ops] - [4 ops]*[1 ops]*[1 ops]) + [2 more terms, 33 ops]`
-/// - `tool0.Jvx[u_shoulder_lift_joint] = -(823/10000)*([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint) + (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops]) + (17/40)*([2 ops] - [1 ops])*cos(shoulder_pan_joint)`
-/// - `tool0.Jvx[u_elbow_joint] = (1893/20000)*([4 ops]*[14 ops] + [14 ops]*[4 ops]) + (1569/4000)*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) - (823/10000)*([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint)`
-/// - `tool0.Jvx[u_wrist_1_joint] = (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops]) - (823/10000)*sin(wrist_2_joint)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
-/// - `tool0.Jvx[u_wrist_2_joint] = (823/10000)*(-cos(wrist_2_joint)*([19 ops] + [19 ops]) + sin(wrist_2_joint)*sin(shoulder_pan_joint))`
-/// - `tool0.Jvx[u_wrist_3_joint] = 0`
+/// - `ee_link.Jwx[u_shoulder_lift_joint] = -sin(shoulder_pan_joint)`
+/// - `ee_link.Jwx[u_elbow_joint] = -sin(shoulder_pan_joint)`
+/// - `ee_link.Jwx[u_wrist_1_joint] = -sin(shoulder_pan_joint)`
+/// - `ee_link.Jwx[u_wrist_2_joint] = ([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops]) + (4.896588860146748e-12*[1 ops] + cos(wrist_1_joint))*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
+/// - `ee_link.Jwx[u_wrist_3_joint] = -cos(wrist_2_joint)*sin(shoulder_pan_joint) - sin(wrist_2_joint)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
+/// - `ee_link.Jwy[u_shoulder_pan_joint] = 0`
+/// - `ee_link.Jwy[u_shoulder_lift_joint] = cos(shoulder_pan_joint)`
+/// - `ee_link.Jwy[u_elbow_joint] = cos(shoulder_pan_joint)`
+/// - `ee_link.Jwy[u_wrist_1_joint] = cos(shoulder_pan_joint)`
+/// - `ee_link.Jwy[u_wrist_2_joint] = (-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*(4.896588860146748e-12*[1 ops] + cos(wrist_1_joint)) + ([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops])`
+/// - `ee_link.Jwy[u_wrist_3_joint] = cos(shoulder_pan_joint)*cos(wrist_2_joint) - ([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint)`
+/// - `ee_link.Jwz[u_shoulder_pan_joint] = 1`
+/// - `ee_link.Jwz[u_shoulder_lift_joint] = 0`
+/// - `ee_link.Jwz[u_elbow_joint] = 0`
+/// - `ee_link.Jwz[u_wrist_1_joint] = 0`
+/// - `ee_link.Jwz[u_wrist_2_joint] = ([4 ops]*[1 ops] + [4 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops]) + (4.896588860146748e-12*[1 ops] + cos(wrist_1_joint))*([4 ops]*[1 ops] - [4 ops]*[1 ops])`
+/// - `ee_link.Jwz[u_wrist_3_joint] = -sin(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
+/// - `tool0.Jvx[u_shoulder_pan_joint] = -(17/40)*([2 ops] + [1 ops])*sin(shoulder_pan_joint) + (1197/10000)*cos(shoulder_pan_joint) - (823/10000)*([1 ops]*[1 ops] - [28 ops]*[1 ops]) - (93/1000)*cos(shoulder_pan_joint) - (2717/20000)*cos(shoulder_pan_joint) - [2 more terms, 46 ops]`
+/// - `tool0.Jvx[u_shoulder_lift_joint] = (-89159/1000000 + 89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))*cos(shoulder_pan_joint)`
+/// - `tool0.Jvx[u_elbow_joint] = cos(shoulder_pan_joint)*(89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))`
+/// - `tool0.Jvx[u_wrist_1_joint] = cos(shoulder_pan_joint)*(89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))`
+/// - `tool0.Jvx[u_wrist_2_joint] = -((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops]) + [3 more terms, 49 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*(89159/1000000 + (1569/4000)*[11 ops] - (89159/1000000 + [12 ops] + [5 ops]) + (17/40)*[4 ops] + (1893/20000)*[23 ops] - (823/10000)*[1 ops]*[23 ops])`
+/// - `tool0.Jvx[u_wrist_3_joint] = ([1 ops]*[1 ops] - [28 ops]*[1 ops])*(89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops] - (89159/1000000 + [12 ops] + [5 ops] + [24 ops]) + (1893/20000)*[23 ops] - (823/10000)*[1 ops]*[23 ops]) + sin(wrist_2_joint)*((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops] + [29 ops]) + [3 more terms, 49 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
 /// - `tool0.Jvy[u_shoulder_pan_joint] = -(2717/20000)*sin(shoulder_pan_joint) + (17/40)*cos(shoulder_pan_joint)*([2 ops] + [1 ops]) + (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops]) + (823/10000)*(-[1 ops]*[1 ops] - [1 ops]*[28 ops]) - (93/1000)*sin(shoulder_pan_joint) + [2 more terms, 33 ops]`
-/// - `tool0.Jvy[u_shoulder_lift_joint] = (1569/4000)*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) - (823/10000)*([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint) + (1893/20000)*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + (17/40)*([2 ops] - [1 ops])*sin(shoulder_pan_joint)`
-/// - `tool0.Jvy[u_elbow_joint] = (1569/4000)*(-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops]) - (823/10000)*sin(wrist_2_joint)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
-/// - `tool0.Jvy[u_wrist_1_joint] = -(823/10000)*([14 ops]*[4 ops] + [4 ops]*[14 ops])*sin(wrist_2_joint) + (1893/20000)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
-/// - `tool0.Jvy[u_wrist_2_joint] = (823/10000)*(-cos(shoulder_pan_joint)*sin(wrist_2_joint) - ([19 ops] + [19 ops])*cos(wrist_2_joint))`
-/// - `tool0.Jvy[u_wrist_3_joint] = 0`
+/// - `tool0.Jvy[u_shoulder_lift_joint] = (-89159/1000000 + 89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))*sin(shoulder_pan_joint)`
+/// - `tool0.Jvy[u_elbow_joint] = (89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))*sin(shoulder_pan_joint)`
+/// - `tool0.Jvy[u_wrist_1_joint] = (89159/1000000 + (1569/4000)*([6 ops] + [6 ops]) - (89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops]) + (17/40)*([2 ops] - [1 ops]) + (1893/20000)*([16 ops] + [16 ops]) - (823/10000)*sin(wrist_2_joint)*([16 ops] + [16 ops]))*sin(shoulder_pan_joint)`
+/// - `tool0.Jvy[u_wrist_2_joint] = ([11 ops]*[4 ops] + [4 ops]*[11 ops])*(-(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [2 ops]) - (2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops]) - (89159/1000000 + (1569/4000)*[11 ops] - (89159/1000000 + [12 ops] + [5 ops]) + (17/40)*[4 ops] + (1893/20000)*[23 ops] - (823/10000)*[1 ops]*[23 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops])`
+/// - `tool0.Jvy[u_wrist_3_joint] = -(-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(89159/1000000 + (1569/4000)*[11 ops] + (17/40)*[4 ops] - (89159/1000000 + [12 ops] + [5 ops] + [24 ops]) + (1893/20000)*[23 ops] - (823/10000)*[1 ops]*[23 ops]) - (-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [29 ops] + [2 ops]) + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops])*sin(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
 /// - `tool0.Jvz[u_shoulder_pan_joint] = 0`
-/// - `tool0.Jvz[u_shoulder_lift_joint] = -(823/10000)*sin(wrist_2_joint)*([11 ops]*[4 ops] + [11 ops]*[4 ops]) + (1569/4000)*([4 ops]*[1 ops] + [4 ops]*[1 ops]) + (17/40)*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops]) + (1893/20000)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `tool0.Jvz[u_elbow_joint] = (1569/4000)*([4 ops]*[1 ops] - [4 ops]*[1 ops]) - (823/10000)*([4 ops]*[11 ops] + [4 ops]*[11 ops])*sin(wrist_2_joint) + (1893/20000)*([4 ops]*[11 ops] + [4 ops]*[11 ops])`
-/// - `tool0.Jvz[u_wrist_1_joint] = -(823/10000)*([11 ops]*[4 ops] + [4 ops]*[11 ops])*sin(wrist_2_joint) + (1893/20000)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `tool0.Jvz[u_wrist_2_joint] = -(823/10000)*cos(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `tool0.Jvz[u_wrist_3_joint] = 0`
+/// - `tool0.Jvz[u_shoulder_lift_joint] = -((17/40)*[6 ops] - (2717/20000)*cos(shoulder_pan_joint) - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] + [3 more terms, 49 ops])*sin(shoulder_pan_joint) - cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (2717/20000)*[1 ops] + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops])`
+/// - `tool0.Jvz[u_elbow_joint] = -((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops]) + (93/1000)*[1 ops] + [3 more terms, 49 ops])*sin(shoulder_pan_joint) - (-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [2 ops]) + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops])*cos(shoulder_pan_joint)`
+/// - `tool0.Jvz[u_wrist_1_joint] = -cos(shoulder_pan_joint)*(-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] + (823/10000)*[34 ops] - (93/1000)*sin(shoulder_pan_joint) + [3 more terms, 57 ops]) - sin(shoulder_pan_joint)*(-([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [15 ops]) + (17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] + [3 more terms, 49 ops])`
+/// - `tool0.Jvz[u_wrist_2_joint] = -([14 ops]*[4 ops] + [14 ops]*[4 ops])*(-(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [2 ops]) - (2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops]) + ((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops]) + [3 more terms, 49 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops])`
+/// - `tool0.Jvz[u_wrist_3_joint] = (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*((17/40)*[6 ops] - (1197/10000)*cos(shoulder_pan_joint) + (823/10000)*[34 ops] + (93/1000)*[1 ops] - ([7 ops] - (1197/10000)*[1 ops] + [2 ops] + [2 ops] + [15 ops] + [29 ops]) + [3 more terms, 49 ops]) - (-(2717/20000)*sin(shoulder_pan_joint) + (17/40)*[6 ops] - (-(2717/20000)*[1 ops] + [7 ops] + [15 ops] - (93/1000)*[1 ops] + [29 ops] + [2 ops]) + (1569/4000)*[14 ops] + (823/10000)*[34 ops] + [3 more terms, 36 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops])`
 /// - `tool0.Jwx[u_shoulder_pan_joint] = 0`
-/// - `tool0.Jwx[u_shoulder_lift_joint] = ([1 ops]*[34 ops] - [28 ops]*[1 ops])*(-[1 ops]*[23 ops] + [1 ops]*[1 ops]*[23 ops]) + (4.896588860146748e-12*[34 ops] - ([36 ops] + [30 ops]))*(-4.896588860146748e-12*[1 ops]*[23 ops] - ([25 ops] + [27 ops])) + (4.896588860146748e-12*[34 ops] - [1 ops]*[23 ops])*([1 ops]*[1 ops] + 4.896588860146748e-12*[43 ops] - [28 ops]*[1 ops])`
-/// - `tool0.Jwx[u_elbow_joint] = (-[23 ops]*[1 ops] + 4.896588860146748e-12*[34 ops])*([1 ops]*[1 ops] + 4.896588860146748e-12*[43 ops] - [28 ops]*[1 ops]) + (-[1 ops]*[23 ops] + [23 ops]*[1 ops]*[1 ops])*([1 ops]*[34 ops] - [28 ops]*[1 ops]) + (4.896588860146748e-12*[34 ops] - ([36 ops] + [30 ops]))*(-([25 ops] + [27 ops]) - 4.896588860146748e-12*[23 ops]*[1 ops])`
-/// - `tool0.Jwx[u_wrist_1_joint] = (4.896588860146748e-12*[34 ops] - ([36 ops] + [30 ops]))*(-([27 ops] + [25 ops]) - 4.896588860146748e-12*[23 ops]*[1 ops]) + (4.896588860146748e-12*[34 ops] - [23 ops]*[1 ops])*([1 ops]*[1 ops] + 4.896588860146748e-12*[43 ops] - [28 ops]*[1 ops]) + ([23 ops]*[1 ops]*[1 ops] - [1 ops]*[23 ops])*([1 ops]*[34 ops] - [28 ops]*[1 ops])`
-/// - `tool0.Jwx[u_wrist_2_joint] = (4.896588860146748e-12*[34 ops] - ([36 ops] + [30 ops]))*([1 ops]*[1 ops]*[23 ops] - 4.896588860146748e-12*[1 ops]*[23 ops]) + (-4.896588860146748e-12*[1 ops]*[1 ops]*[23 ops] - [1 ops]*[23 ops])*([1 ops]*[1 ops] + 4.896588860146748e-12*[43 ops] - [28 ops]*[1 ops]) - sin(wrist_2_joint)*cos(wrist_3_joint)*([1 ops]*[34 ops] - [28 ops]*[1 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
-/// - `tool0.Jwx[u_wrist_3_joint] = 4.896588860146748e-12*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([1 ops]*[1 ops] + 4.896588860146748e-12*[43 ops] - [28 ops]*[1 ops]) + ([1 ops]*[34 ops] - [28 ops]*[1 ops])*(-[23 ops]*[1 ops] - [1 ops]*[1 ops]*[23 ops]) - (4.896588860146748e-12*[34 ops] - ([36 ops] + [30 ops]))*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])`
-/// - `tool0.Jwy[u_shoulder_pan_joint] = (-[28 ops]*[1 ops] + [1 ops]*[34 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) + (-4.896588860146748e-12*[1 ops]*[23 ops] - ([25 ops] + [27 ops]))*(-([36 ops] + [30 ops]) + 4.896588860146748e-12*[34 ops]) + (-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops])*(-[28 ops]*[1 ops] + 4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops])`
-/// - `tool0.Jwy[u_shoulder_lift_joint] = (-[28 ops]*[1 ops] + [28 ops]*[1 ops]*[1 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) + (-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops])*(4.896588860146748e-12*[39 ops] - [28 ops]*[1 ops]) + (-4.896588860146748e-12*[1 ops]*[23 ops] - ([25 ops] + [27 ops]))*(-4.896588860146748e-12*[28 ops]*[1 ops] - ([32 ops] + [30 ops]))`
-/// - `tool0.Jwy[u_elbow_joint] = ([28 ops]*[1 ops]*[1 ops] - [28 ops]*[1 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) + (-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops])*(4.896588860146748e-12*[39 ops] - [28 ops]*[1 ops]) + (-4.896588860146748e-12*[1 ops]*[23 ops] - ([25 ops] + [27 ops]))*(-4.896588860146748e-12*[28 ops]*[1 ops] - ([30 ops] + [32 ops]))`
-/// - `tool0.Jwy[u_wrist_1_joint] = (-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops])*(-[1 ops]*[28 ops] + 4.896588860146748e-12*[39 ops]) + (-4.896588860146748e-12*[1 ops]*[28 ops] - ([32 ops] + [30 ops]))*(-4.896588860146748e-12*[1 ops]*[23 ops] - ([25 ops] + [27 ops])) + ([1 ops]*[28 ops]*[1 ops] - [28 ops]*[1 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])`
-/// - `tool0.Jwy[u_wrist_2_joint] = (-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops])*(4.896588860146748e-12*[34 ops]*[1 ops] - [1 ops]*[28 ops] + [1 ops]*[1 ops]) + (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*cos(wrist_3_joint)*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) + (4.896588860146748e-12*[34 ops] - [34 ops]*[1 ops])*(-4.896588860146748e-12*[1 ops]*[23 ops] - ([25 ops] + [27 ops]))`
-/// - `tool0.Jwy[u_wrist_3_joint] = -([34 ops]*[1 ops] - [1 ops]*[28 ops])*(-4.896588860146748e-12*[1 ops]*[23 ops] - ([25 ops] + [27 ops])) + 4.896588860146748e-12*(-[1 ops]*[23 ops] + 4.896588860146748e-12*[34 ops])*([34 ops]*[1 ops] - [1 ops]*[28 ops]) + (-[34 ops]*[1 ops] - [1 ops]*[28 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])`
-/// - `tool0.Jwz[u_shoulder_pan_joint] = (4.896588860146748e-12*[34 ops] - ([36 ops] + [30 ops]))^2 + (4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops])^2 + ([34 ops]*[1 ops] - [1 ops]*[28 ops])^2`
-/// - `tool0.Jwz[u_shoulder_lift_joint] = ([34 ops]*[1 ops] - [1 ops]*[28 ops])*(-[28 ops]*[1 ops] + [28 ops]*[1 ops]*[1 ops]) + (4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops])*(-[28 ops]*[1 ops] + 4.896588860146748e-12*[39 ops]) + (4.896588860146748e-12*[34 ops] - ([36 ops] + [30 ops]))*(-4.896588860146748e-12*[28 ops]*[1 ops] - ([30 ops] + [32 ops]))`
-/// - `tool0.Jwz[u_elbow_joint] = (4.896588860146748e-12*[34 ops] - ([36 ops] + [30 ops]))*(-([30 ops] + [32 ops]) - 4.896588860146748e-12*[1 ops]*[28 ops]) + ([1 ops]*[28 ops]*[1 ops] - [28 ops]*[1 ops])*([34 ops]*[1 ops] - [1 ops]*[28 ops]) + (4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops])*(-[1 ops]*[28 ops] + 4.896588860146748e-12*[39 ops])`
-/// - `tool0.Jwz[u_wrist_1_joint] = (-([30 ops] + [32 ops]) - 4.896588860146748e-12*[28 ops]*[1 ops])*(4.896588860146748e-12*[34 ops] - ([36 ops] + [30 ops])) + ([34 ops]*[1 ops] - [1 ops]*[28 ops])*([28 ops]*[1 ops]*[1 ops] - [28 ops]*[1 ops]) + (4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops])*(4.896588860146748e-12*[39 ops] - [28 ops]*[1 ops])`
-/// - `tool0.Jwz[u_wrist_2_joint] = ([34 ops]*[1 ops] - [1 ops]*[28 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops])*cos(wrist_3_joint) + (4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops])*(4.896588860146748e-12*[34 ops]*[1 ops] - [1 ops]*[1 ops] - [28 ops]*[1 ops]) + (4.896588860146748e-12*[34 ops] - ([36 ops] + [30 ops]))*(4.896588860146748e-12*[34 ops] - [34 ops]*[1 ops])`
-/// - `tool0.Jwz[u_wrist_3_joint] = 4.896588860146748e-12*(4.896588860146748e-12*[43 ops] - [1 ops]*[1 ops] - [1 ops]*[28 ops])*([1 ops]*[34 ops] - [28 ops]*[1 ops]) + ([34 ops]*[1 ops] - [1 ops]*[28 ops])*(-[28 ops]*[1 ops] - [34 ops]*[1 ops]) - (4.896588860146748e-12*[34 ops] - ([36 ops] + [30 ops]))*([1 ops]*[34 ops] - [28 ops]*[1 ops])`
+/// - `tool0.Jwx[u_shoulder_lift_joint] = -sin(shoulder_pan_joint)`
+/// - `tool0.Jwx[u_elbow_joint] = -sin(shoulder_pan_joint)`
+/// - `tool0.Jwx[u_wrist_1_joint] = -sin(shoulder_pan_joint)`
+/// - `tool0.Jwx[u_wrist_2_joint] = ([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops]) + (4.896588860146748e-12*[1 ops] + cos(wrist_1_joint))*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
+/// - `tool0.Jwx[u_wrist_3_joint] = -cos(wrist_2_joint)*sin(shoulder_pan_joint) - sin(wrist_2_joint)*([14 ops]*[4 ops] + [14 ops]*[4 ops])`
+/// - `tool0.Jwy[u_shoulder_pan_joint] = 0`
+/// - `tool0.Jwy[u_shoulder_lift_joint] = cos(shoulder_pan_joint)`
+/// - `tool0.Jwy[u_elbow_joint] = cos(shoulder_pan_joint)`
+/// - `tool0.Jwy[u_wrist_1_joint] = cos(shoulder_pan_joint)`
+/// - `tool0.Jwy[u_wrist_2_joint] = (-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*(4.896588860146748e-12*[1 ops] + cos(wrist_1_joint)) + ([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops])`
+/// - `tool0.Jwy[u_wrist_3_joint] = cos(shoulder_pan_joint)*cos(wrist_2_joint) - ([14 ops]*[4 ops] + [14 ops]*[4 ops])*sin(wrist_2_joint)`
+/// - `tool0.Jwz[u_shoulder_pan_joint] = 1`
+/// - `tool0.Jwz[u_shoulder_lift_joint] = 0`
+/// - `tool0.Jwz[u_elbow_joint] = 0`
+/// - `tool0.Jwz[u_wrist_1_joint] = 0`
+/// - `tool0.Jwz[u_wrist_2_joint] = ([4 ops]*[1 ops] + [4 ops]*[1 ops])*(-sin(wrist_1_joint) + 4.896588860146748e-12*[1 ops]) + (4.896588860146748e-12*[1 ops] + cos(wrist_1_joint))*([4 ops]*[1 ops] - [4 ops]*[1 ops])`
+/// - `tool0.Jwz[u_wrist_3_joint] = -sin(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -2287,322 +2287,121 @@ pub fn frame_jacobian(
     let elbow_joint = q[2];
     let wrist_1_joint = q[3];
     let wrist_2_joint = q[4];
-    let wrist_3_joint = q[5];
     let (_k0, _k1) = ::libm::sincos(shoulder_pan_joint);
-    let _k2 = _k0 * _k0;
-    let _k3 = -(0.13585 * _k1);
-    let _k4 = -(0.13585 * _k0);
-    let (_k5, _k6) = ::libm::sincos(shoulder_lift_joint);
-    let _k7 = 4.896588860146748e-12 * _k5;
-    let _k8 = -_k6 - _k7;
-    let _k9 = _k7 + _k6;
-    let _k10 = _k9 * _k0;
-    let _k11 = 4.896588860146748e-12 * _k6;
-    let _k12 = _k5 - _k11;
-    let _k13 = _k11 - _k5;
-    let _k14 = _k13 * _k0;
-    let _k15 = _k8 * _k1;
-    let _k16 = _k13 * _k1;
-    let _k17 = _k16 * _k13;
-    let _k18 = _k1 * _k9;
-    let _k19 = 0.1197 * _k1;
-    let _k20 = -(0.425 * _k10);
-    let _k21 = 0.425 * _k16;
-    let _k22 = 0.425 * _k18;
-    let _k23 = 0.1197 * _k0;
-    let _k24 = 0.425 * _k14;
-    let _k25 = 0.425 * _k8;
-    let (_k26, _k27) = ::libm::sincos(elbow_joint);
-    let _k28 = _k8 * _k27;
-    let _k29 = _k28 + _k12 * _k26;
-    let _k30 = _k10 * _k27;
-    let _k31 = _k26 * _k14;
-    let _k32 = _k30 + _k31;
-    let _k33 = _k8 * _k26;
-    let _k34 = -_k33;
-    let _k35 = _k34 + _k12 * _k27;
-    let _k36 = _k27 * _k14;
-    let _k37 = _k10 * _k26;
-    let _k38 = _k36 - _k37;
-    let _k39 = _k13 * _k27;
-    let _k40 = -_k39 + _k34;
-    let _k41 = _k28 - _k13 * _k26;
-    let _k42 = _k33 + _k39;
-    let _k43 = -_k31;
-    let _k44 = _k43 - _k30;
-    let _k45 = _k37 - _k36;
-    let _k46 = _k16 * _k26;
-    let _k47 = -_k46;
-    let _k48 = _k15 * _k27 + _k47;
-    let _k49 = _k16 * _k27;
-    let _k50 = _k15 * _k26 + _k49;
-    let _k51 = _k49 - _k18 * _k26;
-    let _k52 = _k18 * _k27;
-    let _k53 = -_k52 + _k47;
-    let _k54 = _k46 + _k52;
-    let _k55 = _k33 * _k0 + _k36;
-    let _k56 = _k43 + _k28 * _k0;
-    let _k57 = 0.39225 * _k44;
-    let _k58 = 0.39225 * _k50;
-    let _k59 = _k58 + _k21;
-    let _k60 = 0.39225 * _k51;
-    let _k61 = 0.39225 * _k54;
-    let _k62 = 0.39225 * _k55;
-    let _k63 = _k24 + _k62;
-    let _k64 = 0.39225 * _k38;
-    let _k65 = 0.39225 * _k29;
-    let _k66 = _k65 + _k25;
-    let _k67 = 0.39225 * _k41;
-    let (_k68, _k69) = ::libm::sincos(wrist_1_joint);
-    let _k70 = 4.896588860146748e-12 * _k68;
-    let _k71 = -_k69 - _k70;
-    let _k72 = 4.896588860146748e-12 * _k69;
-    let _k73 = -_k68 + _k72;
-    let _k74 = _k29 * _k71 + _k35 * _k73;
-    let _k75 = _k73 * _k38;
-    let _k76 = _k32 * _k71 + _k75;
-    let _k77 = _k70 + _k69;
-    let _k78 = _k77 * _k38 + _k32 * _k73;
-    let _k79 = _k77 * _k35 + _k29 * _k73;
-    let _k80 = _k78 * _k79;
-    let _k81 = _k71 * _k41;
-    let _k82 = _k81 + _k73 * _k40;
-    let _k83 = _k73 * _k41;
-    let _k84 = _k77 * _k40 + _k83;
-    let _k85 = _k78 * _k84;
-    let _k86 = _k83 + _k42 * _k71;
-    let _k87 = _k78 * _k86;
-    let _k88 = -_k72 + _k68;
-    let _k89 = _k42 * _k88 + _k81;
-    let _k90 = _k42 * _k73 + _k77 * _k41;
-    let _k91 = _k73 * _k44;
-    let _k92 = _k91 + _k45 * _k77;
-    let _k93 = _k90 * _k92;
-    let _k94 = _k45 * _k73 + _k71 * _k44;
-    let _k95 = _k73 * _k50 + _k48 * _k77;
-    let _k96 = _k90 * _k95;
-    let _k97 = _k48 * _k73 + _k71 * _k50;
-    let _k98 = _k51 * _k71;
-    let _k99 = _k98 + _k53 * _k73;
-    let _k100 = _k51 * _k73;
-    let _k101 = _k53 * _k77 + _k100;
-    let _k102 = _k101 * _k90;
-    let _k103 = _k54 * _k88 + _k98;
-    let _k104 = _k54 * _k71 + _k100;
-    let _k105 = _k90 * _k104;
-    let _k106 = _k51 * _k77 + _k54 * _k73;
-    let _k107 = _k106 * _k106;
-    let _k108 = _k73 * _k55 + _k56 * _k77;
-    let _k109 = _k106 * _k108;
-    let _k110 = _k71 * _k55 + _k56 * _k73;
-    let _k111 = _k71 * _k38;
-    let _k112 = _k111 + _k91;
-    let _k113 = _k77 * _k44 + _k75;
-    let _k114 = _k106 * _k113;
-    let _k115 = _k106 * _k76;
-    let _k116 = _k32 * _k88 + _k111;
-    let _k117 = -(0.093 * _k1);
-    let _k118 = -(0.093 * _k0);
-    let (_k119, _k120) = ::libm::sincos(wrist_2_joint);
-    let _k121 = _k1 * _k119;
-    let _k122 = _k120 * _k76;
-    let _k123 = _k121 + _k122;
-    let _k124 = _k120 * _k123;
-    let _k125 = _k1 * _k120;
-    let _k126 = -(_k119 * _k76);
-    let _k127 = _k125 + _k126;
-    let _k128 = _k127 * _k119;
-    let _k129 = -(_k128 * _k74);
-    let _k130 = -(_k82 * _k128);
-    let _k131 = -(_k89 * _k128);
-    let _k132 = _k119 * _k86;
-    let _k133 = _k120 * _k86;
-    let _k134 = -(_k127 * _k133);
-    let _k135 = -_k121;
-    let _k136 = _k135 + _k120 * _k94;
-    let _k137 = -(_k119 * _k94);
-    let _k138 = -_k125;
-    let _k139 = _k137 + _k138;
-    let _k140 = -(_k132 * _k139);
-    let _k141 = _k120 * _k133;
-    let _k142 = _k132 * _k119;
-    let _k143 = _k142 * _k97;
-    let _k144 = _k99 * _k142;
-    let _k145 = _k142 * _k103;
-    let _k146 = _k120 * _k104;
-    let _k147 = -_k146;
-    let _k148 = _k119 * _k0;
-    let _k149 = _k147 + _k148;
-    let _k150 = -(_k149 * _k132);
-    let _k151 = -(_k120 * _k0);
-    let _k152 = -(_k119 * _k104);
-    let _k153 = _k151 + _k152;
-    let _k154 = _k146 - _k148;
-    let _k155 = _k153 * _k153;
-    let _k156 = _k153 * _k119;
-    let _k157 = -(_k110 * _k156);
-    let _k158 = _k120 * _k154;
-    let _k159 = -(_k112 * _k156);
-    let _k160 = -(_k116 * _k156);
-    let _k161 = -_k122;
-    let _k162 = _k135 + _k161;
-    let _k163 = _k162 * _k153;
-    let _k164 = 0.09465 * _k92;
-    let _k165 = 0.09465 * _k95;
-    let _k166 = 0.09465 * _k101;
-    let _k167 = 0.09465 * _k104;
-    let _k168 = 0.09465 * _k106;
-    let _k169 = 0.09465 * _k108;
-    let _k170 = 0.09465 * _k113;
-    let _k171 = 0.09465 * _k76;
-    let _k172 = 0.09465 * _k79;
-    let _k173 = 0.09465 * _k84;
-    let _k174 = 0.09465 * _k86;
-    let (_k175, _k176) = ::libm::sincos(wrist_3_joint);
-    let _k177 = -(_k78 * _k175) + _k176 * _k123;
-    let _k178 = _k120 * _k176;
-    let _k179 = -(_k175 * _k79) + _k74 * _k178;
-    let _k180 = _k177 * _k179;
-    let _k181 = _k120 * _k175;
-    let _k182 = _k181 * _k74 + _k176 * _k79;
-    let _k183 = _k78 * _k176;
-    let _k184 = _k123 * _k175;
-    let _k185 = _k183 + _k184;
-    let _k186 = _k182 * _k185;
-    let _k187 = _k181 * _k82 + _k176 * _k84;
-    let _k188 = _k187 * _k185;
-    let _k189 = -(_k175 * _k84) + _k82 * _k178;
-    let _k190 = _k177 * _k189;
-    let _k191 = _k89 * _k178 - _k175 * _k86;
-    let _k192 = _k177 * _k191;
-    let _k193 = _k176 * _k86 + _k181 * _k89;
-    let _k194 = _k193 * _k185;
-    let _k195 = _k132 * _k176;
-    let _k196 = -(_k195 * _k177);
-    let _k197 = _k132 * _k175;
-    let _k198 = -(_k197 * _k185);
-    let _k199 = _k181 * _k86;
-    let _k200 = _k90 * _k176;
-    let _k201 = -_k199 - _k200;
-    let _k202 = _k201 * _k177;
-    let _k203 = _k86 * _k178 - _k90 * _k175;
-    let _k204 = _k203 * _k185;
-    let _k205 = _k176 * _k92 + _k175 * _k136;
-    let _k206 = _k199 + _k200;
-    let _k207 = _k205 * _k206;
-    let _k208 = _k176 * _k136 - _k175 * _k92;
-    let _k209 = _k208 * _k203;
-    let _k210 = _k97 * _k178 - _k175 * _k95;
-    let _k211 = _k210 * _k203;
-    let _k212 = _k181 * _k97 + _k176 * _k95;
-    let _k213 = _k206 * _k212;
-    let _k214 = _k99 * _k178 - _k101 * _k175;
-    let _k215 = _k214 * _k203;
-    let _k216 = _k99 * _k181 + _k101 * _k176;
-    let _k217 = _k206 * _k216;
-    let _k218 = -(_k104 * _k175) + _k103 * _k178;
-    let _k219 = _k218 * _k203;
-    let _k220 = _k176 * _k104 + _k181 * _k103;
-    let _k221 = _k220 * _k206;
-    let _k222 = _k153 * _k176;
-    let _k223 = _k222 * _k203;
-    let _k224 = _k153 * _k175;
-    let _k225 = _k224 * _k206;
-    let _k226 = _k106 * _k176;
-    let _k227 = _k154 * _k175;
-    let _k228 = -_k226 - _k227;
-    let _k229 = _k203 * _k228;
-    let _k230 = _k154 * _k176 - _k106 * _k175;
-    let _k231 = _k230 * _k206;
-    let _k232 = _k230 * _k230;
-    let _k233 = _k227 + _k226;
-    let _k234 = _k233 * _k233;
-    let _k235 = _k181 * _k110 + _k108 * _k176;
-    let _k236 = _k235 * _k233;
-    let _k237 = _k110 * _k178 - _k108 * _k175;
-    let _k238 = _k237 * _k230;
-    let _k239 = -(_k113 * _k175) + _k112 * _k178;
-    let _k240 = _k230 * _k239;
-    let _k241 = _k181 * _k112 + _k176 * _k113;
-    let _k242 = _k233 * _k241;
-    let _k243 = _k116 * _k178 - _k76 * _k175;
-    let _k244 = _k230 * _k243;
-    let _k245 = _k176 * _k76 + _k181 * _k116;
-    let _k246 = _k233 * _k245;
-    let _k247 = _k127 * _k176;
-    let _k248 = _k230 * _k247;
-    let _k249 = _k127 * _k175;
-    let _k250 = _k233 * _k249;
-    let _k251 = _k233 * _k177;
-    let _k252 = -_k183 - _k184;
-    let _k253 = _k230 * _k252;
-    let _k254 = _k3 + _k19 + _k20 + _k57 + _k164 + _k117 + 0.0823 * _k139;
-    let _k255 = _k97 * _k119;
-    let _k256 = -(0.0823 * _k255) + _k165 + _k58 + _k21;
-    let _k257 = _k99 * _k119;
-    let _k258 = _k166 + _k60 - 0.0823 * _k257;
-    let _k259 = _k119 * _k103;
-    let _k260 = -(0.0823 * _k259) + _k167;
-    let _k261 = 0.0823 * _k149;
-    let _k262 = _k4 + _k22 + _k61 + _k118 + _k23 + _k168 + 0.0823 * _k153;
-    let _k263 = _k119 * _k110;
-    let _k264 = _k169 - 0.0823 * _k263 + _k24 + _k62;
-    let _k265 = _k119 * _k112;
-    let _k266 = _k170 + _k64 - 0.0823 * _k265;
-    let _k267 = _k119 * _k116;
-    let _k268 = -(0.0823 * _k267) + _k171;
-    let _k269 = 0.0823 * _k162;
-    let _k270 = _k119 * _k74;
-    let _k271 = -(0.0823 * _k270) + _k65 + _k25 + _k172;
-    let _k272 = _k82 * _k119;
-    let _k273 = _k67 - 0.0823 * _k272 + _k173;
-    let _k274 = _k89 * _k119;
-    let _k275 = -(0.0823 * _k274) + _k174;
-    let _k276 = -(0.0823 * _k133);
-    let _k277 = 4.896588860146748e-12 * _k127;
-    let _k278 = _k277 - _k177;
-    let _k279 = 4.896588860146748e-12 * _k119;
-    let _k280 = -(_k74 * _k279);
-    let _k281 = 4.896588860146748e-12 * _k177;
-    let _k282 = _k281 + _k125 + _k126;
-    let _k283 = -_k270;
-    let _k284 = -(_k82 * _k279);
-    let _k285 = -_k272;
-    let _k286 = -_k274;
-    let _k287 = -(_k89 * _k279);
-    let _k288 = 4.896588860146748e-12 * _k132;
-    let _k289 = -_k133;
-    let _k290 = -(4.896588860146748e-12 * _k133);
-    let _k291 = -_k132;
-    let _k292 = 4.896588860146748e-12 * _k203;
-    let _k293 = _k291 + _k292;
-    let _k294 = -_k288;
-    let _k295 = _k294 - _k203;
-    let _k296 = 4.896588860146748e-12 * _k139;
-    let _k297 = -_k255;
-    let _k298 = -(_k97 * _k279);
-    let _k299 = -_k257;
-    let _k300 = -(_k99 * _k279);
-    let _k301 = -(_k279 * _k103);
-    let _k302 = -_k259;
-    let _k303 = 4.896588860146748e-12 * _k149;
-    let _k304 = 4.896588860146748e-12 * _k230;
-    let _k305 = _k151 + _k304 + _k152;
-    let _k306 = 4.896588860146748e-12 * _k153;
-    let _k307 = -_k230 + _k306;
-    let _k308 = -(_k110 * _k279);
-    let _k309 = -_k263;
-    let _k310 = -(_k279 * _k112);
-    let _k311 = -_k265;
-    let _k312 = -_k267;
-    let _k313 = -(_k279 * _k116);
-    let _k314 = 4.896588860146748e-12 * _k162;
-    let _k315 = _k277 - _k185;
-    let _k316 = _k125 + 4.896588860146748e-12 * _k185 + _k126;
-    let _k317 = _k294 - _k206;
-    let _k318 = _k291 + 4.896588860146748e-12 * _k206;
-    let _k319 = _k151 + 4.896588860146748e-12 * _k233 + _k152;
-    let _k320 = -_k233 + _k306;
+    let _k2 = -(0.13585 * _k1);
+    let _k3 = -(0.13585 * _k0);
+    let _k4 = 0.13585 * _k1;
+    let _k5 = 0.13585 * _k0;
+    let _k6 = -_k0;
+    let (_k7, _k8) = ::libm::sincos(shoulder_lift_joint);
+    let _k9 = 4.896588860146748e-12 * _k7;
+    let _k10 = _k9 + _k8;
+    let _k11 = _k10 * _k0;
+    let _k12 = 0.425 * _k11;
+    let _k13 = -(0.1197 * _k1);
+    let _k14 = -(_k12 + _k13 + _k4);
+    let _k15 = 4.896588860146748e-12 * _k8 - _k7;
+    let _k16 = 0.425 * _k15;
+    let _k17 = -0.089159 + 0.089159 + _k16;
+    let _k18 = -(0.089159 + _k16);
+    let _k19 = 0.089159 + _k18 + _k16;
+    let _k20 = _k1 * _k10;
+    let _k21 = 0.425 * _k20;
+    let _k22 = 0.1197 * _k0;
+    let _k23 = _k3 + _k21 + _k22;
+    let _k24 = -_k23;
+    let (_k25, _k26) = ::libm::sincos(elbow_joint);
+    let _k27 = _k15 * _k25;
+    let _k28 = _k11 * _k26 + _k27 * _k0;
+    let _k29 = 0.39225 * _k28;
+    let _k30 = -(_k12 + _k13 + _k29 + _k4);
+    let _k31 = -_k8 - _k9;
+    let _k32 = _k15 * _k26;
+    let _k33 = _k31 * _k25 + _k32;
+    let _k34 = 0.39225 * _k33;
+    let _k35 = -0.089159 + 0.089159 + _k34 + _k16;
+    let _k36 = _k35 * _k1;
+    let _k37 = 0.089159 + _k34 + _k18 + _k16;
+    let _k38 = _k1 * _k37;
+    let _k39 = -(0.089159 + _k34 + _k16);
+    let _k40 = 0.089159 + _k34 + _k39 + _k16;
+    let _k41 = _k40 * _k1;
+    let _k42 = _k20 * _k26 + _k27 * _k1;
+    let _k43 = 0.39225 * _k42;
+    let _k44 = _k3 + _k21 + _k43 + _k22;
+    let _k45 = _k35 * _k0;
+    let _k46 = _k0 * _k37;
+    let _k47 = _k40 * _k0;
+    let _k48 = -_k44;
+    let _k49 = 0.093 * _k1;
+    let _k50 = -(_k12 + _k13 + _k49 + _k29 + _k4);
+    let (_k51, _k52) = ::libm::sincos(wrist_1_joint);
+    let _k53 = -_k51 + 4.896588860146748e-12 * _k52;
+    let _k54 = 4.896588860146748e-12 * _k51;
+    let _k55 = _k54 + _k52;
+    let _k56 = _k31 * _k26 - _k27;
+    let _k57 = _k33 * _k53 + _k55 * _k56;
+    let _k58 = _k12 + _k13 + _k49 + _k29 + _k4 + _k50;
+    let _k59 = _k32 * _k0 - _k11 * _k25;
+    let _k60 = _k59 * _k55 + _k28 * _k53;
+    let _k61 = -(0.093 * _k0);
+    let _k62 = _k3 + _k21 + _k61 + _k43 + _k22;
+    let _k63 = _k1 * _k32 - _k20 * _k25;
+    let _k64 = _k42 * _k53 + _k55 * _k63;
+    let _k65 = -_k62;
+    let _k66 = _k3 + _k21 + _k61 + _k43 + _k22 + _k65;
+    let _k67 = 0.09465 * _k60;
+    let _k68 = -(_k12 + _k13 + _k49 + _k29 + _k4 + _k67);
+    let _k69 = 0.09465 * _k57;
+    let _k70 = -0.089159 + 0.089159 + _k34 + _k16 + _k69;
+    let _k71 = 0.089159 + _k34 + _k18 + _k16 + _k69;
+    let _k72 = 0.089159 + _k34 + _k39 + _k16 + _k69;
+    let _k73 = _k12 + _k13 + _k49 + _k29 + _k4 + _k67 + _k50;
+    let _k74 = -_k52 - _k54;
+    let (_k75, _k76) = ::libm::sincos(wrist_2_joint);
+    let _k77 = -((_k28 * _k74 + _k59 * _k53) * _k75) + _k1 * _k76;
+    let _k78 = -(0.089159 + _k34 + _k16 + _k69);
+    let _k79 = 0.089159 + _k34 + _k16 + _k78 + _k69;
+    let _k80 = _k75 * (_k53 * _k56 + _k33 * _k74);
+    let _k81 = _k12 + _k13 + _k49 + _k29 + _k4 + _k67 + _k68;
+    let _k82 = 0.09465 * _k64;
+    let _k83 = _k3 + _k21 + _k82 + _k61 + _k43 + _k22;
+    let _k84 = _k3 + _k21 + _k82 + _k61 + _k43 + _k22 + _k65;
+    let _k85 = -(_k75 * (_k42 * _k74 + _k53 * _k63)) - _k76 * _k0;
+    let _k86 = -_k83;
+    let _k87 = _k3 + _k21 + _k82 + _k61 + _k86 + _k43 + _k22;
+    let _k88 = -_k80;
+    let _k89 = 0.0823 * _k77;
+    let _k90 = -(_k12 + _k13 + _k89 + _k49 + _k29 + _k4 + _k67);
+    let _k91 = -(0.0823 * _k80);
+    let _k92 = -0.089159 + 0.089159 + _k34 + _k16 + _k69 + _k91;
+    let _k93 = _k92 * _k1;
+    let _k94 = 0.089159 + _k34 + _k18 + _k16 + _k69 + _k91;
+    let _k95 = _k1 * _k94;
+    let _k96 = 0.089159 + _k34 + _k39 + _k16 + _k69 + _k91;
+    let _k97 = _k1 * _k96;
+    let _k98 = _k12 + _k13 + _k89 + _k49 + _k29 + _k4 + _k67 + _k50;
+    let _k99 = _k96 * _k60 - _k98 * _k57;
+    let _k100 = 0.089159 + _k34 + _k16 + _k78 + _k69 + _k91;
+    let _k101 = _k12 + _k13 + _k89 + _k49 + _k29 + _k4 + _k67 + _k68;
+    let _k102 = _k77 * _k100 + _k80 * _k101;
+    let _k103 = 0.0823 * _k85;
+    let _k104 = _k3 + _k21 + _k82 + _k61 + _k43 + _k103 + _k22;
+    let _k105 = _k92 * _k0;
+    let _k106 = _k94 * _k0;
+    let _k107 = _k96 * _k0;
+    let _k108 = _k3 + _k21 + _k82 + _k61 + _k43 + _k103 + _k22 + _k65;
+    let _k109 = _k108 * _k57 - _k64 * _k96;
+    let _k110 = _k3 + _k21 + _k82 + _k61 + _k86 + _k43 + _k103 + _k22;
+    let _k111 = -(_k85 * _k100) - _k80 * _k110;
+    let _k112 = -(_k1 * (_k3 + _k21 + _k5 + _k82 + _k61 + _k43 + _k103 + _k22))
+        - _k0 * (_k12 + _k2 + _k13 + _k89 + _k49 + _k29 + _k4 + _k67);
+    let _k113 = -((_k12 + _k13 + _k89 + _k14 + _k49 + _k29 + _k4 + _k67) * _k0)
+        - _k1 * (_k3 + _k21 + _k82 + _k24 + _k61 + _k43 + _k103 + _k22);
+    let _k114 = -((_k3 + _k21 + _k82 + _k48 + _k61 + _k43 + _k103 + _k22) * _k1)
+        - (_k12 + _k13 + _k89 + _k49 + _k29 + _k30 + _k4 + _k67) * _k0;
+    let _k115 = _k64 * _k98 - _k60 * _k108;
+    let _k116 = _k85 * _k101 - _k77 * _k110;
     _out[0] = 0.0;
     _out[1] = 0.0;
     _out[2] = 0.0;
@@ -2741,288 +2540,273 @@ pub fn frame_jacobian(
     _out[135] = 0.0;
     _out[136] = 0.0;
     _out[137] = 0.0;
-    _out[138] = _k2 + _k1 * _k1;
+    _out[138] = 1.0;
     _out[139] = 0.0;
     _out[140] = 0.0;
     _out[141] = 0.0;
     _out[142] = 0.0;
     _out[143] = 0.0;
-    _out[144] = _k3;
+    _out[144] = _k2;
     _out[145] = 0.0;
     _out[146] = 0.0;
     _out[147] = 0.0;
     _out[148] = 0.0;
     _out[149] = 0.0;
-    _out[150] = _k4;
+    _out[150] = _k3;
     _out[151] = 0.0;
     _out[152] = 0.0;
     _out[153] = 0.0;
     _out[154] = 0.0;
     _out[155] = 0.0;
     _out[156] = 0.0;
-    _out[157] = 0.0;
+    _out[157] = -((_k2 + _k4) * _k0) - _k1 * (_k3 + _k5);
     _out[158] = 0.0;
     _out[159] = 0.0;
     _out[160] = 0.0;
     _out[161] = 0.0;
     _out[162] = 0.0;
-    _out[163] = _k8 * _k10 + _k12 * _k14;
+    _out[163] = _k6;
     _out[164] = 0.0;
     _out[165] = 0.0;
     _out[166] = 0.0;
     _out[167] = 0.0;
-    _out[168] = -(_k9 * _k14) - _k8 * _k14;
-    _out[169] = _k15 * _k8 + _k17;
+    _out[168] = 0.0;
+    _out[169] = _k1;
     _out[170] = 0.0;
     _out[171] = 0.0;
     _out[172] = 0.0;
     _out[173] = 0.0;
-    _out[174] = _k2 + _k1 * _k17 + _k18 * _k1 * _k9;
-    _out[175] = _k18 * _k14 + _k15 * _k14;
+    _out[174] = 1.0;
+    _out[175] = 0.0;
     _out[176] = 0.0;
     _out[177] = 0.0;
     _out[178] = 0.0;
     _out[179] = 0.0;
-    _out[180] = _k3 + _k19 + _k20;
-    _out[181] = _k21;
-    _out[182] = 0.0;
+    _out[180] = _k14;
+    _out[181] = _k17 * _k1;
+    _out[182] = _k1 * _k19;
     _out[183] = 0.0;
     _out[184] = 0.0;
     _out[185] = 0.0;
-    _out[186] = _k4 + _k22 + _k23;
-    _out[187] = _k24;
-    _out[188] = 0.0;
+    _out[186] = _k23;
+    _out[187] = _k17 * _k0;
+    _out[188] = _k0 * _k19;
     _out[189] = 0.0;
     _out[190] = 0.0;
     _out[191] = 0.0;
     _out[192] = 0.0;
-    _out[193] = _k25;
-    _out[194] = 0.0;
+    _out[193] = -((_k12 + _k2 + _k13 + _k4) * _k0) - _k1 * (_k3 + _k21 + _k5 + _k22);
+    _out[194] = -((_k12 + _k13 + _k14 + _k4) * _k0) - _k1 * (_k3 + _k21 + _k24 + _k22);
     _out[195] = 0.0;
     _out[196] = 0.0;
     _out[197] = 0.0;
     _out[198] = 0.0;
-    _out[199] = _k29 * _k32 + _k35 * _k38;
-    _out[200] = _k38 * _k40 + _k32 * _k41;
+    _out[199] = _k6;
+    _out[200] = _k6;
     _out[201] = 0.0;
     _out[202] = 0.0;
     _out[203] = 0.0;
-    _out[204] = _k42 * _k44 + _k45 * _k41;
-    _out[205] = _k48 * _k41 + _k42 * _k50;
-    _out[206] = _k51 * _k42 + _k53 * _k41;
+    _out[204] = 0.0;
+    _out[205] = _k1;
+    _out[206] = _k1;
     _out[207] = 0.0;
     _out[208] = 0.0;
     _out[209] = 0.0;
-    _out[210] = _k51 * _k51 + _k54 * _k54 + _k2;
-    _out[211] = _k54 * _k55 + _k56 * _k51;
-    _out[212] = _k54 * _k38 + _k51 * _k44;
+    _out[210] = 1.0;
+    _out[211] = 0.0;
+    _out[212] = 0.0;
     _out[213] = 0.0;
     _out[214] = 0.0;
     _out[215] = 0.0;
-    _out[216] = _k3 + _k19 + _k20 + _k57;
-    _out[217] = _k59;
-    _out[218] = _k60;
-    _out[219] = 0.0;
+    _out[216] = _k30;
+    _out[217] = _k36;
+    _out[218] = _k38;
+    _out[219] = _k41;
     _out[220] = 0.0;
     _out[221] = 0.0;
-    _out[222] = _k4 + _k22 + _k61 + _k23;
-    _out[223] = _k63;
-    _out[224] = _k64;
-    _out[225] = 0.0;
+    _out[222] = _k44;
+    _out[223] = _k45;
+    _out[224] = _k46;
+    _out[225] = _k47;
     _out[226] = 0.0;
     _out[227] = 0.0;
     _out[228] = 0.0;
-    _out[229] = _k66;
-    _out[230] = _k67;
-    _out[231] = 0.0;
+    _out[229] = -(_k1 * (_k3 + _k21 + _k5 + _k43 + _k22))
+        - (_k12 + _k2 + _k13 + _k29 + _k4) * _k0;
+    _out[230] = -(_k1 * (_k3 + _k21 + _k24 + _k43 + _k22))
+        - (_k12 + _k13 + _k14 + _k29 + _k4) * _k0;
+    _out[231] = -((_k12 + _k13 + _k29 + _k30 + _k4) * _k0)
+        - _k1 * (_k3 + _k21 + _k48 + _k43 + _k22);
     _out[232] = 0.0;
     _out[233] = 0.0;
     _out[234] = 0.0;
-    _out[235] = _k74 * _k76 + _k80;
-    _out[236] = _k82 * _k76 + _k85;
-    _out[237] = _k87 + _k89 * _k76;
+    _out[235] = _k6;
+    _out[236] = _k6;
+    _out[237] = _k6;
     _out[238] = 0.0;
     _out[239] = 0.0;
-    _out[240] = _k93 + _k86 * _k94;
-    _out[241] = _k96 + _k97 * _k86;
-    _out[242] = _k99 * _k86 + _k102;
-    _out[243] = _k103 * _k86 + _k105;
+    _out[240] = 0.0;
+    _out[241] = _k1;
+    _out[242] = _k1;
+    _out[243] = _k1;
     _out[244] = 0.0;
     _out[245] = 0.0;
-    _out[246] = _k107 + _k2 + _k104 * _k104;
-    _out[247] = _k109 + _k110 * _k104;
-    _out[248] = _k104 * _k112 + _k114;
-    _out[249] = _k115 + _k104 * _k116;
+    _out[246] = 1.0;
+    _out[247] = 0.0;
+    _out[248] = 0.0;
+    _out[249] = 0.0;
     _out[250] = 0.0;
     _out[251] = 0.0;
-    _out[252] = _k3 + _k19 + _k20 + _k57 + _k117;
-    _out[253] = _k59;
-    _out[254] = _k60;
-    _out[255] = 0.0;
-    _out[256] = 0.0;
+    _out[252] = _k50;
+    _out[253] = _k36;
+    _out[254] = _k38;
+    _out[255] = _k41;
+    _out[256] = -(_k57 * _k58) + _k40 * _k60;
     _out[257] = 0.0;
-    _out[258] = _k4 + _k22 + _k61 + _k118 + _k23;
-    _out[259] = _k63;
-    _out[260] = _k64;
-    _out[261] = 0.0;
-    _out[262] = 0.0;
+    _out[258] = _k62;
+    _out[259] = _k45;
+    _out[260] = _k46;
+    _out[261] = _k47;
+    _out[262] = -(_k40 * _k64) + _k66 * _k57;
     _out[263] = 0.0;
     _out[264] = 0.0;
-    _out[265] = _k66;
-    _out[266] = _k67;
-    _out[267] = 0.0;
-    _out[268] = 0.0;
+    _out[265] = -(_k0 * (_k12 + _k2 + _k13 + _k49 + _k29 + _k4))
+        - (_k3 + _k21 + _k5 + _k61 + _k43 + _k22) * _k1;
+    _out[266] = -((_k12 + _k13 + _k14 + _k49 + _k29 + _k4) * _k0)
+        - _k1 * (_k3 + _k21 + _k24 + _k61 + _k43 + _k22);
+    _out[267] = -((_k12 + _k13 + _k49 + _k29 + _k30 + _k4) * _k0)
+        - _k1 * (_k3 + _k21 + _k48 + _k61 + _k43 + _k22);
+    _out[268] = -(_k66 * _k60) + _k64 * _k58;
     _out[269] = 0.0;
     _out[270] = 0.0;
-    _out[271] = _k74 * _k124 + _k129 + _k80;
-    _out[272] = _k82 * _k124 + _k130 + _k85;
-    _out[273] = _k87 + _k131 + _k89 * _k124;
-    _out[274] = -(_k132 * _k123) + _k134;
+    _out[271] = _k6;
+    _out[272] = _k6;
+    _out[273] = _k6;
+    _out[274] = _k64;
     _out[275] = 0.0;
-    _out[276] = _k93 + _k133 * _k136 + _k140;
-    _out[277] = _k96 + _k141 * _k97 + _k143;
-    _out[278] = _k99 * _k141 + _k102 + _k144;
-    _out[279] = _k145 + _k141 * _k103 + _k105;
-    _out[280] = _k150 + _k153 * _k133;
+    _out[276] = 0.0;
+    _out[277] = _k1;
+    _out[278] = _k1;
+    _out[279] = _k1;
+    _out[280] = _k60;
     _out[281] = 0.0;
-    _out[282] = _k154 * _k154 + _k107 + _k155;
-    _out[283] = _k109 + _k157 + _k110 * _k158;
-    _out[284] = _k158 * _k112 + _k159 + _k114;
-    _out[285] = _k115 + _k158 * _k116 + _k160;
-    _out[286] = _k163 + _k127 * _k154;
+    _out[282] = 1.0;
+    _out[283] = 0.0;
+    _out[284] = 0.0;
+    _out[285] = 0.0;
+    _out[286] = _k57;
     _out[287] = 0.0;
-    _out[288] = _k3 + _k19 + _k20 + _k57 + _k164 + _k117;
-    _out[289] = _k165 + _k58 + _k21;
-    _out[290] = _k166 + _k60;
-    _out[291] = _k167;
-    _out[292] = 0.0;
-    _out[293] = 0.0;
-    _out[294] = _k4 + _k22 + _k61 + _k118 + _k23 + _k168;
-    _out[295] = _k169 + _k24 + _k62;
-    _out[296] = _k170 + _k64;
-    _out[297] = _k171;
-    _out[298] = 0.0;
-    _out[299] = 0.0;
+    _out[288] = _k68;
+    _out[289] = _k1 * _k70;
+    _out[290] = _k1 * _k71;
+    _out[291] = _k1 * _k72;
+    _out[292] = _k60 * _k72 - _k73 * _k57;
+    _out[293] = _k77 * _k79 + _k80 * _k81;
+    _out[294] = _k83;
+    _out[295] = _k0 * _k70;
+    _out[296] = _k0 * _k71;
+    _out[297] = _k72 * _k0;
+    _out[298] = _k57 * _k84 - _k64 * _k72;
+    _out[299] = -(_k85 * _k79) - _k87 * _k80;
     _out[300] = 0.0;
-    _out[301] = _k65 + _k25 + _k172;
-    _out[302] = _k67 + _k173;
-    _out[303] = _k174;
-    _out[304] = 0.0;
-    _out[305] = 0.0;
+    _out[301] = -(_k0 * (_k12 + _k2 + _k13 + _k49 + _k29 + _k4 + _k67))
+        - (_k3 + _k21 + _k5 + _k82 + _k61 + _k43 + _k22) * _k1;
+    _out[302] = -((_k12 + _k13 + _k14 + _k49 + _k29 + _k4 + _k67) * _k0)
+        - (_k3 + _k21 + _k82 + _k24 + _k61 + _k43 + _k22) * _k1;
+    _out[303] = -(_k1 * (_k3 + _k21 + _k82 + _k48 + _k61 + _k43 + _k22))
+        - (_k12 + _k13 + _k49 + _k29 + _k30 + _k4 + _k67) * _k0;
+    _out[304] = -(_k60 * _k84) + _k64 * _k73;
+    _out[305] = -(_k87 * _k77) + _k85 * _k81;
     _out[306] = 0.0;
-    _out[307] = _k180 + _k129 + _k186;
-    _out[308] = _k130 + _k188 + _k190;
-    _out[309] = _k192 + _k194 + _k131;
-    _out[310] = _k196 + _k134 + _k198;
-    _out[311] = _k202 + _k204;
-    _out[312] = _k207 + _k209 + _k140;
-    _out[313] = _k211 + _k143 + _k213;
-    _out[314] = _k215 + _k217 + _k144;
-    _out[315] = _k145 + _k219 + _k221;
-    _out[316] = _k223 + _k225 + _k150;
-    _out[317] = _k229 + _k231;
-    _out[318] = _k232 + _k155 + _k234;
-    _out[319] = _k157 + _k236 + _k238;
-    _out[320] = _k240 + _k242 + _k159;
-    _out[321] = _k160 + _k244 + _k246;
-    _out[322] = _k248 + _k163 + _k250;
-    _out[323] = _k251 + _k253;
-    _out[324] = _k254;
-    _out[325] = _k256;
-    _out[326] = _k258;
-    _out[327] = _k260;
-    _out[328] = _k261;
-    _out[329] = 0.0;
-    _out[330] = _k262;
-    _out[331] = _k264;
-    _out[332] = _k266;
-    _out[333] = _k268;
-    _out[334] = _k269;
-    _out[335] = 0.0;
+    _out[307] = _k6;
+    _out[308] = _k6;
+    _out[309] = _k6;
+    _out[310] = _k64;
+    _out[311] = _k85;
+    _out[312] = 0.0;
+    _out[313] = _k1;
+    _out[314] = _k1;
+    _out[315] = _k1;
+    _out[316] = _k60;
+    _out[317] = _k77;
+    _out[318] = 1.0;
+    _out[319] = 0.0;
+    _out[320] = 0.0;
+    _out[321] = 0.0;
+    _out[322] = _k57;
+    _out[323] = _k88;
+    _out[324] = _k90;
+    _out[325] = _k93;
+    _out[326] = _k95;
+    _out[327] = _k97;
+    _out[328] = _k99;
+    _out[329] = _k102;
+    _out[330] = _k104;
+    _out[331] = _k105;
+    _out[332] = _k106;
+    _out[333] = _k107;
+    _out[334] = _k109;
+    _out[335] = _k111;
     _out[336] = 0.0;
-    _out[337] = _k271;
-    _out[338] = _k273;
-    _out[339] = _k275;
-    _out[340] = _k276;
-    _out[341] = 0.0;
+    _out[337] = _k112;
+    _out[338] = _k113;
+    _out[339] = _k114;
+    _out[340] = _k115;
+    _out[341] = _k116;
     _out[342] = 0.0;
-    _out[343] = _k186 + _k278 * (_k280 - _k179)
-        + _k282 * (4.896588860146748e-12 * _k179 + _k283);
-    _out[344] = _k278 * (-_k189 + _k284) + _k188
-        + _k282 * (_k285 + 4.896588860146748e-12 * _k189);
-    _out[345] = _k194 + _k282 * (4.896588860146748e-12 * _k191 + _k286)
-        + _k278 * (-_k191 + _k287);
-    _out[346] = _k282 * (-(_k176 * _k288) + _k289) + _k278 * (_k195 + _k290) + _k198;
-    _out[347] = 4.896588860146748e-12 * _k201 * _k282 - _k201 * _k278 + _k204;
-    _out[348] = _k293 * (_k137 + 4.896588860146748e-12 * _k208 + _k138) + _k207
-        + _k295 * (_k296 - _k208);
-    _out[349] = _k293 * (_k297 + 4.896588860146748e-12 * _k210)
-        + (-_k210 + _k298) * _k295 + _k213;
-    _out[350] = _k293 * (_k299 + 4.896588860146748e-12 * _k214) + _k217
-        + _k295 * (-_k214 + _k300);
-    _out[351] = (-_k218 + _k301) * _k295
-        + (_k302 + 4.896588860146748e-12 * _k218) * _k293 + _k221;
-    _out[352] = (_k147 + _k148 + 4.896588860146748e-12 * _k222) * _k293 + _k225
-        + (-_k222 + _k303) * _k295;
-    _out[353] = -(_k295 * _k228) + 4.896588860146748e-12 * _k293 * _k228 + _k231;
-    _out[354] = _k234 + _k305 * _k305 + _k307 * _k307;
-    _out[355] = _k307 * (_k308 - _k237) + _k236
-        + _k305 * (_k309 + 4.896588860146748e-12 * _k237);
-    _out[356] = _k307 * (-_k239 + _k310) + _k242
-        + _k305 * (4.896588860146748e-12 * _k239 + _k311);
-    _out[357] = _k305 * (4.896588860146748e-12 * _k243 + _k312)
-        + _k307 * (-_k243 + _k313) + _k246;
-    _out[358] = _k305 * (_k135 + _k161 + 4.896588860146748e-12 * _k247) + _k250
-        + _k307 * (-_k247 + _k314);
-    _out[359] = _k251 - _k307 * _k252 + 4.896588860146748e-12 * _k305 * _k252;
-    _out[360] = _k254;
-    _out[361] = _k256;
-    _out[362] = _k258;
-    _out[363] = _k260;
-    _out[364] = _k261;
-    _out[365] = 0.0;
-    _out[366] = _k262;
-    _out[367] = _k264;
-    _out[368] = _k266;
-    _out[369] = _k268;
-    _out[370] = _k269;
-    _out[371] = 0.0;
+    _out[343] = _k6;
+    _out[344] = _k6;
+    _out[345] = _k6;
+    _out[346] = _k64;
+    _out[347] = _k85;
+    _out[348] = 0.0;
+    _out[349] = _k1;
+    _out[350] = _k1;
+    _out[351] = _k1;
+    _out[352] = _k60;
+    _out[353] = _k77;
+    _out[354] = 1.0;
+    _out[355] = 0.0;
+    _out[356] = 0.0;
+    _out[357] = 0.0;
+    _out[358] = _k57;
+    _out[359] = _k88;
+    _out[360] = _k90;
+    _out[361] = _k93;
+    _out[362] = _k95;
+    _out[363] = _k97;
+    _out[364] = _k99;
+    _out[365] = _k102;
+    _out[366] = _k104;
+    _out[367] = _k105;
+    _out[368] = _k106;
+    _out[369] = _k107;
+    _out[370] = _k109;
+    _out[371] = _k111;
     _out[372] = 0.0;
-    _out[373] = _k271;
-    _out[374] = _k273;
-    _out[375] = _k275;
-    _out[376] = _k276;
-    _out[377] = 0.0;
+    _out[373] = _k112;
+    _out[374] = _k113;
+    _out[375] = _k114;
+    _out[376] = _k115;
+    _out[377] = _k116;
     _out[378] = 0.0;
-    _out[379] = _k315 * (_k280 - _k182) + _k180
-        + _k316 * (_k283 + 4.896588860146748e-12 * _k182);
-    _out[380] = _k316 * (_k285 + 4.896588860146748e-12 * _k187) + _k190
-        + _k315 * (-_k187 + _k284);
-    _out[381] = (_k287 - _k193) * _k315 + _k192
-        + _k316 * (4.896588860146748e-12 * _k193 + _k286);
-    _out[382] = _k196 + _k315 * (_k197 + _k290) + _k316 * (_k289 - _k288 * _k175);
-    _out[383] = _k202 + _k316 * _k292 - _k315 * _k203;
-    _out[384] = _k317 * (_k296 - _k205)
-        + (_k137 + 4.896588860146748e-12 * _k205 + _k138) * _k318 + _k209;
-    _out[385] = _k317 * (-_k212 + _k298) + _k211
-        + (4.896588860146748e-12 * _k212 + _k297) * _k318;
-    _out[386] = _k215 + (4.896588860146748e-12 * _k216 + _k299) * _k318
-        + _k317 * (-_k216 + _k300);
-    _out[387] = _k219 + _k317 * (-_k220 + _k301)
-        + (_k302 + 4.896588860146748e-12 * _k220) * _k318;
-    _out[388] = (_k147 + _k148 + 4.896588860146748e-12 * _k224) * _k318 + _k223
-        + _k317 * (-_k224 + _k303);
-    _out[389] = -(_k230 * _k317) + _k229 + _k304 * _k318;
-    _out[390] = _k319 * _k319 + _k232 + _k320 * _k320;
-    _out[391] = _k320 * (_k308 - _k235) + _k319 * (4.896588860146748e-12 * _k235 + _k309)
-        + _k238;
-    _out[392] = _k240 + (_k311 + 4.896588860146748e-12 * _k241) * _k319
-        + _k320 * (_k310 - _k241);
-    _out[393] = _k319 * (4.896588860146748e-12 * _k245 + _k312) + _k244
-        + _k320 * (_k313 - _k245);
-    _out[394] = _k248 + _k319 * (_k135 + _k161 + 4.896588860146748e-12 * _k249)
-        + _k320 * (-_k249 + _k314);
-    _out[395] = _k319 * _k281 - _k320 * _k177 + _k253;
+    _out[379] = _k6;
+    _out[380] = _k6;
+    _out[381] = _k6;
+    _out[382] = _k64;
+    _out[383] = _k85;
+    _out[384] = 0.0;
+    _out[385] = _k1;
+    _out[386] = _k1;
+    _out[387] = _k1;
+    _out[388] = _k60;
+    _out[389] = _k77;
+    _out[390] = 1.0;
+    _out[391] = 0.0;
+    _out[392] = 0.0;
+    _out[393] = 0.0;
+    _out[394] = _k57;
+    _out[395] = _k88;
     commit(_out, out, "frame_jacobian")
 }
 
@@ -3030,7 +2814,7 @@ pub fn frame_jacobian(
 /// the frame's classical acceleration at `u' = 0`, so that its acceleration is
 /// `J u' + J' u` (for operational-space control).
 ///
-/// First levels (470 named quantities left out; `ClosedForms` prints them all):
+/// First levels (97 named quantities left out; `ClosedForms` prints them all):
 ///
 /// - `world.ax = 0`
 /// - `world.ay = 0`
@@ -3055,49 +2839,49 @@ pub fn frame_jacobian(
 /// - `shoulder_link.az = 0`
 /// - `shoulder_link.alpha_x = 0`
 /// - `shoulder_link.alpha_y = 0`
-/// - `shoulder_link.alpha_z = u_shoulder_pan_joint*(-u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) - u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) + u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint) + u_shoulder_pan_joint*cos(shoulder_pan_joint)*sin(shoulder_pan_joint))`
-/// - `upper_arm_link.ax = (2717/20000)*u_shoulder_pan_joint^2*sin(shoulder_pan_joint)`
-/// - `upper_arm_link.ay = -(2717/20000)*u_shoulder_pan_joint^2*cos(shoulder_pan_joint)`
-/// - `upper_arm_link.az = 0`
-/// - `upper_arm_link.alpha_x = u_shoulder_lift_joint*(u_shoulder_lift_joint*[4 ops]*[4 ops]*[1 ops] + u_shoulder_lift_joint*[4 ops]*[4 ops]*[1 ops] + u_shoulder_lift_joint*[4 ops]*[4 ops]*[1 ops] + u_shoulder_lift_joint*[4 ops]*[4 ops]*[1 ops]) + u_shoulder_pan_joint*(u_shoulder_lift_joint*[4 ops]*[1 ops]*[4 ops] + u_shoulder_lift_joint*[4 ops]*[1 ops]*[4 ops])`
-/// - `upper_arm_link.alpha_y = u_shoulder_lift_joint*([13 ops]*[4 ops] + [4 ops]*[13 ops] + [4 ops]*[13 ops] + [4 ops]*[13 ops]) + u_shoulder_pan_joint*([4 ops]*[13 ops] + [4 ops]*[13 ops])`
-/// - `upper_arm_link.alpha_z = u_shoulder_lift_joint*([4 ops]*[1 ops]*[13 ops] + [4 ops]*[1 ops]*[13 ops] + [1 ops]*[13 ops]*[4 ops] + [13 ops]*[4 ops]*[1 ops]) + u_shoulder_pan_joint*([13 ops]*[1 ops]*[4 ops] - [4 ops]*[13 ops]*[1 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops] - [13 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[13 ops])`
-/// - `forearm_link.ax = u_shoulder_lift_joint*(-(17/40)*u_shoulder_pan_joint*[4 ops]*[1 ops] + (17/40)*[7 ops]) + u_shoulder_pan_joint*(u_shoulder_pan_joint*[12 ops] - (17/40)*u_shoulder_lift_joint*[4 ops]*[1 ops])`
-/// - `forearm_link.ay = u_shoulder_pan_joint*((17/40)*[7 ops] + u_shoulder_pan_joint*[12 ops]) + u_shoulder_lift_joint*((17/40)*[7 ops] + (17/40)*[7 ops])`
-/// - `forearm_link.az = (17/40)*u_shoulder_lift_joint^2*(sin(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])`
-/// - `forearm_link.alpha_x = u_shoulder_lift_joint*([14 ops]*[17 ops] + [17 ops]*[14 ops] + [14 ops]*[17 ops] + [14 ops]*[17 ops]) + u_elbow_joint*([14 ops]*[17 ops] + [17 ops]*[14 ops] + [14 ops]*[17 ops] + [17 ops]*[14 ops]) + u_shoulder_pan_joint*([17 ops]*[14 ops] + [14 ops]*[17 ops])`
-/// - `forearm_link.alpha_y = u_shoulder_pan_joint*([11 ops]*[29 ops] + [29 ops]*[11 ops]) + u_elbow_joint*([29 ops]*[11 ops] + [29 ops]*[11 ops] + [29 ops]*[11 ops] + [11 ops]*[29 ops]) + u_shoulder_lift_joint*([29 ops]*[11 ops] + [29 ops]*[11 ops] + [11 ops]*[29 ops] + [29 ops]*[11 ops])`
-/// - `forearm_link.alpha_z = u_shoulder_pan_joint*([29 ops]*[14 ops] + [29 ops]*[14 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops] + [14 ops]*[29 ops] + [14 ops]*[29 ops]) + u_shoulder_lift_joint*([29 ops]*[14 ops] + [29 ops]*[14 ops] + [29 ops]*[14 ops] + [29 ops]*[14 ops]) + u_elbow_joint*([29 ops]*[14 ops] + [29 ops]*[14 ops] + [14 ops]*[29 ops] + [29 ops]*[14 ops])`
-/// - `wrist_1_link.ax = u_shoulder_lift_joint*(u_shoulder_lift_joint*[18 ops] + (1569/4000)*[15 ops] + u_shoulder_pan_joint*[18 ops]) + u_elbow_joint*((1569/4000)*[15 ops] + (1569/4000)*[15 ops] + (1569/4000)*[15 ops]) + u_shoulder_pan_joint*(u_shoulder_pan_joint*[23 ops] + (1569/4000)*[15 ops] + u_shoulder_lift_joint*[18 ops])`
-/// - `wrist_1_link.ay = u_elbow_joint*((1569/4000)*[15 ops] + (1569/4000)*[15 ops] + (1569/4000)*[15 ops]) + u_shoulder_pan_joint*(u_shoulder_pan_joint*[23 ops] + (1569/4000)*[15 ops] + u_shoulder_lift_joint*[18 ops]) + u_shoulder_lift_joint*(u_shoulder_lift_joint*[18 ops] + u_shoulder_pan_joint*[18 ops] + (1569/4000)*[15 ops])`
-/// - `wrist_1_link.az = u_elbow_joint*((1569/4000)*[12 ops] + (1569/4000)*[12 ops]) + u_shoulder_lift_joint*(u_shoulder_lift_joint*[14 ops] + (1569/4000)*[12 ops])`
-/// - `wrist_1_link.alpha_x = u_wrist_1_joint*([28 ops]*[40 ops] + [28 ops]*[40 ops] + [40 ops]*[28 ops] + [28 ops]*[40 ops]) + u_shoulder_lift_joint*([28 ops]*[40 ops] + [28 ops]*[40 ops] + [28 ops]*[40 ops] + [40 ops]*[28 ops]) + u_elbow_joint*([40 ops]*[28 ops] + [28 ops]*[40 ops] + [40 ops]*[28 ops] + [40 ops]*[28 ops]) + u_shoulder_pan_joint*([40 ops]*[28 ops] + [40 ops]*[28 ops])`
-/// - `wrist_1_link.alpha_y = u_shoulder_pan_joint*([63 ops]*[23 ops] + [63 ops]*[23 ops]) + u_shoulder_lift_joint*([63 ops]*[23 ops] + [63 ops]*[23 ops] + [63 ops]*[23 ops] + [63 ops]*[23 ops]) + u_elbow_joint*([63 ops]*[23 ops] + [63 ops]*[23 ops] + [63 ops]*[23 ops] + [23 ops]*[63 ops]) + u_wrist_1_joint*([63 ops]*[23 ops] + [23 ops]*[63 ops] + [63 ops]*[23 ops] + [63 ops]*[23 ops])`
-/// - `wrist_1_link.alpha_z = u_wrist_1_joint*([28 ops]*[63 ops] + [63 ops]*[28 ops] + [28 ops]*[63 ops] + [63 ops]*[28 ops]) + u_shoulder_lift_joint*([28 ops]*[63 ops] + [63 ops]*[28 ops] + [28 ops]*[63 ops] + [28 ops]*[63 ops]) + u_shoulder_pan_joint*([28 ops]*[63 ops] + [63 ops]*[28 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops] + u_shoulder_pan_joint*[1 ops]*[1 ops] + [28 ops]*[63 ops] + [63 ops]*[28 ops]) + u_elbow_joint*([28 ops]*[63 ops] + [63 ops]*[28 ops] + [63 ops]*[28 ops] + [28 ops]*[63 ops])`
-/// - `wrist_2_link.ax = u_shoulder_lift_joint*(u_shoulder_lift_joint*[18 ops] + (1569/4000)*[15 ops] + u_shoulder_pan_joint*[18 ops]) + u_elbow_joint*((1569/4000)*[15 ops] + (1569/4000)*[15 ops] + (1569/4000)*[15 ops]) + u_shoulder_pan_joint*(u_shoulder_pan_joint*[25 ops] + (1569/4000)*[15 ops] + u_shoulder_lift_joint*[18 ops])`
-/// - `wrist_2_link.ay = u_shoulder_pan_joint*(u_shoulder_pan_joint*[25 ops] + (1569/4000)*[15 ops] + u_shoulder_lift_joint*[18 ops]) + u_elbow_joint*((1569/4000)*[15 ops] + (1569/4000)*[15 ops] + (1569/4000)*[15 ops]) + u_shoulder_lift_joint*(u_shoulder_lift_joint*[18 ops] + u_shoulder_pan_joint*[18 ops] + (1569/4000)*[15 ops])`
-/// - `wrist_2_link.az = u_elbow_joint*((1569/4000)*[12 ops] + (1569/4000)*[12 ops]) + u_shoulder_lift_joint*(u_shoulder_lift_joint*[14 ops] + (1569/4000)*[12 ops])`
-/// - `wrist_2_link.alpha_x = u_wrist_2_joint*([51 ops]*[34 ops] + [34 ops]*[51 ops] + [51 ops]*[34 ops] + [51 ops]*[34 ops]) + u_elbow_joint*(-[51 ops]*[1 ops]*[28 ops] + [51 ops]*[34 ops] + [1 ops]*[28 ops]*[51 ops] + [40 ops]*[28 ops] + [28 ops]*[40 ops] + [51 ops]*[34 ops]) + u_wrist_1_joint*([28 ops]*[40 ops] + [28 ops]*[1 ops]*[51 ops] + [40 ops]*[28 ops] + [34 ops]*[51 ops] + [51 ops]*[34 ops] - [51 ops]*[28 ops]*[1 ops]) + u_shoulder_pan_joint*([51 ops]*[34 ops] + [34 ops]*[51 ops] + [40 ops]*[28 ops]) + u_shoulder_lift_joint*(-[51 ops]*[28 ops]*[1 ops] + [34 ops]*[51 ops] + [28 ops]*[40 ops] + [51 ops]*[34 ops] + [40 ops]*[28 ops] + [28 ops]*[1 ops]*[51 ops])`
-/// - `wrist_2_link.alpha_y = u_wrist_1_joint*([75 ops]*[1 ops]*[23 ops] + [63 ops]*[23 ops] + [23 ops]*[1 ops]*[79 ops] - ([87 ops] + [90 ops]) + [63 ops]*[23 ops]) + u_wrist_2_joint*(-[1 ops]*[79 ops]*[23 ops] + [79 ops]*[1 ops]*[23 ops] - ([90 ops] + [90 ops])) + u_elbow_joint*([23 ops]*[1 ops]*[79 ops] + [75 ops]*[1 ops]*[23 ops] - ([86 ops] + [90 ops]) + [63 ops]*[23 ops] + [63 ops]*[23 ops]) + u_shoulder_pan_joint*([1 ops]*[23 ops]*[79 ops] + [63 ops]*[23 ops] - [1 ops]*[23 ops]*[79 ops]) + u_shoulder_lift_joint*([1 ops]*[23 ops]*[79 ops] + [1 ops]*[23 ops]*[75 ops] + [63 ops]*[23 ops] - ([91 ops] + [86 ops]) + [63 ops]*[23 ops])`
-/// - `wrist_2_link.alpha_z = u_wrist_2_joint*([79 ops]*[34 ops] + [34 ops]*[79 ops] + [34 ops]*[79 ops] + [34 ops]*[79 ops]) + u_shoulder_lift_joint*(-[28 ops]*[1 ops]*[79 ops] + [75 ops]*[34 ops] + [63 ops]*[28 ops] + [79 ops]*[28 ops]*[1 ops] + [28 ops]*[63 ops] + [34 ops]*[75 ops]) + u_elbow_joint*([28 ops]*[63 ops] + [34 ops]*[75 ops] + [63 ops]*[28 ops] - [28 ops]*[1 ops]*[79 ops] + [79 ops]*[28 ops]*[1 ops] + [34 ops]*[75 ops]) + u_wrist_1_joint*([34 ops]*[75 ops] - [1 ops]*[28 ops]*[79 ops] + [79 ops]*[1 ops]*[28 ops] + [63 ops]*[28 ops] + [34 ops]*[75 ops] + [63 ops]*[28 ops]) + u_shoulder_pan_joint*([28 ops]*[63 ops] + [34 ops]*[79 ops] + [34 ops]*[79 ops] + [79 ops]*[34 ops] + [34 ops]*[79 ops] + [63 ops]*[28 ops])`
-/// - `wrist_3_link.ax = u_wrist_1_joint*((1893/20000)*[29 ops] + (1893/20000)*[29 ops] + (1893/20000)*[29 ops] + (1893/20000)*[29 ops]) + u_elbow_joint*((1893/20000)*[29 ops] + u_shoulder_pan_joint*[31 ops] + u_elbow_joint*[31 ops] + u_shoulder_lift_joint*[31 ops]) + u_shoulder_lift_joint*(u_shoulder_pan_joint*[34 ops] + (1893/20000)*[29 ops] + u_elbow_joint*[31 ops] + u_shoulder_lift_joint*[34 ops]) + u_shoulder_pan_joint*((1893/20000)*[29 ops] + u_shoulder_pan_joint*[41 ops] + u_shoulder_lift_joint*[34 ops] + u_elbow_joint*[31 ops])`
-/// - `wrist_3_link.ay = u_shoulder_lift_joint*(u_shoulder_pan_joint*[34 ops] + u_shoulder_lift_joint*[34 ops] + u_elbow_joint*[31 ops] + (1893/20000)*[29 ops]) + u_shoulder_pan_joint*(u_shoulder_pan_joint*[41 ops] + u_elbow_joint*[31 ops] + u_shoulder_lift_joint*[34 ops] + (1893/20000)*[29 ops]) + u_wrist_1_joint*((1893/20000)*[29 ops] + (1893/20000)*[29 ops] + (1893/20000)*[29 ops] + (1893/20000)*[29 ops]) + u_elbow_joint*(u_elbow_joint*[31 ops] + (1893/20000)*[29 ops] + u_shoulder_lift_joint*[31 ops] + u_shoulder_pan_joint*[31 ops])`
-/// - `wrist_3_link.az = u_wrist_1_joint*((1893/20000)*[24 ops] + (1893/20000)*[24 ops] + (1893/20000)*[24 ops]) + u_elbow_joint*(u_shoulder_lift_joint*[26 ops] + (1893/20000)*[24 ops] + u_elbow_joint*[26 ops]) + u_shoulder_lift_joint*(u_shoulder_lift_joint*[28 ops] + u_elbow_joint*[26 ops] + (1893/20000)*[24 ops])`
-/// - `wrist_3_link.alpha_x = u_shoulder_lift_joint*([39 ops]*[78 ops] - [51 ops]*[28 ops]*[1 ops] + [39 ops]*[78 ops] + [51 ops]*[34 ops] + [78 ops]*[43 ops] + [78 ops]*[43 ops]) + u_shoulder_pan_joint*([51 ops]*[34 ops] + [43 ops]*[78 ops] + [43 ops]*[78 ops]) + u_wrist_3_joint*([43 ops]*[78 ops] + [78 ops]*[43 ops] + [78 ops]*[43 ops] + [78 ops]*[43 ops]) + u_wrist_1_joint*([78 ops]*[43 ops] + [78 ops]*[43 ops] + [78 ops]*[39 ops] + [51 ops]*[34 ops] - [51 ops]*[28 ops]*[1 ops] + [78 ops]*[39 ops]) + u_wrist_2_joint*([61 ops]*[43 ops] + [34 ops]*[78 ops]*[1 ops] + [61 ops]*[43 ops] + [34 ops]*[1 ops]*[78 ops] + [51 ops]*[34 ops] + [51 ops]*[34 ops]) + u_elbow_joint*(-[51 ops]*[1 ops]*[28 ops] + [51 ops]*[34 ops] + [39 ops]*[78 ops] + [39 ops]*[78 ops] + [78 ops]*[43 ops] + [43 ops]*[78 ops])`
-/// - `wrist_3_link.alpha_y = u_wrist_1_joint*([34 ops]*[108 ops] + [34 ops]*[114 ops] - ([87 ops] + [90 ops]) + [114 ops]*[34 ops] + [108 ops]*[34 ops]) + u_shoulder_pan_joint*([34 ops]*[114 ops] - [1 ops]*[23 ops]*[79 ops] + [114 ops]*[34 ops]) + u_wrist_2_joint*(-[114 ops]*[1 ops]*[1 ops]*[23 ops] + [34 ops]*[92 ops] - [114 ops]*[1 ops]*[1 ops]*[23 ops] + [92 ops]*[34 ops] - ([90 ops] + [90 ops])) + u_elbow_joint*([34 ops]*[108 ops] + [34 ops]*[114 ops] + [108 ops]*[34 ops] - ([86 ops] + [90 ops]) + [114 ops]*[34 ops]) + u_shoulder_lift_joint*(-([91 ops] + [86 ops]) + [114 ops]*[34 ops] + [114 ops]*[34 ops] + [108 ops]*[34 ops] + [34 ops]*[108 ops]) + u_wrist_3_joint*([114 ops]*[34 ops] + [34 ops]*[114 ops] + [114 ops]*[34 ops] + [114 ops]*[34 ops])`
-/// - `wrist_3_link.alpha_z = u_shoulder_pan_joint*([34 ops]*[79 ops] + [43 ops]*[114 ops] + [114 ops]*[43 ops] + [114 ops]*[43 ops] + [114 ops]*[43 ops] + [34 ops]*[79 ops]) + u_wrist_3_joint*([43 ops]*[114 ops] + [114 ops]*[43 ops] + [43 ops]*[114 ops] + [114 ops]*[43 ops]) + u_wrist_2_joint*([114 ops]*[34 ops]*[1 ops] + [34 ops]*[114 ops]*[1 ops] + [34 ops]*[79 ops] + [43 ops]*[92 ops] + [34 ops]*[79 ops] + [92 ops]*[43 ops]) + u_elbow_joint*([43 ops]*[108 ops] + [114 ops]*[39 ops] + [114 ops]*[39 ops] - [28 ops]*[1 ops]*[79 ops] + [34 ops]*[75 ops] + [108 ops]*[43 ops]) + u_wrist_1_joint*([108 ops]*[43 ops] + [114 ops]*[39 ops] + [34 ops]*[75 ops] + [108 ops]*[43 ops] - [1 ops]*[28 ops]*[79 ops] + [114 ops]*[39 ops]) + u_shoulder_lift_joint*([43 ops]*[108 ops] - [28 ops]*[1 ops]*[79 ops] + [75 ops]*[34 ops] + [108 ops]*[43 ops] + [114 ops]*[39 ops] + [114 ops]*[39 ops])`
-/// - `ee_link.ax = u_wrist_2_joint*((823/10000)*[35 ops] - (823/10000)*u_wrist_1_joint*[1 ops]*[28 ops] - (823/10000)*u_shoulder_lift_joint*[28 ops]*[1 ops] + (823/10000)*[35 ops] - (823/10000)*u_elbow_joint*[28 ops]*[1 ops]) + u_elbow_joint*(u_shoulder_pan_joint*[39 ops] + u_elbow_joint*[39 ops] + u_shoulder_lift_joint*[39 ops] + u_wrist_1_joint*[37 ops] - (823/10000)*u_wrist_2_joint*[28 ops]*[1 ops]) + u_shoulder_pan_joint*((823/10000)*[35 ops] + u_shoulder_lift_joint*[42 ops] + u_shoulder_pan_joint*[52 ops] + u_wrist_1_joint*[37 ops] + u_elbow_joint*[39 ops]) + u_wrist_1_joint*(u_wrist_1_joint*[37 ops] + u_shoulder_pan_joint*[37 ops] - (823/10000)*u_wrist_2_joint*[1 ops]*[28 ops] + u_elbow_joint*[37 ops] + u_shoulder_lift_joint*[37 ops]) + u_shoulder_lift_joint*(-(823/10000)*u_wrist_2_joint*[28 ops]*[1 ops] + u_elbow_joint*[39 ops] + u_wrist_1_joint*[37 ops] + u_shoulder_pan_joint*[42 ops] + u_shoulder_lift_joint*[42 ops])`
-/// - `ee_link.ay = u_elbow_joint*(u_shoulder_lift_joint*[39 ops] + u_shoulder_pan_joint*[39 ops] - (823/10000)*u_wrist_2_joint*[1 ops]*[28 ops] + u_wrist_1_joint*[37 ops] + u_elbow_joint*[39 ops]) + u_shoulder_pan_joint*(u_shoulder_lift_joint*[42 ops] + (823/10000)*[35 ops] + u_shoulder_pan_joint*[52 ops] + u_elbow_joint*[39 ops] + u_wrist_1_joint*[37 ops]) + u_wrist_1_joint*(-(823/10000)*u_wrist_2_joint*[28 ops]*[1 ops] + u_shoulder_lift_joint*[37 ops] + u_elbow_joint*[37 ops] + u_wrist_1_joint*[37 ops] + u_shoulder_pan_joint*[37 ops]) + u_shoulder_lift_joint*(u_shoulder_lift_joint*[42 ops] + u_elbow_joint*[39 ops] + u_shoulder_pan_joint*[42 ops] + u_wrist_1_joint*[37 ops] - (823/10000)*u_wrist_2_joint*[28 ops]*[1 ops]) + u_wrist_2_joint*((823/10000)*[35 ops] - (823/10000)*u_wrist_1_joint*[28 ops]*[1 ops] + (823/10000)*[35 ops] - (823/10000)*u_shoulder_lift_joint*[28 ops]*[1 ops] - (823/10000)*u_elbow_joint*[1 ops]*[28 ops])`
-/// - `ee_link.az = u_wrist_1_joint*(u_shoulder_lift_joint*[32 ops] - (823/10000)*u_wrist_2_joint*[23 ops]*[1 ops] + u_wrist_1_joint*[32 ops] + u_elbow_joint*[32 ops]) + u_elbow_joint*(u_elbow_joint*[34 ops] + u_shoulder_lift_joint*[34 ops] + u_wrist_1_joint*[32 ops] - (823/10000)*u_wrist_2_joint*[23 ops]*[1 ops]) + u_wrist_2_joint*(-(823/10000)*u_shoulder_lift_joint*[1 ops]*[23 ops] - (823/10000)*u_wrist_1_joint*[23 ops]*[1 ops] + (823/10000)*[26 ops] - (823/10000)*u_elbow_joint*[23 ops]*[1 ops]) + u_shoulder_lift_joint*(u_wrist_1_joint*[32 ops] + u_shoulder_lift_joint*[36 ops] - (823/10000)*u_wrist_2_joint*[1 ops]*[23 ops] + u_elbow_joint*[34 ops])`
-/// - `ee_link.alpha_x = u_shoulder_lift_joint*([91 ops]*[43 ops] + [48 ops]*[90 ops] + [39 ops]*[78 ops] + [90 ops]*[43 ops] + [48 ops]*[91 ops] + [78 ops]*[43 ops]) + u_shoulder_pan_joint*([91 ops]*[48 ops] + [90 ops]*[48 ops] + [43 ops]*[78 ops]) + u_elbow_joint*([43 ops]*[91 ops] + [39 ops]*[78 ops] + [48 ops]*[91 ops] + [48 ops]*[90 ops] + [90 ops]*[43 ops] + [43 ops]*[78 ops]) + u_wrist_3_joint*([48 ops]*[78 ops] + [43 ops]*[78 ops] - [90 ops]*[43 ops] + 4.896588860146748e-12*[91 ops]*[43 ops] + [78 ops]*[43 ops] + [48 ops]*[83 ops]) + u_wrist_2_joint*([61 ops]*[43 ops] + [48 ops]*[74 ops] + [34 ops]*[78 ops]*[1 ops] + [90 ops]*[41 ops] + [91 ops]*[41 ops] + [48 ops]*[73 ops]) + u_wrist_1_joint*([91 ops]*[43 ops] + [90 ops]*[43 ops] + [78 ops]*[43 ops] + [48 ops]*[90 ops] + [78 ops]*[39 ops] + [48 ops]*[91 ops])`
-/// - `ee_link.alpha_y = u_elbow_joint*([34 ops]*[108 ops] + [34 ops]*[114 ops] + [38 ops]*[132 ops] + [38 ops]*[123 ops] + [131 ops]*[38 ops] + [124 ops]*[38 ops]) + u_shoulder_pan_joint*([34 ops]*[114 ops] + [132 ops]*[38 ops] + [38 ops]*[131 ops]) + u_shoulder_lift_joint*([124 ops]*[38 ops] + [132 ops]*[38 ops] + [38 ops]*[123 ops] + [131 ops]*[38 ops] + [114 ops]*[34 ops] + [34 ops]*[108 ops]) + u_wrist_2_joint*([132 ops]*[31 ops] + [38 ops]*[109 ops] + [131 ops]*[31 ops] - [114 ops]*[1 ops]*[1 ops]*[23 ops] + [34 ops]*[92 ops] + [110 ops]*[38 ops]) + u_wrist_1_joint*([38 ops]*[123 ops] + [34 ops]*[108 ops] + [132 ops]*[38 ops] + [124 ops]*[38 ops] + [131 ops]*[38 ops] + [114 ops]*[34 ops]) + u_wrist_3_joint*(4.896588860146748e-12*[132 ops]*[34 ops] + [120 ops]*[38 ops] - [131 ops]*[34 ops] + [34 ops]*[114 ops] + [114 ops]*[34 ops] + [38 ops]*[114 ops])`
-/// - `ee_link.alpha_z = u_shoulder_pan_joint*([43 ops]*[114 ops] + [48 ops]*[132 ops] + [48 ops]*[131 ops] + [132 ops]*[48 ops] + [114 ops]*[43 ops] + [48 ops]*[131 ops]) + u_elbow_joint*([43 ops]*[108 ops] + [114 ops]*[39 ops] + [131 ops]*[43 ops] + [43 ops]*[132 ops] + [48 ops]*[123 ops] + [124 ops]*[48 ops]) + u_wrist_3_joint*([43 ops]*[114 ops] + [120 ops]*[48 ops] + 4.896588860146748e-12*[43 ops]*[132 ops] + [114 ops]*[43 ops] - [43 ops]*[131 ops] + [114 ops]*[48 ops]) + u_shoulder_lift_joint*([43 ops]*[108 ops] + [48 ops]*[123 ops] + [43 ops]*[132 ops] + [131 ops]*[43 ops] + [124 ops]*[48 ops] + [114 ops]*[39 ops]) + u_wrist_1_joint*([48 ops]*[123 ops] + [108 ops]*[43 ops] + [124 ops]*[48 ops] + [131 ops]*[43 ops] + [114 ops]*[39 ops] + [43 ops]*[132 ops]) + u_wrist_2_joint*([114 ops]*[34 ops]*[1 ops] + [110 ops]*[48 ops] + [43 ops]*[92 ops] + [132 ops]*[41 ops] + [131 ops]*[41 ops] + [48 ops]*[109 ops])`
-/// - `tool0.ax = u_wrist_2_joint*((823/10000)*[35 ops] - (823/10000)*u_wrist_1_joint*[1 ops]*[28 ops] - (823/10000)*u_shoulder_lift_joint*[28 ops]*[1 ops] + (823/10000)*[35 ops] - (823/10000)*u_elbow_joint*[28 ops]*[1 ops]) + u_elbow_joint*(u_shoulder_pan_joint*[39 ops] + u_elbow_joint*[39 ops] + u_shoulder_lift_joint*[39 ops] + u_wrist_1_joint*[37 ops] - (823/10000)*u_wrist_2_joint*[28 ops]*[1 ops]) + u_shoulder_pan_joint*((823/10000)*[35 ops] + u_shoulder_lift_joint*[42 ops] + u_shoulder_pan_joint*[52 ops] + u_wrist_1_joint*[37 ops] + u_elbow_joint*[39 ops]) + u_wrist_1_joint*(u_wrist_1_joint*[37 ops] + u_shoulder_pan_joint*[37 ops] - (823/10000)*u_wrist_2_joint*[1 ops]*[28 ops] + u_elbow_joint*[37 ops] + u_shoulder_lift_joint*[37 ops]) + u_shoulder_lift_joint*(-(823/10000)*u_wrist_2_joint*[28 ops]*[1 ops] + u_elbow_joint*[39 ops] + u_wrist_1_joint*[37 ops] + u_shoulder_pan_joint*[42 ops] + u_shoulder_lift_joint*[42 ops])`
-/// - `tool0.ay = u_elbow_joint*(u_shoulder_lift_joint*[39 ops] + u_shoulder_pan_joint*[39 ops] - (823/10000)*u_wrist_2_joint*[1 ops]*[28 ops] + u_wrist_1_joint*[37 ops] + u_elbow_joint*[39 ops]) + u_shoulder_pan_joint*(u_shoulder_lift_joint*[42 ops] + (823/10000)*[35 ops] + u_shoulder_pan_joint*[52 ops] + u_elbow_joint*[39 ops] + u_wrist_1_joint*[37 ops]) + u_wrist_1_joint*(-(823/10000)*u_wrist_2_joint*[28 ops]*[1 ops] + u_shoulder_lift_joint*[37 ops] + u_elbow_joint*[37 ops] + u_wrist_1_joint*[37 ops] + u_shoulder_pan_joint*[37 ops]) + u_shoulder_lift_joint*(u_shoulder_lift_joint*[42 ops] + u_elbow_joint*[39 ops] + u_shoulder_pan_joint*[42 ops] + u_wrist_1_joint*[37 ops] - (823/10000)*u_wrist_2_joint*[28 ops]*[1 ops]) + u_wrist_2_joint*((823/10000)*[35 ops] - (823/10000)*u_wrist_1_joint*[28 ops]*[1 ops] + (823/10000)*[35 ops] - (823/10000)*u_shoulder_lift_joint*[28 ops]*[1 ops] - (823/10000)*u_elbow_joint*[1 ops]*[28 ops])`
-/// - `tool0.az = u_wrist_1_joint*(u_shoulder_lift_joint*[32 ops] - (823/10000)*u_wrist_2_joint*[23 ops]*[1 ops] + u_wrist_1_joint*[32 ops] + u_elbow_joint*[32 ops]) + u_elbow_joint*(u_elbow_joint*[34 ops] + u_shoulder_lift_joint*[34 ops] + u_wrist_1_joint*[32 ops] - (823/10000)*u_wrist_2_joint*[23 ops]*[1 ops]) + u_wrist_2_joint*(-(823/10000)*u_shoulder_lift_joint*[1 ops]*[23 ops] - (823/10000)*u_wrist_1_joint*[23 ops]*[1 ops] + (823/10000)*[26 ops] - (823/10000)*u_elbow_joint*[23 ops]*[1 ops]) + u_shoulder_lift_joint*(u_wrist_1_joint*[32 ops] + u_shoulder_lift_joint*[36 ops] - (823/10000)*u_wrist_2_joint*[1 ops]*[23 ops] + u_elbow_joint*[34 ops])`
-/// - `tool0.alpha_x = u_wrist_3_joint*(-[90 ops]*[43 ops] + [83 ops]*[48 ops] + 4.896588860146748e-12*[43 ops]*[91 ops] + [78 ops]*[43 ops] + [78 ops]*[43 ops] + [48 ops]*[78 ops]) + u_shoulder_lift_joint*([43 ops]*[91 ops] + [39 ops]*[78 ops] + [90 ops]*[43 ops] + [48 ops]*[90 ops] + [91 ops]*[48 ops] + [78 ops]*[43 ops]) + u_wrist_1_joint*([78 ops]*[43 ops] + [48 ops]*[90 ops] + [90 ops]*[43 ops] + [91 ops]*[48 ops] + [78 ops]*[39 ops] + [43 ops]*[91 ops]) + u_shoulder_pan_joint*([43 ops]*[78 ops] + [90 ops]*[48 ops] + [48 ops]*[91 ops]) + u_wrist_2_joint*([74 ops]*[48 ops] + [61 ops]*[43 ops] + [34 ops]*[1 ops]*[78 ops] + [41 ops]*[91 ops] + [90 ops]*[41 ops] + [48 ops]*[73 ops]) + u_elbow_joint*([39 ops]*[78 ops] + [91 ops]*[43 ops] + [48 ops]*[90 ops] + [90 ops]*[43 ops] + [91 ops]*[48 ops] + [78 ops]*[43 ops])`
-/// - `tool0.alpha_y = u_wrist_1_joint*([34 ops]*[114 ops] + [132 ops]*[38 ops] + [38 ops]*[124 ops] + [38 ops]*[123 ops] + [131 ops]*[38 ops] + [108 ops]*[34 ops]) + u_wrist_3_joint*([114 ops]*[38 ops] + [114 ops]*[34 ops] + [38 ops]*[120 ops] - [131 ops]*[34 ops] + [114 ops]*[34 ops] + 4.896588860146748e-12*[132 ops]*[34 ops]) + u_shoulder_lift_joint*([38 ops]*[131 ops] + [38 ops]*[124 ops] + [114 ops]*[34 ops] + [132 ops]*[38 ops] + [108 ops]*[34 ops] + [123 ops]*[38 ops]) + u_shoulder_pan_joint*([132 ops]*[38 ops] + [131 ops]*[38 ops] + [114 ops]*[34 ops]) + u_elbow_joint*([123 ops]*[38 ops] + [108 ops]*[34 ops] + [114 ops]*[34 ops] + [132 ops]*[38 ops] + [131 ops]*[38 ops] + [124 ops]*[38 ops]) + u_wrist_2_joint*([131 ops]*[31 ops] + [110 ops]*[38 ops] + [132 ops]*[31 ops] + [38 ops]*[109 ops] - [114 ops]*[1 ops]*[1 ops]*[23 ops] + [92 ops]*[34 ops])`
-/// - `tool0.alpha_z = u_wrist_2_joint*([132 ops]*[41 ops] + [34 ops]*[114 ops]*[1 ops] + [48 ops]*[110 ops] + [92 ops]*[43 ops] + [131 ops]*[41 ops] + [48 ops]*[109 ops]) + u_elbow_joint*([132 ops]*[43 ops] + [48 ops]*[123 ops] + [131 ops]*[43 ops] + [48 ops]*[124 ops] + [114 ops]*[39 ops] + [108 ops]*[43 ops]) + u_shoulder_pan_joint*([131 ops]*[48 ops] + [114 ops]*[43 ops] + [48 ops]*[131 ops] + [132 ops]*[48 ops] + [114 ops]*[43 ops] + [132 ops]*[48 ops]) + u_wrist_3_joint*(-[43 ops]*[131 ops] + [114 ops]*[43 ops] + [43 ops]*[114 ops] + [48 ops]*[114 ops] + [120 ops]*[48 ops] + 4.896588860146748e-12*[132 ops]*[43 ops]) + u_shoulder_lift_joint*([48 ops]*[124 ops] + [132 ops]*[43 ops] + [131 ops]*[43 ops] + [48 ops]*[123 ops] + [108 ops]*[43 ops] + [114 ops]*[39 ops]) + u_wrist_1_joint*([114 ops]*[39 ops] + [108 ops]*[43 ops] + [48 ops]*[124 ops] + [43 ops]*[131 ops] + [132 ops]*[43 ops] + [48 ops]*[123 ops])`
+/// - `shoulder_link.alpha_z = 0`
+/// - `upper_arm_link.ax = (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*cos(shoulder_pan_joint)*(-(2717/20000)*u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops] + (2717/20000)*[6 ops]) - (-(2717/20000)*u_shoulder_pan_joint^2*[4 ops]^2 + (2717/20000)*[8 ops])*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*((2717/20000)*[6 ops] - (2717/20000)*u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops])`
+/// - `upper_arm_link.ay = (-(2717/20000)*u_shoulder_pan_joint^2*[4 ops]^2 + (2717/20000)*[8 ops])*cos(shoulder_pan_joint) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*(-(2717/20000)*u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops] + (2717/20000)*[6 ops])*sin(shoulder_pan_joint) + (4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*((2717/20000)*[6 ops] - (2717/20000)*u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops])*sin(shoulder_pan_joint)`
+/// - `upper_arm_link.az = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(-(2717/20000)*u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops] + (2717/20000)*[6 ops]) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*((2717/20000)*[6 ops] - (2717/20000)*u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops])`
+/// - `upper_arm_link.alpha_x = -u_shoulder_pan_joint*u_shoulder_lift_joint*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))^2*cos(shoulder_pan_joint) + u_shoulder_pan_joint*u_shoulder_lift_joint*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*cos(shoulder_pan_joint)*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))`
+/// - `upper_arm_link.alpha_y = u_shoulder_pan_joint*u_shoulder_lift_joint*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint))*sin(shoulder_pan_joint) - u_shoulder_pan_joint*u_shoulder_lift_joint*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))^2*sin(shoulder_pan_joint)`
+/// - `upper_arm_link.alpha_z = -u_shoulder_pan_joint*u_shoulder_lift_joint*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint)) + u_shoulder_pan_joint*u_shoulder_lift_joint*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))`
+/// - `forearm_link.ax = ([12 ops]*[1 ops] + [23 ops]*[1 ops] + (17/40)*[15 ops] - u_elbow_joint*[23 ops] - [1 ops]*[9 ops])*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) - ([23 ops]*[13 ops] + (17/40)*[6 ops] - [23 ops]*[13 ops])*sin(shoulder_pan_joint) + ([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops])*([1 ops]*[9 ops] + [12 ops]*[1 ops] - (17/40)*u_shoulder_pan_joint*[4 ops]*[13 ops] - [23 ops]*[1 ops] + u_elbow_joint*[23 ops])`
+/// - `forearm_link.ay = ([1 ops]*[9 ops] + [12 ops]*[1 ops] - (17/40)*u_shoulder_pan_joint*[4 ops]*[13 ops] - [23 ops]*[1 ops] + u_elbow_joint*[23 ops])*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops]) + ([23 ops]*[13 ops] + (17/40)*[6 ops] - [23 ops]*[13 ops])*cos(shoulder_pan_joint) + (-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*([12 ops]*[1 ops] + [23 ops]*[1 ops] + (17/40)*[15 ops] - u_elbow_joint*[23 ops] - [1 ops]*[9 ops])`
+/// - `forearm_link.az = ([1 ops]*[9 ops] + [12 ops]*[1 ops] - (17/40)*u_shoulder_pan_joint*[4 ops]*[13 ops] - [23 ops]*[1 ops] + u_elbow_joint*[23 ops])*([4 ops]*[1 ops] + [4 ops]*[1 ops]) + ([12 ops]*[1 ops] + [23 ops]*[1 ops] + (17/40)*[15 ops] - u_elbow_joint*[23 ops] - [1 ops]*[9 ops])*([4 ops]*[1 ops] - [4 ops]*[1 ops])`
+/// - `forearm_link.alpha_x = (u_elbow_joint*[13 ops] + u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops] - u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops])*([4 ops]*[1 ops]*[1 ops] + [1 ops]*[4 ops]*[1 ops]) + (-u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops] - u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops] - u_elbow_joint*[13 ops])*(-[1 ops]*[4 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
+/// - `forearm_link.alpha_y = (-[4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])*(-u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops] - u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops] - u_elbow_joint*[13 ops]) + (u_elbow_joint*[13 ops] + u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops] - u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops])*([4 ops]*[1 ops]*[1 ops] + [4 ops]*[1 ops]*[1 ops])`
+/// - `forearm_link.alpha_z = (u_elbow_joint*[13 ops] + u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops] - u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops])*([4 ops]*[1 ops] + [4 ops]*[1 ops]) + (-u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops] - u_shoulder_pan_joint*u_shoulder_lift_joint*[4 ops]*[1 ops] - u_elbow_joint*[13 ops])*([4 ops]*[1 ops] - [4 ops]*[1 ops])`
+/// - `wrist_1_link.ax = ([4 ops]*[40 ops] - [2 ops]*[38 ops] + [17 ops]*[27 ops] + u_wrist_1_joint*[38 ops] + [4 ops]*[40 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*(-u_wrist_1_joint*[38 ops] + [4 ops]*[40 ops] + [2 ops]*[38 ops] + [40 ops]*[4 ops] - [27 ops]*[17 ops]) - ([27 ops]*[38 ops] + (17/40)*[6 ops] - [27 ops]*[38 ops] - (1569/4000)*(-[8 ops] - [8 ops] - [14 ops]))*sin(shoulder_pan_joint)`
+/// - `wrist_1_link.ay = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[40 ops] - [2 ops]*[38 ops] + [17 ops]*[27 ops] + u_wrist_1_joint*[38 ops] + [4 ops]*[40 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*(-u_wrist_1_joint*[38 ops] + [4 ops]*[40 ops] + [2 ops]*[38 ops] + [40 ops]*[4 ops] - [27 ops]*[17 ops]) + ([27 ops]*[38 ops] + (17/40)*[6 ops] - [27 ops]*[38 ops] - (1569/4000)*(-[8 ops] - [8 ops] - [14 ops]))*cos(shoulder_pan_joint)`
+/// - `wrist_1_link.az = (-u_wrist_1_joint*[38 ops] + [4 ops]*[40 ops] + [2 ops]*[38 ops] + [40 ops]*[4 ops] - [27 ops]*[17 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([4 ops]*[40 ops] - [2 ops]*[38 ops] + [17 ops]*[27 ops] + u_wrist_1_joint*[38 ops] + [4 ops]*[40 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops])`
+/// - `wrist_1_link.alpha_x = ([22 ops]*[4 ops] + [4 ops]*[22 ops] + u_wrist_1_joint*[27 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([22 ops]*[4 ops] + [22 ops]*[4 ops] - u_wrist_1_joint*[27 ops])`
+/// - `wrist_1_link.alpha_y = ([22 ops]*[4 ops] + [4 ops]*[22 ops] + u_wrist_1_joint*[27 ops])*([14 ops]*[4 ops] + [14 ops]*[4 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([22 ops]*[4 ops] + [22 ops]*[4 ops] - u_wrist_1_joint*[27 ops])`
+/// - `wrist_1_link.alpha_z = ([22 ops]*[4 ops] + [4 ops]*[22 ops] + u_wrist_1_joint*[27 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + ([22 ops]*[4 ops] + [22 ops]*[4 ops] - u_wrist_1_joint*[27 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
+/// - `wrist_2_link.ax = (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(-[54 ops]*[34 ops] + [28 ops]*[62 ops] + [1 ops]*[27 ops] - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops]) + ([4 ops]*[40 ops] - [62 ops]*[34 ops] + (93/1000)*[51 ops] + u_wrist_1_joint*[38 ops] + [4 ops]*[40 ops] + [34 ops]*[62 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + ([54 ops]*[34 ops] - [28 ops]*[62 ops] + [1 ops]*[27 ops] + u_wrist_2_joint*[62 ops] + [105 ops]*[1 ops])*([1 ops]*[28 ops] - [1 ops]*[1 ops])`
+/// - `wrist_2_link.ay = ([54 ops]*[34 ops] - [28 ops]*[62 ops] + [1 ops]*[27 ops] + u_wrist_2_joint*[62 ops] + [105 ops]*[1 ops])*([1 ops]*[1 ops] + [28 ops]*[1 ops]) + ([1 ops]*[1 ops] - [28 ops]*[1 ops])*(-[54 ops]*[34 ops] + [28 ops]*[62 ops] + [1 ops]*[27 ops] - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([4 ops]*[40 ops] - [62 ops]*[34 ops] + (93/1000)*[51 ops] + u_wrist_1_joint*[38 ops] + [4 ops]*[40 ops] + [34 ops]*[62 ops])`
+/// - `wrist_2_link.az = ([4 ops]*[40 ops] - [62 ops]*[34 ops] + (93/1000)*[51 ops] + u_wrist_1_joint*[38 ops] + [4 ops]*[40 ops] + [34 ops]*[62 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) - sin(wrist_2_joint)*(-[54 ops]*[34 ops] + [28 ops]*[62 ops] + [1 ops]*[27 ops] - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([54 ops]*[34 ops] - [28 ops]*[62 ops] + [1 ops]*[27 ops] + u_wrist_2_joint*[62 ops] + [105 ops]*[1 ops])*cos(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
+/// - `wrist_2_link.alpha_x = ([1 ops]*[28 ops] - [1 ops]*[1 ops])*(u_wrist_2_joint*[34 ops] + [1 ops]*[51 ops]) + ([22 ops]*[4 ops] + [4 ops]*[22 ops] + u_wrist_1_joint*[27 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])`
+/// - `wrist_2_link.alpha_y = ([22 ops]*[4 ops] + [4 ops]*[22 ops] + u_wrist_1_joint*[27 ops])*([14 ops]*[4 ops] + [14 ops]*[4 ops]) + (-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops]) + (u_wrist_2_joint*[34 ops] + [1 ops]*[51 ops])*([1 ops]*[1 ops] + [28 ops]*[1 ops])`
+/// - `wrist_2_link.alpha_z = ([22 ops]*[4 ops] + [4 ops]*[22 ops] + u_wrist_1_joint*[27 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + cos(wrist_2_joint)*(u_wrist_2_joint*[34 ops] + [1 ops]*[51 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) - sin(wrist_2_joint)*(-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
+/// - `wrist_3_link.ax = ([44 ops]*[82 ops] - [82 ops]*[44 ops] + [1 ops]*[27 ops] - (1893/20000)*([35 ops] + [53 ops]) - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops])*(-[1 ops]*[1 ops] - [1 ops]*[28 ops]) + (-[44 ops]*[72 ops] - [105 ops]*[1 ops] + [82 ops]*[35 ops] - u_wrist_3_joint*[82 ops] + [144 ops]*[1 ops])*([34 ops]*[1 ops] - [1 ops]*[28 ops]) + ([34 ops]*[1 ops] + [1 ops]*[28 ops])*([1 ops]*[105 ops] - [82 ops]*[35 ops] + [144 ops]*[1 ops] + [72 ops]*[44 ops] + u_wrist_3_joint*[82 ops])`
+/// - `wrist_3_link.ay = ([1 ops]*[105 ops] - [82 ops]*[35 ops] + [144 ops]*[1 ops] + [72 ops]*[44 ops] + u_wrist_3_joint*[82 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops]) + ([44 ops]*[82 ops] - [82 ops]*[44 ops] + [1 ops]*[27 ops] - (1893/20000)*([35 ops] + [53 ops]) - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops]) + (-[44 ops]*[72 ops] - [105 ops]*[1 ops] + [82 ops]*[35 ops] - u_wrist_3_joint*[82 ops] + [144 ops]*[1 ops])*([1 ops]*[34 ops] - [28 ops]*[1 ops])`
+/// - `wrist_3_link.az = (-[44 ops]*[72 ops] - [105 ops]*[1 ops] + [82 ops]*[35 ops] - u_wrist_3_joint*[82 ops] + [144 ops]*[1 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops]) - ([44 ops]*[82 ops] - [82 ops]*[44 ops] + [1 ops]*[27 ops] - (1893/20000)*([35 ops] + [53 ops]) - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops])*sin(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([1 ops]*[105 ops] - [82 ops]*[35 ops] + [144 ops]*[1 ops] + [72 ops]*[44 ops] + u_wrist_3_joint*[82 ops])`
+/// - `wrist_3_link.alpha_x = ([34 ops]*[1 ops] + [1 ops]*[28 ops])*(u_wrist_3_joint*[44 ops] + [51 ops]*[1 ops] + [64 ops]*[1 ops]) + ([34 ops]*[1 ops] - [1 ops]*[28 ops])*([1 ops]*[64 ops] - u_wrist_3_joint*[44 ops] - [51 ops]*[1 ops]) + (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])`
+/// - `wrist_3_link.alpha_y = (u_wrist_3_joint*[44 ops] + [51 ops]*[1 ops] + [64 ops]*[1 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops]) + ([1 ops]*[34 ops] - [28 ops]*[1 ops])*([1 ops]*[64 ops] - u_wrist_3_joint*[44 ops] - [51 ops]*[1 ops]) + (-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops])`
+/// - `wrist_3_link.alpha_z = ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*(u_wrist_3_joint*[44 ops] + [51 ops]*[1 ops] + [64 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([1 ops]*[64 ops] - u_wrist_3_joint*[44 ops] - [51 ops]*[1 ops]) - sin(wrist_2_joint)*(-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
+/// - `ee_link.ax = (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(-[92 ops]*[44 ops] + [44 ops]*[92 ops] + [1 ops]*[27 ops] - (1893/20000)*([35 ops] + [53 ops]) - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops]) + (-[44 ops]*[72 ops] - [105 ops]*[1 ops] - (823/10000)*([45 ops] + [53 ops] + [66 ops]) + [92 ops]*[35 ops] - u_wrist_3_joint*[82 ops] + [144 ops]*[1 ops])*([34 ops]*[1 ops] - [1 ops]*[28 ops]) + ([34 ops]*[1 ops] + [1 ops]*[28 ops])*([1 ops]*[105 ops] + [144 ops]*[1 ops] + [72 ops]*[44 ops] + u_wrist_3_joint*[82 ops] - [92 ops]*[35 ops] + (823/10000)*[84 ops])`
+/// - `ee_link.ay = ([1 ops]*[1 ops] - [28 ops]*[1 ops])*(-[92 ops]*[44 ops] + [44 ops]*[92 ops] + [1 ops]*[27 ops] - (1893/20000)*([35 ops] + [53 ops]) - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops]) + (-[44 ops]*[72 ops] - [105 ops]*[1 ops] - (823/10000)*([45 ops] + [53 ops] + [66 ops]) + [92 ops]*[35 ops] - u_wrist_3_joint*[82 ops] + [144 ops]*[1 ops])*([1 ops]*[34 ops] - [28 ops]*[1 ops]) + ([1 ops]*[105 ops] + [144 ops]*[1 ops] + [72 ops]*[44 ops] + u_wrist_3_joint*[82 ops] - [92 ops]*[35 ops] + (823/10000)*[84 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops])`
+/// - `ee_link.az = -sin(wrist_2_joint)*(-[92 ops]*[44 ops] + [44 ops]*[92 ops] + [1 ops]*[27 ops] - (1893/20000)*([35 ops] + [53 ops]) - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([1 ops]*[105 ops] + [144 ops]*[1 ops] + [72 ops]*[44 ops] + u_wrist_3_joint*[82 ops] - [92 ops]*[35 ops] + (823/10000)*[84 ops]) + (-[44 ops]*[72 ops] - [105 ops]*[1 ops] - (823/10000)*([45 ops] + [53 ops] + [66 ops]) + [92 ops]*[35 ops] - u_wrist_3_joint*[82 ops] + [144 ops]*[1 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])`
+/// - `ee_link.alpha_x = ([34 ops]*[1 ops] + [1 ops]*[28 ops])*(u_wrist_3_joint*[44 ops] + [51 ops]*[1 ops] + [64 ops]*[1 ops]) + ([34 ops]*[1 ops] - [1 ops]*[28 ops])*([1 ops]*[64 ops] - u_wrist_3_joint*[44 ops] - [51 ops]*[1 ops]) + (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])`
+/// - `ee_link.alpha_y = (u_wrist_3_joint*[44 ops] + [51 ops]*[1 ops] + [64 ops]*[1 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops]) + ([1 ops]*[34 ops] - [28 ops]*[1 ops])*([1 ops]*[64 ops] - u_wrist_3_joint*[44 ops] - [51 ops]*[1 ops]) + (-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops])`
+/// - `ee_link.alpha_z = ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*(u_wrist_3_joint*[44 ops] + [51 ops]*[1 ops] + [64 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([1 ops]*[64 ops] - u_wrist_3_joint*[44 ops] - [51 ops]*[1 ops]) - sin(wrist_2_joint)*(-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
+/// - `tool0.ax = (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(-[92 ops]*[44 ops] + [44 ops]*[92 ops] + [1 ops]*[27 ops] - (1893/20000)*([35 ops] + [53 ops]) - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops]) + (-[44 ops]*[72 ops] - [105 ops]*[1 ops] - (823/10000)*([45 ops] + [53 ops] + [66 ops]) + [92 ops]*[35 ops] - u_wrist_3_joint*[82 ops] + [144 ops]*[1 ops])*([34 ops]*[1 ops] - [1 ops]*[28 ops]) + ([34 ops]*[1 ops] + [1 ops]*[28 ops])*([1 ops]*[105 ops] + [144 ops]*[1 ops] + [72 ops]*[44 ops] + u_wrist_3_joint*[82 ops] - [92 ops]*[35 ops] + (823/10000)*[84 ops])`
+/// - `tool0.ay = ([1 ops]*[1 ops] - [28 ops]*[1 ops])*(-[92 ops]*[44 ops] + [44 ops]*[92 ops] + [1 ops]*[27 ops] - (1893/20000)*([35 ops] + [53 ops]) - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops]) + (-[44 ops]*[72 ops] - [105 ops]*[1 ops] - (823/10000)*([45 ops] + [53 ops] + [66 ops]) + [92 ops]*[35 ops] - u_wrist_3_joint*[82 ops] + [144 ops]*[1 ops])*([1 ops]*[34 ops] - [28 ops]*[1 ops]) + ([1 ops]*[105 ops] + [144 ops]*[1 ops] + [72 ops]*[44 ops] + u_wrist_3_joint*[82 ops] - [92 ops]*[35 ops] + (823/10000)*[84 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops])`
+/// - `tool0.az = -sin(wrist_2_joint)*(-[92 ops]*[44 ops] + [44 ops]*[92 ops] + [1 ops]*[27 ops] - (1893/20000)*([35 ops] + [53 ops]) - [105 ops]*[1 ops] - u_wrist_2_joint*[62 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([1 ops]*[105 ops] + [144 ops]*[1 ops] + [72 ops]*[44 ops] + u_wrist_3_joint*[82 ops] - [92 ops]*[35 ops] + (823/10000)*[84 ops]) + (-[44 ops]*[72 ops] - [105 ops]*[1 ops] - (823/10000)*([45 ops] + [53 ops] + [66 ops]) + [92 ops]*[35 ops] - u_wrist_3_joint*[82 ops] + [144 ops]*[1 ops])*(-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])`
+/// - `tool0.alpha_x = ([34 ops]*[1 ops] + [1 ops]*[28 ops])*(u_wrist_3_joint*[44 ops] + [51 ops]*[1 ops] + [64 ops]*[1 ops]) + ([34 ops]*[1 ops] - [1 ops]*[28 ops])*([1 ops]*[64 ops] - u_wrist_3_joint*[44 ops] - [51 ops]*[1 ops]) + (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*(-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])`
+/// - `tool0.alpha_y = (u_wrist_3_joint*[44 ops] + [51 ops]*[1 ops] + [64 ops]*[1 ops])*([34 ops]*[1 ops] + [28 ops]*[1 ops]) + ([1 ops]*[34 ops] - [28 ops]*[1 ops])*([1 ops]*[64 ops] - u_wrist_3_joint*[44 ops] - [51 ops]*[1 ops]) + (-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops])`
+/// - `tool0.alpha_z = ([23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*(u_wrist_3_joint*[44 ops] + [51 ops]*[1 ops] + [64 ops]*[1 ops]) + (-[23 ops]*[1 ops] + [1 ops]*[1 ops]*[23 ops])*([1 ops]*[64 ops] - u_wrist_3_joint*[44 ops] - [51 ops]*[1 ops]) - sin(wrist_2_joint)*(-u_wrist_2_joint*[34 ops] - [1 ops]*[51 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -3131,1468 +2915,181 @@ pub fn frame_acceleration_bias(
     let u_wrist_1_joint = u[3];
     let u_wrist_2_joint = u[4];
     let u_wrist_3_joint = u[5];
-    let (_k0, _k1) = ::libm::sincos(shoulder_pan_joint);
-    let _k2 = u_shoulder_pan_joint * _k0;
-    let _k3 = _k1 * _k2;
-    let _k4 = -_k3;
-    let (_k5, _k6) = ::libm::sincos(shoulder_lift_joint);
-    let _k7 = 4.896588860146748e-12 * _k5;
-    let _k8 = -_k6 - _k7;
-    let _k9 = 4.896588860146748e-12 * _k6;
-    let _k10 = _k9 - _k5;
-    let _k11 = _k10 * _k0;
-    let _k12 = u_shoulder_lift_joint * _k11;
-    let _k13 = _k8 * _k0;
-    let _k14 = _k5 - _k9;
-    let _k15 = u_shoulder_lift_joint * _k14;
-    let _k16 = _k7 + _k6;
-    let _k17 = _k16 * _k0;
-    let _k18 = _k1 * _k16;
-    let _k19 = _k10 * _k1;
-    let _k20 = u_shoulder_pan_joint * _k19;
-    let _k21 = u_shoulder_lift_joint * _k13;
-    let _k22 = u_shoulder_pan_joint * _k18;
-    let _k23 = u_shoulder_pan_joint * _k11;
-    let _k24 = _k8 * _k1;
-    let _k25 = u_shoulder_lift_joint * _k24;
-    let _k26 = -_k23 + _k25;
-    let _k27 = u_shoulder_lift_joint * _k19;
-    let _k28 = -(u_shoulder_pan_joint * _k17) + _k27;
-    let _k29 = _k20 + _k21;
-    let _k30 = _k22 + _k12;
-    let _k31 = 0.13585 * _k0;
-    let _k32 = -(0.425 * _k18);
-    let _k33 = -(0.1197 * _k0);
-    let _k34 = -(0.13585 * _k1);
-    let _k35 = 0.1197 * _k1;
-    let _k36 = -(0.425 * _k17);
-    let (_k37, _k38) = ::libm::sincos(elbow_joint);
-    let _k39 = _k13 * _k37;
-    let _k40 = _k38 * _k11;
-    let _k41 = _k39 + _k40;
-    let _k42 = _k8 * _k38;
-    let _k43 = _k14 * _k37;
-    let _k44 = _k42 + _k43;
-    let _k45 = _k10 * _k37;
-    let _k46 = _k42 - _k45;
-    let _k47 = u_shoulder_lift_joint * _k44 + u_elbow_joint * _k46;
-    let _k48 = -_k43;
-    let _k49 = -_k42;
-    let _k50 = _k48 + _k49;
-    let _k51 = _k16 * _k38 + _k48;
-    let _k52 = _k17 * _k37;
-    let _k53 = _k40 - _k52;
-    let _k54 = _k17 * _k38;
-    let _k55 = _k37 * _k11;
-    let _k56 = _k54 + _k55;
-    let _k57 = _k8 * _k37;
-    let _k58 = -_k57;
-    let _k59 = _k14 * _k38;
-    let _k60 = _k58 + _k59;
-    let _k61 = u_elbow_joint * _k60;
-    let _k62 = _k16 * _k37 + _k59;
-    let _k63 = _k10 * _k38;
-    let _k64 = -_k63 + _k58;
-    let _k65 = u_elbow_joint * _k64;
-    let _k66 = u_shoulder_lift_joint * _k60;
-    let _k67 = _k65 + _k66;
-    let _k68 = -_k55;
-    let _k69 = _k13 * _k38;
-    let _k70 = _k68 + _k69;
-    let _k71 = _k45 + _k49;
-    let _k72 = _k68 - _k54;
-    let _k73 = _k19 * _k38;
-    let _k74 = _k18 * _k37;
-    let _k75 = _k73 - _k74;
-    let _k76 = _k19 * _k37;
-    let _k77 = _k18 * _k38;
-    let _k78 = _k76 + _k77;
-    let _k79 = -_k40;
-    let _k80 = -_k39;
-    let _k81 = _k79 + _k80;
-    let _k82 = -_k76;
-    let _k83 = -_k77 + _k82;
-    let _k84 = _k52 + _k79;
-    let _k85 = u_elbow_joint * _k84;
-    let _k86 = u_shoulder_lift_joint * _k81 + u_shoulder_pan_joint * _k83 + _k85;
-    let _k87 = _k57 + _k63;
-    let _k88 = _k55 - _k69;
-    let _k89 = -_k73;
-    let _k90 = _k89 + _k74;
-    let _k91 = _k24 * _k38;
-    let _k92 = _k91 + _k82;
-    let _k93 = u_shoulder_lift_joint * _k92;
-    let _k94 = u_elbow_joint * _k83;
-    let _k95 = u_shoulder_pan_joint * _k84;
-    let _k96 = _k93 + _k94 + _k95;
-    let _k97 = _k24 * _k37;
-    let _k98 = _k97 + _k73;
-    let _k99 = u_elbow_joint * _k75;
-    let _k100 = u_shoulder_pan_joint * _k72 + u_shoulder_lift_joint * _k98 + _k99;
-    let _k101 = -_k97;
-    let _k102 = _k101 + _k89;
-    let _k103 = _k1 * _k59 + _k101;
-    let _k104 = _k91 + _k1 * _k43;
-    let _k105 = u_elbow_joint * _k92;
-    let _k106 = _k80 + _k59 * _k0;
-    let _k107 = u_shoulder_lift_joint * _k41 + u_shoulder_pan_joint * _k78
-        + u_elbow_joint * _k53;
-    let _k108 = u_shoulder_lift_joint * _k70;
-    let _k109 = u_shoulder_pan_joint * _k75;
-    let _k110 = u_elbow_joint * _k72;
-    let _k111 = _k108 + _k109 + _k110;
-    let _k112 = u_elbow_joint * _k70;
-    let _k113 = _k69 + _k0 * _k43;
-    let _k114 = 0.39225 * _k104;
-    let _k115 = 0.425 * _k24;
-    let _k116 = -(0.425 * _k11);
-    let _k117 = 0.39225 * _k81;
+    let (_k0, _k1) = ::libm::sincos(shoulder_lift_joint);
+    let _k2 = 4.896588860146748e-12 * _k0;
+    let _k3 = _k2 + _k1;
+    let _k4 = u_shoulder_pan_joint * _k3;
+    let _k5 = u_shoulder_lift_joint * _k4;
+    let _k6 = 0.13585 * _k5;
+    let _k7 = _k6 - 0.13585 * _k5;
+    let _k8 = 4.896588860146748e-12 * _k1 - _k0;
+    let (_k9, _k10) = ::libm::sincos(shoulder_pan_joint);
+    let _k11 = _k8 * _k10;
+    let _k12 = _k10 * _k3;
+    let _k13 = u_shoulder_pan_joint * _k8;
+    let _k14 = u_shoulder_lift_joint * _k13;
+    let _k15 = -(0.13585 * _k14);
+    let _k16 = _k15 + 0.13585 * _k14;
+    let _k17 = -_k1 - _k2;
+    let _k18 = u_shoulder_pan_joint * _k17;
+    let _k19 = 0.13585 * _k18 * _k4 - 0.13585 * u_shoulder_pan_joint * _k13 * _k8;
+    let _k20 = _k3 * _k9;
+    let _k21 = _k8 * _k9;
+    let _k22 = u_shoulder_lift_joint * _k18;
+    let _k23 = _k8 * _k22;
+    let (_k24, _k25) = ::libm::sincos(elbow_joint);
+    let _k26 = _k18 * _k25 - _k13 * _k24;
+    let _k27 = -(0.1197 * _k18) - 0.13585 * _k4;
+    let _k28 = -(0.13585 * _k13) - (-(0.1197 * _k13) - 0.425 * u_shoulder_lift_joint);
+    let _k29 = _k27 * _k25 + _k28 * _k24;
+    let _k30 = -(_k27 * _k24);
+    let _k31 = _k28 * _k25;
+    let _k32 = _k30 + _k31;
+    let _k33 = _k13 * _k25 + _k18 * _k24;
+    let _k34 = 0.425 * _k14;
+    let _k35 = -(_k26 * _k29) + _k32 * _k33 + _k34;
+    let _k36 = u_shoulder_lift_joint + u_elbow_joint;
+    let _k37 = -(u_elbow_joint * _k29);
+    let _k38 = _k6 + 0.1197 * _k22;
+    let _k39 = _k38 * _k25;
+    let _k40 = 0.1197 * _k14 + _k15;
+    let _k41 = -(_k24 * _k40);
+    let _k42 = 0.425 * _k18 * _k33 + _k29 * _k36 + _k37 + _k39 + _k41;
+    let _k43 = _k11 * _k25 - _k12 * _k24;
+    let _k44 = _k11 * _k24 + _k12 * _k25;
+    let _k45 = _k25 * _k40;
+    let _k46 = _k38 * _k24;
+    let _k47 = u_elbow_joint * _k32;
+    let _k48 = -(0.425 * _k26 * _k18) - _k32 * _k36 + _k45 + _k46 + _k47;
+    let _k49 = _k20 * _k25 + _k24 * _k21;
+    let _k50 = _k25 * _k21 - _k20 * _k24;
+    let _k51 = _k17 * _k25 - _k8 * _k24;
+    let _k52 = _k17 * _k24 + _k8 * _k25;
+    let _k53 = -(_k22 * _k24) - u_elbow_joint * _k33 - _k14 * _k25;
+    let _k54 = -(_k14 * _k24) + u_elbow_joint * _k26 + _k22 * _k25;
+    let _k55 = 0.39225 * _k36 + _k30 + _k31;
+    let (_k56, _k57) = ::libm::sincos(wrist_1_joint);
+    let _k58 = 4.896588860146748e-12 * _k56;
+    let _k59 = _k58 + _k57;
+    let _k60 = _k55 * _k59;
+    let _k61 = -_k56 + 4.896588860146748e-12 * _k57;
+    let _k62 = _k29 * _k61;
+    let _k63 = _k60 + _k62;
+    let _k64 = -(u_wrist_1_joint * _k63);
+    let _k65 = u_shoulder_lift_joint + u_elbow_joint + u_wrist_1_joint;
+    let _k66 = _k37 + _k39 + _k41;
+    let _k67 = _k66 * _k61;
+    let _k68 = -(0.39225 * _k26) - 0.425 * _k18;
+    let _k69 = _k33 * _k61;
+    let _k70 = _k26 * _k59;
+    let _k71 = _k69 + _k70;
+    let _k72 = _k45 + _k46 + _k47;
+    let _k73 = -_k57 - _k58;
+    let _k74 = _k72 * _k73;
+    let _k75 = _k64 + _k65 * _k63 + _k67 - _k68 * _k71 + _k74;
+    let _k76 = _k44 * _k73 + _k43 * _k61;
+    let _k77 = _k29 * _k73;
+    let _k78 = _k55 * _k61;
+    let _k79 = _k77 + _k78;
+    let _k80 = _k33 * _k73 + _k26 * _k61;
+    let _k81 = -(0.39225 * _k53);
+    let _k82 = _k79 * _k71 - _k63 * _k80 + _k81 + _k34;
+    let _k83 = _k43 * _k59 + _k44 * _k61;
+    let _k84 = _k72 * _k61;
+    let _k85 = _k59 * _k66;
+    let _k86 = u_wrist_1_joint * _k79;
+    let _k87 = _k84 - _k65 * _k79 + _k68 * _k80 + _k85 + _k86;
+    let _k88 = _k49 * _k73 + _k61 * _k50;
+    let _k89 = _k59 * _k50 + _k49 * _k61;
+    let _k90 = _k61 * _k51 + _k52 * _k73;
+    let _k91 = _k52 * _k61 + _k59 * _k51;
+    let _k92 = _k53 * _k61 + _k54 * _k73 - u_wrist_1_joint * _k71;
+    let _k93 = _k59 * _k53 + u_wrist_1_joint * _k80 + _k54 * _k61;
+    let _k94 = _k83 * _k93;
+    let _k95 = _k89 * _k93;
+    let _k96 = _k91 * _k93;
+    let _k97 = _k77 - 0.093 * _k71 + _k78;
+    let (_k98, _k99) = ::libm::sincos(wrist_2_joint);
+    let _k100 = -(_k97 * _k98);
+    let _k101 = _k99 * _k68;
+    let _k102 = _k100 + _k101;
+    let _k103 = u_wrist_2_joint + _k69 + _k70;
+    let _k104 = -(0.093 * _k93) + _k64 + _k67 + _k74;
+    let _k105 = _k104 * _k99;
+    let _k106 = _k81 + _k34;
+    let _k107 = _k106 * _k98;
+    let _k108 = _k99 * _k65;
+    let _k109 = -(_k98 * _k80);
+    let _k110 = _k108 + _k109;
+    let _k111 = 0.093 * _k80 + _k60 + _k62;
+    let _k112 = u_wrist_2_joint * _k102;
+    let _k113 = -(_k102 * _k103) + _k105 + _k107 + _k110 * _k111 + _k112;
+    let _k114 = _k99 * _k76 - _k98 * _k9;
+    let _k115 = _k106 * _k99;
+    let _k116 = _k98 * _k68;
+    let _k117 = _k97 * _k99;
     let _k118 = _k116 + _k117;
-    let _k119 = u_shoulder_lift_joint
-        * (u_shoulder_lift_joint * (_k114 + _k115) + u_shoulder_pan_joint * _k118
-            + 0.39225 * _k105);
-    let _k120 = 0.39225 * _k85;
-    let _k121 = 0.39225 * _k83;
-    let _k122 = u_shoulder_lift_joint * _k118;
-    let _k123 = u_elbow_joint * (0.39225 * _k94 + 0.39225 * _k93 + 0.39225 * _k95);
-    let _k124 = 0.39225 * _k99;
-    let _k125 = 0.39225 * _k98;
-    let _k126 = 0.425 * _k19;
-    let _k127 = _k125 + _k126;
-    let _k128 = u_shoulder_lift_joint * _k127;
-    let _k129 = 0.39225 * _k72;
-    let _k130 = u_elbow_joint * (0.39225 * _k108 + 0.39225 * _k110 + 0.39225 * _k109);
-    let _k131 = 0.39225 * _k113;
-    let _k132 = 0.425 * _k13;
-    let _k133 = u_shoulder_lift_joint
-        * (u_shoulder_pan_joint * _k127 + 0.39225 * _k112
-            + u_shoulder_lift_joint * (_k131 + _k132));
-    let _k134 = 0.39225 * _k62;
-    let _k135 = 0.425 * _k14;
-    let _k136 = u_elbow_joint * (0.39225 * _k66 + 0.39225 * _k65)
-        + u_shoulder_lift_joint
-            * (u_shoulder_lift_joint * (_k134 + _k135) + 0.39225 * _k61);
-    let (_k137, _k138) = ::libm::sincos(wrist_1_joint);
-    let _k139 = 4.896588860146748e-12 * _k137;
-    let _k140 = -_k138 - _k139;
-    let _k141 = 4.896588860146748e-12 * _k138;
-    let _k142 = -_k137 + _k141;
-    let _k143 = _k60 * _k142;
-    let _k144 = _k44 * _k140 + _k143;
-    let _k145 = u_wrist_1_joint * _k144;
-    let _k146 = _k139 + _k138;
-    let _k147 = _k51 * _k146 + _k62 * _k142;
-    let _k148 = _k50 * _k146 + _k143;
-    let _k149 = _k56 * _k142;
-    let _k150 = _k146 * _k53 + _k149;
-    let _k151 = (_k145 + u_shoulder_lift_joint * _k147 + u_elbow_joint * _k148) * _k150;
-    let _k152 = _k70 * _k142;
-    let _k153 = _k152 + _k41 * _k140;
-    let _k154 = _k140 * _k46;
-    let _k155 = _k142 * _k64;
-    let _k156 = _k154 + _k155;
-    let _k157 = u_elbow_joint * _k156;
-    let _k158 = -_k141 + _k137;
-    let _k159 = _k87 * _k158 + _k154;
-    let _k160 = u_wrist_1_joint * _k159;
-    let _k161 = u_shoulder_lift_joint * _k144;
-    let _k162 = _k157 + _k160 + _k161;
-    let _k163 = _k142 * _k53;
-    let _k164 = _k56 * _k140 + _k163;
-    let _k165 = _k51 * _k142 + _k62 * _k140;
-    let _k166 = _k60 * _k140;
-    let _k167 = _k44 * _k158 + _k166;
-    let _k168 = _k50 * _k142 + _k166;
-    let _k169 = _k142 * _k46;
-    let _k170 = _k169 + _k87 * _k140;
-    let _k171 = _k146 * _k60 + _k44 * _k142;
-    let _k172 = _k146 * _k64 + _k169;
-    let _k173 = u_wrist_1_joint * _k170 + u_shoulder_lift_joint * _k171
-        + u_elbow_joint * _k172;
-    let _k174 = _k70 * _k146 + _k41 * _k142;
-    let _k175 = _k173 * _k174;
-    let _k176 = _k75 * _k146 + _k78 * _k142;
-    let _k177 = _k173 * _k176;
-    let _k178 = _k75 * _k142;
-    let _k179 = _k78 * _k140 + _k178;
-    let _k180 = _k140 * _k53;
-    let _k181 = _k142 * _k72;
-    let _k182 = _k180 + _k181;
-    let _k183 = _k140 * _k64;
-    let _k184 = _k158 * _k46;
-    let _k185 = _k183 + _k184;
-    let _k186 = _k71 * _k142 + _k183;
-    let _k187 = u_wrist_1_joint * _k156;
-    let _k188 = _k71 * _k146 + _k155;
-    let _k189 = _k150 * (_k187 + u_shoulder_lift_joint * _k148 + u_elbow_joint * _k188);
-    let _k190 = _k146 * _k72 + _k163;
-    let _k191 = _k173 * _k190;
-    let _k192 = _k173 * _k164;
-    let _k193 = _k150 * _k162;
-    let _k194 = _k56 * _k158 + _k180;
-    let _k195 = _k146 * _k87 + _k184;
-    let _k196 = _k181 + _k84 * _k146;
-    let _k197 = _k142 * _k98 + _k92 * _k146;
-    let _k198 = _k83 * _k146 + _k178;
-    let _k199 = u_wrist_1_joint * _k179;
-    let _k200 = u_shoulder_pan_joint * _k196 + u_shoulder_lift_joint * _k197
-        + u_elbow_joint * _k198 + _k199;
-    let _k201 = _k200 * _k172;
-    let _k202 = _k75 * _k140;
-    let _k203 = _k83 * _k142;
-    let _k204 = _k202 + _k203;
-    let _k205 = u_elbow_joint * _k204;
-    let _k206 = _k78 * _k158 + _k202;
-    let _k207 = u_wrist_1_joint * _k206;
-    let _k208 = _k84 * _k142;
-    let _k209 = _k140 * _k72;
-    let _k210 = _k208 + _k209;
-    let _k211 = u_shoulder_pan_joint * _k210;
-    let _k212 = _k92 * _k142;
-    let _k213 = _k212 + _k140 * _k98;
-    let _k214 = u_shoulder_lift_joint * _k213;
-    let _k215 = _k205 + _k207 + _k211 + _k214;
-    let _k216 = _k83 * _k140;
-    let _k217 = _k75 * _k158;
-    let _k218 = _k216 + _k217;
-    let _k219 = _k84 * _k140;
-    let _k220 = _k219 + _k149;
-    let _k221 = _k92 * _k140;
-    let _k222 = _k221 + _k142 * _k102;
-    let _k223 = _k216 + _k142 * _k90;
-    let _k224 = u_wrist_1_joint * _k204;
-    let _k225 = _k146 * _k90 + _k203;
-    let _k226 = _k56 * _k146;
-    let _k227 = _k208 + _k226;
-    let _k228 = _k212 + _k146 * _k102;
-    let _k229 = _k87 * _k142 + _k146 * _k46;
-    let _k230 = (_k224 + u_elbow_joint * _k225 + u_shoulder_pan_joint * _k227
-        + u_shoulder_lift_joint * _k228) * _k229;
-    let _k231 = _k229 * _k215;
-    let _k232 = _k200 * _k170;
-    let _k233 = _k158 * _k72 + _k219;
-    let _k234 = _k217 + _k78 * _k146;
-    let _k235 = _k221 + _k158 * _k98;
-    let _k236 = _k81 * _k140 + _k142 * _k88;
-    let _k237 = _k104 * _k140 + _k103 * _k142;
-    let _k238 = _k200 * _k171;
-    let _k239 = u_wrist_1_joint * _k213;
-    let _k240 = _k146 * _k103 + _k104 * _k142;
-    let _k241 = _k81 * _k142;
-    let _k242 = _k146 * _k88 + _k241;
-    let _k243 = (_k239 + u_shoulder_lift_joint * _k240 + u_shoulder_pan_joint * _k242
-        + u_elbow_joint * _k228) * _k229;
-    let _k244 = u_wrist_1_joint * _k210;
-    let _k245 = _k229
-        * (_k244 + u_shoulder_pan_joint * _k225 + u_shoulder_lift_joint * _k242
-            + u_elbow_joint * _k227);
-    let _k246 = _k106 * _k142 + _k113 * _k140;
-    let _k247 = _k70 * _k140;
-    let _k248 = _k247 + _k241;
-    let _k249 = _k247 + _k41 * _k158;
-    let _k250 = u_wrist_1_joint * _k194;
-    let _k251 = u_elbow_joint * _k182;
-    let _k252 = u_shoulder_pan_joint * _k179;
-    let _k253 = u_shoulder_lift_joint * _k153;
-    let _k254 = _k250 + _k251 + _k252 + _k253;
-    let _k255 = u_elbow_joint * _k190 + u_wrist_1_joint * _k164
-        + u_shoulder_pan_joint * _k176 + u_shoulder_lift_joint * _k174;
-    let _k256 = _k255 * _k197;
-    let _k257 = _k146 * _k106 + _k142 * _k113;
-    let _k258 = u_wrist_1_joint * _k153;
-    let _k259 = _k152 + _k81 * _k146;
-    let _k260 = _k176
-        * (u_shoulder_lift_joint * _k257 + _k258 + u_shoulder_pan_joint * _k197
-            + u_elbow_joint * _k259);
-    let _k261 = _k200 * _k176;
-    let _k262 = _k196 * _k255;
-    let _k263 = _k158 * _k53;
-    let _k264 = _k263 + _k226;
-    let _k265 = _k263 + _k209;
-    let _k266 = _k254 * _k176;
-    let _k267 = _k179 * _k255;
-    let _k268 = _k198 * _k255;
-    let _k269 = u_wrist_1_joint * _k182;
-    let _k270 = _k176
-        * (u_shoulder_pan_joint * _k198 + u_elbow_joint * _k196 + _k269
-            + u_shoulder_lift_joint * _k259);
-    let _k271 = 0.093 * _k0;
-    let _k272 = -(0.093 * _k1);
-    let (_k273, _k274) = ::libm::sincos(wrist_2_joint);
-    let _k275 = _k1 * _k273;
-    let _k276 = _k274 * _k164;
-    let _k277 = _k275 + _k276;
-    let _k278 = u_wrist_1_joint * _k274;
-    let _k279 = u_elbow_joint * _k274;
-    let _k280 = u_wrist_2_joint * _k273;
-    let _k281 = u_shoulder_lift_joint * _k274;
-    let _k282 = u_shoulder_lift_joint * _k273;
-    let _k283 = u_wrist_2_joint * _k274;
-    let _k284 = u_wrist_1_joint * _k273;
-    let _k285 = u_elbow_joint * _k273;
-    let _k286 = -(_k144 * _k282) - _k283 * _k170 - _k159 * _k284 - _k156 * _k285;
-    let _k287 = _k273 * _k286;
-    let _k288 = -(_k287 * _k153);
-    let _k289 = _k1 * _k274;
-    let _k290 = _k273 * _k164;
-    let _k291 = -_k290;
-    let _k292 = _k289 + _k291;
-    let _k293 = _k283 * _k144;
-    let _k294 = _k292 * (-(_k284 * _k167) - _k293 - _k165 * _k282 - _k285 * _k168);
-    let _k295 = _k144 * _k281;
-    let _k296 = _k156 * _k279;
-    let _k297 = _k280 * _k170;
-    let _k298 = _k159 * _k278;
-    let _k299 = _k295 + _k296 - _k297 + _k298;
-    let _k300 = _k274 * _k299;
-    let _k301 = _k156 * _k283;
-    let _k302 = (-(_k284 * _k185) - _k168 * _k282 - _k285 * _k186 - _k301) * _k292;
-    let _k303 = -(_k287 * _k182);
-    let _k304 = _k159 * _k283;
-    let _k305 = _k292 * (-(_k167 * _k282) - _k304 - _k284 * _k195 - _k285 * _k185);
-    let _k306 = -(_k287 * _k194);
-    let _k307 = -_k275;
-    let _k308 = -_k276;
-    let _k309 = _k307 + _k308;
-    let _k310 = _k309 * _k286;
-    let _k311 = _k292 * (-_k295 + _k297 - _k298 - _k296);
-    let _k312 = _k274 * _k179;
-    let _k313 = _k273 * _k0;
-    let _k314 = _k312 - _k313;
-    let _k315 = _k274 * _k0;
-    let _k316 = -_k315;
-    let _k317 = _k273 * _k179;
-    let _k318 = -_k317;
-    let _k319 = _k316 + _k318;
-    let _k320 = _k319 * _k286;
-    let _k321 = _k274 * _k170;
-    let _k322 = -_k312;
-    let _k323 = _k322 + _k313;
-    let _k324 = u_wrist_2_joint * _k323;
-    let _k325 = _k273 * _k210;
-    let _k326 = -_k325;
-    let _k327 = -_k289;
-    let _k328 = _k326 + _k327;
-    let _k329 = -(_k204 * _k285) + _k324 - _k284 * _k206 - _k213 * _k282
-        + u_shoulder_pan_joint * _k328;
-    let _k330 = _k321 * _k329;
-    let _k331 = _k273 * _k170;
-    let _k332 = _k204 * _k279;
-    let _k333 = _k274 * _k210;
-    let _k334 = -_k333;
-    let _k335 = _k275 + _k334;
-    let _k336 = u_shoulder_pan_joint * _k335;
-    let _k337 = _k213 * _k281;
-    let _k338 = _k317 + _k315;
-    let _k339 = u_wrist_2_joint * _k338;
-    let _k340 = _k278 * _k206;
-    let _k341 = -(_k330 + _k331 * (-_k332 + _k336 - _k337 + _k339 - _k340));
-    let _k342 = _k307 + _k333;
-    let _k343 = u_wrist_2_joint * _k319 + _k340 + u_shoulder_pan_joint * _k342 + _k332
-        + _k337;
-    let _k344 = _k343 * _k274;
-    let _k345 = _k283 * _k213;
-    let _k346 = u_shoulder_pan_joint * _k273;
-    let _k347 = _k273 * _k329;
-    let _k348 = -(_k331
-        * (-_k345 - _k235 * _k284 - _k237 * _k282 - _k236 * _k346 - _k285 * _k222)
-        + _k347 * _k144);
-    let _k349 = u_shoulder_pan_joint * _k274;
-    let _k350 = _k204 * _k283;
-    let _k351 = -(_k156 * _k347
-        + _k331
-            * (-(_k222 * _k282) - _k350 - _k218 * _k284 - _k220 * _k346
-                - _k285 * _k223));
-    let _k352 = _k313 + _k274 * _k223;
-    let _k353 = _k273 * _k223;
-    let _k354 = -_k353;
-    let _k355 = _k315 + _k354;
-    let _k356 = u_wrist_2_joint * _k335;
-    let _k357 = -(_k331
-        * (-(_k236 * _k282) - _k220 * _k285 - _k284 * _k233
-            + u_shoulder_pan_joint * _k355 + _k356));
-    let _k358 = _k283 * _k206;
-    let _k359 = -(_k331
-        * (-(_k218 * _k285) - _k233 * _k346 - _k358 - _k234 * _k284 - _k235 * _k282)
-        + _k159 * _k347);
-    let _k360 = u_wrist_2_joint * _k309 - _k153 * _k282 - _k284 * _k194
-        + u_shoulder_pan_joint * _k319 - _k285 * _k182;
-    let _k361 = _k273 * _k360;
-    let _k362 = -(_k204 * _k361);
-    let _k363 = _k278 * _k194;
-    let _k364 = _k279 * _k182;
-    let _k365 = _k153 * _k281;
-    let _k366 = _k363 + u_wrist_2_joint * _k292 + _k364 + _k365
-        + u_shoulder_pan_joint * _k314;
-    let _k367 = _k274 * _k366;
-    let _k368 = _k283 * _k182;
-    let _k369 = _k319
-        * (-_k368 - _k248 * _k282 - _k285 * _k210 - _k204 * _k346 - _k284 * _k265);
-    let _k370 = _k323 * _k360;
-    let _k371 = u_shoulder_pan_joint * _k323;
-    let _k372 = _k290 + _k327;
-    let _k373 = u_wrist_2_joint * _k372;
-    let _k374 = _k319 * (-_k364 - _k363 + _k371 - _k365 + _k373);
-    let _k375 = -(_k361 * _k206);
-    let _k376 = _k283 * _k194;
-    let _k377 = _k319
-        * (-(_k206 * _k346) - _k376 - _k285 * _k265 - _k249 * _k282 - _k264 * _k284);
-    let _k378 = -(_k213 * _k361);
-    let _k379 = _k153 * _k283;
-    let _k380 = (-(_k248 * _k285) - _k213 * _k346 - _k282 * _k246 - _k379
-        - _k249 * _k284) * _k319;
-    let _k381 = _k328 * _k360;
-    let _k382 = _k319 * _k329;
-    let _k383 = 0.09465 * _k227;
-    let _k384 = 0.39225 * _k84;
-    let _k385 = _k383 + _k384;
-    let _k386 = 0.09465 * _k242;
-    let _k387 = _k116 + _k117 + _k386;
-    let _k388 = 0.09465 * _k225;
-    let _k389 = 0.39225 * _k92;
-    let _k390 = 0.09465 * _k228;
-    let _k391 = _k389 + _k390;
-    let _k392 = 0.09465 * _k240;
-    let _k393 = 0.09465 * _k196;
-    let _k394 = 0.09465 * _k197;
-    let _k395 = _k394 + _k125 + _k126;
-    let _k396 = 0.09465 * _k198;
-    let _k397 = 0.39225 * _k75;
-    let _k398 = _k396 + _k397;
-    let _k399 = 0.09465 * _k257;
-    let _k400 = 0.09465 * _k259;
-    let _k401 = 0.39225 * _k70;
-    let _k402 = _k400 + _k401;
-    let _k403 = 0.09465 * _k148;
-    let _k404 = 0.39225 * _k60;
-    let _k405 = _k403 + _k404;
-    let _k406 = 0.09465 * _k188;
-    let _k407 = 0.39225 * _k64;
-    let _k408 = 0.09465 * _k147;
-    let (_k409, _k410) = ::libm::sincos(wrist_3_joint);
-    let _k411 = _k274 * _k410;
-    let _k412 = -(_k409 * _k171) + _k144 * _k411;
-    let _k413 = u_shoulder_lift_joint * _k412;
-    let _k414 = _k274 * _k409;
-    let _k415 = _k414 * _k170;
-    let _k416 = _k229 * _k410;
-    let _k417 = -_k415 - _k416;
-    let _k418 = u_wrist_3_joint * _k417;
-    let _k419 = -(_k409 * _k172) + _k156 * _k411;
-    let _k420 = u_elbow_joint * _k419;
-    let _k421 = _k159 * _k411 - _k409 * _k170;
-    let _k422 = u_wrist_1_joint * _k421;
-    let _k423 = _k273 * _k410;
-    let _k424 = u_wrist_2_joint * _k423;
-    let _k425 = _k170 * _k424;
-    let _k426 = _k413 + _k418 + _k420 + _k422 - _k425;
-    let _k427 = -(_k409 * _k174) + _k153 * _k411;
-    let _k428 = _k426 * _k427;
-    let _k429 = _k410 * _k174;
-    let _k430 = _k414 * _k153;
-    let _k431 = _k429 + _k430;
-    let _k432 = _k414 * _k144;
-    let _k433 = _k410 * _k171;
-    let _k434 = _k432 + _k433;
-    let _k435 = _k410 * _k170;
-    let _k436 = _k414 * _k159;
-    let _k437 = _k435 + _k436;
-    let _k438 = _k414 * _k156;
-    let _k439 = _k410 * _k172;
-    let _k440 = _k438 + _k439;
-    let _k441 = _k273 * _k409;
-    let _k442 = u_wrist_2_joint * _k441;
-    let _k443 = _k442 * _k170;
-    let _k444 = -_k443;
-    let _k445 = _k170 * _k411;
-    let _k446 = _k229 * _k409;
-    let _k447 = _k445 - _k446;
-    let _k448 = u_wrist_3_joint * _k447;
-    let _k449 = u_shoulder_lift_joint * _k434 + u_wrist_1_joint * _k437
-        + u_elbow_joint * _k440 + _k444 + _k448;
-    let _k450 = _k431 * _k449;
-    let _k451 = _k414 * _k167 + _k410 * _k144;
-    let _k452 = _k148 * _k410 + _k414 * _k168;
-    let _k453 = u_wrist_3_joint * _k412;
-    let _k454 = _k147 * _k410 + _k414 * _k165;
-    let _k455 = _k150 * _k410;
-    let _k456 = _k277 * _k409;
-    let _k457 = _k455 + _k456;
-    let _k458 = (u_wrist_1_joint * _k451 + u_elbow_joint * _k452 - _k442 * _k144 + _k453
-        + u_shoulder_lift_joint * _k454) * _k457;
-    let _k459 = -(_k148 * _k409) + _k168 * _k411;
-    let _k460 = -(_k144 * _k409) + _k167 * _k411;
-    let _k461 = -(_k147 * _k409) + _k165 * _k411;
-    let _k462 = -_k432 - _k433;
-    let _k463 = u_wrist_3_joint * _k462;
-    let _k464 = _k150 * _k409;
-    let _k465 = _k410 * _k277;
-    let _k466 = -_k464 + _k465;
-    let _k467 = (-(_k144 * _k424) + u_elbow_joint * _k459 + u_wrist_1_joint * _k460
-        + u_shoulder_lift_joint * _k461 + _k463) * _k466;
-    let _k468 = _k194 * _k411 - _k164 * _k409;
-    let _k469 = _k426 * _k468;
-    let _k470 = _k410 * _k164;
-    let _k471 = _k414 * _k194;
-    let _k472 = _k470 + _k471;
-    let _k473 = _k449 * _k472;
-    let _k474 = u_wrist_3_joint * _k421;
-    let _k475 = _k414 * _k195 + _k159 * _k410;
-    let _k476 = _k414 * _k185 + _k156 * _k410;
-    let _k477 = (-(_k442 * _k159) + _k474 + u_wrist_1_joint * _k475
-        + u_shoulder_lift_joint * _k451 + u_elbow_joint * _k476) * _k457;
-    let _k478 = -_k436 - _k435;
-    let _k479 = u_wrist_3_joint * _k478;
-    let _k480 = _k185 * _k411 - _k156 * _k409;
-    let _k481 = -(_k159 * _k409) + _k195 * _k411;
-    let _k482 = _k466
-        * (_k479 + u_elbow_joint * _k480 - _k159 * _k424 + u_shoulder_lift_joint * _k460
-            + u_wrist_1_joint * _k481);
-    let _k483 = u_wrist_3_joint * _k419;
-    let _k484 = _k188 * _k410 + _k414 * _k186;
-    let _k485 = (-(_k442 * _k156) + _k483 + u_shoulder_lift_joint * _k452
-        + u_wrist_1_joint * _k476 + u_elbow_joint * _k484) * _k457;
-    let _k486 = _k414 * _k182;
-    let _k487 = _k410 * _k190;
-    let _k488 = _k486 + _k487;
-    let _k489 = _k449 * _k488;
-    let _k490 = -_k439 - _k438;
-    let _k491 = u_wrist_3_joint * _k490;
-    let _k492 = -(_k188 * _k409) + _k186 * _k411;
-    let _k493 = (u_wrist_1_joint * _k480 + u_shoulder_lift_joint * _k459 + _k491
-        + u_elbow_joint * _k492 - _k156 * _k424) * _k466;
-    let _k494 = -(_k190 * _k409) + _k182 * _k411;
-    let _k495 = _k426 * _k494;
-    let _k496 = _k292 * _k409;
-    let _k497 = _k449 * _k496;
-    let _k498 = u_wrist_2_joint * _k170;
-    let _k499 = u_wrist_3_joint * _k170;
-    let _k500 = _k423 * _k499;
-    let _k501 = (-(_k414 * _k498) - _k441 * _k160 - _k500 - _k157 * _k441
-        - _k441 * _k161) * _k457;
-    let _k502 = _k292 * _k410;
-    let _k503 = _k426 * _k502;
-    let _k504 = _k441 * _k499;
-    let _k505 = (-(_k423 * _k161) - _k498 * _k411 - _k157 * _k423 + _k504
-        - _k423 * _k160) * _k466;
-    let _k506 = _k314 * _k410;
-    let _k507 = _k176 * _k409;
-    let _k508 = _k506 - _k507;
-    let _k509 = _k426 * _k508;
-    let _k510 = _k314 * _k409;
-    let _k511 = _k176 * _k410;
-    let _k512 = _k510 + _k511;
-    let _k513 = _k512 * _k449;
-    let _k514 = _k426 * _k457;
-    let _k515 = -_k455 - _k456;
-    let _k516 = _k426 * _k515;
-    let _k517 = _k466 * _k449;
-    let _k518 = u_elbow_joint * _k490;
-    let _k519 = _k446 - _k445;
-    let _k520 = u_wrist_3_joint * _k519;
-    let _k521 = u_wrist_1_joint * _k478;
-    let _k522 = u_shoulder_lift_joint * _k462;
-    let _k523 = _k466 * (_k518 + _k443 + _k520 + _k521 + _k522);
-    let _k524 = -(_k225 * _k409);
-    let _k525 = _k410 * _k352 + _k524;
-    let _k526 = _k410 * _k196;
-    let _k527 = _k409 * _k342;
-    let _k528 = -_k526 - _k527;
-    let _k529 = u_wrist_3_joint * _k528;
-    let _k530 = -(_k227 * _k409) + _k220 * _k411;
-    let _k531 = _k328 * _k410;
-    let _k532 = -(_k409 * _k210) + _k233 * _k411;
-    let _k533 = -(_k242 * _k409) + _k236 * _k411;
-    let _k534 = (u_shoulder_pan_joint * _k525 + _k529 + u_elbow_joint * _k530
-        + u_wrist_2_joint * _k531 + u_wrist_1_joint * _k532
-        + u_shoulder_lift_joint * _k533) * _k447;
-    let _k535 = _k242 * _k410 + _k236 * _k414;
-    let _k536 = _k220 * _k414 + _k227 * _k410;
-    let _k537 = _k225 * _k410;
-    let _k538 = _k537 + _k352 * _k409;
-    let _k539 = _k414 * _k233 + _k410 * _k210;
-    let _k540 = _k328 * _k409;
-    let _k541 = -(_k409 * _k196);
-    let _k542 = _k410 * _k342 + _k541;
-    let _k543 = u_wrist_3_joint * _k542;
-    let _k544 = _k415 + _k416;
-    let _k545 = (u_shoulder_lift_joint * _k535 + u_elbow_joint * _k536
-        + u_shoulder_pan_joint * _k538 + u_wrist_1_joint * _k539
-        + u_wrist_2_joint * _k540 + _k543) * _k544;
-    let _k546 = -(_k228 * _k409) + _k222 * _k411;
-    let _k547 = _k237 * _k411 - _k240 * _k409;
-    let _k548 = _k414 * _k213;
-    let _k549 = _k410 * _k197;
-    let _k550 = -_k548 - _k549;
-    let _k551 = u_wrist_3_joint * _k550;
-    let _k552 = _k235 * _k411 - _k213 * _k409;
-    let _k553 = (-(_k213 * _k424) + u_shoulder_pan_joint * _k533 + u_elbow_joint * _k546
-        + u_shoulder_lift_joint * _k547 + _k551 + u_wrist_1_joint * _k552) * _k447;
-    let _k554 = _k414 * _k237 + _k410 * _k240;
-    let _k555 = _k228 * _k410 + _k414 * _k222;
-    let _k556 = _k235 * _k414 + _k213 * _k410;
-    let _k557 = _k213 * _k411 - _k409 * _k197;
-    let _k558 = u_wrist_3_joint * _k557;
-    let _k559 = (u_shoulder_lift_joint * _k554 - _k442 * _k213
-        + u_shoulder_pan_joint * _k535 + u_elbow_joint * _k555 + u_wrist_1_joint * _k556
-        + _k558) * _k544;
-    let _k560 = u_wrist_3_joint * _k508;
-    let _k561 = _k410 * _k179;
-    let _k562 = _k414 * _k206;
-    let _k563 = _k561 + _k562;
-    let _k564 = _k319 * _k409;
-    let _k565 = u_wrist_2_joint * _k564;
-    let _k566 = _k548 + _k549;
-    let _k567 = _k204 * _k414;
-    let _k568 = _k198 * _k410;
-    let _k569 = _k567 + _k568;
-    let _k570 = _k526 + _k527;
-    let _k571 = _k560 + u_wrist_1_joint * _k563 + _k565 + u_shoulder_lift_joint * _k566
-        + u_elbow_joint * _k569 + u_shoulder_pan_joint * _k570;
-    let _k572 = _k434 * _k571;
-    let _k573 = -_k511 - _k510;
-    let _k574 = u_wrist_3_joint * _k573;
-    let _k575 = _k204 * _k411 - _k198 * _k409;
-    let _k576 = u_elbow_joint * _k575;
-    let _k577 = _k319 * _k410;
-    let _k578 = u_wrist_2_joint * _k577;
-    let _k579 = u_shoulder_lift_joint * _k557;
-    let _k580 = -(_k179 * _k409) + _k206 * _k411;
-    let _k581 = u_wrist_1_joint * _k580;
-    let _k582 = u_shoulder_pan_joint * _k542;
-    let _k583 = _k574 + _k576 + _k578 + _k579 + _k581 + _k582;
-    let _k584 = _k583 * _k412;
-    let _k585 = _k583 * _k419;
-    let _k586 = _k223 * _k411 + _k524;
-    let _k587 = -(_k204 * _k409) + _k218 * _k411;
-    let _k588 = -_k568 - _k567;
-    let _k589 = u_wrist_3_joint * _k588;
-    let _k590 = (-(_k204 * _k424) + u_elbow_joint * _k586 + u_wrist_1_joint * _k587
-        + _k589 + u_shoulder_lift_joint * _k546 + u_shoulder_pan_joint * _k530) * _k447;
-    let _k591 = _k414 * _k218 + _k204 * _k410;
-    let _k592 = _k414 * _k223 + _k537;
-    let _k593 = u_wrist_3_joint * _k575;
-    let _k594 = _k544
-        * (u_shoulder_pan_joint * _k536 + u_wrist_1_joint * _k591 + u_elbow_joint * _k592
-            + u_shoulder_lift_joint * _k555 - _k204 * _k442 + _k593);
-    let _k595 = _k440 * _k571;
-    let _k596 = _k583 * _k421;
-    let _k597 = _k437 * _k571;
-    let _k598 = _k234 * _k411 - _k409 * _k206;
-    let _k599 = -_k562 - _k561;
-    let _k600 = u_wrist_3_joint * _k599;
-    let _k601 = (u_shoulder_lift_joint * _k552 + u_elbow_joint * _k587 - _k206 * _k424
-        + u_shoulder_pan_joint * _k532 + u_wrist_1_joint * _k598 + _k600) * _k447;
-    let _k602 = u_wrist_3_joint * _k580;
-    let _k603 = _k410 * _k206 + _k414 * _k234;
-    let _k604 = _k544
-        * (-(_k442 * _k206) + _k602 + u_shoulder_lift_joint * _k556
-            + u_shoulder_pan_joint * _k539 + u_elbow_joint * _k591
-            + u_wrist_1_joint * _k603);
-    let _k605 = u_wrist_3_joint * _k564;
-    let _k606 = _k323 * _k410;
-    let _k607 = (-(_k205 * _k423) - _k423 * _k214 - _k605 - _k423 * _k207
-        + u_wrist_2_joint * _k606 + u_shoulder_pan_joint * _k531) * _k447;
-    let _k608 = u_wrist_3_joint * _k577;
-    let _k609 = _k323 * _k409;
-    let _k610 = _k544
-        * (_k608 - _k205 * _k441 - _k441 * _k214 + u_wrist_2_joint * _k609
-            - _k441 * _k207 + u_shoulder_pan_joint * _k540);
-    let _k611 = _k441 * _k170;
-    let _k612 = -(_k611 * _k571);
-    let _k613 = _k423 * _k170;
-    let _k614 = -(_k583 * _k613);
-    let _k615 = _k583 * _k544;
-    let _k616 = _k447 * _k571;
-    let _k617 = u_elbow_joint * _k588;
-    let _k618 = _k507 - _k506;
-    let _k619 = u_wrist_3_joint * _k618;
-    let _k620 = u_shoulder_lift_joint * _k550;
-    let _k621 = u_wrist_1_joint * _k599;
-    let _k622 = u_shoulder_pan_joint * _k528;
-    let _k623 = _k447 * (_k617 + _k619 + _k620 + _k621 + _k622 - _k565);
-    let _k624 = _k417 * _k583;
-    let _k625 = _k512 * _k571;
-    let _k626 = _k508 * _k583;
-    let _k627 = u_elbow_joint * _k494;
-    let _k628 = u_shoulder_lift_joint * _k427;
-    let _k629 = u_wrist_3_joint * _k515;
-    let _k630 = u_shoulder_pan_joint * _k508;
-    let _k631 = u_wrist_1_joint * _k468;
-    let _k632 = u_wrist_2_joint * _k502;
-    let _k633 = _k627 + _k628 + _k629 + _k630 + _k631 + _k632;
-    let _k634 = _k633 * _k542;
-    let _k635 = u_wrist_3_joint * _k466;
-    let _k636 = u_wrist_2_joint * _k496;
-    let _k637 = _k635 + u_shoulder_pan_joint * _k512 + u_wrist_1_joint * _k472
-        + u_elbow_joint * _k488 + u_shoulder_lift_joint * _k431 + _k636;
-    let _k638 = _k570 * _k637;
-    let _k639 = _k633 * _k577;
-    let _k640 = u_wrist_3_joint * _k502;
-    let _k641 = _k309 * _k409;
-    let _k642 = _k512
-        * (-(_k441 * _k253) + u_shoulder_pan_joint * _k564 - _k441 * _k251 + _k640
-            + u_wrist_2_joint * _k641 - _k250 * _k441);
-    let _k643 = _k564 * _k637;
-    let _k644 = u_wrist_3_joint * _k496;
-    let _k645 = _k309 * _k410;
-    let _k646 = _k508
-        * (u_shoulder_pan_joint * _k577 - _k250 * _k423 - _k644 + u_wrist_2_joint * _k645
-            - _k423 * _k251 - _k423 * _k253);
-    let _k647 = _k410 * _k182 + _k414 * _k265;
-    let _k648 = _k410 * _k194 + _k264 * _k414;
-    let _k649 = _k414 * _k249 + _k153 * _k410;
-    let _k650 = u_wrist_3_joint * _k468;
-    let _k651 = _k512
-        * (u_elbow_joint * _k647 + u_wrist_1_joint * _k648
-            + u_shoulder_lift_joint * _k649 + u_shoulder_pan_joint * _k563 + _k650
-            - _k442 * _k194);
-    let _k652 = _k411 * _k265 - _k182 * _k409;
-    let _k653 = -_k470 - _k471;
-    let _k654 = u_wrist_3_joint * _k653;
-    let _k655 = -(_k194 * _k409) + _k264 * _k411;
-    let _k656 = _k249 * _k411 - _k153 * _k409;
-    let _k657 = _k508
-        * (-(_k194 * _k424) + u_shoulder_pan_joint * _k580 + u_elbow_joint * _k652
-            + _k654 + u_wrist_1_joint * _k655 + u_shoulder_lift_joint * _k656);
-    let _k658 = _k563 * _k637;
-    let _k659 = _k633 * _k580;
-    let _k660 = _k637 * _k566;
-    let _k661 = _k414 * _k246 + _k257 * _k410;
-    let _k662 = u_wrist_3_joint * _k427;
-    let _k663 = _k410 * _k259 + _k248 * _k414;
-    let _k664 = _k512
-        * (u_shoulder_lift_joint * _k661 + u_wrist_1_joint * _k649 + _k662
-            + u_shoulder_pan_joint * _k566 + u_elbow_joint * _k663 - _k442 * _k153);
-    let _k665 = -(_k257 * _k409) + _k246 * _k411;
-    let _k666 = -_k429 - _k430;
-    let _k667 = u_wrist_3_joint * _k666;
-    let _k668 = -(_k409 * _k259) + _k248 * _k411;
-    let _k669 = (u_shoulder_pan_joint * _k557 + u_wrist_1_joint * _k656
-        + u_shoulder_lift_joint * _k665 - _k153 * _k424 + _k667 + u_elbow_joint * _k668)
-        * _k508;
-    let _k670 = _k633 * _k557;
-    let _k671 = -_k486 - _k487;
-    let _k672 = u_elbow_joint * _k671;
-    let _k673 = _k464 - _k465;
-    let _k674 = u_wrist_3_joint * _k673;
-    let _k675 = u_wrist_1_joint * _k653;
-    let _k676 = u_shoulder_pan_joint * _k573;
-    let _k677 = u_shoulder_lift_joint * _k666;
-    let _k678 = _k508 * (_k672 - _k636 + _k674 + _k675 + _k676 + _k677);
-    let _k679 = _k633 * _k573;
-    let _k680 = _k633 * _k512;
-    let _k681 = _k508 * _k637;
-    let _k682 = u_wrist_3_joint * _k494;
-    let _k683 = _k526 + _k414 * _k210;
-    let _k684 = _k512
-        * (-(_k442 * _k182) + u_shoulder_lift_joint * _k663
-            + u_shoulder_pan_joint * _k569 + u_wrist_1_joint * _k647 + _k682
-            + u_elbow_joint * _k683);
-    let _k685 = _k575 * _k633;
-    let _k686 = _k637 * _k569;
-    let _k687 = _k541 + _k210 * _k411;
-    let _k688 = u_wrist_3_joint * _k671;
-    let _k689 = _k508
-        * (u_shoulder_lift_joint * _k668 - _k182 * _k424 + u_elbow_joint * _k687 + _k688
-            + u_shoulder_pan_joint * _k575 + u_wrist_1_joint * _k652);
-    let _k690 = _k236 * _k273;
-    let _k691 = -(0.0823 * _k690) + _k116 + _k117 + _k386;
-    let _k692 = _k273 * _k222;
-    let _k693 = -(0.0823 * _k692) + _k389 + _k390;
-    let _k694 = _k235 * _k273;
-    let _k695 = 0.09465 * _k213 - 0.0823 * _k694;
-    let _k696 = _k273 * _k237;
-    let _k697 = _k220 * _k273;
-    let _k698 = _k383 - 0.0823 * _k697 + _k384;
-    let _k699 = _k273 * _k233;
-    let _k700 = -(0.0823 * _k699) + 0.09465 * _k210;
-    let _k701 = _k234 * _k273;
-    let _k702 = _k218 * _k273;
-    let _k703 = -(0.0823 * _k702) + 0.09465 * _k204;
-    let _k704 = u_shoulder_lift_joint
-        * (u_shoulder_pan_joint * _k691 + u_elbow_joint * _k693 - 0.0823 * _k345
-            + u_wrist_1_joint * _k695
-            + u_shoulder_lift_joint * (_k114 + _k392 - 0.0823 * _k696 + _k115))
-        + u_shoulder_pan_joint
-            * (u_elbow_joint * _k698 + u_wrist_1_joint * _k700
-                + u_shoulder_lift_joint * _k691
-                + u_shoulder_pan_joint
-                    * (_k31 + _k271 + 0.0823 * _k355 + _k32 + _k33 + _k121 + _k388)
-                + 0.0823 * _k356)
-        + u_wrist_1_joint
-            * (-(0.0823 * _k358) + u_shoulder_pan_joint * _k700
-                + u_wrist_1_joint * (0.09465 * _k206 - 0.0823 * _k701)
-                + u_shoulder_lift_joint * _k695 + u_elbow_joint * _k703)
-        + u_wrist_2_joint
-            * (-(0.0823 * _k340) + 0.0823 * _k339 + 0.0823 * _k336 - 0.0823 * _k332
-                - 0.0823 * _k337)
-        + u_elbow_joint
-            * (u_shoulder_pan_joint * _k698 + u_wrist_1_joint * _k703 - 0.0823 * _k350
-                + u_elbow_joint * (-(0.0823 * _k353) + _k121 + _k388)
-                + u_shoulder_lift_joint * _k693);
-    let _k705 = _k248 * _k273;
-    let _k706 = _k400 - 0.0823 * _k705 + _k401;
-    let _k707 = _k213 * _k273;
-    let _k708 = -(0.0823 * _k707) + _k394 + _k125 + _k126;
-    let _k709 = _k273 * _k246;
-    let _k710 = _k249 * _k273;
-    let _k711 = 0.09465 * _k153 - 0.0823 * _k710;
-    let _k712 = _k273 * _k265;
-    let _k713 = -(0.0823 * _k712) + 0.09465 * _k182;
-    let _k714 = _k204 * _k273;
-    let _k715 = _k396 + _k397 - 0.0823 * _k714;
-    let _k716 = _k273 * _k206;
-    let _k717 = -(0.0823 * _k716) + 0.09465 * _k179;
-    let _k718 = _k264 * _k273;
-    let _k719 = u_shoulder_lift_joint
-        * (u_elbow_joint * _k706 + u_shoulder_pan_joint * _k708
-            + u_shoulder_lift_joint * (_k131 - 0.0823 * _k709 + _k132 + _k399)
-            - 0.0823 * _k379 + u_wrist_1_joint * _k711)
-        + u_elbow_joint
-            * (-(0.0823 * _k368) + u_wrist_1_joint * _k713
-                + u_elbow_joint * (-(0.0823 * _k325) + _k129 + _k393)
-                + u_shoulder_lift_joint * _k706 + u_shoulder_pan_joint * _k715)
-        + u_shoulder_pan_joint
-            * (u_shoulder_pan_joint
-                * (_k34 + _k35 + _k36 + _k129 + _k393 + _k272 + 0.0823 * _k328)
-                + u_wrist_1_joint * _k717 + u_elbow_joint * _k715 + 0.0823 * _k324
-                + u_shoulder_lift_joint * _k708)
-        + u_wrist_1_joint
-            * (u_shoulder_lift_joint * _k711
-                + u_wrist_1_joint * (-(0.0823 * _k718) + 0.09465 * _k194)
-                + u_shoulder_pan_joint * _k717 - 0.0823 * _k376 + u_elbow_joint * _k713)
-        + u_wrist_2_joint
-            * (0.0823 * _k371 - 0.0823 * _k363 - 0.0823 * _k365 + 0.0823 * _k373
-                - 0.0823 * _k364);
-    let _k720 = _k273 * _k167;
-    let _k721 = -(0.0823 * _k720) + 0.09465 * _k144;
-    let _k722 = _k273 * _k195;
-    let _k723 = _k273 * _k185;
-    let _k724 = 0.09465 * _k156 - 0.0823 * _k723;
-    let _k725 = _k273 * _k186;
-    let _k726 = _k273 * _k168;
-    let _k727 = -(0.0823 * _k726) + _k403 + _k404;
-    let _k728 = _k273 * _k165;
-    let _k729 = u_wrist_2_joint
-        * (-(0.0823 * _k298) - 0.0823 * _k296 - 0.0823 * _k295 + 0.0823 * _k297)
-        + u_wrist_1_joint
-            * (u_shoulder_lift_joint * _k721 - 0.0823 * _k304
-                + u_wrist_1_joint * (0.09465 * _k159 - 0.0823 * _k722)
-                + u_elbow_joint * _k724)
-        + u_elbow_joint
-            * (u_elbow_joint * (_k406 + _k407 - 0.0823 * _k725)
-                + u_shoulder_lift_joint * _k727 - 0.0823 * _k301
-                + u_wrist_1_joint * _k724)
-        + u_shoulder_lift_joint
-            * (u_wrist_1_joint * _k721
-                + u_shoulder_lift_joint * (-(0.0823 * _k728) + _k134 + _k408 + _k135)
-                - 0.0823 * _k293 + u_elbow_joint * _k727);
-    let _k730 = -(_k159 * _k273);
-    let _k731 = 4.896588860146748e-12 * _k421 + _k730;
-    let _k732 = -(_k273 * _k144);
-    let _k733 = 4.896588860146748e-12 * _k412 + _k732;
-    let _k734 = -(_k156 * _k273);
-    let _k735 = _k734 + 4.896588860146748e-12 * _k419;
-    let _k736 = -_k321;
-    let _k737 = 4.896588860146748e-12 * _k273;
-    let _k738 = _k410 * _k737;
-    let _k739 = _k736 - _k738 * _k170;
-    let _k740 = 4.896588860146748e-12 * u_wrist_3_joint;
-    let _k741 = _k417 * _k740;
-    let _k742 = u_wrist_1_joint * _k731 + u_shoulder_lift_joint * _k733
-        + u_elbow_joint * _k735 + u_wrist_2_joint * _k739 + _k741;
-    let _k743 = 4.896588860146748e-12 * _k274;
-    let _k744 = -(_k743 * _k170);
-    let _k745 = _k744 + _k613;
-    let _k746 = -(_k159 * _k737);
-    let _k747 = -_k421 + _k746;
-    let _k748 = -_k418;
-    let _k749 = -(_k144 * _k737);
-    let _k750 = _k749 - _k412;
-    let _k751 = -(_k156 * _k737);
-    let _k752 = -_k419 + _k751;
-    let _k753 = u_wrist_2_joint * _k745 + u_wrist_1_joint * _k747 + _k748
-        + u_shoulder_lift_joint * _k750 + u_elbow_joint * _k752;
-    let _k754 = 4.896588860146748e-12 * _k292;
-    let _k755 = _k754 - _k466;
-    let _k756 = 4.896588860146748e-12 * _k466;
-    let _k757 = _k756 + _k289 + _k291;
-    let _k758 = 4.896588860146748e-12 * u_shoulder_lift_joint;
-    let _k759 = 4.896588860146748e-12 * u_elbow_joint;
-    let _k760 = _k737 * _k409;
-    let _k761 = 4.896588860146748e-12 * u_wrist_1_joint;
-    let _k762 = 4.896588860146748e-12 * _k309;
-    let _k763 = -_k502 + _k762;
-    let _k764 = -(_k743 * _k144);
-    let _k765 = _k764 + _k423 * _k144;
-    let _k766 = -(_k159 * _k743);
-    let _k767 = _k159 * _k423 + _k766;
-    let _k768 = _k737 * _k170;
-    let _k769 = -(_k156 * _k743);
-    let _k770 = _k156 * _k423 + _k769;
-    let _k771 = -(_k159 * _k274);
-    let _k772 = -(_k738 * _k159) + _k771;
-    let _k773 = -(_k156 * _k274);
-    let _k774 = _k773 - _k156 * _k738;
-    let _k775 = -(_k274 * _k144);
-    let _k776 = -(_k738 * _k144) + _k775;
-    let _k777 = _k307 + _k308 + 4.896588860146748e-12 * _k502;
-    let _k778 = -(_k273 * _k182);
-    let _k779 = 4.896588860146748e-12 * _k494 + _k778;
-    let _k780 = -_k726;
-    let _k781 = 4.896588860146748e-12 * _k459 + _k780;
-    let _k782 = -_k723;
-    let _k783 = 4.896588860146748e-12 * _k480 + _k782;
-    let _k784 = -_k725;
-    let _k785 = -(_k737 * _k182);
-    let _k786 = -_k494 + _k785;
-    let _k787 = -(_k737 * _k186);
-    let _k788 = -(_k737 * _k185);
-    let _k789 = _k788 - _k480;
-    let _k790 = -(_k168 * _k737);
-    let _k791 = _k790 - _k459;
-    let _k792 = -_k722;
-    let _k793 = -_k720;
-    let _k794 = 4.896588860146748e-12 * _k460 + _k793;
-    let _k795 = -(_k737 * _k194);
-    let _k796 = -_k468 + _k795;
-    let _k797 = -(_k167 * _k737);
-    let _k798 = -_k460 + _k797;
-    let _k799 = -(_k737 * _k195);
-    let _k800 = -(_k273 * _k194);
-    let _k801 = 4.896588860146748e-12 * _k468 + _k800;
-    let _k802 = 4.896588860146748e-12 * _k319;
-    let _k803 = -_k508 + _k802;
-    let _k804 = 4.896588860146748e-12 * _k508;
-    let _k805 = _k316 + _k804 + _k318;
-    let _k806 = -(_k153 * _k273);
-    let _k807 = _k806 + 4.896588860146748e-12 * _k427;
-    let _k808 = -(_k165 * _k737);
-    let _k809 = -(_k153 * _k737);
-    let _k810 = -_k427 + _k809;
-    let _k811 = -_k728;
-    let _k812 = u_wrist_3_joint
-        * (_k514 + _k517 + 4.896588860146748e-12 * _k742 * _k515 - _k515 * _k753
-            + _k755 * (-_k521 - _k518 - _k522 - _k520 + _k444)
-            + _k757
-                * (_k758 * _k462 + _k759 * _k490 + _k760 * _k498 + _k761 * _k478
-                    + _k740 * _k519))
-        + u_wrist_2_joint
-            * (_k497 + _k501 + _k753 * _k763
-                + _k755
-                    * (u_shoulder_lift_joint * _k765 + u_wrist_1_joint * _k767
-                        + u_wrist_2_joint * (_k445 + _k768) + u_elbow_joint * _k770
-                        - _k504)
-                + _k757
-                    * (u_wrist_2_joint * (-(4.896588860146748e-12 * _k445) + _k331)
-                        + _k760 * _k499 + u_wrist_1_joint * _k772 + u_elbow_joint * _k774
-                        + u_shoulder_lift_joint * _k776) + _k742 * _k777)
-        + u_elbow_joint
-            * (_k742 * _k779
-                + _k757
-                    * (u_wrist_2_joint * _k774 + u_shoulder_lift_joint * _k781
-                        + u_wrist_1_joint * _k783
-                        + u_elbow_joint * (_k784 + 4.896588860146748e-12 * _k492)
-                        + _k740 * _k490) + _k485 + _k786 * _k753 + _k489
-                + (u_elbow_joint * (_k787 - _k492) - _k491 + u_wrist_2_joint * _k770
-                    + u_wrist_1_joint * _k789 + u_shoulder_lift_joint * _k791) * _k755)
-        + u_wrist_1_joint
-            * (_k473
-                + _k757
-                    * (u_wrist_2_joint * _k772 + _k740 * _k478
-                        + u_wrist_1_joint * (4.896588860146748e-12 * _k481 + _k792)
-                        + u_shoulder_lift_joint * _k794 + u_elbow_joint * _k783) + _k477
-                + _k796 * _k753
-                + _k755
-                    * (u_shoulder_lift_joint * _k798 + u_elbow_joint * _k789
-                        + u_wrist_2_joint * _k767 + u_wrist_1_joint * (_k799 - _k481)
-                        - _k479) + _k742 * _k801)
-        + u_shoulder_pan_joint * (_k513 + _k803 * _k753 + _k805 * _k742)
-        + u_shoulder_lift_joint
-            * (_k742 * _k807
-                + _k755
-                    * (u_wrist_1_joint * _k798 - _k463 + u_elbow_joint * _k791
-                        + u_shoulder_lift_joint * (_k808 - _k461)
-                        + u_wrist_2_joint * _k765) + _k810 * _k753
-                + _k757
-                    * (_k740 * _k462
-                        + u_shoulder_lift_joint * (_k811 + 4.896588860146748e-12 * _k461)
-                        + u_elbow_joint * _k781 + u_wrist_2_joint * _k776
-                        + u_wrist_1_joint * _k794) + _k450 + _k458);
-    let _k813 = -(_k204 * _k737);
-    let _k814 = -_k575 + _k813;
-    let _k815 = -_k574;
-    let _k816 = -(_k737 * _k206);
-    let _k817 = -_k580 + _k816;
-    let _k818 = -(_k213 * _k737);
-    let _k819 = -_k557 + _k818;
-    let _k820 = 4.896588860146748e-12 * _k328;
-    let _k821 = _k820 - _k542;
-    let _k822 = 4.896588860146748e-12 * _k323;
-    let _k823 = -_k577 + _k822;
-    let _k824 = u_elbow_joint * _k814 + _k815 + u_wrist_1_joint * _k817
-        + u_shoulder_lift_joint * _k819 + u_shoulder_pan_joint * _k821
-        + u_wrist_2_joint * _k823;
-    let _k825 = -(_k213 * _k274);
-    let _k826 = -(_k738 * _k213) + _k825;
-    let _k827 = -(_k274 * _k206);
-    let _k828 = -(_k738 * _k206) + _k827;
-    let _k829 = -(_k204 * _k274);
-    let _k830 = _k829 - _k204 * _k738;
-    let _k831 = _k275 + 4.896588860146748e-12 * _k531 + _k334;
-    let _k832 = -_k331;
-    let _k833 = 4.896588860146748e-12 * _k447;
-    let _k834 = _k832 + _k833;
-    let _k835 = _k326 + 4.896588860146748e-12 * _k542 + _k327;
-    let _k836 = _k322 + _k313 + 4.896588860146748e-12 * _k577;
-    let _k837 = -_k707;
-    let _k838 = _k837 + 4.896588860146748e-12 * _k557;
-    let _k839 = -_k714;
-    let _k840 = _k839 + 4.896588860146748e-12 * _k575;
-    let _k841 = _k740 * _k573;
-    let _k842 = -_k716;
-    let _k843 = _k842 + 4.896588860146748e-12 * _k580;
-    let _k844 = u_shoulder_pan_joint * _k835 + u_wrist_2_joint * _k836
-        + u_shoulder_lift_joint * _k838 + u_elbow_joint * _k840 + _k841
-        + u_wrist_1_joint * _k843;
-    let _k845 = -(_k743 * _k206);
-    let _k846 = _k845 + _k423 * _k206;
-    let _k847 = -(_k204 * _k743);
-    let _k848 = _k204 * _k423 + _k847;
-    let _k849 = 4.896588860146748e-12 * _k335;
-    let _k850 = _k849 - _k531;
-    let _k851 = -(_k213 * _k743);
-    let _k852 = _k851 + _k213 * _k423;
-    let _k853 = 4.896588860146748e-12 * _k338;
-    let _k854 = -_k768;
-    let _k855 = _k854 - _k447;
-    let _k856 = -_k694;
-    let _k857 = _k856 + 4.896588860146748e-12 * _k552;
-    let _k858 = -_k701;
-    let _k859 = -_k702;
-    let _k860 = 4.896588860146748e-12 * _k587 + _k859;
-    let _k861 = -_k699;
-    let _k862 = 4.896588860146748e-12 * _k532 + _k861;
-    let _k863 = -(_k233 * _k737);
-    let _k864 = _k863 - _k532;
-    let _k865 = -(_k218 * _k737);
-    let _k866 = -_k587 + _k865;
-    let _k867 = -(_k234 * _k737);
-    let _k868 = -(_k235 * _k737);
-    let _k869 = _k868 - _k552;
-    let _k870 = 4.896588860146748e-12 * u_wrist_2_joint;
-    let _k871 = 4.896588860146748e-12 * u_shoulder_pan_joint;
-    let _k872 = -(_k236 * _k737);
-    let _k873 = -_k533 + _k872;
-    let _k874 = -(_k220 * _k737);
-    let _k875 = _k874 - _k530;
-    let _k876 = 4.896588860146748e-12 * _k355;
-    let _k877 = -_k697;
-    let _k878 = _k877 + 4.896588860146748e-12 * _k530;
-    let _k879 = -_k690;
-    let _k880 = 4.896588860146748e-12 * _k533 + _k879;
-    let _k881 = -(_k222 * _k737);
-    let _k882 = _k881 - _k546;
-    let _k883 = -(_k237 * _k737);
-    let _k884 = -_k696;
-    let _k885 = -_k692;
-    let _k886 = 4.896588860146748e-12 * _k546 + _k885;
-    let _k887 = -(_k223 * _k737);
-    let _k888 = u_wrist_2_joint
-        * (_k745 * _k824 + _k610
-            + (u_shoulder_lift_joint * _k826 + u_wrist_1_joint * _k828 - _k740 * _k564
-                + u_elbow_joint * _k830
-                + u_wrist_2_joint * (4.896588860146748e-12 * _k606 + _k317 + _k315)
-                + u_shoulder_pan_joint * _k831) * _k834 + _k612 + _k739 * _k844
-            + (u_wrist_1_joint * _k846 + u_elbow_joint * _k848
-                + u_shoulder_pan_joint * _k850 + u_shoulder_lift_joint * _k852
-                + u_wrist_2_joint * (_k853 - _k606) + _k605) * _k855)
-        + u_wrist_1_joint
-            * (_k824 * _k747
-                + _k834
-                    * (u_shoulder_lift_joint * _k857 + _k740 * _k599
-                        + u_wrist_1_joint * (4.896588860146748e-12 * _k598 + _k858)
-                        + u_elbow_joint * _k860 + u_shoulder_pan_joint * _k862
-                        + u_wrist_2_joint * _k828) + _k844 * _k731
-                + (u_shoulder_pan_joint * _k864 - _k600 + u_elbow_joint * _k866
-                    + u_wrist_2_joint * _k846 + u_wrist_1_joint * (_k867 - _k598)
-                    + u_shoulder_lift_joint * _k869) * _k855 + _k597 + _k604)
-        + u_wrist_3_joint
-            * ((-_k622 - _k621 - _k617 - _k619 - _k620 + _k565) * _k855 + _k615
-                + 4.896588860146748e-12 * _k417 * _k844
-                + (-(_k564 * _k870) + _k758 * _k550 + _k740 * _k618 + _k588 * _k759
-                    + _k599 * _k761 + _k528 * _k871) * _k834 + _k616 - _k417 * _k824)
-        + u_shoulder_pan_joint
-            * (_k855
-                * (u_shoulder_lift_joint * _k873 - _k529 + u_wrist_1_joint * _k864
-                    + u_elbow_joint * _k875 + u_wrist_2_joint * _k850
-                    + u_shoulder_pan_joint * (_k876 - _k525)) + _k545
-                + _k834
-                    * (u_wrist_1_joint * _k862 + u_elbow_joint * _k878
-                        + u_shoulder_pan_joint
-                            * (4.896588860146748e-12 * _k525 + _k315 + _k354)
-                        + u_shoulder_lift_joint * _k880 + _k528 * _k740
-                        + u_wrist_2_joint * _k831))
-        + u_shoulder_lift_joint
-            * (_k844 * _k733 + _k750 * _k824
-                + (u_wrist_2_joint * _k852 + u_shoulder_pan_joint * _k873
-                    + u_elbow_joint * _k882 - _k551 + u_wrist_1_joint * _k869
-                    + u_shoulder_lift_joint * (_k883 - _k547)) * _k855 + _k559 + _k572
-                + _k834
-                    * (_k740 * _k550
-                        + u_shoulder_lift_joint * (4.896588860146748e-12 * _k547 + _k884)
-                        + u_wrist_1_joint * _k857 + u_shoulder_pan_joint * _k880
-                        + u_wrist_2_joint * _k826 + u_elbow_joint * _k886))
-        + u_elbow_joint
-            * ((-_k589 + u_elbow_joint * (_k887 - _k586) + u_wrist_2_joint * _k848
-                + u_shoulder_pan_joint * _k875 + u_wrist_1_joint * _k866
-                + u_shoulder_lift_joint * _k882) * _k855
-                + (u_wrist_1_joint * _k860 + u_shoulder_pan_joint * _k878
-                    + u_elbow_joint * (4.896588860146748e-12 * _k586 + _k354)
-                    + u_wrist_2_joint * _k830 + _k740 * _k588
-                    + u_shoulder_lift_joint * _k886) * _k834 + _k824 * _k752
-                + _k844 * _k735 + _k594 + _k595);
-    let _k889 = -(_k274 * _k182);
-    let _k890 = -(_k738 * _k182) + _k889;
-    let _k891 = -_k705;
-    let _k892 = _k891 + 4.896588860146748e-12 * _k668;
-    let _k893 = -_k712;
-    let _k894 = 4.896588860146748e-12 * _k652 + _k893;
-    let _k895 = -(_k743 * _k182);
-    let _k896 = _k423 * _k182 + _k895;
-    let _k897 = -(_k737 * _k210);
-    let _k898 = -(_k737 * _k265);
-    let _k899 = _k898 - _k652;
-    let _k900 = -(_k248 * _k737);
-    let _k901 = _k900 - _k668;
-    let _k902 = -_k629;
-    let _k903 = _k902 + u_wrist_2_joint * _k763 + u_elbow_joint * _k786
-        + u_shoulder_lift_joint * _k810 + u_wrist_1_joint * _k796
-        + u_shoulder_pan_joint * _k803;
-    let _k904 = _k740 * _k515;
-    let _k905 = u_wrist_2_joint * _k777 + u_wrist_1_joint * _k801
-        + u_shoulder_pan_joint * _k805 + _k904 + u_elbow_joint * _k779
-        + u_shoulder_lift_joint * _k807;
-    let _k906 = -_k718;
-    let _k907 = -_k710;
-    let _k908 = 4.896588860146748e-12 * _k656 + _k907;
-    let _k909 = -(_k274 * _k194);
-    let _k910 = _k909 - _k738 * _k194;
-    let _k911 = -(_k743 * _k194);
-    let _k912 = _k911 + _k423 * _k194;
-    let _k913 = -(_k249 * _k737);
-    let _k914 = _k913 - _k656;
-    let _k915 = -(_k264 * _k737);
-    let _k916 = -_k709;
-    let _k917 = -(_k153 * _k274);
-    let _k918 = _k917 - _k153 * _k738;
-    let _k919 = -(_k153 * _k743);
-    let _k920 = _k919 + _k153 * _k423;
-    let _k921 = -(_k737 * _k246);
-    let _k922 = 4.896588860146748e-12 * _k372;
-    let _k923 = u_elbow_joint
-        * (_k805
-            * (u_shoulder_pan_joint * _k840
-                + u_elbow_joint * (4.896588860146748e-12 * _k687 + _k326)
-                + u_wrist_2_joint * _k890 + u_shoulder_lift_joint * _k892 + _k740 * _k671
-                + u_wrist_1_joint * _k894) + _k684
-            + _k803
-                * (u_wrist_2_joint * _k896 + u_elbow_joint * (-_k687 + _k897)
-                    + u_wrist_1_joint * _k899 - _k688 + u_shoulder_lift_joint * _k901
-                    + u_shoulder_pan_joint * _k814) + _k686 + _k903 * _k814
-            + _k905 * _k840)
-        + u_wrist_1_joint
-            * (_k651 + _k905 * _k843 + _k658
-                + _k805
-                    * (u_shoulder_pan_joint * _k843
-                        + u_wrist_1_joint * (4.896588860146748e-12 * _k655 + _k906)
-                        + u_shoulder_lift_joint * _k908 + u_elbow_joint * _k894
-                        + _k740 * _k653 + u_wrist_2_joint * _k910)
-                + _k803
-                    * (u_elbow_joint * _k899 + u_wrist_2_joint * _k912
-                        + u_shoulder_lift_joint * _k914 + u_shoulder_pan_joint * _k817
-                        + u_wrist_1_joint * (_k915 - _k655) - _k654) + _k817 * _k903)
-        + u_wrist_3_joint
-            * (4.896588860146748e-12 * _k905 * _k573 + _k680
-                + _k803 * (-_k677 - _k674 - _k676 - _k675 - _k672 + _k636) + _k681
-                - _k903 * _k573
-                + _k805
-                    * (_k740 * _k673 + _k871 * _k573 + _k759 * _k671 + _k761 * _k653
-                        + _k666 * _k758 - _k870 * _k496))
-        + u_shoulder_pan_joint
-            * (_k625 + _k805 * _k844 + _k803 * _k824 + _k821 * _k903 + _k905 * _k835
-                + _k638)
-        + u_shoulder_lift_joint
-            * (_k660 + _k905 * _k838 + _k664 + _k819 * _k903
-                + _k805
-                    * (u_shoulder_lift_joint * (4.896588860146748e-12 * _k665 + _k916)
-                        + u_shoulder_pan_joint * _k838 + u_wrist_1_joint * _k908
-                        + u_elbow_joint * _k892 + _k740 * _k666
-                        + u_wrist_2_joint * _k918)
-                + _k803
-                    * (u_wrist_2_joint * _k920 + u_shoulder_pan_joint * _k819
-                        + u_elbow_joint * _k901 + u_shoulder_lift_joint * (_k921 - _k665)
-                        + u_wrist_1_joint * _k914 - _k667))
-        + u_wrist_2_joint
-            * (_k803
-                * (u_shoulder_lift_joint * _k920 + _k644 + u_shoulder_pan_joint * _k823
-                    + u_wrist_1_joint * _k912 + u_elbow_joint * _k896
-                    + u_wrist_2_joint * (-_k645 + _k922)) + _k823 * _k903 + _k642
-                + _k805
-                    * (u_elbow_joint * _k890 + u_shoulder_lift_joint * _k918
-                        + u_shoulder_pan_joint * _k836 - _k740 * _k496
-                        + u_wrist_2_joint
-                            * (_k290 + _k327 + 4.896588860146748e-12 * _k645)
-                        + u_wrist_1_joint * _k910) + _k836 * _k905 + _k643);
-    let _k924 = -(_k760 * _k170) + _k736;
-    let _k925 = 4.896588860146748e-12 * _k437 + _k730;
-    let _k926 = _k732 + 4.896588860146748e-12 * _k434;
-    let _k927 = _k734 + 4.896588860146748e-12 * _k440;
-    let _k928 = _k740 * _k447 + u_wrist_2_joint * _k924 + u_wrist_1_joint * _k925
-        + u_shoulder_lift_joint * _k926 + u_elbow_joint * _k927;
-    let _k929 = _k289 + 4.896588860146748e-12 * _k457 + _k291;
-    let _k930 = _k744 + _k611;
-    let _k931 = _k746 - _k437;
-    let _k932 = -_k440 + _k751;
-    let _k933 = _k749 - _k434;
-    let _k934 = u_wrist_2_joint * _k930 + u_wrist_1_joint * _k931 + u_elbow_joint * _k932
-        - _k448 + u_shoulder_lift_joint * _k933;
-    let _k935 = _k754 - _k457;
-    let _k936 = -_k512 + _k802;
-    let _k937 = _k316 + 4.896588860146748e-12 * _k512 + _k318;
-    let _k938 = _k780 + 4.896588860146748e-12 * _k452;
-    let _k939 = _k782 + 4.896588860146748e-12 * _k476;
-    let _k940 = -(_k760 * _k156) + _k773;
-    let _k941 = _k785 - _k488;
-    let _k942 = _k778 + 4.896588860146748e-12 * _k488;
-    let _k943 = _k788 - _k476;
-    let _k944 = _k769 + _k441 * _k156;
-    let _k945 = _k790 - _k452;
-    let _k946 = _k764 + _k441 * _k144;
-    let _k947 = _k441 * _k159 + _k766;
-    let _k948 = -_k496 + _k762;
-    let _k949 = _k771 - _k760 * _k159;
-    let _k950 = -(_k760 * _k144) + _k775;
-    let _k951 = _k307 + _k308 + 4.896588860146748e-12 * _k496;
-    let _k952 = 4.896588860146748e-12 * _k472 + _k800;
-    let _k953 = -_k451 + _k797;
-    let _k954 = 4.896588860146748e-12 * _k451 + _k793;
-    let _k955 = _k795 - _k472;
-    let _k956 = _k806 + 4.896588860146748e-12 * _k431;
-    let _k957 = -_k431 + _k809;
-    let _k958 = u_wrist_3_joint
-        * (_k928 * _k756 + _k516
-            + _k929
-                * (-(_k738 * _k498) + _k761 * _k421 + _k758 * _k412 + _k741
-                    + _k419 * _k759) - _k466 * _k934 + _k523
-            + _k935 * (_k748 - _k413 + _k425 - _k420 - _k422))
-        + u_shoulder_pan_joint * (_k509 + _k936 * _k934 + _k937 * _k928)
-        + u_elbow_joint
-            * (_k929
-                * (u_shoulder_lift_joint * _k938
-                    + u_elbow_joint * (_k784 + 4.896588860146748e-12 * _k484)
-                    + u_wrist_1_joint * _k939 + u_wrist_2_joint * _k940 + _k740 * _k419)
-                + _k941 * _k934 + _k942 * _k928 + _k493
-                + _k935
-                    * (u_elbow_joint * (_k787 - _k484) + u_wrist_1_joint * _k943
-                        + u_wrist_2_joint * _k944 + u_shoulder_lift_joint * _k945
-                        - _k483) + _k495)
-        + u_wrist_2_joint
-            * (_k503
-                + _k935
-                    * (_k500 + u_shoulder_lift_joint * _k946 + u_wrist_1_joint * _k947
-                        + u_elbow_joint * _k944 + u_wrist_2_joint * (_k768 + _k415))
-                + _k948 * _k934
-                + _k929
-                    * (-(_k738 * _k499) + u_wrist_1_joint * _k949
-                        + u_shoulder_lift_joint * _k950 + u_elbow_joint * _k940
-                        + u_wrist_2_joint * (_k331 - 4.896588860146748e-12 * _k415))
-                + _k505 + _k928 * _k951)
-        + u_wrist_1_joint
-            * (_k469 + _k928 * _k952
-                + _k935
-                    * (u_elbow_joint * _k943 - _k474 + u_wrist_2_joint * _k947
-                        + u_shoulder_lift_joint * _k953
-                        + u_wrist_1_joint * (-_k475 + _k799)) + _k482
-                + (u_wrist_2_joint * _k949 + u_shoulder_lift_joint * _k954
-                    + u_elbow_joint * _k939
-                    + u_wrist_1_joint * (4.896588860146748e-12 * _k475 + _k792)
-                    + _k740 * _k421) * _k929 + _k955 * _k934)
-        + u_shoulder_lift_joint
-            * (_k929
-                * (u_shoulder_lift_joint * (_k811 + 4.896588860146748e-12 * _k454)
-                    + u_wrist_1_joint * _k954 + _k740 * _k412 + u_wrist_2_joint * _k950
-                    + u_elbow_joint * _k938)
-                + _k935
-                    * (u_wrist_1_joint * _k953 - _k453 + u_wrist_2_joint * _k946
-                        + u_shoulder_lift_joint * (_k808 - _k454)
-                        + u_elbow_joint * _k945) + _k428 + _k956 * _k928 + _k957 * _k934
-                + _k467);
-    let _k959 = _k832 + 4.896588860146748e-12 * _k544;
-    let _k960 = _k326 + 4.896588860146748e-12 * _k570 + _k327;
-    let _k961 = 4.896588860146748e-12 * _k569 + _k839;
-    let _k962 = _k322 + _k313 + 4.896588860146748e-12 * _k564;
-    let _k963 = _k842 + 4.896588860146748e-12 * _k563;
-    let _k964 = 4.896588860146748e-12 * _k566 + _k837;
-    let _k965 = u_shoulder_pan_joint * _k960 + u_elbow_joint * _k961 + _k740 * _k508
-        + u_wrist_2_joint * _k962 + u_wrist_1_joint * _k963
-        + u_shoulder_lift_joint * _k964;
-    let _k966 = _k854 - _k544;
-    let _k967 = -_k564 + _k822;
-    let _k968 = -_k569 + _k813;
-    let _k969 = _k820 - _k570;
-    let _k970 = -_k563 + _k816;
-    let _k971 = -_k566 + _k818;
-    let _k972 = u_wrist_2_joint * _k967 + u_elbow_joint * _k968 - _k560
-        + u_shoulder_pan_joint * _k969 + u_wrist_1_joint * _k970
-        + u_shoulder_lift_joint * _k971;
-    let _k973 = -(_k760 * _k213) + _k825;
-    let _k974 = _k879 + 4.896588860146748e-12 * _k535;
-    let _k975 = 4.896588860146748e-12 * _k556 + _k856;
-    let _k976 = _k885 + 4.896588860146748e-12 * _k555;
-    let _k977 = _k872 - _k535;
-    let _k978 = -_k556 + _k868;
-    let _k979 = _k851 + _k441 * _k213;
-    let _k980 = _k881 - _k555;
-    let _k981 = _k827 - _k760 * _k206;
-    let _k982 = _k859 + 4.896588860146748e-12 * _k591;
-    let _k983 = 4.896588860146748e-12 * _k539 + _k861;
-    let _k984 = -_k539 + _k863;
-    let _k985 = _k441 * _k206 + _k845;
-    let _k986 = _k865 - _k591;
-    let _k987 = _k204 * _k441 + _k847;
-    let _k988 = _k874 - _k536;
-    let _k989 = 4.896588860146748e-12 * _k536 + _k877;
-    let _k990 = _k829 - _k204 * _k760;
-    let _k991 = -_k540 + _k849;
-    let _k992 = _k275 + _k334 + 4.896588860146748e-12 * _k540;
-    let _k993 = u_wrist_3_joint
-        * ((_k557 * _k758 + _k575 * _k759 + _k841 + _k577 * _k870 + _k871 * _k542
-            + _k761 * _k580) * _k959 + _k833 * _k965 + _k623
-            + _k966 * (_k815 - _k581 - _k582 - _k576 - _k579 - _k578) + _k624
-            - _k972 * _k447)
-        + u_shoulder_lift_joint
-            * (_k972 * _k933 + _k553
-                + (_k740 * _k557 + u_wrist_2_joint * _k973 + u_shoulder_pan_joint * _k974
-                    + u_shoulder_lift_joint * (_k884 + 4.896588860146748e-12 * _k554)
-                    + u_wrist_1_joint * _k975 + u_elbow_joint * _k976) * _k959
-                + _k966
-                    * (u_shoulder_pan_joint * _k977 + u_wrist_1_joint * _k978
-                        + u_wrist_2_joint * _k979 + u_elbow_joint * _k980
-                        + u_shoulder_lift_joint * (_k883 - _k554) - _k558) + _k584
-                + _k965 * _k926)
-        + u_wrist_1_joint
-            * (_k965 * _k925
-                + (_k740 * _k580 + u_wrist_2_joint * _k981
-                    + u_wrist_1_joint * (4.896588860146748e-12 * _k603 + _k858)
-                    + u_elbow_joint * _k982 + u_shoulder_lift_joint * _k975
-                    + u_shoulder_pan_joint * _k983) * _k959 + _k596 + _k931 * _k972
-                + _k601
-                + (u_shoulder_lift_joint * _k978 + u_shoulder_pan_joint * _k984
-                    + u_wrist_1_joint * (-_k603 + _k867) + u_wrist_2_joint * _k985
-                    + u_elbow_joint * _k986 - _k602) * _k966)
-        + u_elbow_joint
-            * (_k585 + _k932 * _k972 + _k590
-                + _k966
-                    * (-_k593 + u_wrist_2_joint * _k987 + u_shoulder_pan_joint * _k988
-                        + u_shoulder_lift_joint * _k980 + u_wrist_1_joint * _k986
-                        + u_elbow_joint * (-_k592 + _k887)) + _k965 * _k927
-                + (_k740 * _k575 + u_shoulder_pan_joint * _k989 + u_wrist_2_joint * _k990
-                    + u_shoulder_lift_joint * _k976 + u_wrist_1_joint * _k982
-                    + u_elbow_joint * (4.896588860146748e-12 * _k592 + _k354)) * _k959)
-        + u_wrist_2_joint
-            * (_k966
-                * (u_shoulder_pan_joint * _k991 + u_wrist_2_joint * (_k853 - _k609)
-                    - _k608 + u_shoulder_lift_joint * _k979 + u_elbow_joint * _k987
-                    + u_wrist_1_joint * _k985) + _k607 + _k965 * _k924 + _k614
-                + (u_shoulder_lift_joint * _k973 + u_elbow_joint * _k990
-                    + u_shoulder_pan_joint * _k992
-                    + u_wrist_2_joint * (_k317 + 4.896588860146748e-12 * _k609 + _k315)
-                    + u_wrist_1_joint * _k981 + _k740 * _k577) * _k959 + _k972 * _k930)
-        + u_shoulder_pan_joint
-            * ((_k740 * _k542 + u_elbow_joint * _k989
-                + u_shoulder_pan_joint * (4.896588860146748e-12 * _k538 + _k315 + _k354)
-                + u_wrist_2_joint * _k992 + u_shoulder_lift_joint * _k974
-                + u_wrist_1_joint * _k983) * _k959 + _k534
-                + _k966
-                    * (u_shoulder_lift_joint * _k977
-                        + u_shoulder_pan_joint * (_k876 - _k538) + u_elbow_joint * _k988
-                        + u_wrist_1_joint * _k984 - _k543 + u_wrist_2_joint * _k991));
-    let _k994 = u_wrist_1_joint * _k955 + u_shoulder_lift_joint * _k957
-        + u_elbow_joint * _k941 + u_wrist_2_joint * _k948 + u_shoulder_pan_joint * _k936
-        - _k635;
-    let _k995 = u_wrist_2_joint * _k951 + u_shoulder_pan_joint * _k937
-        + u_wrist_1_joint * _k952 + _k740 * _k466 + u_elbow_joint * _k942
-        + u_shoulder_lift_joint * _k956;
-    let _k996 = _k917 - _k760 * _k153;
-    let _k997 = _k891 + 4.896588860146748e-12 * _k663;
-    let _k998 = _k907 + 4.896588860146748e-12 * _k649;
-    let _k999 = _k441 * _k153 + _k919;
-    let _k1000 = _k913 - _k649;
-    let _k1001 = _k900 - _k663;
-    let _k1002 = _k441 * _k182 + _k895;
-    let _k1003 = _k898 - _k647;
-    let _k1004 = _k889 - _k760 * _k182;
-    let _k1005 = _k893 + 4.896588860146748e-12 * _k647;
-    let _k1006 = _k909 - _k760 * _k194;
-    let _k1007 = _k911 + _k441 * _k194;
-    let _k1008 = u_wrist_3_joint
-        * (_k678 + _k679 - _k508 * _k994 + _k804 * _k995
-            + _k937
-                * (_k758 * _k427 + _k761 * _k468 + _k508 * _k871 + _k494 * _k759 + _k904
-                    + _k870 * _k502)
-            + _k936 * (_k902 - _k627 - _k628 - _k631 - _k632 - _k630))
-        + u_shoulder_lift_joint
-            * (_k937
-                * (u_wrist_2_joint * _k996
-                    + u_shoulder_lift_joint * (4.896588860146748e-12 * _k661 + _k916)
-                    + _k740 * _k427 + u_shoulder_pan_joint * _k964
-                    + u_elbow_joint * _k997 + u_wrist_1_joint * _k998) + _k971 * _k994
-                + _k669 + _k964 * _k995 + _k670
-                + _k936
-                    * (u_shoulder_lift_joint * (_k921 - _k661) + u_wrist_2_joint * _k999
-                        + u_wrist_1_joint * _k1000 + u_shoulder_pan_joint * _k971
-                        + u_elbow_joint * _k1001 - _k662))
-        + u_elbow_joint
-            * (_k685
-                + _k936
-                    * (u_shoulder_lift_joint * _k1001 - _k682
-                        + u_shoulder_pan_joint * _k968 + u_elbow_joint * (-_k683 + _k897)
-                        + u_wrist_2_joint * _k1002 + u_wrist_1_joint * _k1003) + _k689
-                + _k937
-                    * (u_shoulder_pan_joint * _k961 + u_wrist_2_joint * _k1004
-                        + _k740 * _k494
-                        + u_elbow_joint * (_k326 + 4.896588860146748e-12 * _k683)
-                        + u_shoulder_lift_joint * _k997 + u_wrist_1_joint * _k1005)
-                + _k994 * _k968 + _k961 * _k995)
-        + u_wrist_2_joint
-            * (_k639 + _k994 * _k967
-                + _k937
-                    * (u_shoulder_pan_joint * _k962 + u_wrist_1_joint * _k1006
-                        + _k740 * _k502 + u_shoulder_lift_joint * _k996
-                        + u_wrist_2_joint
-                            * (_k290 + 4.896588860146748e-12 * _k641 + _k327)
-                        + u_elbow_joint * _k1004) + _k962 * _k995
-                + _k936
-                    * (-_k640 + u_elbow_joint * _k1002 + u_shoulder_pan_joint * _k967
-                        + u_shoulder_lift_joint * _k999 + u_wrist_1_joint * _k1007
-                        + u_wrist_2_joint * (-_k641 + _k922)) + _k646)
-        + u_shoulder_pan_joint
-            * (_k969 * _k994 + _k626 + _k960 * _k995 + _k937 * _k965 + _k936 * _k972
-                + _k634)
-        + u_wrist_1_joint
-            * (_k963 * _k995
-                + _k937
-                    * (u_shoulder_pan_joint * _k963 + _k740 * _k468
-                        + u_wrist_1_joint * (_k906 + 4.896588860146748e-12 * _k648)
-                        + u_shoulder_lift_joint * _k998 + u_wrist_2_joint * _k1006
-                        + u_elbow_joint * _k1005)
-                + _k936
-                    * (-_k650 + u_shoulder_lift_joint * _k1000
-                        + u_wrist_1_joint * (-_k648 + _k915)
-                        + u_shoulder_pan_joint * _k970 + u_elbow_joint * _k1003
-                        + u_wrist_2_joint * _k1007) + _k970 * _k994 + _k657 + _k659);
+    let _k119 = -(_k104 * _k98);
+    let _k120 = -(u_wrist_2_joint * _k118);
+    let _k121 = _k99 * _k80 + _k98 * _k65;
+    let _k122 = _k115 + _k118 * _k103 + _k119 + _k120 - _k121 * _k111;
+    let _k123 = -(_k99 * _k9) - _k98 * _k76;
+    let _k124 = 0.093 * _k92;
+    let _k125 = _k84 - _k110 * _k118 + _k121 * _k102 + _k124 + _k85 + _k86;
+    let _k126 = _k10 * _k99 - _k98 * _k88;
+    let _k127 = _k10 * _k98 + _k99 * _k88;
+    let _k128 = _k99 * _k90;
+    let _k129 = _k98 * _k90;
+    let _k130 = -(u_wrist_2_joint * _k121) - _k92 * _k98;
+    let _k131 = _k130 * _k123;
+    let _k132 = _k92 * _k99 + u_wrist_2_joint * _k110;
+    let _k133 = _k130 * _k126;
+    let _k134 = -(_k130 * _k129);
+    let _k135 = _k116 + _k117 + 0.09465 * _k110;
+    let (_k136, _k137) = ::libm::sincos(wrist_3_joint);
+    let _k138 = _k135 * _k136;
+    let _k139 = _k137 * _k111;
+    let _k140 = _k138 + _k139;
+    let _k141 = -(_k136 * _k103) + _k121 * _k137;
+    let _k142 = -(0.09465 * _k132);
+    let _k143 = _k137 * _k103 + _k121 * _k136;
+    let _k144 = _k137 * _k135;
+    let _k145 = -(_k111 * _k136);
+    let _k146 = _k144 + _k145;
+    let _k147 = _k115 - _k140 * _k141 + _k142 + _k119 + _k120 + _k143 * _k146;
+    let _k148 = _k114 * _k136 + _k83 * _k137;
+    let _k149 = 0.09465 * _k130 + _k105 + _k107 + _k112;
+    let _k150 = _k149 * _k136;
+    let _k151 = _k100 + _k101 - 0.09465 * _k121;
+    let _k152 = _k151 * _k141;
+    let _k153 = u_wrist_3_joint * _k146;
+    let _k154 = u_wrist_3_joint + _k108 + _k109;
+    let _k155 = _k84 + _k124 + _k85 + _k86;
+    let _k156 = _k137 * _k155;
+    let _k157 = _k150 + _k152 + _k153 - _k146 * _k154 + _k156;
+    let _k158 = -(u_wrist_3_joint * _k140);
+    let _k159 = -(_k143 * _k151);
+    let _k160 = -(_k155 * _k136);
+    let _k161 = _k149 * _k137;
+    let _k162 = _k158 + _k140 * _k154 + _k159 + _k160 + _k161;
+    let _k163 = _k114 * _k137 - _k83 * _k136;
+    let _k164 = -(_k89 * _k136) + _k137 * _k127;
+    let _k165 = _k89 * _k137 + _k127 * _k136;
+    let _k166 = _k128 * _k136 + _k91 * _k137;
+    let _k167 = -(_k91 * _k136) + _k137 * _k128;
+    let _k168 = u_wrist_3_joint * _k141 + _k132 * _k136 + _k137 * _k93;
+    let _k169 = -(u_wrist_3_joint * _k143) + _k132 * _k137 - _k93 * _k136;
+    let _k170 = _k148 * _k168 + _k163 * _k169 + _k131;
+    let _k171 = _k168 * _k165 + _k164 * _k169 + _k133;
+    let _k172 = _k167 * _k169 + _k134 + _k168 * _k166;
+    let _k173 = _k138 + _k139 + 0.0823 * _k141;
+    let _k174 = _k158 + _k159 + _k173 * _k154 - 0.0823 * _k168 + _k160 + _k161;
+    let _k175 = _k144 - 0.0823 * _k143 + _k145;
+    let _k176 = _k150 - _k175 * _k154 + _k152 + _k153 + _k156 + 0.0823 * _k169;
+    let _k177 = _k115 - _k173 * _k141 + _k142 + _k119 + _k120 + _k143 * _k175;
+    let _k178 = _k163 * _k174 + _k176 * _k148 + _k123 * _k177;
+    let _k179 = _k174 * _k164 + _k176 * _k165 + _k126 * _k177;
+    let _k180 = -(_k129 * _k177) + _k176 * _k166 + _k174 * _k167;
     _out[0] = 0.0;
     _out[1] = 0.0;
     _out[2] = 0.0;
@@ -4616,222 +3113,49 @@ pub fn frame_acceleration_bias(
     _out[20] = 0.0;
     _out[21] = 0.0;
     _out[22] = 0.0;
-    _out[23] = u_shoulder_pan_joint * (_k3 + _k3 + _k4 + _k4);
-    _out[24] = 0.13585 * u_shoulder_pan_joint * _k2;
-    _out[25] = -(0.13585 * u_shoulder_pan_joint * u_shoulder_pan_joint * _k1);
-    _out[26] = 0.0;
-    _out[27] = u_shoulder_lift_joint
-        * (_k8 * _k12 + _k13 * _k15 + _k17 * _k15 + _k16 * _k12)
-        + u_shoulder_pan_joint * (u_shoulder_lift_joint * _k18 * _k8 + _k19 * _k15);
-    _out[28] = u_shoulder_pan_joint * (_k8 * (-_k20 - _k21) + _k10 * (-_k22 - _k12))
-        + u_shoulder_lift_joint
-            * (_k8 * (_k1 * _k15 - u_shoulder_pan_joint * _k13) + _k10 * _k26
-                + _k8 * _k28 + _k26 * _k14);
-    _out[29] = u_shoulder_lift_joint
-        * (_k18 * _k29 + _k24 * _k29 + _k19 * (u_shoulder_pan_joint * _k24 + _k15 * _k0)
-            + _k19 * _k30)
-        + u_shoulder_pan_joint
-            * (_k3 + _k3 - _k29 * _k11 + _k19 * _k26 - _k30 * _k17 + _k18 * _k28);
-    _out[30] = u_shoulder_lift_joint * (-(0.425 * _k23) + 0.425 * _k25)
-        + u_shoulder_pan_joint
-            * (-(0.425 * _k12) + u_shoulder_pan_joint * (_k31 + _k32 + _k33));
-    _out[31] = u_shoulder_lift_joint * (0.425 * _k20 + 0.425 * _k21)
-        + u_shoulder_pan_joint
-            * (0.425 * _k27 + u_shoulder_pan_joint * (_k34 + _k35 + _k36));
-    _out[32] = 0.425 * u_shoulder_lift_joint * _k15;
-    _out[33] = u_shoulder_lift_joint
-        * (_k41 * _k47 + (u_elbow_joint * _k50 + u_shoulder_lift_joint * _k51) * _k53
-            + _k56 * (_k61 + u_shoulder_lift_joint * _k62) + _k67 * _k70)
-        + u_elbow_joint
-            * (_k67 * _k56 + _k47 * _k53
-                + (u_shoulder_lift_joint * _k50 + u_elbow_joint * _k71) * _k53
-                + _k67 * _k72) + u_shoulder_pan_joint * (_k67 * _k75 + _k78 * _k47);
-    _out[34] = u_shoulder_pan_joint
-        * (_k86 * _k87
-            + (u_elbow_joint * _k56 + u_shoulder_lift_joint * _k88
-                + u_shoulder_pan_joint * _k90) * _k46)
-        + u_elbow_joint
-            * (_k96 * _k64 + _k100 * _k46 + _k87 * _k96
-                + (u_shoulder_lift_joint * _k102 + u_shoulder_pan_joint * _k56
-                    + u_elbow_joint * _k90) * _k46)
-        + u_shoulder_lift_joint
-            * ((u_shoulder_pan_joint * _k88 + u_elbow_joint * _k102
-                + u_shoulder_lift_joint * _k103) * _k46
-                + (u_shoulder_pan_joint * _k81 + u_shoulder_lift_joint * _k104 + _k105)
-                    * _k87 + _k44 * _k100 + _k60 * _k96);
-    _out[35] = u_shoulder_lift_joint
-        * (_k75
-            * (u_shoulder_lift_joint * _k106 + u_shoulder_pan_joint * _k92
-                + u_elbow_joint * _k81) + _k107 * _k98 + _k92 * _k111
-            + (_k112 + u_shoulder_lift_joint * _k113 + u_shoulder_pan_joint * _k98)
-                * _k78)
-        + u_shoulder_pan_joint
-            * (_k84 * _k111 + _k75 * _k96 + _k3 + _k3 + _k78 * _k100 + _k107 * _k72)
-        + u_elbow_joint * (_k78 * _k111 + _k83 * _k111 + _k86 * _k75 + _k107 * _k75);
-    _out[36] = _k119
-        + u_shoulder_pan_joint
-            * (_k120 + u_shoulder_pan_joint * (_k31 + _k32 + _k33 + _k121) + _k122)
-        + _k123;
-    _out[37] = u_shoulder_pan_joint
-        * (_k124 + _k128 + u_shoulder_pan_joint * (_k34 + _k35 + _k36 + _k129)) + _k130
-        + _k133;
-    _out[38] = _k136;
-    _out[39] = u_shoulder_lift_joint
-        * (_k151 + _k153 * _k162
-            + _k164
-                * (u_shoulder_lift_joint * _k165 + u_wrist_1_joint * _k167
-                    + u_elbow_joint * _k168) + _k175)
-        + u_shoulder_pan_joint * (_k177 + _k162 * _k179)
-        + u_elbow_joint
-            * (_k162 * _k182
-                + (u_shoulder_lift_joint * _k168 + u_wrist_1_joint * _k185
-                    + u_elbow_joint * _k186) * _k164 + _k189 + _k191)
-        + u_wrist_1_joint
-            * (_k192 + _k193 + _k162 * _k194
-                + (u_wrist_1_joint * _k195 + u_shoulder_lift_joint * _k167
-                    + u_elbow_joint * _k185) * _k164);
-    _out[40] = u_elbow_joint
-        * (_k201 + _k156 * _k215
-            + (u_wrist_1_joint * _k218 + u_shoulder_pan_joint * _k220
-                + u_shoulder_lift_joint * _k222 + u_elbow_joint * _k223) * _k170 + _k230)
-        + u_wrist_1_joint
-            * (_k231 + _k159 * _k215 + _k232
-                + (u_shoulder_pan_joint * _k233 + u_elbow_joint * _k218
-                    + u_wrist_1_joint * _k234 + u_shoulder_lift_joint * _k235) * _k170)
-        + u_shoulder_lift_joint
-            * (_k170
-                * (u_elbow_joint * _k222 + u_shoulder_pan_joint * _k236
-                    + u_wrist_1_joint * _k235 + u_shoulder_lift_joint * _k237) + _k238
-                + _k144 * _k215 + _k243)
-        + u_shoulder_pan_joint
-            * ((u_elbow_joint * _k220 + u_shoulder_pan_joint * _k223
-                + u_shoulder_lift_joint * _k236 + u_wrist_1_joint * _k233) * _k170
-                + _k245);
-    _out[41] = u_shoulder_lift_joint
-        * ((u_shoulder_lift_joint * _k246 + u_shoulder_pan_joint * _k213
-            + u_elbow_joint * _k248 + u_wrist_1_joint * _k249) * _k179 + _k254 * _k213
-            + _k256 + _k260)
-        + u_shoulder_pan_joint
-            * (_k261 + _k3 + _k3 + _k179 * _k215 + _k254 * _k210 + _k262)
-        + u_wrist_1_joint
-            * ((u_wrist_1_joint * _k264 + u_shoulder_pan_joint * _k206
-                + u_shoulder_lift_joint * _k249 + u_elbow_joint * _k265) * _k179
-                + _k254 * _k206 + _k266 + _k267)
-        + u_elbow_joint
-            * ((u_shoulder_pan_joint * _k204 + u_elbow_joint * _k210
-                + u_wrist_1_joint * _k265 + u_shoulder_lift_joint * _k248) * _k179
-                + _k254 * _k204 + _k268 + _k270);
-    _out[42] = _k119
-        + u_shoulder_pan_joint
-            * (u_shoulder_pan_joint * (_k31 + _k271 + _k32 + _k33 + _k121) + _k120
-                + _k122) + _k123;
-    _out[43] = u_shoulder_pan_joint
-        * (u_shoulder_pan_joint * (_k34 + _k35 + _k36 + _k129 + _k272) + _k124 + _k128)
-        + _k130 + _k133;
-    _out[44] = _k136;
-    _out[45] = u_shoulder_lift_joint
-        * (_k151
-            + _k277 * (_k278 * _k167 + _k279 * _k168 - _k280 * _k144 + _k165 * _k281)
-            + _k288 + _k294 + _k153 * _k300 + _k175)
-        + u_elbow_joint
-            * ((-(_k156 * _k280) + _k168 * _k281 + _k278 * _k185 + _k279 * _k186) * _k277
-                + _k189 + _k182 * _k300 + _k302 + _k303 + _k191)
-        + u_wrist_1_joint
-            * (_k192 + _k194 * _k300 + _k193 + _k305
-                + (-(_k159 * _k280) + _k279 * _k185 + _k167 * _k281 + _k278 * _k195)
-                    * _k277 + _k306)
-        + u_wrist_2_joint * (_k286 * _k277 + _k310 + _k292 * _k299 + _k311)
-        + u_shoulder_pan_joint * (_k177 + _k314 * _k299 + _k320);
-    _out[46] = u_wrist_2_joint * (_k330 + _k341 - _k343 * _k331)
-        + u_shoulder_lift_joint
-            * (_k238 + _k144 * _k344 + _k348
-                + (_k237 * _k281 + _k235 * _k278 - _k280 * _k213 + _k279 * _k222
-                    + _k236 * _k349) * _k321 + _k243)
-        + u_elbow_joint
-            * (_k156 * _k344 + _k201
-                + (_k218 * _k278 + _k220 * _k349 + _k279 * _k223 + _k222 * _k281
-                    - _k204 * _k280) * _k321 + _k351 + _k230)
-        + u_shoulder_pan_joint
-            * ((_k278 * _k233 + _k220 * _k279 + u_wrist_2_joint * _k328
-                + u_shoulder_pan_joint * _k352 + _k236 * _k281) * _k321 + _k357 + _k245)
-        + u_wrist_1_joint
-            * ((_k234 * _k278 + _k218 * _k279 + _k235 * _k281 - _k280 * _k206
-                + _k349 * _k233) * _k321 + _k231 + _k232 + _k359 + _k159 * _k344);
-    _out[47] = u_elbow_joint
-        * ((_k279 * _k210 + _k248 * _k281 - _k280 * _k182 + _k204 * _k349
-            + _k278 * _k265) * _k314 + _k362 + _k268 + _k270 + _k204 * _k367 + _k369)
-        + u_wrist_2_joint * (_k370 + _k374 + _k319 * _k366 + _k360 * _k314)
-        + u_wrist_1_joint
-            * (_k375 + _k367 * _k206 + _k266 + _k377 + _k267
-                + _k314
-                    * (_k249 * _k281 + _k264 * _k278 - _k280 * _k194 + _k349 * _k206
-                        + _k279 * _k265))
-        + u_shoulder_lift_joint
-            * (_k314
-                * (_k246 * _k281 + _k249 * _k278 - _k153 * _k280 + _k248 * _k279
-                    + _k349 * _k213) + _k256 + _k213 * _k367 + _k378 + _k380 + _k260)
-        + u_shoulder_pan_joint
-            * (_k261 + _k381 + _k382 + _k262 + _k366 * _k342 + _k343 * _k314);
-    _out[48] = u_shoulder_pan_joint
-        * (u_elbow_joint * _k385 + 0.09465 * _k244 + u_shoulder_lift_joint * _k387
-            + u_shoulder_pan_joint * (_k31 + _k271 + _k32 + _k33 + _k121 + _k388))
-        + u_elbow_joint
-            * (u_shoulder_lift_joint * _k391 + 0.09465 * _k224
-                + u_shoulder_pan_joint * _k385 + u_elbow_joint * (_k121 + _k388))
-        + u_wrist_1_joint
-            * (0.09465 * _k214 + 0.09465 * _k211 + 0.09465 * _k207 + 0.09465 * _k205)
-        + u_shoulder_lift_joint
-            * (u_shoulder_lift_joint * (_k114 + _k392 + _k115) + 0.09465 * _k239
-                + u_shoulder_pan_joint * _k387 + u_elbow_joint * _k391);
-    _out[49] = u_wrist_1_joint
-        * (0.09465 * _k252 + 0.09465 * _k251 + 0.09465 * _k250 + 0.09465 * _k253)
-        + u_shoulder_pan_joint
-            * (u_shoulder_pan_joint * (_k34 + _k35 + _k36 + _k129 + _k393 + _k272)
-                + 0.09465 * _k199 + u_shoulder_lift_joint * _k395
-                + u_elbow_joint * _k398)
-        + u_shoulder_lift_joint
-            * (u_shoulder_lift_joint * (_k131 + _k132 + _k399) + u_elbow_joint * _k402
-                + 0.09465 * _k258 + u_shoulder_pan_joint * _k395)
-        + u_elbow_joint
-            * (u_shoulder_lift_joint * _k402 + u_shoulder_pan_joint * _k398
-                + u_elbow_joint * (_k129 + _k393) + 0.09465 * _k269);
-    _out[50] = u_wrist_1_joint * (0.09465 * _k160 + 0.09465 * _k161 + 0.09465 * _k157)
-        + u_elbow_joint
-            * (u_shoulder_lift_joint * _k405 + 0.09465 * _k187
-                + u_elbow_joint * (_k406 + _k407))
-        + u_shoulder_lift_joint
-            * (u_shoulder_lift_joint * (_k134 + _k408 + _k135) + u_elbow_joint * _k405
-                + 0.09465 * _k145);
-    _out[51] = u_shoulder_lift_joint * (_k428 + _k288 + _k294 + _k450 + _k458 + _k467)
-        + u_wrist_1_joint * (_k469 + _k473 + _k305 + _k306 + _k477 + _k482)
-        + u_elbow_joint * (_k485 + _k489 + _k302 + _k303 + _k493 + _k495)
-        + u_wrist_2_joint * (_k497 + _k501 + _k503 + _k310 + _k311 + _k505)
-        + u_shoulder_pan_joint * (_k509 + _k513 + _k320)
-        + u_wrist_3_joint * (_k514 + _k516 + _k517 + _k523);
-    _out[52] = u_shoulder_pan_joint * (_k357 + _k534 + _k545)
-        + u_shoulder_lift_joint * (_k553 + _k559 + _k572 + _k584 + _k348)
-        + u_elbow_joint * (_k585 + _k351 + _k590 + _k594 + _k595)
-        + u_wrist_1_joint * (_k596 + _k597 + _k359 + _k601 + _k604)
-        + u_wrist_2_joint * (_k607 + _k610 + _k341 + _k612 + _k614)
-        + u_wrist_3_joint * (_k615 + _k616 + _k623 + _k624);
-    _out[53] = u_shoulder_pan_joint * (_k625 + _k626 + _k381 + _k382 + _k634 + _k638)
-        + u_wrist_2_joint * (_k639 + _k642 + _k370 + _k374 + _k643 + _k646)
-        + u_wrist_1_joint * (_k375 + _k651 + _k377 + _k657 + _k658 + _k659)
-        + u_shoulder_lift_joint * (_k660 + _k664 + _k669 + _k378 + _k380 + _k670)
-        + u_wrist_3_joint * (_k678 + _k679 + _k680 + _k681)
-        + u_elbow_joint * (_k684 + _k362 + _k685 + _k686 + _k689 + _k369);
-    _out[54] = _k704;
-    _out[55] = _k719;
-    _out[56] = _k729;
-    _out[57] = _k812;
-    _out[58] = _k888;
-    _out[59] = _k923;
-    _out[60] = _k704;
-    _out[61] = _k719;
-    _out[62] = _k729;
-    _out[63] = _k958;
-    _out[64] = _k993;
-    _out[65] = _k1008;
+    _out[23] = 0.0;
+    _out[24] = _k7 * _k11 + _k12 * _k16 - _k19 * _k9;
+    _out[25] = _k16 * _k20 + _k19 * _k10 + _k7 * _k21;
+    _out[26] = _k7 * _k17 + _k8 * _k16;
+    _out[27] = -(_k11 * _k14) + _k12 * _k22;
+    _out[28] = -(_k14 * _k21) + _k22 * _k20;
+    _out[29] = _k23 - _k23;
+    _out[30] = -(_k35 * _k9) + _k42 * _k43 + _k44 * _k48;
+    _out[31] = _k10 * _k35 + _k49 * _k48 + _k42 * _k50;
+    _out[32] = _k42 * _k51 + _k52 * _k48;
+    _out[33] = _k43 * _k53 + _k44 * _k54;
+    _out[34] = _k49 * _k54 + _k53 * _k50;
+    _out[35] = _k53 * _k51 + _k52 * _k54;
+    _out[36] = _k75 * _k76 - _k82 * _k9 + _k83 * _k87;
+    _out[37] = _k82 * _k10 + _k88 * _k75 + _k89 * _k87;
+    _out[38] = _k75 * _k90 + _k91 * _k87;
+    _out[39] = _k92 * _k76 + _k94;
+    _out[40] = _k95 + _k92 * _k88;
+    _out[41] = _k96 + _k92 * _k90;
+    _out[42] = _k113 * _k114 + _k122 * _k123 + _k125 * _k83;
+    _out[43] = _k122 * _k126 + _k125 * _k89 + _k113 * _k127;
+    _out[44] = _k125 * _k91 + _k113 * _k128 - _k122 * _k129;
+    _out[45] = _k94 + _k131 + _k132 * _k114;
+    _out[46] = _k95 + _k132 * _k127 + _k133;
+    _out[47] = _k96 + _k134 + _k132 * _k128;
+    _out[48] = _k123 * _k147 + _k148 * _k157 + _k162 * _k163;
+    _out[49] = _k126 * _k147 + _k162 * _k164 + _k157 * _k165;
+    _out[50] = _k157 * _k166 - _k129 * _k147 + _k162 * _k167;
+    _out[51] = _k170;
+    _out[52] = _k171;
+    _out[53] = _k172;
+    _out[54] = _k178;
+    _out[55] = _k179;
+    _out[56] = _k180;
+    _out[57] = _k170;
+    _out[58] = _k171;
+    _out[59] = _k172;
+    _out[60] = _k178;
+    _out[61] = _k179;
+    _out[62] = _k180;
+    _out[63] = _k170;
+    _out[64] = _k171;
+    _out[65] = _k172;
     commit(_out, out, "frame_acceleration_bias")
 }
 

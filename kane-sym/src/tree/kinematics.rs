@@ -1,12 +1,42 @@
-//! Forward kinematics: every body's axes and origin in the world, down the tree from the
-//! root, and every link's pose from its body's (the kinematic functions' poses, from which
-//! `lower` forms the Jacobians and `J' u`).
+//! Forward kinematics, down the tree from the root: every body's twist and acceleration in
+//! its own axes ([`motion`], the forward pass the recursions share), its axes and origin in
+//! the world, and every link's pose, Jacobian and `J' u` from them (Pinocchio's
+//! `LOCAL_WORLD_ALIGNED`): a Jacobian's column is its joint's motion subspace carried to the
+//! frame's origin in world axes, `J' u` the frame's classical acceleration at `u' = 0` from
+//! the pass's accelerations. Nothing is differentiated: each frame costs a bounded amount
+//! per joint above it.
 
 use super::bodies::Bodies;
-use super::local::{Local, matrix, vector};
-use super::spatial::{M3, V3, add3, apply, matmul};
+use super::local::{Local, base_sizes, matrix, vector};
+use super::spatial::{M3, Spatial, V3, add3, apply, cross, matmul};
 use crate::error::Result;
 use kane_codegen::{Graph, NodeId};
+
+/// Every body's twist and acceleration in its axes about its origin, from the root's
+/// (`root`: its twist and acceleration): `V_k = X_k V_parent + S_k u_k` and
+/// `A_k = X_k A_parent + S_k u'_k + V_k ×m S_k u_k`.
+pub(crate) fn motion(
+    g: &mut Graph,
+    bodies: &Bodies,
+    local: &Local,
+    u: &[NodeId],
+    u_dot: &[NodeId],
+    root: (Spatial, Spatial),
+) -> (Vec<Spatial>, Vec<Spatial>) {
+    let nb = base_sizes(bodies).0;
+    let (mut velocity, mut acceleration) = (vec![root.0], vec![root.1]);
+    for (k, j) in bodies.joints.iter().enumerate() {
+        let (m, r, s) = (&local.axes[k], &local.offset[k], local.subspace[k]);
+        let su = s.scale(g, u[nb + k]);
+        let v = velocity[j.parent].to_child(g, m, r).add(g, &su);
+        let su_dot = s.scale(g, u_dot[nb + k]);
+        let rate = v.cross_motion(g, &su);
+        let a = acceleration[j.parent].to_child(g, m, r).add(g, &su_dot).add(g, &rate);
+        velocity.push(v);
+        acceleration.push(a);
+    }
+    (velocity, acceleration)
+}
 
 /// Every body's axes and origin in the world (the root's are the world's).
 pub(crate) fn world(g: &mut Graph, bodies: &Bodies, local: &Local) -> (Vec<M3>, Vec<V3>) {
@@ -35,4 +65,93 @@ pub(crate) fn poses(g: &mut Graph, bodies: &Bodies, rotation: &[M3], origin: &[V
         poses.extend(matmul(g, &rb, &r).into_iter().flatten());
     }
     Ok(poses)
+}
+
+/// `R e_i`: column `i` of `r`.
+fn column(r: &M3, i: usize) -> V3 {
+    [r[0][i], r[1][i], r[2][i]]
+}
+
+/// A twist in world axes at a frame's origin, linear part first, as a Jacobian column.
+fn at_frame(g: &mut Graph, angular: V3, linear: V3, arm: &V3) -> [NodeId; 6] {
+    let moment = cross(g, &angular, arm);
+    let linear = add3(g, &linear, &moment);
+    [linear[0], linear[1], linear[2], angular[0], angular[1], angular[2]]
+}
+
+/// Every link's Jacobian, `6 × NU` row-major per frame (the linear velocity of its origin,
+/// then its angular velocity, world axes): joint `k` above the frame contributes its subspace
+/// `S_k` in world axes carried from its child's origin `o` to the frame's `p`, `(R S_ω,
+/// R S_v + R S_ω × (p - o))`; a free root's speeds, its axes' columns.
+pub(crate) fn frame_jacobians(
+    g: &mut Graph,
+    bodies: &Bodies,
+    local: &Local,
+    world: (&[M3], &[V3]),
+    poses: &[NodeId],
+) -> Vec<NodeId> {
+    let (rotation, origin) = world;
+    let (nb, nu) = (base_sizes(bodies).0, base_sizes(bodies).0 + bodies.joints.len());
+    let zero = g.int(0);
+    let mut out = Vec::with_capacity(bodies.links.len() * 6 * nu);
+    for (f, (_, body, _, _)) in bodies.links.iter().enumerate() {
+        let p = [poses[12 * f], poses[12 * f + 1], poses[12 * f + 2]];
+        let mut columns = vec![[zero; 6]; nu];
+        let arm = |g: &mut Graph, o: &V3| -> V3 {
+            std::array::from_fn(|i| {
+                let minus = g.neg(o[i]);
+                g.add([p[i], minus])
+            })
+        };
+        let mut b = *body;
+        while b > 0 {
+            let k = b - 1;
+            let s = local.subspace[k];
+            let (angular, linear) = (apply(g, &rotation[b], &s.angular), apply(g, &rotation[b], &s.linear));
+            let d = arm(g, &origin[b]);
+            columns[nb + k] = at_frame(g, angular, linear, &d);
+            b = bodies.joints[k].parent;
+        }
+        if bodies.floating {
+            let d = arm(g, &origin[0]);
+            for i in 0..3 {
+                let axis = column(&rotation[0], i);
+                columns[i] = [axis[0], axis[1], axis[2], zero, zero, zero];
+                columns[3 + i] = at_frame(g, axis, [zero; 3], &d);
+            }
+        }
+        out.extend((0..6).flat_map(|r| columns.iter().map(move |c| c[r])).collect::<Vec<_>>());
+    }
+    out
+}
+
+/// Every link's `J' u`: the classical acceleration of its origin at `u' = 0` (no gravity),
+/// then its angular acceleration, in world axes. With the body's twist `(ω, v)` and
+/// acceleration `(α, a)` from [`motion`] and the frame's origin at `r` in the body's axes:
+/// `R (a + α × r + ω × (v + ω × r))` and `R α`.
+pub(crate) fn frame_biases(
+    g: &mut Graph,
+    bodies: &Bodies,
+    local: &Local,
+    rotation: &[M3],
+    u: &[NodeId],
+    root_velocity: Spatial,
+) -> Result<Vec<NodeId>> {
+    let zero = vec![g.int(0); u.len()];
+    let still = Spatial::zero(g);
+    let (velocity, acceleration) = motion(g, bodies, local, u, &zero, (root_velocity, still));
+    let mut out = Vec::with_capacity(6 * bodies.links.len());
+    for (_, body, _, r) in &bodies.links {
+        let r = vector(g, r)?;
+        let (v, a) = (velocity[*body], acceleration[*body]);
+        let w_r = cross(g, &v.angular, &r);
+        let v_r = add3(g, &v.linear, &w_r);
+        let alpha_r = cross(g, &a.angular, &r);
+        let w_v = cross(g, &v.angular, &v_r);
+        let a_r = add3(g, &a.linear, &alpha_r);
+        let classical = add3(g, &a_r, &w_v);
+        out.extend(apply(g, &rotation[*body], &classical));
+        out.extend(apply(g, &rotation[*body], &a.angular));
+    }
+    Ok(out)
 }

@@ -31,7 +31,7 @@ use super::Form;
 use super::bodies::Bodies;
 use super::crba::mass_matrix;
 use super::energy::energies;
-use super::kinematics::{poses, world};
+use super::kinematics::{frame_biases, frame_jacobians, poses, world};
 use super::local::{Local, about_origin, local, parameter_names};
 use super::ltdl::{parents, tree_solve};
 use super::model::Tree;
@@ -39,7 +39,7 @@ use super::quaternion::q_dot;
 use super::rnea::rnea;
 use super::spatial::{Real, Spatial};
 use crate::error::Result;
-use crate::joint_space::{JointSpace, Quantity};
+use crate::joint_space::{Form as EntryForm, JointSpace, Quantity};
 use crate::lower::constant;
 use kane_codegen::{Accelerations, Equations, Graph, NodeId, Output, Var, VarKind};
 
@@ -113,7 +113,14 @@ impl Tree {
         if wanted.kinematics() {
             let (rotation, origin) = world(&mut g, &bodies, &kin);
             let poses = poses(&mut g, &bodies, &rotation, &origin)?;
-            for e in crate::joint_space::kinematics(wanted, &frames, &vars.speeds, poses) {
+            let root_velocity = super::rnea::root_motion(&mut g, &bodies, &kin, &vars.u, &zero)?.0;
+            for mut e in crate::joint_space::kinematics(wanted, &frames, &vars.speeds, poses.clone()) {
+                e.atoms = match e.form {
+                    EntryForm::Direct => e.atoms,
+                    EntryForm::Jacobians => frame_jacobians(&mut g, &bodies, &kin, (&rotation, &origin), &poses),
+                    EntryForm::JacobianRates => frame_biases(&mut g, &bodies, &kin, &rotation, &vars.u, root_velocity)?,
+                };
+                e.form = EntryForm::Direct;
                 outputs.push(crate::lower::output(&mut g, &e, &q_dot, n));
             }
         }

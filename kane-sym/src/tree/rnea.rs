@@ -21,26 +21,14 @@ pub(crate) fn rnea(
     u_dot: &[NodeId],
 ) -> Result<Vec<NodeId>> {
     let (nb, nj) = (base_sizes(bodies).0, bodies.joints.len());
-    let (root_velocity, root_acceleration) = root_motion(g, bodies, local, u, u_dot)?;
-    let (ju, jud) = (&u[nb..], &u_dot[nb..]);
-    let mut velocity = vec![root_velocity];
-    let mut acceleration = vec![root_acceleration];
+    let root = root_motion(g, bodies, local, u, u_dot)?;
+    let ju = &u[nb..];
+    let (velocity, acceleration) = super::kinematics::motion(g, bodies, local, u, u_dot, root);
     let mut wrench = vec![Spatial::zero(g); nj + 1];
-    if let Some(inertia) = &local.inertia[0] {
-        wrench[0] = momentum_rate(g, inertia, &root_velocity, &root_acceleration);
-    }
-    for (k, j) in bodies.joints.iter().enumerate() {
-        let (m, r, s) = (&local.axes[k], &local.offset[k], local.subspace[k]);
-        let su = s.scale(g, ju[k]);
-        let v = velocity[j.parent].to_child(g, m, r).add(g, &su);
-        let su_dot = s.scale(g, jud[k]);
-        let rate = v.cross_motion(g, &su);
-        let a = acceleration[j.parent].to_child(g, m, r).add(g, &su_dot).add(g, &rate);
-        if let Some(inertia) = &local.inertia[k + 1] {
-            wrench[k + 1] = momentum_rate(g, inertia, &v, &a);
+    for (b, inertia) in local.inertia.iter().enumerate() {
+        if let Some(inertia) = inertia {
+            wrench[b] = momentum_rate(g, inertia, &velocity[b], &acceleration[b]);
         }
-        velocity.push(v);
-        acceleration.push(a);
     }
     let zero = g.int(0);
     let mut out = vec![zero; nb + nj];
