@@ -324,3 +324,107 @@ fn options_that_do_not_apply_are_refused_by_name() {
     assert_eq!(dense, recursive, "one verdict");
     assert!(dense.contains("tree `massless`: joint `j`: moves nothing massive"), "{dense}");
 }
+
+/// A 7-joint arm (the panda's joint placements, made-up inertias) as the numbers a user has.
+struct ArmLink {
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+    mass: f64,
+    com: [f64; 3],
+    inertia: [f64; 6],
+}
+
+fn arm_links() -> Vec<ArmLink> {
+    let h = std::f64::consts::FRAC_PI_2;
+    let placements = [
+        ([0.0, 0.0, 0.333], [0.0, 0.0, 0.0]),
+        ([0.0, 0.0, 0.0], [-h, 0.0, 0.0]),
+        ([0.0, -0.316, 0.0], [h, 0.0, 0.0]),
+        ([0.0825, 0.0, 0.0], [h, 0.0, 0.0]),
+        ([-0.0825, 0.384, 0.0], [-h, 0.0, 0.0]),
+        ([0.0, 0.0, 0.0], [h, 0.0, 0.0]),
+        ([0.088, 0.0, 0.0], [h, 0.0, 0.0]),
+    ];
+    placements
+        .iter()
+        .enumerate()
+        .map(|(i, &(xyz, rpy))| {
+            let m = 4.0 - 0.4 * i as f64;
+            let s = 0.02 + 0.003 * i as f64;
+            ArmLink {
+                xyz,
+                rpy,
+                mass: m,
+                com: [0.01 * i as f64, -0.03, 0.05],
+                inertia: [s, 0.001, -0.0005, 1.2 * s, 0.0007, 0.8 * s],
+            }
+        })
+        .collect()
+}
+
+/// The arm built through the tree's API, as a user's `build.rs` would.
+fn hand_built_arm() -> Tree {
+    let mut t = Tree::new("arm7", "arm_link0").unwrap();
+    let mut parent = t.root();
+    for (i, l) in arm_links().iter().enumerate() {
+        let at = Origin::xyz_rpy(l.xyz, l.rpy).unwrap();
+        let link = t.joint(
+            &format!("arm_joint{}", i + 1),
+            JointType::Revolute,
+            parent,
+            at,
+            [0, 0, 1],
+            &format!("arm_link{}", i + 1),
+        );
+        let link = link.unwrap();
+        t.inertial(link, Inertial::new(l.mass, Origin::xyz(l.com).unwrap(), l.inertia).unwrap()).unwrap();
+        parent = link;
+    }
+    t.frame("arm_tool", parent, Origin::xyz([0.0, 0.0, 0.107]).unwrap()).unwrap();
+    t
+}
+
+/// The same arm written as a URDF file.
+fn arm_urdf() -> String {
+    let triple = |v: [f64; 3]| format!("{} {} {}", v[0], v[1], v[2]);
+    let mut xml = String::from("<robot name=\"arm7\"><link name=\"arm_link0\"/>");
+    for (i, l) in arm_links().iter().enumerate() {
+        let [xx, xy, xz, yy, yz, zz] = l.inertia;
+        xml += &format!(
+            "<link name=\"arm_link{k}\"><inertial><origin xyz=\"{}\"/><mass value=\"{}\"/><inertia ixx=\"{xx}\" ixy=\"{xy}\" \
+             ixz=\"{xz}\" iyy=\"{yy}\" iyz=\"{yz}\" izz=\"{zz}\"/></inertial></link><joint name=\"arm_joint{k}\" type=\"revolute\">\
+             <parent link=\"arm_link{i}\"/><child link=\"arm_link{k}\"/><origin xyz=\"{}\" rpy=\"{}\"/><axis xyz=\"0 0 1\"/></joint>",
+            triple(l.com),
+            l.mass,
+            triple(l.xyz),
+            triple(l.rpy),
+            k = i + 1,
+        );
+    }
+    xml += "<link name=\"arm_tool\"/><joint name=\"arm_tool_joint\" type=\"fixed\"><parent link=\"arm_link7\"/>\
+            <child link=\"arm_tool\"/><origin xyz=\"0 0 0.107\"/></joint></robot>";
+    xml
+}
+
+/// A user's arm built in Rust gets the code the same arm read from URDF gets: the same
+/// operation count per function (the issue asks within 5 %: it is exact, as both are one
+/// tree) and the same values.
+#[test]
+fn a_hand_built_arm_is_the_same_arm_read_from_urdf() {
+    let options = Options { joint_space: JointSpace::all(), ..Options::default() };
+    let from_file = kane_sym::urdf::Import::new().tree_text("arm7.urdf", &arm_urdf()).unwrap();
+    let hand = hand_built_arm();
+    let (a, b) = (hand.derive(Form::Auto, &options).unwrap(), from_file.derive(Form::Auto, &options).unwrap());
+    let (ga, gb) = (a.emit(&options.codegen).unwrap(), b.emit(&options.codegen).unwrap());
+    assert_eq!(ga.counts, gb.counts, "the same operations, function by function");
+    let (ea, eb) = (a.equations(), b.equations());
+    assert_eq!((&ea.coordinates, &ea.frames), (&eb.coordinates, &eb.frames));
+    let mut random = Random(7);
+    let (q, u) = (random.vector(7, -2.0, 2.0), random.vector(7, -1.0, 1.0));
+    let value = |v: Var| match v.kind {
+        VarKind::Coordinate => q[v.index],
+        VarKind::Speed => u[v.index],
+        _ => 0.5,
+    };
+    assert_eq!(u_dot(ea, &value), u_dot(eb, &value), "the same numbers, to the bit");
+}
