@@ -464,6 +464,18 @@ fn usage_errors_have_their_code_and_help_lists_the_codes() {
         let help = String::from_utf8_lossy(&out.stdout);
         assert!(help.starts_with("usage: ") && help.contains(kane_examples::exit::CODES_HELP), "{help}");
     }
+    // kane-derive's forms: one, by a known name, and only for a robot.
+    let urdf = format!("{}/../robots/urdf/ur5.urdf", env!("CARGO_MANIFEST_DIR"));
+    for (args, says) in [
+        (vec!["--urdf", &urdf, "--out", "/nonexistent", "--recursive", "--form", "articulated"], "two forms"),
+        (vec!["--urdf", &urdf, "--out", "/nonexistent", "--form", "fastest"], "unknown form `fastest`"),
+        (vec!["paper_ex1", "--out", "/nonexistent", "--form", "dense"], "apply to --urdf robots"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_kane-derive")).args(&args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), exit_code(kane_examples::exit::USAGE), "{args:?}: {stderr}");
+        assert!(stderr.contains(says), "{args:?}: {stderr}");
+    }
     // `--quiet` is accepted; with stderr not a terminal there is no progress to silence.
     let quiet = sim(&[SIM_SLEIGH, &["--quiet"]].concat(), SLEIGH_START);
     assert!(quiet.status.success() && quiet.stderr.is_empty(), "{}", String::from_utf8_lossy(&quiet.stderr));
