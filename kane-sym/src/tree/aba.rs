@@ -19,7 +19,7 @@
 use super::bodies::Bodies;
 use super::local::{Local, base_sizes};
 use super::ltdl::tree_solve;
-use super::spatial::{Inertia, M3, Ring, Spatial, V3, add3, apply, matmul, transpose};
+use super::spatial::{M3, Ring, Spatial, SpatialInertia, V3, add3, apply, matmul, transpose};
 use kane_codegen::{Graph, NodeId};
 
 /// A symmetric operator from twists to wrenches, in blocks: `n = A ω + B v`,
@@ -93,7 +93,7 @@ fn rotate_symmetric<R: Ring>(g: &mut R, m: &M3<R::T>, x: &M3<R::T>) -> M3<R::T> 
 
 impl<T: Copy> Articulated<T> {
     /// A rigid body's inertia: `A = I_O`, `B = [h]×`, `C = m 1`.
-    fn rigid<R: Ring<T = T>>(g: &mut R, i: &Inertia<T>) -> Self {
+    fn rigid<R: Ring<T = T>>(g: &mut R, i: &SpatialInertia<T>) -> Self {
         let zero = g.int(0);
         let c = std::array::from_fn(|r| std::array::from_fn(|k| if r == k { i.mass } else { zero }));
         Articulated { a: i.about_origin, b: skew(g, &i.moment), c }

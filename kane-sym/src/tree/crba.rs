@@ -5,7 +5,7 @@
 
 use super::bodies::Bodies;
 use super::local::{Local, base_sizes};
-use super::spatial::{Inertia, Ring, Spatial};
+use super::spatial::{Ring, Spatial, SpatialInertia};
 
 /// The free base's six unit twists, in the order of its speeds: `v_x, v_y, v_z, ω_x, ω_y, ω_z`.
 fn base_columns<R: Ring>(g: &mut R) -> [Spatial<R::T>; 6] {
@@ -26,7 +26,7 @@ pub(crate) fn mass_matrix<R: Ring>(g: &mut R, bodies: &Bodies, local: &Local<R::
     let (nb, nj) = (base_sizes(bodies).0, bodies.joints.len());
     let n = nb + nj;
     let zero = g.int(0);
-    let mut composite: Vec<Option<Inertia<R::T>>> = local.inertia.clone();
+    let mut composite: Vec<Option<SpatialInertia<R::T>>> = local.inertia.clone();
     for (k, j) in bodies.joints.iter().enumerate().rev() {
         if let Some(c) = composite[k + 1] {
             let up = c.to_parent(g, &local.axes[k], &local.offset[k]);

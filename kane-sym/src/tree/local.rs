@@ -7,7 +7,7 @@
 use super::bodies::{Bodies, Joint};
 use super::mass::{MassProperties, Matrix, apply as apply_atoms};
 use super::model::{JointType, coordinate_name};
-use super::spatial::{Inertia, M3, Spatial, V3, add3, scale3};
+use super::spatial::{M3, Spatial, SpatialInertia, V3, add3, scale3};
 use crate::error::Result;
 use crate::lower::constant;
 use kane_codegen::{Func, Graph, NodeId};
@@ -23,7 +23,7 @@ pub(crate) struct Local<T = NodeId> {
     /// prismatic one.
     pub(crate) subspace: Vec<Spatial<T>>,
     /// Body `b`'s inertia about its origin in its axes (none for a massless body or the ground).
-    pub(crate) inertia: Vec<Option<Inertia<T>>>,
+    pub(crate) inertia: Vec<Option<SpatialInertia<T>>>,
     /// A free base's axes and origin in the world, from its coordinates.
     pub(crate) root: Option<(M3<T>, V3<T>)>,
 }
@@ -43,7 +43,7 @@ impl<T: Copy> Local<T> {
             .inertia
             .iter()
             .map(|i| {
-                i.map(|i| Inertia {
+                i.map(|i| SpatialInertia {
                     mass: f(i.mass),
                     moment: i.moment.map(&mut *f),
                     about_origin: i.about_origin.map(|row| row.map(&mut *f)),
@@ -172,9 +172,9 @@ pub(crate) fn about_origin(props: &MassProperties) -> (Atom, [Atom; 3], Matrix) 
 }
 
 /// A body's inertia about its origin in its axes, the file's numbers folded in.
-fn body_inertia(g: &mut Graph, props: &MassProperties) -> Result<Inertia> {
+fn body_inertia(g: &mut Graph, props: &MassProperties) -> Result<SpatialInertia> {
     let (m, moment, about) = about_origin(props);
-    Ok(Inertia { mass: constant(g, &m)?, moment: vector(g, &moment)?, about_origin: matrix(g, &about)? })
+    Ok(SpatialInertia { mass: constant(g, &m)?, moment: vector(g, &moment)?, about_origin: matrix(g, &about)? })
 }
 
 /// The ten inertial parameters of every massive link that moves, in the frames' order.
@@ -186,12 +186,12 @@ pub(crate) fn parameter_names(bodies: &Bodies) -> Vec<String> {
 
 /// Every body's inertia over the named parameters: each massive link's ten, carried from its
 /// axes into its body's and summed.
-fn named_inertias(g: &mut Graph, bodies: &Bodies, parameters: &[NodeId]) -> Result<Vec<Option<Inertia>>> {
-    let mut out: Vec<Option<Inertia>> = vec![None; bodies.mass.len()];
+fn named_inertias(g: &mut Graph, bodies: &Bodies, parameters: &[NodeId]) -> Result<Vec<Option<SpatialInertia>>> {
+    let mut out: Vec<Option<SpatialInertia>> = vec![None; bodies.mass.len()];
     for (k, (l, _)) in bodies.link_masses.iter().enumerate() {
         let p = &parameters[10 * k..10 * k + 10];
         let about = [[p[4], p[5], p[6]], [p[5], p[7], p[8]], [p[6], p[8], p[9]]];
-        let own = Inertia { mass: p[0], moment: [p[1], p[2], p[3]], about_origin: about };
+        let own = SpatialInertia { mass: p[0], moment: [p[1], p[2], p[3]], about_origin: about };
         let (_, body, r, offset) = &bodies.links[*l];
         let (r, offset) = (matrix(g, r)?, vector(g, offset)?);
         let moved = own.to_parent(g, &r, &offset);

@@ -6,7 +6,7 @@
 
 use super::bodies::Bodies;
 use super::local::{Local, base_sizes, vector};
-use super::spatial::{Inertia, Spatial, add3, scale3};
+use super::spatial::{Spatial, SpatialInertia, add3, scale3};
 use crate::error::Result;
 use crate::lower::constant;
 use kane_codegen::{Graph, NodeId};
@@ -52,7 +52,7 @@ pub(crate) fn rnea(
 }
 
 /// `f = I A + V ×* I V`: the rate of a body's momentum.
-fn momentum_rate(g: &mut Graph, inertia: &Inertia, v: &Spatial, a: &Spatial) -> Spatial {
+fn momentum_rate(g: &mut Graph, inertia: &SpatialInertia, v: &Spatial, a: &Spatial) -> Spatial {
     let ia = inertia.times(g, a);
     let h = inertia.times(g, v);
     let vh = v.cross_force(g, &h);

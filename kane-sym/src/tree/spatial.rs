@@ -6,7 +6,7 @@
 //! origin; a wrench `(n, f)` is a moment about the origin and a force. Their pairing
 //! `ω·n + v·f` is the power. Between a parent's axes and a child's (child axes `M` in the
 //! parent's, child origin at `r`), twists go down ([`Spatial::to_child`]) and wrenches and
-//! inertias up ([`Spatial::to_parent`], [`Inertia::to_parent`]). In a body's own axes its
+//! inertias up ([`Spatial::to_parent`], [`SpatialInertia::to_parent`]). In a body's own axes its
 //! inertia, its joint's axis and the joint's place are the file's constants, and zeros fold
 //! as the graph builds them (a product with `0` is `0`, a sum drops it), so an axis along
 //! `z` or a right-angle `rpy` costs only its nonzero parts.
@@ -188,13 +188,13 @@ impl<T: Copy> Spatial<T> {
 /// A body's (or a subtree's) inertia about an origin, in some axes: mass `m`, first moment
 /// `h = m c` and the inertia `I_O` about the origin (symmetric). Inertias in one frame add.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Inertia<T = NodeId> {
+pub(super) struct SpatialInertia<T = NodeId> {
     pub(super) mass: T,
     pub(super) moment: V3<T>,
     pub(super) about_origin: M3<T>,
 }
 
-impl<T: Copy> Inertia<T> {
+impl<T: Copy> SpatialInertia<T> {
     /// The inertia of the child's axes in the parent's, about the parent's origin: `h' = M h`,
     /// `m r + h'` and `M I_O M^T + (2 r·h' 1 - r h'^T - h' r^T) + m (|r|^2 1 - r r^T)`.
     pub(super) fn to_parent<R: Ring<T = T>>(self, g: &mut R, m: &M3<T>, r: &V3<T>) -> Self {
@@ -218,11 +218,11 @@ impl<T: Copy> Inertia<T> {
                 g.sum(&terms)
             })
         });
-        Inertia { mass: self.mass, moment: add3(g, &mr, &h), about_origin }
+        SpatialInertia { mass: self.mass, moment: add3(g, &mr, &h), about_origin }
     }
 
     pub(super) fn add<R: Ring<T = T>>(&self, g: &mut R, other: &Self) -> Self {
-        Inertia {
+        SpatialInertia {
             mass: g.sum(&[self.mass, other.mass]),
             moment: add3(g, &self.moment, &other.moment),
             about_origin: std::array::from_fn(|i| {
