@@ -9,7 +9,8 @@
 //! - A branched 3-D tree (skew and prismatic axes, `rpy` placements, a welded link with an
 //!   inertia of its own, a named frame), fixed and floating, in the recursive and the
 //!   articulated-body forms against its own dense form (`Tree::system`: the frames, points and bodies of a `System`, Kane's
-//!   partial velocities), function by function.
+//!   partial velocities), function by function; and the committed robots (panda, UR5,
+//!   Solo-12 fixed and floating) in every form against their dense form.
 //!
 //! Bound: 1e-12 relative, norm-wise per output. Both sides compute in `f64` with a few
 //! hundred operations on O(1) values (masses 0.3–2 kg, lengths 0.1–1.4 m), so each rounds at
@@ -175,6 +176,54 @@ fn branched(name: &str, floating: bool) -> Tree {
     let side = t.joint("side", JointType::Revolute, turntable, at, [0, 1, 0], "side").unwrap();
     t.inertial(side, inertial(0.5, [0.0, 0.0, 0.25], diagonal(0.01, 0.012, 0.003))).unwrap();
     t
+}
+
+/// The committed robots read from their URDF files: every form against the dense one.
+#[test]
+fn every_form_of_the_committed_robots_is_their_dense_form() {
+    let options = Options { joint_space: JointSpace::all(), inversion: Inversion::Numeric, ..Options::default() };
+    for (robot, floating) in [("ur5", false), ("solo12", false), ("panda", false), ("solo12", true)] {
+        let file = format!("{}/../robots/urdf/{robot}.urdf", env!("CARGO_MANIFEST_DIR"));
+        let tree = xtask::robot_import().floating_base(floating).tree_file(&file).unwrap();
+        let dense = tree.derive(Form::Dense, &options).unwrap();
+        let d = dense.equations();
+        let mut worst = 0.0f64;
+        for form in [Form::Recursive, Form::Articulated] {
+            let derived = tree.derive(form, &options).unwrap();
+            let r = derived.equations();
+            assert_eq!((&r.coordinates, &r.speeds, &r.frames), (&d.coordinates, &d.speeds, &d.frames));
+            let mut random = Random(11);
+            for _ in 0..10 {
+                let mut q = random.vector(r.coordinates.len(), -1.5, 1.5);
+                if floating {
+                    let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+                    q[3..7].iter_mut().for_each(|x| *x /= norm);
+                }
+                let n = r.speeds.len();
+                let (u, a, w) = (random.vector(n, -2.0, 2.0), random.vector(n, -3.0, 3.0), random.vector(n, -4.0, 4.0));
+                let value = |v: Var| match v.kind {
+                    VarKind::Coordinate => q[v.index],
+                    VarKind::Speed => u[v.index],
+                    VarKind::Acceleration => a[v.index],
+                    VarKind::Input => w[v.index],
+                    _ => 0.0,
+                };
+                let mut pairs = vec![(u_dot(r, &value), u_dot(d, &value))];
+                for o in &d.outputs {
+                    pairs.push((output(r, &o.name, &value), output(d, &o.name, &value)));
+                }
+                for (x, reference) in pairs {
+                    let e = relative(&x, &reference);
+                    assert!(
+                        e <= BOUND,
+                        "{robot} (floating {floating}), {form:?}: differs from the dense form by {e:e}"
+                    );
+                    worst = worst.max(e);
+                }
+            }
+        }
+        eprintln!("{robot} (floating {floating}): recursive and articulated against dense, worst {worst:e}");
+    }
 }
 
 #[test]
