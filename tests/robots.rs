@@ -185,9 +185,6 @@ fn the_floating_base_quaternion_is_kept_unit() {
 /// same reasons: the two sides are two formulations in `f64`.
 #[test]
 fn the_recursive_form_matches_pinocchio() {
-    use kane_codegen::Accelerations;
-    let options = kane_sym::generate::Options { joint_space: kane_sym::JointSpace::all(), ..Default::default() };
-    let forms = [kane_sym::tree::Form::Recursive, kane_sym::tree::Form::Articulated];
     for ((robot, urdf, floating), form) in [
         ("panda", "panda", false),
         ("ur5", "ur5", false),
@@ -195,40 +192,139 @@ fn the_recursive_form_matches_pinocchio() {
         ("solo12_floating", "solo12", true),
     ]
     .into_iter()
-    .flat_map(|r| forms.map(|f| (r, f)))
+    .flat_map(|r| TREE_FORMS.map(|f| (r, f)))
     {
         let file = format!("{}/../robots/urdf/{urdf}.urdf", env!("CARGO_MANIFEST_DIR"));
         let tree = xtask::robot_import().floating_base(floating).tree_file(&file).expect("reads");
-        let derived = tree.derive(form, &options).expect("derives");
-        let eqs = derived.equations();
-        let label: &'static str = format!("{robot} ({form:?})").leak();
-        let f = fixture(robot);
-        let names: Vec<&str> = f["coordinates"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
-        assert_eq!(eqs.coordinates, names, "{robot}: the coordinates are Pinocchio's, in order");
-        let mut worst = Worst { robot: label, worst: vec![] };
-        let output = |name: &str| eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("{name}"));
-        for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
-            let take = |key: &str| numbers(s, key);
-            let value = at_state(s, vec![]);
-            for (name, key, label) in [
-                ("inverse_dynamics", "rnea", "inverse_dynamics vs rnea"),
-                ("mass_matrix", "crba", "mass_matrix vs crba"),
-                ("bias", "nle", "bias vs nonLinearEffects"),
-                ("gravity", "g", "gravity vs computeGeneralizedGravity"),
-                ("forward_kinematics", "poses", "forward_kinematics vs oMf"),
-                ("frame_jacobian", "jacobians", "frame_jacobian vs getFrameJacobian"),
-                (
-                    "frame_acceleration_bias",
-                    "frame_acceleration_bias",
-                    "frame_acceleration_bias vs getFrameClassicalAcceleration",
-                ),
-            ] {
-                worst.check(label, k, &eqs.graph.eval(&output(name).entries, &value), &take(key));
+        let derived = tree.derive(form, &tree_options()).expect("derives");
+        let mut worst = Worst { robot: format!("{robot} ({form:?})").leak(), worst: vec![] };
+        tree_matches_fixture(&mut worst, derived.equations(), &fixture(robot));
+    }
+}
+
+/// The tree forms the fixtures check.
+const TREE_FORMS: [kane_sym::tree::Form; 2] = [kane_sym::tree::Form::Recursive, kane_sym::tree::Form::Articulated];
+
+/// What the tree forms derive for the fixtures: every joint-space function.
+fn tree_options() -> kane_sym::generate::Options {
+    kane_sym::generate::Options { joint_space: kane_sym::JointSpace::all(), ..Default::default() }
+}
+
+/// A tree form's equations `eqs` against the Pinocchio fixture `f`: its coordinates and frames
+/// are Pinocchio's, in order, and every output (`u'` too) on every state of the fixture is
+/// within `BOUND` of Pinocchio's, each evaluated on the graph (`Graph::eval`).
+fn tree_matches_fixture(worst: &mut Worst, eqs: &kane_codegen::Equations, f: &Value) {
+    use kane_codegen::Accelerations;
+    let robot = worst.robot;
+    let names = |key: &str| -> Vec<&str> { f[key].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect() };
+    let coordinates: Vec<String> = names("coordinates").into_iter().map(coordinate_name).collect();
+    assert_eq!(eqs.coordinates, coordinates, "{robot}: the coordinates are Pinocchio's joints, in order");
+    assert_eq!(eqs.frames, names("frames"), "{robot}: the frames are Pinocchio's links, in order");
+    let output = |name: &str| eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("{name}"));
+    for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
+        let take = |key: &str| numbers(s, key);
+        let value = at_state(s, vec![]);
+        for (name, key, label) in [
+            ("inverse_dynamics", "rnea", "inverse_dynamics vs rnea"),
+            ("mass_matrix", "crba", "mass_matrix vs crba"),
+            ("bias", "nle", "bias vs nonLinearEffects"),
+            ("gravity", "g", "gravity vs computeGeneralizedGravity"),
+            ("forward_kinematics", "poses", "forward_kinematics vs oMf"),
+            ("frame_jacobian", "jacobians", "frame_jacobian vs getFrameJacobian"),
+            (
+                "frame_acceleration_bias",
+                "frame_acceleration_bias",
+                "frame_acceleration_bias vs getFrameClassicalAcceleration",
+            ),
+        ] {
+            worst.check(label, k, &eqs.graph.eval(&output(name).entries, &value), &take(key));
+        }
+        let Accelerations::Explicit(u_dot) = &eqs.u_dot else { panic!("u' is the tree's factorization") };
+        worst.check("u_dot vs aba", k, &eqs.graph.eval(u_dot, &value), &take("aba"));
+    }
+}
+
+/// The coordinate kane names after the URDF joint `joint` (`kane_sym::urdf`: "made a valid
+/// name: other characters become `_`", and a name that does not start with a letter starts with
+/// `j`): the allegro hand's `joint_0.0` is `joint_0_0`.
+fn coordinate_name(joint: &str) -> String {
+    let s: String = joint.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    if s.starts_with(|c: char| c.is_ascii_alphabetic()) { s } else { format!("j{s}") }
+}
+
+/// The tree forms against Pinocchio on robots kane has never seen (example-robot-data's, or any
+/// URDF file): for each robot of `$KANE_PINOCCHIO_FIXTURES/manifest.tsv` (name, `fixed` or
+/// `floating`, the URDF's path, tab-separated) and its fixture `<name>.json` there, both
+/// written by `tests/reference/robots_pinocchio.py --urdf`, the recursive and the
+/// articulated-body form as `the_recursive_form_matches_pinocchio` checks them (same bound,
+/// same reasons). Every robot is checked before the test fails, with each mismatch listed; a
+/// robot kane refuses (a named error: an inertia that is not physical, a joint that moves
+/// nothing) is listed, not a failure. Mimic joints are independent, as in Pinocchio's reading.
+/// On example-robot-data's G1, human and iCub it fails, on `u'` alone: their mass matrices'
+/// condition numbers (1e4 to 1e10) put the two sides' `u'` further apart than `BOUND`, though
+/// each solves `M u' = w - bias` to a backward error under 1e-16.
+/// The fixtures are not committed (tests/reference/unseen_robots.sh makes them):
+///
+/// ```text
+/// bench/peers/.venv/bin/python tests/reference/robots_pinocchio.py --urdf <file> --name <name> \
+///     [--floating] --out /tmp/kane-unseen --states 20        # once per robot
+/// KANE_PINOCCHIO_FIXTURES=/tmp/kane-unseen \
+///     cargo test -p kane-tests --test robots unseen_robots_match_pinocchio -- --ignored --nocapture
+/// ```
+#[test]
+#[ignore = "needs $KANE_PINOCCHIO_FIXTURES, fixtures made by robots_pinocchio.py --urdf (tests/reference/unseen_robots.sh)"]
+fn unseen_robots_match_pinocchio() {
+    let dir = std::env::var("KANE_PINOCCHIO_FIXTURES").expect("KANE_PINOCCHIO_FIXTURES: a directory of fixtures");
+    let dir = std::path::Path::new(&dir);
+    let manifest = std::fs::read_to_string(dir.join("manifest.tsv")).expect("the fixtures' manifest.tsv");
+    let (mut checked, mut refused, mut failed) = (vec![], vec![], vec![]);
+    for line in manifest.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#')) {
+        let [name, base, urdf] = line.split('\t').collect::<Vec<_>>()[..] else { panic!("manifest line {line:?}") };
+        let floating = match base {
+            "fixed" => false,
+            "floating" => true,
+            other => panic!("{name}: the base is `fixed` or `floating`, not {other:?}"),
+        };
+        let tree = match xtask::robot_import().floating_base(floating).tree_file(urdf) {
+            Ok(tree) => tree,
+            Err(e) => {
+                refused.push(format!("{name}: {e}"));
+                continue;
             }
-            let Accelerations::Explicit(u_dot) = &eqs.u_dot else { panic!("u' is the tree's factorization") };
-            worst.check("u_dot vs aba", k, &eqs.graph.eval(u_dot, &value), &take("aba"));
+        };
+        for form in TREE_FORMS {
+            let label: &'static str = format!("{name} ({form:?})").leak();
+            let derived = match tree.derive(form, &tree_options()) {
+                Ok(derived) => derived,
+                Err(e) => {
+                    refused.push(format!("{label}: {e}"));
+                    continue;
+                }
+            };
+            // Read only for a robot kane takes: Pinocchio's ABA of a robot kane refuses as
+            // singular is NaN, which is not JSON.
+            let run = std::panic::catch_unwind(|| {
+                let text = std::fs::read_to_string(dir.join(format!("{name}.json"))).expect("the robot's fixture");
+                let f: Value = serde_json::from_str(&text).expect("the fixture is JSON (Pinocchio's numbers finite)");
+                tree_matches_fixture(&mut Worst { robot: label, worst: vec![] }, derived.equations(), &f);
+            });
+            match run {
+                Ok(()) => checked.push(label),
+                Err(why) => {
+                    let why = why
+                        .downcast_ref::<String>()
+                        .cloned()
+                        .or_else(|| why.downcast_ref::<&str>().map(|s| s.to_string()));
+                    let why = why.unwrap_or_default();
+                    failed.push(if why.starts_with(label) { why } else { format!("{label}: {why}") });
+                }
+            }
         }
     }
+    eprintln!("matched Pinocchio: {checked:?}");
+    eprintln!("refused by kane: {refused:#?}");
+    assert!(failed.is_empty(), "against Pinocchio, failed: {failed:#?}");
+    assert!(!checked.is_empty(), "no robot checked (refused: {refused:#?})");
 }
 
 /// `Import::symbolic_inertia`: each massive link's ten inertial parameters stay named, and with

@@ -14,7 +14,17 @@ The joint order is Pinocchio's (model.names[1:]); the test checks it is kane's.
 Regenerate (the fixtures are committed so the tests need no Pinocchio):
   python3 -m venv /tmp/pin && /tmp/pin/bin/pip install pin==4.1.0
   /tmp/pin/bin/python tests/reference/robots_pinocchio.py
+
+Any other URDF file (robots kane has never seen; these fixtures are not committed):
+  /tmp/pin/bin/python tests/reference/robots_pinocchio.py --urdf <file> --name <name> [--floating] \
+      --out <dir> [--states N]
+writes <dir>/<name>.json in the same format (N states, 100 by default) and records the robot in
+<dir>/manifest.tsv (name, fixed or floating, the URDF's absolute path: one robot a line), which
+tests/robots.rs's ignored `unseen_robots_match_pinocchio` reads (tests/reference/unseen_robots.sh).
+Mimic joints are independent joints, as Pinocchio's buildModelFromUrdf reads them by default (kane:
+`Import::mimic(Mimic::Independent)`).
 """
+import argparse
 import json
 import os
 
@@ -62,15 +72,20 @@ def configuration_of_joints(model, q, theta, first):
     return q
 
 
-def record(name, urdf, floating):
-    path = os.path.join(ROOT, "robots", "urdf", urdf + ".urdf")
+def record(name, path, floating, out_dir=os.path.join(HERE, "robots"), count=STATES):
+    """Write <out_dir>/<name>.json: the robot in the URDF file at `path`, `count` states."""
     model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(path)
+    # One coordinate per revolute or prismatic joint (a continuous one takes cos, sin) is what
+    # joint_values draws; anything else (a planar or floating joint in the file) is not kane's.
+    for j, joint_name in list(zip(model.joints, model.names))[2 if floating else 1:]:
+        if j.nv != 1 or j.shortname().replace("JointModel", "")[:1] not in "RP":
+            raise SystemExit(f"{path}: joint {joint_name} is a {j.shortname()}, not revolute or prismatic")
     data = model.createData()
     rng = np.random.default_rng(20261217)
     # Every URDF link (Pinocchio's BODY frames), root first, then depth-first as kane lists them.
     links = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
     states = []
-    for _ in range(STATES):
+    for _ in range(count):
         theta = np.array(joint_values(model, rng, floating))
         q = configuration(model, theta)
         v, a, tau = rng.normal(0, 1, model.nv), rng.normal(0, 1, model.nv), rng.normal(0, 5, model.nv)
@@ -79,7 +94,7 @@ def record(name, urdf, floating):
         pin.computeJointJacobians(model, data, q)
         poses, jacobians, biases = [], [], []
         for link in links:
-            f = model.getFrameId(link)
+            f = model.getFrameId(link, pin.FrameType.BODY)  # a joint may have the link's name
             poses += data.oMf[f].translation.tolist() + data.oMf[f].rotation.flatten().tolist()
             jacobians += pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED).flatten().tolist()
             acc = pin.getFrameClassicalAcceleration(model, data, f, pin.LOCAL_WORLD_ALIGNED)
@@ -98,13 +113,47 @@ def record(name, urdf, floating):
     coordinates = BASE + list(model.names[2:]) if floating else list(model.names[1:])
     out = {"robot": name, "pinocchio": pin.__version__, "coordinates": coordinates, "frames": links,
            "states": states}
-    path = os.path.join(HERE, "robots", name + ".json")
+    path = os.path.join(out_dir, name + ".json")
     with open(path, "w") as f:
         json.dump(out, f, separators=(",", ":"))
         f.write("\n")
     print(path, model.nq, model.nv)
 
 
+def add_to_manifest(out_dir, name, urdf, floating):
+    """Record the robot in <out_dir>/manifest.tsv (replacing an earlier line of that name)."""
+    path = os.path.join(out_dir, "manifest.tsv")
+    lines = []
+    if os.path.exists(path):
+        with open(path) as f:
+            lines = [line for line in f.read().splitlines() if line and line.split("\t")[0] != name]
+    lines.append("\t".join([name, "floating" if floating else "fixed", os.path.abspath(urdf)]))
+    with open(path, "w") as f:
+        f.write("".join(line + "\n" for line in lines))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--urdf", help="a URDF file (without it: the committed fixtures of robots/urdf)")
+    parser.add_argument("--name", help="the fixture's name (<name>.json)")
+    parser.add_argument("--floating", action="store_true", help="free the root link (JointModelFreeFlyer)")
+    parser.add_argument("--out", help="the directory to write <name>.json and manifest.tsv into")
+    parser.add_argument("--states", type=int, default=STATES, help=f"random states (default {STATES})")
+    args = parser.parse_args()
+    if args.urdf is None:
+        if args.name or args.floating or args.out or args.states != STATES:
+            parser.error("--name, --floating, --out and --states go with --urdf")
+        for name, urdf, floating in ROBOTS:
+            record(name, os.path.join(ROOT, "robots", "urdf", urdf + ".urdf"), floating)
+        return
+    if not (args.name and args.out):
+        parser.error("--urdf needs --name and --out")
+    if "\t" in args.name or "/" in args.name or "\t" in os.path.abspath(args.urdf):
+        parser.error("the name and the URDF's path go in a tab-separated manifest")
+    os.makedirs(args.out, exist_ok=True)
+    record(args.name, args.urdf, args.floating, args.out, args.states)
+    add_to_manifest(args.out, args.name, args.urdf, args.floating)
+
+
 if __name__ == "__main__":
-    for r in ROBOTS:
-        record(*r)
+    main()
