@@ -90,8 +90,11 @@ fn state(n: usize) -> (Vec<f64>, Vec<f64>) {
 /// Relative accelerations to `pinocchio_chain`'s printed ones: the cart's, then the absolute
 /// angles' (running sums from the first link on), summed in the same order.
 fn absolute(a: &[f64]) -> Vec<f64> {
-    let mut acc = 0.0;
-    a.iter().enumerate().map(|(i, &x)| if i == 0 { x } else { acc = if i == 1 { 0.0 } else { acc } + x; acc }).collect()
+    let mut out = a.to_vec();
+    for i in 2..out.len() {
+        out[i] = out[i - 1] + a[i];
+    }
+    out
 }
 
 /// `compare.py`'s measure: the largest absolute difference over `max(1, max |reference|)`.
@@ -114,6 +117,16 @@ fn main() {
         rule += "---|---|---|---|---|---|";
     }
     println!("{header}\n{rule}");
+    // CHAIN_DUMP=<file>: every u' as computed ("aba <n> <absolute u'>", "<form> <n> <relative u'>"),
+    // for chain_reference.py's check against a high-precision solution.
+    let mut dump = std::env::var_os("CHAIN_DUMP").map(|p| std::fs::File::create(p).expect("CHAIN_DUMP"));
+    let mut record = |label: &str, n: usize, x: &[f64]| {
+        if let Some(f) = dump.as_mut() {
+            use std::io::Write;
+            let numbers: Vec<String> = x.iter().map(|v| format!("{v:e}")).collect();
+            writeln!(f, "{label} {n} {}", numbers.join(" ")).expect("CHAIN_DUMP");
+        }
+    };
     let mut worst = 0.0f64;
     for n in ns {
         let n: usize = n.parse().unwrap_or_else(|_| panic!("`{n}` is not a chain length"));
@@ -126,6 +139,7 @@ fn main() {
             .collect();
         let (aba_ns, aba) = (numbers[0], &numbers[1..]);
         assert_eq!(aba.len(), n + 1, "pinocchio_chain {n}: n + 1 accelerations");
+        record("aba", n, aba);
         let (q, u) = state(n);
         let mut row = format!("| {n} | {aba_ns:.1} |");
         for f in chains::FORMS {
@@ -134,10 +148,10 @@ fn main() {
                 continue;
             };
             let (ns, a) = (e.run)(&q, &u);
+            record(f, n, &a);
             let d = rel(&absolute(&a), aba);
             // The same check in the tree's own (relative) coordinates: ABA's sums differenced.
-            let aba_relative: Vec<f64> =
-                (0..=n).map(|i| if i <= 1 { aba[i] } else { aba[i] - aba[i - 1] }).collect();
+            let aba_relative: Vec<f64> = (0..=n).map(|i| if i <= 1 { aba[i] } else { aba[i] - aba[i - 1] }).collect();
             let d = d.max(rel(&a, &aba_relative));
             worst = worst.max(d);
             let form_note = if e.closed_form { " (closed)" } else { "" };
@@ -151,7 +165,10 @@ fn main() {
         }
         println!("{row}");
     }
-    if worst > 1e-11 {
+    // Rounding grows with the condition of the relative-angle mass matrix (1.5e9 at n = 40,
+    // where the L^T D L forms differ from ABA by some 1e-11; chain_reference.py separates the
+    // sides); a different model differs by 1e-3 or more. compare.py's bound.
+    if worst > 1e-9 {
         eprintln!("WARNING: kane's u' and ABA's differ by {worst:.1e}: the models differ");
         std::process::exit(1);
     }
