@@ -60,8 +60,12 @@ struct Worst {
 
 impl Worst {
     fn check(&mut self, output: &'static str, state: usize, x: &[f64], reference: &[f64]) {
+        self.check_within(output, state, x, reference, BOUND);
+    }
+
+    fn check_within(&mut self, output: &'static str, state: usize, x: &[f64], reference: &[f64], bound: f64) {
         let e = relative(x, reference);
-        assert!(e <= BOUND, "{} {output}, state {state}: relative error {e:e} over {BOUND:e}", self.robot);
+        assert!(e <= bound, "{} {output}, state {state}: relative error {e:e} over {bound:e}", self.robot);
         match self.worst.iter_mut().find(|(o, _)| *o == output) {
             Some((_, w)) => *w = w.max(e),
             None => self.worst.push((output, e)),
@@ -198,7 +202,7 @@ fn the_recursive_form_matches_pinocchio() {
         let tree = xtask::robot_import().floating_base(floating).tree_file(&file).expect("reads");
         let derived = tree.derive(form, &tree_options()).expect("derives");
         let mut worst = Worst { robot: format!("{robot} ({form:?})").leak(), worst: vec![] };
-        tree_matches_fixture(&mut worst, derived.equations(), &fixture(robot));
+        tree_matches_fixture(&mut worst, derived.equations(), &fixture(robot), |_| BOUND);
     }
 }
 
@@ -213,11 +217,11 @@ fn tree_options() -> kane_sym::generate::Options {
 /// A tree form's equations `eqs` against the Pinocchio fixture `f`: its coordinates and frames
 /// are Pinocchio's, in order, and every output (`u'` too) on every state of the fixture is
 /// within `BOUND` of Pinocchio's, each evaluated on the graph (`Graph::eval`).
-fn tree_matches_fixture(worst: &mut Worst, eqs: &kane_codegen::Equations, f: &Value) {
+fn tree_matches_fixture(worst: &mut Worst, eqs: &kane_codegen::Equations, f: &Value, u_dot_bound: fn(&[f64]) -> f64) {
     use kane_codegen::Accelerations;
     let robot = worst.robot;
     let names = |key: &str| -> Vec<&str> { f[key].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect() };
-    let coordinates: Vec<String> = names("coordinates").into_iter().map(coordinate_name).collect();
+    let coordinates: Vec<String> = names("coordinates").into_iter().map(kane_sym::tree::coordinate_name).collect();
     assert_eq!(eqs.coordinates, coordinates, "{robot}: the coordinates are Pinocchio's joints, in order");
     assert_eq!(eqs.frames, names("frames"), "{robot}: the frames are Pinocchio's links, in order");
     let output = |name: &str| eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("{name}"));
@@ -240,16 +244,25 @@ fn tree_matches_fixture(worst: &mut Worst, eqs: &kane_codegen::Equations, f: &Va
             worst.check(label, k, &eqs.graph.eval(&output(name).entries, &value), &take(key));
         }
         let Accelerations::Explicit(u_dot) = &eqs.u_dot else { panic!("u' is the tree's factorization") };
-        worst.check("u_dot vs aba", k, &eqs.graph.eval(u_dot, &value), &take("aba"));
+        let bound = u_dot_bound(&take("crba"));
+        worst.check_within("u_dot vs aba", k, &eqs.graph.eval(u_dot, &value), &take("aba"), bound);
     }
 }
 
-/// The coordinate kane names after the URDF joint `joint` (`kane_sym::urdf`: "made a valid
-/// name: other characters become `_`", and a name that does not start with a letter starts with
-/// `j`): the allegro hand's `joint_0.0` is `joint_0_0`.
-fn coordinate_name(joint: &str) -> String {
-    let s: String = joint.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
-    if s.starts_with(|c: char| c.is_ascii_alphabetic()) { s } else { format!("j{s}") }
+/// The bound on `u'`, which both sides get by solving `M u' = w - bias`: each solve is
+/// backward stable (a backward error of a few ulps), so each `u'` is within
+/// `cond(M) · ε` of the exact one, relatively, and the two within twice that. `BOUND` where
+/// that is smaller; more on a badly conditioned robot (example-robot-data's G1 reaches 1.8e5,
+/// iCub 1.8e10), where two correct solvers' answers differ by as much (Pinocchio's own ABA and
+/// an LU of its mass matrix differ by 1.8e-11 on `human`). For robots kane has not seen; the
+/// committed ones are held to `BOUND` itself (their condition numbers reach 970 for the
+/// panda and 3.5e4 for the floating Solo-12, yet their `u'` are within 2.4e-15). `m` is
+/// Pinocchio's mass matrix, row-major.
+fn solve_bound(m: &[f64]) -> f64 {
+    let n = (m.len() as f64).sqrt() as usize;
+    let eigen = nalgebra::DMatrix::from_row_slice(n, n, m).symmetric_eigen().eigenvalues;
+    let (small, large) = eigen.iter().fold((f64::INFINITY, 0.0f64), |(s, l), &x| (s.min(x.abs()), l.max(x.abs())));
+    BOUND.max(2.0 * f64::EPSILON * large / small)
 }
 
 /// The tree forms against Pinocchio on robots kane has never seen (example-robot-data's, or any
@@ -260,9 +273,9 @@ fn coordinate_name(joint: &str) -> String {
 /// same reasons). Every robot is checked before the test fails, with each mismatch listed; a
 /// robot kane refuses (a named error: an inertia that is not physical, a joint that moves
 /// nothing) is listed, not a failure. Mimic joints are independent, as in Pinocchio's reading.
-/// On example-robot-data's G1, human and iCub it fails, on `u'` alone: their mass matrices'
-/// condition numbers (1e4 to 1e10) put the two sides' `u'` further apart than `BOUND`, though
-/// each solves `M u' = w - bias` to a backward error under 1e-16.
+/// `u'` is held to `solve_bound`: example-robot-data's G1, human and iCub have mass matrices
+/// whose condition numbers (1e4 to 1e10) put two correct solves further apart than `BOUND`
+/// (each side solves `M u' = w - bias` to a backward error under 1e-16).
 /// The fixtures are not committed (tests/reference/unseen_robots.sh makes them):
 ///
 /// ```text
@@ -306,7 +319,7 @@ fn unseen_robots_match_pinocchio() {
             let run = std::panic::catch_unwind(|| {
                 let text = std::fs::read_to_string(dir.join(format!("{name}.json"))).expect("the robot's fixture");
                 let f: Value = serde_json::from_str(&text).expect("the fixture is JSON (Pinocchio's numbers finite)");
-                tree_matches_fixture(&mut Worst { robot: label, worst: vec![] }, derived.equations(), &f);
+                tree_matches_fixture(&mut Worst { robot: label, worst: vec![] }, derived.equations(), &f, solve_bound);
             });
             match run {
                 Ok(()) => checked.push(label),

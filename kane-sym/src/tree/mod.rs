@@ -40,8 +40,8 @@ mod rnea;
 pub(crate) mod spatial;
 mod verdict;
 
-pub use model::{Inertial, JointType, LinkId, MAX_DEPTH, Origin, Tree};
-pub(crate) use model::{Value, coordinate_name};
+pub(crate) use model::Value;
+pub use model::{Inertial, JointType, LinkId, MAX_DEPTH, Origin, Tree, coordinate_name};
 
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};

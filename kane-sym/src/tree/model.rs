@@ -371,8 +371,15 @@ impl Tree {
 /// derivation take about a second (BENCHMARKS.md, "Untrusted input").
 pub const MAX_DEPTH: usize = 64;
 
-/// A valid symbol name from a joint's name (other characters as `_`, a leading letter).
-pub(crate) fn coordinate_name(name: &str) -> String {
+/// The coordinate (and `u_<name>`, `tau_<name>`) a movable joint called `name` gets: its
+/// letters, digits and `_`, every other character as `_`, and a leading `j` unless it starts
+/// with a letter (URDF's `joint_0.0` is `joint_0_0`, `1` is `j1`).
+///
+/// ```
+/// assert_eq!(kane_sym::tree::coordinate_name("joint_0.0"), "joint_0_0");
+/// assert_eq!(kane_sym::tree::coordinate_name("2nd"), "j2nd");
+/// ```
+pub fn coordinate_name(name: &str) -> String {
     let s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
     if s.starts_with(|c: char| c.is_ascii_alphabetic()) { s } else { format!("j{s}") }
 }
