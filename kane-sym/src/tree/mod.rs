@@ -47,15 +47,23 @@ use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
 use crate::kane::Inversion;
 
+/// How much more an operation of the articulated-body form's `u'` costs than one of the
+/// recursive form's, as [`Form::Auto`] weighs them: 1.3. Measured on the pendulum on a cart
+/// (BENCHMARKS.md, "Trees: which form"): at n = 4–6 the articulated form has 2–21 % fewer
+/// operations yet runs 15–30 % slower (its operations depend on each other down the chain,
+/// the solve's less so); from n = 8, where it has 38 % fewer, it is the faster. With the
+/// weight the rule picks the faster of the two at every n measured, 1 to 40.
+pub const ARTICULATED_WEIGHT: (usize, usize) = (13, 10);
+
 /// How a tree's equations are formed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Form {
-    /// The form whose `u'` takes the fewest operations for this tree
-    /// ([`Graph::cost`](kane_codegen::Graph::cost) of each form's `u'`): the recursive and
+    /// The form whose `u'` is expected to run fastest for this tree: the one with the fewest
+    /// operations ([`Graph::cost`](kane_codegen::Graph::cost) of each form's `u'`), the
+    /// articulated-body form's counted [`ARTICULATED_WEIGHT`] times; among the recursive and
     /// the articulated-body forms, and the dense one where it has a closed form (at most
     /// [`Inversion::AUTO_MAX_DOF`] speeds, no named inertial parameters). BENCHMARKS.md,
-    /// "Trees: which form", has the measurements the rule rests on: time per call follows the
-    /// operation count across the forms.
+    /// "Trees: which form", has the sweep the rule rests on.
     #[default]
     Auto,
     /// The recursive form: Kane's sums by subtree, `u'` by the tree's `L^T D L` solve of
@@ -105,7 +113,8 @@ impl Tree {
                 continue;
             }
             let derived = self.derive(form, options)?;
-            let cost = u_dot_cost(derived.equations());
+            let (num, den) = if form == Form::Articulated { ARTICULATED_WEIGHT } else { (1, 1) };
+            let cost = u_dot_cost(derived.equations()) * num / den;
             if best.as_ref().is_none_or(|(c, _)| cost < *c) {
                 best = Some((cost, derived));
             }
