@@ -477,3 +477,24 @@ fn a_hand_built_arm_is_the_same_arm_read_from_urdf() {
     };
     assert_eq!(u_dot(ea, &value), u_dot(eb, &value), "the same numbers, to the bit");
 }
+
+/// `Form::Auto` picks by the measured rule (BENCHMARKS.md, "Trees: which form"): on the
+/// chain, the dense closed form at n = 1, the recursive form at n = 5, the articulated-body
+/// form from n = 8 on.
+#[test]
+fn the_automatic_form_follows_the_measured_rule() {
+    for (n, form) in [(1, "dense"), (5, "recursive"), (8, "articulated-body"), (20, "articulated-body")] {
+        let values: Vec<f64> = (0..2 * n + 2).map(|k| 1.0 + 0.1 * k as f64).collect();
+        let tree = kane_sym::models::pendulum_cart_tree(n, &values).unwrap();
+        let derived = tree.derive(Form::Auto, &Options::default()).unwrap();
+        let title = &derived.equations().title;
+        let chosen = if title.ends_with("(recursive)") {
+            "recursive"
+        } else if title.ends_with("(articulated-body)") {
+            "articulated-body"
+        } else {
+            "dense"
+        };
+        assert_eq!(chosen, form, "n = {n}: {title}");
+    }
+}
