@@ -250,7 +250,7 @@ fn the_recursive_form_of_a_tree_is_its_dense_form() {
         let dense = tree.derive(Form::Dense, &options).unwrap();
         let (r, d) = (recursive.equations(), dense.equations());
         let ab = articulated.equations();
-        assert!(r.energy.is_some(), "the recursive form's energies are asked for");
+        assert_eq!(r.energy.is_some(), !damped, "the recursive form's energies, defined as the dense form's");
         assert_eq!(r.coordinates, d.coordinates);
         assert_eq!(r.speeds, d.speeds);
         assert_eq!(r.inputs, d.inputs);
@@ -319,6 +319,12 @@ fn bad_trees_are_refused_where_they_are_declared() {
     says(t.joint("j2", JointType::Revolute, link, o(), [0, 0, 1], "l1").unwrap_err(), &["link `l1`", "twice"]);
     t.joint("j_2", JointType::Revolute, link, o(), [0, 0, 1], "l2").unwrap();
     says(t.joint("j 2", JointType::Revolute, link, o(), [0, 0, 1], "l3").unwrap_err(), &["joint `j 2`", "`j_2`"]);
+    // A coordinate named as another joint's speed, or as time.
+    says(t.joint("u_j1", JointType::Revolute, link, o(), [0, 0, 1], "l4").unwrap_err(), &["joint `u_j1`", "`u_j1`"]);
+    says(t.joint("t", JointType::Revolute, link, o(), [0, 0, 1], "l5").unwrap_err(), &["joint `t`", "time"]);
+    // An axis whose square under- or overflows f64 is still its direction, exactly unit.
+    t.joint("tiny", JointType::Revolute, link, o(), [1e-170, 0.0, 0.0], "l6").unwrap();
+    t.joint("huge", JointType::Revolute, link, o(), [0.0, 1e200, 0.0], "l7").unwrap();
     says(Inertial::point(-1.0, o()).unwrap_err(), &["mass", "negative"]);
     says(Origin::xyz([f64::NAN, 0.0, 0.0]).unwrap_err(), &["origin", "finite"]);
     says(t.damping(root, 1).unwrap_err(), &["link `base`", "no movable joint"]);

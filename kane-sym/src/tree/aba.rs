@@ -245,16 +245,8 @@ fn root_acceleration(
 ) -> Spatial {
     let Some(wrench) = &root.wrench else { return root.acceleration };
     let inertia = inertia.expect("a free root carries mass (checked before)");
-    let (zero, one) = (g.int(0), g.int(1));
-    let unit = |c: usize| -> Spatial {
-        let e = |i: usize| std::array::from_fn(|k| if k == i { one } else { zero });
-        if c < 3 {
-            Spatial { angular: [zero; 3], linear: e(c) }
-        } else {
-            Spatial { angular: e(c - 3), linear: [zero; 3] }
-        }
-    };
-    let columns: Vec<Spatial> = (0..6).map(unit).collect();
+    let zero = g.int(0);
+    let columns = super::crba::base_columns(g);
     let mut m = vec![zero; 36];
     for c in 0..6 {
         let f = inertia.times(g, &columns[c]);

@@ -9,7 +9,7 @@ use symbolica::atom::{Atom, AtomCore};
 /// rational (`1 1 0` becomes `1/√2 1/√2 0`); otherwise (a length like `0.7071067811865476² +
 /// 0.7071067811865475²`, whose exact square root would need the factors of a 40-digit integer,
 /// which is no bounded work) the rational unit vector [`rational_unit`] nearest the `f64`
-/// direction.
+/// direction (`None` too when that direction is not finite: a component beyond `f64`).
 pub(crate) fn unit(axis: &[Value; 3]) -> Option<[Atom; 3]> {
     let k = axis.clone().map(|v| v.exact);
     let norm2 = (&k[0] * &k[0] + &k[1] * &k[1] + &k[2] * &k[2]).expand();
@@ -25,7 +25,11 @@ pub(crate) fn unit(axis: &[Value; 3]) -> Option<[Atom; 3]> {
         let norm = norm2.sqrt();
         return Some(k.map(|c| (&c / &norm).expand()));
     }
-    Some(rational_unit(axis.clone().map(|v| v.approx)))
+    let approx = axis.clone().map(|v| v.approx);
+    if !approx.iter().all(|x| x.is_finite()) || approx.iter().all(|x| *x == 0.0) {
+        return None;
+    }
+    Some(rational_unit(approx))
 }
 
 /// A unit vector of exact rationals within a few ulps of the direction of `a` (nonzero): the
@@ -33,6 +37,10 @@ pub(crate) fn unit(axis: &[Value; 3]) -> Option<[Atom; 3]> {
 /// `t` of the direction's projection (from the pole opposite the direction's `z`, so `|t| <= 1`
 /// and the map is well conditioned). Its length is exactly one.
 fn rational_unit(a: [f64; 3]) -> [Atom; 3] {
+    // Scaled by the largest component first, so that neither a tiny axis (`1e-170 0 0`) nor
+    // a huge one (`0 1e200 0`) under- or overflows when squared.
+    let largest = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let a = a.map(|c| c / largest);
     let length = a.iter().map(|x| x * x).sum::<f64>().sqrt();
     let [x, y, z] = a.map(|c| c / length);
     let pole = if z >= 0.0 { 1.0 } else { -1.0 };
@@ -62,15 +70,20 @@ mod tests {
     #[test]
     fn a_rational_unit_axis_is_exactly_unit_and_within_ulps_of_the_direction() {
         let h = std::f64::consts::FRAC_1_SQRT_2;
-        for a in [[h, 0.0, h], [0.3, -0.4, -0.866], [-1e-9, 1e-9, -1.0], [0.577, 0.577, 0.577], [1.0, 2.0, 3.0]] {
+        let cases = [[h, 0.0, h], [0.3, -0.4, -0.866], [-1e-9, 1e-9, -1.0], [0.577, 0.577, 0.577], [1.0, 2.0, 3.0]];
+        // Tiny and huge axes: their squares under- and overflow f64.
+        let extreme = [[1e-170, 0.0, 0.0], [0.0, 1e200, 0.0], [3e-200, -4e-200, 1e-201]];
+        for a in cases.into_iter().chain(extreme) {
             let n = rational_unit(a);
             let norm2 = (&n[0] * &n[0] + &n[1] * &n[1] + &n[2] * &n[2]).expand();
             assert_eq!(norm2, Atom::num(1), "{a:?}: not exactly unit");
-            let length = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let largest = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let scaled = a.map(|c| c / largest);
+            let length = scaled.iter().map(|x| x * x).sum::<f64>().sqrt();
             for i in 0..3 {
                 // The projection's decimals are the shortest that round-trip (half an ulp of
                 // t), and the map's derivative is at most 2: 4 ulps of 1 is ample.
-                let (got, want) = (value(&n[i]), a[i] / length);
+                let (got, want) = (value(&n[i]), scaled[i] / length);
                 assert!((got - want).abs() <= 4.0 * f64::EPSILON, "{a:?}[{i}]: {got} against {want}");
             }
         }

@@ -8,7 +8,7 @@ use super::local::{Local, base_sizes};
 use super::spatial::{Ring, Spatial, SpatialInertia};
 
 /// The free base's six unit twists, in the order of its speeds: `v_x, v_y, v_z, ω_x, ω_y, ω_z`.
-fn base_columns<R: Ring>(g: &mut R) -> [Spatial<R::T>; 6] {
+pub(crate) fn base_columns<R: Ring>(g: &mut R) -> [Spatial<R::T>; 6] {
     let (zero, one) = (g.int(0), g.int(1));
     let unit = |i: usize| std::array::from_fn(|k| if k == i { one } else { zero });
     std::array::from_fn(|c| {

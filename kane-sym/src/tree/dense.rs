@@ -10,7 +10,7 @@
 //! [`System::orient_free`] and [`System::point_tracked`], so the partial velocities stay in
 //! the base's axes.
 
-use super::mass::{MassProperties, Matrix, apply};
+use super::mass::MassProperties;
 use super::model::{JointType, Tree};
 use crate::error::{KaneError, Result};
 use crate::frame::{Frame, transpose};
@@ -26,7 +26,7 @@ struct FreeBase {
     torque: [Atom; 3],
 }
 
-/// The free-flyer's symbols and kinematics (the module's documentation, "Floating base").
+/// The free-flyer's symbols and kinematics ([`crate::urdf`], "Floating base").
 /// The free base's coordinates (position, then the unit quaternion `x y z w`), speeds (the
 /// origin's velocity, then the angular velocity, both in the base's axes) and inputs (the
 /// force at the origin, then the torque, in the base's axes), in order: one list for the
@@ -78,8 +78,7 @@ fn free_base(s: &mut System, root: &str) -> Result<FreeBase> {
     Ok(FreeBase { frame, point, force, torque })
 }
 
-/// Where a link is: its frame and origin, and the rigid body it belongs to (with its pose in
-/// that body's axes).
+/// Where a link is: its frame and origin, and the rigid body it belongs to.
 #[derive(Clone)]
 struct Placed {
     frame: Frame,
@@ -87,7 +86,6 @@ struct Placed {
     /// The joint's point, fixed in the parent (where a prismatic joint's reaction acts).
     anchor: Point,
     body: usize,
-    in_body: (Matrix, [Atom; 3]),
 }
 
 /// A rigid body: links welded by fixed joints, and the movable joint above them.
@@ -125,10 +123,8 @@ impl Tree {
         let free = if self.floating { Some(free_base(&mut s, &self.links[0].name)?) } else { None };
         let symbols = self.declare(&mut s)?;
         let n = s.inertial_frame();
-        let identity_pose = (crate::frame::identity(), [Atom::num(0), Atom::num(0), Atom::num(0)]);
         let (root_frame, root_point) = free.as_ref().map_or((n, s.origin()), |b| (b.frame, b.point));
-        let ground =
-            Placed { frame: root_frame, point: root_point, anchor: root_point, body: 0, in_body: identity_pose };
+        let ground = Placed { frame: root_frame, point: root_point, anchor: root_point, body: 0 };
         let mut placed: Vec<Placed> = vec![ground];
         let root_name = self.links[0].name.clone();
         let mut bodies =
@@ -138,10 +134,10 @@ impl Tree {
             let child = self.place(&mut s, j, &parent, symbols[j].as_ref(), &mut bodies)?;
             placed.push(child);
         }
-        for (l, link) in self.links.iter().enumerate() {
-            let (at, Some(inertial)) = (&placed[l], &link.inertial) else { continue };
-            let props = MassProperties::of(inertial).moved(&at.in_body.0, &at.in_body.1);
-            bodies[at.body].mass = bodies[at.body].mass.merged(&props);
+        // The welded links' inertias, merged into their bodies by the one merge (`bodies.rs`):
+        // body `k + 1` is movable joint `k`'s, in both.
+        for (body, mass) in bodies.iter_mut().zip(self.bodies().mass) {
+            body.mass = mass;
         }
         // On a fixed base the root's body is the ground; on a floating one it moves.
         let moving = if self.floating { 0 } else { 1 };
@@ -214,11 +210,8 @@ impl Tree {
             )?
         };
         let Some(sym) = symbols else {
-            // Welded: the same body, one more fixed pose within it.
-            let (r, p) = &parent.in_body;
-            let moved = apply(r, &offset);
-            let in_body = (crate::frame::matmul(r, &rotation), std::array::from_fn(|i| &p[i] + &moved[i]));
-            return Ok(Placed { frame, point, anchor: point, body: parent.body, in_body });
+            // Welded: the same body.
+            return Ok(Placed { frame, point, anchor: point, body: parent.body });
         };
         let anchor = point;
         let (frame, point) = match joint.kind {
@@ -229,8 +222,7 @@ impl Tree {
             }
         };
         bodies.push(Body { frame, point, name: child_name.clone(), mass: MassProperties::none() });
-        let identity = (crate::frame::identity(), [Atom::num(0), Atom::num(0), Atom::num(0)]);
-        Ok(Placed { frame, point, anchor, body: bodies.len() - 1, in_body: identity })
+        Ok(Placed { frame, point, anchor, body: bodies.len() - 1 })
     }
 
     /// The joint's effort (and damping) between the child's body and the parent's: a torque

@@ -2,7 +2,7 @@
 //! own axes, potential `V = Σ g m_k z_k` from the centres' heights in the world.
 
 use super::bodies::Bodies;
-use super::local::{Local, base_sizes, vector};
+use super::local::{Local, vector};
 use super::spatial::dot;
 use crate::error::Result;
 use kane_codegen::{Graph, NodeId};
@@ -10,14 +10,9 @@ use kane_codegen::{Graph, NodeId};
 /// `[T, V]`: `T = Σ V_k · I_k V_k / 2` (in each body's axes), `V = -Σ m_k g · c_k` (the
 /// centres `c_k` in the world).
 pub(crate) fn energies(g: &mut Graph, bodies: &Bodies, local: &Local, u: &[NodeId]) -> Result<[NodeId; 2]> {
-    let nb = base_sizes(bodies).0;
     let zero = vec![g.int(0); u.len()];
-    let mut velocity = vec![super::rnea::root_motion(g, bodies, local, u, &zero)?.0];
-    for (k, j) in bodies.joints.iter().enumerate() {
-        let su = local.subspace[k].scale(g, u[nb + k]);
-        let v = velocity[j.parent].to_child(g, &local.axes[k], &local.offset[k]).add(g, &su);
-        velocity.push(v);
-    }
+    let root = super::rnea::root_motion(g, bodies, local, u, &zero)?;
+    let (velocity, _) = super::kinematics::motion(g, bodies, local, u, &zero, root);
     let (rotation, origin) = super::kinematics::world(g, bodies, local);
     let half = g.num(kane_codegen::Rational::new(1, 2).expect("a rational"));
     let up = vector(g, &bodies.up)?;

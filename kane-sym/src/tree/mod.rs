@@ -10,7 +10,8 @@
 //! - **recursive** ([`Tree::derive`]): Kane's equations with their sums over bodies grouped
 //!   by subtree, built straight on the code generator's graph, one file per algorithm:
 //!   `local.rs` (each joint's place and motion, each body's inertia, in its own axes),
-//!   `kinematics.rs` (poses down the tree), `rnea.rs` (the subtree wrenches: inverse
+//!   `kinematics.rs` (the forward pass: twists, accelerations, poses, frame Jacobians and
+//!   `J' u`), `rnea.rs` (the subtree wrenches: inverse
 //!   dynamics, bias, gravity), `crba.rs` (the composite inertias: the mass matrix), `ltdl.rs`
 //!   (the tree's `L^T D L` solve of `M u' = w - bias`), `aba.rs` (the articulated-body
 //!   algorithm, the other way to `u'`: O(n) for long chains), `energy.rs`; `recursive.rs`
@@ -41,11 +42,12 @@ pub(crate) mod spatial;
 mod verdict;
 
 pub(crate) use model::Value;
-pub use model::{Inertial, JointType, LinkId, MAX_DEPTH, Origin, Tree, coordinate_name};
+pub use model::{Inertial, JointType, LinkId, MAX_DEPTH, MAX_LINKS, Origin, Tree, coordinate_name};
 
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
 use crate::kane::Inversion;
+use dense::BASE_SPEEDS;
 
 /// How much more an operation of the articulated-body form's `u'` costs than one of the
 /// recursive form's, as [`Form::Auto`] weighs them: 1.3. Measured on the pendulum on a cart
@@ -79,11 +81,14 @@ pub enum Form {
 
 impl Tree {
     /// Derive the tree in `form` with `options`, ready to emit. Every option takes effect in
-    /// the form chosen or is refused by name: the recursive form has no scene (the numbers
-    /// are folded in), solves `u'` by the tree's `L^T D L` factorization (it refuses
-    /// [`Inversion::Symbolic`]), and emits the joint-space functions, the energies and the
-    /// linearization asked for; `constraint_forces` and `stabilization` have nothing to act
-    /// on in a tree, in either form.
+    /// the form chosen or is refused by name: the recursive forms have no scene (the numbers
+    /// are folded in) and solve `u'` in the generated code, by the tree's `L^T D L`
+    /// factorization or the articulated-body algorithm, so they take `Inversion::Auto` and
+    /// `Inversion::Numeric` (a numeric solve is what they are) and refuse
+    /// [`Inversion::Symbolic`]; they emit the joint-space functions, the energies (defined,
+    /// as in the dense form, when no joint is damped) and the linearization asked for.
+    /// `constraint_forces` and `stabilization` have nothing to act on in a tree, in any form.
+    /// [`Form::Auto`] with a scene or `Inversion::Symbolic` is the dense form.
     ///
     /// ```
     /// use kane_sym::tree::{Form, Inertial, JointType, Origin, Tree};
@@ -102,9 +107,15 @@ impl Tree {
         }
     }
 
-    /// [`Form::Auto`]: each candidate derived, the one whose `u'` costs least kept.
+    /// [`Form::Auto`]: each candidate derived, the one whose `u'` costs least kept. Options
+    /// only the dense form honours (a scene, `Inversion::Symbolic`) make it the only
+    /// candidate; the checks run once.
     fn cheapest(&self, options: &Options) -> Result<Derived> {
-        let speeds = self.movable().count() + if self.floating { 6 } else { 0 };
+        if !recursive_options(options) {
+            return self.derive(Form::Dense, options);
+        }
+        self.check()?;
+        let speeds = self.movable().count() + if self.floating { BASE_SPEEDS.len() } else { 0 };
         let closed = options.inversion != Inversion::Numeric && speeds <= Inversion::AUTO_MAX_DOF;
         let dense = closed && !self.named_inertia;
         let mut best: Option<(usize, Derived)> = None;
@@ -112,7 +123,10 @@ impl Tree {
             if form == Form::Dense && !dense {
                 continue;
             }
-            let derived = self.derive(form, options)?;
+            let derived = match form {
+                Form::Dense => self.derive(form, options)?,
+                _ => self.derive_checked(form, options)?,
+            };
             let (num, den) = if form == Form::Articulated { ARTICULATED_WEIGHT } else { (1, 1) };
             let cost = u_dot_cost(derived.equations()) * num / den;
             if best.as_ref().is_none_or(|(c, _)| cost < *c) {
@@ -124,7 +138,6 @@ impl Tree {
 
     fn derive_recursive(&self, form: Form, options: &Options) -> Result<Derived> {
         crate::allowance::acquire()?;
-        let t0 = std::time::Instant::now();
         let refuse =
             |what: &str| Err(KaneError::Unsupported { what: format!("the recursive form of `{}`: {what}", self.name) });
         if !options.scene.fixed.is_empty() || !options.scene.absent_inputs.is_empty() {
@@ -135,6 +148,13 @@ impl Tree {
                 "`Inversion::Symbolic`: u' is solved by the tree's L^T D L factorization (the dense form inverts symbolically)",
             );
         }
+        self.check()?;
+        self.derive_checked(form, options)
+    }
+
+    /// A recursive form, the checks passed and the options its own.
+    fn derive_checked(&self, form: Form, options: &Options) -> Result<Derived> {
+        let t0 = std::time::Instant::now();
         let equations = self.recursive(form, options.joint_space, options.energy, options.linearization)?;
         Ok(Derived::of(equations, t0.elapsed().as_secs_f64()))
     }
@@ -151,6 +171,11 @@ impl Tree {
         notes.extend(form);
         if notes.is_empty() { self.title.clone() } else { format!("{} ({})", self.title, notes.join(", ")) }
     }
+}
+
+/// Whether the recursive forms honour `options` (no scene, no symbolic inversion).
+fn recursive_options(options: &Options) -> bool {
+    options.scene.fixed.is_empty() && options.scene.absent_inputs.is_empty() && options.inversion != Inversion::Symbolic
 }
 
 /// The operations of `u'` in `equations` ([`kane_codegen::Graph::cost`]; a numeric solve's

@@ -117,7 +117,9 @@ pub enum JointType {
     Fixed,
 }
 
-/// A link of the tree, by the index [`Tree`] gives it (the root is [`Tree::root`]).
+/// A link of the tree, by the index [`Tree`] gives it (the root is [`Tree::root`]). It is an
+/// index: a `LinkId` of one tree given to another names that tree's link of the same index
+/// (or is refused, past its last).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct LinkId(pub(crate) usize);
 
@@ -228,7 +230,7 @@ impl Tree {
     /// Keep each moving massive link's inertial element as ten named parameters (`<link>_m`,
     /// the first moment `<link>_mcx`.. and the inertia about the link's origin `<link>_ixx`..:
     /// the parameters the dynamics are linear in) instead of folding its numbers in. The
-    /// recursive form only.
+    /// recursive forms only.
     pub fn name_inertial_parameters(&mut self, on: bool) -> &mut Self {
         self.named_inertia = on;
         self
@@ -277,11 +279,17 @@ impl Tree {
             return Err(self.error(format!("link `{}`", self.links[l].name), "hangs from no movable joint"));
         };
         let value = Value::of(d, &format!("joint `{}` damping", self.joints[j].name))?;
+        self.set_damping(j, value)?;
+        Ok(self)
+    }
+
+    /// Joint `j`'s damping, refused when negative.
+    pub(crate) fn set_damping(&mut self, j: usize, value: Value) -> Result<()> {
         if value.approx < 0.0 {
             return Err(self.error(format!("joint `{}`", self.joints[j].name), "its damping is negative"));
         }
         self.joints[j].damping = Some(value);
-        Ok(self)
+        Ok(())
     }
 
     /// The movable joints' coordinates, in order.
@@ -321,6 +329,10 @@ impl Tree {
                     format!("its name and joint `{}`'s both become the coordinate `{coordinate}`", other.name);
                 return Err(self.error(at, problem));
             }
+            self.check_symbols(&coordinate, &at)?;
+        }
+        if self.links.len() >= MAX_LINKS {
+            return Err(self.error(at, format!("would be link {} of the tree: at most {MAX_LINKS}", MAX_LINKS + 1)));
         }
         let depth = self.links[parent].depth + movable;
         if depth > MAX_DEPTH {
@@ -335,6 +347,23 @@ impl Tree {
         let child = self.links.len() - 1;
         self.joints.push(Joint { name: name.into(), kind, parent, child, origin, axis, damping: None, coordinate });
         Ok(LinkId(child))
+    }
+
+    /// The coordinate `q` of a new joint, its speed `u_q` and effort `tau_q` are no name the
+    /// tree's other joints' symbols (or time, `t`) have.
+    fn check_symbols(&self, q: &str, at: &str) -> Result<()> {
+        let symbols = |c: &str| [c.to_string(), format!("u_{c}"), format!("tau_{c}")];
+        let new = symbols(q);
+        if new.iter().any(|n| n == "t") {
+            return Err(self.error(at, "its coordinate would be `t`, the name of time"));
+        }
+        for other in self.joints.iter().filter(|j| j.kind != JointType::Fixed) {
+            if let Some(clash) = symbols(&other.coordinate).into_iter().find(|n| new.contains(n)) {
+                let problem = format!("its symbols and joint `{}`'s are both named `{clash}`", other.name);
+                return Err(self.error(at, problem));
+            }
+        }
+        Ok(())
     }
 
     fn link(&self, link: LinkId) -> Result<usize> {
@@ -364,6 +393,10 @@ impl Tree {
         super::mass::rpy_matrix(&self.joints[j].origin.rpy)
     }
 }
+
+/// The most links a tree may have (the largest robots of example-robot-data have under a
+/// hundred and fifty; the checks before a derivation evaluate the mass matrix, `n²` entries).
+pub const MAX_LINKS: usize = 1_000;
 
 /// The most movable joints on the way from the root to any link (a humanoid's hand is about
 /// fifteen). The mass matrix is built by walking each joint's wrench to the root, work that

@@ -31,7 +31,7 @@ pub(crate) fn rotation(g: &mut Graph, q: &[NodeId]) -> M3 {
 }
 
 /// `q' = u` for the joints; for a free base `p' = R v` and `q' = q ⊗ (0, ω) / 2`, which keeps
-/// the quaternion's norm (the dense form's kinematics, "Floating base" in `mod.rs`).
+/// the quaternion's norm (the dense form's kinematics; [`crate::urdf`], "Floating base").
 pub(crate) fn q_dot(g: &mut Graph, local: &Local, q: &[NodeId], u: &[NodeId]) -> Vec<NodeId> {
     let Some((r, _)) = &local.root else { return u.to_vec() };
     let mut out = apply(g, r, &[u[0], u[1], u[2]]).to_vec();

@@ -124,7 +124,10 @@ impl Tree {
                 outputs.push(crate::lower::output(&mut g, &e, &q_dot, n));
             }
         }
-        let energy = if energy { Some(energies(&mut g, &bodies, &kin, &vars.u)?) } else { None };
+        // As in the dense form, the energies are defined when every load but gravity vanishes
+        // with the inputs: not with a joint's damping.
+        let undamped = bodies.joints.iter().all(|j| j.damping.is_none());
+        let energy = if energy && undamped { Some(energies(&mut g, &bodies, &kin, &vars.u)?) } else { None };
         Ok(Equations {
             name: self.name.clone(),
             title: self.title_for(Some(if factored { "recursive" } else { "articulated-body" })),

@@ -71,8 +71,9 @@ use crate::tree::{Form, Tree};
 use parse::{Description, Reader};
 use std::path::Path;
 
-/// How a URDF file is read into a [`System`]: a builder whose terminal call ([`Import::file`]
-/// or [`Import::text`]) takes the robot.
+/// How a URDF file is read: a builder whose terminal call takes the robot, as a [`Tree`]
+/// ([`Import::tree_file`]), a [`System`] ([`Import::file`]), derived ([`Import::derive_file`])
+/// or only checked ([`Import::check_file`]); each `_text` twin reads a string instead.
 #[derive(Clone, Debug, Default)]
 pub struct Import {
     damping: bool,
@@ -225,8 +226,8 @@ impl Import {
             let at =
                 tree.attach(&joint.name, joint.kind, id[joint.parent], joint.origin.clone(), &joint.axis, &child.name)?;
             tree.links[at.0].inertial = child.inertial.clone();
-            if self.damping {
-                tree.joints.last_mut().expect("just attached").damping = joint.damping.clone();
+            if let (true, Some(d)) = (self.damping, &joint.damping) {
+                tree.set_damping(tree.joints.len() - 1, d.clone())?;
             }
             id[joint.child] = at.0;
         }
@@ -272,10 +273,9 @@ impl Import {
 /// under 1 MiB). A longer file, or a device that never ends, is refused once this much is read.
 pub const MAX_FILE_BYTES: u64 = 16 << 20;
 
-/// The most `<link>` elements, and the most `<joint>` elements, a file may have (the
-/// largest robots of example-robot-data have under a hundred and fifty). The checks before a
-/// derivation evaluate the mass matrix, `n²` entries: a thousand joints keep that to a second.
-pub const MAX_LINKS: usize = 1_000;
+/// The most `<link>` elements, and the most `<joint>` elements, a file may have: a tree's
+/// most links.
+pub use crate::tree::MAX_LINKS;
 
 pub use crate::tree::MAX_DEPTH;
 
