@@ -50,6 +50,38 @@ impl Random {
     }
 }
 
+/// A random state of `eqs`: coordinates in ±1.5 (a free base's quaternion made unit), speeds,
+/// accelerations and inputs.
+struct State {
+    q: Vec<f64>,
+    u: Vec<f64>,
+    a: Vec<f64>,
+    w: Vec<f64>,
+}
+
+impl State {
+    fn random(random: &mut Random, eqs: &Equations, floating: bool) -> State {
+        let mut q = random.vector(eqs.coordinates.len(), -1.5, 1.5);
+        if floating {
+            let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+            q[3..7].iter_mut().for_each(|x| *x /= norm);
+        }
+        let n = eqs.speeds.len();
+        let (u, a, w) = (random.vector(n, -2.0, 2.0), random.vector(n, -3.0, 3.0), random.vector(n, -4.0, 4.0));
+        State { q, u, a, w }
+    }
+
+    fn value(&self, v: Var) -> f64 {
+        match v.kind {
+            VarKind::Coordinate => self.q[v.index],
+            VarKind::Speed => self.u[v.index],
+            VarKind::Acceleration => self.a[v.index],
+            VarKind::Input => self.w[v.index],
+            _ => 0.0,
+        }
+    }
+}
+
 /// `u'` of derived equations at `value`: the closed form, or `T u' = rhs` by LU.
 fn u_dot(eqs: &Equations, value: &dyn Fn(Var) -> f64) -> Vec<f64> {
     match &eqs.u_dot {
@@ -194,20 +226,8 @@ fn every_form_of_the_committed_robots_is_their_dense_form() {
             assert_eq!((&r.coordinates, &r.speeds, &r.frames), (&d.coordinates, &d.speeds, &d.frames));
             let mut random = Random(11);
             for _ in 0..10 {
-                let mut q = random.vector(r.coordinates.len(), -1.5, 1.5);
-                if floating {
-                    let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-                    q[3..7].iter_mut().for_each(|x| *x /= norm);
-                }
-                let n = r.speeds.len();
-                let (u, a, w) = (random.vector(n, -2.0, 2.0), random.vector(n, -3.0, 3.0), random.vector(n, -4.0, 4.0));
-                let value = |v: Var| match v.kind {
-                    VarKind::Coordinate => q[v.index],
-                    VarKind::Speed => u[v.index],
-                    VarKind::Acceleration => a[v.index],
-                    VarKind::Input => w[v.index],
-                    _ => 0.0,
-                };
+                let state = State::random(&mut random, r, floating);
+                let value = |v: Var| state.value(v);
                 let mut pairs = vec![(u_dot(r, &value), u_dot(d, &value))];
                 for o in &d.outputs {
                     pairs.push((output(r, &o.name, &value), output(d, &o.name, &value)));
@@ -260,20 +280,8 @@ fn the_recursive_form_of_a_tree_is_its_dense_form() {
         let mut random = Random(0x2545_f491_4f6c_dd1d ^ u64::from(floating));
         let mut worst: Vec<(&str, f64)> = vec![];
         for _ in 0..20 {
-            let mut q = random.vector(r.coordinates.len(), -1.5, 1.5);
-            if floating {
-                let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-                q[3..7].iter_mut().for_each(|x| *x /= norm);
-            }
-            let n = r.speeds.len();
-            let (u, a, w) = (random.vector(n, -2.0, 2.0), random.vector(n, -3.0, 3.0), random.vector(n, -4.0, 4.0));
-            let value = |v: Var| match v.kind {
-                VarKind::Coordinate => q[v.index],
-                VarKind::Speed => u[v.index],
-                VarKind::Acceleration => a[v.index],
-                VarKind::Input => w[v.index],
-                _ => 0.0,
-            };
+            let state = State::random(&mut random, r, floating);
+            let value = |v: Var| state.value(v);
             let mut check = |what: &'static str, x: Vec<f64>, reference: Vec<f64>| {
                 let e = relative(&x, &reference);
                 assert!(e <= BOUND, "floating {floating}: {what} differs by {e:e}");

@@ -267,11 +267,25 @@ impl Graph {
 
     /// The sum of `terms` (flattened, constants folded, canonically ordered).
     pub fn add(&mut self, terms: impl IntoIterator<Item = NodeId>) -> NodeId {
+        self.sum_terms(terms, true)
+    }
+
+    /// The sum of `terms` with each operand kept as one term: a term that is itself a sum is
+    /// not opened up (constants still fold, zeros drop). For a sum that is also used on its
+    /// own, such as a running total passed along a chain of bodies: flattened, each partial
+    /// total would repeat the terms of the one before, and a chain of `n` would cost `n²`
+    /// additions where kept it costs `n`.
+    pub fn add_kept(&mut self, terms: impl IntoIterator<Item = NodeId>) -> NodeId {
+        self.sum_terms(terms, false)
+    }
+
+    /// [`Graph::add`] (`open`: a sum's terms become terms) or [`Graph::add_kept`].
+    fn sum_terms(&mut self, terms: impl IntoIterator<Item = NodeId>, open: bool) -> NodeId {
         let mut flat = Vec::new();
         let mut constant = Rational::integer(0);
         for t in terms {
             match self.node(t).clone() {
-                Node::Add(xs) => flat.extend(xs),
+                Node::Add(xs) if open => flat.extend(xs),
                 Node::Num(r) => match add_rational(constant, r) {
                     Some(sum) => constant = sum,
                     // Beyond 128-bit numerators: the sum so far becomes a rounded term.
@@ -292,39 +306,6 @@ impl Graph {
             _ => {
                 flat.sort_by_key(|id| self.canonical_rank(*id));
                 self.intern(Node::Add(flat))
-            }
-        }
-    }
-
-    /// The sum of `terms` with each operand kept as one term: a term that is itself a sum is
-    /// not opened up (constants still fold, zeros drop). For a sum that is also used on its
-    /// own, such as a running total passed along a chain of bodies: flattened, each partial
-    /// total would repeat the terms of the one before, and a chain of `n` would cost `n²`
-    /// additions where kept it costs `n`.
-    pub fn add_kept(&mut self, terms: impl IntoIterator<Item = NodeId>) -> NodeId {
-        let mut kept = Vec::new();
-        let mut constant = Rational::integer(0);
-        for t in terms {
-            match self.node(t).clone() {
-                Node::Num(r) => match add_rational(constant, r) {
-                    Some(sum) => constant = sum,
-                    None => {
-                        kept.push(self.rounded(constant));
-                        constant = r;
-                    }
-                },
-                _ => kept.push(t),
-            }
-        }
-        if constant.num() != 0 {
-            kept.push(self.num(constant));
-        }
-        match kept.len() {
-            0 => self.int(0),
-            1 => kept[0],
-            _ => {
-                kept.sort_by_key(|id| self.canonical_rank(*id));
-                self.intern(Node::Add(kept))
             }
         }
     }
