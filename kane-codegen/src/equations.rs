@@ -140,4 +140,23 @@ pub struct Equations {
     /// Further functions of the state (the joint-space functions a controller calls), in
     /// the order they are emitted.
     pub outputs: Vec<Output>,
+    /// A contact set's forces (emitted as `CONTACTS`, `N_CONTACT_FORCES`, `contact_forces`
+    /// and, with point contacts, `friction_cone_ratios`); `None` without contacts.
+    pub contacts: Option<ContactForces>,
+}
+
+/// The forces of a model's contacts: what holds each contact frame, from the generalized
+/// constraint forces of Eq. 96.
+#[derive(Clone, Debug)]
+pub struct ContactForces {
+    /// Each contact's name and how many components its force has: 3 (a point contact's
+    /// force) or 6 (a rigid contact's force, then its moment about the frame's origin).
+    pub contacts: Vec<(String, usize)>,
+    /// The components, contact by contact, in world axes, written in the accelerations
+    /// ([`VarKind::Acceleration`](crate::VarKind::Acceleration)): the generated function
+    /// computes `u'` first, with `u_dot`.
+    pub forces: Vec<NodeId>,
+    /// Each point contact's friction-cone ratio `|f_t| / f_n` (tangential over normal force),
+    /// in the order of the point contacts, written in the accelerations too.
+    pub friction_cone_ratios: Vec<NodeId>,
 }

@@ -327,6 +327,7 @@ fn lower_guarded(
         unit_norm: vec![],
         frames: frame_names.to_vec(),
         outputs,
+        contacts: None,
     })
 }
 

@@ -105,8 +105,22 @@ pub const ROBOTS: &[&str] = &["panda", "ur5", "solo12"];
 /// the recursive form).
 pub const FLOATING_ROBOTS: &[&str] = &["solo12"];
 
+/// The contact sets kane-robots commits, as `<robot>_floating_<set>`: the floating robot, the
+/// set's name and its contacts (`frame`, or `frame:6d`).
+pub const CONTACT_SETS: &[(&str, &str, &str)] =
+    &[("solo12", "four_feet", "FL_FOOT,FR_FOOT,HL_FOOT,HR_FOOT"), ("solo12", "diagonal", "FL_FOOT,HR_FOOT")];
+
 /// Where kane-robots keeps the URDF files and the generated modules, relative to the root.
 pub const ROBOTS_DIR: &str = "robots";
+
+/// Options for a committed contact set: the contact forces, the generalized constraint forces,
+/// the energies, libm (no_std) and a `Model` impl (no joint-space functions: the robot's own
+/// module has them).
+pub fn contact_set_options() -> Options {
+    let mut o = Options { inversion: Inversion::Numeric, energy: true, ..Options::default() };
+    o.codegen.model_impl("kane_runtime").command(REFRESH_COMMAND);
+    o
+}
 
 /// Options for a committed robot: forward dynamics by the numeric solve (no closed form of a
 /// 6- to 12-joint inverse), the joint-space functions, libm (no_std) and a `Model` impl.
@@ -143,6 +157,13 @@ pub fn refresh_robots(root: &Path) -> Result<Vec<PathBuf>> {
         let mut import = robot_import();
         import.floating_base(true).name(&format!("{name}_floating"));
         generator.derived(import.derive_file(robot_file(root, name), &robot_options())?, robot_options());
+    }
+    for (name, set, contacts) in CONTACT_SETS {
+        let mut import = robot_import();
+        let tree = import.floating_base(true).name(&format!("{name}_floating")).tree_file(robot_file(root, name))?;
+        let contacts: Vec<_> = contacts.split(',').map(kane_sym::tree::Contact::parse).collect::<Result<_>>()?;
+        let set = tree.contact_set(set, &contacts)?;
+        generator.derived(tree.derive_contacts(&set, &contact_set_options())?, contact_set_options());
     }
     written(generator)
 }

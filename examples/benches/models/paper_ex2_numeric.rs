@@ -2,8 +2,8 @@
 // Model `paper_ex2_numeric`: Paper Example 2: particle with the nonholonomic constraint y' = z x' + alpha(t)
 // Operation counts per call:
 //   q_dot: 0 adds, 0 muls, 0 divs (0 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 13 adds, 18 muls, 2 divs (33 total)
-//   u_dot_corrected: 14 adds, 18 muls, 2 divs (34 total)
+//   u_dot (incl. reduced p x p LDL^T solve): 31 adds, 35 muls, 2 divs (68 total)
+//   u_dot_corrected: 32 adds, 35 muls, 2 divs (69 total)
 //   constraint_matrix: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_position: 0 adds, 0 muls, 0 divs (0 total)
 //   residual_velocity: 2 adds, 1 muls, 0 divs (3 total)
@@ -185,14 +185,25 @@ pub fn linear_system(
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
-/// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
-/// diagonal entry means `a` is not (numerically) positive definite.
+/// the lower triangle); `b` becomes `x`, `a` its factors.
 #[allow(clippy::all)]
 #[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
 ) -> Result<(), EvalError> {
+    let inv = factor_spd(a)?;
+    solve_factored(a, &inv, b);
+    Ok(())
+}
+
+/// Factor the symmetric positive definite `a` in place as `L D L^T` (reading the lower
+/// triangle; `L` below the diagonal, `D` on it) and return the pivots' reciprocals. A
+/// pivot `d_j` below `n * eps` times the largest diagonal entry means `a` is not
+/// (numerically) positive definite.
+#[allow(clippy::all)]
+#[allow(dead_code)]
+fn factor_spd<const N: usize>(a: &mut [[f64; N]; N]) -> Result<[f64; N], EvalError> {
     let mut scale: f64 = 0.0;
     for i in 0..N {
         if !(a[i][i] <= scale) {
@@ -227,6 +238,13 @@ fn solve_spd<const N: usize>(
             a[i][j] = s * inv[j];
         }
     }
+    Ok(inv)
+}
+
+/// Solve `L D L^T x = b` in place with the factors of [`factor_spd`].
+#[allow(clippy::all)]
+#[allow(dead_code)]
+fn solve_factored<const N: usize>(a: &[[f64; N]; N], inv: &[f64; N], b: &mut [f64; N]) {
     for i in 0..N {
         let mut s = b[i];
         for k in 0..i {
@@ -244,13 +262,16 @@ fn solve_spd<const N: usize>(
         }
         b[i] = s;
     }
-    Ok(())
 }
 
 /// Solve `T u' = rhs` for `T = [A1; A2 Q]` with `A1 = [-A I]` (Eq. 19): the first
 /// `N - P` rows give `u_D' = A u_I' + b1` (`b1` their right-hand side), which turns the
 /// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
-/// positive definite system solved by `L D L^T` ([`solve_spd`]).
+/// positive definite system solved by `L D L^T` ([`factor_spd`]). Near a toggle
+/// position of the partition `A` is large and `A2 Q A2^T` holds it squared, which costs
+/// the reduced solve accuracy that `T` itself does not lose: one step of iterative
+/// refinement (the residual `rhs - T u'`, solved again with the same factors) wins it
+/// back while the reduced system's condition number times `eps` is well below 1.
 #[allow(clippy::all)]
 #[allow(dead_code)]
 fn solve_reduced<const N: usize, const P: usize>(
@@ -260,14 +281,8 @@ fn solve_reduced<const N: usize, const P: usize>(
 ) -> Result<(), EvalError> {
     let d = N - P;
     let mut m = [[0.0; P]; P];
-    let mut r = [0.0; P];
     for i in 0..P {
         let row = &t[d + i];
-        let mut s = rhs[d + i];
-        for k in 0..d {
-            s -= row[P + k] * rhs[k];
-        }
-        r[i] = s;
         for j in 0..P {
             let mut s = row[j];
             for k in 0..d {
@@ -276,16 +291,53 @@ fn solve_reduced<const N: usize, const P: usize>(
             m[i][j] = s;
         }
     }
-    solve_spd(&mut m, &mut r)?;
+    let inv = factor_spd(&mut m)?;
+    reduced_apply::<N, P>(t, &m, &inv, rhs, out);
+    let mut residual = [0.0; N];
+    for i in 0..N {
+        let mut s = rhs[i];
+        for j in 0..N {
+            s -= t[i][j] * out[j];
+        }
+        residual[i] = s;
+    }
+    let mut correction = [0.0; N];
+    reduced_apply::<N, P>(t, &m, &inv, &residual, &mut correction);
+    for i in 0..N {
+        out[i] += correction[i];
+    }
+    Ok(())
+}
+
+/// `T x = b` with `A2 Q A2^T` factored ([`solve_reduced`]).
+#[allow(clippy::all)]
+#[allow(dead_code)]
+fn reduced_apply<const N: usize, const P: usize>(
+    t: &[[f64; N]; N],
+    m: &[[f64; P]; P],
+    inv: &[f64; P],
+    b: &[f64; N],
+    out: &mut [f64; N],
+) {
+    let d = N - P;
+    let mut r = [0.0; P];
+    for i in 0..P {
+        let row = &t[d + i];
+        let mut s = b[d + i];
+        for k in 0..d {
+            s -= row[P + k] * b[k];
+        }
+        r[i] = s;
+    }
+    solve_factored(m, inv, &mut r);
     for k in 0..d {
-        let mut s = rhs[k];
+        let mut s = b[k];
         for j in 0..P {
             s -= t[k][j] * r[j];
         }
         out[P + k] = s;
     }
     out[..P].copy_from_slice(&r);
-    Ok(())
 }
 
 /// Generalized accelerations `u'` with the acceleration-level constraints shifted: `u_D' - A u_I' - A' u_I - B' = shift`
@@ -496,7 +548,7 @@ pub const POSITION_JACOBIAN_INPUTS: [usize; 0] = [];
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
 #[allow(dead_code)]
-pub const U_DOT_OPS: usize = 33;
+pub const U_DOT_OPS: usize = 68;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

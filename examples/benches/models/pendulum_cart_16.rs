@@ -1060,14 +1060,25 @@ pub fn linear_system(
 }
 
 /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
-/// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
-/// diagonal entry means `a` is not (numerically) positive definite.
+/// the lower triangle); `b` becomes `x`, `a` its factors.
 #[allow(clippy::all)]
 #[allow(dead_code)]
 fn solve_spd<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
 ) -> Result<(), EvalError> {
+    let inv = factor_spd(a)?;
+    solve_factored(a, &inv, b);
+    Ok(())
+}
+
+/// Factor the symmetric positive definite `a` in place as `L D L^T` (reading the lower
+/// triangle; `L` below the diagonal, `D` on it) and return the pivots' reciprocals. A
+/// pivot `d_j` below `n * eps` times the largest diagonal entry means `a` is not
+/// (numerically) positive definite.
+#[allow(clippy::all)]
+#[allow(dead_code)]
+fn factor_spd<const N: usize>(a: &mut [[f64; N]; N]) -> Result<[f64; N], EvalError> {
     let mut scale: f64 = 0.0;
     for i in 0..N {
         if !(a[i][i] <= scale) {
@@ -1102,6 +1113,13 @@ fn solve_spd<const N: usize>(
             a[i][j] = s * inv[j];
         }
     }
+    Ok(inv)
+}
+
+/// Solve `L D L^T x = b` in place with the factors of [`factor_spd`].
+#[allow(clippy::all)]
+#[allow(dead_code)]
+fn solve_factored<const N: usize>(a: &[[f64; N]; N], inv: &[f64; N], b: &mut [f64; N]) {
     for i in 0..N {
         let mut s = b[i];
         for k in 0..i {
@@ -1119,7 +1137,6 @@ fn solve_spd<const N: usize>(
         }
         b[i] = s;
     }
-    Ok(())
 }
 
 /// Indices of the parameters [`q_dot`] reads.

@@ -55,6 +55,25 @@ pub(super) fn constants(eqs: &Equations) -> TokenStream {
             pub const FRAMES: [&str; NF] = #names;
         });
     }
+    if let Some(c) = &eqs.contacts {
+        let names: Vec<String> = c.contacts.iter().map(|(n, _)| n.clone()).collect();
+        let sizes = c.contacts.iter().map(|(_, k)| lit(*k));
+        let (nc, nf, np) = (lit(names.len()), lit(c.forces.len()), lit(c.friction_cone_ratios.len()));
+        let names = strs(&names);
+        items.extend(quote! {
+            /// Number of contacts.
+            pub const NC: usize = #nc;
+            /// The contacts' frames, in the order of [`contact_forces`]' blocks.
+            pub const CONTACTS: [&str; NC] = #names;
+            /// Each contact's number of force components: 3 (a point contact's force) or 6
+            /// (a rigid contact's force, then its moment about the frame's origin).
+            pub const CONTACT_SIZES: [usize; NC] = [#(#sizes),*];
+            /// Number of contact force components, all contacts together.
+            pub const N_CONTACT_FORCES: usize = #nf;
+            /// Number of point contacts (the entries of [`friction_cone_ratios`]).
+            pub const N_POINT_CONTACTS: usize = #np;
+        });
+    }
     items
 }
 

@@ -113,7 +113,7 @@ fn identifiers(eqs: &Equations) -> Result<HashMap<Var, String>, EmitError> {
 ///     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![acc]), u_dot_corrected: None,
 ///     constraint_forces: None, constraint_matrix: vec![], constraint_offset: vec![], intermediates: vec![], patterns: vec![],
 ///     residual_position: vec![], residual_velocity: vec![],
-///     linearization: None, energy: None, unit_norm: vec![], frames: vec![], outputs: vec![],
+///     linearization: None, energy: None, unit_norm: vec![], frames: vec![], outputs: vec![], contacts: None,
 /// };
 /// let src = kane_codegen::emit(&eqs, &Config::new()).unwrap();
 /// assert!(src.contains("out[0] = -(k * x);"));
@@ -150,6 +150,19 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     let mut fns = Vec::new();
     for f in table::builtin(eqs, numeric.as_ref())? {
         fns.push(f.emit(eqs, &ctx)?);
+    }
+    // A function that calls `u_dot` reads what `u_dot` reads.
+    if let Some(k) = fns.iter().position(|f| f.name == "u_dot") {
+        let (parameters, inputs) = (fns[k].parameters.clone(), fns[k].inputs.clone());
+        for f in fns.iter_mut().filter(|f| f.calls_u_dot) {
+            let merged = |own: &mut Vec<usize>, more: &[usize]| {
+                own.extend_from_slice(more);
+                own.sort_unstable();
+                own.dedup();
+            };
+            merged(&mut f.parameters, &parameters);
+            merged(&mut f.inputs, &inputs);
+        }
     }
     let n_builtin = fns.len();
     for o in &eqs.outputs {
@@ -308,6 +321,7 @@ mod tests {
             unit_norm: vec![],
             frames: vec![],
             outputs: vec![],
+            contacts: None,
         }
     }
 

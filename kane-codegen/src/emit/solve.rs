@@ -146,29 +146,43 @@ fn solve_counts(n: usize, p: usize) -> OpCounts {
             muls += j + j + (n - 1 - j) * j + (n - 1 - j);
             adds += j + (n - 1 - j) * j;
         }
-        OpCounts { muls: muls + n * (n - 1) + n, adds: adds + n * (n - 1), divs: n, ..OpCounts::default() }
+        let pairs = n * n.saturating_sub(1);
+        OpCounts { muls: muls + pairs + n, adds: adds + pairs, divs: n, ..OpCounts::default() }
     };
     if n == p {
         return ldlt(n);
     }
-    // The reduction as emitted (d = n - p): p*d multiply-adds for r, p*p*d for A2 Q A2^T, the
-    // p x p LDL^T, d*p multiply-adds for u_D'.
+    // The reduction as emitted (d = n - p): p*p*d multiply-adds for A2 Q A2^T and the p x p
+    // LDL^T once; twice (the solve, then the refinement's) p*d multiply-adds for r and d*p for
+    // u_D' and the p x p triangular solves (counted in ldlt once); n*n for the residual, n
+    // additions of the correction.
     let d = n - p;
-    let fma = p * d + p * p * d + d * p;
+    let fma = 2 * (p * d + d * p) + p * p * d + n * n + p * p.saturating_sub(1);
     let mut c = ldlt(p);
-    c.muls += fma;
-    c.adds += fma;
+    c.muls += fma + p;
+    c.adds += fma + n;
     c
 }
 
-/// The LDLᵀ solve of a symmetric positive definite `T` (unconstrained systems, `T = Q`).
+/// The LDLᵀ solve of a symmetric positive definite `T` (unconstrained systems, `T = Q`), as
+/// a factorization and a solve with the factors (the reduced solve uses both twice over).
 fn spd_solve_fn(ty: &Ident) -> TokenStream {
     quote! {
         /// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
-        /// the lower triangle); `b` becomes `x`. A pivot `d_j` below `n * eps` times the largest
-        /// diagonal entry means `a` is not (numerically) positive definite.
+        /// the lower triangle); `b` becomes `x`, `a` its factors.
         #[allow(clippy::all)]
         fn solve_spd<const N: usize>(a: &mut [[#ty; N]; N], b: &mut [#ty; N]) -> Result<(), EvalError> {
+            let inv = factor_spd(a)?;
+            solve_factored(a, &inv, b);
+            Ok(())
+        }
+
+        /// Factor the symmetric positive definite `a` in place as `L D L^T` (reading the lower
+        /// triangle; `L` below the diagonal, `D` on it) and return the pivots' reciprocals. A
+        /// pivot `d_j` below `n * eps` times the largest diagonal entry means `a` is not
+        /// (numerically) positive definite.
+        #[allow(clippy::all)]
+        fn factor_spd<const N: usize>(a: &mut [[#ty; N]; N]) -> Result<[#ty; N], EvalError> {
             let mut scale: #ty = 0.0;
             for i in 0..N {
                 if !(a[i][i] <= scale) { scale = a[i][i]; }
@@ -198,6 +212,12 @@ fn spd_solve_fn(ty: &Ident) -> TokenStream {
                     a[i][j] = s * inv[j];
                 }
             }
+            Ok(inv)
+        }
+
+        /// Solve `L D L^T x = b` in place with the factors of [`factor_spd`].
+        #[allow(clippy::all)]
+        fn solve_factored<const N: usize>(a: &[[#ty; N]; N], inv: &[#ty; N], b: &mut [#ty; N]) {
             for i in 0..N {
                 let mut s = b[i];
                 for k in 0..i { s -= a[i][k] * b[k]; }
@@ -209,31 +229,29 @@ fn spd_solve_fn(ty: &Ident) -> TokenStream {
                 for k in (i + 1)..N { s -= a[k][i] * b[k]; }
                 b[i] = s;
             }
-            Ok(())
         }
     }
 }
 
 /// The reduced solve of a constrained system's `T u' = rhs`: `u_I'` from the `p × p`
-/// symmetric positive definite `A2 Q A2ᵀ` by LDLᵀ, then `u_D' = A u_I' + A' u_I + B'`.
+/// symmetric positive definite `A2 Q A2ᵀ` by LDLᵀ, then `u_D' = A u_I' + A' u_I + B'`, then
+/// one step of iterative refinement against `T` itself.
 fn reduced_solve_fn(ty: &Ident) -> TokenStream {
     quote! {
         /// Solve `T u' = rhs` for `T = [A1; A2 Q]` with `A1 = [-A I]` (Eq. 19): the first
         /// `N - P` rows give `u_D' = A u_I' + b1` (`b1` their right-hand side), which turns the
         /// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
-        /// positive definite system solved by `L D L^T` ([`solve_spd`]).
+        /// positive definite system solved by `L D L^T` ([`factor_spd`]). Near a toggle
+        /// position of the partition `A` is large and `A2 Q A2^T` holds it squared, which costs
+        /// the reduced solve accuracy that `T` itself does not lose: one step of iterative
+        /// refinement (the residual `rhs - T u'`, solved again with the same factors) wins it
+        /// back while the reduced system's condition number times `eps` is well below 1.
         #[allow(clippy::all)]
         fn solve_reduced<const N: usize, const P: usize>(t: &[[#ty; N]; N], rhs: &[#ty; N], out: &mut [#ty; N]) -> Result<(), EvalError> {
             let d = N - P;
             let mut m = [[0.0; P]; P];
-            let mut r = [0.0; P];
             for i in 0..P {
                 let row = &t[d + i];
-                let mut s = rhs[d + i];
-                for k in 0..d {
-                    s -= row[P + k] * rhs[k];
-                }
-                r[i] = s;
                 for j in 0..P {
                     // (A2 Q)_I + (A2 Q)_D A, with A = -T[k][j] for the constraint rows.
                     let mut s = row[j];
@@ -243,16 +261,42 @@ fn reduced_solve_fn(ty: &Ident) -> TokenStream {
                     m[i][j] = s;
                 }
             }
-            solve_spd(&mut m, &mut r)?;
+            let inv = factor_spd(&mut m)?;
+            reduced_apply::<N, P>(t, &m, &inv, rhs, out);
+            let mut residual = [0.0; N];
+            for i in 0..N {
+                let mut s = rhs[i];
+                for j in 0..N { s -= t[i][j] * out[j]; }
+                residual[i] = s;
+            }
+            let mut correction = [0.0; N];
+            reduced_apply::<N, P>(t, &m, &inv, &residual, &mut correction);
+            for i in 0..N { out[i] += correction[i]; }
+            Ok(())
+        }
+
+        /// `T x = b` with `A2 Q A2^T` factored ([`solve_reduced`]).
+        #[allow(clippy::all)]
+        fn reduced_apply<const N: usize, const P: usize>(t: &[[#ty; N]; N], m: &[[#ty; P]; P], inv: &[#ty; P], b: &[#ty; N], out: &mut [#ty; N]) {
+            let d = N - P;
+            let mut r = [0.0; P];
+            for i in 0..P {
+                let row = &t[d + i];
+                let mut s = b[d + i];
+                for k in 0..d {
+                    s -= row[P + k] * b[k];
+                }
+                r[i] = s;
+            }
+            solve_factored(m, inv, &mut r);
             for k in 0..d {
-                let mut s = rhs[k];
+                let mut s = b[k];
                 for j in 0..P {
                     s -= t[k][j] * r[j];
                 }
                 out[P + k] = s;
             }
             out[..P].copy_from_slice(&r);
-            Ok(())
         }
     }
 }

@@ -179,6 +179,9 @@ pub(super) enum Compute {
     /// A numeric solve of `linear_system` into `_out` ([`super::solve`]): its statements, its
     /// operation count and the parameters and inputs it reads.
     Solve { body: TokenStream, counts: OpCounts, reads: (Vec<usize>, Vec<usize>) },
+    /// Entries of the model's graph written in the accelerations, which the function gets
+    /// from a call of `u_dot` first (its count is not included).
+    AfterUDot(Vec<NodeId>),
 }
 
 /// One function of the state, as the module shows it.
@@ -213,6 +216,8 @@ pub(super) struct EmittedFn {
     pub(super) parameters: Vec<usize>,
     pub(super) inputs: Vec<usize>,
     pub(super) backs: Option<Method>,
+    /// It calls `u_dot` (so it reads what `u_dot` reads too).
+    pub(super) calls_u_dot: bool,
 }
 
 impl StateFn {
@@ -247,10 +252,24 @@ impl StateFn {
         doc.push_str(self.errors);
         let (doc, ty, len) = (docs(&doc), &ctx.ty, &self.len);
         let (ident, name, sig) = (format_ident!("{}", self.name), &self.name, self.args.signature(ty));
+        let calls_u_dot = matches!(self.compute, Compute::AfterUDot(_));
         let (allow, body, counts, (parameters, inputs)) = match self.compute {
             Compute::Roots(roots) => roots_body(ctx, &eqs.graph, &roots, &self.name, self.args)?,
             Compute::RootsOf(graph, roots) => roots_body(ctx, &graph, &roots, &self.name, self.args)?,
             Compute::Solve { body, counts, reads } => (quote!(), body, counts, reads),
+            Compute::AfterUDot(roots) => {
+                let (allow, body, counts, (parameters, inputs)) =
+                    roots_body(ctx, &eqs.graph, &roots, &self.name, Args { u_dot: true, ..self.args })?;
+                let body = quote! {
+                    let u_dot = &{
+                        let mut accelerations = [0.0; NU];
+                        self::u_dot(t, q, u, p, w, &mut accelerations)?;
+                        accelerations
+                    };
+                    #body
+                };
+                (allow, body, counts, (parameters, inputs))
+            }
         };
         let item = quote! {
             #doc
@@ -269,6 +288,7 @@ impl StateFn {
             parameters,
             inputs,
             backs: self.backs,
+            calls_u_dot,
         })
     }
 }
@@ -352,6 +372,9 @@ pub(super) fn builtin(eqs: &Equations, numeric: Option<&Numeric>) -> Result<Vec<
     // Without constraints there is nothing to constrain: no A, residuals or Jacobian.
     if eqs.n_independent < nu {
         fns.extend(constraint_fns(eqs)?);
+    }
+    if let Some(c) = &eqs.contacts {
+        fns.extend(contact_fns(c)?);
     }
     if let Some(e) = &eqs.energy {
         let summary = "Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an\nexact motion (every other load vanishes then), so its drift measures integration error.";
@@ -446,4 +469,44 @@ pub(super) fn further(o: &Output) -> Result<StateFn, EmitError> {
         backs: None,
         counts_label: o.name.clone(),
     })
+}
+
+/// `contact_forces` and, with point contacts, `friction_cone_ratios`: functions of the state
+/// that solve for `u'` first.
+fn contact_fns(c: &crate::equations::ContactForces) -> Result<Vec<StateFn>, EmitError> {
+    let n: usize = c.contacts.iter().map(|(_, k)| k).sum();
+    check_len("contact force components", c.forces.len(), n, "the contacts' sizes")?;
+    let points = c.contacts.iter().filter(|(_, k)| *k == 3).count();
+    check_len("friction-cone ratios", c.friction_cone_ratios.len(), points, "the point contacts")?;
+    let axes = ["fx", "fy", "fz", "mx", "my", "mz"];
+    let names = c.contacts.iter().flat_map(|(f, k)| axes[..*k].iter().map(move |a| format!("{a}_{f}"))).collect();
+    let state_fn = |name: &str, summary: &str, len: TokenStream, roots: &[NodeId], names: Vec<String>| StateFn {
+        name: name.into(),
+        summary: summary.into(),
+        entry_names: Some(names),
+        errors: "\n# Errors\nAs [`u_dot`], whose `u'` it is computed from ([`EvalError::Singular`] at a toggle position of\nthe contact set's dependent speeds); [`EvalError::NonFinite`] when an output is NaN or infinite.\n",
+        args: Args::STATE,
+        len,
+        compute: Compute::AfterUDot(roots.to_vec()),
+        backs: None,
+        counts_label: format!("{name} (besides its u_dot call)"),
+    };
+    let mut fns = vec![state_fn(
+        "contact_forces",
+        "The contact forces: what holds each contact frame, on the robot, in world axes, contact by\ncontact in the order of [`CONTACTS`]: a point contact's force (3 numbers), a rigid contact's force\nand then its moment about the frame's origin (6). From the generalized constraint forces\n`F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of\n[`u_dot`], which it calls.",
+        quote!(N_CONTACT_FORCES),
+        &c.forces,
+        names,
+    )];
+    if points > 0 {
+        let names = c.contacts.iter().filter(|(_, k)| *k == 3).map(|(f, _)| format!("mu_{f}")).collect();
+        fns.push(state_fn(
+            "friction_cone_ratios",
+            "Each point contact's friction-cone ratio `|f_t| / f_n` (the force's tangential magnitude over\nits normal component, the ground's normal being the world's `z`), in the order of the point\ncontacts in [`CONTACTS`]: the contact holds without slipping while it stays below the\nfriction coefficient and `f_n > 0`.",
+            quote!(N_POINT_CONTACTS),
+            &c.friction_cone_ratios,
+            names,
+        ));
+    }
+    Ok(fns)
 }

@@ -38,7 +38,7 @@ pub(crate) use style::{Label, Style};
 ///     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![acc]), u_dot_corrected: None,
 ///     constraint_forces: None, constraint_matrix: vec![], constraint_offset: vec![], intermediates: vec![],
 ///     patterns: vec![], residual_position: vec![], residual_velocity: vec![],
-///     linearization: None, energy: None, unit_norm: vec![], frames: vec![], outputs: vec![],
+///     linearization: None, energy: None, unit_norm: vec![], frames: vec![], outputs: vec![], contacts: None,
 /// };
 /// let forms = ClosedForms::of(&eqs);
 /// assert!(forms.text().contains("  v' = -omega^2*x"));

@@ -53,10 +53,18 @@ pub(crate) fn world(g: &mut Graph, bodies: &Bodies, local: &Local) -> (Vec<M3>, 
     (rotation, origin)
 }
 
-/// Every link's pose: its origin, then its rotation to the world, row-major (12 nodes).
-pub(crate) fn poses(g: &mut Graph, bodies: &Bodies, rotation: &[M3], origin: &[V3]) -> Result<Vec<NodeId>> {
-    let mut poses = Vec::with_capacity(12 * bodies.links.len());
-    for (_, body, r, p) in &bodies.links {
+/// The pose of each link of `frames` (indices into `bodies.links`): its origin, then its
+/// rotation to the world, row-major (12 nodes).
+pub(crate) fn poses(
+    g: &mut Graph,
+    bodies: &Bodies,
+    frames: &[usize],
+    rotation: &[M3],
+    origin: &[V3],
+) -> Result<Vec<NodeId>> {
+    let mut poses = Vec::with_capacity(12 * frames.len());
+    for &f in frames {
+        let (_, body, r, p) = &bodies.links[f];
         let (rb, ob) = (rotation[*body], origin[*body]);
         let p = vector(g, p)?;
         let along = apply(g, &rb, &p);
@@ -79,7 +87,7 @@ fn at_frame(g: &mut Graph, angular: V3, linear: V3, arm: &V3) -> [NodeId; 6] {
     [linear[0], linear[1], linear[2], angular[0], angular[1], angular[2]]
 }
 
-/// Every link's Jacobian, `6 × NU` row-major per frame (the linear velocity of its origin,
+/// The Jacobian of each link of `frames` (`poses` are theirs), `6 × NU` row-major per frame (the linear velocity of its origin,
 /// then its angular velocity, world axes): joint `k` above the frame contributes its subspace
 /// `S_k` in world axes carried from its child's origin `o` to the frame's `p`, `(R S_ω,
 /// R S_v + R S_ω × (p - o))`; a free root's speeds, its axes' columns.
@@ -87,14 +95,16 @@ pub(crate) fn frame_jacobians(
     g: &mut Graph,
     bodies: &Bodies,
     local: &Local,
+    frames: &[usize],
     world: (&[M3], &[V3]),
     poses: &[NodeId],
 ) -> Vec<NodeId> {
     let (rotation, origin) = world;
     let (nb, nu) = (base_sizes(bodies).0, base_sizes(bodies).0 + bodies.joints.len());
     let zero = g.int(0);
-    let mut out = Vec::with_capacity(bodies.links.len() * 6 * nu);
-    for (f, (_, body, _, _)) in bodies.links.iter().enumerate() {
+    let mut out = Vec::with_capacity(frames.len() * 6 * nu);
+    for (f, &link) in frames.iter().enumerate() {
+        let body = &bodies.links[link].1;
         let p = [poses[12 * f], poses[12 * f + 1], poses[12 * f + 2]];
         let mut columns = vec![[zero; 6]; nu];
         let arm = |g: &mut Graph, o: &V3| -> V3 {
@@ -125,7 +135,7 @@ pub(crate) fn frame_jacobians(
     out
 }
 
-/// Every link's `J' u`: the classical acceleration of its origin at `u' = 0` (no gravity),
+/// The `J' u` of each link of `frames`: the classical acceleration of its origin at `u' = 0` (no gravity),
 /// then its angular acceleration, in world axes. With the body's twist `(ω, v)` and
 /// acceleration `(α, a)` from [`motion`] and the frame's origin at `r` in the body's axes:
 /// `R (a + α × r + ω × (v + ω × r))` and `R α`.
@@ -133,6 +143,7 @@ pub(crate) fn frame_biases(
     g: &mut Graph,
     bodies: &Bodies,
     local: &Local,
+    frames: &[usize],
     rotation: &[M3],
     u: &[NodeId],
     root_velocity: Spatial,
@@ -140,8 +151,9 @@ pub(crate) fn frame_biases(
     let zero = vec![g.int(0); u.len()];
     let still = Spatial::zero(g);
     let (velocity, acceleration) = motion(g, bodies, local, u, &zero, (root_velocity, still));
-    let mut out = Vec::with_capacity(6 * bodies.links.len());
-    for (_, body, _, r) in &bodies.links {
+    let mut out = Vec::with_capacity(6 * frames.len());
+    for &f in frames {
+        let (_, body, _, r) = &bodies.links[f];
         let r = vector(g, r)?;
         let (v, a) = (velocity[*body], acceleration[*body]);
         let w_r = cross(g, &v.angular, &r);

@@ -27,6 +27,8 @@
 mod aba;
 mod axis;
 mod bodies;
+mod constrained;
+mod contact;
 mod crba;
 mod dense;
 mod energy;
@@ -35,12 +37,14 @@ mod local;
 mod ltdl;
 pub(crate) mod mass;
 mod model;
+mod partition;
 mod quaternion;
 mod recursive;
 mod rnea;
 pub(crate) mod spatial;
 mod verdict;
 
+pub use contact::{Contact, ContactKind, ContactSet};
 pub(crate) use model::Value;
 pub use model::{Inertial, JointType, LinkId, MAX_DEPTH, MAX_LINKS, Origin, Tree, coordinate_name};
 

@@ -78,7 +78,7 @@ impl Tree {
         let bodies = self.bodies();
         let mut g = Graph::new();
         let parameters = if self.named_inertia { parameter_names(&bodies) } else { vec![] };
-        let vars = declare(&mut g, &bodies, &parameters);
+        let vars = declare(&mut g, &bodies, &parameters, None);
         let kin = local(&mut g, &bodies, &vars.q, &vars.parameters)?;
         let n = vars.u.len();
         let zero = vec![g.int(0); n];
@@ -112,13 +112,16 @@ impl Tree {
         let frames: Vec<String> = bodies.links.iter().map(|l| l.0.clone()).collect();
         if wanted.kinematics() {
             let (rotation, origin) = world(&mut g, &bodies, &kin);
-            let poses = poses(&mut g, &bodies, &rotation, &origin)?;
+            let all: Vec<usize> = (0..bodies.links.len()).collect();
+            let poses = poses(&mut g, &bodies, &all, &rotation, &origin)?;
             let root_velocity = super::rnea::root_motion(&mut g, &bodies, &kin, &vars.u, &zero)?.0;
             for mut e in crate::joint_space::kinematics(wanted, &frames, &vars.speeds, poses.clone()) {
                 e.atoms = match e.form {
                     EntryForm::Direct => e.atoms,
-                    EntryForm::Jacobians => frame_jacobians(&mut g, &bodies, &kin, (&rotation, &origin), &poses),
-                    EntryForm::JacobianRates => frame_biases(&mut g, &bodies, &kin, &rotation, &vars.u, root_velocity)?,
+                    EntryForm::Jacobians => frame_jacobians(&mut g, &bodies, &kin, &all, (&rotation, &origin), &poses),
+                    EntryForm::JacobianRates => {
+                        frame_biases(&mut g, &bodies, &kin, &all, &rotation, &vars.u, root_velocity)?
+                    }
                 };
                 e.form = EntryForm::Direct;
                 outputs.push(crate::lower::output(&mut g, &e, &q_dot, n));
@@ -152,6 +155,7 @@ impl Tree {
             unit_norm: if self.floating { vec![super::quaternion::COORDINATES.to_vec()] } else { vec![] },
             frames: if wanted.kinematics() { frames } else { vec![] },
             outputs,
+            contacts: None,
         })
     }
 
@@ -180,20 +184,22 @@ impl Tree {
     }
 }
 
-/// The model's variables, named and in order.
-struct Vars {
-    coordinates: Vec<String>,
-    speeds: Vec<String>,
-    inputs: Vec<String>,
-    q: Vec<NodeId>,
-    u: Vec<NodeId>,
-    u_dot: Vec<NodeId>,
-    w: Vec<NodeId>,
-    parameters: Vec<NodeId>,
+/// The model's variables, named, in the tree's order (a free base's, then each joint's).
+pub(super) struct Vars {
+    pub(super) coordinates: Vec<String>,
+    pub(super) speeds: Vec<String>,
+    pub(super) inputs: Vec<String>,
+    pub(super) q: Vec<NodeId>,
+    pub(super) u: Vec<NodeId>,
+    pub(super) u_dot: Vec<NodeId>,
+    pub(super) w: Vec<NodeId>,
+    pub(super) parameters: Vec<NodeId>,
 }
 
 /// The free base's coordinates, speeds and inputs (the dense form's names), then each joint's.
-fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String]) -> Vars {
+/// `order[k]`, when given, is where the tree's speed `k` (and its acceleration) stands in the
+/// generated code's `u` (a contact set's `[u_I; u_D]`); without it, at `k`.
+pub(super) fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String], order: Option<&[usize]>) -> Vars {
     g.name_var(Var { kind: VarKind::Time, index: 0 }, "t");
     let mut vars = Vars {
         coordinates: vec![],
@@ -233,8 +239,9 @@ fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String]) -> Vars {
         vars.parameters.push(named(g, VarKind::Parameter, i, p));
     }
     for (k, (speed, input)) in speeds.into_iter().enumerate() {
-        vars.u.push(named(g, VarKind::Speed, k, &speed));
-        vars.u_dot.push(named(g, VarKind::Acceleration, k, &format!("{speed}_dot")));
+        let at = order.map_or(k, |o| o[k]);
+        vars.u.push(named(g, VarKind::Speed, at, &speed));
+        vars.u_dot.push(named(g, VarKind::Acceleration, at, &format!("{speed}_dot")));
         vars.w.push(named(g, VarKind::Input, k, &input));
         vars.speeds.push(speed);
         vars.inputs.push(input);
@@ -249,7 +256,7 @@ fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String]) -> Vars {
 /// mass matrix's own graph would cost a node per operation).
 pub(crate) fn mass_and_gravity(bodies: Bodies) -> Result<MassAndGravity> {
     let mut graph = Graph::new();
-    let vars = declare(&mut graph, &bodies, &[]);
+    let vars = declare(&mut graph, &bodies, &[], None);
     let local = local(&mut graph, &bodies, &vars.q, &vars.parameters)?;
     let n = vars.u.len();
     let zero = vec![graph.int(0); n];

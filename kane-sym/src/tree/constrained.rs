@@ -1,0 +1,321 @@
+//! The paper's form on a tree held by a contact set: full order, no multipliers, the contact
+//! forces explicit.
+//!
+//! The set's `m` constraints are `J u = 0` (`J` the contacts' rows of the frame Jacobians, in
+//! world axes: a point contact's origin velocity, a rigid contact's origin velocity and
+//! angular velocity), and at the acceleration level `J u' + J' u = 0` (`J' u` from the forward
+//! pass, [`super::kinematics::frame_biases`]). With the set's dependent speeds `u_D`
+//! ([`super::partition`]) and the others `u_I`, `J = [J_I J_D]` gives `u_D = A u_I` with
+//! `A = -J_D^{-1} J_I` (`B = 0`: the ground does not move). The equations are Eq. (19) of the
+//! paper with `Q = M` (the composite inertias) and `F - L = w - bias` (the subtree wrenches):
+//!
+//! ```text
+//! [ -A   I ] u' = [ -J_D^{-1} J' u ]        (the constraints, `A' u_I + B'`)
+//! [ A2 M   ]      [ A2 (w - bias)  ]        (Kane's equations for the independent speeds)
+//! ```
+//!
+//! with `A2 = [I A^T]`, solved in the generated code by the reduced `p × p` solve
+//! (`kane_codegen`'s `solve_reduced`). `J_D^{-1}` is formed on the graph by Gauss–Jordan
+//! elimination in the partition's pivot order; the graph drops its structural zeros, so a
+//! quadruped's block-diagonal `J_D` costs four 3 × 3 inverses.
+//!
+//! **Why this is the KKT solution** (Pinocchio's `constraintDynamics`, `M u' + bias = w +
+//! J^T λ`, `J u' = -J' u`): the first rows are `J u' = -J' u` multiplied by `J_D^{-1}`. The
+//! others say `A2 (M u' + bias - w) = 0`, and `A2 J^T = J_I^T + A^T J_D^T = 0`, so `J^T λ`
+//! satisfies them for every `λ`; conversely `A2` has rank `p = n - m` and `J^T` rank `m`, so
+//! the null space of `A2` is exactly the range of `J^T`: `M u' + bias - w = J^T λ` for one
+//! `λ`. Both systems are square and nonsingular, so they have the same `u'`.
+//!
+//! **Contact forces.** The generalized constraint forces are Eq. 96, `F^c = -F + M u' + L`,
+//! here `inverse_dynamics(q, u, u') - w`, and by the argument above `F^c = J^T λ`. `J` has
+//! full row rank (the set was refused otherwise), so `λ` is unique, and the dependent rows
+//! give it: `F^c_D = J_D^T λ`, `λ = J_D^{-T} F^c_D`. `λ` is what holds each frame, on the
+//! robot, in world axes (force, then moment about the frame's origin): Pinocchio's `lambda_c`
+//! in `LOCAL_WORLD_ALIGNED`.
+
+use super::contact::ContactSet;
+use super::crba::mass_matrix;
+use super::energy::energies;
+use super::kinematics::{frame_biases, frame_jacobians, poses, world};
+use super::local::{base_sizes, local};
+use super::model::Tree;
+use super::quaternion::q_dot;
+use super::recursive::declare;
+use super::rnea::{rnea, root_motion};
+use crate::error::{KaneError, Result};
+use crate::generate::{Derived, Options};
+use crate::kane::Inversion;
+use kane_codegen::{Accelerations, ContactForces, Corrected, Equations, Func, Graph, Node, NodeId};
+
+impl Tree {
+    /// Derive the tree held by the contact set `set` (declared on this tree by
+    /// [`Tree::contact_set`]): `u'` of the paper's form with the set's constraints, solved in
+    /// the generated code (`T u' = rhs`, the reduced solve), and the contact forces
+    /// (`contact_forces`, `friction_cone_ratios`, the generalized `constraint_forces` when
+    /// `options.constraint_forces`), the constraint matrix and velocity residuals, `energy`
+    /// and `u_dot_corrected` when asked for. The generated `u` is `[u_I; u_D]` (its `SPEEDS`
+    /// say which), the module is named `<tree>_<set>`. Options that do not apply here are
+    /// refused by name: a scene, `Inversion::Symbolic`, the linearization, and the joint-space
+    /// functions (the tree's own module has them, in the tree's order of speeds).
+    ///
+    /// ```
+    /// use kane_sym::tree::{Contact, Inertial, JointType, Origin, Tree};
+    /// let mut tree = Tree::new("arm", "ground").unwrap();
+    /// let o = |x: f64| Origin::xyz([x, 0.0, 0.0]).unwrap();
+    /// let mut link = tree.root();
+    /// for (k, axis) in [[0, 0, 1], [0, 1, 0], [0, 1, 0], [0, 0, 1]].into_iter().enumerate() {
+    ///     let at = if k == 0 { o(0.0) } else { o(0.5) };
+    ///     link = tree.joint(&format!("j{k}"), JointType::Revolute, link, at, axis, &format!("l{k}")).unwrap();
+    ///     tree.inertial(link, Inertial::point(1, o(0.25)).unwrap()).unwrap();
+    /// }
+    /// tree.frame("tip", link, o(0.5)).unwrap();
+    /// // The tip pinned: three of the four joints' speeds follow from the fourth's.
+    /// let set = tree.contact_set("pinned", &[Contact::point("tip")]).unwrap();
+    /// assert_eq!(set.dependent_speeds().len(), 3);
+    /// let options = kane_sym::generate::Options::default();
+    /// let module = tree.derive_contacts(&set, &options).unwrap().emit(&options.codegen).unwrap();
+    /// assert!(module.source.contains("pub fn contact_forces("));
+    /// assert!(module.source.contains("pub const N_INDEPENDENT: usize = 1;"));
+    /// ```
+    pub fn derive_contacts(&self, set: &ContactSet, options: &Options) -> Result<Derived> {
+        crate::allowance::acquire()?;
+        let refuse = |what: &str| {
+            Err(KaneError::Unsupported { what: format!("the contact set `{}` of `{}`: {what}", set.name, self.name) })
+        };
+        if set.tree != (self.name.clone(), self.links.len(), self.joints.len(), self.floating) {
+            return refuse("it was declared on another tree (or on this one before it changed)");
+        }
+        if !options.scene.fixed.is_empty() || !options.scene.absent_inputs.is_empty() {
+            return refuse("a scene is not supported (the tree's numbers are already folded in)");
+        }
+        if options.inversion == Inversion::Symbolic {
+            return refuse("`Inversion::Symbolic`: u' is solved numerically by the reduced solve");
+        }
+        if options.linearization {
+            return refuse("the linearization is not derived for contact sets yet");
+        }
+        if options.joint_space.any() {
+            return refuse(
+                "joint-space functions (the mass matrix, bias, inverse dynamics and frame functions do not depend on the contacts: the tree's own module has them)",
+            );
+        }
+        let t0 = std::time::Instant::now();
+        let equations = self.constrained(set, options)?;
+        Ok(Derived::of(equations, t0.elapsed().as_secs_f64()))
+    }
+
+    /// The equations of the module documentation.
+    fn constrained(&self, set: &ContactSet, options: &Options) -> Result<Equations> {
+        let bodies = self.bodies();
+        let n = base_sizes(&bodies).0 + bodies.joints.len();
+        let m = set.rows();
+        let dependent = &set.partition.dependent;
+        let independent: Vec<usize> = (0..n).filter(|k| !dependent.contains(k)).collect();
+        let order: Vec<usize> = independent.iter().chain(dependent).copied().collect();
+        let mut position = vec![0; n];
+        order.iter().enumerate().for_each(|(i, &k)| position[k] = i);
+
+        let mut g = Graph::new();
+        let vars = declare(&mut g, &bodies, &[], Some(&position));
+        let kin = local(&mut g, &bodies, &vars.q, &vars.parameters)?;
+        let zero = vec![g.int(0); n];
+        let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
+        let mass = mass_matrix(&mut g, &bodies, &kin);
+        let (rows, rates) = constraint_rows(&mut g, self, set, &kin, &vars.u)?;
+        let jd: Vec<Vec<NodeId>> = rows.iter().map(|row| dependent.iter().map(|&k| row[k]).collect()).collect();
+        let inv = inverse(&mut g, &jd);
+        // A = -J_D^{-1} J_I and the constraints' right-hand side -J_D^{-1} J' u.
+        let a: Vec<Vec<NodeId>> = (0..m)
+            .map(|r| {
+                let column = |k: usize| rows.iter().map(|row| row[k]).collect::<Vec<_>>();
+                independent.iter().map(|&k| neg_dot(&mut g, &inv[r], &column(k))).collect()
+            })
+            .collect();
+        let e: Vec<NodeId> = (0..m).map(|r| neg_dot(&mut g, &inv[r], &rates)).collect();
+        let force: Vec<NodeId> = (0..n)
+            .map(|k| {
+                let minus = g.neg(bias[k]);
+                g.add_kept([vars.w[k], minus])
+            })
+            .collect();
+
+        let p = independent.len();
+        let mut t = Vec::with_capacity(n * n);
+        let mut rhs = e.clone();
+        for r in 0..m {
+            for i in 0..p {
+                t.push(g.neg(a[r][i]));
+            }
+            t.extend((0..m).map(|c| g.int(i128::from(c == r))));
+        }
+        for (i, &ki) in independent.iter().enumerate() {
+            // Row i of A2 M, and of A2 (F - L): speed I_i's own, plus A^T's column.
+            let combine = |g: &mut Graph, own: NodeId, of: &dyn Fn(usize) -> NodeId| {
+                let mut terms = vec![own];
+                terms.extend((0..m).map(|r| g.mul([a[r][i], of(dependent[r])])));
+                g.add_kept(terms)
+            };
+            for &kc in &order {
+                t.push(combine(&mut g, mass[ki * n + kc], &|kr| mass[kr * n + kc]));
+            }
+            rhs.push(combine(&mut g, force[ki], &|kr| force[kr]));
+        }
+
+        let fc_tree: Vec<NodeId> = {
+            let id = rnea(&mut g, &bodies, &kin, &vars.u, &vars.u_dot)?;
+            (0..n)
+                .map(|k| {
+                    let minus = g.neg(vars.w[k]);
+                    g.add_kept([id[k], minus])
+                })
+                .collect()
+        };
+        let lambda: Vec<NodeId> = (0..m)
+            .map(|r| {
+                let terms: Vec<NodeId> = (0..m).map(|s| g.mul([inv[s][r], fc_tree[dependent[s]]])).collect();
+                g.add_kept(terms)
+            })
+            .collect();
+        let contacts = contact_forces(&mut g, set, lambda);
+        let residual_velocity: Vec<NodeId> = (0..m)
+            .map(|r| {
+                let mut terms = vec![vars.u[dependent[r]]];
+                terms.extend(independent.iter().enumerate().map(|(i, &k)| {
+                    let au = g.mul([a[r][i], vars.u[k]]);
+                    g.neg(au)
+                }));
+                g.add_kept(terms)
+            })
+            .collect();
+        let q_dot = q_dot(&mut g, &kin, &vars.q, &vars.u);
+        let undamped = bodies.joints.iter().all(|j| j.damping.is_none());
+        let energy = if options.energy && undamped { Some(energies(&mut g, &bodies, &kin, &vars.u)?) } else { None };
+        Ok(Equations {
+            name: format!("{}_{}", self.name, set.name),
+            title: self.title_for(Some(&format!("on the contact set `{}`", set.name))),
+            coordinates: vars.coordinates,
+            n_independent: p,
+            speeds: order.iter().map(|&k| vars.speeds[k].clone()).collect(),
+            parameters: vec![],
+            inputs: vars.inputs,
+            graph: g,
+            q_dot,
+            u_dot: Accelerations::Linear { t, rhs },
+            u_dot_corrected: options.stabilization.then_some(Corrected::ShiftedRhs),
+            constraint_forces: options.constraint_forces.then(|| order.iter().map(|&k| fc_tree[k]).collect()),
+            constraint_matrix: a.into_iter().flatten().collect(),
+            constraint_offset: zero[..m].to_vec(),
+            intermediates: vec![],
+            patterns: vec![],
+            residual_position: vec![],
+            residual_velocity,
+            linearization: None,
+            energy,
+            unit_norm: if self.floating { vec![super::quaternion::COORDINATES.to_vec()] } else { vec![] },
+            frames: vec![],
+            outputs: vec![],
+            contacts: Some(contacts),
+        })
+    }
+}
+
+/// The set's constraint rows `J` (each `n` entries, in the tree's order of speeds) and their
+/// `J' u`, contact by contact.
+fn constraint_rows(
+    g: &mut Graph,
+    tree: &Tree,
+    set: &ContactSet,
+    kin: &super::local::Local,
+    u: &[NodeId],
+) -> Result<(Vec<Vec<NodeId>>, Vec<NodeId>)> {
+    let bodies = tree.bodies();
+    let n = u.len();
+    let zero = vec![g.int(0); n];
+    let (rotation, origin) = world(g, &bodies, kin);
+    let poses = poses(g, &bodies, &set.links, &rotation, &origin)?;
+    let jacobians = frame_jacobians(g, &bodies, kin, &set.links, (&rotation, &origin), &poses);
+    let root_velocity = root_motion(g, &bodies, kin, u, &zero)?.0;
+    let biases = frame_biases(g, &bodies, kin, &set.links, &rotation, u, root_velocity)?;
+    let (mut rows, mut rates) = (vec![], vec![]);
+    for (c, contact) in set.contacts.iter().enumerate() {
+        for r in 0..contact.kind.rows() {
+            let start = (6 * c + r) * n;
+            rows.push(jacobians[start..start + n].to_vec());
+            rates.push(biases[6 * c + r]);
+        }
+    }
+    Ok((rows, rates))
+}
+
+/// The contact forces `λ` by contact, and each point contact's `|f_t| / f_n` (normal: the
+/// world's `z`).
+fn contact_forces(g: &mut Graph, set: &ContactSet, lambda: Vec<NodeId>) -> ContactForces {
+    let mut ratios = vec![];
+    let mut at = 0;
+    for c in &set.contacts {
+        if c.kind == super::contact::ContactKind::Point {
+            let (fx, fy, fz) = (lambda[at], lambda[at + 1], lambda[at + 2]);
+            let squares = [g.mul([fx, fx]), g.mul([fy, fy])];
+            let tangential = g.add(squares);
+            let magnitude = g.call(Func::Sqrt, tangential);
+            ratios.push(g.div(magnitude, fz));
+        }
+        at += c.kind.rows();
+    }
+    ContactForces {
+        contacts: set.contacts.iter().map(|c| (c.frame.clone(), c.kind.rows())).collect(),
+        forces: lambda,
+        friction_cone_ratios: ratios,
+    }
+}
+
+/// `-(x · y)`, its products summed as kept terms, structural zeros dropped.
+fn neg_dot(g: &mut Graph, x: &[NodeId], y: &[NodeId]) -> NodeId {
+    let mut terms = Vec::with_capacity(x.len());
+    for (&a, &b) in x.iter().zip(y) {
+        if !is_zero(g, a) && !is_zero(g, b) {
+            terms.push(g.mul([a, b]));
+        }
+    }
+    let sum = g.add_kept(terms);
+    g.neg(sum)
+}
+
+fn is_zero(g: &Graph, x: NodeId) -> bool {
+    matches!(g.node(x), Node::Num(r) if r.num() == 0)
+}
+
+/// `a^{-1}` by Gauss–Jordan elimination with the pivots on the diagonal, in order (the
+/// partition chose each row's pivot so at a generic configuration), skipping structural zeros.
+fn inverse(g: &mut Graph, a: &[Vec<NodeId>]) -> Vec<Vec<NodeId>> {
+    let m = a.len();
+    let mut rows: Vec<Vec<NodeId>> = a
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let mut row = r.clone();
+            row.extend((0..m).map(|j| g.int(i128::from(i == j))));
+            row
+        })
+        .collect();
+    for k in 0..m {
+        let one = g.int(1);
+        let reciprocal = g.div(one, rows[k][k]);
+        rows[k] = rows[k].iter().map(|&x| g.mul([x, reciprocal])).collect();
+        for i in (0..m).filter(|&i| i != k) {
+            let factor = rows[i][k];
+            if is_zero(g, factor) {
+                continue;
+            }
+            for c in 0..2 * m {
+                if is_zero(g, rows[k][c]) {
+                    continue;
+                }
+                let product = g.mul([factor, rows[k][c]]);
+                let minus = g.neg(product);
+                rows[i][c] = g.add_kept([rows[i][c], minus]);
+            }
+        }
+    }
+    rows.into_iter().map(|r| r[m..].to_vec()).collect()
+}

@@ -1,0 +1,273 @@
+//! Robots held by contacts (`Tree::contact_set`, `Tree::derive_contacts`): the paper's form
+//! (no multipliers, `u_D = A u_I`, the contact forces from Eq. 96) against the KKT solution
+//! with multipliers, from Pinocchio's `M`, `nle`, contact Jacobians and classical
+//! accelerations (`tests/reference/contacts_pinocchio.py`, which also checks that solution
+//! against Pinocchio's own `constraintDynamics`: 1.7e-12 at worst), on 100 random consistent
+//! states per set (every contact frame at rest).
+//!
+//! - solo12 floating on four feet and on a diagonal pair (point contacts), the panda's hand
+//!   held rigidly (a 6-D contact, fixed base), the UR5's tool pinned (a point contact):
+//!   committed fixtures in `tests/reference/contacts/`.
+//! - Robots kane has not seen (humanoids on two soles, quadrupeds of example-robot-data): the
+//!   ignored `unseen_contact_sets_match_pinocchio`.
+//!
+//! Bound: 1e-10 relative, norm-wise (the issue's figure), or `4 ε cond(KKT)` where the KKT
+//! matrix is worse conditioned than 1e5: both sides solve in `f64` (kane: `J_D^{-1}` in closed
+//! form and the reduced `p × p` solve; the reference: an LU of the KKT matrix), so each is
+//! accurate to about `ε cond`, and the two formulations' rounding differs. Observed worst:
+//! printed by each test. A wrong sign, a missing `J' u`, a force in the wrong frame shows as
+//! 1e-2 or more.
+
+use kane_codegen::{Accelerations, Equations, Var, VarKind};
+use kane_sym::generate::Options;
+use kane_sym::tree::{Contact, Form, Tree};
+use serde_json::Value;
+use std::path::Path;
+
+const BOUND: f64 = 1e-10;
+
+fn relative(x: &[f64], reference: &[f64]) -> f64 {
+    let diff = x.iter().zip(reference).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+    let norm = reference.iter().map(|b| b * b).sum::<f64>().sqrt();
+    if norm > 0.0 { diff / norm } else { diff }
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
+}
+
+/// The contacts of a fixture (or a manifest line): `frame` or `frame:6d`.
+fn contacts(spec: &str) -> Vec<Contact> {
+    spec.split(',').map(|c| Contact::parse(c).expect("a contact")).collect()
+}
+
+/// The worst errors of one set against its fixture, each state held to its bound.
+fn check_set(label: &str, tree: &Tree, contacts: &[Contact], fixture: &Value) -> (f64, f64) {
+    let set = tree.contact_set("held", contacts).expect("the set is accepted");
+    let eqs = tree.derive_contacts(&set, &Options::default()).expect("derived").equations().clone();
+    // The generated u is [u_I; u_D]: SPEEDS say which tree speed stands where.
+    let tree_speeds = tree.derive(Form::Recursive, &Options::default()).unwrap().equations().speeds.clone();
+    let order: Vec<usize> =
+        eqs.speeds.iter().map(|s| tree_speeds.iter().position(|t| t == s).expect("a tree speed")).collect();
+    assert_eq!(eqs.n_independent + set.rows(), order.len());
+    let states = fixture["states"].as_array().expect("states");
+    assert!(states.len() >= 20, "{label}: too few states");
+    let (mut worst_a, mut worst_f) = (0.0f64, 0.0f64);
+    for (k, s) in states.iter().enumerate() {
+        let (q, v, tau) = (numbers(&s["q"]), numbers(&s["v"]), numbers(&s["tau"]));
+        let u: Vec<f64> = order.iter().map(|&i| v[i]).collect();
+        let u_dot = solve(&eqs, &q, &u, &tau);
+        let mut ddq = vec![0.0; u.len()];
+        order.iter().zip(&u_dot).for_each(|(&i, &a)| ddq[i] = a);
+        let contact = eqs.contacts.as_ref().expect("contact forces");
+        let forces = eqs.graph.eval(&contact.forces, &at(&q, &u, &u_dot, &tau));
+        let bound = BOUND.max(4.0 * f64::EPSILON * s["kkt_condition"].as_f64().unwrap());
+        let (ea, ef) = (relative(&ddq, &numbers(&s["ddq"])), relative(&forces, &numbers(&s["lambda"])));
+        assert!(ea <= bound, "{label}, state {k}: u' off by {ea:e} (bound {bound:e})");
+        assert!(ef <= bound, "{label}, state {k}: contact forces off by {ef:e} (bound {bound:e})");
+        // The fixture's speeds are on `J u = 0` to round-off, so `u_D - A u_I` is round-off
+        // of the products `A u_I`: a few ε times `|A| |u|` (A grows near a toggle position).
+        let values = at(&q, &u, &u_dot, &tau);
+        let (residual, a) =
+            (eqs.graph.eval(&eqs.residual_velocity, &values), eqs.graph.eval(&eqs.constraint_matrix, &values));
+        let scale = u.iter().fold(1.0f64, |s, x| s.max(x.abs())) * a.iter().fold(1.0f64, |s, x| s.max(x.abs()));
+        let worst = residual.iter().fold(0.0f64, |s, r| s.max(r.abs()));
+        assert!(
+            worst <= 1e-13 * u.len() as f64 * scale,
+            "{label}, state {k}: u_D - A u_I = {worst:e} (|A| |u| = {scale:e})"
+        );
+        (worst_a, worst_f) = (worst_a.max(ea), worst_f.max(ef));
+    }
+    eprintln!("{label}: worst relative error u' {worst_a:.1e}, contact forces {worst_f:.1e}");
+    (worst_a, worst_f)
+}
+
+fn at<'a>(q: &'a [f64], u: &'a [f64], u_dot: &'a [f64], w: &'a [f64]) -> impl Fn(Var) -> f64 + 'a {
+    move |v| match v.kind {
+        VarKind::Coordinate => q[v.index],
+        VarKind::Speed => u[v.index],
+        VarKind::Acceleration => u_dot[v.index],
+        VarKind::Input => w[v.index],
+        _ => 0.0,
+    }
+}
+
+/// `T u' = rhs` at the state, by nalgebra's LU (not kane's reduced solve).
+fn solve(eqs: &Equations, q: &[f64], u: &[f64], w: &[f64]) -> Vec<f64> {
+    let Accelerations::Linear { t, rhs } = &eqs.u_dot else { panic!("a contact set's u' is a linear system") };
+    let n = rhs.len();
+    let none = vec![0.0; n];
+    let values = eqs.graph.eval(&[t.clone(), rhs.clone()].concat(), &at(q, u, &none, w));
+    let (t, rhs) = values.split_at(n * n);
+    let x = nalgebra::DMatrix::from_row_slice(n, n, t).lu().solve(&nalgebra::DVector::from_column_slice(rhs));
+    x.expect("T is not singular").iter().copied().collect()
+}
+
+fn fixture(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("the fixture")).expect("JSON")
+}
+
+fn committed(name: &str, robot: &str, floating: bool) {
+    let root = xtask::workspace_root();
+    let f = fixture(&root.join(format!("tests/reference/contacts/{name}.json")));
+    let spec: Vec<String> = f["contacts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            let frame = c["frame"].as_str().unwrap();
+            if c["rows"].as_u64() == Some(6) { format!("{frame}:6d") } else { frame.to_string() }
+        })
+        .collect();
+    let tree = xtask::robot_import().floating_base(floating).tree_file(xtask::robot_file(&root, robot)).unwrap();
+    check_set(name, &tree, &contacts(&spec.join(",")), &f);
+}
+
+#[test]
+fn solo12_on_four_feet_matches_pinocchio() {
+    committed("solo12_four_feet", "solo12", true);
+}
+
+#[test]
+fn solo12_on_a_diagonal_pair_matches_pinocchio() {
+    committed("solo12_diagonal", "solo12", true);
+}
+
+#[test]
+fn panda_with_its_hand_held_matches_pinocchio() {
+    committed("panda_hand_held", "panda", false);
+}
+
+#[test]
+fn ur5_with_its_tool_pinned_matches_pinocchio() {
+    committed("ur5_tool_pinned", "ur5", false);
+}
+
+/// Contact sets on robots kane has not seen: each line of `$KANE_CONTACT_FIXTURES/manifest.tsv`
+/// (name, `fixed` or `floating`, contacts, the URDF's path; written by
+/// `contacts_pinocchio.py --urdf`) checked as the committed sets are.
+///
+/// ```text
+/// R=.../example-robot-data/robots
+/// /tmp/pin/bin/python tests/reference/contacts_pinocchio.py --urdf $R/talos_data/robots/talos_reduced.urdf \
+///     --name talos_two_soles --floating --contacts left_sole_link:6d,right_sole_link:6d --out /tmp/kane-contacts
+/// KANE_CONTACT_FIXTURES=/tmp/kane-contacts cargo test -p kane-tests --test contacts -- --ignored --nocapture
+/// ```
+#[test]
+#[ignore = "needs $KANE_CONTACT_FIXTURES, fixtures made by contacts_pinocchio.py --urdf"]
+fn unseen_contact_sets_match_pinocchio() {
+    let dir = std::env::var("KANE_CONTACT_FIXTURES").expect("KANE_CONTACT_FIXTURES: a directory of fixtures");
+    let dir = Path::new(&dir);
+    let manifest = std::fs::read_to_string(dir.join("manifest.tsv")).expect("manifest.tsv");
+    for line in manifest.lines().filter(|l| !l.trim().is_empty()) {
+        let [name, base, spec, urdf] = line.split('\t').collect::<Vec<_>>()[..] else { panic!("line {line:?}") };
+        let tree = xtask::robot_import().floating_base(base == "floating").tree_file(urdf).unwrap();
+        check_set(name, &tree, &contacts(spec), &fixture(&dir.join(format!("{name}.json"))));
+    }
+}
+
+/// The committed module `solo12_floating_four_feet` (the emitted code: `linear_system`, the
+/// reduced solve, `contact_forces` calling `u_dot`, `friction_cone_ratios`) against the same
+/// fixture, at the same bound, and its `constraint_forces` against `J^T λ` of the reference
+/// (Eq. 96: the generalized constraint forces are the contact forces mapped by the Jacobian).
+#[test]
+fn the_committed_four_feet_module_matches_pinocchio() {
+    use kane_robots::solo12_floating_four_feet as m;
+    let f = fixture(&xtask::workspace_root().join("tests/reference/contacts/solo12_four_feet.json"));
+    assert_eq!(m::CONTACTS, ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"]);
+    let coordinates: Vec<&str> = f["coordinates"].as_array().unwrap().iter().map(|c| c.as_str().unwrap()).collect();
+    assert_eq!(m::COORDINATES.to_vec(), coordinates);
+    // Pinocchio's speeds are the tree's: the base's six, then one per joint as the
+    // coordinates list them.
+    let tree_speeds: Vec<String> = ["base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"]
+        .into_iter()
+        .map(String::from)
+        .chain(coordinates[7..].iter().map(|c| format!("u_{c}")))
+        .collect();
+    let order: Vec<usize> =
+        m::SPEEDS.iter().map(|s| tree_speeds.iter().position(|t| t == s).expect("a speed of the tree")).collect();
+    let (mut worst_a, mut worst_f) = (0.0f64, 0.0f64);
+    for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
+        let q: [f64; m::NQ] = numbers(&s["q"]).try_into().unwrap();
+        let (v, tau) = (numbers(&s["v"]), numbers(&s["tau"]));
+        let u: [f64; m::NU] = std::array::from_fn(|i| v[order[i]]);
+        let w: [f64; m::NW] = tau.clone().try_into().unwrap();
+        let mut u_dot = [0.0; m::NU];
+        m::u_dot(0.0, &q, &u, &[], &w, &mut u_dot).unwrap();
+        let mut ddq = vec![0.0; m::NU];
+        order.iter().zip(&u_dot).for_each(|(&i, &a)| ddq[i] = a);
+        let mut forces = [0.0; m::N_CONTACT_FORCES];
+        m::contact_forces(0.0, &q, &u, &[], &w, &mut forces).unwrap();
+        let lambda = numbers(&s["lambda"]);
+        let bound = BOUND.max(4.0 * f64::EPSILON * s["kkt_condition"].as_f64().unwrap());
+        let (ea, ef) = (relative(&ddq, &numbers(&s["ddq"])), relative(&forces, &lambda));
+        assert!(ea <= bound && ef <= bound, "state {k}: u' off by {ea:e}, forces by {ef:e} (bound {bound:e})");
+        let mut ratios = [0.0; m::N_POINT_CONTACTS];
+        m::friction_cone_ratios(0.0, &q, &u, &[], &w, &mut ratios).unwrap();
+        // The forces are good to `bound |λ|` (norm-wise), so a ratio `|f_t| / f_n` to
+        // `bound |λ| (1 + ratio) / |f_n|`.
+        let norm = lambda.iter().map(|x| x * x).sum::<f64>().sqrt();
+        for (c, ratio) in ratios.iter().enumerate() {
+            let (fx, fy, fz) = (lambda[3 * c], lambda[3 * c + 1], lambda[3 * c + 2]);
+            let reference = fx.hypot(fy) / fz;
+            let within = bound * norm * (1.0 + reference.abs()) / fz.abs();
+            assert!((ratio - reference).abs() <= within, "state {k}, foot {c}: ratio {ratio} vs {reference}");
+        }
+        (worst_a, worst_f) = (worst_a.max(ea), worst_f.max(ef));
+    }
+    eprintln!(
+        "solo12_floating_four_feet (compiled): worst relative error u' {worst_a:.1e}, contact forces {worst_f:.1e}"
+    );
+}
+
+/// Bad sets are refused where they are declared, each with what is wrong and where; options
+/// a contact set cannot honour are refused by name.
+#[test]
+fn bad_contact_sets_are_refused_where_declared() {
+    let root = xtask::workspace_root();
+    let tree = xtask::robot_import().floating_base(true).tree_file(xtask::robot_file(&root, "solo12")).unwrap();
+    let refused = |contacts: &[Contact]| tree.contact_set("stance", contacts).unwrap_err().to_string();
+    let e = refused(&[Contact::point("NO_SUCH_FOOT")]);
+    assert!(e.contains("contact `NO_SUCH_FOOT`") && e.contains("names no link or frame"), "{e}");
+    let e = refused(&[Contact::point("FL_FOOT"), Contact::rigid("FL_FOOT")]);
+    assert!(e.contains("holds a frame another contact of the set holds"), "{e}");
+    // Two points of one rigid body: the rotation about the line through them is free, so
+    // their six rows have rank five: the last row that adds nothing is named.
+    let e = refused(&[Contact::point("FL_FOOT"), Contact::point("FL_LOWER_LEG")]);
+    assert!(e.contains("contact `FL_LOWER_LEG` row `fz`") && e.contains("redundant"), "{e}");
+    // A rigid contact on a foot and a point contact on the same foot: the point adds nothing.
+    let e = refused(&[Contact::rigid("FL_FOOT"), Contact::point("FL_LOWER_LEG")]);
+    assert!(e.contains("contact `FL_LOWER_LEG` row `fx`") && e.contains("redundant"), "{e}");
+    assert!(refused(&[]).contains("has no contacts"));
+    assert!(tree.contact_set("two words", &[Contact::point("FL_FOOT")]).is_err());
+    // The ground does not move: a contact there constrains nothing.
+    let fixed = xtask::robot_import().tree_file(xtask::robot_file(&root, "solo12")).unwrap();
+    let e = fixed.contact_set("stance", &[Contact::point("base_link")]).unwrap_err().to_string();
+    assert!(e.contains("no joint moves the frame"), "{e}");
+
+    let set = tree.contact_set("stance", &[Contact::point("FL_FOOT"), Contact::point("HR_FOOT")]).unwrap();
+    let refuses = |options: Options, what: &str| {
+        let e = tree.derive_contacts(&set, &options).unwrap_err().to_string();
+        assert!(e.contains(what), "{what}: {e}");
+    };
+    refuses(Options { linearization: true, ..Options::default() }, "linearization");
+    refuses(Options { inversion: kane_sym::Inversion::Symbolic, ..Options::default() }, "Inversion::Symbolic");
+    refuses(Options { joint_space: kane_sym::JointSpace::all(), ..Options::default() }, "joint-space functions");
+    // A set declared on one tree is not derived on another.
+    let e = fixed.derive_contacts(&set, &Options::default()).unwrap_err().to_string();
+    assert!(e.contains("declared on another tree"), "{e}");
+}
+
+/// A UR5 whose tool is held rigidly has no motion left: every speed is dependent (`p = 0`),
+/// and the module still emits (its `u'` is `-J^{-1} J' u`, its forces from Eq. 96).
+#[test]
+fn a_fully_held_arm_has_no_independent_speeds() {
+    let root = xtask::workspace_root();
+    let tree = xtask::robot_import().tree_file(xtask::robot_file(&root, "ur5")).unwrap();
+    let set = tree.contact_set("held", &[Contact::rigid("tool0")]).unwrap();
+    let options = Options::default();
+    let derived = tree.derive_contacts(&set, &options).unwrap();
+    assert_eq!(derived.equations().n_independent, 0);
+    let module = derived.emit(&options.codegen).unwrap();
+    assert!(module.source.contains("pub const N_INDEPENDENT: usize = 0;"));
+}
