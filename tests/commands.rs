@@ -470,6 +470,17 @@ fn usage_errors_have_their_code_and_help_lists_the_codes() {
         (vec!["--urdf", &urdf, "--out", "/nonexistent", "--recursive", "--form", "articulated"], "two forms"),
         (vec!["--urdf", &urdf, "--out", "/nonexistent", "--form", "fastest"], "unknown form `fastest`"),
         (vec!["paper_ex1", "--out", "/nonexistent", "--form", "dense"], "apply to --urdf robots"),
+        // Contact sets: for a robot, without a form of their own to choose, outputs they have.
+        (vec!["paper_ex1", "--out", "/nonexistent", "--contacts", "tool0"], "--contacts applies to --urdf robots"),
+        (vec!["--urdf", &urdf, "--out", "/nonexistent", "--contact-set", "held"], "give --contacts too"),
+        (
+            vec!["--urdf", &urdf, "--out", "/nonexistent", "--contacts", "tool0", "--form", "dense"],
+            "do not apply with --contacts",
+        ),
+        (
+            vec!["--urdf", &urdf, "--out", "/nonexistent", "--contacts", "tool0", "--outputs", "mass_matrix"],
+            "`mass_matrix` does not apply",
+        ),
     ] {
         let out = Command::new(env!("CARGO_BIN_EXE_kane-derive")).args(&args).output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);

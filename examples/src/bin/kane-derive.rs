@@ -140,6 +140,12 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Args, String> {
     if a.contact_set.is_some() && a.contacts.is_none() {
         return Err("--contact-set names the set of --contacts: give --contacts too".into());
     }
+    if let (Some(_), Some(list)) = (&a.contacts, &a.list) {
+        let other = list.split(',').map(str::trim).find(|n| !n.is_empty() && !CONTACT_OUTPUTS.contains(n));
+        if let Some(other) = other {
+            return Err(format!("--outputs `{other}` does not apply with --contacts (u_dot, energy do)"));
+        }
+    }
     if a.contacts.is_some() && a.markdown.is_some() {
         return Err("--markdown does not apply with --contacts (a contact set has no closed forms to print)".into());
     }
@@ -192,6 +198,9 @@ fn derive_model(a: &Args) -> Result<(Derived, String, Options), String> {
     Ok((derived, model, options))
 }
 
+/// The outputs `--outputs` may list with `--contacts` (`u_dot` is always emitted).
+const CONTACT_OUTPUTS: [&str; 2] = ["u_dot", "energy"];
+
 /// `--contacts`: the robot held by the contact set, with the outputs a contact set has.
 fn derive_contacts(
     a: &Args,
@@ -201,14 +210,7 @@ fn derive_contacts(
 ) -> Result<(Derived, String, Options), String> {
     let mut options = Options { inversion: kane_sym::Inversion::Numeric, energy: true, ..Options::default() };
     if let Some(list) = &a.list {
-        options.energy = false;
-        for name in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
-            match name {
-                "u_dot" => {}
-                "energy" => options.energy = true,
-                other => return Err(format!("--outputs `{other}` does not apply with --contacts (u_dot, energy do)")),
-            }
-        }
+        options.energy = list.split(',').any(|n| n.trim() == "energy");
     }
     let set_name = a.contact_set.as_deref().unwrap_or("contacts");
     options.codegen.command(format!("kane-derive --urdf {} --contacts {spec}", file.display()));
