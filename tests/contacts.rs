@@ -6,8 +6,10 @@
 //! states per set (every contact frame at rest).
 //!
 //! - solo12 floating on four feet and on a diagonal pair (point contacts), the panda's hand
-//!   held rigidly (a 6-D contact, fixed base), the UR5's tool pinned (a point contact):
-//!   committed fixtures in `tests/reference/contacts/`.
+//!   held rigidly (a 6-D contact, fixed base), the UR5's tool pinned (a point contact), and
+//!   closed chains (`tests/reference/closed_chains/`: a planar four-bar knee closed by a
+//!   revolute closure, two arms joined at their tips by a point and by a weld; Pinocchio's
+//!   loop constraints between two joints): committed fixtures in `tests/reference/contacts/`.
 //! - Robots kane has not seen (humanoids on two soles, quadrupeds of example-robot-data): the
 //!   ignored `unseen_contact_sets_match_pinocchio`.
 //!
@@ -20,7 +22,7 @@
 
 use kane_codegen::{Accelerations, Equations, Var, VarKind};
 use kane_sym::generate::Options;
-use kane_sym::tree::{Contact, Form, Tree};
+use kane_sym::tree::{Contact, ContactKind, Form, Tree};
 use serde_json::Value;
 use std::path::Path;
 
@@ -107,40 +109,65 @@ fn fixture(path: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("the fixture")).expect("JSON")
 }
 
-fn committed(name: &str, robot: &str, floating: bool) {
+/// The committed fixture `name` of the robot in `urdf` (relative to the workspace).
+fn committed(name: &str, urdf: &str, floating: bool) {
     let root = xtask::workspace_root();
     let f = fixture(&root.join(format!("tests/reference/contacts/{name}.json")));
-    let spec: Vec<String> = f["contacts"]
+    let contacts: Vec<Contact> = f["contacts"]
         .as_array()
         .unwrap()
         .iter()
         .map(|c| {
             let frame = c["frame"].as_str().unwrap();
-            if c["rows"].as_u64() == Some(6) { format!("{frame}:6d") } else { frame.to_string() }
+            let kind = match c["rows"].as_u64() {
+                Some(3) => ContactKind::Point,
+                Some(5) => ContactKind::Revolute,
+                _ => ContactKind::Rigid,
+            };
+            match c["other"].as_str() {
+                Some(other) => Contact::closure(kind, frame, other),
+                None => Contact::new(kind, frame),
+            }
         })
         .collect();
-    let tree = xtask::robot_import().floating_base(floating).tree_file(xtask::robot_file(&root, robot)).unwrap();
-    check_set(name, &tree, &contacts(&spec.join(",")), &f);
+    let tree = xtask::robot_import().floating_base(floating).tree_file(root.join(urdf)).unwrap();
+    check_set(name, &tree, &contacts, &f);
 }
 
 #[test]
 fn solo12_on_four_feet_matches_pinocchio() {
-    committed("solo12_four_feet", "solo12", true);
+    committed("solo12_four_feet", "robots/urdf/solo12.urdf", true);
 }
 
 #[test]
 fn solo12_on_a_diagonal_pair_matches_pinocchio() {
-    committed("solo12_diagonal", "solo12", true);
+    committed("solo12_diagonal", "robots/urdf/solo12.urdf", true);
 }
 
 #[test]
 fn panda_with_its_hand_held_matches_pinocchio() {
-    committed("panda_hand_held", "panda", false);
+    committed("panda_hand_held", "robots/urdf/panda.urdf", false);
 }
 
 #[test]
 fn ur5_with_its_tool_pinned_matches_pinocchio() {
-    committed("ur5_tool_pinned", "ur5", false);
+    committed("ur5_tool_pinned", "robots/urdf/ur5.urdf", false);
+}
+
+/// A planar four-bar knee closed by a revolute closure (the coupler's end turning on the
+/// rocker's about the hinge): the out-of-plane rows are no constraints, so two of five rows
+/// remain, and the mechanism keeps one degree of freedom.
+#[test]
+fn a_four_bar_knee_closed_by_a_revolute_closure_matches_pinocchio() {
+    committed("four_bar_knee", "tests/reference/closed_chains/four_bar_knee.urdf", false);
+}
+
+/// Two 6-joint arms whose tips meet, a spatial closed chain: joined at a point (3 rows, 9
+/// degrees of freedom left) and welded (6 rows, 6 left).
+#[test]
+fn two_arms_closed_at_their_tips_match_pinocchio() {
+    committed("two_arms_joined", "tests/reference/closed_chains/two_arms.urdf", false);
+    committed("two_arms_welded", "tests/reference/closed_chains/two_arms.urdf", false);
 }
 
 /// Contact sets on robots kane has not seen: each line of `$KANE_CONTACT_FIXTURES/manifest.tsv`
@@ -228,7 +255,7 @@ fn bad_contact_sets_are_refused_where_declared() {
     let tree = xtask::robot_import().floating_base(true).tree_file(xtask::robot_file(&root, "solo12")).unwrap();
     let refused = |contacts: &[Contact]| tree.contact_set("stance", contacts).unwrap_err().to_string();
     let e = refused(&[Contact::point("NO_SUCH_FOOT")]);
-    assert!(e.contains("contact `NO_SUCH_FOOT`") && e.contains("names no link or frame"), "{e}");
+    assert!(e.contains("contact `NO_SUCH_FOOT`") && e.contains("no link or frame of the tree"), "{e}");
     let e = refused(&[Contact::point("FL_FOOT"), Contact::rigid("FL_FOOT")]);
     assert!(e.contains("holds a frame another contact of the set holds"), "{e}");
     // Two points of one rigid body: the rotation about the line through them is free, so
@@ -240,10 +267,14 @@ fn bad_contact_sets_are_refused_where_declared() {
     assert!(e.contains("contact `FL_LOWER_LEG` row `fx`") && e.contains("redundant"), "{e}");
     assert!(refused(&[]).contains("has no contacts"));
     assert!(tree.contact_set("two words", &[Contact::point("FL_FOOT")]).is_err());
-    // The ground does not move: a contact there constrains nothing.
+    // The ground does not move: a contact there constrains nothing; nor does a closure of a
+    // frame on its own body, or on itself.
     let fixed = xtask::robot_import().tree_file(xtask::robot_file(&root, "solo12")).unwrap();
     let e = fixed.contact_set("stance", &[Contact::point("base_link")]).unwrap_err().to_string();
-    assert!(e.contains("no joint moves the frame"), "{e}");
+    assert!(e.contains("no joint moves the frame") && e.contains("constrains nothing"), "{e}");
+    let e = refused(&[Contact::closure(ContactKind::Rigid, "FL_FOOT", "FL_LOWER_LEG")]);
+    assert!(e.contains("contact `FL_FOOT=FL_LOWER_LEG`") && e.contains("within one rigid body"), "{e}");
+    assert!(refused(&[Contact::closure(ContactKind::Point, "FL_FOOT", "FL_FOOT")]).contains("by itself"));
 
     let set = tree.contact_set("stance", &[Contact::point("FL_FOOT"), Contact::point("HR_FOOT")]).unwrap();
     let refuses = |options: Options, what: &str| {

@@ -150,13 +150,14 @@ pub struct Equations {
 #[derive(Clone, Debug)]
 pub struct ContactForces {
     /// Each contact's name and how many components its force has: 3 (a point contact's
-    /// force) or 6 (a rigid contact's force, then its moment about the frame's origin).
+    /// force), 5 (a revolute closure's force and its moment about two axes) or 6 (a rigid
+    /// contact's force, then its moment about the frame's origin).
     pub contacts: Vec<(String, usize)>,
     /// The components, contact by contact, in world axes, written in the accelerations
     /// ([`VarKind::Acceleration`](crate::VarKind::Acceleration)): the generated function
     /// computes `u'` first, with `u_dot`.
     pub forces: Vec<NodeId>,
-    /// Each point contact's friction-cone ratio `|f_t| / f_n` (tangential over normal force),
-    /// in the order of the point contacts, written in the accelerations too.
-    pub friction_cone_ratios: Vec<NodeId>,
+    /// The friction-cone ratio `|f_t| / f_n` (tangential over normal force) of each point
+    /// contact with the ground, by its name, written in the accelerations too.
+    pub friction_cone_ratios: Vec<(String, NodeId)>,
 }

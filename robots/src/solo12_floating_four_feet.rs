@@ -126,8 +126,9 @@ pub const NC: usize = 4;
 #[allow(dead_code)]
 pub const CONTACTS: [&str; NC] = ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"];
 
-/// Each contact's number of force components: 3 (a point contact's force) or 6
-/// (a rigid contact's force, then its moment about the frame's origin).
+/// Each contact's number of force components: 3 (a point contact's force), 5 (a
+/// revolute closure's force and moment about two axes) or 6 (a rigid contact's
+/// force, then its moment about the frame's origin).
 #[allow(dead_code)]
 pub const CONTACT_SIZES: [usize; NC] = [3, 3, 3, 3];
 
@@ -135,7 +136,7 @@ pub const CONTACT_SIZES: [usize; NC] = [3, 3, 3, 3];
 #[allow(dead_code)]
 pub const N_CONTACT_FORCES: usize = 12;
 
-/// Number of point contacts (the entries of [`friction_cone_ratios`]).
+/// Number of point contacts with the ground (the entries of [`friction_cone_ratios`]).
 #[allow(dead_code)]
 pub const N_POINT_CONTACTS: usize = 4;
 
@@ -4875,8 +4876,10 @@ pub fn position_jacobian(
 }
 
 /// The contact forces: what holds each contact frame, on the robot, in world axes, contact by
-/// contact in the order of [`CONTACTS`]: a point contact's force (3 numbers), a rigid contact's force
-/// and then its moment about the frame's origin (6). From the generalized constraint forces
+/// contact in the order of [`CONTACTS`]: a point contact's force (3 numbers), a revolute closure's
+/// force and its moment about the first frame's x and y axes (5), a rigid contact's force and then
+/// its moment about the frame's origin (6); a loop closure's on its first frame (the second bears
+/// the opposite). From the generalized constraint forces
 /// `F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of
 /// [`u_dot`], which it calls.
 ///
@@ -5902,7 +5905,7 @@ pub fn contact_forces(
 
 /// Each point contact's friction-cone ratio `|f_t| / f_n` (the force's tangential magnitude over
 /// its normal component, the ground's normal being the world's `z`), in the order of the point
-/// contacts in [`CONTACTS`]: the contact holds without slipping while it stays below the
+/// contacts with the ground in [`CONTACTS`]: the contact holds without slipping while it stays below the
 /// friction coefficient and `f_n > 0`.
 ///
 /// # Arguments

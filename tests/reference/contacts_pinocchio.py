@@ -38,23 +38,78 @@ from robots_pinocchio import BASE, configuration, joint_values  # noqa: E402
 
 # (fixture name, URDF of robots/urdf, floating base, contacts)
 SETS = [
-    ("solo12_four_feet", "solo12", True, "FL_FOOT,FR_FOOT,HL_FOOT,HR_FOOT"),
-    ("solo12_diagonal", "solo12", True, "FL_FOOT,HR_FOOT"),
-    ("panda_hand_held", "panda", False, "panda_hand_tcp:6d"),
-    ("ur5_tool_pinned", "ur5", False, "tool0"),
+    ("solo12_four_feet", "robots/urdf/solo12", True, "FL_FOOT,FR_FOOT,HL_FOOT,HR_FOOT"),
+    ("solo12_diagonal", "robots/urdf/solo12", True, "FL_FOOT,HR_FOOT"),
+    ("panda_hand_held", "robots/urdf/panda", False, "panda_hand_tcp:6d"),
+    ("ur5_tool_pinned", "robots/urdf/ur5", False, "tool0"),
+    ("four_bar_knee", "tests/reference/closed_chains/four_bar_knee", False, "coupler_end=rocker_end:5d"),
+    ("two_arms_joined", "tests/reference/closed_chains/two_arms", False, "a_tip=b_tip"),
+    ("two_arms_welded", "tests/reference/closed_chains/two_arms", False, "a_tip=b_tip:6d"),
 ]
 STATES = 100
 AGREE = 1e-9
 
 
 def parse(contacts):
+    """(frame, other frame or None, rows): `frame[=other][:3d|5d|6d]`."""
     out = []
     for spec in contacts.split(","):
-        frame, _, kind = spec.partition(":")
-        if kind not in ("", "3d", "6d"):
-            raise SystemExit(f"contact {spec}: the kind is 3d or 6d")
-        out.append((frame, 6 if kind == "6d" else 3))
+        frames, _, kind = spec.partition(":")
+        if kind not in ("", "3d", "5d", "6d"):
+            raise SystemExit(f"contact {spec}: the kind is 3d, 5d or 6d")
+        frame, _, other = frames.partition("=")
+        out.append((frame, other or None, {"": 3, "3d": 3, "5d": 5, "6d": 6}[kind]))
     return out
+
+
+def relative_rows(model, data, frames, contacts):
+    """The contacts' relative Jacobian (LOCAL_WORLD_ALIGNED, 6 rows each: linear, angular) at
+    the kinematics in `data`: the first frame's less the second's (the ground's is zero)."""
+    blocks = []
+    for (fa, fb), (_, _, _) in zip(frames, contacts):
+        j = pin.getFrameJacobian(model, data, fa, pin.LOCAL_WORLD_ALIGNED)
+        if fb is not None:
+            j = j - pin.getFrameJacobian(model, data, fb, pin.LOCAL_WORLD_ALIGNED)
+        blocks.append(j)
+    return blocks
+
+
+def rows_of(blocks, contacts, data, frames):
+    """Each contact's constraint rows: 3 linear, 6 all; a revolute (5) closure's 3 linear rows
+    (the fixtures' revolute closures are planar: the relative angular velocity along the first
+    frame's x and y axes vanishes, checked)."""
+    rows = []
+    for j, (_, _, k), (fa, _) in zip(blocks, contacts, frames):
+        if k == 5 and np.abs(data.oMf[fa].rotation[:, :2].T @ j[3:]).max() > 1e-12:
+            raise SystemExit("a revolute closure here must be planar (its hinge the frame's z axis)")
+        rows.append(j[:3] if k in (3, 5) else j)
+    return np.vstack(rows)
+
+
+def close_loops(model, data, q, frames, contacts):
+    """q moved (Newton, least squares) until every closure's frames coincide (origins; frames
+    too for a rigid closure), or None."""
+    closures = [(fa, fb, k) for (fa, fb), (_, _, k) in zip(frames, contacts) if fb is not None]
+    if not closures:
+        return q
+    for _ in range(60):
+        pin.framesForwardKinematics(model, data, q)
+        pin.computeJointJacobians(model, data, q)
+        residual, jac = [], []
+        for fa, fb, k in closures:
+            a, b = data.oMf[fa], data.oMf[fb]
+            j = pin.getFrameJacobian(model, data, fa, pin.LOCAL_WORLD_ALIGNED) - \
+                pin.getFrameJacobian(model, data, fb, pin.LOCAL_WORLD_ALIGNED)
+            residual.append(a.translation - b.translation)
+            jac.append(j[:3])
+            if k == 6:
+                residual.append(pin.log3(a.rotation @ b.rotation.T))
+                jac.append(j[3:])
+        residual, jac = np.concatenate(residual), np.vstack(jac)
+        if np.linalg.norm(residual) < 1e-14:
+            return q
+        q = pin.integrate(model, q, -np.linalg.lstsq(jac, residual, rcond=None)[0])
+    return None
 
 
 def relative(x, ref):
@@ -65,58 +120,92 @@ def relative(x, ref):
 def record(name, path, floating, contacts, out_dir, count):
     model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(path)
     data = model.createData()
-    frames = [model.getFrameId(f, pin.FrameType.BODY) for f, _ in contacts]
-    kinds = [pin.ContactType.CONTACT_6D if k == 6 else pin.ContactType.CONTACT_3D for _, k in contacts]
-    cmodels = pin.StdVec_RigidConstraintModel([
-        pin.RigidConstraintModel(kind, model, model.frames[f].parentJoint, model.frames[f].placement,
-                                 pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        for f, kind in zip(frames, kinds)])
+    frame_id = lambda f: model.getFrameId(f, pin.FrameType.BODY)  # noqa: E731
+    frames = [(frame_id(f), None if o is None else frame_id(o)) for f, o, _ in contacts]
+    cmodels = []
+    for (fa, fb), (_, _, k) in zip(frames, contacts):
+        kind = pin.ContactType.CONTACT_6D if k == 6 else pin.ContactType.CONTACT_3D
+        a = model.frames[fa]
+        if fb is None:
+            cmodels.append(pin.RigidConstraintModel(kind, model, a.parentJoint, a.placement,
+                                                    pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
+        else:
+            b = model.frames[fb]
+            cmodels.append(pin.RigidConstraintModel(kind, model, a.parentJoint, a.placement, b.parentJoint,
+                                                    b.placement, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
+    cmodels = pin.StdVec_RigidConstraintModel(cmodels)
     cdatas = pin.StdVec_RigidConstraintData([c.createData() for c in cmodels])
     pin.initConstraintDynamics(model, data, cmodels, cdatas)
     settings = pin.ProximalSettings(1e-14, 1e-12, 20)
     rng = np.random.default_rng(20261220)
-    states, worst = [], 0.0
-    for _ in range(count):
-        theta = np.array(joint_values(model, rng, floating))
-        q = configuration(model, theta)
+    states, worst, tries = [], 0.0, 0
+    while len(states) < count:
+        tries += 1
+        if tries > 50 * count:
+            raise SystemExit(f"{name}: could not close the loops")
+        q = close_loops(model, data, configuration(model, np.array(joint_values(model, rng, floating))), frames,
+                        contacts)
+        if q is None:
+            continue
+        theta = coordinates_of(model, q, floating)
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
-        jac = np.vstack([pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)[:k]
-                         for f, (_, k) in zip(frames, contacts)])
+        jac = rows_of(relative_rows(model, data, frames, contacts), contacts, data, frames)
         v = rng.normal(0, 1, model.nv)
         v = v - np.linalg.pinv(jac) @ (jac @ v)
         tau = rng.normal(0, 5, model.nv)
         pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
         pin.updateFramePlacements(model, data)
-        gamma = np.concatenate([
-            np.concatenate([a.linear, a.angular])[:k]
-            for a, (_, k) in zip((pin.getFrameClassicalAcceleration(model, data, f, pin.LOCAL_WORLD_ALIGNED)
-                                  for f in frames), contacts)])
+        acc = []
+        for (fa, fb), (_, _, k) in zip(frames, contacts):
+            a = pin.getFrameClassicalAcceleration(model, data, fa, pin.LOCAL_WORLD_ALIGNED)
+            x = np.concatenate([a.linear, a.angular])
+            if fb is not None:
+                b = pin.getFrameClassicalAcceleration(model, data, fb, pin.LOCAL_WORLD_ALIGNED)
+                x = x - np.concatenate([b.linear, b.angular])
+            acc.append(x[:3] if k in (3, 5) else x)
+        gamma = np.concatenate(acc)
         m = pin.crba(model, data, q).copy()
         m = np.triu(m) + np.triu(m, 1).T
         nle = pin.nonLinearEffects(model, data, q, v)
-        nc = jac.shape[0]
-        kkt = np.block([[m, -jac.T], [jac, np.zeros((nc, nc))]])
-        sol = np.linalg.solve(kkt, np.concatenate([tau - nle, -gamma]))
-        ddq, lam = sol[:model.nv], sol[model.nv:]
+        # Rows no joint moves (a planar chain's out-of-plane ones) are no constraints: their
+        # force is zero (the minimum-norm solution).
+        moving = np.abs(jac).max(axis=1) > 1e-12 * np.abs(jac).max()
+        jm, nc = jac[moving], int(moving.sum())
+        kkt = np.block([[m, -jm.T], [jm, np.zeros((nc, nc))]])
+        sol = np.linalg.solve(kkt, np.concatenate([tau - nle, -gamma[moving]]))
+        ddq, lam = sol[:model.nv], np.zeros(len(moving))
+        lam[moving] = sol[model.nv:]
         pin_ddq = pin.constraintDynamics(model, data, q, v, tau, cmodels, cdatas, settings).copy()
         pin_lam = data.lambda_c.copy()
         worst = max(worst, relative(pin_ddq, ddq), relative(pin_lam, lam))
+        # The revolute closures' moments about the frame's x and y: zero (planar).
+        out, at = [], 0
+        for _, _, k in contacts:
+            width = 3 if k in (3, 5) else 6
+            out += lam[at:at + width].tolist() + ([0.0, 0.0] if k == 5 else [])
+            at += width
         states.append({"q": theta.tolist(), "v": v.tolist(), "tau": tau.tolist(), "ddq": ddq.tolist(),
-                       "lambda": lam.tolist(), "pin_ddq": pin_ddq.tolist(), "pin_lambda": pin_lam.tolist(),
+                       "lambda": out, "pin_ddq": pin_ddq.tolist(), "pin_lambda": pin_lam.tolist(),
                        "kkt_condition": float(np.linalg.cond(kkt))})
     if not worst <= AGREE:
         raise SystemExit(f"{name}: constraintDynamics and the dense KKT solve differ by {worst:.1e}")
     coordinates = BASE + list(model.names[2:]) if floating else list(model.names[1:])
     out = {"set": name, "pinocchio": pin.__version__, "floating": floating, "coordinates": coordinates,
-           "contacts": [{"frame": f, "rows": k} for f, k in contacts], "kkt_vs_constraint_dynamics": worst,
-           "states": states}
+           "contacts": [{"frame": f, "other": o, "rows": k} for f, o, k in contacts],
+           "kkt_vs_constraint_dynamics": worst, "states": states}
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, name + ".json"), "w") as f:
         json.dump(out, f, separators=(",", ":"))
         f.write("\n")
-    print(name, model.nv, "speeds,", sum(k for _, k in contacts), "constraints; KKT vs constraintDynamics",
+    print(name, model.nv, "speeds,", sum(k for _, _, k in contacts), "constraint rows; KKT vs constraintDynamics",
           f"{worst:.1e}")
+
+
+def coordinates_of(model, q, floating):
+    """kane's coordinates (one per joint, a free base's seven) from Pinocchio's q: every joint
+    here is revolute or prismatic with one coordinate (robots_pinocchio.py refuses others)."""
+    return np.array(q[:model.nq])
 
 
 def main():
@@ -130,7 +219,7 @@ def main():
     args = parser.parse_args()
     if args.urdf is None:
         for name, urdf, floating, contacts in SETS:
-            record(name, os.path.join(ROOT, "robots", "urdf", urdf + ".urdf"), floating, parse(contacts),
+            record(name, os.path.join(ROOT, urdf + ".urdf"), floating, parse(contacts),
                    os.path.join(HERE, "contacts"), STATES)
         return
     if not (args.name and args.out and args.contacts):

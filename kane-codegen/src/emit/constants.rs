@@ -65,12 +65,13 @@ pub(super) fn constants(eqs: &Equations) -> TokenStream {
             pub const NC: usize = #nc;
             /// The contacts' frames, in the order of [`contact_forces`]' blocks.
             pub const CONTACTS: [&str; NC] = #names;
-            /// Each contact's number of force components: 3 (a point contact's force) or 6
-            /// (a rigid contact's force, then its moment about the frame's origin).
+            /// Each contact's number of force components: 3 (a point contact's force), 5 (a
+            /// revolute closure's force and moment about two axes) or 6 (a rigid contact's
+            /// force, then its moment about the frame's origin).
             pub const CONTACT_SIZES: [usize; NC] = [#(#sizes),*];
             /// Number of contact force components, all contacts together.
             pub const N_CONTACT_FORCES: usize = #nf;
-            /// Number of point contacts (the entries of [`friction_cone_ratios`]).
+            /// Number of point contacts with the ground (the entries of [`friction_cone_ratios`]).
             pub const N_POINT_CONTACTS: usize = #np;
         });
     }

@@ -476,8 +476,6 @@ pub(super) fn further(o: &Output) -> Result<StateFn, EmitError> {
 fn contact_fns(c: &crate::equations::ContactForces) -> Result<Vec<StateFn>, EmitError> {
     let n: usize = c.contacts.iter().map(|(_, k)| k).sum();
     check_len("contact force components", c.forces.len(), n, "the contacts' sizes")?;
-    let points = c.contacts.iter().filter(|(_, k)| *k == 3).count();
-    check_len("friction-cone ratios", c.friction_cone_ratios.len(), points, "the point contacts")?;
     let axes = ["fx", "fy", "fz", "mx", "my", "mz"];
     let names = c.contacts.iter().flat_map(|(f, k)| axes[..*k].iter().map(move |a| format!("{a}_{f}"))).collect();
     let state_fn = |name: &str, summary: &str, len: TokenStream, roots: &[NodeId], names: Vec<String>| StateFn {
@@ -493,18 +491,19 @@ fn contact_fns(c: &crate::equations::ContactForces) -> Result<Vec<StateFn>, Emit
     };
     let mut fns = vec![state_fn(
         "contact_forces",
-        "The contact forces: what holds each contact frame, on the robot, in world axes, contact by\ncontact in the order of [`CONTACTS`]: a point contact's force (3 numbers), a rigid contact's force\nand then its moment about the frame's origin (6). From the generalized constraint forces\n`F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of\n[`u_dot`], which it calls.",
+        "The contact forces: what holds each contact frame, on the robot, in world axes, contact by\ncontact in the order of [`CONTACTS`]: a point contact's force (3 numbers), a revolute closure's\nforce and its moment about the first frame's x and y axes (5), a rigid contact's force and then\nits moment about the frame's origin (6); a loop closure's on its first frame (the second bears\nthe opposite). From the generalized constraint forces\n`F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of\n[`u_dot`], which it calls.",
         quote!(N_CONTACT_FORCES),
         &c.forces,
         names,
     )];
-    if points > 0 {
-        let names = c.contacts.iter().filter(|(_, k)| *k == 3).map(|(f, _)| format!("mu_{f}")).collect();
+    if !c.friction_cone_ratios.is_empty() {
+        let (names, roots): (Vec<String>, Vec<NodeId>) =
+            c.friction_cone_ratios.iter().map(|(f, r)| (format!("mu_{f}"), *r)).unzip();
         fns.push(state_fn(
             "friction_cone_ratios",
-            "Each point contact's friction-cone ratio `|f_t| / f_n` (the force's tangential magnitude over\nits normal component, the ground's normal being the world's `z`), in the order of the point\ncontacts in [`CONTACTS`]: the contact holds without slipping while it stays below the\nfriction coefficient and `f_n > 0`.",
+            "Each point contact's friction-cone ratio `|f_t| / f_n` (the force's tangential magnitude over\nits normal component, the ground's normal being the world's `z`), in the order of the point\ncontacts with the ground in [`CONTACTS`]: the contact holds without slipping while it stays below the\nfriction coefficient and `f_n > 0`.",
             quote!(N_POINT_CONTACTS),
-            &c.friction_cone_ratios,
+            &roots,
             names,
         ));
     }

@@ -36,12 +36,11 @@
 use super::contact::ContactSet;
 use super::crba::mass_matrix;
 use super::energy::energies;
-use super::kinematics::{frame_biases, frame_jacobians, poses, world};
 use super::local::{base_sizes, local};
 use super::model::Tree;
 use super::quaternion::q_dot;
 use super::recursive::declare;
-use super::rnea::{rnea, root_motion};
+use super::rnea::rnea;
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
 use crate::kane::Inversion;
@@ -121,7 +120,7 @@ impl Tree {
         let zero = vec![g.int(0); n];
         let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
         let mass = mass_matrix(&mut g, &bodies, &kin);
-        let (rows, rates) = constraint_rows(&mut g, self, set, &kin, &vars.u)?;
+        let (rows, rates) = kept_rows(&mut g, &bodies, set, &kin, &vars.u)?;
         let jd: Vec<Vec<NodeId>> = rows.iter().map(|row| dependent.iter().map(|&k| row[k]).collect()).collect();
         let inv = inverse(&mut g, &jd);
         // A = -J_D^{-1} J_I and the constraints' right-hand side -J_D^{-1} J' u.
@@ -219,51 +218,46 @@ impl Tree {
     }
 }
 
-/// The set's constraint rows `J` (each `n` entries, in the tree's order of speeds) and their
-/// `J' u`, contact by contact.
-fn constraint_rows(
+/// The rows of `J` the set keeps ([`super::contact::constraint_rows`], those some joint moves)
+/// and their `J' u`.
+fn kept_rows(
     g: &mut Graph,
-    tree: &Tree,
+    bodies: &super::bodies::Bodies,
     set: &ContactSet,
     kin: &super::local::Local,
     u: &[NodeId],
 ) -> Result<(Vec<Vec<NodeId>>, Vec<NodeId>)> {
-    let bodies = tree.bodies();
-    let n = u.len();
-    let zero = vec![g.int(0); n];
-    let (rotation, origin) = world(g, &bodies, kin);
-    let poses = poses(g, &bodies, &set.links, &rotation, &origin)?;
-    let jacobians = frame_jacobians(g, &bodies, kin, &set.links, (&rotation, &origin), &poses);
-    let root_velocity = root_motion(g, &bodies, kin, u, &zero)?.0;
-    let biases = frame_biases(g, &bodies, kin, &set.links, &rotation, u, root_velocity)?;
-    let (mut rows, mut rates) = (vec![], vec![]);
-    for (c, contact) in set.contacts.iter().enumerate() {
-        for r in 0..contact.kind.rows() {
-            let start = (6 * c + r) * n;
-            rows.push(jacobians[start..start + n].to_vec());
-            rates.push(biases[6 * c + r]);
-        }
+    let (rows, rates) = super::contact::constraint_rows(g, bodies, kin, &set.contacts, &set.links, u)?;
+    let (mut kept, mut kept_rates) = (vec![], vec![]);
+    for &(k, r) in &set.partition.rows {
+        let at = set.contacts[..k].iter().map(|c| c.kind.rows()).sum::<usize>() + r;
+        kept.push(rows[at].clone());
+        kept_rates.push(rates[at]);
     }
-    Ok((rows, rates))
+    Ok((kept, kept_rates))
 }
 
-/// The contact forces `λ` by contact, and each point contact's `|f_t| / f_n` (normal: the
-/// world's `z`).
-fn contact_forces(g: &mut Graph, set: &ContactSet, lambda: Vec<NodeId>) -> ContactForces {
+/// The contact forces by contact from `λ` of the kept rows (a row left out carries none), and
+/// each ground point contact's `|f_t| / f_n` (normal: the world's `z`).
+fn contact_forces(g: &mut Graph, set: &ContactSet, kept: Vec<NodeId>) -> ContactForces {
+    let offsets: Vec<usize> =
+        set.contacts.iter().scan(0, |at, c| Some(std::mem::replace(at, *at + c.kind.rows()))).collect();
+    let mut lambda = vec![g.int(0); set.contacts.iter().map(|c| c.kind.rows()).sum()];
+    for (&(k, r), f) in set.partition.rows.iter().zip(kept) {
+        lambda[offsets[k] + r] = f;
+    }
     let mut ratios = vec![];
-    let mut at = 0;
-    for c in &set.contacts {
-        if c.kind == super::contact::ContactKind::Point {
+    for (c, &at) in set.contacts.iter().zip(&offsets) {
+        if c.kind == super::contact::ContactKind::Point && c.other.is_none() {
             let (fx, fy, fz) = (lambda[at], lambda[at + 1], lambda[at + 2]);
             let squares = [g.mul([fx, fx]), g.mul([fy, fy])];
             let tangential = g.add(squares);
             let magnitude = g.call(Func::Sqrt, tangential);
-            ratios.push(g.div(magnitude, fz));
+            ratios.push((c.name(), g.div(magnitude, fz)));
         }
-        at += c.kind.rows();
     }
     ContactForces {
-        contacts: set.contacts.iter().map(|c| (c.frame.clone(), c.kind.rows())).collect(),
+        contacts: set.contacts.iter().map(|c| (c.name(), c.kind.rows())).collect(),
         forces: lambda,
         friction_cone_ratios: ratios,
     }

@@ -27,6 +27,7 @@
 mod aba;
 mod axis;
 mod bodies;
+mod closure;
 mod constrained;
 mod contact;
 mod crba;

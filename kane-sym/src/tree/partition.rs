@@ -13,17 +13,18 @@
 //! nonzero diagonal at the configuration, and [`super::constrained`] eliminates it in that
 //! order on the graph.
 
-use super::contact::Contact;
-use super::kinematics::{frame_jacobians, poses, world};
+use super::contact::{Contact, constraint_rows};
 use super::local::{base_sizes, local};
 use super::model::Tree;
 use super::recursive::declare;
 use kane_codegen::{Graph, Var, VarKind};
 
-/// The dependent speeds of a contact set, by index into the tree's speeds, in row order:
-/// `dependent[r]` is the pivot of constraint row `r`.
+/// The constraint rows a contact set keeps (`(contact, row)`, in order: a row no joint moves
+/// is left out) and their dependent speeds, by index into the tree's speeds: `dependent[r]` is
+/// the pivot of kept row `r`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(crate) struct Partition {
+    pub(crate) rows: Vec<(usize, usize)>,
     pub(crate) dependent: Vec<usize>,
 }
 
@@ -36,36 +37,45 @@ const PIVOT_FRACTION: f64 = 0.25;
 /// is 1e-15, an independent row's leftover O(1).
 const DEPENDENT: f64 = 1e-9;
 
-/// The partition of `contacts` (held at `links`) on `tree`, or the first dependent row:
-/// `(contact, row name, what is wrong)`.
+/// A row whose entries are all below this fraction of the set's largest is one no joint
+/// moves (a planar mechanism's out-of-plane rows are exactly zero; round-off would be 1e-16).
+pub(crate) const NO_MOTION: f64 = 1e-12;
+
+/// What is wrong with a set: the contact, the row if it is one row, the problem.
+pub(crate) type Refusal = (usize, Option<&'static str>, String);
+
+/// The partition of `contacts` (held at `links`) on `tree`, or the first problem.
 pub(crate) fn partition(
     tree: &Tree,
     contacts: &[Contact],
-    links: &[usize],
-) -> Result<Partition, (usize, &'static str, String)> {
-    let jacobian = jacobian_at_generic_state(tree, links).map_err(|e| (0, "fx", e.to_string()))?;
+    links: &[(usize, Option<usize>)],
+) -> Result<Partition, Refusal> {
+    let jacobian = rows_at_generic_state(tree, contacts, links).map_err(|e| (0, None, e.to_string()))?;
     let bodies = tree.bodies();
-    let n = base_sizes(&bodies).0 + bodies.joints.len();
+    let (nb, n) = (base_sizes(&bodies).0, base_sizes(&bodies).0 + bodies.joints.len());
     let preference = preference(tree, n);
-    let nb = base_sizes(&bodies).0;
-    let mut rows: Vec<(usize, &'static str, Vec<f64>)> = vec![];
+    let largest = jacobian.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
+    let mut candidates: Vec<(usize, usize, &Vec<f64>)> = vec![];
+    let mut at = 0;
     for (k, c) in contacts.iter().enumerate() {
-        let block = &jacobian[k];
-        for (r, name) in c.kind.row_names().iter().enumerate() {
-            rows.push((k, name, block[r * n..(r + 1) * n].to_vec()));
+        let moved: Vec<usize> =
+            (0..c.kind.rows()).filter(|&r| jacobian[at + r].iter().any(|x| x.abs() > NO_MOTION * largest)).collect();
+        if moved.is_empty() {
+            let problem = "no joint moves the frame relative to what holds it: the contact constrains nothing";
+            return Err((k, None, problem.into()));
         }
+        candidates.extend(moved.into_iter().map(|r| (k, r, &jacobian[at + r])));
+        at += c.kind.rows();
     }
-    let mut dependent: Vec<usize> = vec![];
-    let mut reduced: Vec<Vec<f64>> = vec![];
-    for (k, name, row) in rows {
+    let mut kept: Vec<(usize, usize)> = vec![];
+    let (mut dependent, mut reduced): (Vec<usize>, Vec<Vec<f64>>) = (vec![], vec![]);
+    for (k, r, row) in candidates {
+        let name = contacts[k].kind.row_names()[r];
         let scale = row.iter().fold(0.0f64, |s, x| s.max(x.abs()));
-        let mut row = row;
+        let mut row = row.clone();
         for (pivot_row, &col) in reduced.iter().zip(&dependent) {
             let factor = row[col] / pivot_row[col];
             row.iter_mut().zip(pivot_row).for_each(|(x, p)| *x -= factor * p);
-        }
-        if scale == 0.0 {
-            return Err((k, name, "no joint moves the frame in this direction: the row constrains nothing".into()));
         }
         // The joints first, then a free base's speeds: their entries have other units (a
         // base's linear speed moves every frame by 1, a joint by its lever arm), so each
@@ -81,12 +91,13 @@ pub(crate) fn partition(
         }
         let Some(col) = col else {
             let problem = "is a combination of the set's rows before it (at a generic configuration): the set is redundant, and its contact forces would not be unique";
-            return Err((k, name, problem.into()));
+            return Err((k, Some(name), problem.into()));
         };
+        kept.push((k, r));
         dependent.push(col);
         reduced.push(row);
     }
-    Ok(Partition { dependent })
+    Ok(Partition { rows: kept, dependent })
 }
 
 /// The tree's speeds, most preferred first: joints by depth (deepest first, later before
@@ -106,24 +117,46 @@ fn preference(tree: &Tree, n: usize) -> Vec<usize> {
     order
 }
 
-/// Each contact link's Jacobian (`6 × n` row-major, linear rows first, world axes) at a fixed
-/// pseudo-random configuration: joint angles in ±1.2, a free base turned by a unit quaternion.
-fn jacobian_at_generic_state(tree: &Tree, links: &[usize]) -> crate::error::Result<Vec<Vec<f64>>> {
+/// Every row of the set's `J` ([`constraint_rows`]) at a generic configuration (a fixed
+/// pseudo-random one: joint angles in ±1.2, a free base turned by a unit quaternion) that
+/// closes the set's loops: a closure's rows can be independent at configurations it does not
+/// hold and dependent at every one it does (two arms welded tip to tip: their last joints'
+/// axes fall on one line), so the rank is judged where the loops are closed.
+fn rows_at_generic_state(
+    tree: &Tree,
+    contacts: &[Contact],
+    links: &[(usize, Option<usize>)],
+) -> crate::error::Result<Vec<Vec<f64>>> {
     let bodies = tree.bodies();
     let mut g = Graph::new();
     let vars = declare(&mut g, &bodies, &[], None);
     let kin = local(&mut g, &bodies, &vars.q, &vars.parameters)?;
-    let (rotation, origin) = world(&mut g, &bodies, &kin);
-    let poses = poses(&mut g, &bodies, links, &rotation, &origin)?;
-    let jacobians = frame_jacobians(&mut g, &bodies, &kin, links, (&rotation, &origin), &poses);
-    let q = generic_configuration(vars.q.len(), bodies.floating);
-    let values = g.eval(&jacobians, &|v: Var| if v.kind == VarKind::Coordinate { q[v.index] } else { 0.0 });
-    Ok(values.chunks(values.len() / links.len().max(1)).map(<[f64]>::to_vec).collect())
+    let (rows, _) = constraint_rows(&mut g, &bodies, &kin, contacts, links, &vars.u)?;
+    let closure = super::closure::Closure::new(&mut g, &bodies, &kin, contacts, links)?;
+    let n = vars.u.len();
+    let rows = rows.concat();
+    let evaluate = |q: &[f64]| -> Vec<Vec<f64>> {
+        let values = g.eval(&rows, &|v: Var| if v.kind == VarKind::Coordinate { q[v.index] } else { 0.0 });
+        values.chunks(n.max(1)).map(<[f64]>::to_vec).collect()
+    };
+    let mut q = generic_configuration(vars.q.len(), bodies.floating);
+    if let Some(closure) = closure {
+        let (nb, nq_base) = if bodies.floating { (6, 7) } else { (0, 0) };
+        q = closure.close(&g, q, &|q| evaluate(q), (nb, nq_base)).ok_or_else(|| crate::KaneError::Unsupported {
+            what: "the set's loops could not be closed from a generic configuration (Newton's method did not converge): can the frames meet?".into(),
+        })?;
+    }
+    Ok(evaluate(&q))
 }
 
 /// `nq` coordinates in ±1.2 from a fixed xorshift sequence, a free base's quaternion made unit.
 pub(crate) fn generic_configuration(nq: usize, floating: bool) -> Vec<f64> {
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    configuration(nq, floating, 0)
+}
+
+/// [`generic_configuration`] from the xorshift sequence numbered `seed`.
+pub(crate) fn configuration(nq: usize, floating: bool, seed: u64) -> Vec<f64> {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64 ^ seed.wrapping_mul(0xbf58_476d_1ce4_e5b9);
     let mut q: Vec<f64> = (0..nq)
         .map(|_| {
             state ^= state << 13;
