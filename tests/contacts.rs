@@ -220,17 +220,17 @@ fn the_committed_four_feet_module_matches_pinocchio() {
         let u: [f64; m::NU] = std::array::from_fn(|i| v[order[i]]);
         let w: [f64; m::NW] = tau.clone().try_into().unwrap();
         let mut u_dot = [0.0; m::NU];
-        m::u_dot(0.0, &q, &u, &[], &w, &mut u_dot).unwrap();
+        m::u_dot(0.0, &q, &u, &[0.0; m::NP], &w, &mut u_dot).unwrap();
         let mut ddq = vec![0.0; m::NU];
         order.iter().zip(&u_dot).for_each(|(&i, &a)| ddq[i] = a);
         let mut forces = [0.0; m::N_CONTACT_FORCES];
-        m::contact_forces(0.0, &q, &u, &[], &w, &mut forces).unwrap();
+        m::contact_forces(0.0, &q, &u, &[0.0; m::NP], &w, &mut forces).unwrap();
         let lambda = numbers(&s["lambda"]);
         let bound = BOUND.max(4.0 * f64::EPSILON * s["kkt_condition"].as_f64().unwrap());
         let (ea, ef) = (relative(&ddq, &numbers(&s["ddq"])), relative(&forces, &lambda));
         assert!(ea <= bound && ef <= bound, "state {k}: u' off by {ea:e}, forces by {ef:e} (bound {bound:e})");
         let mut ratios = [0.0; m::N_POINT_CONTACTS];
-        m::friction_cone_ratios(0.0, &q, &u, &[], &w, &mut ratios).unwrap();
+        m::friction_cone_ratios(0.0, &q, &u, &[0.0; m::NP], &w, &mut ratios).unwrap();
         // The forces are good to `bound |λ|` (norm-wise), so a ratio `|f_t| / f_n` to
         // `bound |λ| (1 + ratio) / |f_n|`.
         let norm = lambda.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -301,4 +301,87 @@ fn a_fully_held_arm_has_no_independent_speeds() {
     assert_eq!(derived.equations().n_independent, 0);
     let module = derived.emit(&options.codegen).unwrap();
     assert!(module.source.contains("pub const N_INDEPENDENT: usize = 0;"));
+}
+
+/// Solo-12 standing on its four feet (the committed module, simulated by kane-runtime with
+/// projection): from a crouched pose, under the joint torques that hold it in static balance
+/// there (gravity's generalized forces less the feet's minimum-norm forces that carry the
+/// base), pushed by a small base velocity, for half a second (nothing steers it back: with the
+/// push it leaves the balance and at 0.64 s a leg reaches a toggle position of the set's one
+/// partition, which partition switching is for). Every recorded sample holds the feet where they
+/// stand (position residuals, the anchors being the parameters) and at rest (velocity
+/// residuals) to round-off: bound 1e-12 of the coordinates' and speeds' scales (the
+/// projection stops at 4 ε). In the balance the feet push down (every normal force positive
+/// at the start); unsteered, the motion later has a foot pull the ground (these contacts are
+/// bilateral: lift-off is the contact switching, not done yet), which is reported.
+#[test]
+fn solo12_standing_on_its_feet_keeps_them_still_at_every_sample() {
+    use kane_robots::{solo12_floating as free, solo12_floating_four_feet as m};
+    use nalgebra::{DMatrix, DVector};
+    let mut q0 = [0.0; m::NQ];
+    q0[2] = 0.25;
+    q0[6] = 1.0;
+    for leg in 0..4 {
+        let front = leg < 2;
+        q0[7 + 3 * leg + 1] = if front { 0.8 } else { -0.8 };
+        q0[7 + 3 * leg + 2] = if front { -1.6 } else { 1.6 };
+    }
+    let mut poses = [0.0; 12 * free::NF];
+    free::forward_kinematics(0.0, &q0, &[], &mut poses).unwrap();
+    let feet: Vec<usize> = m::CONTACTS.iter().map(|c| free::FRAMES.iter().position(|f| f == c).unwrap()).collect();
+    let p: Vec<f64> = feet.iter().flat_map(|&f| poses[12 * f..12 * f + 3].to_vec()).collect();
+    // Static balance: g = tau + J^T f, no effort on the base, the feet's forces f the
+    // minimum-norm ones that carry the base's share of g.
+    let mut gravity = [0.0; free::NU];
+    free::gravity(0.0, &q0, &[], &mut gravity).unwrap();
+    let mut jacobians = [0.0; 6 * free::NU * free::NF];
+    free::frame_jacobian(0.0, &q0, &[], &mut jacobians).unwrap();
+    let nu = free::NU;
+    let j = DMatrix::from_fn(12, nu, |r, c| jacobians[(6 * feet[r / 3] + r % 3) * nu + c]);
+    let jb = j.columns(0, 6).into_owned();
+    let lambda = &jb * (jb.transpose() * &jb).lu().solve(&DVector::from_column_slice(&gravity[..6])).unwrap();
+    let tau = DVector::from_column_slice(&gravity) - j.transpose() * &lambda;
+    assert!(tau.rows(0, 6).amax() < 1e-9, "the base carries no effort");
+    let mut u0 = [0.0; m::NU];
+    u0[..6].copy_from_slice(&[0.05, -0.03, 0.02, 0.1, -0.05, 0.08]);
+    let sim = kane_runtime::Simulation {
+        params: p,
+        inputs: tau.iter().copied().collect(),
+        q0: q0.to_vec(),
+        u0: u0.to_vec(),
+        t0: 0.0,
+        t_end: 0.5,
+        samples: 101,
+        method: kane_runtime::Method::Dopri5 { rtol: 1e-8, atol: 1e-10 },
+        stabilization: kane_runtime::Stabilization::Projection,
+    };
+    // The start as given has the legs at rest under a moving base: put it on the constraints.
+    let mut sim = sim;
+    let mut x: Vec<f64> = sim.q0.iter().chain(&sim.u0).copied().collect();
+    kane_runtime::project(&m::Model, 0.0, &mut x, &sim.params, &sim.inputs);
+    (sim.q0, sim.u0) = (x[..m::NQ].to_vec(), x[m::NQ..].to_vec());
+    let rec = kane_runtime::simulate(&m::Model, &sim, &|_, _| {}).unwrap();
+    let (mut worst, mut first_pull) = ((0.0f64, 0.0f64), None);
+    for k in 0..rec.t.len() {
+        let qs = rec.q[k].iter().fold(1.0f64, |s, x| s.max(x.abs()));
+        let us = rec.u[k].iter().fold(1.0f64, |s, x| s.max(x.abs()));
+        let rp = rec.residual_position[k].iter().fold(0.0f64, |s, x| s.max(x.abs())) / qs;
+        let rv = rec.residual_velocity[k].iter().fold(0.0f64, |s, x| s.max(x.abs())) / us;
+        worst = (worst.0.max(rp), worst.1.max(rv));
+        let (q, u): ([f64; m::NQ], [f64; m::NU]) =
+            (rec.q[k].clone().try_into().unwrap(), rec.u[k].clone().try_into().unwrap());
+        let w: [f64; m::NW] = sim.inputs.clone().try_into().unwrap();
+        let mut forces = [0.0; m::N_CONTACT_FORCES];
+        m::contact_forces(rec.t[k], &q, &u, &sim.params.clone().try_into().unwrap(), &w, &mut forces).unwrap();
+        let pulls = (0..4).any(|foot| forces[3 * foot + 2] <= 0.0);
+        assert!(k > 0 || !pulls, "in the balance every foot pushes down: {forces:?}");
+        if pulls && first_pull.is_none() {
+            first_pull = Some(rec.t[k]);
+        }
+    }
+    eprintln!(
+        "solo12 standing, 0.5 s: worst recorded residuals, relative: position {:.1e}, velocity {:.1e}; a foot first pulls at t = {first_pull:?}",
+        worst.0, worst.1
+    );
+    assert!(worst.0 <= 1e-12 && worst.1 <= 1e-12, "{worst:?}");
 }

@@ -52,6 +52,44 @@ fn projection_removes_example_3_drift() {
     assert!(projected.1 < plain.1, "velocity drift {plain:?} -> {projected:?}");
 }
 
+/// With projection every recorded sample lies on the constraints to round-off, not only the
+/// states the steps start from: Example 3 over 200 s (Dopri5, rtol 1e-8, atol 1e-10) and the
+/// four-bar through its toggle positions. Bound: 1e-12 relative to the coordinates' scale (the
+/// issue's figure; the projection's own stop is 4 ε of it, ~1e-15) in position, and the
+/// velocity residual `u_D - A u_I - B`, set exactly, to 1e-12 of the speeds' scale.
+#[test]
+fn projection_holds_every_recorded_sample_on_the_constraints() {
+    let check = |label: &str, rec: &kane_runtime::Record| {
+        let mut worst = (0.0f64, 0.0f64);
+        for k in 0..rec.t.len() {
+            let q = rec.q[k].iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            let u = rec.u[k].iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            let p = rec.residual_position[k].iter().fold(0.0f64, |m, x| m.max(x.abs())) / q;
+            let v = rec.residual_velocity[k].iter().fold(0.0f64, |m, x| m.max(x.abs())) / u;
+            worst = (worst.0.max(p), worst.1.max(v));
+        }
+        eprintln!("{label}: worst recorded residuals, relative: position {:.1e}, velocity {:.1e}", worst.0, worst.1);
+        assert!(worst.0 <= 1e-12 && worst.1 <= 1e-12, "{label}: {worst:?}");
+    };
+    let m = Method::Dopri5 { rtol: 1e-8, atol: 1e-10 };
+    check("Example 3, 200 s", &ex3_run_with(m, 200.0, kane_runtime::Stabilization::Projection));
+    let (la, lb, lc, ln) = (1.0f64, 1.2, 1.5, 2.0);
+    let (q2, q3) = four_bar_closure(la, lb, lc, ln, 1.4);
+    let sim = Simulation {
+        params: vec![la, lb, lc, ln, 1.0, 0.7, 9.81],
+        inputs: vec![],
+        q0: vec![1.4, q2, q3],
+        u0: vec![0.0, 0.0, 0.0],
+        t0: 0.0,
+        t_end: 6.0,
+        samples: 601,
+        method: Method::Dopri5 { rtol: 1e-8, atol: 1e-10 },
+        stabilization: kane_runtime::Stabilization::Projection,
+    };
+    let partitioned = kane_runtime::Partitioned::new(models::FOUR_BAR_PARTITIONS).unwrap();
+    check("four-bar, 6 s", &simulate(&partitioned, &sim, &|_, _| {}).unwrap());
+}
+
 /// Baumgarte stabilization (gains 20/s, critically damped) holds Example 3 near its ellipse
 /// over 100 s where the plain acceleration form drifts: the residuals obey
 /// `e' = -2 alpha e + (local error rate)` instead of accumulating, so what is left is the local

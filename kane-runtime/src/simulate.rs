@@ -427,6 +427,13 @@ pub fn simulate_with(
         stepper.advance(&mut rhs, ta, tb, &mut x, &mut calls)?;
         let mut w = sim.inputs.clone();
         inputs_at(tb, &mut w);
+        // With projection every recorded state lies on the constraints, not only those the
+        // steps start from (the next step would project this one anyway).
+        if sim.stabilization == Stabilization::Projection {
+            model.normalize(&mut x[..model.nq()]);
+            rhs.projections += 1;
+            project(model, tb, &mut x, &sim.params, &w);
+        }
         record_sample(model, sim, tb, &x, &w, &mut rec)?;
         if let Some(p) = rhs.progress.as_mut() {
             p(tb);

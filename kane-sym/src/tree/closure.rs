@@ -35,6 +35,79 @@ const CLOSED: f64 = 1e-13;
 /// The largest joint step (radians, metres): a step beyond it is scaled down.
 const LARGEST_STEP: f64 = 0.5;
 
+/// Where a ground contact is held: its origin and, for a rigid or revolute contact, its axes
+/// (a unit quaternion `x y z w`, frame to world), as graph nodes (the module's parameters).
+pub(crate) struct Anchor {
+    pub(crate) origin: V3,
+    pub(crate) quaternion: Option<[NodeId; 4]>,
+}
+
+/// The position residuals of `contacts` (each with the index of the velocity row it pairs
+/// with, into every row of the set): a loop closure's always, a ground contact's where
+/// `anchors` gives where it is held.
+pub(crate) fn residuals(
+    g: &mut Graph,
+    bodies: &Bodies,
+    kin: &Local,
+    contacts: &[Contact],
+    links: &[(usize, Option<usize>)],
+    anchors: &[Option<Anchor>],
+) -> Result<(Vec<NodeId>, Vec<usize>)> {
+    let (rotation, origin) = world(g, bodies, kin);
+    let (mut residual, mut rows, mut at) = (vec![], vec![], 0);
+    for (k, (c, &(a, b))) in contacts.iter().zip(links).enumerate() {
+        let pa = poses(g, bodies, &[a], &rotation, &origin)?;
+        let axis = |p: &[NodeId], j: usize| -> V3 { [p[3 + j], p[6 + j], p[9 + j]] };
+        // The holder's origin and axes: the other frame's, or the anchor's.
+        let holder: Option<(V3, Option<[V3; 3]>)> = match (b, anchors.get(k).and_then(Option::as_ref)) {
+            (Some(b), _) => {
+                let pb = poses(g, bodies, &[b], &rotation, &origin)?;
+                Some(([pb[0], pb[1], pb[2]], Some([axis(&pb, 0), axis(&pb, 1), axis(&pb, 2)])))
+            }
+            (None, Some(anchor)) => {
+                let axes = anchor.quaternion.map(|q| {
+                    let r = super::quaternion::rotation(g, &q);
+                    std::array::from_fn(|j| [r[0][j], r[1][j], r[2][j]])
+                });
+                Some((anchor.origin, axes))
+            }
+            (None, None) => None,
+        };
+        if let Some((ob, axes_b)) = holder {
+            for i in 0..3 {
+                let minus = g.neg(ob[i]);
+                residual.push(g.add([pa[i], minus]));
+                rows.push(at + i);
+            }
+            match (c.kind, axes_b) {
+                (ContactKind::Rigid, Some(eb)) => {
+                    let mut sum = [g.int(0); 3];
+                    for (j, e) in eb.iter().enumerate() {
+                        let term = cross(g, e, &axis(&pa, j));
+                        sum = add3(g, &sum, &term);
+                    }
+                    for (i, s) in sum.into_iter().enumerate() {
+                        residual.push(g.scale(kane_codegen::Rational::new(1, 2).expect("a half"), s));
+                        rows.push(at + 3 + i);
+                    }
+                }
+                (ContactKind::Revolute, Some(eb)) => {
+                    let misaligned = cross(g, &eb[2], &axis(&pa, 2));
+                    for j in 0..2 {
+                        let e = axis(&pa, j);
+                        let terms: Vec<NodeId> = (0..3).map(|i| g.mul([e[i], misaligned[i]])).collect();
+                        residual.push(g.add(terms));
+                        rows.push(at + 3 + j);
+                    }
+                }
+                _ => {}
+            }
+        }
+        at += c.kind.rows();
+    }
+    Ok((residual, rows))
+}
+
 impl Closure {
     /// The residuals of the set's loop closures, or `None` without any.
     pub(crate) fn new(
@@ -47,44 +120,7 @@ impl Closure {
         if links.iter().all(|(_, b)| b.is_none()) {
             return Ok(None);
         }
-        let (rotation, origin) = world(g, bodies, kin);
-        let (mut residual, mut rows, mut at) = (vec![], vec![], 0);
-        for (c, &(a, b)) in contacts.iter().zip(links) {
-            if let Some(b) = b {
-                let pose = poses(g, bodies, &[a, b], &rotation, &origin)?;
-                let (pa, pb) = (&pose[..12], &pose[12..]);
-                let axis = |p: &[NodeId], j: usize| -> V3 { [p[3 + j], p[6 + j], p[9 + j]] };
-                for i in 0..3 {
-                    let minus = g.neg(pb[i]);
-                    residual.push(g.add([pa[i], minus]));
-                    rows.push(at + i);
-                }
-                match c.kind {
-                    ContactKind::Point => {}
-                    ContactKind::Rigid => {
-                        let mut sum = [g.int(0); 3];
-                        for j in 0..3 {
-                            let term = cross(g, &axis(pb, j), &axis(pa, j));
-                            sum = add3(g, &sum, &term);
-                        }
-                        for (i, s) in sum.into_iter().enumerate() {
-                            residual.push(g.scale(kane_codegen::Rational::new(1, 2).expect("a half"), s));
-                            rows.push(at + 3 + i);
-                        }
-                    }
-                    ContactKind::Revolute => {
-                        let misaligned = cross(g, &axis(pb, 2), &axis(pa, 2));
-                        for j in 0..2 {
-                            let e = axis(pa, j);
-                            let terms: Vec<NodeId> = (0..3).map(|i| g.mul([e[i], misaligned[i]])).collect();
-                            residual.push(g.add(terms));
-                            rows.push(at + 3 + j);
-                        }
-                    }
-                }
-            }
-            at += c.kind.rows();
-        }
+        let (residual, rows) = residuals(g, bodies, kin, contacts, links, &[])?;
         Ok(Some(Closure { residual, rows }))
     }
 

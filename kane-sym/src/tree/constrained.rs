@@ -15,9 +15,9 @@
 //! ```
 //!
 //! with `A2 = [I A^T]`, solved in the generated code by the reduced `p × p` solve
-//! (`kane_codegen`'s `solve_reduced`). `J_D^{-1}` is formed on the graph by Gauss–Jordan
-//! elimination in the partition's pivot order; the graph drops its structural zeros, so a
-//! quadruped's block-diagonal `J_D` costs four 3 × 3 inverses.
+//! (`kane_codegen`'s `solve_reduced`). `J_D^{-1}` is formed on the graph block by block
+//! ([`super::inverse`]: each diagonal block by its adjugate, exact wherever the block is
+//! regular), so a quadruped's block-diagonal `J_D` costs four 3 × 3 inverses.
 //!
 //! **Why this is the KKT solution** (Pinocchio's `constraintDynamics`, `M u' + bias = w +
 //! J^T λ`, `J u' = -J' u`): the first rows are `J u' = -J' u` multiplied by `J_D^{-1}`. The
@@ -44,7 +44,7 @@ use super::rnea::rnea;
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
 use crate::kane::Inversion;
-use kane_codegen::{Accelerations, ContactForces, Corrected, Equations, Func, Graph, Node, NodeId};
+use kane_codegen::{Accelerations, ContactForces, Corrected, Equations, Func, Graph, NodeId};
 
 impl Tree {
     /// Derive the tree held by the contact set `set` (declared on this tree by
@@ -52,8 +52,12 @@ impl Tree {
     /// the generated code (`T u' = rhs`, the reduced solve), and the contact forces
     /// (`contact_forces`, `friction_cone_ratios`, the generalized `constraint_forces` when
     /// `options.constraint_forces`), the constraint matrix and velocity residuals, `energy`
-    /// and `u_dot_corrected` when asked for. The generated `u` is `[u_I; u_D]` (its `SPEEDS`
-    /// say which), the module is named `<tree>_<set>`. Options that do not apply here are
+    /// and `u_dot_corrected` when asked for, and the position residuals a simulation projects
+    /// onto (`residual_position`, `position_jacobian`): each loop closure's, and each ground
+    /// contact's against where it is held, the module's parameters (`<frame>_x`, `_y`, `_z`,
+    /// and for a rigid contact its axes as a quaternion `<frame>_qx` .. `_qw`: set them where
+    /// the foot came down; nothing else reads them). The generated `u` is `[u_I; u_D]` (its
+    /// `SPEEDS` say which), the module is named `<tree>_<set>`. Options that do not apply here are
     /// refused by name: a scene, `Inversion::Symbolic`, the linearization, and the joint-space
     /// functions (the tree's own module has them, in the tree's order of speeds).
     ///
@@ -115,14 +119,16 @@ impl Tree {
         order.iter().enumerate().for_each(|(i, &k)| position[k] = i);
 
         let mut g = Graph::new();
-        let vars = declare(&mut g, &bodies, &[], Some(&position));
-        let kin = local(&mut g, &bodies, &vars.q, &vars.parameters)?;
+        let parameters = self.anchor_names(set)?;
+        let vars = declare(&mut g, &bodies, &parameters, Some(&position));
+        // The parameters are the anchors, not inertial ones: the inertias are the tree's numbers.
+        let kin = local(&mut g, &bodies, &vars.q, &[])?;
         let zero = vec![g.int(0); n];
         let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
         let mass = mass_matrix(&mut g, &bodies, &kin);
         let (rows, rates) = kept_rows(&mut g, &bodies, set, &kin, &vars.u)?;
         let jd: Vec<Vec<NodeId>> = rows.iter().map(|row| dependent.iter().map(|&k| row[k]).collect()).collect();
-        let inv = inverse(&mut g, &jd);
+        let inv = super::inverse::inverse(&mut g, &jd);
         // A = -J_D^{-1} J_I and the constraints' right-hand side -J_D^{-1} J' u.
         let a: Vec<Vec<NodeId>> = (0..m)
             .map(|r| {
@@ -186,6 +192,7 @@ impl Tree {
                 g.add_kept(terms)
             })
             .collect();
+        let residual_position = position_residuals(&mut g, &bodies, &kin, set, &vars.parameters)?;
         let q_dot = q_dot(&mut g, &kin, &vars.q, &vars.u);
         let undamped = bodies.joints.iter().all(|j| j.damping.is_none());
         let energy = if options.energy && undamped { Some(energies(&mut g, &bodies, &kin, &vars.u)?) } else { None };
@@ -195,7 +202,7 @@ impl Tree {
             coordinates: vars.coordinates,
             n_independent: p,
             speeds: order.iter().map(|&k| vars.speeds[k].clone()).collect(),
-            parameters: vec![],
+            parameters,
             inputs: vars.inputs,
             graph: g,
             q_dot,
@@ -206,7 +213,7 @@ impl Tree {
             constraint_offset: zero[..m].to_vec(),
             intermediates: vec![],
             patterns: vec![],
-            residual_position: vec![],
+            residual_position,
             residual_velocity,
             linearization: None,
             energy,
@@ -216,6 +223,63 @@ impl Tree {
             contacts: Some(contacts),
         })
     }
+}
+
+impl Tree {
+    /// The parameters that say where the set's ground contacts are held: `<frame>_x`, `_y`,
+    /// `_z` (the origin, world axes), and for a rigid or revolute contact `<frame>_qx` .. `_qw`
+    /// (the frame's axes as a unit quaternion, frame to world), in the set's order; refused
+    /// where one is a name the tree's symbols already have.
+    fn anchor_names(&self, set: &ContactSet) -> Result<Vec<String>> {
+        let mut names = vec![];
+        for c in set.contacts.iter().filter(|c| c.other.is_none()) {
+            let frame = super::model::coordinate_name(&c.frame);
+            let mut suffixes = vec!["x", "y", "z"];
+            if c.kind != super::contact::ContactKind::Point {
+                suffixes.extend(["qx", "qy", "qz", "qw"]);
+            }
+            names.extend(suffixes.into_iter().map(|s| format!("{frame}_{s}")));
+        }
+        let taken: Vec<String> =
+            self.coordinate_names().iter().flat_map(|c| [c.clone(), format!("u_{c}"), format!("tau_{c}")]).collect();
+        if let Some(clash) = names.iter().find(|n| taken.contains(n) || n.as_str() == "t") {
+            let problem =
+                format!("the parameter `{clash}` that says where a contact is held is a name the tree has already");
+            return Err(self.error(format!("contact set `{}`", set.name), problem));
+        }
+        Ok(names)
+    }
+}
+
+/// The set's position residuals for the rows it keeps: each loop closure's, and each ground
+/// contact's against its anchor (the parameters of [`Tree::anchor_names`], in order), so a
+/// simulation can project onto them.
+fn position_residuals(
+    g: &mut Graph,
+    bodies: &super::bodies::Bodies,
+    kin: &super::local::Local,
+    set: &ContactSet,
+    parameters: &[NodeId],
+) -> Result<Vec<NodeId>> {
+    let mut next = parameters.iter().copied();
+    let anchors: Vec<Option<super::closure::Anchor>> = set
+        .contacts
+        .iter()
+        .map(|c| {
+            c.other.is_none().then(|| {
+                let mut take = || next.next().expect("one parameter per anchor coordinate");
+                let origin = [take(), take(), take()];
+                let quaternion =
+                    (c.kind != super::contact::ContactKind::Point).then(|| [take(), take(), take(), take()]);
+                super::closure::Anchor { origin, quaternion }
+            })
+        })
+        .collect();
+    let (residual, rows) = super::closure::residuals(g, bodies, kin, &set.contacts, &set.links, &anchors)?;
+    let offsets: Vec<usize> =
+        set.contacts.iter().scan(0, |at, c| Some(std::mem::replace(at, *at + c.kind.rows()))).collect();
+    let kept: Vec<usize> = set.partition.rows.iter().map(|&(k, r)| offsets[k] + r).collect();
+    Ok(residual.into_iter().zip(rows).filter(|(_, row)| kept.contains(row)).map(|(r, _)| r).collect())
 }
 
 /// The rows of `J` the set keeps ([`super::contact::constraint_rows`], those some joint moves)
@@ -267,49 +331,10 @@ fn contact_forces(g: &mut Graph, set: &ContactSet, kept: Vec<NodeId>) -> Contact
 fn neg_dot(g: &mut Graph, x: &[NodeId], y: &[NodeId]) -> NodeId {
     let mut terms = Vec::with_capacity(x.len());
     for (&a, &b) in x.iter().zip(y) {
-        if !is_zero(g, a) && !is_zero(g, b) {
+        if !super::inverse::is_zero(g, a) && !super::inverse::is_zero(g, b) {
             terms.push(g.mul([a, b]));
         }
     }
     let sum = g.add_kept(terms);
     g.neg(sum)
-}
-
-fn is_zero(g: &Graph, x: NodeId) -> bool {
-    matches!(g.node(x), Node::Num(r) if r.num() == 0)
-}
-
-/// `a^{-1}` by Gauss–Jordan elimination with the pivots on the diagonal, in order (the
-/// partition chose each row's pivot so at a generic configuration), skipping structural zeros.
-fn inverse(g: &mut Graph, a: &[Vec<NodeId>]) -> Vec<Vec<NodeId>> {
-    let m = a.len();
-    let mut rows: Vec<Vec<NodeId>> = a
-        .iter()
-        .enumerate()
-        .map(|(i, r)| {
-            let mut row = r.clone();
-            row.extend((0..m).map(|j| g.int(i128::from(i == j))));
-            row
-        })
-        .collect();
-    for k in 0..m {
-        let one = g.int(1);
-        let reciprocal = g.div(one, rows[k][k]);
-        rows[k] = rows[k].iter().map(|&x| g.mul([x, reciprocal])).collect();
-        for i in (0..m).filter(|&i| i != k) {
-            let factor = rows[i][k];
-            if is_zero(g, factor) {
-                continue;
-            }
-            for c in 0..2 * m {
-                if is_zero(g, rows[k][c]) {
-                    continue;
-                }
-                let product = g.mul([factor, rows[k][c]]);
-                let minus = g.neg(product);
-                rows[i][c] = g.add_kept([rows[i][c], minus]);
-            }
-        }
-    }
-    rows.into_iter().map(|r| r[m..].to_vec()).collect()
 }

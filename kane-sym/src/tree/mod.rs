@@ -33,6 +33,7 @@ mod contact;
 mod crba;
 mod dense;
 mod energy;
+mod inverse;
 mod kinematics;
 mod local;
 mod ltdl;
