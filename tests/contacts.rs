@@ -94,15 +94,19 @@ fn at<'a>(q: &'a [f64], u: &'a [f64], u_dot: &'a [f64], w: &'a [f64]) -> impl Fn
     }
 }
 
-/// `T u' = rhs` at the state, by nalgebra's LU (not kane's reduced solve).
+/// `u'` at the state: the closed form evaluated, or `T u' = rhs` by nalgebra's LU.
 fn solve(eqs: &Equations, q: &[f64], u: &[f64], w: &[f64]) -> Vec<f64> {
-    let Accelerations::Linear { t, rhs } = &eqs.u_dot else { panic!("a contact set's u' is a linear system") };
-    let n = rhs.len();
+    let n = u.len();
     let none = vec![0.0; n];
-    let values = eqs.graph.eval(&[t.clone(), rhs.clone()].concat(), &at(q, u, &none, w));
-    let (t, rhs) = values.split_at(n * n);
-    let x = nalgebra::DMatrix::from_row_slice(n, n, t).lu().solve(&nalgebra::DVector::from_column_slice(rhs));
-    x.expect("T is not singular").iter().copied().collect()
+    match &eqs.u_dot {
+        Accelerations::Explicit(roots) => eqs.graph.eval(roots, &at(q, u, &none, w)),
+        Accelerations::Linear { t, rhs } => {
+            let values = eqs.graph.eval(&[t.clone(), rhs.clone()].concat(), &at(q, u, &none, w));
+            let (t, rhs) = values.split_at(n * n);
+            let x = nalgebra::DMatrix::from_row_slice(n, n, t).lu().solve(&nalgebra::DVector::from_column_slice(rhs));
+            x.expect("T is not singular").iter().copied().collect()
+        }
+    }
 }
 
 fn fixture(path: &Path) -> Value {

@@ -2,14 +2,14 @@
 // Model `solo12_floating_diagonal`: solo (from URDF, floating base, on the contact set `diagonal`)
 // Operation counts per call:
 //   q_dot: 26 adds, 43 muls, 0 divs (69 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 4549 adds, 4579 muls, 14 divs, 12 sincos (9154 total)
+//   u_dot: 3418 adds, 3315 muls, 13 divs, 12 sincos (6758 total)
 //   constraint_forces: 1243 adds, 1130 muls, 0 divs, 12 sincos (2385 total)
 //   constraint_matrix: 424 adds, 446 muls, 2 divs, 6 sincos (878 total)
 //   residual_position: 90 adds, 138 muls, 0 divs, 6 sincos (234 total)
 //   residual_velocity: 460 adds, 482 muls, 2 divs, 6 sincos (950 total)
 //   position_jacobian: 319 adds, 554 muls, 0 divs, 6 sincos (879 total)
-//   contact_forces (besides its u_dot call): 728 adds, 700 muls, 2 divs, 6 sincos (1436 total)
-//   friction_cone_ratios (besides its u_dot call): 730 adds, 704 muls, 4 divs, 6 sincos, 2 sqrt (1446 total)
+//   contact_forces (besides its u_dot call): 1755 adds, 1634 muls, 6 divs, 12 sincos (3407 total)
+//   friction_cone_ratios (besides its u_dot call): 1757 adds, 1639 muls, 8 divs, 12 sincos, 2 sqrt (3418 total)
 //   energy: 461 adds, 569 muls, 0 divs, 12 sincos (1042 total)
 
 /// Model name.
@@ -267,7 +267,28 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
-/// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
+/// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
+///
+/// First levels (795 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `base_vx' = 1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])*(-[1956 ops]*[1821 ops]*[6873 ops] - [1458 ops]*[6805 ops]*[1428 ops] - [2573 ops]*[2822 ops]*[7022 ops] - [1 ops]*[9 ops]*[6316 ops] - [1 ops]*[6316 ops]*[9 ops] + [13 more terms, 83685 ops]) + (-[550 ops]*[272 ops] - [272 ops]*[642 ops] - [15 ops]*[23 ops]*[259 ops] - [1458 ops]*[3621 ops]*[1428 ops] - [5145 ops]*[2573 ops]*[2822 ops] + [13 more terms, 21800 ops])*1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])`
+/// - `base_vy' = (1/[2960 ops]*(-[6353 ops] + [6319 ops] - [6875 ops] - [6285 ops] - [7024 ops] + [12 more terms, 77107 ops]) - 1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops])*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops])) + (1/[2960 ops]*(-[835 ops] - [834 ops] - [653 ops] - [561 ops] - [4505 ops] + [12 more terms, 19659 ops]) - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops]))`
+/// - `base_vz' = (-1/[2572 ops]*([7105 ops] - [7175 ops])*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops]) + 1/[2572 ops]*(-[6353 ops] - [6945 ops] - [6280 ops] - [6353 ops] - [6285 ops] + [11 more terms, 70722 ops]) - 1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops]*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops])) + ((-[556 ops] + [1793 ops] - [561 ops] - [561 ops] - [557 ops] + [11 more terms, 17480 ops])*1/[2572 ops] - 1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops])*([5670 ops] - [6172 ops]) - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops])`
+/// - `base_wx' = (-1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])*([7105 ops] - [7175 ops]) + 1/[2226 ops]*([6492 ops] - [6387 ops] - [6318 ops] - [6875 ops] - [6280 ops] + [10 more terms, 63648 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*(-[7179 ops] + [7023 ops] - [7175 ops]) - 1/[2226 ops]*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops])*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops])) + (1/[2226 ops]*(-[568 ops] - [596 ops] - [688 ops] + [2543 ops] - [869 ops] + [10 more terms, 12421 ops]) - 1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])*([5670 ops] - [6172 ops]) - 1/[2226 ops]*(-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*([5206 ops] - [6176 ops] - [6172 ops]))`
+/// - `base_wy' = (-(-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*([7105 ops] - [7175 ops])*1/[1820 ops] - (-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*(-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*1/[1820 ops] + 1/[1820 ops]*(-[6318 ops] - [6353 ops] - [6387 ops] - [6318 ops] - [6285 ops] + [9 more terms, 57458 ops]) - 1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops])*1/[1820 ops] - (-[7179 ops] + [7023 ops] - [7175 ops])*(-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*1/[1820 ops]) + (-(-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*([5206 ops] - [6176 ops] - [6172 ops])*1/[1820 ops] - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*1/[1820 ops] - (-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*([5670 ops] - [6172 ops])*1/[1820 ops] - (-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops])*1/[1820 ops] + (-[869 ops] - [596 ops] - [688 ops] - [193 ops] - [603 ops] + [9 more terms, 10566 ops])*1/[1820 ops])`
+/// - `base_wz' = (-1/[3375 ops]*1/[1457 ops]*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops])*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops]) - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*([7105 ops] - [7175 ops])*1/[1457 ops] - (-[7179 ops] + [7023 ops] - [7175 ops])*(-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops] + 1/[1457 ops]*([6489 ops] - [6353 ops] - [6387 ops] - [6318 ops] - [6285 ops] + [8 more terms, 50481 ops]) - (-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops])*(-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops] - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*(-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*1/[1457 ops]) + (1/[1457 ops]*(-[596 ops] - [338 ops] - [195 ops] + [2882 ops] - [195 ops] + [8 more terms, 5270 ops]) - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[3375 ops]*1/[1457 ops]*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops]*(-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops]) - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops])*1/[1457 ops] - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*1/[1457 ops]*([5670 ops] - [6172 ops]) - (-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops]*([5206 ops] - [6176 ops] - [6172 ops]))`
+/// - `u_FR_HAA' = (-(-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3375 ops]*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops])*1/[99 ops] - (-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops])*1/[99 ops] + (-[6318 ops] - [6248 ops] - [6270 ops] - [6183 ops] - [6296 ops] + [6 more terms, 31558 ops])*1/[99 ops] + [2 more terms, 14368 ops]) + (-([5670 ops] - [6172 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] + (tau_FR_HAA - [180 ops] - [388 ops] - [309 ops])*1/[99 ops] - (-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [63 ops] - [14 ops] - [25 ops])*([5206 ops] - [6176 ops] - [6172 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[3375 ops]*1/[99 ops] + [2 more terms, 12406 ops])`
+/// - `u_FR_HFE' = (-(-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops]) - 1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3375 ops]*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops]) - 1/[14 ops]*(-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops])*(-(973/5000)*[14 ops] - [38 ops] - [28 ops] + [11 ops]) + 1/[14 ops]*([246 ops] - [6197 ops] - [6228 ops] - [6171 ops] - [6184 ops] + [6 more terms, 37521 ops]) - 1/[14 ops]*(-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops])*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) + [3 more terms, 21618 ops]) + (-(-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops]) - 1/[14 ops]*(-[14 ops] + [16 ops])*([5670 ops] - [6172 ops]) - 1/[14 ops]*(-[16 ops] + [14 ops])*([5206 ops] - [6176 ops] - [6172 ops]) - 1/[14 ops]*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops])*(-[6176 ops] + [538 ops] - [6226 ops] - [6184 ops] - [6172 ops] + [2 more terms, 12406 ops]) + 1/[14 ops]*(tau_FR_HFE - [166 ops] - [245 ops]) + [3 more terms, 18610 ops])`
+/// - `u_FR_KFE' = (-1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops]) - 1/0.0005426192213171667*(-(7/500)*[9 ops] + [6 ops] + [6 ops])*(-[6176 ops] + [538 ops] - [6226 ops] - [6184 ops] - [6172 ops] + [2 more terms, 12406 ops]) - 1/0.0005426192213171667*([4 ops] + [4 ops])*cos(FR_HAA)*([5206 ops] - [6176 ops] - [6172 ops]) - 1/0.0005426192213171667*(-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*1/[3375 ops] - 1/0.0005426192213171667*(0.0005426192213171667 + [2 ops])*(-[6195 ops] - [6176 ops] - [6184 ops] - [6246 ops] + [271 ops] + [3 more terms, 18610 ops]) + [4 more terms, 18748 ops]) + (1/0.0005426192213171667*(-[6268 ops] - [6194 ops] + [161 ops] - [6171 ops] - [6296 ops] + [5 more terms, 31043 ops]) - 1/0.0005426192213171667*(-[7179 ops] + [7023 ops] - [7175 ops])*([4 ops] + [4 ops])*cos(FR_HAA) - 1/0.0005426192213171667*(-[7229 ops] - [7175 ops] - [7198 ops] - [7212 ops] + [6386 ops] + [2 more terms, 14368 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops])*([5 ops] - (973/5000)*[11 ops] - [22 ops]) + [4 more terms, 28860 ops])`
+/// - `u_HL_HAA' = (-(-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*1/[99 ops]*(-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops]) - 1/[99 ops]*([5206 ops] - [6176 ops] - [6172 ops])*([2 ops] - [63 ops] - [14 ops] - [25 ops]) - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[3375 ops]*(-[28 ops] - [68 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [14 ops] - [63 ops] + [25 ops])*([5670 ops] - [6172 ops])*1/[99 ops] + (tau_HL_HAA - [180 ops] - [309 ops] - [387 ops])*1/[99 ops] + [2 more terms, 12423 ops]) + ((-[6296 ops] - [6353 ops] - [6198 ops] - [6183 ops] - [6227 ops] + [6 more terms, 31615 ops])*1/[99 ops] - (-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*(-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [14 ops] - [63 ops] + [25 ops])*([7105 ops] - [7175 ops])*1/[99 ops] - (-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] - [29 ops] + [27 ops] + [2 more terms, 50 ops])*1/[99 ops] - (-[45 ops] - (973/5000)*[17 ops] - [101 ops] + [45 ops] + [29 ops])*(-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops])*1/[99 ops] + [2 more terms, 14364 ops])`
+/// - `u_HL_HFE' = (-1/[14 ops]*([11 ops] + [28 ops] - [40 ops] + [15 ops] - (7/80)*[12 ops])*([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops]) - (-[29 ops] + [15 ops] + [13 ops] + [8 ops] + [7 ops])*1/[14 ops]*([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops]) - 1/[14 ops]*([11 ops] - [28 ops] - [38 ops] + [15 ops])*(-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops]) + 1/[14 ops]*(tau_HL_HFE - [166 ops] - [245 ops]) - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*(-[14 ops] - [5 ops] + [6 ops])*1/[14 ops]*1/[3375 ops] + [3 more terms, 18609 ops]) + (-(-[14 ops] + [16 ops])*([7105 ops] - [7175 ops])*1/[14 ops] - (-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops])*1/[14 ops]*([11 ops] + [28 ops] - [40 ops] + [15 ops] - (7/80)*[12 ops]) - ([13 ops] + [8 ops] + [7 ops] - [25 ops])*1/[14 ops]*([6386 ops] - [7212 ops] - [7179 ops] - [7198 ops] - [7229 ops] + [2 more terms, 14364 ops]) - ([14 ops] - [16 ops])*(-[7179 ops] + [7023 ops] - [7175 ops])*1/[14 ops] - (-[14 ops] - [5 ops] + [6 ops])*1/[14 ops]*1/[3375 ops]*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops]) + [3 more terms, 20765 ops])`
+/// - `u_HL_KFE' = (-1/0.0005426192213171667*(-(7/80)*[9 ops] + [12 ops] + [5 ops] + [22 ops])*(-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([4 ops] + [4 ops])*1/0.0005426192213171667*([7105 ops] - [7175 ops])*sin(HL_HAA) - 1/0.0005426192213171667*(-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*([12 ops] + [6 ops] + [10 ops] + [6 ops]) - 1/0.0005426192213171667*([6 ops] + [10 ops] + [6 ops])*([6386 ops] - [7212 ops] - [7179 ops] - [7198 ops] - [7229 ops] + [2 more terms, 14364 ops]) - 1/0.0005426192213171667*(0.0005426192213171667 + [2 ops])*(-[7179 ops] - [7229 ops] - [7249 ops] - [7187 ops] - [7175 ops] + [3 more terms, 20765 ops]) + [4 more terms, 27896 ops]) + (-1/0.0005426192213171667*(-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops])*(-[22 ops] + [5 ops] + [12 ops]) - 1/0.0005426192213171667*([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops])*([12 ops] + [6 ops] + [10 ops] + [6 ops]) - 1/0.0005426192213171667*(-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*([4 ops] - (38482516772413/10000000000000000)*[3 ops])*1/[3375 ops] + 1/0.0005426192213171667*(tau_HL_KFE - [160 ops]) + ([4 ops] + [4 ops])*1/0.0005426192213171667*([5670 ops] - [6172 ops])*sin(HL_HAA) + [4 more terms, 24930 ops])`
+/// - `u_FL_KFE' = -(-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops])*(([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops])) - ([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops])*((-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops]) + (-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops])) - ([3376 ops]*[7172 ops] + [6115 ops]*[3376 ops])*([256 ops]*[5 ops]*[188 ops] + 2*[261 ops] - 2*[256 ops]*[189 ops]*[3 ops]) - (1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[158 ops] + [158 ops]) - 1/[255 ops]*(-[159 ops] + [158 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*([158 ops] - [159 ops])*([145 ops] + [145 ops] + [105 ops])) - ([256 ops]*[189 ops]*[98 ops] + [256 ops]*[188 ops]*[97 ops] - [256 ops]*[97 ops]*[189 ops])*((-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])) + [2 more terms, 14387 ops]`
+/// - `u_FL_HFE' = -(-2*[256 ops]*[3 ops]*[195 ops] - [256 ops]*[5 ops]*[194 ops] + 2*[261 ops])*([3376 ops]*[7172 ops] + [6115 ops]*[3376 ops]) - (-[97 ops]*[256 ops]*[194 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[97 ops]*[195 ops])*((-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops]) + (-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops])) - (-1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([162 ops] - [163 ops]) + 1/[255 ops]*([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops]) - 1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[162 ops] + [162 ops])) - (-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops])*(([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops])) - (-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops])*((-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])) + [2 more terms, 14387 ops]`
+/// - `u_FL_HAA' = -(([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops]) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops])*((-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])) - ([3376 ops]*[7172 ops] + [6115 ops]*[3376 ops])*([256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[195 ops]*[3 ops] + 2*[261 ops]) - (1/[255 ops]*([163 ops] - [163 ops])*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*(-[163 ops] + [163 ops])*([104 ops] + [144 ops] + [144 ops])) - ([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops])*((-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops]) + ([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops])) + [2 more terms, 14401 ops]`
+/// - `u_HR_HAA' = -([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops])*((-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])) - ([195 ops]*[256 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[195 ops]*[98 ops])*((-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops]) + (-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops])) - ((-[163 ops] + [163 ops])*1/[255 ops]*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([163 ops] - [163 ops])) - (2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops])*(([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops])) - ((-[7179 ops] + [7023 ops] - [7175 ops]) + ([5206 ops] - [6176 ops] - [6172 ops]))*([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops]) + [2 more terms, 14375 ops]`
+/// - `u_HR_HFE' = -((-[7179 ops] + [7023 ops] - [7175 ops]) + ([5206 ops] - [6176 ops] - [6172 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops]) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[194 ops])*((-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops]) + ([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops])) - (-1/[255 ops]*(-[162 ops] + [163 ops])*([145 ops] + [145 ops] + [105 ops]) + 1/[255 ops]*([163 ops] - [162 ops])*([145 ops] + [105 ops] + [145 ops]) - ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([162 ops] - [162 ops])) - (([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops]))*(-2*[256 ops]*[194 ops]*[3 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops]) - ([3376 ops]*[7172 ops] + [6115 ops]*[3376 ops])*(-2*[256 ops]*[195 ops]*[3 ops] - [256 ops]*[194 ops]*[5 ops] + 2*[261 ops]) + [2 more terms, 14443 ops]`
+/// - `u_HR_KFE' = -((-[7179 ops] + [7023 ops] - [7175 ops]) + ([5206 ops] - [6176 ops] - [6172 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])) - (([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*(-[158 ops] + [158 ops]) + 1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([159 ops] - [158 ops]) - 1/[255 ops]*([159 ops] - [158 ops])*([145 ops] + [105 ops] + [145 ops])) - (-[256 ops]*[189 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops])*(([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops])) - (-2*[256 ops]*[189 ops]*[3 ops] + [256 ops]*[5 ops]*[188 ops] + 2*[261 ops])*([3376 ops]*[7172 ops] + [6115 ops]*[3376 ops]) + [2 more terms, 14412 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -277,8 +298,10 @@ pub fn q_dot(
 /// - `w`: inputs, in the order of [`INPUTS`]
 ///
 /// # Errors
-/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
-/// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn u_dot(
     t: f64,
@@ -289,32 +312,6 @@ pub fn u_dot(
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
     let mut _out = [0.0; NU];
-    let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
-    let rhs = _out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
-    commit(_out, out, "u_dot")
-}
-
-/// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
-#[allow(dead_code)]
-pub fn linear_system(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    t_matrix: &mut [[f64; NU]; NU],
-    rhs: &mut [f64; NU],
-) {
     let base_x = q[0];
     let base_y = q[1];
     let base_z = q[2];
@@ -462,1965 +459,1919 @@ pub fn linear_system(
     let _k83 = -(_k80 * _k69) + _k71 * _k81;
     let _k84 = -(_k72 * _k30) + _k54 * _k36;
     let _k85 = 1.0 / (_k74 * _k77 + _k78 * _k82 - _k83 * _k84);
-    let _k86 = _k85 * (_k80 * _k84 - _k51 * _k77);
-    let _k87 = _k85 * _k82;
-    let _k88 = _k85 * (-(_k77 * _k73) + _k81 * _k84);
-    let _k89 = 2.0 * _k86 * _k13 + _k87 * _k38 - 2.0 * _k56 * _k88;
-    let _k90 = -(_k52 * _k88) + 2.0 * _k86 * _k16 + 2.0 * _k87 * _k2;
-    let _k91 = _k86 * _k20 - 2.0 * _k53 * _k88 + 2.0 * _k87 * _k7;
-    let _k92 = -base_x;
-    let _k93 = base_x + _k39 + _k40 + _k45 + _k46 + _k47 + _k92 + _k48 + _k49;
-    let _k94 = -base_z;
-    let _k95 = base_z + _k26 + _k27 + _k31 + _k94 + _k32 + _k33 + _k35 + _k34;
-    let _k96 = 2.0 * _k93 * _k13 - _k38 * _k95;
-    let _k97 = -base_y;
-    let _k98 = base_y + _k57 + _k58 + _k61 + _k62 + _k97 + _k66 + _k67 + _k63;
-    let _k99 = 2.0 * _k56 * _k95 - 2.0 * _k98 * _k13;
-    let _k100 = -(2.0 * _k93 * _k56) + _k98 * _k38;
-    let _k101 = -(_k96 * _k88) + _k87 * _k99 + _k86 * _k100;
-    let _k102 = 2.0 * _k16 * _k93 - 2.0 * _k2 * _k95;
-    let _k103 = _k52 * _k95 - 2.0 * _k16 * _k98;
-    let _k104 = 2.0 * _k98 * _k2 - _k93 * _k52;
-    let _k105 = -(_k102 * _k88) + _k87 * _k103 + _k86 * _k104;
-    let _k106 = -(2.0 * _k7 * _k95) + _k93 * _k20;
-    let _k107 = 2.0 * _k98 * _k7 - 2.0 * _k93 * _k53;
-    let _k108 = 2.0 * _k53 * _k95 - _k98 * _k20;
-    let _k109 = -(_k106 * _k88) + _k86 * _k107 + _k87 * _k108;
-    let _k110 = _k85 * (_k78 * _k80 - _k71 * _k77);
-    let _k111 = _k85 * _k83;
-    let _k112 = _k85 * (_k78 * _k81 - _k77 * _k69);
-    let _k113 = -(2.0 * _k110 * _k13) - _k38 * _k111 + 2.0 * _k56 * _k112;
-    let _k114 = -(2.0 * _k2 * _k111) + _k52 * _k112 - 2.0 * _k16 * _k110;
-    let _k115 = 2.0 * _k53 * _k112 - 2.0 * _k7 * _k111 - _k110 * _k20;
-    let _k116 = _k96 * _k112 - _k100 * _k110 - _k99 * _k111;
-    let _k117 = _k102 * _k112 - _k103 * _k111 - _k104 * _k110;
-    let _k118 = -(_k111 * _k108) - _k110 * _k107 + _k106 * _k112;
-    let _k119 = _k85 * (_k78 * _k51 - _k71 * _k84);
-    let _k120 = _k85 * (-(_k84 * _k69) + _k78 * _k73);
-    let _k121 = _k85 * _k74;
-    let _k122 = 2.0 * _k119 * _k13 - 2.0 * _k120 * _k56 + _k38 * _k121;
-    let _k123 = 2.0 * _k16 * _k119 + 2.0 * _k2 * _k121 - _k120 * _k52;
-    let _k124 = _k119 * _k20 - 2.0 * _k120 * _k53 + 2.0 * _k7 * _k121;
-    let _k125 = -(_k120 * _k96) + _k100 * _k119 + _k99 * _k121;
-    let _k126 = -(_k120 * _k102) + _k103 * _k121 + _k104 * _k119;
-    let _k127 = -(_k106 * _k120) + _k121 * _k108 + _k119 * _k107;
-    let (_k128, _k129) = ::libm::sincos(HR_HAA);
-    let _k130 = _k52 * _k129 + 2.0 * _k53 * _k128;
-    let _k131 = -(0.3892 * _k13);
-    let _k132 = _k16 * _k129;
-    let _k133 = _k128 * _k20;
-    let _k134 = 2.0 * _k132 + _k133;
-    let _k135 = -(0.03745 * _k134);
-    let _k136 = -(0.175 * _k16);
-    let (_k137, _k138) = ::libm::sincos(HR_HFE);
-    let _k139 = _k129 * _k20;
-    let _k140 = _k16 * _k128;
-    let _k141 = _k139 - 2.0 * _k140;
-    let _k142 = _k138 * _k141 + 2.0 * _k137 * _k13;
+    let _k86 = _k85 * (_k78 * _k80 - _k71 * _k77);
+    let _k87 = _k85 * _k83;
+    let _k88 = _k85 * (_k78 * _k81 - _k77 * _k69);
+    let _k89 = -(2.0 * _k86 * _k13) - _k38 * _k87 + 2.0 * _k56 * _k88;
+    let _k90 = _k85 * (_k80 * _k84 - _k51 * _k77);
+    let _k91 = _k85 * _k82;
+    let _k92 = _k85 * (-(_k77 * _k73) + _k81 * _k84);
+    let _k93 = 2.0 * _k90 * _k13 + _k91 * _k38 - 2.0 * _k56 * _k92;
+    let _k94 = 0.000615720268358608 * _k10;
+    let _k95 = 0.0005426192213171667 + _k94;
+    let _k96 = _k85 * (_k78 * _k51 - _k71 * _k84);
+    let _k97 = _k85 * (-(_k84 * _k69) + _k78 * _k73);
+    let _k98 = _k85 * _k74;
+    let _k99 = 2.0 * _k96 * _k13 - 2.0 * _k97 * _k56 + _k38 * _k98;
+    let _k100 = 0.00014411702531268668 * _k9;
+    let _k101 = -3.9595442777388946e-8;
+    let _k102 = 3.3497340042275575e-5 * _k9;
+    let _k103 = _k100 + _k101 + _k102;
+    let _k104 = _k12 * _k103;
+    let _k105 = 2.0453744565e-6 - 0.0038482516772413 * _k9;
+    let _k106 = _k12 * _k105;
+    let _k107 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k10;
+    let _k108 = _k11 * _k107;
+    let _k109 = -_k106 - _k108;
+    let _k110 = 0.014 * _k109;
+    let _k111 = 0.00014411702531268668 * _k10;
+    let _k112 = 3.3497340042275575e-5 * _k10;
+    let _k113 = 0.000273082574122304 + 0.0002730308797879413 + _k111 + _k112;
+    let _k114 = _k11 * _k113;
+    let _k115 = _k104 + _k110 + _k114;
+    let _k116 = -(_k11 * _k105) + _k107 * _k12;
+    let _k117 = -1.113370774032678e-5;
+    let _k118 = 2.0 * (1.113370774032678e-5 + _k94);
+    let _k119 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117
+        + _k117 + _k118;
+    let _k120 = -(_k93 * _k95) - _k99 * _k115 + _k116 - _k89 * _k119;
+    let (_k121, _k122) = ::libm::sincos(HR_HAA);
+    let _k123 = _k52 * _k122 + 2.0 * _k53 * _k121;
+    let _k124 = -(0.3892 * _k13);
+    let _k125 = _k16 * _k122;
+    let _k126 = _k121 * _k20;
+    let _k127 = 2.0 * _k125 + _k126;
+    let _k128 = -(0.03745 * _k127);
+    let _k129 = -(0.175 * _k16);
+    let (_k130, _k131) = ::libm::sincos(HR_HFE);
+    let _k132 = _k122 * _k20;
+    let _k133 = _k16 * _k121;
+    let _k134 = _k132 - 2.0 * _k133;
+    let _k135 = _k131 * _k134 + 2.0 * _k130 * _k13;
+    let _k136 = -(0.16 * _k135);
+    let _k137 = -(0.014 * _k127);
+    let _k138 = -(0.008 * _k127);
+    let (_k139, _k140) = ::libm::sincos(HR_KFE);
+    let _k141 = -(_k130 * _k134) + 2.0 * _k131 * _k13;
+    let _k142 = _k139 * _k141 + _k140 * _k135;
     let _k143 = -(0.16 * _k142);
-    let _k144 = -(0.014 * _k134);
-    let _k145 = -(0.008 * _k134);
-    let (_k146, _k147) = ::libm::sincos(HR_KFE);
-    let _k148 = -(_k137 * _k141) + 2.0 * _k138 * _k13;
-    let _k149 = _k146 * _k148 + _k147 * _k142;
-    let _k150 = -(0.16 * _k149);
-    let _k151 = base_z + _k131 + _k135 + _k136
-        - (base_z + _k131 + _k135 + _k136 + _k143 + _k144) + _k143 + _k144 + _k145
-        + _k150;
-    let _k152 = -(0.3892 * _k56);
-    let _k153 = -(0.014 * _k130);
-    let _k154 = -(0.0875 * _k52);
-    let _k155 = -(0.03745 * _k130);
-    let _k156 = -(_k52 * _k128) + 2.0 * _k53 * _k129;
-    let _k157 = _k138 * _k156 + 2.0 * _k137 * _k56;
-    let _k158 = -(0.16 * _k157);
-    let _k159 = 2.0 * _k138 * _k56 - _k137 * _k156;
-    let _k160 = _k146 * _k159 + _k147 * _k157;
-    let _k161 = -(0.16 * _k160);
-    let _k162 = -(0.008 * _k130);
-    let _k163 = base_y - (base_y + _k152 + _k153 + _k154 + _k155 + _k158) + _k152 + _k153
-        + _k161 + _k162 + _k154 + _k155 + _k158;
-    let _k164 = _k130 * _k151 - _k163 * _k134;
-    let _k165 = base_y - (base_y + _k152 + _k154) + _k152 + _k153 + _k161 + _k162 + _k154
-        + _k155 + _k158;
-    let _k166 = 2.0 * _k7 * _k128 + 2.0 * _k2 * _k129;
-    let _k167 = -(0.014 * _k166);
-    let _k168 = -(0.1946 * _k38);
-    let _k169 = -(2.0 * _k2 * _k128) + 2.0 * _k7 * _k129;
-    let _k170 = _k169 * _k138 + _k137 * _k38;
-    let _k171 = -(0.16 * _k170);
-    let _k172 = -(0.175 * _k2);
-    let _k173 = -(0.008 * _k166);
-    let _k174 = -(0.03745 * _k166);
-    let _k175 = -(_k169 * _k137) + _k138 * _k38;
-    let _k176 = _k146 * _k175 + _k147 * _k170;
-    let _k177 = -(0.16 * _k176);
-    let _k178 = base_x + _k167 + _k168 + _k171 - (base_x + _k168 + _k172) + _k173 + _k174
-        + _k177 + _k172;
-    let _k179 = _k165 * _k38 - 2.0 * _k178 * _k56;
-    let _k180 = base_z + _k131 + _k135 + _k136 + _k143 + _k144 + _k145
-        - (base_z + _k131 + _k136 + _k144) + _k150;
-    let _k181 = base_x + _k167 + _k168 + _k171 - (base_x + _k167 + _k168 + _k172) + _k173
-        + _k174 + _k177 + _k172;
-    let _k182 = -(_k166 * _k180) + _k181 * _k134;
-    let _k183 = base_y - (base_y + _k152 + _k153 + _k154) + _k152 + _k153 + _k161 + _k162
-        + _k154 + _k155 + _k158;
-    let _k184 = _k183 * _k166 - _k181 * _k130;
-    let _k185 = base_z + _k131 + _k135 + _k136 - (base_z + _k131 + _k136) + _k143 + _k144
-        + _k145 + _k150;
-    let _k186 = 2.0 * _k178 * _k13 - _k185 * _k38;
-    let _k187 = -(_k179 * _k182) + _k184 * _k186;
-    let _k188 = 2.0 * _k185 * _k56 - 2.0 * _k165 * _k13;
-    let _k189 = base_x - (base_x + _k167 + _k168 + _k171 + _k174 + _k172) + _k167 + _k168
-        + _k171 + _k173 + _k174 + _k177 + _k172;
-    let _k190 = _k163 * _k166 - _k130 * _k189;
-    let _k191 = -(_k151 * _k166) + _k189 * _k134;
-    let _k192 = _k182 * _k190 - _k191 * _k184;
-    let _k193 = _k130 * _k180 - _k183 * _k134;
-    let _k194 = _k186 * _k190 - _k191 * _k179;
-    let _k195 = 1.0 / (_k164 * _k187 + _k188 * _k192 - _k193 * _k194);
-    let _k196 = _k195 * _k192;
-    let _k197 = _k195 * (-(_k184 * _k164) + _k193 * _k190);
-    let _k198 = (-(_k182 * _k164) + _k193 * _k191) * _k195;
-    let _k199 = _k38 * _k196 - 2.0 * _k56 * _k197 + 2.0 * _k198 * _k13;
-    let _k200 = 2.0 * _k2 * _k196 + 2.0 * _k16 * _k198 - _k52 * _k197;
-    let _k201 = -(2.0 * _k53 * _k197) + 2.0 * _k7 * _k196 + _k198 * _k20;
-    let _k202 = base_y + _k152 + _k153 + _k161 + _k162 + _k97 + _k154 + _k155 + _k158;
-    let _k203 = base_z + _k131 + _k135 + _k136 + _k94 + _k143 + _k144 + _k145 + _k150;
-    let _k204 = -(2.0 * _k202 * _k13) + 2.0 * _k56 * _k203;
-    let _k205 = base_x + _k167 + _k168 + _k171 + _k173 + _k174 + _k92 + _k177 + _k172;
-    let _k206 = -(_k38 * _k203) + 2.0 * _k205 * _k13;
-    let _k207 = -(2.0 * _k205 * _k56) + _k202 * _k38;
-    let _k208 = _k204 * _k196 - _k206 * _k197 + _k198 * _k207;
-    let _k209 = 2.0 * _k202 * _k2 - _k52 * _k205;
-    let _k210 = -(2.0 * _k16 * _k202) + _k52 * _k203;
-    let _k211 = -(2.0 * _k2 * _k203) + 2.0 * _k16 * _k205;
-    let _k212 = _k198 * _k209 + _k210 * _k196 - _k197 * _k211;
-    let _k213 = -(2.0 * _k7 * _k203) + _k205 * _k20;
-    let _k214 = 2.0 * _k202 * _k7 - 2.0 * _k53 * _k205;
-    let _k215 = -(_k202 * _k20) + 2.0 * _k53 * _k203;
-    let _k216 = -(_k213 * _k197) + _k214 * _k198 + _k215 * _k196;
-    let _k217 = _k195 * (_k188 * _k190 - _k179 * _k164);
-    let _k218 = _k195 * _k194;
-    let _k219 = _k195 * (-(_k186 * _k164) + _k188 * _k191);
-    let _k220 = 2.0 * _k217 * _k56 - _k218 * _k38 - 2.0 * _k219 * _k13;
-    let _k221 = -(2.0 * _k16 * _k219) + _k217 * _k52 - 2.0 * _k218 * _k2;
-    let _k222 = -(2.0 * _k218 * _k7) - _k219 * _k20 + 2.0 * _k217 * _k53;
-    let _k223 = _k217 * _k206 - _k204 * _k218 - _k219 * _k207;
-    let _k224 = -(_k218 * _k210) - _k219 * _k209 + _k217 * _k211;
-    let _k225 = -(_k214 * _k219) + _k217 * _k213 - _k218 * _k215;
-    let _k226 = _k195 * (_k188 * _k182 - _k193 * _k186);
-    let _k227 = _k195 * (_k188 * _k184 - _k193 * _k179);
-    let _k228 = _k195 * _k187;
-    let _k229 = 2.0 * _k226 * _k13 - 2.0 * _k56 * _k227 + _k228 * _k38;
-    let _k230 = -(_k52 * _k227) + 2.0 * _k228 * _k2 + 2.0 * _k16 * _k226;
-    let _k231 = 2.0 * _k228 * _k7 - 2.0 * _k53 * _k227 + _k226 * _k20;
-    let _k232 = -(_k227 * _k206) + _k226 * _k207 + _k228 * _k204;
-    let _k233 = _k226 * _k209 - _k227 * _k211 + _k228 * _k210;
-    let _k234 = _k214 * _k226 - _k213 * _k227 + _k228 * _k215;
-    let _k235 = 0.0038482516772413 * _k11 * _k9 - 0.0038482516772413 * _k12 * _k10;
-    let _k236 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k147;
-    let _k237 = -2.0453744565e-6 - 0.0038482516772413 * _k146;
-    let _k238 = _k138 * _k236 - _k237 * _k137;
-    let _k239 = 2.0453744565e-6 - 0.0038482516772413 * _k9;
-    let _k240 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k10;
-    let _k241 = -(_k11 * _k239) + _k240 * _k12;
-    let _k242 = -(0.0038482516772413 * _k147 * _k138)
-        + 0.0038482516772413 * _k146 * _k137;
-    let _k243 = _k137 * _k236;
-    let _k244 = _k237 * _k138;
-    let _k245 = -_k243 - _k244;
-    let _k246 = _k245 * _k128;
-    let _k247 = _k238 * _k129;
-    let _k248 = 0.0086740799087429 * _k128 - _k247;
-    let _k249 = _k241 * _k4;
-    let _k250 = -_k249 - 0.0086740799087429 * _k3;
-    let _k251 = 0.0038482516772413 * _k147 * _k137 + 0.0038482516772413 * _k146 * _k138;
-    let _k252 = _k251 * _k128;
-    let _k253 = 0.0038482516772413 * _k11 * _k10 + 0.0038482516772413 * _k12 * _k9;
-    let _k254 = _k253 * _k3;
-    let _k255 = _k12 * _k239;
-    let _k256 = _k11 * _k240;
-    let _k257 = -_k255 - _k256;
-    let _k258 = _k3 * _k257;
-    let _k259 = _k253 * _k4;
-    let _k260 = _k251 * _k129;
-    let _k261 = _k4 * _k257;
-    let _k262 = _k245 * _k129;
-    let _k263 = 0.0086740799087429 * _k4;
-    let _k264 = -(_k241 * _k3);
-    let _k265 = _k263 + _k264;
-    let _k266 = -(_k238 * _k128);
-    let _k267 = -(0.0086740799087429 * _k129);
-    let _k268 = _k266 + _k267;
-    let _k269 = -(0.014 * _k245);
-    let _k270 = -(3.3497340042275575e-5 * _k146);
-    let _k271 = -3.9595442777388946e-8;
-    let _k272 = -(0.00014411702531268668 * _k146);
-    let _k273 = _k270 + _k271 + _k272;
-    let _k274 = _k138 * _k273;
-    let _k275 = -(3.3497340042275575e-5 * _k147);
-    let _k276 = -(0.00014411702531268668 * _k147);
-    let _k277 = -0.0002730308797879413;
-    let _k278 = -0.000273082574122304 + _k275 + _k276 + _k277;
-    let _k279 = _k137 * _k278;
-    let _k280 = -(0.0875 * _k262) + _k269 + _k274 + _k279;
-    let _k281 = 0.00014411702531268668 * _k9;
-    let _k282 = 3.3497340042275575e-5 * _k9;
-    let _k283 = _k281 + _k282;
-    let _k284 = _k12 * _k283;
-    let _k285 = 0.00014411702531268668 * _k10;
-    let _k286 = 3.3497340042275575e-5 * _k10;
-    let _k287 = _k285 + _k286;
-    let _k288 = _k11 * _k287;
-    let _k289 = 0.014 * _k253;
-    let _k290 = _k284 + _k288 + 0.0875 * _k259 + _k289;
-    let _k291 = _k281 + _k271 + _k282;
-    let _k292 = _k12 * _k291;
-    let _k293 = 0.014 * _k257;
-    let _k294 = 0.000273082574122304 + 0.0002730308797879413 + _k285 + _k286;
-    let _k295 = _k11 * _k294;
-    let _k296 = _k292 + 0.0875 * _k261 + _k293 + _k295;
-    let _k297 = 0.0005446477058047093 * _k9;
-    let _k298 = -(0.000615720268358608 * _k10);
-    let _k299 = _k10 * _k10;
-    let _k300 = 0.000615720268358608 * _k10;
-    let _k301 = 2.0 * (1.113370774032678e-5 + _k300);
-    let _k302 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k297 * _k9 + _k298 + _k298
-        + 5.03848448754259e-6 * _k299 + _k301;
-    let _k303 = 5.03848448754259e-6 * _k9;
-    let _k304 = 1.609852873477455e-7 + _k10 * _k303 - _k297 * _k10
+    let _k144 = base_z + _k124 + _k128 + _k129
+        - (base_z + _k124 + _k128 + _k129 + _k136 + _k137) + _k136 + _k137 + _k138
+        + _k143;
+    let _k145 = -(0.3892 * _k56);
+    let _k146 = -(0.014 * _k123);
+    let _k147 = -(0.0875 * _k52);
+    let _k148 = -(0.03745 * _k123);
+    let _k149 = -(_k52 * _k121) + 2.0 * _k53 * _k122;
+    let _k150 = _k131 * _k149 + 2.0 * _k130 * _k56;
+    let _k151 = -(0.16 * _k150);
+    let _k152 = 2.0 * _k131 * _k56 - _k130 * _k149;
+    let _k153 = _k139 * _k152 + _k140 * _k150;
+    let _k154 = -(0.16 * _k153);
+    let _k155 = -(0.008 * _k123);
+    let _k156 = base_y - (base_y + _k145 + _k146 + _k147 + _k148 + _k151) + _k145 + _k146
+        + _k154 + _k155 + _k147 + _k148 + _k151;
+    let _k157 = _k123 * _k144 - _k156 * _k127;
+    let _k158 = base_y - (base_y + _k145 + _k147) + _k145 + _k146 + _k154 + _k155 + _k147
+        + _k148 + _k151;
+    let _k159 = 2.0 * _k7 * _k121 + 2.0 * _k2 * _k122;
+    let _k160 = -(0.014 * _k159);
+    let _k161 = -(0.1946 * _k38);
+    let _k162 = -(2.0 * _k2 * _k121) + 2.0 * _k7 * _k122;
+    let _k163 = _k162 * _k131 + _k130 * _k38;
+    let _k164 = -(0.16 * _k163);
+    let _k165 = -(0.175 * _k2);
+    let _k166 = -(0.008 * _k159);
+    let _k167 = -(0.03745 * _k159);
+    let _k168 = -(_k162 * _k130) + _k131 * _k38;
+    let _k169 = _k139 * _k168 + _k140 * _k163;
+    let _k170 = -(0.16 * _k169);
+    let _k171 = base_x + _k160 + _k161 + _k164 - (base_x + _k161 + _k165) + _k166 + _k167
+        + _k170 + _k165;
+    let _k172 = _k158 * _k38 - 2.0 * _k171 * _k56;
+    let _k173 = base_z + _k124 + _k128 + _k129 + _k136 + _k137 + _k138
+        - (base_z + _k124 + _k129 + _k137) + _k143;
+    let _k174 = base_x + _k160 + _k161 + _k164 - (base_x + _k160 + _k161 + _k165) + _k166
+        + _k167 + _k170 + _k165;
+    let _k175 = -(_k159 * _k173) + _k174 * _k127;
+    let _k176 = base_y - (base_y + _k145 + _k146 + _k147) + _k145 + _k146 + _k154 + _k155
+        + _k147 + _k148 + _k151;
+    let _k177 = _k176 * _k159 - _k174 * _k123;
+    let _k178 = base_z + _k124 + _k128 + _k129 - (base_z + _k124 + _k129) + _k136 + _k137
+        + _k138 + _k143;
+    let _k179 = 2.0 * _k171 * _k13 - _k178 * _k38;
+    let _k180 = -(_k172 * _k175) + _k177 * _k179;
+    let _k181 = 2.0 * _k178 * _k56 - 2.0 * _k158 * _k13;
+    let _k182 = base_x - (base_x + _k160 + _k161 + _k164 + _k167 + _k165) + _k160 + _k161
+        + _k164 + _k166 + _k167 + _k170 + _k165;
+    let _k183 = _k156 * _k159 - _k123 * _k182;
+    let _k184 = -(_k144 * _k159) + _k182 * _k127;
+    let _k185 = _k175 * _k183 - _k184 * _k177;
+    let _k186 = _k123 * _k173 - _k176 * _k127;
+    let _k187 = _k179 * _k183 - _k184 * _k172;
+    let _k188 = 1.0 / (_k157 * _k180 + _k181 * _k185 - _k186 * _k187);
+    let _k189 = _k188 * _k187;
+    let _k190 = -base_y;
+    let _k191 = base_y + _k145 + _k146 + _k154 + _k155 + _k190 + _k147 + _k148 + _k151;
+    let _k192 = -base_z;
+    let _k193 = base_z + _k124 + _k128 + _k129 + _k192 + _k136 + _k137 + _k138 + _k143;
+    let _k194 = -(2.0 * _k16 * _k191) + _k52 * _k193;
+    let _k195 = _k188 * (-(_k179 * _k157) + _k181 * _k184);
+    let _k196 = -base_x;
+    let _k197 = base_x + _k160 + _k161 + _k164 + _k166 + _k167 + _k196 + _k170 + _k165;
+    let _k198 = 2.0 * _k191 * _k2 - _k52 * _k197;
+    let _k199 = _k188 * (_k181 * _k183 - _k172 * _k157);
+    let _k200 = -(2.0 * _k2 * _k193) + 2.0 * _k16 * _k197;
+    let _k201 = -(_k189 * _k194) - _k195 * _k198 + _k199 * _k200;
+    let _k202 = 0.000615720268358608 * _k140;
+    let _k203 = 2.0 * (1.113370774032678e-5 + _k202);
+    let _k204 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117
+        + _k117 + _k203;
+    let _k205 = -(3.3497340042275575e-5 * _k140);
+    let _k206 = -(0.00014411702531268668 * _k140);
+    let _k207 = -0.0002730308797879413;
+    let _k208 = -0.000273082574122304 + _k205 + _k206 + _k207;
+    let _k209 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k140;
+    let _k210 = -2.0453744565e-6 - 0.0038482516772413 * _k139;
+    let _k211 = _k131 * _k209 - _k210 * _k130;
+    let _k212 = -(3.3497340042275575e-5 * _k139);
+    let _k213 = -(0.00014411702531268668 * _k139);
+    let _k214 = _k212 + _k101 + _k213;
+    let _k215 = _k131 * _k208 + 0.014 * _k211 - _k130 * _k214;
+    let _k216 = _k215 * _k121;
+    let _k217 = -_k216;
+    let _k218 = _k130 * _k209;
+    let _k219 = _k210 * _k131;
+    let _k220 = -_k218 - _k219;
+    let _k221 = _k220 * _k122;
+    let _k222 = _k204 * _k122 + _k217 + 0.1946 * _k221;
+    let _k223 = 0.0005426192213171667 + _k202;
+    let _k224 = _k188 * (_k181 * _k175 - _k186 * _k179);
+    let _k225 = _k188 * (_k181 * _k177 - _k186 * _k172);
+    let _k226 = _k188 * _k180;
+    let _k227 = _k224 * _k198 - _k225 * _k200 + _k226 * _k194;
+    let _k228 = (-(_k175 * _k157) + _k186 * _k184) * _k188;
+    let _k229 = _k188 * _k185;
+    let _k230 = _k188 * (-(_k177 * _k157) + _k186 * _k183);
+    let _k231 = _k228 * _k198 + _k194 * _k229 - _k230 * _k200;
+    let _k232 = -(0.014 * _k220);
+    let _k233 = _k131 * _k214;
+    let _k234 = _k130 * _k208;
+    let _k235 = _k232 + _k233 + _k234;
+    let _k236 = -(_k201 * _k204) + _k222 - _k223 * _k227 - _k231 * _k235;
+    let (_k237, _k238) = ::libm::sincos(HL_HFE);
+    let (_k239, _k240) = ::libm::sincos(HL_KFE);
+    let _k241 = 0.00014411702531268668 * _k240;
+    let _k242 = 3.3497340042275575e-5 * _k240;
+    let _k243 = _k241 + _k242;
+    let _k244 = _k237 * _k243;
+    let _k245 = 0.0038482516772413 * _k240 * _k237 + 0.0038482516772413 * _k238 * _k239;
+    let _k246 = 0.014 * _k245;
+    let _k247 = 3.3497340042275575e-5 * _k239;
+    let _k248 = 0.00014411702531268668 * _k239;
+    let _k249 = _k247 + _k248;
+    let _k250 = _k238 * _k249;
+    let _k251 = _k244 + _k246 + _k250;
+    let _k252 = 1.0 / 0.0005426192213171667;
+    let _k253 = _k252 * _k251;
+    let _k254 = 5.03848448754259e-6 * _k240;
+    let _k255 = 0.000615720268358608 * _k240;
+    let _k256 = 2.0 * (1.113370774032678e-5 + _k255);
+    let _k257 = -(0.000615720268358608 * _k240);
+    let _k258 = _k239 * _k239;
+    let _k259 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k254 * _k240 + _k256 + _k257
+        + _k257 + 0.0005446477058047093 * _k258;
+    let _k260 = 0.0005446477058047093 * _k240;
+    let _k261 = 1.609852873477455e-7 + _k254 * _k239 - _k260 * _k239
+        - 0.000615720268358608 * _k239;
+    let _k262 = _k238 * _k261;
+    let _k263 = _k259 * _k237 + _k262;
+    let _k264 = _k263 * _k237;
+    let _k265 = 0.0005426192213171667 + _k255;
+    let _k266 = 2.0453744565e-6 - 0.0038482516772413 * _k239;
+    let _k267 = _k238 * _k266;
+    let _k268 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k240;
+    let _k269 = _k268 * _k237;
+    let _k270 = -_k267 - _k269;
+    let _k271 = 0.014 * _k270;
+    let _k272 = 0.000273082574122304 + 0.0002730308797879413 + _k241 + _k242;
+    let _k273 = _k272 * _k237;
+    let _k274 = _k247 + _k101 + _k248;
+    let _k275 = _k274 * _k238;
+    let _k276 = -(_k265 * _k253) + _k271 + _k273 + _k275;
+    let _k277 = _k252 * _k265;
+    let _k278 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117 + _k117
+            - _k277 * _k265 + _k256);
+    let _k279 = _k278 * _k276;
+    let _k280 = _k237 * _k261;
+    let _k281 = 0.001016268074265175 + 0.0013868999621022783 + _k240 * _k260 + _k256
+        + 5.03848448754259e-6 * _k258;
+    let _k282 = _k280 + _k238 * _k281;
+    let _k283 = _k238 * _k282;
+    let _k284 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k251 * _k253 + _k264 - _k276 * _k279
+            + _k283);
+    let _k285 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117
+        + _k117 + _k256;
+    let (_k286, _k287) = ::libm::sincos(HL_HAA);
+    let _k288 = _k285 * _k287;
+    let _k289 = 0.0038482516772413 * _k237 * _k239 - 0.0038482516772413 * _k238 * _k240;
+    let _k290 = -(_k249 * _k237) + _k238 * _k243 - 0.014 * _k289;
+    let _k291 = _k245 * _k287;
+    let _k292 = -(_k286 * _k290) + _k287 * _k265 + 0.1946 * _k291;
+    let _k293 = -(_k266 * _k237);
+    let _k294 = _k238 * _k268;
+    let _k295 = _k293 + _k294;
+    let _k296 = -(_k274 * _k237) - 0.014 * _k295 + _k238 * _k272;
+    let _k297 = _k296 * _k286;
+    let _k298 = -_k297;
+    let _k299 = _k270 * _k287;
+    let _k300 = 0.1946 * _k299;
+    let _k301 = _k288 - _k277 * _k292 + _k298 + _k300;
+    let _k302 = _k278 * _k301;
+    let _k303 = 0.0086740799087429 * _k287;
+    let _k304 = -(_k295 * _k286);
+    let _k305 = _k303 + _k304;
+    let _k306 = 0.1946 * _k305;
+    let _k307 = _k238 * _k259 - _k280;
+    let _k308 = -(_k281 * _k237) + _k262;
+    let _k309 = _k237 * _k307 + _k238 * _k308;
+    let _k310 = -(_k286 * _k309);
+    let _k311 = -7.02001578415e-5 + _k273 - 0.014 * (_k267 + _k269) + _k275;
+    let _k312 = _k287 * _k311;
+    let _k313 = -(_k302 * _k276) + _k306 - _k292 * _k253 + _k310 + _k312;
+    let _k314 = _k284 * _k313;
+    let _k315 = _k252 * _k292;
+    let _k316 = base_x + _k39 + _k40 + _k45 + _k46 + _k47 + _k196 + _k48 + _k49;
+    let _k317 = base_z + _k26 + _k27 + _k31 + _k192 + _k32 + _k33 + _k35 + _k34;
+    let _k318 = 2.0 * _k16 * _k316 - 2.0 * _k2 * _k317;
+    let _k319 = base_y + _k57 + _k58 + _k61 + _k62 + _k190 + _k66 + _k67 + _k63;
+    let _k320 = _k52 * _k317 - 2.0 * _k16 * _k319;
+    let _k321 = 2.0 * _k319 * _k2 - _k316 * _k52;
+    let _k322 = -(_k318 * _k92) + _k91 * _k320 + _k90 * _k321;
+    let _k323 = _k100 + _k102;
+    let _k324 = _k12 * _k323;
+    let _k325 = _k111 + _k112;
+    let _k326 = _k11 * _k325;
+    let _k327 = 0.0038482516772413 * _k11 * _k10 + 0.0038482516772413 * _k12 * _k9;
+    let _k328 = 0.014 * _k327;
+    let _k329 = _k324 + _k326 + _k328;
+    let _k330 = -(_k97 * _k318) + _k320 * _k98 + _k321 * _k96;
+    let _k331 = _k318 * _k88 - _k320 * _k87 - _k321 * _k86;
+    let _k332 = 0.0038482516772413 * _k11 * _k9 - 0.0038482516772413 * _k12 * _k10;
+    let _k333 = _k12 * _k325 - 0.014 * _k332 - _k11 * _k323;
+    let _k334 = _k327 * _k4;
+    let _k335 = -(_k3 * _k333) + _k4 * _k95 - 0.1946 * _k334;
+    let _k336 = -(0.0005426192213171667 * _k322) - _k329 * _k330 - _k95 * _k331 + _k335;
+    let _k337 = 0.0038482516772413 * _k140 * _k130 + 0.0038482516772413 * _k139 * _k131;
+    let _k338 = _k337 * _k122;
+    let _k339 = -(0.0038482516772413 * _k140 * _k131)
+        + 0.0038482516772413 * _k139 * _k130;
+    let _k340 = _k212 + _k213;
+    let _k341 = _k205 + _k206;
+    let _k342 = 0.014 * _k339 - _k130 * _k340 + _k131 * _k341;
+    let _k343 = 0.1946 * _k338 + _k223 * _k122 - _k342 * _k121;
+    let _k344 = -(0.014 * _k337);
+    let _k345 = _k131 * _k340;
+    let _k346 = _k130 * _k341;
+    let _k347 = _k344 + _k345 + _k346;
+    let _k348 = _k343 - 0.0005426192213171667 * _k227 - _k347 * _k231 - _k201 * _k223;
+    let _k349 = 2.0 * _k191 * _k7 - 2.0 * _k53 * _k197;
+    let _k350 = -(2.0 * _k7 * _k193) + _k197 * _k20;
+    let _k351 = -(_k191 * _k20) + 2.0 * _k53 * _k193;
+    let _k352 = _k349 * _k224 - _k350 * _k225 + _k226 * _k351;
+    let _k353 = _k4 * _k109;
+    let _k354 = -(_k11 * _k103) + _k12 * _k113 - 0.014 * _k116;
+    let _k355 = _k354 * _k3;
+    let _k356 = -_k355;
+    let _k357 = _k4 * _k119 - 0.1946 * _k353 + _k356;
+    let _k358 = -(_k95 * _k322) + _k357 - _k331 * _k119 - _k330 * _k115;
+    let _k359 = 2.0 * _k53 * _k317 - _k319 * _k20;
+    let _k360 = 2.0 * _k319 * _k7 - 2.0 * _k316 * _k53;
+    let _k361 = -(2.0 * _k7 * _k317) + _k316 * _k20;
+    let _k362 = -(_k87 * _k359) - _k86 * _k360 + _k361 * _k88;
+    let _k363 = _k245 * _k286;
+    let _k364 = -(0.0875 * _k289) + 0.1946 * _k363 + _k286 * _k265 + _k287 * _k290;
+    let _k365 = _k354 * _k4;
+    let _k366 = _k3 * _k109;
+    let _k367 = -(0.0875 * _k116) + _k3 * _k119 + _k365 - 0.1946 * _k366;
+    let _k368 = _k215 * _k122;
+    let _k369 = _k220 * _k121;
+    let _k370 = _k368 + _k204 * _k121 + 0.1946 * _k369 + 0.0875 * _k211;
+    let _k371 = _k337 * _k121;
+    let _k372 = 0.1946 * _k371 + _k223 * _k121 + 0.0875 * _k339 + _k342 * _k122;
+    let (_k373, _k374) = ::libm::sincos(FR_HAA);
+    let (_k375, _k376) = ::libm::sincos(FR_KFE);
+    let _k377 = 0.000615720268358608 * _k376;
+    let _k378 = 2.0 * (1.113370774032678e-5 + _k377);
+    let _k379 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k117 + _k117 + _k378;
+    let (_k380, _k381) = ::libm::sincos(FR_HFE);
+    let _k382 = -(3.3497340042275575e-5 * _k375);
+    let _k383 = -(0.00014411702531268668 * _k375);
+    let _k384 = _k382 + _k101 + _k383;
+    let _k385 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k376;
+    let _k386 = _k381 * _k385;
+    let _k387 = -2.0453744565e-6 - 0.0038482516772413 * _k375;
+    let _k388 = -(_k380 * _k387);
+    let _k389 = _k386 + _k388;
+    let _k390 = -(3.3497340042275575e-5 * _k376);
+    let _k391 = -(0.00014411702531268668 * _k376);
+    let _k392 = -0.000273082574122304 + _k390 + _k391 + _k207;
+    let _k393 = -(_k380 * _k384) + 0.014 * _k389 + _k381 * _k392;
+    let _k394 = _k393 * _k373;
+    let _k395 = -_k394;
+    let _k396 = _k374 * _k379 + _k395;
+    let _k397 = _k295 * _k287;
+    let _k398 = 0.0086740799087429 * _k286;
+    let _k399 = _k397 + _k398;
+    let _k400 = 0.0086740799087429 * _k3;
+    let _k401 = _k116 * _k4;
+    let _k402 = _k400 + _k401;
+    let _k403 = _k139 * _k140;
+    let _k404 = -1.609852873477455e-7;
+    let _k405 = -(0.0005446477058047093 * _k403) - 0.000615720268358608 * _k139 + _k404
+        + 5.03848448754259e-6 * _k403;
+    let _k406 = _k405 * _k130;
+    let _k407 = _k140 * _k140;
+    let _k408 = -(0.000615720268358608 * _k140);
+    let _k409 = _k139 * _k139;
+    let _k410 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k407
+        + _k408 + _k408 + 0.0005446477058047093 * _k409 + _k203;
+    let _k411 = -_k406 + _k410 * _k131;
+    let _k412 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k409 + 0.0005446477058047093 * _k407 + _k203;
+    let _k413 = _k405 * _k131;
+    let _k414 = -(_k130 * _k412) + _k413;
+    let _k415 = 0.0001647932655248012 + 0.001346088624323094 + _k131 * _k411
+        - _k414 * _k130;
+    let _k416 = -(_k415 * _k121) + _k368;
+    let _k417 = 5.03848448754259e-6 * _k9;
+    let _k418 = 0.0005446477058047093 * _k9;
+    let _k419 = 1.609852873477455e-7 + _k10 * _k417 - _k418 * _k10
         - 0.000615720268358608 * _k9;
-    let _k305 = _k12 * _k304;
-    let _k306 = _k11 * _k302 + _k305;
-    let _k307 = _k11 * _k306;
-    let _k308 = _k11 * _k304;
-    let _k309 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k299 + _k301 + _k303 * _k9;
-    let _k310 = _k308 + _k12 * _k309;
-    let _k311 = _k12 * _k310;
-    let _k312 = 0.0875 * _k265;
-    let _k313 = 0.0001647932655248012 + 4.5093845e-5 + _k307 + _k311 + _k312;
-    let _k314 = -(0.014 * _k251);
-    let _k315 = _k270 + _k272;
-    let _k316 = _k138 * _k315;
-    let _k317 = _k275 + _k276;
-    let _k318 = _k137 * _k317;
-    let _k319 = _k314 - 0.0875 * _k260 + _k316 + _k318;
-    let _k320 = -(0.0875 * _k268);
-    let _k321 = _k147 * _k147;
-    let _k322 = -(0.000615720268358608 * _k147);
-    let _k323 = _k146 * _k146;
-    let _k324 = 0.000615720268358608 * _k147;
-    let _k325 = 2.0 * (1.113370774032678e-5 + _k324);
-    let _k326 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k321
-        + _k322 + _k322 + 0.0005446477058047093 * _k323 + _k325;
-    let _k327 = _k146 * _k147;
-    let _k328 = -1.609852873477455e-7;
-    let _k329 = -(0.0005446477058047093 * _k327) - 0.000615720268358608 * _k146 + _k328
-        + 5.03848448754259e-6 * _k327;
-    let _k330 = _k329 * _k138;
-    let _k331 = _k326 * _k137 + _k330;
-    let _k332 = _k331 * _k137;
-    let _k333 = _k329 * _k137;
-    let _k334 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k323 + 0.0005446477058047093 * _k321 + _k325;
-    let _k335 = _k333 + _k138 * _k334;
-    let _k336 = _k335 * _k138;
-    let _k337 = 0.0001647932655248012 + 4.5093845e-5 + _k320 + _k332 + _k336;
-    let _k338 = -1.113370774032678e-5;
-    let _k339 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k338
-        + _k338 + _k301;
-    let _k340 = -(_k11 * _k291) + _k12 * _k294 - 0.014 * _k241;
-    let _k341 = _k340 * _k3;
-    let _k342 = -_k341;
-    let _k343 = _k4 * _k339 - 0.1946 * _k261 + _k342;
-    let _k344 = -(0.1946 * _k265);
-    let _k345 = -(_k11 * _k309) + _k305;
-    let _k346 = -_k308 + _k12 * _k302;
-    let _k347 = _k12 * _k345 + _k11 * _k346;
-    let _k348 = 0.0001636201578415 - 0.014 * (_k255 + _k256) + _k292 + _k295;
-    let _k349 = _k4 * _k348;
-    let _k350 = _k344 - _k347 * _k3 + _k349;
-    let (_k351, _k352) = ::libm::sincos(FR_HAA);
-    let _k353 = -(0.0086740799087429 * _k351);
-    let (_k354, _k355) = ::libm::sincos(HL_KFE);
-    let _k356 = 2.0453744565e-6 - 0.0038482516772413 * _k354;
-    let (_k357, _k358) = ::libm::sincos(HL_HFE);
-    let _k359 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k355;
-    let _k360 = -(_k356 * _k357) + _k358 * _k359;
-    let (_k361, _k362) = ::libm::sincos(HL_HAA);
-    let _k363 = _k360 * _k362;
-    let _k364 = 0.0086740799087429 * _k3;
-    let (_k365, _k366) = ::libm::sincos(FR_HFE);
-    let (_k367, _k368) = ::libm::sincos(FR_KFE);
-    let _k369 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k368;
-    let _k370 = -2.0453744565e-6 - 0.0038482516772413 * _k367;
-    let _k371 = _k366 * _k369 - _k365 * _k370;
-    let _k372 = _k371 * _k352;
-    let _k373 = 0.0086740799087429 * _k361;
-    let _k374 = -(0.0086740799087429 * _k128);
-    let _k375 = _k353 + _k363 + _k364 + _k247 + _k372 + _k373 + _k374 + _k249;
-    let _k376 = 0.1946 * _k268;
-    let _k377 = 7.02001578415e-5 + 0.014 * (_k244 + _k243) + _k274 + _k279;
-    let _k378 = _k377 * _k129;
-    let _k379 = -(_k137 * _k334) + _k330;
-    let _k380 = -_k333 + _k326 * _k138;
-    let _k381 = _k379 * _k138 + _k137 * _k380;
-    let _k382 = _k376 + _k378 - _k381 * _k128;
-    let _k383 = _k12 * _k287 - 0.014 * _k235 - _k11 * _k283;
-    let _k384 = 0.0005426192213171667 + _k300;
-    let _k385 = -(_k3 * _k383) + _k4 * _k384 - 0.1946 * _k259;
-    let _k386 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k338
-        + _k338 + _k325;
-    let _k387 = _k138 * _k278 + 0.014 * _k238 - _k137 * _k273;
-    let _k388 = _k387 * _k128;
-    let _k389 = -_k388;
-    let _k390 = _k386 * _k129 + _k389 + 0.1946 * _k262;
-    let _k391 = 0.0005426192213171667 + _k324;
-    let _k392 = 0.014 * _k242 - _k137 * _k315 + _k138 * _k317;
-    let _k393 = 0.1946 * _k260 + _k391 * _k129 - _k392 * _k128;
-    let _k394 = _k387 * _k129;
-    let _k395 = _k394 + _k386 * _k128 + 0.1946 * _k246 + 0.0875 * _k238;
-    let _k396 = 0.0086740799087429 * _k362;
-    let _k397 = -(0.0086740799087429 * _k352);
-    let _k398 = -(_k371 * _k351);
-    let _k399 = -(_k360 * _k361);
-    let _k400 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k266 + _k396 + _k397 + _k263 + _k267 + _k398 + _k264 + _k399;
-    let _k401 = -_k400;
-    let _k402 = _k377 * _k128;
-    let _k403 = _k381 * _k129 - 0.1946 * _k248 + _k402;
-    let _k404 = _k3 * _k348;
-    let _k405 = 0.1946 * _k250 + _k347 * _k4 + _k404;
-    let _k406 = _k3 * _k384 - 0.0875 * _k235 - 0.1946 * _k254 + _k4 * _k383;
-    let _k407 = 0.1946 * _k252 + _k391 * _k128 + 0.0875 * _k242 + _k392 * _k129;
-    let _k408 = _k340 * _k4;
-    let _k409 = -(0.0875 * _k241) + _k3 * _k339 + _k408 - 0.1946 * _k258;
-    let _k410 = -(0.0038482516772413 * _k366 * _k368)
-        + 0.0038482516772413 * _k365 * _k367;
-    let _k411 = 0.0038482516772413 * _k357 * _k354 - 0.0038482516772413 * _k358 * _k355;
-    let _k412 = _k284 + _k288 + _k289;
-    let _k413 = _k292 + _k293 + _k295;
-    let _k414 = 0.0001647932655248012 + 4.5093845e-5 + _k307 + _k311;
-    let _k415 = 0.0001647932655248012 + 4.5093845e-5 + _k332 + _k336;
-    let _k416 = _k314 + _k316 + _k318;
-    let _k417 = _k269 + _k274 + _k279;
-    let _k418 = -_k375;
-    let _k419 = _k366 * _k370;
-    let _k420 = _k358 * _k356;
-    let _k421 = _k359 * _k357;
-    let _k422 = _k365 * _k369;
-    let _k423 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k244
-        + _k243 + _k255 + _k256 + _k419 + _k420 + _k421 + _k422;
-    let _k424 = 0.0086740799087429 * _k351 - _k372;
-    let _k425 = -_k419 - _k422;
-    let _k426 = _k425 * _k351;
-    let _k427 = -_k426;
-    let _k428 = 0.0038482516772413 * _k366 * _k367 + 0.0038482516772413 * _k365 * _k368;
-    let _k429 = _k428 * _k351;
-    let _k430 = -_k429;
-    let _k431 = -(0.0086740799087429 * _k361) - _k363;
-    let _k432 = -_k420 - _k421;
-    let _k433 = _k432 * _k361;
-    let _k434 = -_k433;
-    let _k435 = 0.0038482516772413 * _k355 * _k357 + 0.0038482516772413 * _k358 * _k354;
-    let _k436 = _k435 * _k361;
-    let _k437 = -_k436;
-    let _k438 = -_k423;
-    let _k439 = _k397 + _k398;
-    let _k440 = _k352 * _k425;
-    let _k441 = _k428 * _k352;
-    let _k442 = _k396 + _k399;
-    let _k443 = _k432 * _k362;
-    let _k444 = _k435 * _k362;
-    let _k445 = 0.01169101578415 + _k420 + _k421;
-    let _k446 = 0.0875 * _k442;
-    let _k447 = 2.0 * (-(0.1946 * _k445) + _k446);
-    let _k448 = -0.01169101578415 + _k419 + _k422;
-    let _k449 = -(0.1946 * _k448);
-    let _k450 = _k367 * _k368;
-    let _k451 = -(0.0005446477058047093 * _k450) - 0.000615720268358608 * _k367 + _k328
-        + 5.03848448754259e-6 * _k450;
-    let _k452 = _k365 * _k451;
-    let _k453 = 0.000615720268358608 * _k368;
-    let _k454 = 2.0 * (1.113370774032678e-5 + _k453);
-    let _k455 = _k368 * _k368;
-    let _k456 = _k367 * _k367;
-    let _k457 = 0.001016268074265175 + 0.0013868999621022783 + _k454
-        + 0.0005446477058047093 * _k455 + 5.03848448754259e-6 * _k456;
-    let _k458 = _k452 + _k366 * _k457;
-    let _k459 = _k458 * _k366;
-    let _k460 = -(0.0875 * _k439);
-    let _k461 = 2.0 * (0.1946 * _k448 + _k460);
-    let _k462 = 5.03848448754259e-6 * _k355;
-    let _k463 = 0.000615720268358608 * _k355;
-    let _k464 = 2.0 * (1.113370774032678e-5 + _k463);
-    let _k465 = -(0.000615720268358608 * _k355);
-    let _k466 = _k354 * _k354;
-    let _k467 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k462 * _k355 + _k464 + _k465
-        + _k465 + 0.0005446477058047093 * _k466;
-    let _k468 = 0.0005446477058047093 * _k355;
-    let _k469 = 1.609852873477455e-7 + _k462 * _k354 - _k468 * _k354
-        - 0.000615720268358608 * _k354;
-    let _k470 = _k358 * _k469;
-    let _k471 = _k467 * _k357 + _k470;
-    let _k472 = _k471 * _k357;
-    let _k473 = _k366 * _k451;
-    let _k474 = -(0.000615720268358608 * _k368);
-    let _k475 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k454 + _k474 + _k474
-        + 0.0005446477058047093 * _k456 + 5.03848448754259e-6 * _k455;
-    let _k476 = _k473 + _k365 * _k475;
-    let _k477 = _k365 * _k476;
-    let _k478 = -0.01169101578415 + _k255 + _k256;
-    let _k479 = -(0.1946 * _k478);
-    let _k480 = 0.01169101578415 + _k244 + _k243;
-    let _k481 = 0.1946 * _k480;
-    let _k482 = 2.0 * (0.1946 * _k478 + _k312);
-    let _k483 = 0.1946 * _k445;
-    let _k484 = 2.0 * (_k320 - 0.1946 * _k480);
-    let _k485 = _k357 * _k469;
-    let _k486 = 0.001016268074265175 + 0.0013868999621022783 + _k355 * _k468 + _k464
-        + 5.03848448754259e-6 * _k466;
-    let _k487 = _k485 + _k358 * _k486;
-    let _k488 = _k358 * _k487;
-    let _k489 = -(3.3497340042275575e-5 * _k368);
-    let _k490 = -(0.00014411702531268668 * _k368);
-    let _k491 = -0.000273082574122304 + _k489 + _k490 + _k277;
-    let _k492 = _k365 * _k491;
-    let _k493 = -(3.3497340042275575e-5 * _k367);
-    let _k494 = -(0.00014411702531268668 * _k367);
-    let _k495 = _k493 + _k271 + _k494;
-    let _k496 = _k366 * _k495;
-    let _k497 = -0.0001636201578415 + 0.014 * (_k419 + _k422) + _k492 + _k496;
-    let _k498 = _k352 * _k497;
-    let _k499 = _k331 * _k138 - _k335 * _k137;
-    let _k500 = 0.1946 * _k442;
-    let _k501 = _k358 * _k471 - _k487 * _k357;
-    let _k502 = -(0.1946 * _k439);
-    let _k503 = _k306 * _k12 - _k11 * _k310;
-    let _k504 = 0.00014411702531268668 * _k355;
-    let _k505 = 3.3497340042275575e-5 * _k355;
-    let _k506 = 0.000273082574122304 + 0.0002730308797879413 + _k504 + _k505;
-    let _k507 = _k506 * _k357;
-    let _k508 = 3.3497340042275575e-5 * _k354;
-    let _k509 = 0.00014411702531268668 * _k354;
-    let _k510 = _k508 + _k271 + _k509;
-    let _k511 = _k510 * _k358;
-    let _k512 = -7.02001578415e-5 + _k507 - 0.014 * (_k420 + _k421) + _k511;
-    let _k513 = _k362 * _k512;
-    let _k514 = _k366 * _k476 - _k365 * _k458;
-    let _k515 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k448 + _k498 + _k344 + _k376 - _k499 * _k128
-        + _k378 - 0.0875 * _k478 + _k500 - _k361 * _k501 + _k502 + 0.0875 * _k480
-        + _k349) + (-(_k503 * _k3) - 0.0875 * _k445 + _k513 - _k514 * _k351);
-    let _k516 = _k364 + _k249;
-    let _k517 = _k363 + _k373;
-    let _k518 = _k247 + _k374;
-    let _k519 = _k497 * _k351;
-    let _k520 = _k353 + _k372;
-    let _k521 = _k361 * _k512;
-    let _k522 = _k499 * _k129 + _k362 * _k501 - 0.1946 * _k516 + _k404 + _k503 * _k4
-        + 0.1946 * _k517 + 0.1946 * _k518 + _k519 + _k402 - 0.1946 * _k520
-        + _k514 * _k352 + _k521;
-    let _k523 = 0.0001647932655248012 + 4.5093845e-5 + _k459 + _k477 + _k460;
-    let _k524 = -(0.014 * _k425);
-    let _k525 = -(0.0875 * _k440) + _k524 + _k492 + _k496;
-    let _k526 = -(0.014 * _k428);
-    let _k527 = _k489 + _k490;
-    let _k528 = _k365 * _k527;
-    let _k529 = _k493 + _k494;
-    let _k530 = _k529 * _k366;
-    let _k531 = _k526 - 0.0875 * _k441 + _k528 + _k530;
-    let _k532 = 0.0001647932655248012 + 4.5093845e-5 + _k472 + _k488 + _k446;
-    let _k533 = 0.014 * _k432;
-    let _k534 = 0.0875 * _k443 + _k533 + _k507 + _k511;
-    let _k535 = _k504 + _k505;
-    let _k536 = _k357 * _k535;
-    let _k537 = 0.014 * _k435;
-    let _k538 = _k508 + _k509;
-    let _k539 = _k358 * _k538;
-    let _k540 = 0.0875 * _k444 + _k536 + _k537 + _k539;
-    let _k541 = _k473 - _k365 * _k457;
-    let _k542 = -_k452 + _k366 * _k475;
-    let _k543 = 0.0001647932655248012 + 0.001346088624323094 - _k365 * _k541
-        + _k366 * _k542;
-    let _k544 = -(_k365 * _k495) + 0.014 * _k371 + _k366 * _k491;
-    let _k545 = _k352 * _k544;
-    let _k546 = -(_k543 * _k351) + _k545;
-    let _k547 = 0.0875 * _k439;
-    let _k548 = 0.0001647932655248012 + 0.001346088624323094 + _k138 * _k380
-        - _k379 * _k137;
-    let _k549 = -(_k548 * _k128) + _k394;
-    let _k550 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k338 + _k338 + _k454;
-    let _k551 = _k544 * _k351;
-    let _k552 = -_k551;
-    let _k553 = _k352 * _k550 + _k552;
-    let _k554 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k338 + _k338 + _k301;
-    let _k555 = _k554 * _k4 + _k342;
-    let _k556 = 0.0001647932655248012 + 0.001346088624323094 + _k12 * _k346
-        - _k11 * _k345;
-    let _k557 = -(_k556 * _k3) + _k408;
-    let _k558 = -(0.0875 * _k442);
-    let _k559 = -(_k510 * _k357) - 0.014 * _k360 + _k358 * _k506;
-    let _k560 = _k559 * _k362;
-    let _k561 = _k358 * _k467 - _k485;
-    let _k562 = -(_k486 * _k357) + _k470;
-    let _k563 = 0.0001647932655248012 + 0.001346088624323094 + _k358 * _k561
-        - _k562 * _k357;
-    let _k564 = _k560 - _k563 * _k361;
-    let _k565 = _k559 * _k361;
-    let _k566 = -_k565;
-    let _k567 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k338 + _k338 + _k464;
-    let _k568 = _k566 + _k362 * _k567;
-    let _k569 = -(0.0875 * _k265);
-    let _k570 = 0.0875 * _k268;
-    let _k571 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k338 + _k338 + _k325;
-    let _k572 = _k389 + _k571 * _k129;
-    let _k573 = -(_k385 * _k105)
-        + ((0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-            + 0.0126752990150052 + 0.01938108 + _k447 - _k546 * _k351 + _k547 + _k547
-            - _k549 * _k128 + _k553 * _k352 + _k461 + _k4 * _k555 - _k557 * _k3 + _k558
-            + _k558)
-            + (-(_k564 * _k361) + _k482 + _k484 + _k362 * _k568 + _k569 + _k569 + _k570
-                + _k570 + _k572 * _k129)) - _k212 * _k382 - _k343 * _k117 - _k224 * _k390
-        - _k393 * _k233 - _k350 * _k126;
-    let _k574 = _k553 * _k351 - 0.0875 * _k517 - 0.0875 * _k516 + _k549 * _k129
-        + _k557 * _k4 + _k3 * _k555 + 0.0875 * _k518 + _k361 * _k568 + _k564 * _k362
-        + 0.0875 * _k520 + _k352 * _k546 + _k572 * _k128;
-    let _k575 = _k366 * _k541 + _k365 * _k542;
-    let _k576 = _k498 - _k575 * _k351 + _k502;
-    let _k577 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k338
-        + _k338 + _k454;
-    let _k578 = -(0.1946 * _k440) + _k552 + _k352 * _k577;
-    let _k579 = 0.0005426192213171667 + _k453;
-    let _k580 = 0.014 * _k410 + _k366 * _k527 - _k529 * _k365;
-    let _k581 = _k352 * _k579 - 0.1946 * _k441 - _k580 * _k351;
-    let _k582 = _k357 * _k561 + _k358 * _k562;
-    let _k583 = _k500 - _k361 * _k582 + _k513;
-    let _k584 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k338
-        + _k338 + _k464;
-    let _k585 = _k584 * _k362 + _k566 + 0.1946 * _k443;
-    let _k586 = -(_k538 * _k357) + _k358 * _k535 - 0.014 * _k411;
-    let _k587 = 0.0005426192213171667 + _k463;
-    let _k588 = -(_k361 * _k586) + _k362 * _k587 + 0.1946 * _k444;
-    let _k589 = -(_k127 * _k405) - _k395 * _k225
-        + ((0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-            + 0.0152379451915677 + 0.02476124 + _k447 + (_k556 * _k4 + _k341) * _k4
-            + (_k554 * _k3 + _k408) * _k3 + _k461 + _k362 * (_k563 * _k362 + _k565)
-            + (_k388 + _k548 * _k129) * _k129 + _k361 * (_k560 + _k361 * _k567)
-            + (_k550 * _k351 + _k545) * _k351 + _k482 + _k484
-            + (_k394 + _k571 * _k128) * _k128) + (_k352 * (_k551 + _k352 * _k543)))
-        - _k409 * _k118 - _k406 * _k109 - _k407 * _k234 - _k216 * _k403;
-    let _k590 = 0.1946 * _k424 + _k352 * _k575 + _k519;
-    let _k591 = 0.0875 * _k371 - 0.1946 * _k426 + _k545 + _k577 * _k351;
-    let _k592 = -(0.1946 * _k429) + 0.0875 * _k410 + _k352 * _k580 + _k579 * _k351;
-    let _k593 = _k362 * _k582 - 0.1946 * _k431 + _k521;
-    let _k594 = _k584 * _k361 + _k560 + 0.1946 * _k433 - 0.0875 * _k360;
-    let _k595 = -(0.0875 * _k411) + 0.1946 * _k436 + _k361 * _k587 + _k362 * _k586;
-    let _k596 = _k524 + _k492 + _k496;
-    let _k597 = _k526 + _k528 + _k530;
-    let _k598 = _k533 + _k507 + _k511;
-    let _k599 = _k536 + _k537 + _k539;
-    let _k600 = base_wy * _k4;
-    let _k601 = base_wz * _k3;
-    let _k602 = u_FL_KFE + u_FL_HFE + _k600 + _k601;
-    let _k603 = base_wz * _k4 - base_wy * _k3;
-    let _k604 = base_wx + u_FL_HAA;
-    let _k605 = _k12 * _k603 + _k11 * _k604;
-    let _k606 = -(_k11 * _k603) + _k12 * _k604;
-    let _k607 = _k10 * _k605 + _k9 * _k606;
-    let _k608 = -(0.0875 * base_wz);
-    let _k609 = base_vx + _k608 - 0.014 * _k603;
-    let _k610 = _k12 * _k609;
-    let _k611 = u_FL_HFE + _k600 + _k601;
-    let _k612 = base_vy + 0.1946 * base_wz;
-    let _k613 = -(_k612 * _k3);
-    let _k614 = -(0.0875 * base_wx);
-    let _k615 = 0.1946 * base_wy;
-    let _k616 = base_vz - (_k614 + _k615);
-    let _k617 = _k616 * _k4;
-    let _k618 = _k613 + 0.014 * _k604 + _k617;
-    let _k619 = -(_k11 * _k618);
-    let _k620 = _k610 - (0.03745 * _k605 + 0.16 * _k611) + _k619;
-    let _k621 = _k620 * _k10;
-    let _k622 = _k12 * _k618;
-    let _k623 = _k11 * _k609;
-    let _k624 = 0.03745 * _k606 + _k622 + _k623;
-    let _k625 = -(_k624 * _k9);
-    let _k626 = -(0.16 * _k602) - 0.008 * _k607 + _k621 + _k625;
-    let _k627 = _k600 + _k601;
-    let _k628 = u_FL_HAA * _k627;
-    let _k629 = _k12 * _k628;
-    let _k630 = -_k629 + u_FL_HFE * _k606;
-    let _k631 = _k11 * _k628;
-    let _k632 = -(u_FL_HFE * _k605) + _k631;
-    let _k633 = -(_k630 * _k9) + _k632 * _k10 - u_FL_KFE * _k607;
-    let _k634 = _k610 + _k619;
-    let _k635 = u_FL_HFE * _k634;
-    let _k636 = _k612 * _k4;
-    let _k637 = _k616 * _k3;
-    let _k638 = _k636 + _k637;
-    let _k639 = u_FL_HAA * _k638;
-    let _k640 = 0.03745 * _k632;
-    let _k641 = _k635 + 0.014 * _k631 - _k12 * _k639 + _k640;
-    let _k642 = u_FL_HAA * _k603;
-    let _k643 = -(0.16 * _k642 + 0.03745 * _k630);
-    let _k644 = _k622 + _k623;
-    let _k645 = -(u_FL_HFE * _k644);
-    let _k646 = _k11 * _k639 + 0.014 * _k629 + _k643 + _k645;
-    let _k647 = _k621 + _k625;
-    let _k648 = u_FL_KFE * _k647;
-    let _k649 = 0.16 * _k606;
-    let _k650 = _k10 * _k606 - _k9 * _k605;
-    let _k651 = _k636 + _k637 + _k649 + 0.16 * _k650;
-    let _k652 = -(_k626 * _k602) + 0.008 * _k633 + _k10 * _k641 + _k646 * _k9 + _k648
-        + _k651 * _k650;
-    let _k653 = _k632 * _k9 + u_FL_KFE * _k650 + _k630 * _k10;
-    let _k654 = _k624 * _k10;
-    let _k655 = _k620 * _k9;
-    let _k656 = 0.008 * _k650 + _k654 + _k655;
-    let _k657 = _k654 + _k655;
-    let _k658 = -(u_FL_KFE * _k657);
-    let _k659 = -(0.16 * _k642) - 0.008 * _k653 + _k656 * _k602 + _k10 * _k646
-        - _k641 * _k9 - _k651 * _k607 + _k658;
-    let _k660 = 0.16 * _k632;
-    let _k661 = _k613 + _k617;
-    let _k662 = u_FL_HAA * _k661;
-    let _k663 = _k626 * _k607 + _k660 + 0.16 * _k633 - _k650 * _k656 + _k662;
-    let _k664 = _k25 * _k652 + (-(_k24 * _k9) + _k10 * _k23) * _k659 + _k30 * _k663;
-    let _k665 = _k8 * _k663 + _k44 * _k652 + (_k10 * _k43 - _k42 * _k9) * _k659;
-    let _k666 = _k54 * _k663 + (_k64 * _k10 - _k60 * _k9) * _k659 + _k652 * _k65;
-    let _k667 = base_wz * _k129 - base_wy * _k128;
-    let _k668 = base_wx + u_HR_HAA;
-    let _k669 = -(_k137 * _k667) + _k668 * _k138;
-    let _k670 = 0.0875 * base_wx;
-    let _k671 = -(0.1946 * base_wy);
-    let _k672 = base_vz - (_k670 + _k671);
-    let _k673 = _k672 * _k129;
-    let _k674 = base_vy - 0.1946 * base_wz;
-    let _k675 = -(_k674 * _k128);
-    let _k676 = _k673 - 0.014 * _k668 + _k675;
-    let _k677 = _k676 * _k138;
-    let _k678 = 0.0875 * base_wz;
-    let _k679 = base_vx + 0.014 * _k667 + _k678;
-    let _k680 = _k679 * _k137;
-    let _k681 = -(0.03745 * _k669) + _k677 + _k680;
-    let _k682 = -(_k146 * _k681);
-    let _k683 = base_wy * _k129;
-    let _k684 = base_wz * _k128;
-    let _k685 = u_HR_HFE + u_HR_KFE + _k683 + _k684;
-    let _k686 = u_HR_HFE + _k683 + _k684;
-    let _k687 = _k138 * _k667 + _k668 * _k137;
-    let _k688 = _k679 * _k138;
-    let _k689 = -(_k676 * _k137);
-    let _k690 = -(0.16 * _k686 - 0.03745 * _k687) + _k688 + _k689;
-    let _k691 = _k147 * _k690;
-    let _k692 = _k687 * _k147 + _k146 * _k669;
-    let _k693 = _k682 - 0.16 * _k685 + _k691 + 0.008 * _k692;
-    let _k694 = _k683 + _k684;
-    let _k695 = u_HR_HAA * _k694;
-    let _k696 = _k137 * _k695;
-    let _k697 = -(u_HR_HFE * _k687) + _k696;
-    let _k698 = _k138 * _k695;
-    let _k699 = u_HR_HFE * _k669 - _k698;
-    let _k700 = -(u_HR_KFE * _k692) + _k697 * _k147 - _k146 * _k699;
-    let _k701 = _k688 + _k689;
-    let _k702 = u_HR_HFE * _k701;
-    let _k703 = _k672 * _k128;
-    let _k704 = _k674 * _k129;
-    let _k705 = _k703 + _k704;
-    let _k706 = u_HR_HAA * _k705;
-    let _k707 = -(0.03745 * _k697);
-    let _k708 = -(0.014 * _k696) + _k702 - _k138 * _k706 + _k707;
-    let _k709 = _k682 + _k691;
-    let _k710 = u_HR_KFE * _k709;
-    let _k711 = 0.16 * _k669;
-    let _k712 = _k147 * _k669 - _k146 * _k687;
-    let _k713 = _k711 + 0.16 * _k712 + _k703 + _k704;
-    let _k714 = u_HR_HAA * _k667;
-    let _k715 = -(0.16 * _k714 - 0.03745 * _k699);
-    let _k716 = _k677 + _k680;
-    let _k717 = -(u_HR_HFE * _k716);
-    let _k718 = -(0.014 * _k698) + _k715 + _k717 + _k137 * _k706;
-    let _k719 = -(_k693 * _k685) - 0.008 * _k700 + _k147 * _k708 + _k710 + _k713 * _k712
-        + _k146 * _k718;
-    let _k720 = _k673 + _k675;
-    let _k721 = u_HR_HAA * _k720;
-    let _k722 = _k146 * _k690;
-    let _k723 = _k147 * _k681;
-    let _k724 = _k722 - 0.008 * _k712 + _k723;
-    let _k725 = 0.16 * _k697;
-    let _k726 = _k721 - _k724 * _k712 + _k725 + 0.16 * _k700 + _k693 * _k692;
-    let _k727 = u_HR_KFE * _k712 + _k146 * _k697 + _k147 * _k699;
-    let _k728 = _k722 + _k723;
-    let _k729 = -(u_HR_KFE * _k728);
-    let _k730 = -(0.16 * _k714) + _k724 * _k685 + 0.008 * _k727 + _k729 - _k713 * _k692
-        + _k147 * _k718 - _k146 * _k708;
-    let _k731 = _k719 * _k160 + _k726 * _k130 + _k730 * (_k159 * _k147 - _k146 * _k157);
-    let _k732 = _k726 * _k166 + _k730 * (-(_k146 * _k170) + _k147 * _k175)
-        + _k176 * _k719;
-    let _k733 = _k730 * (_k147 * _k148 - _k146 * _k142) + _k149 * _k719 + _k726 * _k134;
-    let _k734 = 0.14853845 * _k638;
-    let _k735 = _k734 + 0.01169101578415 * _k606 + 2.0453744565e-6 * _k605;
-    let _k736 = 9.81 * _k21 - _k639 - 19.62 * _k17;
-    let _k737 = _k736 * _k12;
-    let _k738 = 19.62 * _k13;
-    let _k739 = 0.014 * _k628 + _k738;
-    let _k740 = _k11 * _k739;
-    let _k741 = _k635 + _k737 + _k740 + _k640;
-    let _k742 = _k12 * _k739;
-    let _k743 = -(_k11 * _k736);
-    let _k744 = _k742 + _k743 + _k643 + _k645;
-    let _k745 = -(_k741 * _k9) + _k744 * _k10 + _k658;
-    let _k746 = _k636 + _k637 + _k649;
-    let _k747 = 0.0038482516772413 * _k650 + 0.03763607 * _k746;
-    let _k748 = 0.0002972952667644 * _k650 + 0.03763607 * _k657;
-    let _k749 = 0.03763607 * _k745 - 0.0002972952667644 * _k653 - _k747 * _k607
-        - 0.0038482516772413 * _k642 + _k748 * _k602;
-    let _k750 = -(_k749 * _k9);
-    let _k751 = -(0.01169101578415 * _k611) - 0.0028754860404785 * _k605
-        + 0.14853845 * _k634;
-    let _k752 = _k635 + _k737 + _k740;
-    let _k753 = -(0.0002972952667644 * _k607) + 0.03763607 * _k647
-        - 0.0038482516772413 * _k602;
-    let _k754 = _k744 * _k9 + _k648 + _k10 * _k741;
-    let _k755 = -(_k753 * _k602) + 0.0002972952667644 * _k633 + 0.03763607 * _k754
-        + _k747 * _k650;
-    let _k756 = _k10 * _k755;
-    let _k757 = _k735 * _k606 - 2.0453744565e-6 * _k642 + _k750
-        + 0.0028754860404785 * _k632 - _k611 * _k751 + 0.14853845 * _k752 + _k756;
-    let _k758 = _k12 * _k757;
-    let _k759 = _k742 + _k743 + _k645;
-    let _k760 = _k10 * _k749;
-    let _k761 = -(2.0453744565e-6 * _k611) + 0.0028754860404785 * _k606
-        + 0.14853845 * _k644;
-    let _k762 = _k9 * _k755;
-    let _k763 = 0.14853845 * _k759 + _k760 - 0.01169101578415 * _k642 - _k735 * _k605
-        + _k761 * _k611 + _k762 - 0.0028754860404785 * _k630;
-    let _k764 = -(_k11 * _k763);
-    let _k765 = 0.014 * (_k758 + _k764);
-    let _k766 = 0.0001636201578415 * _k642;
-    let _k767 = base_vx + _k608;
-    let _k768 = -(0.0014853845 * _k767);
-    let _k769 = _k768 - 0.01169101578415 * _k638 + 0.001346088624323094 * _k603;
-    let _k770 = _k769 * _k627;
-    let _k771 = 0.01169101578415 * _k661 + 0.001332094779323094 * _k627
-        + 0.0001636201578415 * _k604;
-    let _k772 = -(_k771 * _k603);
-    let _k773 = 0.0002972952667644 * _k657 + 0.0038482516772413 * _k746
-        + 0.0005446477058047093 * _k650;
-    let _k774 = 3.3497340042275575e-5 * _k607 + 0.0005426192213171667 * _k602
-        - 0.0038482516772413 * _k647;
-    let _k775 = -(_k746 * _k753) + 3.3497340042275575e-5 * _k642 - _k773 * _k602
-        + _k774 * _k650 - 0.0002972952667644 * _k745 + 5.03848448754259e-6 * _k653
-        + _k647 * _k747;
-    let _k776 = 0.0038482516772413 * _k633;
-    let _k777 = -(_k748 * _k650);
-    let _k778 = _k607 * _k753;
-    let _k779 = 19.62 * _k28;
-    let _k780 = 9.81 * _k29;
-    let _k781 = _k779 + _k780 + _k660 + _k662;
-    let _k782 = 0.03763607 * _k781;
-    let _k783 = -(0.0002972952667644 * _k647) + 5.03848448754259e-6 * _k607
-        + 3.3497340042275575e-5 * _k602;
-    let _k784 = _k783 * _k602 - _k657 * _k747 - _k774 * _k607
-        + 0.0038482516772413 * _k781 + _k748 * _k746 + 0.0005446477058047093 * _k633
-        + 0.0002972952667644 * _k754;
-    let _k785 = 0.0002730308797879413 * _k611 + 1.609852873477455e-7 * _k606
-        + 2.0453744565e-6 * _k638 + 8.590521094399053e-5 * _k605
-        - 0.0028754860404785 * _k634;
-    let _k786 = -(0.01169101578415 * _k634) - 3.9595442777388946e-8 * _k606
-        + 0.0013320948074879001 * _k611 - 2.0453744565e-6 * _k644
-        + 0.0002730308797879413 * _k605;
-    let _k787 = _k779 + _k780 + _k662;
-    let _k788 = _k761 * _k638 + _k775 * _k9 + 0.16 * (_k776 + _k777 + _k778 + _k782)
-        + _k10 * _k784 + 0.0028754860404785 * _k752 + _k785 * _k611 - _k644 * _k735
-        - _k786 * _k605 + 0.03745 * (_k750 + _k756) + 0.01169101578415 * _k787
-        + 1.609852873477455e-7 * _k630 + 0.0013868999621022783 * _k632
-        - 3.9595442777388946e-8 * _k642;
-    let _k789 = _k12 * _k788;
-    let _k790 = 1.609852873477455e-7 * _k605 + 0.0013868999621022783 * _k606
-        - 3.9595442777388946e-8 * _k611 + 0.01169101578415 * _k638
-        + 0.0028754860404785 * _k644;
-    let _k791 = _k760 + _k762;
-    let _k792 = _k786 * _k606 - _k638 * _k751 + 1.609852873477455e-7 * _k632
-        + 8.590521094399053e-5 * _k630 - 0.0028754860404785 * _k759 + _k10 * _k775
-        - _k784 * _k9 - _k611 * _k790 + 2.0453744565e-6 * _k787 + _k735 * _k634
-        + 0.0002730308797879413 * _k642 - 0.03745 * _k791;
-    let _k793 = _k11 * _k792;
-    let _k794 = 0.0014853845 * _k736;
-    let _k795 = 0.0014853845 * _k604 + 0.01169101578415 * _k627 + 0.14853845 * _k661;
-    let _k796 = _k638 * _k795;
-    let _k797 = _k734 - 0.01169101578415 * _k603;
-    let _k798 = -(_k661 * _k797);
-    let _k799 = tau_FL_HAA
-        - (_k765 + _k766 + _k770 + _k772 + _k789 + _k793 + _k794 + _k796 + _k798);
-    let _k800 = base_wz * _k352 - base_wy * _k351;
-    let _k801 = base_vz - (_k670 + _k615);
-    let _k802 = _k801 * _k351;
-    let _k803 = _k352 * _k612;
-    let _k804 = _k802 + _k803;
-    let _k805 = 0.14853845 * _k804;
-    let _k806 = _k805 - 0.01169101578415 * _k800;
-    let _k807 = -(_k800 * _k806);
-    let _k808 = -(0.014 * _k695) + _k738;
-    let _k809 = _k137 * _k808;
-    let _k810 = 9.81 * _k139 - _k706 - 19.62 * _k140;
-    let _k811 = _k138 * _k810;
-    let _k812 = _k809 + _k702 + _k811;
-    let _k813 = 0.14853845 * _k705;
-    let _k814 = _k813 + 0.01169101578415 * _k669 - 2.0453744565e-6 * _k687;
-    let _k815 = -(0.0002972952667644 * _k712) + 0.03763607 * _k728;
-    let _k816 = _k711 + _k703 + _k704;
-    let _k817 = 0.03763607 * _k816 + 0.0038482516772413 * _k712;
-    let _k818 = _k809 + _k702 + _k811 + _k707;
-    let _k819 = -(_k137 * _k810);
-    let _k820 = _k138 * _k808;
-    let _k821 = _k715 + _k819 + _k717 + _k820;
-    let _k822 = -(_k146 * _k818) + _k729 + _k147 * _k821;
-    let _k823 = _k685 * _k815 + 0.0002972952667644 * _k727 - 0.0038482516772413 * _k714
-        - _k817 * _k692 + 0.03763607 * _k822;
-    let _k824 = -(_k146 * _k823);
-    let _k825 = 0.0028754860404785 * _k687 + 0.14853845 * _k701
-        - 0.01169101578415 * _k686;
-    let _k826 = 0.0002972952667644 * _k692 + 0.03763607 * _k709
-        - 0.0038482516772413 * _k685;
-    let _k827 = _k147 * _k818 + _k146 * _k821 + _k710;
-    let _k828 = -(0.0002972952667644 * _k700) + _k712 * _k817 - _k685 * _k826
-        + 0.03763607 * _k827;
-    let _k829 = _k828 * _k147;
-    let _k830 = 0.14853845 * _k812 + _k814 * _k669 - 0.0028754860404785 * _k697 + _k824
-        - _k825 * _k686 + _k829 + 2.0453744565e-6 * _k714;
-    let _k831 = _k830 * _k137;
-    let _k832 = 2.914324389 * _k13;
-    let _k833 = base_wy * _k362;
-    let _k834 = base_wz * _k361;
-    let _k835 = _k833 + _k834;
-    let _k836 = u_HL_HAA * _k835;
-    let _k837 = 0.0014853845 * _k836;
-    let _k838 = 9.81 * _k352 * _k20 - 19.62 * _k16 * _k351 - u_FR_HAA * _k804;
-    let _k839 = -(_k365 * _k838);
-    let _k840 = -(_k612 * _k351);
-    let _k841 = base_wx + u_FR_HAA;
-    let _k842 = _k801 * _k352;
-    let _k843 = _k840 - 0.014 * _k841 + _k842;
-    let _k844 = _k843 * _k366;
-    let _k845 = base_vx + 0.014 * _k800 + _k678;
-    let _k846 = _k365 * _k845;
-    let _k847 = _k844 + _k846;
-    let _k848 = -(u_FR_HFE * _k847);
-    let _k849 = base_wy * _k352;
-    let _k850 = base_wz * _k351;
-    let _k851 = _k849 + _k850;
-    let _k852 = u_FR_HAA * _k851;
-    let _k853 = _k738 - 0.014 * _k852;
-    let _k854 = _k366 * _k853;
-    let _k855 = _k839 + _k848 + _k854;
-    let _k856 = u_FR_HFE + _k849 + _k850;
-    let _k857 = _k366 * _k841 - _k800 * _k365;
-    let _k858 = 0.14853845 * _k847 - 0.0028754860404785 * _k857
-        + 2.0453744565e-6 * _k856;
-    let _k859 = u_FR_HAA * _k800;
-    let _k860 = -(_k366 * _k852) + u_FR_HFE * _k857;
-    let _k861 = _k365 * _k841 + _k800 * _k366;
-    let _k862 = _k365 * _k852 - u_FR_HFE * _k861;
-    let _k863 = _k857 * _k367 + _k861 * _k368;
-    let _k864 = -(_k860 * _k367) + _k368 * _k862 - u_FR_KFE * _k863;
-    let _k865 = _k802 + _k803 + 0.16 * _k857;
-    let _k866 = _k857 * _k368 - _k367 * _k861;
-    let _k867 = 0.03763607 * _k865 + 0.0038482516772413 * _k866;
-    let _k868 = u_FR_HFE + u_FR_KFE + _k849 + _k850;
-    let _k869 = _k844 + _k846 - 0.03745 * _k857;
-    let _k870 = -(_k365 * _k843);
-    let _k871 = _k366 * _k845;
-    let _k872 = _k870 - (0.16 * _k856 - 0.03745 * _k861) + _k871;
-    let _k873 = -(_k367 * _k869) + _k872 * _k368;
-    let _k874 = 0.0002972952667644 * _k863 - 0.0038482516772413 * _k868
-        + 0.03763607 * _k873;
-    let _k875 = _k870 + _k871;
-    let _k876 = u_FR_HFE * _k875;
-    let _k877 = _k365 * _k853;
-    let _k878 = _k366 * _k838;
-    let _k879 = _k876 + _k877 - 0.03745 * _k862 + _k878;
-    let _k880 = _k839 + _k848 - (-(0.03745 * _k860) + 0.16 * _k859) + _k854;
-    let _k881 = _k879 * _k368 + u_FR_KFE * _k873 + _k880 * _k367;
-    let _k882 = -(0.0002972952667644 * _k864) + _k867 * _k866 - _k874 * _k868
-        + 0.03763607 * _k881;
-    let _k883 = _k367 * _k882;
-    let _k884 = _k860 * _k368 + _k367 * _k862 + u_FR_KFE * _k866;
-    let _k885 = _k869 * _k368 + _k872 * _k367;
-    let _k886 = 0.03763607 * _k885 - 0.0002972952667644 * _k866;
-    let _k887 = _k880 * _k368 - u_FR_KFE * _k885 - _k367 * _k879;
-    let _k888 = 0.0002972952667644 * _k884 + _k886 * _k868 + 0.03763607 * _k887
-        - 0.0038482516772413 * _k859 - _k863 * _k867;
-    let _k889 = _k368 * _k888;
-    let _k890 = _k805 - 2.0453744565e-6 * _k861 + 0.01169101578415 * _k857;
-    let _k891 = 0.14853845 * _k855 + _k856 * _k858 - 0.01169101578415 * _k859 + _k883
-        + 0.0028754860404785 * _k860 + _k889 - _k861 * _k890;
-    let _k892 = _k366 * _k891;
-    let _k893 = 0.01169101578415 * _k667 + _k813;
-    let _k894 = -(_k893 * _k667);
-    let _k895 = _k11 * _k757;
-    let _k896 = -(0.0014853845 * _k695);
-    let _k897 = -(0.0014853845 * _k852);
-    let _k898 = -(_k603 * _k797);
-    let _k899 = base_wx + u_HL_HAA;
-    let _k900 = base_wz * _k362 - base_wy * _k361;
-    let _k901 = _k899 * _k357 + _k358 * _k900;
-    let _k902 = _k836 * _k357 - u_HL_HFE * _k901;
-    let _k903 = -(_k900 * _k357) + _k358 * _k899;
-    let _k904 = -(_k358 * _k836) + u_HL_HFE * _k903;
-    let _k905 = _k355 * _k903 - _k901 * _k354;
-    let _k906 = _k902 * _k354 + _k355 * _k904 + u_HL_KFE * _k905;
-    let _k907 = base_vz - (_k614 + _k671);
-    let _k908 = _k907 * _k362;
-    let _k909 = -(_k674 * _k361);
-    let _k910 = _k908 + _k909 + 0.014 * _k899;
-    let _k911 = -(_k910 * _k357);
-    let _k912 = base_vx + _k608 - 0.014 * _k900;
-    let _k913 = _k358 * _k912;
-    let _k914 = u_HL_HFE + _k833 + _k834;
-    let _k915 = _k911 + _k913 - (0.16 * _k914 + 0.03745 * _k901);
-    let _k916 = _k912 * _k357;
-    let _k917 = _k358 * _k910;
-    let _k918 = _k916 + 0.03745 * _k903 + _k917;
-    let _k919 = _k354 * _k915 + _k355 * _k918;
-    let _k920 = 0.03763607 * _k919 + 0.0002972952667644 * _k905;
-    let _k921 = u_HL_HFE + u_HL_KFE + _k833 + _k834;
-    let _k922 = _k903 * _k354 + _k901 * _k355;
-    let _k923 = _k674 * _k362;
-    let _k924 = _k907 * _k361;
-    let _k925 = _k923 + 0.16 * _k903 + _k924;
-    let _k926 = 0.03763607 * _k925 + 0.0038482516772413 * _k905;
-    let _k927 = u_HL_HAA * _k900;
-    let _k928 = 0.014 * _k836 + _k738;
-    let _k929 = _k358 * _k928;
-    let _k930 = _k923 + _k924;
-    let _k931 = -(u_HL_HAA * _k930) + 9.81 * _k362 * _k20 - 19.62 * _k16 * _k361;
-    let _k932 = -(_k931 * _k357);
-    let _k933 = _k916 + _k917;
-    let _k934 = -(u_HL_HFE * _k933);
-    let _k935 = _k929 + _k932 - (0.03745 * _k904 + 0.16 * _k927) + _k934;
-    let _k936 = _k911 + _k913;
-    let _k937 = u_HL_HFE * _k936;
-    let _k938 = _k928 * _k357;
-    let _k939 = _k358 * _k931;
-    let _k940 = _k937 + _k938 + 0.03745 * _k902 + _k939;
-    let _k941 = -(u_HL_KFE * _k919) + _k355 * _k935 - _k940 * _k354;
-    let _k942 = -(0.0002972952667644 * _k906) + _k920 * _k921 - _k922 * _k926
-        - 0.0038482516772413 * _k927 + 0.03763607 * _k941;
-    let _k943 = -(_k942 * _k354);
-    let _k944 = -(_k354 * _k918) + _k355 * _k915;
-    let _k945 = _k935 * _k354 + _k940 * _k355 + u_HL_KFE * _k944;
-    let _k946 = -(_k354 * _k904) - u_HL_KFE * _k922 + _k902 * _k355;
-    let _k947 = -(0.0002972952667644 * _k922) + 0.03763607 * _k944
-        - 0.0038482516772413 * _k921;
-    let _k948 = 0.03763607 * _k945 + _k905 * _k926 + 0.0002972952667644 * _k946
-        - _k947 * _k921;
-    let _k949 = _k948 * _k355;
-    let _k950 = 0.14853845 * _k930;
-    let _k951 = 0.01169101578415 * _k903 + 2.0453744565e-6 * _k901 + _k950;
-    let _k952 = _k937 + _k938 + _k939;
-    let _k953 = -(0.01169101578415 * _k914) - 0.0028754860404785 * _k901
-        + 0.14853845 * _k936;
-    let _k954 = _k943 + 0.0028754860404785 * _k902 + _k949 + _k951 * _k903
-        - 2.0453744565e-6 * _k927 + 0.14853845 * _k952 - _k914 * _k953;
-    let _k955 = _k954 * _k357;
-    let _k956 = _k908 + _k909;
-    let _k957 = -(0.01169101578415 * _k835) + 0.0014853845 * _k899 + 0.14853845 * _k956;
-    let _k958 = _k835 * _k957;
-    let _k959 = _k840 + _k842;
-    let _k960 = 0.01169101578415 * _k851 + 0.14853845 * _k959 - 0.0014853845 * _k841;
-    let _k961 = _k960 * _k851;
-    let _k962 = _k876 + _k877 + _k878;
-    let _k963 = -(_k367 * _k888);
-    let _k964 = _k368 * _k882;
-    let _k965 = -(0.01169101578415 * _k856) + 0.0028754860404785 * _k861
-        + 0.14853845 * _k875;
-    let _k966 = 0.14853845 * _k962 + 2.0453744565e-6 * _k859 + _k963 + _k964
-        + _k857 * _k890 - 0.0028754860404785 * _k862 - _k856 * _k965;
-    let _k967 = _k365 * _k966;
-    let _k968 = _k627 * _k795;
-    let _k969 = _k12 * _k763;
-    let _k970 = 0.0014853845 * _k628;
-    let _k971 = -(0.0014853845 * _k668) + 0.14853845 * _k720 - 0.01169101578415 * _k694;
-    let _k972 = _k694 * _k971;
-    let _k973 = _k948 * _k354;
-    let _k974 = _k355 * _k942;
-    let _k975 = _k929 + _k932 + _k934;
-    let _k976 = -(2.0453744565e-6 * _k914) + 0.14853845 * _k933
-        + 0.0028754860404785 * _k903;
-    let _k977 = -(0.01169101578415 * _k927);
-    let _k978 = -(0.0028754860404785 * _k904) + _k973 + _k974 + 0.14853845 * _k975
-        - _k951 * _k901 + _k914 * _k976 + _k977;
-    let _k979 = _k358 * _k978;
-    let _k980 = _k950 + 0.01169101578415 * _k900;
-    let _k981 = -(_k980 * _k900);
-    let _k982 = 0.14853845 * _k716 + 2.0453744565e-6 * _k686
-        - 0.0028754860404785 * _k669;
-    let _k983 = -(0.01169101578415 * _k714);
-    let _k984 = _k819 + _k717 + _k820;
-    let _k985 = _k146 * _k828;
-    let _k986 = _k823 * _k147;
-    let _k987 = _k982 * _k686 + 0.0028754860404785 * _k699 + _k983 + 0.14853845 * _k984
-        - _k687 * _k814 + _k985 + _k986;
-    let _k988 = _k138 * _k987;
-    let _k989 = -(0.0014853845 * _k810);
-    let _k990 = 0.0002972952667644 * _k709 - 3.3497340042275575e-5 * _k685
-        + 5.03848448754259e-6 * _k692;
-    let _k991 = 9.81 * _k133;
-    let _k992 = 19.62 * _k132;
-    let _k993 = _k721 + _k991 + _k725 + _k992;
-    let _k994 = -(3.3497340042275575e-5 * _k692) - 0.0038482516772413 * _k709
-        + 0.0005426192213171667 * _k685;
-    let _k995 = -(0.0002972952667644 * _k827) - _k728 * _k817 + _k685 * _k990
-        + 0.0005446477058047093 * _k700 + 0.0038482516772413 * _k993 - _k994 * _k692
-        + _k816 * _k815;
-    let _k996 = -(0.0002972952667644 * _k728) + 0.0005446477058047093 * _k712
-        + 0.0038482516772413 * _k816;
-    let _k997 = _k709 * _k817 + 5.03848448754259e-6 * _k727 + _k712 * _k994
-        - _k996 * _k685 - 3.3497340042275575e-5 * _k714 + 0.0002972952667644 * _k822
-        - _k816 * _k826;
-    let _k998 = -(0.0002730308797879413 * _k687) + 2.0453744565e-6 * _k716
-        - 3.9595442777388946e-8 * _k669 - 0.01169101578415 * _k701
-        + 0.0013320948074879001 * _k686;
-    let _k999 = _k985 + _k986;
-    let _k1000 = 0.01169101578415 * _k705;
-    let _k1001 = -(1.609852873477455e-7 * _k687) + _k1000 + 0.0013868999621022783 * _k669
-        - 0.0028754860404785 * _k716 - 3.9595442777388946e-8 * _k686;
-    let _k1002 = _k721 + _k991 + _k992;
-    let _k1003 = -(_k146 * _k995) + _k997 * _k147 + _k998 * _k669
-        - 1.609852873477455e-7 * _k697 - 0.0002730308797879413 * _k714 - _k825 * _k705
-        + 0.03745 * _k999 + _k701 * _k814 - _k686 * _k1001 - 2.0453744565e-6 * _k1002
-        + 8.590521094399053e-5 * _k699 + 0.0028754860404785 * _k984;
-    let _k1004 = _k1003 * _k137;
-    let _k1005 = _k705 * _k971;
-    let _k1006 = -(_k720 * _k893);
-    let _k1007 = _k830 * _k138;
-    let _k1008 = -(_k137 * _k987);
-    let _k1009 = -(0.014 * (_k1007 + _k1008));
-    let _k1010 = 0.001332094779323094 * _k694 - 0.01169101578415 * _k720
-        + 7.02001578415e-5 * _k668;
-    let _k1011 = -(_k667 * _k1010);
-    let _k1012 = base_vx + _k678;
-    let _k1013 = 0.0014853845 * _k1012;
-    let _k1014 = 0.001346088624323094 * _k667 + _k1013 + _k1000;
-    let _k1015 = _k694 * _k1014;
-    let _k1016 = 0.01169101578415 * _k1002;
-    let _k1017 = -(0.0002730308797879413 * _k686) + 0.0028754860404785 * _k701
-        - 1.609852873477455e-7 * _k669 - 2.0453744565e-6 * _k705
-        + 8.590521094399053e-5 * _k687;
-    let _k1018 = _k692 * _k826;
-    let _k1019 = 0.03763607 * _k993;
-    let _k1020 = 0.0038482516772413 * _k700;
-    let _k1021 = -(_k712 * _k815);
-    let _k1022 = _k147 * _k995 + _k1016 - 0.0028754860404785 * _k812
-        - 0.03745 * (_k824 + _k829) + _k982 * _k705 - _k814 * _k716
-        - 3.9595442777388946e-8 * _k714 - _k998 * _k687 + _k1017 * _k686 + _k146 * _k997
-        + 0.0013868999621022783 * _k697 + 0.16 * (_k1018 + _k1019 + _k1020 + _k1021)
-        - 1.609852873477455e-7 * _k699;
-    let _k1023 = _k138 * _k1022;
-    let _k1024 = 7.02001578415e-5 * _k714;
-    let _k1025 = tau_HR_HAA
-        - (_k989 + _k1004 + _k1005 + _k1006 + _k1009 + _k1011 + _k1015 + _k1023
-            + _k1024);
-    let _k1026 = -(_k748 * _k647);
-    let _k1027 = _k657 * _k753;
-    let _k1028 = -(_k783 * _k650);
-    let _k1029 = 3.3497340042275575e-5 * _k653;
-    let _k1030 = -(0.0038482516772413 * _k745);
-    let _k1031 = _k773 * _k607;
-    let _k1032 = 0.0005426192213171667 * _k642;
-    let _k1033 = tau_FL_KFE
-        - (_k1026 + _k1027 + _k1028 + _k1029 + _k1030 + _k1031 + _k1032);
-    let _k1034 = -(_k785 * _k606);
-    let _k1035 = -(3.9595442777388946e-8 * _k632);
-    let _k1036 = -(_k761 * _k634);
-    let _k1037 = -(0.01169101578415 * _k759);
-    let _k1038 = 0.0002730308797879413 * _k630;
-    let _k1039 = _k644 * _k751;
-    let _k1040 = -(0.16 * _k791);
-    let _k1041 = -(2.0453744565e-6 * _k752);
-    let _k1042 = 0.0013320948074879001 * _k642;
-    let _k1043 = _k605 * _k790;
-    let _k1044 = tau_FL_HFE
-        - ((_k1034 + _k1035 + _k1036 + _k1026 + _k1037 + _k1027 + _k1038 + _k1039
-            + _k1028 + _k1040 + _k1041 + _k1029 + _k1042 + _k1030 + _k1043 + _k1031)
-            + (_k1032));
-    let _k1045 = _k728 * _k826;
-    let _k1046 = -(0.0038482516772413 * _k822);
-    let _k1047 = _k996 * _k692;
-    let _k1048 = -(_k709 * _k815);
-    let _k1049 = 0.0005426192213171667 * _k714;
-    let _k1050 = -(3.3497340042275575e-5 * _k727);
-    let _k1051 = -(_k712 * _k990);
-    let _k1052 = tau_HR_KFE
-        - (_k1045 + _k1046 + _k1047 + _k1048 + _k1049 + _k1050 + _k1051);
-    let _k1053 = -(_k1017 * _k669);
-    let _k1054 = _k687 * _k1001;
-    let _k1055 = -(0.16 * _k999);
-    let _k1056 = -(3.9595442777388946e-8 * _k697);
-    let _k1057 = _k825 * _k716;
-    let _k1058 = -(0.0002730308797879413 * _k699);
-    let _k1059 = -(_k701 * _k982);
-    let _k1060 = -(0.01169101578415 * _k984);
-    let _k1061 = 0.0013320948074879001 * _k714;
-    let _k1062 = 2.0453744565e-6 * _k812;
-    let _k1063 = tau_HR_HFE
-        - ((_k1045 + _k1046 + _k1053 + _k1047 + _k1054 + _k1055 + _k1056 + _k1048
-            + _k1057 + _k1058 + _k1049 + _k1059 + _k1050 + _k1060 + _k1051 + _k1061)
-            + (_k1062));
-    let _k1064 = -(_k122 * _k799)
-        + (base_fx
-            - ((_k807 + _k831 + 22.7817808542 * _k13 + _k832 + _k832 + _k832 + _k832
-                + _k837 + _k892 + _k894 + _k895 + _k896 + _k897
-                + 1.16115091 * base_vz * base_wy + _k898 + _k955)
-                + (-(1.16115091 * base_vy * base_wz) + _k958 + _k961 + _k967 + _k968
-                    + _k969 + _k970 + _k972 + _k979 + _k981 + _k988))) - _k1025 * _k199
-        - _k1033 * _k89 - _k1044 * _k113 - _k1052 * _k229 - _k220 * _k1063;
-    let _k1065 = 0.14853845 * _k767;
-    let _k1066 = -(0.0014853845 * _k603) + _k1065;
-    let _k1067 = 0.14853845 * _k787;
-    let _k1068 = -(_k604 * _k795) + _k776 + 0.01169101578415 * _k628 - _k761 * _k606
-        + _k777 + _k603 * _k1066 + 2.0453744565e-6 * _k630 + _k1067 + _k1067
-        + _k605 * _k751 + _k778 + 0.01169101578415 * _k632 + _k782;
-    let _k1069 = _k1068 * _k4;
-    let _k1070 = _k758 + 0.01169101578415 * _k642 + _k764 + _k604 * _k797
-        - _k627 * _k1066 + 0.14853845 * _k736;
-    let _k1071 = -(_k1070 * _k3);
-    let _k1072 = 0.14853845 * _k1012;
-    let _k1073 = _k1072 + 0.0014853845 * _k667;
-    let _k1074 = _k983 + _k1007 - _k1073 * _k694 + 0.14853845 * _k810 + _k1008
-        + _k668 * _k893;
-    let _k1075 = -(_k128 * _k1074);
-    let _k1076 = u_HL_HAA * _k956;
-    let _k1077 = 19.62 * _k16 * _k362;
-    let _k1078 = 9.81 * _k361 * _k20;
-    let _k1079 = _k1076 + _k1077 + _k1078;
-    let _k1080 = 0.14853845 * _k1079;
-    let _k1081 = _k1076 + 0.16 * _k902 + _k1077 + _k1078;
-    let _k1082 = 0.03763607 * _k1081;
-    let _k1083 = -(_k920 * _k905);
-    let _k1084 = -(0.0014853845 * _k900) + _k1065;
-    let _k1085 = 0.0038482516772413 * _k946;
-    let _k1086 = _k922 * _k947;
-    let _k1087 = _k1080 + _k1080 + _k1082 + _k1083 + 2.0453744565e-6 * _k904
-        + 0.01169101578415 * _k902 - _k976 * _k903 - 0.01169101578415 * _k836
-        - _k899 * _k957 + _k953 * _k901 + _k1084 * _k900 + _k1085 + _k1086;
-    let _k1088 = _k362 * _k1087;
-    let _k1089 = _k366 * _k966;
-    let _k1090 = -(_k365 * _k891);
-    let _k1091 = _k1072 + 0.0014853845 * _k800;
-    let _k1092 = _k1089 + _k1090 - _k1091 * _k851 + 0.14853845 * _k838 + _k841 * _k806
-        + 0.01169101578415 * _k859;
-    let _k1093 = -(_k1092 * _k351);
-    let _k1094 = 9.81 * _k351 * _k20;
-    let _k1095 = u_FR_HAA * _k959;
-    let _k1096 = 19.62 * _k16 * _k352;
-    let _k1097 = _k1094 + _k1095 + _k1096;
-    let _k1098 = 0.14853845 * _k1097;
-    let _k1099 = _k874 * _k863;
-    let _k1100 = 0.0038482516772413 * _k864;
-    let _k1101 = -(_k886 * _k866);
-    let _k1102 = _k1094 + _k1095 + _k1096 + 0.16 * _k862;
-    let _k1103 = 0.03763607 * _k1102;
-    let _k1104 = _k861 * _k965 + 0.01169101578415 * _k862 + _k1098 + _k1098
-        - _k960 * _k841 + 0.01169101578415 * _k852 + _k1099 + _k1100 + _k1101
-        - _k857 * _k858 + _k800 * _k1091 - 2.0453744565e-6 * _k860 + _k1103;
-    let _k1105 = _k352 * _k1104;
-    let _k1106 = _k358 * _k954;
-    let _k1107 = -(_k978 * _k357);
-    let _k1108 = _k1106 + _k1107 + 0.14853845 * _k931 - _k835 * _k1084 + _k977
-        + _k980 * _k899;
-    let _k1109 = -(_k1108 * _k361);
-    let _k1110 = 0.14853845 * _k1002;
-    let _k1111 = _k687 * _k825 + _k1018 - 2.0453744565e-6 * _k699 + _k1073 * _k667
-        + _k1019 + _k1020 + _k1021 - 0.01169101578415 * _k695 - _k982 * _k669
-        - _k668 * _k971 + 0.01169101578415 * _k697 + _k1110 + _k1110;
-    let _k1112 = _k1111 * _k129;
-    let _k1113 = _k1068 * _k3;
-    let _k1114 = _k361 * _k1087;
-    let _k1115 = _k1111 * _k128;
-    let _k1116 = _k1104 * _k351;
-    let _k1117 = _k352 * _k1092;
-    let _k1118 = _k1070 * _k4;
-    let _k1119 = _k129 * _k1074;
-    let _k1120 = _k1108 * _k362;
-    let _k1121 = 0.001346088624323094 * _k800 + _k1013 - 0.01169101578415 * _k804;
-    let _k1122 = _k851 * _k1121;
-    let _k1123 = 0.014 * (_k1106 + _k1107);
-    let _k1124 = _k957 * _k930;
-    let _k1125 = 0.001332094779323094 * _k835 - 7.02001578415e-5 * _k899
-        - 0.01169101578415 * _k956;
-    let _k1126 = -(_k1125 * _k900);
-    let _k1127 = -(0.014 * (_k1089 + _k1090));
-    let _k1128 = _k1114 + _k1120;
-    let _k1129 = 0.0002730308797879413 * _k901 - 2.0453744565e-6 * _k933
-        - 0.01169101578415 * _k936 + 0.0013320948074879001 * _k914
-        - 3.9595442777388946e-8 * _k903;
-    let _k1130 = -(0.0038482516772413 * _k944) + 0.0005426192213171667 * _k921
-        + 3.3497340042275575e-5 * _k922;
-    let _k1131 = -(0.0002972952667644 * _k944) + 3.3497340042275575e-5 * _k921
-        + 5.03848448754259e-6 * _k922;
-    let _k1132 = -(_k922 * _k1130) + _k1131 * _k921 + _k920 * _k925
-        + 0.0002972952667644 * _k945 + 0.0005446477058047093 * _k946
-        + 0.0038482516772413 * _k1081 - _k919 * _k926;
-    let _k1133 = _k973 + _k974;
-    let _k1134 = 0.0005446477058047093 * _k905 + 0.0038482516772413 * _k925
-        + 0.0002972952667644 * _k919;
-    let _k1135 = -(_k925 * _k947) + 3.3497340042275575e-5 * _k927 + _k926 * _k944
-        - _k1134 * _k921 + 5.03848448754259e-6 * _k906 - 0.0002972952667644 * _k941
-        + _k905 * _k1130;
-    let _k1136 = 0.01169101578415 * _k930;
-    let _k1137 = 1.609852873477455e-7 * _k901 + 0.0028754860404785 * _k933
-        + 0.0013868999621022783 * _k903 - 3.9595442777388946e-8 * _k914 + _k1136;
-    let _k1138 = _k903 * _k1129 + _k951 * _k936 - 0.0028754860404785 * _k975
-        - _k953 * _k930 - _k1132 * _k354 - 0.03745 * _k1133 + _k355 * _k1135
-        + 8.590521094399053e-5 * _k904 - _k914 * _k1137 + 2.0453744565e-6 * _k1079
-        + 0.0002730308797879413 * _k927 + 1.609852873477455e-7 * _k902;
-    let _k1139 = _k357 * _k1138;
-    let _k1140 = base_vy * base_vz;
-    let _k1141 = -(_k959 * _k806);
-    let _k1142 = -(7.02001578415e-5 * _k927);
-    let _k1143 = 0.001346088624323094 * _k900 + _k768 + _k1136;
-    let _k1144 = _k835 * _k1143;
-    let _k1145 = 0.01169101578415 * _k959 + 0.001332094779323094 * _k851
-        - 0.0001636201578415 * _k841;
-    let _k1146 = -(_k800 * _k1145);
-    let _k1147 = base_wy * base_wz;
-    let _k1148 = -(3.9595442777388946e-8 * _k857) + 2.0453744565e-6 * _k847
-        + 0.0013320948074879001 * _k856 - 0.01169101578415 * _k875
-        - 0.0002730308797879413 * _k861;
-    let _k1149 = -(3.3497340042275575e-5 * _k868) + 5.03848448754259e-6 * _k863
-        + 0.0002972952667644 * _k873;
-    let _k1150 = 0.0005426192213171667 * _k868 - 0.0038482516772413 * _k873
-        - 3.3497340042275575e-5 * _k863;
-    let _k1151 = -(_k885 * _k867) + 0.0005446477058047093 * _k864
-        - 0.0002972952667644 * _k881 + 0.0038482516772413 * _k1102 + _k865 * _k886
-        + _k868 * _k1149 - _k1150 * _k863;
-    let _k1152 = -(0.0002972952667644 * _k885) + 0.0005446477058047093 * _k866
-        + 0.0038482516772413 * _k865;
-    let _k1153 = _k867 * _k873 + 0.0002972952667644 * _k887 + 5.03848448754259e-6 * _k884
-        - _k865 * _k874 - 3.3497340042275575e-5 * _k859 - _k868 * _k1152
-        + _k1150 * _k866;
-    let _k1154 = 8.590521094399053e-5 * _k861 - 2.0453744565e-6 * _k804
-        + 0.0028754860404785 * _k875 - 0.0002730308797879413 * _k856
-        - 1.609852873477455e-7 * _k857;
-    let _k1155 = -(0.0028754860404785 * _k962) - _k1148 * _k861
-        - 1.609852873477455e-7 * _k860 + _k858 * _k804 - 3.9595442777388946e-8 * _k859
-        + _k368 * _k1151 + _k367 * _k1153 + 0.0013868999621022783 * _k862
-        + 0.16 * (_k1099 + _k1100 + _k1101 + _k1103) - 0.03745 * (_k963 + _k964)
-        - _k890 * _k847 + _k856 * _k1154 + 0.01169101578415 * _k1097;
-    let _k1156 = _k366 * _k1155;
-    let _k1157 = -(_k956 * _k980);
-    let _k1158 = _k960 * _k804;
-    let _k1159 = _k1115 + _k1119;
-    let _k1160 = 0.0014853845 * _k931;
-    let _k1161 = 0.01169101578415 * _k1079;
-    let _k1162 = 1.609852873477455e-7 * _k903 + 2.0453744565e-6 * _k930
-        + 8.590521094399053e-5 * _k901 + 0.0002730308797879413 * _k914
-        - 0.0028754860404785 * _k936;
-    let _k1163 = 0.0028754860404785 * _k952 + _k976 * _k930
-        + 0.0013868999621022783 * _k902 - _k951 * _k933 + 0.03745 * (_k943 + _k949)
-        + _k354 * _k1135 - 3.9595442777388946e-8 * _k927 + 1.609852873477455e-7 * _k904
-        + _k1132 * _k355 + 0.16 * (_k1082 + _k1083 + _k1085 + _k1086) + _k1161
-        - _k901 * _k1129 + _k914 * _k1162;
-    let _k1164 = _k358 * _k1163;
-    let _k1165 = _k883 + _k889;
-    let _k1166 = -(0.0028754860404785 * _k847) + 0.0013868999621022783 * _k857
-        - 3.9595442777388946e-8 * _k856 + 0.01169101578415 * _k804
-        - 1.609852873477455e-7 * _k861;
-    let _k1167 = 0.03745 * _k1165 - _k367 * _k1151 + _k875 * _k890 + _k1153 * _k368
-        - 0.0002730308797879413 * _k859 + 8.590521094399053e-5 * _k860 - _k856 * _k1166
-        - 2.0453744565e-6 * _k1097 + _k857 * _k1148 - _k804 * _k965
-        - 1.609852873477455e-7 * _k862 + 0.0028754860404785 * _k855;
-    let _k1168 = _k365 * _k1167;
-    let _k1169 = _k1113 + _k1118;
-    let _k1170 = -(0.0001636201578415 * _k859);
-    let _k1171 = _k1116 + _k1117;
-    let _k1172 = -(0.0014853845 * _k838);
-    let _k1173 = -(_k1063 * _k223)
-        + (base_mx
-            - ((_k1122 + _k1123 + _k765 + _k1124 + _k1126 + _k1127 + 0.0875 * _k1128
-                + _k1139 - 1.16115091 * _k1140 + _k1141 + _k989 + _k766 + _k770 + _k1004
-                + _k1142 + _k1144)
-                + (_k1146 + _k772 - 0.01938108 * _k1147 + _k1156 + _k1157 + _k1158
-                    + _k1005 + _k1006 - 0.0875 * _k1159 + _k1160 + 0.02476124 * _k1147
-                    + _k1164 + _k789 + _k1168 + 0.0875 * _k1169 + 1.16115091 * _k1140)
-                + (_k1009 + _k793 + _k1011 + _k794 + _k796 + _k1015 + _k1023 + _k1170
-                    + _k798 - 0.0875 * _k1171 + _k1024 + _k1172))) - _k232 * _k1052
-        - _k1033 * _k101 - _k1044 * _k116 - _k208 * _k1025 - _k799 * _k125;
-    let _k1174 = base_wx * base_wz;
-    let _k1175 = -(0.02914324389 * _k13);
-    let _k1176 = 0.0014853845 * _k661 + 0.0001636201578415 * _k627
-        + 4.5093845e-5 * _k604;
-    let _k1177 = _k767 * _k797 - _k638 * _k1066 - 0.01169101578415 * _k787 + _k792 * _k12
-        + _k1175 + _k771 * _k604 - 0.014 * (_k895 + _k969) - 0.001346088624323094 * _k628
-        - _k1176 * _k627 - _k11 * _k788;
-    let _k1178 = (_k1034 + _k1035 + _k1036 + _k1026 - _k767 * _k795
-        + 0.01169101578415 * _k736 + _k1176 * _k603 + _k1037 + _k1027 + _k1038 + _k1039
-        + _k1028 + _k1040 + 0.001332094779323094 * _k642 + _k1041 + _k661 * _k1066)
-        + (_k1029 + _k1042 + _k1030 + _k1043 + _k1031 + _k1032 - _k769 * _k604);
-    let _k1179 = 4.5093845e-5 * _k899 - 7.02001578415e-5 * _k835 + 0.0014853845 * _k956;
-    let _k1180 = -(0.001346088624323094 * _k836) - 0.014 * (_k955 + _k979) + _k1175
-        + _k980 * _k767 - _k1179 * _k835 + _k358 * _k1138 - _k1163 * _k357
-        + _k899 * _k1125 - _k1084 * _k930 + _k1161;
-    let _k1181 = base_vx * base_vz;
-    let _k1182 = 0.02914324389 * _k13;
-    let _k1183 = -(0.0001636201578415 * _k851) + 4.5093845e-5 * _k841
-        - 0.0014853845 * _k959;
-    let _k1184 = -(0.01169101578415 * _k1097) - _k365 * _k1155 + _k1012 * _k806
-        - 0.001346088624323094 * _k852 - _k1091 * _k804 + 0.014 * (_k892 + _k967)
-        + _k841 * _k1145 + _k366 * _k1167 + _k1182 - _k851 * _k1183;
-    let _k1185 = -(0.16 * _k1133);
-    let _k1186 = _k901 * _k1137;
-    let _k1187 = -(2.0453744565e-6 * _k952);
-    let _k1188 = 3.3497340042275575e-5 * _k906;
-    let _k1189 = _k1134 * _k922;
-    let _k1190 = -(0.01169101578415 * _k975);
-    let _k1191 = -(0.0038482516772413 * _k941);
-    let _k1192 = -(_k920 * _k944);
-    let _k1193 = -(_k1131 * _k905);
-    let _k1194 = 0.0002730308797879413 * _k904;
-    let _k1195 = 0.0005426192213171667 * _k927;
-    let _k1196 = -(_k903 * _k1162);
-    let _k1197 = _k953 * _k933;
-    let _k1198 = -(_k976 * _k936);
-    let _k1199 = 0.0013320948074879001 * _k927;
-    let _k1200 = _k947 * _k919;
-    let _k1201 = -(3.9595442777388946e-8 * _k902);
-    let _k1202 = (_k1185 + _k1186 + _k1187 - _k957 * _k767 + _k1188 + _k1189 + _k1190
-        + _k956 * _k1084 + _k1191 + _k1192 + _k1193 - _k899 * _k1143 + _k1194 + _k1195
-        + _k1179 * _k900 + 0.001332094779323094 * _k927)
-        + (_k1196 + _k1197 + _k1198 - 0.01169101578415 * _k931 + _k1199 + _k1200
-            + _k1201);
-    let _k1203 = 7.02001578415e-5 * _k694 - 0.0014853845 * _k720 + 4.5093845e-5 * _k668;
-    let _k1204 = _k1016 - _k137 * _k1022 - _k1203 * _k694 - _k1073 * _k705
-        + _k668 * _k1010 + _k1003 * _k138 + _k1012 * _k893 + _k1182
-        - 0.001346088624323094 * _k695 + 0.014 * (_k831 + _k988);
-    let _k1205 = -(0.0038482516772413 * _k887);
-    let _k1206 = _k861 * _k1166;
-    let _k1207 = 0.0005426192213171667 * _k859;
-    let _k1208 = _k874 * _k885;
-    let _k1209 = _k863 * _k1152;
-    let _k1210 = 0.0013320948074879001 * _k859;
-    let _k1211 = _k965 * _k847;
-    let _k1212 = -(3.3497340042275575e-5 * _k884);
-    let _k1213 = -(_k875 * _k858);
-    let _k1214 = -(_k866 * _k1149);
-    let _k1215 = -(_k886 * _k873);
-    let _k1216 = 2.0453744565e-6 * _k962;
-    let _k1217 = -(3.9595442777388946e-8 * _k862);
-    let _k1218 = -(_k857 * _k1154);
-    let _k1219 = -(0.0002730308797879413 * _k860);
-    let _k1220 = -(0.16 * _k1165);
-    let _k1221 = -(0.01169101578415 * _k855);
-    let _k1222 = (_k1205 + _k1206 - _k1012 * _k960 + _k1207 + _k1208 + _k1209
-        - _k841 * _k1121 + 0.01169101578415 * _k838 + _k1210 + _k1211 + _k1212 + _k1213
-        + _k1214 + _k959 * _k1091 + _k1215 + _k1216)
-        + (_k1217 + _k1218 + _k1219 + 0.001332094779323094 * _k859 + _k1220
-            + _k800 * _k1183 + _k1221);
-    let _k1223 = (_k1045 + _k1046 + _k1053 + _k1073 * _k720 + _k1047 + _k1054 + _k1055
-        + _k1056 - _k1012 * _k971 - _k668 * _k1014 + _k1048 + _k1057 + _k1058
-        + 0.001332094779323094 * _k714 + _k1049 + _k1059)
-        + (_k1050 + _k1060 + _k1203 * _k667 - 0.01169101578415 * _k810 + _k1051 + _k1061
-            + _k1062);
-    let _k1224 = base_my
-        - (-(0.02476124 * _k1174) - _k3 * _k1177 + 0.1946 * _k1128 - 0.1946 * _k1171
-            + _k1178 * _k4 + 0.1946 * _k1159 - _k1180 * _k361 - 0.1946 * _k1169
-            - 1.16115091 * _k1181 - _k1184 * _k351 + _k1202 * _k362 + 0.00578574 * _k1174
-            - _k128 * _k1204 + _k352 * _k1222 + 1.16115091 * _k1181 + _k1223 * _k129)
-        - _k1063 * _k224 - _k1033 * _k105 - _k1044 * _k117 - _k1025 * _k212
-        - _k126 * _k799 - _k233 * _k1052;
-    let _k1225 = base_wx * base_wy;
-    let _k1226 = base_vx * base_vy;
-    let _k1227 = base_mz
-        - ((_k1223 * _k128 + _k1222 * _k351 - 0.00578574 * _k1225 + _k1180 * _k362
-            - 1.16115091 * _k1226 - 0.1946 * (_k1088 + _k1109)
-            - 0.0875 * (_k832 + _k895 + _k898 + _k968 + _k969 + _k970)
-            - 0.0875 * (_k832 + _k837 + _k955 + _k958 + _k979 + _k981)
-            + 0.01938108 * _k1225 + _k1202 * _k361 + _k129 * _k1204 + _k3 * _k1178
-            + 0.0875 * (_k831 + _k832 + _k894 + _k896 + _k972 + _k988)
-            + 1.16115091 * _k1226 + 0.1946 * (_k1069 + _k1071) + _k1184 * _k352)
-            + (0.1946 * (_k1093 + _k1105) + _k4 * _k1177
-                + 0.0875 * (_k807 + _k832 + _k892 + _k897 + _k961 + _k967)
-                - 0.1946 * (_k1075 + _k1112)));
-    t_matrix[0][0] = _k89;
-    t_matrix[0][1] = _k90;
-    t_matrix[0][2] = _k91;
-    t_matrix[0][3] = _k101;
-    t_matrix[0][4] = _k105;
-    t_matrix[0][5] = _k109;
-    t_matrix[0][6] = 0.0;
-    t_matrix[0][7] = 0.0;
-    t_matrix[0][8] = 0.0;
-    t_matrix[0][9] = 0.0;
-    t_matrix[0][10] = 0.0;
-    t_matrix[0][11] = 0.0;
-    t_matrix[0][12] = 1.0;
-    t_matrix[0][13] = 0.0;
-    t_matrix[0][14] = 0.0;
-    t_matrix[0][15] = 0.0;
-    t_matrix[0][16] = 0.0;
-    t_matrix[0][17] = 0.0;
-    t_matrix[1][0] = _k113;
-    t_matrix[1][1] = _k114;
-    t_matrix[1][2] = _k115;
-    t_matrix[1][3] = _k116;
-    t_matrix[1][4] = _k117;
-    t_matrix[1][5] = _k118;
-    t_matrix[1][6] = 0.0;
-    t_matrix[1][7] = 0.0;
-    t_matrix[1][8] = 0.0;
-    t_matrix[1][9] = 0.0;
-    t_matrix[1][10] = 0.0;
-    t_matrix[1][11] = 0.0;
-    t_matrix[1][12] = 0.0;
-    t_matrix[1][13] = 1.0;
-    t_matrix[1][14] = 0.0;
-    t_matrix[1][15] = 0.0;
-    t_matrix[1][16] = 0.0;
-    t_matrix[1][17] = 0.0;
-    t_matrix[2][0] = _k122;
-    t_matrix[2][1] = _k123;
-    t_matrix[2][2] = _k124;
-    t_matrix[2][3] = _k125;
-    t_matrix[2][4] = _k126;
-    t_matrix[2][5] = _k127;
-    t_matrix[2][6] = 0.0;
-    t_matrix[2][7] = 0.0;
-    t_matrix[2][8] = 0.0;
-    t_matrix[2][9] = 0.0;
-    t_matrix[2][10] = 0.0;
-    t_matrix[2][11] = 0.0;
-    t_matrix[2][12] = 0.0;
-    t_matrix[2][13] = 0.0;
-    t_matrix[2][14] = 1.0;
-    t_matrix[2][15] = 0.0;
-    t_matrix[2][16] = 0.0;
-    t_matrix[2][17] = 0.0;
-    t_matrix[3][0] = _k199;
-    t_matrix[3][1] = _k200;
-    t_matrix[3][2] = _k201;
-    t_matrix[3][3] = _k208;
-    t_matrix[3][4] = _k212;
-    t_matrix[3][5] = _k216;
-    t_matrix[3][6] = 0.0;
-    t_matrix[3][7] = 0.0;
-    t_matrix[3][8] = 0.0;
-    t_matrix[3][9] = 0.0;
-    t_matrix[3][10] = 0.0;
-    t_matrix[3][11] = 0.0;
-    t_matrix[3][12] = 0.0;
-    t_matrix[3][13] = 0.0;
-    t_matrix[3][14] = 0.0;
-    t_matrix[3][15] = 1.0;
-    t_matrix[3][16] = 0.0;
-    t_matrix[3][17] = 0.0;
-    t_matrix[4][0] = _k220;
-    t_matrix[4][1] = _k221;
-    t_matrix[4][2] = _k222;
-    t_matrix[4][3] = _k223;
-    t_matrix[4][4] = _k224;
-    t_matrix[4][5] = _k225;
-    t_matrix[4][6] = 0.0;
-    t_matrix[4][7] = 0.0;
-    t_matrix[4][8] = 0.0;
-    t_matrix[4][9] = 0.0;
-    t_matrix[4][10] = 0.0;
-    t_matrix[4][11] = 0.0;
-    t_matrix[4][12] = 0.0;
-    t_matrix[4][13] = 0.0;
-    t_matrix[4][14] = 0.0;
-    t_matrix[4][15] = 0.0;
-    t_matrix[4][16] = 1.0;
-    t_matrix[4][17] = 0.0;
-    t_matrix[5][0] = _k229;
-    t_matrix[5][1] = _k230;
-    t_matrix[5][2] = _k231;
-    t_matrix[5][3] = _k232;
-    t_matrix[5][4] = _k233;
-    t_matrix[5][5] = _k234;
-    t_matrix[5][6] = 0.0;
-    t_matrix[5][7] = 0.0;
-    t_matrix[5][8] = 0.0;
-    t_matrix[5][9] = 0.0;
-    t_matrix[5][10] = 0.0;
-    t_matrix[5][11] = 0.0;
-    t_matrix[5][12] = 0.0;
-    t_matrix[5][13] = 0.0;
-    t_matrix[5][14] = 0.0;
-    t_matrix[5][15] = 0.0;
-    t_matrix[5][16] = 0.0;
-    t_matrix[5][17] = 1.0;
-    t_matrix[6][0] = 2.50000279 - _k89 * _k235 - _k220 * _k238 - _k241 * _k113
-        - _k242 * _k229;
-    t_matrix[6][1] = _k220 * _k246 - _k248 * _k199 - _k250 * _k122 + _k252 * _k229
-        + _k89 * _k254 + _k258 * _k113;
-    t_matrix[6][2] = -(_k89 * _k259) - _k229 * _k260 - _k261 * _k113 - _k220 * _k262
-        - _k265 * _k122 - _k268 * _k199;
-    t_matrix[6][3] = -(_k220 * _k280) - _k89 * _k290 - _k296 * _k113 - _k313 * _k122
-        - _k319 * _k229 - _k199 * _k337;
-    t_matrix[6][4] = -(_k343 * _k113) - _k350 * _k122 + _k375 - _k199 * _k382
-        - _k89 * _k385 - _k220 * _k390 - _k393 * _k229;
-    t_matrix[6][5] = -(_k220 * _k395) + _k401 - _k403 * _k199 - _k405 * _k122
-        - _k406 * _k89 - _k407 * _k229 - _k409 * _k113;
-    t_matrix[6][6] = 0.0;
-    t_matrix[6][7] = _k371;
-    t_matrix[6][8] = _k410;
-    t_matrix[6][9] = 0.0;
-    t_matrix[6][10] = _k360;
-    t_matrix[6][11] = _k411;
-    t_matrix[6][12] = -(_k412 * _k122) - 0.0005426192213171667 * _k89 - _k384 * _k113
-        + _k235;
-    t_matrix[6][13] = -(_k89 * _k384) - _k122 * _k413 + _k241 - _k113 * _k339;
-    t_matrix[6][14] = -(_k113 * _k413) - _k412 * _k89 - _k414 * _k122;
-    t_matrix[6][15] = -(_k415 * _k199) - _k416 * _k229 - _k220 * _k417;
-    t_matrix[6][16] = _k238 - _k391 * _k229 - _k220 * _k386 - _k199 * _k417;
-    t_matrix[6][17] = -(_k220 * _k391) - 0.0005426192213171667 * _k229 + _k242
-        - _k416 * _k199;
-    t_matrix[7][0] = -(_k235 * _k90) - _k238 * _k221 - _k230 * _k242 - _k114 * _k241;
-    t_matrix[7][1] = 2.50000279 + _k221 * _k246 - _k248 * _k200 - _k250 * _k123
-        + _k254 * _k90 + _k252 * _k230 + _k114 * _k258;
-    t_matrix[7][2] = -(_k268 * _k200) - _k221 * _k262 - _k259 * _k90 - _k114 * _k261
-        - _k265 * _k123 - _k230 * _k260;
-    t_matrix[7][3] = -(_k290 * _k90) - _k313 * _k123 - _k230 * _k319 - _k337 * _k200
-        - _k221 * _k280 - _k114 * _k296 + _k418;
-    t_matrix[7][4] = -(_k114 * _k343) - _k393 * _k230 - _k350 * _k123 - _k221 * _k390
-        - _k382 * _k200 - _k385 * _k90;
-    t_matrix[7][5] = -(_k221 * _k395) + _k423 - _k403 * _k200 - _k406 * _k90
-        - _k114 * _k409 - _k405 * _k123 - _k407 * _k230;
-    t_matrix[7][6] = _k424;
-    t_matrix[7][7] = _k427;
-    t_matrix[7][8] = _k430;
-    t_matrix[7][9] = _k431;
-    t_matrix[7][10] = _k434;
-    t_matrix[7][11] = _k437;
-    t_matrix[7][12] = -(_k412 * _k123) - 0.0005426192213171667 * _k90 - _k114 * _k384
-        - _k254;
-    t_matrix[7][13] = -(_k114 * _k339) - _k413 * _k123 - _k90 * _k384 - _k258;
-    t_matrix[7][14] = _k250 - _k412 * _k90 - _k414 * _k123 - _k114 * _k413;
-    t_matrix[7][15] = -(_k221 * _k417) + _k248 - _k230 * _k416 - _k415 * _k200;
-    t_matrix[7][16] = -_k246 - _k221 * _k386 - _k230 * _k391 - _k417 * _k200;
-    t_matrix[7][17] = -_k252 - _k416 * _k200 - _k221 * _k391
-        - 0.0005426192213171667 * _k230;
-    t_matrix[8][0] = -(_k231 * _k242) - _k241 * _k115 - _k238 * _k222 - _k91 * _k235;
-    t_matrix[8][1] = _k252 * _k231 - _k201 * _k248 + _k258 * _k115 + _k91 * _k254
-        + _k222 * _k246 - _k250 * _k124;
-    t_matrix[8][2] = 2.50000279 - _k91 * _k259 - _k268 * _k201 - _k261 * _k115
-        - _k124 * _k265 - _k222 * _k262 - _k231 * _k260;
-    t_matrix[8][3] = -(_k296 * _k115) - _k91 * _k290 - _k231 * _k319 - _k280 * _k222
-        - _k124 * _k313 - _k201 * _k337 + _k400;
-    t_matrix[8][4] = -(_k393 * _k231) + _k438 - _k124 * _k350 - _k343 * _k115
-        - _k390 * _k222 - _k91 * _k385 - _k201 * _k382;
-    t_matrix[8][5] = -(_k407 * _k231) - _k406 * _k91 - _k201 * _k403 - _k222 * _k395
-        - _k405 * _k124 - _k115 * _k409;
-    t_matrix[8][6] = _k439;
-    t_matrix[8][7] = _k440;
-    t_matrix[8][8] = _k441;
-    t_matrix[8][9] = _k442;
-    t_matrix[8][10] = _k443;
-    t_matrix[8][11] = _k444;
-    t_matrix[8][12] = _k259 - _k115 * _k384 - _k412 * _k124
-        - 0.0005426192213171667 * _k91;
-    t_matrix[8][13] = _k261 - _k91 * _k384 - _k115 * _k339 - _k124 * _k413;
-    t_matrix[8][14] = -(_k412 * _k91) + _k265 - _k115 * _k413 - _k124 * _k414;
-    t_matrix[8][15] = _k268 - _k222 * _k417 - _k416 * _k231 - _k415 * _k201;
-    t_matrix[8][16] = -(_k201 * _k417) - _k386 * _k222 - _k231 * _k391 + _k262;
-    t_matrix[8][17] = -(_k416 * _k201) - 0.0005426192213171667 * _k231 - _k222 * _k391
-        + _k260;
-    t_matrix[9][0] = -(_k235 * _k101) - _k232 * _k242 - _k241 * _k116 - _k238 * _k223;
-    t_matrix[9][1] = _k223 * _k246 + _k254 * _k101 + _k252 * _k232 - _k250 * _k125
-        + _k258 * _k116 + _k418 - _k208 * _k248;
-    t_matrix[9][2] = -(_k208 * _k268) - _k259 * _k101 - _k232 * _k260 - _k223 * _k262
-        - _k261 * _k116 + _k400 - _k265 * _k125;
-    t_matrix[9][3] = -(_k290 * _k101) - _k280 * _k223
-        + ((0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
-            + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
-            + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
-            + 4.5093845e-5 + 4.5093845e-5 + _k447 + _k449 + _k449)
-            + (_k459 + _k307 + _k461 + _k472 + _k477 + _k332 + _k479 + _k479 + _k481
-                + _k481 + _k311 + _k482 + _k483 + _k483 + _k336 + _k484) + (_k488))
-        - _k296 * _k116 - _k232 * _k319 - _k313 * _k125 - _k208 * _k337;
-    t_matrix[9][4] = -(_k208 * _k382) + _k515 - _k223 * _k390 - _k350 * _k125
-        - _k385 * _k101 - _k393 * _k232 - _k343 * _k116;
-    t_matrix[9][5] = -(_k208 * _k403) - _k406 * _k101 - _k405 * _k125 - _k116 * _k409
-        + _k522 - _k407 * _k232 - _k223 * _k395;
-    t_matrix[9][6] = _k523;
-    t_matrix[9][7] = _k525;
-    t_matrix[9][8] = _k531;
-    t_matrix[9][9] = _k532;
-    t_matrix[9][10] = _k534;
-    t_matrix[9][11] = _k540;
-    t_matrix[9][12] = -(_k412 * _k125) + _k290 - _k116 * _k384
-        - 0.0005426192213171667 * _k101;
-    t_matrix[9][13] = _k296 - _k125 * _k413 - _k116 * _k339 - _k384 * _k101;
-    t_matrix[9][14] = _k313 - _k414 * _k125 - _k116 * _k413 - _k412 * _k101;
-    t_matrix[9][15] = -(_k208 * _k415) - _k223 * _k417 - _k416 * _k232 + _k337;
-    t_matrix[9][16] = -(_k386 * _k223) - _k208 * _k417 - _k232 * _k391 + _k280;
-    t_matrix[9][17] = -(0.0005426192213171667 * _k232) - _k208 * _k416 + _k319
-        - _k223 * _k391;
-    t_matrix[10][0] = -(_k224 * _k238) - _k241 * _k117 - _k235 * _k105 + _k375
-        - _k242 * _k233;
-    t_matrix[10][1] = -(_k250 * _k126) + _k224 * _k246 + _k258 * _k117 + _k254 * _k105
-        - _k248 * _k212 + _k252 * _k233;
-    t_matrix[10][2] = -(_k265 * _k126) - _k224 * _k262 + _k438 - _k268 * _k212
-        - _k233 * _k260 - _k259 * _k105 - _k261 * _k117;
-    t_matrix[10][3] = -(_k224 * _k280) - _k290 * _k105 - _k296 * _k117 + _k515
-        - _k313 * _k126 - _k212 * _k337 - _k319 * _k233;
-    t_matrix[10][4] = _k573;
-    t_matrix[10][5] = -(_k409 * _k117) - _k224 * _k395 - _k407 * _k233 + _k574
-        - _k406 * _k105 - _k403 * _k212 - _k405 * _k126;
-    t_matrix[10][6] = _k576;
-    t_matrix[10][7] = _k578;
-    t_matrix[10][8] = _k581;
-    t_matrix[10][9] = _k583;
-    t_matrix[10][10] = _k585;
-    t_matrix[10][11] = _k588;
-    t_matrix[10][12] = -(0.0005426192213171667 * _k105) - _k412 * _k126 - _k384 * _k117
-        + _k385;
-    t_matrix[10][13] = -(_k384 * _k105) + _k343 - _k117 * _k339 - _k126 * _k413;
-    t_matrix[10][14] = _k350 - _k414 * _k126 - _k412 * _k105 - _k413 * _k117;
-    t_matrix[10][15] = -(_k224 * _k417) - _k415 * _k212 + _k382 - _k416 * _k233;
-    t_matrix[10][16] = -(_k224 * _k386) + _k390 - _k391 * _k233 - _k212 * _k417;
-    t_matrix[10][17] = _k393 - 0.0005426192213171667 * _k233 - _k416 * _k212
-        - _k224 * _k391;
-    t_matrix[11][0] = _k401 - _k241 * _k118 - _k242 * _k234 - _k109 * _k235
-        - _k238 * _k225;
-    t_matrix[11][1] = _k423 + _k252 * _k234 + _k109 * _k254 + _k246 * _k225
-        - _k216 * _k248 + _k258 * _k118 - _k127 * _k250;
-    t_matrix[11][2] = -(_k127 * _k265) - _k234 * _k260 - _k261 * _k118 - _k109 * _k259
-        - _k225 * _k262 - _k268 * _k216;
-    t_matrix[11][3] = -(_k319 * _k234) - _k127 * _k313 - _k109 * _k290 + _k522
-        - _k216 * _k337 - _k280 * _k225 - _k296 * _k118;
-    t_matrix[11][4] = -(_k393 * _k234) - _k390 * _k225 - _k109 * _k385 + _k574
-        - _k343 * _k118 - _k216 * _k382 - _k127 * _k350;
-    t_matrix[11][5] = _k589;
-    t_matrix[11][6] = _k590;
-    t_matrix[11][7] = _k591;
-    t_matrix[11][8] = _k592;
-    t_matrix[11][9] = _k593;
-    t_matrix[11][10] = _k594;
-    t_matrix[11][11] = _k595;
-    t_matrix[11][12] = _k406 - _k384 * _k118 - 0.0005426192213171667 * _k109
-        - _k127 * _k412;
-    t_matrix[11][13] = _k409 - _k127 * _k413 - _k109 * _k384 - _k118 * _k339;
-    t_matrix[11][14] = _k405 - _k109 * _k412 - _k127 * _k414 - _k413 * _k118;
-    t_matrix[11][15] = -(_k216 * _k415) + _k403 - _k416 * _k234 - _k225 * _k417;
-    t_matrix[11][16] = -(_k391 * _k234) + _k395 - _k386 * _k225 - _k216 * _k417;
-    t_matrix[11][17] = -(_k391 * _k225) + _k407 - _k416 * _k216
-        - 0.0005426192213171667 * _k234;
-    t_matrix[12][0] = 0.0;
-    t_matrix[12][1] = _k424;
-    t_matrix[12][2] = _k439;
-    t_matrix[12][3] = _k523;
-    t_matrix[12][4] = _k576;
-    t_matrix[12][5] = _k590;
-    t_matrix[12][6] = 0.0001647932655248012 + 4.5093845e-5 + _k459 + _k477;
-    t_matrix[12][7] = _k596;
-    t_matrix[12][8] = _k597;
-    t_matrix[12][9] = 0.0;
-    t_matrix[12][10] = 0.0;
-    t_matrix[12][11] = 0.0;
-    t_matrix[12][12] = 0.0;
-    t_matrix[12][13] = 0.0;
-    t_matrix[12][14] = 0.0;
-    t_matrix[12][15] = 0.0;
-    t_matrix[12][16] = 0.0;
-    t_matrix[12][17] = 0.0;
-    t_matrix[13][0] = _k371;
-    t_matrix[13][1] = _k427;
-    t_matrix[13][2] = _k440;
-    t_matrix[13][3] = _k525;
-    t_matrix[13][4] = _k578;
-    t_matrix[13][5] = _k591;
-    t_matrix[13][6] = _k596;
-    t_matrix[13][7] = _k577;
-    t_matrix[13][8] = _k579;
-    t_matrix[13][9] = 0.0;
-    t_matrix[13][10] = 0.0;
-    t_matrix[13][11] = 0.0;
-    t_matrix[13][12] = 0.0;
-    t_matrix[13][13] = 0.0;
-    t_matrix[13][14] = 0.0;
-    t_matrix[13][15] = 0.0;
-    t_matrix[13][16] = 0.0;
-    t_matrix[13][17] = 0.0;
-    t_matrix[14][0] = _k410;
-    t_matrix[14][1] = _k430;
-    t_matrix[14][2] = _k441;
-    t_matrix[14][3] = _k531;
-    t_matrix[14][4] = _k581;
-    t_matrix[14][5] = _k592;
-    t_matrix[14][6] = _k597;
-    t_matrix[14][7] = _k579;
-    t_matrix[14][8] = 0.0005426192213171667;
-    t_matrix[14][9] = 0.0;
-    t_matrix[14][10] = 0.0;
-    t_matrix[14][11] = 0.0;
-    t_matrix[14][12] = 0.0;
-    t_matrix[14][13] = 0.0;
-    t_matrix[14][14] = 0.0;
-    t_matrix[14][15] = 0.0;
-    t_matrix[14][16] = 0.0;
-    t_matrix[14][17] = 0.0;
-    t_matrix[15][0] = 0.0;
-    t_matrix[15][1] = _k431;
-    t_matrix[15][2] = _k442;
-    t_matrix[15][3] = _k532;
-    t_matrix[15][4] = _k583;
-    t_matrix[15][5] = _k593;
-    t_matrix[15][6] = 0.0;
-    t_matrix[15][7] = 0.0;
-    t_matrix[15][8] = 0.0;
-    t_matrix[15][9] = 0.0001647932655248012 + 4.5093845e-5 + _k472 + _k488;
-    t_matrix[15][10] = _k598;
-    t_matrix[15][11] = _k599;
-    t_matrix[15][12] = 0.0;
-    t_matrix[15][13] = 0.0;
-    t_matrix[15][14] = 0.0;
-    t_matrix[15][15] = 0.0;
-    t_matrix[15][16] = 0.0;
-    t_matrix[15][17] = 0.0;
-    t_matrix[16][0] = _k360;
-    t_matrix[16][1] = _k434;
-    t_matrix[16][2] = _k443;
-    t_matrix[16][3] = _k534;
-    t_matrix[16][4] = _k585;
-    t_matrix[16][5] = _k594;
-    t_matrix[16][6] = 0.0;
-    t_matrix[16][7] = 0.0;
-    t_matrix[16][8] = 0.0;
-    t_matrix[16][9] = _k598;
-    t_matrix[16][10] = _k584;
-    t_matrix[16][11] = _k587;
-    t_matrix[16][12] = 0.0;
-    t_matrix[16][13] = 0.0;
-    t_matrix[16][14] = 0.0;
-    t_matrix[16][15] = 0.0;
-    t_matrix[16][16] = 0.0;
-    t_matrix[16][17] = 0.0;
-    t_matrix[17][0] = _k411;
-    t_matrix[17][1] = _k437;
-    t_matrix[17][2] = _k444;
-    t_matrix[17][3] = _k540;
-    t_matrix[17][4] = _k588;
-    t_matrix[17][5] = _k595;
-    t_matrix[17][6] = 0.0;
-    t_matrix[17][7] = 0.0;
-    t_matrix[17][8] = 0.0;
-    t_matrix[17][9] = _k599;
-    t_matrix[17][10] = _k587;
-    t_matrix[17][11] = 0.0005426192213171667;
-    t_matrix[17][12] = 0.0;
-    t_matrix[17][13] = 0.0;
-    t_matrix[17][14] = 0.0;
-    t_matrix[17][15] = 0.0;
-    t_matrix[17][16] = 0.0;
-    t_matrix[17][17] = 0.0;
-    rhs[0] = -(_k86 * _k664 + _k87 * _k665 - _k88 * _k666);
-    rhs[1] = -(-(_k110 * _k664) - _k665 * _k111 + _k112 * _k666);
-    rhs[2] = -(_k665 * _k121 - _k120 * _k666 + _k119 * _k664);
-    rhs[3] = -(-(_k731 * _k197) + _k732 * _k196 + _k733 * _k198);
-    rhs[4] = -(-(_k733 * _k219) + _k217 * _k731 - _k218 * _k732);
-    rhs[5] = -(_k733 * _k226 + _k228 * _k732 - _k227 * _k731);
-    rhs[6] = _k1064;
-    rhs[7] = -(_k1063 * _k221) - _k799 * _k123 - _k230 * _k1052 - _k1033 * _k90
-        - _k114 * _k1044
-        + (base_fy
-            - (_k1069 - 1.16115091 * base_vz * base_wx + _k1071 + _k1075 + _k1088
-                + _k1093 + _k1105 + _k1109 + _k1112 + 22.7817808542 * _k16
-                + 1.16115091 * base_vx * base_wz)) - _k1025 * _k200;
-    rhs[8] = -(_k1025 * _k201) - _k124 * _k799
-        + (base_fz
-            - (_k1113 + _k1114 + _k1115 + _k1116 + _k1117 + _k1118
-                + 1.16115091 * base_vy * base_wx + _k1119 + _k1120
-                - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k20))
-        - _k1044 * _k115 - _k91 * _k1033 - _k231 * _k1052 - _k1063 * _k222;
-    rhs[9] = _k1173;
-    rhs[10] = _k1224;
-    rhs[11] = _k1227 - _k109 * _k1033 - _k1063 * _k225 - _k1052 * _k234 - _k1044 * _k118
-        - _k1025 * _k216 - _k127 * _k799;
-    rhs[12] = tau_FR_HAA
-        - (_k1122 + _k1127 + _k1141 + _k1146 + _k1156 + _k1158 + _k1168 + _k1170
-            + _k1172);
-    rhs[13] = tau_FR_HFE
-        - ((_k1205 + _k1206 + _k1207 + _k1208 + _k1209 + _k1210 + _k1211 + _k1212
-            + _k1213 + _k1214 + _k1215 + _k1216 + _k1217 + _k1218 + _k1219 + _k1220)
-            + (_k1221));
-    rhs[14] = tau_FR_KFE
-        - (_k1205 + _k1207 + _k1208 + _k1209 + _k1212 + _k1214 + _k1215);
-    rhs[15] = tau_HL_HAA
-        - (_k1123 + _k1124 + _k1126 + _k1139 + _k1142 + _k1144 + _k1157 + _k1160
-            + _k1164);
-    rhs[16] = tau_HL_HFE
-        - ((_k1185 + _k1186 + _k1187 + _k1188 + _k1189 + _k1190 + _k1191 + _k1192
-            + _k1193 + _k1194 + _k1195 + _k1196 + _k1197 + _k1198 + _k1199 + _k1200)
-            + (_k1201));
-    rhs[17] = tau_HL_KFE
-        - (_k1188 + _k1189 + _k1191 + _k1192 + _k1193 + _k1195 + _k1200);
-}
-
-/// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
-/// the lower triangle); `b` becomes `x`, `a` its factors.
-#[allow(clippy::all)]
-#[allow(dead_code)]
-fn solve_spd<const N: usize>(
-    a: &mut [[f64; N]; N],
-    b: &mut [f64; N],
-) -> Result<(), EvalError> {
-    let inv = factor_spd(a)?;
-    solve_factored(a, &inv, b);
-    Ok(())
-}
-
-/// Factor the symmetric positive definite `a` in place as `L D L^T` (reading the lower
-/// triangle; `L` below the diagonal, `D` on it) and return the pivots' reciprocals. A
-/// pivot `d_j` below `n * eps` times the largest diagonal entry means `a` is not
-/// (numerically) positive definite.
-#[allow(clippy::all)]
-#[allow(dead_code)]
-fn factor_spd<const N: usize>(a: &mut [[f64; N]; N]) -> Result<[f64; N], EvalError> {
-    let mut scale: f64 = 0.0;
-    for i in 0..N {
-        if !(a[i][i] <= scale) {
-            scale = a[i][i];
-        }
-    }
-    if !scale.is_finite() {
-        return Err(EvalError::NonFinite {
-            output: "T",
-            index: 0,
-        });
-    }
-    let tiny = scale * (N as f64) * f64::EPSILON;
-    let mut ld = [0.0; N];
-    let mut inv = [0.0; N];
-    for j in 0..N {
-        let mut d = a[j][j];
-        for k in 0..j {
-            ld[k] = a[j][k] * a[k][k];
-            d -= a[j][k] * ld[k];
-        }
-        if !(d > tiny) {
-            return Err(EvalError::Singular { pivot: j });
-        }
-        a[j][j] = d;
-        inv[j] = 1.0 / d;
-        for i in (j + 1)..N {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= a[i][k] * ld[k];
-            }
-            a[i][j] = s * inv[j];
-        }
-    }
-    Ok(inv)
-}
-
-/// Solve `L D L^T x = b` in place with the factors of [`factor_spd`].
-#[allow(clippy::all)]
-#[allow(dead_code)]
-fn solve_factored<const N: usize>(a: &[[f64; N]; N], inv: &[f64; N], b: &mut [f64; N]) {
-    for i in 0..N {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= a[i][k] * b[k];
-        }
-        b[i] = s;
-    }
-    for i in 0..N {
-        b[i] *= inv[i];
-    }
-    for i in (0..N).rev() {
-        let mut s = b[i];
-        for k in (i + 1)..N {
-            s -= a[k][i] * b[k];
-        }
-        b[i] = s;
-    }
-}
-
-/// Solve `T u' = rhs` for `T = [A1; A2 Q]` with `A1 = [-A I]` (Eq. 19): the first
-/// `N - P` rows give `u_D' = A u_I' + b1` (`b1` their right-hand side), which turns the
-/// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
-/// positive definite system solved by `L D L^T` ([`factor_spd`]). Near a toggle
-/// position of the partition `A` is large and `A2 Q A2^T` holds it squared, which costs
-/// the reduced solve accuracy that `T` itself does not lose: one step of iterative
-/// refinement (the residual `rhs - T u'`, solved again with the same factors) wins it
-/// back while the reduced system's condition number times `eps` is well below 1.
-#[allow(clippy::all)]
-#[allow(dead_code)]
-fn solve_reduced<const N: usize, const P: usize>(
-    t: &[[f64; N]; N],
-    rhs: &[f64; N],
-    out: &mut [f64; N],
-) -> Result<(), EvalError> {
-    let d = N - P;
-    let mut m = [[0.0; P]; P];
-    for i in 0..P {
-        let row = &t[d + i];
-        for j in 0..P {
-            let mut s = row[j];
-            for k in 0..d {
-                s -= row[P + k] * t[k][j];
-            }
-            m[i][j] = s;
-        }
-    }
-    let inv = factor_spd(&mut m)?;
-    reduced_apply::<N, P>(t, &m, &inv, rhs, out);
-    let mut residual = [0.0; N];
-    for i in 0..N {
-        let mut s = rhs[i];
-        for j in 0..N {
-            s -= t[i][j] * out[j];
-        }
-        residual[i] = s;
-    }
-    let mut correction = [0.0; N];
-    reduced_apply::<N, P>(t, &m, &inv, &residual, &mut correction);
-    for i in 0..N {
-        out[i] += correction[i];
-    }
-    Ok(())
-}
-
-/// `T x = b` with `A2 Q A2^T` factored ([`solve_reduced`]).
-#[allow(clippy::all)]
-#[allow(dead_code)]
-fn reduced_apply<const N: usize, const P: usize>(
-    t: &[[f64; N]; N],
-    m: &[[f64; P]; P],
-    inv: &[f64; P],
-    b: &[f64; N],
-    out: &mut [f64; N],
-) {
-    let d = N - P;
-    let mut r = [0.0; P];
-    for i in 0..P {
-        let row = &t[d + i];
-        let mut s = b[d + i];
-        for k in 0..d {
-            s -= row[P + k] * b[k];
-        }
-        r[i] = s;
-    }
-    solve_factored(m, inv, &mut r);
-    for k in 0..d {
-        let mut s = b[k];
-        for j in 0..P {
-            s -= t[k][j] * r[j];
-        }
-        out[P + k] = s;
-    }
-    out[..P].copy_from_slice(&r);
+    let _k420 = _k11 * _k419;
+    let _k421 = -(0.000615720268358608 * _k10);
+    let _k422 = _k10 * _k10;
+    let _k423 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k418 * _k9 + _k421 + _k421
+        + 5.03848448754259e-6 * _k422 + _k118;
+    let _k424 = -_k420 + _k12 * _k423;
+    let _k425 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k422 + _k118 + _k417 * _k9;
+    let _k426 = _k12 * _k419;
+    let _k427 = -(_k11 * _k425) + _k426;
+    let _k428 = 0.0001647932655248012 + 0.001346088624323094 + _k12 * _k424
+        - _k11 * _k427;
+    let _k429 = -(_k428 * _k3) + _k365;
+    let _k430 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k117 + _k117 + _k118;
+    let _k431 = _k430 * _k4 + _k356;
+    let _k432 = _k211 * _k122;
+    let _k433 = -(0.0086740799087429 * _k121);
+    let _k434 = _k432 + _k433;
+    let _k435 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k117 + _k117 + _k256;
+    let _k436 = _k298 + _k287 * _k435;
+    let _k437 = _k296 * _k287;
+    let _k438 = 0.0001647932655248012 + 0.001346088624323094 + _k238 * _k307
+        - _k308 * _k237;
+    let _k439 = _k437 - _k438 * _k286;
+    let _k440 = -(0.0086740799087429 * _k373);
+    let _k441 = _k389 * _k374;
+    let _k442 = _k440 + _k441;
+    let _k443 = _k375 * _k376;
+    let _k444 = -(0.0005446477058047093 * _k443) - 0.000615720268358608 * _k375 + _k404
+        + 5.03848448754259e-6 * _k443;
+    let _k445 = _k381 * _k444;
+    let _k446 = _k376 * _k376;
+    let _k447 = _k375 * _k375;
+    let _k448 = 0.001016268074265175 + 0.0013868999621022783 + _k378
+        + 0.0005446477058047093 * _k446 + 5.03848448754259e-6 * _k447;
+    let _k449 = _k445 - _k380 * _k448;
+    let _k450 = _k380 * _k444;
+    let _k451 = -(0.000615720268358608 * _k376);
+    let _k452 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k378 + _k451 + _k451
+        + 0.0005446477058047093 * _k447 + 5.03848448754259e-6 * _k446;
+    let _k453 = -_k450 + _k381 * _k452;
+    let _k454 = 0.0001647932655248012 + 0.001346088624323094 - _k380 * _k449
+        + _k381 * _k453;
+    let _k455 = _k374 * _k393;
+    let _k456 = -(_k454 * _k373) + _k455;
+    let _k457 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k117 + _k117 + _k203;
+    let _k458 = _k217 + _k457 * _k122;
+    let _k459 = _k396 * _k373 - 0.0875 * _k399 - 0.0875 * _k402 + _k416 * _k122
+        + _k429 * _k4 + _k3 * _k431 + 0.0875 * _k434 + _k286 * _k436 + _k439 * _k287
+        + 0.0875 * _k442 + _k374 * _k456 + _k458 * _k121;
+    let _k460 = _k327 * _k3;
+    let _k461 = _k3 * _k95 - 0.0875 * _k332 - 0.1946 * _k460 + _k4 * _k333;
+    let _k462 = _k414 * _k131 + _k130 * _k411;
+    let _k463 = 0.0086740799087429 * _k121 - _k432;
+    let _k464 = 7.02001578415e-5 + 0.014 * (_k219 + _k218) + _k233 + _k234;
+    let _k465 = _k464 * _k121;
+    let _k466 = _k462 * _k122 - 0.1946 * _k463 + _k465;
+    let _k467 = -_k401 - 0.0086740799087429 * _k3;
+    let _k468 = _k12 * _k427 + _k11 * _k424;
+    let _k469 = 0.0001636201578415 - 0.014 * (_k106 + _k108) + _k104 + _k114;
+    let _k470 = _k3 * _k469;
+    let _k471 = 0.1946 * _k467 + _k468 * _k4 + _k470;
+    let _k472 = _k410 * _k130 + _k413;
+    let _k473 = _k472 * _k130;
+    let _k474 = _k406 + _k131 * _k412;
+    let _k475 = _k474 * _k131;
+    let _k476 = 0.0001647932655248012 + 4.5093845e-5 + _k473 + _k475;
+    let _k477 = -(_k211 * _k121);
+    let _k478 = -(0.0086740799087429 * _k122);
+    let _k479 = _k477 + _k478;
+    let _k480 = 0.1946 * _k479;
+    let _k481 = _k464 * _k122;
+    let _k482 = _k480 + _k481 - _k462 * _k121;
+    let _k483 = -(_k201 * _k235) - _k476 * _k231 + _k482 - _k347 * _k227;
+    let _k484 = -(_k350 * _k230) + _k349 * _k228 + _k351 * _k229;
+    let _k485 = _k285 * _k286;
+    let _k486 = _k270 * _k286;
+    let _k487 = 0.1946 * _k486;
+    let _k488 = -(0.0875 * _k295);
+    let _k489 = _k485 + _k437 - _k364 * _k277 + _k487 + _k488;
+    let _k490 = -(_k361 * _k92) + _k90 * _k360 + _k91 * _k359;
+    let _k491 = _k381 * _k387;
+    let _k492 = _k380 * _k385;
+    let _k493 = -_k491 - _k492;
+    let _k494 = -(0.014 * _k493);
+    let _k495 = 0.0038482516772413 * _k381 * _k375 + 0.0038482516772413 * _k380 * _k376;
+    let _k496 = -(0.014 * _k495);
+    let _k497 = _k390 + _k391;
+    let _k498 = _k380 * _k497;
+    let _k499 = _k382 + _k383;
+    let _k500 = _k499 * _k381;
+    let _k501 = _k496 + _k498 + _k500;
+    let _k502 = _k252 * _k501;
+    let _k503 = 0.0005426192213171667 + _k377;
+    let _k504 = _k380 * _k392;
+    let _k505 = _k381 * _k384;
+    let _k506 = _k494 - _k502 * _k503 + _k504 + _k505;
+    let _k507 = _k252 * _k503;
+    let _k508 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117 + _k117
+            + _k378 - _k507 * _k503);
+    let _k509 = _k506 * _k508;
+    let _k510 = _k450 + _k381 * _k448;
+    let _k511 = _k510 * _k381;
+    let _k512 = _k445 + _k380 * _k452;
+    let _k513 = _k380 * _k512;
+    let _k514 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k506 * _k509 + _k511 + _k513
+            - _k502 * _k501);
+    let _k515 = 0.0875 * _k389;
+    let _k516 = _k493 * _k373;
+    let _k517 = -(0.1946 * _k516);
+    let _k518 = _k495 * _k373;
+    let _k519 = -(0.0038482516772413 * _k381 * _k376)
+        + 0.0038482516772413 * _k380 * _k375;
+    let _k520 = 0.014 * _k519 + _k381 * _k497 - _k499 * _k380;
+    let _k521 = -(0.1946 * _k518) + 0.0875 * _k519 + _k374 * _k520 + _k503 * _k373;
+    let _k522 = _k252 * _k521;
+    let _k523 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117
+        + _k117 + _k378;
+    let _k524 = _k523 * _k373;
+    let _k525 = _k515 + _k517 - _k503 * _k522 + _k455 + _k524;
+    let _k526 = 0.0086740799087429 * _k373;
+    let _k527 = -_k441;
+    let _k528 = _k526 + _k527;
+    let _k529 = 0.1946 * _k528;
+    let _k530 = _k381 * _k449 + _k380 * _k453;
+    let _k531 = _k374 * _k530;
+    let _k532 = -0.0001636201578415 + 0.014 * (_k491 + _k492) + _k504 + _k505;
+    let _k533 = _k532 * _k373;
+    let _k534 = -(_k509 * _k525) + _k529 + _k531 - _k501 * _k522 + _k533;
+    let _k535 = _k514 * _k534;
+    let _k536 = _k374 * _k532;
+    let _k537 = _k495 * _k374;
+    let _k538 = _k374 * _k503 - 0.1946 * _k537 - _k520 * _k373;
+    let _k539 = -(_k530 * _k373);
+    let _k540 = _k374 * _k493;
+    let _k541 = -(0.1946 * _k540);
+    let _k542 = _k252 * _k538;
+    let _k543 = _k374 * _k523;
+    let _k544 = _k541 + _k395 - _k542 * _k503 + _k543;
+    let _k545 = -(0.0086740799087429 * _k374);
+    let _k546 = -(_k389 * _k373);
+    let _k547 = _k545 + _k546;
+    let _k548 = -(0.1946 * _k547);
+    let _k549 = _k536 - _k502 * _k538 + _k539 - _k509 * _k544 + _k548;
+    let _k550 = _k508 * _k544;
+    let _k551 = _k287 * _k309;
+    let _k552 = -(0.0086740799087429 * _k286);
+    let _k553 = -_k397;
+    let _k554 = _k552 + _k553;
+    let _k555 = -(0.1946 * _k554);
+    let _k556 = _k489 * _k278;
+    let _k557 = _k286 * _k311;
+    let _k558 = _k551 + _k555 - _k364 * _k253 - _k276 * _k556 + _k557;
+    let _k559 = -(_k361 * _k97) + _k98 * _k359 + _k96 * _k360;
+    let _k560 = 0.0086740799087429 * _k4;
+    let _k561 = -(_k116 * _k3);
+    let _k562 = _k560 + _k561;
+    let _k563 = -(0.1946 * _k562);
+    let _k564 = _k4 * _k469;
+    let _k565 = _k563 - _k468 * _k3 + _k564;
+    let _k566 = _k11 * _k423 + _k426;
+    let _k567 = _k11 * _k566;
+    let _k568 = _k420 + _k12 * _k425;
+    let _k569 = _k12 * _k568;
+    let _k570 = 0.0001647932655248012 + 4.5093845e-5 + _k567 + _k569;
+    let _k571 = _k565 - _k570 * _k330 - _k329 * _k322 - _k115 * _k331;
+    let _k572 = -(_k349 * _k195) + _k199 * _k350 - _k189 * _k351;
+    let _k573 = -(_k348 * _k352) - _k358 * _k362 - _k364 * _k315
+        + (-(_k367 * _k331) - _k201 * _k370 - _k372 * _k227 + _k459 - _k461 * _k322
+            - _k466 * _k231 - _k471 * _k330) - _k483 * _k484 - _k489 * _k302
+        - _k490 * _k336 - _k535 * _k549 - _k525 * _k550 - _k314 * _k558 - _k538 * _k522
+        - _k559 * _k571 - _k236 * _k572;
+    let _k574 = 0.01169101578415 + _k267 + _k269;
+    let _k575 = 0.0875 * _k305;
+    let _k576 = 2.0 * (-(0.1946 * _k574) + _k575);
+    let _k577 = -0.01169101578415 + _k491 + _k492;
+    let _k578 = -(0.0875 * _k547);
+    let _k579 = 2.0 * (0.1946 * _k577 + _k578);
+    let _k580 = -0.01169101578415 + _k106 + _k108;
+    let _k581 = 0.0875 * _k562;
+    let _k582 = 2.0 * (0.1946 * _k580 + _k581);
+    let _k583 = -(0.0875 * _k479);
+    let _k584 = 0.01169101578415 + _k219 + _k218;
+    let _k585 = 2.0 * (_k583 - 0.1946 * _k584);
+    let _k586 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k576 + (_k428 * _k4 + _k355) * _k4
+        + (_k430 * _k3 + _k365) * _k3 + _k579 + _k287 * (_k438 * _k287 + _k297)
+        + (_k216 + _k415 * _k122) * _k122 + _k286 * (_k437 + _k286 * _k435)
+        + (_k379 * _k373 + _k455) * _k373 + _k582 + _k585
+        + (_k368 + _k457 * _k121) * _k121) + (_k374 * (_k394 + _k374 * _k454));
+    let _k587 = _k284 * _k558;
+    let _k588 = _k252 * _k364;
+    let _k589 = _k508 * _k525;
+    let _k590 = 1.0
+        / (-(_k559 * (_k471 - _k490 * _k329 - _k559 * _k570 - _k115 * _k362))
+            - (-(_k223 * _k572) + _k372 - _k347 * _k484 - 0.0005426192213171667 * _k352)
+                * _k352
+            + (-(_k559 * _k471) - _k370 * _k572 + _k586 - _k367 * _k362 - _k461 * _k490
+                - _k372 * _k352 - _k484 * _k466) - _k558 * _k587 - _k588 * _k364
+            - (_k367 - _k559 * _k115 - _k490 * _k95 - _k362 * _k119) * _k362
+            - (-(_k223 * _k352) + _k370 - _k204 * _k572 - _k484 * _k235) * _k572
+            - _k589 * _k525
+            - _k484 * (-(_k484 * _k476) + _k466 - _k347 * _k352 - _k572 * _k235)
+            - _k535 * _k534 - _k521 * _k522
+            - _k490
+                * (_k461 - _k95 * _k362 - 0.0005426192213171667 * _k490 - _k559 * _k329)
+            - _k489 * _k556);
+    let _k591 = _k573 * _k590;
+    let _k592 = 0.0875 * _k547;
+    let _k593 = -(0.0875 * _k305);
+    let _k594 = -(0.0875 * _k562);
+    let _k595 = 0.0875 * _k479;
+    let _k596 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k576 - _k456 * _k373 + _k592 + _k592
+        - _k416 * _k121 + _k396 * _k374 + _k579 + _k4 * _k431 - _k429 * _k3 + _k593
+        + _k593)
+        + (-(_k439 * _k286) + _k582 + _k585 + _k287 * _k436 + _k594 + _k594 + _k595
+            + _k595 + _k458 * _k122);
+    let _k597 = _k514 * _k549;
+    let _k598 = 1.0
+        / (-(_k201 * _k236) - _k314 * _k313 - _k315 * _k292 - _k336 * _k322
+            - _k573 * _k591 - _k544 * _k550 - _k227 * _k348
+            + (-(_k335 * _k322) + _k596 - _k231 * _k482 - _k357 * _k331 - _k201 * _k222
+                - _k343 * _k227 - _k565 * _k330) - _k483 * _k231 - _k302 * _k301
+            - _k542 * _k538 - _k597 * _k549 - _k571 * _k330 - _k358 * _k331);
+    let _k599 = 2.0 * _k224 * _k13 - 2.0 * _k56 * _k225 + _k226 * _k38;
+    let _k600 = 2.0 * _k199 * _k56 - _k189 * _k38 - 2.0 * _k195 * _k13;
+    let _k601 = _k38 * _k229 - 2.0 * _k56 * _k230 + 2.0 * _k228 * _k13;
+    let _k602 = _k211 - _k223 * _k599 - _k600 * _k204 - _k601 * _k235;
+    let _k603 = _k440 + _k397 + _k400 + _k432 + _k441 + _k398 + _k433 + _k401;
+    let _k604 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k477 + _k303 + _k545 + _k560 + _k478 + _k546 + _k561 + _k304;
+    let _k605 = _k252 * _k519;
+    let _k606 = -(_k605 * _k503) + _k386 + _k388;
+    let _k607 = _k508 * _k606;
+    let _k608 = -(_k509 * _k606) - _k519 * _k502;
+    let _k609 = _k514 * _k608;
+    let _k610 = -(_k289 * _k277) + _k293 + _k294;
+    let _k611 = _k278 * _k610;
+    let _k612 = -(_k289 * _k253) - _k276 * _k611;
+    let _k613 = -(_k600 * _k223) - 0.0005426192213171667 * _k599 + _k339 - _k347 * _k601;
+    let _k614 = _k252 * _k289;
+    let _k615 = -(_k89 * _k115) - _k329 * _k93 - _k570 * _k99;
+    let _k616 = -(_k476 * _k601) - _k347 * _k599 - _k600 * _k235;
+    let _k617 = -(_k329 * _k99) - 0.0005426192213171667 * _k93 - _k95 * _k89 + _k332;
+    let _k618 = -(_k600 * _k370) - _k604 - _k466 * _k601 - _k471 * _k99 - _k461 * _k93
+        - _k372 * _k599 - _k367 * _k89 - _k602 * _k572 - _k607 * _k525 - _k609 * _k534
+        - _k362 * _k120 - _k612 * _k587 - _k613 * _k352 - _k364 * _k614 - _k559 * _k615
+        - _k484 * _k616 - _k490 * _k617 - _k556 * _k610 - _k519 * _k522;
+    let _k619 = _k618 * _k590;
+    let _k620 = -(_k289 * _k315) - _k602 * _k201
+        + (-(_k357 * _k89) - _k565 * _k99 + _k603 - _k601 * _k482 - _k93 * _k335
+            - _k600 * _k222 - _k343 * _k599) - _k331 * _k120 - _k573 * _k619
+        - _k613 * _k227 - _k616 * _k231 - _k314 * _k612 - _k605 * _k538 - _k617 * _k322
+        - _k330 * _k615 - _k606 * _k550 - _k302 * _k610 - _k549 * _k609;
+    let _k621 = _k598 * _k620;
+    let _k622 = _k252 * _k495;
+    let _k623 = _k622 * _k374;
+    let _k624 = -(_k623 * _k503) + _k540;
+    let _k625 = -(_k623 * _k501) - _k624 * _k509 + _k545 + _k546;
+    let _k626 = _k514 * _k625;
+    let _k627 = 2.0 * _k226 * _k7 - 2.0 * _k53 * _k225 + _k224 * _k20;
+    let _k628 = -(2.0 * _k53 * _k230) + 2.0 * _k7 * _k229 + _k228 * _k20;
+    let _k629 = -(2.0 * _k189 * _k7) - _k195 * _k20 + 2.0 * _k199 * _k53;
+    let _k630 = -(_k347 * _k628) - 0.0005426192213171667 * _k627 - _k629 * _k223 + _k338;
+    let _k631 = _k496 - 0.0875 * _k537 + _k498 + _k500;
+    let _k632 = -(_k38 * _k193) + 2.0 * _k197 * _k13;
+    let _k633 = -(2.0 * _k191 * _k13) + 2.0 * _k56 * _k193;
+    let _k634 = -(2.0 * _k197 * _k56) + _k191 * _k38;
+    let _k635 = _k199 * _k632 - _k633 * _k189 - _k195 * _k634;
+    let _k636 = -(_k628 * _k235) - _k204 * _k629 - _k627 * _k223 + _k221;
+    let _k637 = -(_k225 * _k632) + _k224 * _k634 + _k226 * _k633;
+    let _k638 = _k252 * _k631;
+    let _k639 = -(0.0875 * _k540);
+    let _k640 = _k639 + _k494 - _k638 * _k503 + _k504 + _k505;
+    let _k641 = 0.0001647932655248012 + 4.5093845e-5 + _k511 + _k513 - _k638 * _k501
+        - _k509 * _k640 + _k578;
+    let _k642 = _k514 * _k641;
+    let _k643 = 2.0 * _k316 * _k13 - _k38 * _k317;
+    let _k644 = -(2.0 * _k316 * _k56) + _k319 * _k38;
+    let _k645 = 2.0 * _k56 * _k317 - 2.0 * _k319 * _k13;
+    let _k646 = _k643 * _k88 - _k644 * _k86 - _k645 * _k87;
+    let _k647 = _k90 * _k20 - 2.0 * _k53 * _k92 + 2.0 * _k91 * _k7;
+    let _k648 = 2.0 * _k53 * _k88 - 2.0 * _k7 * _k87 - _k86 * _k20;
+    let _k649 = _k96 * _k20 - 2.0 * _k97 * _k53 + 2.0 * _k7 * _k98;
+    let _k650 = _k353 - _k647 * _k95 - _k648 * _k119 - _k649 * _k115;
+    let _k651 = _k245 * _k252;
+    let _k652 = _k651 * _k287;
+    let _k653 = _k299 - _k652 * _k265;
+    let _k654 = _k653 * _k278;
+    let _k655 = 0.0875 * _k299;
+    let _k656 = 0.0875 * _k291 + _k244 + _k246 + _k250;
+    let _k657 = _k655 + _k271 + _k273 - _k277 * _k656 + _k275;
+    let _k658 = _k633 * _k229 - _k632 * _k230 + _k228 * _k634;
+    let _k659 = -(_k643 * _k92) + _k91 * _k645 + _k90 * _k644;
+    let _k660 = -(_k97 * _k643) + _k644 * _k96 + _k645 * _k98;
+    let _k661 = _k472 * _k131 - _k474 * _k130;
+    let _k662 = _k238 * _k263 - _k282 * _k237;
+    let _k663 = _k566 * _k12 - _k11 * _k568;
+    let _k664 = _k381 * _k512 - _k380 * _k510;
+    let _k665 = _k661 * _k122 + _k287 * _k662 - 0.1946 * _k402 + _k470 + _k663 * _k4
+        + 0.1946 * _k399 + 0.1946 * _k434 + _k533 + _k465 - 0.1946 * _k442
+        + _k664 * _k374 + _k557;
+    let _k666 = _k252 * _k656;
+    let _k667 = _k104 + 0.0875 * _k353 + _k110 + _k114;
+    let _k668 = _k667 - _k660 * _k115 - _k646 * _k119 - _k95 * _k659;
+    let _k669 = -(0.0875 * _k221) + _k232 + _k233 + _k234;
+    let _k670 = -(_k204 * _k635) - _k658 * _k235 - _k637 * _k223 + _k669;
+    let _k671 = _k324 + _k326 + 0.0875 * _k334 + _k328;
+    let _k672 = -(_k329 * _k660) + _k671 - _k646 * _k95 - 0.0005426192213171667 * _k659;
+    let _k673 = _k344 - 0.0875 * _k338 + _k345 + _k346;
+    let _k674 = -(0.0005426192213171667 * _k637) - _k658 * _k347 + _k673 - _k635 * _k223;
+    let _k675 = 0.0001647932655248012 + 4.5093845e-5 + _k583 + _k473 + _k475;
+    let _k676 = -(_k658 * _k476) - _k635 * _k235 - _k347 * _k637 + _k675;
+    let _k677 = _k278 * _k657;
+    let _k678 = 0.0001647932655248012 + 4.5093845e-5 - _k656 * _k253 - _k677 * _k276
+        + _k264 + _k283 + _k575;
+    let _k679 = _k678 * _k284;
+    let _k680 = 0.0001647932655248012 + 4.5093845e-5 + _k567 + _k569 + _k581;
+    let _k681 = _k680 - _k570 * _k660 - _k646 * _k115 - _k329 * _k659;
+    let _k682 = -(_k658 * _k466) - _k461 * _k659 - _k471 * _k660 - _k646 * _k367 + _k665
+        - _k372 * _k637 - _k635 * _k370 - _k364 * _k666 - _k668 * _k362 - _k589 * _k640
+        - _k642 * _k534 - _k572 * _k670 - _k490 * _k672 - _k674 * _k352 - _k522 * _k631
+        - _k484 * _k676 - _k679 * _k558 - _k559 * _k681 - _k556 * _k657;
+    let _k683 = _k590 * _k682;
+    let _k684 = _k334 - _k648 * _k95 - _k329 * _k649 - 0.0005426192213171667 * _k647;
+    let _k685 = -(_k329 * _k647) + _k562 - _k648 * _k115 - _k649 * _k570;
+    let _k686 = _k624 * _k508;
+    let _k687 = _k303 + _k304 - _k654 * _k276 - _k652 * _k251;
+    let _k688 = _k687 * _k284;
+    let _k689 = _k479 - _k629 * _k235 - _k347 * _k627 - _k476 * _k628;
+    let _k690 = -(_k490 * _k684) - _k559 * _k685 - _k525 * _k686
+        + (-(_k372 * _k627) - _k461 * _k647 - _k628 * _k466 - _k629 * _k370
+            - _k471 * _k649 - _k648 * _k367) - _k630 * _k352 - _k364 * _k652
+        - _k688 * _k558 - _k653 * _k556 - _k535 * _k625 - _k521 * _k623 - _k650 * _k362
+        - _k484 * _k689 - _k636 * _k572;
+    let _k691 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k577 + _k536 + _k563 + _k480 - _k661 * _k121
+        + _k481 - 0.0875 * _k580 + _k306 - _k286 * _k662 + _k548 + 0.0875 * _k584
+        + _k564) + (-(_k663 * _k3) - 0.0875 * _k574 + _k312 - _k664 * _k373);
+    let _k692 = -(_k638 * _k538) - _k302 * _k657
+        + (-(_k658 * _k482) + _k691 - _k635 * _k222 - _k565 * _k660 - _k335 * _k659
+            - _k343 * _k637 - _k357 * _k646) - _k201 * _k670 - _k672 * _k322
+        - _k227 * _k674 - _k550 * _k640 - _k668 * _k331 - _k549 * _k642 - _k591 * _k682
+        - _k315 * _k656 - _k313 * _k679 - _k330 * _k681 - _k676 * _k231;
+    let _k693 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k219
+        + _k218 + _k106 + _k108 + _k491 + _k267 + _k269 + _k492;
+    let _k694 = -(_k624 * _k550) - _k231 * _k689 - _k302 * _k653 - _k623 * _k538
+        - _k650 * _k331 - _k314 * _k687 - _k652 * _k292 - _k626 * _k549 - _k591 * _k690
+        - _k684 * _k322 - _k201 * _k636 - _k630 * _k227 - _k685 * _k330
+        + (-(_k343 * _k627) - _k693 - _k649 * _k565 - _k357 * _k648 - _k222 * _k629
+            - _k647 * _k335 - _k628 * _k482);
+    let _k695 = _k598 * _k694;
+    let _k696 = -(_k623 * _k631) - _k635 * _k636 - _k637 * _k630 - _k625 * _k642
+        - _k646 * _k650 - _k654 * _k657 - _k683 * _k690 - _k687 * _k679 - _k684 * _k659
+        - _k658 * _k689 - _k686 * _k640 - _k692 * _k695 - _k652 * _k656
+        + (-(_k667 * _k648) - _k647 * _k671 - _k627 * _k673 - _k669 * _k629
+            - _k649 * _k680 - _k628 * _k675 + _k604) - _k685 * _k660;
+    let _k697 = _k508 * _k640;
+    let _k698 = _k598 * _k692;
+    let _k699 = -(0.1946 * _k577);
+    let _k700 = -(0.1946 * _k580);
+    let _k701 = 0.1946 * _k584;
+    let _k702 = 0.1946 * _k574;
+    let _k703 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
+        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k576 + _k699
+        + _k699)
+        + (_k511 + _k567 + _k579 + _k264 + _k513 + _k473 + _k700 + _k700 + _k701 + _k701
+            + _k569 + _k582 + _k702 + _k702 + _k475 + _k585) + (_k283);
+    let _k704 = -(_k683 * _k682) - _k637 * _k674 - _k677 * _k657 - _k638 * _k631
+        - _k678 * _k679 - _k697 * _k640 - _k658 * _k676 - _k692 * _k698 - _k672 * _k659
+        - _k641 * _k642 - _k666 * _k656
+        + (-(_k671 * _k659) - _k669 * _k635 + _k703 - _k667 * _k646 - _k637 * _k673
+            - _k680 * _k660 - _k658 * _k675) - _k635 * _k670 - _k668 * _k646
+        - _k660 * _k681;
+    let _k705 = 1.0 / _k704;
+    let _k706 = _k696 * _k705;
+    let _k707 = _k590 * _k690;
+    let _k708 = -(_k626 * _k625) - _k627 * _k630 - _k696 * _k706 - _k688 * _k687
+        - _k629 * _k636 - _k707 * _k690 - _k537 * _k623 - _k694 * _k695
+        + (2.50000279 - _k647 * _k334 - _k479 * _k628 - _k353 * _k648 - _k649 * _k562
+            - _k629 * _k221 - _k627 * _k338) - _k647 * _k684 - _k628 * _k689
+        - _k685 * _k649 - _k291 * _k652 - _k624 * _k686 - _k648 * _k650 - _k654 * _k653;
+    let _k709 = 1.0 / _k708;
+    let _k710 = -(_k289 * _k666) - _k658 * _k616 - _k615 * _k660 - _k607 * _k640
+        - _k619 * _k682 - _k657 * _k611 - _k602 * _k635 - _k519 * _k638 - _k613 * _k637
+        - _k642 * _k608 - _k617 * _k659
+        + (-(_k600 * _k669) - _k93 * _k671 - _k667 * _k89 - _k680 * _k99 - _k673 * _k599
+            - _k601 * _k675) - _k692 * _k621 - _k612 * _k679 - _k646 * _k120;
+    let _k711 = -(_k607 * _k624) - _k649 * _k615 - _k695 * _k620 - _k602 * _k629
+        - _k653 * _k611 - _k647 * _k617 - _k619 * _k690 - _k706 * _k710 - _k648 * _k120
+        - _k625 * _k609 - _k613 * _k627 - _k289 * _k652 - _k628 * _k616 - _k688 * _k612
+        + (-(_k93 * _k334) - _k599 * _k338 - _k353 * _k89 - _k600 * _k221 - _k562 * _k99
+            - _k479 * _k601) - _k519 * _k623;
+    let _k712 = _k709 * _k711;
+    let _k713 = -(_k52 * _k92) + 2.0 * _k90 * _k16 + 2.0 * _k91 * _k2;
+    let _k714 = 2.0 * _k16 * _k96 + 2.0 * _k2 * _k98 - _k97 * _k52;
+    let _k715 = -(2.0 * _k2 * _k87) + _k52 * _k88 - 2.0 * _k16 * _k86;
+    let _k716 = _k467 - _k329 * _k713 - _k570 * _k714 - _k715 * _k115;
+    let _k717 = _k622 * _k373;
+    let _k718 = -(2.0 * _k16 * _k195) + _k199 * _k52 - 2.0 * _k189 * _k2;
+    let _k719 = 2.0 * _k2 * _k229 + 2.0 * _k16 * _k228 - _k52 * _k230;
+    let _k720 = -(_k52 * _k225) + 2.0 * _k226 * _k2 + 2.0 * _k16 * _k224;
+    let _k721 = _k503 * _k717 - _k516;
+    let _k722 = _k721 * _k508;
+    let _k723 = -_k371 - _k347 * _k719 - _k718 * _k223 - 0.0005426192213171667 * _k720;
+    let _k724 = _k651 * _k286;
+    let _k725 = -_k486 + _k724 * _k265;
+    let _k726 = _k278 * _k725;
+    let _k727 = -(_k718 * _k235) + _k463 - _k720 * _k347 - _k476 * _k719;
+    let _k728 = -_k369 - _k718 * _k204 - _k720 * _k223 - _k235 * _k719;
+    let _k729 = _k501 * _k717 + _k526 + _k527 - _k509 * _k721;
+    let _k730 = _k514 * _k729;
+    let _k731 = -(_k715 * _k119) - _k115 * _k714 - _k713 * _k95 - _k366;
+    let _k732 = _k552 + _k724 * _k251 + _k553 - _k276 * _k726;
+    let _k733 = _k732 * _k284;
+    let _k734 = -(_k329 * _k714) - 0.0005426192213171667 * _k713 - _k715 * _k95 - _k460;
+    let _k735 = -(_k559 * _k716) - _k525 * _k722 - _k723 * _k352 - _k489 * _k726
+        + _k521 * _k717 - _k727 * _k484
+        + (-(_k718 * _k370) + _k693 - _k466 * _k719 - _k461 * _k713 - _k715 * _k367
+            - _k471 * _k714 - _k372 * _k720) + _k724 * _k364 - _k728 * _k572
+        - _k534 * _k730 - _k731 * _k362 - _k733 * _k558 - _k734 * _k490;
+    let _k736 = _k590 * _k735;
+    let _k737 = -(_k549 * _k730) - _k591 * _k735 - _k727 * _k231 - _k728 * _k201
+        - _k314 * _k732 - _k734 * _k322
+        + (-(_k715 * _k357) - _k343 * _k720 - _k565 * _k714 - _k718 * _k222
+            - _k482 * _k719 - _k335 * _k713) - _k721 * _k550 + _k724 * _k292
+        - _k731 * _k331 - _k302 * _k725 + _k538 * _k717 - _k227 * _k723 - _k716 * _k330;
+    let _k738 = _k598 * _k737;
+    let _k739 = -(_k657 * _k726) - _k734 * _k659 - _k729 * _k642 - _k637 * _k723
+        + _k717 * _k631 - _k731 * _k646 - _k716 * _k660 - _k737 * _k698 - _k728 * _k635
+        - _k732 * _k679 - _k722 * _k640 - _k736 * _k682
+        + (-(_k671 * _k713) - _k680 * _k714 - _k720 * _k673 - _k675 * _k719
+            - _k718 * _k669 - _k715 * _k667 - _k603) - _k658 * _k727 + _k724 * _k656;
+    let _k740 = _k705 * _k739;
+    let _k741 = -(_k728 * _k629) - _k733 * _k687 - _k627 * _k723 - _k653 * _k726
+        - _k695 * _k737 - _k649 * _k716
+        + (-(_k479 * _k719) - _k718 * _k221 - _k334 * _k713 - _k715 * _k353
+            - _k562 * _k714 - _k720 * _k338) - _k625 * _k730 - _k706 * _k739
+        - _k727 * _k628 + _k652 * _k363 - _k624 * _k722 + _k537 * _k717 - _k736 * _k690
+        - _k734 * _k647 - _k731 * _k648;
+    let _k742 = _k741 * _k709;
+    let _k743 = (-(_k716 * _k714) - _k518 * _k717
+        + (2.50000279 + _k718 * _k369 - _k463 * _k719 - _k467 * _k714 + _k460 * _k713
+            + _k371 * _k720 + _k715 * _k366) - _k736 * _k735 - _k720 * _k723
+        - _k738 * _k737 - _k734 * _k713 - _k715 * _k731 - _k728 * _k718 - _k721 * _k722
+        - _k725 * _k726 - _k739 * _k740 - _k727 * _k719 - _k732 * _k733 - _k724 * _k363
+        - _k729 * _k730) + (-(_k741 * _k742));
+    let _k744 = 1.0 / _k743;
+    let _k745 = (-(_k610 * _k726) - _k621 * _k737 - _k612 * _k733 - _k713 * _k617
+        - _k602 * _k718 - _k616 * _k719 - _k740 * _k710 - _k607 * _k721 - _k741 * _k712
+        - _k729 * _k609 - _k715 * _k120 - _k613 * _k720 + _k519 * _k717
+        + (_k600 * _k369 - _k463 * _k601 - _k467 * _k99 + _k371 * _k599 + _k93 * _k460
+            + _k366 * _k89) + _k724 * _k289 - _k615 * _k714) + (-(_k619 * _k735));
+    let _k746 = _k744 * _k745;
+    let _k747 = _k705 * _k710;
+    let _k748 = _k612 * _k284;
+    let _k749 = 1.0
+        / ((-(_k89 * _k120) - _k621 * _k620 - _k712 * _k711 - _k746 * _k745
+            - _k600 * _k602 - _k747 * _k710 - _k99 * _k615 - _k612 * _k748
+            - _k289 * _k614 - _k619 * _k618 - _k610 * _k611 - _k607 * _k606
+            + (2.50000279 - _k93 * _k332 - _k600 * _k211 - _k116 * _k89 - _k339 * _k599)
+            - _k613 * _k599 - _k601 * _k616 - _k519 * _k605)
+            + (-(_k609 * _k608) - _k93 * _k617));
+    let _k750 = base_wy * _k287;
+    let _k751 = base_wz * _k286;
+    let _k752 = _k750 + _k751;
+    let _k753 = u_HL_HAA * _k752;
+    let _k754 = base_wx + u_HL_HAA;
+    let _k755 = base_wz * _k287 - base_wy * _k286;
+    let _k756 = _k754 * _k237 + _k238 * _k755;
+    let _k757 = _k753 * _k237 - u_HL_HFE * _k756;
+    let _k758 = -(_k755 * _k237) + _k238 * _k754;
+    let _k759 = -(_k238 * _k753) + u_HL_HFE * _k758;
+    let _k760 = _k240 * _k758 - _k756 * _k239;
+    let _k761 = _k757 * _k239 + _k240 * _k759 + u_HL_KFE * _k760;
+    let _k762 = 3.3497340042275575e-5 * _k761;
+    let _k763 = base_vy - 0.1946 * base_wz;
+    let _k764 = _k763 * _k287;
+    let _k765 = -(0.0875 * base_wx);
+    let _k766 = -(0.1946 * base_wy);
+    let _k767 = base_vz - (_k765 + _k766);
+    let _k768 = _k767 * _k286;
+    let _k769 = _k764 + 0.16 * _k758 + _k768;
+    let _k770 = _k767 * _k287;
+    let _k771 = -(_k763 * _k286);
+    let _k772 = _k770 + _k771 + 0.014 * _k754;
+    let _k773 = -(_k772 * _k237);
+    let _k774 = -(0.0875 * base_wz);
+    let _k775 = base_vx + _k774 - 0.014 * _k755;
+    let _k776 = _k238 * _k775;
+    let _k777 = u_HL_HFE + _k750 + _k751;
+    let _k778 = _k773 + _k776 - (0.16 * _k777 + 0.03745 * _k756);
+    let _k779 = _k775 * _k237;
+    let _k780 = _k238 * _k772;
+    let _k781 = _k779 + 0.03745 * _k758 + _k780;
+    let _k782 = _k239 * _k778 + _k240 * _k781;
+    let _k783 = 0.0005446477058047093 * _k760 + 0.0038482516772413 * _k769
+        + 0.0002972952667644 * _k782;
+    let _k784 = _k758 * _k239 + _k756 * _k240;
+    let _k785 = _k783 * _k784;
+    let _k786 = 19.62 * _k13;
+    let _k787 = 0.014 * _k753 + _k786;
+    let _k788 = _k238 * _k787;
+    let _k789 = _k764 + _k768;
+    let _k790 = -(u_HL_HAA * _k789) + 9.81 * _k287 * _k20 - 19.62 * _k16 * _k286;
+    let _k791 = -(_k790 * _k237);
+    let _k792 = u_HL_HAA * _k755;
+    let _k793 = _k779 + _k780;
+    let _k794 = -(u_HL_HFE * _k793);
+    let _k795 = _k788 + _k791 - (0.03745 * _k759 + 0.16 * _k792) + _k794;
+    let _k796 = _k773 + _k776;
+    let _k797 = u_HL_HFE * _k796;
+    let _k798 = _k787 * _k237;
+    let _k799 = _k238 * _k790;
+    let _k800 = _k797 + _k798 + 0.03745 * _k757 + _k799;
+    let _k801 = -(u_HL_KFE * _k782) + _k240 * _k795 - _k800 * _k239;
+    let _k802 = -(0.0038482516772413 * _k801);
+    let _k803 = 0.03763607 * _k782 + 0.0002972952667644 * _k760;
+    let _k804 = -(_k239 * _k781) + _k240 * _k778;
+    let _k805 = -(_k803 * _k804);
+    let _k806 = u_HL_HFE + u_HL_KFE + _k750 + _k751;
+    let _k807 = -(0.0002972952667644 * _k804) + 3.3497340042275575e-5 * _k806
+        + 5.03848448754259e-6 * _k784;
+    let _k808 = -(_k807 * _k760);
+    let _k809 = 0.0005426192213171667 * _k792;
+    let _k810 = -(0.0002972952667644 * _k784) + 0.03763607 * _k804
+        - 0.0038482516772413 * _k806;
+    let _k811 = _k810 * _k782;
+    let _k812 = tau_HL_KFE - (_k762 + _k785 + _k802 + _k805 + _k808 + _k809 + _k811);
+    let _k813 = base_wy * _k4;
+    let _k814 = base_wz * _k3;
+    let _k815 = u_FL_KFE + u_FL_HFE + _k813 + _k814;
+    let _k816 = base_wz * _k4 - base_wy * _k3;
+    let _k817 = base_wx + u_FL_HAA;
+    let _k818 = _k12 * _k816 + _k11 * _k817;
+    let _k819 = -(_k11 * _k816) + _k12 * _k817;
+    let _k820 = _k10 * _k818 + _k9 * _k819;
+    let _k821 = base_vx + _k774 - 0.014 * _k816;
+    let _k822 = _k12 * _k821;
+    let _k823 = u_FL_HFE + _k813 + _k814;
+    let _k824 = base_vy + 0.1946 * base_wz;
+    let _k825 = -(_k824 * _k3);
+    let _k826 = 0.1946 * base_wy;
+    let _k827 = base_vz - (_k765 + _k826);
+    let _k828 = _k827 * _k4;
+    let _k829 = _k825 + 0.014 * _k817 + _k828;
+    let _k830 = -(_k11 * _k829);
+    let _k831 = _k822 - (0.03745 * _k818 + 0.16 * _k823) + _k830;
+    let _k832 = _k831 * _k10;
+    let _k833 = _k12 * _k829;
+    let _k834 = _k11 * _k821;
+    let _k835 = 0.03745 * _k819 + _k833 + _k834;
+    let _k836 = -(_k835 * _k9);
+    let _k837 = -(0.16 * _k815) - 0.008 * _k820 + _k832 + _k836;
+    let _k838 = _k813 + _k814;
+    let _k839 = u_FL_HAA * _k838;
+    let _k840 = _k11 * _k839;
+    let _k841 = -(u_FL_HFE * _k818) + _k840;
+    let _k842 = 0.16 * _k841;
+    let _k843 = _k12 * _k839;
+    let _k844 = -_k843 + u_FL_HFE * _k819;
+    let _k845 = -(_k844 * _k9) + _k841 * _k10 - u_FL_KFE * _k820;
+    let _k846 = _k10 * _k819 - _k9 * _k818;
+    let _k847 = _k835 * _k10;
+    let _k848 = _k831 * _k9;
+    let _k849 = 0.008 * _k846 + _k847 + _k848;
+    let _k850 = _k825 + _k828;
+    let _k851 = u_FL_HAA * _k850;
+    let _k852 = _k837 * _k820 + _k842 + 0.16 * _k845 - _k846 * _k849 + _k851;
+    let _k853 = _k822 + _k830;
+    let _k854 = u_FL_HFE * _k853;
+    let _k855 = _k824 * _k4;
+    let _k856 = _k827 * _k3;
+    let _k857 = _k855 + _k856;
+    let _k858 = u_FL_HAA * _k857;
+    let _k859 = 0.03745 * _k841;
+    let _k860 = _k854 + 0.014 * _k840 - _k12 * _k858 + _k859;
+    let _k861 = u_FL_HAA * _k816;
+    let _k862 = -(0.16 * _k861 + 0.03745 * _k844);
+    let _k863 = _k833 + _k834;
+    let _k864 = -(u_FL_HFE * _k863);
+    let _k865 = _k11 * _k858 + 0.014 * _k843 + _k862 + _k864;
+    let _k866 = _k832 + _k836;
+    let _k867 = u_FL_KFE * _k866;
+    let _k868 = 0.16 * _k819;
+    let _k869 = _k855 + _k856 + _k868 + 0.16 * _k846;
+    let _k870 = -(_k837 * _k815) + 0.008 * _k845 + _k10 * _k860 + _k865 * _k9 + _k867
+        + _k869 * _k846;
+    let _k871 = _k841 * _k9 + u_FL_KFE * _k846 + _k844 * _k10;
+    let _k872 = _k847 + _k848;
+    let _k873 = -(u_FL_KFE * _k872);
+    let _k874 = -(0.16 * _k861) - 0.008 * _k871 + _k849 * _k815 + _k10 * _k865
+        - _k860 * _k9 - _k869 * _k820 + _k873;
+    let _k875 = _k8 * _k852 + _k44 * _k870 + (_k10 * _k43 - _k42 * _k9) * _k874;
+    let _k876 = _k54 * _k852 + (_k64 * _k10 - _k60 * _k9) * _k874 + _k870 * _k65;
+    let _k877 = _k25 * _k870 + (-(_k24 * _k9) + _k10 * _k23) * _k874 + _k30 * _k852;
+    let _k878 = _k875 * _k98 - _k97 * _k876 + _k96 * _k877;
+    let _k879 = 0.0002730308797879413 * _k823 + 1.609852873477455e-7 * _k819
+        + 2.0453744565e-6 * _k857 + 8.590521094399053e-5 * _k818
+        - 0.0028754860404785 * _k853;
+    let _k880 = -(_k879 * _k819);
+    let _k881 = -(3.9595442777388946e-8 * _k841);
+    let _k882 = -(2.0453744565e-6 * _k823) + 0.0028754860404785 * _k819
+        + 0.14853845 * _k863;
+    let _k883 = -(_k882 * _k853);
+    let _k884 = 0.0002972952667644 * _k846 + 0.03763607 * _k872;
+    let _k885 = -(_k884 * _k866);
+    let _k886 = 0.014 * _k839 + _k786;
+    let _k887 = _k12 * _k886;
+    let _k888 = 9.81 * _k21 - _k858 - 19.62 * _k17;
+    let _k889 = -(_k11 * _k888);
+    let _k890 = _k887 + _k889 + _k864;
+    let _k891 = -(0.01169101578415 * _k890);
+    let _k892 = -(0.0002972952667644 * _k820) + 0.03763607 * _k866
+        - 0.0038482516772413 * _k815;
+    let _k893 = _k872 * _k892;
+    let _k894 = 0.0002730308797879413 * _k844;
+    let _k895 = -(0.01169101578415 * _k823) - 0.0028754860404785 * _k818
+        + 0.14853845 * _k853;
+    let _k896 = _k863 * _k895;
+    let _k897 = -(0.0002972952667644 * _k866) + 5.03848448754259e-6 * _k820
+        + 3.3497340042275575e-5 * _k815;
+    let _k898 = -(_k897 * _k846);
+    let _k899 = _k888 * _k12;
+    let _k900 = _k11 * _k886;
+    let _k901 = _k854 + _k899 + _k900 + _k859;
+    let _k902 = _k887 + _k889 + _k862 + _k864;
+    let _k903 = -(_k901 * _k9) + _k902 * _k10 + _k873;
+    let _k904 = _k855 + _k856 + _k868;
+    let _k905 = 0.0038482516772413 * _k846 + 0.03763607 * _k904;
+    let _k906 = 0.03763607 * _k903 - 0.0002972952667644 * _k871 - _k905 * _k820
+        - 0.0038482516772413 * _k861 + _k884 * _k815;
+    let _k907 = _k10 * _k906;
+    let _k908 = _k902 * _k9 + _k867 + _k10 * _k901;
+    let _k909 = -(_k892 * _k815) + 0.0002972952667644 * _k845 + 0.03763607 * _k908
+        + _k905 * _k846;
+    let _k910 = _k9 * _k909;
+    let _k911 = _k907 + _k910;
+    let _k912 = -(0.16 * _k911);
+    let _k913 = _k854 + _k899 + _k900;
+    let _k914 = -(2.0453744565e-6 * _k913);
+    let _k915 = 3.3497340042275575e-5 * _k871;
+    let _k916 = 0.0013320948074879001 * _k861;
+    let _k917 = -(0.0038482516772413 * _k903);
+    let _k918 = 1.609852873477455e-7 * _k818 + 0.0013868999621022783 * _k819
+        - 3.9595442777388946e-8 * _k823 + 0.01169101578415 * _k857
+        + 0.0028754860404785 * _k863;
+    let _k919 = _k818 * _k918;
+    let _k920 = 0.0002972952667644 * _k872 + 0.0038482516772413 * _k904
+        + 0.0005446477058047093 * _k846;
+    let _k921 = _k920 * _k820;
+    let _k922 = 0.0005426192213171667 * _k861;
+    let _k923 = tau_FL_HFE
+        - ((_k880 + _k881 + _k883 + _k885 + _k891 + _k893 + _k894 + _k896 + _k898 + _k912
+            + _k914 + _k915 + _k916 + _k917 + _k919 + _k921) + (_k922));
+    let _k924 = -(_k86 * _k877) - _k875 * _k87 + _k88 * _k876;
+    let _k925 = _k90 * _k877 + _k91 * _k875 - _k92 * _k876;
+    let _k926 = _k115 * _k878 + _k923 + _k924 * _k119 + _k925 * _k95;
+    let _k927 = 0.0875 * base_wx;
+    let _k928 = base_vz - (_k927 + _k826);
+    let _k929 = _k928 * _k373;
+    let _k930 = _k374 * _k824;
+    let _k931 = _k929 + _k930;
+    let _k932 = 9.81 * _k374 * _k20 - 19.62 * _k16 * _k373 - u_FR_HAA * _k931;
+    let _k933 = -(_k380 * _k932);
+    let _k934 = -(_k824 * _k373);
+    let _k935 = base_wx + u_FR_HAA;
+    let _k936 = _k928 * _k374;
+    let _k937 = _k934 - 0.014 * _k935 + _k936;
+    let _k938 = _k937 * _k381;
+    let _k939 = base_wz * _k374 - base_wy * _k373;
+    let _k940 = 0.0875 * base_wz;
+    let _k941 = base_vx + 0.014 * _k939 + _k940;
+    let _k942 = _k380 * _k941;
+    let _k943 = _k938 + _k942;
+    let _k944 = -(u_FR_HFE * _k943);
+    let _k945 = base_wy * _k374;
+    let _k946 = base_wz * _k373;
+    let _k947 = _k945 + _k946;
+    let _k948 = u_FR_HAA * _k947;
+    let _k949 = _k381 * _k935 - _k939 * _k380;
+    let _k950 = -(_k381 * _k948) + u_FR_HFE * _k949;
+    let _k951 = u_FR_HAA * _k939;
+    let _k952 = _k786 - 0.014 * _k948;
+    let _k953 = _k381 * _k952;
+    let _k954 = _k933 + _k944 - (-(0.03745 * _k950) + 0.16 * _k951) + _k953;
+    let _k955 = _k938 + _k942 - 0.03745 * _k949;
+    let _k956 = -(_k380 * _k937);
+    let _k957 = u_FR_HFE + _k945 + _k946;
+    let _k958 = _k380 * _k935 + _k939 * _k381;
+    let _k959 = _k381 * _k941;
+    let _k960 = _k956 - (0.16 * _k957 - 0.03745 * _k958) + _k959;
+    let _k961 = _k955 * _k376 + _k960 * _k375;
+    let _k962 = _k956 + _k959;
+    let _k963 = u_FR_HFE * _k962;
+    let _k964 = _k380 * _k952;
+    let _k965 = _k380 * _k948 - u_FR_HFE * _k958;
+    let _k966 = _k381 * _k932;
+    let _k967 = _k963 + _k964 - 0.03745 * _k965 + _k966;
+    let _k968 = _k954 * _k376 - u_FR_KFE * _k961 - _k375 * _k967;
+    let _k969 = -(0.0038482516772413 * _k968);
+    let _k970 = 0.0005426192213171667 * _k951;
+    let _k971 = _k949 * _k375 + _k958 * _k376;
+    let _k972 = u_FR_HFE + u_FR_KFE + _k945 + _k946;
+    let _k973 = -(_k375 * _k955) + _k960 * _k376;
+    let _k974 = 0.0002972952667644 * _k971 - 0.0038482516772413 * _k972
+        + 0.03763607 * _k973;
+    let _k975 = _k974 * _k961;
+    let _k976 = _k949 * _k376 - _k375 * _k958;
+    let _k977 = _k929 + _k930 + 0.16 * _k949;
+    let _k978 = -(0.0002972952667644 * _k961) + 0.0005446477058047093 * _k976
+        + 0.0038482516772413 * _k977;
+    let _k979 = _k971 * _k978;
+    let _k980 = _k950 * _k376 + _k375 * _k965 + u_FR_KFE * _k976;
+    let _k981 = -(3.3497340042275575e-5 * _k980);
+    let _k982 = -(3.3497340042275575e-5 * _k972) + 5.03848448754259e-6 * _k971
+        + 0.0002972952667644 * _k973;
+    let _k983 = -(_k976 * _k982);
+    let _k984 = 0.03763607 * _k961 - 0.0002972952667644 * _k976;
+    let _k985 = -(_k984 * _k973);
+    let _k986 = tau_FR_KFE - (_k969 + _k970 + _k975 + _k979 + _k981 + _k983 + _k985);
+    let _k987 = -(0.0028754860404785 * _k943) + 0.0013868999621022783 * _k949
+        - 3.9595442777388946e-8 * _k957 + 0.01169101578415 * _k931
+        - 1.609852873477455e-7 * _k958;
+    let _k988 = _k958 * _k987;
+    let _k989 = 0.0013320948074879001 * _k951;
+    let _k990 = -(0.01169101578415 * _k957) + 0.0028754860404785 * _k958
+        + 0.14853845 * _k962;
+    let _k991 = _k990 * _k943;
+    let _k992 = 0.14853845 * _k943 - 0.0028754860404785 * _k949
+        + 2.0453744565e-6 * _k957;
+    let _k993 = -(_k962 * _k992);
+    let _k994 = _k963 + _k964 + _k966;
+    let _k995 = 2.0453744565e-6 * _k994;
+    let _k996 = -(3.9595442777388946e-8 * _k965);
+    let _k997 = 8.590521094399053e-5 * _k958 - 2.0453744565e-6 * _k931
+        + 0.0028754860404785 * _k962 - 0.0002730308797879413 * _k957
+        - 1.609852873477455e-7 * _k949;
+    let _k998 = -(_k949 * _k997);
+    let _k999 = -(0.0002730308797879413 * _k950);
+    let _k1000 = -(_k950 * _k375) + _k376 * _k965 - u_FR_KFE * _k971;
+    let _k1001 = 0.03763607 * _k977 + 0.0038482516772413 * _k976;
+    let _k1002 = _k967 * _k376 + u_FR_KFE * _k973 + _k954 * _k375;
+    let _k1003 = -(0.0002972952667644 * _k1000) + _k1001 * _k976 - _k974 * _k972
+        + 0.03763607 * _k1002;
+    let _k1004 = _k375 * _k1003;
+    let _k1005 = 0.0002972952667644 * _k980 + _k984 * _k972 + 0.03763607 * _k968
+        - 0.0038482516772413 * _k951 - _k971 * _k1001;
+    let _k1006 = _k376 * _k1005;
+    let _k1007 = _k1004 + _k1006;
+    let _k1008 = -(0.16 * _k1007);
+    let _k1009 = _k933 + _k944 + _k953;
+    let _k1010 = -(0.01169101578415 * _k1009);
+    let _k1011 = -((_k969 + _k988 + _k970 + _k975 + _k979 + _k989 + _k991 + _k981 + _k993
+        + _k983 + _k985 + _k995 + _k996 + _k998 + _k999 + _k1008) + (_k1010));
+    let _k1012 = tau_FR_HFE - _k507 * _k986 + _k1011;
+    let _k1013 = base_wx * base_wz;
+    let _k1014 = base_vx + _k774;
+    let _k1015 = 0.14853845 * _k857;
+    let _k1016 = _k1015 - 0.01169101578415 * _k816;
+    let _k1017 = 0.14853845 * _k1014;
+    let _k1018 = -(0.0014853845 * _k816) + _k1017;
+    let _k1019 = 19.62 * _k28;
+    let _k1020 = 9.81 * _k29;
+    let _k1021 = _k1019 + _k1020 + _k851;
+    let _k1022 = -(0.01169101578415 * _k853) - 3.9595442777388946e-8 * _k819
+        + 0.0013320948074879001 * _k823 - 2.0453744565e-6 * _k863
+        + 0.0002730308797879413 * _k818;
+    let _k1023 = 3.3497340042275575e-5 * _k820 + 0.0005426192213171667 * _k815
+        - 0.0038482516772413 * _k866;
+    let _k1024 = -(_k904 * _k892) + 3.3497340042275575e-5 * _k861 - _k920 * _k815
+        + _k1023 * _k846 - 0.0002972952667644 * _k903 + 5.03848448754259e-6 * _k871
+        + _k866 * _k905;
+    let _k1025 = _k1019 + _k1020 + _k842 + _k851;
+    let _k1026 = _k897 * _k815 - _k872 * _k905 - _k1023 * _k820
+        + 0.0038482516772413 * _k1025 + _k884 * _k904 + 0.0005446477058047093 * _k845
+        + 0.0002972952667644 * _k908;
+    let _k1027 = _k1015 + 0.01169101578415 * _k819 + 2.0453744565e-6 * _k818;
+    let _k1028 = _k1022 * _k819 - _k857 * _k895 + 1.609852873477455e-7 * _k841
+        + 8.590521094399053e-5 * _k844 - 0.0028754860404785 * _k890 + _k10 * _k1024
+        - _k1026 * _k9 - _k823 * _k918 + 2.0453744565e-6 * _k1021 + _k1027 * _k853
+        + 0.0002730308797879413 * _k861 - 0.03745 * _k911;
+    let _k1029 = -(0.02914324389 * _k13);
+    let _k1030 = 0.01169101578415 * _k850 + 0.001332094779323094 * _k838
+        + 0.0001636201578415 * _k817;
+    let _k1031 = -(_k906 * _k9);
+    let _k1032 = _k10 * _k909;
+    let _k1033 = _k1027 * _k819 - 2.0453744565e-6 * _k861 + _k1031
+        + 0.0028754860404785 * _k841 - _k823 * _k895 + 0.14853845 * _k913 + _k1032;
+    let _k1034 = _k11 * _k1033;
+    let _k1035 = 0.14853845 * _k890 + _k907 - 0.01169101578415 * _k861 - _k1027 * _k818
+        + _k882 * _k823 + _k910 - 0.0028754860404785 * _k844;
+    let _k1036 = _k12 * _k1035;
+    let _k1037 = 0.0014853845 * _k850 + 0.0001636201578415 * _k838
+        + 4.5093845e-5 * _k817;
+    let _k1038 = 0.0038482516772413 * _k845;
+    let _k1039 = -(_k884 * _k846);
+    let _k1040 = _k820 * _k892;
+    let _k1041 = 0.03763607 * _k1025;
+    let _k1042 = _k882 * _k857 + _k1024 * _k9
+        + 0.16 * (_k1038 + _k1039 + _k1040 + _k1041) + _k10 * _k1026
+        + 0.0028754860404785 * _k913 + _k879 * _k823 - _k863 * _k1027 - _k1022 * _k818
+        + 0.03745 * (_k1031 + _k1032) + 0.01169101578415 * _k1021
+        + 1.609852873477455e-7 * _k844 + 0.0013868999621022783 * _k841
+        - 3.9595442777388946e-8 * _k861;
+    let _k1043 = _k1014 * _k1016 - _k857 * _k1018 - 0.01169101578415 * _k1021
+        + _k1028 * _k12 + _k1029 + _k1030 * _k817 - 0.014 * (_k1034 + _k1036)
+        - 0.001346088624323094 * _k839 - _k1037 * _k838 - _k11 * _k1042;
+    let _k1044 = _k770 + _k771;
+    let _k1045 = u_HL_HAA * _k1044;
+    let _k1046 = 19.62 * _k16 * _k287;
+    let _k1047 = 9.81 * _k286 * _k20;
+    let _k1048 = _k1045 + _k1046 + _k1047;
+    let _k1049 = 0.14853845 * _k1048;
+    let _k1050 = _k1045 + 0.16 * _k757 + _k1046 + _k1047;
+    let _k1051 = 0.03763607 * _k1050;
+    let _k1052 = -(_k803 * _k760);
+    let _k1053 = -(2.0453744565e-6 * _k777) + 0.14853845 * _k793
+        + 0.0028754860404785 * _k758;
+    let _k1054 = -(0.01169101578415 * _k752) + 0.0014853845 * _k754
+        + 0.14853845 * _k1044;
+    let _k1055 = -(0.01169101578415 * _k777) - 0.0028754860404785 * _k756
+        + 0.14853845 * _k796;
+    let _k1056 = -(0.0014853845 * _k755) + _k1017;
+    let _k1057 = -(_k239 * _k759) - u_HL_KFE * _k784 + _k757 * _k240;
+    let _k1058 = 0.0038482516772413 * _k1057;
+    let _k1059 = _k784 * _k810;
+    let _k1060 = _k1049 + _k1049 + _k1051 + _k1052 + 2.0453744565e-6 * _k759
+        + 0.01169101578415 * _k757 - _k1053 * _k758 - 0.01169101578415 * _k753
+        - _k754 * _k1054 + _k1055 * _k756 + _k1056 * _k755 + _k1058 + _k1059;
+    let _k1061 = _k286 * _k1060;
+    let _k1062 = 0.03763607 * _k769 + 0.0038482516772413 * _k760;
+    let _k1063 = -(0.0002972952667644 * _k761) + _k803 * _k806 - _k784 * _k1062
+        - 0.0038482516772413 * _k792 + 0.03763607 * _k801;
+    let _k1064 = -(_k1063 * _k239);
+    let _k1065 = _k795 * _k239 + _k800 * _k240 + u_HL_KFE * _k804;
+    let _k1066 = 0.03763607 * _k1065 + _k760 * _k1062 + 0.0002972952667644 * _k1057
+        - _k810 * _k806;
+    let _k1067 = _k1066 * _k240;
+    let _k1068 = 0.14853845 * _k789;
+    let _k1069 = 0.01169101578415 * _k758 + 2.0453744565e-6 * _k756 + _k1068;
+    let _k1070 = _k797 + _k798 + _k799;
+    let _k1071 = _k1064 + 0.0028754860404785 * _k757 + _k1067 + _k1069 * _k758
+        - 2.0453744565e-6 * _k792 + 0.14853845 * _k1070 - _k777 * _k1055;
+    let _k1072 = _k238 * _k1071;
+    let _k1073 = _k1066 * _k239;
+    let _k1074 = _k240 * _k1063;
+    let _k1075 = _k788 + _k791 + _k794;
+    let _k1076 = -(0.01169101578415 * _k792);
+    let _k1077 = -(0.0028754860404785 * _k759) + _k1073 + _k1074 + 0.14853845 * _k1075
+        - _k1069 * _k756 + _k777 * _k1053 + _k1076;
+    let _k1078 = -(_k1077 * _k237);
+    let _k1079 = _k1068 + 0.01169101578415 * _k755;
+    let _k1080 = _k1072 + _k1078 + 0.14853845 * _k790 - _k752 * _k1056 + _k1076
+        + _k1079 * _k754;
+    let _k1081 = _k1080 * _k287;
+    let _k1082 = _k1061 + _k1081;
+    let _k1083 = 9.81 * _k373 * _k20;
+    let _k1084 = _k934 + _k936;
+    let _k1085 = u_FR_HAA * _k1084;
+    let _k1086 = 19.62 * _k16 * _k374;
+    let _k1087 = _k1083 + _k1085 + _k1086;
+    let _k1088 = 0.14853845 * _k1087;
+    let _k1089 = 0.01169101578415 * _k947 + 0.14853845 * _k1084 - 0.0014853845 * _k935;
+    let _k1090 = _k974 * _k971;
+    let _k1091 = 0.0038482516772413 * _k1000;
+    let _k1092 = -(_k984 * _k976);
+    let _k1093 = base_vx + _k940;
+    let _k1094 = 0.14853845 * _k1093;
+    let _k1095 = _k1094 + 0.0014853845 * _k939;
+    let _k1096 = _k1083 + _k1085 + _k1086 + 0.16 * _k965;
+    let _k1097 = 0.03763607 * _k1096;
+    let _k1098 = _k958 * _k990 + 0.01169101578415 * _k965 + _k1088 + _k1088
+        - _k1089 * _k935 + 0.01169101578415 * _k948 + _k1090 + _k1091 + _k1092
+        - _k949 * _k992 + _k939 * _k1095 - 2.0453744565e-6 * _k950 + _k1097;
+    let _k1099 = _k1098 * _k373;
+    let _k1100 = -(_k375 * _k1005);
+    let _k1101 = _k376 * _k1003;
+    let _k1102 = 0.14853845 * _k931;
+    let _k1103 = _k1102 - 2.0453744565e-6 * _k958 + 0.01169101578415 * _k949;
+    let _k1104 = 0.14853845 * _k994 + 2.0453744565e-6 * _k951 + _k1100 + _k1101
+        + _k949 * _k1103 - 0.0028754860404785 * _k965 - _k957 * _k990;
+    let _k1105 = _k381 * _k1104;
+    let _k1106 = 0.14853845 * _k1009 + _k957 * _k992 - 0.01169101578415 * _k951 + _k1004
+        + 0.0028754860404785 * _k950 + _k1006 - _k958 * _k1103;
+    let _k1107 = -(_k380 * _k1106);
+    let _k1108 = _k1102 - 0.01169101578415 * _k939;
+    let _k1109 = _k1105 + _k1107 - _k1095 * _k947 + 0.14853845 * _k932 + _k935 * _k1108
+        + 0.01169101578415 * _k951;
+    let _k1110 = _k374 * _k1109;
+    let _k1111 = _k1099 + _k1110;
+    let _k1112 = 0.0014853845 * _k817 + 0.01169101578415 * _k838 + 0.14853845 * _k850;
+    let _k1113 = -(0.0014853845 * _k1014);
+    let _k1114 = _k1113 - 0.01169101578415 * _k857 + 0.001346088624323094 * _k816;
+    let _k1115 = (_k880 + _k881 + _k883 + _k885 - _k1014 * _k1112
+        + 0.01169101578415 * _k888 + _k1037 * _k816 + _k891 + _k893 + _k894 + _k896
+        + _k898 + _k912 + 0.001332094779323094 * _k861 + _k914 + _k850 * _k1018)
+        + (_k915 + _k916 + _k917 + _k919 + _k921 + _k922 - _k1114 * _k817);
+    let _k1116 = base_wz * _k122 - base_wy * _k121;
+    let _k1117 = base_wx + u_HR_HAA;
+    let _k1118 = _k131 * _k1116 + _k1117 * _k130;
+    let _k1119 = base_vx + 0.014 * _k1116 + _k940;
+    let _k1120 = _k1119 * _k131;
+    let _k1121 = base_vz - (_k927 + _k766);
+    let _k1122 = _k1121 * _k122;
+    let _k1123 = -(_k763 * _k121);
+    let _k1124 = _k1122 - 0.014 * _k1117 + _k1123;
+    let _k1125 = -(_k1124 * _k130);
+    let _k1126 = _k1120 + _k1125;
+    let _k1127 = base_wy * _k122;
+    let _k1128 = base_wz * _k121;
+    let _k1129 = u_HR_HFE + _k1127 + _k1128;
+    let _k1130 = 0.0028754860404785 * _k1118 + 0.14853845 * _k1126
+        - 0.01169101578415 * _k1129;
+    let _k1131 = -(_k130 * _k1116) + _k1117 * _k131;
+    let _k1132 = _k1118 * _k140 + _k139 * _k1131;
+    let _k1133 = _k1124 * _k131;
+    let _k1134 = _k1119 * _k130;
+    let _k1135 = -(0.03745 * _k1131) + _k1133 + _k1134;
+    let _k1136 = -(_k139 * _k1135);
+    let _k1137 = -(0.16 * _k1129 - 0.03745 * _k1118) + _k1120 + _k1125;
+    let _k1138 = _k140 * _k1137;
+    let _k1139 = _k1136 + _k1138;
+    let _k1140 = u_HR_HFE + u_HR_KFE + _k1127 + _k1128;
+    let _k1141 = 0.0002972952667644 * _k1132 + 0.03763607 * _k1139
+        - 0.0038482516772413 * _k1140;
+    let _k1142 = _k1132 * _k1141;
+    let _k1143 = _k1127 + _k1128;
+    let _k1144 = u_HR_HAA * _k1143;
+    let _k1145 = _k131 * _k1144;
+    let _k1146 = u_HR_HFE * _k1131 - _k1145;
+    let _k1147 = _k1094 + 0.0014853845 * _k1116;
+    let _k1148 = _k1122 + _k1123;
+    let _k1149 = u_HR_HAA * _k1148;
+    let _k1150 = 9.81 * _k126;
+    let _k1151 = _k130 * _k1144;
+    let _k1152 = -(u_HR_HFE * _k1118) + _k1151;
+    let _k1153 = 0.16 * _k1152;
+    let _k1154 = 19.62 * _k125;
+    let _k1155 = _k1149 + _k1150 + _k1153 + _k1154;
+    let _k1156 = 0.03763607 * _k1155;
+    let _k1157 = -(u_HR_KFE * _k1132) + _k1152 * _k140 - _k139 * _k1146;
+    let _k1158 = 0.0038482516772413 * _k1157;
+    let _k1159 = _k140 * _k1131 - _k139 * _k1118;
+    let _k1160 = _k139 * _k1137;
+    let _k1161 = _k140 * _k1135;
+    let _k1162 = _k1160 + _k1161;
+    let _k1163 = -(0.0002972952667644 * _k1159) + 0.03763607 * _k1162;
+    let _k1164 = -(_k1159 * _k1163);
+    let _k1165 = _k1133 + _k1134;
+    let _k1166 = 0.14853845 * _k1165 + 2.0453744565e-6 * _k1129
+        - 0.0028754860404785 * _k1131;
+    let _k1167 = -(0.0014853845 * _k1117) + 0.14853845 * _k1148
+        - 0.01169101578415 * _k1143;
+    let _k1168 = _k1149 + _k1150 + _k1154;
+    let _k1169 = 0.14853845 * _k1168;
+    let _k1170 = _k1118 * _k1130 + _k1142 - 2.0453744565e-6 * _k1146 + _k1147 * _k1116
+        + _k1156 + _k1158 + _k1164 - 0.01169101578415 * _k1144 - _k1166 * _k1131
+        - _k1117 * _k1167 + 0.01169101578415 * _k1152 + _k1169 + _k1169;
+    let _k1171 = _k1170 * _k121;
+    let _k1172 = u_HR_HAA * _k1116;
+    let _k1173 = -(0.01169101578415 * _k1172);
+    let _k1174 = -(0.014 * _k1144) + _k786;
+    let _k1175 = _k130 * _k1174;
+    let _k1176 = u_HR_HFE * _k1126;
+    let _k1177 = _k1121 * _k121;
+    let _k1178 = _k763 * _k122;
+    let _k1179 = _k1177 + _k1178;
+    let _k1180 = u_HR_HAA * _k1179;
+    let _k1181 = 9.81 * _k132 - _k1180 - 19.62 * _k133;
+    let _k1182 = _k131 * _k1181;
+    let _k1183 = _k1175 + _k1176 + _k1182;
+    let _k1184 = 0.14853845 * _k1179;
+    let _k1185 = _k1184 + 0.01169101578415 * _k1131 - 2.0453744565e-6 * _k1118;
+    let _k1186 = u_HR_KFE * _k1159 + _k139 * _k1152 + _k140 * _k1146;
+    let _k1187 = 0.16 * _k1131;
+    let _k1188 = _k1187 + _k1177 + _k1178;
+    let _k1189 = 0.03763607 * _k1188 + 0.0038482516772413 * _k1159;
+    let _k1190 = -(0.03745 * _k1152);
+    let _k1191 = _k1175 + _k1176 + _k1182 + _k1190;
+    let _k1192 = -(u_HR_KFE * _k1162);
+    let _k1193 = -(0.16 * _k1172 - 0.03745 * _k1146);
+    let _k1194 = -(_k130 * _k1181);
+    let _k1195 = -(u_HR_HFE * _k1165);
+    let _k1196 = _k131 * _k1174;
+    let _k1197 = _k1193 + _k1194 + _k1195 + _k1196;
+    let _k1198 = -(_k139 * _k1191) + _k1192 + _k140 * _k1197;
+    let _k1199 = _k1140 * _k1163 + 0.0002972952667644 * _k1186
+        - 0.0038482516772413 * _k1172 - _k1189 * _k1132 + 0.03763607 * _k1198;
+    let _k1200 = -(_k139 * _k1199);
+    let _k1201 = u_HR_KFE * _k1139;
+    let _k1202 = _k140 * _k1191 + _k139 * _k1197 + _k1201;
+    let _k1203 = -(0.0002972952667644 * _k1157) + _k1159 * _k1189 - _k1140 * _k1141
+        + 0.03763607 * _k1202;
+    let _k1204 = _k1203 * _k140;
+    let _k1205 = 0.14853845 * _k1183 + _k1185 * _k1131 - 0.0028754860404785 * _k1152
+        + _k1200 - _k1130 * _k1129 + _k1204 + 2.0453744565e-6 * _k1172;
+    let _k1206 = _k1205 * _k131;
+    let _k1207 = _k1194 + _k1195 + _k1196;
+    let _k1208 = _k139 * _k1203;
+    let _k1209 = _k1199 * _k140;
+    let _k1210 = _k1166 * _k1129 + 0.0028754860404785 * _k1146 + _k1173
+        + 0.14853845 * _k1207 - _k1118 * _k1185 + _k1208 + _k1209;
+    let _k1211 = -(_k130 * _k1210);
+    let _k1212 = 0.01169101578415 * _k1116 + _k1184;
+    let _k1213 = _k1173 + _k1206 - _k1147 * _k1143 + 0.14853845 * _k1181 + _k1211
+        + _k1117 * _k1212;
+    let _k1214 = _k122 * _k1213;
+    let _k1215 = _k1171 + _k1214;
+    let _k1216 = _k1071 * _k237;
+    let _k1217 = _k238 * _k1077;
+    let _k1218 = 4.5093845e-5 * _k754 - 7.02001578415e-5 * _k752 + 0.0014853845 * _k1044;
+    let _k1219 = 0.0002730308797879413 * _k756 - 2.0453744565e-6 * _k793
+        - 0.01169101578415 * _k796 + 0.0013320948074879001 * _k777
+        - 3.9595442777388946e-8 * _k758;
+    let _k1220 = -(0.0038482516772413 * _k804) + 0.0005426192213171667 * _k806
+        + 3.3497340042275575e-5 * _k784;
+    let _k1221 = -(_k784 * _k1220) + _k807 * _k806 + _k803 * _k769
+        + 0.0002972952667644 * _k1065 + 0.0005446477058047093 * _k1057
+        + 0.0038482516772413 * _k1050 - _k782 * _k1062;
+    let _k1222 = _k1073 + _k1074;
+    let _k1223 = -(_k769 * _k810) + 3.3497340042275575e-5 * _k792 + _k1062 * _k804
+        - _k783 * _k806 + 5.03848448754259e-6 * _k761 - 0.0002972952667644 * _k801
+        + _k760 * _k1220;
+    let _k1224 = 0.01169101578415 * _k789;
+    let _k1225 = 1.609852873477455e-7 * _k756 + 0.0028754860404785 * _k793
+        + 0.0013868999621022783 * _k758 - 3.9595442777388946e-8 * _k777 + _k1224;
+    let _k1226 = _k758 * _k1219 + _k1069 * _k796 - 0.0028754860404785 * _k1075
+        - _k1055 * _k789 - _k1221 * _k239 - 0.03745 * _k1222 + _k240 * _k1223
+        + 8.590521094399053e-5 * _k759 - _k777 * _k1225 + 2.0453744565e-6 * _k1048
+        + 0.0002730308797879413 * _k792 + 1.609852873477455e-7 * _k757;
+    let _k1227 = 0.01169101578415 * _k1048;
+    let _k1228 = 1.609852873477455e-7 * _k758 + 2.0453744565e-6 * _k789
+        + 8.590521094399053e-5 * _k756 + 0.0002730308797879413 * _k777
+        - 0.0028754860404785 * _k796;
+    let _k1229 = 0.0028754860404785 * _k1070 + _k1053 * _k789
+        + 0.0013868999621022783 * _k757 - _k1069 * _k793 + 0.03745 * (_k1064 + _k1067)
+        + _k239 * _k1223 - 3.9595442777388946e-8 * _k792 + 1.609852873477455e-7 * _k759
+        + _k1221 * _k240 + 0.16 * (_k1051 + _k1052 + _k1058 + _k1059) + _k1227
+        - _k756 * _k1219 + _k777 * _k1228;
+    let _k1230 = 0.001332094779323094 * _k752 - 7.02001578415e-5 * _k754
+        - 0.01169101578415 * _k1044;
+    let _k1231 = -(0.001346088624323094 * _k753) - 0.014 * (_k1216 + _k1217) + _k1029
+        + _k1079 * _k1014 - _k1218 * _k752 + _k238 * _k1226 - _k1229 * _k237
+        + _k754 * _k1230 - _k1056 * _k789 + _k1227;
+    let _k1232 = 0.14853845 * _k1021;
+    let _k1233 = -(_k817 * _k1112) + _k1038 + 0.01169101578415 * _k839 - _k882 * _k819
+        + _k1039 + _k816 * _k1018 + 2.0453744565e-6 * _k844 + _k1232 + _k1232
+        + _k818 * _k895 + _k1040 + 0.01169101578415 * _k841 + _k1041;
+    let _k1234 = _k1233 * _k3;
+    let _k1235 = _k12 * _k1033;
+    let _k1236 = -(_k11 * _k1035);
+    let _k1237 = _k1235 + 0.01169101578415 * _k861 + _k1236 + _k817 * _k1016
+        - _k838 * _k1018 + 0.14853845 * _k888;
+    let _k1238 = _k1237 * _k4;
+    let _k1239 = _k1234 + _k1238;
+    let _k1240 = base_vx * base_vz;
+    let _k1241 = -(3.9595442777388946e-8 * _k949) + 2.0453744565e-6 * _k943
+        + 0.0013320948074879001 * _k957 - 0.01169101578415 * _k962
+        - 0.0002730308797879413 * _k958;
+    let _k1242 = 0.0005426192213171667 * _k972 - 0.0038482516772413 * _k973
+        - 3.3497340042275575e-5 * _k971;
+    let _k1243 = -(_k961 * _k1001) + 0.0005446477058047093 * _k1000
+        - 0.0002972952667644 * _k1002 + 0.0038482516772413 * _k1096 + _k977 * _k984
+        + _k972 * _k982 - _k1242 * _k971;
+    let _k1244 = _k1001 * _k973 + 0.0002972952667644 * _k968
+        + 5.03848448754259e-6 * _k980 - _k977 * _k974 - 3.3497340042275575e-5 * _k951
+        - _k972 * _k978 + _k1242 * _k976;
+    let _k1245 = -(0.0028754860404785 * _k994) - _k1241 * _k958
+        - 1.609852873477455e-7 * _k950 + _k992 * _k931 - 3.9595442777388946e-8 * _k951
+        + _k376 * _k1243 + _k375 * _k1244 + 0.0013868999621022783 * _k965
+        + 0.16 * (_k1090 + _k1091 + _k1092 + _k1097) - 0.03745 * (_k1100 + _k1101)
+        - _k1103 * _k943 + _k957 * _k997 + 0.01169101578415 * _k1087;
+    let _k1246 = _k381 * _k1106;
+    let _k1247 = _k380 * _k1104;
+    let _k1248 = 0.01169101578415 * _k1084 + 0.001332094779323094 * _k947
+        - 0.0001636201578415 * _k935;
+    let _k1249 = 0.03745 * _k1007 - _k375 * _k1243 + _k962 * _k1103 + _k1244 * _k376
+        - 0.0002730308797879413 * _k951 + 8.590521094399053e-5 * _k950 - _k957 * _k987
+        - 2.0453744565e-6 * _k1087 + _k949 * _k1241 - _k931 * _k990
+        - 1.609852873477455e-7 * _k965 + 0.0028754860404785 * _k1009;
+    let _k1250 = 0.02914324389 * _k13;
+    let _k1251 = -(0.0001636201578415 * _k947) + 4.5093845e-5 * _k935
+        - 0.0014853845 * _k1084;
+    let _k1252 = -(0.01169101578415 * _k1087) - _k380 * _k1245 + _k1093 * _k1108
+        - 0.001346088624323094 * _k948 - _k1095 * _k931 + 0.014 * (_k1246 + _k1247)
+        + _k935 * _k1248 + _k381 * _k1249 + _k1250 - _k947 * _k1251;
+    let _k1253 = -(0.16 * _k1222);
+    let _k1254 = _k756 * _k1225;
+    let _k1255 = -(2.0453744565e-6 * _k1070);
+    let _k1256 = -(0.01169101578415 * _k1075);
+    let _k1257 = 0.001346088624323094 * _k755 + _k1113 + _k1224;
+    let _k1258 = 0.0002730308797879413 * _k759;
+    let _k1259 = -(_k758 * _k1228);
+    let _k1260 = _k1055 * _k793;
+    let _k1261 = -(_k1053 * _k796);
+    let _k1262 = 0.0013320948074879001 * _k792;
+    let _k1263 = -(3.9595442777388946e-8 * _k757);
+    let _k1264 = (_k1253 + _k1254 + _k1255 - _k1054 * _k1014 + _k762 + _k785 + _k1256
+        + _k1044 * _k1056 + _k802 + _k805 + _k808 - _k754 * _k1257 + _k1258 + _k809
+        + _k1218 * _k755 + 0.001332094779323094 * _k792)
+        + (_k1259 + _k1260 + _k1261 - 0.01169101578415 * _k790 + _k1262 + _k811
+            + _k1263);
+    let _k1265 = 0.01169101578415 * _k1168;
+    let _k1266 = 0.0002972952667644 * _k1139 - 3.3497340042275575e-5 * _k1140
+        + 5.03848448754259e-6 * _k1132;
+    let _k1267 = -(3.3497340042275575e-5 * _k1132) - 0.0038482516772413 * _k1139
+        + 0.0005426192213171667 * _k1140;
+    let _k1268 = -(0.0002972952667644 * _k1202) - _k1162 * _k1189 + _k1140 * _k1266
+        + 0.0005446477058047093 * _k1157 + 0.0038482516772413 * _k1155 - _k1267 * _k1132
+        + _k1188 * _k1163;
+    let _k1269 = -(0.0002730308797879413 * _k1118) + 2.0453744565e-6 * _k1165
+        - 3.9595442777388946e-8 * _k1131 - 0.01169101578415 * _k1126
+        + 0.0013320948074879001 * _k1129;
+    let _k1270 = -(0.0002730308797879413 * _k1129) + 0.0028754860404785 * _k1126
+        - 1.609852873477455e-7 * _k1131 - 2.0453744565e-6 * _k1179
+        + 8.590521094399053e-5 * _k1118;
+    let _k1271 = -(0.0002972952667644 * _k1162) + 0.0005446477058047093 * _k1159
+        + 0.0038482516772413 * _k1188;
+    let _k1272 = _k1139 * _k1189 + 5.03848448754259e-6 * _k1186 + _k1159 * _k1267
+        - _k1271 * _k1140 - 3.3497340042275575e-5 * _k1172 + 0.0002972952667644 * _k1198
+        - _k1188 * _k1141;
+    let _k1273 = _k140 * _k1268 + _k1265 - 0.0028754860404785 * _k1183
+        - 0.03745 * (_k1200 + _k1204) + _k1166 * _k1179 - _k1185 * _k1165
+        - 3.9595442777388946e-8 * _k1172 - _k1269 * _k1118 + _k1270 * _k1129
+        + _k139 * _k1272 + 0.0013868999621022783 * _k1152
+        + 0.16 * (_k1142 + _k1156 + _k1158 + _k1164) - 1.609852873477455e-7 * _k1146;
+    let _k1274 = 7.02001578415e-5 * _k1143 - 0.0014853845 * _k1148
+        + 4.5093845e-5 * _k1117;
+    let _k1275 = 0.001332094779323094 * _k1143 - 0.01169101578415 * _k1148
+        + 7.02001578415e-5 * _k1117;
+    let _k1276 = _k1208 + _k1209;
+    let _k1277 = 0.01169101578415 * _k1179;
+    let _k1278 = -(1.609852873477455e-7 * _k1118) + _k1277
+        + 0.0013868999621022783 * _k1131 - 0.0028754860404785 * _k1165
+        - 3.9595442777388946e-8 * _k1129;
+    let _k1279 = -(_k139 * _k1268) + _k1272 * _k140 + _k1269 * _k1131
+        - 1.609852873477455e-7 * _k1152 - 0.0002730308797879413 * _k1172
+        - _k1130 * _k1179 + 0.03745 * _k1276 + _k1126 * _k1185 - _k1129 * _k1278
+        - 2.0453744565e-6 * _k1168 + 8.590521094399053e-5 * _k1146
+        + 0.0028754860404785 * _k1207;
+    let _k1280 = _k1205 * _k130;
+    let _k1281 = _k131 * _k1210;
+    let _k1282 = _k1265 - _k130 * _k1273 - _k1274 * _k1143 - _k1147 * _k1179
+        + _k1117 * _k1275 + _k1279 * _k131 + _k1093 * _k1212 + _k1250
+        - 0.001346088624323094 * _k1144 + 0.014 * (_k1280 + _k1281);
+    let _k1283 = 0.0014853845 * _k1093;
+    let _k1284 = 0.001346088624323094 * _k939 + _k1283 - 0.01169101578415 * _k931;
+    let _k1285 = (_k969 + _k988 - _k1093 * _k1089 + _k970 + _k975 + _k979
+        - _k935 * _k1284 + 0.01169101578415 * _k932 + _k989 + _k991 + _k981 + _k993
+        + _k983 + _k1084 * _k1095 + _k985 + _k995)
+        + (_k996 + _k998 + _k999 + 0.001332094779323094 * _k951 + _k1008 + _k939 * _k1251
+            + _k1010);
+    let _k1286 = _k1162 * _k1141;
+    let _k1287 = -(0.0038482516772413 * _k1198);
+    let _k1288 = -(_k1270 * _k1131);
+    let _k1289 = _k1271 * _k1132;
+    let _k1290 = _k1118 * _k1278;
+    let _k1291 = -(0.16 * _k1276);
+    let _k1292 = -(3.9595442777388946e-8 * _k1152);
+    let _k1293 = 0.001346088624323094 * _k1116 + _k1283 + _k1277;
+    let _k1294 = -(_k1139 * _k1163);
+    let _k1295 = _k1130 * _k1165;
+    let _k1296 = -(0.0002730308797879413 * _k1146);
+    let _k1297 = 0.0005426192213171667 * _k1172;
+    let _k1298 = -(_k1126 * _k1166);
+    let _k1299 = -(3.3497340042275575e-5 * _k1186);
+    let _k1300 = -(0.01169101578415 * _k1207);
+    let _k1301 = -(_k1159 * _k1266);
+    let _k1302 = 0.0013320948074879001 * _k1172;
+    let _k1303 = 2.0453744565e-6 * _k1183;
+    let _k1304 = (_k1286 + _k1287 + _k1288 + _k1147 * _k1148 + _k1289 + _k1290 + _k1291
+        + _k1292 - _k1093 * _k1167 - _k1117 * _k1293 + _k1294 + _k1295 + _k1296
+        + 0.001332094779323094 * _k1172 + _k1297 + _k1298)
+        + (_k1299 + _k1300 + _k1274 * _k1116 - 0.01169101578415 * _k1181 + _k1301
+            + _k1302 + _k1303);
+    let _k1305 = base_my
+        - (-(0.02476124 * _k1013) - _k3 * _k1043 + 0.1946 * _k1082 - 0.1946 * _k1111
+            + _k1115 * _k4 + 0.1946 * _k1215 - _k1231 * _k286 - 0.1946 * _k1239
+            - 1.16115091 * _k1240 - _k1252 * _k373 + _k1264 * _k287 + 0.00578574 * _k1013
+            - _k121 * _k1282 + _k374 * _k1285 + 1.16115091 * _k1240 + _k1304 * _k122);
+    let _k1306 = _k1160 - 0.008 * _k1159 + _k1161;
+    let _k1307 = _k1187 + 0.16 * _k1159 + _k1177 + _k1178;
+    let _k1308 = -(0.014 * _k1145) + _k1193 + _k1195 + _k130 * _k1180;
+    let _k1309 = -(0.014 * _k1151) + _k1176 - _k131 * _k1180 + _k1190;
+    let _k1310 = -(0.16 * _k1172) + _k1306 * _k1140 + 0.008 * _k1186 + _k1192
+        - _k1307 * _k1132 + _k140 * _k1308 - _k139 * _k1309;
+    let _k1311 = _k1136 - 0.16 * _k1140 + _k1138 + 0.008 * _k1132;
+    let _k1312 = -(_k1311 * _k1140) - 0.008 * _k1157 + _k140 * _k1309 + _k1201
+        + _k1307 * _k1159 + _k139 * _k1308;
+    let _k1313 = _k1149 - _k1306 * _k1159 + _k1153 + 0.16 * _k1157 + _k1311 * _k1132;
+    let _k1314 = _k1310 * (_k140 * _k141 - _k139 * _k135) + _k142 * _k1312
+        + _k1313 * _k127;
+    let _k1315 = _k1313 * _k159 + _k1310 * (-(_k139 * _k163) + _k140 * _k168)
+        + _k169 * _k1312;
+    let _k1316 = _k1312 * _k153 + _k1313 * _k123
+        + _k1310 * (_k152 * _k140 - _k139 * _k150);
+    let _k1317 = _k1314 * _k224 + _k226 * _k1315 - _k225 * _k1316;
+    let _k1318 = -(_k1314 * _k195) + _k199 * _k1316 - _k189 * _k1315;
+    let _k1319 = -(_k1316 * _k230) + _k1315 * _k229 + _k1314 * _k228;
+    let _k1320 = -(0.0014853845 * _k1181);
+    let _k1321 = _k1279 * _k130;
+    let _k1322 = _k1179 * _k1167;
+    let _k1323 = -(_k1148 * _k1212);
+    let _k1324 = -(0.014 * (_k1206 + _k1211));
+    let _k1325 = -(_k1116 * _k1275);
+    let _k1326 = _k1143 * _k1293;
+    let _k1327 = _k131 * _k1273;
+    let _k1328 = 7.02001578415e-5 * _k1172;
+    let _k1329 = tau_HR_HAA
+        - (_k1320 + _k1321 + _k1322 + _k1323 + _k1324 + _k1325 + _k1326 + _k1327
+            + _k1328);
+    let _k1330 = _k1329 + _k347 * _k1317 + _k476 * _k1319 + _k235 * _k1318;
+    let _k1331 = tau_HR_HFE
+        - ((_k1286 + _k1287 + _k1288 + _k1289 + _k1290 + _k1291 + _k1292 + _k1294
+            + _k1295 + _k1296 + _k1297 + _k1298 + _k1299 + _k1300 + _k1301 + _k1302)
+            + (_k1303));
+    let _k1332 = _k1319 * _k235 + _k1317 * _k223 + _k1331 + _k204 * _k1318;
+    let _k1333 = -((_k1253 + _k1254 + _k1255 + _k762 + _k785 + _k1256 + _k802 + _k805
+        + _k808 + _k1258 + _k809 + _k1259 + _k1260 + _k1261 + _k1262 + _k811)
+        + (_k1263));
+    let _k1334 = tau_HL_HFE - _k277 * _k812 + _k1333;
+    let _k1335 = base_wx * base_wy;
+    let _k1336 = base_vx * base_vy;
+    let _k1337 = _k287 * _k1060;
+    let _k1338 = -(_k1080 * _k286);
+    let _k1339 = 2.914324389 * _k13;
+    let _k1340 = -(_k816 * _k1016);
+    let _k1341 = _k838 * _k1112;
+    let _k1342 = 0.0014853845 * _k839;
+    let _k1343 = 0.0014853845 * _k753;
+    let _k1344 = _k752 * _k1054;
+    let _k1345 = -(_k1079 * _k755);
+    let _k1346 = -(_k1212 * _k1116);
+    let _k1347 = -(0.0014853845 * _k1144);
+    let _k1348 = _k1143 * _k1167;
+    let _k1349 = _k1233 * _k4;
+    let _k1350 = -(_k1237 * _k3);
+    let _k1351 = -(_k1109 * _k373);
+    let _k1352 = _k374 * _k1098;
+    let _k1353 = -(_k939 * _k1108);
+    let _k1354 = -(0.0014853845 * _k948);
+    let _k1355 = _k1089 * _k947;
+    let _k1356 = -(_k121 * _k1213);
+    let _k1357 = _k1170 * _k122;
+    let _k1358 = base_mz
+        - ((_k1304 * _k121 + _k1285 * _k373 - 0.00578574 * _k1335 + _k1231 * _k287
+            - 1.16115091 * _k1336 - 0.1946 * (_k1337 + _k1338)
+            - 0.0875 * (_k1339 + _k1034 + _k1340 + _k1341 + _k1036 + _k1342)
+            - 0.0875 * (_k1339 + _k1343 + _k1216 + _k1344 + _k1217 + _k1345)
+            + 0.01938108 * _k1335 + _k1264 * _k286 + _k122 * _k1282 + _k3 * _k1115
+            + 0.0875 * (_k1280 + _k1339 + _k1346 + _k1347 + _k1348 + _k1281)
+            + 1.16115091 * _k1336 + 0.1946 * (_k1349 + _k1350) + _k1252 * _k374)
+            + (0.1946 * (_k1351 + _k1352) + _k4 * _k1043
+                + 0.0875 * (_k1353 + _k1339 + _k1246 + _k1354 + _k1355 + _k1247)
+                - 0.1946 * (_k1356 + _k1357)));
+    let _k1359 = 0.014 * (_k1235 + _k1236);
+    let _k1360 = 0.0001636201578415 * _k861;
+    let _k1361 = _k1114 * _k838;
+    let _k1362 = -(_k1030 * _k816);
+    let _k1363 = _k12 * _k1042;
+    let _k1364 = _k11 * _k1028;
+    let _k1365 = 0.0014853845 * _k888;
+    let _k1366 = _k857 * _k1112;
+    let _k1367 = -(_k850 * _k1016);
+    let _k1368 = tau_FL_HAA
+        - (_k1359 + _k1360 + _k1361 + _k1362 + _k1363 + _k1364 + _k1365 + _k1366
+            + _k1367);
+    let _k1369 = _k924 * _k115 + _k925 * _k329 + _k1368 + _k570 * _k878;
+    let _k1370 = _k947 * _k1284;
+    let _k1371 = -(0.014 * (_k1105 + _k1107));
+    let _k1372 = -(_k1084 * _k1108);
+    let _k1373 = -(_k939 * _k1248);
+    let _k1374 = _k381 * _k1245;
+    let _k1375 = _k1089 * _k931;
+    let _k1376 = _k380 * _k1249;
+    let _k1377 = -(0.0001636201578415 * _k951);
+    let _k1378 = -(0.0014853845 * _k932);
+    let _k1379 = -(_k1370 + _k1371 + _k1372 + _k1373 + _k1374 + _k1375 + _k1376 + _k1377
+        + _k1378);
+    let _k1380 = tau_FR_HAA - _k509 * _k1012 + _k1379 - _k986 * _k502;
+    let _k1381 = tau_FL_KFE - (_k885 + _k893 + _k898 + _k915 + _k917 + _k921 + _k922);
+    let _k1382 = _k329 * _k878 + _k1381 + 0.0005426192213171667 * _k925 + _k924 * _k95;
+    let _k1383 = 0.014 * (_k1072 + _k1078);
+    let _k1384 = _k1054 * _k789;
+    let _k1385 = -(_k1230 * _k755);
+    let _k1386 = _k237 * _k1226;
+    let _k1387 = -(7.02001578415e-5 * _k792);
+    let _k1388 = _k752 * _k1257;
+    let _k1389 = -(_k1044 * _k1079);
+    let _k1390 = 0.0014853845 * _k790;
+    let _k1391 = _k238 * _k1229;
+    let _k1392 = -(_k1383 + _k1384 + _k1385 + _k1386 + _k1387 + _k1388 + _k1389 + _k1390
+        + _k1391);
+    let _k1393 = tau_HL_HAA - _k812 * _k253 + _k1392 - _k1334 * _k279;
+    let _k1394 = tau_HR_KFE
+        - (_k1286 + _k1287 + _k1289 + _k1294 + _k1297 + _k1299 + _k1301);
+    let _k1395 = _k223 * _k1318 + _k1394 + 0.0005426192213171667 * _k1317
+        + _k347 * _k1319;
+    let _k1396 = -(_k572 * _k1332) - _k986 * _k522 - _k589 * _k1012 - _k1334 * _k556
+        + (_k1358 + _k925 * _k461 + _k471 * _k878 + _k372 * _k1317 + _k924 * _k367
+            + _k370 * _k1318 + _k466 * _k1319) - _k926 * _k362 - _k559 * _k1369
+        - _k535 * _k1380 - _k490 * _k1382 - _k1330 * _k484 - _k1393 * _k587
+        - _k1395 * _k352 - _k588 * _k812;
+    let _k1397 = -(_k1012 * _k550)
+        + (_k1305 + _k565 * _k878 + _k925 * _k335 + _k343 * _k1317 + _k357 * _k924
+            + _k222 * _k1318 + _k1319 * _k482) - _k1330 * _k231 - _k1396 * _k591
+        - _k1382 * _k322 - _k302 * _k1334 - _k330 * _k1369 - _k986 * _k542
+        - _k314 * _k1393 - _k597 * _k1380 - _k926 * _k331 - _k201 * _k1332
+        - _k1395 * _k227 - _k315 * _k812;
+    let _k1398 = base_fz
+        - (_k1234 + _k1061 + _k1171 + _k1099 + _k1110 + _k1238
+            + 1.16115091 * base_vy * base_wx + _k1214 + _k1081
+            - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k20);
+    let _k1399 = base_vy * base_vz;
+    let _k1400 = base_wy * base_wz;
+    let _k1401 = base_mx
+        - ((_k1370 + _k1383 + _k1359 + _k1384 + _k1385 + _k1371 + 0.0875 * _k1082
+            + _k1386 - 1.16115091 * _k1399 + _k1372 + _k1320 + _k1360 + _k1361 + _k1321
+            + _k1387 + _k1388)
+            + (_k1373 + _k1362 - 0.01938108 * _k1400 + _k1374 + _k1389 + _k1375 + _k1322
+                + _k1323 - 0.0875 * _k1215 + _k1390 + 0.02476124 * _k1400 + _k1391
+                + _k1363 + _k1376 + 0.0875 * _k1239 + 1.16115091 * _k1399)
+            + (_k1324 + _k1364 + _k1325 + _k1365 + _k1366 + _k1326 + _k1327 + _k1377
+                + _k1367 - 0.0875 * _k1111 + _k1328 + _k1378));
+    let _k1402 = -(_k1397 * _k698) - _k677 * _k1334
+        + (_k1401 + _k669 * _k1318 + _k667 * _k924 + _k1319 * _k675 + _k680 * _k878
+            + _k925 * _k671 + _k1317 * _k673) - _k635 * _k1332 - _k1382 * _k659
+        - _k697 * _k1012 - _k642 * _k1380 - _k666 * _k812 - _k658 * _k1330
+        - _k926 * _k646 - _k660 * _k1369 - _k637 * _k1395 - _k1393 * _k679
+        - _k986 * _k638 - _k1396 * _k683;
+    let _k1403 = -(_k627 * _k1395)
+        + (_k1398 + _k479 * _k1319 + _k353 * _k924 + _k1317 * _k338 + _k221 * _k1318
+            + _k562 * _k878 + _k925 * _k334) - _k649 * _k1369 - _k654 * _k1334
+        - _k695 * _k1397 - _k652 * _k812 - _k1012 * _k686 - _k926 * _k648 - _k986 * _k623
+        - _k1396 * _k707 - _k688 * _k1393 - _k1330 * _k628 - _k629 * _k1332
+        - _k647 * _k1382 - _k626 * _k1380 - _k706 * _k1402;
+    let _k1404 = base_fx
+        - ((_k1353 + _k1280 + 22.7817808542 * _k13 + _k1339 + _k1339 + _k1339 + _k1339
+            + _k1343 + _k1246 + _k1346 + _k1034 + _k1347 + _k1354
+            + 1.16115091 * base_vz * base_wy + _k1340 + _k1216)
+            + (-(1.16115091 * base_vy * base_wz) + _k1344 + _k1355 + _k1247 + _k1341
+                + _k1036 + _k1342 + _k1348 + _k1217 + _k1345 + _k1281));
+    let _k1405 = base_fy
+        - (_k1349 - 1.16115091 * base_vz * base_wx + _k1350 + _k1356 + _k1337 + _k1351
+            + _k1352 + _k1338 + _k1357 + 22.7817808542 * _k16
+            + 1.16115091 * base_vx * base_wz);
+    let _k1406 = (-(_k1012 * _k722) - _k1393 * _k733 + _k986 * _k717 - _k715 * _k926
+        - _k738 * _k1397 - _k720 * _k1395 - _k713 * _k1382 - _k714 * _k1369
+        + (_k463 * _k1319 - _k924 * _k366 - _k369 * _k1318 + _k1405 - _k925 * _k460
+            - _k371 * _k1317 + _k467 * _k878) - _k740 * _k1402 - _k1330 * _k719
+        - _k718 * _k1332 + _k724 * _k812 - _k1380 * _k730 - _k1334 * _k726
+        - _k1403 * _k742) + (-(_k736 * _k1396));
+    let _k1407 = _k749
+        * ((-(_k614 * _k812) - _k926 * _k89 - _k1397 * _k621 - _k609 * _k1380
+            - _k1330 * _k601 - _k1334 * _k611 - _k93 * _k1382 - _k600 * _k1332
+            - _k1395 * _k599 - _k986 * _k605 - _k1403 * _k712
+            + (_k1404 + _k924 * _k116 + _k925 * _k332 + _k339 * _k1317 + _k211 * _k1318)
+            - _k747 * _k1402 - _k99 * _k1369 - _k619 * _k1396 - _k746 * _k1406)
+            + (-(_k1393 * _k748) - _k607 * _k1012));
+    let _k1408 = _k744 * _k1406 - _k1407 * _k746;
+    let _k1409 = -(_k1407 * _k712) + _k1403 * _k709 - _k1408 * _k742;
+    let _k1410 = -(_k706 * _k1409) + _k705 * _k1402 - _k1408 * _k740 - _k1407 * _k747;
+    let _k1411 = -(_k1407 * _k621) - _k695 * _k1409 - _k1408 * _k738 + _k598 * _k1397
+        - _k1410 * _k698;
+    let _k1412 = -(_k1408 * _k736) - _k1410 * _k683 - _k1411 * _k591 - _k1409 * _k707
+        + _k1396 * _k590 - _k619 * _k1407;
+    let _k1413 = -_k924;
+    let _k1414 = -(_k1410 * _k646) - _k1411 * _k331 - _k1407 * _k89 - _k1412 * _k362
+        - _k1409 * _k648 + _k1413 - _k715 * _k1408;
+    let _k1415 = -_k1319;
+    let _k1416 = -(_k1411 * _k231) - _k484 * _k1412 - _k1407 * _k601 - _k1408 * _k719
+        - _k628 * _k1409 + _k1415 - _k658 * _k1410;
+    let _k1417 = -_k878;
+    let _k1418 = _k1417 - _k1411 * _k330 - _k559 * _k1412 - _k1408 * _k714
+        - _k649 * _k1409 - _k1407 * _k99 - _k1410 * _k660;
+    let _k1419 = -_k925;
+    let _k1420 = -(_k647 * _k1409) - _k1408 * _k713 - _k1410 * _k659 - _k490 * _k1412
+        + _k1419 - _k1407 * _k93 - _k1411 * _k322;
+    let _k1421 = _k639 + _k494 + _k504 + _k505;
+    let _k1422 = -(_k1407 * _k609) + _k514 * _k1380 - _k535 * _k1412 - _k1408 * _k730
+        - _k1411 * _k597 - _k1410 * _k642 - _k626 * _k1409;
+    let _k1423 = -(_k1411 * _k550) - _k1409 * _k686 + _k508 * _k1012 - _k1408 * _k722
+        - _k589 * _k1412 - _k697 * _k1410 - _k509 * _k1422 - _k607 * _k1407;
+    let _k1424 = 0.0001647932655248012 + 4.5093845e-5 + _k264 + _k283 + _k575;
+    let _k1425 = -(_k688 * _k1409) - _k1410 * _k679 - _k1407 * _k748 - _k1412 * _k587
+        + _k1393 * _k284 - _k1408 * _k733 - _k314 * _k1411;
+    let _k1426 = 0.0001647932655248012 + 4.5093845e-5 + _k511 + _k513 + _k578;
+    let _k1427 = -_k1318;
+    let _k1428 = -(_k600 * _k1407) - _k1408 * _k718 - _k1410 * _k635 - _k629 * _k1409
+        - _k1412 * _k572 - _k201 * _k1411 + _k1427;
+    let _k1429 = -_k1317;
+    let _k1430 = -(_k1412 * _k352) - _k1411 * _k227 - _k627 * _k1409 - _k1408 * _k720
+        - _k637 * _k1410 + _k1429 - _k1407 * _k599;
+    let _k1431 = _k278 * _k1334 - _k677 * _k1410 - _k1425 * _k279 - _k654 * _k1409
+        - _k1411 * _k302 - _k1408 * _k726 - _k556 * _k1412 - _k1407 * _k611;
+    let _k1432 = _k655 + _k271 + _k273 + _k275;
+    let _k1433 = -(_k1409 * _k623) - _k1410 * _k638 - _k1411 * _k542 - _k507 * _k1423
+        - _k502 * _k1422 + _k1408 * _k717 - _k1412 * _k522 + _k252 * _k986
+        - _k1407 * _k605;
+    let _k1434 = -(_k652 * _k1409) - _k1425 * _k253 - _k1407 * _k614 - _k277 * _k1431
+        - _k588 * _k1412 - _k666 * _k1410 - _k1411 * _k315 + _k252 * _k812
+        + _k1408 * _k724;
+    let _k1435 = _k551 + _k555 + _k557;
+    let _k1436 = _k515 + _k517 + _k455 + _k524;
+    let _k1437 = _k529 + _k531 + _k533;
+    let _k1438 = _k485 + _k437 + _k487 + _k488;
+    let _k1439 = _k1329 - _k1430 * _k347 - _k479 * _k1409 - _k235 * _k1428
+        - _k476 * _k1416 - _k1408 * _k463 - _k1410 * _k675 - _k466 * _k1412
+        - _k1411 * _k482;
+    let _k1440 = -(_k680 * _k1410) - _k570 * _k1418 - _k329 * _k1420 - _k1411 * _k565
+        - _k471 * _k1412 - _k562 * _k1409 + _k1368 - _k1408 * _k467 - _k1414 * _k115;
+    let _k1441 = _k306 + _k310 + _k312;
+    let _k1442 = -(0.0005426192213171667 * _k1434) - _k1431 * _k265 - _k1407 * _k289
+        - _k1410 * _k656 - _k1411 * _k292 - _k1425 * _k251 - _k291 * _k1409
+        - _k364 * _k1412 + _k1408 * _k363 + _k812;
+    let _k1443 = _k288 + _k298 + _k300;
+    let _k1444 = _k271 + _k273 + _k275;
+    let _k1445 = -(_k295 * _k1407) - _k285 * _k1431 + _k1408 * _k486 - _k299 * _k1409
+        + (tau_HL_HFE + _k1333) - _k1442 * _k277 - _k1411 * _k1443 - _k1425 * _k1444
+        - _k1434 * _k265 - _k1438 * _k1412 - _k1410 * _k1432;
+    let _k1446 = -(_k554 * _k1408) - _k1411 * _k1441 - _k1442 * _k253 - _k1409 * _k305
+        - _k1434 * _k251 - _k1424 * _k1410
+        - _k1425 * (0.0001647932655248012 + 4.5093845e-5 + _k264 + _k283)
+        - _k1435 * _k1412 - _k1445 * _k279 + (tau_HL_HAA + _k1392) - _k1431 * _k1444;
+    let _k1447 = -(_k1407 * _k339) + _k1408 * _k371 - _k347 * _k1416
+        - 0.0005426192213171667 * _k1430 - _k223 * _k1428 - _k372 * _k1412
+        - _k1409 * _k338 - _k1410 * _k673 + _k1394 - _k343 * _k1411;
+    let _k1448 = _k536 + _k539 + _k548;
+    let _k1449 = _k986 - _k1407 * _k519 - _k1411 * _k538 + _k1408 * _k518
+        - _k537 * _k1409 - _k1423 * _k503 - _k1422 * _k501
+        - 0.0005426192213171667 * _k1433 - _k521 * _k1412 - _k1410 * _k631;
+    let _k1450 = _k494 + _k504 + _k505;
+    let _k1451 = _k541 + _k395 + _k543;
+    let _k1452 = -(_k1421 * _k1410) + _k516 * _k1408 - _k389 * _k1407 - _k503 * _k1433
+        - _k1450 * _k1422 - _k1411 * _k1451 - _k507 * _k1449 - _k523 * _k1423
+        + (tau_FR_HFE + _k1011) - _k1436 * _k1412 - _k1409 * _k540;
+    let _k1453 = -(_k1411 * _k1448) - _k1410 * _k1426 - _k1409 * _k547 - _k502 * _k1449
+        - _k509 * _k1452 - _k1450 * _k1423 + (tau_FR_HAA + _k1379) - _k1437 * _k1412
+        - (0.0001647932655248012 + 4.5093845e-5 + _k511 + _k513) * _k1422
+        - _k1408 * _k528 - _k501 * _k1433;
+    let _k1454 = _k1331 - _k1411 * _k222 - _k204 * _k1428 - _k1430 * _k223
+        - _k370 * _k1412 - _k669 * _k1410 - _k1409 * _k221 - _k211 * _k1407
+        + _k1408 * _k369 - _k235 * _k1416;
+    let _k1455 = -(_k1410 * _k671) - 0.0005426192213171667 * _k1420 - _k1407 * _k332
+        - _k1411 * _k335 - _k1409 * _k334 + _k1381 + _k1408 * _k460 - _k461 * _k1412
+        - _k1414 * _k95 - _k329 * _k1418;
+    let _k1456 = _k1408 * _k366 - _k1407 * _k116 - _k95 * _k1420 - _k1412 * _k367
+        - _k1414 * _k119 + _k923 - _k667 * _k1410 - _k353 * _k1409 - _k1418 * _k115
+        - _k1411 * _k357;
+    let _k1457 = (-(_k1435 * _k1425) + _k1358 - _k1436 * _k1423 - _k586 * _k1412
+        - _k370 * _k1428 - _k1437 * _k1422 - _k471 * _k1418 - _k521 * _k1433
+        - _k1414 * _k367 - _k466 * _k1416 - _k1438 * _k1431 - _k1430 * _k372
+        - _k1408 * _k693 + _k1407 * _k604 - _k364 * _k1434 - _k1410 * _k665)
+        + (-(_k461 * _k1420) - _k1411 * _k459) - _k484 * _k1439 - _k559 * _k1440
+        - _k1446 * _k587 - _k1447 * _k352 - _k1453 * _k535 - _k1454 * _k572
+        - _k1449 * _k522 - _k490 * _k1455 - _k588 * _k1442 - _k589 * _k1452
+        - _k1456 * _k362 - _k1445 * _k556;
+    let _k1458 = -(_k1457 * _k591) - _k314 * _k1446
+        + ((-(_k459 * _k1412) + _k1305 - _k1434 * _k292 - _k538 * _k1433 - _k1411 * _k596
+            - _k691 * _k1410 - _k1425 * _k1441 - _k1448 * _k1422 + _k693 * _k1409
+            - _k335 * _k1420 - _k565 * _k1418 - _k1451 * _k1423 - _k1407 * _k603
+            - _k1430 * _k343 - _k1443 * _k1431 - _k482 * _k1416)
+            + (-(_k222 * _k1428) - _k357 * _k1414)) - _k330 * _k1440 - _k550 * _k1452
+        - _k1447 * _k227 - _k231 * _k1439 - _k1454 * _k201 - _k1456 * _k331
+        - _k1442 * _k315 - _k542 * _k1449 - _k1445 * _k302 - _k1453 * _k597
+        - _k1455 * _k322;
+    let _k1459 = (-(_k667 * _k1414) - _k675 * _k1416 - _k680 * _k1418 - _k671 * _k1420
+        - _k1411 * _k691 - _k1421 * _k1423 + _k1401 - _k1424 * _k1425 - _k1422 * _k1426
+        - _k1410 * _k703 - _k669 * _k1428 - _k1430 * _k673 - _k1409 * _k604
+        + _k1408 * _k603 - _k1431 * _k1432 - _k1433 * _k631)
+        + (-(_k1434 * _k656) - _k1412 * _k665) - _k698 * _k1458 - _k1442 * _k666
+        - _k637 * _k1447 - _k1440 * _k660 - _k638 * _k1449 - _k1457 * _k683
+        - _k646 * _k1456 - _k697 * _k1452 - _k1453 * _k642 - _k1454 * _k635
+        - _k677 * _k1445 - _k1446 * _k679 - _k658 * _k1439 - _k1455 * _k659;
+    let _k1460 = -(_k1453 * _k626) - _k1442 * _k652
+        + (-(_k562 * _k1418) - 2.50000279 * _k1409 - _k1410 * _k604 - _k353 * _k1414
+            - _k1423 * _k540 - _k291 * _k1434 - _k334 * _k1420 + _k1398 - _k537 * _k1433
+            - _k1430 * _k338 - _k221 * _k1428 - _k1425 * _k305 - _k299 * _k1431
+            - _k1422 * _k547 - _k479 * _k1416 + _k693 * _k1411) - _k1454 * _k629
+        - _k648 * _k1456 - _k688 * _k1446 - _k647 * _k1455 - _k627 * _k1447
+        - _k1457 * _k707 - _k695 * _k1458 - _k649 * _k1440 - _k686 * _k1452
+        - _k654 * _k1445 - _k628 * _k1439 - _k1449 * _k623 - _k706 * _k1459;
+    let _k1461 = (-(_k738 * _k1458) + _k1449 * _k717 - _k1440 * _k714 - _k720 * _k1447
+        + _k724 * _k1442 - _k1454 * _k718 - _k1459 * _k740 - _k1446 * _k733
+        - _k1439 * _k719 - _k1457 * _k736 - _k1455 * _k713 - _k715 * _k1456
+        - _k742 * _k1460 - _k1453 * _k730
+        + (-(_k1422 * _k528) - _k554 * _k1425 + _k1430 * _k371 + _k1414 * _k366
+            + _k369 * _k1428 + _k1434 * _k363 - 2.50000279 * _k1408 + _k516 * _k1423
+            + _k1410 * _k603 + _k486 * _k1431 + _k1405 + _k460 * _k1420 - _k463 * _k1416
+            - _k693 * _k1412 - _k467 * _k1418 + _k518 * _k1433) - _k1445 * _k726)
+        + (-(_k722 * _k1452));
+    let _k1462 = (-(_k747 * _k1459) - _k600 * _k1454 - _k712 * _k1460
+        + (-(_k332 * _k1420) - _k289 * _k1434 + _k1404 - _k295 * _k1431 - _k1430 * _k339
+            - _k389 * _k1423 - _k1411 * _k603 - _k1414 * _k116 - 2.50000279 * _k1407
+            + _k1412 * _k604 - _k211 * _k1428 - _k519 * _k1433) - _k93 * _k1455
+        - _k746 * _k1461 - _k1446 * _k748 - _k607 * _k1452 - _k1453 * _k609
+        - _k1456 * _k89 - _k1445 * _k611 - _k1447 * _k599 - _k99 * _k1440
+        - _k621 * _k1458 - _k1457 * _k619 - _k1442 * _k614)
+        + (-(_k601 * _k1439) - _k605 * _k1449);
+    let _k1463 = _k749 * _k1462;
+    let _k1464 = _k1463 + _k1407;
+    let _k1465 = -(_k1463 * _k746) + _k744 * _k1461;
+    let _k1466 = _k1408 + _k1465;
+    let _k1467 = _k709 * _k1460 - _k1463 * _k712 - _k1465 * _k742;
+    let _k1468 = _k1467 + _k1409;
+    let _k1469 = _k705 * _k1459 - _k1465 * _k740 - _k706 * _k1467 - _k1463 * _k747;
+    let _k1470 = _k1410 + _k1469;
+    let _k1471 = -(_k695 * _k1467) - _k1463 * _k621 + _k598 * _k1458 - _k738 * _k1465
+        - _k698 * _k1469;
+    let _k1472 = _k1471 + _k1411;
+    let _k1473 = -(_k619 * _k1463) - _k736 * _k1465 - _k1467 * _k707 + _k1457 * _k590
+        - _k1471 * _k591 - _k683 * _k1469;
+    let _k1474 = _k1412 + _k1473;
+    let _k1475 = -(_k1463 * _k609) - _k1471 * _k597 - _k626 * _k1467 - _k1465 * _k730
+        - _k535 * _k1473 - _k642 * _k1469 + _k514 * _k1453;
+    let _k1476 = _k508 * _k1452 - _k589 * _k1473 - _k1465 * _k722 - _k1471 * _k550
+        - _k697 * _k1469 - _k1475 * _k509 - _k607 * _k1463 - _k1467 * _k686;
+    let _k1477 = _k1446 * _k284 - _k679 * _k1469 - _k314 * _k1471 - _k1465 * _k733
+        - _k1473 * _k587 - _k1463 * _k748 - _k688 * _k1467;
+    let _k1478 = -(_k1463 * _k611) + _k1445 * _k278 - _k1471 * _k302 - _k1465 * _k726
+        - _k677 * _k1469 - _k556 * _k1473 - _k1477 * _k279 - _k654 * _k1467;
+    _out[0] = _k1464;
+    _out[1] = _k1466;
+    _out[2] = _k1468;
+    _out[3] = _k1470;
+    _out[4] = _k1472;
+    _out[5] = _k1474;
+    _out[6] = _k1475 + _k1422;
+    _out[7] = _k1476 + _k1423;
+    _out[8] = _k1433
+        + (-(_k1463 * _k605) - _k522 * _k1473 - _k507 * _k1476 - _k1471 * _k542
+            + _k1465 * _k717 + _k252 * _k1449 - _k1467 * _k623 - _k638 * _k1469
+            - _k1475 * _k502);
+    _out[9] = _k1477 + _k1425;
+    _out[10] = _k1478 + _k1431;
+    _out[11] = -(_k1471 * _k315) - _k588 * _k1473 + _k252 * _k1442 - _k666 * _k1469
+        - _k1463 * _k614 + _k724 * _k1465 - _k1477 * _k253 - _k1478 * _k277
+        - _k652 * _k1467 + _k1434;
+    _out[12] = -(_k713 * _k1466) - _k93 * _k1464 - _k1470 * _k659 - _k1472 * _k322
+        - _k647 * _k1468 + _k1419 - _k1474 * _k490;
+    _out[13] = -(_k1474 * _k362) - _k1472 * _k331 - _k715 * _k1466 + _k1413
+        - _k89 * _k1464 - _k1470 * _k646 - _k648 * _k1468;
+    _out[14] = -(_k714 * _k1466) - _k1472 * _k330 + _k1417 - _k649 * _k1468
+        - _k1470 * _k660 - _k99 * _k1464 - _k559 * _k1474;
+    _out[15] = -(_k658 * _k1470) - _k601 * _k1464 - _k1472 * _k231 - _k719 * _k1466
+        + _k1415 - _k628 * _k1468 - _k1474 * _k484;
+    _out[16] = -(_k1474 * _k572) - _k718 * _k1466 - _k1470 * _k635 - _k600 * _k1464
+        - _k201 * _k1472 - _k629 * _k1468 + _k1427;
+    _out[17] = -(_k1474 * _k352) - _k720 * _k1466 - _k627 * _k1468 - _k1470 * _k637
+        + _k1429 - _k1472 * _k227 - _k599 * _k1464;
+    commit(_out, out, "u_dot")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -4617,6 +4568,12 @@ pub fn contact_forces(
     let FL_HAA = q[7];
     let FL_HFE = q[8];
     let FL_KFE = q[9];
+    let FR_HAA = q[10];
+    let FR_HFE = q[11];
+    let FR_KFE = q[12];
+    let HL_HAA = q[13];
+    let HL_HFE = q[14];
+    let HL_KFE = q[15];
     let HR_HAA = q[16];
     let HR_HFE = q[17];
     let HR_KFE = q[18];
@@ -4626,6 +4583,12 @@ pub fn contact_forces(
     let base_wx = u[3];
     let base_wy = u[4];
     let base_wz = u[5];
+    let u_FR_HAA = u[6];
+    let u_FR_HFE = u[7];
+    let u_FR_KFE = u[8];
+    let u_HL_HAA = u[9];
+    let u_HL_HFE = u[10];
+    let u_HL_KFE = u[11];
     let u_FL_KFE = u[12];
     let u_FL_HFE = u[13];
     let u_FL_HAA = u[14];
@@ -4638,488 +4601,1104 @@ pub fn contact_forces(
     let base_wx_dot = u_dot[3];
     let base_wy_dot = u_dot[4];
     let base_wz_dot = u_dot[5];
+    let u_FR_HAA_dot = u_dot[6];
+    let u_FR_HFE_dot = u_dot[7];
+    let u_FR_KFE_dot = u_dot[8];
+    let u_HL_HAA_dot = u_dot[9];
+    let u_HL_HFE_dot = u_dot[10];
+    let u_HL_KFE_dot = u_dot[11];
     let u_FL_KFE_dot = u_dot[12];
     let u_FL_HFE_dot = u_dot[13];
     let u_FL_HAA_dot = u_dot[14];
     let u_HR_HAA_dot = u_dot[15];
     let u_HR_HFE_dot = u_dot[16];
     let u_HR_KFE_dot = u_dot[17];
+    let base_fx = w[0];
+    let base_fy = w[1];
+    let base_fz = w[2];
+    let base_mx = w[3];
+    let base_my = w[4];
+    let base_mz = w[5];
     let tau_FL_HAA = w[6];
     let tau_FL_HFE = w[7];
     let tau_FL_KFE = w[8];
     let tau_HR_HAA = w[15];
     let tau_HR_HFE = w[16];
     let tau_HR_KFE = w[17];
-    let _k0 = base_qx * base_qy;
-    let _k1 = base_qz * base_qw;
-    let _k2 = _k0 - _k1;
-    let (_k3, _k4) = ::libm::sincos(FL_HAA);
-    let _k5 = base_qy * base_qw;
-    let _k6 = base_qx * base_qz;
-    let _k7 = _k5 + _k6;
-    let _k8 = 2.0 * _k2 * _k4 + 2.0 * _k7 * _k3;
-    let (_k9, _k10) = ::libm::sincos(FL_KFE);
-    let (_k11, _k12) = ::libm::sincos(FL_HFE);
-    let _k13 = -_k5 + _k6;
-    let _k14 = base_qy * base_qz;
-    let _k15 = base_qx * base_qw;
-    let _k16 = _k14 + _k15;
-    let _k17 = base_qx * base_qx;
-    let _k18 = base_qy * base_qy;
-    let _k19 = 1.0 - 2.0 * (_k17 + _k18);
-    let _k20 = -(2.0 * _k16 * _k3) + _k4 * _k19;
-    let _k21 = 2.0 * _k11 * _k13 + _k20 * _k12;
-    let _k22 = -(0.16 * (_k9 * (2.0 * _k12 * _k13 - _k11 * _k20) + _k21 * _k10));
-    let _k23 = 0.175 * _k16;
-    let _k24 = 2.0 * _k16 * _k4 + _k3 * _k19;
-    let _k25 = 0.008 * _k24;
-    let _k26 = 0.014 * _k24;
-    let _k27 = 0.03745 * _k24;
-    let _k28 = 0.3892 * _k13;
-    let _k29 = -(0.16 * _k21);
-    let _k30 = base_z + _k22 + _k23 + _k25 + _k26 + _k27 - (base_z + _k23 + _k26 + _k28)
-        + _k29 + _k28;
-    let _k31 = base_qz * base_qz;
-    let _k32 = 1.0 - 2.0 * (_k31 + _k18);
-    let _k33 = 0.1946 * _k32;
-    let _k34 = 0.175 * _k2;
-    let _k35 = -(2.0 * _k2 * _k3) + 2.0 * _k7 * _k4;
-    let _k36 = _k11 * _k32 + _k12 * _k35;
-    let _k37 = -(0.16 * (_k10 * _k36 + _k9 * (_k12 * _k32 - _k11 * _k35)));
-    let _k38 = -(0.16 * _k36);
-    let _k39 = 0.014 * _k8;
-    let _k40 = 0.03745 * _k8;
-    let _k41 = 0.008 * _k8;
-    let _k42 = base_x + _k33 + _k34 + _k37 + _k38 + _k39 + _k40
-        - (base_x + _k33 + _k34 + _k39) + _k41;
-    let _k43 = -(_k8 * _k30) + _k42 * _k24;
-    let _k44 = 1.0 - 2.0 * (_k31 + _k17);
-    let _k45 = _k14 - _k15;
-    let _k46 = _k44 * _k4 + 2.0 * _k45 * _k3;
-    let _k47 = base_x + _k33 + _k34 + _k37 - (base_x + _k33 + _k34 + _k38 + _k39 + _k40)
-        + _k38 + _k39 + _k40 + _k41;
-    let _k48 = _k0 + _k1;
-    let _k49 = 0.3892 * _k48;
-    let _k50 = 0.0875 * _k44;
-    let _k51 = -(_k44 * _k3) + 2.0 * _k45 * _k4;
-    let _k52 = 2.0 * _k11 * _k48 + _k51 * _k12;
-    let _k53 = -(0.16 * _k52);
-    let _k54 = 0.03745 * _k46;
-    let _k55 = 0.014 * _k46;
-    let _k56 = -(0.16 * (_k52 * _k10 + (-(_k11 * _k51) + 2.0 * _k12 * _k48) * _k9));
-    let _k57 = 0.008 * _k46;
-    let _k58 = base_y + _k49 - (base_y + _k49 + _k50 + _k53 + _k54 + _k55) + _k50 + _k53
-        + _k54 + _k56 + _k57 + _k55;
-    let _k59 = -(_k46 * _k47) + _k8 * _k58;
-    let _k60 = base_z + _k22 - (base_z + _k23 + _k26 + _k27 + _k29 + _k28) + _k23 + _k25
-        + _k26 + _k27 + _k29 + _k28;
-    let _k61 = _k24 * _k47 - _k8 * _k60;
-    let _k62 = base_y + _k49 - (base_y + _k49 + _k50 + _k55) + _k50 + _k53 + _k54 + _k56
-        + _k57 + _k55;
-    let _k63 = _k8 * _k62 - _k42 * _k46;
-    let _k64 = -(_k43 * _k59) + _k61 * _k63;
-    let _k65 = base_y + _k49 - (base_y + _k49 + _k50) + _k50 + _k53 + _k54 + _k56 + _k57
-        + _k55;
-    let _k66 = base_z + _k22 - (base_z + _k23 + _k28) + _k23 + _k25 + _k26 + _k27 + _k29
-        + _k28;
-    let _k67 = -(2.0 * _k65 * _k13) + 2.0 * _k66 * _k48;
-    let _k68 = -(_k24 * _k58) + _k46 * _k60;
-    let _k69 = base_x + _k33 + _k34 + _k37 + _k38 + _k39 - (base_x + _k33 + _k34) + _k40
-        + _k41;
-    let _k70 = -(_k66 * _k32) + 2.0 * _k69 * _k13;
-    let _k71 = -(2.0 * _k69 * _k48) + _k65 * _k32;
-    let _k72 = -(_k70 * _k63) + _k43 * _k71;
-    let _k73 = -(_k70 * _k59) + _k61 * _k71;
-    let _k74 = -(_k62 * _k24) + _k46 * _k30;
-    let _k75 = 1.0 / (_k64 * _k67 + _k68 * _k72 - _k73 * _k74);
-    let _k76 = base_vy + 0.1946 * base_wz;
-    let _k77 = _k76 * _k4;
-    let _k78 = base_vz - (-(0.0875 * base_wx) + 0.1946 * base_wy);
-    let _k79 = _k78 * _k3;
-    let _k80 = _k77 + _k79;
-    let _k81 = -(u_FL_HAA * _k80);
-    let _k82 = 9.81 * _k19;
-    let _k83 = base_vz_dot + _k82 - (0.1946 * base_wy_dot - 0.0875 * base_wx_dot);
-    let _k84 = _k83 * _k4;
-    let _k85 = 19.62 * _k16;
-    let _k86 = base_vy_dot + 0.1946 * base_wz_dot + _k85;
-    let _k87 = -(_k3 * _k86);
-    let _k88 = base_wz * _k4 - base_wy * _k3;
-    let _k89 = u_FL_HAA * _k88;
-    let _k90 = base_wy_dot * _k4;
-    let _k91 = base_wz_dot * _k3;
-    let _k92 = base_wx_dot + u_FL_HAA_dot;
-    let _k93 = -(0.0875 * base_wz);
-    let _k94 = base_wy * _k4;
-    let _k95 = base_wz * _k3;
-    let _k96 = _k94 + _k95;
-    let _k97 = -(_k76 * _k3);
-    let _k98 = _k78 * _k4;
-    let _k99 = _k97 + _k98;
-    let _k100 = base_wx + u_FL_HAA;
-    let _k101 = u_FL_HFE + _k94 + _k95;
-    let _k102 = -(_k11 * _k88) + _k12 * _k100;
-    let _k103 = _k97 + 0.014 * _k100 + _k98;
-    let _k104 = _k12 * _k103;
-    let _k105 = base_vx + _k93 - 0.014 * _k88;
-    let _k106 = _k11 * _k105;
-    let _k107 = _k104 + _k106;
-    let _k108 = -(2.0453744565e-6 * _k101) + 0.0028754860404785 * _k102
-        + 0.14853845 * _k107;
-    let _k109 = _k86 * _k4;
-    let _k110 = u_FL_HAA * _k99;
-    let _k111 = _k83 * _k3;
-    let _k112 = _k109 + _k110 + _k111;
-    let _k113 = _k12 * _k88 + _k11 * _k100;
-    let _k114 = _k12 * _k105;
-    let _k115 = -(_k11 * _k103);
-    let _k116 = _k114 + _k115;
-    let _k117 = 0.0002730308797879413 * _k101 + 1.609852873477455e-7 * _k102
-        + 2.0453744565e-6 * _k80 + 8.590521094399053e-5 * _k113
-        - 0.0028754860404785 * _k116;
-    let _k118 = _k10 * _k102 - _k9 * _k113;
-    let _k119 = -(base_wy_dot * _k3) + base_wz_dot * _k4 - u_FL_HAA * _k96;
-    let _k120 = _k12 * _k119 + _k11 * _k92 + u_FL_HFE * _k102;
-    let _k121 = -(u_FL_HFE * _k113) - _k11 * _k119 + _k92 * _k12;
-    let _k122 = u_FL_KFE * _k118 + _k10 * _k120 + _k121 * _k9;
-    let _k123 = _k77 + _k79 + 0.16 * _k102;
-    let _k124 = _k10 * _k113 + _k9 * _k102;
-    let _k125 = _k114 - (0.03745 * _k113 + 0.16 * _k101) + _k115;
-    let _k126 = 0.03745 * _k102 + _k104 + _k106;
-    let _k127 = _k125 * _k10 - _k126 * _k9;
-    let _k128 = u_FL_KFE + u_FL_HFE + _k94 + _k95;
-    let _k129 = -(0.0002972952667644 * _k124) + 0.03763607 * _k127
-        - 0.0038482516772413 * _k128;
-    let _k130 = _k126 * _k10 + _k125 * _k9;
-    let _k131 = 0.0002972952667644 * _k130 + 0.0038482516772413 * _k123
-        + 0.0005446477058047093 * _k118;
-    let _k132 = u_FL_HFE * _k116;
-    let _k133 = 19.62 * _k13;
-    let _k134 = base_vx_dot - 0.0875 * base_wz_dot + _k133 - 0.014 * _k119;
-    let _k135 = _k11 * _k134;
-    let _k136 = _k81 + 0.014 * _k92 + _k84 + _k87;
-    let _k137 = _k12 * _k136;
-    let _k138 = _k132 + 0.03745 * _k121 + _k135 + _k137;
-    let _k139 = u_FL_HFE_dot + _k89 + _k90 + _k91;
-    let _k140 = -(_k11 * _k136);
-    let _k141 = _k134 * _k12;
-    let _k142 = -(u_FL_HFE * _k107);
-    let _k143 = -(0.03745 * _k120 + 0.16 * _k139) + _k140 + _k141 + _k142;
-    let _k144 = -(_k138 * _k9) + _k143 * _k10 - u_FL_KFE * _k130;
-    let _k145 = 3.3497340042275575e-5 * _k124 + 0.0005426192213171667 * _k128
-        - 0.0038482516772413 * _k127;
-    let _k146 = u_FL_KFE_dot + u_FL_HFE_dot + _k89 + _k90 + _k91;
-    let _k147 = 0.0038482516772413 * _k118 + 0.03763607 * _k123;
-    let _k148 = 5.03848448754259e-6 * _k122 - _k123 * _k129 - _k131 * _k128
-        - 0.0002972952667644 * _k144 + _k145 * _k118 + 3.3497340042275575e-5 * _k146
-        + _k127 * _k147;
-    let _k149 = 0.14853845 * _k80;
-    let _k150 = _k149 + 0.01169101578415 * _k102 + 2.0453744565e-6 * _k113;
-    let _k151 = -(0.01169101578415 * _k116) - 3.9595442777388946e-8 * _k102
-        + 0.0013320948074879001 * _k101 - 2.0453744565e-6 * _k107
-        + 0.0002730308797879413 * _k113;
-    let _k152 = 0.16 * _k121 + _k109 + _k110 + _k111;
-    let _k153 = 0.0002972952667644 * _k118 + 0.03763607 * _k130;
-    let _k154 = -(_k120 * _k9) - u_FL_KFE * _k124 + _k121 * _k10;
-    let _k155 = _k138 * _k10 + u_FL_KFE * _k127 + _k143 * _k9;
-    let _k156 = 0.03763607 * _k155 - _k129 * _k128 + 0.0002972952667644 * _k154
-        + _k147 * _k118;
-    let _k157 = _k156 * _k10;
-    let _k158 = -(_k147 * _k124) + 0.03763607 * _k144 - 0.0002972952667644 * _k122
-        + _k153 * _k128 - 0.0038482516772413 * _k146;
-    let _k159 = -(_k9 * _k158);
-    let _k160 = _k132 + _k135 + _k137;
-    let _k161 = -(0.0002972952667644 * _k127) + 5.03848448754259e-6 * _k124
-        + 3.3497340042275575e-5 * _k128;
-    let _k162 = 0.0005446477058047093 * _k154 + _k161 * _k128 - _k130 * _k147
-        - _k145 * _k124 + _k153 * _k123 + 0.0038482516772413 * _k152
-        + 0.0002972952667644 * _k155;
-    let _k163 = _k140 + _k141 + _k142;
-    let _k164 = -(0.01169101578415 * _k101) - 0.0028754860404785 * _k113
-        + 0.14853845 * _k116;
-    let _k165 = 1.609852873477455e-7 * _k113 + 0.0013868999621022783 * _k102
-        - 3.9595442777388946e-8 * _k101 + 0.01169101578415 * _k80
-        + 0.0028754860404785 * _k107;
-    let _k166 = _k10 * _k158;
-    let _k167 = _k156 * _k9;
-    let _k168 = _k166 + _k167;
-    let _k169 = 0.0014853845 * (_k81 + _k84 + _k87)
-        + 0.0001636201578415 * (_k89 + _k90 + _k91) + 4.5093845e-5 * _k92
-        + (-(0.0014853845 * (base_vx + _k93)) - 0.01169101578415 * _k80
-            + 0.001346088624323094 * _k88) * _k96
-        - (0.01169101578415 * _k99 + 0.001332094779323094 * _k96
-            + 0.0001636201578415 * _k100) * _k88
-        + _k12
-            * (_k108 * _k80 + 0.01169101578415 * _k112 + _k117 * _k101 + _k148 * _k9
-                - 3.9595442777388946e-8 * _k139 - _k107 * _k150 - _k151 * _k113
-                + 0.16
-                    * (0.03763607 * _k152 - _k153 * _k118 + 0.0038482516772413 * _k154
-                        + _k124 * _k129) + 0.03745 * (_k157 + _k159)
-                + 0.0028754860404785 * _k160 + 1.609852873477455e-7 * _k120
-                + _k10 * _k162 + 0.0013868999621022783 * _k121)
-        + _k11
-            * (-(_k9 * _k162) + _k151 * _k102 - 0.0028754860404785 * _k163 - _k80 * _k164
-                + 0.0002730308797879413 * _k139 + _k10 * _k148 - _k101 * _k165
-                + 8.590521094399053e-5 * _k120 + 1.609852873477455e-7 * _k121
-                + _k150 * _k116 - 0.03745 * _k168 + 2.0453744565e-6 * _k112)
-        + 0.014
-            * (_k12
-                * (_k150 * _k102 - 2.0453744565e-6 * _k139 + 0.0028754860404785 * _k121
-                    + _k157 + 0.14853845 * _k160 + _k159 - _k101 * _k164)
-                - _k11
-                    * (_k166 + 0.14853845 * _k163 - 0.01169101578415 * _k139 + _k167
-                        - _k150 * _k113 - 0.0028754860404785 * _k120 + _k108 * _k101))
-        + _k80 * (0.0014853845 * _k100 + 0.01169101578415 * _k96 + 0.14853845 * _k99)
-        - _k99 * (_k149 - 0.01169101578415 * _k88);
-    let _k170 = _k75 * (-tau_FL_HAA + _k169);
-    let _k171 = -(_k153 * _k127);
-    let _k172 = _k130 * _k129;
-    let _k173 = -(_k161 * _k118);
-    let _k174 = 3.3497340042275575e-5 * _k122;
-    let _k175 = -(0.0038482516772413 * _k144);
-    let _k176 = 0.0005426192213171667 * _k146;
-    let _k177 = _k131 * _k124;
-    let _k178 = (-tau_FL_KFE + (_k171 + _k172 + _k173 + _k174 + _k175 + _k176 + _k177))
-        * _k75;
-    let _k179 = _k75
-        * ((-(_k117 * _k102) - _k108 * _k116 + _k171 - 2.0453744565e-6 * _k160
-            - 0.01169101578415 * _k163 + _k172 - 3.9595442777388946e-8 * _k121
-            + _k107 * _k164 + _k173 + _k174 + _k175 - 0.16 * _k168 + _k176
-            + 0.0013320948074879001 * _k139 + _k113 * _k165
-            + 0.0002730308797879413 * _k120) + (_k177) - tau_FL_HFE);
-    let (_k180, _k181) = ::libm::sincos(HR_HAA);
-    let _k182 = _k44 * _k181 + 2.0 * _k45 * _k180;
-    let _k183 = -(0.3892 * _k13);
-    let _k184 = 2.0 * _k16 * _k181 + _k180 * _k19;
-    let _k185 = -(0.03745 * _k184);
-    let _k186 = -(0.175 * _k16);
-    let (_k187, _k188) = ::libm::sincos(HR_HFE);
-    let _k189 = _k181 * _k19 - 2.0 * _k16 * _k180;
-    let _k190 = _k188 * _k189 + 2.0 * _k187 * _k13;
-    let _k191 = -(0.16 * _k190);
-    let _k192 = -(0.014 * _k184);
-    let _k193 = -(0.008 * _k184);
-    let (_k194, _k195) = ::libm::sincos(HR_KFE);
-    let _k196 = -(0.16
-        * (_k194 * (-(_k187 * _k189) + 2.0 * _k188 * _k13) + _k195 * _k190));
-    let _k197 = base_z + _k183 + _k185 + _k186
-        - (base_z + _k183 + _k185 + _k186 + _k191 + _k192) + _k191 + _k192 + _k193
-        + _k196;
-    let _k198 = -(0.3892 * _k48);
-    let _k199 = -(0.014 * _k182);
-    let _k200 = -(0.0875 * _k44);
-    let _k201 = -(0.03745 * _k182);
-    let _k202 = -(_k44 * _k180) + 2.0 * _k45 * _k181;
-    let _k203 = _k188 * _k202 + 2.0 * _k187 * _k48;
-    let _k204 = -(0.16 * _k203);
-    let _k205 = -(0.16 * (_k194 * (2.0 * _k188 * _k48 - _k187 * _k202) + _k195 * _k203));
-    let _k206 = -(0.008 * _k182);
-    let _k207 = base_y - (base_y + _k198 + _k199 + _k200 + _k201 + _k204) + _k198 + _k199
-        + _k205 + _k206 + _k200 + _k201 + _k204;
-    let _k208 = _k182 * _k197 - _k207 * _k184;
-    let _k209 = base_y - (base_y + _k198 + _k200) + _k198 + _k199 + _k205 + _k206 + _k200
-        + _k201 + _k204;
-    let _k210 = 2.0 * _k7 * _k180 + 2.0 * _k2 * _k181;
-    let _k211 = -(0.014 * _k210);
-    let _k212 = -(0.1946 * _k32);
-    let _k213 = -(2.0 * _k2 * _k180) + 2.0 * _k7 * _k181;
-    let _k214 = _k213 * _k188 + _k187 * _k32;
-    let _k215 = -(0.16 * _k214);
-    let _k216 = -(0.175 * _k2);
-    let _k217 = -(0.008 * _k210);
-    let _k218 = -(0.03745 * _k210);
-    let _k219 = -(0.16 * (_k194 * (-(_k213 * _k187) + _k188 * _k32) + _k195 * _k214));
-    let _k220 = base_x + _k211 + _k212 + _k215 - (base_x + _k212 + _k216) + _k217 + _k218
-        + _k219 + _k216;
-    let _k221 = _k209 * _k32 - 2.0 * _k220 * _k48;
-    let _k222 = base_z + _k183 + _k185 + _k186 + _k191 + _k192 + _k193
-        - (base_z + _k183 + _k186 + _k192) + _k196;
-    let _k223 = base_x + _k211 + _k212 + _k215 - (base_x + _k211 + _k212 + _k216) + _k217
-        + _k218 + _k219 + _k216;
-    let _k224 = -(_k210 * _k222) + _k223 * _k184;
-    let _k225 = base_y - (base_y + _k198 + _k199 + _k200) + _k198 + _k199 + _k205 + _k206
-        + _k200 + _k201 + _k204;
-    let _k226 = _k225 * _k210 - _k223 * _k182;
-    let _k227 = base_z + _k183 + _k185 + _k186 - (base_z + _k183 + _k186) + _k191 + _k192
-        + _k193 + _k196;
-    let _k228 = 2.0 * _k220 * _k13 - _k227 * _k32;
-    let _k229 = -(_k221 * _k224) + _k226 * _k228;
-    let _k230 = 2.0 * _k227 * _k48 - 2.0 * _k209 * _k13;
-    let _k231 = base_x - (base_x + _k211 + _k212 + _k215 + _k218 + _k216) + _k211 + _k212
-        + _k215 + _k217 + _k218 + _k219 + _k216;
-    let _k232 = _k207 * _k210 - _k182 * _k231;
-    let _k233 = -(_k197 * _k210) + _k231 * _k184;
-    let _k234 = _k224 * _k232 - _k233 * _k226;
-    let _k235 = _k182 * _k222 - _k225 * _k184;
-    let _k236 = _k228 * _k232 - _k233 * _k221;
-    let _k237 = 1.0 / (_k208 * _k229 + _k230 * _k234 - _k235 * _k236);
-    let _k238 = base_wy * _k181;
-    let _k239 = base_wz * _k180;
-    let _k240 = u_HR_HFE + _k238 + _k239;
-    let _k241 = base_wz * _k181 - base_wy * _k180;
-    let _k242 = base_wx + u_HR_HAA;
-    let _k243 = _k188 * _k241 + _k242 * _k187;
-    let _k244 = 0.0875 * base_wz;
-    let _k245 = base_vx + 0.014 * _k241 + _k244;
-    let _k246 = _k245 * _k188;
-    let _k247 = base_vz - (0.0875 * base_wx - 0.1946 * base_wy);
-    let _k248 = _k247 * _k181;
-    let _k249 = base_vy - 0.1946 * base_wz;
-    let _k250 = -(_k249 * _k180);
-    let _k251 = _k248 - 0.014 * _k242 + _k250;
-    let _k252 = -(_k251 * _k187);
-    let _k253 = -(0.16 * _k240 - 0.03745 * _k243) + _k246 + _k252;
-    let _k254 = -(_k187 * _k241) + _k242 * _k188;
-    let _k255 = _k251 * _k188;
-    let _k256 = _k245 * _k187;
-    let _k257 = -(0.03745 * _k254) + _k255 + _k256;
-    let _k258 = _k194 * _k253 + _k195 * _k257;
-    let _k259 = _k243 * _k195 + _k194 * _k254;
-    let _k260 = -(_k194 * _k257) + _k195 * _k253;
-    let _k261 = u_HR_HFE + u_HR_KFE + _k238 + _k239;
-    let _k262 = 0.0002972952667644 * _k259 + 0.03763607 * _k260
-        - 0.0038482516772413 * _k261;
-    let _k263 = _k258 * _k262;
-    let _k264 = u_HR_HAA * _k241;
-    let _k265 = base_wz_dot * _k180;
-    let _k266 = base_wy_dot * _k181;
-    let _k267 = u_HR_HFE_dot + u_HR_KFE_dot + _k264 + _k265 + _k266;
-    let _k268 = 0.0005426192213171667 * _k267;
-    let _k269 = _k195 * _k254 - _k194 * _k243;
-    let _k270 = _k247 * _k180;
-    let _k271 = _k249 * _k181;
-    let _k272 = 0.16 * _k254 + _k270 + _k271;
-    let _k273 = -(0.0002972952667644 * _k258) + 0.0005446477058047093 * _k269
-        + 0.0038482516772413 * _k272;
-    let _k274 = _k273 * _k259;
-    let _k275 = _k238 + _k239;
-    let _k276 = -(base_wy_dot * _k180) - u_HR_HAA * _k275 + base_wz_dot * _k181;
-    let _k277 = base_wx_dot + u_HR_HAA_dot;
-    let _k278 = _k188 * _k276 + _k187 * _k277 + u_HR_HFE * _k254;
-    let _k279 = _k188 * _k277 - _k187 * _k276 - u_HR_HFE * _k243;
-    let _k280 = _k278 * _k195 + u_HR_KFE * _k269 + _k194 * _k279;
-    let _k281 = -(3.3497340042275575e-5 * _k280);
-    let _k282 = -(0.0002972952667644 * _k269) + 0.03763607 * _k258;
-    let _k283 = -(_k260 * _k282);
-    let _k284 = base_vx_dot + 0.0875 * base_wz_dot + _k133 + 0.014 * _k276;
-    let _k285 = _k284 * _k187;
-    let _k286 = _k246 + _k252;
-    let _k287 = u_HR_HFE * _k286;
-    let _k288 = base_vy_dot + _k85 - 0.1946 * base_wz_dot;
-    let _k289 = -(_k288 * _k180);
-    let _k290 = base_vz_dot + _k82 - (-(0.1946 * base_wy_dot) + 0.0875 * base_wx_dot);
-    let _k291 = _k290 * _k181;
-    let _k292 = _k270 + _k271;
-    let _k293 = -(u_HR_HAA * _k292);
-    let _k294 = _k289 + _k291 - 0.014 * _k277 + _k293;
-    let _k295 = _k188 * _k294;
-    let _k296 = -(0.03745 * _k279) + _k285 + _k287 + _k295;
-    let _k297 = _k284 * _k188;
-    let _k298 = u_HR_HFE_dot + _k264 + _k265 + _k266;
-    let _k299 = -(_k187 * _k294);
-    let _k300 = _k255 + _k256;
-    let _k301 = -(u_HR_HFE * _k300);
-    let _k302 = _k297 - (0.16 * _k298 - 0.03745 * _k278) + _k299 + _k301;
-    let _k303 = -(_k194 * _k296) + _k302 * _k195 - u_HR_KFE * _k258;
-    let _k304 = -(0.0038482516772413 * _k303);
-    let _k305 = 0.0002972952667644 * _k260 - 3.3497340042275575e-5 * _k261
-        + 5.03848448754259e-6 * _k259;
-    let _k306 = -(_k269 * _k305);
-    let _k307 = _k237
-        * (-tau_HR_KFE + (_k263 + _k268 + _k274 + _k281 + _k283 + _k304 + _k306));
-    let _k308 = 0.14853845 * _k300 + 2.0453744565e-6 * _k240
-        - 0.0028754860404785 * _k254;
-    let _k309 = 0.14853845 * _k292;
-    let _k310 = _k309 + 0.01169101578415 * _k254 - 2.0453744565e-6 * _k243;
-    let _k311 = -(0.0002730308797879413 * _k243) + 2.0453744565e-6 * _k300
-        - 3.9595442777388946e-8 * _k254 - 0.01169101578415 * _k286
-        + 0.0013320948074879001 * _k240;
-    let _k312 = -(0.0002730308797879413 * _k240) + 0.0028754860404785 * _k286
-        - 1.609852873477455e-7 * _k254 - 2.0453744565e-6 * _k292
-        + 8.590521094399053e-5 * _k243;
-    let _k313 = 0.03763607 * _k272 + 0.0038482516772413 * _k269;
-    let _k314 = -(u_HR_KFE * _k259) + _k279 * _k195 - _k194 * _k278;
-    let _k315 = _k248 + _k250;
-    let _k316 = u_HR_HAA * _k315;
-    let _k317 = _k288 * _k181;
-    let _k318 = _k180 * _k290;
-    let _k319 = _k316 + _k317 + _k318 + 0.16 * _k279;
-    let _k320 = -(3.3497340042275575e-5 * _k259) - 0.0038482516772413 * _k260
-        + 0.0005426192213171667 * _k261;
-    let _k321 = _k194 * _k302 + u_HR_KFE * _k260 + _k195 * _k296;
-    let _k322 = -(_k258 * _k313) + _k261 * _k305 + 0.0005446477058047093 * _k314
-        + 0.0038482516772413 * _k319 - _k320 * _k259 + _k272 * _k282
-        - 0.0002972952667644 * _k321;
-    let _k323 = _k261 * _k282 - _k313 * _k259 - 0.0038482516772413 * _k267
-        + 0.03763607 * _k303 + 0.0002972952667644 * _k280;
-    let _k324 = -(_k194 * _k323);
-    let _k325 = 0.03763607 * _k321 - 0.0002972952667644 * _k314 + _k269 * _k313
-        - _k261 * _k262;
-    let _k326 = _k195 * _k325;
-    let _k327 = _k316 + _k317 + _k318;
-    let _k328 = _k285 + _k287 + _k295;
-    let _k329 = _k260 * _k313 + 0.0002972952667644 * _k303 + _k269 * _k320
-        + 5.03848448754259e-6 * _k280 - _k273 * _k261 - 3.3497340042275575e-5 * _k267
-        - _k272 * _k262;
-    let _k330 = 0.0028754860404785 * _k243 + 0.14853845 * _k286
-        - 0.01169101578415 * _k240;
-    let _k331 = _k195 * _k323;
-    let _k332 = _k194 * _k325;
-    let _k333 = _k331 + _k332;
-    let _k334 = 0.01169101578415 * _k292;
-    let _k335 = -(1.609852873477455e-7 * _k243) + _k334 + 0.0013868999621022783 * _k254
-        - 0.0028754860404785 * _k300 - 3.9595442777388946e-8 * _k240;
-    let _k336 = _k297 + _k299 + _k301;
-    let _k337 = -(0.0014853845 * (_k289 + _k291 + _k293))
-        + 7.02001578415e-5 * (_k264 + _k265 + _k266)
-        + (0.0013868999621022783 * _k279 - 1.609852873477455e-7 * _k278 + _k308 * _k292
-            - 3.9595442777388946e-8 * _k298 - _k310 * _k300 - _k311 * _k243
-            + _k312 * _k240 + _k195 * _k322 - 0.03745 * (_k324 + _k326)
-            + 0.01169101578415 * _k327 - 0.0028754860404785 * _k328
-            + 0.16
-                * (0.0038482516772413 * _k314 + 0.03763607 * _k319 + _k259 * _k262
-                    - _k269 * _k282) + _k194 * _k329) * _k188
-        + _k292
-            * (-(0.0014853845 * _k242) + 0.14853845 * _k315 - 0.01169101578415 * _k275)
-        - _k315 * (0.01169101578415 * _k241 + _k309)
-        + _k187
-            * (_k311 * _k254 - 1.609852873477455e-7 * _k279
-                - 0.0002730308797879413 * _k298 - _k330 * _k292 - 2.0453744565e-6 * _k327
-                + 0.03745 * _k333 + _k286 * _k310 - _k240 * _k335 + _k329 * _k195
-                + 0.0028754860404785 * _k336 + 8.590521094399053e-5 * _k278
-                - _k194 * _k322)
-        - 0.014
-            * ((_k310 * _k254 - 0.0028754860404785 * _k279 + 0.14853845 * _k328 + _k324
-                - _k330 * _k240 + 2.0453744565e-6 * _k298 + _k326) * _k188
-                - _k187
-                    * (_k308 * _k240 + 0.14853845 * _k336 - 0.01169101578415 * _k298
-                        + _k331 - _k243 * _k310 + _k332 + 0.0028754860404785 * _k278))
-        - _k241
-            * (0.001332094779323094 * _k275 - 0.01169101578415 * _k315
-                + 7.02001578415e-5 * _k242)
-        + _k275
-            * (0.001346088624323094 * _k241 + 0.0014853845 * (base_vx + _k244) + _k334)
-        + 4.5093845e-5 * _k277;
-    let _k338 = _k237 * (-tau_HR_HAA + _k337);
-    let _k339 = _k237
-        * ((_k263 - _k312 * _k254 + _k268 - 0.0002730308797879413 * _k278 + _k274
-            + _k243 * _k335 - 0.01169101578415 * _k336 + 0.0013320948074879001 * _k298
-            + _k281 + _k283 + _k330 * _k300 + _k304 - _k286 * _k308
-            - 3.9595442777388946e-8 * _k279 + 2.0453744565e-6 * _k328 - 0.16 * _k333)
-            + (_k306) - tau_HR_HFE);
-    _out[0] = _k64 * _k170 + _k178 * _k72 - _k179 * _k73;
-    _out[1] = (_k68 * _k71 - _k67 * _k59) * _k179
-        - (-(_k74 * _k59) + _k68 * _k63) * _k170
-        - _k178 * (-(_k67 * _k63) + _k71 * _k74);
-    _out[2] = _k178 * (_k70 * _k74 - _k43 * _k67) + (_k68 * _k43 - _k61 * _k74) * _k170
-        - _k179 * (_k68 * _k70 - _k61 * _k67);
-    _out[3] = _k307 * _k229 + _k338 * _k234 - _k236 * _k339;
-    _out[4] = -(_k338 * (-(_k226 * _k208) + _k235 * _k232))
-        - _k307 * (_k230 * _k226 - _k235 * _k221)
-        + (_k230 * _k232 - _k221 * _k208) * _k339;
-    _out[5] = (-(_k224 * _k208) + _k235 * _k233) * _k338
-        - (-(_k228 * _k208) + _k230 * _k233) * _k339
-        + _k307 * (_k230 * _k224 - _k235 * _k228);
+    let (_k0, _k1) = ::libm::sincos(FL_HAA);
+    let _k2 = base_wy * _k1;
+    let _k3 = base_wz * _k0;
+    let _k4 = u_FL_HFE + _k2 + _k3;
+    let (_k5, _k6) = ::libm::sincos(FL_HFE);
+    let _k7 = base_wz * _k1 - base_wy * _k0;
+    let _k8 = base_wx + u_FL_HAA;
+    let _k9 = -(_k5 * _k7) + _k6 * _k8;
+    let _k10 = base_vy + 0.1946 * base_wz;
+    let _k11 = _k10 * _k1;
+    let _k12 = -(0.0875 * base_wx);
+    let _k13 = 0.1946 * base_wy;
+    let _k14 = base_vz - (_k12 + _k13);
+    let _k15 = _k14 * _k0;
+    let _k16 = _k11 + _k15;
+    let _k17 = _k6 * _k7 + _k5 * _k8;
+    let _k18 = -(0.0875 * base_wz);
+    let _k19 = base_vx + _k18 - 0.014 * _k7;
+    let _k20 = _k6 * _k19;
+    let _k21 = -(_k10 * _k0);
+    let _k22 = _k14 * _k1;
+    let _k23 = _k21 + 0.014 * _k8 + _k22;
+    let _k24 = -(_k5 * _k23);
+    let _k25 = _k20 + _k24;
+    let _k26 = 0.0002730308797879413 * _k4 + 1.609852873477455e-7 * _k9
+        + 2.0453744565e-6 * _k16 + 8.590521094399053e-5 * _k17
+        - 0.0028754860404785 * _k25;
+    let _k27 = -(_k26 * _k9);
+    let _k28 = _k6 * _k23;
+    let _k29 = _k5 * _k19;
+    let _k30 = _k28 + _k29;
+    let _k31 = -(2.0453744565e-6 * _k4) + 0.0028754860404785 * _k9 + 0.14853845 * _k30;
+    let _k32 = -(_k31 * _k25);
+    let (_k33, _k34) = ::libm::sincos(FL_KFE);
+    let _k35 = _k34 * _k9 - _k33 * _k17;
+    let _k36 = 0.03745 * _k9 + _k28 + _k29;
+    let _k37 = _k20 - (0.03745 * _k17 + 0.16 * _k4) + _k24;
+    let _k38 = _k36 * _k34 + _k37 * _k33;
+    let _k39 = 0.0002972952667644 * _k35 + 0.03763607 * _k38;
+    let _k40 = _k37 * _k34 - _k36 * _k33;
+    let _k41 = -(_k39 * _k40);
+    let _k42 = u_FL_HFE * _k25;
+    let _k43 = -(0.0875 * base_wz_dot);
+    let _k44 = base_qy * base_qw;
+    let _k45 = base_qx * base_qz;
+    let _k46 = -_k44 + _k45;
+    let _k47 = 19.62 * _k46;
+    let _k48 = _k2 + _k3;
+    let _k49 = -(base_wy_dot * _k0) + base_wz_dot * _k1 - u_FL_HAA * _k48;
+    let _k50 = base_vx_dot + _k43 + _k47 - 0.014 * _k49;
+    let _k51 = _k5 * _k50;
+    let _k52 = -(u_FL_HAA * _k16);
+    let _k53 = base_wx_dot + u_FL_HAA_dot;
+    let _k54 = base_qx * base_qx;
+    let _k55 = base_qy * base_qy;
+    let _k56 = 1.0 - 2.0 * (_k54 + _k55);
+    let _k57 = 9.81 * _k56;
+    let _k58 = 0.1946 * base_wy_dot;
+    let _k59 = -(0.0875 * base_wx_dot);
+    let _k60 = base_vz_dot + _k57 - (_k58 + _k59);
+    let _k61 = _k60 * _k1;
+    let _k62 = base_qy * base_qz;
+    let _k63 = base_qx * base_qw;
+    let _k64 = _k62 + _k63;
+    let _k65 = 19.62 * _k64;
+    let _k66 = base_vy_dot + 0.1946 * base_wz_dot + _k65;
+    let _k67 = -(_k0 * _k66);
+    let _k68 = _k52 + 0.014 * _k53 + _k61 + _k67;
+    let _k69 = _k6 * _k68;
+    let _k70 = _k42 + _k51 + _k69;
+    let _k71 = -(2.0453744565e-6 * _k70);
+    let _k72 = -(_k5 * _k68);
+    let _k73 = _k50 * _k6;
+    let _k74 = -(u_FL_HFE * _k30);
+    let _k75 = _k72 + _k73 + _k74;
+    let _k76 = -(0.01169101578415 * _k75);
+    let _k77 = _k34 * _k17 + _k33 * _k9;
+    let _k78 = u_FL_KFE + u_FL_HFE + _k2 + _k3;
+    let _k79 = -(0.0002972952667644 * _k77) + 0.03763607 * _k40
+        - 0.0038482516772413 * _k78;
+    let _k80 = _k38 * _k79;
+    let _k81 = -(u_FL_HFE * _k17) - _k5 * _k49 + _k53 * _k6;
+    let _k82 = -(3.9595442777388946e-8 * _k81);
+    let _k83 = -(0.01169101578415 * _k4) - 0.0028754860404785 * _k17 + 0.14853845 * _k25;
+    let _k84 = _k30 * _k83;
+    let _k85 = -(0.0002972952667644 * _k40) + 5.03848448754259e-6 * _k77
+        + 3.3497340042275575e-5 * _k78;
+    let _k86 = -(_k85 * _k35);
+    let _k87 = _k6 * _k49 + _k5 * _k53 + u_FL_HFE * _k9;
+    let _k88 = u_FL_KFE * _k35 + _k34 * _k87 + _k81 * _k33;
+    let _k89 = 3.3497340042275575e-5 * _k88;
+    let _k90 = _k42 + 0.03745 * _k81 + _k51 + _k69;
+    let _k91 = u_FL_HAA * _k7;
+    let _k92 = base_wy_dot * _k1;
+    let _k93 = base_wz_dot * _k0;
+    let _k94 = u_FL_HFE_dot + _k91 + _k92 + _k93;
+    let _k95 = -(0.03745 * _k87 + 0.16 * _k94) + _k72 + _k73 + _k74;
+    let _k96 = -(_k90 * _k33) + _k95 * _k34 - u_FL_KFE * _k38;
+    let _k97 = -(0.0038482516772413 * _k96);
+    let _k98 = _k11 + _k15 + 0.16 * _k9;
+    let _k99 = 0.0038482516772413 * _k35 + 0.03763607 * _k98;
+    let _k100 = u_FL_KFE_dot + u_FL_HFE_dot + _k91 + _k92 + _k93;
+    let _k101 = -(_k99 * _k77) + 0.03763607 * _k96 - 0.0002972952667644 * _k88
+        + _k39 * _k78 - 0.0038482516772413 * _k100;
+    let _k102 = _k34 * _k101;
+    let _k103 = _k90 * _k34 + u_FL_KFE * _k40 + _k95 * _k33;
+    let _k104 = -(_k87 * _k33) - u_FL_KFE * _k77 + _k81 * _k34;
+    let _k105 = 0.03763607 * _k103 - _k79 * _k78 + 0.0002972952667644 * _k104
+        + _k99 * _k35;
+    let _k106 = _k105 * _k33;
+    let _k107 = _k102 + _k106;
+    let _k108 = -(0.16 * _k107);
+    let _k109 = 0.0005426192213171667 * _k100;
+    let _k110 = 0.0013320948074879001 * _k94;
+    let _k111 = 1.609852873477455e-7 * _k17 + 0.0013868999621022783 * _k9
+        - 3.9595442777388946e-8 * _k4 + 0.01169101578415 * _k16
+        + 0.0028754860404785 * _k30;
+    let _k112 = _k17 * _k111;
+    let _k113 = 0.0002730308797879413 * _k87;
+    let _k114 = 0.0002972952667644 * _k38 + 0.0038482516772413 * _k98
+        + 0.0005446477058047093 * _k35;
+    let _k115 = _k114 * _k77;
+    let _k116 = (_k27 + _k32 + _k41 + _k71 + _k76 + _k80 + _k82 + _k84 + _k86 + _k89
+        + _k97 + _k108 + _k109 + _k110 + _k112 + _k113) + (_k115) - tau_FL_HFE;
+    let _k117 = base_qx * base_qy;
+    let _k118 = base_qz * base_qw;
+    let _k119 = _k117 + _k118;
+    let _k120 = 0.3892 * _k119;
+    let _k121 = base_qz * base_qz;
+    let _k122 = 1.0 - 2.0 * (_k121 + _k54);
+    let _k123 = 0.0875 * _k122;
+    let _k124 = _k62 - _k63;
+    let _k125 = _k122 * _k1 + 2.0 * _k124 * _k0;
+    let _k126 = 0.014 * _k125;
+    let _k127 = -(_k122 * _k0) + 2.0 * _k124 * _k1;
+    let _k128 = 2.0 * _k5 * _k119 + _k127 * _k6;
+    let _k129 = -(0.16 * _k128);
+    let _k130 = 0.03745 * _k125;
+    let _k131 = -(0.16 * (_k128 * _k34 + (-(_k5 * _k127) + 2.0 * _k6 * _k119) * _k33));
+    let _k132 = 0.008 * _k125;
+    let _k133 = base_y + _k120 - (base_y + _k120 + _k123 + _k126) + _k123 + _k129 + _k130
+        + _k131 + _k132 + _k126;
+    let _k134 = 2.0 * _k64 * _k1 + _k0 * _k56;
+    let _k135 = -(2.0 * _k64 * _k0) + _k1 * _k56;
+    let _k136 = 2.0 * _k5 * _k46 + _k135 * _k6;
+    let _k137 = -(0.16 * (_k33 * (2.0 * _k6 * _k46 - _k5 * _k135) + _k136 * _k34));
+    let _k138 = 0.175 * _k64;
+    let _k139 = 0.008 * _k134;
+    let _k140 = 0.014 * _k134;
+    let _k141 = 0.03745 * _k134;
+    let _k142 = 0.3892 * _k46;
+    let _k143 = -(0.16 * _k136);
+    let _k144 = base_z + _k137 + _k138 + _k139 + _k140 + _k141
+        - (base_z + _k138 + _k140 + _k142) + _k143 + _k142;
+    let _k145 = -(_k133 * _k134) + _k125 * _k144;
+    let _k146 = _k117 - _k118;
+    let (_k147, _k148) = ::libm::sincos(HR_HAA);
+    let (_k149, _k150) = ::libm::sincos(HR_HFE);
+    let _k151 = base_wz * _k148 - base_wy * _k147;
+    let _k152 = base_wx + u_HR_HAA;
+    let _k153 = _k150 * _k151 + _k152 * _k149;
+    let _k154 = 0.0875 * base_wz;
+    let _k155 = base_vx + 0.014 * _k151 + _k154;
+    let _k156 = _k155 * _k150;
+    let _k157 = 0.0875 * base_wx;
+    let _k158 = -(0.1946 * base_wy);
+    let _k159 = base_vz - (_k157 + _k158);
+    let _k160 = _k159 * _k148;
+    let _k161 = base_vy - 0.1946 * base_wz;
+    let _k162 = -(_k161 * _k147);
+    let _k163 = _k160 - 0.014 * _k152 + _k162;
+    let _k164 = -(_k163 * _k149);
+    let _k165 = _k156 + _k164;
+    let _k166 = base_wy * _k148;
+    let _k167 = base_wz * _k147;
+    let _k168 = u_HR_HFE + _k166 + _k167;
+    let _k169 = 0.0028754860404785 * _k153 + 0.14853845 * _k165
+        - 0.01169101578415 * _k168;
+    let (_k170, _k171) = ::libm::sincos(HR_KFE);
+    let _k172 = -(_k149 * _k151) + _k152 * _k150;
+    let _k173 = _k153 * _k171 + _k170 * _k172;
+    let _k174 = base_wx_dot + u_HR_HAA_dot;
+    let _k175 = _k166 + _k167;
+    let _k176 = -(base_wy_dot * _k147) - u_HR_HAA * _k175 + base_wz_dot * _k148;
+    let _k177 = _k150 * _k174 - _k149 * _k176 - u_HR_HFE * _k153;
+    let _k178 = _k150 * _k176 + _k149 * _k174 + u_HR_HFE * _k172;
+    let _k179 = -(u_HR_KFE * _k173) + _k177 * _k171 - _k170 * _k178;
+    let _k180 = 0.0038482516772413 * _k179;
+    let _k181 = _k160 + _k162;
+    let _k182 = u_HR_HAA * _k181;
+    let _k183 = base_vy_dot + _k65 - 0.1946 * base_wz_dot;
+    let _k184 = _k183 * _k148;
+    let _k185 = -(0.1946 * base_wy_dot);
+    let _k186 = 0.0875 * base_wx_dot;
+    let _k187 = base_vz_dot + _k57 - (_k185 + _k186);
+    let _k188 = _k147 * _k187;
+    let _k189 = _k182 + _k184 + _k188 + 0.16 * _k177;
+    let _k190 = 0.03763607 * _k189;
+    let _k191 = _k163 * _k150;
+    let _k192 = _k155 * _k149;
+    let _k193 = -(0.03745 * _k172) + _k191 + _k192;
+    let _k194 = -(0.16 * _k168 - 0.03745 * _k153) + _k156 + _k164;
+    let _k195 = -(_k170 * _k193) + _k171 * _k194;
+    let _k196 = u_HR_HFE + u_HR_KFE + _k166 + _k167;
+    let _k197 = 0.0002972952667644 * _k173 + 0.03763607 * _k195
+        - 0.0038482516772413 * _k196;
+    let _k198 = _k173 * _k197;
+    let _k199 = base_vx + _k154;
+    let _k200 = 0.14853845 * _k199;
+    let _k201 = _k200 + 0.0014853845 * _k151;
+    let _k202 = _k182 + _k184 + _k188;
+    let _k203 = 0.14853845 * _k202;
+    let _k204 = _k171 * _k172 - _k170 * _k153;
+    let _k205 = _k170 * _k194 + _k171 * _k193;
+    let _k206 = -(0.0002972952667644 * _k204) + 0.03763607 * _k205;
+    let _k207 = -(_k204 * _k206);
+    let _k208 = _k191 + _k192;
+    let _k209 = 0.14853845 * _k208 + 2.0453744565e-6 * _k168
+        - 0.0028754860404785 * _k172;
+    let _k210 = -(0.0014853845 * _k152) + 0.14853845 * _k181 - 0.01169101578415 * _k175;
+    let _k211 = _k153 * _k169 + _k180 + _k190 + _k198 + _k201 * _k151 + _k203 + _k203
+        + _k207 - 2.0453744565e-6 * _k178 - _k209 * _k172 - _k152 * _k210
+        + 0.01169101578415 * _k176 + 0.01169101578415 * _k177;
+    let _k212 = _k148 * _k211;
+    let _k213 = _k91 + _k92 + _k93;
+    let _k214 = _k52 + _k61 + _k67;
+    let _k215 = 0.14853845 * _k16;
+    let _k216 = _k215 - 0.01169101578415 * _k7;
+    let _k217 = base_vx + _k18;
+    let _k218 = 0.14853845 * _k217;
+    let _k219 = -(0.0014853845 * _k7) + _k218;
+    let _k220 = _k215 + 0.01169101578415 * _k9 + 2.0453744565e-6 * _k17;
+    let _k221 = _k105 * _k34;
+    let _k222 = -(_k33 * _k101);
+    let _k223 = _k220 * _k9 - 2.0453744565e-6 * _k94 + 0.0028754860404785 * _k81 + _k221
+        + 0.14853845 * _k70 + _k222 - _k4 * _k83;
+    let _k224 = _k6 * _k223;
+    let _k225 = _k102 + 0.14853845 * _k75 - 0.01169101578415 * _k94 + _k106
+        - _k220 * _k17 - 0.0028754860404785 * _k87 + _k31 * _k4;
+    let _k226 = -(_k5 * _k225);
+    let _k227 = 0.01169101578415 * _k213 + 0.0014853845 * _k53 + 0.14853845 * _k214
+        + _k8 * _k216 - _k48 * _k219 + _k224 + _k226;
+    let _k228 = -(_k227 * _k0);
+    let _k229 = -(_k183 * _k147);
+    let _k230 = _k187 * _k148;
+    let _k231 = _k159 * _k147;
+    let _k232 = _k161 * _k148;
+    let _k233 = _k231 + _k232;
+    let _k234 = -(u_HR_HAA * _k233);
+    let _k235 = _k229 + _k230 + _k234;
+    let _k236 = 0.14853845 * _k233;
+    let _k237 = _k236 + 0.01169101578415 * _k172 - 2.0453744565e-6 * _k153;
+    let _k238 = 0.0875 * base_wz_dot;
+    let _k239 = base_vx_dot + _k238 + _k47 + 0.014 * _k176;
+    let _k240 = _k239 * _k149;
+    let _k241 = u_HR_HFE * _k165;
+    let _k242 = _k229 + _k230 - 0.014 * _k174 + _k234;
+    let _k243 = _k150 * _k242;
+    let _k244 = _k240 + _k241 + _k243;
+    let _k245 = 0.16 * _k172 + _k231 + _k232;
+    let _k246 = 0.03763607 * _k245 + 0.0038482516772413 * _k204;
+    let _k247 = u_HR_HAA * _k151;
+    let _k248 = base_wz_dot * _k147;
+    let _k249 = base_wy_dot * _k148;
+    let _k250 = u_HR_HFE_dot + u_HR_KFE_dot + _k247 + _k248 + _k249;
+    let _k251 = -(0.03745 * _k177) + _k240 + _k241 + _k243;
+    let _k252 = _k239 * _k150;
+    let _k253 = u_HR_HFE_dot + _k247 + _k248 + _k249;
+    let _k254 = -(_k149 * _k242);
+    let _k255 = -(u_HR_HFE * _k208);
+    let _k256 = _k252 - (0.16 * _k253 - 0.03745 * _k178) + _k254 + _k255;
+    let _k257 = -(_k170 * _k251) + _k256 * _k171 - u_HR_KFE * _k205;
+    let _k258 = _k178 * _k171 + u_HR_KFE * _k204 + _k170 * _k177;
+    let _k259 = _k196 * _k206 - _k246 * _k173 - 0.0038482516772413 * _k250
+        + 0.03763607 * _k257 + 0.0002972952667644 * _k258;
+    let _k260 = -(_k170 * _k259);
+    let _k261 = _k170 * _k256 + u_HR_KFE * _k195 + _k171 * _k251;
+    let _k262 = 0.03763607 * _k261 - 0.0002972952667644 * _k179 + _k204 * _k246
+        - _k196 * _k197;
+    let _k263 = _k171 * _k262;
+    let _k264 = _k237 * _k172 - 0.0028754860404785 * _k177 + 0.14853845 * _k244 + _k260
+        - _k169 * _k168 + 2.0453744565e-6 * _k253 + _k263;
+    let _k265 = _k264 * _k150;
+    let _k266 = _k252 + _k254 + _k255;
+    let _k267 = _k171 * _k259;
+    let _k268 = _k170 * _k262;
+    let _k269 = _k209 * _k168 + 0.14853845 * _k266 - 0.01169101578415 * _k253 + _k267
+        - _k153 * _k237 + _k268 + 0.0028754860404785 * _k178;
+    let _k270 = -(_k149 * _k269);
+    let _k271 = _k247 + _k248 + _k249;
+    let _k272 = 0.01169101578415 * _k151 + _k236;
+    let _k273 = 0.14853845 * _k235 + _k265 + _k270 - _k201 * _k175
+        - 0.01169101578415 * _k271 + _k152 * _k272 - 0.0014853845 * _k174;
+    let _k274 = -(_k273 * _k147);
+    let _k275 = base_wx_dot + u_FR_HAA_dot;
+    let (_k276, _k277) = ::libm::sincos(FR_HFE);
+    let (_k278, _k279) = ::libm::sincos(FR_HAA);
+    let _k280 = base_wy * _k279;
+    let _k281 = base_wz * _k278;
+    let _k282 = _k280 + _k281;
+    let _k283 = -(base_wy_dot * _k278) + base_wz_dot * _k279 - u_FR_HAA * _k282;
+    let _k284 = base_wx + u_FR_HAA;
+    let _k285 = base_wz * _k279 - base_wy * _k278;
+    let _k286 = _k277 * _k284 - _k285 * _k276;
+    let _k287 = _k277 * _k283 + _k276 * _k275 + u_FR_HFE * _k286;
+    let (_k288, _k289) = ::libm::sincos(FR_KFE);
+    let _k290 = _k276 * _k284 + _k285 * _k277;
+    let _k291 = _k286 * _k288 + _k290 * _k289;
+    let _k292 = _k277 * _k275 - _k276 * _k283 - u_FR_HFE * _k290;
+    let _k293 = -(_k287 * _k288) - u_FR_KFE * _k291 + _k292 * _k289;
+    let _k294 = base_vz - (_k157 + _k13);
+    let _k295 = _k294 * _k278;
+    let _k296 = _k279 * _k10;
+    let _k297 = _k295 + _k296 + 0.16 * _k286;
+    let _k298 = _k286 * _k289 - _k288 * _k290;
+    let _k299 = 0.03763607 * _k297 + 0.0038482516772413 * _k298;
+    let _k300 = u_FR_HFE + u_FR_KFE + _k280 + _k281;
+    let _k301 = -(_k10 * _k278);
+    let _k302 = _k294 * _k279;
+    let _k303 = _k301 - 0.014 * _k284 + _k302;
+    let _k304 = _k303 * _k277;
+    let _k305 = base_vx + 0.014 * _k285 + _k154;
+    let _k306 = _k276 * _k305;
+    let _k307 = _k304 + _k306 - 0.03745 * _k286;
+    let _k308 = -(_k276 * _k303);
+    let _k309 = u_FR_HFE + _k280 + _k281;
+    let _k310 = _k277 * _k305;
+    let _k311 = _k308 - (0.16 * _k309 - 0.03745 * _k290) + _k310;
+    let _k312 = -(_k288 * _k307) + _k311 * _k289;
+    let _k313 = 0.0002972952667644 * _k291 - 0.0038482516772413 * _k300
+        + 0.03763607 * _k312;
+    let _k314 = _k308 + _k310;
+    let _k315 = u_FR_HFE * _k314;
+    let _k316 = base_vx_dot + 0.014 * _k283 + _k238 + _k47;
+    let _k317 = _k276 * _k316;
+    let _k318 = base_vz_dot - (_k186 + _k58) + _k57;
+    let _k319 = _k318 * _k279;
+    let _k320 = -(_k66 * _k278);
+    let _k321 = _k295 + _k296;
+    let _k322 = -(u_FR_HAA * _k321);
+    let _k323 = _k319 + _k320 - 0.014 * _k275 + _k322;
+    let _k324 = _k277 * _k323;
+    let _k325 = _k315 + _k317 - 0.03745 * _k292 + _k324;
+    let _k326 = -(_k276 * _k323);
+    let _k327 = u_FR_HAA * _k285;
+    let _k328 = base_wz_dot * _k278;
+    let _k329 = base_wy_dot * _k279;
+    let _k330 = u_FR_HFE_dot + _k327 + _k328 + _k329;
+    let _k331 = _k304 + _k306;
+    let _k332 = -(u_FR_HFE * _k331);
+    let _k333 = _k277 * _k316;
+    let _k334 = _k326 - (-(0.03745 * _k287) + 0.16 * _k330) + _k332 + _k333;
+    let _k335 = u_FR_KFE * _k312 + _k325 * _k289 + _k288 * _k334;
+    let _k336 = -(0.0002972952667644 * _k293) + _k299 * _k298 - _k313 * _k300
+        + 0.03763607 * _k335;
+    let _k337 = _k336 * _k289;
+    let _k338 = _k307 * _k289 + _k311 * _k288;
+    let _k339 = 0.03763607 * _k338 - 0.0002972952667644 * _k298;
+    let _k340 = -(u_FR_KFE * _k338) - _k325 * _k288 + _k334 * _k289;
+    let _k341 = u_FR_HFE_dot + u_FR_KFE_dot + _k327 + _k328 + _k329;
+    let _k342 = _k287 * _k289 + _k292 * _k288 + u_FR_KFE * _k298;
+    let _k343 = _k339 * _k300 + 0.03763607 * _k340 - 0.0038482516772413 * _k341
+        - _k291 * _k299 + 0.0002972952667644 * _k342;
+    let _k344 = -(_k343 * _k288);
+    let _k345 = 0.14853845 * _k321;
+    let _k346 = _k345 - 2.0453744565e-6 * _k290 + 0.01169101578415 * _k286;
+    let _k347 = _k315 + _k317 + _k324;
+    let _k348 = -(0.01169101578415 * _k309) + 0.0028754860404785 * _k290
+        + 0.14853845 * _k314;
+    let _k349 = _k337 + _k344 - 0.0028754860404785 * _k292 + _k286 * _k346
+        + 2.0453744565e-6 * _k330 + 0.14853845 * _k347 - _k309 * _k348;
+    let _k350 = _k277 * _k349;
+    let _k351 = _k327 + _k328 + _k329;
+    let _k352 = _k200 + 0.0014853845 * _k285;
+    let _k353 = _k345 - 0.01169101578415 * _k285;
+    let _k354 = _k343 * _k289;
+    let _k355 = 0.14853845 * _k331 - 0.0028754860404785 * _k286
+        + 2.0453744565e-6 * _k309;
+    let _k356 = _k288 * _k336;
+    let _k357 = _k326 + _k332 + _k333;
+    let _k358 = _k354 + 0.0028754860404785 * _k287 + _k309 * _k355 + _k356
+        - 0.01169101578415 * _k330 + 0.14853845 * _k357 - _k290 * _k346;
+    let _k359 = -(_k276 * _k358);
+    let _k360 = _k319 + _k320 + _k322;
+    let _k361 = -(0.0014853845 * _k275) + _k350 + 0.01169101578415 * _k351
+        - _k352 * _k282 + _k284 * _k353 + _k359 + 0.14853845 * _k360;
+    let _k362 = -(_k361 * _k278);
+    let (_k363, _k364) = ::libm::sincos(HL_HAA);
+    let _k365 = base_wx + u_HL_HAA;
+    let (_k366, _k367) = ::libm::sincos(HL_HFE);
+    let _k368 = base_wz * _k364 - base_wy * _k363;
+    let _k369 = _k365 * _k366 + _k367 * _k368;
+    let _k370 = base_wy * _k364;
+    let _k371 = base_wz * _k363;
+    let _k372 = _k370 + _k371;
+    let _k373 = base_wz_dot * _k364 - base_wy_dot * _k363 - u_HL_HAA * _k372;
+    let _k374 = base_wx_dot + u_HL_HAA_dot;
+    let _k375 = -(u_HL_HFE * _k369) - _k373 * _k366 + _k367 * _k374;
+    let _k376 = _k183 * _k364;
+    let _k377 = base_vz - (_k12 + _k158);
+    let _k378 = _k377 * _k364;
+    let _k379 = -(_k161 * _k363);
+    let _k380 = _k378 + _k379;
+    let _k381 = u_HL_HAA * _k380;
+    let _k382 = base_vz_dot + _k57 - (_k185 + _k59);
+    let _k383 = _k363 * _k382;
+    let _k384 = _k376 + _k381 + 0.16 * _k375 + _k383;
+    let _k385 = 0.03763607 * _k384;
+    let (_k386, _k387) = ::libm::sincos(HL_KFE);
+    let _k388 = _k378 + _k379 + 0.014 * _k365;
+    let _k389 = -(_k388 * _k366);
+    let _k390 = base_vx + _k18 - 0.014 * _k368;
+    let _k391 = _k367 * _k390;
+    let _k392 = u_HL_HFE + _k370 + _k371;
+    let _k393 = _k389 + _k391 - (0.16 * _k392 + 0.03745 * _k369);
+    let _k394 = _k390 * _k366;
+    let _k395 = -(_k368 * _k366) + _k367 * _k365;
+    let _k396 = _k367 * _k388;
+    let _k397 = _k394 + 0.03745 * _k395 + _k396;
+    let _k398 = _k386 * _k393 + _k387 * _k397;
+    let _k399 = _k387 * _k395 - _k369 * _k386;
+    let _k400 = 0.03763607 * _k398 + 0.0002972952667644 * _k399;
+    let _k401 = -(_k400 * _k399);
+    let _k402 = _k394 + _k396;
+    let _k403 = -(2.0453744565e-6 * _k392) + 0.14853845 * _k402
+        + 0.0028754860404785 * _k395;
+    let _k404 = -(0.01169101578415 * _k372) + 0.0014853845 * _k365 + 0.14853845 * _k380;
+    let _k405 = _k376 + _k381 + _k383;
+    let _k406 = 0.14853845 * _k405;
+    let _k407 = _k389 + _k391;
+    let _k408 = -(0.01169101578415 * _k392) - 0.0028754860404785 * _k369
+        + 0.14853845 * _k407;
+    let _k409 = u_HL_HFE * _k395 + _k373 * _k367 + _k374 * _k366;
+    let _k410 = -(0.0014853845 * _k368) + _k218;
+    let _k411 = _k395 * _k386 + _k369 * _k387;
+    let _k412 = -(_k386 * _k397) + _k387 * _k393;
+    let _k413 = u_HL_HFE + u_HL_KFE + _k370 + _k371;
+    let _k414 = -(0.0002972952667644 * _k411) + 0.03763607 * _k412
+        - 0.0038482516772413 * _k413;
+    let _k415 = _k411 * _k414;
+    let _k416 = _k387 * _k375 - _k409 * _k386 - u_HL_KFE * _k411;
+    let _k417 = 0.0038482516772413 * _k416;
+    let _k418 = 0.01169101578415 * _k375 + _k385 + 0.01169101578415 * _k373 + _k401
+        - _k403 * _k395 - _k365 * _k404 + _k406 + _k406 + _k408 * _k369
+        + 2.0453744565e-6 * _k409 + _k410 * _k368 + _k415 + _k417;
+    let _k419 = _k364 * _k418;
+    let _k420 = _k301 + _k302;
+    let _k421 = u_FR_HAA * _k420;
+    let _k422 = _k279 * _k66;
+    let _k423 = _k318 * _k278;
+    let _k424 = _k421 + _k422 + _k423;
+    let _k425 = 0.14853845 * _k424;
+    let _k426 = 0.01169101578415 * _k282 + 0.14853845 * _k420 - 0.0014853845 * _k284;
+    let _k427 = _k313 * _k291;
+    let _k428 = -(_k339 * _k298);
+    let _k429 = 0.16 * _k292 + _k421 + _k422 + _k423;
+    let _k430 = 0.03763607 * _k429;
+    let _k431 = 0.0038482516772413 * _k293;
+    let _k432 = 0.01169101578415 * _k292 + _k290 * _k348 + _k425 + _k425 - _k426 * _k284
+        + _k427 + _k428 + _k430 - _k286 * _k355 + _k285 * _k352 - 2.0453744565e-6 * _k287
+        - 0.01169101578415 * _k283 + _k431;
+    let _k433 = _k432 * _k279;
+    let _k434 = _k21 + _k22;
+    let _k435 = 0.0014853845 * _k8 + 0.01169101578415 * _k48 + 0.14853845 * _k434;
+    let _k436 = _k66 * _k1;
+    let _k437 = u_FL_HAA * _k434;
+    let _k438 = _k60 * _k0;
+    let _k439 = 0.16 * _k81 + _k436 + _k437 + _k438;
+    let _k440 = 0.03763607 * _k439;
+    let _k441 = -(_k39 * _k35);
+    let _k442 = 0.0038482516772413 * _k104;
+    let _k443 = _k77 * _k79;
+    let _k444 = _k436 + _k437 + _k438;
+    let _k445 = 0.14853845 * _k444;
+    let _k446 = -(_k8 * _k435) - 0.01169101578415 * _k49 + 0.01169101578415 * _k81
+        - _k31 * _k9 + _k440 + _k441 + _k442 + _k7 * _k219 + _k17 * _k83 + _k443 + _k445
+        + _k445 + 2.0453744565e-6 * _k87;
+    let _k447 = _k446 * _k1;
+    let _k448 = u_HL_HFE * _k407;
+    let _k449 = _k161 * _k364;
+    let _k450 = _k377 * _k363;
+    let _k451 = _k449 + _k450;
+    let _k452 = -(u_HL_HAA * _k451);
+    let _k453 = -(_k183 * _k363);
+    let _k454 = _k364 * _k382;
+    let _k455 = _k452 + 0.014 * _k374 + _k453 + _k454;
+    let _k456 = _k367 * _k455;
+    let _k457 = base_vx_dot - 0.014 * _k373 + _k43 + _k47;
+    let _k458 = _k457 * _k366;
+    let _k459 = 0.03745 * _k375 + _k448 + _k456 + _k458;
+    let _k460 = _k457 * _k367;
+    let _k461 = base_wz_dot * _k363;
+    let _k462 = u_HL_HAA * _k368;
+    let _k463 = base_wy_dot * _k364;
+    let _k464 = u_HL_HFE_dot + _k461 + _k462 + _k463;
+    let _k465 = -(_k455 * _k366);
+    let _k466 = -(u_HL_HFE * _k402);
+    let _k467 = _k460 - (0.16 * _k464 + 0.03745 * _k409) + _k465 + _k466;
+    let _k468 = -(_k459 * _k386) - u_HL_KFE * _k398 + _k387 * _k467;
+    let _k469 = _k449 + 0.16 * _k395 + _k450;
+    let _k470 = 0.03763607 * _k469 + 0.0038482516772413 * _k399;
+    let _k471 = _k409 * _k387 + _k386 * _k375 + u_HL_KFE * _k399;
+    let _k472 = u_HL_HFE_dot + u_HL_KFE_dot + _k461 + _k462 + _k463;
+    let _k473 = 0.03763607 * _k468 + _k400 * _k413 - _k411 * _k470
+        - 0.0002972952667644 * _k471 - 0.0038482516772413 * _k472;
+    let _k474 = -(_k473 * _k386);
+    let _k475 = 0.14853845 * _k451;
+    let _k476 = 0.01169101578415 * _k395 + 2.0453744565e-6 * _k369 + _k475;
+    let _k477 = _k459 * _k387 + _k467 * _k386 + u_HL_KFE * _k412;
+    let _k478 = _k399 * _k470 + 0.0002972952667644 * _k416 + 0.03763607 * _k477
+        - _k414 * _k413;
+    let _k479 = _k478 * _k387;
+    let _k480 = _k448 + _k456 + _k458;
+    let _k481 = _k474 + 0.0028754860404785 * _k375 + _k476 * _k395 + _k479
+        - 2.0453744565e-6 * _k464 - _k392 * _k408 + 0.14853845 * _k480;
+    let _k482 = _k367 * _k481;
+    let _k483 = _k460 + _k465 + _k466;
+    let _k484 = _k473 * _k387;
+    let _k485 = _k478 * _k386;
+    let _k486 = -(0.01169101578415 * _k464) + 0.14853845 * _k483 + _k484 + _k485
+        - 0.0028754860404785 * _k409 - _k476 * _k369 + _k392 * _k403;
+    let _k487 = -(_k486 * _k366);
+    let _k488 = _k461 + _k462 + _k463;
+    let _k489 = _k452 + _k453 + _k454;
+    let _k490 = _k475 + 0.01169101578415 * _k368;
+    let _k491 = 0.0014853845 * _k374 - _k372 * _k410 + _k482 + _k487
+        - 0.01169101578415 * _k488 + 0.14853845 * _k489 + _k490 * _k365;
+    let _k492 = -(_k491 * _k363);
+    let _k493 = -base_fy
+        + (-(1.16115091 * base_vz * base_wx) + _k212 + _k228 + _k274 + _k362 + _k419
+            + 1.16115091 * (base_vy_dot + _k65) + _k433 + _k447
+            + 1.16115091 * base_vx * base_wz + _k492);
+    let _k494 = 2.0 * _k146 * _k493;
+    let _k495 = -(0.3892 * _k46);
+    let _k496 = 2.0 * _k64 * _k148 + _k147 * _k56;
+    let _k497 = -(0.03745 * _k496);
+    let _k498 = -(0.175 * _k64);
+    let _k499 = _k148 * _k56 - 2.0 * _k64 * _k147;
+    let _k500 = _k150 * _k499 + 2.0 * _k149 * _k46;
+    let _k501 = -(0.16 * _k500);
+    let _k502 = -(0.014 * _k496);
+    let _k503 = -(0.008 * _k496);
+    let _k504 = -(0.16
+        * (_k170 * (-(_k149 * _k499) + 2.0 * _k150 * _k46) + _k171 * _k500));
+    let _k505 = base_z + _k495 + _k497 + _k498 - (base_z + _k495 + _k498) + _k501 + _k502
+        + _k503 + _k504;
+    let _k506 = -(0.3892 * _k119);
+    let _k507 = -(0.0875 * _k122);
+    let _k508 = _k122 * _k148 + 2.0 * _k124 * _k147;
+    let _k509 = -(0.014 * _k508);
+    let _k510 = -(_k122 * _k147) + 2.0 * _k124 * _k148;
+    let _k511 = _k150 * _k510 + 2.0 * _k149 * _k119;
+    let _k512 = -(0.16
+        * (_k170 * (2.0 * _k150 * _k119 - _k149 * _k510) + _k171 * _k511));
+    let _k513 = -(0.008 * _k508);
+    let _k514 = -(0.03745 * _k508);
+    let _k515 = -(0.16 * _k511);
+    let _k516 = base_y - (base_y + _k506 + _k507) + _k506 + _k509 + _k512 + _k513 + _k507
+        + _k514 + _k515;
+    let _k517 = 2.0 * _k505 * _k119 - 2.0 * _k516 * _k46;
+    let _k518 = -(0.0014853845 * _k235);
+    let _k519 = 7.02001578415e-5 * _k271;
+    let _k520 = -(0.0002730308797879413 * _k153) + 2.0453744565e-6 * _k208
+        - 3.9595442777388946e-8 * _k172 - 0.01169101578415 * _k165
+        + 0.0013320948074879001 * _k168;
+    let _k521 = -(0.0002730308797879413 * _k168) + 0.0028754860404785 * _k165
+        - 1.609852873477455e-7 * _k172 - 2.0453744565e-6 * _k233
+        + 8.590521094399053e-5 * _k153;
+    let _k522 = 0.0002972952667644 * _k195 - 3.3497340042275575e-5 * _k196
+        + 5.03848448754259e-6 * _k173;
+    let _k523 = -(3.3497340042275575e-5 * _k173) - 0.0038482516772413 * _k195
+        + 0.0005426192213171667 * _k196;
+    let _k524 = -(_k205 * _k246) + _k196 * _k522 + 0.0005446477058047093 * _k179
+        + 0.0038482516772413 * _k189 - _k523 * _k173 + _k245 * _k206
+        - 0.0002972952667644 * _k261;
+    let _k525 = 0.01169101578415 * _k202;
+    let _k526 = -(0.0002972952667644 * _k205) + 0.0005446477058047093 * _k204
+        + 0.0038482516772413 * _k245;
+    let _k527 = _k195 * _k246 + 0.0002972952667644 * _k257 + _k204 * _k523
+        + 5.03848448754259e-6 * _k258 - _k526 * _k196 - 3.3497340042275575e-5 * _k250
+        - _k245 * _k197;
+    let _k528 = 0.0013868999621022783 * _k177 - 1.609852873477455e-7 * _k178
+        + _k209 * _k233 - 3.9595442777388946e-8 * _k253 - _k237 * _k208 - _k520 * _k153
+        + _k521 * _k168 + _k171 * _k524 - 0.03745 * (_k260 + _k263) + _k525
+        - 0.0028754860404785 * _k244 + 0.16 * (_k180 + _k190 + _k198 + _k207)
+        + _k170 * _k527;
+    let _k529 = _k528 * _k150;
+    let _k530 = _k233 * _k210;
+    let _k531 = -(_k181 * _k272);
+    let _k532 = _k267 + _k268;
+    let _k533 = 0.01169101578415 * _k233;
+    let _k534 = -(1.609852873477455e-7 * _k153) + _k533 + 0.0013868999621022783 * _k172
+        - 0.0028754860404785 * _k208 - 3.9595442777388946e-8 * _k168;
+    let _k535 = _k520 * _k172 - 1.609852873477455e-7 * _k177
+        - 0.0002730308797879413 * _k253 - _k169 * _k233 - 2.0453744565e-6 * _k202
+        + 0.03745 * _k532 + _k165 * _k237 - _k168 * _k534 + _k527 * _k171
+        + 0.0028754860404785 * _k266 + 8.590521094399053e-5 * _k178 - _k170 * _k524;
+    let _k536 = _k149 * _k535;
+    let _k537 = -(0.014 * (_k265 + _k270));
+    let _k538 = 0.001332094779323094 * _k175 - 0.01169101578415 * _k181
+        + 7.02001578415e-5 * _k152;
+    let _k539 = -(_k151 * _k538);
+    let _k540 = 0.0014853845 * _k199;
+    let _k541 = 0.001346088624323094 * _k151 + _k540 + _k533;
+    let _k542 = _k175 * _k541;
+    let _k543 = 4.5093845e-5 * _k174;
+    let _k544 = -tau_HR_HAA
+        + (_k518 + _k519 + _k529 + _k530 + _k531 + _k536 + _k537 + _k539 + _k542
+            + _k543);
+    let _k545 = base_wx * base_wz;
+    let _k546 = 3.3497340042275575e-5 * _k77 + 0.0005426192213171667 * _k78
+        - 0.0038482516772413 * _k40;
+    let _k547 = 0.0005446477058047093 * _k104 + _k85 * _k78 - _k38 * _k99 - _k546 * _k77
+        + _k39 * _k98 + 0.0038482516772413 * _k439 + 0.0002972952667644 * _k103;
+    let _k548 = -(0.01169101578415 * _k25) - 3.9595442777388946e-8 * _k9
+        + 0.0013320948074879001 * _k4 - 2.0453744565e-6 * _k30
+        + 0.0002730308797879413 * _k17;
+    let _k549 = 5.03848448754259e-6 * _k88 - _k98 * _k79 - _k114 * _k78
+        - 0.0002972952667644 * _k96 + _k546 * _k35 + 3.3497340042275575e-5 * _k100
+        + _k40 * _k99;
+    let _k550 = -(_k33 * _k547) + _k548 * _k9 - 0.0028754860404785 * _k75 - _k16 * _k83
+        + 0.0002730308797879413 * _k94 + _k34 * _k549 - _k4 * _k111
+        + 8.590521094399053e-5 * _k87 + 1.609852873477455e-7 * _k81 + _k220 * _k25
+        - 0.03745 * _k107 + 2.0453744565e-6 * _k444;
+    let _k551 = _k5 * _k223;
+    let _k552 = _k225 * _k6;
+    let _k553 = 0.01169101578415 * _k434 + 0.001332094779323094 * _k48
+        + 0.0001636201578415 * _k8;
+    let _k554 = _k31 * _k16 + 0.01169101578415 * _k444 + _k26 * _k4 + _k549 * _k33
+        - 3.9595442777388946e-8 * _k94 - _k30 * _k220 - _k548 * _k17
+        + 0.16 * (_k440 + _k441 + _k442 + _k443) + 0.03745 * (_k221 + _k222)
+        + 0.0028754860404785 * _k70 + 1.609852873477455e-7 * _k87 + _k34 * _k547
+        + 0.0013868999621022783 * _k81;
+    let _k555 = base_vx_dot + _k43 + _k47;
+    let _k556 = -(0.0014853845 * _k555);
+    let _k557 = 0.0014853845 * _k434 + 0.0001636201578415 * _k48 + 4.5093845e-5 * _k8;
+    let _k558 = _k6 * _k550 + _k217 * _k216 - _k16 * _k219 - 0.014 * (_k551 + _k552)
+        + _k553 * _k8 - 0.01169101578415 * _k444 - _k5 * _k554
+        + 0.001346088624323094 * _k49 + _k556 - _k557 * _k48;
+    let _k559 = _k205 * _k197;
+    let _k560 = -(_k521 * _k172);
+    let _k561 = 0.0005426192213171667 * _k250;
+    let _k562 = -(0.0002730308797879413 * _k178);
+    let _k563 = _k526 * _k173;
+    let _k564 = _k153 * _k534;
+    let _k565 = -(0.01169101578415 * _k266);
+    let _k566 = 0.0013320948074879001 * _k253;
+    let _k567 = -(3.3497340042275575e-5 * _k258);
+    let _k568 = -(_k195 * _k206);
+    let _k569 = _k169 * _k208;
+    let _k570 = -(0.0038482516772413 * _k257);
+    let _k571 = -(_k165 * _k209);
+    let _k572 = -(3.9595442777388946e-8 * _k177);
+    let _k573 = 2.0453744565e-6 * _k244;
+    let _k574 = 7.02001578415e-5 * _k175 - 0.0014853845 * _k181 + 4.5093845e-5 * _k152;
+    let _k575 = -(0.16 * _k532);
+    let _k576 = -(_k204 * _k522);
+    let _k577 = (_k559 + _k560 + _k561 + _k562 + _k201 * _k181 + _k563 + _k564
+        + 7.02001578415e-5 * _k174 - 0.01169101578415 * _k235 + _k565 + _k566
+        - _k199 * _k210 + _k567 - _k152 * _k541 + _k568 + _k569)
+        + (_k570 + 0.001332094779323094 * _k271 + _k571 + _k572 + _k573 + _k574 * _k151
+            + _k575 + _k576);
+    let _k578 = _k276 * _k349;
+    let _k579 = _k277 * _k358;
+    let _k580 = -(0.0002972952667644 * _k338) + 0.0005446477058047093 * _k298
+        + 0.0038482516772413 * _k297;
+    let _k581 = 0.0005426192213171667 * _k300 - 0.0038482516772413 * _k312
+        - 3.3497340042275575e-5 * _k291;
+    let _k582 = _k299 * _k312 - 3.3497340042275575e-5 * _k341 - _k297 * _k313
+        - _k300 * _k580 + _k581 * _k298 + 5.03848448754259e-6 * _k342
+        + 0.0002972952667644 * _k340;
+    let _k583 = -(0.0028754860404785 * _k331) + 0.0013868999621022783 * _k286
+        - 3.9595442777388946e-8 * _k309 + 0.01169101578415 * _k321
+        - 1.609852873477455e-7 * _k290;
+    let _k584 = _k354 + _k356;
+    let _k585 = -(3.9595442777388946e-8 * _k286) + 2.0453744565e-6 * _k331
+        + 0.0013320948074879001 * _k309 - 0.01169101578415 * _k314
+        - 0.0002730308797879413 * _k290;
+    let _k586 = -(3.3497340042275575e-5 * _k300) + 5.03848448754259e-6 * _k291
+        + 0.0002972952667644 * _k312;
+    let _k587 = 0.0038482516772413 * _k429 - 0.0002972952667644 * _k335 - _k338 * _k299
+        + _k297 * _k339 + 0.0005446477058047093 * _k293 + _k300 * _k586 - _k581 * _k291;
+    let _k588 = _k582 * _k289 + _k314 * _k346 - _k309 * _k583 + 0.03745 * _k584
+        - 2.0453744565e-6 * _k424 + _k286 * _k585 - _k321 * _k348
+        + 8.590521094399053e-5 * _k287 - 0.0002730308797879413 * _k330
+        + 0.0028754860404785 * _k357 - _k288 * _k587 - 1.609852873477455e-7 * _k292;
+    let _k589 = 0.01169101578415 * _k420 + 0.001332094779323094 * _k282
+        - 0.0001636201578415 * _k284;
+    let _k590 = 8.590521094399053e-5 * _k290 - 2.0453744565e-6 * _k321
+        + 0.0028754860404785 * _k314 - 0.0002730308797879413 * _k309
+        - 1.609852873477455e-7 * _k286;
+    let _k591 = -(3.9595442777388946e-8 * _k330) - _k585 * _k290 + _k355 * _k321
+        - 0.03745 * (_k337 + _k344) + 0.01169101578415 * _k424
+        + 0.16 * (_k427 + _k428 + _k430 + _k431) + _k288 * _k582
+        - 0.0028754860404785 * _k347 + 0.0013868999621022783 * _k292 + _k587 * _k289
+        - 1.609852873477455e-7 * _k287 - _k346 * _k331 + _k309 * _k590;
+    let _k592 = base_vx_dot + _k238 + _k47;
+    let _k593 = 0.0014853845 * _k592;
+    let _k594 = -(0.0001636201578415 * _k282) + 4.5093845e-5 * _k284
+        - 0.0014853845 * _k420;
+    let _k595 = _k199 * _k353 - _k352 * _k321 + 0.014 * (_k578 + _k579) + _k277 * _k588
+        + _k284 * _k589 - _k276 * _k591 + 0.001346088624323094 * _k283 + _k593
+        - _k282 * _k594 - 0.01169101578415 * _k424;
+    let _k596 = -(0.0014853845 * _k217);
+    let _k597 = _k596 - 0.01169101578415 * _k16 + 0.001346088624323094 * _k7;
+    let _k598 = (_k27 + _k32 + _k41 - _k217 * _k435 + _k71 + _k557 * _k7 + _k76 + _k80
+        + _k82 + _k84 + _k86 + _k89 + _k97 + _k434 * _k219 + 0.0001636201578415 * _k53
+        + _k108)
+        + (_k109 + _k110 + _k112 + _k113 + 0.001332094779323094 * _k213 + _k115
+            - _k597 * _k8 + 0.01169101578415 * _k214);
+    let _k599 = _k273 * _k148;
+    let _k600 = _k147 * _k211;
+    let _k601 = _k599 + _k600;
+    let _k602 = 0.001346088624323094 * _k285 + _k540 - 0.01169101578415 * _k321;
+    let _k603 = (0.001332094779323094 * _k351 + _k290 * _k583 - _k199 * _k426
+        + 2.0453744565e-6 * _k347 + _k313 * _k338 - 3.9595442777388946e-8 * _k292
+        - 0.0038482516772413 * _k340 + _k291 * _k580 - 3.3497340042275575e-5 * _k342
+        - _k284 * _k602 + _k348 * _k331 + 0.01169101578415 * _k360
+        + 0.0013320948074879001 * _k330 + 0.0005426192213171667 * _k341
+        - 0.0001636201578415 * _k275 - _k314 * _k355)
+        + (-(_k298 * _k586) - 0.16 * _k584 - 0.01169101578415 * _k357 + _k420 * _k352
+            - _k339 * _k312 - _k286 * _k590 - 0.0002730308797879413 * _k287
+            + _k285 * _k594);
+    let _k604 = base_vx * base_vz;
+    let _k605 = _k432 * _k278;
+    let _k606 = _k361 * _k279;
+    let _k607 = _k605 + _k606;
+    let _k608 = 0.0002730308797879413 * _k369 - 2.0453744565e-6 * _k402
+        - 0.01169101578415 * _k407 + 0.0013320948074879001 * _k392
+        - 3.9595442777388946e-8 * _k395;
+    let _k609 = 0.0005446477058047093 * _k399 + 0.0038482516772413 * _k469
+        + 0.0002972952667644 * _k398;
+    let _k610 = -(0.0038482516772413 * _k412) + 0.0005426192213171667 * _k413
+        + 3.3497340042275575e-5 * _k411;
+    let _k611 = -(_k469 * _k414) + _k470 * _k412 - _k609 * _k413
+        + 5.03848448754259e-6 * _k471 - 0.0002972952667644 * _k468
+        + 3.3497340042275575e-5 * _k472 + _k399 * _k610;
+    let _k612 = _k484 + _k485;
+    let _k613 = 0.01169101578415 * _k451;
+    let _k614 = 1.609852873477455e-7 * _k369 + 0.0028754860404785 * _k402
+        + 0.0013868999621022783 * _k395 - 3.9595442777388946e-8 * _k392 + _k613;
+    let _k615 = -(0.0002972952667644 * _k412) + 3.3497340042275575e-5 * _k413
+        + 5.03848448754259e-6 * _k411;
+    let _k616 = -(_k411 * _k610) + 0.0038482516772413 * _k384 + _k615 * _k413
+        + _k400 * _k469 + 0.0005446477058047093 * _k416 + 0.0002972952667644 * _k477
+        - _k398 * _k470;
+    let _k617 = _k395 * _k608 + _k476 * _k407 + 2.0453744565e-6 * _k405 + _k611 * _k387
+        + 1.609852873477455e-7 * _k375 - _k408 * _k451 - 0.03745 * _k612
+        + 8.590521094399053e-5 * _k409 - 0.0028754860404785 * _k483 - _k392 * _k614
+        + 0.0002730308797879413 * _k464 - _k616 * _k386;
+    let _k618 = 0.01169101578415 * _k405;
+    let _k619 = 1.609852873477455e-7 * _k395 + 2.0453744565e-6 * _k451
+        + 8.590521094399053e-5 * _k369 + 0.0002730308797879413 * _k392
+        - 0.0028754860404785 * _k407;
+    let _k620 = 0.03745 * (_k474 + _k479) + _k403 * _k451 + _k618 + _k611 * _k386
+        + 1.609852873477455e-7 * _k409 - _k476 * _k402 + _k616 * _k387
+        + 0.0013868999621022783 * _k375 + 0.16 * (_k385 + _k401 + _k415 + _k417)
+        + 0.0028754860404785 * _k480 - 3.9595442777388946e-8 * _k464 - _k369 * _k608
+        + _k392 * _k619;
+    let _k621 = _k367 * _k486;
+    let _k622 = _k481 * _k366;
+    let _k623 = 4.5093845e-5 * _k365 - 7.02001578415e-5 * _k372 + 0.0014853845 * _k380;
+    let _k624 = 0.001332094779323094 * _k372 - 7.02001578415e-5 * _k365
+        - 0.01169101578415 * _k380;
+    let _k625 = 0.001346088624323094 * _k373 + _k367 * _k617 + _k618 - _k366 * _k620
+        - 0.014 * (_k621 + _k622) + _k490 * _k217 - _k623 * _k372 + _k365 * _k624
+        - _k410 * _k451 + _k556;
+    let _k626 = _k363 * _k418;
+    let _k627 = _k491 * _k364;
+    let _k628 = _k626 + _k627;
+    let _k629 = _k227 * _k1;
+    let _k630 = _k446 * _k0;
+    let _k631 = _k629 + _k630;
+    let _k632 = 0.001346088624323094 * _k368 + _k596 + _k613;
+    let _k633 = (_k369 * _k614 - 0.01169101578415 * _k483 - _k404 * _k217 + _k609 * _k411
+        + 0.001332094779323094 * _k488 - 2.0453744565e-6 * _k480 + _k380 * _k410
+        - _k400 * _k412 - _k615 * _k399 - _k365 * _k632 + 0.0013320948074879001 * _k464
+        - 7.02001578415e-5 * _k374 + 0.0005426192213171667 * _k472 + _k623 * _k368
+        - 0.16 * _k612 + 3.3497340042275575e-5 * _k471)
+        + (-(_k395 * _k619) + _k408 * _k402 - _k403 * _k407 - 0.01169101578415 * _k489
+            - 0.0038482516772413 * _k468 + 0.0002730308797879413 * _k409 + _k414 * _k398
+            - 3.9595442777388946e-8 * _k375);
+    let _k634 = _k264 * _k149;
+    let _k635 = _k150 * _k269;
+    let _k636 = _k150 * _k535 + 0.014 * (_k634 + _k635) - _k574 * _k175 - _k201 * _k233
+        + 0.001346088624323094 * _k176 - _k528 * _k149 + _k152 * _k538 + _k199 * _k272
+        + _k593 + _k525;
+    let _k637 = (-(0.02476124 * _k545) - _k0 * _k558 + _k577 * _k148 - _k595 * _k278
+        + _k598 * _k1 + 0.1946 * _k601 + _k603 * _k279 - 1.16115091 * _k604
+        - 0.1946 * _k607 - _k363 * _k625 + 0.1946 * _k628 - 0.1946 * _k631
+        + _k633 * _k364 - _k636 * _k147 + 0.00578574 * _k545 + 0.01938108 * base_wy_dot)
+        + (1.16115091 * _k604) - base_my;
+    let _k638 = -base_y;
+    let _k639 = base_y + _k506 + _k509 + _k512 + _k513 + _k638 + _k507 + _k514 + _k515;
+    let _k640 = -base_z;
+    let _k641 = base_z + _k495 + _k497 + _k498 + _k640 + _k501 + _k502 + _k503 + _k504;
+    let _k642 = -(2.0 * _k64 * _k639) + _k122 * _k641;
+    let _k643 = _k44 + _k45;
+    let _k644 = 2.0 * _k643 * _k147 + 2.0 * _k146 * _k148;
+    let _k645 = -(0.014 * _k644);
+    let _k646 = 1.0 - 2.0 * (_k121 + _k55);
+    let _k647 = -(0.1946 * _k646);
+    let _k648 = -(2.0 * _k146 * _k147) + 2.0 * _k643 * _k148;
+    let _k649 = _k648 * _k150 + _k149 * _k646;
+    let _k650 = -(0.16 * _k649);
+    let _k651 = -(0.008 * _k644);
+    let _k652 = -(0.03745 * _k644);
+    let _k653 = -base_x;
+    let _k654 = -(0.16 * (_k170 * (-(_k648 * _k149) + _k150 * _k646) + _k171 * _k649));
+    let _k655 = -(0.175 * _k146);
+    let _k656 = base_x + _k645 + _k647 + _k650 + _k651 + _k652 + _k653 + _k654 + _k655;
+    let _k657 = -(2.0 * _k656 * _k119) + _k639 * _k646;
+    let _k658 = 4.0 * _k64 * _k64;
+    let _k659 = base_y - (base_y + _k506 + _k509 + _k507) + _k506 + _k509 + _k512 + _k513
+        + _k507 + _k514 + _k515;
+    let _k660 = base_x + _k645 + _k647 + _k650 - (base_x + _k645 + _k647 + _k655) + _k651
+        + _k652 + _k654 + _k655;
+    let _k661 = _k659 * _k644 - _k660 * _k508;
+    let _k662 = base_y - (base_y + _k506 + _k509 + _k507 + _k514 + _k515) + _k506 + _k509
+        + _k512 + _k513 + _k507 + _k514 + _k515;
+    let _k663 = base_x - (base_x + _k645 + _k647 + _k650 + _k652 + _k655) + _k645 + _k647
+        + _k650 + _k651 + _k652 + _k654 + _k655;
+    let _k664 = _k662 * _k644 - _k508 * _k663;
+    let _k665 = 4.0 * _k46 * _k46;
+    let _k666 = 2.0 * _k639 * _k146 - _k122 * _k656;
+    let _k667 = base_x + _k645 + _k647 + _k650 - (base_x + _k647 + _k655) + _k651 + _k652
+        + _k654 + _k655;
+    let _k668 = _k516 * _k646 - 2.0 * _k667 * _k119;
+    let _k669 = 2.0 * _k639 * _k643 - 2.0 * _k124 * _k656;
+    let _k670 = _k56 * _k56;
+    let _k671 = 1.0
+        / (_k657 * _k657 + _k658 + _k661 * _k661 + _k664 * _k664 + _k665 + _k666 * _k666
+            + _k668 * _k668 + _k669 * _k669 + _k670);
+    let _k672 = base_z + _k495 + _k497 + _k498 + _k501 + _k502 + _k503
+        - (base_z + _k495 + _k498 + _k502) + _k504;
+    let _k673 = _k508 * _k672 - _k659 * _k496;
+    let _k674 = 2.0 * _k646 * _k46;
+    let _k675 = 2.0 * _k643 * _k56;
+    let _k676 = -(2.0 * _k639 * _k46) + 2.0 * _k119 * _k641;
+    let _k677 = base_z + _k495 + _k497 + _k498
+        - (base_z + _k495 + _k497 + _k498 + _k501 + _k502) + _k501 + _k502 + _k503
+        + _k504;
+    let _k678 = _k508 * _k677 - _k662 * _k496;
+    let _k679 = 4.0 * _k64 * _k146;
+    let _k680 = -(_k639 * _k56) + 2.0 * _k124 * _k641;
+    let _k681 = _k673 * _k661 + _k674 + _k675 + _k676 * _k657 + _k517 * _k668
+        + _k664 * _k678 + _k679 + _k669 * _k680 + _k642 * _k666;
+    let _k682 = _k671 * _k681;
+    let _k683 = 0.14853845 * _k592;
+    let _k684 = -(_k285 * _k353);
+    let _k685 = 0.0014853845 * _k283;
+    let _k686 = -(_k272 * _k151);
+    let _k687 = 0.0014853845 * _k176;
+    let _k688 = 0.14853845 * _k555;
+    let _k689 = -(_k7 * _k216);
+    let _k690 = -(0.0014853845 * _k49);
+    let _k691 = _k372 * _k404;
+    let _k692 = _k426 * _k282;
+    let _k693 = _k48 * _k435;
+    let _k694 = _k175 * _k210;
+    let _k695 = -(0.0014853845 * _k373);
+    let _k696 = -(_k490 * _k368);
+    let _k697 = (_k683 + _k683 + _k684 + _k685 + _k686 + _k687 + _k688 + _k688 + _k621
+        + 1.16115091 * base_vz * base_wy + _k578 + _k634 + _k689
+        - 1.16115091 * base_vy * base_wz + _k690 + _k691)
+        + (_k692 + _k622 + _k551 + _k693 + _k694 + _k552 + _k695 + _k696 + _k635
+            + 1.16115091 * (base_vx_dot + _k47) + _k579) - base_fx;
+    let _k698 = 2.0 * _k46 * _k697;
+    let _k699 = base_wx * base_wy;
+    let _k700 = base_vx * base_vy;
+    let _k701 = -base_mz
+        + ((_k636 * _k148 + _k279 * _k595 + 0.02476124 * base_wz_dot - 0.00578574 * _k699
+            - 1.16115091 * _k700 + _k598 * _k0
+            + 0.0875 * (_k683 + _k686 + _k687 + _k634 + _k694 + _k635)
+            - 0.1946 * (_k212 + _k274)
+            - 0.0875 * (_k688 + _k689 + _k690 + _k551 + _k693 + _k552)
+            + 0.01938108 * _k699 + 0.1946 * (_k228 + _k447)
+            + 0.0875 * (_k683 + _k684 + _k685 + _k578 + _k692 + _k579) + _k364 * _k625
+            + 0.1946 * (_k362 + _k433) + 1.16115091 * _k700 + _k633 * _k363)
+            + (-(0.1946 * (_k419 + _k492)) + _k1 * _k558 + _k603 * _k278
+                - 0.0875 * (_k688 + _k621 + _k691 + _k622 + _k695 + _k696)
+                + _k577 * _k147));
+    let _k702 = -base_fz
+        + (_k599 + _k605 + _k606 + _k626 + 1.16115091 * base_vy * base_wx
+            - 1.16115091 * base_vx * base_wy + _k627 + _k600 + _k629 + _k630
+            + 1.16115091 * (base_vz_dot + _k57));
+    let _k703 = _k702 * _k56;
+    let _k704 = -tau_HR_KFE + (_k559 + _k561 + _k563 + _k567 + _k568 + _k570 + _k576);
+    let _k705 = 0.0014853845 * _k214;
+    let _k706 = 0.0001636201578415 * _k213;
+    let _k707 = 4.5093845e-5 * _k53;
+    let _k708 = base_vy * base_vz;
+    let _k709 = _k597 * _k48;
+    let _k710 = -(_k553 * _k7);
+    let _k711 = _k6 * _k554;
+    let _k712 = _k5 * _k550;
+    let _k713 = base_wy * base_wz;
+    let _k714 = 0.014 * (_k224 + _k226);
+    let _k715 = _k16 * _k435;
+    let _k716 = -(_k434 * _k216);
+    let _k717 = (-(0.0875 * _k607) + _k282 * _k602 - 7.02001578415e-5 * _k488 + _k705
+        + _k706 + _k404 * _k451 + _k518 - _k624 * _k368 + 0.00578574 * base_wx_dot
+        + _k707 - 0.0014853845 * _k360 - 1.16115091 * _k708 - _k420 * _k353 + _k709
+        + 4.5093845e-5 * _k275 + _k519)
+        + (0.014 * (_k482 + _k487) + _k372 * _k632 - _k285 * _k589 + _k710 + _k711
+            + _k712 + _k276 * _k588 - 0.01938108 * _k713 - _k380 * _k490 + _k366 * _k617
+            + _k426 * _k321 + _k529 + _k530 + _k531 + 4.5093845e-5 * _k374 + _k536)
+        + (_k537 - 0.014 * (_k350 + _k359) + 0.02476124 * _k713 + 0.0875 * _k628 + _k714
+            + 0.0875 * _k631 + 1.16115091 * _k708 - 0.0001636201578415 * _k351 + _k539
+            + _k715 + _k542 + 0.0014853845 * _k489 + _k543 + _k367 * _k620
+            + _k277 * _k591 + _k716) + (-(0.0875 * _k601)) - base_mx;
+    let _k718 = (_k559 + _k560 + _k561 + _k562 + _k563 + _k564 + _k565 + _k566 + _k567
+        + _k568 + _k569 + _k570 + _k571 + _k572 + _k573 + _k575) + (_k576) - tau_HR_HFE;
+    let _k719 = 2.0 * _k64 * _k493;
+    let _k720 = _k637 * _k666 + _k698 + _k669 * _k701 + _k703 + _k704 * _k664
+        + _k544 * _k668 + _k717 * _k657 + _k661 * _k718 + _k719;
+    let _k721 = -(_k677 * _k644) + _k663 * _k496;
+    let _k722 = 4.0 * _k119 * _k46;
+    let _k723 = -(2.0 * _k146 * _k641) + 2.0 * _k64 * _k656;
+    let _k724 = 2.0 * _k124 * _k56;
+    let _k725 = 2.0 * _k667 * _k46 - _k505 * _k646;
+    let _k726 = -(_k646 * _k641) + 2.0 * _k656 * _k46;
+    let _k727 = 2.0 * _k64 * _k122;
+    let _k728 = -(_k644 * _k672) + _k660 * _k496;
+    let _k729 = -(2.0 * _k643 * _k641) + _k656 * _k56;
+    let _k730 = _k721 * _k664 + _k722 + _k666 * _k723 + _k724 + _k725 * _k668
+        + _k726 * _k657 + _k727 + _k661 * _k728 + _k669 * _k729;
+    let _k731 = _k671 * _k730;
+    let _k732 = _k122 * _k493;
+    let _k733 = 2.0 * _k124 * _k702;
+    let _k734 = 2.0 * _k119 * _k697;
+    let _k735 = -(_k731 * _k720) + _k725 * _k544 + _k732 + _k733 + _k726 * _k717
+        + _k729 * _k701 + _k734 + _k721 * _k704 + _k718 * _k728 + _k637 * _k723;
+    let _k736 = 4.0 * _k124 * _k643;
+    let _k737 = 2.0 * _k646 * _k119;
+    let _k738 = 2.0 * _k122 * _k146;
+    let _k739 = _k736 + _k737 + _k673 * _k728 + _k729 * _k680 + _k738 + _k642 * _k723
+        + _k721 * _k678 - _k682 * _k730 + _k676 * _k726 + _k517 * _k725;
+    let _k740 = 4.0 * _k124 * _k124;
+    let _k741 = 4.0 * _k119 * _k119;
+    let _k742 = _k122 * _k122;
+    let _k743 = 1.0
+        / (_k740 + _k741 + _k729 * _k729 - _k731 * _k730 + _k742 + _k723 * _k723
+            + _k728 * _k728 + _k725 * _k725 + _k726 * _k726 + _k721 * _k721);
+    let _k744 = _k739 * _k743;
+    let _k745 = _k646 * _k697;
+    let _k746 = 2.0 * _k643 * _k702;
+    let _k747 = _k517 * _k544 + _k637 * _k642 - _k682 * _k720 + _k494 + _k701 * _k680
+        + _k676 * _k717 - _k735 * _k744 + _k745 + _k673 * _k718 + _k704 * _k678 + _k746;
+    let _k748 = _k646 * _k646;
+    let _k749 = 4.0 * _k146 * _k146;
+    let _k750 = 4.0 * _k643 * _k643;
+    let _k751 = 1.0
+        / (_k517 * _k517 + _k678 * _k678 - _k739 * _k744 + _k748 + _k642 * _k642
+            + _k680 * _k680 + _k749 + _k673 * _k673 + _k750 - _k682 * _k681
+            + _k676 * _k676);
+    let _k752 = base_z + _k137 + _k138 + _k139 + _k640 + _k140 + _k141 + _k143 + _k142;
+    let _k753 = base_y + _k120 + _k123 + _k129 + _k130 + _k638 + _k131 + _k132 + _k126;
+    let _k754 = _k122 * _k752 - 2.0 * _k64 * _k753;
+    let _k755 = 2.0 * _k124 * _k752 - _k753 * _k56;
+    let _k756 = 2.0 * _k119 * _k752 - 2.0 * _k753 * _k46;
+    let _k757 = _k674 + _k675 + _k754 * _k666 + _k669 * _k755 + _k679 + _k756 * _k657;
+    let _k758 = _k671 * _k757;
+    let _k759 = _k736 + _k737 + _k754 * _k723 + _k738 - _k758 * _k730 + _k729 * _k755
+        + _k756 * _k726;
+    let _k760 = -(_k758 * _k681) + _k748 + _k754 * _k642 + _k749 - _k759 * _k744
+        + _k680 * _k755 + _k750 + _k756 * _k676;
+    let _k761 = _k751 * _k760;
+    let _k762 = 0.1946 * _k646;
+    let _k763 = 0.175 * _k146;
+    let _k764 = -(2.0 * _k146 * _k0) + 2.0 * _k643 * _k1;
+    let _k765 = _k5 * _k646 + _k6 * _k764;
+    let _k766 = -(0.16 * (_k34 * _k765 + _k33 * (_k6 * _k646 - _k5 * _k764)));
+    let _k767 = -(0.16 * _k765);
+    let _k768 = 2.0 * _k146 * _k1 + 2.0 * _k643 * _k0;
+    let _k769 = 0.014 * _k768;
+    let _k770 = 0.03745 * _k768;
+    let _k771 = 0.008 * _k768;
+    let _k772 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 + _k653 + _k770 + _k771;
+    let _k773 = 2.0 * _k753 * _k643 - 2.0 * _k772 * _k124;
+    let _k774 = -(2.0 * _k772 * _k119) + _k753 * _k646;
+    let _k775 = 2.0 * _k753 * _k146 - _k772 * _k122;
+    let _k776 = _k658 + _k665 + _k669 * _k773 + _k774 * _k657 + _k775 * _k666 + _k670;
+    let _k777 = _k776 * _k671;
+    let _k778 = _k729 * _k773 + _k722 + _k724 - _k777 * _k730 + _k727 + _k775 * _k723
+        + _k774 * _k726;
+    let _k779 = _k759 * _k743;
+    let _k780 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 + _k770
+        - (base_x + _k762 + _k763 + _k769) + _k771;
+    let _k781 = _k768 * _k133 - _k780 * _k125;
+    let _k782 = base_y + _k120 - (base_y + _k120 + _k123 + _k129 + _k130 + _k126) + _k123
+        + _k129 + _k130 + _k131 + _k132 + _k126;
+    let _k783 = base_z + _k137 - (base_z + _k138 + _k140 + _k141 + _k143 + _k142) + _k138
+        + _k139 + _k140 + _k141 + _k143 + _k142;
+    let _k784 = -(_k134 * _k782) + _k125 * _k783;
+    let _k785 = base_x + _k762 + _k763 + _k766
+        - (base_x + _k762 + _k763 + _k767 + _k769 + _k770) + _k767 + _k769 + _k770
+        + _k771;
+    let _k786 = -(_k125 * _k785) + _k768 * _k782;
+    let _k787 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 - (base_x + _k762 + _k763)
+        + _k770 + _k771;
+    let _k788 = base_y + _k120 - (base_y + _k120 + _k123) + _k123 + _k129 + _k130 + _k131
+        + _k132 + _k126;
+    let _k789 = -(2.0 * _k787 * _k119) + _k788 * _k646;
+    let _k790 = base_z + _k137 - (base_z + _k138 + _k142) + _k138 + _k139 + _k140 + _k141
+        + _k143 + _k142;
+    let _k791 = -(2.0 * _k788 * _k46) + 2.0 * _k790 * _k119;
+    let _k792 = -(_k777 * _k681) + _k674 - _k778 * _k744 + _k675 + _k679 + _k773 * _k680
+        + _k775 * _k642 + _k774 * _k676;
+    let _k793 = -(_k778 * _k779) + _k781 * _k145 + _k674 + _k784 * _k786 + _k675
+        + _k756 * _k774 + _k754 * _k775 + _k679 + _k789 * _k791 - _k792 * _k761
+        - _k776 * _k758 + _k773 * _k755;
+    let _k794 = _k751 * _k792;
+    let _k795 = _k778 * _k743;
+    let _k796 = 1.0
+        / (_k658 + _k665 + _k774 * _k774 - _k776 * _k777 + _k786 * _k786 + _k781 * _k781
+            - _k794 * _k792 + _k773 * _k773 + _k775 * _k775 + _k789 * _k789
+            - _k795 * _k778 + _k670);
+    let _k797 = _k793 * _k796;
+    let _k798 = -tau_FL_HAA
+        + (_k705 + _k706 + _k707 + _k709 + _k710 + _k711 + _k712 + _k714 + _k715
+            + _k716);
+    let _k799 = -tau_FL_KFE + (_k41 + _k80 + _k86 + _k89 + _k97 + _k109 + _k115);
+    let _k800 = _k637 * _k775 + _k773 * _k701 - _k777 * _k720 - _k794 * _k747 + _k698
+        + _k116 * _k781 + _k703 - _k795 * _k735 + _k789 * _k798 + _k799 * _k786 + _k719
+        + _k774 * _k717;
+    let _k801 = 2.0 * _k64 * _k772 - 2.0 * _k146 * _k752;
+    let _k802 = -(2.0 * _k643 * _k752) + _k772 * _k56;
+    let _k803 = 2.0 * _k772 * _k46 - _k646 * _k752;
+    let _k804 = _k722 + _k801 * _k666 + _k669 * _k802 + _k724 + _k803 * _k657 + _k727;
+    let _k805 = _k671 * _k804;
+    let _k806 = _k740 + _k741 + _k801 * _k723 + _k742 - _k805 * _k730 + _k803 * _k726
+        + _k802 * _k729;
+    let _k807 = _k134 * _k785 - _k768 * _k783;
+    let _k808 = _k736 + _k737 - _k806 * _k744 + _k801 * _k642 + _k738 - _k805 * _k681
+        + _k676 * _k803 + _k802 * _k680;
+    let _k809 = -(_k768 * _k144) + _k780 * _k134;
+    let _k810 = -(_k790 * _k646) + 2.0 * _k787 * _k46;
+    let _k811 = _k722 + _k774 * _k803 + _k775 * _k801 - _k794 * _k808 + _k724
+        + _k809 * _k781 + _k727 + _k802 * _k773 - _k795 * _k806 - _k776 * _k805
+        + _k807 * _k786 + _k789 * _k810;
+    let _k812 = _k811 * _k796;
+    let _k813 = -(_k779 * _k806) + _k736 + _k737 + _k784 * _k807 + _k754 * _k801
+        + _k756 * _k803 + _k738 + _k802 * _k755 - _k808 * _k761 - _k812 * _k793
+        + _k809 * _k145 + _k810 * _k791 - _k804 * _k758;
+    let _k814 = _k751 * _k808;
+    let _k815 = _k806 * _k743;
+    let _k816 = 1.0
+        / (_k803 * _k803 + _k740 - _k814 * _k808 + _k741 + _k809 * _k809 - _k804 * _k805
+            + _k742 + _k801 * _k801 + _k802 * _k802 + _k810 * _k810 - _k811 * _k812
+            - _k806 * _k815 + _k807 * _k807);
+    let _k817 = _k813 * _k816;
+    let _k818 = _k799 * _k807 + _k802 * _k701 + _k732 + _k733 + _k798 * _k810
+        + _k637 * _k801 - _k814 * _k747 + _k803 * _k717 - _k735 * _k815 + _k734
+        + _k809 * _k116 - _k805 * _k720 - _k800 * _k812;
+    let _k819 = (_k116 * _k145 + _k494 - _k747 * _k761 - _k758 * _k720 + _k701 * _k755
+        - _k797 * _k800 + _k745 - _k817 * _k818 + _k746 + _k798 * _k791 - _k779 * _k735
+        + _k637 * _k754 + _k799 * _k784 + _k756 * _k717)
+        * (1.0
+            / (-(_k758 * _k757) + _k756 * _k756 + _k748 + _k749 - _k779 * _k759
+                + _k145 * _k145 + _k755 * _k755 - _k760 * _k761 + _k791 * _k791 + _k750
+                - _k797 * _k793 + _k784 * _k784 + _k754 * _k754 - _k817 * _k813));
+    let _k820 = -(_k819 * _k817) + _k816 * _k818;
+    let _k821 = _k800 * _k796 - _k812 * _k820 - _k797 * _k819;
+    let _k822 = -(_k819 * _k761) - _k794 * _k821 - _k814 * _k820 + _k751 * _k747;
+    let _k823 = -(_k820 * _k815) - _k822 * _k744 - _k795 * _k821 - _k779 * _k819
+        + _k735 * _k743;
+    _out[0] = _k819;
+    _out[1] = _k820;
+    _out[2] = _k821;
+    _out[3] = _k822;
+    _out[4] = _k823;
+    _out[5] = -(_k731 * _k823) - _k777 * _k821 - _k819 * _k758 + _k671 * _k720
+        - _k822 * _k682 - _k805 * _k820;
     commit(_out, out, "contact_forces")
 }
 
@@ -5164,6 +5743,12 @@ pub fn friction_cone_ratios(
     let FL_HAA = q[7];
     let FL_HFE = q[8];
     let FL_KFE = q[9];
+    let FR_HAA = q[10];
+    let FR_HFE = q[11];
+    let FR_KFE = q[12];
+    let HL_HAA = q[13];
+    let HL_HFE = q[14];
+    let HL_KFE = q[15];
     let HR_HAA = q[16];
     let HR_HFE = q[17];
     let HR_KFE = q[18];
@@ -5173,6 +5758,12 @@ pub fn friction_cone_ratios(
     let base_wx = u[3];
     let base_wy = u[4];
     let base_wz = u[5];
+    let u_FR_HAA = u[6];
+    let u_FR_HFE = u[7];
+    let u_FR_KFE = u[8];
+    let u_HL_HAA = u[9];
+    let u_HL_HFE = u[10];
+    let u_HL_KFE = u[11];
     let u_FL_KFE = u[12];
     let u_FL_HFE = u[13];
     let u_FL_HAA = u[14];
@@ -5185,490 +5776,1102 @@ pub fn friction_cone_ratios(
     let base_wx_dot = u_dot[3];
     let base_wy_dot = u_dot[4];
     let base_wz_dot = u_dot[5];
+    let u_FR_HAA_dot = u_dot[6];
+    let u_FR_HFE_dot = u_dot[7];
+    let u_FR_KFE_dot = u_dot[8];
+    let u_HL_HAA_dot = u_dot[9];
+    let u_HL_HFE_dot = u_dot[10];
+    let u_HL_KFE_dot = u_dot[11];
     let u_FL_KFE_dot = u_dot[12];
     let u_FL_HFE_dot = u_dot[13];
     let u_FL_HAA_dot = u_dot[14];
     let u_HR_HAA_dot = u_dot[15];
     let u_HR_HFE_dot = u_dot[16];
     let u_HR_KFE_dot = u_dot[17];
+    let base_fx = w[0];
+    let base_fy = w[1];
+    let base_fz = w[2];
+    let base_mx = w[3];
+    let base_my = w[4];
+    let base_mz = w[5];
     let tau_FL_HAA = w[6];
     let tau_FL_HFE = w[7];
     let tau_FL_KFE = w[8];
     let tau_HR_HAA = w[15];
     let tau_HR_HFE = w[16];
     let tau_HR_KFE = w[17];
-    let _k0 = base_qx * base_qy;
-    let _k1 = base_qz * base_qw;
-    let _k2 = _k0 - _k1;
-    let (_k3, _k4) = ::libm::sincos(FL_HAA);
-    let _k5 = base_qy * base_qw;
-    let _k6 = base_qx * base_qz;
-    let _k7 = _k5 + _k6;
-    let _k8 = 2.0 * _k2 * _k4 + 2.0 * _k7 * _k3;
-    let (_k9, _k10) = ::libm::sincos(FL_KFE);
-    let (_k11, _k12) = ::libm::sincos(FL_HFE);
-    let _k13 = -_k5 + _k6;
-    let _k14 = base_qy * base_qz;
-    let _k15 = base_qx * base_qw;
-    let _k16 = _k14 + _k15;
-    let _k17 = base_qx * base_qx;
-    let _k18 = base_qy * base_qy;
-    let _k19 = 1.0 - 2.0 * (_k17 + _k18);
-    let _k20 = -(2.0 * _k16 * _k3) + _k4 * _k19;
-    let _k21 = 2.0 * _k11 * _k13 + _k20 * _k12;
-    let _k22 = -(0.16 * (_k9 * (2.0 * _k12 * _k13 - _k11 * _k20) + _k21 * _k10));
-    let _k23 = 0.175 * _k16;
-    let _k24 = 2.0 * _k16 * _k4 + _k3 * _k19;
-    let _k25 = 0.008 * _k24;
-    let _k26 = 0.014 * _k24;
-    let _k27 = 0.03745 * _k24;
-    let _k28 = 0.3892 * _k13;
-    let _k29 = -(0.16 * _k21);
-    let _k30 = base_z + _k22 + _k23 + _k25 + _k26 + _k27 - (base_z + _k23 + _k26 + _k28)
-        + _k29 + _k28;
-    let _k31 = base_qz * base_qz;
-    let _k32 = 1.0 - 2.0 * (_k31 + _k18);
-    let _k33 = 0.1946 * _k32;
-    let _k34 = 0.175 * _k2;
-    let _k35 = -(2.0 * _k2 * _k3) + 2.0 * _k7 * _k4;
-    let _k36 = _k11 * _k32 + _k12 * _k35;
-    let _k37 = -(0.16 * (_k10 * _k36 + _k9 * (_k12 * _k32 - _k11 * _k35)));
-    let _k38 = -(0.16 * _k36);
-    let _k39 = 0.014 * _k8;
-    let _k40 = 0.03745 * _k8;
-    let _k41 = 0.008 * _k8;
-    let _k42 = base_x + _k33 + _k34 + _k37 + _k38 + _k39 + _k40
-        - (base_x + _k33 + _k34 + _k39) + _k41;
-    let _k43 = -(_k8 * _k30) + _k42 * _k24;
-    let _k44 = 1.0 - 2.0 * (_k31 + _k17);
-    let _k45 = _k14 - _k15;
-    let _k46 = _k44 * _k4 + 2.0 * _k45 * _k3;
-    let _k47 = base_x + _k33 + _k34 + _k37 - (base_x + _k33 + _k34 + _k38 + _k39 + _k40)
-        + _k38 + _k39 + _k40 + _k41;
-    let _k48 = _k0 + _k1;
-    let _k49 = 0.3892 * _k48;
-    let _k50 = 0.0875 * _k44;
-    let _k51 = -(_k44 * _k3) + 2.0 * _k45 * _k4;
-    let _k52 = 2.0 * _k11 * _k48 + _k51 * _k12;
-    let _k53 = -(0.16 * _k52);
-    let _k54 = 0.03745 * _k46;
-    let _k55 = 0.014 * _k46;
-    let _k56 = -(0.16 * (_k52 * _k10 + (-(_k11 * _k51) + 2.0 * _k12 * _k48) * _k9));
-    let _k57 = 0.008 * _k46;
-    let _k58 = base_y + _k49 - (base_y + _k49 + _k50 + _k53 + _k54 + _k55) + _k50 + _k53
-        + _k54 + _k56 + _k57 + _k55;
-    let _k59 = -(_k46 * _k47) + _k8 * _k58;
-    let _k60 = base_z + _k22 - (base_z + _k23 + _k26 + _k27 + _k29 + _k28) + _k23 + _k25
-        + _k26 + _k27 + _k29 + _k28;
-    let _k61 = _k24 * _k47 - _k8 * _k60;
-    let _k62 = base_y + _k49 - (base_y + _k49 + _k50 + _k55) + _k50 + _k53 + _k54 + _k56
-        + _k57 + _k55;
-    let _k63 = _k8 * _k62 - _k42 * _k46;
-    let _k64 = -(_k43 * _k59) + _k61 * _k63;
-    let _k65 = base_y + _k49 - (base_y + _k49 + _k50) + _k50 + _k53 + _k54 + _k56 + _k57
-        + _k55;
-    let _k66 = base_z + _k22 - (base_z + _k23 + _k28) + _k23 + _k25 + _k26 + _k27 + _k29
-        + _k28;
-    let _k67 = -(2.0 * _k65 * _k13) + 2.0 * _k66 * _k48;
-    let _k68 = -(_k24 * _k58) + _k46 * _k60;
-    let _k69 = base_x + _k33 + _k34 + _k37 + _k38 + _k39 - (base_x + _k33 + _k34) + _k40
-        + _k41;
-    let _k70 = -(_k66 * _k32) + 2.0 * _k69 * _k13;
-    let _k71 = -(2.0 * _k69 * _k48) + _k65 * _k32;
-    let _k72 = -(_k70 * _k63) + _k43 * _k71;
-    let _k73 = -(_k70 * _k59) + _k61 * _k71;
-    let _k74 = -(_k62 * _k24) + _k46 * _k30;
-    let _k75 = 1.0 / (_k64 * _k67 + _k68 * _k72 - _k73 * _k74);
-    let _k76 = base_vy + 0.1946 * base_wz;
-    let _k77 = _k76 * _k4;
-    let _k78 = base_vz - (-(0.0875 * base_wx) + 0.1946 * base_wy);
-    let _k79 = _k78 * _k3;
-    let _k80 = _k77 + _k79;
-    let _k81 = -(u_FL_HAA * _k80);
-    let _k82 = 9.81 * _k19;
-    let _k83 = base_vz_dot + _k82 - (0.1946 * base_wy_dot - 0.0875 * base_wx_dot);
-    let _k84 = _k83 * _k4;
-    let _k85 = 19.62 * _k16;
-    let _k86 = base_vy_dot + 0.1946 * base_wz_dot + _k85;
-    let _k87 = -(_k3 * _k86);
-    let _k88 = base_wz * _k4 - base_wy * _k3;
-    let _k89 = u_FL_HAA * _k88;
-    let _k90 = base_wy_dot * _k4;
-    let _k91 = base_wz_dot * _k3;
-    let _k92 = base_wx_dot + u_FL_HAA_dot;
-    let _k93 = -(0.0875 * base_wz);
-    let _k94 = base_wy * _k4;
-    let _k95 = base_wz * _k3;
-    let _k96 = _k94 + _k95;
-    let _k97 = -(_k76 * _k3);
-    let _k98 = _k78 * _k4;
-    let _k99 = _k97 + _k98;
-    let _k100 = base_wx + u_FL_HAA;
-    let _k101 = u_FL_HFE + _k94 + _k95;
-    let _k102 = -(_k11 * _k88) + _k12 * _k100;
-    let _k103 = _k97 + 0.014 * _k100 + _k98;
-    let _k104 = _k12 * _k103;
-    let _k105 = base_vx + _k93 - 0.014 * _k88;
-    let _k106 = _k11 * _k105;
-    let _k107 = _k104 + _k106;
-    let _k108 = -(2.0453744565e-6 * _k101) + 0.0028754860404785 * _k102
-        + 0.14853845 * _k107;
-    let _k109 = _k86 * _k4;
-    let _k110 = u_FL_HAA * _k99;
-    let _k111 = _k83 * _k3;
-    let _k112 = _k109 + _k110 + _k111;
-    let _k113 = _k12 * _k88 + _k11 * _k100;
-    let _k114 = _k12 * _k105;
-    let _k115 = -(_k11 * _k103);
-    let _k116 = _k114 + _k115;
-    let _k117 = 0.0002730308797879413 * _k101 + 1.609852873477455e-7 * _k102
-        + 2.0453744565e-6 * _k80 + 8.590521094399053e-5 * _k113
-        - 0.0028754860404785 * _k116;
-    let _k118 = _k10 * _k102 - _k9 * _k113;
-    let _k119 = -(base_wy_dot * _k3) + base_wz_dot * _k4 - u_FL_HAA * _k96;
-    let _k120 = _k12 * _k119 + _k11 * _k92 + u_FL_HFE * _k102;
-    let _k121 = -(u_FL_HFE * _k113) - _k11 * _k119 + _k92 * _k12;
-    let _k122 = u_FL_KFE * _k118 + _k10 * _k120 + _k121 * _k9;
-    let _k123 = _k77 + _k79 + 0.16 * _k102;
-    let _k124 = _k10 * _k113 + _k9 * _k102;
-    let _k125 = _k114 - (0.03745 * _k113 + 0.16 * _k101) + _k115;
-    let _k126 = 0.03745 * _k102 + _k104 + _k106;
-    let _k127 = _k125 * _k10 - _k126 * _k9;
-    let _k128 = u_FL_KFE + u_FL_HFE + _k94 + _k95;
-    let _k129 = -(0.0002972952667644 * _k124) + 0.03763607 * _k127
-        - 0.0038482516772413 * _k128;
-    let _k130 = _k126 * _k10 + _k125 * _k9;
-    let _k131 = 0.0002972952667644 * _k130 + 0.0038482516772413 * _k123
-        + 0.0005446477058047093 * _k118;
-    let _k132 = u_FL_HFE * _k116;
-    let _k133 = 19.62 * _k13;
-    let _k134 = base_vx_dot - 0.0875 * base_wz_dot + _k133 - 0.014 * _k119;
-    let _k135 = _k11 * _k134;
-    let _k136 = _k81 + 0.014 * _k92 + _k84 + _k87;
-    let _k137 = _k12 * _k136;
-    let _k138 = _k132 + 0.03745 * _k121 + _k135 + _k137;
-    let _k139 = u_FL_HFE_dot + _k89 + _k90 + _k91;
-    let _k140 = -(_k11 * _k136);
-    let _k141 = _k134 * _k12;
-    let _k142 = -(u_FL_HFE * _k107);
-    let _k143 = -(0.03745 * _k120 + 0.16 * _k139) + _k140 + _k141 + _k142;
-    let _k144 = -(_k138 * _k9) + _k143 * _k10 - u_FL_KFE * _k130;
-    let _k145 = 3.3497340042275575e-5 * _k124 + 0.0005426192213171667 * _k128
-        - 0.0038482516772413 * _k127;
-    let _k146 = u_FL_KFE_dot + u_FL_HFE_dot + _k89 + _k90 + _k91;
-    let _k147 = 0.0038482516772413 * _k118 + 0.03763607 * _k123;
-    let _k148 = 5.03848448754259e-6 * _k122 - _k123 * _k129 - _k131 * _k128
-        - 0.0002972952667644 * _k144 + _k145 * _k118 + 3.3497340042275575e-5 * _k146
-        + _k127 * _k147;
-    let _k149 = 0.14853845 * _k80;
-    let _k150 = _k149 + 0.01169101578415 * _k102 + 2.0453744565e-6 * _k113;
-    let _k151 = -(0.01169101578415 * _k116) - 3.9595442777388946e-8 * _k102
-        + 0.0013320948074879001 * _k101 - 2.0453744565e-6 * _k107
-        + 0.0002730308797879413 * _k113;
-    let _k152 = 0.16 * _k121 + _k109 + _k110 + _k111;
-    let _k153 = 0.0002972952667644 * _k118 + 0.03763607 * _k130;
-    let _k154 = -(_k120 * _k9) - u_FL_KFE * _k124 + _k121 * _k10;
-    let _k155 = _k138 * _k10 + u_FL_KFE * _k127 + _k143 * _k9;
-    let _k156 = 0.03763607 * _k155 - _k129 * _k128 + 0.0002972952667644 * _k154
-        + _k147 * _k118;
-    let _k157 = _k156 * _k10;
-    let _k158 = -(_k147 * _k124) + 0.03763607 * _k144 - 0.0002972952667644 * _k122
-        + _k153 * _k128 - 0.0038482516772413 * _k146;
-    let _k159 = -(_k9 * _k158);
-    let _k160 = _k132 + _k135 + _k137;
-    let _k161 = -(0.0002972952667644 * _k127) + 5.03848448754259e-6 * _k124
-        + 3.3497340042275575e-5 * _k128;
-    let _k162 = 0.0005446477058047093 * _k154 + _k161 * _k128 - _k130 * _k147
-        - _k145 * _k124 + _k153 * _k123 + 0.0038482516772413 * _k152
-        + 0.0002972952667644 * _k155;
-    let _k163 = _k140 + _k141 + _k142;
-    let _k164 = -(0.01169101578415 * _k101) - 0.0028754860404785 * _k113
-        + 0.14853845 * _k116;
-    let _k165 = 1.609852873477455e-7 * _k113 + 0.0013868999621022783 * _k102
-        - 3.9595442777388946e-8 * _k101 + 0.01169101578415 * _k80
-        + 0.0028754860404785 * _k107;
-    let _k166 = _k10 * _k158;
-    let _k167 = _k156 * _k9;
-    let _k168 = _k166 + _k167;
-    let _k169 = 0.0014853845 * (_k81 + _k84 + _k87)
-        + 0.0001636201578415 * (_k89 + _k90 + _k91) + 4.5093845e-5 * _k92
-        + (-(0.0014853845 * (base_vx + _k93)) - 0.01169101578415 * _k80
-            + 0.001346088624323094 * _k88) * _k96
-        - (0.01169101578415 * _k99 + 0.001332094779323094 * _k96
-            + 0.0001636201578415 * _k100) * _k88
-        + _k12
-            * (_k108 * _k80 + 0.01169101578415 * _k112 + _k117 * _k101 + _k148 * _k9
-                - 3.9595442777388946e-8 * _k139 - _k107 * _k150 - _k151 * _k113
-                + 0.16
-                    * (0.03763607 * _k152 - _k153 * _k118 + 0.0038482516772413 * _k154
-                        + _k124 * _k129) + 0.03745 * (_k157 + _k159)
-                + 0.0028754860404785 * _k160 + 1.609852873477455e-7 * _k120
-                + _k10 * _k162 + 0.0013868999621022783 * _k121)
-        + _k11
-            * (-(_k9 * _k162) + _k151 * _k102 - 0.0028754860404785 * _k163 - _k80 * _k164
-                + 0.0002730308797879413 * _k139 + _k10 * _k148 - _k101 * _k165
-                + 8.590521094399053e-5 * _k120 + 1.609852873477455e-7 * _k121
-                + _k150 * _k116 - 0.03745 * _k168 + 2.0453744565e-6 * _k112)
-        + 0.014
-            * (_k12
-                * (_k150 * _k102 - 2.0453744565e-6 * _k139 + 0.0028754860404785 * _k121
-                    + _k157 + 0.14853845 * _k160 + _k159 - _k101 * _k164)
-                - _k11
-                    * (_k166 + 0.14853845 * _k163 - 0.01169101578415 * _k139 + _k167
-                        - _k150 * _k113 - 0.0028754860404785 * _k120 + _k108 * _k101))
-        + _k80 * (0.0014853845 * _k100 + 0.01169101578415 * _k96 + 0.14853845 * _k99)
-        - _k99 * (_k149 - 0.01169101578415 * _k88);
-    let _k170 = _k75 * (-tau_FL_HAA + _k169);
-    let _k171 = -(_k153 * _k127);
-    let _k172 = _k130 * _k129;
-    let _k173 = -(_k161 * _k118);
-    let _k174 = 3.3497340042275575e-5 * _k122;
-    let _k175 = -(0.0038482516772413 * _k144);
-    let _k176 = 0.0005426192213171667 * _k146;
-    let _k177 = _k131 * _k124;
-    let _k178 = (-tau_FL_KFE + (_k171 + _k172 + _k173 + _k174 + _k175 + _k176 + _k177))
-        * _k75;
-    let _k179 = _k75
-        * ((-(_k117 * _k102) - _k108 * _k116 + _k171 - 2.0453744565e-6 * _k160
-            - 0.01169101578415 * _k163 + _k172 - 3.9595442777388946e-8 * _k121
-            + _k107 * _k164 + _k173 + _k174 + _k175 - 0.16 * _k168 + _k176
-            + 0.0013320948074879001 * _k139 + _k113 * _k165
-            + 0.0002730308797879413 * _k120) + (_k177) - tau_FL_HFE);
-    let _k180 = _k64 * _k170 + _k178 * _k72 - _k179 * _k73;
-    let _k181 = (_k68 * _k71 - _k67 * _k59) * _k179
-        - (-(_k74 * _k59) + _k68 * _k63) * _k170
-        - _k178 * (-(_k67 * _k63) + _k71 * _k74);
-    let (_k182, _k183) = ::libm::sincos(HR_HAA);
-    let _k184 = _k44 * _k183 + 2.0 * _k45 * _k182;
-    let _k185 = -(0.3892 * _k13);
-    let _k186 = 2.0 * _k16 * _k183 + _k182 * _k19;
-    let _k187 = -(0.03745 * _k186);
-    let _k188 = -(0.175 * _k16);
-    let (_k189, _k190) = ::libm::sincos(HR_HFE);
-    let _k191 = _k183 * _k19 - 2.0 * _k16 * _k182;
-    let _k192 = _k190 * _k191 + 2.0 * _k189 * _k13;
-    let _k193 = -(0.16 * _k192);
-    let _k194 = -(0.014 * _k186);
-    let _k195 = -(0.008 * _k186);
-    let (_k196, _k197) = ::libm::sincos(HR_KFE);
-    let _k198 = -(0.16
-        * (_k196 * (-(_k189 * _k191) + 2.0 * _k190 * _k13) + _k197 * _k192));
-    let _k199 = base_z + _k185 + _k187 + _k188
-        - (base_z + _k185 + _k187 + _k188 + _k193 + _k194) + _k193 + _k194 + _k195
-        + _k198;
-    let _k200 = -(0.3892 * _k48);
-    let _k201 = -(0.014 * _k184);
-    let _k202 = -(0.0875 * _k44);
-    let _k203 = -(0.03745 * _k184);
-    let _k204 = -(_k44 * _k182) + 2.0 * _k45 * _k183;
-    let _k205 = _k190 * _k204 + 2.0 * _k189 * _k48;
-    let _k206 = -(0.16 * _k205);
-    let _k207 = -(0.16 * (_k196 * (2.0 * _k190 * _k48 - _k189 * _k204) + _k197 * _k205));
-    let _k208 = -(0.008 * _k184);
-    let _k209 = base_y - (base_y + _k200 + _k201 + _k202 + _k203 + _k206) + _k200 + _k201
-        + _k207 + _k208 + _k202 + _k203 + _k206;
-    let _k210 = _k184 * _k199 - _k209 * _k186;
-    let _k211 = base_y - (base_y + _k200 + _k202) + _k200 + _k201 + _k207 + _k208 + _k202
-        + _k203 + _k206;
-    let _k212 = 2.0 * _k7 * _k182 + 2.0 * _k2 * _k183;
-    let _k213 = -(0.014 * _k212);
-    let _k214 = -(0.1946 * _k32);
-    let _k215 = -(2.0 * _k2 * _k182) + 2.0 * _k7 * _k183;
-    let _k216 = _k215 * _k190 + _k189 * _k32;
-    let _k217 = -(0.16 * _k216);
-    let _k218 = -(0.175 * _k2);
-    let _k219 = -(0.008 * _k212);
-    let _k220 = -(0.03745 * _k212);
-    let _k221 = -(0.16 * (_k196 * (-(_k215 * _k189) + _k190 * _k32) + _k197 * _k216));
-    let _k222 = base_x + _k213 + _k214 + _k217 - (base_x + _k214 + _k218) + _k219 + _k220
-        + _k221 + _k218;
-    let _k223 = _k211 * _k32 - 2.0 * _k222 * _k48;
-    let _k224 = base_z + _k185 + _k187 + _k188 + _k193 + _k194 + _k195
-        - (base_z + _k185 + _k188 + _k194) + _k198;
-    let _k225 = base_x + _k213 + _k214 + _k217 - (base_x + _k213 + _k214 + _k218) + _k219
-        + _k220 + _k221 + _k218;
-    let _k226 = -(_k212 * _k224) + _k225 * _k186;
-    let _k227 = base_y - (base_y + _k200 + _k201 + _k202) + _k200 + _k201 + _k207 + _k208
-        + _k202 + _k203 + _k206;
-    let _k228 = _k227 * _k212 - _k225 * _k184;
-    let _k229 = base_z + _k185 + _k187 + _k188 - (base_z + _k185 + _k188) + _k193 + _k194
-        + _k195 + _k198;
-    let _k230 = 2.0 * _k222 * _k13 - _k229 * _k32;
-    let _k231 = -(_k223 * _k226) + _k228 * _k230;
-    let _k232 = 2.0 * _k229 * _k48 - 2.0 * _k211 * _k13;
-    let _k233 = base_x - (base_x + _k213 + _k214 + _k217 + _k220 + _k218) + _k213 + _k214
-        + _k217 + _k219 + _k220 + _k221 + _k218;
-    let _k234 = _k209 * _k212 - _k184 * _k233;
-    let _k235 = -(_k199 * _k212) + _k233 * _k186;
-    let _k236 = _k226 * _k234 - _k235 * _k228;
-    let _k237 = _k184 * _k224 - _k227 * _k186;
-    let _k238 = _k230 * _k234 - _k235 * _k223;
-    let _k239 = 1.0 / (_k210 * _k231 + _k232 * _k236 - _k237 * _k238);
-    let _k240 = base_vy_dot + _k85 - 0.1946 * base_wz_dot;
-    let _k241 = -(_k240 * _k182);
-    let _k242 = base_vz_dot + _k82 - (-(0.1946 * base_wy_dot) + 0.0875 * base_wx_dot);
-    let _k243 = _k242 * _k183;
-    let _k244 = base_vz - (0.0875 * base_wx - 0.1946 * base_wy);
-    let _k245 = _k244 * _k182;
-    let _k246 = base_vy - 0.1946 * base_wz;
-    let _k247 = _k246 * _k183;
-    let _k248 = _k245 + _k247;
-    let _k249 = -(u_HR_HAA * _k248);
-    let _k250 = base_wz * _k183 - base_wy * _k182;
-    let _k251 = u_HR_HAA * _k250;
-    let _k252 = base_wz_dot * _k182;
-    let _k253 = base_wy_dot * _k183;
-    let _k254 = base_wx_dot + u_HR_HAA_dot;
-    let _k255 = base_wy * _k183;
-    let _k256 = base_wz * _k182;
-    let _k257 = _k255 + _k256;
-    let _k258 = -(base_wy_dot * _k182) - u_HR_HAA * _k257 + base_wz_dot * _k183;
-    let _k259 = base_wx + u_HR_HAA;
-    let _k260 = _k190 * _k250 + _k259 * _k189;
-    let _k261 = _k190 * _k254 - _k189 * _k258 - u_HR_HFE * _k260;
-    let _k262 = -(_k189 * _k250) + _k259 * _k190;
-    let _k263 = _k190 * _k258 + _k189 * _k254 + u_HR_HFE * _k262;
-    let _k264 = _k244 * _k183;
-    let _k265 = -(_k246 * _k182);
-    let _k266 = _k264 - 0.014 * _k259 + _k265;
-    let _k267 = _k266 * _k190;
-    let _k268 = 0.0875 * base_wz;
-    let _k269 = base_vx + 0.014 * _k250 + _k268;
-    let _k270 = _k269 * _k189;
-    let _k271 = _k267 + _k270;
-    let _k272 = u_HR_HFE + _k255 + _k256;
-    let _k273 = 0.14853845 * _k271 + 2.0453744565e-6 * _k272
-        - 0.0028754860404785 * _k262;
-    let _k274 = u_HR_HFE_dot + _k251 + _k252 + _k253;
-    let _k275 = 0.14853845 * _k248;
-    let _k276 = _k275 + 0.01169101578415 * _k262 - 2.0453744565e-6 * _k260;
-    let _k277 = _k269 * _k190;
-    let _k278 = -(_k266 * _k189);
-    let _k279 = _k277 + _k278;
-    let _k280 = -(0.0002730308797879413 * _k260) + 2.0453744565e-6 * _k271
-        - 3.9595442777388946e-8 * _k262 - 0.01169101578415 * _k279
-        + 0.0013320948074879001 * _k272;
-    let _k281 = -(0.0002730308797879413 * _k272) + 0.0028754860404785 * _k279
-        - 1.609852873477455e-7 * _k262 - 2.0453744565e-6 * _k248
-        + 8.590521094399053e-5 * _k260;
-    let _k282 = -(0.16 * _k272 - 0.03745 * _k260) + _k277 + _k278;
-    let _k283 = -(0.03745 * _k262) + _k267 + _k270;
-    let _k284 = _k196 * _k282 + _k197 * _k283;
-    let _k285 = 0.16 * _k262 + _k245 + _k247;
-    let _k286 = _k197 * _k262 - _k196 * _k260;
-    let _k287 = 0.03763607 * _k285 + 0.0038482516772413 * _k286;
-    let _k288 = u_HR_HFE + u_HR_KFE + _k255 + _k256;
-    let _k289 = -(_k196 * _k283) + _k197 * _k282;
-    let _k290 = _k260 * _k197 + _k196 * _k262;
-    let _k291 = 0.0002972952667644 * _k289 - 3.3497340042275575e-5 * _k288
-        + 5.03848448754259e-6 * _k290;
-    let _k292 = -(u_HR_KFE * _k290) + _k261 * _k197 - _k196 * _k263;
-    let _k293 = _k264 + _k265;
-    let _k294 = u_HR_HAA * _k293;
-    let _k295 = _k240 * _k183;
-    let _k296 = _k182 * _k242;
-    let _k297 = _k294 + _k295 + _k296 + 0.16 * _k261;
-    let _k298 = -(3.3497340042275575e-5 * _k290) - 0.0038482516772413 * _k289
-        + 0.0005426192213171667 * _k288;
-    let _k299 = -(0.0002972952667644 * _k286) + 0.03763607 * _k284;
-    let _k300 = base_vx_dot + 0.0875 * base_wz_dot + _k133 + 0.014 * _k258;
-    let _k301 = _k300 * _k190;
-    let _k302 = _k241 + _k243 - 0.014 * _k254 + _k249;
-    let _k303 = -(_k189 * _k302);
-    let _k304 = -(u_HR_HFE * _k271);
-    let _k305 = _k301 - (0.16 * _k274 - 0.03745 * _k263) + _k303 + _k304;
-    let _k306 = _k300 * _k189;
-    let _k307 = u_HR_HFE * _k279;
-    let _k308 = _k190 * _k302;
-    let _k309 = -(0.03745 * _k261) + _k306 + _k307 + _k308;
-    let _k310 = _k196 * _k305 + u_HR_KFE * _k289 + _k197 * _k309;
-    let _k311 = -(_k284 * _k287) + _k288 * _k291 + 0.0005446477058047093 * _k292
-        + 0.0038482516772413 * _k297 - _k298 * _k290 + _k285 * _k299
-        - 0.0002972952667644 * _k310;
-    let _k312 = u_HR_HFE_dot + u_HR_KFE_dot + _k251 + _k252 + _k253;
-    let _k313 = -(_k196 * _k309) + _k305 * _k197 - u_HR_KFE * _k284;
-    let _k314 = _k263 * _k197 + u_HR_KFE * _k286 + _k196 * _k261;
-    let _k315 = _k288 * _k299 - _k287 * _k290 - 0.0038482516772413 * _k312
-        + 0.03763607 * _k313 + 0.0002972952667644 * _k314;
-    let _k316 = -(_k196 * _k315);
-    let _k317 = 0.0002972952667644 * _k290 + 0.03763607 * _k289
-        - 0.0038482516772413 * _k288;
-    let _k318 = 0.03763607 * _k310 - 0.0002972952667644 * _k292 + _k286 * _k287
-        - _k288 * _k317;
-    let _k319 = _k197 * _k318;
-    let _k320 = _k294 + _k295 + _k296;
-    let _k321 = _k306 + _k307 + _k308;
-    let _k322 = -(0.0002972952667644 * _k284) + 0.0005446477058047093 * _k286
-        + 0.0038482516772413 * _k285;
-    let _k323 = _k289 * _k287 + 0.0002972952667644 * _k313 + _k286 * _k298
-        + 5.03848448754259e-6 * _k314 - _k322 * _k288 - 3.3497340042275575e-5 * _k312
-        - _k285 * _k317;
-    let _k324 = 0.0028754860404785 * _k260 + 0.14853845 * _k279
-        - 0.01169101578415 * _k272;
-    let _k325 = _k197 * _k315;
-    let _k326 = _k196 * _k318;
-    let _k327 = _k325 + _k326;
-    let _k328 = 0.01169101578415 * _k248;
-    let _k329 = -(1.609852873477455e-7 * _k260) + _k328 + 0.0013868999621022783 * _k262
-        - 0.0028754860404785 * _k271 - 3.9595442777388946e-8 * _k272;
-    let _k330 = _k301 + _k303 + _k304;
-    let _k331 = -(0.0014853845 * (_k241 + _k243 + _k249))
-        + 7.02001578415e-5 * (_k251 + _k252 + _k253)
-        + (0.0013868999621022783 * _k261 - 1.609852873477455e-7 * _k263 + _k273 * _k248
-            - 3.9595442777388946e-8 * _k274 - _k276 * _k271 - _k280 * _k260
-            + _k281 * _k272 + _k197 * _k311 - 0.03745 * (_k316 + _k319)
-            + 0.01169101578415 * _k320 - 0.0028754860404785 * _k321
-            + 0.16
-                * (0.0038482516772413 * _k292 + 0.03763607 * _k297 + _k290 * _k317
-                    - _k286 * _k299) + _k196 * _k323) * _k190
-        + _k248
-            * (-(0.0014853845 * _k259) + 0.14853845 * _k293 - 0.01169101578415 * _k257)
-        - _k293 * (0.01169101578415 * _k250 + _k275)
-        + _k189
-            * (_k280 * _k262 - 1.609852873477455e-7 * _k261
-                - 0.0002730308797879413 * _k274 - _k324 * _k248 - 2.0453744565e-6 * _k320
-                + 0.03745 * _k327 + _k279 * _k276 - _k272 * _k329 + _k323 * _k197
-                + 0.0028754860404785 * _k330 + 8.590521094399053e-5 * _k263
-                - _k196 * _k311)
-        - 0.014
-            * ((_k276 * _k262 - 0.0028754860404785 * _k261 + 0.14853845 * _k321 + _k316
-                - _k324 * _k272 + 2.0453744565e-6 * _k274 + _k319) * _k190
-                - _k189
-                    * (_k273 * _k272 + 0.14853845 * _k330 - 0.01169101578415 * _k274
-                        + _k325 - _k260 * _k276 + _k326 + 0.0028754860404785 * _k263))
-        - _k250
-            * (0.001332094779323094 * _k257 - 0.01169101578415 * _k293
-                + 7.02001578415e-5 * _k259)
-        + _k257
-            * (0.001346088624323094 * _k250 + 0.0014853845 * (base_vx + _k268) + _k328)
-        + 4.5093845e-5 * _k254;
-    let _k332 = _k239 * (-tau_HR_HAA + _k331);
-    let _k333 = _k284 * _k317;
-    let _k334 = 0.0005426192213171667 * _k312;
-    let _k335 = _k322 * _k290;
-    let _k336 = -(3.3497340042275575e-5 * _k314);
-    let _k337 = -(_k289 * _k299);
-    let _k338 = -(0.0038482516772413 * _k313);
-    let _k339 = -(_k286 * _k291);
-    let _k340 = _k239
-        * (-tau_HR_KFE + (_k333 + _k334 + _k335 + _k336 + _k337 + _k338 + _k339));
-    let _k341 = _k239
-        * ((_k333 - _k281 * _k262 + _k334 - 0.0002730308797879413 * _k263 + _k335
-            + _k260 * _k329 - 0.01169101578415 * _k330 + 0.0013320948074879001 * _k274
-            + _k336 + _k337 + _k324 * _k271 + _k338 - _k279 * _k273
-            - 3.9595442777388946e-8 * _k261 + 2.0453744565e-6 * _k321 - 0.16 * _k327)
-            + (_k339) - tau_HR_HFE);
-    let _k342 = -(_k332 * (-(_k228 * _k210) + _k237 * _k234))
-        - _k340 * (_k232 * _k228 - _k237 * _k223)
-        + (_k232 * _k234 - _k223 * _k210) * _k341;
-    let _k343 = _k340 * _k231 + _k332 * _k236 - _k238 * _k341;
-    _out[0] = ::libm::sqrt(_k180 * _k180 + _k181 * _k181)
-        / (_k178 * (_k70 * _k74 - _k43 * _k67) + (_k68 * _k43 - _k61 * _k74) * _k170
-            - _k179 * (_k68 * _k70 - _k61 * _k67));
-    _out[1] = ::libm::sqrt(_k342 * _k342 + _k343 * _k343)
-        / ((-(_k226 * _k210) + _k237 * _k235) * _k332
-            - (-(_k230 * _k210) + _k232 * _k235) * _k341
-            + _k340 * (_k232 * _k226 - _k237 * _k230));
+    let (_k0, _k1) = ::libm::sincos(FL_HAA);
+    let _k2 = base_wy * _k1;
+    let _k3 = base_wz * _k0;
+    let _k4 = u_FL_HFE + _k2 + _k3;
+    let (_k5, _k6) = ::libm::sincos(FL_HFE);
+    let _k7 = base_wz * _k1 - base_wy * _k0;
+    let _k8 = base_wx + u_FL_HAA;
+    let _k9 = -(_k5 * _k7) + _k6 * _k8;
+    let _k10 = base_vy + 0.1946 * base_wz;
+    let _k11 = _k10 * _k1;
+    let _k12 = -(0.0875 * base_wx);
+    let _k13 = 0.1946 * base_wy;
+    let _k14 = base_vz - (_k12 + _k13);
+    let _k15 = _k14 * _k0;
+    let _k16 = _k11 + _k15;
+    let _k17 = _k6 * _k7 + _k5 * _k8;
+    let _k18 = -(0.0875 * base_wz);
+    let _k19 = base_vx + _k18 - 0.014 * _k7;
+    let _k20 = _k6 * _k19;
+    let _k21 = -(_k10 * _k0);
+    let _k22 = _k14 * _k1;
+    let _k23 = _k21 + 0.014 * _k8 + _k22;
+    let _k24 = -(_k5 * _k23);
+    let _k25 = _k20 + _k24;
+    let _k26 = 0.0002730308797879413 * _k4 + 1.609852873477455e-7 * _k9
+        + 2.0453744565e-6 * _k16 + 8.590521094399053e-5 * _k17
+        - 0.0028754860404785 * _k25;
+    let _k27 = -(_k26 * _k9);
+    let _k28 = _k6 * _k23;
+    let _k29 = _k5 * _k19;
+    let _k30 = _k28 + _k29;
+    let _k31 = -(2.0453744565e-6 * _k4) + 0.0028754860404785 * _k9 + 0.14853845 * _k30;
+    let _k32 = -(_k31 * _k25);
+    let (_k33, _k34) = ::libm::sincos(FL_KFE);
+    let _k35 = _k34 * _k9 - _k33 * _k17;
+    let _k36 = 0.03745 * _k9 + _k28 + _k29;
+    let _k37 = _k20 - (0.03745 * _k17 + 0.16 * _k4) + _k24;
+    let _k38 = _k36 * _k34 + _k37 * _k33;
+    let _k39 = 0.0002972952667644 * _k35 + 0.03763607 * _k38;
+    let _k40 = _k37 * _k34 - _k36 * _k33;
+    let _k41 = -(_k39 * _k40);
+    let _k42 = u_FL_HFE * _k25;
+    let _k43 = -(0.0875 * base_wz_dot);
+    let _k44 = base_qy * base_qw;
+    let _k45 = base_qx * base_qz;
+    let _k46 = -_k44 + _k45;
+    let _k47 = 19.62 * _k46;
+    let _k48 = _k2 + _k3;
+    let _k49 = -(base_wy_dot * _k0) + base_wz_dot * _k1 - u_FL_HAA * _k48;
+    let _k50 = base_vx_dot + _k43 + _k47 - 0.014 * _k49;
+    let _k51 = _k5 * _k50;
+    let _k52 = -(u_FL_HAA * _k16);
+    let _k53 = base_wx_dot + u_FL_HAA_dot;
+    let _k54 = base_qx * base_qx;
+    let _k55 = base_qy * base_qy;
+    let _k56 = 1.0 - 2.0 * (_k54 + _k55);
+    let _k57 = 9.81 * _k56;
+    let _k58 = 0.1946 * base_wy_dot;
+    let _k59 = -(0.0875 * base_wx_dot);
+    let _k60 = base_vz_dot + _k57 - (_k58 + _k59);
+    let _k61 = _k60 * _k1;
+    let _k62 = base_qy * base_qz;
+    let _k63 = base_qx * base_qw;
+    let _k64 = _k62 + _k63;
+    let _k65 = 19.62 * _k64;
+    let _k66 = base_vy_dot + 0.1946 * base_wz_dot + _k65;
+    let _k67 = -(_k0 * _k66);
+    let _k68 = _k52 + 0.014 * _k53 + _k61 + _k67;
+    let _k69 = _k6 * _k68;
+    let _k70 = _k42 + _k51 + _k69;
+    let _k71 = -(2.0453744565e-6 * _k70);
+    let _k72 = -(_k5 * _k68);
+    let _k73 = _k50 * _k6;
+    let _k74 = -(u_FL_HFE * _k30);
+    let _k75 = _k72 + _k73 + _k74;
+    let _k76 = -(0.01169101578415 * _k75);
+    let _k77 = _k34 * _k17 + _k33 * _k9;
+    let _k78 = u_FL_KFE + u_FL_HFE + _k2 + _k3;
+    let _k79 = -(0.0002972952667644 * _k77) + 0.03763607 * _k40
+        - 0.0038482516772413 * _k78;
+    let _k80 = _k38 * _k79;
+    let _k81 = -(u_FL_HFE * _k17) - _k5 * _k49 + _k53 * _k6;
+    let _k82 = -(3.9595442777388946e-8 * _k81);
+    let _k83 = -(0.01169101578415 * _k4) - 0.0028754860404785 * _k17 + 0.14853845 * _k25;
+    let _k84 = _k30 * _k83;
+    let _k85 = -(0.0002972952667644 * _k40) + 5.03848448754259e-6 * _k77
+        + 3.3497340042275575e-5 * _k78;
+    let _k86 = -(_k85 * _k35);
+    let _k87 = _k6 * _k49 + _k5 * _k53 + u_FL_HFE * _k9;
+    let _k88 = u_FL_KFE * _k35 + _k34 * _k87 + _k81 * _k33;
+    let _k89 = 3.3497340042275575e-5 * _k88;
+    let _k90 = _k42 + 0.03745 * _k81 + _k51 + _k69;
+    let _k91 = u_FL_HAA * _k7;
+    let _k92 = base_wy_dot * _k1;
+    let _k93 = base_wz_dot * _k0;
+    let _k94 = u_FL_HFE_dot + _k91 + _k92 + _k93;
+    let _k95 = -(0.03745 * _k87 + 0.16 * _k94) + _k72 + _k73 + _k74;
+    let _k96 = -(_k90 * _k33) + _k95 * _k34 - u_FL_KFE * _k38;
+    let _k97 = -(0.0038482516772413 * _k96);
+    let _k98 = _k11 + _k15 + 0.16 * _k9;
+    let _k99 = 0.0038482516772413 * _k35 + 0.03763607 * _k98;
+    let _k100 = u_FL_KFE_dot + u_FL_HFE_dot + _k91 + _k92 + _k93;
+    let _k101 = -(_k99 * _k77) + 0.03763607 * _k96 - 0.0002972952667644 * _k88
+        + _k39 * _k78 - 0.0038482516772413 * _k100;
+    let _k102 = _k34 * _k101;
+    let _k103 = _k90 * _k34 + u_FL_KFE * _k40 + _k95 * _k33;
+    let _k104 = -(_k87 * _k33) - u_FL_KFE * _k77 + _k81 * _k34;
+    let _k105 = 0.03763607 * _k103 - _k79 * _k78 + 0.0002972952667644 * _k104
+        + _k99 * _k35;
+    let _k106 = _k105 * _k33;
+    let _k107 = _k102 + _k106;
+    let _k108 = -(0.16 * _k107);
+    let _k109 = 0.0005426192213171667 * _k100;
+    let _k110 = 0.0013320948074879001 * _k94;
+    let _k111 = 1.609852873477455e-7 * _k17 + 0.0013868999621022783 * _k9
+        - 3.9595442777388946e-8 * _k4 + 0.01169101578415 * _k16
+        + 0.0028754860404785 * _k30;
+    let _k112 = _k17 * _k111;
+    let _k113 = 0.0002730308797879413 * _k87;
+    let _k114 = 0.0002972952667644 * _k38 + 0.0038482516772413 * _k98
+        + 0.0005446477058047093 * _k35;
+    let _k115 = _k114 * _k77;
+    let _k116 = (_k27 + _k32 + _k41 + _k71 + _k76 + _k80 + _k82 + _k84 + _k86 + _k89
+        + _k97 + _k108 + _k109 + _k110 + _k112 + _k113) + (_k115) - tau_FL_HFE;
+    let _k117 = base_qx * base_qy;
+    let _k118 = base_qz * base_qw;
+    let _k119 = _k117 + _k118;
+    let _k120 = 0.3892 * _k119;
+    let _k121 = base_qz * base_qz;
+    let _k122 = 1.0 - 2.0 * (_k121 + _k54);
+    let _k123 = 0.0875 * _k122;
+    let _k124 = _k62 - _k63;
+    let _k125 = _k122 * _k1 + 2.0 * _k124 * _k0;
+    let _k126 = 0.014 * _k125;
+    let _k127 = -(_k122 * _k0) + 2.0 * _k124 * _k1;
+    let _k128 = 2.0 * _k5 * _k119 + _k127 * _k6;
+    let _k129 = -(0.16 * _k128);
+    let _k130 = 0.03745 * _k125;
+    let _k131 = -(0.16 * (_k128 * _k34 + (-(_k5 * _k127) + 2.0 * _k6 * _k119) * _k33));
+    let _k132 = 0.008 * _k125;
+    let _k133 = base_y + _k120 - (base_y + _k120 + _k123 + _k126) + _k123 + _k129 + _k130
+        + _k131 + _k132 + _k126;
+    let _k134 = 2.0 * _k64 * _k1 + _k0 * _k56;
+    let _k135 = -(2.0 * _k64 * _k0) + _k1 * _k56;
+    let _k136 = 2.0 * _k5 * _k46 + _k135 * _k6;
+    let _k137 = -(0.16 * (_k33 * (2.0 * _k6 * _k46 - _k5 * _k135) + _k136 * _k34));
+    let _k138 = 0.175 * _k64;
+    let _k139 = 0.008 * _k134;
+    let _k140 = 0.014 * _k134;
+    let _k141 = 0.03745 * _k134;
+    let _k142 = 0.3892 * _k46;
+    let _k143 = -(0.16 * _k136);
+    let _k144 = base_z + _k137 + _k138 + _k139 + _k140 + _k141
+        - (base_z + _k138 + _k140 + _k142) + _k143 + _k142;
+    let _k145 = -(_k133 * _k134) + _k125 * _k144;
+    let _k146 = _k117 - _k118;
+    let (_k147, _k148) = ::libm::sincos(HR_HAA);
+    let (_k149, _k150) = ::libm::sincos(HR_HFE);
+    let _k151 = base_wz * _k148 - base_wy * _k147;
+    let _k152 = base_wx + u_HR_HAA;
+    let _k153 = _k150 * _k151 + _k152 * _k149;
+    let _k154 = 0.0875 * base_wz;
+    let _k155 = base_vx + 0.014 * _k151 + _k154;
+    let _k156 = _k155 * _k150;
+    let _k157 = 0.0875 * base_wx;
+    let _k158 = -(0.1946 * base_wy);
+    let _k159 = base_vz - (_k157 + _k158);
+    let _k160 = _k159 * _k148;
+    let _k161 = base_vy - 0.1946 * base_wz;
+    let _k162 = -(_k161 * _k147);
+    let _k163 = _k160 - 0.014 * _k152 + _k162;
+    let _k164 = -(_k163 * _k149);
+    let _k165 = _k156 + _k164;
+    let _k166 = base_wy * _k148;
+    let _k167 = base_wz * _k147;
+    let _k168 = u_HR_HFE + _k166 + _k167;
+    let _k169 = 0.0028754860404785 * _k153 + 0.14853845 * _k165
+        - 0.01169101578415 * _k168;
+    let (_k170, _k171) = ::libm::sincos(HR_KFE);
+    let _k172 = -(_k149 * _k151) + _k152 * _k150;
+    let _k173 = _k153 * _k171 + _k170 * _k172;
+    let _k174 = base_wx_dot + u_HR_HAA_dot;
+    let _k175 = _k166 + _k167;
+    let _k176 = -(base_wy_dot * _k147) - u_HR_HAA * _k175 + base_wz_dot * _k148;
+    let _k177 = _k150 * _k174 - _k149 * _k176 - u_HR_HFE * _k153;
+    let _k178 = _k150 * _k176 + _k149 * _k174 + u_HR_HFE * _k172;
+    let _k179 = -(u_HR_KFE * _k173) + _k177 * _k171 - _k170 * _k178;
+    let _k180 = 0.0038482516772413 * _k179;
+    let _k181 = _k160 + _k162;
+    let _k182 = u_HR_HAA * _k181;
+    let _k183 = base_vy_dot + _k65 - 0.1946 * base_wz_dot;
+    let _k184 = _k183 * _k148;
+    let _k185 = -(0.1946 * base_wy_dot);
+    let _k186 = 0.0875 * base_wx_dot;
+    let _k187 = base_vz_dot + _k57 - (_k185 + _k186);
+    let _k188 = _k147 * _k187;
+    let _k189 = _k182 + _k184 + _k188 + 0.16 * _k177;
+    let _k190 = 0.03763607 * _k189;
+    let _k191 = _k163 * _k150;
+    let _k192 = _k155 * _k149;
+    let _k193 = -(0.03745 * _k172) + _k191 + _k192;
+    let _k194 = -(0.16 * _k168 - 0.03745 * _k153) + _k156 + _k164;
+    let _k195 = -(_k170 * _k193) + _k171 * _k194;
+    let _k196 = u_HR_HFE + u_HR_KFE + _k166 + _k167;
+    let _k197 = 0.0002972952667644 * _k173 + 0.03763607 * _k195
+        - 0.0038482516772413 * _k196;
+    let _k198 = _k173 * _k197;
+    let _k199 = base_vx + _k154;
+    let _k200 = 0.14853845 * _k199;
+    let _k201 = _k200 + 0.0014853845 * _k151;
+    let _k202 = _k182 + _k184 + _k188;
+    let _k203 = 0.14853845 * _k202;
+    let _k204 = _k171 * _k172 - _k170 * _k153;
+    let _k205 = _k170 * _k194 + _k171 * _k193;
+    let _k206 = -(0.0002972952667644 * _k204) + 0.03763607 * _k205;
+    let _k207 = -(_k204 * _k206);
+    let _k208 = _k191 + _k192;
+    let _k209 = 0.14853845 * _k208 + 2.0453744565e-6 * _k168
+        - 0.0028754860404785 * _k172;
+    let _k210 = -(0.0014853845 * _k152) + 0.14853845 * _k181 - 0.01169101578415 * _k175;
+    let _k211 = _k153 * _k169 + _k180 + _k190 + _k198 + _k201 * _k151 + _k203 + _k203
+        + _k207 - 2.0453744565e-6 * _k178 - _k209 * _k172 - _k152 * _k210
+        + 0.01169101578415 * _k176 + 0.01169101578415 * _k177;
+    let _k212 = _k148 * _k211;
+    let _k213 = _k91 + _k92 + _k93;
+    let _k214 = _k52 + _k61 + _k67;
+    let _k215 = 0.14853845 * _k16;
+    let _k216 = _k215 - 0.01169101578415 * _k7;
+    let _k217 = base_vx + _k18;
+    let _k218 = 0.14853845 * _k217;
+    let _k219 = -(0.0014853845 * _k7) + _k218;
+    let _k220 = _k215 + 0.01169101578415 * _k9 + 2.0453744565e-6 * _k17;
+    let _k221 = _k105 * _k34;
+    let _k222 = -(_k33 * _k101);
+    let _k223 = _k220 * _k9 - 2.0453744565e-6 * _k94 + 0.0028754860404785 * _k81 + _k221
+        + 0.14853845 * _k70 + _k222 - _k4 * _k83;
+    let _k224 = _k6 * _k223;
+    let _k225 = _k102 + 0.14853845 * _k75 - 0.01169101578415 * _k94 + _k106
+        - _k220 * _k17 - 0.0028754860404785 * _k87 + _k31 * _k4;
+    let _k226 = -(_k5 * _k225);
+    let _k227 = 0.01169101578415 * _k213 + 0.0014853845 * _k53 + 0.14853845 * _k214
+        + _k8 * _k216 - _k48 * _k219 + _k224 + _k226;
+    let _k228 = -(_k227 * _k0);
+    let _k229 = -(_k183 * _k147);
+    let _k230 = _k187 * _k148;
+    let _k231 = _k159 * _k147;
+    let _k232 = _k161 * _k148;
+    let _k233 = _k231 + _k232;
+    let _k234 = -(u_HR_HAA * _k233);
+    let _k235 = _k229 + _k230 + _k234;
+    let _k236 = 0.14853845 * _k233;
+    let _k237 = _k236 + 0.01169101578415 * _k172 - 2.0453744565e-6 * _k153;
+    let _k238 = 0.0875 * base_wz_dot;
+    let _k239 = base_vx_dot + _k238 + _k47 + 0.014 * _k176;
+    let _k240 = _k239 * _k149;
+    let _k241 = u_HR_HFE * _k165;
+    let _k242 = _k229 + _k230 - 0.014 * _k174 + _k234;
+    let _k243 = _k150 * _k242;
+    let _k244 = _k240 + _k241 + _k243;
+    let _k245 = 0.16 * _k172 + _k231 + _k232;
+    let _k246 = 0.03763607 * _k245 + 0.0038482516772413 * _k204;
+    let _k247 = u_HR_HAA * _k151;
+    let _k248 = base_wz_dot * _k147;
+    let _k249 = base_wy_dot * _k148;
+    let _k250 = u_HR_HFE_dot + u_HR_KFE_dot + _k247 + _k248 + _k249;
+    let _k251 = -(0.03745 * _k177) + _k240 + _k241 + _k243;
+    let _k252 = _k239 * _k150;
+    let _k253 = u_HR_HFE_dot + _k247 + _k248 + _k249;
+    let _k254 = -(_k149 * _k242);
+    let _k255 = -(u_HR_HFE * _k208);
+    let _k256 = _k252 - (0.16 * _k253 - 0.03745 * _k178) + _k254 + _k255;
+    let _k257 = -(_k170 * _k251) + _k256 * _k171 - u_HR_KFE * _k205;
+    let _k258 = _k178 * _k171 + u_HR_KFE * _k204 + _k170 * _k177;
+    let _k259 = _k196 * _k206 - _k246 * _k173 - 0.0038482516772413 * _k250
+        + 0.03763607 * _k257 + 0.0002972952667644 * _k258;
+    let _k260 = -(_k170 * _k259);
+    let _k261 = _k170 * _k256 + u_HR_KFE * _k195 + _k171 * _k251;
+    let _k262 = 0.03763607 * _k261 - 0.0002972952667644 * _k179 + _k204 * _k246
+        - _k196 * _k197;
+    let _k263 = _k171 * _k262;
+    let _k264 = _k237 * _k172 - 0.0028754860404785 * _k177 + 0.14853845 * _k244 + _k260
+        - _k169 * _k168 + 2.0453744565e-6 * _k253 + _k263;
+    let _k265 = _k264 * _k150;
+    let _k266 = _k252 + _k254 + _k255;
+    let _k267 = _k171 * _k259;
+    let _k268 = _k170 * _k262;
+    let _k269 = _k209 * _k168 + 0.14853845 * _k266 - 0.01169101578415 * _k253 + _k267
+        - _k153 * _k237 + _k268 + 0.0028754860404785 * _k178;
+    let _k270 = -(_k149 * _k269);
+    let _k271 = _k247 + _k248 + _k249;
+    let _k272 = 0.01169101578415 * _k151 + _k236;
+    let _k273 = 0.14853845 * _k235 + _k265 + _k270 - _k201 * _k175
+        - 0.01169101578415 * _k271 + _k152 * _k272 - 0.0014853845 * _k174;
+    let _k274 = -(_k273 * _k147);
+    let _k275 = base_wx_dot + u_FR_HAA_dot;
+    let (_k276, _k277) = ::libm::sincos(FR_HFE);
+    let (_k278, _k279) = ::libm::sincos(FR_HAA);
+    let _k280 = base_wy * _k279;
+    let _k281 = base_wz * _k278;
+    let _k282 = _k280 + _k281;
+    let _k283 = -(base_wy_dot * _k278) + base_wz_dot * _k279 - u_FR_HAA * _k282;
+    let _k284 = base_wx + u_FR_HAA;
+    let _k285 = base_wz * _k279 - base_wy * _k278;
+    let _k286 = _k277 * _k284 - _k285 * _k276;
+    let _k287 = _k277 * _k283 + _k276 * _k275 + u_FR_HFE * _k286;
+    let (_k288, _k289) = ::libm::sincos(FR_KFE);
+    let _k290 = _k276 * _k284 + _k285 * _k277;
+    let _k291 = _k286 * _k288 + _k290 * _k289;
+    let _k292 = _k277 * _k275 - _k276 * _k283 - u_FR_HFE * _k290;
+    let _k293 = -(_k287 * _k288) - u_FR_KFE * _k291 + _k292 * _k289;
+    let _k294 = base_vz - (_k157 + _k13);
+    let _k295 = _k294 * _k278;
+    let _k296 = _k279 * _k10;
+    let _k297 = _k295 + _k296 + 0.16 * _k286;
+    let _k298 = _k286 * _k289 - _k288 * _k290;
+    let _k299 = 0.03763607 * _k297 + 0.0038482516772413 * _k298;
+    let _k300 = u_FR_HFE + u_FR_KFE + _k280 + _k281;
+    let _k301 = -(_k10 * _k278);
+    let _k302 = _k294 * _k279;
+    let _k303 = _k301 - 0.014 * _k284 + _k302;
+    let _k304 = _k303 * _k277;
+    let _k305 = base_vx + 0.014 * _k285 + _k154;
+    let _k306 = _k276 * _k305;
+    let _k307 = _k304 + _k306 - 0.03745 * _k286;
+    let _k308 = -(_k276 * _k303);
+    let _k309 = u_FR_HFE + _k280 + _k281;
+    let _k310 = _k277 * _k305;
+    let _k311 = _k308 - (0.16 * _k309 - 0.03745 * _k290) + _k310;
+    let _k312 = -(_k288 * _k307) + _k311 * _k289;
+    let _k313 = 0.0002972952667644 * _k291 - 0.0038482516772413 * _k300
+        + 0.03763607 * _k312;
+    let _k314 = _k308 + _k310;
+    let _k315 = u_FR_HFE * _k314;
+    let _k316 = base_vx_dot + 0.014 * _k283 + _k238 + _k47;
+    let _k317 = _k276 * _k316;
+    let _k318 = base_vz_dot - (_k186 + _k58) + _k57;
+    let _k319 = _k318 * _k279;
+    let _k320 = -(_k66 * _k278);
+    let _k321 = _k295 + _k296;
+    let _k322 = -(u_FR_HAA * _k321);
+    let _k323 = _k319 + _k320 - 0.014 * _k275 + _k322;
+    let _k324 = _k277 * _k323;
+    let _k325 = _k315 + _k317 - 0.03745 * _k292 + _k324;
+    let _k326 = -(_k276 * _k323);
+    let _k327 = u_FR_HAA * _k285;
+    let _k328 = base_wz_dot * _k278;
+    let _k329 = base_wy_dot * _k279;
+    let _k330 = u_FR_HFE_dot + _k327 + _k328 + _k329;
+    let _k331 = _k304 + _k306;
+    let _k332 = -(u_FR_HFE * _k331);
+    let _k333 = _k277 * _k316;
+    let _k334 = _k326 - (-(0.03745 * _k287) + 0.16 * _k330) + _k332 + _k333;
+    let _k335 = u_FR_KFE * _k312 + _k325 * _k289 + _k288 * _k334;
+    let _k336 = -(0.0002972952667644 * _k293) + _k299 * _k298 - _k313 * _k300
+        + 0.03763607 * _k335;
+    let _k337 = _k336 * _k289;
+    let _k338 = _k307 * _k289 + _k311 * _k288;
+    let _k339 = 0.03763607 * _k338 - 0.0002972952667644 * _k298;
+    let _k340 = -(u_FR_KFE * _k338) - _k325 * _k288 + _k334 * _k289;
+    let _k341 = u_FR_HFE_dot + u_FR_KFE_dot + _k327 + _k328 + _k329;
+    let _k342 = _k287 * _k289 + _k292 * _k288 + u_FR_KFE * _k298;
+    let _k343 = _k339 * _k300 + 0.03763607 * _k340 - 0.0038482516772413 * _k341
+        - _k291 * _k299 + 0.0002972952667644 * _k342;
+    let _k344 = -(_k343 * _k288);
+    let _k345 = 0.14853845 * _k321;
+    let _k346 = _k345 - 2.0453744565e-6 * _k290 + 0.01169101578415 * _k286;
+    let _k347 = _k315 + _k317 + _k324;
+    let _k348 = -(0.01169101578415 * _k309) + 0.0028754860404785 * _k290
+        + 0.14853845 * _k314;
+    let _k349 = _k337 + _k344 - 0.0028754860404785 * _k292 + _k286 * _k346
+        + 2.0453744565e-6 * _k330 + 0.14853845 * _k347 - _k309 * _k348;
+    let _k350 = _k277 * _k349;
+    let _k351 = _k327 + _k328 + _k329;
+    let _k352 = _k200 + 0.0014853845 * _k285;
+    let _k353 = _k345 - 0.01169101578415 * _k285;
+    let _k354 = _k343 * _k289;
+    let _k355 = 0.14853845 * _k331 - 0.0028754860404785 * _k286
+        + 2.0453744565e-6 * _k309;
+    let _k356 = _k288 * _k336;
+    let _k357 = _k326 + _k332 + _k333;
+    let _k358 = _k354 + 0.0028754860404785 * _k287 + _k309 * _k355 + _k356
+        - 0.01169101578415 * _k330 + 0.14853845 * _k357 - _k290 * _k346;
+    let _k359 = -(_k276 * _k358);
+    let _k360 = _k319 + _k320 + _k322;
+    let _k361 = -(0.0014853845 * _k275) + _k350 + 0.01169101578415 * _k351
+        - _k352 * _k282 + _k284 * _k353 + _k359 + 0.14853845 * _k360;
+    let _k362 = -(_k361 * _k278);
+    let (_k363, _k364) = ::libm::sincos(HL_HAA);
+    let _k365 = base_wx + u_HL_HAA;
+    let (_k366, _k367) = ::libm::sincos(HL_HFE);
+    let _k368 = base_wz * _k364 - base_wy * _k363;
+    let _k369 = _k365 * _k366 + _k367 * _k368;
+    let _k370 = base_wy * _k364;
+    let _k371 = base_wz * _k363;
+    let _k372 = _k370 + _k371;
+    let _k373 = base_wz_dot * _k364 - base_wy_dot * _k363 - u_HL_HAA * _k372;
+    let _k374 = base_wx_dot + u_HL_HAA_dot;
+    let _k375 = -(u_HL_HFE * _k369) - _k373 * _k366 + _k367 * _k374;
+    let _k376 = _k183 * _k364;
+    let _k377 = base_vz - (_k12 + _k158);
+    let _k378 = _k377 * _k364;
+    let _k379 = -(_k161 * _k363);
+    let _k380 = _k378 + _k379;
+    let _k381 = u_HL_HAA * _k380;
+    let _k382 = base_vz_dot + _k57 - (_k185 + _k59);
+    let _k383 = _k363 * _k382;
+    let _k384 = _k376 + _k381 + 0.16 * _k375 + _k383;
+    let _k385 = 0.03763607 * _k384;
+    let (_k386, _k387) = ::libm::sincos(HL_KFE);
+    let _k388 = _k378 + _k379 + 0.014 * _k365;
+    let _k389 = -(_k388 * _k366);
+    let _k390 = base_vx + _k18 - 0.014 * _k368;
+    let _k391 = _k367 * _k390;
+    let _k392 = u_HL_HFE + _k370 + _k371;
+    let _k393 = _k389 + _k391 - (0.16 * _k392 + 0.03745 * _k369);
+    let _k394 = _k390 * _k366;
+    let _k395 = -(_k368 * _k366) + _k367 * _k365;
+    let _k396 = _k367 * _k388;
+    let _k397 = _k394 + 0.03745 * _k395 + _k396;
+    let _k398 = _k386 * _k393 + _k387 * _k397;
+    let _k399 = _k387 * _k395 - _k369 * _k386;
+    let _k400 = 0.03763607 * _k398 + 0.0002972952667644 * _k399;
+    let _k401 = -(_k400 * _k399);
+    let _k402 = _k394 + _k396;
+    let _k403 = -(2.0453744565e-6 * _k392) + 0.14853845 * _k402
+        + 0.0028754860404785 * _k395;
+    let _k404 = -(0.01169101578415 * _k372) + 0.0014853845 * _k365 + 0.14853845 * _k380;
+    let _k405 = _k376 + _k381 + _k383;
+    let _k406 = 0.14853845 * _k405;
+    let _k407 = _k389 + _k391;
+    let _k408 = -(0.01169101578415 * _k392) - 0.0028754860404785 * _k369
+        + 0.14853845 * _k407;
+    let _k409 = u_HL_HFE * _k395 + _k373 * _k367 + _k374 * _k366;
+    let _k410 = -(0.0014853845 * _k368) + _k218;
+    let _k411 = _k395 * _k386 + _k369 * _k387;
+    let _k412 = -(_k386 * _k397) + _k387 * _k393;
+    let _k413 = u_HL_HFE + u_HL_KFE + _k370 + _k371;
+    let _k414 = -(0.0002972952667644 * _k411) + 0.03763607 * _k412
+        - 0.0038482516772413 * _k413;
+    let _k415 = _k411 * _k414;
+    let _k416 = _k387 * _k375 - _k409 * _k386 - u_HL_KFE * _k411;
+    let _k417 = 0.0038482516772413 * _k416;
+    let _k418 = 0.01169101578415 * _k375 + _k385 + 0.01169101578415 * _k373 + _k401
+        - _k403 * _k395 - _k365 * _k404 + _k406 + _k406 + _k408 * _k369
+        + 2.0453744565e-6 * _k409 + _k410 * _k368 + _k415 + _k417;
+    let _k419 = _k364 * _k418;
+    let _k420 = _k301 + _k302;
+    let _k421 = u_FR_HAA * _k420;
+    let _k422 = _k279 * _k66;
+    let _k423 = _k318 * _k278;
+    let _k424 = _k421 + _k422 + _k423;
+    let _k425 = 0.14853845 * _k424;
+    let _k426 = 0.01169101578415 * _k282 + 0.14853845 * _k420 - 0.0014853845 * _k284;
+    let _k427 = _k313 * _k291;
+    let _k428 = -(_k339 * _k298);
+    let _k429 = 0.16 * _k292 + _k421 + _k422 + _k423;
+    let _k430 = 0.03763607 * _k429;
+    let _k431 = 0.0038482516772413 * _k293;
+    let _k432 = 0.01169101578415 * _k292 + _k290 * _k348 + _k425 + _k425 - _k426 * _k284
+        + _k427 + _k428 + _k430 - _k286 * _k355 + _k285 * _k352 - 2.0453744565e-6 * _k287
+        - 0.01169101578415 * _k283 + _k431;
+    let _k433 = _k432 * _k279;
+    let _k434 = _k21 + _k22;
+    let _k435 = 0.0014853845 * _k8 + 0.01169101578415 * _k48 + 0.14853845 * _k434;
+    let _k436 = _k66 * _k1;
+    let _k437 = u_FL_HAA * _k434;
+    let _k438 = _k60 * _k0;
+    let _k439 = 0.16 * _k81 + _k436 + _k437 + _k438;
+    let _k440 = 0.03763607 * _k439;
+    let _k441 = -(_k39 * _k35);
+    let _k442 = 0.0038482516772413 * _k104;
+    let _k443 = _k77 * _k79;
+    let _k444 = _k436 + _k437 + _k438;
+    let _k445 = 0.14853845 * _k444;
+    let _k446 = -(_k8 * _k435) - 0.01169101578415 * _k49 + 0.01169101578415 * _k81
+        - _k31 * _k9 + _k440 + _k441 + _k442 + _k7 * _k219 + _k17 * _k83 + _k443 + _k445
+        + _k445 + 2.0453744565e-6 * _k87;
+    let _k447 = _k446 * _k1;
+    let _k448 = u_HL_HFE * _k407;
+    let _k449 = _k161 * _k364;
+    let _k450 = _k377 * _k363;
+    let _k451 = _k449 + _k450;
+    let _k452 = -(u_HL_HAA * _k451);
+    let _k453 = -(_k183 * _k363);
+    let _k454 = _k364 * _k382;
+    let _k455 = _k452 + 0.014 * _k374 + _k453 + _k454;
+    let _k456 = _k367 * _k455;
+    let _k457 = base_vx_dot - 0.014 * _k373 + _k43 + _k47;
+    let _k458 = _k457 * _k366;
+    let _k459 = 0.03745 * _k375 + _k448 + _k456 + _k458;
+    let _k460 = _k457 * _k367;
+    let _k461 = base_wz_dot * _k363;
+    let _k462 = u_HL_HAA * _k368;
+    let _k463 = base_wy_dot * _k364;
+    let _k464 = u_HL_HFE_dot + _k461 + _k462 + _k463;
+    let _k465 = -(_k455 * _k366);
+    let _k466 = -(u_HL_HFE * _k402);
+    let _k467 = _k460 - (0.16 * _k464 + 0.03745 * _k409) + _k465 + _k466;
+    let _k468 = -(_k459 * _k386) - u_HL_KFE * _k398 + _k387 * _k467;
+    let _k469 = _k449 + 0.16 * _k395 + _k450;
+    let _k470 = 0.03763607 * _k469 + 0.0038482516772413 * _k399;
+    let _k471 = _k409 * _k387 + _k386 * _k375 + u_HL_KFE * _k399;
+    let _k472 = u_HL_HFE_dot + u_HL_KFE_dot + _k461 + _k462 + _k463;
+    let _k473 = 0.03763607 * _k468 + _k400 * _k413 - _k411 * _k470
+        - 0.0002972952667644 * _k471 - 0.0038482516772413 * _k472;
+    let _k474 = -(_k473 * _k386);
+    let _k475 = 0.14853845 * _k451;
+    let _k476 = 0.01169101578415 * _k395 + 2.0453744565e-6 * _k369 + _k475;
+    let _k477 = _k459 * _k387 + _k467 * _k386 + u_HL_KFE * _k412;
+    let _k478 = _k399 * _k470 + 0.0002972952667644 * _k416 + 0.03763607 * _k477
+        - _k414 * _k413;
+    let _k479 = _k478 * _k387;
+    let _k480 = _k448 + _k456 + _k458;
+    let _k481 = _k474 + 0.0028754860404785 * _k375 + _k476 * _k395 + _k479
+        - 2.0453744565e-6 * _k464 - _k392 * _k408 + 0.14853845 * _k480;
+    let _k482 = _k367 * _k481;
+    let _k483 = _k460 + _k465 + _k466;
+    let _k484 = _k473 * _k387;
+    let _k485 = _k478 * _k386;
+    let _k486 = -(0.01169101578415 * _k464) + 0.14853845 * _k483 + _k484 + _k485
+        - 0.0028754860404785 * _k409 - _k476 * _k369 + _k392 * _k403;
+    let _k487 = -(_k486 * _k366);
+    let _k488 = _k461 + _k462 + _k463;
+    let _k489 = _k452 + _k453 + _k454;
+    let _k490 = _k475 + 0.01169101578415 * _k368;
+    let _k491 = 0.0014853845 * _k374 - _k372 * _k410 + _k482 + _k487
+        - 0.01169101578415 * _k488 + 0.14853845 * _k489 + _k490 * _k365;
+    let _k492 = -(_k491 * _k363);
+    let _k493 = -base_fy
+        + (-(1.16115091 * base_vz * base_wx) + _k212 + _k228 + _k274 + _k362 + _k419
+            + 1.16115091 * (base_vy_dot + _k65) + _k433 + _k447
+            + 1.16115091 * base_vx * base_wz + _k492);
+    let _k494 = 2.0 * _k146 * _k493;
+    let _k495 = -(0.3892 * _k46);
+    let _k496 = 2.0 * _k64 * _k148 + _k147 * _k56;
+    let _k497 = -(0.03745 * _k496);
+    let _k498 = -(0.175 * _k64);
+    let _k499 = _k148 * _k56 - 2.0 * _k64 * _k147;
+    let _k500 = _k150 * _k499 + 2.0 * _k149 * _k46;
+    let _k501 = -(0.16 * _k500);
+    let _k502 = -(0.014 * _k496);
+    let _k503 = -(0.008 * _k496);
+    let _k504 = -(0.16
+        * (_k170 * (-(_k149 * _k499) + 2.0 * _k150 * _k46) + _k171 * _k500));
+    let _k505 = base_z + _k495 + _k497 + _k498 - (base_z + _k495 + _k498) + _k501 + _k502
+        + _k503 + _k504;
+    let _k506 = -(0.3892 * _k119);
+    let _k507 = -(0.0875 * _k122);
+    let _k508 = _k122 * _k148 + 2.0 * _k124 * _k147;
+    let _k509 = -(0.014 * _k508);
+    let _k510 = -(_k122 * _k147) + 2.0 * _k124 * _k148;
+    let _k511 = _k150 * _k510 + 2.0 * _k149 * _k119;
+    let _k512 = -(0.16
+        * (_k170 * (2.0 * _k150 * _k119 - _k149 * _k510) + _k171 * _k511));
+    let _k513 = -(0.008 * _k508);
+    let _k514 = -(0.03745 * _k508);
+    let _k515 = -(0.16 * _k511);
+    let _k516 = base_y - (base_y + _k506 + _k507) + _k506 + _k509 + _k512 + _k513 + _k507
+        + _k514 + _k515;
+    let _k517 = 2.0 * _k505 * _k119 - 2.0 * _k516 * _k46;
+    let _k518 = -(0.0014853845 * _k235);
+    let _k519 = 7.02001578415e-5 * _k271;
+    let _k520 = -(0.0002730308797879413 * _k153) + 2.0453744565e-6 * _k208
+        - 3.9595442777388946e-8 * _k172 - 0.01169101578415 * _k165
+        + 0.0013320948074879001 * _k168;
+    let _k521 = -(0.0002730308797879413 * _k168) + 0.0028754860404785 * _k165
+        - 1.609852873477455e-7 * _k172 - 2.0453744565e-6 * _k233
+        + 8.590521094399053e-5 * _k153;
+    let _k522 = 0.0002972952667644 * _k195 - 3.3497340042275575e-5 * _k196
+        + 5.03848448754259e-6 * _k173;
+    let _k523 = -(3.3497340042275575e-5 * _k173) - 0.0038482516772413 * _k195
+        + 0.0005426192213171667 * _k196;
+    let _k524 = -(_k205 * _k246) + _k196 * _k522 + 0.0005446477058047093 * _k179
+        + 0.0038482516772413 * _k189 - _k523 * _k173 + _k245 * _k206
+        - 0.0002972952667644 * _k261;
+    let _k525 = 0.01169101578415 * _k202;
+    let _k526 = -(0.0002972952667644 * _k205) + 0.0005446477058047093 * _k204
+        + 0.0038482516772413 * _k245;
+    let _k527 = _k195 * _k246 + 0.0002972952667644 * _k257 + _k204 * _k523
+        + 5.03848448754259e-6 * _k258 - _k526 * _k196 - 3.3497340042275575e-5 * _k250
+        - _k245 * _k197;
+    let _k528 = 0.0013868999621022783 * _k177 - 1.609852873477455e-7 * _k178
+        + _k209 * _k233 - 3.9595442777388946e-8 * _k253 - _k237 * _k208 - _k520 * _k153
+        + _k521 * _k168 + _k171 * _k524 - 0.03745 * (_k260 + _k263) + _k525
+        - 0.0028754860404785 * _k244 + 0.16 * (_k180 + _k190 + _k198 + _k207)
+        + _k170 * _k527;
+    let _k529 = _k528 * _k150;
+    let _k530 = _k233 * _k210;
+    let _k531 = -(_k181 * _k272);
+    let _k532 = _k267 + _k268;
+    let _k533 = 0.01169101578415 * _k233;
+    let _k534 = -(1.609852873477455e-7 * _k153) + _k533 + 0.0013868999621022783 * _k172
+        - 0.0028754860404785 * _k208 - 3.9595442777388946e-8 * _k168;
+    let _k535 = _k520 * _k172 - 1.609852873477455e-7 * _k177
+        - 0.0002730308797879413 * _k253 - _k169 * _k233 - 2.0453744565e-6 * _k202
+        + 0.03745 * _k532 + _k165 * _k237 - _k168 * _k534 + _k527 * _k171
+        + 0.0028754860404785 * _k266 + 8.590521094399053e-5 * _k178 - _k170 * _k524;
+    let _k536 = _k149 * _k535;
+    let _k537 = -(0.014 * (_k265 + _k270));
+    let _k538 = 0.001332094779323094 * _k175 - 0.01169101578415 * _k181
+        + 7.02001578415e-5 * _k152;
+    let _k539 = -(_k151 * _k538);
+    let _k540 = 0.0014853845 * _k199;
+    let _k541 = 0.001346088624323094 * _k151 + _k540 + _k533;
+    let _k542 = _k175 * _k541;
+    let _k543 = 4.5093845e-5 * _k174;
+    let _k544 = -tau_HR_HAA
+        + (_k518 + _k519 + _k529 + _k530 + _k531 + _k536 + _k537 + _k539 + _k542
+            + _k543);
+    let _k545 = base_wx * base_wz;
+    let _k546 = 3.3497340042275575e-5 * _k77 + 0.0005426192213171667 * _k78
+        - 0.0038482516772413 * _k40;
+    let _k547 = 0.0005446477058047093 * _k104 + _k85 * _k78 - _k38 * _k99 - _k546 * _k77
+        + _k39 * _k98 + 0.0038482516772413 * _k439 + 0.0002972952667644 * _k103;
+    let _k548 = -(0.01169101578415 * _k25) - 3.9595442777388946e-8 * _k9
+        + 0.0013320948074879001 * _k4 - 2.0453744565e-6 * _k30
+        + 0.0002730308797879413 * _k17;
+    let _k549 = 5.03848448754259e-6 * _k88 - _k98 * _k79 - _k114 * _k78
+        - 0.0002972952667644 * _k96 + _k546 * _k35 + 3.3497340042275575e-5 * _k100
+        + _k40 * _k99;
+    let _k550 = -(_k33 * _k547) + _k548 * _k9 - 0.0028754860404785 * _k75 - _k16 * _k83
+        + 0.0002730308797879413 * _k94 + _k34 * _k549 - _k4 * _k111
+        + 8.590521094399053e-5 * _k87 + 1.609852873477455e-7 * _k81 + _k220 * _k25
+        - 0.03745 * _k107 + 2.0453744565e-6 * _k444;
+    let _k551 = _k5 * _k223;
+    let _k552 = _k225 * _k6;
+    let _k553 = 0.01169101578415 * _k434 + 0.001332094779323094 * _k48
+        + 0.0001636201578415 * _k8;
+    let _k554 = _k31 * _k16 + 0.01169101578415 * _k444 + _k26 * _k4 + _k549 * _k33
+        - 3.9595442777388946e-8 * _k94 - _k30 * _k220 - _k548 * _k17
+        + 0.16 * (_k440 + _k441 + _k442 + _k443) + 0.03745 * (_k221 + _k222)
+        + 0.0028754860404785 * _k70 + 1.609852873477455e-7 * _k87 + _k34 * _k547
+        + 0.0013868999621022783 * _k81;
+    let _k555 = base_vx_dot + _k43 + _k47;
+    let _k556 = -(0.0014853845 * _k555);
+    let _k557 = 0.0014853845 * _k434 + 0.0001636201578415 * _k48 + 4.5093845e-5 * _k8;
+    let _k558 = _k6 * _k550 + _k217 * _k216 - _k16 * _k219 - 0.014 * (_k551 + _k552)
+        + _k553 * _k8 - 0.01169101578415 * _k444 - _k5 * _k554
+        + 0.001346088624323094 * _k49 + _k556 - _k557 * _k48;
+    let _k559 = _k205 * _k197;
+    let _k560 = -(_k521 * _k172);
+    let _k561 = 0.0005426192213171667 * _k250;
+    let _k562 = -(0.0002730308797879413 * _k178);
+    let _k563 = _k526 * _k173;
+    let _k564 = _k153 * _k534;
+    let _k565 = -(0.01169101578415 * _k266);
+    let _k566 = 0.0013320948074879001 * _k253;
+    let _k567 = -(3.3497340042275575e-5 * _k258);
+    let _k568 = -(_k195 * _k206);
+    let _k569 = _k169 * _k208;
+    let _k570 = -(0.0038482516772413 * _k257);
+    let _k571 = -(_k165 * _k209);
+    let _k572 = -(3.9595442777388946e-8 * _k177);
+    let _k573 = 2.0453744565e-6 * _k244;
+    let _k574 = 7.02001578415e-5 * _k175 - 0.0014853845 * _k181 + 4.5093845e-5 * _k152;
+    let _k575 = -(0.16 * _k532);
+    let _k576 = -(_k204 * _k522);
+    let _k577 = (_k559 + _k560 + _k561 + _k562 + _k201 * _k181 + _k563 + _k564
+        + 7.02001578415e-5 * _k174 - 0.01169101578415 * _k235 + _k565 + _k566
+        - _k199 * _k210 + _k567 - _k152 * _k541 + _k568 + _k569)
+        + (_k570 + 0.001332094779323094 * _k271 + _k571 + _k572 + _k573 + _k574 * _k151
+            + _k575 + _k576);
+    let _k578 = _k276 * _k349;
+    let _k579 = _k277 * _k358;
+    let _k580 = -(0.0002972952667644 * _k338) + 0.0005446477058047093 * _k298
+        + 0.0038482516772413 * _k297;
+    let _k581 = 0.0005426192213171667 * _k300 - 0.0038482516772413 * _k312
+        - 3.3497340042275575e-5 * _k291;
+    let _k582 = _k299 * _k312 - 3.3497340042275575e-5 * _k341 - _k297 * _k313
+        - _k300 * _k580 + _k581 * _k298 + 5.03848448754259e-6 * _k342
+        + 0.0002972952667644 * _k340;
+    let _k583 = -(0.0028754860404785 * _k331) + 0.0013868999621022783 * _k286
+        - 3.9595442777388946e-8 * _k309 + 0.01169101578415 * _k321
+        - 1.609852873477455e-7 * _k290;
+    let _k584 = _k354 + _k356;
+    let _k585 = -(3.9595442777388946e-8 * _k286) + 2.0453744565e-6 * _k331
+        + 0.0013320948074879001 * _k309 - 0.01169101578415 * _k314
+        - 0.0002730308797879413 * _k290;
+    let _k586 = -(3.3497340042275575e-5 * _k300) + 5.03848448754259e-6 * _k291
+        + 0.0002972952667644 * _k312;
+    let _k587 = 0.0038482516772413 * _k429 - 0.0002972952667644 * _k335 - _k338 * _k299
+        + _k297 * _k339 + 0.0005446477058047093 * _k293 + _k300 * _k586 - _k581 * _k291;
+    let _k588 = _k582 * _k289 + _k314 * _k346 - _k309 * _k583 + 0.03745 * _k584
+        - 2.0453744565e-6 * _k424 + _k286 * _k585 - _k321 * _k348
+        + 8.590521094399053e-5 * _k287 - 0.0002730308797879413 * _k330
+        + 0.0028754860404785 * _k357 - _k288 * _k587 - 1.609852873477455e-7 * _k292;
+    let _k589 = 0.01169101578415 * _k420 + 0.001332094779323094 * _k282
+        - 0.0001636201578415 * _k284;
+    let _k590 = 8.590521094399053e-5 * _k290 - 2.0453744565e-6 * _k321
+        + 0.0028754860404785 * _k314 - 0.0002730308797879413 * _k309
+        - 1.609852873477455e-7 * _k286;
+    let _k591 = -(3.9595442777388946e-8 * _k330) - _k585 * _k290 + _k355 * _k321
+        - 0.03745 * (_k337 + _k344) + 0.01169101578415 * _k424
+        + 0.16 * (_k427 + _k428 + _k430 + _k431) + _k288 * _k582
+        - 0.0028754860404785 * _k347 + 0.0013868999621022783 * _k292 + _k587 * _k289
+        - 1.609852873477455e-7 * _k287 - _k346 * _k331 + _k309 * _k590;
+    let _k592 = base_vx_dot + _k238 + _k47;
+    let _k593 = 0.0014853845 * _k592;
+    let _k594 = -(0.0001636201578415 * _k282) + 4.5093845e-5 * _k284
+        - 0.0014853845 * _k420;
+    let _k595 = _k199 * _k353 - _k352 * _k321 + 0.014 * (_k578 + _k579) + _k277 * _k588
+        + _k284 * _k589 - _k276 * _k591 + 0.001346088624323094 * _k283 + _k593
+        - _k282 * _k594 - 0.01169101578415 * _k424;
+    let _k596 = -(0.0014853845 * _k217);
+    let _k597 = _k596 - 0.01169101578415 * _k16 + 0.001346088624323094 * _k7;
+    let _k598 = (_k27 + _k32 + _k41 - _k217 * _k435 + _k71 + _k557 * _k7 + _k76 + _k80
+        + _k82 + _k84 + _k86 + _k89 + _k97 + _k434 * _k219 + 0.0001636201578415 * _k53
+        + _k108)
+        + (_k109 + _k110 + _k112 + _k113 + 0.001332094779323094 * _k213 + _k115
+            - _k597 * _k8 + 0.01169101578415 * _k214);
+    let _k599 = _k273 * _k148;
+    let _k600 = _k147 * _k211;
+    let _k601 = _k599 + _k600;
+    let _k602 = 0.001346088624323094 * _k285 + _k540 - 0.01169101578415 * _k321;
+    let _k603 = (0.001332094779323094 * _k351 + _k290 * _k583 - _k199 * _k426
+        + 2.0453744565e-6 * _k347 + _k313 * _k338 - 3.9595442777388946e-8 * _k292
+        - 0.0038482516772413 * _k340 + _k291 * _k580 - 3.3497340042275575e-5 * _k342
+        - _k284 * _k602 + _k348 * _k331 + 0.01169101578415 * _k360
+        + 0.0013320948074879001 * _k330 + 0.0005426192213171667 * _k341
+        - 0.0001636201578415 * _k275 - _k314 * _k355)
+        + (-(_k298 * _k586) - 0.16 * _k584 - 0.01169101578415 * _k357 + _k420 * _k352
+            - _k339 * _k312 - _k286 * _k590 - 0.0002730308797879413 * _k287
+            + _k285 * _k594);
+    let _k604 = base_vx * base_vz;
+    let _k605 = _k432 * _k278;
+    let _k606 = _k361 * _k279;
+    let _k607 = _k605 + _k606;
+    let _k608 = 0.0002730308797879413 * _k369 - 2.0453744565e-6 * _k402
+        - 0.01169101578415 * _k407 + 0.0013320948074879001 * _k392
+        - 3.9595442777388946e-8 * _k395;
+    let _k609 = 0.0005446477058047093 * _k399 + 0.0038482516772413 * _k469
+        + 0.0002972952667644 * _k398;
+    let _k610 = -(0.0038482516772413 * _k412) + 0.0005426192213171667 * _k413
+        + 3.3497340042275575e-5 * _k411;
+    let _k611 = -(_k469 * _k414) + _k470 * _k412 - _k609 * _k413
+        + 5.03848448754259e-6 * _k471 - 0.0002972952667644 * _k468
+        + 3.3497340042275575e-5 * _k472 + _k399 * _k610;
+    let _k612 = _k484 + _k485;
+    let _k613 = 0.01169101578415 * _k451;
+    let _k614 = 1.609852873477455e-7 * _k369 + 0.0028754860404785 * _k402
+        + 0.0013868999621022783 * _k395 - 3.9595442777388946e-8 * _k392 + _k613;
+    let _k615 = -(0.0002972952667644 * _k412) + 3.3497340042275575e-5 * _k413
+        + 5.03848448754259e-6 * _k411;
+    let _k616 = -(_k411 * _k610) + 0.0038482516772413 * _k384 + _k615 * _k413
+        + _k400 * _k469 + 0.0005446477058047093 * _k416 + 0.0002972952667644 * _k477
+        - _k398 * _k470;
+    let _k617 = _k395 * _k608 + _k476 * _k407 + 2.0453744565e-6 * _k405 + _k611 * _k387
+        + 1.609852873477455e-7 * _k375 - _k408 * _k451 - 0.03745 * _k612
+        + 8.590521094399053e-5 * _k409 - 0.0028754860404785 * _k483 - _k392 * _k614
+        + 0.0002730308797879413 * _k464 - _k616 * _k386;
+    let _k618 = 0.01169101578415 * _k405;
+    let _k619 = 1.609852873477455e-7 * _k395 + 2.0453744565e-6 * _k451
+        + 8.590521094399053e-5 * _k369 + 0.0002730308797879413 * _k392
+        - 0.0028754860404785 * _k407;
+    let _k620 = 0.03745 * (_k474 + _k479) + _k403 * _k451 + _k618 + _k611 * _k386
+        + 1.609852873477455e-7 * _k409 - _k476 * _k402 + _k616 * _k387
+        + 0.0013868999621022783 * _k375 + 0.16 * (_k385 + _k401 + _k415 + _k417)
+        + 0.0028754860404785 * _k480 - 3.9595442777388946e-8 * _k464 - _k369 * _k608
+        + _k392 * _k619;
+    let _k621 = _k367 * _k486;
+    let _k622 = _k481 * _k366;
+    let _k623 = 4.5093845e-5 * _k365 - 7.02001578415e-5 * _k372 + 0.0014853845 * _k380;
+    let _k624 = 0.001332094779323094 * _k372 - 7.02001578415e-5 * _k365
+        - 0.01169101578415 * _k380;
+    let _k625 = 0.001346088624323094 * _k373 + _k367 * _k617 + _k618 - _k366 * _k620
+        - 0.014 * (_k621 + _k622) + _k490 * _k217 - _k623 * _k372 + _k365 * _k624
+        - _k410 * _k451 + _k556;
+    let _k626 = _k363 * _k418;
+    let _k627 = _k491 * _k364;
+    let _k628 = _k626 + _k627;
+    let _k629 = _k227 * _k1;
+    let _k630 = _k446 * _k0;
+    let _k631 = _k629 + _k630;
+    let _k632 = 0.001346088624323094 * _k368 + _k596 + _k613;
+    let _k633 = (_k369 * _k614 - 0.01169101578415 * _k483 - _k404 * _k217 + _k609 * _k411
+        + 0.001332094779323094 * _k488 - 2.0453744565e-6 * _k480 + _k380 * _k410
+        - _k400 * _k412 - _k615 * _k399 - _k365 * _k632 + 0.0013320948074879001 * _k464
+        - 7.02001578415e-5 * _k374 + 0.0005426192213171667 * _k472 + _k623 * _k368
+        - 0.16 * _k612 + 3.3497340042275575e-5 * _k471)
+        + (-(_k395 * _k619) + _k408 * _k402 - _k403 * _k407 - 0.01169101578415 * _k489
+            - 0.0038482516772413 * _k468 + 0.0002730308797879413 * _k409 + _k414 * _k398
+            - 3.9595442777388946e-8 * _k375);
+    let _k634 = _k264 * _k149;
+    let _k635 = _k150 * _k269;
+    let _k636 = _k150 * _k535 + 0.014 * (_k634 + _k635) - _k574 * _k175 - _k201 * _k233
+        + 0.001346088624323094 * _k176 - _k528 * _k149 + _k152 * _k538 + _k199 * _k272
+        + _k593 + _k525;
+    let _k637 = (-(0.02476124 * _k545) - _k0 * _k558 + _k577 * _k148 - _k595 * _k278
+        + _k598 * _k1 + 0.1946 * _k601 + _k603 * _k279 - 1.16115091 * _k604
+        - 0.1946 * _k607 - _k363 * _k625 + 0.1946 * _k628 - 0.1946 * _k631
+        + _k633 * _k364 - _k636 * _k147 + 0.00578574 * _k545 + 0.01938108 * base_wy_dot)
+        + (1.16115091 * _k604) - base_my;
+    let _k638 = -base_y;
+    let _k639 = base_y + _k506 + _k509 + _k512 + _k513 + _k638 + _k507 + _k514 + _k515;
+    let _k640 = -base_z;
+    let _k641 = base_z + _k495 + _k497 + _k498 + _k640 + _k501 + _k502 + _k503 + _k504;
+    let _k642 = -(2.0 * _k64 * _k639) + _k122 * _k641;
+    let _k643 = _k44 + _k45;
+    let _k644 = 2.0 * _k643 * _k147 + 2.0 * _k146 * _k148;
+    let _k645 = -(0.014 * _k644);
+    let _k646 = 1.0 - 2.0 * (_k121 + _k55);
+    let _k647 = -(0.1946 * _k646);
+    let _k648 = -(2.0 * _k146 * _k147) + 2.0 * _k643 * _k148;
+    let _k649 = _k648 * _k150 + _k149 * _k646;
+    let _k650 = -(0.16 * _k649);
+    let _k651 = -(0.008 * _k644);
+    let _k652 = -(0.03745 * _k644);
+    let _k653 = -base_x;
+    let _k654 = -(0.16 * (_k170 * (-(_k648 * _k149) + _k150 * _k646) + _k171 * _k649));
+    let _k655 = -(0.175 * _k146);
+    let _k656 = base_x + _k645 + _k647 + _k650 + _k651 + _k652 + _k653 + _k654 + _k655;
+    let _k657 = -(2.0 * _k656 * _k119) + _k639 * _k646;
+    let _k658 = 4.0 * _k64 * _k64;
+    let _k659 = base_y - (base_y + _k506 + _k509 + _k507) + _k506 + _k509 + _k512 + _k513
+        + _k507 + _k514 + _k515;
+    let _k660 = base_x + _k645 + _k647 + _k650 - (base_x + _k645 + _k647 + _k655) + _k651
+        + _k652 + _k654 + _k655;
+    let _k661 = _k659 * _k644 - _k660 * _k508;
+    let _k662 = base_y - (base_y + _k506 + _k509 + _k507 + _k514 + _k515) + _k506 + _k509
+        + _k512 + _k513 + _k507 + _k514 + _k515;
+    let _k663 = base_x - (base_x + _k645 + _k647 + _k650 + _k652 + _k655) + _k645 + _k647
+        + _k650 + _k651 + _k652 + _k654 + _k655;
+    let _k664 = _k662 * _k644 - _k508 * _k663;
+    let _k665 = 4.0 * _k46 * _k46;
+    let _k666 = 2.0 * _k639 * _k146 - _k122 * _k656;
+    let _k667 = base_x + _k645 + _k647 + _k650 - (base_x + _k647 + _k655) + _k651 + _k652
+        + _k654 + _k655;
+    let _k668 = _k516 * _k646 - 2.0 * _k667 * _k119;
+    let _k669 = 2.0 * _k639 * _k643 - 2.0 * _k124 * _k656;
+    let _k670 = _k56 * _k56;
+    let _k671 = 1.0
+        / (_k657 * _k657 + _k658 + _k661 * _k661 + _k664 * _k664 + _k665 + _k666 * _k666
+            + _k668 * _k668 + _k669 * _k669 + _k670);
+    let _k672 = base_z + _k495 + _k497 + _k498 + _k501 + _k502 + _k503
+        - (base_z + _k495 + _k498 + _k502) + _k504;
+    let _k673 = _k508 * _k672 - _k659 * _k496;
+    let _k674 = 2.0 * _k646 * _k46;
+    let _k675 = 2.0 * _k643 * _k56;
+    let _k676 = -(2.0 * _k639 * _k46) + 2.0 * _k119 * _k641;
+    let _k677 = base_z + _k495 + _k497 + _k498
+        - (base_z + _k495 + _k497 + _k498 + _k501 + _k502) + _k501 + _k502 + _k503
+        + _k504;
+    let _k678 = _k508 * _k677 - _k662 * _k496;
+    let _k679 = 4.0 * _k64 * _k146;
+    let _k680 = -(_k639 * _k56) + 2.0 * _k124 * _k641;
+    let _k681 = _k673 * _k661 + _k674 + _k675 + _k676 * _k657 + _k517 * _k668
+        + _k664 * _k678 + _k679 + _k669 * _k680 + _k642 * _k666;
+    let _k682 = _k671 * _k681;
+    let _k683 = 0.14853845 * _k592;
+    let _k684 = -(_k285 * _k353);
+    let _k685 = 0.0014853845 * _k283;
+    let _k686 = -(_k272 * _k151);
+    let _k687 = 0.0014853845 * _k176;
+    let _k688 = 0.14853845 * _k555;
+    let _k689 = -(_k7 * _k216);
+    let _k690 = -(0.0014853845 * _k49);
+    let _k691 = _k372 * _k404;
+    let _k692 = _k426 * _k282;
+    let _k693 = _k48 * _k435;
+    let _k694 = _k175 * _k210;
+    let _k695 = -(0.0014853845 * _k373);
+    let _k696 = -(_k490 * _k368);
+    let _k697 = (_k683 + _k683 + _k684 + _k685 + _k686 + _k687 + _k688 + _k688 + _k621
+        + 1.16115091 * base_vz * base_wy + _k578 + _k634 + _k689
+        - 1.16115091 * base_vy * base_wz + _k690 + _k691)
+        + (_k692 + _k622 + _k551 + _k693 + _k694 + _k552 + _k695 + _k696 + _k635
+            + 1.16115091 * (base_vx_dot + _k47) + _k579) - base_fx;
+    let _k698 = 2.0 * _k46 * _k697;
+    let _k699 = base_wx * base_wy;
+    let _k700 = base_vx * base_vy;
+    let _k701 = -base_mz
+        + ((_k636 * _k148 + _k279 * _k595 + 0.02476124 * base_wz_dot - 0.00578574 * _k699
+            - 1.16115091 * _k700 + _k598 * _k0
+            + 0.0875 * (_k683 + _k686 + _k687 + _k634 + _k694 + _k635)
+            - 0.1946 * (_k212 + _k274)
+            - 0.0875 * (_k688 + _k689 + _k690 + _k551 + _k693 + _k552)
+            + 0.01938108 * _k699 + 0.1946 * (_k228 + _k447)
+            + 0.0875 * (_k683 + _k684 + _k685 + _k578 + _k692 + _k579) + _k364 * _k625
+            + 0.1946 * (_k362 + _k433) + 1.16115091 * _k700 + _k633 * _k363)
+            + (-(0.1946 * (_k419 + _k492)) + _k1 * _k558 + _k603 * _k278
+                - 0.0875 * (_k688 + _k621 + _k691 + _k622 + _k695 + _k696)
+                + _k577 * _k147));
+    let _k702 = -base_fz
+        + (_k599 + _k605 + _k606 + _k626 + 1.16115091 * base_vy * base_wx
+            - 1.16115091 * base_vx * base_wy + _k627 + _k600 + _k629 + _k630
+            + 1.16115091 * (base_vz_dot + _k57));
+    let _k703 = _k702 * _k56;
+    let _k704 = -tau_HR_KFE + (_k559 + _k561 + _k563 + _k567 + _k568 + _k570 + _k576);
+    let _k705 = 0.0014853845 * _k214;
+    let _k706 = 0.0001636201578415 * _k213;
+    let _k707 = 4.5093845e-5 * _k53;
+    let _k708 = base_vy * base_vz;
+    let _k709 = _k597 * _k48;
+    let _k710 = -(_k553 * _k7);
+    let _k711 = _k6 * _k554;
+    let _k712 = _k5 * _k550;
+    let _k713 = base_wy * base_wz;
+    let _k714 = 0.014 * (_k224 + _k226);
+    let _k715 = _k16 * _k435;
+    let _k716 = -(_k434 * _k216);
+    let _k717 = (-(0.0875 * _k607) + _k282 * _k602 - 7.02001578415e-5 * _k488 + _k705
+        + _k706 + _k404 * _k451 + _k518 - _k624 * _k368 + 0.00578574 * base_wx_dot
+        + _k707 - 0.0014853845 * _k360 - 1.16115091 * _k708 - _k420 * _k353 + _k709
+        + 4.5093845e-5 * _k275 + _k519)
+        + (0.014 * (_k482 + _k487) + _k372 * _k632 - _k285 * _k589 + _k710 + _k711
+            + _k712 + _k276 * _k588 - 0.01938108 * _k713 - _k380 * _k490 + _k366 * _k617
+            + _k426 * _k321 + _k529 + _k530 + _k531 + 4.5093845e-5 * _k374 + _k536)
+        + (_k537 - 0.014 * (_k350 + _k359) + 0.02476124 * _k713 + 0.0875 * _k628 + _k714
+            + 0.0875 * _k631 + 1.16115091 * _k708 - 0.0001636201578415 * _k351 + _k539
+            + _k715 + _k542 + 0.0014853845 * _k489 + _k543 + _k367 * _k620
+            + _k277 * _k591 + _k716) + (-(0.0875 * _k601)) - base_mx;
+    let _k718 = (_k559 + _k560 + _k561 + _k562 + _k563 + _k564 + _k565 + _k566 + _k567
+        + _k568 + _k569 + _k570 + _k571 + _k572 + _k573 + _k575) + (_k576) - tau_HR_HFE;
+    let _k719 = 2.0 * _k64 * _k493;
+    let _k720 = _k637 * _k666 + _k698 + _k669 * _k701 + _k703 + _k704 * _k664
+        + _k544 * _k668 + _k717 * _k657 + _k661 * _k718 + _k719;
+    let _k721 = -(_k677 * _k644) + _k663 * _k496;
+    let _k722 = 4.0 * _k119 * _k46;
+    let _k723 = -(2.0 * _k146 * _k641) + 2.0 * _k64 * _k656;
+    let _k724 = 2.0 * _k124 * _k56;
+    let _k725 = 2.0 * _k667 * _k46 - _k505 * _k646;
+    let _k726 = -(_k646 * _k641) + 2.0 * _k656 * _k46;
+    let _k727 = 2.0 * _k64 * _k122;
+    let _k728 = -(_k644 * _k672) + _k660 * _k496;
+    let _k729 = -(2.0 * _k643 * _k641) + _k656 * _k56;
+    let _k730 = _k721 * _k664 + _k722 + _k666 * _k723 + _k724 + _k725 * _k668
+        + _k726 * _k657 + _k727 + _k661 * _k728 + _k669 * _k729;
+    let _k731 = _k671 * _k730;
+    let _k732 = _k122 * _k493;
+    let _k733 = 2.0 * _k124 * _k702;
+    let _k734 = 2.0 * _k119 * _k697;
+    let _k735 = -(_k731 * _k720) + _k725 * _k544 + _k732 + _k733 + _k726 * _k717
+        + _k729 * _k701 + _k734 + _k721 * _k704 + _k718 * _k728 + _k637 * _k723;
+    let _k736 = 4.0 * _k124 * _k643;
+    let _k737 = 2.0 * _k646 * _k119;
+    let _k738 = 2.0 * _k122 * _k146;
+    let _k739 = _k736 + _k737 + _k673 * _k728 + _k729 * _k680 + _k738 + _k642 * _k723
+        + _k721 * _k678 - _k682 * _k730 + _k676 * _k726 + _k517 * _k725;
+    let _k740 = 4.0 * _k124 * _k124;
+    let _k741 = 4.0 * _k119 * _k119;
+    let _k742 = _k122 * _k122;
+    let _k743 = 1.0
+        / (_k740 + _k741 + _k729 * _k729 - _k731 * _k730 + _k742 + _k723 * _k723
+            + _k728 * _k728 + _k725 * _k725 + _k726 * _k726 + _k721 * _k721);
+    let _k744 = _k739 * _k743;
+    let _k745 = _k646 * _k697;
+    let _k746 = 2.0 * _k643 * _k702;
+    let _k747 = _k517 * _k544 + _k637 * _k642 - _k682 * _k720 + _k494 + _k701 * _k680
+        + _k676 * _k717 - _k735 * _k744 + _k745 + _k673 * _k718 + _k704 * _k678 + _k746;
+    let _k748 = _k646 * _k646;
+    let _k749 = 4.0 * _k146 * _k146;
+    let _k750 = 4.0 * _k643 * _k643;
+    let _k751 = 1.0
+        / (_k517 * _k517 + _k678 * _k678 - _k739 * _k744 + _k748 + _k642 * _k642
+            + _k680 * _k680 + _k749 + _k673 * _k673 + _k750 - _k682 * _k681
+            + _k676 * _k676);
+    let _k752 = base_z + _k137 + _k138 + _k139 + _k640 + _k140 + _k141 + _k143 + _k142;
+    let _k753 = base_y + _k120 + _k123 + _k129 + _k130 + _k638 + _k131 + _k132 + _k126;
+    let _k754 = _k122 * _k752 - 2.0 * _k64 * _k753;
+    let _k755 = 2.0 * _k124 * _k752 - _k753 * _k56;
+    let _k756 = 2.0 * _k119 * _k752 - 2.0 * _k753 * _k46;
+    let _k757 = _k674 + _k675 + _k754 * _k666 + _k669 * _k755 + _k679 + _k756 * _k657;
+    let _k758 = _k671 * _k757;
+    let _k759 = _k736 + _k737 + _k754 * _k723 + _k738 - _k758 * _k730 + _k729 * _k755
+        + _k756 * _k726;
+    let _k760 = -(_k758 * _k681) + _k748 + _k754 * _k642 + _k749 - _k759 * _k744
+        + _k680 * _k755 + _k750 + _k756 * _k676;
+    let _k761 = _k751 * _k760;
+    let _k762 = 0.1946 * _k646;
+    let _k763 = 0.175 * _k146;
+    let _k764 = -(2.0 * _k146 * _k0) + 2.0 * _k643 * _k1;
+    let _k765 = _k5 * _k646 + _k6 * _k764;
+    let _k766 = -(0.16 * (_k34 * _k765 + _k33 * (_k6 * _k646 - _k5 * _k764)));
+    let _k767 = -(0.16 * _k765);
+    let _k768 = 2.0 * _k146 * _k1 + 2.0 * _k643 * _k0;
+    let _k769 = 0.014 * _k768;
+    let _k770 = 0.03745 * _k768;
+    let _k771 = 0.008 * _k768;
+    let _k772 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 + _k653 + _k770 + _k771;
+    let _k773 = 2.0 * _k753 * _k643 - 2.0 * _k772 * _k124;
+    let _k774 = -(2.0 * _k772 * _k119) + _k753 * _k646;
+    let _k775 = 2.0 * _k753 * _k146 - _k772 * _k122;
+    let _k776 = _k658 + _k665 + _k669 * _k773 + _k774 * _k657 + _k775 * _k666 + _k670;
+    let _k777 = _k776 * _k671;
+    let _k778 = _k729 * _k773 + _k722 + _k724 - _k777 * _k730 + _k727 + _k775 * _k723
+        + _k774 * _k726;
+    let _k779 = _k759 * _k743;
+    let _k780 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 + _k770
+        - (base_x + _k762 + _k763 + _k769) + _k771;
+    let _k781 = _k768 * _k133 - _k780 * _k125;
+    let _k782 = base_y + _k120 - (base_y + _k120 + _k123 + _k129 + _k130 + _k126) + _k123
+        + _k129 + _k130 + _k131 + _k132 + _k126;
+    let _k783 = base_z + _k137 - (base_z + _k138 + _k140 + _k141 + _k143 + _k142) + _k138
+        + _k139 + _k140 + _k141 + _k143 + _k142;
+    let _k784 = -(_k134 * _k782) + _k125 * _k783;
+    let _k785 = base_x + _k762 + _k763 + _k766
+        - (base_x + _k762 + _k763 + _k767 + _k769 + _k770) + _k767 + _k769 + _k770
+        + _k771;
+    let _k786 = -(_k125 * _k785) + _k768 * _k782;
+    let _k787 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 - (base_x + _k762 + _k763)
+        + _k770 + _k771;
+    let _k788 = base_y + _k120 - (base_y + _k120 + _k123) + _k123 + _k129 + _k130 + _k131
+        + _k132 + _k126;
+    let _k789 = -(2.0 * _k787 * _k119) + _k788 * _k646;
+    let _k790 = base_z + _k137 - (base_z + _k138 + _k142) + _k138 + _k139 + _k140 + _k141
+        + _k143 + _k142;
+    let _k791 = -(2.0 * _k788 * _k46) + 2.0 * _k790 * _k119;
+    let _k792 = -(_k777 * _k681) + _k674 - _k778 * _k744 + _k675 + _k679 + _k773 * _k680
+        + _k775 * _k642 + _k774 * _k676;
+    let _k793 = -(_k778 * _k779) + _k781 * _k145 + _k674 + _k784 * _k786 + _k675
+        + _k756 * _k774 + _k754 * _k775 + _k679 + _k789 * _k791 - _k792 * _k761
+        - _k776 * _k758 + _k773 * _k755;
+    let _k794 = _k751 * _k792;
+    let _k795 = _k778 * _k743;
+    let _k796 = 1.0
+        / (_k658 + _k665 + _k774 * _k774 - _k776 * _k777 + _k786 * _k786 + _k781 * _k781
+            - _k794 * _k792 + _k773 * _k773 + _k775 * _k775 + _k789 * _k789
+            - _k795 * _k778 + _k670);
+    let _k797 = _k793 * _k796;
+    let _k798 = -tau_FL_HAA
+        + (_k705 + _k706 + _k707 + _k709 + _k710 + _k711 + _k712 + _k714 + _k715
+            + _k716);
+    let _k799 = -tau_FL_KFE + (_k41 + _k80 + _k86 + _k89 + _k97 + _k109 + _k115);
+    let _k800 = _k637 * _k775 + _k773 * _k701 - _k777 * _k720 - _k794 * _k747 + _k698
+        + _k116 * _k781 + _k703 - _k795 * _k735 + _k789 * _k798 + _k799 * _k786 + _k719
+        + _k774 * _k717;
+    let _k801 = 2.0 * _k64 * _k772 - 2.0 * _k146 * _k752;
+    let _k802 = -(2.0 * _k643 * _k752) + _k772 * _k56;
+    let _k803 = 2.0 * _k772 * _k46 - _k646 * _k752;
+    let _k804 = _k722 + _k801 * _k666 + _k669 * _k802 + _k724 + _k803 * _k657 + _k727;
+    let _k805 = _k671 * _k804;
+    let _k806 = _k740 + _k741 + _k801 * _k723 + _k742 - _k805 * _k730 + _k803 * _k726
+        + _k802 * _k729;
+    let _k807 = _k134 * _k785 - _k768 * _k783;
+    let _k808 = _k736 + _k737 - _k806 * _k744 + _k801 * _k642 + _k738 - _k805 * _k681
+        + _k676 * _k803 + _k802 * _k680;
+    let _k809 = -(_k768 * _k144) + _k780 * _k134;
+    let _k810 = -(_k790 * _k646) + 2.0 * _k787 * _k46;
+    let _k811 = _k722 + _k774 * _k803 + _k775 * _k801 - _k794 * _k808 + _k724
+        + _k809 * _k781 + _k727 + _k802 * _k773 - _k795 * _k806 - _k776 * _k805
+        + _k807 * _k786 + _k789 * _k810;
+    let _k812 = _k811 * _k796;
+    let _k813 = -(_k779 * _k806) + _k736 + _k737 + _k784 * _k807 + _k754 * _k801
+        + _k756 * _k803 + _k738 + _k802 * _k755 - _k808 * _k761 - _k812 * _k793
+        + _k809 * _k145 + _k810 * _k791 - _k804 * _k758;
+    let _k814 = _k751 * _k808;
+    let _k815 = _k806 * _k743;
+    let _k816 = 1.0
+        / (_k803 * _k803 + _k740 - _k814 * _k808 + _k741 + _k809 * _k809 - _k804 * _k805
+            + _k742 + _k801 * _k801 + _k802 * _k802 + _k810 * _k810 - _k811 * _k812
+            - _k806 * _k815 + _k807 * _k807);
+    let _k817 = _k813 * _k816;
+    let _k818 = _k799 * _k807 + _k802 * _k701 + _k732 + _k733 + _k798 * _k810
+        + _k637 * _k801 - _k814 * _k747 + _k803 * _k717 - _k735 * _k815 + _k734
+        + _k809 * _k116 - _k805 * _k720 - _k800 * _k812;
+    let _k819 = _k116 * _k145 + _k494 - _k747 * _k761 - _k758 * _k720 + _k701 * _k755
+        - _k797 * _k800 + _k745 - _k817 * _k818 + _k746 + _k798 * _k791 - _k779 * _k735
+        + _k637 * _k754 + _k799 * _k784 + _k756 * _k717;
+    let _k820 = 1.0
+        / (-(_k758 * _k757) + _k756 * _k756 + _k748 + _k749 - _k779 * _k759
+            + _k145 * _k145 + _k755 * _k755 - _k760 * _k761 + _k791 * _k791 + _k750
+            - _k797 * _k793 + _k784 * _k784 + _k754 * _k754 - _k817 * _k813);
+    let _k821 = _k819 * _k820;
+    let _k822 = -(_k821 * _k817) + _k816 * _k818;
+    let _k823 = _k800 * _k796 - _k812 * _k822 - _k797 * _k821;
+    let _k824 = -(_k821 * _k761) - _k794 * _k823 - _k814 * _k822 + _k751 * _k747;
+    let _k825 = -(_k822 * _k815) - _k824 * _k744 - _k795 * _k823 - _k779 * _k821
+        + _k735 * _k743;
+    _out[0] = ::libm::sqrt(_k819 * _k820 * _k821 + _k822 * _k822) / _k823;
+    _out[1] = ::libm::sqrt(_k825 * _k825 + _k824 * _k824)
+        / (-(_k731 * _k825) - _k777 * _k823 - _k821 * _k758 + _k671 * _k720
+            - _k824 * _k682 - _k805 * _k822);
     commit(_out, out, "friction_cone_ratios")
 }
 
@@ -6254,7 +7457,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
 #[allow(dead_code)]
-pub const U_DOT_OPS: usize = 9154;
+pub const U_DOT_OPS: usize = 6758;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,14 +2,14 @@
 // Model `solo12_floating_four_feet`: solo (from URDF, floating base, on the contact set `four_feet`)
 // Operation counts per call:
 //   q_dot: 26 adds, 43 muls, 0 divs (69 total)
-//   u_dot (incl. reduced p x p LDL^T solve): 4508 adds, 4432 muls, 10 divs, 12 sincos (8962 total)
+//   u_dot: 4066 adds, 3981 muls, 10 divs, 12 sincos (8069 total)
 //   constraint_forces: 1243 adds, 1130 muls, 0 divs, 12 sincos (2385 total)
 //   constraint_matrix: 836 adds, 868 muls, 4 divs, 12 sincos (1720 total)
 //   residual_position: 168 adds, 252 muls, 0 divs, 12 sincos (432 total)
 //   residual_velocity: 908 adds, 940 muls, 4 divs, 12 sincos (1864 total)
 //   position_jacobian: 623 adds, 1072 muls, 0 divs, 12 sincos (1707 total)
-//   contact_forces (besides its u_dot call): 1436 adds, 1355 muls, 4 divs, 12 sincos (2807 total)
-//   friction_cone_ratios (besides its u_dot call): 1440 adds, 1363 muls, 8 divs, 12 sincos, 4 sqrt (2827 total)
+//   contact_forces (besides its u_dot call): 2863 adds, 2505 muls, 12 divs, 12 sincos (5392 total)
+//   friction_cone_ratios (besides its u_dot call): 2867 adds, 2514 muls, 16 divs, 12 sincos, 4 sqrt (5413 total)
 //   energy: 461 adds, 569 muls, 0 divs, 12 sincos (1042 total)
 
 /// Model name.
@@ -273,7 +273,28 @@ pub fn q_dot(
     commit(_out, out, "q_dot")
 }
 
-/// Generalized accelerations `u'`: [`linear_system`] solved numerically (the `p x p` symmetric positive definite `A2 Q A2^T` by LDL^T, then `u_D' = A u_I' + A' u_I + B'`).
+/// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
+///
+/// First levels (972 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `base_vx' = 1/(-[4417 ops] - [334 ops] - [334 ops] - [385 ops] - [2815 ops] + [13 more terms, 13899 ops])*(-[7627 ops]*[272 ops] - [7627 ops]*[272 ops] - [7627 ops]*[272 ops] - [7622 ops]*[272 ops] - [7622 ops]*[272 ops] + [13 more terms, 101829 ops]) + 1/(-[4417 ops] - [334 ops] - [334 ops] - [385 ops] - [2815 ops] + [13 more terms, 13899 ops])*(-[3024 ops]*[3291 ops]*[5722 ops] - [550 ops]*[272 ops] - [272 ops]*[642 ops] - [272 ops]*[550 ops] - [272 ops]*[642 ops] + [13 more terms, 32535 ops])`
+/// - `base_vy' = (1/[3943 ops]*(-[7623 ops] - [7623 ops] - [7628 ops] - [7628 ops] - [7628 ops] + [12 more terms, 93608 ops]) - 1/[4470 ops]*(-[355 ops] - [355 ops] - [395 ops] - [3120 ops] - [344 ops] + [12 more terms, 14747 ops])*1/[3943 ops]*(-[7628 ops] - [7628 ops] - [7628 ops] - [7623 ops] - [7623 ops] + [13 more terms, 101829 ops])) + ((-[5496 ops] - [835 ops] - [834 ops] - [653 ops] - [561 ops] + [12 more terms, 25650 ops])*1/[3943 ops] - 1/[4470 ops]*(-[6173 ops] - [561 ops] - [653 ops] - [561 ops] - [653 ops] + [13 more terms, 32535 ops])*(-[355 ops] - [355 ops] - [395 ops] - [3120 ops] - [344 ops] + [12 more terms, 14747 ops])*1/[3943 ops])`
+/// - `base_vz' = (-(-[340 ops] - [2545 ops] - [353 ops] - [340 ops] - [340 ops] + [11 more terms, 11109 ops])*([6899 ops] - [7515 ops])*1/[3459 ops] - (-[344 ops] - [355 ops] - [2537 ops] - [395 ops] + [1239 ops] + [11 more terms, 10156 ops])*1/[4470 ops]*(-[6173 ops] - [561 ops] - [653 ops] - [561 ops] - [653 ops] + [13 more terms, 32535 ops])*1/[3459 ops] + 1/[3459 ops]*(-[561 ops] - [561 ops] - [561 ops] - [834 ops] - [5496 ops] + [11 more terms, 19264 ops])) + (-(-[344 ops] - [355 ops] - [2537 ops] - [395 ops] + [1239 ops] + [11 more terms, 10156 ops])*1/[4470 ops]*1/[3459 ops]*(-[7628 ops] - [7628 ops] - [7628 ops] - [7623 ops] - [7623 ops] + [13 more terms, 101829 ops]) + (-[7623 ops] - [7623 ops] - [7628 ops] - [7628 ops] - [7628 ops] + [11 more terms, 85394 ops])*1/[3459 ops] - ([8286 ops] - [8350 ops])*(-[340 ops] - [2545 ops] - [353 ops] - [340 ops] - [340 ops] + [11 more terms, 11109 ops])*1/[3459 ops])`
+/// - `base_wx' = (-1/[3023 ops]*(-[430 ops] - [390 ops] - [379 ops] - [390 ops] - [430 ops] + [10 more terms, 10191 ops])*1/[4470 ops]*(-[6173 ops] - [561 ops] - [653 ops] - [561 ops] - [653 ops] + [13 more terms, 32535 ops]) - 1/[3023 ops]*([6899 ops] - [7515 ops])*(-[375 ops] - [2661 ops] - [437 ops] - [437 ops] - [437 ops] + [10 more terms, 7891 ops]) + 1/[3023 ops]*(-[596 ops] - [870 ops] - [869 ops] - [596 ops] - [688 ops] + [10 more terms, 19014 ops]) - (-[7519 ops] - [7515 ops] + [6331 ops])*1/[3023 ops]*(-[437 ops] - [388 ops] - [437 ops] - [375 ops] - [375 ops] + [10 more terms, 10206 ops])) + (-1/[3023 ops]*(-[437 ops] - [388 ops] - [437 ops] - [375 ops] - [375 ops] + [10 more terms, 10206 ops])*(-[8350 ops] + [8212 ops] - [8354 ops]) - 1/[3023 ops]*([8286 ops] - [8350 ops])*(-[375 ops] - [2661 ops] - [437 ops] - [437 ops] - [437 ops] + [10 more terms, 7891 ops]) - 1/[3023 ops]*(-[430 ops] - [390 ops] - [379 ops] - [390 ops] - [430 ops] + [10 more terms, 10191 ops])*1/[4470 ops]*(-[7628 ops] - [7628 ops] - [7628 ops] - [7623 ops] - [7623 ops] + [13 more terms, 101829 ops]) + 1/[3023 ops]*(-[7623 ops] - [7623 ops] - [7628 ops] + [7757 ops] - [7628 ops] + [10 more terms, 77118 ops]))`
+/// - `base_wy' = (-1/[2507 ops]*1/[4470 ops]*(-[7628 ops] - [7628 ops] - [7628 ops] - [7623 ops] - [7623 ops] + [13 more terms, 101829 ops])*(-[430 ops] - [430 ops] - [390 ops] - [379 ops] - [430 ops] + [9 more terms, 7042 ops]) - 1/[2507 ops]*([8286 ops] - [8350 ops])*(-[388 ops] - [437 ops] - [388 ops] - [437 ops] - [437 ops] + [9 more terms, 7010 ops]) - 1/[2507 ops]*(-[8350 ops] + [8212 ops] - [8354 ops])*(-[375 ops] + [1627 ops] - [375 ops] - [388 ops] - [2661 ops] + [9 more terms, 3671 ops]) - 1/[2507 ops]*(-[386 ops] - [449 ops] - [449 ops] - [399 ops] - [386 ops] + [9 more terms, 7444 ops])*(-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops]) + 1/[2507 ops]*(-[7628 ops] + [7758 ops] - [7628 ops] - [7628 ops] - [7623 ops] + [9 more terms, 69034 ops])) + (-1/[2507 ops]*(-[7519 ops] - [7515 ops] + [6331 ops])*(-[375 ops] + [1627 ops] - [375 ops] - [388 ops] - [2661 ops] + [9 more terms, 3671 ops]) + 1/[2507 ops]*(-[869 ops] + [3743 ops] - [596 ops] - [5006 ops] - [688 ops] + [9 more terms, 6470 ops]) - 1/[2507 ops]*1/[4470 ops]*(-[6173 ops] - [561 ops] - [653 ops] - [561 ops] - [653 ops] + [13 more terms, 32535 ops])*(-[430 ops] - [430 ops] - [390 ops] - [379 ops] - [430 ops] + [9 more terms, 7042 ops]) - 1/[2507 ops]*(-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops])*(-[386 ops] - [449 ops] - [449 ops] - [399 ops] - [386 ops] + [9 more terms, 7444 ops]) - 1/[2507 ops]*(-[388 ops] - [437 ops] - [388 ops] - [437 ops] - [437 ops] + [9 more terms, 7010 ops])*([6899 ops] - [7515 ops]))`
+/// - `base_wz' = ((-[7628 ops] - [7623 ops] - [7623 ops] + [7758 ops] - [7628 ops] + [8 more terms, 61022 ops])*1/[2040 ops] - (-[8350 ops] - [8354 ops] - [8362 ops] - [8373 ops] + [8077 ops])*1/[2040 ops]*(-[397 ops] - [461 ops] - [408 ops] + [1847 ops] - [461 ops] + [8 more terms, 3345 ops]) - 1/[2040 ops]*(-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops])*(-[449 ops] - [399 ops] - [449 ops] - [386 ops] - [386 ops] + [8 more terms, 4682 ops]) - ([8286 ops] - [8350 ops])*1/[2040 ops]*(-[388 ops] - [388 ops] - [375 ops] - [437 ops] - [375 ops] + [8 more terms, 4488 ops]) - 1/[4470 ops]*1/[2040 ops]*(-[7628 ops] - [7628 ops] - [7628 ops] - [7623 ops] - [7623 ops] + [13 more terms, 101829 ops])*(-[430 ops] - [390 ops] - [379 ops] - [379 ops] - [430 ops] + [8 more terms, 4443 ops]) - (-[8350 ops] + [8212 ops] - [8354 ops])*1/[2040 ops]*(-[388 ops] - [437 ops] - [437 ops] - [388 ops] - [375 ops] + [8 more terms, 4410 ops])) + (-(-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops])*1/[2040 ops]*(-[449 ops] - [399 ops] - [449 ops] - [386 ops] - [386 ops] + [8 more terms, 4682 ops]) - 1/[2040 ops]*([6899 ops] - [7515 ops])*(-[388 ops] - [388 ops] - [375 ops] - [437 ops] - [375 ops] + [8 more terms, 4488 ops]) - 1/[4470 ops]*1/[2040 ops]*(-[6173 ops] - [561 ops] - [653 ops] - [561 ops] - [653 ops] + [13 more terms, 32535 ops])*(-[430 ops] - [390 ops] - [379 ops] - [379 ops] - [430 ops] + [8 more terms, 4443 ops]) - (-[7519 ops] - [7515 ops] + [6331 ops])*1/[2040 ops]*(-[388 ops] - [437 ops] - [437 ops] - [388 ops] - [375 ops] + [8 more terms, 4410 ops]) + (-[596 ops] - [869 ops] - [869 ops] - [596 ops] - [596 ops] + [8 more terms, 8896 ops])*1/[2040 ops] - 1/[2040 ops]*(-[7527 ops] + [5190 ops] - [7515 ops] - [7538 ops] - [7519 ops])*(-[397 ops] - [461 ops] - [408 ops] + [1847 ops] - [461 ops] + [8 more terms, 3345 ops]))`
+/// - `u_FL_KFE' = -(([8286 ops] - [8350 ops]) + ([6899 ops] - [7515 ops]))*(-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops]) - ((-[7519 ops] - [7515 ops] + [6331 ops]) + (-[8350 ops] + [8212 ops] - [8354 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - ((-[8350 ops] - [8354 ops] - [8362 ops] - [8373 ops] + [8077 ops]) + (-[7527 ops] + [5190 ops] - [7515 ops] - [7538 ops] - [7519 ops]))*([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops]) - ((-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops]) + (-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops]))*(-[256 ops]*[189 ops]*[97 ops] + [256 ops]*[98 ops]*[188 ops] + [256 ops]*[97 ops]*[189 ops]) - (([8015 ops] - [8387 ops] - [8373 ops] - [8354 ops] - [8350 ops] - [8362 ops]) + (-[7538 ops] - [7519 ops] - [7515 ops] - [7527 ops] + [4626 ops] - [7552 ops]))*([256 ops]*[189 ops]*[98 ops] + [256 ops]*[188 ops]*[97 ops] - [256 ops]*[97 ops]*[189 ops]) + [2 more terms, 8792 ops]`
+/// - `u_FL_HFE' = -(([8286 ops] - [8350 ops]) + ([6899 ops] - [7515 ops]))*(-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops]) - (([8015 ops] - [8387 ops] - [8373 ops] - [8354 ops] - [8350 ops] - [8362 ops]) + (-[7538 ops] - [7519 ops] - [7515 ops] - [7527 ops] + [4626 ops] - [7552 ops]))*(-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops]) - ((-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops]) + (-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops]))*(-[256 ops]*[97 ops]*[195 ops] - [256 ops]*[98 ops]*[194 ops] + [256 ops]*[195 ops]*[97 ops]) - (-2*[256 ops]*[3 ops]*[195 ops] - [256 ops]*[5 ops]*[194 ops] + 2*[261 ops])*([4471 ops]*[8347 ops] + [4471 ops]*[7456 ops]) - (-[256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[3 ops]*[194 ops] + 2*[261 ops])*((-[7519 ops] - [7515 ops] + [6331 ops]) + (-[8350 ops] + [8212 ops] - [8354 ops])) + [2 more terms, 8829 ops]`
+/// - `u_FL_HAA' = -((-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops]) + (-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops]))*([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops]) - ((-[8350 ops] - [8354 ops] - [8362 ops] - [8373 ops] + [8077 ops]) + (-[7527 ops] + [5190 ops] - [7515 ops] - [7538 ops] - [7519 ops]))*([97 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[195 ops]*[98 ops]) - (1/[255 ops]*([163 ops] - [163 ops])*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*(-[163 ops] + [163 ops])*([104 ops] + [144 ops] + [144 ops])) - (([8015 ops] - [8387 ops] - [8373 ops] - [8354 ops] - [8350 ops] - [8362 ops]) + (-[7538 ops] - [7519 ops] - [7515 ops] - [7527 ops] + [4626 ops] - [7552 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops]) - ((-[7519 ops] - [7515 ops] + [6331 ops]) + (-[8350 ops] + [8212 ops] - [8354 ops]))*(-2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops] + 2*[258 ops]) + [2 more terms, 16706 ops]`
+/// - `u_FR_KFE' = -((-[8350 ops] - [8354 ops] - [8362 ops] - [8373 ops] + [8077 ops]) + (-[7527 ops] + [5190 ops] - [7515 ops] - [7538 ops] - [7519 ops]))*([189 ops]*[256 ops]*[97 ops] - [98 ops]*[189 ops]*[256 ops] + [188 ops]*[256 ops]*[97 ops]) - (([8286 ops] - [8350 ops]) + ([6899 ops] - [7515 ops]))*(2*[261 ops] - [189 ops]*[256 ops]*[5 ops] + 2*[258 ops]) - ((-[7519 ops] - [7515 ops] + [6331 ops]) + (-[8350 ops] + [8212 ops] - [8354 ops]))*(2*[258 ops] + [189 ops]*[256 ops]*[5 ops] - 2*[189 ops]*[256 ops]*[3 ops]) - ((-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops]) + (-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops]))*([97 ops]*[189 ops]*[256 ops] + [188 ops]*[256 ops]*[98 ops] - [189 ops]*[97 ops]*[256 ops]) - (-(-[159 ops] + [158 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [158 ops])*([144 ops] + [144 ops] + [104 ops])*1/[255 ops] + (-[159 ops] + [158 ops])*1/[255 ops]*([105 ops] + [145 ops] + [145 ops])) + [2 more terms, 16756 ops]`
+/// - `u_FR_HFE' = -(([8286 ops] - [8350 ops]) + ([6899 ops] - [7515 ops]))*(-2*[256 ops]*[3 ops]*[194 ops] - 2*[3 ops]*[195 ops]*[256 ops] + [256 ops]*[5 ops]*[195 ops]) - (-[256 ops]*[5 ops]*[194 ops] - 2*[195 ops]*[256 ops]*[3 ops] + 2*[261 ops])*([4471 ops]*[8347 ops] + [4471 ops]*[7456 ops]) - (([8015 ops] - [8387 ops] - [8373 ops] - [8354 ops] - [8350 ops] - [8362 ops]) + (-[7538 ops] - [7519 ops] - [7515 ops] - [7527 ops] + [4626 ops] - [7552 ops]))*(-[195 ops]*[256 ops]*[98 ops] - [97 ops]*[256 ops]*[194 ops] + [256 ops]*[97 ops]*[195 ops]) - (([145 ops] + [105 ops] + [145 ops])*1/[255 ops]*(-[163 ops] + [162 ops]) - ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*(-[162 ops] + [162 ops]) - (-[163 ops] + [162 ops])*1/[255 ops]*([105 ops] + [145 ops] + [145 ops])) - ([97 ops]*[256 ops]*[195 ops] - [97 ops]*[195 ops]*[256 ops] - [256 ops]*[98 ops]*[194 ops])*((-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops]) + (-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops])) + [2 more terms, 16751 ops]`
+/// - `u_FR_HAA' = -([195 ops]*[256 ops]*[98 ops] + [195 ops]*[97 ops]*[256 ops] - [97 ops]*[256 ops]*[195 ops])*((-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops]) + (-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops])) - (-2*[256 ops]*[195 ops]*[3 ops] + [195 ops]*[256 ops]*[5 ops] + 2*[261 ops])*([4471 ops]*[8347 ops] + [4471 ops]*[7456 ops]) - (-[256 ops]*[195 ops]*[97 ops] + [195 ops]*[256 ops]*[98 ops] + [195 ops]*[97 ops]*[256 ops])*(([8015 ops] - [8387 ops] - [8373 ops] - [8354 ops] - [8350 ops] - [8362 ops]) + (-[7538 ops] - [7519 ops] - [7515 ops] - [7527 ops] + [4626 ops] - [7552 ops])) - (-([145 ops] + [105 ops] + [145 ops])*1/[255 ops]*(-[163 ops] + [163 ops]) + (-[163 ops] + [163 ops])*([144 ops] + [144 ops] + [104 ops])*1/[255 ops] + (-[163 ops] + [163 ops])*1/[255 ops]*([105 ops] + [145 ops] + [145 ops])) - ((-[7519 ops] - [7515 ops] + [6331 ops]) + (-[8350 ops] + [8212 ops] - [8354 ops]))*(-2*[256 ops]*[3 ops]*[195 ops] + [195 ops]*[256 ops]*[5 ops] + 2*[258 ops]) + [2 more terms, 16743 ops]`
+/// - `u_HL_KFE' = -(-([158 ops] - [159 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [159 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [158 ops])*([144 ops] + [104 ops] + [144 ops])*1/[255 ops]) - ((-[8350 ops] - [8354 ops] - [8362 ops] - [8373 ops] + [8077 ops]) + (-[7527 ops] + [5190 ops] - [7515 ops] - [7538 ops] - [7519 ops]))*([189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] - [189 ops]*[98 ops]*[256 ops]) - ((-[7519 ops] - [7515 ops] + [6331 ops]) + (-[8350 ops] + [8212 ops] - [8354 ops]))*(-2*[189 ops]*[3 ops]*[256 ops] + [189 ops]*[5 ops]*[256 ops] + 2*[258 ops]) - (([8286 ops] - [8350 ops]) + ([6899 ops] - [7515 ops]))*(-[189 ops]*[5 ops]*[256 ops] + 2*[261 ops] + 2*[258 ops]) - ((-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops]) + (-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops]))*([188 ops]*[98 ops]*[256 ops] - [189 ops]*[97 ops]*[256 ops] + [189 ops]*[97 ops]*[256 ops]) + [2 more terms, 16756 ops]`
+/// - `u_HL_HFE' = -(-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] - [5 ops]*[194 ops]*[256 ops])*([4471 ops]*[8347 ops] + [4471 ops]*[7456 ops]) - (-([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([145 ops] + [105 ops] + [145 ops])*([162 ops] - [163 ops])*1/[255 ops] - ([144 ops] + [104 ops] + [144 ops])*([162 ops] - [162 ops])*1/[255 ops]) - ((-[8350 ops] - [8354 ops] - [8362 ops] - [8373 ops] + [8077 ops]) + (-[7527 ops] + [5190 ops] - [7515 ops] - [7538 ops] - [7519 ops]))*([195 ops]*[98 ops]*[256 ops] - [97 ops]*[194 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops]) - ((-[7519 ops] - [7515 ops] + [6331 ops]) + (-[8350 ops] + [8212 ops] - [8354 ops]))*(2*[261 ops] - [195 ops]*[5 ops]*[256 ops] - 2*[3 ops]*[194 ops]*[256 ops]) - ((-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops]) + (-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops]))*([195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops] - [98 ops]*[194 ops]*[256 ops]) + [2 more terms, 16760 ops]`
+/// - `u_HL_HAA' = -(-[195 ops]*[97 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops] + [98 ops]*[195 ops]*[256 ops])*(([8015 ops] - [8387 ops] - [8373 ops] - [8354 ops] - [8350 ops] - [8362 ops]) + (-[7538 ops] - [7519 ops] - [7515 ops] - [7527 ops] + [4626 ops] - [7552 ops])) - ((-[8350 ops] - [8354 ops] - [8362 ops] - [8373 ops] + [8077 ops]) + (-[7527 ops] + [5190 ops] - [7515 ops] - [7538 ops] - [7519 ops]))*([97 ops]*[195 ops]*[256 ops] - [195 ops]*[98 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops]) - ([4471 ops]*[8347 ops] + [4471 ops]*[7456 ops])*(-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] + [195 ops]*[5 ops]*[256 ops]) - (-[195 ops]*[5 ops]*[256 ops] + 2*[258 ops] + 2*[261 ops])*(([8286 ops] - [8350 ops]) + ([6899 ops] - [7515 ops])) - ((-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops]) + (-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops]))*([98 ops]*[195 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops]) + [2 more terms, 8804 ops]`
+/// - `u_HR_HAA' = -((-[163 ops] + [163 ops])*1/[255 ops]*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([163 ops] - [163 ops])) - ([195 ops]*[256 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[195 ops]*[98 ops])*((-[8350 ops] - [8354 ops] - [8362 ops] - [8373 ops] + [8077 ops]) + (-[7527 ops] + [5190 ops] - [7515 ops] - [7538 ops] - [7519 ops])) - ([4471 ops]*[8347 ops] + [4471 ops]*[7456 ops])*(2*[261 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[5 ops]*[195 ops]) - (([8286 ops] - [8350 ops]) + ([6899 ops] - [7515 ops]))*(2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops]) - ((-[7519 ops] - [7515 ops] + [6331 ops]) + (-[8350 ops] + [8212 ops] - [8354 ops]))*([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops]) + [2 more terms, 16779 ops]`
+/// - `u_HR_HFE' = -([4471 ops]*[8347 ops] + [4471 ops]*[7456 ops])*(-2*[256 ops]*[195 ops]*[3 ops] - [256 ops]*[194 ops]*[5 ops] + 2*[261 ops]) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[194 ops]*[97 ops])*((-[8350 ops] - [8354 ops] - [8362 ops] - [8373 ops] + [8077 ops]) + (-[7527 ops] + [5190 ops] - [7515 ops] - [7538 ops] - [7519 ops])) - (([8286 ops] - [8350 ops]) + ([6899 ops] - [7515 ops]))*(-2*[256 ops]*[194 ops]*[3 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops]) - ((-[7519 ops] - [7515 ops] + [6331 ops]) + (-[8350 ops] + [8212 ops] - [8354 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops]) - (-[98 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[194 ops]*[97 ops])*(([8015 ops] - [8387 ops] - [8373 ops] - [8354 ops] - [8350 ops] - [8362 ops]) + (-[7538 ops] - [7519 ops] - [7515 ops] - [7527 ops] + [4626 ops] - [7552 ops])) + [2 more terms, 8815 ops]`
+/// - `u_HR_KFE' = -((-[7515 ops] - [7519 ops] + [5814 ops] - [7527 ops]) + (-[8362 ops] - [8354 ops] - [8350 ops] + [8141 ops]))*([256 ops]*[97 ops]*[189 ops] + [256 ops]*[98 ops]*[188 ops] - [256 ops]*[189 ops]*[97 ops]) - ((-[7519 ops] - [7515 ops] + [6331 ops]) + (-[8350 ops] + [8212 ops] - [8354 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - (([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*(-[158 ops] + [158 ops]) + 1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([159 ops] - [158 ops]) - 1/[255 ops]*([159 ops] - [158 ops])*([145 ops] + [105 ops] + [145 ops])) - (([8286 ops] - [8350 ops]) + ([6899 ops] - [7515 ops]))*(-[256 ops]*[189 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops]) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*(([8015 ops] - [8387 ops] - [8373 ops] - [8354 ops] - [8350 ops] - [8362 ops]) + (-[7538 ops] - [7519 ops] - [7515 ops] - [7527 ops] + [4626 ops] - [7552 ops])) + [2 more terms, 16739 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -283,8 +304,10 @@ pub fn q_dot(
 /// - `w`: inputs, in the order of [`INPUTS`]
 ///
 /// # Errors
-/// [`EvalError::Singular`] when `T` is numerically singular (a toggle position, or a
-/// speed that moves no mass); [`EvalError::NonFinite`] as for the other functions.
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn u_dot(
     t: f64,
@@ -295,32 +318,6 @@ pub fn u_dot(
     out: &mut [f64; NU],
 ) -> Result<(), EvalError> {
     let mut _out = [0.0; NU];
-    let mut t_matrix = [[0.0; NU]; NU];
-    linear_system(t, q, u, p, w, &mut t_matrix, &mut _out);
-    let rhs = _out;
-    solve_reduced::<NU, N_INDEPENDENT>(&t_matrix, &rhs, &mut _out)?;
-    commit(_out, out, "u_dot")
-}
-
-/// The linear system `T u' = rhs` of Eq. (19): `T = [A1; A2 Q]`, `rhs = [A' u_I + B'; A2 (F - L)]`.
-///
-/// # Arguments
-/// - `t`: time
-/// - `q`: coordinates, in the order of [`COORDINATES`]
-/// - `u`: speeds, in the order of [`SPEEDS`]
-/// - `p`: parameters, in the order of [`PARAMETERS`]
-/// - `w`: inputs, in the order of [`INPUTS`]
-#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
-#[allow(dead_code)]
-pub fn linear_system(
-    t: f64,
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    p: &[f64; NP],
-    w: &[f64; NW],
-    t_matrix: &mut [[f64; NU]; NU],
-    rhs: &mut [f64; NU],
-) {
     let base_x = q[0];
     let base_y = q[1];
     let base_z = q[2];
@@ -468,2300 +465,2162 @@ pub fn linear_system(
     let _k83 = -(_k80 * _k69) + _k71 * _k81;
     let _k84 = -(_k72 * _k30) + _k54 * _k36;
     let _k85 = 1.0 / (_k74 * _k77 + _k78 * _k82 - _k83 * _k84);
-    let _k86 = _k85 * (_k80 * _k84 - _k51 * _k77);
-    let _k87 = _k85 * _k82;
-    let _k88 = _k85 * (-(_k77 * _k73) + _k81 * _k84);
-    let _k89 = 2.0 * _k86 * _k13 + _k87 * _k38 - 2.0 * _k56 * _k88;
-    let _k90 = -(_k52 * _k88) + 2.0 * _k86 * _k16 + 2.0 * _k87 * _k2;
-    let _k91 = _k86 * _k20 - 2.0 * _k53 * _k88 + 2.0 * _k87 * _k7;
-    let _k92 = -base_x;
-    let _k93 = base_x + _k39 + _k40 + _k45 + _k46 + _k47 + _k92 + _k48 + _k49;
-    let _k94 = -base_z;
-    let _k95 = base_z + _k26 + _k27 + _k31 + _k94 + _k32 + _k33 + _k35 + _k34;
-    let _k96 = 2.0 * _k93 * _k13 - _k38 * _k95;
-    let _k97 = -base_y;
-    let _k98 = base_y + _k57 + _k58 + _k61 + _k62 + _k97 + _k66 + _k67 + _k63;
-    let _k99 = 2.0 * _k56 * _k95 - 2.0 * _k98 * _k13;
-    let _k100 = -(2.0 * _k93 * _k56) + _k98 * _k38;
-    let _k101 = -(_k96 * _k88) + _k87 * _k99 + _k86 * _k100;
-    let _k102 = 2.0 * _k16 * _k93 - 2.0 * _k2 * _k95;
-    let _k103 = _k52 * _k95 - 2.0 * _k16 * _k98;
-    let _k104 = 2.0 * _k98 * _k2 - _k93 * _k52;
-    let _k105 = -(_k102 * _k88) + _k87 * _k103 + _k86 * _k104;
-    let _k106 = -(2.0 * _k7 * _k95) + _k93 * _k20;
-    let _k107 = 2.0 * _k98 * _k7 - 2.0 * _k93 * _k53;
-    let _k108 = 2.0 * _k53 * _k95 - _k98 * _k20;
-    let _k109 = -(_k106 * _k88) + _k86 * _k107 + _k87 * _k108;
-    let _k110 = _k85 * (_k78 * _k80 - _k71 * _k77);
-    let _k111 = _k85 * _k83;
-    let _k112 = _k85 * (_k78 * _k81 - _k77 * _k69);
-    let _k113 = -(2.0 * _k110 * _k13) - _k38 * _k111 + 2.0 * _k56 * _k112;
-    let _k114 = -(2.0 * _k2 * _k111) + _k52 * _k112 - 2.0 * _k16 * _k110;
-    let _k115 = 2.0 * _k53 * _k112 - 2.0 * _k7 * _k111 - _k110 * _k20;
-    let _k116 = _k96 * _k112 - _k100 * _k110 - _k99 * _k111;
-    let _k117 = _k102 * _k112 - _k103 * _k111 - _k104 * _k110;
-    let _k118 = -(_k111 * _k108) - _k110 * _k107 + _k106 * _k112;
-    let _k119 = _k85 * (_k78 * _k51 - _k71 * _k84);
-    let _k120 = _k85 * (-(_k84 * _k69) + _k78 * _k73);
-    let _k121 = _k85 * _k74;
-    let _k122 = 2.0 * _k119 * _k13 - 2.0 * _k120 * _k56 + _k38 * _k121;
-    let _k123 = 2.0 * _k16 * _k119 + 2.0 * _k2 * _k121 - _k120 * _k52;
-    let _k124 = _k119 * _k20 - 2.0 * _k120 * _k53 + 2.0 * _k7 * _k121;
-    let _k125 = -(_k120 * _k96) + _k100 * _k119 + _k99 * _k121;
-    let _k126 = -(_k120 * _k102) + _k103 * _k121 + _k104 * _k119;
-    let _k127 = -(_k106 * _k120) + _k121 * _k108 + _k119 * _k107;
-    let (_k128, _k129) = ::libm::sincos(FR_HAA);
-    let _k130 = 2.0 * _k53 * _k128 + _k129 * _k52;
-    let _k131 = -(0.03745 * _k130);
-    let _k132 = -(0.0875 * _k52);
-    let _k133 = -(0.014 * _k130);
-    let _k134 = -(_k52 * _k128) + 2.0 * _k129 * _k53;
-    let (_k135, _k136) = ::libm::sincos(FR_HFE);
-    let _k137 = _k134 * _k136 + 2.0 * _k135 * _k56;
-    let (_k138, _k139) = ::libm::sincos(FR_KFE);
-    let _k140 = -(_k134 * _k135) + 2.0 * _k136 * _k56;
-    let _k141 = _k137 * _k139 + _k140 * _k138;
-    let _k142 = -(0.16 * _k141);
-    let _k143 = -(0.16 * _k137);
-    let _k144 = -(0.008 * _k130);
-    let _k145 = base_y + _k131 + _k57 - (base_y + _k57 + _k132) + _k133 + _k142 + _k143
-        + _k144 + _k132;
-    let _k146 = 2.0 * _k7 * _k128 + 2.0 * _k129 * _k2;
-    let _k147 = -(0.03745 * _k146);
-    let _k148 = -(2.0 * _k2 * _k128) + 2.0 * _k129 * _k7;
-    let _k149 = _k136 * _k148 + _k135 * _k38;
-    let _k150 = -(0.16 * _k149);
-    let _k151 = -(0.008 * _k146);
-    let _k152 = _k136 * _k38 - _k135 * _k148;
-    let _k153 = _k139 * _k149 + _k138 * _k152;
-    let _k154 = -(0.16 * _k153);
-    let _k155 = -(0.014 * _k146);
-    let _k156 = -(0.175 * _k2);
-    let _k157 = base_x + _k39 + _k147 + _k150 + _k151 + _k154 + _k155 + _k156
-        - (base_x + _k39 + _k156);
-    let _k158 = _k38 * _k145 - 2.0 * _k56 * _k157;
-    let _k159 = _k129 * _k20;
-    let _k160 = _k16 * _k128;
-    let _k161 = _k159 - 2.0 * _k160;
-    let _k162 = 2.0 * _k135 * _k13 + _k136 * _k161;
-    let _k163 = -(0.16 * _k162);
-    let _k164 = -(0.175 * _k16);
-    let _k165 = _k16 * _k129;
-    let _k166 = _k128 * _k20;
-    let _k167 = 2.0 * _k165 + _k166;
-    let _k168 = -(0.008 * _k167);
-    let _k169 = 2.0 * _k136 * _k13 - _k135 * _k161;
-    let _k170 = _k162 * _k139 + _k169 * _k138;
-    let _k171 = -(0.16 * _k170);
-    let _k172 = -(0.014 * _k167);
-    let _k173 = -(0.03745 * _k167);
-    let _k174 = base_z + _k163 + _k164 + _k168 + _k171 + _k172
-        - (base_z + _k164 + _k172 + _k34) + _k173 + _k34;
-    let _k175 = base_x + _k39 + _k147 + _k150 + _k151 + _k154 + _k155 + _k156
-        - (base_x + _k39 + _k155 + _k156);
-    let _k176 = -(_k174 * _k146) + _k167 * _k175;
-    let _k177 = base_z + _k163 + _k164 + _k168 - (base_z + _k164 + _k34) + _k171 + _k172
-        + _k173 + _k34;
-    let _k178 = 2.0 * _k13 * _k157 - _k177 * _k38;
-    let _k179 = base_y + _k131 + _k57 + _k133 + _k142 + _k143 + _k144 + _k132
-        - (base_y + _k57 + _k133 + _k132);
-    let _k180 = _k179 * _k146 - _k175 * _k130;
-    let _k181 = _k158 * _k176 - _k178 * _k180;
-    let _k182 = _k174 * _k130 - _k167 * _k179;
-    let _k183 = base_x + _k39 - (base_x + _k39 + _k147 + _k150 + _k155 + _k156) + _k147
-        + _k150 + _k151 + _k154 + _k155 + _k156;
-    let _k184 = base_y + _k131 + _k57 + _k133 + _k142 + _k143 + _k144 + _k132
-        - (base_y + _k131 + _k57 + _k133 + _k143 + _k132);
-    let _k185 = -(_k183 * _k130) + _k184 * _k146;
-    let _k186 = base_z + _k163 + _k164 + _k168 + _k171 + _k172
-        - (base_z + _k163 + _k164 + _k172 + _k173 + _k34) + _k173 + _k34;
-    let _k187 = _k183 * _k167 - _k186 * _k146;
-    let _k188 = -(_k185 * _k178) + _k158 * _k187;
-    let _k189 = -(_k184 * _k167) + _k186 * _k130;
-    let _k190 = -(_k185 * _k176) + _k180 * _k187;
-    let _k191 = -(2.0 * _k145 * _k13) + 2.0 * _k177 * _k56;
-    let _k192 = 1.0 / (-(_k182 * _k188) + _k181 * _k189 + _k190 * _k191);
-    let _k193 = _k181 * _k192;
-    let _k194 = (-(_k191 * _k176) + _k182 * _k178) * _k192;
-    let _k195 = (-(_k191 * _k180) + _k158 * _k182) * _k192;
-    let _k196 = _k193 * _k38 + 2.0 * _k194 * _k13 - 2.0 * _k56 * _k195;
-    let _k197 = 2.0 * _k16 * _k194 - _k52 * _k195 + 2.0 * _k193 * _k2;
-    let _k198 = -(2.0 * _k53 * _k195) + 2.0 * _k193 * _k7 + _k194 * _k20;
-    let _k199 = base_y + _k131 + _k57 + _k133 + _k142 + _k143 + _k144 + _k97 + _k132;
-    let _k200 = base_x + _k39 + _k147 + _k150 + _k151 + _k154 + _k155 + _k92 + _k156;
-    let _k201 = _k199 * _k38 - 2.0 * _k200 * _k56;
-    let _k202 = base_z + _k163 + _k164 + _k168 + _k94 + _k171 + _k172 + _k173 + _k34;
-    let _k203 = -(2.0 * _k199 * _k13) + 2.0 * _k202 * _k56;
-    let _k204 = 2.0 * _k200 * _k13 - _k202 * _k38;
-    let _k205 = _k201 * _k194 + _k193 * _k203 - _k204 * _k195;
-    let _k206 = 2.0 * _k199 * _k2 - _k200 * _k52;
-    let _k207 = -(2.0 * _k202 * _k2) + 2.0 * _k200 * _k16;
-    let _k208 = _k202 * _k52 - 2.0 * _k16 * _k199;
-    let _k209 = _k194 * _k206 - _k207 * _k195 + _k193 * _k208;
-    let _k210 = -(2.0 * _k200 * _k53) + 2.0 * _k7 * _k199;
-    let _k211 = 2.0 * _k202 * _k53 - _k199 * _k20;
-    let _k212 = -(2.0 * _k202 * _k7) + _k200 * _k20;
-    let _k213 = _k194 * _k210 + _k193 * _k211 - _k212 * _k195;
-    let _k214 = (-(_k191 * _k187) + _k189 * _k178) * _k192;
-    let _k215 = _k192 * _k188;
-    let _k216 = _k192 * (-(_k185 * _k191) + _k158 * _k189);
-    let _k217 = -(2.0 * _k13 * _k214) - _k38 * _k215 + 2.0 * _k56 * _k216;
-    let _k218 = -(2.0 * _k2 * _k215) - 2.0 * _k16 * _k214 + _k52 * _k216;
-    let _k219 = 2.0 * _k53 * _k216 - 2.0 * _k7 * _k215 - _k214 * _k20;
-    let _k220 = _k204 * _k216 - _k215 * _k203 - _k201 * _k214;
-    let _k221 = _k207 * _k216 - _k208 * _k215 - _k206 * _k214;
-    let _k222 = -(_k211 * _k215) + _k212 * _k216 - _k210 * _k214;
-    let _k223 = _k190 * _k192;
-    let _k224 = (-(_k182 * _k187) + _k189 * _k176) * _k192;
-    let _k225 = _k192 * (-(_k185 * _k182) + _k189 * _k180);
-    let _k226 = _k223 * _k38 + 2.0 * _k224 * _k13 - 2.0 * _k56 * _k225;
-    let _k227 = -(_k52 * _k225) + 2.0 * _k223 * _k2 + 2.0 * _k16 * _k224;
-    let _k228 = -(2.0 * _k53 * _k225) + 2.0 * _k223 * _k7 + _k224 * _k20;
-    let _k229 = _k201 * _k224 - _k204 * _k225 + _k223 * _k203;
-    let _k230 = _k223 * _k208 + _k224 * _k206 - _k207 * _k225;
-    let _k231 = -(_k212 * _k225) + _k210 * _k224 + _k223 * _k211;
-    let (_k232, _k233) = ::libm::sincos(HL_HFE);
-    let (_k234, _k235) = ::libm::sincos(HL_HAA);
-    let _k236 = -(2.0 * _k2 * _k234) + 2.0 * _k7 * _k235;
-    let _k237 = _k233 * _k236 + _k38 * _k232;
-    let _k238 = -(0.16 * _k237);
-    let _k239 = 2.0 * _k7 * _k234 + 2.0 * _k2 * _k235;
-    let _k240 = 0.008 * _k239;
-    let _k241 = 0.03745 * _k239;
-    let _k242 = 0.014 * _k239;
-    let _k243 = -(0.1946 * _k38);
-    let _k244 = _k233 * _k38 - _k232 * _k236;
-    let (_k245, _k246) = ::libm::sincos(HL_KFE);
-    let _k247 = _k244 * _k245 + _k237 * _k246;
-    let _k248 = -(0.16 * _k247);
-    let _k249 = base_x + _k238 + _k40 + _k240 + _k241 + _k242 + _k243
-        - (base_x + _k40 + _k243) + _k248;
-    let _k250 = -(0.3892 * _k56);
-    let _k251 = 2.0 * _k53 * _k235 - _k52 * _k234;
-    let _k252 = 2.0 * _k233 * _k56 - _k251 * _k232;
-    let _k253 = _k233 * _k251 + 2.0 * _k56 * _k232;
-    let _k254 = _k252 * _k245 + _k253 * _k246;
-    let _k255 = -(0.16 * _k254);
-    let _k256 = 2.0 * _k53 * _k234 + _k52 * _k235;
-    let _k257 = 0.03745 * _k256;
-    let _k258 = 0.008 * _k256;
-    let _k259 = 0.014 * _k256;
-    let _k260 = -(0.16 * _k253);
-    let _k261 = base_y + _k250 + _k255 + _k58 + _k257 + _k258 + _k259
-        - (base_y + _k250 + _k58) + _k260;
-    let _k262 = -(2.0 * _k249 * _k56) + _k261 * _k38;
-    let _k263 = base_x + _k238 + _k40 + _k240 + _k241 + _k242 + _k243
-        - (base_x + _k40 + _k242 + _k243) + _k248;
-    let _k264 = _k234 * _k20;
-    let _k265 = _k16 * _k235;
-    let _k266 = _k264 + 2.0 * _k265;
-    let _k267 = 0.008 * _k266;
-    let _k268 = -(0.3892 * _k13);
-    let _k269 = _k235 * _k20;
-    let _k270 = _k16 * _k234;
-    let _k271 = _k269 - 2.0 * _k270;
-    let _k272 = -(_k271 * _k232) + 2.0 * _k233 * _k13;
-    let _k273 = _k233 * _k271 + 2.0 * _k13 * _k232;
-    let _k274 = _k272 * _k245 + _k246 * _k273;
-    let _k275 = -(0.16 * _k274);
-    let _k276 = 0.014 * _k266;
-    let _k277 = 0.03745 * _k266;
-    let _k278 = -(0.16 * _k273);
-    let _k279 = base_z + _k267 + _k268 + _k27 + _k275 + _k276
-        - (base_z + _k268 + _k27 + _k276) + _k277 + _k278;
-    let _k280 = _k263 * _k266 - _k239 * _k279;
-    let _k281 = base_z - (base_z + _k268 + _k27) + _k267 + _k268 + _k27 + _k275 + _k276
-        + _k277 + _k278;
-    let _k282 = 2.0 * _k249 * _k13 - _k38 * _k281;
-    let _k283 = base_y + _k250 + _k255 + _k58 + _k257 + _k258 + _k259 + _k260
-        - (base_y + _k250 + _k58 + _k259);
-    let _k284 = _k239 * _k283 - _k256 * _k263;
-    let _k285 = _k262 * _k280 - _k282 * _k284;
-    let _k286 = base_z + _k267 + _k268 + _k27 + _k275 + _k276
-        - (base_z + _k268 + _k27 + _k276 + _k277 + _k278) + _k277 + _k278;
-    let _k287 = base_x + _k238 + _k40 + _k240 + _k241
-        - (base_x + _k238 + _k40 + _k241 + _k242 + _k243) + _k242 + _k243 + _k248;
-    let _k288 = -(_k286 * _k239) + _k287 * _k266;
-    let _k289 = base_y + _k250 + _k255 - (base_y + _k250 + _k58 + _k257 + _k259 + _k260)
-        + _k58 + _k257 + _k258 + _k259 + _k260;
-    let _k290 = -(_k256 * _k287) + _k239 * _k289;
-    let _k291 = _k262 * _k288 - _k282 * _k290;
-    let _k292 = _k256 * _k279 - _k283 * _k266;
-    let _k293 = -(_k290 * _k280) + _k288 * _k284;
-    let _k294 = 2.0 * _k56 * _k281 - 2.0 * _k261 * _k13;
-    let _k295 = _k286 * _k256 - _k289 * _k266;
-    let _k296 = 1.0 / (-(_k291 * _k292) + _k293 * _k294 + _k285 * _k295);
-    let _k297 = _k285 * _k296;
-    let _k298 = (_k282 * _k292 - _k280 * _k294) * _k296;
-    let _k299 = (_k262 * _k292 - _k284 * _k294) * _k296;
-    let _k300 = _k297 * _k38 + 2.0 * _k13 * _k298 - 2.0 * _k299 * _k56;
-    let _k301 = 2.0 * _k297 * _k2 + 2.0 * _k16 * _k298 - _k299 * _k52;
-    let _k302 = 2.0 * _k297 * _k7 + _k298 * _k20 - 2.0 * _k299 * _k53;
-    let _k303 = base_z + _k267 + _k268 + _k27 + _k94 + _k275 + _k276 + _k277 + _k278;
-    let _k304 = base_x + _k238 + _k40 + _k240 + _k241 + _k242 + _k243 + _k92 + _k248;
-    let _k305 = -(_k303 * _k38) + 2.0 * _k13 * _k304;
-    let _k306 = base_y + _k250 + _k255 + _k58 + _k257 + _k258 + _k259 + _k97 + _k260;
-    let _k307 = -(2.0 * _k306 * _k13) + 2.0 * _k303 * _k56;
-    let _k308 = _k306 * _k38 - 2.0 * _k56 * _k304;
-    let _k309 = -(_k299 * _k305) + _k307 * _k297 + _k308 * _k298;
-    let _k310 = -(2.0 * _k303 * _k2) + 2.0 * _k16 * _k304;
-    let _k311 = -(_k52 * _k304) + 2.0 * _k306 * _k2;
-    let _k312 = _k303 * _k52 - 2.0 * _k16 * _k306;
-    let _k313 = -(_k299 * _k310) + _k311 * _k298 + _k312 * _k297;
-    let _k314 = -(2.0 * _k303 * _k7) + _k20 * _k304;
-    let _k315 = 2.0 * _k303 * _k53 - _k306 * _k20;
-    let _k316 = 2.0 * _k306 * _k7 - 2.0 * _k53 * _k304;
-    let _k317 = -(_k299 * _k314) + _k315 * _k297 + _k316 * _k298;
-    let _k318 = _k291 * _k296;
-    let _k319 = (_k262 * _k295 - _k290 * _k294) * _k296;
-    let _k320 = (_k282 * _k295 - _k288 * _k294) * _k296;
-    let _k321 = -(_k318 * _k38) + 2.0 * _k56 * _k319 - 2.0 * _k320 * _k13;
-    let _k322 = _k52 * _k319 - 2.0 * _k16 * _k320 - 2.0 * _k318 * _k2;
-    let _k323 = -(2.0 * _k318 * _k7) + 2.0 * _k53 * _k319 - _k320 * _k20;
-    let _k324 = _k305 * _k319 - _k320 * _k308 - _k307 * _k318;
-    let _k325 = _k310 * _k319 - _k312 * _k318 - _k320 * _k311;
-    let _k326 = _k314 * _k319 - _k316 * _k320 - _k315 * _k318;
-    let _k327 = _k293 * _k296;
-    let _k328 = (_k295 * _k280 - _k288 * _k292) * _k296;
-    let _k329 = (-(_k290 * _k292) + _k284 * _k295) * _k296;
-    let _k330 = _k38 * _k327 + 2.0 * _k328 * _k13 - 2.0 * _k56 * _k329;
-    let _k331 = 2.0 * _k16 * _k328 + 2.0 * _k2 * _k327 - _k52 * _k329;
-    let _k332 = 2.0 * _k7 * _k327 + _k328 * _k20 - 2.0 * _k53 * _k329;
-    let _k333 = _k307 * _k327 - _k305 * _k329 + _k328 * _k308;
-    let _k334 = -(_k310 * _k329) + _k328 * _k311 + _k312 * _k327;
-    let _k335 = _k315 * _k327 - _k314 * _k329 + _k316 * _k328;
-    let (_k336, _k337) = ::libm::sincos(HR_HAA);
-    let _k338 = _k52 * _k337 + 2.0 * _k53 * _k336;
-    let _k339 = _k16 * _k337;
-    let _k340 = _k336 * _k20;
-    let _k341 = 2.0 * _k339 + _k340;
-    let _k342 = -(0.03745 * _k341);
-    let (_k343, _k344) = ::libm::sincos(HR_HFE);
-    let _k345 = _k337 * _k20;
-    let _k346 = _k16 * _k336;
-    let _k347 = _k345 - 2.0 * _k346;
-    let _k348 = _k344 * _k347 + 2.0 * _k343 * _k13;
-    let _k349 = -(0.16 * _k348);
-    let _k350 = -(0.014 * _k341);
-    let _k351 = -(0.008 * _k341);
-    let (_k352, _k353) = ::libm::sincos(HR_KFE);
-    let _k354 = -(_k343 * _k347) + 2.0 * _k344 * _k13;
-    let _k355 = _k352 * _k354 + _k353 * _k348;
-    let _k356 = -(0.16 * _k355);
-    let _k357 = base_z + _k268 + _k342 + _k164
-        - (base_z + _k268 + _k342 + _k164 + _k349 + _k350) + _k349 + _k350 + _k351
-        + _k356;
-    let _k358 = -(0.014 * _k338);
-    let _k359 = -(0.03745 * _k338);
-    let _k360 = -(_k52 * _k336) + 2.0 * _k53 * _k337;
-    let _k361 = _k344 * _k360 + 2.0 * _k343 * _k56;
-    let _k362 = -(0.16 * _k361);
-    let _k363 = 2.0 * _k344 * _k56 - _k343 * _k360;
-    let _k364 = _k352 * _k363 + _k353 * _k361;
-    let _k365 = -(0.16 * _k364);
-    let _k366 = -(0.008 * _k338);
-    let _k367 = base_y - (base_y + _k250 + _k358 + _k132 + _k359 + _k362) + _k250 + _k358
-        + _k365 + _k366 + _k132 + _k359 + _k362;
-    let _k368 = _k338 * _k357 - _k367 * _k341;
-    let _k369 = base_y - (base_y + _k250 + _k132) + _k250 + _k358 + _k365 + _k366 + _k132
-        + _k359 + _k362;
-    let _k370 = 2.0 * _k7 * _k336 + 2.0 * _k2 * _k337;
-    let _k371 = -(0.014 * _k370);
-    let _k372 = -(2.0 * _k2 * _k336) + 2.0 * _k7 * _k337;
-    let _k373 = _k372 * _k344 + _k343 * _k38;
-    let _k374 = -(0.16 * _k373);
-    let _k375 = -(0.008 * _k370);
-    let _k376 = -(0.03745 * _k370);
-    let _k377 = -(_k372 * _k343) + _k344 * _k38;
-    let _k378 = _k352 * _k377 + _k353 * _k373;
-    let _k379 = -(0.16 * _k378);
-    let _k380 = base_x + _k371 + _k243 + _k374 - (base_x + _k243 + _k156) + _k375 + _k376
-        + _k379 + _k156;
-    let _k381 = _k369 * _k38 - 2.0 * _k380 * _k56;
-    let _k382 = base_z + _k268 + _k342 + _k164 + _k349 + _k350 + _k351
-        - (base_z + _k268 + _k164 + _k350) + _k356;
-    let _k383 = base_x + _k371 + _k243 + _k374 - (base_x + _k371 + _k243 + _k156) + _k375
-        + _k376 + _k379 + _k156;
-    let _k384 = -(_k370 * _k382) + _k383 * _k341;
-    let _k385 = base_y - (base_y + _k250 + _k358 + _k132) + _k250 + _k358 + _k365 + _k366
-        + _k132 + _k359 + _k362;
-    let _k386 = _k385 * _k370 - _k383 * _k338;
-    let _k387 = base_z + _k268 + _k342 + _k164 - (base_z + _k268 + _k164) + _k349 + _k350
-        + _k351 + _k356;
-    let _k388 = 2.0 * _k380 * _k13 - _k387 * _k38;
-    let _k389 = -(_k381 * _k384) + _k386 * _k388;
-    let _k390 = 2.0 * _k387 * _k56 - 2.0 * _k369 * _k13;
-    let _k391 = base_x - (base_x + _k371 + _k243 + _k374 + _k376 + _k156) + _k371 + _k243
-        + _k374 + _k375 + _k376 + _k379 + _k156;
-    let _k392 = _k367 * _k370 - _k338 * _k391;
-    let _k393 = -(_k357 * _k370) + _k391 * _k341;
-    let _k394 = _k384 * _k392 - _k393 * _k386;
-    let _k395 = _k338 * _k382 - _k385 * _k341;
-    let _k396 = _k388 * _k392 - _k393 * _k381;
-    let _k397 = 1.0 / (_k368 * _k389 + _k390 * _k394 - _k395 * _k396);
-    let _k398 = _k397 * _k394;
-    let _k399 = _k397 * (-(_k386 * _k368) + _k395 * _k392);
-    let _k400 = (-(_k384 * _k368) + _k395 * _k393) * _k397;
-    let _k401 = _k38 * _k398 - 2.0 * _k56 * _k399 + 2.0 * _k400 * _k13;
-    let _k402 = 2.0 * _k2 * _k398 + 2.0 * _k16 * _k400 - _k52 * _k399;
-    let _k403 = -(2.0 * _k53 * _k399) + 2.0 * _k7 * _k398 + _k400 * _k20;
-    let _k404 = base_y + _k250 + _k358 + _k365 + _k366 + _k97 + _k132 + _k359 + _k362;
-    let _k405 = base_z + _k268 + _k342 + _k164 + _k94 + _k349 + _k350 + _k351 + _k356;
-    let _k406 = -(2.0 * _k404 * _k13) + 2.0 * _k56 * _k405;
-    let _k407 = base_x + _k371 + _k243 + _k374 + _k375 + _k376 + _k92 + _k379 + _k156;
-    let _k408 = -(_k38 * _k405) + 2.0 * _k407 * _k13;
-    let _k409 = -(2.0 * _k407 * _k56) + _k404 * _k38;
-    let _k410 = _k406 * _k398 - _k408 * _k399 + _k400 * _k409;
-    let _k411 = 2.0 * _k404 * _k2 - _k52 * _k407;
-    let _k412 = -(2.0 * _k16 * _k404) + _k52 * _k405;
-    let _k413 = -(2.0 * _k2 * _k405) + 2.0 * _k16 * _k407;
-    let _k414 = _k400 * _k411 + _k412 * _k398 - _k399 * _k413;
-    let _k415 = -(2.0 * _k7 * _k405) + _k407 * _k20;
-    let _k416 = 2.0 * _k404 * _k7 - 2.0 * _k53 * _k407;
-    let _k417 = -(_k404 * _k20) + 2.0 * _k53 * _k405;
-    let _k418 = -(_k415 * _k399) + _k416 * _k400 + _k417 * _k398;
-    let _k419 = _k397 * (_k390 * _k392 - _k381 * _k368);
-    let _k420 = _k397 * _k396;
-    let _k421 = _k397 * (-(_k388 * _k368) + _k390 * _k393);
-    let _k422 = 2.0 * _k419 * _k56 - _k420 * _k38 - 2.0 * _k421 * _k13;
-    let _k423 = -(2.0 * _k16 * _k421) + _k419 * _k52 - 2.0 * _k420 * _k2;
-    let _k424 = -(2.0 * _k420 * _k7) - _k421 * _k20 + 2.0 * _k419 * _k53;
-    let _k425 = _k419 * _k408 - _k406 * _k420 - _k421 * _k409;
-    let _k426 = -(_k420 * _k412) - _k421 * _k411 + _k419 * _k413;
-    let _k427 = -(_k416 * _k421) + _k419 * _k415 - _k420 * _k417;
-    let _k428 = _k397 * (_k390 * _k384 - _k395 * _k388);
-    let _k429 = _k397 * (_k390 * _k386 - _k395 * _k381);
-    let _k430 = _k397 * _k389;
-    let _k431 = 2.0 * _k428 * _k13 - 2.0 * _k56 * _k429 + _k430 * _k38;
-    let _k432 = -(_k52 * _k429) + 2.0 * _k430 * _k2 + 2.0 * _k16 * _k428;
-    let _k433 = 2.0 * _k430 * _k7 - 2.0 * _k53 * _k429 + _k428 * _k20;
-    let _k434 = -(_k429 * _k408) + _k428 * _k409 + _k430 * _k406;
-    let _k435 = _k428 * _k411 - _k429 * _k413 + _k430 * _k412;
-    let _k436 = _k416 * _k428 - _k415 * _k429 + _k430 * _k417;
-    let _k437 = 0.0038482516772413 * _k11 * _k9 - 0.0038482516772413 * _k12 * _k10;
-    let _k438 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k353;
-    let _k439 = -2.0453744565e-6 - 0.0038482516772413 * _k352;
-    let _k440 = _k344 * _k438 - _k439 * _k343;
-    let _k441 = 2.0453744565e-6 - 0.0038482516772413 * _k9;
-    let _k442 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k10;
-    let _k443 = -(_k11 * _k441) + _k442 * _k12;
-    let _k444 = 0.0038482516772413 * _k232 * _k245 - 0.0038482516772413 * _k233 * _k246;
-    let _k445 = 2.0453744565e-6 - 0.0038482516772413 * _k245;
-    let _k446 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k246;
-    let _k447 = -(_k445 * _k232) + _k233 * _k446;
-    let _k448 = -(0.0038482516772413 * _k353 * _k344)
-        + 0.0038482516772413 * _k352 * _k343;
-    let _k449 = -(0.0038482516772413 * _k136 * _k139)
-        + 0.0038482516772413 * _k135 * _k138;
-    let _k450 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k139;
-    let _k451 = -2.0453744565e-6 - 0.0038482516772413 * _k138;
-    let _k452 = _k136 * _k450 - _k135 * _k451;
-    let _k453 = _k343 * _k438;
-    let _k454 = _k439 * _k344;
-    let _k455 = -_k453 - _k454;
-    let _k456 = _k455 * _k336;
-    let _k457 = _k136 * _k451;
-    let _k458 = _k135 * _k450;
-    let _k459 = -_k457 - _k458;
-    let _k460 = _k459 * _k128;
-    let _k461 = _k440 * _k337;
-    let _k462 = 0.0086740799087429 * _k336 - _k461;
-    let _k463 = _k443 * _k4;
-    let _k464 = -_k463 - 0.0086740799087429 * _k3;
-    let _k465 = _k233 * _k445;
-    let _k466 = _k446 * _k232;
-    let _k467 = -_k465 - _k466;
-    let _k468 = _k467 * _k234;
-    let _k469 = 0.0038482516772413 * _k353 * _k343 + 0.0038482516772413 * _k352 * _k344;
-    let _k470 = _k469 * _k336;
-    let _k471 = 0.0038482516772413 * _k246 * _k232 + 0.0038482516772413 * _k233 * _k245;
-    let _k472 = _k471 * _k234;
-    let _k473 = _k447 * _k235;
-    let _k474 = -(0.0086740799087429 * _k234) - _k473;
+    let _k86 = _k85 * (_k78 * _k80 - _k71 * _k77);
+    let _k87 = _k85 * _k83;
+    let _k88 = _k85 * (_k78 * _k81 - _k77 * _k69);
+    let _k89 = -(2.0 * _k86 * _k13) - _k38 * _k87 + 2.0 * _k56 * _k88;
+    let _k90 = _k85 * (_k80 * _k84 - _k51 * _k77);
+    let _k91 = _k85 * _k82;
+    let _k92 = _k85 * (-(_k77 * _k73) + _k81 * _k84);
+    let _k93 = 2.0 * _k90 * _k13 + _k91 * _k38 - 2.0 * _k56 * _k92;
+    let _k94 = 0.000615720268358608 * _k10;
+    let _k95 = 0.0005426192213171667 + _k94;
+    let _k96 = _k85 * (_k78 * _k51 - _k71 * _k84);
+    let _k97 = _k85 * (-(_k84 * _k69) + _k78 * _k73);
+    let _k98 = _k85 * _k74;
+    let _k99 = 2.0 * _k96 * _k13 - 2.0 * _k97 * _k56 + _k38 * _k98;
+    let _k100 = 0.00014411702531268668 * _k9;
+    let _k101 = -3.9595442777388946e-8;
+    let _k102 = 3.3497340042275575e-5 * _k9;
+    let _k103 = _k100 + _k101 + _k102;
+    let _k104 = _k12 * _k103;
+    let _k105 = 2.0453744565e-6 - 0.0038482516772413 * _k9;
+    let _k106 = _k12 * _k105;
+    let _k107 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k10;
+    let _k108 = _k11 * _k107;
+    let _k109 = -_k106 - _k108;
+    let _k110 = 0.014 * _k109;
+    let _k111 = 0.00014411702531268668 * _k10;
+    let _k112 = 3.3497340042275575e-5 * _k10;
+    let _k113 = 0.000273082574122304 + 0.0002730308797879413 + _k111 + _k112;
+    let _k114 = _k11 * _k113;
+    let _k115 = _k104 + _k110 + _k114;
+    let _k116 = -(_k11 * _k105) + _k107 * _k12;
+    let _k117 = -1.113370774032678e-5;
+    let _k118 = 2.0 * (1.113370774032678e-5 + _k94);
+    let _k119 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117
+        + _k117 + _k118;
+    let _k120 = -(_k93 * _k95) - _k99 * _k115 + _k116 - _k89 * _k119;
+    let (_k121, _k122) = ::libm::sincos(HL_HFE);
+    let (_k123, _k124) = ::libm::sincos(HL_KFE);
+    let _k125 = 0.00014411702531268668 * _k124;
+    let _k126 = 3.3497340042275575e-5 * _k124;
+    let _k127 = _k125 + _k126;
+    let _k128 = _k121 * _k127;
+    let _k129 = 0.0038482516772413 * _k124 * _k121 + 0.0038482516772413 * _k122 * _k123;
+    let _k130 = 0.014 * _k129;
+    let _k131 = 3.3497340042275575e-5 * _k123;
+    let _k132 = 0.00014411702531268668 * _k123;
+    let _k133 = _k131 + _k132;
+    let _k134 = _k122 * _k133;
+    let _k135 = _k128 + _k130 + _k134;
+    let (_k136, _k137) = ::libm::sincos(HL_HAA);
+    let _k138 = -(2.0 * _k2 * _k136) + 2.0 * _k7 * _k137;
+    let _k139 = _k122 * _k138 + _k38 * _k121;
+    let _k140 = -(0.16 * _k139);
+    let _k141 = 2.0 * _k7 * _k136 + 2.0 * _k2 * _k137;
+    let _k142 = 0.008 * _k141;
+    let _k143 = 0.03745 * _k141;
+    let _k144 = 0.014 * _k141;
+    let _k145 = -(0.1946 * _k38);
+    let _k146 = _k122 * _k38 - _k121 * _k138;
+    let _k147 = _k146 * _k123 + _k139 * _k124;
+    let _k148 = -(0.16 * _k147);
+    let _k149 = base_x + _k140 + _k40 + _k142 + _k143 + _k144 + _k145
+        - (base_x + _k40 + _k145) + _k148;
+    let _k150 = -(0.3892 * _k56);
+    let _k151 = 2.0 * _k53 * _k137 - _k52 * _k136;
+    let _k152 = 2.0 * _k122 * _k56 - _k151 * _k121;
+    let _k153 = _k122 * _k151 + 2.0 * _k56 * _k121;
+    let _k154 = _k152 * _k123 + _k153 * _k124;
+    let _k155 = -(0.16 * _k154);
+    let _k156 = 2.0 * _k53 * _k136 + _k52 * _k137;
+    let _k157 = 0.03745 * _k156;
+    let _k158 = 0.008 * _k156;
+    let _k159 = 0.014 * _k156;
+    let _k160 = -(0.16 * _k153);
+    let _k161 = base_y + _k150 + _k155 + _k58 + _k157 + _k158 + _k159
+        - (base_y + _k150 + _k58) + _k160;
+    let _k162 = -(2.0 * _k149 * _k56) + _k161 * _k38;
+    let _k163 = base_x + _k140 + _k40 + _k142 + _k143 + _k144 + _k145
+        - (base_x + _k40 + _k144 + _k145) + _k148;
+    let _k164 = _k136 * _k20;
+    let _k165 = _k16 * _k137;
+    let _k166 = _k164 + 2.0 * _k165;
+    let _k167 = 0.008 * _k166;
+    let _k168 = -(0.3892 * _k13);
+    let _k169 = _k137 * _k20;
+    let _k170 = _k16 * _k136;
+    let _k171 = _k169 - 2.0 * _k170;
+    let _k172 = -(_k171 * _k121) + 2.0 * _k122 * _k13;
+    let _k173 = _k122 * _k171 + 2.0 * _k13 * _k121;
+    let _k174 = _k172 * _k123 + _k124 * _k173;
+    let _k175 = -(0.16 * _k174);
+    let _k176 = 0.014 * _k166;
+    let _k177 = 0.03745 * _k166;
+    let _k178 = -(0.16 * _k173);
+    let _k179 = base_z + _k167 + _k168 + _k27 + _k175 + _k176
+        - (base_z + _k168 + _k27 + _k176) + _k177 + _k178;
+    let _k180 = _k163 * _k166 - _k141 * _k179;
+    let _k181 = base_z - (base_z + _k168 + _k27) + _k167 + _k168 + _k27 + _k175 + _k176
+        + _k177 + _k178;
+    let _k182 = 2.0 * _k149 * _k13 - _k38 * _k181;
+    let _k183 = base_y + _k150 + _k155 + _k58 + _k157 + _k158 + _k159 + _k160
+        - (base_y + _k150 + _k58 + _k159);
+    let _k184 = _k141 * _k183 - _k156 * _k163;
+    let _k185 = _k162 * _k180 - _k182 * _k184;
+    let _k186 = base_z + _k167 + _k168 + _k27 + _k175 + _k176
+        - (base_z + _k168 + _k27 + _k176 + _k177 + _k178) + _k177 + _k178;
+    let _k187 = base_x + _k140 + _k40 + _k142 + _k143
+        - (base_x + _k140 + _k40 + _k143 + _k144 + _k145) + _k144 + _k145 + _k148;
+    let _k188 = -(_k186 * _k141) + _k187 * _k166;
+    let _k189 = base_y + _k150 + _k155 - (base_y + _k150 + _k58 + _k157 + _k159 + _k160)
+        + _k58 + _k157 + _k158 + _k159 + _k160;
+    let _k190 = -(_k156 * _k187) + _k141 * _k189;
+    let _k191 = _k162 * _k188 - _k182 * _k190;
+    let _k192 = _k156 * _k179 - _k183 * _k166;
+    let _k193 = -(_k190 * _k180) + _k188 * _k184;
+    let _k194 = 2.0 * _k56 * _k181 - 2.0 * _k161 * _k13;
+    let _k195 = _k186 * _k156 - _k189 * _k166;
+    let _k196 = 1.0 / (-(_k191 * _k192) + _k193 * _k194 + _k185 * _k195);
+    let _k197 = _k185 * _k196;
+    let _k198 = (_k182 * _k192 - _k180 * _k194) * _k196;
+    let _k199 = (_k162 * _k192 - _k184 * _k194) * _k196;
+    let _k200 = _k197 * _k38 + 2.0 * _k13 * _k198 - 2.0 * _k199 * _k56;
+    let _k201 = _k191 * _k196;
+    let _k202 = (_k162 * _k195 - _k190 * _k194) * _k196;
+    let _k203 = (_k182 * _k195 - _k188 * _k194) * _k196;
+    let _k204 = -(_k201 * _k38) + 2.0 * _k56 * _k202 - 2.0 * _k203 * _k13;
+    let _k205 = 2.0453744565e-6 - 0.0038482516772413 * _k123;
+    let _k206 = _k122 * _k205;
+    let _k207 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k124;
+    let _k208 = _k207 * _k121;
+    let _k209 = -_k206 - _k208;
+    let _k210 = 0.014 * _k209;
+    let _k211 = 0.000273082574122304 + 0.0002730308797879413 + _k125 + _k126;
+    let _k212 = _k211 * _k121;
+    let _k213 = _k131 + _k101 + _k132;
+    let _k214 = _k213 * _k122;
+    let _k215 = _k210 + _k212 + _k214;
+    let _k216 = _k193 * _k196;
+    let _k217 = (_k195 * _k180 - _k188 * _k192) * _k196;
+    let _k218 = (-(_k190 * _k192) + _k184 * _k195) * _k196;
+    let _k219 = _k38 * _k216 + 2.0 * _k217 * _k13 - 2.0 * _k56 * _k218;
+    let _k220 = 5.03848448754259e-6 * _k124;
+    let _k221 = 0.000615720268358608 * _k124;
+    let _k222 = 2.0 * (1.113370774032678e-5 + _k221);
+    let _k223 = -(0.000615720268358608 * _k124);
+    let _k224 = _k123 * _k123;
+    let _k225 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k220 * _k124 + _k222 + _k223
+        + _k223 + 0.0005446477058047093 * _k224;
+    let _k226 = 0.0005446477058047093 * _k124;
+    let _k227 = 1.609852873477455e-7 + _k220 * _k123 - _k226 * _k123
+        - 0.000615720268358608 * _k123;
+    let _k228 = _k122 * _k227;
+    let _k229 = _k225 * _k121 + _k228;
+    let _k230 = _k229 * _k121;
+    let _k231 = _k121 * _k227;
+    let _k232 = 0.001016268074265175 + 0.0013868999621022783 + _k124 * _k226 + _k222
+        + 5.03848448754259e-6 * _k224;
+    let _k233 = _k231 + _k122 * _k232;
+    let _k234 = _k122 * _k233;
+    let _k235 = 0.0001647932655248012 + 4.5093845e-5 + _k230 + _k234;
+    let _k236 = -(_k135 * _k200) - _k204 * _k215 - _k219 * _k235;
+    let _k237 = -base_z;
+    let _k238 = base_z + _k167 + _k168 + _k27 + _k237 + _k175 + _k176 + _k177 + _k178;
+    let _k239 = -base_y;
+    let _k240 = base_y + _k150 + _k155 + _k58 + _k157 + _k158 + _k159 + _k239 + _k160;
+    let _k241 = 2.0 * _k238 * _k53 - _k240 * _k20;
+    let _k242 = -base_x;
+    let _k243 = base_x + _k140 + _k40 + _k142 + _k143 + _k144 + _k145 + _k242 + _k148;
+    let _k244 = -(2.0 * _k238 * _k7) + _k20 * _k243;
+    let _k245 = 2.0 * _k240 * _k7 - 2.0 * _k53 * _k243;
+    let _k246 = _k241 * _k216 - _k244 * _k218 + _k245 * _k217;
+    let _k247 = 0.0038482516772413 * _k121 * _k123 - 0.0038482516772413 * _k122 * _k124;
+    let _k248 = 0.0005426192213171667 + _k221;
+    let _k249 = -(0.0005426192213171667 * _k200) + _k247 - _k219 * _k135 - _k204 * _k248;
+    let _k250 = -(_k199 * _k244) + _k241 * _k197 + _k245 * _k198;
+    let (_k251, _k252) = ::libm::sincos(HR_HFE);
+    let (_k253, _k254) = ::libm::sincos(HR_KFE);
+    let _k255 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k254;
+    let _k256 = -2.0453744565e-6 - 0.0038482516772413 * _k253;
+    let _k257 = _k252 * _k255 - _k256 * _k251;
+    let _k258 = 0.000615720268358608 * _k254;
+    let _k259 = 0.0005426192213171667 + _k258;
+    let (_k260, _k261) = ::libm::sincos(HR_HAA);
+    let _k262 = _k52 * _k261 + 2.0 * _k53 * _k260;
+    let _k263 = _k16 * _k261;
+    let _k264 = _k260 * _k20;
+    let _k265 = 2.0 * _k263 + _k264;
+    let _k266 = -(0.03745 * _k265);
+    let _k267 = -(0.175 * _k16);
+    let _k268 = _k261 * _k20;
+    let _k269 = _k16 * _k260;
+    let _k270 = _k268 - 2.0 * _k269;
+    let _k271 = _k252 * _k270 + 2.0 * _k251 * _k13;
+    let _k272 = -(0.16 * _k271);
+    let _k273 = -(0.014 * _k265);
+    let _k274 = -(0.008 * _k265);
+    let _k275 = -(_k251 * _k270) + 2.0 * _k252 * _k13;
+    let _k276 = _k253 * _k275 + _k254 * _k271;
+    let _k277 = -(0.16 * _k276);
+    let _k278 = base_z + _k168 + _k266 + _k267
+        - (base_z + _k168 + _k266 + _k267 + _k272 + _k273) + _k272 + _k273 + _k274
+        + _k277;
+    let _k279 = -(0.014 * _k262);
+    let _k280 = -(0.0875 * _k52);
+    let _k281 = -(0.03745 * _k262);
+    let _k282 = -(_k52 * _k260) + 2.0 * _k53 * _k261;
+    let _k283 = _k252 * _k282 + 2.0 * _k251 * _k56;
+    let _k284 = -(0.16 * _k283);
+    let _k285 = 2.0 * _k252 * _k56 - _k251 * _k282;
+    let _k286 = _k253 * _k285 + _k254 * _k283;
+    let _k287 = -(0.16 * _k286);
+    let _k288 = -(0.008 * _k262);
+    let _k289 = base_y - (base_y + _k150 + _k279 + _k280 + _k281 + _k284) + _k150 + _k279
+        + _k287 + _k288 + _k280 + _k281 + _k284;
+    let _k290 = _k262 * _k278 - _k289 * _k265;
+    let _k291 = base_y - (base_y + _k150 + _k280) + _k150 + _k279 + _k287 + _k288 + _k280
+        + _k281 + _k284;
+    let _k292 = 2.0 * _k7 * _k260 + 2.0 * _k2 * _k261;
+    let _k293 = -(0.014 * _k292);
+    let _k294 = -(2.0 * _k2 * _k260) + 2.0 * _k7 * _k261;
+    let _k295 = _k294 * _k252 + _k251 * _k38;
+    let _k296 = -(0.16 * _k295);
+    let _k297 = -(0.175 * _k2);
+    let _k298 = -(0.008 * _k292);
+    let _k299 = -(0.03745 * _k292);
+    let _k300 = -(_k294 * _k251) + _k252 * _k38;
+    let _k301 = _k253 * _k300 + _k254 * _k295;
+    let _k302 = -(0.16 * _k301);
+    let _k303 = base_x + _k293 + _k145 + _k296 - (base_x + _k145 + _k297) + _k298 + _k299
+        + _k302 + _k297;
+    let _k304 = _k291 * _k38 - 2.0 * _k303 * _k56;
+    let _k305 = base_z + _k168 + _k266 + _k267 + _k272 + _k273 + _k274
+        - (base_z + _k168 + _k267 + _k273) + _k277;
+    let _k306 = base_x + _k293 + _k145 + _k296 - (base_x + _k293 + _k145 + _k297) + _k298
+        + _k299 + _k302 + _k297;
+    let _k307 = -(_k292 * _k305) + _k306 * _k265;
+    let _k308 = base_y - (base_y + _k150 + _k279 + _k280) + _k150 + _k279 + _k287 + _k288
+        + _k280 + _k281 + _k284;
+    let _k309 = _k308 * _k292 - _k306 * _k262;
+    let _k310 = base_z + _k168 + _k266 + _k267 - (base_z + _k168 + _k267) + _k272 + _k273
+        + _k274 + _k277;
+    let _k311 = 2.0 * _k303 * _k13 - _k310 * _k38;
+    let _k312 = -(_k304 * _k307) + _k309 * _k311;
+    let _k313 = 2.0 * _k310 * _k56 - 2.0 * _k291 * _k13;
+    let _k314 = base_x - (base_x + _k293 + _k145 + _k296 + _k299 + _k297) + _k293 + _k145
+        + _k296 + _k298 + _k299 + _k302 + _k297;
+    let _k315 = _k289 * _k292 - _k262 * _k314;
+    let _k316 = -(_k278 * _k292) + _k314 * _k265;
+    let _k317 = _k307 * _k315 - _k316 * _k309;
+    let _k318 = _k262 * _k305 - _k308 * _k265;
+    let _k319 = _k311 * _k315 - _k316 * _k304;
+    let _k320 = 1.0 / (_k290 * _k312 + _k313 * _k317 - _k318 * _k319);
+    let _k321 = _k320 * (_k313 * _k307 - _k318 * _k311);
+    let _k322 = _k320 * (_k313 * _k309 - _k318 * _k304);
+    let _k323 = _k320 * _k312;
+    let _k324 = 2.0 * _k321 * _k13 - 2.0 * _k56 * _k322 + _k323 * _k38;
+    let _k325 = _k320 * (_k313 * _k315 - _k304 * _k290);
+    let _k326 = _k320 * _k319;
+    let _k327 = _k320 * (-(_k311 * _k290) + _k313 * _k316);
+    let _k328 = 2.0 * _k325 * _k56 - _k326 * _k38 - 2.0 * _k327 * _k13;
+    let _k329 = 2.0 * (1.113370774032678e-5 + _k258);
+    let _k330 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117
+        + _k117 + _k329;
+    let _k331 = _k320 * _k317;
+    let _k332 = _k320 * (-(_k309 * _k290) + _k318 * _k315);
+    let _k333 = (-(_k307 * _k290) + _k318 * _k316) * _k320;
+    let _k334 = _k38 * _k331 - 2.0 * _k56 * _k332 + 2.0 * _k333 * _k13;
+    let _k335 = _k251 * _k255;
+    let _k336 = _k256 * _k252;
+    let _k337 = -_k335 - _k336;
+    let _k338 = -(0.014 * _k337);
+    let _k339 = -(3.3497340042275575e-5 * _k253);
+    let _k340 = -(0.00014411702531268668 * _k253);
+    let _k341 = _k339 + _k101 + _k340;
+    let _k342 = _k252 * _k341;
+    let _k343 = -(3.3497340042275575e-5 * _k254);
+    let _k344 = -(0.00014411702531268668 * _k254);
+    let _k345 = -0.0002730308797879413;
+    let _k346 = -0.000273082574122304 + _k343 + _k344 + _k345;
+    let _k347 = _k251 * _k346;
+    let _k348 = _k338 + _k342 + _k347;
+    let _k349 = _k257 - _k259 * _k324 - _k328 * _k330 - _k334 * _k348;
+    let _k350 = base_y + _k150 + _k279 + _k287 + _k288 + _k239 + _k280 + _k281 + _k284;
+    let _k351 = base_x + _k293 + _k145 + _k296 + _k298 + _k299 + _k242 + _k302 + _k297;
+    let _k352 = 2.0 * _k350 * _k7 - 2.0 * _k53 * _k351;
+    let _k353 = base_z + _k168 + _k266 + _k267 + _k237 + _k272 + _k273 + _k274 + _k277;
+    let _k354 = -(2.0 * _k7 * _k353) + _k351 * _k20;
+    let _k355 = -(_k350 * _k20) + 2.0 * _k53 * _k353;
+    let _k356 = -(_k352 * _k327) + _k325 * _k354 - _k326 * _k355;
+    let _k357 = base_z + _k26 + _k27 + _k31 + _k237 + _k32 + _k33 + _k35 + _k34;
+    let _k358 = base_y + _k57 + _k58 + _k61 + _k62 + _k239 + _k66 + _k67 + _k63;
+    let _k359 = 2.0 * _k53 * _k357 - _k358 * _k20;
+    let _k360 = base_x + _k39 + _k40 + _k45 + _k46 + _k47 + _k242 + _k48 + _k49;
+    let _k361 = 2.0 * _k358 * _k7 - 2.0 * _k360 * _k53;
+    let _k362 = -(2.0 * _k7 * _k357) + _k360 * _k20;
+    let _k363 = -(_k87 * _k359) - _k86 * _k361 + _k362 * _k88;
+    let (_k364, _k365) = ::libm::sincos(FR_HAA);
+    let _k366 = 2.0 * _k53 * _k364 + _k365 * _k52;
+    let _k367 = -(0.03745 * _k366);
+    let _k368 = -(0.014 * _k366);
+    let _k369 = -(_k52 * _k364) + 2.0 * _k365 * _k53;
+    let (_k370, _k371) = ::libm::sincos(FR_HFE);
+    let _k372 = _k369 * _k371 + 2.0 * _k370 * _k56;
+    let (_k373, _k374) = ::libm::sincos(FR_KFE);
+    let _k375 = -(_k369 * _k370) + 2.0 * _k371 * _k56;
+    let _k376 = _k372 * _k374 + _k375 * _k373;
+    let _k377 = -(0.16 * _k376);
+    let _k378 = -(0.16 * _k372);
+    let _k379 = -(0.008 * _k366);
+    let _k380 = base_y + _k367 + _k57 - (base_y + _k57 + _k280) + _k368 + _k377 + _k378
+        + _k379 + _k280;
+    let _k381 = _k365 * _k20;
+    let _k382 = _k16 * _k364;
+    let _k383 = _k381 - 2.0 * _k382;
+    let _k384 = 2.0 * _k370 * _k13 + _k371 * _k383;
+    let _k385 = -(0.16 * _k384);
+    let _k386 = _k16 * _k365;
+    let _k387 = _k364 * _k20;
+    let _k388 = 2.0 * _k386 + _k387;
+    let _k389 = -(0.008 * _k388);
+    let _k390 = 2.0 * _k371 * _k13 - _k370 * _k383;
+    let _k391 = _k384 * _k374 + _k390 * _k373;
+    let _k392 = -(0.16 * _k391);
+    let _k393 = -(0.014 * _k388);
+    let _k394 = -(0.03745 * _k388);
+    let _k395 = base_z + _k385 + _k267 + _k389 - (base_z + _k267 + _k34) + _k392 + _k393
+        + _k394 + _k34;
+    let _k396 = -(2.0 * _k380 * _k13) + 2.0 * _k395 * _k56;
+    let _k397 = 2.0 * _k7 * _k364 + 2.0 * _k365 * _k2;
+    let _k398 = -(0.03745 * _k397);
+    let _k399 = -(2.0 * _k2 * _k364) + 2.0 * _k365 * _k7;
+    let _k400 = _k371 * _k399 + _k370 * _k38;
+    let _k401 = -(0.16 * _k400);
+    let _k402 = -(0.014 * _k397);
+    let _k403 = -(0.008 * _k397);
+    let _k404 = _k371 * _k38 - _k370 * _k399;
+    let _k405 = _k374 * _k400 + _k373 * _k404;
+    let _k406 = -(0.16 * _k405);
+    let _k407 = base_x + _k39 - (base_x + _k39 + _k398 + _k401 + _k402 + _k297) + _k398
+        + _k401 + _k403 + _k406 + _k402 + _k297;
+    let _k408 = base_z + _k385 + _k267 + _k389 + _k392 + _k393
+        - (base_z + _k385 + _k267 + _k393 + _k394 + _k34) + _k394 + _k34;
+    let _k409 = _k407 * _k388 - _k408 * _k397;
+    let _k410 = base_y + _k367 + _k57 + _k368 + _k377 + _k378 + _k379 + _k280
+        - (base_y + _k367 + _k57 + _k368 + _k378 + _k280);
+    let _k411 = -(_k410 * _k388) + _k408 * _k366;
+    let _k412 = base_x + _k39 + _k398 + _k401 + _k403 + _k406 + _k402 + _k297
+        - (base_x + _k39 + _k297);
+    let _k413 = 2.0 * _k13 * _k412 - _k395 * _k38;
+    let _k414 = base_z + _k385 + _k267 + _k389 + _k392 + _k393
+        - (base_z + _k267 + _k393 + _k34) + _k394 + _k34;
+    let _k415 = base_y + _k367 + _k57 + _k368 + _k377 + _k378 + _k379 + _k280
+        - (base_y + _k57 + _k368 + _k280);
+    let _k416 = _k414 * _k366 - _k388 * _k415;
+    let _k417 = -(_k407 * _k366) + _k410 * _k397;
+    let _k418 = _k38 * _k380 - 2.0 * _k56 * _k412;
+    let _k419 = -(_k417 * _k413) + _k418 * _k409;
+    let _k420 = base_x + _k39 + _k398 + _k401 + _k403 + _k406 + _k402 + _k297
+        - (base_x + _k39 + _k402 + _k297);
+    let _k421 = -(_k414 * _k397) + _k388 * _k420;
+    let _k422 = _k415 * _k397 - _k420 * _k366;
+    let _k423 = _k418 * _k421 - _k413 * _k422;
+    let _k424 = -(_k417 * _k421) + _k422 * _k409;
+    let _k425 = 1.0 / (-(_k416 * _k419) + _k423 * _k411 + _k424 * _k396);
+    let _k426 = (-(_k396 * _k409) + _k411 * _k413) * _k425;
+    let _k427 = _k425 * _k419;
+    let _k428 = _k425 * (-(_k417 * _k396) + _k418 * _k411);
+    let _k429 = -(2.0 * _k13 * _k426) - _k38 * _k427 + 2.0 * _k56 * _k428;
+    let _k430 = 0.000615720268358608 * _k374;
+    let _k431 = 0.0005426192213171667 + _k430;
+    let _k432 = _k423 * _k425;
+    let _k433 = (-(_k396 * _k421) + _k416 * _k413) * _k425;
+    let _k434 = (-(_k396 * _k422) + _k418 * _k416) * _k425;
+    let _k435 = _k432 * _k38 + 2.0 * _k433 * _k13 - 2.0 * _k56 * _k434;
+    let _k436 = _k424 * _k425;
+    let _k437 = (-(_k416 * _k409) + _k411 * _k421) * _k425;
+    let _k438 = _k425 * (-(_k417 * _k416) + _k411 * _k422);
+    let _k439 = _k436 * _k38 + 2.0 * _k437 * _k13 - 2.0 * _k56 * _k438;
+    let _k440 = 0.0038482516772413 * _k371 * _k373 + 0.0038482516772413 * _k370 * _k374;
+    let _k441 = -(0.014 * _k440);
+    let _k442 = -(3.3497340042275575e-5 * _k374);
+    let _k443 = -(0.00014411702531268668 * _k374);
+    let _k444 = _k442 + _k443;
+    let _k445 = _k370 * _k444;
+    let _k446 = -(3.3497340042275575e-5 * _k373);
+    let _k447 = -(0.00014411702531268668 * _k373);
+    let _k448 = _k446 + _k447;
+    let _k449 = _k448 * _k371;
+    let _k450 = _k441 + _k445 + _k449;
+    let _k451 = -(0.0038482516772413 * _k371 * _k374)
+        + 0.0038482516772413 * _k370 * _k373;
+    let _k452 = -(_k429 * _k431) - 0.0005426192213171667 * _k435 - _k439 * _k450 + _k451;
+    let _k453 = base_x + _k39 + _k398 + _k401 + _k403 + _k406 + _k402 + _k242 + _k297;
+    let _k454 = base_y + _k367 + _k57 + _k368 + _k377 + _k378 + _k379 + _k239 + _k280;
+    let _k455 = -(2.0 * _k453 * _k53) + 2.0 * _k7 * _k454;
+    let _k456 = base_z + _k385 + _k267 + _k389 + _k237 + _k392 + _k393 + _k394 + _k34;
+    let _k457 = 2.0 * _k456 * _k53 - _k454 * _k20;
+    let _k458 = -(2.0 * _k456 * _k7) + _k453 * _k20;
+    let _k459 = _k433 * _k455 + _k432 * _k457 - _k458 * _k434;
+    let _k460 = -(0.0038482516772413 * _k254 * _k252)
+        + 0.0038482516772413 * _k253 * _k251;
+    let _k461 = 0.0038482516772413 * _k254 * _k251 + 0.0038482516772413 * _k253 * _k252;
+    let _k462 = -(0.014 * _k461);
+    let _k463 = _k339 + _k340;
+    let _k464 = _k252 * _k463;
+    let _k465 = _k343 + _k344;
+    let _k466 = _k251 * _k465;
+    let _k467 = _k462 + _k464 + _k466;
+    let _k468 = -(_k328 * _k259) - 0.0005426192213171667 * _k324 + _k460 - _k467 * _k334;
+    let _k469 = _k352 * _k321 - _k354 * _k322 + _k323 * _k355;
+    let _k470 = -(_k362 * _k97) + _k98 * _k359 + _k96 * _k361;
+    let _k471 = _k100 + _k102;
+    let _k472 = _k12 * _k471;
+    let _k473 = _k111 + _k112;
+    let _k474 = _k11 * _k473;
     let _k475 = 0.0038482516772413 * _k11 * _k10 + 0.0038482516772413 * _k12 * _k9;
-    let _k476 = _k475 * _k3;
-    let _k477 = _k12 * _k441;
-    let _k478 = _k11 * _k442;
-    let _k479 = -_k477 - _k478;
-    let _k480 = _k3 * _k479;
-    let _k481 = _k452 * _k129;
-    let _k482 = 0.0086740799087429 * _k128 - _k481;
-    let _k483 = 0.0038482516772413 * _k136 * _k138 + 0.0038482516772413 * _k135 * _k139;
-    let _k484 = _k483 * _k128;
-    let _k485 = _k475 * _k4;
-    let _k486 = _k469 * _k337;
-    let _k487 = _k467 * _k235;
-    let _k488 = _k483 * _k129;
-    let _k489 = _k4 * _k479;
-    let _k490 = 0.0086740799087429 * _k235;
-    let _k491 = -(_k447 * _k234);
-    let _k492 = _k490 + _k491;
-    let _k493 = _k129 * _k459;
-    let _k494 = _k455 * _k337;
-    let _k495 = 0.0086740799087429 * _k4;
-    let _k496 = -(_k443 * _k3);
-    let _k497 = _k495 + _k496;
-    let _k498 = -(_k440 * _k336);
-    let _k499 = -(0.0086740799087429 * _k337);
-    let _k500 = _k498 + _k499;
-    let _k501 = _k471 * _k235;
-    let _k502 = -(0.0086740799087429 * _k129);
-    let _k503 = -(_k452 * _k128);
-    let _k504 = _k502 + _k503;
-    let _k505 = -(0.014 * _k459);
-    let _k506 = -(3.3497340042275575e-5 * _k139);
-    let _k507 = -(0.00014411702531268668 * _k139);
-    let _k508 = -0.0002730308797879413;
-    let _k509 = -0.000273082574122304 + _k506 + _k507 + _k508;
-    let _k510 = _k135 * _k509;
-    let _k511 = -(3.3497340042275575e-5 * _k138);
-    let _k512 = -3.9595442777388946e-8;
-    let _k513 = -(0.00014411702531268668 * _k138);
-    let _k514 = _k511 + _k512 + _k513;
-    let _k515 = _k136 * _k514;
-    let _k516 = -(0.0875 * _k493) + _k505 + _k510 + _k515;
-    let _k517 = -(0.014 * _k455);
-    let _k518 = -(3.3497340042275575e-5 * _k352);
-    let _k519 = -(0.00014411702531268668 * _k352);
-    let _k520 = _k518 + _k512 + _k519;
-    let _k521 = _k344 * _k520;
-    let _k522 = -(3.3497340042275575e-5 * _k353);
-    let _k523 = -(0.00014411702531268668 * _k353);
-    let _k524 = -0.000273082574122304 + _k522 + _k523 + _k508;
-    let _k525 = _k343 * _k524;
-    let _k526 = -(0.0875 * _k494) + _k517 + _k521 + _k525;
-    let _k527 = -(0.014 * _k483);
-    let _k528 = _k506 + _k507;
-    let _k529 = _k135 * _k528;
-    let _k530 = _k511 + _k513;
-    let _k531 = _k530 * _k136;
-    let _k532 = _k527 - 0.0875 * _k488 + _k529 + _k531;
-    let _k533 = 0.00014411702531268668 * _k9;
-    let _k534 = 3.3497340042275575e-5 * _k9;
-    let _k535 = _k533 + _k534;
-    let _k536 = _k12 * _k535;
-    let _k537 = 0.00014411702531268668 * _k10;
-    let _k538 = 3.3497340042275575e-5 * _k10;
-    let _k539 = _k537 + _k538;
-    let _k540 = _k11 * _k539;
-    let _k541 = 0.014 * _k475;
-    let _k542 = _k536 + _k540 + 0.0875 * _k485 + _k541;
-    let _k543 = _k533 + _k512 + _k534;
-    let _k544 = _k12 * _k543;
-    let _k545 = 0.014 * _k479;
-    let _k546 = 0.000273082574122304 + 0.0002730308797879413 + _k537 + _k538;
-    let _k547 = _k11 * _k546;
-    let _k548 = _k544 + 0.0875 * _k489 + _k545 + _k547;
-    let _k549 = 5.03848448754259e-6 * _k246;
-    let _k550 = 0.000615720268358608 * _k246;
-    let _k551 = 2.0 * (1.113370774032678e-5 + _k550);
-    let _k552 = -(0.000615720268358608 * _k246);
-    let _k553 = _k245 * _k245;
-    let _k554 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k549 * _k246 + _k551 + _k552
-        + _k552 + 0.0005446477058047093 * _k553;
-    let _k555 = 0.0005446477058047093 * _k246;
-    let _k556 = 1.609852873477455e-7 + _k549 * _k245 - _k555 * _k245
-        - 0.000615720268358608 * _k245;
-    let _k557 = _k233 * _k556;
-    let _k558 = _k554 * _k232 + _k557;
-    let _k559 = _k558 * _k232;
-    let _k560 = _k232 * _k556;
-    let _k561 = 0.001016268074265175 + 0.0013868999621022783 + _k246 * _k555 + _k551
-        + 5.03848448754259e-6 * _k553;
-    let _k562 = _k560 + _k233 * _k561;
-    let _k563 = _k233 * _k562;
-    let _k564 = 0.0875 * _k492;
-    let _k565 = 0.0001647932655248012 + 4.5093845e-5 + _k559 + _k563 + _k564;
-    let _k566 = 0.00014411702531268668 * _k246;
-    let _k567 = 3.3497340042275575e-5 * _k246;
-    let _k568 = _k566 + _k567;
-    let _k569 = _k232 * _k568;
-    let _k570 = 0.014 * _k471;
-    let _k571 = 3.3497340042275575e-5 * _k245;
-    let _k572 = 0.00014411702531268668 * _k245;
-    let _k573 = _k571 + _k572;
-    let _k574 = _k233 * _k573;
-    let _k575 = 0.0875 * _k501 + _k569 + _k570 + _k574;
-    let _k576 = _k138 * _k139;
-    let _k577 = -1.609852873477455e-7;
-    let _k578 = -(0.0005446477058047093 * _k576) - 0.000615720268358608 * _k138 + _k577
-        + 5.03848448754259e-6 * _k576;
-    let _k579 = _k135 * _k578;
-    let _k580 = 0.000615720268358608 * _k139;
-    let _k581 = 2.0 * (1.113370774032678e-5 + _k580);
-    let _k582 = _k139 * _k139;
-    let _k583 = _k138 * _k138;
-    let _k584 = 0.001016268074265175 + 0.0013868999621022783 + _k581
-        + 0.0005446477058047093 * _k582 + 5.03848448754259e-6 * _k583;
-    let _k585 = _k579 + _k136 * _k584;
-    let _k586 = _k585 * _k136;
-    let _k587 = _k136 * _k578;
-    let _k588 = -(0.000615720268358608 * _k139);
-    let _k589 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k581 + _k588 + _k588
-        + 0.0005446477058047093 * _k583 + 5.03848448754259e-6 * _k582;
-    let _k590 = _k587 + _k135 * _k589;
-    let _k591 = _k135 * _k590;
-    let _k592 = -(0.0875 * _k504);
-    let _k593 = 0.0001647932655248012 + 4.5093845e-5 + _k586 + _k591 + _k592;
-    let _k594 = 0.0005446477058047093 * _k9;
-    let _k595 = -(0.000615720268358608 * _k10);
-    let _k596 = _k10 * _k10;
-    let _k597 = 0.000615720268358608 * _k10;
-    let _k598 = 2.0 * (1.113370774032678e-5 + _k597);
-    let _k599 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k594 * _k9 + _k595 + _k595
-        + 5.03848448754259e-6 * _k596 + _k598;
-    let _k600 = 5.03848448754259e-6 * _k9;
-    let _k601 = 1.609852873477455e-7 + _k10 * _k600 - _k594 * _k10
+    let _k476 = 0.014 * _k475;
+    let _k477 = _k472 + _k474 + _k476;
+    let _k478 = 0.0005446477058047093 * _k9;
+    let _k479 = -(0.000615720268358608 * _k10);
+    let _k480 = _k10 * _k10;
+    let _k481 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k478 * _k9 + _k479 + _k479
+        + 5.03848448754259e-6 * _k480 + _k118;
+    let _k482 = 5.03848448754259e-6 * _k9;
+    let _k483 = 1.609852873477455e-7 + _k10 * _k482 - _k478 * _k10
         - 0.000615720268358608 * _k9;
-    let _k602 = _k12 * _k601;
-    let _k603 = _k11 * _k599 + _k602;
-    let _k604 = _k11 * _k603;
-    let _k605 = _k11 * _k601;
-    let _k606 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k596 + _k598 + _k600 * _k9;
-    let _k607 = _k605 + _k12 * _k606;
-    let _k608 = _k12 * _k607;
-    let _k609 = 0.0875 * _k497;
-    let _k610 = 0.0001647932655248012 + 4.5093845e-5 + _k604 + _k608 + _k609;
-    let _k611 = 0.014 * _k467;
-    let _k612 = 0.000273082574122304 + 0.0002730308797879413 + _k566 + _k567;
-    let _k613 = _k612 * _k232;
-    let _k614 = _k571 + _k512 + _k572;
-    let _k615 = _k614 * _k233;
-    let _k616 = 0.0875 * _k487 + _k611 + _k613 + _k615;
-    let _k617 = -(0.014 * _k469);
-    let _k618 = _k518 + _k519;
-    let _k619 = _k344 * _k618;
-    let _k620 = _k522 + _k523;
-    let _k621 = _k343 * _k620;
-    let _k622 = _k617 - 0.0875 * _k486 + _k619 + _k621;
-    let _k623 = -(0.0875 * _k500);
-    let _k624 = _k353 * _k353;
-    let _k625 = -(0.000615720268358608 * _k353);
-    let _k626 = _k352 * _k352;
-    let _k627 = 0.000615720268358608 * _k353;
-    let _k628 = 2.0 * (1.113370774032678e-5 + _k627);
-    let _k629 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k624
-        + _k625 + _k625 + 0.0005446477058047093 * _k626 + _k628;
-    let _k630 = _k352 * _k353;
-    let _k631 = -(0.0005446477058047093 * _k630) - 0.000615720268358608 * _k352 + _k577
-        + 5.03848448754259e-6 * _k630;
-    let _k632 = _k631 * _k344;
-    let _k633 = _k629 * _k343 + _k632;
-    let _k634 = _k633 * _k343;
-    let _k635 = _k631 * _k343;
-    let _k636 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k626 + 0.0005446477058047093 * _k624 + _k628;
-    let _k637 = _k635 + _k344 * _k636;
-    let _k638 = _k637 * _k344;
-    let _k639 = 0.0001647932655248012 + 4.5093845e-5 + _k623 + _k634 + _k638;
-    let _k640 = -(_k135 * _k514) + 0.014 * _k452 + _k136 * _k509;
-    let _k641 = _k640 * _k128;
-    let _k642 = -_k641;
-    let _k643 = -1.113370774032678e-5;
-    let _k644 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k643
-        + _k643 + _k581;
-    let _k645 = -(0.1946 * _k493) + _k642 + _k129 * _k644;
-    let _k646 = 0.0005426192213171667 + _k580;
-    let _k647 = 0.014 * _k449 + _k136 * _k528 - _k530 * _k135;
-    let _k648 = _k129 * _k646 - 0.1946 * _k488 - _k647 * _k128;
-    let _k649 = -0.0001636201578415 + 0.014 * (_k457 + _k458) + _k510 + _k515;
-    let _k650 = _k129 * _k649;
-    let _k651 = _k587 - _k135 * _k584;
-    let _k652 = -_k579 + _k136 * _k589;
-    let _k653 = _k136 * _k651 + _k135 * _k652;
-    let _k654 = -(0.1946 * _k504);
-    let _k655 = _k650 - _k653 * _k128 + _k654;
-    let _k656 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k643
-        + _k643 + _k598;
-    let _k657 = -(_k11 * _k543) + _k12 * _k546 - 0.014 * _k443;
-    let _k658 = _k657 * _k3;
-    let _k659 = -_k658;
-    let _k660 = _k4 * _k656 - 0.1946 * _k489 + _k659;
-    let _k661 = -(0.1946 * _k497);
-    let _k662 = -(_k11 * _k606) + _k602;
-    let _k663 = -_k605 + _k12 * _k599;
-    let _k664 = _k12 * _k662 + _k11 * _k663;
-    let _k665 = 0.0001636201578415 - 0.014 * (_k477 + _k478) + _k544 + _k547;
-    let _k666 = _k4 * _k665;
-    let _k667 = _k661 - _k664 * _k3 + _k666;
-    let _k668 = 0.1946 * _k492;
-    let _k669 = _k233 * _k554 - _k560;
-    let _k670 = -(_k561 * _k232) + _k557;
-    let _k671 = _k232 * _k669 + _k233 * _k670;
-    let _k672 = -7.02001578415e-5 + _k613 - 0.014 * (_k465 + _k466) + _k615;
-    let _k673 = _k235 * _k672;
-    let _k674 = _k668 - _k234 * _k671 + _k673;
-    let _k675 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k643
-        + _k643 + _k551;
-    let _k676 = -(_k614 * _k232) - 0.014 * _k447 + _k233 * _k612;
-    let _k677 = _k676 * _k234;
-    let _k678 = -_k677;
-    let _k679 = _k675 * _k235 + _k678 + 0.1946 * _k487;
-    let _k680 = -(0.0086740799087429 * _k128);
-    let _k681 = 0.0086740799087429 * _k3;
-    let _k682 = 0.0086740799087429 * _k234;
-    let _k683 = -(0.0086740799087429 * _k336);
-    let _k684 = _k680 + _k473 + _k681 + _k461 + _k481 + _k682 + _k683 + _k463;
-    let _k685 = -(_k573 * _k232) + _k233 * _k568 - 0.014 * _k444;
-    let _k686 = 0.0005426192213171667 + _k550;
-    let _k687 = -(_k234 * _k685) + _k235 * _k686 + 0.1946 * _k501;
-    let _k688 = 0.1946 * _k500;
-    let _k689 = 7.02001578415e-5 + 0.014 * (_k454 + _k453) + _k521 + _k525;
-    let _k690 = _k689 * _k337;
-    let _k691 = -(_k343 * _k636) + _k632;
-    let _k692 = -_k635 + _k629 * _k344;
-    let _k693 = _k691 * _k344 + _k343 * _k692;
-    let _k694 = _k688 + _k690 - _k693 * _k336;
-    let _k695 = _k12 * _k539 - 0.014 * _k437 - _k11 * _k535;
-    let _k696 = 0.0005426192213171667 + _k597;
-    let _k697 = -(_k3 * _k695) + _k4 * _k696 - 0.1946 * _k485;
-    let _k698 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k643
-        + _k643 + _k628;
-    let _k699 = _k344 * _k524 + 0.014 * _k440 - _k343 * _k520;
-    let _k700 = _k699 * _k336;
-    let _k701 = -_k700;
-    let _k702 = _k698 * _k337 + _k701 + 0.1946 * _k494;
-    let _k703 = 0.0005426192213171667 + _k627;
-    let _k704 = 0.014 * _k448 - _k343 * _k618 + _k344 * _k620;
-    let _k705 = 0.1946 * _k486 + _k703 * _k337 - _k704 * _k336;
-    let _k706 = _k699 * _k337;
-    let _k707 = _k706 + _k698 * _k336 + 0.1946 * _k456 + 0.0875 * _k440;
-    let _k708 = _k129 * _k640;
-    let _k709 = 0.0875 * _k452 - 0.1946 * _k460 + _k708 + _k644 * _k128;
-    let _k710 = -(0.1946 * _k484) + 0.0875 * _k449 + _k129 * _k647 + _k646 * _k128;
-    let _k711 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k498 + _k490 + _k502 + _k495 + _k499 + _k503 + _k496 + _k491;
-    let _k712 = -_k711;
-    let _k713 = _k689 * _k336;
-    let _k714 = _k693 * _k337 - 0.1946 * _k462 + _k713;
-    let _k715 = _k3 * _k665;
-    let _k716 = 0.1946 * _k464 + _k664 * _k4 + _k715;
-    let _k717 = _k234 * _k672;
-    let _k718 = _k235 * _k671 - 0.1946 * _k474 + _k717;
-    let _k719 = _k649 * _k128;
-    let _k720 = 0.1946 * _k482 + _k129 * _k653 + _k719;
-    let _k721 = _k3 * _k696 - 0.0875 * _k437 - 0.1946 * _k476 + _k4 * _k695;
-    let _k722 = 0.1946 * _k470 + _k703 * _k336 + 0.0875 * _k448 + _k704 * _k337;
-    let _k723 = _k657 * _k4;
-    let _k724 = -(0.0875 * _k443) + _k3 * _k656 + _k723 - 0.1946 * _k480;
-    let _k725 = -(0.0875 * _k444) + 0.1946 * _k472 + _k234 * _k686 + _k235 * _k685;
-    let _k726 = _k676 * _k235;
-    let _k727 = _k675 * _k234 + _k726 + 0.1946 * _k468 - 0.0875 * _k447;
-    let _k728 = _k536 + _k540 + _k541;
-    let _k729 = _k544 + _k545 + _k547;
-    let _k730 = 0.0001647932655248012 + 4.5093845e-5 + _k604 + _k608;
-    let _k731 = _k527 + _k529 + _k531;
-    let _k732 = _k505 + _k510 + _k515;
-    let _k733 = 0.0001647932655248012 + 4.5093845e-5 + _k586 + _k591;
-    let _k734 = _k569 + _k570 + _k574;
-    let _k735 = _k611 + _k613 + _k615;
-    let _k736 = 0.0001647932655248012 + 4.5093845e-5 + _k559 + _k563;
-    let _k737 = 0.0001647932655248012 + 4.5093845e-5 + _k634 + _k638;
-    let _k738 = _k617 + _k619 + _k621;
-    let _k739 = _k517 + _k521 + _k525;
-    let _k740 = -_k684;
-    let _k741 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k454
-        + _k453 + _k477 + _k478 + _k457 + _k465 + _k466 + _k458;
-    let _k742 = -_k741;
-    let _k743 = 0.01169101578415 + _k465 + _k466;
-    let _k744 = 2.0 * (-(0.1946 * _k743) + _k564);
-    let _k745 = -0.01169101578415 + _k457 + _k458;
-    let _k746 = -(0.1946 * _k745);
-    let _k747 = 2.0 * (0.1946 * _k745 + _k592);
-    let _k748 = -0.01169101578415 + _k477 + _k478;
-    let _k749 = -(0.1946 * _k748);
-    let _k750 = 0.01169101578415 + _k454 + _k453;
-    let _k751 = 0.1946 * _k750;
-    let _k752 = 2.0 * (0.1946 * _k748 + _k609);
-    let _k753 = 0.1946 * _k743;
-    let _k754 = 2.0 * (_k623 - 0.1946 * _k750);
-    let _k755 = -(_k542 * _k101) - _k205 * _k532 - _k324 * _k616 - _k526 * _k425
-        - _k220 * _k516
-        + ((0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
-            + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
-            + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
-            + 4.5093845e-5 + 4.5093845e-5 + _k744 + _k746 + _k746)
-            + (_k586 + _k604 + _k747 + _k559 + _k591 + _k634 + _k749 + _k749 + _k751
-                + _k751 + _k608 + _k752 + _k753 + _k753 + _k638 + _k754) + (_k563))
-        - _k548 * _k116 - _k434 * _k622 - _k309 * _k575 - _k610 * _k125 - _k565 * _k333
-        - _k229 * _k593 - _k410 * _k639;
-    let _k756 = _k633 * _k344 - _k637 * _k343;
-    let _k757 = _k233 * _k558 - _k562 * _k232;
-    let _k758 = _k603 * _k12 - _k11 * _k607;
-    let _k759 = _k136 * _k590 - _k135 * _k585;
-    let _k760 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k745 + _k650 + _k661 + _k688 - _k756 * _k336
-        + _k690 - 0.0875 * _k748 + _k668 - _k234 * _k757 + _k654 + 0.0875 * _k750
-        + _k666) + (-(_k758 * _k3) - 0.0875 * _k743 + _k673 - _k759 * _k128);
-    let _k761 = _k681 + _k463;
-    let _k762 = _k473 + _k682;
-    let _k763 = _k461 + _k683;
-    let _k764 = _k680 + _k481;
-    let _k765 = _k756 * _k337 + _k235 * _k757 - 0.1946 * _k761 + _k715 + _k758 * _k4
-        + 0.1946 * _k762 + 0.1946 * _k763 + _k719 + _k713 - 0.1946 * _k764
-        + _k759 * _k129 + _k717;
-    let _k766 = 0.0001647932655248012 + 0.001346088624323094 - _k135 * _k651
-        + _k136 * _k652;
-    let _k767 = -(_k766 * _k128) + _k708;
-    let _k768 = 0.0875 * _k504;
-    let _k769 = 0.0001647932655248012 + 0.001346088624323094 + _k344 * _k692
-        - _k691 * _k343;
-    let _k770 = -(_k769 * _k336) + _k706;
-    let _k771 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k643 + _k643 + _k581;
-    let _k772 = _k129 * _k771 + _k642;
-    let _k773 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k643 + _k643 + _k598;
-    let _k774 = _k773 * _k4 + _k659;
-    let _k775 = 0.0001647932655248012 + 0.001346088624323094 + _k12 * _k663
-        - _k11 * _k662;
-    let _k776 = -(_k775 * _k3) + _k723;
-    let _k777 = -(0.0875 * _k492);
-    let _k778 = 0.0001647932655248012 + 0.001346088624323094 + _k233 * _k669
-        - _k670 * _k232;
-    let _k779 = _k726 - _k778 * _k234;
-    let _k780 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k643 + _k643 + _k551;
-    let _k781 = _k678 + _k235 * _k780;
-    let _k782 = -(0.0875 * _k497);
-    let _k783 = 0.0875 * _k500;
-    let _k784 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k643 + _k643 + _k628;
-    let _k785 = _k701 + _k784 * _k337;
-    let _k786 = -(_k697 * _k105) - _k655 * _k230
-        + ((0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-            + 0.0126752990150052 + 0.01938108 + _k744 - _k767 * _k128 + _k768 + _k768
-            - _k770 * _k336 + _k772 * _k129 + _k747 + _k4 * _k774 - _k776 * _k3 + _k777
-            + _k777)
-            + (-(_k779 * _k234) + _k752 + _k754 + _k235 * _k781 + _k782 + _k782 + _k783
-                + _k783 + _k785 * _k337)) - _k414 * _k694 - _k313 * _k687 - _k660 * _k117
-        - _k645 * _k221 - _k334 * _k674 - _k426 * _k702 - _k648 * _k209 - _k705 * _k435
-        - _k667 * _k126 - _k679 * _k325;
-    let _k787 = _k772 * _k128 - 0.0875 * _k762 - 0.0875 * _k761 + _k770 * _k337
-        + _k776 * _k4 + _k3 * _k774 + 0.0875 * _k763 + _k234 * _k781 + _k779 * _k235
-        + 0.0875 * _k764 + _k129 * _k767 + _k785 * _k336;
-    let _k788 = -(_k725 * _k317) - _k127 * _k716 - _k707 * _k427
-        + ((0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-            + 0.0152379451915677 + 0.02476124 + _k744 + (_k775 * _k4 + _k658) * _k4
-            + (_k773 * _k3 + _k723) * _k3 + _k747 + _k235 * (_k778 * _k235 + _k677)
-            + (_k700 + _k769 * _k337) * _k337 + _k234 * (_k726 + _k234 * _k780)
-            + (_k771 * _k128 + _k708) * _k128 + _k752 + _k754
-            + (_k706 + _k784 * _k336) * _k336) + (_k129 * (_k641 + _k129 * _k766)))
-        - _k724 * _k118 - _k222 * _k709 - _k721 * _k109 - _k722 * _k436 - _k326 * _k727
-        - _k231 * _k720 - _k710 * _k213 - _k418 * _k714 - _k718 * _k335;
-    let _k789 = base_wy * _k4;
-    let _k790 = base_wz * _k3;
-    let _k791 = u_FL_KFE + u_FL_HFE + _k789 + _k790;
-    let _k792 = base_wz * _k4 - base_wy * _k3;
-    let _k793 = base_wx + u_FL_HAA;
-    let _k794 = _k12 * _k792 + _k11 * _k793;
-    let _k795 = -(_k11 * _k792) + _k12 * _k793;
-    let _k796 = _k10 * _k794 + _k9 * _k795;
-    let _k797 = -(0.0875 * base_wz);
-    let _k798 = base_vx + _k797 - 0.014 * _k792;
-    let _k799 = _k12 * _k798;
-    let _k800 = u_FL_HFE + _k789 + _k790;
-    let _k801 = base_vy + 0.1946 * base_wz;
-    let _k802 = -(_k801 * _k3);
-    let _k803 = -(0.0875 * base_wx);
-    let _k804 = 0.1946 * base_wy;
-    let _k805 = base_vz - (_k803 + _k804);
-    let _k806 = _k805 * _k4;
-    let _k807 = _k802 + 0.014 * _k793 + _k806;
-    let _k808 = -(_k11 * _k807);
-    let _k809 = _k799 - (0.03745 * _k794 + 0.16 * _k800) + _k808;
-    let _k810 = _k809 * _k10;
-    let _k811 = _k12 * _k807;
-    let _k812 = _k11 * _k798;
-    let _k813 = 0.03745 * _k795 + _k811 + _k812;
-    let _k814 = -(_k813 * _k9);
-    let _k815 = -(0.16 * _k791) - 0.008 * _k796 + _k810 + _k814;
-    let _k816 = _k789 + _k790;
-    let _k817 = u_FL_HAA * _k816;
-    let _k818 = _k12 * _k817;
-    let _k819 = -_k818 + u_FL_HFE * _k795;
-    let _k820 = _k11 * _k817;
-    let _k821 = -(u_FL_HFE * _k794) + _k820;
-    let _k822 = -(_k819 * _k9) + _k821 * _k10 - u_FL_KFE * _k796;
-    let _k823 = _k799 + _k808;
-    let _k824 = u_FL_HFE * _k823;
-    let _k825 = _k801 * _k4;
-    let _k826 = _k805 * _k3;
-    let _k827 = _k825 + _k826;
-    let _k828 = u_FL_HAA * _k827;
-    let _k829 = 0.03745 * _k821;
-    let _k830 = _k824 + 0.014 * _k820 - _k12 * _k828 + _k829;
-    let _k831 = u_FL_HAA * _k792;
-    let _k832 = -(0.16 * _k831 + 0.03745 * _k819);
-    let _k833 = _k811 + _k812;
-    let _k834 = -(u_FL_HFE * _k833);
-    let _k835 = _k11 * _k828 + 0.014 * _k818 + _k832 + _k834;
-    let _k836 = _k810 + _k814;
-    let _k837 = u_FL_KFE * _k836;
-    let _k838 = 0.16 * _k795;
-    let _k839 = _k10 * _k795 - _k9 * _k794;
-    let _k840 = _k825 + _k826 + _k838 + 0.16 * _k839;
-    let _k841 = -(_k815 * _k791) + 0.008 * _k822 + _k10 * _k830 + _k835 * _k9 + _k837
-        + _k840 * _k839;
-    let _k842 = _k821 * _k9 + u_FL_KFE * _k839 + _k819 * _k10;
-    let _k843 = _k813 * _k10;
-    let _k844 = _k809 * _k9;
-    let _k845 = 0.008 * _k839 + _k843 + _k844;
-    let _k846 = _k843 + _k844;
-    let _k847 = -(u_FL_KFE * _k846);
-    let _k848 = -(0.16 * _k831) - 0.008 * _k842 + _k845 * _k791 + _k10 * _k835
-        - _k830 * _k9 - _k840 * _k796 + _k847;
-    let _k849 = 0.16 * _k821;
-    let _k850 = _k802 + _k806;
-    let _k851 = u_FL_HAA * _k850;
-    let _k852 = _k815 * _k796 + _k849 + 0.16 * _k822 - _k839 * _k845 + _k851;
-    let _k853 = _k25 * _k841 + (-(_k24 * _k9) + _k10 * _k23) * _k848 + _k30 * _k852;
-    let _k854 = _k8 * _k852 + _k44 * _k841 + (_k10 * _k43 - _k42 * _k9) * _k848;
-    let _k855 = _k54 * _k852 + (_k64 * _k10 - _k60 * _k9) * _k848 + _k841 * _k65;
-    let _k856 = base_wx + u_FR_HAA;
-    let _k857 = base_wz * _k129 - base_wy * _k128;
-    let _k858 = _k136 * _k856 - _k857 * _k135;
-    let _k859 = _k135 * _k856 + _k857 * _k136;
-    let _k860 = _k858 * _k139 - _k138 * _k859;
-    let _k861 = 0.0875 * base_wx;
-    let _k862 = base_vz - (_k861 + _k804);
-    let _k863 = _k862 * _k128;
-    let _k864 = _k129 * _k801;
-    let _k865 = 0.16 * _k858;
-    let _k866 = _k863 + 0.16 * _k860 + _k864 + _k865;
-    let _k867 = -(_k801 * _k128);
-    let _k868 = _k862 * _k129;
-    let _k869 = _k867 - 0.014 * _k856 + _k868;
-    let _k870 = _k869 * _k136;
-    let _k871 = 0.0875 * base_wz;
-    let _k872 = base_vx + 0.014 * _k857 + _k871;
-    let _k873 = _k135 * _k872;
-    let _k874 = _k870 + _k873 - 0.03745 * _k858;
-    let _k875 = -(_k138 * _k874);
-    let _k876 = -(_k135 * _k869);
-    let _k877 = base_wy * _k129;
-    let _k878 = base_wz * _k128;
-    let _k879 = u_FR_HFE + _k877 + _k878;
-    let _k880 = _k136 * _k872;
-    let _k881 = _k876 - (0.16 * _k879 - 0.03745 * _k859) + _k880;
-    let _k882 = _k881 * _k139;
-    let _k883 = _k875 + _k882;
-    let _k884 = u_FR_KFE * _k883;
-    let _k885 = _k876 + _k880;
-    let _k886 = u_FR_HFE * _k885;
-    let _k887 = _k863 + _k864;
-    let _k888 = u_FR_HAA * _k887;
-    let _k889 = _k877 + _k878;
-    let _k890 = u_FR_HAA * _k889;
-    let _k891 = _k135 * _k890;
-    let _k892 = _k891 - u_FR_HFE * _k859;
-    let _k893 = -(0.03745 * _k892);
-    let _k894 = _k886 - _k136 * _k888 + _k893 - 0.014 * _k891;
-    let _k895 = _k870 + _k873;
-    let _k896 = -(u_FR_HFE * _k895);
-    let _k897 = _k136 * _k890;
-    let _k898 = -_k897 + u_FR_HFE * _k858;
-    let _k899 = u_FR_HAA * _k857;
-    let _k900 = -(-(0.03745 * _k898) + 0.16 * _k899);
-    let _k901 = _k896 + _k900 - 0.014 * _k897 + _k135 * _k888;
-    let _k902 = u_FR_KFE + u_FR_HFE + _k877 + _k878;
-    let _k903 = _k858 * _k138 + _k859 * _k139;
-    let _k904 = -(0.16 * _k902) + _k875 + 0.008 * _k903 + _k882;
-    let _k905 = -(_k898 * _k138) + _k139 * _k892 - u_FR_KFE * _k903;
-    let _k906 = _k860 * _k866 + _k884 + _k894 * _k139 + _k138 * _k901 - _k902 * _k904
-        - 0.008 * _k905;
-    let _k907 = _k874 * _k139;
-    let _k908 = _k881 * _k138;
+    let _k484 = _k12 * _k483;
+    let _k485 = _k11 * _k481 + _k484;
+    let _k486 = _k11 * _k485;
+    let _k487 = _k11 * _k483;
+    let _k488 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k480 + _k118 + _k482 * _k9;
+    let _k489 = _k487 + _k12 * _k488;
+    let _k490 = _k12 * _k489;
+    let _k491 = 0.0001647932655248012 + 4.5093845e-5 + _k486 + _k490;
+    let _k492 = -(_k89 * _k115) - _k477 * _k93 - _k491 * _k99;
+    let _k493 = -(_k205 * _k121) + _k122 * _k207;
+    let _k494 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117
+        + _k117 + _k222;
+    let _k495 = _k493 - _k204 * _k494 - _k219 * _k215 - _k200 * _k248;
+    let _k496 = _k244 * _k202 - _k245 * _k203 - _k241 * _k201;
+    let _k497 = -(_k354 * _k332) + _k352 * _k333 + _k355 * _k331;
+    let _k498 = _k254 * _k254;
+    let _k499 = -(0.000615720268358608 * _k254);
+    let _k500 = _k253 * _k253;
+    let _k501 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k498
+        + _k499 + _k499 + 0.0005446477058047093 * _k500 + _k329;
+    let _k502 = _k253 * _k254;
+    let _k503 = -1.609852873477455e-7;
+    let _k504 = -(0.0005446477058047093 * _k502) - 0.000615720268358608 * _k253 + _k503
+        + 5.03848448754259e-6 * _k502;
+    let _k505 = _k504 * _k252;
+    let _k506 = _k501 * _k251 + _k505;
+    let _k507 = _k506 * _k251;
+    let _k508 = _k504 * _k251;
+    let _k509 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k500 + 0.0005446477058047093 * _k498 + _k329;
+    let _k510 = _k508 + _k252 * _k509;
+    let _k511 = _k510 * _k252;
+    let _k512 = 0.0001647932655248012 + 4.5093845e-5 + _k507 + _k511;
+    let _k513 = -(_k512 * _k334) - _k467 * _k324 - _k328 * _k348;
+    let _k514 = -(_k457 * _k427) + _k458 * _k428 - _k455 * _k426;
+    let _k515 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k374;
+    let _k516 = -2.0453744565e-6 - 0.0038482516772413 * _k373;
+    let _k517 = _k371 * _k515 - _k370 * _k516;
+    let _k518 = 2.0 * (1.113370774032678e-5 + _k430);
+    let _k519 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117
+        + _k117 + _k518;
+    let _k520 = _k371 * _k516;
+    let _k521 = _k370 * _k515;
+    let _k522 = -_k520 - _k521;
+    let _k523 = -(0.014 * _k522);
+    let _k524 = -0.000273082574122304 + _k442 + _k443 + _k345;
+    let _k525 = _k370 * _k524;
+    let _k526 = _k446 + _k101 + _k447;
+    let _k527 = _k371 * _k526;
+    let _k528 = _k523 + _k525 + _k527;
+    let _k529 = _k517 - _k435 * _k431 - _k429 * _k519 - _k439 * _k528;
+    let _k530 = -(_k362 * _k92) + _k90 * _k361 + _k91 * _k359;
+    let _k531 = 0.0038482516772413 * _k11 * _k9 - 0.0038482516772413 * _k12 * _k10;
+    let _k532 = -(_k477 * _k99) - 0.0005426192213171667 * _k93 - _k95 * _k89 + _k531;
+    let _k533 = -(_k458 * _k438) + _k455 * _k437 + _k436 * _k457;
+    let _k534 = _k373 * _k374;
+    let _k535 = -(0.0005446477058047093 * _k534) - 0.000615720268358608 * _k373 + _k503
+        + 5.03848448754259e-6 * _k534;
+    let _k536 = _k370 * _k535;
+    let _k537 = _k374 * _k374;
+    let _k538 = _k373 * _k373;
+    let _k539 = 0.001016268074265175 + 0.0013868999621022783 + _k518
+        + 0.0005446477058047093 * _k537 + 5.03848448754259e-6 * _k538;
+    let _k540 = _k536 + _k371 * _k539;
+    let _k541 = _k540 * _k371;
+    let _k542 = _k371 * _k535;
+    let _k543 = -(0.000615720268358608 * _k374);
+    let _k544 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k518 + _k543 + _k543
+        + 0.0005446477058047093 * _k538 + 5.03848448754259e-6 * _k537;
+    let _k545 = _k542 + _k370 * _k544;
+    let _k546 = _k370 * _k545;
+    let _k547 = 0.0001647932655248012 + 4.5093845e-5 + _k541 + _k546;
+    let _k548 = -(_k528 * _k429) - _k435 * _k450 - _k439 * _k547;
+    let _k549 = _k252 * _k346 + 0.014 * _k257 - _k251 * _k341;
+    let _k550 = _k549 * _k261;
+    let _k551 = _k337 * _k260;
+    let _k552 = _k550 + _k330 * _k260 + 0.1946 * _k551 + 0.0875 * _k257;
+    let _k553 = _k522 * _k364;
+    let _k554 = -(_k370 * _k526) + 0.014 * _k517 + _k371 * _k524;
+    let _k555 = _k365 * _k554;
+    let _k556 = 0.0875 * _k517 - 0.1946 * _k553 + _k555 + _k519 * _k364;
+    let _k557 = _k440 * _k364;
+    let _k558 = 0.014 * _k451 + _k371 * _k444 - _k448 * _k370;
+    let _k559 = -(0.1946 * _k557) + 0.0875 * _k451 + _k365 * _k558 + _k431 * _k364;
+    let _k560 = -(_k257 * _k260);
+    let _k561 = 0.0086740799087429 * _k137;
+    let _k562 = -(0.0086740799087429 * _k365);
+    let _k563 = 0.0086740799087429 * _k4;
+    let _k564 = -(0.0086740799087429 * _k261);
+    let _k565 = -(_k517 * _k364);
+    let _k566 = -(_k116 * _k3);
+    let _k567 = -(_k493 * _k136);
+    let _k568 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k560 + _k561 + _k562 + _k563 + _k564 + _k565 + _k566 + _k567;
+    let _k569 = -(_k251 * _k509) + _k505;
+    let _k570 = -_k508 + _k501 * _k252;
+    let _k571 = _k569 * _k252 + _k251 * _k570;
+    let _k572 = _k257 * _k261;
+    let _k573 = 0.0086740799087429 * _k260 - _k572;
+    let _k574 = 7.02001578415e-5 + 0.014 * (_k336 + _k335) + _k342 + _k347;
+    let _k575 = _k574 * _k260;
+    let _k576 = _k571 * _k261 - 0.1946 * _k573 + _k575;
+    let _k577 = _k116 * _k4;
+    let _k578 = -_k577 - 0.0086740799087429 * _k3;
+    let _k579 = -(_k11 * _k488) + _k484;
+    let _k580 = -_k487 + _k12 * _k481;
+    let _k581 = _k12 * _k579 + _k11 * _k580;
+    let _k582 = 0.0001636201578415 - 0.014 * (_k106 + _k108) + _k104 + _k114;
+    let _k583 = _k3 * _k582;
+    let _k584 = 0.1946 * _k578 + _k581 * _k4 + _k583;
+    let _k585 = _k122 * _k225 - _k231;
+    let _k586 = -(_k232 * _k121) + _k228;
+    let _k587 = _k121 * _k585 + _k122 * _k586;
+    let _k588 = _k493 * _k137;
+    let _k589 = -(0.0086740799087429 * _k136) - _k588;
+    let _k590 = -7.02001578415e-5 + _k212 - 0.014 * (_k206 + _k208) + _k214;
+    let _k591 = _k136 * _k590;
+    let _k592 = _k137 * _k587 - 0.1946 * _k589 + _k591;
+    let _k593 = _k517 * _k365;
+    let _k594 = 0.0086740799087429 * _k364 - _k593;
+    let _k595 = _k542 - _k370 * _k539;
+    let _k596 = -_k536 + _k371 * _k544;
+    let _k597 = _k371 * _k595 + _k370 * _k596;
+    let _k598 = -0.0001636201578415 + 0.014 * (_k520 + _k521) + _k525 + _k527;
+    let _k599 = _k598 * _k364;
+    let _k600 = 0.1946 * _k594 + _k365 * _k597 + _k599;
+    let _k601 = _k475 * _k3;
+    let _k602 = _k12 * _k473 - 0.014 * _k531 - _k11 * _k471;
+    let _k603 = _k3 * _k95 - 0.0875 * _k531 - 0.1946 * _k601 + _k4 * _k602;
+    let _k604 = _k461 * _k260;
+    let _k605 = 0.014 * _k460 - _k251 * _k463 + _k252 * _k465;
+    let _k606 = 0.1946 * _k604 + _k259 * _k260 + 0.0875 * _k460 + _k605 * _k261;
+    let _k607 = -(_k11 * _k103) + _k12 * _k113 - 0.014 * _k116;
+    let _k608 = _k607 * _k4;
+    let _k609 = _k3 * _k109;
+    let _k610 = -(0.0875 * _k116) + _k3 * _k119 + _k608 - 0.1946 * _k609;
+    let _k611 = _k129 * _k136;
+    let _k612 = -(_k133 * _k121) + _k122 * _k127 - 0.014 * _k247;
+    let _k613 = -(0.0875 * _k247) + 0.1946 * _k611 + _k136 * _k248 + _k137 * _k612;
+    let _k614 = -(_k213 * _k121) - 0.014 * _k493 + _k122 * _k211;
+    let _k615 = _k614 * _k137;
+    let _k616 = _k209 * _k136;
+    let _k617 = _k494 * _k136 + _k615 + 0.1946 * _k616 - 0.0875 * _k493;
+    let _k618 = -(_k236 * _k246) - _k249 * _k250 - _k349 * _k356 - _k363 * _k120
+        - _k452 * _k459 - _k468 * _k469 - _k470 * _k492 - _k495 * _k496 - _k497 * _k513
+        - _k514 * _k529 - _k530 * _k532 - _k533 * _k548
+        + (-(_k328 * _k552) - _k429 * _k556 - _k435 * _k559 - _k568 - _k576 * _k334
+            - _k584 * _k99 - _k592 * _k219 - _k600 * _k439 - _k603 * _k93 - _k606 * _k324
+            - _k610 * _k89 - _k613 * _k200 - _k204 * _k617);
+    let _k619 = 0.01169101578415 + _k206 + _k208;
+    let _k620 = _k561 + _k567;
+    let _k621 = 0.0875 * _k620;
+    let _k622 = 2.0 * (-(0.1946 * _k619) + _k621);
+    let _k623 = 0.0001647932655248012 + 0.001346088624323094 + _k12 * _k580
+        - _k11 * _k579;
+    let _k624 = _k607 * _k3;
+    let _k625 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k117 + _k117 + _k118;
+    let _k626 = -0.01169101578415 + _k520 + _k521;
+    let _k627 = _k562 + _k565;
+    let _k628 = -(0.0875 * _k627);
+    let _k629 = 2.0 * (0.1946 * _k626 + _k628);
+    let _k630 = 0.0001647932655248012 + 0.001346088624323094 + _k122 * _k585
+        - _k586 * _k121;
+    let _k631 = _k614 * _k136;
+    let _k632 = _k549 * _k260;
+    let _k633 = 0.0001647932655248012 + 0.001346088624323094 + _k252 * _k570
+        - _k569 * _k251;
+    let _k634 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k117 + _k117 + _k222;
+    let _k635 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k117 + _k117 + _k518;
+    let _k636 = -0.01169101578415 + _k106 + _k108;
+    let _k637 = _k563 + _k566;
+    let _k638 = 0.0875 * _k637;
+    let _k639 = 2.0 * (0.1946 * _k636 + _k638);
+    let _k640 = _k560 + _k564;
+    let _k641 = -(0.0875 * _k640);
+    let _k642 = 0.01169101578415 + _k336 + _k335;
+    let _k643 = 2.0 * (_k641 - 0.1946 * _k642);
+    let _k644 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k117 + _k117 + _k329;
+    let _k645 = _k554 * _k364;
+    let _k646 = 0.0001647932655248012 + 0.001346088624323094 - _k370 * _k595
+        + _k371 * _k596;
+    let _k647 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k622 + (_k623 * _k4 + _k624) * _k4
+        + (_k625 * _k3 + _k608) * _k3 + _k629 + _k137 * (_k630 * _k137 + _k631)
+        + (_k632 + _k633 * _k261) * _k261 + _k136 * (_k615 + _k136 * _k634)
+        + (_k635 * _k364 + _k555) * _k364 + _k639 + _k643
+        + (_k550 + _k644 * _k260) * _k260) + (_k365 * (_k645 + _k365 * _k646));
+    let _k648 = -(_k470 * (_k584 - _k530 * _k477 - _k470 * _k491 - _k115 * _k363))
+        - (-(_k259 * _k356) + _k606 - _k467 * _k497 - 0.0005426192213171667 * _k469)
+            * _k469 - (_k610 - _k470 * _k115 - _k530 * _k95 - _k363 * _k119) * _k363
+        - (-(_k259 * _k469) + _k552 - _k330 * _k356 - _k497 * _k348) * _k356
+        - _k533 * (_k600 - _k459 * _k450 - _k514 * _k528 - _k533 * _k547)
+        - _k514 * (-(_k514 * _k519) + _k556 - _k533 * _k528 - _k459 * _k431)
+        - _k496 * (-(_k248 * _k250) - _k246 * _k215 + _k617 - _k496 * _k494)
+        - _k459 * (_k559 - _k533 * _k450 - 0.0005426192213171667 * _k459 - _k514 * _k431)
+        - _k246 * (_k592 - _k496 * _k215 - _k246 * _k235 - _k135 * _k250)
+        + (-(_k613 * _k250) - _k470 * _k584 - _k552 * _k356 + _k647 - _k610 * _k363
+            - _k514 * _k556 - _k603 * _k530 - _k606 * _k469 - _k496 * _k617
+            - _k533 * _k600 - _k559 * _k459 - _k497 * _k576 - _k592 * _k246)
+        - _k497 * (-(_k497 * _k512) + _k576 - _k467 * _k469 - _k356 * _k348)
+        - (_k613 - _k246 * _k135 - _k496 * _k248 - 0.0005426192213171667 * _k250) * _k250
+        - _k530 * (_k603 - _k95 * _k363 - 0.0005426192213171667 * _k530 - _k470 * _k477);
+    let _k649 = 1.0 / _k648;
+    let _k650 = 2.0 * _k16 * _k360 - 2.0 * _k2 * _k357;
+    let _k651 = _k52 * _k357 - 2.0 * _k16 * _k358;
+    let _k652 = 2.0 * _k358 * _k2 - _k360 * _k52;
+    let _k653 = _k650 * _k88 - _k651 * _k87 - _k652 * _k86;
+    let _k654 = -(2.0 * _k16 * _k350) + _k52 * _k353;
+    let _k655 = 2.0 * _k350 * _k2 - _k52 * _k351;
+    let _k656 = -(2.0 * _k2 * _k353) + 2.0 * _k16 * _k351;
+    let _k657 = -(_k326 * _k654) - _k327 * _k655 + _k325 * _k656;
+    let _k658 = _k321 * _k655 - _k322 * _k656 + _k323 * _k654;
+    let _k659 = _k456 * _k52 - 2.0 * _k16 * _k454;
+    let _k660 = 2.0 * _k454 * _k2 - _k453 * _k52;
+    let _k661 = -(2.0 * _k456 * _k2) + 2.0 * _k453 * _k16;
+    let _k662 = _k436 * _k659 + _k437 * _k660 - _k661 * _k438;
+    let _k663 = -(2.0 * _k238 * _k2) + 2.0 * _k16 * _k243;
+    let _k664 = -(_k52 * _k243) + 2.0 * _k240 * _k2;
+    let _k665 = _k238 * _k52 - 2.0 * _k16 * _k240;
+    let _k666 = -(_k663 * _k218) + _k217 * _k664 + _k665 * _k216;
+    let _k667 = -_k645;
+    let _k668 = _k365 * _k635 + _k667;
+    let _k669 = 0.0086740799087429 * _k136;
+    let _k670 = _k588 + _k669;
+    let _k671 = 0.0086740799087429 * _k3;
+    let _k672 = _k671 + _k577;
+    let _k673 = -(_k633 * _k260) + _k550;
+    let _k674 = -(_k623 * _k3) + _k608;
+    let _k675 = -_k624;
+    let _k676 = _k625 * _k4 + _k675;
+    let _k677 = -(0.0086740799087429 * _k260);
+    let _k678 = _k572 + _k677;
+    let _k679 = -_k631;
+    let _k680 = _k679 + _k137 * _k634;
+    let _k681 = _k615 - _k630 * _k136;
+    let _k682 = -(0.0086740799087429 * _k364);
+    let _k683 = _k682 + _k593;
+    let _k684 = -(_k646 * _k364) + _k555;
+    let _k685 = -_k632;
+    let _k686 = _k685 + _k644 * _k261;
+    let _k687 = _k668 * _k364 - 0.0875 * _k670 - 0.0875 * _k672 + _k673 * _k261
+        + _k674 * _k4 + _k3 * _k676 + 0.0875 * _k678 + _k136 * _k680 + _k681 * _k137
+        + 0.0875 * _k683 + _k365 * _k684 + _k686 * _k260;
+    let _k688 = _k663 * _k202 - _k665 * _k201 - _k203 * _k664;
+    let _k689 = -(_k650 * _k92) + _k91 * _k651 + _k90 * _k652;
+    let _k690 = _k661 * _k428 - _k659 * _k427 - _k660 * _k426;
+    let _k691 = _k333 * _k655 + _k654 * _k331 - _k332 * _k656;
+    let _k692 = -(_k97 * _k650) + _k651 * _k98 + _k652 * _k96;
+    let _k693 = -(_k199 * _k663) + _k664 * _k198 + _k665 * _k197;
+    let _k694 = _k433 * _k660 - _k661 * _k434 + _k432 * _k659;
+    let _k695 = _k209 * _k137;
+    let _k696 = _k494 * _k137 + _k679 + 0.1946 * _k695;
+    let _k697 = -(_k666 * _k215) - _k494 * _k688 - _k693 * _k248 + _k696;
+    let _k698 = _k365 * _k522;
+    let _k699 = -(0.1946 * _k698) + _k667 + _k365 * _k519;
+    let _k700 = -(_k694 * _k431) + _k699 - _k528 * _k662 - _k519 * _k690;
+    let _k701 = _k461 * _k261;
+    let _k702 = 0.1946 * _k701 + _k259 * _k261 - _k605 * _k260;
+    let _k703 = _k702 - 0.0005426192213171667 * _k658 - _k467 * _k691 - _k657 * _k259;
+    let _k704 = _k4 * _k109;
+    let _k705 = _k4 * _k119 - 0.1946 * _k704 + _k675;
+    let _k706 = -(_k95 * _k689) + _k705 - _k653 * _k119 - _k692 * _k115;
+    let _k707 = 0.1946 * _k640;
+    let _k708 = _k574 * _k261;
+    let _k709 = _k707 + _k708 - _k571 * _k260;
+    let _k710 = -(_k657 * _k348) - _k512 * _k691 + _k709 - _k467 * _k658;
+    let _k711 = _k475 * _k4;
+    let _k712 = -(_k3 * _k602) + _k4 * _k95 - 0.1946 * _k711;
+    let _k713 = -(0.0005426192213171667 * _k689) - _k477 * _k692 - _k95 * _k653 + _k712;
+    let _k714 = 0.1946 * _k620;
+    let _k715 = _k137 * _k590;
+    let _k716 = _k714 - _k136 * _k587 + _k715;
+    let _k717 = -(_k666 * _k235) - _k215 * _k688 - _k693 * _k135 + _k716;
+    let _k718 = _k440 * _k365;
+    let _k719 = _k365 * _k431 - 0.1946 * _k718 - _k558 * _k364;
+    let _k720 = -(_k431 * _k690) - _k662 * _k450 + _k719 - 0.0005426192213171667 * _k694;
+    let _k721 = _k365 * _k598;
+    let _k722 = -(0.1946 * _k627);
+    let _k723 = _k721 - _k597 * _k364 + _k722;
+    let _k724 = -(_k694 * _k450) + _k723 - _k528 * _k690 - _k547 * _k662;
+    let _k725 = -(0.1946 * _k637);
+    let _k726 = _k4 * _k582;
+    let _k727 = _k725 - _k581 * _k3 + _k726;
+    let _k728 = _k727 - _k491 * _k692 - _k477 * _k689 - _k115 * _k653;
+    let _k729 = _k337 * _k261;
+    let _k730 = _k330 * _k261 + _k685 + 0.1946 * _k729;
+    let _k731 = -(_k657 * _k330) + _k730 - _k259 * _k658 - _k691 * _k348;
+    let _k732 = _k129 * _k137;
+    let _k733 = -(_k136 * _k612) + _k137 * _k248 + 0.1946 * _k732;
+    let _k734 = -(_k248 * _k688) - 0.0005426192213171667 * _k693 - _k666 * _k135 + _k733;
+    let _k735 = -(_k610 * _k653) - _k657 * _k552 - _k606 * _k658 - _k600 * _k662
+        - _k592 * _k666 + _k687 - _k617 * _k688 - _k603 * _k689 - _k556 * _k690
+        - _k576 * _k691 - _k584 * _k692 - _k693 * _k613 - _k559 * _k694 - _k697 * _k496
+        - _k514 * _k700 - _k703 * _k469 - _k706 * _k363 - _k710 * _k497 - _k530 * _k713
+        - _k246 * _k717 - _k720 * _k459 - _k533 * _k724 - _k470 * _k728 - _k731 * _k356
+        - _k250 * _k734;
+    let _k736 = _k649 * _k735;
+    let _k737 = _k682 + _k588 + _k671 + _k572 + _k593 + _k669 + _k677 + _k577;
+    let _k738 = -(_k618 * _k736)
+        + (-(_k429 * _k699) - _k435 * _k719 - _k439 * _k723 - _k705 * _k89 - _k727 * _k99
+            - _k219 * _k716 - _k204 * _k696 + _k737 - _k200 * _k733 - _k334 * _k709
+            - _k93 * _k712 - _k328 * _k730 - _k702 * _k324) - _k236 * _k666
+        - _k349 * _k657 - _k452 * _k694 - _k653 * _k120 - _k468 * _k658 - _k513 * _k691
+        - _k532 * _k689 - _k529 * _k690 - _k495 * _k688 - _k692 * _k492 - _k693 * _k249
+        - _k548 * _k662;
+    let _k739 = 0.0875 * _k627;
+    let _k740 = -(0.0875 * _k620);
+    let _k741 = -(0.0875 * _k637);
+    let _k742 = 0.0875 * _k640;
+    let _k743 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k622 - _k684 * _k364 + _k739 + _k739
+        - _k673 * _k260 + _k668 * _k365 + _k629 + _k4 * _k676 - _k674 * _k3 + _k740
+        + _k740)
+        + (-(_k681 * _k136) + _k639 + _k643 + _k137 * _k680 + _k741 + _k741 + _k742
+            + _k742 + _k686 * _k261);
+    let _k744 = -(_k657 * _k731) - _k713 * _k689 - _k666 * _k717 - _k735 * _k736
+        - _k658 * _k703 - _k693 * _k734 - _k710 * _k691
+        + (-(_k712 * _k689) - _k723 * _k662 + _k743 - _k691 * _k709 - _k693 * _k733
+            - _k705 * _k653 - _k699 * _k690 - _k666 * _k716 - _k657 * _k730
+            - _k719 * _k694 - _k702 * _k658 - _k727 * _k692 - _k696 * _k688)
+        - _k690 * _k700 - _k724 * _k662 - _k720 * _k694 - _k728 * _k692 - _k706 * _k653
+        - _k697 * _k688;
+    let _k745 = 1.0 / _k744;
+    let _k746 = _k738 * _k745;
+    let _k747 = _k454 * _k38 - 2.0 * _k453 * _k56;
+    let _k748 = 2.0 * _k453 * _k13 - _k456 * _k38;
+    let _k749 = -(2.0 * _k454 * _k13) + 2.0 * _k456 * _k56;
+    let _k750 = _k747 * _k437 - _k748 * _k438 + _k436 * _k749;
+    let _k751 = _k747 * _k433 + _k432 * _k749 - _k748 * _k434;
+    let _k752 = 0.0001647932655248012 + 4.5093845e-5 + _k541 + _k546 + _k628;
+    let _k753 = _k748 * _k428 - _k427 * _k749 - _k747 * _k426;
+    let _k754 = -(_k547 * _k750) - _k751 * _k450 + _k752 - _k753 * _k528;
+    let _k755 = _k441 - 0.0875 * _k718 + _k445 + _k449;
+    let _k756 = -(_k750 * _k450) - 0.0005426192213171667 * _k751 - _k753 * _k431 + _k755;
+    let _k757 = _k104 + 0.0875 * _k704 + _k110 + _k114;
+    let _k758 = 2.0 * _k360 * _k13 - _k38 * _k357;
+    let _k759 = -(2.0 * _k360 * _k56) + _k358 * _k38;
+    let _k760 = 2.0 * _k56 * _k357 - 2.0 * _k358 * _k13;
+    let _k761 = -(_k97 * _k758) + _k759 * _k96 + _k760 * _k98;
+    let _k762 = _k758 * _k88 - _k759 * _k86 - _k760 * _k87;
+    let _k763 = -(_k758 * _k92) + _k91 * _k760 + _k90 * _k759;
+    let _k764 = _k757 - _k761 * _k115 - _k762 * _k119 - _k95 * _k763;
+    let _k765 = -(0.0875 * _k698) + _k523 + _k525 + _k527;
+    let _k766 = _k765 - _k528 * _k750 - _k753 * _k519 - _k751 * _k431;
+    let _k767 = -(2.0 * _k240 * _k13) + 2.0 * _k238 * _k56;
+    let _k768 = -(_k238 * _k38) + 2.0 * _k13 * _k243;
+    let _k769 = _k240 * _k38 - 2.0 * _k56 * _k243;
+    let _k770 = _k767 * _k216 - _k768 * _k218 + _k217 * _k769;
+    let _k771 = 0.0001647932655248012 + 4.5093845e-5 + _k230 + _k234 + _k621;
+    let _k772 = -(_k199 * _k768) + _k767 * _k197 + _k769 * _k198;
+    let _k773 = _k768 * _k202 - _k203 * _k769 - _k767 * _k201;
+    let _k774 = -(_k770 * _k235) + _k771 - _k135 * _k772 - _k773 * _k215;
+    let _k775 = -(_k38 * _k353) + 2.0 * _k351 * _k13;
+    let _k776 = -(2.0 * _k350 * _k13) + 2.0 * _k56 * _k353;
+    let _k777 = -(2.0 * _k351 * _k56) + _k350 * _k38;
+    let _k778 = _k325 * _k775 - _k776 * _k326 - _k327 * _k777;
+    let _k779 = _k776 * _k331 - _k775 * _k332 + _k333 * _k777;
+    let _k780 = -(_k322 * _k775) + _k321 * _k777 + _k323 * _k776;
+    let _k781 = -(0.0875 * _k729) + _k338 + _k342 + _k347;
+    let _k782 = -(_k330 * _k778) - _k779 * _k348 - _k780 * _k259 + _k781;
+    let _k783 = _k472 + _k474 + 0.0875 * _k711 + _k476;
+    let _k784 = -(_k477 * _k761) + _k783 - _k762 * _k95 - 0.0005426192213171667 * _k763;
+    let _k785 = 0.0875 * _k732 + _k128 + _k130 + _k134;
+    let _k786 = -(_k773 * _k248) - 0.0005426192213171667 * _k772 - _k770 * _k135 + _k785;
+    let _k787 = _k462 - 0.0875 * _k701 + _k464 + _k466;
+    let _k788 = -(0.0005426192213171667 * _k780) - _k779 * _k467 + _k787 - _k778 * _k259;
+    let _k789 = 0.0001647932655248012 + 4.5093845e-5 + _k641 + _k507 + _k511;
+    let _k790 = -(_k779 * _k512) - _k778 * _k348 - _k467 * _k780 + _k789;
+    let _k791 = _k506 * _k252 - _k510 * _k251;
+    let _k792 = _k122 * _k229 - _k233 * _k121;
+    let _k793 = _k485 * _k12 - _k11 * _k489;
+    let _k794 = _k371 * _k545 - _k370 * _k540;
+    let _k795 = _k791 * _k261 + _k137 * _k792 - 0.1946 * _k672 + _k583 + _k793 * _k4
+        + 0.1946 * _k670 + 0.1946 * _k678 + _k599 + _k575 - 0.1946 * _k683
+        + _k794 * _k365 + _k591;
+    let _k796 = 0.0001647932655248012 + 4.5093845e-5 + _k486 + _k490 + _k638;
+    let _k797 = _k796 - _k491 * _k761 - _k762 * _k115 - _k477 * _k763;
+    let _k798 = 0.0875 * _k695 + _k210 + _k212 + _k214;
+    let _k799 = -(_k770 * _k215) - _k772 * _k248 - _k773 * _k494 + _k798;
+    let _k800 = -(_k756 * _k459) - _k533 * _k754 - _k764 * _k363 - _k514 * _k766
+        - _k246 * _k774 - _k356 * _k782 - _k530 * _k784 - _k250 * _k786 - _k788 * _k469
+        - _k497 * _k790
+        + (-(_k779 * _k576) - _k603 * _k763 - _k753 * _k556 - _k584 * _k761
+            - _k762 * _k610 - _k773 * _k617 - _k559 * _k751 - _k592 * _k770
+            - _k600 * _k750 + _k795 - _k606 * _k780 - _k778 * _k552 - _k613 * _k772)
+        - _k470 * _k797 - _k799 * _k496;
+    let _k801 = _k649 * _k800;
+    let _k802 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k626 + _k721 + _k725 + _k707 - _k791 * _k260
+        + _k708 - 0.0875 * _k636 + _k714 - _k136 * _k792 + _k722 + 0.0875 * _k642
+        + _k726) + (-(_k793 * _k3) - 0.0875 * _k619 + _k715 - _k794 * _k364);
+    let _k803 = -(_k662 * _k754) - _k735 * _k801
+        + (-(_k751 * _k719) - _k779 * _k709 + _k802 - _k778 * _k730 - _k727 * _k761
+            - _k723 * _k750 - _k712 * _k763 - _k770 * _k716 - _k773 * _k696
+            - _k772 * _k733 - _k753 * _k699 - _k702 * _k780 - _k705 * _k762)
+        - _k799 * _k688 - _k657 * _k782 - _k784 * _k689 - _k658 * _k788 - _k690 * _k766
+        - _k693 * _k786 - _k764 * _k653 - _k756 * _k694 - _k692 * _k797 - _k666 * _k774
+        - _k790 * _k691;
+    let _k804 = -(_k746 * _k803) - _k249 * _k772 - _k618 * _k801 - _k495 * _k773
+        - _k779 * _k513 - _k492 * _k761 - _k452 * _k751 - _k349 * _k778 - _k750 * _k548
+        - _k468 * _k780 - _k532 * _k763
+        + (-(_k765 * _k429) - _k328 * _k781 - _k435 * _k755 - _k93 * _k783 - _k757 * _k89
+            - _k219 * _k771 - _k200 * _k785 - _k439 * _k752 - _k796 * _k99
+            - _k204 * _k798 - _k787 * _k324 - _k334 * _k789) - _k753 * _k529
+        - _k236 * _k770 - _k762 * _k120;
+    let _k805 = _k803 * _k745;
+    let _k806 = -(0.1946 * _k626);
+    let _k807 = -(0.1946 * _k636);
+    let _k808 = 0.1946 * _k642;
+    let _k809 = 0.1946 * _k619;
+    let _k810 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
+        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k622 + _k806
+        + _k806)
+        + (_k541 + _k486 + _k629 + _k230 + _k546 + _k507 + _k807 + _k807 + _k808 + _k808
+            + _k490 + _k639 + _k809 + _k809 + _k511 + _k643) + (_k234);
+    let _k811 = -(_k801 * _k800) - _k780 * _k788 - _k805 * _k803
+        + (-(_k783 * _k763) - _k751 * _k755 - _k773 * _k798 - _k781 * _k778
+            - _k753 * _k765 + _k810 - _k757 * _k762 - _k780 * _k787 - _k772 * _k785
+            - _k796 * _k761 - _k771 * _k770 - _k750 * _k752 - _k779 * _k789)
+        - _k779 * _k790 - _k756 * _k751 - _k784 * _k763 - _k772 * _k786 - _k753 * _k766
+        - _k799 * _k773 - _k770 * _k774 - _k750 * _k754 - _k778 * _k782 - _k764 * _k762
+        - _k761 * _k797;
+    let _k812 = 1.0 / _k811;
+    let _k813 = _k804 * _k812;
+    let _k814 = -(_k52 * _k92) + 2.0 * _k90 * _k16 + 2.0 * _k91 * _k2;
+    let _k815 = 2.0 * _k16 * _k96 + 2.0 * _k2 * _k98 - _k97 * _k52;
+    let _k816 = -(2.0 * _k2 * _k87) + _k52 * _k88 - 2.0 * _k16 * _k86;
+    let _k817 = _k578 - _k477 * _k814 - _k491 * _k815 - _k816 * _k115;
+    let _k818 = 2.0 * _k16 * _k217 + 2.0 * _k2 * _k216 - _k52 * _k218;
+    let _k819 = 2.0 * _k197 * _k2 + 2.0 * _k16 * _k198 - _k199 * _k52;
+    let _k820 = _k52 * _k202 - 2.0 * _k16 * _k203 - 2.0 * _k201 * _k2;
+    let _k821 = -(_k818 * _k215) - _k819 * _k248 - _k616 - _k820 * _k494;
+    let _k822 = -(_k477 * _k815) - 0.0005426192213171667 * _k814 - _k816 * _k95 - _k601;
+    let _k823 = 2.0 * _k2 * _k331 + 2.0 * _k16 * _k333 - _k52 * _k332;
+    let _k824 = -(2.0 * _k16 * _k327) + _k325 * _k52 - 2.0 * _k326 * _k2;
+    let _k825 = -(_k52 * _k322) + 2.0 * _k323 * _k2 + 2.0 * _k16 * _k321;
+    let _k826 = -_k604 - _k467 * _k823 - _k824 * _k259 - 0.0005426192213171667 * _k825;
+    let _k827 = -(2.0 * _k2 * _k427) - 2.0 * _k16 * _k426 + _k52 * _k428;
+    let _k828 = -(_k52 * _k438) + 2.0 * _k436 * _k2 + 2.0 * _k16 * _k437;
+    let _k829 = 2.0 * _k16 * _k433 - _k52 * _k434 + 2.0 * _k432 * _k2;
+    let _k830 = -(_k519 * _k827) - _k528 * _k828 - _k829 * _k431 - _k553;
+    let _k831 = -(0.0005426192213171667 * _k819) - _k820 * _k248 - _k818 * _k135 - _k611;
+    let _k832 = -(_k827 * _k431) - 0.0005426192213171667 * _k829 - _k557 - _k828 * _k450;
+    let _k833 = -(_k829 * _k450) - _k547 * _k828 + _k594 - _k528 * _k827;
+    let _k834 = -(_k819 * _k135) + _k589 - _k820 * _k215 - _k818 * _k235;
+    let _k835 = -(_k824 * _k348) + _k573 - _k825 * _k467 - _k512 * _k823;
+    let _k836 = -_k551 - _k824 * _k330 - _k825 * _k259 - _k348 * _k823;
+    let _k837 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k336
+        + _k335 + _k106 + _k108 + _k520 + _k206 + _k208 + _k521;
+    let _k838 = -(_k816 * _k119) - _k115 * _k815 - _k814 * _k95 - _k609;
+    let _k839 = -(_k470 * _k817) - _k514 * _k830 - _k826 * _k469 - _k832 * _k459
+        - _k533 * _k833 - _k834 * _k246 - _k831 * _k250 - _k835 * _k497 - _k836 * _k356
+        - _k496 * _k821
+        + (-(_k827 * _k556) - _k820 * _k617 - _k824 * _k552 + _k837 - _k576 * _k823
+            - _k592 * _k818 - _k829 * _k559 - _k819 * _k613 - _k600 * _k828
+            - _k603 * _k814 - _k816 * _k610 - _k584 * _k815 - _k606 * _k825)
+        - _k838 * _k363 - _k822 * _k530;
+    let _k840 = _k649 * _k839;
+    let _k841 = -(_k830 * _k690) - _k821 * _k688 - _k831 * _k693 - _k735 * _k840
+        - _k835 * _k691 - _k832 * _k694 - _k836 * _k657 - _k822 * _k689
+        + (-(_k829 * _k719) - _k816 * _k705 - _k723 * _k828 - _k702 * _k825
+            - _k820 * _k696 - _k727 * _k815 - _k819 * _k733 - _k824 * _k730
+            - _k709 * _k823 - _k712 * _k814 - _k818 * _k716 - _k827 * _k699)
+        - _k833 * _k662 - _k834 * _k666 - _k838 * _k653 - _k658 * _k826 - _k817 * _k692;
+    let _k842 = _k841 * _k745;
+    let _k843 = -(_k773 * _k821) - _k822 * _k763 - _k780 * _k826 - _k803 * _k842
+        - _k838 * _k762 - _k753 * _k830 - _k817 * _k761
+        + (-(_k820 * _k798) - _k819 * _k785 - _k783 * _k814 - _k752 * _k828
+            - _k796 * _k815 - _k771 * _k818 - _k829 * _k755 - _k825 * _k787
+            - _k789 * _k823 - _k824 * _k781 - _k816 * _k757 - _k765 * _k827 - _k737)
+        - _k832 * _k751 - _k836 * _k778 - _k770 * _k834 - _k833 * _k750 - _k840 * _k800
+        - _k831 * _k772 - _k779 * _k835;
+    let _k844 = _k843 * _k812;
+    let _k845 = 2.0 * _k323 * _k7 - 2.0 * _k53 * _k322 + _k321 * _k20;
+    let _k846 = -(2.0 * _k53 * _k332) + 2.0 * _k7 * _k331 + _k333 * _k20;
+    let _k847 = -(2.0 * _k326 * _k7) - _k327 * _k20 + 2.0 * _k325 * _k53;
+    let _k848 = -(_k467 * _k846) - 0.0005426192213171667 * _k845 - _k847 * _k259 + _k701;
+    let _k849 = 2.0 * _k197 * _k7 + _k198 * _k20 - 2.0 * _k199 * _k53;
+    let _k850 = 2.0 * _k7 * _k216 + _k217 * _k20 - 2.0 * _k53 * _k218;
+    let _k851 = -(2.0 * _k201 * _k7) + 2.0 * _k53 * _k202 - _k203 * _k20;
+    let _k852 = -(_k135 * _k849) - _k850 * _k235 - _k851 * _k215 + _k620;
+    let _k853 = -(_k846 * _k348) - _k330 * _k847 - _k845 * _k259 + _k729;
+    let _k854 = 2.0 * _k53 * _k428 - 2.0 * _k7 * _k427 - _k426 * _k20;
+    let _k855 = -(2.0 * _k53 * _k438) + 2.0 * _k436 * _k7 + _k437 * _k20;
+    let _k856 = -(2.0 * _k53 * _k434) + 2.0 * _k432 * _k7 + _k433 * _k20;
+    let _k857 = -(_k431 * _k854) + _k718 - _k855 * _k450 - 0.0005426192213171667 * _k856;
+    let _k858 = _k640 - _k847 * _k348 - _k467 * _k845 - _k512 * _k846;
+    let _k859 = _k90 * _k20 - 2.0 * _k53 * _k92 + 2.0 * _k91 * _k7;
+    let _k860 = 2.0 * _k53 * _k88 - 2.0 * _k7 * _k87 - _k86 * _k20;
+    let _k861 = _k96 * _k20 - 2.0 * _k97 * _k53 + 2.0 * _k7 * _k98;
+    let _k862 = _k704 - _k859 * _k95 - _k860 * _k119 - _k861 * _k115;
+    let _k863 = -(_k851 * _k494) - _k850 * _k215 - _k849 * _k248 + _k695;
+    let _k864 = -(_k528 * _k854) - _k855 * _k547 + _k627 - _k450 * _k856;
+    let _k865 = _k711 - _k860 * _k95 - _k477 * _k861 - 0.0005426192213171667 * _k859;
+    let _k866 = -(_k477 * _k859) + _k637 - _k860 * _k115 - _k861 * _k491;
+    let _k867 = -(_k431 * _k856) - _k519 * _k854 - _k855 * _k528 + _k698;
+    let _k868 = _k732 - _k851 * _k248 - _k135 * _k850 - 0.0005426192213171667 * _k849;
+    let _k869 = -(_k863 * _k496) - _k533 * _k864 - _k530 * _k865 - _k470 * _k866
+        - _k459 * _k857 - _k514 * _k867 - _k848 * _k469 - _k852 * _k246
+        + (-(_k606 * _k845) - _k556 * _k854 - _k603 * _k859 - _k559 * _k856
+            - _k846 * _k576 - _k851 * _k617 - _k847 * _k552 - _k584 * _k861
+            - _k592 * _k850 - _k860 * _k610 - _k613 * _k849 - _k855 * _k600)
+        - _k868 * _k250 - _k862 * _k363 - _k497 * _k858 - _k853 * _k356;
+    let _k870 = _k649 * _k869;
+    let _k871 = -(_k691 * _k858) - _k852 * _k666 - _k862 * _k653 - _k735 * _k870
+        - _k864 * _k662 - _k865 * _k689 - _k657 * _k853 - _k848 * _k658 - _k866 * _k692
+        - _k693 * _k868
+        + (-(_k719 * _k856) - _k702 * _k845 - _k855 * _k723 - _k837 - _k861 * _k727
+            - _k705 * _k860 - _k699 * _k854 - _k851 * _k696 - _k730 * _k847
+            - _k859 * _k712 - _k850 * _k716 - _k849 * _k733 - _k846 * _k709)
+        - _k867 * _k690 - _k863 * _k688 - _k857 * _k694;
+    let _k872 = -(_k852 * _k770) - _k778 * _k853 - _k751 * _k857 - _k805 * _k871
+        - _k780 * _k848
+        + (-(_k757 * _k860) - _k859 * _k783 - _k765 * _k854 - _k845 * _k787
+            - _k771 * _k850 - _k781 * _k847 - _k861 * _k796 - _k846 * _k789
+            - _k851 * _k798 - _k855 * _k752 + _k568 - _k849 * _k785 - _k755 * _k856)
+        - _k762 * _k862 - _k869 * _k801 - _k753 * _k867 - _k865 * _k763 - _k779 * _k858
+        - _k863 * _k773 - _k864 * _k750 - _k868 * _k772 - _k866 * _k761;
+    let _k873 = _k872 * _k812;
+    let _k874 = _k871 * _k745;
+    let _k875 = -(_k845 * _k848) - _k872 * _k873 - _k869 * _k870 - _k847 * _k853
+        + (2.50000279 - _k859 * _k711 - _k850 * _k620 - _k640 * _k846 - _k695 * _k851
+            - _k718 * _k856 - _k704 * _k860 - _k861 * _k637 - _k847 * _k729
+            - _k854 * _k698 - _k732 * _k849 - _k845 * _k701 - _k855 * _k627)
+        - _k859 * _k865 - _k863 * _k851 - _k854 * _k867 - _k874 * _k871 - _k846 * _k858
+        - _k852 * _k850 - _k866 * _k861 - _k857 * _k856 - _k855 * _k864 - _k868 * _k849
+        - _k860 * _k862;
+    let _k876 = 1.0 / _k875;
+    let _k877 = -(_k836 * _k847) - _k845 * _k826 - _k871 * _k842 - _k831 * _k849
+        - _k861 * _k817 - _k869 * _k840 - _k832 * _k856 - _k844 * _k872 - _k835 * _k846
+        - _k855 * _k833
+        + (-(_k818 * _k620) - _k640 * _k823 - _k824 * _k729 - _k819 * _k732
+            - _k711 * _k814 - _k827 * _k698 - _k816 * _k704 - _k637 * _k815
+            - _k627 * _k828 - _k820 * _k695 - _k829 * _k718 - _k825 * _k701)
+        - _k830 * _k854 - _k834 * _k850 - _k851 * _k821 - _k822 * _k859 - _k838 * _k860;
+    let _k878 = _k876 * _k877;
+    let _k879 = (-(_k817 * _k815) - _k844 * _k843 - _k878 * _k877
+        + (2.50000279 + _k829 * _k557 + _k824 * _k551 - _k573 * _k823 + _k820 * _k616
+            - _k578 * _k815 + _k601 * _k814 + _k819 * _k611 - _k594 * _k828
+            + _k553 * _k827 + _k604 * _k825 - _k589 * _k818 + _k816 * _k609)
+        - _k825 * _k826 - _k834 * _k818 - _k822 * _k814 - _k816 * _k838 - _k820 * _k821
+        - _k836 * _k824 - _k833 * _k828 - _k841 * _k842 - _k835 * _k823 - _k839 * _k840
+        - _k819 * _k831 - _k830 * _k827) + (-(_k829 * _k832));
+    let _k880 = 1.0 / _k879;
+    let _k881 = -(_k861 * _k492) - _k349 * _k847 - _k236 * _k850 - _k452 * _k856
+        - _k618 * _k870 - _k859 * _k532 - _k855 * _k548 - _k860 * _k120
+        + (-(_k93 * _k711) - _k324 * _k701 - _k204 * _k695 - _k435 * _k718 - _k704 * _k89
+            - _k219 * _k620 - _k429 * _k698 - _k328 * _k729 - _k637 * _k99
+            - _k640 * _k334 - _k732 * _k200 - _k439 * _k627) - _k849 * _k249
+        - _k495 * _k851 - _k468 * _k845 - _k846 * _k513 - _k746 * _k871 - _k529 * _k854
+        - _k872 * _k813;
+    let _k882 = _k876 * _k881;
+    let _k883 = (-(_k529 * _k827) - _k814 * _k532 - _k495 * _k820 - _k349 * _k824
+        - _k513 * _k823 - _k819 * _k249 - _k618 * _k840 - _k829 * _k452 - _k548 * _k828
+        - _k843 * _k813 - _k877 * _k882
+        + (_k328 * _k551 + _k553 * _k429 - _k573 * _k334 - _k578 * _k99 + _k204 * _k616
+            + _k604 * _k324 + _k200 * _k611 - _k589 * _k219 + _k93 * _k601 + _k609 * _k89
+            - _k439 * _k594 + _k435 * _k557) - _k816 * _k120 - _k468 * _k825
+        - _k236 * _k818 - _k738 * _k842) + (-(_k492 * _k815));
+    let _k884 = _k880 * _k883;
+    let _k885 = _k649 * _k618;
+    let _k886 = (-(_k89 * _k120) - _k804 * _k813 - _k746 * _k738 - _k236 * _k219
+        - _k884 * _k883 - _k439 * _k548
+        + (2.50000279 - _k93 * _k531 - _k328 * _k257 - _k116 * _k89 - _k247 * _k200
+            - _k493 * _k204 - _k460 * _k324 - _k435 * _k451 - _k517 * _k429)
+        - _k328 * _k349 - _k99 * _k492 - _k495 * _k204 - _k881 * _k882 - _k618 * _k885
+        - _k468 * _k324 - _k334 * _k513 - _k200 * _k249 - _k429 * _k529)
+        + (-(_k435 * _k452) - _k93 * _k532);
+    let _k887 = 1.0 / _k886;
+    let _k888 = base_wx + u_HL_HAA;
+    let _k889 = base_wz * _k137 - base_wy * _k136;
+    let _k890 = _k888 * _k121 + _k122 * _k889;
+    let _k891 = -(0.0875 * base_wz);
+    let _k892 = base_vx + _k891 - 0.014 * _k889;
+    let _k893 = _k892 * _k121;
+    let _k894 = -(0.0875 * base_wx);
+    let _k895 = -(0.1946 * base_wy);
+    let _k896 = base_vz - (_k894 + _k895);
+    let _k897 = _k896 * _k137;
+    let _k898 = base_vy - 0.1946 * base_wz;
+    let _k899 = -(_k898 * _k136);
+    let _k900 = _k897 + _k899 + 0.014 * _k888;
+    let _k901 = _k122 * _k900;
+    let _k902 = _k893 + _k901;
+    let _k903 = -(_k889 * _k121) + _k122 * _k888;
+    let _k904 = base_wy * _k137;
+    let _k905 = base_wz * _k136;
+    let _k906 = u_HL_HFE + _k904 + _k905;
+    let _k907 = _k898 * _k137;
+    let _k908 = _k896 * _k136;
     let _k909 = _k907 + _k908;
-    let _k910 = -(u_FR_KFE * _k909);
-    let _k911 = _k898 * _k139 + _k138 * _k892 + u_FR_KFE * _k860;
-    let _k912 = _k907 + _k908 - 0.008 * _k860;
-    let _k913 = -(0.16 * _k899) - _k903 * _k866 + _k910 + _k901 * _k139 + 0.008 * _k911
-        - _k894 * _k138 + _k902 * _k912;
-    let _k914 = _k867 + _k868;
-    let _k915 = u_FR_HAA * _k914;
-    let _k916 = 0.16 * _k892;
-    let _k917 = -(_k912 * _k860) + _k915 + 0.16 * _k905 + _k916 + _k903 * _k904;
-    let _k918 = _k141 * _k906 + _k913 * (_k140 * _k139 - _k138 * _k137) + _k917 * _k130;
-    let _k919 = _k153 * _k906 + _k913 * (-(_k138 * _k149) + _k139 * _k152)
-        + _k917 * _k146;
-    let _k920 = _k906 * _k170 + _k167 * _k917 + _k913 * (_k169 * _k139 - _k162 * _k138);
-    let _k921 = base_wy * _k235;
-    let _k922 = base_wz * _k234;
-    let _k923 = _k921 + _k922;
-    let _k924 = u_HL_HAA * _k923;
-    let _k925 = _k924 * _k232;
-    let _k926 = -(0.1946 * base_wy);
-    let _k927 = base_vz - (_k803 + _k926);
-    let _k928 = _k927 * _k235;
-    let _k929 = base_vy - 0.1946 * base_wz;
-    let _k930 = -(_k929 * _k234);
-    let _k931 = base_wx + u_HL_HAA;
-    let _k932 = _k928 + _k930 + 0.014 * _k931;
-    let _k933 = -(_k932 * _k232);
-    let _k934 = base_wz * _k235 - base_wy * _k234;
-    let _k935 = base_vx + _k797 - 0.014 * _k934;
-    let _k936 = _k233 * _k935;
-    let _k937 = _k933 + _k936;
-    let _k938 = u_HL_HFE * _k937;
-    let _k939 = _k929 * _k235;
-    let _k940 = _k927 * _k234;
-    let _k941 = _k939 + _k940;
-    let _k942 = u_HL_HAA * _k941;
-    let _k943 = _k931 * _k232 + _k233 * _k934;
-    let _k944 = _k925 - u_HL_HFE * _k943;
-    let _k945 = 0.03745 * _k944;
-    let _k946 = 0.014 * _k925 + _k938 - _k233 * _k942 + _k945;
-    let _k947 = u_HL_KFE + u_HL_HFE + _k921 + _k922;
-    let _k948 = _k935 * _k232;
-    let _k949 = -(_k934 * _k232) + _k233 * _k931;
-    let _k950 = _k233 * _k932;
-    let _k951 = _k948 + 0.03745 * _k949 + _k950;
-    let _k952 = -(_k245 * _k951);
-    let _k953 = u_HL_HFE + _k921 + _k922;
-    let _k954 = _k933 + _k936 - (0.16 * _k953 + 0.03745 * _k943);
-    let _k955 = _k246 * _k954;
-    let _k956 = _k949 * _k245 + _k943 * _k246;
-    let _k957 = -(0.16 * _k947) + _k952 + _k955 - 0.008 * _k956;
-    let _k958 = _k233 * _k924;
-    let _k959 = -_k958 + u_HL_HFE * _k949;
-    let _k960 = u_HL_HAA * _k934;
-    let _k961 = -(0.03745 * _k959 + 0.16 * _k960);
-    let _k962 = _k948 + _k950;
-    let _k963 = -(u_HL_HFE * _k962);
-    let _k964 = _k942 * _k232 + 0.014 * _k958 + _k961 + _k963;
-    let _k965 = _k952 + _k955;
-    let _k966 = u_HL_KFE * _k965;
-    let _k967 = 0.16 * _k949;
-    let _k968 = _k246 * _k949 - _k943 * _k245;
-    let _k969 = _k939 + _k967 + 0.16 * _k968 + _k940;
-    let _k970 = -(_k245 * _k959) - u_HL_KFE * _k956 + _k944 * _k246;
-    let _k971 = _k946 * _k246 - _k957 * _k947 + _k964 * _k245 + _k966 + _k969 * _k968
-        + 0.008 * _k970;
-    let _k972 = _k245 * _k954;
-    let _k973 = _k246 * _k951;
-    let _k974 = _k972 + _k973 + 0.008 * _k968;
-    let _k975 = _k972 + _k973;
-    let _k976 = -(u_HL_KFE * _k975);
-    let _k977 = _k944 * _k245 + _k246 * _k959 + u_HL_KFE * _k968;
-    let _k978 = -(_k946 * _k245) + _k947 * _k974 + _k246 * _k964 + _k976 - _k969 * _k956
-        - 0.16 * _k960 - 0.008 * _k977;
-    let _k979 = _k928 + _k930;
-    let _k980 = u_HL_HAA * _k979;
-    let _k981 = 0.16 * _k944;
-    let _k982 = -(_k968 * _k974) + _k980 + _k956 * _k957 + _k981 + 0.16 * _k970;
-    let _k983 = _k971 * _k254 + _k978 * (-(_k253 * _k245) + _k252 * _k246)
-        + _k256 * _k982;
-    let _k984 = _k978 * (-(_k273 * _k245) + _k272 * _k246) + _k982 * _k266
-        + _k971 * _k274;
-    let _k985 = _k978 * (_k244 * _k246 - _k237 * _k245) + _k971 * _k247 + _k982 * _k239;
-    let _k986 = base_wz * _k337 - base_wy * _k336;
-    let _k987 = base_wx + u_HR_HAA;
-    let _k988 = -(_k343 * _k986) + _k987 * _k344;
-    let _k989 = base_vz - (_k861 + _k926);
-    let _k990 = _k989 * _k337;
-    let _k991 = -(_k929 * _k336);
-    let _k992 = _k990 - 0.014 * _k987 + _k991;
-    let _k993 = _k992 * _k344;
-    let _k994 = base_vx + 0.014 * _k986 + _k871;
-    let _k995 = _k994 * _k343;
-    let _k996 = -(0.03745 * _k988) + _k993 + _k995;
-    let _k997 = -(_k352 * _k996);
-    let _k998 = base_wy * _k337;
-    let _k999 = base_wz * _k336;
-    let _k1000 = u_HR_HFE + u_HR_KFE + _k998 + _k999;
-    let _k1001 = u_HR_HFE + _k998 + _k999;
-    let _k1002 = _k344 * _k986 + _k987 * _k343;
-    let _k1003 = _k994 * _k344;
-    let _k1004 = -(_k992 * _k343);
-    let _k1005 = -(0.16 * _k1001 - 0.03745 * _k1002) + _k1003 + _k1004;
-    let _k1006 = _k353 * _k1005;
-    let _k1007 = _k1002 * _k353 + _k352 * _k988;
-    let _k1008 = _k997 - 0.16 * _k1000 + _k1006 + 0.008 * _k1007;
-    let _k1009 = _k998 + _k999;
-    let _k1010 = u_HR_HAA * _k1009;
-    let _k1011 = _k343 * _k1010;
-    let _k1012 = -(u_HR_HFE * _k1002) + _k1011;
-    let _k1013 = _k344 * _k1010;
-    let _k1014 = u_HR_HFE * _k988 - _k1013;
-    let _k1015 = -(u_HR_KFE * _k1007) + _k1012 * _k353 - _k352 * _k1014;
-    let _k1016 = _k1003 + _k1004;
-    let _k1017 = u_HR_HFE * _k1016;
-    let _k1018 = _k989 * _k336;
-    let _k1019 = _k929 * _k337;
-    let _k1020 = _k1018 + _k1019;
-    let _k1021 = u_HR_HAA * _k1020;
-    let _k1022 = -(0.03745 * _k1012);
-    let _k1023 = -(0.014 * _k1011) + _k1017 - _k344 * _k1021 + _k1022;
-    let _k1024 = _k997 + _k1006;
-    let _k1025 = u_HR_KFE * _k1024;
-    let _k1026 = 0.16 * _k988;
-    let _k1027 = _k353 * _k988 - _k352 * _k1002;
-    let _k1028 = _k1026 + 0.16 * _k1027 + _k1018 + _k1019;
-    let _k1029 = u_HR_HAA * _k986;
-    let _k1030 = -(0.16 * _k1029 - 0.03745 * _k1014);
-    let _k1031 = _k993 + _k995;
-    let _k1032 = -(u_HR_HFE * _k1031);
-    let _k1033 = -(0.014 * _k1013) + _k1030 + _k1032 + _k343 * _k1021;
-    let _k1034 = -(_k1008 * _k1000) - 0.008 * _k1015 + _k353 * _k1023 + _k1025
-        + _k1028 * _k1027 + _k352 * _k1033;
-    let _k1035 = _k990 + _k991;
-    let _k1036 = u_HR_HAA * _k1035;
-    let _k1037 = _k352 * _k1005;
-    let _k1038 = _k353 * _k996;
-    let _k1039 = _k1037 - 0.008 * _k1027 + _k1038;
-    let _k1040 = 0.16 * _k1012;
-    let _k1041 = _k1036 - _k1039 * _k1027 + _k1040 + 0.16 * _k1015 + _k1008 * _k1007;
-    let _k1042 = u_HR_KFE * _k1027 + _k352 * _k1012 + _k353 * _k1014;
-    let _k1043 = _k1037 + _k1038;
-    let _k1044 = -(u_HR_KFE * _k1043);
-    let _k1045 = -(0.16 * _k1029) + _k1039 * _k1000 + 0.008 * _k1042 + _k1044
-        - _k1028 * _k1007 + _k353 * _k1033 - _k352 * _k1023;
-    let _k1046 = _k1034 * _k364 + _k1041 * _k338
-        + _k1045 * (_k363 * _k353 - _k352 * _k361);
-    let _k1047 = _k1041 * _k370 + _k1045 * (-(_k352 * _k373) + _k353 * _k377)
-        + _k378 * _k1034;
-    let _k1048 = _k1045 * (_k353 * _k354 - _k352 * _k348) + _k355 * _k1034
-        + _k1041 * _k341;
-    let _k1049 = 0.14853845 * _k827;
-    let _k1050 = _k1049 + 0.01169101578415 * _k795 + 2.0453744565e-6 * _k794;
-    let _k1051 = 9.81 * _k21 - _k828 - 19.62 * _k17;
-    let _k1052 = _k1051 * _k12;
-    let _k1053 = 19.62 * _k13;
-    let _k1054 = 0.014 * _k817 + _k1053;
-    let _k1055 = _k11 * _k1054;
-    let _k1056 = _k824 + _k1052 + _k1055 + _k829;
-    let _k1057 = _k12 * _k1054;
-    let _k1058 = -(_k11 * _k1051);
-    let _k1059 = _k1057 + _k1058 + _k832 + _k834;
-    let _k1060 = -(_k1056 * _k9) + _k1059 * _k10 + _k847;
-    let _k1061 = _k825 + _k826 + _k838;
-    let _k1062 = 0.0038482516772413 * _k839 + 0.03763607 * _k1061;
-    let _k1063 = 0.0002972952667644 * _k839 + 0.03763607 * _k846;
-    let _k1064 = 0.03763607 * _k1060 - 0.0002972952667644 * _k842 - _k1062 * _k796
-        - 0.0038482516772413 * _k831 + _k1063 * _k791;
-    let _k1065 = -(_k1064 * _k9);
-    let _k1066 = -(0.01169101578415 * _k800) - 0.0028754860404785 * _k794
-        + 0.14853845 * _k823;
-    let _k1067 = _k824 + _k1052 + _k1055;
-    let _k1068 = -(0.0002972952667644 * _k796) + 0.03763607 * _k836
-        - 0.0038482516772413 * _k791;
-    let _k1069 = _k1059 * _k9 + _k837 + _k10 * _k1056;
-    let _k1070 = -(_k1068 * _k791) + 0.0002972952667644 * _k822 + 0.03763607 * _k1069
-        + _k1062 * _k839;
-    let _k1071 = _k10 * _k1070;
-    let _k1072 = _k1050 * _k795 - 2.0453744565e-6 * _k831 + _k1065
-        + 0.0028754860404785 * _k821 - _k800 * _k1066 + 0.14853845 * _k1067 + _k1071;
-    let _k1073 = _k12 * _k1072;
-    let _k1074 = _k1057 + _k1058 + _k834;
-    let _k1075 = _k10 * _k1064;
-    let _k1076 = -(2.0453744565e-6 * _k800) + 0.0028754860404785 * _k795
-        + 0.14853845 * _k833;
-    let _k1077 = _k9 * _k1070;
-    let _k1078 = 0.14853845 * _k1074 + _k1075 - 0.01169101578415 * _k831 - _k1050 * _k794
-        + _k1076 * _k800 + _k1077 - 0.0028754860404785 * _k819;
-    let _k1079 = -(_k11 * _k1078);
-    let _k1080 = 0.014 * (_k1073 + _k1079);
-    let _k1081 = 0.0001636201578415 * _k831;
-    let _k1082 = base_vx + _k797;
-    let _k1083 = -(0.0014853845 * _k1082);
-    let _k1084 = _k1083 - 0.01169101578415 * _k827 + 0.001346088624323094 * _k792;
-    let _k1085 = _k1084 * _k816;
-    let _k1086 = 0.01169101578415 * _k850 + 0.001332094779323094 * _k816
-        + 0.0001636201578415 * _k793;
-    let _k1087 = -(_k1086 * _k792);
-    let _k1088 = 0.0002972952667644 * _k846 + 0.0038482516772413 * _k1061
-        + 0.0005446477058047093 * _k839;
-    let _k1089 = 3.3497340042275575e-5 * _k796 + 0.0005426192213171667 * _k791
-        - 0.0038482516772413 * _k836;
-    let _k1090 = -(_k1061 * _k1068) + 3.3497340042275575e-5 * _k831 - _k1088 * _k791
-        + _k1089 * _k839 - 0.0002972952667644 * _k1060 + 5.03848448754259e-6 * _k842
-        + _k836 * _k1062;
-    let _k1091 = 0.0038482516772413 * _k822;
-    let _k1092 = -(_k1063 * _k839);
-    let _k1093 = _k796 * _k1068;
-    let _k1094 = 19.62 * _k28;
-    let _k1095 = 9.81 * _k29;
-    let _k1096 = _k1094 + _k1095 + _k849 + _k851;
-    let _k1097 = 0.03763607 * _k1096;
-    let _k1098 = -(0.0002972952667644 * _k836) + 5.03848448754259e-6 * _k796
-        + 3.3497340042275575e-5 * _k791;
-    let _k1099 = _k1098 * _k791 - _k846 * _k1062 - _k1089 * _k796
-        + 0.0038482516772413 * _k1096 + _k1063 * _k1061 + 0.0005446477058047093 * _k822
-        + 0.0002972952667644 * _k1069;
-    let _k1100 = 0.0002730308797879413 * _k800 + 1.609852873477455e-7 * _k795
-        + 2.0453744565e-6 * _k827 + 8.590521094399053e-5 * _k794
-        - 0.0028754860404785 * _k823;
-    let _k1101 = -(0.01169101578415 * _k823) - 3.9595442777388946e-8 * _k795
-        + 0.0013320948074879001 * _k800 - 2.0453744565e-6 * _k833
-        + 0.0002730308797879413 * _k794;
-    let _k1102 = _k1094 + _k1095 + _k851;
-    let _k1103 = _k1076 * _k827 + _k1090 * _k9
-        + 0.16 * (_k1091 + _k1092 + _k1093 + _k1097) + _k10 * _k1099
-        + 0.0028754860404785 * _k1067 + _k1100 * _k800 - _k833 * _k1050 - _k1101 * _k794
-        + 0.03745 * (_k1065 + _k1071) + 0.01169101578415 * _k1102
-        + 1.609852873477455e-7 * _k819 + 0.0013868999621022783 * _k821
-        - 3.9595442777388946e-8 * _k831;
-    let _k1104 = _k12 * _k1103;
-    let _k1105 = 1.609852873477455e-7 * _k794 + 0.0013868999621022783 * _k795
-        - 3.9595442777388946e-8 * _k800 + 0.01169101578415 * _k827
-        + 0.0028754860404785 * _k833;
-    let _k1106 = _k1075 + _k1077;
-    let _k1107 = _k1101 * _k795 - _k827 * _k1066 + 1.609852873477455e-7 * _k821
-        + 8.590521094399053e-5 * _k819 - 0.0028754860404785 * _k1074 + _k10 * _k1090
-        - _k1099 * _k9 - _k800 * _k1105 + 2.0453744565e-6 * _k1102 + _k1050 * _k823
-        + 0.0002730308797879413 * _k831 - 0.03745 * _k1106;
-    let _k1108 = _k11 * _k1107;
-    let _k1109 = 0.0014853845 * _k1051;
-    let _k1110 = 0.0014853845 * _k793 + 0.01169101578415 * _k816 + 0.14853845 * _k850;
-    let _k1111 = _k827 * _k1110;
-    let _k1112 = _k1049 - 0.01169101578415 * _k792;
-    let _k1113 = -(_k850 * _k1112);
-    let _k1114 = tau_FL_HAA
-        - (_k1080 + _k1081 + _k1085 + _k1087 + _k1104 + _k1108 + _k1109 + _k1111
-            + _k1113);
-    let _k1115 = 0.01169101578415 * _k941;
-    let _k1116 = 1.609852873477455e-7 * _k943 + 0.0028754860404785 * _k962
-        + 0.0013868999621022783 * _k949 - 3.9595442777388946e-8 * _k953 + _k1115;
-    let _k1117 = _k943 * _k1116;
-    let _k1118 = _k939 + _k967 + _k940;
-    let _k1119 = 0.03763607 * _k1118 + 0.0038482516772413 * _k968;
-    let _k1120 = 0.03763607 * _k975 + 0.0002972952667644 * _k968;
-    let _k1121 = 0.014 * _k924 + _k1053;
-    let _k1122 = _k233 * _k1121;
-    let _k1123 = -_k942 + 9.81 * _k269 - 19.62 * _k270;
-    let _k1124 = -(_k1123 * _k232);
-    let _k1125 = _k1122 + _k1124 + _k961 + _k963;
-    let _k1126 = _k1121 * _k232;
-    let _k1127 = _k233 * _k1123;
-    let _k1128 = _k938 + _k1126 + _k945 + _k1127;
-    let _k1129 = _k976 + _k246 * _k1125 - _k1128 * _k245;
-    let _k1130 = -(0.0002972952667644 * _k977) - _k956 * _k1119
-        - 0.0038482516772413 * _k960 + _k1120 * _k947 + 0.03763607 * _k1129;
-    let _k1131 = _k1130 * _k246;
-    let _k1132 = _k1125 * _k245 + _k1128 * _k246 + _k966;
-    let _k1133 = -(0.0002972952667644 * _k956) + 0.03763607 * _k965
-        - 0.0038482516772413 * _k947;
-    let _k1134 = 0.03763607 * _k1132 + _k968 * _k1119 + 0.0002972952667644 * _k970
-        - _k1133 * _k947;
-    let _k1135 = _k1134 * _k245;
-    let _k1136 = _k1131 + _k1135;
-    let _k1137 = -(0.16 * _k1136);
-    let _k1138 = _k938 + _k1126 + _k1127;
-    let _k1139 = -(2.0453744565e-6 * _k1138);
-    let _k1140 = 3.3497340042275575e-5 * _k977;
-    let _k1141 = 0.0005446477058047093 * _k968 + 0.0038482516772413 * _k1118
-        + 0.0002972952667644 * _k975;
-    let _k1142 = _k1141 * _k956;
-    let _k1143 = _k1122 + _k1124 + _k963;
-    let _k1144 = -(0.01169101578415 * _k1143);
-    let _k1145 = -(0.0038482516772413 * _k1129);
-    let _k1146 = -(_k1120 * _k965);
-    let _k1147 = 0.0002730308797879413 * _k959;
-    let _k1148 = 0.0005426192213171667 * _k960;
-    let _k1149 = _k1133 * _k975;
-    let _k1150 = 1.609852873477455e-7 * _k949 + 2.0453744565e-6 * _k941
-        + 8.590521094399053e-5 * _k943 + 0.0002730308797879413 * _k953
-        - 0.0028754860404785 * _k937;
-    let _k1151 = -(_k949 * _k1150);
-    let _k1152 = -(0.01169101578415 * _k953) - 0.0028754860404785 * _k943
-        + 0.14853845 * _k937;
-    let _k1153 = _k1152 * _k962;
-    let _k1154 = -(2.0453744565e-6 * _k953) + 0.14853845 * _k962
-        + 0.0028754860404785 * _k949;
-    let _k1155 = -(_k1154 * _k937);
-    let _k1156 = 0.0013320948074879001 * _k960;
-    let _k1157 = -(3.9595442777388946e-8 * _k944);
-    let _k1158 = 3.3497340042275575e-5 * _k947 - 0.0002972952667644 * _k965
-        + 5.03848448754259e-6 * _k956;
-    let _k1159 = -(_k968 * _k1158);
-    let _k1160 = tau_HL_HFE
-        - ((_k1117 + _k1137 + _k1139 + _k1140 + _k1142 + _k1144 + _k1145 + _k1146
-            + _k1147 + _k1148 + _k1149 + _k1151 + _k1153 + _k1155 + _k1156 + _k1157)
-            + (_k1159));
-    let _k1161 = 9.81 * _k159 - 19.62 * _k160 - _k888;
-    let _k1162 = -(_k135 * _k1161);
-    let _k1163 = _k1053 - 0.014 * _k890;
-    let _k1164 = _k136 * _k1163;
-    let _k1165 = _k1162 + _k896 + _k900 + _k1164;
-    let _k1166 = _k135 * _k1163;
-    let _k1167 = _k136 * _k1161;
-    let _k1168 = _k886 + _k1166 + _k893 + _k1167;
-    let _k1169 = _k1165 * _k139 + _k910 - _k138 * _k1168;
-    let _k1170 = -(0.0038482516772413 * _k1169);
-    let _k1171 = 0.0005426192213171667 * _k899;
-    let _k1172 = _k863 + _k864 + _k865;
-    let _k1173 = -(0.0002972952667644 * _k909) + 0.0005446477058047093 * _k860
-        + 0.0038482516772413 * _k1172;
-    let _k1174 = _k903 * _k1173;
-    let _k1175 = -(3.3497340042275575e-5 * _k911);
-    let _k1176 = -(3.3497340042275575e-5 * _k902) + 5.03848448754259e-6 * _k903
-        + 0.0002972952667644 * _k883;
-    let _k1177 = -(_k1176 * _k860);
-    let _k1178 = 0.0002972952667644 * _k903 - 0.0038482516772413 * _k902
-        + 0.03763607 * _k883;
-    let _k1179 = _k1178 * _k909;
-    let _k1180 = 0.03763607 * _k909 - 0.0002972952667644 * _k860;
-    let _k1181 = -(_k1180 * _k883);
-    let _k1182 = tau_FR_KFE
-        - (_k1170 + _k1171 + _k1174 + _k1175 + _k1177 + _k1179 + _k1181);
-    let _k1183 = 9.81 * _k345 - _k1021 - 19.62 * _k346;
-    let _k1184 = -(0.0014853845 * _k1183);
-    let _k1185 = -(0.014 * _k1010) + _k1053;
-    let _k1186 = _k343 * _k1185;
-    let _k1187 = _k344 * _k1183;
-    let _k1188 = _k1186 + _k1017 + _k1187 + _k1022;
-    let _k1189 = -(_k343 * _k1183);
-    let _k1190 = _k344 * _k1185;
-    let _k1191 = _k1030 + _k1189 + _k1032 + _k1190;
-    let _k1192 = _k353 * _k1188 + _k352 * _k1191 + _k1025;
-    let _k1193 = _k1026 + _k1018 + _k1019;
-    let _k1194 = 0.03763607 * _k1193 + 0.0038482516772413 * _k1027;
-    let _k1195 = 0.0002972952667644 * _k1024 - 3.3497340042275575e-5 * _k1000
-        + 5.03848448754259e-6 * _k1007;
-    let _k1196 = 9.81 * _k340;
-    let _k1197 = 19.62 * _k339;
-    let _k1198 = _k1036 + _k1196 + _k1040 + _k1197;
-    let _k1199 = -(3.3497340042275575e-5 * _k1007) - 0.0038482516772413 * _k1024
-        + 0.0005426192213171667 * _k1000;
-    let _k1200 = -(0.0002972952667644 * _k1027) + 0.03763607 * _k1043;
-    let _k1201 = -(0.0002972952667644 * _k1192) - _k1043 * _k1194 + _k1000 * _k1195
-        + 0.0005446477058047093 * _k1015 + 0.0038482516772413 * _k1198 - _k1199 * _k1007
-        + _k1193 * _k1200;
-    let _k1202 = -(0.0002972952667644 * _k1043) + 0.0005446477058047093 * _k1027
-        + 0.0038482516772413 * _k1193;
-    let _k1203 = -(_k352 * _k1188) + _k1044 + _k353 * _k1191;
-    let _k1204 = 0.0002972952667644 * _k1007 + 0.03763607 * _k1024
-        - 0.0038482516772413 * _k1000;
-    let _k1205 = _k1024 * _k1194 + 5.03848448754259e-6 * _k1042 + _k1027 * _k1199
-        - _k1202 * _k1000 - 3.3497340042275575e-5 * _k1029 + 0.0002972952667644 * _k1203
-        - _k1193 * _k1204;
-    let _k1206 = -(0.0002730308797879413 * _k1002) + 2.0453744565e-6 * _k1031
-        - 3.9595442777388946e-8 * _k988 - 0.01169101578415 * _k1016
-        + 0.0013320948074879001 * _k1001;
-    let _k1207 = 0.0028754860404785 * _k1002 + 0.14853845 * _k1016
-        - 0.01169101578415 * _k1001;
-    let _k1208 = -(0.0002972952667644 * _k1015) + _k1027 * _k1194 - _k1000 * _k1204
-        + 0.03763607 * _k1192;
-    let _k1209 = _k352 * _k1208;
-    let _k1210 = _k1000 * _k1200 + 0.0002972952667644 * _k1042
-        - 0.0038482516772413 * _k1029 - _k1194 * _k1007 + 0.03763607 * _k1203;
-    let _k1211 = _k1210 * _k353;
-    let _k1212 = _k1209 + _k1211;
-    let _k1213 = 0.14853845 * _k1020;
-    let _k1214 = _k1213 + 0.01169101578415 * _k988 - 2.0453744565e-6 * _k1002;
-    let _k1215 = 0.01169101578415 * _k1020;
-    let _k1216 = -(1.609852873477455e-7 * _k1002) + _k1215
-        + 0.0013868999621022783 * _k988 - 0.0028754860404785 * _k1031
-        - 3.9595442777388946e-8 * _k1001;
-    let _k1217 = _k1036 + _k1196 + _k1197;
-    let _k1218 = _k1189 + _k1032 + _k1190;
-    let _k1219 = -(_k352 * _k1201) + _k1205 * _k353 + _k1206 * _k988
-        - 1.609852873477455e-7 * _k1012 - 0.0002730308797879413 * _k1029
-        - _k1207 * _k1020 + 0.03745 * _k1212 + _k1016 * _k1214 - _k1001 * _k1216
-        - 2.0453744565e-6 * _k1217 + 8.590521094399053e-5 * _k1014
-        + 0.0028754860404785 * _k1218;
-    let _k1220 = _k1219 * _k343;
-    let _k1221 = -(0.0014853845 * _k987) + 0.14853845 * _k1035
-        - 0.01169101578415 * _k1009;
-    let _k1222 = _k1020 * _k1221;
-    let _k1223 = 0.01169101578415 * _k986 + _k1213;
-    let _k1224 = -(_k1035 * _k1223);
-    let _k1225 = _k1186 + _k1017 + _k1187;
-    let _k1226 = -(_k352 * _k1210);
-    let _k1227 = _k1208 * _k353;
-    let _k1228 = 0.14853845 * _k1225 + _k1214 * _k988 - 0.0028754860404785 * _k1012
-        + _k1226 - _k1207 * _k1001 + _k1227 + 2.0453744565e-6 * _k1029;
-    let _k1229 = _k1228 * _k344;
-    let _k1230 = 0.14853845 * _k1031 + 2.0453744565e-6 * _k1001
-        - 0.0028754860404785 * _k988;
-    let _k1231 = -(0.01169101578415 * _k1029);
-    let _k1232 = _k1230 * _k1001 + 0.0028754860404785 * _k1014 + _k1231
-        + 0.14853845 * _k1218 - _k1002 * _k1214 + _k1209 + _k1211;
-    let _k1233 = -(_k343 * _k1232);
-    let _k1234 = -(0.014 * (_k1229 + _k1233));
-    let _k1235 = 0.001332094779323094 * _k1009 - 0.01169101578415 * _k1035
-        + 7.02001578415e-5 * _k987;
-    let _k1236 = -(_k986 * _k1235);
-    let _k1237 = base_vx + _k871;
-    let _k1238 = 0.0014853845 * _k1237;
-    let _k1239 = 0.001346088624323094 * _k986 + _k1238 + _k1215;
-    let _k1240 = _k1009 * _k1239;
-    let _k1241 = 0.01169101578415 * _k1217;
-    let _k1242 = -(0.0002730308797879413 * _k1001) + 0.0028754860404785 * _k1016
-        - 1.609852873477455e-7 * _k988 - 2.0453744565e-6 * _k1020
-        + 8.590521094399053e-5 * _k1002;
-    let _k1243 = _k1007 * _k1204;
-    let _k1244 = 0.03763607 * _k1198;
-    let _k1245 = 0.0038482516772413 * _k1015;
-    let _k1246 = -(_k1027 * _k1200);
-    let _k1247 = _k353 * _k1201 + _k1241 - 0.0028754860404785 * _k1225
-        - 0.03745 * (_k1226 + _k1227) + _k1230 * _k1020 - _k1214 * _k1031
-        - 3.9595442777388946e-8 * _k1029 - _k1206 * _k1002 + _k1242 * _k1001
-        + _k352 * _k1205 + 0.0013868999621022783 * _k1012
-        + 0.16 * (_k1243 + _k1244 + _k1245 + _k1246) - 1.609852873477455e-7 * _k1014;
-    let _k1248 = _k344 * _k1247;
-    let _k1249 = 7.02001578415e-5 * _k1029;
-    let _k1250 = tau_HR_HAA
-        - (_k1184 + _k1220 + _k1222 + _k1224 + _k1234 + _k1236 + _k1240 + _k1248
-            + _k1249);
-    let _k1251 = -(_k1063 * _k836);
-    let _k1252 = _k846 * _k1068;
-    let _k1253 = -(_k1098 * _k839);
-    let _k1254 = 3.3497340042275575e-5 * _k842;
-    let _k1255 = -(0.0038482516772413 * _k1060);
-    let _k1256 = _k1088 * _k796;
-    let _k1257 = 0.0005426192213171667 * _k831;
-    let _k1258 = tau_FL_KFE
-        - (_k1251 + _k1252 + _k1253 + _k1254 + _k1255 + _k1256 + _k1257);
-    let _k1259 = tau_HL_KFE
-        - (_k1140 + _k1142 + _k1145 + _k1146 + _k1148 + _k1149 + _k1159);
-    let _k1260 = 0.14853845 * _k887;
-    let _k1261 = _k1260 - 0.01169101578415 * _k857;
-    let _k1262 = -(_k857 * _k1261);
-    let _k1263 = 0.14853845 * _k941;
-    let _k1264 = 0.01169101578415 * _k949 + 2.0453744565e-6 * _k943 + _k1263;
-    let _k1265 = -(0.01169101578415 * _k960);
-    let _k1266 = -(0.0028754860404785 * _k959) + _k1131 + _k1135 + 0.14853845 * _k1143
-        - _k1264 * _k943 + _k953 * _k1154 + _k1265;
-    let _k1267 = _k233 * _k1266;
-    let _k1268 = _k1228 * _k343;
-    let _k1269 = 2.914324389 * _k13;
-    let _k1270 = 0.0014853845 * _k924;
-    let _k1271 = -(_k1130 * _k245);
-    let _k1272 = _k1134 * _k246;
-    let _k1273 = 0.0028754860404785 * _k944 + _k1264 * _k949 - 2.0453744565e-6 * _k960
-        + 0.14853845 * _k1138 + _k1271 + _k1272 - _k953 * _k1152;
-    let _k1274 = _k1273 * _k232;
-    let _k1275 = -(_k1223 * _k986);
-    let _k1276 = _k11 * _k1072;
-    let _k1277 = -(0.0014853845 * _k1010);
-    let _k1278 = -(0.0014853845 * _k890);
-    let _k1279 = -(_k792 * _k1112);
-    let _k1280 = -(0.01169101578415 * _k923) + 0.0014853845 * _k931 + 0.14853845 * _k979;
-    let _k1281 = _k923 * _k1280;
-    let _k1282 = 0.01169101578415 * _k889 + 0.14853845 * _k914 - 0.0014853845 * _k856;
-    let _k1283 = _k1282 * _k889;
-    let _k1284 = _k816 * _k1110;
-    let _k1285 = _k12 * _k1078;
-    let _k1286 = 0.0014853845 * _k817;
-    let _k1287 = _k886 + _k1166 + _k1167;
-    let _k1288 = 0.03763607 * _k1172 + 0.0038482516772413 * _k860;
-    let _k1289 = 0.0002972952667644 * _k911 + 0.03763607 * _k1169
-        - 0.0038482516772413 * _k899 - _k903 * _k1288 + _k902 * _k1180;
-    let _k1290 = -(_k138 * _k1289);
-    let _k1291 = _k1168 * _k139 + _k884 + _k1165 * _k138;
-    let _k1292 = -(0.0002972952667644 * _k905) - _k1178 * _k902 + _k1288 * _k860
-        + 0.03763607 * _k1291;
-    let _k1293 = _k1292 * _k139;
-    let _k1294 = _k1260 - 2.0453744565e-6 * _k859 + 0.01169101578415 * _k858;
-    let _k1295 = -(0.01169101578415 * _k879) + 0.0028754860404785 * _k859
-        + 0.14853845 * _k885;
-    let _k1296 = 0.14853845 * _k1287 + 2.0453744565e-6 * _k899 + _k1290 + _k1293
-        + _k858 * _k1294 - 0.0028754860404785 * _k892 - _k879 * _k1295;
-    let _k1297 = _k135 * _k1296;
-    let _k1298 = _k1009 * _k1221;
-    let _k1299 = _k1263 + 0.01169101578415 * _k934;
-    let _k1300 = -(_k1299 * _k934);
-    let _k1301 = _k139 * _k1289;
-    let _k1302 = _k1292 * _k138;
-    let _k1303 = _k1162 + _k896 + _k1164;
-    let _k1304 = 0.14853845 * _k895 - 0.0028754860404785 * _k858
-        + 2.0453744565e-6 * _k879;
-    let _k1305 = _k1301 + _k1302 + 0.14853845 * _k1303 + _k879 * _k1304
-        - 0.01169101578415 * _k899 + 0.0028754860404785 * _k898 - _k859 * _k1294;
-    let _k1306 = _k1305 * _k136;
-    let _k1307 = _k344 * _k1232;
-    let _k1308 = -(0.0028754860404785 * _k895) + 0.0013868999621022783 * _k858
-        - 3.9595442777388946e-8 * _k879 + 0.01169101578415 * _k887
-        - 1.609852873477455e-7 * _k859;
-    let _k1309 = _k859 * _k1308;
-    let _k1310 = 0.0013320948074879001 * _k899;
-    let _k1311 = _k1295 * _k895;
-    let _k1312 = -(_k885 * _k1304);
-    let _k1313 = _k1301 + _k1302;
-    let _k1314 = -(0.16 * _k1313);
-    let _k1315 = 2.0453744565e-6 * _k1287;
-    let _k1316 = -(3.9595442777388946e-8 * _k892);
-    let _k1317 = 8.590521094399053e-5 * _k859 - 2.0453744565e-6 * _k887
-        + 0.0028754860404785 * _k885 - 0.0002730308797879413 * _k879
-        - 1.609852873477455e-7 * _k858;
-    let _k1318 = -(_k858 * _k1317);
-    let _k1319 = -(0.0002730308797879413 * _k898);
-    let _k1320 = -(0.01169101578415 * _k1303);
-    let _k1321 = tau_FR_HFE
-        - ((_k1170 + _k1309 + _k1171 + _k1174 + _k1310 + _k1311 + _k1175 + _k1177
-            + _k1312 + _k1179 + _k1314 + _k1181 + _k1315 + _k1316 + _k1318 + _k1319)
-            + (_k1320));
-    let _k1322 = -(_k1100 * _k795);
-    let _k1323 = -(3.9595442777388946e-8 * _k821);
-    let _k1324 = -(_k1076 * _k823);
-    let _k1325 = -(0.01169101578415 * _k1074);
-    let _k1326 = 0.0002730308797879413 * _k819;
-    let _k1327 = _k833 * _k1066;
-    let _k1328 = -(0.16 * _k1106);
-    let _k1329 = -(2.0453744565e-6 * _k1067);
-    let _k1330 = 0.0013320948074879001 * _k831;
-    let _k1331 = _k794 * _k1105;
-    let _k1332 = tau_FL_HFE
-        - ((_k1322 + _k1323 + _k1324 + _k1251 + _k1325 + _k1252 + _k1326 + _k1327
-            + _k1253 + _k1328 + _k1329 + _k1254 + _k1330 + _k1255 + _k1331 + _k1256)
-            + (_k1257));
-    let _k1333 = 0.001346088624323094 * _k857 + _k1238 - 0.01169101578415 * _k887;
-    let _k1334 = _k889 * _k1333;
-    let _k1335 = -(_k914 * _k1261);
-    let _k1336 = 0.01169101578415 * _k914 + 0.001332094779323094 * _k889
-        - 0.0001636201578415 * _k856;
-    let _k1337 = -(_k857 * _k1336);
-    let _k1338 = _k1282 * _k887;
-    let _k1339 = -(_k1305 * _k135);
-    let _k1340 = _k136 * _k1296;
-    let _k1341 = -(0.014 * (_k1339 + _k1340));
-    let _k1342 = -(3.9595442777388946e-8 * _k858) + 2.0453744565e-6 * _k895
-        + 0.0013320948074879001 * _k879 - 0.01169101578415 * _k885
-        - 0.0002730308797879413 * _k859;
-    let _k1343 = 0.0005426192213171667 * _k902 - 0.0038482516772413 * _k883
-        - 3.3497340042275575e-5 * _k903;
-    let _k1344 = _k1288 * _k883 + 0.0002972952667644 * _k1169 + _k1343 * _k860
-        + 5.03848448754259e-6 * _k911 - _k902 * _k1173 - 3.3497340042275575e-5 * _k899
-        - _k1172 * _k1178;
-    let _k1345 = 0.0038482516772413 * _k905;
-    let _k1346 = -(_k1180 * _k860);
-    let _k1347 = 9.81 * _k166;
-    let _k1348 = 19.62 * _k165;
-    let _k1349 = _k1347 + _k915 + _k1348 + _k916;
-    let _k1350 = 0.03763607 * _k1349;
-    let _k1351 = _k1178 * _k903;
-    let _k1352 = -(_k1343 * _k903) - _k909 * _k1288 + 0.0005446477058047093 * _k905
-        - 0.0002972952667644 * _k1291 + 0.0038482516772413 * _k1349 + _k1172 * _k1180
-        + _k902 * _k1176;
-    let _k1353 = _k1347 + _k915 + _k1348;
-    let _k1354 = -(0.0028754860404785 * _k1287) - _k1342 * _k859
-        - 1.609852873477455e-7 * _k898 + _k1304 * _k887 + _k1344 * _k138
-        - 3.9595442777388946e-8 * _k899 + 0.0013868999621022783 * _k892
-        + 0.16 * (_k1345 + _k1346 + _k1350 + _k1351) - 0.03745 * (_k1290 + _k1293)
-        - _k1294 * _k895 + _k879 * _k1317 + _k139 * _k1352 + 0.01169101578415 * _k1353;
-    let _k1355 = _k136 * _k1354;
-    let _k1356 = -(0.0001636201578415 * _k899);
-    let _k1357 = -(0.0014853845 * _k1161);
-    let _k1358 = _k885 * _k1294 - 0.0002730308797879413 * _k899
-        + 8.590521094399053e-5 * _k898 - _k879 * _k1308 - 2.0453744565e-6 * _k1353
-        - _k138 * _k1352 + _k858 * _k1342 - _k887 * _k1295 - 1.609852873477455e-7 * _k892
-        + 0.03745 * _k1313 + _k1344 * _k139 + 0.0028754860404785 * _k1303;
-    let _k1359 = _k135 * _k1358;
-    let _k1360 = tau_FR_HAA
-        - (_k1334 + _k1335 + _k1337 + _k1338 + _k1341 + _k1355 + _k1356 + _k1357
-            + _k1359);
-    let _k1361 = _k1043 * _k1204;
-    let _k1362 = -(0.0038482516772413 * _k1203);
-    let _k1363 = _k1202 * _k1007;
-    let _k1364 = -(_k1024 * _k1200);
-    let _k1365 = 0.0005426192213171667 * _k1029;
-    let _k1366 = -(3.3497340042275575e-5 * _k1042);
-    let _k1367 = -(_k1027 * _k1195);
-    let _k1368 = tau_HR_KFE
-        - (_k1361 + _k1362 + _k1363 + _k1364 + _k1365 + _k1366 + _k1367);
-    let _k1369 = _k1280 * _k941;
-    let _k1370 = 0.001332094779323094 * _k923 - 7.02001578415e-5 * _k931
-        - 0.01169101578415 * _k979;
-    let _k1371 = -(_k1370 * _k934);
-    let _k1372 = -(7.02001578415e-5 * _k960);
-    let _k1373 = 0.001346088624323094 * _k934 + _k1083 + _k1115;
-    let _k1374 = _k923 * _k1373;
-    let _k1375 = 0.0002730308797879413 * _k943 - 2.0453744565e-6 * _k962
-        - 0.01169101578415 * _k937 + 0.0013320948074879001 * _k953
-        - 3.9595442777388946e-8 * _k949;
-    let _k1376 = -(0.0038482516772413 * _k965) + 0.0005426192213171667 * _k947
-        + 3.3497340042275575e-5 * _k956;
-    let _k1377 = 3.3497340042275575e-5 * _k960 + _k1119 * _k965 - _k1133 * _k1118
-        + 5.03848448754259e-6 * _k977 - _k1141 * _k947 - 0.0002972952667644 * _k1129
-        + _k968 * _k1376;
-    let _k1378 = 19.62 * _k265;
-    let _k1379 = 9.81 * _k264;
-    let _k1380 = _k980 + _k981 + _k1378 + _k1379;
-    let _k1381 = _k947 * _k1158 + _k1120 * _k1118 - _k956 * _k1376
-        + 0.0002972952667644 * _k1132 + 0.0005446477058047093 * _k970
-        + 0.0038482516772413 * _k1380 - _k975 * _k1119;
-    let _k1382 = _k980 + _k1378 + _k1379;
-    let _k1383 = _k949 * _k1375 + _k1264 * _k937 + _k1377 * _k246
-        - 0.0028754860404785 * _k1143 - _k1152 * _k941 - 0.03745 * _k1136
-        - _k1381 * _k245 + 8.590521094399053e-5 * _k959 - _k953 * _k1116
-        + 2.0453744565e-6 * _k1382 + 0.0002730308797879413 * _k960
-        + 1.609852873477455e-7 * _k944;
-    let _k1384 = _k1383 * _k232;
-    let _k1385 = -(_k979 * _k1299);
-    let _k1386 = -(_k232 * _k1266);
-    let _k1387 = _k233 * _k1273;
-    let _k1388 = 0.014 * (_k1386 + _k1387);
-    let _k1389 = 0.0014853845 * _k1123;
-    let _k1390 = 0.03763607 * _k1380;
-    let _k1391 = -(_k1120 * _k968);
-    let _k1392 = _k956 * _k1133;
-    let _k1393 = 0.0038482516772413 * _k970;
-    let _k1394 = 0.01169101578415 * _k1382;
-    let _k1395 = 0.0028754860404785 * _k1138 + _k1154 * _k941
-        + 0.0013868999621022783 * _k944 - _k1264 * _k962 + _k1381 * _k246
-        - 3.9595442777388946e-8 * _k960 + 0.03745 * (_k1271 + _k1272)
-        + 1.609852873477455e-7 * _k959 + 0.16 * (_k1390 + _k1391 + _k1392 + _k1393)
-        + _k1377 * _k245 + _k1394 - _k943 * _k1375 + _k953 * _k1150;
-    let _k1396 = _k233 * _k1395;
-    let _k1397 = tau_HL_HAA
-        - (_k1369 + _k1371 + _k1372 + _k1374 + _k1384 + _k1385 + _k1388 + _k1389
-            + _k1396);
-    let _k1398 = -(_k1242 * _k988);
-    let _k1399 = _k1002 * _k1216;
-    let _k1400 = -(0.16 * _k1212);
-    let _k1401 = -(3.9595442777388946e-8 * _k1012);
-    let _k1402 = _k1207 * _k1031;
-    let _k1403 = -(0.0002730308797879413 * _k1014);
-    let _k1404 = -(_k1016 * _k1230);
-    let _k1405 = -(0.01169101578415 * _k1218);
-    let _k1406 = 0.0013320948074879001 * _k1029;
-    let _k1407 = 2.0453744565e-6 * _k1225;
-    let _k1408 = tau_HR_HFE
-        - ((_k1361 + _k1362 + _k1398 + _k1363 + _k1399 + _k1400 + _k1401 + _k1364
-            + _k1402 + _k1403 + _k1365 + _k1404 + _k1366 + _k1405 + _k1367 + _k1406)
-            + (_k1407));
-    let _k1409 = -(_k122 * _k1114) - _k1160 * _k321 - _k196 * _k1182 - _k1250 * _k401
-        - _k1258 * _k89 - _k1259 * _k300
-        + (base_fx
-            - ((_k1262 + _k1267 + _k1268 + 22.7817808542 * _k13 + _k1269 + _k1269
-                + _k1269 + _k1269 + _k1270 + _k1274 + _k1275 + _k1276 + _k1277 + _k1278
-                + 1.16115091 * base_vz * base_wy + _k1279)
-                + (-(1.16115091 * base_vy * base_wz) + _k1281 + _k1283 + _k1284 + _k1285
-                    + _k1286 + _k1297 + _k1298 + _k1300 + _k1306 + _k1307)))
-        - _k217 * _k1321 - _k1332 * _k113 - _k1360 * _k226 - _k1368 * _k431
-        - _k1397 * _k330 - _k422 * _k1408;
-    let _k1410 = 0.14853845 * _k1082;
-    let _k1411 = -(0.0014853845 * _k792) + _k1410;
-    let _k1412 = 0.14853845 * _k1102;
-    let _k1413 = -(_k793 * _k1110) + _k1091 + 0.01169101578415 * _k817 - _k1076 * _k795
-        + _k1092 + _k792 * _k1411 + 2.0453744565e-6 * _k819 + _k1412 + _k1412
-        + _k794 * _k1066 + _k1093 + 0.01169101578415 * _k821 + _k1097;
-    let _k1414 = _k1413 * _k4;
-    let _k1415 = _k1073 + 0.01169101578415 * _k831 + _k1079 + _k793 * _k1112
-        - _k816 * _k1411 + 0.14853845 * _k1051;
-    let _k1416 = -(_k1415 * _k3);
-    let _k1417 = 0.14853845 * _k1237;
-    let _k1418 = _k1417 + 0.0014853845 * _k986;
-    let _k1419 = _k1231 + _k1229 - _k1418 * _k1009 + 0.14853845 * _k1183 + _k1233
-        + _k987 * _k1223;
-    let _k1420 = -(_k336 * _k1419);
-    let _k1421 = 0.14853845 * _k1353;
-    let _k1422 = _k1417 + 0.0014853845 * _k857;
-    let _k1423 = _k859 * _k1295 + 0.01169101578415 * _k892 + _k1421 + _k1421
-        - _k1282 * _k856 + 0.01169101578415 * _k890 + _k1345 + _k1346 - _k858 * _k1304
-        + _k857 * _k1422 - 2.0453744565e-6 * _k898 + _k1350 + _k1351;
-    let _k1424 = _k129 * _k1423;
-    let _k1425 = _k1339 + _k1340 - _k1422 * _k889 + 0.14853845 * _k1161 + _k856 * _k1261
-        + 0.01169101578415 * _k899;
-    let _k1426 = -(_k1425 * _k128);
-    let _k1427 = 0.14853845 * _k1217;
-    let _k1428 = _k1002 * _k1207 + _k1243 - 2.0453744565e-6 * _k1014 + _k1418 * _k986
-        + _k1244 + _k1245 + _k1246 - 0.01169101578415 * _k1010 - _k1230 * _k988
-        - _k987 * _k1221 + 0.01169101578415 * _k1012 + _k1427 + _k1427;
-    let _k1429 = _k1428 * _k337;
-    let _k1430 = -(0.0014853845 * _k934) + _k1410;
-    let _k1431 = _k1386 + _k1387 + 0.14853845 * _k1123 - _k923 * _k1430 + _k1265
-        + _k1299 * _k931;
-    let _k1432 = -(_k1431 * _k234);
-    let _k1433 = 0.14853845 * _k1382;
-    let _k1434 = _k1433 + _k1433 + _k1390 + _k1391 + 2.0453744565e-6 * _k959
-        + 0.01169101578415 * _k944 + _k1392 - _k1154 * _k949 - 0.01169101578415 * _k924
-        - _k931 * _k1280 + _k1152 * _k943 + _k1430 * _k934 + _k1393;
-    let _k1435 = _k1434 * _k235;
-    let _k1436 = -(_k1408 * _k423) - _k1114 * _k123 - _k218 * _k1321 - _k432 * _k1368
-        - _k1258 * _k90 - _k1160 * _k322 - _k1360 * _k227
-        + (base_fy
-            - (_k1414 - 1.16115091 * base_vz * base_wx + _k1416 + _k1420 + _k1424
-                + _k1426 + _k1429 + 22.7817808542 * _k16 + 1.16115091 * base_vx * base_wz
-                + _k1432 + _k1435)) - _k1397 * _k331 - _k197 * _k1182 - _k114 * _k1332
-        - _k301 * _k1259 - _k1250 * _k402;
-    let _k1437 = _k1423 * _k128;
-    let _k1438 = _k1413 * _k3;
-    let _k1439 = _k1428 * _k336;
-    let _k1440 = _k1434 * _k234;
-    let _k1441 = _k1431 * _k235;
-    let _k1442 = _k1415 * _k4;
-    let _k1443 = _k337 * _k1419;
-    let _k1444 = _k1425 * _k129;
-    let _k1445 = -(_k1397 * _k332) - _k228 * _k1360 - _k1321 * _k219 - _k1182 * _k198
-        - _k1250 * _k403 - _k1160 * _k323 - _k124 * _k1114 - _k1332 * _k115
-        - _k91 * _k1258 - _k433 * _k1368
-        + (base_fz
-            - (_k1437 + _k1438 + _k1439 + _k1440 + _k1441 + _k1442
-                + 1.16115091 * base_vy * base_wx + _k1443
-                - 1.16115091 * base_vx * base_wy + _k1444 + 11.3908904271 * _k20))
-        - _k1408 * _k424 - _k302 * _k1259;
-    let _k1446 = _k1440 + _k1441;
-    let _k1447 = base_vy * base_vz;
-    let _k1448 = _k1437 + _k1444;
-    let _k1449 = base_wy * base_wz;
-    let _k1450 = _k1439 + _k1443;
-    let _k1451 = _k1438 + _k1442;
-    let _k1452 = -(_k1408 * _k425) - _k1182 * _k205 - _k1360 * _k229 - _k220 * _k1321
-        - _k1397 * _k333 - _k1160 * _k324 - _k1259 * _k309 - _k434 * _k1368
-        - _k1258 * _k101
-        + (base_mx
-            - ((_k1334 + _k1080 + 0.0875 * _k1446 + _k1369 + _k1371 - 1.16115091 * _k1447
-                + _k1335 + _k1184 + _k1081 + _k1085 + _k1220 + _k1372 + _k1374
-                - 0.0875 * _k1448 + _k1337 + _k1087)
-                + (_k1384 - 0.01938108 * _k1449 + _k1385 + _k1338 + _k1388 + _k1222
-                    + _k1224 - 0.0875 * _k1450 + _k1389 + 0.02476124 * _k1449 + _k1104
-                    + 0.0875 * _k1451 + 1.16115091 * _k1447 + _k1234 + _k1341 + _k1108)
-                + (_k1236 + _k1109 + _k1111 + _k1240 + _k1248 + _k1396 + _k1355 + _k1356
-                    + _k1113 + _k1249 + _k1357 + _k1359))) - _k1332 * _k116
-        - _k410 * _k1250 - _k1114 * _k125;
-    let _k1453 = base_wx * base_wz;
-    let _k1454 = -(0.02914324389 * _k13);
-    let _k1455 = 0.0014853845 * _k850 + 0.0001636201578415 * _k816
-        + 4.5093845e-5 * _k793;
-    let _k1456 = _k1082 * _k1112 - _k827 * _k1411 - 0.01169101578415 * _k1102
-        + _k1107 * _k12 + _k1454 + _k1086 * _k793 - 0.014 * (_k1276 + _k1285)
-        - 0.001346088624323094 * _k817 - _k1455 * _k816 - _k11 * _k1103;
-    let _k1457 = 4.5093845e-5 * _k931 - 7.02001578415e-5 * _k923 + 0.0014853845 * _k979;
-    let _k1458 = (_k1117 + _k1137 + _k1139 - _k1280 * _k1082 + _k1140 + _k1142 + _k1144
-        + _k979 * _k1430 + _k1145 + _k1146 - _k931 * _k1373 + _k1147 + _k1148
-        + _k1457 * _k934 + 0.001332094779323094 * _k960 + _k1149)
-        + (_k1151 + _k1153 + _k1155 - 0.01169101578415 * _k1123 + _k1156 + _k1157
-            + _k1159);
-    let _k1459 = (_k1322 + _k1323 + _k1324 + _k1251 - _k1082 * _k1110
-        + 0.01169101578415 * _k1051 + _k1455 * _k792 + _k1325 + _k1252 + _k1326 + _k1327
-        + _k1253 + _k1328 + 0.001332094779323094 * _k831 + _k1329 + _k850 * _k1411)
-        + (_k1254 + _k1330 + _k1255 + _k1331 + _k1256 + _k1257 - _k1084 * _k793);
-    let _k1460 = -(0.0001636201578415 * _k889) + 4.5093845e-5 * _k856
-        - 0.0014853845 * _k914;
-    let _k1461 = (_k1170 + _k1309 - _k1237 * _k1282 + _k1171 + _k1174 - _k856 * _k1333
-        + 0.01169101578415 * _k1161 + _k1310 + _k1311 + _k1175 + _k1177 + _k1312 + _k1179
-        + _k914 * _k1422 + _k1314 + _k1181)
-        + (_k1315 + _k1316 + _k1318 + _k1319 + 0.001332094779323094 * _k899
-            + _k857 * _k1460 + _k1320);
-    let _k1462 = -(0.001346088624323094 * _k924) + _k1454 + _k233 * _k1383
-        + _k1299 * _k1082 - _k1395 * _k232 - _k1457 * _k923 - 0.014 * (_k1267 + _k1274)
-        + _k931 * _k1370 - _k1430 * _k941 + _k1394;
-    let _k1463 = 0.02914324389 * _k13;
-    let _k1464 = _k136 * _k1358 - 0.01169101578415 * _k1353 + 0.014 * (_k1297 + _k1306)
-        + _k1237 * _k1261 - 0.001346088624323094 * _k890 - _k1422 * _k887
-        + _k856 * _k1336 + _k1463 - _k889 * _k1460 - _k135 * _k1354;
-    let _k1465 = base_vx * base_vz;
-    let _k1466 = 7.02001578415e-5 * _k1009 - 0.0014853845 * _k1035
-        + 4.5093845e-5 * _k987;
-    let _k1467 = _k1241 - _k343 * _k1247 - _k1466 * _k1009 - _k1418 * _k1020
-        + _k987 * _k1235 + _k1219 * _k344 + _k1237 * _k1223 + _k1463
-        - 0.001346088624323094 * _k1010 + 0.014 * (_k1268 + _k1307);
-    let _k1468 = (_k1361 + _k1362 + _k1398 + _k1418 * _k1035 + _k1363 + _k1399 + _k1400
-        + _k1401 - _k1237 * _k1221 - _k987 * _k1239 + _k1364 + _k1402 + _k1403
-        + 0.001332094779323094 * _k1029 + _k1365 + _k1404)
-        + (_k1366 + _k1405 + _k1466 * _k986 - 0.01169101578415 * _k1183 + _k1367 + _k1406
-            + _k1407);
-    let _k1469 = -(_k1160 * _k325) - _k1360 * _k230 - _k1408 * _k426
-        + (base_my
-            - (-(0.02476124 * _k1453) - _k3 * _k1456 + _k235 * _k1458 + _k1459 * _k4
-                - 0.1946 * _k1448 + _k1461 * _k129 + 0.1946 * _k1450 - _k1462 * _k234
-                - 0.1946 * _k1451 - _k1464 * _k128 - 1.16115091 * _k1465
-                + 0.1946 * _k1446 + 0.00578574 * _k1453 - _k336 * _k1467
-                + 1.16115091 * _k1465 + _k1468 * _k337)) - _k1397 * _k334
-        - _k313 * _k1259 - _k1258 * _k105 - _k1332 * _k117 - _k1250 * _k414
-        - _k1321 * _k221 - _k1182 * _k209 - _k126 * _k1114 - _k435 * _k1368;
-    let _k1470 = base_wx * base_wy;
-    let _k1471 = base_vx * base_vy;
-    let _k1472 = base_mz
-        - ((_k1464 * _k129
-            + 0.0875 * (_k1262 + _k1269 + _k1278 + _k1283 + _k1297 + _k1306)
-            + _k1468 * _k336 - 0.1946 * (_k1432 + _k1435) + 0.1946 * (_k1424 + _k1426)
-            + _k234 * _k1458 - 0.00578574 * _k1470 + _k1462 * _k235 - 1.16115091 * _k1471
-            - 0.0875 * (_k1269 + _k1276 + _k1279 + _k1284 + _k1285 + _k1286)
-            + 0.01938108 * _k1470 + _k337 * _k1467 + _k3 * _k1459
-            + 0.0875 * (_k1268 + _k1269 + _k1275 + _k1277 + _k1298 + _k1307)
-            + 1.16115091 * _k1471 + 0.1946 * (_k1414 + _k1416))
-            + (-(0.0875 * (_k1267 + _k1269 + _k1270 + _k1274 + _k1281 + _k1300))
-                + _k1461 * _k128 + _k4 * _k1456 - 0.1946 * (_k1420 + _k1429)));
-    t_matrix[0][0] = _k89;
-    t_matrix[0][1] = _k90;
-    t_matrix[0][2] = _k91;
-    t_matrix[0][3] = _k101;
-    t_matrix[0][4] = _k105;
-    t_matrix[0][5] = _k109;
-    t_matrix[0][6] = 1.0;
-    t_matrix[0][7] = 0.0;
-    t_matrix[0][8] = 0.0;
-    t_matrix[0][9] = 0.0;
-    t_matrix[0][10] = 0.0;
-    t_matrix[0][11] = 0.0;
-    t_matrix[0][12] = 0.0;
-    t_matrix[0][13] = 0.0;
-    t_matrix[0][14] = 0.0;
-    t_matrix[0][15] = 0.0;
-    t_matrix[0][16] = 0.0;
-    t_matrix[0][17] = 0.0;
-    t_matrix[1][0] = _k113;
-    t_matrix[1][1] = _k114;
-    t_matrix[1][2] = _k115;
-    t_matrix[1][3] = _k116;
-    t_matrix[1][4] = _k117;
-    t_matrix[1][5] = _k118;
-    t_matrix[1][6] = 0.0;
-    t_matrix[1][7] = 1.0;
-    t_matrix[1][8] = 0.0;
-    t_matrix[1][9] = 0.0;
-    t_matrix[1][10] = 0.0;
-    t_matrix[1][11] = 0.0;
-    t_matrix[1][12] = 0.0;
-    t_matrix[1][13] = 0.0;
-    t_matrix[1][14] = 0.0;
-    t_matrix[1][15] = 0.0;
-    t_matrix[1][16] = 0.0;
-    t_matrix[1][17] = 0.0;
-    t_matrix[2][0] = _k122;
-    t_matrix[2][1] = _k123;
-    t_matrix[2][2] = _k124;
-    t_matrix[2][3] = _k125;
-    t_matrix[2][4] = _k126;
-    t_matrix[2][5] = _k127;
-    t_matrix[2][6] = 0.0;
-    t_matrix[2][7] = 0.0;
-    t_matrix[2][8] = 1.0;
-    t_matrix[2][9] = 0.0;
-    t_matrix[2][10] = 0.0;
-    t_matrix[2][11] = 0.0;
-    t_matrix[2][12] = 0.0;
-    t_matrix[2][13] = 0.0;
-    t_matrix[2][14] = 0.0;
-    t_matrix[2][15] = 0.0;
-    t_matrix[2][16] = 0.0;
-    t_matrix[2][17] = 0.0;
-    t_matrix[3][0] = _k196;
-    t_matrix[3][1] = _k197;
-    t_matrix[3][2] = _k198;
-    t_matrix[3][3] = _k205;
-    t_matrix[3][4] = _k209;
-    t_matrix[3][5] = _k213;
-    t_matrix[3][6] = 0.0;
-    t_matrix[3][7] = 0.0;
-    t_matrix[3][8] = 0.0;
-    t_matrix[3][9] = 1.0;
-    t_matrix[3][10] = 0.0;
-    t_matrix[3][11] = 0.0;
-    t_matrix[3][12] = 0.0;
-    t_matrix[3][13] = 0.0;
-    t_matrix[3][14] = 0.0;
-    t_matrix[3][15] = 0.0;
-    t_matrix[3][16] = 0.0;
-    t_matrix[3][17] = 0.0;
-    t_matrix[4][0] = _k217;
-    t_matrix[4][1] = _k218;
-    t_matrix[4][2] = _k219;
-    t_matrix[4][3] = _k220;
-    t_matrix[4][4] = _k221;
-    t_matrix[4][5] = _k222;
-    t_matrix[4][6] = 0.0;
-    t_matrix[4][7] = 0.0;
-    t_matrix[4][8] = 0.0;
-    t_matrix[4][9] = 0.0;
-    t_matrix[4][10] = 1.0;
-    t_matrix[4][11] = 0.0;
-    t_matrix[4][12] = 0.0;
-    t_matrix[4][13] = 0.0;
-    t_matrix[4][14] = 0.0;
-    t_matrix[4][15] = 0.0;
-    t_matrix[4][16] = 0.0;
-    t_matrix[4][17] = 0.0;
-    t_matrix[5][0] = _k226;
-    t_matrix[5][1] = _k227;
-    t_matrix[5][2] = _k228;
-    t_matrix[5][3] = _k229;
-    t_matrix[5][4] = _k230;
-    t_matrix[5][5] = _k231;
-    t_matrix[5][6] = 0.0;
-    t_matrix[5][7] = 0.0;
-    t_matrix[5][8] = 0.0;
-    t_matrix[5][9] = 0.0;
-    t_matrix[5][10] = 0.0;
-    t_matrix[5][11] = 1.0;
-    t_matrix[5][12] = 0.0;
-    t_matrix[5][13] = 0.0;
-    t_matrix[5][14] = 0.0;
-    t_matrix[5][15] = 0.0;
-    t_matrix[5][16] = 0.0;
-    t_matrix[5][17] = 0.0;
-    t_matrix[6][0] = _k300;
-    t_matrix[6][1] = _k301;
-    t_matrix[6][2] = _k302;
-    t_matrix[6][3] = _k309;
-    t_matrix[6][4] = _k313;
-    t_matrix[6][5] = _k317;
-    t_matrix[6][6] = 0.0;
-    t_matrix[6][7] = 0.0;
-    t_matrix[6][8] = 0.0;
-    t_matrix[6][9] = 0.0;
-    t_matrix[6][10] = 0.0;
-    t_matrix[6][11] = 0.0;
-    t_matrix[6][12] = 1.0;
-    t_matrix[6][13] = 0.0;
-    t_matrix[6][14] = 0.0;
-    t_matrix[6][15] = 0.0;
-    t_matrix[6][16] = 0.0;
-    t_matrix[6][17] = 0.0;
-    t_matrix[7][0] = _k321;
-    t_matrix[7][1] = _k322;
-    t_matrix[7][2] = _k323;
-    t_matrix[7][3] = _k324;
-    t_matrix[7][4] = _k325;
-    t_matrix[7][5] = _k326;
-    t_matrix[7][6] = 0.0;
-    t_matrix[7][7] = 0.0;
-    t_matrix[7][8] = 0.0;
-    t_matrix[7][9] = 0.0;
-    t_matrix[7][10] = 0.0;
-    t_matrix[7][11] = 0.0;
-    t_matrix[7][12] = 0.0;
-    t_matrix[7][13] = 1.0;
-    t_matrix[7][14] = 0.0;
-    t_matrix[7][15] = 0.0;
-    t_matrix[7][16] = 0.0;
-    t_matrix[7][17] = 0.0;
-    t_matrix[8][0] = _k330;
-    t_matrix[8][1] = _k331;
-    t_matrix[8][2] = _k332;
-    t_matrix[8][3] = _k333;
-    t_matrix[8][4] = _k334;
-    t_matrix[8][5] = _k335;
-    t_matrix[8][6] = 0.0;
-    t_matrix[8][7] = 0.0;
-    t_matrix[8][8] = 0.0;
-    t_matrix[8][9] = 0.0;
-    t_matrix[8][10] = 0.0;
-    t_matrix[8][11] = 0.0;
-    t_matrix[8][12] = 0.0;
-    t_matrix[8][13] = 0.0;
-    t_matrix[8][14] = 1.0;
-    t_matrix[8][15] = 0.0;
-    t_matrix[8][16] = 0.0;
-    t_matrix[8][17] = 0.0;
-    t_matrix[9][0] = _k401;
-    t_matrix[9][1] = _k402;
-    t_matrix[9][2] = _k403;
-    t_matrix[9][3] = _k410;
-    t_matrix[9][4] = _k414;
-    t_matrix[9][5] = _k418;
-    t_matrix[9][6] = 0.0;
-    t_matrix[9][7] = 0.0;
-    t_matrix[9][8] = 0.0;
-    t_matrix[9][9] = 0.0;
-    t_matrix[9][10] = 0.0;
-    t_matrix[9][11] = 0.0;
-    t_matrix[9][12] = 0.0;
-    t_matrix[9][13] = 0.0;
-    t_matrix[9][14] = 0.0;
-    t_matrix[9][15] = 1.0;
-    t_matrix[9][16] = 0.0;
-    t_matrix[9][17] = 0.0;
-    t_matrix[10][0] = _k422;
-    t_matrix[10][1] = _k423;
-    t_matrix[10][2] = _k424;
-    t_matrix[10][3] = _k425;
-    t_matrix[10][4] = _k426;
-    t_matrix[10][5] = _k427;
-    t_matrix[10][6] = 0.0;
-    t_matrix[10][7] = 0.0;
-    t_matrix[10][8] = 0.0;
-    t_matrix[10][9] = 0.0;
-    t_matrix[10][10] = 0.0;
-    t_matrix[10][11] = 0.0;
-    t_matrix[10][12] = 0.0;
-    t_matrix[10][13] = 0.0;
-    t_matrix[10][14] = 0.0;
-    t_matrix[10][15] = 0.0;
-    t_matrix[10][16] = 1.0;
-    t_matrix[10][17] = 0.0;
-    t_matrix[11][0] = _k431;
-    t_matrix[11][1] = _k432;
-    t_matrix[11][2] = _k433;
-    t_matrix[11][3] = _k434;
-    t_matrix[11][4] = _k435;
-    t_matrix[11][5] = _k436;
-    t_matrix[11][6] = 0.0;
-    t_matrix[11][7] = 0.0;
-    t_matrix[11][8] = 0.0;
-    t_matrix[11][9] = 0.0;
-    t_matrix[11][10] = 0.0;
-    t_matrix[11][11] = 0.0;
-    t_matrix[11][12] = 0.0;
-    t_matrix[11][13] = 0.0;
-    t_matrix[11][14] = 0.0;
-    t_matrix[11][15] = 0.0;
-    t_matrix[11][16] = 0.0;
-    t_matrix[11][17] = 1.0;
-    t_matrix[12][0] = 2.50000279 - _k89 * _k437 - _k422 * _k440 - _k443 * _k113
-        - _k444 * _k300 - _k447 * _k321 - _k448 * _k431 - _k196 * _k449 - _k452 * _k217;
-    t_matrix[12][1] = _k422 * _k456 + _k460 * _k217 - _k462 * _k401 - _k464 * _k122
-        + _k321 * _k468 + _k470 * _k431 + _k300 * _k472 - _k474 * _k330 + _k89 * _k476
-        + _k480 * _k113 - _k226 * _k482 + _k196 * _k484;
-    t_matrix[12][2] = -(_k89 * _k485) - _k431 * _k486 - _k321 * _k487 - _k196 * _k488
-        - _k489 * _k113 - _k330 * _k492 - _k217 * _k493 - _k422 * _k494 - _k497 * _k122
-        - _k500 * _k401 - _k501 * _k300 - _k226 * _k504;
-    t_matrix[12][3] = -(_k516 * _k217) - _k422 * _k526 - _k196 * _k532 - _k89 * _k542
-        - _k548 * _k113 - _k330 * _k565 - _k300 * _k575 - _k226 * _k593 - _k610 * _k122
-        - _k321 * _k616 - _k622 * _k431 - _k401 * _k639;
-    t_matrix[12][4] = -(_k217 * _k645) - _k196 * _k648 - _k226 * _k655 - _k660 * _k113
-        - _k667 * _k122 - _k330 * _k674 - _k321 * _k679 + _k684 - _k300 * _k687
-        - _k401 * _k694 - _k89 * _k697 - _k422 * _k702 - _k705 * _k431;
-    t_matrix[12][5] = -(_k422 * _k707) - _k217 * _k709 - _k196 * _k710 + _k712
-        - _k714 * _k401 - _k716 * _k122 - _k718 * _k330 - _k720 * _k226 - _k721 * _k89
-        - _k722 * _k431 - _k724 * _k113 - _k725 * _k300 - _k321 * _k727;
-    t_matrix[12][6] = -(_k728 * _k122) - 0.0005426192213171667 * _k89 - _k696 * _k113
-        + _k437;
-    t_matrix[12][7] = -(_k89 * _k696) - _k122 * _k729 + _k443 - _k113 * _k656;
-    t_matrix[12][8] = -(_k113 * _k729) - _k728 * _k89 - _k730 * _k122;
-    t_matrix[12][9] = -(_k217 * _k646) - 0.0005426192213171667 * _k196 - _k226 * _k731
-        + _k449;
-    t_matrix[12][10] = _k452 - _k196 * _k646 - _k217 * _k644 - _k226 * _k732;
-    t_matrix[12][11] = -(_k732 * _k217) - _k196 * _k731 - _k226 * _k733;
-    t_matrix[12][12] = -(0.0005426192213171667 * _k300) + _k444 - _k330 * _k734
-        - _k321 * _k686;
-    t_matrix[12][13] = _k447 - _k321 * _k675 - _k330 * _k735 - _k300 * _k686;
-    t_matrix[12][14] = -(_k734 * _k300) - _k321 * _k735 - _k330 * _k736;
-    t_matrix[12][15] = -(_k737 * _k401) - _k738 * _k431 - _k422 * _k739;
-    t_matrix[12][16] = _k440 - _k703 * _k431 - _k422 * _k698 - _k401 * _k739;
-    t_matrix[12][17] = -(_k422 * _k703) - 0.0005426192213171667 * _k431 + _k448
-        - _k738 * _k401;
-    t_matrix[13][0] = -(_k301 * _k444) - _k437 * _k90 - _k440 * _k423 - _k452 * _k218
-        - _k432 * _k448 - _k447 * _k322 - _k197 * _k449 - _k114 * _k443;
-    t_matrix[13][1] = 2.50000279 + _k197 * _k484 + _k423 * _k456 - _k462 * _k402
-        + _k322 * _k468 - _k464 * _k123 + _k476 * _k90 + _k301 * _k472 - _k482 * _k227
-        + _k460 * _k218 + _k470 * _k432 - _k474 * _k331 + _k114 * _k480;
-    t_matrix[13][2] = -(_k331 * _k492) - _k500 * _k402 - _k423 * _k494 - _k301 * _k501
-        - _k485 * _k90 - _k218 * _k493 - _k114 * _k489 - _k497 * _k123 - _k504 * _k227
-        - _k322 * _k487 - _k197 * _k488 - _k432 * _k486;
-    t_matrix[13][3] = -(_k322 * _k616) - _k301 * _k575 - _k542 * _k90 - _k593 * _k227
-        - _k610 * _k123 - _k565 * _k331 - _k197 * _k532 - _k432 * _k622 - _k639 * _k402
-        - _k423 * _k526 - _k114 * _k548 - _k516 * _k218 + _k740;
-    t_matrix[13][4] = -(_k197 * _k648) - _k114 * _k660 - _k655 * _k227 - _k705 * _k432
-        - _k322 * _k679 - _k667 * _k123 - _k301 * _k687 - _k423 * _k702 - _k694 * _k402
-        - _k697 * _k90 - _k331 * _k674 - _k218 * _k645;
-    t_matrix[13][5] = -(_k218 * _k709) - _k322 * _k727 - _k423 * _k707 + _k741
-        - _k714 * _k402 - _k718 * _k331 - _k197 * _k710 - _k301 * _k725 - _k720 * _k227
-        - _k721 * _k90 - _k114 * _k724 - _k716 * _k123 - _k722 * _k432;
-    t_matrix[13][6] = -(_k728 * _k123) - 0.0005426192213171667 * _k90 - _k114 * _k696
-        - _k476;
-    t_matrix[13][7] = -(_k114 * _k656) - _k729 * _k123 - _k90 * _k696 - _k480;
-    t_matrix[13][8] = _k464 - _k728 * _k90 - _k730 * _k123 - _k114 * _k729;
-    t_matrix[13][9] = -(_k218 * _k646) - 0.0005426192213171667 * _k197 - _k484
-        - _k227 * _k731;
-    t_matrix[13][10] = -(_k644 * _k218) - _k732 * _k227 - _k197 * _k646 - _k460;
-    t_matrix[13][11] = -(_k197 * _k731) - _k733 * _k227 + _k482 - _k732 * _k218;
-    t_matrix[13][12] = -(0.0005426192213171667 * _k301) - _k322 * _k686 - _k331 * _k734
-        - _k472;
-    t_matrix[13][13] = -(_k331 * _k735) - _k301 * _k686 - _k468 - _k322 * _k675;
-    t_matrix[13][14] = -(_k301 * _k734) + _k474 - _k322 * _k735 - _k331 * _k736;
-    t_matrix[13][15] = -(_k423 * _k739) + _k462 - _k432 * _k738 - _k737 * _k402;
-    t_matrix[13][16] = -_k456 - _k423 * _k698 - _k432 * _k703 - _k739 * _k402;
-    t_matrix[13][17] = -_k470 - _k738 * _k402 - _k423 * _k703
-        - 0.0005426192213171667 * _k432;
-    t_matrix[14][0] = -(_k433 * _k448) - _k443 * _k115 - _k452 * _k219 - _k440 * _k424
-        - _k444 * _k302 - _k91 * _k437 - _k449 * _k198 - _k447 * _k323;
-    t_matrix[14][1] = _k470 * _k433 + _k468 * _k323 - _k403 * _k462 + _k480 * _k115
-        + _k484 * _k198 + _k302 * _k472 + _k91 * _k476 + _k424 * _k456 - _k228 * _k482
-        - _k474 * _k332 + _k460 * _k219 - _k464 * _k124;
-    t_matrix[14][2] = 2.50000279 - _k91 * _k485 - _k332 * _k492 - _k500 * _k403
-        - _k487 * _k323 - _k488 * _k198 - _k489 * _k115 - _k124 * _k497 - _k424 * _k494
-        - _k219 * _k493 - _k501 * _k302 - _k433 * _k486 - _k228 * _k504;
-    t_matrix[14][3] = -(_k548 * _k115) - _k91 * _k542 - _k516 * _k219 - _k433 * _k622
-        - _k565 * _k332 - _k526 * _k424 - _k124 * _k610 - _k403 * _k639 - _k323 * _k616
-        - _k228 * _k593 + _k711 - _k302 * _k575 - _k532 * _k198;
-    t_matrix[14][4] = -(_k648 * _k198) - _k705 * _k433 - _k228 * _k655 + _k742
-        - _k124 * _k667 - _k660 * _k115 - _k645 * _k219 - _k323 * _k679 - _k702 * _k424
-        - _k91 * _k697 - _k332 * _k674 - _k302 * _k687 - _k403 * _k694;
-    t_matrix[14][5] = -(_k722 * _k433) - _k709 * _k219 - _k721 * _k91 - _k710 * _k198
-        - _k403 * _k714 - _k323 * _k727 - _k424 * _k707 - _k716 * _k124 - _k718 * _k332
-        - _k115 * _k724 - _k725 * _k302 - _k228 * _k720;
-    t_matrix[14][6] = _k485 - _k115 * _k696 - _k728 * _k124
-        - 0.0005426192213171667 * _k91;
-    t_matrix[14][7] = _k489 - _k91 * _k696 - _k115 * _k656 - _k124 * _k729;
-    t_matrix[14][8] = -(_k728 * _k91) + _k497 - _k115 * _k729 - _k124 * _k730;
-    t_matrix[14][9] = -(_k646 * _k219) + _k488 - _k228 * _k731
-        - 0.0005426192213171667 * _k198;
-    t_matrix[14][10] = -(_k646 * _k198) - _k644 * _k219 - _k228 * _k732 + _k493;
-    t_matrix[14][11] = -(_k732 * _k219) - _k228 * _k733 + _k504 - _k731 * _k198;
-    t_matrix[14][12] = _k501 - _k323 * _k686 - _k734 * _k332
-        - 0.0005426192213171667 * _k302;
-    t_matrix[14][13] = -(_k323 * _k675) - _k332 * _k735 - _k302 * _k686 + _k487;
-    t_matrix[14][14] = -(_k734 * _k302) - _k332 * _k736 - _k323 * _k735 + _k492;
-    t_matrix[14][15] = _k500 - _k424 * _k739 - _k738 * _k433 - _k737 * _k403;
-    t_matrix[14][16] = -(_k403 * _k739) - _k698 * _k424 - _k433 * _k703 + _k494;
-    t_matrix[14][17] = -(_k738 * _k403) - 0.0005426192213171667 * _k433 - _k424 * _k703
-        + _k486;
-    t_matrix[15][0] = -(_k437 * _k101) - _k434 * _k448 - _k220 * _k452 - _k444 * _k309
-        - _k443 * _k116 - _k449 * _k205 - _k440 * _k425 - _k324 * _k447;
-    t_matrix[15][1] = _k425 * _k456 - _k229 * _k482 + _k484 * _k205 + _k476 * _k101
-        + _k309 * _k472 + _k324 * _k468 + _k460 * _k220 - _k474 * _k333 + _k470 * _k434
-        - _k464 * _k125 + _k480 * _k116 + _k740 - _k410 * _k462;
-    t_matrix[15][2] = -(_k410 * _k500) - _k485 * _k101 - _k434 * _k486 - _k501 * _k309
-        - _k488 * _k205 - _k425 * _k494 - _k220 * _k493 - _k324 * _k487 - _k229 * _k504
-        - _k489 * _k116 + _k711 - _k497 * _k125 - _k333 * _k492;
-    t_matrix[15][3] = _k755;
-    t_matrix[15][4] = -(_k205 * _k648) - _k410 * _k694 + _k760 - _k425 * _k702
-        - _k667 * _k125 - _k655 * _k229 - _k697 * _k101 - _k333 * _k674 - _k324 * _k679
-        - _k309 * _k687 - _k220 * _k645 - _k705 * _k434 - _k660 * _k116;
-    t_matrix[15][5] = -(_k410 * _k714) - _k721 * _k101 - _k220 * _k709 - _k716 * _k125
-        - _k116 * _k724 - _k324 * _k727 - _k710 * _k205 - _k718 * _k333 - _k720 * _k229
-        + _k765 - _k722 * _k434 - _k425 * _k707 - _k725 * _k309;
-    t_matrix[15][6] = -(_k728 * _k125) + _k542 - _k116 * _k696
-        - 0.0005426192213171667 * _k101;
-    t_matrix[15][7] = _k548 - _k125 * _k729 - _k116 * _k656 - _k696 * _k101;
-    t_matrix[15][8] = _k610 - _k730 * _k125 - _k116 * _k729 - _k728 * _k101;
-    t_matrix[15][9] = -(_k229 * _k731) - 0.0005426192213171667 * _k205 - _k220 * _k646
-        + _k532;
-    t_matrix[15][10] = _k516 - _k732 * _k229 - _k220 * _k644 - _k205 * _k646;
-    t_matrix[15][11] = -(_k733 * _k229) - _k205 * _k731 + _k593 - _k220 * _k732;
-    t_matrix[15][12] = -(_k324 * _k686) - 0.0005426192213171667 * _k309 - _k333 * _k734
-        + _k575;
-    t_matrix[15][13] = -(_k333 * _k735) - _k309 * _k686 - _k324 * _k675 + _k616;
-    t_matrix[15][14] = -(_k333 * _k736) + _k565 - _k734 * _k309 - _k324 * _k735;
-    t_matrix[15][15] = -(_k410 * _k737) - _k425 * _k739 - _k738 * _k434 + _k639;
-    t_matrix[15][16] = -(_k698 * _k425) - _k410 * _k739 - _k434 * _k703 + _k526;
-    t_matrix[15][17] = -(0.0005426192213171667 * _k434) - _k410 * _k738 + _k622
-        - _k425 * _k703;
-    t_matrix[16][0] = -(_k426 * _k440) - _k443 * _k117 - _k437 * _k105 - _k447 * _k325
-        - _k449 * _k209 - _k313 * _k444 + _k684 - _k452 * _k221 - _k448 * _k435;
-    t_matrix[16][1] = -(_k464 * _k126) + _k426 * _k456 + _k460 * _k221 - _k474 * _k334
-        + _k480 * _k117 + _k313 * _k472 + _k476 * _k105 + _k468 * _k325 - _k482 * _k230
-        - _k462 * _k414 + _k470 * _k435 + _k484 * _k209;
-    t_matrix[16][2] = -(_k221 * _k493) - _k497 * _k126 - _k501 * _k313 - _k504 * _k230
-        - _k487 * _k325 - _k426 * _k494 - _k488 * _k209 + _k742 - _k500 * _k414
-        - _k435 * _k486 - _k485 * _k105 - _k334 * _k492 - _k489 * _k117;
-    t_matrix[16][3] = -(_k516 * _k221) - _k593 * _k230 - _k426 * _k526 - _k542 * _k105
-        - _k548 * _k117 - _k313 * _k575 + _k760 - _k610 * _k126 - _k565 * _k334
-        - _k616 * _k325 - _k414 * _k639 - _k622 * _k435 - _k209 * _k532;
-    t_matrix[16][4] = _k786;
-    t_matrix[16][5] = -(_k724 * _k117) - _k426 * _k707 - _k722 * _k435 - _k720 * _k230
-        - _k718 * _k334 + _k787 - _k727 * _k325 - _k721 * _k105 - _k709 * _k221
-        - _k714 * _k414 - _k716 * _k126 - _k313 * _k725 - _k710 * _k209;
-    t_matrix[16][6] = -(0.0005426192213171667 * _k105) - _k728 * _k126 - _k696 * _k117
-        + _k697;
-    t_matrix[16][7] = -(_k696 * _k105) + _k660 - _k117 * _k656 - _k126 * _k729;
-    t_matrix[16][8] = _k667 - _k730 * _k126 - _k728 * _k105 - _k729 * _k117;
-    t_matrix[16][9] = -(_k646 * _k221) - _k230 * _k731 + _k648
-        - 0.0005426192213171667 * _k209;
-    t_matrix[16][10] = -(_k209 * _k646) + _k645 - _k732 * _k230 - _k644 * _k221;
-    t_matrix[16][11] = -(_k209 * _k731) + _k655 - _k732 * _k221 - _k733 * _k230;
-    t_matrix[16][12] = -(_k686 * _k325) - 0.0005426192213171667 * _k313 - _k334 * _k734
-        + _k687;
-    t_matrix[16][13] = -(_k334 * _k735) - _k675 * _k325 - _k313 * _k686 + _k679;
-    t_matrix[16][14] = -(_k334 * _k736) - _k735 * _k325 - _k313 * _k734 + _k674;
-    t_matrix[16][15] = -(_k426 * _k739) - _k737 * _k414 + _k694 - _k738 * _k435;
-    t_matrix[16][16] = -(_k426 * _k698) + _k702 - _k703 * _k435 - _k414 * _k739;
-    t_matrix[16][17] = _k705 - 0.0005426192213171667 * _k435 - _k738 * _k414
-        - _k426 * _k703;
-    t_matrix[17][0] = _k712 - _k444 * _k317 - _k443 * _k118 - _k448 * _k436
-        - _k109 * _k437 - _k449 * _k213 - _k440 * _k427 - _k447 * _k326 - _k222 * _k452;
-    t_matrix[17][1] = -(_k231 * _k482) + _k741 + _k470 * _k436 + _k326 * _k468
-        + _k213 * _k484 + _k109 * _k476 - _k474 * _k335 + _k456 * _k427 + _k460 * _k222
-        - _k418 * _k462 + _k317 * _k472 + _k480 * _k118 - _k127 * _k464;
-    t_matrix[17][2] = -(_k127 * _k497) - _k501 * _k317 - _k335 * _k492 - _k488 * _k213
-        - _k436 * _k486 - _k231 * _k504 - _k489 * _k118 - _k109 * _k485 - _k326 * _k487
-        - _k427 * _k494 - _k222 * _k493 - _k500 * _k418;
-    t_matrix[17][3] = -(_k622 * _k436) - _k565 * _k335 - _k127 * _k610 - _k326 * _k616
-        - _k231 * _k593 - _k109 * _k542 - _k213 * _k532 + _k765 - _k418 * _k639
-        - _k222 * _k516 - _k526 * _k427 - _k575 * _k317 - _k548 * _k118;
-    t_matrix[17][4] = -(_k326 * _k679) - _k231 * _k655 - _k705 * _k436 - _k213 * _k648
-        - _k702 * _k427 - _k109 * _k697 - _k335 * _k674 - _k222 * _k645 + _k787
-        - _k317 * _k687 - _k660 * _k118 - _k418 * _k694 - _k127 * _k667;
-    t_matrix[17][5] = _k788;
-    t_matrix[17][6] = _k721 - _k696 * _k118 - 0.0005426192213171667 * _k109
-        - _k127 * _k728;
-    t_matrix[17][7] = _k724 - _k127 * _k729 - _k109 * _k696 - _k118 * _k656;
-    t_matrix[17][8] = _k716 - _k109 * _k728 - _k127 * _k730 - _k729 * _k118;
-    t_matrix[17][9] = _k710 - _k231 * _k731 - 0.0005426192213171667 * _k213
-        - _k222 * _k646;
-    t_matrix[17][10] = -(_k222 * _k644) + _k709 - _k231 * _k732 - _k213 * _k646;
-    t_matrix[17][11] = _k720 - _k213 * _k731 - _k222 * _k732 - _k231 * _k733;
-    t_matrix[17][12] = _k725 - _k335 * _k734 - _k326 * _k686
-        - 0.0005426192213171667 * _k317;
-    t_matrix[17][13] = -(_k686 * _k317) - _k335 * _k735 + _k727 - _k326 * _k675;
-    t_matrix[17][14] = _k718 - _k326 * _k735 - _k335 * _k736 - _k734 * _k317;
-    t_matrix[17][15] = -(_k418 * _k737) + _k714 - _k738 * _k436 - _k427 * _k739;
-    t_matrix[17][16] = -(_k703 * _k436) + _k707 - _k698 * _k427 - _k418 * _k739;
-    t_matrix[17][17] = -(_k703 * _k427) + _k722 - _k738 * _k418
-        - 0.0005426192213171667 * _k436;
-    rhs[0] = -(_k86 * _k853 + _k87 * _k854 - _k88 * _k855);
-    rhs[1] = -(-(_k110 * _k853) - _k854 * _k111 + _k112 * _k855);
-    rhs[2] = -(_k854 * _k121 - _k120 * _k855 + _k119 * _k853);
-    rhs[3] = -(-(_k918 * _k195) + _k193 * _k919 + _k194 * _k920);
-    rhs[4] = -(_k918 * _k216 - _k920 * _k214 - _k215 * _k919);
-    rhs[5] = -(_k224 * _k920 - _k918 * _k225 + _k223 * _k919);
-    rhs[6] = -(-(_k299 * _k983) + _k984 * _k298 + _k297 * _k985);
-    rhs[7] = -(-(_k318 * _k985) - _k320 * _k984 + _k983 * _k319);
-    rhs[8] = -(_k328 * _k984 - _k983 * _k329 + _k985 * _k327);
-    rhs[9] = -(-(_k1046 * _k399) + _k1047 * _k398 + _k1048 * _k400);
-    rhs[10] = -(-(_k1048 * _k421) + _k419 * _k1046 - _k420 * _k1047);
-    rhs[11] = -(_k1048 * _k428 + _k430 * _k1047 - _k429 * _k1046);
-    rhs[12] = _k1409;
-    rhs[13] = _k1436;
-    rhs[14] = _k1445;
-    rhs[15] = _k1452;
-    rhs[16] = _k1469;
-    rhs[17] = -(_k1360 * _k231) - _k1397 * _k335 - _k109 * _k1258 - _k1408 * _k427
-        - _k222 * _k1321 - _k1368 * _k436 - _k1332 * _k118 - _k1160 * _k326
-        - _k1250 * _k418 - _k1259 * _k317 - _k127 * _k1114 + _k1472 - _k1182 * _k213;
-}
-
-/// Solve `a x = b` in place for symmetric positive definite `a` by `L D L^T` (reading
-/// the lower triangle); `b` becomes `x`, `a` its factors.
-#[allow(clippy::all)]
-#[allow(dead_code)]
-fn solve_spd<const N: usize>(
-    a: &mut [[f64; N]; N],
-    b: &mut [f64; N],
-) -> Result<(), EvalError> {
-    let inv = factor_spd(a)?;
-    solve_factored(a, &inv, b);
-    Ok(())
-}
-
-/// Factor the symmetric positive definite `a` in place as `L D L^T` (reading the lower
-/// triangle; `L` below the diagonal, `D` on it) and return the pivots' reciprocals. A
-/// pivot `d_j` below `n * eps` times the largest diagonal entry means `a` is not
-/// (numerically) positive definite.
-#[allow(clippy::all)]
-#[allow(dead_code)]
-fn factor_spd<const N: usize>(a: &mut [[f64; N]; N]) -> Result<[f64; N], EvalError> {
-    let mut scale: f64 = 0.0;
-    for i in 0..N {
-        if !(a[i][i] <= scale) {
-            scale = a[i][i];
-        }
-    }
-    if !scale.is_finite() {
-        return Err(EvalError::NonFinite {
-            output: "T",
-            index: 0,
-        });
-    }
-    let tiny = scale * (N as f64) * f64::EPSILON;
-    let mut ld = [0.0; N];
-    let mut inv = [0.0; N];
-    for j in 0..N {
-        let mut d = a[j][j];
-        for k in 0..j {
-            ld[k] = a[j][k] * a[k][k];
-            d -= a[j][k] * ld[k];
-        }
-        if !(d > tiny) {
-            return Err(EvalError::Singular { pivot: j });
-        }
-        a[j][j] = d;
-        inv[j] = 1.0 / d;
-        for i in (j + 1)..N {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= a[i][k] * ld[k];
-            }
-            a[i][j] = s * inv[j];
-        }
-    }
-    Ok(inv)
-}
-
-/// Solve `L D L^T x = b` in place with the factors of [`factor_spd`].
-#[allow(clippy::all)]
-#[allow(dead_code)]
-fn solve_factored<const N: usize>(a: &[[f64; N]; N], inv: &[f64; N], b: &mut [f64; N]) {
-    for i in 0..N {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= a[i][k] * b[k];
-        }
-        b[i] = s;
-    }
-    for i in 0..N {
-        b[i] *= inv[i];
-    }
-    for i in (0..N).rev() {
-        let mut s = b[i];
-        for k in (i + 1)..N {
-            s -= a[k][i] * b[k];
-        }
-        b[i] = s;
-    }
-}
-
-/// Solve `T u' = rhs` for `T = [A1; A2 Q]` with `A1 = [-A I]` (Eq. 19): the first
-/// `N - P` rows give `u_D' = A u_I' + b1` (`b1` their right-hand side), which turns the
-/// last `P` rows into `(A2 Q A2^T) u_I' = A2 (F - L) - (A2 Q)_D b1`, a `P x P` symmetric
-/// positive definite system solved by `L D L^T` ([`factor_spd`]). Near a toggle
-/// position of the partition `A` is large and `A2 Q A2^T` holds it squared, which costs
-/// the reduced solve accuracy that `T` itself does not lose: one step of iterative
-/// refinement (the residual `rhs - T u'`, solved again with the same factors) wins it
-/// back while the reduced system's condition number times `eps` is well below 1.
-#[allow(clippy::all)]
-#[allow(dead_code)]
-fn solve_reduced<const N: usize, const P: usize>(
-    t: &[[f64; N]; N],
-    rhs: &[f64; N],
-    out: &mut [f64; N],
-) -> Result<(), EvalError> {
-    let d = N - P;
-    let mut m = [[0.0; P]; P];
-    for i in 0..P {
-        let row = &t[d + i];
-        for j in 0..P {
-            let mut s = row[j];
-            for k in 0..d {
-                s -= row[P + k] * t[k][j];
-            }
-            m[i][j] = s;
-        }
-    }
-    let inv = factor_spd(&mut m)?;
-    reduced_apply::<N, P>(t, &m, &inv, rhs, out);
-    let mut residual = [0.0; N];
-    for i in 0..N {
-        let mut s = rhs[i];
-        for j in 0..N {
-            s -= t[i][j] * out[j];
-        }
-        residual[i] = s;
-    }
-    let mut correction = [0.0; N];
-    reduced_apply::<N, P>(t, &m, &inv, &residual, &mut correction);
-    for i in 0..N {
-        out[i] += correction[i];
-    }
-    Ok(())
-}
-
-/// `T x = b` with `A2 Q A2^T` factored ([`solve_reduced`]).
-#[allow(clippy::all)]
-#[allow(dead_code)]
-fn reduced_apply<const N: usize, const P: usize>(
-    t: &[[f64; N]; N],
-    m: &[[f64; P]; P],
-    inv: &[f64; P],
-    b: &[f64; N],
-    out: &mut [f64; N],
-) {
-    let d = N - P;
-    let mut r = [0.0; P];
-    for i in 0..P {
-        let row = &t[d + i];
-        let mut s = b[d + i];
-        for k in 0..d {
-            s -= row[P + k] * b[k];
-        }
-        r[i] = s;
-    }
-    solve_factored(m, inv, &mut r);
-    for k in 0..d {
-        let mut s = b[k];
-        for j in 0..P {
-            s -= t[k][j] * r[j];
-        }
-        out[P + k] = s;
-    }
-    out[..P].copy_from_slice(&r);
+    let _k910 = 0.01169101578415 * _k909;
+    let _k911 = 1.609852873477455e-7 * _k890 + 0.0028754860404785 * _k902
+        + 0.0013868999621022783 * _k903 - 3.9595442777388946e-8 * _k906 + _k910;
+    let _k912 = _k890 * _k911;
+    let _k913 = _k904 + _k905;
+    let _k914 = u_HL_HAA * _k913;
+    let _k915 = _k914 * _k121;
+    let _k916 = _k915 - u_HL_HFE * _k890;
+    let _k917 = _k122 * _k914;
+    let _k918 = -_k917 + u_HL_HFE * _k903;
+    let _k919 = _k124 * _k903 - _k890 * _k123;
+    let _k920 = _k916 * _k123 + _k124 * _k918 + u_HL_KFE * _k919;
+    let _k921 = _k903 * _k123 + _k890 * _k124;
+    let _k922 = 0.16 * _k903;
+    let _k923 = _k907 + _k922 + _k908;
+    let _k924 = 0.03763607 * _k923 + 0.0038482516772413 * _k919;
+    let _k925 = u_HL_HAA * _k889;
+    let _k926 = -(_k900 * _k121);
+    let _k927 = _k122 * _k892;
+    let _k928 = _k926 + _k927 - (0.16 * _k906 + 0.03745 * _k890);
+    let _k929 = _k123 * _k928;
+    let _k930 = _k893 + 0.03745 * _k903 + _k901;
+    let _k931 = _k124 * _k930;
+    let _k932 = _k929 + _k931;
+    let _k933 = 0.03763607 * _k932 + 0.0002972952667644 * _k919;
+    let _k934 = u_HL_KFE + u_HL_HFE + _k904 + _k905;
+    let _k935 = -(u_HL_KFE * _k932);
+    let _k936 = 19.62 * _k13;
+    let _k937 = 0.014 * _k914 + _k936;
+    let _k938 = _k122 * _k937;
+    let _k939 = u_HL_HAA * _k909;
+    let _k940 = -_k939 + 9.81 * _k169 - 19.62 * _k170;
+    let _k941 = -(_k940 * _k121);
+    let _k942 = -(0.03745 * _k918 + 0.16 * _k925);
+    let _k943 = -(u_HL_HFE * _k902);
+    let _k944 = _k938 + _k941 + _k942 + _k943;
+    let _k945 = _k926 + _k927;
+    let _k946 = u_HL_HFE * _k945;
+    let _k947 = _k937 * _k121;
+    let _k948 = 0.03745 * _k916;
+    let _k949 = _k122 * _k940;
+    let _k950 = _k946 + _k947 + _k948 + _k949;
+    let _k951 = _k935 + _k124 * _k944 - _k950 * _k123;
+    let _k952 = -(0.0002972952667644 * _k920) - _k921 * _k924
+        - 0.0038482516772413 * _k925 + _k933 * _k934 + 0.03763607 * _k951;
+    let _k953 = _k952 * _k124;
+    let _k954 = -(_k123 * _k930);
+    let _k955 = _k124 * _k928;
+    let _k956 = _k954 + _k955;
+    let _k957 = u_HL_KFE * _k956;
+    let _k958 = _k944 * _k123 + _k950 * _k124 + _k957;
+    let _k959 = -(_k123 * _k918) - u_HL_KFE * _k921 + _k916 * _k124;
+    let _k960 = -(0.0002972952667644 * _k921) + 0.03763607 * _k956
+        - 0.0038482516772413 * _k934;
+    let _k961 = 0.03763607 * _k958 + _k919 * _k924 + 0.0002972952667644 * _k959
+        - _k960 * _k934;
+    let _k962 = _k961 * _k123;
+    let _k963 = _k953 + _k962;
+    let _k964 = -(0.16 * _k963);
+    let _k965 = _k946 + _k947 + _k949;
+    let _k966 = -(2.0453744565e-6 * _k965);
+    let _k967 = 3.3497340042275575e-5 * _k920;
+    let _k968 = 0.0005446477058047093 * _k919 + 0.0038482516772413 * _k923
+        + 0.0002972952667644 * _k932;
+    let _k969 = _k968 * _k921;
+    let _k970 = _k938 + _k941 + _k943;
+    let _k971 = -(0.01169101578415 * _k970);
+    let _k972 = -(0.0038482516772413 * _k951);
+    let _k973 = -(_k933 * _k956);
+    let _k974 = 0.0002730308797879413 * _k918;
+    let _k975 = 0.0005426192213171667 * _k925;
+    let _k976 = _k960 * _k932;
+    let _k977 = 1.609852873477455e-7 * _k903 + 2.0453744565e-6 * _k909
+        + 8.590521094399053e-5 * _k890 + 0.0002730308797879413 * _k906
+        - 0.0028754860404785 * _k945;
+    let _k978 = -(_k903 * _k977);
+    let _k979 = -(0.01169101578415 * _k906) - 0.0028754860404785 * _k890
+        + 0.14853845 * _k945;
+    let _k980 = _k979 * _k902;
+    let _k981 = -(2.0453744565e-6 * _k906) + 0.14853845 * _k902
+        + 0.0028754860404785 * _k903;
+    let _k982 = -(_k981 * _k945);
+    let _k983 = 0.0013320948074879001 * _k925;
+    let _k984 = -(3.9595442777388946e-8 * _k916);
+    let _k985 = 3.3497340042275575e-5 * _k934 - 0.0002972952667644 * _k956
+        + 5.03848448754259e-6 * _k921;
+    let _k986 = -(_k919 * _k985);
+    let _k987 = tau_HL_HFE
+        - ((_k912 + _k964 + _k966 + _k967 + _k969 + _k971 + _k972 + _k973 + _k974 + _k975
+            + _k976 + _k978 + _k980 + _k982 + _k983 + _k984) + (_k986));
+    let _k988 = 0.014 * _k915 + _k946 - _k122 * _k939 + _k948;
+    let _k989 = -(0.16 * _k934) + _k954 + _k955 - 0.008 * _k921;
+    let _k990 = _k939 * _k121 + 0.014 * _k917 + _k942 + _k943;
+    let _k991 = _k907 + _k922 + 0.16 * _k919 + _k908;
+    let _k992 = _k988 * _k124 - _k989 * _k934 + _k990 * _k123 + _k957 + _k991 * _k919
+        + 0.008 * _k959;
+    let _k993 = _k929 + _k931 + 0.008 * _k919;
+    let _k994 = -(_k988 * _k123) + _k934 * _k993 + _k124 * _k990 + _k935 - _k991 * _k921
+        - 0.16 * _k925 - 0.008 * _k920;
+    let _k995 = _k897 + _k899;
+    let _k996 = u_HL_HAA * _k995;
+    let _k997 = 0.16 * _k916;
+    let _k998 = -(_k919 * _k993) + _k996 + _k921 * _k989 + _k997 + 0.16 * _k959;
+    let _k999 = _k992 * _k154 + _k994 * (-(_k153 * _k123) + _k152 * _k124)
+        + _k156 * _k998;
+    let _k1000 = _k994 * (-(_k173 * _k123) + _k172 * _k124) + _k998 * _k166
+        + _k992 * _k174;
+    let _k1001 = _k994 * (_k146 * _k124 - _k139 * _k123) + _k992 * _k147 + _k998 * _k141;
+    let _k1002 = -(_k199 * _k999) + _k1000 * _k198 + _k197 * _k1001;
+    let _k1003 = -(_k201 * _k1001) - _k203 * _k1000 + _k999 * _k202;
+    let _k1004 = _k217 * _k1000 - _k999 * _k218 + _k1001 * _k216;
+    let _k1005 = _k987 + _k248 * _k1002 + _k494 * _k1003 + _k215 * _k1004;
+    let _k1006 = base_wy * _k4;
+    let _k1007 = base_wz * _k3;
+    let _k1008 = u_FL_KFE + u_FL_HFE + _k1006 + _k1007;
+    let _k1009 = base_wz * _k4 - base_wy * _k3;
+    let _k1010 = base_wx + u_FL_HAA;
+    let _k1011 = _k12 * _k1009 + _k11 * _k1010;
+    let _k1012 = -(_k11 * _k1009) + _k12 * _k1010;
+    let _k1013 = _k10 * _k1011 + _k9 * _k1012;
+    let _k1014 = base_vx + _k891 - 0.014 * _k1009;
+    let _k1015 = _k12 * _k1014;
+    let _k1016 = u_FL_HFE + _k1006 + _k1007;
+    let _k1017 = base_vy + 0.1946 * base_wz;
+    let _k1018 = -(_k1017 * _k3);
+    let _k1019 = 0.1946 * base_wy;
+    let _k1020 = base_vz - (_k894 + _k1019);
+    let _k1021 = _k1020 * _k4;
+    let _k1022 = _k1018 + 0.014 * _k1010 + _k1021;
+    let _k1023 = -(_k11 * _k1022);
+    let _k1024 = _k1015 - (0.03745 * _k1011 + 0.16 * _k1016) + _k1023;
+    let _k1025 = _k1024 * _k10;
+    let _k1026 = _k12 * _k1022;
+    let _k1027 = _k11 * _k1014;
+    let _k1028 = 0.03745 * _k1012 + _k1026 + _k1027;
+    let _k1029 = -(_k1028 * _k9);
+    let _k1030 = -(0.16 * _k1008) - 0.008 * _k1013 + _k1025 + _k1029;
+    let _k1031 = _k1006 + _k1007;
+    let _k1032 = u_FL_HAA * _k1031;
+    let _k1033 = _k11 * _k1032;
+    let _k1034 = -(u_FL_HFE * _k1011) + _k1033;
+    let _k1035 = 0.16 * _k1034;
+    let _k1036 = _k12 * _k1032;
+    let _k1037 = -_k1036 + u_FL_HFE * _k1012;
+    let _k1038 = -(_k1037 * _k9) + _k1034 * _k10 - u_FL_KFE * _k1013;
+    let _k1039 = _k10 * _k1012 - _k9 * _k1011;
+    let _k1040 = _k1028 * _k10;
+    let _k1041 = _k1024 * _k9;
+    let _k1042 = 0.008 * _k1039 + _k1040 + _k1041;
+    let _k1043 = _k1018 + _k1021;
+    let _k1044 = u_FL_HAA * _k1043;
+    let _k1045 = _k1030 * _k1013 + _k1035 + 0.16 * _k1038 - _k1039 * _k1042 + _k1044;
+    let _k1046 = _k1015 + _k1023;
+    let _k1047 = u_FL_HFE * _k1046;
+    let _k1048 = _k1017 * _k4;
+    let _k1049 = _k1020 * _k3;
+    let _k1050 = _k1048 + _k1049;
+    let _k1051 = u_FL_HAA * _k1050;
+    let _k1052 = 0.03745 * _k1034;
+    let _k1053 = _k1047 + 0.014 * _k1033 - _k12 * _k1051 + _k1052;
+    let _k1054 = u_FL_HAA * _k1009;
+    let _k1055 = -(0.16 * _k1054 + 0.03745 * _k1037);
+    let _k1056 = _k1026 + _k1027;
+    let _k1057 = -(u_FL_HFE * _k1056);
+    let _k1058 = _k11 * _k1051 + 0.014 * _k1036 + _k1055 + _k1057;
+    let _k1059 = _k1025 + _k1029;
+    let _k1060 = u_FL_KFE * _k1059;
+    let _k1061 = 0.16 * _k1012;
+    let _k1062 = _k1048 + _k1049 + _k1061 + 0.16 * _k1039;
+    let _k1063 = -(_k1030 * _k1008) + 0.008 * _k1038 + _k10 * _k1053 + _k1058 * _k9
+        + _k1060 + _k1062 * _k1039;
+    let _k1064 = _k1034 * _k9 + u_FL_KFE * _k1039 + _k1037 * _k10;
+    let _k1065 = _k1040 + _k1041;
+    let _k1066 = -(u_FL_KFE * _k1065);
+    let _k1067 = -(0.16 * _k1054) - 0.008 * _k1064 + _k1042 * _k1008 + _k10 * _k1058
+        - _k1053 * _k9 - _k1062 * _k1013 + _k1066;
+    let _k1068 = _k8 * _k1045 + _k44 * _k1063 + (_k10 * _k43 - _k42 * _k9) * _k1067;
+    let _k1069 = _k54 * _k1045 + (_k64 * _k10 - _k60 * _k9) * _k1067 + _k1063 * _k65;
+    let _k1070 = _k25 * _k1063 + (-(_k24 * _k9) + _k10 * _k23) * _k1067 + _k30 * _k1045;
+    let _k1071 = _k1068 * _k98 - _k97 * _k1069 + _k96 * _k1070;
+    let _k1072 = 0.0002730308797879413 * _k1016 + 1.609852873477455e-7 * _k1012
+        + 2.0453744565e-6 * _k1050 + 8.590521094399053e-5 * _k1011
+        - 0.0028754860404785 * _k1046;
+    let _k1073 = -(_k1072 * _k1012);
+    let _k1074 = -(3.9595442777388946e-8 * _k1034);
+    let _k1075 = -(2.0453744565e-6 * _k1016) + 0.0028754860404785 * _k1012
+        + 0.14853845 * _k1056;
+    let _k1076 = -(_k1075 * _k1046);
+    let _k1077 = 0.0002972952667644 * _k1039 + 0.03763607 * _k1065;
+    let _k1078 = -(_k1077 * _k1059);
+    let _k1079 = 0.014 * _k1032 + _k936;
+    let _k1080 = _k12 * _k1079;
+    let _k1081 = 9.81 * _k21 - _k1051 - 19.62 * _k17;
+    let _k1082 = -(_k11 * _k1081);
+    let _k1083 = _k1080 + _k1082 + _k1057;
+    let _k1084 = -(0.01169101578415 * _k1083);
+    let _k1085 = -(0.0002972952667644 * _k1013) + 0.03763607 * _k1059
+        - 0.0038482516772413 * _k1008;
+    let _k1086 = _k1065 * _k1085;
+    let _k1087 = 0.0002730308797879413 * _k1037;
+    let _k1088 = -(0.01169101578415 * _k1016) - 0.0028754860404785 * _k1011
+        + 0.14853845 * _k1046;
+    let _k1089 = _k1056 * _k1088;
+    let _k1090 = -(0.0002972952667644 * _k1059) + 5.03848448754259e-6 * _k1013
+        + 3.3497340042275575e-5 * _k1008;
+    let _k1091 = -(_k1090 * _k1039);
+    let _k1092 = _k1081 * _k12;
+    let _k1093 = _k11 * _k1079;
+    let _k1094 = _k1047 + _k1092 + _k1093 + _k1052;
+    let _k1095 = _k1080 + _k1082 + _k1055 + _k1057;
+    let _k1096 = -(_k1094 * _k9) + _k1095 * _k10 + _k1066;
+    let _k1097 = _k1048 + _k1049 + _k1061;
+    let _k1098 = 0.0038482516772413 * _k1039 + 0.03763607 * _k1097;
+    let _k1099 = 0.03763607 * _k1096 - 0.0002972952667644 * _k1064 - _k1098 * _k1013
+        - 0.0038482516772413 * _k1054 + _k1077 * _k1008;
+    let _k1100 = _k10 * _k1099;
+    let _k1101 = _k1095 * _k9 + _k1060 + _k10 * _k1094;
+    let _k1102 = -(_k1085 * _k1008) + 0.0002972952667644 * _k1038 + 0.03763607 * _k1101
+        + _k1098 * _k1039;
+    let _k1103 = _k9 * _k1102;
+    let _k1104 = _k1100 + _k1103;
+    let _k1105 = -(0.16 * _k1104);
+    let _k1106 = _k1047 + _k1092 + _k1093;
+    let _k1107 = -(2.0453744565e-6 * _k1106);
+    let _k1108 = 3.3497340042275575e-5 * _k1064;
+    let _k1109 = 0.0013320948074879001 * _k1054;
+    let _k1110 = -(0.0038482516772413 * _k1096);
+    let _k1111 = 1.609852873477455e-7 * _k1011 + 0.0013868999621022783 * _k1012
+        - 3.9595442777388946e-8 * _k1016 + 0.01169101578415 * _k1050
+        + 0.0028754860404785 * _k1056;
+    let _k1112 = _k1011 * _k1111;
+    let _k1113 = 0.0002972952667644 * _k1065 + 0.0038482516772413 * _k1097
+        + 0.0005446477058047093 * _k1039;
+    let _k1114 = _k1113 * _k1013;
+    let _k1115 = 0.0005426192213171667 * _k1054;
+    let _k1116 = tau_FL_HFE
+        - ((_k1073 + _k1074 + _k1076 + _k1078 + _k1084 + _k1086 + _k1087 + _k1089
+            + _k1091 + _k1105 + _k1107 + _k1108 + _k1109 + _k1110 + _k1112 + _k1114)
+            + (_k1115));
+    let _k1117 = -(_k86 * _k1070) - _k1068 * _k87 + _k88 * _k1069;
+    let _k1118 = _k90 * _k1070 + _k91 * _k1068 - _k92 * _k1069;
+    let _k1119 = _k115 * _k1071 + _k1116 + _k1117 * _k119 + _k1118 * _k95;
+    let _k1120 = 0.0875 * base_wx;
+    let _k1121 = base_vz - (_k1120 + _k895);
+    let _k1122 = _k1121 * _k260;
+    let _k1123 = _k898 * _k261;
+    let _k1124 = _k1122 + _k1123;
+    let _k1125 = u_HR_HAA * _k1124;
+    let _k1126 = 9.81 * _k268 - _k1125 - 19.62 * _k269;
+    let _k1127 = -(0.0014853845 * _k1126);
+    let _k1128 = base_wy * _k261;
+    let _k1129 = base_wz * _k260;
+    let _k1130 = _k1128 + _k1129;
+    let _k1131 = u_HR_HAA * _k1130;
+    let _k1132 = -(0.014 * _k1131) + _k936;
+    let _k1133 = _k251 * _k1132;
+    let _k1134 = base_wz * _k261 - base_wy * _k260;
+    let _k1135 = 0.0875 * base_wz;
+    let _k1136 = base_vx + 0.014 * _k1134 + _k1135;
+    let _k1137 = _k1136 * _k252;
+    let _k1138 = _k1121 * _k261;
+    let _k1139 = base_wx + u_HR_HAA;
+    let _k1140 = -(_k898 * _k260);
+    let _k1141 = _k1138 - 0.014 * _k1139 + _k1140;
+    let _k1142 = -(_k1141 * _k251);
+    let _k1143 = _k1137 + _k1142;
+    let _k1144 = u_HR_HFE * _k1143;
+    let _k1145 = _k252 * _k1126;
+    let _k1146 = _k252 * _k1134 + _k1139 * _k251;
+    let _k1147 = _k251 * _k1131;
+    let _k1148 = -(u_HR_HFE * _k1146) + _k1147;
+    let _k1149 = -(0.03745 * _k1148);
+    let _k1150 = _k1133 + _k1144 + _k1145 + _k1149;
+    let _k1151 = u_HR_HAA * _k1134;
+    let _k1152 = -(_k251 * _k1134) + _k1139 * _k252;
+    let _k1153 = _k252 * _k1131;
+    let _k1154 = u_HR_HFE * _k1152 - _k1153;
+    let _k1155 = -(0.16 * _k1151 - 0.03745 * _k1154);
+    let _k1156 = -(_k251 * _k1126);
+    let _k1157 = _k1141 * _k252;
+    let _k1158 = _k1136 * _k251;
+    let _k1159 = _k1157 + _k1158;
+    let _k1160 = -(u_HR_HFE * _k1159);
+    let _k1161 = _k252 * _k1132;
+    let _k1162 = _k1155 + _k1156 + _k1160 + _k1161;
+    let _k1163 = -(0.03745 * _k1152) + _k1157 + _k1158;
+    let _k1164 = -(_k253 * _k1163);
+    let _k1165 = u_HR_HFE + _k1128 + _k1129;
+    let _k1166 = -(0.16 * _k1165 - 0.03745 * _k1146) + _k1137 + _k1142;
+    let _k1167 = _k254 * _k1166;
+    let _k1168 = _k1164 + _k1167;
+    let _k1169 = u_HR_KFE * _k1168;
+    let _k1170 = _k254 * _k1150 + _k253 * _k1162 + _k1169;
+    let _k1171 = _k253 * _k1166;
+    let _k1172 = _k254 * _k1163;
+    let _k1173 = _k1171 + _k1172;
+    let _k1174 = 0.16 * _k1152;
+    let _k1175 = _k1174 + _k1122 + _k1123;
+    let _k1176 = _k254 * _k1152 - _k253 * _k1146;
+    let _k1177 = 0.03763607 * _k1175 + 0.0038482516772413 * _k1176;
+    let _k1178 = u_HR_HFE + u_HR_KFE + _k1128 + _k1129;
+    let _k1179 = _k1146 * _k254 + _k253 * _k1152;
+    let _k1180 = 0.0002972952667644 * _k1168 - 3.3497340042275575e-5 * _k1178
+        + 5.03848448754259e-6 * _k1179;
+    let _k1181 = -(u_HR_KFE * _k1179) + _k1148 * _k254 - _k253 * _k1154;
+    let _k1182 = _k1138 + _k1140;
+    let _k1183 = u_HR_HAA * _k1182;
+    let _k1184 = 9.81 * _k264;
+    let _k1185 = 0.16 * _k1148;
+    let _k1186 = 19.62 * _k263;
+    let _k1187 = _k1183 + _k1184 + _k1185 + _k1186;
+    let _k1188 = -(3.3497340042275575e-5 * _k1179) - 0.0038482516772413 * _k1168
+        + 0.0005426192213171667 * _k1178;
+    let _k1189 = -(0.0002972952667644 * _k1176) + 0.03763607 * _k1173;
+    let _k1190 = -(0.0002972952667644 * _k1170) - _k1173 * _k1177 + _k1178 * _k1180
+        + 0.0005446477058047093 * _k1181 + 0.0038482516772413 * _k1187 - _k1188 * _k1179
+        + _k1175 * _k1189;
+    let _k1191 = u_HR_KFE * _k1176 + _k253 * _k1148 + _k254 * _k1154;
+    let _k1192 = -(0.0002972952667644 * _k1173) + 0.0005446477058047093 * _k1176
+        + 0.0038482516772413 * _k1175;
+    let _k1193 = -(u_HR_KFE * _k1173);
+    let _k1194 = -(_k253 * _k1150) + _k1193 + _k254 * _k1162;
+    let _k1195 = 0.0002972952667644 * _k1179 + 0.03763607 * _k1168
+        - 0.0038482516772413 * _k1178;
+    let _k1196 = _k1168 * _k1177 + 5.03848448754259e-6 * _k1191 + _k1176 * _k1188
+        - _k1192 * _k1178 - 3.3497340042275575e-5 * _k1151 + 0.0002972952667644 * _k1194
+        - _k1175 * _k1195;
+    let _k1197 = -(0.0002730308797879413 * _k1146) + 2.0453744565e-6 * _k1159
+        - 3.9595442777388946e-8 * _k1152 - 0.01169101578415 * _k1143
+        + 0.0013320948074879001 * _k1165;
+    let _k1198 = 0.0028754860404785 * _k1146 + 0.14853845 * _k1143
+        - 0.01169101578415 * _k1165;
+    let _k1199 = -(0.0002972952667644 * _k1181) + _k1176 * _k1177 - _k1178 * _k1195
+        + 0.03763607 * _k1170;
+    let _k1200 = _k253 * _k1199;
+    let _k1201 = _k1178 * _k1189 + 0.0002972952667644 * _k1191
+        - 0.0038482516772413 * _k1151 - _k1177 * _k1179 + 0.03763607 * _k1194;
+    let _k1202 = _k1201 * _k254;
+    let _k1203 = _k1200 + _k1202;
+    let _k1204 = 0.14853845 * _k1124;
+    let _k1205 = _k1204 + 0.01169101578415 * _k1152 - 2.0453744565e-6 * _k1146;
+    let _k1206 = 0.01169101578415 * _k1124;
+    let _k1207 = -(1.609852873477455e-7 * _k1146) + _k1206
+        + 0.0013868999621022783 * _k1152 - 0.0028754860404785 * _k1159
+        - 3.9595442777388946e-8 * _k1165;
+    let _k1208 = _k1183 + _k1184 + _k1186;
+    let _k1209 = _k1156 + _k1160 + _k1161;
+    let _k1210 = -(_k253 * _k1190) + _k1196 * _k254 + _k1197 * _k1152
+        - 1.609852873477455e-7 * _k1148 - 0.0002730308797879413 * _k1151
+        - _k1198 * _k1124 + 0.03745 * _k1203 + _k1143 * _k1205 - _k1165 * _k1207
+        - 2.0453744565e-6 * _k1208 + 8.590521094399053e-5 * _k1154
+        + 0.0028754860404785 * _k1209;
+    let _k1211 = _k1210 * _k251;
+    let _k1212 = -(0.0014853845 * _k1139) + 0.14853845 * _k1182
+        - 0.01169101578415 * _k1130;
+    let _k1213 = _k1124 * _k1212;
+    let _k1214 = 0.01169101578415 * _k1134 + _k1204;
+    let _k1215 = -(_k1182 * _k1214);
+    let _k1216 = _k1133 + _k1144 + _k1145;
+    let _k1217 = -(_k253 * _k1201);
+    let _k1218 = _k1199 * _k254;
+    let _k1219 = 0.14853845 * _k1216 + _k1205 * _k1152 - 0.0028754860404785 * _k1148
+        + _k1217 - _k1198 * _k1165 + _k1218 + 2.0453744565e-6 * _k1151;
+    let _k1220 = _k1219 * _k252;
+    let _k1221 = 0.14853845 * _k1159 + 2.0453744565e-6 * _k1165
+        - 0.0028754860404785 * _k1152;
+    let _k1222 = -(0.01169101578415 * _k1151);
+    let _k1223 = _k1221 * _k1165 + 0.0028754860404785 * _k1154 + _k1222
+        + 0.14853845 * _k1209 - _k1146 * _k1205 + _k1200 + _k1202;
+    let _k1224 = -(_k251 * _k1223);
+    let _k1225 = -(0.014 * (_k1220 + _k1224));
+    let _k1226 = 0.001332094779323094 * _k1130 - 0.01169101578415 * _k1182
+        + 7.02001578415e-5 * _k1139;
+    let _k1227 = -(_k1134 * _k1226);
+    let _k1228 = base_vx + _k1135;
+    let _k1229 = 0.0014853845 * _k1228;
+    let _k1230 = 0.001346088624323094 * _k1134 + _k1229 + _k1206;
+    let _k1231 = _k1130 * _k1230;
+    let _k1232 = 0.01169101578415 * _k1208;
+    let _k1233 = -(0.0002730308797879413 * _k1165) + 0.0028754860404785 * _k1143
+        - 1.609852873477455e-7 * _k1152 - 2.0453744565e-6 * _k1124
+        + 8.590521094399053e-5 * _k1146;
+    let _k1234 = _k1179 * _k1195;
+    let _k1235 = 0.03763607 * _k1187;
+    let _k1236 = 0.0038482516772413 * _k1181;
+    let _k1237 = -(_k1176 * _k1189);
+    let _k1238 = _k254 * _k1190 + _k1232 - 0.0028754860404785 * _k1216
+        - 0.03745 * (_k1217 + _k1218) + _k1221 * _k1124 - _k1205 * _k1159
+        - 3.9595442777388946e-8 * _k1151 - _k1197 * _k1146 + _k1233 * _k1165
+        + _k253 * _k1196 + 0.0013868999621022783 * _k1148
+        + 0.16 * (_k1234 + _k1235 + _k1236 + _k1237) - 1.609852873477455e-7 * _k1154;
+    let _k1239 = _k252 * _k1238;
+    let _k1240 = 7.02001578415e-5 * _k1151;
+    let _k1241 = tau_HR_HAA
+        - (_k1127 + _k1211 + _k1213 + _k1215 + _k1225 + _k1227 + _k1231 + _k1239
+            + _k1240);
+    let _k1242 = _k1171 - 0.008 * _k1176 + _k1172;
+    let _k1243 = _k1174 + 0.16 * _k1176 + _k1122 + _k1123;
+    let _k1244 = -(0.014 * _k1153) + _k1155 + _k1160 + _k251 * _k1125;
+    let _k1245 = -(0.014 * _k1147) + _k1144 - _k252 * _k1125 + _k1149;
+    let _k1246 = -(0.16 * _k1151) + _k1242 * _k1178 + 0.008 * _k1191 + _k1193
+        - _k1243 * _k1179 + _k254 * _k1244 - _k253 * _k1245;
+    let _k1247 = _k1164 - 0.16 * _k1178 + _k1167 + 0.008 * _k1179;
+    let _k1248 = -(_k1247 * _k1178) - 0.008 * _k1181 + _k254 * _k1245 + _k1169
+        + _k1243 * _k1176 + _k253 * _k1244;
+    let _k1249 = _k1183 - _k1242 * _k1176 + _k1185 + 0.16 * _k1181 + _k1247 * _k1179;
+    let _k1250 = _k1246 * (_k254 * _k275 - _k253 * _k271) + _k276 * _k1248
+        + _k1249 * _k265;
+    let _k1251 = _k1249 * _k292 + _k1246 * (-(_k253 * _k295) + _k254 * _k300)
+        + _k301 * _k1248;
+    let _k1252 = _k1248 * _k286 + _k1249 * _k262
+        + _k1246 * (_k285 * _k254 - _k253 * _k283);
+    let _k1253 = _k1250 * _k321 + _k323 * _k1251 - _k322 * _k1252;
+    let _k1254 = -(_k1252 * _k332) + _k1251 * _k331 + _k1250 * _k333;
+    let _k1255 = -(_k1250 * _k327) + _k325 * _k1252 - _k326 * _k1251;
+    let _k1256 = _k1241 + _k467 * _k1253 + _k512 * _k1254 + _k348 * _k1255;
+    let _k1257 = tau_FL_KFE
+        - (_k1078 + _k1086 + _k1091 + _k1108 + _k1110 + _k1114 + _k1115);
+    let _k1258 = _k477 * _k1071 + _k1257 + 0.0005426192213171667 * _k1118
+        + _k1117 * _k95;
+    let _k1259 = _k1173 * _k1195;
+    let _k1260 = -(0.0038482516772413 * _k1194);
+    let _k1261 = -(_k1233 * _k1152);
+    let _k1262 = _k1192 * _k1179;
+    let _k1263 = _k1146 * _k1207;
+    let _k1264 = -(0.16 * _k1203);
+    let _k1265 = -(3.9595442777388946e-8 * _k1148);
+    let _k1266 = -(_k1168 * _k1189);
+    let _k1267 = _k1198 * _k1159;
+    let _k1268 = -(0.0002730308797879413 * _k1154);
+    let _k1269 = 0.0005426192213171667 * _k1151;
+    let _k1270 = -(_k1143 * _k1221);
+    let _k1271 = -(3.3497340042275575e-5 * _k1191);
+    let _k1272 = -(0.01169101578415 * _k1209);
+    let _k1273 = -(_k1176 * _k1180);
+    let _k1274 = 0.0013320948074879001 * _k1151;
+    let _k1275 = 2.0453744565e-6 * _k1216;
+    let _k1276 = tau_HR_HFE
+        - ((_k1259 + _k1260 + _k1261 + _k1262 + _k1263 + _k1264 + _k1265 + _k1266
+            + _k1267 + _k1268 + _k1269 + _k1270 + _k1271 + _k1272 + _k1273 + _k1274)
+            + (_k1275));
+    let _k1277 = _k1254 * _k348 + _k1253 * _k259 + _k1276 + _k330 * _k1255;
+    let _k1278 = tau_HR_KFE
+        - (_k1259 + _k1260 + _k1262 + _k1266 + _k1269 + _k1271 + _k1273);
+    let _k1279 = _k259 * _k1255 + _k1278 + 0.0005426192213171667 * _k1253
+        + _k467 * _k1254;
+    let _k1280 = base_wx + u_FR_HAA;
+    let _k1281 = base_wz * _k365 - base_wy * _k364;
+    let _k1282 = _k371 * _k1280 - _k1281 * _k370;
+    let _k1283 = _k370 * _k1280 + _k1281 * _k371;
+    let _k1284 = _k1282 * _k374 - _k373 * _k1283;
+    let _k1285 = base_vz - (_k1120 + _k1019);
+    let _k1286 = _k1285 * _k364;
+    let _k1287 = _k365 * _k1017;
+    let _k1288 = 0.16 * _k1282;
+    let _k1289 = _k1286 + 0.16 * _k1284 + _k1287 + _k1288;
+    let _k1290 = -(_k1017 * _k364);
+    let _k1291 = _k1285 * _k365;
+    let _k1292 = _k1290 - 0.014 * _k1280 + _k1291;
+    let _k1293 = _k1292 * _k371;
+    let _k1294 = base_vx + 0.014 * _k1281 + _k1135;
+    let _k1295 = _k370 * _k1294;
+    let _k1296 = _k1293 + _k1295 - 0.03745 * _k1282;
+    let _k1297 = -(_k373 * _k1296);
+    let _k1298 = -(_k370 * _k1292);
+    let _k1299 = base_wy * _k365;
+    let _k1300 = base_wz * _k364;
+    let _k1301 = u_FR_HFE + _k1299 + _k1300;
+    let _k1302 = _k371 * _k1294;
+    let _k1303 = _k1298 - (0.16 * _k1301 - 0.03745 * _k1283) + _k1302;
+    let _k1304 = _k1303 * _k374;
+    let _k1305 = _k1297 + _k1304;
+    let _k1306 = u_FR_KFE * _k1305;
+    let _k1307 = _k1298 + _k1302;
+    let _k1308 = u_FR_HFE * _k1307;
+    let _k1309 = _k1286 + _k1287;
+    let _k1310 = u_FR_HAA * _k1309;
+    let _k1311 = _k1299 + _k1300;
+    let _k1312 = u_FR_HAA * _k1311;
+    let _k1313 = _k370 * _k1312;
+    let _k1314 = _k1313 - u_FR_HFE * _k1283;
+    let _k1315 = -(0.03745 * _k1314);
+    let _k1316 = _k1308 - _k371 * _k1310 + _k1315 - 0.014 * _k1313;
+    let _k1317 = _k1293 + _k1295;
+    let _k1318 = -(u_FR_HFE * _k1317);
+    let _k1319 = _k371 * _k1312;
+    let _k1320 = -_k1319 + u_FR_HFE * _k1282;
+    let _k1321 = u_FR_HAA * _k1281;
+    let _k1322 = -(-(0.03745 * _k1320) + 0.16 * _k1321);
+    let _k1323 = _k1318 + _k1322 - 0.014 * _k1319 + _k370 * _k1310;
+    let _k1324 = u_FR_KFE + u_FR_HFE + _k1299 + _k1300;
+    let _k1325 = _k1282 * _k373 + _k1283 * _k374;
+    let _k1326 = -(0.16 * _k1324) + _k1297 + 0.008 * _k1325 + _k1304;
+    let _k1327 = -(_k1320 * _k373) + _k374 * _k1314 - u_FR_KFE * _k1325;
+    let _k1328 = _k1284 * _k1289 + _k1306 + _k1316 * _k374 + _k373 * _k1323
+        - _k1324 * _k1326 - 0.008 * _k1327;
+    let _k1329 = _k1296 * _k374;
+    let _k1330 = _k1303 * _k373;
+    let _k1331 = _k1329 + _k1330 - 0.008 * _k1284;
+    let _k1332 = _k1290 + _k1291;
+    let _k1333 = u_FR_HAA * _k1332;
+    let _k1334 = 0.16 * _k1314;
+    let _k1335 = -(_k1331 * _k1284) + _k1333 + 0.16 * _k1327 + _k1334 + _k1325 * _k1326;
+    let _k1336 = _k1329 + _k1330;
+    let _k1337 = -(u_FR_KFE * _k1336);
+    let _k1338 = _k1320 * _k374 + _k373 * _k1314 + u_FR_KFE * _k1284;
+    let _k1339 = -(0.16 * _k1321) - _k1325 * _k1289 + _k1337 + _k1323 * _k374
+        + 0.008 * _k1338 - _k1316 * _k373 + _k1324 * _k1331;
+    let _k1340 = _k1328 * _k391 + _k388 * _k1335
+        + _k1339 * (_k390 * _k374 - _k384 * _k373);
+    let _k1341 = _k376 * _k1328 + _k1339 * (_k375 * _k374 - _k373 * _k372)
+        + _k1335 * _k366;
+    let _k1342 = _k405 * _k1328 + _k1339 * (-(_k373 * _k400) + _k374 * _k404)
+        + _k1335 * _k397;
+    let _k1343 = _k437 * _k1340 - _k1341 * _k438 + _k436 * _k1342;
+    let _k1344 = _k1341 * _k428 - _k1340 * _k426 - _k427 * _k1342;
+    let _k1345 = -(_k1341 * _k434) + _k432 * _k1342 + _k433 * _k1340;
+    let _k1346 = 0.14853845 * _k1309;
+    let _k1347 = _k1346 - 2.0453744565e-6 * _k1283 + 0.01169101578415 * _k1282;
+    let _k1348 = -(0.0028754860404785 * _k1317) + 0.0013868999621022783 * _k1282
+        - 3.9595442777388946e-8 * _k1301 + 0.01169101578415 * _k1309
+        - 1.609852873477455e-7 * _k1283;
+    let _k1349 = 9.81 * _k387;
+    let _k1350 = 19.62 * _k386;
+    let _k1351 = _k1349 + _k1333 + _k1350;
+    let _k1352 = 0.0005426192213171667 * _k1324 - 0.0038482516772413 * _k1305
+        - 3.3497340042275575e-5 * _k1325;
+    let _k1353 = _k1286 + _k1287 + _k1288;
+    let _k1354 = 0.03763607 * _k1353 + 0.0038482516772413 * _k1284;
+    let _k1355 = _k936 - 0.014 * _k1312;
+    let _k1356 = _k370 * _k1355;
+    let _k1357 = 9.81 * _k381 - 19.62 * _k382 - _k1310;
+    let _k1358 = _k371 * _k1357;
+    let _k1359 = _k1308 + _k1356 + _k1315 + _k1358;
+    let _k1360 = -(_k370 * _k1357);
+    let _k1361 = _k371 * _k1355;
+    let _k1362 = _k1360 + _k1318 + _k1322 + _k1361;
+    let _k1363 = _k1359 * _k374 + _k1306 + _k1362 * _k373;
+    let _k1364 = _k1349 + _k1333 + _k1350 + _k1334;
+    let _k1365 = 0.03763607 * _k1336 - 0.0002972952667644 * _k1284;
+    let _k1366 = -(3.3497340042275575e-5 * _k1324) + 5.03848448754259e-6 * _k1325
+        + 0.0002972952667644 * _k1305;
+    let _k1367 = -(_k1352 * _k1325) - _k1336 * _k1354 + 0.0005446477058047093 * _k1327
+        - 0.0002972952667644 * _k1363 + 0.0038482516772413 * _k1364 + _k1353 * _k1365
+        + _k1324 * _k1366;
+    let _k1368 = -(3.9595442777388946e-8 * _k1282) + 2.0453744565e-6 * _k1317
+        + 0.0013320948074879001 * _k1301 - 0.01169101578415 * _k1307
+        - 0.0002730308797879413 * _k1283;
+    let _k1369 = -(0.01169101578415 * _k1301) + 0.0028754860404785 * _k1283
+        + 0.14853845 * _k1307;
+    let _k1370 = _k1362 * _k374 + _k1337 - _k373 * _k1359;
+    let _k1371 = 0.0002972952667644 * _k1338 + 0.03763607 * _k1370
+        - 0.0038482516772413 * _k1321 - _k1325 * _k1354 + _k1324 * _k1365;
+    let _k1372 = _k374 * _k1371;
+    let _k1373 = 0.0002972952667644 * _k1325 - 0.0038482516772413 * _k1324
+        + 0.03763607 * _k1305;
+    let _k1374 = -(0.0002972952667644 * _k1327) - _k1373 * _k1324 + _k1354 * _k1284
+        + 0.03763607 * _k1363;
+    let _k1375 = _k1374 * _k373;
+    let _k1376 = _k1372 + _k1375;
+    let _k1377 = -(0.0002972952667644 * _k1336) + 0.0005446477058047093 * _k1284
+        + 0.0038482516772413 * _k1353;
+    let _k1378 = _k1354 * _k1305 + 0.0002972952667644 * _k1370 + _k1352 * _k1284
+        + 5.03848448754259e-6 * _k1338 - _k1324 * _k1377 - 3.3497340042275575e-5 * _k1321
+        - _k1353 * _k1373;
+    let _k1379 = _k1360 + _k1318 + _k1361;
+    let _k1380 = _k1307 * _k1347 - 0.0002730308797879413 * _k1321
+        + 8.590521094399053e-5 * _k1320 - _k1301 * _k1348 - 2.0453744565e-6 * _k1351
+        - _k373 * _k1367 + _k1282 * _k1368 - _k1309 * _k1369
+        - 1.609852873477455e-7 * _k1314 + 0.03745 * _k1376 + _k1378 * _k374
+        + 0.0028754860404785 * _k1379;
+    let _k1381 = _k1308 + _k1356 + _k1358;
+    let _k1382 = -(_k373 * _k1371);
+    let _k1383 = _k1374 * _k374;
+    let _k1384 = 0.14853845 * _k1381 + 2.0453744565e-6 * _k1321 + _k1382 + _k1383
+        + _k1282 * _k1347 - 0.0028754860404785 * _k1314 - _k1301 * _k1369;
+    let _k1385 = _k370 * _k1384;
+    let _k1386 = 0.14853845 * _k1317 - 0.0028754860404785 * _k1282
+        + 2.0453744565e-6 * _k1301;
+    let _k1387 = _k1372 + _k1375 + 0.14853845 * _k1379 + _k1301 * _k1386
+        - 0.01169101578415 * _k1321 + 0.0028754860404785 * _k1320 - _k1283 * _k1347;
+    let _k1388 = _k1387 * _k371;
+    let _k1389 = _k1346 - 0.01169101578415 * _k1281;
+    let _k1390 = 0.14853845 * _k1228;
+    let _k1391 = _k1390 + 0.0014853845 * _k1281;
+    let _k1392 = 0.01169101578415 * _k1332 + 0.001332094779323094 * _k1311
+        - 0.0001636201578415 * _k1280;
+    let _k1393 = 0.02914324389 * _k13;
+    let _k1394 = -(0.0001636201578415 * _k1311) + 4.5093845e-5 * _k1280
+        - 0.0014853845 * _k1332;
+    let _k1395 = 0.0038482516772413 * _k1327;
+    let _k1396 = -(_k1365 * _k1284);
+    let _k1397 = 0.03763607 * _k1364;
+    let _k1398 = _k1373 * _k1325;
+    let _k1399 = 8.590521094399053e-5 * _k1283 - 2.0453744565e-6 * _k1309
+        + 0.0028754860404785 * _k1307 - 0.0002730308797879413 * _k1301
+        - 1.609852873477455e-7 * _k1282;
+    let _k1400 = -(0.0028754860404785 * _k1381) - _k1368 * _k1283
+        - 1.609852873477455e-7 * _k1320 + _k1386 * _k1309 + _k1378 * _k373
+        - 3.9595442777388946e-8 * _k1321 + 0.0013868999621022783 * _k1314
+        + 0.16 * (_k1395 + _k1396 + _k1397 + _k1398) - 0.03745 * (_k1382 + _k1383)
+        - _k1347 * _k1317 + _k1301 * _k1399 + _k374 * _k1367 + 0.01169101578415 * _k1351;
+    let _k1401 = _k371 * _k1380 - 0.01169101578415 * _k1351 + 0.014 * (_k1385 + _k1388)
+        + _k1228 * _k1389 - 0.001346088624323094 * _k1312 - _k1391 * _k1309
+        + _k1280 * _k1392 + _k1393 - _k1311 * _k1394 - _k370 * _k1400;
+    let _k1402 = -(_k1281 * _k1389);
+    let _k1403 = 2.914324389 * _k13;
+    let _k1404 = -(0.0014853845 * _k1312);
+    let _k1405 = 0.01169101578415 * _k1311 + 0.14853845 * _k1332 - 0.0014853845 * _k1280;
+    let _k1406 = _k1405 * _k1311;
+    let _k1407 = _k1390 + 0.0014853845 * _k1134;
+    let _k1408 = 7.02001578415e-5 * _k1130 - 0.0014853845 * _k1182
+        + 4.5093845e-5 * _k1139;
+    let _k1409 = (_k1259 + _k1260 + _k1261 + _k1407 * _k1182 + _k1262 + _k1263 + _k1264
+        + _k1265 - _k1228 * _k1212 - _k1139 * _k1230 + _k1266 + _k1267 + _k1268
+        + 0.001332094779323094 * _k1151 + _k1269 + _k1270)
+        + (_k1271 + _k1272 + _k1408 * _k1134 - 0.01169101578415 * _k1126 + _k1273
+            + _k1274 + _k1275);
+    let _k1410 = 0.14853845 * _k909;
+    let _k1411 = 0.01169101578415 * _k903 + 2.0453744565e-6 * _k890 + _k1410;
+    let _k1412 = -(0.01169101578415 * _k925);
+    let _k1413 = -(0.0028754860404785 * _k918) + _k953 + _k962 + 0.14853845 * _k970
+        - _k1411 * _k890 + _k906 * _k981 + _k1412;
+    let _k1414 = -(_k121 * _k1413);
+    let _k1415 = -(_k952 * _k123);
+    let _k1416 = _k961 * _k124;
+    let _k1417 = 0.0028754860404785 * _k916 + _k1411 * _k903 - 2.0453744565e-6 * _k925
+        + 0.14853845 * _k965 + _k1415 + _k1416 - _k906 * _k979;
+    let _k1418 = _k122 * _k1417;
+    let _k1419 = base_vx + _k891;
+    let _k1420 = 0.14853845 * _k1419;
+    let _k1421 = -(0.0014853845 * _k889) + _k1420;
+    let _k1422 = _k1410 + 0.01169101578415 * _k889;
+    let _k1423 = _k1414 + _k1418 + 0.14853845 * _k940 - _k913 * _k1421 + _k1412
+        + _k1422 * _k888;
+    let _k1424 = -(_k1423 * _k136);
+    let _k1425 = 19.62 * _k165;
+    let _k1426 = 9.81 * _k164;
+    let _k1427 = _k996 + _k1425 + _k1426;
+    let _k1428 = 0.14853845 * _k1427;
+    let _k1429 = _k996 + _k997 + _k1425 + _k1426;
+    let _k1430 = 0.03763607 * _k1429;
+    let _k1431 = -(_k933 * _k919);
+    let _k1432 = _k921 * _k960;
+    let _k1433 = -(0.01169101578415 * _k913) + 0.0014853845 * _k888 + 0.14853845 * _k995;
+    let _k1434 = 0.0038482516772413 * _k959;
+    let _k1435 = _k1428 + _k1428 + _k1430 + _k1431 + 2.0453744565e-6 * _k918
+        + 0.01169101578415 * _k916 + _k1432 - _k981 * _k903 - 0.01169101578415 * _k914
+        - _k888 * _k1433 + _k979 * _k890 + _k1421 * _k889 + _k1434;
+    let _k1436 = _k1435 * _k137;
+    let _k1437 = 0.14853845 * _k1351;
+    let _k1438 = _k1283 * _k1369 + 0.01169101578415 * _k1314 + _k1437 + _k1437
+        - _k1405 * _k1280 + 0.01169101578415 * _k1312 + _k1395 + _k1396 - _k1282 * _k1386
+        + _k1281 * _k1391 - 2.0453744565e-6 * _k1320 + _k1397 + _k1398;
+    let _k1439 = _k365 * _k1438;
+    let _k1440 = -(_k1387 * _k370);
+    let _k1441 = _k371 * _k1384;
+    let _k1442 = _k1440 + _k1441 - _k1391 * _k1311 + 0.14853845 * _k1357
+        + _k1280 * _k1389 + 0.01169101578415 * _k1321;
+    let _k1443 = -(_k1442 * _k364);
+    let _k1444 = -(0.0014853845 * _k1419);
+    let _k1445 = 0.001346088624323094 * _k889 + _k1444 + _k910;
+    let _k1446 = 4.5093845e-5 * _k888 - 7.02001578415e-5 * _k913 + 0.0014853845 * _k995;
+    let _k1447 = (_k912 + _k964 + _k966 - _k1433 * _k1419 + _k967 + _k969 + _k971
+        + _k995 * _k1421 + _k972 + _k973 - _k888 * _k1445 + _k974 + _k975
+        + _k1446 * _k889 + 0.001332094779323094 * _k925 + _k976)
+        + (_k978 + _k980 + _k982 - 0.01169101578415 * _k940 + _k983 + _k984 + _k986);
+    let _k1448 = base_wx * base_wy;
+    let _k1449 = -(0.02914324389 * _k13);
+    let _k1450 = 0.0002730308797879413 * _k890 - 2.0453744565e-6 * _k902
+        - 0.01169101578415 * _k945 + 0.0013320948074879001 * _k906
+        - 3.9595442777388946e-8 * _k903;
+    let _k1451 = -(0.0038482516772413 * _k956) + 0.0005426192213171667 * _k934
+        + 3.3497340042275575e-5 * _k921;
+    let _k1452 = 3.3497340042275575e-5 * _k925 + _k924 * _k956 - _k960 * _k923
+        + 5.03848448754259e-6 * _k920 - _k968 * _k934 - 0.0002972952667644 * _k951
+        + _k919 * _k1451;
+    let _k1453 = _k934 * _k985 + _k933 * _k923 - _k921 * _k1451
+        + 0.0002972952667644 * _k958 + 0.0005446477058047093 * _k959
+        + 0.0038482516772413 * _k1429 - _k932 * _k924;
+    let _k1454 = _k903 * _k1450 + _k1411 * _k945 + _k1452 * _k124
+        - 0.0028754860404785 * _k970 - _k979 * _k909 - 0.03745 * _k963 - _k1453 * _k123
+        + 8.590521094399053e-5 * _k918 - _k906 * _k911 + 2.0453744565e-6 * _k1427
+        + 0.0002730308797879413 * _k925 + 1.609852873477455e-7 * _k916;
+    let _k1455 = 0.01169101578415 * _k1427;
+    let _k1456 = 0.0028754860404785 * _k965 + _k981 * _k909
+        + 0.0013868999621022783 * _k916 - _k1411 * _k902 + _k1453 * _k124
+        - 3.9595442777388946e-8 * _k925 + 0.03745 * (_k1415 + _k1416)
+        + 1.609852873477455e-7 * _k918 + 0.16 * (_k1430 + _k1431 + _k1432 + _k1434)
+        + _k1452 * _k123 + _k1455 - _k890 * _k1450 + _k906 * _k977;
+    let _k1457 = _k122 * _k1413;
+    let _k1458 = _k1417 * _k121;
+    let _k1459 = 0.001332094779323094 * _k913 - 7.02001578415e-5 * _k888
+        - 0.01169101578415 * _k995;
+    let _k1460 = -(0.001346088624323094 * _k914) + _k1449 + _k122 * _k1454
+        + _k1422 * _k1419 - _k1456 * _k121 - _k1446 * _k913 - 0.014 * (_k1457 + _k1458)
+        + _k888 * _k1459 - _k1421 * _k909 + _k1455;
+    let _k1461 = base_vx * base_vy;
+    let _k1462 = 0.14853845 * _k1050;
+    let _k1463 = _k1462 + 0.01169101578415 * _k1012 + 2.0453744565e-6 * _k1011;
+    let _k1464 = -(_k1099 * _k9);
+    let _k1465 = _k10 * _k1102;
+    let _k1466 = _k1463 * _k1012 - 2.0453744565e-6 * _k1054 + _k1464
+        + 0.0028754860404785 * _k1034 - _k1016 * _k1088 + 0.14853845 * _k1106 + _k1465;
+    let _k1467 = _k11 * _k1466;
+    let _k1468 = _k1462 - 0.01169101578415 * _k1009;
+    let _k1469 = -(_k1009 * _k1468);
+    let _k1470 = 0.0014853845 * _k1010 + 0.01169101578415 * _k1031 + 0.14853845 * _k1043;
+    let _k1471 = _k1031 * _k1470;
+    let _k1472 = 0.14853845 * _k1083 + _k1100 - 0.01169101578415 * _k1054
+        - _k1463 * _k1011 + _k1075 * _k1016 + _k1103 - 0.0028754860404785 * _k1037;
+    let _k1473 = _k12 * _k1472;
+    let _k1474 = 0.0014853845 * _k1032;
+    let _k1475 = _k1219 * _k251;
+    let _k1476 = _k252 * _k1223;
+    let _k1477 = _k1232 - _k251 * _k1238 - _k1408 * _k1130 - _k1407 * _k1124
+        + _k1139 * _k1226 + _k1210 * _k252 + _k1228 * _k1214 + _k1393
+        - 0.001346088624323094 * _k1131 + 0.014 * (_k1475 + _k1476);
+    let _k1478 = 0.0014853845 * _k1043 + 0.0001636201578415 * _k1031
+        + 4.5093845e-5 * _k1010;
+    let _k1479 = -(0.0014853845 * _k1009) + _k1420;
+    let _k1480 = _k1444 - 0.01169101578415 * _k1050 + 0.001346088624323094 * _k1009;
+    let _k1481 = (_k1073 + _k1074 + _k1076 + _k1078 - _k1419 * _k1470
+        + 0.01169101578415 * _k1081 + _k1478 * _k1009 + _k1084 + _k1086 + _k1087 + _k1089
+        + _k1091 + _k1105 + 0.001332094779323094 * _k1054 + _k1107 + _k1043 * _k1479)
+        + (_k1108 + _k1109 + _k1110 + _k1112 + _k1114 + _k1115 - _k1480 * _k1010);
+    let _k1482 = -(_k1214 * _k1134);
+    let _k1483 = -(0.0014853845 * _k1131);
+    let _k1484 = _k1130 * _k1212;
+    let _k1485 = 0.0038482516772413 * _k1038;
+    let _k1486 = -(_k1077 * _k1039);
+    let _k1487 = 19.62 * _k28;
+    let _k1488 = 9.81 * _k29;
+    let _k1489 = _k1487 + _k1488 + _k1044;
+    let _k1490 = 0.14853845 * _k1489;
+    let _k1491 = _k1013 * _k1085;
+    let _k1492 = _k1487 + _k1488 + _k1035 + _k1044;
+    let _k1493 = 0.03763607 * _k1492;
+    let _k1494 = -(_k1010 * _k1470) + _k1485 + 0.01169101578415 * _k1032
+        - _k1075 * _k1012 + _k1486 + _k1009 * _k1479 + 2.0453744565e-6 * _k1037 + _k1490
+        + _k1490 + _k1011 * _k1088 + _k1491 + 0.01169101578415 * _k1034 + _k1493;
+    let _k1495 = _k1494 * _k4;
+    let _k1496 = _k12 * _k1466;
+    let _k1497 = -(_k11 * _k1472);
+    let _k1498 = _k1496 + 0.01169101578415 * _k1054 + _k1497 + _k1010 * _k1468
+        - _k1031 * _k1479 + 0.14853845 * _k1081;
+    let _k1499 = -(_k1498 * _k3);
+    let _k1500 = 0.0014853845 * _k914;
+    let _k1501 = _k913 * _k1433;
+    let _k1502 = -(_k1422 * _k889);
+    let _k1503 = -(0.0038482516772413 * _k1370);
+    let _k1504 = _k1283 * _k1348;
+    let _k1505 = 0.0005426192213171667 * _k1321;
+    let _k1506 = _k1325 * _k1377;
+    let _k1507 = 0.001346088624323094 * _k1281 + _k1229 - 0.01169101578415 * _k1309;
+    let _k1508 = 0.0013320948074879001 * _k1321;
+    let _k1509 = _k1369 * _k1317;
+    let _k1510 = -(3.3497340042275575e-5 * _k1338);
+    let _k1511 = -(_k1366 * _k1284);
+    let _k1512 = -(_k1307 * _k1386);
+    let _k1513 = _k1373 * _k1336;
+    let _k1514 = -(0.16 * _k1376);
+    let _k1515 = -(_k1365 * _k1305);
+    let _k1516 = 2.0453744565e-6 * _k1381;
+    let _k1517 = -(3.9595442777388946e-8 * _k1314);
+    let _k1518 = -(_k1282 * _k1399);
+    let _k1519 = -(0.0002730308797879413 * _k1320);
+    let _k1520 = -(0.01169101578415 * _k1379);
+    let _k1521 = (_k1503 + _k1504 - _k1228 * _k1405 + _k1505 + _k1506 - _k1280 * _k1507
+        + 0.01169101578415 * _k1357 + _k1508 + _k1509 + _k1510 + _k1511 + _k1512 + _k1513
+        + _k1332 * _k1391 + _k1514 + _k1515)
+        + (_k1516 + _k1517 + _k1518 + _k1519 + 0.001332094779323094 * _k1321
+            + _k1281 * _k1394 + _k1520);
+    let _k1522 = -(0.01169101578415 * _k1046) - 3.9595442777388946e-8 * _k1012
+        + 0.0013320948074879001 * _k1016 - 2.0453744565e-6 * _k1056
+        + 0.0002730308797879413 * _k1011;
+    let _k1523 = 3.3497340042275575e-5 * _k1013 + 0.0005426192213171667 * _k1008
+        - 0.0038482516772413 * _k1059;
+    let _k1524 = -(_k1097 * _k1085) + 3.3497340042275575e-5 * _k1054 - _k1113 * _k1008
+        + _k1523 * _k1039 - 0.0002972952667644 * _k1096 + 5.03848448754259e-6 * _k1064
+        + _k1059 * _k1098;
+    let _k1525 = _k1090 * _k1008 - _k1065 * _k1098 - _k1523 * _k1013
+        + 0.0038482516772413 * _k1492 + _k1077 * _k1097 + 0.0005446477058047093 * _k1038
+        + 0.0002972952667644 * _k1101;
+    let _k1526 = _k1522 * _k1012 - _k1050 * _k1088 + 1.609852873477455e-7 * _k1034
+        + 8.590521094399053e-5 * _k1037 - 0.0028754860404785 * _k1083 + _k10 * _k1524
+        - _k1525 * _k9 - _k1016 * _k1111 + 2.0453744565e-6 * _k1489 + _k1463 * _k1046
+        + 0.0002730308797879413 * _k1054 - 0.03745 * _k1104;
+    let _k1527 = 0.01169101578415 * _k1043 + 0.001332094779323094 * _k1031
+        + 0.0001636201578415 * _k1010;
+    let _k1528 = _k1075 * _k1050 + _k1524 * _k9
+        + 0.16 * (_k1485 + _k1486 + _k1491 + _k1493) + _k10 * _k1525
+        + 0.0028754860404785 * _k1106 + _k1072 * _k1016 - _k1056 * _k1463
+        - _k1522 * _k1011 + 0.03745 * (_k1464 + _k1465) + 0.01169101578415 * _k1489
+        + 1.609852873477455e-7 * _k1037 + 0.0013868999621022783 * _k1034
+        - 3.9595442777388946e-8 * _k1054;
+    let _k1529 = _k1419 * _k1468 - _k1050 * _k1479 - 0.01169101578415 * _k1489
+        + _k1526 * _k12 + _k1449 + _k1527 * _k1010 - 0.014 * (_k1467 + _k1473)
+        - 0.001346088624323094 * _k1032 - _k1478 * _k1031 - _k11 * _k1528;
+    let _k1530 = _k1222 + _k1220 - _k1407 * _k1130 + 0.14853845 * _k1126 + _k1224
+        + _k1139 * _k1214;
+    let _k1531 = -(_k260 * _k1530);
+    let _k1532 = 0.14853845 * _k1208;
+    let _k1533 = _k1146 * _k1198 + _k1234 - 2.0453744565e-6 * _k1154 + _k1407 * _k1134
+        + _k1235 + _k1236 + _k1237 - 0.01169101578415 * _k1131 - _k1221 * _k1152
+        - _k1139 * _k1212 + 0.01169101578415 * _k1148 + _k1532 + _k1532;
+    let _k1534 = _k1533 * _k261;
+    let _k1535 = base_mz
+        - ((_k1401 * _k365
+            + 0.0875 * (_k1402 + _k1403 + _k1404 + _k1406 + _k1385 + _k1388)
+            + _k1409 * _k260 - 0.1946 * (_k1424 + _k1436) + 0.1946 * (_k1439 + _k1443)
+            + _k136 * _k1447 - 0.00578574 * _k1448 + _k1460 * _k137 - 1.16115091 * _k1461
+            - 0.0875 * (_k1403 + _k1467 + _k1469 + _k1471 + _k1473 + _k1474)
+            + 0.01938108 * _k1448 + _k261 * _k1477 + _k3 * _k1481
+            + 0.0875 * (_k1475 + _k1403 + _k1482 + _k1483 + _k1484 + _k1476)
+            + 1.16115091 * _k1461 + 0.1946 * (_k1495 + _k1499))
+            + (-(0.0875 * (_k1457 + _k1403 + _k1500 + _k1458 + _k1501 + _k1502))
+                + _k1521 * _k364 + _k4 * _k1529 - 0.1946 * (_k1531 + _k1534)));
+    let _k1536 = _k1433 * _k909;
+    let _k1537 = -(_k1459 * _k889);
+    let _k1538 = -(7.02001578415e-5 * _k925);
+    let _k1539 = _k913 * _k1445;
+    let _k1540 = _k1454 * _k121;
+    let _k1541 = -(_k995 * _k1422);
+    let _k1542 = 0.014 * (_k1414 + _k1418);
+    let _k1543 = 0.0014853845 * _k940;
+    let _k1544 = _k122 * _k1456;
+    let _k1545 = tau_HL_HAA
+        - (_k1536 + _k1537 + _k1538 + _k1539 + _k1540 + _k1541 + _k1542 + _k1543
+            + _k1544);
+    let _k1546 = _k1545 + _k1003 * _k215 + _k135 * _k1002 + _k1004 * _k235;
+    let _k1547 = tau_HL_KFE - (_k967 + _k969 + _k972 + _k973 + _k975 + _k976 + _k986);
+    let _k1548 = 0.0005426192213171667 * _k1002 + _k1547 + _k1003 * _k248
+        + _k135 * _k1004;
+    let _k1549 = tau_FR_HFE
+        - ((_k1503 + _k1504 + _k1505 + _k1506 + _k1508 + _k1509 + _k1510 + _k1511
+            + _k1512 + _k1513 + _k1514 + _k1515 + _k1516 + _k1517 + _k1518 + _k1519)
+            + (_k1520));
+    let _k1550 = _k1345 * _k431 + _k528 * _k1343 + _k519 * _k1344 + _k1549;
+    let _k1551 = 0.014 * (_k1496 + _k1497);
+    let _k1552 = 0.0001636201578415 * _k1054;
+    let _k1553 = _k1480 * _k1031;
+    let _k1554 = -(_k1527 * _k1009);
+    let _k1555 = _k12 * _k1528;
+    let _k1556 = _k11 * _k1526;
+    let _k1557 = 0.0014853845 * _k1081;
+    let _k1558 = _k1050 * _k1470;
+    let _k1559 = -(_k1043 * _k1468);
+    let _k1560 = tau_FL_HAA
+        - (_k1551 + _k1552 + _k1553 + _k1554 + _k1555 + _k1556 + _k1557 + _k1558
+            + _k1559);
+    let _k1561 = _k1117 * _k115 + _k1118 * _k477 + _k1560 + _k491 * _k1071;
+    let _k1562 = _k1311 * _k1507;
+    let _k1563 = -(_k1332 * _k1389);
+    let _k1564 = -(_k1281 * _k1392);
+    let _k1565 = _k1405 * _k1309;
+    let _k1566 = -(0.014 * (_k1440 + _k1441));
+    let _k1567 = _k371 * _k1400;
+    let _k1568 = -(0.0001636201578415 * _k1321);
+    let _k1569 = -(0.0014853845 * _k1357);
+    let _k1570 = _k370 * _k1380;
+    let _k1571 = tau_FR_HAA
+        - (_k1562 + _k1563 + _k1564 + _k1565 + _k1566 + _k1567 + _k1568 + _k1569
+            + _k1570);
+    let _k1572 = _k1571 + _k547 * _k1343 + _k528 * _k1344 + _k1345 * _k450;
+    let _k1573 = tau_FR_KFE
+        - (_k1503 + _k1505 + _k1506 + _k1510 + _k1511 + _k1513 + _k1515);
+    let _k1574 = 0.0005426192213171667 * _k1345 + _k1573 + _k450 * _k1343
+        + _k431 * _k1344;
+    let _k1575 = _k617 * _k1003 + _k1118 * _k603 + _k600 * _k1343 + _k584 * _k1071
+        + _k556 * _k1344 + _k606 * _k1253 + _k1117 * _k610 + _k592 * _k1004
+        + _k552 * _k1255 + _k559 * _k1345 + _k1535 + _k576 * _k1254 + _k613 * _k1002
+        - _k1546 * _k246 - _k356 * _k1277 - _k1548 * _k250 - _k514 * _k1550
+        - _k1119 * _k363 - _k470 * _k1561 - _k530 * _k1258 - _k1256 * _k497
+        - _k533 * _k1572 - _k496 * _k1005 - _k459 * _k1574 - _k1279 * _k469;
+    let _k1576 = base_wx * base_wz;
+    let _k1577 = _k1438 * _k364;
+    let _k1578 = _k1442 * _k365;
+    let _k1579 = _k1577 + _k1578;
+    let _k1580 = _k1533 * _k260;
+    let _k1581 = _k261 * _k1530;
+    let _k1582 = _k1580 + _k1581;
+    let _k1583 = _k1494 * _k3;
+    let _k1584 = _k1498 * _k4;
+    let _k1585 = _k1583 + _k1584;
+    let _k1586 = base_vx * base_vz;
+    let _k1587 = _k1435 * _k136;
+    let _k1588 = _k1423 * _k137;
+    let _k1589 = _k1587 + _k1588;
+    let _k1590 = base_my
+        - (-(0.02476124 * _k1576) - _k3 * _k1529 + _k137 * _k1447 + _k1481 * _k4
+            - 0.1946 * _k1579 + _k1521 * _k365 + 0.1946 * _k1582 - _k1460 * _k136
+            - 0.1946 * _k1585 - _k1401 * _k364 - 1.16115091 * _k1586 + 0.1946 * _k1589
+            + 0.00578574 * _k1576 - _k260 * _k1477 + 1.16115091 * _k1586
+            + _k1409 * _k261);
+    let _k1591 = -(_k1548 * _k693) - _k1256 * _k691 - _k694 * _k1574 - _k1258 * _k689
+        - _k1550 * _k690 - _k1575 * _k736 - _k692 * _k1561
+        + (_k727 * _k1071 + _k699 * _k1344 + _k1118 * _k712 + _k733 * _k1002 + _k1590
+            + _k702 * _k1253 + _k1004 * _k716 + _k705 * _k1117 + _k1345 * _k719
+            + _k730 * _k1255 + _k723 * _k1343 + _k696 * _k1003 + _k1254 * _k709)
+        - _k1005 * _k688 - _k1546 * _k666 - _k1119 * _k653 - _k657 * _k1277
+        - _k1572 * _k662 - _k1279 * _k658;
+    let _k1592 = base_fx
+        - ((_k1402 + _k1457 + _k1475 + 22.7817808542 * _k13 + _k1403 + _k1403 + _k1403
+            + _k1403 + _k1500 + _k1458 + _k1482 + _k1467 + _k1483 + _k1404
+            + 1.16115091 * base_vz * base_wy + _k1469)
+            + (-(1.16115091 * base_vy * base_wz) + _k1501 + _k1406 + _k1471 + _k1473
+                + _k1474 + _k1385 + _k1484 + _k1502 + _k1388 + _k1476));
+    let _k1593 = base_vy * base_vz;
+    let _k1594 = base_wy * base_wz;
+    let _k1595 = base_mx
+        - ((_k1562 + _k1551 + 0.0875 * _k1589 + _k1536 + _k1537 - 1.16115091 * _k1593
+            + _k1563 + _k1127 + _k1552 + _k1553 + _k1211 + _k1538 + _k1539
+            - 0.0875 * _k1579 + _k1564 + _k1554)
+            + (_k1540 - 0.01938108 * _k1594 + _k1541 + _k1565 + _k1542 + _k1213 + _k1215
+                - 0.0875 * _k1582 + _k1543 + 0.02476124 * _k1594 + _k1555
+                + 0.0875 * _k1585 + 1.16115091 * _k1593 + _k1225 + _k1566 + _k1556)
+            + (_k1227 + _k1557 + _k1558 + _k1231 + _k1239 + _k1544 + _k1567 + _k1568
+                + _k1559 + _k1240 + _k1569 + _k1570));
+    let _k1596 = -(_k773 * _k1005) - _k778 * _k1277 - _k1258 * _k763 - _k751 * _k1574
+        - _k779 * _k1256 - _k1546 * _k770 - _k1572 * _k750 - _k1119 * _k762
+        - _k1575 * _k801 - _k761 * _k1561 - _k780 * _k1279
+        + (_k1345 * _k755 + _k781 * _k1255 + _k757 * _k1117 + _k765 * _k1344
+            + _k771 * _k1004 + _k1254 * _k789 + _k1595 + _k752 * _k1343 + _k785 * _k1002
+            + _k1003 * _k798 + _k796 * _k1071 + _k1118 * _k783 + _k1253 * _k787)
+        - _k805 * _k1591 - _k1548 * _k772 - _k753 * _k1550;
+    let _k1597 = base_fz
+        - (_k1577 + _k1583 + _k1580 + _k1587 + _k1588 + _k1584
+            + 1.16115091 * base_vy * base_wx + _k1581 - 1.16115091 * base_vx * base_wy
+            + _k1578 + 11.3908904271 * _k20);
+    let _k1598 = -(_k1548 * _k849) - _k845 * _k1279 - _k874 * _k1591 - _k1574 * _k856
+        - _k861 * _k1561 - _k855 * _k1572 - _k851 * _k1005
+        + (_k1344 * _k698 + _k640 * _k1254 + _k704 * _k1117 + _k627 * _k1343 + _k1597
+            + _k1253 * _k701 + _k695 * _k1003 + _k620 * _k1004 + _k729 * _k1255
+            + _k732 * _k1002 + _k637 * _k1071 + _k718 * _k1345 + _k1118 * _k711)
+        - _k1119 * _k860 - _k1575 * _k870 - _k1256 * _k846 - _k847 * _k1277
+        - _k859 * _k1258 - _k1550 * _k854 - _k873 * _k1596 - _k1546 * _k850;
+    let _k1599 = base_fy
+        - (_k1495 - 1.16115091 * base_vz * base_wx + _k1499 + _k1531 + _k1439 + _k1443
+            + _k1534 + 22.7817808542 * _k16 + 1.16115091 * base_vx * base_wz + _k1424
+            + _k1436);
+    let _k1600 = (-(_k1546 * _k818) - _k816 * _k1119
+        + (_k573 * _k1254 - _k1117 * _k609 - _k611 * _k1002 - _k551 * _k1255
+            - _k553 * _k1344 - _k1345 * _k557 + _k1599 + _k589 * _k1004 + _k594 * _k1343
+            - _k616 * _k1003 - _k1118 * _k601 - _k604 * _k1253 + _k578 * _k1071)
+        - _k878 * _k1598 - _k844 * _k1596 - _k825 * _k1279 - _k814 * _k1258
+        - _k815 * _k1561 - _k827 * _k1550 - _k1256 * _k823 - _k824 * _k1277
+        - _k1572 * _k828 - _k829 * _k1574 - _k1575 * _k840 - _k842 * _k1591
+        - _k819 * _k1548) + (-(_k820 * _k1005));
+    let _k1601 = (-(_k204 * _k1005) - _k1119 * _k89 - _k1256 * _k334 - _k93 * _k1258
+        - _k328 * _k1277 - _k1279 * _k324 - _k1575 * _k885 - _k746 * _k1591
+        - _k219 * _k1546
+        + (_k1345 * _k451 + _k517 * _k1344 + _k1117 * _k116 + _k1118 * _k531 + _k1592
+            + _k460 * _k1253 + _k257 * _k1255 + _k247 * _k1002 + _k493 * _k1003)
+        - _k99 * _k1561 - _k813 * _k1596 - _k1548 * _k200 - _k1598 * _k882
+        - _k429 * _k1550 - _k435 * _k1574) + (-(_k884 * _k1600) - _k1572 * _k439);
+    let _k1602 = _k1601 * _k887;
+    let _k1603 = -(_k884 * _k1602) + _k880 * _k1600;
+    let _k1604 = -(_k1602 * _k882) + _k876 * _k1598 - _k878 * _k1603;
+    let _k1605 = -(_k1604 * _k873) - _k1602 * _k813 - _k844 * _k1603 + _k1596 * _k812;
+    let _k1606 = -(_k1604 * _k874) + _k745 * _k1591 - _k1605 * _k805 - _k746 * _k1602
+        - _k1603 * _k842;
+    let _k1607 = -(_k1605 * _k801) + _k649 * _k1575 - _k840 * _k1603 - _k1602 * _k885
+        - _k1606 * _k736 - _k1604 * _k870;
+    let _k1608 = -_k1254;
+    let _k1609 = -(_k779 * _k1605) - _k1607 * _k497 - _k1602 * _k334 - _k1606 * _k691
+        + _k1608 - _k1603 * _k823 - _k1604 * _k846;
+    let _k1610 = -_k1253;
+    let _k1611 = -(_k1607 * _k469) - _k1604 * _k845 - _k825 * _k1603 - _k1602 * _k324
+        - _k1605 * _k780 - _k1606 * _k658 + _k1610;
+    let _k1612 = -_k1255;
+    let _k1613 = -(_k328 * _k1602) - _k657 * _k1606 - _k1604 * _k847 - _k1605 * _k778
+        - _k824 * _k1603 - _k1607 * _k356 + _k1612;
+    let _k1614 = -(_k1604 * _k701) - _k1605 * _k787 - _k467 * _k1609 + _k604 * _k1603
+        - _k606 * _k1607 - _k460 * _k1602 - _k702 * _k1606
+        - 0.0005426192213171667 * _k1611 - _k259 * _k1613 + _k1278;
+    let _k1615 = -_k1003;
+    let _k1616 = -(_k773 * _k1605) - _k1606 * _k688 - _k1607 * _k496 - _k820 * _k1603
+        - _k204 * _k1602 + _k1615 - _k1604 * _k851;
+    let _k1617 = -_k1002;
+    let _k1618 = -(_k1607 * _k250) + _k1617 - _k1604 * _k849 - _k693 * _k1606
+        - _k1602 * _k200 - _k1605 * _k772 - _k819 * _k1603;
+    let _k1619 = -_k1004;
+    let _k1620 = _k1619 - _k1607 * _k246 - _k1605 * _k770 - _k1606 * _k666
+        - _k219 * _k1602 - _k1604 * _k850 - _k818 * _k1603;
+    let _k1621 = _k1545 - _k1604 * _k620 - _k589 * _k1603 - _k1616 * _k215
+        - _k135 * _k1618 - _k1606 * _k716 - _k1620 * _k235 - _k1605 * _k771
+        - _k592 * _k1607;
+    let _k1622 = -_k1117;
+    let _k1623 = -(_k1606 * _k653) + _k1622 - _k1605 * _k762 - _k1602 * _k89
+        - _k1607 * _k363 - _k1604 * _k860 - _k816 * _k1603;
+    let _k1624 = -_k1071;
+    let _k1625 = -(_k1602 * _k99) - _k1605 * _k761 + _k1624 - _k1604 * _k861
+        - _k1603 * _k815 - _k470 * _k1607 - _k1606 * _k692;
+    let _k1626 = -_k1118;
+    let _k1627 = -(_k1604 * _k859) - _k1606 * _k689 - _k1605 * _k763 - _k1607 * _k530
+        - _k93 * _k1602 - _k814 * _k1603 + _k1626;
+    let _k1628 = -(_k1623 * _k115) - _k1604 * _k637 - _k491 * _k1625 - _k1606 * _k727
+        - _k578 * _k1603 - _k1605 * _k796 - _k477 * _k1627 - _k584 * _k1607 + _k1560;
+    let _k1629 = _k987 - _k1620 * _k215 - _k1605 * _k798 - _k1607 * _k617
+        - _k1618 * _k248 - _k493 * _k1602 + _k616 * _k1603 - _k1604 * _k695
+        - _k1606 * _k696 - _k1616 * _k494;
+    let _k1630 = -_k1344;
+    let _k1631 = -(_k514 * _k1607) + _k1630 - _k753 * _k1605 - _k429 * _k1602
+        - _k1604 * _k854 - _k1606 * _k690 - _k827 * _k1603;
+    let _k1632 = -_k1345;
+    let _k1633 = -(_k1604 * _k856) + _k1632 - _k829 * _k1603 - _k1605 * _k751
+        - _k1607 * _k459 - _k435 * _k1602 - _k1606 * _k694;
+    let _k1634 = -_k1343;
+    let _k1635 = -(_k439 * _k1602) + _k1634 - _k855 * _k1604 - _k1606 * _k662
+        - _k1603 * _k828 - _k1605 * _k750 - _k533 * _k1607;
+    let _k1636 = _k1571 - _k528 * _k1631 - _k594 * _k1603 - _k1633 * _k450
+        - _k1605 * _k752 - _k1606 * _k723 - _k1635 * _k547 - _k600 * _k1607
+        - _k1604 * _k627;
+    let _k1637 = _k601 * _k1603 - _k1602 * _k531 - _k1606 * _k712 - _k1604 * _k711
+        + _k1257 - _k1605 * _k783 - _k477 * _k1625 - _k1623 * _k95 - _k603 * _k1607
+        - 0.0005426192213171667 * _k1627;
+    let _k1638 = -(_k1616 * _k248) - _k1607 * _k613 - 0.0005426192213171667 * _k1618
+        - _k247 * _k1602 - _k732 * _k1604 + _k1547 + _k1603 * _k611 - _k1620 * _k135
+        - _k1606 * _k733 - _k1605 * _k785;
+    let _k1639 = _k1241 - _k348 * _k1613 - _k1607 * _k576 - _k640 * _k1604
+        - _k1605 * _k789 - _k512 * _k1609 - _k467 * _k1611 - _k1606 * _k709
+        - _k573 * _k1603;
+    let _k1640 = _k553 * _k1603 - _k528 * _k1635 - _k517 * _k1602 - _k1607 * _k556
+        - _k1633 * _k431 + _k1549 - _k519 * _k1631 - _k1605 * _k765 - _k1604 * _k698
+        - _k1606 * _k699;
+    let _k1641 = -(0.0005426192213171667 * _k1633) - _k1635 * _k450 + _k1573
+        - _k559 * _k1607 - _k451 * _k1602 - _k1605 * _k755 - _k1606 * _k719
+        - _k431 * _k1631 - _k1604 * _k718 + _k557 * _k1603;
+    let _k1642 = -(_k1607 * _k610) - _k1605 * _k757 - _k1604 * _k704 - _k115 * _k1625
+        - _k1602 * _k116 + _k609 * _k1603 - _k1623 * _k119 + _k1116 - _k95 * _k1627
+        - _k705 * _k1606;
+    let _k1643 = -(_k1607 * _k552) + _k1276 - _k257 * _k1602 - _k1611 * _k259
+        - _k1604 * _k729 - _k1606 * _k730 + _k551 * _k1603 - _k1609 * _k348
+        - _k330 * _k1613 - _k1605 * _k781;
+    let _k1644 = -(_k533 * _k1636) - _k1614 * _k469 - _k530 * _k1637 - _k496 * _k1629
+        - _k1638 * _k250 - _k497 * _k1639 - _k470 * _k1628 - _k1640 * _k514
+        + ((-(_k837 * _k1603) - _k1616 * _k617 - _k592 * _k1620 - _k584 * _k1625
+            - _k1605 * _k795 - _k1606 * _k687 - _k613 * _k1618 - _k1609 * _k576
+            - _k600 * _k1635 + _k1602 * _k568 - _k1633 * _k559 - _k552 * _k1613
+            - _k556 * _k1631 - _k1607 * _k647 + _k1535 - _k606 * _k1611)
+            + (-(_k603 * _k1627) - _k1623 * _k610)) - _k1641 * _k459 - _k1642 * _k363
+        - _k1621 * _k246 - _k1643 * _k356;
+    let _k1645 = -(_k658 * _k1614) - _k1621 * _k666 - _k1628 * _k692 - _k1629 * _k688
+        - _k736 * _k1644 - _k1639 * _k691
+        + ((-(_k1607 * _k687) + _k837 * _k1604 - _k705 * _k1623 - _k1606 * _k743 + _k1590
+            - _k702 * _k1611 - _k727 * _k1625 - _k699 * _k1631 - _k1633 * _k719
+            - _k1602 * _k737 - _k1620 * _k716 - _k1618 * _k733 - _k712 * _k1627
+            - _k1616 * _k696 - _k1635 * _k723 - _k730 * _k1613)
+            + (-(_k1605 * _k802) - _k1609 * _k709)) - _k1636 * _k662 - _k1637 * _k689
+        - _k693 * _k1638 - _k657 * _k1643 - _k1640 * _k690 - _k1641 * _k694
+        - _k1642 * _k653;
+    let _k1646 = -(_k1637 * _k763) - _k1642 * _k762 - _k780 * _k1614 - _k779 * _k1639
+        - _k1621 * _k770 - _k1640 * _k753 - _k773 * _k1629 - _k1628 * _k761
+        - _k801 * _k1644 - _k1638 * _k772 - _k1641 * _k751 - _k1643 * _k778
+        - _k1636 * _k750 - _k805 * _k1645
+        + ((-(_k1609 * _k789) - _k1620 * _k771 - _k796 * _k1625 - _k783 * _k1627
+            - _k1604 * _k568 - _k765 * _k1631 + _k737 * _k1603 - _k1611 * _k787
+            - _k1607 * _k795 - _k1616 * _k798 - _k757 * _k1623 - _k1633 * _k755 + _k1595
+            - _k781 * _k1613 - _k1606 * _k802 - _k1618 * _k785)
+            + (-(_k1605 * _k810) - _k1635 * _k752));
+    let _k1647 = -(_k1613 * _k729) - _k704 * _k1623 - _k732 * _k1618 - _k1635 * _k627
+        - 2.50000279 * _k1604 - _k640 * _k1609 + _k837 * _k1606 - _k711 * _k1627
+        - _k637 * _k1625 - _k1616 * _k695 + _k1597 - _k1633 * _k718 - _k1611 * _k701
+        - _k1620 * _k620 - _k1605 * _k568 - _k698 * _k1631 - _k846 * _k1639
+        - _k1646 * _k873 - _k1643 * _k847 - _k851 * _k1629 - _k1638 * _k849
+        - _k859 * _k1637 - _k874 * _k1645 - _k1640 * _k854 - _k1621 * _k850
+        - _k855 * _k1636 - _k870 * _k1644 - _k1641 * _k856 - _k845 * _k1614
+        - _k1628 * _k861 - _k1642 * _k860;
+    let _k1648 = (-(_k816 * _k1642) - _k878 * _k1647 - _k825 * _k1614 - _k1621 * _k818
+        - _k820 * _k1629 - _k1645 * _k842 - _k1628 * _k815 - _k840 * _k1644
+        - _k1636 * _k828 - _k814 * _k1637 - _k824 * _k1643 - _k844 * _k1646
+        - _k1640 * _k827 - _k1639 * _k823 - _k829 * _k1641
+        + (_k604 * _k1611 + _k1618 * _k611 - _k1635 * _k594 + _k553 * _k1631
+            - _k589 * _k1620 + _k1605 * _k737 + _k551 * _k1613 + _k601 * _k1627
+            - _k1609 * _k573 + _k1599 + _k1623 * _k609 + _k1616 * _k616
+            - 2.50000279 * _k1603 + _k1633 * _k557 - _k578 * _k1625 - _k837 * _k1607))
+        + (-(_k819 * _k1638));
+    let _k1649 = (-(_k746 * _k1645) - _k204 * _k1629 - _k1639 * _k334 - _k1646 * _k813
+        - _k1638 * _k200 - _k93 * _k1637 - _k1614 * _k324 - _k219 * _k1621
+        - _k1642 * _k89 - _k439 * _k1636
+        + (-(_k531 * _k1627) - _k1616 * _k493 - _k257 * _k1613 - _k1611 * _k460 + _k1592
+            - _k1606 * _k737 - 2.50000279 * _k1602 - _k517 * _k1631 - _k247 * _k1618
+            - _k1623 * _k116 + _k1607 * _k568 - _k1633 * _k451) - _k328 * _k1643
+        - _k1640 * _k429 - _k885 * _k1644 - _k1628 * _k99 - _k435 * _k1641)
+        + (-(_k882 * _k1647) - _k884 * _k1648);
+    let _k1650 = _k887 * _k1649;
+    let _k1651 = _k1650 + _k1602;
+    let _k1652 = _k880 * _k1648 - _k884 * _k1650;
+    let _k1653 = _k1652 + _k1603;
+    let _k1654 = -(_k878 * _k1652) + _k876 * _k1647 - _k1650 * _k882;
+    let _k1655 = _k1604 + _k1654;
+    let _k1656 = -(_k1650 * _k813) + _k1646 * _k812 - _k1654 * _k873 - _k844 * _k1652;
+    let _k1657 = _k1656 + _k1605;
+    let _k1658 = _k745 * _k1645 - _k1652 * _k842 - _k1650 * _k746 - _k874 * _k1654
+        - _k1656 * _k805;
+    let _k1659 = _k1606 + _k1658;
+    let _k1660 = _k1607
+        + (-(_k736 * _k1658) - _k840 * _k1652 + _k649 * _k1644 - _k1656 * _k801
+            - _k870 * _k1654 - _k1650 * _k885);
+    _out[0] = _k1651;
+    _out[1] = _k1653;
+    _out[2] = _k1655;
+    _out[3] = _k1657;
+    _out[4] = _k1659;
+    _out[5] = _k1660;
+    _out[6] = -(_k93 * _k1651) - _k814 * _k1653 + _k1626 - _k1657 * _k763
+        - _k859 * _k1655 - _k1659 * _k689 - _k530 * _k1660;
+    _out[7] = -(_k1660 * _k363) + _k1622 - _k860 * _k1655 - _k1659 * _k653
+        - _k1657 * _k762 - _k816 * _k1653 - _k1651 * _k89;
+    _out[8] = -(_k1657 * _k761) - _k861 * _k1655 + _k1624 - _k99 * _k1651
+        - _k1659 * _k692 - _k470 * _k1660 - _k1653 * _k815;
+    _out[9] = -(_k1657 * _k751) + _k1632 - _k1659 * _k694 - _k829 * _k1653
+        - _k435 * _k1651 - _k1655 * _k856 - _k459 * _k1660;
+    _out[10] = -(_k429 * _k1651) - _k827 * _k1653 - _k1659 * _k690 + _k1630
+        - _k514 * _k1660 - _k1655 * _k854 - _k753 * _k1657;
+    _out[11] = _k1634 - _k439 * _k1651 - _k1653 * _k828 - _k533 * _k1660 - _k855 * _k1655
+        - _k1659 * _k662 - _k1657 * _k750;
+    _out[12] = -(_k693 * _k1659) - _k1657 * _k772 - _k849 * _k1655 + _k1617
+        - _k1660 * _k250 - _k1651 * _k200 - _k819 * _k1653;
+    _out[13] = _k1615 - _k851 * _k1655 - _k1659 * _k688 - _k773 * _k1657 - _k820 * _k1653
+        - _k496 * _k1660 - _k204 * _k1651;
+    _out[14] = _k1619 - _k818 * _k1653 - _k1659 * _k666 - _k850 * _k1655 - _k219 * _k1651
+        - _k246 * _k1660 - _k1657 * _k770;
+    _out[15] = -(_k846 * _k1655) - _k1659 * _k691 - _k1653 * _k823 - _k334 * _k1651
+        - _k497 * _k1660 + _k1608 - _k779 * _k1657;
+    _out[16] = -(_k356 * _k1660) - _k847 * _k1655 - _k1657 * _k778 - _k824 * _k1653
+        + _k1612 - _k1659 * _k657 - _k328 * _k1651;
+    _out[17] = -(_k1660 * _k469) - _k1659 * _k658 - _k780 * _k1657 - _k825 * _k1653
+        - _k845 * _k1655 + _k1610 - _k1651 * _k324;
+    commit(_out, out, "u_dot")
 }
 
 /// Generalized constraint forces `F^c = -F + Q u' + L` (Eq. 96), one per speed. Where `u'` has
@@ -5743,6 +5602,12 @@ pub fn contact_forces(
     let u_HR_HAA_dot = u_dot[15];
     let u_HR_HFE_dot = u_dot[16];
     let u_HR_KFE_dot = u_dot[17];
+    let base_fx = w[0];
+    let base_fy = w[1];
+    let base_fz = w[2];
+    let base_mx = w[3];
+    let base_my = w[4];
+    let base_mz = w[5];
     let tau_FL_HAA = w[6];
     let tau_FL_HFE = w[7];
     let tau_FL_KFE = w[8];
@@ -5757,914 +5622,1517 @@ pub fn contact_forces(
     let tau_HR_KFE = w[17];
     let _k0 = base_qx * base_qy;
     let _k1 = base_qz * base_qw;
-    let _k2 = _k0 - _k1;
-    let (_k3, _k4) = ::libm::sincos(FL_HAA);
-    let _k5 = base_qy * base_qw;
-    let _k6 = base_qx * base_qz;
-    let _k7 = _k5 + _k6;
-    let _k8 = 2.0 * _k2 * _k4 + 2.0 * _k7 * _k3;
-    let (_k9, _k10) = ::libm::sincos(FL_KFE);
-    let (_k11, _k12) = ::libm::sincos(FL_HFE);
-    let _k13 = -_k5 + _k6;
-    let _k14 = base_qy * base_qz;
-    let _k15 = base_qx * base_qw;
-    let _k16 = _k14 + _k15;
-    let _k17 = base_qx * base_qx;
-    let _k18 = base_qy * base_qy;
-    let _k19 = 1.0 - 2.0 * (_k17 + _k18);
-    let _k20 = -(2.0 * _k16 * _k3) + _k4 * _k19;
-    let _k21 = 2.0 * _k11 * _k13 + _k20 * _k12;
-    let _k22 = -(0.16 * (_k9 * (2.0 * _k12 * _k13 - _k11 * _k20) + _k21 * _k10));
-    let _k23 = 0.175 * _k16;
-    let _k24 = 2.0 * _k16 * _k4 + _k3 * _k19;
-    let _k25 = 0.008 * _k24;
-    let _k26 = 0.014 * _k24;
-    let _k27 = 0.03745 * _k24;
-    let _k28 = 0.3892 * _k13;
-    let _k29 = -(0.16 * _k21);
-    let _k30 = base_z + _k22 + _k23 + _k25 + _k26 + _k27 - (base_z + _k23 + _k26 + _k28)
-        + _k29 + _k28;
-    let _k31 = base_qz * base_qz;
-    let _k32 = 1.0 - 2.0 * (_k31 + _k18);
-    let _k33 = 0.1946 * _k32;
-    let _k34 = 0.175 * _k2;
-    let _k35 = -(2.0 * _k2 * _k3) + 2.0 * _k7 * _k4;
-    let _k36 = _k11 * _k32 + _k12 * _k35;
-    let _k37 = -(0.16 * (_k10 * _k36 + _k9 * (_k12 * _k32 - _k11 * _k35)));
-    let _k38 = -(0.16 * _k36);
-    let _k39 = 0.014 * _k8;
-    let _k40 = 0.03745 * _k8;
-    let _k41 = 0.008 * _k8;
-    let _k42 = base_x + _k33 + _k34 + _k37 + _k38 + _k39 + _k40
-        - (base_x + _k33 + _k34 + _k39) + _k41;
-    let _k43 = -(_k8 * _k30) + _k42 * _k24;
-    let _k44 = 1.0 - 2.0 * (_k31 + _k17);
-    let _k45 = _k14 - _k15;
-    let _k46 = _k44 * _k4 + 2.0 * _k45 * _k3;
-    let _k47 = base_x + _k33 + _k34 + _k37 - (base_x + _k33 + _k34 + _k38 + _k39 + _k40)
-        + _k38 + _k39 + _k40 + _k41;
-    let _k48 = _k0 + _k1;
-    let _k49 = 0.3892 * _k48;
-    let _k50 = 0.0875 * _k44;
-    let _k51 = -(_k44 * _k3) + 2.0 * _k45 * _k4;
-    let _k52 = 2.0 * _k11 * _k48 + _k51 * _k12;
-    let _k53 = -(0.16 * _k52);
-    let _k54 = 0.03745 * _k46;
-    let _k55 = 0.014 * _k46;
-    let _k56 = -(0.16 * (_k52 * _k10 + (-(_k11 * _k51) + 2.0 * _k12 * _k48) * _k9));
-    let _k57 = 0.008 * _k46;
-    let _k58 = base_y + _k49 - (base_y + _k49 + _k50 + _k53 + _k54 + _k55) + _k50 + _k53
-        + _k54 + _k56 + _k57 + _k55;
-    let _k59 = -(_k46 * _k47) + _k8 * _k58;
-    let _k60 = base_z + _k22 - (base_z + _k23 + _k26 + _k27 + _k29 + _k28) + _k23 + _k25
-        + _k26 + _k27 + _k29 + _k28;
-    let _k61 = _k24 * _k47 - _k8 * _k60;
-    let _k62 = base_y + _k49 - (base_y + _k49 + _k50 + _k55) + _k50 + _k53 + _k54 + _k56
-        + _k57 + _k55;
-    let _k63 = _k8 * _k62 - _k42 * _k46;
-    let _k64 = -(_k43 * _k59) + _k61 * _k63;
-    let _k65 = base_y + _k49 - (base_y + _k49 + _k50) + _k50 + _k53 + _k54 + _k56 + _k57
-        + _k55;
-    let _k66 = base_z + _k22 - (base_z + _k23 + _k28) + _k23 + _k25 + _k26 + _k27 + _k29
-        + _k28;
-    let _k67 = -(2.0 * _k65 * _k13) + 2.0 * _k66 * _k48;
-    let _k68 = -(_k24 * _k58) + _k46 * _k60;
-    let _k69 = base_x + _k33 + _k34 + _k37 + _k38 + _k39 - (base_x + _k33 + _k34) + _k40
-        + _k41;
-    let _k70 = -(_k66 * _k32) + 2.0 * _k69 * _k13;
-    let _k71 = -(2.0 * _k69 * _k48) + _k65 * _k32;
-    let _k72 = -(_k70 * _k63) + _k43 * _k71;
-    let _k73 = -(_k70 * _k59) + _k61 * _k71;
-    let _k74 = -(_k62 * _k24) + _k46 * _k30;
-    let _k75 = 1.0 / (_k64 * _k67 + _k68 * _k72 - _k73 * _k74);
-    let _k76 = base_vy + 0.1946 * base_wz;
-    let _k77 = _k76 * _k4;
-    let _k78 = -(0.0875 * base_wx);
-    let _k79 = 0.1946 * base_wy;
-    let _k80 = base_vz - (_k78 + _k79);
-    let _k81 = _k80 * _k3;
-    let _k82 = _k77 + _k81;
-    let _k83 = -(u_FL_HAA * _k82);
-    let _k84 = 9.81 * _k19;
-    let _k85 = 0.1946 * base_wy_dot;
-    let _k86 = -(0.0875 * base_wx_dot);
-    let _k87 = base_vz_dot + _k84 - (_k85 + _k86);
-    let _k88 = _k87 * _k4;
-    let _k89 = 19.62 * _k16;
-    let _k90 = base_vy_dot + 0.1946 * base_wz_dot + _k89;
-    let _k91 = -(_k3 * _k90);
-    let _k92 = base_wz * _k4 - base_wy * _k3;
-    let _k93 = u_FL_HAA * _k92;
-    let _k94 = base_wy_dot * _k4;
-    let _k95 = base_wz_dot * _k3;
-    let _k96 = base_wx_dot + u_FL_HAA_dot;
-    let _k97 = -(0.0875 * base_wz);
-    let _k98 = -(0.0014853845 * (base_vx + _k97));
-    let _k99 = base_wy * _k4;
-    let _k100 = base_wz * _k3;
-    let _k101 = _k99 + _k100;
-    let _k102 = -(_k76 * _k3);
-    let _k103 = _k80 * _k4;
-    let _k104 = _k102 + _k103;
-    let _k105 = base_wx + u_FL_HAA;
-    let _k106 = u_FL_HFE + _k99 + _k100;
-    let _k107 = -(_k11 * _k92) + _k12 * _k105;
-    let _k108 = _k102 + 0.014 * _k105 + _k103;
-    let _k109 = _k12 * _k108;
-    let _k110 = base_vx + _k97 - 0.014 * _k92;
-    let _k111 = _k11 * _k110;
-    let _k112 = _k109 + _k111;
-    let _k113 = -(2.0453744565e-6 * _k106) + 0.0028754860404785 * _k107
-        + 0.14853845 * _k112;
-    let _k114 = _k90 * _k4;
-    let _k115 = u_FL_HAA * _k104;
-    let _k116 = _k87 * _k3;
-    let _k117 = _k114 + _k115 + _k116;
-    let _k118 = _k12 * _k92 + _k11 * _k105;
-    let _k119 = _k12 * _k110;
-    let _k120 = -(_k11 * _k108);
-    let _k121 = _k119 + _k120;
-    let _k122 = 0.0002730308797879413 * _k106 + 1.609852873477455e-7 * _k107
-        + 2.0453744565e-6 * _k82 + 8.590521094399053e-5 * _k118
-        - 0.0028754860404785 * _k121;
-    let _k123 = _k10 * _k107 - _k9 * _k118;
-    let _k124 = -(base_wy_dot * _k3) + base_wz_dot * _k4 - u_FL_HAA * _k101;
-    let _k125 = _k12 * _k124 + _k11 * _k96 + u_FL_HFE * _k107;
-    let _k126 = -(u_FL_HFE * _k118) - _k11 * _k124 + _k96 * _k12;
-    let _k127 = u_FL_KFE * _k123 + _k10 * _k125 + _k126 * _k9;
-    let _k128 = _k77 + _k81 + 0.16 * _k107;
-    let _k129 = _k10 * _k118 + _k9 * _k107;
-    let _k130 = _k119 - (0.03745 * _k118 + 0.16 * _k106) + _k120;
-    let _k131 = 0.03745 * _k107 + _k109 + _k111;
-    let _k132 = _k130 * _k10 - _k131 * _k9;
-    let _k133 = u_FL_KFE + u_FL_HFE + _k99 + _k100;
-    let _k134 = -(0.0002972952667644 * _k129) + 0.03763607 * _k132
-        - 0.0038482516772413 * _k133;
-    let _k135 = _k131 * _k10 + _k130 * _k9;
-    let _k136 = 0.0002972952667644 * _k135 + 0.0038482516772413 * _k128
-        + 0.0005446477058047093 * _k123;
-    let _k137 = u_FL_HFE * _k121;
-    let _k138 = -(0.0875 * base_wz_dot);
-    let _k139 = 19.62 * _k13;
-    let _k140 = base_vx_dot + _k138 + _k139 - 0.014 * _k124;
-    let _k141 = _k11 * _k140;
-    let _k142 = _k83 + 0.014 * _k96 + _k88 + _k91;
-    let _k143 = _k12 * _k142;
-    let _k144 = _k137 + 0.03745 * _k126 + _k141 + _k143;
-    let _k145 = u_FL_HFE_dot + _k93 + _k94 + _k95;
-    let _k146 = -(_k11 * _k142);
-    let _k147 = _k140 * _k12;
-    let _k148 = -(u_FL_HFE * _k112);
-    let _k149 = -(0.03745 * _k125 + 0.16 * _k145) + _k146 + _k147 + _k148;
-    let _k150 = -(_k144 * _k9) + _k149 * _k10 - u_FL_KFE * _k135;
-    let _k151 = 3.3497340042275575e-5 * _k129 + 0.0005426192213171667 * _k133
-        - 0.0038482516772413 * _k132;
-    let _k152 = u_FL_KFE_dot + u_FL_HFE_dot + _k93 + _k94 + _k95;
-    let _k153 = 0.0038482516772413 * _k123 + 0.03763607 * _k128;
-    let _k154 = 5.03848448754259e-6 * _k127 - _k128 * _k134 - _k136 * _k133
-        - 0.0002972952667644 * _k150 + _k151 * _k123 + 3.3497340042275575e-5 * _k152
-        + _k132 * _k153;
-    let _k155 = 0.14853845 * _k82;
-    let _k156 = _k155 + 0.01169101578415 * _k107 + 2.0453744565e-6 * _k118;
-    let _k157 = -(0.01169101578415 * _k121) - 3.9595442777388946e-8 * _k107
-        + 0.0013320948074879001 * _k106 - 2.0453744565e-6 * _k112
-        + 0.0002730308797879413 * _k118;
-    let _k158 = 0.16 * _k126 + _k114 + _k115 + _k116;
-    let _k159 = 0.0002972952667644 * _k123 + 0.03763607 * _k135;
-    let _k160 = -(_k125 * _k9) - u_FL_KFE * _k129 + _k126 * _k10;
-    let _k161 = _k144 * _k10 + u_FL_KFE * _k132 + _k149 * _k9;
-    let _k162 = 0.03763607 * _k161 - _k134 * _k133 + 0.0002972952667644 * _k160
-        + _k153 * _k123;
-    let _k163 = _k162 * _k10;
-    let _k164 = -(_k153 * _k129) + 0.03763607 * _k150 - 0.0002972952667644 * _k127
-        + _k159 * _k133 - 0.0038482516772413 * _k152;
-    let _k165 = -(_k9 * _k164);
-    let _k166 = _k137 + _k141 + _k143;
-    let _k167 = -(0.0002972952667644 * _k132) + 5.03848448754259e-6 * _k129
-        + 3.3497340042275575e-5 * _k133;
-    let _k168 = 0.0005446477058047093 * _k160 + _k167 * _k133 - _k135 * _k153
-        - _k151 * _k129 + _k159 * _k128 + 0.0038482516772413 * _k158
-        + 0.0002972952667644 * _k161;
-    let _k169 = _k146 + _k147 + _k148;
-    let _k170 = -(0.01169101578415 * _k106) - 0.0028754860404785 * _k118
-        + 0.14853845 * _k121;
-    let _k171 = 1.609852873477455e-7 * _k118 + 0.0013868999621022783 * _k107
-        - 3.9595442777388946e-8 * _k106 + 0.01169101578415 * _k82
-        + 0.0028754860404785 * _k112;
-    let _k172 = _k10 * _k164;
-    let _k173 = _k162 * _k9;
-    let _k174 = _k172 + _k173;
-    let _k175 = 0.0014853845 * (_k83 + _k88 + _k91)
-        + 0.0001636201578415 * (_k93 + _k94 + _k95) + 4.5093845e-5 * _k96
-        + (_k98 - 0.01169101578415 * _k82 + 0.001346088624323094 * _k92) * _k101
-        - (0.01169101578415 * _k104 + 0.001332094779323094 * _k101
-            + 0.0001636201578415 * _k105) * _k92
-        + _k12
-            * (_k113 * _k82 + 0.01169101578415 * _k117 + _k122 * _k106 + _k154 * _k9
-                - 3.9595442777388946e-8 * _k145 - _k112 * _k156 - _k157 * _k118
-                + 0.16
-                    * (0.03763607 * _k158 - _k159 * _k123 + 0.0038482516772413 * _k160
-                        + _k129 * _k134) + 0.03745 * (_k163 + _k165)
-                + 0.0028754860404785 * _k166 + 1.609852873477455e-7 * _k125
-                + _k10 * _k168 + 0.0013868999621022783 * _k126)
-        + _k11
-            * (-(_k9 * _k168) + _k157 * _k107 - 0.0028754860404785 * _k169 - _k82 * _k170
-                + 0.0002730308797879413 * _k145 + _k10 * _k154 - _k106 * _k171
-                + 8.590521094399053e-5 * _k125 + 1.609852873477455e-7 * _k126
-                + _k156 * _k121 - 0.03745 * _k174 + 2.0453744565e-6 * _k117)
-        + 0.014
-            * (_k12
-                * (_k156 * _k107 - 2.0453744565e-6 * _k145 + 0.0028754860404785 * _k126
-                    + _k163 + 0.14853845 * _k166 + _k165 - _k106 * _k170)
-                - _k11
-                    * (_k172 + 0.14853845 * _k169 - 0.01169101578415 * _k145 + _k173
-                        - _k156 * _k118 - 0.0028754860404785 * _k125 + _k113 * _k106))
-        + _k82 * (0.0014853845 * _k105 + 0.01169101578415 * _k101 + 0.14853845 * _k104)
-        - _k104 * (_k155 - 0.01169101578415 * _k92);
-    let _k176 = _k75 * (-tau_FL_HAA + _k175);
-    let _k177 = -(_k159 * _k132);
-    let _k178 = _k135 * _k134;
-    let _k179 = -(_k167 * _k123);
-    let _k180 = 3.3497340042275575e-5 * _k127;
-    let _k181 = -(0.0038482516772413 * _k150);
-    let _k182 = 0.0005426192213171667 * _k152;
-    let _k183 = _k136 * _k129;
-    let _k184 = (-tau_FL_KFE + (_k177 + _k178 + _k179 + _k180 + _k181 + _k182 + _k183))
-        * _k75;
-    let _k185 = _k75
-        * ((-(_k122 * _k107) - _k113 * _k121 + _k177 - 2.0453744565e-6 * _k166
-            - 0.01169101578415 * _k169 + _k178 - 3.9595442777388946e-8 * _k126
-            + _k112 * _k170 + _k179 + _k180 + _k181 - 0.16 * _k174 + _k182
-            + 0.0013320948074879001 * _k145 + _k118 * _k171
-            + 0.0002730308797879413 * _k125) + (_k183) - tau_FL_HFE);
-    let (_k186, _k187) = ::libm::sincos(FR_HAA);
-    let _k188 = 2.0 * _k45 * _k186 + _k187 * _k44;
-    let _k189 = -(0.03745 * _k188);
-    let _k190 = -(0.0875 * _k44);
-    let _k191 = -(0.014 * _k188);
-    let _k192 = -(_k44 * _k186) + 2.0 * _k187 * _k45;
-    let (_k193, _k194) = ::libm::sincos(FR_HFE);
-    let _k195 = _k192 * _k194 + 2.0 * _k193 * _k48;
-    let (_k196, _k197) = ::libm::sincos(FR_KFE);
-    let _k198 = -(0.16
-        * (_k195 * _k197 + (-(_k192 * _k193) + 2.0 * _k194 * _k48) * _k196));
-    let _k199 = -(0.16 * _k195);
-    let _k200 = -(0.008 * _k188);
-    let _k201 = base_y + _k189 + _k49 - (base_y + _k49 + _k190) + _k191 + _k198 + _k199
-        + _k200 + _k190;
-    let _k202 = 2.0 * _k7 * _k186 + 2.0 * _k187 * _k2;
-    let _k203 = -(0.03745 * _k202);
-    let _k204 = -(2.0 * _k2 * _k186) + 2.0 * _k187 * _k7;
-    let _k205 = _k194 * _k204 + _k193 * _k32;
-    let _k206 = -(0.16 * _k205);
-    let _k207 = -(0.008 * _k202);
-    let _k208 = -(0.16 * (_k197 * _k205 + _k196 * (_k194 * _k32 - _k193 * _k204)));
-    let _k209 = -(0.014 * _k202);
-    let _k210 = -(0.175 * _k2);
-    let _k211 = base_x + _k33 + _k203 + _k206 + _k207 + _k208 + _k209 + _k210
-        - (base_x + _k33 + _k210);
-    let _k212 = _k32 * _k201 - 2.0 * _k48 * _k211;
-    let _k213 = _k187 * _k19 - 2.0 * _k16 * _k186;
-    let _k214 = 2.0 * _k193 * _k13 + _k194 * _k213;
-    let _k215 = -(0.16 * _k214);
-    let _k216 = -(0.175 * _k16);
-    let _k217 = 2.0 * _k16 * _k187 + _k186 * _k19;
-    let _k218 = -(0.008 * _k217);
-    let _k219 = -(0.16 * (_k214 * _k197 + (2.0 * _k194 * _k13 - _k193 * _k213) * _k196));
-    let _k220 = -(0.014 * _k217);
-    let _k221 = -(0.03745 * _k217);
-    let _k222 = base_z + _k215 + _k216 + _k218 + _k219 + _k220
-        - (base_z + _k216 + _k220 + _k28) + _k221 + _k28;
-    let _k223 = base_x + _k33 + _k203 + _k206 + _k207 + _k208 + _k209 + _k210
-        - (base_x + _k33 + _k209 + _k210);
-    let _k224 = -(_k222 * _k202) + _k217 * _k223;
-    let _k225 = base_z + _k215 + _k216 + _k218 - (base_z + _k216 + _k28) + _k219 + _k220
-        + _k221 + _k28;
-    let _k226 = 2.0 * _k13 * _k211 - _k225 * _k32;
-    let _k227 = base_y + _k189 + _k49 + _k191 + _k198 + _k199 + _k200 + _k190
-        - (base_y + _k49 + _k191 + _k190);
-    let _k228 = _k227 * _k202 - _k223 * _k188;
-    let _k229 = _k212 * _k224 - _k226 * _k228;
-    let _k230 = _k222 * _k188 - _k217 * _k227;
-    let _k231 = base_x + _k33 - (base_x + _k33 + _k203 + _k206 + _k209 + _k210) + _k203
-        + _k206 + _k207 + _k208 + _k209 + _k210;
-    let _k232 = base_y + _k189 + _k49 + _k191 + _k198 + _k199 + _k200 + _k190
-        - (base_y + _k189 + _k49 + _k191 + _k199 + _k190);
-    let _k233 = -(_k231 * _k188) + _k232 * _k202;
-    let _k234 = base_z + _k215 + _k216 + _k218 + _k219 + _k220
-        - (base_z + _k215 + _k216 + _k220 + _k221 + _k28) + _k221 + _k28;
-    let _k235 = _k231 * _k217 - _k234 * _k202;
-    let _k236 = -(_k233 * _k226) + _k212 * _k235;
-    let _k237 = -(_k232 * _k217) + _k234 * _k188;
-    let _k238 = -(_k233 * _k224) + _k228 * _k235;
-    let _k239 = -(2.0 * _k201 * _k13) + 2.0 * _k225 * _k48;
-    let _k240 = 1.0 / (-(_k230 * _k236) + _k229 * _k237 + _k238 * _k239);
-    let _k241 = -(_k76 * _k186);
-    let _k242 = base_wx + u_FR_HAA;
-    let _k243 = 0.0875 * base_wx;
-    let _k244 = base_vz - (_k243 + _k79);
-    let _k245 = _k244 * _k187;
-    let _k246 = _k241 - 0.014 * _k242 + _k245;
-    let _k247 = _k246 * _k194;
-    let _k248 = base_wz * _k187 - base_wy * _k186;
-    let _k249 = 0.0875 * base_wz;
-    let _k250 = base_vx + 0.014 * _k248 + _k249;
-    let _k251 = _k193 * _k250;
-    let _k252 = _k194 * _k242 - _k248 * _k193;
-    let _k253 = _k247 + _k251 - 0.03745 * _k252;
-    let _k254 = -(_k193 * _k246);
-    let _k255 = base_wy * _k187;
-    let _k256 = base_wz * _k186;
-    let _k257 = u_FR_HFE + _k255 + _k256;
-    let _k258 = _k193 * _k242 + _k248 * _k194;
-    let _k259 = _k194 * _k250;
-    let _k260 = _k254 - (0.16 * _k257 - 0.03745 * _k258) + _k259;
-    let _k261 = _k253 * _k197 + _k260 * _k196;
-    let _k262 = _k254 + _k259;
-    let _k263 = u_FR_HFE * _k262;
-    let _k264 = _k255 + _k256;
-    let _k265 = -(base_wy_dot * _k186) + base_wz_dot * _k187 - u_FR_HAA * _k264;
-    let _k266 = 0.0875 * base_wz_dot;
-    let _k267 = base_vx_dot + 0.014 * _k265 + _k266 + _k139;
-    let _k268 = _k193 * _k267;
-    let _k269 = base_wx_dot + u_FR_HAA_dot;
-    let _k270 = _k194 * _k269 - _k193 * _k265 - u_FR_HFE * _k258;
-    let _k271 = 0.0875 * base_wx_dot;
-    let _k272 = base_vz_dot - (_k271 + _k85) + _k84;
-    let _k273 = _k272 * _k187;
-    let _k274 = -(_k90 * _k186);
-    let _k275 = _k244 * _k186;
-    let _k276 = _k187 * _k76;
-    let _k277 = _k275 + _k276;
-    let _k278 = -(u_FR_HAA * _k277);
-    let _k279 = _k273 + _k274 - 0.014 * _k269 + _k278;
-    let _k280 = _k194 * _k279;
-    let _k281 = _k263 + _k268 - 0.03745 * _k270 + _k280;
-    let _k282 = -(_k193 * _k279);
-    let _k283 = _k194 * _k265 + _k193 * _k269 + u_FR_HFE * _k252;
-    let _k284 = u_FR_HAA * _k248;
-    let _k285 = base_wz_dot * _k186;
-    let _k286 = base_wy_dot * _k187;
-    let _k287 = u_FR_HFE_dot + _k284 + _k285 + _k286;
-    let _k288 = _k247 + _k251;
-    let _k289 = -(u_FR_HFE * _k288);
-    let _k290 = _k194 * _k267;
-    let _k291 = _k282 - (-(0.03745 * _k283) + 0.16 * _k287) + _k289 + _k290;
-    let _k292 = -(u_FR_KFE * _k261) - _k281 * _k196 + _k291 * _k197;
-    let _k293 = -(0.0038482516772413 * _k292);
-    let _k294 = _k252 * _k196 + _k258 * _k197;
-    let _k295 = _k252 * _k197 - _k196 * _k258;
-    let _k296 = _k275 + _k276 + 0.16 * _k252;
-    let _k297 = -(0.0002972952667644 * _k261) + 0.0005446477058047093 * _k295
-        + 0.0038482516772413 * _k296;
-    let _k298 = _k294 * _k297;
-    let _k299 = _k283 * _k197 + _k270 * _k196 + u_FR_KFE * _k295;
-    let _k300 = -(3.3497340042275575e-5 * _k299);
-    let _k301 = u_FR_KFE_dot + u_FR_HFE_dot + _k284 + _k285 + _k286;
-    let _k302 = 0.0005426192213171667 * _k301;
-    let _k303 = u_FR_KFE + u_FR_HFE + _k255 + _k256;
-    let _k304 = -(_k196 * _k253) + _k260 * _k197;
-    let _k305 = -(3.3497340042275575e-5 * _k303) + 5.03848448754259e-6 * _k294
-        + 0.0002972952667644 * _k304;
-    let _k306 = -(_k305 * _k295);
-    let _k307 = 0.0002972952667644 * _k294 - 0.0038482516772413 * _k303
-        + 0.03763607 * _k304;
-    let _k308 = _k307 * _k261;
-    let _k309 = 0.03763607 * _k261 - 0.0002972952667644 * _k295;
-    let _k310 = -(_k309 * _k304);
-    let _k311 = _k240
-        * (-tau_FR_KFE + (_k293 + _k298 + _k300 + _k302 + _k306 + _k308 + _k310));
-    let _k312 = 0.0014853845 * (base_vx + _k249);
-    let _k313 = _k241 + _k245;
-    let _k314 = 0.14853845 * _k277;
-    let _k315 = _k314 - 2.0453744565e-6 * _k258 + 0.01169101578415 * _k252;
-    let _k316 = -(0.0028754860404785 * _k288) + 0.0013868999621022783 * _k252
-        - 3.9595442777388946e-8 * _k257 + 0.01169101578415 * _k277
-        - 1.609852873477455e-7 * _k258;
-    let _k317 = u_FR_HAA * _k313;
-    let _k318 = _k187 * _k90;
-    let _k319 = _k272 * _k186;
-    let _k320 = _k317 + _k318 + _k319;
-    let _k321 = 0.03763607 * _k296 + 0.0038482516772413 * _k295;
-    let _k322 = 0.0005426192213171667 * _k303 - 0.0038482516772413 * _k304
-        - 3.3497340042275575e-5 * _k294;
-    let _k323 = _k321 * _k304 + _k322 * _k295 - _k303 * _k297
-        - 3.3497340042275575e-5 * _k301 - _k296 * _k307 + 5.03848448754259e-6 * _k299
-        + 0.0002972952667644 * _k292;
-    let _k324 = 0.16 * _k270 + _k317 + _k318 + _k319;
-    let _k325 = u_FR_KFE * _k304 + _k281 * _k197 + _k196 * _k291;
-    let _k326 = -(_k283 * _k196) - u_FR_KFE * _k294 + _k270 * _k197;
-    let _k327 = -(_k322 * _k294) + 0.0038482516772413 * _k324
-        - 0.0002972952667644 * _k325 - _k261 * _k321 + _k296 * _k309
-        + 0.0005446477058047093 * _k326 + _k303 * _k305;
-    let _k328 = -(3.9595442777388946e-8 * _k252) + 2.0453744565e-6 * _k288
-        + 0.0013320948074879001 * _k257 - 0.01169101578415 * _k262
-        - 0.0002730308797879413 * _k258;
-    let _k329 = -(0.01169101578415 * _k257) + 0.0028754860404785 * _k258
-        + 0.14853845 * _k262;
-    let _k330 = -(_k307 * _k303) - 0.0002972952667644 * _k326 + _k321 * _k295
-        + 0.03763607 * _k325;
-    let _k331 = _k330 * _k196;
-    let _k332 = 0.03763607 * _k292 - _k294 * _k321 + 0.0002972952667644 * _k299
-        + _k303 * _k309 - 0.0038482516772413 * _k301;
-    let _k333 = _k197 * _k332;
-    let _k334 = _k331 + _k333;
-    let _k335 = _k282 + _k289 + _k290;
-    let _k336 = 0.14853845 * _k288 - 0.0028754860404785 * _k252
-        + 2.0453744565e-6 * _k257;
-    let _k337 = _k263 + _k268 + _k280;
-    let _k338 = _k330 * _k197;
-    let _k339 = -(_k196 * _k332);
-    let _k340 = 8.590521094399053e-5 * _k258 - 2.0453744565e-6 * _k277
-        + 0.0028754860404785 * _k262 - 0.0002730308797879413 * _k257
-        - 1.609852873477455e-7 * _k252;
-    let _k341 = _k264 * (0.001346088624323094 * _k248 + _k312 - 0.01169101578415 * _k277)
-        - 0.0014853845 * (_k273 + _k274 + _k278)
-        - _k313 * (_k314 - 0.01169101578415 * _k248) + 4.5093845e-5 * _k269
-        - _k248
-            * (0.01169101578415 * _k313 + 0.001332094779323094 * _k264
-                - 0.0001636201578415 * _k242)
-        + _k193
-            * (_k262 * _k315 - _k257 * _k316 - 2.0453744565e-6 * _k320 + _k323 * _k197
-                - _k196 * _k327 + _k252 * _k328 - _k277 * _k329
-                + 8.590521094399053e-5 * _k283 + 0.03745 * _k334
-                - 0.0002730308797879413 * _k287 + 0.0028754860404785 * _k335
-                - 1.609852873477455e-7 * _k270)
-        + (0.01169101578415 * _k264 + 0.14853845 * _k313 - 0.0014853845 * _k242) * _k277
-        - 0.014
-            * (-(_k193
-                * (0.0028754860404785 * _k283 + _k257 * _k336 + _k331 + _k333
-                    - 0.01169101578415 * _k287 + 0.14853845 * _k335 - _k258 * _k315))
-                + _k194
-                    * (-(0.0028754860404785 * _k270) + _k252 * _k315
-                        + 2.0453744565e-6 * _k287 + 0.14853845 * _k337 + _k338
-                        - _k257 * _k329 + _k339))
-        + _k194
-            * (-(3.9595442777388946e-8 * _k287) - _k328 * _k258 + _k336 * _k277
-                - 0.03745 * (_k338 + _k339) + 0.01169101578415 * _k320 + _k323 * _k196
-                - 0.0028754860404785 * _k337 + 0.0013868999621022783 * _k270
-                - 1.609852873477455e-7 * _k283 - _k315 * _k288 + _k257 * _k340
-                + 0.16
-                    * (-(_k309 * _k295) + 0.03763607 * _k324 + 0.0038482516772413 * _k326
-                        + _k307 * _k294) + _k327 * _k197)
-        - 0.0001636201578415 * (_k284 + _k285 + _k286);
-    let _k342 = (-tau_FR_HAA + _k341) * _k240;
-    let _k343 = ((_k258 * _k316 + 2.0453744565e-6 * _k337 - 3.9595442777388946e-8 * _k270
-        + _k293 + _k298 + _k300 + _k302 + _k329 * _k288 - 0.16 * _k334
-        + 0.0013320948074879001 * _k287 + _k306 - _k262 * _k336 + _k308
-        - 0.01169101578415 * _k335 + _k310 - _k252 * _k340)
-        + (-(0.0002730308797879413 * _k283)) - tau_FR_HFE) * _k240;
-    let (_k344, _k345) = ::libm::sincos(HL_HAA);
-    let _k346 = base_wz_dot * _k344;
-    let _k347 = base_wz * _k345 - base_wy * _k344;
-    let _k348 = u_HL_HAA * _k347;
-    let _k349 = base_wy_dot * _k345;
-    let _k350 = base_wy * _k345;
-    let _k351 = base_wz * _k344;
-    let _k352 = _k350 + _k351;
-    let _k353 = base_wx + u_HL_HAA;
-    let _k354 = -(0.1946 * base_wy);
-    let _k355 = base_vz - (_k78 + _k354);
-    let _k356 = _k355 * _k345;
-    let _k357 = base_vy - 0.1946 * base_wz;
-    let _k358 = -(_k357 * _k344);
-    let _k359 = _k356 + _k358;
-    let _k360 = _k357 * _k345;
-    let _k361 = _k355 * _k344;
-    let _k362 = _k360 + _k361;
-    let _k363 = 0.01169101578415 * _k362;
-    let _k364 = 0.14853845 * _k362;
-    let _k365 = u_HL_HFE_dot + _k346 + _k348 + _k349;
-    let _k366 = base_wz_dot * _k345 - base_wy_dot * _k344 - u_HL_HAA * _k352;
-    let _k367 = base_vx_dot - 0.014 * _k366 + _k138 + _k139;
-    let (_k368, _k369) = ::libm::sincos(HL_HFE);
-    let _k370 = _k367 * _k369;
-    let _k371 = -(u_HL_HAA * _k362);
-    let _k372 = base_wx_dot + u_HL_HAA_dot;
-    let _k373 = base_vy_dot + _k89 - 0.1946 * base_wz_dot;
-    let _k374 = -(_k373 * _k344);
-    let _k375 = -(0.1946 * base_wy_dot);
-    let _k376 = base_vz_dot + _k84 - (_k375 + _k86);
-    let _k377 = _k345 * _k376;
-    let _k378 = _k371 + 0.014 * _k372 + _k374 + _k377;
-    let _k379 = -(_k378 * _k368);
-    let _k380 = base_vx + _k97 - 0.014 * _k347;
-    let _k381 = _k380 * _k368;
-    let _k382 = _k356 + _k358 + 0.014 * _k353;
-    let _k383 = _k369 * _k382;
-    let _k384 = _k381 + _k383;
-    let _k385 = -(u_HL_HFE * _k384);
-    let _k386 = _k370 + _k379 + _k385;
-    let (_k387, _k388) = ::libm::sincos(HL_KFE);
-    let _k389 = -(_k347 * _k368) + _k369 * _k353;
-    let _k390 = _k353 * _k368 + _k369 * _k347;
-    let _k391 = _k388 * _k389 - _k390 * _k387;
-    let _k392 = _k360 + 0.16 * _k389 + _k361;
-    let _k393 = 0.03763607 * _k392 + 0.0038482516772413 * _k391;
-    let _k394 = -(u_HL_HFE * _k390) - _k366 * _k368 + _k369 * _k372;
-    let _k395 = u_HL_HFE * _k389 + _k366 * _k369 + _k372 * _k368;
-    let _k396 = _k389 * _k387 + _k390 * _k388;
-    let _k397 = _k388 * _k394 - _k395 * _k387 - u_HL_KFE * _k396;
-    let _k398 = -(_k382 * _k368);
-    let _k399 = _k369 * _k380;
-    let _k400 = _k398 + _k399;
-    let _k401 = u_HL_HFE * _k400;
-    let _k402 = _k369 * _k378;
-    let _k403 = _k367 * _k368;
-    let _k404 = 0.03745 * _k394 + _k401 + _k402 + _k403;
-    let _k405 = _k370 - (0.16 * _k365 + 0.03745 * _k395) + _k379 + _k385;
-    let _k406 = _k381 + 0.03745 * _k389 + _k383;
-    let _k407 = u_HL_HFE + _k350 + _k351;
-    let _k408 = _k398 + _k399 - (0.16 * _k407 + 0.03745 * _k390);
-    let _k409 = -(_k387 * _k406) + _k388 * _k408;
-    let _k410 = _k404 * _k388 + _k405 * _k387 + u_HL_KFE * _k409;
-    let _k411 = u_HL_KFE + u_HL_HFE + _k350 + _k351;
-    let _k412 = -(0.0002972952667644 * _k396) + 0.03763607 * _k409
-        - 0.0038482516772413 * _k411;
-    let _k413 = _k391 * _k393 + 0.0002972952667644 * _k397 + 0.03763607 * _k410
-        - _k412 * _k411;
-    let _k414 = _k387 * _k413;
-    let _k415 = _k387 * _k408 + _k388 * _k406;
-    let _k416 = -(_k404 * _k387) - u_HL_KFE * _k415 + _k388 * _k405;
-    let _k417 = u_HL_KFE_dot + u_HL_HFE_dot + _k346 + _k348 + _k349;
-    let _k418 = _k395 * _k388 + _k387 * _k394 + u_HL_KFE * _k391;
-    let _k419 = 0.03763607 * _k415 + 0.0002972952667644 * _k391;
-    let _k420 = 0.03763607 * _k416 - _k396 * _k393 - 0.0038482516772413 * _k417
-        - 0.0002972952667644 * _k418 + _k419 * _k411;
-    let _k421 = _k420 * _k388;
-    let _k422 = 0.01169101578415 * _k389 + 2.0453744565e-6 * _k390 + _k364;
-    let _k423 = -(2.0453744565e-6 * _k407) + 0.14853845 * _k384
-        + 0.0028754860404785 * _k389;
-    let _k424 = _k388 * _k413;
-    let _k425 = -(_k420 * _k387);
-    let _k426 = -(0.01169101578415 * _k407) - 0.0028754860404785 * _k390
-        + 0.14853845 * _k400;
-    let _k427 = _k401 + _k402 + _k403;
-    let _k428 = _k414 + _k421;
-    let _k429 = 0.0002730308797879413 * _k390 - 2.0453744565e-6 * _k384
-        - 0.01169101578415 * _k400 + 0.0013320948074879001 * _k407
-        - 3.9595442777388946e-8 * _k389;
-    let _k430 = _k373 * _k345;
-    let _k431 = u_HL_HAA * _k359;
-    let _k432 = _k344 * _k376;
-    let _k433 = _k430 + _k431 + _k432;
-    let _k434 = 1.609852873477455e-7 * _k390 + 0.0028754860404785 * _k384
-        + 0.0013868999621022783 * _k389 - 3.9595442777388946e-8 * _k407 + _k363;
-    let _k435 = _k430 + _k431 + 0.16 * _k394 + _k432;
-    let _k436 = 3.3497340042275575e-5 * _k411 - 0.0002972952667644 * _k409
-        + 5.03848448754259e-6 * _k396;
-    let _k437 = -(0.0038482516772413 * _k409) + 0.0005426192213171667 * _k411
-        + 3.3497340042275575e-5 * _k396;
-    let _k438 = 0.0038482516772413 * _k435 + _k411 * _k436 + _k419 * _k392
-        - _k396 * _k437 + 0.0005446477058047093 * _k397 + 0.0002972952667644 * _k410
-        - _k415 * _k393;
-    let _k439 = 0.0005446477058047093 * _k391 + 0.0038482516772413 * _k392
-        + 0.0002972952667644 * _k415;
-    let _k440 = _k393 * _k409 - _k412 * _k392 - _k439 * _k411
-        + 5.03848448754259e-6 * _k418 - 0.0002972952667644 * _k416 + _k391 * _k437
-        + 3.3497340042275575e-5 * _k417;
-    let _k441 = 1.609852873477455e-7 * _k389 + 2.0453744565e-6 * _k362
-        + 8.590521094399053e-5 * _k390 + 0.0002730308797879413 * _k407
-        - 0.0028754860404785 * _k400;
-    let _k442 = -(7.02001578415e-5 * (_k346 + _k348 + _k349))
-        + (-(0.01169101578415 * _k352) + 0.0014853845 * _k353 + 0.14853845 * _k359)
-            * _k362
-        - (0.001332094779323094 * _k352 - 7.02001578415e-5 * _k353
-            - 0.01169101578415 * _k359) * _k347
-        + _k352 * (0.001346088624323094 * _k347 + _k98 + _k363)
-        - _k359 * (_k364 + 0.01169101578415 * _k347)
-        + 0.014
-            * (-((-(0.01169101578415 * _k365) + 0.14853845 * _k386 + _k414 + _k421
-                - 0.0028754860404785 * _k395 - _k422 * _k390 + _k407 * _k423) * _k368)
-                + _k369
-                    * (0.0028754860404785 * _k394 + _k422 * _k389 + _k424 + _k425
-                        - 2.0453744565e-6 * _k365 - _k407 * _k426 + 0.14853845 * _k427))
-        + 4.5093845e-5 * _k372
-        + _k368
-            * (-(0.03745 * _k428) + _k389 * _k429 + _k422 * _k400
-                + 2.0453744565e-6 * _k433 + 1.609852873477455e-7 * _k394 - _k426 * _k362
-                + 8.590521094399053e-5 * _k395 - 0.0028754860404785 * _k386
-                - _k407 * _k434 - _k438 * _k387 + 0.0002730308797879413 * _k365
-                + _k440 * _k388) + 0.0014853845 * (_k371 + _k374 + _k377)
-        + _k369
-            * (0.03745 * (_k424 + _k425) + _k423 * _k362
-                + 0.16
-                    * (0.03763607 * _k435 - _k419 * _k391 + _k396 * _k412
-                        + 0.0038482516772413 * _k397) + 0.01169101578415 * _k433
-                + _k440 * _k387 + 1.609852873477455e-7 * _k395 - _k422 * _k384
-                + 0.0013868999621022783 * _k394 + _k438 * _k388
-                + 0.0028754860404785 * _k427 - 3.9595442777388946e-8 * _k365
-                - _k390 * _k429 + _k407 * _k441);
-    let _k443 = -(2.0 * _k2 * _k344) + 2.0 * _k7 * _k345;
-    let _k444 = _k369 * _k443 + _k32 * _k368;
-    let _k445 = -(0.16 * _k444);
-    let _k446 = 2.0 * _k7 * _k344 + 2.0 * _k2 * _k345;
-    let _k447 = 0.008 * _k446;
-    let _k448 = 0.03745 * _k446;
-    let _k449 = 0.014 * _k446;
-    let _k450 = -(0.1946 * _k32);
-    let _k451 = -(0.16 * ((_k369 * _k32 - _k368 * _k443) * _k387 + _k444 * _k388));
-    let _k452 = base_x + _k445 + _k34 + _k447 + _k448 + _k449 + _k450
-        - (base_x + _k34 + _k450) + _k451;
-    let _k453 = -(0.3892 * _k48);
-    let _k454 = 2.0 * _k45 * _k345 - _k44 * _k344;
-    let _k455 = _k369 * _k454 + 2.0 * _k48 * _k368;
-    let _k456 = -(0.16 * ((2.0 * _k369 * _k48 - _k454 * _k368) * _k387 + _k455 * _k388));
-    let _k457 = 2.0 * _k45 * _k344 + _k44 * _k345;
-    let _k458 = 0.03745 * _k457;
-    let _k459 = 0.008 * _k457;
-    let _k460 = 0.014 * _k457;
-    let _k461 = -(0.16 * _k455);
-    let _k462 = base_y + _k453 + _k456 + _k50 + _k458 + _k459 + _k460
-        - (base_y + _k453 + _k50) + _k461;
-    let _k463 = -(2.0 * _k452 * _k48) + _k462 * _k32;
-    let _k464 = _k344 * _k19 + 2.0 * _k16 * _k345;
-    let _k465 = 0.008 * _k464;
-    let _k466 = -(0.3892 * _k13);
-    let _k467 = _k345 * _k19 - 2.0 * _k16 * _k344;
-    let _k468 = _k369 * _k467 + 2.0 * _k13 * _k368;
-    let _k469 = -(0.16
-        * ((-(_k467 * _k368) + 2.0 * _k369 * _k13) * _k387 + _k388 * _k468));
-    let _k470 = 0.014 * _k464;
-    let _k471 = 0.03745 * _k464;
-    let _k472 = -(0.16 * _k468);
-    let _k473 = base_z + _k465 + _k466 + _k23 + _k469 + _k470
-        - (base_z + _k466 + _k23 + _k470 + _k471 + _k472) + _k471 + _k472;
-    let _k474 = base_x + _k445 + _k34 + _k447 + _k448
-        - (base_x + _k445 + _k34 + _k448 + _k449 + _k450) + _k449 + _k450 + _k451;
-    let _k475 = -(_k473 * _k446) + _k474 * _k464;
-    let _k476 = base_z - (base_z + _k466 + _k23) + _k465 + _k466 + _k23 + _k469 + _k470
-        + _k471 + _k472;
-    let _k477 = 2.0 * _k452 * _k13 - _k32 * _k476;
-    let _k478 = base_y + _k453 + _k456 - (base_y + _k453 + _k50 + _k458 + _k460 + _k461)
-        + _k50 + _k458 + _k459 + _k460 + _k461;
-    let _k479 = -(_k457 * _k474) + _k446 * _k478;
-    let _k480 = _k463 * _k475 - _k477 * _k479;
-    let _k481 = base_z + _k465 + _k466 + _k23 + _k469 + _k470
-        - (base_z + _k466 + _k23 + _k470) + _k471 + _k472;
-    let _k482 = base_y + _k453 + _k456 + _k50 + _k458 + _k459 + _k460 + _k461
-        - (base_y + _k453 + _k50 + _k460);
-    let _k483 = _k457 * _k481 - _k482 * _k464;
-    let _k484 = base_x + _k445 + _k34 + _k447 + _k448 + _k449 + _k450
-        - (base_x + _k34 + _k449 + _k450) + _k451;
-    let _k485 = _k484 * _k464 - _k446 * _k481;
-    let _k486 = _k446 * _k482 - _k457 * _k484;
-    let _k487 = -(_k479 * _k485) + _k475 * _k486;
-    let _k488 = 2.0 * _k48 * _k476 - 2.0 * _k462 * _k13;
-    let _k489 = _k463 * _k485 - _k477 * _k486;
-    let _k490 = _k473 * _k457 - _k478 * _k464;
-    let _k491 = 1.0 / (-(_k480 * _k483) + _k487 * _k488 + _k489 * _k490);
-    let _k492 = (_k442 - tau_HL_HAA) * _k491;
-    let _k493 = _k439 * _k396;
-    let _k494 = -(_k419 * _k409);
-    let _k495 = 3.3497340042275575e-5 * _k418;
-    let _k496 = 0.0005426192213171667 * _k417;
-    let _k497 = _k412 * _k415;
-    let _k498 = -(0.0038482516772413 * _k416);
-    let _k499 = -(_k391 * _k436);
-    let _k500 = (-tau_HL_KFE + (_k493 + _k494 + _k495 + _k496 + _k497 + _k498 + _k499))
-        * _k491;
-    let _k501 = ((_k390 * _k434 - 0.01169101578415 * _k386 - 0.16 * _k428 + _k493
-        - 2.0453744565e-6 * _k427 + _k494 + 0.0013320948074879001 * _k365 + _k495 + _k496
-        + _k497 - _k389 * _k441 + _k426 * _k384 - _k423 * _k400 + _k498
-        + 0.0002730308797879413 * _k395 - 3.9595442777388946e-8 * _k394) + (_k499)
-        - tau_HL_HFE) * _k491;
-    let (_k502, _k503) = ::libm::sincos(HR_HAA);
-    let _k504 = _k44 * _k503 + 2.0 * _k45 * _k502;
-    let _k505 = 2.0 * _k16 * _k503 + _k502 * _k19;
-    let _k506 = -(0.03745 * _k505);
-    let (_k507, _k508) = ::libm::sincos(HR_HFE);
-    let _k509 = _k503 * _k19 - 2.0 * _k16 * _k502;
-    let _k510 = _k508 * _k509 + 2.0 * _k507 * _k13;
-    let _k511 = -(0.16 * _k510);
-    let _k512 = -(0.014 * _k505);
-    let _k513 = -(0.008 * _k505);
-    let (_k514, _k515) = ::libm::sincos(HR_KFE);
-    let _k516 = -(0.16
-        * (_k514 * (-(_k507 * _k509) + 2.0 * _k508 * _k13) + _k515 * _k510));
-    let _k517 = base_z + _k466 + _k506 + _k216
-        - (base_z + _k466 + _k506 + _k216 + _k511 + _k512) + _k511 + _k512 + _k513
-        + _k516;
-    let _k518 = -(0.014 * _k504);
-    let _k519 = -(0.03745 * _k504);
-    let _k520 = -(_k44 * _k502) + 2.0 * _k45 * _k503;
-    let _k521 = _k508 * _k520 + 2.0 * _k507 * _k48;
-    let _k522 = -(0.16 * _k521);
-    let _k523 = -(0.16 * (_k514 * (2.0 * _k508 * _k48 - _k507 * _k520) + _k515 * _k521));
-    let _k524 = -(0.008 * _k504);
-    let _k525 = base_y - (base_y + _k453 + _k518 + _k190 + _k519 + _k522) + _k453 + _k518
-        + _k523 + _k524 + _k190 + _k519 + _k522;
-    let _k526 = _k504 * _k517 - _k525 * _k505;
-    let _k527 = base_y - (base_y + _k453 + _k190) + _k453 + _k518 + _k523 + _k524 + _k190
-        + _k519 + _k522;
-    let _k528 = 2.0 * _k7 * _k502 + 2.0 * _k2 * _k503;
-    let _k529 = -(0.014 * _k528);
-    let _k530 = -(2.0 * _k2 * _k502) + 2.0 * _k7 * _k503;
-    let _k531 = _k530 * _k508 + _k507 * _k32;
-    let _k532 = -(0.16 * _k531);
-    let _k533 = -(0.008 * _k528);
-    let _k534 = -(0.03745 * _k528);
-    let _k535 = -(0.16 * (_k514 * (-(_k530 * _k507) + _k508 * _k32) + _k515 * _k531));
-    let _k536 = base_x + _k529 + _k450 + _k532 - (base_x + _k450 + _k210) + _k533 + _k534
-        + _k535 + _k210;
-    let _k537 = _k527 * _k32 - 2.0 * _k536 * _k48;
-    let _k538 = base_z + _k466 + _k506 + _k216 + _k511 + _k512 + _k513
-        - (base_z + _k466 + _k216 + _k512) + _k516;
-    let _k539 = base_x + _k529 + _k450 + _k532 - (base_x + _k529 + _k450 + _k210) + _k533
-        + _k534 + _k535 + _k210;
-    let _k540 = -(_k528 * _k538) + _k539 * _k505;
-    let _k541 = base_y - (base_y + _k453 + _k518 + _k190) + _k453 + _k518 + _k523 + _k524
-        + _k190 + _k519 + _k522;
-    let _k542 = _k541 * _k528 - _k539 * _k504;
-    let _k543 = base_z + _k466 + _k506 + _k216 - (base_z + _k466 + _k216) + _k511 + _k512
-        + _k513 + _k516;
-    let _k544 = 2.0 * _k536 * _k13 - _k543 * _k32;
-    let _k545 = -(_k537 * _k540) + _k542 * _k544;
-    let _k546 = 2.0 * _k543 * _k48 - 2.0 * _k527 * _k13;
-    let _k547 = base_x - (base_x + _k529 + _k450 + _k532 + _k534 + _k210) + _k529 + _k450
-        + _k532 + _k533 + _k534 + _k535 + _k210;
-    let _k548 = _k525 * _k528 - _k504 * _k547;
-    let _k549 = -(_k517 * _k528) + _k547 * _k505;
-    let _k550 = _k540 * _k548 - _k549 * _k542;
-    let _k551 = _k504 * _k538 - _k541 * _k505;
-    let _k552 = _k544 * _k548 - _k549 * _k537;
-    let _k553 = 1.0 / (_k526 * _k545 + _k546 * _k550 - _k551 * _k552);
-    let _k554 = base_wy * _k503;
-    let _k555 = base_wz * _k502;
-    let _k556 = u_HR_HFE + _k554 + _k555;
-    let _k557 = base_wz * _k503 - base_wy * _k502;
-    let _k558 = base_wx + u_HR_HAA;
-    let _k559 = _k508 * _k557 + _k558 * _k507;
-    let _k560 = base_vx + 0.014 * _k557 + _k249;
-    let _k561 = _k560 * _k508;
-    let _k562 = base_vz - (_k243 + _k354);
-    let _k563 = _k562 * _k503;
-    let _k564 = -(_k357 * _k502);
-    let _k565 = _k563 - 0.014 * _k558 + _k564;
-    let _k566 = -(_k565 * _k507);
-    let _k567 = -(0.16 * _k556 - 0.03745 * _k559) + _k561 + _k566;
-    let _k568 = -(_k507 * _k557) + _k558 * _k508;
-    let _k569 = _k565 * _k508;
-    let _k570 = _k560 * _k507;
-    let _k571 = -(0.03745 * _k568) + _k569 + _k570;
-    let _k572 = _k514 * _k567 + _k515 * _k571;
-    let _k573 = _k559 * _k515 + _k514 * _k568;
-    let _k574 = -(_k514 * _k571) + _k515 * _k567;
-    let _k575 = u_HR_HFE + u_HR_KFE + _k554 + _k555;
-    let _k576 = 0.0002972952667644 * _k573 + 0.03763607 * _k574
-        - 0.0038482516772413 * _k575;
-    let _k577 = _k572 * _k576;
-    let _k578 = u_HR_HAA * _k557;
-    let _k579 = base_wz_dot * _k502;
-    let _k580 = base_wy_dot * _k503;
-    let _k581 = u_HR_HFE_dot + u_HR_KFE_dot + _k578 + _k579 + _k580;
-    let _k582 = 0.0005426192213171667 * _k581;
-    let _k583 = _k515 * _k568 - _k514 * _k559;
-    let _k584 = _k562 * _k502;
-    let _k585 = _k357 * _k503;
-    let _k586 = 0.16 * _k568 + _k584 + _k585;
-    let _k587 = -(0.0002972952667644 * _k572) + 0.0005446477058047093 * _k583
-        + 0.0038482516772413 * _k586;
-    let _k588 = _k587 * _k573;
-    let _k589 = _k554 + _k555;
-    let _k590 = -(base_wy_dot * _k502) - u_HR_HAA * _k589 + base_wz_dot * _k503;
-    let _k591 = base_wx_dot + u_HR_HAA_dot;
-    let _k592 = _k508 * _k590 + _k507 * _k591 + u_HR_HFE * _k568;
-    let _k593 = _k508 * _k591 - _k507 * _k590 - u_HR_HFE * _k559;
-    let _k594 = _k592 * _k515 + u_HR_KFE * _k583 + _k514 * _k593;
-    let _k595 = -(3.3497340042275575e-5 * _k594);
-    let _k596 = -(0.0002972952667644 * _k583) + 0.03763607 * _k572;
-    let _k597 = -(_k574 * _k596);
-    let _k598 = base_vx_dot + _k266 + _k139 + 0.014 * _k590;
-    let _k599 = _k598 * _k507;
-    let _k600 = _k561 + _k566;
-    let _k601 = u_HR_HFE * _k600;
-    let _k602 = -(_k373 * _k502);
-    let _k603 = base_vz_dot + _k84 - (_k375 + _k271);
-    let _k604 = _k603 * _k503;
-    let _k605 = _k584 + _k585;
-    let _k606 = -(u_HR_HAA * _k605);
-    let _k607 = _k602 + _k604 - 0.014 * _k591 + _k606;
-    let _k608 = _k508 * _k607;
-    let _k609 = -(0.03745 * _k593) + _k599 + _k601 + _k608;
-    let _k610 = _k598 * _k508;
-    let _k611 = u_HR_HFE_dot + _k578 + _k579 + _k580;
-    let _k612 = -(_k507 * _k607);
-    let _k613 = _k569 + _k570;
-    let _k614 = -(u_HR_HFE * _k613);
-    let _k615 = _k610 - (0.16 * _k611 - 0.03745 * _k592) + _k612 + _k614;
-    let _k616 = -(_k514 * _k609) + _k615 * _k515 - u_HR_KFE * _k572;
-    let _k617 = -(0.0038482516772413 * _k616);
-    let _k618 = 0.0002972952667644 * _k574 - 3.3497340042275575e-5 * _k575
-        + 5.03848448754259e-6 * _k573;
-    let _k619 = -(_k583 * _k618);
-    let _k620 = _k553
-        * (-tau_HR_KFE + (_k577 + _k582 + _k588 + _k595 + _k597 + _k617 + _k619));
-    let _k621 = 0.14853845 * _k613 + 2.0453744565e-6 * _k556
-        - 0.0028754860404785 * _k568;
-    let _k622 = 0.14853845 * _k605;
-    let _k623 = _k622 + 0.01169101578415 * _k568 - 2.0453744565e-6 * _k559;
-    let _k624 = -(0.0002730308797879413 * _k559) + 2.0453744565e-6 * _k613
-        - 3.9595442777388946e-8 * _k568 - 0.01169101578415 * _k600
-        + 0.0013320948074879001 * _k556;
-    let _k625 = -(0.0002730308797879413 * _k556) + 0.0028754860404785 * _k600
-        - 1.609852873477455e-7 * _k568 - 2.0453744565e-6 * _k605
-        + 8.590521094399053e-5 * _k559;
-    let _k626 = 0.03763607 * _k586 + 0.0038482516772413 * _k583;
-    let _k627 = -(u_HR_KFE * _k573) + _k593 * _k515 - _k514 * _k592;
-    let _k628 = _k563 + _k564;
-    let _k629 = u_HR_HAA * _k628;
-    let _k630 = _k373 * _k503;
-    let _k631 = _k502 * _k603;
-    let _k632 = _k629 + _k630 + _k631 + 0.16 * _k593;
-    let _k633 = -(3.3497340042275575e-5 * _k573) - 0.0038482516772413 * _k574
-        + 0.0005426192213171667 * _k575;
-    let _k634 = _k514 * _k615 + u_HR_KFE * _k574 + _k515 * _k609;
-    let _k635 = -(_k572 * _k626) + _k575 * _k618 + 0.0005446477058047093 * _k627
-        + 0.0038482516772413 * _k632 - _k633 * _k573 + _k586 * _k596
-        - 0.0002972952667644 * _k634;
-    let _k636 = _k575 * _k596 - _k626 * _k573 - 0.0038482516772413 * _k581
-        + 0.03763607 * _k616 + 0.0002972952667644 * _k594;
-    let _k637 = -(_k514 * _k636);
-    let _k638 = 0.03763607 * _k634 - 0.0002972952667644 * _k627 + _k583 * _k626
-        - _k575 * _k576;
-    let _k639 = _k515 * _k638;
-    let _k640 = _k629 + _k630 + _k631;
-    let _k641 = _k599 + _k601 + _k608;
-    let _k642 = _k574 * _k626 + 0.0002972952667644 * _k616 + _k583 * _k633
-        + 5.03848448754259e-6 * _k594 - _k587 * _k575 - 3.3497340042275575e-5 * _k581
-        - _k586 * _k576;
-    let _k643 = 0.0028754860404785 * _k559 + 0.14853845 * _k600
-        - 0.01169101578415 * _k556;
-    let _k644 = _k515 * _k636;
-    let _k645 = _k514 * _k638;
-    let _k646 = _k644 + _k645;
-    let _k647 = 0.01169101578415 * _k605;
-    let _k648 = -(1.609852873477455e-7 * _k559) + _k647 + 0.0013868999621022783 * _k568
-        - 0.0028754860404785 * _k613 - 3.9595442777388946e-8 * _k556;
-    let _k649 = _k610 + _k612 + _k614;
-    let _k650 = -(0.0014853845 * (_k602 + _k604 + _k606))
-        + 7.02001578415e-5 * (_k578 + _k579 + _k580)
-        + (0.0013868999621022783 * _k593 - 1.609852873477455e-7 * _k592 + _k621 * _k605
-            - 3.9595442777388946e-8 * _k611 - _k623 * _k613 - _k624 * _k559
-            + _k625 * _k556 + _k515 * _k635 - 0.03745 * (_k637 + _k639)
-            + 0.01169101578415 * _k640 - 0.0028754860404785 * _k641
-            + 0.16
-                * (0.0038482516772413 * _k627 + 0.03763607 * _k632 + _k573 * _k576
-                    - _k583 * _k596) + _k514 * _k642) * _k508
-        + _k605
-            * (-(0.0014853845 * _k558) + 0.14853845 * _k628 - 0.01169101578415 * _k589)
-        - _k628 * (0.01169101578415 * _k557 + _k622)
-        + _k507
-            * (_k624 * _k568 - 1.609852873477455e-7 * _k593
-                - 0.0002730308797879413 * _k611 - _k643 * _k605 - 2.0453744565e-6 * _k640
-                + 0.03745 * _k646 + _k600 * _k623 - _k556 * _k648 + _k642 * _k515
-                + 0.0028754860404785 * _k649 + 8.590521094399053e-5 * _k592
-                - _k514 * _k635)
-        - 0.014
-            * ((_k623 * _k568 - 0.0028754860404785 * _k593 + 0.14853845 * _k641 + _k637
-                - _k643 * _k556 + 2.0453744565e-6 * _k611 + _k639) * _k508
-                - _k507
-                    * (_k621 * _k556 + 0.14853845 * _k649 - 0.01169101578415 * _k611
-                        + _k644 - _k559 * _k623 + _k645 + 0.0028754860404785 * _k592))
-        - _k557
-            * (0.001332094779323094 * _k589 - 0.01169101578415 * _k628
-                + 7.02001578415e-5 * _k558)
-        + _k589 * (0.001346088624323094 * _k557 + _k312 + _k647) + 4.5093845e-5 * _k591;
-    let _k651 = _k553 * (-tau_HR_HAA + _k650);
-    let _k652 = _k553
-        * ((_k577 - _k625 * _k568 + _k582 - 0.0002730308797879413 * _k592 + _k588
-            + _k559 * _k648 - 0.01169101578415 * _k649 + 0.0013320948074879001 * _k611
-            + _k595 + _k597 + _k643 * _k613 + _k617 - _k600 * _k621
-            - 3.9595442777388946e-8 * _k593 + 2.0453744565e-6 * _k641 - 0.16 * _k646)
-            + (_k619) - tau_HR_HFE);
-    _out[0] = _k64 * _k176 + _k184 * _k72 - _k185 * _k73;
-    _out[1] = (_k68 * _k71 - _k67 * _k59) * _k185
-        - (-(_k74 * _k59) + _k68 * _k63) * _k176
-        - _k184 * (-(_k67 * _k63) + _k71 * _k74);
-    _out[2] = _k184 * (_k70 * _k74 - _k43 * _k67) + (_k68 * _k43 - _k61 * _k74) * _k176
-        - _k185 * (_k68 * _k70 - _k61 * _k67);
-    _out[3] = _k229 * _k311 + _k238 * _k342 - _k343 * _k236;
-    _out[4] = -((-(_k239 * _k228) + _k212 * _k230) * _k311)
-        - (-(_k233 * _k230) + _k237 * _k228) * _k342
-        + _k343 * (-(_k233 * _k239) + _k212 * _k237);
-    _out[5] = (-(_k239 * _k224) + _k230 * _k226) * _k311
-        + (-(_k230 * _k235) + _k237 * _k224) * _k342
-        - (-(_k239 * _k235) + _k237 * _k226) * _k343;
-    _out[6] = _k492 * _k487 + _k489 * _k500 - _k480 * _k501;
-    _out[7] = (_k463 * _k490 - _k479 * _k488) * _k501
-        - (-(_k479 * _k483) + _k486 * _k490) * _k492
-        - (_k463 * _k483 - _k486 * _k488) * _k500;
-    _out[8] = (_k477 * _k483 - _k485 * _k488) * _k500
-        + _k492 * (_k490 * _k485 - _k475 * _k483)
-        - (_k477 * _k490 - _k475 * _k488) * _k501;
-    _out[9] = _k620 * _k545 + _k651 * _k550 - _k552 * _k652;
-    _out[10] = -(_k651 * (-(_k542 * _k526) + _k551 * _k548))
-        - _k620 * (_k546 * _k542 - _k551 * _k537)
-        + (_k546 * _k548 - _k537 * _k526) * _k652;
-    _out[11] = (-(_k540 * _k526) + _k551 * _k549) * _k651
-        - (-(_k544 * _k526) + _k546 * _k549) * _k652
-        + _k620 * (_k546 * _k540 - _k551 * _k544);
+    let _k2 = _k0 + _k1;
+    let _k3 = -(0.3892 * _k2);
+    let (_k4, _k5) = ::libm::sincos(HL_HFE);
+    let _k6 = base_qy * base_qz;
+    let _k7 = base_qx * base_qw;
+    let _k8 = _k6 - _k7;
+    let (_k9, _k10) = ::libm::sincos(HL_HAA);
+    let _k11 = base_qz * base_qz;
+    let _k12 = base_qx * base_qx;
+    let _k13 = 1.0 - 2.0 * (_k11 + _k12);
+    let _k14 = 2.0 * _k8 * _k10 - _k13 * _k9;
+    let (_k15, _k16) = ::libm::sincos(HL_KFE);
+    let _k17 = _k5 * _k14 + 2.0 * _k2 * _k4;
+    let _k18 = -(0.16 * ((2.0 * _k5 * _k2 - _k14 * _k4) * _k15 + _k17 * _k16));
+    let _k19 = 0.0875 * _k13;
+    let _k20 = 2.0 * _k8 * _k9 + _k13 * _k10;
+    let _k21 = 0.03745 * _k20;
+    let _k22 = 0.008 * _k20;
+    let _k23 = 0.014 * _k20;
+    let _k24 = -base_y;
+    let _k25 = -(0.16 * _k17);
+    let _k26 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 + _k24 + _k25;
+    let _k27 = base_qy * base_qw;
+    let _k28 = base_qx * base_qz;
+    let _k29 = -_k27 + _k28;
+    let _k30 = base_qy * base_qy;
+    let _k31 = 1.0 - 2.0 * (_k12 + _k30);
+    let _k32 = _k6 + _k7;
+    let _k33 = _k9 * _k31 + 2.0 * _k32 * _k10;
+    let _k34 = 0.008 * _k33;
+    let _k35 = -(0.3892 * _k29);
+    let _k36 = 0.175 * _k32;
+    let _k37 = -base_z;
+    let _k38 = _k10 * _k31 - 2.0 * _k32 * _k9;
+    let _k39 = _k5 * _k38 + 2.0 * _k29 * _k4;
+    let _k40 = -(0.16 * ((-(_k38 * _k4) + 2.0 * _k5 * _k29) * _k15 + _k16 * _k39));
+    let _k41 = 0.014 * _k33;
+    let _k42 = 0.03745 * _k33;
+    let _k43 = -(0.16 * _k39);
+    let _k44 = base_z + _k34 + _k35 + _k36 + _k37 + _k40 + _k41 + _k42 + _k43;
+    let _k45 = -(2.0 * _k26 * _k29) + 2.0 * _k44 * _k2;
+    let _k46 = 1.0 - 2.0 * (_k11 + _k30);
+    let _k47 = _k0 - _k1;
+    let _k48 = _k27 + _k28;
+    let _k49 = -(2.0 * _k47 * _k9) + 2.0 * _k48 * _k10;
+    let _k50 = _k5 * _k49 + _k46 * _k4;
+    let _k51 = -(0.16 * _k50);
+    let _k52 = 0.175 * _k47;
+    let _k53 = 2.0 * _k48 * _k9 + 2.0 * _k47 * _k10;
+    let _k54 = 0.008 * _k53;
+    let _k55 = 0.03745 * _k53;
+    let _k56 = 0.014 * _k53;
+    let _k57 = -(0.1946 * _k46);
+    let _k58 = -base_x;
+    let _k59 = -(0.16 * ((_k5 * _k46 - _k4 * _k49) * _k15 + _k50 * _k16));
+    let _k60 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57 + _k58 + _k59;
+    let _k61 = -(_k44 * _k46) + 2.0 * _k29 * _k60;
+    let _k62 = 4.0 * _k8 * _k48;
+    let _k63 = 2.0 * _k46 * _k2;
+    let (_k64, _k65) = ::libm::sincos(HR_HAA);
+    let _k66 = 2.0 * _k48 * _k64 + 2.0 * _k47 * _k65;
+    let _k67 = -(0.014 * _k66);
+    let _k68 = -(2.0 * _k47 * _k64) + 2.0 * _k48 * _k65;
+    let (_k69, _k70) = ::libm::sincos(HR_HFE);
+    let _k71 = _k68 * _k70 + _k69 * _k46;
+    let _k72 = -(0.16 * _k71);
+    let _k73 = -(0.008 * _k66);
+    let _k74 = -(0.03745 * _k66);
+    let (_k75, _k76) = ::libm::sincos(HR_KFE);
+    let _k77 = -(0.16 * (_k75 * (-(_k68 * _k69) + _k70 * _k46) + _k76 * _k71));
+    let _k78 = -(0.175 * _k47);
+    let _k79 = base_x + _k67 + _k57 + _k72 + _k73 + _k74 + _k58 + _k77 + _k78;
+    let _k80 = _k13 * _k65 + 2.0 * _k8 * _k64;
+    let _k81 = -(0.014 * _k80);
+    let _k82 = -(_k13 * _k64) + 2.0 * _k8 * _k65;
+    let _k83 = _k70 * _k82 + 2.0 * _k69 * _k2;
+    let _k84 = -(0.16 * (_k75 * (2.0 * _k70 * _k2 - _k69 * _k82) + _k76 * _k83));
+    let _k85 = -(0.008 * _k80);
+    let _k86 = -(0.0875 * _k13);
+    let _k87 = -(0.03745 * _k80);
+    let _k88 = -(0.16 * _k83);
+    let _k89 = base_y + _k3 + _k81 + _k84 + _k85 + _k24 + _k86 + _k87 + _k88;
+    let _k90 = -(2.0 * _k79 * _k2) + _k89 * _k46;
+    let _k91 = 4.0 * _k32 * _k32;
+    let _k92 = base_y - (base_y + _k3 + _k81 + _k86) + _k3 + _k81 + _k84 + _k85 + _k86
+        + _k87 + _k88;
+    let _k93 = base_x + _k67 + _k57 + _k72 - (base_x + _k67 + _k57 + _k78) + _k73 + _k74
+        + _k77 + _k78;
+    let _k94 = _k92 * _k66 - _k93 * _k80;
+    let _k95 = base_y - (base_y + _k3 + _k81 + _k86 + _k87 + _k88) + _k3 + _k81 + _k84
+        + _k85 + _k86 + _k87 + _k88;
+    let _k96 = base_x - (base_x + _k67 + _k57 + _k72 + _k74 + _k78) + _k67 + _k57 + _k72
+        + _k73 + _k74 + _k77 + _k78;
+    let _k97 = _k95 * _k66 - _k80 * _k96;
+    let _k98 = 4.0 * _k29 * _k29;
+    let _k99 = 2.0 * _k89 * _k47 - _k13 * _k79;
+    let _k100 = base_y - (base_y + _k3 + _k86) + _k3 + _k81 + _k84 + _k85 + _k86 + _k87
+        + _k88;
+    let _k101 = base_x + _k67 + _k57 + _k72 - (base_x + _k57 + _k78) + _k73 + _k74 + _k77
+        + _k78;
+    let _k102 = _k100 * _k46 - 2.0 * _k101 * _k2;
+    let _k103 = 2.0 * _k89 * _k48 - 2.0 * _k8 * _k79;
+    let _k104 = _k31 * _k31;
+    let _k105 = 1.0
+        / (_k90 * _k90 + _k91 + _k94 * _k94 + _k97 * _k97 + _k98 + _k99 * _k99
+            + _k102 * _k102 + _k103 * _k103 + _k104);
+    let _k106 = _k44 * _k13 - 2.0 * _k32 * _k26;
+    let _k107 = 2.0 * _k46 * _k29;
+    let _k108 = 2.0 * _k48 * _k31;
+    let _k109 = 4.0 * _k32 * _k47;
+    let _k110 = 2.0 * _k44 * _k8 - _k26 * _k31;
+    let _k111 = _k106 * _k99 + _k107 + _k108 + _k109 + _k45 * _k90 + _k103 * _k110;
+    let _k112 = _k105 * _k111;
+    let _k113 = 4.0 * _k2 * _k29;
+    let _k114 = 2.0 * _k8 * _k31;
+    let _k115 = 2.0 * _k32 * _k13;
+    let _k116 = -(2.0 * _k44 * _k48) + _k31 * _k60;
+    let _k117 = -(2.0 * _k44 * _k47) + 2.0 * _k32 * _k60;
+    let _k118 = _k113 + _k114 + _k115 + _k103 * _k116 + _k117 * _k99 + _k61 * _k90;
+    let _k119 = 4.0 * _k8 * _k8;
+    let _k120 = 4.0 * _k2 * _k2;
+    let _k121 = 2.0 * _k32 * _k65 + _k64 * _k31;
+    let _k122 = -(0.03745 * _k121);
+    let _k123 = -(0.175 * _k32);
+    let _k124 = _k65 * _k31 - 2.0 * _k32 * _k64;
+    let _k125 = _k70 * _k124 + 2.0 * _k69 * _k29;
+    let _k126 = -(0.16 * _k125);
+    let _k127 = -(0.014 * _k121);
+    let _k128 = -(0.008 * _k121);
+    let _k129 = -(0.16 * (_k75 * (-(_k69 * _k124) + 2.0 * _k70 * _k29) + _k76 * _k125));
+    let _k130 = base_z + _k35 + _k122 + _k123 + _k37 + _k126 + _k127 + _k128 + _k129;
+    let _k131 = -(2.0 * _k48 * _k130) + _k79 * _k31;
+    let _k132 = base_z + _k35 + _k122 + _k123
+        - (base_z + _k35 + _k122 + _k123 + _k126 + _k127) + _k126 + _k127 + _k128
+        + _k129;
+    let _k133 = -(_k132 * _k66) + _k96 * _k121;
+    let _k134 = -(2.0 * _k47 * _k130) + 2.0 * _k32 * _k79;
+    let _k135 = base_z + _k35 + _k122 + _k123 - (base_z + _k35 + _k123) + _k126 + _k127
+        + _k128 + _k129;
+    let _k136 = 2.0 * _k101 * _k29 - _k135 * _k46;
+    let _k137 = -(_k46 * _k130) + 2.0 * _k79 * _k29;
+    let _k138 = base_z + _k35 + _k122 + _k123 + _k126 + _k127 + _k128
+        - (base_z + _k35 + _k123 + _k127) + _k129;
+    let _k139 = -(_k66 * _k138) + _k93 * _k121;
+    let _k140 = _k133 * _k97 + _k113 + _k99 * _k134 + _k114 + _k136 * _k102
+        + _k137 * _k90 + _k115 + _k94 * _k139 + _k103 * _k131;
+    let _k141 = _k105 * _k140;
+    let _k142 = _k13 * _k13;
+    let _k143 = 1.0
+        / (_k119 + _k120 + _k131 * _k131 - _k141 * _k140 + _k142 + _k134 * _k134
+            + _k139 * _k139 + _k136 * _k136 + _k137 * _k137 + _k133 * _k133);
+    let _k144 = 2.0 * _k13 * _k47;
+    let _k145 = _k62 + _k63 + _k110 * _k131 + _k144 + _k45 * _k137 + _k106 * _k134
+        - _k141 * _k111;
+    let _k146 = _k143 * _k145;
+    let _k147 = _k119 + _k120 + _k142 + _k131 * _k116 + _k117 * _k134 + _k61 * _k137
+        - _k141 * _k118;
+    let _k148 = _k26 * _k46 - 2.0 * _k2 * _k60;
+    let _k149 = -(_k13 * _k60) + 2.0 * _k26 * _k47;
+    let _k150 = 2.0 * _k26 * _k48 - 2.0 * _k8 * _k60;
+    let _k151 = _k148 * _k90 + _k91 + _k149 * _k99 + _k98 + _k103 * _k150 + _k104;
+    let _k152 = _k105 * _k151;
+    let _k153 = base_z + _k34 + _k35 + _k36 + _k40 + _k41
+        - (base_z + _k35 + _k36 + _k41 + _k42 + _k43) + _k42 + _k43;
+    let _k154 = base_x + _k51 + _k52 + _k54 + _k55
+        - (base_x + _k51 + _k52 + _k55 + _k56 + _k57) + _k56 + _k57 + _k59;
+    let _k155 = -(_k153 * _k53) + _k154 * _k33;
+    let _k156 = base_y + _k3 + _k18 - (base_y + _k3 + _k19 + _k21 + _k23 + _k25) + _k19
+        + _k21 + _k22 + _k23 + _k25;
+    let _k157 = -(_k20 * _k154) + _k53 * _k156;
+    let _k158 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 + _k25
+        - (base_y + _k3 + _k19 + _k23);
+    let _k159 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57
+        - (base_x + _k52 + _k56 + _k57) + _k59;
+    let _k160 = _k53 * _k158 - _k20 * _k159;
+    let _k161 = base_z + _k34 + _k35 + _k36 + _k40 + _k41 - (base_z + _k35 + _k36 + _k41)
+        + _k42 + _k43;
+    let _k162 = _k159 * _k33 - _k53 * _k161;
+    let _k163 = _k148 * _k137 + _k113 + _k150 * _k131 - _k152 * _k140 + _k114
+        + _k149 * _k134 + _k115;
+    let _k164 = _k163 * _k143;
+    let _k165 = _k80 * _k138 - _k92 * _k121;
+    let _k166 = -(_k89 * _k31) + 2.0 * _k8 * _k130;
+    let _k167 = -(2.0 * _k32 * _k89) + _k13 * _k130;
+    let _k168 = _k80 * _k132 - _k95 * _k121;
+    let _k169 = -(2.0 * _k89 * _k29) + 2.0 * _k2 * _k130;
+    let _k170 = 2.0 * _k135 * _k2 - 2.0 * _k100 * _k29;
+    let _k171 = _k165 * _k94 + _k107 + _k108 + _k169 * _k90 + _k170 * _k102
+        + _k97 * _k168 + _k109 + _k103 * _k166 + _k167 * _k99;
+    let _k172 = _k105 * _k171;
+    let _k173 = _k62 + _k63 + _k165 * _k139 + _k131 * _k166 + _k144 + _k167 * _k134
+        + _k133 * _k168 - _k172 * _k140 + _k169 * _k137 + _k170 * _k136;
+    let _k174 = _k173 * _k143;
+    let _k175 = _k62 + _k63 + _k144 - _k147 * _k174 + _k116 * _k166 + _k169 * _k61
+        + _k117 * _k167 - _k172 * _k118;
+    let _k176 = _k46 * _k46;
+    let _k177 = 4.0 * _k47 * _k47;
+    let _k178 = 4.0 * _k48 * _k48;
+    let _k179 = 1.0
+        / (_k170 * _k170 + _k168 * _k168 - _k173 * _k174 + _k176 + _k167 * _k167
+            + _k166 * _k166 + _k177 + _k165 * _k165 + _k178 - _k172 * _k171
+            + _k169 * _k169);
+    let _k180 = _k107 - _k163 * _k174 + _k108 + _k149 * _k167 + _k169 * _k148 + _k109
+        + _k150 * _k166 - _k172 * _k151;
+    let _k181 = _k179 * _k180;
+    let _k182 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57 - (base_x + _k52 + _k57)
+        + _k59;
+    let _k183 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 - (base_y + _k3 + _k19)
+        + _k25;
+    let _k184 = -(2.0 * _k182 * _k2) + _k183 * _k46;
+    let _k185 = base_z - (base_z + _k35 + _k36) + _k34 + _k35 + _k36 + _k40 + _k41 + _k42
+        + _k43;
+    let _k186 = 2.0 * _k182 * _k29 - _k46 * _k185;
+    let _k187 = _k113 - _k152 * _k118 + _k149 * _k117 + _k114 + _k155 * _k157
+        + _k150 * _k116 + _k115 + _k160 * _k162 - _k147 * _k164 - _k175 * _k181
+        + _k184 * _k186 + _k61 * _k148;
+    let _k188 = 1.0
+        / (_k149 * _k149 + _k157 * _k157 + _k91 + _k148 * _k148 - _k163 * _k164
+            + _k150 * _k150 - _k181 * _k180 + _k98 - _k152 * _k151 + _k184 * _k184
+            + _k160 * _k160 + _k104);
+    let _k189 = _k20 * _k161 - _k158 * _k33;
+    let _k190 = _k106 * _k167 + _k176 + _k177 - _k174 * _k145 - _k172 * _k111
+        + _k45 * _k169 + _k178 + _k110 * _k166;
+    let _k191 = _k190 * _k179;
+    let _k192 = _k153 * _k20 - _k156 * _k33;
+    let _k193 = 2.0 * _k2 * _k185 - 2.0 * _k183 * _k29;
+    let _k194 = _k160 * _k189 + _k107 - _k191 * _k180 + _k106 * _k149 - _k152 * _k111
+        + _k108 - _k164 * _k145 + _k157 * _k192 + _k184 * _k193 + _k45 * _k148 + _k109
+        + _k150 * _k110;
+    let _k195 = _k188 * _k194;
+    let _k196 = _k45 * _k61 + _k62 + _k63 - _k112 * _k118 - _k146 * _k147 + _k110 * _k116
+        - _k187 * _k195 + _k162 * _k189 + _k186 * _k193 + _k155 * _k192 + _k144
+        + _k106 * _k117 - _k175 * _k191;
+    let _k197 = _k105 * _k118;
+    let _k198 = _k188 * _k187;
+    let _k199 = _k147 * _k143;
+    let _k200 = _k175 * _k179;
+    let _k201 = 1.0
+        / (-(_k197 * _k118) - _k187 * _k198 + _k117 * _k117 + _k119 + _k186 * _k186
+            - _k147 * _k199 + _k116 * _k116 + _k120 - _k175 * _k200 + _k155 * _k155
+            + _k142 + _k162 * _k162 + _k61 * _k61);
+    let _k202 = _k196 * _k201;
+    let _k203 = 1.0
+        / (-(_k196 * _k202) + _k110 * _k110 + _k45 * _k45 + _k192 * _k192 + _k189 * _k189
+            - _k146 * _k145 + _k176 + _k177 - _k194 * _k195 - _k190 * _k191
+            + _k193 * _k193 + _k106 * _k106 + _k178 - _k112 * _k111);
+    let (_k204, _k205) = ::libm::sincos(FL_KFE);
+    let (_k206, _k207) = ::libm::sincos(FL_HFE);
+    let (_k208, _k209) = ::libm::sincos(FL_HAA);
+    let _k210 = -(2.0 * _k32 * _k208) + _k209 * _k31;
+    let _k211 = 2.0 * _k206 * _k29 + _k210 * _k207;
+    let _k212 = -(0.16 * (_k204 * (2.0 * _k207 * _k29 - _k206 * _k210) + _k211 * _k205));
+    let _k213 = 2.0 * _k32 * _k209 + _k208 * _k31;
+    let _k214 = 0.008 * _k213;
+    let _k215 = 0.014 * _k213;
+    let _k216 = 0.03745 * _k213;
+    let _k217 = -(0.16 * _k211);
+    let _k218 = 0.3892 * _k29;
+    let _k219 = base_z + _k212 + _k36 + _k214 + _k37 + _k215 + _k216 + _k217 + _k218;
+    let _k220 = 0.3892 * _k2;
+    let _k221 = -(_k13 * _k208) + 2.0 * _k8 * _k209;
+    let _k222 = 2.0 * _k206 * _k2 + _k221 * _k207;
+    let _k223 = -(0.16 * _k222);
+    let _k224 = _k13 * _k209 + 2.0 * _k8 * _k208;
+    let _k225 = 0.03745 * _k224;
+    let _k226 = -(0.16
+        * (_k222 * _k205 + (-(_k206 * _k221) + 2.0 * _k207 * _k2) * _k204));
+    let _k227 = 0.008 * _k224;
+    let _k228 = 0.014 * _k224;
+    let _k229 = base_y + _k220 + _k19 + _k223 + _k225 + _k24 + _k226 + _k227 + _k228;
+    let _k230 = _k13 * _k219 - 2.0 * _k32 * _k229;
+    let _k231 = 2.0 * _k8 * _k219 - _k229 * _k31;
+    let _k232 = 2.0 * _k2 * _k219 - 2.0 * _k229 * _k29;
+    let _k233 = _k107 + _k108 + _k230 * _k99 + _k103 * _k231 + _k109 + _k232 * _k90;
+    let _k234 = _k105 * _k233;
+    let _k235 = _k62 + _k63 + _k230 * _k134 + _k144 - _k234 * _k140 + _k131 * _k231
+        + _k232 * _k137;
+    let _k236 = -(_k234 * _k171) + _k176 + _k230 * _k167 + _k177 - _k235 * _k174
+        + _k166 * _k231 + _k178 + _k232 * _k169;
+    let _k237 = _k179 * _k236;
+    let _k238 = -(_k180 * _k237) + _k107 + _k108 + _k232 * _k148 + _k230 * _k149 + _k109
+        - _k151 * _k234 - _k235 * _k164 + _k150 * _k231;
+    let _k239 = _k188 * _k238;
+    let _k240 = _k235 * _k143;
+    let _k241 = -(_k175 * _k237) + _k62 + _k63 - _k239 * _k187 + _k144 + _k230 * _k117
+        - _k240 * _k147 - _k118 * _k234 + _k232 * _k61 + _k116 * _k231;
+    let _k242 = -(_k241 * _k202) - _k234 * _k111 + _k176 + _k177 + _k230 * _k106
+        + _k110 * _k231 + _k178 - _k240 * _k145 - _k190 * _k237 + _k232 * _k45
+        - _k238 * _k195;
+    let _k243 = _k203 * _k242;
+    let (_k244, _k245) = ::libm::sincos(FR_HFE);
+    let (_k246, _k247) = ::libm::sincos(FR_HAA);
+    let _k248 = _k247 * _k31 - 2.0 * _k32 * _k246;
+    let _k249 = 2.0 * _k244 * _k29 + _k245 * _k248;
+    let _k250 = -(0.16 * _k249);
+    let _k251 = 2.0 * _k32 * _k247 + _k246 * _k31;
+    let _k252 = -(0.008 * _k251);
+    let (_k253, _k254) = ::libm::sincos(FR_KFE);
+    let _k255 = -(0.16 * (_k249 * _k254 + (2.0 * _k245 * _k29 - _k244 * _k248) * _k253));
+    let _k256 = -(0.014 * _k251);
+    let _k257 = -(0.03745 * _k251);
+    let _k258 = base_z + _k250 + _k123 + _k252 + _k37 + _k255 + _k256 + _k257 + _k218;
+    let _k259 = 2.0 * _k8 * _k246 + _k247 * _k13;
+    let _k260 = -(0.03745 * _k259);
+    let _k261 = -(0.014 * _k259);
+    let _k262 = -(_k13 * _k246) + 2.0 * _k247 * _k8;
+    let _k263 = _k262 * _k245 + 2.0 * _k244 * _k2;
+    let _k264 = -(0.16
+        * (_k263 * _k254 + (-(_k262 * _k244) + 2.0 * _k245 * _k2) * _k253));
+    let _k265 = -(0.16 * _k263);
+    let _k266 = -(0.008 * _k259);
+    let _k267 = base_y + _k260 + _k220 + _k261 + _k264 + _k265 + _k266 + _k24 + _k86;
+    let _k268 = 2.0 * _k258 * _k8 - _k267 * _k31;
+    let _k269 = _k258 * _k13 - 2.0 * _k32 * _k267;
+    let _k270 = -(2.0 * _k267 * _k29) + 2.0 * _k258 * _k2;
+    let _k271 = _k103 * _k268 + _k107 + _k108 + _k269 * _k99 + _k90 * _k270 + _k109;
+    let _k272 = _k105 * _k271;
+    let _k273 = _k62 + _k63 - _k272 * _k140 + _k144 + _k269 * _k134 + _k131 * _k268
+        + _k137 * _k270;
+    let _k274 = _k273 * _k143;
+    let _k275 = _k176 + _k177 - _k273 * _k174 - _k272 * _k171 + _k169 * _k270
+        + _k268 * _k166 + _k269 * _k167 + _k178;
+    let _k276 = _k179 * _k275;
+    let _k277 = _k107 + _k108 - _k272 * _k151 + _k109 + _k148 * _k270 - _k181 * _k275
+        + _k149 * _k269 - _k163 * _k274 + _k150 * _k268;
+    let _k278 = _k188 * _k277;
+    let _k279 = _k62 + _k63 - _k147 * _k274 + _k269 * _k117 - _k276 * _k175 + _k144
+        - _k272 * _k118 + _k268 * _k116 + _k61 * _k270 - _k187 * _k278;
+    let _k280 = _k201 * _k279;
+    let _k281 = base_y + _k260 + _k220 - (base_y + _k220 + _k86) + _k261 + _k264 + _k265
+        + _k266 + _k86;
+    let _k282 = 0.1946 * _k46;
+    let _k283 = 2.0 * _k48 * _k246 + 2.0 * _k247 * _k47;
+    let _k284 = -(0.03745 * _k283);
+    let _k285 = -(2.0 * _k47 * _k246) + 2.0 * _k247 * _k48;
+    let _k286 = _k245 * _k285 + _k244 * _k46;
+    let _k287 = -(0.16 * _k286);
+    let _k288 = -(0.008 * _k283);
+    let _k289 = -(0.16 * (_k254 * _k286 + _k253 * (_k245 * _k46 - _k244 * _k285)));
+    let _k290 = -(0.014 * _k283);
+    let _k291 = base_x + _k282 + _k284 + _k287 + _k288 + _k289 + _k290 + _k78
+        - (base_x + _k282 + _k78);
+    let _k292 = _k46 * _k281 - 2.0 * _k2 * _k291;
+    let _k293 = base_x + _k282 + _k284 + _k287 + _k288 + _k289 + _k290 + _k58 + _k78;
+    let _k294 = 2.0 * _k267 * _k47 - _k293 * _k13;
+    let _k295 = -(2.0 * _k293 * _k8) + 2.0 * _k48 * _k267;
+    let _k296 = _k267 * _k46 - 2.0 * _k293 * _k2;
+    let _k297 = _k91 + _k98 + _k294 * _k99 + _k103 * _k295 + _k296 * _k90 + _k104;
+    let _k298 = _k105 * _k297;
+    let _k299 = _k113 + _k131 * _k295 + _k114 - _k298 * _k140 + _k296 * _k137 + _k115
+        + _k294 * _k134;
+    let _k300 = _k107 + _k294 * _k167 - _k298 * _k171 + _k108 + _k296 * _k169
+        - _k299 * _k174 + _k109 + _k295 * _k166;
+    let _k301 = _k91 - _k151 * _k298 - _k299 * _k164 + _k98 + _k150 * _k295
+        - _k181 * _k300 + _k149 * _k294 + _k296 * _k148 + _k104;
+    let _k302 = _k301 * _k188;
+    let _k303 = _k179 * _k300;
+    let _k304 = base_x + _k282 - (base_x + _k282 + _k284 + _k287 + _k290 + _k78) + _k284
+        + _k287 + _k288 + _k289 + _k290 + _k78;
+    let _k305 = base_y + _k260 + _k220 + _k261 + _k264 + _k265 + _k266 + _k86
+        - (base_y + _k260 + _k220 + _k261 + _k265 + _k86);
+    let _k306 = -(_k304 * _k259) + _k305 * _k283;
+    let _k307 = -(_k118 * _k298) + _k113 - _k187 * _k302 + _k114 + _k295 * _k116
+        - _k299 * _k199 + _k115 + _k117 * _k294 - _k175 * _k303 + _k296 * _k61;
+    let _k308 = _k106 * _k294 - _k307 * _k202 + _k107 - _k298 * _k111 + _k108
+        - _k301 * _k195 - _k191 * _k300 + _k110 * _k295 + _k109 + _k296 * _k45
+        - _k299 * _k146;
+    let _k309 = _k203 * _k308;
+    let _k310 = base_y + _k260 + _k220 + _k261 + _k264 + _k265 + _k266 + _k86
+        - (base_y + _k220 + _k261 + _k86);
+    let _k311 = base_x + _k282 + _k284 + _k287 + _k288 + _k289 + _k290 + _k78
+        - (base_x + _k282 + _k290 + _k78);
+    let _k312 = _k310 * _k283 - _k311 * _k259;
+    let _k313 = _k201 * _k307;
+    let _k314 = _k299 * _k143;
+    let _k315 = 1.0
+        / (_k292 * _k292 + _k91 - _k301 * _k302 + _k296 * _k296 - _k303 * _k300 + _k98
+            - _k298 * _k297 + _k306 * _k306 + _k295 * _k295 - _k309 * _k308
+            + _k312 * _k312 + _k294 * _k294 - _k313 * _k307 - _k299 * _k314 + _k104);
+    let _k316 = _k107 - _k241 * _k313 + _k108 - _k302 * _k238 - _k298 * _k233 + _k109
+        + _k232 * _k296 - _k300 * _k237 + _k295 * _k231 + _k230 * _k294 - _k243 * _k308
+        - _k240 * _k299;
+    let _k317 = _k315 * _k316;
+    let _k318 = base_z + _k250 + _k123 + _k252 - (base_z + _k123 + _k218) + _k255 + _k256
+        + _k257 + _k218;
+    let _k319 = -(2.0 * _k281 * _k29) + 2.0 * _k318 * _k2;
+    let _k320 = base_z + _k250 + _k123 + _k252 + _k255 + _k256
+        - (base_z + _k250 + _k123 + _k256 + _k257 + _k218) + _k257 + _k218;
+    let _k321 = -(_k305 * _k251) + _k320 * _k259;
+    let _k322 = _k106 * _k269 + _k176 + _k177 - _k191 * _k275 + _k110 * _k268
+        - _k280 * _k196 - _k277 * _k195 - _k272 * _k111 + _k178 + _k45 * _k270
+        - _k274 * _k145;
+    let _k323 = _k322 * _k203;
+    let _k324 = base_z + _k250 + _k123 + _k252 + _k255 + _k256
+        - (base_z + _k123 + _k256 + _k218) + _k257 + _k218;
+    let _k325 = _k324 * _k259 - _k251 * _k310;
+    let _k326 = _k292 * _k319 - _k298 * _k271 - _k299 * _k274 + _k269 * _k294 + _k107
+        + _k108 + _k268 * _k295 - _k301 * _k278 + _k296 * _k270 + _k109 - _k280 * _k307
+        + _k306 * _k321 - _k323 * _k308 + _k325 * _k312 - _k303 * _k275;
+    let _k327 = -(_k324 * _k283) + _k251 * _k311;
+    let _k328 = _k304 * _k251 - _k320 * _k283;
+    let _k329 = -(2.0 * _k258 * _k47) + 2.0 * _k293 * _k32;
+    let _k330 = -(2.0 * _k258 * _k48) + _k293 * _k31;
+    let _k331 = 2.0 * _k293 * _k29 - _k258 * _k46;
+    let _k332 = _k113 + _k114 + _k115 + _k331 * _k90 + _k103 * _k330 + _k329 * _k99;
+    let _k333 = _k105 * _k332;
+    let _k334 = _k119 + _k131 * _k330 + _k331 * _k137 + _k120 - _k333 * _k140 + _k142
+        + _k329 * _k134;
+    let _k335 = _k334 * _k143;
+    let _k336 = 2.0 * _k29 * _k291 - _k318 * _k46;
+    let _k337 = _k169 * _k331 - _k333 * _k171 + _k329 * _k167 + _k62 + _k63
+        - _k334 * _k174 + _k144 + _k330 * _k166;
+    let _k338 = _k329 * _k149 + _k113 - _k337 * _k181 + _k114 + _k331 * _k148 + _k115
+        - _k334 * _k164 - _k333 * _k151 + _k150 * _k330;
+    let _k339 = _k338 * _k188;
+    let _k340 = _k337 * _k179;
+    let _k341 = _k119 + _k120 + _k329 * _k117 + _k331 * _k61 + _k142 - _k175 * _k340
+        - _k147 * _k335 + _k330 * _k116 - _k187 * _k339 - _k333 * _k118;
+    let _k342 = _k110 * _k330 + _k62 + _k63 - _k333 * _k111 + _k144 - _k341 * _k202
+        - _k339 * _k194 + _k329 * _k106 - _k334 * _k146 + _k45 * _k331 - _k337 * _k191;
+    let _k343 = _k203 * _k342;
+    let _k344 = _k341 * _k201;
+    let _k345 = -(_k337 * _k303) - _k341 * _k313 - _k343 * _k308 + _k113 - _k299 * _k335
+        + _k327 * _k312 + _k114 + _k292 * _k336 + _k306 * _k328 + _k115 - _k332 * _k298
+        + _k296 * _k331 - _k301 * _k339 + _k295 * _k330 + _k329 * _k294;
+    let _k346 = _k345 * _k315;
+    let _k347 = 1.0
+        / (_k327 * _k327 + _k119 + _k120 + _k142 + _k328 * _k328 + _k329 * _k329
+            - _k334 * _k335 + _k336 * _k336 - _k338 * _k339 - _k343 * _k342
+            - _k337 * _k340 - _k333 * _k332 + _k331 * _k331 - _k341 * _k344
+            + _k330 * _k330 - _k345 * _k346);
+    let _k348 = -(_k326 * _k346) + _k62 + _k63 + _k319 * _k336 + _k268 * _k330
+        - _k276 * _k337 + _k321 * _k328 + _k144 + _k331 * _k270 - _k334 * _k274
+        + _k325 * _k327 - _k323 * _k342 - _k341 * _k280 - _k339 * _k277 - _k272 * _k332
+        + _k329 * _k269;
+    let _k349 = _k347 * _k348;
+    let _k350 = -(_k337 * _k237) + _k62 + _k230 * _k329 + _k63 + _k330 * _k231
+        - _k241 * _k344 - _k240 * _k334 + _k144 + _k232 * _k331 - _k332 * _k234
+        - _k243 * _k342 - _k238 * _k339 - _k317 * _k345;
+    let _k351 = -(_k235 * _k274) - _k241 * _k280 + _k230 * _k269 - _k317 * _k326 + _k176
+        + _k232 * _k270 + _k177 - _k243 * _k322 - _k237 * _k275 - _k238 * _k278
+        - _k234 * _k271 - _k349 * _k350 + _k268 * _k231 + _k178;
+    let _k352 = _k326 * _k315;
+    let _k353 = 1.0
+        / ((-(_k280 * _k279) - _k349 * _k348 + _k270 * _k270 + _k321 * _k321 + _k176
+            + _k177 - _k276 * _k275 - _k273 * _k274 + _k325 * _k325 + _k268 * _k268
+            + _k269 * _k269 + _k319 * _k319 - _k272 * _k271 - _k326 * _k352
+            - _k322 * _k323 + _k178) + (-(_k278 * _k277)));
+    let _k354 = _k351 * _k353;
+    let _k355 = _k347 * _k350;
+    let _k356 = base_y + _k220 - (base_y + _k220 + _k19 + _k228) + _k19 + _k223 + _k225
+        + _k226 + _k227 + _k228;
+    let _k357 = base_z + _k212 + _k36 + _k214 + _k215 + _k216
+        - (base_z + _k36 + _k215 + _k218) + _k217 + _k218;
+    let _k358 = -(_k356 * _k213) + _k224 * _k357;
+    let _k359 = -(2.0 * _k47 * _k208) + 2.0 * _k48 * _k209;
+    let _k360 = _k206 * _k46 + _k207 * _k359;
+    let _k361 = -(0.16 * (_k205 * _k360 + _k204 * (_k207 * _k46 - _k206 * _k359)));
+    let _k362 = -(0.16 * _k360);
+    let _k363 = 2.0 * _k47 * _k209 + 2.0 * _k48 * _k208;
+    let _k364 = 0.014 * _k363;
+    let _k365 = 0.03745 * _k363;
+    let _k366 = 0.008 * _k363;
+    let _k367 = base_x + _k282 + _k52 + _k361 + _k362 + _k364 + _k58 + _k365 + _k366;
+    let _k368 = -(2.0 * _k367 * _k2) + _k229 * _k46;
+    let _k369 = 2.0 * _k229 * _k48 - 2.0 * _k367 * _k8;
+    let _k370 = 2.0 * _k229 * _k47 - _k367 * _k13;
+    let _k371 = _k91 + _k98 + _k103 * _k369 + _k368 * _k90 + _k370 * _k99 + _k104;
+    let _k372 = _k371 * _k105;
+    let _k373 = _k131 * _k369 + _k113 + _k114 - _k372 * _k140 + _k115 + _k370 * _k134
+        + _k368 * _k137;
+    let _k374 = -(_k372 * _k171) + _k107 - _k373 * _k174 + _k108 + _k109 + _k369 * _k166
+        + _k370 * _k167 + _k368 * _k169;
+    let _k375 = _k179 * _k374;
+    let _k376 = -(_k372 * _k151) + _k91 + _k98 - _k373 * _k164 + _k370 * _k149
+        + _k150 * _k369 + _k368 * _k148 - _k375 * _k180 + _k104;
+    let _k377 = _k188 * _k376;
+    let _k378 = _k373 * _k143;
+    let _k379 = _k368 * _k61 + _k369 * _k116 + _k113 - _k377 * _k187 + _k114
+        + _k370 * _k117 - _k378 * _k147 + _k115 - _k372 * _k118 - _k375 * _k175;
+    let _k380 = 2.0 * _k367 * _k29 - _k46 * _k219;
+    let _k381 = 2.0 * _k32 * _k367 - 2.0 * _k47 * _k219;
+    let _k382 = -(2.0 * _k48 * _k219) + _k367 * _k31;
+    let _k383 = _k113 + _k381 * _k99 + _k103 * _k382 + _k114 + _k380 * _k90 + _k115;
+    let _k384 = _k105 * _k383;
+    let _k385 = _k119 + _k120 + _k381 * _k134 + _k142 - _k384 * _k140 + _k380 * _k137
+        + _k382 * _k131;
+    let _k386 = _k62 + _k63 - _k385 * _k174 + _k381 * _k167 + _k144 - _k384 * _k171
+        + _k169 * _k380 + _k382 * _k166;
+    let _k387 = _k380 * _k148 + _k113 + _k114 - _k181 * _k386 + _k150 * _k382
+        - _k384 * _k151 + _k115 + _k149 * _k381 - _k385 * _k164;
+    let _k388 = _k387 * _k188;
+    let _k389 = _k179 * _k386;
+    let _k390 = _k385 * _k143;
+    let _k391 = -(_k187 * _k388) + _k119 + _k381 * _k117 + _k120 - _k384 * _k118
+        + _k380 * _k61 + _k142 - _k175 * _k389 + _k382 * _k116 - _k147 * _k390;
+    let _k392 = _k391 * _k201;
+    let _k393 = _k379 * _k201;
+    let _k394 = -(_k191 * _k374) - _k376 * _k195 + _k107 - _k372 * _k111 + _k368 * _k45
+        - _k373 * _k146 + _k108 + _k109 + _k370 * _k106 - _k393 * _k196 + _k110 * _k369;
+    let _k395 = _k203 * _k394;
+    let _k396 = -(_k302 * _k376) + _k91 + _k370 * _k294 - _k371 * _k298 + _k368 * _k296
+        + _k98 - _k375 * _k300 + _k295 * _k369 - _k393 * _k307 - _k395 * _k308
+        - _k378 * _k299 + _k104;
+    let _k397 = -(_k191 * _k386) - _k388 * _k194 + _k62 + _k63 + _k45 * _k380 + _k144
+        + _k106 * _k381 - _k384 * _k111 + _k110 * _k382 - _k392 * _k196 - _k146 * _k385;
+    let _k398 = _k203 * _k397;
+    let _k399 = -(_k383 * _k298) + _k382 * _k295 - _k301 * _k388 + _k113 + _k296 * _k380
+        + _k114 - _k392 * _k307 - _k299 * _k390 + _k115 - _k389 * _k300 + _k381 * _k294
+        - _k398 * _k308;
+    let _k400 = _k399 * _k315;
+    let _k401 = _k396 * _k315;
+    let _k402 = -(_k339 * _k376) + _k113 + _k114 - _k372 * _k332 - _k378 * _k334
+        - _k395 * _k342 + _k115 + _k368 * _k331 - _k375 * _k337 + _k369 * _k330
+        + _k370 * _k329 - _k341 * _k393 - _k401 * _k345;
+    let _k403 = _k347 * _k402;
+    let _k404 = -(_k387 * _k339) + _k382 * _k330 + _k119 + _k331 * _k380 + _k120
+        - _k392 * _k341 + _k142 - _k398 * _k342 - _k384 * _k332 - _k385 * _k335
+        - _k345 * _k400 - _k337 * _k389 + _k329 * _k381;
+    let _k405 = base_x + _k282 + _k52 + _k361 + _k362 + _k364 + _k365
+        - (base_x + _k282 + _k52 + _k364) + _k366;
+    let _k406 = -(_k363 * _k357) + _k405 * _k213;
+    let _k407 = _k363 * _k356 - _k405 * _k224;
+    let _k408 = _k380 * _k270 + _k62 + _k63 - _k385 * _k274 + _k382 * _k268
+        - _k326 * _k400 + _k144 - _k392 * _k279 + _k269 * _k381 - _k389 * _k275
+        - _k388 * _k277 - _k349 * _k404 - _k384 * _k271 - _k397 * _k323;
+    let _k409 = -(_k372 * _k271) - _k379 * _k280 - _k394 * _k323 + _k370 * _k269 + _k107
+        - _k375 * _k275 + _k368 * _k270 - _k376 * _k278 + _k268 * _k369 + _k108
+        - _k326 * _k401 - _k349 * _k402 + _k109 - _k373 * _k274;
+    let _k410 = _k409 * _k353;
+    let _k411 = base_x + _k282 + _k52 + _k361
+        - (base_x + _k282 + _k52 + _k362 + _k364 + _k365) + _k362 + _k364 + _k365
+        + _k366;
+    let _k412 = base_z + _k212 - (base_z + _k36 + _k215 + _k216 + _k217 + _k218) + _k36
+        + _k214 + _k215 + _k216 + _k217 + _k218;
+    let _k413 = _k213 * _k411 - _k363 * _k412;
+    let _k414 = base_y + _k220 - (base_y + _k220 + _k19 + _k223 + _k225 + _k228) + _k19
+        + _k223 + _k225 + _k226 + _k227 + _k228;
+    let _k415 = -(_k224 * _k411) + _k363 * _k414;
+    let _k416 = base_x + _k282 + _k52 + _k361 + _k362 + _k364 - (base_x + _k282 + _k52)
+        + _k365 + _k366;
+    let _k417 = base_y + _k220 - (base_y + _k220 + _k19) + _k19 + _k223 + _k225 + _k226
+        + _k227 + _k228;
+    let _k418 = -(2.0 * _k416 * _k2) + _k417 * _k46;
+    let _k419 = base_z + _k212 - (base_z + _k36 + _k218) + _k36 + _k214 + _k215 + _k216
+        + _k217 + _k218;
+    let _k420 = -(_k419 * _k46) + 2.0 * _k416 * _k29;
+    let _k421 = (-(_k379 * _k392) + _k113 - _k396 * _k400 - _k376 * _k388 + _k368 * _k380
+        + _k370 * _k381 - _k375 * _k386 - _k403 * _k404 + _k114 + _k406 * _k407
+        - _k408 * _k410 + _k115 + _k382 * _k369 - _k378 * _k385 - _k395 * _k397
+        - _k371 * _k384) + (_k413 * _k415 + _k418 * _k420);
+    let _k422 = -(_k213 * _k414) + _k224 * _k412;
+    let _k423 = -(2.0 * _k417 * _k29) + 2.0 * _k419 * _k2;
+    let _k424 = (-(_k373 * _k240) - _k351 * _k410 - _k401 * _k316 + _k407 * _k358 + _k107
+        - _k243 * _k394 + _k422 * _k415 + _k108 + _k232 * _k368 + _k230 * _k370
+        - _k403 * _k350 + _k109 + _k418 * _k423 - _k393 * _k241 - _k374 * _k237
+        - _k371 * _k234) + (-(_k377 * _k238) + _k369 * _k231);
+    let _k425 = 1.0
+        / ((_k91 - _k379 * _k393 - _k409 * _k410 - _k377 * _k376 - _k395 * _k394 + _k98
+            - _k401 * _k396 + _k368 * _k368 - _k371 * _k372 + _k415 * _k415
+            + _k407 * _k407 - _k375 * _k374 + _k369 * _k369 + _k370 * _k370
+            + _k418 * _k418 - _k378 * _k373) + (-(_k403 * _k402) + _k104));
+    let _k426 = _k424 * _k425;
+    let _k427 = _k347 * _k404;
+    let _k428 = (-(_k421 * _k426) - _k392 * _k241 - _k240 * _k385 + _k62 + _k63
+        - _k243 * _k397 - _k400 * _k316 - _k354 * _k408 + _k422 * _k413 - _k427 * _k350
+        + _k230 * _k381 + _k232 * _k380 + _k144 + _k382 * _k231 - _k238 * _k388
+        - _k386 * _k237) + (_k406 * _k358 + _k420 * _k423 - _k383 * _k234);
+    let _k429 = _k408 * _k353;
+    let _k430 = _k421 * _k425;
+    let _k431 = 1.0
+        / ((-(_k398 * _k397) - _k429 * _k408 + _k380 * _k380 + _k119 - _k389 * _k386
+            - _k392 * _k391 + _k120 - _k387 * _k388 + _k406 * _k406 - _k383 * _k384
+            + _k142 - _k421 * _k430 - _k427 * _k404 + _k381 * _k381 + _k382 * _k382
+            + _k420 * _k420) + (-(_k399 * _k400) - _k385 * _k390 + _k413 * _k413));
+    let _k432 = _k431 * _k428;
+    let _k433 = _k241 * _k201;
+    let _k434 = 0.0875 * base_wz_dot;
+    let _k435 = 19.62 * _k29;
+    let _k436 = base_vx_dot + _k434 + _k435;
+    let _k437 = 0.14853845 * _k436;
+    let _k438 = base_wz * _k247 - base_wy * _k246;
+    let _k439 = 0.0875 * base_wx;
+    let _k440 = 0.1946 * base_wy;
+    let _k441 = base_vz - (_k439 + _k440);
+    let _k442 = _k441 * _k246;
+    let _k443 = base_vy + 0.1946 * base_wz;
+    let _k444 = _k247 * _k443;
+    let _k445 = _k442 + _k444;
+    let _k446 = 0.14853845 * _k445;
+    let _k447 = _k446 - 0.01169101578415 * _k438;
+    let _k448 = -(_k438 * _k447);
+    let _k449 = base_wy * _k247;
+    let _k450 = base_wz * _k246;
+    let _k451 = _k449 + _k450;
+    let _k452 = -(base_wy_dot * _k246) + base_wz_dot * _k247 - u_FR_HAA * _k451;
+    let _k453 = base_wx_dot + u_FR_HAA_dot;
+    let _k454 = base_wx + u_FR_HAA;
+    let _k455 = _k245 * _k454 - _k438 * _k244;
+    let _k456 = _k245 * _k452 + _k244 * _k453 + u_FR_HFE * _k455;
+    let _k457 = u_FR_HFE + _k449 + _k450;
+    let _k458 = -(_k443 * _k246);
+    let _k459 = _k441 * _k247;
+    let _k460 = _k458 - 0.014 * _k454 + _k459;
+    let _k461 = _k460 * _k245;
+    let _k462 = 0.0875 * base_wz;
+    let _k463 = base_vx + 0.014 * _k438 + _k462;
+    let _k464 = _k244 * _k463;
+    let _k465 = _k461 + _k464;
+    let _k466 = 0.14853845 * _k465 - 0.0028754860404785 * _k455
+        + 2.0453744565e-6 * _k457;
+    let _k467 = _k244 * _k454 + _k438 * _k245;
+    let _k468 = _k455 * _k253 + _k467 * _k254;
+    let _k469 = u_FR_KFE + u_FR_HFE + _k449 + _k450;
+    let _k470 = _k461 + _k464 - 0.03745 * _k455;
+    let _k471 = -(_k244 * _k460);
+    let _k472 = _k245 * _k463;
+    let _k473 = _k471 - (0.16 * _k457 - 0.03745 * _k467) + _k472;
+    let _k474 = -(_k253 * _k470) + _k473 * _k254;
+    let _k475 = 0.0002972952667644 * _k468 - 0.0038482516772413 * _k469
+        + 0.03763607 * _k474;
+    let _k476 = _k245 * _k453 - _k244 * _k452 - u_FR_HFE * _k467;
+    let _k477 = -(_k456 * _k253) - u_FR_KFE * _k468 + _k476 * _k254;
+    let _k478 = _k442 + _k444 + 0.16 * _k455;
+    let _k479 = _k455 * _k254 - _k253 * _k467;
+    let _k480 = 0.03763607 * _k478 + 0.0038482516772413 * _k479;
+    let _k481 = _k471 + _k472;
+    let _k482 = u_FR_HFE * _k481;
+    let _k483 = base_vx_dot + 0.014 * _k452 + _k434 + _k435;
+    let _k484 = _k244 * _k483;
+    let _k485 = 0.0875 * base_wx_dot;
+    let _k486 = 0.1946 * base_wy_dot;
+    let _k487 = 9.81 * _k31;
+    let _k488 = base_vz_dot - (_k485 + _k486) + _k487;
+    let _k489 = _k488 * _k247;
+    let _k490 = 19.62 * _k32;
+    let _k491 = base_vy_dot + 0.1946 * base_wz_dot + _k490;
+    let _k492 = -(_k491 * _k246);
+    let _k493 = -(u_FR_HAA * _k445);
+    let _k494 = _k489 + _k492 - 0.014 * _k453 + _k493;
+    let _k495 = _k245 * _k494;
+    let _k496 = _k482 + _k484 - 0.03745 * _k476 + _k495;
+    let _k497 = -(_k244 * _k494);
+    let _k498 = u_FR_HAA * _k438;
+    let _k499 = base_wz_dot * _k246;
+    let _k500 = base_wy_dot * _k247;
+    let _k501 = u_FR_HFE_dot + _k498 + _k499 + _k500;
+    let _k502 = -(u_FR_HFE * _k465);
+    let _k503 = _k245 * _k483;
+    let _k504 = _k497 - (-(0.03745 * _k456) + 0.16 * _k501) + _k502 + _k503;
+    let _k505 = u_FR_KFE * _k474 + _k496 * _k254 + _k253 * _k504;
+    let _k506 = -(_k475 * _k469) - 0.0002972952667644 * _k477 + _k480 * _k479
+        + 0.03763607 * _k505;
+    let _k507 = _k506 * _k253;
+    let _k508 = _k470 * _k254 + _k473 * _k253;
+    let _k509 = -(u_FR_KFE * _k508) - _k496 * _k253 + _k504 * _k254;
+    let _k510 = _k456 * _k254 + _k476 * _k253 + u_FR_KFE * _k479;
+    let _k511 = 0.03763607 * _k508 - 0.0002972952667644 * _k479;
+    let _k512 = u_FR_KFE_dot + u_FR_HFE_dot + _k498 + _k499 + _k500;
+    let _k513 = 0.03763607 * _k509 - _k468 * _k480 + 0.0002972952667644 * _k510
+        + _k469 * _k511 - 0.0038482516772413 * _k512;
+    let _k514 = _k254 * _k513;
+    let _k515 = _k497 + _k502 + _k503;
+    let _k516 = _k446 - 2.0453744565e-6 * _k467 + 0.01169101578415 * _k455;
+    let _k517 = 0.0028754860404785 * _k456 + _k457 * _k466 + _k507 + _k514
+        - 0.01169101578415 * _k501 + 0.14853845 * _k515 - _k467 * _k516;
+    let _k518 = _k245 * _k517;
+    let _k519 = 0.0014853845 * _k452;
+    let _k520 = base_wz * _k65 - base_wy * _k64;
+    let _k521 = -(0.1946 * base_wy);
+    let _k522 = base_vz - (_k439 + _k521);
+    let _k523 = _k522 * _k64;
+    let _k524 = base_vy - 0.1946 * base_wz;
+    let _k525 = _k524 * _k65;
+    let _k526 = _k523 + _k525;
+    let _k527 = 0.14853845 * _k526;
+    let _k528 = 0.01169101578415 * _k520 + _k527;
+    let _k529 = -(_k528 * _k520);
+    let _k530 = base_wy * _k65;
+    let _k531 = base_wz * _k64;
+    let _k532 = _k530 + _k531;
+    let _k533 = -(base_wy_dot * _k64) - u_HR_HAA * _k532 + base_wz_dot * _k65;
+    let _k534 = 0.0014853845 * _k533;
+    let _k535 = -(0.0875 * base_wz_dot);
+    let _k536 = base_vx_dot + _k535 + _k435;
+    let _k537 = 0.14853845 * _k536;
+    let _k538 = base_wx + u_HR_HAA;
+    let _k539 = -(_k69 * _k520) + _k538 * _k70;
+    let _k540 = _k70 * _k520 + _k538 * _k69;
+    let _k541 = _k527 + 0.01169101578415 * _k539 - 2.0453744565e-6 * _k540;
+    let _k542 = base_wx_dot + u_HR_HAA_dot;
+    let _k543 = _k70 * _k542 - _k69 * _k533 - u_HR_HFE * _k540;
+    let _k544 = base_vx_dot + _k434 + _k435 + 0.014 * _k533;
+    let _k545 = _k544 * _k69;
+    let _k546 = base_vx + 0.014 * _k520 + _k462;
+    let _k547 = _k546 * _k70;
+    let _k548 = _k522 * _k65;
+    let _k549 = -(_k524 * _k64);
+    let _k550 = _k548 - 0.014 * _k538 + _k549;
+    let _k551 = -(_k550 * _k69);
+    let _k552 = _k547 + _k551;
+    let _k553 = u_HR_HFE * _k552;
+    let _k554 = base_vy_dot + _k490 - 0.1946 * base_wz_dot;
+    let _k555 = -(_k554 * _k64);
+    let _k556 = -(0.1946 * base_wy_dot);
+    let _k557 = base_vz_dot + _k487 - (_k556 + _k485);
+    let _k558 = _k557 * _k65;
+    let _k559 = -(u_HR_HAA * _k526);
+    let _k560 = _k555 + _k558 - 0.014 * _k542 + _k559;
+    let _k561 = _k70 * _k560;
+    let _k562 = _k545 + _k553 + _k561;
+    let _k563 = u_HR_HFE + u_HR_KFE + _k530 + _k531;
+    let _k564 = _k76 * _k539 - _k75 * _k540;
+    let _k565 = u_HR_HFE + _k530 + _k531;
+    let _k566 = -(0.16 * _k565 - 0.03745 * _k540) + _k547 + _k551;
+    let _k567 = _k550 * _k70;
+    let _k568 = _k546 * _k69;
+    let _k569 = -(0.03745 * _k539) + _k567 + _k568;
+    let _k570 = _k75 * _k566 + _k76 * _k569;
+    let _k571 = -(0.0002972952667644 * _k564) + 0.03763607 * _k570;
+    let _k572 = 0.16 * _k539 + _k523 + _k525;
+    let _k573 = 0.03763607 * _k572 + 0.0038482516772413 * _k564;
+    let _k574 = _k540 * _k76 + _k75 * _k539;
+    let _k575 = u_HR_HAA * _k520;
+    let _k576 = base_wz_dot * _k64;
+    let _k577 = base_wy_dot * _k65;
+    let _k578 = u_HR_HFE_dot + u_HR_KFE_dot + _k575 + _k576 + _k577;
+    let _k579 = -(0.03745 * _k543) + _k545 + _k553 + _k561;
+    let _k580 = _k544 * _k70;
+    let _k581 = u_HR_HFE_dot + _k575 + _k576 + _k577;
+    let _k582 = _k70 * _k533 + _k69 * _k542 + u_HR_HFE * _k539;
+    let _k583 = -(_k69 * _k560);
+    let _k584 = _k567 + _k568;
+    let _k585 = -(u_HR_HFE * _k584);
+    let _k586 = _k580 - (0.16 * _k581 - 0.03745 * _k582) + _k583 + _k585;
+    let _k587 = -(_k75 * _k579) + _k586 * _k76 - u_HR_KFE * _k570;
+    let _k588 = _k582 * _k76 + u_HR_KFE * _k564 + _k75 * _k543;
+    let _k589 = _k563 * _k571 - _k573 * _k574 - 0.0038482516772413 * _k578
+        + 0.03763607 * _k587 + 0.0002972952667644 * _k588;
+    let _k590 = -(_k75 * _k589);
+    let _k591 = 0.0028754860404785 * _k540 + 0.14853845 * _k552
+        - 0.01169101578415 * _k565;
+    let _k592 = -(_k75 * _k569) + _k76 * _k566;
+    let _k593 = _k75 * _k586 + u_HR_KFE * _k592 + _k76 * _k579;
+    let _k594 = -(u_HR_KFE * _k574) + _k543 * _k76 - _k75 * _k582;
+    let _k595 = 0.0002972952667644 * _k574 + 0.03763607 * _k592
+        - 0.0038482516772413 * _k563;
+    let _k596 = 0.03763607 * _k593 - 0.0002972952667644 * _k594 + _k564 * _k573
+        - _k563 * _k595;
+    let _k597 = _k76 * _k596;
+    let _k598 = _k541 * _k539 - 0.0028754860404785 * _k543 + 0.14853845 * _k562 + _k590
+        - _k591 * _k565 + 2.0453744565e-6 * _k581 + _k597;
+    let _k599 = _k598 * _k69;
+    let _k600 = base_wz * _k209 - base_wy * _k208;
+    let _k601 = _k443 * _k209;
+    let _k602 = -(0.0875 * base_wx);
+    let _k603 = base_vz - (_k602 + _k440);
+    let _k604 = _k603 * _k208;
+    let _k605 = _k601 + _k604;
+    let _k606 = 0.14853845 * _k605;
+    let _k607 = _k606 - 0.01169101578415 * _k600;
+    let _k608 = -(_k600 * _k607);
+    let _k609 = base_wy * _k209;
+    let _k610 = base_wz * _k208;
+    let _k611 = _k609 + _k610;
+    let _k612 = -(base_wy_dot * _k208) + base_wz_dot * _k209 - u_FL_HAA * _k611;
+    let _k613 = -(0.0014853845 * _k612);
+    let _k614 = base_wy * _k10;
+    let _k615 = base_wz * _k9;
+    let _k616 = _k614 + _k615;
+    let _k617 = base_wx + u_HL_HAA;
+    let _k618 = base_vz - (_k602 + _k521);
+    let _k619 = _k618 * _k10;
+    let _k620 = -(_k524 * _k9);
+    let _k621 = _k619 + _k620;
+    let _k622 = -(0.01169101578415 * _k616) + 0.0014853845 * _k617 + 0.14853845 * _k621;
+    let _k623 = _k616 * _k622;
+    let _k624 = _k458 + _k459;
+    let _k625 = 0.01169101578415 * _k451 + 0.14853845 * _k624 - 0.0014853845 * _k454;
+    let _k626 = _k625 * _k451;
+    let _k627 = base_wx + u_FL_HAA;
+    let _k628 = -(_k206 * _k600) + _k207 * _k627;
+    let _k629 = _k207 * _k600 + _k206 * _k627;
+    let _k630 = _k606 + 0.01169101578415 * _k628 + 2.0453744565e-6 * _k629;
+    let _k631 = u_FL_HAA * _k600;
+    let _k632 = base_wy_dot * _k209;
+    let _k633 = base_wz_dot * _k208;
+    let _k634 = u_FL_HFE_dot + _k631 + _k632 + _k633;
+    let _k635 = base_wx_dot + u_FL_HAA_dot;
+    let _k636 = -(u_FL_HFE * _k629) - _k206 * _k612 + _k635 * _k207;
+    let _k637 = -(0.0875 * base_wz);
+    let _k638 = base_vx + _k637 - 0.014 * _k600;
+    let _k639 = _k207 * _k638;
+    let _k640 = -(_k443 * _k208);
+    let _k641 = _k603 * _k209;
+    let _k642 = _k640 + 0.014 * _k627 + _k641;
+    let _k643 = -(_k206 * _k642);
+    let _k644 = _k639 + _k643;
+    let _k645 = u_FL_HFE * _k644;
+    let _k646 = base_vx_dot + _k535 + _k435 - 0.014 * _k612;
+    let _k647 = _k206 * _k646;
+    let _k648 = -(u_FL_HAA * _k605);
+    let _k649 = -(0.0875 * base_wx_dot);
+    let _k650 = base_vz_dot + _k487 - (_k486 + _k649);
+    let _k651 = _k650 * _k209;
+    let _k652 = -(_k208 * _k491);
+    let _k653 = _k648 + 0.014 * _k635 + _k651 + _k652;
+    let _k654 = _k207 * _k653;
+    let _k655 = _k645 + 0.03745 * _k636 + _k647 + _k654;
+    let _k656 = u_FL_HFE + _k609 + _k610;
+    let _k657 = _k639 - (0.03745 * _k629 + 0.16 * _k656) + _k643;
+    let _k658 = _k207 * _k642;
+    let _k659 = _k206 * _k638;
+    let _k660 = 0.03745 * _k628 + _k658 + _k659;
+    let _k661 = _k657 * _k205 - _k660 * _k204;
+    let _k662 = _k207 * _k612 + _k206 * _k635 + u_FL_HFE * _k628;
+    let _k663 = -(_k206 * _k653);
+    let _k664 = _k646 * _k207;
+    let _k665 = _k658 + _k659;
+    let _k666 = -(u_FL_HFE * _k665);
+    let _k667 = -(0.03745 * _k662 + 0.16 * _k634) + _k663 + _k664 + _k666;
+    let _k668 = _k655 * _k205 + u_FL_KFE * _k661 + _k667 * _k204;
+    let _k669 = _k205 * _k629 + _k204 * _k628;
+    let _k670 = u_FL_KFE + u_FL_HFE + _k609 + _k610;
+    let _k671 = -(0.0002972952667644 * _k669) + 0.03763607 * _k661
+        - 0.0038482516772413 * _k670;
+    let _k672 = -(_k662 * _k204) - u_FL_KFE * _k669 + _k636 * _k205;
+    let _k673 = _k205 * _k628 - _k204 * _k629;
+    let _k674 = _k601 + _k604 + 0.16 * _k628;
+    let _k675 = 0.0038482516772413 * _k673 + 0.03763607 * _k674;
+    let _k676 = 0.03763607 * _k668 - _k671 * _k670 + 0.0002972952667644 * _k672
+        + _k675 * _k673;
+    let _k677 = _k676 * _k205;
+    let _k678 = _k645 + _k647 + _k654;
+    let _k679 = _k660 * _k205 + _k657 * _k204;
+    let _k680 = -(_k655 * _k204) + _k667 * _k205 - u_FL_KFE * _k679;
+    let _k681 = u_FL_KFE * _k673 + _k205 * _k662 + _k636 * _k204;
+    let _k682 = 0.0002972952667644 * _k673 + 0.03763607 * _k679;
+    let _k683 = u_FL_KFE_dot + u_FL_HFE_dot + _k631 + _k632 + _k633;
+    let _k684 = -(_k675 * _k669) + 0.03763607 * _k680 - 0.0002972952667644 * _k681
+        + _k682 * _k670 - 0.0038482516772413 * _k683;
+    let _k685 = -(_k204 * _k684);
+    let _k686 = -(0.01169101578415 * _k656) - 0.0028754860404785 * _k629
+        + 0.14853845 * _k644;
+    let _k687 = _k630 * _k628 - 2.0453744565e-6 * _k634 + 0.0028754860404785 * _k636
+        + _k677 + 0.14853845 * _k678 + _k685 - _k656 * _k686;
+    let _k688 = _k206 * _k687;
+    let _k689 = _k640 + _k641;
+    let _k690 = 0.0014853845 * _k627 + 0.01169101578415 * _k611 + 0.14853845 * _k689;
+    let _k691 = _k611 * _k690;
+    let _k692 = _k482 + _k484 + _k495;
+    let _k693 = _k506 * _k254;
+    let _k694 = -(0.01169101578415 * _k457) + 0.0028754860404785 * _k467
+        + 0.14853845 * _k481;
+    let _k695 = -(_k253 * _k513);
+    let _k696 = -(0.0028754860404785 * _k476) + _k455 * _k516 + 2.0453744565e-6 * _k501
+        + 0.14853845 * _k692 + _k693 - _k457 * _k694 + _k695;
+    let _k697 = _k244 * _k696;
+    let _k698 = base_wz * _k10 - base_wy * _k9;
+    let _k699 = _k617 * _k4 + _k5 * _k698;
+    let _k700 = base_wz_dot * _k10 - base_wy_dot * _k9 - u_HL_HAA * _k616;
+    let _k701 = base_wx_dot + u_HL_HAA_dot;
+    let _k702 = -(u_HL_HFE * _k699) - _k700 * _k4 + _k5 * _k701;
+    let _k703 = -(_k698 * _k4) + _k5 * _k617;
+    let _k704 = _k524 * _k10;
+    let _k705 = _k618 * _k9;
+    let _k706 = _k704 + _k705;
+    let _k707 = 0.14853845 * _k706;
+    let _k708 = 0.01169101578415 * _k703 + 2.0453744565e-6 * _k699 + _k707;
+    let _k709 = _k16 * _k703 - _k699 * _k15;
+    let _k710 = _k704 + 0.16 * _k703 + _k705;
+    let _k711 = 0.03763607 * _k710 + 0.0038482516772413 * _k709;
+    let _k712 = u_HL_HFE * _k703 + _k700 * _k5 + _k701 * _k4;
+    let _k713 = _k703 * _k15 + _k699 * _k16;
+    let _k714 = _k16 * _k702 - _k712 * _k15 - u_HL_KFE * _k713;
+    let _k715 = _k619 + _k620 + 0.014 * _k617;
+    let _k716 = -(_k715 * _k4);
+    let _k717 = base_vx + _k637 - 0.014 * _k698;
+    let _k718 = _k5 * _k717;
+    let _k719 = _k716 + _k718;
+    let _k720 = u_HL_HFE * _k719;
+    let _k721 = -(u_HL_HAA * _k706);
+    let _k722 = -(_k554 * _k9);
+    let _k723 = base_vz_dot + _k487 - (_k556 + _k649);
+    let _k724 = _k10 * _k723;
+    let _k725 = _k721 + 0.014 * _k701 + _k722 + _k724;
+    let _k726 = _k5 * _k725;
+    let _k727 = base_vx_dot - 0.014 * _k700 + _k535 + _k435;
+    let _k728 = _k727 * _k4;
+    let _k729 = 0.03745 * _k702 + _k720 + _k726 + _k728;
+    let _k730 = _k727 * _k5;
+    let _k731 = base_wz_dot * _k9;
+    let _k732 = u_HL_HAA * _k698;
+    let _k733 = base_wy_dot * _k10;
+    let _k734 = u_HL_HFE_dot + _k731 + _k732 + _k733;
+    let _k735 = -(_k725 * _k4);
+    let _k736 = _k717 * _k4;
+    let _k737 = _k5 * _k715;
+    let _k738 = _k736 + _k737;
+    let _k739 = -(u_HL_HFE * _k738);
+    let _k740 = _k730 - (0.16 * _k734 + 0.03745 * _k712) + _k735 + _k739;
+    let _k741 = _k736 + 0.03745 * _k703 + _k737;
+    let _k742 = u_HL_HFE + _k614 + _k615;
+    let _k743 = _k716 + _k718 - (0.16 * _k742 + 0.03745 * _k699);
+    let _k744 = -(_k15 * _k741) + _k16 * _k743;
+    let _k745 = _k729 * _k16 + _k740 * _k15 + u_HL_KFE * _k744;
+    let _k746 = u_HL_KFE + u_HL_HFE + _k614 + _k615;
+    let _k747 = -(0.0002972952667644 * _k713) + 0.03763607 * _k744
+        - 0.0038482516772413 * _k746;
+    let _k748 = _k709 * _k711 + 0.0002972952667644 * _k714 + 0.03763607 * _k745
+        - _k747 * _k746;
+    let _k749 = _k16 * _k748;
+    let _k750 = _k15 * _k743 + _k16 * _k741;
+    let _k751 = -(_k729 * _k15) - u_HL_KFE * _k750 + _k16 * _k740;
+    let _k752 = u_HL_KFE_dot + u_HL_HFE_dot + _k731 + _k732 + _k733;
+    let _k753 = _k712 * _k16 + _k15 * _k702 + u_HL_KFE * _k709;
+    let _k754 = 0.03763607 * _k750 + 0.0002972952667644 * _k709;
+    let _k755 = 0.03763607 * _k751 - _k713 * _k711 - 0.0038482516772413 * _k752
+        - 0.0002972952667644 * _k753 + _k754 * _k746;
+    let _k756 = -(_k755 * _k15);
+    let _k757 = -(0.01169101578415 * _k742) - 0.0028754860404785 * _k699
+        + 0.14853845 * _k719;
+    let _k758 = _k720 + _k726 + _k728;
+    let _k759 = 0.0028754860404785 * _k702 + _k708 * _k703 + _k749 + _k756
+        - 2.0453744565e-6 * _k734 - _k742 * _k757 + 0.14853845 * _k758;
+    let _k760 = _k759 * _k4;
+    let _k761 = _k730 + _k735 + _k739;
+    let _k762 = _k15 * _k748;
+    let _k763 = _k755 * _k16;
+    let _k764 = -(2.0453744565e-6 * _k742) + 0.14853845 * _k738
+        + 0.0028754860404785 * _k703;
+    let _k765 = -(0.01169101578415 * _k734) + 0.14853845 * _k761 + _k762 + _k763
+        - 0.0028754860404785 * _k712 - _k708 * _k699 + _k742 * _k764;
+    let _k766 = _k5 * _k765;
+    let _k767 = _k548 + _k549;
+    let _k768 = -(0.0014853845 * _k538) + 0.14853845 * _k767 - 0.01169101578415 * _k532;
+    let _k769 = _k532 * _k768;
+    let _k770 = _k205 * _k684;
+    let _k771 = _k663 + _k664 + _k666;
+    let _k772 = _k676 * _k204;
+    let _k773 = -(2.0453744565e-6 * _k656) + 0.0028754860404785 * _k628
+        + 0.14853845 * _k665;
+    let _k774 = _k770 + 0.14853845 * _k771 - 0.01169101578415 * _k634 + _k772
+        - _k630 * _k629 - 0.0028754860404785 * _k662 + _k773 * _k656;
+    let _k775 = _k774 * _k207;
+    let _k776 = -(0.0014853845 * _k700);
+    let _k777 = _k707 + 0.01169101578415 * _k698;
+    let _k778 = -(_k777 * _k698);
+    let _k779 = 0.14853845 * _k584 + 2.0453744565e-6 * _k565
+        - 0.0028754860404785 * _k539;
+    let _k780 = _k580 + _k583 + _k585;
+    let _k781 = _k76 * _k589;
+    let _k782 = _k75 * _k596;
+    let _k783 = _k779 * _k565 + 0.14853845 * _k780 - 0.01169101578415 * _k581 + _k781
+        - _k540 * _k541 + _k782 + 0.0028754860404785 * _k582;
+    let _k784 = _k70 * _k783;
+    let _k785 = -base_fx
+        + ((_k437 + _k437 + _k448 + _k518 + _k519 + _k529 + _k534 + _k537 + _k537
+            + 1.16115091 * base_vz * base_wy + _k599 + _k608
+            - 1.16115091 * base_vy * base_wz + _k613 + _k623 + _k626)
+            + (_k688 + _k691 + _k697 + _k760 + _k766 + _k769 + _k775 + _k776 + _k778
+                + _k784 + 1.16115091 * (base_vx_dot + _k435)));
+    let _k786 = _k785 * _k46;
+    let _k787 = _k731 + _k732 + _k733;
+    let _k788 = -(7.02001578415e-5 * _k787);
+    let _k789 = _k622 * _k706;
+    let _k790 = 0.001332094779323094 * _k616 - 7.02001578415e-5 * _k617
+        - 0.01169101578415 * _k621;
+    let _k791 = -(_k790 * _k698);
+    let _k792 = base_vx + _k637;
+    let _k793 = -(0.0014853845 * _k792);
+    let _k794 = 0.01169101578415 * _k706;
+    let _k795 = 0.001346088624323094 * _k698 + _k793 + _k794;
+    let _k796 = _k616 * _k795;
+    let _k797 = -(_k621 * _k777);
+    let _k798 = -(_k765 * _k4);
+    let _k799 = _k5 * _k759;
+    let _k800 = 0.014 * (_k798 + _k799);
+    let _k801 = 4.5093845e-5 * _k701;
+    let _k802 = _k762 + _k763;
+    let _k803 = 0.0002730308797879413 * _k699 - 2.0453744565e-6 * _k738
+        - 0.01169101578415 * _k719 + 0.0013320948074879001 * _k742
+        - 3.9595442777388946e-8 * _k703;
+    let _k804 = _k554 * _k10;
+    let _k805 = u_HL_HAA * _k621;
+    let _k806 = _k9 * _k723;
+    let _k807 = _k804 + _k805 + _k806;
+    let _k808 = 1.609852873477455e-7 * _k699 + 0.0028754860404785 * _k738
+        + 0.0013868999621022783 * _k703 - 3.9595442777388946e-8 * _k742 + _k794;
+    let _k809 = _k804 + _k805 + 0.16 * _k702 + _k806;
+    let _k810 = 3.3497340042275575e-5 * _k746 - 0.0002972952667644 * _k744
+        + 5.03848448754259e-6 * _k713;
+    let _k811 = -(0.0038482516772413 * _k744) + 0.0005426192213171667 * _k746
+        + 3.3497340042275575e-5 * _k713;
+    let _k812 = 0.0038482516772413 * _k809 + _k746 * _k810 + _k754 * _k710
+        - _k713 * _k811 + 0.0005446477058047093 * _k714 + 0.0002972952667644 * _k745
+        - _k750 * _k711;
+    let _k813 = 0.0005446477058047093 * _k709 + 0.0038482516772413 * _k710
+        + 0.0002972952667644 * _k750;
+    let _k814 = _k711 * _k744 - _k747 * _k710 - _k813 * _k746
+        + 5.03848448754259e-6 * _k753 - 0.0002972952667644 * _k751 + _k709 * _k811
+        + 3.3497340042275575e-5 * _k752;
+    let _k815 = -(0.03745 * _k802) + _k703 * _k803 + _k708 * _k719
+        + 2.0453744565e-6 * _k807 + 1.609852873477455e-7 * _k702 - _k757 * _k706
+        + 8.590521094399053e-5 * _k712 - 0.0028754860404785 * _k761 - _k742 * _k808
+        - _k812 * _k15 + 0.0002730308797879413 * _k734 + _k814 * _k16;
+    let _k816 = _k4 * _k815;
+    let _k817 = _k721 + _k722 + _k724;
+    let _k818 = 0.0014853845 * _k817;
+    let _k819 = 0.03763607 * _k809;
+    let _k820 = -(_k754 * _k709);
+    let _k821 = _k713 * _k747;
+    let _k822 = 0.0038482516772413 * _k714;
+    let _k823 = 0.01169101578415 * _k807;
+    let _k824 = 1.609852873477455e-7 * _k703 + 2.0453744565e-6 * _k706
+        + 8.590521094399053e-5 * _k699 + 0.0002730308797879413 * _k742
+        - 0.0028754860404785 * _k719;
+    let _k825 = 0.03745 * (_k749 + _k756) + _k764 * _k706
+        + 0.16 * (_k819 + _k820 + _k821 + _k822) + _k823 + _k814 * _k15
+        + 1.609852873477455e-7 * _k712 - _k708 * _k738 + 0.0013868999621022783 * _k702
+        + _k812 * _k16 + 0.0028754860404785 * _k758 - 3.9595442777388946e-8 * _k734
+        - _k699 * _k803 + _k742 * _k824;
+    let _k826 = _k5 * _k825;
+    let _k827 = _k788 + _k789 + _k791 + _k796 + _k797 + _k800 + _k801 + _k816 + _k818
+        + _k826 - tau_HL_HAA;
+    let _k828 = -(0.0002730308797879413 * _k540) + 2.0453744565e-6 * _k584
+        - 3.9595442777388946e-8 * _k539 - 0.01169101578415 * _k552
+        + 0.0013320948074879001 * _k565;
+    let _k829 = u_HR_HAA * _k767;
+    let _k830 = _k554 * _k65;
+    let _k831 = _k64 * _k557;
+    let _k832 = _k829 + _k830 + _k831;
+    let _k833 = _k781 + _k782;
+    let _k834 = 0.01169101578415 * _k526;
+    let _k835 = -(1.609852873477455e-7 * _k540) + _k834 + 0.0013868999621022783 * _k539
+        - 0.0028754860404785 * _k584 - 3.9595442777388946e-8 * _k565;
+    let _k836 = -(3.3497340042275575e-5 * _k574) - 0.0038482516772413 * _k592
+        + 0.0005426192213171667 * _k563;
+    let _k837 = -(0.0002972952667644 * _k570) + 0.0005446477058047093 * _k564
+        + 0.0038482516772413 * _k572;
+    let _k838 = _k592 * _k573 + 0.0002972952667644 * _k587 + _k564 * _k836
+        + 5.03848448754259e-6 * _k588 - _k837 * _k563 - 3.3497340042275575e-5 * _k578
+        - _k572 * _k595;
+    let _k839 = 0.0002972952667644 * _k592 - 3.3497340042275575e-5 * _k563
+        + 5.03848448754259e-6 * _k574;
+    let _k840 = _k829 + _k830 + _k831 + 0.16 * _k543;
+    let _k841 = -(_k570 * _k573) + _k563 * _k839 + 0.0005446477058047093 * _k594
+        + 0.0038482516772413 * _k840 - _k836 * _k574 + _k572 * _k571
+        - 0.0002972952667644 * _k593;
+    let _k842 = _k828 * _k539 - 1.609852873477455e-7 * _k543
+        - 0.0002730308797879413 * _k581 - _k591 * _k526 - 2.0453744565e-6 * _k832
+        + 0.03745 * _k833 + _k552 * _k541 - _k565 * _k835 + _k838 * _k76
+        + 0.0028754860404785 * _k780 + 8.590521094399053e-5 * _k582 - _k75 * _k841;
+    let _k843 = 7.02001578415e-5 * _k532 - 0.0014853845 * _k767 + 4.5093845e-5 * _k538;
+    let _k844 = base_vx + _k462;
+    let _k845 = 0.14853845 * _k844;
+    let _k846 = _k845 + 0.0014853845 * _k520;
+    let _k847 = -(0.0002730308797879413 * _k565) + 0.0028754860404785 * _k552
+        - 1.609852873477455e-7 * _k539 - 2.0453744565e-6 * _k526
+        + 8.590521094399053e-5 * _k540;
+    let _k848 = 0.01169101578415 * _k832;
+    let _k849 = 0.0038482516772413 * _k594;
+    let _k850 = 0.03763607 * _k840;
+    let _k851 = _k574 * _k595;
+    let _k852 = -(_k564 * _k571);
+    let _k853 = 0.0013868999621022783 * _k543 - 1.609852873477455e-7 * _k582
+        + _k779 * _k526 - 3.9595442777388946e-8 * _k581 - _k541 * _k584 - _k828 * _k540
+        + _k847 * _k565 + _k76 * _k841 - 0.03745 * (_k590 + _k597) + _k848
+        - 0.0028754860404785 * _k562 + 0.16 * (_k849 + _k850 + _k851 + _k852)
+        + _k75 * _k838;
+    let _k854 = 0.001332094779323094 * _k532 - 0.01169101578415 * _k767
+        + 7.02001578415e-5 * _k538;
+    let _k855 = 0.0014853845 * _k436;
+    let _k856 = _k70 * _k842 + 0.014 * (_k599 + _k784) - _k843 * _k532 - _k846 * _k526
+        + 0.001346088624323094 * _k533 - _k853 * _k69 + _k538 * _k854 + _k844 * _k528
+        + _k855 + _k848;
+    let _k857 = base_wx * base_wy;
+    let _k858 = base_vx * base_vy;
+    let _k859 = -(3.9595442777388946e-8 * _k455) + 2.0453744565e-6 * _k465
+        + 0.0013320948074879001 * _k457 - 0.01169101578415 * _k481
+        - 0.0002730308797879413 * _k467;
+    let _k860 = u_FR_HAA * _k624;
+    let _k861 = _k247 * _k491;
+    let _k862 = _k488 * _k246;
+    let _k863 = _k860 + _k861 + _k862;
+    let _k864 = 0.0005426192213171667 * _k469 - 0.0038482516772413 * _k474
+        - 3.3497340042275575e-5 * _k468;
+    let _k865 = -(0.0002972952667644 * _k508) + 0.0005446477058047093 * _k479
+        + 0.0038482516772413 * _k478;
+    let _k866 = _k480 * _k474 + _k864 * _k479 - _k469 * _k865
+        - 3.3497340042275575e-5 * _k512 - _k478 * _k475 + 5.03848448754259e-6 * _k510
+        + 0.0002972952667644 * _k509;
+    let _k867 = 8.590521094399053e-5 * _k467 - 2.0453744565e-6 * _k445
+        + 0.0028754860404785 * _k481 - 0.0002730308797879413 * _k457
+        - 1.609852873477455e-7 * _k455;
+    let _k868 = -(_k511 * _k479);
+    let _k869 = 0.16 * _k476 + _k860 + _k861 + _k862;
+    let _k870 = 0.03763607 * _k869;
+    let _k871 = 0.0038482516772413 * _k477;
+    let _k872 = _k475 * _k468;
+    let _k873 = -(3.3497340042275575e-5 * _k469) + 5.03848448754259e-6 * _k468
+        + 0.0002972952667644 * _k474;
+    let _k874 = -(_k864 * _k468) + 0.0038482516772413 * _k869
+        - 0.0002972952667644 * _k505 - _k508 * _k480 + _k478 * _k511
+        + 0.0005446477058047093 * _k477 + _k469 * _k873;
+    let _k875 = -(3.9595442777388946e-8 * _k501) - _k859 * _k467 + _k466 * _k445
+        - 0.03745 * (_k693 + _k695) + 0.01169101578415 * _k863 + _k866 * _k253
+        - 0.0028754860404785 * _k692 + 0.0013868999621022783 * _k476
+        - 1.609852873477455e-7 * _k456 - _k516 * _k465 + _k457 * _k867
+        + 0.16 * (_k868 + _k870 + _k871 + _k872) + _k874 * _k254;
+    let _k876 = _k845 + 0.0014853845 * _k438;
+    let _k877 = -(0.0028754860404785 * _k465) + 0.0013868999621022783 * _k455
+        - 3.9595442777388946e-8 * _k457 + 0.01169101578415 * _k445
+        - 1.609852873477455e-7 * _k467;
+    let _k878 = _k507 + _k514;
+    let _k879 = _k481 * _k516 - _k457 * _k877 - 2.0453744565e-6 * _k863 + _k866 * _k254
+        - _k253 * _k874 + _k455 * _k859 - _k445 * _k694 + 8.590521094399053e-5 * _k456
+        + 0.03745 * _k878 - 0.0002730308797879413 * _k501 + 0.0028754860404785 * _k515
+        - 1.609852873477455e-7 * _k476;
+    let _k880 = 0.01169101578415 * _k624 + 0.001332094779323094 * _k451
+        - 0.0001636201578415 * _k454;
+    let _k881 = -(0.0001636201578415 * _k451) + 4.5093845e-5 * _k454
+        - 0.0014853845 * _k624;
+    let _k882 = -(_k244 * _k875) + 0.014 * (_k518 + _k697) + _k844 * _k447
+        - _k876 * _k445 + _k245 * _k879 + _k454 * _k880 + 0.001346088624323094 * _k452
+        + _k855 - _k451 * _k881 - 0.01169101578415 * _k863;
+    let _k883 = 0.0002730308797879413 * _k656 + 1.609852873477455e-7 * _k628
+        + 2.0453744565e-6 * _k605 + 8.590521094399053e-5 * _k629
+        - 0.0028754860404785 * _k644;
+    let _k884 = -(_k883 * _k628);
+    let _k885 = -(_k773 * _k644);
+    let _k886 = -(_k682 * _k661);
+    let _k887 = -(2.0453744565e-6 * _k678);
+    let _k888 = 0.0014853845 * _k689 + 0.0001636201578415 * _k611 + 4.5093845e-5 * _k627;
+    let _k889 = -(0.01169101578415 * _k771);
+    let _k890 = _k679 * _k671;
+    let _k891 = -(3.9595442777388946e-8 * _k636);
+    let _k892 = _k665 * _k686;
+    let _k893 = -(0.0002972952667644 * _k661) + 5.03848448754259e-6 * _k669
+        + 3.3497340042275575e-5 * _k670;
+    let _k894 = -(_k893 * _k673);
+    let _k895 = 3.3497340042275575e-5 * _k681;
+    let _k896 = -(0.0038482516772413 * _k680);
+    let _k897 = 0.14853845 * _k792;
+    let _k898 = -(0.0014853845 * _k600) + _k897;
+    let _k899 = _k770 + _k772;
+    let _k900 = -(0.16 * _k899);
+    let _k901 = 0.0005426192213171667 * _k683;
+    let _k902 = 0.0013320948074879001 * _k634;
+    let _k903 = 1.609852873477455e-7 * _k629 + 0.0013868999621022783 * _k628
+        - 3.9595442777388946e-8 * _k656 + 0.01169101578415 * _k605
+        + 0.0028754860404785 * _k665;
+    let _k904 = _k629 * _k903;
+    let _k905 = 0.0002730308797879413 * _k662;
+    let _k906 = _k631 + _k632 + _k633;
+    let _k907 = 0.0002972952667644 * _k679 + 0.0038482516772413 * _k674
+        + 0.0005446477058047093 * _k673;
+    let _k908 = _k907 * _k669;
+    let _k909 = _k793 - 0.01169101578415 * _k605 + 0.001346088624323094 * _k600;
+    let _k910 = _k648 + _k651 + _k652;
+    let _k911 = (_k884 + _k885 + _k886 - _k792 * _k690 + _k887 + _k888 * _k600 + _k889
+        + _k890 + _k891 + _k892 + _k894 + _k895 + _k896 + _k689 * _k898
+        + 0.0001636201578415 * _k635 + _k900)
+        + (_k901 + _k902 + _k904 + _k905 + 0.001332094779323094 * _k906 + _k908
+            - _k909 * _k627 + 0.01169101578415 * _k910);
+    let _k912 = 0.14853845 * _k832;
+    let _k913 = _k540 * _k591 + _k849 + _k850 + _k851 + _k846 * _k520 + _k912 + _k912
+        + _k852 - 2.0453744565e-6 * _k582 - _k779 * _k539 - _k538 * _k768
+        + 0.01169101578415 * _k533 + 0.01169101578415 * _k543;
+    let _k914 = _k65 * _k913;
+    let _k915 = _k555 + _k558 + _k559;
+    let _k916 = _k598 * _k70;
+    let _k917 = -(_k69 * _k783);
+    let _k918 = _k575 + _k576 + _k577;
+    let _k919 = 0.14853845 * _k915 + _k916 + _k917 - _k846 * _k532
+        - 0.01169101578415 * _k918 + _k538 * _k528 - 0.0014853845 * _k542;
+    let _k920 = -(_k919 * _k64);
+    let _k921 = 4.5093845e-5 * _k617 - 7.02001578415e-5 * _k616 + 0.0014853845 * _k621;
+    let _k922 = -(0.0014853845 * _k698) + _k897;
+    let _k923 = -(0.0014853845 * _k536);
+    let _k924 = -(_k825 * _k4) + 0.001346088624323094 * _k700 + _k823
+        - 0.014 * (_k760 + _k766) + _k777 * _k792 - _k921 * _k616 + _k5 * _k815
+        + _k617 * _k790 - _k922 * _k706 + _k923;
+    let _k925 = _k207 * _k687;
+    let _k926 = -(_k206 * _k774);
+    let _k927 = 0.01169101578415 * _k906 + 0.0014853845 * _k635 + 0.14853845 * _k910
+        + _k627 * _k607 - _k611 * _k898 + _k925 + _k926;
+    let _k928 = -(_k927 * _k208);
+    let _k929 = _k491 * _k209;
+    let _k930 = u_FL_HAA * _k689;
+    let _k931 = _k650 * _k208;
+    let _k932 = 0.16 * _k636 + _k929 + _k930 + _k931;
+    let _k933 = 0.03763607 * _k932;
+    let _k934 = -(_k682 * _k673);
+    let _k935 = 0.0038482516772413 * _k672;
+    let _k936 = _k669 * _k671;
+    let _k937 = _k929 + _k930 + _k931;
+    let _k938 = 0.14853845 * _k937;
+    let _k939 = -(_k627 * _k690) - 0.01169101578415 * _k612 + 0.01169101578415 * _k636
+        - _k773 * _k628 + _k933 + _k934 + _k935 + _k600 * _k898 + _k629 * _k686 + _k936
+        + _k938 + _k938 + 2.0453744565e-6 * _k662;
+    let _k940 = _k939 * _k209;
+    let _k941 = 3.3497340042275575e-5 * _k669 + 0.0005426192213171667 * _k670
+        - 0.0038482516772413 * _k661;
+    let _k942 = 0.0005446477058047093 * _k672 + _k893 * _k670 - _k679 * _k675
+        - _k941 * _k669 + _k682 * _k674 + 0.0038482516772413 * _k932
+        + 0.0002972952667644 * _k668;
+    let _k943 = -(0.01169101578415 * _k644) - 3.9595442777388946e-8 * _k628
+        + 0.0013320948074879001 * _k656 - 2.0453744565e-6 * _k665
+        + 0.0002730308797879413 * _k629;
+    let _k944 = 5.03848448754259e-6 * _k681 - _k674 * _k671 - _k907 * _k670
+        - 0.0002972952667644 * _k680 + _k941 * _k673 + 3.3497340042275575e-5 * _k683
+        + _k661 * _k675;
+    let _k945 = -(_k204 * _k942) + _k943 * _k628 - 0.0028754860404785 * _k771
+        - _k605 * _k686 + 0.0002730308797879413 * _k634 + _k205 * _k944 - _k656 * _k903
+        + 8.590521094399053e-5 * _k662 + 1.609852873477455e-7 * _k636 + _k630 * _k644
+        - 0.03745 * _k899 + 2.0453744565e-6 * _k937;
+    let _k946 = 0.01169101578415 * _k689 + 0.001332094779323094 * _k611
+        + 0.0001636201578415 * _k627;
+    let _k947 = _k773 * _k605 + 0.01169101578415 * _k937 + _k883 * _k656 + _k944 * _k204
+        - 3.9595442777388946e-8 * _k634 - _k665 * _k630 - _k943 * _k629
+        + 0.16 * (_k933 + _k934 + _k935 + _k936) + 0.03745 * (_k677 + _k685)
+        + 0.0028754860404785 * _k678 + 1.609852873477455e-7 * _k662 + _k205 * _k942
+        + 0.0013868999621022783 * _k636;
+    let _k948 = _k207 * _k945 + _k792 * _k607 - _k605 * _k898 - 0.014 * (_k688 + _k775)
+        + _k946 * _k627 - 0.01169101578415 * _k937 - _k206 * _k947
+        + 0.001346088624323094 * _k612 + _k923 - _k888 * _k611;
+    let _k949 = 0.14853845 * _k807;
+    let _k950 = 0.01169101578415 * _k702 + _k819 + 0.01169101578415 * _k700 + _k820
+        + _k821 - _k764 * _k703 - _k617 * _k622 + _k949 + _k949 + _k757 * _k699
+        + 2.0453744565e-6 * _k712 + _k922 * _k698 + _k822;
+    let _k951 = _k950 * _k10;
+    let _k952 = _k798 + 0.0014853845 * _k701 + _k799 - _k616 * _k922
+        - 0.01169101578415 * _k787 + 0.14853845 * _k817 + _k777 * _k617;
+    let _k953 = -(_k952 * _k9);
+    let _k954 = _k498 + _k499 + _k500;
+    let _k955 = _k467 * _k877;
+    let _k956 = 2.0453744565e-6 * _k692;
+    let _k957 = -(3.9595442777388946e-8 * _k476);
+    let _k958 = -(0.0038482516772413 * _k509);
+    let _k959 = _k468 * _k865;
+    let _k960 = -(3.3497340042275575e-5 * _k510);
+    let _k961 = 0.0005426192213171667 * _k512;
+    let _k962 = 0.0014853845 * _k844;
+    let _k963 = 0.001346088624323094 * _k438 + _k962 - 0.01169101578415 * _k445;
+    let _k964 = _k694 * _k465;
+    let _k965 = -(0.16 * _k878);
+    let _k966 = _k489 + _k492 + _k493;
+    let _k967 = 0.0013320948074879001 * _k501;
+    let _k968 = -(_k873 * _k479);
+    let _k969 = -(_k481 * _k466);
+    let _k970 = _k475 * _k508;
+    let _k971 = -(0.01169101578415 * _k515);
+    let _k972 = -(_k511 * _k474);
+    let _k973 = -(_k455 * _k867);
+    let _k974 = -(0.0002730308797879413 * _k456);
+    let _k975 = (0.001332094779323094 * _k954 + _k955 - _k844 * _k625 + _k956 + _k957
+        + _k958 + _k959 + _k960 + _k961 - _k454 * _k963 + _k964 + _k965
+        + 0.01169101578415 * _k966 + _k967 - 0.0001636201578415 * _k453 + _k968)
+        + (_k969 + _k970 + _k971 + _k624 * _k876 + _k972 + _k973 + _k974
+            + _k438 * _k881);
+    let _k976 = _k699 * _k808;
+    let _k977 = -(0.01169101578415 * _k761);
+    let _k978 = -(0.16 * _k802);
+    let _k979 = _k813 * _k713;
+    let _k980 = -(2.0453744565e-6 * _k758);
+    let _k981 = -(_k754 * _k744);
+    let _k982 = 0.0013320948074879001 * _k734;
+    let _k983 = 3.3497340042275575e-5 * _k753;
+    let _k984 = 0.0005426192213171667 * _k752;
+    let _k985 = _k747 * _k750;
+    let _k986 = -(_k703 * _k824);
+    let _k987 = _k757 * _k738;
+    let _k988 = -(_k764 * _k719);
+    let _k989 = -(0.0038482516772413 * _k751);
+    let _k990 = 0.0002730308797879413 * _k712;
+    let _k991 = -(3.9595442777388946e-8 * _k702);
+    let _k992 = -(_k709 * _k810);
+    let _k993 = (_k976 + _k977 - _k622 * _k792 + _k978 + _k979
+        + 0.001332094779323094 * _k787 + _k980 + _k621 * _k922 + _k981 - _k617 * _k795
+        + _k982 - 7.02001578415e-5 * _k701 + _k921 * _k698 + _k983 + _k984 + _k985)
+        + (_k986 + _k987 + _k988 - 0.01169101578415 * _k817 + _k989 + _k990 + _k991
+            + _k992);
+    let _k994 = _k570 * _k595;
+    let _k995 = -(_k847 * _k539);
+    let _k996 = 0.0005426192213171667 * _k578;
+    let _k997 = -(0.0002730308797879413 * _k582);
+    let _k998 = _k837 * _k574;
+    let _k999 = _k540 * _k835;
+    let _k1000 = -(0.01169101578415 * _k780);
+    let _k1001 = 0.0013320948074879001 * _k581;
+    let _k1002 = -(3.3497340042275575e-5 * _k588);
+    let _k1003 = 0.001346088624323094 * _k520 + _k962 + _k834;
+    let _k1004 = -(_k592 * _k571);
+    let _k1005 = _k591 * _k584;
+    let _k1006 = -(0.0038482516772413 * _k587);
+    let _k1007 = -(_k552 * _k779);
+    let _k1008 = -(3.9595442777388946e-8 * _k543);
+    let _k1009 = 2.0453744565e-6 * _k562;
+    let _k1010 = -(0.16 * _k833);
+    let _k1011 = -(_k564 * _k839);
+    let _k1012 = (_k994 + _k995 + _k996 + _k997 + _k846 * _k767 + _k998 + _k999
+        + 7.02001578415e-5 * _k542 - 0.01169101578415 * _k915 + _k1000 + _k1001
+        - _k844 * _k768 + _k1002 - _k538 * _k1003 + _k1004 + _k1005)
+        + (_k1006 + 0.001332094779323094 * _k918 + _k1007 + _k1008 + _k1009
+            + _k843 * _k520 + _k1010 + _k1011);
+    let _k1013 = 0.14853845 * _k863;
+    let _k1014 = 0.01169101578415 * _k476 + _k467 * _k694 + _k1013 + _k1013
+        - _k625 * _k454 + _k868 + _k870 - _k455 * _k466 + _k438 * _k876
+        - 2.0453744565e-6 * _k456 - 0.01169101578415 * _k452 + _k871 + _k872;
+    let _k1015 = _k1014 * _k247;
+    let _k1016 = -(_k244 * _k517);
+    let _k1017 = _k245 * _k696;
+    let _k1018 = _k1016 - 0.0014853845 * _k453 + _k1017 + 0.01169101578415 * _k954
+        - _k876 * _k451 + _k454 * _k447 + 0.14853845 * _k966;
+    let _k1019 = -(_k1018 * _k246);
+    let _k1020 = -base_mz
+        + ((_k856 * _k65 + 0.02476124 * base_wz_dot - 0.00578574 * _k857
+            - 1.16115091 * _k858 + _k882 * _k247 + _k911 * _k208
+            + 0.0875 * (_k437 + _k529 + _k534 + _k599 + _k769 + _k784)
+            - 0.1946 * (_k914 + _k920)
+            - 0.0875 * (_k537 + _k608 + _k613 + _k688 + _k691 + _k775) + _k924 * _k10
+            + 0.01938108 * _k857 + 0.1946 * (_k928 + _k940) + 1.16115091 * _k858
+            + _k209 * _k948 - 0.1946 * (_k951 + _k953) + _k975 * _k246)
+            + (_k9 * _k993 + _k1012 * _k64
+                - 0.0875 * (_k537 + _k623 + _k760 + _k766 + _k776 + _k778)
+                + 0.1946 * (_k1015 + _k1019)
+                + 0.0875 * (_k437 + _k448 + _k518 + _k519 + _k626 + _k697)));
+    let _k1021 = _k451 * _k963;
+    let _k1022 = 0.0014853845 * _k910;
+    let _k1023 = 0.0001636201578415 * _k906;
+    let _k1024 = -(0.0014853845 * _k915);
+    let _k1025 = 4.5093845e-5 * _k635;
+    let _k1026 = -(0.0014853845 * _k966);
+    let _k1027 = base_vy * base_vz;
+    let _k1028 = -(_k624 * _k447);
+    let _k1029 = _k909 * _k611;
+    let _k1030 = 4.5093845e-5 * _k453;
+    let _k1031 = 7.02001578415e-5 * _k918;
+    let _k1032 = -(_k438 * _k880);
+    let _k1033 = -(_k946 * _k600);
+    let _k1034 = _k207 * _k947;
+    let _k1035 = _k206 * _k945;
+    let _k1036 = _k244 * _k879;
+    let _k1037 = base_wy * base_wz;
+    let _k1038 = _k625 * _k445;
+    let _k1039 = _k853 * _k70;
+    let _k1040 = _k526 * _k768;
+    let _k1041 = -(_k767 * _k528);
+    let _k1042 = _k69 * _k842;
+    let _k1043 = _k950 * _k9;
+    let _k1044 = _k952 * _k10;
+    let _k1045 = _k1043 + _k1044;
+    let _k1046 = -(0.014 * (_k916 + _k917));
+    let _k1047 = _k247 * _k1018;
+    let _k1048 = _k1014 * _k246;
+    let _k1049 = _k1047 + _k1048;
+    let _k1050 = -(0.014 * (_k1016 + _k1017));
+    let _k1051 = _k245 * _k875;
+    let _k1052 = 0.014 * (_k925 + _k926);
+    let _k1053 = _k927 * _k209;
+    let _k1054 = _k939 * _k208;
+    let _k1055 = _k1053 + _k1054;
+    let _k1056 = -(0.0001636201578415 * _k954);
+    let _k1057 = -(_k520 * _k854);
+    let _k1058 = _k605 * _k690;
+    let _k1059 = _k532 * _k1003;
+    let _k1060 = 4.5093845e-5 * _k542;
+    let _k1061 = -(_k689 * _k607);
+    let _k1062 = _k919 * _k65;
+    let _k1063 = _k64 * _k913;
+    let _k1064 = _k1062 + _k1063;
+    let _k1065 = (_k1021 + _k788 + _k1022 + _k1023 + _k789 + _k1024 + _k791
+        + 0.00578574 * base_wx_dot + _k1025 + _k1026 - 1.16115091 * _k1027 + _k1028
+        + _k1029 + _k1030 + _k1031 + _k796)
+        + (_k1032 + _k1033 + _k1034 + _k1035 + _k1036 - 0.01938108 * _k1037 + _k797
+            + _k800 + _k1038 + _k1039 + _k1040 + _k1041 + _k801 + _k1042 + _k816
+            + 0.0875 * _k1045)
+        + (_k1046 + 0.02476124 * _k1037 - 0.0875 * _k1049 + _k1050 + _k1051 + _k1052
+            + 0.0875 * _k1055 + 1.16115091 * _k1027 + _k1056 + _k1057 + _k1058 + _k1059
+            + _k818 + _k1060 + _k1061 - 0.0875 * _k1064) + (_k826) - base_mx;
+    let _k1066 = base_wx * base_wz;
+    let _k1067 = base_vx * base_vz;
+    let _k1068 = -base_my
+        + ((-(0.02476124 * _k1066) - _k208 * _k948 - _k924 * _k9 - 0.1946 * _k1049
+            + _k1012 * _k65 + 0.1946 * _k1045 + _k911 * _k209 + 0.1946 * _k1064
+            + _k10 * _k993 - 1.16115091 * _k1067 - _k882 * _k246 - 0.1946 * _k1055
+            - _k856 * _k64 + 0.00578574 * _k1066 + 0.01938108 * base_wy_dot
+            + _k975 * _k247) + (1.16115091 * _k1067));
+    let _k1069 = 2.0 * _k785 * _k29;
+    let _k1070 = -tau_HR_KFE
+        + (_k994 + _k996 + _k998 + _k1002 + _k1004 + _k1006 + _k1011);
+    let _k1071 = -base_fy
+        + (-(1.16115091 * base_vz * base_wx) + _k914 + _k1015 + _k928 + _k951 + _k920
+            + _k953 + _k1019 + 1.16115091 * (base_vy_dot + _k490) + _k940
+            + 1.16115091 * base_vx * base_wz);
+    let _k1072 = 2.0 * _k1071 * _k32;
+    let _k1073 = -tau_HR_HAA
+        + (_k1024 + _k1031 + _k1039 + _k1040 + _k1041 + _k1042 + _k1046 + _k1057 + _k1059
+            + _k1060);
+    let _k1074 = (_k994 + _k995 + _k996 + _k997 + _k998 + _k999 + _k1000 + _k1001
+        + _k1002 + _k1004 + _k1005 + _k1006 + _k1007 + _k1008 + _k1009 + _k1010)
+        + (_k1011) - tau_HR_HFE;
+    let _k1075 = -base_fz
+        + (_k1043 + _k1062 + _k1044 + _k1047 + _k1048 + 1.16115091 * base_vy * base_wx
+            - 1.16115091 * base_vx * base_wy + _k1063 + _k1053 + _k1054
+            + 1.16115091 * (base_vz_dot + _k487));
+    let _k1076 = _k1075 * _k31;
+    let _k1077 = _k103 * _k1020 + _k1065 * _k90 + _k1068 * _k99 + _k1069 + _k1070 * _k97
+        + _k1072 + _k1073 * _k102 + _k94 * _k1074 + _k1076;
+    let _k1078 = 2.0 * _k48 * _k1075;
+    let _k1079 = (_k976 + _k977 + _k978 + _k979 + _k980 + _k981 + _k982 + _k983 + _k984
+        + _k985 + _k986 + _k987 + _k988 + _k989 + _k990 + _k991) + (_k992) - tau_HL_HFE;
+    let _k1080 = 2.0 * _k1071 * _k47;
+    let _k1081 = -tau_HL_KFE + (_k979 + _k981 + _k983 + _k984 + _k985 + _k989 + _k992);
+    let _k1082 = _k1071 * _k13;
+    let _k1083 = 2.0 * _k8 * _k1075;
+    let _k1084 = 2.0 * _k785 * _k2;
+    let _k1085 = _k1082 + _k1065 * _k137 + _k136 * _k1073 + _k1083 + _k1084
+        + _k131 * _k1020 + _k1068 * _k134 + _k133 * _k1070 - _k141 * _k1077
+        + _k1074 * _k139;
+    let _k1086 = _k170 * _k1073 + _k786 + _k1020 * _k166 + _k1078 - _k174 * _k1085
+        + _k1068 * _k167 + _k1080 + _k165 * _k1074 + _k1070 * _k168 - _k1077 * _k172
+        + _k169 * _k1065;
+    let _k1087 = _k160 * _k1079 + _k1069 + _k1081 * _k157 - _k181 * _k1086
+        + _k149 * _k1068 + _k1065 * _k148 + _k1072 + _k150 * _k1020 - _k164 * _k1085
+        + _k184 * _k827 - _k1077 * _k152 + _k1076;
+    let _k1088 = _k1082 + _k1065 * _k61 + _k1020 * _k116 - _k1087 * _k198 + _k186 * _k827
+        - _k197 * _k1077 + _k1079 * _k162 + _k1083 + _k117 * _k1068 + _k1084
+        + _k155 * _k1081 - _k199 * _k1085 - _k200 * _k1086;
+    let _k1089 = _k786 + _k827 * _k193 - _k112 * _k1077 + _k1078 + _k1079 * _k189
+        + _k1080 + _k106 * _k1068 + _k45 * _k1065 + _k110 * _k1020 + _k1081 * _k192
+        - _k146 * _k1085 - _k202 * _k1088 - _k191 * _k1086 - _k1087 * _k195;
+    let _k1090 = (_k884 + _k885 + _k886 + _k887 + _k889 + _k890 + _k891 + _k892 + _k894
+        + _k895 + _k896 + _k900 + _k901 + _k902 + _k904 + _k905) + (_k908) - tau_FL_HFE;
+    let _k1091 = -tau_FR_KFE + (_k958 + _k959 + _k960 + _k961 + _k968 + _k970 + _k972);
+    let _k1092 = (_k955 + _k956 + _k957 + _k958 + _k959 + _k960 + _k961 + _k964 + _k965
+        + _k967 + _k968 + _k969 + _k970 + _k971 + _k972 + _k973) + (_k974) - tau_FR_HFE;
+    let _k1093 = -tau_FR_HAA
+        + (_k1021 + _k1026 + _k1028 + _k1030 + _k1032 + _k1036 + _k1038 + _k1050 + _k1051
+            + _k1056);
+    let _k1094 = _k295 * _k1020 + _k292 * _k1093 + _k1068 * _k294 + _k1069
+        - _k1077 * _k298 + _k296 * _k1065 - _k313 * _k1088 - _k303 * _k1086
+        - _k309 * _k1089 + _k1072 + _k306 * _k1091 + _k1092 * _k312 - _k314 * _k1085
+        - _k1087 * _k302 + _k1076;
+    let _k1095 = -(_k344 * _k1088) + _k1082 + _k1091 * _k328 - _k1087 * _k339
+        - _k335 * _k1085 - _k1077 * _k333 - _k340 * _k1086 + _k1083 + _k1092 * _k327
+        - _k1094 * _k346 + _k1084 - _k343 * _k1089 + _k331 * _k1065 + _k1093 * _k336
+        + _k329 * _k1068 + _k330 * _k1020;
+    let _k1096 = (_k786 - _k1077 * _k272 + _k1078 + _k269 * _k1068 - _k1087 * _k278
+        + _k1080 - _k349 * _k1095 - _k1094 * _k352 + _k1065 * _k270 + _k268 * _k1020
+        - _k274 * _k1085 + _k1093 * _k319 + _k1092 * _k325 - _k276 * _k1086
+        - _k323 * _k1089 - _k280 * _k1088) + (_k321 * _k1091);
+    let _k1097 = -tau_FL_HAA
+        + (_k1022 + _k1023 + _k1025 + _k1029 + _k1033 + _k1034 + _k1035 + _k1052 + _k1058
+            + _k1061);
+    let _k1098 = -tau_FL_KFE + (_k886 + _k890 + _k894 + _k895 + _k896 + _k901 + _k908);
+    let _k1099 = (-(_k1096 * _k410) - _k1087 * _k377 - _k393 * _k1088 + _k370 * _k1068
+        - _k1094 * _k401 + _k1069 - _k375 * _k1086 + _k1090 * _k407 - _k378 * _k1085
+        - _k403 * _k1095 + _k368 * _k1065 - _k395 * _k1089 + _k369 * _k1020 + _k1072
+        + _k418 * _k1097 - _k1077 * _k372) + (_k1098 * _k415 + _k1076);
+    let _k1100 = (_k1098 * _k413 + _k1082 - _k1094 * _k400 - _k1099 * _k430
+        - _k1077 * _k384 - _k390 * _k1085 - _k389 * _k1086 + _k1097 * _k420
+        - _k392 * _k1088 - _k1087 * _k388 + _k1083 + _k382 * _k1020 + _k381 * _k1068
+        - _k427 * _k1095 + _k1084 - _k1096 * _k429)
+        + (_k406 * _k1090 + _k1065 * _k380 - _k398 * _k1089);
+    let _k1101 = 1.0
+        / ((-(_k243 * _k242) - _k354 * _k351 - _k234 * _k233 + _k232 * _k232 + _k176
+            + _k177 - _k355 * _k350 - _k240 * _k235 + _k358 * _k358 - _k239 * _k238
+            + _k231 * _k231 - _k236 * _k237 - _k317 * _k316 - _k428 * _k432
+            - _k241 * _k433 + _k423 * _k423)
+            + (_k178 + _k422 * _k422 - _k426 * _k424 + _k230 * _k230))
+        * ((_k786 - _k243 * _k1089 + _k1090 * _k358 + _k1078 + _k232 * _k1065
+            - _k433 * _k1088 - _k1077 * _k234 + _k1080 - _k240 * _k1085 - _k1096 * _k354
+            + _k230 * _k1068 - _k1086 * _k237 + _k1020 * _k231 + _k1097 * _k423
+            - _k1099 * _k426 - _k1087 * _k239)
+            + (-(_k355 * _k1095) + _k1098 * _k422 - _k1100 * _k432 - _k317 * _k1094));
+    let _k1102 = _k431 * _k1100 - _k1101 * _k432;
+    let _k1103 = -(_k1102 * _k430) + _k1099 * _k425 - _k426 * _k1101;
+    let _k1104 = -(_k1103 * _k410) + _k1096 * _k353 - _k1102 * _k429 - _k354 * _k1101;
+    let _k1105 = _k347 * _k1095 - _k427 * _k1102 - _k403 * _k1103 - _k349 * _k1104
+        - _k355 * _k1101;
+    let _k1106 = -(_k317 * _k1101) - _k1104 * _k352 - _k1102 * _k400 + _k1094 * _k315
+        - _k1105 * _k346 - _k401 * _k1103;
+    let _k1107 = -(_k343 * _k1105) + _k203 * _k1089 - _k395 * _k1103 - _k398 * _k1102
+        - _k1104 * _k323 - _k243 * _k1101 - _k309 * _k1106;
+    let _k1108 = -(_k280 * _k1104) - _k1107 * _k202 - _k1101 * _k433 - _k393 * _k1103
+        - _k1105 * _k344 - _k1102 * _k392 + _k201 * _k1088 - _k313 * _k1106;
+    let _k1109 = -(_k1103 * _k377) - _k1102 * _k388 - _k198 * _k1108 - _k1104 * _k278
+        - _k239 * _k1101 - _k1105 * _k339 - _k302 * _k1106 + _k1087 * _k188
+        - _k1107 * _k195;
+    let _k1110 = -(_k1108 * _k200) - _k375 * _k1103 - _k1105 * _k340 + _k179 * _k1086
+        - _k303 * _k1106 - _k276 * _k1104 - _k1102 * _k389 - _k1107 * _k191
+        - _k1109 * _k181 - _k1101 * _k237;
+    let _k1111 = -(_k1105 * _k335) - _k1109 * _k164 - _k1110 * _k174 - _k1107 * _k146
+        - _k240 * _k1101 - _k378 * _k1103 - _k1102 * _k390 - _k314 * _k1106
+        + _k143 * _k1085 - _k1104 * _k274 - _k199 * _k1108;
+    _out[0] = _k1101;
+    _out[1] = _k1102;
+    _out[2] = _k1103;
+    _out[3] = _k1104;
+    _out[4] = _k1105;
+    _out[5] = _k1106;
+    _out[6] = _k1107;
+    _out[7] = _k1108;
+    _out[8] = _k1109;
+    _out[9] = _k1110;
+    _out[10] = _k1111;
+    _out[11] = -(_k197 * _k1108) - _k1105 * _k333 - _k1102 * _k384 - _k1109 * _k152
+        - _k141 * _k1111 - _k1106 * _k298 - _k1101 * _k234 - _k112 * _k1107
+        - _k1110 * _k172 - _k1103 * _k372 - _k272 * _k1104 + _k1077 * _k105;
     commit(_out, out, "contact_forces")
 }
 
@@ -6754,6 +7222,12 @@ pub fn friction_cone_ratios(
     let u_HR_HAA_dot = u_dot[15];
     let u_HR_HFE_dot = u_dot[16];
     let u_HR_KFE_dot = u_dot[17];
+    let base_fx = w[0];
+    let base_fy = w[1];
+    let base_fz = w[2];
+    let base_mx = w[3];
+    let base_my = w[4];
+    let base_mz = w[5];
     let tau_FL_HAA = w[6];
     let tau_FL_HFE = w[7];
     let tau_FL_KFE = w[8];
@@ -6768,918 +7242,1510 @@ pub fn friction_cone_ratios(
     let tau_HR_KFE = w[17];
     let _k0 = base_qx * base_qy;
     let _k1 = base_qz * base_qw;
-    let _k2 = _k0 - _k1;
-    let (_k3, _k4) = ::libm::sincos(FL_HAA);
-    let _k5 = base_qy * base_qw;
-    let _k6 = base_qx * base_qz;
-    let _k7 = _k5 + _k6;
-    let _k8 = 2.0 * _k2 * _k4 + 2.0 * _k7 * _k3;
-    let (_k9, _k10) = ::libm::sincos(FL_KFE);
-    let (_k11, _k12) = ::libm::sincos(FL_HFE);
-    let _k13 = -_k5 + _k6;
-    let _k14 = base_qy * base_qz;
-    let _k15 = base_qx * base_qw;
-    let _k16 = _k14 + _k15;
-    let _k17 = base_qx * base_qx;
-    let _k18 = base_qy * base_qy;
-    let _k19 = 1.0 - 2.0 * (_k17 + _k18);
-    let _k20 = -(2.0 * _k16 * _k3) + _k4 * _k19;
-    let _k21 = 2.0 * _k11 * _k13 + _k20 * _k12;
-    let _k22 = -(0.16 * (_k9 * (2.0 * _k12 * _k13 - _k11 * _k20) + _k21 * _k10));
-    let _k23 = 0.175 * _k16;
-    let _k24 = 2.0 * _k16 * _k4 + _k3 * _k19;
-    let _k25 = 0.008 * _k24;
-    let _k26 = 0.014 * _k24;
-    let _k27 = 0.03745 * _k24;
-    let _k28 = 0.3892 * _k13;
-    let _k29 = -(0.16 * _k21);
-    let _k30 = base_z + _k22 + _k23 + _k25 + _k26 + _k27 - (base_z + _k23 + _k26 + _k28)
-        + _k29 + _k28;
-    let _k31 = base_qz * base_qz;
-    let _k32 = 1.0 - 2.0 * (_k31 + _k18);
-    let _k33 = 0.1946 * _k32;
-    let _k34 = 0.175 * _k2;
-    let _k35 = -(2.0 * _k2 * _k3) + 2.0 * _k7 * _k4;
-    let _k36 = _k11 * _k32 + _k12 * _k35;
-    let _k37 = -(0.16 * (_k10 * _k36 + _k9 * (_k12 * _k32 - _k11 * _k35)));
-    let _k38 = -(0.16 * _k36);
-    let _k39 = 0.014 * _k8;
-    let _k40 = 0.03745 * _k8;
-    let _k41 = 0.008 * _k8;
-    let _k42 = base_x + _k33 + _k34 + _k37 + _k38 + _k39 + _k40
-        - (base_x + _k33 + _k34 + _k39) + _k41;
-    let _k43 = -(_k8 * _k30) + _k42 * _k24;
-    let _k44 = 1.0 - 2.0 * (_k31 + _k17);
-    let _k45 = _k14 - _k15;
-    let _k46 = _k44 * _k4 + 2.0 * _k45 * _k3;
-    let _k47 = base_x + _k33 + _k34 + _k37 - (base_x + _k33 + _k34 + _k38 + _k39 + _k40)
-        + _k38 + _k39 + _k40 + _k41;
-    let _k48 = _k0 + _k1;
-    let _k49 = 0.3892 * _k48;
-    let _k50 = 0.0875 * _k44;
-    let _k51 = -(_k44 * _k3) + 2.0 * _k45 * _k4;
-    let _k52 = 2.0 * _k11 * _k48 + _k51 * _k12;
-    let _k53 = -(0.16 * _k52);
-    let _k54 = 0.03745 * _k46;
-    let _k55 = 0.014 * _k46;
-    let _k56 = -(0.16 * (_k52 * _k10 + (-(_k11 * _k51) + 2.0 * _k12 * _k48) * _k9));
-    let _k57 = 0.008 * _k46;
-    let _k58 = base_y + _k49 - (base_y + _k49 + _k50 + _k53 + _k54 + _k55) + _k50 + _k53
-        + _k54 + _k56 + _k57 + _k55;
-    let _k59 = -(_k46 * _k47) + _k8 * _k58;
-    let _k60 = base_z + _k22 - (base_z + _k23 + _k26 + _k27 + _k29 + _k28) + _k23 + _k25
-        + _k26 + _k27 + _k29 + _k28;
-    let _k61 = _k24 * _k47 - _k8 * _k60;
-    let _k62 = base_y + _k49 - (base_y + _k49 + _k50 + _k55) + _k50 + _k53 + _k54 + _k56
-        + _k57 + _k55;
-    let _k63 = _k8 * _k62 - _k42 * _k46;
-    let _k64 = -(_k43 * _k59) + _k61 * _k63;
-    let _k65 = base_y + _k49 - (base_y + _k49 + _k50) + _k50 + _k53 + _k54 + _k56 + _k57
-        + _k55;
-    let _k66 = base_z + _k22 - (base_z + _k23 + _k28) + _k23 + _k25 + _k26 + _k27 + _k29
-        + _k28;
-    let _k67 = -(2.0 * _k65 * _k13) + 2.0 * _k66 * _k48;
-    let _k68 = -(_k24 * _k58) + _k46 * _k60;
-    let _k69 = base_x + _k33 + _k34 + _k37 + _k38 + _k39 - (base_x + _k33 + _k34) + _k40
-        + _k41;
-    let _k70 = -(_k66 * _k32) + 2.0 * _k69 * _k13;
-    let _k71 = -(2.0 * _k69 * _k48) + _k65 * _k32;
-    let _k72 = -(_k70 * _k63) + _k43 * _k71;
-    let _k73 = -(_k70 * _k59) + _k61 * _k71;
-    let _k74 = -(_k62 * _k24) + _k46 * _k30;
-    let _k75 = 1.0 / (_k64 * _k67 + _k68 * _k72 - _k73 * _k74);
-    let _k76 = base_vy + 0.1946 * base_wz;
-    let _k77 = _k76 * _k4;
-    let _k78 = -(0.0875 * base_wx);
-    let _k79 = 0.1946 * base_wy;
-    let _k80 = base_vz - (_k78 + _k79);
-    let _k81 = _k80 * _k3;
-    let _k82 = _k77 + _k81;
-    let _k83 = -(u_FL_HAA * _k82);
-    let _k84 = 9.81 * _k19;
-    let _k85 = 0.1946 * base_wy_dot;
-    let _k86 = -(0.0875 * base_wx_dot);
-    let _k87 = base_vz_dot + _k84 - (_k85 + _k86);
-    let _k88 = _k87 * _k4;
-    let _k89 = 19.62 * _k16;
-    let _k90 = base_vy_dot + 0.1946 * base_wz_dot + _k89;
-    let _k91 = -(_k3 * _k90);
-    let _k92 = base_wz * _k4 - base_wy * _k3;
-    let _k93 = u_FL_HAA * _k92;
-    let _k94 = base_wy_dot * _k4;
-    let _k95 = base_wz_dot * _k3;
-    let _k96 = base_wx_dot + u_FL_HAA_dot;
-    let _k97 = -(0.0875 * base_wz);
-    let _k98 = -(0.0014853845 * (base_vx + _k97));
-    let _k99 = base_wy * _k4;
-    let _k100 = base_wz * _k3;
-    let _k101 = _k99 + _k100;
-    let _k102 = -(_k76 * _k3);
-    let _k103 = _k80 * _k4;
-    let _k104 = _k102 + _k103;
-    let _k105 = base_wx + u_FL_HAA;
-    let _k106 = u_FL_HFE + _k99 + _k100;
-    let _k107 = -(_k11 * _k92) + _k12 * _k105;
-    let _k108 = _k102 + 0.014 * _k105 + _k103;
-    let _k109 = _k12 * _k108;
-    let _k110 = base_vx + _k97 - 0.014 * _k92;
-    let _k111 = _k11 * _k110;
-    let _k112 = _k109 + _k111;
-    let _k113 = -(2.0453744565e-6 * _k106) + 0.0028754860404785 * _k107
-        + 0.14853845 * _k112;
-    let _k114 = _k90 * _k4;
-    let _k115 = u_FL_HAA * _k104;
-    let _k116 = _k87 * _k3;
-    let _k117 = _k114 + _k115 + _k116;
-    let _k118 = _k12 * _k92 + _k11 * _k105;
-    let _k119 = _k12 * _k110;
-    let _k120 = -(_k11 * _k108);
-    let _k121 = _k119 + _k120;
-    let _k122 = 0.0002730308797879413 * _k106 + 1.609852873477455e-7 * _k107
-        + 2.0453744565e-6 * _k82 + 8.590521094399053e-5 * _k118
-        - 0.0028754860404785 * _k121;
-    let _k123 = _k10 * _k107 - _k9 * _k118;
-    let _k124 = -(base_wy_dot * _k3) + base_wz_dot * _k4 - u_FL_HAA * _k101;
-    let _k125 = _k12 * _k124 + _k11 * _k96 + u_FL_HFE * _k107;
-    let _k126 = -(u_FL_HFE * _k118) - _k11 * _k124 + _k96 * _k12;
-    let _k127 = u_FL_KFE * _k123 + _k10 * _k125 + _k126 * _k9;
-    let _k128 = _k77 + _k81 + 0.16 * _k107;
-    let _k129 = _k10 * _k118 + _k9 * _k107;
-    let _k130 = _k119 - (0.03745 * _k118 + 0.16 * _k106) + _k120;
-    let _k131 = 0.03745 * _k107 + _k109 + _k111;
-    let _k132 = _k130 * _k10 - _k131 * _k9;
-    let _k133 = u_FL_KFE + u_FL_HFE + _k99 + _k100;
-    let _k134 = -(0.0002972952667644 * _k129) + 0.03763607 * _k132
-        - 0.0038482516772413 * _k133;
-    let _k135 = _k131 * _k10 + _k130 * _k9;
-    let _k136 = 0.0002972952667644 * _k135 + 0.0038482516772413 * _k128
-        + 0.0005446477058047093 * _k123;
-    let _k137 = u_FL_HFE * _k121;
-    let _k138 = -(0.0875 * base_wz_dot);
-    let _k139 = 19.62 * _k13;
-    let _k140 = base_vx_dot + _k138 + _k139 - 0.014 * _k124;
-    let _k141 = _k11 * _k140;
-    let _k142 = _k83 + 0.014 * _k96 + _k88 + _k91;
-    let _k143 = _k12 * _k142;
-    let _k144 = _k137 + 0.03745 * _k126 + _k141 + _k143;
-    let _k145 = u_FL_HFE_dot + _k93 + _k94 + _k95;
-    let _k146 = -(_k11 * _k142);
-    let _k147 = _k140 * _k12;
-    let _k148 = -(u_FL_HFE * _k112);
-    let _k149 = -(0.03745 * _k125 + 0.16 * _k145) + _k146 + _k147 + _k148;
-    let _k150 = -(_k144 * _k9) + _k149 * _k10 - u_FL_KFE * _k135;
-    let _k151 = 3.3497340042275575e-5 * _k129 + 0.0005426192213171667 * _k133
-        - 0.0038482516772413 * _k132;
-    let _k152 = u_FL_KFE_dot + u_FL_HFE_dot + _k93 + _k94 + _k95;
-    let _k153 = 0.0038482516772413 * _k123 + 0.03763607 * _k128;
-    let _k154 = 5.03848448754259e-6 * _k127 - _k128 * _k134 - _k136 * _k133
-        - 0.0002972952667644 * _k150 + _k151 * _k123 + 3.3497340042275575e-5 * _k152
-        + _k132 * _k153;
-    let _k155 = 0.14853845 * _k82;
-    let _k156 = _k155 + 0.01169101578415 * _k107 + 2.0453744565e-6 * _k118;
-    let _k157 = -(0.01169101578415 * _k121) - 3.9595442777388946e-8 * _k107
-        + 0.0013320948074879001 * _k106 - 2.0453744565e-6 * _k112
-        + 0.0002730308797879413 * _k118;
-    let _k158 = 0.16 * _k126 + _k114 + _k115 + _k116;
-    let _k159 = 0.0002972952667644 * _k123 + 0.03763607 * _k135;
-    let _k160 = -(_k125 * _k9) - u_FL_KFE * _k129 + _k126 * _k10;
-    let _k161 = _k144 * _k10 + u_FL_KFE * _k132 + _k149 * _k9;
-    let _k162 = 0.03763607 * _k161 - _k134 * _k133 + 0.0002972952667644 * _k160
-        + _k153 * _k123;
-    let _k163 = _k162 * _k10;
-    let _k164 = -(_k153 * _k129) + 0.03763607 * _k150 - 0.0002972952667644 * _k127
-        + _k159 * _k133 - 0.0038482516772413 * _k152;
-    let _k165 = -(_k9 * _k164);
-    let _k166 = _k137 + _k141 + _k143;
-    let _k167 = -(0.0002972952667644 * _k132) + 5.03848448754259e-6 * _k129
-        + 3.3497340042275575e-5 * _k133;
-    let _k168 = 0.0005446477058047093 * _k160 + _k167 * _k133 - _k135 * _k153
-        - _k151 * _k129 + _k159 * _k128 + 0.0038482516772413 * _k158
-        + 0.0002972952667644 * _k161;
-    let _k169 = _k146 + _k147 + _k148;
-    let _k170 = -(0.01169101578415 * _k106) - 0.0028754860404785 * _k118
-        + 0.14853845 * _k121;
-    let _k171 = 1.609852873477455e-7 * _k118 + 0.0013868999621022783 * _k107
-        - 3.9595442777388946e-8 * _k106 + 0.01169101578415 * _k82
-        + 0.0028754860404785 * _k112;
-    let _k172 = _k10 * _k164;
-    let _k173 = _k162 * _k9;
-    let _k174 = _k172 + _k173;
-    let _k175 = 0.0014853845 * (_k83 + _k88 + _k91)
-        + 0.0001636201578415 * (_k93 + _k94 + _k95) + 4.5093845e-5 * _k96
-        + (_k98 - 0.01169101578415 * _k82 + 0.001346088624323094 * _k92) * _k101
-        - (0.01169101578415 * _k104 + 0.001332094779323094 * _k101
-            + 0.0001636201578415 * _k105) * _k92
-        + _k12
-            * (_k113 * _k82 + 0.01169101578415 * _k117 + _k122 * _k106 + _k154 * _k9
-                - 3.9595442777388946e-8 * _k145 - _k112 * _k156 - _k157 * _k118
-                + 0.16
-                    * (0.03763607 * _k158 - _k159 * _k123 + 0.0038482516772413 * _k160
-                        + _k129 * _k134) + 0.03745 * (_k163 + _k165)
-                + 0.0028754860404785 * _k166 + 1.609852873477455e-7 * _k125
-                + _k10 * _k168 + 0.0013868999621022783 * _k126)
-        + _k11
-            * (-(_k9 * _k168) + _k157 * _k107 - 0.0028754860404785 * _k169 - _k82 * _k170
-                + 0.0002730308797879413 * _k145 + _k10 * _k154 - _k106 * _k171
-                + 8.590521094399053e-5 * _k125 + 1.609852873477455e-7 * _k126
-                + _k156 * _k121 - 0.03745 * _k174 + 2.0453744565e-6 * _k117)
-        + 0.014
-            * (_k12
-                * (_k156 * _k107 - 2.0453744565e-6 * _k145 + 0.0028754860404785 * _k126
-                    + _k163 + 0.14853845 * _k166 + _k165 - _k106 * _k170)
-                - _k11
-                    * (_k172 + 0.14853845 * _k169 - 0.01169101578415 * _k145 + _k173
-                        - _k156 * _k118 - 0.0028754860404785 * _k125 + _k113 * _k106))
-        + _k82 * (0.0014853845 * _k105 + 0.01169101578415 * _k101 + 0.14853845 * _k104)
-        - _k104 * (_k155 - 0.01169101578415 * _k92);
-    let _k176 = _k75 * (-tau_FL_HAA + _k175);
-    let _k177 = -(_k159 * _k132);
-    let _k178 = _k135 * _k134;
-    let _k179 = -(_k167 * _k123);
-    let _k180 = 3.3497340042275575e-5 * _k127;
-    let _k181 = -(0.0038482516772413 * _k150);
-    let _k182 = 0.0005426192213171667 * _k152;
-    let _k183 = _k136 * _k129;
-    let _k184 = (-tau_FL_KFE + (_k177 + _k178 + _k179 + _k180 + _k181 + _k182 + _k183))
-        * _k75;
-    let _k185 = _k75
-        * ((-(_k122 * _k107) - _k113 * _k121 + _k177 - 2.0453744565e-6 * _k166
-            - 0.01169101578415 * _k169 + _k178 - 3.9595442777388946e-8 * _k126
-            + _k112 * _k170 + _k179 + _k180 + _k181 - 0.16 * _k174 + _k182
-            + 0.0013320948074879001 * _k145 + _k118 * _k171
-            + 0.0002730308797879413 * _k125) + (_k183) - tau_FL_HFE);
-    let _k186 = _k64 * _k176 + _k184 * _k72 - _k185 * _k73;
-    let _k187 = (_k68 * _k71 - _k67 * _k59) * _k185
-        - (-(_k74 * _k59) + _k68 * _k63) * _k176
-        - _k184 * (-(_k67 * _k63) + _k71 * _k74);
-    let (_k188, _k189) = ::libm::sincos(FR_HAA);
-    let _k190 = 2.0 * _k45 * _k188 + _k189 * _k44;
-    let _k191 = -(0.03745 * _k190);
-    let _k192 = -(0.0875 * _k44);
-    let _k193 = -(0.014 * _k190);
-    let _k194 = -(_k44 * _k188) + 2.0 * _k189 * _k45;
-    let (_k195, _k196) = ::libm::sincos(FR_HFE);
-    let _k197 = _k194 * _k196 + 2.0 * _k195 * _k48;
-    let (_k198, _k199) = ::libm::sincos(FR_KFE);
-    let _k200 = -(0.16
-        * (_k197 * _k199 + (-(_k194 * _k195) + 2.0 * _k196 * _k48) * _k198));
-    let _k201 = -(0.16 * _k197);
-    let _k202 = -(0.008 * _k190);
-    let _k203 = base_y + _k191 + _k49 - (base_y + _k49 + _k192) + _k193 + _k200 + _k201
-        + _k202 + _k192;
-    let _k204 = 2.0 * _k7 * _k188 + 2.0 * _k189 * _k2;
-    let _k205 = -(0.03745 * _k204);
-    let _k206 = -(2.0 * _k2 * _k188) + 2.0 * _k189 * _k7;
-    let _k207 = _k196 * _k206 + _k195 * _k32;
-    let _k208 = -(0.16 * _k207);
-    let _k209 = -(0.008 * _k204);
-    let _k210 = -(0.16 * (_k199 * _k207 + _k198 * (_k196 * _k32 - _k195 * _k206)));
-    let _k211 = -(0.014 * _k204);
-    let _k212 = -(0.175 * _k2);
-    let _k213 = base_x + _k33 + _k205 + _k208 + _k209 + _k210 + _k211 + _k212
-        - (base_x + _k33 + _k212);
-    let _k214 = _k32 * _k203 - 2.0 * _k48 * _k213;
-    let _k215 = _k189 * _k19 - 2.0 * _k16 * _k188;
-    let _k216 = 2.0 * _k195 * _k13 + _k196 * _k215;
-    let _k217 = -(0.16 * _k216);
-    let _k218 = -(0.175 * _k16);
-    let _k219 = 2.0 * _k16 * _k189 + _k188 * _k19;
-    let _k220 = -(0.008 * _k219);
-    let _k221 = -(0.16 * (_k216 * _k199 + (2.0 * _k196 * _k13 - _k195 * _k215) * _k198));
-    let _k222 = -(0.014 * _k219);
-    let _k223 = -(0.03745 * _k219);
-    let _k224 = base_z + _k217 + _k218 + _k220 + _k221 + _k222
-        - (base_z + _k218 + _k222 + _k28) + _k223 + _k28;
-    let _k225 = base_x + _k33 + _k205 + _k208 + _k209 + _k210 + _k211 + _k212
-        - (base_x + _k33 + _k211 + _k212);
-    let _k226 = -(_k224 * _k204) + _k219 * _k225;
-    let _k227 = base_z + _k217 + _k218 + _k220 - (base_z + _k218 + _k28) + _k221 + _k222
-        + _k223 + _k28;
-    let _k228 = 2.0 * _k13 * _k213 - _k227 * _k32;
-    let _k229 = base_y + _k191 + _k49 + _k193 + _k200 + _k201 + _k202 + _k192
-        - (base_y + _k49 + _k193 + _k192);
-    let _k230 = _k229 * _k204 - _k225 * _k190;
-    let _k231 = _k214 * _k226 - _k228 * _k230;
-    let _k232 = _k224 * _k190 - _k219 * _k229;
-    let _k233 = base_x + _k33 - (base_x + _k33 + _k205 + _k208 + _k211 + _k212) + _k205
-        + _k208 + _k209 + _k210 + _k211 + _k212;
-    let _k234 = base_y + _k191 + _k49 + _k193 + _k200 + _k201 + _k202 + _k192
-        - (base_y + _k191 + _k49 + _k193 + _k201 + _k192);
-    let _k235 = -(_k233 * _k190) + _k234 * _k204;
-    let _k236 = base_z + _k217 + _k218 + _k220 + _k221 + _k222
-        - (base_z + _k217 + _k218 + _k222 + _k223 + _k28) + _k223 + _k28;
-    let _k237 = _k233 * _k219 - _k236 * _k204;
-    let _k238 = -(_k235 * _k228) + _k214 * _k237;
-    let _k239 = -(_k234 * _k219) + _k236 * _k190;
-    let _k240 = -(_k235 * _k226) + _k230 * _k237;
-    let _k241 = -(2.0 * _k203 * _k13) + 2.0 * _k227 * _k48;
-    let _k242 = 1.0 / (-(_k232 * _k238) + _k231 * _k239 + _k240 * _k241);
-    let _k243 = -(_k76 * _k188);
-    let _k244 = base_wx + u_FR_HAA;
-    let _k245 = 0.0875 * base_wx;
-    let _k246 = base_vz - (_k245 + _k79);
-    let _k247 = _k246 * _k189;
-    let _k248 = _k243 - 0.014 * _k244 + _k247;
-    let _k249 = _k248 * _k196;
-    let _k250 = base_wz * _k189 - base_wy * _k188;
-    let _k251 = 0.0875 * base_wz;
-    let _k252 = base_vx + 0.014 * _k250 + _k251;
-    let _k253 = _k195 * _k252;
-    let _k254 = _k196 * _k244 - _k250 * _k195;
-    let _k255 = _k249 + _k253 - 0.03745 * _k254;
-    let _k256 = -(_k195 * _k248);
-    let _k257 = base_wy * _k189;
-    let _k258 = base_wz * _k188;
-    let _k259 = u_FR_HFE + _k257 + _k258;
-    let _k260 = _k195 * _k244 + _k250 * _k196;
-    let _k261 = _k196 * _k252;
-    let _k262 = _k256 - (0.16 * _k259 - 0.03745 * _k260) + _k261;
-    let _k263 = _k255 * _k199 + _k262 * _k198;
-    let _k264 = _k256 + _k261;
-    let _k265 = u_FR_HFE * _k264;
-    let _k266 = _k257 + _k258;
-    let _k267 = -(base_wy_dot * _k188) + base_wz_dot * _k189 - u_FR_HAA * _k266;
-    let _k268 = 0.0875 * base_wz_dot;
-    let _k269 = base_vx_dot + 0.014 * _k267 + _k268 + _k139;
-    let _k270 = _k195 * _k269;
-    let _k271 = base_wx_dot + u_FR_HAA_dot;
-    let _k272 = _k196 * _k271 - _k195 * _k267 - u_FR_HFE * _k260;
-    let _k273 = 0.0875 * base_wx_dot;
-    let _k274 = base_vz_dot - (_k273 + _k85) + _k84;
-    let _k275 = _k274 * _k189;
-    let _k276 = -(_k90 * _k188);
-    let _k277 = _k246 * _k188;
-    let _k278 = _k189 * _k76;
-    let _k279 = _k277 + _k278;
-    let _k280 = -(u_FR_HAA * _k279);
-    let _k281 = _k275 + _k276 - 0.014 * _k271 + _k280;
-    let _k282 = _k196 * _k281;
-    let _k283 = _k265 + _k270 - 0.03745 * _k272 + _k282;
-    let _k284 = -(_k195 * _k281);
-    let _k285 = _k196 * _k267 + _k195 * _k271 + u_FR_HFE * _k254;
-    let _k286 = u_FR_HAA * _k250;
-    let _k287 = base_wz_dot * _k188;
-    let _k288 = base_wy_dot * _k189;
-    let _k289 = u_FR_HFE_dot + _k286 + _k287 + _k288;
-    let _k290 = _k249 + _k253;
-    let _k291 = -(u_FR_HFE * _k290);
-    let _k292 = _k196 * _k269;
-    let _k293 = _k284 - (-(0.03745 * _k285) + 0.16 * _k289) + _k291 + _k292;
-    let _k294 = -(u_FR_KFE * _k263) - _k283 * _k198 + _k293 * _k199;
-    let _k295 = -(0.0038482516772413 * _k294);
-    let _k296 = _k254 * _k198 + _k260 * _k199;
-    let _k297 = _k254 * _k199 - _k198 * _k260;
-    let _k298 = _k277 + _k278 + 0.16 * _k254;
-    let _k299 = -(0.0002972952667644 * _k263) + 0.0005446477058047093 * _k297
-        + 0.0038482516772413 * _k298;
-    let _k300 = _k296 * _k299;
-    let _k301 = _k285 * _k199 + _k272 * _k198 + u_FR_KFE * _k297;
-    let _k302 = -(3.3497340042275575e-5 * _k301);
-    let _k303 = u_FR_KFE_dot + u_FR_HFE_dot + _k286 + _k287 + _k288;
-    let _k304 = 0.0005426192213171667 * _k303;
-    let _k305 = u_FR_KFE + u_FR_HFE + _k257 + _k258;
-    let _k306 = -(_k198 * _k255) + _k262 * _k199;
-    let _k307 = -(3.3497340042275575e-5 * _k305) + 5.03848448754259e-6 * _k296
-        + 0.0002972952667644 * _k306;
-    let _k308 = -(_k307 * _k297);
-    let _k309 = 0.0002972952667644 * _k296 - 0.0038482516772413 * _k305
-        + 0.03763607 * _k306;
-    let _k310 = _k309 * _k263;
-    let _k311 = 0.03763607 * _k263 - 0.0002972952667644 * _k297;
-    let _k312 = -(_k311 * _k306);
-    let _k313 = _k242
-        * (-tau_FR_KFE + (_k295 + _k300 + _k302 + _k304 + _k308 + _k310 + _k312));
-    let _k314 = 0.0014853845 * (base_vx + _k251);
-    let _k315 = _k243 + _k247;
-    let _k316 = 0.14853845 * _k279;
-    let _k317 = _k316 - 2.0453744565e-6 * _k260 + 0.01169101578415 * _k254;
-    let _k318 = -(0.0028754860404785 * _k290) + 0.0013868999621022783 * _k254
-        - 3.9595442777388946e-8 * _k259 + 0.01169101578415 * _k279
-        - 1.609852873477455e-7 * _k260;
-    let _k319 = u_FR_HAA * _k315;
-    let _k320 = _k189 * _k90;
-    let _k321 = _k274 * _k188;
-    let _k322 = _k319 + _k320 + _k321;
-    let _k323 = 0.03763607 * _k298 + 0.0038482516772413 * _k297;
-    let _k324 = 0.0005426192213171667 * _k305 - 0.0038482516772413 * _k306
-        - 3.3497340042275575e-5 * _k296;
-    let _k325 = _k323 * _k306 + _k324 * _k297 - _k305 * _k299
-        - 3.3497340042275575e-5 * _k303 - _k298 * _k309 + 5.03848448754259e-6 * _k301
-        + 0.0002972952667644 * _k294;
-    let _k326 = 0.16 * _k272 + _k319 + _k320 + _k321;
-    let _k327 = u_FR_KFE * _k306 + _k283 * _k199 + _k198 * _k293;
-    let _k328 = -(_k285 * _k198) - u_FR_KFE * _k296 + _k272 * _k199;
-    let _k329 = -(_k324 * _k296) + 0.0038482516772413 * _k326
-        - 0.0002972952667644 * _k327 - _k263 * _k323 + _k298 * _k311
-        + 0.0005446477058047093 * _k328 + _k305 * _k307;
-    let _k330 = -(3.9595442777388946e-8 * _k254) + 2.0453744565e-6 * _k290
-        + 0.0013320948074879001 * _k259 - 0.01169101578415 * _k264
-        - 0.0002730308797879413 * _k260;
-    let _k331 = -(0.01169101578415 * _k259) + 0.0028754860404785 * _k260
-        + 0.14853845 * _k264;
-    let _k332 = -(_k309 * _k305) - 0.0002972952667644 * _k328 + _k323 * _k297
-        + 0.03763607 * _k327;
-    let _k333 = _k332 * _k198;
-    let _k334 = 0.03763607 * _k294 - _k296 * _k323 + 0.0002972952667644 * _k301
-        + _k305 * _k311 - 0.0038482516772413 * _k303;
-    let _k335 = _k199 * _k334;
-    let _k336 = _k333 + _k335;
-    let _k337 = _k284 + _k291 + _k292;
-    let _k338 = 0.14853845 * _k290 - 0.0028754860404785 * _k254
-        + 2.0453744565e-6 * _k259;
-    let _k339 = _k265 + _k270 + _k282;
-    let _k340 = _k332 * _k199;
-    let _k341 = -(_k198 * _k334);
-    let _k342 = 8.590521094399053e-5 * _k260 - 2.0453744565e-6 * _k279
-        + 0.0028754860404785 * _k264 - 0.0002730308797879413 * _k259
-        - 1.609852873477455e-7 * _k254;
-    let _k343 = _k266 * (0.001346088624323094 * _k250 + _k314 - 0.01169101578415 * _k279)
-        - 0.0014853845 * (_k275 + _k276 + _k280)
-        - _k315 * (_k316 - 0.01169101578415 * _k250) + 4.5093845e-5 * _k271
-        - _k250
-            * (0.01169101578415 * _k315 + 0.001332094779323094 * _k266
-                - 0.0001636201578415 * _k244)
-        + _k195
-            * (_k264 * _k317 - _k259 * _k318 - 2.0453744565e-6 * _k322 + _k325 * _k199
-                - _k198 * _k329 + _k254 * _k330 - _k279 * _k331
-                + 8.590521094399053e-5 * _k285 + 0.03745 * _k336
-                - 0.0002730308797879413 * _k289 + 0.0028754860404785 * _k337
-                - 1.609852873477455e-7 * _k272)
-        + (0.01169101578415 * _k266 + 0.14853845 * _k315 - 0.0014853845 * _k244) * _k279
-        - 0.014
-            * (-(_k195
-                * (0.0028754860404785 * _k285 + _k259 * _k338 + _k333 + _k335
-                    - 0.01169101578415 * _k289 + 0.14853845 * _k337 - _k260 * _k317))
-                + _k196
-                    * (-(0.0028754860404785 * _k272) + _k254 * _k317
-                        + 2.0453744565e-6 * _k289 + 0.14853845 * _k339 + _k340
-                        - _k259 * _k331 + _k341))
-        + _k196
-            * (-(3.9595442777388946e-8 * _k289) - _k330 * _k260 + _k338 * _k279
-                - 0.03745 * (_k340 + _k341) + 0.01169101578415 * _k322 + _k325 * _k198
-                - 0.0028754860404785 * _k339 + 0.0013868999621022783 * _k272
-                - 1.609852873477455e-7 * _k285 - _k317 * _k290 + _k259 * _k342
-                + 0.16
-                    * (-(_k311 * _k297) + 0.03763607 * _k326 + 0.0038482516772413 * _k328
-                        + _k309 * _k296) + _k329 * _k199)
-        - 0.0001636201578415 * (_k286 + _k287 + _k288);
-    let _k344 = (-tau_FR_HAA + _k343) * _k242;
-    let _k345 = ((_k260 * _k318 + 2.0453744565e-6 * _k339 - 3.9595442777388946e-8 * _k272
-        + _k295 + _k300 + _k302 + _k304 + _k331 * _k290 - 0.16 * _k336
-        + 0.0013320948074879001 * _k289 + _k308 - _k264 * _k338 + _k310
-        - 0.01169101578415 * _k337 + _k312 - _k254 * _k342)
-        + (-(0.0002730308797879413 * _k285)) - tau_FR_HFE) * _k242;
-    let _k346 = _k231 * _k313 + _k240 * _k344 - _k345 * _k238;
-    let _k347 = -((-(_k241 * _k230) + _k214 * _k232) * _k313)
-        - (-(_k235 * _k232) + _k239 * _k230) * _k344
-        + _k345 * (-(_k235 * _k241) + _k214 * _k239);
-    let (_k348, _k349) = ::libm::sincos(HL_HFE);
-    let (_k350, _k351) = ::libm::sincos(HL_HAA);
-    let _k352 = -(2.0 * _k2 * _k350) + 2.0 * _k7 * _k351;
-    let _k353 = _k349 * _k352 + _k32 * _k348;
-    let _k354 = -(0.16 * _k353);
-    let _k355 = 2.0 * _k7 * _k350 + 2.0 * _k2 * _k351;
-    let _k356 = 0.008 * _k355;
-    let _k357 = 0.03745 * _k355;
-    let _k358 = 0.014 * _k355;
-    let _k359 = -(0.1946 * _k32);
-    let (_k360, _k361) = ::libm::sincos(HL_KFE);
-    let _k362 = -(0.16 * ((_k349 * _k32 - _k348 * _k352) * _k360 + _k353 * _k361));
-    let _k363 = base_x + _k354 + _k34 + _k356 + _k357 + _k358 + _k359
-        - (base_x + _k34 + _k359) + _k362;
-    let _k364 = -(0.3892 * _k48);
-    let _k365 = 2.0 * _k45 * _k351 - _k44 * _k350;
-    let _k366 = _k349 * _k365 + 2.0 * _k48 * _k348;
-    let _k367 = -(0.16 * ((2.0 * _k349 * _k48 - _k365 * _k348) * _k360 + _k366 * _k361));
-    let _k368 = 2.0 * _k45 * _k350 + _k44 * _k351;
-    let _k369 = 0.03745 * _k368;
-    let _k370 = 0.008 * _k368;
-    let _k371 = 0.014 * _k368;
-    let _k372 = -(0.16 * _k366);
-    let _k373 = base_y + _k364 + _k367 + _k50 + _k369 + _k370 + _k371
-        - (base_y + _k364 + _k50) + _k372;
-    let _k374 = -(2.0 * _k363 * _k48) + _k373 * _k32;
-    let _k375 = _k350 * _k19 + 2.0 * _k16 * _k351;
-    let _k376 = 0.008 * _k375;
-    let _k377 = -(0.3892 * _k13);
-    let _k378 = _k351 * _k19 - 2.0 * _k16 * _k350;
-    let _k379 = _k349 * _k378 + 2.0 * _k13 * _k348;
-    let _k380 = -(0.16
-        * ((-(_k378 * _k348) + 2.0 * _k349 * _k13) * _k360 + _k361 * _k379));
-    let _k381 = 0.014 * _k375;
-    let _k382 = 0.03745 * _k375;
-    let _k383 = -(0.16 * _k379);
-    let _k384 = base_z + _k376 + _k377 + _k23 + _k380 + _k381
-        - (base_z + _k377 + _k23 + _k381 + _k382 + _k383) + _k382 + _k383;
-    let _k385 = base_y + _k364 + _k367 - (base_y + _k364 + _k50 + _k369 + _k371 + _k372)
-        + _k50 + _k369 + _k370 + _k371 + _k372;
-    let _k386 = _k384 * _k368 - _k385 * _k375;
-    let _k387 = base_x + _k354 + _k34 + _k356 + _k357
-        - (base_x + _k354 + _k34 + _k357 + _k358 + _k359) + _k358 + _k359 + _k362;
-    let _k388 = -(_k368 * _k387) + _k355 * _k385;
-    let _k389 = base_z - (base_z + _k377 + _k23) + _k376 + _k377 + _k23 + _k380 + _k381
-        + _k382 + _k383;
-    let _k390 = 2.0 * _k48 * _k389 - 2.0 * _k373 * _k13;
-    let _k391 = base_wx + u_HL_HAA;
-    let _k392 = base_wz * _k351 - base_wy * _k350;
-    let _k393 = _k391 * _k348 + _k349 * _k392;
-    let _k394 = base_vx + _k97 - 0.014 * _k392;
-    let _k395 = _k394 * _k348;
-    let _k396 = -(0.1946 * base_wy);
-    let _k397 = base_vz - (_k78 + _k396);
-    let _k398 = _k397 * _k351;
-    let _k399 = base_vy - 0.1946 * base_wz;
-    let _k400 = -(_k399 * _k350);
-    let _k401 = _k398 + _k400 + 0.014 * _k391;
-    let _k402 = _k349 * _k401;
-    let _k403 = _k395 + _k402;
-    let _k404 = -(_k392 * _k348) + _k349 * _k391;
-    let _k405 = base_wy * _k351;
-    let _k406 = base_wz * _k350;
-    let _k407 = u_HL_HFE + _k405 + _k406;
-    let _k408 = _k399 * _k351;
-    let _k409 = _k397 * _k350;
-    let _k410 = _k408 + _k409;
-    let _k411 = 0.01169101578415 * _k410;
-    let _k412 = 1.609852873477455e-7 * _k393 + 0.0028754860404785 * _k403
-        + 0.0013868999621022783 * _k404 - 3.9595442777388946e-8 * _k407 + _k411;
-    let _k413 = _k405 + _k406;
-    let _k414 = base_wz_dot * _k351 - base_wy_dot * _k350 - u_HL_HAA * _k413;
-    let _k415 = base_vx_dot - 0.014 * _k414 + _k138 + _k139;
-    let _k416 = _k415 * _k349;
-    let _k417 = -(u_HL_HAA * _k410);
-    let _k418 = base_wx_dot + u_HL_HAA_dot;
-    let _k419 = base_vy_dot + _k89 - 0.1946 * base_wz_dot;
-    let _k420 = -(_k419 * _k350);
-    let _k421 = -(0.1946 * base_wy_dot);
-    let _k422 = base_vz_dot + _k84 - (_k421 + _k86);
-    let _k423 = _k351 * _k422;
-    let _k424 = _k417 + 0.014 * _k418 + _k420 + _k423;
-    let _k425 = -(_k424 * _k348);
-    let _k426 = -(u_HL_HFE * _k403);
-    let _k427 = _k416 + _k425 + _k426;
-    let _k428 = _k361 * _k404 - _k393 * _k360;
-    let _k429 = _k408 + 0.16 * _k404 + _k409;
-    let _k430 = 0.03763607 * _k429 + 0.0038482516772413 * _k428;
-    let _k431 = -(u_HL_HFE * _k393) - _k414 * _k348 + _k349 * _k418;
-    let _k432 = u_HL_HFE * _k404 + _k414 * _k349 + _k418 * _k348;
-    let _k433 = _k404 * _k360 + _k393 * _k361;
-    let _k434 = _k361 * _k431 - _k432 * _k360 - u_HL_KFE * _k433;
-    let _k435 = -(_k401 * _k348);
-    let _k436 = _k349 * _k394;
-    let _k437 = _k435 + _k436;
-    let _k438 = u_HL_HFE * _k437;
-    let _k439 = _k349 * _k424;
-    let _k440 = _k415 * _k348;
-    let _k441 = 0.03745 * _k431 + _k438 + _k439 + _k440;
-    let _k442 = base_wz_dot * _k350;
-    let _k443 = u_HL_HAA * _k392;
-    let _k444 = base_wy_dot * _k351;
-    let _k445 = u_HL_HFE_dot + _k442 + _k443 + _k444;
-    let _k446 = _k416 - (0.16 * _k445 + 0.03745 * _k432) + _k425 + _k426;
-    let _k447 = _k395 + 0.03745 * _k404 + _k402;
-    let _k448 = _k435 + _k436 - (0.16 * _k407 + 0.03745 * _k393);
-    let _k449 = -(_k360 * _k447) + _k361 * _k448;
-    let _k450 = _k441 * _k361 + _k446 * _k360 + u_HL_KFE * _k449;
-    let _k451 = u_HL_KFE + u_HL_HFE + _k405 + _k406;
-    let _k452 = -(0.0002972952667644 * _k433) + 0.03763607 * _k449
-        - 0.0038482516772413 * _k451;
-    let _k453 = _k428 * _k430 + 0.0002972952667644 * _k434 + 0.03763607 * _k450
-        - _k452 * _k451;
-    let _k454 = _k360 * _k453;
-    let _k455 = _k360 * _k448 + _k361 * _k447;
-    let _k456 = -(_k441 * _k360) - u_HL_KFE * _k455 + _k361 * _k446;
-    let _k457 = u_HL_KFE_dot + u_HL_HFE_dot + _k442 + _k443 + _k444;
-    let _k458 = _k432 * _k361 + _k360 * _k431 + u_HL_KFE * _k428;
-    let _k459 = 0.03763607 * _k455 + 0.0002972952667644 * _k428;
-    let _k460 = 0.03763607 * _k456 - _k433 * _k430 - 0.0038482516772413 * _k457
-        - 0.0002972952667644 * _k458 + _k459 * _k451;
-    let _k461 = _k460 * _k361;
-    let _k462 = _k454 + _k461;
-    let _k463 = 0.0005446477058047093 * _k428 + 0.0038482516772413 * _k429
-        + 0.0002972952667644 * _k455;
-    let _k464 = _k463 * _k433;
-    let _k465 = _k438 + _k439 + _k440;
-    let _k466 = -(_k459 * _k449);
-    let _k467 = 3.3497340042275575e-5 * _k458;
-    let _k468 = 0.0005426192213171667 * _k457;
-    let _k469 = _k452 * _k455;
-    let _k470 = 1.609852873477455e-7 * _k404 + 2.0453744565e-6 * _k410
-        + 8.590521094399053e-5 * _k393 + 0.0002730308797879413 * _k407
-        - 0.0028754860404785 * _k437;
-    let _k471 = -(0.01169101578415 * _k407) - 0.0028754860404785 * _k393
-        + 0.14853845 * _k437;
-    let _k472 = -(2.0453744565e-6 * _k407) + 0.14853845 * _k403
-        + 0.0028754860404785 * _k404;
-    let _k473 = -(0.0038482516772413 * _k456);
-    let _k474 = 3.3497340042275575e-5 * _k451 - 0.0002972952667644 * _k449
-        + 5.03848448754259e-6 * _k433;
-    let _k475 = -(_k428 * _k474);
-    let _k476 = -(_k384 * _k355) + _k387 * _k375;
-    let _k477 = 2.0 * _k363 * _k13 - _k32 * _k389;
-    let _k478 = _k374 * _k476 - _k477 * _k388;
-    let _k479 = base_z + _k376 + _k377 + _k23 + _k380 + _k381
-        - (base_z + _k377 + _k23 + _k381) + _k382 + _k383;
-    let _k480 = base_y + _k364 + _k367 + _k50 + _k369 + _k370 + _k371 + _k372
-        - (base_y + _k364 + _k50 + _k371);
-    let _k481 = _k368 * _k479 - _k480 * _k375;
-    let _k482 = base_x + _k354 + _k34 + _k356 + _k357 + _k358 + _k359
-        - (base_x + _k34 + _k358 + _k359) + _k362;
-    let _k483 = _k482 * _k375 - _k355 * _k479;
-    let _k484 = _k355 * _k480 - _k368 * _k482;
-    let _k485 = -(_k388 * _k483) + _k476 * _k484;
-    let _k486 = _k374 * _k483 - _k477 * _k484;
-    let _k487 = 1.0 / (-(_k478 * _k481) + _k485 * _k390 + _k486 * _k386);
-    let _k488 = ((_k393 * _k412 - 0.01169101578415 * _k427 - 0.16 * _k462 + _k464
-        - 2.0453744565e-6 * _k465 + _k466 + 0.0013320948074879001 * _k445 + _k467 + _k468
-        + _k469 - _k404 * _k470 + _k471 * _k403 - _k472 * _k437 + _k473
-        + 0.0002730308797879413 * _k432 - 3.9595442777388946e-8 * _k431) + (_k475)
-        - tau_HL_HFE) * _k487;
-    let _k489 = _k398 + _k400;
-    let _k490 = 0.14853845 * _k410;
-    let _k491 = 0.01169101578415 * _k404 + 2.0453744565e-6 * _k393 + _k490;
-    let _k492 = _k361 * _k453;
-    let _k493 = -(_k460 * _k360);
-    let _k494 = 0.0002730308797879413 * _k393 - 2.0453744565e-6 * _k403
-        - 0.01169101578415 * _k437 + 0.0013320948074879001 * _k407
-        - 3.9595442777388946e-8 * _k404;
-    let _k495 = _k419 * _k351;
-    let _k496 = u_HL_HAA * _k489;
-    let _k497 = _k350 * _k422;
-    let _k498 = _k495 + _k496 + _k497;
-    let _k499 = _k495 + _k496 + 0.16 * _k431 + _k497;
-    let _k500 = -(0.0038482516772413 * _k449) + 0.0005426192213171667 * _k451
-        + 3.3497340042275575e-5 * _k433;
-    let _k501 = 0.0038482516772413 * _k499 + _k451 * _k474 + _k459 * _k429
-        - _k433 * _k500 + 0.0005446477058047093 * _k434 + 0.0002972952667644 * _k450
-        - _k455 * _k430;
-    let _k502 = _k430 * _k449 - _k452 * _k429 - _k463 * _k451
-        + 5.03848448754259e-6 * _k458 - 0.0002972952667644 * _k456 + _k428 * _k500
-        + 3.3497340042275575e-5 * _k457;
-    let _k503 = -(7.02001578415e-5 * (_k442 + _k443 + _k444))
-        + (-(0.01169101578415 * _k413) + 0.0014853845 * _k391 + 0.14853845 * _k489)
-            * _k410
-        - (0.001332094779323094 * _k413 - 7.02001578415e-5 * _k391
-            - 0.01169101578415 * _k489) * _k392
-        + _k413 * (0.001346088624323094 * _k392 + _k98 + _k411)
-        - _k489 * (_k490 + 0.01169101578415 * _k392)
-        + 0.014
-            * (-((-(0.01169101578415 * _k445) + 0.14853845 * _k427 + _k454 + _k461
-                - 0.0028754860404785 * _k432 - _k491 * _k393 + _k407 * _k472) * _k348)
-                + _k349
-                    * (0.0028754860404785 * _k431 + _k491 * _k404 + _k492 + _k493
-                        - 2.0453744565e-6 * _k445 - _k407 * _k471 + 0.14853845 * _k465))
-        + 4.5093845e-5 * _k418
-        + _k348
-            * (-(0.03745 * _k462) + _k404 * _k494 + _k491 * _k437
-                + 2.0453744565e-6 * _k498 + 1.609852873477455e-7 * _k431 - _k471 * _k410
-                + 8.590521094399053e-5 * _k432 - 0.0028754860404785 * _k427
-                - _k407 * _k412 - _k501 * _k360 + 0.0002730308797879413 * _k445
-                + _k502 * _k361) + 0.0014853845 * (_k417 + _k420 + _k423)
-        + _k349
-            * (0.03745 * (_k492 + _k493) + _k472 * _k410
-                + 0.16
-                    * (0.03763607 * _k499 - _k459 * _k428 + _k433 * _k452
-                        + 0.0038482516772413 * _k434) + 0.01169101578415 * _k498
-                + _k502 * _k360 + 1.609852873477455e-7 * _k432 - _k491 * _k403
-                + 0.0013868999621022783 * _k431 + _k501 * _k361
-                + 0.0028754860404785 * _k465 - 3.9595442777388946e-8 * _k445
-                - _k393 * _k494 + _k407 * _k470);
-    let _k504 = (_k503 - tau_HL_HAA) * _k487;
-    let _k505 = (-tau_HL_KFE + (_k464 + _k466 + _k467 + _k468 + _k469 + _k473 + _k475))
-        * _k487;
-    let _k506 = (_k374 * _k386 - _k388 * _k390) * _k488
-        - (-(_k388 * _k481) + _k484 * _k386) * _k504
-        - (_k374 * _k481 - _k484 * _k390) * _k505;
-    let _k507 = _k504 * _k485 + _k486 * _k505 - _k478 * _k488;
-    let (_k508, _k509) = ::libm::sincos(HR_HAA);
-    let _k510 = _k44 * _k509 + 2.0 * _k45 * _k508;
-    let _k511 = 2.0 * _k16 * _k509 + _k508 * _k19;
-    let _k512 = -(0.03745 * _k511);
-    let (_k513, _k514) = ::libm::sincos(HR_HFE);
-    let _k515 = _k509 * _k19 - 2.0 * _k16 * _k508;
-    let _k516 = _k514 * _k515 + 2.0 * _k513 * _k13;
-    let _k517 = -(0.16 * _k516);
-    let _k518 = -(0.014 * _k511);
-    let _k519 = -(0.008 * _k511);
-    let (_k520, _k521) = ::libm::sincos(HR_KFE);
-    let _k522 = -(0.16
-        * (_k520 * (-(_k513 * _k515) + 2.0 * _k514 * _k13) + _k521 * _k516));
-    let _k523 = base_z + _k377 + _k512 + _k218
-        - (base_z + _k377 + _k512 + _k218 + _k517 + _k518) + _k517 + _k518 + _k519
-        + _k522;
-    let _k524 = -(0.014 * _k510);
-    let _k525 = -(0.03745 * _k510);
-    let _k526 = -(_k44 * _k508) + 2.0 * _k45 * _k509;
-    let _k527 = _k514 * _k526 + 2.0 * _k513 * _k48;
-    let _k528 = -(0.16 * _k527);
-    let _k529 = -(0.16 * (_k520 * (2.0 * _k514 * _k48 - _k513 * _k526) + _k521 * _k527));
-    let _k530 = -(0.008 * _k510);
-    let _k531 = base_y - (base_y + _k364 + _k524 + _k192 + _k525 + _k528) + _k364 + _k524
-        + _k529 + _k530 + _k192 + _k525 + _k528;
-    let _k532 = _k510 * _k523 - _k531 * _k511;
-    let _k533 = base_y - (base_y + _k364 + _k192) + _k364 + _k524 + _k529 + _k530 + _k192
-        + _k525 + _k528;
-    let _k534 = 2.0 * _k7 * _k508 + 2.0 * _k2 * _k509;
-    let _k535 = -(0.014 * _k534);
-    let _k536 = -(2.0 * _k2 * _k508) + 2.0 * _k7 * _k509;
-    let _k537 = _k536 * _k514 + _k513 * _k32;
-    let _k538 = -(0.16 * _k537);
-    let _k539 = -(0.008 * _k534);
-    let _k540 = -(0.03745 * _k534);
-    let _k541 = -(0.16 * (_k520 * (-(_k536 * _k513) + _k514 * _k32) + _k521 * _k537));
-    let _k542 = base_x + _k535 + _k359 + _k538 - (base_x + _k359 + _k212) + _k539 + _k540
-        + _k541 + _k212;
-    let _k543 = _k533 * _k32 - 2.0 * _k542 * _k48;
-    let _k544 = base_z + _k377 + _k512 + _k218 + _k517 + _k518 + _k519
-        - (base_z + _k377 + _k218 + _k518) + _k522;
-    let _k545 = base_x + _k535 + _k359 + _k538 - (base_x + _k535 + _k359 + _k212) + _k539
-        + _k540 + _k541 + _k212;
-    let _k546 = -(_k534 * _k544) + _k545 * _k511;
-    let _k547 = base_y - (base_y + _k364 + _k524 + _k192) + _k364 + _k524 + _k529 + _k530
-        + _k192 + _k525 + _k528;
-    let _k548 = _k547 * _k534 - _k545 * _k510;
-    let _k549 = base_z + _k377 + _k512 + _k218 - (base_z + _k377 + _k218) + _k517 + _k518
-        + _k519 + _k522;
-    let _k550 = 2.0 * _k542 * _k13 - _k549 * _k32;
-    let _k551 = -(_k543 * _k546) + _k548 * _k550;
-    let _k552 = 2.0 * _k549 * _k48 - 2.0 * _k533 * _k13;
-    let _k553 = base_x - (base_x + _k535 + _k359 + _k538 + _k540 + _k212) + _k535 + _k359
-        + _k538 + _k539 + _k540 + _k541 + _k212;
-    let _k554 = _k531 * _k534 - _k510 * _k553;
-    let _k555 = -(_k523 * _k534) + _k553 * _k511;
-    let _k556 = _k546 * _k554 - _k555 * _k548;
-    let _k557 = _k510 * _k544 - _k547 * _k511;
-    let _k558 = _k550 * _k554 - _k555 * _k543;
-    let _k559 = 1.0 / (_k532 * _k551 + _k552 * _k556 - _k557 * _k558);
-    let _k560 = -(_k419 * _k508);
-    let _k561 = base_vz_dot + _k84 - (_k421 + _k273);
-    let _k562 = _k561 * _k509;
-    let _k563 = base_vz - (_k245 + _k396);
-    let _k564 = _k563 * _k508;
-    let _k565 = _k399 * _k509;
-    let _k566 = _k564 + _k565;
-    let _k567 = -(u_HR_HAA * _k566);
-    let _k568 = base_wz * _k509 - base_wy * _k508;
-    let _k569 = u_HR_HAA * _k568;
-    let _k570 = base_wz_dot * _k508;
-    let _k571 = base_wy_dot * _k509;
-    let _k572 = base_wx_dot + u_HR_HAA_dot;
-    let _k573 = base_wy * _k509;
-    let _k574 = base_wz * _k508;
-    let _k575 = _k573 + _k574;
-    let _k576 = -(base_wy_dot * _k508) - u_HR_HAA * _k575 + base_wz_dot * _k509;
-    let _k577 = base_wx + u_HR_HAA;
-    let _k578 = _k514 * _k568 + _k577 * _k513;
-    let _k579 = _k514 * _k572 - _k513 * _k576 - u_HR_HFE * _k578;
-    let _k580 = -(_k513 * _k568) + _k577 * _k514;
-    let _k581 = _k514 * _k576 + _k513 * _k572 + u_HR_HFE * _k580;
-    let _k582 = _k563 * _k509;
-    let _k583 = -(_k399 * _k508);
-    let _k584 = _k582 - 0.014 * _k577 + _k583;
-    let _k585 = _k584 * _k514;
-    let _k586 = base_vx + 0.014 * _k568 + _k251;
-    let _k587 = _k586 * _k513;
-    let _k588 = _k585 + _k587;
-    let _k589 = u_HR_HFE + _k573 + _k574;
-    let _k590 = 0.14853845 * _k588 + 2.0453744565e-6 * _k589
-        - 0.0028754860404785 * _k580;
-    let _k591 = u_HR_HFE_dot + _k569 + _k570 + _k571;
-    let _k592 = 0.14853845 * _k566;
-    let _k593 = _k592 + 0.01169101578415 * _k580 - 2.0453744565e-6 * _k578;
-    let _k594 = _k586 * _k514;
-    let _k595 = -(_k584 * _k513);
-    let _k596 = _k594 + _k595;
-    let _k597 = -(0.0002730308797879413 * _k578) + 2.0453744565e-6 * _k588
-        - 3.9595442777388946e-8 * _k580 - 0.01169101578415 * _k596
-        + 0.0013320948074879001 * _k589;
-    let _k598 = -(0.0002730308797879413 * _k589) + 0.0028754860404785 * _k596
-        - 1.609852873477455e-7 * _k580 - 2.0453744565e-6 * _k566
-        + 8.590521094399053e-5 * _k578;
-    let _k599 = -(0.16 * _k589 - 0.03745 * _k578) + _k594 + _k595;
-    let _k600 = -(0.03745 * _k580) + _k585 + _k587;
-    let _k601 = _k520 * _k599 + _k521 * _k600;
-    let _k602 = 0.16 * _k580 + _k564 + _k565;
-    let _k603 = _k521 * _k580 - _k520 * _k578;
-    let _k604 = 0.03763607 * _k602 + 0.0038482516772413 * _k603;
-    let _k605 = u_HR_HFE + u_HR_KFE + _k573 + _k574;
-    let _k606 = -(_k520 * _k600) + _k521 * _k599;
-    let _k607 = _k578 * _k521 + _k520 * _k580;
-    let _k608 = 0.0002972952667644 * _k606 - 3.3497340042275575e-5 * _k605
-        + 5.03848448754259e-6 * _k607;
-    let _k609 = -(u_HR_KFE * _k607) + _k579 * _k521 - _k520 * _k581;
-    let _k610 = _k582 + _k583;
-    let _k611 = u_HR_HAA * _k610;
-    let _k612 = _k419 * _k509;
-    let _k613 = _k508 * _k561;
-    let _k614 = _k611 + _k612 + _k613 + 0.16 * _k579;
-    let _k615 = -(3.3497340042275575e-5 * _k607) - 0.0038482516772413 * _k606
-        + 0.0005426192213171667 * _k605;
-    let _k616 = -(0.0002972952667644 * _k603) + 0.03763607 * _k601;
-    let _k617 = base_vx_dot + _k268 + _k139 + 0.014 * _k576;
-    let _k618 = _k617 * _k514;
-    let _k619 = _k560 + _k562 - 0.014 * _k572 + _k567;
-    let _k620 = -(_k513 * _k619);
-    let _k621 = -(u_HR_HFE * _k588);
-    let _k622 = _k618 - (0.16 * _k591 - 0.03745 * _k581) + _k620 + _k621;
-    let _k623 = _k617 * _k513;
-    let _k624 = u_HR_HFE * _k596;
-    let _k625 = _k514 * _k619;
-    let _k626 = -(0.03745 * _k579) + _k623 + _k624 + _k625;
-    let _k627 = _k520 * _k622 + u_HR_KFE * _k606 + _k521 * _k626;
-    let _k628 = -(_k601 * _k604) + _k605 * _k608 + 0.0005446477058047093 * _k609
-        + 0.0038482516772413 * _k614 - _k615 * _k607 + _k602 * _k616
-        - 0.0002972952667644 * _k627;
-    let _k629 = u_HR_HFE_dot + u_HR_KFE_dot + _k569 + _k570 + _k571;
-    let _k630 = -(_k520 * _k626) + _k622 * _k521 - u_HR_KFE * _k601;
-    let _k631 = _k581 * _k521 + u_HR_KFE * _k603 + _k520 * _k579;
-    let _k632 = _k605 * _k616 - _k604 * _k607 - 0.0038482516772413 * _k629
-        + 0.03763607 * _k630 + 0.0002972952667644 * _k631;
-    let _k633 = -(_k520 * _k632);
-    let _k634 = 0.0002972952667644 * _k607 + 0.03763607 * _k606
-        - 0.0038482516772413 * _k605;
-    let _k635 = 0.03763607 * _k627 - 0.0002972952667644 * _k609 + _k603 * _k604
-        - _k605 * _k634;
-    let _k636 = _k521 * _k635;
-    let _k637 = _k611 + _k612 + _k613;
-    let _k638 = _k623 + _k624 + _k625;
-    let _k639 = -(0.0002972952667644 * _k601) + 0.0005446477058047093 * _k603
-        + 0.0038482516772413 * _k602;
-    let _k640 = _k606 * _k604 + 0.0002972952667644 * _k630 + _k603 * _k615
-        + 5.03848448754259e-6 * _k631 - _k639 * _k605 - 3.3497340042275575e-5 * _k629
-        - _k602 * _k634;
-    let _k641 = 0.0028754860404785 * _k578 + 0.14853845 * _k596
-        - 0.01169101578415 * _k589;
-    let _k642 = _k521 * _k632;
-    let _k643 = _k520 * _k635;
-    let _k644 = _k642 + _k643;
-    let _k645 = 0.01169101578415 * _k566;
-    let _k646 = -(1.609852873477455e-7 * _k578) + _k645 + 0.0013868999621022783 * _k580
-        - 0.0028754860404785 * _k588 - 3.9595442777388946e-8 * _k589;
-    let _k647 = _k618 + _k620 + _k621;
-    let _k648 = -(0.0014853845 * (_k560 + _k562 + _k567))
-        + 7.02001578415e-5 * (_k569 + _k570 + _k571)
-        + (0.0013868999621022783 * _k579 - 1.609852873477455e-7 * _k581 + _k590 * _k566
-            - 3.9595442777388946e-8 * _k591 - _k593 * _k588 - _k597 * _k578
-            + _k598 * _k589 + _k521 * _k628 - 0.03745 * (_k633 + _k636)
-            + 0.01169101578415 * _k637 - 0.0028754860404785 * _k638
-            + 0.16
-                * (0.0038482516772413 * _k609 + 0.03763607 * _k614 + _k607 * _k634
-                    - _k603 * _k616) + _k520 * _k640) * _k514
-        + _k566
-            * (-(0.0014853845 * _k577) + 0.14853845 * _k610 - 0.01169101578415 * _k575)
-        - _k610 * (0.01169101578415 * _k568 + _k592)
-        + _k513
-            * (_k597 * _k580 - 1.609852873477455e-7 * _k579
-                - 0.0002730308797879413 * _k591 - _k641 * _k566 - 2.0453744565e-6 * _k637
-                + 0.03745 * _k644 + _k596 * _k593 - _k589 * _k646 + _k640 * _k521
-                + 0.0028754860404785 * _k647 + 8.590521094399053e-5 * _k581
-                - _k520 * _k628)
-        - 0.014
-            * ((_k593 * _k580 - 0.0028754860404785 * _k579 + 0.14853845 * _k638 + _k633
-                - _k641 * _k589 + 2.0453744565e-6 * _k591 + _k636) * _k514
-                - _k513
-                    * (_k590 * _k589 + 0.14853845 * _k647 - 0.01169101578415 * _k591
-                        + _k642 - _k578 * _k593 + _k643 + 0.0028754860404785 * _k581))
-        - _k568
-            * (0.001332094779323094 * _k575 - 0.01169101578415 * _k610
-                + 7.02001578415e-5 * _k577)
-        + _k575 * (0.001346088624323094 * _k568 + _k314 + _k645) + 4.5093845e-5 * _k572;
-    let _k649 = _k559 * (-tau_HR_HAA + _k648);
-    let _k650 = _k601 * _k634;
-    let _k651 = 0.0005426192213171667 * _k629;
-    let _k652 = _k639 * _k607;
-    let _k653 = -(3.3497340042275575e-5 * _k631);
-    let _k654 = -(_k606 * _k616);
-    let _k655 = -(0.0038482516772413 * _k630);
-    let _k656 = -(_k603 * _k608);
-    let _k657 = _k559
-        * (-tau_HR_KFE + (_k650 + _k651 + _k652 + _k653 + _k654 + _k655 + _k656));
-    let _k658 = _k559
-        * ((_k650 - _k598 * _k580 + _k651 - 0.0002730308797879413 * _k581 + _k652
-            + _k578 * _k646 - 0.01169101578415 * _k647 + 0.0013320948074879001 * _k591
-            + _k653 + _k654 + _k641 * _k588 + _k655 - _k596 * _k590
-            - 3.9595442777388946e-8 * _k579 + 2.0453744565e-6 * _k638 - 0.16 * _k644)
-            + (_k656) - tau_HR_HFE);
-    let _k659 = -(_k649 * (-(_k548 * _k532) + _k557 * _k554))
-        - _k657 * (_k552 * _k548 - _k557 * _k543)
-        + (_k552 * _k554 - _k543 * _k532) * _k658;
-    let _k660 = _k657 * _k551 + _k649 * _k556 - _k558 * _k658;
-    _out[0] = ::libm::sqrt(_k186 * _k186 + _k187 * _k187)
-        / (_k184 * (_k70 * _k74 - _k43 * _k67) + (_k68 * _k43 - _k61 * _k74) * _k176
-            - _k185 * (_k68 * _k70 - _k61 * _k67));
-    _out[1] = ::libm::sqrt(_k346 * _k346 + _k347 * _k347)
-        / ((-(_k241 * _k226) + _k232 * _k228) * _k313
-            + (-(_k232 * _k237) + _k239 * _k226) * _k344
-            - (-(_k241 * _k237) + _k239 * _k228) * _k345);
-    _out[2] = ::libm::sqrt(_k506 * _k506 + _k507 * _k507)
-        / ((_k477 * _k481 - _k483 * _k390) * _k505
-            + _k504 * (_k386 * _k483 - _k476 * _k481)
-            - (_k477 * _k386 - _k476 * _k390) * _k488);
-    _out[3] = ::libm::sqrt(_k659 * _k659 + _k660 * _k660)
-        / ((-(_k546 * _k532) + _k557 * _k555) * _k649
-            - (-(_k550 * _k532) + _k552 * _k555) * _k658
-            + _k657 * (_k552 * _k546 - _k557 * _k550));
+    let _k2 = _k0 + _k1;
+    let _k3 = -(0.3892 * _k2);
+    let (_k4, _k5) = ::libm::sincos(HL_HFE);
+    let _k6 = base_qy * base_qz;
+    let _k7 = base_qx * base_qw;
+    let _k8 = _k6 - _k7;
+    let (_k9, _k10) = ::libm::sincos(HL_HAA);
+    let _k11 = base_qz * base_qz;
+    let _k12 = base_qx * base_qx;
+    let _k13 = 1.0 - 2.0 * (_k11 + _k12);
+    let _k14 = 2.0 * _k8 * _k10 - _k13 * _k9;
+    let (_k15, _k16) = ::libm::sincos(HL_KFE);
+    let _k17 = _k5 * _k14 + 2.0 * _k2 * _k4;
+    let _k18 = -(0.16 * ((2.0 * _k5 * _k2 - _k14 * _k4) * _k15 + _k17 * _k16));
+    let _k19 = 0.0875 * _k13;
+    let _k20 = 2.0 * _k8 * _k9 + _k13 * _k10;
+    let _k21 = 0.03745 * _k20;
+    let _k22 = 0.008 * _k20;
+    let _k23 = 0.014 * _k20;
+    let _k24 = -base_y;
+    let _k25 = -(0.16 * _k17);
+    let _k26 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 + _k24 + _k25;
+    let _k27 = base_qy * base_qw;
+    let _k28 = base_qx * base_qz;
+    let _k29 = -_k27 + _k28;
+    let _k30 = base_qy * base_qy;
+    let _k31 = 1.0 - 2.0 * (_k12 + _k30);
+    let _k32 = _k6 + _k7;
+    let _k33 = _k9 * _k31 + 2.0 * _k32 * _k10;
+    let _k34 = 0.008 * _k33;
+    let _k35 = -(0.3892 * _k29);
+    let _k36 = 0.175 * _k32;
+    let _k37 = -base_z;
+    let _k38 = _k10 * _k31 - 2.0 * _k32 * _k9;
+    let _k39 = _k5 * _k38 + 2.0 * _k29 * _k4;
+    let _k40 = -(0.16 * ((-(_k38 * _k4) + 2.0 * _k5 * _k29) * _k15 + _k16 * _k39));
+    let _k41 = 0.014 * _k33;
+    let _k42 = 0.03745 * _k33;
+    let _k43 = -(0.16 * _k39);
+    let _k44 = base_z + _k34 + _k35 + _k36 + _k37 + _k40 + _k41 + _k42 + _k43;
+    let _k45 = -(2.0 * _k26 * _k29) + 2.0 * _k44 * _k2;
+    let _k46 = 1.0 - 2.0 * (_k11 + _k30);
+    let _k47 = _k0 - _k1;
+    let _k48 = _k27 + _k28;
+    let _k49 = -(2.0 * _k47 * _k9) + 2.0 * _k48 * _k10;
+    let _k50 = _k5 * _k49 + _k46 * _k4;
+    let _k51 = -(0.16 * _k50);
+    let _k52 = 0.175 * _k47;
+    let _k53 = 2.0 * _k48 * _k9 + 2.0 * _k47 * _k10;
+    let _k54 = 0.008 * _k53;
+    let _k55 = 0.03745 * _k53;
+    let _k56 = 0.014 * _k53;
+    let _k57 = -(0.1946 * _k46);
+    let _k58 = -base_x;
+    let _k59 = -(0.16 * ((_k5 * _k46 - _k4 * _k49) * _k15 + _k50 * _k16));
+    let _k60 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57 + _k58 + _k59;
+    let _k61 = -(_k44 * _k46) + 2.0 * _k29 * _k60;
+    let _k62 = 4.0 * _k8 * _k48;
+    let _k63 = 2.0 * _k46 * _k2;
+    let (_k64, _k65) = ::libm::sincos(HR_HAA);
+    let _k66 = 2.0 * _k48 * _k64 + 2.0 * _k47 * _k65;
+    let _k67 = -(0.014 * _k66);
+    let _k68 = -(2.0 * _k47 * _k64) + 2.0 * _k48 * _k65;
+    let (_k69, _k70) = ::libm::sincos(HR_HFE);
+    let _k71 = _k68 * _k70 + _k69 * _k46;
+    let _k72 = -(0.16 * _k71);
+    let _k73 = -(0.008 * _k66);
+    let _k74 = -(0.03745 * _k66);
+    let (_k75, _k76) = ::libm::sincos(HR_KFE);
+    let _k77 = -(0.16 * (_k75 * (-(_k68 * _k69) + _k70 * _k46) + _k76 * _k71));
+    let _k78 = -(0.175 * _k47);
+    let _k79 = base_x + _k67 + _k57 + _k72 + _k73 + _k74 + _k58 + _k77 + _k78;
+    let _k80 = _k13 * _k65 + 2.0 * _k8 * _k64;
+    let _k81 = -(0.014 * _k80);
+    let _k82 = -(_k13 * _k64) + 2.0 * _k8 * _k65;
+    let _k83 = _k70 * _k82 + 2.0 * _k69 * _k2;
+    let _k84 = -(0.16 * (_k75 * (2.0 * _k70 * _k2 - _k69 * _k82) + _k76 * _k83));
+    let _k85 = -(0.008 * _k80);
+    let _k86 = -(0.0875 * _k13);
+    let _k87 = -(0.03745 * _k80);
+    let _k88 = -(0.16 * _k83);
+    let _k89 = base_y + _k3 + _k81 + _k84 + _k85 + _k24 + _k86 + _k87 + _k88;
+    let _k90 = -(2.0 * _k79 * _k2) + _k89 * _k46;
+    let _k91 = 4.0 * _k32 * _k32;
+    let _k92 = base_y - (base_y + _k3 + _k81 + _k86) + _k3 + _k81 + _k84 + _k85 + _k86
+        + _k87 + _k88;
+    let _k93 = base_x + _k67 + _k57 + _k72 - (base_x + _k67 + _k57 + _k78) + _k73 + _k74
+        + _k77 + _k78;
+    let _k94 = _k92 * _k66 - _k93 * _k80;
+    let _k95 = base_y - (base_y + _k3 + _k81 + _k86 + _k87 + _k88) + _k3 + _k81 + _k84
+        + _k85 + _k86 + _k87 + _k88;
+    let _k96 = base_x - (base_x + _k67 + _k57 + _k72 + _k74 + _k78) + _k67 + _k57 + _k72
+        + _k73 + _k74 + _k77 + _k78;
+    let _k97 = _k95 * _k66 - _k80 * _k96;
+    let _k98 = 4.0 * _k29 * _k29;
+    let _k99 = 2.0 * _k89 * _k47 - _k13 * _k79;
+    let _k100 = base_y - (base_y + _k3 + _k86) + _k3 + _k81 + _k84 + _k85 + _k86 + _k87
+        + _k88;
+    let _k101 = base_x + _k67 + _k57 + _k72 - (base_x + _k57 + _k78) + _k73 + _k74 + _k77
+        + _k78;
+    let _k102 = _k100 * _k46 - 2.0 * _k101 * _k2;
+    let _k103 = 2.0 * _k89 * _k48 - 2.0 * _k8 * _k79;
+    let _k104 = _k31 * _k31;
+    let _k105 = 1.0
+        / (_k90 * _k90 + _k91 + _k94 * _k94 + _k97 * _k97 + _k98 + _k99 * _k99
+            + _k102 * _k102 + _k103 * _k103 + _k104);
+    let _k106 = _k44 * _k13 - 2.0 * _k32 * _k26;
+    let _k107 = 2.0 * _k46 * _k29;
+    let _k108 = 2.0 * _k48 * _k31;
+    let _k109 = 4.0 * _k32 * _k47;
+    let _k110 = 2.0 * _k44 * _k8 - _k26 * _k31;
+    let _k111 = _k106 * _k99 + _k107 + _k108 + _k109 + _k45 * _k90 + _k103 * _k110;
+    let _k112 = _k105 * _k111;
+    let _k113 = 4.0 * _k2 * _k29;
+    let _k114 = 2.0 * _k8 * _k31;
+    let _k115 = 2.0 * _k32 * _k13;
+    let _k116 = -(2.0 * _k44 * _k48) + _k31 * _k60;
+    let _k117 = -(2.0 * _k44 * _k47) + 2.0 * _k32 * _k60;
+    let _k118 = _k113 + _k114 + _k115 + _k103 * _k116 + _k117 * _k99 + _k61 * _k90;
+    let _k119 = 4.0 * _k8 * _k8;
+    let _k120 = 4.0 * _k2 * _k2;
+    let _k121 = 2.0 * _k32 * _k65 + _k64 * _k31;
+    let _k122 = -(0.03745 * _k121);
+    let _k123 = -(0.175 * _k32);
+    let _k124 = _k65 * _k31 - 2.0 * _k32 * _k64;
+    let _k125 = _k70 * _k124 + 2.0 * _k69 * _k29;
+    let _k126 = -(0.16 * _k125);
+    let _k127 = -(0.014 * _k121);
+    let _k128 = -(0.008 * _k121);
+    let _k129 = -(0.16 * (_k75 * (-(_k69 * _k124) + 2.0 * _k70 * _k29) + _k76 * _k125));
+    let _k130 = base_z + _k35 + _k122 + _k123 + _k37 + _k126 + _k127 + _k128 + _k129;
+    let _k131 = -(2.0 * _k48 * _k130) + _k79 * _k31;
+    let _k132 = base_z + _k35 + _k122 + _k123
+        - (base_z + _k35 + _k122 + _k123 + _k126 + _k127) + _k126 + _k127 + _k128
+        + _k129;
+    let _k133 = -(_k132 * _k66) + _k96 * _k121;
+    let _k134 = -(2.0 * _k47 * _k130) + 2.0 * _k32 * _k79;
+    let _k135 = base_z + _k35 + _k122 + _k123 - (base_z + _k35 + _k123) + _k126 + _k127
+        + _k128 + _k129;
+    let _k136 = 2.0 * _k101 * _k29 - _k135 * _k46;
+    let _k137 = -(_k46 * _k130) + 2.0 * _k79 * _k29;
+    let _k138 = base_z + _k35 + _k122 + _k123 + _k126 + _k127 + _k128
+        - (base_z + _k35 + _k123 + _k127) + _k129;
+    let _k139 = -(_k66 * _k138) + _k93 * _k121;
+    let _k140 = _k133 * _k97 + _k113 + _k99 * _k134 + _k114 + _k136 * _k102
+        + _k137 * _k90 + _k115 + _k94 * _k139 + _k103 * _k131;
+    let _k141 = _k105 * _k140;
+    let _k142 = _k13 * _k13;
+    let _k143 = 1.0
+        / (_k119 + _k120 + _k131 * _k131 - _k141 * _k140 + _k142 + _k134 * _k134
+            + _k139 * _k139 + _k136 * _k136 + _k137 * _k137 + _k133 * _k133);
+    let _k144 = 2.0 * _k13 * _k47;
+    let _k145 = _k62 + _k63 + _k110 * _k131 + _k144 + _k45 * _k137 + _k106 * _k134
+        - _k141 * _k111;
+    let _k146 = _k143 * _k145;
+    let _k147 = _k119 + _k120 + _k142 + _k131 * _k116 + _k117 * _k134 + _k61 * _k137
+        - _k141 * _k118;
+    let _k148 = _k26 * _k46 - 2.0 * _k2 * _k60;
+    let _k149 = -(_k13 * _k60) + 2.0 * _k26 * _k47;
+    let _k150 = 2.0 * _k26 * _k48 - 2.0 * _k8 * _k60;
+    let _k151 = _k148 * _k90 + _k91 + _k149 * _k99 + _k98 + _k103 * _k150 + _k104;
+    let _k152 = _k105 * _k151;
+    let _k153 = base_z + _k34 + _k35 + _k36 + _k40 + _k41
+        - (base_z + _k35 + _k36 + _k41 + _k42 + _k43) + _k42 + _k43;
+    let _k154 = base_x + _k51 + _k52 + _k54 + _k55
+        - (base_x + _k51 + _k52 + _k55 + _k56 + _k57) + _k56 + _k57 + _k59;
+    let _k155 = -(_k153 * _k53) + _k154 * _k33;
+    let _k156 = base_y + _k3 + _k18 - (base_y + _k3 + _k19 + _k21 + _k23 + _k25) + _k19
+        + _k21 + _k22 + _k23 + _k25;
+    let _k157 = -(_k20 * _k154) + _k53 * _k156;
+    let _k158 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 + _k25
+        - (base_y + _k3 + _k19 + _k23);
+    let _k159 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57
+        - (base_x + _k52 + _k56 + _k57) + _k59;
+    let _k160 = _k53 * _k158 - _k20 * _k159;
+    let _k161 = base_z + _k34 + _k35 + _k36 + _k40 + _k41 - (base_z + _k35 + _k36 + _k41)
+        + _k42 + _k43;
+    let _k162 = _k159 * _k33 - _k53 * _k161;
+    let _k163 = _k148 * _k137 + _k113 + _k150 * _k131 - _k152 * _k140 + _k114
+        + _k149 * _k134 + _k115;
+    let _k164 = _k163 * _k143;
+    let _k165 = _k80 * _k138 - _k92 * _k121;
+    let _k166 = -(_k89 * _k31) + 2.0 * _k8 * _k130;
+    let _k167 = -(2.0 * _k32 * _k89) + _k13 * _k130;
+    let _k168 = _k80 * _k132 - _k95 * _k121;
+    let _k169 = -(2.0 * _k89 * _k29) + 2.0 * _k2 * _k130;
+    let _k170 = 2.0 * _k135 * _k2 - 2.0 * _k100 * _k29;
+    let _k171 = _k165 * _k94 + _k107 + _k108 + _k169 * _k90 + _k170 * _k102
+        + _k97 * _k168 + _k109 + _k103 * _k166 + _k167 * _k99;
+    let _k172 = _k105 * _k171;
+    let _k173 = _k62 + _k63 + _k165 * _k139 + _k131 * _k166 + _k144 + _k167 * _k134
+        + _k133 * _k168 - _k172 * _k140 + _k169 * _k137 + _k170 * _k136;
+    let _k174 = _k173 * _k143;
+    let _k175 = _k62 + _k63 + _k144 - _k147 * _k174 + _k116 * _k166 + _k169 * _k61
+        + _k117 * _k167 - _k172 * _k118;
+    let _k176 = _k46 * _k46;
+    let _k177 = 4.0 * _k47 * _k47;
+    let _k178 = 4.0 * _k48 * _k48;
+    let _k179 = 1.0
+        / (_k170 * _k170 + _k168 * _k168 - _k173 * _k174 + _k176 + _k167 * _k167
+            + _k166 * _k166 + _k177 + _k165 * _k165 + _k178 - _k172 * _k171
+            + _k169 * _k169);
+    let _k180 = _k107 - _k163 * _k174 + _k108 + _k149 * _k167 + _k169 * _k148 + _k109
+        + _k150 * _k166 - _k172 * _k151;
+    let _k181 = _k179 * _k180;
+    let _k182 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57 - (base_x + _k52 + _k57)
+        + _k59;
+    let _k183 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 - (base_y + _k3 + _k19)
+        + _k25;
+    let _k184 = -(2.0 * _k182 * _k2) + _k183 * _k46;
+    let _k185 = base_z - (base_z + _k35 + _k36) + _k34 + _k35 + _k36 + _k40 + _k41 + _k42
+        + _k43;
+    let _k186 = 2.0 * _k182 * _k29 - _k46 * _k185;
+    let _k187 = _k113 - _k152 * _k118 + _k149 * _k117 + _k114 + _k155 * _k157
+        + _k150 * _k116 + _k115 + _k160 * _k162 - _k147 * _k164 - _k175 * _k181
+        + _k184 * _k186 + _k61 * _k148;
+    let _k188 = 1.0
+        / (_k149 * _k149 + _k157 * _k157 + _k91 + _k148 * _k148 - _k163 * _k164
+            + _k150 * _k150 - _k181 * _k180 + _k98 - _k152 * _k151 + _k184 * _k184
+            + _k160 * _k160 + _k104);
+    let _k189 = _k20 * _k161 - _k158 * _k33;
+    let _k190 = _k106 * _k167 + _k176 + _k177 - _k174 * _k145 - _k172 * _k111
+        + _k45 * _k169 + _k178 + _k110 * _k166;
+    let _k191 = _k190 * _k179;
+    let _k192 = _k153 * _k20 - _k156 * _k33;
+    let _k193 = 2.0 * _k2 * _k185 - 2.0 * _k183 * _k29;
+    let _k194 = _k160 * _k189 + _k107 - _k191 * _k180 + _k106 * _k149 - _k152 * _k111
+        + _k108 - _k164 * _k145 + _k157 * _k192 + _k184 * _k193 + _k45 * _k148 + _k109
+        + _k150 * _k110;
+    let _k195 = _k188 * _k194;
+    let _k196 = _k45 * _k61 + _k62 + _k63 - _k112 * _k118 - _k146 * _k147 + _k110 * _k116
+        - _k187 * _k195 + _k162 * _k189 + _k186 * _k193 + _k155 * _k192 + _k144
+        + _k106 * _k117 - _k175 * _k191;
+    let _k197 = _k105 * _k118;
+    let _k198 = _k188 * _k187;
+    let _k199 = _k147 * _k143;
+    let _k200 = _k175 * _k179;
+    let _k201 = 1.0
+        / (-(_k197 * _k118) - _k187 * _k198 + _k117 * _k117 + _k119 + _k186 * _k186
+            - _k147 * _k199 + _k116 * _k116 + _k120 - _k175 * _k200 + _k155 * _k155
+            + _k142 + _k162 * _k162 + _k61 * _k61);
+    let _k202 = _k196 * _k201;
+    let _k203 = 1.0
+        / (-(_k196 * _k202) + _k110 * _k110 + _k45 * _k45 + _k192 * _k192 + _k189 * _k189
+            - _k146 * _k145 + _k176 + _k177 - _k194 * _k195 - _k190 * _k191
+            + _k193 * _k193 + _k106 * _k106 + _k178 - _k112 * _k111);
+    let _k204 = 0.1946 * _k46;
+    let (_k205, _k206) = ::libm::sincos(FL_KFE);
+    let (_k207, _k208) = ::libm::sincos(FL_HFE);
+    let (_k209, _k210) = ::libm::sincos(FL_HAA);
+    let _k211 = -(2.0 * _k47 * _k209) + 2.0 * _k48 * _k210;
+    let _k212 = _k207 * _k46 + _k208 * _k211;
+    let _k213 = -(0.16 * (_k206 * _k212 + _k205 * (_k208 * _k46 - _k207 * _k211)));
+    let _k214 = -(0.16 * _k212);
+    let _k215 = 2.0 * _k47 * _k210 + 2.0 * _k48 * _k209;
+    let _k216 = 0.014 * _k215;
+    let _k217 = 0.03745 * _k215;
+    let _k218 = 0.008 * _k215;
+    let _k219 = base_x + _k204 + _k52 + _k213 + _k214 + _k216 + _k58 + _k217 + _k218;
+    let _k220 = -(2.0 * _k32 * _k209) + _k210 * _k31;
+    let _k221 = 2.0 * _k207 * _k29 + _k220 * _k208;
+    let _k222 = -(0.16 * (_k205 * (2.0 * _k208 * _k29 - _k207 * _k220) + _k221 * _k206));
+    let _k223 = 2.0 * _k32 * _k210 + _k209 * _k31;
+    let _k224 = 0.008 * _k223;
+    let _k225 = 0.014 * _k223;
+    let _k226 = 0.03745 * _k223;
+    let _k227 = -(0.16 * _k221);
+    let _k228 = 0.3892 * _k29;
+    let _k229 = base_z + _k222 + _k36 + _k224 + _k37 + _k225 + _k226 + _k227 + _k228;
+    let _k230 = 2.0 * _k32 * _k219 - 2.0 * _k47 * _k229;
+    let _k231 = -(2.0 * _k48 * _k229) + _k219 * _k31;
+    let _k232 = 2.0 * _k219 * _k29 - _k46 * _k229;
+    let _k233 = _k113 + _k230 * _k99 + _k103 * _k231 + _k114 + _k232 * _k90 + _k115;
+    let _k234 = _k105 * _k233;
+    let _k235 = _k119 + _k120 + _k230 * _k134 + _k142 - _k234 * _k140 + _k232 * _k137
+        + _k231 * _k131;
+    let _k236 = _k62 + _k63 - _k235 * _k174 + _k230 * _k167 + _k144 - _k234 * _k171
+        + _k169 * _k232 + _k231 * _k166;
+    let _k237 = _k232 * _k148 + _k113 + _k114 - _k181 * _k236 + _k150 * _k231
+        - _k234 * _k151 + _k115 + _k149 * _k230 - _k235 * _k164;
+    let _k238 = _k237 * _k188;
+    let _k239 = _k179 * _k236;
+    let _k240 = _k235 * _k143;
+    let _k241 = -(_k187 * _k238) + _k119 + _k230 * _k117 + _k120 - _k234 * _k118
+        + _k232 * _k61 + _k142 - _k175 * _k239 + _k231 * _k116 - _k147 * _k240;
+    let _k242 = _k241 * _k201;
+    let _k243 = -(_k191 * _k236) - _k238 * _k194 + _k62 + _k63 + _k45 * _k232 + _k144
+        + _k106 * _k230 - _k234 * _k111 + _k110 * _k231 - _k242 * _k196 - _k146 * _k235;
+    let _k244 = _k203 * _k243;
+    let (_k245, _k246) = ::libm::sincos(FR_HAA);
+    let _k247 = 2.0 * _k8 * _k245 + _k246 * _k13;
+    let _k248 = -(0.03745 * _k247);
+    let _k249 = 0.3892 * _k2;
+    let _k250 = -(0.014 * _k247);
+    let _k251 = -(_k13 * _k245) + 2.0 * _k246 * _k8;
+    let (_k252, _k253) = ::libm::sincos(FR_HFE);
+    let _k254 = _k251 * _k253 + 2.0 * _k252 * _k2;
+    let (_k255, _k256) = ::libm::sincos(FR_KFE);
+    let _k257 = -(0.16
+        * (_k254 * _k256 + (-(_k251 * _k252) + 2.0 * _k253 * _k2) * _k255));
+    let _k258 = -(0.16 * _k254);
+    let _k259 = -(0.008 * _k247);
+    let _k260 = base_y + _k248 + _k249 + _k250 + _k257 + _k258 + _k259 + _k24 + _k86;
+    let _k261 = _k246 * _k31 - 2.0 * _k32 * _k245;
+    let _k262 = 2.0 * _k252 * _k29 + _k253 * _k261;
+    let _k263 = -(0.16 * _k262);
+    let _k264 = 2.0 * _k32 * _k246 + _k245 * _k31;
+    let _k265 = -(0.008 * _k264);
+    let _k266 = -(0.16 * (_k262 * _k256 + (2.0 * _k253 * _k29 - _k252 * _k261) * _k255));
+    let _k267 = -(0.014 * _k264);
+    let _k268 = -(0.03745 * _k264);
+    let _k269 = base_z + _k263 + _k123 + _k265 + _k37 + _k266 + _k267 + _k268 + _k228;
+    let _k270 = -(2.0 * _k260 * _k29) + 2.0 * _k269 * _k2;
+    let _k271 = 2.0 * _k269 * _k8 - _k260 * _k31;
+    let _k272 = _k269 * _k13 - 2.0 * _k32 * _k260;
+    let _k273 = _k103 * _k271 + _k107 + _k108 + _k272 * _k99 + _k90 * _k270 + _k109;
+    let _k274 = _k105 * _k273;
+    let _k275 = _k62 + _k63 - _k274 * _k140 + _k144 + _k272 * _k134 + _k131 * _k271
+        + _k137 * _k270;
+    let _k276 = _k275 * _k143;
+    let _k277 = base_y + _k248 + _k249 - (base_y + _k249 + _k86) + _k250 + _k257 + _k258
+        + _k259 + _k86;
+    let _k278 = 2.0 * _k48 * _k245 + 2.0 * _k246 * _k47;
+    let _k279 = -(0.03745 * _k278);
+    let _k280 = -(2.0 * _k47 * _k245) + 2.0 * _k246 * _k48;
+    let _k281 = _k253 * _k280 + _k252 * _k46;
+    let _k282 = -(0.16 * _k281);
+    let _k283 = -(0.008 * _k278);
+    let _k284 = -(0.16 * (_k256 * _k281 + _k255 * (_k253 * _k46 - _k252 * _k280)));
+    let _k285 = -(0.014 * _k278);
+    let _k286 = base_x + _k204 + _k279 + _k282 + _k283 + _k284 + _k285 + _k78
+        - (base_x + _k204 + _k78);
+    let _k287 = _k46 * _k277 - 2.0 * _k2 * _k286;
+    let _k288 = base_z + _k263 + _k123 + _k265 - (base_z + _k123 + _k228) + _k266 + _k267
+        + _k268 + _k228;
+    let _k289 = -(2.0 * _k277 * _k29) + 2.0 * _k288 * _k2;
+    let _k290 = base_x + _k204 + _k279 + _k282 + _k283 + _k284 + _k285 + _k58 + _k78;
+    let _k291 = 2.0 * _k260 * _k47 - _k290 * _k13;
+    let _k292 = -(2.0 * _k290 * _k8) + 2.0 * _k48 * _k260;
+    let _k293 = _k260 * _k46 - 2.0 * _k290 * _k2;
+    let _k294 = _k91 + _k98 + _k291 * _k99 + _k103 * _k292 + _k293 * _k90 + _k104;
+    let _k295 = _k105 * _k294;
+    let _k296 = _k113 + _k131 * _k292 + _k114 - _k295 * _k140 + _k293 * _k137 + _k115
+        + _k291 * _k134;
+    let _k297 = _k107 + _k291 * _k167 - _k295 * _k171 + _k108 + _k293 * _k169
+        - _k296 * _k174 + _k109 + _k292 * _k166;
+    let _k298 = _k91 - _k151 * _k295 - _k296 * _k164 + _k98 + _k150 * _k292
+        - _k181 * _k297 + _k149 * _k291 + _k293 * _k148 + _k104;
+    let _k299 = _k176 + _k177 - _k275 * _k174 - _k274 * _k171 + _k169 * _k270
+        + _k271 * _k166 + _k272 * _k167 + _k178;
+    let _k300 = _k107 + _k108 - _k274 * _k151 + _k109 + _k148 * _k270 - _k181 * _k299
+        + _k149 * _k272 - _k163 * _k276 + _k150 * _k271;
+    let _k301 = _k188 * _k300;
+    let _k302 = _k179 * _k299;
+    let _k303 = _k62 + _k63 - _k147 * _k276 + _k272 * _k117 - _k302 * _k175 + _k144
+        - _k274 * _k118 + _k271 * _k116 + _k61 * _k270 - _k187 * _k301;
+    let _k304 = _k201 * _k303;
+    let _k305 = _k298 * _k188;
+    let _k306 = _k179 * _k297;
+    let _k307 = -(_k118 * _k295) + _k113 - _k187 * _k305 + _k114 + _k292 * _k116
+        - _k296 * _k199 + _k115 + _k117 * _k291 - _k175 * _k306 + _k293 * _k61;
+    let _k308 = base_x + _k204 - (base_x + _k204 + _k279 + _k282 + _k285 + _k78) + _k279
+        + _k282 + _k283 + _k284 + _k285 + _k78;
+    let _k309 = base_y + _k248 + _k249 + _k250 + _k257 + _k258 + _k259 + _k86
+        - (base_y + _k248 + _k249 + _k250 + _k258 + _k86);
+    let _k310 = -(_k308 * _k247) + _k309 * _k278;
+    let _k311 = base_z + _k263 + _k123 + _k265 + _k266 + _k267
+        - (base_z + _k263 + _k123 + _k267 + _k268 + _k228) + _k268 + _k228;
+    let _k312 = -(_k309 * _k264) + _k311 * _k247;
+    let _k313 = _k106 * _k272 + _k176 + _k177 - _k191 * _k299 + _k110 * _k271
+        - _k304 * _k196 - _k300 * _k195 - _k274 * _k111 + _k178 + _k45 * _k270
+        - _k276 * _k145;
+    let _k314 = _k313 * _k203;
+    let _k315 = _k106 * _k291 - _k307 * _k202 + _k107 - _k295 * _k111 + _k108
+        - _k298 * _k195 - _k191 * _k297 + _k110 * _k292 + _k109 + _k293 * _k45
+        - _k296 * _k146;
+    let _k316 = base_z + _k263 + _k123 + _k265 + _k266 + _k267
+        - (base_z + _k123 + _k267 + _k228) + _k268 + _k228;
+    let _k317 = base_y + _k248 + _k249 + _k250 + _k257 + _k258 + _k259 + _k86
+        - (base_y + _k249 + _k250 + _k86);
+    let _k318 = _k316 * _k247 - _k264 * _k317;
+    let _k319 = base_x + _k204 + _k279 + _k282 + _k283 + _k284 + _k285 + _k78
+        - (base_x + _k204 + _k285 + _k78);
+    let _k320 = _k317 * _k278 - _k319 * _k247;
+    let _k321 = _k287 * _k289 - _k295 * _k273 - _k296 * _k276 + _k272 * _k291 + _k107
+        + _k108 + _k271 * _k292 - _k298 * _k301 + _k293 * _k270 + _k109 - _k304 * _k307
+        + _k310 * _k312 - _k314 * _k315 + _k318 * _k320 - _k306 * _k299;
+    let _k322 = -(_k233 * _k295) + _k231 * _k292 - _k298 * _k238 + _k113 + _k293 * _k232
+        + _k114 - _k242 * _k307 - _k296 * _k240 + _k115 - _k239 * _k297 + _k230 * _k291
+        - _k244 * _k315;
+    let _k323 = _k203 * _k315;
+    let _k324 = _k201 * _k307;
+    let _k325 = _k296 * _k143;
+    let _k326 = 1.0
+        / (_k287 * _k287 + _k91 - _k298 * _k305 + _k293 * _k293 - _k306 * _k297 + _k98
+            - _k295 * _k294 + _k310 * _k310 + _k292 * _k292 - _k323 * _k315
+            + _k320 * _k320 + _k291 * _k291 - _k324 * _k307 - _k296 * _k325 + _k104);
+    let _k327 = _k322 * _k326;
+    let _k328 = -(_k316 * _k278) + _k264 * _k319;
+    let _k329 = _k308 * _k264 - _k311 * _k278;
+    let _k330 = -(2.0 * _k269 * _k47) + 2.0 * _k290 * _k32;
+    let _k331 = -(2.0 * _k269 * _k48) + _k290 * _k31;
+    let _k332 = 2.0 * _k290 * _k29 - _k269 * _k46;
+    let _k333 = _k113 + _k114 + _k115 + _k332 * _k90 + _k103 * _k331 + _k330 * _k99;
+    let _k334 = _k105 * _k333;
+    let _k335 = _k119 + _k131 * _k331 + _k332 * _k137 + _k120 - _k334 * _k140 + _k142
+        + _k330 * _k134;
+    let _k336 = _k335 * _k143;
+    let _k337 = 2.0 * _k29 * _k286 - _k288 * _k46;
+    let _k338 = _k169 * _k332 - _k334 * _k171 + _k330 * _k167 + _k62 + _k63
+        - _k335 * _k174 + _k144 + _k331 * _k166;
+    let _k339 = _k330 * _k149 + _k113 - _k338 * _k181 + _k114 + _k332 * _k148 + _k115
+        - _k335 * _k164 - _k334 * _k151 + _k150 * _k331;
+    let _k340 = _k339 * _k188;
+    let _k341 = _k338 * _k179;
+    let _k342 = _k119 + _k120 + _k330 * _k117 + _k332 * _k61 + _k142 - _k175 * _k341
+        - _k147 * _k336 + _k331 * _k116 - _k187 * _k340 - _k334 * _k118;
+    let _k343 = _k110 * _k331 + _k62 + _k63 - _k334 * _k111 + _k144 - _k342 * _k202
+        - _k340 * _k194 + _k330 * _k106 - _k335 * _k146 + _k45 * _k332 - _k338 * _k191;
+    let _k344 = _k203 * _k343;
+    let _k345 = _k342 * _k201;
+    let _k346 = -(_k338 * _k306) - _k342 * _k324 - _k344 * _k315 + _k113 - _k296 * _k336
+        + _k328 * _k320 + _k114 + _k287 * _k337 + _k310 * _k329 + _k115 - _k333 * _k295
+        + _k293 * _k332 - _k298 * _k340 + _k292 * _k331 + _k330 * _k291;
+    let _k347 = _k346 * _k326;
+    let _k348 = 1.0
+        / (_k328 * _k328 + _k119 + _k120 + _k142 + _k329 * _k329 + _k330 * _k330
+            - _k335 * _k336 + _k337 * _k337 - _k339 * _k340 - _k344 * _k343
+            - _k338 * _k341 - _k334 * _k333 + _k332 * _k332 - _k342 * _k345
+            + _k331 * _k331 - _k346 * _k347);
+    let _k349 = -(_k321 * _k347) + _k62 + _k63 + _k289 * _k337 + _k271 * _k331
+        - _k302 * _k338 + _k312 * _k329 + _k144 + _k332 * _k270 - _k335 * _k276
+        + _k318 * _k328 - _k314 * _k343 - _k342 * _k304 - _k340 * _k300 - _k274 * _k333
+        + _k330 * _k272;
+    let _k350 = _k348 * _k349;
+    let _k351 = -(_k237 * _k340) + _k231 * _k331 + _k119 + _k332 * _k232 + _k120
+        - _k242 * _k342 + _k142 - _k244 * _k343 - _k234 * _k333 - _k235 * _k336
+        - _k346 * _k327 - _k338 * _k239 + _k330 * _k230;
+    let _k352 = _k232 * _k270 + _k62 + _k63 - _k235 * _k276 + _k231 * _k271
+        - _k321 * _k327 + _k144 - _k242 * _k303 + _k272 * _k230 - _k239 * _k299
+        - _k238 * _k300 - _k350 * _k351 - _k234 * _k273 - _k243 * _k314;
+    let _k353 = _k321 * _k326;
+    let _k354 = 1.0
+        / ((-(_k304 * _k303) - _k350 * _k349 + _k270 * _k270 + _k312 * _k312 + _k176
+            + _k177 - _k302 * _k299 - _k275 * _k276 + _k318 * _k318 + _k271 * _k271
+            + _k272 * _k272 + _k289 * _k289 - _k274 * _k273 - _k321 * _k353
+            - _k313 * _k314 + _k178) + (-(_k301 * _k300)));
+    let _k355 = _k352 * _k354;
+    let _k356 = base_z + _k222 + _k36 + _k224 + _k225 + _k226
+        - (base_z + _k36 + _k225 + _k228) + _k227 + _k228;
+    let _k357 = base_x + _k204 + _k52 + _k213 + _k214 + _k216 + _k217
+        - (base_x + _k204 + _k52 + _k216) + _k218;
+    let _k358 = -(_k215 * _k356) + _k357 * _k223;
+    let _k359 = -(_k13 * _k209) + 2.0 * _k8 * _k210;
+    let _k360 = 2.0 * _k207 * _k2 + _k359 * _k208;
+    let _k361 = -(0.16 * _k360);
+    let _k362 = _k13 * _k210 + 2.0 * _k8 * _k209;
+    let _k363 = 0.03745 * _k362;
+    let _k364 = -(0.16
+        * (_k360 * _k206 + (-(_k207 * _k359) + 2.0 * _k208 * _k2) * _k205));
+    let _k365 = 0.008 * _k362;
+    let _k366 = 0.014 * _k362;
+    let _k367 = base_y + _k249 + _k19 + _k361 + _k363 + _k24 + _k364 + _k365 + _k366;
+    let _k368 = -(2.0 * _k219 * _k2) + _k367 * _k46;
+    let _k369 = 2.0 * _k367 * _k48 - 2.0 * _k219 * _k8;
+    let _k370 = 2.0 * _k367 * _k47 - _k219 * _k13;
+    let _k371 = _k91 + _k98 + _k103 * _k369 + _k368 * _k90 + _k370 * _k99 + _k104;
+    let _k372 = _k371 * _k105;
+    let _k373 = _k131 * _k369 + _k113 + _k114 - _k372 * _k140 + _k115 + _k370 * _k134
+        + _k368 * _k137;
+    let _k374 = -(_k372 * _k171) + _k107 - _k373 * _k174 + _k108 + _k109 + _k369 * _k166
+        + _k370 * _k167 + _k368 * _k169;
+    let _k375 = _k179 * _k374;
+    let _k376 = -(_k372 * _k151) + _k91 + _k98 - _k373 * _k164 + _k370 * _k149
+        + _k150 * _k369 + _k368 * _k148 - _k375 * _k180 + _k104;
+    let _k377 = _k188 * _k376;
+    let _k378 = _k373 * _k143;
+    let _k379 = _k368 * _k61 + _k369 * _k116 + _k113 - _k377 * _k187 + _k114
+        + _k370 * _k117 - _k378 * _k147 + _k115 - _k372 * _k118 - _k375 * _k175;
+    let _k380 = _k379 * _k201;
+    let _k381 = -(_k191 * _k374) - _k376 * _k195 + _k107 - _k372 * _k111 + _k368 * _k45
+        - _k373 * _k146 + _k108 + _k109 + _k370 * _k106 - _k380 * _k196 + _k110 * _k369;
+    let _k382 = _k203 * _k381;
+    let _k383 = -(_k305 * _k376) + _k91 + _k370 * _k291 - _k371 * _k295 + _k368 * _k293
+        + _k98 - _k375 * _k297 + _k292 * _k369 - _k380 * _k307 - _k382 * _k315
+        - _k378 * _k296 + _k104;
+    let _k384 = _k383 * _k326;
+    let _k385 = -(_k340 * _k376) + _k113 + _k114 - _k372 * _k333 - _k378 * _k335
+        - _k382 * _k343 + _k115 + _k368 * _k332 - _k375 * _k338 + _k369 * _k331
+        + _k370 * _k330 - _k342 * _k380 - _k384 * _k346;
+    let _k386 = _k348 * _k385;
+    let _k387 = base_y + _k249 - (base_y + _k249 + _k19 + _k366) + _k19 + _k361 + _k363
+        + _k364 + _k365 + _k366;
+    let _k388 = _k215 * _k387 - _k357 * _k362;
+    let _k389 = -(_k372 * _k273) - _k379 * _k304 - _k381 * _k314 + _k370 * _k272 + _k107
+        - _k375 * _k299 + _k368 * _k270 - _k376 * _k301 + _k271 * _k369 + _k108
+        - _k321 * _k384 - _k350 * _k385 + _k109 - _k373 * _k276;
+    let _k390 = _k389 * _k354;
+    let _k391 = base_x + _k204 + _k52 + _k213
+        - (base_x + _k204 + _k52 + _k214 + _k216 + _k217) + _k214 + _k216 + _k217
+        + _k218;
+    let _k392 = base_z + _k222 - (base_z + _k36 + _k225 + _k226 + _k227 + _k228) + _k36
+        + _k224 + _k225 + _k226 + _k227 + _k228;
+    let _k393 = _k223 * _k391 - _k215 * _k392;
+    let _k394 = base_y + _k249 - (base_y + _k249 + _k19 + _k361 + _k363 + _k366) + _k19
+        + _k361 + _k363 + _k364 + _k365 + _k366;
+    let _k395 = -(_k362 * _k391) + _k215 * _k394;
+    let _k396 = base_x + _k204 + _k52 + _k213 + _k214 + _k216 - (base_x + _k204 + _k52)
+        + _k217 + _k218;
+    let _k397 = base_y + _k249 - (base_y + _k249 + _k19) + _k19 + _k361 + _k363 + _k364
+        + _k365 + _k366;
+    let _k398 = -(2.0 * _k396 * _k2) + _k397 * _k46;
+    let _k399 = base_z + _k222 - (base_z + _k36 + _k228) + _k36 + _k224 + _k225 + _k226
+        + _k227 + _k228;
+    let _k400 = -(_k399 * _k46) + 2.0 * _k396 * _k29;
+    let _k401 = (-(_k379 * _k242) + _k113 - _k383 * _k327 - _k376 * _k238 + _k368 * _k232
+        + _k370 * _k230 - _k375 * _k236 - _k386 * _k351 + _k114 + _k358 * _k388
+        - _k352 * _k390 + _k115 + _k231 * _k369 - _k378 * _k235 - _k382 * _k243
+        - _k371 * _k234) + (_k393 * _k395 + _k398 * _k400);
+    let _k402 = 1.0
+        / ((_k91 - _k379 * _k380 - _k389 * _k390 - _k377 * _k376 - _k382 * _k381 + _k98
+            - _k384 * _k383 + _k368 * _k368 - _k371 * _k372 + _k395 * _k395
+            + _k388 * _k388 - _k375 * _k374 + _k369 * _k369 + _k370 * _k370
+            + _k398 * _k398 - _k378 * _k373) + (-(_k386 * _k385) + _k104));
+    let _k403 = _k401 * _k402;
+    let _k404 = _k348 * _k351;
+    let _k405 = 1.0
+        / ((-(_k244 * _k243) - _k355 * _k352 + _k232 * _k232 + _k119 - _k239 * _k236
+            - _k242 * _k241 + _k120 - _k237 * _k238 + _k358 * _k358 - _k233 * _k234
+            + _k142 - _k401 * _k403 - _k404 * _k351 + _k230 * _k230 + _k231 * _k231
+            + _k400 * _k400) + (-(_k322 * _k327) - _k235 * _k240 + _k393 * _k393));
+    let _k406 = base_wz * _k210 - base_wy * _k209;
+    let _k407 = base_wx + u_FL_HAA;
+    let _k408 = -(_k207 * _k406) + _k208 * _k407;
+    let _k409 = _k208 * _k406 + _k207 * _k407;
+    let _k410 = _k206 * _k408 - _k205 * _k409;
+    let _k411 = base_vy + 0.1946 * base_wz;
+    let _k412 = -(_k411 * _k209);
+    let _k413 = -(0.0875 * base_wx);
+    let _k414 = 0.1946 * base_wy;
+    let _k415 = base_vz - (_k413 + _k414);
+    let _k416 = _k415 * _k210;
+    let _k417 = _k412 + 0.014 * _k407 + _k416;
+    let _k418 = _k208 * _k417;
+    let _k419 = -(0.0875 * base_wz);
+    let _k420 = base_vx + _k419 - 0.014 * _k406;
+    let _k421 = _k207 * _k420;
+    let _k422 = 0.03745 * _k408 + _k418 + _k421;
+    let _k423 = _k208 * _k420;
+    let _k424 = base_wy * _k210;
+    let _k425 = base_wz * _k209;
+    let _k426 = u_FL_HFE + _k424 + _k425;
+    let _k427 = -(_k207 * _k417);
+    let _k428 = _k423 - (0.03745 * _k409 + 0.16 * _k426) + _k427;
+    let _k429 = _k422 * _k206 + _k428 * _k205;
+    let _k430 = 0.0002972952667644 * _k410 + 0.03763607 * _k429;
+    let _k431 = _k428 * _k206 - _k422 * _k205;
+    let _k432 = -(_k430 * _k431);
+    let _k433 = _k206 * _k409 + _k205 * _k408;
+    let _k434 = u_FL_KFE + u_FL_HFE + _k424 + _k425;
+    let _k435 = -(0.0002972952667644 * _k433) + 0.03763607 * _k431
+        - 0.0038482516772413 * _k434;
+    let _k436 = _k429 * _k435;
+    let _k437 = -(0.0002972952667644 * _k431) + 5.03848448754259e-6 * _k433
+        + 3.3497340042275575e-5 * _k434;
+    let _k438 = -(_k437 * _k410);
+    let _k439 = _k424 + _k425;
+    let _k440 = -(base_wy_dot * _k209) + base_wz_dot * _k210 - u_FL_HAA * _k439;
+    let _k441 = base_wx_dot + u_FL_HAA_dot;
+    let _k442 = _k208 * _k440 + _k207 * _k441 + u_FL_HFE * _k408;
+    let _k443 = -(u_FL_HFE * _k409) - _k207 * _k440 + _k441 * _k208;
+    let _k444 = u_FL_KFE * _k410 + _k206 * _k442 + _k443 * _k205;
+    let _k445 = 3.3497340042275575e-5 * _k444;
+    let _k446 = _k423 + _k427;
+    let _k447 = u_FL_HFE * _k446;
+    let _k448 = -(0.0875 * base_wz_dot);
+    let _k449 = 19.62 * _k29;
+    let _k450 = base_vx_dot + _k448 + _k449 - 0.014 * _k440;
+    let _k451 = _k207 * _k450;
+    let _k452 = _k411 * _k210;
+    let _k453 = _k415 * _k209;
+    let _k454 = _k452 + _k453;
+    let _k455 = -(u_FL_HAA * _k454);
+    let _k456 = 9.81 * _k31;
+    let _k457 = 0.1946 * base_wy_dot;
+    let _k458 = -(0.0875 * base_wx_dot);
+    let _k459 = base_vz_dot + _k456 - (_k457 + _k458);
+    let _k460 = _k459 * _k210;
+    let _k461 = 19.62 * _k32;
+    let _k462 = base_vy_dot + 0.1946 * base_wz_dot + _k461;
+    let _k463 = -(_k209 * _k462);
+    let _k464 = _k455 + 0.014 * _k441 + _k460 + _k463;
+    let _k465 = _k208 * _k464;
+    let _k466 = _k447 + 0.03745 * _k443 + _k451 + _k465;
+    let _k467 = u_FL_HAA * _k406;
+    let _k468 = base_wy_dot * _k210;
+    let _k469 = base_wz_dot * _k209;
+    let _k470 = u_FL_HFE_dot + _k467 + _k468 + _k469;
+    let _k471 = -(_k207 * _k464);
+    let _k472 = _k450 * _k208;
+    let _k473 = _k418 + _k421;
+    let _k474 = -(u_FL_HFE * _k473);
+    let _k475 = -(0.03745 * _k442 + 0.16 * _k470) + _k471 + _k472 + _k474;
+    let _k476 = -(_k466 * _k205) + _k475 * _k206 - u_FL_KFE * _k429;
+    let _k477 = -(0.0038482516772413 * _k476);
+    let _k478 = u_FL_KFE_dot + u_FL_HFE_dot + _k467 + _k468 + _k469;
+    let _k479 = 0.0005426192213171667 * _k478;
+    let _k480 = _k452 + _k453 + 0.16 * _k408;
+    let _k481 = 0.0002972952667644 * _k429 + 0.0038482516772413 * _k480
+        + 0.0005446477058047093 * _k410;
+    let _k482 = _k481 * _k433;
+    let _k483 = -tau_FL_KFE + (_k432 + _k436 + _k438 + _k445 + _k477 + _k479 + _k482);
+    let _k484 = base_wz * _k65 - base_wy * _k64;
+    let _k485 = base_wx + u_HR_HAA;
+    let _k486 = _k70 * _k484 + _k485 * _k69;
+    let _k487 = 0.0875 * base_wz;
+    let _k488 = base_vx + 0.014 * _k484 + _k487;
+    let _k489 = _k488 * _k70;
+    let _k490 = 0.0875 * base_wx;
+    let _k491 = -(0.1946 * base_wy);
+    let _k492 = base_vz - (_k490 + _k491);
+    let _k493 = _k492 * _k65;
+    let _k494 = base_vy - 0.1946 * base_wz;
+    let _k495 = -(_k494 * _k64);
+    let _k496 = _k493 - 0.014 * _k485 + _k495;
+    let _k497 = -(_k496 * _k69);
+    let _k498 = _k489 + _k497;
+    let _k499 = base_wy * _k65;
+    let _k500 = base_wz * _k64;
+    let _k501 = u_HR_HFE + _k499 + _k500;
+    let _k502 = 0.0028754860404785 * _k486 + 0.14853845 * _k498
+        - 0.01169101578415 * _k501;
+    let _k503 = -(_k69 * _k484) + _k485 * _k70;
+    let _k504 = _k486 * _k76 + _k75 * _k503;
+    let _k505 = base_wx_dot + u_HR_HAA_dot;
+    let _k506 = _k499 + _k500;
+    let _k507 = -(base_wy_dot * _k64) - u_HR_HAA * _k506 + base_wz_dot * _k65;
+    let _k508 = _k70 * _k505 - _k69 * _k507 - u_HR_HFE * _k486;
+    let _k509 = _k70 * _k507 + _k69 * _k505 + u_HR_HFE * _k503;
+    let _k510 = -(u_HR_KFE * _k504) + _k508 * _k76 - _k75 * _k509;
+    let _k511 = 0.0038482516772413 * _k510;
+    let _k512 = _k493 + _k495;
+    let _k513 = u_HR_HAA * _k512;
+    let _k514 = base_vy_dot + _k461 - 0.1946 * base_wz_dot;
+    let _k515 = _k514 * _k65;
+    let _k516 = -(0.1946 * base_wy_dot);
+    let _k517 = 0.0875 * base_wx_dot;
+    let _k518 = base_vz_dot + _k456 - (_k516 + _k517);
+    let _k519 = _k64 * _k518;
+    let _k520 = _k513 + _k515 + _k519 + 0.16 * _k508;
+    let _k521 = 0.03763607 * _k520;
+    let _k522 = _k496 * _k70;
+    let _k523 = _k488 * _k69;
+    let _k524 = -(0.03745 * _k503) + _k522 + _k523;
+    let _k525 = -(0.16 * _k501 - 0.03745 * _k486) + _k489 + _k497;
+    let _k526 = -(_k75 * _k524) + _k76 * _k525;
+    let _k527 = u_HR_HFE + u_HR_KFE + _k499 + _k500;
+    let _k528 = 0.0002972952667644 * _k504 + 0.03763607 * _k526
+        - 0.0038482516772413 * _k527;
+    let _k529 = _k504 * _k528;
+    let _k530 = base_vx + _k487;
+    let _k531 = 0.14853845 * _k530;
+    let _k532 = _k531 + 0.0014853845 * _k484;
+    let _k533 = _k513 + _k515 + _k519;
+    let _k534 = 0.14853845 * _k533;
+    let _k535 = _k76 * _k503 - _k75 * _k486;
+    let _k536 = _k75 * _k525 + _k76 * _k524;
+    let _k537 = -(0.0002972952667644 * _k535) + 0.03763607 * _k536;
+    let _k538 = -(_k535 * _k537);
+    let _k539 = _k522 + _k523;
+    let _k540 = 0.14853845 * _k539 + 2.0453744565e-6 * _k501
+        - 0.0028754860404785 * _k503;
+    let _k541 = -(0.0014853845 * _k485) + 0.14853845 * _k512 - 0.01169101578415 * _k506;
+    let _k542 = _k486 * _k502 + _k511 + _k521 + _k529 + _k532 * _k484 + _k534 + _k534
+        + _k538 - 2.0453744565e-6 * _k509 - _k540 * _k503 - _k485 * _k541
+        + 0.01169101578415 * _k507 + 0.01169101578415 * _k508;
+    let _k543 = _k65 * _k542;
+    let _k544 = base_wx_dot + u_FR_HAA_dot;
+    let _k545 = base_wy * _k246;
+    let _k546 = base_wz * _k245;
+    let _k547 = _k545 + _k546;
+    let _k548 = -(base_wy_dot * _k245) + base_wz_dot * _k246 - u_FR_HAA * _k547;
+    let _k549 = base_wx + u_FR_HAA;
+    let _k550 = base_wz * _k246 - base_wy * _k245;
+    let _k551 = _k252 * _k549 + _k550 * _k253;
+    let _k552 = _k253 * _k544 - _k252 * _k548 - u_FR_HFE * _k551;
+    let _k553 = u_FR_HFE + _k545 + _k546;
+    let _k554 = -(_k411 * _k245);
+    let _k555 = base_vz - (_k490 + _k414);
+    let _k556 = _k555 * _k246;
+    let _k557 = _k554 - 0.014 * _k549 + _k556;
+    let _k558 = -(_k252 * _k557);
+    let _k559 = base_vx + 0.014 * _k550 + _k487;
+    let _k560 = _k253 * _k559;
+    let _k561 = _k558 + _k560;
+    let _k562 = -(0.01169101578415 * _k553) + 0.0028754860404785 * _k551
+        + 0.14853845 * _k561;
+    let _k563 = _k554 + _k556;
+    let _k564 = u_FR_HAA * _k563;
+    let _k565 = _k246 * _k462;
+    let _k566 = base_vz_dot - (_k517 + _k457) + _k456;
+    let _k567 = _k566 * _k245;
+    let _k568 = _k564 + _k565 + _k567;
+    let _k569 = 0.14853845 * _k568;
+    let _k570 = 0.01169101578415 * _k547 + 0.14853845 * _k563 - 0.0014853845 * _k549;
+    let _k571 = _k557 * _k253;
+    let _k572 = _k252 * _k559;
+    let _k573 = _k253 * _k549 - _k550 * _k252;
+    let _k574 = _k571 + _k572 - 0.03745 * _k573;
+    let _k575 = _k558 - (0.16 * _k553 - 0.03745 * _k551) + _k560;
+    let _k576 = _k574 * _k256 + _k575 * _k255;
+    let _k577 = _k573 * _k256 - _k255 * _k551;
+    let _k578 = 0.03763607 * _k576 - 0.0002972952667644 * _k577;
+    let _k579 = -(_k578 * _k577);
+    let _k580 = 0.16 * _k552 + _k564 + _k565 + _k567;
+    let _k581 = 0.03763607 * _k580;
+    let _k582 = _k571 + _k572;
+    let _k583 = 0.14853845 * _k582 - 0.0028754860404785 * _k573
+        + 2.0453744565e-6 * _k553;
+    let _k584 = _k531 + 0.0014853845 * _k550;
+    let _k585 = _k253 * _k548 + _k252 * _k544 + u_FR_HFE * _k573;
+    let _k586 = _k573 * _k255 + _k551 * _k256;
+    let _k587 = -(_k585 * _k255) - u_FR_KFE * _k586 + _k552 * _k256;
+    let _k588 = 0.0038482516772413 * _k587;
+    let _k589 = u_FR_KFE + u_FR_HFE + _k545 + _k546;
+    let _k590 = -(_k255 * _k574) + _k575 * _k256;
+    let _k591 = 0.0002972952667644 * _k586 - 0.0038482516772413 * _k589
+        + 0.03763607 * _k590;
+    let _k592 = _k591 * _k586;
+    let _k593 = 0.01169101578415 * _k552 + _k551 * _k562 + _k569 + _k569 - _k570 * _k549
+        + _k579 + _k581 - _k573 * _k583 + _k550 * _k584 - 2.0453744565e-6 * _k585
+        - 0.01169101578415 * _k548 + _k588 + _k592;
+    let _k594 = _k593 * _k246;
+    let _k595 = _k467 + _k468 + _k469;
+    let _k596 = _k455 + _k460 + _k463;
+    let _k597 = 0.14853845 * _k454;
+    let _k598 = _k597 - 0.01169101578415 * _k406;
+    let _k599 = base_vx + _k419;
+    let _k600 = 0.14853845 * _k599;
+    let _k601 = -(0.0014853845 * _k406) + _k600;
+    let _k602 = _k597 + 0.01169101578415 * _k408 + 2.0453744565e-6 * _k409;
+    let _k603 = _k466 * _k206 + u_FL_KFE * _k431 + _k475 * _k205;
+    let _k604 = -(_k442 * _k205) - u_FL_KFE * _k433 + _k443 * _k206;
+    let _k605 = 0.0038482516772413 * _k410 + 0.03763607 * _k480;
+    let _k606 = 0.03763607 * _k603 - _k435 * _k434 + 0.0002972952667644 * _k604
+        + _k605 * _k410;
+    let _k607 = _k606 * _k206;
+    let _k608 = _k447 + _k451 + _k465;
+    let _k609 = -(_k605 * _k433) + 0.03763607 * _k476 - 0.0002972952667644 * _k444
+        + _k430 * _k434 - 0.0038482516772413 * _k478;
+    let _k610 = -(_k205 * _k609);
+    let _k611 = -(0.01169101578415 * _k426) - 0.0028754860404785 * _k409
+        + 0.14853845 * _k446;
+    let _k612 = _k602 * _k408 - 2.0453744565e-6 * _k470 + 0.0028754860404785 * _k443
+        + _k607 + 0.14853845 * _k608 + _k610 - _k426 * _k611;
+    let _k613 = _k208 * _k612;
+    let _k614 = _k206 * _k609;
+    let _k615 = _k471 + _k472 + _k474;
+    let _k616 = _k606 * _k205;
+    let _k617 = -(2.0453744565e-6 * _k426) + 0.0028754860404785 * _k408
+        + 0.14853845 * _k473;
+    let _k618 = _k614 + 0.14853845 * _k615 - 0.01169101578415 * _k470 + _k616
+        - _k602 * _k409 - 0.0028754860404785 * _k442 + _k617 * _k426;
+    let _k619 = -(_k207 * _k618);
+    let _k620 = 0.01169101578415 * _k595 + 0.0014853845 * _k441 + 0.14853845 * _k596
+        + _k407 * _k598 - _k439 * _k601 + _k613 + _k619;
+    let _k621 = -(_k620 * _k209);
+    let _k622 = base_wx + u_HL_HAA;
+    let _k623 = base_wz * _k10 - base_wy * _k9;
+    let _k624 = _k622 * _k4 + _k5 * _k623;
+    let _k625 = base_wy * _k10;
+    let _k626 = base_wz * _k9;
+    let _k627 = _k625 + _k626;
+    let _k628 = base_wz_dot * _k10 - base_wy_dot * _k9 - u_HL_HAA * _k627;
+    let _k629 = base_wx_dot + u_HL_HAA_dot;
+    let _k630 = -(u_HL_HFE * _k624) - _k628 * _k4 + _k5 * _k629;
+    let _k631 = _k514 * _k10;
+    let _k632 = base_vz - (_k413 + _k491);
+    let _k633 = _k632 * _k10;
+    let _k634 = -(_k494 * _k9);
+    let _k635 = _k633 + _k634;
+    let _k636 = u_HL_HAA * _k635;
+    let _k637 = base_vz_dot + _k456 - (_k516 + _k458);
+    let _k638 = _k9 * _k637;
+    let _k639 = _k631 + _k636 + 0.16 * _k630 + _k638;
+    let _k640 = 0.03763607 * _k639;
+    let _k641 = _k633 + _k634 + 0.014 * _k622;
+    let _k642 = -(_k641 * _k4);
+    let _k643 = base_vx + _k419 - 0.014 * _k623;
+    let _k644 = _k5 * _k643;
+    let _k645 = u_HL_HFE + _k625 + _k626;
+    let _k646 = _k642 + _k644 - (0.16 * _k645 + 0.03745 * _k624);
+    let _k647 = _k643 * _k4;
+    let _k648 = -(_k623 * _k4) + _k5 * _k622;
+    let _k649 = _k5 * _k641;
+    let _k650 = _k647 + 0.03745 * _k648 + _k649;
+    let _k651 = _k15 * _k646 + _k16 * _k650;
+    let _k652 = _k16 * _k648 - _k624 * _k15;
+    let _k653 = 0.03763607 * _k651 + 0.0002972952667644 * _k652;
+    let _k654 = -(_k653 * _k652);
+    let _k655 = _k648 * _k15 + _k624 * _k16;
+    let _k656 = -(_k15 * _k650) + _k16 * _k646;
+    let _k657 = u_HL_KFE + u_HL_HFE + _k625 + _k626;
+    let _k658 = -(0.0002972952667644 * _k655) + 0.03763607 * _k656
+        - 0.0038482516772413 * _k657;
+    let _k659 = _k655 * _k658;
+    let _k660 = _k647 + _k649;
+    let _k661 = -(2.0453744565e-6 * _k645) + 0.14853845 * _k660
+        + 0.0028754860404785 * _k648;
+    let _k662 = -(0.01169101578415 * _k627) + 0.0014853845 * _k622 + 0.14853845 * _k635;
+    let _k663 = _k631 + _k636 + _k638;
+    let _k664 = 0.14853845 * _k663;
+    let _k665 = _k642 + _k644;
+    let _k666 = -(0.01169101578415 * _k645) - 0.0028754860404785 * _k624
+        + 0.14853845 * _k665;
+    let _k667 = u_HL_HFE * _k648 + _k628 * _k5 + _k629 * _k4;
+    let _k668 = -(0.0014853845 * _k623) + _k600;
+    let _k669 = _k16 * _k630 - _k667 * _k15 - u_HL_KFE * _k655;
+    let _k670 = 0.0038482516772413 * _k669;
+    let _k671 = 0.01169101578415 * _k630 + _k640 + 0.01169101578415 * _k628 + _k654
+        + _k659 - _k661 * _k648 - _k622 * _k662 + _k664 + _k664 + _k666 * _k624
+        + 2.0453744565e-6 * _k667 + _k668 * _k623 + _k670;
+    let _k672 = _k671 * _k10;
+    let _k673 = -(_k514 * _k64);
+    let _k674 = _k518 * _k65;
+    let _k675 = _k492 * _k64;
+    let _k676 = _k494 * _k65;
+    let _k677 = _k675 + _k676;
+    let _k678 = -(u_HR_HAA * _k677);
+    let _k679 = _k673 + _k674 + _k678;
+    let _k680 = 0.14853845 * _k677;
+    let _k681 = _k680 + 0.01169101578415 * _k503 - 2.0453744565e-6 * _k486;
+    let _k682 = 0.0875 * base_wz_dot;
+    let _k683 = base_vx_dot + _k682 + _k449 + 0.014 * _k507;
+    let _k684 = _k683 * _k69;
+    let _k685 = u_HR_HFE * _k498;
+    let _k686 = _k673 + _k674 - 0.014 * _k505 + _k678;
+    let _k687 = _k70 * _k686;
+    let _k688 = _k684 + _k685 + _k687;
+    let _k689 = 0.16 * _k503 + _k675 + _k676;
+    let _k690 = 0.03763607 * _k689 + 0.0038482516772413 * _k535;
+    let _k691 = u_HR_HAA * _k484;
+    let _k692 = base_wz_dot * _k64;
+    let _k693 = base_wy_dot * _k65;
+    let _k694 = u_HR_HFE_dot + u_HR_KFE_dot + _k691 + _k692 + _k693;
+    let _k695 = -(0.03745 * _k508) + _k684 + _k685 + _k687;
+    let _k696 = _k683 * _k70;
+    let _k697 = u_HR_HFE_dot + _k691 + _k692 + _k693;
+    let _k698 = -(_k69 * _k686);
+    let _k699 = -(u_HR_HFE * _k539);
+    let _k700 = _k696 - (0.16 * _k697 - 0.03745 * _k509) + _k698 + _k699;
+    let _k701 = -(_k75 * _k695) + _k700 * _k76 - u_HR_KFE * _k536;
+    let _k702 = _k509 * _k76 + u_HR_KFE * _k535 + _k75 * _k508;
+    let _k703 = _k527 * _k537 - _k690 * _k504 - 0.0038482516772413 * _k694
+        + 0.03763607 * _k701 + 0.0002972952667644 * _k702;
+    let _k704 = -(_k75 * _k703);
+    let _k705 = _k75 * _k700 + u_HR_KFE * _k526 + _k76 * _k695;
+    let _k706 = 0.03763607 * _k705 - 0.0002972952667644 * _k510 + _k535 * _k690
+        - _k527 * _k528;
+    let _k707 = _k76 * _k706;
+    let _k708 = _k681 * _k503 - 0.0028754860404785 * _k508 + 0.14853845 * _k688 + _k704
+        - _k502 * _k501 + 2.0453744565e-6 * _k697 + _k707;
+    let _k709 = _k708 * _k70;
+    let _k710 = _k696 + _k698 + _k699;
+    let _k711 = _k76 * _k703;
+    let _k712 = _k75 * _k706;
+    let _k713 = _k540 * _k501 + 0.14853845 * _k710 - 0.01169101578415 * _k697 + _k711
+        - _k486 * _k681 + _k712 + 0.0028754860404785 * _k509;
+    let _k714 = -(_k69 * _k713);
+    let _k715 = _k691 + _k692 + _k693;
+    let _k716 = 0.01169101578415 * _k484 + _k680;
+    let _k717 = 0.14853845 * _k679 + _k709 + _k714 - _k532 * _k506
+        - 0.01169101578415 * _k715 + _k485 * _k716 - 0.0014853845 * _k505;
+    let _k718 = -(_k717 * _k64);
+    let _k719 = base_wz_dot * _k9;
+    let _k720 = u_HL_HAA * _k623;
+    let _k721 = base_wy_dot * _k10;
+    let _k722 = u_HL_HFE_dot + _k719 + _k720 + _k721;
+    let _k723 = base_vx_dot - 0.014 * _k628 + _k448 + _k449;
+    let _k724 = _k723 * _k5;
+    let _k725 = _k494 * _k10;
+    let _k726 = _k632 * _k9;
+    let _k727 = _k725 + _k726;
+    let _k728 = -(u_HL_HAA * _k727);
+    let _k729 = -(_k514 * _k9);
+    let _k730 = _k10 * _k637;
+    let _k731 = _k728 + 0.014 * _k629 + _k729 + _k730;
+    let _k732 = -(_k731 * _k4);
+    let _k733 = -(u_HL_HFE * _k660);
+    let _k734 = _k724 + _k732 + _k733;
+    let _k735 = _k725 + 0.16 * _k648 + _k726;
+    let _k736 = 0.03763607 * _k735 + 0.0038482516772413 * _k652;
+    let _k737 = u_HL_HFE * _k665;
+    let _k738 = _k5 * _k731;
+    let _k739 = _k723 * _k4;
+    let _k740 = 0.03745 * _k630 + _k737 + _k738 + _k739;
+    let _k741 = _k724 - (0.16 * _k722 + 0.03745 * _k667) + _k732 + _k733;
+    let _k742 = _k740 * _k16 + _k741 * _k15 + u_HL_KFE * _k656;
+    let _k743 = _k652 * _k736 + 0.0002972952667644 * _k669 + 0.03763607 * _k742
+        - _k658 * _k657;
+    let _k744 = _k15 * _k743;
+    let _k745 = -(_k740 * _k15) - u_HL_KFE * _k651 + _k16 * _k741;
+    let _k746 = u_HL_KFE_dot + u_HL_HFE_dot + _k719 + _k720 + _k721;
+    let _k747 = _k667 * _k16 + _k15 * _k630 + u_HL_KFE * _k652;
+    let _k748 = 0.03763607 * _k745 - _k655 * _k736 - 0.0038482516772413 * _k746
+        - 0.0002972952667644 * _k747 + _k653 * _k657;
+    let _k749 = _k748 * _k16;
+    let _k750 = 0.14853845 * _k727;
+    let _k751 = 0.01169101578415 * _k648 + 2.0453744565e-6 * _k624 + _k750;
+    let _k752 = -(0.01169101578415 * _k722) + 0.14853845 * _k734 + _k744 + _k749
+        - 0.0028754860404785 * _k667 - _k751 * _k624 + _k645 * _k661;
+    let _k753 = -(_k752 * _k4);
+    let _k754 = _k16 * _k743;
+    let _k755 = -(_k748 * _k15);
+    let _k756 = _k737 + _k738 + _k739;
+    let _k757 = 0.0028754860404785 * _k630 + _k751 * _k648 + _k754 + _k755
+        - 2.0453744565e-6 * _k722 - _k645 * _k666 + 0.14853845 * _k756;
+    let _k758 = _k5 * _k757;
+    let _k759 = _k719 + _k720 + _k721;
+    let _k760 = _k728 + _k729 + _k730;
+    let _k761 = _k750 + 0.01169101578415 * _k623;
+    let _k762 = _k753 + 0.0014853845 * _k629 + _k758 - _k627 * _k668
+        - 0.01169101578415 * _k759 + 0.14853845 * _k760 + _k761 * _k622;
+    let _k763 = -(_k762 * _k9);
+    let _k764 = _k555 * _k245;
+    let _k765 = _k246 * _k411;
+    let _k766 = _k764 + _k765 + 0.16 * _k573;
+    let _k767 = 0.03763607 * _k766 + 0.0038482516772413 * _k577;
+    let _k768 = u_FR_HFE * _k561;
+    let _k769 = base_vx_dot + 0.014 * _k548 + _k682 + _k449;
+    let _k770 = _k252 * _k769;
+    let _k771 = _k566 * _k246;
+    let _k772 = -(_k462 * _k245);
+    let _k773 = _k764 + _k765;
+    let _k774 = -(u_FR_HAA * _k773);
+    let _k775 = _k771 + _k772 - 0.014 * _k544 + _k774;
+    let _k776 = _k253 * _k775;
+    let _k777 = _k768 + _k770 - 0.03745 * _k552 + _k776;
+    let _k778 = -(_k252 * _k775);
+    let _k779 = u_FR_HAA * _k550;
+    let _k780 = base_wz_dot * _k245;
+    let _k781 = base_wy_dot * _k246;
+    let _k782 = u_FR_HFE_dot + _k779 + _k780 + _k781;
+    let _k783 = -(u_FR_HFE * _k582);
+    let _k784 = _k253 * _k769;
+    let _k785 = _k778 - (-(0.03745 * _k585) + 0.16 * _k782) + _k783 + _k784;
+    let _k786 = u_FR_KFE * _k590 + _k777 * _k256 + _k255 * _k785;
+    let _k787 = -(_k591 * _k589) - 0.0002972952667644 * _k587 + _k767 * _k577
+        + 0.03763607 * _k786;
+    let _k788 = _k787 * _k255;
+    let _k789 = -(u_FR_KFE * _k576) - _k777 * _k255 + _k785 * _k256;
+    let _k790 = _k585 * _k256 + _k552 * _k255 + u_FR_KFE * _k577;
+    let _k791 = u_FR_KFE_dot + u_FR_HFE_dot + _k779 + _k780 + _k781;
+    let _k792 = 0.03763607 * _k789 - _k586 * _k767 + 0.0002972952667644 * _k790
+        + _k589 * _k578 - 0.0038482516772413 * _k791;
+    let _k793 = _k256 * _k792;
+    let _k794 = _k778 + _k783 + _k784;
+    let _k795 = 0.14853845 * _k773;
+    let _k796 = _k795 - 2.0453744565e-6 * _k551 + 0.01169101578415 * _k573;
+    let _k797 = 0.0028754860404785 * _k585 + _k553 * _k583 + _k788 + _k793
+        - 0.01169101578415 * _k782 + 0.14853845 * _k794 - _k551 * _k796;
+    let _k798 = -(_k252 * _k797);
+    let _k799 = _k768 + _k770 + _k776;
+    let _k800 = _k787 * _k256;
+    let _k801 = -(_k255 * _k792);
+    let _k802 = -(0.0028754860404785 * _k552) + _k573 * _k796 + 2.0453744565e-6 * _k782
+        + 0.14853845 * _k799 + _k800 - _k553 * _k562 + _k801;
+    let _k803 = _k253 * _k802;
+    let _k804 = _k779 + _k780 + _k781;
+    let _k805 = _k795 - 0.01169101578415 * _k550;
+    let _k806 = _k771 + _k772 + _k774;
+    let _k807 = _k798 - 0.0014853845 * _k544 + _k803 + 0.01169101578415 * _k804
+        - _k584 * _k547 + _k549 * _k805 + 0.14853845 * _k806;
+    let _k808 = -(_k807 * _k245);
+    let _k809 = _k412 + _k416;
+    let _k810 = 0.0014853845 * _k407 + 0.01169101578415 * _k439 + 0.14853845 * _k809;
+    let _k811 = _k462 * _k210;
+    let _k812 = u_FL_HAA * _k809;
+    let _k813 = _k459 * _k209;
+    let _k814 = 0.16 * _k443 + _k811 + _k812 + _k813;
+    let _k815 = 0.03763607 * _k814;
+    let _k816 = -(_k430 * _k410);
+    let _k817 = 0.0038482516772413 * _k604;
+    let _k818 = _k433 * _k435;
+    let _k819 = _k811 + _k812 + _k813;
+    let _k820 = 0.14853845 * _k819;
+    let _k821 = -(_k407 * _k810) - 0.01169101578415 * _k440 + 0.01169101578415 * _k443
+        - _k617 * _k408 + _k815 + _k816 + _k817 + _k406 * _k601 + _k409 * _k611 + _k818
+        + _k820 + _k820 + 2.0453744565e-6 * _k442;
+    let _k822 = _k821 * _k210;
+    let _k823 = -base_fy
+        + (-(1.16115091 * base_vz * base_wx) + _k543 + _k594 + _k621 + _k672 + _k718
+            + _k763 + _k808 + 1.16115091 * (base_vy_dot + _k461) + _k822
+            + 1.16115091 * base_vx * base_wz);
+    let _k824 = _k823 * _k13;
+    let _k825 = -(0.0002730308797879413 * _k486) + 2.0453744565e-6 * _k539
+        - 3.9595442777388946e-8 * _k503 - 0.01169101578415 * _k498
+        + 0.0013320948074879001 * _k501;
+    let _k826 = _k711 + _k712;
+    let _k827 = 0.01169101578415 * _k677;
+    let _k828 = -(1.609852873477455e-7 * _k486) + _k827 + 0.0013868999621022783 * _k503
+        - 0.0028754860404785 * _k539 - 3.9595442777388946e-8 * _k501;
+    let _k829 = -(3.3497340042275575e-5 * _k504) - 0.0038482516772413 * _k526
+        + 0.0005426192213171667 * _k527;
+    let _k830 = -(0.0002972952667644 * _k536) + 0.0005446477058047093 * _k535
+        + 0.0038482516772413 * _k689;
+    let _k831 = _k526 * _k690 + 0.0002972952667644 * _k701 + _k535 * _k829
+        + 5.03848448754259e-6 * _k702 - _k830 * _k527 - 3.3497340042275575e-5 * _k694
+        - _k689 * _k528;
+    let _k832 = 0.0002972952667644 * _k526 - 3.3497340042275575e-5 * _k527
+        + 5.03848448754259e-6 * _k504;
+    let _k833 = -(_k536 * _k690) + _k527 * _k832 + 0.0005446477058047093 * _k510
+        + 0.0038482516772413 * _k520 - _k829 * _k504 + _k689 * _k537
+        - 0.0002972952667644 * _k705;
+    let _k834 = _k825 * _k503 - 1.609852873477455e-7 * _k508
+        - 0.0002730308797879413 * _k697 - _k502 * _k677 - 2.0453744565e-6 * _k533
+        + 0.03745 * _k826 + _k498 * _k681 - _k501 * _k828 + _k831 * _k76
+        + 0.0028754860404785 * _k710 + 8.590521094399053e-5 * _k509 - _k75 * _k833;
+    let _k835 = _k708 * _k69;
+    let _k836 = _k70 * _k713;
+    let _k837 = 7.02001578415e-5 * _k506 - 0.0014853845 * _k512 + 4.5093845e-5 * _k485;
+    let _k838 = -(0.0002730308797879413 * _k501) + 0.0028754860404785 * _k498
+        - 1.609852873477455e-7 * _k503 - 2.0453744565e-6 * _k677
+        + 8.590521094399053e-5 * _k486;
+    let _k839 = 0.01169101578415 * _k533;
+    let _k840 = 0.0013868999621022783 * _k508 - 1.609852873477455e-7 * _k509
+        + _k540 * _k677 - 3.9595442777388946e-8 * _k697 - _k681 * _k539 - _k825 * _k486
+        + _k838 * _k501 + _k76 * _k833 - 0.03745 * (_k704 + _k707) + _k839
+        - 0.0028754860404785 * _k688 + 0.16 * (_k511 + _k521 + _k529 + _k538)
+        + _k75 * _k831;
+    let _k841 = 0.001332094779323094 * _k506 - 0.01169101578415 * _k512
+        + 7.02001578415e-5 * _k485;
+    let _k842 = base_vx_dot + _k682 + _k449;
+    let _k843 = 0.0014853845 * _k842;
+    let _k844 = _k70 * _k834 + 0.014 * (_k835 + _k836) - _k837 * _k506 - _k532 * _k677
+        + 0.001346088624323094 * _k507 - _k840 * _k69 + _k485 * _k841 + _k530 * _k716
+        + _k843 + _k839;
+    let _k845 = base_wx * base_wy;
+    let _k846 = base_vx * base_vy;
+    let _k847 = -(3.9595442777388946e-8 * _k573) + 2.0453744565e-6 * _k582
+        + 0.0013320948074879001 * _k553 - 0.01169101578415 * _k561
+        - 0.0002730308797879413 * _k551;
+    let _k848 = 0.0005426192213171667 * _k589 - 0.0038482516772413 * _k590
+        - 3.3497340042275575e-5 * _k586;
+    let _k849 = -(0.0002972952667644 * _k576) + 0.0005446477058047093 * _k577
+        + 0.0038482516772413 * _k766;
+    let _k850 = _k767 * _k590 + _k848 * _k577 - _k589 * _k849
+        - 3.3497340042275575e-5 * _k791 - _k766 * _k591 + 5.03848448754259e-6 * _k790
+        + 0.0002972952667644 * _k789;
+    let _k851 = 8.590521094399053e-5 * _k551 - 2.0453744565e-6 * _k773
+        + 0.0028754860404785 * _k561 - 0.0002730308797879413 * _k553
+        - 1.609852873477455e-7 * _k573;
+    let _k852 = -(3.3497340042275575e-5 * _k589) + 5.03848448754259e-6 * _k586
+        + 0.0002972952667644 * _k590;
+    let _k853 = -(_k848 * _k586) + 0.0038482516772413 * _k580
+        - 0.0002972952667644 * _k786 - _k576 * _k767 + _k766 * _k578
+        + 0.0005446477058047093 * _k587 + _k589 * _k852;
+    let _k854 = -(3.9595442777388946e-8 * _k782) - _k847 * _k551 + _k583 * _k773
+        - 0.03745 * (_k800 + _k801) + 0.01169101578415 * _k568 + _k850 * _k255
+        - 0.0028754860404785 * _k799 + 0.0013868999621022783 * _k552
+        - 1.609852873477455e-7 * _k585 - _k796 * _k582 + _k553 * _k851
+        + 0.16 * (_k579 + _k581 + _k588 + _k592) + _k853 * _k256;
+    let _k855 = _k253 * _k797;
+    let _k856 = _k252 * _k802;
+    let _k857 = -(0.0028754860404785 * _k582) + 0.0013868999621022783 * _k573
+        - 3.9595442777388946e-8 * _k553 + 0.01169101578415 * _k773
+        - 1.609852873477455e-7 * _k551;
+    let _k858 = _k788 + _k793;
+    let _k859 = _k561 * _k796 - _k553 * _k857 - 2.0453744565e-6 * _k568 + _k850 * _k256
+        - _k255 * _k853 + _k573 * _k847 - _k773 * _k562 + 8.590521094399053e-5 * _k585
+        + 0.03745 * _k858 - 0.0002730308797879413 * _k782 + 0.0028754860404785 * _k794
+        - 1.609852873477455e-7 * _k552;
+    let _k860 = 0.01169101578415 * _k563 + 0.001332094779323094 * _k547
+        - 0.0001636201578415 * _k549;
+    let _k861 = -(0.0001636201578415 * _k547) + 4.5093845e-5 * _k549
+        - 0.0014853845 * _k563;
+    let _k862 = -(_k252 * _k854) + 0.014 * (_k855 + _k856) + _k530 * _k805
+        - _k584 * _k773 + _k253 * _k859 + _k549 * _k860 + 0.001346088624323094 * _k548
+        + _k843 - _k547 * _k861 - 0.01169101578415 * _k568;
+    let _k863 = 0.0002730308797879413 * _k426 + 1.609852873477455e-7 * _k408
+        + 2.0453744565e-6 * _k454 + 8.590521094399053e-5 * _k409
+        - 0.0028754860404785 * _k446;
+    let _k864 = -(_k863 * _k408);
+    let _k865 = -(_k617 * _k446);
+    let _k866 = -(2.0453744565e-6 * _k608);
+    let _k867 = 0.0014853845 * _k809 + 0.0001636201578415 * _k439 + 4.5093845e-5 * _k407;
+    let _k868 = -(0.01169101578415 * _k615);
+    let _k869 = -(3.9595442777388946e-8 * _k443);
+    let _k870 = _k473 * _k611;
+    let _k871 = _k614 + _k616;
+    let _k872 = -(0.16 * _k871);
+    let _k873 = 0.0013320948074879001 * _k470;
+    let _k874 = 1.609852873477455e-7 * _k409 + 0.0013868999621022783 * _k408
+        - 3.9595442777388946e-8 * _k426 + 0.01169101578415 * _k454
+        + 0.0028754860404785 * _k473;
+    let _k875 = _k409 * _k874;
+    let _k876 = 0.0002730308797879413 * _k442;
+    let _k877 = -(0.0014853845 * _k599);
+    let _k878 = _k877 - 0.01169101578415 * _k454 + 0.001346088624323094 * _k406;
+    let _k879 = (_k864 + _k865 + _k432 - _k599 * _k810 + _k866 + _k867 * _k406 + _k868
+        + _k436 + _k869 + _k870 + _k438 + _k445 + _k477 + _k809 * _k601
+        + 0.0001636201578415 * _k441 + _k872)
+        + (_k479 + _k873 + _k875 + _k876 + 0.001332094779323094 * _k595 + _k482
+            - _k878 * _k407 + 0.01169101578415 * _k596);
+    let _k880 = 0.14853845 * _k842;
+    let _k881 = -(_k716 * _k484);
+    let _k882 = 0.0014853845 * _k507;
+    let _k883 = _k506 * _k541;
+    let _k884 = base_vx_dot + _k448 + _k449;
+    let _k885 = 0.14853845 * _k884;
+    let _k886 = -(_k406 * _k598);
+    let _k887 = -(0.0014853845 * _k440);
+    let _k888 = _k207 * _k612;
+    let _k889 = _k439 * _k810;
+    let _k890 = _k618 * _k208;
+    let _k891 = 0.01169101578415 * _k663;
+    let _k892 = 0.0005446477058047093 * _k652 + 0.0038482516772413 * _k735
+        + 0.0002972952667644 * _k651;
+    let _k893 = -(0.0038482516772413 * _k656) + 0.0005426192213171667 * _k657
+        + 3.3497340042275575e-5 * _k655;
+    let _k894 = _k736 * _k656 - _k658 * _k735 - _k892 * _k657
+        + 5.03848448754259e-6 * _k747 - 0.0002972952667644 * _k745 + _k652 * _k893
+        + 3.3497340042275575e-5 * _k746;
+    let _k895 = 3.3497340042275575e-5 * _k657 - 0.0002972952667644 * _k656
+        + 5.03848448754259e-6 * _k655;
+    let _k896 = 0.0038482516772413 * _k639 + _k657 * _k895 + _k653 * _k735
+        - _k655 * _k893 + 0.0005446477058047093 * _k669 + 0.0002972952667644 * _k742
+        - _k651 * _k736;
+    let _k897 = 0.0002730308797879413 * _k624 - 2.0453744565e-6 * _k660
+        - 0.01169101578415 * _k665 + 0.0013320948074879001 * _k645
+        - 3.9595442777388946e-8 * _k648;
+    let _k898 = 1.609852873477455e-7 * _k648 + 2.0453744565e-6 * _k727
+        + 8.590521094399053e-5 * _k624 + 0.0002730308797879413 * _k645
+        - 0.0028754860404785 * _k665;
+    let _k899 = 0.03745 * (_k754 + _k755) + _k661 * _k727
+        + 0.16 * (_k640 + _k654 + _k659 + _k670) + _k891 + _k894 * _k15
+        + 1.609852873477455e-7 * _k667 - _k751 * _k660 + 0.0013868999621022783 * _k630
+        + _k896 * _k16 + 0.0028754860404785 * _k756 - 3.9595442777388946e-8 * _k722
+        - _k624 * _k897 + _k645 * _k898;
+    let _k900 = _k757 * _k4;
+    let _k901 = _k5 * _k752;
+    let _k902 = 4.5093845e-5 * _k622 - 7.02001578415e-5 * _k627 + 0.0014853845 * _k635;
+    let _k903 = _k744 + _k749;
+    let _k904 = 0.01169101578415 * _k727;
+    let _k905 = 1.609852873477455e-7 * _k624 + 0.0028754860404785 * _k660
+        + 0.0013868999621022783 * _k648 - 3.9595442777388946e-8 * _k645 + _k904;
+    let _k906 = -(0.03745 * _k903) + _k648 * _k897 + _k751 * _k665
+        + 2.0453744565e-6 * _k663 + 1.609852873477455e-7 * _k630 - _k666 * _k727
+        + 8.590521094399053e-5 * _k667 - 0.0028754860404785 * _k734 - _k645 * _k905
+        - _k896 * _k15 + 0.0002730308797879413 * _k722 + _k894 * _k16;
+    let _k907 = 0.001332094779323094 * _k627 - 7.02001578415e-5 * _k622
+        - 0.01169101578415 * _k635;
+    let _k908 = -(0.0014853845 * _k884);
+    let _k909 = -(_k899 * _k4) + 0.001346088624323094 * _k628 + _k891
+        - 0.014 * (_k900 + _k901) + _k761 * _k599 - _k902 * _k627 + _k5 * _k906
+        + _k622 * _k907 - _k668 * _k727 + _k908;
+    let _k910 = 3.3497340042275575e-5 * _k433 + 0.0005426192213171667 * _k434
+        - 0.0038482516772413 * _k431;
+    let _k911 = 0.0005446477058047093 * _k604 + _k437 * _k434 - _k429 * _k605
+        - _k910 * _k433 + _k430 * _k480 + 0.0038482516772413 * _k814
+        + 0.0002972952667644 * _k603;
+    let _k912 = -(0.01169101578415 * _k446) - 3.9595442777388946e-8 * _k408
+        + 0.0013320948074879001 * _k426 - 2.0453744565e-6 * _k473
+        + 0.0002730308797879413 * _k409;
+    let _k913 = 5.03848448754259e-6 * _k444 - _k480 * _k435 - _k481 * _k434
+        - 0.0002972952667644 * _k476 + _k910 * _k410 + 3.3497340042275575e-5 * _k478
+        + _k431 * _k605;
+    let _k914 = -(_k205 * _k911) + _k912 * _k408 - 0.0028754860404785 * _k615
+        - _k454 * _k611 + 0.0002730308797879413 * _k470 + _k206 * _k913 - _k426 * _k874
+        + 8.590521094399053e-5 * _k442 + 1.609852873477455e-7 * _k443 + _k602 * _k446
+        - 0.03745 * _k871 + 2.0453744565e-6 * _k819;
+    let _k915 = 0.01169101578415 * _k809 + 0.001332094779323094 * _k439
+        + 0.0001636201578415 * _k407;
+    let _k916 = _k617 * _k454 + 0.01169101578415 * _k819 + _k863 * _k426 + _k913 * _k205
+        - 3.9595442777388946e-8 * _k470 - _k473 * _k602 - _k912 * _k409
+        + 0.16 * (_k815 + _k816 + _k817 + _k818) + 0.03745 * (_k607 + _k610)
+        + 0.0028754860404785 * _k608 + 1.609852873477455e-7 * _k442 + _k206 * _k911
+        + 0.0013868999621022783 * _k443;
+    let _k917 = _k208 * _k914 + _k599 * _k598 - _k454 * _k601 - 0.014 * (_k888 + _k890)
+        + _k915 * _k407 - 0.01169101578415 * _k819 - _k207 * _k916
+        + 0.001346088624323094 * _k440 + _k908 - _k867 * _k439;
+    let _k918 = _k551 * _k857;
+    let _k919 = 2.0453744565e-6 * _k799;
+    let _k920 = -(3.9595442777388946e-8 * _k552);
+    let _k921 = -(0.0038482516772413 * _k789);
+    let _k922 = _k586 * _k849;
+    let _k923 = -(3.3497340042275575e-5 * _k790);
+    let _k924 = 0.0005426192213171667 * _k791;
+    let _k925 = 0.0014853845 * _k530;
+    let _k926 = 0.001346088624323094 * _k550 + _k925 - 0.01169101578415 * _k773;
+    let _k927 = _k562 * _k582;
+    let _k928 = -(0.16 * _k858);
+    let _k929 = 0.0013320948074879001 * _k782;
+    let _k930 = -(_k852 * _k577);
+    let _k931 = -(_k561 * _k583);
+    let _k932 = _k591 * _k576;
+    let _k933 = -(0.01169101578415 * _k794);
+    let _k934 = -(_k578 * _k590);
+    let _k935 = -(_k573 * _k851);
+    let _k936 = -(0.0002730308797879413 * _k585);
+    let _k937 = (0.001332094779323094 * _k804 + _k918 - _k530 * _k570 + _k919 + _k920
+        + _k921 + _k922 + _k923 + _k924 - _k549 * _k926 + _k927 + _k928
+        + 0.01169101578415 * _k806 + _k929 - 0.0001636201578415 * _k544 + _k930)
+        + (_k931 + _k932 + _k933 + _k563 * _k584 + _k934 + _k935 + _k936
+            + _k550 * _k861);
+    let _k938 = _k624 * _k905;
+    let _k939 = -(0.01169101578415 * _k734);
+    let _k940 = -(0.16 * _k903);
+    let _k941 = _k892 * _k655;
+    let _k942 = -(2.0453744565e-6 * _k756);
+    let _k943 = -(_k653 * _k656);
+    let _k944 = 0.001346088624323094 * _k623 + _k877 + _k904;
+    let _k945 = 0.0013320948074879001 * _k722;
+    let _k946 = 3.3497340042275575e-5 * _k747;
+    let _k947 = 0.0005426192213171667 * _k746;
+    let _k948 = _k658 * _k651;
+    let _k949 = -(_k648 * _k898);
+    let _k950 = _k666 * _k660;
+    let _k951 = -(_k661 * _k665);
+    let _k952 = -(0.0038482516772413 * _k745);
+    let _k953 = 0.0002730308797879413 * _k667;
+    let _k954 = -(3.9595442777388946e-8 * _k630);
+    let _k955 = -(_k652 * _k895);
+    let _k956 = (_k938 + _k939 - _k662 * _k599 + _k940 + _k941
+        + 0.001332094779323094 * _k759 + _k942 + _k635 * _k668 + _k943 - _k622 * _k944
+        + _k945 - 7.02001578415e-5 * _k629 + _k902 * _k623 + _k946 + _k947 + _k948)
+        + (_k949 + _k950 + _k951 - 0.01169101578415 * _k760 + _k952 + _k953 + _k954
+            + _k955);
+    let _k957 = _k536 * _k528;
+    let _k958 = -(_k838 * _k503);
+    let _k959 = 0.0005426192213171667 * _k694;
+    let _k960 = -(0.0002730308797879413 * _k509);
+    let _k961 = _k830 * _k504;
+    let _k962 = _k486 * _k828;
+    let _k963 = -(0.01169101578415 * _k710);
+    let _k964 = 0.0013320948074879001 * _k697;
+    let _k965 = -(3.3497340042275575e-5 * _k702);
+    let _k966 = 0.001346088624323094 * _k484 + _k925 + _k827;
+    let _k967 = -(_k526 * _k537);
+    let _k968 = _k502 * _k539;
+    let _k969 = -(0.0038482516772413 * _k701);
+    let _k970 = -(_k498 * _k540);
+    let _k971 = -(3.9595442777388946e-8 * _k508);
+    let _k972 = 2.0453744565e-6 * _k688;
+    let _k973 = -(0.16 * _k826);
+    let _k974 = -(_k535 * _k832);
+    let _k975 = (_k957 + _k958 + _k959 + _k960 + _k532 * _k512 + _k961 + _k962
+        + 7.02001578415e-5 * _k505 - 0.01169101578415 * _k679 + _k963 + _k964
+        - _k530 * _k541 + _k965 - _k485 * _k966 + _k967 + _k968)
+        + (_k969 + 0.001332094779323094 * _k715 + _k970 + _k971 + _k972 + _k837 * _k484
+            + _k973 + _k974);
+    let _k976 = _k627 * _k662;
+    let _k977 = -(0.0014853845 * _k628);
+    let _k978 = -(_k761 * _k623);
+    let _k979 = -(_k550 * _k805);
+    let _k980 = 0.0014853845 * _k548;
+    let _k981 = _k570 * _k547;
+    let _k982 = -base_mz
+        + ((_k844 * _k65 + 0.02476124 * base_wz_dot - 0.00578574 * _k845
+            - 1.16115091 * _k846 + _k862 * _k246 + _k879 * _k209
+            + 0.0875 * (_k880 + _k881 + _k882 + _k835 + _k883 + _k836)
+            - 0.1946 * (_k543 + _k718)
+            - 0.0875 * (_k885 + _k886 + _k887 + _k888 + _k889 + _k890) + _k909 * _k10
+            + 0.01938108 * _k845 + 0.1946 * (_k621 + _k822) + 1.16115091 * _k846
+            + _k210 * _k917 - 0.1946 * (_k672 + _k763) + _k937 * _k245)
+            + (_k9 * _k956 + _k975 * _k64
+                - 0.0875 * (_k885 + _k976 + _k900 + _k901 + _k977 + _k978)
+                + 0.1946 * (_k594 + _k808)
+                + 0.0875 * (_k880 + _k979 + _k855 + _k980 + _k981 + _k856)));
+    let _k983 = _k547 * _k926;
+    let _k984 = -(0.0014853845 * _k806);
+    let _k985 = -(_k563 * _k805);
+    let _k986 = 4.5093845e-5 * _k544;
+    let _k987 = -(_k550 * _k860);
+    let _k988 = _k252 * _k859;
+    let _k989 = _k570 * _k773;
+    let _k990 = -(0.014 * (_k798 + _k803));
+    let _k991 = _k253 * _k854;
+    let _k992 = -(0.0001636201578415 * _k804);
+    let _k993 = -tau_FR_HAA
+        + (_k983 + _k984 + _k985 + _k986 + _k987 + _k988 + _k989 + _k990 + _k991
+            + _k992);
+    let _k994 = base_wx * base_wz;
+    let _k995 = _k246 * _k807;
+    let _k996 = _k593 * _k245;
+    let _k997 = _k995 + _k996;
+    let _k998 = _k671 * _k9;
+    let _k999 = _k762 * _k10;
+    let _k1000 = _k998 + _k999;
+    let _k1001 = _k717 * _k65;
+    let _k1002 = _k64 * _k542;
+    let _k1003 = _k1001 + _k1002;
+    let _k1004 = base_vx * base_vz;
+    let _k1005 = _k620 * _k210;
+    let _k1006 = _k821 * _k209;
+    let _k1007 = _k1005 + _k1006;
+    let _k1008 = -base_my
+        + ((-(0.02476124 * _k994) - _k209 * _k917 - _k909 * _k9 - 0.1946 * _k997
+            + _k975 * _k65 + 0.1946 * _k1000 + _k879 * _k210 + 0.1946 * _k1003
+            + _k10 * _k956 - 1.16115091 * _k1004 - _k862 * _k245 - 0.1946 * _k1007
+            - _k844 * _k64 + 0.00578574 * _k994 + 0.01938108 * base_wy_dot
+            + _k937 * _k246) + (1.16115091 * _k1004));
+    let _k1009 = -base_fx
+        + ((_k880 + _k880 + _k979 + _k855 + _k980 + _k881 + _k882 + _k885 + _k885
+            + 1.16115091 * base_vz * base_wy + _k835 + _k886
+            - 1.16115091 * base_vy * base_wz + _k887 + _k976 + _k981)
+            + (_k888 + _k889 + _k856 + _k900 + _k901 + _k883 + _k890 + _k977 + _k978
+                + _k836 + 1.16115091 * (base_vx_dot + _k449)));
+    let _k1010 = 2.0 * _k1009 * _k29;
+    let _k1011 = -(7.02001578415e-5 * _k759);
+    let _k1012 = 0.0014853845 * _k596;
+    let _k1013 = 0.0001636201578415 * _k595;
+    let _k1014 = _k662 * _k727;
+    let _k1015 = -(0.0014853845 * _k679);
+    let _k1016 = -(_k907 * _k623);
+    let _k1017 = 4.5093845e-5 * _k441;
+    let _k1018 = base_vy * base_vz;
+    let _k1019 = _k878 * _k439;
+    let _k1020 = 7.02001578415e-5 * _k715;
+    let _k1021 = _k627 * _k944;
+    let _k1022 = -(_k915 * _k406);
+    let _k1023 = _k208 * _k916;
+    let _k1024 = _k207 * _k914;
+    let _k1025 = base_wy * base_wz;
+    let _k1026 = -(_k635 * _k761);
+    let _k1027 = 0.014 * (_k753 + _k758);
+    let _k1028 = _k840 * _k70;
+    let _k1029 = _k677 * _k541;
+    let _k1030 = -(_k512 * _k716);
+    let _k1031 = 4.5093845e-5 * _k629;
+    let _k1032 = _k69 * _k834;
+    let _k1033 = _k4 * _k906;
+    let _k1034 = -(0.014 * (_k709 + _k714));
+    let _k1035 = 0.014 * (_k613 + _k619);
+    let _k1036 = -(_k484 * _k841);
+    let _k1037 = _k454 * _k810;
+    let _k1038 = _k506 * _k966;
+    let _k1039 = 0.0014853845 * _k760;
+    let _k1040 = 4.5093845e-5 * _k505;
+    let _k1041 = -(_k809 * _k598);
+    let _k1042 = _k5 * _k899;
+    let _k1043 = (_k983 + _k1011 + _k1012 + _k1013 + _k1014 + _k1015 + _k1016
+        + 0.00578574 * base_wx_dot + _k1017 + _k984 - 1.16115091 * _k1018 + _k985
+        + _k1019 + _k986 + _k1020 + _k1021)
+        + (_k987 + _k1022 + _k1023 + _k1024 + _k988 - 0.01938108 * _k1025 + _k1026
+            + _k1027 + _k989 + _k1028 + _k1029 + _k1030 + _k1031 + _k1032 + _k1033
+            + 0.0875 * _k1000)
+        + (_k1034 + 0.02476124 * _k1025 - 0.0875 * _k997 + _k990 + _k991 + _k1035
+            + 0.0875 * _k1007 + 1.16115091 * _k1018 + _k992 + _k1036 + _k1037 + _k1038
+            + _k1039 + _k1040 + _k1041 - 0.0875 * _k1003) + (_k1042) - base_mx;
+    let _k1044 = -tau_HR_KFE + (_k957 + _k959 + _k961 + _k965 + _k967 + _k969 + _k974);
+    let _k1045 = 2.0 * _k823 * _k32;
+    let _k1046 = -tau_HR_HAA
+        + (_k1015 + _k1020 + _k1028 + _k1029 + _k1030 + _k1032 + _k1034 + _k1036 + _k1038
+            + _k1040);
+    let _k1047 = (_k957 + _k958 + _k959 + _k960 + _k961 + _k962 + _k963 + _k964 + _k965
+        + _k967 + _k968 + _k969 + _k970 + _k971 + _k972 + _k973) + (_k974) - tau_HR_HFE;
+    let _k1048 = -base_fz
+        + (_k998 + _k1001 + _k999 + _k995 + _k996 + 1.16115091 * base_vy * base_wx
+            - 1.16115091 * base_vx * base_wy + _k1002 + _k1005 + _k1006
+            + 1.16115091 * (base_vz_dot + _k456));
+    let _k1049 = _k1048 * _k31;
+    let _k1050 = _k103 * _k982 + _k1043 * _k90 + _k1008 * _k99 + _k1010 + _k1044 * _k97
+        + _k1045 + _k1046 * _k102 + _k94 * _k1047 + _k1049;
+    let _k1051 = (_k938 + _k939 + _k940 + _k941 + _k942 + _k943 + _k945 + _k946 + _k947
+        + _k948 + _k949 + _k950 + _k951 + _k952 + _k953 + _k954) + (_k955) - tau_HL_HFE;
+    let _k1052 = -tau_HL_KFE + (_k941 + _k943 + _k946 + _k947 + _k948 + _k952 + _k955);
+    let _k1053 = _k1009 * _k46;
+    let _k1054 = 2.0 * _k48 * _k1048;
+    let _k1055 = 2.0 * _k8 * _k1048;
+    let _k1056 = 2.0 * _k1009 * _k2;
+    let _k1057 = _k824 + _k1043 * _k137 + _k136 * _k1046 + _k1055 + _k1056
+        + _k131 * _k982 + _k1008 * _k134 + _k133 * _k1044 - _k141 * _k1050
+        + _k1047 * _k139;
+    let _k1058 = 2.0 * _k823 * _k47;
+    let _k1059 = _k170 * _k1046 + _k1053 + _k982 * _k166 + _k1054 - _k174 * _k1057
+        + _k1008 * _k167 + _k1058 + _k165 * _k1047 + _k1044 * _k168 - _k1050 * _k172
+        + _k169 * _k1043;
+    let _k1060 = _k1011 + _k1014 + _k1016 + _k1021 + _k1026 + _k1027 + _k1031 + _k1033
+        + _k1039 + _k1042 - tau_HL_HAA;
+    let _k1061 = _k160 * _k1051 + _k1010 + _k1052 * _k157 - _k181 * _k1059
+        + _k149 * _k1008 + _k1043 * _k148 + _k1045 + _k150 * _k982 - _k164 * _k1057
+        + _k184 * _k1060 - _k1050 * _k152 + _k1049;
+    let _k1062 = _k824 + _k1043 * _k61 + _k982 * _k116 - _k1061 * _k198 + _k186 * _k1060
+        - _k197 * _k1050 + _k1051 * _k162 + _k1055 + _k117 * _k1008 + _k1056
+        + _k155 * _k1052 - _k199 * _k1057 - _k200 * _k1059;
+    let _k1063 = _k1053 + _k1060 * _k193 - _k112 * _k1050 + _k1054 + _k1051 * _k189
+        + _k1058 + _k106 * _k1008 + _k45 * _k1043 + _k110 * _k982 + _k1052 * _k192
+        - _k146 * _k1057 - _k202 * _k1062 - _k191 * _k1059 - _k1061 * _k195;
+    let _k1064 = -tau_FR_KFE + (_k921 + _k922 + _k923 + _k924 + _k930 + _k932 + _k934);
+    let _k1065 = (_k918 + _k919 + _k920 + _k921 + _k922 + _k923 + _k924 + _k927 + _k928
+        + _k929 + _k930 + _k931 + _k932 + _k933 + _k934 + _k935) + (_k936) - tau_FR_HFE;
+    let _k1066 = _k292 * _k982 + _k287 * _k993 + _k1008 * _k291 + _k1010 - _k1050 * _k295
+        + _k293 * _k1043 - _k324 * _k1062 - _k306 * _k1059 - _k323 * _k1063 + _k1045
+        + _k310 * _k1064 + _k1065 * _k320 - _k325 * _k1057 - _k1061 * _k305 + _k1049;
+    let _k1067 = -(_k345 * _k1062) + _k824 + _k1064 * _k329 - _k1061 * _k340
+        - _k336 * _k1057 - _k1050 * _k334 - _k341 * _k1059 + _k1055 + _k1065 * _k328
+        - _k1066 * _k347 + _k1056 - _k344 * _k1063 + _k332 * _k1043 + _k993 * _k337
+        + _k330 * _k1008 + _k331 * _k982;
+    let _k1068 = (_k1053 - _k1050 * _k274 + _k1054 + _k272 * _k1008 - _k1061 * _k301
+        + _k1058 - _k350 * _k1067 - _k1066 * _k353 + _k1043 * _k270 + _k271 * _k982
+        - _k276 * _k1057 + _k993 * _k289 + _k1065 * _k318 - _k302 * _k1059
+        - _k314 * _k1063 - _k304 * _k1062) + (_k312 * _k1064);
+    let _k1069 = (_k864 + _k865 + _k432 + _k866 + _k868 + _k436 + _k869 + _k870 + _k438
+        + _k445 + _k477 + _k872 + _k479 + _k873 + _k875 + _k876) + (_k482) - tau_FL_HFE;
+    let _k1070 = -tau_FL_HAA
+        + (_k1012 + _k1013 + _k1017 + _k1019 + _k1022 + _k1023 + _k1024 + _k1035 + _k1037
+            + _k1041);
+    let _k1071 = (-(_k1068 * _k390) - _k1061 * _k377 - _k380 * _k1062 + _k370 * _k1008
+        - _k1066 * _k384 + _k1010 - _k375 * _k1059 + _k1069 * _k388 - _k378 * _k1057
+        - _k386 * _k1067 + _k368 * _k1043 - _k382 * _k1063 + _k369 * _k982 + _k1045
+        + _k398 * _k1070 - _k1050 * _k372) + (_k483 * _k395 + _k1049);
+    let _k1072 = (_k483 * _k393 + _k824 - _k1066 * _k327 - _k1071 * _k403
+        - _k1050 * _k234 - _k240 * _k1057 - _k239 * _k1059 + _k1070 * _k400
+        - _k242 * _k1062 - _k1061 * _k238 + _k1055 + _k231 * _k982 + _k230 * _k1008
+        - _k404 * _k1067 + _k1056 - _k1068 * _k355)
+        + (_k358 * _k1069 + _k1043 * _k232 - _k244 * _k1063);
+    let _k1073 = _k13 * _k229 - 2.0 * _k32 * _k367;
+    let _k1074 = 2.0 * _k8 * _k229 - _k367 * _k31;
+    let _k1075 = 2.0 * _k2 * _k229 - 2.0 * _k367 * _k29;
+    let _k1076 = _k107 + _k108 + _k1073 * _k99 + _k103 * _k1074 + _k109 + _k1075 * _k90;
+    let _k1077 = _k105 * _k1076;
+    let _k1078 = _k62 + _k63 + _k1073 * _k134 + _k144 - _k1077 * _k140 + _k131 * _k1074
+        + _k1075 * _k137;
+    let _k1079 = -(_k1077 * _k171) + _k176 + _k1073 * _k167 + _k177 - _k1078 * _k174
+        + _k166 * _k1074 + _k178 + _k1075 * _k169;
+    let _k1080 = _k179 * _k1079;
+    let _k1081 = -(_k180 * _k1080) + _k107 + _k108 + _k1075 * _k148 + _k1073 * _k149
+        + _k109 - _k151 * _k1077 - _k1078 * _k164 + _k150 * _k1074;
+    let _k1082 = _k188 * _k1081;
+    let _k1083 = _k1078 * _k143;
+    let _k1084 = -(_k175 * _k1080) + _k62 + _k63 - _k1082 * _k187 + _k144
+        + _k1073 * _k117 - _k1083 * _k147 - _k118 * _k1077 + _k1075 * _k61
+        + _k116 * _k1074;
+    let _k1085 = -(_k1084 * _k202) - _k1077 * _k111 + _k176 + _k177 + _k1073 * _k106
+        + _k110 * _k1074 + _k178 - _k1083 * _k145 - _k190 * _k1080 + _k1075 * _k45
+        - _k1081 * _k195;
+    let _k1086 = _k203 * _k1085;
+    let _k1087 = _k107 - _k1084 * _k324 + _k108 - _k305 * _k1081 - _k295 * _k1076 + _k109
+        + _k1075 * _k293 - _k297 * _k1080 + _k292 * _k1074 + _k1073 * _k291
+        - _k1086 * _k315 - _k1083 * _k296;
+    let _k1088 = _k326 * _k1087;
+    let _k1089 = -(_k338 * _k1080) + _k62 + _k1073 * _k330 + _k63 + _k331 * _k1074
+        - _k1084 * _k345 - _k1083 * _k335 + _k144 + _k1075 * _k332 - _k333 * _k1077
+        - _k1086 * _k343 - _k1081 * _k340 - _k1088 * _k346;
+    let _k1090 = -(_k1078 * _k276) - _k1084 * _k304 + _k1073 * _k272 - _k1088 * _k321
+        + _k176 + _k1075 * _k270 + _k177 - _k1086 * _k313 - _k1080 * _k299
+        - _k1081 * _k301 - _k1077 * _k273 - _k350 * _k1089 + _k271 * _k1074 + _k178;
+    let _k1091 = _k1090 * _k354;
+    let _k1092 = _k348 * _k1089;
+    let _k1093 = -(_k387 * _k223) + _k362 * _k356;
+    let _k1094 = -(_k223 * _k394) + _k362 * _k392;
+    let _k1095 = -(2.0 * _k397 * _k29) + 2.0 * _k399 * _k2;
+    let _k1096 = (-(_k373 * _k1083) - _k1090 * _k390 - _k384 * _k1087 + _k388 * _k1093
+        + _k107 - _k1086 * _k381 + _k1094 * _k395 + _k108 + _k1075 * _k368
+        + _k1073 * _k370 - _k386 * _k1089 + _k109 + _k398 * _k1095 - _k380 * _k1084
+        - _k374 * _k1080 - _k371 * _k1077) + (-(_k377 * _k1081) + _k369 * _k1074);
+    let _k1097 = _k1096 * _k402;
+    let _k1098 = (-(_k401 * _k1097) - _k242 * _k1084 - _k1083 * _k235 + _k62 + _k63
+        - _k1086 * _k243 - _k327 * _k1087 - _k1091 * _k352 + _k1094 * _k393
+        - _k404 * _k1089 + _k1073 * _k230 + _k1075 * _k232 + _k144 + _k231 * _k1074
+        - _k1081 * _k238 - _k236 * _k1080)
+        + (_k358 * _k1093 + _k400 * _k1095 - _k233 * _k1077);
+    let _k1099 = _k405 * _k1098;
+    let _k1100 = _k1084 * _k201;
+    let _k1101 = 1.0
+        / ((-(_k1086 * _k1085) - _k1091 * _k1090 - _k1077 * _k1076 + _k1075 * _k1075
+            + _k176 + _k177 - _k1092 * _k1089 - _k1083 * _k1078 + _k1093 * _k1093
+            - _k1082 * _k1081 + _k1074 * _k1074 - _k1079 * _k1080 - _k1088 * _k1087
+            - _k1098 * _k1099 - _k1084 * _k1100 + _k1095 * _k1095)
+            + (_k178 + _k1094 * _k1094 - _k1097 * _k1096 + _k1073 * _k1073));
+    let _k1102 = (_k1053 - _k1086 * _k1063 + _k1069 * _k1093 + _k1054 + _k1075 * _k1043
+        - _k1100 * _k1062 - _k1050 * _k1077 + _k1058 - _k1083 * _k1057 - _k1068 * _k1091
+        + _k1073 * _k1008 - _k1059 * _k1080 + _k982 * _k1074 + _k1070 * _k1095
+        - _k1071 * _k1097 - _k1061 * _k1082)
+        + (-(_k1092 * _k1067) + _k483 * _k1094 - _k1072 * _k1099 - _k1088 * _k1066);
+    let _k1103 = _k1101 * _k1102;
+    let _k1104 = _k405 * _k1072 - _k1103 * _k1099;
+    let _k1105 = -(_k1104 * _k403) + _k1071 * _k402 - _k1097 * _k1103;
+    let _k1106 = -(_k1105 * _k390) + _k1068 * _k354 - _k1104 * _k355 - _k1091 * _k1103;
+    let _k1107 = _k348 * _k1067 - _k404 * _k1104 - _k386 * _k1105 - _k350 * _k1106
+        - _k1092 * _k1103;
+    let _k1108 = -(_k1088 * _k1103) - _k1106 * _k353 - _k1104 * _k327 + _k1066 * _k326
+        - _k1107 * _k347 - _k384 * _k1105;
+    let _k1109 = -(_k344 * _k1107) + _k203 * _k1063 - _k382 * _k1105 - _k244 * _k1104
+        - _k1106 * _k314 - _k1086 * _k1103 - _k323 * _k1108;
+    let _k1110 = -(_k304 * _k1106) - _k1109 * _k202 - _k1103 * _k1100 - _k380 * _k1105
+        - _k1107 * _k345 - _k1104 * _k242 + _k201 * _k1062 - _k324 * _k1108;
+    let _k1111 = -(_k1105 * _k377) - _k1104 * _k238 - _k198 * _k1110 - _k1106 * _k301
+        - _k1082 * _k1103 - _k1107 * _k340 - _k305 * _k1108 + _k1061 * _k188
+        - _k1109 * _k195;
+    let _k1112 = -(_k1110 * _k200) - _k375 * _k1105 - _k1107 * _k341 + _k179 * _k1059
+        - _k306 * _k1108 - _k302 * _k1106 - _k1104 * _k239 - _k1109 * _k191
+        - _k1111 * _k181 - _k1103 * _k1080;
+    let _k1113 = -(_k1107 * _k336) - _k1111 * _k164 - _k1112 * _k174 - _k1109 * _k146
+        - _k1083 * _k1103 - _k378 * _k1105 - _k1104 * _k240 - _k325 * _k1108
+        + _k143 * _k1057 - _k1106 * _k276 - _k199 * _k1110;
+    _out[0] = ::libm::sqrt(_k1104 * _k1104 + _k1103 * _k1101 * _k1102) / _k1105;
+    _out[1] = ::libm::sqrt(_k1106 * _k1106 + _k1107 * _k1107) / _k1108;
+    _out[2] = ::libm::sqrt(_k1110 * _k1110 + _k1109 * _k1109) / _k1111;
+    _out[3] = ::libm::sqrt(_k1113 * _k1113 + _k1112 * _k1112)
+        / (-(_k197 * _k1110) - _k1107 * _k334 - _k1104 * _k234 - _k1111 * _k152
+            - _k141 * _k1113 - _k1108 * _k295 - _k1103 * _k1077 - _k112 * _k1109
+            - _k1112 * _k172 - _k1105 * _k372 - _k274 * _k1106 + _k1050 * _k105);
     commit(_out, out, "friction_cone_ratios")
 }
 
@@ -8269,7 +9335,7 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
 #[allow(dead_code)]
-pub const U_DOT_OPS: usize = 8962;
+pub const U_DOT_OPS: usize = 8069;
 
 /// This model as a [`kane_runtime::Model`](#rt::Model).
 #[derive(Clone, Copy, Debug, Default)]

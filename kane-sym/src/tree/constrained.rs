@@ -14,8 +14,9 @@
 //! [ A2 M   ]      [ A2 (w - bias)  ]        (Kane's equations for the independent speeds)
 //! ```
 //!
-//! with `A2 = [I A^T]`, solved in the generated code by the reduced `p × p` solve
-//! (`kane_codegen`'s `solve_reduced`). `J_D^{-1}` is formed on the graph block by block
+//! with `A2 = [I A^T]`, solved on the graph in closed form by its structure
+//! ([`super::reduced`]: `u_D' = A u_I' + e`, and `C^T M C u_I' = C^T (f - M [0; e])` by the
+//! tree's `L^T D L` over the independent speeds, refined once). `J_D^{-1}` is formed on the graph block by block
 //! ([`super::inverse`]: each diagonal block by its adjugate, exact wherever the block is
 //! regular), so a quadruped's block-diagonal `J_D` costs four 3 × 3 inverses.
 //!
@@ -28,8 +29,9 @@
 //!
 //! **Contact forces.** The generalized constraint forces are Eq. 96, `F^c = -F + M u' + L`,
 //! here `inverse_dynamics(q, u, u') - w`, and by the argument above `F^c = J^T λ`. `J` has
-//! full row rank (the set was refused otherwise), so `λ` is unique, and the dependent rows
-//! give it: `F^c_D = J_D^T λ`, `λ = J_D^{-T} F^c_D`. `λ` is what holds each frame, on the
+//! full row rank (the set was refused otherwise), so `λ` is unique: the dependent rows alone
+//! give it (`F^c_D = J_D^T λ`), and all rows together better conditioned,
+//! `λ = (J J^T)^{-1} J F^c` (`forces_of`). `λ` is what holds each frame, on the
 //! robot, in world axes (force, then moment about the frame's origin): Pinocchio's `lambda_c`
 //! in `LOCAL_WORLD_ALIGNED`.
 
@@ -145,26 +147,27 @@ impl Tree {
             .collect();
 
         let p = independent.len();
-        let mut t = Vec::with_capacity(n * n);
-        let mut rhs = e.clone();
-        for r in 0..m {
-            for i in 0..p {
-                t.push(g.neg(a[r][i]));
-            }
-            t.extend((0..m).map(|c| g.int(i128::from(c == r))));
-        }
-        for (i, &ki) in independent.iter().enumerate() {
-            // Row i of A2 M, and of A2 (F - L): speed I_i's own, plus A^T's column.
-            let combine = |g: &mut Graph, own: NodeId, of: &dyn Fn(usize) -> NodeId| {
-                let mut terms = vec![own];
-                terms.extend((0..m).map(|r| g.mul([a[r][i], of(dependent[r])])));
-                g.add_kept(terms)
-            };
-            for &kc in &order {
-                t.push(combine(&mut g, mass[ki * n + kc], &|kr| mass[kr * n + kc]));
-            }
-            rhs.push(combine(&mut g, force[ki], &|kr| force[kr]));
-        }
+        let parents = super::ltdl::parents(&bodies);
+        let reduction = super::reduced::Reduction {
+            mass: &mass,
+            force: &force,
+            a: &a,
+            independent: &independent,
+            dependent,
+            parents: &parents,
+        };
+        let u_dot = reduction.accelerations(&mut g, &e);
+        let u_dot_corrected = if options.stabilization {
+            let shifted: Vec<NodeId> = (0..m)
+                .map(|r| {
+                    let shift = g.var(kane_codegen::Var { kind: kane_codegen::VarKind::Correction, index: r });
+                    g.add_kept([e[r], shift])
+                })
+                .collect();
+            Some(Corrected::Explicit(reduction.accelerations(&mut g, &shifted)))
+        } else {
+            None
+        };
 
         let fc_tree: Vec<NodeId> = {
             let id = rnea(&mut g, &bodies, &kin, &vars.u, &vars.u_dot)?;
@@ -175,12 +178,7 @@ impl Tree {
                 })
                 .collect()
         };
-        let lambda: Vec<NodeId> = (0..m)
-            .map(|r| {
-                let terms: Vec<NodeId> = (0..m).map(|s| g.mul([inv[s][r], fc_tree[dependent[s]]])).collect();
-                g.add_kept(terms)
-            })
-            .collect();
+        let lambda = forces_of(&mut g, &rows, &fc_tree);
         let contacts = contact_forces(&mut g, set, lambda);
         let residual_velocity: Vec<NodeId> = (0..m)
             .map(|r| {
@@ -206,8 +204,8 @@ impl Tree {
             inputs: vars.inputs,
             graph: g,
             q_dot,
-            u_dot: Accelerations::Linear { t, rhs },
-            u_dot_corrected: options.stabilization.then_some(Corrected::ShiftedRhs),
+            u_dot: Accelerations::Explicit(u_dot),
+            u_dot_corrected,
             constraint_forces: options.constraint_forces.then(|| order.iter().map(|&k| fc_tree[k]).collect()),
             constraint_matrix: a.into_iter().flatten().collect(),
             constraint_offset: zero[..m].to_vec(),
@@ -325,6 +323,29 @@ fn contact_forces(g: &mut Graph, set: &ContactSet, kept: Vec<NodeId>) -> Contact
         forces: lambda,
         friction_cone_ratios: ratios,
     }
+}
+
+/// `λ` with `J^T λ = F^c`: `F^c` is in the range of `J^T` and `J` has full row rank, so this
+/// is `(J J^T)^{-1} J F^c`, solved on the graph by `L D L^T` (dense, symmetric positive
+/// definite: no pivoting needed). Every row of `F^c` takes part: the dependent rows alone,
+/// `λ = J_D^{-T} F^c_D`, give the same `λ` in exact arithmetic but multiply round-off by
+/// `J_D`'s condition near a toggle position of the partition (a leg nearly folded).
+fn forces_of(g: &mut Graph, rows: &[Vec<NodeId>], fc: &[NodeId]) -> Vec<NodeId> {
+    let m = rows.len();
+    let dot = |g: &mut Graph, x: &[NodeId], y: &[NodeId]| {
+        let minus = neg_dot(g, x, y);
+        g.neg(minus)
+    };
+    let mut gram = vec![g.int(0); m * m];
+    for r in 0..m {
+        for s in r..m {
+            gram[r * m + s] = dot(g, &rows[r], &rows[s]);
+            gram[s * m + r] = gram[r * m + s];
+        }
+    }
+    let b: Vec<NodeId> = rows.iter().map(|row| dot(g, row, fc)).collect();
+    let chain: Vec<Option<usize>> = (0..m).map(|i| i.checked_sub(1)).collect();
+    super::ltdl::tree_solve(g, &chain, &gram, &b)
 }
 
 /// `-(x · y)`, its products summed as kept terms, structural zeros dropped.

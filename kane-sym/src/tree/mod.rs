@@ -42,6 +42,7 @@ mod model;
 mod partition;
 mod quaternion;
 mod recursive;
+mod reduced;
 mod rnea;
 pub(crate) mod spatial;
 mod verdict;
