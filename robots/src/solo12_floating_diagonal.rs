@@ -8,8 +8,8 @@
 //   residual_position: 90 adds, 138 muls, 0 divs, 6 sincos (234 total)
 //   residual_velocity: 460 adds, 482 muls, 2 divs, 6 sincos (950 total)
 //   position_jacobian: 319 adds, 554 muls, 0 divs, 6 sincos (879 total)
-//   contact_forces (besides its u_dot call): 1755 adds, 1634 muls, 6 divs, 12 sincos (3407 total)
-//   friction_cone_ratios (besides its u_dot call): 1757 adds, 1639 muls, 8 divs, 12 sincos, 2 sqrt (3418 total)
+//   contact_forces: 4596 adds, 4070 muls, 19 divs, 12 sincos (8697 total)
+//   friction_cone_ratios: 4598 adds, 4075 muls, 21 divs, 12 sincos, 2 sqrt (8708 total)
 //   energy: 461 adds, 569 muls, 0 divs, 12 sincos (1042 total)
 
 /// Model name.
@@ -4530,7 +4530,16 @@ pub fn position_jacobian(
 /// its moment about the frame's origin (6); a loop closure's on its first frame (the second bears
 /// the opposite). From the generalized constraint forces
 /// `F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of
-/// [`u_dot`], which it calls.
+/// [`u_dot`].
+///
+/// First levels (977 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `fx_FL_FOOT = 1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [209 ops]*[212 ops]^2 - [911 ops]^2*[832 ops] + [9 more terms, 2352 ops])*((-base_fx + [7957 ops])*(1 - 2*[3 ops]) + 2*[8094 ops]*[3 ops] + 2*[3 ops]*[8094 ops] - ([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops]*([8419 ops] + [7960 ops] + [7488 ops] + [8581 ops] + [7399 ops] + [5 more terms, 41058 ops]) + ([56 ops] - 2*[53 ops])*([8579 ops] - base_my) + [9 more terms, 75769 ops])`
+/// - `fy_FL_FOOT = -(4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [8 more terms, 2386 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([7958 ops]*[5 ops] + 2*[8095 ops] + 2*[8095 ops] - [438 ops]*[343 ops]*[8911 ops] + [97 ops]*[8580 ops] + [9 more terms, 75769 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops]) + (2*[7959 ops] + [97 ops]*[8418 ops] + [7487 ops]*[101 ops] - [431 ops]*[343 ops]*[8911 ops] + [7355 ops]*[106 ops] + [8 more terms, 67942 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops])`
+/// - `fz_FL_FOOT = -1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [7 more terms, 1982 ops])*(-[911 ops]*[968 ops]*[9362 ops]*[832 ops] + [9224 ops]*[832 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + 2*[9 ops] + [7 more terms, 1755 ops])*([7958 ops]*[5 ops] + 2*[8095 ops] + 2*[8095 ops] - [438 ops]*[343 ops]*[8911 ops] + [97 ops]*[8580 ops] + [9 more terms, 75769 ops]) + 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(2*[7959 ops] + [102 ops]*[7398 ops] - [343 ops]*[8911 ops]*[426 ops] - [9002 ops]*[436 ops]*[530 ops] + [7355 ops]*[106 ops] + [7 more terms, 58180 ops])`
+/// - `fx_HR_FOOT = -1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([5 ops]^2 + [97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [3 more terms, 1117 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([7958 ops]*[5 ops] + 2*[8095 ops] + 2*[8095 ops] - [438 ops]*[343 ops]*[8911 ops] + [97 ops]*[8580 ops] + [9 more terms, 75769 ops]) + ([102 ops]*[7398 ops] + [7958 ops]*[5 ops] + [7355 ops]*[106 ops] + 2*[8095 ops] + 2*[8095 ops] + [6 more terms, 50979 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - (-[658 ops]*[781 ops]*[9397 ops] - [658 ops]*[968 ops]*[782 ops]*[9362 ops] + [658 ops]*[9118 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) - 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops])*(-[911 ops]*[968 ops]*[9362 ops]*[832 ops] + [9224 ops]*[832 ops])`
+/// - `fy_HR_FOOT = -1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[968 ops]*[535 ops]*[436 ops]*[9362 ops] + [9002 ops]*[436 ops] - [9405 ops]*[436 ops]*[530 ops] - [436 ops]*[530 ops]*[9397 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops]) + 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([97 ops]*[8418 ops] + 2*[7959 ops] + [7487 ops]*[101 ops] + [8580 ops]*[98 ops] + [7398 ops]*[102 ops] + [5 more terms, 41058 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[658 ops]*[781 ops]*[9397 ops] - [658 ops]*[968 ops]*[782 ops]*[9362 ops] + [658 ops]*[9118 ops])*([97 ops]*[98 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 600 ops]) - (4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([7958 ops]*[5 ops] + 2*[8095 ops] + 2*[8095 ops] - [438 ops]*[343 ops]*[8911 ops] + [97 ops]*[8580 ops] + [9 more terms, 75769 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[911 ops]*[968 ops]*[9362 ops]*[832 ops] + [9224 ops]*[832 ops])`
+/// - `fz_HR_FOOT = -1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops])*(-[911 ops]*[968 ops]*[9362 ops]*[832 ops] + [9224 ops]*[832 ops]) - (-[658 ops]*[781 ops]*[9397 ops] - [658 ops]*[968 ops]*[782 ops]*[9362 ops] + [658 ops]*[9118 ops])*(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2)*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops]) + (2*[7959 ops] + [7355 ops]*[106 ops] + [97 ops]*[8418 ops] + [8094 ops]*[5 ops] + 2*[8095 ops] + [4 more terms, 32087 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[343 ops]*[9416 ops]*[387 ops] + [343 ops]*[8911 ops] - [343 ops]*[9405 ops]*[426 ops] - [438 ops]*[343 ops]*[968 ops]*[9362 ops] - [431 ops]*[343 ops]*[9397 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[968 ops]*[535 ops]*[436 ops]*[9362 ops] + [9002 ops]*[436 ops] - [9405 ops]*[436 ops]*[530 ops] - [436 ops]*[530 ops]*[9397 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([7958 ops]*[5 ops] + 2*[8095 ops] + 2*[8095 ops] - [438 ops]*[343 ops]*[8911 ops] + [97 ops]*[8580 ops] + [9 more terms, 75769 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -4540,8 +4549,8 @@ pub fn position_jacobian(
 /// - `w`: inputs, in the order of [`INPUTS`]
 ///
 /// # Errors
-/// As [`u_dot`], whose `u'` it is computed from ([`EvalError::Singular`] at a toggle position of
-/// the contact set's dependent speeds); [`EvalError::NonFinite`] when an output is NaN or infinite.
+/// [`EvalError::NonFinite`] when an output is NaN or infinite: at a toggle position of the
+/// contact set's dependent speeds, where `u'` is singular too.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn contact_forces(
@@ -4553,11 +4562,6 @@ pub fn contact_forces(
     out: &mut [f64; N_CONTACT_FORCES],
 ) -> Result<(), EvalError> {
     let mut _out = [0.0; N_CONTACT_FORCES];
-    let u_dot = &{
-        let mut accelerations = [0.0; NU];
-        self::u_dot(t, q, u, p, w, &mut accelerations)?;
-        accelerations
-    };
     let base_x = q[0];
     let base_y = q[1];
     let base_z = q[2];
@@ -4595,24 +4599,6 @@ pub fn contact_forces(
     let u_HR_HAA = u[15];
     let u_HR_HFE = u[16];
     let u_HR_KFE = u[17];
-    let base_vx_dot = u_dot[0];
-    let base_vy_dot = u_dot[1];
-    let base_vz_dot = u_dot[2];
-    let base_wx_dot = u_dot[3];
-    let base_wy_dot = u_dot[4];
-    let base_wz_dot = u_dot[5];
-    let u_FR_HAA_dot = u_dot[6];
-    let u_FR_HFE_dot = u_dot[7];
-    let u_FR_KFE_dot = u_dot[8];
-    let u_HL_HAA_dot = u_dot[9];
-    let u_HL_HFE_dot = u_dot[10];
-    let u_HL_KFE_dot = u_dot[11];
-    let u_FL_KFE_dot = u_dot[12];
-    let u_FL_HFE_dot = u_dot[13];
-    let u_FL_HAA_dot = u_dot[14];
-    let u_HR_HAA_dot = u_dot[15];
-    let u_HR_HFE_dot = u_dot[16];
-    let u_HR_KFE_dot = u_dot[17];
     let base_fx = w[0];
     let base_fy = w[1];
     let base_fz = w[2];
@@ -4622,1083 +4608,3017 @@ pub fn contact_forces(
     let tau_FL_HAA = w[6];
     let tau_FL_HFE = w[7];
     let tau_FL_KFE = w[8];
+    let tau_FR_HAA = w[9];
+    let tau_FR_HFE = w[10];
+    let tau_FR_KFE = w[11];
+    let tau_HL_HAA = w[12];
+    let tau_HL_HFE = w[13];
+    let tau_HL_KFE = w[14];
     let tau_HR_HAA = w[15];
     let tau_HR_HFE = w[16];
     let tau_HR_KFE = w[17];
-    let (_k0, _k1) = ::libm::sincos(FL_HAA);
-    let _k2 = base_wy * _k1;
-    let _k3 = base_wz * _k0;
-    let _k4 = u_FL_HFE + _k2 + _k3;
-    let (_k5, _k6) = ::libm::sincos(FL_HFE);
-    let _k7 = base_wz * _k1 - base_wy * _k0;
-    let _k8 = base_wx + u_FL_HAA;
-    let _k9 = -(_k5 * _k7) + _k6 * _k8;
-    let _k10 = base_vy + 0.1946 * base_wz;
-    let _k11 = _k10 * _k1;
-    let _k12 = -(0.0875 * base_wx);
-    let _k13 = 0.1946 * base_wy;
-    let _k14 = base_vz - (_k12 + _k13);
-    let _k15 = _k14 * _k0;
-    let _k16 = _k11 + _k15;
-    let _k17 = _k6 * _k7 + _k5 * _k8;
-    let _k18 = -(0.0875 * base_wz);
-    let _k19 = base_vx + _k18 - 0.014 * _k7;
-    let _k20 = _k6 * _k19;
-    let _k21 = -(_k10 * _k0);
-    let _k22 = _k14 * _k1;
-    let _k23 = _k21 + 0.014 * _k8 + _k22;
-    let _k24 = -(_k5 * _k23);
-    let _k25 = _k20 + _k24;
-    let _k26 = 0.0002730308797879413 * _k4 + 1.609852873477455e-7 * _k9
-        + 2.0453744565e-6 * _k16 + 8.590521094399053e-5 * _k17
-        - 0.0028754860404785 * _k25;
-    let _k27 = -(_k26 * _k9);
-    let _k28 = _k6 * _k23;
-    let _k29 = _k5 * _k19;
-    let _k30 = _k28 + _k29;
-    let _k31 = -(2.0453744565e-6 * _k4) + 0.0028754860404785 * _k9 + 0.14853845 * _k30;
-    let _k32 = -(_k31 * _k25);
-    let (_k33, _k34) = ::libm::sincos(FL_KFE);
-    let _k35 = _k34 * _k9 - _k33 * _k17;
-    let _k36 = 0.03745 * _k9 + _k28 + _k29;
-    let _k37 = _k20 - (0.03745 * _k17 + 0.16 * _k4) + _k24;
-    let _k38 = _k36 * _k34 + _k37 * _k33;
-    let _k39 = 0.0002972952667644 * _k35 + 0.03763607 * _k38;
-    let _k40 = _k37 * _k34 - _k36 * _k33;
-    let _k41 = -(_k39 * _k40);
-    let _k42 = u_FL_HFE * _k25;
-    let _k43 = -(0.0875 * base_wz_dot);
-    let _k44 = base_qy * base_qw;
-    let _k45 = base_qx * base_qz;
-    let _k46 = -_k44 + _k45;
-    let _k47 = 19.62 * _k46;
-    let _k48 = _k2 + _k3;
-    let _k49 = -(base_wy_dot * _k0) + base_wz_dot * _k1 - u_FL_HAA * _k48;
-    let _k50 = base_vx_dot + _k43 + _k47 - 0.014 * _k49;
-    let _k51 = _k5 * _k50;
-    let _k52 = -(u_FL_HAA * _k16);
-    let _k53 = base_wx_dot + u_FL_HAA_dot;
-    let _k54 = base_qx * base_qx;
-    let _k55 = base_qy * base_qy;
-    let _k56 = 1.0 - 2.0 * (_k54 + _k55);
-    let _k57 = 9.81 * _k56;
-    let _k58 = 0.1946 * base_wy_dot;
-    let _k59 = -(0.0875 * base_wx_dot);
-    let _k60 = base_vz_dot + _k57 - (_k58 + _k59);
-    let _k61 = _k60 * _k1;
-    let _k62 = base_qy * base_qz;
-    let _k63 = base_qx * base_qw;
-    let _k64 = _k62 + _k63;
-    let _k65 = 19.62 * _k64;
-    let _k66 = base_vy_dot + 0.1946 * base_wz_dot + _k65;
-    let _k67 = -(_k0 * _k66);
-    let _k68 = _k52 + 0.014 * _k53 + _k61 + _k67;
-    let _k69 = _k6 * _k68;
-    let _k70 = _k42 + _k51 + _k69;
-    let _k71 = -(2.0453744565e-6 * _k70);
-    let _k72 = -(_k5 * _k68);
-    let _k73 = _k50 * _k6;
-    let _k74 = -(u_FL_HFE * _k30);
-    let _k75 = _k72 + _k73 + _k74;
-    let _k76 = -(0.01169101578415 * _k75);
-    let _k77 = _k34 * _k17 + _k33 * _k9;
-    let _k78 = u_FL_KFE + u_FL_HFE + _k2 + _k3;
-    let _k79 = -(0.0002972952667644 * _k77) + 0.03763607 * _k40
-        - 0.0038482516772413 * _k78;
-    let _k80 = _k38 * _k79;
-    let _k81 = -(u_FL_HFE * _k17) - _k5 * _k49 + _k53 * _k6;
-    let _k82 = -(3.9595442777388946e-8 * _k81);
-    let _k83 = -(0.01169101578415 * _k4) - 0.0028754860404785 * _k17 + 0.14853845 * _k25;
-    let _k84 = _k30 * _k83;
-    let _k85 = -(0.0002972952667644 * _k40) + 5.03848448754259e-6 * _k77
-        + 3.3497340042275575e-5 * _k78;
-    let _k86 = -(_k85 * _k35);
-    let _k87 = _k6 * _k49 + _k5 * _k53 + u_FL_HFE * _k9;
-    let _k88 = u_FL_KFE * _k35 + _k34 * _k87 + _k81 * _k33;
-    let _k89 = 3.3497340042275575e-5 * _k88;
-    let _k90 = _k42 + 0.03745 * _k81 + _k51 + _k69;
-    let _k91 = u_FL_HAA * _k7;
-    let _k92 = base_wy_dot * _k1;
-    let _k93 = base_wz_dot * _k0;
-    let _k94 = u_FL_HFE_dot + _k91 + _k92 + _k93;
-    let _k95 = -(0.03745 * _k87 + 0.16 * _k94) + _k72 + _k73 + _k74;
-    let _k96 = -(_k90 * _k33) + _k95 * _k34 - u_FL_KFE * _k38;
-    let _k97 = -(0.0038482516772413 * _k96);
-    let _k98 = _k11 + _k15 + 0.16 * _k9;
-    let _k99 = 0.0038482516772413 * _k35 + 0.03763607 * _k98;
-    let _k100 = u_FL_KFE_dot + u_FL_HFE_dot + _k91 + _k92 + _k93;
-    let _k101 = -(_k99 * _k77) + 0.03763607 * _k96 - 0.0002972952667644 * _k88
-        + _k39 * _k78 - 0.0038482516772413 * _k100;
-    let _k102 = _k34 * _k101;
-    let _k103 = _k90 * _k34 + u_FL_KFE * _k40 + _k95 * _k33;
-    let _k104 = -(_k87 * _k33) - u_FL_KFE * _k77 + _k81 * _k34;
-    let _k105 = 0.03763607 * _k103 - _k79 * _k78 + 0.0002972952667644 * _k104
-        + _k99 * _k35;
-    let _k106 = _k105 * _k33;
-    let _k107 = _k102 + _k106;
-    let _k108 = -(0.16 * _k107);
-    let _k109 = 0.0005426192213171667 * _k100;
-    let _k110 = 0.0013320948074879001 * _k94;
-    let _k111 = 1.609852873477455e-7 * _k17 + 0.0013868999621022783 * _k9
-        - 3.9595442777388946e-8 * _k4 + 0.01169101578415 * _k16
-        + 0.0028754860404785 * _k30;
-    let _k112 = _k17 * _k111;
-    let _k113 = 0.0002730308797879413 * _k87;
-    let _k114 = 0.0002972952667644 * _k38 + 0.0038482516772413 * _k98
-        + 0.0005446477058047093 * _k35;
-    let _k115 = _k114 * _k77;
-    let _k116 = (_k27 + _k32 + _k41 + _k71 + _k76 + _k80 + _k82 + _k84 + _k86 + _k89
-        + _k97 + _k108 + _k109 + _k110 + _k112 + _k113) + (_k115) - tau_FL_HFE;
-    let _k117 = base_qx * base_qy;
-    let _k118 = base_qz * base_qw;
-    let _k119 = _k117 + _k118;
-    let _k120 = 0.3892 * _k119;
-    let _k121 = base_qz * base_qz;
-    let _k122 = 1.0 - 2.0 * (_k121 + _k54);
-    let _k123 = 0.0875 * _k122;
-    let _k124 = _k62 - _k63;
-    let _k125 = _k122 * _k1 + 2.0 * _k124 * _k0;
-    let _k126 = 0.014 * _k125;
-    let _k127 = -(_k122 * _k0) + 2.0 * _k124 * _k1;
-    let _k128 = 2.0 * _k5 * _k119 + _k127 * _k6;
-    let _k129 = -(0.16 * _k128);
-    let _k130 = 0.03745 * _k125;
-    let _k131 = -(0.16 * (_k128 * _k34 + (-(_k5 * _k127) + 2.0 * _k6 * _k119) * _k33));
-    let _k132 = 0.008 * _k125;
-    let _k133 = base_y + _k120 - (base_y + _k120 + _k123 + _k126) + _k123 + _k129 + _k130
-        + _k131 + _k132 + _k126;
-    let _k134 = 2.0 * _k64 * _k1 + _k0 * _k56;
-    let _k135 = -(2.0 * _k64 * _k0) + _k1 * _k56;
-    let _k136 = 2.0 * _k5 * _k46 + _k135 * _k6;
-    let _k137 = -(0.16 * (_k33 * (2.0 * _k6 * _k46 - _k5 * _k135) + _k136 * _k34));
-    let _k138 = 0.175 * _k64;
-    let _k139 = 0.008 * _k134;
-    let _k140 = 0.014 * _k134;
-    let _k141 = 0.03745 * _k134;
-    let _k142 = 0.3892 * _k46;
-    let _k143 = -(0.16 * _k136);
-    let _k144 = base_z + _k137 + _k138 + _k139 + _k140 + _k141
-        - (base_z + _k138 + _k140 + _k142) + _k143 + _k142;
-    let _k145 = -(_k133 * _k134) + _k125 * _k144;
-    let _k146 = _k117 - _k118;
-    let (_k147, _k148) = ::libm::sincos(HR_HAA);
-    let (_k149, _k150) = ::libm::sincos(HR_HFE);
-    let _k151 = base_wz * _k148 - base_wy * _k147;
-    let _k152 = base_wx + u_HR_HAA;
-    let _k153 = _k150 * _k151 + _k152 * _k149;
-    let _k154 = 0.0875 * base_wz;
-    let _k155 = base_vx + 0.014 * _k151 + _k154;
-    let _k156 = _k155 * _k150;
-    let _k157 = 0.0875 * base_wx;
-    let _k158 = -(0.1946 * base_wy);
-    let _k159 = base_vz - (_k157 + _k158);
-    let _k160 = _k159 * _k148;
-    let _k161 = base_vy - 0.1946 * base_wz;
-    let _k162 = -(_k161 * _k147);
-    let _k163 = _k160 - 0.014 * _k152 + _k162;
-    let _k164 = -(_k163 * _k149);
-    let _k165 = _k156 + _k164;
-    let _k166 = base_wy * _k148;
-    let _k167 = base_wz * _k147;
-    let _k168 = u_HR_HFE + _k166 + _k167;
-    let _k169 = 0.0028754860404785 * _k153 + 0.14853845 * _k165
-        - 0.01169101578415 * _k168;
-    let (_k170, _k171) = ::libm::sincos(HR_KFE);
-    let _k172 = -(_k149 * _k151) + _k152 * _k150;
-    let _k173 = _k153 * _k171 + _k170 * _k172;
-    let _k174 = base_wx_dot + u_HR_HAA_dot;
-    let _k175 = _k166 + _k167;
-    let _k176 = -(base_wy_dot * _k147) - u_HR_HAA * _k175 + base_wz_dot * _k148;
-    let _k177 = _k150 * _k174 - _k149 * _k176 - u_HR_HFE * _k153;
-    let _k178 = _k150 * _k176 + _k149 * _k174 + u_HR_HFE * _k172;
-    let _k179 = -(u_HR_KFE * _k173) + _k177 * _k171 - _k170 * _k178;
-    let _k180 = 0.0038482516772413 * _k179;
-    let _k181 = _k160 + _k162;
-    let _k182 = u_HR_HAA * _k181;
-    let _k183 = base_vy_dot + _k65 - 0.1946 * base_wz_dot;
-    let _k184 = _k183 * _k148;
-    let _k185 = -(0.1946 * base_wy_dot);
-    let _k186 = 0.0875 * base_wx_dot;
-    let _k187 = base_vz_dot + _k57 - (_k185 + _k186);
-    let _k188 = _k147 * _k187;
-    let _k189 = _k182 + _k184 + _k188 + 0.16 * _k177;
-    let _k190 = 0.03763607 * _k189;
-    let _k191 = _k163 * _k150;
-    let _k192 = _k155 * _k149;
-    let _k193 = -(0.03745 * _k172) + _k191 + _k192;
-    let _k194 = -(0.16 * _k168 - 0.03745 * _k153) + _k156 + _k164;
-    let _k195 = -(_k170 * _k193) + _k171 * _k194;
-    let _k196 = u_HR_HFE + u_HR_KFE + _k166 + _k167;
-    let _k197 = 0.0002972952667644 * _k173 + 0.03763607 * _k195
-        - 0.0038482516772413 * _k196;
-    let _k198 = _k173 * _k197;
-    let _k199 = base_vx + _k154;
-    let _k200 = 0.14853845 * _k199;
-    let _k201 = _k200 + 0.0014853845 * _k151;
-    let _k202 = _k182 + _k184 + _k188;
-    let _k203 = 0.14853845 * _k202;
-    let _k204 = _k171 * _k172 - _k170 * _k153;
-    let _k205 = _k170 * _k194 + _k171 * _k193;
-    let _k206 = -(0.0002972952667644 * _k204) + 0.03763607 * _k205;
-    let _k207 = -(_k204 * _k206);
-    let _k208 = _k191 + _k192;
-    let _k209 = 0.14853845 * _k208 + 2.0453744565e-6 * _k168
-        - 0.0028754860404785 * _k172;
-    let _k210 = -(0.0014853845 * _k152) + 0.14853845 * _k181 - 0.01169101578415 * _k175;
-    let _k211 = _k153 * _k169 + _k180 + _k190 + _k198 + _k201 * _k151 + _k203 + _k203
-        + _k207 - 2.0453744565e-6 * _k178 - _k209 * _k172 - _k152 * _k210
-        + 0.01169101578415 * _k176 + 0.01169101578415 * _k177;
-    let _k212 = _k148 * _k211;
-    let _k213 = _k91 + _k92 + _k93;
-    let _k214 = _k52 + _k61 + _k67;
-    let _k215 = 0.14853845 * _k16;
-    let _k216 = _k215 - 0.01169101578415 * _k7;
-    let _k217 = base_vx + _k18;
-    let _k218 = 0.14853845 * _k217;
-    let _k219 = -(0.0014853845 * _k7) + _k218;
-    let _k220 = _k215 + 0.01169101578415 * _k9 + 2.0453744565e-6 * _k17;
-    let _k221 = _k105 * _k34;
-    let _k222 = -(_k33 * _k101);
-    let _k223 = _k220 * _k9 - 2.0453744565e-6 * _k94 + 0.0028754860404785 * _k81 + _k221
-        + 0.14853845 * _k70 + _k222 - _k4 * _k83;
-    let _k224 = _k6 * _k223;
-    let _k225 = _k102 + 0.14853845 * _k75 - 0.01169101578415 * _k94 + _k106
-        - _k220 * _k17 - 0.0028754860404785 * _k87 + _k31 * _k4;
-    let _k226 = -(_k5 * _k225);
-    let _k227 = 0.01169101578415 * _k213 + 0.0014853845 * _k53 + 0.14853845 * _k214
-        + _k8 * _k216 - _k48 * _k219 + _k224 + _k226;
-    let _k228 = -(_k227 * _k0);
-    let _k229 = -(_k183 * _k147);
-    let _k230 = _k187 * _k148;
-    let _k231 = _k159 * _k147;
-    let _k232 = _k161 * _k148;
-    let _k233 = _k231 + _k232;
-    let _k234 = -(u_HR_HAA * _k233);
-    let _k235 = _k229 + _k230 + _k234;
-    let _k236 = 0.14853845 * _k233;
-    let _k237 = _k236 + 0.01169101578415 * _k172 - 2.0453744565e-6 * _k153;
-    let _k238 = 0.0875 * base_wz_dot;
-    let _k239 = base_vx_dot + _k238 + _k47 + 0.014 * _k176;
-    let _k240 = _k239 * _k149;
-    let _k241 = u_HR_HFE * _k165;
-    let _k242 = _k229 + _k230 - 0.014 * _k174 + _k234;
-    let _k243 = _k150 * _k242;
-    let _k244 = _k240 + _k241 + _k243;
-    let _k245 = 0.16 * _k172 + _k231 + _k232;
-    let _k246 = 0.03763607 * _k245 + 0.0038482516772413 * _k204;
-    let _k247 = u_HR_HAA * _k151;
-    let _k248 = base_wz_dot * _k147;
-    let _k249 = base_wy_dot * _k148;
-    let _k250 = u_HR_HFE_dot + u_HR_KFE_dot + _k247 + _k248 + _k249;
-    let _k251 = -(0.03745 * _k177) + _k240 + _k241 + _k243;
-    let _k252 = _k239 * _k150;
-    let _k253 = u_HR_HFE_dot + _k247 + _k248 + _k249;
-    let _k254 = -(_k149 * _k242);
-    let _k255 = -(u_HR_HFE * _k208);
-    let _k256 = _k252 - (0.16 * _k253 - 0.03745 * _k178) + _k254 + _k255;
-    let _k257 = -(_k170 * _k251) + _k256 * _k171 - u_HR_KFE * _k205;
-    let _k258 = _k178 * _k171 + u_HR_KFE * _k204 + _k170 * _k177;
-    let _k259 = _k196 * _k206 - _k246 * _k173 - 0.0038482516772413 * _k250
-        + 0.03763607 * _k257 + 0.0002972952667644 * _k258;
-    let _k260 = -(_k170 * _k259);
-    let _k261 = _k170 * _k256 + u_HR_KFE * _k195 + _k171 * _k251;
-    let _k262 = 0.03763607 * _k261 - 0.0002972952667644 * _k179 + _k204 * _k246
-        - _k196 * _k197;
-    let _k263 = _k171 * _k262;
-    let _k264 = _k237 * _k172 - 0.0028754860404785 * _k177 + 0.14853845 * _k244 + _k260
-        - _k169 * _k168 + 2.0453744565e-6 * _k253 + _k263;
-    let _k265 = _k264 * _k150;
-    let _k266 = _k252 + _k254 + _k255;
-    let _k267 = _k171 * _k259;
-    let _k268 = _k170 * _k262;
-    let _k269 = _k209 * _k168 + 0.14853845 * _k266 - 0.01169101578415 * _k253 + _k267
-        - _k153 * _k237 + _k268 + 0.0028754860404785 * _k178;
-    let _k270 = -(_k149 * _k269);
-    let _k271 = _k247 + _k248 + _k249;
-    let _k272 = 0.01169101578415 * _k151 + _k236;
-    let _k273 = 0.14853845 * _k235 + _k265 + _k270 - _k201 * _k175
-        - 0.01169101578415 * _k271 + _k152 * _k272 - 0.0014853845 * _k174;
-    let _k274 = -(_k273 * _k147);
-    let _k275 = base_wx_dot + u_FR_HAA_dot;
-    let (_k276, _k277) = ::libm::sincos(FR_HFE);
-    let (_k278, _k279) = ::libm::sincos(FR_HAA);
-    let _k280 = base_wy * _k279;
-    let _k281 = base_wz * _k278;
-    let _k282 = _k280 + _k281;
-    let _k283 = -(base_wy_dot * _k278) + base_wz_dot * _k279 - u_FR_HAA * _k282;
-    let _k284 = base_wx + u_FR_HAA;
-    let _k285 = base_wz * _k279 - base_wy * _k278;
-    let _k286 = _k277 * _k284 - _k285 * _k276;
-    let _k287 = _k277 * _k283 + _k276 * _k275 + u_FR_HFE * _k286;
-    let (_k288, _k289) = ::libm::sincos(FR_KFE);
-    let _k290 = _k276 * _k284 + _k285 * _k277;
-    let _k291 = _k286 * _k288 + _k290 * _k289;
-    let _k292 = _k277 * _k275 - _k276 * _k283 - u_FR_HFE * _k290;
-    let _k293 = -(_k287 * _k288) - u_FR_KFE * _k291 + _k292 * _k289;
-    let _k294 = base_vz - (_k157 + _k13);
-    let _k295 = _k294 * _k278;
-    let _k296 = _k279 * _k10;
-    let _k297 = _k295 + _k296 + 0.16 * _k286;
-    let _k298 = _k286 * _k289 - _k288 * _k290;
-    let _k299 = 0.03763607 * _k297 + 0.0038482516772413 * _k298;
-    let _k300 = u_FR_HFE + u_FR_KFE + _k280 + _k281;
-    let _k301 = -(_k10 * _k278);
-    let _k302 = _k294 * _k279;
-    let _k303 = _k301 - 0.014 * _k284 + _k302;
-    let _k304 = _k303 * _k277;
-    let _k305 = base_vx + 0.014 * _k285 + _k154;
-    let _k306 = _k276 * _k305;
-    let _k307 = _k304 + _k306 - 0.03745 * _k286;
-    let _k308 = -(_k276 * _k303);
-    let _k309 = u_FR_HFE + _k280 + _k281;
-    let _k310 = _k277 * _k305;
-    let _k311 = _k308 - (0.16 * _k309 - 0.03745 * _k290) + _k310;
-    let _k312 = -(_k288 * _k307) + _k311 * _k289;
-    let _k313 = 0.0002972952667644 * _k291 - 0.0038482516772413 * _k300
-        + 0.03763607 * _k312;
-    let _k314 = _k308 + _k310;
-    let _k315 = u_FR_HFE * _k314;
-    let _k316 = base_vx_dot + 0.014 * _k283 + _k238 + _k47;
-    let _k317 = _k276 * _k316;
-    let _k318 = base_vz_dot - (_k186 + _k58) + _k57;
-    let _k319 = _k318 * _k279;
-    let _k320 = -(_k66 * _k278);
-    let _k321 = _k295 + _k296;
-    let _k322 = -(u_FR_HAA * _k321);
-    let _k323 = _k319 + _k320 - 0.014 * _k275 + _k322;
-    let _k324 = _k277 * _k323;
-    let _k325 = _k315 + _k317 - 0.03745 * _k292 + _k324;
-    let _k326 = -(_k276 * _k323);
-    let _k327 = u_FR_HAA * _k285;
-    let _k328 = base_wz_dot * _k278;
-    let _k329 = base_wy_dot * _k279;
-    let _k330 = u_FR_HFE_dot + _k327 + _k328 + _k329;
-    let _k331 = _k304 + _k306;
-    let _k332 = -(u_FR_HFE * _k331);
-    let _k333 = _k277 * _k316;
-    let _k334 = _k326 - (-(0.03745 * _k287) + 0.16 * _k330) + _k332 + _k333;
-    let _k335 = u_FR_KFE * _k312 + _k325 * _k289 + _k288 * _k334;
-    let _k336 = -(0.0002972952667644 * _k293) + _k299 * _k298 - _k313 * _k300
-        + 0.03763607 * _k335;
-    let _k337 = _k336 * _k289;
-    let _k338 = _k307 * _k289 + _k311 * _k288;
-    let _k339 = 0.03763607 * _k338 - 0.0002972952667644 * _k298;
-    let _k340 = -(u_FR_KFE * _k338) - _k325 * _k288 + _k334 * _k289;
-    let _k341 = u_FR_HFE_dot + u_FR_KFE_dot + _k327 + _k328 + _k329;
-    let _k342 = _k287 * _k289 + _k292 * _k288 + u_FR_KFE * _k298;
-    let _k343 = _k339 * _k300 + 0.03763607 * _k340 - 0.0038482516772413 * _k341
-        - _k291 * _k299 + 0.0002972952667644 * _k342;
-    let _k344 = -(_k343 * _k288);
-    let _k345 = 0.14853845 * _k321;
-    let _k346 = _k345 - 2.0453744565e-6 * _k290 + 0.01169101578415 * _k286;
-    let _k347 = _k315 + _k317 + _k324;
-    let _k348 = -(0.01169101578415 * _k309) + 0.0028754860404785 * _k290
-        + 0.14853845 * _k314;
-    let _k349 = _k337 + _k344 - 0.0028754860404785 * _k292 + _k286 * _k346
-        + 2.0453744565e-6 * _k330 + 0.14853845 * _k347 - _k309 * _k348;
-    let _k350 = _k277 * _k349;
-    let _k351 = _k327 + _k328 + _k329;
-    let _k352 = _k200 + 0.0014853845 * _k285;
-    let _k353 = _k345 - 0.01169101578415 * _k285;
-    let _k354 = _k343 * _k289;
-    let _k355 = 0.14853845 * _k331 - 0.0028754860404785 * _k286
-        + 2.0453744565e-6 * _k309;
-    let _k356 = _k288 * _k336;
-    let _k357 = _k326 + _k332 + _k333;
-    let _k358 = _k354 + 0.0028754860404785 * _k287 + _k309 * _k355 + _k356
-        - 0.01169101578415 * _k330 + 0.14853845 * _k357 - _k290 * _k346;
-    let _k359 = -(_k276 * _k358);
-    let _k360 = _k319 + _k320 + _k322;
-    let _k361 = -(0.0014853845 * _k275) + _k350 + 0.01169101578415 * _k351
-        - _k352 * _k282 + _k284 * _k353 + _k359 + 0.14853845 * _k360;
-    let _k362 = -(_k361 * _k278);
-    let (_k363, _k364) = ::libm::sincos(HL_HAA);
-    let _k365 = base_wx + u_HL_HAA;
-    let (_k366, _k367) = ::libm::sincos(HL_HFE);
-    let _k368 = base_wz * _k364 - base_wy * _k363;
-    let _k369 = _k365 * _k366 + _k367 * _k368;
-    let _k370 = base_wy * _k364;
-    let _k371 = base_wz * _k363;
-    let _k372 = _k370 + _k371;
-    let _k373 = base_wz_dot * _k364 - base_wy_dot * _k363 - u_HL_HAA * _k372;
-    let _k374 = base_wx_dot + u_HL_HAA_dot;
-    let _k375 = -(u_HL_HFE * _k369) - _k373 * _k366 + _k367 * _k374;
-    let _k376 = _k183 * _k364;
-    let _k377 = base_vz - (_k12 + _k158);
-    let _k378 = _k377 * _k364;
-    let _k379 = -(_k161 * _k363);
-    let _k380 = _k378 + _k379;
-    let _k381 = u_HL_HAA * _k380;
-    let _k382 = base_vz_dot + _k57 - (_k185 + _k59);
-    let _k383 = _k363 * _k382;
-    let _k384 = _k376 + _k381 + 0.16 * _k375 + _k383;
-    let _k385 = 0.03763607 * _k384;
-    let (_k386, _k387) = ::libm::sincos(HL_KFE);
-    let _k388 = _k378 + _k379 + 0.014 * _k365;
-    let _k389 = -(_k388 * _k366);
-    let _k390 = base_vx + _k18 - 0.014 * _k368;
-    let _k391 = _k367 * _k390;
-    let _k392 = u_HL_HFE + _k370 + _k371;
-    let _k393 = _k389 + _k391 - (0.16 * _k392 + 0.03745 * _k369);
-    let _k394 = _k390 * _k366;
-    let _k395 = -(_k368 * _k366) + _k367 * _k365;
-    let _k396 = _k367 * _k388;
-    let _k397 = _k394 + 0.03745 * _k395 + _k396;
-    let _k398 = _k386 * _k393 + _k387 * _k397;
-    let _k399 = _k387 * _k395 - _k369 * _k386;
-    let _k400 = 0.03763607 * _k398 + 0.0002972952667644 * _k399;
-    let _k401 = -(_k400 * _k399);
-    let _k402 = _k394 + _k396;
-    let _k403 = -(2.0453744565e-6 * _k392) + 0.14853845 * _k402
-        + 0.0028754860404785 * _k395;
-    let _k404 = -(0.01169101578415 * _k372) + 0.0014853845 * _k365 + 0.14853845 * _k380;
-    let _k405 = _k376 + _k381 + _k383;
-    let _k406 = 0.14853845 * _k405;
-    let _k407 = _k389 + _k391;
-    let _k408 = -(0.01169101578415 * _k392) - 0.0028754860404785 * _k369
-        + 0.14853845 * _k407;
-    let _k409 = u_HL_HFE * _k395 + _k373 * _k367 + _k374 * _k366;
-    let _k410 = -(0.0014853845 * _k368) + _k218;
-    let _k411 = _k395 * _k386 + _k369 * _k387;
-    let _k412 = -(_k386 * _k397) + _k387 * _k393;
-    let _k413 = u_HL_HFE + u_HL_KFE + _k370 + _k371;
-    let _k414 = -(0.0002972952667644 * _k411) + 0.03763607 * _k412
-        - 0.0038482516772413 * _k413;
-    let _k415 = _k411 * _k414;
-    let _k416 = _k387 * _k375 - _k409 * _k386 - u_HL_KFE * _k411;
-    let _k417 = 0.0038482516772413 * _k416;
-    let _k418 = 0.01169101578415 * _k375 + _k385 + 0.01169101578415 * _k373 + _k401
-        - _k403 * _k395 - _k365 * _k404 + _k406 + _k406 + _k408 * _k369
-        + 2.0453744565e-6 * _k409 + _k410 * _k368 + _k415 + _k417;
-    let _k419 = _k364 * _k418;
-    let _k420 = _k301 + _k302;
-    let _k421 = u_FR_HAA * _k420;
-    let _k422 = _k279 * _k66;
-    let _k423 = _k318 * _k278;
-    let _k424 = _k421 + _k422 + _k423;
-    let _k425 = 0.14853845 * _k424;
-    let _k426 = 0.01169101578415 * _k282 + 0.14853845 * _k420 - 0.0014853845 * _k284;
-    let _k427 = _k313 * _k291;
-    let _k428 = -(_k339 * _k298);
-    let _k429 = 0.16 * _k292 + _k421 + _k422 + _k423;
-    let _k430 = 0.03763607 * _k429;
-    let _k431 = 0.0038482516772413 * _k293;
-    let _k432 = 0.01169101578415 * _k292 + _k290 * _k348 + _k425 + _k425 - _k426 * _k284
-        + _k427 + _k428 + _k430 - _k286 * _k355 + _k285 * _k352 - 2.0453744565e-6 * _k287
-        - 0.01169101578415 * _k283 + _k431;
-    let _k433 = _k432 * _k279;
-    let _k434 = _k21 + _k22;
-    let _k435 = 0.0014853845 * _k8 + 0.01169101578415 * _k48 + 0.14853845 * _k434;
-    let _k436 = _k66 * _k1;
-    let _k437 = u_FL_HAA * _k434;
-    let _k438 = _k60 * _k0;
-    let _k439 = 0.16 * _k81 + _k436 + _k437 + _k438;
-    let _k440 = 0.03763607 * _k439;
-    let _k441 = -(_k39 * _k35);
-    let _k442 = 0.0038482516772413 * _k104;
-    let _k443 = _k77 * _k79;
-    let _k444 = _k436 + _k437 + _k438;
-    let _k445 = 0.14853845 * _k444;
-    let _k446 = -(_k8 * _k435) - 0.01169101578415 * _k49 + 0.01169101578415 * _k81
-        - _k31 * _k9 + _k440 + _k441 + _k442 + _k7 * _k219 + _k17 * _k83 + _k443 + _k445
-        + _k445 + 2.0453744565e-6 * _k87;
-    let _k447 = _k446 * _k1;
-    let _k448 = u_HL_HFE * _k407;
-    let _k449 = _k161 * _k364;
-    let _k450 = _k377 * _k363;
-    let _k451 = _k449 + _k450;
-    let _k452 = -(u_HL_HAA * _k451);
-    let _k453 = -(_k183 * _k363);
-    let _k454 = _k364 * _k382;
-    let _k455 = _k452 + 0.014 * _k374 + _k453 + _k454;
-    let _k456 = _k367 * _k455;
-    let _k457 = base_vx_dot - 0.014 * _k373 + _k43 + _k47;
-    let _k458 = _k457 * _k366;
-    let _k459 = 0.03745 * _k375 + _k448 + _k456 + _k458;
-    let _k460 = _k457 * _k367;
-    let _k461 = base_wz_dot * _k363;
-    let _k462 = u_HL_HAA * _k368;
-    let _k463 = base_wy_dot * _k364;
-    let _k464 = u_HL_HFE_dot + _k461 + _k462 + _k463;
-    let _k465 = -(_k455 * _k366);
-    let _k466 = -(u_HL_HFE * _k402);
-    let _k467 = _k460 - (0.16 * _k464 + 0.03745 * _k409) + _k465 + _k466;
-    let _k468 = -(_k459 * _k386) - u_HL_KFE * _k398 + _k387 * _k467;
-    let _k469 = _k449 + 0.16 * _k395 + _k450;
-    let _k470 = 0.03763607 * _k469 + 0.0038482516772413 * _k399;
-    let _k471 = _k409 * _k387 + _k386 * _k375 + u_HL_KFE * _k399;
-    let _k472 = u_HL_HFE_dot + u_HL_KFE_dot + _k461 + _k462 + _k463;
-    let _k473 = 0.03763607 * _k468 + _k400 * _k413 - _k411 * _k470
-        - 0.0002972952667644 * _k471 - 0.0038482516772413 * _k472;
-    let _k474 = -(_k473 * _k386);
-    let _k475 = 0.14853845 * _k451;
-    let _k476 = 0.01169101578415 * _k395 + 2.0453744565e-6 * _k369 + _k475;
-    let _k477 = _k459 * _k387 + _k467 * _k386 + u_HL_KFE * _k412;
-    let _k478 = _k399 * _k470 + 0.0002972952667644 * _k416 + 0.03763607 * _k477
-        - _k414 * _k413;
-    let _k479 = _k478 * _k387;
-    let _k480 = _k448 + _k456 + _k458;
-    let _k481 = _k474 + 0.0028754860404785 * _k375 + _k476 * _k395 + _k479
-        - 2.0453744565e-6 * _k464 - _k392 * _k408 + 0.14853845 * _k480;
-    let _k482 = _k367 * _k481;
-    let _k483 = _k460 + _k465 + _k466;
-    let _k484 = _k473 * _k387;
-    let _k485 = _k478 * _k386;
-    let _k486 = -(0.01169101578415 * _k464) + 0.14853845 * _k483 + _k484 + _k485
-        - 0.0028754860404785 * _k409 - _k476 * _k369 + _k392 * _k403;
-    let _k487 = -(_k486 * _k366);
-    let _k488 = _k461 + _k462 + _k463;
-    let _k489 = _k452 + _k453 + _k454;
-    let _k490 = _k475 + 0.01169101578415 * _k368;
-    let _k491 = 0.0014853845 * _k374 - _k372 * _k410 + _k482 + _k487
-        - 0.01169101578415 * _k488 + 0.14853845 * _k489 + _k490 * _k365;
-    let _k492 = -(_k491 * _k363);
-    let _k493 = -base_fy
-        + (-(1.16115091 * base_vz * base_wx) + _k212 + _k228 + _k274 + _k362 + _k419
-            + 1.16115091 * (base_vy_dot + _k65) + _k433 + _k447
-            + 1.16115091 * base_vx * base_wz + _k492);
-    let _k494 = 2.0 * _k146 * _k493;
-    let _k495 = -(0.3892 * _k46);
-    let _k496 = 2.0 * _k64 * _k148 + _k147 * _k56;
-    let _k497 = -(0.03745 * _k496);
-    let _k498 = -(0.175 * _k64);
-    let _k499 = _k148 * _k56 - 2.0 * _k64 * _k147;
-    let _k500 = _k150 * _k499 + 2.0 * _k149 * _k46;
-    let _k501 = -(0.16 * _k500);
-    let _k502 = -(0.014 * _k496);
-    let _k503 = -(0.008 * _k496);
-    let _k504 = -(0.16
-        * (_k170 * (-(_k149 * _k499) + 2.0 * _k150 * _k46) + _k171 * _k500));
-    let _k505 = base_z + _k495 + _k497 + _k498 - (base_z + _k495 + _k498) + _k501 + _k502
-        + _k503 + _k504;
-    let _k506 = -(0.3892 * _k119);
-    let _k507 = -(0.0875 * _k122);
-    let _k508 = _k122 * _k148 + 2.0 * _k124 * _k147;
-    let _k509 = -(0.014 * _k508);
-    let _k510 = -(_k122 * _k147) + 2.0 * _k124 * _k148;
-    let _k511 = _k150 * _k510 + 2.0 * _k149 * _k119;
-    let _k512 = -(0.16
-        * (_k170 * (2.0 * _k150 * _k119 - _k149 * _k510) + _k171 * _k511));
-    let _k513 = -(0.008 * _k508);
-    let _k514 = -(0.03745 * _k508);
-    let _k515 = -(0.16 * _k511);
-    let _k516 = base_y - (base_y + _k506 + _k507) + _k506 + _k509 + _k512 + _k513 + _k507
-        + _k514 + _k515;
-    let _k517 = 2.0 * _k505 * _k119 - 2.0 * _k516 * _k46;
-    let _k518 = -(0.0014853845 * _k235);
-    let _k519 = 7.02001578415e-5 * _k271;
-    let _k520 = -(0.0002730308797879413 * _k153) + 2.0453744565e-6 * _k208
-        - 3.9595442777388946e-8 * _k172 - 0.01169101578415 * _k165
-        + 0.0013320948074879001 * _k168;
-    let _k521 = -(0.0002730308797879413 * _k168) + 0.0028754860404785 * _k165
-        - 1.609852873477455e-7 * _k172 - 2.0453744565e-6 * _k233
-        + 8.590521094399053e-5 * _k153;
-    let _k522 = 0.0002972952667644 * _k195 - 3.3497340042275575e-5 * _k196
-        + 5.03848448754259e-6 * _k173;
-    let _k523 = -(3.3497340042275575e-5 * _k173) - 0.0038482516772413 * _k195
-        + 0.0005426192213171667 * _k196;
-    let _k524 = -(_k205 * _k246) + _k196 * _k522 + 0.0005446477058047093 * _k179
-        + 0.0038482516772413 * _k189 - _k523 * _k173 + _k245 * _k206
-        - 0.0002972952667644 * _k261;
-    let _k525 = 0.01169101578415 * _k202;
-    let _k526 = -(0.0002972952667644 * _k205) + 0.0005446477058047093 * _k204
-        + 0.0038482516772413 * _k245;
-    let _k527 = _k195 * _k246 + 0.0002972952667644 * _k257 + _k204 * _k523
-        + 5.03848448754259e-6 * _k258 - _k526 * _k196 - 3.3497340042275575e-5 * _k250
-        - _k245 * _k197;
-    let _k528 = 0.0013868999621022783 * _k177 - 1.609852873477455e-7 * _k178
-        + _k209 * _k233 - 3.9595442777388946e-8 * _k253 - _k237 * _k208 - _k520 * _k153
-        + _k521 * _k168 + _k171 * _k524 - 0.03745 * (_k260 + _k263) + _k525
-        - 0.0028754860404785 * _k244 + 0.16 * (_k180 + _k190 + _k198 + _k207)
-        + _k170 * _k527;
-    let _k529 = _k528 * _k150;
-    let _k530 = _k233 * _k210;
-    let _k531 = -(_k181 * _k272);
-    let _k532 = _k267 + _k268;
-    let _k533 = 0.01169101578415 * _k233;
-    let _k534 = -(1.609852873477455e-7 * _k153) + _k533 + 0.0013868999621022783 * _k172
-        - 0.0028754860404785 * _k208 - 3.9595442777388946e-8 * _k168;
-    let _k535 = _k520 * _k172 - 1.609852873477455e-7 * _k177
-        - 0.0002730308797879413 * _k253 - _k169 * _k233 - 2.0453744565e-6 * _k202
-        + 0.03745 * _k532 + _k165 * _k237 - _k168 * _k534 + _k527 * _k171
-        + 0.0028754860404785 * _k266 + 8.590521094399053e-5 * _k178 - _k170 * _k524;
-    let _k536 = _k149 * _k535;
-    let _k537 = -(0.014 * (_k265 + _k270));
-    let _k538 = 0.001332094779323094 * _k175 - 0.01169101578415 * _k181
-        + 7.02001578415e-5 * _k152;
-    let _k539 = -(_k151 * _k538);
-    let _k540 = 0.0014853845 * _k199;
-    let _k541 = 0.001346088624323094 * _k151 + _k540 + _k533;
-    let _k542 = _k175 * _k541;
-    let _k543 = 4.5093845e-5 * _k174;
-    let _k544 = -tau_HR_HAA
-        + (_k518 + _k519 + _k529 + _k530 + _k531 + _k536 + _k537 + _k539 + _k542
-            + _k543);
-    let _k545 = base_wx * base_wz;
-    let _k546 = 3.3497340042275575e-5 * _k77 + 0.0005426192213171667 * _k78
-        - 0.0038482516772413 * _k40;
-    let _k547 = 0.0005446477058047093 * _k104 + _k85 * _k78 - _k38 * _k99 - _k546 * _k77
-        + _k39 * _k98 + 0.0038482516772413 * _k439 + 0.0002972952667644 * _k103;
-    let _k548 = -(0.01169101578415 * _k25) - 3.9595442777388946e-8 * _k9
-        + 0.0013320948074879001 * _k4 - 2.0453744565e-6 * _k30
-        + 0.0002730308797879413 * _k17;
-    let _k549 = 5.03848448754259e-6 * _k88 - _k98 * _k79 - _k114 * _k78
-        - 0.0002972952667644 * _k96 + _k546 * _k35 + 3.3497340042275575e-5 * _k100
-        + _k40 * _k99;
-    let _k550 = -(_k33 * _k547) + _k548 * _k9 - 0.0028754860404785 * _k75 - _k16 * _k83
-        + 0.0002730308797879413 * _k94 + _k34 * _k549 - _k4 * _k111
-        + 8.590521094399053e-5 * _k87 + 1.609852873477455e-7 * _k81 + _k220 * _k25
-        - 0.03745 * _k107 + 2.0453744565e-6 * _k444;
-    let _k551 = _k5 * _k223;
-    let _k552 = _k225 * _k6;
-    let _k553 = 0.01169101578415 * _k434 + 0.001332094779323094 * _k48
-        + 0.0001636201578415 * _k8;
-    let _k554 = _k31 * _k16 + 0.01169101578415 * _k444 + _k26 * _k4 + _k549 * _k33
-        - 3.9595442777388946e-8 * _k94 - _k30 * _k220 - _k548 * _k17
-        + 0.16 * (_k440 + _k441 + _k442 + _k443) + 0.03745 * (_k221 + _k222)
-        + 0.0028754860404785 * _k70 + 1.609852873477455e-7 * _k87 + _k34 * _k547
-        + 0.0013868999621022783 * _k81;
-    let _k555 = base_vx_dot + _k43 + _k47;
-    let _k556 = -(0.0014853845 * _k555);
-    let _k557 = 0.0014853845 * _k434 + 0.0001636201578415 * _k48 + 4.5093845e-5 * _k8;
-    let _k558 = _k6 * _k550 + _k217 * _k216 - _k16 * _k219 - 0.014 * (_k551 + _k552)
-        + _k553 * _k8 - 0.01169101578415 * _k444 - _k5 * _k554
-        + 0.001346088624323094 * _k49 + _k556 - _k557 * _k48;
-    let _k559 = _k205 * _k197;
-    let _k560 = -(_k521 * _k172);
-    let _k561 = 0.0005426192213171667 * _k250;
-    let _k562 = -(0.0002730308797879413 * _k178);
-    let _k563 = _k526 * _k173;
-    let _k564 = _k153 * _k534;
-    let _k565 = -(0.01169101578415 * _k266);
-    let _k566 = 0.0013320948074879001 * _k253;
-    let _k567 = -(3.3497340042275575e-5 * _k258);
-    let _k568 = -(_k195 * _k206);
-    let _k569 = _k169 * _k208;
-    let _k570 = -(0.0038482516772413 * _k257);
-    let _k571 = -(_k165 * _k209);
-    let _k572 = -(3.9595442777388946e-8 * _k177);
-    let _k573 = 2.0453744565e-6 * _k244;
-    let _k574 = 7.02001578415e-5 * _k175 - 0.0014853845 * _k181 + 4.5093845e-5 * _k152;
-    let _k575 = -(0.16 * _k532);
-    let _k576 = -(_k204 * _k522);
-    let _k577 = (_k559 + _k560 + _k561 + _k562 + _k201 * _k181 + _k563 + _k564
-        + 7.02001578415e-5 * _k174 - 0.01169101578415 * _k235 + _k565 + _k566
-        - _k199 * _k210 + _k567 - _k152 * _k541 + _k568 + _k569)
-        + (_k570 + 0.001332094779323094 * _k271 + _k571 + _k572 + _k573 + _k574 * _k151
-            + _k575 + _k576);
-    let _k578 = _k276 * _k349;
-    let _k579 = _k277 * _k358;
-    let _k580 = -(0.0002972952667644 * _k338) + 0.0005446477058047093 * _k298
-        + 0.0038482516772413 * _k297;
-    let _k581 = 0.0005426192213171667 * _k300 - 0.0038482516772413 * _k312
-        - 3.3497340042275575e-5 * _k291;
-    let _k582 = _k299 * _k312 - 3.3497340042275575e-5 * _k341 - _k297 * _k313
-        - _k300 * _k580 + _k581 * _k298 + 5.03848448754259e-6 * _k342
-        + 0.0002972952667644 * _k340;
-    let _k583 = -(0.0028754860404785 * _k331) + 0.0013868999621022783 * _k286
-        - 3.9595442777388946e-8 * _k309 + 0.01169101578415 * _k321
-        - 1.609852873477455e-7 * _k290;
-    let _k584 = _k354 + _k356;
-    let _k585 = -(3.9595442777388946e-8 * _k286) + 2.0453744565e-6 * _k331
-        + 0.0013320948074879001 * _k309 - 0.01169101578415 * _k314
-        - 0.0002730308797879413 * _k290;
-    let _k586 = -(3.3497340042275575e-5 * _k300) + 5.03848448754259e-6 * _k291
-        + 0.0002972952667644 * _k312;
-    let _k587 = 0.0038482516772413 * _k429 - 0.0002972952667644 * _k335 - _k338 * _k299
-        + _k297 * _k339 + 0.0005446477058047093 * _k293 + _k300 * _k586 - _k581 * _k291;
-    let _k588 = _k582 * _k289 + _k314 * _k346 - _k309 * _k583 + 0.03745 * _k584
-        - 2.0453744565e-6 * _k424 + _k286 * _k585 - _k321 * _k348
-        + 8.590521094399053e-5 * _k287 - 0.0002730308797879413 * _k330
-        + 0.0028754860404785 * _k357 - _k288 * _k587 - 1.609852873477455e-7 * _k292;
-    let _k589 = 0.01169101578415 * _k420 + 0.001332094779323094 * _k282
-        - 0.0001636201578415 * _k284;
-    let _k590 = 8.590521094399053e-5 * _k290 - 2.0453744565e-6 * _k321
-        + 0.0028754860404785 * _k314 - 0.0002730308797879413 * _k309
-        - 1.609852873477455e-7 * _k286;
-    let _k591 = -(3.9595442777388946e-8 * _k330) - _k585 * _k290 + _k355 * _k321
-        - 0.03745 * (_k337 + _k344) + 0.01169101578415 * _k424
-        + 0.16 * (_k427 + _k428 + _k430 + _k431) + _k288 * _k582
-        - 0.0028754860404785 * _k347 + 0.0013868999621022783 * _k292 + _k587 * _k289
-        - 1.609852873477455e-7 * _k287 - _k346 * _k331 + _k309 * _k590;
-    let _k592 = base_vx_dot + _k238 + _k47;
-    let _k593 = 0.0014853845 * _k592;
-    let _k594 = -(0.0001636201578415 * _k282) + 4.5093845e-5 * _k284
-        - 0.0014853845 * _k420;
-    let _k595 = _k199 * _k353 - _k352 * _k321 + 0.014 * (_k578 + _k579) + _k277 * _k588
-        + _k284 * _k589 - _k276 * _k591 + 0.001346088624323094 * _k283 + _k593
-        - _k282 * _k594 - 0.01169101578415 * _k424;
-    let _k596 = -(0.0014853845 * _k217);
-    let _k597 = _k596 - 0.01169101578415 * _k16 + 0.001346088624323094 * _k7;
-    let _k598 = (_k27 + _k32 + _k41 - _k217 * _k435 + _k71 + _k557 * _k7 + _k76 + _k80
-        + _k82 + _k84 + _k86 + _k89 + _k97 + _k434 * _k219 + 0.0001636201578415 * _k53
-        + _k108)
-        + (_k109 + _k110 + _k112 + _k113 + 0.001332094779323094 * _k213 + _k115
-            - _k597 * _k8 + 0.01169101578415 * _k214);
-    let _k599 = _k273 * _k148;
-    let _k600 = _k147 * _k211;
-    let _k601 = _k599 + _k600;
-    let _k602 = 0.001346088624323094 * _k285 + _k540 - 0.01169101578415 * _k321;
-    let _k603 = (0.001332094779323094 * _k351 + _k290 * _k583 - _k199 * _k426
-        + 2.0453744565e-6 * _k347 + _k313 * _k338 - 3.9595442777388946e-8 * _k292
-        - 0.0038482516772413 * _k340 + _k291 * _k580 - 3.3497340042275575e-5 * _k342
-        - _k284 * _k602 + _k348 * _k331 + 0.01169101578415 * _k360
-        + 0.0013320948074879001 * _k330 + 0.0005426192213171667 * _k341
-        - 0.0001636201578415 * _k275 - _k314 * _k355)
-        + (-(_k298 * _k586) - 0.16 * _k584 - 0.01169101578415 * _k357 + _k420 * _k352
-            - _k339 * _k312 - _k286 * _k590 - 0.0002730308797879413 * _k287
-            + _k285 * _k594);
-    let _k604 = base_vx * base_vz;
-    let _k605 = _k432 * _k278;
-    let _k606 = _k361 * _k279;
-    let _k607 = _k605 + _k606;
-    let _k608 = 0.0002730308797879413 * _k369 - 2.0453744565e-6 * _k402
-        - 0.01169101578415 * _k407 + 0.0013320948074879001 * _k392
-        - 3.9595442777388946e-8 * _k395;
-    let _k609 = 0.0005446477058047093 * _k399 + 0.0038482516772413 * _k469
-        + 0.0002972952667644 * _k398;
-    let _k610 = -(0.0038482516772413 * _k412) + 0.0005426192213171667 * _k413
-        + 3.3497340042275575e-5 * _k411;
-    let _k611 = -(_k469 * _k414) + _k470 * _k412 - _k609 * _k413
-        + 5.03848448754259e-6 * _k471 - 0.0002972952667644 * _k468
-        + 3.3497340042275575e-5 * _k472 + _k399 * _k610;
-    let _k612 = _k484 + _k485;
-    let _k613 = 0.01169101578415 * _k451;
-    let _k614 = 1.609852873477455e-7 * _k369 + 0.0028754860404785 * _k402
-        + 0.0013868999621022783 * _k395 - 3.9595442777388946e-8 * _k392 + _k613;
-    let _k615 = -(0.0002972952667644 * _k412) + 3.3497340042275575e-5 * _k413
-        + 5.03848448754259e-6 * _k411;
-    let _k616 = -(_k411 * _k610) + 0.0038482516772413 * _k384 + _k615 * _k413
-        + _k400 * _k469 + 0.0005446477058047093 * _k416 + 0.0002972952667644 * _k477
-        - _k398 * _k470;
-    let _k617 = _k395 * _k608 + _k476 * _k407 + 2.0453744565e-6 * _k405 + _k611 * _k387
-        + 1.609852873477455e-7 * _k375 - _k408 * _k451 - 0.03745 * _k612
-        + 8.590521094399053e-5 * _k409 - 0.0028754860404785 * _k483 - _k392 * _k614
-        + 0.0002730308797879413 * _k464 - _k616 * _k386;
-    let _k618 = 0.01169101578415 * _k405;
-    let _k619 = 1.609852873477455e-7 * _k395 + 2.0453744565e-6 * _k451
-        + 8.590521094399053e-5 * _k369 + 0.0002730308797879413 * _k392
-        - 0.0028754860404785 * _k407;
-    let _k620 = 0.03745 * (_k474 + _k479) + _k403 * _k451 + _k618 + _k611 * _k386
-        + 1.609852873477455e-7 * _k409 - _k476 * _k402 + _k616 * _k387
-        + 0.0013868999621022783 * _k375 + 0.16 * (_k385 + _k401 + _k415 + _k417)
-        + 0.0028754860404785 * _k480 - 3.9595442777388946e-8 * _k464 - _k369 * _k608
-        + _k392 * _k619;
-    let _k621 = _k367 * _k486;
-    let _k622 = _k481 * _k366;
-    let _k623 = 4.5093845e-5 * _k365 - 7.02001578415e-5 * _k372 + 0.0014853845 * _k380;
-    let _k624 = 0.001332094779323094 * _k372 - 7.02001578415e-5 * _k365
-        - 0.01169101578415 * _k380;
-    let _k625 = 0.001346088624323094 * _k373 + _k367 * _k617 + _k618 - _k366 * _k620
-        - 0.014 * (_k621 + _k622) + _k490 * _k217 - _k623 * _k372 + _k365 * _k624
-        - _k410 * _k451 + _k556;
-    let _k626 = _k363 * _k418;
-    let _k627 = _k491 * _k364;
-    let _k628 = _k626 + _k627;
-    let _k629 = _k227 * _k1;
-    let _k630 = _k446 * _k0;
-    let _k631 = _k629 + _k630;
-    let _k632 = 0.001346088624323094 * _k368 + _k596 + _k613;
-    let _k633 = (_k369 * _k614 - 0.01169101578415 * _k483 - _k404 * _k217 + _k609 * _k411
-        + 0.001332094779323094 * _k488 - 2.0453744565e-6 * _k480 + _k380 * _k410
-        - _k400 * _k412 - _k615 * _k399 - _k365 * _k632 + 0.0013320948074879001 * _k464
-        - 7.02001578415e-5 * _k374 + 0.0005426192213171667 * _k472 + _k623 * _k368
-        - 0.16 * _k612 + 3.3497340042275575e-5 * _k471)
-        + (-(_k395 * _k619) + _k408 * _k402 - _k403 * _k407 - 0.01169101578415 * _k489
-            - 0.0038482516772413 * _k468 + 0.0002730308797879413 * _k409 + _k414 * _k398
-            - 3.9595442777388946e-8 * _k375);
-    let _k634 = _k264 * _k149;
-    let _k635 = _k150 * _k269;
-    let _k636 = _k150 * _k535 + 0.014 * (_k634 + _k635) - _k574 * _k175 - _k201 * _k233
-        + 0.001346088624323094 * _k176 - _k528 * _k149 + _k152 * _k538 + _k199 * _k272
-        + _k593 + _k525;
-    let _k637 = (-(0.02476124 * _k545) - _k0 * _k558 + _k577 * _k148 - _k595 * _k278
-        + _k598 * _k1 + 0.1946 * _k601 + _k603 * _k279 - 1.16115091 * _k604
-        - 0.1946 * _k607 - _k363 * _k625 + 0.1946 * _k628 - 0.1946 * _k631
-        + _k633 * _k364 - _k636 * _k147 + 0.00578574 * _k545 + 0.01938108 * base_wy_dot)
-        + (1.16115091 * _k604) - base_my;
-    let _k638 = -base_y;
-    let _k639 = base_y + _k506 + _k509 + _k512 + _k513 + _k638 + _k507 + _k514 + _k515;
-    let _k640 = -base_z;
-    let _k641 = base_z + _k495 + _k497 + _k498 + _k640 + _k501 + _k502 + _k503 + _k504;
-    let _k642 = -(2.0 * _k64 * _k639) + _k122 * _k641;
-    let _k643 = _k44 + _k45;
-    let _k644 = 2.0 * _k643 * _k147 + 2.0 * _k146 * _k148;
-    let _k645 = -(0.014 * _k644);
-    let _k646 = 1.0 - 2.0 * (_k121 + _k55);
-    let _k647 = -(0.1946 * _k646);
-    let _k648 = -(2.0 * _k146 * _k147) + 2.0 * _k643 * _k148;
-    let _k649 = _k648 * _k150 + _k149 * _k646;
-    let _k650 = -(0.16 * _k649);
-    let _k651 = -(0.008 * _k644);
-    let _k652 = -(0.03745 * _k644);
-    let _k653 = -base_x;
-    let _k654 = -(0.16 * (_k170 * (-(_k648 * _k149) + _k150 * _k646) + _k171 * _k649));
-    let _k655 = -(0.175 * _k146);
-    let _k656 = base_x + _k645 + _k647 + _k650 + _k651 + _k652 + _k653 + _k654 + _k655;
-    let _k657 = -(2.0 * _k656 * _k119) + _k639 * _k646;
-    let _k658 = 4.0 * _k64 * _k64;
-    let _k659 = base_y - (base_y + _k506 + _k509 + _k507) + _k506 + _k509 + _k512 + _k513
-        + _k507 + _k514 + _k515;
-    let _k660 = base_x + _k645 + _k647 + _k650 - (base_x + _k645 + _k647 + _k655) + _k651
-        + _k652 + _k654 + _k655;
-    let _k661 = _k659 * _k644 - _k660 * _k508;
-    let _k662 = base_y - (base_y + _k506 + _k509 + _k507 + _k514 + _k515) + _k506 + _k509
-        + _k512 + _k513 + _k507 + _k514 + _k515;
-    let _k663 = base_x - (base_x + _k645 + _k647 + _k650 + _k652 + _k655) + _k645 + _k647
-        + _k650 + _k651 + _k652 + _k654 + _k655;
-    let _k664 = _k662 * _k644 - _k508 * _k663;
-    let _k665 = 4.0 * _k46 * _k46;
-    let _k666 = 2.0 * _k639 * _k146 - _k122 * _k656;
-    let _k667 = base_x + _k645 + _k647 + _k650 - (base_x + _k647 + _k655) + _k651 + _k652
-        + _k654 + _k655;
-    let _k668 = _k516 * _k646 - 2.0 * _k667 * _k119;
-    let _k669 = 2.0 * _k639 * _k643 - 2.0 * _k124 * _k656;
-    let _k670 = _k56 * _k56;
-    let _k671 = 1.0
-        / (_k657 * _k657 + _k658 + _k661 * _k661 + _k664 * _k664 + _k665 + _k666 * _k666
-            + _k668 * _k668 + _k669 * _k669 + _k670);
-    let _k672 = base_z + _k495 + _k497 + _k498 + _k501 + _k502 + _k503
-        - (base_z + _k495 + _k498 + _k502) + _k504;
-    let _k673 = _k508 * _k672 - _k659 * _k496;
-    let _k674 = 2.0 * _k646 * _k46;
-    let _k675 = 2.0 * _k643 * _k56;
-    let _k676 = -(2.0 * _k639 * _k46) + 2.0 * _k119 * _k641;
-    let _k677 = base_z + _k495 + _k497 + _k498
-        - (base_z + _k495 + _k497 + _k498 + _k501 + _k502) + _k501 + _k502 + _k503
-        + _k504;
-    let _k678 = _k508 * _k677 - _k662 * _k496;
-    let _k679 = 4.0 * _k64 * _k146;
-    let _k680 = -(_k639 * _k56) + 2.0 * _k124 * _k641;
-    let _k681 = _k673 * _k661 + _k674 + _k675 + _k676 * _k657 + _k517 * _k668
-        + _k664 * _k678 + _k679 + _k669 * _k680 + _k642 * _k666;
-    let _k682 = _k671 * _k681;
-    let _k683 = 0.14853845 * _k592;
-    let _k684 = -(_k285 * _k353);
-    let _k685 = 0.0014853845 * _k283;
-    let _k686 = -(_k272 * _k151);
-    let _k687 = 0.0014853845 * _k176;
-    let _k688 = 0.14853845 * _k555;
-    let _k689 = -(_k7 * _k216);
-    let _k690 = -(0.0014853845 * _k49);
-    let _k691 = _k372 * _k404;
-    let _k692 = _k426 * _k282;
-    let _k693 = _k48 * _k435;
-    let _k694 = _k175 * _k210;
-    let _k695 = -(0.0014853845 * _k373);
-    let _k696 = -(_k490 * _k368);
-    let _k697 = (_k683 + _k683 + _k684 + _k685 + _k686 + _k687 + _k688 + _k688 + _k621
-        + 1.16115091 * base_vz * base_wy + _k578 + _k634 + _k689
-        - 1.16115091 * base_vy * base_wz + _k690 + _k691)
-        + (_k692 + _k622 + _k551 + _k693 + _k694 + _k552 + _k695 + _k696 + _k635
-            + 1.16115091 * (base_vx_dot + _k47) + _k579) - base_fx;
-    let _k698 = 2.0 * _k46 * _k697;
-    let _k699 = base_wx * base_wy;
-    let _k700 = base_vx * base_vy;
-    let _k701 = -base_mz
-        + ((_k636 * _k148 + _k279 * _k595 + 0.02476124 * base_wz_dot - 0.00578574 * _k699
-            - 1.16115091 * _k700 + _k598 * _k0
-            + 0.0875 * (_k683 + _k686 + _k687 + _k634 + _k694 + _k635)
-            - 0.1946 * (_k212 + _k274)
-            - 0.0875 * (_k688 + _k689 + _k690 + _k551 + _k693 + _k552)
-            + 0.01938108 * _k699 + 0.1946 * (_k228 + _k447)
-            + 0.0875 * (_k683 + _k684 + _k685 + _k578 + _k692 + _k579) + _k364 * _k625
-            + 0.1946 * (_k362 + _k433) + 1.16115091 * _k700 + _k633 * _k363)
-            + (-(0.1946 * (_k419 + _k492)) + _k1 * _k558 + _k603 * _k278
-                - 0.0875 * (_k688 + _k621 + _k691 + _k622 + _k695 + _k696)
-                + _k577 * _k147));
-    let _k702 = -base_fz
-        + (_k599 + _k605 + _k606 + _k626 + 1.16115091 * base_vy * base_wx
-            - 1.16115091 * base_vx * base_wy + _k627 + _k600 + _k629 + _k630
-            + 1.16115091 * (base_vz_dot + _k57));
-    let _k703 = _k702 * _k56;
-    let _k704 = -tau_HR_KFE + (_k559 + _k561 + _k563 + _k567 + _k568 + _k570 + _k576);
-    let _k705 = 0.0014853845 * _k214;
-    let _k706 = 0.0001636201578415 * _k213;
-    let _k707 = 4.5093845e-5 * _k53;
-    let _k708 = base_vy * base_vz;
-    let _k709 = _k597 * _k48;
-    let _k710 = -(_k553 * _k7);
-    let _k711 = _k6 * _k554;
-    let _k712 = _k5 * _k550;
-    let _k713 = base_wy * base_wz;
-    let _k714 = 0.014 * (_k224 + _k226);
-    let _k715 = _k16 * _k435;
-    let _k716 = -(_k434 * _k216);
-    let _k717 = (-(0.0875 * _k607) + _k282 * _k602 - 7.02001578415e-5 * _k488 + _k705
-        + _k706 + _k404 * _k451 + _k518 - _k624 * _k368 + 0.00578574 * base_wx_dot
-        + _k707 - 0.0014853845 * _k360 - 1.16115091 * _k708 - _k420 * _k353 + _k709
-        + 4.5093845e-5 * _k275 + _k519)
-        + (0.014 * (_k482 + _k487) + _k372 * _k632 - _k285 * _k589 + _k710 + _k711
-            + _k712 + _k276 * _k588 - 0.01938108 * _k713 - _k380 * _k490 + _k366 * _k617
-            + _k426 * _k321 + _k529 + _k530 + _k531 + 4.5093845e-5 * _k374 + _k536)
-        + (_k537 - 0.014 * (_k350 + _k359) + 0.02476124 * _k713 + 0.0875 * _k628 + _k714
-            + 0.0875 * _k631 + 1.16115091 * _k708 - 0.0001636201578415 * _k351 + _k539
-            + _k715 + _k542 + 0.0014853845 * _k489 + _k543 + _k367 * _k620
-            + _k277 * _k591 + _k716) + (-(0.0875 * _k601)) - base_mx;
-    let _k718 = (_k559 + _k560 + _k561 + _k562 + _k563 + _k564 + _k565 + _k566 + _k567
-        + _k568 + _k569 + _k570 + _k571 + _k572 + _k573 + _k575) + (_k576) - tau_HR_HFE;
-    let _k719 = 2.0 * _k64 * _k493;
-    let _k720 = _k637 * _k666 + _k698 + _k669 * _k701 + _k703 + _k704 * _k664
-        + _k544 * _k668 + _k717 * _k657 + _k661 * _k718 + _k719;
-    let _k721 = -(_k677 * _k644) + _k663 * _k496;
-    let _k722 = 4.0 * _k119 * _k46;
-    let _k723 = -(2.0 * _k146 * _k641) + 2.0 * _k64 * _k656;
-    let _k724 = 2.0 * _k124 * _k56;
-    let _k725 = 2.0 * _k667 * _k46 - _k505 * _k646;
-    let _k726 = -(_k646 * _k641) + 2.0 * _k656 * _k46;
-    let _k727 = 2.0 * _k64 * _k122;
-    let _k728 = -(_k644 * _k672) + _k660 * _k496;
-    let _k729 = -(2.0 * _k643 * _k641) + _k656 * _k56;
-    let _k730 = _k721 * _k664 + _k722 + _k666 * _k723 + _k724 + _k725 * _k668
-        + _k726 * _k657 + _k727 + _k661 * _k728 + _k669 * _k729;
-    let _k731 = _k671 * _k730;
-    let _k732 = _k122 * _k493;
-    let _k733 = 2.0 * _k124 * _k702;
-    let _k734 = 2.0 * _k119 * _k697;
-    let _k735 = -(_k731 * _k720) + _k725 * _k544 + _k732 + _k733 + _k726 * _k717
-        + _k729 * _k701 + _k734 + _k721 * _k704 + _k718 * _k728 + _k637 * _k723;
-    let _k736 = 4.0 * _k124 * _k643;
-    let _k737 = 2.0 * _k646 * _k119;
-    let _k738 = 2.0 * _k122 * _k146;
-    let _k739 = _k736 + _k737 + _k673 * _k728 + _k729 * _k680 + _k738 + _k642 * _k723
-        + _k721 * _k678 - _k682 * _k730 + _k676 * _k726 + _k517 * _k725;
-    let _k740 = 4.0 * _k124 * _k124;
-    let _k741 = 4.0 * _k119 * _k119;
-    let _k742 = _k122 * _k122;
-    let _k743 = 1.0
-        / (_k740 + _k741 + _k729 * _k729 - _k731 * _k730 + _k742 + _k723 * _k723
-            + _k728 * _k728 + _k725 * _k725 + _k726 * _k726 + _k721 * _k721);
-    let _k744 = _k739 * _k743;
-    let _k745 = _k646 * _k697;
-    let _k746 = 2.0 * _k643 * _k702;
-    let _k747 = _k517 * _k544 + _k637 * _k642 - _k682 * _k720 + _k494 + _k701 * _k680
-        + _k676 * _k717 - _k735 * _k744 + _k745 + _k673 * _k718 + _k704 * _k678 + _k746;
-    let _k748 = _k646 * _k646;
-    let _k749 = 4.0 * _k146 * _k146;
-    let _k750 = 4.0 * _k643 * _k643;
-    let _k751 = 1.0
-        / (_k517 * _k517 + _k678 * _k678 - _k739 * _k744 + _k748 + _k642 * _k642
-            + _k680 * _k680 + _k749 + _k673 * _k673 + _k750 - _k682 * _k681
-            + _k676 * _k676);
-    let _k752 = base_z + _k137 + _k138 + _k139 + _k640 + _k140 + _k141 + _k143 + _k142;
-    let _k753 = base_y + _k120 + _k123 + _k129 + _k130 + _k638 + _k131 + _k132 + _k126;
-    let _k754 = _k122 * _k752 - 2.0 * _k64 * _k753;
-    let _k755 = 2.0 * _k124 * _k752 - _k753 * _k56;
-    let _k756 = 2.0 * _k119 * _k752 - 2.0 * _k753 * _k46;
-    let _k757 = _k674 + _k675 + _k754 * _k666 + _k669 * _k755 + _k679 + _k756 * _k657;
-    let _k758 = _k671 * _k757;
-    let _k759 = _k736 + _k737 + _k754 * _k723 + _k738 - _k758 * _k730 + _k729 * _k755
-        + _k756 * _k726;
-    let _k760 = -(_k758 * _k681) + _k748 + _k754 * _k642 + _k749 - _k759 * _k744
-        + _k680 * _k755 + _k750 + _k756 * _k676;
-    let _k761 = _k751 * _k760;
-    let _k762 = 0.1946 * _k646;
-    let _k763 = 0.175 * _k146;
-    let _k764 = -(2.0 * _k146 * _k0) + 2.0 * _k643 * _k1;
-    let _k765 = _k5 * _k646 + _k6 * _k764;
-    let _k766 = -(0.16 * (_k34 * _k765 + _k33 * (_k6 * _k646 - _k5 * _k764)));
-    let _k767 = -(0.16 * _k765);
-    let _k768 = 2.0 * _k146 * _k1 + 2.0 * _k643 * _k0;
-    let _k769 = 0.014 * _k768;
-    let _k770 = 0.03745 * _k768;
-    let _k771 = 0.008 * _k768;
-    let _k772 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 + _k653 + _k770 + _k771;
-    let _k773 = 2.0 * _k753 * _k643 - 2.0 * _k772 * _k124;
-    let _k774 = -(2.0 * _k772 * _k119) + _k753 * _k646;
-    let _k775 = 2.0 * _k753 * _k146 - _k772 * _k122;
-    let _k776 = _k658 + _k665 + _k669 * _k773 + _k774 * _k657 + _k775 * _k666 + _k670;
-    let _k777 = _k776 * _k671;
-    let _k778 = _k729 * _k773 + _k722 + _k724 - _k777 * _k730 + _k727 + _k775 * _k723
-        + _k774 * _k726;
-    let _k779 = _k759 * _k743;
-    let _k780 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 + _k770
-        - (base_x + _k762 + _k763 + _k769) + _k771;
-    let _k781 = _k768 * _k133 - _k780 * _k125;
-    let _k782 = base_y + _k120 - (base_y + _k120 + _k123 + _k129 + _k130 + _k126) + _k123
-        + _k129 + _k130 + _k131 + _k132 + _k126;
-    let _k783 = base_z + _k137 - (base_z + _k138 + _k140 + _k141 + _k143 + _k142) + _k138
-        + _k139 + _k140 + _k141 + _k143 + _k142;
-    let _k784 = -(_k134 * _k782) + _k125 * _k783;
-    let _k785 = base_x + _k762 + _k763 + _k766
-        - (base_x + _k762 + _k763 + _k767 + _k769 + _k770) + _k767 + _k769 + _k770
-        + _k771;
-    let _k786 = -(_k125 * _k785) + _k768 * _k782;
-    let _k787 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 - (base_x + _k762 + _k763)
-        + _k770 + _k771;
-    let _k788 = base_y + _k120 - (base_y + _k120 + _k123) + _k123 + _k129 + _k130 + _k131
-        + _k132 + _k126;
-    let _k789 = -(2.0 * _k787 * _k119) + _k788 * _k646;
-    let _k790 = base_z + _k137 - (base_z + _k138 + _k142) + _k138 + _k139 + _k140 + _k141
-        + _k143 + _k142;
-    let _k791 = -(2.0 * _k788 * _k46) + 2.0 * _k790 * _k119;
-    let _k792 = -(_k777 * _k681) + _k674 - _k778 * _k744 + _k675 + _k679 + _k773 * _k680
-        + _k775 * _k642 + _k774 * _k676;
-    let _k793 = -(_k778 * _k779) + _k781 * _k145 + _k674 + _k784 * _k786 + _k675
-        + _k756 * _k774 + _k754 * _k775 + _k679 + _k789 * _k791 - _k792 * _k761
-        - _k776 * _k758 + _k773 * _k755;
-    let _k794 = _k751 * _k792;
-    let _k795 = _k778 * _k743;
-    let _k796 = 1.0
-        / (_k658 + _k665 + _k774 * _k774 - _k776 * _k777 + _k786 * _k786 + _k781 * _k781
-            - _k794 * _k792 + _k773 * _k773 + _k775 * _k775 + _k789 * _k789
-            - _k795 * _k778 + _k670);
-    let _k797 = _k793 * _k796;
-    let _k798 = -tau_FL_HAA
-        + (_k705 + _k706 + _k707 + _k709 + _k710 + _k711 + _k712 + _k714 + _k715
-            + _k716);
-    let _k799 = -tau_FL_KFE + (_k41 + _k80 + _k86 + _k89 + _k97 + _k109 + _k115);
-    let _k800 = _k637 * _k775 + _k773 * _k701 - _k777 * _k720 - _k794 * _k747 + _k698
-        + _k116 * _k781 + _k703 - _k795 * _k735 + _k789 * _k798 + _k799 * _k786 + _k719
-        + _k774 * _k717;
-    let _k801 = 2.0 * _k64 * _k772 - 2.0 * _k146 * _k752;
-    let _k802 = -(2.0 * _k643 * _k752) + _k772 * _k56;
-    let _k803 = 2.0 * _k772 * _k46 - _k646 * _k752;
-    let _k804 = _k722 + _k801 * _k666 + _k669 * _k802 + _k724 + _k803 * _k657 + _k727;
-    let _k805 = _k671 * _k804;
-    let _k806 = _k740 + _k741 + _k801 * _k723 + _k742 - _k805 * _k730 + _k803 * _k726
-        + _k802 * _k729;
-    let _k807 = _k134 * _k785 - _k768 * _k783;
-    let _k808 = _k736 + _k737 - _k806 * _k744 + _k801 * _k642 + _k738 - _k805 * _k681
-        + _k676 * _k803 + _k802 * _k680;
-    let _k809 = -(_k768 * _k144) + _k780 * _k134;
-    let _k810 = -(_k790 * _k646) + 2.0 * _k787 * _k46;
-    let _k811 = _k722 + _k774 * _k803 + _k775 * _k801 - _k794 * _k808 + _k724
-        + _k809 * _k781 + _k727 + _k802 * _k773 - _k795 * _k806 - _k776 * _k805
-        + _k807 * _k786 + _k789 * _k810;
-    let _k812 = _k811 * _k796;
-    let _k813 = -(_k779 * _k806) + _k736 + _k737 + _k784 * _k807 + _k754 * _k801
-        + _k756 * _k803 + _k738 + _k802 * _k755 - _k808 * _k761 - _k812 * _k793
-        + _k809 * _k145 + _k810 * _k791 - _k804 * _k758;
-    let _k814 = _k751 * _k808;
-    let _k815 = _k806 * _k743;
-    let _k816 = 1.0
-        / (_k803 * _k803 + _k740 - _k814 * _k808 + _k741 + _k809 * _k809 - _k804 * _k805
-            + _k742 + _k801 * _k801 + _k802 * _k802 + _k810 * _k810 - _k811 * _k812
-            - _k806 * _k815 + _k807 * _k807);
-    let _k817 = _k813 * _k816;
-    let _k818 = _k799 * _k807 + _k802 * _k701 + _k732 + _k733 + _k798 * _k810
-        + _k637 * _k801 - _k814 * _k747 + _k803 * _k717 - _k735 * _k815 + _k734
-        + _k809 * _k116 - _k805 * _k720 - _k800 * _k812;
-    let _k819 = (_k116 * _k145 + _k494 - _k747 * _k761 - _k758 * _k720 + _k701 * _k755
-        - _k797 * _k800 + _k745 - _k817 * _k818 + _k746 + _k798 * _k791 - _k779 * _k735
-        + _k637 * _k754 + _k799 * _k784 + _k756 * _k717)
+    let mut _kk = [0.0; 2061];
+    _kk[0] = base_qx * base_qy;
+    _kk[1] = base_qz * base_qw;
+    _kk[2] = _kk[0] + _kk[1];
+    _kk[3] = 0.3892 * _kk[2];
+    _kk[4] = base_qz * base_qz;
+    _kk[5] = base_qx * base_qx;
+    _kk[6] = 1.0 - 2.0 * (_kk[4] + _kk[5]);
+    _kk[7] = 0.0875 * _kk[6];
+    (_kk[8], _kk[9]) = ::libm::sincos(FL_HAA);
+    _kk[10] = base_qy * base_qz;
+    _kk[11] = base_qx * base_qw;
+    _kk[12] = _kk[10] - _kk[11];
+    _kk[13] = _kk[6] * _kk[9] + 2.0 * _kk[12] * _kk[8];
+    _kk[14] = 0.014 * _kk[13];
+    (_kk[15], _kk[16]) = ::libm::sincos(FL_HFE);
+    _kk[17] = -(_kk[6] * _kk[8]) + 2.0 * _kk[12] * _kk[9];
+    _kk[18] = 2.0 * _kk[15] * _kk[2] + _kk[17] * _kk[16];
+    _kk[19] = -(0.16 * _kk[18]);
+    _kk[20] = 0.03745 * _kk[13];
+    (_kk[21], _kk[22]) = ::libm::sincos(FL_KFE);
+    _kk[23] = -(_kk[15] * _kk[17]) + 2.0 * _kk[16] * _kk[2];
+    _kk[24] = _kk[18] * _kk[22] + _kk[23] * _kk[21];
+    _kk[25] = -(0.16 * _kk[24]);
+    _kk[26] = 0.008 * _kk[13];
+    _kk[27] = base_y + _kk[3] - (base_y + _kk[3] + _kk[7] + _kk[14]) + _kk[7] + _kk[19]
+        + _kk[20] + _kk[25] + _kk[26] + _kk[14];
+    _kk[28] = _kk[10] + _kk[11];
+    _kk[29] = _kk[28] * _kk[9];
+    _kk[30] = base_qy * base_qy;
+    _kk[31] = 1.0 - 2.0 * (_kk[5] + _kk[30]);
+    _kk[32] = _kk[8] * _kk[31];
+    _kk[33] = 2.0 * _kk[29] + _kk[32];
+    _kk[34] = base_qy * base_qw;
+    _kk[35] = base_qx * base_qz;
+    _kk[36] = -_kk[34] + _kk[35];
+    _kk[37] = _kk[28] * _kk[8];
+    _kk[38] = _kk[9] * _kk[31];
+    _kk[39] = -(2.0 * _kk[37]) + _kk[38];
+    _kk[40] = 2.0 * _kk[16] * _kk[36] - _kk[15] * _kk[39];
+    _kk[41] = 2.0 * _kk[15] * _kk[36] + _kk[39] * _kk[16];
+    _kk[42] = _kk[21] * _kk[40] + _kk[41] * _kk[22];
+    _kk[43] = -(0.16 * _kk[42]);
+    _kk[44] = 0.175 * _kk[28];
+    _kk[45] = 0.008 * _kk[33];
+    _kk[46] = 0.014 * _kk[33];
+    _kk[47] = 0.03745 * _kk[33];
+    _kk[48] = 0.3892 * _kk[36];
+    _kk[49] = -(0.16 * _kk[41]);
+    _kk[50] = base_z + _kk[43] + _kk[44] + _kk[45] + _kk[46] + _kk[47]
+        - (base_z + _kk[44] + _kk[46] + _kk[48]) + _kk[49] + _kk[48];
+    _kk[51] = -(_kk[27] * _kk[33]) + _kk[13] * _kk[50];
+    _kk[52] = base_wy * _kk[9];
+    _kk[53] = base_wz * _kk[8];
+    _kk[54] = u_FL_HFE + _kk[52] + _kk[53];
+    _kk[55] = base_wz * _kk[9] - base_wy * _kk[8];
+    _kk[56] = base_wx + u_FL_HAA;
+    _kk[57] = -(_kk[15] * _kk[55]) + _kk[16] * _kk[56];
+    _kk[58] = base_vy + 0.1946 * base_wz;
+    _kk[59] = _kk[58] * _kk[9];
+    _kk[60] = -(0.0875 * base_wx);
+    _kk[61] = 0.1946 * base_wy;
+    _kk[62] = base_vz - (_kk[60] + _kk[61]);
+    _kk[63] = _kk[62] * _kk[8];
+    _kk[64] = _kk[59] + _kk[63];
+    _kk[65] = _kk[16] * _kk[55] + _kk[15] * _kk[56];
+    _kk[66] = -(0.0875 * base_wz);
+    _kk[67] = base_vx + _kk[66] - 0.014 * _kk[55];
+    _kk[68] = _kk[16] * _kk[67];
+    _kk[69] = -(_kk[58] * _kk[8]);
+    _kk[70] = _kk[62] * _kk[9];
+    _kk[71] = _kk[69] + 0.014 * _kk[56] + _kk[70];
+    _kk[72] = -(_kk[15] * _kk[71]);
+    _kk[73] = _kk[68] + _kk[72];
+    _kk[74] = 0.0002730308797879413 * _kk[54] + 1.609852873477455e-7 * _kk[57]
+        + 2.0453744565e-6 * _kk[64] + 8.590521094399053e-5 * _kk[65]
+        - 0.0028754860404785 * _kk[73];
+    _kk[75] = -(_kk[74] * _kk[57]);
+    _kk[76] = -(u_FL_HFE * _kk[65]);
+    _kk[77] = _kk[0] - _kk[1];
+    _kk[78] = _kk[34] + _kk[35];
+    _kk[79] = 2.0 * _kk[77] * _kk[9] + 2.0 * _kk[78] * _kk[8];
+    _kk[80] = 1.0 - 2.0 * (_kk[4] + _kk[30]);
+    _kk[81] = 0.1946 * _kk[80];
+    _kk[82] = 0.175 * _kk[77];
+    _kk[83] = -(2.0 * _kk[77] * _kk[8]) + 2.0 * _kk[78] * _kk[9];
+    _kk[84] = _kk[15] * _kk[80] + _kk[16] * _kk[83];
+    _kk[85] = _kk[16] * _kk[80] - _kk[15] * _kk[83];
+    _kk[86] = _kk[22] * _kk[84] + _kk[21] * _kk[85];
+    _kk[87] = -(0.16 * _kk[86]);
+    _kk[88] = -(0.16 * _kk[84]);
+    _kk[89] = 0.014 * _kk[79];
+    _kk[90] = 0.03745 * _kk[79];
+    _kk[91] = 0.008 * _kk[79];
+    _kk[92] = base_x + _kk[81] + _kk[82] + _kk[87] + _kk[88] + _kk[89] + _kk[90]
+        - (base_x + _kk[81] + _kk[82] + _kk[89]) + _kk[91];
+    _kk[93] = -(_kk[79] * _kk[50]) + _kk[92] * _kk[33];
+    _kk[94] = base_x + _kk[81] + _kk[82] + _kk[87]
+        - (base_x + _kk[81] + _kk[82] + _kk[88] + _kk[89] + _kk[90]) + _kk[88] + _kk[89]
+        + _kk[90] + _kk[91];
+    _kk[95] = base_y + _kk[3] - (base_y + _kk[3] + _kk[7] + _kk[19] + _kk[20] + _kk[14])
+        + _kk[7] + _kk[19] + _kk[20] + _kk[25] + _kk[26] + _kk[14];
+    _kk[96] = -(_kk[13] * _kk[94]) + _kk[79] * _kk[95];
+    _kk[97] = base_z + _kk[43]
+        - (base_z + _kk[44] + _kk[46] + _kk[47] + _kk[49] + _kk[48]) + _kk[44] + _kk[45]
+        + _kk[46] + _kk[47] + _kk[49] + _kk[48];
+    _kk[98] = _kk[33] * _kk[94] - _kk[79] * _kk[97];
+    _kk[99] = _kk[79] * _kk[27] - _kk[92] * _kk[13];
+    _kk[100] = -(_kk[93] * _kk[96]) + _kk[98] * _kk[99];
+    _kk[101] = base_y + _kk[3] - (base_y + _kk[3] + _kk[7]) + _kk[7] + _kk[19] + _kk[20]
+        + _kk[25] + _kk[26] + _kk[14];
+    _kk[102] = base_z + _kk[43] - (base_z + _kk[44] + _kk[48]) + _kk[44] + _kk[45]
+        + _kk[46] + _kk[47] + _kk[49] + _kk[48];
+    _kk[103] = -(2.0 * _kk[101] * _kk[36]) + 2.0 * _kk[102] * _kk[2];
+    _kk[104] = -(_kk[33] * _kk[95]) + _kk[13] * _kk[97];
+    _kk[105] = base_x + _kk[81] + _kk[82] + _kk[87] + _kk[88] + _kk[89]
+        - (base_x + _kk[81] + _kk[82]) + _kk[90] + _kk[91];
+    _kk[106] = -(_kk[102] * _kk[80]) + 2.0 * _kk[105] * _kk[36];
+    _kk[107] = -(2.0 * _kk[105] * _kk[2]) + _kk[101] * _kk[80];
+    _kk[108] = -(_kk[106] * _kk[99]) + _kk[93] * _kk[107];
+    _kk[109] = -(_kk[106] * _kk[96]) + _kk[98] * _kk[107];
+    _kk[110] = 1.0 / (_kk[100] * _kk[103] + _kk[104] * _kk[108] - _kk[109] * _kk[51]);
+    _kk[111] = _kk[110] * (_kk[104] * _kk[93] - _kk[98] * _kk[51]);
+    _kk[112] = _kk[110] * _kk[100];
+    _kk[113] = _kk[110] * (-(_kk[51] * _kk[96]) + _kk[104] * _kk[99]);
+    _kk[114] = 2.0 * _kk[28] * _kk[111] + 2.0 * _kk[77] * _kk[112] - _kk[113] * _kk[6];
+    _kk[115] = 2.0453744565e-6 - 0.0038482516772413 * _kk[21];
+    _kk[116] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[22];
+    _kk[117] = -(_kk[15] * _kk[115]) + _kk[116] * _kk[16];
+    _kk[118] = _kk[117] * _kk[9];
+    _kk[119] = -_kk[118] - 0.0086740799087429 * _kk[8];
+    _kk[120] = 0.00014411702531268668 * _kk[21];
+    _kk[121] = 3.3497340042275575e-5 * _kk[21];
+    _kk[122] = _kk[120] + _kk[121];
+    _kk[123] = _kk[16] * _kk[122];
+    _kk[124] = 0.00014411702531268668 * _kk[22];
+    _kk[125] = 3.3497340042275575e-5 * _kk[22];
+    _kk[126] = _kk[124] + _kk[125];
+    _kk[127] = _kk[15] * _kk[126];
+    _kk[128] = 0.0038482516772413 * _kk[15] * _kk[22]
+        + 0.0038482516772413 * _kk[16] * _kk[21];
+    _kk[129] = 0.014 * _kk[128];
+    _kk[130] = _kk[123] + _kk[127] + _kk[129];
+    _kk[131] = _kk[110] * (-(_kk[103] * _kk[99]) + _kk[107] * _kk[51]);
+    _kk[132] = _kk[110] * (_kk[106] * _kk[51] - _kk[93] * _kk[103]);
+    _kk[133] = _kk[110] * _kk[108];
+    _kk[134] = -(_kk[6] * _kk[131]) + 2.0 * _kk[132] * _kk[28]
+        + 2.0 * _kk[133] * _kk[77];
+    _kk[135] = 0.0005446477058047093 * _kk[21];
+    _kk[136] = -(0.000615720268358608 * _kk[22]);
+    _kk[137] = _kk[22] * _kk[22];
+    _kk[138] = 0.000615720268358608 * _kk[22];
+    _kk[139] = 2.0 * (1.113370774032678e-5 + _kk[138]);
+    _kk[140] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[135] * _kk[21] + _kk[136]
+        + _kk[136] + 5.03848448754259e-6 * _kk[137] + _kk[139];
+    _kk[141] = 5.03848448754259e-6 * _kk[21];
+    _kk[142] = 1.609852873477455e-7 + _kk[22] * _kk[141] - _kk[135] * _kk[22]
+        - 0.000615720268358608 * _kk[21];
+    _kk[143] = _kk[16] * _kk[142];
+    _kk[144] = _kk[15] * _kk[140] + _kk[143];
+    _kk[145] = _kk[15] * _kk[144];
+    _kk[146] = _kk[15] * _kk[142];
+    _kk[147] = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _kk[137] + _kk[139] + _kk[141] * _kk[21];
+    _kk[148] = _kk[146] + _kk[16] * _kk[147];
+    _kk[149] = _kk[16] * _kk[148];
+    _kk[150] = 0.0001647932655248012 + 4.5093845e-5 + _kk[145] + _kk[149];
+    _kk[151] = _kk[110] * _kk[109];
+    _kk[152] = _kk[110] * (_kk[104] * _kk[107] - _kk[103] * _kk[96]);
+    _kk[153] = _kk[110] * (_kk[104] * _kk[106] - _kk[98] * _kk[103]);
+    _kk[154] = -(2.0 * _kk[77] * _kk[151]) + _kk[6] * _kk[152]
+        - 2.0 * _kk[28] * _kk[153];
+    _kk[155] = -3.9595442777388946e-8;
+    _kk[156] = _kk[120] + _kk[155] + _kk[121];
+    _kk[157] = _kk[16] * _kk[156];
+    _kk[158] = _kk[16] * _kk[115];
+    _kk[159] = _kk[15] * _kk[116];
+    _kk[160] = -_kk[158] - _kk[159];
+    _kk[161] = 0.014 * _kk[160];
+    _kk[162] = 0.000273082574122304 + 0.0002730308797879413 + _kk[124] + _kk[125];
+    _kk[163] = _kk[15] * _kk[162];
+    _kk[164] = _kk[157] + _kk[161] + _kk[163];
+    _kk[165] = _kk[119] - _kk[130] * _kk[134] - _kk[150] * _kk[114]
+        - _kk[154] * _kk[164];
+    (_kk[166], _kk[167]) = ::libm::sincos(FR_HFE);
+    (_kk[168], _kk[169]) = ::libm::sincos(FR_KFE);
+    _kk[170] = 0.0038482516772413 * _kk[167] * _kk[168]
+        + 0.0038482516772413 * _kk[166] * _kk[169];
+    (_kk[171], _kk[172]) = ::libm::sincos(FR_HAA);
+    _kk[173] = _kk[170] * _kk[171];
+    _kk[174] = 1.0 / 0.0005426192213171667;
+    _kk[175] = _kk[174] * _kk[170];
+    _kk[176] = _kk[175] * _kk[171];
+    (_kk[177], _kk[178]) = ::libm::sincos(HR_HAA);
+    _kk[179] = _kk[6] * _kk[178] + 2.0 * _kk[12] * _kk[177];
+    _kk[180] = -(0.3892 * _kk[36]);
+    _kk[181] = _kk[28] * _kk[178];
+    _kk[182] = _kk[177] * _kk[31];
+    _kk[183] = 2.0 * _kk[181] + _kk[182];
+    _kk[184] = -(0.03745 * _kk[183]);
+    _kk[185] = -(0.175 * _kk[28]);
+    (_kk[186], _kk[187]) = ::libm::sincos(HR_HFE);
+    _kk[188] = _kk[178] * _kk[31];
+    _kk[189] = _kk[28] * _kk[177];
+    _kk[190] = _kk[188] - 2.0 * _kk[189];
+    _kk[191] = _kk[187] * _kk[190] + 2.0 * _kk[186] * _kk[36];
+    _kk[192] = -(0.16 * _kk[191]);
+    _kk[193] = -(0.014 * _kk[183]);
+    _kk[194] = -(0.008 * _kk[183]);
+    (_kk[195], _kk[196]) = ::libm::sincos(HR_KFE);
+    _kk[197] = -(_kk[186] * _kk[190]) + 2.0 * _kk[187] * _kk[36];
+    _kk[198] = _kk[195] * _kk[197] + _kk[196] * _kk[191];
+    _kk[199] = -(0.16 * _kk[198]);
+    _kk[200] = base_z + _kk[180] + _kk[184] + _kk[185]
+        - (base_z + _kk[180] + _kk[184] + _kk[185] + _kk[192] + _kk[193]) + _kk[192]
+        + _kk[193] + _kk[194] + _kk[199];
+    _kk[201] = -(0.3892 * _kk[2]);
+    _kk[202] = -(0.014 * _kk[179]);
+    _kk[203] = -(0.0875 * _kk[6]);
+    _kk[204] = -(0.03745 * _kk[179]);
+    _kk[205] = -(_kk[6] * _kk[177]) + 2.0 * _kk[12] * _kk[178];
+    _kk[206] = _kk[187] * _kk[205] + 2.0 * _kk[186] * _kk[2];
+    _kk[207] = -(0.16 * _kk[206]);
+    _kk[208] = 2.0 * _kk[187] * _kk[2] - _kk[186] * _kk[205];
+    _kk[209] = _kk[195] * _kk[208] + _kk[196] * _kk[206];
+    _kk[210] = -(0.16 * _kk[209]);
+    _kk[211] = -(0.008 * _kk[179]);
+    _kk[212] = base_y - (base_y + _kk[201] + _kk[202] + _kk[203] + _kk[204] + _kk[207])
+        + _kk[201] + _kk[202] + _kk[210] + _kk[211] + _kk[203] + _kk[204] + _kk[207];
+    _kk[213] = _kk[179] * _kk[200] - _kk[212] * _kk[183];
+    _kk[214] = base_y - (base_y + _kk[201] + _kk[203]) + _kk[201] + _kk[202] + _kk[210]
+        + _kk[211] + _kk[203] + _kk[204] + _kk[207];
+    _kk[215] = 2.0 * _kk[78] * _kk[177] + 2.0 * _kk[77] * _kk[178];
+    _kk[216] = -(0.014 * _kk[215]);
+    _kk[217] = -(0.1946 * _kk[80]);
+    _kk[218] = -(2.0 * _kk[77] * _kk[177]) + 2.0 * _kk[78] * _kk[178];
+    _kk[219] = _kk[218] * _kk[187] + _kk[186] * _kk[80];
+    _kk[220] = -(0.16 * _kk[219]);
+    _kk[221] = -(0.175 * _kk[77]);
+    _kk[222] = -(0.008 * _kk[215]);
+    _kk[223] = -(0.03745 * _kk[215]);
+    _kk[224] = -(_kk[218] * _kk[186]) + _kk[187] * _kk[80];
+    _kk[225] = _kk[195] * _kk[224] + _kk[196] * _kk[219];
+    _kk[226] = -(0.16 * _kk[225]);
+    _kk[227] = base_x + _kk[216] + _kk[217] + _kk[220] - (base_x + _kk[217] + _kk[221])
+        + _kk[222] + _kk[223] + _kk[226] + _kk[221];
+    _kk[228] = _kk[214] * _kk[80] - 2.0 * _kk[227] * _kk[2];
+    _kk[229] = base_z + _kk[180] + _kk[184] + _kk[185] + _kk[192] + _kk[193] + _kk[194]
+        - (base_z + _kk[180] + _kk[185] + _kk[193]) + _kk[199];
+    _kk[230] = base_x + _kk[216] + _kk[217] + _kk[220]
+        - (base_x + _kk[216] + _kk[217] + _kk[221]) + _kk[222] + _kk[223] + _kk[226]
+        + _kk[221];
+    _kk[231] = -(_kk[215] * _kk[229]) + _kk[230] * _kk[183];
+    _kk[232] = base_y - (base_y + _kk[201] + _kk[202] + _kk[203]) + _kk[201] + _kk[202]
+        + _kk[210] + _kk[211] + _kk[203] + _kk[204] + _kk[207];
+    _kk[233] = _kk[232] * _kk[215] - _kk[230] * _kk[179];
+    _kk[234] = base_z + _kk[180] + _kk[184] + _kk[185] - (base_z + _kk[180] + _kk[185])
+        + _kk[192] + _kk[193] + _kk[194] + _kk[199];
+    _kk[235] = 2.0 * _kk[227] * _kk[36] - _kk[234] * _kk[80];
+    _kk[236] = -(_kk[228] * _kk[231]) + _kk[233] * _kk[235];
+    _kk[237] = 2.0 * _kk[234] * _kk[2] - 2.0 * _kk[214] * _kk[36];
+    _kk[238] = base_x - (base_x + _kk[216] + _kk[217] + _kk[220] + _kk[223] + _kk[221])
+        + _kk[216] + _kk[217] + _kk[220] + _kk[222] + _kk[223] + _kk[226] + _kk[221];
+    _kk[239] = _kk[212] * _kk[215] - _kk[179] * _kk[238];
+    _kk[240] = -(_kk[200] * _kk[215]) + _kk[238] * _kk[183];
+    _kk[241] = _kk[231] * _kk[239] - _kk[240] * _kk[233];
+    _kk[242] = _kk[179] * _kk[229] - _kk[232] * _kk[183];
+    _kk[243] = _kk[235] * _kk[239] - _kk[240] * _kk[228];
+    _kk[244] = 1.0 / (_kk[213] * _kk[236] + _kk[237] * _kk[241] - _kk[242] * _kk[243]);
+    _kk[245] = _kk[244] * (-(_kk[235] * _kk[213]) + _kk[237] * _kk[240]);
+    _kk[246] = _kk[244] * (_kk[237] * _kk[239] - _kk[228] * _kk[213]);
+    _kk[247] = _kk[244] * _kk[243];
+    _kk[248] = -(2.0 * _kk[28] * _kk[245]) + _kk[246] * _kk[6]
+        - 2.0 * _kk[247] * _kk[77];
+    _kk[249] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[196];
+    _kk[250] = _kk[186] * _kk[249];
+    _kk[251] = -2.0453744565e-6 - 0.0038482516772413 * _kk[195];
+    _kk[252] = _kk[251] * _kk[187];
+    _kk[253] = -_kk[250] - _kk[252];
+    _kk[254] = _kk[253] * _kk[177];
+    _kk[255] = _kk[187] * _kk[249] - _kk[251] * _kk[186];
+    _kk[256] = _kk[255] * _kk[178];
+    _kk[257] = 0.0086740799087429 * _kk[177] - _kk[256];
+    _kk[258] = _kk[244] * _kk[241];
+    _kk[259] = (-(_kk[231] * _kk[213]) + _kk[242] * _kk[240]) * _kk[244];
+    _kk[260] = _kk[244] * (-(_kk[233] * _kk[213]) + _kk[242] * _kk[239]);
+    _kk[261] = 2.0 * _kk[77] * _kk[258] + 2.0 * _kk[28] * _kk[259] - _kk[6] * _kk[260];
+    _kk[262] = _kk[128] * _kk[8];
+    _kk[263] = 0.0038482516772413 * _kk[196] * _kk[186]
+        + 0.0038482516772413 * _kk[195] * _kk[187];
+    _kk[264] = _kk[263] * _kk[177];
+    _kk[265] = _kk[244] * (_kk[237] * _kk[233] - _kk[242] * _kk[228]);
+    _kk[266] = _kk[244] * _kk[236];
+    _kk[267] = _kk[244] * (_kk[237] * _kk[231] - _kk[242] * _kk[235]);
+    _kk[268] = -(_kk[6] * _kk[265]) + 2.0 * _kk[266] * _kk[77]
+        + 2.0 * _kk[28] * _kk[267];
+    _kk[269] = _kk[8] * _kk[160];
+    _kk[270] = -base_z;
+    _kk[271] = base_z + _kk[43] + _kk[44] + _kk[45] + _kk[270] + _kk[46] + _kk[47]
+        + _kk[49] + _kk[48];
+    _kk[272] = -base_x;
+    _kk[273] = base_x + _kk[81] + _kk[82] + _kk[87] + _kk[88] + _kk[89] + _kk[272]
+        + _kk[90] + _kk[91];
+    _kk[274] = -(2.0 * _kk[78] * _kk[271]) + _kk[273] * _kk[31];
+    _kk[275] = -base_y;
+    _kk[276] = base_y + _kk[3] + _kk[7] + _kk[19] + _kk[20] + _kk[275] + _kk[25]
+        + _kk[26] + _kk[14];
+    _kk[277] = 2.0 * _kk[12] * _kk[271] - _kk[276] * _kk[31];
+    _kk[278] = 2.0 * _kk[276] * _kk[78] - 2.0 * _kk[273] * _kk[12];
+    _kk[279] = -(_kk[274] * _kk[113]) + _kk[112] * _kk[277] + _kk[111] * _kk[278];
+    _kk[280] = -(_kk[15] * _kk[147]) + _kk[143];
+    _kk[281] = -_kk[146] + _kk[16] * _kk[140];
+    _kk[282] = _kk[16] * _kk[280] + _kk[15] * _kk[281];
+    _kk[283] = 0.0001636201578415 - 0.014 * (_kk[158] + _kk[159]) + _kk[157] + _kk[163];
+    _kk[284] = _kk[8] * _kk[283];
+    _kk[285] = 0.1946 * _kk[119] + _kk[282] * _kk[9] + _kk[284];
+    _kk[286] = -(_kk[274] * _kk[131]) + _kk[132] * _kk[278] + _kk[133] * _kk[277];
+    _kk[287] = -(_kk[151] * _kk[277]) - _kk[153] * _kk[278] + _kk[274] * _kk[152];
+    _kk[288] = 0.000615720268358608 * _kk[196];
+    _kk[289] = 0.0005426192213171667 + _kk[288];
+    _kk[290] = base_y + _kk[201] + _kk[202] + _kk[210] + _kk[211] + _kk[275] + _kk[203]
+        + _kk[204] + _kk[207];
+    _kk[291] = base_x + _kk[216] + _kk[217] + _kk[220] + _kk[222] + _kk[223] + _kk[272]
+        + _kk[226] + _kk[221];
+    _kk[292] = 2.0 * _kk[290] * _kk[78] - 2.0 * _kk[12] * _kk[291];
+    _kk[293] = base_z + _kk[180] + _kk[184] + _kk[185] + _kk[270] + _kk[192] + _kk[193]
+        + _kk[194] + _kk[199];
+    _kk[294] = -(2.0 * _kk[78] * _kk[293]) + _kk[291] * _kk[31];
+    _kk[295] = -(_kk[290] * _kk[31]) + 2.0 * _kk[12] * _kk[293];
+    _kk[296] = -(_kk[292] * _kk[245]) + _kk[246] * _kk[294] - _kk[247] * _kk[295];
+    _kk[297] = -(0.0038482516772413 * _kk[196] * _kk[187])
+        + 0.0038482516772413 * _kk[195] * _kk[186];
+    _kk[298] = -(3.3497340042275575e-5 * _kk[195]);
+    _kk[299] = -(0.00014411702531268668 * _kk[195]);
+    _kk[300] = _kk[298] + _kk[299];
+    _kk[301] = -(3.3497340042275575e-5 * _kk[196]);
+    _kk[302] = -(0.00014411702531268668 * _kk[196]);
+    _kk[303] = _kk[301] + _kk[302];
+    _kk[304] = 0.014 * _kk[297] - _kk[186] * _kk[300] + _kk[187] * _kk[303];
+    _kk[305] = 0.1946 * _kk[264] + _kk[289] * _kk[177] + 0.0875 * _kk[297]
+        + _kk[304] * _kk[178];
+    _kk[306] = -(0.014 * _kk[263]);
+    _kk[307] = _kk[187] * _kk[300];
+    _kk[308] = _kk[186] * _kk[303];
+    _kk[309] = _kk[306] + _kk[307] + _kk[308];
+    _kk[310] = -(_kk[294] * _kk[260]) + _kk[292] * _kk[259] + _kk[295] * _kk[258];
+    _kk[311] = _kk[292] * _kk[267] - _kk[294] * _kk[265] + _kk[266] * _kk[295];
+    _kk[312] = -0.0002730308797879413;
+    _kk[313] = -0.000273082574122304 + _kk[301] + _kk[302] + _kk[312];
+    _kk[314] = _kk[298] + _kk[155] + _kk[299];
+    _kk[315] = _kk[187] * _kk[313] + 0.014 * _kk[255] - _kk[186] * _kk[314];
+    _kk[316] = _kk[315] * _kk[178];
+    _kk[317] = -1.113370774032678e-5;
+    _kk[318] = 2.0 * (1.113370774032678e-5 + _kk[288]);
+    _kk[319] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+        + _kk[317] + _kk[318];
+    _kk[320] = _kk[316] + _kk[319] * _kk[177] + 0.1946 * _kk[254] + 0.0875 * _kk[255];
+    (_kk[321], _kk[322]) = ::libm::sincos(HL_HFE);
+    (_kk[323], _kk[324]) = ::libm::sincos(HL_KFE);
+    _kk[325] = 2.0453744565e-6 - 0.0038482516772413 * _kk[323];
+    _kk[326] = _kk[322] * _kk[325];
+    _kk[327] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[324];
+    _kk[328] = _kk[327] * _kk[321];
+    _kk[329] = 0.01169101578415 + _kk[326] + _kk[328];
+    (_kk[330], _kk[331]) = ::libm::sincos(HL_HAA);
+    _kk[332] = 0.0086740799087429 * _kk[331];
+    _kk[333] = -(_kk[325] * _kk[321]);
+    _kk[334] = _kk[322] * _kk[327];
+    _kk[335] = _kk[333] + _kk[334];
+    _kk[336] = -(_kk[335] * _kk[330]);
+    _kk[337] = _kk[332] + _kk[336];
+    _kk[338] = 0.0875 * _kk[337];
+    _kk[339] = 2.0 * (-(0.1946 * _kk[329]) + _kk[338]);
+    _kk[340] = 0.0001647932655248012 + 0.001346088624323094 + _kk[16] * _kk[281]
+        - _kk[15] * _kk[280];
+    _kk[341] = -(_kk[15] * _kk[156]) + _kk[16] * _kk[162] - 0.014 * _kk[117];
+    _kk[342] = _kk[341] * _kk[8];
+    _kk[343] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[317] + _kk[317] + _kk[139];
+    _kk[344] = _kk[341] * _kk[9];
+    _kk[345] = -2.0453744565e-6 - 0.0038482516772413 * _kk[168];
+    _kk[346] = _kk[167] * _kk[345];
+    _kk[347] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[169];
+    _kk[348] = _kk[166] * _kk[347];
+    _kk[349] = -0.01169101578415 + _kk[346] + _kk[348];
+    _kk[350] = -(0.0086740799087429 * _kk[172]);
+    _kk[351] = _kk[167] * _kk[347];
+    _kk[352] = -(_kk[166] * _kk[345]);
+    _kk[353] = _kk[351] + _kk[352];
+    _kk[354] = -(_kk[353] * _kk[171]);
+    _kk[355] = _kk[350] + _kk[354];
+    _kk[356] = -(0.0875 * _kk[355]);
+    _kk[357] = 2.0 * (0.1946 * _kk[349] + _kk[356]);
+    _kk[358] = 5.03848448754259e-6 * _kk[324];
+    _kk[359] = 0.000615720268358608 * _kk[324];
+    _kk[360] = 2.0 * (1.113370774032678e-5 + _kk[359]);
+    _kk[361] = -(0.000615720268358608 * _kk[324]);
+    _kk[362] = _kk[323] * _kk[323];
+    _kk[363] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[358] * _kk[324] + _kk[360]
+        + _kk[361] + _kk[361] + 0.0005446477058047093 * _kk[362];
+    _kk[364] = 0.0005446477058047093 * _kk[324];
+    _kk[365] = 1.609852873477455e-7 + _kk[358] * _kk[323] - _kk[364] * _kk[323]
+        - 0.000615720268358608 * _kk[323];
+    _kk[366] = _kk[321] * _kk[365];
+    _kk[367] = _kk[322] * _kk[363] - _kk[366];
+    _kk[368] = 0.001016268074265175 + 0.0013868999621022783 + _kk[324] * _kk[364]
+        + _kk[360] + 5.03848448754259e-6 * _kk[362];
+    _kk[369] = _kk[322] * _kk[365];
+    _kk[370] = -(_kk[368] * _kk[321]) + _kk[369];
+    _kk[371] = 0.0001647932655248012 + 0.001346088624323094 + _kk[322] * _kk[367]
+        - _kk[370] * _kk[321];
+    _kk[372] = 3.3497340042275575e-5 * _kk[323];
+    _kk[373] = 0.00014411702531268668 * _kk[323];
+    _kk[374] = _kk[372] + _kk[155] + _kk[373];
+    _kk[375] = 0.00014411702531268668 * _kk[324];
+    _kk[376] = 3.3497340042275575e-5 * _kk[324];
+    _kk[377] = 0.000273082574122304 + 0.0002730308797879413 + _kk[375] + _kk[376];
+    _kk[378] = -(_kk[374] * _kk[321]) - 0.014 * _kk[335] + _kk[322] * _kk[377];
+    _kk[379] = _kk[378] * _kk[330];
+    _kk[380] = _kk[315] * _kk[177];
+    _kk[381] = _kk[195] * _kk[196];
+    _kk[382] = -1.609852873477455e-7;
+    _kk[383] = -(0.0005446477058047093 * _kk[381]) - 0.000615720268358608 * _kk[195]
+        + _kk[382] + 5.03848448754259e-6 * _kk[381];
+    _kk[384] = _kk[383] * _kk[186];
+    _kk[385] = _kk[196] * _kk[196];
+    _kk[386] = -(0.000615720268358608 * _kk[196]);
+    _kk[387] = _kk[195] * _kk[195];
+    _kk[388] = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _kk[385]
+        + _kk[386] + _kk[386] + 0.0005446477058047093 * _kk[387] + _kk[318];
+    _kk[389] = -_kk[384] + _kk[388] * _kk[187];
+    _kk[390] = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _kk[387] + 0.0005446477058047093 * _kk[385] + _kk[318];
+    _kk[391] = _kk[383] * _kk[187];
+    _kk[392] = -(_kk[186] * _kk[390]) + _kk[391];
+    _kk[393] = 0.0001647932655248012 + 0.001346088624323094 + _kk[187] * _kk[389]
+        - _kk[392] * _kk[186];
+    _kk[394] = _kk[378] * _kk[331];
+    _kk[395] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[317] + _kk[317] + _kk[360];
+    _kk[396] = 0.000615720268358608 * _kk[169];
+    _kk[397] = 2.0 * (1.113370774032678e-5 + _kk[396]);
+    _kk[398] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[317] + _kk[317] + _kk[397];
+    _kk[399] = -(3.3497340042275575e-5 * _kk[168]);
+    _kk[400] = -(0.00014411702531268668 * _kk[168]);
+    _kk[401] = _kk[399] + _kk[155] + _kk[400];
+    _kk[402] = -(3.3497340042275575e-5 * _kk[169]);
+    _kk[403] = -(0.00014411702531268668 * _kk[169]);
+    _kk[404] = -0.000273082574122304 + _kk[402] + _kk[403] + _kk[312];
+    _kk[405] = -(_kk[166] * _kk[401]) + 0.014 * _kk[353] + _kk[167] * _kk[404];
+    _kk[406] = _kk[172] * _kk[405];
+    _kk[407] = -0.01169101578415 + _kk[158] + _kk[159];
+    _kk[408] = 0.0086740799087429 * _kk[9];
+    _kk[409] = -(_kk[117] * _kk[8]);
+    _kk[410] = _kk[408] + _kk[409];
+    _kk[411] = 0.0875 * _kk[410];
+    _kk[412] = 2.0 * (0.1946 * _kk[407] + _kk[411]);
+    _kk[413] = -(_kk[255] * _kk[177]);
+    _kk[414] = -(0.0086740799087429 * _kk[178]);
+    _kk[415] = _kk[413] + _kk[414];
+    _kk[416] = -(0.0875 * _kk[415]);
+    _kk[417] = 0.01169101578415 + _kk[252] + _kk[250];
+    _kk[418] = 2.0 * (_kk[416] - 0.1946 * _kk[417]);
+    _kk[419] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[317] + _kk[317] + _kk[318];
+    _kk[420] = _kk[405] * _kk[171];
+    _kk[421] = _kk[168] * _kk[169];
+    _kk[422] = -(0.0005446477058047093 * _kk[421]) - 0.000615720268358608 * _kk[168]
+        + _kk[382] + 5.03848448754259e-6 * _kk[421];
+    _kk[423] = _kk[167] * _kk[422];
+    _kk[424] = _kk[169] * _kk[169];
+    _kk[425] = _kk[168] * _kk[168];
+    _kk[426] = 0.001016268074265175 + 0.0013868999621022783 + _kk[397]
+        + 0.0005446477058047093 * _kk[424] + 5.03848448754259e-6 * _kk[425];
+    _kk[427] = _kk[423] - _kk[166] * _kk[426];
+    _kk[428] = _kk[166] * _kk[422];
+    _kk[429] = -(0.000615720268358608 * _kk[169]);
+    _kk[430] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[397] + _kk[429] + _kk[429]
+        + 0.0005446477058047093 * _kk[425] + 5.03848448754259e-6 * _kk[424];
+    _kk[431] = -_kk[428] + _kk[167] * _kk[430];
+    _kk[432] = 0.0001647932655248012 + 0.001346088624323094 - _kk[166] * _kk[427]
+        + _kk[167] * _kk[431];
+    _kk[433] = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _kk[339]
+        + (_kk[340] * _kk[9] + _kk[342]) * _kk[9]
+        + (_kk[343] * _kk[8] + _kk[344]) * _kk[8] + _kk[357]
+        + _kk[331] * (_kk[371] * _kk[331] + _kk[379])
+        + (_kk[380] + _kk[393] * _kk[178]) * _kk[178]
+        + _kk[330] * (_kk[394] + _kk[330] * _kk[395])
+        + (_kk[398] * _kk[171] + _kk[406]) * _kk[171] + _kk[412] + _kk[418]
+        + (_kk[316] + _kk[419] * _kk[177]) * _kk[177])
+        + (_kk[172] * (_kk[420] + _kk[172] * _kk[432]));
+    _kk[434] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+        + _kk[317] + _kk[139];
+    _kk[435] = -(0.0875 * _kk[117]) + _kk[8] * _kk[434] + _kk[344] - 0.1946 * _kk[269];
+    _kk[436] = 0.0005426192213171667 + _kk[138];
+    _kk[437] = 0.0038482516772413 * _kk[15] * _kk[21]
+        - 0.0038482516772413 * _kk[16] * _kk[22];
+    _kk[438] = _kk[16] * _kk[126] - 0.014 * _kk[437] - _kk[15] * _kk[122];
+    _kk[439] = _kk[8] * _kk[436] - 0.0875 * _kk[437] - 0.1946 * _kk[262]
+        + _kk[9] * _kk[438];
+    _kk[440] = _kk[392] * _kk[187] + _kk[186] * _kk[389];
+    _kk[441] = _kk[187] * _kk[314];
+    _kk[442] = _kk[186] * _kk[313];
+    _kk[443] = 7.02001578415e-5 + 0.014 * (_kk[252] + _kk[250]) + _kk[441] + _kk[442];
+    _kk[444] = _kk[443] * _kk[177];
+    _kk[445] = _kk[440] * _kk[178] - 0.1946 * _kk[257] + _kk[444];
+    _kk[446] = _kk[321] * _kk[367] + _kk[322] * _kk[370];
+    _kk[447] = _kk[331] * _kk[446];
+    _kk[448] = -(0.0086740799087429 * _kk[330]);
+    _kk[449] = _kk[335] * _kk[331];
+    _kk[450] = -_kk[449];
+    _kk[451] = _kk[448] + _kk[450];
+    _kk[452] = -(0.1946 * _kk[451]);
+    _kk[453] = 0.0038482516772413 * _kk[321] * _kk[323]
+        - 0.0038482516772413 * _kk[322] * _kk[324];
+    _kk[454] = 0.0038482516772413 * _kk[324] * _kk[321]
+        + 0.0038482516772413 * _kk[322] * _kk[323];
+    _kk[455] = _kk[454] * _kk[330];
+    _kk[456] = 0.0005426192213171667 + _kk[359];
+    _kk[457] = _kk[372] + _kk[373];
+    _kk[458] = _kk[375] + _kk[376];
+    _kk[459] = -(_kk[457] * _kk[321]) + _kk[322] * _kk[458] - 0.014 * _kk[453];
+    _kk[460] = -(0.0875 * _kk[453]) + 0.1946 * _kk[455] + _kk[330] * _kk[456]
+        + _kk[331] * _kk[459];
+    _kk[461] = _kk[321] * _kk[458];
+    _kk[462] = 0.014 * _kk[454];
+    _kk[463] = _kk[322] * _kk[457];
+    _kk[464] = _kk[461] + _kk[462] + _kk[463];
+    _kk[465] = _kk[174] * _kk[464];
+    _kk[466] = -_kk[326] - _kk[328];
+    _kk[467] = 0.014 * _kk[466];
+    _kk[468] = _kk[377] * _kk[321];
+    _kk[469] = _kk[374] * _kk[322];
+    _kk[470] = -(_kk[456] * _kk[465]) + _kk[467] + _kk[468] + _kk[469];
+    _kk[471] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+        + _kk[317] + _kk[360];
+    _kk[472] = _kk[471] * _kk[330];
+    _kk[473] = _kk[174] * _kk[456];
+    _kk[474] = _kk[466] * _kk[330];
+    _kk[475] = 0.1946 * _kk[474];
+    _kk[476] = -(0.0875 * _kk[335]);
+    _kk[477] = _kk[472] + _kk[394] - _kk[460] * _kk[473] + _kk[475] + _kk[476];
+    _kk[478] = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+            + _kk[317] - _kk[473] * _kk[456] + _kk[360]);
+    _kk[479] = _kk[477] * _kk[478];
+    _kk[480] = -7.02001578415e-5 + _kk[468] - 0.014 * (_kk[326] + _kk[328]) + _kk[469];
+    _kk[481] = _kk[330] * _kk[480];
+    _kk[482] = _kk[447] + _kk[452] - _kk[460] * _kk[465] - _kk[470] * _kk[479]
+        + _kk[481];
+    _kk[483] = _kk[363] * _kk[321] + _kk[369];
+    _kk[484] = _kk[483] * _kk[321];
+    _kk[485] = _kk[478] * _kk[470];
+    _kk[486] = _kk[366] + _kk[322] * _kk[368];
+    _kk[487] = _kk[322] * _kk[486];
+    _kk[488] = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _kk[464] * _kk[465] + _kk[484]
+            - _kk[470] * _kk[485] + _kk[487]);
+    _kk[489] = _kk[488] * _kk[482];
+    _kk[490] = _kk[174] * _kk[460];
+    _kk[491] = -(0.014 * _kk[253]);
+    _kk[492] = _kk[491] + _kk[441] + _kk[442];
+    _kk[493] = 0.0005426192213171667 + _kk[396];
+    _kk[494] = _kk[174] * _kk[493];
+    _kk[495] = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+            + _kk[317] + _kk[397] - _kk[494] * _kk[493]);
+    _kk[496] = 0.0875 * _kk[353];
+    _kk[497] = -_kk[346] - _kk[348];
+    _kk[498] = _kk[497] * _kk[171];
+    _kk[499] = -(0.1946 * _kk[498]);
+    _kk[500] = -(0.0038482516772413 * _kk[167] * _kk[169])
+        + 0.0038482516772413 * _kk[166] * _kk[168];
+    _kk[501] = _kk[402] + _kk[403];
+    _kk[502] = _kk[399] + _kk[400];
+    _kk[503] = 0.014 * _kk[500] + _kk[167] * _kk[501] - _kk[502] * _kk[166];
+    _kk[504] = -(0.1946 * _kk[173]) + 0.0875 * _kk[500] + _kk[172] * _kk[503]
+        + _kk[493] * _kk[171];
+    _kk[505] = _kk[174] * _kk[504];
+    _kk[506] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+        + _kk[317] + _kk[397];
+    _kk[507] = _kk[506] * _kk[171];
+    _kk[508] = _kk[496] + _kk[499] - _kk[493] * _kk[505] + _kk[406] + _kk[507];
+    _kk[509] = _kk[495] * _kk[508];
+    _kk[510] = _kk[388] * _kk[186] + _kk[391];
+    _kk[511] = _kk[510] * _kk[186];
+    _kk[512] = _kk[384] + _kk[187] * _kk[390];
+    _kk[513] = _kk[512] * _kk[187];
+    _kk[514] = 0.0001647932655248012 + 4.5093845e-5 + _kk[511] + _kk[513];
+    _kk[515] = -(0.014 * _kk[497]);
+    _kk[516] = -(0.014 * _kk[170]);
+    _kk[517] = _kk[166] * _kk[501];
+    _kk[518] = _kk[502] * _kk[167];
+    _kk[519] = _kk[516] + _kk[517] + _kk[518];
+    _kk[520] = _kk[174] * _kk[519];
+    _kk[521] = _kk[166] * _kk[404];
+    _kk[522] = _kk[167] * _kk[401];
+    _kk[523] = _kk[515] - _kk[520] * _kk[493] + _kk[521] + _kk[522];
+    _kk[524] = _kk[523] * _kk[495];
+    _kk[525] = _kk[428] + _kk[167] * _kk[426];
+    _kk[526] = _kk[525] * _kk[167];
+    _kk[527] = _kk[423] + _kk[166] * _kk[430];
+    _kk[528] = _kk[166] * _kk[527];
+    _kk[529] = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _kk[523] * _kk[524] + _kk[526]
+            + _kk[528] - _kk[520] * _kk[519]);
+    _kk[530] = 0.0086740799087429 * _kk[171];
+    _kk[531] = _kk[353] * _kk[172];
+    _kk[532] = -_kk[531];
+    _kk[533] = _kk[530] + _kk[532];
+    _kk[534] = 0.1946 * _kk[533];
+    _kk[535] = _kk[167] * _kk[427] + _kk[166] * _kk[431];
+    _kk[536] = _kk[172] * _kk[535];
+    _kk[537] = -0.0001636201578415 + 0.014 * (_kk[346] + _kk[348]) + _kk[521] + _kk[522];
+    _kk[538] = _kk[537] * _kk[171];
+    _kk[539] = -(_kk[524] * _kk[508]) + _kk[534] + _kk[536] - _kk[519] * _kk[505]
+        + _kk[538];
+    _kk[540] = _kk[529] * _kk[539];
+    _kk[541] = 1.0
+        / (-(_kk[279]
+            * (_kk[285] - _kk[286] * _kk[130] - _kk[279] * _kk[150]
+                - _kk[164] * _kk[287]))
+            - (-(_kk[289] * _kk[296]) + _kk[305] - _kk[309] * _kk[310]
+                - 0.0005426192213171667 * _kk[311]) * _kk[311]
+            + (-(_kk[279] * _kk[285]) - _kk[320] * _kk[296] + _kk[433]
+                - _kk[435] * _kk[287] - _kk[439] * _kk[286] - _kk[305] * _kk[311]
+                - _kk[310] * _kk[445]) - _kk[482] * _kk[489] - _kk[490] * _kk[460]
+            - (_kk[435] - _kk[279] * _kk[164] - _kk[286] * _kk[436]
+                - _kk[287] * _kk[434]) * _kk[287]
+            - (-(_kk[289] * _kk[311]) + _kk[320] - _kk[319] * _kk[296]
+                - _kk[310] * _kk[492]) * _kk[296] - _kk[509] * _kk[508]
+            - _kk[310]
+                * (-(_kk[310] * _kk[514]) + _kk[445] - _kk[309] * _kk[311]
+                    - _kk[296] * _kk[492]) - _kk[540] * _kk[539] - _kk[504] * _kk[505]
+            - _kk[286]
+                * (_kk[439] - _kk[436] * _kk[287] - 0.0005426192213171667 * _kk[286]
+                    - _kk[279] * _kk[130]) - _kk[477] * _kk[479]);
+    _kk[542] = _kk[493] * _kk[176] - _kk[498];
+    _kk[543] = _kk[542] * _kk[495];
+    _kk[544] = -_kk[264] - _kk[309] * _kk[261] - _kk[248] * _kk[289]
+        - 0.0005426192213171667 * _kk[268];
+    _kk[545] = _kk[454] * _kk[174];
+    _kk[546] = _kk[545] * _kk[330];
+    _kk[547] = -_kk[474] + _kk[546] * _kk[456];
+    _kk[548] = _kk[478] * _kk[547];
+    _kk[549] = -(_kk[248] * _kk[492]) + _kk[257] - _kk[268] * _kk[309]
+        - _kk[514] * _kk[261];
+    _kk[550] = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _kk[252]
+        + _kk[250] + _kk[158] + _kk[159] + _kk[346] + _kk[326] + _kk[328] + _kk[348];
+    _kk[551] = -_kk[254] - _kk[248] * _kk[319] - _kk[268] * _kk[289]
+        - _kk[492] * _kk[261];
+    _kk[552] = _kk[519] * _kk[176] + _kk[530] + _kk[532] - _kk[524] * _kk[542];
+    _kk[553] = _kk[529] * _kk[552];
+    _kk[554] = -(_kk[154] * _kk[434]) - _kk[164] * _kk[114] - _kk[134] * _kk[436]
+        - _kk[269];
+    _kk[555] = _kk[448] + _kk[546] * _kk[464] + _kk[450] - _kk[470] * _kk[548];
+    _kk[556] = _kk[555] * _kk[488];
+    _kk[557] = -(_kk[130] * _kk[114]) - 0.0005426192213171667 * _kk[134]
+        - _kk[154] * _kk[436] - _kk[262];
+    _kk[558] = -(_kk[279] * _kk[165]) - _kk[508] * _kk[543] - _kk[544] * _kk[311]
+        - _kk[477] * _kk[548] + _kk[504] * _kk[176] - _kk[549] * _kk[310]
+        + (-(_kk[248] * _kk[320]) + _kk[550] - _kk[445] * _kk[261] - _kk[439] * _kk[134]
+            - _kk[154] * _kk[435] - _kk[285] * _kk[114] - _kk[305] * _kk[268])
+        + _kk[546] * _kk[460] - _kk[551] * _kk[296] - _kk[539] * _kk[553]
+        - _kk[554] * _kk[287] - _kk[556] * _kk[482] - _kk[557] * _kk[286];
+    _kk[559] = _kk[541] * _kk[558];
+    _kk[560] = -(2.0 * _kk[28] * _kk[290]) + _kk[6] * _kk[293];
+    _kk[561] = 2.0 * _kk[290] * _kk[77] - _kk[6] * _kk[291];
+    _kk[562] = -(2.0 * _kk[77] * _kk[293]) + 2.0 * _kk[28] * _kk[291];
+    _kk[563] = -(_kk[247] * _kk[560]) - _kk[245] * _kk[561] + _kk[246] * _kk[562];
+    _kk[564] = -_kk[380];
+    _kk[565] = _kk[253] * _kk[178];
+    _kk[566] = _kk[319] * _kk[178] + _kk[564] + 0.1946 * _kk[565];
+    _kk[567] = _kk[267] * _kk[561] - _kk[265] * _kk[562] + _kk[266] * _kk[560];
+    _kk[568] = _kk[259] * _kk[561] + _kk[560] * _kk[258] - _kk[260] * _kk[562];
+    _kk[569] = -(_kk[563] * _kk[319]) + _kk[566] - _kk[289] * _kk[567]
+        - _kk[568] * _kk[492];
+    _kk[570] = _kk[471] * _kk[331];
+    _kk[571] = _kk[454] * _kk[331];
+    _kk[572] = -(_kk[330] * _kk[459]) + _kk[331] * _kk[456] + 0.1946 * _kk[571];
+    _kk[573] = -_kk[379];
+    _kk[574] = _kk[466] * _kk[331];
+    _kk[575] = 0.1946 * _kk[574];
+    _kk[576] = _kk[570] - _kk[473] * _kk[572] + _kk[573] + _kk[575];
+    _kk[577] = _kk[478] * _kk[576];
+    _kk[578] = 0.1946 * _kk[337];
+    _kk[579] = -(_kk[330] * _kk[446]);
+    _kk[580] = _kk[331] * _kk[480];
+    _kk[581] = -(_kk[577] * _kk[470]) + _kk[578] - _kk[572] * _kk[465] + _kk[579]
+        + _kk[580];
+    _kk[582] = _kk[488] * _kk[581];
+    _kk[583] = _kk[174] * _kk[572];
+    _kk[584] = 2.0 * _kk[28] * _kk[273] - 2.0 * _kk[77] * _kk[271];
+    _kk[585] = _kk[6] * _kk[271] - 2.0 * _kk[28] * _kk[276];
+    _kk[586] = 2.0 * _kk[276] * _kk[77] - _kk[273] * _kk[6];
+    _kk[587] = -(_kk[584] * _kk[131]) + _kk[133] * _kk[585] + _kk[132] * _kk[586];
+    _kk[588] = -(_kk[113] * _kk[584]) + _kk[585] * _kk[112] + _kk[586] * _kk[111];
+    _kk[589] = _kk[584] * _kk[152] - _kk[585] * _kk[151] - _kk[586] * _kk[153];
+    _kk[590] = _kk[128] * _kk[9];
+    _kk[591] = -(_kk[8] * _kk[438]) + _kk[9] * _kk[436] - 0.1946 * _kk[590];
+    _kk[592] = -(0.0005426192213171667 * _kk[587]) - _kk[130] * _kk[588]
+        - _kk[436] * _kk[589] + _kk[591];
+    _kk[593] = _kk[263] * _kk[178];
+    _kk[594] = 0.1946 * _kk[593] + _kk[289] * _kk[178] - _kk[304] * _kk[177];
+    _kk[595] = _kk[594] - 0.0005426192213171667 * _kk[567] - _kk[309] * _kk[568]
+        - _kk[563] * _kk[289];
+    _kk[596] = _kk[9] * _kk[160];
+    _kk[597] = -_kk[342];
+    _kk[598] = _kk[9] * _kk[434] - 0.1946 * _kk[596] + _kk[597];
+    _kk[599] = -(_kk[436] * _kk[587]) + _kk[598] - _kk[589] * _kk[434]
+        - _kk[588] * _kk[164];
+    _kk[600] = -_kk[420];
+    _kk[601] = _kk[172] * _kk[398] + _kk[600];
+    _kk[602] = 0.0086740799087429 * _kk[330];
+    _kk[603] = _kk[449] + _kk[602];
+    _kk[604] = 0.0086740799087429 * _kk[8];
+    _kk[605] = _kk[604] + _kk[118];
+    _kk[606] = -(_kk[393] * _kk[177]) + _kk[316];
+    _kk[607] = -(_kk[340] * _kk[8]) + _kk[344];
+    _kk[608] = _kk[343] * _kk[9] + _kk[597];
+    _kk[609] = -(0.0086740799087429 * _kk[177]);
+    _kk[610] = _kk[256] + _kk[609];
+    _kk[611] = _kk[573] + _kk[331] * _kk[395];
+    _kk[612] = _kk[394] - _kk[371] * _kk[330];
+    _kk[613] = -(0.0086740799087429 * _kk[171]);
+    _kk[614] = _kk[613] + _kk[531];
+    _kk[615] = -(_kk[432] * _kk[171]) + _kk[406];
+    _kk[616] = _kk[564] + _kk[419] * _kk[178];
+    _kk[617] = _kk[601] * _kk[171] - 0.0875 * _kk[603] - 0.0875 * _kk[605]
+        + _kk[606] * _kk[178] + _kk[607] * _kk[9] + _kk[8] * _kk[608] + 0.0875 * _kk[610]
+        + _kk[330] * _kk[611] + _kk[612] * _kk[331] + 0.0875 * _kk[614]
+        + _kk[172] * _kk[615] + _kk[616] * _kk[177];
+    _kk[618] = 0.1946 * _kk[415];
+    _kk[619] = _kk[443] * _kk[178];
+    _kk[620] = _kk[618] + _kk[619] - _kk[440] * _kk[177];
+    _kk[621] = -(_kk[563] * _kk[492]) - _kk[514] * _kk[568] + _kk[620]
+        - _kk[309] * _kk[567];
+    _kk[622] = _kk[172] * _kk[537];
+    _kk[623] = _kk[170] * _kk[172];
+    _kk[624] = _kk[172] * _kk[493] - 0.1946 * _kk[623] - _kk[503] * _kk[171];
+    _kk[625] = -(_kk[535] * _kk[171]);
+    _kk[626] = _kk[172] * _kk[497];
+    _kk[627] = -(0.1946 * _kk[626]);
+    _kk[628] = _kk[174] * _kk[624];
+    _kk[629] = _kk[172] * _kk[506];
+    _kk[630] = _kk[627] + _kk[600] - _kk[628] * _kk[493] + _kk[629];
+    _kk[631] = -(0.1946 * _kk[355]);
+    _kk[632] = _kk[622] - _kk[520] * _kk[624] + _kk[625] - _kk[524] * _kk[630]
+        + _kk[631];
+    _kk[633] = _kk[495] * _kk[630];
+    _kk[634] = -(0.1946 * _kk[410]);
+    _kk[635] = _kk[9] * _kk[283];
+    _kk[636] = _kk[634] - _kk[282] * _kk[8] + _kk[635];
+    _kk[637] = _kk[636] - _kk[150] * _kk[588] - _kk[130] * _kk[587]
+        - _kk[164] * _kk[589];
+    _kk[638] = -(_kk[595] * _kk[311]) - _kk[599] * _kk[287] - _kk[460] * _kk[583]
+        + (-(_kk[435] * _kk[589]) - _kk[563] * _kk[320] - _kk[305] * _kk[567] + _kk[617]
+            - _kk[439] * _kk[587] - _kk[445] * _kk[568] - _kk[285] * _kk[588])
+        - _kk[621] * _kk[310] - _kk[477] * _kk[577] - _kk[286] * _kk[592]
+        - _kk[540] * _kk[632] - _kk[508] * _kk[633] - _kk[582] * _kk[482]
+        - _kk[624] * _kk[505] - _kk[279] * _kk[637] - _kk[569] * _kk[296];
+    _kk[639] = _kk[638] * _kk[541];
+    _kk[640] = 0.0875 * _kk[355];
+    _kk[641] = -(0.0875 * _kk[337]);
+    _kk[642] = -(0.0875 * _kk[410]);
+    _kk[643] = 0.0875 * _kk[415];
+    _kk[644] = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _kk[339] - _kk[615] * _kk[171] + _kk[640]
+        + _kk[640] - _kk[606] * _kk[177] + _kk[601] * _kk[172] + _kk[357]
+        + _kk[9] * _kk[608] - _kk[607] * _kk[8] + _kk[641] + _kk[641])
+        + (-(_kk[612] * _kk[330]) + _kk[412] + _kk[418] + _kk[331] * _kk[611] + _kk[642]
+            + _kk[642] + _kk[643] + _kk[643] + _kk[616] * _kk[178]);
+    _kk[645] = _kk[529] * _kk[632];
+    _kk[646] = 1.0
+        / (-(_kk[563] * _kk[569]) - _kk[582] * _kk[581] - _kk[583] * _kk[572]
+            - _kk[592] * _kk[587] - _kk[638] * _kk[639] - _kk[630] * _kk[633]
+            - _kk[567] * _kk[595]
+            + (-(_kk[591] * _kk[587]) + _kk[644] - _kk[568] * _kk[620]
+                - _kk[598] * _kk[589] - _kk[563] * _kk[566] - _kk[594] * _kk[567]
+                - _kk[636] * _kk[588]) - _kk[621] * _kk[568] - _kk[577] * _kk[576]
+            - _kk[628] * _kk[624] - _kk[645] * _kk[632] - _kk[637] * _kk[588]
+            - _kk[599] * _kk[589]);
+    _kk[647] = -(_kk[632] * _kk[553]) - _kk[639] * _kk[558] - _kk[549] * _kk[568]
+        - _kk[551] * _kk[563] - _kk[582] * _kk[555] - _kk[557] * _kk[587]
+        + (-(_kk[154] * _kk[598]) - _kk[594] * _kk[268] - _kk[636] * _kk[114]
+            - _kk[248] * _kk[566] - _kk[620] * _kk[261] - _kk[591] * _kk[134])
+        - _kk[542] * _kk[633] + _kk[546] * _kk[572] - _kk[554] * _kk[589]
+        - _kk[577] * _kk[547] + _kk[624] * _kk[176] - _kk[567] * _kk[544]
+        - _kk[165] * _kk[588];
+    _kk[648] = _kk[646] * _kk[647];
+    _kk[649] = 0.0875 * _kk[574];
+    _kk[650] = 0.0875 * _kk[571] + _kk[461] + _kk[462] + _kk[463];
+    _kk[651] = _kk[649] + _kk[467] + _kk[468] - _kk[473] * _kk[650] + _kk[469];
+    _kk[652] = 2.0 * _kk[273] * _kk[36] - _kk[80] * _kk[271];
+    _kk[653] = 2.0 * _kk[2] * _kk[271] - 2.0 * _kk[276] * _kk[36];
+    _kk[654] = -(2.0 * _kk[273] * _kk[2]) + _kk[276] * _kk[80];
+    _kk[655] = -(_kk[652] * _kk[131]) + _kk[133] * _kk[653] + _kk[132] * _kk[654];
+    _kk[656] = _kk[516] - 0.0875 * _kk[623] + _kk[517] + _kk[518];
+    _kk[657] = _kk[174] * _kk[656];
+    _kk[658] = -(0.0875 * _kk[626]);
+    _kk[659] = _kk[658] + _kk[515] - _kk[657] * _kk[493] + _kk[521] + _kk[522];
+    _kk[660] = 0.0001647932655248012 + 4.5093845e-5 + _kk[526] + _kk[528]
+        - _kk[657] * _kk[519] - _kk[524] * _kk[659] + _kk[356];
+    _kk[661] = _kk[529] * _kk[660];
+    _kk[662] = -(_kk[80] * _kk[293]) + 2.0 * _kk[291] * _kk[36];
+    _kk[663] = -(2.0 * _kk[291] * _kk[2]) + _kk[290] * _kk[80];
+    _kk[664] = -(2.0 * _kk[290] * _kk[36]) + 2.0 * _kk[2] * _kk[293];
+    _kk[665] = -(_kk[265] * _kk[662]) + _kk[267] * _kk[663] + _kk[266] * _kk[664];
+    _kk[666] = _kk[652] * _kk[152] - _kk[654] * _kk[153] - _kk[653] * _kk[151];
+    _kk[667] = -(_kk[113] * _kk[652]) + _kk[654] * _kk[111] + _kk[653] * _kk[112];
+    _kk[668] = _kk[664] * _kk[258] - _kk[662] * _kk[260] + _kk[259] * _kk[663];
+    _kk[669] = _kk[510] * _kk[187] - _kk[512] * _kk[186];
+    _kk[670] = _kk[322] * _kk[483] - _kk[486] * _kk[321];
+    _kk[671] = _kk[144] * _kk[16] - _kk[15] * _kk[148];
+    _kk[672] = _kk[167] * _kk[527] - _kk[166] * _kk[525];
+    _kk[673] = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _kk[349] + _kk[622] + _kk[634] + _kk[618]
+        - _kk[669] * _kk[177] + _kk[619] - 0.0875 * _kk[407] + _kk[578]
+        - _kk[330] * _kk[670] + _kk[631] + 0.0875 * _kk[417] + _kk[635])
+        + (-(_kk[671] * _kk[8]) - 0.0875 * _kk[329] + _kk[580] - _kk[672] * _kk[171]);
+    _kk[674] = _kk[246] * _kk[662] - _kk[664] * _kk[247] - _kk[245] * _kk[663];
+    _kk[675] = -(0.0875 * _kk[565]) + _kk[491] + _kk[441] + _kk[442];
+    _kk[676] = -(_kk[319] * _kk[674]) - _kk[668] * _kk[492] - _kk[665] * _kk[289]
+        + _kk[675];
+    _kk[677] = _kk[123] + _kk[127] + 0.0875 * _kk[590] + _kk[129];
+    _kk[678] = -(_kk[130] * _kk[667]) + _kk[677] - _kk[666] * _kk[436]
+        - 0.0005426192213171667 * _kk[655];
+    _kk[679] = _kk[306] - 0.0875 * _kk[593] + _kk[307] + _kk[308];
+    _kk[680] = -(0.0005426192213171667 * _kk[665]) - _kk[668] * _kk[309] + _kk[679]
+        - _kk[674] * _kk[289];
+    _kk[681] = _kk[157] + 0.0875 * _kk[596] + _kk[161] + _kk[163];
+    _kk[682] = _kk[681] - _kk[667] * _kk[164] - _kk[666] * _kk[434]
+        - _kk[436] * _kk[655];
+    _kk[683] = _kk[669] * _kk[178] + _kk[331] * _kk[670] - 0.1946 * _kk[605] + _kk[284]
+        + _kk[671] * _kk[9] + 0.1946 * _kk[603] + 0.1946 * _kk[610] + _kk[538] + _kk[444]
+        - 0.1946 * _kk[614] + _kk[672] * _kk[172] + _kk[481];
+    _kk[684] = _kk[174] * _kk[650];
+    _kk[685] = 0.0001647932655248012 + 4.5093845e-5 + _kk[416] + _kk[511] + _kk[513];
+    _kk[686] = -(_kk[668] * _kk[514]) - _kk[674] * _kk[492] - _kk[309] * _kk[665]
+        + _kk[685];
+    _kk[687] = _kk[478] * _kk[651];
+    _kk[688] = 0.0001647932655248012 + 4.5093845e-5 - _kk[650] * _kk[465]
+        - _kk[687] * _kk[470] + _kk[484] + _kk[487] + _kk[338];
+    _kk[689] = _kk[688] * _kk[488];
+    _kk[690] = 0.0001647932655248012 + 4.5093845e-5 + _kk[145] + _kk[149] + _kk[411];
+    _kk[691] = _kk[690] - _kk[150] * _kk[667] - _kk[666] * _kk[164]
+        - _kk[130] * _kk[655];
+    _kk[692] = -(_kk[668] * _kk[445]) - _kk[439] * _kk[655] - _kk[285] * _kk[667]
+        - _kk[666] * _kk[435] + _kk[683] - _kk[305] * _kk[665] - _kk[674] * _kk[320]
+        - _kk[460] * _kk[684] - _kk[682] * _kk[287] - _kk[509] * _kk[659]
+        - _kk[661] * _kk[539] - _kk[296] * _kk[676] - _kk[286] * _kk[678]
+        - _kk[680] * _kk[311] - _kk[505] * _kk[656] - _kk[310] * _kk[686]
+        - _kk[689] * _kk[482] - _kk[279] * _kk[691] - _kk[479] * _kk[651];
+    _kk[693] = -(_kk[657] * _kk[624]) - _kk[577] * _kk[651]
+        + (-(_kk[668] * _kk[620]) + _kk[673] - _kk[674] * _kk[566] - _kk[636] * _kk[667]
+            - _kk[591] * _kk[655] - _kk[594] * _kk[665] - _kk[598] * _kk[666])
+        - _kk[563] * _kk[676] - _kk[678] * _kk[587] - _kk[567] * _kk[680]
+        - _kk[633] * _kk[659] - _kk[682] * _kk[589] - _kk[632] * _kk[661]
+        - _kk[639] * _kk[692] - _kk[583] * _kk[650] - _kk[581] * _kk[689]
+        - _kk[588] * _kk[691] - _kk[686] * _kk[568];
+    _kk[694] = _kk[646] * _kk[693];
+    _kk[695] = _kk[613] + _kk[449] + _kk[604] + _kk[256] + _kk[531] + _kk[602] + _kk[609]
+        + _kk[118];
+    _kk[696] = -(_kk[651] * _kk[548]) - _kk[557] * _kk[655] - _kk[552] * _kk[661]
+        - _kk[665] * _kk[544] + _kk[176] * _kk[656] - _kk[554] * _kk[666]
+        - _kk[165] * _kk[667] - _kk[647] * _kk[694] - _kk[551] * _kk[674]
+        - _kk[555] * _kk[689] - _kk[543] * _kk[659] - _kk[559] * _kk[692]
+        + (-(_kk[677] * _kk[134]) - _kk[690] * _kk[114] - _kk[268] * _kk[679]
+            - _kk[685] * _kk[261] - _kk[248] * _kk[675] - _kk[154] * _kk[681] - _kk[695])
+        - _kk[668] * _kk[549] + _kk[546] * _kk[650];
+    _kk[697] = _kk[541] * _kk[692];
+    _kk[698] = _kk[495] * _kk[659];
+    _kk[699] = -(0.1946 * _kk[349]);
+    _kk[700] = -(0.1946 * _kk[407]);
+    _kk[701] = 0.1946 * _kk[417];
+    _kk[702] = 0.1946 * _kk[329];
+    _kk[703] = (0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+        + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+        + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+        + 4.5093845e-5 + 4.5093845e-5 + _kk[339] + _kk[699] + _kk[699])
+        + (_kk[526] + _kk[145] + _kk[357] + _kk[484] + _kk[528] + _kk[511] + _kk[700]
+            + _kk[700] + _kk[701] + _kk[701] + _kk[149] + _kk[412] + _kk[702] + _kk[702]
+            + _kk[513] + _kk[418]) + (_kk[487]);
+    _kk[704] = -(_kk[697] * _kk[692]) - _kk[665] * _kk[680] - _kk[687] * _kk[651]
+        - _kk[657] * _kk[656] - _kk[688] * _kk[689] - _kk[698] * _kk[659]
+        - _kk[668] * _kk[686] - _kk[693] * _kk[694] - _kk[678] * _kk[655]
+        - _kk[660] * _kk[661] - _kk[684] * _kk[650]
+        + (-(_kk[677] * _kk[655]) - _kk[675] * _kk[674] + _kk[703] - _kk[681] * _kk[666]
+            - _kk[665] * _kk[679] - _kk[690] * _kk[667] - _kk[668] * _kk[685])
+        - _kk[674] * _kk[676] - _kk[682] * _kk[666] - _kk[667] * _kk[691];
+    _kk[705] = 1.0 / _kk[704];
+    _kk[706] = _kk[705] * _kk[696];
+    _kk[707] = -(2.0 * _kk[247] * _kk[78]) - _kk[245] * _kk[31]
+        + 2.0 * _kk[246] * _kk[12];
+    _kk[708] = _kk[545] * _kk[331];
+    _kk[709] = _kk[574] - _kk[708] * _kk[456];
+    _kk[710] = _kk[709] * _kk[478];
+    _kk[711] = _kk[332] + _kk[336] - _kk[710] * _kk[470] - _kk[708] * _kk[464];
+    _kk[712] = 2.0 * _kk[266] * _kk[78] - 2.0 * _kk[12] * _kk[265] + _kk[267] * _kk[31];
+    _kk[713] = _kk[175] * _kk[172];
+    _kk[714] = -(_kk[713] * _kk[493]) + _kk[626];
+    _kk[715] = -(2.0 * _kk[12] * _kk[260]) + 2.0 * _kk[78] * _kk[258]
+        + _kk[259] * _kk[31];
+    _kk[716] = _kk[415] - _kk[707] * _kk[492] - _kk[309] * _kk[712]
+        - _kk[514] * _kk[715];
+    _kk[717] = _kk[132] * _kk[31] - 2.0 * _kk[12] * _kk[131] + 2.0 * _kk[133] * _kk[78];
+    _kk[718] = 2.0 * _kk[12] * _kk[152] - 2.0 * _kk[78] * _kk[151] - _kk[153] * _kk[31];
+    _kk[719] = _kk[111] * _kk[31] - 2.0 * _kk[113] * _kk[12] + 2.0 * _kk[78] * _kk[112];
+    _kk[720] = _kk[596] - _kk[717] * _kk[436] - _kk[718] * _kk[434]
+        - _kk[719] * _kk[164];
+    _kk[721] = -(_kk[713] * _kk[519]) - _kk[714] * _kk[524] + _kk[350] + _kk[354];
+    _kk[722] = _kk[529] * _kk[721];
+    _kk[723] = _kk[590] - _kk[718] * _kk[436] - _kk[130] * _kk[719]
+        - 0.0005426192213171667 * _kk[717];
+    _kk[724] = -(_kk[130] * _kk[717]) + _kk[410] - _kk[718] * _kk[164]
+        - _kk[719] * _kk[150];
+    _kk[725] = _kk[714] * _kk[495];
+    _kk[726] = -(_kk[309] * _kk[715]) - 0.0005426192213171667 * _kk[712]
+        - _kk[707] * _kk[289] + _kk[593];
+    _kk[727] = _kk[711] * _kk[488];
+    _kk[728] = -(_kk[715] * _kk[492]) - _kk[319] * _kk[707] - _kk[712] * _kk[289]
+        + _kk[565];
+    _kk[729] = -(_kk[286] * _kk[723]) - _kk[279] * _kk[724] - _kk[508] * _kk[725]
+        + (-(_kk[305] * _kk[712]) - _kk[439] * _kk[717] - _kk[715] * _kk[445]
+            - _kk[707] * _kk[320] - _kk[285] * _kk[719] - _kk[718] * _kk[435])
+        - _kk[726] * _kk[311] - _kk[460] * _kk[708] - _kk[727] * _kk[482]
+        - _kk[709] * _kk[479] - _kk[540] * _kk[721] - _kk[504] * _kk[713]
+        - _kk[720] * _kk[287] - _kk[310] * _kk[716] - _kk[728] * _kk[296];
+    _kk[730] = -(_kk[714] * _kk[633]) - _kk[568] * _kk[716] - _kk[577] * _kk[709]
+        - _kk[713] * _kk[624] - _kk[720] * _kk[589] - _kk[582] * _kk[711]
+        - _kk[708] * _kk[572] - _kk[722] * _kk[632] - _kk[639] * _kk[729]
+        - _kk[723] * _kk[587] - _kk[563] * _kk[728] - _kk[726] * _kk[567]
+        - _kk[724] * _kk[588]
+        + (-(_kk[594] * _kk[712]) - _kk[550] - _kk[719] * _kk[636] - _kk[598] * _kk[718]
+            - _kk[566] * _kk[707] - _kk[717] * _kk[591] - _kk[715] * _kk[620]);
+    _kk[731] = _kk[646] * _kk[730];
+    _kk[732] = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _kk[413] + _kk[332] + _kk[350] + _kk[408] + _kk[414] + _kk[354] + _kk[409]
+        + _kk[336];
+    _kk[733] = -(_kk[713] * _kk[656]) - _kk[674] * _kk[728] - _kk[665] * _kk[726]
+        - _kk[721] * _kk[661] - _kk[666] * _kk[720] - _kk[710] * _kk[651]
+        - _kk[697] * _kk[729] - _kk[711] * _kk[689] - _kk[723] * _kk[655]
+        - _kk[668] * _kk[716] - _kk[725] * _kk[659] - _kk[693] * _kk[731]
+        - _kk[708] * _kk[650]
+        + (-(_kk[681] * _kk[718]) - _kk[717] * _kk[677] - _kk[712] * _kk[679]
+            - _kk[675] * _kk[707] - _kk[719] * _kk[690] - _kk[715] * _kk[685] + _kk[732])
+        - _kk[724] * _kk[667];
+    _kk[734] = _kk[733] * _kk[705];
+    _kk[735] = -(_kk[551] * _kk[707]) - _kk[556] * _kk[711] - _kk[712] * _kk[544]
+        - _kk[709] * _kk[548] - _kk[731] * _kk[647] - _kk[719] * _kk[165]
+        + (-(_kk[415] * _kk[261]) - _kk[248] * _kk[565] - _kk[590] * _kk[134]
+            - _kk[154] * _kk[596] - _kk[410] * _kk[114] - _kk[268] * _kk[593])
+        - _kk[721] * _kk[553] - _kk[734] * _kk[696] - _kk[549] * _kk[715]
+        + _kk[708] * _kk[455] - _kk[714] * _kk[543] + _kk[623] * _kk[176]
+        - _kk[559] * _kk[729] - _kk[557] * _kk[717] - _kk[554] * _kk[718];
+    _kk[736] = _kk[541] * _kk[729];
+    _kk[737] = -(_kk[722] * _kk[721]) - _kk[712] * _kk[726] - _kk[733] * _kk[734]
+        - _kk[727] * _kk[711] - _kk[707] * _kk[728] - _kk[736] * _kk[729]
+        - _kk[623] * _kk[713] - _kk[730] * _kk[731]
+        + (2.50000279 - _kk[717] * _kk[590] - _kk[415] * _kk[715] - _kk[596] * _kk[718]
+            - _kk[719] * _kk[410] - _kk[707] * _kk[565] - _kk[712] * _kk[593])
+        - _kk[717] * _kk[723] - _kk[715] * _kk[716] - _kk[724] * _kk[719]
+        - _kk[571] * _kk[708] - _kk[714] * _kk[725] - _kk[718] * _kk[720]
+        - _kk[710] * _kk[709];
+    _kk[738] = 1.0 / _kk[737];
+    _kk[739] = _kk[735] * _kk[738];
+    _kk[740] = (-(_kk[165] * _kk[114]) - _kk[173] * _kk[176]
+        + (2.50000279 + _kk[248] * _kk[254] - _kk[257] * _kk[261] - _kk[119] * _kk[114]
+            + _kk[262] * _kk[134] + _kk[264] * _kk[268] + _kk[154] * _kk[269])
+        - _kk[559] * _kk[558] - _kk[268] * _kk[544] - _kk[648] * _kk[647]
+        - _kk[557] * _kk[134] - _kk[154] * _kk[554] - _kk[551] * _kk[248]
+        - _kk[542] * _kk[543] - _kk[547] * _kk[548] - _kk[696] * _kk[706]
+        - _kk[549] * _kk[261] - _kk[555] * _kk[556] - _kk[546] * _kk[455]
+        - _kk[552] * _kk[553]) + (-(_kk[735] * _kk[739]));
+    _kk[741] = 1.0 / _kk[740];
+    _kk[742] = 0.0875 * base_wx;
+    _kk[743] = base_vz - (_kk[742] + _kk[61]);
+    _kk[744] = _kk[743] * _kk[171];
+    _kk[745] = _kk[172] * _kk[58];
+    _kk[746] = _kk[744] + _kk[745];
+    _kk[747] = -(u_FR_HAA * _kk[746]);
+    _kk[748] = 9.81 * _kk[172] * _kk[31] - 19.62 * _kk[28] * _kk[171] + _kk[747];
+    _kk[749] = -(_kk[166] * _kk[748]);
+    _kk[750] = -(_kk[58] * _kk[171]);
+    _kk[751] = base_wx + u_FR_HAA;
+    _kk[752] = _kk[743] * _kk[172];
+    _kk[753] = _kk[750] - 0.014 * _kk[751] + _kk[752];
+    _kk[754] = _kk[753] * _kk[167];
+    _kk[755] = base_wz * _kk[172] - base_wy * _kk[171];
+    _kk[756] = 0.0875 * base_wz;
+    _kk[757] = base_vx + 0.014 * _kk[755] + _kk[756];
+    _kk[758] = _kk[166] * _kk[757];
+    _kk[759] = _kk[754] + _kk[758];
+    _kk[760] = -(u_FR_HFE * _kk[759]);
+    _kk[761] = base_wy * _kk[172];
+    _kk[762] = base_wz * _kk[171];
+    _kk[763] = _kk[761] + _kk[762];
+    _kk[764] = u_FR_HAA * _kk[763];
+    _kk[765] = _kk[167] * _kk[751] - _kk[755] * _kk[166];
+    _kk[766] = u_FR_HFE * _kk[765];
+    _kk[767] = -(_kk[167] * _kk[764]) + _kk[766];
+    _kk[768] = u_FR_HAA * _kk[755];
+    _kk[769] = 19.62 * _kk[36];
+    _kk[770] = _kk[769] - 0.014 * _kk[764];
+    _kk[771] = _kk[167] * _kk[770];
+    _kk[772] = _kk[749] + _kk[760] - (-(0.03745 * _kk[767]) + 0.16 * _kk[768])
+        + _kk[771];
+    _kk[773] = _kk[754] + _kk[758] - 0.03745 * _kk[765];
+    _kk[774] = -(_kk[166] * _kk[753]);
+    _kk[775] = u_FR_HFE + _kk[761] + _kk[762];
+    _kk[776] = _kk[166] * _kk[751] + _kk[755] * _kk[167];
+    _kk[777] = _kk[167] * _kk[757];
+    _kk[778] = _kk[774] - (0.16 * _kk[775] - 0.03745 * _kk[776]) + _kk[777];
+    _kk[779] = _kk[773] * _kk[169] + _kk[778] * _kk[168];
+    _kk[780] = -(u_FR_KFE * _kk[779]);
+    _kk[781] = _kk[774] + _kk[777];
+    _kk[782] = u_FR_HFE * _kk[781];
+    _kk[783] = _kk[166] * _kk[770];
+    _kk[784] = -(u_FR_HFE * _kk[776]);
+    _kk[785] = _kk[166] * _kk[764] + _kk[784];
+    _kk[786] = _kk[167] * _kk[748];
+    _kk[787] = _kk[782] + _kk[783] - 0.03745 * _kk[785] + _kk[786];
+    _kk[788] = _kk[772] * _kk[169] + _kk[780] - _kk[168] * _kk[787];
+    _kk[789] = -(0.0038482516772413 * _kk[788]);
+    _kk[790] = 0.0005426192213171667 * _kk[768];
+    _kk[791] = _kk[765] * _kk[168] + _kk[776] * _kk[169];
+    _kk[792] = u_FR_HFE + u_FR_KFE + _kk[761] + _kk[762];
+    _kk[793] = -(_kk[168] * _kk[773]) + _kk[778] * _kk[169];
+    _kk[794] = 0.0002972952667644 * _kk[791] - 0.0038482516772413 * _kk[792]
+        + 0.03763607 * _kk[793];
+    _kk[795] = _kk[794] * _kk[779];
+    _kk[796] = _kk[765] * _kk[169] - _kk[168] * _kk[776];
+    _kk[797] = _kk[744] + _kk[745] + 0.16 * _kk[765];
+    _kk[798] = -(0.0002972952667644 * _kk[779]) + 0.0005446477058047093 * _kk[796]
+        + 0.0038482516772413 * _kk[797];
+    _kk[799] = _kk[791] * _kk[798];
+    _kk[800] = u_FR_KFE * _kk[796];
+    _kk[801] = _kk[767] * _kk[169] + _kk[168] * _kk[785] + _kk[800];
+    _kk[802] = -(3.3497340042275575e-5 * _kk[801]);
+    _kk[803] = -(3.3497340042275575e-5 * _kk[792]) + 5.03848448754259e-6 * _kk[791]
+        + 0.0002972952667644 * _kk[793];
+    _kk[804] = -(_kk[796] * _kk[803]);
+    _kk[805] = 0.03763607 * _kk[779] - 0.0002972952667644 * _kk[796];
+    _kk[806] = -(_kk[805] * _kk[793]);
+    _kk[807] = tau_FR_KFE
+        - (_kk[789] + _kk[790] + _kk[795] + _kk[799] + _kk[802] + _kk[804] + _kk[806]);
+    _kk[808] = -(0.0028754860404785 * _kk[759]) + 0.0013868999621022783 * _kk[765]
+        - 3.9595442777388946e-8 * _kk[775] + 0.01169101578415 * _kk[746]
+        - 1.609852873477455e-7 * _kk[776];
+    _kk[809] = _kk[776] * _kk[808];
+    _kk[810] = 0.0013320948074879001 * _kk[768];
+    _kk[811] = -(0.01169101578415 * _kk[775]) + 0.0028754860404785 * _kk[776]
+        + 0.14853845 * _kk[781];
+    _kk[812] = _kk[811] * _kk[759];
+    _kk[813] = 0.14853845 * _kk[759] - 0.0028754860404785 * _kk[765]
+        + 2.0453744565e-6 * _kk[775];
+    _kk[814] = -(_kk[781] * _kk[813]);
+    _kk[815] = _kk[782] + _kk[783] + _kk[786];
+    _kk[816] = 2.0453744565e-6 * _kk[815];
+    _kk[817] = -(3.9595442777388946e-8 * _kk[785]);
+    _kk[818] = 8.590521094399053e-5 * _kk[776] - 2.0453744565e-6 * _kk[746]
+        + 0.0028754860404785 * _kk[781] - 0.0002730308797879413 * _kk[775]
+        - 1.609852873477455e-7 * _kk[765];
+    _kk[819] = -(_kk[765] * _kk[818]);
+    _kk[820] = -(0.0002730308797879413 * _kk[767]);
+    _kk[821] = -(u_FR_KFE * _kk[791]);
+    _kk[822] = -(_kk[767] * _kk[168]) + _kk[169] * _kk[785] + _kk[821];
+    _kk[823] = 0.03763607 * _kk[797] + 0.0038482516772413 * _kk[796];
+    _kk[824] = _kk[823] * _kk[796];
+    _kk[825] = -(_kk[794] * _kk[792]);
+    _kk[826] = u_FR_KFE * _kk[793];
+    _kk[827] = _kk[787] * _kk[169] + _kk[826] + _kk[772] * _kk[168];
+    _kk[828] = -(0.0002972952667644 * _kk[822]) + _kk[824] + _kk[825]
+        + 0.03763607 * _kk[827];
+    _kk[829] = _kk[168] * _kk[828];
+    _kk[830] = _kk[805] * _kk[792];
+    _kk[831] = -(_kk[791] * _kk[823]);
+    _kk[832] = 0.0002972952667644 * _kk[801] + _kk[830] + 0.03763607 * _kk[788]
+        - 0.0038482516772413 * _kk[768] + _kk[831];
+    _kk[833] = _kk[169] * _kk[832];
+    _kk[834] = _kk[829] + _kk[833];
+    _kk[835] = -(0.16 * _kk[834]);
+    _kk[836] = _kk[749] + _kk[760] + _kk[771];
+    _kk[837] = -(0.01169101578415 * _kk[836]);
+    _kk[838] = -((_kk[789] + _kk[809] + _kk[790] + _kk[795] + _kk[799] + _kk[810]
+        + _kk[812] + _kk[802] + _kk[814] + _kk[804] + _kk[806] + _kk[816] + _kk[817]
+        + _kk[819] + _kk[820] + _kk[835]) + (_kk[837]));
+    _kk[839] = tau_FR_HFE - _kk[494] * _kk[807] + _kk[838];
+    _kk[840] = base_wy * _kk[331];
+    _kk[841] = base_wz * _kk[330];
+    _kk[842] = _kk[840] + _kk[841];
+    _kk[843] = u_HL_HAA * _kk[842];
+    _kk[844] = base_wx + u_HL_HAA;
+    _kk[845] = base_wz * _kk[331] - base_wy * _kk[330];
+    _kk[846] = _kk[844] * _kk[321] + _kk[322] * _kk[845];
+    _kk[847] = -(u_HL_HFE * _kk[846]);
+    _kk[848] = _kk[843] * _kk[321] + _kk[847];
+    _kk[849] = -(_kk[845] * _kk[321]) + _kk[322] * _kk[844];
+    _kk[850] = u_HL_HFE * _kk[849];
+    _kk[851] = -(_kk[322] * _kk[843]) + _kk[850];
+    _kk[852] = _kk[324] * _kk[849] - _kk[846] * _kk[323];
+    _kk[853] = u_HL_KFE * _kk[852];
+    _kk[854] = _kk[848] * _kk[323] + _kk[324] * _kk[851] + _kk[853];
+    _kk[855] = 3.3497340042275575e-5 * _kk[854];
+    _kk[856] = base_vy - 0.1946 * base_wz;
+    _kk[857] = _kk[856] * _kk[331];
+    _kk[858] = -(0.1946 * base_wy);
+    _kk[859] = base_vz - (_kk[60] + _kk[858]);
+    _kk[860] = _kk[859] * _kk[330];
+    _kk[861] = _kk[857] + 0.16 * _kk[849] + _kk[860];
+    _kk[862] = _kk[859] * _kk[331];
+    _kk[863] = -(_kk[856] * _kk[330]);
+    _kk[864] = _kk[862] + _kk[863] + 0.014 * _kk[844];
+    _kk[865] = -(_kk[864] * _kk[321]);
+    _kk[866] = base_vx + _kk[66] - 0.014 * _kk[845];
+    _kk[867] = _kk[322] * _kk[866];
+    _kk[868] = u_HL_HFE + _kk[840] + _kk[841];
+    _kk[869] = _kk[865] + _kk[867] - (0.16 * _kk[868] + 0.03745 * _kk[846]);
+    _kk[870] = _kk[866] * _kk[321];
+    _kk[871] = _kk[322] * _kk[864];
+    _kk[872] = _kk[870] + 0.03745 * _kk[849] + _kk[871];
+    _kk[873] = _kk[323] * _kk[869] + _kk[324] * _kk[872];
+    _kk[874] = 0.0005446477058047093 * _kk[852] + 0.0038482516772413 * _kk[861]
+        + 0.0002972952667644 * _kk[873];
+    _kk[875] = _kk[849] * _kk[323] + _kk[846] * _kk[324];
+    _kk[876] = _kk[874] * _kk[875];
+    _kk[877] = -(u_HL_KFE * _kk[873]);
+    _kk[878] = 0.014 * _kk[843] + _kk[769];
+    _kk[879] = _kk[322] * _kk[878];
+    _kk[880] = _kk[857] + _kk[860];
+    _kk[881] = -(u_HL_HAA * _kk[880]);
+    _kk[882] = _kk[881] + 9.81 * _kk[331] * _kk[31] - 19.62 * _kk[28] * _kk[330];
+    _kk[883] = -(_kk[882] * _kk[321]);
+    _kk[884] = u_HL_HAA * _kk[845];
+    _kk[885] = _kk[870] + _kk[871];
+    _kk[886] = -(u_HL_HFE * _kk[885]);
+    _kk[887] = _kk[879] + _kk[883] - (0.03745 * _kk[851] + 0.16 * _kk[884]) + _kk[886];
+    _kk[888] = _kk[865] + _kk[867];
+    _kk[889] = u_HL_HFE * _kk[888];
+    _kk[890] = _kk[878] * _kk[321];
+    _kk[891] = _kk[322] * _kk[882];
+    _kk[892] = _kk[889] + _kk[890] + 0.03745 * _kk[848] + _kk[891];
+    _kk[893] = _kk[877] + _kk[324] * _kk[887] - _kk[892] * _kk[323];
+    _kk[894] = -(0.0038482516772413 * _kk[893]);
+    _kk[895] = 0.03763607 * _kk[873] + 0.0002972952667644 * _kk[852];
+    _kk[896] = -(_kk[323] * _kk[872]) + _kk[324] * _kk[869];
+    _kk[897] = -(_kk[895] * _kk[896]);
+    _kk[898] = u_HL_HFE + u_HL_KFE + _kk[840] + _kk[841];
+    _kk[899] = -(0.0002972952667644 * _kk[896]) + 3.3497340042275575e-5 * _kk[898]
+        + 5.03848448754259e-6 * _kk[875];
+    _kk[900] = -(_kk[899] * _kk[852]);
+    _kk[901] = 0.0005426192213171667 * _kk[884];
+    _kk[902] = -(0.0002972952667644 * _kk[875]) + 0.03763607 * _kk[896]
+        - 0.0038482516772413 * _kk[898];
+    _kk[903] = _kk[902] * _kk[873];
+    _kk[904] = tau_HL_KFE
+        - (_kk[855] + _kk[876] + _kk[894] + _kk[897] + _kk[900] + _kk[901] + _kk[903]);
+    _kk[905] = _kk[895] * _kk[898];
+    _kk[906] = 0.03763607 * _kk[861] + 0.0038482516772413 * _kk[852];
+    _kk[907] = -(_kk[875] * _kk[906]);
+    _kk[908] = -(0.0002972952667644 * _kk[854]) + _kk[905] + _kk[907]
+        - 0.0038482516772413 * _kk[884] + 0.03763607 * _kk[893];
+    _kk[909] = -(_kk[908] * _kk[323]);
+    _kk[910] = u_HL_KFE * _kk[896];
+    _kk[911] = _kk[887] * _kk[323] + _kk[892] * _kk[324] + _kk[910];
+    _kk[912] = _kk[852] * _kk[906];
+    _kk[913] = -(u_HL_KFE * _kk[875]);
+    _kk[914] = -(_kk[323] * _kk[851]) + _kk[913] + _kk[848] * _kk[324];
+    _kk[915] = -(_kk[902] * _kk[898]);
+    _kk[916] = 0.03763607 * _kk[911] + _kk[912] + 0.0002972952667644 * _kk[914]
+        + _kk[915];
+    _kk[917] = _kk[916] * _kk[324];
+    _kk[918] = 0.14853845 * _kk[880];
+    _kk[919] = 0.01169101578415 * _kk[849] + 2.0453744565e-6 * _kk[846] + _kk[918];
+    _kk[920] = _kk[919] * _kk[849];
+    _kk[921] = _kk[889] + _kk[890] + _kk[891];
+    _kk[922] = -(0.01169101578415 * _kk[868]) - 0.0028754860404785 * _kk[846]
+        + 0.14853845 * _kk[888];
+    _kk[923] = -(_kk[868] * _kk[922]);
+    _kk[924] = _kk[909] + 0.0028754860404785 * _kk[848] + _kk[917] + _kk[920]
+        - 2.0453744565e-6 * _kk[884] + 0.14853845 * _kk[921] + _kk[923];
+    _kk[925] = _kk[322] * _kk[924];
+    _kk[926] = _kk[916] * _kk[323];
+    _kk[927] = _kk[324] * _kk[908];
+    _kk[928] = _kk[879] + _kk[883] + _kk[886];
+    _kk[929] = -(_kk[919] * _kk[846]);
+    _kk[930] = -(2.0453744565e-6 * _kk[868]) + 0.14853845 * _kk[885]
+        + 0.0028754860404785 * _kk[849];
+    _kk[931] = _kk[868] * _kk[930];
+    _kk[932] = -(0.01169101578415 * _kk[884]);
+    _kk[933] = -(0.0028754860404785 * _kk[851]) + _kk[926] + _kk[927]
+        + 0.14853845 * _kk[928] + _kk[929] + _kk[931] + _kk[932];
+    _kk[934] = -(_kk[933] * _kk[321]);
+    _kk[935] = 0.014 * (_kk[925] + _kk[934]);
+    _kk[936] = _kk[862] + _kk[863];
+    _kk[937] = -(0.01169101578415 * _kk[842]) + 0.0014853845 * _kk[844]
+        + 0.14853845 * _kk[936];
+    _kk[938] = _kk[937] * _kk[880];
+    _kk[939] = 0.001332094779323094 * _kk[842] - 7.02001578415e-5 * _kk[844]
+        - 0.01169101578415 * _kk[936];
+    _kk[940] = -(_kk[939] * _kk[845]);
+    _kk[941] = 0.0002730308797879413 * _kk[846] - 2.0453744565e-6 * _kk[885]
+        - 0.01169101578415 * _kk[888] + 0.0013320948074879001 * _kk[868]
+        - 3.9595442777388946e-8 * _kk[849];
+    _kk[942] = _kk[849] * _kk[941];
+    _kk[943] = _kk[919] * _kk[888];
+    _kk[944] = -(_kk[922] * _kk[880]);
+    _kk[945] = -(0.0038482516772413 * _kk[896]) + 0.0005426192213171667 * _kk[898]
+        + 3.3497340042275575e-5 * _kk[875];
+    _kk[946] = -(_kk[875] * _kk[945]);
+    _kk[947] = _kk[899] * _kk[898];
+    _kk[948] = _kk[895] * _kk[861];
+    _kk[949] = u_HL_HAA * _kk[936];
+    _kk[950] = 19.62 * _kk[28] * _kk[331];
+    _kk[951] = 9.81 * _kk[330] * _kk[31];
+    _kk[952] = _kk[949] + 0.16 * _kk[848] + _kk[950] + _kk[951];
+    _kk[953] = -(_kk[873] * _kk[906]);
+    _kk[954] = _kk[946] + _kk[947] + _kk[948] + 0.0002972952667644 * _kk[911]
+        + 0.0005446477058047093 * _kk[914] + 0.0038482516772413 * _kk[952] + _kk[953];
+    _kk[955] = _kk[926] + _kk[927];
+    _kk[956] = -(_kk[861] * _kk[902]);
+    _kk[957] = _kk[906] * _kk[896];
+    _kk[958] = -(_kk[874] * _kk[898]);
+    _kk[959] = _kk[852] * _kk[945];
+    _kk[960] = _kk[956] + 3.3497340042275575e-5 * _kk[884] + _kk[957] + _kk[958]
+        + 5.03848448754259e-6 * _kk[854] - 0.0002972952667644 * _kk[893] + _kk[959];
+    _kk[961] = 0.01169101578415 * _kk[880];
+    _kk[962] = 1.609852873477455e-7 * _kk[846] + 0.0028754860404785 * _kk[885]
+        + 0.0013868999621022783 * _kk[849] - 3.9595442777388946e-8 * _kk[868] + _kk[961];
+    _kk[963] = -(_kk[868] * _kk[962]);
+    _kk[964] = _kk[949] + _kk[950] + _kk[951];
+    _kk[965] = _kk[942] + _kk[943] - 0.0028754860404785 * _kk[928] + _kk[944]
+        - _kk[954] * _kk[323] - 0.03745 * _kk[955] + _kk[324] * _kk[960]
+        + 8.590521094399053e-5 * _kk[851] + _kk[963] + 2.0453744565e-6 * _kk[964]
+        + 0.0002730308797879413 * _kk[884] + 1.609852873477455e-7 * _kk[848];
+    _kk[966] = _kk[321] * _kk[965];
+    _kk[967] = -(7.02001578415e-5 * _kk[884]);
+    _kk[968] = base_vx + _kk[66];
+    _kk[969] = -(0.0014853845 * _kk[968]);
+    _kk[970] = 0.001346088624323094 * _kk[845] + _kk[969] + _kk[961];
+    _kk[971] = _kk[842] * _kk[970];
+    _kk[972] = _kk[918] + 0.01169101578415 * _kk[845];
+    _kk[973] = -(_kk[936] * _kk[972]);
+    _kk[974] = 0.0014853845 * _kk[882];
+    _kk[975] = _kk[930] * _kk[880];
+    _kk[976] = -(_kk[919] * _kk[885]);
+    _kk[977] = 0.03763607 * _kk[952];
+    _kk[978] = -(_kk[895] * _kk[852]);
+    _kk[979] = 0.0038482516772413 * _kk[914];
+    _kk[980] = _kk[875] * _kk[902];
+    _kk[981] = 0.01169101578415 * _kk[964];
+    _kk[982] = -(_kk[846] * _kk[941]);
+    _kk[983] = 1.609852873477455e-7 * _kk[849] + 2.0453744565e-6 * _kk[880]
+        + 8.590521094399053e-5 * _kk[846] + 0.0002730308797879413 * _kk[868]
+        - 0.0028754860404785 * _kk[888];
+    _kk[984] = _kk[868] * _kk[983];
+    _kk[985] = 0.0028754860404785 * _kk[921] + _kk[975]
+        + 0.0013868999621022783 * _kk[848] + _kk[976] + 0.03745 * (_kk[909] + _kk[917])
+        + _kk[323] * _kk[960] - 3.9595442777388946e-8 * _kk[884]
+        + 1.609852873477455e-7 * _kk[851] + _kk[954] * _kk[324]
+        + 0.16 * (_kk[977] + _kk[978] + _kk[979] + _kk[980]) + _kk[981] + _kk[982]
+        + _kk[984];
+    _kk[986] = _kk[322] * _kk[985];
+    _kk[987] = -(_kk[935] + _kk[938] + _kk[940] + _kk[966] + _kk[967] + _kk[971]
+        + _kk[973] + _kk[974] + _kk[986]);
+    _kk[988] = -(0.16 * _kk[955]);
+    _kk[989] = _kk[846] * _kk[962];
+    _kk[990] = -(2.0453744565e-6 * _kk[921]);
+    _kk[991] = -(0.01169101578415 * _kk[928]);
+    _kk[992] = 0.0002730308797879413 * _kk[851];
+    _kk[993] = -(_kk[849] * _kk[983]);
+    _kk[994] = _kk[922] * _kk[885];
+    _kk[995] = -(_kk[930] * _kk[888]);
+    _kk[996] = 0.0013320948074879001 * _kk[884];
+    _kk[997] = -(3.9595442777388946e-8 * _kk[848]);
+    _kk[998] = -((_kk[988] + _kk[989] + _kk[990] + _kk[855] + _kk[876] + _kk[991]
+        + _kk[894] + _kk[897] + _kk[900] + _kk[992] + _kk[901] + _kk[993] + _kk[994]
+        + _kk[995] + _kk[996] + _kk[903]) + (_kk[997]));
+    _kk[999] = tau_HL_HFE - _kk[473] * _kk[904] + _kk[998];
+    _kk[1000] = tau_HL_HAA - _kk[904] * _kk[465] + _kk[987] - _kk[999] * _kk[485];
+    _kk[1001] = u_FL_KFE + u_FL_HFE + _kk[52] + _kk[53];
+    _kk[1002] = _kk[22] * _kk[65] + _kk[21] * _kk[57];
+    _kk[1003] = _kk[68] - (0.03745 * _kk[65] + 0.16 * _kk[54]) + _kk[72];
+    _kk[1004] = _kk[1003] * _kk[22];
+    _kk[1005] = _kk[16] * _kk[71];
+    _kk[1006] = _kk[15] * _kk[67];
+    _kk[1007] = 0.03745 * _kk[57] + _kk[1005] + _kk[1006];
+    _kk[1008] = -(_kk[1007] * _kk[21]);
+    _kk[1009] = -(0.16 * _kk[1001]) - 0.008 * _kk[1002] + _kk[1004] + _kk[1008];
+    _kk[1010] = _kk[52] + _kk[53];
+    _kk[1011] = u_FL_HAA * _kk[1010];
+    _kk[1012] = _kk[15] * _kk[1011];
+    _kk[1013] = _kk[76] + _kk[1012];
+    _kk[1014] = 0.16 * _kk[1013];
+    _kk[1015] = _kk[16] * _kk[1011];
+    _kk[1016] = u_FL_HFE * _kk[57];
+    _kk[1017] = -_kk[1015] + _kk[1016];
+    _kk[1018] = -(u_FL_KFE * _kk[1002]);
+    _kk[1019] = -(_kk[1017] * _kk[21]) + _kk[1013] * _kk[22] + _kk[1018];
+    _kk[1020] = _kk[22] * _kk[57] - _kk[21] * _kk[65];
+    _kk[1021] = _kk[1007] * _kk[22];
+    _kk[1022] = _kk[1003] * _kk[21];
+    _kk[1023] = 0.008 * _kk[1020] + _kk[1021] + _kk[1022];
+    _kk[1024] = _kk[69] + _kk[70];
+    _kk[1025] = u_FL_HAA * _kk[1024];
+    _kk[1026] = _kk[1009] * _kk[1002] + _kk[1014] + 0.16 * _kk[1019]
+        - _kk[1020] * _kk[1023] + _kk[1025];
+    _kk[1027] = u_FL_HFE * _kk[73];
+    _kk[1028] = u_FL_HAA * _kk[64];
+    _kk[1029] = 0.03745 * _kk[1013];
+    _kk[1030] = _kk[1027] + 0.014 * _kk[1012] - _kk[16] * _kk[1028] + _kk[1029];
+    _kk[1031] = u_FL_HAA * _kk[55];
+    _kk[1032] = -(0.16 * _kk[1031] + 0.03745 * _kk[1017]);
+    _kk[1033] = _kk[1005] + _kk[1006];
+    _kk[1034] = -(u_FL_HFE * _kk[1033]);
+    _kk[1035] = _kk[15] * _kk[1028] + 0.014 * _kk[1015] + _kk[1032] + _kk[1034];
+    _kk[1036] = _kk[1004] + _kk[1008];
+    _kk[1037] = u_FL_KFE * _kk[1036];
+    _kk[1038] = 0.16 * _kk[57];
+    _kk[1039] = _kk[59] + _kk[63] + _kk[1038] + 0.16 * _kk[1020];
+    _kk[1040] = -(_kk[1009] * _kk[1001]) + 0.008 * _kk[1019] + _kk[22] * _kk[1030]
+        + _kk[1035] * _kk[21] + _kk[1037] + _kk[1039] * _kk[1020];
+    _kk[1041] = u_FL_KFE * _kk[1020];
+    _kk[1042] = _kk[1013] * _kk[21] + _kk[1041] + _kk[1017] * _kk[22];
+    _kk[1043] = _kk[1021] + _kk[1022];
+    _kk[1044] = -(u_FL_KFE * _kk[1043]);
+    _kk[1045] = -(0.16 * _kk[1031]) - 0.008 * _kk[1042] + _kk[1023] * _kk[1001]
+        + _kk[22] * _kk[1035] - _kk[1030] * _kk[21] - _kk[1039] * _kk[1002] + _kk[1044];
+    _kk[1046] = _kk[79] * _kk[1026] + _kk[86] * _kk[1040]
+        + (_kk[22] * _kk[85] - _kk[84] * _kk[21]) * _kk[1045];
+    _kk[1047] = _kk[13] * _kk[1026] + (_kk[23] * _kk[22] - _kk[18] * _kk[21]) * _kk[1045]
+        + _kk[1040] * _kk[24];
+    _kk[1048] = _kk[42] * _kk[1040]
+        + (-(_kk[41] * _kk[21]) + _kk[22] * _kk[40]) * _kk[1045] + _kk[33] * _kk[1026];
+    _kk[1049] = _kk[1046] * _kk[112] - _kk[113] * _kk[1047] + _kk[111] * _kk[1048];
+    _kk[1050] = -(3.9595442777388946e-8 * _kk[1013]);
+    _kk[1051] = -(2.0453744565e-6 * _kk[54]) + 0.0028754860404785 * _kk[57]
+        + 0.14853845 * _kk[1033];
+    _kk[1052] = -(_kk[1051] * _kk[73]);
+    _kk[1053] = 0.0002972952667644 * _kk[1020] + 0.03763607 * _kk[1043];
+    _kk[1054] = -(_kk[1053] * _kk[1036]);
+    _kk[1055] = 0.014 * _kk[1011] + _kk[769];
+    _kk[1056] = _kk[16] * _kk[1055];
+    _kk[1057] = -_kk[1028];
+    _kk[1058] = 9.81 * _kk[38] + _kk[1057] - 19.62 * _kk[37];
+    _kk[1059] = -(_kk[15] * _kk[1058]);
+    _kk[1060] = _kk[1056] + _kk[1059] + _kk[1034];
+    _kk[1061] = -(0.01169101578415 * _kk[1060]);
+    _kk[1062] = -(0.0002972952667644 * _kk[1002]) + 0.03763607 * _kk[1036]
+        - 0.0038482516772413 * _kk[1001];
+    _kk[1063] = _kk[1043] * _kk[1062];
+    _kk[1064] = 0.0002730308797879413 * _kk[1017];
+    _kk[1065] = -(0.01169101578415 * _kk[54]) - 0.0028754860404785 * _kk[65]
+        + 0.14853845 * _kk[73];
+    _kk[1066] = _kk[1033] * _kk[1065];
+    _kk[1067] = -(0.0002972952667644 * _kk[1036]) + 5.03848448754259e-6 * _kk[1002]
+        + 3.3497340042275575e-5 * _kk[1001];
+    _kk[1068] = -(_kk[1067] * _kk[1020]);
+    _kk[1069] = _kk[1058] * _kk[16];
+    _kk[1070] = _kk[15] * _kk[1055];
+    _kk[1071] = _kk[1027] + _kk[1069] + _kk[1070] + _kk[1029];
+    _kk[1072] = _kk[1056] + _kk[1059] + _kk[1032] + _kk[1034];
+    _kk[1073] = -(_kk[1071] * _kk[21]) + _kk[1072] * _kk[22] + _kk[1044];
+    _kk[1074] = _kk[59] + _kk[63] + _kk[1038];
+    _kk[1075] = 0.0038482516772413 * _kk[1020] + 0.03763607 * _kk[1074];
+    _kk[1076] = -(_kk[1075] * _kk[1002]);
+    _kk[1077] = _kk[1053] * _kk[1001];
+    _kk[1078] = 0.03763607 * _kk[1073] - 0.0002972952667644 * _kk[1042] + _kk[1076]
+        - 0.0038482516772413 * _kk[1031] + _kk[1077];
+    _kk[1079] = _kk[22] * _kk[1078];
+    _kk[1080] = -(_kk[1062] * _kk[1001]);
+    _kk[1081] = _kk[1072] * _kk[21] + _kk[1037] + _kk[22] * _kk[1071];
+    _kk[1082] = _kk[1075] * _kk[1020];
+    _kk[1083] = _kk[1080] + 0.0002972952667644 * _kk[1019] + 0.03763607 * _kk[1081]
+        + _kk[1082];
+    _kk[1084] = _kk[21] * _kk[1083];
+    _kk[1085] = _kk[1079] + _kk[1084];
+    _kk[1086] = -(0.16 * _kk[1085]);
+    _kk[1087] = _kk[1027] + _kk[1069] + _kk[1070];
+    _kk[1088] = -(2.0453744565e-6 * _kk[1087]);
+    _kk[1089] = 3.3497340042275575e-5 * _kk[1042];
+    _kk[1090] = 0.0013320948074879001 * _kk[1031];
+    _kk[1091] = -(0.0038482516772413 * _kk[1073]);
+    _kk[1092] = 1.609852873477455e-7 * _kk[65] + 0.0013868999621022783 * _kk[57]
+        - 3.9595442777388946e-8 * _kk[54] + 0.01169101578415 * _kk[64]
+        + 0.0028754860404785 * _kk[1033];
+    _kk[1093] = _kk[65] * _kk[1092];
+    _kk[1094] = 0.0002972952667644 * _kk[1043] + 0.0038482516772413 * _kk[1074]
+        + 0.0005446477058047093 * _kk[1020];
+    _kk[1095] = _kk[1094] * _kk[1002];
+    _kk[1096] = 0.0005426192213171667 * _kk[1031];
+    _kk[1097] = tau_FL_HFE
+        - ((_kk[75] + _kk[1050] + _kk[1052] + _kk[1054] + _kk[1061] + _kk[1063]
+            + _kk[1064] + _kk[1066] + _kk[1068] + _kk[1086] + _kk[1088] + _kk[1089]
+            + _kk[1090] + _kk[1091] + _kk[1093] + _kk[1095]) + (_kk[1096]));
+    _kk[1098] = -(_kk[153] * _kk[1048]) - _kk[1046] * _kk[151] + _kk[152] * _kk[1047];
+    _kk[1099] = _kk[132] * _kk[1048] + _kk[133] * _kk[1046] - _kk[131] * _kk[1047];
+    _kk[1100] = _kk[164] * _kk[1049] + _kk[1097] + _kk[1098] * _kk[434]
+        + _kk[1099] * _kk[436];
+    _kk[1101] = base_wx * base_wz;
+    _kk[1102] = -(0.02476124 * _kk[1101]);
+    _kk[1103] = 0.14853845 * _kk[64];
+    _kk[1104] = _kk[1103] - 0.01169101578415 * _kk[55];
+    _kk[1105] = _kk[968] * _kk[1104];
+    _kk[1106] = 0.14853845 * _kk[968];
+    _kk[1107] = -(0.0014853845 * _kk[55]) + _kk[1106];
+    _kk[1108] = -(_kk[64] * _kk[1107]);
+    _kk[1109] = 19.62 * _kk[29];
+    _kk[1110] = 9.81 * _kk[32];
+    _kk[1111] = _kk[1109] + _kk[1110] + _kk[1025];
+    _kk[1112] = -(0.01169101578415 * _kk[73]) - 3.9595442777388946e-8 * _kk[57]
+        + 0.0013320948074879001 * _kk[54] - 2.0453744565e-6 * _kk[1033]
+        + 0.0002730308797879413 * _kk[65];
+    _kk[1113] = _kk[1112] * _kk[57];
+    _kk[1114] = -(_kk[64] * _kk[1065]);
+    _kk[1115] = -(_kk[1074] * _kk[1062]);
+    _kk[1116] = -(_kk[1094] * _kk[1001]);
+    _kk[1117] = 3.3497340042275575e-5 * _kk[1002] + 0.0005426192213171667 * _kk[1001]
+        - 0.0038482516772413 * _kk[1036];
+    _kk[1118] = _kk[1117] * _kk[1020];
+    _kk[1119] = _kk[1036] * _kk[1075];
+    _kk[1120] = _kk[1115] + 3.3497340042275575e-5 * _kk[1031] + _kk[1116] + _kk[1118]
+        - 0.0002972952667644 * _kk[1073] + 5.03848448754259e-6 * _kk[1042] + _kk[1119];
+    _kk[1121] = _kk[1067] * _kk[1001];
+    _kk[1122] = -(_kk[1043] * _kk[1075]);
+    _kk[1123] = -(_kk[1117] * _kk[1002]);
+    _kk[1124] = _kk[1109] + _kk[1110] + _kk[1014] + _kk[1025];
+    _kk[1125] = _kk[1053] * _kk[1074];
+    _kk[1126] = _kk[1121] + _kk[1122] + _kk[1123] + 0.0038482516772413 * _kk[1124]
+        + _kk[1125] + 0.0005446477058047093 * _kk[1019] + 0.0002972952667644 * _kk[1081];
+    _kk[1127] = -(_kk[54] * _kk[1092]);
+    _kk[1128] = _kk[1103] + 0.01169101578415 * _kk[57] + 2.0453744565e-6 * _kk[65];
+    _kk[1129] = _kk[1128] * _kk[73];
+    _kk[1130] = _kk[1113] + _kk[1114] + 1.609852873477455e-7 * _kk[1013]
+        + 8.590521094399053e-5 * _kk[1017] - 0.0028754860404785 * _kk[1060]
+        + _kk[22] * _kk[1120] - _kk[1126] * _kk[21] + _kk[1127]
+        + 2.0453744565e-6 * _kk[1111] + _kk[1129] + 0.0002730308797879413 * _kk[1031]
+        - 0.03745 * _kk[1085];
+    _kk[1131] = -(0.02914324389 * _kk[36]);
+    _kk[1132] = 0.01169101578415 * _kk[1024] + 0.001332094779323094 * _kk[1010]
+        + 0.0001636201578415 * _kk[56];
+    _kk[1133] = _kk[1132] * _kk[56];
+    _kk[1134] = _kk[1128] * _kk[57];
+    _kk[1135] = -(_kk[1078] * _kk[21]);
+    _kk[1136] = -(_kk[54] * _kk[1065]);
+    _kk[1137] = _kk[22] * _kk[1083];
+    _kk[1138] = _kk[1134] - 2.0453744565e-6 * _kk[1031] + _kk[1135]
+        + 0.0028754860404785 * _kk[1013] + _kk[1136] + 0.14853845 * _kk[1087]
+        + _kk[1137];
+    _kk[1139] = _kk[15] * _kk[1138];
+    _kk[1140] = -(_kk[1128] * _kk[65]);
+    _kk[1141] = _kk[1051] * _kk[54];
+    _kk[1142] = 0.14853845 * _kk[1060] + _kk[1079] - 0.01169101578415 * _kk[1031]
+        + _kk[1140] + _kk[1141] + _kk[1084] - 0.0028754860404785 * _kk[1017];
+    _kk[1143] = _kk[16] * _kk[1142];
+    _kk[1144] = 0.0014853845 * _kk[1024] + 0.0001636201578415 * _kk[1010]
+        + 4.5093845e-5 * _kk[56];
+    _kk[1145] = -(_kk[1144] * _kk[1010]);
+    _kk[1146] = _kk[1051] * _kk[64];
+    _kk[1147] = 0.0038482516772413 * _kk[1019];
+    _kk[1148] = -(_kk[1053] * _kk[1020]);
+    _kk[1149] = _kk[1002] * _kk[1062];
+    _kk[1150] = 0.03763607 * _kk[1124];
+    _kk[1151] = _kk[74] * _kk[54];
+    _kk[1152] = -(_kk[1033] * _kk[1128]);
+    _kk[1153] = -(_kk[1112] * _kk[65]);
+    _kk[1154] = _kk[1146] + _kk[1120] * _kk[21]
+        + 0.16 * (_kk[1147] + _kk[1148] + _kk[1149] + _kk[1150]) + _kk[22] * _kk[1126]
+        + 0.0028754860404785 * _kk[1087] + _kk[1151] + _kk[1152] + _kk[1153]
+        + 0.03745 * (_kk[1135] + _kk[1137]) + 0.01169101578415 * _kk[1111]
+        + 1.609852873477455e-7 * _kk[1017] + 0.0013868999621022783 * _kk[1013]
+        - 3.9595442777388946e-8 * _kk[1031];
+    _kk[1155] = _kk[1105] + _kk[1108] - 0.01169101578415 * _kk[1111]
+        + _kk[1130] * _kk[16] + _kk[1131] + _kk[1133] - 0.014 * (_kk[1139] + _kk[1143])
+        - 0.001346088624323094 * _kk[1011] + _kk[1145] - _kk[15] * _kk[1154];
+    _kk[1156] = 0.14853845 * _kk[964];
+    _kk[1157] = -(_kk[930] * _kk[849]);
+    _kk[1158] = -(_kk[844] * _kk[937]);
+    _kk[1159] = _kk[922] * _kk[846];
+    _kk[1160] = -(0.0014853845 * _kk[845]) + _kk[1106];
+    _kk[1161] = _kk[1160] * _kk[845];
+    _kk[1162] = _kk[1156] + _kk[1156] + _kk[977] + _kk[978] + 2.0453744565e-6 * _kk[851]
+        + 0.01169101578415 * _kk[848] + _kk[1157] - 0.01169101578415 * _kk[843]
+        + _kk[1158] + _kk[1159] + _kk[1161] + _kk[979] + _kk[980];
+    _kk[1163] = _kk[330] * _kk[1162];
+    _kk[1164] = -(_kk[842] * _kk[1160]);
+    _kk[1165] = _kk[972] * _kk[844];
+    _kk[1166] = _kk[925] + _kk[934] + 0.14853845 * _kk[882] + _kk[1164] + _kk[932]
+        + _kk[1165];
+    _kk[1167] = _kk[1166] * _kk[331];
+    _kk[1168] = _kk[1163] + _kk[1167];
+    _kk[1169] = _kk[776] * _kk[811];
+    _kk[1170] = 9.81 * _kk[171] * _kk[31];
+    _kk[1171] = _kk[750] + _kk[752];
+    _kk[1172] = u_FR_HAA * _kk[1171];
+    _kk[1173] = 19.62 * _kk[28] * _kk[172];
+    _kk[1174] = _kk[1170] + _kk[1172] + _kk[1173];
+    _kk[1175] = 0.14853845 * _kk[1174];
+    _kk[1176] = 0.01169101578415 * _kk[763] + 0.14853845 * _kk[1171]
+        - 0.0014853845 * _kk[751];
+    _kk[1177] = -(_kk[1176] * _kk[751]);
+    _kk[1178] = _kk[794] * _kk[791];
+    _kk[1179] = 0.0038482516772413 * _kk[822];
+    _kk[1180] = -(_kk[805] * _kk[796]);
+    _kk[1181] = -(_kk[765] * _kk[813]);
+    _kk[1182] = base_vx + _kk[756];
+    _kk[1183] = 0.14853845 * _kk[1182];
+    _kk[1184] = _kk[1183] + 0.0014853845 * _kk[755];
+    _kk[1185] = _kk[755] * _kk[1184];
+    _kk[1186] = _kk[1170] + _kk[1172] + _kk[1173] + 0.16 * _kk[785];
+    _kk[1187] = 0.03763607 * _kk[1186];
+    _kk[1188] = _kk[1169] + 0.01169101578415 * _kk[785] + _kk[1175] + _kk[1175]
+        + _kk[1177] + 0.01169101578415 * _kk[764] + _kk[1178] + _kk[1179] + _kk[1180]
+        + _kk[1181] + _kk[1185] - 2.0453744565e-6 * _kk[767] + _kk[1187];
+    _kk[1189] = _kk[1188] * _kk[171];
+    _kk[1190] = -(_kk[168] * _kk[832]);
+    _kk[1191] = _kk[169] * _kk[828];
+    _kk[1192] = 0.14853845 * _kk[746];
+    _kk[1193] = _kk[1192] - 2.0453744565e-6 * _kk[776] + 0.01169101578415 * _kk[765];
+    _kk[1194] = _kk[765] * _kk[1193];
+    _kk[1195] = -(_kk[775] * _kk[811]);
+    _kk[1196] = 0.14853845 * _kk[815] + 2.0453744565e-6 * _kk[768] + _kk[1190]
+        + _kk[1191] + _kk[1194] - 0.0028754860404785 * _kk[785] + _kk[1195];
+    _kk[1197] = _kk[167] * _kk[1196];
+    _kk[1198] = _kk[775] * _kk[813];
+    _kk[1199] = -(_kk[776] * _kk[1193]);
+    _kk[1200] = 0.14853845 * _kk[836] + _kk[1198] - 0.01169101578415 * _kk[768]
+        + _kk[829] + 0.0028754860404785 * _kk[767] + _kk[833] + _kk[1199];
+    _kk[1201] = -(_kk[166] * _kk[1200]);
+    _kk[1202] = -(_kk[1184] * _kk[763]);
+    _kk[1203] = _kk[1192] - 0.01169101578415 * _kk[755];
+    _kk[1204] = _kk[751] * _kk[1203];
+    _kk[1205] = _kk[1197] + _kk[1201] + _kk[1202] + 0.14853845 * _kk[748] + _kk[1204]
+        + 0.01169101578415 * _kk[768];
+    _kk[1206] = _kk[172] * _kk[1205];
+    _kk[1207] = _kk[1189] + _kk[1206];
+    _kk[1208] = 0.0014853845 * _kk[56] + 0.01169101578415 * _kk[1010]
+        + 0.14853845 * _kk[1024];
+    _kk[1209] = -(_kk[968] * _kk[1208]);
+    _kk[1210] = _kk[1144] * _kk[55];
+    _kk[1211] = _kk[1024] * _kk[1107];
+    _kk[1212] = _kk[969] - 0.01169101578415 * _kk[64] + 0.001346088624323094 * _kk[55];
+    _kk[1213] = -(_kk[1212] * _kk[56]);
+    _kk[1214] = (_kk[75] + _kk[1050] + _kk[1052] + _kk[1054] + _kk[1209]
+        + 0.01169101578415 * _kk[1058] + _kk[1210] + _kk[1061] + _kk[1063] + _kk[1064]
+        + _kk[1066] + _kk[1068] + _kk[1086] + 0.001332094779323094 * _kk[1031]
+        + _kk[1088] + _kk[1211])
+        + (_kk[1089] + _kk[1090] + _kk[1091] + _kk[1093] + _kk[1095] + _kk[1096]
+            + _kk[1213]);
+    _kk[1215] = base_wz * _kk[178] - base_wy * _kk[177];
+    _kk[1216] = base_wx + u_HR_HAA;
+    _kk[1217] = _kk[187] * _kk[1215] + _kk[1216] * _kk[186];
+    _kk[1218] = base_vx + 0.014 * _kk[1215] + _kk[756];
+    _kk[1219] = _kk[1218] * _kk[187];
+    _kk[1220] = base_vz - (_kk[742] + _kk[858]);
+    _kk[1221] = _kk[1220] * _kk[178];
+    _kk[1222] = -(_kk[856] * _kk[177]);
+    _kk[1223] = _kk[1221] - 0.014 * _kk[1216] + _kk[1222];
+    _kk[1224] = -(_kk[1223] * _kk[186]);
+    _kk[1225] = _kk[1219] + _kk[1224];
+    _kk[1226] = base_wy * _kk[178];
+    _kk[1227] = base_wz * _kk[177];
+    _kk[1228] = u_HR_HFE + _kk[1226] + _kk[1227];
+    _kk[1229] = 0.0028754860404785 * _kk[1217] + 0.14853845 * _kk[1225]
+        - 0.01169101578415 * _kk[1228];
+    _kk[1230] = _kk[1217] * _kk[1229];
+    _kk[1231] = -(_kk[186] * _kk[1215]) + _kk[1216] * _kk[187];
+    _kk[1232] = _kk[1217] * _kk[196] + _kk[195] * _kk[1231];
+    _kk[1233] = _kk[1223] * _kk[187];
+    _kk[1234] = _kk[1218] * _kk[186];
+    _kk[1235] = -(0.03745 * _kk[1231]) + _kk[1233] + _kk[1234];
+    _kk[1236] = -(_kk[195] * _kk[1235]);
+    _kk[1237] = -(0.16 * _kk[1228] - 0.03745 * _kk[1217]) + _kk[1219] + _kk[1224];
+    _kk[1238] = _kk[196] * _kk[1237];
+    _kk[1239] = _kk[1236] + _kk[1238];
+    _kk[1240] = u_HR_HFE + u_HR_KFE + _kk[1226] + _kk[1227];
+    _kk[1241] = 0.0002972952667644 * _kk[1232] + 0.03763607 * _kk[1239]
+        - 0.0038482516772413 * _kk[1240];
+    _kk[1242] = _kk[1232] * _kk[1241];
+    _kk[1243] = u_HR_HFE * _kk[1231];
+    _kk[1244] = _kk[1226] + _kk[1227];
+    _kk[1245] = u_HR_HAA * _kk[1244];
+    _kk[1246] = _kk[187] * _kk[1245];
+    _kk[1247] = _kk[1243] - _kk[1246];
+    _kk[1248] = _kk[1183] + 0.0014853845 * _kk[1215];
+    _kk[1249] = _kk[1248] * _kk[1215];
+    _kk[1250] = _kk[1221] + _kk[1222];
+    _kk[1251] = u_HR_HAA * _kk[1250];
+    _kk[1252] = 9.81 * _kk[182];
+    _kk[1253] = -(u_HR_HFE * _kk[1217]);
+    _kk[1254] = _kk[186] * _kk[1245];
+    _kk[1255] = _kk[1253] + _kk[1254];
+    _kk[1256] = 0.16 * _kk[1255];
+    _kk[1257] = 19.62 * _kk[181];
+    _kk[1258] = _kk[1251] + _kk[1252] + _kk[1256] + _kk[1257];
+    _kk[1259] = 0.03763607 * _kk[1258];
+    _kk[1260] = -(u_HR_KFE * _kk[1232]);
+    _kk[1261] = _kk[1260] + _kk[1255] * _kk[196] - _kk[195] * _kk[1247];
+    _kk[1262] = 0.0038482516772413 * _kk[1261];
+    _kk[1263] = _kk[196] * _kk[1231] - _kk[195] * _kk[1217];
+    _kk[1264] = _kk[195] * _kk[1237];
+    _kk[1265] = _kk[196] * _kk[1235];
+    _kk[1266] = _kk[1264] + _kk[1265];
+    _kk[1267] = -(0.0002972952667644 * _kk[1263]) + 0.03763607 * _kk[1266];
+    _kk[1268] = -(_kk[1263] * _kk[1267]);
+    _kk[1269] = _kk[1233] + _kk[1234];
+    _kk[1270] = 0.14853845 * _kk[1269] + 2.0453744565e-6 * _kk[1228]
+        - 0.0028754860404785 * _kk[1231];
+    _kk[1271] = -(_kk[1270] * _kk[1231]);
+    _kk[1272] = -(0.0014853845 * _kk[1216]) + 0.14853845 * _kk[1250]
+        - 0.01169101578415 * _kk[1244];
+    _kk[1273] = -(_kk[1216] * _kk[1272]);
+    _kk[1274] = _kk[1251] + _kk[1252] + _kk[1257];
+    _kk[1275] = 0.14853845 * _kk[1274];
+    _kk[1276] = _kk[1230] + _kk[1242] - 2.0453744565e-6 * _kk[1247] + _kk[1249]
+        + _kk[1259] + _kk[1262] + _kk[1268] - 0.01169101578415 * _kk[1245] + _kk[1271]
+        + _kk[1273] + 0.01169101578415 * _kk[1255] + _kk[1275] + _kk[1275];
+    _kk[1277] = _kk[1276] * _kk[177];
+    _kk[1278] = u_HR_HAA * _kk[1215];
+    _kk[1279] = -(0.01169101578415 * _kk[1278]);
+    _kk[1280] = -(0.014 * _kk[1245]) + _kk[769];
+    _kk[1281] = _kk[186] * _kk[1280];
+    _kk[1282] = u_HR_HFE * _kk[1225];
+    _kk[1283] = _kk[1220] * _kk[177];
+    _kk[1284] = _kk[856] * _kk[178];
+    _kk[1285] = _kk[1283] + _kk[1284];
+    _kk[1286] = u_HR_HAA * _kk[1285];
+    _kk[1287] = -_kk[1286];
+    _kk[1288] = 9.81 * _kk[188] + _kk[1287] - 19.62 * _kk[189];
+    _kk[1289] = _kk[187] * _kk[1288];
+    _kk[1290] = _kk[1281] + _kk[1282] + _kk[1289];
+    _kk[1291] = 0.14853845 * _kk[1285];
+    _kk[1292] = _kk[1291] + 0.01169101578415 * _kk[1231] - 2.0453744565e-6 * _kk[1217];
+    _kk[1293] = _kk[1292] * _kk[1231];
+    _kk[1294] = _kk[1240] * _kk[1267];
+    _kk[1295] = u_HR_KFE * _kk[1263];
+    _kk[1296] = _kk[1295] + _kk[195] * _kk[1255] + _kk[196] * _kk[1247];
+    _kk[1297] = 0.16 * _kk[1231];
+    _kk[1298] = _kk[1297] + _kk[1283] + _kk[1284];
+    _kk[1299] = 0.03763607 * _kk[1298] + 0.0038482516772413 * _kk[1263];
+    _kk[1300] = -(_kk[1299] * _kk[1232]);
+    _kk[1301] = -(0.03745 * _kk[1255]);
+    _kk[1302] = _kk[1281] + _kk[1282] + _kk[1289] + _kk[1301];
+    _kk[1303] = -(u_HR_KFE * _kk[1266]);
+    _kk[1304] = -(0.16 * _kk[1278] - 0.03745 * _kk[1247]);
+    _kk[1305] = -(_kk[186] * _kk[1288]);
+    _kk[1306] = -(u_HR_HFE * _kk[1269]);
+    _kk[1307] = _kk[187] * _kk[1280];
+    _kk[1308] = _kk[1304] + _kk[1305] + _kk[1306] + _kk[1307];
+    _kk[1309] = -(_kk[195] * _kk[1302]) + _kk[1303] + _kk[196] * _kk[1308];
+    _kk[1310] = _kk[1294] + 0.0002972952667644 * _kk[1296]
+        - 0.0038482516772413 * _kk[1278] + _kk[1300] + 0.03763607 * _kk[1309];
+    _kk[1311] = -(_kk[195] * _kk[1310]);
+    _kk[1312] = -(_kk[1229] * _kk[1228]);
+    _kk[1313] = _kk[1263] * _kk[1299];
+    _kk[1314] = -(_kk[1240] * _kk[1241]);
+    _kk[1315] = u_HR_KFE * _kk[1239];
+    _kk[1316] = _kk[196] * _kk[1302] + _kk[195] * _kk[1308] + _kk[1315];
+    _kk[1317] = -(0.0002972952667644 * _kk[1261]) + _kk[1313] + _kk[1314]
+        + 0.03763607 * _kk[1316];
+    _kk[1318] = _kk[1317] * _kk[196];
+    _kk[1319] = 0.14853845 * _kk[1290] + _kk[1293] - 0.0028754860404785 * _kk[1255]
+        + _kk[1311] + _kk[1312] + _kk[1318] + 2.0453744565e-6 * _kk[1278];
+    _kk[1320] = _kk[1319] * _kk[187];
+    _kk[1321] = -(_kk[1248] * _kk[1244]);
+    _kk[1322] = _kk[1270] * _kk[1228];
+    _kk[1323] = _kk[1305] + _kk[1306] + _kk[1307];
+    _kk[1324] = -(_kk[1217] * _kk[1292]);
+    _kk[1325] = _kk[195] * _kk[1317];
+    _kk[1326] = _kk[1310] * _kk[196];
+    _kk[1327] = _kk[1322] + 0.0028754860404785 * _kk[1247] + _kk[1279]
+        + 0.14853845 * _kk[1323] + _kk[1324] + _kk[1325] + _kk[1326];
+    _kk[1328] = -(_kk[186] * _kk[1327]);
+    _kk[1329] = 0.01169101578415 * _kk[1215] + _kk[1291];
+    _kk[1330] = _kk[1216] * _kk[1329];
+    _kk[1331] = _kk[1279] + _kk[1320] + _kk[1321] + 0.14853845 * _kk[1288] + _kk[1328]
+        + _kk[1330];
+    _kk[1332] = _kk[178] * _kk[1331];
+    _kk[1333] = _kk[1277] + _kk[1332];
+    _kk[1334] = _kk[924] * _kk[321];
+    _kk[1335] = _kk[322] * _kk[933];
+    _kk[1336] = _kk[972] * _kk[968];
+    _kk[1337] = 4.5093845e-5 * _kk[844] - 7.02001578415e-5 * _kk[842]
+        + 0.0014853845 * _kk[936];
+    _kk[1338] = -(_kk[1337] * _kk[842]);
+    _kk[1339] = _kk[844] * _kk[939];
+    _kk[1340] = -(_kk[1160] * _kk[880]);
+    _kk[1341] = -(0.001346088624323094 * _kk[843]) - 0.014 * (_kk[1334] + _kk[1335])
+        + _kk[1131] + _kk[1336] + _kk[1338] + _kk[322] * _kk[965] - _kk[985] * _kk[321]
+        + _kk[1339] + _kk[1340] + _kk[981];
+    _kk[1342] = -(_kk[56] * _kk[1208]);
+    _kk[1343] = -(_kk[1051] * _kk[57]);
+    _kk[1344] = _kk[55] * _kk[1107];
+    _kk[1345] = 0.14853845 * _kk[1111];
+    _kk[1346] = _kk[65] * _kk[1065];
+    _kk[1347] = _kk[1342] + _kk[1147] + 0.01169101578415 * _kk[1011] + _kk[1343]
+        + _kk[1148] + _kk[1344] + 2.0453744565e-6 * _kk[1017] + _kk[1345] + _kk[1345]
+        + _kk[1346] + _kk[1149] + 0.01169101578415 * _kk[1013] + _kk[1150];
+    _kk[1348] = _kk[1347] * _kk[8];
+    _kk[1349] = _kk[16] * _kk[1138];
+    _kk[1350] = -(_kk[15] * _kk[1142]);
+    _kk[1351] = _kk[56] * _kk[1104];
+    _kk[1352] = -(_kk[1010] * _kk[1107]);
+    _kk[1353] = _kk[1349] + 0.01169101578415 * _kk[1031] + _kk[1350] + _kk[1351]
+        + _kk[1352] + 0.14853845 * _kk[1058];
+    _kk[1354] = _kk[1353] * _kk[9];
+    _kk[1355] = _kk[1348] + _kk[1354];
+    _kk[1356] = base_vx * base_vz;
+    _kk[1357] = -(1.16115091 * _kk[1356]);
+    _kk[1358] = -(3.9595442777388946e-8 * _kk[765]) + 2.0453744565e-6 * _kk[759]
+        + 0.0013320948074879001 * _kk[775] - 0.01169101578415 * _kk[781]
+        - 0.0002730308797879413 * _kk[776];
+    _kk[1359] = -(_kk[1358] * _kk[776]);
+    _kk[1360] = _kk[813] * _kk[746];
+    _kk[1361] = -(_kk[779] * _kk[823]);
+    _kk[1362] = _kk[797] * _kk[805];
+    _kk[1363] = _kk[792] * _kk[803];
+    _kk[1364] = 0.0005426192213171667 * _kk[792] - 0.0038482516772413 * _kk[793]
+        - 3.3497340042275575e-5 * _kk[791];
+    _kk[1365] = -(_kk[1364] * _kk[791]);
+    _kk[1366] = _kk[1361] + 0.0005446477058047093 * _kk[822]
+        - 0.0002972952667644 * _kk[827] + 0.0038482516772413 * _kk[1186] + _kk[1362]
+        + _kk[1363] + _kk[1365];
+    _kk[1367] = _kk[823] * _kk[793];
+    _kk[1368] = -(_kk[797] * _kk[794]);
+    _kk[1369] = -(_kk[792] * _kk[798]);
+    _kk[1370] = _kk[1364] * _kk[796];
+    _kk[1371] = _kk[1367] + 0.0002972952667644 * _kk[788]
+        + 5.03848448754259e-6 * _kk[801] + _kk[1368] - 3.3497340042275575e-5 * _kk[768]
+        + _kk[1369] + _kk[1370];
+    _kk[1372] = -(_kk[1193] * _kk[759]);
+    _kk[1373] = _kk[775] * _kk[818];
+    _kk[1374] = -(0.0028754860404785 * _kk[815]) + _kk[1359]
+        - 1.609852873477455e-7 * _kk[767] + _kk[1360] - 3.9595442777388946e-8 * _kk[768]
+        + _kk[169] * _kk[1366] + _kk[168] * _kk[1371] + 0.0013868999621022783 * _kk[785]
+        + 0.16 * (_kk[1178] + _kk[1179] + _kk[1180] + _kk[1187])
+        - 0.03745 * (_kk[1190] + _kk[1191]) + _kk[1372] + _kk[1373]
+        + 0.01169101578415 * _kk[1174];
+    _kk[1375] = _kk[1182] * _kk[1203];
+    _kk[1376] = -(_kk[1184] * _kk[746]);
+    _kk[1377] = _kk[167] * _kk[1200];
+    _kk[1378] = _kk[166] * _kk[1196];
+    _kk[1379] = 0.01169101578415 * _kk[1171] + 0.001332094779323094 * _kk[763]
+        - 0.0001636201578415 * _kk[751];
+    _kk[1380] = _kk[751] * _kk[1379];
+    _kk[1381] = _kk[781] * _kk[1193];
+    _kk[1382] = -(_kk[775] * _kk[808]);
+    _kk[1383] = _kk[765] * _kk[1358];
+    _kk[1384] = -(_kk[746] * _kk[811]);
+    _kk[1385] = 0.03745 * _kk[834] - _kk[168] * _kk[1366] + _kk[1381]
+        + _kk[1371] * _kk[169] - 0.0002730308797879413 * _kk[768]
+        + 8.590521094399053e-5 * _kk[767] + _kk[1382] - 2.0453744565e-6 * _kk[1174]
+        + _kk[1383] + _kk[1384] - 1.609852873477455e-7 * _kk[785]
+        + 0.0028754860404785 * _kk[836];
+    _kk[1386] = 0.02914324389 * _kk[36];
+    _kk[1387] = -(0.0001636201578415 * _kk[763]) + 4.5093845e-5 * _kk[751]
+        - 0.0014853845 * _kk[1171];
+    _kk[1388] = -(_kk[763] * _kk[1387]);
+    _kk[1389] = -(0.01169101578415 * _kk[1174]) - _kk[166] * _kk[1374] + _kk[1375]
+        - 0.001346088624323094 * _kk[764] + _kk[1376] + 0.014 * (_kk[1377] + _kk[1378])
+        + _kk[1380] + _kk[167] * _kk[1385] + _kk[1386] + _kk[1388];
+    _kk[1390] = -(_kk[937] * _kk[968]);
+    _kk[1391] = _kk[936] * _kk[1160];
+    _kk[1392] = -(_kk[844] * _kk[970]);
+    _kk[1393] = _kk[1337] * _kk[845];
+    _kk[1394] = (_kk[988] + _kk[989] + _kk[990] + _kk[1390] + _kk[855] + _kk[876]
+        + _kk[991] + _kk[1391] + _kk[894] + _kk[897] + _kk[900] + _kk[1392] + _kk[992]
+        + _kk[901] + _kk[1393] + 0.001332094779323094 * _kk[884])
+        + (_kk[993] + _kk[994] + _kk[995] - 0.01169101578415 * _kk[882] + _kk[996]
+            + _kk[903] + _kk[997]);
+    _kk[1395] = 0.00578574 * _kk[1101];
+    _kk[1396] = 0.01169101578415 * _kk[1274];
+    _kk[1397] = -(_kk[1266] * _kk[1299]);
+    _kk[1398] = 0.0002972952667644 * _kk[1239] - 3.3497340042275575e-5 * _kk[1240]
+        + 5.03848448754259e-6 * _kk[1232];
+    _kk[1399] = _kk[1240] * _kk[1398];
+    _kk[1400] = -(3.3497340042275575e-5 * _kk[1232]) - 0.0038482516772413 * _kk[1239]
+        + 0.0005426192213171667 * _kk[1240];
+    _kk[1401] = -(_kk[1400] * _kk[1232]);
+    _kk[1402] = _kk[1298] * _kk[1267];
+    _kk[1403] = -(0.0002972952667644 * _kk[1316]) + _kk[1397] + _kk[1399]
+        + 0.0005446477058047093 * _kk[1261] + 0.0038482516772413 * _kk[1258] + _kk[1401]
+        + _kk[1402];
+    _kk[1404] = _kk[1270] * _kk[1285];
+    _kk[1405] = -(_kk[1292] * _kk[1269]);
+    _kk[1406] = -(0.0002730308797879413 * _kk[1217]) + 2.0453744565e-6 * _kk[1269]
+        - 3.9595442777388946e-8 * _kk[1231] - 0.01169101578415 * _kk[1225]
+        + 0.0013320948074879001 * _kk[1228];
+    _kk[1407] = -(_kk[1406] * _kk[1217]);
+    _kk[1408] = -(0.0002730308797879413 * _kk[1228]) + 0.0028754860404785 * _kk[1225]
+        - 1.609852873477455e-7 * _kk[1231] - 2.0453744565e-6 * _kk[1285]
+        + 8.590521094399053e-5 * _kk[1217];
+    _kk[1409] = _kk[1408] * _kk[1228];
+    _kk[1410] = _kk[1239] * _kk[1299];
+    _kk[1411] = _kk[1263] * _kk[1400];
+    _kk[1412] = -(0.0002972952667644 * _kk[1266]) + 0.0005446477058047093 * _kk[1263]
+        + 0.0038482516772413 * _kk[1298];
+    _kk[1413] = -(_kk[1412] * _kk[1240]);
+    _kk[1414] = -(_kk[1298] * _kk[1241]);
+    _kk[1415] = _kk[1410] + 5.03848448754259e-6 * _kk[1296] + _kk[1411] + _kk[1413]
+        - 3.3497340042275575e-5 * _kk[1278] + 0.0002972952667644 * _kk[1309] + _kk[1414];
+    _kk[1416] = _kk[196] * _kk[1403] + _kk[1396] - 0.0028754860404785 * _kk[1290]
+        - 0.03745 * (_kk[1311] + _kk[1318]) + _kk[1404] + _kk[1405]
+        - 3.9595442777388946e-8 * _kk[1278] + _kk[1407] + _kk[1409]
+        + _kk[195] * _kk[1415] + 0.0013868999621022783 * _kk[1255]
+        + 0.16 * (_kk[1242] + _kk[1259] + _kk[1262] + _kk[1268])
+        - 1.609852873477455e-7 * _kk[1247];
+    _kk[1417] = 7.02001578415e-5 * _kk[1244] - 0.0014853845 * _kk[1250]
+        + 4.5093845e-5 * _kk[1216];
+    _kk[1418] = -(_kk[1417] * _kk[1244]);
+    _kk[1419] = -(_kk[1248] * _kk[1285]);
+    _kk[1420] = 0.001332094779323094 * _kk[1244] - 0.01169101578415 * _kk[1250]
+        + 7.02001578415e-5 * _kk[1216];
+    _kk[1421] = _kk[1216] * _kk[1420];
+    _kk[1422] = _kk[1406] * _kk[1231];
+    _kk[1423] = -(_kk[1229] * _kk[1285]);
+    _kk[1424] = _kk[1325] + _kk[1326];
+    _kk[1425] = _kk[1225] * _kk[1292];
+    _kk[1426] = 0.01169101578415 * _kk[1285];
+    _kk[1427] = -(1.609852873477455e-7 * _kk[1217]) + _kk[1426]
+        + 0.0013868999621022783 * _kk[1231] - 0.0028754860404785 * _kk[1269]
+        - 3.9595442777388946e-8 * _kk[1228];
+    _kk[1428] = -(_kk[1228] * _kk[1427]);
+    _kk[1429] = -(_kk[195] * _kk[1403]) + _kk[1415] * _kk[196] + _kk[1422]
+        - 1.609852873477455e-7 * _kk[1255] - 0.0002730308797879413 * _kk[1278]
+        + _kk[1423] + 0.03745 * _kk[1424] + _kk[1425] + _kk[1428]
+        - 2.0453744565e-6 * _kk[1274] + 8.590521094399053e-5 * _kk[1247]
+        + 0.0028754860404785 * _kk[1323];
+    _kk[1430] = _kk[1182] * _kk[1329];
+    _kk[1431] = _kk[1319] * _kk[186];
+    _kk[1432] = _kk[187] * _kk[1327];
+    _kk[1433] = _kk[1396] - _kk[186] * _kk[1416] + _kk[1418] + _kk[1419] + _kk[1421]
+        + _kk[1429] * _kk[187] + _kk[1430] + _kk[1386] - 0.001346088624323094 * _kk[1245]
+        + 0.014 * (_kk[1431] + _kk[1432]);
+    _kk[1434] = -(_kk[1182] * _kk[1176]);
+    _kk[1435] = 0.0014853845 * _kk[1182];
+    _kk[1436] = 0.001346088624323094 * _kk[755] + _kk[1435]
+        - 0.01169101578415 * _kk[746];
+    _kk[1437] = -(_kk[751] * _kk[1436]);
+    _kk[1438] = _kk[1171] * _kk[1184];
+    _kk[1439] = _kk[755] * _kk[1387];
+    _kk[1440] = (_kk[789] + _kk[809] + _kk[1434] + _kk[790] + _kk[795] + _kk[799]
+        + _kk[1437] + 0.01169101578415 * _kk[748] + _kk[810] + _kk[812] + _kk[802]
+        + _kk[814] + _kk[804] + _kk[1438] + _kk[806] + _kk[816])
+        + (_kk[817] + _kk[819] + _kk[820] + 0.001332094779323094 * _kk[768] + _kk[835]
+            + _kk[1439] + _kk[837]);
+    _kk[1441] = 1.16115091 * _kk[1356];
+    _kk[1442] = _kk[1266] * _kk[1241];
+    _kk[1443] = -(0.0038482516772413 * _kk[1309]);
+    _kk[1444] = -(_kk[1408] * _kk[1231]);
+    _kk[1445] = _kk[1248] * _kk[1250];
+    _kk[1446] = _kk[1412] * _kk[1232];
+    _kk[1447] = _kk[1217] * _kk[1427];
+    _kk[1448] = -(0.16 * _kk[1424]);
+    _kk[1449] = -(3.9595442777388946e-8 * _kk[1255]);
+    _kk[1450] = -(_kk[1182] * _kk[1272]);
+    _kk[1451] = 0.001346088624323094 * _kk[1215] + _kk[1435] + _kk[1426];
+    _kk[1452] = -(_kk[1216] * _kk[1451]);
+    _kk[1453] = -(_kk[1239] * _kk[1267]);
+    _kk[1454] = _kk[1229] * _kk[1269];
+    _kk[1455] = -(0.0002730308797879413 * _kk[1247]);
+    _kk[1456] = 0.0005426192213171667 * _kk[1278];
+    _kk[1457] = -(_kk[1225] * _kk[1270]);
+    _kk[1458] = -(3.3497340042275575e-5 * _kk[1296]);
+    _kk[1459] = -(0.01169101578415 * _kk[1323]);
+    _kk[1460] = _kk[1417] * _kk[1215];
+    _kk[1461] = -(_kk[1263] * _kk[1398]);
+    _kk[1462] = 0.0013320948074879001 * _kk[1278];
+    _kk[1463] = 2.0453744565e-6 * _kk[1290];
+    _kk[1464] = (_kk[1442] + _kk[1443] + _kk[1444] + _kk[1445] + _kk[1446] + _kk[1447]
+        + _kk[1448] + _kk[1449] + _kk[1450] + _kk[1452] + _kk[1453] + _kk[1454]
+        + _kk[1455] + 0.001332094779323094 * _kk[1278] + _kk[1456] + _kk[1457])
+        + (_kk[1458] + _kk[1459] + _kk[1460] - 0.01169101578415 * _kk[1288] + _kk[1461]
+            + _kk[1462] + _kk[1463]);
+    _kk[1465] = base_my
+        - (_kk[1102] - _kk[8] * _kk[1155] + 0.1946 * _kk[1168] - 0.1946 * _kk[1207]
+            + _kk[1214] * _kk[9] + 0.1946 * _kk[1333] - _kk[1341] * _kk[330]
+            - 0.1946 * _kk[1355] + _kk[1357] - _kk[1389] * _kk[171]
+            + _kk[1394] * _kk[331] + _kk[1395] - _kk[177] * _kk[1433]
+            + _kk[172] * _kk[1440] + _kk[1441] + _kk[1464] * _kk[178]);
+    _kk[1466] = _kk[1264] - 0.008 * _kk[1263] + _kk[1265];
+    _kk[1467] = _kk[1297] + 0.16 * _kk[1263] + _kk[1283] + _kk[1284];
+    _kk[1468] = -(0.014 * _kk[1246]) + _kk[1304] + _kk[1306] + _kk[186] * _kk[1286];
+    _kk[1469] = -(0.014 * _kk[1254]) + _kk[1282] - _kk[187] * _kk[1286] + _kk[1301];
+    _kk[1470] = -(0.16 * _kk[1278]) + _kk[1466] * _kk[1240] + 0.008 * _kk[1296]
+        + _kk[1303] - _kk[1467] * _kk[1232] + _kk[196] * _kk[1468]
+        - _kk[195] * _kk[1469];
+    _kk[1471] = _kk[1236] - 0.16 * _kk[1240] + _kk[1238] + 0.008 * _kk[1232];
+    _kk[1472] = -(_kk[1471] * _kk[1240]) - 0.008 * _kk[1261] + _kk[196] * _kk[1469]
+        + _kk[1315] + _kk[1467] * _kk[1263] + _kk[195] * _kk[1468];
+    _kk[1473] = _kk[1251] - _kk[1466] * _kk[1263] + _kk[1256] + 0.16 * _kk[1261]
+        + _kk[1471] * _kk[1232];
+    _kk[1474] = _kk[1470] * (_kk[196] * _kk[197] - _kk[195] * _kk[191])
+        + _kk[198] * _kk[1472] + _kk[1473] * _kk[183];
+    _kk[1475] = _kk[1473] * _kk[215]
+        + _kk[1470] * (-(_kk[195] * _kk[219]) + _kk[196] * _kk[224])
+        + _kk[225] * _kk[1472];
+    _kk[1476] = _kk[1472] * _kk[209] + _kk[1473] * _kk[179]
+        + _kk[1470] * (_kk[208] * _kk[196] - _kk[195] * _kk[206]);
+    _kk[1477] = _kk[1474] * _kk[267] + _kk[266] * _kk[1475] - _kk[265] * _kk[1476];
+    _kk[1478] = -(_kk[1474] * _kk[245]) + _kk[246] * _kk[1476] - _kk[247] * _kk[1475];
+    _kk[1479] = -(_kk[1476] * _kk[260]) + _kk[1475] * _kk[258] + _kk[1474] * _kk[259];
+    _kk[1480] = -(0.0014853845 * _kk[1288]);
+    _kk[1481] = _kk[1429] * _kk[186];
+    _kk[1482] = _kk[1285] * _kk[1272];
+    _kk[1483] = -(_kk[1250] * _kk[1329]);
+    _kk[1484] = -(0.014 * (_kk[1320] + _kk[1328]));
+    _kk[1485] = -(_kk[1215] * _kk[1420]);
+    _kk[1486] = _kk[1244] * _kk[1451];
+    _kk[1487] = _kk[187] * _kk[1416];
+    _kk[1488] = 7.02001578415e-5 * _kk[1278];
+    _kk[1489] = tau_HR_HAA
+        - (_kk[1480] + _kk[1481] + _kk[1482] + _kk[1483] + _kk[1484] + _kk[1485]
+            + _kk[1486] + _kk[1487] + _kk[1488]);
+    _kk[1490] = _kk[1489] + _kk[309] * _kk[1477] + _kk[514] * _kk[1479]
+        + _kk[492] * _kk[1478];
+    _kk[1491] = tau_HR_HFE
+        - ((_kk[1442] + _kk[1443] + _kk[1444] + _kk[1446] + _kk[1447] + _kk[1448]
+            + _kk[1449] + _kk[1453] + _kk[1454] + _kk[1455] + _kk[1456] + _kk[1457]
+            + _kk[1458] + _kk[1459] + _kk[1461] + _kk[1462]) + (_kk[1463]));
+    _kk[1492] = _kk[1479] * _kk[492] + _kk[1477] * _kk[289] + _kk[1491]
+        + _kk[319] * _kk[1478];
+    _kk[1493] = base_wx * base_wy;
+    _kk[1494] = -(0.00578574 * _kk[1493]);
+    _kk[1495] = base_vx * base_vy;
+    _kk[1496] = -(1.16115091 * _kk[1495]);
+    _kk[1497] = _kk[331] * _kk[1162];
+    _kk[1498] = -(_kk[1166] * _kk[330]);
+    _kk[1499] = 2.914324389 * _kk[36];
+    _kk[1500] = -(_kk[55] * _kk[1104]);
+    _kk[1501] = _kk[1010] * _kk[1208];
+    _kk[1502] = 0.0014853845 * _kk[1011];
+    _kk[1503] = 0.0014853845 * _kk[843];
+    _kk[1504] = _kk[842] * _kk[937];
+    _kk[1505] = -(_kk[972] * _kk[845]);
+    _kk[1506] = 0.01938108 * _kk[1493];
+    _kk[1507] = -(_kk[1329] * _kk[1215]);
+    _kk[1508] = -(0.0014853845 * _kk[1245]);
+    _kk[1509] = _kk[1244] * _kk[1272];
+    _kk[1510] = 1.16115091 * _kk[1495];
+    _kk[1511] = _kk[1347] * _kk[9];
+    _kk[1512] = -(_kk[1353] * _kk[8]);
+    _kk[1513] = -(_kk[1205] * _kk[171]);
+    _kk[1514] = _kk[172] * _kk[1188];
+    _kk[1515] = -(_kk[755] * _kk[1203]);
+    _kk[1516] = -(0.0014853845 * _kk[764]);
+    _kk[1517] = _kk[1176] * _kk[763];
+    _kk[1518] = -(_kk[177] * _kk[1331]);
+    _kk[1519] = _kk[1276] * _kk[178];
+    _kk[1520] = base_mz
+        - ((_kk[1464] * _kk[177] + _kk[1440] * _kk[171] + _kk[1494]
+            + _kk[1341] * _kk[331] + _kk[1496] - 0.1946 * (_kk[1497] + _kk[1498])
+            - 0.0875
+                * (_kk[1499] + _kk[1139] + _kk[1500] + _kk[1501] + _kk[1143] + _kk[1502])
+            - 0.0875
+                * (_kk[1499] + _kk[1503] + _kk[1334] + _kk[1504] + _kk[1335] + _kk[1505])
+            + _kk[1506] + _kk[1394] * _kk[330] + _kk[178] * _kk[1433]
+            + _kk[8] * _kk[1214]
+            + 0.0875
+                * (_kk[1431] + _kk[1499] + _kk[1507] + _kk[1508] + _kk[1509] + _kk[1432])
+            + _kk[1510] + 0.1946 * (_kk[1511] + _kk[1512]) + _kk[1389] * _kk[172])
+            + (0.1946 * (_kk[1513] + _kk[1514]) + _kk[9] * _kk[1155]
+                + 0.0875
+                    * (_kk[1515] + _kk[1499] + _kk[1377] + _kk[1516] + _kk[1517]
+                        + _kk[1378]) - 0.1946 * (_kk[1518] + _kk[1519])));
+    _kk[1521] = 0.014 * (_kk[1349] + _kk[1350]);
+    _kk[1522] = 0.0001636201578415 * _kk[1031];
+    _kk[1523] = _kk[1212] * _kk[1010];
+    _kk[1524] = -(_kk[1132] * _kk[55]);
+    _kk[1525] = _kk[16] * _kk[1154];
+    _kk[1526] = _kk[15] * _kk[1130];
+    _kk[1527] = 0.0014853845 * _kk[1058];
+    _kk[1528] = _kk[64] * _kk[1208];
+    _kk[1529] = -(_kk[1024] * _kk[1104]);
+    _kk[1530] = tau_FL_HAA
+        - (_kk[1521] + _kk[1522] + _kk[1523] + _kk[1524] + _kk[1525] + _kk[1526]
+            + _kk[1527] + _kk[1528] + _kk[1529]);
+    _kk[1531] = _kk[1098] * _kk[164] + _kk[1099] * _kk[130] + _kk[1530]
+        + _kk[150] * _kk[1049];
+    _kk[1532] = _kk[763] * _kk[1436];
+    _kk[1533] = -(0.014 * (_kk[1197] + _kk[1201]));
+    _kk[1534] = -(_kk[1171] * _kk[1203]);
+    _kk[1535] = -(_kk[755] * _kk[1379]);
+    _kk[1536] = _kk[167] * _kk[1374];
+    _kk[1537] = _kk[1176] * _kk[746];
+    _kk[1538] = _kk[166] * _kk[1385];
+    _kk[1539] = -(0.0001636201578415 * _kk[768]);
+    _kk[1540] = -(0.0014853845 * _kk[748]);
+    _kk[1541] = -(_kk[1532] + _kk[1533] + _kk[1534] + _kk[1535] + _kk[1536] + _kk[1537]
+        + _kk[1538] + _kk[1539] + _kk[1540]);
+    _kk[1542] = tau_FR_HAA - _kk[524] * _kk[839] + _kk[1541] - _kk[807] * _kk[520];
+    _kk[1543] = tau_FL_KFE
+        - (_kk[1054] + _kk[1063] + _kk[1068] + _kk[1089] + _kk[1091] + _kk[1095]
+            + _kk[1096]);
+    _kk[1544] = _kk[130] * _kk[1049] + _kk[1543] + 0.0005426192213171667 * _kk[1099]
+        + _kk[1098] * _kk[436];
+    _kk[1545] = tau_HR_KFE
+        - (_kk[1442] + _kk[1443] + _kk[1446] + _kk[1453] + _kk[1456] + _kk[1458]
+            + _kk[1461]);
+    _kk[1546] = _kk[289] * _kk[1478] + _kk[1545] + 0.0005426192213171667 * _kk[1477]
+        + _kk[309] * _kk[1479];
+    _kk[1547] = -(_kk[296] * _kk[1492]) - _kk[807] * _kk[505] - _kk[509] * _kk[839]
+        - _kk[999] * _kk[479]
+        + (_kk[1520] + _kk[1099] * _kk[439] + _kk[285] * _kk[1049] + _kk[305] * _kk[1477]
+            + _kk[1098] * _kk[435] + _kk[320] * _kk[1478] + _kk[445] * _kk[1479])
+        - _kk[1100] * _kk[287] - _kk[279] * _kk[1531] - _kk[540] * _kk[1542]
+        - _kk[286] * _kk[1544] - _kk[1490] * _kk[310] - _kk[1000] * _kk[489]
+        - _kk[1546] * _kk[311] - _kk[490] * _kk[904];
+    _kk[1548] = -(_kk[839] * _kk[633])
+        + (_kk[1465] + _kk[636] * _kk[1049] + _kk[1099] * _kk[591] + _kk[594] * _kk[1477]
+            + _kk[598] * _kk[1098] + _kk[566] * _kk[1478] + _kk[1479] * _kk[620])
+        - _kk[1490] * _kk[568] - _kk[1547] * _kk[639] - _kk[1544] * _kk[587]
+        - _kk[577] * _kk[999] - _kk[588] * _kk[1531] - _kk[807] * _kk[628]
+        - _kk[582] * _kk[1000] - _kk[645] * _kk[1542] - _kk[1100] * _kk[589]
+        - _kk[563] * _kk[1492] - _kk[1546] * _kk[567] - _kk[583] * _kk[904];
+    _kk[1549] = -(1.16115091 * base_vz * base_wx);
+    _kk[1550] = 1.16115091 * base_vx * base_wz;
+    _kk[1551] = base_fy
+        - (_kk[1511] + _kk[1549] + _kk[1512] + _kk[1518] + _kk[1497] + _kk[1513]
+            + _kk[1514] + _kk[1498] + _kk[1519] + 22.7817808542 * _kk[28] + _kk[1550]);
+    _kk[1552] = base_vy * base_vz;
+    _kk[1553] = -(1.16115091 * _kk[1552]);
+    _kk[1554] = base_wy * base_wz;
+    _kk[1555] = -(0.01938108 * _kk[1554]);
+    _kk[1556] = 0.02476124 * _kk[1554];
+    _kk[1557] = 1.16115091 * _kk[1552];
+    _kk[1558] = base_mx
+        - ((_kk[1532] + _kk[935] + _kk[1521] + _kk[938] + _kk[940] + _kk[1533]
+            + 0.0875 * _kk[1168] + _kk[966] + _kk[1553] + _kk[1534] + _kk[1480]
+            + _kk[1522] + _kk[1523] + _kk[1481] + _kk[967] + _kk[971])
+            + (_kk[1535] + _kk[1524] + _kk[1555] + _kk[1536] + _kk[973] + _kk[1537]
+                + _kk[1482] + _kk[1483] - 0.0875 * _kk[1333] + _kk[974] + _kk[1556]
+                + _kk[986] + _kk[1525] + _kk[1538] + 0.0875 * _kk[1355] + _kk[1557])
+            + (_kk[1484] + _kk[1526] + _kk[1485] + _kk[1527] + _kk[1528] + _kk[1486]
+                + _kk[1487] + _kk[1539] + _kk[1529] - 0.0875 * _kk[1207] + _kk[1488]
+                + _kk[1540]));
+    _kk[1559] = -(_kk[1548] * _kk[694]) - _kk[687] * _kk[999]
+        + (_kk[1558] + _kk[675] * _kk[1478] + _kk[681] * _kk[1098] + _kk[1479] * _kk[685]
+            + _kk[690] * _kk[1049] + _kk[1099] * _kk[677] + _kk[1477] * _kk[679])
+        - _kk[674] * _kk[1492] - _kk[1544] * _kk[655] - _kk[698] * _kk[839]
+        - _kk[661] * _kk[1542] - _kk[684] * _kk[904] - _kk[668] * _kk[1490]
+        - _kk[1100] * _kk[666] - _kk[667] * _kk[1531] - _kk[665] * _kk[1546]
+        - _kk[1000] * _kk[689] - _kk[807] * _kk[657] - _kk[1547] * _kk[697];
+    _kk[1560] = 1.16115091 * base_vy * base_wx;
+    _kk[1561] = -(1.16115091 * base_vx * base_wy);
+    _kk[1562] = base_fz
+        - (_kk[1348] + _kk[1163] + _kk[1277] + _kk[1189] + _kk[1206] + _kk[1354]
+            + _kk[1560] + _kk[1332] + _kk[1167] + _kk[1561] + 11.3908904271 * _kk[31]);
+    _kk[1563] = -(_kk[712] * _kk[1546])
+        + (_kk[1562] + _kk[415] * _kk[1479] + _kk[596] * _kk[1098] + _kk[1477] * _kk[593]
+            + _kk[565] * _kk[1478] + _kk[410] * _kk[1049] + _kk[1099] * _kk[590])
+        - _kk[719] * _kk[1531] - _kk[710] * _kk[999] - _kk[731] * _kk[1548]
+        - _kk[708] * _kk[904] - _kk[839] * _kk[725] - _kk[1100] * _kk[718]
+        - _kk[807] * _kk[713] - _kk[1547] * _kk[736] - _kk[727] * _kk[1000]
+        - _kk[1490] * _kk[715] - _kk[707] * _kk[1492] - _kk[717] * _kk[1544]
+        - _kk[722] * _kk[1542] - _kk[734] * _kk[1559];
+    _kk[1564] = (-(_kk[839] * _kk[543]) - _kk[1000] * _kk[556] + _kk[807] * _kk[176]
+        - _kk[154] * _kk[1100] - _kk[648] * _kk[1548] - _kk[268] * _kk[1546]
+        - _kk[134] * _kk[1544] - _kk[114] * _kk[1531]
+        + (_kk[257] * _kk[1479] - _kk[1098] * _kk[269] - _kk[254] * _kk[1478] + _kk[1551]
+            - _kk[1099] * _kk[262] - _kk[264] * _kk[1477] + _kk[119] * _kk[1049])
+        - _kk[706] * _kk[1559] - _kk[1490] * _kk[261] - _kk[248] * _kk[1492]
+        + _kk[546] * _kk[904] - _kk[1542] * _kk[553] - _kk[999] * _kk[548]
+        - _kk[1563] * _kk[739]) + (-(_kk[559] * _kk[1547]));
+    _kk[1565] = -(2.0 * _kk[153] * _kk[36]) - _kk[80] * _kk[151]
+        + 2.0 * _kk[2] * _kk[152];
+    _kk[1566] = 2.0 * _kk[132] * _kk[36] + _kk[133] * _kk[80] - 2.0 * _kk[2] * _kk[131];
+    _kk[1567] = 2.0 * _kk[111] * _kk[36] - 2.0 * _kk[113] * _kk[2] + _kk[80] * _kk[112];
+    _kk[1568] = -(_kk[1566] * _kk[436]) - _kk[1567] * _kk[164] + _kk[117]
+        - _kk[1565] * _kk[434];
+    _kk[1569] = 2.0 * _kk[267] * _kk[36] - 2.0 * _kk[2] * _kk[265] + _kk[266] * _kk[80];
+    _kk[1570] = 2.0 * _kk[246] * _kk[2] - _kk[247] * _kk[80] - 2.0 * _kk[245] * _kk[36];
+    _kk[1571] = _kk[80] * _kk[258] - 2.0 * _kk[2] * _kk[260] + 2.0 * _kk[259] * _kk[36];
+    _kk[1572] = _kk[255] - _kk[289] * _kk[1569] - _kk[1570] * _kk[319]
+        - _kk[1571] * _kk[492];
+    _kk[1573] = _kk[174] * _kk[500];
+    _kk[1574] = -(_kk[1573] * _kk[493]) + _kk[351] + _kk[352];
+    _kk[1575] = _kk[495] * _kk[1574];
+    _kk[1576] = -(_kk[524] * _kk[1574]) - _kk[500] * _kk[520];
+    _kk[1577] = _kk[529] * _kk[1576];
+    _kk[1578] = -(_kk[453] * _kk[473]) + _kk[333] + _kk[334];
+    _kk[1579] = _kk[478] * _kk[1578];
+    _kk[1580] = -(_kk[453] * _kk[465]) - _kk[470] * _kk[1579];
+    _kk[1581] = -(_kk[1570] * _kk[289]) - 0.0005426192213171667 * _kk[1569] + _kk[297]
+        - _kk[309] * _kk[1571];
+    _kk[1582] = _kk[174] * _kk[453];
+    _kk[1583] = -(_kk[1565] * _kk[164]) - _kk[130] * _kk[1566] - _kk[150] * _kk[1567];
+    _kk[1584] = -(_kk[514] * _kk[1571]) - _kk[309] * _kk[1569] - _kk[1570] * _kk[492];
+    _kk[1585] = -(_kk[130] * _kk[1567]) - 0.0005426192213171667 * _kk[1566]
+        - _kk[436] * _kk[1565] + _kk[437];
+    _kk[1586] = -(_kk[1570] * _kk[320]) - _kk[732] - _kk[445] * _kk[1571]
+        - _kk[285] * _kk[1567] - _kk[439] * _kk[1566] - _kk[305] * _kk[1569]
+        - _kk[435] * _kk[1565] - _kk[1572] * _kk[296] - _kk[1575] * _kk[508]
+        - _kk[1577] * _kk[539] - _kk[287] * _kk[1568] - _kk[1580] * _kk[489]
+        - _kk[1581] * _kk[311] - _kk[460] * _kk[1582] - _kk[279] * _kk[1583]
+        - _kk[310] * _kk[1584] - _kk[286] * _kk[1585] - _kk[479] * _kk[1578]
+        - _kk[500] * _kk[505];
+    _kk[1587] = _kk[1586] * _kk[541];
+    _kk[1588] = -(_kk[453] * _kk[583]) - _kk[1572] * _kk[563]
+        + (-(_kk[598] * _kk[1565]) - _kk[636] * _kk[1567] + _kk[695]
+            - _kk[1571] * _kk[620] - _kk[1566] * _kk[591] - _kk[1570] * _kk[566]
+            - _kk[594] * _kk[1569]) - _kk[589] * _kk[1568] - _kk[638] * _kk[1587]
+        - _kk[1581] * _kk[567] - _kk[1584] * _kk[568] - _kk[582] * _kk[1580]
+        - _kk[1573] * _kk[624] - _kk[1585] * _kk[587] - _kk[588] * _kk[1583]
+        - _kk[1574] * _kk[633] - _kk[577] * _kk[1578] - _kk[632] * _kk[1577];
+    _kk[1589] = _kk[646] * _kk[1588];
+    _kk[1590] = -(_kk[453] * _kk[684]) - _kk[668] * _kk[1584] - _kk[1583] * _kk[667]
+        - _kk[1575] * _kk[659] - _kk[1587] * _kk[692] - _kk[651] * _kk[1579]
+        - _kk[1572] * _kk[674] - _kk[500] * _kk[657] - _kk[1581] * _kk[665]
+        - _kk[661] * _kk[1576] - _kk[1585] * _kk[655]
+        + (-(_kk[1570] * _kk[675]) - _kk[1566] * _kk[677] - _kk[681] * _kk[1565]
+            - _kk[690] * _kk[1567] - _kk[679] * _kk[1569] - _kk[1571] * _kk[685])
+        - _kk[693] * _kk[1589] - _kk[1580] * _kk[689] - _kk[666] * _kk[1568];
+    _kk[1591] = -(_kk[1575] * _kk[714]) - _kk[719] * _kk[1583] - _kk[731] * _kk[1588]
+        - _kk[1572] * _kk[707] - _kk[709] * _kk[1579] - _kk[717] * _kk[1585]
+        - _kk[1587] * _kk[729] - _kk[734] * _kk[1590] - _kk[718] * _kk[1568]
+        - _kk[721] * _kk[1577] - _kk[1581] * _kk[712] - _kk[453] * _kk[708]
+        - _kk[715] * _kk[1584] - _kk[727] * _kk[1580]
+        + (-(_kk[1566] * _kk[590]) - _kk[1569] * _kk[593] - _kk[596] * _kk[1565]
+            - _kk[1570] * _kk[565] - _kk[410] * _kk[1567] - _kk[415] * _kk[1571])
+        - _kk[500] * _kk[713];
+    _kk[1592] = _kk[738] * _kk[1591];
+    _kk[1593] = (-(_kk[1578] * _kk[548]) - _kk[1589] * _kk[647] - _kk[1580] * _kk[556]
+        - _kk[134] * _kk[1585] - _kk[1572] * _kk[248] - _kk[1584] * _kk[261]
+        - _kk[706] * _kk[1590] - _kk[1575] * _kk[542] - _kk[735] * _kk[1592]
+        - _kk[552] * _kk[1577] - _kk[154] * _kk[1568] - _kk[1581] * _kk[268]
+        + _kk[500] * _kk[176]
+        + (_kk[1570] * _kk[254] - _kk[257] * _kk[1571] - _kk[119] * _kk[1567]
+            + _kk[264] * _kk[1569] + _kk[1566] * _kk[262] + _kk[269] * _kk[1565])
+        + _kk[546] * _kk[453] - _kk[1583] * _kk[114]) + (-(_kk[1587] * _kk[558]));
+    _kk[1594] = _kk[741] * _kk[1593];
+    _kk[1595] = _kk[705] * _kk[1590];
+    _kk[1596] = _kk[1580] * _kk[488];
+    _kk[1597] = 1.0
+        / ((-(_kk[1565] * _kk[1568]) - _kk[1589] * _kk[1588] - _kk[1592] * _kk[1591]
+            - _kk[1594] * _kk[1593] - _kk[1570] * _kk[1572] - _kk[1595] * _kk[1590]
+            - _kk[1567] * _kk[1583] - _kk[1580] * _kk[1596] - _kk[453] * _kk[1582]
+            - _kk[1587] * _kk[1586] - _kk[1578] * _kk[1579] - _kk[1575] * _kk[1574]
+            + (2.50000279 - _kk[1566] * _kk[437] - _kk[1570] * _kk[255]
+                - _kk[117] * _kk[1565] - _kk[297] * _kk[1569]) - _kk[1581] * _kk[1569]
+            - _kk[1571] * _kk[1584] - _kk[500] * _kk[1573])
+            + (-(_kk[1577] * _kk[1576]) - _kk[1566] * _kk[1585]));
+    _kk[1598] = 1.16115091 * base_vz * base_wy;
+    _kk[1599] = -(1.16115091 * base_vy * base_wz);
+    _kk[1600] = base_fx
+        - ((_kk[1515] + _kk[1431] + 22.7817808542 * _kk[36] + _kk[1499] + _kk[1499]
+            + _kk[1499] + _kk[1499] + _kk[1503] + _kk[1377] + _kk[1507] + _kk[1139]
+            + _kk[1508] + _kk[1516] + _kk[1598] + _kk[1500] + _kk[1334])
+            + (_kk[1599] + _kk[1504] + _kk[1517] + _kk[1378] + _kk[1501] + _kk[1143]
+                + _kk[1502] + _kk[1509] + _kk[1335] + _kk[1505] + _kk[1432]));
+    _kk[1601] = _kk[1597]
+        * ((-(_kk[1582] * _kk[904]) - _kk[1100] * _kk[1565] - _kk[1548] * _kk[1589]
+            - _kk[1577] * _kk[1542] - _kk[1490] * _kk[1571] - _kk[999] * _kk[1579]
+            - _kk[1566] * _kk[1544] - _kk[1570] * _kk[1492] - _kk[1546] * _kk[1569]
+            - _kk[807] * _kk[1573] - _kk[1563] * _kk[1592]
+            + (_kk[1600] + _kk[1098] * _kk[117] + _kk[1099] * _kk[437]
+                + _kk[297] * _kk[1477] + _kk[255] * _kk[1478]) - _kk[1595] * _kk[1559]
+            - _kk[1567] * _kk[1531] - _kk[1587] * _kk[1547] - _kk[1594] * _kk[1564])
+            + (-(_kk[1000] * _kk[1596]) - _kk[1575] * _kk[839]));
+    _kk[1602] = _kk[741] * _kk[1564] - _kk[1601] * _kk[1594];
+    _kk[1603] = -(_kk[1601] * _kk[1592]) + _kk[1563] * _kk[738] - _kk[1602] * _kk[739];
+    _kk[1604] = -(_kk[734] * _kk[1603]) + _kk[705] * _kk[1559] - _kk[1602] * _kk[706]
+        - _kk[1601] * _kk[1595];
+    _kk[1605] = -(_kk[1601] * _kk[1589]) - _kk[731] * _kk[1603] - _kk[1602] * _kk[648]
+        + _kk[646] * _kk[1548] - _kk[1604] * _kk[694];
+    _kk[1606] = -(_kk[1602] * _kk[559]) - _kk[1604] * _kk[697] - _kk[1605] * _kk[639]
+        - _kk[1603] * _kk[736] + _kk[1547] * _kk[541] - _kk[1587] * _kk[1601];
+    _kk[1607] = -_kk[1098];
+    _kk[1608] = -(_kk[1604] * _kk[666]) - _kk[1605] * _kk[589] - _kk[1601] * _kk[1565]
+        - _kk[1606] * _kk[287] - _kk[1603] * _kk[718] + _kk[1607] - _kk[154] * _kk[1602];
+    _kk[1609] = -_kk[1479];
+    _kk[1610] = -(_kk[1605] * _kk[568]) - _kk[310] * _kk[1606] - _kk[1601] * _kk[1571]
+        - _kk[1602] * _kk[261] - _kk[715] * _kk[1603] + _kk[1609] - _kk[668] * _kk[1604];
+    _kk[1611] = -_kk[1049];
+    _kk[1612] = _kk[1611] - _kk[1605] * _kk[588] - _kk[279] * _kk[1606]
+        - _kk[1602] * _kk[114] - _kk[719] * _kk[1603] - _kk[1601] * _kk[1567]
+        - _kk[1604] * _kk[667];
+    _kk[1613] = -_kk[1099];
+    _kk[1614] = -(_kk[717] * _kk[1603]) - _kk[1602] * _kk[134] - _kk[1604] * _kk[655]
+        - _kk[286] * _kk[1606] + _kk[1613] - _kk[1601] * _kk[1566]
+        - _kk[1605] * _kk[587];
+    _kk[1615] = _kk[658] + _kk[515] + _kk[521] + _kk[522];
+    _kk[1616] = -(_kk[1601] * _kk[1577]) + _kk[529] * _kk[1542] - _kk[540] * _kk[1606]
+        - _kk[1602] * _kk[553] - _kk[1605] * _kk[645] - _kk[1604] * _kk[661]
+        - _kk[722] * _kk[1603];
+    _kk[1617] = -(_kk[1605] * _kk[633]) - _kk[1603] * _kk[725] + _kk[495] * _kk[839]
+        - _kk[1602] * _kk[543] - _kk[509] * _kk[1606] - _kk[698] * _kk[1604]
+        - _kk[524] * _kk[1616] - _kk[1575] * _kk[1601];
+    _kk[1618] = 0.0001647932655248012 + 4.5093845e-5 + _kk[484] + _kk[487] + _kk[338];
+    _kk[1619] = -(_kk[727] * _kk[1603]) - _kk[1604] * _kk[689] - _kk[1601] * _kk[1596]
+        - _kk[1606] * _kk[489] + _kk[1000] * _kk[488] - _kk[1602] * _kk[556]
+        - _kk[582] * _kk[1605];
+    _kk[1620] = 0.0001647932655248012 + 4.5093845e-5 + _kk[526] + _kk[528] + _kk[356];
+    _kk[1621] = -_kk[1478];
+    _kk[1622] = -(_kk[1570] * _kk[1601]) - _kk[1602] * _kk[248] - _kk[1604] * _kk[674]
+        - _kk[707] * _kk[1603] - _kk[1606] * _kk[296] - _kk[563] * _kk[1605] + _kk[1621];
+    _kk[1623] = -_kk[1477];
+    _kk[1624] = -(_kk[1606] * _kk[311]) - _kk[1605] * _kk[567] - _kk[712] * _kk[1603]
+        - _kk[1602] * _kk[268] - _kk[665] * _kk[1604] + _kk[1623]
+        - _kk[1601] * _kk[1569];
+    _kk[1625] = _kk[478] * _kk[999] - _kk[687] * _kk[1604] - _kk[1619] * _kk[485]
+        - _kk[710] * _kk[1603] - _kk[1605] * _kk[577] - _kk[1602] * _kk[548]
+        - _kk[479] * _kk[1606] - _kk[1601] * _kk[1579];
+    _kk[1626] = _kk[649] + _kk[467] + _kk[468] + _kk[469];
+    _kk[1627] = -(_kk[1603] * _kk[713]) - _kk[1604] * _kk[657] - _kk[1605] * _kk[628]
+        - _kk[494] * _kk[1617] - _kk[520] * _kk[1616] + _kk[1602] * _kk[176]
+        - _kk[1606] * _kk[505] + _kk[174] * _kk[807] - _kk[1601] * _kk[1573];
+    _kk[1628] = -(_kk[708] * _kk[1603]) - _kk[1619] * _kk[465] - _kk[1601] * _kk[1582]
+        - _kk[473] * _kk[1625] - _kk[490] * _kk[1606] - _kk[684] * _kk[1604]
+        - _kk[1605] * _kk[583] + _kk[174] * _kk[904] + _kk[1602] * _kk[546];
+    _kk[1629] = _kk[447] + _kk[452] + _kk[481];
+    _kk[1630] = _kk[496] + _kk[499] + _kk[406] + _kk[507];
+    _kk[1631] = _kk[534] + _kk[536] + _kk[538];
+    _kk[1632] = _kk[472] + _kk[394] + _kk[475] + _kk[476];
+    _kk[1633] = _kk[1489] - _kk[1624] * _kk[309] - _kk[415] * _kk[1603]
+        - _kk[492] * _kk[1622] - _kk[514] * _kk[1610] - _kk[1602] * _kk[257]
+        - _kk[1604] * _kk[685] - _kk[445] * _kk[1606] - _kk[1605] * _kk[620];
+    _kk[1634] = -(_kk[690] * _kk[1604]) - _kk[150] * _kk[1612] - _kk[130] * _kk[1614]
+        - _kk[1605] * _kk[636] - _kk[285] * _kk[1606] - _kk[410] * _kk[1603] + _kk[1530]
+        - _kk[1602] * _kk[119] - _kk[1608] * _kk[164];
+    _kk[1635] = _kk[578] + _kk[579] + _kk[580];
+    _kk[1636] = -(0.0005426192213171667 * _kk[1628]) - _kk[1625] * _kk[456]
+        - _kk[1601] * _kk[453] - _kk[1604] * _kk[650] - _kk[1605] * _kk[572]
+        - _kk[1619] * _kk[464] - _kk[571] * _kk[1603] - _kk[460] * _kk[1606]
+        + _kk[1602] * _kk[455] + _kk[904];
+    _kk[1637] = _kk[570] + _kk[573] + _kk[575];
+    _kk[1638] = _kk[467] + _kk[468] + _kk[469];
+    _kk[1639] = -(_kk[335] * _kk[1601]) - _kk[471] * _kk[1625] + _kk[1602] * _kk[474]
+        - _kk[574] * _kk[1603] + (tau_HL_HFE + _kk[998]) - _kk[1636] * _kk[473]
+        - _kk[1605] * _kk[1637] - _kk[1619] * _kk[1638] - _kk[1628] * _kk[456]
+        - _kk[1632] * _kk[1606] - _kk[1604] * _kk[1626];
+    _kk[1640] = -(_kk[451] * _kk[1602]) - _kk[1605] * _kk[1635] - _kk[1636] * _kk[465]
+        - _kk[1603] * _kk[337] - _kk[1628] * _kk[464] - _kk[1618] * _kk[1604]
+        - _kk[1619] * (0.0001647932655248012 + 4.5093845e-5 + _kk[484] + _kk[487])
+        - _kk[1629] * _kk[1606] - _kk[1639] * _kk[485] + (tau_HL_HAA + _kk[987])
+        - _kk[1625] * _kk[1638];
+    _kk[1641] = -(_kk[1601] * _kk[297]) + _kk[1602] * _kk[264] - _kk[309] * _kk[1610]
+        - 0.0005426192213171667 * _kk[1624] - _kk[289] * _kk[1622] - _kk[305] * _kk[1606]
+        - _kk[1603] * _kk[593] - _kk[1604] * _kk[679] + _kk[1545] - _kk[594] * _kk[1605];
+    _kk[1642] = _kk[622] + _kk[625] + _kk[631];
+    _kk[1643] = _kk[807] - _kk[1601] * _kk[500] - _kk[1605] * _kk[624]
+        + _kk[1602] * _kk[173] - _kk[623] * _kk[1603] - _kk[1617] * _kk[493]
+        - _kk[1616] * _kk[519] - 0.0005426192213171667 * _kk[1627] - _kk[504] * _kk[1606]
+        - _kk[1604] * _kk[656];
+    _kk[1644] = _kk[515] + _kk[521] + _kk[522];
+    _kk[1645] = _kk[627] + _kk[600] + _kk[629];
+    _kk[1646] = -(_kk[1615] * _kk[1604]) + _kk[498] * _kk[1602] - _kk[353] * _kk[1601]
+        - _kk[493] * _kk[1627] - _kk[1644] * _kk[1616] - _kk[1605] * _kk[1645]
+        - _kk[494] * _kk[1643] - _kk[506] * _kk[1617] + (tau_FR_HFE + _kk[838])
+        - _kk[1630] * _kk[1606] - _kk[1603] * _kk[626];
+    _kk[1647] = -(_kk[1605] * _kk[1642]) - _kk[1604] * _kk[1620] - _kk[1603] * _kk[355]
+        - _kk[520] * _kk[1643] - _kk[524] * _kk[1646] - _kk[1644] * _kk[1617]
+        + (tau_FR_HAA + _kk[1541]) - _kk[1631] * _kk[1606]
+        - (0.0001647932655248012 + 4.5093845e-5 + _kk[526] + _kk[528]) * _kk[1616]
+        - _kk[1602] * _kk[533] - _kk[519] * _kk[1627];
+    _kk[1648] = _kk[1491] - _kk[1605] * _kk[566] - _kk[319] * _kk[1622]
+        - _kk[1624] * _kk[289] - _kk[320] * _kk[1606] - _kk[675] * _kk[1604]
+        - _kk[1603] * _kk[565] - _kk[255] * _kk[1601] + _kk[1602] * _kk[254]
+        - _kk[492] * _kk[1610];
+    _kk[1649] = -(_kk[1604] * _kk[677]) - 0.0005426192213171667 * _kk[1614]
+        - _kk[1601] * _kk[437] - _kk[1605] * _kk[591] - _kk[1603] * _kk[590] + _kk[1543]
+        + _kk[1602] * _kk[262] - _kk[439] * _kk[1606] - _kk[1608] * _kk[436]
+        - _kk[130] * _kk[1612];
+    _kk[1650] = _kk[1602] * _kk[269] - _kk[1601] * _kk[117] - _kk[436] * _kk[1614]
+        - _kk[1606] * _kk[435] - _kk[1608] * _kk[434] + _kk[1097] - _kk[681] * _kk[1604]
+        - _kk[596] * _kk[1603] - _kk[1612] * _kk[164] - _kk[1605] * _kk[598];
+    _kk[1651] = (-(_kk[1629] * _kk[1619]) + _kk[1520] - _kk[1630] * _kk[1617]
+        - _kk[433] * _kk[1606] - _kk[320] * _kk[1622] - _kk[1631] * _kk[1616]
+        - _kk[285] * _kk[1612] - _kk[504] * _kk[1627] - _kk[1608] * _kk[435]
+        - _kk[445] * _kk[1610] - _kk[1632] * _kk[1625] - _kk[1624] * _kk[305]
+        - _kk[1602] * _kk[550] + _kk[1601] * _kk[732] - _kk[460] * _kk[1628]
+        - _kk[1604] * _kk[683]) + (-(_kk[439] * _kk[1614]) - _kk[1605] * _kk[617])
+        - _kk[310] * _kk[1633] - _kk[279] * _kk[1634] - _kk[1640] * _kk[489]
+        - _kk[1641] * _kk[311] - _kk[1647] * _kk[540] - _kk[1648] * _kk[296]
+        - _kk[1643] * _kk[505] - _kk[286] * _kk[1649] - _kk[490] * _kk[1636]
+        - _kk[509] * _kk[1646] - _kk[1650] * _kk[287] - _kk[1639] * _kk[479];
+    _kk[1652] = -(_kk[1651] * _kk[639]) - _kk[582] * _kk[1640]
+        + ((-(_kk[617] * _kk[1606]) + _kk[1465] - _kk[1628] * _kk[572]
+            - _kk[624] * _kk[1627] - _kk[1605] * _kk[644] - _kk[673] * _kk[1604]
+            - _kk[1619] * _kk[1635] - _kk[1642] * _kk[1616] + _kk[550] * _kk[1603]
+            - _kk[591] * _kk[1614] - _kk[636] * _kk[1612] - _kk[1645] * _kk[1617]
+            - _kk[1601] * _kk[695] - _kk[1624] * _kk[594] - _kk[1637] * _kk[1625]
+            - _kk[620] * _kk[1610]) + (-(_kk[566] * _kk[1622]) - _kk[598] * _kk[1608]))
+        - _kk[588] * _kk[1634] - _kk[633] * _kk[1646] - _kk[1641] * _kk[567]
+        - _kk[568] * _kk[1633] - _kk[1648] * _kk[563] - _kk[1650] * _kk[589]
+        - _kk[1636] * _kk[583] - _kk[628] * _kk[1643] - _kk[1639] * _kk[577]
+        - _kk[1647] * _kk[645] - _kk[1649] * _kk[587];
+    _kk[1653] = (-(_kk[681] * _kk[1608]) - _kk[685] * _kk[1610] - _kk[690] * _kk[1612]
+        - _kk[677] * _kk[1614] - _kk[1605] * _kk[673] - _kk[1615] * _kk[1617] + _kk[1558]
+        - _kk[1618] * _kk[1619] - _kk[1616] * _kk[1620] - _kk[1604] * _kk[703]
+        - _kk[675] * _kk[1622] - _kk[1624] * _kk[679] - _kk[1603] * _kk[732]
+        + _kk[1602] * _kk[695] - _kk[1625] * _kk[1626] - _kk[1627] * _kk[656])
+        + (-(_kk[1628] * _kk[650]) - _kk[1606] * _kk[683]) - _kk[694] * _kk[1652]
+        - _kk[1636] * _kk[684] - _kk[665] * _kk[1641] - _kk[1634] * _kk[667]
+        - _kk[657] * _kk[1643] - _kk[1651] * _kk[697] - _kk[666] * _kk[1650]
+        - _kk[698] * _kk[1646] - _kk[1647] * _kk[661] - _kk[1648] * _kk[674]
+        - _kk[687] * _kk[1639] - _kk[1640] * _kk[689] - _kk[668] * _kk[1633]
+        - _kk[1649] * _kk[655];
+    _kk[1654] = -(_kk[1647] * _kk[722]) - _kk[1636] * _kk[708]
+        + (-(_kk[410] * _kk[1612]) - 2.50000279 * _kk[1603] - _kk[1604] * _kk[732]
+            - _kk[596] * _kk[1608] - _kk[1617] * _kk[626] - _kk[571] * _kk[1628]
+            - _kk[590] * _kk[1614] + _kk[1562] - _kk[623] * _kk[1627]
+            - _kk[1624] * _kk[593] - _kk[565] * _kk[1622] - _kk[1619] * _kk[337]
+            - _kk[574] * _kk[1625] - _kk[1616] * _kk[355] - _kk[415] * _kk[1610]
+            + _kk[550] * _kk[1605]) - _kk[1648] * _kk[707] - _kk[718] * _kk[1650]
+        - _kk[727] * _kk[1640] - _kk[717] * _kk[1649] - _kk[712] * _kk[1641]
+        - _kk[1651] * _kk[736] - _kk[731] * _kk[1652] - _kk[719] * _kk[1634]
+        - _kk[725] * _kk[1646] - _kk[710] * _kk[1639] - _kk[715] * _kk[1633]
+        - _kk[1643] * _kk[713] - _kk[734] * _kk[1653];
+    _kk[1655] = (-(_kk[648] * _kk[1652]) + _kk[1643] * _kk[176] - _kk[1634] * _kk[114]
+        - _kk[268] * _kk[1641] + _kk[546] * _kk[1636] - _kk[1648] * _kk[248]
+        - _kk[1653] * _kk[706] - _kk[1640] * _kk[556] - _kk[1633] * _kk[261]
+        - _kk[1651] * _kk[559] - _kk[1649] * _kk[134] - _kk[154] * _kk[1650]
+        - _kk[739] * _kk[1654] - _kk[1647] * _kk[553]
+        + (-(_kk[1616] * _kk[533]) - _kk[451] * _kk[1619] + _kk[1624] * _kk[264]
+            + _kk[1608] * _kk[269] + _kk[254] * _kk[1622] + _kk[1628] * _kk[455]
+            - 2.50000279 * _kk[1602] + _kk[498] * _kk[1617] + _kk[1604] * _kk[695]
+            + _kk[474] * _kk[1625] + _kk[1551] + _kk[262] * _kk[1614]
+            - _kk[257] * _kk[1610] - _kk[550] * _kk[1606] - _kk[119] * _kk[1612]
+            + _kk[173] * _kk[1627]) - _kk[1639] * _kk[548]) + (-(_kk[543] * _kk[1646]));
+    _kk[1656] = (-(_kk[1595] * _kk[1653]) - _kk[1570] * _kk[1648] - _kk[1592] * _kk[1654]
+        + (-(_kk[437] * _kk[1614]) - _kk[453] * _kk[1628] + _kk[1600]
+            - _kk[335] * _kk[1625] - _kk[1624] * _kk[297] - _kk[353] * _kk[1617]
+            - _kk[1605] * _kk[695] - _kk[1608] * _kk[117] - 2.50000279 * _kk[1601]
+            + _kk[1606] * _kk[732] - _kk[255] * _kk[1622] - _kk[500] * _kk[1627])
+        - _kk[1566] * _kk[1649] - _kk[1594] * _kk[1655] - _kk[1640] * _kk[1596]
+        - _kk[1575] * _kk[1646] - _kk[1647] * _kk[1577] - _kk[1650] * _kk[1565]
+        - _kk[1639] * _kk[1579] - _kk[1641] * _kk[1569] - _kk[1567] * _kk[1634]
+        - _kk[1589] * _kk[1652] - _kk[1651] * _kk[1587] - _kk[1636] * _kk[1582])
+        + (-(_kk[1571] * _kk[1633]) - _kk[1573] * _kk[1643]);
+    _kk[1657] = _kk[1597] * _kk[1656];
+    _kk[1658] = -(_kk[1657] * _kk[1594]) + _kk[741] * _kk[1655];
+    _kk[1659] = _kk[1602] + _kk[1658];
+    _kk[1660] = _kk[738] * _kk[1654] - _kk[1657] * _kk[1592] - _kk[1658] * _kk[739];
+    _kk[1661] = _kk[705] * _kk[1653] - _kk[1658] * _kk[706] - _kk[734] * _kk[1660]
+        - _kk[1657] * _kk[1595];
+    _kk[1662] = -(_kk[731] * _kk[1660]) - _kk[1657] * _kk[1589] + _kk[646] * _kk[1652]
+        - _kk[648] * _kk[1658] - _kk[694] * _kk[1661];
+    _kk[1663] = _kk[1662] + _kk[1605];
+    _kk[1664] = _kk[1660] + _kk[1603];
+    _kk[1665] = _kk[1604] + _kk[1661];
+    _kk[1666] = _kk[1657] + _kk[1601];
+    _kk[1667] = -(_kk[1587] * _kk[1657]) - _kk[559] * _kk[1658] - _kk[1660] * _kk[736]
+        + _kk[1651] * _kk[541] - _kk[1662] * _kk[639] - _kk[697] * _kk[1661];
+    _kk[1668] = _kk[1606] + _kk[1667];
+    _kk[1669] = -(_kk[114] * _kk[1659]) - _kk[1663] * _kk[588] + _kk[1611] + _kk[1604]
+        - _kk[719] * _kk[1664] - _kk[1665] * _kk[667] - _kk[1567] * _kk[1666]
+        - _kk[279] * _kk[1668] + _kk[1661];
+    _kk[1670] = -_kk[1011] - _kk[1663] * _kk[8] + _kk[1668] * _kk[9];
+    _kk[1671] = _kk[76] + _kk[16] * _kk[1669] - _kk[15] * _kk[1670];
+    _kk[1672] = -(3.9595442777388946e-8 * _kk[1671]);
+    _kk[1673] = _kk[16] * _kk[1670] + _kk[15] * _kk[1669] + _kk[1016];
+    _kk[1674] = _kk[1671] * _kk[21] + _kk[1041] + _kk[22] * _kk[1673];
+    _kk[1675] = 3.3497340042275575e-5 * _kk[1674];
+    _kk[1676] = 19.62 * _kk[28];
+    _kk[1677] = _kk[1602] + _kk[1658] + 0.1946 * _kk[1668] + _kk[1676];
+    _kk[1678] = -(_kk[8] * _kk[1677]);
+    _kk[1679] = 0.1946 * _kk[1663];
+    _kk[1680] = -(0.0875 * _kk[1665]);
+    _kk[1681] = 9.81 * _kk[31];
+    _kk[1682] = -(_kk[1679] + _kk[1680]) + _kk[1681] + _kk[1660] + _kk[1603];
+    _kk[1683] = _kk[1682] * _kk[9];
+    _kk[1684] = _kk[1678] + _kk[1057] + 0.014 * _kk[1669] + _kk[1683];
+    _kk[1685] = _kk[16] * _kk[1684];
+    _kk[1686] = -(0.0875 * _kk[1668]);
+    _kk[1687] = _kk[1657] + _kk[1601] + _kk[1686] - 0.014 * _kk[1670] + _kk[769];
+    _kk[1688] = _kk[15] * _kk[1687];
+    _kk[1689] = _kk[1027] + _kk[1685] + 0.03745 * _kk[1671] + _kk[1688];
+    _kk[1690] = -(_kk[1668] * _kk[287]);
+    _kk[1691] = _kk[1668] * _kk[8];
+    _kk[1692] = -(_kk[1663] * _kk[589]);
+    _kk[1693] = -(_kk[154] * _kk[1659]);
+    _kk[1694] = -(_kk[1565] * _kk[1666]);
+    _kk[1695] = -(_kk[1665] * _kk[666]);
+    _kk[1696] = _kk[1663] * _kk[9];
+    _kk[1697] = -(_kk[718] * _kk[1664]);
+    _kk[1698] = _kk[1690] + _kk[1691] + _kk[1692] + _kk[1693] + _kk[1031] + _kk[1607]
+        + _kk[1694] + _kk[1695] + _kk[1696] + _kk[1697];
+    _kk[1699] = _kk[16] * _kk[1687];
+    _kk[1700] = -(_kk[15] * _kk[1684]);
+    _kk[1701] = -(0.16 * _kk[1698] + 0.03745 * _kk[1673]) + _kk[1699] + _kk[1034]
+        + _kk[1700];
+    _kk[1702] = -(_kk[1689] * _kk[21]) + _kk[1701] * _kk[22] + _kk[1044];
+    _kk[1703] = -(0.0038482516772413 * _kk[1702]);
+    _kk[1704] = 0.0013320948074879001 * _kk[1698];
+    _kk[1705] = 0.0002730308797879413 * _kk[1673];
+    _kk[1706] = _kk[1701] * _kk[21] + _kk[1037] + _kk[1689] * _kk[22];
+    _kk[1707] = -(_kk[1673] * _kk[21]) + _kk[1671] * _kk[22] + _kk[1018];
+    _kk[1708] = 0.03763607 * _kk[1706] + 0.0002972952667644 * _kk[1707] + _kk[1080]
+        + _kk[1082];
+    _kk[1709] = _kk[1708] * _kk[21];
+    _kk[1710] = (_kk[1690] + _kk[1691] - _kk[134] * _kk[1659] + _kk[1692] + _kk[1693]
+        + _kk[1031] + _kk[1607] - _kk[1566] * _kk[1666] - _kk[1665] * _kk[655]
+        - _kk[1663] * _kk[587] + _kk[1694] + _kk[1695] - _kk[717] * _kk[1664] + _kk[1613]
+        + _kk[1696] - _kk[1668] * _kk[286]) + (_kk[1697]);
+    _kk[1711] = _kk[1076] - 0.0002972952667644 * _kk[1674] + 0.03763607 * _kk[1702]
+        - 0.0038482516772413 * _kk[1710] + _kk[1077];
+    _kk[1712] = _kk[22] * _kk[1711];
+    _kk[1713] = _kk[1709] + _kk[1712];
+    _kk[1714] = -(0.16 * _kk[1713]);
+    _kk[1715] = 0.0005426192213171667 * _kk[1710];
+    _kk[1716] = _kk[1699] + _kk[1034] + _kk[1700];
+    _kk[1717] = -(0.01169101578415 * _kk[1716]);
+    _kk[1718] = _kk[1027] + _kk[1685] + _kk[1688];
+    _kk[1719] = -(2.0453744565e-6 * _kk[1718]);
+    _kk[1720] = -tau_FL_HFE
+        + ((_kk[75] + _kk[1672] + _kk[1675] + _kk[1703] + _kk[1704] + _kk[1052]
+            + _kk[1705] + _kk[1054] + _kk[1714] + _kk[1063] + _kk[1715] + _kk[1066]
+            + _kk[1068] + _kk[1717] + _kk[1719] + _kk[1093]) + (_kk[1095]));
+    _kk[1721] = -(_kk[1663] * _kk[330]) + _kk[1668] * _kk[331] - _kk[843];
+    _kk[1722] = _kk[1640] * _kk[488] - _kk[689] * _kk[1661] - _kk[582] * _kk[1662]
+        - _kk[1658] * _kk[556] - _kk[1667] * _kk[489] - _kk[1657] * _kk[1596]
+        - _kk[727] * _kk[1660];
+    _kk[1723] = _kk[1722] + _kk[1604] + _kk[1619] + _kk[1661];
+    _kk[1724] = -(_kk[1721] * _kk[321]) + _kk[847] + _kk[322] * _kk[1723];
+    _kk[1725] = _kk[850] + _kk[1723] * _kk[321] + _kk[322] * _kk[1721];
+    _kk[1726] = -(_kk[1725] * _kk[323]) + _kk[913] + _kk[1724] * _kk[324];
+    _kk[1727] = 0.0038482516772413 * _kk[1726];
+    _kk[1728] = _kk[1602] + _kk[1658] - 0.1946 * _kk[1668] + _kk[1676];
+    _kk[1729] = _kk[1728] * _kk[331];
+    _kk[1730] = -(0.1946 * _kk[1663]);
+    _kk[1731] = _kk[1681] - (_kk[1730] + _kk[1680]) + _kk[1660] + _kk[1603];
+    _kk[1732] = _kk[1731] * _kk[330];
+    _kk[1733] = _kk[949] + _kk[1729] + _kk[1732];
+    _kk[1734] = 0.14853845 * _kk[1733];
+    _kk[1735] = _kk[949] + 0.16 * _kk[1724] + _kk[1729] + _kk[1732];
+    _kk[1736] = 0.03763607 * _kk[1735];
+    _kk[1737] = 0.01169101578415 * _kk[1724] + _kk[978] + 2.0453744565e-6 * _kk[1725]
+        + 0.01169101578415 * _kk[1721] + _kk[1157] + _kk[1727] + _kk[1734] + _kk[1734]
+        + _kk[1736] + _kk[1158] + _kk[1159] + _kk[1161] + _kk[980];
+    _kk[1738] = _kk[1737] * _kk[330];
+    _kk[1739] = _kk[1682] * _kk[8];
+    _kk[1740] = _kk[9] * _kk[1677];
+    _kk[1741] = _kk[1739] + 0.16 * _kk[1671] + _kk[1740] + _kk[1025];
+    _kk[1742] = 0.03763607 * _kk[1741];
+    _kk[1743] = 0.0038482516772413 * _kk[1707];
+    _kk[1744] = _kk[1739] + _kk[1740] + _kk[1025];
+    _kk[1745] = 0.14853845 * _kk[1744];
+    _kk[1746] = _kk[1342] + _kk[1343] + _kk[1148] + 0.01169101578415 * _kk[1671]
+        + _kk[1344] - 0.01169101578415 * _kk[1670] + _kk[1346]
+        + 2.0453744565e-6 * _kk[1673] + _kk[1149] + _kk[1742] + _kk[1743] + _kk[1745]
+        + _kk[1745];
+    _kk[1747] = _kk[8] * _kk[1746];
+    _kk[1748] = _kk[1731] * _kk[331];
+    _kk[1749] = -(_kk[1728] * _kk[330]);
+    _kk[1750] = _kk[881] + _kk[1748] + _kk[1749] + 0.014 * _kk[1723];
+    _kk[1751] = -(_kk[1750] * _kk[321]);
+    _kk[1752] = _kk[1668] * _kk[330];
+    _kk[1753] = -(_kk[1657] * _kk[1579]) + _kk[1639] * _kk[478] - _kk[1662] * _kk[577]
+        - _kk[1658] * _kk[548] - _kk[687] * _kk[1661] - _kk[479] * _kk[1667]
+        - _kk[1722] * _kk[485] - _kk[710] * _kk[1660];
+    _kk[1754] = _kk[1663] * _kk[331];
+    _kk[1755] = _kk[1752] + _kk[884] + _kk[1753] + _kk[1625] + _kk[1754];
+    _kk[1756] = _kk[1657] + _kk[1601] + _kk[1686] - 0.014 * _kk[1721] + _kk[769];
+    _kk[1757] = _kk[1756] * _kk[322];
+    _kk[1758] = _kk[1751] - (0.03745 * _kk[1725] + 0.16 * _kk[1755]) + _kk[1757]
+        + _kk[886];
+    _kk[1759] = _kk[322] * _kk[1750];
+    _kk[1760] = _kk[1756] * _kk[321];
+    _kk[1761] = _kk[1759] + _kk[889] + 0.03745 * _kk[1724] + _kk[1760];
+    _kk[1762] = _kk[1758] * _kk[324] - _kk[1761] * _kk[323] + _kk[877];
+    _kk[1763] = -(_kk[1662] * _kk[583]) - _kk[490] * _kk[1667] + _kk[174] * _kk[1636]
+        - _kk[684] * _kk[1661] - _kk[1657] * _kk[1582] + _kk[546] * _kk[1658]
+        - _kk[1722] * _kk[465] - _kk[1753] * _kk[473] - _kk[708] * _kk[1660] + _kk[1752]
+        + _kk[1628] + _kk[884] + _kk[1753] + _kk[1625] + _kk[1754];
+    _kk[1764] = _kk[1725] * _kk[324] + _kk[1724] * _kk[323] + _kk[853];
+    _kk[1765] = _kk[905] + _kk[907] + 0.03763607 * _kk[1762]
+        - 0.0038482516772413 * _kk[1763] - 0.0002972952667644 * _kk[1764];
+    _kk[1766] = -(_kk[1765] * _kk[323]);
+    _kk[1767] = _kk[1758] * _kk[323] + _kk[324] * _kk[1761] + _kk[910];
+    _kk[1768] = 0.03763607 * _kk[1767] + _kk[912] + 0.0002972952667644 * _kk[1726]
+        + _kk[915];
+    _kk[1769] = _kk[1768] * _kk[324];
+    _kk[1770] = _kk[1759] + _kk[889] + _kk[1760];
+    _kk[1771] = _kk[1766] + _kk[1769] - 2.0453744565e-6 * _kk[1755] + _kk[920]
+        + 0.14853845 * _kk[1770] + 0.0028754860404785 * _kk[1724] + _kk[923];
+    _kk[1772] = _kk[322] * _kk[1771];
+    _kk[1773] = _kk[324] * _kk[1765];
+    _kk[1774] = _kk[1768] * _kk[323];
+    _kk[1775] = _kk[1751] + _kk[1757] + _kk[886];
+    _kk[1776] = -(0.01169101578415 * _kk[1755]) + _kk[1773] + _kk[1774]
+        - 0.0028754860404785 * _kk[1725] + _kk[929] + _kk[931] + 0.14853845 * _kk[1775];
+    _kk[1777] = -(_kk[1776] * _kk[321]);
+    _kk[1778] = _kk[881] + _kk[1748] + _kk[1749];
+    _kk[1779] = _kk[1752] + _kk[884] + _kk[1754];
+    _kk[1780] = 0.0014853845 * _kk[1723] + _kk[1772] + _kk[1777] + 0.14853845 * _kk[1778]
+        - 0.01169101578415 * _kk[1779] + _kk[1164] + _kk[1165];
+    _kk[1781] = _kk[1780] * _kk[331];
+    _kk[1782] = -(_kk[1663] * _kk[171]) + _kk[1668] * _kk[172] - _kk[764];
+    _kk[1783] = -(_kk[1657] * _kk[1577]) - _kk[1662] * _kk[645] - _kk[722] * _kk[1660]
+        - _kk[1658] * _kk[553] - _kk[540] * _kk[1667] - _kk[661] * _kk[1661]
+        + _kk[529] * _kk[1647];
+    _kk[1784] = _kk[1783] + _kk[1604] + _kk[1616] + _kk[1661];
+    _kk[1785] = -(_kk[166] * _kk[1782]) + _kk[167] * _kk[1784] + _kk[784];
+    _kk[1786] = 0.0875 * _kk[1665];
+    _kk[1787] = _kk[1681] + _kk[1660] + _kk[1603] - (_kk[1679] + _kk[1786]);
+    _kk[1788] = _kk[171] * _kk[1787];
+    _kk[1789] = _kk[172] * _kk[1677];
+    _kk[1790] = _kk[1788] + _kk[1172] + 0.16 * _kk[1785] + _kk[1789];
+    _kk[1791] = 0.03763607 * _kk[1790];
+    _kk[1792] = _kk[167] * _kk[1782] + _kk[166] * _kk[1784] + _kk[766];
+    _kk[1793] = _kk[821] + _kk[169] * _kk[1785] - _kk[168] * _kk[1792];
+    _kk[1794] = 0.0038482516772413 * _kk[1793];
+    _kk[1795] = _kk[1788] + _kk[1172] + _kk[1789];
+    _kk[1796] = 0.14853845 * _kk[1795];
+    _kk[1797] = _kk[1169] + 0.01169101578415 * _kk[1785] + _kk[1791] + _kk[1794]
+        + _kk[1177] - 0.01169101578415 * _kk[1782] + _kk[1178] + _kk[1180] + _kk[1181]
+        + _kk[1796] + _kk[1796] + _kk[1185] - 2.0453744565e-6 * _kk[1792];
+    _kk[1798] = _kk[1797] * _kk[171];
+    _kk[1799] = _kk[1668] * _kk[177];
+    _kk[1800] = _kk[1663] * _kk[178];
+    _kk[1801] = _kk[1278] + _kk[1799] + _kk[1800];
+    _kk[1802] = -(_kk[1728] * _kk[177]);
+    _kk[1803] = _kk[1604] - _kk[668] * _kk[1665] - _kk[1571] * _kk[1666]
+        - _kk[1663] * _kk[568] - _kk[261] * _kk[1659] + _kk[1609] - _kk[715] * _kk[1664]
+        - _kk[1668] * _kk[310] + _kk[1661];
+    _kk[1804] = _kk[1681] + _kk[1660] + _kk[1603] - (_kk[1786] + _kk[1730]);
+    _kk[1805] = _kk[1804] * _kk[178];
+    _kk[1806] = _kk[1802] - 0.014 * _kk[1803] + _kk[1805] + _kk[1287];
+    _kk[1807] = _kk[1806] * _kk[187];
+    _kk[1808] = -(_kk[1663] * _kk[177]) - _kk[1245] + _kk[1668] * _kk[178];
+    _kk[1809] = _kk[187] * _kk[1803] + _kk[1253] - _kk[1808] * _kk[186];
+    _kk[1810] = 0.0875 * _kk[1668];
+    _kk[1811] = 0.014 * _kk[1808] + _kk[1810] + _kk[1657] + _kk[1601] + _kk[769];
+    _kk[1812] = _kk[1811] * _kk[186];
+    _kk[1813] = _kk[1807] - 0.03745 * _kk[1809] + _kk[1812] + _kk[1282];
+    _kk[1814] = -(_kk[1806] * _kk[186]);
+    _kk[1815] = _kk[1803] * _kk[186] + _kk[1808] * _kk[187] + _kk[1243];
+    _kk[1816] = -(_kk[1668] * _kk[296]);
+    _kk[1817] = -(_kk[248] * _kk[1659]);
+    _kk[1818] = -(_kk[1665] * _kk[674]);
+    _kk[1819] = -(_kk[1570] * _kk[1666]);
+    _kk[1820] = -(_kk[563] * _kk[1663]);
+    _kk[1821] = -(_kk[707] * _kk[1664]);
+    _kk[1822] = _kk[1278] + _kk[1816] + _kk[1799] + _kk[1817] + _kk[1818] + _kk[1819]
+        + _kk[1820] + _kk[1800] + _kk[1821] + _kk[1621];
+    _kk[1823] = _kk[1811] * _kk[187];
+    _kk[1824] = _kk[1306] + _kk[1814] - (-(0.03745 * _kk[1815]) + 0.16 * _kk[1822])
+        + _kk[1823];
+    _kk[1825] = _kk[1315] + _kk[196] * _kk[1813] + _kk[195] * _kk[1824];
+    _kk[1826] = _kk[1260] - _kk[195] * _kk[1815] + _kk[1809] * _kk[196];
+    _kk[1827] = 0.03763607 * _kk[1825] + _kk[1313] - 0.0002972952667644 * _kk[1826]
+        + _kk[1314];
+    _kk[1828] = _kk[195] * _kk[1827];
+    _kk[1829] = _kk[1295] + _kk[1815] * _kk[196] + _kk[195] * _kk[1809];
+    _kk[1830] = (-(_kk[1668] * _kk[311]) + _kk[1278] + _kk[1816] + _kk[1799]
+        - _kk[268] * _kk[1659] + _kk[1817] + _kk[1818] - _kk[712] * _kk[1664] + _kk[1819]
+        + _kk[1820] + _kk[1800] - _kk[1665] * _kk[665] + _kk[1623] - _kk[1663] * _kk[567]
+        + _kk[1821] - _kk[1569] * _kk[1666]) + (_kk[1621]);
+    _kk[1831] = _kk[1303] - _kk[195] * _kk[1813] + _kk[196] * _kk[1824];
+    _kk[1832] = 0.0002972952667644 * _kk[1829] + _kk[1294]
+        - 0.0038482516772413 * _kk[1830] + _kk[1300] + 0.03763607 * _kk[1831];
+    _kk[1833] = _kk[196] * _kk[1832];
+    _kk[1834] = _kk[1306] + _kk[1814] + _kk[1823];
+    _kk[1835] = _kk[1322] + _kk[1828] + 0.0028754860404785 * _kk[1815] + _kk[1324]
+        + _kk[1833] - 0.01169101578415 * _kk[1822] + 0.14853845 * _kk[1834];
+    _kk[1836] = -(_kk[1835] * _kk[186]);
+    _kk[1837] = _kk[1807] + _kk[1812] + _kk[1282];
+    _kk[1838] = -(_kk[195] * _kk[1832]);
+    _kk[1839] = _kk[196] * _kk[1827];
+    _kk[1840] = _kk[1293] + 2.0453744565e-6 * _kk[1822] - 0.0028754860404785 * _kk[1809]
+        + _kk[1312] + 0.14853845 * _kk[1837] + _kk[1838] + _kk[1839];
+    _kk[1841] = _kk[187] * _kk[1840];
+    _kk[1842] = _kk[1802] + _kk[1805] + _kk[1287];
+    _kk[1843] = -(0.01169101578415 * _kk[1801]) + _kk[1836] + _kk[1841] + _kk[1321]
+        + 0.14853845 * _kk[1842] + _kk[1330] - 0.0014853845 * _kk[1803];
+    _kk[1844] = _kk[1843] * _kk[178];
+    _kk[1845] = _kk[1691] + _kk[1031] + _kk[1696];
+    _kk[1846] = _kk[22] * _kk[1708];
+    _kk[1847] = -(_kk[1711] * _kk[21]);
+    _kk[1848] = 0.14853845 * _kk[1718] + _kk[1134] + _kk[1846] + _kk[1847]
+        + 0.0028754860404785 * _kk[1671] - 2.0453744565e-6 * _kk[1698] + _kk[1136];
+    _kk[1849] = _kk[16] * _kk[1848];
+    _kk[1850] = _kk[1678] + _kk[1057] + _kk[1683];
+    _kk[1851] = 0.14853845 * _kk[1716] - 0.01169101578415 * _kk[1698] + _kk[1709]
+        + _kk[1140] + _kk[1712] - 0.0028754860404785 * _kk[1673] + _kk[1141];
+    _kk[1852] = -(_kk[15] * _kk[1851]);
+    _kk[1853] = 0.01169101578415 * _kk[1845] + _kk[1849] + 0.14853845 * _kk[1850]
+        + _kk[1351] + _kk[1352] + _kk[1852] + 0.0014853845 * _kk[1669];
+    _kk[1854] = _kk[1853] * _kk[9];
+    _kk[1855] = _kk[495] * _kk[1646] - _kk[509] * _kk[1667] - _kk[1658] * _kk[543]
+        - _kk[1662] * _kk[633] - _kk[698] * _kk[1661] - _kk[1783] * _kk[524]
+        - _kk[1575] * _kk[1657] - _kk[1660] * _kk[725];
+    _kk[1856] = _kk[1668] * _kk[171];
+    _kk[1857] = _kk[1663] * _kk[172];
+    _kk[1858] = _kk[768] + _kk[1855] + _kk[1856] + _kk[1617] + _kk[1857];
+    _kk[1859] = -(_kk[1677] * _kk[171]);
+    _kk[1860] = _kk[172] * _kk[1787];
+    _kk[1861] = -(0.014 * _kk[1784]) + _kk[747] + _kk[1859] + _kk[1860];
+    _kk[1862] = -(_kk[1861] * _kk[166]);
+    _kk[1863] = _kk[1810] + _kk[1657] + _kk[1601] + 0.014 * _kk[1782] + _kk[769];
+    _kk[1864] = _kk[167] * _kk[1863];
+    _kk[1865] = _kk[760] - (-(0.03745 * _kk[1792]) + 0.16 * _kk[1858]) + _kk[1862]
+        + _kk[1864];
+    _kk[1866] = _kk[166] * _kk[1863];
+    _kk[1867] = _kk[1861] * _kk[167];
+    _kk[1868] = _kk[782] + _kk[1866] - 0.03745 * _kk[1785] + _kk[1867];
+    _kk[1869] = _kk[1865] * _kk[168] + _kk[826] + _kk[169] * _kk[1868];
+    _kk[1870] = -(0.0002972952667644 * _kk[1793]) + _kk[824] + _kk[825]
+        + 0.03763607 * _kk[1869];
+    _kk[1871] = _kk[1870] * _kk[169];
+    _kk[1872] = _kk[780] - _kk[168] * _kk[1868] + _kk[1865] * _kk[169];
+    _kk[1873] = _kk[768] + _kk[1855] + _kk[1856] + _kk[1617] + _kk[1857] + _kk[1627]
+        + (-(_kk[1657] * _kk[1573]) - _kk[505] * _kk[1667] - _kk[494] * _kk[1855]
+            - _kk[1662] * _kk[628] + _kk[1658] * _kk[176] + _kk[174] * _kk[1643]
+            - _kk[1660] * _kk[713] - _kk[657] * _kk[1661] - _kk[1783] * _kk[520]);
+    _kk[1874] = _kk[1792] * _kk[169] + _kk[168] * _kk[1785] + _kk[800];
+    _kk[1875] = _kk[830] + 0.03763607 * _kk[1872] + _kk[831]
+        - 0.0038482516772413 * _kk[1873] + 0.0002972952667644 * _kk[1874];
+    _kk[1876] = -(_kk[168] * _kk[1875]);
+    _kk[1877] = _kk[782] + _kk[1866] + _kk[1867];
+    _kk[1878] = _kk[1871] + _kk[1876] + _kk[1194] + 2.0453744565e-6 * _kk[1858]
+        + _kk[1195] - 0.0028754860404785 * _kk[1785] + 0.14853845 * _kk[1877];
+    _kk[1879] = _kk[167] * _kk[1878];
+    _kk[1880] = _kk[747] + _kk[1859] + _kk[1860];
+    _kk[1881] = _kk[168] * _kk[1870];
+    _kk[1882] = _kk[760] + _kk[1862] + _kk[1864];
+    _kk[1883] = _kk[1875] * _kk[169];
+    _kk[1884] = _kk[1881] + 0.0028754860404785 * _kk[1792] + 0.14853845 * _kk[1882]
+        + _kk[1198] + _kk[1883] - 0.01169101578415 * _kk[1858] + _kk[1199];
+    _kk[1885] = -(_kk[1884] * _kk[166]);
+    _kk[1886] = _kk[768] + _kk[1856] + _kk[1857];
+    _kk[1887] = _kk[1879] + 0.14853845 * _kk[1880] + _kk[1885] + _kk[1202] + _kk[1204]
+        + 0.01169101578415 * _kk[1886] - 0.0014853845 * _kk[1784];
+    _kk[1888] = _kk[1887] * _kk[172];
+    _kk[1889] = 0.0038482516772413 * _kk[1826];
+    _kk[1890] = _kk[1804] * _kk[177];
+    _kk[1891] = _kk[1728] * _kk[178];
+    _kk[1892] = _kk[1251] + _kk[1890] + _kk[1891] + 0.16 * _kk[1809];
+    _kk[1893] = 0.03763607 * _kk[1892];
+    _kk[1894] = _kk[1251] + _kk[1890] + _kk[1891];
+    _kk[1895] = 0.14853845 * _kk[1894];
+    _kk[1896] = _kk[1230] + _kk[1889] + _kk[1893] + _kk[1242] + _kk[1895] + _kk[1895]
+        + 0.01169101578415 * _kk[1808] + _kk[1249] + 0.01169101578415 * _kk[1809]
+        + _kk[1268] + _kk[1271] - 2.0453744565e-6 * _kk[1815] + _kk[1273];
+    _kk[1897] = _kk[1896] * _kk[177];
+    _kk[1898] = _kk[1738] + _kk[1747] + _kk[1781] + _kk[1798]
+        + 1.16115091 * (_kk[1681] + _kk[1660] + _kk[1603]) + _kk[1844] + _kk[1854]
+        + _kk[1560] + _kk[1888] + _kk[1561] + _kk[1897] - base_fz;
+    _kk[1899] = 2.0 * _kk[78] * _kk[1898];
+    _kk[1900] = _kk[1657] + _kk[1601] + _kk[1686] + _kk[769];
+    _kk[1901] = 0.14853845 * _kk[1900];
+    _kk[1902] = _kk[16] * _kk[1851];
+    _kk[1903] = _kk[1771] * _kk[321];
+    _kk[1904] = -(0.0014853845 * _kk[1721]);
+    _kk[1905] = _kk[1835] * _kk[187];
+    _kk[1906] = _kk[186] * _kk[1840];
+    _kk[1907] = 0.0014853845 * _kk[1782];
+    _kk[1908] = _kk[1810] + _kk[1657] + _kk[1601] + _kk[769];
+    _kk[1909] = 0.14853845 * _kk[1908];
+    _kk[1910] = _kk[1884] * _kk[167];
+    _kk[1911] = _kk[166] * _kk[1878];
+    _kk[1912] = _kk[15] * _kk[1848];
+    _kk[1913] = -(0.0014853845 * _kk[1670]);
+    _kk[1914] = _kk[322] * _kk[1776];
+    _kk[1915] = 0.0014853845 * _kk[1808];
+    _kk[1916] = (_kk[1515] + _kk[1901] + _kk[1901]
+        + 1.16115091 * (_kk[1657] + _kk[1601] + _kk[769]) + _kk[1902] + _kk[1903]
+        + _kk[1507] + _kk[1904] + _kk[1598] + _kk[1905] + _kk[1500] + _kk[1906]
+        + _kk[1599] + _kk[1907] + _kk[1909] + _kk[1909])
+        + (_kk[1504] + _kk[1517] + _kk[1910] + _kk[1501] + _kk[1911] + _kk[1912]
+            + _kk[1913] + _kk[1509] + _kk[1914] + _kk[1505] + _kk[1915]) - base_fx;
+    _kk[1917] = _kk[1916] * _kk[80];
+    _kk[1918] = _kk[1773] + _kk[1774];
+    _kk[1919] = (_kk[989] + 0.0002730308797879413 * _kk[1725]
+        - 7.02001578415e-5 * _kk[1723] + 0.0013320948074879001 * _kk[1755] + _kk[1390]
+        + _kk[876] - 0.01169101578415 * _kk[1775] - 2.0453744565e-6 * _kk[1770]
+        + _kk[1391] + _kk[897] + 0.001332094779323094 * _kk[1779]
+        - 0.0038482516772413 * _kk[1762] + 0.0005426192213171667 * _kk[1763] + _kk[900]
+        + _kk[1392] + 3.3497340042275575e-5 * _kk[1764])
+        + (-(3.9595442777388946e-8 * _kk[1724]) + _kk[1393] - 0.16 * _kk[1918]
+            - 0.01169101578415 * _kk[1778] + _kk[993] + _kk[994] + _kk[995] + _kk[903]);
+    _kk[1920] = _kk[1361] - 0.0002972952667644 * _kk[1869] + _kk[1362]
+        + 0.0038482516772413 * _kk[1790] + _kk[1363] + 0.0005446477058047093 * _kk[1793]
+        + _kk[1365];
+    _kk[1921] = _kk[1367] - 3.3497340042275575e-5 * _kk[1873]
+        + 5.03848448754259e-6 * _kk[1874] + 0.0002972952667644 * _kk[1872] + _kk[1368]
+        + _kk[1369] + _kk[1370];
+    _kk[1922] = _kk[1359] + _kk[1360] + 0.01169101578415 * _kk[1795]
+        + 0.16 * (_kk[1791] + _kk[1794] + _kk[1178] + _kk[1180])
+        - 0.0028754860404785 * _kk[1877] - 1.609852873477455e-7 * _kk[1792]
+        + _kk[1920] * _kk[169] + _kk[168] * _kk[1921] - 3.9595442777388946e-8 * _kk[1858]
+        - 0.03745 * (_kk[1871] + _kk[1876]) + _kk[1372] + _kk[1373]
+        + 0.0013868999621022783 * _kk[1785];
+    _kk[1923] = 0.0014853845 * _kk[1908];
+    _kk[1924] = _kk[1881] + _kk[1883];
+    _kk[1925] = -(_kk[168] * _kk[1920]) + _kk[1921] * _kk[169] + _kk[1381]
+        - 0.0002730308797879413 * _kk[1858] + _kk[1382] - 2.0453744565e-6 * _kk[1795]
+        + _kk[1383] + 0.0028754860404785 * _kk[1882] + 0.03745 * _kk[1924] + _kk[1384]
+        + 8.590521094399053e-5 * _kk[1792] - 1.609852873477455e-7 * _kk[1785];
+    _kk[1926] = -(0.01169101578415 * _kk[1795]) - _kk[166] * _kk[1922] + _kk[1375]
+        + _kk[1376] + 0.014 * (_kk[1910] + _kk[1911]) + 0.001346088624323094 * _kk[1782]
+        + _kk[1923] + _kk[1380] + _kk[1388] + _kk[167] * _kk[1925];
+    _kk[1927] = -(_kk[1853] * _kk[8]);
+    _kk[1928] = _kk[9] * _kk[1746];
+    _kk[1929] = (_kk[809] + _kk[1434] - 3.9595442777388946e-8 * _kk[1785] + _kk[795]
+        + _kk[799] + _kk[1437] + _kk[812] - 0.0038482516772413 * _kk[1872]
+        + 2.0453744565e-6 * _kk[1877] + 0.01169101578415 * _kk[1880]
+        + 0.001332094779323094 * _kk[1886] - 0.0002730308797879413 * _kk[1792]
+        - 0.0001636201578415 * _kk[1784] + _kk[814] + _kk[804]
+        + 0.0013320948074879001 * _kk[1858])
+        + (_kk[1438] + _kk[806] + _kk[819] - 0.01169101578415 * _kk[1882]
+            - 3.3497340042275575e-5 * _kk[1874] - 0.16 * _kk[1924] + _kk[1439]
+            + 0.0005426192213171667 * _kk[1873]);
+    _kk[1930] = (_kk[75] + _kk[1672] + _kk[1675] + _kk[1703] + _kk[1704] + _kk[1052]
+        + _kk[1705] + _kk[1054] + _kk[1209] + 0.0001636201578415 * _kk[1669] + _kk[1714]
+        + _kk[1210] + _kk[1063] + _kk[1715] + _kk[1066] + _kk[1068])
+        + (_kk[1717] + _kk[1719] + _kk[1211] + 0.001332094779323094 * _kk[1845]
+            + 0.01169101578415 * _kk[1850] + _kk[1093] + _kk[1095] + _kk[1213]);
+    _kk[1931] = _kk[1797] * _kk[172];
+    _kk[1932] = -(_kk[1887] * _kk[171]);
+    _kk[1933] = _kk[956] - 0.0002972952667644 * _kk[1762] + _kk[957] + _kk[958]
+        + 3.3497340042275575e-5 * _kk[1763] + 5.03848448754259e-6 * _kk[1764] + _kk[959];
+    _kk[1934] = _kk[946] + _kk[947] + _kk[948] + 0.0002972952667644 * _kk[1767]
+        + 0.0038482516772413 * _kk[1735] + 0.0005446477058047093 * _kk[1726] + _kk[953];
+    _kk[1935] = _kk[942] + 2.0453744565e-6 * _kk[1733] + 1.609852873477455e-7 * _kk[1724]
+        + _kk[943] - 0.0028754860404785 * _kk[1775] + 0.0002730308797879413 * _kk[1755]
+        + _kk[944] + _kk[1933] * _kk[324] + _kk[963] + 8.590521094399053e-5 * _kk[1725]
+        - 0.03745 * _kk[1918] - _kk[1934] * _kk[323];
+    _kk[1936] = -(0.0014853845 * _kk[1900]);
+    _kk[1937] = 0.01169101578415 * _kk[1733];
+    _kk[1938] = _kk[1934] * _kk[324] - 3.9595442777388946e-8 * _kk[1755] + _kk[975]
+        + 0.0028754860404785 * _kk[1770] + _kk[976]
+        + 0.16 * (_kk[978] + _kk[1727] + _kk[1736] + _kk[980])
+        + 1.609852873477455e-7 * _kk[1725] + _kk[1933] * _kk[323] + _kk[1937]
+        + 0.03745 * (_kk[1766] + _kk[1769]) + 0.0013868999621022783 * _kk[1724]
+        + _kk[982] + _kk[984];
+    _kk[1939] = _kk[322] * _kk[1935] - 0.014 * (_kk[1903] + _kk[1914]) + _kk[1936]
+        + 0.001346088624323094 * _kk[1721] - _kk[1938] * _kk[321] + _kk[1336] + _kk[1937]
+        + _kk[1338] + _kk[1339] + _kk[1340];
+    _kk[1940] = -(_kk[1843] * _kk[177]);
+    _kk[1941] = _kk[1896] * _kk[178];
+    _kk[1942] = _kk[1737] * _kk[331];
+    _kk[1943] = -(_kk[1780] * _kk[330]);
+    _kk[1944] = 0.01169101578415 * _kk[1894];
+    _kk[1945] = _kk[1410] - 3.3497340042275575e-5 * _kk[1830] + _kk[1411] + _kk[1413]
+        + _kk[1414] + 5.03848448754259e-6 * _kk[1829] + 0.0002972952667644 * _kk[1831];
+    _kk[1946] = 0.0038482516772413 * _kk[1892] + _kk[1397]
+        + 0.0005446477058047093 * _kk[1826] + _kk[1399] + _kk[1401] + _kk[1402]
+        - 0.0002972952667644 * _kk[1825];
+    _kk[1947] = _kk[1828] + _kk[1833];
+    _kk[1948] = 0.0028754860404785 * _kk[1834] + _kk[1422] + _kk[196] * _kk[1945]
+        + _kk[1423] - 1.609852873477455e-7 * _kk[1809] - _kk[195] * _kk[1946] + _kk[1425]
+        - 2.0453744565e-6 * _kk[1894] + _kk[1428] - 0.0002730308797879413 * _kk[1822]
+        + 0.03745 * _kk[1947] + 8.590521094399053e-5 * _kk[1815];
+    _kk[1949] = _kk[1944] + 0.16 * (_kk[1889] + _kk[1893] + _kk[1242] + _kk[1268])
+        - 3.9595442777388946e-8 * _kk[1822] - 1.609852873477455e-7 * _kk[1815]
+        - 0.0028754860404785 * _kk[1837] + _kk[1404] + _kk[1946] * _kk[196]
+        + 0.0013868999621022783 * _kk[1809] + _kk[1405] + _kk[1407]
+        + _kk[195] * _kk[1945] + _kk[1409] - 0.03745 * (_kk[1838] + _kk[1839]);
+    _kk[1950] = _kk[1944] + _kk[1418] + _kk[1419] + 0.014 * (_kk[1905] + _kk[1906])
+        + _kk[1421] + _kk[1430] + _kk[1948] * _kk[187] + _kk[1923] - _kk[186] * _kk[1949]
+        + 0.001346088624323094 * _kk[1808];
+    _kk[1951] = -(0.16 * _kk[1947]);
+    _kk[1952] = 0.0005426192213171667 * _kk[1830];
+    _kk[1953] = -(0.0038482516772413 * _kk[1831]);
+    _kk[1954] = 2.0453744565e-6 * _kk[1837];
+    _kk[1955] = -(3.3497340042275575e-5 * _kk[1829]);
+    _kk[1956] = -(0.01169101578415 * _kk[1834]);
+    _kk[1957] = -(0.0002730308797879413 * _kk[1815]);
+    _kk[1958] = 0.0013320948074879001 * _kk[1822];
+    _kk[1959] = -(3.9595442777388946e-8 * _kk[1809]);
+    _kk[1960] = (_kk[1442] + _kk[1444] + 7.02001578415e-5 * _kk[1803] + _kk[1951]
+        - 0.01169101578415 * _kk[1842] + _kk[1445] + _kk[1446] + _kk[1447] + _kk[1952]
+        + _kk[1953] + _kk[1450] + _kk[1452] + _kk[1954] + _kk[1453] + _kk[1454]
+        + 0.001332094779323094 * _kk[1801])
+        + (_kk[1955] + _kk[1457] + _kk[1956] + _kk[1460] + _kk[1957] + _kk[1958]
+            + _kk[1461] + _kk[1959]);
+    _kk[1961] = _kk[1121] + _kk[1122] + _kk[1123] + 0.0038482516772413 * _kk[1741]
+        + _kk[1125] + 0.0005446477058047093 * _kk[1707] + 0.0002972952667644 * _kk[1706];
+    _kk[1962] = 5.03848448754259e-6 * _kk[1674] + _kk[1115] + _kk[1116]
+        - 0.0002972952667644 * _kk[1702] + _kk[1118] + 3.3497340042275575e-5 * _kk[1710]
+        + _kk[1119];
+    _kk[1963] = 1.609852873477455e-7 * _kk[1673] + _kk[1146] + _kk[22] * _kk[1961]
+        - 3.9595442777388946e-8 * _kk[1698] + _kk[1151] + _kk[1152] + _kk[1153]
+        + 0.0013868999621022783 * _kk[1671] + 0.01169101578415 * _kk[1744]
+        + 0.0028754860404785 * _kk[1718] + 0.03745 * (_kk[1846] + _kk[1847])
+        + 0.16 * (_kk[1148] + _kk[1149] + _kk[1742] + _kk[1743]) + _kk[1962] * _kk[21];
+    _kk[1964] = _kk[1113] - 0.03745 * _kk[1713] + _kk[1114]
+        + 1.609852873477455e-7 * _kk[1671] + 0.0002730308797879413 * _kk[1698]
+        + _kk[1962] * _kk[22] - 0.0028754860404785 * _kk[1716]
+        + 2.0453744565e-6 * _kk[1744] + _kk[1127] - _kk[21] * _kk[1961] + _kk[1129]
+        + 8.590521094399053e-5 * _kk[1673];
+    _kk[1965] = _kk[1105] + _kk[1108] + _kk[1936] - _kk[15] * _kk[1963]
+        + 0.001346088624323094 * _kk[1670] + _kk[1964] * _kk[16] + _kk[1133]
+        - 0.014 * (_kk[1902] + _kk[1912]) - 0.01169101578415 * _kk[1744] + _kk[1145];
+    _kk[1966] = (_kk[1919] * _kk[330] + _kk[1494] + _kk[172] * _kk[1926] + _kk[1496]
+        + 0.1946 * (_kk[1927] + _kk[1928]) + _kk[1929] * _kk[171]
+        - 0.0875
+            * (_kk[1901] + _kk[1903] + _kk[1904] + _kk[1504] + _kk[1914] + _kk[1505])
+        + _kk[1930] * _kk[8] + 0.1946 * (_kk[1931] + _kk[1932]) + _kk[1506]
+        + _kk[1939] * _kk[331]
+        + 0.0875
+            * (_kk[1515] + _kk[1907] + _kk[1909] + _kk[1517] + _kk[1910] + _kk[1911])
+        - 0.1946 * (_kk[1940] + _kk[1941]) + _kk[1510]
+        + 0.0875
+            * (_kk[1507] + _kk[1905] + _kk[1906] + _kk[1909] + _kk[1509] + _kk[1915])
+        - 0.1946 * (_kk[1942] + _kk[1943]))
+        + (_kk[1950] * _kk[178] + 0.02476124 * _kk[1668] + _kk[1960] * _kk[177]
+            + _kk[1965] * _kk[9]
+            - 0.0875
+                * (_kk[1901] + _kk[1902] + _kk[1500] + _kk[1501] + _kk[1912]
+                    + _kk[1913])) - base_mz;
+    _kk[1967] = -tau_FL_KFE
+        + (_kk[1675] + _kk[1703] + _kk[1054] + _kk[1063] + _kk[1715] + _kk[1068]
+            + _kk[1095]);
+    _kk[1968] = -base_fy
+        + (1.16115091 * (_kk[1602] + _kk[1658] + _kk[1676]) + _kk[1931] + _kk[1942]
+            + _kk[1549] + _kk[1927] + _kk[1928] + _kk[1943] + _kk[1940] + _kk[1932]
+            + _kk[1550] + _kk[1941]);
+    _kk[1969] = 2.0 * _kk[77] * _kk[1968];
+    _kk[1970] = _kk[15] * _kk[1964];
+    _kk[1971] = _kk[16] * _kk[1963];
+    _kk[1972] = 0.0014853845 * _kk[1850];
+    _kk[1973] = 0.014 * (_kk[1849] + _kk[1852]);
+    _kk[1974] = 0.0001636201578415 * _kk[1845];
+    _kk[1975] = 4.5093845e-5 * _kk[1669];
+    _kk[1976] = -tau_FL_HAA
+        + (_kk[1523] + _kk[1970] + _kk[1971] + _kk[1972] + _kk[1524] + _kk[1973]
+            + _kk[1974] + _kk[1975] + _kk[1528] + _kk[1529]);
+    _kk[1977] = 4.0 * _kk[2] * _kk[36];
+    _kk[1978] = 2.0 * _kk[12] * _kk[31];
+    _kk[1979] = 4.0 * _kk[28] * _kk[28];
+    _kk[1980] = 4.0 * _kk[36] * _kk[36];
+    _kk[1981] = _kk[31] * _kk[31];
+    _kk[1982] = _kk[1979] + _kk[1980] + _kk[292] * _kk[278] + _kk[654] * _kk[663]
+        + _kk[586] * _kk[561] + _kk[1981];
+    _kk[1983] = 1.0
+        / (_kk[663] * _kk[663] + _kk[1979] + _kk[233] * _kk[233] + _kk[239] * _kk[239]
+            + _kk[1980] + _kk[561] * _kk[561] + _kk[228] * _kk[228] + _kk[292] * _kk[292]
+            + _kk[1981]);
+    _kk[1984] = _kk[1982] * _kk[1983];
+    _kk[1985] = 2.0 * _kk[28] * _kk[6];
+    _kk[1986] = _kk[240] * _kk[239] + _kk[1977] + _kk[561] * _kk[562] + _kk[1978]
+        + _kk[235] * _kk[228] + _kk[662] * _kk[663] + _kk[1985] + _kk[233] * _kk[231]
+        + _kk[292] * _kk[294];
+    _kk[1987] = _kk[294] * _kk[278] + _kk[1977] + _kk[1978] - _kk[1984] * _kk[1986]
+        + _kk[1985] + _kk[586] * _kk[562] + _kk[654] * _kk[662];
+    _kk[1988] = 4.0 * _kk[12] * _kk[78];
+    _kk[1989] = 2.0 * _kk[80] * _kk[2];
+    _kk[1990] = 2.0 * _kk[6] * _kk[77];
+    _kk[1991] = 2.0 * _kk[80] * _kk[36];
+    _kk[1992] = 2.0 * _kk[78] * _kk[31];
+    _kk[1993] = 4.0 * _kk[28] * _kk[77];
+    _kk[1994] = _kk[1991] + _kk[1992] + _kk[585] * _kk[561] + _kk[292] * _kk[277]
+        + _kk[1993] + _kk[653] * _kk[663];
+    _kk[1995] = _kk[1983] * _kk[1994];
+    _kk[1996] = _kk[1988] + _kk[1989] + _kk[585] * _kk[562] + _kk[1990]
+        - _kk[1995] * _kk[1986] + _kk[294] * _kk[277] + _kk[653] * _kk[662];
+    _kk[1997] = 4.0 * _kk[12] * _kk[12];
+    _kk[1998] = 4.0 * _kk[2] * _kk[2];
+    _kk[1999] = _kk[1983] * _kk[1986];
+    _kk[2000] = _kk[6] * _kk[6];
+    _kk[2001] = 1.0
+        / (_kk[1997] + _kk[1998] + _kk[294] * _kk[294] - _kk[1999] * _kk[1986]
+            + _kk[2000] + _kk[562] * _kk[562] + _kk[231] * _kk[231] + _kk[235] * _kk[235]
+            + _kk[662] * _kk[662] + _kk[240] * _kk[240]);
+    _kk[2002] = _kk[1996] * _kk[2001];
+    _kk[2003] = _kk[242] * _kk[233] + _kk[1991] + _kk[1992] + _kk[664] * _kk[663]
+        + _kk[237] * _kk[228] + _kk[239] * _kk[213] + _kk[1993] + _kk[292] * _kk[295]
+        + _kk[560] * _kk[561];
+    _kk[2004] = _kk[1983] * _kk[2003];
+    _kk[2005] = _kk[1988] + _kk[1989] + _kk[242] * _kk[231] + _kk[294] * _kk[295]
+        + _kk[1990] + _kk[560] * _kk[562] + _kk[240] * _kk[213] - _kk[2004] * _kk[1986]
+        + _kk[664] * _kk[662] + _kk[237] * _kk[235];
+    _kk[2006] = _kk[2005] * _kk[2001];
+    _kk[2007] = -(_kk[1984] * _kk[2003]) + _kk[1991] - _kk[1987] * _kk[2006] + _kk[1992]
+        + _kk[1993] + _kk[278] * _kk[295] + _kk[586] * _kk[560] + _kk[654] * _kk[664];
+    _kk[2008] = _kk[80] * _kk[80];
+    _kk[2009] = 4.0 * _kk[77] * _kk[77];
+    _kk[2010] = 4.0 * _kk[78] * _kk[78];
+    _kk[2011] = 1.0
+        / (_kk[237] * _kk[237] + _kk[213] * _kk[213] - _kk[2005] * _kk[2006] + _kk[2008]
+            + _kk[560] * _kk[560] + _kk[295] * _kk[295] + _kk[2009] + _kk[242] * _kk[242]
+            + _kk[2010] - _kk[2004] * _kk[2003] + _kk[664] * _kk[664]);
+    _kk[2012] = -(_kk[1995] * _kk[2003]) + _kk[2008] + _kk[585] * _kk[560] + _kk[2009]
+        - _kk[1996] * _kk[2006] + _kk[295] * _kk[277] + _kk[2010] + _kk[653] * _kk[664];
+    _kk[2013] = _kk[2011] * _kk[2012];
+    _kk[2014] = -(_kk[1987] * _kk[2002]) + _kk[99] * _kk[51] + _kk[1991]
+        + _kk[104] * _kk[96] + _kk[1992] + _kk[653] * _kk[654] + _kk[585] * _kk[586]
+        + _kk[1993] + _kk[107] * _kk[103] - _kk[2007] * _kk[2013] - _kk[1982] * _kk[1995]
+        + _kk[278] * _kk[277];
+    _kk[2015] = _kk[2011] * _kk[2007];
+    _kk[2016] = _kk[1987] * _kk[2001];
+    _kk[2017] = 1.0
+        / (_kk[1979] + _kk[1980] + _kk[654] * _kk[654] - _kk[1982] * _kk[1984]
+            + _kk[96] * _kk[96] + _kk[99] * _kk[99] - _kk[2015] * _kk[2007]
+            + _kk[278] * _kk[278] + _kk[586] * _kk[586] + _kk[107] * _kk[107]
+            - _kk[2016] * _kk[1987] + _kk[1981]);
+    _kk[2018] = _kk[2014] * _kk[2017];
+    _kk[2019] = 2.0 * _kk[28] * _kk[1968];
+    _kk[2020] = 7.02001578415e-5 * _kk[1801];
+    _kk[2021] = -(0.0014853845 * _kk[1842]);
+    _kk[2022] = _kk[1948] * _kk[186];
+    _kk[2023] = 4.5093845e-5 * _kk[1803];
+    _kk[2024] = -(0.014 * (_kk[1836] + _kk[1841]));
+    _kk[2025] = _kk[187] * _kk[1949];
+    _kk[2026] = -tau_HR_HAA
+        + (_kk[2020] + _kk[2021] + _kk[1482] + _kk[1483] + _kk[2022] + _kk[2023]
+            + _kk[1485] + _kk[1486] + _kk[2024] + _kk[2025]);
+    _kk[2027] = _kk[1747] + _kk[1854];
+    _kk[2028] = _kk[1738] + _kk[1781];
+    _kk[2029] = _kk[1798] + _kk[1888];
+    _kk[2030] = _kk[1844] + _kk[1897];
+    _kk[2031] = (_kk[172] * _kk[1929] + _kk[1102] + _kk[1919] * _kk[331]
+        - 0.1946 * _kk[2027] - _kk[171] * _kk[1926] - _kk[1950] * _kk[177]
+        + 0.1946 * _kk[2028] - 0.1946 * _kk[2029] + _kk[1357] + _kk[1960] * _kk[178]
+        + 0.1946 * _kk[2030] + 0.01938108 * _kk[1663] + _kk[1395] - _kk[1939] * _kk[330]
+        + _kk[1441] - _kk[1965] * _kk[8]) + (_kk[1930] * _kk[9]) - base_my;
+    _kk[2032] = -base_mx
+        + ((_kk[1532] + _kk[322] * _kk[1938] + _kk[166] * _kk[1925] + _kk[938] + _kk[940]
+            + _kk[1553] + _kk[1534] + 4.5093845e-5 * _kk[1723] + _kk[1523] + _kk[1970]
+            + _kk[1971] + _kk[1972] + 0.014 * (_kk[1772] + _kk[1777]) + _kk[2020]
+            + _kk[2021] + _kk[971])
+            + (0.0875 * _kk[2028] + _kk[1535] + _kk[1524] + _kk[1973] + _kk[1555]
+                + _kk[973] + _kk[1537] + 0.00578574 * _kk[1665]
+                - 0.0001636201578415 * _kk[1886] + _kk[1482] + _kk[1483] + _kk[1974]
+                + _kk[1975] + _kk[2022] - 0.0875 * _kk[2029] + 4.5093845e-5 * _kk[1784])
+            + (0.0875 * _kk[2027] + _kk[1556] - 7.02001578415e-5 * _kk[1779]
+                - 0.0014853845 * _kk[1880] + _kk[2023] + _kk[1557] + _kk[167] * _kk[1922]
+                + _kk[1485] - 0.014 * (_kk[1879] + _kk[1885]) + _kk[1528] + _kk[1486]
+                + _kk[2024] + 0.0014853845 * _kk[1778] + _kk[2025] + _kk[1529]
+                + _kk[1935] * _kk[321]) + (-(0.0875 * _kk[2030])));
+    _kk[2033] = _kk[1898] * _kk[31];
+    _kk[2034] = (_kk[1442] + _kk[1444] + _kk[1951] + _kk[1446] + _kk[1447] + _kk[1952]
+        + _kk[1953] + _kk[1954] + _kk[1453] + _kk[1454] + _kk[1955] + _kk[1457]
+        + _kk[1956] + _kk[1957] + _kk[1958] + _kk[1461]) + (_kk[1959]) - tau_HR_HFE;
+    _kk[2035] = 2.0 * _kk[1916] * _kk[36];
+    _kk[2036] = -tau_HR_KFE
+        + (_kk[1442] + _kk[1446] + _kk[1952] + _kk[1953] + _kk[1453] + _kk[1955]
+            + _kk[1461]);
+    _kk[2037] = _kk[292] * _kk[1966] + _kk[2019] + _kk[2032] * _kk[663]
+        + _kk[2031] * _kk[561] + _kk[2033] + _kk[233] * _kk[2034] + _kk[2026] * _kk[228]
+        + _kk[2035] + _kk[2036] * _kk[239];
+    _kk[2038] = 2.0 * _kk[12] * _kk[1898];
+    _kk[2039] = _kk[6] * _kk[1968];
+    _kk[2040] = 2.0 * _kk[1916] * _kk[2];
+    _kk[2041] = _kk[2034] * _kk[231] + _kk[240] * _kk[2036] + _kk[294] * _kk[1966]
+        + _kk[2038] + _kk[2026] * _kk[235] - _kk[1999] * _kk[2037] + _kk[2039]
+        + _kk[2031] * _kk[562] + _kk[2040] + _kk[2032] * _kk[662];
+    _kk[2042] = _kk[1899] + _kk[237] * _kk[2026] + _kk[2031] * _kk[560] + _kk[1917]
+        + _kk[1969] - _kk[2004] * _kk[2037] + _kk[1966] * _kk[295]
+        - _kk[2006] * _kk[2041] + _kk[664] * _kk[2032] + _kk[242] * _kk[2034]
+        + _kk[2036] * _kk[213];
+    _kk[2043] = _kk[2019] - _kk[2015] * _kk[2042] + _kk[1967] * _kk[96]
+        + _kk[1966] * _kk[278] - _kk[2037] * _kk[1984] + _kk[99] * _kk[1720] + _kk[2033]
+        + _kk[654] * _kk[2032] - _kk[2016] * _kk[2041] + _kk[586] * _kk[2031] + _kk[2035]
+        + _kk[107] * _kk[1976];
+    _kk[2044] = _kk[1977] + _kk[584] * _kk[561] + _kk[292] * _kk[274] + _kk[1978]
+        + _kk[652] * _kk[663] + _kk[1985];
+    _kk[2045] = _kk[1983] * _kk[2044];
+    _kk[2046] = _kk[1997] + _kk[1998] + _kk[584] * _kk[562] + _kk[2000]
+        - _kk[2045] * _kk[1986] + _kk[652] * _kk[662] + _kk[274] * _kk[294];
+    _kk[2047] = _kk[2046] * _kk[2001];
+    _kk[2048] = _kk[1988] + _kk[1989] - _kk[2046] * _kk[2006] + _kk[584] * _kk[560]
+        + _kk[1990] - _kk[2045] * _kk[2003] + _kk[664] * _kk[652] + _kk[274] * _kk[295];
+    _kk[2049] = _kk[2011] * _kk[2048];
+    _kk[2050] = _kk[1977] + _kk[654] * _kk[652] + _kk[586] * _kk[584]
+        - _kk[2015] * _kk[2048] + _kk[1978] + _kk[93] * _kk[99] + _kk[1985]
+        + _kk[274] * _kk[278] - _kk[2016] * _kk[2046] - _kk[1982] * _kk[2045]
+        + _kk[98] * _kk[96] + _kk[107] * _kk[106];
+    _kk[2051] = _kk[2050] * _kk[2017];
+    _kk[2052] = _kk[93] * _kk[1720] - _kk[2041] * _kk[2047] + _kk[2032] * _kk[652]
+        - _kk[2037] * _kk[2045] + _kk[106] * _kk[1976] - _kk[2042] * _kk[2049]
+        + _kk[2038] - _kk[2043] * _kk[2051] + _kk[98] * _kk[1967] + _kk[274] * _kk[1966]
+        + _kk[2039] + _kk[584] * _kk[2031] + _kk[2040];
+    _kk[2053] = -(_kk[2002] * _kk[2046]) + _kk[1988] + _kk[1989] + _kk[104] * _kk[98]
+        + _kk[585] * _kk[584] + _kk[653] * _kk[652] + _kk[1990] + _kk[274] * _kk[277]
+        - _kk[2048] * _kk[2013] - _kk[2051] * _kk[2014] + _kk[93] * _kk[51]
+        + _kk[106] * _kk[103] - _kk[2044] * _kk[1995];
+    _kk[2054] = 1.0
+        / (_kk[652] * _kk[652] + _kk[1997] - _kk[2049] * _kk[2048] + _kk[1998]
+            + _kk[93] * _kk[93] - _kk[2044] * _kk[2045] + _kk[2000] + _kk[584] * _kk[584]
+            + _kk[274] * _kk[274] + _kk[106] * _kk[106] - _kk[2050] * _kk[2051]
+            - _kk[2046] * _kk[2047] + _kk[98] * _kk[98]);
+    _kk[2055] = _kk[2053] * _kk[2054];
+    _kk[2056] = (_kk[51] * _kk[1720] + _kk[1899] + _kk[1917] + _kk[1966] * _kk[277]
+        + _kk[104] * _kk[1967] + _kk[1969] + _kk[103] * _kk[1976] - _kk[2018] * _kk[2043]
+        - _kk[2042] * _kk[2013] - _kk[2002] * _kk[2041] - _kk[2052] * _kk[2055]
+        + _kk[585] * _kk[2031] - _kk[2037] * _kk[1995] + _kk[653] * _kk[2032])
         * (1.0
-            / (-(_k758 * _k757) + _k756 * _k756 + _k748 + _k749 - _k779 * _k759
-                + _k145 * _k145 + _k755 * _k755 - _k760 * _k761 + _k791 * _k791 + _k750
-                - _k797 * _k793 + _k784 * _k784 + _k754 * _k754 - _k817 * _k813));
-    let _k820 = -(_k819 * _k817) + _k816 * _k818;
-    let _k821 = _k800 * _k796 - _k812 * _k820 - _k797 * _k819;
-    let _k822 = -(_k819 * _k761) - _k794 * _k821 - _k814 * _k820 + _k751 * _k747;
-    let _k823 = -(_k820 * _k815) - _k822 * _k744 - _k795 * _k821 - _k779 * _k819
-        + _k735 * _k743;
-    _out[0] = _k819;
-    _out[1] = _k820;
-    _out[2] = _k821;
-    _out[3] = _k822;
-    _out[4] = _k823;
-    _out[5] = -(_k731 * _k823) - _k777 * _k821 - _k819 * _k758 + _k671 * _k720
-        - _k822 * _k682 - _k805 * _k820;
+            / (-(_kk[1995] * _kk[1994]) + _kk[653] * _kk[653] + _kk[2008] + _kk[2009]
+                - _kk[2002] * _kk[1996] + _kk[51] * _kk[51] + _kk[277] * _kk[277]
+                - _kk[2012] * _kk[2013] + _kk[103] * _kk[103] + _kk[2010]
+                - _kk[2018] * _kk[2014] + _kk[104] * _kk[104] + _kk[585] * _kk[585]
+                - _kk[2055] * _kk[2053]));
+    _kk[2057] = -(_kk[2056] * _kk[2055]) + _kk[2052] * _kk[2054];
+    _kk[2058] = -(_kk[2018] * _kk[2056]) + _kk[2043] * _kk[2017] - _kk[2057] * _kk[2051];
+    _kk[2059] = -(_kk[2057] * _kk[2049]) + _kk[2042] * _kk[2011] - _kk[2056] * _kk[2013]
+        - _kk[2015] * _kk[2058];
+    _kk[2060] = _kk[2001] * _kk[2041] - _kk[2006] * _kk[2059] - _kk[2016] * _kk[2058]
+        - _kk[2002] * _kk[2056] - _kk[2057] * _kk[2047];
+    _out[0] = _kk[2056];
+    _out[1] = _kk[2057];
+    _out[2] = _kk[2058];
+    _out[3] = _kk[2059];
+    _out[4] = _kk[2060];
+    _out[5] = -(_kk[2056] * _kk[1995]) - _kk[1999] * _kk[2060] - _kk[2057] * _kk[2045]
+        + _kk[1983] * _kk[2037] - _kk[2004] * _kk[2059] - _kk[1984] * _kk[2058];
     commit(_out, out, "contact_forces")
 }
 
@@ -5706,6 +7626,11 @@ pub fn contact_forces(
 /// its normal component, the ground's normal being the world's `z`), in the order of the point
 /// contacts with the ground in [`CONTACTS`]: the contact holds without slipping while it stays below the
 /// friction coefficient and `f_n > 0`.
+///
+/// First levels (977 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `mu_FL_FOOT = sqrt([9397 ops]^2 + [968 ops]^2*[9362 ops]^2)/(-1/[657 ops]*([8 ops] + [141 ops] + [142 ops] + [10 ops] + [148 ops] + [7 more terms, 1982 ops])*(-[9395 ops] + [9252 ops]) - 1/[657 ops]*1/[967 ops]*([148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 ops] + [7 more terms, 1755 ops])*([7959 ops] + [8096 ops] + [8096 ops] - [8967 ops] + [8581 ops] + [9 more terms, 75769 ops]) + 1/[657 ops]*([7960 ops] + [7399 ops] - [8955 ops] - [9063 ops] + [7356 ops] + [7 more terms, 58180 ops]))`
+/// - `mu_HR_FOOT = sqrt([9416 ops]^2 + [9430 ops]^2)/(-1/[208 ops]*([8 ops] + [182 ops] + [182 ops] + [10 ops] + [181 ops] + [10 ops])*(-[9395 ops] + [9252 ops]) - (-[9399 ops] - [9395 ops] + [9143 ops])*([5 ops] + [5 ops] + [178 ops] + [176 ops] + [176 ops] + [6 ops])*1/[208 ops] + ([7960 ops] + [7356 ops] + [8419 ops] + [8095 ops] + [8096 ops] + [4 more terms, 32087 ops])*1/[208 ops] - 1/[208 ops]*(-[9418 ops] + [8935 ops] - [9407 ops] - [9395 ops] - [9399 ops])*([154 ops] + [8 ops] + [142 ops] + [10 ops] + [147 ops] + [4 more terms, 445 ops]) - 1/[208 ops]*(-[9395 ops] + [9029 ops] - [9407 ops] - [9399 ops])*([148 ops] + [10 ops] + [10 ops] + [142 ops] + [148 ops] + [4 more terms, 449 ops]) - 1/[208 ops]*1/[967 ops]*([7959 ops] + [8096 ops] + [8096 ops] - [8967 ops] + [8581 ops] + [9 more terms, 75769 ops])*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops]))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -5715,8 +7640,8 @@ pub fn contact_forces(
 /// - `w`: inputs, in the order of [`INPUTS`]
 ///
 /// # Errors
-/// As [`u_dot`], whose `u'` it is computed from ([`EvalError::Singular`] at a toggle position of
-/// the contact set's dependent speeds); [`EvalError::NonFinite`] when an output is NaN or infinite.
+/// [`EvalError::NonFinite`] when an output is NaN or infinite: at a toggle position of the
+/// contact set's dependent speeds, where `u'` is singular too.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn friction_cone_ratios(
@@ -5728,11 +7653,6 @@ pub fn friction_cone_ratios(
     out: &mut [f64; N_POINT_CONTACTS],
 ) -> Result<(), EvalError> {
     let mut _out = [0.0; N_POINT_CONTACTS];
-    let u_dot = &{
-        let mut accelerations = [0.0; NU];
-        self::u_dot(t, q, u, p, w, &mut accelerations)?;
-        accelerations
-    };
     let base_x = q[0];
     let base_y = q[1];
     let base_z = q[2];
@@ -5770,24 +7690,6 @@ pub fn friction_cone_ratios(
     let u_HR_HAA = u[15];
     let u_HR_HFE = u[16];
     let u_HR_KFE = u[17];
-    let base_vx_dot = u_dot[0];
-    let base_vy_dot = u_dot[1];
-    let base_vz_dot = u_dot[2];
-    let base_wx_dot = u_dot[3];
-    let base_wy_dot = u_dot[4];
-    let base_wz_dot = u_dot[5];
-    let u_FR_HAA_dot = u_dot[6];
-    let u_FR_HFE_dot = u_dot[7];
-    let u_FR_KFE_dot = u_dot[8];
-    let u_HL_HAA_dot = u_dot[9];
-    let u_HL_HFE_dot = u_dot[10];
-    let u_HL_KFE_dot = u_dot[11];
-    let u_FL_KFE_dot = u_dot[12];
-    let u_FL_HFE_dot = u_dot[13];
-    let u_FL_HAA_dot = u_dot[14];
-    let u_HR_HAA_dot = u_dot[15];
-    let u_HR_HFE_dot = u_dot[16];
-    let u_HR_KFE_dot = u_dot[17];
     let base_fx = w[0];
     let base_fy = w[1];
     let base_fz = w[2];
@@ -5797,1081 +7699,3016 @@ pub fn friction_cone_ratios(
     let tau_FL_HAA = w[6];
     let tau_FL_HFE = w[7];
     let tau_FL_KFE = w[8];
+    let tau_FR_HAA = w[9];
+    let tau_FR_HFE = w[10];
+    let tau_FR_KFE = w[11];
+    let tau_HL_HAA = w[12];
+    let tau_HL_HFE = w[13];
+    let tau_HL_KFE = w[14];
     let tau_HR_HAA = w[15];
     let tau_HR_HFE = w[16];
     let tau_HR_KFE = w[17];
-    let (_k0, _k1) = ::libm::sincos(FL_HAA);
-    let _k2 = base_wy * _k1;
-    let _k3 = base_wz * _k0;
-    let _k4 = u_FL_HFE + _k2 + _k3;
-    let (_k5, _k6) = ::libm::sincos(FL_HFE);
-    let _k7 = base_wz * _k1 - base_wy * _k0;
-    let _k8 = base_wx + u_FL_HAA;
-    let _k9 = -(_k5 * _k7) + _k6 * _k8;
-    let _k10 = base_vy + 0.1946 * base_wz;
-    let _k11 = _k10 * _k1;
-    let _k12 = -(0.0875 * base_wx);
-    let _k13 = 0.1946 * base_wy;
-    let _k14 = base_vz - (_k12 + _k13);
-    let _k15 = _k14 * _k0;
-    let _k16 = _k11 + _k15;
-    let _k17 = _k6 * _k7 + _k5 * _k8;
-    let _k18 = -(0.0875 * base_wz);
-    let _k19 = base_vx + _k18 - 0.014 * _k7;
-    let _k20 = _k6 * _k19;
-    let _k21 = -(_k10 * _k0);
-    let _k22 = _k14 * _k1;
-    let _k23 = _k21 + 0.014 * _k8 + _k22;
-    let _k24 = -(_k5 * _k23);
-    let _k25 = _k20 + _k24;
-    let _k26 = 0.0002730308797879413 * _k4 + 1.609852873477455e-7 * _k9
-        + 2.0453744565e-6 * _k16 + 8.590521094399053e-5 * _k17
-        - 0.0028754860404785 * _k25;
-    let _k27 = -(_k26 * _k9);
-    let _k28 = _k6 * _k23;
-    let _k29 = _k5 * _k19;
-    let _k30 = _k28 + _k29;
-    let _k31 = -(2.0453744565e-6 * _k4) + 0.0028754860404785 * _k9 + 0.14853845 * _k30;
-    let _k32 = -(_k31 * _k25);
-    let (_k33, _k34) = ::libm::sincos(FL_KFE);
-    let _k35 = _k34 * _k9 - _k33 * _k17;
-    let _k36 = 0.03745 * _k9 + _k28 + _k29;
-    let _k37 = _k20 - (0.03745 * _k17 + 0.16 * _k4) + _k24;
-    let _k38 = _k36 * _k34 + _k37 * _k33;
-    let _k39 = 0.0002972952667644 * _k35 + 0.03763607 * _k38;
-    let _k40 = _k37 * _k34 - _k36 * _k33;
-    let _k41 = -(_k39 * _k40);
-    let _k42 = u_FL_HFE * _k25;
-    let _k43 = -(0.0875 * base_wz_dot);
-    let _k44 = base_qy * base_qw;
-    let _k45 = base_qx * base_qz;
-    let _k46 = -_k44 + _k45;
-    let _k47 = 19.62 * _k46;
-    let _k48 = _k2 + _k3;
-    let _k49 = -(base_wy_dot * _k0) + base_wz_dot * _k1 - u_FL_HAA * _k48;
-    let _k50 = base_vx_dot + _k43 + _k47 - 0.014 * _k49;
-    let _k51 = _k5 * _k50;
-    let _k52 = -(u_FL_HAA * _k16);
-    let _k53 = base_wx_dot + u_FL_HAA_dot;
-    let _k54 = base_qx * base_qx;
-    let _k55 = base_qy * base_qy;
-    let _k56 = 1.0 - 2.0 * (_k54 + _k55);
-    let _k57 = 9.81 * _k56;
-    let _k58 = 0.1946 * base_wy_dot;
-    let _k59 = -(0.0875 * base_wx_dot);
-    let _k60 = base_vz_dot + _k57 - (_k58 + _k59);
-    let _k61 = _k60 * _k1;
-    let _k62 = base_qy * base_qz;
-    let _k63 = base_qx * base_qw;
-    let _k64 = _k62 + _k63;
-    let _k65 = 19.62 * _k64;
-    let _k66 = base_vy_dot + 0.1946 * base_wz_dot + _k65;
-    let _k67 = -(_k0 * _k66);
-    let _k68 = _k52 + 0.014 * _k53 + _k61 + _k67;
-    let _k69 = _k6 * _k68;
-    let _k70 = _k42 + _k51 + _k69;
-    let _k71 = -(2.0453744565e-6 * _k70);
-    let _k72 = -(_k5 * _k68);
-    let _k73 = _k50 * _k6;
-    let _k74 = -(u_FL_HFE * _k30);
-    let _k75 = _k72 + _k73 + _k74;
-    let _k76 = -(0.01169101578415 * _k75);
-    let _k77 = _k34 * _k17 + _k33 * _k9;
-    let _k78 = u_FL_KFE + u_FL_HFE + _k2 + _k3;
-    let _k79 = -(0.0002972952667644 * _k77) + 0.03763607 * _k40
-        - 0.0038482516772413 * _k78;
-    let _k80 = _k38 * _k79;
-    let _k81 = -(u_FL_HFE * _k17) - _k5 * _k49 + _k53 * _k6;
-    let _k82 = -(3.9595442777388946e-8 * _k81);
-    let _k83 = -(0.01169101578415 * _k4) - 0.0028754860404785 * _k17 + 0.14853845 * _k25;
-    let _k84 = _k30 * _k83;
-    let _k85 = -(0.0002972952667644 * _k40) + 5.03848448754259e-6 * _k77
-        + 3.3497340042275575e-5 * _k78;
-    let _k86 = -(_k85 * _k35);
-    let _k87 = _k6 * _k49 + _k5 * _k53 + u_FL_HFE * _k9;
-    let _k88 = u_FL_KFE * _k35 + _k34 * _k87 + _k81 * _k33;
-    let _k89 = 3.3497340042275575e-5 * _k88;
-    let _k90 = _k42 + 0.03745 * _k81 + _k51 + _k69;
-    let _k91 = u_FL_HAA * _k7;
-    let _k92 = base_wy_dot * _k1;
-    let _k93 = base_wz_dot * _k0;
-    let _k94 = u_FL_HFE_dot + _k91 + _k92 + _k93;
-    let _k95 = -(0.03745 * _k87 + 0.16 * _k94) + _k72 + _k73 + _k74;
-    let _k96 = -(_k90 * _k33) + _k95 * _k34 - u_FL_KFE * _k38;
-    let _k97 = -(0.0038482516772413 * _k96);
-    let _k98 = _k11 + _k15 + 0.16 * _k9;
-    let _k99 = 0.0038482516772413 * _k35 + 0.03763607 * _k98;
-    let _k100 = u_FL_KFE_dot + u_FL_HFE_dot + _k91 + _k92 + _k93;
-    let _k101 = -(_k99 * _k77) + 0.03763607 * _k96 - 0.0002972952667644 * _k88
-        + _k39 * _k78 - 0.0038482516772413 * _k100;
-    let _k102 = _k34 * _k101;
-    let _k103 = _k90 * _k34 + u_FL_KFE * _k40 + _k95 * _k33;
-    let _k104 = -(_k87 * _k33) - u_FL_KFE * _k77 + _k81 * _k34;
-    let _k105 = 0.03763607 * _k103 - _k79 * _k78 + 0.0002972952667644 * _k104
-        + _k99 * _k35;
-    let _k106 = _k105 * _k33;
-    let _k107 = _k102 + _k106;
-    let _k108 = -(0.16 * _k107);
-    let _k109 = 0.0005426192213171667 * _k100;
-    let _k110 = 0.0013320948074879001 * _k94;
-    let _k111 = 1.609852873477455e-7 * _k17 + 0.0013868999621022783 * _k9
-        - 3.9595442777388946e-8 * _k4 + 0.01169101578415 * _k16
-        + 0.0028754860404785 * _k30;
-    let _k112 = _k17 * _k111;
-    let _k113 = 0.0002730308797879413 * _k87;
-    let _k114 = 0.0002972952667644 * _k38 + 0.0038482516772413 * _k98
-        + 0.0005446477058047093 * _k35;
-    let _k115 = _k114 * _k77;
-    let _k116 = (_k27 + _k32 + _k41 + _k71 + _k76 + _k80 + _k82 + _k84 + _k86 + _k89
-        + _k97 + _k108 + _k109 + _k110 + _k112 + _k113) + (_k115) - tau_FL_HFE;
-    let _k117 = base_qx * base_qy;
-    let _k118 = base_qz * base_qw;
-    let _k119 = _k117 + _k118;
-    let _k120 = 0.3892 * _k119;
-    let _k121 = base_qz * base_qz;
-    let _k122 = 1.0 - 2.0 * (_k121 + _k54);
-    let _k123 = 0.0875 * _k122;
-    let _k124 = _k62 - _k63;
-    let _k125 = _k122 * _k1 + 2.0 * _k124 * _k0;
-    let _k126 = 0.014 * _k125;
-    let _k127 = -(_k122 * _k0) + 2.0 * _k124 * _k1;
-    let _k128 = 2.0 * _k5 * _k119 + _k127 * _k6;
-    let _k129 = -(0.16 * _k128);
-    let _k130 = 0.03745 * _k125;
-    let _k131 = -(0.16 * (_k128 * _k34 + (-(_k5 * _k127) + 2.0 * _k6 * _k119) * _k33));
-    let _k132 = 0.008 * _k125;
-    let _k133 = base_y + _k120 - (base_y + _k120 + _k123 + _k126) + _k123 + _k129 + _k130
-        + _k131 + _k132 + _k126;
-    let _k134 = 2.0 * _k64 * _k1 + _k0 * _k56;
-    let _k135 = -(2.0 * _k64 * _k0) + _k1 * _k56;
-    let _k136 = 2.0 * _k5 * _k46 + _k135 * _k6;
-    let _k137 = -(0.16 * (_k33 * (2.0 * _k6 * _k46 - _k5 * _k135) + _k136 * _k34));
-    let _k138 = 0.175 * _k64;
-    let _k139 = 0.008 * _k134;
-    let _k140 = 0.014 * _k134;
-    let _k141 = 0.03745 * _k134;
-    let _k142 = 0.3892 * _k46;
-    let _k143 = -(0.16 * _k136);
-    let _k144 = base_z + _k137 + _k138 + _k139 + _k140 + _k141
-        - (base_z + _k138 + _k140 + _k142) + _k143 + _k142;
-    let _k145 = -(_k133 * _k134) + _k125 * _k144;
-    let _k146 = _k117 - _k118;
-    let (_k147, _k148) = ::libm::sincos(HR_HAA);
-    let (_k149, _k150) = ::libm::sincos(HR_HFE);
-    let _k151 = base_wz * _k148 - base_wy * _k147;
-    let _k152 = base_wx + u_HR_HAA;
-    let _k153 = _k150 * _k151 + _k152 * _k149;
-    let _k154 = 0.0875 * base_wz;
-    let _k155 = base_vx + 0.014 * _k151 + _k154;
-    let _k156 = _k155 * _k150;
-    let _k157 = 0.0875 * base_wx;
-    let _k158 = -(0.1946 * base_wy);
-    let _k159 = base_vz - (_k157 + _k158);
-    let _k160 = _k159 * _k148;
-    let _k161 = base_vy - 0.1946 * base_wz;
-    let _k162 = -(_k161 * _k147);
-    let _k163 = _k160 - 0.014 * _k152 + _k162;
-    let _k164 = -(_k163 * _k149);
-    let _k165 = _k156 + _k164;
-    let _k166 = base_wy * _k148;
-    let _k167 = base_wz * _k147;
-    let _k168 = u_HR_HFE + _k166 + _k167;
-    let _k169 = 0.0028754860404785 * _k153 + 0.14853845 * _k165
-        - 0.01169101578415 * _k168;
-    let (_k170, _k171) = ::libm::sincos(HR_KFE);
-    let _k172 = -(_k149 * _k151) + _k152 * _k150;
-    let _k173 = _k153 * _k171 + _k170 * _k172;
-    let _k174 = base_wx_dot + u_HR_HAA_dot;
-    let _k175 = _k166 + _k167;
-    let _k176 = -(base_wy_dot * _k147) - u_HR_HAA * _k175 + base_wz_dot * _k148;
-    let _k177 = _k150 * _k174 - _k149 * _k176 - u_HR_HFE * _k153;
-    let _k178 = _k150 * _k176 + _k149 * _k174 + u_HR_HFE * _k172;
-    let _k179 = -(u_HR_KFE * _k173) + _k177 * _k171 - _k170 * _k178;
-    let _k180 = 0.0038482516772413 * _k179;
-    let _k181 = _k160 + _k162;
-    let _k182 = u_HR_HAA * _k181;
-    let _k183 = base_vy_dot + _k65 - 0.1946 * base_wz_dot;
-    let _k184 = _k183 * _k148;
-    let _k185 = -(0.1946 * base_wy_dot);
-    let _k186 = 0.0875 * base_wx_dot;
-    let _k187 = base_vz_dot + _k57 - (_k185 + _k186);
-    let _k188 = _k147 * _k187;
-    let _k189 = _k182 + _k184 + _k188 + 0.16 * _k177;
-    let _k190 = 0.03763607 * _k189;
-    let _k191 = _k163 * _k150;
-    let _k192 = _k155 * _k149;
-    let _k193 = -(0.03745 * _k172) + _k191 + _k192;
-    let _k194 = -(0.16 * _k168 - 0.03745 * _k153) + _k156 + _k164;
-    let _k195 = -(_k170 * _k193) + _k171 * _k194;
-    let _k196 = u_HR_HFE + u_HR_KFE + _k166 + _k167;
-    let _k197 = 0.0002972952667644 * _k173 + 0.03763607 * _k195
-        - 0.0038482516772413 * _k196;
-    let _k198 = _k173 * _k197;
-    let _k199 = base_vx + _k154;
-    let _k200 = 0.14853845 * _k199;
-    let _k201 = _k200 + 0.0014853845 * _k151;
-    let _k202 = _k182 + _k184 + _k188;
-    let _k203 = 0.14853845 * _k202;
-    let _k204 = _k171 * _k172 - _k170 * _k153;
-    let _k205 = _k170 * _k194 + _k171 * _k193;
-    let _k206 = -(0.0002972952667644 * _k204) + 0.03763607 * _k205;
-    let _k207 = -(_k204 * _k206);
-    let _k208 = _k191 + _k192;
-    let _k209 = 0.14853845 * _k208 + 2.0453744565e-6 * _k168
-        - 0.0028754860404785 * _k172;
-    let _k210 = -(0.0014853845 * _k152) + 0.14853845 * _k181 - 0.01169101578415 * _k175;
-    let _k211 = _k153 * _k169 + _k180 + _k190 + _k198 + _k201 * _k151 + _k203 + _k203
-        + _k207 - 2.0453744565e-6 * _k178 - _k209 * _k172 - _k152 * _k210
-        + 0.01169101578415 * _k176 + 0.01169101578415 * _k177;
-    let _k212 = _k148 * _k211;
-    let _k213 = _k91 + _k92 + _k93;
-    let _k214 = _k52 + _k61 + _k67;
-    let _k215 = 0.14853845 * _k16;
-    let _k216 = _k215 - 0.01169101578415 * _k7;
-    let _k217 = base_vx + _k18;
-    let _k218 = 0.14853845 * _k217;
-    let _k219 = -(0.0014853845 * _k7) + _k218;
-    let _k220 = _k215 + 0.01169101578415 * _k9 + 2.0453744565e-6 * _k17;
-    let _k221 = _k105 * _k34;
-    let _k222 = -(_k33 * _k101);
-    let _k223 = _k220 * _k9 - 2.0453744565e-6 * _k94 + 0.0028754860404785 * _k81 + _k221
-        + 0.14853845 * _k70 + _k222 - _k4 * _k83;
-    let _k224 = _k6 * _k223;
-    let _k225 = _k102 + 0.14853845 * _k75 - 0.01169101578415 * _k94 + _k106
-        - _k220 * _k17 - 0.0028754860404785 * _k87 + _k31 * _k4;
-    let _k226 = -(_k5 * _k225);
-    let _k227 = 0.01169101578415 * _k213 + 0.0014853845 * _k53 + 0.14853845 * _k214
-        + _k8 * _k216 - _k48 * _k219 + _k224 + _k226;
-    let _k228 = -(_k227 * _k0);
-    let _k229 = -(_k183 * _k147);
-    let _k230 = _k187 * _k148;
-    let _k231 = _k159 * _k147;
-    let _k232 = _k161 * _k148;
-    let _k233 = _k231 + _k232;
-    let _k234 = -(u_HR_HAA * _k233);
-    let _k235 = _k229 + _k230 + _k234;
-    let _k236 = 0.14853845 * _k233;
-    let _k237 = _k236 + 0.01169101578415 * _k172 - 2.0453744565e-6 * _k153;
-    let _k238 = 0.0875 * base_wz_dot;
-    let _k239 = base_vx_dot + _k238 + _k47 + 0.014 * _k176;
-    let _k240 = _k239 * _k149;
-    let _k241 = u_HR_HFE * _k165;
-    let _k242 = _k229 + _k230 - 0.014 * _k174 + _k234;
-    let _k243 = _k150 * _k242;
-    let _k244 = _k240 + _k241 + _k243;
-    let _k245 = 0.16 * _k172 + _k231 + _k232;
-    let _k246 = 0.03763607 * _k245 + 0.0038482516772413 * _k204;
-    let _k247 = u_HR_HAA * _k151;
-    let _k248 = base_wz_dot * _k147;
-    let _k249 = base_wy_dot * _k148;
-    let _k250 = u_HR_HFE_dot + u_HR_KFE_dot + _k247 + _k248 + _k249;
-    let _k251 = -(0.03745 * _k177) + _k240 + _k241 + _k243;
-    let _k252 = _k239 * _k150;
-    let _k253 = u_HR_HFE_dot + _k247 + _k248 + _k249;
-    let _k254 = -(_k149 * _k242);
-    let _k255 = -(u_HR_HFE * _k208);
-    let _k256 = _k252 - (0.16 * _k253 - 0.03745 * _k178) + _k254 + _k255;
-    let _k257 = -(_k170 * _k251) + _k256 * _k171 - u_HR_KFE * _k205;
-    let _k258 = _k178 * _k171 + u_HR_KFE * _k204 + _k170 * _k177;
-    let _k259 = _k196 * _k206 - _k246 * _k173 - 0.0038482516772413 * _k250
-        + 0.03763607 * _k257 + 0.0002972952667644 * _k258;
-    let _k260 = -(_k170 * _k259);
-    let _k261 = _k170 * _k256 + u_HR_KFE * _k195 + _k171 * _k251;
-    let _k262 = 0.03763607 * _k261 - 0.0002972952667644 * _k179 + _k204 * _k246
-        - _k196 * _k197;
-    let _k263 = _k171 * _k262;
-    let _k264 = _k237 * _k172 - 0.0028754860404785 * _k177 + 0.14853845 * _k244 + _k260
-        - _k169 * _k168 + 2.0453744565e-6 * _k253 + _k263;
-    let _k265 = _k264 * _k150;
-    let _k266 = _k252 + _k254 + _k255;
-    let _k267 = _k171 * _k259;
-    let _k268 = _k170 * _k262;
-    let _k269 = _k209 * _k168 + 0.14853845 * _k266 - 0.01169101578415 * _k253 + _k267
-        - _k153 * _k237 + _k268 + 0.0028754860404785 * _k178;
-    let _k270 = -(_k149 * _k269);
-    let _k271 = _k247 + _k248 + _k249;
-    let _k272 = 0.01169101578415 * _k151 + _k236;
-    let _k273 = 0.14853845 * _k235 + _k265 + _k270 - _k201 * _k175
-        - 0.01169101578415 * _k271 + _k152 * _k272 - 0.0014853845 * _k174;
-    let _k274 = -(_k273 * _k147);
-    let _k275 = base_wx_dot + u_FR_HAA_dot;
-    let (_k276, _k277) = ::libm::sincos(FR_HFE);
-    let (_k278, _k279) = ::libm::sincos(FR_HAA);
-    let _k280 = base_wy * _k279;
-    let _k281 = base_wz * _k278;
-    let _k282 = _k280 + _k281;
-    let _k283 = -(base_wy_dot * _k278) + base_wz_dot * _k279 - u_FR_HAA * _k282;
-    let _k284 = base_wx + u_FR_HAA;
-    let _k285 = base_wz * _k279 - base_wy * _k278;
-    let _k286 = _k277 * _k284 - _k285 * _k276;
-    let _k287 = _k277 * _k283 + _k276 * _k275 + u_FR_HFE * _k286;
-    let (_k288, _k289) = ::libm::sincos(FR_KFE);
-    let _k290 = _k276 * _k284 + _k285 * _k277;
-    let _k291 = _k286 * _k288 + _k290 * _k289;
-    let _k292 = _k277 * _k275 - _k276 * _k283 - u_FR_HFE * _k290;
-    let _k293 = -(_k287 * _k288) - u_FR_KFE * _k291 + _k292 * _k289;
-    let _k294 = base_vz - (_k157 + _k13);
-    let _k295 = _k294 * _k278;
-    let _k296 = _k279 * _k10;
-    let _k297 = _k295 + _k296 + 0.16 * _k286;
-    let _k298 = _k286 * _k289 - _k288 * _k290;
-    let _k299 = 0.03763607 * _k297 + 0.0038482516772413 * _k298;
-    let _k300 = u_FR_HFE + u_FR_KFE + _k280 + _k281;
-    let _k301 = -(_k10 * _k278);
-    let _k302 = _k294 * _k279;
-    let _k303 = _k301 - 0.014 * _k284 + _k302;
-    let _k304 = _k303 * _k277;
-    let _k305 = base_vx + 0.014 * _k285 + _k154;
-    let _k306 = _k276 * _k305;
-    let _k307 = _k304 + _k306 - 0.03745 * _k286;
-    let _k308 = -(_k276 * _k303);
-    let _k309 = u_FR_HFE + _k280 + _k281;
-    let _k310 = _k277 * _k305;
-    let _k311 = _k308 - (0.16 * _k309 - 0.03745 * _k290) + _k310;
-    let _k312 = -(_k288 * _k307) + _k311 * _k289;
-    let _k313 = 0.0002972952667644 * _k291 - 0.0038482516772413 * _k300
-        + 0.03763607 * _k312;
-    let _k314 = _k308 + _k310;
-    let _k315 = u_FR_HFE * _k314;
-    let _k316 = base_vx_dot + 0.014 * _k283 + _k238 + _k47;
-    let _k317 = _k276 * _k316;
-    let _k318 = base_vz_dot - (_k186 + _k58) + _k57;
-    let _k319 = _k318 * _k279;
-    let _k320 = -(_k66 * _k278);
-    let _k321 = _k295 + _k296;
-    let _k322 = -(u_FR_HAA * _k321);
-    let _k323 = _k319 + _k320 - 0.014 * _k275 + _k322;
-    let _k324 = _k277 * _k323;
-    let _k325 = _k315 + _k317 - 0.03745 * _k292 + _k324;
-    let _k326 = -(_k276 * _k323);
-    let _k327 = u_FR_HAA * _k285;
-    let _k328 = base_wz_dot * _k278;
-    let _k329 = base_wy_dot * _k279;
-    let _k330 = u_FR_HFE_dot + _k327 + _k328 + _k329;
-    let _k331 = _k304 + _k306;
-    let _k332 = -(u_FR_HFE * _k331);
-    let _k333 = _k277 * _k316;
-    let _k334 = _k326 - (-(0.03745 * _k287) + 0.16 * _k330) + _k332 + _k333;
-    let _k335 = u_FR_KFE * _k312 + _k325 * _k289 + _k288 * _k334;
-    let _k336 = -(0.0002972952667644 * _k293) + _k299 * _k298 - _k313 * _k300
-        + 0.03763607 * _k335;
-    let _k337 = _k336 * _k289;
-    let _k338 = _k307 * _k289 + _k311 * _k288;
-    let _k339 = 0.03763607 * _k338 - 0.0002972952667644 * _k298;
-    let _k340 = -(u_FR_KFE * _k338) - _k325 * _k288 + _k334 * _k289;
-    let _k341 = u_FR_HFE_dot + u_FR_KFE_dot + _k327 + _k328 + _k329;
-    let _k342 = _k287 * _k289 + _k292 * _k288 + u_FR_KFE * _k298;
-    let _k343 = _k339 * _k300 + 0.03763607 * _k340 - 0.0038482516772413 * _k341
-        - _k291 * _k299 + 0.0002972952667644 * _k342;
-    let _k344 = -(_k343 * _k288);
-    let _k345 = 0.14853845 * _k321;
-    let _k346 = _k345 - 2.0453744565e-6 * _k290 + 0.01169101578415 * _k286;
-    let _k347 = _k315 + _k317 + _k324;
-    let _k348 = -(0.01169101578415 * _k309) + 0.0028754860404785 * _k290
-        + 0.14853845 * _k314;
-    let _k349 = _k337 + _k344 - 0.0028754860404785 * _k292 + _k286 * _k346
-        + 2.0453744565e-6 * _k330 + 0.14853845 * _k347 - _k309 * _k348;
-    let _k350 = _k277 * _k349;
-    let _k351 = _k327 + _k328 + _k329;
-    let _k352 = _k200 + 0.0014853845 * _k285;
-    let _k353 = _k345 - 0.01169101578415 * _k285;
-    let _k354 = _k343 * _k289;
-    let _k355 = 0.14853845 * _k331 - 0.0028754860404785 * _k286
-        + 2.0453744565e-6 * _k309;
-    let _k356 = _k288 * _k336;
-    let _k357 = _k326 + _k332 + _k333;
-    let _k358 = _k354 + 0.0028754860404785 * _k287 + _k309 * _k355 + _k356
-        - 0.01169101578415 * _k330 + 0.14853845 * _k357 - _k290 * _k346;
-    let _k359 = -(_k276 * _k358);
-    let _k360 = _k319 + _k320 + _k322;
-    let _k361 = -(0.0014853845 * _k275) + _k350 + 0.01169101578415 * _k351
-        - _k352 * _k282 + _k284 * _k353 + _k359 + 0.14853845 * _k360;
-    let _k362 = -(_k361 * _k278);
-    let (_k363, _k364) = ::libm::sincos(HL_HAA);
-    let _k365 = base_wx + u_HL_HAA;
-    let (_k366, _k367) = ::libm::sincos(HL_HFE);
-    let _k368 = base_wz * _k364 - base_wy * _k363;
-    let _k369 = _k365 * _k366 + _k367 * _k368;
-    let _k370 = base_wy * _k364;
-    let _k371 = base_wz * _k363;
-    let _k372 = _k370 + _k371;
-    let _k373 = base_wz_dot * _k364 - base_wy_dot * _k363 - u_HL_HAA * _k372;
-    let _k374 = base_wx_dot + u_HL_HAA_dot;
-    let _k375 = -(u_HL_HFE * _k369) - _k373 * _k366 + _k367 * _k374;
-    let _k376 = _k183 * _k364;
-    let _k377 = base_vz - (_k12 + _k158);
-    let _k378 = _k377 * _k364;
-    let _k379 = -(_k161 * _k363);
-    let _k380 = _k378 + _k379;
-    let _k381 = u_HL_HAA * _k380;
-    let _k382 = base_vz_dot + _k57 - (_k185 + _k59);
-    let _k383 = _k363 * _k382;
-    let _k384 = _k376 + _k381 + 0.16 * _k375 + _k383;
-    let _k385 = 0.03763607 * _k384;
-    let (_k386, _k387) = ::libm::sincos(HL_KFE);
-    let _k388 = _k378 + _k379 + 0.014 * _k365;
-    let _k389 = -(_k388 * _k366);
-    let _k390 = base_vx + _k18 - 0.014 * _k368;
-    let _k391 = _k367 * _k390;
-    let _k392 = u_HL_HFE + _k370 + _k371;
-    let _k393 = _k389 + _k391 - (0.16 * _k392 + 0.03745 * _k369);
-    let _k394 = _k390 * _k366;
-    let _k395 = -(_k368 * _k366) + _k367 * _k365;
-    let _k396 = _k367 * _k388;
-    let _k397 = _k394 + 0.03745 * _k395 + _k396;
-    let _k398 = _k386 * _k393 + _k387 * _k397;
-    let _k399 = _k387 * _k395 - _k369 * _k386;
-    let _k400 = 0.03763607 * _k398 + 0.0002972952667644 * _k399;
-    let _k401 = -(_k400 * _k399);
-    let _k402 = _k394 + _k396;
-    let _k403 = -(2.0453744565e-6 * _k392) + 0.14853845 * _k402
-        + 0.0028754860404785 * _k395;
-    let _k404 = -(0.01169101578415 * _k372) + 0.0014853845 * _k365 + 0.14853845 * _k380;
-    let _k405 = _k376 + _k381 + _k383;
-    let _k406 = 0.14853845 * _k405;
-    let _k407 = _k389 + _k391;
-    let _k408 = -(0.01169101578415 * _k392) - 0.0028754860404785 * _k369
-        + 0.14853845 * _k407;
-    let _k409 = u_HL_HFE * _k395 + _k373 * _k367 + _k374 * _k366;
-    let _k410 = -(0.0014853845 * _k368) + _k218;
-    let _k411 = _k395 * _k386 + _k369 * _k387;
-    let _k412 = -(_k386 * _k397) + _k387 * _k393;
-    let _k413 = u_HL_HFE + u_HL_KFE + _k370 + _k371;
-    let _k414 = -(0.0002972952667644 * _k411) + 0.03763607 * _k412
-        - 0.0038482516772413 * _k413;
-    let _k415 = _k411 * _k414;
-    let _k416 = _k387 * _k375 - _k409 * _k386 - u_HL_KFE * _k411;
-    let _k417 = 0.0038482516772413 * _k416;
-    let _k418 = 0.01169101578415 * _k375 + _k385 + 0.01169101578415 * _k373 + _k401
-        - _k403 * _k395 - _k365 * _k404 + _k406 + _k406 + _k408 * _k369
-        + 2.0453744565e-6 * _k409 + _k410 * _k368 + _k415 + _k417;
-    let _k419 = _k364 * _k418;
-    let _k420 = _k301 + _k302;
-    let _k421 = u_FR_HAA * _k420;
-    let _k422 = _k279 * _k66;
-    let _k423 = _k318 * _k278;
-    let _k424 = _k421 + _k422 + _k423;
-    let _k425 = 0.14853845 * _k424;
-    let _k426 = 0.01169101578415 * _k282 + 0.14853845 * _k420 - 0.0014853845 * _k284;
-    let _k427 = _k313 * _k291;
-    let _k428 = -(_k339 * _k298);
-    let _k429 = 0.16 * _k292 + _k421 + _k422 + _k423;
-    let _k430 = 0.03763607 * _k429;
-    let _k431 = 0.0038482516772413 * _k293;
-    let _k432 = 0.01169101578415 * _k292 + _k290 * _k348 + _k425 + _k425 - _k426 * _k284
-        + _k427 + _k428 + _k430 - _k286 * _k355 + _k285 * _k352 - 2.0453744565e-6 * _k287
-        - 0.01169101578415 * _k283 + _k431;
-    let _k433 = _k432 * _k279;
-    let _k434 = _k21 + _k22;
-    let _k435 = 0.0014853845 * _k8 + 0.01169101578415 * _k48 + 0.14853845 * _k434;
-    let _k436 = _k66 * _k1;
-    let _k437 = u_FL_HAA * _k434;
-    let _k438 = _k60 * _k0;
-    let _k439 = 0.16 * _k81 + _k436 + _k437 + _k438;
-    let _k440 = 0.03763607 * _k439;
-    let _k441 = -(_k39 * _k35);
-    let _k442 = 0.0038482516772413 * _k104;
-    let _k443 = _k77 * _k79;
-    let _k444 = _k436 + _k437 + _k438;
-    let _k445 = 0.14853845 * _k444;
-    let _k446 = -(_k8 * _k435) - 0.01169101578415 * _k49 + 0.01169101578415 * _k81
-        - _k31 * _k9 + _k440 + _k441 + _k442 + _k7 * _k219 + _k17 * _k83 + _k443 + _k445
-        + _k445 + 2.0453744565e-6 * _k87;
-    let _k447 = _k446 * _k1;
-    let _k448 = u_HL_HFE * _k407;
-    let _k449 = _k161 * _k364;
-    let _k450 = _k377 * _k363;
-    let _k451 = _k449 + _k450;
-    let _k452 = -(u_HL_HAA * _k451);
-    let _k453 = -(_k183 * _k363);
-    let _k454 = _k364 * _k382;
-    let _k455 = _k452 + 0.014 * _k374 + _k453 + _k454;
-    let _k456 = _k367 * _k455;
-    let _k457 = base_vx_dot - 0.014 * _k373 + _k43 + _k47;
-    let _k458 = _k457 * _k366;
-    let _k459 = 0.03745 * _k375 + _k448 + _k456 + _k458;
-    let _k460 = _k457 * _k367;
-    let _k461 = base_wz_dot * _k363;
-    let _k462 = u_HL_HAA * _k368;
-    let _k463 = base_wy_dot * _k364;
-    let _k464 = u_HL_HFE_dot + _k461 + _k462 + _k463;
-    let _k465 = -(_k455 * _k366);
-    let _k466 = -(u_HL_HFE * _k402);
-    let _k467 = _k460 - (0.16 * _k464 + 0.03745 * _k409) + _k465 + _k466;
-    let _k468 = -(_k459 * _k386) - u_HL_KFE * _k398 + _k387 * _k467;
-    let _k469 = _k449 + 0.16 * _k395 + _k450;
-    let _k470 = 0.03763607 * _k469 + 0.0038482516772413 * _k399;
-    let _k471 = _k409 * _k387 + _k386 * _k375 + u_HL_KFE * _k399;
-    let _k472 = u_HL_HFE_dot + u_HL_KFE_dot + _k461 + _k462 + _k463;
-    let _k473 = 0.03763607 * _k468 + _k400 * _k413 - _k411 * _k470
-        - 0.0002972952667644 * _k471 - 0.0038482516772413 * _k472;
-    let _k474 = -(_k473 * _k386);
-    let _k475 = 0.14853845 * _k451;
-    let _k476 = 0.01169101578415 * _k395 + 2.0453744565e-6 * _k369 + _k475;
-    let _k477 = _k459 * _k387 + _k467 * _k386 + u_HL_KFE * _k412;
-    let _k478 = _k399 * _k470 + 0.0002972952667644 * _k416 + 0.03763607 * _k477
-        - _k414 * _k413;
-    let _k479 = _k478 * _k387;
-    let _k480 = _k448 + _k456 + _k458;
-    let _k481 = _k474 + 0.0028754860404785 * _k375 + _k476 * _k395 + _k479
-        - 2.0453744565e-6 * _k464 - _k392 * _k408 + 0.14853845 * _k480;
-    let _k482 = _k367 * _k481;
-    let _k483 = _k460 + _k465 + _k466;
-    let _k484 = _k473 * _k387;
-    let _k485 = _k478 * _k386;
-    let _k486 = -(0.01169101578415 * _k464) + 0.14853845 * _k483 + _k484 + _k485
-        - 0.0028754860404785 * _k409 - _k476 * _k369 + _k392 * _k403;
-    let _k487 = -(_k486 * _k366);
-    let _k488 = _k461 + _k462 + _k463;
-    let _k489 = _k452 + _k453 + _k454;
-    let _k490 = _k475 + 0.01169101578415 * _k368;
-    let _k491 = 0.0014853845 * _k374 - _k372 * _k410 + _k482 + _k487
-        - 0.01169101578415 * _k488 + 0.14853845 * _k489 + _k490 * _k365;
-    let _k492 = -(_k491 * _k363);
-    let _k493 = -base_fy
-        + (-(1.16115091 * base_vz * base_wx) + _k212 + _k228 + _k274 + _k362 + _k419
-            + 1.16115091 * (base_vy_dot + _k65) + _k433 + _k447
-            + 1.16115091 * base_vx * base_wz + _k492);
-    let _k494 = 2.0 * _k146 * _k493;
-    let _k495 = -(0.3892 * _k46);
-    let _k496 = 2.0 * _k64 * _k148 + _k147 * _k56;
-    let _k497 = -(0.03745 * _k496);
-    let _k498 = -(0.175 * _k64);
-    let _k499 = _k148 * _k56 - 2.0 * _k64 * _k147;
-    let _k500 = _k150 * _k499 + 2.0 * _k149 * _k46;
-    let _k501 = -(0.16 * _k500);
-    let _k502 = -(0.014 * _k496);
-    let _k503 = -(0.008 * _k496);
-    let _k504 = -(0.16
-        * (_k170 * (-(_k149 * _k499) + 2.0 * _k150 * _k46) + _k171 * _k500));
-    let _k505 = base_z + _k495 + _k497 + _k498 - (base_z + _k495 + _k498) + _k501 + _k502
-        + _k503 + _k504;
-    let _k506 = -(0.3892 * _k119);
-    let _k507 = -(0.0875 * _k122);
-    let _k508 = _k122 * _k148 + 2.0 * _k124 * _k147;
-    let _k509 = -(0.014 * _k508);
-    let _k510 = -(_k122 * _k147) + 2.0 * _k124 * _k148;
-    let _k511 = _k150 * _k510 + 2.0 * _k149 * _k119;
-    let _k512 = -(0.16
-        * (_k170 * (2.0 * _k150 * _k119 - _k149 * _k510) + _k171 * _k511));
-    let _k513 = -(0.008 * _k508);
-    let _k514 = -(0.03745 * _k508);
-    let _k515 = -(0.16 * _k511);
-    let _k516 = base_y - (base_y + _k506 + _k507) + _k506 + _k509 + _k512 + _k513 + _k507
-        + _k514 + _k515;
-    let _k517 = 2.0 * _k505 * _k119 - 2.0 * _k516 * _k46;
-    let _k518 = -(0.0014853845 * _k235);
-    let _k519 = 7.02001578415e-5 * _k271;
-    let _k520 = -(0.0002730308797879413 * _k153) + 2.0453744565e-6 * _k208
-        - 3.9595442777388946e-8 * _k172 - 0.01169101578415 * _k165
-        + 0.0013320948074879001 * _k168;
-    let _k521 = -(0.0002730308797879413 * _k168) + 0.0028754860404785 * _k165
-        - 1.609852873477455e-7 * _k172 - 2.0453744565e-6 * _k233
-        + 8.590521094399053e-5 * _k153;
-    let _k522 = 0.0002972952667644 * _k195 - 3.3497340042275575e-5 * _k196
-        + 5.03848448754259e-6 * _k173;
-    let _k523 = -(3.3497340042275575e-5 * _k173) - 0.0038482516772413 * _k195
-        + 0.0005426192213171667 * _k196;
-    let _k524 = -(_k205 * _k246) + _k196 * _k522 + 0.0005446477058047093 * _k179
-        + 0.0038482516772413 * _k189 - _k523 * _k173 + _k245 * _k206
-        - 0.0002972952667644 * _k261;
-    let _k525 = 0.01169101578415 * _k202;
-    let _k526 = -(0.0002972952667644 * _k205) + 0.0005446477058047093 * _k204
-        + 0.0038482516772413 * _k245;
-    let _k527 = _k195 * _k246 + 0.0002972952667644 * _k257 + _k204 * _k523
-        + 5.03848448754259e-6 * _k258 - _k526 * _k196 - 3.3497340042275575e-5 * _k250
-        - _k245 * _k197;
-    let _k528 = 0.0013868999621022783 * _k177 - 1.609852873477455e-7 * _k178
-        + _k209 * _k233 - 3.9595442777388946e-8 * _k253 - _k237 * _k208 - _k520 * _k153
-        + _k521 * _k168 + _k171 * _k524 - 0.03745 * (_k260 + _k263) + _k525
-        - 0.0028754860404785 * _k244 + 0.16 * (_k180 + _k190 + _k198 + _k207)
-        + _k170 * _k527;
-    let _k529 = _k528 * _k150;
-    let _k530 = _k233 * _k210;
-    let _k531 = -(_k181 * _k272);
-    let _k532 = _k267 + _k268;
-    let _k533 = 0.01169101578415 * _k233;
-    let _k534 = -(1.609852873477455e-7 * _k153) + _k533 + 0.0013868999621022783 * _k172
-        - 0.0028754860404785 * _k208 - 3.9595442777388946e-8 * _k168;
-    let _k535 = _k520 * _k172 - 1.609852873477455e-7 * _k177
-        - 0.0002730308797879413 * _k253 - _k169 * _k233 - 2.0453744565e-6 * _k202
-        + 0.03745 * _k532 + _k165 * _k237 - _k168 * _k534 + _k527 * _k171
-        + 0.0028754860404785 * _k266 + 8.590521094399053e-5 * _k178 - _k170 * _k524;
-    let _k536 = _k149 * _k535;
-    let _k537 = -(0.014 * (_k265 + _k270));
-    let _k538 = 0.001332094779323094 * _k175 - 0.01169101578415 * _k181
-        + 7.02001578415e-5 * _k152;
-    let _k539 = -(_k151 * _k538);
-    let _k540 = 0.0014853845 * _k199;
-    let _k541 = 0.001346088624323094 * _k151 + _k540 + _k533;
-    let _k542 = _k175 * _k541;
-    let _k543 = 4.5093845e-5 * _k174;
-    let _k544 = -tau_HR_HAA
-        + (_k518 + _k519 + _k529 + _k530 + _k531 + _k536 + _k537 + _k539 + _k542
-            + _k543);
-    let _k545 = base_wx * base_wz;
-    let _k546 = 3.3497340042275575e-5 * _k77 + 0.0005426192213171667 * _k78
-        - 0.0038482516772413 * _k40;
-    let _k547 = 0.0005446477058047093 * _k104 + _k85 * _k78 - _k38 * _k99 - _k546 * _k77
-        + _k39 * _k98 + 0.0038482516772413 * _k439 + 0.0002972952667644 * _k103;
-    let _k548 = -(0.01169101578415 * _k25) - 3.9595442777388946e-8 * _k9
-        + 0.0013320948074879001 * _k4 - 2.0453744565e-6 * _k30
-        + 0.0002730308797879413 * _k17;
-    let _k549 = 5.03848448754259e-6 * _k88 - _k98 * _k79 - _k114 * _k78
-        - 0.0002972952667644 * _k96 + _k546 * _k35 + 3.3497340042275575e-5 * _k100
-        + _k40 * _k99;
-    let _k550 = -(_k33 * _k547) + _k548 * _k9 - 0.0028754860404785 * _k75 - _k16 * _k83
-        + 0.0002730308797879413 * _k94 + _k34 * _k549 - _k4 * _k111
-        + 8.590521094399053e-5 * _k87 + 1.609852873477455e-7 * _k81 + _k220 * _k25
-        - 0.03745 * _k107 + 2.0453744565e-6 * _k444;
-    let _k551 = _k5 * _k223;
-    let _k552 = _k225 * _k6;
-    let _k553 = 0.01169101578415 * _k434 + 0.001332094779323094 * _k48
-        + 0.0001636201578415 * _k8;
-    let _k554 = _k31 * _k16 + 0.01169101578415 * _k444 + _k26 * _k4 + _k549 * _k33
-        - 3.9595442777388946e-8 * _k94 - _k30 * _k220 - _k548 * _k17
-        + 0.16 * (_k440 + _k441 + _k442 + _k443) + 0.03745 * (_k221 + _k222)
-        + 0.0028754860404785 * _k70 + 1.609852873477455e-7 * _k87 + _k34 * _k547
-        + 0.0013868999621022783 * _k81;
-    let _k555 = base_vx_dot + _k43 + _k47;
-    let _k556 = -(0.0014853845 * _k555);
-    let _k557 = 0.0014853845 * _k434 + 0.0001636201578415 * _k48 + 4.5093845e-5 * _k8;
-    let _k558 = _k6 * _k550 + _k217 * _k216 - _k16 * _k219 - 0.014 * (_k551 + _k552)
-        + _k553 * _k8 - 0.01169101578415 * _k444 - _k5 * _k554
-        + 0.001346088624323094 * _k49 + _k556 - _k557 * _k48;
-    let _k559 = _k205 * _k197;
-    let _k560 = -(_k521 * _k172);
-    let _k561 = 0.0005426192213171667 * _k250;
-    let _k562 = -(0.0002730308797879413 * _k178);
-    let _k563 = _k526 * _k173;
-    let _k564 = _k153 * _k534;
-    let _k565 = -(0.01169101578415 * _k266);
-    let _k566 = 0.0013320948074879001 * _k253;
-    let _k567 = -(3.3497340042275575e-5 * _k258);
-    let _k568 = -(_k195 * _k206);
-    let _k569 = _k169 * _k208;
-    let _k570 = -(0.0038482516772413 * _k257);
-    let _k571 = -(_k165 * _k209);
-    let _k572 = -(3.9595442777388946e-8 * _k177);
-    let _k573 = 2.0453744565e-6 * _k244;
-    let _k574 = 7.02001578415e-5 * _k175 - 0.0014853845 * _k181 + 4.5093845e-5 * _k152;
-    let _k575 = -(0.16 * _k532);
-    let _k576 = -(_k204 * _k522);
-    let _k577 = (_k559 + _k560 + _k561 + _k562 + _k201 * _k181 + _k563 + _k564
-        + 7.02001578415e-5 * _k174 - 0.01169101578415 * _k235 + _k565 + _k566
-        - _k199 * _k210 + _k567 - _k152 * _k541 + _k568 + _k569)
-        + (_k570 + 0.001332094779323094 * _k271 + _k571 + _k572 + _k573 + _k574 * _k151
-            + _k575 + _k576);
-    let _k578 = _k276 * _k349;
-    let _k579 = _k277 * _k358;
-    let _k580 = -(0.0002972952667644 * _k338) + 0.0005446477058047093 * _k298
-        + 0.0038482516772413 * _k297;
-    let _k581 = 0.0005426192213171667 * _k300 - 0.0038482516772413 * _k312
-        - 3.3497340042275575e-5 * _k291;
-    let _k582 = _k299 * _k312 - 3.3497340042275575e-5 * _k341 - _k297 * _k313
-        - _k300 * _k580 + _k581 * _k298 + 5.03848448754259e-6 * _k342
-        + 0.0002972952667644 * _k340;
-    let _k583 = -(0.0028754860404785 * _k331) + 0.0013868999621022783 * _k286
-        - 3.9595442777388946e-8 * _k309 + 0.01169101578415 * _k321
-        - 1.609852873477455e-7 * _k290;
-    let _k584 = _k354 + _k356;
-    let _k585 = -(3.9595442777388946e-8 * _k286) + 2.0453744565e-6 * _k331
-        + 0.0013320948074879001 * _k309 - 0.01169101578415 * _k314
-        - 0.0002730308797879413 * _k290;
-    let _k586 = -(3.3497340042275575e-5 * _k300) + 5.03848448754259e-6 * _k291
-        + 0.0002972952667644 * _k312;
-    let _k587 = 0.0038482516772413 * _k429 - 0.0002972952667644 * _k335 - _k338 * _k299
-        + _k297 * _k339 + 0.0005446477058047093 * _k293 + _k300 * _k586 - _k581 * _k291;
-    let _k588 = _k582 * _k289 + _k314 * _k346 - _k309 * _k583 + 0.03745 * _k584
-        - 2.0453744565e-6 * _k424 + _k286 * _k585 - _k321 * _k348
-        + 8.590521094399053e-5 * _k287 - 0.0002730308797879413 * _k330
-        + 0.0028754860404785 * _k357 - _k288 * _k587 - 1.609852873477455e-7 * _k292;
-    let _k589 = 0.01169101578415 * _k420 + 0.001332094779323094 * _k282
-        - 0.0001636201578415 * _k284;
-    let _k590 = 8.590521094399053e-5 * _k290 - 2.0453744565e-6 * _k321
-        + 0.0028754860404785 * _k314 - 0.0002730308797879413 * _k309
-        - 1.609852873477455e-7 * _k286;
-    let _k591 = -(3.9595442777388946e-8 * _k330) - _k585 * _k290 + _k355 * _k321
-        - 0.03745 * (_k337 + _k344) + 0.01169101578415 * _k424
-        + 0.16 * (_k427 + _k428 + _k430 + _k431) + _k288 * _k582
-        - 0.0028754860404785 * _k347 + 0.0013868999621022783 * _k292 + _k587 * _k289
-        - 1.609852873477455e-7 * _k287 - _k346 * _k331 + _k309 * _k590;
-    let _k592 = base_vx_dot + _k238 + _k47;
-    let _k593 = 0.0014853845 * _k592;
-    let _k594 = -(0.0001636201578415 * _k282) + 4.5093845e-5 * _k284
-        - 0.0014853845 * _k420;
-    let _k595 = _k199 * _k353 - _k352 * _k321 + 0.014 * (_k578 + _k579) + _k277 * _k588
-        + _k284 * _k589 - _k276 * _k591 + 0.001346088624323094 * _k283 + _k593
-        - _k282 * _k594 - 0.01169101578415 * _k424;
-    let _k596 = -(0.0014853845 * _k217);
-    let _k597 = _k596 - 0.01169101578415 * _k16 + 0.001346088624323094 * _k7;
-    let _k598 = (_k27 + _k32 + _k41 - _k217 * _k435 + _k71 + _k557 * _k7 + _k76 + _k80
-        + _k82 + _k84 + _k86 + _k89 + _k97 + _k434 * _k219 + 0.0001636201578415 * _k53
-        + _k108)
-        + (_k109 + _k110 + _k112 + _k113 + 0.001332094779323094 * _k213 + _k115
-            - _k597 * _k8 + 0.01169101578415 * _k214);
-    let _k599 = _k273 * _k148;
-    let _k600 = _k147 * _k211;
-    let _k601 = _k599 + _k600;
-    let _k602 = 0.001346088624323094 * _k285 + _k540 - 0.01169101578415 * _k321;
-    let _k603 = (0.001332094779323094 * _k351 + _k290 * _k583 - _k199 * _k426
-        + 2.0453744565e-6 * _k347 + _k313 * _k338 - 3.9595442777388946e-8 * _k292
-        - 0.0038482516772413 * _k340 + _k291 * _k580 - 3.3497340042275575e-5 * _k342
-        - _k284 * _k602 + _k348 * _k331 + 0.01169101578415 * _k360
-        + 0.0013320948074879001 * _k330 + 0.0005426192213171667 * _k341
-        - 0.0001636201578415 * _k275 - _k314 * _k355)
-        + (-(_k298 * _k586) - 0.16 * _k584 - 0.01169101578415 * _k357 + _k420 * _k352
-            - _k339 * _k312 - _k286 * _k590 - 0.0002730308797879413 * _k287
-            + _k285 * _k594);
-    let _k604 = base_vx * base_vz;
-    let _k605 = _k432 * _k278;
-    let _k606 = _k361 * _k279;
-    let _k607 = _k605 + _k606;
-    let _k608 = 0.0002730308797879413 * _k369 - 2.0453744565e-6 * _k402
-        - 0.01169101578415 * _k407 + 0.0013320948074879001 * _k392
-        - 3.9595442777388946e-8 * _k395;
-    let _k609 = 0.0005446477058047093 * _k399 + 0.0038482516772413 * _k469
-        + 0.0002972952667644 * _k398;
-    let _k610 = -(0.0038482516772413 * _k412) + 0.0005426192213171667 * _k413
-        + 3.3497340042275575e-5 * _k411;
-    let _k611 = -(_k469 * _k414) + _k470 * _k412 - _k609 * _k413
-        + 5.03848448754259e-6 * _k471 - 0.0002972952667644 * _k468
-        + 3.3497340042275575e-5 * _k472 + _k399 * _k610;
-    let _k612 = _k484 + _k485;
-    let _k613 = 0.01169101578415 * _k451;
-    let _k614 = 1.609852873477455e-7 * _k369 + 0.0028754860404785 * _k402
-        + 0.0013868999621022783 * _k395 - 3.9595442777388946e-8 * _k392 + _k613;
-    let _k615 = -(0.0002972952667644 * _k412) + 3.3497340042275575e-5 * _k413
-        + 5.03848448754259e-6 * _k411;
-    let _k616 = -(_k411 * _k610) + 0.0038482516772413 * _k384 + _k615 * _k413
-        + _k400 * _k469 + 0.0005446477058047093 * _k416 + 0.0002972952667644 * _k477
-        - _k398 * _k470;
-    let _k617 = _k395 * _k608 + _k476 * _k407 + 2.0453744565e-6 * _k405 + _k611 * _k387
-        + 1.609852873477455e-7 * _k375 - _k408 * _k451 - 0.03745 * _k612
-        + 8.590521094399053e-5 * _k409 - 0.0028754860404785 * _k483 - _k392 * _k614
-        + 0.0002730308797879413 * _k464 - _k616 * _k386;
-    let _k618 = 0.01169101578415 * _k405;
-    let _k619 = 1.609852873477455e-7 * _k395 + 2.0453744565e-6 * _k451
-        + 8.590521094399053e-5 * _k369 + 0.0002730308797879413 * _k392
-        - 0.0028754860404785 * _k407;
-    let _k620 = 0.03745 * (_k474 + _k479) + _k403 * _k451 + _k618 + _k611 * _k386
-        + 1.609852873477455e-7 * _k409 - _k476 * _k402 + _k616 * _k387
-        + 0.0013868999621022783 * _k375 + 0.16 * (_k385 + _k401 + _k415 + _k417)
-        + 0.0028754860404785 * _k480 - 3.9595442777388946e-8 * _k464 - _k369 * _k608
-        + _k392 * _k619;
-    let _k621 = _k367 * _k486;
-    let _k622 = _k481 * _k366;
-    let _k623 = 4.5093845e-5 * _k365 - 7.02001578415e-5 * _k372 + 0.0014853845 * _k380;
-    let _k624 = 0.001332094779323094 * _k372 - 7.02001578415e-5 * _k365
-        - 0.01169101578415 * _k380;
-    let _k625 = 0.001346088624323094 * _k373 + _k367 * _k617 + _k618 - _k366 * _k620
-        - 0.014 * (_k621 + _k622) + _k490 * _k217 - _k623 * _k372 + _k365 * _k624
-        - _k410 * _k451 + _k556;
-    let _k626 = _k363 * _k418;
-    let _k627 = _k491 * _k364;
-    let _k628 = _k626 + _k627;
-    let _k629 = _k227 * _k1;
-    let _k630 = _k446 * _k0;
-    let _k631 = _k629 + _k630;
-    let _k632 = 0.001346088624323094 * _k368 + _k596 + _k613;
-    let _k633 = (_k369 * _k614 - 0.01169101578415 * _k483 - _k404 * _k217 + _k609 * _k411
-        + 0.001332094779323094 * _k488 - 2.0453744565e-6 * _k480 + _k380 * _k410
-        - _k400 * _k412 - _k615 * _k399 - _k365 * _k632 + 0.0013320948074879001 * _k464
-        - 7.02001578415e-5 * _k374 + 0.0005426192213171667 * _k472 + _k623 * _k368
-        - 0.16 * _k612 + 3.3497340042275575e-5 * _k471)
-        + (-(_k395 * _k619) + _k408 * _k402 - _k403 * _k407 - 0.01169101578415 * _k489
-            - 0.0038482516772413 * _k468 + 0.0002730308797879413 * _k409 + _k414 * _k398
-            - 3.9595442777388946e-8 * _k375);
-    let _k634 = _k264 * _k149;
-    let _k635 = _k150 * _k269;
-    let _k636 = _k150 * _k535 + 0.014 * (_k634 + _k635) - _k574 * _k175 - _k201 * _k233
-        + 0.001346088624323094 * _k176 - _k528 * _k149 + _k152 * _k538 + _k199 * _k272
-        + _k593 + _k525;
-    let _k637 = (-(0.02476124 * _k545) - _k0 * _k558 + _k577 * _k148 - _k595 * _k278
-        + _k598 * _k1 + 0.1946 * _k601 + _k603 * _k279 - 1.16115091 * _k604
-        - 0.1946 * _k607 - _k363 * _k625 + 0.1946 * _k628 - 0.1946 * _k631
-        + _k633 * _k364 - _k636 * _k147 + 0.00578574 * _k545 + 0.01938108 * base_wy_dot)
-        + (1.16115091 * _k604) - base_my;
-    let _k638 = -base_y;
-    let _k639 = base_y + _k506 + _k509 + _k512 + _k513 + _k638 + _k507 + _k514 + _k515;
-    let _k640 = -base_z;
-    let _k641 = base_z + _k495 + _k497 + _k498 + _k640 + _k501 + _k502 + _k503 + _k504;
-    let _k642 = -(2.0 * _k64 * _k639) + _k122 * _k641;
-    let _k643 = _k44 + _k45;
-    let _k644 = 2.0 * _k643 * _k147 + 2.0 * _k146 * _k148;
-    let _k645 = -(0.014 * _k644);
-    let _k646 = 1.0 - 2.0 * (_k121 + _k55);
-    let _k647 = -(0.1946 * _k646);
-    let _k648 = -(2.0 * _k146 * _k147) + 2.0 * _k643 * _k148;
-    let _k649 = _k648 * _k150 + _k149 * _k646;
-    let _k650 = -(0.16 * _k649);
-    let _k651 = -(0.008 * _k644);
-    let _k652 = -(0.03745 * _k644);
-    let _k653 = -base_x;
-    let _k654 = -(0.16 * (_k170 * (-(_k648 * _k149) + _k150 * _k646) + _k171 * _k649));
-    let _k655 = -(0.175 * _k146);
-    let _k656 = base_x + _k645 + _k647 + _k650 + _k651 + _k652 + _k653 + _k654 + _k655;
-    let _k657 = -(2.0 * _k656 * _k119) + _k639 * _k646;
-    let _k658 = 4.0 * _k64 * _k64;
-    let _k659 = base_y - (base_y + _k506 + _k509 + _k507) + _k506 + _k509 + _k512 + _k513
-        + _k507 + _k514 + _k515;
-    let _k660 = base_x + _k645 + _k647 + _k650 - (base_x + _k645 + _k647 + _k655) + _k651
-        + _k652 + _k654 + _k655;
-    let _k661 = _k659 * _k644 - _k660 * _k508;
-    let _k662 = base_y - (base_y + _k506 + _k509 + _k507 + _k514 + _k515) + _k506 + _k509
-        + _k512 + _k513 + _k507 + _k514 + _k515;
-    let _k663 = base_x - (base_x + _k645 + _k647 + _k650 + _k652 + _k655) + _k645 + _k647
-        + _k650 + _k651 + _k652 + _k654 + _k655;
-    let _k664 = _k662 * _k644 - _k508 * _k663;
-    let _k665 = 4.0 * _k46 * _k46;
-    let _k666 = 2.0 * _k639 * _k146 - _k122 * _k656;
-    let _k667 = base_x + _k645 + _k647 + _k650 - (base_x + _k647 + _k655) + _k651 + _k652
-        + _k654 + _k655;
-    let _k668 = _k516 * _k646 - 2.0 * _k667 * _k119;
-    let _k669 = 2.0 * _k639 * _k643 - 2.0 * _k124 * _k656;
-    let _k670 = _k56 * _k56;
-    let _k671 = 1.0
-        / (_k657 * _k657 + _k658 + _k661 * _k661 + _k664 * _k664 + _k665 + _k666 * _k666
-            + _k668 * _k668 + _k669 * _k669 + _k670);
-    let _k672 = base_z + _k495 + _k497 + _k498 + _k501 + _k502 + _k503
-        - (base_z + _k495 + _k498 + _k502) + _k504;
-    let _k673 = _k508 * _k672 - _k659 * _k496;
-    let _k674 = 2.0 * _k646 * _k46;
-    let _k675 = 2.0 * _k643 * _k56;
-    let _k676 = -(2.0 * _k639 * _k46) + 2.0 * _k119 * _k641;
-    let _k677 = base_z + _k495 + _k497 + _k498
-        - (base_z + _k495 + _k497 + _k498 + _k501 + _k502) + _k501 + _k502 + _k503
-        + _k504;
-    let _k678 = _k508 * _k677 - _k662 * _k496;
-    let _k679 = 4.0 * _k64 * _k146;
-    let _k680 = -(_k639 * _k56) + 2.0 * _k124 * _k641;
-    let _k681 = _k673 * _k661 + _k674 + _k675 + _k676 * _k657 + _k517 * _k668
-        + _k664 * _k678 + _k679 + _k669 * _k680 + _k642 * _k666;
-    let _k682 = _k671 * _k681;
-    let _k683 = 0.14853845 * _k592;
-    let _k684 = -(_k285 * _k353);
-    let _k685 = 0.0014853845 * _k283;
-    let _k686 = -(_k272 * _k151);
-    let _k687 = 0.0014853845 * _k176;
-    let _k688 = 0.14853845 * _k555;
-    let _k689 = -(_k7 * _k216);
-    let _k690 = -(0.0014853845 * _k49);
-    let _k691 = _k372 * _k404;
-    let _k692 = _k426 * _k282;
-    let _k693 = _k48 * _k435;
-    let _k694 = _k175 * _k210;
-    let _k695 = -(0.0014853845 * _k373);
-    let _k696 = -(_k490 * _k368);
-    let _k697 = (_k683 + _k683 + _k684 + _k685 + _k686 + _k687 + _k688 + _k688 + _k621
-        + 1.16115091 * base_vz * base_wy + _k578 + _k634 + _k689
-        - 1.16115091 * base_vy * base_wz + _k690 + _k691)
-        + (_k692 + _k622 + _k551 + _k693 + _k694 + _k552 + _k695 + _k696 + _k635
-            + 1.16115091 * (base_vx_dot + _k47) + _k579) - base_fx;
-    let _k698 = 2.0 * _k46 * _k697;
-    let _k699 = base_wx * base_wy;
-    let _k700 = base_vx * base_vy;
-    let _k701 = -base_mz
-        + ((_k636 * _k148 + _k279 * _k595 + 0.02476124 * base_wz_dot - 0.00578574 * _k699
-            - 1.16115091 * _k700 + _k598 * _k0
-            + 0.0875 * (_k683 + _k686 + _k687 + _k634 + _k694 + _k635)
-            - 0.1946 * (_k212 + _k274)
-            - 0.0875 * (_k688 + _k689 + _k690 + _k551 + _k693 + _k552)
-            + 0.01938108 * _k699 + 0.1946 * (_k228 + _k447)
-            + 0.0875 * (_k683 + _k684 + _k685 + _k578 + _k692 + _k579) + _k364 * _k625
-            + 0.1946 * (_k362 + _k433) + 1.16115091 * _k700 + _k633 * _k363)
-            + (-(0.1946 * (_k419 + _k492)) + _k1 * _k558 + _k603 * _k278
-                - 0.0875 * (_k688 + _k621 + _k691 + _k622 + _k695 + _k696)
-                + _k577 * _k147));
-    let _k702 = -base_fz
-        + (_k599 + _k605 + _k606 + _k626 + 1.16115091 * base_vy * base_wx
-            - 1.16115091 * base_vx * base_wy + _k627 + _k600 + _k629 + _k630
-            + 1.16115091 * (base_vz_dot + _k57));
-    let _k703 = _k702 * _k56;
-    let _k704 = -tau_HR_KFE + (_k559 + _k561 + _k563 + _k567 + _k568 + _k570 + _k576);
-    let _k705 = 0.0014853845 * _k214;
-    let _k706 = 0.0001636201578415 * _k213;
-    let _k707 = 4.5093845e-5 * _k53;
-    let _k708 = base_vy * base_vz;
-    let _k709 = _k597 * _k48;
-    let _k710 = -(_k553 * _k7);
-    let _k711 = _k6 * _k554;
-    let _k712 = _k5 * _k550;
-    let _k713 = base_wy * base_wz;
-    let _k714 = 0.014 * (_k224 + _k226);
-    let _k715 = _k16 * _k435;
-    let _k716 = -(_k434 * _k216);
-    let _k717 = (-(0.0875 * _k607) + _k282 * _k602 - 7.02001578415e-5 * _k488 + _k705
-        + _k706 + _k404 * _k451 + _k518 - _k624 * _k368 + 0.00578574 * base_wx_dot
-        + _k707 - 0.0014853845 * _k360 - 1.16115091 * _k708 - _k420 * _k353 + _k709
-        + 4.5093845e-5 * _k275 + _k519)
-        + (0.014 * (_k482 + _k487) + _k372 * _k632 - _k285 * _k589 + _k710 + _k711
-            + _k712 + _k276 * _k588 - 0.01938108 * _k713 - _k380 * _k490 + _k366 * _k617
-            + _k426 * _k321 + _k529 + _k530 + _k531 + 4.5093845e-5 * _k374 + _k536)
-        + (_k537 - 0.014 * (_k350 + _k359) + 0.02476124 * _k713 + 0.0875 * _k628 + _k714
-            + 0.0875 * _k631 + 1.16115091 * _k708 - 0.0001636201578415 * _k351 + _k539
-            + _k715 + _k542 + 0.0014853845 * _k489 + _k543 + _k367 * _k620
-            + _k277 * _k591 + _k716) + (-(0.0875 * _k601)) - base_mx;
-    let _k718 = (_k559 + _k560 + _k561 + _k562 + _k563 + _k564 + _k565 + _k566 + _k567
-        + _k568 + _k569 + _k570 + _k571 + _k572 + _k573 + _k575) + (_k576) - tau_HR_HFE;
-    let _k719 = 2.0 * _k64 * _k493;
-    let _k720 = _k637 * _k666 + _k698 + _k669 * _k701 + _k703 + _k704 * _k664
-        + _k544 * _k668 + _k717 * _k657 + _k661 * _k718 + _k719;
-    let _k721 = -(_k677 * _k644) + _k663 * _k496;
-    let _k722 = 4.0 * _k119 * _k46;
-    let _k723 = -(2.0 * _k146 * _k641) + 2.0 * _k64 * _k656;
-    let _k724 = 2.0 * _k124 * _k56;
-    let _k725 = 2.0 * _k667 * _k46 - _k505 * _k646;
-    let _k726 = -(_k646 * _k641) + 2.0 * _k656 * _k46;
-    let _k727 = 2.0 * _k64 * _k122;
-    let _k728 = -(_k644 * _k672) + _k660 * _k496;
-    let _k729 = -(2.0 * _k643 * _k641) + _k656 * _k56;
-    let _k730 = _k721 * _k664 + _k722 + _k666 * _k723 + _k724 + _k725 * _k668
-        + _k726 * _k657 + _k727 + _k661 * _k728 + _k669 * _k729;
-    let _k731 = _k671 * _k730;
-    let _k732 = _k122 * _k493;
-    let _k733 = 2.0 * _k124 * _k702;
-    let _k734 = 2.0 * _k119 * _k697;
-    let _k735 = -(_k731 * _k720) + _k725 * _k544 + _k732 + _k733 + _k726 * _k717
-        + _k729 * _k701 + _k734 + _k721 * _k704 + _k718 * _k728 + _k637 * _k723;
-    let _k736 = 4.0 * _k124 * _k643;
-    let _k737 = 2.0 * _k646 * _k119;
-    let _k738 = 2.0 * _k122 * _k146;
-    let _k739 = _k736 + _k737 + _k673 * _k728 + _k729 * _k680 + _k738 + _k642 * _k723
-        + _k721 * _k678 - _k682 * _k730 + _k676 * _k726 + _k517 * _k725;
-    let _k740 = 4.0 * _k124 * _k124;
-    let _k741 = 4.0 * _k119 * _k119;
-    let _k742 = _k122 * _k122;
-    let _k743 = 1.0
-        / (_k740 + _k741 + _k729 * _k729 - _k731 * _k730 + _k742 + _k723 * _k723
-            + _k728 * _k728 + _k725 * _k725 + _k726 * _k726 + _k721 * _k721);
-    let _k744 = _k739 * _k743;
-    let _k745 = _k646 * _k697;
-    let _k746 = 2.0 * _k643 * _k702;
-    let _k747 = _k517 * _k544 + _k637 * _k642 - _k682 * _k720 + _k494 + _k701 * _k680
-        + _k676 * _k717 - _k735 * _k744 + _k745 + _k673 * _k718 + _k704 * _k678 + _k746;
-    let _k748 = _k646 * _k646;
-    let _k749 = 4.0 * _k146 * _k146;
-    let _k750 = 4.0 * _k643 * _k643;
-    let _k751 = 1.0
-        / (_k517 * _k517 + _k678 * _k678 - _k739 * _k744 + _k748 + _k642 * _k642
-            + _k680 * _k680 + _k749 + _k673 * _k673 + _k750 - _k682 * _k681
-            + _k676 * _k676);
-    let _k752 = base_z + _k137 + _k138 + _k139 + _k640 + _k140 + _k141 + _k143 + _k142;
-    let _k753 = base_y + _k120 + _k123 + _k129 + _k130 + _k638 + _k131 + _k132 + _k126;
-    let _k754 = _k122 * _k752 - 2.0 * _k64 * _k753;
-    let _k755 = 2.0 * _k124 * _k752 - _k753 * _k56;
-    let _k756 = 2.0 * _k119 * _k752 - 2.0 * _k753 * _k46;
-    let _k757 = _k674 + _k675 + _k754 * _k666 + _k669 * _k755 + _k679 + _k756 * _k657;
-    let _k758 = _k671 * _k757;
-    let _k759 = _k736 + _k737 + _k754 * _k723 + _k738 - _k758 * _k730 + _k729 * _k755
-        + _k756 * _k726;
-    let _k760 = -(_k758 * _k681) + _k748 + _k754 * _k642 + _k749 - _k759 * _k744
-        + _k680 * _k755 + _k750 + _k756 * _k676;
-    let _k761 = _k751 * _k760;
-    let _k762 = 0.1946 * _k646;
-    let _k763 = 0.175 * _k146;
-    let _k764 = -(2.0 * _k146 * _k0) + 2.0 * _k643 * _k1;
-    let _k765 = _k5 * _k646 + _k6 * _k764;
-    let _k766 = -(0.16 * (_k34 * _k765 + _k33 * (_k6 * _k646 - _k5 * _k764)));
-    let _k767 = -(0.16 * _k765);
-    let _k768 = 2.0 * _k146 * _k1 + 2.0 * _k643 * _k0;
-    let _k769 = 0.014 * _k768;
-    let _k770 = 0.03745 * _k768;
-    let _k771 = 0.008 * _k768;
-    let _k772 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 + _k653 + _k770 + _k771;
-    let _k773 = 2.0 * _k753 * _k643 - 2.0 * _k772 * _k124;
-    let _k774 = -(2.0 * _k772 * _k119) + _k753 * _k646;
-    let _k775 = 2.0 * _k753 * _k146 - _k772 * _k122;
-    let _k776 = _k658 + _k665 + _k669 * _k773 + _k774 * _k657 + _k775 * _k666 + _k670;
-    let _k777 = _k776 * _k671;
-    let _k778 = _k729 * _k773 + _k722 + _k724 - _k777 * _k730 + _k727 + _k775 * _k723
-        + _k774 * _k726;
-    let _k779 = _k759 * _k743;
-    let _k780 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 + _k770
-        - (base_x + _k762 + _k763 + _k769) + _k771;
-    let _k781 = _k768 * _k133 - _k780 * _k125;
-    let _k782 = base_y + _k120 - (base_y + _k120 + _k123 + _k129 + _k130 + _k126) + _k123
-        + _k129 + _k130 + _k131 + _k132 + _k126;
-    let _k783 = base_z + _k137 - (base_z + _k138 + _k140 + _k141 + _k143 + _k142) + _k138
-        + _k139 + _k140 + _k141 + _k143 + _k142;
-    let _k784 = -(_k134 * _k782) + _k125 * _k783;
-    let _k785 = base_x + _k762 + _k763 + _k766
-        - (base_x + _k762 + _k763 + _k767 + _k769 + _k770) + _k767 + _k769 + _k770
-        + _k771;
-    let _k786 = -(_k125 * _k785) + _k768 * _k782;
-    let _k787 = base_x + _k762 + _k763 + _k766 + _k767 + _k769 - (base_x + _k762 + _k763)
-        + _k770 + _k771;
-    let _k788 = base_y + _k120 - (base_y + _k120 + _k123) + _k123 + _k129 + _k130 + _k131
-        + _k132 + _k126;
-    let _k789 = -(2.0 * _k787 * _k119) + _k788 * _k646;
-    let _k790 = base_z + _k137 - (base_z + _k138 + _k142) + _k138 + _k139 + _k140 + _k141
-        + _k143 + _k142;
-    let _k791 = -(2.0 * _k788 * _k46) + 2.0 * _k790 * _k119;
-    let _k792 = -(_k777 * _k681) + _k674 - _k778 * _k744 + _k675 + _k679 + _k773 * _k680
-        + _k775 * _k642 + _k774 * _k676;
-    let _k793 = -(_k778 * _k779) + _k781 * _k145 + _k674 + _k784 * _k786 + _k675
-        + _k756 * _k774 + _k754 * _k775 + _k679 + _k789 * _k791 - _k792 * _k761
-        - _k776 * _k758 + _k773 * _k755;
-    let _k794 = _k751 * _k792;
-    let _k795 = _k778 * _k743;
-    let _k796 = 1.0
-        / (_k658 + _k665 + _k774 * _k774 - _k776 * _k777 + _k786 * _k786 + _k781 * _k781
-            - _k794 * _k792 + _k773 * _k773 + _k775 * _k775 + _k789 * _k789
-            - _k795 * _k778 + _k670);
-    let _k797 = _k793 * _k796;
-    let _k798 = -tau_FL_HAA
-        + (_k705 + _k706 + _k707 + _k709 + _k710 + _k711 + _k712 + _k714 + _k715
-            + _k716);
-    let _k799 = -tau_FL_KFE + (_k41 + _k80 + _k86 + _k89 + _k97 + _k109 + _k115);
-    let _k800 = _k637 * _k775 + _k773 * _k701 - _k777 * _k720 - _k794 * _k747 + _k698
-        + _k116 * _k781 + _k703 - _k795 * _k735 + _k789 * _k798 + _k799 * _k786 + _k719
-        + _k774 * _k717;
-    let _k801 = 2.0 * _k64 * _k772 - 2.0 * _k146 * _k752;
-    let _k802 = -(2.0 * _k643 * _k752) + _k772 * _k56;
-    let _k803 = 2.0 * _k772 * _k46 - _k646 * _k752;
-    let _k804 = _k722 + _k801 * _k666 + _k669 * _k802 + _k724 + _k803 * _k657 + _k727;
-    let _k805 = _k671 * _k804;
-    let _k806 = _k740 + _k741 + _k801 * _k723 + _k742 - _k805 * _k730 + _k803 * _k726
-        + _k802 * _k729;
-    let _k807 = _k134 * _k785 - _k768 * _k783;
-    let _k808 = _k736 + _k737 - _k806 * _k744 + _k801 * _k642 + _k738 - _k805 * _k681
-        + _k676 * _k803 + _k802 * _k680;
-    let _k809 = -(_k768 * _k144) + _k780 * _k134;
-    let _k810 = -(_k790 * _k646) + 2.0 * _k787 * _k46;
-    let _k811 = _k722 + _k774 * _k803 + _k775 * _k801 - _k794 * _k808 + _k724
-        + _k809 * _k781 + _k727 + _k802 * _k773 - _k795 * _k806 - _k776 * _k805
-        + _k807 * _k786 + _k789 * _k810;
-    let _k812 = _k811 * _k796;
-    let _k813 = -(_k779 * _k806) + _k736 + _k737 + _k784 * _k807 + _k754 * _k801
-        + _k756 * _k803 + _k738 + _k802 * _k755 - _k808 * _k761 - _k812 * _k793
-        + _k809 * _k145 + _k810 * _k791 - _k804 * _k758;
-    let _k814 = _k751 * _k808;
-    let _k815 = _k806 * _k743;
-    let _k816 = 1.0
-        / (_k803 * _k803 + _k740 - _k814 * _k808 + _k741 + _k809 * _k809 - _k804 * _k805
-            + _k742 + _k801 * _k801 + _k802 * _k802 + _k810 * _k810 - _k811 * _k812
-            - _k806 * _k815 + _k807 * _k807);
-    let _k817 = _k813 * _k816;
-    let _k818 = _k799 * _k807 + _k802 * _k701 + _k732 + _k733 + _k798 * _k810
-        + _k637 * _k801 - _k814 * _k747 + _k803 * _k717 - _k735 * _k815 + _k734
-        + _k809 * _k116 - _k805 * _k720 - _k800 * _k812;
-    let _k819 = _k116 * _k145 + _k494 - _k747 * _k761 - _k758 * _k720 + _k701 * _k755
-        - _k797 * _k800 + _k745 - _k817 * _k818 + _k746 + _k798 * _k791 - _k779 * _k735
-        + _k637 * _k754 + _k799 * _k784 + _k756 * _k717;
-    let _k820 = 1.0
-        / (-(_k758 * _k757) + _k756 * _k756 + _k748 + _k749 - _k779 * _k759
-            + _k145 * _k145 + _k755 * _k755 - _k760 * _k761 + _k791 * _k791 + _k750
-            - _k797 * _k793 + _k784 * _k784 + _k754 * _k754 - _k817 * _k813);
-    let _k821 = _k819 * _k820;
-    let _k822 = -(_k821 * _k817) + _k816 * _k818;
-    let _k823 = _k800 * _k796 - _k812 * _k822 - _k797 * _k821;
-    let _k824 = -(_k821 * _k761) - _k794 * _k823 - _k814 * _k822 + _k751 * _k747;
-    let _k825 = -(_k822 * _k815) - _k824 * _k744 - _k795 * _k823 - _k779 * _k821
-        + _k735 * _k743;
-    _out[0] = ::libm::sqrt(_k819 * _k820 * _k821 + _k822 * _k822) / _k823;
-    _out[1] = ::libm::sqrt(_k825 * _k825 + _k824 * _k824)
-        / (-(_k731 * _k825) - _k777 * _k823 - _k821 * _k758 + _k671 * _k720
-            - _k824 * _k682 - _k805 * _k822);
+    let mut _kk = [0.0; 2063];
+    _kk[0] = base_qx * base_qy;
+    _kk[1] = base_qz * base_qw;
+    _kk[2] = _kk[0] + _kk[1];
+    _kk[3] = 0.3892 * _kk[2];
+    _kk[4] = base_qz * base_qz;
+    _kk[5] = base_qx * base_qx;
+    _kk[6] = 1.0 - 2.0 * (_kk[4] + _kk[5]);
+    _kk[7] = 0.0875 * _kk[6];
+    (_kk[8], _kk[9]) = ::libm::sincos(FL_HAA);
+    _kk[10] = base_qy * base_qz;
+    _kk[11] = base_qx * base_qw;
+    _kk[12] = _kk[10] - _kk[11];
+    _kk[13] = _kk[6] * _kk[9] + 2.0 * _kk[12] * _kk[8];
+    _kk[14] = 0.014 * _kk[13];
+    (_kk[15], _kk[16]) = ::libm::sincos(FL_HFE);
+    _kk[17] = -(_kk[6] * _kk[8]) + 2.0 * _kk[12] * _kk[9];
+    _kk[18] = 2.0 * _kk[15] * _kk[2] + _kk[17] * _kk[16];
+    _kk[19] = -(0.16 * _kk[18]);
+    _kk[20] = 0.03745 * _kk[13];
+    (_kk[21], _kk[22]) = ::libm::sincos(FL_KFE);
+    _kk[23] = -(_kk[15] * _kk[17]) + 2.0 * _kk[16] * _kk[2];
+    _kk[24] = _kk[18] * _kk[22] + _kk[23] * _kk[21];
+    _kk[25] = -(0.16 * _kk[24]);
+    _kk[26] = 0.008 * _kk[13];
+    _kk[27] = base_y + _kk[3] - (base_y + _kk[3] + _kk[7] + _kk[14]) + _kk[7] + _kk[19]
+        + _kk[20] + _kk[25] + _kk[26] + _kk[14];
+    _kk[28] = _kk[10] + _kk[11];
+    _kk[29] = _kk[28] * _kk[9];
+    _kk[30] = base_qy * base_qy;
+    _kk[31] = 1.0 - 2.0 * (_kk[5] + _kk[30]);
+    _kk[32] = _kk[8] * _kk[31];
+    _kk[33] = 2.0 * _kk[29] + _kk[32];
+    _kk[34] = base_qy * base_qw;
+    _kk[35] = base_qx * base_qz;
+    _kk[36] = -_kk[34] + _kk[35];
+    _kk[37] = _kk[28] * _kk[8];
+    _kk[38] = _kk[9] * _kk[31];
+    _kk[39] = -(2.0 * _kk[37]) + _kk[38];
+    _kk[40] = 2.0 * _kk[16] * _kk[36] - _kk[15] * _kk[39];
+    _kk[41] = 2.0 * _kk[15] * _kk[36] + _kk[39] * _kk[16];
+    _kk[42] = _kk[21] * _kk[40] + _kk[41] * _kk[22];
+    _kk[43] = -(0.16 * _kk[42]);
+    _kk[44] = 0.175 * _kk[28];
+    _kk[45] = 0.008 * _kk[33];
+    _kk[46] = 0.014 * _kk[33];
+    _kk[47] = 0.03745 * _kk[33];
+    _kk[48] = 0.3892 * _kk[36];
+    _kk[49] = -(0.16 * _kk[41]);
+    _kk[50] = base_z + _kk[43] + _kk[44] + _kk[45] + _kk[46] + _kk[47]
+        - (base_z + _kk[44] + _kk[46] + _kk[48]) + _kk[49] + _kk[48];
+    _kk[51] = -(_kk[27] * _kk[33]) + _kk[13] * _kk[50];
+    _kk[52] = base_wy * _kk[9];
+    _kk[53] = base_wz * _kk[8];
+    _kk[54] = u_FL_HFE + _kk[52] + _kk[53];
+    _kk[55] = base_wz * _kk[9] - base_wy * _kk[8];
+    _kk[56] = base_wx + u_FL_HAA;
+    _kk[57] = -(_kk[15] * _kk[55]) + _kk[16] * _kk[56];
+    _kk[58] = base_vy + 0.1946 * base_wz;
+    _kk[59] = _kk[58] * _kk[9];
+    _kk[60] = -(0.0875 * base_wx);
+    _kk[61] = 0.1946 * base_wy;
+    _kk[62] = base_vz - (_kk[60] + _kk[61]);
+    _kk[63] = _kk[62] * _kk[8];
+    _kk[64] = _kk[59] + _kk[63];
+    _kk[65] = _kk[16] * _kk[55] + _kk[15] * _kk[56];
+    _kk[66] = -(0.0875 * base_wz);
+    _kk[67] = base_vx + _kk[66] - 0.014 * _kk[55];
+    _kk[68] = _kk[16] * _kk[67];
+    _kk[69] = -(_kk[58] * _kk[8]);
+    _kk[70] = _kk[62] * _kk[9];
+    _kk[71] = _kk[69] + 0.014 * _kk[56] + _kk[70];
+    _kk[72] = -(_kk[15] * _kk[71]);
+    _kk[73] = _kk[68] + _kk[72];
+    _kk[74] = 0.0002730308797879413 * _kk[54] + 1.609852873477455e-7 * _kk[57]
+        + 2.0453744565e-6 * _kk[64] + 8.590521094399053e-5 * _kk[65]
+        - 0.0028754860404785 * _kk[73];
+    _kk[75] = -(_kk[74] * _kk[57]);
+    _kk[76] = -(u_FL_HFE * _kk[65]);
+    _kk[77] = _kk[0] - _kk[1];
+    _kk[78] = _kk[34] + _kk[35];
+    _kk[79] = 2.0 * _kk[77] * _kk[9] + 2.0 * _kk[78] * _kk[8];
+    _kk[80] = 1.0 - 2.0 * (_kk[4] + _kk[30]);
+    _kk[81] = 0.1946 * _kk[80];
+    _kk[82] = 0.175 * _kk[77];
+    _kk[83] = -(2.0 * _kk[77] * _kk[8]) + 2.0 * _kk[78] * _kk[9];
+    _kk[84] = _kk[15] * _kk[80] + _kk[16] * _kk[83];
+    _kk[85] = _kk[16] * _kk[80] - _kk[15] * _kk[83];
+    _kk[86] = _kk[22] * _kk[84] + _kk[21] * _kk[85];
+    _kk[87] = -(0.16 * _kk[86]);
+    _kk[88] = -(0.16 * _kk[84]);
+    _kk[89] = 0.014 * _kk[79];
+    _kk[90] = 0.03745 * _kk[79];
+    _kk[91] = 0.008 * _kk[79];
+    _kk[92] = base_x + _kk[81] + _kk[82] + _kk[87] + _kk[88] + _kk[89] + _kk[90]
+        - (base_x + _kk[81] + _kk[82] + _kk[89]) + _kk[91];
+    _kk[93] = -(_kk[79] * _kk[50]) + _kk[92] * _kk[33];
+    _kk[94] = base_x + _kk[81] + _kk[82] + _kk[87]
+        - (base_x + _kk[81] + _kk[82] + _kk[88] + _kk[89] + _kk[90]) + _kk[88] + _kk[89]
+        + _kk[90] + _kk[91];
+    _kk[95] = base_y + _kk[3] - (base_y + _kk[3] + _kk[7] + _kk[19] + _kk[20] + _kk[14])
+        + _kk[7] + _kk[19] + _kk[20] + _kk[25] + _kk[26] + _kk[14];
+    _kk[96] = -(_kk[13] * _kk[94]) + _kk[79] * _kk[95];
+    _kk[97] = base_z + _kk[43]
+        - (base_z + _kk[44] + _kk[46] + _kk[47] + _kk[49] + _kk[48]) + _kk[44] + _kk[45]
+        + _kk[46] + _kk[47] + _kk[49] + _kk[48];
+    _kk[98] = _kk[33] * _kk[94] - _kk[79] * _kk[97];
+    _kk[99] = _kk[79] * _kk[27] - _kk[92] * _kk[13];
+    _kk[100] = -(_kk[93] * _kk[96]) + _kk[98] * _kk[99];
+    _kk[101] = base_y + _kk[3] - (base_y + _kk[3] + _kk[7]) + _kk[7] + _kk[19] + _kk[20]
+        + _kk[25] + _kk[26] + _kk[14];
+    _kk[102] = base_z + _kk[43] - (base_z + _kk[44] + _kk[48]) + _kk[44] + _kk[45]
+        + _kk[46] + _kk[47] + _kk[49] + _kk[48];
+    _kk[103] = -(2.0 * _kk[101] * _kk[36]) + 2.0 * _kk[102] * _kk[2];
+    _kk[104] = -(_kk[33] * _kk[95]) + _kk[13] * _kk[97];
+    _kk[105] = base_x + _kk[81] + _kk[82] + _kk[87] + _kk[88] + _kk[89]
+        - (base_x + _kk[81] + _kk[82]) + _kk[90] + _kk[91];
+    _kk[106] = -(_kk[102] * _kk[80]) + 2.0 * _kk[105] * _kk[36];
+    _kk[107] = -(2.0 * _kk[105] * _kk[2]) + _kk[101] * _kk[80];
+    _kk[108] = -(_kk[106] * _kk[99]) + _kk[93] * _kk[107];
+    _kk[109] = -(_kk[106] * _kk[96]) + _kk[98] * _kk[107];
+    _kk[110] = 1.0 / (_kk[100] * _kk[103] + _kk[104] * _kk[108] - _kk[109] * _kk[51]);
+    _kk[111] = _kk[110] * (_kk[104] * _kk[93] - _kk[98] * _kk[51]);
+    _kk[112] = _kk[110] * _kk[100];
+    _kk[113] = _kk[110] * (-(_kk[51] * _kk[96]) + _kk[104] * _kk[99]);
+    _kk[114] = 2.0 * _kk[28] * _kk[111] + 2.0 * _kk[77] * _kk[112] - _kk[113] * _kk[6];
+    _kk[115] = 2.0453744565e-6 - 0.0038482516772413 * _kk[21];
+    _kk[116] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[22];
+    _kk[117] = -(_kk[15] * _kk[115]) + _kk[116] * _kk[16];
+    _kk[118] = _kk[117] * _kk[9];
+    _kk[119] = -_kk[118] - 0.0086740799087429 * _kk[8];
+    _kk[120] = 0.00014411702531268668 * _kk[21];
+    _kk[121] = 3.3497340042275575e-5 * _kk[21];
+    _kk[122] = _kk[120] + _kk[121];
+    _kk[123] = _kk[16] * _kk[122];
+    _kk[124] = 0.00014411702531268668 * _kk[22];
+    _kk[125] = 3.3497340042275575e-5 * _kk[22];
+    _kk[126] = _kk[124] + _kk[125];
+    _kk[127] = _kk[15] * _kk[126];
+    _kk[128] = 0.0038482516772413 * _kk[15] * _kk[22]
+        + 0.0038482516772413 * _kk[16] * _kk[21];
+    _kk[129] = 0.014 * _kk[128];
+    _kk[130] = _kk[123] + _kk[127] + _kk[129];
+    _kk[131] = _kk[110] * (-(_kk[103] * _kk[99]) + _kk[107] * _kk[51]);
+    _kk[132] = _kk[110] * (_kk[106] * _kk[51] - _kk[93] * _kk[103]);
+    _kk[133] = _kk[110] * _kk[108];
+    _kk[134] = -(_kk[6] * _kk[131]) + 2.0 * _kk[132] * _kk[28]
+        + 2.0 * _kk[133] * _kk[77];
+    _kk[135] = 0.0005446477058047093 * _kk[21];
+    _kk[136] = -(0.000615720268358608 * _kk[22]);
+    _kk[137] = _kk[22] * _kk[22];
+    _kk[138] = 0.000615720268358608 * _kk[22];
+    _kk[139] = 2.0 * (1.113370774032678e-5 + _kk[138]);
+    _kk[140] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[135] * _kk[21] + _kk[136]
+        + _kk[136] + 5.03848448754259e-6 * _kk[137] + _kk[139];
+    _kk[141] = 5.03848448754259e-6 * _kk[21];
+    _kk[142] = 1.609852873477455e-7 + _kk[22] * _kk[141] - _kk[135] * _kk[22]
+        - 0.000615720268358608 * _kk[21];
+    _kk[143] = _kk[16] * _kk[142];
+    _kk[144] = _kk[15] * _kk[140] + _kk[143];
+    _kk[145] = _kk[15] * _kk[144];
+    _kk[146] = _kk[15] * _kk[142];
+    _kk[147] = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _kk[137] + _kk[139] + _kk[141] * _kk[21];
+    _kk[148] = _kk[146] + _kk[16] * _kk[147];
+    _kk[149] = _kk[16] * _kk[148];
+    _kk[150] = 0.0001647932655248012 + 4.5093845e-5 + _kk[145] + _kk[149];
+    _kk[151] = _kk[110] * _kk[109];
+    _kk[152] = _kk[110] * (_kk[104] * _kk[107] - _kk[103] * _kk[96]);
+    _kk[153] = _kk[110] * (_kk[104] * _kk[106] - _kk[98] * _kk[103]);
+    _kk[154] = -(2.0 * _kk[77] * _kk[151]) + _kk[6] * _kk[152]
+        - 2.0 * _kk[28] * _kk[153];
+    _kk[155] = -3.9595442777388946e-8;
+    _kk[156] = _kk[120] + _kk[155] + _kk[121];
+    _kk[157] = _kk[16] * _kk[156];
+    _kk[158] = _kk[16] * _kk[115];
+    _kk[159] = _kk[15] * _kk[116];
+    _kk[160] = -_kk[158] - _kk[159];
+    _kk[161] = 0.014 * _kk[160];
+    _kk[162] = 0.000273082574122304 + 0.0002730308797879413 + _kk[124] + _kk[125];
+    _kk[163] = _kk[15] * _kk[162];
+    _kk[164] = _kk[157] + _kk[161] + _kk[163];
+    _kk[165] = _kk[119] - _kk[130] * _kk[134] - _kk[150] * _kk[114]
+        - _kk[154] * _kk[164];
+    (_kk[166], _kk[167]) = ::libm::sincos(FR_HFE);
+    (_kk[168], _kk[169]) = ::libm::sincos(FR_KFE);
+    _kk[170] = 0.0038482516772413 * _kk[167] * _kk[168]
+        + 0.0038482516772413 * _kk[166] * _kk[169];
+    (_kk[171], _kk[172]) = ::libm::sincos(FR_HAA);
+    _kk[173] = _kk[170] * _kk[171];
+    _kk[174] = 1.0 / 0.0005426192213171667;
+    _kk[175] = _kk[174] * _kk[170];
+    _kk[176] = _kk[175] * _kk[171];
+    (_kk[177], _kk[178]) = ::libm::sincos(HR_HAA);
+    _kk[179] = _kk[6] * _kk[178] + 2.0 * _kk[12] * _kk[177];
+    _kk[180] = -(0.3892 * _kk[36]);
+    _kk[181] = _kk[28] * _kk[178];
+    _kk[182] = _kk[177] * _kk[31];
+    _kk[183] = 2.0 * _kk[181] + _kk[182];
+    _kk[184] = -(0.03745 * _kk[183]);
+    _kk[185] = -(0.175 * _kk[28]);
+    (_kk[186], _kk[187]) = ::libm::sincos(HR_HFE);
+    _kk[188] = _kk[178] * _kk[31];
+    _kk[189] = _kk[28] * _kk[177];
+    _kk[190] = _kk[188] - 2.0 * _kk[189];
+    _kk[191] = _kk[187] * _kk[190] + 2.0 * _kk[186] * _kk[36];
+    _kk[192] = -(0.16 * _kk[191]);
+    _kk[193] = -(0.014 * _kk[183]);
+    _kk[194] = -(0.008 * _kk[183]);
+    (_kk[195], _kk[196]) = ::libm::sincos(HR_KFE);
+    _kk[197] = -(_kk[186] * _kk[190]) + 2.0 * _kk[187] * _kk[36];
+    _kk[198] = _kk[195] * _kk[197] + _kk[196] * _kk[191];
+    _kk[199] = -(0.16 * _kk[198]);
+    _kk[200] = base_z + _kk[180] + _kk[184] + _kk[185]
+        - (base_z + _kk[180] + _kk[184] + _kk[185] + _kk[192] + _kk[193]) + _kk[192]
+        + _kk[193] + _kk[194] + _kk[199];
+    _kk[201] = -(0.3892 * _kk[2]);
+    _kk[202] = -(0.014 * _kk[179]);
+    _kk[203] = -(0.0875 * _kk[6]);
+    _kk[204] = -(0.03745 * _kk[179]);
+    _kk[205] = -(_kk[6] * _kk[177]) + 2.0 * _kk[12] * _kk[178];
+    _kk[206] = _kk[187] * _kk[205] + 2.0 * _kk[186] * _kk[2];
+    _kk[207] = -(0.16 * _kk[206]);
+    _kk[208] = 2.0 * _kk[187] * _kk[2] - _kk[186] * _kk[205];
+    _kk[209] = _kk[195] * _kk[208] + _kk[196] * _kk[206];
+    _kk[210] = -(0.16 * _kk[209]);
+    _kk[211] = -(0.008 * _kk[179]);
+    _kk[212] = base_y - (base_y + _kk[201] + _kk[202] + _kk[203] + _kk[204] + _kk[207])
+        + _kk[201] + _kk[202] + _kk[210] + _kk[211] + _kk[203] + _kk[204] + _kk[207];
+    _kk[213] = _kk[179] * _kk[200] - _kk[212] * _kk[183];
+    _kk[214] = base_y - (base_y + _kk[201] + _kk[203]) + _kk[201] + _kk[202] + _kk[210]
+        + _kk[211] + _kk[203] + _kk[204] + _kk[207];
+    _kk[215] = 2.0 * _kk[78] * _kk[177] + 2.0 * _kk[77] * _kk[178];
+    _kk[216] = -(0.014 * _kk[215]);
+    _kk[217] = -(0.1946 * _kk[80]);
+    _kk[218] = -(2.0 * _kk[77] * _kk[177]) + 2.0 * _kk[78] * _kk[178];
+    _kk[219] = _kk[218] * _kk[187] + _kk[186] * _kk[80];
+    _kk[220] = -(0.16 * _kk[219]);
+    _kk[221] = -(0.175 * _kk[77]);
+    _kk[222] = -(0.008 * _kk[215]);
+    _kk[223] = -(0.03745 * _kk[215]);
+    _kk[224] = -(_kk[218] * _kk[186]) + _kk[187] * _kk[80];
+    _kk[225] = _kk[195] * _kk[224] + _kk[196] * _kk[219];
+    _kk[226] = -(0.16 * _kk[225]);
+    _kk[227] = base_x + _kk[216] + _kk[217] + _kk[220] - (base_x + _kk[217] + _kk[221])
+        + _kk[222] + _kk[223] + _kk[226] + _kk[221];
+    _kk[228] = _kk[214] * _kk[80] - 2.0 * _kk[227] * _kk[2];
+    _kk[229] = base_z + _kk[180] + _kk[184] + _kk[185] + _kk[192] + _kk[193] + _kk[194]
+        - (base_z + _kk[180] + _kk[185] + _kk[193]) + _kk[199];
+    _kk[230] = base_x + _kk[216] + _kk[217] + _kk[220]
+        - (base_x + _kk[216] + _kk[217] + _kk[221]) + _kk[222] + _kk[223] + _kk[226]
+        + _kk[221];
+    _kk[231] = -(_kk[215] * _kk[229]) + _kk[230] * _kk[183];
+    _kk[232] = base_y - (base_y + _kk[201] + _kk[202] + _kk[203]) + _kk[201] + _kk[202]
+        + _kk[210] + _kk[211] + _kk[203] + _kk[204] + _kk[207];
+    _kk[233] = _kk[232] * _kk[215] - _kk[230] * _kk[179];
+    _kk[234] = base_z + _kk[180] + _kk[184] + _kk[185] - (base_z + _kk[180] + _kk[185])
+        + _kk[192] + _kk[193] + _kk[194] + _kk[199];
+    _kk[235] = 2.0 * _kk[227] * _kk[36] - _kk[234] * _kk[80];
+    _kk[236] = -(_kk[228] * _kk[231]) + _kk[233] * _kk[235];
+    _kk[237] = 2.0 * _kk[234] * _kk[2] - 2.0 * _kk[214] * _kk[36];
+    _kk[238] = base_x - (base_x + _kk[216] + _kk[217] + _kk[220] + _kk[223] + _kk[221])
+        + _kk[216] + _kk[217] + _kk[220] + _kk[222] + _kk[223] + _kk[226] + _kk[221];
+    _kk[239] = _kk[212] * _kk[215] - _kk[179] * _kk[238];
+    _kk[240] = -(_kk[200] * _kk[215]) + _kk[238] * _kk[183];
+    _kk[241] = _kk[231] * _kk[239] - _kk[240] * _kk[233];
+    _kk[242] = _kk[179] * _kk[229] - _kk[232] * _kk[183];
+    _kk[243] = _kk[235] * _kk[239] - _kk[240] * _kk[228];
+    _kk[244] = 1.0 / (_kk[213] * _kk[236] + _kk[237] * _kk[241] - _kk[242] * _kk[243]);
+    _kk[245] = _kk[244] * (-(_kk[235] * _kk[213]) + _kk[237] * _kk[240]);
+    _kk[246] = _kk[244] * (_kk[237] * _kk[239] - _kk[228] * _kk[213]);
+    _kk[247] = _kk[244] * _kk[243];
+    _kk[248] = -(2.0 * _kk[28] * _kk[245]) + _kk[246] * _kk[6]
+        - 2.0 * _kk[247] * _kk[77];
+    _kk[249] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[196];
+    _kk[250] = _kk[186] * _kk[249];
+    _kk[251] = -2.0453744565e-6 - 0.0038482516772413 * _kk[195];
+    _kk[252] = _kk[251] * _kk[187];
+    _kk[253] = -_kk[250] - _kk[252];
+    _kk[254] = _kk[253] * _kk[177];
+    _kk[255] = _kk[187] * _kk[249] - _kk[251] * _kk[186];
+    _kk[256] = _kk[255] * _kk[178];
+    _kk[257] = 0.0086740799087429 * _kk[177] - _kk[256];
+    _kk[258] = _kk[244] * _kk[241];
+    _kk[259] = (-(_kk[231] * _kk[213]) + _kk[242] * _kk[240]) * _kk[244];
+    _kk[260] = _kk[244] * (-(_kk[233] * _kk[213]) + _kk[242] * _kk[239]);
+    _kk[261] = 2.0 * _kk[77] * _kk[258] + 2.0 * _kk[28] * _kk[259] - _kk[6] * _kk[260];
+    _kk[262] = _kk[128] * _kk[8];
+    _kk[263] = 0.0038482516772413 * _kk[196] * _kk[186]
+        + 0.0038482516772413 * _kk[195] * _kk[187];
+    _kk[264] = _kk[263] * _kk[177];
+    _kk[265] = _kk[244] * (_kk[237] * _kk[233] - _kk[242] * _kk[228]);
+    _kk[266] = _kk[244] * _kk[236];
+    _kk[267] = _kk[244] * (_kk[237] * _kk[231] - _kk[242] * _kk[235]);
+    _kk[268] = -(_kk[6] * _kk[265]) + 2.0 * _kk[266] * _kk[77]
+        + 2.0 * _kk[28] * _kk[267];
+    _kk[269] = _kk[8] * _kk[160];
+    _kk[270] = -base_z;
+    _kk[271] = base_z + _kk[43] + _kk[44] + _kk[45] + _kk[270] + _kk[46] + _kk[47]
+        + _kk[49] + _kk[48];
+    _kk[272] = -base_x;
+    _kk[273] = base_x + _kk[81] + _kk[82] + _kk[87] + _kk[88] + _kk[89] + _kk[272]
+        + _kk[90] + _kk[91];
+    _kk[274] = -(2.0 * _kk[78] * _kk[271]) + _kk[273] * _kk[31];
+    _kk[275] = -base_y;
+    _kk[276] = base_y + _kk[3] + _kk[7] + _kk[19] + _kk[20] + _kk[275] + _kk[25]
+        + _kk[26] + _kk[14];
+    _kk[277] = 2.0 * _kk[12] * _kk[271] - _kk[276] * _kk[31];
+    _kk[278] = 2.0 * _kk[276] * _kk[78] - 2.0 * _kk[273] * _kk[12];
+    _kk[279] = -(_kk[274] * _kk[113]) + _kk[112] * _kk[277] + _kk[111] * _kk[278];
+    _kk[280] = -(_kk[15] * _kk[147]) + _kk[143];
+    _kk[281] = -_kk[146] + _kk[16] * _kk[140];
+    _kk[282] = _kk[16] * _kk[280] + _kk[15] * _kk[281];
+    _kk[283] = 0.0001636201578415 - 0.014 * (_kk[158] + _kk[159]) + _kk[157] + _kk[163];
+    _kk[284] = _kk[8] * _kk[283];
+    _kk[285] = 0.1946 * _kk[119] + _kk[282] * _kk[9] + _kk[284];
+    _kk[286] = -(_kk[274] * _kk[131]) + _kk[132] * _kk[278] + _kk[133] * _kk[277];
+    _kk[287] = -(_kk[151] * _kk[277]) - _kk[153] * _kk[278] + _kk[274] * _kk[152];
+    _kk[288] = 0.000615720268358608 * _kk[196];
+    _kk[289] = 0.0005426192213171667 + _kk[288];
+    _kk[290] = base_y + _kk[201] + _kk[202] + _kk[210] + _kk[211] + _kk[275] + _kk[203]
+        + _kk[204] + _kk[207];
+    _kk[291] = base_x + _kk[216] + _kk[217] + _kk[220] + _kk[222] + _kk[223] + _kk[272]
+        + _kk[226] + _kk[221];
+    _kk[292] = 2.0 * _kk[290] * _kk[78] - 2.0 * _kk[12] * _kk[291];
+    _kk[293] = base_z + _kk[180] + _kk[184] + _kk[185] + _kk[270] + _kk[192] + _kk[193]
+        + _kk[194] + _kk[199];
+    _kk[294] = -(2.0 * _kk[78] * _kk[293]) + _kk[291] * _kk[31];
+    _kk[295] = -(_kk[290] * _kk[31]) + 2.0 * _kk[12] * _kk[293];
+    _kk[296] = -(_kk[292] * _kk[245]) + _kk[246] * _kk[294] - _kk[247] * _kk[295];
+    _kk[297] = -(0.0038482516772413 * _kk[196] * _kk[187])
+        + 0.0038482516772413 * _kk[195] * _kk[186];
+    _kk[298] = -(3.3497340042275575e-5 * _kk[195]);
+    _kk[299] = -(0.00014411702531268668 * _kk[195]);
+    _kk[300] = _kk[298] + _kk[299];
+    _kk[301] = -(3.3497340042275575e-5 * _kk[196]);
+    _kk[302] = -(0.00014411702531268668 * _kk[196]);
+    _kk[303] = _kk[301] + _kk[302];
+    _kk[304] = 0.014 * _kk[297] - _kk[186] * _kk[300] + _kk[187] * _kk[303];
+    _kk[305] = 0.1946 * _kk[264] + _kk[289] * _kk[177] + 0.0875 * _kk[297]
+        + _kk[304] * _kk[178];
+    _kk[306] = -(0.014 * _kk[263]);
+    _kk[307] = _kk[187] * _kk[300];
+    _kk[308] = _kk[186] * _kk[303];
+    _kk[309] = _kk[306] + _kk[307] + _kk[308];
+    _kk[310] = -(_kk[294] * _kk[260]) + _kk[292] * _kk[259] + _kk[295] * _kk[258];
+    _kk[311] = _kk[292] * _kk[267] - _kk[294] * _kk[265] + _kk[266] * _kk[295];
+    _kk[312] = -0.0002730308797879413;
+    _kk[313] = -0.000273082574122304 + _kk[301] + _kk[302] + _kk[312];
+    _kk[314] = _kk[298] + _kk[155] + _kk[299];
+    _kk[315] = _kk[187] * _kk[313] + 0.014 * _kk[255] - _kk[186] * _kk[314];
+    _kk[316] = _kk[315] * _kk[178];
+    _kk[317] = -1.113370774032678e-5;
+    _kk[318] = 2.0 * (1.113370774032678e-5 + _kk[288]);
+    _kk[319] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+        + _kk[317] + _kk[318];
+    _kk[320] = _kk[316] + _kk[319] * _kk[177] + 0.1946 * _kk[254] + 0.0875 * _kk[255];
+    (_kk[321], _kk[322]) = ::libm::sincos(HL_HFE);
+    (_kk[323], _kk[324]) = ::libm::sincos(HL_KFE);
+    _kk[325] = 2.0453744565e-6 - 0.0038482516772413 * _kk[323];
+    _kk[326] = _kk[322] * _kk[325];
+    _kk[327] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[324];
+    _kk[328] = _kk[327] * _kk[321];
+    _kk[329] = 0.01169101578415 + _kk[326] + _kk[328];
+    (_kk[330], _kk[331]) = ::libm::sincos(HL_HAA);
+    _kk[332] = 0.0086740799087429 * _kk[331];
+    _kk[333] = -(_kk[325] * _kk[321]);
+    _kk[334] = _kk[322] * _kk[327];
+    _kk[335] = _kk[333] + _kk[334];
+    _kk[336] = -(_kk[335] * _kk[330]);
+    _kk[337] = _kk[332] + _kk[336];
+    _kk[338] = 0.0875 * _kk[337];
+    _kk[339] = 2.0 * (-(0.1946 * _kk[329]) + _kk[338]);
+    _kk[340] = 0.0001647932655248012 + 0.001346088624323094 + _kk[16] * _kk[281]
+        - _kk[15] * _kk[280];
+    _kk[341] = -(_kk[15] * _kk[156]) + _kk[16] * _kk[162] - 0.014 * _kk[117];
+    _kk[342] = _kk[341] * _kk[8];
+    _kk[343] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[317] + _kk[317] + _kk[139];
+    _kk[344] = _kk[341] * _kk[9];
+    _kk[345] = -2.0453744565e-6 - 0.0038482516772413 * _kk[168];
+    _kk[346] = _kk[167] * _kk[345];
+    _kk[347] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[169];
+    _kk[348] = _kk[166] * _kk[347];
+    _kk[349] = -0.01169101578415 + _kk[346] + _kk[348];
+    _kk[350] = -(0.0086740799087429 * _kk[172]);
+    _kk[351] = _kk[167] * _kk[347];
+    _kk[352] = -(_kk[166] * _kk[345]);
+    _kk[353] = _kk[351] + _kk[352];
+    _kk[354] = -(_kk[353] * _kk[171]);
+    _kk[355] = _kk[350] + _kk[354];
+    _kk[356] = -(0.0875 * _kk[355]);
+    _kk[357] = 2.0 * (0.1946 * _kk[349] + _kk[356]);
+    _kk[358] = 5.03848448754259e-6 * _kk[324];
+    _kk[359] = 0.000615720268358608 * _kk[324];
+    _kk[360] = 2.0 * (1.113370774032678e-5 + _kk[359]);
+    _kk[361] = -(0.000615720268358608 * _kk[324]);
+    _kk[362] = _kk[323] * _kk[323];
+    _kk[363] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[358] * _kk[324] + _kk[360]
+        + _kk[361] + _kk[361] + 0.0005446477058047093 * _kk[362];
+    _kk[364] = 0.0005446477058047093 * _kk[324];
+    _kk[365] = 1.609852873477455e-7 + _kk[358] * _kk[323] - _kk[364] * _kk[323]
+        - 0.000615720268358608 * _kk[323];
+    _kk[366] = _kk[321] * _kk[365];
+    _kk[367] = _kk[322] * _kk[363] - _kk[366];
+    _kk[368] = 0.001016268074265175 + 0.0013868999621022783 + _kk[324] * _kk[364]
+        + _kk[360] + 5.03848448754259e-6 * _kk[362];
+    _kk[369] = _kk[322] * _kk[365];
+    _kk[370] = -(_kk[368] * _kk[321]) + _kk[369];
+    _kk[371] = 0.0001647932655248012 + 0.001346088624323094 + _kk[322] * _kk[367]
+        - _kk[370] * _kk[321];
+    _kk[372] = 3.3497340042275575e-5 * _kk[323];
+    _kk[373] = 0.00014411702531268668 * _kk[323];
+    _kk[374] = _kk[372] + _kk[155] + _kk[373];
+    _kk[375] = 0.00014411702531268668 * _kk[324];
+    _kk[376] = 3.3497340042275575e-5 * _kk[324];
+    _kk[377] = 0.000273082574122304 + 0.0002730308797879413 + _kk[375] + _kk[376];
+    _kk[378] = -(_kk[374] * _kk[321]) - 0.014 * _kk[335] + _kk[322] * _kk[377];
+    _kk[379] = _kk[378] * _kk[330];
+    _kk[380] = _kk[315] * _kk[177];
+    _kk[381] = _kk[195] * _kk[196];
+    _kk[382] = -1.609852873477455e-7;
+    _kk[383] = -(0.0005446477058047093 * _kk[381]) - 0.000615720268358608 * _kk[195]
+        + _kk[382] + 5.03848448754259e-6 * _kk[381];
+    _kk[384] = _kk[383] * _kk[186];
+    _kk[385] = _kk[196] * _kk[196];
+    _kk[386] = -(0.000615720268358608 * _kk[196]);
+    _kk[387] = _kk[195] * _kk[195];
+    _kk[388] = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _kk[385]
+        + _kk[386] + _kk[386] + 0.0005446477058047093 * _kk[387] + _kk[318];
+    _kk[389] = -_kk[384] + _kk[388] * _kk[187];
+    _kk[390] = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _kk[387] + 0.0005446477058047093 * _kk[385] + _kk[318];
+    _kk[391] = _kk[383] * _kk[187];
+    _kk[392] = -(_kk[186] * _kk[390]) + _kk[391];
+    _kk[393] = 0.0001647932655248012 + 0.001346088624323094 + _kk[187] * _kk[389]
+        - _kk[392] * _kk[186];
+    _kk[394] = _kk[378] * _kk[331];
+    _kk[395] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[317] + _kk[317] + _kk[360];
+    _kk[396] = 0.000615720268358608 * _kk[169];
+    _kk[397] = 2.0 * (1.113370774032678e-5 + _kk[396]);
+    _kk[398] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[317] + _kk[317] + _kk[397];
+    _kk[399] = -(3.3497340042275575e-5 * _kk[168]);
+    _kk[400] = -(0.00014411702531268668 * _kk[168]);
+    _kk[401] = _kk[399] + _kk[155] + _kk[400];
+    _kk[402] = -(3.3497340042275575e-5 * _kk[169]);
+    _kk[403] = -(0.00014411702531268668 * _kk[169]);
+    _kk[404] = -0.000273082574122304 + _kk[402] + _kk[403] + _kk[312];
+    _kk[405] = -(_kk[166] * _kk[401]) + 0.014 * _kk[353] + _kk[167] * _kk[404];
+    _kk[406] = _kk[172] * _kk[405];
+    _kk[407] = -0.01169101578415 + _kk[158] + _kk[159];
+    _kk[408] = 0.0086740799087429 * _kk[9];
+    _kk[409] = -(_kk[117] * _kk[8]);
+    _kk[410] = _kk[408] + _kk[409];
+    _kk[411] = 0.0875 * _kk[410];
+    _kk[412] = 2.0 * (0.1946 * _kk[407] + _kk[411]);
+    _kk[413] = -(_kk[255] * _kk[177]);
+    _kk[414] = -(0.0086740799087429 * _kk[178]);
+    _kk[415] = _kk[413] + _kk[414];
+    _kk[416] = -(0.0875 * _kk[415]);
+    _kk[417] = 0.01169101578415 + _kk[252] + _kk[250];
+    _kk[418] = 2.0 * (_kk[416] - 0.1946 * _kk[417]);
+    _kk[419] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[317] + _kk[317] + _kk[318];
+    _kk[420] = _kk[405] * _kk[171];
+    _kk[421] = _kk[168] * _kk[169];
+    _kk[422] = -(0.0005446477058047093 * _kk[421]) - 0.000615720268358608 * _kk[168]
+        + _kk[382] + 5.03848448754259e-6 * _kk[421];
+    _kk[423] = _kk[167] * _kk[422];
+    _kk[424] = _kk[169] * _kk[169];
+    _kk[425] = _kk[168] * _kk[168];
+    _kk[426] = 0.001016268074265175 + 0.0013868999621022783 + _kk[397]
+        + 0.0005446477058047093 * _kk[424] + 5.03848448754259e-6 * _kk[425];
+    _kk[427] = _kk[423] - _kk[166] * _kk[426];
+    _kk[428] = _kk[166] * _kk[422];
+    _kk[429] = -(0.000615720268358608 * _kk[169]);
+    _kk[430] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[397] + _kk[429] + _kk[429]
+        + 0.0005446477058047093 * _kk[425] + 5.03848448754259e-6 * _kk[424];
+    _kk[431] = -_kk[428] + _kk[167] * _kk[430];
+    _kk[432] = 0.0001647932655248012 + 0.001346088624323094 - _kk[166] * _kk[427]
+        + _kk[167] * _kk[431];
+    _kk[433] = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _kk[339]
+        + (_kk[340] * _kk[9] + _kk[342]) * _kk[9]
+        + (_kk[343] * _kk[8] + _kk[344]) * _kk[8] + _kk[357]
+        + _kk[331] * (_kk[371] * _kk[331] + _kk[379])
+        + (_kk[380] + _kk[393] * _kk[178]) * _kk[178]
+        + _kk[330] * (_kk[394] + _kk[330] * _kk[395])
+        + (_kk[398] * _kk[171] + _kk[406]) * _kk[171] + _kk[412] + _kk[418]
+        + (_kk[316] + _kk[419] * _kk[177]) * _kk[177])
+        + (_kk[172] * (_kk[420] + _kk[172] * _kk[432]));
+    _kk[434] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+        + _kk[317] + _kk[139];
+    _kk[435] = -(0.0875 * _kk[117]) + _kk[8] * _kk[434] + _kk[344] - 0.1946 * _kk[269];
+    _kk[436] = 0.0005426192213171667 + _kk[138];
+    _kk[437] = 0.0038482516772413 * _kk[15] * _kk[21]
+        - 0.0038482516772413 * _kk[16] * _kk[22];
+    _kk[438] = _kk[16] * _kk[126] - 0.014 * _kk[437] - _kk[15] * _kk[122];
+    _kk[439] = _kk[8] * _kk[436] - 0.0875 * _kk[437] - 0.1946 * _kk[262]
+        + _kk[9] * _kk[438];
+    _kk[440] = _kk[392] * _kk[187] + _kk[186] * _kk[389];
+    _kk[441] = _kk[187] * _kk[314];
+    _kk[442] = _kk[186] * _kk[313];
+    _kk[443] = 7.02001578415e-5 + 0.014 * (_kk[252] + _kk[250]) + _kk[441] + _kk[442];
+    _kk[444] = _kk[443] * _kk[177];
+    _kk[445] = _kk[440] * _kk[178] - 0.1946 * _kk[257] + _kk[444];
+    _kk[446] = _kk[321] * _kk[367] + _kk[322] * _kk[370];
+    _kk[447] = _kk[331] * _kk[446];
+    _kk[448] = -(0.0086740799087429 * _kk[330]);
+    _kk[449] = _kk[335] * _kk[331];
+    _kk[450] = -_kk[449];
+    _kk[451] = _kk[448] + _kk[450];
+    _kk[452] = -(0.1946 * _kk[451]);
+    _kk[453] = 0.0038482516772413 * _kk[321] * _kk[323]
+        - 0.0038482516772413 * _kk[322] * _kk[324];
+    _kk[454] = 0.0038482516772413 * _kk[324] * _kk[321]
+        + 0.0038482516772413 * _kk[322] * _kk[323];
+    _kk[455] = _kk[454] * _kk[330];
+    _kk[456] = 0.0005426192213171667 + _kk[359];
+    _kk[457] = _kk[372] + _kk[373];
+    _kk[458] = _kk[375] + _kk[376];
+    _kk[459] = -(_kk[457] * _kk[321]) + _kk[322] * _kk[458] - 0.014 * _kk[453];
+    _kk[460] = -(0.0875 * _kk[453]) + 0.1946 * _kk[455] + _kk[330] * _kk[456]
+        + _kk[331] * _kk[459];
+    _kk[461] = _kk[321] * _kk[458];
+    _kk[462] = 0.014 * _kk[454];
+    _kk[463] = _kk[322] * _kk[457];
+    _kk[464] = _kk[461] + _kk[462] + _kk[463];
+    _kk[465] = _kk[174] * _kk[464];
+    _kk[466] = -_kk[326] - _kk[328];
+    _kk[467] = 0.014 * _kk[466];
+    _kk[468] = _kk[377] * _kk[321];
+    _kk[469] = _kk[374] * _kk[322];
+    _kk[470] = -(_kk[456] * _kk[465]) + _kk[467] + _kk[468] + _kk[469];
+    _kk[471] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+        + _kk[317] + _kk[360];
+    _kk[472] = _kk[471] * _kk[330];
+    _kk[473] = _kk[174] * _kk[456];
+    _kk[474] = _kk[466] * _kk[330];
+    _kk[475] = 0.1946 * _kk[474];
+    _kk[476] = -(0.0875 * _kk[335]);
+    _kk[477] = _kk[472] + _kk[394] - _kk[460] * _kk[473] + _kk[475] + _kk[476];
+    _kk[478] = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+            + _kk[317] - _kk[473] * _kk[456] + _kk[360]);
+    _kk[479] = _kk[477] * _kk[478];
+    _kk[480] = -7.02001578415e-5 + _kk[468] - 0.014 * (_kk[326] + _kk[328]) + _kk[469];
+    _kk[481] = _kk[330] * _kk[480];
+    _kk[482] = _kk[447] + _kk[452] - _kk[460] * _kk[465] - _kk[470] * _kk[479]
+        + _kk[481];
+    _kk[483] = _kk[363] * _kk[321] + _kk[369];
+    _kk[484] = _kk[483] * _kk[321];
+    _kk[485] = _kk[478] * _kk[470];
+    _kk[486] = _kk[366] + _kk[322] * _kk[368];
+    _kk[487] = _kk[322] * _kk[486];
+    _kk[488] = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _kk[464] * _kk[465] + _kk[484]
+            - _kk[470] * _kk[485] + _kk[487]);
+    _kk[489] = _kk[488] * _kk[482];
+    _kk[490] = _kk[174] * _kk[460];
+    _kk[491] = -(0.014 * _kk[253]);
+    _kk[492] = _kk[491] + _kk[441] + _kk[442];
+    _kk[493] = 0.0005426192213171667 + _kk[396];
+    _kk[494] = _kk[174] * _kk[493];
+    _kk[495] = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+            + _kk[317] + _kk[397] - _kk[494] * _kk[493]);
+    _kk[496] = 0.0875 * _kk[353];
+    _kk[497] = -_kk[346] - _kk[348];
+    _kk[498] = _kk[497] * _kk[171];
+    _kk[499] = -(0.1946 * _kk[498]);
+    _kk[500] = -(0.0038482516772413 * _kk[167] * _kk[169])
+        + 0.0038482516772413 * _kk[166] * _kk[168];
+    _kk[501] = _kk[402] + _kk[403];
+    _kk[502] = _kk[399] + _kk[400];
+    _kk[503] = 0.014 * _kk[500] + _kk[167] * _kk[501] - _kk[502] * _kk[166];
+    _kk[504] = -(0.1946 * _kk[173]) + 0.0875 * _kk[500] + _kk[172] * _kk[503]
+        + _kk[493] * _kk[171];
+    _kk[505] = _kk[174] * _kk[504];
+    _kk[506] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[317]
+        + _kk[317] + _kk[397];
+    _kk[507] = _kk[506] * _kk[171];
+    _kk[508] = _kk[496] + _kk[499] - _kk[493] * _kk[505] + _kk[406] + _kk[507];
+    _kk[509] = _kk[495] * _kk[508];
+    _kk[510] = _kk[388] * _kk[186] + _kk[391];
+    _kk[511] = _kk[510] * _kk[186];
+    _kk[512] = _kk[384] + _kk[187] * _kk[390];
+    _kk[513] = _kk[512] * _kk[187];
+    _kk[514] = 0.0001647932655248012 + 4.5093845e-5 + _kk[511] + _kk[513];
+    _kk[515] = -(0.014 * _kk[497]);
+    _kk[516] = -(0.014 * _kk[170]);
+    _kk[517] = _kk[166] * _kk[501];
+    _kk[518] = _kk[502] * _kk[167];
+    _kk[519] = _kk[516] + _kk[517] + _kk[518];
+    _kk[520] = _kk[174] * _kk[519];
+    _kk[521] = _kk[166] * _kk[404];
+    _kk[522] = _kk[167] * _kk[401];
+    _kk[523] = _kk[515] - _kk[520] * _kk[493] + _kk[521] + _kk[522];
+    _kk[524] = _kk[523] * _kk[495];
+    _kk[525] = _kk[428] + _kk[167] * _kk[426];
+    _kk[526] = _kk[525] * _kk[167];
+    _kk[527] = _kk[423] + _kk[166] * _kk[430];
+    _kk[528] = _kk[166] * _kk[527];
+    _kk[529] = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _kk[523] * _kk[524] + _kk[526]
+            + _kk[528] - _kk[520] * _kk[519]);
+    _kk[530] = 0.0086740799087429 * _kk[171];
+    _kk[531] = _kk[353] * _kk[172];
+    _kk[532] = -_kk[531];
+    _kk[533] = _kk[530] + _kk[532];
+    _kk[534] = 0.1946 * _kk[533];
+    _kk[535] = _kk[167] * _kk[427] + _kk[166] * _kk[431];
+    _kk[536] = _kk[172] * _kk[535];
+    _kk[537] = -0.0001636201578415 + 0.014 * (_kk[346] + _kk[348]) + _kk[521] + _kk[522];
+    _kk[538] = _kk[537] * _kk[171];
+    _kk[539] = -(_kk[524] * _kk[508]) + _kk[534] + _kk[536] - _kk[519] * _kk[505]
+        + _kk[538];
+    _kk[540] = _kk[529] * _kk[539];
+    _kk[541] = 1.0
+        / (-(_kk[279]
+            * (_kk[285] - _kk[286] * _kk[130] - _kk[279] * _kk[150]
+                - _kk[164] * _kk[287]))
+            - (-(_kk[289] * _kk[296]) + _kk[305] - _kk[309] * _kk[310]
+                - 0.0005426192213171667 * _kk[311]) * _kk[311]
+            + (-(_kk[279] * _kk[285]) - _kk[320] * _kk[296] + _kk[433]
+                - _kk[435] * _kk[287] - _kk[439] * _kk[286] - _kk[305] * _kk[311]
+                - _kk[310] * _kk[445]) - _kk[482] * _kk[489] - _kk[490] * _kk[460]
+            - (_kk[435] - _kk[279] * _kk[164] - _kk[286] * _kk[436]
+                - _kk[287] * _kk[434]) * _kk[287]
+            - (-(_kk[289] * _kk[311]) + _kk[320] - _kk[319] * _kk[296]
+                - _kk[310] * _kk[492]) * _kk[296] - _kk[509] * _kk[508]
+            - _kk[310]
+                * (-(_kk[310] * _kk[514]) + _kk[445] - _kk[309] * _kk[311]
+                    - _kk[296] * _kk[492]) - _kk[540] * _kk[539] - _kk[504] * _kk[505]
+            - _kk[286]
+                * (_kk[439] - _kk[436] * _kk[287] - 0.0005426192213171667 * _kk[286]
+                    - _kk[279] * _kk[130]) - _kk[477] * _kk[479]);
+    _kk[542] = _kk[493] * _kk[176] - _kk[498];
+    _kk[543] = _kk[542] * _kk[495];
+    _kk[544] = -_kk[264] - _kk[309] * _kk[261] - _kk[248] * _kk[289]
+        - 0.0005426192213171667 * _kk[268];
+    _kk[545] = _kk[454] * _kk[174];
+    _kk[546] = _kk[545] * _kk[330];
+    _kk[547] = -_kk[474] + _kk[546] * _kk[456];
+    _kk[548] = _kk[478] * _kk[547];
+    _kk[549] = -(_kk[248] * _kk[492]) + _kk[257] - _kk[268] * _kk[309]
+        - _kk[514] * _kk[261];
+    _kk[550] = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _kk[252]
+        + _kk[250] + _kk[158] + _kk[159] + _kk[346] + _kk[326] + _kk[328] + _kk[348];
+    _kk[551] = -_kk[254] - _kk[248] * _kk[319] - _kk[268] * _kk[289]
+        - _kk[492] * _kk[261];
+    _kk[552] = _kk[519] * _kk[176] + _kk[530] + _kk[532] - _kk[524] * _kk[542];
+    _kk[553] = _kk[529] * _kk[552];
+    _kk[554] = -(_kk[154] * _kk[434]) - _kk[164] * _kk[114] - _kk[134] * _kk[436]
+        - _kk[269];
+    _kk[555] = _kk[448] + _kk[546] * _kk[464] + _kk[450] - _kk[470] * _kk[548];
+    _kk[556] = _kk[555] * _kk[488];
+    _kk[557] = -(_kk[130] * _kk[114]) - 0.0005426192213171667 * _kk[134]
+        - _kk[154] * _kk[436] - _kk[262];
+    _kk[558] = -(_kk[279] * _kk[165]) - _kk[508] * _kk[543] - _kk[544] * _kk[311]
+        - _kk[477] * _kk[548] + _kk[504] * _kk[176] - _kk[549] * _kk[310]
+        + (-(_kk[248] * _kk[320]) + _kk[550] - _kk[445] * _kk[261] - _kk[439] * _kk[134]
+            - _kk[154] * _kk[435] - _kk[285] * _kk[114] - _kk[305] * _kk[268])
+        + _kk[546] * _kk[460] - _kk[551] * _kk[296] - _kk[539] * _kk[553]
+        - _kk[554] * _kk[287] - _kk[556] * _kk[482] - _kk[557] * _kk[286];
+    _kk[559] = _kk[541] * _kk[558];
+    _kk[560] = -(2.0 * _kk[28] * _kk[290]) + _kk[6] * _kk[293];
+    _kk[561] = 2.0 * _kk[290] * _kk[77] - _kk[6] * _kk[291];
+    _kk[562] = -(2.0 * _kk[77] * _kk[293]) + 2.0 * _kk[28] * _kk[291];
+    _kk[563] = -(_kk[247] * _kk[560]) - _kk[245] * _kk[561] + _kk[246] * _kk[562];
+    _kk[564] = -_kk[380];
+    _kk[565] = _kk[253] * _kk[178];
+    _kk[566] = _kk[319] * _kk[178] + _kk[564] + 0.1946 * _kk[565];
+    _kk[567] = _kk[267] * _kk[561] - _kk[265] * _kk[562] + _kk[266] * _kk[560];
+    _kk[568] = _kk[259] * _kk[561] + _kk[560] * _kk[258] - _kk[260] * _kk[562];
+    _kk[569] = -(_kk[563] * _kk[319]) + _kk[566] - _kk[289] * _kk[567]
+        - _kk[568] * _kk[492];
+    _kk[570] = _kk[471] * _kk[331];
+    _kk[571] = _kk[454] * _kk[331];
+    _kk[572] = -(_kk[330] * _kk[459]) + _kk[331] * _kk[456] + 0.1946 * _kk[571];
+    _kk[573] = -_kk[379];
+    _kk[574] = _kk[466] * _kk[331];
+    _kk[575] = 0.1946 * _kk[574];
+    _kk[576] = _kk[570] - _kk[473] * _kk[572] + _kk[573] + _kk[575];
+    _kk[577] = _kk[478] * _kk[576];
+    _kk[578] = 0.1946 * _kk[337];
+    _kk[579] = -(_kk[330] * _kk[446]);
+    _kk[580] = _kk[331] * _kk[480];
+    _kk[581] = -(_kk[577] * _kk[470]) + _kk[578] - _kk[572] * _kk[465] + _kk[579]
+        + _kk[580];
+    _kk[582] = _kk[488] * _kk[581];
+    _kk[583] = _kk[174] * _kk[572];
+    _kk[584] = 2.0 * _kk[28] * _kk[273] - 2.0 * _kk[77] * _kk[271];
+    _kk[585] = _kk[6] * _kk[271] - 2.0 * _kk[28] * _kk[276];
+    _kk[586] = 2.0 * _kk[276] * _kk[77] - _kk[273] * _kk[6];
+    _kk[587] = -(_kk[584] * _kk[131]) + _kk[133] * _kk[585] + _kk[132] * _kk[586];
+    _kk[588] = -(_kk[113] * _kk[584]) + _kk[585] * _kk[112] + _kk[586] * _kk[111];
+    _kk[589] = _kk[584] * _kk[152] - _kk[585] * _kk[151] - _kk[586] * _kk[153];
+    _kk[590] = _kk[128] * _kk[9];
+    _kk[591] = -(_kk[8] * _kk[438]) + _kk[9] * _kk[436] - 0.1946 * _kk[590];
+    _kk[592] = -(0.0005426192213171667 * _kk[587]) - _kk[130] * _kk[588]
+        - _kk[436] * _kk[589] + _kk[591];
+    _kk[593] = _kk[263] * _kk[178];
+    _kk[594] = 0.1946 * _kk[593] + _kk[289] * _kk[178] - _kk[304] * _kk[177];
+    _kk[595] = _kk[594] - 0.0005426192213171667 * _kk[567] - _kk[309] * _kk[568]
+        - _kk[563] * _kk[289];
+    _kk[596] = _kk[9] * _kk[160];
+    _kk[597] = -_kk[342];
+    _kk[598] = _kk[9] * _kk[434] - 0.1946 * _kk[596] + _kk[597];
+    _kk[599] = -(_kk[436] * _kk[587]) + _kk[598] - _kk[589] * _kk[434]
+        - _kk[588] * _kk[164];
+    _kk[600] = -_kk[420];
+    _kk[601] = _kk[172] * _kk[398] + _kk[600];
+    _kk[602] = 0.0086740799087429 * _kk[330];
+    _kk[603] = _kk[449] + _kk[602];
+    _kk[604] = 0.0086740799087429 * _kk[8];
+    _kk[605] = _kk[604] + _kk[118];
+    _kk[606] = -(_kk[393] * _kk[177]) + _kk[316];
+    _kk[607] = -(_kk[340] * _kk[8]) + _kk[344];
+    _kk[608] = _kk[343] * _kk[9] + _kk[597];
+    _kk[609] = -(0.0086740799087429 * _kk[177]);
+    _kk[610] = _kk[256] + _kk[609];
+    _kk[611] = _kk[573] + _kk[331] * _kk[395];
+    _kk[612] = _kk[394] - _kk[371] * _kk[330];
+    _kk[613] = -(0.0086740799087429 * _kk[171]);
+    _kk[614] = _kk[613] + _kk[531];
+    _kk[615] = -(_kk[432] * _kk[171]) + _kk[406];
+    _kk[616] = _kk[564] + _kk[419] * _kk[178];
+    _kk[617] = _kk[601] * _kk[171] - 0.0875 * _kk[603] - 0.0875 * _kk[605]
+        + _kk[606] * _kk[178] + _kk[607] * _kk[9] + _kk[8] * _kk[608] + 0.0875 * _kk[610]
+        + _kk[330] * _kk[611] + _kk[612] * _kk[331] + 0.0875 * _kk[614]
+        + _kk[172] * _kk[615] + _kk[616] * _kk[177];
+    _kk[618] = 0.1946 * _kk[415];
+    _kk[619] = _kk[443] * _kk[178];
+    _kk[620] = _kk[618] + _kk[619] - _kk[440] * _kk[177];
+    _kk[621] = -(_kk[563] * _kk[492]) - _kk[514] * _kk[568] + _kk[620]
+        - _kk[309] * _kk[567];
+    _kk[622] = _kk[172] * _kk[537];
+    _kk[623] = _kk[170] * _kk[172];
+    _kk[624] = _kk[172] * _kk[493] - 0.1946 * _kk[623] - _kk[503] * _kk[171];
+    _kk[625] = -(_kk[535] * _kk[171]);
+    _kk[626] = _kk[172] * _kk[497];
+    _kk[627] = -(0.1946 * _kk[626]);
+    _kk[628] = _kk[174] * _kk[624];
+    _kk[629] = _kk[172] * _kk[506];
+    _kk[630] = _kk[627] + _kk[600] - _kk[628] * _kk[493] + _kk[629];
+    _kk[631] = -(0.1946 * _kk[355]);
+    _kk[632] = _kk[622] - _kk[520] * _kk[624] + _kk[625] - _kk[524] * _kk[630]
+        + _kk[631];
+    _kk[633] = _kk[495] * _kk[630];
+    _kk[634] = -(0.1946 * _kk[410]);
+    _kk[635] = _kk[9] * _kk[283];
+    _kk[636] = _kk[634] - _kk[282] * _kk[8] + _kk[635];
+    _kk[637] = _kk[636] - _kk[150] * _kk[588] - _kk[130] * _kk[587]
+        - _kk[164] * _kk[589];
+    _kk[638] = -(_kk[595] * _kk[311]) - _kk[599] * _kk[287] - _kk[460] * _kk[583]
+        + (-(_kk[435] * _kk[589]) - _kk[563] * _kk[320] - _kk[305] * _kk[567] + _kk[617]
+            - _kk[439] * _kk[587] - _kk[445] * _kk[568] - _kk[285] * _kk[588])
+        - _kk[621] * _kk[310] - _kk[477] * _kk[577] - _kk[286] * _kk[592]
+        - _kk[540] * _kk[632] - _kk[508] * _kk[633] - _kk[582] * _kk[482]
+        - _kk[624] * _kk[505] - _kk[279] * _kk[637] - _kk[569] * _kk[296];
+    _kk[639] = _kk[638] * _kk[541];
+    _kk[640] = 0.0875 * _kk[355];
+    _kk[641] = -(0.0875 * _kk[337]);
+    _kk[642] = -(0.0875 * _kk[410]);
+    _kk[643] = 0.0875 * _kk[415];
+    _kk[644] = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _kk[339] - _kk[615] * _kk[171] + _kk[640]
+        + _kk[640] - _kk[606] * _kk[177] + _kk[601] * _kk[172] + _kk[357]
+        + _kk[9] * _kk[608] - _kk[607] * _kk[8] + _kk[641] + _kk[641])
+        + (-(_kk[612] * _kk[330]) + _kk[412] + _kk[418] + _kk[331] * _kk[611] + _kk[642]
+            + _kk[642] + _kk[643] + _kk[643] + _kk[616] * _kk[178]);
+    _kk[645] = _kk[529] * _kk[632];
+    _kk[646] = 1.0
+        / (-(_kk[563] * _kk[569]) - _kk[582] * _kk[581] - _kk[583] * _kk[572]
+            - _kk[592] * _kk[587] - _kk[638] * _kk[639] - _kk[630] * _kk[633]
+            - _kk[567] * _kk[595]
+            + (-(_kk[591] * _kk[587]) + _kk[644] - _kk[568] * _kk[620]
+                - _kk[598] * _kk[589] - _kk[563] * _kk[566] - _kk[594] * _kk[567]
+                - _kk[636] * _kk[588]) - _kk[621] * _kk[568] - _kk[577] * _kk[576]
+            - _kk[628] * _kk[624] - _kk[645] * _kk[632] - _kk[637] * _kk[588]
+            - _kk[599] * _kk[589]);
+    _kk[647] = -(_kk[632] * _kk[553]) - _kk[639] * _kk[558] - _kk[549] * _kk[568]
+        - _kk[551] * _kk[563] - _kk[582] * _kk[555] - _kk[557] * _kk[587]
+        + (-(_kk[154] * _kk[598]) - _kk[594] * _kk[268] - _kk[636] * _kk[114]
+            - _kk[248] * _kk[566] - _kk[620] * _kk[261] - _kk[591] * _kk[134])
+        - _kk[542] * _kk[633] + _kk[546] * _kk[572] - _kk[554] * _kk[589]
+        - _kk[577] * _kk[547] + _kk[624] * _kk[176] - _kk[567] * _kk[544]
+        - _kk[165] * _kk[588];
+    _kk[648] = _kk[646] * _kk[647];
+    _kk[649] = 0.0875 * _kk[574];
+    _kk[650] = 0.0875 * _kk[571] + _kk[461] + _kk[462] + _kk[463];
+    _kk[651] = _kk[649] + _kk[467] + _kk[468] - _kk[473] * _kk[650] + _kk[469];
+    _kk[652] = 2.0 * _kk[273] * _kk[36] - _kk[80] * _kk[271];
+    _kk[653] = 2.0 * _kk[2] * _kk[271] - 2.0 * _kk[276] * _kk[36];
+    _kk[654] = -(2.0 * _kk[273] * _kk[2]) + _kk[276] * _kk[80];
+    _kk[655] = -(_kk[652] * _kk[131]) + _kk[133] * _kk[653] + _kk[132] * _kk[654];
+    _kk[656] = _kk[516] - 0.0875 * _kk[623] + _kk[517] + _kk[518];
+    _kk[657] = _kk[174] * _kk[656];
+    _kk[658] = -(0.0875 * _kk[626]);
+    _kk[659] = _kk[658] + _kk[515] - _kk[657] * _kk[493] + _kk[521] + _kk[522];
+    _kk[660] = 0.0001647932655248012 + 4.5093845e-5 + _kk[526] + _kk[528]
+        - _kk[657] * _kk[519] - _kk[524] * _kk[659] + _kk[356];
+    _kk[661] = _kk[529] * _kk[660];
+    _kk[662] = -(_kk[80] * _kk[293]) + 2.0 * _kk[291] * _kk[36];
+    _kk[663] = -(2.0 * _kk[291] * _kk[2]) + _kk[290] * _kk[80];
+    _kk[664] = -(2.0 * _kk[290] * _kk[36]) + 2.0 * _kk[2] * _kk[293];
+    _kk[665] = -(_kk[265] * _kk[662]) + _kk[267] * _kk[663] + _kk[266] * _kk[664];
+    _kk[666] = _kk[652] * _kk[152] - _kk[654] * _kk[153] - _kk[653] * _kk[151];
+    _kk[667] = -(_kk[113] * _kk[652]) + _kk[654] * _kk[111] + _kk[653] * _kk[112];
+    _kk[668] = _kk[664] * _kk[258] - _kk[662] * _kk[260] + _kk[259] * _kk[663];
+    _kk[669] = _kk[510] * _kk[187] - _kk[512] * _kk[186];
+    _kk[670] = _kk[322] * _kk[483] - _kk[486] * _kk[321];
+    _kk[671] = _kk[144] * _kk[16] - _kk[15] * _kk[148];
+    _kk[672] = _kk[167] * _kk[527] - _kk[166] * _kk[525];
+    _kk[673] = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _kk[349] + _kk[622] + _kk[634] + _kk[618]
+        - _kk[669] * _kk[177] + _kk[619] - 0.0875 * _kk[407] + _kk[578]
+        - _kk[330] * _kk[670] + _kk[631] + 0.0875 * _kk[417] + _kk[635])
+        + (-(_kk[671] * _kk[8]) - 0.0875 * _kk[329] + _kk[580] - _kk[672] * _kk[171]);
+    _kk[674] = _kk[246] * _kk[662] - _kk[664] * _kk[247] - _kk[245] * _kk[663];
+    _kk[675] = -(0.0875 * _kk[565]) + _kk[491] + _kk[441] + _kk[442];
+    _kk[676] = -(_kk[319] * _kk[674]) - _kk[668] * _kk[492] - _kk[665] * _kk[289]
+        + _kk[675];
+    _kk[677] = _kk[123] + _kk[127] + 0.0875 * _kk[590] + _kk[129];
+    _kk[678] = -(_kk[130] * _kk[667]) + _kk[677] - _kk[666] * _kk[436]
+        - 0.0005426192213171667 * _kk[655];
+    _kk[679] = _kk[306] - 0.0875 * _kk[593] + _kk[307] + _kk[308];
+    _kk[680] = -(0.0005426192213171667 * _kk[665]) - _kk[668] * _kk[309] + _kk[679]
+        - _kk[674] * _kk[289];
+    _kk[681] = _kk[157] + 0.0875 * _kk[596] + _kk[161] + _kk[163];
+    _kk[682] = _kk[681] - _kk[667] * _kk[164] - _kk[666] * _kk[434]
+        - _kk[436] * _kk[655];
+    _kk[683] = _kk[669] * _kk[178] + _kk[331] * _kk[670] - 0.1946 * _kk[605] + _kk[284]
+        + _kk[671] * _kk[9] + 0.1946 * _kk[603] + 0.1946 * _kk[610] + _kk[538] + _kk[444]
+        - 0.1946 * _kk[614] + _kk[672] * _kk[172] + _kk[481];
+    _kk[684] = _kk[174] * _kk[650];
+    _kk[685] = 0.0001647932655248012 + 4.5093845e-5 + _kk[416] + _kk[511] + _kk[513];
+    _kk[686] = -(_kk[668] * _kk[514]) - _kk[674] * _kk[492] - _kk[309] * _kk[665]
+        + _kk[685];
+    _kk[687] = _kk[478] * _kk[651];
+    _kk[688] = 0.0001647932655248012 + 4.5093845e-5 - _kk[650] * _kk[465]
+        - _kk[687] * _kk[470] + _kk[484] + _kk[487] + _kk[338];
+    _kk[689] = _kk[688] * _kk[488];
+    _kk[690] = 0.0001647932655248012 + 4.5093845e-5 + _kk[145] + _kk[149] + _kk[411];
+    _kk[691] = _kk[690] - _kk[150] * _kk[667] - _kk[666] * _kk[164]
+        - _kk[130] * _kk[655];
+    _kk[692] = -(_kk[668] * _kk[445]) - _kk[439] * _kk[655] - _kk[285] * _kk[667]
+        - _kk[666] * _kk[435] + _kk[683] - _kk[305] * _kk[665] - _kk[674] * _kk[320]
+        - _kk[460] * _kk[684] - _kk[682] * _kk[287] - _kk[509] * _kk[659]
+        - _kk[661] * _kk[539] - _kk[296] * _kk[676] - _kk[286] * _kk[678]
+        - _kk[680] * _kk[311] - _kk[505] * _kk[656] - _kk[310] * _kk[686]
+        - _kk[689] * _kk[482] - _kk[279] * _kk[691] - _kk[479] * _kk[651];
+    _kk[693] = -(_kk[657] * _kk[624]) - _kk[577] * _kk[651]
+        + (-(_kk[668] * _kk[620]) + _kk[673] - _kk[674] * _kk[566] - _kk[636] * _kk[667]
+            - _kk[591] * _kk[655] - _kk[594] * _kk[665] - _kk[598] * _kk[666])
+        - _kk[563] * _kk[676] - _kk[678] * _kk[587] - _kk[567] * _kk[680]
+        - _kk[633] * _kk[659] - _kk[682] * _kk[589] - _kk[632] * _kk[661]
+        - _kk[639] * _kk[692] - _kk[583] * _kk[650] - _kk[581] * _kk[689]
+        - _kk[588] * _kk[691] - _kk[686] * _kk[568];
+    _kk[694] = _kk[646] * _kk[693];
+    _kk[695] = _kk[613] + _kk[449] + _kk[604] + _kk[256] + _kk[531] + _kk[602] + _kk[609]
+        + _kk[118];
+    _kk[696] = -(_kk[651] * _kk[548]) - _kk[557] * _kk[655] - _kk[552] * _kk[661]
+        - _kk[665] * _kk[544] + _kk[176] * _kk[656] - _kk[554] * _kk[666]
+        - _kk[165] * _kk[667] - _kk[647] * _kk[694] - _kk[551] * _kk[674]
+        - _kk[555] * _kk[689] - _kk[543] * _kk[659] - _kk[559] * _kk[692]
+        + (-(_kk[677] * _kk[134]) - _kk[690] * _kk[114] - _kk[268] * _kk[679]
+            - _kk[685] * _kk[261] - _kk[248] * _kk[675] - _kk[154] * _kk[681] - _kk[695])
+        - _kk[668] * _kk[549] + _kk[546] * _kk[650];
+    _kk[697] = _kk[541] * _kk[692];
+    _kk[698] = _kk[495] * _kk[659];
+    _kk[699] = -(0.1946 * _kk[349]);
+    _kk[700] = -(0.1946 * _kk[407]);
+    _kk[701] = 0.1946 * _kk[417];
+    _kk[702] = 0.1946 * _kk[329];
+    _kk[703] = (0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+        + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+        + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+        + 4.5093845e-5 + 4.5093845e-5 + _kk[339] + _kk[699] + _kk[699])
+        + (_kk[526] + _kk[145] + _kk[357] + _kk[484] + _kk[528] + _kk[511] + _kk[700]
+            + _kk[700] + _kk[701] + _kk[701] + _kk[149] + _kk[412] + _kk[702] + _kk[702]
+            + _kk[513] + _kk[418]) + (_kk[487]);
+    _kk[704] = -(_kk[697] * _kk[692]) - _kk[665] * _kk[680] - _kk[687] * _kk[651]
+        - _kk[657] * _kk[656] - _kk[688] * _kk[689] - _kk[698] * _kk[659]
+        - _kk[668] * _kk[686] - _kk[693] * _kk[694] - _kk[678] * _kk[655]
+        - _kk[660] * _kk[661] - _kk[684] * _kk[650]
+        + (-(_kk[677] * _kk[655]) - _kk[675] * _kk[674] + _kk[703] - _kk[681] * _kk[666]
+            - _kk[665] * _kk[679] - _kk[690] * _kk[667] - _kk[668] * _kk[685])
+        - _kk[674] * _kk[676] - _kk[682] * _kk[666] - _kk[667] * _kk[691];
+    _kk[705] = 1.0 / _kk[704];
+    _kk[706] = _kk[705] * _kk[696];
+    _kk[707] = -(2.0 * _kk[247] * _kk[78]) - _kk[245] * _kk[31]
+        + 2.0 * _kk[246] * _kk[12];
+    _kk[708] = _kk[545] * _kk[331];
+    _kk[709] = _kk[574] - _kk[708] * _kk[456];
+    _kk[710] = _kk[709] * _kk[478];
+    _kk[711] = _kk[332] + _kk[336] - _kk[710] * _kk[470] - _kk[708] * _kk[464];
+    _kk[712] = 2.0 * _kk[266] * _kk[78] - 2.0 * _kk[12] * _kk[265] + _kk[267] * _kk[31];
+    _kk[713] = _kk[175] * _kk[172];
+    _kk[714] = -(_kk[713] * _kk[493]) + _kk[626];
+    _kk[715] = -(2.0 * _kk[12] * _kk[260]) + 2.0 * _kk[78] * _kk[258]
+        + _kk[259] * _kk[31];
+    _kk[716] = _kk[415] - _kk[707] * _kk[492] - _kk[309] * _kk[712]
+        - _kk[514] * _kk[715];
+    _kk[717] = _kk[132] * _kk[31] - 2.0 * _kk[12] * _kk[131] + 2.0 * _kk[133] * _kk[78];
+    _kk[718] = 2.0 * _kk[12] * _kk[152] - 2.0 * _kk[78] * _kk[151] - _kk[153] * _kk[31];
+    _kk[719] = _kk[111] * _kk[31] - 2.0 * _kk[113] * _kk[12] + 2.0 * _kk[78] * _kk[112];
+    _kk[720] = _kk[596] - _kk[717] * _kk[436] - _kk[718] * _kk[434]
+        - _kk[719] * _kk[164];
+    _kk[721] = -(_kk[713] * _kk[519]) - _kk[714] * _kk[524] + _kk[350] + _kk[354];
+    _kk[722] = _kk[529] * _kk[721];
+    _kk[723] = _kk[590] - _kk[718] * _kk[436] - _kk[130] * _kk[719]
+        - 0.0005426192213171667 * _kk[717];
+    _kk[724] = -(_kk[130] * _kk[717]) + _kk[410] - _kk[718] * _kk[164]
+        - _kk[719] * _kk[150];
+    _kk[725] = _kk[714] * _kk[495];
+    _kk[726] = -(_kk[309] * _kk[715]) - 0.0005426192213171667 * _kk[712]
+        - _kk[707] * _kk[289] + _kk[593];
+    _kk[727] = _kk[711] * _kk[488];
+    _kk[728] = -(_kk[715] * _kk[492]) - _kk[319] * _kk[707] - _kk[712] * _kk[289]
+        + _kk[565];
+    _kk[729] = -(_kk[286] * _kk[723]) - _kk[279] * _kk[724] - _kk[508] * _kk[725]
+        + (-(_kk[305] * _kk[712]) - _kk[439] * _kk[717] - _kk[715] * _kk[445]
+            - _kk[707] * _kk[320] - _kk[285] * _kk[719] - _kk[718] * _kk[435])
+        - _kk[726] * _kk[311] - _kk[460] * _kk[708] - _kk[727] * _kk[482]
+        - _kk[709] * _kk[479] - _kk[540] * _kk[721] - _kk[504] * _kk[713]
+        - _kk[720] * _kk[287] - _kk[310] * _kk[716] - _kk[728] * _kk[296];
+    _kk[730] = -(_kk[714] * _kk[633]) - _kk[568] * _kk[716] - _kk[577] * _kk[709]
+        - _kk[713] * _kk[624] - _kk[720] * _kk[589] - _kk[582] * _kk[711]
+        - _kk[708] * _kk[572] - _kk[722] * _kk[632] - _kk[639] * _kk[729]
+        - _kk[723] * _kk[587] - _kk[563] * _kk[728] - _kk[726] * _kk[567]
+        - _kk[724] * _kk[588]
+        + (-(_kk[594] * _kk[712]) - _kk[550] - _kk[719] * _kk[636] - _kk[598] * _kk[718]
+            - _kk[566] * _kk[707] - _kk[717] * _kk[591] - _kk[715] * _kk[620]);
+    _kk[731] = _kk[646] * _kk[730];
+    _kk[732] = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _kk[413] + _kk[332] + _kk[350] + _kk[408] + _kk[414] + _kk[354] + _kk[409]
+        + _kk[336];
+    _kk[733] = -(_kk[713] * _kk[656]) - _kk[674] * _kk[728] - _kk[665] * _kk[726]
+        - _kk[721] * _kk[661] - _kk[666] * _kk[720] - _kk[710] * _kk[651]
+        - _kk[697] * _kk[729] - _kk[711] * _kk[689] - _kk[723] * _kk[655]
+        - _kk[668] * _kk[716] - _kk[725] * _kk[659] - _kk[693] * _kk[731]
+        - _kk[708] * _kk[650]
+        + (-(_kk[681] * _kk[718]) - _kk[717] * _kk[677] - _kk[712] * _kk[679]
+            - _kk[675] * _kk[707] - _kk[719] * _kk[690] - _kk[715] * _kk[685] + _kk[732])
+        - _kk[724] * _kk[667];
+    _kk[734] = _kk[733] * _kk[705];
+    _kk[735] = -(_kk[551] * _kk[707]) - _kk[556] * _kk[711] - _kk[712] * _kk[544]
+        - _kk[709] * _kk[548] - _kk[731] * _kk[647] - _kk[719] * _kk[165]
+        + (-(_kk[415] * _kk[261]) - _kk[248] * _kk[565] - _kk[590] * _kk[134]
+            - _kk[154] * _kk[596] - _kk[410] * _kk[114] - _kk[268] * _kk[593])
+        - _kk[721] * _kk[553] - _kk[734] * _kk[696] - _kk[549] * _kk[715]
+        + _kk[708] * _kk[455] - _kk[714] * _kk[543] + _kk[623] * _kk[176]
+        - _kk[559] * _kk[729] - _kk[557] * _kk[717] - _kk[554] * _kk[718];
+    _kk[736] = _kk[541] * _kk[729];
+    _kk[737] = -(_kk[722] * _kk[721]) - _kk[712] * _kk[726] - _kk[733] * _kk[734]
+        - _kk[727] * _kk[711] - _kk[707] * _kk[728] - _kk[736] * _kk[729]
+        - _kk[623] * _kk[713] - _kk[730] * _kk[731]
+        + (2.50000279 - _kk[717] * _kk[590] - _kk[415] * _kk[715] - _kk[596] * _kk[718]
+            - _kk[719] * _kk[410] - _kk[707] * _kk[565] - _kk[712] * _kk[593])
+        - _kk[717] * _kk[723] - _kk[715] * _kk[716] - _kk[724] * _kk[719]
+        - _kk[571] * _kk[708] - _kk[714] * _kk[725] - _kk[718] * _kk[720]
+        - _kk[710] * _kk[709];
+    _kk[738] = 1.0 / _kk[737];
+    _kk[739] = _kk[735] * _kk[738];
+    _kk[740] = (-(_kk[165] * _kk[114]) - _kk[173] * _kk[176]
+        + (2.50000279 + _kk[248] * _kk[254] - _kk[257] * _kk[261] - _kk[119] * _kk[114]
+            + _kk[262] * _kk[134] + _kk[264] * _kk[268] + _kk[154] * _kk[269])
+        - _kk[559] * _kk[558] - _kk[268] * _kk[544] - _kk[648] * _kk[647]
+        - _kk[557] * _kk[134] - _kk[154] * _kk[554] - _kk[551] * _kk[248]
+        - _kk[542] * _kk[543] - _kk[547] * _kk[548] - _kk[696] * _kk[706]
+        - _kk[549] * _kk[261] - _kk[555] * _kk[556] - _kk[546] * _kk[455]
+        - _kk[552] * _kk[553]) + (-(_kk[735] * _kk[739]));
+    _kk[741] = 1.0 / _kk[740];
+    _kk[742] = 0.0875 * base_wx;
+    _kk[743] = base_vz - (_kk[742] + _kk[61]);
+    _kk[744] = _kk[743] * _kk[171];
+    _kk[745] = _kk[172] * _kk[58];
+    _kk[746] = _kk[744] + _kk[745];
+    _kk[747] = -(u_FR_HAA * _kk[746]);
+    _kk[748] = 9.81 * _kk[172] * _kk[31] - 19.62 * _kk[28] * _kk[171] + _kk[747];
+    _kk[749] = -(_kk[166] * _kk[748]);
+    _kk[750] = -(_kk[58] * _kk[171]);
+    _kk[751] = base_wx + u_FR_HAA;
+    _kk[752] = _kk[743] * _kk[172];
+    _kk[753] = _kk[750] - 0.014 * _kk[751] + _kk[752];
+    _kk[754] = _kk[753] * _kk[167];
+    _kk[755] = base_wz * _kk[172] - base_wy * _kk[171];
+    _kk[756] = 0.0875 * base_wz;
+    _kk[757] = base_vx + 0.014 * _kk[755] + _kk[756];
+    _kk[758] = _kk[166] * _kk[757];
+    _kk[759] = _kk[754] + _kk[758];
+    _kk[760] = -(u_FR_HFE * _kk[759]);
+    _kk[761] = base_wy * _kk[172];
+    _kk[762] = base_wz * _kk[171];
+    _kk[763] = _kk[761] + _kk[762];
+    _kk[764] = u_FR_HAA * _kk[763];
+    _kk[765] = _kk[167] * _kk[751] - _kk[755] * _kk[166];
+    _kk[766] = u_FR_HFE * _kk[765];
+    _kk[767] = -(_kk[167] * _kk[764]) + _kk[766];
+    _kk[768] = u_FR_HAA * _kk[755];
+    _kk[769] = 19.62 * _kk[36];
+    _kk[770] = _kk[769] - 0.014 * _kk[764];
+    _kk[771] = _kk[167] * _kk[770];
+    _kk[772] = _kk[749] + _kk[760] - (-(0.03745 * _kk[767]) + 0.16 * _kk[768])
+        + _kk[771];
+    _kk[773] = _kk[754] + _kk[758] - 0.03745 * _kk[765];
+    _kk[774] = -(_kk[166] * _kk[753]);
+    _kk[775] = u_FR_HFE + _kk[761] + _kk[762];
+    _kk[776] = _kk[166] * _kk[751] + _kk[755] * _kk[167];
+    _kk[777] = _kk[167] * _kk[757];
+    _kk[778] = _kk[774] - (0.16 * _kk[775] - 0.03745 * _kk[776]) + _kk[777];
+    _kk[779] = _kk[773] * _kk[169] + _kk[778] * _kk[168];
+    _kk[780] = -(u_FR_KFE * _kk[779]);
+    _kk[781] = _kk[774] + _kk[777];
+    _kk[782] = u_FR_HFE * _kk[781];
+    _kk[783] = _kk[166] * _kk[770];
+    _kk[784] = -(u_FR_HFE * _kk[776]);
+    _kk[785] = _kk[166] * _kk[764] + _kk[784];
+    _kk[786] = _kk[167] * _kk[748];
+    _kk[787] = _kk[782] + _kk[783] - 0.03745 * _kk[785] + _kk[786];
+    _kk[788] = _kk[772] * _kk[169] + _kk[780] - _kk[168] * _kk[787];
+    _kk[789] = -(0.0038482516772413 * _kk[788]);
+    _kk[790] = 0.0005426192213171667 * _kk[768];
+    _kk[791] = _kk[765] * _kk[168] + _kk[776] * _kk[169];
+    _kk[792] = u_FR_HFE + u_FR_KFE + _kk[761] + _kk[762];
+    _kk[793] = -(_kk[168] * _kk[773]) + _kk[778] * _kk[169];
+    _kk[794] = 0.0002972952667644 * _kk[791] - 0.0038482516772413 * _kk[792]
+        + 0.03763607 * _kk[793];
+    _kk[795] = _kk[794] * _kk[779];
+    _kk[796] = _kk[765] * _kk[169] - _kk[168] * _kk[776];
+    _kk[797] = _kk[744] + _kk[745] + 0.16 * _kk[765];
+    _kk[798] = -(0.0002972952667644 * _kk[779]) + 0.0005446477058047093 * _kk[796]
+        + 0.0038482516772413 * _kk[797];
+    _kk[799] = _kk[791] * _kk[798];
+    _kk[800] = u_FR_KFE * _kk[796];
+    _kk[801] = _kk[767] * _kk[169] + _kk[168] * _kk[785] + _kk[800];
+    _kk[802] = -(3.3497340042275575e-5 * _kk[801]);
+    _kk[803] = -(3.3497340042275575e-5 * _kk[792]) + 5.03848448754259e-6 * _kk[791]
+        + 0.0002972952667644 * _kk[793];
+    _kk[804] = -(_kk[796] * _kk[803]);
+    _kk[805] = 0.03763607 * _kk[779] - 0.0002972952667644 * _kk[796];
+    _kk[806] = -(_kk[805] * _kk[793]);
+    _kk[807] = tau_FR_KFE
+        - (_kk[789] + _kk[790] + _kk[795] + _kk[799] + _kk[802] + _kk[804] + _kk[806]);
+    _kk[808] = -(0.0028754860404785 * _kk[759]) + 0.0013868999621022783 * _kk[765]
+        - 3.9595442777388946e-8 * _kk[775] + 0.01169101578415 * _kk[746]
+        - 1.609852873477455e-7 * _kk[776];
+    _kk[809] = _kk[776] * _kk[808];
+    _kk[810] = 0.0013320948074879001 * _kk[768];
+    _kk[811] = -(0.01169101578415 * _kk[775]) + 0.0028754860404785 * _kk[776]
+        + 0.14853845 * _kk[781];
+    _kk[812] = _kk[811] * _kk[759];
+    _kk[813] = 0.14853845 * _kk[759] - 0.0028754860404785 * _kk[765]
+        + 2.0453744565e-6 * _kk[775];
+    _kk[814] = -(_kk[781] * _kk[813]);
+    _kk[815] = _kk[782] + _kk[783] + _kk[786];
+    _kk[816] = 2.0453744565e-6 * _kk[815];
+    _kk[817] = -(3.9595442777388946e-8 * _kk[785]);
+    _kk[818] = 8.590521094399053e-5 * _kk[776] - 2.0453744565e-6 * _kk[746]
+        + 0.0028754860404785 * _kk[781] - 0.0002730308797879413 * _kk[775]
+        - 1.609852873477455e-7 * _kk[765];
+    _kk[819] = -(_kk[765] * _kk[818]);
+    _kk[820] = -(0.0002730308797879413 * _kk[767]);
+    _kk[821] = -(u_FR_KFE * _kk[791]);
+    _kk[822] = -(_kk[767] * _kk[168]) + _kk[169] * _kk[785] + _kk[821];
+    _kk[823] = 0.03763607 * _kk[797] + 0.0038482516772413 * _kk[796];
+    _kk[824] = _kk[823] * _kk[796];
+    _kk[825] = -(_kk[794] * _kk[792]);
+    _kk[826] = u_FR_KFE * _kk[793];
+    _kk[827] = _kk[787] * _kk[169] + _kk[826] + _kk[772] * _kk[168];
+    _kk[828] = -(0.0002972952667644 * _kk[822]) + _kk[824] + _kk[825]
+        + 0.03763607 * _kk[827];
+    _kk[829] = _kk[168] * _kk[828];
+    _kk[830] = _kk[805] * _kk[792];
+    _kk[831] = -(_kk[791] * _kk[823]);
+    _kk[832] = 0.0002972952667644 * _kk[801] + _kk[830] + 0.03763607 * _kk[788]
+        - 0.0038482516772413 * _kk[768] + _kk[831];
+    _kk[833] = _kk[169] * _kk[832];
+    _kk[834] = _kk[829] + _kk[833];
+    _kk[835] = -(0.16 * _kk[834]);
+    _kk[836] = _kk[749] + _kk[760] + _kk[771];
+    _kk[837] = -(0.01169101578415 * _kk[836]);
+    _kk[838] = -((_kk[789] + _kk[809] + _kk[790] + _kk[795] + _kk[799] + _kk[810]
+        + _kk[812] + _kk[802] + _kk[814] + _kk[804] + _kk[806] + _kk[816] + _kk[817]
+        + _kk[819] + _kk[820] + _kk[835]) + (_kk[837]));
+    _kk[839] = tau_FR_HFE - _kk[494] * _kk[807] + _kk[838];
+    _kk[840] = base_wy * _kk[331];
+    _kk[841] = base_wz * _kk[330];
+    _kk[842] = _kk[840] + _kk[841];
+    _kk[843] = u_HL_HAA * _kk[842];
+    _kk[844] = base_wx + u_HL_HAA;
+    _kk[845] = base_wz * _kk[331] - base_wy * _kk[330];
+    _kk[846] = _kk[844] * _kk[321] + _kk[322] * _kk[845];
+    _kk[847] = -(u_HL_HFE * _kk[846]);
+    _kk[848] = _kk[843] * _kk[321] + _kk[847];
+    _kk[849] = -(_kk[845] * _kk[321]) + _kk[322] * _kk[844];
+    _kk[850] = u_HL_HFE * _kk[849];
+    _kk[851] = -(_kk[322] * _kk[843]) + _kk[850];
+    _kk[852] = _kk[324] * _kk[849] - _kk[846] * _kk[323];
+    _kk[853] = u_HL_KFE * _kk[852];
+    _kk[854] = _kk[848] * _kk[323] + _kk[324] * _kk[851] + _kk[853];
+    _kk[855] = 3.3497340042275575e-5 * _kk[854];
+    _kk[856] = base_vy - 0.1946 * base_wz;
+    _kk[857] = _kk[856] * _kk[331];
+    _kk[858] = -(0.1946 * base_wy);
+    _kk[859] = base_vz - (_kk[60] + _kk[858]);
+    _kk[860] = _kk[859] * _kk[330];
+    _kk[861] = _kk[857] + 0.16 * _kk[849] + _kk[860];
+    _kk[862] = _kk[859] * _kk[331];
+    _kk[863] = -(_kk[856] * _kk[330]);
+    _kk[864] = _kk[862] + _kk[863] + 0.014 * _kk[844];
+    _kk[865] = -(_kk[864] * _kk[321]);
+    _kk[866] = base_vx + _kk[66] - 0.014 * _kk[845];
+    _kk[867] = _kk[322] * _kk[866];
+    _kk[868] = u_HL_HFE + _kk[840] + _kk[841];
+    _kk[869] = _kk[865] + _kk[867] - (0.16 * _kk[868] + 0.03745 * _kk[846]);
+    _kk[870] = _kk[866] * _kk[321];
+    _kk[871] = _kk[322] * _kk[864];
+    _kk[872] = _kk[870] + 0.03745 * _kk[849] + _kk[871];
+    _kk[873] = _kk[323] * _kk[869] + _kk[324] * _kk[872];
+    _kk[874] = 0.0005446477058047093 * _kk[852] + 0.0038482516772413 * _kk[861]
+        + 0.0002972952667644 * _kk[873];
+    _kk[875] = _kk[849] * _kk[323] + _kk[846] * _kk[324];
+    _kk[876] = _kk[874] * _kk[875];
+    _kk[877] = -(u_HL_KFE * _kk[873]);
+    _kk[878] = 0.014 * _kk[843] + _kk[769];
+    _kk[879] = _kk[322] * _kk[878];
+    _kk[880] = _kk[857] + _kk[860];
+    _kk[881] = -(u_HL_HAA * _kk[880]);
+    _kk[882] = _kk[881] + 9.81 * _kk[331] * _kk[31] - 19.62 * _kk[28] * _kk[330];
+    _kk[883] = -(_kk[882] * _kk[321]);
+    _kk[884] = u_HL_HAA * _kk[845];
+    _kk[885] = _kk[870] + _kk[871];
+    _kk[886] = -(u_HL_HFE * _kk[885]);
+    _kk[887] = _kk[879] + _kk[883] - (0.03745 * _kk[851] + 0.16 * _kk[884]) + _kk[886];
+    _kk[888] = _kk[865] + _kk[867];
+    _kk[889] = u_HL_HFE * _kk[888];
+    _kk[890] = _kk[878] * _kk[321];
+    _kk[891] = _kk[322] * _kk[882];
+    _kk[892] = _kk[889] + _kk[890] + 0.03745 * _kk[848] + _kk[891];
+    _kk[893] = _kk[877] + _kk[324] * _kk[887] - _kk[892] * _kk[323];
+    _kk[894] = -(0.0038482516772413 * _kk[893]);
+    _kk[895] = 0.03763607 * _kk[873] + 0.0002972952667644 * _kk[852];
+    _kk[896] = -(_kk[323] * _kk[872]) + _kk[324] * _kk[869];
+    _kk[897] = -(_kk[895] * _kk[896]);
+    _kk[898] = u_HL_HFE + u_HL_KFE + _kk[840] + _kk[841];
+    _kk[899] = -(0.0002972952667644 * _kk[896]) + 3.3497340042275575e-5 * _kk[898]
+        + 5.03848448754259e-6 * _kk[875];
+    _kk[900] = -(_kk[899] * _kk[852]);
+    _kk[901] = 0.0005426192213171667 * _kk[884];
+    _kk[902] = -(0.0002972952667644 * _kk[875]) + 0.03763607 * _kk[896]
+        - 0.0038482516772413 * _kk[898];
+    _kk[903] = _kk[902] * _kk[873];
+    _kk[904] = tau_HL_KFE
+        - (_kk[855] + _kk[876] + _kk[894] + _kk[897] + _kk[900] + _kk[901] + _kk[903]);
+    _kk[905] = _kk[895] * _kk[898];
+    _kk[906] = 0.03763607 * _kk[861] + 0.0038482516772413 * _kk[852];
+    _kk[907] = -(_kk[875] * _kk[906]);
+    _kk[908] = -(0.0002972952667644 * _kk[854]) + _kk[905] + _kk[907]
+        - 0.0038482516772413 * _kk[884] + 0.03763607 * _kk[893];
+    _kk[909] = -(_kk[908] * _kk[323]);
+    _kk[910] = u_HL_KFE * _kk[896];
+    _kk[911] = _kk[887] * _kk[323] + _kk[892] * _kk[324] + _kk[910];
+    _kk[912] = _kk[852] * _kk[906];
+    _kk[913] = -(u_HL_KFE * _kk[875]);
+    _kk[914] = -(_kk[323] * _kk[851]) + _kk[913] + _kk[848] * _kk[324];
+    _kk[915] = -(_kk[902] * _kk[898]);
+    _kk[916] = 0.03763607 * _kk[911] + _kk[912] + 0.0002972952667644 * _kk[914]
+        + _kk[915];
+    _kk[917] = _kk[916] * _kk[324];
+    _kk[918] = 0.14853845 * _kk[880];
+    _kk[919] = 0.01169101578415 * _kk[849] + 2.0453744565e-6 * _kk[846] + _kk[918];
+    _kk[920] = _kk[919] * _kk[849];
+    _kk[921] = _kk[889] + _kk[890] + _kk[891];
+    _kk[922] = -(0.01169101578415 * _kk[868]) - 0.0028754860404785 * _kk[846]
+        + 0.14853845 * _kk[888];
+    _kk[923] = -(_kk[868] * _kk[922]);
+    _kk[924] = _kk[909] + 0.0028754860404785 * _kk[848] + _kk[917] + _kk[920]
+        - 2.0453744565e-6 * _kk[884] + 0.14853845 * _kk[921] + _kk[923];
+    _kk[925] = _kk[322] * _kk[924];
+    _kk[926] = _kk[916] * _kk[323];
+    _kk[927] = _kk[324] * _kk[908];
+    _kk[928] = _kk[879] + _kk[883] + _kk[886];
+    _kk[929] = -(_kk[919] * _kk[846]);
+    _kk[930] = -(2.0453744565e-6 * _kk[868]) + 0.14853845 * _kk[885]
+        + 0.0028754860404785 * _kk[849];
+    _kk[931] = _kk[868] * _kk[930];
+    _kk[932] = -(0.01169101578415 * _kk[884]);
+    _kk[933] = -(0.0028754860404785 * _kk[851]) + _kk[926] + _kk[927]
+        + 0.14853845 * _kk[928] + _kk[929] + _kk[931] + _kk[932];
+    _kk[934] = -(_kk[933] * _kk[321]);
+    _kk[935] = 0.014 * (_kk[925] + _kk[934]);
+    _kk[936] = _kk[862] + _kk[863];
+    _kk[937] = -(0.01169101578415 * _kk[842]) + 0.0014853845 * _kk[844]
+        + 0.14853845 * _kk[936];
+    _kk[938] = _kk[937] * _kk[880];
+    _kk[939] = 0.001332094779323094 * _kk[842] - 7.02001578415e-5 * _kk[844]
+        - 0.01169101578415 * _kk[936];
+    _kk[940] = -(_kk[939] * _kk[845]);
+    _kk[941] = 0.0002730308797879413 * _kk[846] - 2.0453744565e-6 * _kk[885]
+        - 0.01169101578415 * _kk[888] + 0.0013320948074879001 * _kk[868]
+        - 3.9595442777388946e-8 * _kk[849];
+    _kk[942] = _kk[849] * _kk[941];
+    _kk[943] = _kk[919] * _kk[888];
+    _kk[944] = -(_kk[922] * _kk[880]);
+    _kk[945] = -(0.0038482516772413 * _kk[896]) + 0.0005426192213171667 * _kk[898]
+        + 3.3497340042275575e-5 * _kk[875];
+    _kk[946] = -(_kk[875] * _kk[945]);
+    _kk[947] = _kk[899] * _kk[898];
+    _kk[948] = _kk[895] * _kk[861];
+    _kk[949] = u_HL_HAA * _kk[936];
+    _kk[950] = 19.62 * _kk[28] * _kk[331];
+    _kk[951] = 9.81 * _kk[330] * _kk[31];
+    _kk[952] = _kk[949] + 0.16 * _kk[848] + _kk[950] + _kk[951];
+    _kk[953] = -(_kk[873] * _kk[906]);
+    _kk[954] = _kk[946] + _kk[947] + _kk[948] + 0.0002972952667644 * _kk[911]
+        + 0.0005446477058047093 * _kk[914] + 0.0038482516772413 * _kk[952] + _kk[953];
+    _kk[955] = _kk[926] + _kk[927];
+    _kk[956] = -(_kk[861] * _kk[902]);
+    _kk[957] = _kk[906] * _kk[896];
+    _kk[958] = -(_kk[874] * _kk[898]);
+    _kk[959] = _kk[852] * _kk[945];
+    _kk[960] = _kk[956] + 3.3497340042275575e-5 * _kk[884] + _kk[957] + _kk[958]
+        + 5.03848448754259e-6 * _kk[854] - 0.0002972952667644 * _kk[893] + _kk[959];
+    _kk[961] = 0.01169101578415 * _kk[880];
+    _kk[962] = 1.609852873477455e-7 * _kk[846] + 0.0028754860404785 * _kk[885]
+        + 0.0013868999621022783 * _kk[849] - 3.9595442777388946e-8 * _kk[868] + _kk[961];
+    _kk[963] = -(_kk[868] * _kk[962]);
+    _kk[964] = _kk[949] + _kk[950] + _kk[951];
+    _kk[965] = _kk[942] + _kk[943] - 0.0028754860404785 * _kk[928] + _kk[944]
+        - _kk[954] * _kk[323] - 0.03745 * _kk[955] + _kk[324] * _kk[960]
+        + 8.590521094399053e-5 * _kk[851] + _kk[963] + 2.0453744565e-6 * _kk[964]
+        + 0.0002730308797879413 * _kk[884] + 1.609852873477455e-7 * _kk[848];
+    _kk[966] = _kk[321] * _kk[965];
+    _kk[967] = -(7.02001578415e-5 * _kk[884]);
+    _kk[968] = base_vx + _kk[66];
+    _kk[969] = -(0.0014853845 * _kk[968]);
+    _kk[970] = 0.001346088624323094 * _kk[845] + _kk[969] + _kk[961];
+    _kk[971] = _kk[842] * _kk[970];
+    _kk[972] = _kk[918] + 0.01169101578415 * _kk[845];
+    _kk[973] = -(_kk[936] * _kk[972]);
+    _kk[974] = 0.0014853845 * _kk[882];
+    _kk[975] = _kk[930] * _kk[880];
+    _kk[976] = -(_kk[919] * _kk[885]);
+    _kk[977] = 0.03763607 * _kk[952];
+    _kk[978] = -(_kk[895] * _kk[852]);
+    _kk[979] = 0.0038482516772413 * _kk[914];
+    _kk[980] = _kk[875] * _kk[902];
+    _kk[981] = 0.01169101578415 * _kk[964];
+    _kk[982] = -(_kk[846] * _kk[941]);
+    _kk[983] = 1.609852873477455e-7 * _kk[849] + 2.0453744565e-6 * _kk[880]
+        + 8.590521094399053e-5 * _kk[846] + 0.0002730308797879413 * _kk[868]
+        - 0.0028754860404785 * _kk[888];
+    _kk[984] = _kk[868] * _kk[983];
+    _kk[985] = 0.0028754860404785 * _kk[921] + _kk[975]
+        + 0.0013868999621022783 * _kk[848] + _kk[976] + 0.03745 * (_kk[909] + _kk[917])
+        + _kk[323] * _kk[960] - 3.9595442777388946e-8 * _kk[884]
+        + 1.609852873477455e-7 * _kk[851] + _kk[954] * _kk[324]
+        + 0.16 * (_kk[977] + _kk[978] + _kk[979] + _kk[980]) + _kk[981] + _kk[982]
+        + _kk[984];
+    _kk[986] = _kk[322] * _kk[985];
+    _kk[987] = -(_kk[935] + _kk[938] + _kk[940] + _kk[966] + _kk[967] + _kk[971]
+        + _kk[973] + _kk[974] + _kk[986]);
+    _kk[988] = -(0.16 * _kk[955]);
+    _kk[989] = _kk[846] * _kk[962];
+    _kk[990] = -(2.0453744565e-6 * _kk[921]);
+    _kk[991] = -(0.01169101578415 * _kk[928]);
+    _kk[992] = 0.0002730308797879413 * _kk[851];
+    _kk[993] = -(_kk[849] * _kk[983]);
+    _kk[994] = _kk[922] * _kk[885];
+    _kk[995] = -(_kk[930] * _kk[888]);
+    _kk[996] = 0.0013320948074879001 * _kk[884];
+    _kk[997] = -(3.9595442777388946e-8 * _kk[848]);
+    _kk[998] = -((_kk[988] + _kk[989] + _kk[990] + _kk[855] + _kk[876] + _kk[991]
+        + _kk[894] + _kk[897] + _kk[900] + _kk[992] + _kk[901] + _kk[993] + _kk[994]
+        + _kk[995] + _kk[996] + _kk[903]) + (_kk[997]));
+    _kk[999] = tau_HL_HFE - _kk[473] * _kk[904] + _kk[998];
+    _kk[1000] = tau_HL_HAA - _kk[904] * _kk[465] + _kk[987] - _kk[999] * _kk[485];
+    _kk[1001] = u_FL_KFE + u_FL_HFE + _kk[52] + _kk[53];
+    _kk[1002] = _kk[22] * _kk[65] + _kk[21] * _kk[57];
+    _kk[1003] = _kk[68] - (0.03745 * _kk[65] + 0.16 * _kk[54]) + _kk[72];
+    _kk[1004] = _kk[1003] * _kk[22];
+    _kk[1005] = _kk[16] * _kk[71];
+    _kk[1006] = _kk[15] * _kk[67];
+    _kk[1007] = 0.03745 * _kk[57] + _kk[1005] + _kk[1006];
+    _kk[1008] = -(_kk[1007] * _kk[21]);
+    _kk[1009] = -(0.16 * _kk[1001]) - 0.008 * _kk[1002] + _kk[1004] + _kk[1008];
+    _kk[1010] = _kk[52] + _kk[53];
+    _kk[1011] = u_FL_HAA * _kk[1010];
+    _kk[1012] = _kk[15] * _kk[1011];
+    _kk[1013] = _kk[76] + _kk[1012];
+    _kk[1014] = 0.16 * _kk[1013];
+    _kk[1015] = _kk[16] * _kk[1011];
+    _kk[1016] = u_FL_HFE * _kk[57];
+    _kk[1017] = -_kk[1015] + _kk[1016];
+    _kk[1018] = -(u_FL_KFE * _kk[1002]);
+    _kk[1019] = -(_kk[1017] * _kk[21]) + _kk[1013] * _kk[22] + _kk[1018];
+    _kk[1020] = _kk[22] * _kk[57] - _kk[21] * _kk[65];
+    _kk[1021] = _kk[1007] * _kk[22];
+    _kk[1022] = _kk[1003] * _kk[21];
+    _kk[1023] = 0.008 * _kk[1020] + _kk[1021] + _kk[1022];
+    _kk[1024] = _kk[69] + _kk[70];
+    _kk[1025] = u_FL_HAA * _kk[1024];
+    _kk[1026] = _kk[1009] * _kk[1002] + _kk[1014] + 0.16 * _kk[1019]
+        - _kk[1020] * _kk[1023] + _kk[1025];
+    _kk[1027] = u_FL_HFE * _kk[73];
+    _kk[1028] = u_FL_HAA * _kk[64];
+    _kk[1029] = 0.03745 * _kk[1013];
+    _kk[1030] = _kk[1027] + 0.014 * _kk[1012] - _kk[16] * _kk[1028] + _kk[1029];
+    _kk[1031] = u_FL_HAA * _kk[55];
+    _kk[1032] = -(0.16 * _kk[1031] + 0.03745 * _kk[1017]);
+    _kk[1033] = _kk[1005] + _kk[1006];
+    _kk[1034] = -(u_FL_HFE * _kk[1033]);
+    _kk[1035] = _kk[15] * _kk[1028] + 0.014 * _kk[1015] + _kk[1032] + _kk[1034];
+    _kk[1036] = _kk[1004] + _kk[1008];
+    _kk[1037] = u_FL_KFE * _kk[1036];
+    _kk[1038] = 0.16 * _kk[57];
+    _kk[1039] = _kk[59] + _kk[63] + _kk[1038] + 0.16 * _kk[1020];
+    _kk[1040] = -(_kk[1009] * _kk[1001]) + 0.008 * _kk[1019] + _kk[22] * _kk[1030]
+        + _kk[1035] * _kk[21] + _kk[1037] + _kk[1039] * _kk[1020];
+    _kk[1041] = u_FL_KFE * _kk[1020];
+    _kk[1042] = _kk[1013] * _kk[21] + _kk[1041] + _kk[1017] * _kk[22];
+    _kk[1043] = _kk[1021] + _kk[1022];
+    _kk[1044] = -(u_FL_KFE * _kk[1043]);
+    _kk[1045] = -(0.16 * _kk[1031]) - 0.008 * _kk[1042] + _kk[1023] * _kk[1001]
+        + _kk[22] * _kk[1035] - _kk[1030] * _kk[21] - _kk[1039] * _kk[1002] + _kk[1044];
+    _kk[1046] = _kk[79] * _kk[1026] + _kk[86] * _kk[1040]
+        + (_kk[22] * _kk[85] - _kk[84] * _kk[21]) * _kk[1045];
+    _kk[1047] = _kk[13] * _kk[1026] + (_kk[23] * _kk[22] - _kk[18] * _kk[21]) * _kk[1045]
+        + _kk[1040] * _kk[24];
+    _kk[1048] = _kk[42] * _kk[1040]
+        + (-(_kk[41] * _kk[21]) + _kk[22] * _kk[40]) * _kk[1045] + _kk[33] * _kk[1026];
+    _kk[1049] = _kk[1046] * _kk[112] - _kk[113] * _kk[1047] + _kk[111] * _kk[1048];
+    _kk[1050] = -(3.9595442777388946e-8 * _kk[1013]);
+    _kk[1051] = -(2.0453744565e-6 * _kk[54]) + 0.0028754860404785 * _kk[57]
+        + 0.14853845 * _kk[1033];
+    _kk[1052] = -(_kk[1051] * _kk[73]);
+    _kk[1053] = 0.0002972952667644 * _kk[1020] + 0.03763607 * _kk[1043];
+    _kk[1054] = -(_kk[1053] * _kk[1036]);
+    _kk[1055] = 0.014 * _kk[1011] + _kk[769];
+    _kk[1056] = _kk[16] * _kk[1055];
+    _kk[1057] = -_kk[1028];
+    _kk[1058] = 9.81 * _kk[38] + _kk[1057] - 19.62 * _kk[37];
+    _kk[1059] = -(_kk[15] * _kk[1058]);
+    _kk[1060] = _kk[1056] + _kk[1059] + _kk[1034];
+    _kk[1061] = -(0.01169101578415 * _kk[1060]);
+    _kk[1062] = -(0.0002972952667644 * _kk[1002]) + 0.03763607 * _kk[1036]
+        - 0.0038482516772413 * _kk[1001];
+    _kk[1063] = _kk[1043] * _kk[1062];
+    _kk[1064] = 0.0002730308797879413 * _kk[1017];
+    _kk[1065] = -(0.01169101578415 * _kk[54]) - 0.0028754860404785 * _kk[65]
+        + 0.14853845 * _kk[73];
+    _kk[1066] = _kk[1033] * _kk[1065];
+    _kk[1067] = -(0.0002972952667644 * _kk[1036]) + 5.03848448754259e-6 * _kk[1002]
+        + 3.3497340042275575e-5 * _kk[1001];
+    _kk[1068] = -(_kk[1067] * _kk[1020]);
+    _kk[1069] = _kk[1058] * _kk[16];
+    _kk[1070] = _kk[15] * _kk[1055];
+    _kk[1071] = _kk[1027] + _kk[1069] + _kk[1070] + _kk[1029];
+    _kk[1072] = _kk[1056] + _kk[1059] + _kk[1032] + _kk[1034];
+    _kk[1073] = -(_kk[1071] * _kk[21]) + _kk[1072] * _kk[22] + _kk[1044];
+    _kk[1074] = _kk[59] + _kk[63] + _kk[1038];
+    _kk[1075] = 0.0038482516772413 * _kk[1020] + 0.03763607 * _kk[1074];
+    _kk[1076] = -(_kk[1075] * _kk[1002]);
+    _kk[1077] = _kk[1053] * _kk[1001];
+    _kk[1078] = 0.03763607 * _kk[1073] - 0.0002972952667644 * _kk[1042] + _kk[1076]
+        - 0.0038482516772413 * _kk[1031] + _kk[1077];
+    _kk[1079] = _kk[22] * _kk[1078];
+    _kk[1080] = -(_kk[1062] * _kk[1001]);
+    _kk[1081] = _kk[1072] * _kk[21] + _kk[1037] + _kk[22] * _kk[1071];
+    _kk[1082] = _kk[1075] * _kk[1020];
+    _kk[1083] = _kk[1080] + 0.0002972952667644 * _kk[1019] + 0.03763607 * _kk[1081]
+        + _kk[1082];
+    _kk[1084] = _kk[21] * _kk[1083];
+    _kk[1085] = _kk[1079] + _kk[1084];
+    _kk[1086] = -(0.16 * _kk[1085]);
+    _kk[1087] = _kk[1027] + _kk[1069] + _kk[1070];
+    _kk[1088] = -(2.0453744565e-6 * _kk[1087]);
+    _kk[1089] = 3.3497340042275575e-5 * _kk[1042];
+    _kk[1090] = 0.0013320948074879001 * _kk[1031];
+    _kk[1091] = -(0.0038482516772413 * _kk[1073]);
+    _kk[1092] = 1.609852873477455e-7 * _kk[65] + 0.0013868999621022783 * _kk[57]
+        - 3.9595442777388946e-8 * _kk[54] + 0.01169101578415 * _kk[64]
+        + 0.0028754860404785 * _kk[1033];
+    _kk[1093] = _kk[65] * _kk[1092];
+    _kk[1094] = 0.0002972952667644 * _kk[1043] + 0.0038482516772413 * _kk[1074]
+        + 0.0005446477058047093 * _kk[1020];
+    _kk[1095] = _kk[1094] * _kk[1002];
+    _kk[1096] = 0.0005426192213171667 * _kk[1031];
+    _kk[1097] = tau_FL_HFE
+        - ((_kk[75] + _kk[1050] + _kk[1052] + _kk[1054] + _kk[1061] + _kk[1063]
+            + _kk[1064] + _kk[1066] + _kk[1068] + _kk[1086] + _kk[1088] + _kk[1089]
+            + _kk[1090] + _kk[1091] + _kk[1093] + _kk[1095]) + (_kk[1096]));
+    _kk[1098] = -(_kk[153] * _kk[1048]) - _kk[1046] * _kk[151] + _kk[152] * _kk[1047];
+    _kk[1099] = _kk[132] * _kk[1048] + _kk[133] * _kk[1046] - _kk[131] * _kk[1047];
+    _kk[1100] = _kk[164] * _kk[1049] + _kk[1097] + _kk[1098] * _kk[434]
+        + _kk[1099] * _kk[436];
+    _kk[1101] = base_wx * base_wz;
+    _kk[1102] = -(0.02476124 * _kk[1101]);
+    _kk[1103] = 0.14853845 * _kk[64];
+    _kk[1104] = _kk[1103] - 0.01169101578415 * _kk[55];
+    _kk[1105] = _kk[968] * _kk[1104];
+    _kk[1106] = 0.14853845 * _kk[968];
+    _kk[1107] = -(0.0014853845 * _kk[55]) + _kk[1106];
+    _kk[1108] = -(_kk[64] * _kk[1107]);
+    _kk[1109] = 19.62 * _kk[29];
+    _kk[1110] = 9.81 * _kk[32];
+    _kk[1111] = _kk[1109] + _kk[1110] + _kk[1025];
+    _kk[1112] = -(0.01169101578415 * _kk[73]) - 3.9595442777388946e-8 * _kk[57]
+        + 0.0013320948074879001 * _kk[54] - 2.0453744565e-6 * _kk[1033]
+        + 0.0002730308797879413 * _kk[65];
+    _kk[1113] = _kk[1112] * _kk[57];
+    _kk[1114] = -(_kk[64] * _kk[1065]);
+    _kk[1115] = -(_kk[1074] * _kk[1062]);
+    _kk[1116] = -(_kk[1094] * _kk[1001]);
+    _kk[1117] = 3.3497340042275575e-5 * _kk[1002] + 0.0005426192213171667 * _kk[1001]
+        - 0.0038482516772413 * _kk[1036];
+    _kk[1118] = _kk[1117] * _kk[1020];
+    _kk[1119] = _kk[1036] * _kk[1075];
+    _kk[1120] = _kk[1115] + 3.3497340042275575e-5 * _kk[1031] + _kk[1116] + _kk[1118]
+        - 0.0002972952667644 * _kk[1073] + 5.03848448754259e-6 * _kk[1042] + _kk[1119];
+    _kk[1121] = _kk[1067] * _kk[1001];
+    _kk[1122] = -(_kk[1043] * _kk[1075]);
+    _kk[1123] = -(_kk[1117] * _kk[1002]);
+    _kk[1124] = _kk[1109] + _kk[1110] + _kk[1014] + _kk[1025];
+    _kk[1125] = _kk[1053] * _kk[1074];
+    _kk[1126] = _kk[1121] + _kk[1122] + _kk[1123] + 0.0038482516772413 * _kk[1124]
+        + _kk[1125] + 0.0005446477058047093 * _kk[1019] + 0.0002972952667644 * _kk[1081];
+    _kk[1127] = -(_kk[54] * _kk[1092]);
+    _kk[1128] = _kk[1103] + 0.01169101578415 * _kk[57] + 2.0453744565e-6 * _kk[65];
+    _kk[1129] = _kk[1128] * _kk[73];
+    _kk[1130] = _kk[1113] + _kk[1114] + 1.609852873477455e-7 * _kk[1013]
+        + 8.590521094399053e-5 * _kk[1017] - 0.0028754860404785 * _kk[1060]
+        + _kk[22] * _kk[1120] - _kk[1126] * _kk[21] + _kk[1127]
+        + 2.0453744565e-6 * _kk[1111] + _kk[1129] + 0.0002730308797879413 * _kk[1031]
+        - 0.03745 * _kk[1085];
+    _kk[1131] = -(0.02914324389 * _kk[36]);
+    _kk[1132] = 0.01169101578415 * _kk[1024] + 0.001332094779323094 * _kk[1010]
+        + 0.0001636201578415 * _kk[56];
+    _kk[1133] = _kk[1132] * _kk[56];
+    _kk[1134] = _kk[1128] * _kk[57];
+    _kk[1135] = -(_kk[1078] * _kk[21]);
+    _kk[1136] = -(_kk[54] * _kk[1065]);
+    _kk[1137] = _kk[22] * _kk[1083];
+    _kk[1138] = _kk[1134] - 2.0453744565e-6 * _kk[1031] + _kk[1135]
+        + 0.0028754860404785 * _kk[1013] + _kk[1136] + 0.14853845 * _kk[1087]
+        + _kk[1137];
+    _kk[1139] = _kk[15] * _kk[1138];
+    _kk[1140] = -(_kk[1128] * _kk[65]);
+    _kk[1141] = _kk[1051] * _kk[54];
+    _kk[1142] = 0.14853845 * _kk[1060] + _kk[1079] - 0.01169101578415 * _kk[1031]
+        + _kk[1140] + _kk[1141] + _kk[1084] - 0.0028754860404785 * _kk[1017];
+    _kk[1143] = _kk[16] * _kk[1142];
+    _kk[1144] = 0.0014853845 * _kk[1024] + 0.0001636201578415 * _kk[1010]
+        + 4.5093845e-5 * _kk[56];
+    _kk[1145] = -(_kk[1144] * _kk[1010]);
+    _kk[1146] = _kk[1051] * _kk[64];
+    _kk[1147] = 0.0038482516772413 * _kk[1019];
+    _kk[1148] = -(_kk[1053] * _kk[1020]);
+    _kk[1149] = _kk[1002] * _kk[1062];
+    _kk[1150] = 0.03763607 * _kk[1124];
+    _kk[1151] = _kk[74] * _kk[54];
+    _kk[1152] = -(_kk[1033] * _kk[1128]);
+    _kk[1153] = -(_kk[1112] * _kk[65]);
+    _kk[1154] = _kk[1146] + _kk[1120] * _kk[21]
+        + 0.16 * (_kk[1147] + _kk[1148] + _kk[1149] + _kk[1150]) + _kk[22] * _kk[1126]
+        + 0.0028754860404785 * _kk[1087] + _kk[1151] + _kk[1152] + _kk[1153]
+        + 0.03745 * (_kk[1135] + _kk[1137]) + 0.01169101578415 * _kk[1111]
+        + 1.609852873477455e-7 * _kk[1017] + 0.0013868999621022783 * _kk[1013]
+        - 3.9595442777388946e-8 * _kk[1031];
+    _kk[1155] = _kk[1105] + _kk[1108] - 0.01169101578415 * _kk[1111]
+        + _kk[1130] * _kk[16] + _kk[1131] + _kk[1133] - 0.014 * (_kk[1139] + _kk[1143])
+        - 0.001346088624323094 * _kk[1011] + _kk[1145] - _kk[15] * _kk[1154];
+    _kk[1156] = 0.14853845 * _kk[964];
+    _kk[1157] = -(_kk[930] * _kk[849]);
+    _kk[1158] = -(_kk[844] * _kk[937]);
+    _kk[1159] = _kk[922] * _kk[846];
+    _kk[1160] = -(0.0014853845 * _kk[845]) + _kk[1106];
+    _kk[1161] = _kk[1160] * _kk[845];
+    _kk[1162] = _kk[1156] + _kk[1156] + _kk[977] + _kk[978] + 2.0453744565e-6 * _kk[851]
+        + 0.01169101578415 * _kk[848] + _kk[1157] - 0.01169101578415 * _kk[843]
+        + _kk[1158] + _kk[1159] + _kk[1161] + _kk[979] + _kk[980];
+    _kk[1163] = _kk[330] * _kk[1162];
+    _kk[1164] = -(_kk[842] * _kk[1160]);
+    _kk[1165] = _kk[972] * _kk[844];
+    _kk[1166] = _kk[925] + _kk[934] + 0.14853845 * _kk[882] + _kk[1164] + _kk[932]
+        + _kk[1165];
+    _kk[1167] = _kk[1166] * _kk[331];
+    _kk[1168] = _kk[1163] + _kk[1167];
+    _kk[1169] = _kk[776] * _kk[811];
+    _kk[1170] = 9.81 * _kk[171] * _kk[31];
+    _kk[1171] = _kk[750] + _kk[752];
+    _kk[1172] = u_FR_HAA * _kk[1171];
+    _kk[1173] = 19.62 * _kk[28] * _kk[172];
+    _kk[1174] = _kk[1170] + _kk[1172] + _kk[1173];
+    _kk[1175] = 0.14853845 * _kk[1174];
+    _kk[1176] = 0.01169101578415 * _kk[763] + 0.14853845 * _kk[1171]
+        - 0.0014853845 * _kk[751];
+    _kk[1177] = -(_kk[1176] * _kk[751]);
+    _kk[1178] = _kk[794] * _kk[791];
+    _kk[1179] = 0.0038482516772413 * _kk[822];
+    _kk[1180] = -(_kk[805] * _kk[796]);
+    _kk[1181] = -(_kk[765] * _kk[813]);
+    _kk[1182] = base_vx + _kk[756];
+    _kk[1183] = 0.14853845 * _kk[1182];
+    _kk[1184] = _kk[1183] + 0.0014853845 * _kk[755];
+    _kk[1185] = _kk[755] * _kk[1184];
+    _kk[1186] = _kk[1170] + _kk[1172] + _kk[1173] + 0.16 * _kk[785];
+    _kk[1187] = 0.03763607 * _kk[1186];
+    _kk[1188] = _kk[1169] + 0.01169101578415 * _kk[785] + _kk[1175] + _kk[1175]
+        + _kk[1177] + 0.01169101578415 * _kk[764] + _kk[1178] + _kk[1179] + _kk[1180]
+        + _kk[1181] + _kk[1185] - 2.0453744565e-6 * _kk[767] + _kk[1187];
+    _kk[1189] = _kk[1188] * _kk[171];
+    _kk[1190] = -(_kk[168] * _kk[832]);
+    _kk[1191] = _kk[169] * _kk[828];
+    _kk[1192] = 0.14853845 * _kk[746];
+    _kk[1193] = _kk[1192] - 2.0453744565e-6 * _kk[776] + 0.01169101578415 * _kk[765];
+    _kk[1194] = _kk[765] * _kk[1193];
+    _kk[1195] = -(_kk[775] * _kk[811]);
+    _kk[1196] = 0.14853845 * _kk[815] + 2.0453744565e-6 * _kk[768] + _kk[1190]
+        + _kk[1191] + _kk[1194] - 0.0028754860404785 * _kk[785] + _kk[1195];
+    _kk[1197] = _kk[167] * _kk[1196];
+    _kk[1198] = _kk[775] * _kk[813];
+    _kk[1199] = -(_kk[776] * _kk[1193]);
+    _kk[1200] = 0.14853845 * _kk[836] + _kk[1198] - 0.01169101578415 * _kk[768]
+        + _kk[829] + 0.0028754860404785 * _kk[767] + _kk[833] + _kk[1199];
+    _kk[1201] = -(_kk[166] * _kk[1200]);
+    _kk[1202] = -(_kk[1184] * _kk[763]);
+    _kk[1203] = _kk[1192] - 0.01169101578415 * _kk[755];
+    _kk[1204] = _kk[751] * _kk[1203];
+    _kk[1205] = _kk[1197] + _kk[1201] + _kk[1202] + 0.14853845 * _kk[748] + _kk[1204]
+        + 0.01169101578415 * _kk[768];
+    _kk[1206] = _kk[172] * _kk[1205];
+    _kk[1207] = _kk[1189] + _kk[1206];
+    _kk[1208] = 0.0014853845 * _kk[56] + 0.01169101578415 * _kk[1010]
+        + 0.14853845 * _kk[1024];
+    _kk[1209] = -(_kk[968] * _kk[1208]);
+    _kk[1210] = _kk[1144] * _kk[55];
+    _kk[1211] = _kk[1024] * _kk[1107];
+    _kk[1212] = _kk[969] - 0.01169101578415 * _kk[64] + 0.001346088624323094 * _kk[55];
+    _kk[1213] = -(_kk[1212] * _kk[56]);
+    _kk[1214] = (_kk[75] + _kk[1050] + _kk[1052] + _kk[1054] + _kk[1209]
+        + 0.01169101578415 * _kk[1058] + _kk[1210] + _kk[1061] + _kk[1063] + _kk[1064]
+        + _kk[1066] + _kk[1068] + _kk[1086] + 0.001332094779323094 * _kk[1031]
+        + _kk[1088] + _kk[1211])
+        + (_kk[1089] + _kk[1090] + _kk[1091] + _kk[1093] + _kk[1095] + _kk[1096]
+            + _kk[1213]);
+    _kk[1215] = base_wz * _kk[178] - base_wy * _kk[177];
+    _kk[1216] = base_wx + u_HR_HAA;
+    _kk[1217] = _kk[187] * _kk[1215] + _kk[1216] * _kk[186];
+    _kk[1218] = base_vx + 0.014 * _kk[1215] + _kk[756];
+    _kk[1219] = _kk[1218] * _kk[187];
+    _kk[1220] = base_vz - (_kk[742] + _kk[858]);
+    _kk[1221] = _kk[1220] * _kk[178];
+    _kk[1222] = -(_kk[856] * _kk[177]);
+    _kk[1223] = _kk[1221] - 0.014 * _kk[1216] + _kk[1222];
+    _kk[1224] = -(_kk[1223] * _kk[186]);
+    _kk[1225] = _kk[1219] + _kk[1224];
+    _kk[1226] = base_wy * _kk[178];
+    _kk[1227] = base_wz * _kk[177];
+    _kk[1228] = u_HR_HFE + _kk[1226] + _kk[1227];
+    _kk[1229] = 0.0028754860404785 * _kk[1217] + 0.14853845 * _kk[1225]
+        - 0.01169101578415 * _kk[1228];
+    _kk[1230] = _kk[1217] * _kk[1229];
+    _kk[1231] = -(_kk[186] * _kk[1215]) + _kk[1216] * _kk[187];
+    _kk[1232] = _kk[1217] * _kk[196] + _kk[195] * _kk[1231];
+    _kk[1233] = _kk[1223] * _kk[187];
+    _kk[1234] = _kk[1218] * _kk[186];
+    _kk[1235] = -(0.03745 * _kk[1231]) + _kk[1233] + _kk[1234];
+    _kk[1236] = -(_kk[195] * _kk[1235]);
+    _kk[1237] = -(0.16 * _kk[1228] - 0.03745 * _kk[1217]) + _kk[1219] + _kk[1224];
+    _kk[1238] = _kk[196] * _kk[1237];
+    _kk[1239] = _kk[1236] + _kk[1238];
+    _kk[1240] = u_HR_HFE + u_HR_KFE + _kk[1226] + _kk[1227];
+    _kk[1241] = 0.0002972952667644 * _kk[1232] + 0.03763607 * _kk[1239]
+        - 0.0038482516772413 * _kk[1240];
+    _kk[1242] = _kk[1232] * _kk[1241];
+    _kk[1243] = u_HR_HFE * _kk[1231];
+    _kk[1244] = _kk[1226] + _kk[1227];
+    _kk[1245] = u_HR_HAA * _kk[1244];
+    _kk[1246] = _kk[187] * _kk[1245];
+    _kk[1247] = _kk[1243] - _kk[1246];
+    _kk[1248] = _kk[1183] + 0.0014853845 * _kk[1215];
+    _kk[1249] = _kk[1248] * _kk[1215];
+    _kk[1250] = _kk[1221] + _kk[1222];
+    _kk[1251] = u_HR_HAA * _kk[1250];
+    _kk[1252] = 9.81 * _kk[182];
+    _kk[1253] = -(u_HR_HFE * _kk[1217]);
+    _kk[1254] = _kk[186] * _kk[1245];
+    _kk[1255] = _kk[1253] + _kk[1254];
+    _kk[1256] = 0.16 * _kk[1255];
+    _kk[1257] = 19.62 * _kk[181];
+    _kk[1258] = _kk[1251] + _kk[1252] + _kk[1256] + _kk[1257];
+    _kk[1259] = 0.03763607 * _kk[1258];
+    _kk[1260] = -(u_HR_KFE * _kk[1232]);
+    _kk[1261] = _kk[1260] + _kk[1255] * _kk[196] - _kk[195] * _kk[1247];
+    _kk[1262] = 0.0038482516772413 * _kk[1261];
+    _kk[1263] = _kk[196] * _kk[1231] - _kk[195] * _kk[1217];
+    _kk[1264] = _kk[195] * _kk[1237];
+    _kk[1265] = _kk[196] * _kk[1235];
+    _kk[1266] = _kk[1264] + _kk[1265];
+    _kk[1267] = -(0.0002972952667644 * _kk[1263]) + 0.03763607 * _kk[1266];
+    _kk[1268] = -(_kk[1263] * _kk[1267]);
+    _kk[1269] = _kk[1233] + _kk[1234];
+    _kk[1270] = 0.14853845 * _kk[1269] + 2.0453744565e-6 * _kk[1228]
+        - 0.0028754860404785 * _kk[1231];
+    _kk[1271] = -(_kk[1270] * _kk[1231]);
+    _kk[1272] = -(0.0014853845 * _kk[1216]) + 0.14853845 * _kk[1250]
+        - 0.01169101578415 * _kk[1244];
+    _kk[1273] = -(_kk[1216] * _kk[1272]);
+    _kk[1274] = _kk[1251] + _kk[1252] + _kk[1257];
+    _kk[1275] = 0.14853845 * _kk[1274];
+    _kk[1276] = _kk[1230] + _kk[1242] - 2.0453744565e-6 * _kk[1247] + _kk[1249]
+        + _kk[1259] + _kk[1262] + _kk[1268] - 0.01169101578415 * _kk[1245] + _kk[1271]
+        + _kk[1273] + 0.01169101578415 * _kk[1255] + _kk[1275] + _kk[1275];
+    _kk[1277] = _kk[1276] * _kk[177];
+    _kk[1278] = u_HR_HAA * _kk[1215];
+    _kk[1279] = -(0.01169101578415 * _kk[1278]);
+    _kk[1280] = -(0.014 * _kk[1245]) + _kk[769];
+    _kk[1281] = _kk[186] * _kk[1280];
+    _kk[1282] = u_HR_HFE * _kk[1225];
+    _kk[1283] = _kk[1220] * _kk[177];
+    _kk[1284] = _kk[856] * _kk[178];
+    _kk[1285] = _kk[1283] + _kk[1284];
+    _kk[1286] = u_HR_HAA * _kk[1285];
+    _kk[1287] = -_kk[1286];
+    _kk[1288] = 9.81 * _kk[188] + _kk[1287] - 19.62 * _kk[189];
+    _kk[1289] = _kk[187] * _kk[1288];
+    _kk[1290] = _kk[1281] + _kk[1282] + _kk[1289];
+    _kk[1291] = 0.14853845 * _kk[1285];
+    _kk[1292] = _kk[1291] + 0.01169101578415 * _kk[1231] - 2.0453744565e-6 * _kk[1217];
+    _kk[1293] = _kk[1292] * _kk[1231];
+    _kk[1294] = _kk[1240] * _kk[1267];
+    _kk[1295] = u_HR_KFE * _kk[1263];
+    _kk[1296] = _kk[1295] + _kk[195] * _kk[1255] + _kk[196] * _kk[1247];
+    _kk[1297] = 0.16 * _kk[1231];
+    _kk[1298] = _kk[1297] + _kk[1283] + _kk[1284];
+    _kk[1299] = 0.03763607 * _kk[1298] + 0.0038482516772413 * _kk[1263];
+    _kk[1300] = -(_kk[1299] * _kk[1232]);
+    _kk[1301] = -(0.03745 * _kk[1255]);
+    _kk[1302] = _kk[1281] + _kk[1282] + _kk[1289] + _kk[1301];
+    _kk[1303] = -(u_HR_KFE * _kk[1266]);
+    _kk[1304] = -(0.16 * _kk[1278] - 0.03745 * _kk[1247]);
+    _kk[1305] = -(_kk[186] * _kk[1288]);
+    _kk[1306] = -(u_HR_HFE * _kk[1269]);
+    _kk[1307] = _kk[187] * _kk[1280];
+    _kk[1308] = _kk[1304] + _kk[1305] + _kk[1306] + _kk[1307];
+    _kk[1309] = -(_kk[195] * _kk[1302]) + _kk[1303] + _kk[196] * _kk[1308];
+    _kk[1310] = _kk[1294] + 0.0002972952667644 * _kk[1296]
+        - 0.0038482516772413 * _kk[1278] + _kk[1300] + 0.03763607 * _kk[1309];
+    _kk[1311] = -(_kk[195] * _kk[1310]);
+    _kk[1312] = -(_kk[1229] * _kk[1228]);
+    _kk[1313] = _kk[1263] * _kk[1299];
+    _kk[1314] = -(_kk[1240] * _kk[1241]);
+    _kk[1315] = u_HR_KFE * _kk[1239];
+    _kk[1316] = _kk[196] * _kk[1302] + _kk[195] * _kk[1308] + _kk[1315];
+    _kk[1317] = -(0.0002972952667644 * _kk[1261]) + _kk[1313] + _kk[1314]
+        + 0.03763607 * _kk[1316];
+    _kk[1318] = _kk[1317] * _kk[196];
+    _kk[1319] = 0.14853845 * _kk[1290] + _kk[1293] - 0.0028754860404785 * _kk[1255]
+        + _kk[1311] + _kk[1312] + _kk[1318] + 2.0453744565e-6 * _kk[1278];
+    _kk[1320] = _kk[1319] * _kk[187];
+    _kk[1321] = -(_kk[1248] * _kk[1244]);
+    _kk[1322] = _kk[1270] * _kk[1228];
+    _kk[1323] = _kk[1305] + _kk[1306] + _kk[1307];
+    _kk[1324] = -(_kk[1217] * _kk[1292]);
+    _kk[1325] = _kk[195] * _kk[1317];
+    _kk[1326] = _kk[1310] * _kk[196];
+    _kk[1327] = _kk[1322] + 0.0028754860404785 * _kk[1247] + _kk[1279]
+        + 0.14853845 * _kk[1323] + _kk[1324] + _kk[1325] + _kk[1326];
+    _kk[1328] = -(_kk[186] * _kk[1327]);
+    _kk[1329] = 0.01169101578415 * _kk[1215] + _kk[1291];
+    _kk[1330] = _kk[1216] * _kk[1329];
+    _kk[1331] = _kk[1279] + _kk[1320] + _kk[1321] + 0.14853845 * _kk[1288] + _kk[1328]
+        + _kk[1330];
+    _kk[1332] = _kk[178] * _kk[1331];
+    _kk[1333] = _kk[1277] + _kk[1332];
+    _kk[1334] = _kk[924] * _kk[321];
+    _kk[1335] = _kk[322] * _kk[933];
+    _kk[1336] = _kk[972] * _kk[968];
+    _kk[1337] = 4.5093845e-5 * _kk[844] - 7.02001578415e-5 * _kk[842]
+        + 0.0014853845 * _kk[936];
+    _kk[1338] = -(_kk[1337] * _kk[842]);
+    _kk[1339] = _kk[844] * _kk[939];
+    _kk[1340] = -(_kk[1160] * _kk[880]);
+    _kk[1341] = -(0.001346088624323094 * _kk[843]) - 0.014 * (_kk[1334] + _kk[1335])
+        + _kk[1131] + _kk[1336] + _kk[1338] + _kk[322] * _kk[965] - _kk[985] * _kk[321]
+        + _kk[1339] + _kk[1340] + _kk[981];
+    _kk[1342] = -(_kk[56] * _kk[1208]);
+    _kk[1343] = -(_kk[1051] * _kk[57]);
+    _kk[1344] = _kk[55] * _kk[1107];
+    _kk[1345] = 0.14853845 * _kk[1111];
+    _kk[1346] = _kk[65] * _kk[1065];
+    _kk[1347] = _kk[1342] + _kk[1147] + 0.01169101578415 * _kk[1011] + _kk[1343]
+        + _kk[1148] + _kk[1344] + 2.0453744565e-6 * _kk[1017] + _kk[1345] + _kk[1345]
+        + _kk[1346] + _kk[1149] + 0.01169101578415 * _kk[1013] + _kk[1150];
+    _kk[1348] = _kk[1347] * _kk[8];
+    _kk[1349] = _kk[16] * _kk[1138];
+    _kk[1350] = -(_kk[15] * _kk[1142]);
+    _kk[1351] = _kk[56] * _kk[1104];
+    _kk[1352] = -(_kk[1010] * _kk[1107]);
+    _kk[1353] = _kk[1349] + 0.01169101578415 * _kk[1031] + _kk[1350] + _kk[1351]
+        + _kk[1352] + 0.14853845 * _kk[1058];
+    _kk[1354] = _kk[1353] * _kk[9];
+    _kk[1355] = _kk[1348] + _kk[1354];
+    _kk[1356] = base_vx * base_vz;
+    _kk[1357] = -(1.16115091 * _kk[1356]);
+    _kk[1358] = -(3.9595442777388946e-8 * _kk[765]) + 2.0453744565e-6 * _kk[759]
+        + 0.0013320948074879001 * _kk[775] - 0.01169101578415 * _kk[781]
+        - 0.0002730308797879413 * _kk[776];
+    _kk[1359] = -(_kk[1358] * _kk[776]);
+    _kk[1360] = _kk[813] * _kk[746];
+    _kk[1361] = -(_kk[779] * _kk[823]);
+    _kk[1362] = _kk[797] * _kk[805];
+    _kk[1363] = _kk[792] * _kk[803];
+    _kk[1364] = 0.0005426192213171667 * _kk[792] - 0.0038482516772413 * _kk[793]
+        - 3.3497340042275575e-5 * _kk[791];
+    _kk[1365] = -(_kk[1364] * _kk[791]);
+    _kk[1366] = _kk[1361] + 0.0005446477058047093 * _kk[822]
+        - 0.0002972952667644 * _kk[827] + 0.0038482516772413 * _kk[1186] + _kk[1362]
+        + _kk[1363] + _kk[1365];
+    _kk[1367] = _kk[823] * _kk[793];
+    _kk[1368] = -(_kk[797] * _kk[794]);
+    _kk[1369] = -(_kk[792] * _kk[798]);
+    _kk[1370] = _kk[1364] * _kk[796];
+    _kk[1371] = _kk[1367] + 0.0002972952667644 * _kk[788]
+        + 5.03848448754259e-6 * _kk[801] + _kk[1368] - 3.3497340042275575e-5 * _kk[768]
+        + _kk[1369] + _kk[1370];
+    _kk[1372] = -(_kk[1193] * _kk[759]);
+    _kk[1373] = _kk[775] * _kk[818];
+    _kk[1374] = -(0.0028754860404785 * _kk[815]) + _kk[1359]
+        - 1.609852873477455e-7 * _kk[767] + _kk[1360] - 3.9595442777388946e-8 * _kk[768]
+        + _kk[169] * _kk[1366] + _kk[168] * _kk[1371] + 0.0013868999621022783 * _kk[785]
+        + 0.16 * (_kk[1178] + _kk[1179] + _kk[1180] + _kk[1187])
+        - 0.03745 * (_kk[1190] + _kk[1191]) + _kk[1372] + _kk[1373]
+        + 0.01169101578415 * _kk[1174];
+    _kk[1375] = _kk[1182] * _kk[1203];
+    _kk[1376] = -(_kk[1184] * _kk[746]);
+    _kk[1377] = _kk[167] * _kk[1200];
+    _kk[1378] = _kk[166] * _kk[1196];
+    _kk[1379] = 0.01169101578415 * _kk[1171] + 0.001332094779323094 * _kk[763]
+        - 0.0001636201578415 * _kk[751];
+    _kk[1380] = _kk[751] * _kk[1379];
+    _kk[1381] = _kk[781] * _kk[1193];
+    _kk[1382] = -(_kk[775] * _kk[808]);
+    _kk[1383] = _kk[765] * _kk[1358];
+    _kk[1384] = -(_kk[746] * _kk[811]);
+    _kk[1385] = 0.03745 * _kk[834] - _kk[168] * _kk[1366] + _kk[1381]
+        + _kk[1371] * _kk[169] - 0.0002730308797879413 * _kk[768]
+        + 8.590521094399053e-5 * _kk[767] + _kk[1382] - 2.0453744565e-6 * _kk[1174]
+        + _kk[1383] + _kk[1384] - 1.609852873477455e-7 * _kk[785]
+        + 0.0028754860404785 * _kk[836];
+    _kk[1386] = 0.02914324389 * _kk[36];
+    _kk[1387] = -(0.0001636201578415 * _kk[763]) + 4.5093845e-5 * _kk[751]
+        - 0.0014853845 * _kk[1171];
+    _kk[1388] = -(_kk[763] * _kk[1387]);
+    _kk[1389] = -(0.01169101578415 * _kk[1174]) - _kk[166] * _kk[1374] + _kk[1375]
+        - 0.001346088624323094 * _kk[764] + _kk[1376] + 0.014 * (_kk[1377] + _kk[1378])
+        + _kk[1380] + _kk[167] * _kk[1385] + _kk[1386] + _kk[1388];
+    _kk[1390] = -(_kk[937] * _kk[968]);
+    _kk[1391] = _kk[936] * _kk[1160];
+    _kk[1392] = -(_kk[844] * _kk[970]);
+    _kk[1393] = _kk[1337] * _kk[845];
+    _kk[1394] = (_kk[988] + _kk[989] + _kk[990] + _kk[1390] + _kk[855] + _kk[876]
+        + _kk[991] + _kk[1391] + _kk[894] + _kk[897] + _kk[900] + _kk[1392] + _kk[992]
+        + _kk[901] + _kk[1393] + 0.001332094779323094 * _kk[884])
+        + (_kk[993] + _kk[994] + _kk[995] - 0.01169101578415 * _kk[882] + _kk[996]
+            + _kk[903] + _kk[997]);
+    _kk[1395] = 0.00578574 * _kk[1101];
+    _kk[1396] = 0.01169101578415 * _kk[1274];
+    _kk[1397] = -(_kk[1266] * _kk[1299]);
+    _kk[1398] = 0.0002972952667644 * _kk[1239] - 3.3497340042275575e-5 * _kk[1240]
+        + 5.03848448754259e-6 * _kk[1232];
+    _kk[1399] = _kk[1240] * _kk[1398];
+    _kk[1400] = -(3.3497340042275575e-5 * _kk[1232]) - 0.0038482516772413 * _kk[1239]
+        + 0.0005426192213171667 * _kk[1240];
+    _kk[1401] = -(_kk[1400] * _kk[1232]);
+    _kk[1402] = _kk[1298] * _kk[1267];
+    _kk[1403] = -(0.0002972952667644 * _kk[1316]) + _kk[1397] + _kk[1399]
+        + 0.0005446477058047093 * _kk[1261] + 0.0038482516772413 * _kk[1258] + _kk[1401]
+        + _kk[1402];
+    _kk[1404] = _kk[1270] * _kk[1285];
+    _kk[1405] = -(_kk[1292] * _kk[1269]);
+    _kk[1406] = -(0.0002730308797879413 * _kk[1217]) + 2.0453744565e-6 * _kk[1269]
+        - 3.9595442777388946e-8 * _kk[1231] - 0.01169101578415 * _kk[1225]
+        + 0.0013320948074879001 * _kk[1228];
+    _kk[1407] = -(_kk[1406] * _kk[1217]);
+    _kk[1408] = -(0.0002730308797879413 * _kk[1228]) + 0.0028754860404785 * _kk[1225]
+        - 1.609852873477455e-7 * _kk[1231] - 2.0453744565e-6 * _kk[1285]
+        + 8.590521094399053e-5 * _kk[1217];
+    _kk[1409] = _kk[1408] * _kk[1228];
+    _kk[1410] = _kk[1239] * _kk[1299];
+    _kk[1411] = _kk[1263] * _kk[1400];
+    _kk[1412] = -(0.0002972952667644 * _kk[1266]) + 0.0005446477058047093 * _kk[1263]
+        + 0.0038482516772413 * _kk[1298];
+    _kk[1413] = -(_kk[1412] * _kk[1240]);
+    _kk[1414] = -(_kk[1298] * _kk[1241]);
+    _kk[1415] = _kk[1410] + 5.03848448754259e-6 * _kk[1296] + _kk[1411] + _kk[1413]
+        - 3.3497340042275575e-5 * _kk[1278] + 0.0002972952667644 * _kk[1309] + _kk[1414];
+    _kk[1416] = _kk[196] * _kk[1403] + _kk[1396] - 0.0028754860404785 * _kk[1290]
+        - 0.03745 * (_kk[1311] + _kk[1318]) + _kk[1404] + _kk[1405]
+        - 3.9595442777388946e-8 * _kk[1278] + _kk[1407] + _kk[1409]
+        + _kk[195] * _kk[1415] + 0.0013868999621022783 * _kk[1255]
+        + 0.16 * (_kk[1242] + _kk[1259] + _kk[1262] + _kk[1268])
+        - 1.609852873477455e-7 * _kk[1247];
+    _kk[1417] = 7.02001578415e-5 * _kk[1244] - 0.0014853845 * _kk[1250]
+        + 4.5093845e-5 * _kk[1216];
+    _kk[1418] = -(_kk[1417] * _kk[1244]);
+    _kk[1419] = -(_kk[1248] * _kk[1285]);
+    _kk[1420] = 0.001332094779323094 * _kk[1244] - 0.01169101578415 * _kk[1250]
+        + 7.02001578415e-5 * _kk[1216];
+    _kk[1421] = _kk[1216] * _kk[1420];
+    _kk[1422] = _kk[1406] * _kk[1231];
+    _kk[1423] = -(_kk[1229] * _kk[1285]);
+    _kk[1424] = _kk[1325] + _kk[1326];
+    _kk[1425] = _kk[1225] * _kk[1292];
+    _kk[1426] = 0.01169101578415 * _kk[1285];
+    _kk[1427] = -(1.609852873477455e-7 * _kk[1217]) + _kk[1426]
+        + 0.0013868999621022783 * _kk[1231] - 0.0028754860404785 * _kk[1269]
+        - 3.9595442777388946e-8 * _kk[1228];
+    _kk[1428] = -(_kk[1228] * _kk[1427]);
+    _kk[1429] = -(_kk[195] * _kk[1403]) + _kk[1415] * _kk[196] + _kk[1422]
+        - 1.609852873477455e-7 * _kk[1255] - 0.0002730308797879413 * _kk[1278]
+        + _kk[1423] + 0.03745 * _kk[1424] + _kk[1425] + _kk[1428]
+        - 2.0453744565e-6 * _kk[1274] + 8.590521094399053e-5 * _kk[1247]
+        + 0.0028754860404785 * _kk[1323];
+    _kk[1430] = _kk[1182] * _kk[1329];
+    _kk[1431] = _kk[1319] * _kk[186];
+    _kk[1432] = _kk[187] * _kk[1327];
+    _kk[1433] = _kk[1396] - _kk[186] * _kk[1416] + _kk[1418] + _kk[1419] + _kk[1421]
+        + _kk[1429] * _kk[187] + _kk[1430] + _kk[1386] - 0.001346088624323094 * _kk[1245]
+        + 0.014 * (_kk[1431] + _kk[1432]);
+    _kk[1434] = -(_kk[1182] * _kk[1176]);
+    _kk[1435] = 0.0014853845 * _kk[1182];
+    _kk[1436] = 0.001346088624323094 * _kk[755] + _kk[1435]
+        - 0.01169101578415 * _kk[746];
+    _kk[1437] = -(_kk[751] * _kk[1436]);
+    _kk[1438] = _kk[1171] * _kk[1184];
+    _kk[1439] = _kk[755] * _kk[1387];
+    _kk[1440] = (_kk[789] + _kk[809] + _kk[1434] + _kk[790] + _kk[795] + _kk[799]
+        + _kk[1437] + 0.01169101578415 * _kk[748] + _kk[810] + _kk[812] + _kk[802]
+        + _kk[814] + _kk[804] + _kk[1438] + _kk[806] + _kk[816])
+        + (_kk[817] + _kk[819] + _kk[820] + 0.001332094779323094 * _kk[768] + _kk[835]
+            + _kk[1439] + _kk[837]);
+    _kk[1441] = 1.16115091 * _kk[1356];
+    _kk[1442] = _kk[1266] * _kk[1241];
+    _kk[1443] = -(0.0038482516772413 * _kk[1309]);
+    _kk[1444] = -(_kk[1408] * _kk[1231]);
+    _kk[1445] = _kk[1248] * _kk[1250];
+    _kk[1446] = _kk[1412] * _kk[1232];
+    _kk[1447] = _kk[1217] * _kk[1427];
+    _kk[1448] = -(0.16 * _kk[1424]);
+    _kk[1449] = -(3.9595442777388946e-8 * _kk[1255]);
+    _kk[1450] = -(_kk[1182] * _kk[1272]);
+    _kk[1451] = 0.001346088624323094 * _kk[1215] + _kk[1435] + _kk[1426];
+    _kk[1452] = -(_kk[1216] * _kk[1451]);
+    _kk[1453] = -(_kk[1239] * _kk[1267]);
+    _kk[1454] = _kk[1229] * _kk[1269];
+    _kk[1455] = -(0.0002730308797879413 * _kk[1247]);
+    _kk[1456] = 0.0005426192213171667 * _kk[1278];
+    _kk[1457] = -(_kk[1225] * _kk[1270]);
+    _kk[1458] = -(3.3497340042275575e-5 * _kk[1296]);
+    _kk[1459] = -(0.01169101578415 * _kk[1323]);
+    _kk[1460] = _kk[1417] * _kk[1215];
+    _kk[1461] = -(_kk[1263] * _kk[1398]);
+    _kk[1462] = 0.0013320948074879001 * _kk[1278];
+    _kk[1463] = 2.0453744565e-6 * _kk[1290];
+    _kk[1464] = (_kk[1442] + _kk[1443] + _kk[1444] + _kk[1445] + _kk[1446] + _kk[1447]
+        + _kk[1448] + _kk[1449] + _kk[1450] + _kk[1452] + _kk[1453] + _kk[1454]
+        + _kk[1455] + 0.001332094779323094 * _kk[1278] + _kk[1456] + _kk[1457])
+        + (_kk[1458] + _kk[1459] + _kk[1460] - 0.01169101578415 * _kk[1288] + _kk[1461]
+            + _kk[1462] + _kk[1463]);
+    _kk[1465] = base_my
+        - (_kk[1102] - _kk[8] * _kk[1155] + 0.1946 * _kk[1168] - 0.1946 * _kk[1207]
+            + _kk[1214] * _kk[9] + 0.1946 * _kk[1333] - _kk[1341] * _kk[330]
+            - 0.1946 * _kk[1355] + _kk[1357] - _kk[1389] * _kk[171]
+            + _kk[1394] * _kk[331] + _kk[1395] - _kk[177] * _kk[1433]
+            + _kk[172] * _kk[1440] + _kk[1441] + _kk[1464] * _kk[178]);
+    _kk[1466] = _kk[1264] - 0.008 * _kk[1263] + _kk[1265];
+    _kk[1467] = _kk[1297] + 0.16 * _kk[1263] + _kk[1283] + _kk[1284];
+    _kk[1468] = -(0.014 * _kk[1246]) + _kk[1304] + _kk[1306] + _kk[186] * _kk[1286];
+    _kk[1469] = -(0.014 * _kk[1254]) + _kk[1282] - _kk[187] * _kk[1286] + _kk[1301];
+    _kk[1470] = -(0.16 * _kk[1278]) + _kk[1466] * _kk[1240] + 0.008 * _kk[1296]
+        + _kk[1303] - _kk[1467] * _kk[1232] + _kk[196] * _kk[1468]
+        - _kk[195] * _kk[1469];
+    _kk[1471] = _kk[1236] - 0.16 * _kk[1240] + _kk[1238] + 0.008 * _kk[1232];
+    _kk[1472] = -(_kk[1471] * _kk[1240]) - 0.008 * _kk[1261] + _kk[196] * _kk[1469]
+        + _kk[1315] + _kk[1467] * _kk[1263] + _kk[195] * _kk[1468];
+    _kk[1473] = _kk[1251] - _kk[1466] * _kk[1263] + _kk[1256] + 0.16 * _kk[1261]
+        + _kk[1471] * _kk[1232];
+    _kk[1474] = _kk[1470] * (_kk[196] * _kk[197] - _kk[195] * _kk[191])
+        + _kk[198] * _kk[1472] + _kk[1473] * _kk[183];
+    _kk[1475] = _kk[1473] * _kk[215]
+        + _kk[1470] * (-(_kk[195] * _kk[219]) + _kk[196] * _kk[224])
+        + _kk[225] * _kk[1472];
+    _kk[1476] = _kk[1472] * _kk[209] + _kk[1473] * _kk[179]
+        + _kk[1470] * (_kk[208] * _kk[196] - _kk[195] * _kk[206]);
+    _kk[1477] = _kk[1474] * _kk[267] + _kk[266] * _kk[1475] - _kk[265] * _kk[1476];
+    _kk[1478] = -(_kk[1474] * _kk[245]) + _kk[246] * _kk[1476] - _kk[247] * _kk[1475];
+    _kk[1479] = -(_kk[1476] * _kk[260]) + _kk[1475] * _kk[258] + _kk[1474] * _kk[259];
+    _kk[1480] = -(0.0014853845 * _kk[1288]);
+    _kk[1481] = _kk[1429] * _kk[186];
+    _kk[1482] = _kk[1285] * _kk[1272];
+    _kk[1483] = -(_kk[1250] * _kk[1329]);
+    _kk[1484] = -(0.014 * (_kk[1320] + _kk[1328]));
+    _kk[1485] = -(_kk[1215] * _kk[1420]);
+    _kk[1486] = _kk[1244] * _kk[1451];
+    _kk[1487] = _kk[187] * _kk[1416];
+    _kk[1488] = 7.02001578415e-5 * _kk[1278];
+    _kk[1489] = tau_HR_HAA
+        - (_kk[1480] + _kk[1481] + _kk[1482] + _kk[1483] + _kk[1484] + _kk[1485]
+            + _kk[1486] + _kk[1487] + _kk[1488]);
+    _kk[1490] = _kk[1489] + _kk[309] * _kk[1477] + _kk[514] * _kk[1479]
+        + _kk[492] * _kk[1478];
+    _kk[1491] = tau_HR_HFE
+        - ((_kk[1442] + _kk[1443] + _kk[1444] + _kk[1446] + _kk[1447] + _kk[1448]
+            + _kk[1449] + _kk[1453] + _kk[1454] + _kk[1455] + _kk[1456] + _kk[1457]
+            + _kk[1458] + _kk[1459] + _kk[1461] + _kk[1462]) + (_kk[1463]));
+    _kk[1492] = _kk[1479] * _kk[492] + _kk[1477] * _kk[289] + _kk[1491]
+        + _kk[319] * _kk[1478];
+    _kk[1493] = base_wx * base_wy;
+    _kk[1494] = -(0.00578574 * _kk[1493]);
+    _kk[1495] = base_vx * base_vy;
+    _kk[1496] = -(1.16115091 * _kk[1495]);
+    _kk[1497] = _kk[331] * _kk[1162];
+    _kk[1498] = -(_kk[1166] * _kk[330]);
+    _kk[1499] = 2.914324389 * _kk[36];
+    _kk[1500] = -(_kk[55] * _kk[1104]);
+    _kk[1501] = _kk[1010] * _kk[1208];
+    _kk[1502] = 0.0014853845 * _kk[1011];
+    _kk[1503] = 0.0014853845 * _kk[843];
+    _kk[1504] = _kk[842] * _kk[937];
+    _kk[1505] = -(_kk[972] * _kk[845]);
+    _kk[1506] = 0.01938108 * _kk[1493];
+    _kk[1507] = -(_kk[1329] * _kk[1215]);
+    _kk[1508] = -(0.0014853845 * _kk[1245]);
+    _kk[1509] = _kk[1244] * _kk[1272];
+    _kk[1510] = 1.16115091 * _kk[1495];
+    _kk[1511] = _kk[1347] * _kk[9];
+    _kk[1512] = -(_kk[1353] * _kk[8]);
+    _kk[1513] = -(_kk[1205] * _kk[171]);
+    _kk[1514] = _kk[172] * _kk[1188];
+    _kk[1515] = -(_kk[755] * _kk[1203]);
+    _kk[1516] = -(0.0014853845 * _kk[764]);
+    _kk[1517] = _kk[1176] * _kk[763];
+    _kk[1518] = -(_kk[177] * _kk[1331]);
+    _kk[1519] = _kk[1276] * _kk[178];
+    _kk[1520] = base_mz
+        - ((_kk[1464] * _kk[177] + _kk[1440] * _kk[171] + _kk[1494]
+            + _kk[1341] * _kk[331] + _kk[1496] - 0.1946 * (_kk[1497] + _kk[1498])
+            - 0.0875
+                * (_kk[1499] + _kk[1139] + _kk[1500] + _kk[1501] + _kk[1143] + _kk[1502])
+            - 0.0875
+                * (_kk[1499] + _kk[1503] + _kk[1334] + _kk[1504] + _kk[1335] + _kk[1505])
+            + _kk[1506] + _kk[1394] * _kk[330] + _kk[178] * _kk[1433]
+            + _kk[8] * _kk[1214]
+            + 0.0875
+                * (_kk[1431] + _kk[1499] + _kk[1507] + _kk[1508] + _kk[1509] + _kk[1432])
+            + _kk[1510] + 0.1946 * (_kk[1511] + _kk[1512]) + _kk[1389] * _kk[172])
+            + (0.1946 * (_kk[1513] + _kk[1514]) + _kk[9] * _kk[1155]
+                + 0.0875
+                    * (_kk[1515] + _kk[1499] + _kk[1377] + _kk[1516] + _kk[1517]
+                        + _kk[1378]) - 0.1946 * (_kk[1518] + _kk[1519])));
+    _kk[1521] = 0.014 * (_kk[1349] + _kk[1350]);
+    _kk[1522] = 0.0001636201578415 * _kk[1031];
+    _kk[1523] = _kk[1212] * _kk[1010];
+    _kk[1524] = -(_kk[1132] * _kk[55]);
+    _kk[1525] = _kk[16] * _kk[1154];
+    _kk[1526] = _kk[15] * _kk[1130];
+    _kk[1527] = 0.0014853845 * _kk[1058];
+    _kk[1528] = _kk[64] * _kk[1208];
+    _kk[1529] = -(_kk[1024] * _kk[1104]);
+    _kk[1530] = tau_FL_HAA
+        - (_kk[1521] + _kk[1522] + _kk[1523] + _kk[1524] + _kk[1525] + _kk[1526]
+            + _kk[1527] + _kk[1528] + _kk[1529]);
+    _kk[1531] = _kk[1098] * _kk[164] + _kk[1099] * _kk[130] + _kk[1530]
+        + _kk[150] * _kk[1049];
+    _kk[1532] = _kk[763] * _kk[1436];
+    _kk[1533] = -(0.014 * (_kk[1197] + _kk[1201]));
+    _kk[1534] = -(_kk[1171] * _kk[1203]);
+    _kk[1535] = -(_kk[755] * _kk[1379]);
+    _kk[1536] = _kk[167] * _kk[1374];
+    _kk[1537] = _kk[1176] * _kk[746];
+    _kk[1538] = _kk[166] * _kk[1385];
+    _kk[1539] = -(0.0001636201578415 * _kk[768]);
+    _kk[1540] = -(0.0014853845 * _kk[748]);
+    _kk[1541] = -(_kk[1532] + _kk[1533] + _kk[1534] + _kk[1535] + _kk[1536] + _kk[1537]
+        + _kk[1538] + _kk[1539] + _kk[1540]);
+    _kk[1542] = tau_FR_HAA - _kk[524] * _kk[839] + _kk[1541] - _kk[807] * _kk[520];
+    _kk[1543] = tau_FL_KFE
+        - (_kk[1054] + _kk[1063] + _kk[1068] + _kk[1089] + _kk[1091] + _kk[1095]
+            + _kk[1096]);
+    _kk[1544] = _kk[130] * _kk[1049] + _kk[1543] + 0.0005426192213171667 * _kk[1099]
+        + _kk[1098] * _kk[436];
+    _kk[1545] = tau_HR_KFE
+        - (_kk[1442] + _kk[1443] + _kk[1446] + _kk[1453] + _kk[1456] + _kk[1458]
+            + _kk[1461]);
+    _kk[1546] = _kk[289] * _kk[1478] + _kk[1545] + 0.0005426192213171667 * _kk[1477]
+        + _kk[309] * _kk[1479];
+    _kk[1547] = -(_kk[296] * _kk[1492]) - _kk[807] * _kk[505] - _kk[509] * _kk[839]
+        - _kk[999] * _kk[479]
+        + (_kk[1520] + _kk[1099] * _kk[439] + _kk[285] * _kk[1049] + _kk[305] * _kk[1477]
+            + _kk[1098] * _kk[435] + _kk[320] * _kk[1478] + _kk[445] * _kk[1479])
+        - _kk[1100] * _kk[287] - _kk[279] * _kk[1531] - _kk[540] * _kk[1542]
+        - _kk[286] * _kk[1544] - _kk[1490] * _kk[310] - _kk[1000] * _kk[489]
+        - _kk[1546] * _kk[311] - _kk[490] * _kk[904];
+    _kk[1548] = -(_kk[839] * _kk[633])
+        + (_kk[1465] + _kk[636] * _kk[1049] + _kk[1099] * _kk[591] + _kk[594] * _kk[1477]
+            + _kk[598] * _kk[1098] + _kk[566] * _kk[1478] + _kk[1479] * _kk[620])
+        - _kk[1490] * _kk[568] - _kk[1547] * _kk[639] - _kk[1544] * _kk[587]
+        - _kk[577] * _kk[999] - _kk[588] * _kk[1531] - _kk[807] * _kk[628]
+        - _kk[582] * _kk[1000] - _kk[645] * _kk[1542] - _kk[1100] * _kk[589]
+        - _kk[563] * _kk[1492] - _kk[1546] * _kk[567] - _kk[583] * _kk[904];
+    _kk[1549] = -(1.16115091 * base_vz * base_wx);
+    _kk[1550] = 1.16115091 * base_vx * base_wz;
+    _kk[1551] = base_fy
+        - (_kk[1511] + _kk[1549] + _kk[1512] + _kk[1518] + _kk[1497] + _kk[1513]
+            + _kk[1514] + _kk[1498] + _kk[1519] + 22.7817808542 * _kk[28] + _kk[1550]);
+    _kk[1552] = base_vy * base_vz;
+    _kk[1553] = -(1.16115091 * _kk[1552]);
+    _kk[1554] = base_wy * base_wz;
+    _kk[1555] = -(0.01938108 * _kk[1554]);
+    _kk[1556] = 0.02476124 * _kk[1554];
+    _kk[1557] = 1.16115091 * _kk[1552];
+    _kk[1558] = base_mx
+        - ((_kk[1532] + _kk[935] + _kk[1521] + _kk[938] + _kk[940] + _kk[1533]
+            + 0.0875 * _kk[1168] + _kk[966] + _kk[1553] + _kk[1534] + _kk[1480]
+            + _kk[1522] + _kk[1523] + _kk[1481] + _kk[967] + _kk[971])
+            + (_kk[1535] + _kk[1524] + _kk[1555] + _kk[1536] + _kk[973] + _kk[1537]
+                + _kk[1482] + _kk[1483] - 0.0875 * _kk[1333] + _kk[974] + _kk[1556]
+                + _kk[986] + _kk[1525] + _kk[1538] + 0.0875 * _kk[1355] + _kk[1557])
+            + (_kk[1484] + _kk[1526] + _kk[1485] + _kk[1527] + _kk[1528] + _kk[1486]
+                + _kk[1487] + _kk[1539] + _kk[1529] - 0.0875 * _kk[1207] + _kk[1488]
+                + _kk[1540]));
+    _kk[1559] = -(_kk[1548] * _kk[694]) - _kk[687] * _kk[999]
+        + (_kk[1558] + _kk[675] * _kk[1478] + _kk[681] * _kk[1098] + _kk[1479] * _kk[685]
+            + _kk[690] * _kk[1049] + _kk[1099] * _kk[677] + _kk[1477] * _kk[679])
+        - _kk[674] * _kk[1492] - _kk[1544] * _kk[655] - _kk[698] * _kk[839]
+        - _kk[661] * _kk[1542] - _kk[684] * _kk[904] - _kk[668] * _kk[1490]
+        - _kk[1100] * _kk[666] - _kk[667] * _kk[1531] - _kk[665] * _kk[1546]
+        - _kk[1000] * _kk[689] - _kk[807] * _kk[657] - _kk[1547] * _kk[697];
+    _kk[1560] = 1.16115091 * base_vy * base_wx;
+    _kk[1561] = -(1.16115091 * base_vx * base_wy);
+    _kk[1562] = base_fz
+        - (_kk[1348] + _kk[1163] + _kk[1277] + _kk[1189] + _kk[1206] + _kk[1354]
+            + _kk[1560] + _kk[1332] + _kk[1167] + _kk[1561] + 11.3908904271 * _kk[31]);
+    _kk[1563] = -(_kk[712] * _kk[1546])
+        + (_kk[1562] + _kk[415] * _kk[1479] + _kk[596] * _kk[1098] + _kk[1477] * _kk[593]
+            + _kk[565] * _kk[1478] + _kk[410] * _kk[1049] + _kk[1099] * _kk[590])
+        - _kk[719] * _kk[1531] - _kk[710] * _kk[999] - _kk[731] * _kk[1548]
+        - _kk[708] * _kk[904] - _kk[839] * _kk[725] - _kk[1100] * _kk[718]
+        - _kk[807] * _kk[713] - _kk[1547] * _kk[736] - _kk[727] * _kk[1000]
+        - _kk[1490] * _kk[715] - _kk[707] * _kk[1492] - _kk[717] * _kk[1544]
+        - _kk[722] * _kk[1542] - _kk[734] * _kk[1559];
+    _kk[1564] = (-(_kk[839] * _kk[543]) - _kk[1000] * _kk[556] + _kk[807] * _kk[176]
+        - _kk[154] * _kk[1100] - _kk[648] * _kk[1548] - _kk[268] * _kk[1546]
+        - _kk[134] * _kk[1544] - _kk[114] * _kk[1531]
+        + (_kk[257] * _kk[1479] - _kk[1098] * _kk[269] - _kk[254] * _kk[1478] + _kk[1551]
+            - _kk[1099] * _kk[262] - _kk[264] * _kk[1477] + _kk[119] * _kk[1049])
+        - _kk[706] * _kk[1559] - _kk[1490] * _kk[261] - _kk[248] * _kk[1492]
+        + _kk[546] * _kk[904] - _kk[1542] * _kk[553] - _kk[999] * _kk[548]
+        - _kk[1563] * _kk[739]) + (-(_kk[559] * _kk[1547]));
+    _kk[1565] = -(2.0 * _kk[153] * _kk[36]) - _kk[80] * _kk[151]
+        + 2.0 * _kk[2] * _kk[152];
+    _kk[1566] = 2.0 * _kk[132] * _kk[36] + _kk[133] * _kk[80] - 2.0 * _kk[2] * _kk[131];
+    _kk[1567] = 2.0 * _kk[111] * _kk[36] - 2.0 * _kk[113] * _kk[2] + _kk[80] * _kk[112];
+    _kk[1568] = -(_kk[1566] * _kk[436]) - _kk[1567] * _kk[164] + _kk[117]
+        - _kk[1565] * _kk[434];
+    _kk[1569] = 2.0 * _kk[267] * _kk[36] - 2.0 * _kk[2] * _kk[265] + _kk[266] * _kk[80];
+    _kk[1570] = 2.0 * _kk[246] * _kk[2] - _kk[247] * _kk[80] - 2.0 * _kk[245] * _kk[36];
+    _kk[1571] = _kk[80] * _kk[258] - 2.0 * _kk[2] * _kk[260] + 2.0 * _kk[259] * _kk[36];
+    _kk[1572] = _kk[255] - _kk[289] * _kk[1569] - _kk[1570] * _kk[319]
+        - _kk[1571] * _kk[492];
+    _kk[1573] = _kk[174] * _kk[500];
+    _kk[1574] = -(_kk[1573] * _kk[493]) + _kk[351] + _kk[352];
+    _kk[1575] = _kk[495] * _kk[1574];
+    _kk[1576] = -(_kk[524] * _kk[1574]) - _kk[500] * _kk[520];
+    _kk[1577] = _kk[529] * _kk[1576];
+    _kk[1578] = -(_kk[453] * _kk[473]) + _kk[333] + _kk[334];
+    _kk[1579] = _kk[478] * _kk[1578];
+    _kk[1580] = -(_kk[453] * _kk[465]) - _kk[470] * _kk[1579];
+    _kk[1581] = -(_kk[1570] * _kk[289]) - 0.0005426192213171667 * _kk[1569] + _kk[297]
+        - _kk[309] * _kk[1571];
+    _kk[1582] = _kk[174] * _kk[453];
+    _kk[1583] = -(_kk[1565] * _kk[164]) - _kk[130] * _kk[1566] - _kk[150] * _kk[1567];
+    _kk[1584] = -(_kk[514] * _kk[1571]) - _kk[309] * _kk[1569] - _kk[1570] * _kk[492];
+    _kk[1585] = -(_kk[130] * _kk[1567]) - 0.0005426192213171667 * _kk[1566]
+        - _kk[436] * _kk[1565] + _kk[437];
+    _kk[1586] = -(_kk[1570] * _kk[320]) - _kk[732] - _kk[445] * _kk[1571]
+        - _kk[285] * _kk[1567] - _kk[439] * _kk[1566] - _kk[305] * _kk[1569]
+        - _kk[435] * _kk[1565] - _kk[1572] * _kk[296] - _kk[1575] * _kk[508]
+        - _kk[1577] * _kk[539] - _kk[287] * _kk[1568] - _kk[1580] * _kk[489]
+        - _kk[1581] * _kk[311] - _kk[460] * _kk[1582] - _kk[279] * _kk[1583]
+        - _kk[310] * _kk[1584] - _kk[286] * _kk[1585] - _kk[479] * _kk[1578]
+        - _kk[500] * _kk[505];
+    _kk[1587] = _kk[1586] * _kk[541];
+    _kk[1588] = -(_kk[453] * _kk[583]) - _kk[1572] * _kk[563]
+        + (-(_kk[598] * _kk[1565]) - _kk[636] * _kk[1567] + _kk[695]
+            - _kk[1571] * _kk[620] - _kk[1566] * _kk[591] - _kk[1570] * _kk[566]
+            - _kk[594] * _kk[1569]) - _kk[589] * _kk[1568] - _kk[638] * _kk[1587]
+        - _kk[1581] * _kk[567] - _kk[1584] * _kk[568] - _kk[582] * _kk[1580]
+        - _kk[1573] * _kk[624] - _kk[1585] * _kk[587] - _kk[588] * _kk[1583]
+        - _kk[1574] * _kk[633] - _kk[577] * _kk[1578] - _kk[632] * _kk[1577];
+    _kk[1589] = _kk[646] * _kk[1588];
+    _kk[1590] = -(_kk[453] * _kk[684]) - _kk[668] * _kk[1584] - _kk[1583] * _kk[667]
+        - _kk[1575] * _kk[659] - _kk[1587] * _kk[692] - _kk[651] * _kk[1579]
+        - _kk[1572] * _kk[674] - _kk[500] * _kk[657] - _kk[1581] * _kk[665]
+        - _kk[661] * _kk[1576] - _kk[1585] * _kk[655]
+        + (-(_kk[1570] * _kk[675]) - _kk[1566] * _kk[677] - _kk[681] * _kk[1565]
+            - _kk[690] * _kk[1567] - _kk[679] * _kk[1569] - _kk[1571] * _kk[685])
+        - _kk[693] * _kk[1589] - _kk[1580] * _kk[689] - _kk[666] * _kk[1568];
+    _kk[1591] = -(_kk[1575] * _kk[714]) - _kk[719] * _kk[1583] - _kk[731] * _kk[1588]
+        - _kk[1572] * _kk[707] - _kk[709] * _kk[1579] - _kk[717] * _kk[1585]
+        - _kk[1587] * _kk[729] - _kk[734] * _kk[1590] - _kk[718] * _kk[1568]
+        - _kk[721] * _kk[1577] - _kk[1581] * _kk[712] - _kk[453] * _kk[708]
+        - _kk[715] * _kk[1584] - _kk[727] * _kk[1580]
+        + (-(_kk[1566] * _kk[590]) - _kk[1569] * _kk[593] - _kk[596] * _kk[1565]
+            - _kk[1570] * _kk[565] - _kk[410] * _kk[1567] - _kk[415] * _kk[1571])
+        - _kk[500] * _kk[713];
+    _kk[1592] = _kk[738] * _kk[1591];
+    _kk[1593] = (-(_kk[1578] * _kk[548]) - _kk[1589] * _kk[647] - _kk[1580] * _kk[556]
+        - _kk[134] * _kk[1585] - _kk[1572] * _kk[248] - _kk[1584] * _kk[261]
+        - _kk[706] * _kk[1590] - _kk[1575] * _kk[542] - _kk[735] * _kk[1592]
+        - _kk[552] * _kk[1577] - _kk[154] * _kk[1568] - _kk[1581] * _kk[268]
+        + _kk[500] * _kk[176]
+        + (_kk[1570] * _kk[254] - _kk[257] * _kk[1571] - _kk[119] * _kk[1567]
+            + _kk[264] * _kk[1569] + _kk[1566] * _kk[262] + _kk[269] * _kk[1565])
+        + _kk[546] * _kk[453] - _kk[1583] * _kk[114]) + (-(_kk[1587] * _kk[558]));
+    _kk[1594] = _kk[741] * _kk[1593];
+    _kk[1595] = _kk[705] * _kk[1590];
+    _kk[1596] = _kk[1580] * _kk[488];
+    _kk[1597] = 1.0
+        / ((-(_kk[1565] * _kk[1568]) - _kk[1589] * _kk[1588] - _kk[1592] * _kk[1591]
+            - _kk[1594] * _kk[1593] - _kk[1570] * _kk[1572] - _kk[1595] * _kk[1590]
+            - _kk[1567] * _kk[1583] - _kk[1580] * _kk[1596] - _kk[453] * _kk[1582]
+            - _kk[1587] * _kk[1586] - _kk[1578] * _kk[1579] - _kk[1575] * _kk[1574]
+            + (2.50000279 - _kk[1566] * _kk[437] - _kk[1570] * _kk[255]
+                - _kk[117] * _kk[1565] - _kk[297] * _kk[1569]) - _kk[1581] * _kk[1569]
+            - _kk[1571] * _kk[1584] - _kk[500] * _kk[1573])
+            + (-(_kk[1577] * _kk[1576]) - _kk[1566] * _kk[1585]));
+    _kk[1598] = 1.16115091 * base_vz * base_wy;
+    _kk[1599] = -(1.16115091 * base_vy * base_wz);
+    _kk[1600] = base_fx
+        - ((_kk[1515] + _kk[1431] + 22.7817808542 * _kk[36] + _kk[1499] + _kk[1499]
+            + _kk[1499] + _kk[1499] + _kk[1503] + _kk[1377] + _kk[1507] + _kk[1139]
+            + _kk[1508] + _kk[1516] + _kk[1598] + _kk[1500] + _kk[1334])
+            + (_kk[1599] + _kk[1504] + _kk[1517] + _kk[1378] + _kk[1501] + _kk[1143]
+                + _kk[1502] + _kk[1509] + _kk[1335] + _kk[1505] + _kk[1432]));
+    _kk[1601] = _kk[1597]
+        * ((-(_kk[1582] * _kk[904]) - _kk[1100] * _kk[1565] - _kk[1548] * _kk[1589]
+            - _kk[1577] * _kk[1542] - _kk[1490] * _kk[1571] - _kk[999] * _kk[1579]
+            - _kk[1566] * _kk[1544] - _kk[1570] * _kk[1492] - _kk[1546] * _kk[1569]
+            - _kk[807] * _kk[1573] - _kk[1563] * _kk[1592]
+            + (_kk[1600] + _kk[1098] * _kk[117] + _kk[1099] * _kk[437]
+                + _kk[297] * _kk[1477] + _kk[255] * _kk[1478]) - _kk[1595] * _kk[1559]
+            - _kk[1567] * _kk[1531] - _kk[1587] * _kk[1547] - _kk[1594] * _kk[1564])
+            + (-(_kk[1000] * _kk[1596]) - _kk[1575] * _kk[839]));
+    _kk[1602] = _kk[741] * _kk[1564] - _kk[1601] * _kk[1594];
+    _kk[1603] = -(_kk[1601] * _kk[1592]) + _kk[1563] * _kk[738] - _kk[1602] * _kk[739];
+    _kk[1604] = -(_kk[734] * _kk[1603]) + _kk[705] * _kk[1559] - _kk[1602] * _kk[706]
+        - _kk[1601] * _kk[1595];
+    _kk[1605] = -(_kk[1601] * _kk[1589]) - _kk[731] * _kk[1603] - _kk[1602] * _kk[648]
+        + _kk[646] * _kk[1548] - _kk[1604] * _kk[694];
+    _kk[1606] = -(_kk[1602] * _kk[559]) - _kk[1604] * _kk[697] - _kk[1605] * _kk[639]
+        - _kk[1603] * _kk[736] + _kk[1547] * _kk[541] - _kk[1587] * _kk[1601];
+    _kk[1607] = -_kk[1098];
+    _kk[1608] = -(_kk[1604] * _kk[666]) - _kk[1605] * _kk[589] - _kk[1601] * _kk[1565]
+        - _kk[1606] * _kk[287] - _kk[1603] * _kk[718] + _kk[1607] - _kk[154] * _kk[1602];
+    _kk[1609] = -_kk[1479];
+    _kk[1610] = -(_kk[1605] * _kk[568]) - _kk[310] * _kk[1606] - _kk[1601] * _kk[1571]
+        - _kk[1602] * _kk[261] - _kk[715] * _kk[1603] + _kk[1609] - _kk[668] * _kk[1604];
+    _kk[1611] = -_kk[1049];
+    _kk[1612] = _kk[1611] - _kk[1605] * _kk[588] - _kk[279] * _kk[1606]
+        - _kk[1602] * _kk[114] - _kk[719] * _kk[1603] - _kk[1601] * _kk[1567]
+        - _kk[1604] * _kk[667];
+    _kk[1613] = -_kk[1099];
+    _kk[1614] = -(_kk[717] * _kk[1603]) - _kk[1602] * _kk[134] - _kk[1604] * _kk[655]
+        - _kk[286] * _kk[1606] + _kk[1613] - _kk[1601] * _kk[1566]
+        - _kk[1605] * _kk[587];
+    _kk[1615] = _kk[658] + _kk[515] + _kk[521] + _kk[522];
+    _kk[1616] = -(_kk[1601] * _kk[1577]) + _kk[529] * _kk[1542] - _kk[540] * _kk[1606]
+        - _kk[1602] * _kk[553] - _kk[1605] * _kk[645] - _kk[1604] * _kk[661]
+        - _kk[722] * _kk[1603];
+    _kk[1617] = -(_kk[1605] * _kk[633]) - _kk[1603] * _kk[725] + _kk[495] * _kk[839]
+        - _kk[1602] * _kk[543] - _kk[509] * _kk[1606] - _kk[698] * _kk[1604]
+        - _kk[524] * _kk[1616] - _kk[1575] * _kk[1601];
+    _kk[1618] = 0.0001647932655248012 + 4.5093845e-5 + _kk[484] + _kk[487] + _kk[338];
+    _kk[1619] = -(_kk[727] * _kk[1603]) - _kk[1604] * _kk[689] - _kk[1601] * _kk[1596]
+        - _kk[1606] * _kk[489] + _kk[1000] * _kk[488] - _kk[1602] * _kk[556]
+        - _kk[582] * _kk[1605];
+    _kk[1620] = 0.0001647932655248012 + 4.5093845e-5 + _kk[526] + _kk[528] + _kk[356];
+    _kk[1621] = -_kk[1478];
+    _kk[1622] = -(_kk[1570] * _kk[1601]) - _kk[1602] * _kk[248] - _kk[1604] * _kk[674]
+        - _kk[707] * _kk[1603] - _kk[1606] * _kk[296] - _kk[563] * _kk[1605] + _kk[1621];
+    _kk[1623] = -_kk[1477];
+    _kk[1624] = -(_kk[1606] * _kk[311]) - _kk[1605] * _kk[567] - _kk[712] * _kk[1603]
+        - _kk[1602] * _kk[268] - _kk[665] * _kk[1604] + _kk[1623]
+        - _kk[1601] * _kk[1569];
+    _kk[1625] = _kk[478] * _kk[999] - _kk[687] * _kk[1604] - _kk[1619] * _kk[485]
+        - _kk[710] * _kk[1603] - _kk[1605] * _kk[577] - _kk[1602] * _kk[548]
+        - _kk[479] * _kk[1606] - _kk[1601] * _kk[1579];
+    _kk[1626] = _kk[649] + _kk[467] + _kk[468] + _kk[469];
+    _kk[1627] = -(_kk[1603] * _kk[713]) - _kk[1604] * _kk[657] - _kk[1605] * _kk[628]
+        - _kk[494] * _kk[1617] - _kk[520] * _kk[1616] + _kk[1602] * _kk[176]
+        - _kk[1606] * _kk[505] + _kk[174] * _kk[807] - _kk[1601] * _kk[1573];
+    _kk[1628] = -(_kk[708] * _kk[1603]) - _kk[1619] * _kk[465] - _kk[1601] * _kk[1582]
+        - _kk[473] * _kk[1625] - _kk[490] * _kk[1606] - _kk[684] * _kk[1604]
+        - _kk[1605] * _kk[583] + _kk[174] * _kk[904] + _kk[1602] * _kk[546];
+    _kk[1629] = _kk[447] + _kk[452] + _kk[481];
+    _kk[1630] = _kk[496] + _kk[499] + _kk[406] + _kk[507];
+    _kk[1631] = _kk[534] + _kk[536] + _kk[538];
+    _kk[1632] = _kk[472] + _kk[394] + _kk[475] + _kk[476];
+    _kk[1633] = _kk[1489] - _kk[1624] * _kk[309] - _kk[415] * _kk[1603]
+        - _kk[492] * _kk[1622] - _kk[514] * _kk[1610] - _kk[1602] * _kk[257]
+        - _kk[1604] * _kk[685] - _kk[445] * _kk[1606] - _kk[1605] * _kk[620];
+    _kk[1634] = -(_kk[690] * _kk[1604]) - _kk[150] * _kk[1612] - _kk[130] * _kk[1614]
+        - _kk[1605] * _kk[636] - _kk[285] * _kk[1606] - _kk[410] * _kk[1603] + _kk[1530]
+        - _kk[1602] * _kk[119] - _kk[1608] * _kk[164];
+    _kk[1635] = _kk[578] + _kk[579] + _kk[580];
+    _kk[1636] = -(0.0005426192213171667 * _kk[1628]) - _kk[1625] * _kk[456]
+        - _kk[1601] * _kk[453] - _kk[1604] * _kk[650] - _kk[1605] * _kk[572]
+        - _kk[1619] * _kk[464] - _kk[571] * _kk[1603] - _kk[460] * _kk[1606]
+        + _kk[1602] * _kk[455] + _kk[904];
+    _kk[1637] = _kk[570] + _kk[573] + _kk[575];
+    _kk[1638] = _kk[467] + _kk[468] + _kk[469];
+    _kk[1639] = -(_kk[335] * _kk[1601]) - _kk[471] * _kk[1625] + _kk[1602] * _kk[474]
+        - _kk[574] * _kk[1603] + (tau_HL_HFE + _kk[998]) - _kk[1636] * _kk[473]
+        - _kk[1605] * _kk[1637] - _kk[1619] * _kk[1638] - _kk[1628] * _kk[456]
+        - _kk[1632] * _kk[1606] - _kk[1604] * _kk[1626];
+    _kk[1640] = -(_kk[451] * _kk[1602]) - _kk[1605] * _kk[1635] - _kk[1636] * _kk[465]
+        - _kk[1603] * _kk[337] - _kk[1628] * _kk[464] - _kk[1618] * _kk[1604]
+        - _kk[1619] * (0.0001647932655248012 + 4.5093845e-5 + _kk[484] + _kk[487])
+        - _kk[1629] * _kk[1606] - _kk[1639] * _kk[485] + (tau_HL_HAA + _kk[987])
+        - _kk[1625] * _kk[1638];
+    _kk[1641] = -(_kk[1601] * _kk[297]) + _kk[1602] * _kk[264] - _kk[309] * _kk[1610]
+        - 0.0005426192213171667 * _kk[1624] - _kk[289] * _kk[1622] - _kk[305] * _kk[1606]
+        - _kk[1603] * _kk[593] - _kk[1604] * _kk[679] + _kk[1545] - _kk[594] * _kk[1605];
+    _kk[1642] = _kk[622] + _kk[625] + _kk[631];
+    _kk[1643] = _kk[807] - _kk[1601] * _kk[500] - _kk[1605] * _kk[624]
+        + _kk[1602] * _kk[173] - _kk[623] * _kk[1603] - _kk[1617] * _kk[493]
+        - _kk[1616] * _kk[519] - 0.0005426192213171667 * _kk[1627] - _kk[504] * _kk[1606]
+        - _kk[1604] * _kk[656];
+    _kk[1644] = _kk[515] + _kk[521] + _kk[522];
+    _kk[1645] = _kk[627] + _kk[600] + _kk[629];
+    _kk[1646] = -(_kk[1615] * _kk[1604]) + _kk[498] * _kk[1602] - _kk[353] * _kk[1601]
+        - _kk[493] * _kk[1627] - _kk[1644] * _kk[1616] - _kk[1605] * _kk[1645]
+        - _kk[494] * _kk[1643] - _kk[506] * _kk[1617] + (tau_FR_HFE + _kk[838])
+        - _kk[1630] * _kk[1606] - _kk[1603] * _kk[626];
+    _kk[1647] = -(_kk[1605] * _kk[1642]) - _kk[1604] * _kk[1620] - _kk[1603] * _kk[355]
+        - _kk[520] * _kk[1643] - _kk[524] * _kk[1646] - _kk[1644] * _kk[1617]
+        + (tau_FR_HAA + _kk[1541]) - _kk[1631] * _kk[1606]
+        - (0.0001647932655248012 + 4.5093845e-5 + _kk[526] + _kk[528]) * _kk[1616]
+        - _kk[1602] * _kk[533] - _kk[519] * _kk[1627];
+    _kk[1648] = _kk[1491] - _kk[1605] * _kk[566] - _kk[319] * _kk[1622]
+        - _kk[1624] * _kk[289] - _kk[320] * _kk[1606] - _kk[675] * _kk[1604]
+        - _kk[1603] * _kk[565] - _kk[255] * _kk[1601] + _kk[1602] * _kk[254]
+        - _kk[492] * _kk[1610];
+    _kk[1649] = -(_kk[1604] * _kk[677]) - 0.0005426192213171667 * _kk[1614]
+        - _kk[1601] * _kk[437] - _kk[1605] * _kk[591] - _kk[1603] * _kk[590] + _kk[1543]
+        + _kk[1602] * _kk[262] - _kk[439] * _kk[1606] - _kk[1608] * _kk[436]
+        - _kk[130] * _kk[1612];
+    _kk[1650] = _kk[1602] * _kk[269] - _kk[1601] * _kk[117] - _kk[436] * _kk[1614]
+        - _kk[1606] * _kk[435] - _kk[1608] * _kk[434] + _kk[1097] - _kk[681] * _kk[1604]
+        - _kk[596] * _kk[1603] - _kk[1612] * _kk[164] - _kk[1605] * _kk[598];
+    _kk[1651] = (-(_kk[1629] * _kk[1619]) + _kk[1520] - _kk[1630] * _kk[1617]
+        - _kk[433] * _kk[1606] - _kk[320] * _kk[1622] - _kk[1631] * _kk[1616]
+        - _kk[285] * _kk[1612] - _kk[504] * _kk[1627] - _kk[1608] * _kk[435]
+        - _kk[445] * _kk[1610] - _kk[1632] * _kk[1625] - _kk[1624] * _kk[305]
+        - _kk[1602] * _kk[550] + _kk[1601] * _kk[732] - _kk[460] * _kk[1628]
+        - _kk[1604] * _kk[683]) + (-(_kk[439] * _kk[1614]) - _kk[1605] * _kk[617])
+        - _kk[310] * _kk[1633] - _kk[279] * _kk[1634] - _kk[1640] * _kk[489]
+        - _kk[1641] * _kk[311] - _kk[1647] * _kk[540] - _kk[1648] * _kk[296]
+        - _kk[1643] * _kk[505] - _kk[286] * _kk[1649] - _kk[490] * _kk[1636]
+        - _kk[509] * _kk[1646] - _kk[1650] * _kk[287] - _kk[1639] * _kk[479];
+    _kk[1652] = -(_kk[1651] * _kk[639]) - _kk[582] * _kk[1640]
+        + ((-(_kk[617] * _kk[1606]) + _kk[1465] - _kk[1628] * _kk[572]
+            - _kk[624] * _kk[1627] - _kk[1605] * _kk[644] - _kk[673] * _kk[1604]
+            - _kk[1619] * _kk[1635] - _kk[1642] * _kk[1616] + _kk[550] * _kk[1603]
+            - _kk[591] * _kk[1614] - _kk[636] * _kk[1612] - _kk[1645] * _kk[1617]
+            - _kk[1601] * _kk[695] - _kk[1624] * _kk[594] - _kk[1637] * _kk[1625]
+            - _kk[620] * _kk[1610]) + (-(_kk[566] * _kk[1622]) - _kk[598] * _kk[1608]))
+        - _kk[588] * _kk[1634] - _kk[633] * _kk[1646] - _kk[1641] * _kk[567]
+        - _kk[568] * _kk[1633] - _kk[1648] * _kk[563] - _kk[1650] * _kk[589]
+        - _kk[1636] * _kk[583] - _kk[628] * _kk[1643] - _kk[1639] * _kk[577]
+        - _kk[1647] * _kk[645] - _kk[1649] * _kk[587];
+    _kk[1653] = (-(_kk[681] * _kk[1608]) - _kk[685] * _kk[1610] - _kk[690] * _kk[1612]
+        - _kk[677] * _kk[1614] - _kk[1605] * _kk[673] - _kk[1615] * _kk[1617] + _kk[1558]
+        - _kk[1618] * _kk[1619] - _kk[1616] * _kk[1620] - _kk[1604] * _kk[703]
+        - _kk[675] * _kk[1622] - _kk[1624] * _kk[679] - _kk[1603] * _kk[732]
+        + _kk[1602] * _kk[695] - _kk[1625] * _kk[1626] - _kk[1627] * _kk[656])
+        + (-(_kk[1628] * _kk[650]) - _kk[1606] * _kk[683]) - _kk[694] * _kk[1652]
+        - _kk[1636] * _kk[684] - _kk[665] * _kk[1641] - _kk[1634] * _kk[667]
+        - _kk[657] * _kk[1643] - _kk[1651] * _kk[697] - _kk[666] * _kk[1650]
+        - _kk[698] * _kk[1646] - _kk[1647] * _kk[661] - _kk[1648] * _kk[674]
+        - _kk[687] * _kk[1639] - _kk[1640] * _kk[689] - _kk[668] * _kk[1633]
+        - _kk[1649] * _kk[655];
+    _kk[1654] = -(_kk[1647] * _kk[722]) - _kk[1636] * _kk[708]
+        + (-(_kk[410] * _kk[1612]) - 2.50000279 * _kk[1603] - _kk[1604] * _kk[732]
+            - _kk[596] * _kk[1608] - _kk[1617] * _kk[626] - _kk[571] * _kk[1628]
+            - _kk[590] * _kk[1614] + _kk[1562] - _kk[623] * _kk[1627]
+            - _kk[1624] * _kk[593] - _kk[565] * _kk[1622] - _kk[1619] * _kk[337]
+            - _kk[574] * _kk[1625] - _kk[1616] * _kk[355] - _kk[415] * _kk[1610]
+            + _kk[550] * _kk[1605]) - _kk[1648] * _kk[707] - _kk[718] * _kk[1650]
+        - _kk[727] * _kk[1640] - _kk[717] * _kk[1649] - _kk[712] * _kk[1641]
+        - _kk[1651] * _kk[736] - _kk[731] * _kk[1652] - _kk[719] * _kk[1634]
+        - _kk[725] * _kk[1646] - _kk[710] * _kk[1639] - _kk[715] * _kk[1633]
+        - _kk[1643] * _kk[713] - _kk[734] * _kk[1653];
+    _kk[1655] = (-(_kk[648] * _kk[1652]) + _kk[1643] * _kk[176] - _kk[1634] * _kk[114]
+        - _kk[268] * _kk[1641] + _kk[546] * _kk[1636] - _kk[1648] * _kk[248]
+        - _kk[1653] * _kk[706] - _kk[1640] * _kk[556] - _kk[1633] * _kk[261]
+        - _kk[1651] * _kk[559] - _kk[1649] * _kk[134] - _kk[154] * _kk[1650]
+        - _kk[739] * _kk[1654] - _kk[1647] * _kk[553]
+        + (-(_kk[1616] * _kk[533]) - _kk[451] * _kk[1619] + _kk[1624] * _kk[264]
+            + _kk[1608] * _kk[269] + _kk[254] * _kk[1622] + _kk[1628] * _kk[455]
+            - 2.50000279 * _kk[1602] + _kk[498] * _kk[1617] + _kk[1604] * _kk[695]
+            + _kk[474] * _kk[1625] + _kk[1551] + _kk[262] * _kk[1614]
+            - _kk[257] * _kk[1610] - _kk[550] * _kk[1606] - _kk[119] * _kk[1612]
+            + _kk[173] * _kk[1627]) - _kk[1639] * _kk[548]) + (-(_kk[543] * _kk[1646]));
+    _kk[1656] = (-(_kk[1595] * _kk[1653]) - _kk[1570] * _kk[1648] - _kk[1592] * _kk[1654]
+        + (-(_kk[437] * _kk[1614]) - _kk[453] * _kk[1628] + _kk[1600]
+            - _kk[335] * _kk[1625] - _kk[1624] * _kk[297] - _kk[353] * _kk[1617]
+            - _kk[1605] * _kk[695] - _kk[1608] * _kk[117] - 2.50000279 * _kk[1601]
+            + _kk[1606] * _kk[732] - _kk[255] * _kk[1622] - _kk[500] * _kk[1627])
+        - _kk[1566] * _kk[1649] - _kk[1594] * _kk[1655] - _kk[1640] * _kk[1596]
+        - _kk[1575] * _kk[1646] - _kk[1647] * _kk[1577] - _kk[1650] * _kk[1565]
+        - _kk[1639] * _kk[1579] - _kk[1641] * _kk[1569] - _kk[1567] * _kk[1634]
+        - _kk[1589] * _kk[1652] - _kk[1651] * _kk[1587] - _kk[1636] * _kk[1582])
+        + (-(_kk[1571] * _kk[1633]) - _kk[1573] * _kk[1643]);
+    _kk[1657] = _kk[1597] * _kk[1656];
+    _kk[1658] = -(_kk[1657] * _kk[1594]) + _kk[741] * _kk[1655];
+    _kk[1659] = _kk[1602] + _kk[1658];
+    _kk[1660] = _kk[738] * _kk[1654] - _kk[1657] * _kk[1592] - _kk[1658] * _kk[739];
+    _kk[1661] = _kk[705] * _kk[1653] - _kk[1658] * _kk[706] - _kk[734] * _kk[1660]
+        - _kk[1657] * _kk[1595];
+    _kk[1662] = -(_kk[731] * _kk[1660]) - _kk[1657] * _kk[1589] + _kk[646] * _kk[1652]
+        - _kk[648] * _kk[1658] - _kk[694] * _kk[1661];
+    _kk[1663] = _kk[1662] + _kk[1605];
+    _kk[1664] = _kk[1660] + _kk[1603];
+    _kk[1665] = _kk[1604] + _kk[1661];
+    _kk[1666] = _kk[1657] + _kk[1601];
+    _kk[1667] = -(_kk[1587] * _kk[1657]) - _kk[559] * _kk[1658] - _kk[1660] * _kk[736]
+        + _kk[1651] * _kk[541] - _kk[1662] * _kk[639] - _kk[697] * _kk[1661];
+    _kk[1668] = _kk[1606] + _kk[1667];
+    _kk[1669] = -(_kk[114] * _kk[1659]) - _kk[1663] * _kk[588] + _kk[1611] + _kk[1604]
+        - _kk[719] * _kk[1664] - _kk[1665] * _kk[667] - _kk[1567] * _kk[1666]
+        - _kk[279] * _kk[1668] + _kk[1661];
+    _kk[1670] = -_kk[1011] - _kk[1663] * _kk[8] + _kk[1668] * _kk[9];
+    _kk[1671] = _kk[76] + _kk[16] * _kk[1669] - _kk[15] * _kk[1670];
+    _kk[1672] = -(3.9595442777388946e-8 * _kk[1671]);
+    _kk[1673] = _kk[16] * _kk[1670] + _kk[15] * _kk[1669] + _kk[1016];
+    _kk[1674] = _kk[1671] * _kk[21] + _kk[1041] + _kk[22] * _kk[1673];
+    _kk[1675] = 3.3497340042275575e-5 * _kk[1674];
+    _kk[1676] = 19.62 * _kk[28];
+    _kk[1677] = _kk[1602] + _kk[1658] + 0.1946 * _kk[1668] + _kk[1676];
+    _kk[1678] = -(_kk[8] * _kk[1677]);
+    _kk[1679] = 0.1946 * _kk[1663];
+    _kk[1680] = -(0.0875 * _kk[1665]);
+    _kk[1681] = 9.81 * _kk[31];
+    _kk[1682] = -(_kk[1679] + _kk[1680]) + _kk[1681] + _kk[1660] + _kk[1603];
+    _kk[1683] = _kk[1682] * _kk[9];
+    _kk[1684] = _kk[1678] + _kk[1057] + 0.014 * _kk[1669] + _kk[1683];
+    _kk[1685] = _kk[16] * _kk[1684];
+    _kk[1686] = -(0.0875 * _kk[1668]);
+    _kk[1687] = _kk[1657] + _kk[1601] + _kk[1686] - 0.014 * _kk[1670] + _kk[769];
+    _kk[1688] = _kk[15] * _kk[1687];
+    _kk[1689] = _kk[1027] + _kk[1685] + 0.03745 * _kk[1671] + _kk[1688];
+    _kk[1690] = -(_kk[1668] * _kk[287]);
+    _kk[1691] = _kk[1668] * _kk[8];
+    _kk[1692] = -(_kk[1663] * _kk[589]);
+    _kk[1693] = -(_kk[154] * _kk[1659]);
+    _kk[1694] = -(_kk[1565] * _kk[1666]);
+    _kk[1695] = -(_kk[1665] * _kk[666]);
+    _kk[1696] = _kk[1663] * _kk[9];
+    _kk[1697] = -(_kk[718] * _kk[1664]);
+    _kk[1698] = _kk[1690] + _kk[1691] + _kk[1692] + _kk[1693] + _kk[1031] + _kk[1607]
+        + _kk[1694] + _kk[1695] + _kk[1696] + _kk[1697];
+    _kk[1699] = _kk[16] * _kk[1687];
+    _kk[1700] = -(_kk[15] * _kk[1684]);
+    _kk[1701] = -(0.16 * _kk[1698] + 0.03745 * _kk[1673]) + _kk[1699] + _kk[1034]
+        + _kk[1700];
+    _kk[1702] = -(_kk[1689] * _kk[21]) + _kk[1701] * _kk[22] + _kk[1044];
+    _kk[1703] = -(0.0038482516772413 * _kk[1702]);
+    _kk[1704] = 0.0013320948074879001 * _kk[1698];
+    _kk[1705] = 0.0002730308797879413 * _kk[1673];
+    _kk[1706] = _kk[1701] * _kk[21] + _kk[1037] + _kk[1689] * _kk[22];
+    _kk[1707] = -(_kk[1673] * _kk[21]) + _kk[1671] * _kk[22] + _kk[1018];
+    _kk[1708] = 0.03763607 * _kk[1706] + 0.0002972952667644 * _kk[1707] + _kk[1080]
+        + _kk[1082];
+    _kk[1709] = _kk[1708] * _kk[21];
+    _kk[1710] = (_kk[1690] + _kk[1691] - _kk[134] * _kk[1659] + _kk[1692] + _kk[1693]
+        + _kk[1031] + _kk[1607] - _kk[1566] * _kk[1666] - _kk[1665] * _kk[655]
+        - _kk[1663] * _kk[587] + _kk[1694] + _kk[1695] - _kk[717] * _kk[1664] + _kk[1613]
+        + _kk[1696] - _kk[1668] * _kk[286]) + (_kk[1697]);
+    _kk[1711] = _kk[1076] - 0.0002972952667644 * _kk[1674] + 0.03763607 * _kk[1702]
+        - 0.0038482516772413 * _kk[1710] + _kk[1077];
+    _kk[1712] = _kk[22] * _kk[1711];
+    _kk[1713] = _kk[1709] + _kk[1712];
+    _kk[1714] = -(0.16 * _kk[1713]);
+    _kk[1715] = 0.0005426192213171667 * _kk[1710];
+    _kk[1716] = _kk[1699] + _kk[1034] + _kk[1700];
+    _kk[1717] = -(0.01169101578415 * _kk[1716]);
+    _kk[1718] = _kk[1027] + _kk[1685] + _kk[1688];
+    _kk[1719] = -(2.0453744565e-6 * _kk[1718]);
+    _kk[1720] = -tau_FL_HFE
+        + ((_kk[75] + _kk[1672] + _kk[1675] + _kk[1703] + _kk[1704] + _kk[1052]
+            + _kk[1705] + _kk[1054] + _kk[1714] + _kk[1063] + _kk[1715] + _kk[1066]
+            + _kk[1068] + _kk[1717] + _kk[1719] + _kk[1093]) + (_kk[1095]));
+    _kk[1721] = -(_kk[1663] * _kk[330]) + _kk[1668] * _kk[331] - _kk[843];
+    _kk[1722] = _kk[1640] * _kk[488] - _kk[689] * _kk[1661] - _kk[582] * _kk[1662]
+        - _kk[1658] * _kk[556] - _kk[1667] * _kk[489] - _kk[1657] * _kk[1596]
+        - _kk[727] * _kk[1660];
+    _kk[1723] = _kk[1722] + _kk[1604] + _kk[1619] + _kk[1661];
+    _kk[1724] = -(_kk[1721] * _kk[321]) + _kk[847] + _kk[322] * _kk[1723];
+    _kk[1725] = _kk[850] + _kk[1723] * _kk[321] + _kk[322] * _kk[1721];
+    _kk[1726] = -(_kk[1725] * _kk[323]) + _kk[913] + _kk[1724] * _kk[324];
+    _kk[1727] = 0.0038482516772413 * _kk[1726];
+    _kk[1728] = _kk[1602] + _kk[1658] - 0.1946 * _kk[1668] + _kk[1676];
+    _kk[1729] = _kk[1728] * _kk[331];
+    _kk[1730] = -(0.1946 * _kk[1663]);
+    _kk[1731] = _kk[1681] - (_kk[1730] + _kk[1680]) + _kk[1660] + _kk[1603];
+    _kk[1732] = _kk[1731] * _kk[330];
+    _kk[1733] = _kk[949] + _kk[1729] + _kk[1732];
+    _kk[1734] = 0.14853845 * _kk[1733];
+    _kk[1735] = _kk[949] + 0.16 * _kk[1724] + _kk[1729] + _kk[1732];
+    _kk[1736] = 0.03763607 * _kk[1735];
+    _kk[1737] = 0.01169101578415 * _kk[1724] + _kk[978] + 2.0453744565e-6 * _kk[1725]
+        + 0.01169101578415 * _kk[1721] + _kk[1157] + _kk[1727] + _kk[1734] + _kk[1734]
+        + _kk[1736] + _kk[1158] + _kk[1159] + _kk[1161] + _kk[980];
+    _kk[1738] = _kk[1737] * _kk[330];
+    _kk[1739] = _kk[1682] * _kk[8];
+    _kk[1740] = _kk[9] * _kk[1677];
+    _kk[1741] = _kk[1739] + 0.16 * _kk[1671] + _kk[1740] + _kk[1025];
+    _kk[1742] = 0.03763607 * _kk[1741];
+    _kk[1743] = 0.0038482516772413 * _kk[1707];
+    _kk[1744] = _kk[1739] + _kk[1740] + _kk[1025];
+    _kk[1745] = 0.14853845 * _kk[1744];
+    _kk[1746] = _kk[1342] + _kk[1343] + _kk[1148] + 0.01169101578415 * _kk[1671]
+        + _kk[1344] - 0.01169101578415 * _kk[1670] + _kk[1346]
+        + 2.0453744565e-6 * _kk[1673] + _kk[1149] + _kk[1742] + _kk[1743] + _kk[1745]
+        + _kk[1745];
+    _kk[1747] = _kk[8] * _kk[1746];
+    _kk[1748] = _kk[1731] * _kk[331];
+    _kk[1749] = -(_kk[1728] * _kk[330]);
+    _kk[1750] = _kk[881] + _kk[1748] + _kk[1749] + 0.014 * _kk[1723];
+    _kk[1751] = -(_kk[1750] * _kk[321]);
+    _kk[1752] = _kk[1668] * _kk[330];
+    _kk[1753] = -(_kk[1657] * _kk[1579]) + _kk[1639] * _kk[478] - _kk[1662] * _kk[577]
+        - _kk[1658] * _kk[548] - _kk[687] * _kk[1661] - _kk[479] * _kk[1667]
+        - _kk[1722] * _kk[485] - _kk[710] * _kk[1660];
+    _kk[1754] = _kk[1663] * _kk[331];
+    _kk[1755] = _kk[1752] + _kk[884] + _kk[1753] + _kk[1625] + _kk[1754];
+    _kk[1756] = _kk[1657] + _kk[1601] + _kk[1686] - 0.014 * _kk[1721] + _kk[769];
+    _kk[1757] = _kk[1756] * _kk[322];
+    _kk[1758] = _kk[1751] - (0.03745 * _kk[1725] + 0.16 * _kk[1755]) + _kk[1757]
+        + _kk[886];
+    _kk[1759] = _kk[322] * _kk[1750];
+    _kk[1760] = _kk[1756] * _kk[321];
+    _kk[1761] = _kk[1759] + _kk[889] + 0.03745 * _kk[1724] + _kk[1760];
+    _kk[1762] = _kk[1758] * _kk[324] - _kk[1761] * _kk[323] + _kk[877];
+    _kk[1763] = -(_kk[1662] * _kk[583]) - _kk[490] * _kk[1667] + _kk[174] * _kk[1636]
+        - _kk[684] * _kk[1661] - _kk[1657] * _kk[1582] + _kk[546] * _kk[1658]
+        - _kk[1722] * _kk[465] - _kk[1753] * _kk[473] - _kk[708] * _kk[1660] + _kk[1752]
+        + _kk[1628] + _kk[884] + _kk[1753] + _kk[1625] + _kk[1754];
+    _kk[1764] = _kk[1725] * _kk[324] + _kk[1724] * _kk[323] + _kk[853];
+    _kk[1765] = _kk[905] + _kk[907] + 0.03763607 * _kk[1762]
+        - 0.0038482516772413 * _kk[1763] - 0.0002972952667644 * _kk[1764];
+    _kk[1766] = -(_kk[1765] * _kk[323]);
+    _kk[1767] = _kk[1758] * _kk[323] + _kk[324] * _kk[1761] + _kk[910];
+    _kk[1768] = 0.03763607 * _kk[1767] + _kk[912] + 0.0002972952667644 * _kk[1726]
+        + _kk[915];
+    _kk[1769] = _kk[1768] * _kk[324];
+    _kk[1770] = _kk[1759] + _kk[889] + _kk[1760];
+    _kk[1771] = _kk[1766] + _kk[1769] - 2.0453744565e-6 * _kk[1755] + _kk[920]
+        + 0.14853845 * _kk[1770] + 0.0028754860404785 * _kk[1724] + _kk[923];
+    _kk[1772] = _kk[322] * _kk[1771];
+    _kk[1773] = _kk[324] * _kk[1765];
+    _kk[1774] = _kk[1768] * _kk[323];
+    _kk[1775] = _kk[1751] + _kk[1757] + _kk[886];
+    _kk[1776] = -(0.01169101578415 * _kk[1755]) + _kk[1773] + _kk[1774]
+        - 0.0028754860404785 * _kk[1725] + _kk[929] + _kk[931] + 0.14853845 * _kk[1775];
+    _kk[1777] = -(_kk[1776] * _kk[321]);
+    _kk[1778] = _kk[881] + _kk[1748] + _kk[1749];
+    _kk[1779] = _kk[1752] + _kk[884] + _kk[1754];
+    _kk[1780] = 0.0014853845 * _kk[1723] + _kk[1772] + _kk[1777] + 0.14853845 * _kk[1778]
+        - 0.01169101578415 * _kk[1779] + _kk[1164] + _kk[1165];
+    _kk[1781] = _kk[1780] * _kk[331];
+    _kk[1782] = -(_kk[1663] * _kk[171]) + _kk[1668] * _kk[172] - _kk[764];
+    _kk[1783] = -(_kk[1657] * _kk[1577]) - _kk[1662] * _kk[645] - _kk[722] * _kk[1660]
+        - _kk[1658] * _kk[553] - _kk[540] * _kk[1667] - _kk[661] * _kk[1661]
+        + _kk[529] * _kk[1647];
+    _kk[1784] = _kk[1783] + _kk[1604] + _kk[1616] + _kk[1661];
+    _kk[1785] = -(_kk[166] * _kk[1782]) + _kk[167] * _kk[1784] + _kk[784];
+    _kk[1786] = 0.0875 * _kk[1665];
+    _kk[1787] = _kk[1681] + _kk[1660] + _kk[1603] - (_kk[1679] + _kk[1786]);
+    _kk[1788] = _kk[171] * _kk[1787];
+    _kk[1789] = _kk[172] * _kk[1677];
+    _kk[1790] = _kk[1788] + _kk[1172] + 0.16 * _kk[1785] + _kk[1789];
+    _kk[1791] = 0.03763607 * _kk[1790];
+    _kk[1792] = _kk[167] * _kk[1782] + _kk[166] * _kk[1784] + _kk[766];
+    _kk[1793] = _kk[821] + _kk[169] * _kk[1785] - _kk[168] * _kk[1792];
+    _kk[1794] = 0.0038482516772413 * _kk[1793];
+    _kk[1795] = _kk[1788] + _kk[1172] + _kk[1789];
+    _kk[1796] = 0.14853845 * _kk[1795];
+    _kk[1797] = _kk[1169] + 0.01169101578415 * _kk[1785] + _kk[1791] + _kk[1794]
+        + _kk[1177] - 0.01169101578415 * _kk[1782] + _kk[1178] + _kk[1180] + _kk[1181]
+        + _kk[1796] + _kk[1796] + _kk[1185] - 2.0453744565e-6 * _kk[1792];
+    _kk[1798] = _kk[1797] * _kk[171];
+    _kk[1799] = _kk[1668] * _kk[177];
+    _kk[1800] = _kk[1663] * _kk[178];
+    _kk[1801] = _kk[1278] + _kk[1799] + _kk[1800];
+    _kk[1802] = -(_kk[1728] * _kk[177]);
+    _kk[1803] = _kk[1604] - _kk[668] * _kk[1665] - _kk[1571] * _kk[1666]
+        - _kk[1663] * _kk[568] - _kk[261] * _kk[1659] + _kk[1609] - _kk[715] * _kk[1664]
+        - _kk[1668] * _kk[310] + _kk[1661];
+    _kk[1804] = _kk[1681] + _kk[1660] + _kk[1603] - (_kk[1786] + _kk[1730]);
+    _kk[1805] = _kk[1804] * _kk[178];
+    _kk[1806] = _kk[1802] - 0.014 * _kk[1803] + _kk[1805] + _kk[1287];
+    _kk[1807] = _kk[1806] * _kk[187];
+    _kk[1808] = -(_kk[1663] * _kk[177]) - _kk[1245] + _kk[1668] * _kk[178];
+    _kk[1809] = _kk[187] * _kk[1803] + _kk[1253] - _kk[1808] * _kk[186];
+    _kk[1810] = 0.0875 * _kk[1668];
+    _kk[1811] = 0.014 * _kk[1808] + _kk[1810] + _kk[1657] + _kk[1601] + _kk[769];
+    _kk[1812] = _kk[1811] * _kk[186];
+    _kk[1813] = _kk[1807] - 0.03745 * _kk[1809] + _kk[1812] + _kk[1282];
+    _kk[1814] = -(_kk[1806] * _kk[186]);
+    _kk[1815] = _kk[1803] * _kk[186] + _kk[1808] * _kk[187] + _kk[1243];
+    _kk[1816] = -(_kk[1668] * _kk[296]);
+    _kk[1817] = -(_kk[248] * _kk[1659]);
+    _kk[1818] = -(_kk[1665] * _kk[674]);
+    _kk[1819] = -(_kk[1570] * _kk[1666]);
+    _kk[1820] = -(_kk[563] * _kk[1663]);
+    _kk[1821] = -(_kk[707] * _kk[1664]);
+    _kk[1822] = _kk[1278] + _kk[1816] + _kk[1799] + _kk[1817] + _kk[1818] + _kk[1819]
+        + _kk[1820] + _kk[1800] + _kk[1821] + _kk[1621];
+    _kk[1823] = _kk[1811] * _kk[187];
+    _kk[1824] = _kk[1306] + _kk[1814] - (-(0.03745 * _kk[1815]) + 0.16 * _kk[1822])
+        + _kk[1823];
+    _kk[1825] = _kk[1315] + _kk[196] * _kk[1813] + _kk[195] * _kk[1824];
+    _kk[1826] = _kk[1260] - _kk[195] * _kk[1815] + _kk[1809] * _kk[196];
+    _kk[1827] = 0.03763607 * _kk[1825] + _kk[1313] - 0.0002972952667644 * _kk[1826]
+        + _kk[1314];
+    _kk[1828] = _kk[195] * _kk[1827];
+    _kk[1829] = _kk[1295] + _kk[1815] * _kk[196] + _kk[195] * _kk[1809];
+    _kk[1830] = (-(_kk[1668] * _kk[311]) + _kk[1278] + _kk[1816] + _kk[1799]
+        - _kk[268] * _kk[1659] + _kk[1817] + _kk[1818] - _kk[712] * _kk[1664] + _kk[1819]
+        + _kk[1820] + _kk[1800] - _kk[1665] * _kk[665] + _kk[1623] - _kk[1663] * _kk[567]
+        + _kk[1821] - _kk[1569] * _kk[1666]) + (_kk[1621]);
+    _kk[1831] = _kk[1303] - _kk[195] * _kk[1813] + _kk[196] * _kk[1824];
+    _kk[1832] = 0.0002972952667644 * _kk[1829] + _kk[1294]
+        - 0.0038482516772413 * _kk[1830] + _kk[1300] + 0.03763607 * _kk[1831];
+    _kk[1833] = _kk[196] * _kk[1832];
+    _kk[1834] = _kk[1306] + _kk[1814] + _kk[1823];
+    _kk[1835] = _kk[1322] + _kk[1828] + 0.0028754860404785 * _kk[1815] + _kk[1324]
+        + _kk[1833] - 0.01169101578415 * _kk[1822] + 0.14853845 * _kk[1834];
+    _kk[1836] = -(_kk[1835] * _kk[186]);
+    _kk[1837] = _kk[1807] + _kk[1812] + _kk[1282];
+    _kk[1838] = -(_kk[195] * _kk[1832]);
+    _kk[1839] = _kk[196] * _kk[1827];
+    _kk[1840] = _kk[1293] + 2.0453744565e-6 * _kk[1822] - 0.0028754860404785 * _kk[1809]
+        + _kk[1312] + 0.14853845 * _kk[1837] + _kk[1838] + _kk[1839];
+    _kk[1841] = _kk[187] * _kk[1840];
+    _kk[1842] = _kk[1802] + _kk[1805] + _kk[1287];
+    _kk[1843] = -(0.01169101578415 * _kk[1801]) + _kk[1836] + _kk[1841] + _kk[1321]
+        + 0.14853845 * _kk[1842] + _kk[1330] - 0.0014853845 * _kk[1803];
+    _kk[1844] = _kk[1843] * _kk[178];
+    _kk[1845] = _kk[1691] + _kk[1031] + _kk[1696];
+    _kk[1846] = _kk[22] * _kk[1708];
+    _kk[1847] = -(_kk[1711] * _kk[21]);
+    _kk[1848] = 0.14853845 * _kk[1718] + _kk[1134] + _kk[1846] + _kk[1847]
+        + 0.0028754860404785 * _kk[1671] - 2.0453744565e-6 * _kk[1698] + _kk[1136];
+    _kk[1849] = _kk[16] * _kk[1848];
+    _kk[1850] = _kk[1678] + _kk[1057] + _kk[1683];
+    _kk[1851] = 0.14853845 * _kk[1716] - 0.01169101578415 * _kk[1698] + _kk[1709]
+        + _kk[1140] + _kk[1712] - 0.0028754860404785 * _kk[1673] + _kk[1141];
+    _kk[1852] = -(_kk[15] * _kk[1851]);
+    _kk[1853] = 0.01169101578415 * _kk[1845] + _kk[1849] + 0.14853845 * _kk[1850]
+        + _kk[1351] + _kk[1352] + _kk[1852] + 0.0014853845 * _kk[1669];
+    _kk[1854] = _kk[1853] * _kk[9];
+    _kk[1855] = _kk[495] * _kk[1646] - _kk[509] * _kk[1667] - _kk[1658] * _kk[543]
+        - _kk[1662] * _kk[633] - _kk[698] * _kk[1661] - _kk[1783] * _kk[524]
+        - _kk[1575] * _kk[1657] - _kk[1660] * _kk[725];
+    _kk[1856] = _kk[1668] * _kk[171];
+    _kk[1857] = _kk[1663] * _kk[172];
+    _kk[1858] = _kk[768] + _kk[1855] + _kk[1856] + _kk[1617] + _kk[1857];
+    _kk[1859] = -(_kk[1677] * _kk[171]);
+    _kk[1860] = _kk[172] * _kk[1787];
+    _kk[1861] = -(0.014 * _kk[1784]) + _kk[747] + _kk[1859] + _kk[1860];
+    _kk[1862] = -(_kk[1861] * _kk[166]);
+    _kk[1863] = _kk[1810] + _kk[1657] + _kk[1601] + 0.014 * _kk[1782] + _kk[769];
+    _kk[1864] = _kk[167] * _kk[1863];
+    _kk[1865] = _kk[760] - (-(0.03745 * _kk[1792]) + 0.16 * _kk[1858]) + _kk[1862]
+        + _kk[1864];
+    _kk[1866] = _kk[166] * _kk[1863];
+    _kk[1867] = _kk[1861] * _kk[167];
+    _kk[1868] = _kk[782] + _kk[1866] - 0.03745 * _kk[1785] + _kk[1867];
+    _kk[1869] = _kk[1865] * _kk[168] + _kk[826] + _kk[169] * _kk[1868];
+    _kk[1870] = -(0.0002972952667644 * _kk[1793]) + _kk[824] + _kk[825]
+        + 0.03763607 * _kk[1869];
+    _kk[1871] = _kk[1870] * _kk[169];
+    _kk[1872] = _kk[780] - _kk[168] * _kk[1868] + _kk[1865] * _kk[169];
+    _kk[1873] = _kk[768] + _kk[1855] + _kk[1856] + _kk[1617] + _kk[1857] + _kk[1627]
+        + (-(_kk[1657] * _kk[1573]) - _kk[505] * _kk[1667] - _kk[494] * _kk[1855]
+            - _kk[1662] * _kk[628] + _kk[1658] * _kk[176] + _kk[174] * _kk[1643]
+            - _kk[1660] * _kk[713] - _kk[657] * _kk[1661] - _kk[1783] * _kk[520]);
+    _kk[1874] = _kk[1792] * _kk[169] + _kk[168] * _kk[1785] + _kk[800];
+    _kk[1875] = _kk[830] + 0.03763607 * _kk[1872] + _kk[831]
+        - 0.0038482516772413 * _kk[1873] + 0.0002972952667644 * _kk[1874];
+    _kk[1876] = -(_kk[168] * _kk[1875]);
+    _kk[1877] = _kk[782] + _kk[1866] + _kk[1867];
+    _kk[1878] = _kk[1871] + _kk[1876] + _kk[1194] + 2.0453744565e-6 * _kk[1858]
+        + _kk[1195] - 0.0028754860404785 * _kk[1785] + 0.14853845 * _kk[1877];
+    _kk[1879] = _kk[167] * _kk[1878];
+    _kk[1880] = _kk[747] + _kk[1859] + _kk[1860];
+    _kk[1881] = _kk[168] * _kk[1870];
+    _kk[1882] = _kk[760] + _kk[1862] + _kk[1864];
+    _kk[1883] = _kk[1875] * _kk[169];
+    _kk[1884] = _kk[1881] + 0.0028754860404785 * _kk[1792] + 0.14853845 * _kk[1882]
+        + _kk[1198] + _kk[1883] - 0.01169101578415 * _kk[1858] + _kk[1199];
+    _kk[1885] = -(_kk[1884] * _kk[166]);
+    _kk[1886] = _kk[768] + _kk[1856] + _kk[1857];
+    _kk[1887] = _kk[1879] + 0.14853845 * _kk[1880] + _kk[1885] + _kk[1202] + _kk[1204]
+        + 0.01169101578415 * _kk[1886] - 0.0014853845 * _kk[1784];
+    _kk[1888] = _kk[1887] * _kk[172];
+    _kk[1889] = 0.0038482516772413 * _kk[1826];
+    _kk[1890] = _kk[1804] * _kk[177];
+    _kk[1891] = _kk[1728] * _kk[178];
+    _kk[1892] = _kk[1251] + _kk[1890] + _kk[1891] + 0.16 * _kk[1809];
+    _kk[1893] = 0.03763607 * _kk[1892];
+    _kk[1894] = _kk[1251] + _kk[1890] + _kk[1891];
+    _kk[1895] = 0.14853845 * _kk[1894];
+    _kk[1896] = _kk[1230] + _kk[1889] + _kk[1893] + _kk[1242] + _kk[1895] + _kk[1895]
+        + 0.01169101578415 * _kk[1808] + _kk[1249] + 0.01169101578415 * _kk[1809]
+        + _kk[1268] + _kk[1271] - 2.0453744565e-6 * _kk[1815] + _kk[1273];
+    _kk[1897] = _kk[1896] * _kk[177];
+    _kk[1898] = _kk[1738] + _kk[1747] + _kk[1781] + _kk[1798]
+        + 1.16115091 * (_kk[1681] + _kk[1660] + _kk[1603]) + _kk[1844] + _kk[1854]
+        + _kk[1560] + _kk[1888] + _kk[1561] + _kk[1897] - base_fz;
+    _kk[1899] = 2.0 * _kk[78] * _kk[1898];
+    _kk[1900] = _kk[1657] + _kk[1601] + _kk[1686] + _kk[769];
+    _kk[1901] = 0.14853845 * _kk[1900];
+    _kk[1902] = _kk[16] * _kk[1851];
+    _kk[1903] = _kk[1771] * _kk[321];
+    _kk[1904] = -(0.0014853845 * _kk[1721]);
+    _kk[1905] = _kk[1835] * _kk[187];
+    _kk[1906] = _kk[186] * _kk[1840];
+    _kk[1907] = 0.0014853845 * _kk[1782];
+    _kk[1908] = _kk[1810] + _kk[1657] + _kk[1601] + _kk[769];
+    _kk[1909] = 0.14853845 * _kk[1908];
+    _kk[1910] = _kk[1884] * _kk[167];
+    _kk[1911] = _kk[166] * _kk[1878];
+    _kk[1912] = _kk[15] * _kk[1848];
+    _kk[1913] = -(0.0014853845 * _kk[1670]);
+    _kk[1914] = _kk[322] * _kk[1776];
+    _kk[1915] = 0.0014853845 * _kk[1808];
+    _kk[1916] = (_kk[1515] + _kk[1901] + _kk[1901]
+        + 1.16115091 * (_kk[1657] + _kk[1601] + _kk[769]) + _kk[1902] + _kk[1903]
+        + _kk[1507] + _kk[1904] + _kk[1598] + _kk[1905] + _kk[1500] + _kk[1906]
+        + _kk[1599] + _kk[1907] + _kk[1909] + _kk[1909])
+        + (_kk[1504] + _kk[1517] + _kk[1910] + _kk[1501] + _kk[1911] + _kk[1912]
+            + _kk[1913] + _kk[1509] + _kk[1914] + _kk[1505] + _kk[1915]) - base_fx;
+    _kk[1917] = _kk[1916] * _kk[80];
+    _kk[1918] = _kk[1773] + _kk[1774];
+    _kk[1919] = (_kk[989] + 0.0002730308797879413 * _kk[1725]
+        - 7.02001578415e-5 * _kk[1723] + 0.0013320948074879001 * _kk[1755] + _kk[1390]
+        + _kk[876] - 0.01169101578415 * _kk[1775] - 2.0453744565e-6 * _kk[1770]
+        + _kk[1391] + _kk[897] + 0.001332094779323094 * _kk[1779]
+        - 0.0038482516772413 * _kk[1762] + 0.0005426192213171667 * _kk[1763] + _kk[900]
+        + _kk[1392] + 3.3497340042275575e-5 * _kk[1764])
+        + (-(3.9595442777388946e-8 * _kk[1724]) + _kk[1393] - 0.16 * _kk[1918]
+            - 0.01169101578415 * _kk[1778] + _kk[993] + _kk[994] + _kk[995] + _kk[903]);
+    _kk[1920] = _kk[1361] - 0.0002972952667644 * _kk[1869] + _kk[1362]
+        + 0.0038482516772413 * _kk[1790] + _kk[1363] + 0.0005446477058047093 * _kk[1793]
+        + _kk[1365];
+    _kk[1921] = _kk[1367] - 3.3497340042275575e-5 * _kk[1873]
+        + 5.03848448754259e-6 * _kk[1874] + 0.0002972952667644 * _kk[1872] + _kk[1368]
+        + _kk[1369] + _kk[1370];
+    _kk[1922] = _kk[1359] + _kk[1360] + 0.01169101578415 * _kk[1795]
+        + 0.16 * (_kk[1791] + _kk[1794] + _kk[1178] + _kk[1180])
+        - 0.0028754860404785 * _kk[1877] - 1.609852873477455e-7 * _kk[1792]
+        + _kk[1920] * _kk[169] + _kk[168] * _kk[1921] - 3.9595442777388946e-8 * _kk[1858]
+        - 0.03745 * (_kk[1871] + _kk[1876]) + _kk[1372] + _kk[1373]
+        + 0.0013868999621022783 * _kk[1785];
+    _kk[1923] = 0.0014853845 * _kk[1908];
+    _kk[1924] = _kk[1881] + _kk[1883];
+    _kk[1925] = -(_kk[168] * _kk[1920]) + _kk[1921] * _kk[169] + _kk[1381]
+        - 0.0002730308797879413 * _kk[1858] + _kk[1382] - 2.0453744565e-6 * _kk[1795]
+        + _kk[1383] + 0.0028754860404785 * _kk[1882] + 0.03745 * _kk[1924] + _kk[1384]
+        + 8.590521094399053e-5 * _kk[1792] - 1.609852873477455e-7 * _kk[1785];
+    _kk[1926] = -(0.01169101578415 * _kk[1795]) - _kk[166] * _kk[1922] + _kk[1375]
+        + _kk[1376] + 0.014 * (_kk[1910] + _kk[1911]) + 0.001346088624323094 * _kk[1782]
+        + _kk[1923] + _kk[1380] + _kk[1388] + _kk[167] * _kk[1925];
+    _kk[1927] = -(_kk[1853] * _kk[8]);
+    _kk[1928] = _kk[9] * _kk[1746];
+    _kk[1929] = (_kk[809] + _kk[1434] - 3.9595442777388946e-8 * _kk[1785] + _kk[795]
+        + _kk[799] + _kk[1437] + _kk[812] - 0.0038482516772413 * _kk[1872]
+        + 2.0453744565e-6 * _kk[1877] + 0.01169101578415 * _kk[1880]
+        + 0.001332094779323094 * _kk[1886] - 0.0002730308797879413 * _kk[1792]
+        - 0.0001636201578415 * _kk[1784] + _kk[814] + _kk[804]
+        + 0.0013320948074879001 * _kk[1858])
+        + (_kk[1438] + _kk[806] + _kk[819] - 0.01169101578415 * _kk[1882]
+            - 3.3497340042275575e-5 * _kk[1874] - 0.16 * _kk[1924] + _kk[1439]
+            + 0.0005426192213171667 * _kk[1873]);
+    _kk[1930] = (_kk[75] + _kk[1672] + _kk[1675] + _kk[1703] + _kk[1704] + _kk[1052]
+        + _kk[1705] + _kk[1054] + _kk[1209] + 0.0001636201578415 * _kk[1669] + _kk[1714]
+        + _kk[1210] + _kk[1063] + _kk[1715] + _kk[1066] + _kk[1068])
+        + (_kk[1717] + _kk[1719] + _kk[1211] + 0.001332094779323094 * _kk[1845]
+            + 0.01169101578415 * _kk[1850] + _kk[1093] + _kk[1095] + _kk[1213]);
+    _kk[1931] = _kk[1797] * _kk[172];
+    _kk[1932] = -(_kk[1887] * _kk[171]);
+    _kk[1933] = _kk[956] - 0.0002972952667644 * _kk[1762] + _kk[957] + _kk[958]
+        + 3.3497340042275575e-5 * _kk[1763] + 5.03848448754259e-6 * _kk[1764] + _kk[959];
+    _kk[1934] = _kk[946] + _kk[947] + _kk[948] + 0.0002972952667644 * _kk[1767]
+        + 0.0038482516772413 * _kk[1735] + 0.0005446477058047093 * _kk[1726] + _kk[953];
+    _kk[1935] = _kk[942] + 2.0453744565e-6 * _kk[1733] + 1.609852873477455e-7 * _kk[1724]
+        + _kk[943] - 0.0028754860404785 * _kk[1775] + 0.0002730308797879413 * _kk[1755]
+        + _kk[944] + _kk[1933] * _kk[324] + _kk[963] + 8.590521094399053e-5 * _kk[1725]
+        - 0.03745 * _kk[1918] - _kk[1934] * _kk[323];
+    _kk[1936] = -(0.0014853845 * _kk[1900]);
+    _kk[1937] = 0.01169101578415 * _kk[1733];
+    _kk[1938] = _kk[1934] * _kk[324] - 3.9595442777388946e-8 * _kk[1755] + _kk[975]
+        + 0.0028754860404785 * _kk[1770] + _kk[976]
+        + 0.16 * (_kk[978] + _kk[1727] + _kk[1736] + _kk[980])
+        + 1.609852873477455e-7 * _kk[1725] + _kk[1933] * _kk[323] + _kk[1937]
+        + 0.03745 * (_kk[1766] + _kk[1769]) + 0.0013868999621022783 * _kk[1724]
+        + _kk[982] + _kk[984];
+    _kk[1939] = _kk[322] * _kk[1935] - 0.014 * (_kk[1903] + _kk[1914]) + _kk[1936]
+        + 0.001346088624323094 * _kk[1721] - _kk[1938] * _kk[321] + _kk[1336] + _kk[1937]
+        + _kk[1338] + _kk[1339] + _kk[1340];
+    _kk[1940] = -(_kk[1843] * _kk[177]);
+    _kk[1941] = _kk[1896] * _kk[178];
+    _kk[1942] = _kk[1737] * _kk[331];
+    _kk[1943] = -(_kk[1780] * _kk[330]);
+    _kk[1944] = 0.01169101578415 * _kk[1894];
+    _kk[1945] = _kk[1410] - 3.3497340042275575e-5 * _kk[1830] + _kk[1411] + _kk[1413]
+        + _kk[1414] + 5.03848448754259e-6 * _kk[1829] + 0.0002972952667644 * _kk[1831];
+    _kk[1946] = 0.0038482516772413 * _kk[1892] + _kk[1397]
+        + 0.0005446477058047093 * _kk[1826] + _kk[1399] + _kk[1401] + _kk[1402]
+        - 0.0002972952667644 * _kk[1825];
+    _kk[1947] = _kk[1828] + _kk[1833];
+    _kk[1948] = 0.0028754860404785 * _kk[1834] + _kk[1422] + _kk[196] * _kk[1945]
+        + _kk[1423] - 1.609852873477455e-7 * _kk[1809] - _kk[195] * _kk[1946] + _kk[1425]
+        - 2.0453744565e-6 * _kk[1894] + _kk[1428] - 0.0002730308797879413 * _kk[1822]
+        + 0.03745 * _kk[1947] + 8.590521094399053e-5 * _kk[1815];
+    _kk[1949] = _kk[1944] + 0.16 * (_kk[1889] + _kk[1893] + _kk[1242] + _kk[1268])
+        - 3.9595442777388946e-8 * _kk[1822] - 1.609852873477455e-7 * _kk[1815]
+        - 0.0028754860404785 * _kk[1837] + _kk[1404] + _kk[1946] * _kk[196]
+        + 0.0013868999621022783 * _kk[1809] + _kk[1405] + _kk[1407]
+        + _kk[195] * _kk[1945] + _kk[1409] - 0.03745 * (_kk[1838] + _kk[1839]);
+    _kk[1950] = _kk[1944] + _kk[1418] + _kk[1419] + 0.014 * (_kk[1905] + _kk[1906])
+        + _kk[1421] + _kk[1430] + _kk[1948] * _kk[187] + _kk[1923] - _kk[186] * _kk[1949]
+        + 0.001346088624323094 * _kk[1808];
+    _kk[1951] = -(0.16 * _kk[1947]);
+    _kk[1952] = 0.0005426192213171667 * _kk[1830];
+    _kk[1953] = -(0.0038482516772413 * _kk[1831]);
+    _kk[1954] = 2.0453744565e-6 * _kk[1837];
+    _kk[1955] = -(3.3497340042275575e-5 * _kk[1829]);
+    _kk[1956] = -(0.01169101578415 * _kk[1834]);
+    _kk[1957] = -(0.0002730308797879413 * _kk[1815]);
+    _kk[1958] = 0.0013320948074879001 * _kk[1822];
+    _kk[1959] = -(3.9595442777388946e-8 * _kk[1809]);
+    _kk[1960] = (_kk[1442] + _kk[1444] + 7.02001578415e-5 * _kk[1803] + _kk[1951]
+        - 0.01169101578415 * _kk[1842] + _kk[1445] + _kk[1446] + _kk[1447] + _kk[1952]
+        + _kk[1953] + _kk[1450] + _kk[1452] + _kk[1954] + _kk[1453] + _kk[1454]
+        + 0.001332094779323094 * _kk[1801])
+        + (_kk[1955] + _kk[1457] + _kk[1956] + _kk[1460] + _kk[1957] + _kk[1958]
+            + _kk[1461] + _kk[1959]);
+    _kk[1961] = _kk[1121] + _kk[1122] + _kk[1123] + 0.0038482516772413 * _kk[1741]
+        + _kk[1125] + 0.0005446477058047093 * _kk[1707] + 0.0002972952667644 * _kk[1706];
+    _kk[1962] = 5.03848448754259e-6 * _kk[1674] + _kk[1115] + _kk[1116]
+        - 0.0002972952667644 * _kk[1702] + _kk[1118] + 3.3497340042275575e-5 * _kk[1710]
+        + _kk[1119];
+    _kk[1963] = 1.609852873477455e-7 * _kk[1673] + _kk[1146] + _kk[22] * _kk[1961]
+        - 3.9595442777388946e-8 * _kk[1698] + _kk[1151] + _kk[1152] + _kk[1153]
+        + 0.0013868999621022783 * _kk[1671] + 0.01169101578415 * _kk[1744]
+        + 0.0028754860404785 * _kk[1718] + 0.03745 * (_kk[1846] + _kk[1847])
+        + 0.16 * (_kk[1148] + _kk[1149] + _kk[1742] + _kk[1743]) + _kk[1962] * _kk[21];
+    _kk[1964] = _kk[1113] - 0.03745 * _kk[1713] + _kk[1114]
+        + 1.609852873477455e-7 * _kk[1671] + 0.0002730308797879413 * _kk[1698]
+        + _kk[1962] * _kk[22] - 0.0028754860404785 * _kk[1716]
+        + 2.0453744565e-6 * _kk[1744] + _kk[1127] - _kk[21] * _kk[1961] + _kk[1129]
+        + 8.590521094399053e-5 * _kk[1673];
+    _kk[1965] = _kk[1105] + _kk[1108] + _kk[1936] - _kk[15] * _kk[1963]
+        + 0.001346088624323094 * _kk[1670] + _kk[1964] * _kk[16] + _kk[1133]
+        - 0.014 * (_kk[1902] + _kk[1912]) - 0.01169101578415 * _kk[1744] + _kk[1145];
+    _kk[1966] = (_kk[1919] * _kk[330] + _kk[1494] + _kk[172] * _kk[1926] + _kk[1496]
+        + 0.1946 * (_kk[1927] + _kk[1928]) + _kk[1929] * _kk[171]
+        - 0.0875
+            * (_kk[1901] + _kk[1903] + _kk[1904] + _kk[1504] + _kk[1914] + _kk[1505])
+        + _kk[1930] * _kk[8] + 0.1946 * (_kk[1931] + _kk[1932]) + _kk[1506]
+        + _kk[1939] * _kk[331]
+        + 0.0875
+            * (_kk[1515] + _kk[1907] + _kk[1909] + _kk[1517] + _kk[1910] + _kk[1911])
+        - 0.1946 * (_kk[1940] + _kk[1941]) + _kk[1510]
+        + 0.0875
+            * (_kk[1507] + _kk[1905] + _kk[1906] + _kk[1909] + _kk[1509] + _kk[1915])
+        - 0.1946 * (_kk[1942] + _kk[1943]))
+        + (_kk[1950] * _kk[178] + 0.02476124 * _kk[1668] + _kk[1960] * _kk[177]
+            + _kk[1965] * _kk[9]
+            - 0.0875
+                * (_kk[1901] + _kk[1902] + _kk[1500] + _kk[1501] + _kk[1912]
+                    + _kk[1913])) - base_mz;
+    _kk[1967] = -tau_FL_KFE
+        + (_kk[1675] + _kk[1703] + _kk[1054] + _kk[1063] + _kk[1715] + _kk[1068]
+            + _kk[1095]);
+    _kk[1968] = -base_fy
+        + (1.16115091 * (_kk[1602] + _kk[1658] + _kk[1676]) + _kk[1931] + _kk[1942]
+            + _kk[1549] + _kk[1927] + _kk[1928] + _kk[1943] + _kk[1940] + _kk[1932]
+            + _kk[1550] + _kk[1941]);
+    _kk[1969] = 2.0 * _kk[77] * _kk[1968];
+    _kk[1970] = _kk[15] * _kk[1964];
+    _kk[1971] = _kk[16] * _kk[1963];
+    _kk[1972] = 0.0014853845 * _kk[1850];
+    _kk[1973] = 0.014 * (_kk[1849] + _kk[1852]);
+    _kk[1974] = 0.0001636201578415 * _kk[1845];
+    _kk[1975] = 4.5093845e-5 * _kk[1669];
+    _kk[1976] = -tau_FL_HAA
+        + (_kk[1523] + _kk[1970] + _kk[1971] + _kk[1972] + _kk[1524] + _kk[1973]
+            + _kk[1974] + _kk[1975] + _kk[1528] + _kk[1529]);
+    _kk[1977] = 4.0 * _kk[2] * _kk[36];
+    _kk[1978] = 2.0 * _kk[12] * _kk[31];
+    _kk[1979] = 4.0 * _kk[28] * _kk[28];
+    _kk[1980] = 4.0 * _kk[36] * _kk[36];
+    _kk[1981] = _kk[31] * _kk[31];
+    _kk[1982] = _kk[1979] + _kk[1980] + _kk[292] * _kk[278] + _kk[654] * _kk[663]
+        + _kk[586] * _kk[561] + _kk[1981];
+    _kk[1983] = 1.0
+        / (_kk[663] * _kk[663] + _kk[1979] + _kk[233] * _kk[233] + _kk[239] * _kk[239]
+            + _kk[1980] + _kk[561] * _kk[561] + _kk[228] * _kk[228] + _kk[292] * _kk[292]
+            + _kk[1981]);
+    _kk[1984] = _kk[1982] * _kk[1983];
+    _kk[1985] = 2.0 * _kk[28] * _kk[6];
+    _kk[1986] = _kk[240] * _kk[239] + _kk[1977] + _kk[561] * _kk[562] + _kk[1978]
+        + _kk[235] * _kk[228] + _kk[662] * _kk[663] + _kk[1985] + _kk[233] * _kk[231]
+        + _kk[292] * _kk[294];
+    _kk[1987] = _kk[294] * _kk[278] + _kk[1977] + _kk[1978] - _kk[1984] * _kk[1986]
+        + _kk[1985] + _kk[586] * _kk[562] + _kk[654] * _kk[662];
+    _kk[1988] = 4.0 * _kk[12] * _kk[78];
+    _kk[1989] = 2.0 * _kk[80] * _kk[2];
+    _kk[1990] = 2.0 * _kk[6] * _kk[77];
+    _kk[1991] = 2.0 * _kk[80] * _kk[36];
+    _kk[1992] = 2.0 * _kk[78] * _kk[31];
+    _kk[1993] = 4.0 * _kk[28] * _kk[77];
+    _kk[1994] = _kk[1991] + _kk[1992] + _kk[585] * _kk[561] + _kk[292] * _kk[277]
+        + _kk[1993] + _kk[653] * _kk[663];
+    _kk[1995] = _kk[1983] * _kk[1994];
+    _kk[1996] = _kk[1988] + _kk[1989] + _kk[585] * _kk[562] + _kk[1990]
+        - _kk[1995] * _kk[1986] + _kk[294] * _kk[277] + _kk[653] * _kk[662];
+    _kk[1997] = 4.0 * _kk[12] * _kk[12];
+    _kk[1998] = 4.0 * _kk[2] * _kk[2];
+    _kk[1999] = _kk[1983] * _kk[1986];
+    _kk[2000] = _kk[6] * _kk[6];
+    _kk[2001] = 1.0
+        / (_kk[1997] + _kk[1998] + _kk[294] * _kk[294] - _kk[1999] * _kk[1986]
+            + _kk[2000] + _kk[562] * _kk[562] + _kk[231] * _kk[231] + _kk[235] * _kk[235]
+            + _kk[662] * _kk[662] + _kk[240] * _kk[240]);
+    _kk[2002] = _kk[1996] * _kk[2001];
+    _kk[2003] = _kk[242] * _kk[233] + _kk[1991] + _kk[1992] + _kk[664] * _kk[663]
+        + _kk[237] * _kk[228] + _kk[239] * _kk[213] + _kk[1993] + _kk[292] * _kk[295]
+        + _kk[560] * _kk[561];
+    _kk[2004] = _kk[1983] * _kk[2003];
+    _kk[2005] = _kk[1988] + _kk[1989] + _kk[242] * _kk[231] + _kk[294] * _kk[295]
+        + _kk[1990] + _kk[560] * _kk[562] + _kk[240] * _kk[213] - _kk[2004] * _kk[1986]
+        + _kk[664] * _kk[662] + _kk[237] * _kk[235];
+    _kk[2006] = _kk[2005] * _kk[2001];
+    _kk[2007] = -(_kk[1984] * _kk[2003]) + _kk[1991] - _kk[1987] * _kk[2006] + _kk[1992]
+        + _kk[1993] + _kk[278] * _kk[295] + _kk[586] * _kk[560] + _kk[654] * _kk[664];
+    _kk[2008] = _kk[80] * _kk[80];
+    _kk[2009] = 4.0 * _kk[77] * _kk[77];
+    _kk[2010] = 4.0 * _kk[78] * _kk[78];
+    _kk[2011] = 1.0
+        / (_kk[237] * _kk[237] + _kk[213] * _kk[213] - _kk[2005] * _kk[2006] + _kk[2008]
+            + _kk[560] * _kk[560] + _kk[295] * _kk[295] + _kk[2009] + _kk[242] * _kk[242]
+            + _kk[2010] - _kk[2004] * _kk[2003] + _kk[664] * _kk[664]);
+    _kk[2012] = -(_kk[1995] * _kk[2003]) + _kk[2008] + _kk[585] * _kk[560] + _kk[2009]
+        - _kk[1996] * _kk[2006] + _kk[295] * _kk[277] + _kk[2010] + _kk[653] * _kk[664];
+    _kk[2013] = _kk[2011] * _kk[2012];
+    _kk[2014] = -(_kk[1987] * _kk[2002]) + _kk[99] * _kk[51] + _kk[1991]
+        + _kk[104] * _kk[96] + _kk[1992] + _kk[653] * _kk[654] + _kk[585] * _kk[586]
+        + _kk[1993] + _kk[107] * _kk[103] - _kk[2007] * _kk[2013] - _kk[1982] * _kk[1995]
+        + _kk[278] * _kk[277];
+    _kk[2015] = _kk[2011] * _kk[2007];
+    _kk[2016] = _kk[1987] * _kk[2001];
+    _kk[2017] = 1.0
+        / (_kk[1979] + _kk[1980] + _kk[654] * _kk[654] - _kk[1982] * _kk[1984]
+            + _kk[96] * _kk[96] + _kk[99] * _kk[99] - _kk[2015] * _kk[2007]
+            + _kk[278] * _kk[278] + _kk[586] * _kk[586] + _kk[107] * _kk[107]
+            - _kk[2016] * _kk[1987] + _kk[1981]);
+    _kk[2018] = _kk[2014] * _kk[2017];
+    _kk[2019] = 2.0 * _kk[28] * _kk[1968];
+    _kk[2020] = 7.02001578415e-5 * _kk[1801];
+    _kk[2021] = -(0.0014853845 * _kk[1842]);
+    _kk[2022] = _kk[1948] * _kk[186];
+    _kk[2023] = 4.5093845e-5 * _kk[1803];
+    _kk[2024] = -(0.014 * (_kk[1836] + _kk[1841]));
+    _kk[2025] = _kk[187] * _kk[1949];
+    _kk[2026] = -tau_HR_HAA
+        + (_kk[2020] + _kk[2021] + _kk[1482] + _kk[1483] + _kk[2022] + _kk[2023]
+            + _kk[1485] + _kk[1486] + _kk[2024] + _kk[2025]);
+    _kk[2027] = _kk[1747] + _kk[1854];
+    _kk[2028] = _kk[1738] + _kk[1781];
+    _kk[2029] = _kk[1798] + _kk[1888];
+    _kk[2030] = _kk[1844] + _kk[1897];
+    _kk[2031] = (_kk[172] * _kk[1929] + _kk[1102] + _kk[1919] * _kk[331]
+        - 0.1946 * _kk[2027] - _kk[171] * _kk[1926] - _kk[1950] * _kk[177]
+        + 0.1946 * _kk[2028] - 0.1946 * _kk[2029] + _kk[1357] + _kk[1960] * _kk[178]
+        + 0.1946 * _kk[2030] + 0.01938108 * _kk[1663] + _kk[1395] - _kk[1939] * _kk[330]
+        + _kk[1441] - _kk[1965] * _kk[8]) + (_kk[1930] * _kk[9]) - base_my;
+    _kk[2032] = -base_mx
+        + ((_kk[1532] + _kk[322] * _kk[1938] + _kk[166] * _kk[1925] + _kk[938] + _kk[940]
+            + _kk[1553] + _kk[1534] + 4.5093845e-5 * _kk[1723] + _kk[1523] + _kk[1970]
+            + _kk[1971] + _kk[1972] + 0.014 * (_kk[1772] + _kk[1777]) + _kk[2020]
+            + _kk[2021] + _kk[971])
+            + (0.0875 * _kk[2028] + _kk[1535] + _kk[1524] + _kk[1973] + _kk[1555]
+                + _kk[973] + _kk[1537] + 0.00578574 * _kk[1665]
+                - 0.0001636201578415 * _kk[1886] + _kk[1482] + _kk[1483] + _kk[1974]
+                + _kk[1975] + _kk[2022] - 0.0875 * _kk[2029] + 4.5093845e-5 * _kk[1784])
+            + (0.0875 * _kk[2027] + _kk[1556] - 7.02001578415e-5 * _kk[1779]
+                - 0.0014853845 * _kk[1880] + _kk[2023] + _kk[1557] + _kk[167] * _kk[1922]
+                + _kk[1485] - 0.014 * (_kk[1879] + _kk[1885]) + _kk[1528] + _kk[1486]
+                + _kk[2024] + 0.0014853845 * _kk[1778] + _kk[2025] + _kk[1529]
+                + _kk[1935] * _kk[321]) + (-(0.0875 * _kk[2030])));
+    _kk[2033] = _kk[1898] * _kk[31];
+    _kk[2034] = (_kk[1442] + _kk[1444] + _kk[1951] + _kk[1446] + _kk[1447] + _kk[1952]
+        + _kk[1953] + _kk[1954] + _kk[1453] + _kk[1454] + _kk[1955] + _kk[1457]
+        + _kk[1956] + _kk[1957] + _kk[1958] + _kk[1461]) + (_kk[1959]) - tau_HR_HFE;
+    _kk[2035] = 2.0 * _kk[1916] * _kk[36];
+    _kk[2036] = -tau_HR_KFE
+        + (_kk[1442] + _kk[1446] + _kk[1952] + _kk[1953] + _kk[1453] + _kk[1955]
+            + _kk[1461]);
+    _kk[2037] = _kk[292] * _kk[1966] + _kk[2019] + _kk[2032] * _kk[663]
+        + _kk[2031] * _kk[561] + _kk[2033] + _kk[233] * _kk[2034] + _kk[2026] * _kk[228]
+        + _kk[2035] + _kk[2036] * _kk[239];
+    _kk[2038] = 2.0 * _kk[12] * _kk[1898];
+    _kk[2039] = _kk[6] * _kk[1968];
+    _kk[2040] = 2.0 * _kk[1916] * _kk[2];
+    _kk[2041] = _kk[2034] * _kk[231] + _kk[240] * _kk[2036] + _kk[294] * _kk[1966]
+        + _kk[2038] + _kk[2026] * _kk[235] - _kk[1999] * _kk[2037] + _kk[2039]
+        + _kk[2031] * _kk[562] + _kk[2040] + _kk[2032] * _kk[662];
+    _kk[2042] = _kk[1899] + _kk[237] * _kk[2026] + _kk[2031] * _kk[560] + _kk[1917]
+        + _kk[1969] - _kk[2004] * _kk[2037] + _kk[1966] * _kk[295]
+        - _kk[2006] * _kk[2041] + _kk[664] * _kk[2032] + _kk[242] * _kk[2034]
+        + _kk[2036] * _kk[213];
+    _kk[2043] = _kk[2019] - _kk[2015] * _kk[2042] + _kk[1967] * _kk[96]
+        + _kk[1966] * _kk[278] - _kk[2037] * _kk[1984] + _kk[99] * _kk[1720] + _kk[2033]
+        + _kk[654] * _kk[2032] - _kk[2016] * _kk[2041] + _kk[586] * _kk[2031] + _kk[2035]
+        + _kk[107] * _kk[1976];
+    _kk[2044] = _kk[1977] + _kk[584] * _kk[561] + _kk[292] * _kk[274] + _kk[1978]
+        + _kk[652] * _kk[663] + _kk[1985];
+    _kk[2045] = _kk[1983] * _kk[2044];
+    _kk[2046] = _kk[1997] + _kk[1998] + _kk[584] * _kk[562] + _kk[2000]
+        - _kk[2045] * _kk[1986] + _kk[652] * _kk[662] + _kk[274] * _kk[294];
+    _kk[2047] = _kk[2046] * _kk[2001];
+    _kk[2048] = _kk[1988] + _kk[1989] - _kk[2046] * _kk[2006] + _kk[584] * _kk[560]
+        + _kk[1990] - _kk[2045] * _kk[2003] + _kk[664] * _kk[652] + _kk[274] * _kk[295];
+    _kk[2049] = _kk[2011] * _kk[2048];
+    _kk[2050] = _kk[1977] + _kk[654] * _kk[652] + _kk[586] * _kk[584]
+        - _kk[2015] * _kk[2048] + _kk[1978] + _kk[93] * _kk[99] + _kk[1985]
+        + _kk[274] * _kk[278] - _kk[2016] * _kk[2046] - _kk[1982] * _kk[2045]
+        + _kk[98] * _kk[96] + _kk[107] * _kk[106];
+    _kk[2051] = _kk[2050] * _kk[2017];
+    _kk[2052] = _kk[93] * _kk[1720] - _kk[2041] * _kk[2047] + _kk[2032] * _kk[652]
+        - _kk[2037] * _kk[2045] + _kk[106] * _kk[1976] - _kk[2042] * _kk[2049]
+        + _kk[2038] - _kk[2043] * _kk[2051] + _kk[98] * _kk[1967] + _kk[274] * _kk[1966]
+        + _kk[2039] + _kk[584] * _kk[2031] + _kk[2040];
+    _kk[2053] = -(_kk[2002] * _kk[2046]) + _kk[1988] + _kk[1989] + _kk[104] * _kk[98]
+        + _kk[585] * _kk[584] + _kk[653] * _kk[652] + _kk[1990] + _kk[274] * _kk[277]
+        - _kk[2048] * _kk[2013] - _kk[2051] * _kk[2014] + _kk[93] * _kk[51]
+        + _kk[106] * _kk[103] - _kk[2044] * _kk[1995];
+    _kk[2054] = 1.0
+        / (_kk[652] * _kk[652] + _kk[1997] - _kk[2049] * _kk[2048] + _kk[1998]
+            + _kk[93] * _kk[93] - _kk[2044] * _kk[2045] + _kk[2000] + _kk[584] * _kk[584]
+            + _kk[274] * _kk[274] + _kk[106] * _kk[106] - _kk[2050] * _kk[2051]
+            - _kk[2046] * _kk[2047] + _kk[98] * _kk[98]);
+    _kk[2055] = _kk[2053] * _kk[2054];
+    _kk[2056] = _kk[51] * _kk[1720] + _kk[1899] + _kk[1917] + _kk[1966] * _kk[277]
+        + _kk[104] * _kk[1967] + _kk[1969] + _kk[103] * _kk[1976] - _kk[2018] * _kk[2043]
+        - _kk[2042] * _kk[2013] - _kk[2002] * _kk[2041] - _kk[2052] * _kk[2055]
+        + _kk[585] * _kk[2031] - _kk[2037] * _kk[1995] + _kk[653] * _kk[2032];
+    _kk[2057] = 1.0
+        / (-(_kk[1995] * _kk[1994]) + _kk[653] * _kk[653] + _kk[2008] + _kk[2009]
+            - _kk[2002] * _kk[1996] + _kk[51] * _kk[51] + _kk[277] * _kk[277]
+            - _kk[2012] * _kk[2013] + _kk[103] * _kk[103] + _kk[2010]
+            - _kk[2018] * _kk[2014] + _kk[104] * _kk[104] + _kk[585] * _kk[585]
+            - _kk[2055] * _kk[2053]);
+    _kk[2058] = _kk[2056] * _kk[2057];
+    _kk[2059] = -(_kk[2058] * _kk[2055]) + _kk[2052] * _kk[2054];
+    _kk[2060] = -(_kk[2018] * _kk[2058]) + _kk[2043] * _kk[2017] - _kk[2059] * _kk[2051];
+    _kk[2061] = -(_kk[2059] * _kk[2049]) + _kk[2042] * _kk[2011] - _kk[2058] * _kk[2013]
+        - _kk[2015] * _kk[2060];
+    _kk[2062] = _kk[2001] * _kk[2041] - _kk[2006] * _kk[2061] - _kk[2016] * _kk[2060]
+        - _kk[2002] * _kk[2058] - _kk[2059] * _kk[2047];
+    _out[0] = ::libm::sqrt(_kk[2059] * _kk[2059] + _kk[2056] * _kk[2057] * _kk[2058])
+        / _kk[2060];
+    _out[1] = ::libm::sqrt(_kk[2061] * _kk[2061] + _kk[2062] * _kk[2062])
+        / (-(_kk[2058] * _kk[1995]) - _kk[1999] * _kk[2062] - _kk[2059] * _kk[2045]
+            + _kk[1983] * _kk[2037] - _kk[2004] * _kk[2061] - _kk[1984] * _kk[2060]);
     commit(_out, out, "friction_cone_ratios")
 }
 

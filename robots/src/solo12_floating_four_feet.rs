@@ -8,8 +8,8 @@
 //   residual_position: 168 adds, 252 muls, 0 divs, 12 sincos (432 total)
 //   residual_velocity: 908 adds, 940 muls, 4 divs, 12 sincos (1864 total)
 //   position_jacobian: 623 adds, 1072 muls, 0 divs, 12 sincos (1707 total)
-//   contact_forces (besides its u_dot call): 2863 adds, 2505 muls, 12 divs, 12 sincos (5392 total)
-//   friction_cone_ratios (besides its u_dot call): 2867 adds, 2514 muls, 16 divs, 12 sincos, 4 sqrt (5413 total)
+//   contact_forces: 6044 adds, 5389 muls, 22 divs, 12 sincos (11467 total)
+//   friction_cone_ratios: 6048 adds, 5398 muls, 26 divs, 12 sincos, 4 sqrt (11488 total)
 //   energy: 461 adds, 569 muls, 0 divs, 12 sincos (1042 total)
 
 /// Model name.
@@ -5519,7 +5519,22 @@ pub fn position_jacobian(
 /// its moment about the frame's origin (6); a loop closure's on its first frame (the second bears
 /// the opposite). From the generalized constraint forces
 /// `F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of
-/// [`u_dot`], which it calls.
+/// [`u_dot`].
+///
+/// First levels (1230 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `fx_FL_FOOT = (-1/[2110 ops]*(-[10814 ops] - [10303 ops] - [9988 ops] - [11308 ops] + [9724 ops] + [13 more terms, 124780 ops])*(-[1284 ops] + [148 ops] - [367 ops] + [10 ops] + [154 ops] + [13 more terms, 9535 ops]) - 1/[1504 ops]*([8 ops] + [181 ops] + [10 ops] + [180 ops] - [928 ops] + [8 more terms, 5986 ops])*([8663 ops] + [8531 ops] + [8574 ops] + [9724 ops] + [9204 ops] + [11 more terms, 109884 ops]) + 2*[3 ops]*[9203 ops] + ([9722 ops] - base_mz)*([54 ops] - [56 ops]) + (-[66 ops] + [66 ops])*(-tau_FL_KFE + [8529 ops]) + [15 more terms, 150438 ops])*1/(-[1728 ops]*[1952 ops]^2 + [98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [209 ops]*[212 ops]^2 + [15 more terms, 12853 ops])`
+/// - `fy_FL_FOOT = 1/(-[1459 ops] - [1993 ops] - [986 ops] + [98 ops] + [5 ops] + [14 more terms, 7955 ops])*(-[9958 ops]*[209 ops]*[212 ops] + [9689 ops]*[98 ops] + [102 ops]*[8573 ops] - [1113 ops]*[965 ops]*[10471 ops] - [10111 ops]*[436 ops]*[530 ops] + [14 more terms, 139544 ops]) - (4*[7 ops] + 2*[9 ops] - [1728 ops]*[1952 ops]*[1952 ops] + [106 ops]*[106 ops] - [2111 ops]*[2379 ops]*[2380 ops] + [14 more terms, 9115 ops])*1/(-[1459 ops] - [1993 ops] - [986 ops] + [98 ops] + [5 ops] + [14 more terms, 7955 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops])`
+/// - `fz_FL_FOOT = -1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [13 more terms, 8863 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*(-[1113 ops]*[1113 ops]*[965 ops] + [102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [13 more terms, 9535 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) + 1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [13 more terms, 8863 ops])*(-[1254 ops]*[10660 ops]*[1345 ops] - [10227 ops]*[656 ops]*[689 ops] - [9958 ops]*[211 ops]*[209 ops] - [1952 ops]*[1728 ops]*[11087 ops] + [98 ops]*[9723 ops] + [13 more terms, 124780 ops]) - 1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [13 more terms, 8863 ops])*([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [13 more terms, 11036 ops])`
+/// - `fx_FR_FOOT = -([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops])*([97 ops]*[98 ops] - [209 ops]*[212 ops]*[211 ops] + 4*[7 ops] + 2*[9 ops] - [656 ops]*[690 ops]*[689 ops] + [9 more terms, 7679 ops]) - (-[533 ops]*[436 ops]*[530 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [97 ops]*[98 ops] + [9 more terms, 7983 ops])*1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops])*(-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops]) + 1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops])*(-[1113 ops]*[965 ops]*[10471 ops] - [829 ops]*[957 ops]*[10333 ops] + 2*[9204 ops] - [1505 ops]*[1653 ops]*[10853 ops] - [343 ops]*[10020 ops]*[436 ops] + [12 more terms, 114284 ops]) - 1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops])*(-[438 ops]*[343 ops]*[436 ops] + [97 ops]*[97 ops] - [533 ops]*[535 ops]*[436 ops] + [5 ops]^2 + [98 ops]*[98 ops] + [9 more terms, 7580 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops])`
+/// - `fy_FR_FOOT = 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*([101 ops]*[8662 ops] + [106 ops]*[8530 ops] + [8573 ops]*[102 ops] + [97 ops]*[9723 ops] + [9203 ops]*[5 ops] + [11 more terms, 109884 ops]) - 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*(-[431 ops]*[343 ops]*[429 ops] + [97 ops]*[97 ops] - [209 ops]*[212 ops]*[211 ops] + 4*[4 ops] + [97 ops]*[97 ops] + [8 more terms, 5929 ops]) - 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*(-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops])*(4*[7 ops] - [436 ops]*[528 ops]*[530 ops] + 2*[9 ops] - [1436 ops]*[1254 ops]*[1345 ops] + 2*[9 ops] + [8 more terms, 4898 ops]) - 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*(4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] - [689 ops]*[690 ops]*[656 ops] + [8 more terms, 5986 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*(-[12098 ops]*[1728 ops]*[1952 ops] - [1952 ops]*[1728 ops]*[12106 ops] + [1728 ops]*[11087 ops] - [1728 ops]*[1952 ops]*[12045 ops]*[2803 ops])*(-[689 ops]*[656 ops]*[689 ops] + 4*[7 ops] + 2*[9 ops] + [102 ops]*[101 ops] - [1436 ops]*[1254 ops]*[1437 ops] + [11 more terms, 4666 ops])`
+/// - `fz_FR_FOOT = 1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*([106 ops]*[8530 ops] - [957 ops]*[829 ops]*[10333 ops] - [10111 ops]*[436 ops]*[528 ops] + [98 ops]*[9723 ops] - [10227 ops]*[656 ops]*[689 ops] + [10 more terms, 94591 ops]) - 1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*(-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops])*(-[957 ops]*[829 ops]*[957 ops] + 4*[4 ops] - [343 ops]*[424 ops]*[426 ops] + [97 ops]*[97 ops] - [1113 ops]*[1113 ops]*[965 ops] + [7 more terms, 2365 ops]) - ([97 ops]*[98 ops] + 4*[7 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [1113 ops]*[1113 ops]*[965 ops] + [7 more terms, 3899 ops])*1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops]) - ([1505 ops]*[10853 ops] - [1505 ops]*[12098 ops]*[1700 ops] - [1505 ops]*[12106 ops]*[1700 ops] - [1505 ops]*[12045 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[12117 ops]*[1653 ops])*(4*[7 ops] + [102 ops]*[102 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [106 ops]*[106 ops] + [10 more terms, 5234 ops])*1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops]) - 1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*(2*[9 ops] + 2*[9 ops] - [438 ops]*[343 ops]*[424 ops] + 4*[7 ops] + [98 ops]*[97 ops] + [7 more terms, 4837 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - 1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*(-[12098 ops]*[1728 ops]*[1952 ops] - [1952 ops]*[1728 ops]*[12106 ops] + [1728 ops]*[11087 ops] - [1728 ops]*[1952 ops]*[12045 ops]*[2803 ops])*(-[957 ops]*[829 ops]*[957 ops] + [101 ops]*[102 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [1113 ops]*[1113 ops]*[965 ops] + [10 more terms, 3029 ops])`
+/// - `fx_HL_FOOT = -(-[209 ops]*[211 ops]*[209 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [436 ops]*[533 ops]*[528 ops] + 2*[9 ops] + [6 more terms, 2975 ops])*([1254 ops]*[10660 ops] - [1254 ops]*[12106 ops]*[1345 ops] - [1346 ops]*[1254 ops]*[12098 ops] - [12131 ops]*[1436 ops]*[1254 ops] - [1254 ops]*[12045 ops]*[1346 ops]*[2803 ops] - [1254 ops]*[12117 ops]*[1437 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops])*(2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [436 ops]*[343 ops]*[426 ops] + [6 more terms, 3082 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - ([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*(-[431 ops]*[436 ops]*[343 ops] + 4*[7 ops] + 2*[9 ops] - [779 ops]*[656 ops]*[690 ops] + [98 ops]*[97 ops] + [6 more terms, 2555 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[12098 ops]*[1728 ops]*[1952 ops] - [1952 ops]*[1728 ops]*[12106 ops] + [1728 ops]*[11087 ops] - [1728 ops]*[1952 ops]*[12045 ops]*[2803 ops])*(-[829 ops]*[908 ops]*[957 ops] + [97 ops]*[97 ops] - [779 ops]*[656 ops]*[689 ops] - [436 ops]*[343 ops]*[436 ops] + [5 ops]^2 + [6 more terms, 1449 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - ([1505 ops]*[10853 ops] - [1505 ops]*[12098 ops]*[1700 ops] - [1505 ops]*[12106 ops]*[1700 ops] - [1505 ops]*[12045 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[12117 ops]*[1653 ops])*([97 ops]*[97 ops] - [829 ops]*[908 ops]*[957 ops] + 4*[7 ops] + 2*[9 ops] - [436 ops]*[528 ops]*[533 ops] + [6 more terms, 2296 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) + [2 more terms, 22600 ops]`
+/// - `fy_HL_FOOT = -1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [209 ops]*[211 ops]*[211 ops] + [97 ops]*[97 ops] + [8 more terms, 2655 ops])*(-[1113 ops]*[12148 ops]*[965 ops] - [12106 ops]*[1113 ops]*[965 ops] - [12098 ops]*[1113 ops]*[965 ops] - [12117 ops]*[1113 ops]*[965 ops] - [12131 ops]*[1113 ops]*[965 ops] + [2 more terms, 22600 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*(-[209 ops]*[211 ops]*[212 ops] - [528 ops]*[535 ops]*[436 ops] + 4*[7 ops] + 2*[9 ops] - [438 ops]*[429 ops]*[343 ops] + [5 more terms, 1496 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([1505 ops]*[10853 ops] - [1505 ops]*[12098 ops]*[1700 ops] - [1505 ops]*[12106 ops]*[1700 ops] - [1505 ops]*[12045 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[12117 ops]*[1653 ops])*(-[209 ops]*[211 ops]*[211 ops] + 4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [5 more terms, 2353 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*(-[209 ops]*[212 ops]*[211 ops] + 4*[4 ops] - [528 ops]*[436 ops]*[530 ops] + [98 ops]*[98 ops] + 4*[4 ops] + [5 more terms, 1851 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [5 more terms, 2364 ops])*(-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops]) + [3 more terms, 34633 ops]`
+/// - `fz_HL_FOOT = -(-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(4*[4 ops] - [211 ops]*[209 ops]*[209 ops] + 4*[4 ops] + [97 ops]*[97 ops] + [98 ops]*[98 ops] + [4 more terms, 1411 ops]) - (2*[9 ops] - [528 ops]*[535 ops]*[436 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops] + [4 more terms, 1163 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) + (-[9958 ops]*[209 ops]*[209 ops] - [528 ops]*[10111 ops]*[436 ops] + [98 ops]*[9723 ops] + [8573 ops]*[102 ops] + [9527 ops]*[97 ops] + [7 more terms, 64433 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops]) - 1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[829 ops]*[908 ops]*[12168 ops] - [829 ops]*[12045 ops]*[957 ops]*[2803 ops] - [829 ops]*[12131 ops]*[957 ops] - [829 ops]*[12098 ops]*[957 ops] - [829 ops]*[957 ops]*[12106 ops] + [3 more terms, 34633 ops])*(-[209 ops]*[209 ops]*[211 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [528 ops]*[528 ops]*[436 ops] + [7 more terms, 1263 ops]) - (-[12098 ops]*[1728 ops]*[1952 ops] - [1952 ops]*[1728 ops]*[12106 ops] + [1728 ops]*[11087 ops] - [1728 ops]*[1952 ops]*[12045 ops]*[2803 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(2*[9 ops] - [533 ops]*[528 ops]*[436 ops] + 2*[9 ops] - [343 ops]*[424 ops]*[436 ops] + 4*[7 ops] + [4 more terms, 953 ops]) + [4 more terms, 48557 ops]`
+/// - `fx_HR_FOOT = -([1254 ops]*[10660 ops] - [1254 ops]*[12106 ops]*[1345 ops] - [1346 ops]*[1254 ops]*[12098 ops] - [12131 ops]*[1436 ops]*[1254 ops] - [1254 ops]*[12045 ops]*[1346 ops]*[2803 ops] - [1254 ops]*[12117 ops]*[1437 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(-[209 ops]*[301 ops]*[209 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [343 ops]*[424 ops]*[387 ops] + [3 more terms, 373 ops]) - (4*[7 ops] + 2*[9 ops] - [429 ops]*[343 ops]*[387 ops] - [209 ops]*[211 ops]*[301 ops] + 2*[9 ops] + [3 more terms, 545 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(-[829 ops]*[908 ops]*[12168 ops] - [829 ops]*[12045 ops]*[957 ops]*[2803 ops] - [829 ops]*[12131 ops]*[957 ops] - [829 ops]*[12098 ops]*[957 ops] - [829 ops]*[957 ops]*[12106 ops] + [3 more terms, 34633 ops]) - ([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops]) - ([1505 ops]*[10853 ops] - [1505 ops]*[12098 ops]*[1700 ops] - [1505 ops]*[12106 ops]*[1700 ops] - [1505 ops]*[12045 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[12117 ops]*[1653 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([98 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [3 more terms, 1121 ops]) - (-[1113 ops]*[12148 ops]*[965 ops] - [12106 ops]*[1113 ops]*[965 ops] - [12098 ops]*[1113 ops]*[965 ops] - [12117 ops]*[1113 ops]*[965 ops] - [12131 ops]*[1113 ops]*[965 ops] + [2 more terms, 22600 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([97 ops]*[97 ops] + [5 ops]^2 + 4*[4 ops] - [209 ops]*[211 ops]*[301 ops] + [98 ops]*[98 ops] + [3 more terms, 698 ops]) + [5 more terms, 58685 ops]`
+/// - `fy_HR_FOOT = -1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([97 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 427 ops])*(-[12106 ops]*[656 ops]*[689 ops] - [690 ops]*[656 ops]*[12045 ops]*[2803 ops] + [10227 ops]*[656 ops] - [656 ops]*[12191 ops]*[778 ops] - [12117 ops]*[656 ops]*[689 ops] + [4 more terms, 48557 ops]) - (4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - ([1505 ops]*[10853 ops] - [1505 ops]*[12098 ops]*[1700 ops] - [1505 ops]*[12106 ops]*[1700 ops] - [1505 ops]*[12045 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[12117 ops]*[1653 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(4*[4 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [5 ops]^2 + [2 more terms, 593 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[209 ops]*[300 ops]*[209 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 193 ops])*([1254 ops]*[10660 ops] - [1254 ops]*[12106 ops]*[1345 ops] - [1346 ops]*[1254 ops]*[12098 ops] - [12131 ops]*[1436 ops]*[1254 ops] - [1254 ops]*[12045 ops]*[1346 ops]*[2803 ops] - [1254 ops]*[12117 ops]*[1437 ops]) + [6 more terms, 70888 ops]`
+/// - `fz_HR_FOOT = -1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops])*(-[829 ops]*[908 ops]*[12168 ops] - [829 ops]*[12045 ops]*[957 ops]*[2803 ops] - [829 ops]*[12131 ops]*[957 ops] - [829 ops]*[12098 ops]*[957 ops] - [829 ops]*[957 ops]*[12106 ops] + [3 more terms, 34633 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[12098 ops]*[1728 ops]*[1952 ops] - [1952 ops]*[1728 ops]*[12106 ops] + [1728 ops]*[11087 ops] - [1728 ops]*[1952 ops]*[12045 ops]*[2803 ops])*([98 ops]*[97 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 4*[7 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[1113 ops]*[12148 ops]*[965 ops] - [12106 ops]*[1113 ops]*[965 ops] - [12098 ops]*[1113 ops]*[965 ops] - [12117 ops]*[1113 ops]*[965 ops] - [12131 ops]*[1113 ops]*[965 ops] + [2 more terms, 22600 ops])*([97 ops]*[97 ops] + 2*[9 ops] + 2*[9 ops] + 4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops]) - (-[12148 ops]*[436 ops]*[528 ops] - [528 ops]*[436 ops]*[12191 ops] - [12098 ops]*[436 ops]*[530 ops] - [12131 ops]*[436 ops]*[528 ops] - [12168 ops]*[436 ops]*[533 ops] + [5 more terms, 58685 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops]) + [7 more terms, 82976 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -5529,8 +5544,8 @@ pub fn position_jacobian(
 /// - `w`: inputs, in the order of [`INPUTS`]
 ///
 /// # Errors
-/// As [`u_dot`], whose `u'` it is computed from ([`EvalError::Singular`] at a toggle position of
-/// the contact set's dependent speeds); [`EvalError::NonFinite`] when an output is NaN or infinite.
+/// [`EvalError::NonFinite`] when an output is NaN or infinite: at a toggle position of the
+/// contact set's dependent speeds, where `u'` is singular too.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn contact_forces(
@@ -5542,11 +5557,6 @@ pub fn contact_forces(
     out: &mut [f64; N_CONTACT_FORCES],
 ) -> Result<(), EvalError> {
     let mut _out = [0.0; N_CONTACT_FORCES];
-    let u_dot = &{
-        let mut accelerations = [0.0; NU];
-        self::u_dot(t, q, u, p, w, &mut accelerations)?;
-        accelerations
-    };
     let base_x = q[0];
     let base_y = q[1];
     let base_z = q[2];
@@ -5584,24 +5594,6 @@ pub fn contact_forces(
     let u_HR_HAA = u[15];
     let u_HR_HFE = u[16];
     let u_HR_KFE = u[17];
-    let base_vx_dot = u_dot[0];
-    let base_vy_dot = u_dot[1];
-    let base_vz_dot = u_dot[2];
-    let base_wx_dot = u_dot[3];
-    let base_wy_dot = u_dot[4];
-    let base_wz_dot = u_dot[5];
-    let u_FL_KFE_dot = u_dot[6];
-    let u_FL_HFE_dot = u_dot[7];
-    let u_FL_HAA_dot = u_dot[8];
-    let u_FR_KFE_dot = u_dot[9];
-    let u_FR_HFE_dot = u_dot[10];
-    let u_FR_HAA_dot = u_dot[11];
-    let u_HL_KFE_dot = u_dot[12];
-    let u_HL_HFE_dot = u_dot[13];
-    let u_HL_HAA_dot = u_dot[14];
-    let u_HR_HAA_dot = u_dot[15];
-    let u_HR_HFE_dot = u_dot[16];
-    let u_HR_KFE_dot = u_dot[17];
     let base_fx = w[0];
     let base_fy = w[1];
     let base_fz = w[2];
@@ -5620,1519 +5612,3690 @@ pub fn contact_forces(
     let tau_HR_HAA = w[15];
     let tau_HR_HFE = w[16];
     let tau_HR_KFE = w[17];
-    let _k0 = base_qx * base_qy;
-    let _k1 = base_qz * base_qw;
-    let _k2 = _k0 + _k1;
-    let _k3 = -(0.3892 * _k2);
-    let (_k4, _k5) = ::libm::sincos(HL_HFE);
-    let _k6 = base_qy * base_qz;
-    let _k7 = base_qx * base_qw;
-    let _k8 = _k6 - _k7;
-    let (_k9, _k10) = ::libm::sincos(HL_HAA);
-    let _k11 = base_qz * base_qz;
-    let _k12 = base_qx * base_qx;
-    let _k13 = 1.0 - 2.0 * (_k11 + _k12);
-    let _k14 = 2.0 * _k8 * _k10 - _k13 * _k9;
-    let (_k15, _k16) = ::libm::sincos(HL_KFE);
-    let _k17 = _k5 * _k14 + 2.0 * _k2 * _k4;
-    let _k18 = -(0.16 * ((2.0 * _k5 * _k2 - _k14 * _k4) * _k15 + _k17 * _k16));
-    let _k19 = 0.0875 * _k13;
-    let _k20 = 2.0 * _k8 * _k9 + _k13 * _k10;
-    let _k21 = 0.03745 * _k20;
-    let _k22 = 0.008 * _k20;
-    let _k23 = 0.014 * _k20;
-    let _k24 = -base_y;
-    let _k25 = -(0.16 * _k17);
-    let _k26 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 + _k24 + _k25;
-    let _k27 = base_qy * base_qw;
-    let _k28 = base_qx * base_qz;
-    let _k29 = -_k27 + _k28;
-    let _k30 = base_qy * base_qy;
-    let _k31 = 1.0 - 2.0 * (_k12 + _k30);
-    let _k32 = _k6 + _k7;
-    let _k33 = _k9 * _k31 + 2.0 * _k32 * _k10;
-    let _k34 = 0.008 * _k33;
-    let _k35 = -(0.3892 * _k29);
-    let _k36 = 0.175 * _k32;
-    let _k37 = -base_z;
-    let _k38 = _k10 * _k31 - 2.0 * _k32 * _k9;
-    let _k39 = _k5 * _k38 + 2.0 * _k29 * _k4;
-    let _k40 = -(0.16 * ((-(_k38 * _k4) + 2.0 * _k5 * _k29) * _k15 + _k16 * _k39));
-    let _k41 = 0.014 * _k33;
-    let _k42 = 0.03745 * _k33;
-    let _k43 = -(0.16 * _k39);
-    let _k44 = base_z + _k34 + _k35 + _k36 + _k37 + _k40 + _k41 + _k42 + _k43;
-    let _k45 = -(2.0 * _k26 * _k29) + 2.0 * _k44 * _k2;
-    let _k46 = 1.0 - 2.0 * (_k11 + _k30);
-    let _k47 = _k0 - _k1;
-    let _k48 = _k27 + _k28;
-    let _k49 = -(2.0 * _k47 * _k9) + 2.0 * _k48 * _k10;
-    let _k50 = _k5 * _k49 + _k46 * _k4;
-    let _k51 = -(0.16 * _k50);
-    let _k52 = 0.175 * _k47;
-    let _k53 = 2.0 * _k48 * _k9 + 2.0 * _k47 * _k10;
-    let _k54 = 0.008 * _k53;
-    let _k55 = 0.03745 * _k53;
-    let _k56 = 0.014 * _k53;
-    let _k57 = -(0.1946 * _k46);
-    let _k58 = -base_x;
-    let _k59 = -(0.16 * ((_k5 * _k46 - _k4 * _k49) * _k15 + _k50 * _k16));
-    let _k60 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57 + _k58 + _k59;
-    let _k61 = -(_k44 * _k46) + 2.0 * _k29 * _k60;
-    let _k62 = 4.0 * _k8 * _k48;
-    let _k63 = 2.0 * _k46 * _k2;
-    let (_k64, _k65) = ::libm::sincos(HR_HAA);
-    let _k66 = 2.0 * _k48 * _k64 + 2.0 * _k47 * _k65;
-    let _k67 = -(0.014 * _k66);
-    let _k68 = -(2.0 * _k47 * _k64) + 2.0 * _k48 * _k65;
-    let (_k69, _k70) = ::libm::sincos(HR_HFE);
-    let _k71 = _k68 * _k70 + _k69 * _k46;
-    let _k72 = -(0.16 * _k71);
-    let _k73 = -(0.008 * _k66);
-    let _k74 = -(0.03745 * _k66);
-    let (_k75, _k76) = ::libm::sincos(HR_KFE);
-    let _k77 = -(0.16 * (_k75 * (-(_k68 * _k69) + _k70 * _k46) + _k76 * _k71));
-    let _k78 = -(0.175 * _k47);
-    let _k79 = base_x + _k67 + _k57 + _k72 + _k73 + _k74 + _k58 + _k77 + _k78;
-    let _k80 = _k13 * _k65 + 2.0 * _k8 * _k64;
-    let _k81 = -(0.014 * _k80);
-    let _k82 = -(_k13 * _k64) + 2.0 * _k8 * _k65;
-    let _k83 = _k70 * _k82 + 2.0 * _k69 * _k2;
-    let _k84 = -(0.16 * (_k75 * (2.0 * _k70 * _k2 - _k69 * _k82) + _k76 * _k83));
-    let _k85 = -(0.008 * _k80);
-    let _k86 = -(0.0875 * _k13);
-    let _k87 = -(0.03745 * _k80);
-    let _k88 = -(0.16 * _k83);
-    let _k89 = base_y + _k3 + _k81 + _k84 + _k85 + _k24 + _k86 + _k87 + _k88;
-    let _k90 = -(2.0 * _k79 * _k2) + _k89 * _k46;
-    let _k91 = 4.0 * _k32 * _k32;
-    let _k92 = base_y - (base_y + _k3 + _k81 + _k86) + _k3 + _k81 + _k84 + _k85 + _k86
-        + _k87 + _k88;
-    let _k93 = base_x + _k67 + _k57 + _k72 - (base_x + _k67 + _k57 + _k78) + _k73 + _k74
-        + _k77 + _k78;
-    let _k94 = _k92 * _k66 - _k93 * _k80;
-    let _k95 = base_y - (base_y + _k3 + _k81 + _k86 + _k87 + _k88) + _k3 + _k81 + _k84
-        + _k85 + _k86 + _k87 + _k88;
-    let _k96 = base_x - (base_x + _k67 + _k57 + _k72 + _k74 + _k78) + _k67 + _k57 + _k72
-        + _k73 + _k74 + _k77 + _k78;
-    let _k97 = _k95 * _k66 - _k80 * _k96;
-    let _k98 = 4.0 * _k29 * _k29;
-    let _k99 = 2.0 * _k89 * _k47 - _k13 * _k79;
-    let _k100 = base_y - (base_y + _k3 + _k86) + _k3 + _k81 + _k84 + _k85 + _k86 + _k87
-        + _k88;
-    let _k101 = base_x + _k67 + _k57 + _k72 - (base_x + _k57 + _k78) + _k73 + _k74 + _k77
-        + _k78;
-    let _k102 = _k100 * _k46 - 2.0 * _k101 * _k2;
-    let _k103 = 2.0 * _k89 * _k48 - 2.0 * _k8 * _k79;
-    let _k104 = _k31 * _k31;
-    let _k105 = 1.0
-        / (_k90 * _k90 + _k91 + _k94 * _k94 + _k97 * _k97 + _k98 + _k99 * _k99
-            + _k102 * _k102 + _k103 * _k103 + _k104);
-    let _k106 = _k44 * _k13 - 2.0 * _k32 * _k26;
-    let _k107 = 2.0 * _k46 * _k29;
-    let _k108 = 2.0 * _k48 * _k31;
-    let _k109 = 4.0 * _k32 * _k47;
-    let _k110 = 2.0 * _k44 * _k8 - _k26 * _k31;
-    let _k111 = _k106 * _k99 + _k107 + _k108 + _k109 + _k45 * _k90 + _k103 * _k110;
-    let _k112 = _k105 * _k111;
-    let _k113 = 4.0 * _k2 * _k29;
-    let _k114 = 2.0 * _k8 * _k31;
-    let _k115 = 2.0 * _k32 * _k13;
-    let _k116 = -(2.0 * _k44 * _k48) + _k31 * _k60;
-    let _k117 = -(2.0 * _k44 * _k47) + 2.0 * _k32 * _k60;
-    let _k118 = _k113 + _k114 + _k115 + _k103 * _k116 + _k117 * _k99 + _k61 * _k90;
-    let _k119 = 4.0 * _k8 * _k8;
-    let _k120 = 4.0 * _k2 * _k2;
-    let _k121 = 2.0 * _k32 * _k65 + _k64 * _k31;
-    let _k122 = -(0.03745 * _k121);
-    let _k123 = -(0.175 * _k32);
-    let _k124 = _k65 * _k31 - 2.0 * _k32 * _k64;
-    let _k125 = _k70 * _k124 + 2.0 * _k69 * _k29;
-    let _k126 = -(0.16 * _k125);
-    let _k127 = -(0.014 * _k121);
-    let _k128 = -(0.008 * _k121);
-    let _k129 = -(0.16 * (_k75 * (-(_k69 * _k124) + 2.0 * _k70 * _k29) + _k76 * _k125));
-    let _k130 = base_z + _k35 + _k122 + _k123 + _k37 + _k126 + _k127 + _k128 + _k129;
-    let _k131 = -(2.0 * _k48 * _k130) + _k79 * _k31;
-    let _k132 = base_z + _k35 + _k122 + _k123
-        - (base_z + _k35 + _k122 + _k123 + _k126 + _k127) + _k126 + _k127 + _k128
-        + _k129;
-    let _k133 = -(_k132 * _k66) + _k96 * _k121;
-    let _k134 = -(2.0 * _k47 * _k130) + 2.0 * _k32 * _k79;
-    let _k135 = base_z + _k35 + _k122 + _k123 - (base_z + _k35 + _k123) + _k126 + _k127
-        + _k128 + _k129;
-    let _k136 = 2.0 * _k101 * _k29 - _k135 * _k46;
-    let _k137 = -(_k46 * _k130) + 2.0 * _k79 * _k29;
-    let _k138 = base_z + _k35 + _k122 + _k123 + _k126 + _k127 + _k128
-        - (base_z + _k35 + _k123 + _k127) + _k129;
-    let _k139 = -(_k66 * _k138) + _k93 * _k121;
-    let _k140 = _k133 * _k97 + _k113 + _k99 * _k134 + _k114 + _k136 * _k102
-        + _k137 * _k90 + _k115 + _k94 * _k139 + _k103 * _k131;
-    let _k141 = _k105 * _k140;
-    let _k142 = _k13 * _k13;
-    let _k143 = 1.0
-        / (_k119 + _k120 + _k131 * _k131 - _k141 * _k140 + _k142 + _k134 * _k134
-            + _k139 * _k139 + _k136 * _k136 + _k137 * _k137 + _k133 * _k133);
-    let _k144 = 2.0 * _k13 * _k47;
-    let _k145 = _k62 + _k63 + _k110 * _k131 + _k144 + _k45 * _k137 + _k106 * _k134
-        - _k141 * _k111;
-    let _k146 = _k143 * _k145;
-    let _k147 = _k119 + _k120 + _k142 + _k131 * _k116 + _k117 * _k134 + _k61 * _k137
-        - _k141 * _k118;
-    let _k148 = _k26 * _k46 - 2.0 * _k2 * _k60;
-    let _k149 = -(_k13 * _k60) + 2.0 * _k26 * _k47;
-    let _k150 = 2.0 * _k26 * _k48 - 2.0 * _k8 * _k60;
-    let _k151 = _k148 * _k90 + _k91 + _k149 * _k99 + _k98 + _k103 * _k150 + _k104;
-    let _k152 = _k105 * _k151;
-    let _k153 = base_z + _k34 + _k35 + _k36 + _k40 + _k41
-        - (base_z + _k35 + _k36 + _k41 + _k42 + _k43) + _k42 + _k43;
-    let _k154 = base_x + _k51 + _k52 + _k54 + _k55
-        - (base_x + _k51 + _k52 + _k55 + _k56 + _k57) + _k56 + _k57 + _k59;
-    let _k155 = -(_k153 * _k53) + _k154 * _k33;
-    let _k156 = base_y + _k3 + _k18 - (base_y + _k3 + _k19 + _k21 + _k23 + _k25) + _k19
-        + _k21 + _k22 + _k23 + _k25;
-    let _k157 = -(_k20 * _k154) + _k53 * _k156;
-    let _k158 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 + _k25
-        - (base_y + _k3 + _k19 + _k23);
-    let _k159 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57
-        - (base_x + _k52 + _k56 + _k57) + _k59;
-    let _k160 = _k53 * _k158 - _k20 * _k159;
-    let _k161 = base_z + _k34 + _k35 + _k36 + _k40 + _k41 - (base_z + _k35 + _k36 + _k41)
-        + _k42 + _k43;
-    let _k162 = _k159 * _k33 - _k53 * _k161;
-    let _k163 = _k148 * _k137 + _k113 + _k150 * _k131 - _k152 * _k140 + _k114
-        + _k149 * _k134 + _k115;
-    let _k164 = _k163 * _k143;
-    let _k165 = _k80 * _k138 - _k92 * _k121;
-    let _k166 = -(_k89 * _k31) + 2.0 * _k8 * _k130;
-    let _k167 = -(2.0 * _k32 * _k89) + _k13 * _k130;
-    let _k168 = _k80 * _k132 - _k95 * _k121;
-    let _k169 = -(2.0 * _k89 * _k29) + 2.0 * _k2 * _k130;
-    let _k170 = 2.0 * _k135 * _k2 - 2.0 * _k100 * _k29;
-    let _k171 = _k165 * _k94 + _k107 + _k108 + _k169 * _k90 + _k170 * _k102
-        + _k97 * _k168 + _k109 + _k103 * _k166 + _k167 * _k99;
-    let _k172 = _k105 * _k171;
-    let _k173 = _k62 + _k63 + _k165 * _k139 + _k131 * _k166 + _k144 + _k167 * _k134
-        + _k133 * _k168 - _k172 * _k140 + _k169 * _k137 + _k170 * _k136;
-    let _k174 = _k173 * _k143;
-    let _k175 = _k62 + _k63 + _k144 - _k147 * _k174 + _k116 * _k166 + _k169 * _k61
-        + _k117 * _k167 - _k172 * _k118;
-    let _k176 = _k46 * _k46;
-    let _k177 = 4.0 * _k47 * _k47;
-    let _k178 = 4.0 * _k48 * _k48;
-    let _k179 = 1.0
-        / (_k170 * _k170 + _k168 * _k168 - _k173 * _k174 + _k176 + _k167 * _k167
-            + _k166 * _k166 + _k177 + _k165 * _k165 + _k178 - _k172 * _k171
-            + _k169 * _k169);
-    let _k180 = _k107 - _k163 * _k174 + _k108 + _k149 * _k167 + _k169 * _k148 + _k109
-        + _k150 * _k166 - _k172 * _k151;
-    let _k181 = _k179 * _k180;
-    let _k182 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57 - (base_x + _k52 + _k57)
-        + _k59;
-    let _k183 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 - (base_y + _k3 + _k19)
-        + _k25;
-    let _k184 = -(2.0 * _k182 * _k2) + _k183 * _k46;
-    let _k185 = base_z - (base_z + _k35 + _k36) + _k34 + _k35 + _k36 + _k40 + _k41 + _k42
-        + _k43;
-    let _k186 = 2.0 * _k182 * _k29 - _k46 * _k185;
-    let _k187 = _k113 - _k152 * _k118 + _k149 * _k117 + _k114 + _k155 * _k157
-        + _k150 * _k116 + _k115 + _k160 * _k162 - _k147 * _k164 - _k175 * _k181
-        + _k184 * _k186 + _k61 * _k148;
-    let _k188 = 1.0
-        / (_k149 * _k149 + _k157 * _k157 + _k91 + _k148 * _k148 - _k163 * _k164
-            + _k150 * _k150 - _k181 * _k180 + _k98 - _k152 * _k151 + _k184 * _k184
-            + _k160 * _k160 + _k104);
-    let _k189 = _k20 * _k161 - _k158 * _k33;
-    let _k190 = _k106 * _k167 + _k176 + _k177 - _k174 * _k145 - _k172 * _k111
-        + _k45 * _k169 + _k178 + _k110 * _k166;
-    let _k191 = _k190 * _k179;
-    let _k192 = _k153 * _k20 - _k156 * _k33;
-    let _k193 = 2.0 * _k2 * _k185 - 2.0 * _k183 * _k29;
-    let _k194 = _k160 * _k189 + _k107 - _k191 * _k180 + _k106 * _k149 - _k152 * _k111
-        + _k108 - _k164 * _k145 + _k157 * _k192 + _k184 * _k193 + _k45 * _k148 + _k109
-        + _k150 * _k110;
-    let _k195 = _k188 * _k194;
-    let _k196 = _k45 * _k61 + _k62 + _k63 - _k112 * _k118 - _k146 * _k147 + _k110 * _k116
-        - _k187 * _k195 + _k162 * _k189 + _k186 * _k193 + _k155 * _k192 + _k144
-        + _k106 * _k117 - _k175 * _k191;
-    let _k197 = _k105 * _k118;
-    let _k198 = _k188 * _k187;
-    let _k199 = _k147 * _k143;
-    let _k200 = _k175 * _k179;
-    let _k201 = 1.0
-        / (-(_k197 * _k118) - _k187 * _k198 + _k117 * _k117 + _k119 + _k186 * _k186
-            - _k147 * _k199 + _k116 * _k116 + _k120 - _k175 * _k200 + _k155 * _k155
-            + _k142 + _k162 * _k162 + _k61 * _k61);
-    let _k202 = _k196 * _k201;
-    let _k203 = 1.0
-        / (-(_k196 * _k202) + _k110 * _k110 + _k45 * _k45 + _k192 * _k192 + _k189 * _k189
-            - _k146 * _k145 + _k176 + _k177 - _k194 * _k195 - _k190 * _k191
-            + _k193 * _k193 + _k106 * _k106 + _k178 - _k112 * _k111);
-    let (_k204, _k205) = ::libm::sincos(FL_KFE);
-    let (_k206, _k207) = ::libm::sincos(FL_HFE);
-    let (_k208, _k209) = ::libm::sincos(FL_HAA);
-    let _k210 = -(2.0 * _k32 * _k208) + _k209 * _k31;
-    let _k211 = 2.0 * _k206 * _k29 + _k210 * _k207;
-    let _k212 = -(0.16 * (_k204 * (2.0 * _k207 * _k29 - _k206 * _k210) + _k211 * _k205));
-    let _k213 = 2.0 * _k32 * _k209 + _k208 * _k31;
-    let _k214 = 0.008 * _k213;
-    let _k215 = 0.014 * _k213;
-    let _k216 = 0.03745 * _k213;
-    let _k217 = -(0.16 * _k211);
-    let _k218 = 0.3892 * _k29;
-    let _k219 = base_z + _k212 + _k36 + _k214 + _k37 + _k215 + _k216 + _k217 + _k218;
-    let _k220 = 0.3892 * _k2;
-    let _k221 = -(_k13 * _k208) + 2.0 * _k8 * _k209;
-    let _k222 = 2.0 * _k206 * _k2 + _k221 * _k207;
-    let _k223 = -(0.16 * _k222);
-    let _k224 = _k13 * _k209 + 2.0 * _k8 * _k208;
-    let _k225 = 0.03745 * _k224;
-    let _k226 = -(0.16
-        * (_k222 * _k205 + (-(_k206 * _k221) + 2.0 * _k207 * _k2) * _k204));
-    let _k227 = 0.008 * _k224;
-    let _k228 = 0.014 * _k224;
-    let _k229 = base_y + _k220 + _k19 + _k223 + _k225 + _k24 + _k226 + _k227 + _k228;
-    let _k230 = _k13 * _k219 - 2.0 * _k32 * _k229;
-    let _k231 = 2.0 * _k8 * _k219 - _k229 * _k31;
-    let _k232 = 2.0 * _k2 * _k219 - 2.0 * _k229 * _k29;
-    let _k233 = _k107 + _k108 + _k230 * _k99 + _k103 * _k231 + _k109 + _k232 * _k90;
-    let _k234 = _k105 * _k233;
-    let _k235 = _k62 + _k63 + _k230 * _k134 + _k144 - _k234 * _k140 + _k131 * _k231
-        + _k232 * _k137;
-    let _k236 = -(_k234 * _k171) + _k176 + _k230 * _k167 + _k177 - _k235 * _k174
-        + _k166 * _k231 + _k178 + _k232 * _k169;
-    let _k237 = _k179 * _k236;
-    let _k238 = -(_k180 * _k237) + _k107 + _k108 + _k232 * _k148 + _k230 * _k149 + _k109
-        - _k151 * _k234 - _k235 * _k164 + _k150 * _k231;
-    let _k239 = _k188 * _k238;
-    let _k240 = _k235 * _k143;
-    let _k241 = -(_k175 * _k237) + _k62 + _k63 - _k239 * _k187 + _k144 + _k230 * _k117
-        - _k240 * _k147 - _k118 * _k234 + _k232 * _k61 + _k116 * _k231;
-    let _k242 = -(_k241 * _k202) - _k234 * _k111 + _k176 + _k177 + _k230 * _k106
-        + _k110 * _k231 + _k178 - _k240 * _k145 - _k190 * _k237 + _k232 * _k45
-        - _k238 * _k195;
-    let _k243 = _k203 * _k242;
-    let (_k244, _k245) = ::libm::sincos(FR_HFE);
-    let (_k246, _k247) = ::libm::sincos(FR_HAA);
-    let _k248 = _k247 * _k31 - 2.0 * _k32 * _k246;
-    let _k249 = 2.0 * _k244 * _k29 + _k245 * _k248;
-    let _k250 = -(0.16 * _k249);
-    let _k251 = 2.0 * _k32 * _k247 + _k246 * _k31;
-    let _k252 = -(0.008 * _k251);
-    let (_k253, _k254) = ::libm::sincos(FR_KFE);
-    let _k255 = -(0.16 * (_k249 * _k254 + (2.0 * _k245 * _k29 - _k244 * _k248) * _k253));
-    let _k256 = -(0.014 * _k251);
-    let _k257 = -(0.03745 * _k251);
-    let _k258 = base_z + _k250 + _k123 + _k252 + _k37 + _k255 + _k256 + _k257 + _k218;
-    let _k259 = 2.0 * _k8 * _k246 + _k247 * _k13;
-    let _k260 = -(0.03745 * _k259);
-    let _k261 = -(0.014 * _k259);
-    let _k262 = -(_k13 * _k246) + 2.0 * _k247 * _k8;
-    let _k263 = _k262 * _k245 + 2.0 * _k244 * _k2;
-    let _k264 = -(0.16
-        * (_k263 * _k254 + (-(_k262 * _k244) + 2.0 * _k245 * _k2) * _k253));
-    let _k265 = -(0.16 * _k263);
-    let _k266 = -(0.008 * _k259);
-    let _k267 = base_y + _k260 + _k220 + _k261 + _k264 + _k265 + _k266 + _k24 + _k86;
-    let _k268 = 2.0 * _k258 * _k8 - _k267 * _k31;
-    let _k269 = _k258 * _k13 - 2.0 * _k32 * _k267;
-    let _k270 = -(2.0 * _k267 * _k29) + 2.0 * _k258 * _k2;
-    let _k271 = _k103 * _k268 + _k107 + _k108 + _k269 * _k99 + _k90 * _k270 + _k109;
-    let _k272 = _k105 * _k271;
-    let _k273 = _k62 + _k63 - _k272 * _k140 + _k144 + _k269 * _k134 + _k131 * _k268
-        + _k137 * _k270;
-    let _k274 = _k273 * _k143;
-    let _k275 = _k176 + _k177 - _k273 * _k174 - _k272 * _k171 + _k169 * _k270
-        + _k268 * _k166 + _k269 * _k167 + _k178;
-    let _k276 = _k179 * _k275;
-    let _k277 = _k107 + _k108 - _k272 * _k151 + _k109 + _k148 * _k270 - _k181 * _k275
-        + _k149 * _k269 - _k163 * _k274 + _k150 * _k268;
-    let _k278 = _k188 * _k277;
-    let _k279 = _k62 + _k63 - _k147 * _k274 + _k269 * _k117 - _k276 * _k175 + _k144
-        - _k272 * _k118 + _k268 * _k116 + _k61 * _k270 - _k187 * _k278;
-    let _k280 = _k201 * _k279;
-    let _k281 = base_y + _k260 + _k220 - (base_y + _k220 + _k86) + _k261 + _k264 + _k265
-        + _k266 + _k86;
-    let _k282 = 0.1946 * _k46;
-    let _k283 = 2.0 * _k48 * _k246 + 2.0 * _k247 * _k47;
-    let _k284 = -(0.03745 * _k283);
-    let _k285 = -(2.0 * _k47 * _k246) + 2.0 * _k247 * _k48;
-    let _k286 = _k245 * _k285 + _k244 * _k46;
-    let _k287 = -(0.16 * _k286);
-    let _k288 = -(0.008 * _k283);
-    let _k289 = -(0.16 * (_k254 * _k286 + _k253 * (_k245 * _k46 - _k244 * _k285)));
-    let _k290 = -(0.014 * _k283);
-    let _k291 = base_x + _k282 + _k284 + _k287 + _k288 + _k289 + _k290 + _k78
-        - (base_x + _k282 + _k78);
-    let _k292 = _k46 * _k281 - 2.0 * _k2 * _k291;
-    let _k293 = base_x + _k282 + _k284 + _k287 + _k288 + _k289 + _k290 + _k58 + _k78;
-    let _k294 = 2.0 * _k267 * _k47 - _k293 * _k13;
-    let _k295 = -(2.0 * _k293 * _k8) + 2.0 * _k48 * _k267;
-    let _k296 = _k267 * _k46 - 2.0 * _k293 * _k2;
-    let _k297 = _k91 + _k98 + _k294 * _k99 + _k103 * _k295 + _k296 * _k90 + _k104;
-    let _k298 = _k105 * _k297;
-    let _k299 = _k113 + _k131 * _k295 + _k114 - _k298 * _k140 + _k296 * _k137 + _k115
-        + _k294 * _k134;
-    let _k300 = _k107 + _k294 * _k167 - _k298 * _k171 + _k108 + _k296 * _k169
-        - _k299 * _k174 + _k109 + _k295 * _k166;
-    let _k301 = _k91 - _k151 * _k298 - _k299 * _k164 + _k98 + _k150 * _k295
-        - _k181 * _k300 + _k149 * _k294 + _k296 * _k148 + _k104;
-    let _k302 = _k301 * _k188;
-    let _k303 = _k179 * _k300;
-    let _k304 = base_x + _k282 - (base_x + _k282 + _k284 + _k287 + _k290 + _k78) + _k284
-        + _k287 + _k288 + _k289 + _k290 + _k78;
-    let _k305 = base_y + _k260 + _k220 + _k261 + _k264 + _k265 + _k266 + _k86
-        - (base_y + _k260 + _k220 + _k261 + _k265 + _k86);
-    let _k306 = -(_k304 * _k259) + _k305 * _k283;
-    let _k307 = -(_k118 * _k298) + _k113 - _k187 * _k302 + _k114 + _k295 * _k116
-        - _k299 * _k199 + _k115 + _k117 * _k294 - _k175 * _k303 + _k296 * _k61;
-    let _k308 = _k106 * _k294 - _k307 * _k202 + _k107 - _k298 * _k111 + _k108
-        - _k301 * _k195 - _k191 * _k300 + _k110 * _k295 + _k109 + _k296 * _k45
-        - _k299 * _k146;
-    let _k309 = _k203 * _k308;
-    let _k310 = base_y + _k260 + _k220 + _k261 + _k264 + _k265 + _k266 + _k86
-        - (base_y + _k220 + _k261 + _k86);
-    let _k311 = base_x + _k282 + _k284 + _k287 + _k288 + _k289 + _k290 + _k78
-        - (base_x + _k282 + _k290 + _k78);
-    let _k312 = _k310 * _k283 - _k311 * _k259;
-    let _k313 = _k201 * _k307;
-    let _k314 = _k299 * _k143;
-    let _k315 = 1.0
-        / (_k292 * _k292 + _k91 - _k301 * _k302 + _k296 * _k296 - _k303 * _k300 + _k98
-            - _k298 * _k297 + _k306 * _k306 + _k295 * _k295 - _k309 * _k308
-            + _k312 * _k312 + _k294 * _k294 - _k313 * _k307 - _k299 * _k314 + _k104);
-    let _k316 = _k107 - _k241 * _k313 + _k108 - _k302 * _k238 - _k298 * _k233 + _k109
-        + _k232 * _k296 - _k300 * _k237 + _k295 * _k231 + _k230 * _k294 - _k243 * _k308
-        - _k240 * _k299;
-    let _k317 = _k315 * _k316;
-    let _k318 = base_z + _k250 + _k123 + _k252 - (base_z + _k123 + _k218) + _k255 + _k256
-        + _k257 + _k218;
-    let _k319 = -(2.0 * _k281 * _k29) + 2.0 * _k318 * _k2;
-    let _k320 = base_z + _k250 + _k123 + _k252 + _k255 + _k256
-        - (base_z + _k250 + _k123 + _k256 + _k257 + _k218) + _k257 + _k218;
-    let _k321 = -(_k305 * _k251) + _k320 * _k259;
-    let _k322 = _k106 * _k269 + _k176 + _k177 - _k191 * _k275 + _k110 * _k268
-        - _k280 * _k196 - _k277 * _k195 - _k272 * _k111 + _k178 + _k45 * _k270
-        - _k274 * _k145;
-    let _k323 = _k322 * _k203;
-    let _k324 = base_z + _k250 + _k123 + _k252 + _k255 + _k256
-        - (base_z + _k123 + _k256 + _k218) + _k257 + _k218;
-    let _k325 = _k324 * _k259 - _k251 * _k310;
-    let _k326 = _k292 * _k319 - _k298 * _k271 - _k299 * _k274 + _k269 * _k294 + _k107
-        + _k108 + _k268 * _k295 - _k301 * _k278 + _k296 * _k270 + _k109 - _k280 * _k307
-        + _k306 * _k321 - _k323 * _k308 + _k325 * _k312 - _k303 * _k275;
-    let _k327 = -(_k324 * _k283) + _k251 * _k311;
-    let _k328 = _k304 * _k251 - _k320 * _k283;
-    let _k329 = -(2.0 * _k258 * _k47) + 2.0 * _k293 * _k32;
-    let _k330 = -(2.0 * _k258 * _k48) + _k293 * _k31;
-    let _k331 = 2.0 * _k293 * _k29 - _k258 * _k46;
-    let _k332 = _k113 + _k114 + _k115 + _k331 * _k90 + _k103 * _k330 + _k329 * _k99;
-    let _k333 = _k105 * _k332;
-    let _k334 = _k119 + _k131 * _k330 + _k331 * _k137 + _k120 - _k333 * _k140 + _k142
-        + _k329 * _k134;
-    let _k335 = _k334 * _k143;
-    let _k336 = 2.0 * _k29 * _k291 - _k318 * _k46;
-    let _k337 = _k169 * _k331 - _k333 * _k171 + _k329 * _k167 + _k62 + _k63
-        - _k334 * _k174 + _k144 + _k330 * _k166;
-    let _k338 = _k329 * _k149 + _k113 - _k337 * _k181 + _k114 + _k331 * _k148 + _k115
-        - _k334 * _k164 - _k333 * _k151 + _k150 * _k330;
-    let _k339 = _k338 * _k188;
-    let _k340 = _k337 * _k179;
-    let _k341 = _k119 + _k120 + _k329 * _k117 + _k331 * _k61 + _k142 - _k175 * _k340
-        - _k147 * _k335 + _k330 * _k116 - _k187 * _k339 - _k333 * _k118;
-    let _k342 = _k110 * _k330 + _k62 + _k63 - _k333 * _k111 + _k144 - _k341 * _k202
-        - _k339 * _k194 + _k329 * _k106 - _k334 * _k146 + _k45 * _k331 - _k337 * _k191;
-    let _k343 = _k203 * _k342;
-    let _k344 = _k341 * _k201;
-    let _k345 = -(_k337 * _k303) - _k341 * _k313 - _k343 * _k308 + _k113 - _k299 * _k335
-        + _k327 * _k312 + _k114 + _k292 * _k336 + _k306 * _k328 + _k115 - _k332 * _k298
-        + _k296 * _k331 - _k301 * _k339 + _k295 * _k330 + _k329 * _k294;
-    let _k346 = _k345 * _k315;
-    let _k347 = 1.0
-        / (_k327 * _k327 + _k119 + _k120 + _k142 + _k328 * _k328 + _k329 * _k329
-            - _k334 * _k335 + _k336 * _k336 - _k338 * _k339 - _k343 * _k342
-            - _k337 * _k340 - _k333 * _k332 + _k331 * _k331 - _k341 * _k344
-            + _k330 * _k330 - _k345 * _k346);
-    let _k348 = -(_k326 * _k346) + _k62 + _k63 + _k319 * _k336 + _k268 * _k330
-        - _k276 * _k337 + _k321 * _k328 + _k144 + _k331 * _k270 - _k334 * _k274
-        + _k325 * _k327 - _k323 * _k342 - _k341 * _k280 - _k339 * _k277 - _k272 * _k332
-        + _k329 * _k269;
-    let _k349 = _k347 * _k348;
-    let _k350 = -(_k337 * _k237) + _k62 + _k230 * _k329 + _k63 + _k330 * _k231
-        - _k241 * _k344 - _k240 * _k334 + _k144 + _k232 * _k331 - _k332 * _k234
-        - _k243 * _k342 - _k238 * _k339 - _k317 * _k345;
-    let _k351 = -(_k235 * _k274) - _k241 * _k280 + _k230 * _k269 - _k317 * _k326 + _k176
-        + _k232 * _k270 + _k177 - _k243 * _k322 - _k237 * _k275 - _k238 * _k278
-        - _k234 * _k271 - _k349 * _k350 + _k268 * _k231 + _k178;
-    let _k352 = _k326 * _k315;
-    let _k353 = 1.0
-        / ((-(_k280 * _k279) - _k349 * _k348 + _k270 * _k270 + _k321 * _k321 + _k176
-            + _k177 - _k276 * _k275 - _k273 * _k274 + _k325 * _k325 + _k268 * _k268
-            + _k269 * _k269 + _k319 * _k319 - _k272 * _k271 - _k326 * _k352
-            - _k322 * _k323 + _k178) + (-(_k278 * _k277)));
-    let _k354 = _k351 * _k353;
-    let _k355 = _k347 * _k350;
-    let _k356 = base_y + _k220 - (base_y + _k220 + _k19 + _k228) + _k19 + _k223 + _k225
-        + _k226 + _k227 + _k228;
-    let _k357 = base_z + _k212 + _k36 + _k214 + _k215 + _k216
-        - (base_z + _k36 + _k215 + _k218) + _k217 + _k218;
-    let _k358 = -(_k356 * _k213) + _k224 * _k357;
-    let _k359 = -(2.0 * _k47 * _k208) + 2.0 * _k48 * _k209;
-    let _k360 = _k206 * _k46 + _k207 * _k359;
-    let _k361 = -(0.16 * (_k205 * _k360 + _k204 * (_k207 * _k46 - _k206 * _k359)));
-    let _k362 = -(0.16 * _k360);
-    let _k363 = 2.0 * _k47 * _k209 + 2.0 * _k48 * _k208;
-    let _k364 = 0.014 * _k363;
-    let _k365 = 0.03745 * _k363;
-    let _k366 = 0.008 * _k363;
-    let _k367 = base_x + _k282 + _k52 + _k361 + _k362 + _k364 + _k58 + _k365 + _k366;
-    let _k368 = -(2.0 * _k367 * _k2) + _k229 * _k46;
-    let _k369 = 2.0 * _k229 * _k48 - 2.0 * _k367 * _k8;
-    let _k370 = 2.0 * _k229 * _k47 - _k367 * _k13;
-    let _k371 = _k91 + _k98 + _k103 * _k369 + _k368 * _k90 + _k370 * _k99 + _k104;
-    let _k372 = _k371 * _k105;
-    let _k373 = _k131 * _k369 + _k113 + _k114 - _k372 * _k140 + _k115 + _k370 * _k134
-        + _k368 * _k137;
-    let _k374 = -(_k372 * _k171) + _k107 - _k373 * _k174 + _k108 + _k109 + _k369 * _k166
-        + _k370 * _k167 + _k368 * _k169;
-    let _k375 = _k179 * _k374;
-    let _k376 = -(_k372 * _k151) + _k91 + _k98 - _k373 * _k164 + _k370 * _k149
-        + _k150 * _k369 + _k368 * _k148 - _k375 * _k180 + _k104;
-    let _k377 = _k188 * _k376;
-    let _k378 = _k373 * _k143;
-    let _k379 = _k368 * _k61 + _k369 * _k116 + _k113 - _k377 * _k187 + _k114
-        + _k370 * _k117 - _k378 * _k147 + _k115 - _k372 * _k118 - _k375 * _k175;
-    let _k380 = 2.0 * _k367 * _k29 - _k46 * _k219;
-    let _k381 = 2.0 * _k32 * _k367 - 2.0 * _k47 * _k219;
-    let _k382 = -(2.0 * _k48 * _k219) + _k367 * _k31;
-    let _k383 = _k113 + _k381 * _k99 + _k103 * _k382 + _k114 + _k380 * _k90 + _k115;
-    let _k384 = _k105 * _k383;
-    let _k385 = _k119 + _k120 + _k381 * _k134 + _k142 - _k384 * _k140 + _k380 * _k137
-        + _k382 * _k131;
-    let _k386 = _k62 + _k63 - _k385 * _k174 + _k381 * _k167 + _k144 - _k384 * _k171
-        + _k169 * _k380 + _k382 * _k166;
-    let _k387 = _k380 * _k148 + _k113 + _k114 - _k181 * _k386 + _k150 * _k382
-        - _k384 * _k151 + _k115 + _k149 * _k381 - _k385 * _k164;
-    let _k388 = _k387 * _k188;
-    let _k389 = _k179 * _k386;
-    let _k390 = _k385 * _k143;
-    let _k391 = -(_k187 * _k388) + _k119 + _k381 * _k117 + _k120 - _k384 * _k118
-        + _k380 * _k61 + _k142 - _k175 * _k389 + _k382 * _k116 - _k147 * _k390;
-    let _k392 = _k391 * _k201;
-    let _k393 = _k379 * _k201;
-    let _k394 = -(_k191 * _k374) - _k376 * _k195 + _k107 - _k372 * _k111 + _k368 * _k45
-        - _k373 * _k146 + _k108 + _k109 + _k370 * _k106 - _k393 * _k196 + _k110 * _k369;
-    let _k395 = _k203 * _k394;
-    let _k396 = -(_k302 * _k376) + _k91 + _k370 * _k294 - _k371 * _k298 + _k368 * _k296
-        + _k98 - _k375 * _k300 + _k295 * _k369 - _k393 * _k307 - _k395 * _k308
-        - _k378 * _k299 + _k104;
-    let _k397 = -(_k191 * _k386) - _k388 * _k194 + _k62 + _k63 + _k45 * _k380 + _k144
-        + _k106 * _k381 - _k384 * _k111 + _k110 * _k382 - _k392 * _k196 - _k146 * _k385;
-    let _k398 = _k203 * _k397;
-    let _k399 = -(_k383 * _k298) + _k382 * _k295 - _k301 * _k388 + _k113 + _k296 * _k380
-        + _k114 - _k392 * _k307 - _k299 * _k390 + _k115 - _k389 * _k300 + _k381 * _k294
-        - _k398 * _k308;
-    let _k400 = _k399 * _k315;
-    let _k401 = _k396 * _k315;
-    let _k402 = -(_k339 * _k376) + _k113 + _k114 - _k372 * _k332 - _k378 * _k334
-        - _k395 * _k342 + _k115 + _k368 * _k331 - _k375 * _k337 + _k369 * _k330
-        + _k370 * _k329 - _k341 * _k393 - _k401 * _k345;
-    let _k403 = _k347 * _k402;
-    let _k404 = -(_k387 * _k339) + _k382 * _k330 + _k119 + _k331 * _k380 + _k120
-        - _k392 * _k341 + _k142 - _k398 * _k342 - _k384 * _k332 - _k385 * _k335
-        - _k345 * _k400 - _k337 * _k389 + _k329 * _k381;
-    let _k405 = base_x + _k282 + _k52 + _k361 + _k362 + _k364 + _k365
-        - (base_x + _k282 + _k52 + _k364) + _k366;
-    let _k406 = -(_k363 * _k357) + _k405 * _k213;
-    let _k407 = _k363 * _k356 - _k405 * _k224;
-    let _k408 = _k380 * _k270 + _k62 + _k63 - _k385 * _k274 + _k382 * _k268
-        - _k326 * _k400 + _k144 - _k392 * _k279 + _k269 * _k381 - _k389 * _k275
-        - _k388 * _k277 - _k349 * _k404 - _k384 * _k271 - _k397 * _k323;
-    let _k409 = -(_k372 * _k271) - _k379 * _k280 - _k394 * _k323 + _k370 * _k269 + _k107
-        - _k375 * _k275 + _k368 * _k270 - _k376 * _k278 + _k268 * _k369 + _k108
-        - _k326 * _k401 - _k349 * _k402 + _k109 - _k373 * _k274;
-    let _k410 = _k409 * _k353;
-    let _k411 = base_x + _k282 + _k52 + _k361
-        - (base_x + _k282 + _k52 + _k362 + _k364 + _k365) + _k362 + _k364 + _k365
-        + _k366;
-    let _k412 = base_z + _k212 - (base_z + _k36 + _k215 + _k216 + _k217 + _k218) + _k36
-        + _k214 + _k215 + _k216 + _k217 + _k218;
-    let _k413 = _k213 * _k411 - _k363 * _k412;
-    let _k414 = base_y + _k220 - (base_y + _k220 + _k19 + _k223 + _k225 + _k228) + _k19
-        + _k223 + _k225 + _k226 + _k227 + _k228;
-    let _k415 = -(_k224 * _k411) + _k363 * _k414;
-    let _k416 = base_x + _k282 + _k52 + _k361 + _k362 + _k364 - (base_x + _k282 + _k52)
-        + _k365 + _k366;
-    let _k417 = base_y + _k220 - (base_y + _k220 + _k19) + _k19 + _k223 + _k225 + _k226
-        + _k227 + _k228;
-    let _k418 = -(2.0 * _k416 * _k2) + _k417 * _k46;
-    let _k419 = base_z + _k212 - (base_z + _k36 + _k218) + _k36 + _k214 + _k215 + _k216
-        + _k217 + _k218;
-    let _k420 = -(_k419 * _k46) + 2.0 * _k416 * _k29;
-    let _k421 = (-(_k379 * _k392) + _k113 - _k396 * _k400 - _k376 * _k388 + _k368 * _k380
-        + _k370 * _k381 - _k375 * _k386 - _k403 * _k404 + _k114 + _k406 * _k407
-        - _k408 * _k410 + _k115 + _k382 * _k369 - _k378 * _k385 - _k395 * _k397
-        - _k371 * _k384) + (_k413 * _k415 + _k418 * _k420);
-    let _k422 = -(_k213 * _k414) + _k224 * _k412;
-    let _k423 = -(2.0 * _k417 * _k29) + 2.0 * _k419 * _k2;
-    let _k424 = (-(_k373 * _k240) - _k351 * _k410 - _k401 * _k316 + _k407 * _k358 + _k107
-        - _k243 * _k394 + _k422 * _k415 + _k108 + _k232 * _k368 + _k230 * _k370
-        - _k403 * _k350 + _k109 + _k418 * _k423 - _k393 * _k241 - _k374 * _k237
-        - _k371 * _k234) + (-(_k377 * _k238) + _k369 * _k231);
-    let _k425 = 1.0
-        / ((_k91 - _k379 * _k393 - _k409 * _k410 - _k377 * _k376 - _k395 * _k394 + _k98
-            - _k401 * _k396 + _k368 * _k368 - _k371 * _k372 + _k415 * _k415
-            + _k407 * _k407 - _k375 * _k374 + _k369 * _k369 + _k370 * _k370
-            + _k418 * _k418 - _k378 * _k373) + (-(_k403 * _k402) + _k104));
-    let _k426 = _k424 * _k425;
-    let _k427 = _k347 * _k404;
-    let _k428 = (-(_k421 * _k426) - _k392 * _k241 - _k240 * _k385 + _k62 + _k63
-        - _k243 * _k397 - _k400 * _k316 - _k354 * _k408 + _k422 * _k413 - _k427 * _k350
-        + _k230 * _k381 + _k232 * _k380 + _k144 + _k382 * _k231 - _k238 * _k388
-        - _k386 * _k237) + (_k406 * _k358 + _k420 * _k423 - _k383 * _k234);
-    let _k429 = _k408 * _k353;
-    let _k430 = _k421 * _k425;
-    let _k431 = 1.0
-        / ((-(_k398 * _k397) - _k429 * _k408 + _k380 * _k380 + _k119 - _k389 * _k386
-            - _k392 * _k391 + _k120 - _k387 * _k388 + _k406 * _k406 - _k383 * _k384
-            + _k142 - _k421 * _k430 - _k427 * _k404 + _k381 * _k381 + _k382 * _k382
-            + _k420 * _k420) + (-(_k399 * _k400) - _k385 * _k390 + _k413 * _k413));
-    let _k432 = _k431 * _k428;
-    let _k433 = _k241 * _k201;
-    let _k434 = 0.0875 * base_wz_dot;
-    let _k435 = 19.62 * _k29;
-    let _k436 = base_vx_dot + _k434 + _k435;
-    let _k437 = 0.14853845 * _k436;
-    let _k438 = base_wz * _k247 - base_wy * _k246;
-    let _k439 = 0.0875 * base_wx;
-    let _k440 = 0.1946 * base_wy;
-    let _k441 = base_vz - (_k439 + _k440);
-    let _k442 = _k441 * _k246;
-    let _k443 = base_vy + 0.1946 * base_wz;
-    let _k444 = _k247 * _k443;
-    let _k445 = _k442 + _k444;
-    let _k446 = 0.14853845 * _k445;
-    let _k447 = _k446 - 0.01169101578415 * _k438;
-    let _k448 = -(_k438 * _k447);
-    let _k449 = base_wy * _k247;
-    let _k450 = base_wz * _k246;
-    let _k451 = _k449 + _k450;
-    let _k452 = -(base_wy_dot * _k246) + base_wz_dot * _k247 - u_FR_HAA * _k451;
-    let _k453 = base_wx_dot + u_FR_HAA_dot;
-    let _k454 = base_wx + u_FR_HAA;
-    let _k455 = _k245 * _k454 - _k438 * _k244;
-    let _k456 = _k245 * _k452 + _k244 * _k453 + u_FR_HFE * _k455;
-    let _k457 = u_FR_HFE + _k449 + _k450;
-    let _k458 = -(_k443 * _k246);
-    let _k459 = _k441 * _k247;
-    let _k460 = _k458 - 0.014 * _k454 + _k459;
-    let _k461 = _k460 * _k245;
-    let _k462 = 0.0875 * base_wz;
-    let _k463 = base_vx + 0.014 * _k438 + _k462;
-    let _k464 = _k244 * _k463;
-    let _k465 = _k461 + _k464;
-    let _k466 = 0.14853845 * _k465 - 0.0028754860404785 * _k455
-        + 2.0453744565e-6 * _k457;
-    let _k467 = _k244 * _k454 + _k438 * _k245;
-    let _k468 = _k455 * _k253 + _k467 * _k254;
-    let _k469 = u_FR_KFE + u_FR_HFE + _k449 + _k450;
-    let _k470 = _k461 + _k464 - 0.03745 * _k455;
-    let _k471 = -(_k244 * _k460);
-    let _k472 = _k245 * _k463;
-    let _k473 = _k471 - (0.16 * _k457 - 0.03745 * _k467) + _k472;
-    let _k474 = -(_k253 * _k470) + _k473 * _k254;
-    let _k475 = 0.0002972952667644 * _k468 - 0.0038482516772413 * _k469
-        + 0.03763607 * _k474;
-    let _k476 = _k245 * _k453 - _k244 * _k452 - u_FR_HFE * _k467;
-    let _k477 = -(_k456 * _k253) - u_FR_KFE * _k468 + _k476 * _k254;
-    let _k478 = _k442 + _k444 + 0.16 * _k455;
-    let _k479 = _k455 * _k254 - _k253 * _k467;
-    let _k480 = 0.03763607 * _k478 + 0.0038482516772413 * _k479;
-    let _k481 = _k471 + _k472;
-    let _k482 = u_FR_HFE * _k481;
-    let _k483 = base_vx_dot + 0.014 * _k452 + _k434 + _k435;
-    let _k484 = _k244 * _k483;
-    let _k485 = 0.0875 * base_wx_dot;
-    let _k486 = 0.1946 * base_wy_dot;
-    let _k487 = 9.81 * _k31;
-    let _k488 = base_vz_dot - (_k485 + _k486) + _k487;
-    let _k489 = _k488 * _k247;
-    let _k490 = 19.62 * _k32;
-    let _k491 = base_vy_dot + 0.1946 * base_wz_dot + _k490;
-    let _k492 = -(_k491 * _k246);
-    let _k493 = -(u_FR_HAA * _k445);
-    let _k494 = _k489 + _k492 - 0.014 * _k453 + _k493;
-    let _k495 = _k245 * _k494;
-    let _k496 = _k482 + _k484 - 0.03745 * _k476 + _k495;
-    let _k497 = -(_k244 * _k494);
-    let _k498 = u_FR_HAA * _k438;
-    let _k499 = base_wz_dot * _k246;
-    let _k500 = base_wy_dot * _k247;
-    let _k501 = u_FR_HFE_dot + _k498 + _k499 + _k500;
-    let _k502 = -(u_FR_HFE * _k465);
-    let _k503 = _k245 * _k483;
-    let _k504 = _k497 - (-(0.03745 * _k456) + 0.16 * _k501) + _k502 + _k503;
-    let _k505 = u_FR_KFE * _k474 + _k496 * _k254 + _k253 * _k504;
-    let _k506 = -(_k475 * _k469) - 0.0002972952667644 * _k477 + _k480 * _k479
-        + 0.03763607 * _k505;
-    let _k507 = _k506 * _k253;
-    let _k508 = _k470 * _k254 + _k473 * _k253;
-    let _k509 = -(u_FR_KFE * _k508) - _k496 * _k253 + _k504 * _k254;
-    let _k510 = _k456 * _k254 + _k476 * _k253 + u_FR_KFE * _k479;
-    let _k511 = 0.03763607 * _k508 - 0.0002972952667644 * _k479;
-    let _k512 = u_FR_KFE_dot + u_FR_HFE_dot + _k498 + _k499 + _k500;
-    let _k513 = 0.03763607 * _k509 - _k468 * _k480 + 0.0002972952667644 * _k510
-        + _k469 * _k511 - 0.0038482516772413 * _k512;
-    let _k514 = _k254 * _k513;
-    let _k515 = _k497 + _k502 + _k503;
-    let _k516 = _k446 - 2.0453744565e-6 * _k467 + 0.01169101578415 * _k455;
-    let _k517 = 0.0028754860404785 * _k456 + _k457 * _k466 + _k507 + _k514
-        - 0.01169101578415 * _k501 + 0.14853845 * _k515 - _k467 * _k516;
-    let _k518 = _k245 * _k517;
-    let _k519 = 0.0014853845 * _k452;
-    let _k520 = base_wz * _k65 - base_wy * _k64;
-    let _k521 = -(0.1946 * base_wy);
-    let _k522 = base_vz - (_k439 + _k521);
-    let _k523 = _k522 * _k64;
-    let _k524 = base_vy - 0.1946 * base_wz;
-    let _k525 = _k524 * _k65;
-    let _k526 = _k523 + _k525;
-    let _k527 = 0.14853845 * _k526;
-    let _k528 = 0.01169101578415 * _k520 + _k527;
-    let _k529 = -(_k528 * _k520);
-    let _k530 = base_wy * _k65;
-    let _k531 = base_wz * _k64;
-    let _k532 = _k530 + _k531;
-    let _k533 = -(base_wy_dot * _k64) - u_HR_HAA * _k532 + base_wz_dot * _k65;
-    let _k534 = 0.0014853845 * _k533;
-    let _k535 = -(0.0875 * base_wz_dot);
-    let _k536 = base_vx_dot + _k535 + _k435;
-    let _k537 = 0.14853845 * _k536;
-    let _k538 = base_wx + u_HR_HAA;
-    let _k539 = -(_k69 * _k520) + _k538 * _k70;
-    let _k540 = _k70 * _k520 + _k538 * _k69;
-    let _k541 = _k527 + 0.01169101578415 * _k539 - 2.0453744565e-6 * _k540;
-    let _k542 = base_wx_dot + u_HR_HAA_dot;
-    let _k543 = _k70 * _k542 - _k69 * _k533 - u_HR_HFE * _k540;
-    let _k544 = base_vx_dot + _k434 + _k435 + 0.014 * _k533;
-    let _k545 = _k544 * _k69;
-    let _k546 = base_vx + 0.014 * _k520 + _k462;
-    let _k547 = _k546 * _k70;
-    let _k548 = _k522 * _k65;
-    let _k549 = -(_k524 * _k64);
-    let _k550 = _k548 - 0.014 * _k538 + _k549;
-    let _k551 = -(_k550 * _k69);
-    let _k552 = _k547 + _k551;
-    let _k553 = u_HR_HFE * _k552;
-    let _k554 = base_vy_dot + _k490 - 0.1946 * base_wz_dot;
-    let _k555 = -(_k554 * _k64);
-    let _k556 = -(0.1946 * base_wy_dot);
-    let _k557 = base_vz_dot + _k487 - (_k556 + _k485);
-    let _k558 = _k557 * _k65;
-    let _k559 = -(u_HR_HAA * _k526);
-    let _k560 = _k555 + _k558 - 0.014 * _k542 + _k559;
-    let _k561 = _k70 * _k560;
-    let _k562 = _k545 + _k553 + _k561;
-    let _k563 = u_HR_HFE + u_HR_KFE + _k530 + _k531;
-    let _k564 = _k76 * _k539 - _k75 * _k540;
-    let _k565 = u_HR_HFE + _k530 + _k531;
-    let _k566 = -(0.16 * _k565 - 0.03745 * _k540) + _k547 + _k551;
-    let _k567 = _k550 * _k70;
-    let _k568 = _k546 * _k69;
-    let _k569 = -(0.03745 * _k539) + _k567 + _k568;
-    let _k570 = _k75 * _k566 + _k76 * _k569;
-    let _k571 = -(0.0002972952667644 * _k564) + 0.03763607 * _k570;
-    let _k572 = 0.16 * _k539 + _k523 + _k525;
-    let _k573 = 0.03763607 * _k572 + 0.0038482516772413 * _k564;
-    let _k574 = _k540 * _k76 + _k75 * _k539;
-    let _k575 = u_HR_HAA * _k520;
-    let _k576 = base_wz_dot * _k64;
-    let _k577 = base_wy_dot * _k65;
-    let _k578 = u_HR_HFE_dot + u_HR_KFE_dot + _k575 + _k576 + _k577;
-    let _k579 = -(0.03745 * _k543) + _k545 + _k553 + _k561;
-    let _k580 = _k544 * _k70;
-    let _k581 = u_HR_HFE_dot + _k575 + _k576 + _k577;
-    let _k582 = _k70 * _k533 + _k69 * _k542 + u_HR_HFE * _k539;
-    let _k583 = -(_k69 * _k560);
-    let _k584 = _k567 + _k568;
-    let _k585 = -(u_HR_HFE * _k584);
-    let _k586 = _k580 - (0.16 * _k581 - 0.03745 * _k582) + _k583 + _k585;
-    let _k587 = -(_k75 * _k579) + _k586 * _k76 - u_HR_KFE * _k570;
-    let _k588 = _k582 * _k76 + u_HR_KFE * _k564 + _k75 * _k543;
-    let _k589 = _k563 * _k571 - _k573 * _k574 - 0.0038482516772413 * _k578
-        + 0.03763607 * _k587 + 0.0002972952667644 * _k588;
-    let _k590 = -(_k75 * _k589);
-    let _k591 = 0.0028754860404785 * _k540 + 0.14853845 * _k552
-        - 0.01169101578415 * _k565;
-    let _k592 = -(_k75 * _k569) + _k76 * _k566;
-    let _k593 = _k75 * _k586 + u_HR_KFE * _k592 + _k76 * _k579;
-    let _k594 = -(u_HR_KFE * _k574) + _k543 * _k76 - _k75 * _k582;
-    let _k595 = 0.0002972952667644 * _k574 + 0.03763607 * _k592
-        - 0.0038482516772413 * _k563;
-    let _k596 = 0.03763607 * _k593 - 0.0002972952667644 * _k594 + _k564 * _k573
-        - _k563 * _k595;
-    let _k597 = _k76 * _k596;
-    let _k598 = _k541 * _k539 - 0.0028754860404785 * _k543 + 0.14853845 * _k562 + _k590
-        - _k591 * _k565 + 2.0453744565e-6 * _k581 + _k597;
-    let _k599 = _k598 * _k69;
-    let _k600 = base_wz * _k209 - base_wy * _k208;
-    let _k601 = _k443 * _k209;
-    let _k602 = -(0.0875 * base_wx);
-    let _k603 = base_vz - (_k602 + _k440);
-    let _k604 = _k603 * _k208;
-    let _k605 = _k601 + _k604;
-    let _k606 = 0.14853845 * _k605;
-    let _k607 = _k606 - 0.01169101578415 * _k600;
-    let _k608 = -(_k600 * _k607);
-    let _k609 = base_wy * _k209;
-    let _k610 = base_wz * _k208;
-    let _k611 = _k609 + _k610;
-    let _k612 = -(base_wy_dot * _k208) + base_wz_dot * _k209 - u_FL_HAA * _k611;
-    let _k613 = -(0.0014853845 * _k612);
-    let _k614 = base_wy * _k10;
-    let _k615 = base_wz * _k9;
-    let _k616 = _k614 + _k615;
-    let _k617 = base_wx + u_HL_HAA;
-    let _k618 = base_vz - (_k602 + _k521);
-    let _k619 = _k618 * _k10;
-    let _k620 = -(_k524 * _k9);
-    let _k621 = _k619 + _k620;
-    let _k622 = -(0.01169101578415 * _k616) + 0.0014853845 * _k617 + 0.14853845 * _k621;
-    let _k623 = _k616 * _k622;
-    let _k624 = _k458 + _k459;
-    let _k625 = 0.01169101578415 * _k451 + 0.14853845 * _k624 - 0.0014853845 * _k454;
-    let _k626 = _k625 * _k451;
-    let _k627 = base_wx + u_FL_HAA;
-    let _k628 = -(_k206 * _k600) + _k207 * _k627;
-    let _k629 = _k207 * _k600 + _k206 * _k627;
-    let _k630 = _k606 + 0.01169101578415 * _k628 + 2.0453744565e-6 * _k629;
-    let _k631 = u_FL_HAA * _k600;
-    let _k632 = base_wy_dot * _k209;
-    let _k633 = base_wz_dot * _k208;
-    let _k634 = u_FL_HFE_dot + _k631 + _k632 + _k633;
-    let _k635 = base_wx_dot + u_FL_HAA_dot;
-    let _k636 = -(u_FL_HFE * _k629) - _k206 * _k612 + _k635 * _k207;
-    let _k637 = -(0.0875 * base_wz);
-    let _k638 = base_vx + _k637 - 0.014 * _k600;
-    let _k639 = _k207 * _k638;
-    let _k640 = -(_k443 * _k208);
-    let _k641 = _k603 * _k209;
-    let _k642 = _k640 + 0.014 * _k627 + _k641;
-    let _k643 = -(_k206 * _k642);
-    let _k644 = _k639 + _k643;
-    let _k645 = u_FL_HFE * _k644;
-    let _k646 = base_vx_dot + _k535 + _k435 - 0.014 * _k612;
-    let _k647 = _k206 * _k646;
-    let _k648 = -(u_FL_HAA * _k605);
-    let _k649 = -(0.0875 * base_wx_dot);
-    let _k650 = base_vz_dot + _k487 - (_k486 + _k649);
-    let _k651 = _k650 * _k209;
-    let _k652 = -(_k208 * _k491);
-    let _k653 = _k648 + 0.014 * _k635 + _k651 + _k652;
-    let _k654 = _k207 * _k653;
-    let _k655 = _k645 + 0.03745 * _k636 + _k647 + _k654;
-    let _k656 = u_FL_HFE + _k609 + _k610;
-    let _k657 = _k639 - (0.03745 * _k629 + 0.16 * _k656) + _k643;
-    let _k658 = _k207 * _k642;
-    let _k659 = _k206 * _k638;
-    let _k660 = 0.03745 * _k628 + _k658 + _k659;
-    let _k661 = _k657 * _k205 - _k660 * _k204;
-    let _k662 = _k207 * _k612 + _k206 * _k635 + u_FL_HFE * _k628;
-    let _k663 = -(_k206 * _k653);
-    let _k664 = _k646 * _k207;
-    let _k665 = _k658 + _k659;
-    let _k666 = -(u_FL_HFE * _k665);
-    let _k667 = -(0.03745 * _k662 + 0.16 * _k634) + _k663 + _k664 + _k666;
-    let _k668 = _k655 * _k205 + u_FL_KFE * _k661 + _k667 * _k204;
-    let _k669 = _k205 * _k629 + _k204 * _k628;
-    let _k670 = u_FL_KFE + u_FL_HFE + _k609 + _k610;
-    let _k671 = -(0.0002972952667644 * _k669) + 0.03763607 * _k661
-        - 0.0038482516772413 * _k670;
-    let _k672 = -(_k662 * _k204) - u_FL_KFE * _k669 + _k636 * _k205;
-    let _k673 = _k205 * _k628 - _k204 * _k629;
-    let _k674 = _k601 + _k604 + 0.16 * _k628;
-    let _k675 = 0.0038482516772413 * _k673 + 0.03763607 * _k674;
-    let _k676 = 0.03763607 * _k668 - _k671 * _k670 + 0.0002972952667644 * _k672
-        + _k675 * _k673;
-    let _k677 = _k676 * _k205;
-    let _k678 = _k645 + _k647 + _k654;
-    let _k679 = _k660 * _k205 + _k657 * _k204;
-    let _k680 = -(_k655 * _k204) + _k667 * _k205 - u_FL_KFE * _k679;
-    let _k681 = u_FL_KFE * _k673 + _k205 * _k662 + _k636 * _k204;
-    let _k682 = 0.0002972952667644 * _k673 + 0.03763607 * _k679;
-    let _k683 = u_FL_KFE_dot + u_FL_HFE_dot + _k631 + _k632 + _k633;
-    let _k684 = -(_k675 * _k669) + 0.03763607 * _k680 - 0.0002972952667644 * _k681
-        + _k682 * _k670 - 0.0038482516772413 * _k683;
-    let _k685 = -(_k204 * _k684);
-    let _k686 = -(0.01169101578415 * _k656) - 0.0028754860404785 * _k629
-        + 0.14853845 * _k644;
-    let _k687 = _k630 * _k628 - 2.0453744565e-6 * _k634 + 0.0028754860404785 * _k636
-        + _k677 + 0.14853845 * _k678 + _k685 - _k656 * _k686;
-    let _k688 = _k206 * _k687;
-    let _k689 = _k640 + _k641;
-    let _k690 = 0.0014853845 * _k627 + 0.01169101578415 * _k611 + 0.14853845 * _k689;
-    let _k691 = _k611 * _k690;
-    let _k692 = _k482 + _k484 + _k495;
-    let _k693 = _k506 * _k254;
-    let _k694 = -(0.01169101578415 * _k457) + 0.0028754860404785 * _k467
-        + 0.14853845 * _k481;
-    let _k695 = -(_k253 * _k513);
-    let _k696 = -(0.0028754860404785 * _k476) + _k455 * _k516 + 2.0453744565e-6 * _k501
-        + 0.14853845 * _k692 + _k693 - _k457 * _k694 + _k695;
-    let _k697 = _k244 * _k696;
-    let _k698 = base_wz * _k10 - base_wy * _k9;
-    let _k699 = _k617 * _k4 + _k5 * _k698;
-    let _k700 = base_wz_dot * _k10 - base_wy_dot * _k9 - u_HL_HAA * _k616;
-    let _k701 = base_wx_dot + u_HL_HAA_dot;
-    let _k702 = -(u_HL_HFE * _k699) - _k700 * _k4 + _k5 * _k701;
-    let _k703 = -(_k698 * _k4) + _k5 * _k617;
-    let _k704 = _k524 * _k10;
-    let _k705 = _k618 * _k9;
-    let _k706 = _k704 + _k705;
-    let _k707 = 0.14853845 * _k706;
-    let _k708 = 0.01169101578415 * _k703 + 2.0453744565e-6 * _k699 + _k707;
-    let _k709 = _k16 * _k703 - _k699 * _k15;
-    let _k710 = _k704 + 0.16 * _k703 + _k705;
-    let _k711 = 0.03763607 * _k710 + 0.0038482516772413 * _k709;
-    let _k712 = u_HL_HFE * _k703 + _k700 * _k5 + _k701 * _k4;
-    let _k713 = _k703 * _k15 + _k699 * _k16;
-    let _k714 = _k16 * _k702 - _k712 * _k15 - u_HL_KFE * _k713;
-    let _k715 = _k619 + _k620 + 0.014 * _k617;
-    let _k716 = -(_k715 * _k4);
-    let _k717 = base_vx + _k637 - 0.014 * _k698;
-    let _k718 = _k5 * _k717;
-    let _k719 = _k716 + _k718;
-    let _k720 = u_HL_HFE * _k719;
-    let _k721 = -(u_HL_HAA * _k706);
-    let _k722 = -(_k554 * _k9);
-    let _k723 = base_vz_dot + _k487 - (_k556 + _k649);
-    let _k724 = _k10 * _k723;
-    let _k725 = _k721 + 0.014 * _k701 + _k722 + _k724;
-    let _k726 = _k5 * _k725;
-    let _k727 = base_vx_dot - 0.014 * _k700 + _k535 + _k435;
-    let _k728 = _k727 * _k4;
-    let _k729 = 0.03745 * _k702 + _k720 + _k726 + _k728;
-    let _k730 = _k727 * _k5;
-    let _k731 = base_wz_dot * _k9;
-    let _k732 = u_HL_HAA * _k698;
-    let _k733 = base_wy_dot * _k10;
-    let _k734 = u_HL_HFE_dot + _k731 + _k732 + _k733;
-    let _k735 = -(_k725 * _k4);
-    let _k736 = _k717 * _k4;
-    let _k737 = _k5 * _k715;
-    let _k738 = _k736 + _k737;
-    let _k739 = -(u_HL_HFE * _k738);
-    let _k740 = _k730 - (0.16 * _k734 + 0.03745 * _k712) + _k735 + _k739;
-    let _k741 = _k736 + 0.03745 * _k703 + _k737;
-    let _k742 = u_HL_HFE + _k614 + _k615;
-    let _k743 = _k716 + _k718 - (0.16 * _k742 + 0.03745 * _k699);
-    let _k744 = -(_k15 * _k741) + _k16 * _k743;
-    let _k745 = _k729 * _k16 + _k740 * _k15 + u_HL_KFE * _k744;
-    let _k746 = u_HL_KFE + u_HL_HFE + _k614 + _k615;
-    let _k747 = -(0.0002972952667644 * _k713) + 0.03763607 * _k744
-        - 0.0038482516772413 * _k746;
-    let _k748 = _k709 * _k711 + 0.0002972952667644 * _k714 + 0.03763607 * _k745
-        - _k747 * _k746;
-    let _k749 = _k16 * _k748;
-    let _k750 = _k15 * _k743 + _k16 * _k741;
-    let _k751 = -(_k729 * _k15) - u_HL_KFE * _k750 + _k16 * _k740;
-    let _k752 = u_HL_KFE_dot + u_HL_HFE_dot + _k731 + _k732 + _k733;
-    let _k753 = _k712 * _k16 + _k15 * _k702 + u_HL_KFE * _k709;
-    let _k754 = 0.03763607 * _k750 + 0.0002972952667644 * _k709;
-    let _k755 = 0.03763607 * _k751 - _k713 * _k711 - 0.0038482516772413 * _k752
-        - 0.0002972952667644 * _k753 + _k754 * _k746;
-    let _k756 = -(_k755 * _k15);
-    let _k757 = -(0.01169101578415 * _k742) - 0.0028754860404785 * _k699
-        + 0.14853845 * _k719;
-    let _k758 = _k720 + _k726 + _k728;
-    let _k759 = 0.0028754860404785 * _k702 + _k708 * _k703 + _k749 + _k756
-        - 2.0453744565e-6 * _k734 - _k742 * _k757 + 0.14853845 * _k758;
-    let _k760 = _k759 * _k4;
-    let _k761 = _k730 + _k735 + _k739;
-    let _k762 = _k15 * _k748;
-    let _k763 = _k755 * _k16;
-    let _k764 = -(2.0453744565e-6 * _k742) + 0.14853845 * _k738
-        + 0.0028754860404785 * _k703;
-    let _k765 = -(0.01169101578415 * _k734) + 0.14853845 * _k761 + _k762 + _k763
-        - 0.0028754860404785 * _k712 - _k708 * _k699 + _k742 * _k764;
-    let _k766 = _k5 * _k765;
-    let _k767 = _k548 + _k549;
-    let _k768 = -(0.0014853845 * _k538) + 0.14853845 * _k767 - 0.01169101578415 * _k532;
-    let _k769 = _k532 * _k768;
-    let _k770 = _k205 * _k684;
-    let _k771 = _k663 + _k664 + _k666;
-    let _k772 = _k676 * _k204;
-    let _k773 = -(2.0453744565e-6 * _k656) + 0.0028754860404785 * _k628
-        + 0.14853845 * _k665;
-    let _k774 = _k770 + 0.14853845 * _k771 - 0.01169101578415 * _k634 + _k772
-        - _k630 * _k629 - 0.0028754860404785 * _k662 + _k773 * _k656;
-    let _k775 = _k774 * _k207;
-    let _k776 = -(0.0014853845 * _k700);
-    let _k777 = _k707 + 0.01169101578415 * _k698;
-    let _k778 = -(_k777 * _k698);
-    let _k779 = 0.14853845 * _k584 + 2.0453744565e-6 * _k565
-        - 0.0028754860404785 * _k539;
-    let _k780 = _k580 + _k583 + _k585;
-    let _k781 = _k76 * _k589;
-    let _k782 = _k75 * _k596;
-    let _k783 = _k779 * _k565 + 0.14853845 * _k780 - 0.01169101578415 * _k581 + _k781
-        - _k540 * _k541 + _k782 + 0.0028754860404785 * _k582;
-    let _k784 = _k70 * _k783;
-    let _k785 = -base_fx
-        + ((_k437 + _k437 + _k448 + _k518 + _k519 + _k529 + _k534 + _k537 + _k537
-            + 1.16115091 * base_vz * base_wy + _k599 + _k608
-            - 1.16115091 * base_vy * base_wz + _k613 + _k623 + _k626)
-            + (_k688 + _k691 + _k697 + _k760 + _k766 + _k769 + _k775 + _k776 + _k778
-                + _k784 + 1.16115091 * (base_vx_dot + _k435)));
-    let _k786 = _k785 * _k46;
-    let _k787 = _k731 + _k732 + _k733;
-    let _k788 = -(7.02001578415e-5 * _k787);
-    let _k789 = _k622 * _k706;
-    let _k790 = 0.001332094779323094 * _k616 - 7.02001578415e-5 * _k617
-        - 0.01169101578415 * _k621;
-    let _k791 = -(_k790 * _k698);
-    let _k792 = base_vx + _k637;
-    let _k793 = -(0.0014853845 * _k792);
-    let _k794 = 0.01169101578415 * _k706;
-    let _k795 = 0.001346088624323094 * _k698 + _k793 + _k794;
-    let _k796 = _k616 * _k795;
-    let _k797 = -(_k621 * _k777);
-    let _k798 = -(_k765 * _k4);
-    let _k799 = _k5 * _k759;
-    let _k800 = 0.014 * (_k798 + _k799);
-    let _k801 = 4.5093845e-5 * _k701;
-    let _k802 = _k762 + _k763;
-    let _k803 = 0.0002730308797879413 * _k699 - 2.0453744565e-6 * _k738
-        - 0.01169101578415 * _k719 + 0.0013320948074879001 * _k742
-        - 3.9595442777388946e-8 * _k703;
-    let _k804 = _k554 * _k10;
-    let _k805 = u_HL_HAA * _k621;
-    let _k806 = _k9 * _k723;
-    let _k807 = _k804 + _k805 + _k806;
-    let _k808 = 1.609852873477455e-7 * _k699 + 0.0028754860404785 * _k738
-        + 0.0013868999621022783 * _k703 - 3.9595442777388946e-8 * _k742 + _k794;
-    let _k809 = _k804 + _k805 + 0.16 * _k702 + _k806;
-    let _k810 = 3.3497340042275575e-5 * _k746 - 0.0002972952667644 * _k744
-        + 5.03848448754259e-6 * _k713;
-    let _k811 = -(0.0038482516772413 * _k744) + 0.0005426192213171667 * _k746
-        + 3.3497340042275575e-5 * _k713;
-    let _k812 = 0.0038482516772413 * _k809 + _k746 * _k810 + _k754 * _k710
-        - _k713 * _k811 + 0.0005446477058047093 * _k714 + 0.0002972952667644 * _k745
-        - _k750 * _k711;
-    let _k813 = 0.0005446477058047093 * _k709 + 0.0038482516772413 * _k710
-        + 0.0002972952667644 * _k750;
-    let _k814 = _k711 * _k744 - _k747 * _k710 - _k813 * _k746
-        + 5.03848448754259e-6 * _k753 - 0.0002972952667644 * _k751 + _k709 * _k811
-        + 3.3497340042275575e-5 * _k752;
-    let _k815 = -(0.03745 * _k802) + _k703 * _k803 + _k708 * _k719
-        + 2.0453744565e-6 * _k807 + 1.609852873477455e-7 * _k702 - _k757 * _k706
-        + 8.590521094399053e-5 * _k712 - 0.0028754860404785 * _k761 - _k742 * _k808
-        - _k812 * _k15 + 0.0002730308797879413 * _k734 + _k814 * _k16;
-    let _k816 = _k4 * _k815;
-    let _k817 = _k721 + _k722 + _k724;
-    let _k818 = 0.0014853845 * _k817;
-    let _k819 = 0.03763607 * _k809;
-    let _k820 = -(_k754 * _k709);
-    let _k821 = _k713 * _k747;
-    let _k822 = 0.0038482516772413 * _k714;
-    let _k823 = 0.01169101578415 * _k807;
-    let _k824 = 1.609852873477455e-7 * _k703 + 2.0453744565e-6 * _k706
-        + 8.590521094399053e-5 * _k699 + 0.0002730308797879413 * _k742
-        - 0.0028754860404785 * _k719;
-    let _k825 = 0.03745 * (_k749 + _k756) + _k764 * _k706
-        + 0.16 * (_k819 + _k820 + _k821 + _k822) + _k823 + _k814 * _k15
-        + 1.609852873477455e-7 * _k712 - _k708 * _k738 + 0.0013868999621022783 * _k702
-        + _k812 * _k16 + 0.0028754860404785 * _k758 - 3.9595442777388946e-8 * _k734
-        - _k699 * _k803 + _k742 * _k824;
-    let _k826 = _k5 * _k825;
-    let _k827 = _k788 + _k789 + _k791 + _k796 + _k797 + _k800 + _k801 + _k816 + _k818
-        + _k826 - tau_HL_HAA;
-    let _k828 = -(0.0002730308797879413 * _k540) + 2.0453744565e-6 * _k584
-        - 3.9595442777388946e-8 * _k539 - 0.01169101578415 * _k552
-        + 0.0013320948074879001 * _k565;
-    let _k829 = u_HR_HAA * _k767;
-    let _k830 = _k554 * _k65;
-    let _k831 = _k64 * _k557;
-    let _k832 = _k829 + _k830 + _k831;
-    let _k833 = _k781 + _k782;
-    let _k834 = 0.01169101578415 * _k526;
-    let _k835 = -(1.609852873477455e-7 * _k540) + _k834 + 0.0013868999621022783 * _k539
-        - 0.0028754860404785 * _k584 - 3.9595442777388946e-8 * _k565;
-    let _k836 = -(3.3497340042275575e-5 * _k574) - 0.0038482516772413 * _k592
-        + 0.0005426192213171667 * _k563;
-    let _k837 = -(0.0002972952667644 * _k570) + 0.0005446477058047093 * _k564
-        + 0.0038482516772413 * _k572;
-    let _k838 = _k592 * _k573 + 0.0002972952667644 * _k587 + _k564 * _k836
-        + 5.03848448754259e-6 * _k588 - _k837 * _k563 - 3.3497340042275575e-5 * _k578
-        - _k572 * _k595;
-    let _k839 = 0.0002972952667644 * _k592 - 3.3497340042275575e-5 * _k563
-        + 5.03848448754259e-6 * _k574;
-    let _k840 = _k829 + _k830 + _k831 + 0.16 * _k543;
-    let _k841 = -(_k570 * _k573) + _k563 * _k839 + 0.0005446477058047093 * _k594
-        + 0.0038482516772413 * _k840 - _k836 * _k574 + _k572 * _k571
-        - 0.0002972952667644 * _k593;
-    let _k842 = _k828 * _k539 - 1.609852873477455e-7 * _k543
-        - 0.0002730308797879413 * _k581 - _k591 * _k526 - 2.0453744565e-6 * _k832
-        + 0.03745 * _k833 + _k552 * _k541 - _k565 * _k835 + _k838 * _k76
-        + 0.0028754860404785 * _k780 + 8.590521094399053e-5 * _k582 - _k75 * _k841;
-    let _k843 = 7.02001578415e-5 * _k532 - 0.0014853845 * _k767 + 4.5093845e-5 * _k538;
-    let _k844 = base_vx + _k462;
-    let _k845 = 0.14853845 * _k844;
-    let _k846 = _k845 + 0.0014853845 * _k520;
-    let _k847 = -(0.0002730308797879413 * _k565) + 0.0028754860404785 * _k552
-        - 1.609852873477455e-7 * _k539 - 2.0453744565e-6 * _k526
-        + 8.590521094399053e-5 * _k540;
-    let _k848 = 0.01169101578415 * _k832;
-    let _k849 = 0.0038482516772413 * _k594;
-    let _k850 = 0.03763607 * _k840;
-    let _k851 = _k574 * _k595;
-    let _k852 = -(_k564 * _k571);
-    let _k853 = 0.0013868999621022783 * _k543 - 1.609852873477455e-7 * _k582
-        + _k779 * _k526 - 3.9595442777388946e-8 * _k581 - _k541 * _k584 - _k828 * _k540
-        + _k847 * _k565 + _k76 * _k841 - 0.03745 * (_k590 + _k597) + _k848
-        - 0.0028754860404785 * _k562 + 0.16 * (_k849 + _k850 + _k851 + _k852)
-        + _k75 * _k838;
-    let _k854 = 0.001332094779323094 * _k532 - 0.01169101578415 * _k767
-        + 7.02001578415e-5 * _k538;
-    let _k855 = 0.0014853845 * _k436;
-    let _k856 = _k70 * _k842 + 0.014 * (_k599 + _k784) - _k843 * _k532 - _k846 * _k526
-        + 0.001346088624323094 * _k533 - _k853 * _k69 + _k538 * _k854 + _k844 * _k528
-        + _k855 + _k848;
-    let _k857 = base_wx * base_wy;
-    let _k858 = base_vx * base_vy;
-    let _k859 = -(3.9595442777388946e-8 * _k455) + 2.0453744565e-6 * _k465
-        + 0.0013320948074879001 * _k457 - 0.01169101578415 * _k481
-        - 0.0002730308797879413 * _k467;
-    let _k860 = u_FR_HAA * _k624;
-    let _k861 = _k247 * _k491;
-    let _k862 = _k488 * _k246;
-    let _k863 = _k860 + _k861 + _k862;
-    let _k864 = 0.0005426192213171667 * _k469 - 0.0038482516772413 * _k474
-        - 3.3497340042275575e-5 * _k468;
-    let _k865 = -(0.0002972952667644 * _k508) + 0.0005446477058047093 * _k479
-        + 0.0038482516772413 * _k478;
-    let _k866 = _k480 * _k474 + _k864 * _k479 - _k469 * _k865
-        - 3.3497340042275575e-5 * _k512 - _k478 * _k475 + 5.03848448754259e-6 * _k510
-        + 0.0002972952667644 * _k509;
-    let _k867 = 8.590521094399053e-5 * _k467 - 2.0453744565e-6 * _k445
-        + 0.0028754860404785 * _k481 - 0.0002730308797879413 * _k457
-        - 1.609852873477455e-7 * _k455;
-    let _k868 = -(_k511 * _k479);
-    let _k869 = 0.16 * _k476 + _k860 + _k861 + _k862;
-    let _k870 = 0.03763607 * _k869;
-    let _k871 = 0.0038482516772413 * _k477;
-    let _k872 = _k475 * _k468;
-    let _k873 = -(3.3497340042275575e-5 * _k469) + 5.03848448754259e-6 * _k468
-        + 0.0002972952667644 * _k474;
-    let _k874 = -(_k864 * _k468) + 0.0038482516772413 * _k869
-        - 0.0002972952667644 * _k505 - _k508 * _k480 + _k478 * _k511
-        + 0.0005446477058047093 * _k477 + _k469 * _k873;
-    let _k875 = -(3.9595442777388946e-8 * _k501) - _k859 * _k467 + _k466 * _k445
-        - 0.03745 * (_k693 + _k695) + 0.01169101578415 * _k863 + _k866 * _k253
-        - 0.0028754860404785 * _k692 + 0.0013868999621022783 * _k476
-        - 1.609852873477455e-7 * _k456 - _k516 * _k465 + _k457 * _k867
-        + 0.16 * (_k868 + _k870 + _k871 + _k872) + _k874 * _k254;
-    let _k876 = _k845 + 0.0014853845 * _k438;
-    let _k877 = -(0.0028754860404785 * _k465) + 0.0013868999621022783 * _k455
-        - 3.9595442777388946e-8 * _k457 + 0.01169101578415 * _k445
-        - 1.609852873477455e-7 * _k467;
-    let _k878 = _k507 + _k514;
-    let _k879 = _k481 * _k516 - _k457 * _k877 - 2.0453744565e-6 * _k863 + _k866 * _k254
-        - _k253 * _k874 + _k455 * _k859 - _k445 * _k694 + 8.590521094399053e-5 * _k456
-        + 0.03745 * _k878 - 0.0002730308797879413 * _k501 + 0.0028754860404785 * _k515
-        - 1.609852873477455e-7 * _k476;
-    let _k880 = 0.01169101578415 * _k624 + 0.001332094779323094 * _k451
-        - 0.0001636201578415 * _k454;
-    let _k881 = -(0.0001636201578415 * _k451) + 4.5093845e-5 * _k454
-        - 0.0014853845 * _k624;
-    let _k882 = -(_k244 * _k875) + 0.014 * (_k518 + _k697) + _k844 * _k447
-        - _k876 * _k445 + _k245 * _k879 + _k454 * _k880 + 0.001346088624323094 * _k452
-        + _k855 - _k451 * _k881 - 0.01169101578415 * _k863;
-    let _k883 = 0.0002730308797879413 * _k656 + 1.609852873477455e-7 * _k628
-        + 2.0453744565e-6 * _k605 + 8.590521094399053e-5 * _k629
-        - 0.0028754860404785 * _k644;
-    let _k884 = -(_k883 * _k628);
-    let _k885 = -(_k773 * _k644);
-    let _k886 = -(_k682 * _k661);
-    let _k887 = -(2.0453744565e-6 * _k678);
-    let _k888 = 0.0014853845 * _k689 + 0.0001636201578415 * _k611 + 4.5093845e-5 * _k627;
-    let _k889 = -(0.01169101578415 * _k771);
-    let _k890 = _k679 * _k671;
-    let _k891 = -(3.9595442777388946e-8 * _k636);
-    let _k892 = _k665 * _k686;
-    let _k893 = -(0.0002972952667644 * _k661) + 5.03848448754259e-6 * _k669
-        + 3.3497340042275575e-5 * _k670;
-    let _k894 = -(_k893 * _k673);
-    let _k895 = 3.3497340042275575e-5 * _k681;
-    let _k896 = -(0.0038482516772413 * _k680);
-    let _k897 = 0.14853845 * _k792;
-    let _k898 = -(0.0014853845 * _k600) + _k897;
-    let _k899 = _k770 + _k772;
-    let _k900 = -(0.16 * _k899);
-    let _k901 = 0.0005426192213171667 * _k683;
-    let _k902 = 0.0013320948074879001 * _k634;
-    let _k903 = 1.609852873477455e-7 * _k629 + 0.0013868999621022783 * _k628
-        - 3.9595442777388946e-8 * _k656 + 0.01169101578415 * _k605
-        + 0.0028754860404785 * _k665;
-    let _k904 = _k629 * _k903;
-    let _k905 = 0.0002730308797879413 * _k662;
-    let _k906 = _k631 + _k632 + _k633;
-    let _k907 = 0.0002972952667644 * _k679 + 0.0038482516772413 * _k674
-        + 0.0005446477058047093 * _k673;
-    let _k908 = _k907 * _k669;
-    let _k909 = _k793 - 0.01169101578415 * _k605 + 0.001346088624323094 * _k600;
-    let _k910 = _k648 + _k651 + _k652;
-    let _k911 = (_k884 + _k885 + _k886 - _k792 * _k690 + _k887 + _k888 * _k600 + _k889
-        + _k890 + _k891 + _k892 + _k894 + _k895 + _k896 + _k689 * _k898
-        + 0.0001636201578415 * _k635 + _k900)
-        + (_k901 + _k902 + _k904 + _k905 + 0.001332094779323094 * _k906 + _k908
-            - _k909 * _k627 + 0.01169101578415 * _k910);
-    let _k912 = 0.14853845 * _k832;
-    let _k913 = _k540 * _k591 + _k849 + _k850 + _k851 + _k846 * _k520 + _k912 + _k912
-        + _k852 - 2.0453744565e-6 * _k582 - _k779 * _k539 - _k538 * _k768
-        + 0.01169101578415 * _k533 + 0.01169101578415 * _k543;
-    let _k914 = _k65 * _k913;
-    let _k915 = _k555 + _k558 + _k559;
-    let _k916 = _k598 * _k70;
-    let _k917 = -(_k69 * _k783);
-    let _k918 = _k575 + _k576 + _k577;
-    let _k919 = 0.14853845 * _k915 + _k916 + _k917 - _k846 * _k532
-        - 0.01169101578415 * _k918 + _k538 * _k528 - 0.0014853845 * _k542;
-    let _k920 = -(_k919 * _k64);
-    let _k921 = 4.5093845e-5 * _k617 - 7.02001578415e-5 * _k616 + 0.0014853845 * _k621;
-    let _k922 = -(0.0014853845 * _k698) + _k897;
-    let _k923 = -(0.0014853845 * _k536);
-    let _k924 = -(_k825 * _k4) + 0.001346088624323094 * _k700 + _k823
-        - 0.014 * (_k760 + _k766) + _k777 * _k792 - _k921 * _k616 + _k5 * _k815
-        + _k617 * _k790 - _k922 * _k706 + _k923;
-    let _k925 = _k207 * _k687;
-    let _k926 = -(_k206 * _k774);
-    let _k927 = 0.01169101578415 * _k906 + 0.0014853845 * _k635 + 0.14853845 * _k910
-        + _k627 * _k607 - _k611 * _k898 + _k925 + _k926;
-    let _k928 = -(_k927 * _k208);
-    let _k929 = _k491 * _k209;
-    let _k930 = u_FL_HAA * _k689;
-    let _k931 = _k650 * _k208;
-    let _k932 = 0.16 * _k636 + _k929 + _k930 + _k931;
-    let _k933 = 0.03763607 * _k932;
-    let _k934 = -(_k682 * _k673);
-    let _k935 = 0.0038482516772413 * _k672;
-    let _k936 = _k669 * _k671;
-    let _k937 = _k929 + _k930 + _k931;
-    let _k938 = 0.14853845 * _k937;
-    let _k939 = -(_k627 * _k690) - 0.01169101578415 * _k612 + 0.01169101578415 * _k636
-        - _k773 * _k628 + _k933 + _k934 + _k935 + _k600 * _k898 + _k629 * _k686 + _k936
-        + _k938 + _k938 + 2.0453744565e-6 * _k662;
-    let _k940 = _k939 * _k209;
-    let _k941 = 3.3497340042275575e-5 * _k669 + 0.0005426192213171667 * _k670
-        - 0.0038482516772413 * _k661;
-    let _k942 = 0.0005446477058047093 * _k672 + _k893 * _k670 - _k679 * _k675
-        - _k941 * _k669 + _k682 * _k674 + 0.0038482516772413 * _k932
-        + 0.0002972952667644 * _k668;
-    let _k943 = -(0.01169101578415 * _k644) - 3.9595442777388946e-8 * _k628
-        + 0.0013320948074879001 * _k656 - 2.0453744565e-6 * _k665
-        + 0.0002730308797879413 * _k629;
-    let _k944 = 5.03848448754259e-6 * _k681 - _k674 * _k671 - _k907 * _k670
-        - 0.0002972952667644 * _k680 + _k941 * _k673 + 3.3497340042275575e-5 * _k683
-        + _k661 * _k675;
-    let _k945 = -(_k204 * _k942) + _k943 * _k628 - 0.0028754860404785 * _k771
-        - _k605 * _k686 + 0.0002730308797879413 * _k634 + _k205 * _k944 - _k656 * _k903
-        + 8.590521094399053e-5 * _k662 + 1.609852873477455e-7 * _k636 + _k630 * _k644
-        - 0.03745 * _k899 + 2.0453744565e-6 * _k937;
-    let _k946 = 0.01169101578415 * _k689 + 0.001332094779323094 * _k611
-        + 0.0001636201578415 * _k627;
-    let _k947 = _k773 * _k605 + 0.01169101578415 * _k937 + _k883 * _k656 + _k944 * _k204
-        - 3.9595442777388946e-8 * _k634 - _k665 * _k630 - _k943 * _k629
-        + 0.16 * (_k933 + _k934 + _k935 + _k936) + 0.03745 * (_k677 + _k685)
-        + 0.0028754860404785 * _k678 + 1.609852873477455e-7 * _k662 + _k205 * _k942
-        + 0.0013868999621022783 * _k636;
-    let _k948 = _k207 * _k945 + _k792 * _k607 - _k605 * _k898 - 0.014 * (_k688 + _k775)
-        + _k946 * _k627 - 0.01169101578415 * _k937 - _k206 * _k947
-        + 0.001346088624323094 * _k612 + _k923 - _k888 * _k611;
-    let _k949 = 0.14853845 * _k807;
-    let _k950 = 0.01169101578415 * _k702 + _k819 + 0.01169101578415 * _k700 + _k820
-        + _k821 - _k764 * _k703 - _k617 * _k622 + _k949 + _k949 + _k757 * _k699
-        + 2.0453744565e-6 * _k712 + _k922 * _k698 + _k822;
-    let _k951 = _k950 * _k10;
-    let _k952 = _k798 + 0.0014853845 * _k701 + _k799 - _k616 * _k922
-        - 0.01169101578415 * _k787 + 0.14853845 * _k817 + _k777 * _k617;
-    let _k953 = -(_k952 * _k9);
-    let _k954 = _k498 + _k499 + _k500;
-    let _k955 = _k467 * _k877;
-    let _k956 = 2.0453744565e-6 * _k692;
-    let _k957 = -(3.9595442777388946e-8 * _k476);
-    let _k958 = -(0.0038482516772413 * _k509);
-    let _k959 = _k468 * _k865;
-    let _k960 = -(3.3497340042275575e-5 * _k510);
-    let _k961 = 0.0005426192213171667 * _k512;
-    let _k962 = 0.0014853845 * _k844;
-    let _k963 = 0.001346088624323094 * _k438 + _k962 - 0.01169101578415 * _k445;
-    let _k964 = _k694 * _k465;
-    let _k965 = -(0.16 * _k878);
-    let _k966 = _k489 + _k492 + _k493;
-    let _k967 = 0.0013320948074879001 * _k501;
-    let _k968 = -(_k873 * _k479);
-    let _k969 = -(_k481 * _k466);
-    let _k970 = _k475 * _k508;
-    let _k971 = -(0.01169101578415 * _k515);
-    let _k972 = -(_k511 * _k474);
-    let _k973 = -(_k455 * _k867);
-    let _k974 = -(0.0002730308797879413 * _k456);
-    let _k975 = (0.001332094779323094 * _k954 + _k955 - _k844 * _k625 + _k956 + _k957
-        + _k958 + _k959 + _k960 + _k961 - _k454 * _k963 + _k964 + _k965
-        + 0.01169101578415 * _k966 + _k967 - 0.0001636201578415 * _k453 + _k968)
-        + (_k969 + _k970 + _k971 + _k624 * _k876 + _k972 + _k973 + _k974
-            + _k438 * _k881);
-    let _k976 = _k699 * _k808;
-    let _k977 = -(0.01169101578415 * _k761);
-    let _k978 = -(0.16 * _k802);
-    let _k979 = _k813 * _k713;
-    let _k980 = -(2.0453744565e-6 * _k758);
-    let _k981 = -(_k754 * _k744);
-    let _k982 = 0.0013320948074879001 * _k734;
-    let _k983 = 3.3497340042275575e-5 * _k753;
-    let _k984 = 0.0005426192213171667 * _k752;
-    let _k985 = _k747 * _k750;
-    let _k986 = -(_k703 * _k824);
-    let _k987 = _k757 * _k738;
-    let _k988 = -(_k764 * _k719);
-    let _k989 = -(0.0038482516772413 * _k751);
-    let _k990 = 0.0002730308797879413 * _k712;
-    let _k991 = -(3.9595442777388946e-8 * _k702);
-    let _k992 = -(_k709 * _k810);
-    let _k993 = (_k976 + _k977 - _k622 * _k792 + _k978 + _k979
-        + 0.001332094779323094 * _k787 + _k980 + _k621 * _k922 + _k981 - _k617 * _k795
-        + _k982 - 7.02001578415e-5 * _k701 + _k921 * _k698 + _k983 + _k984 + _k985)
-        + (_k986 + _k987 + _k988 - 0.01169101578415 * _k817 + _k989 + _k990 + _k991
-            + _k992);
-    let _k994 = _k570 * _k595;
-    let _k995 = -(_k847 * _k539);
-    let _k996 = 0.0005426192213171667 * _k578;
-    let _k997 = -(0.0002730308797879413 * _k582);
-    let _k998 = _k837 * _k574;
-    let _k999 = _k540 * _k835;
-    let _k1000 = -(0.01169101578415 * _k780);
-    let _k1001 = 0.0013320948074879001 * _k581;
-    let _k1002 = -(3.3497340042275575e-5 * _k588);
-    let _k1003 = 0.001346088624323094 * _k520 + _k962 + _k834;
-    let _k1004 = -(_k592 * _k571);
-    let _k1005 = _k591 * _k584;
-    let _k1006 = -(0.0038482516772413 * _k587);
-    let _k1007 = -(_k552 * _k779);
-    let _k1008 = -(3.9595442777388946e-8 * _k543);
-    let _k1009 = 2.0453744565e-6 * _k562;
-    let _k1010 = -(0.16 * _k833);
-    let _k1011 = -(_k564 * _k839);
-    let _k1012 = (_k994 + _k995 + _k996 + _k997 + _k846 * _k767 + _k998 + _k999
-        + 7.02001578415e-5 * _k542 - 0.01169101578415 * _k915 + _k1000 + _k1001
-        - _k844 * _k768 + _k1002 - _k538 * _k1003 + _k1004 + _k1005)
-        + (_k1006 + 0.001332094779323094 * _k918 + _k1007 + _k1008 + _k1009
-            + _k843 * _k520 + _k1010 + _k1011);
-    let _k1013 = 0.14853845 * _k863;
-    let _k1014 = 0.01169101578415 * _k476 + _k467 * _k694 + _k1013 + _k1013
-        - _k625 * _k454 + _k868 + _k870 - _k455 * _k466 + _k438 * _k876
-        - 2.0453744565e-6 * _k456 - 0.01169101578415 * _k452 + _k871 + _k872;
-    let _k1015 = _k1014 * _k247;
-    let _k1016 = -(_k244 * _k517);
-    let _k1017 = _k245 * _k696;
-    let _k1018 = _k1016 - 0.0014853845 * _k453 + _k1017 + 0.01169101578415 * _k954
-        - _k876 * _k451 + _k454 * _k447 + 0.14853845 * _k966;
-    let _k1019 = -(_k1018 * _k246);
-    let _k1020 = -base_mz
-        + ((_k856 * _k65 + 0.02476124 * base_wz_dot - 0.00578574 * _k857
-            - 1.16115091 * _k858 + _k882 * _k247 + _k911 * _k208
-            + 0.0875 * (_k437 + _k529 + _k534 + _k599 + _k769 + _k784)
-            - 0.1946 * (_k914 + _k920)
-            - 0.0875 * (_k537 + _k608 + _k613 + _k688 + _k691 + _k775) + _k924 * _k10
-            + 0.01938108 * _k857 + 0.1946 * (_k928 + _k940) + 1.16115091 * _k858
-            + _k209 * _k948 - 0.1946 * (_k951 + _k953) + _k975 * _k246)
-            + (_k9 * _k993 + _k1012 * _k64
-                - 0.0875 * (_k537 + _k623 + _k760 + _k766 + _k776 + _k778)
-                + 0.1946 * (_k1015 + _k1019)
-                + 0.0875 * (_k437 + _k448 + _k518 + _k519 + _k626 + _k697)));
-    let _k1021 = _k451 * _k963;
-    let _k1022 = 0.0014853845 * _k910;
-    let _k1023 = 0.0001636201578415 * _k906;
-    let _k1024 = -(0.0014853845 * _k915);
-    let _k1025 = 4.5093845e-5 * _k635;
-    let _k1026 = -(0.0014853845 * _k966);
-    let _k1027 = base_vy * base_vz;
-    let _k1028 = -(_k624 * _k447);
-    let _k1029 = _k909 * _k611;
-    let _k1030 = 4.5093845e-5 * _k453;
-    let _k1031 = 7.02001578415e-5 * _k918;
-    let _k1032 = -(_k438 * _k880);
-    let _k1033 = -(_k946 * _k600);
-    let _k1034 = _k207 * _k947;
-    let _k1035 = _k206 * _k945;
-    let _k1036 = _k244 * _k879;
-    let _k1037 = base_wy * base_wz;
-    let _k1038 = _k625 * _k445;
-    let _k1039 = _k853 * _k70;
-    let _k1040 = _k526 * _k768;
-    let _k1041 = -(_k767 * _k528);
-    let _k1042 = _k69 * _k842;
-    let _k1043 = _k950 * _k9;
-    let _k1044 = _k952 * _k10;
-    let _k1045 = _k1043 + _k1044;
-    let _k1046 = -(0.014 * (_k916 + _k917));
-    let _k1047 = _k247 * _k1018;
-    let _k1048 = _k1014 * _k246;
-    let _k1049 = _k1047 + _k1048;
-    let _k1050 = -(0.014 * (_k1016 + _k1017));
-    let _k1051 = _k245 * _k875;
-    let _k1052 = 0.014 * (_k925 + _k926);
-    let _k1053 = _k927 * _k209;
-    let _k1054 = _k939 * _k208;
-    let _k1055 = _k1053 + _k1054;
-    let _k1056 = -(0.0001636201578415 * _k954);
-    let _k1057 = -(_k520 * _k854);
-    let _k1058 = _k605 * _k690;
-    let _k1059 = _k532 * _k1003;
-    let _k1060 = 4.5093845e-5 * _k542;
-    let _k1061 = -(_k689 * _k607);
-    let _k1062 = _k919 * _k65;
-    let _k1063 = _k64 * _k913;
-    let _k1064 = _k1062 + _k1063;
-    let _k1065 = (_k1021 + _k788 + _k1022 + _k1023 + _k789 + _k1024 + _k791
-        + 0.00578574 * base_wx_dot + _k1025 + _k1026 - 1.16115091 * _k1027 + _k1028
-        + _k1029 + _k1030 + _k1031 + _k796)
-        + (_k1032 + _k1033 + _k1034 + _k1035 + _k1036 - 0.01938108 * _k1037 + _k797
-            + _k800 + _k1038 + _k1039 + _k1040 + _k1041 + _k801 + _k1042 + _k816
-            + 0.0875 * _k1045)
-        + (_k1046 + 0.02476124 * _k1037 - 0.0875 * _k1049 + _k1050 + _k1051 + _k1052
-            + 0.0875 * _k1055 + 1.16115091 * _k1027 + _k1056 + _k1057 + _k1058 + _k1059
-            + _k818 + _k1060 + _k1061 - 0.0875 * _k1064) + (_k826) - base_mx;
-    let _k1066 = base_wx * base_wz;
-    let _k1067 = base_vx * base_vz;
-    let _k1068 = -base_my
-        + ((-(0.02476124 * _k1066) - _k208 * _k948 - _k924 * _k9 - 0.1946 * _k1049
-            + _k1012 * _k65 + 0.1946 * _k1045 + _k911 * _k209 + 0.1946 * _k1064
-            + _k10 * _k993 - 1.16115091 * _k1067 - _k882 * _k246 - 0.1946 * _k1055
-            - _k856 * _k64 + 0.00578574 * _k1066 + 0.01938108 * base_wy_dot
-            + _k975 * _k247) + (1.16115091 * _k1067));
-    let _k1069 = 2.0 * _k785 * _k29;
-    let _k1070 = -tau_HR_KFE
-        + (_k994 + _k996 + _k998 + _k1002 + _k1004 + _k1006 + _k1011);
-    let _k1071 = -base_fy
-        + (-(1.16115091 * base_vz * base_wx) + _k914 + _k1015 + _k928 + _k951 + _k920
-            + _k953 + _k1019 + 1.16115091 * (base_vy_dot + _k490) + _k940
-            + 1.16115091 * base_vx * base_wz);
-    let _k1072 = 2.0 * _k1071 * _k32;
-    let _k1073 = -tau_HR_HAA
-        + (_k1024 + _k1031 + _k1039 + _k1040 + _k1041 + _k1042 + _k1046 + _k1057 + _k1059
-            + _k1060);
-    let _k1074 = (_k994 + _k995 + _k996 + _k997 + _k998 + _k999 + _k1000 + _k1001
-        + _k1002 + _k1004 + _k1005 + _k1006 + _k1007 + _k1008 + _k1009 + _k1010)
-        + (_k1011) - tau_HR_HFE;
-    let _k1075 = -base_fz
-        + (_k1043 + _k1062 + _k1044 + _k1047 + _k1048 + 1.16115091 * base_vy * base_wx
-            - 1.16115091 * base_vx * base_wy + _k1063 + _k1053 + _k1054
-            + 1.16115091 * (base_vz_dot + _k487));
-    let _k1076 = _k1075 * _k31;
-    let _k1077 = _k103 * _k1020 + _k1065 * _k90 + _k1068 * _k99 + _k1069 + _k1070 * _k97
-        + _k1072 + _k1073 * _k102 + _k94 * _k1074 + _k1076;
-    let _k1078 = 2.0 * _k48 * _k1075;
-    let _k1079 = (_k976 + _k977 + _k978 + _k979 + _k980 + _k981 + _k982 + _k983 + _k984
-        + _k985 + _k986 + _k987 + _k988 + _k989 + _k990 + _k991) + (_k992) - tau_HL_HFE;
-    let _k1080 = 2.0 * _k1071 * _k47;
-    let _k1081 = -tau_HL_KFE + (_k979 + _k981 + _k983 + _k984 + _k985 + _k989 + _k992);
-    let _k1082 = _k1071 * _k13;
-    let _k1083 = 2.0 * _k8 * _k1075;
-    let _k1084 = 2.0 * _k785 * _k2;
-    let _k1085 = _k1082 + _k1065 * _k137 + _k136 * _k1073 + _k1083 + _k1084
-        + _k131 * _k1020 + _k1068 * _k134 + _k133 * _k1070 - _k141 * _k1077
-        + _k1074 * _k139;
-    let _k1086 = _k170 * _k1073 + _k786 + _k1020 * _k166 + _k1078 - _k174 * _k1085
-        + _k1068 * _k167 + _k1080 + _k165 * _k1074 + _k1070 * _k168 - _k1077 * _k172
-        + _k169 * _k1065;
-    let _k1087 = _k160 * _k1079 + _k1069 + _k1081 * _k157 - _k181 * _k1086
-        + _k149 * _k1068 + _k1065 * _k148 + _k1072 + _k150 * _k1020 - _k164 * _k1085
-        + _k184 * _k827 - _k1077 * _k152 + _k1076;
-    let _k1088 = _k1082 + _k1065 * _k61 + _k1020 * _k116 - _k1087 * _k198 + _k186 * _k827
-        - _k197 * _k1077 + _k1079 * _k162 + _k1083 + _k117 * _k1068 + _k1084
-        + _k155 * _k1081 - _k199 * _k1085 - _k200 * _k1086;
-    let _k1089 = _k786 + _k827 * _k193 - _k112 * _k1077 + _k1078 + _k1079 * _k189
-        + _k1080 + _k106 * _k1068 + _k45 * _k1065 + _k110 * _k1020 + _k1081 * _k192
-        - _k146 * _k1085 - _k202 * _k1088 - _k191 * _k1086 - _k1087 * _k195;
-    let _k1090 = (_k884 + _k885 + _k886 + _k887 + _k889 + _k890 + _k891 + _k892 + _k894
-        + _k895 + _k896 + _k900 + _k901 + _k902 + _k904 + _k905) + (_k908) - tau_FL_HFE;
-    let _k1091 = -tau_FR_KFE + (_k958 + _k959 + _k960 + _k961 + _k968 + _k970 + _k972);
-    let _k1092 = (_k955 + _k956 + _k957 + _k958 + _k959 + _k960 + _k961 + _k964 + _k965
-        + _k967 + _k968 + _k969 + _k970 + _k971 + _k972 + _k973) + (_k974) - tau_FR_HFE;
-    let _k1093 = -tau_FR_HAA
-        + (_k1021 + _k1026 + _k1028 + _k1030 + _k1032 + _k1036 + _k1038 + _k1050 + _k1051
-            + _k1056);
-    let _k1094 = _k295 * _k1020 + _k292 * _k1093 + _k1068 * _k294 + _k1069
-        - _k1077 * _k298 + _k296 * _k1065 - _k313 * _k1088 - _k303 * _k1086
-        - _k309 * _k1089 + _k1072 + _k306 * _k1091 + _k1092 * _k312 - _k314 * _k1085
-        - _k1087 * _k302 + _k1076;
-    let _k1095 = -(_k344 * _k1088) + _k1082 + _k1091 * _k328 - _k1087 * _k339
-        - _k335 * _k1085 - _k1077 * _k333 - _k340 * _k1086 + _k1083 + _k1092 * _k327
-        - _k1094 * _k346 + _k1084 - _k343 * _k1089 + _k331 * _k1065 + _k1093 * _k336
-        + _k329 * _k1068 + _k330 * _k1020;
-    let _k1096 = (_k786 - _k1077 * _k272 + _k1078 + _k269 * _k1068 - _k1087 * _k278
-        + _k1080 - _k349 * _k1095 - _k1094 * _k352 + _k1065 * _k270 + _k268 * _k1020
-        - _k274 * _k1085 + _k1093 * _k319 + _k1092 * _k325 - _k276 * _k1086
-        - _k323 * _k1089 - _k280 * _k1088) + (_k321 * _k1091);
-    let _k1097 = -tau_FL_HAA
-        + (_k1022 + _k1023 + _k1025 + _k1029 + _k1033 + _k1034 + _k1035 + _k1052 + _k1058
-            + _k1061);
-    let _k1098 = -tau_FL_KFE + (_k886 + _k890 + _k894 + _k895 + _k896 + _k901 + _k908);
-    let _k1099 = (-(_k1096 * _k410) - _k1087 * _k377 - _k393 * _k1088 + _k370 * _k1068
-        - _k1094 * _k401 + _k1069 - _k375 * _k1086 + _k1090 * _k407 - _k378 * _k1085
-        - _k403 * _k1095 + _k368 * _k1065 - _k395 * _k1089 + _k369 * _k1020 + _k1072
-        + _k418 * _k1097 - _k1077 * _k372) + (_k1098 * _k415 + _k1076);
-    let _k1100 = (_k1098 * _k413 + _k1082 - _k1094 * _k400 - _k1099 * _k430
-        - _k1077 * _k384 - _k390 * _k1085 - _k389 * _k1086 + _k1097 * _k420
-        - _k392 * _k1088 - _k1087 * _k388 + _k1083 + _k382 * _k1020 + _k381 * _k1068
-        - _k427 * _k1095 + _k1084 - _k1096 * _k429)
-        + (_k406 * _k1090 + _k1065 * _k380 - _k398 * _k1089);
-    let _k1101 = 1.0
-        / ((-(_k243 * _k242) - _k354 * _k351 - _k234 * _k233 + _k232 * _k232 + _k176
-            + _k177 - _k355 * _k350 - _k240 * _k235 + _k358 * _k358 - _k239 * _k238
-            + _k231 * _k231 - _k236 * _k237 - _k317 * _k316 - _k428 * _k432
-            - _k241 * _k433 + _k423 * _k423)
-            + (_k178 + _k422 * _k422 - _k426 * _k424 + _k230 * _k230))
-        * ((_k786 - _k243 * _k1089 + _k1090 * _k358 + _k1078 + _k232 * _k1065
-            - _k433 * _k1088 - _k1077 * _k234 + _k1080 - _k240 * _k1085 - _k1096 * _k354
-            + _k230 * _k1068 - _k1086 * _k237 + _k1020 * _k231 + _k1097 * _k423
-            - _k1099 * _k426 - _k1087 * _k239)
-            + (-(_k355 * _k1095) + _k1098 * _k422 - _k1100 * _k432 - _k317 * _k1094));
-    let _k1102 = _k431 * _k1100 - _k1101 * _k432;
-    let _k1103 = -(_k1102 * _k430) + _k1099 * _k425 - _k426 * _k1101;
-    let _k1104 = -(_k1103 * _k410) + _k1096 * _k353 - _k1102 * _k429 - _k354 * _k1101;
-    let _k1105 = _k347 * _k1095 - _k427 * _k1102 - _k403 * _k1103 - _k349 * _k1104
-        - _k355 * _k1101;
-    let _k1106 = -(_k317 * _k1101) - _k1104 * _k352 - _k1102 * _k400 + _k1094 * _k315
-        - _k1105 * _k346 - _k401 * _k1103;
-    let _k1107 = -(_k343 * _k1105) + _k203 * _k1089 - _k395 * _k1103 - _k398 * _k1102
-        - _k1104 * _k323 - _k243 * _k1101 - _k309 * _k1106;
-    let _k1108 = -(_k280 * _k1104) - _k1107 * _k202 - _k1101 * _k433 - _k393 * _k1103
-        - _k1105 * _k344 - _k1102 * _k392 + _k201 * _k1088 - _k313 * _k1106;
-    let _k1109 = -(_k1103 * _k377) - _k1102 * _k388 - _k198 * _k1108 - _k1104 * _k278
-        - _k239 * _k1101 - _k1105 * _k339 - _k302 * _k1106 + _k1087 * _k188
-        - _k1107 * _k195;
-    let _k1110 = -(_k1108 * _k200) - _k375 * _k1103 - _k1105 * _k340 + _k179 * _k1086
-        - _k303 * _k1106 - _k276 * _k1104 - _k1102 * _k389 - _k1107 * _k191
-        - _k1109 * _k181 - _k1101 * _k237;
-    let _k1111 = -(_k1105 * _k335) - _k1109 * _k164 - _k1110 * _k174 - _k1107 * _k146
-        - _k240 * _k1101 - _k378 * _k1103 - _k1102 * _k390 - _k314 * _k1106
-        + _k143 * _k1085 - _k1104 * _k274 - _k199 * _k1108;
-    _out[0] = _k1101;
-    _out[1] = _k1102;
-    _out[2] = _k1103;
-    _out[3] = _k1104;
-    _out[4] = _k1105;
-    _out[5] = _k1106;
-    _out[6] = _k1107;
-    _out[7] = _k1108;
-    _out[8] = _k1109;
-    _out[9] = _k1110;
-    _out[10] = _k1111;
-    _out[11] = -(_k197 * _k1108) - _k1105 * _k333 - _k1102 * _k384 - _k1109 * _k152
-        - _k141 * _k1111 - _k1106 * _k298 - _k1101 * _k234 - _k112 * _k1107
-        - _k1110 * _k172 - _k1103 * _k372 - _k272 * _k1104 + _k1077 * _k105;
+    let mut _kk = [0.0; 2407];
+    (_kk[0], _kk[1]) = ::libm::sincos(FL_HFE);
+    _kk[2] = base_qx * base_qy;
+    _kk[3] = base_qz * base_qw;
+    _kk[4] = _kk[2] - _kk[3];
+    (_kk[5], _kk[6]) = ::libm::sincos(FL_HAA);
+    _kk[7] = base_qy * base_qw;
+    _kk[8] = base_qx * base_qz;
+    _kk[9] = _kk[7] + _kk[8];
+    _kk[10] = 2.0 * _kk[4] * _kk[6] + 2.0 * _kk[9] * _kk[5];
+    (_kk[11], _kk[12]) = ::libm::sincos(FL_KFE);
+    _kk[13] = -_kk[7] + _kk[8];
+    _kk[14] = base_qy * base_qz;
+    _kk[15] = base_qx * base_qw;
+    _kk[16] = _kk[14] + _kk[15];
+    _kk[17] = _kk[16] * _kk[5];
+    _kk[18] = base_qx * base_qx;
+    _kk[19] = base_qy * base_qy;
+    _kk[20] = 1.0 - 2.0 * (_kk[18] + _kk[19]);
+    _kk[21] = _kk[6] * _kk[20];
+    _kk[22] = -(2.0 * _kk[17]) + _kk[21];
+    _kk[23] = 2.0 * _kk[1] * _kk[13] - _kk[0] * _kk[22];
+    _kk[24] = 2.0 * _kk[0] * _kk[13] + _kk[22] * _kk[1];
+    _kk[25] = _kk[11] * _kk[23] + _kk[24] * _kk[12];
+    _kk[26] = -(0.16 * _kk[25]);
+    _kk[27] = 0.175 * _kk[16];
+    _kk[28] = _kk[16] * _kk[6];
+    _kk[29] = _kk[5] * _kk[20];
+    _kk[30] = 2.0 * _kk[28] + _kk[29];
+    _kk[31] = 0.008 * _kk[30];
+    _kk[32] = 0.014 * _kk[30];
+    _kk[33] = 0.03745 * _kk[30];
+    _kk[34] = 0.3892 * _kk[13];
+    _kk[35] = -(0.16 * _kk[24]);
+    _kk[36] = base_z + _kk[26] + _kk[27] + _kk[31] + _kk[32] + _kk[33]
+        - (base_z + _kk[27] + _kk[32] + _kk[34]) + _kk[35] + _kk[34];
+    _kk[37] = base_qz * base_qz;
+    _kk[38] = 1.0 - 2.0 * (_kk[37] + _kk[19]);
+    _kk[39] = 0.1946 * _kk[38];
+    _kk[40] = 0.175 * _kk[4];
+    _kk[41] = -(2.0 * _kk[4] * _kk[5]) + 2.0 * _kk[9] * _kk[6];
+    _kk[42] = _kk[0] * _kk[38] + _kk[1] * _kk[41];
+    _kk[43] = _kk[1] * _kk[38] - _kk[0] * _kk[41];
+    _kk[44] = _kk[12] * _kk[42] + _kk[11] * _kk[43];
+    _kk[45] = -(0.16 * _kk[44]);
+    _kk[46] = -(0.16 * _kk[42]);
+    _kk[47] = 0.014 * _kk[10];
+    _kk[48] = 0.03745 * _kk[10];
+    _kk[49] = 0.008 * _kk[10];
+    _kk[50] = base_x + _kk[39] + _kk[40] + _kk[45] + _kk[46] + _kk[47] + _kk[48]
+        - (base_x + _kk[39] + _kk[40] + _kk[47]) + _kk[49];
+    _kk[51] = -(_kk[10] * _kk[36]) + _kk[50] * _kk[30];
+    _kk[52] = 1.0 - 2.0 * (_kk[37] + _kk[18]);
+    _kk[53] = _kk[14] - _kk[15];
+    _kk[54] = _kk[52] * _kk[6] + 2.0 * _kk[53] * _kk[5];
+    _kk[55] = base_x + _kk[39] + _kk[40] + _kk[45]
+        - (base_x + _kk[39] + _kk[40] + _kk[46] + _kk[47] + _kk[48]) + _kk[46] + _kk[47]
+        + _kk[48] + _kk[49];
+    _kk[56] = _kk[2] + _kk[3];
+    _kk[57] = 0.3892 * _kk[56];
+    _kk[58] = 0.0875 * _kk[52];
+    _kk[59] = -(_kk[52] * _kk[5]) + 2.0 * _kk[53] * _kk[6];
+    _kk[60] = 2.0 * _kk[0] * _kk[56] + _kk[59] * _kk[1];
+    _kk[61] = -(0.16 * _kk[60]);
+    _kk[62] = 0.03745 * _kk[54];
+    _kk[63] = 0.014 * _kk[54];
+    _kk[64] = -(_kk[0] * _kk[59]) + 2.0 * _kk[1] * _kk[56];
+    _kk[65] = _kk[60] * _kk[12] + _kk[64] * _kk[11];
+    _kk[66] = -(0.16 * _kk[65]);
+    _kk[67] = 0.008 * _kk[54];
+    _kk[68] = base_y + _kk[57]
+        - (base_y + _kk[57] + _kk[58] + _kk[61] + _kk[62] + _kk[63]) + _kk[58] + _kk[61]
+        + _kk[62] + _kk[66] + _kk[67] + _kk[63];
+    _kk[69] = -(_kk[54] * _kk[55]) + _kk[10] * _kk[68];
+    _kk[70] = base_z + _kk[26]
+        - (base_z + _kk[27] + _kk[32] + _kk[33] + _kk[35] + _kk[34]) + _kk[27] + _kk[31]
+        + _kk[32] + _kk[33] + _kk[35] + _kk[34];
+    _kk[71] = _kk[30] * _kk[55] - _kk[10] * _kk[70];
+    _kk[72] = base_y + _kk[57] - (base_y + _kk[57] + _kk[58] + _kk[63]) + _kk[58]
+        + _kk[61] + _kk[62] + _kk[66] + _kk[67] + _kk[63];
+    _kk[73] = _kk[10] * _kk[72] - _kk[50] * _kk[54];
+    _kk[74] = -(_kk[51] * _kk[69]) + _kk[71] * _kk[73];
+    _kk[75] = base_y + _kk[57] - (base_y + _kk[57] + _kk[58]) + _kk[58] + _kk[61]
+        + _kk[62] + _kk[66] + _kk[67] + _kk[63];
+    _kk[76] = base_z + _kk[26] - (base_z + _kk[27] + _kk[34]) + _kk[27] + _kk[31]
+        + _kk[32] + _kk[33] + _kk[35] + _kk[34];
+    _kk[77] = -(2.0 * _kk[75] * _kk[13]) + 2.0 * _kk[76] * _kk[56];
+    _kk[78] = -(_kk[30] * _kk[68]) + _kk[54] * _kk[70];
+    _kk[79] = base_x + _kk[39] + _kk[40] + _kk[45] + _kk[46] + _kk[47]
+        - (base_x + _kk[39] + _kk[40]) + _kk[48] + _kk[49];
+    _kk[80] = -(_kk[76] * _kk[38]) + 2.0 * _kk[79] * _kk[13];
+    _kk[81] = -(2.0 * _kk[79] * _kk[56]) + _kk[75] * _kk[38];
+    _kk[82] = -(_kk[80] * _kk[73]) + _kk[51] * _kk[81];
+    _kk[83] = -(_kk[80] * _kk[69]) + _kk[71] * _kk[81];
+    _kk[84] = -(_kk[72] * _kk[30]) + _kk[54] * _kk[36];
+    _kk[85] = 1.0 / (_kk[74] * _kk[77] + _kk[78] * _kk[82] - _kk[83] * _kk[84]);
+    _kk[86] = _kk[85] * (_kk[78] * _kk[80] - _kk[71] * _kk[77]);
+    _kk[87] = _kk[85] * _kk[83];
+    _kk[88] = _kk[85] * (_kk[78] * _kk[81] - _kk[77] * _kk[69]);
+    _kk[89] = -(2.0 * _kk[86] * _kk[13]) - _kk[38] * _kk[87] + 2.0 * _kk[56] * _kk[88];
+    _kk[90] = _kk[85] * (_kk[80] * _kk[84] - _kk[51] * _kk[77]);
+    _kk[91] = _kk[85] * _kk[82];
+    _kk[92] = _kk[85] * (-(_kk[77] * _kk[73]) + _kk[81] * _kk[84]);
+    _kk[93] = 2.0 * _kk[90] * _kk[13] + _kk[91] * _kk[38] - 2.0 * _kk[56] * _kk[92];
+    _kk[94] = 0.000615720268358608 * _kk[12];
+    _kk[95] = 0.0005426192213171667 + _kk[94];
+    _kk[96] = _kk[85] * (_kk[78] * _kk[51] - _kk[71] * _kk[84]);
+    _kk[97] = _kk[85] * (-(_kk[84] * _kk[69]) + _kk[78] * _kk[73]);
+    _kk[98] = _kk[85] * _kk[74];
+    _kk[99] = 2.0 * _kk[96] * _kk[13] - 2.0 * _kk[97] * _kk[56] + _kk[38] * _kk[98];
+    _kk[100] = 0.00014411702531268668 * _kk[11];
+    _kk[101] = -3.9595442777388946e-8;
+    _kk[102] = 3.3497340042275575e-5 * _kk[11];
+    _kk[103] = _kk[100] + _kk[101] + _kk[102];
+    _kk[104] = _kk[1] * _kk[103];
+    _kk[105] = 2.0453744565e-6 - 0.0038482516772413 * _kk[11];
+    _kk[106] = _kk[1] * _kk[105];
+    _kk[107] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[12];
+    _kk[108] = _kk[0] * _kk[107];
+    _kk[109] = -_kk[106] - _kk[108];
+    _kk[110] = 0.014 * _kk[109];
+    _kk[111] = 0.00014411702531268668 * _kk[12];
+    _kk[112] = 3.3497340042275575e-5 * _kk[12];
+    _kk[113] = 0.000273082574122304 + 0.0002730308797879413 + _kk[111] + _kk[112];
+    _kk[114] = _kk[0] * _kk[113];
+    _kk[115] = _kk[104] + _kk[110] + _kk[114];
+    _kk[116] = -(_kk[0] * _kk[105]) + _kk[107] * _kk[1];
+    _kk[117] = -1.113370774032678e-5;
+    _kk[118] = 2.0 * (1.113370774032678e-5 + _kk[94]);
+    _kk[119] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[117]
+        + _kk[117] + _kk[118];
+    _kk[120] = -(_kk[93] * _kk[95]) - _kk[99] * _kk[115] + _kk[116] - _kk[89] * _kk[119];
+    (_kk[121], _kk[122]) = ::libm::sincos(HL_HFE);
+    (_kk[123], _kk[124]) = ::libm::sincos(HL_KFE);
+    _kk[125] = 0.00014411702531268668 * _kk[124];
+    _kk[126] = 3.3497340042275575e-5 * _kk[124];
+    _kk[127] = _kk[125] + _kk[126];
+    _kk[128] = _kk[121] * _kk[127];
+    _kk[129] = 0.0038482516772413 * _kk[124] * _kk[121]
+        + 0.0038482516772413 * _kk[122] * _kk[123];
+    _kk[130] = 0.014 * _kk[129];
+    _kk[131] = 3.3497340042275575e-5 * _kk[123];
+    _kk[132] = 0.00014411702531268668 * _kk[123];
+    _kk[133] = _kk[131] + _kk[132];
+    _kk[134] = _kk[122] * _kk[133];
+    _kk[135] = _kk[128] + _kk[130] + _kk[134];
+    (_kk[136], _kk[137]) = ::libm::sincos(HL_HAA);
+    _kk[138] = -(2.0 * _kk[4] * _kk[136]) + 2.0 * _kk[9] * _kk[137];
+    _kk[139] = _kk[122] * _kk[138] + _kk[38] * _kk[121];
+    _kk[140] = -(0.16 * _kk[139]);
+    _kk[141] = 2.0 * _kk[9] * _kk[136] + 2.0 * _kk[4] * _kk[137];
+    _kk[142] = 0.008 * _kk[141];
+    _kk[143] = 0.03745 * _kk[141];
+    _kk[144] = 0.014 * _kk[141];
+    _kk[145] = -(0.1946 * _kk[38]);
+    _kk[146] = _kk[122] * _kk[38] - _kk[121] * _kk[138];
+    _kk[147] = _kk[146] * _kk[123] + _kk[139] * _kk[124];
+    _kk[148] = -(0.16 * _kk[147]);
+    _kk[149] = base_x + _kk[140] + _kk[40] + _kk[142] + _kk[143] + _kk[144] + _kk[145]
+        - (base_x + _kk[40] + _kk[145]) + _kk[148];
+    _kk[150] = -(0.3892 * _kk[56]);
+    _kk[151] = 2.0 * _kk[53] * _kk[137] - _kk[52] * _kk[136];
+    _kk[152] = 2.0 * _kk[122] * _kk[56] - _kk[151] * _kk[121];
+    _kk[153] = _kk[122] * _kk[151] + 2.0 * _kk[56] * _kk[121];
+    _kk[154] = _kk[152] * _kk[123] + _kk[153] * _kk[124];
+    _kk[155] = -(0.16 * _kk[154]);
+    _kk[156] = 2.0 * _kk[53] * _kk[136] + _kk[52] * _kk[137];
+    _kk[157] = 0.03745 * _kk[156];
+    _kk[158] = 0.008 * _kk[156];
+    _kk[159] = 0.014 * _kk[156];
+    _kk[160] = -(0.16 * _kk[153]);
+    _kk[161] = base_y + _kk[150] + _kk[155] + _kk[58] + _kk[157] + _kk[158] + _kk[159]
+        - (base_y + _kk[150] + _kk[58]) + _kk[160];
+    _kk[162] = -(2.0 * _kk[149] * _kk[56]) + _kk[161] * _kk[38];
+    _kk[163] = base_x + _kk[140] + _kk[40] + _kk[142] + _kk[143] + _kk[144] + _kk[145]
+        - (base_x + _kk[40] + _kk[144] + _kk[145]) + _kk[148];
+    _kk[164] = _kk[136] * _kk[20];
+    _kk[165] = _kk[16] * _kk[137];
+    _kk[166] = _kk[164] + 2.0 * _kk[165];
+    _kk[167] = 0.008 * _kk[166];
+    _kk[168] = -(0.3892 * _kk[13]);
+    _kk[169] = _kk[137] * _kk[20];
+    _kk[170] = _kk[16] * _kk[136];
+    _kk[171] = _kk[169] - 2.0 * _kk[170];
+    _kk[172] = -(_kk[171] * _kk[121]) + 2.0 * _kk[122] * _kk[13];
+    _kk[173] = _kk[122] * _kk[171] + 2.0 * _kk[13] * _kk[121];
+    _kk[174] = _kk[172] * _kk[123] + _kk[124] * _kk[173];
+    _kk[175] = -(0.16 * _kk[174]);
+    _kk[176] = 0.014 * _kk[166];
+    _kk[177] = 0.03745 * _kk[166];
+    _kk[178] = -(0.16 * _kk[173]);
+    _kk[179] = base_z + _kk[167] + _kk[168] + _kk[27] + _kk[175] + _kk[176]
+        - (base_z + _kk[168] + _kk[27] + _kk[176]) + _kk[177] + _kk[178];
+    _kk[180] = _kk[163] * _kk[166] - _kk[141] * _kk[179];
+    _kk[181] = base_z - (base_z + _kk[168] + _kk[27]) + _kk[167] + _kk[168] + _kk[27]
+        + _kk[175] + _kk[176] + _kk[177] + _kk[178];
+    _kk[182] = 2.0 * _kk[149] * _kk[13] - _kk[38] * _kk[181];
+    _kk[183] = base_y + _kk[150] + _kk[155] + _kk[58] + _kk[157] + _kk[158] + _kk[159]
+        + _kk[160] - (base_y + _kk[150] + _kk[58] + _kk[159]);
+    _kk[184] = _kk[141] * _kk[183] - _kk[156] * _kk[163];
+    _kk[185] = _kk[162] * _kk[180] - _kk[182] * _kk[184];
+    _kk[186] = base_z + _kk[167] + _kk[168] + _kk[27] + _kk[175] + _kk[176]
+        - (base_z + _kk[168] + _kk[27] + _kk[176] + _kk[177] + _kk[178]) + _kk[177]
+        + _kk[178];
+    _kk[187] = base_x + _kk[140] + _kk[40] + _kk[142] + _kk[143]
+        - (base_x + _kk[140] + _kk[40] + _kk[143] + _kk[144] + _kk[145]) + _kk[144]
+        + _kk[145] + _kk[148];
+    _kk[188] = -(_kk[186] * _kk[141]) + _kk[187] * _kk[166];
+    _kk[189] = base_y + _kk[150] + _kk[155]
+        - (base_y + _kk[150] + _kk[58] + _kk[157] + _kk[159] + _kk[160]) + _kk[58]
+        + _kk[157] + _kk[158] + _kk[159] + _kk[160];
+    _kk[190] = -(_kk[156] * _kk[187]) + _kk[141] * _kk[189];
+    _kk[191] = _kk[162] * _kk[188] - _kk[182] * _kk[190];
+    _kk[192] = _kk[156] * _kk[179] - _kk[183] * _kk[166];
+    _kk[193] = -(_kk[190] * _kk[180]) + _kk[188] * _kk[184];
+    _kk[194] = 2.0 * _kk[56] * _kk[181] - 2.0 * _kk[161] * _kk[13];
+    _kk[195] = _kk[186] * _kk[156] - _kk[189] * _kk[166];
+    _kk[196] = 1.0
+        / (-(_kk[191] * _kk[192]) + _kk[193] * _kk[194] + _kk[185] * _kk[195]);
+    _kk[197] = _kk[185] * _kk[196];
+    _kk[198] = (_kk[182] * _kk[192] - _kk[180] * _kk[194]) * _kk[196];
+    _kk[199] = (_kk[162] * _kk[192] - _kk[184] * _kk[194]) * _kk[196];
+    _kk[200] = _kk[197] * _kk[38] + 2.0 * _kk[13] * _kk[198] - 2.0 * _kk[199] * _kk[56];
+    _kk[201] = _kk[191] * _kk[196];
+    _kk[202] = (_kk[162] * _kk[195] - _kk[190] * _kk[194]) * _kk[196];
+    _kk[203] = (_kk[182] * _kk[195] - _kk[188] * _kk[194]) * _kk[196];
+    _kk[204] = -(_kk[201] * _kk[38]) + 2.0 * _kk[56] * _kk[202]
+        - 2.0 * _kk[203] * _kk[13];
+    _kk[205] = 2.0453744565e-6 - 0.0038482516772413 * _kk[123];
+    _kk[206] = _kk[122] * _kk[205];
+    _kk[207] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[124];
+    _kk[208] = _kk[207] * _kk[121];
+    _kk[209] = -_kk[206] - _kk[208];
+    _kk[210] = 0.014 * _kk[209];
+    _kk[211] = 0.000273082574122304 + 0.0002730308797879413 + _kk[125] + _kk[126];
+    _kk[212] = _kk[211] * _kk[121];
+    _kk[213] = _kk[131] + _kk[101] + _kk[132];
+    _kk[214] = _kk[213] * _kk[122];
+    _kk[215] = _kk[210] + _kk[212] + _kk[214];
+    _kk[216] = _kk[193] * _kk[196];
+    _kk[217] = (_kk[195] * _kk[180] - _kk[188] * _kk[192]) * _kk[196];
+    _kk[218] = (-(_kk[190] * _kk[192]) + _kk[184] * _kk[195]) * _kk[196];
+    _kk[219] = _kk[38] * _kk[216] + 2.0 * _kk[217] * _kk[13] - 2.0 * _kk[56] * _kk[218];
+    _kk[220] = 5.03848448754259e-6 * _kk[124];
+    _kk[221] = 0.000615720268358608 * _kk[124];
+    _kk[222] = 2.0 * (1.113370774032678e-5 + _kk[221]);
+    _kk[223] = -(0.000615720268358608 * _kk[124]);
+    _kk[224] = _kk[123] * _kk[123];
+    _kk[225] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[220] * _kk[124] + _kk[222]
+        + _kk[223] + _kk[223] + 0.0005446477058047093 * _kk[224];
+    _kk[226] = 0.0005446477058047093 * _kk[124];
+    _kk[227] = 1.609852873477455e-7 + _kk[220] * _kk[123] - _kk[226] * _kk[123]
+        - 0.000615720268358608 * _kk[123];
+    _kk[228] = _kk[122] * _kk[227];
+    _kk[229] = _kk[225] * _kk[121] + _kk[228];
+    _kk[230] = _kk[229] * _kk[121];
+    _kk[231] = _kk[121] * _kk[227];
+    _kk[232] = 0.001016268074265175 + 0.0013868999621022783 + _kk[124] * _kk[226]
+        + _kk[222] + 5.03848448754259e-6 * _kk[224];
+    _kk[233] = _kk[231] + _kk[122] * _kk[232];
+    _kk[234] = _kk[122] * _kk[233];
+    _kk[235] = 0.0001647932655248012 + 4.5093845e-5 + _kk[230] + _kk[234];
+    _kk[236] = -(_kk[135] * _kk[200]) - _kk[204] * _kk[215] - _kk[219] * _kk[235];
+    _kk[237] = -base_z;
+    _kk[238] = base_z + _kk[167] + _kk[168] + _kk[27] + _kk[237] + _kk[175] + _kk[176]
+        + _kk[177] + _kk[178];
+    _kk[239] = -base_y;
+    _kk[240] = base_y + _kk[150] + _kk[155] + _kk[58] + _kk[157] + _kk[158] + _kk[159]
+        + _kk[239] + _kk[160];
+    _kk[241] = 2.0 * _kk[238] * _kk[53] - _kk[240] * _kk[20];
+    _kk[242] = -base_x;
+    _kk[243] = base_x + _kk[140] + _kk[40] + _kk[142] + _kk[143] + _kk[144] + _kk[145]
+        + _kk[242] + _kk[148];
+    _kk[244] = -(2.0 * _kk[238] * _kk[9]) + _kk[20] * _kk[243];
+    _kk[245] = 2.0 * _kk[240] * _kk[9] - 2.0 * _kk[53] * _kk[243];
+    _kk[246] = _kk[241] * _kk[216] - _kk[244] * _kk[218] + _kk[245] * _kk[217];
+    _kk[247] = 0.0038482516772413 * _kk[121] * _kk[123]
+        - 0.0038482516772413 * _kk[122] * _kk[124];
+    _kk[248] = 0.0005426192213171667 + _kk[221];
+    _kk[249] = -(0.0005426192213171667 * _kk[200]) + _kk[247] - _kk[219] * _kk[135]
+        - _kk[204] * _kk[248];
+    _kk[250] = -(_kk[199] * _kk[244]) + _kk[241] * _kk[197] + _kk[245] * _kk[198];
+    (_kk[251], _kk[252]) = ::libm::sincos(HR_HFE);
+    (_kk[253], _kk[254]) = ::libm::sincos(HR_KFE);
+    _kk[255] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[254];
+    _kk[256] = -2.0453744565e-6 - 0.0038482516772413 * _kk[253];
+    _kk[257] = _kk[252] * _kk[255] - _kk[256] * _kk[251];
+    _kk[258] = 0.000615720268358608 * _kk[254];
+    _kk[259] = 0.0005426192213171667 + _kk[258];
+    (_kk[260], _kk[261]) = ::libm::sincos(HR_HAA);
+    _kk[262] = _kk[52] * _kk[261] + 2.0 * _kk[53] * _kk[260];
+    _kk[263] = _kk[16] * _kk[261];
+    _kk[264] = _kk[260] * _kk[20];
+    _kk[265] = 2.0 * _kk[263] + _kk[264];
+    _kk[266] = -(0.03745 * _kk[265]);
+    _kk[267] = -(0.175 * _kk[16]);
+    _kk[268] = _kk[261] * _kk[20];
+    _kk[269] = _kk[16] * _kk[260];
+    _kk[270] = _kk[268] - 2.0 * _kk[269];
+    _kk[271] = _kk[252] * _kk[270] + 2.0 * _kk[251] * _kk[13];
+    _kk[272] = -(0.16 * _kk[271]);
+    _kk[273] = -(0.014 * _kk[265]);
+    _kk[274] = -(0.008 * _kk[265]);
+    _kk[275] = -(_kk[251] * _kk[270]) + 2.0 * _kk[252] * _kk[13];
+    _kk[276] = _kk[253] * _kk[275] + _kk[254] * _kk[271];
+    _kk[277] = -(0.16 * _kk[276]);
+    _kk[278] = base_z + _kk[168] + _kk[266] + _kk[267]
+        - (base_z + _kk[168] + _kk[266] + _kk[267] + _kk[272] + _kk[273]) + _kk[272]
+        + _kk[273] + _kk[274] + _kk[277];
+    _kk[279] = -(0.014 * _kk[262]);
+    _kk[280] = -(0.0875 * _kk[52]);
+    _kk[281] = -(0.03745 * _kk[262]);
+    _kk[282] = -(_kk[52] * _kk[260]) + 2.0 * _kk[53] * _kk[261];
+    _kk[283] = _kk[252] * _kk[282] + 2.0 * _kk[251] * _kk[56];
+    _kk[284] = -(0.16 * _kk[283]);
+    _kk[285] = 2.0 * _kk[252] * _kk[56] - _kk[251] * _kk[282];
+    _kk[286] = _kk[253] * _kk[285] + _kk[254] * _kk[283];
+    _kk[287] = -(0.16 * _kk[286]);
+    _kk[288] = -(0.008 * _kk[262]);
+    _kk[289] = base_y - (base_y + _kk[150] + _kk[279] + _kk[280] + _kk[281] + _kk[284])
+        + _kk[150] + _kk[279] + _kk[287] + _kk[288] + _kk[280] + _kk[281] + _kk[284];
+    _kk[290] = _kk[262] * _kk[278] - _kk[289] * _kk[265];
+    _kk[291] = base_y - (base_y + _kk[150] + _kk[280]) + _kk[150] + _kk[279] + _kk[287]
+        + _kk[288] + _kk[280] + _kk[281] + _kk[284];
+    _kk[292] = 2.0 * _kk[9] * _kk[260] + 2.0 * _kk[4] * _kk[261];
+    _kk[293] = -(0.014 * _kk[292]);
+    _kk[294] = -(2.0 * _kk[4] * _kk[260]) + 2.0 * _kk[9] * _kk[261];
+    _kk[295] = _kk[294] * _kk[252] + _kk[251] * _kk[38];
+    _kk[296] = -(0.16 * _kk[295]);
+    _kk[297] = -(0.175 * _kk[4]);
+    _kk[298] = -(0.008 * _kk[292]);
+    _kk[299] = -(0.03745 * _kk[292]);
+    _kk[300] = -(_kk[294] * _kk[251]) + _kk[252] * _kk[38];
+    _kk[301] = _kk[253] * _kk[300] + _kk[254] * _kk[295];
+    _kk[302] = -(0.16 * _kk[301]);
+    _kk[303] = base_x + _kk[293] + _kk[145] + _kk[296] - (base_x + _kk[145] + _kk[297])
+        + _kk[298] + _kk[299] + _kk[302] + _kk[297];
+    _kk[304] = _kk[291] * _kk[38] - 2.0 * _kk[303] * _kk[56];
+    _kk[305] = base_z + _kk[168] + _kk[266] + _kk[267] + _kk[272] + _kk[273] + _kk[274]
+        - (base_z + _kk[168] + _kk[267] + _kk[273]) + _kk[277];
+    _kk[306] = base_x + _kk[293] + _kk[145] + _kk[296]
+        - (base_x + _kk[293] + _kk[145] + _kk[297]) + _kk[298] + _kk[299] + _kk[302]
+        + _kk[297];
+    _kk[307] = -(_kk[292] * _kk[305]) + _kk[306] * _kk[265];
+    _kk[308] = base_y - (base_y + _kk[150] + _kk[279] + _kk[280]) + _kk[150] + _kk[279]
+        + _kk[287] + _kk[288] + _kk[280] + _kk[281] + _kk[284];
+    _kk[309] = _kk[308] * _kk[292] - _kk[306] * _kk[262];
+    _kk[310] = base_z + _kk[168] + _kk[266] + _kk[267] - (base_z + _kk[168] + _kk[267])
+        + _kk[272] + _kk[273] + _kk[274] + _kk[277];
+    _kk[311] = 2.0 * _kk[303] * _kk[13] - _kk[310] * _kk[38];
+    _kk[312] = -(_kk[304] * _kk[307]) + _kk[309] * _kk[311];
+    _kk[313] = 2.0 * _kk[310] * _kk[56] - 2.0 * _kk[291] * _kk[13];
+    _kk[314] = base_x - (base_x + _kk[293] + _kk[145] + _kk[296] + _kk[299] + _kk[297])
+        + _kk[293] + _kk[145] + _kk[296] + _kk[298] + _kk[299] + _kk[302] + _kk[297];
+    _kk[315] = _kk[289] * _kk[292] - _kk[262] * _kk[314];
+    _kk[316] = -(_kk[278] * _kk[292]) + _kk[314] * _kk[265];
+    _kk[317] = _kk[307] * _kk[315] - _kk[316] * _kk[309];
+    _kk[318] = _kk[262] * _kk[305] - _kk[308] * _kk[265];
+    _kk[319] = _kk[311] * _kk[315] - _kk[316] * _kk[304];
+    _kk[320] = 1.0 / (_kk[290] * _kk[312] + _kk[313] * _kk[317] - _kk[318] * _kk[319]);
+    _kk[321] = _kk[320] * (_kk[313] * _kk[307] - _kk[318] * _kk[311]);
+    _kk[322] = _kk[320] * (_kk[313] * _kk[309] - _kk[318] * _kk[304]);
+    _kk[323] = _kk[320] * _kk[312];
+    _kk[324] = 2.0 * _kk[321] * _kk[13] - 2.0 * _kk[56] * _kk[322] + _kk[323] * _kk[38];
+    _kk[325] = _kk[320] * (_kk[313] * _kk[315] - _kk[304] * _kk[290]);
+    _kk[326] = _kk[320] * _kk[319];
+    _kk[327] = _kk[320] * (-(_kk[311] * _kk[290]) + _kk[313] * _kk[316]);
+    _kk[328] = 2.0 * _kk[325] * _kk[56] - _kk[326] * _kk[38] - 2.0 * _kk[327] * _kk[13];
+    _kk[329] = 2.0 * (1.113370774032678e-5 + _kk[258]);
+    _kk[330] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[117]
+        + _kk[117] + _kk[329];
+    _kk[331] = _kk[320] * _kk[317];
+    _kk[332] = _kk[320] * (-(_kk[309] * _kk[290]) + _kk[318] * _kk[315]);
+    _kk[333] = (-(_kk[307] * _kk[290]) + _kk[318] * _kk[316]) * _kk[320];
+    _kk[334] = _kk[38] * _kk[331] - 2.0 * _kk[56] * _kk[332] + 2.0 * _kk[333] * _kk[13];
+    _kk[335] = _kk[251] * _kk[255];
+    _kk[336] = _kk[256] * _kk[252];
+    _kk[337] = -_kk[335] - _kk[336];
+    _kk[338] = -(0.014 * _kk[337]);
+    _kk[339] = -(3.3497340042275575e-5 * _kk[253]);
+    _kk[340] = -(0.00014411702531268668 * _kk[253]);
+    _kk[341] = _kk[339] + _kk[101] + _kk[340];
+    _kk[342] = _kk[252] * _kk[341];
+    _kk[343] = -(3.3497340042275575e-5 * _kk[254]);
+    _kk[344] = -(0.00014411702531268668 * _kk[254]);
+    _kk[345] = -0.0002730308797879413;
+    _kk[346] = -0.000273082574122304 + _kk[343] + _kk[344] + _kk[345];
+    _kk[347] = _kk[251] * _kk[346];
+    _kk[348] = _kk[338] + _kk[342] + _kk[347];
+    _kk[349] = _kk[257] - _kk[259] * _kk[324] - _kk[328] * _kk[330]
+        - _kk[334] * _kk[348];
+    _kk[350] = base_y + _kk[150] + _kk[279] + _kk[287] + _kk[288] + _kk[239] + _kk[280]
+        + _kk[281] + _kk[284];
+    _kk[351] = base_x + _kk[293] + _kk[145] + _kk[296] + _kk[298] + _kk[299] + _kk[242]
+        + _kk[302] + _kk[297];
+    _kk[352] = 2.0 * _kk[350] * _kk[9] - 2.0 * _kk[53] * _kk[351];
+    _kk[353] = base_z + _kk[168] + _kk[266] + _kk[267] + _kk[237] + _kk[272] + _kk[273]
+        + _kk[274] + _kk[277];
+    _kk[354] = -(2.0 * _kk[9] * _kk[353]) + _kk[351] * _kk[20];
+    _kk[355] = -(_kk[350] * _kk[20]) + 2.0 * _kk[53] * _kk[353];
+    _kk[356] = -(_kk[352] * _kk[327]) + _kk[325] * _kk[354] - _kk[326] * _kk[355];
+    _kk[357] = base_z + _kk[26] + _kk[27] + _kk[31] + _kk[237] + _kk[32] + _kk[33]
+        + _kk[35] + _kk[34];
+    _kk[358] = base_y + _kk[57] + _kk[58] + _kk[61] + _kk[62] + _kk[239] + _kk[66]
+        + _kk[67] + _kk[63];
+    _kk[359] = 2.0 * _kk[53] * _kk[357] - _kk[358] * _kk[20];
+    _kk[360] = base_x + _kk[39] + _kk[40] + _kk[45] + _kk[46] + _kk[47] + _kk[242]
+        + _kk[48] + _kk[49];
+    _kk[361] = 2.0 * _kk[358] * _kk[9] - 2.0 * _kk[360] * _kk[53];
+    _kk[362] = -(2.0 * _kk[9] * _kk[357]) + _kk[360] * _kk[20];
+    _kk[363] = -(_kk[87] * _kk[359]) - _kk[86] * _kk[361] + _kk[362] * _kk[88];
+    (_kk[364], _kk[365]) = ::libm::sincos(FR_HAA);
+    _kk[366] = 2.0 * _kk[53] * _kk[364] + _kk[365] * _kk[52];
+    _kk[367] = -(0.03745 * _kk[366]);
+    _kk[368] = -(0.014 * _kk[366]);
+    _kk[369] = -(_kk[52] * _kk[364]) + 2.0 * _kk[365] * _kk[53];
+    (_kk[370], _kk[371]) = ::libm::sincos(FR_HFE);
+    _kk[372] = _kk[369] * _kk[371] + 2.0 * _kk[370] * _kk[56];
+    (_kk[373], _kk[374]) = ::libm::sincos(FR_KFE);
+    _kk[375] = -(_kk[369] * _kk[370]) + 2.0 * _kk[371] * _kk[56];
+    _kk[376] = _kk[372] * _kk[374] + _kk[375] * _kk[373];
+    _kk[377] = -(0.16 * _kk[376]);
+    _kk[378] = -(0.16 * _kk[372]);
+    _kk[379] = -(0.008 * _kk[366]);
+    _kk[380] = base_y + _kk[367] + _kk[57] - (base_y + _kk[57] + _kk[280]) + _kk[368]
+        + _kk[377] + _kk[378] + _kk[379] + _kk[280];
+    _kk[381] = _kk[365] * _kk[20];
+    _kk[382] = _kk[16] * _kk[364];
+    _kk[383] = _kk[381] - 2.0 * _kk[382];
+    _kk[384] = 2.0 * _kk[370] * _kk[13] + _kk[371] * _kk[383];
+    _kk[385] = -(0.16 * _kk[384]);
+    _kk[386] = _kk[16] * _kk[365];
+    _kk[387] = _kk[364] * _kk[20];
+    _kk[388] = 2.0 * _kk[386] + _kk[387];
+    _kk[389] = -(0.008 * _kk[388]);
+    _kk[390] = 2.0 * _kk[371] * _kk[13] - _kk[370] * _kk[383];
+    _kk[391] = _kk[384] * _kk[374] + _kk[390] * _kk[373];
+    _kk[392] = -(0.16 * _kk[391]);
+    _kk[393] = -(0.014 * _kk[388]);
+    _kk[394] = -(0.03745 * _kk[388]);
+    _kk[395] = base_z + _kk[385] + _kk[267] + _kk[389] - (base_z + _kk[267] + _kk[34])
+        + _kk[392] + _kk[393] + _kk[394] + _kk[34];
+    _kk[396] = -(2.0 * _kk[380] * _kk[13]) + 2.0 * _kk[395] * _kk[56];
+    _kk[397] = 2.0 * _kk[9] * _kk[364] + 2.0 * _kk[365] * _kk[4];
+    _kk[398] = -(0.03745 * _kk[397]);
+    _kk[399] = -(2.0 * _kk[4] * _kk[364]) + 2.0 * _kk[365] * _kk[9];
+    _kk[400] = _kk[371] * _kk[399] + _kk[370] * _kk[38];
+    _kk[401] = -(0.16 * _kk[400]);
+    _kk[402] = -(0.014 * _kk[397]);
+    _kk[403] = -(0.008 * _kk[397]);
+    _kk[404] = _kk[371] * _kk[38] - _kk[370] * _kk[399];
+    _kk[405] = _kk[374] * _kk[400] + _kk[373] * _kk[404];
+    _kk[406] = -(0.16 * _kk[405]);
+    _kk[407] = base_x + _kk[39]
+        - (base_x + _kk[39] + _kk[398] + _kk[401] + _kk[402] + _kk[297]) + _kk[398]
+        + _kk[401] + _kk[403] + _kk[406] + _kk[402] + _kk[297];
+    _kk[408] = base_z + _kk[385] + _kk[267] + _kk[389] + _kk[392] + _kk[393]
+        - (base_z + _kk[385] + _kk[267] + _kk[393] + _kk[394] + _kk[34]) + _kk[394]
+        + _kk[34];
+    _kk[409] = _kk[407] * _kk[388] - _kk[408] * _kk[397];
+    _kk[410] = base_y + _kk[367] + _kk[57] + _kk[368] + _kk[377] + _kk[378] + _kk[379]
+        + _kk[280] - (base_y + _kk[367] + _kk[57] + _kk[368] + _kk[378] + _kk[280]);
+    _kk[411] = -(_kk[410] * _kk[388]) + _kk[408] * _kk[366];
+    _kk[412] = base_x + _kk[39] + _kk[398] + _kk[401] + _kk[403] + _kk[406] + _kk[402]
+        + _kk[297] - (base_x + _kk[39] + _kk[297]);
+    _kk[413] = 2.0 * _kk[13] * _kk[412] - _kk[395] * _kk[38];
+    _kk[414] = base_z + _kk[385] + _kk[267] + _kk[389] + _kk[392] + _kk[393]
+        - (base_z + _kk[267] + _kk[393] + _kk[34]) + _kk[394] + _kk[34];
+    _kk[415] = base_y + _kk[367] + _kk[57] + _kk[368] + _kk[377] + _kk[378] + _kk[379]
+        + _kk[280] - (base_y + _kk[57] + _kk[368] + _kk[280]);
+    _kk[416] = _kk[414] * _kk[366] - _kk[388] * _kk[415];
+    _kk[417] = -(_kk[407] * _kk[366]) + _kk[410] * _kk[397];
+    _kk[418] = _kk[38] * _kk[380] - 2.0 * _kk[56] * _kk[412];
+    _kk[419] = -(_kk[417] * _kk[413]) + _kk[418] * _kk[409];
+    _kk[420] = base_x + _kk[39] + _kk[398] + _kk[401] + _kk[403] + _kk[406] + _kk[402]
+        + _kk[297] - (base_x + _kk[39] + _kk[402] + _kk[297]);
+    _kk[421] = -(_kk[414] * _kk[397]) + _kk[388] * _kk[420];
+    _kk[422] = _kk[415] * _kk[397] - _kk[420] * _kk[366];
+    _kk[423] = _kk[418] * _kk[421] - _kk[413] * _kk[422];
+    _kk[424] = -(_kk[417] * _kk[421]) + _kk[422] * _kk[409];
+    _kk[425] = 1.0
+        / (-(_kk[416] * _kk[419]) + _kk[423] * _kk[411] + _kk[424] * _kk[396]);
+    _kk[426] = (-(_kk[396] * _kk[409]) + _kk[411] * _kk[413]) * _kk[425];
+    _kk[427] = _kk[425] * _kk[419];
+    _kk[428] = _kk[425] * (-(_kk[417] * _kk[396]) + _kk[418] * _kk[411]);
+    _kk[429] = -(2.0 * _kk[13] * _kk[426]) - _kk[38] * _kk[427]
+        + 2.0 * _kk[56] * _kk[428];
+    _kk[430] = 0.000615720268358608 * _kk[374];
+    _kk[431] = 0.0005426192213171667 + _kk[430];
+    _kk[432] = _kk[423] * _kk[425];
+    _kk[433] = (-(_kk[396] * _kk[421]) + _kk[416] * _kk[413]) * _kk[425];
+    _kk[434] = (-(_kk[396] * _kk[422]) + _kk[418] * _kk[416]) * _kk[425];
+    _kk[435] = _kk[432] * _kk[38] + 2.0 * _kk[433] * _kk[13] - 2.0 * _kk[56] * _kk[434];
+    _kk[436] = _kk[424] * _kk[425];
+    _kk[437] = (-(_kk[416] * _kk[409]) + _kk[411] * _kk[421]) * _kk[425];
+    _kk[438] = _kk[425] * (-(_kk[417] * _kk[416]) + _kk[411] * _kk[422]);
+    _kk[439] = _kk[436] * _kk[38] + 2.0 * _kk[437] * _kk[13] - 2.0 * _kk[56] * _kk[438];
+    _kk[440] = 0.0038482516772413 * _kk[371] * _kk[373]
+        + 0.0038482516772413 * _kk[370] * _kk[374];
+    _kk[441] = -(0.014 * _kk[440]);
+    _kk[442] = -(3.3497340042275575e-5 * _kk[374]);
+    _kk[443] = -(0.00014411702531268668 * _kk[374]);
+    _kk[444] = _kk[442] + _kk[443];
+    _kk[445] = _kk[370] * _kk[444];
+    _kk[446] = -(3.3497340042275575e-5 * _kk[373]);
+    _kk[447] = -(0.00014411702531268668 * _kk[373]);
+    _kk[448] = _kk[446] + _kk[447];
+    _kk[449] = _kk[448] * _kk[371];
+    _kk[450] = _kk[441] + _kk[445] + _kk[449];
+    _kk[451] = -(0.0038482516772413 * _kk[371] * _kk[374])
+        + 0.0038482516772413 * _kk[370] * _kk[373];
+    _kk[452] = -(_kk[429] * _kk[431]) - 0.0005426192213171667 * _kk[435]
+        - _kk[439] * _kk[450] + _kk[451];
+    _kk[453] = base_x + _kk[39] + _kk[398] + _kk[401] + _kk[403] + _kk[406] + _kk[402]
+        + _kk[242] + _kk[297];
+    _kk[454] = base_y + _kk[367] + _kk[57] + _kk[368] + _kk[377] + _kk[378] + _kk[379]
+        + _kk[239] + _kk[280];
+    _kk[455] = -(2.0 * _kk[453] * _kk[53]) + 2.0 * _kk[9] * _kk[454];
+    _kk[456] = base_z + _kk[385] + _kk[267] + _kk[389] + _kk[237] + _kk[392] + _kk[393]
+        + _kk[394] + _kk[34];
+    _kk[457] = 2.0 * _kk[456] * _kk[53] - _kk[454] * _kk[20];
+    _kk[458] = -(2.0 * _kk[456] * _kk[9]) + _kk[453] * _kk[20];
+    _kk[459] = _kk[433] * _kk[455] + _kk[432] * _kk[457] - _kk[458] * _kk[434];
+    _kk[460] = -(0.0038482516772413 * _kk[254] * _kk[252])
+        + 0.0038482516772413 * _kk[253] * _kk[251];
+    _kk[461] = 0.0038482516772413 * _kk[254] * _kk[251]
+        + 0.0038482516772413 * _kk[253] * _kk[252];
+    _kk[462] = -(0.014 * _kk[461]);
+    _kk[463] = _kk[339] + _kk[340];
+    _kk[464] = _kk[252] * _kk[463];
+    _kk[465] = _kk[343] + _kk[344];
+    _kk[466] = _kk[251] * _kk[465];
+    _kk[467] = _kk[462] + _kk[464] + _kk[466];
+    _kk[468] = -(_kk[328] * _kk[259]) - 0.0005426192213171667 * _kk[324] + _kk[460]
+        - _kk[467] * _kk[334];
+    _kk[469] = _kk[352] * _kk[321] - _kk[354] * _kk[322] + _kk[323] * _kk[355];
+    _kk[470] = -(_kk[362] * _kk[97]) + _kk[98] * _kk[359] + _kk[96] * _kk[361];
+    _kk[471] = _kk[100] + _kk[102];
+    _kk[472] = _kk[1] * _kk[471];
+    _kk[473] = _kk[111] + _kk[112];
+    _kk[474] = _kk[0] * _kk[473];
+    _kk[475] = 0.0038482516772413 * _kk[0] * _kk[12]
+        + 0.0038482516772413 * _kk[1] * _kk[11];
+    _kk[476] = 0.014 * _kk[475];
+    _kk[477] = _kk[472] + _kk[474] + _kk[476];
+    _kk[478] = 0.0005446477058047093 * _kk[11];
+    _kk[479] = -(0.000615720268358608 * _kk[12]);
+    _kk[480] = _kk[12] * _kk[12];
+    _kk[481] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[478] * _kk[11] + _kk[479]
+        + _kk[479] + 5.03848448754259e-6 * _kk[480] + _kk[118];
+    _kk[482] = 5.03848448754259e-6 * _kk[11];
+    _kk[483] = 1.609852873477455e-7 + _kk[12] * _kk[482] - _kk[478] * _kk[12]
+        - 0.000615720268358608 * _kk[11];
+    _kk[484] = _kk[1] * _kk[483];
+    _kk[485] = _kk[0] * _kk[481] + _kk[484];
+    _kk[486] = _kk[0] * _kk[485];
+    _kk[487] = _kk[0] * _kk[483];
+    _kk[488] = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _kk[480] + _kk[118] + _kk[482] * _kk[11];
+    _kk[489] = _kk[487] + _kk[1] * _kk[488];
+    _kk[490] = _kk[1] * _kk[489];
+    _kk[491] = 0.0001647932655248012 + 4.5093845e-5 + _kk[486] + _kk[490];
+    _kk[492] = -(_kk[89] * _kk[115]) - _kk[477] * _kk[93] - _kk[491] * _kk[99];
+    _kk[493] = -(_kk[205] * _kk[121]) + _kk[122] * _kk[207];
+    _kk[494] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[117]
+        + _kk[117] + _kk[222];
+    _kk[495] = _kk[493] - _kk[204] * _kk[494] - _kk[219] * _kk[215]
+        - _kk[200] * _kk[248];
+    _kk[496] = _kk[244] * _kk[202] - _kk[245] * _kk[203] - _kk[241] * _kk[201];
+    _kk[497] = -(_kk[354] * _kk[332]) + _kk[352] * _kk[333] + _kk[355] * _kk[331];
+    _kk[498] = _kk[254] * _kk[254];
+    _kk[499] = -(0.000615720268358608 * _kk[254]);
+    _kk[500] = _kk[253] * _kk[253];
+    _kk[501] = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _kk[498]
+        + _kk[499] + _kk[499] + 0.0005446477058047093 * _kk[500] + _kk[329];
+    _kk[502] = _kk[253] * _kk[254];
+    _kk[503] = -1.609852873477455e-7;
+    _kk[504] = -(0.0005446477058047093 * _kk[502]) - 0.000615720268358608 * _kk[253]
+        + _kk[503] + 5.03848448754259e-6 * _kk[502];
+    _kk[505] = _kk[504] * _kk[252];
+    _kk[506] = _kk[501] * _kk[251] + _kk[505];
+    _kk[507] = _kk[506] * _kk[251];
+    _kk[508] = _kk[504] * _kk[251];
+    _kk[509] = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _kk[500] + 0.0005446477058047093 * _kk[498] + _kk[329];
+    _kk[510] = _kk[508] + _kk[252] * _kk[509];
+    _kk[511] = _kk[510] * _kk[252];
+    _kk[512] = 0.0001647932655248012 + 4.5093845e-5 + _kk[507] + _kk[511];
+    _kk[513] = -(_kk[512] * _kk[334]) - _kk[467] * _kk[324] - _kk[328] * _kk[348];
+    _kk[514] = -(_kk[457] * _kk[427]) + _kk[458] * _kk[428] - _kk[455] * _kk[426];
+    _kk[515] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[374];
+    _kk[516] = -2.0453744565e-6 - 0.0038482516772413 * _kk[373];
+    _kk[517] = _kk[371] * _kk[515] - _kk[370] * _kk[516];
+    _kk[518] = 2.0 * (1.113370774032678e-5 + _kk[430]);
+    _kk[519] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[117]
+        + _kk[117] + _kk[518];
+    _kk[520] = _kk[371] * _kk[516];
+    _kk[521] = _kk[370] * _kk[515];
+    _kk[522] = -_kk[520] - _kk[521];
+    _kk[523] = -(0.014 * _kk[522]);
+    _kk[524] = -0.000273082574122304 + _kk[442] + _kk[443] + _kk[345];
+    _kk[525] = _kk[370] * _kk[524];
+    _kk[526] = _kk[446] + _kk[101] + _kk[447];
+    _kk[527] = _kk[371] * _kk[526];
+    _kk[528] = _kk[523] + _kk[525] + _kk[527];
+    _kk[529] = _kk[517] - _kk[435] * _kk[431] - _kk[429] * _kk[519]
+        - _kk[439] * _kk[528];
+    _kk[530] = -(_kk[362] * _kk[92]) + _kk[90] * _kk[361] + _kk[91] * _kk[359];
+    _kk[531] = 0.0038482516772413 * _kk[0] * _kk[11]
+        - 0.0038482516772413 * _kk[1] * _kk[12];
+    _kk[532] = -(_kk[477] * _kk[99]) - 0.0005426192213171667 * _kk[93]
+        - _kk[95] * _kk[89] + _kk[531];
+    _kk[533] = -(_kk[458] * _kk[438]) + _kk[455] * _kk[437] + _kk[436] * _kk[457];
+    _kk[534] = _kk[373] * _kk[374];
+    _kk[535] = -(0.0005446477058047093 * _kk[534]) - 0.000615720268358608 * _kk[373]
+        + _kk[503] + 5.03848448754259e-6 * _kk[534];
+    _kk[536] = _kk[370] * _kk[535];
+    _kk[537] = _kk[374] * _kk[374];
+    _kk[538] = _kk[373] * _kk[373];
+    _kk[539] = 0.001016268074265175 + 0.0013868999621022783 + _kk[518]
+        + 0.0005446477058047093 * _kk[537] + 5.03848448754259e-6 * _kk[538];
+    _kk[540] = _kk[536] + _kk[371] * _kk[539];
+    _kk[541] = _kk[540] * _kk[371];
+    _kk[542] = _kk[371] * _kk[535];
+    _kk[543] = -(0.000615720268358608 * _kk[374]);
+    _kk[544] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[518] + _kk[543] + _kk[543]
+        + 0.0005446477058047093 * _kk[538] + 5.03848448754259e-6 * _kk[537];
+    _kk[545] = _kk[542] + _kk[370] * _kk[544];
+    _kk[546] = _kk[370] * _kk[545];
+    _kk[547] = 0.0001647932655248012 + 4.5093845e-5 + _kk[541] + _kk[546];
+    _kk[548] = -(_kk[528] * _kk[429]) - _kk[435] * _kk[450] - _kk[439] * _kk[547];
+    _kk[549] = _kk[252] * _kk[346] + 0.014 * _kk[257] - _kk[251] * _kk[341];
+    _kk[550] = _kk[549] * _kk[261];
+    _kk[551] = _kk[337] * _kk[260];
+    _kk[552] = _kk[550] + _kk[330] * _kk[260] + 0.1946 * _kk[551] + 0.0875 * _kk[257];
+    _kk[553] = _kk[522] * _kk[364];
+    _kk[554] = -(_kk[370] * _kk[526]) + 0.014 * _kk[517] + _kk[371] * _kk[524];
+    _kk[555] = _kk[365] * _kk[554];
+    _kk[556] = 0.0875 * _kk[517] - 0.1946 * _kk[553] + _kk[555] + _kk[519] * _kk[364];
+    _kk[557] = _kk[440] * _kk[364];
+    _kk[558] = 0.014 * _kk[451] + _kk[371] * _kk[444] - _kk[448] * _kk[370];
+    _kk[559] = -(0.1946 * _kk[557]) + 0.0875 * _kk[451] + _kk[365] * _kk[558]
+        + _kk[431] * _kk[364];
+    _kk[560] = -(_kk[257] * _kk[260]);
+    _kk[561] = 0.0086740799087429 * _kk[137];
+    _kk[562] = -(0.0086740799087429 * _kk[365]);
+    _kk[563] = 0.0086740799087429 * _kk[6];
+    _kk[564] = -(0.0086740799087429 * _kk[261]);
+    _kk[565] = -(_kk[517] * _kk[364]);
+    _kk[566] = -(_kk[116] * _kk[5]);
+    _kk[567] = -(_kk[493] * _kk[136]);
+    _kk[568] = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _kk[560] + _kk[561] + _kk[562] + _kk[563] + _kk[564] + _kk[565] + _kk[566]
+        + _kk[567];
+    _kk[569] = -(_kk[251] * _kk[509]) + _kk[505];
+    _kk[570] = -_kk[508] + _kk[501] * _kk[252];
+    _kk[571] = _kk[569] * _kk[252] + _kk[251] * _kk[570];
+    _kk[572] = _kk[257] * _kk[261];
+    _kk[573] = 0.0086740799087429 * _kk[260] - _kk[572];
+    _kk[574] = 7.02001578415e-5 + 0.014 * (_kk[336] + _kk[335]) + _kk[342] + _kk[347];
+    _kk[575] = _kk[574] * _kk[260];
+    _kk[576] = _kk[571] * _kk[261] - 0.1946 * _kk[573] + _kk[575];
+    _kk[577] = _kk[116] * _kk[6];
+    _kk[578] = -_kk[577] - 0.0086740799087429 * _kk[5];
+    _kk[579] = -(_kk[0] * _kk[488]) + _kk[484];
+    _kk[580] = -_kk[487] + _kk[1] * _kk[481];
+    _kk[581] = _kk[1] * _kk[579] + _kk[0] * _kk[580];
+    _kk[582] = 0.0001636201578415 - 0.014 * (_kk[106] + _kk[108]) + _kk[104] + _kk[114];
+    _kk[583] = _kk[5] * _kk[582];
+    _kk[584] = 0.1946 * _kk[578] + _kk[581] * _kk[6] + _kk[583];
+    _kk[585] = _kk[122] * _kk[225] - _kk[231];
+    _kk[586] = -(_kk[232] * _kk[121]) + _kk[228];
+    _kk[587] = _kk[121] * _kk[585] + _kk[122] * _kk[586];
+    _kk[588] = _kk[493] * _kk[137];
+    _kk[589] = -(0.0086740799087429 * _kk[136]) - _kk[588];
+    _kk[590] = -7.02001578415e-5 + _kk[212] - 0.014 * (_kk[206] + _kk[208]) + _kk[214];
+    _kk[591] = _kk[136] * _kk[590];
+    _kk[592] = _kk[137] * _kk[587] - 0.1946 * _kk[589] + _kk[591];
+    _kk[593] = _kk[517] * _kk[365];
+    _kk[594] = 0.0086740799087429 * _kk[364] - _kk[593];
+    _kk[595] = _kk[542] - _kk[370] * _kk[539];
+    _kk[596] = -_kk[536] + _kk[371] * _kk[544];
+    _kk[597] = _kk[371] * _kk[595] + _kk[370] * _kk[596];
+    _kk[598] = -0.0001636201578415 + 0.014 * (_kk[520] + _kk[521]) + _kk[525] + _kk[527];
+    _kk[599] = _kk[598] * _kk[364];
+    _kk[600] = 0.1946 * _kk[594] + _kk[365] * _kk[597] + _kk[599];
+    _kk[601] = _kk[475] * _kk[5];
+    _kk[602] = _kk[1] * _kk[473] - 0.014 * _kk[531] - _kk[0] * _kk[471];
+    _kk[603] = _kk[5] * _kk[95] - 0.0875 * _kk[531] - 0.1946 * _kk[601]
+        + _kk[6] * _kk[602];
+    _kk[604] = _kk[461] * _kk[260];
+    _kk[605] = 0.014 * _kk[460] - _kk[251] * _kk[463] + _kk[252] * _kk[465];
+    _kk[606] = 0.1946 * _kk[604] + _kk[259] * _kk[260] + 0.0875 * _kk[460]
+        + _kk[605] * _kk[261];
+    _kk[607] = -(_kk[0] * _kk[103]) + _kk[1] * _kk[113] - 0.014 * _kk[116];
+    _kk[608] = _kk[607] * _kk[6];
+    _kk[609] = _kk[5] * _kk[109];
+    _kk[610] = -(0.0875 * _kk[116]) + _kk[5] * _kk[119] + _kk[608] - 0.1946 * _kk[609];
+    _kk[611] = _kk[129] * _kk[136];
+    _kk[612] = -(_kk[133] * _kk[121]) + _kk[122] * _kk[127] - 0.014 * _kk[247];
+    _kk[613] = -(0.0875 * _kk[247]) + 0.1946 * _kk[611] + _kk[136] * _kk[248]
+        + _kk[137] * _kk[612];
+    _kk[614] = -(_kk[213] * _kk[121]) - 0.014 * _kk[493] + _kk[122] * _kk[211];
+    _kk[615] = _kk[614] * _kk[137];
+    _kk[616] = _kk[209] * _kk[136];
+    _kk[617] = _kk[494] * _kk[136] + _kk[615] + 0.1946 * _kk[616] - 0.0875 * _kk[493];
+    _kk[618] = -(_kk[236] * _kk[246]) - _kk[249] * _kk[250] - _kk[349] * _kk[356]
+        - _kk[363] * _kk[120] - _kk[452] * _kk[459] - _kk[468] * _kk[469]
+        - _kk[470] * _kk[492] - _kk[495] * _kk[496] - _kk[497] * _kk[513]
+        - _kk[514] * _kk[529] - _kk[530] * _kk[532] - _kk[533] * _kk[548]
+        + (-(_kk[328] * _kk[552]) - _kk[429] * _kk[556] - _kk[435] * _kk[559] - _kk[568]
+            - _kk[576] * _kk[334] - _kk[584] * _kk[99] - _kk[592] * _kk[219]
+            - _kk[600] * _kk[439] - _kk[603] * _kk[93] - _kk[606] * _kk[324]
+            - _kk[610] * _kk[89] - _kk[613] * _kk[200] - _kk[204] * _kk[617]);
+    _kk[619] = 0.01169101578415 + _kk[206] + _kk[208];
+    _kk[620] = _kk[561] + _kk[567];
+    _kk[621] = 0.0875 * _kk[620];
+    _kk[622] = 2.0 * (-(0.1946 * _kk[619]) + _kk[621]);
+    _kk[623] = 0.0001647932655248012 + 0.001346088624323094 + _kk[1] * _kk[580]
+        - _kk[0] * _kk[579];
+    _kk[624] = _kk[607] * _kk[5];
+    _kk[625] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[117] + _kk[117] + _kk[118];
+    _kk[626] = -0.01169101578415 + _kk[520] + _kk[521];
+    _kk[627] = _kk[562] + _kk[565];
+    _kk[628] = -(0.0875 * _kk[627]);
+    _kk[629] = 2.0 * (0.1946 * _kk[626] + _kk[628]);
+    _kk[630] = 0.0001647932655248012 + 0.001346088624323094 + _kk[122] * _kk[585]
+        - _kk[586] * _kk[121];
+    _kk[631] = _kk[614] * _kk[136];
+    _kk[632] = _kk[549] * _kk[260];
+    _kk[633] = 0.0001647932655248012 + 0.001346088624323094 + _kk[252] * _kk[570]
+        - _kk[569] * _kk[251];
+    _kk[634] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[117] + _kk[117] + _kk[222];
+    _kk[635] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[117] + _kk[117] + _kk[518];
+    _kk[636] = -0.01169101578415 + _kk[106] + _kk[108];
+    _kk[637] = _kk[563] + _kk[566];
+    _kk[638] = 0.0875 * _kk[637];
+    _kk[639] = 2.0 * (0.1946 * _kk[636] + _kk[638]);
+    _kk[640] = _kk[560] + _kk[564];
+    _kk[641] = -(0.0875 * _kk[640]);
+    _kk[642] = 0.01169101578415 + _kk[336] + _kk[335];
+    _kk[643] = 2.0 * (_kk[641] - 0.1946 * _kk[642]);
+    _kk[644] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[117] + _kk[117] + _kk[329];
+    _kk[645] = _kk[554] * _kk[364];
+    _kk[646] = 0.0001647932655248012 + 0.001346088624323094 - _kk[370] * _kk[595]
+        + _kk[371] * _kk[596];
+    _kk[647] = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _kk[622]
+        + (_kk[623] * _kk[6] + _kk[624]) * _kk[6]
+        + (_kk[625] * _kk[5] + _kk[608]) * _kk[5] + _kk[629]
+        + _kk[137] * (_kk[630] * _kk[137] + _kk[631])
+        + (_kk[632] + _kk[633] * _kk[261]) * _kk[261]
+        + _kk[136] * (_kk[615] + _kk[136] * _kk[634])
+        + (_kk[635] * _kk[364] + _kk[555]) * _kk[364] + _kk[639] + _kk[643]
+        + (_kk[550] + _kk[644] * _kk[260]) * _kk[260])
+        + (_kk[365] * (_kk[645] + _kk[365] * _kk[646]));
+    _kk[648] = -(_kk[470]
+        * (_kk[584] - _kk[530] * _kk[477] - _kk[470] * _kk[491] - _kk[115] * _kk[363]))
+        - (-(_kk[259] * _kk[356]) + _kk[606] - _kk[467] * _kk[497]
+            - 0.0005426192213171667 * _kk[469]) * _kk[469]
+        - (_kk[610] - _kk[470] * _kk[115] - _kk[530] * _kk[95] - _kk[363] * _kk[119])
+            * _kk[363]
+        - (-(_kk[259] * _kk[469]) + _kk[552] - _kk[330] * _kk[356] - _kk[497] * _kk[348])
+            * _kk[356]
+        - _kk[533]
+            * (_kk[600] - _kk[459] * _kk[450] - _kk[514] * _kk[528]
+                - _kk[533] * _kk[547])
+        - _kk[514]
+            * (-(_kk[514] * _kk[519]) + _kk[556] - _kk[533] * _kk[528]
+                - _kk[459] * _kk[431])
+        - _kk[496]
+            * (-(_kk[248] * _kk[250]) - _kk[246] * _kk[215] + _kk[617]
+                - _kk[496] * _kk[494])
+        - _kk[459]
+            * (_kk[559] - _kk[533] * _kk[450] - 0.0005426192213171667 * _kk[459]
+                - _kk[514] * _kk[431])
+        - _kk[246]
+            * (_kk[592] - _kk[496] * _kk[215] - _kk[246] * _kk[235]
+                - _kk[135] * _kk[250])
+        + (-(_kk[613] * _kk[250]) - _kk[470] * _kk[584] - _kk[552] * _kk[356] + _kk[647]
+            - _kk[610] * _kk[363] - _kk[514] * _kk[556] - _kk[603] * _kk[530]
+            - _kk[606] * _kk[469] - _kk[496] * _kk[617] - _kk[533] * _kk[600]
+            - _kk[559] * _kk[459] - _kk[497] * _kk[576] - _kk[592] * _kk[246])
+        - _kk[497]
+            * (-(_kk[497] * _kk[512]) + _kk[576] - _kk[467] * _kk[469]
+                - _kk[356] * _kk[348])
+        - (_kk[613] - _kk[246] * _kk[135] - _kk[496] * _kk[248]
+            - 0.0005426192213171667 * _kk[250]) * _kk[250]
+        - _kk[530]
+            * (_kk[603] - _kk[95] * _kk[363] - 0.0005426192213171667 * _kk[530]
+                - _kk[470] * _kk[477]);
+    _kk[649] = 1.0 / _kk[648];
+    _kk[650] = 2.0 * _kk[16] * _kk[360] - 2.0 * _kk[4] * _kk[357];
+    _kk[651] = _kk[52] * _kk[357] - 2.0 * _kk[16] * _kk[358];
+    _kk[652] = 2.0 * _kk[358] * _kk[4] - _kk[360] * _kk[52];
+    _kk[653] = _kk[650] * _kk[88] - _kk[651] * _kk[87] - _kk[652] * _kk[86];
+    _kk[654] = -(2.0 * _kk[16] * _kk[350]) + _kk[52] * _kk[353];
+    _kk[655] = 2.0 * _kk[350] * _kk[4] - _kk[52] * _kk[351];
+    _kk[656] = -(2.0 * _kk[4] * _kk[353]) + 2.0 * _kk[16] * _kk[351];
+    _kk[657] = -(_kk[326] * _kk[654]) - _kk[327] * _kk[655] + _kk[325] * _kk[656];
+    _kk[658] = _kk[321] * _kk[655] - _kk[322] * _kk[656] + _kk[323] * _kk[654];
+    _kk[659] = _kk[456] * _kk[52] - 2.0 * _kk[16] * _kk[454];
+    _kk[660] = 2.0 * _kk[454] * _kk[4] - _kk[453] * _kk[52];
+    _kk[661] = -(2.0 * _kk[456] * _kk[4]) + 2.0 * _kk[453] * _kk[16];
+    _kk[662] = _kk[436] * _kk[659] + _kk[437] * _kk[660] - _kk[661] * _kk[438];
+    _kk[663] = -(2.0 * _kk[238] * _kk[4]) + 2.0 * _kk[16] * _kk[243];
+    _kk[664] = -(_kk[52] * _kk[243]) + 2.0 * _kk[240] * _kk[4];
+    _kk[665] = _kk[238] * _kk[52] - 2.0 * _kk[16] * _kk[240];
+    _kk[666] = -(_kk[663] * _kk[218]) + _kk[217] * _kk[664] + _kk[665] * _kk[216];
+    _kk[667] = -_kk[645];
+    _kk[668] = _kk[365] * _kk[635] + _kk[667];
+    _kk[669] = 0.0086740799087429 * _kk[136];
+    _kk[670] = _kk[588] + _kk[669];
+    _kk[671] = 0.0086740799087429 * _kk[5];
+    _kk[672] = _kk[671] + _kk[577];
+    _kk[673] = -(_kk[633] * _kk[260]) + _kk[550];
+    _kk[674] = -(_kk[623] * _kk[5]) + _kk[608];
+    _kk[675] = -_kk[624];
+    _kk[676] = _kk[625] * _kk[6] + _kk[675];
+    _kk[677] = -(0.0086740799087429 * _kk[260]);
+    _kk[678] = _kk[572] + _kk[677];
+    _kk[679] = -_kk[631];
+    _kk[680] = _kk[679] + _kk[137] * _kk[634];
+    _kk[681] = _kk[615] - _kk[630] * _kk[136];
+    _kk[682] = -(0.0086740799087429 * _kk[364]);
+    _kk[683] = _kk[682] + _kk[593];
+    _kk[684] = -(_kk[646] * _kk[364]) + _kk[555];
+    _kk[685] = -_kk[632];
+    _kk[686] = _kk[685] + _kk[644] * _kk[261];
+    _kk[687] = _kk[668] * _kk[364] - 0.0875 * _kk[670] - 0.0875 * _kk[672]
+        + _kk[673] * _kk[261] + _kk[674] * _kk[6] + _kk[5] * _kk[676] + 0.0875 * _kk[678]
+        + _kk[136] * _kk[680] + _kk[681] * _kk[137] + 0.0875 * _kk[683]
+        + _kk[365] * _kk[684] + _kk[686] * _kk[260];
+    _kk[688] = _kk[663] * _kk[202] - _kk[665] * _kk[201] - _kk[203] * _kk[664];
+    _kk[689] = -(_kk[650] * _kk[92]) + _kk[91] * _kk[651] + _kk[90] * _kk[652];
+    _kk[690] = _kk[661] * _kk[428] - _kk[659] * _kk[427] - _kk[660] * _kk[426];
+    _kk[691] = _kk[333] * _kk[655] + _kk[654] * _kk[331] - _kk[332] * _kk[656];
+    _kk[692] = -(_kk[97] * _kk[650]) + _kk[651] * _kk[98] + _kk[652] * _kk[96];
+    _kk[693] = -(_kk[199] * _kk[663]) + _kk[664] * _kk[198] + _kk[665] * _kk[197];
+    _kk[694] = _kk[433] * _kk[660] - _kk[661] * _kk[434] + _kk[432] * _kk[659];
+    _kk[695] = _kk[209] * _kk[137];
+    _kk[696] = _kk[494] * _kk[137] + _kk[679] + 0.1946 * _kk[695];
+    _kk[697] = -(_kk[666] * _kk[215]) - _kk[494] * _kk[688] - _kk[693] * _kk[248]
+        + _kk[696];
+    _kk[698] = _kk[365] * _kk[522];
+    _kk[699] = -(0.1946 * _kk[698]) + _kk[667] + _kk[365] * _kk[519];
+    _kk[700] = -(_kk[694] * _kk[431]) + _kk[699] - _kk[528] * _kk[662]
+        - _kk[519] * _kk[690];
+    _kk[701] = _kk[461] * _kk[261];
+    _kk[702] = 0.1946 * _kk[701] + _kk[259] * _kk[261] - _kk[605] * _kk[260];
+    _kk[703] = _kk[702] - 0.0005426192213171667 * _kk[658] - _kk[467] * _kk[691]
+        - _kk[657] * _kk[259];
+    _kk[704] = _kk[6] * _kk[109];
+    _kk[705] = _kk[6] * _kk[119] - 0.1946 * _kk[704] + _kk[675];
+    _kk[706] = -(_kk[95] * _kk[689]) + _kk[705] - _kk[653] * _kk[119]
+        - _kk[692] * _kk[115];
+    _kk[707] = 0.1946 * _kk[640];
+    _kk[708] = _kk[574] * _kk[261];
+    _kk[709] = _kk[707] + _kk[708] - _kk[571] * _kk[260];
+    _kk[710] = -(_kk[657] * _kk[348]) - _kk[512] * _kk[691] + _kk[709]
+        - _kk[467] * _kk[658];
+    _kk[711] = _kk[475] * _kk[6];
+    _kk[712] = -(_kk[5] * _kk[602]) + _kk[6] * _kk[95] - 0.1946 * _kk[711];
+    _kk[713] = -(0.0005426192213171667 * _kk[689]) - _kk[477] * _kk[692]
+        - _kk[95] * _kk[653] + _kk[712];
+    _kk[714] = 0.1946 * _kk[620];
+    _kk[715] = _kk[137] * _kk[590];
+    _kk[716] = _kk[714] - _kk[136] * _kk[587] + _kk[715];
+    _kk[717] = -(_kk[666] * _kk[235]) - _kk[215] * _kk[688] - _kk[693] * _kk[135]
+        + _kk[716];
+    _kk[718] = _kk[440] * _kk[365];
+    _kk[719] = _kk[365] * _kk[431] - 0.1946 * _kk[718] - _kk[558] * _kk[364];
+    _kk[720] = -(_kk[431] * _kk[690]) - _kk[662] * _kk[450] + _kk[719]
+        - 0.0005426192213171667 * _kk[694];
+    _kk[721] = _kk[365] * _kk[598];
+    _kk[722] = -(0.1946 * _kk[627]);
+    _kk[723] = _kk[721] - _kk[597] * _kk[364] + _kk[722];
+    _kk[724] = -(_kk[694] * _kk[450]) + _kk[723] - _kk[528] * _kk[690]
+        - _kk[547] * _kk[662];
+    _kk[725] = -(0.1946 * _kk[637]);
+    _kk[726] = _kk[6] * _kk[582];
+    _kk[727] = _kk[725] - _kk[581] * _kk[5] + _kk[726];
+    _kk[728] = _kk[727] - _kk[491] * _kk[692] - _kk[477] * _kk[689]
+        - _kk[115] * _kk[653];
+    _kk[729] = _kk[337] * _kk[261];
+    _kk[730] = _kk[330] * _kk[261] + _kk[685] + 0.1946 * _kk[729];
+    _kk[731] = -(_kk[657] * _kk[330]) + _kk[730] - _kk[259] * _kk[658]
+        - _kk[691] * _kk[348];
+    _kk[732] = _kk[129] * _kk[137];
+    _kk[733] = -(_kk[136] * _kk[612]) + _kk[137] * _kk[248] + 0.1946 * _kk[732];
+    _kk[734] = -(_kk[248] * _kk[688]) - 0.0005426192213171667 * _kk[693]
+        - _kk[666] * _kk[135] + _kk[733];
+    _kk[735] = -(_kk[610] * _kk[653]) - _kk[657] * _kk[552] - _kk[606] * _kk[658]
+        - _kk[600] * _kk[662] - _kk[592] * _kk[666] + _kk[687] - _kk[617] * _kk[688]
+        - _kk[603] * _kk[689] - _kk[556] * _kk[690] - _kk[576] * _kk[691]
+        - _kk[584] * _kk[692] - _kk[693] * _kk[613] - _kk[559] * _kk[694]
+        - _kk[697] * _kk[496] - _kk[514] * _kk[700] - _kk[703] * _kk[469]
+        - _kk[706] * _kk[363] - _kk[710] * _kk[497] - _kk[530] * _kk[713]
+        - _kk[246] * _kk[717] - _kk[720] * _kk[459] - _kk[533] * _kk[724]
+        - _kk[470] * _kk[728] - _kk[731] * _kk[356] - _kk[250] * _kk[734];
+    _kk[736] = _kk[649] * _kk[735];
+    _kk[737] = _kk[682] + _kk[588] + _kk[671] + _kk[572] + _kk[593] + _kk[669] + _kk[677]
+        + _kk[577];
+    _kk[738] = -(_kk[618] * _kk[736])
+        + (-(_kk[429] * _kk[699]) - _kk[435] * _kk[719] - _kk[439] * _kk[723]
+            - _kk[705] * _kk[89] - _kk[727] * _kk[99] - _kk[219] * _kk[716]
+            - _kk[204] * _kk[696] + _kk[737] - _kk[200] * _kk[733] - _kk[334] * _kk[709]
+            - _kk[93] * _kk[712] - _kk[328] * _kk[730] - _kk[702] * _kk[324])
+        - _kk[236] * _kk[666] - _kk[349] * _kk[657] - _kk[452] * _kk[694]
+        - _kk[653] * _kk[120] - _kk[468] * _kk[658] - _kk[513] * _kk[691]
+        - _kk[532] * _kk[689] - _kk[529] * _kk[690] - _kk[495] * _kk[688]
+        - _kk[692] * _kk[492] - _kk[693] * _kk[249] - _kk[548] * _kk[662];
+    _kk[739] = 0.0875 * _kk[627];
+    _kk[740] = -(0.0875 * _kk[620]);
+    _kk[741] = -(0.0875 * _kk[637]);
+    _kk[742] = 0.0875 * _kk[640];
+    _kk[743] = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _kk[622] - _kk[684] * _kk[364] + _kk[739]
+        + _kk[739] - _kk[673] * _kk[260] + _kk[668] * _kk[365] + _kk[629]
+        + _kk[6] * _kk[676] - _kk[674] * _kk[5] + _kk[740] + _kk[740])
+        + (-(_kk[681] * _kk[136]) + _kk[639] + _kk[643] + _kk[137] * _kk[680] + _kk[741]
+            + _kk[741] + _kk[742] + _kk[742] + _kk[686] * _kk[261]);
+    _kk[744] = -(_kk[657] * _kk[731]) - _kk[713] * _kk[689] - _kk[666] * _kk[717]
+        - _kk[735] * _kk[736] - _kk[658] * _kk[703] - _kk[693] * _kk[734]
+        - _kk[710] * _kk[691]
+        + (-(_kk[712] * _kk[689]) - _kk[723] * _kk[662] + _kk[743] - _kk[691] * _kk[709]
+            - _kk[693] * _kk[733] - _kk[705] * _kk[653] - _kk[699] * _kk[690]
+            - _kk[666] * _kk[716] - _kk[657] * _kk[730] - _kk[719] * _kk[694]
+            - _kk[702] * _kk[658] - _kk[727] * _kk[692] - _kk[696] * _kk[688])
+        - _kk[690] * _kk[700] - _kk[724] * _kk[662] - _kk[720] * _kk[694]
+        - _kk[728] * _kk[692] - _kk[706] * _kk[653] - _kk[697] * _kk[688];
+    _kk[745] = 1.0 / _kk[744];
+    _kk[746] = _kk[738] * _kk[745];
+    _kk[747] = _kk[454] * _kk[38] - 2.0 * _kk[453] * _kk[56];
+    _kk[748] = 2.0 * _kk[453] * _kk[13] - _kk[456] * _kk[38];
+    _kk[749] = -(2.0 * _kk[454] * _kk[13]) + 2.0 * _kk[456] * _kk[56];
+    _kk[750] = _kk[747] * _kk[437] - _kk[748] * _kk[438] + _kk[436] * _kk[749];
+    _kk[751] = _kk[747] * _kk[433] + _kk[432] * _kk[749] - _kk[748] * _kk[434];
+    _kk[752] = 0.0001647932655248012 + 4.5093845e-5 + _kk[541] + _kk[546] + _kk[628];
+    _kk[753] = _kk[748] * _kk[428] - _kk[427] * _kk[749] - _kk[747] * _kk[426];
+    _kk[754] = -(_kk[547] * _kk[750]) - _kk[751] * _kk[450] + _kk[752]
+        - _kk[753] * _kk[528];
+    _kk[755] = _kk[441] - 0.0875 * _kk[718] + _kk[445] + _kk[449];
+    _kk[756] = -(_kk[750] * _kk[450]) - 0.0005426192213171667 * _kk[751]
+        - _kk[753] * _kk[431] + _kk[755];
+    _kk[757] = _kk[104] + 0.0875 * _kk[704] + _kk[110] + _kk[114];
+    _kk[758] = 2.0 * _kk[360] * _kk[13] - _kk[38] * _kk[357];
+    _kk[759] = -(2.0 * _kk[360] * _kk[56]) + _kk[358] * _kk[38];
+    _kk[760] = 2.0 * _kk[56] * _kk[357] - 2.0 * _kk[358] * _kk[13];
+    _kk[761] = -(_kk[97] * _kk[758]) + _kk[759] * _kk[96] + _kk[760] * _kk[98];
+    _kk[762] = _kk[758] * _kk[88] - _kk[759] * _kk[86] - _kk[760] * _kk[87];
+    _kk[763] = -(_kk[758] * _kk[92]) + _kk[91] * _kk[760] + _kk[90] * _kk[759];
+    _kk[764] = _kk[757] - _kk[761] * _kk[115] - _kk[762] * _kk[119] - _kk[95] * _kk[763];
+    _kk[765] = -(0.0875 * _kk[698]) + _kk[523] + _kk[525] + _kk[527];
+    _kk[766] = _kk[765] - _kk[528] * _kk[750] - _kk[753] * _kk[519]
+        - _kk[751] * _kk[431];
+    _kk[767] = -(2.0 * _kk[240] * _kk[13]) + 2.0 * _kk[238] * _kk[56];
+    _kk[768] = -(_kk[238] * _kk[38]) + 2.0 * _kk[13] * _kk[243];
+    _kk[769] = _kk[240] * _kk[38] - 2.0 * _kk[56] * _kk[243];
+    _kk[770] = _kk[767] * _kk[216] - _kk[768] * _kk[218] + _kk[217] * _kk[769];
+    _kk[771] = 0.0001647932655248012 + 4.5093845e-5 + _kk[230] + _kk[234] + _kk[621];
+    _kk[772] = -(_kk[199] * _kk[768]) + _kk[767] * _kk[197] + _kk[769] * _kk[198];
+    _kk[773] = _kk[768] * _kk[202] - _kk[203] * _kk[769] - _kk[767] * _kk[201];
+    _kk[774] = -(_kk[770] * _kk[235]) + _kk[771] - _kk[135] * _kk[772]
+        - _kk[773] * _kk[215];
+    _kk[775] = -(_kk[38] * _kk[353]) + 2.0 * _kk[351] * _kk[13];
+    _kk[776] = -(2.0 * _kk[350] * _kk[13]) + 2.0 * _kk[56] * _kk[353];
+    _kk[777] = -(2.0 * _kk[351] * _kk[56]) + _kk[350] * _kk[38];
+    _kk[778] = _kk[325] * _kk[775] - _kk[776] * _kk[326] - _kk[327] * _kk[777];
+    _kk[779] = _kk[776] * _kk[331] - _kk[775] * _kk[332] + _kk[333] * _kk[777];
+    _kk[780] = -(_kk[322] * _kk[775]) + _kk[321] * _kk[777] + _kk[323] * _kk[776];
+    _kk[781] = -(0.0875 * _kk[729]) + _kk[338] + _kk[342] + _kk[347];
+    _kk[782] = -(_kk[330] * _kk[778]) - _kk[779] * _kk[348] - _kk[780] * _kk[259]
+        + _kk[781];
+    _kk[783] = _kk[472] + _kk[474] + 0.0875 * _kk[711] + _kk[476];
+    _kk[784] = -(_kk[477] * _kk[761]) + _kk[783] - _kk[762] * _kk[95]
+        - 0.0005426192213171667 * _kk[763];
+    _kk[785] = 0.0875 * _kk[732] + _kk[128] + _kk[130] + _kk[134];
+    _kk[786] = -(_kk[773] * _kk[248]) - 0.0005426192213171667 * _kk[772]
+        - _kk[770] * _kk[135] + _kk[785];
+    _kk[787] = _kk[462] - 0.0875 * _kk[701] + _kk[464] + _kk[466];
+    _kk[788] = -(0.0005426192213171667 * _kk[780]) - _kk[779] * _kk[467] + _kk[787]
+        - _kk[778] * _kk[259];
+    _kk[789] = 0.0001647932655248012 + 4.5093845e-5 + _kk[641] + _kk[507] + _kk[511];
+    _kk[790] = -(_kk[779] * _kk[512]) - _kk[778] * _kk[348] - _kk[467] * _kk[780]
+        + _kk[789];
+    _kk[791] = _kk[506] * _kk[252] - _kk[510] * _kk[251];
+    _kk[792] = _kk[122] * _kk[229] - _kk[233] * _kk[121];
+    _kk[793] = _kk[485] * _kk[1] - _kk[0] * _kk[489];
+    _kk[794] = _kk[371] * _kk[545] - _kk[370] * _kk[540];
+    _kk[795] = _kk[791] * _kk[261] + _kk[137] * _kk[792] - 0.1946 * _kk[672] + _kk[583]
+        + _kk[793] * _kk[6] + 0.1946 * _kk[670] + 0.1946 * _kk[678] + _kk[599] + _kk[575]
+        - 0.1946 * _kk[683] + _kk[794] * _kk[365] + _kk[591];
+    _kk[796] = 0.0001647932655248012 + 4.5093845e-5 + _kk[486] + _kk[490] + _kk[638];
+    _kk[797] = _kk[796] - _kk[491] * _kk[761] - _kk[762] * _kk[115]
+        - _kk[477] * _kk[763];
+    _kk[798] = 0.0875 * _kk[695] + _kk[210] + _kk[212] + _kk[214];
+    _kk[799] = -(_kk[770] * _kk[215]) - _kk[772] * _kk[248] - _kk[773] * _kk[494]
+        + _kk[798];
+    _kk[800] = -(_kk[756] * _kk[459]) - _kk[533] * _kk[754] - _kk[764] * _kk[363]
+        - _kk[514] * _kk[766] - _kk[246] * _kk[774] - _kk[356] * _kk[782]
+        - _kk[530] * _kk[784] - _kk[250] * _kk[786] - _kk[788] * _kk[469]
+        - _kk[497] * _kk[790]
+        + (-(_kk[779] * _kk[576]) - _kk[603] * _kk[763] - _kk[753] * _kk[556]
+            - _kk[584] * _kk[761] - _kk[762] * _kk[610] - _kk[773] * _kk[617]
+            - _kk[559] * _kk[751] - _kk[592] * _kk[770] - _kk[600] * _kk[750] + _kk[795]
+            - _kk[606] * _kk[780] - _kk[778] * _kk[552] - _kk[613] * _kk[772])
+        - _kk[470] * _kk[797] - _kk[799] * _kk[496];
+    _kk[801] = _kk[649] * _kk[800];
+    _kk[802] = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _kk[626] + _kk[721] + _kk[725] + _kk[707]
+        - _kk[791] * _kk[260] + _kk[708] - 0.0875 * _kk[636] + _kk[714]
+        - _kk[136] * _kk[792] + _kk[722] + 0.0875 * _kk[642] + _kk[726])
+        + (-(_kk[793] * _kk[5]) - 0.0875 * _kk[619] + _kk[715] - _kk[794] * _kk[364]);
+    _kk[803] = -(_kk[662] * _kk[754]) - _kk[735] * _kk[801]
+        + (-(_kk[751] * _kk[719]) - _kk[779] * _kk[709] + _kk[802] - _kk[778] * _kk[730]
+            - _kk[727] * _kk[761] - _kk[723] * _kk[750] - _kk[712] * _kk[763]
+            - _kk[770] * _kk[716] - _kk[773] * _kk[696] - _kk[772] * _kk[733]
+            - _kk[753] * _kk[699] - _kk[702] * _kk[780] - _kk[705] * _kk[762])
+        - _kk[799] * _kk[688] - _kk[657] * _kk[782] - _kk[784] * _kk[689]
+        - _kk[658] * _kk[788] - _kk[690] * _kk[766] - _kk[693] * _kk[786]
+        - _kk[764] * _kk[653] - _kk[756] * _kk[694] - _kk[692] * _kk[797]
+        - _kk[666] * _kk[774] - _kk[790] * _kk[691];
+    _kk[804] = -(_kk[746] * _kk[803]) - _kk[249] * _kk[772] - _kk[618] * _kk[801]
+        - _kk[495] * _kk[773] - _kk[779] * _kk[513] - _kk[492] * _kk[761]
+        - _kk[452] * _kk[751] - _kk[349] * _kk[778] - _kk[750] * _kk[548]
+        - _kk[468] * _kk[780] - _kk[532] * _kk[763]
+        + (-(_kk[765] * _kk[429]) - _kk[328] * _kk[781] - _kk[435] * _kk[755]
+            - _kk[93] * _kk[783] - _kk[757] * _kk[89] - _kk[219] * _kk[771]
+            - _kk[200] * _kk[785] - _kk[439] * _kk[752] - _kk[796] * _kk[99]
+            - _kk[204] * _kk[798] - _kk[787] * _kk[324] - _kk[334] * _kk[789])
+        - _kk[753] * _kk[529] - _kk[236] * _kk[770] - _kk[762] * _kk[120];
+    _kk[805] = _kk[803] * _kk[745];
+    _kk[806] = -(0.1946 * _kk[626]);
+    _kk[807] = -(0.1946 * _kk[636]);
+    _kk[808] = 0.1946 * _kk[642];
+    _kk[809] = 0.1946 * _kk[619];
+    _kk[810] = (0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+        + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+        + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+        + 4.5093845e-5 + 4.5093845e-5 + _kk[622] + _kk[806] + _kk[806])
+        + (_kk[541] + _kk[486] + _kk[629] + _kk[230] + _kk[546] + _kk[507] + _kk[807]
+            + _kk[807] + _kk[808] + _kk[808] + _kk[490] + _kk[639] + _kk[809] + _kk[809]
+            + _kk[511] + _kk[643]) + (_kk[234]);
+    _kk[811] = -(_kk[801] * _kk[800]) - _kk[780] * _kk[788] - _kk[805] * _kk[803]
+        + (-(_kk[783] * _kk[763]) - _kk[751] * _kk[755] - _kk[773] * _kk[798]
+            - _kk[781] * _kk[778] - _kk[753] * _kk[765] + _kk[810] - _kk[757] * _kk[762]
+            - _kk[780] * _kk[787] - _kk[772] * _kk[785] - _kk[796] * _kk[761]
+            - _kk[771] * _kk[770] - _kk[750] * _kk[752] - _kk[779] * _kk[789])
+        - _kk[779] * _kk[790] - _kk[756] * _kk[751] - _kk[784] * _kk[763]
+        - _kk[772] * _kk[786] - _kk[753] * _kk[766] - _kk[799] * _kk[773]
+        - _kk[770] * _kk[774] - _kk[750] * _kk[754] - _kk[778] * _kk[782]
+        - _kk[764] * _kk[762] - _kk[761] * _kk[797];
+    _kk[812] = 1.0 / _kk[811];
+    _kk[813] = _kk[804] * _kk[812];
+    _kk[814] = -(_kk[52] * _kk[92]) + 2.0 * _kk[90] * _kk[16] + 2.0 * _kk[91] * _kk[4];
+    _kk[815] = 2.0 * _kk[16] * _kk[96] + 2.0 * _kk[4] * _kk[98] - _kk[97] * _kk[52];
+    _kk[816] = -(2.0 * _kk[4] * _kk[87]) + _kk[52] * _kk[88] - 2.0 * _kk[16] * _kk[86];
+    _kk[817] = _kk[578] - _kk[477] * _kk[814] - _kk[491] * _kk[815]
+        - _kk[816] * _kk[115];
+    _kk[818] = 2.0 * _kk[16] * _kk[217] + 2.0 * _kk[4] * _kk[216] - _kk[52] * _kk[218];
+    _kk[819] = 2.0 * _kk[197] * _kk[4] + 2.0 * _kk[16] * _kk[198] - _kk[199] * _kk[52];
+    _kk[820] = _kk[52] * _kk[202] - 2.0 * _kk[16] * _kk[203] - 2.0 * _kk[201] * _kk[4];
+    _kk[821] = -(_kk[818] * _kk[215]) - _kk[819] * _kk[248] - _kk[616]
+        - _kk[820] * _kk[494];
+    _kk[822] = -(_kk[477] * _kk[815]) - 0.0005426192213171667 * _kk[814]
+        - _kk[816] * _kk[95] - _kk[601];
+    _kk[823] = 2.0 * _kk[4] * _kk[331] + 2.0 * _kk[16] * _kk[333] - _kk[52] * _kk[332];
+    _kk[824] = -(2.0 * _kk[16] * _kk[327]) + _kk[325] * _kk[52]
+        - 2.0 * _kk[326] * _kk[4];
+    _kk[825] = -(_kk[52] * _kk[322]) + 2.0 * _kk[323] * _kk[4]
+        + 2.0 * _kk[16] * _kk[321];
+    _kk[826] = -_kk[604] - _kk[467] * _kk[823] - _kk[824] * _kk[259]
+        - 0.0005426192213171667 * _kk[825];
+    _kk[827] = -(2.0 * _kk[4] * _kk[427]) - 2.0 * _kk[16] * _kk[426]
+        + _kk[52] * _kk[428];
+    _kk[828] = -(_kk[52] * _kk[438]) + 2.0 * _kk[436] * _kk[4]
+        + 2.0 * _kk[16] * _kk[437];
+    _kk[829] = 2.0 * _kk[16] * _kk[433] - _kk[52] * _kk[434] + 2.0 * _kk[432] * _kk[4];
+    _kk[830] = -(_kk[519] * _kk[827]) - _kk[528] * _kk[828] - _kk[829] * _kk[431]
+        - _kk[553];
+    _kk[831] = -(0.0005426192213171667 * _kk[819]) - _kk[820] * _kk[248]
+        - _kk[818] * _kk[135] - _kk[611];
+    _kk[832] = -(_kk[827] * _kk[431]) - 0.0005426192213171667 * _kk[829] - _kk[557]
+        - _kk[828] * _kk[450];
+    _kk[833] = -(_kk[829] * _kk[450]) - _kk[547] * _kk[828] + _kk[594]
+        - _kk[528] * _kk[827];
+    _kk[834] = -(_kk[819] * _kk[135]) + _kk[589] - _kk[820] * _kk[215]
+        - _kk[818] * _kk[235];
+    _kk[835] = -(_kk[824] * _kk[348]) + _kk[573] - _kk[825] * _kk[467]
+        - _kk[512] * _kk[823];
+    _kk[836] = -_kk[551] - _kk[824] * _kk[330] - _kk[825] * _kk[259]
+        - _kk[348] * _kk[823];
+    _kk[837] = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _kk[336]
+        + _kk[335] + _kk[106] + _kk[108] + _kk[520] + _kk[206] + _kk[208] + _kk[521];
+    _kk[838] = -(_kk[816] * _kk[119]) - _kk[115] * _kk[815] - _kk[814] * _kk[95]
+        - _kk[609];
+    _kk[839] = -(_kk[470] * _kk[817]) - _kk[514] * _kk[830] - _kk[826] * _kk[469]
+        - _kk[832] * _kk[459] - _kk[533] * _kk[833] - _kk[834] * _kk[246]
+        - _kk[831] * _kk[250] - _kk[835] * _kk[497] - _kk[836] * _kk[356]
+        - _kk[496] * _kk[821]
+        + (-(_kk[827] * _kk[556]) - _kk[820] * _kk[617] - _kk[824] * _kk[552] + _kk[837]
+            - _kk[576] * _kk[823] - _kk[592] * _kk[818] - _kk[829] * _kk[559]
+            - _kk[819] * _kk[613] - _kk[600] * _kk[828] - _kk[603] * _kk[814]
+            - _kk[816] * _kk[610] - _kk[584] * _kk[815] - _kk[606] * _kk[825])
+        - _kk[838] * _kk[363] - _kk[822] * _kk[530];
+    _kk[840] = _kk[649] * _kk[839];
+    _kk[841] = -(_kk[830] * _kk[690]) - _kk[821] * _kk[688] - _kk[831] * _kk[693]
+        - _kk[735] * _kk[840] - _kk[835] * _kk[691] - _kk[832] * _kk[694]
+        - _kk[836] * _kk[657] - _kk[822] * _kk[689]
+        + (-(_kk[829] * _kk[719]) - _kk[816] * _kk[705] - _kk[723] * _kk[828]
+            - _kk[702] * _kk[825] - _kk[820] * _kk[696] - _kk[727] * _kk[815]
+            - _kk[819] * _kk[733] - _kk[824] * _kk[730] - _kk[709] * _kk[823]
+            - _kk[712] * _kk[814] - _kk[818] * _kk[716] - _kk[827] * _kk[699])
+        - _kk[833] * _kk[662] - _kk[834] * _kk[666] - _kk[838] * _kk[653]
+        - _kk[658] * _kk[826] - _kk[817] * _kk[692];
+    _kk[842] = _kk[841] * _kk[745];
+    _kk[843] = -(_kk[773] * _kk[821]) - _kk[822] * _kk[763] - _kk[780] * _kk[826]
+        - _kk[803] * _kk[842] - _kk[838] * _kk[762] - _kk[753] * _kk[830]
+        - _kk[817] * _kk[761]
+        + (-(_kk[820] * _kk[798]) - _kk[819] * _kk[785] - _kk[783] * _kk[814]
+            - _kk[752] * _kk[828] - _kk[796] * _kk[815] - _kk[771] * _kk[818]
+            - _kk[829] * _kk[755] - _kk[825] * _kk[787] - _kk[789] * _kk[823]
+            - _kk[824] * _kk[781] - _kk[816] * _kk[757] - _kk[765] * _kk[827] - _kk[737])
+        - _kk[832] * _kk[751] - _kk[836] * _kk[778] - _kk[770] * _kk[834]
+        - _kk[833] * _kk[750] - _kk[840] * _kk[800] - _kk[831] * _kk[772]
+        - _kk[779] * _kk[835];
+    _kk[844] = _kk[843] * _kk[812];
+    _kk[845] = 2.0 * _kk[323] * _kk[9] - 2.0 * _kk[53] * _kk[322] + _kk[321] * _kk[20];
+    _kk[846] = -(2.0 * _kk[53] * _kk[332]) + 2.0 * _kk[9] * _kk[331]
+        + _kk[333] * _kk[20];
+    _kk[847] = -(2.0 * _kk[326] * _kk[9]) - _kk[327] * _kk[20]
+        + 2.0 * _kk[325] * _kk[53];
+    _kk[848] = -(_kk[467] * _kk[846]) - 0.0005426192213171667 * _kk[845]
+        - _kk[847] * _kk[259] + _kk[701];
+    _kk[849] = 2.0 * _kk[197] * _kk[9] + _kk[198] * _kk[20] - 2.0 * _kk[199] * _kk[53];
+    _kk[850] = 2.0 * _kk[9] * _kk[216] + _kk[217] * _kk[20] - 2.0 * _kk[53] * _kk[218];
+    _kk[851] = -(2.0 * _kk[201] * _kk[9]) + 2.0 * _kk[53] * _kk[202]
+        - _kk[203] * _kk[20];
+    _kk[852] = -(_kk[135] * _kk[849]) - _kk[850] * _kk[235] - _kk[851] * _kk[215]
+        + _kk[620];
+    _kk[853] = -(_kk[846] * _kk[348]) - _kk[330] * _kk[847] - _kk[845] * _kk[259]
+        + _kk[729];
+    _kk[854] = 2.0 * _kk[53] * _kk[428] - 2.0 * _kk[9] * _kk[427] - _kk[426] * _kk[20];
+    _kk[855] = -(2.0 * _kk[53] * _kk[438]) + 2.0 * _kk[436] * _kk[9]
+        + _kk[437] * _kk[20];
+    _kk[856] = -(2.0 * _kk[53] * _kk[434]) + 2.0 * _kk[432] * _kk[9]
+        + _kk[433] * _kk[20];
+    _kk[857] = -(_kk[431] * _kk[854]) + _kk[718] - _kk[855] * _kk[450]
+        - 0.0005426192213171667 * _kk[856];
+    _kk[858] = _kk[640] - _kk[847] * _kk[348] - _kk[467] * _kk[845]
+        - _kk[512] * _kk[846];
+    _kk[859] = _kk[90] * _kk[20] - 2.0 * _kk[53] * _kk[92] + 2.0 * _kk[91] * _kk[9];
+    _kk[860] = 2.0 * _kk[53] * _kk[88] - 2.0 * _kk[9] * _kk[87] - _kk[86] * _kk[20];
+    _kk[861] = _kk[96] * _kk[20] - 2.0 * _kk[97] * _kk[53] + 2.0 * _kk[9] * _kk[98];
+    _kk[862] = _kk[704] - _kk[859] * _kk[95] - _kk[860] * _kk[119] - _kk[861] * _kk[115];
+    _kk[863] = -(_kk[851] * _kk[494]) - _kk[850] * _kk[215] - _kk[849] * _kk[248]
+        + _kk[695];
+    _kk[864] = -(_kk[528] * _kk[854]) - _kk[855] * _kk[547] + _kk[627]
+        - _kk[450] * _kk[856];
+    _kk[865] = _kk[711] - _kk[860] * _kk[95] - _kk[477] * _kk[861]
+        - 0.0005426192213171667 * _kk[859];
+    _kk[866] = -(_kk[477] * _kk[859]) + _kk[637] - _kk[860] * _kk[115]
+        - _kk[861] * _kk[491];
+    _kk[867] = -(_kk[431] * _kk[856]) - _kk[519] * _kk[854] - _kk[855] * _kk[528]
+        + _kk[698];
+    _kk[868] = _kk[732] - _kk[851] * _kk[248] - _kk[135] * _kk[850]
+        - 0.0005426192213171667 * _kk[849];
+    _kk[869] = -(_kk[863] * _kk[496]) - _kk[533] * _kk[864] - _kk[530] * _kk[865]
+        - _kk[470] * _kk[866] - _kk[459] * _kk[857] - _kk[514] * _kk[867]
+        - _kk[848] * _kk[469] - _kk[852] * _kk[246]
+        + (-(_kk[606] * _kk[845]) - _kk[556] * _kk[854] - _kk[603] * _kk[859]
+            - _kk[559] * _kk[856] - _kk[846] * _kk[576] - _kk[851] * _kk[617]
+            - _kk[847] * _kk[552] - _kk[584] * _kk[861] - _kk[592] * _kk[850]
+            - _kk[860] * _kk[610] - _kk[613] * _kk[849] - _kk[855] * _kk[600])
+        - _kk[868] * _kk[250] - _kk[862] * _kk[363] - _kk[497] * _kk[858]
+        - _kk[853] * _kk[356];
+    _kk[870] = _kk[649] * _kk[869];
+    _kk[871] = -(_kk[691] * _kk[858]) - _kk[852] * _kk[666] - _kk[862] * _kk[653]
+        - _kk[735] * _kk[870] - _kk[864] * _kk[662] - _kk[865] * _kk[689]
+        - _kk[657] * _kk[853] - _kk[848] * _kk[658] - _kk[866] * _kk[692]
+        - _kk[693] * _kk[868]
+        + (-(_kk[719] * _kk[856]) - _kk[702] * _kk[845] - _kk[855] * _kk[723] - _kk[837]
+            - _kk[861] * _kk[727] - _kk[705] * _kk[860] - _kk[699] * _kk[854]
+            - _kk[851] * _kk[696] - _kk[730] * _kk[847] - _kk[859] * _kk[712]
+            - _kk[850] * _kk[716] - _kk[849] * _kk[733] - _kk[846] * _kk[709])
+        - _kk[867] * _kk[690] - _kk[863] * _kk[688] - _kk[857] * _kk[694];
+    _kk[872] = -(_kk[852] * _kk[770]) - _kk[778] * _kk[853] - _kk[751] * _kk[857]
+        - _kk[805] * _kk[871] - _kk[780] * _kk[848]
+        + (-(_kk[757] * _kk[860]) - _kk[859] * _kk[783] - _kk[765] * _kk[854]
+            - _kk[845] * _kk[787] - _kk[771] * _kk[850] - _kk[781] * _kk[847]
+            - _kk[861] * _kk[796] - _kk[846] * _kk[789] - _kk[851] * _kk[798]
+            - _kk[855] * _kk[752] + _kk[568] - _kk[849] * _kk[785] - _kk[755] * _kk[856])
+        - _kk[762] * _kk[862] - _kk[869] * _kk[801] - _kk[753] * _kk[867]
+        - _kk[865] * _kk[763] - _kk[779] * _kk[858] - _kk[863] * _kk[773]
+        - _kk[864] * _kk[750] - _kk[868] * _kk[772] - _kk[866] * _kk[761];
+    _kk[873] = _kk[872] * _kk[812];
+    _kk[874] = _kk[871] * _kk[745];
+    _kk[875] = -(_kk[845] * _kk[848]) - _kk[872] * _kk[873] - _kk[869] * _kk[870]
+        - _kk[847] * _kk[853]
+        + (2.50000279 - _kk[859] * _kk[711] - _kk[850] * _kk[620] - _kk[640] * _kk[846]
+            - _kk[695] * _kk[851] - _kk[718] * _kk[856] - _kk[704] * _kk[860]
+            - _kk[861] * _kk[637] - _kk[847] * _kk[729] - _kk[854] * _kk[698]
+            - _kk[732] * _kk[849] - _kk[845] * _kk[701] - _kk[855] * _kk[627])
+        - _kk[859] * _kk[865] - _kk[863] * _kk[851] - _kk[854] * _kk[867]
+        - _kk[874] * _kk[871] - _kk[846] * _kk[858] - _kk[852] * _kk[850]
+        - _kk[866] * _kk[861] - _kk[857] * _kk[856] - _kk[855] * _kk[864]
+        - _kk[868] * _kk[849] - _kk[860] * _kk[862];
+    _kk[876] = 1.0 / _kk[875];
+    _kk[877] = -(_kk[836] * _kk[847]) - _kk[845] * _kk[826] - _kk[871] * _kk[842]
+        - _kk[831] * _kk[849] - _kk[861] * _kk[817] - _kk[869] * _kk[840]
+        - _kk[832] * _kk[856] - _kk[844] * _kk[872] - _kk[835] * _kk[846]
+        - _kk[855] * _kk[833]
+        + (-(_kk[818] * _kk[620]) - _kk[640] * _kk[823] - _kk[824] * _kk[729]
+            - _kk[819] * _kk[732] - _kk[711] * _kk[814] - _kk[827] * _kk[698]
+            - _kk[816] * _kk[704] - _kk[637] * _kk[815] - _kk[627] * _kk[828]
+            - _kk[820] * _kk[695] - _kk[829] * _kk[718] - _kk[825] * _kk[701])
+        - _kk[830] * _kk[854] - _kk[834] * _kk[850] - _kk[851] * _kk[821]
+        - _kk[822] * _kk[859] - _kk[838] * _kk[860];
+    _kk[878] = _kk[876] * _kk[877];
+    _kk[879] = (-(_kk[817] * _kk[815]) - _kk[844] * _kk[843] - _kk[878] * _kk[877]
+        + (2.50000279 + _kk[829] * _kk[557] + _kk[824] * _kk[551] - _kk[573] * _kk[823]
+            + _kk[820] * _kk[616] - _kk[578] * _kk[815] + _kk[601] * _kk[814]
+            + _kk[819] * _kk[611] - _kk[594] * _kk[828] + _kk[553] * _kk[827]
+            + _kk[604] * _kk[825] - _kk[589] * _kk[818] + _kk[816] * _kk[609])
+        - _kk[825] * _kk[826] - _kk[834] * _kk[818] - _kk[822] * _kk[814]
+        - _kk[816] * _kk[838] - _kk[820] * _kk[821] - _kk[836] * _kk[824]
+        - _kk[833] * _kk[828] - _kk[841] * _kk[842] - _kk[835] * _kk[823]
+        - _kk[839] * _kk[840] - _kk[819] * _kk[831] - _kk[830] * _kk[827])
+        + (-(_kk[829] * _kk[832]));
+    _kk[880] = 1.0 / _kk[879];
+    _kk[881] = -(_kk[861] * _kk[492]) - _kk[349] * _kk[847] - _kk[236] * _kk[850]
+        - _kk[452] * _kk[856] - _kk[618] * _kk[870] - _kk[859] * _kk[532]
+        - _kk[855] * _kk[548] - _kk[860] * _kk[120]
+        + (-(_kk[93] * _kk[711]) - _kk[324] * _kk[701] - _kk[204] * _kk[695]
+            - _kk[435] * _kk[718] - _kk[704] * _kk[89] - _kk[219] * _kk[620]
+            - _kk[429] * _kk[698] - _kk[328] * _kk[729] - _kk[637] * _kk[99]
+            - _kk[640] * _kk[334] - _kk[732] * _kk[200] - _kk[439] * _kk[627])
+        - _kk[849] * _kk[249] - _kk[495] * _kk[851] - _kk[468] * _kk[845]
+        - _kk[846] * _kk[513] - _kk[746] * _kk[871] - _kk[529] * _kk[854]
+        - _kk[872] * _kk[813];
+    _kk[882] = _kk[876] * _kk[881];
+    _kk[883] = (-(_kk[529] * _kk[827]) - _kk[814] * _kk[532] - _kk[495] * _kk[820]
+        - _kk[349] * _kk[824] - _kk[513] * _kk[823] - _kk[819] * _kk[249]
+        - _kk[618] * _kk[840] - _kk[829] * _kk[452] - _kk[548] * _kk[828]
+        - _kk[843] * _kk[813] - _kk[877] * _kk[882]
+        + (_kk[328] * _kk[551] + _kk[553] * _kk[429] - _kk[573] * _kk[334]
+            - _kk[578] * _kk[99] + _kk[204] * _kk[616] + _kk[604] * _kk[324]
+            + _kk[200] * _kk[611] - _kk[589] * _kk[219] + _kk[93] * _kk[601]
+            + _kk[609] * _kk[89] - _kk[439] * _kk[594] + _kk[435] * _kk[557])
+        - _kk[816] * _kk[120] - _kk[468] * _kk[825] - _kk[236] * _kk[818]
+        - _kk[738] * _kk[842]) + (-(_kk[492] * _kk[815]));
+    _kk[884] = _kk[880] * _kk[883];
+    _kk[885] = _kk[649] * _kk[618];
+    _kk[886] = (-(_kk[89] * _kk[120]) - _kk[804] * _kk[813] - _kk[746] * _kk[738]
+        - _kk[236] * _kk[219] - _kk[884] * _kk[883] - _kk[439] * _kk[548]
+        + (2.50000279 - _kk[93] * _kk[531] - _kk[328] * _kk[257] - _kk[116] * _kk[89]
+            - _kk[247] * _kk[200] - _kk[493] * _kk[204] - _kk[460] * _kk[324]
+            - _kk[435] * _kk[451] - _kk[517] * _kk[429]) - _kk[328] * _kk[349]
+        - _kk[99] * _kk[492] - _kk[495] * _kk[204] - _kk[881] * _kk[882]
+        - _kk[618] * _kk[885] - _kk[468] * _kk[324] - _kk[334] * _kk[513]
+        - _kk[200] * _kk[249] - _kk[429] * _kk[529])
+        + (-(_kk[435] * _kk[452]) - _kk[93] * _kk[532]);
+    _kk[887] = 1.0 / _kk[886];
+    _kk[888] = base_wx + u_HL_HAA;
+    _kk[889] = base_wz * _kk[137] - base_wy * _kk[136];
+    _kk[890] = _kk[888] * _kk[121] + _kk[122] * _kk[889];
+    _kk[891] = -(0.0875 * base_wz);
+    _kk[892] = base_vx + _kk[891] - 0.014 * _kk[889];
+    _kk[893] = _kk[892] * _kk[121];
+    _kk[894] = -(0.0875 * base_wx);
+    _kk[895] = -(0.1946 * base_wy);
+    _kk[896] = base_vz - (_kk[894] + _kk[895]);
+    _kk[897] = _kk[896] * _kk[137];
+    _kk[898] = base_vy - 0.1946 * base_wz;
+    _kk[899] = -(_kk[898] * _kk[136]);
+    _kk[900] = _kk[897] + _kk[899] + 0.014 * _kk[888];
+    _kk[901] = _kk[122] * _kk[900];
+    _kk[902] = _kk[893] + _kk[901];
+    _kk[903] = -(_kk[889] * _kk[121]) + _kk[122] * _kk[888];
+    _kk[904] = base_wy * _kk[137];
+    _kk[905] = base_wz * _kk[136];
+    _kk[906] = u_HL_HFE + _kk[904] + _kk[905];
+    _kk[907] = _kk[898] * _kk[137];
+    _kk[908] = _kk[896] * _kk[136];
+    _kk[909] = _kk[907] + _kk[908];
+    _kk[910] = 0.01169101578415 * _kk[909];
+    _kk[911] = 1.609852873477455e-7 * _kk[890] + 0.0028754860404785 * _kk[902]
+        + 0.0013868999621022783 * _kk[903] - 3.9595442777388946e-8 * _kk[906] + _kk[910];
+    _kk[912] = _kk[890] * _kk[911];
+    _kk[913] = _kk[904] + _kk[905];
+    _kk[914] = u_HL_HAA * _kk[913];
+    _kk[915] = _kk[914] * _kk[121];
+    _kk[916] = -(u_HL_HFE * _kk[890]);
+    _kk[917] = _kk[915] + _kk[916];
+    _kk[918] = _kk[122] * _kk[914];
+    _kk[919] = u_HL_HFE * _kk[903];
+    _kk[920] = -_kk[918] + _kk[919];
+    _kk[921] = _kk[124] * _kk[903] - _kk[890] * _kk[123];
+    _kk[922] = u_HL_KFE * _kk[921];
+    _kk[923] = _kk[917] * _kk[123] + _kk[124] * _kk[920] + _kk[922];
+    _kk[924] = _kk[903] * _kk[123] + _kk[890] * _kk[124];
+    _kk[925] = 0.16 * _kk[903];
+    _kk[926] = _kk[907] + _kk[925] + _kk[908];
+    _kk[927] = 0.03763607 * _kk[926] + 0.0038482516772413 * _kk[921];
+    _kk[928] = -(_kk[924] * _kk[927]);
+    _kk[929] = u_HL_HAA * _kk[889];
+    _kk[930] = -(_kk[900] * _kk[121]);
+    _kk[931] = _kk[122] * _kk[892];
+    _kk[932] = _kk[930] + _kk[931] - (0.16 * _kk[906] + 0.03745 * _kk[890]);
+    _kk[933] = _kk[123] * _kk[932];
+    _kk[934] = _kk[893] + 0.03745 * _kk[903] + _kk[901];
+    _kk[935] = _kk[124] * _kk[934];
+    _kk[936] = _kk[933] + _kk[935];
+    _kk[937] = 0.03763607 * _kk[936] + 0.0002972952667644 * _kk[921];
+    _kk[938] = u_HL_KFE + u_HL_HFE + _kk[904] + _kk[905];
+    _kk[939] = _kk[937] * _kk[938];
+    _kk[940] = -(u_HL_KFE * _kk[936]);
+    _kk[941] = 19.62 * _kk[13];
+    _kk[942] = 0.014 * _kk[914] + _kk[941];
+    _kk[943] = _kk[122] * _kk[942];
+    _kk[944] = u_HL_HAA * _kk[909];
+    _kk[945] = -_kk[944];
+    _kk[946] = _kk[945] + 9.81 * _kk[169] - 19.62 * _kk[170];
+    _kk[947] = -(_kk[946] * _kk[121]);
+    _kk[948] = -(0.03745 * _kk[920] + 0.16 * _kk[929]);
+    _kk[949] = -(u_HL_HFE * _kk[902]);
+    _kk[950] = _kk[943] + _kk[947] + _kk[948] + _kk[949];
+    _kk[951] = _kk[930] + _kk[931];
+    _kk[952] = u_HL_HFE * _kk[951];
+    _kk[953] = _kk[942] * _kk[121];
+    _kk[954] = 0.03745 * _kk[917];
+    _kk[955] = _kk[122] * _kk[946];
+    _kk[956] = _kk[952] + _kk[953] + _kk[954] + _kk[955];
+    _kk[957] = _kk[940] + _kk[124] * _kk[950] - _kk[956] * _kk[123];
+    _kk[958] = -(0.0002972952667644 * _kk[923]) + _kk[928]
+        - 0.0038482516772413 * _kk[929] + _kk[939] + 0.03763607 * _kk[957];
+    _kk[959] = _kk[958] * _kk[124];
+    _kk[960] = -(_kk[123] * _kk[934]);
+    _kk[961] = _kk[124] * _kk[932];
+    _kk[962] = _kk[960] + _kk[961];
+    _kk[963] = u_HL_KFE * _kk[962];
+    _kk[964] = _kk[950] * _kk[123] + _kk[956] * _kk[124] + _kk[963];
+    _kk[965] = _kk[921] * _kk[927];
+    _kk[966] = -(u_HL_KFE * _kk[924]);
+    _kk[967] = -(_kk[123] * _kk[920]) + _kk[966] + _kk[917] * _kk[124];
+    _kk[968] = -(0.0002972952667644 * _kk[924]) + 0.03763607 * _kk[962]
+        - 0.0038482516772413 * _kk[938];
+    _kk[969] = -(_kk[968] * _kk[938]);
+    _kk[970] = 0.03763607 * _kk[964] + _kk[965] + 0.0002972952667644 * _kk[967]
+        + _kk[969];
+    _kk[971] = _kk[970] * _kk[123];
+    _kk[972] = _kk[959] + _kk[971];
+    _kk[973] = -(0.16 * _kk[972]);
+    _kk[974] = _kk[952] + _kk[953] + _kk[955];
+    _kk[975] = -(2.0453744565e-6 * _kk[974]);
+    _kk[976] = 3.3497340042275575e-5 * _kk[923];
+    _kk[977] = 0.0005446477058047093 * _kk[921] + 0.0038482516772413 * _kk[926]
+        + 0.0002972952667644 * _kk[936];
+    _kk[978] = _kk[977] * _kk[924];
+    _kk[979] = _kk[943] + _kk[947] + _kk[949];
+    _kk[980] = -(0.01169101578415 * _kk[979]);
+    _kk[981] = -(0.0038482516772413 * _kk[957]);
+    _kk[982] = -(_kk[937] * _kk[962]);
+    _kk[983] = 0.0002730308797879413 * _kk[920];
+    _kk[984] = 0.0005426192213171667 * _kk[929];
+    _kk[985] = _kk[968] * _kk[936];
+    _kk[986] = 1.609852873477455e-7 * _kk[903] + 2.0453744565e-6 * _kk[909]
+        + 8.590521094399053e-5 * _kk[890] + 0.0002730308797879413 * _kk[906]
+        - 0.0028754860404785 * _kk[951];
+    _kk[987] = -(_kk[903] * _kk[986]);
+    _kk[988] = -(0.01169101578415 * _kk[906]) - 0.0028754860404785 * _kk[890]
+        + 0.14853845 * _kk[951];
+    _kk[989] = _kk[988] * _kk[902];
+    _kk[990] = -(2.0453744565e-6 * _kk[906]) + 0.14853845 * _kk[902]
+        + 0.0028754860404785 * _kk[903];
+    _kk[991] = -(_kk[990] * _kk[951]);
+    _kk[992] = 0.0013320948074879001 * _kk[929];
+    _kk[993] = -(3.9595442777388946e-8 * _kk[917]);
+    _kk[994] = 3.3497340042275575e-5 * _kk[938] - 0.0002972952667644 * _kk[962]
+        + 5.03848448754259e-6 * _kk[924];
+    _kk[995] = -(_kk[921] * _kk[994]);
+    _kk[996] = tau_HL_HFE
+        - ((_kk[912] + _kk[973] + _kk[975] + _kk[976] + _kk[978] + _kk[980] + _kk[981]
+            + _kk[982] + _kk[983] + _kk[984] + _kk[985] + _kk[987] + _kk[989] + _kk[991]
+            + _kk[992] + _kk[993]) + (_kk[995]));
+    _kk[997] = 0.014 * _kk[915] + _kk[952] - _kk[122] * _kk[944] + _kk[954];
+    _kk[998] = -(0.16 * _kk[938]) + _kk[960] + _kk[961] - 0.008 * _kk[924];
+    _kk[999] = _kk[944] * _kk[121] + 0.014 * _kk[918] + _kk[948] + _kk[949];
+    _kk[1000] = _kk[907] + _kk[925] + 0.16 * _kk[921] + _kk[908];
+    _kk[1001] = _kk[997] * _kk[124] - _kk[998] * _kk[938] + _kk[999] * _kk[123]
+        + _kk[963] + _kk[1000] * _kk[921] + 0.008 * _kk[967];
+    _kk[1002] = _kk[933] + _kk[935] + 0.008 * _kk[921];
+    _kk[1003] = -(_kk[997] * _kk[123]) + _kk[938] * _kk[1002] + _kk[124] * _kk[999]
+        + _kk[940] - _kk[1000] * _kk[924] - 0.16 * _kk[929] - 0.008 * _kk[923];
+    _kk[1004] = _kk[897] + _kk[899];
+    _kk[1005] = u_HL_HAA * _kk[1004];
+    _kk[1006] = 0.16 * _kk[917];
+    _kk[1007] = -(_kk[921] * _kk[1002]) + _kk[1005] + _kk[924] * _kk[998] + _kk[1006]
+        + 0.16 * _kk[967];
+    _kk[1008] = _kk[1001] * _kk[154]
+        + _kk[1003] * (-(_kk[153] * _kk[123]) + _kk[152] * _kk[124])
+        + _kk[156] * _kk[1007];
+    _kk[1009] = _kk[1003] * (-(_kk[173] * _kk[123]) + _kk[172] * _kk[124])
+        + _kk[1007] * _kk[166] + _kk[1001] * _kk[174];
+    _kk[1010] = _kk[1003] * (_kk[146] * _kk[124] - _kk[139] * _kk[123])
+        + _kk[1001] * _kk[147] + _kk[1007] * _kk[141];
+    _kk[1011] = -(_kk[199] * _kk[1008]) + _kk[1009] * _kk[198] + _kk[197] * _kk[1010];
+    _kk[1012] = -(_kk[201] * _kk[1010]) - _kk[203] * _kk[1009] + _kk[1008] * _kk[202];
+    _kk[1013] = _kk[217] * _kk[1009] - _kk[1008] * _kk[218] + _kk[1010] * _kk[216];
+    _kk[1014] = _kk[996] + _kk[248] * _kk[1011] + _kk[494] * _kk[1012]
+        + _kk[215] * _kk[1013];
+    _kk[1015] = base_wy * _kk[6];
+    _kk[1016] = base_wz * _kk[5];
+    _kk[1017] = u_FL_KFE + u_FL_HFE + _kk[1015] + _kk[1016];
+    _kk[1018] = base_wz * _kk[6] - base_wy * _kk[5];
+    _kk[1019] = base_wx + u_FL_HAA;
+    _kk[1020] = _kk[1] * _kk[1018] + _kk[0] * _kk[1019];
+    _kk[1021] = -(_kk[0] * _kk[1018]) + _kk[1] * _kk[1019];
+    _kk[1022] = _kk[12] * _kk[1020] + _kk[11] * _kk[1021];
+    _kk[1023] = base_vx + _kk[891] - 0.014 * _kk[1018];
+    _kk[1024] = _kk[1] * _kk[1023];
+    _kk[1025] = u_FL_HFE + _kk[1015] + _kk[1016];
+    _kk[1026] = base_vy + 0.1946 * base_wz;
+    _kk[1027] = -(_kk[1026] * _kk[5]);
+    _kk[1028] = 0.1946 * base_wy;
+    _kk[1029] = base_vz - (_kk[894] + _kk[1028]);
+    _kk[1030] = _kk[1029] * _kk[6];
+    _kk[1031] = _kk[1027] + 0.014 * _kk[1019] + _kk[1030];
+    _kk[1032] = -(_kk[0] * _kk[1031]);
+    _kk[1033] = _kk[1024] - (0.03745 * _kk[1020] + 0.16 * _kk[1025]) + _kk[1032];
+    _kk[1034] = _kk[1033] * _kk[12];
+    _kk[1035] = _kk[1] * _kk[1031];
+    _kk[1036] = _kk[0] * _kk[1023];
+    _kk[1037] = 0.03745 * _kk[1021] + _kk[1035] + _kk[1036];
+    _kk[1038] = -(_kk[1037] * _kk[11]);
+    _kk[1039] = -(0.16 * _kk[1017]) - 0.008 * _kk[1022] + _kk[1034] + _kk[1038];
+    _kk[1040] = -(u_FL_HFE * _kk[1020]);
+    _kk[1041] = _kk[1015] + _kk[1016];
+    _kk[1042] = u_FL_HAA * _kk[1041];
+    _kk[1043] = _kk[0] * _kk[1042];
+    _kk[1044] = _kk[1040] + _kk[1043];
+    _kk[1045] = 0.16 * _kk[1044];
+    _kk[1046] = _kk[1] * _kk[1042];
+    _kk[1047] = u_FL_HFE * _kk[1021];
+    _kk[1048] = -_kk[1046] + _kk[1047];
+    _kk[1049] = -(u_FL_KFE * _kk[1022]);
+    _kk[1050] = -(_kk[1048] * _kk[11]) + _kk[1044] * _kk[12] + _kk[1049];
+    _kk[1051] = _kk[12] * _kk[1021] - _kk[11] * _kk[1020];
+    _kk[1052] = _kk[1037] * _kk[12];
+    _kk[1053] = _kk[1033] * _kk[11];
+    _kk[1054] = 0.008 * _kk[1051] + _kk[1052] + _kk[1053];
+    _kk[1055] = _kk[1027] + _kk[1030];
+    _kk[1056] = u_FL_HAA * _kk[1055];
+    _kk[1057] = _kk[1039] * _kk[1022] + _kk[1045] + 0.16 * _kk[1050]
+        - _kk[1051] * _kk[1054] + _kk[1056];
+    _kk[1058] = _kk[1024] + _kk[1032];
+    _kk[1059] = u_FL_HFE * _kk[1058];
+    _kk[1060] = _kk[1026] * _kk[6];
+    _kk[1061] = _kk[1029] * _kk[5];
+    _kk[1062] = _kk[1060] + _kk[1061];
+    _kk[1063] = u_FL_HAA * _kk[1062];
+    _kk[1064] = 0.03745 * _kk[1044];
+    _kk[1065] = _kk[1059] + 0.014 * _kk[1043] - _kk[1] * _kk[1063] + _kk[1064];
+    _kk[1066] = u_FL_HAA * _kk[1018];
+    _kk[1067] = -(0.16 * _kk[1066] + 0.03745 * _kk[1048]);
+    _kk[1068] = _kk[1035] + _kk[1036];
+    _kk[1069] = -(u_FL_HFE * _kk[1068]);
+    _kk[1070] = _kk[0] * _kk[1063] + 0.014 * _kk[1046] + _kk[1067] + _kk[1069];
+    _kk[1071] = _kk[1034] + _kk[1038];
+    _kk[1072] = u_FL_KFE * _kk[1071];
+    _kk[1073] = 0.16 * _kk[1021];
+    _kk[1074] = _kk[1060] + _kk[1061] + _kk[1073] + 0.16 * _kk[1051];
+    _kk[1075] = -(_kk[1039] * _kk[1017]) + 0.008 * _kk[1050] + _kk[12] * _kk[1065]
+        + _kk[1070] * _kk[11] + _kk[1072] + _kk[1074] * _kk[1051];
+    _kk[1076] = u_FL_KFE * _kk[1051];
+    _kk[1077] = _kk[1044] * _kk[11] + _kk[1076] + _kk[1048] * _kk[12];
+    _kk[1078] = _kk[1052] + _kk[1053];
+    _kk[1079] = -(u_FL_KFE * _kk[1078]);
+    _kk[1080] = -(0.16 * _kk[1066]) - 0.008 * _kk[1077] + _kk[1054] * _kk[1017]
+        + _kk[12] * _kk[1070] - _kk[1065] * _kk[11] - _kk[1074] * _kk[1022] + _kk[1079];
+    _kk[1081] = _kk[10] * _kk[1057] + _kk[44] * _kk[1075]
+        + (_kk[12] * _kk[43] - _kk[42] * _kk[11]) * _kk[1080];
+    _kk[1082] = _kk[54] * _kk[1057] + (_kk[64] * _kk[12] - _kk[60] * _kk[11]) * _kk[1080]
+        + _kk[1075] * _kk[65];
+    _kk[1083] = _kk[25] * _kk[1075]
+        + (-(_kk[24] * _kk[11]) + _kk[12] * _kk[23]) * _kk[1080] + _kk[30] * _kk[1057];
+    _kk[1084] = _kk[1081] * _kk[98] - _kk[97] * _kk[1082] + _kk[96] * _kk[1083];
+    _kk[1085] = 0.0002730308797879413 * _kk[1025] + 1.609852873477455e-7 * _kk[1021]
+        + 2.0453744565e-6 * _kk[1062] + 8.590521094399053e-5 * _kk[1020]
+        - 0.0028754860404785 * _kk[1058];
+    _kk[1086] = -(_kk[1085] * _kk[1021]);
+    _kk[1087] = -(3.9595442777388946e-8 * _kk[1044]);
+    _kk[1088] = -(2.0453744565e-6 * _kk[1025]) + 0.0028754860404785 * _kk[1021]
+        + 0.14853845 * _kk[1068];
+    _kk[1089] = -(_kk[1088] * _kk[1058]);
+    _kk[1090] = 0.0002972952667644 * _kk[1051] + 0.03763607 * _kk[1078];
+    _kk[1091] = -(_kk[1090] * _kk[1071]);
+    _kk[1092] = 0.014 * _kk[1042] + _kk[941];
+    _kk[1093] = _kk[1] * _kk[1092];
+    _kk[1094] = -_kk[1063];
+    _kk[1095] = 9.81 * _kk[21] + _kk[1094] - 19.62 * _kk[17];
+    _kk[1096] = -(_kk[0] * _kk[1095]);
+    _kk[1097] = _kk[1093] + _kk[1096] + _kk[1069];
+    _kk[1098] = -(0.01169101578415 * _kk[1097]);
+    _kk[1099] = -(0.0002972952667644 * _kk[1022]) + 0.03763607 * _kk[1071]
+        - 0.0038482516772413 * _kk[1017];
+    _kk[1100] = _kk[1078] * _kk[1099];
+    _kk[1101] = 0.0002730308797879413 * _kk[1048];
+    _kk[1102] = -(0.01169101578415 * _kk[1025]) - 0.0028754860404785 * _kk[1020]
+        + 0.14853845 * _kk[1058];
+    _kk[1103] = _kk[1068] * _kk[1102];
+    _kk[1104] = -(0.0002972952667644 * _kk[1071]) + 5.03848448754259e-6 * _kk[1022]
+        + 3.3497340042275575e-5 * _kk[1017];
+    _kk[1105] = -(_kk[1104] * _kk[1051]);
+    _kk[1106] = _kk[1095] * _kk[1];
+    _kk[1107] = _kk[0] * _kk[1092];
+    _kk[1108] = _kk[1059] + _kk[1106] + _kk[1107] + _kk[1064];
+    _kk[1109] = _kk[1093] + _kk[1096] + _kk[1067] + _kk[1069];
+    _kk[1110] = -(_kk[1108] * _kk[11]) + _kk[1109] * _kk[12] + _kk[1079];
+    _kk[1111] = _kk[1060] + _kk[1061] + _kk[1073];
+    _kk[1112] = 0.0038482516772413 * _kk[1051] + 0.03763607 * _kk[1111];
+    _kk[1113] = -(_kk[1112] * _kk[1022]);
+    _kk[1114] = _kk[1090] * _kk[1017];
+    _kk[1115] = 0.03763607 * _kk[1110] - 0.0002972952667644 * _kk[1077] + _kk[1113]
+        - 0.0038482516772413 * _kk[1066] + _kk[1114];
+    _kk[1116] = _kk[12] * _kk[1115];
+    _kk[1117] = -(_kk[1099] * _kk[1017]);
+    _kk[1118] = _kk[1109] * _kk[11] + _kk[1072] + _kk[12] * _kk[1108];
+    _kk[1119] = _kk[1112] * _kk[1051];
+    _kk[1120] = _kk[1117] + 0.0002972952667644 * _kk[1050] + 0.03763607 * _kk[1118]
+        + _kk[1119];
+    _kk[1121] = _kk[11] * _kk[1120];
+    _kk[1122] = _kk[1116] + _kk[1121];
+    _kk[1123] = -(0.16 * _kk[1122]);
+    _kk[1124] = _kk[1059] + _kk[1106] + _kk[1107];
+    _kk[1125] = -(2.0453744565e-6 * _kk[1124]);
+    _kk[1126] = 3.3497340042275575e-5 * _kk[1077];
+    _kk[1127] = 0.0013320948074879001 * _kk[1066];
+    _kk[1128] = -(0.0038482516772413 * _kk[1110]);
+    _kk[1129] = 1.609852873477455e-7 * _kk[1020] + 0.0013868999621022783 * _kk[1021]
+        - 3.9595442777388946e-8 * _kk[1025] + 0.01169101578415 * _kk[1062]
+        + 0.0028754860404785 * _kk[1068];
+    _kk[1130] = _kk[1020] * _kk[1129];
+    _kk[1131] = 0.0002972952667644 * _kk[1078] + 0.0038482516772413 * _kk[1111]
+        + 0.0005446477058047093 * _kk[1051];
+    _kk[1132] = _kk[1131] * _kk[1022];
+    _kk[1133] = 0.0005426192213171667 * _kk[1066];
+    _kk[1134] = tau_FL_HFE
+        - ((_kk[1086] + _kk[1087] + _kk[1089] + _kk[1091] + _kk[1098] + _kk[1100]
+            + _kk[1101] + _kk[1103] + _kk[1105] + _kk[1123] + _kk[1125] + _kk[1126]
+            + _kk[1127] + _kk[1128] + _kk[1130] + _kk[1132]) + (_kk[1133]));
+    _kk[1135] = -(_kk[86] * _kk[1083]) - _kk[1081] * _kk[87] + _kk[88] * _kk[1082];
+    _kk[1136] = _kk[90] * _kk[1083] + _kk[91] * _kk[1081] - _kk[92] * _kk[1082];
+    _kk[1137] = _kk[115] * _kk[1084] + _kk[1134] + _kk[1135] * _kk[119]
+        + _kk[1136] * _kk[95];
+    _kk[1138] = 0.0875 * base_wx;
+    _kk[1139] = base_vz - (_kk[1138] + _kk[895]);
+    _kk[1140] = _kk[1139] * _kk[260];
+    _kk[1141] = _kk[898] * _kk[261];
+    _kk[1142] = _kk[1140] + _kk[1141];
+    _kk[1143] = u_HR_HAA * _kk[1142];
+    _kk[1144] = -_kk[1143];
+    _kk[1145] = 9.81 * _kk[268] + _kk[1144] - 19.62 * _kk[269];
+    _kk[1146] = -(0.0014853845 * _kk[1145]);
+    _kk[1147] = base_wy * _kk[261];
+    _kk[1148] = base_wz * _kk[260];
+    _kk[1149] = _kk[1147] + _kk[1148];
+    _kk[1150] = u_HR_HAA * _kk[1149];
+    _kk[1151] = -(0.014 * _kk[1150]) + _kk[941];
+    _kk[1152] = _kk[251] * _kk[1151];
+    _kk[1153] = base_wz * _kk[261] - base_wy * _kk[260];
+    _kk[1154] = 0.0875 * base_wz;
+    _kk[1155] = base_vx + 0.014 * _kk[1153] + _kk[1154];
+    _kk[1156] = _kk[1155] * _kk[252];
+    _kk[1157] = _kk[1139] * _kk[261];
+    _kk[1158] = base_wx + u_HR_HAA;
+    _kk[1159] = -(_kk[898] * _kk[260]);
+    _kk[1160] = _kk[1157] - 0.014 * _kk[1158] + _kk[1159];
+    _kk[1161] = -(_kk[1160] * _kk[251]);
+    _kk[1162] = _kk[1156] + _kk[1161];
+    _kk[1163] = u_HR_HFE * _kk[1162];
+    _kk[1164] = _kk[252] * _kk[1145];
+    _kk[1165] = _kk[252] * _kk[1153] + _kk[1158] * _kk[251];
+    _kk[1166] = -(u_HR_HFE * _kk[1165]);
+    _kk[1167] = _kk[251] * _kk[1150];
+    _kk[1168] = _kk[1166] + _kk[1167];
+    _kk[1169] = -(0.03745 * _kk[1168]);
+    _kk[1170] = _kk[1152] + _kk[1163] + _kk[1164] + _kk[1169];
+    _kk[1171] = u_HR_HAA * _kk[1153];
+    _kk[1172] = -(_kk[251] * _kk[1153]) + _kk[1158] * _kk[252];
+    _kk[1173] = u_HR_HFE * _kk[1172];
+    _kk[1174] = _kk[252] * _kk[1150];
+    _kk[1175] = _kk[1173] - _kk[1174];
+    _kk[1176] = -(0.16 * _kk[1171] - 0.03745 * _kk[1175]);
+    _kk[1177] = -(_kk[251] * _kk[1145]);
+    _kk[1178] = _kk[1160] * _kk[252];
+    _kk[1179] = _kk[1155] * _kk[251];
+    _kk[1180] = _kk[1178] + _kk[1179];
+    _kk[1181] = -(u_HR_HFE * _kk[1180]);
+    _kk[1182] = _kk[252] * _kk[1151];
+    _kk[1183] = _kk[1176] + _kk[1177] + _kk[1181] + _kk[1182];
+    _kk[1184] = -(0.03745 * _kk[1172]) + _kk[1178] + _kk[1179];
+    _kk[1185] = -(_kk[253] * _kk[1184]);
+    _kk[1186] = u_HR_HFE + _kk[1147] + _kk[1148];
+    _kk[1187] = -(0.16 * _kk[1186] - 0.03745 * _kk[1165]) + _kk[1156] + _kk[1161];
+    _kk[1188] = _kk[254] * _kk[1187];
+    _kk[1189] = _kk[1185] + _kk[1188];
+    _kk[1190] = u_HR_KFE * _kk[1189];
+    _kk[1191] = _kk[254] * _kk[1170] + _kk[253] * _kk[1183] + _kk[1190];
+    _kk[1192] = _kk[253] * _kk[1187];
+    _kk[1193] = _kk[254] * _kk[1184];
+    _kk[1194] = _kk[1192] + _kk[1193];
+    _kk[1195] = 0.16 * _kk[1172];
+    _kk[1196] = _kk[1195] + _kk[1140] + _kk[1141];
+    _kk[1197] = _kk[254] * _kk[1172] - _kk[253] * _kk[1165];
+    _kk[1198] = 0.03763607 * _kk[1196] + 0.0038482516772413 * _kk[1197];
+    _kk[1199] = -(_kk[1194] * _kk[1198]);
+    _kk[1200] = u_HR_HFE + u_HR_KFE + _kk[1147] + _kk[1148];
+    _kk[1201] = _kk[1165] * _kk[254] + _kk[253] * _kk[1172];
+    _kk[1202] = 0.0002972952667644 * _kk[1189] - 3.3497340042275575e-5 * _kk[1200]
+        + 5.03848448754259e-6 * _kk[1201];
+    _kk[1203] = _kk[1200] * _kk[1202];
+    _kk[1204] = -(u_HR_KFE * _kk[1201]);
+    _kk[1205] = _kk[1204] + _kk[1168] * _kk[254] - _kk[253] * _kk[1175];
+    _kk[1206] = _kk[1157] + _kk[1159];
+    _kk[1207] = u_HR_HAA * _kk[1206];
+    _kk[1208] = 9.81 * _kk[264];
+    _kk[1209] = 0.16 * _kk[1168];
+    _kk[1210] = 19.62 * _kk[263];
+    _kk[1211] = _kk[1207] + _kk[1208] + _kk[1209] + _kk[1210];
+    _kk[1212] = -(3.3497340042275575e-5 * _kk[1201]) - 0.0038482516772413 * _kk[1189]
+        + 0.0005426192213171667 * _kk[1200];
+    _kk[1213] = -(_kk[1212] * _kk[1201]);
+    _kk[1214] = -(0.0002972952667644 * _kk[1197]) + 0.03763607 * _kk[1194];
+    _kk[1215] = _kk[1196] * _kk[1214];
+    _kk[1216] = -(0.0002972952667644 * _kk[1191]) + _kk[1199] + _kk[1203]
+        + 0.0005446477058047093 * _kk[1205] + 0.0038482516772413 * _kk[1211] + _kk[1213]
+        + _kk[1215];
+    _kk[1217] = _kk[1189] * _kk[1198];
+    _kk[1218] = u_HR_KFE * _kk[1197];
+    _kk[1219] = _kk[1218] + _kk[253] * _kk[1168] + _kk[254] * _kk[1175];
+    _kk[1220] = _kk[1197] * _kk[1212];
+    _kk[1221] = -(0.0002972952667644 * _kk[1194]) + 0.0005446477058047093 * _kk[1197]
+        + 0.0038482516772413 * _kk[1196];
+    _kk[1222] = -(_kk[1221] * _kk[1200]);
+    _kk[1223] = -(u_HR_KFE * _kk[1194]);
+    _kk[1224] = -(_kk[253] * _kk[1170]) + _kk[1223] + _kk[254] * _kk[1183];
+    _kk[1225] = 0.0002972952667644 * _kk[1201] + 0.03763607 * _kk[1189]
+        - 0.0038482516772413 * _kk[1200];
+    _kk[1226] = -(_kk[1196] * _kk[1225]);
+    _kk[1227] = _kk[1217] + 5.03848448754259e-6 * _kk[1219] + _kk[1220] + _kk[1222]
+        - 3.3497340042275575e-5 * _kk[1171] + 0.0002972952667644 * _kk[1224] + _kk[1226];
+    _kk[1228] = -(0.0002730308797879413 * _kk[1165]) + 2.0453744565e-6 * _kk[1180]
+        - 3.9595442777388946e-8 * _kk[1172] - 0.01169101578415 * _kk[1162]
+        + 0.0013320948074879001 * _kk[1186];
+    _kk[1229] = _kk[1228] * _kk[1172];
+    _kk[1230] = 0.0028754860404785 * _kk[1165] + 0.14853845 * _kk[1162]
+        - 0.01169101578415 * _kk[1186];
+    _kk[1231] = -(_kk[1230] * _kk[1142]);
+    _kk[1232] = _kk[1197] * _kk[1198];
+    _kk[1233] = -(_kk[1200] * _kk[1225]);
+    _kk[1234] = -(0.0002972952667644 * _kk[1205]) + _kk[1232] + _kk[1233]
+        + 0.03763607 * _kk[1191];
+    _kk[1235] = _kk[253] * _kk[1234];
+    _kk[1236] = _kk[1200] * _kk[1214];
+    _kk[1237] = -(_kk[1198] * _kk[1201]);
+    _kk[1238] = _kk[1236] + 0.0002972952667644 * _kk[1219]
+        - 0.0038482516772413 * _kk[1171] + _kk[1237] + 0.03763607 * _kk[1224];
+    _kk[1239] = _kk[1238] * _kk[254];
+    _kk[1240] = _kk[1235] + _kk[1239];
+    _kk[1241] = 0.14853845 * _kk[1142];
+    _kk[1242] = _kk[1241] + 0.01169101578415 * _kk[1172] - 2.0453744565e-6 * _kk[1165];
+    _kk[1243] = _kk[1162] * _kk[1242];
+    _kk[1244] = 0.01169101578415 * _kk[1142];
+    _kk[1245] = -(1.609852873477455e-7 * _kk[1165]) + _kk[1244]
+        + 0.0013868999621022783 * _kk[1172] - 0.0028754860404785 * _kk[1180]
+        - 3.9595442777388946e-8 * _kk[1186];
+    _kk[1246] = -(_kk[1186] * _kk[1245]);
+    _kk[1247] = _kk[1207] + _kk[1208] + _kk[1210];
+    _kk[1248] = _kk[1177] + _kk[1181] + _kk[1182];
+    _kk[1249] = -(_kk[253] * _kk[1216]) + _kk[1227] * _kk[254] + _kk[1229]
+        - 1.609852873477455e-7 * _kk[1168] - 0.0002730308797879413 * _kk[1171]
+        + _kk[1231] + 0.03745 * _kk[1240] + _kk[1243] + _kk[1246]
+        - 2.0453744565e-6 * _kk[1247] + 8.590521094399053e-5 * _kk[1175]
+        + 0.0028754860404785 * _kk[1248];
+    _kk[1250] = _kk[1249] * _kk[251];
+    _kk[1251] = -(0.0014853845 * _kk[1158]) + 0.14853845 * _kk[1206]
+        - 0.01169101578415 * _kk[1149];
+    _kk[1252] = _kk[1142] * _kk[1251];
+    _kk[1253] = 0.01169101578415 * _kk[1153] + _kk[1241];
+    _kk[1254] = -(_kk[1206] * _kk[1253]);
+    _kk[1255] = _kk[1152] + _kk[1163] + _kk[1164];
+    _kk[1256] = _kk[1242] * _kk[1172];
+    _kk[1257] = -(_kk[253] * _kk[1238]);
+    _kk[1258] = -(_kk[1230] * _kk[1186]);
+    _kk[1259] = _kk[1234] * _kk[254];
+    _kk[1260] = 0.14853845 * _kk[1255] + _kk[1256] - 0.0028754860404785 * _kk[1168]
+        + _kk[1257] + _kk[1258] + _kk[1259] + 2.0453744565e-6 * _kk[1171];
+    _kk[1261] = _kk[1260] * _kk[252];
+    _kk[1262] = 0.14853845 * _kk[1180] + 2.0453744565e-6 * _kk[1186]
+        - 0.0028754860404785 * _kk[1172];
+    _kk[1263] = _kk[1262] * _kk[1186];
+    _kk[1264] = -(0.01169101578415 * _kk[1171]);
+    _kk[1265] = -(_kk[1165] * _kk[1242]);
+    _kk[1266] = _kk[1263] + 0.0028754860404785 * _kk[1175] + _kk[1264]
+        + 0.14853845 * _kk[1248] + _kk[1265] + _kk[1235] + _kk[1239];
+    _kk[1267] = -(_kk[251] * _kk[1266]);
+    _kk[1268] = -(0.014 * (_kk[1261] + _kk[1267]));
+    _kk[1269] = 0.001332094779323094 * _kk[1149] - 0.01169101578415 * _kk[1206]
+        + 7.02001578415e-5 * _kk[1158];
+    _kk[1270] = -(_kk[1153] * _kk[1269]);
+    _kk[1271] = base_vx + _kk[1154];
+    _kk[1272] = 0.0014853845 * _kk[1271];
+    _kk[1273] = 0.001346088624323094 * _kk[1153] + _kk[1272] + _kk[1244];
+    _kk[1274] = _kk[1149] * _kk[1273];
+    _kk[1275] = 0.01169101578415 * _kk[1247];
+    _kk[1276] = _kk[1262] * _kk[1142];
+    _kk[1277] = -(_kk[1242] * _kk[1180]);
+    _kk[1278] = -(_kk[1228] * _kk[1165]);
+    _kk[1279] = -(0.0002730308797879413 * _kk[1186]) + 0.0028754860404785 * _kk[1162]
+        - 1.609852873477455e-7 * _kk[1172] - 2.0453744565e-6 * _kk[1142]
+        + 8.590521094399053e-5 * _kk[1165];
+    _kk[1280] = _kk[1279] * _kk[1186];
+    _kk[1281] = _kk[1201] * _kk[1225];
+    _kk[1282] = 0.03763607 * _kk[1211];
+    _kk[1283] = 0.0038482516772413 * _kk[1205];
+    _kk[1284] = -(_kk[1197] * _kk[1214]);
+    _kk[1285] = _kk[254] * _kk[1216] + _kk[1275] - 0.0028754860404785 * _kk[1255]
+        - 0.03745 * (_kk[1257] + _kk[1259]) + _kk[1276] + _kk[1277]
+        - 3.9595442777388946e-8 * _kk[1171] + _kk[1278] + _kk[1280]
+        + _kk[253] * _kk[1227] + 0.0013868999621022783 * _kk[1168]
+        + 0.16 * (_kk[1281] + _kk[1282] + _kk[1283] + _kk[1284])
+        - 1.609852873477455e-7 * _kk[1175];
+    _kk[1286] = _kk[252] * _kk[1285];
+    _kk[1287] = 7.02001578415e-5 * _kk[1171];
+    _kk[1288] = tau_HR_HAA
+        - (_kk[1146] + _kk[1250] + _kk[1252] + _kk[1254] + _kk[1268] + _kk[1270]
+            + _kk[1274] + _kk[1286] + _kk[1287]);
+    _kk[1289] = _kk[1192] - 0.008 * _kk[1197] + _kk[1193];
+    _kk[1290] = _kk[1195] + 0.16 * _kk[1197] + _kk[1140] + _kk[1141];
+    _kk[1291] = -(0.014 * _kk[1174]) + _kk[1176] + _kk[1181] + _kk[251] * _kk[1143];
+    _kk[1292] = -(0.014 * _kk[1167]) + _kk[1163] - _kk[252] * _kk[1143] + _kk[1169];
+    _kk[1293] = -(0.16 * _kk[1171]) + _kk[1289] * _kk[1200] + 0.008 * _kk[1219]
+        + _kk[1223] - _kk[1290] * _kk[1201] + _kk[254] * _kk[1291]
+        - _kk[253] * _kk[1292];
+    _kk[1294] = _kk[1185] - 0.16 * _kk[1200] + _kk[1188] + 0.008 * _kk[1201];
+    _kk[1295] = -(_kk[1294] * _kk[1200]) - 0.008 * _kk[1205] + _kk[254] * _kk[1292]
+        + _kk[1190] + _kk[1290] * _kk[1197] + _kk[253] * _kk[1291];
+    _kk[1296] = _kk[1207] - _kk[1289] * _kk[1197] + _kk[1209] + 0.16 * _kk[1205]
+        + _kk[1294] * _kk[1201];
+    _kk[1297] = _kk[1293] * (_kk[254] * _kk[275] - _kk[253] * _kk[271])
+        + _kk[276] * _kk[1295] + _kk[1296] * _kk[265];
+    _kk[1298] = _kk[1296] * _kk[292]
+        + _kk[1293] * (-(_kk[253] * _kk[295]) + _kk[254] * _kk[300])
+        + _kk[301] * _kk[1295];
+    _kk[1299] = _kk[1295] * _kk[286] + _kk[1296] * _kk[262]
+        + _kk[1293] * (_kk[285] * _kk[254] - _kk[253] * _kk[283]);
+    _kk[1300] = _kk[1297] * _kk[321] + _kk[323] * _kk[1298] - _kk[322] * _kk[1299];
+    _kk[1301] = -(_kk[1299] * _kk[332]) + _kk[1298] * _kk[331] + _kk[1297] * _kk[333];
+    _kk[1302] = -(_kk[1297] * _kk[327]) + _kk[325] * _kk[1299] - _kk[326] * _kk[1298];
+    _kk[1303] = _kk[1288] + _kk[467] * _kk[1300] + _kk[512] * _kk[1301]
+        + _kk[348] * _kk[1302];
+    _kk[1304] = tau_FL_KFE
+        - (_kk[1091] + _kk[1100] + _kk[1105] + _kk[1126] + _kk[1128] + _kk[1132]
+            + _kk[1133]);
+    _kk[1305] = _kk[477] * _kk[1084] + _kk[1304] + 0.0005426192213171667 * _kk[1136]
+        + _kk[1135] * _kk[95];
+    _kk[1306] = _kk[1194] * _kk[1225];
+    _kk[1307] = -(0.0038482516772413 * _kk[1224]);
+    _kk[1308] = -(_kk[1279] * _kk[1172]);
+    _kk[1309] = _kk[1221] * _kk[1201];
+    _kk[1310] = _kk[1165] * _kk[1245];
+    _kk[1311] = -(0.16 * _kk[1240]);
+    _kk[1312] = -(3.9595442777388946e-8 * _kk[1168]);
+    _kk[1313] = -(_kk[1189] * _kk[1214]);
+    _kk[1314] = _kk[1230] * _kk[1180];
+    _kk[1315] = -(0.0002730308797879413 * _kk[1175]);
+    _kk[1316] = 0.0005426192213171667 * _kk[1171];
+    _kk[1317] = -(_kk[1162] * _kk[1262]);
+    _kk[1318] = -(3.3497340042275575e-5 * _kk[1219]);
+    _kk[1319] = -(0.01169101578415 * _kk[1248]);
+    _kk[1320] = -(_kk[1197] * _kk[1202]);
+    _kk[1321] = 0.0013320948074879001 * _kk[1171];
+    _kk[1322] = 2.0453744565e-6 * _kk[1255];
+    _kk[1323] = tau_HR_HFE
+        - ((_kk[1306] + _kk[1307] + _kk[1308] + _kk[1309] + _kk[1310] + _kk[1311]
+            + _kk[1312] + _kk[1313] + _kk[1314] + _kk[1315] + _kk[1316] + _kk[1317]
+            + _kk[1318] + _kk[1319] + _kk[1320] + _kk[1321]) + (_kk[1322]));
+    _kk[1324] = _kk[1301] * _kk[348] + _kk[1300] * _kk[259] + _kk[1323]
+        + _kk[330] * _kk[1302];
+    _kk[1325] = tau_HR_KFE
+        - (_kk[1306] + _kk[1307] + _kk[1309] + _kk[1313] + _kk[1316] + _kk[1318]
+            + _kk[1320]);
+    _kk[1326] = _kk[259] * _kk[1302] + _kk[1325] + 0.0005426192213171667 * _kk[1300]
+        + _kk[467] * _kk[1301];
+    _kk[1327] = base_wx + u_FR_HAA;
+    _kk[1328] = base_wz * _kk[365] - base_wy * _kk[364];
+    _kk[1329] = _kk[371] * _kk[1327] - _kk[1328] * _kk[370];
+    _kk[1330] = _kk[370] * _kk[1327] + _kk[1328] * _kk[371];
+    _kk[1331] = _kk[1329] * _kk[374] - _kk[373] * _kk[1330];
+    _kk[1332] = base_vz - (_kk[1138] + _kk[1028]);
+    _kk[1333] = _kk[1332] * _kk[364];
+    _kk[1334] = _kk[365] * _kk[1026];
+    _kk[1335] = 0.16 * _kk[1329];
+    _kk[1336] = _kk[1333] + 0.16 * _kk[1331] + _kk[1334] + _kk[1335];
+    _kk[1337] = -(_kk[1026] * _kk[364]);
+    _kk[1338] = _kk[1332] * _kk[365];
+    _kk[1339] = _kk[1337] - 0.014 * _kk[1327] + _kk[1338];
+    _kk[1340] = _kk[1339] * _kk[371];
+    _kk[1341] = base_vx + 0.014 * _kk[1328] + _kk[1154];
+    _kk[1342] = _kk[370] * _kk[1341];
+    _kk[1343] = _kk[1340] + _kk[1342] - 0.03745 * _kk[1329];
+    _kk[1344] = -(_kk[373] * _kk[1343]);
+    _kk[1345] = -(_kk[370] * _kk[1339]);
+    _kk[1346] = base_wy * _kk[365];
+    _kk[1347] = base_wz * _kk[364];
+    _kk[1348] = u_FR_HFE + _kk[1346] + _kk[1347];
+    _kk[1349] = _kk[371] * _kk[1341];
+    _kk[1350] = _kk[1345] - (0.16 * _kk[1348] - 0.03745 * _kk[1330]) + _kk[1349];
+    _kk[1351] = _kk[1350] * _kk[374];
+    _kk[1352] = _kk[1344] + _kk[1351];
+    _kk[1353] = u_FR_KFE * _kk[1352];
+    _kk[1354] = _kk[1345] + _kk[1349];
+    _kk[1355] = u_FR_HFE * _kk[1354];
+    _kk[1356] = _kk[1333] + _kk[1334];
+    _kk[1357] = u_FR_HAA * _kk[1356];
+    _kk[1358] = _kk[1346] + _kk[1347];
+    _kk[1359] = u_FR_HAA * _kk[1358];
+    _kk[1360] = _kk[370] * _kk[1359];
+    _kk[1361] = -(u_FR_HFE * _kk[1330]);
+    _kk[1362] = _kk[1360] + _kk[1361];
+    _kk[1363] = -(0.03745 * _kk[1362]);
+    _kk[1364] = _kk[1355] - _kk[371] * _kk[1357] + _kk[1363] - 0.014 * _kk[1360];
+    _kk[1365] = _kk[1340] + _kk[1342];
+    _kk[1366] = -(u_FR_HFE * _kk[1365]);
+    _kk[1367] = _kk[371] * _kk[1359];
+    _kk[1368] = u_FR_HFE * _kk[1329];
+    _kk[1369] = -_kk[1367] + _kk[1368];
+    _kk[1370] = u_FR_HAA * _kk[1328];
+    _kk[1371] = -(-(0.03745 * _kk[1369]) + 0.16 * _kk[1370]);
+    _kk[1372] = _kk[1366] + _kk[1371] - 0.014 * _kk[1367] + _kk[370] * _kk[1357];
+    _kk[1373] = u_FR_KFE + u_FR_HFE + _kk[1346] + _kk[1347];
+    _kk[1374] = _kk[1329] * _kk[373] + _kk[1330] * _kk[374];
+    _kk[1375] = -(0.16 * _kk[1373]) + _kk[1344] + 0.008 * _kk[1374] + _kk[1351];
+    _kk[1376] = -(u_FR_KFE * _kk[1374]);
+    _kk[1377] = -(_kk[1369] * _kk[373]) + _kk[374] * _kk[1362] + _kk[1376];
+    _kk[1378] = _kk[1331] * _kk[1336] + _kk[1353] + _kk[1364] * _kk[374]
+        + _kk[373] * _kk[1372] - _kk[1373] * _kk[1375] - 0.008 * _kk[1377];
+    _kk[1379] = _kk[1343] * _kk[374];
+    _kk[1380] = _kk[1350] * _kk[373];
+    _kk[1381] = _kk[1379] + _kk[1380] - 0.008 * _kk[1331];
+    _kk[1382] = _kk[1337] + _kk[1338];
+    _kk[1383] = u_FR_HAA * _kk[1382];
+    _kk[1384] = 0.16 * _kk[1362];
+    _kk[1385] = -(_kk[1381] * _kk[1331]) + _kk[1383] + 0.16 * _kk[1377] + _kk[1384]
+        + _kk[1374] * _kk[1375];
+    _kk[1386] = _kk[1379] + _kk[1380];
+    _kk[1387] = -(u_FR_KFE * _kk[1386]);
+    _kk[1388] = u_FR_KFE * _kk[1331];
+    _kk[1389] = _kk[1369] * _kk[374] + _kk[373] * _kk[1362] + _kk[1388];
+    _kk[1390] = -(0.16 * _kk[1370]) - _kk[1374] * _kk[1336] + _kk[1387]
+        + _kk[1372] * _kk[374] + 0.008 * _kk[1389] - _kk[1364] * _kk[373]
+        + _kk[1373] * _kk[1381];
+    _kk[1391] = _kk[1378] * _kk[391] + _kk[388] * _kk[1385]
+        + _kk[1390] * (_kk[390] * _kk[374] - _kk[384] * _kk[373]);
+    _kk[1392] = _kk[376] * _kk[1378]
+        + _kk[1390] * (_kk[375] * _kk[374] - _kk[373] * _kk[372]) + _kk[1385] * _kk[366];
+    _kk[1393] = _kk[405] * _kk[1378]
+        + _kk[1390] * (-(_kk[373] * _kk[400]) + _kk[374] * _kk[404])
+        + _kk[1385] * _kk[397];
+    _kk[1394] = _kk[437] * _kk[1391] - _kk[1392] * _kk[438] + _kk[436] * _kk[1393];
+    _kk[1395] = _kk[1392] * _kk[428] - _kk[1391] * _kk[426] - _kk[427] * _kk[1393];
+    _kk[1396] = -(_kk[1392] * _kk[434]) + _kk[432] * _kk[1393] + _kk[433] * _kk[1391];
+    _kk[1397] = 0.14853845 * _kk[1356];
+    _kk[1398] = _kk[1397] - 2.0453744565e-6 * _kk[1330] + 0.01169101578415 * _kk[1329];
+    _kk[1399] = _kk[1354] * _kk[1398];
+    _kk[1400] = -(0.0028754860404785 * _kk[1365]) + 0.0013868999621022783 * _kk[1329]
+        - 3.9595442777388946e-8 * _kk[1348] + 0.01169101578415 * _kk[1356]
+        - 1.609852873477455e-7 * _kk[1330];
+    _kk[1401] = -(_kk[1348] * _kk[1400]);
+    _kk[1402] = 9.81 * _kk[387];
+    _kk[1403] = 19.62 * _kk[386];
+    _kk[1404] = _kk[1402] + _kk[1383] + _kk[1403];
+    _kk[1405] = 0.0005426192213171667 * _kk[1373] - 0.0038482516772413 * _kk[1352]
+        - 3.3497340042275575e-5 * _kk[1374];
+    _kk[1406] = -(_kk[1405] * _kk[1374]);
+    _kk[1407] = _kk[1333] + _kk[1334] + _kk[1335];
+    _kk[1408] = 0.03763607 * _kk[1407] + 0.0038482516772413 * _kk[1331];
+    _kk[1409] = -(_kk[1386] * _kk[1408]);
+    _kk[1410] = _kk[941] - 0.014 * _kk[1359];
+    _kk[1411] = _kk[370] * _kk[1410];
+    _kk[1412] = -_kk[1357];
+    _kk[1413] = 9.81 * _kk[381] - 19.62 * _kk[382] + _kk[1412];
+    _kk[1414] = _kk[371] * _kk[1413];
+    _kk[1415] = _kk[1355] + _kk[1411] + _kk[1363] + _kk[1414];
+    _kk[1416] = -(_kk[370] * _kk[1413]);
+    _kk[1417] = _kk[371] * _kk[1410];
+    _kk[1418] = _kk[1416] + _kk[1366] + _kk[1371] + _kk[1417];
+    _kk[1419] = _kk[1415] * _kk[374] + _kk[1353] + _kk[1418] * _kk[373];
+    _kk[1420] = _kk[1402] + _kk[1383] + _kk[1403] + _kk[1384];
+    _kk[1421] = 0.03763607 * _kk[1386] - 0.0002972952667644 * _kk[1331];
+    _kk[1422] = _kk[1407] * _kk[1421];
+    _kk[1423] = -(3.3497340042275575e-5 * _kk[1373]) + 5.03848448754259e-6 * _kk[1374]
+        + 0.0002972952667644 * _kk[1352];
+    _kk[1424] = _kk[1373] * _kk[1423];
+    _kk[1425] = _kk[1406] + _kk[1409] + 0.0005446477058047093 * _kk[1377]
+        - 0.0002972952667644 * _kk[1419] + 0.0038482516772413 * _kk[1420] + _kk[1422]
+        + _kk[1424];
+    _kk[1426] = -(3.9595442777388946e-8 * _kk[1329]) + 2.0453744565e-6 * _kk[1365]
+        + 0.0013320948074879001 * _kk[1348] - 0.01169101578415 * _kk[1354]
+        - 0.0002730308797879413 * _kk[1330];
+    _kk[1427] = _kk[1329] * _kk[1426];
+    _kk[1428] = -(0.01169101578415 * _kk[1348]) + 0.0028754860404785 * _kk[1330]
+        + 0.14853845 * _kk[1354];
+    _kk[1429] = -(_kk[1356] * _kk[1428]);
+    _kk[1430] = _kk[1418] * _kk[374] + _kk[1387] - _kk[373] * _kk[1415];
+    _kk[1431] = -(_kk[1374] * _kk[1408]);
+    _kk[1432] = _kk[1373] * _kk[1421];
+    _kk[1433] = 0.0002972952667644 * _kk[1389] + 0.03763607 * _kk[1430]
+        - 0.0038482516772413 * _kk[1370] + _kk[1431] + _kk[1432];
+    _kk[1434] = _kk[374] * _kk[1433];
+    _kk[1435] = 0.0002972952667644 * _kk[1374] - 0.0038482516772413 * _kk[1373]
+        + 0.03763607 * _kk[1352];
+    _kk[1436] = -(_kk[1435] * _kk[1373]);
+    _kk[1437] = _kk[1408] * _kk[1331];
+    _kk[1438] = -(0.0002972952667644 * _kk[1377]) + _kk[1436] + _kk[1437]
+        + 0.03763607 * _kk[1419];
+    _kk[1439] = _kk[1438] * _kk[373];
+    _kk[1440] = _kk[1434] + _kk[1439];
+    _kk[1441] = _kk[1408] * _kk[1352];
+    _kk[1442] = _kk[1405] * _kk[1331];
+    _kk[1443] = -(0.0002972952667644 * _kk[1386]) + 0.0005446477058047093 * _kk[1331]
+        + 0.0038482516772413 * _kk[1407];
+    _kk[1444] = -(_kk[1373] * _kk[1443]);
+    _kk[1445] = -(_kk[1407] * _kk[1435]);
+    _kk[1446] = _kk[1441] + 0.0002972952667644 * _kk[1430] + _kk[1442]
+        + 5.03848448754259e-6 * _kk[1389] + _kk[1444] - 3.3497340042275575e-5 * _kk[1370]
+        + _kk[1445];
+    _kk[1447] = _kk[1416] + _kk[1366] + _kk[1417];
+    _kk[1448] = _kk[1399] - 0.0002730308797879413 * _kk[1370]
+        + 8.590521094399053e-5 * _kk[1369] + _kk[1401] - 2.0453744565e-6 * _kk[1404]
+        - _kk[373] * _kk[1425] + _kk[1427] + _kk[1429] - 1.609852873477455e-7 * _kk[1362]
+        + 0.03745 * _kk[1440] + _kk[1446] * _kk[374] + 0.0028754860404785 * _kk[1447];
+    _kk[1449] = _kk[1355] + _kk[1411] + _kk[1414];
+    _kk[1450] = -(_kk[373] * _kk[1433]);
+    _kk[1451] = _kk[1438] * _kk[374];
+    _kk[1452] = _kk[1329] * _kk[1398];
+    _kk[1453] = -(_kk[1348] * _kk[1428]);
+    _kk[1454] = 0.14853845 * _kk[1449] + 2.0453744565e-6 * _kk[1370] + _kk[1450]
+        + _kk[1451] + _kk[1452] - 0.0028754860404785 * _kk[1362] + _kk[1453];
+    _kk[1455] = _kk[370] * _kk[1454];
+    _kk[1456] = 0.14853845 * _kk[1365] - 0.0028754860404785 * _kk[1329]
+        + 2.0453744565e-6 * _kk[1348];
+    _kk[1457] = _kk[1348] * _kk[1456];
+    _kk[1458] = -(_kk[1330] * _kk[1398]);
+    _kk[1459] = _kk[1434] + _kk[1439] + 0.14853845 * _kk[1447] + _kk[1457]
+        - 0.01169101578415 * _kk[1370] + 0.0028754860404785 * _kk[1369] + _kk[1458];
+    _kk[1460] = _kk[1459] * _kk[371];
+    _kk[1461] = _kk[1397] - 0.01169101578415 * _kk[1328];
+    _kk[1462] = _kk[1271] * _kk[1461];
+    _kk[1463] = 0.14853845 * _kk[1271];
+    _kk[1464] = _kk[1463] + 0.0014853845 * _kk[1328];
+    _kk[1465] = -(_kk[1464] * _kk[1356]);
+    _kk[1466] = 0.01169101578415 * _kk[1382] + 0.001332094779323094 * _kk[1358]
+        - 0.0001636201578415 * _kk[1327];
+    _kk[1467] = _kk[1327] * _kk[1466];
+    _kk[1468] = 0.02914324389 * _kk[13];
+    _kk[1469] = -(0.0001636201578415 * _kk[1358]) + 4.5093845e-5 * _kk[1327]
+        - 0.0014853845 * _kk[1382];
+    _kk[1470] = -(_kk[1358] * _kk[1469]);
+    _kk[1471] = -(_kk[1426] * _kk[1330]);
+    _kk[1472] = _kk[1456] * _kk[1356];
+    _kk[1473] = 0.0038482516772413 * _kk[1377];
+    _kk[1474] = -(_kk[1421] * _kk[1331]);
+    _kk[1475] = 0.03763607 * _kk[1420];
+    _kk[1476] = _kk[1435] * _kk[1374];
+    _kk[1477] = -(_kk[1398] * _kk[1365]);
+    _kk[1478] = 8.590521094399053e-5 * _kk[1330] - 2.0453744565e-6 * _kk[1356]
+        + 0.0028754860404785 * _kk[1354] - 0.0002730308797879413 * _kk[1348]
+        - 1.609852873477455e-7 * _kk[1329];
+    _kk[1479] = _kk[1348] * _kk[1478];
+    _kk[1480] = -(0.0028754860404785 * _kk[1449]) + _kk[1471]
+        - 1.609852873477455e-7 * _kk[1369] + _kk[1472] + _kk[1446] * _kk[373]
+        - 3.9595442777388946e-8 * _kk[1370] + 0.0013868999621022783 * _kk[1362]
+        + 0.16 * (_kk[1473] + _kk[1474] + _kk[1475] + _kk[1476])
+        - 0.03745 * (_kk[1450] + _kk[1451]) + _kk[1477] + _kk[1479]
+        + _kk[374] * _kk[1425] + 0.01169101578415 * _kk[1404];
+    _kk[1481] = _kk[371] * _kk[1448] - 0.01169101578415 * _kk[1404]
+        + 0.014 * (_kk[1455] + _kk[1460]) + _kk[1462] - 0.001346088624323094 * _kk[1359]
+        + _kk[1465] + _kk[1467] + _kk[1468] + _kk[1470] - _kk[370] * _kk[1480];
+    _kk[1482] = -(_kk[1328] * _kk[1461]);
+    _kk[1483] = 2.914324389 * _kk[13];
+    _kk[1484] = -(0.0014853845 * _kk[1359]);
+    _kk[1485] = 0.01169101578415 * _kk[1358] + 0.14853845 * _kk[1382]
+        - 0.0014853845 * _kk[1327];
+    _kk[1486] = _kk[1485] * _kk[1358];
+    _kk[1487] = _kk[1463] + 0.0014853845 * _kk[1153];
+    _kk[1488] = _kk[1487] * _kk[1206];
+    _kk[1489] = -(_kk[1271] * _kk[1251]);
+    _kk[1490] = -(_kk[1158] * _kk[1273]);
+    _kk[1491] = 7.02001578415e-5 * _kk[1149] - 0.0014853845 * _kk[1206]
+        + 4.5093845e-5 * _kk[1158];
+    _kk[1492] = _kk[1491] * _kk[1153];
+    _kk[1493] = (_kk[1306] + _kk[1307] + _kk[1308] + _kk[1488] + _kk[1309] + _kk[1310]
+        + _kk[1311] + _kk[1312] + _kk[1489] + _kk[1490] + _kk[1313] + _kk[1314]
+        + _kk[1315] + 0.001332094779323094 * _kk[1171] + _kk[1316] + _kk[1317])
+        + (_kk[1318] + _kk[1319] + _kk[1492] - 0.01169101578415 * _kk[1145] + _kk[1320]
+            + _kk[1321] + _kk[1322]);
+    _kk[1494] = 0.14853845 * _kk[909];
+    _kk[1495] = 0.01169101578415 * _kk[903] + 2.0453744565e-6 * _kk[890] + _kk[1494];
+    _kk[1496] = -(_kk[1495] * _kk[890]);
+    _kk[1497] = _kk[906] * _kk[990];
+    _kk[1498] = -(0.01169101578415 * _kk[929]);
+    _kk[1499] = -(0.0028754860404785 * _kk[920]) + _kk[959] + _kk[971]
+        + 0.14853845 * _kk[979] + _kk[1496] + _kk[1497] + _kk[1498];
+    _kk[1500] = -(_kk[121] * _kk[1499]);
+    _kk[1501] = _kk[1495] * _kk[903];
+    _kk[1502] = -(_kk[958] * _kk[123]);
+    _kk[1503] = _kk[970] * _kk[124];
+    _kk[1504] = -(_kk[906] * _kk[988]);
+    _kk[1505] = 0.0028754860404785 * _kk[917] + _kk[1501] - 2.0453744565e-6 * _kk[929]
+        + 0.14853845 * _kk[974] + _kk[1502] + _kk[1503] + _kk[1504];
+    _kk[1506] = _kk[122] * _kk[1505];
+    _kk[1507] = base_vx + _kk[891];
+    _kk[1508] = 0.14853845 * _kk[1507];
+    _kk[1509] = -(0.0014853845 * _kk[889]) + _kk[1508];
+    _kk[1510] = -(_kk[913] * _kk[1509]);
+    _kk[1511] = _kk[1494] + 0.01169101578415 * _kk[889];
+    _kk[1512] = _kk[1511] * _kk[888];
+    _kk[1513] = _kk[1500] + _kk[1506] + 0.14853845 * _kk[946] + _kk[1510] + _kk[1498]
+        + _kk[1512];
+    _kk[1514] = -(_kk[1513] * _kk[136]);
+    _kk[1515] = 19.62 * _kk[165];
+    _kk[1516] = 9.81 * _kk[164];
+    _kk[1517] = _kk[1005] + _kk[1515] + _kk[1516];
+    _kk[1518] = 0.14853845 * _kk[1517];
+    _kk[1519] = _kk[1005] + _kk[1006] + _kk[1515] + _kk[1516];
+    _kk[1520] = 0.03763607 * _kk[1519];
+    _kk[1521] = -(_kk[937] * _kk[921]);
+    _kk[1522] = _kk[924] * _kk[968];
+    _kk[1523] = -(_kk[990] * _kk[903]);
+    _kk[1524] = -(0.01169101578415 * _kk[913]) + 0.0014853845 * _kk[888]
+        + 0.14853845 * _kk[1004];
+    _kk[1525] = -(_kk[888] * _kk[1524]);
+    _kk[1526] = _kk[988] * _kk[890];
+    _kk[1527] = _kk[1509] * _kk[889];
+    _kk[1528] = 0.0038482516772413 * _kk[967];
+    _kk[1529] = _kk[1518] + _kk[1518] + _kk[1520] + _kk[1521]
+        + 2.0453744565e-6 * _kk[920] + 0.01169101578415 * _kk[917] + _kk[1522]
+        + _kk[1523] - 0.01169101578415 * _kk[914] + _kk[1525] + _kk[1526] + _kk[1527]
+        + _kk[1528];
+    _kk[1530] = _kk[1529] * _kk[137];
+    _kk[1531] = _kk[1330] * _kk[1428];
+    _kk[1532] = 0.14853845 * _kk[1404];
+    _kk[1533] = -(_kk[1485] * _kk[1327]);
+    _kk[1534] = -(_kk[1329] * _kk[1456]);
+    _kk[1535] = _kk[1328] * _kk[1464];
+    _kk[1536] = _kk[1531] + 0.01169101578415 * _kk[1362] + _kk[1532] + _kk[1532]
+        + _kk[1533] + 0.01169101578415 * _kk[1359] + _kk[1473] + _kk[1474] + _kk[1534]
+        + _kk[1535] - 2.0453744565e-6 * _kk[1369] + _kk[1475] + _kk[1476];
+    _kk[1537] = _kk[365] * _kk[1536];
+    _kk[1538] = -(_kk[1459] * _kk[370]);
+    _kk[1539] = _kk[371] * _kk[1454];
+    _kk[1540] = -(_kk[1464] * _kk[1358]);
+    _kk[1541] = _kk[1327] * _kk[1461];
+    _kk[1542] = _kk[1538] + _kk[1539] + _kk[1540] + 0.14853845 * _kk[1413] + _kk[1541]
+        + 0.01169101578415 * _kk[1370];
+    _kk[1543] = -(_kk[1542] * _kk[364]);
+    _kk[1544] = -(_kk[1524] * _kk[1507]);
+    _kk[1545] = _kk[1004] * _kk[1509];
+    _kk[1546] = -(0.0014853845 * _kk[1507]);
+    _kk[1547] = 0.001346088624323094 * _kk[889] + _kk[1546] + _kk[910];
+    _kk[1548] = -(_kk[888] * _kk[1547]);
+    _kk[1549] = 4.5093845e-5 * _kk[888] - 7.02001578415e-5 * _kk[913]
+        + 0.0014853845 * _kk[1004];
+    _kk[1550] = _kk[1549] * _kk[889];
+    _kk[1551] = (_kk[912] + _kk[973] + _kk[975] + _kk[1544] + _kk[976] + _kk[978]
+        + _kk[980] + _kk[1545] + _kk[981] + _kk[982] + _kk[1548] + _kk[983] + _kk[984]
+        + _kk[1550] + 0.001332094779323094 * _kk[929] + _kk[985])
+        + (_kk[987] + _kk[989] + _kk[991] - 0.01169101578415 * _kk[946] + _kk[992]
+            + _kk[993] + _kk[995]);
+    _kk[1552] = base_wx * base_wy;
+    _kk[1553] = -(0.00578574 * _kk[1552]);
+    _kk[1554] = -(0.02914324389 * _kk[13]);
+    _kk[1555] = 0.0002730308797879413 * _kk[890] - 2.0453744565e-6 * _kk[902]
+        - 0.01169101578415 * _kk[951] + 0.0013320948074879001 * _kk[906]
+        - 3.9595442777388946e-8 * _kk[903];
+    _kk[1556] = _kk[903] * _kk[1555];
+    _kk[1557] = _kk[1495] * _kk[951];
+    _kk[1558] = _kk[927] * _kk[962];
+    _kk[1559] = -(_kk[968] * _kk[926]);
+    _kk[1560] = -(_kk[977] * _kk[938]);
+    _kk[1561] = -(0.0038482516772413 * _kk[962]) + 0.0005426192213171667 * _kk[938]
+        + 3.3497340042275575e-5 * _kk[924];
+    _kk[1562] = _kk[921] * _kk[1561];
+    _kk[1563] = 3.3497340042275575e-5 * _kk[929] + _kk[1558] + _kk[1559]
+        + 5.03848448754259e-6 * _kk[923] + _kk[1560] - 0.0002972952667644 * _kk[957]
+        + _kk[1562];
+    _kk[1564] = -(_kk[988] * _kk[909]);
+    _kk[1565] = _kk[938] * _kk[994];
+    _kk[1566] = _kk[937] * _kk[926];
+    _kk[1567] = -(_kk[924] * _kk[1561]);
+    _kk[1568] = -(_kk[936] * _kk[927]);
+    _kk[1569] = _kk[1565] + _kk[1566] + _kk[1567] + 0.0002972952667644 * _kk[964]
+        + 0.0005446477058047093 * _kk[967] + 0.0038482516772413 * _kk[1519] + _kk[1568];
+    _kk[1570] = -(_kk[906] * _kk[911]);
+    _kk[1571] = _kk[1556] + _kk[1557] + _kk[1563] * _kk[124]
+        - 0.0028754860404785 * _kk[979] + _kk[1564] - 0.03745 * _kk[972]
+        - _kk[1569] * _kk[123] + 8.590521094399053e-5 * _kk[920] + _kk[1570]
+        + 2.0453744565e-6 * _kk[1517] + 0.0002730308797879413 * _kk[929]
+        + 1.609852873477455e-7 * _kk[917];
+    _kk[1572] = _kk[1511] * _kk[1507];
+    _kk[1573] = _kk[990] * _kk[909];
+    _kk[1574] = -(_kk[1495] * _kk[902]);
+    _kk[1575] = 0.01169101578415 * _kk[1517];
+    _kk[1576] = -(_kk[890] * _kk[1555]);
+    _kk[1577] = _kk[906] * _kk[986];
+    _kk[1578] = 0.0028754860404785 * _kk[974] + _kk[1573]
+        + 0.0013868999621022783 * _kk[917] + _kk[1574] + _kk[1569] * _kk[124]
+        - 3.9595442777388946e-8 * _kk[929] + 0.03745 * (_kk[1502] + _kk[1503])
+        + 1.609852873477455e-7 * _kk[920]
+        + 0.16 * (_kk[1520] + _kk[1521] + _kk[1522] + _kk[1528]) + _kk[1563] * _kk[123]
+        + _kk[1575] + _kk[1576] + _kk[1577];
+    _kk[1579] = -(_kk[1549] * _kk[913]);
+    _kk[1580] = _kk[122] * _kk[1499];
+    _kk[1581] = _kk[1505] * _kk[121];
+    _kk[1582] = 0.001332094779323094 * _kk[913] - 7.02001578415e-5 * _kk[888]
+        - 0.01169101578415 * _kk[1004];
+    _kk[1583] = _kk[888] * _kk[1582];
+    _kk[1584] = -(_kk[1509] * _kk[909]);
+    _kk[1585] = -(0.001346088624323094 * _kk[914]) + _kk[1554] + _kk[122] * _kk[1571]
+        + _kk[1572] - _kk[1578] * _kk[121] + _kk[1579] - 0.014 * (_kk[1580] + _kk[1581])
+        + _kk[1583] + _kk[1584] + _kk[1575];
+    _kk[1586] = base_vx * base_vy;
+    _kk[1587] = -(1.16115091 * _kk[1586]);
+    _kk[1588] = 0.14853845 * _kk[1062];
+    _kk[1589] = _kk[1588] + 0.01169101578415 * _kk[1021] + 2.0453744565e-6 * _kk[1020];
+    _kk[1590] = _kk[1589] * _kk[1021];
+    _kk[1591] = -(_kk[1115] * _kk[11]);
+    _kk[1592] = -(_kk[1025] * _kk[1102]);
+    _kk[1593] = _kk[12] * _kk[1120];
+    _kk[1594] = _kk[1590] - 2.0453744565e-6 * _kk[1066] + _kk[1591]
+        + 0.0028754860404785 * _kk[1044] + _kk[1592] + 0.14853845 * _kk[1124]
+        + _kk[1593];
+    _kk[1595] = _kk[0] * _kk[1594];
+    _kk[1596] = _kk[1588] - 0.01169101578415 * _kk[1018];
+    _kk[1597] = -(_kk[1018] * _kk[1596]);
+    _kk[1598] = 0.0014853845 * _kk[1019] + 0.01169101578415 * _kk[1041]
+        + 0.14853845 * _kk[1055];
+    _kk[1599] = _kk[1041] * _kk[1598];
+    _kk[1600] = -(_kk[1589] * _kk[1020]);
+    _kk[1601] = _kk[1088] * _kk[1025];
+    _kk[1602] = 0.14853845 * _kk[1097] + _kk[1116] - 0.01169101578415 * _kk[1066]
+        + _kk[1600] + _kk[1601] + _kk[1121] - 0.0028754860404785 * _kk[1048];
+    _kk[1603] = _kk[1] * _kk[1602];
+    _kk[1604] = 0.0014853845 * _kk[1042];
+    _kk[1605] = 0.01938108 * _kk[1552];
+    _kk[1606] = -(_kk[1491] * _kk[1149]);
+    _kk[1607] = -(_kk[1487] * _kk[1142]);
+    _kk[1608] = _kk[1158] * _kk[1269];
+    _kk[1609] = _kk[1271] * _kk[1253];
+    _kk[1610] = _kk[1260] * _kk[251];
+    _kk[1611] = _kk[252] * _kk[1266];
+    _kk[1612] = _kk[1275] - _kk[251] * _kk[1285] + _kk[1606] + _kk[1607] + _kk[1608]
+        + _kk[1249] * _kk[252] + _kk[1609] + _kk[1468] - 0.001346088624323094 * _kk[1150]
+        + 0.014 * (_kk[1610] + _kk[1611]);
+    _kk[1613] = -(_kk[1507] * _kk[1598]);
+    _kk[1614] = 0.0014853845 * _kk[1055] + 0.0001636201578415 * _kk[1041]
+        + 4.5093845e-5 * _kk[1019];
+    _kk[1615] = _kk[1614] * _kk[1018];
+    _kk[1616] = -(0.0014853845 * _kk[1018]) + _kk[1508];
+    _kk[1617] = _kk[1055] * _kk[1616];
+    _kk[1618] = _kk[1546] - 0.01169101578415 * _kk[1062]
+        + 0.001346088624323094 * _kk[1018];
+    _kk[1619] = -(_kk[1618] * _kk[1019]);
+    _kk[1620] = (_kk[1086] + _kk[1087] + _kk[1089] + _kk[1091] + _kk[1613]
+        + 0.01169101578415 * _kk[1095] + _kk[1615] + _kk[1098] + _kk[1100] + _kk[1101]
+        + _kk[1103] + _kk[1105] + _kk[1123] + 0.001332094779323094 * _kk[1066]
+        + _kk[1125] + _kk[1617])
+        + (_kk[1126] + _kk[1127] + _kk[1128] + _kk[1130] + _kk[1132] + _kk[1133]
+            + _kk[1619]);
+    _kk[1621] = -(_kk[1253] * _kk[1153]);
+    _kk[1622] = -(0.0014853845 * _kk[1150]);
+    _kk[1623] = _kk[1149] * _kk[1251];
+    _kk[1624] = 1.16115091 * _kk[1586];
+    _kk[1625] = -(_kk[1019] * _kk[1598]);
+    _kk[1626] = 0.0038482516772413 * _kk[1050];
+    _kk[1627] = -(_kk[1088] * _kk[1021]);
+    _kk[1628] = -(_kk[1090] * _kk[1051]);
+    _kk[1629] = _kk[1018] * _kk[1616];
+    _kk[1630] = 19.62 * _kk[28];
+    _kk[1631] = 9.81 * _kk[29];
+    _kk[1632] = _kk[1630] + _kk[1631] + _kk[1056];
+    _kk[1633] = 0.14853845 * _kk[1632];
+    _kk[1634] = _kk[1020] * _kk[1102];
+    _kk[1635] = _kk[1022] * _kk[1099];
+    _kk[1636] = _kk[1630] + _kk[1631] + _kk[1045] + _kk[1056];
+    _kk[1637] = 0.03763607 * _kk[1636];
+    _kk[1638] = _kk[1625] + _kk[1626] + 0.01169101578415 * _kk[1042] + _kk[1627]
+        + _kk[1628] + _kk[1629] + 2.0453744565e-6 * _kk[1048] + _kk[1633] + _kk[1633]
+        + _kk[1634] + _kk[1635] + 0.01169101578415 * _kk[1044] + _kk[1637];
+    _kk[1639] = _kk[1638] * _kk[6];
+    _kk[1640] = _kk[1] * _kk[1594];
+    _kk[1641] = -(_kk[0] * _kk[1602]);
+    _kk[1642] = _kk[1019] * _kk[1596];
+    _kk[1643] = -(_kk[1041] * _kk[1616]);
+    _kk[1644] = _kk[1640] + 0.01169101578415 * _kk[1066] + _kk[1641] + _kk[1642]
+        + _kk[1643] + 0.14853845 * _kk[1095];
+    _kk[1645] = -(_kk[1644] * _kk[5]);
+    _kk[1646] = 0.0014853845 * _kk[914];
+    _kk[1647] = _kk[913] * _kk[1524];
+    _kk[1648] = -(_kk[1511] * _kk[889]);
+    _kk[1649] = -(0.0038482516772413 * _kk[1430]);
+    _kk[1650] = _kk[1330] * _kk[1400];
+    _kk[1651] = -(_kk[1271] * _kk[1485]);
+    _kk[1652] = 0.0005426192213171667 * _kk[1370];
+    _kk[1653] = _kk[1374] * _kk[1443];
+    _kk[1654] = 0.001346088624323094 * _kk[1328] + _kk[1272]
+        - 0.01169101578415 * _kk[1356];
+    _kk[1655] = -(_kk[1327] * _kk[1654]);
+    _kk[1656] = 0.0013320948074879001 * _kk[1370];
+    _kk[1657] = _kk[1428] * _kk[1365];
+    _kk[1658] = -(3.3497340042275575e-5 * _kk[1389]);
+    _kk[1659] = -(_kk[1423] * _kk[1331]);
+    _kk[1660] = -(_kk[1354] * _kk[1456]);
+    _kk[1661] = _kk[1435] * _kk[1386];
+    _kk[1662] = _kk[1382] * _kk[1464];
+    _kk[1663] = -(0.16 * _kk[1440]);
+    _kk[1664] = -(_kk[1421] * _kk[1352]);
+    _kk[1665] = 2.0453744565e-6 * _kk[1449];
+    _kk[1666] = -(3.9595442777388946e-8 * _kk[1362]);
+    _kk[1667] = -(_kk[1329] * _kk[1478]);
+    _kk[1668] = -(0.0002730308797879413 * _kk[1369]);
+    _kk[1669] = _kk[1328] * _kk[1469];
+    _kk[1670] = -(0.01169101578415 * _kk[1447]);
+    _kk[1671] = (_kk[1649] + _kk[1650] + _kk[1651] + _kk[1652] + _kk[1653] + _kk[1655]
+        + 0.01169101578415 * _kk[1413] + _kk[1656] + _kk[1657] + _kk[1658] + _kk[1659]
+        + _kk[1660] + _kk[1661] + _kk[1662] + _kk[1663] + _kk[1664])
+        + (_kk[1665] + _kk[1666] + _kk[1667] + _kk[1668]
+            + 0.001332094779323094 * _kk[1370] + _kk[1669] + _kk[1670]);
+    _kk[1672] = _kk[1507] * _kk[1596];
+    _kk[1673] = -(_kk[1062] * _kk[1616]);
+    _kk[1674] = -(0.01169101578415 * _kk[1058]) - 3.9595442777388946e-8 * _kk[1021]
+        + 0.0013320948074879001 * _kk[1025] - 2.0453744565e-6 * _kk[1068]
+        + 0.0002730308797879413 * _kk[1020];
+    _kk[1675] = _kk[1674] * _kk[1021];
+    _kk[1676] = -(_kk[1062] * _kk[1102]);
+    _kk[1677] = -(_kk[1111] * _kk[1099]);
+    _kk[1678] = -(_kk[1131] * _kk[1017]);
+    _kk[1679] = 3.3497340042275575e-5 * _kk[1022] + 0.0005426192213171667 * _kk[1017]
+        - 0.0038482516772413 * _kk[1071];
+    _kk[1680] = _kk[1679] * _kk[1051];
+    _kk[1681] = _kk[1071] * _kk[1112];
+    _kk[1682] = _kk[1677] + 3.3497340042275575e-5 * _kk[1066] + _kk[1678] + _kk[1680]
+        - 0.0002972952667644 * _kk[1110] + 5.03848448754259e-6 * _kk[1077] + _kk[1681];
+    _kk[1683] = _kk[1104] * _kk[1017];
+    _kk[1684] = -(_kk[1078] * _kk[1112]);
+    _kk[1685] = -(_kk[1679] * _kk[1022]);
+    _kk[1686] = _kk[1090] * _kk[1111];
+    _kk[1687] = _kk[1683] + _kk[1684] + _kk[1685] + 0.0038482516772413 * _kk[1636]
+        + _kk[1686] + 0.0005446477058047093 * _kk[1050] + 0.0002972952667644 * _kk[1118];
+    _kk[1688] = -(_kk[1025] * _kk[1129]);
+    _kk[1689] = _kk[1589] * _kk[1058];
+    _kk[1690] = _kk[1675] + _kk[1676] + 1.609852873477455e-7 * _kk[1044]
+        + 8.590521094399053e-5 * _kk[1048] - 0.0028754860404785 * _kk[1097]
+        + _kk[12] * _kk[1682] - _kk[1687] * _kk[11] + _kk[1688]
+        + 2.0453744565e-6 * _kk[1632] + _kk[1689] + 0.0002730308797879413 * _kk[1066]
+        - 0.03745 * _kk[1122];
+    _kk[1691] = 0.01169101578415 * _kk[1055] + 0.001332094779323094 * _kk[1041]
+        + 0.0001636201578415 * _kk[1019];
+    _kk[1692] = _kk[1691] * _kk[1019];
+    _kk[1693] = -(_kk[1614] * _kk[1041]);
+    _kk[1694] = _kk[1088] * _kk[1062];
+    _kk[1695] = _kk[1085] * _kk[1025];
+    _kk[1696] = -(_kk[1068] * _kk[1589]);
+    _kk[1697] = -(_kk[1674] * _kk[1020]);
+    _kk[1698] = _kk[1694] + _kk[1682] * _kk[11]
+        + 0.16 * (_kk[1626] + _kk[1628] + _kk[1635] + _kk[1637]) + _kk[12] * _kk[1687]
+        + 0.0028754860404785 * _kk[1124] + _kk[1695] + _kk[1696] + _kk[1697]
+        + 0.03745 * (_kk[1591] + _kk[1593]) + 0.01169101578415 * _kk[1632]
+        + 1.609852873477455e-7 * _kk[1048] + 0.0013868999621022783 * _kk[1044]
+        - 3.9595442777388946e-8 * _kk[1066];
+    _kk[1699] = _kk[1672] + _kk[1673] - 0.01169101578415 * _kk[1632] + _kk[1690] * _kk[1]
+        + _kk[1554] + _kk[1692] - 0.014 * (_kk[1595] + _kk[1603])
+        - 0.001346088624323094 * _kk[1042] + _kk[1693] - _kk[0] * _kk[1698];
+    _kk[1700] = -(_kk[1487] * _kk[1149]);
+    _kk[1701] = _kk[1158] * _kk[1253];
+    _kk[1702] = _kk[1264] + _kk[1261] + _kk[1700] + 0.14853845 * _kk[1145] + _kk[1267]
+        + _kk[1701];
+    _kk[1703] = -(_kk[260] * _kk[1702]);
+    _kk[1704] = _kk[1165] * _kk[1230];
+    _kk[1705] = _kk[1487] * _kk[1153];
+    _kk[1706] = -(_kk[1262] * _kk[1172]);
+    _kk[1707] = -(_kk[1158] * _kk[1251]);
+    _kk[1708] = 0.14853845 * _kk[1247];
+    _kk[1709] = _kk[1704] + _kk[1281] - 2.0453744565e-6 * _kk[1175] + _kk[1705]
+        + _kk[1282] + _kk[1283] + _kk[1284] - 0.01169101578415 * _kk[1150] + _kk[1706]
+        + _kk[1707] + 0.01169101578415 * _kk[1168] + _kk[1708] + _kk[1708];
+    _kk[1710] = _kk[1709] * _kk[261];
+    _kk[1711] = base_mz
+        - ((_kk[1481] * _kk[365]
+            + 0.0875
+                * (_kk[1482] + _kk[1483] + _kk[1484] + _kk[1486] + _kk[1455] + _kk[1460])
+            + _kk[1493] * _kk[260] - 0.1946 * (_kk[1514] + _kk[1530])
+            + 0.1946 * (_kk[1537] + _kk[1543]) + _kk[136] * _kk[1551] + _kk[1553]
+            + _kk[1585] * _kk[137] + _kk[1587]
+            - 0.0875
+                * (_kk[1483] + _kk[1595] + _kk[1597] + _kk[1599] + _kk[1603] + _kk[1604])
+            + _kk[1605] + _kk[261] * _kk[1612] + _kk[5] * _kk[1620]
+            + 0.0875
+                * (_kk[1610] + _kk[1483] + _kk[1621] + _kk[1622] + _kk[1623] + _kk[1611])
+            + _kk[1624] + 0.1946 * (_kk[1639] + _kk[1645]))
+            + (-(0.0875
+                * (_kk[1580] + _kk[1483] + _kk[1646] + _kk[1581] + _kk[1647]
+                    + _kk[1648])) + _kk[1671] * _kk[364] + _kk[6] * _kk[1699]
+                - 0.1946 * (_kk[1703] + _kk[1710])));
+    _kk[1712] = _kk[1524] * _kk[909];
+    _kk[1713] = -(_kk[1582] * _kk[889]);
+    _kk[1714] = -(7.02001578415e-5 * _kk[929]);
+    _kk[1715] = _kk[913] * _kk[1547];
+    _kk[1716] = _kk[1571] * _kk[121];
+    _kk[1717] = -(_kk[1004] * _kk[1511]);
+    _kk[1718] = 0.014 * (_kk[1500] + _kk[1506]);
+    _kk[1719] = 0.0014853845 * _kk[946];
+    _kk[1720] = _kk[122] * _kk[1578];
+    _kk[1721] = tau_HL_HAA
+        - (_kk[1712] + _kk[1713] + _kk[1714] + _kk[1715] + _kk[1716] + _kk[1717]
+            + _kk[1718] + _kk[1719] + _kk[1720]);
+    _kk[1722] = _kk[1721] + _kk[1012] * _kk[215] + _kk[135] * _kk[1011]
+        + _kk[1013] * _kk[235];
+    _kk[1723] = tau_HL_KFE
+        - (_kk[976] + _kk[978] + _kk[981] + _kk[982] + _kk[984] + _kk[985] + _kk[995]);
+    _kk[1724] = 0.0005426192213171667 * _kk[1011] + _kk[1723] + _kk[1012] * _kk[248]
+        + _kk[135] * _kk[1013];
+    _kk[1725] = tau_FR_HFE
+        - ((_kk[1649] + _kk[1650] + _kk[1652] + _kk[1653] + _kk[1656] + _kk[1657]
+            + _kk[1658] + _kk[1659] + _kk[1660] + _kk[1661] + _kk[1663] + _kk[1664]
+            + _kk[1665] + _kk[1666] + _kk[1667] + _kk[1668]) + (_kk[1670]));
+    _kk[1726] = _kk[1396] * _kk[431] + _kk[528] * _kk[1394] + _kk[519] * _kk[1395]
+        + _kk[1725];
+    _kk[1727] = 0.014 * (_kk[1640] + _kk[1641]);
+    _kk[1728] = 0.0001636201578415 * _kk[1066];
+    _kk[1729] = _kk[1618] * _kk[1041];
+    _kk[1730] = -(_kk[1691] * _kk[1018]);
+    _kk[1731] = _kk[1] * _kk[1698];
+    _kk[1732] = _kk[0] * _kk[1690];
+    _kk[1733] = 0.0014853845 * _kk[1095];
+    _kk[1734] = _kk[1062] * _kk[1598];
+    _kk[1735] = -(_kk[1055] * _kk[1596]);
+    _kk[1736] = tau_FL_HAA
+        - (_kk[1727] + _kk[1728] + _kk[1729] + _kk[1730] + _kk[1731] + _kk[1732]
+            + _kk[1733] + _kk[1734] + _kk[1735]);
+    _kk[1737] = _kk[1135] * _kk[115] + _kk[1136] * _kk[477] + _kk[1736]
+        + _kk[491] * _kk[1084];
+    _kk[1738] = _kk[1358] * _kk[1654];
+    _kk[1739] = -(_kk[1382] * _kk[1461]);
+    _kk[1740] = -(_kk[1328] * _kk[1466]);
+    _kk[1741] = _kk[1485] * _kk[1356];
+    _kk[1742] = -(0.014 * (_kk[1538] + _kk[1539]));
+    _kk[1743] = _kk[371] * _kk[1480];
+    _kk[1744] = -(0.0001636201578415 * _kk[1370]);
+    _kk[1745] = -(0.0014853845 * _kk[1413]);
+    _kk[1746] = _kk[370] * _kk[1448];
+    _kk[1747] = tau_FR_HAA
+        - (_kk[1738] + _kk[1739] + _kk[1740] + _kk[1741] + _kk[1742] + _kk[1743]
+            + _kk[1744] + _kk[1745] + _kk[1746]);
+    _kk[1748] = _kk[1747] + _kk[547] * _kk[1394] + _kk[528] * _kk[1395]
+        + _kk[1396] * _kk[450];
+    _kk[1749] = tau_FR_KFE
+        - (_kk[1649] + _kk[1652] + _kk[1653] + _kk[1658] + _kk[1659] + _kk[1661]
+            + _kk[1664]);
+    _kk[1750] = 0.0005426192213171667 * _kk[1396] + _kk[1749] + _kk[450] * _kk[1394]
+        + _kk[431] * _kk[1395];
+    _kk[1751] = _kk[617] * _kk[1012] + _kk[1136] * _kk[603] + _kk[600] * _kk[1394]
+        + _kk[584] * _kk[1084] + _kk[556] * _kk[1395] + _kk[606] * _kk[1300]
+        + _kk[1135] * _kk[610] + _kk[592] * _kk[1013] + _kk[552] * _kk[1302]
+        + _kk[559] * _kk[1396] + _kk[1711] + _kk[576] * _kk[1301] + _kk[613] * _kk[1011]
+        - _kk[1722] * _kk[246] - _kk[356] * _kk[1324] - _kk[1724] * _kk[250]
+        - _kk[514] * _kk[1726] - _kk[1137] * _kk[363] - _kk[470] * _kk[1737]
+        - _kk[530] * _kk[1305] - _kk[1303] * _kk[497] - _kk[533] * _kk[1748]
+        - _kk[496] * _kk[1014] - _kk[459] * _kk[1750] - _kk[1326] * _kk[469];
+    _kk[1752] = base_wx * base_wz;
+    _kk[1753] = -(0.02476124 * _kk[1752]);
+    _kk[1754] = _kk[1536] * _kk[364];
+    _kk[1755] = _kk[1542] * _kk[365];
+    _kk[1756] = _kk[1754] + _kk[1755];
+    _kk[1757] = _kk[1709] * _kk[260];
+    _kk[1758] = _kk[261] * _kk[1702];
+    _kk[1759] = _kk[1757] + _kk[1758];
+    _kk[1760] = _kk[1638] * _kk[5];
+    _kk[1761] = _kk[1644] * _kk[6];
+    _kk[1762] = _kk[1760] + _kk[1761];
+    _kk[1763] = base_vx * base_vz;
+    _kk[1764] = -(1.16115091 * _kk[1763]);
+    _kk[1765] = _kk[1529] * _kk[136];
+    _kk[1766] = _kk[1513] * _kk[137];
+    _kk[1767] = _kk[1765] + _kk[1766];
+    _kk[1768] = 0.00578574 * _kk[1752];
+    _kk[1769] = 1.16115091 * _kk[1763];
+    _kk[1770] = base_my
+        - (_kk[1753] - _kk[5] * _kk[1699] + _kk[137] * _kk[1551] + _kk[1620] * _kk[6]
+            - 0.1946 * _kk[1756] + _kk[1671] * _kk[365] + 0.1946 * _kk[1759]
+            - _kk[1585] * _kk[136] - 0.1946 * _kk[1762] - _kk[1481] * _kk[364]
+            + _kk[1764] + 0.1946 * _kk[1767] + _kk[1768] - _kk[260] * _kk[1612]
+            + _kk[1769] + _kk[1493] * _kk[261]);
+    _kk[1771] = -(_kk[1724] * _kk[693]) - _kk[1303] * _kk[691] - _kk[694] * _kk[1750]
+        - _kk[1305] * _kk[689] - _kk[1726] * _kk[690] - _kk[1751] * _kk[736]
+        - _kk[692] * _kk[1737]
+        + (_kk[727] * _kk[1084] + _kk[699] * _kk[1395] + _kk[1136] * _kk[712]
+            + _kk[733] * _kk[1011] + _kk[1770] + _kk[702] * _kk[1300]
+            + _kk[1013] * _kk[716] + _kk[705] * _kk[1135] + _kk[1396] * _kk[719]
+            + _kk[730] * _kk[1302] + _kk[723] * _kk[1394] + _kk[696] * _kk[1012]
+            + _kk[1301] * _kk[709]) - _kk[1014] * _kk[688] - _kk[1722] * _kk[666]
+        - _kk[1137] * _kk[653] - _kk[657] * _kk[1324] - _kk[1748] * _kk[662]
+        - _kk[1326] * _kk[658];
+    _kk[1772] = 1.16115091 * base_vz * base_wy;
+    _kk[1773] = -(1.16115091 * base_vy * base_wz);
+    _kk[1774] = base_fx
+        - ((_kk[1482] + _kk[1580] + _kk[1610] + 22.7817808542 * _kk[13] + _kk[1483]
+            + _kk[1483] + _kk[1483] + _kk[1483] + _kk[1646] + _kk[1581] + _kk[1621]
+            + _kk[1595] + _kk[1622] + _kk[1484] + _kk[1772] + _kk[1597])
+            + (_kk[1773] + _kk[1647] + _kk[1486] + _kk[1599] + _kk[1603] + _kk[1604]
+                + _kk[1455] + _kk[1623] + _kk[1648] + _kk[1460] + _kk[1611]));
+    _kk[1775] = base_vy * base_vz;
+    _kk[1776] = -(1.16115091 * _kk[1775]);
+    _kk[1777] = base_wy * base_wz;
+    _kk[1778] = -(0.01938108 * _kk[1777]);
+    _kk[1779] = 0.02476124 * _kk[1777];
+    _kk[1780] = 1.16115091 * _kk[1775];
+    _kk[1781] = base_mx
+        - ((_kk[1738] + _kk[1727] + 0.0875 * _kk[1767] + _kk[1712] + _kk[1713]
+            + _kk[1776] + _kk[1739] + _kk[1146] + _kk[1728] + _kk[1729] + _kk[1250]
+            + _kk[1714] + _kk[1715] - 0.0875 * _kk[1756] + _kk[1740] + _kk[1730])
+            + (_kk[1716] + _kk[1778] + _kk[1717] + _kk[1741] + _kk[1718] + _kk[1252]
+                + _kk[1254] - 0.0875 * _kk[1759] + _kk[1719] + _kk[1779] + _kk[1731]
+                + 0.0875 * _kk[1762] + _kk[1780] + _kk[1268] + _kk[1742] + _kk[1732])
+            + (_kk[1270] + _kk[1733] + _kk[1734] + _kk[1274] + _kk[1286] + _kk[1720]
+                + _kk[1743] + _kk[1744] + _kk[1735] + _kk[1287] + _kk[1745]
+                + _kk[1746]));
+    _kk[1782] = -(_kk[773] * _kk[1014]) - _kk[778] * _kk[1324] - _kk[1305] * _kk[763]
+        - _kk[751] * _kk[1750] - _kk[779] * _kk[1303] - _kk[1722] * _kk[770]
+        - _kk[1748] * _kk[750] - _kk[1137] * _kk[762] - _kk[1751] * _kk[801]
+        - _kk[761] * _kk[1737] - _kk[780] * _kk[1326]
+        + (_kk[1396] * _kk[755] + _kk[781] * _kk[1302] + _kk[757] * _kk[1135]
+            + _kk[765] * _kk[1395] + _kk[771] * _kk[1013] + _kk[1301] * _kk[789]
+            + _kk[1781] + _kk[752] * _kk[1394] + _kk[785] * _kk[1011]
+            + _kk[1012] * _kk[798] + _kk[796] * _kk[1084] + _kk[1136] * _kk[783]
+            + _kk[1300] * _kk[787]) - _kk[805] * _kk[1771] - _kk[1724] * _kk[772]
+        - _kk[753] * _kk[1726];
+    _kk[1783] = 1.16115091 * base_vy * base_wx;
+    _kk[1784] = -(1.16115091 * base_vx * base_wy);
+    _kk[1785] = base_fz
+        - (_kk[1754] + _kk[1760] + _kk[1757] + _kk[1765] + _kk[1766] + _kk[1761]
+            + _kk[1783] + _kk[1758] + _kk[1784] + _kk[1755] + 11.3908904271 * _kk[20]);
+    _kk[1786] = -(_kk[1724] * _kk[849]) - _kk[845] * _kk[1326] - _kk[874] * _kk[1771]
+        - _kk[1750] * _kk[856] - _kk[861] * _kk[1737] - _kk[855] * _kk[1748]
+        - _kk[851] * _kk[1014]
+        + (_kk[1395] * _kk[698] + _kk[640] * _kk[1301] + _kk[704] * _kk[1135]
+            + _kk[627] * _kk[1394] + _kk[1785] + _kk[1300] * _kk[701]
+            + _kk[695] * _kk[1012] + _kk[620] * _kk[1013] + _kk[729] * _kk[1302]
+            + _kk[732] * _kk[1011] + _kk[637] * _kk[1084] + _kk[718] * _kk[1396]
+            + _kk[1136] * _kk[711]) - _kk[1137] * _kk[860] - _kk[1751] * _kk[870]
+        - _kk[1303] * _kk[846] - _kk[847] * _kk[1324] - _kk[859] * _kk[1305]
+        - _kk[1726] * _kk[854] - _kk[873] * _kk[1782] - _kk[1722] * _kk[850];
+    _kk[1787] = -(1.16115091 * base_vz * base_wx);
+    _kk[1788] = 1.16115091 * base_vx * base_wz;
+    _kk[1789] = base_fy
+        - (_kk[1639] + _kk[1787] + _kk[1645] + _kk[1703] + _kk[1537] + _kk[1543]
+            + _kk[1710] + 22.7817808542 * _kk[16] + _kk[1788] + _kk[1514] + _kk[1530]);
+    _kk[1790] = (-(_kk[1722] * _kk[818]) - _kk[816] * _kk[1137]
+        + (_kk[573] * _kk[1301] - _kk[1135] * _kk[609] - _kk[611] * _kk[1011]
+            - _kk[551] * _kk[1302] - _kk[553] * _kk[1395] - _kk[1396] * _kk[557]
+            + _kk[1789] + _kk[589] * _kk[1013] + _kk[594] * _kk[1394]
+            - _kk[616] * _kk[1012] - _kk[1136] * _kk[601] - _kk[604] * _kk[1300]
+            + _kk[578] * _kk[1084]) - _kk[878] * _kk[1786] - _kk[844] * _kk[1782]
+        - _kk[825] * _kk[1326] - _kk[814] * _kk[1305] - _kk[815] * _kk[1737]
+        - _kk[827] * _kk[1726] - _kk[1303] * _kk[823] - _kk[824] * _kk[1324]
+        - _kk[1748] * _kk[828] - _kk[829] * _kk[1750] - _kk[1751] * _kk[840]
+        - _kk[842] * _kk[1771] - _kk[819] * _kk[1724]) + (-(_kk[820] * _kk[1014]));
+    _kk[1791] = (-(_kk[204] * _kk[1014]) - _kk[1137] * _kk[89] - _kk[1303] * _kk[334]
+        - _kk[93] * _kk[1305] - _kk[328] * _kk[1324] - _kk[1326] * _kk[324]
+        - _kk[1751] * _kk[885] - _kk[746] * _kk[1771] - _kk[219] * _kk[1722]
+        + (_kk[1396] * _kk[451] + _kk[517] * _kk[1395] + _kk[1135] * _kk[116]
+            + _kk[1136] * _kk[531] + _kk[1774] + _kk[460] * _kk[1300]
+            + _kk[257] * _kk[1302] + _kk[247] * _kk[1011] + _kk[493] * _kk[1012])
+        - _kk[99] * _kk[1737] - _kk[813] * _kk[1782] - _kk[1724] * _kk[200]
+        - _kk[1786] * _kk[882] - _kk[429] * _kk[1726] - _kk[435] * _kk[1750])
+        + (-(_kk[884] * _kk[1790]) - _kk[1748] * _kk[439]);
+    _kk[1792] = _kk[1791] * _kk[887];
+    _kk[1793] = -(_kk[884] * _kk[1792]) + _kk[880] * _kk[1790];
+    _kk[1794] = -(_kk[1792] * _kk[882]) + _kk[876] * _kk[1786] - _kk[878] * _kk[1793];
+    _kk[1795] = -(_kk[1794] * _kk[873]) - _kk[1792] * _kk[813] - _kk[844] * _kk[1793]
+        + _kk[1782] * _kk[812];
+    _kk[1796] = -(_kk[1794] * _kk[874]) + _kk[745] * _kk[1771] - _kk[1795] * _kk[805]
+        - _kk[746] * _kk[1792] - _kk[1793] * _kk[842];
+    _kk[1797] = -(_kk[1795] * _kk[801]) + _kk[649] * _kk[1751] - _kk[840] * _kk[1793]
+        - _kk[1792] * _kk[885] - _kk[1796] * _kk[736] - _kk[1794] * _kk[870];
+    _kk[1798] = -_kk[1301];
+    _kk[1799] = -(_kk[779] * _kk[1795]) - _kk[1797] * _kk[497] - _kk[1792] * _kk[334]
+        - _kk[1796] * _kk[691] + _kk[1798] - _kk[1793] * _kk[823] - _kk[1794] * _kk[846];
+    _kk[1800] = -_kk[1300];
+    _kk[1801] = -(_kk[1797] * _kk[469]) - _kk[1794] * _kk[845] - _kk[825] * _kk[1793]
+        - _kk[1792] * _kk[324] - _kk[1795] * _kk[780] - _kk[1796] * _kk[658] + _kk[1800];
+    _kk[1802] = -_kk[1302];
+    _kk[1803] = -(_kk[328] * _kk[1792]) - _kk[657] * _kk[1796] - _kk[1794] * _kk[847]
+        - _kk[1795] * _kk[778] - _kk[824] * _kk[1793] - _kk[1797] * _kk[356] + _kk[1802];
+    _kk[1804] = -(_kk[1794] * _kk[701]) - _kk[1795] * _kk[787] - _kk[467] * _kk[1799]
+        + _kk[604] * _kk[1793] - _kk[606] * _kk[1797] - _kk[460] * _kk[1792]
+        - _kk[702] * _kk[1796] - 0.0005426192213171667 * _kk[1801] - _kk[259] * _kk[1803]
+        + _kk[1325];
+    _kk[1805] = -_kk[1012];
+    _kk[1806] = -(_kk[773] * _kk[1795]) - _kk[1796] * _kk[688] - _kk[1797] * _kk[496]
+        - _kk[820] * _kk[1793] - _kk[204] * _kk[1792] + _kk[1805] - _kk[1794] * _kk[851];
+    _kk[1807] = -_kk[1011];
+    _kk[1808] = -(_kk[1797] * _kk[250]) + _kk[1807] - _kk[1794] * _kk[849]
+        - _kk[693] * _kk[1796] - _kk[1792] * _kk[200] - _kk[1795] * _kk[772]
+        - _kk[819] * _kk[1793];
+    _kk[1809] = -_kk[1013];
+    _kk[1810] = _kk[1809] - _kk[1797] * _kk[246] - _kk[1795] * _kk[770]
+        - _kk[1796] * _kk[666] - _kk[219] * _kk[1792] - _kk[1794] * _kk[850]
+        - _kk[818] * _kk[1793];
+    _kk[1811] = _kk[1721] - _kk[1794] * _kk[620] - _kk[589] * _kk[1793]
+        - _kk[1806] * _kk[215] - _kk[135] * _kk[1808] - _kk[1796] * _kk[716]
+        - _kk[1810] * _kk[235] - _kk[1795] * _kk[771] - _kk[592] * _kk[1797];
+    _kk[1812] = -_kk[1135];
+    _kk[1813] = -(_kk[1796] * _kk[653]) + _kk[1812] - _kk[1795] * _kk[762]
+        - _kk[1792] * _kk[89] - _kk[1797] * _kk[363] - _kk[1794] * _kk[860]
+        - _kk[816] * _kk[1793];
+    _kk[1814] = -_kk[1084];
+    _kk[1815] = -(_kk[1792] * _kk[99]) - _kk[1795] * _kk[761] + _kk[1814]
+        - _kk[1794] * _kk[861] - _kk[1793] * _kk[815] - _kk[470] * _kk[1797]
+        - _kk[1796] * _kk[692];
+    _kk[1816] = -_kk[1136];
+    _kk[1817] = -(_kk[1794] * _kk[859]) - _kk[1796] * _kk[689] - _kk[1795] * _kk[763]
+        - _kk[1797] * _kk[530] - _kk[93] * _kk[1792] - _kk[814] * _kk[1793] + _kk[1816];
+    _kk[1818] = -(_kk[1813] * _kk[115]) - _kk[1794] * _kk[637] - _kk[491] * _kk[1815]
+        - _kk[1796] * _kk[727] - _kk[578] * _kk[1793] - _kk[1795] * _kk[796]
+        - _kk[477] * _kk[1817] - _kk[584] * _kk[1797] + _kk[1736];
+    _kk[1819] = _kk[996] - _kk[1810] * _kk[215] - _kk[1795] * _kk[798]
+        - _kk[1797] * _kk[617] - _kk[1808] * _kk[248] - _kk[493] * _kk[1792]
+        + _kk[616] * _kk[1793] - _kk[1794] * _kk[695] - _kk[1796] * _kk[696]
+        - _kk[1806] * _kk[494];
+    _kk[1820] = -_kk[1395];
+    _kk[1821] = -(_kk[514] * _kk[1797]) + _kk[1820] - _kk[753] * _kk[1795]
+        - _kk[429] * _kk[1792] - _kk[1794] * _kk[854] - _kk[1796] * _kk[690]
+        - _kk[827] * _kk[1793];
+    _kk[1822] = -_kk[1396];
+    _kk[1823] = -(_kk[1794] * _kk[856]) + _kk[1822] - _kk[829] * _kk[1793]
+        - _kk[1795] * _kk[751] - _kk[1797] * _kk[459] - _kk[435] * _kk[1792]
+        - _kk[1796] * _kk[694];
+    _kk[1824] = -_kk[1394];
+    _kk[1825] = -(_kk[439] * _kk[1792]) + _kk[1824] - _kk[855] * _kk[1794]
+        - _kk[1796] * _kk[662] - _kk[1793] * _kk[828] - _kk[1795] * _kk[750]
+        - _kk[533] * _kk[1797];
+    _kk[1826] = _kk[1747] - _kk[528] * _kk[1821] - _kk[594] * _kk[1793]
+        - _kk[1823] * _kk[450] - _kk[1795] * _kk[752] - _kk[1796] * _kk[723]
+        - _kk[1825] * _kk[547] - _kk[600] * _kk[1797] - _kk[1794] * _kk[627];
+    _kk[1827] = _kk[601] * _kk[1793] - _kk[1792] * _kk[531] - _kk[1796] * _kk[712]
+        - _kk[1794] * _kk[711] + _kk[1304] - _kk[1795] * _kk[783] - _kk[477] * _kk[1815]
+        - _kk[1813] * _kk[95] - _kk[603] * _kk[1797] - 0.0005426192213171667 * _kk[1817];
+    _kk[1828] = -(_kk[1806] * _kk[248]) - _kk[1797] * _kk[613]
+        - 0.0005426192213171667 * _kk[1808] - _kk[247] * _kk[1792] - _kk[732] * _kk[1794]
+        + _kk[1723] + _kk[1793] * _kk[611] - _kk[1810] * _kk[135] - _kk[1796] * _kk[733]
+        - _kk[1795] * _kk[785];
+    _kk[1829] = _kk[1288] - _kk[348] * _kk[1803] - _kk[1797] * _kk[576]
+        - _kk[640] * _kk[1794] - _kk[1795] * _kk[789] - _kk[512] * _kk[1799]
+        - _kk[467] * _kk[1801] - _kk[1796] * _kk[709] - _kk[573] * _kk[1793];
+    _kk[1830] = _kk[553] * _kk[1793] - _kk[528] * _kk[1825] - _kk[517] * _kk[1792]
+        - _kk[1797] * _kk[556] - _kk[1823] * _kk[431] + _kk[1725] - _kk[519] * _kk[1821]
+        - _kk[1795] * _kk[765] - _kk[1794] * _kk[698] - _kk[1796] * _kk[699];
+    _kk[1831] = -(0.0005426192213171667 * _kk[1823]) - _kk[1825] * _kk[450] + _kk[1749]
+        - _kk[559] * _kk[1797] - _kk[451] * _kk[1792] - _kk[1795] * _kk[755]
+        - _kk[1796] * _kk[719] - _kk[431] * _kk[1821] - _kk[1794] * _kk[718]
+        + _kk[557] * _kk[1793];
+    _kk[1832] = -(_kk[1797] * _kk[610]) - _kk[1795] * _kk[757] - _kk[1794] * _kk[704]
+        - _kk[115] * _kk[1815] - _kk[1792] * _kk[116] + _kk[609] * _kk[1793]
+        - _kk[1813] * _kk[119] + _kk[1134] - _kk[95] * _kk[1817] - _kk[705] * _kk[1796];
+    _kk[1833] = -(_kk[1797] * _kk[552]) + _kk[1323] - _kk[257] * _kk[1792]
+        - _kk[1801] * _kk[259] - _kk[1794] * _kk[729] - _kk[1796] * _kk[730]
+        + _kk[551] * _kk[1793] - _kk[1799] * _kk[348] - _kk[330] * _kk[1803]
+        - _kk[1795] * _kk[781];
+    _kk[1834] = -(_kk[533] * _kk[1826]) - _kk[1804] * _kk[469] - _kk[530] * _kk[1827]
+        - _kk[496] * _kk[1819] - _kk[1828] * _kk[250] - _kk[497] * _kk[1829]
+        - _kk[470] * _kk[1818] - _kk[1830] * _kk[514]
+        + ((-(_kk[837] * _kk[1793]) - _kk[1806] * _kk[617] - _kk[592] * _kk[1810]
+            - _kk[584] * _kk[1815] - _kk[1795] * _kk[795] - _kk[1796] * _kk[687]
+            - _kk[613] * _kk[1808] - _kk[1799] * _kk[576] - _kk[600] * _kk[1825]
+            + _kk[1792] * _kk[568] - _kk[1823] * _kk[559] - _kk[552] * _kk[1803]
+            - _kk[556] * _kk[1821] - _kk[1797] * _kk[647] + _kk[1711]
+            - _kk[606] * _kk[1801]) + (-(_kk[603] * _kk[1817]) - _kk[1813] * _kk[610]))
+        - _kk[1831] * _kk[459] - _kk[1832] * _kk[363] - _kk[1811] * _kk[246]
+        - _kk[1833] * _kk[356];
+    _kk[1835] = -(_kk[658] * _kk[1804]) - _kk[1811] * _kk[666] - _kk[1818] * _kk[692]
+        - _kk[1819] * _kk[688] - _kk[736] * _kk[1834] - _kk[1829] * _kk[691]
+        + ((-(_kk[1797] * _kk[687]) + _kk[837] * _kk[1794] - _kk[705] * _kk[1813]
+            - _kk[1796] * _kk[743] + _kk[1770] - _kk[702] * _kk[1801]
+            - _kk[727] * _kk[1815] - _kk[699] * _kk[1821] - _kk[1823] * _kk[719]
+            - _kk[1792] * _kk[737] - _kk[1810] * _kk[716] - _kk[1808] * _kk[733]
+            - _kk[712] * _kk[1817] - _kk[1806] * _kk[696] - _kk[1825] * _kk[723]
+            - _kk[730] * _kk[1803]) + (-(_kk[1795] * _kk[802]) - _kk[1799] * _kk[709]))
+        - _kk[1826] * _kk[662] - _kk[1827] * _kk[689] - _kk[693] * _kk[1828]
+        - _kk[657] * _kk[1833] - _kk[1830] * _kk[690] - _kk[1831] * _kk[694]
+        - _kk[1832] * _kk[653];
+    _kk[1836] = -(_kk[1827] * _kk[763]) - _kk[1832] * _kk[762] - _kk[780] * _kk[1804]
+        - _kk[779] * _kk[1829] - _kk[1811] * _kk[770] - _kk[1830] * _kk[753]
+        - _kk[773] * _kk[1819] - _kk[1818] * _kk[761] - _kk[801] * _kk[1834]
+        - _kk[1828] * _kk[772] - _kk[1831] * _kk[751] - _kk[1833] * _kk[778]
+        - _kk[1826] * _kk[750] - _kk[805] * _kk[1835]
+        + ((-(_kk[1799] * _kk[789]) - _kk[1810] * _kk[771] - _kk[796] * _kk[1815]
+            - _kk[783] * _kk[1817] - _kk[1794] * _kk[568] - _kk[765] * _kk[1821]
+            + _kk[737] * _kk[1793] - _kk[1801] * _kk[787] - _kk[1797] * _kk[795]
+            - _kk[1806] * _kk[798] - _kk[757] * _kk[1813] - _kk[1823] * _kk[755]
+            + _kk[1781] - _kk[781] * _kk[1803] - _kk[1796] * _kk[802]
+            - _kk[1808] * _kk[785]) + (-(_kk[1795] * _kk[810]) - _kk[1825] * _kk[752]));
+    _kk[1837] = -(_kk[1803] * _kk[729]) - _kk[704] * _kk[1813] - _kk[732] * _kk[1808]
+        - _kk[1825] * _kk[627] - 2.50000279 * _kk[1794] - _kk[640] * _kk[1799]
+        + _kk[837] * _kk[1796] - _kk[711] * _kk[1817] - _kk[637] * _kk[1815]
+        - _kk[1806] * _kk[695] + _kk[1785] - _kk[1823] * _kk[718] - _kk[1801] * _kk[701]
+        - _kk[1810] * _kk[620] - _kk[1795] * _kk[568] - _kk[698] * _kk[1821]
+        - _kk[846] * _kk[1829] - _kk[1836] * _kk[873] - _kk[1833] * _kk[847]
+        - _kk[851] * _kk[1819] - _kk[1828] * _kk[849] - _kk[859] * _kk[1827]
+        - _kk[874] * _kk[1835] - _kk[1830] * _kk[854] - _kk[1811] * _kk[850]
+        - _kk[855] * _kk[1826] - _kk[870] * _kk[1834] - _kk[1831] * _kk[856]
+        - _kk[845] * _kk[1804] - _kk[1818] * _kk[861] - _kk[1832] * _kk[860];
+    _kk[1838] = (-(_kk[816] * _kk[1832]) - _kk[878] * _kk[1837] - _kk[825] * _kk[1804]
+        - _kk[1811] * _kk[818] - _kk[820] * _kk[1819] - _kk[1835] * _kk[842]
+        - _kk[1818] * _kk[815] - _kk[840] * _kk[1834] - _kk[1826] * _kk[828]
+        - _kk[814] * _kk[1827] - _kk[824] * _kk[1833] - _kk[844] * _kk[1836]
+        - _kk[1830] * _kk[827] - _kk[1829] * _kk[823] - _kk[829] * _kk[1831]
+        + (_kk[604] * _kk[1801] + _kk[1808] * _kk[611] - _kk[1825] * _kk[594]
+            + _kk[553] * _kk[1821] - _kk[589] * _kk[1810] + _kk[1795] * _kk[737]
+            + _kk[551] * _kk[1803] + _kk[601] * _kk[1817] - _kk[1799] * _kk[573]
+            + _kk[1789] + _kk[1813] * _kk[609] + _kk[1806] * _kk[616]
+            - 2.50000279 * _kk[1793] + _kk[1823] * _kk[557] - _kk[578] * _kk[1815]
+            - _kk[837] * _kk[1797])) + (-(_kk[819] * _kk[1828]));
+    _kk[1839] = (-(_kk[746] * _kk[1835]) - _kk[204] * _kk[1819] - _kk[1829] * _kk[334]
+        - _kk[1836] * _kk[813] - _kk[1828] * _kk[200] - _kk[93] * _kk[1827]
+        - _kk[1804] * _kk[324] - _kk[219] * _kk[1811] - _kk[1832] * _kk[89]
+        - _kk[439] * _kk[1826]
+        + (-(_kk[531] * _kk[1817]) - _kk[1806] * _kk[493] - _kk[257] * _kk[1803]
+            - _kk[1801] * _kk[460] + _kk[1774] - _kk[1796] * _kk[737]
+            - 2.50000279 * _kk[1792] - _kk[517] * _kk[1821] - _kk[247] * _kk[1808]
+            - _kk[1813] * _kk[116] + _kk[1797] * _kk[568] - _kk[1823] * _kk[451])
+        - _kk[328] * _kk[1833] - _kk[1830] * _kk[429] - _kk[885] * _kk[1834]
+        - _kk[1818] * _kk[99] - _kk[435] * _kk[1831])
+        + (-(_kk[882] * _kk[1837]) - _kk[884] * _kk[1838]);
+    _kk[1840] = _kk[887] * _kk[1839];
+    _kk[1841] = _kk[880] * _kk[1838] - _kk[884] * _kk[1840];
+    _kk[1842] = -(_kk[878] * _kk[1841]) + _kk[876] * _kk[1837] - _kk[1840] * _kk[882];
+    _kk[1843] = -(_kk[1840] * _kk[813]) + _kk[1836] * _kk[812] - _kk[1842] * _kk[873]
+        - _kk[844] * _kk[1841];
+    _kk[1844] = _kk[1843] + _kk[1795];
+    _kk[1845] = _kk[1794] + _kk[1842];
+    _kk[1846] = _kk[1840] + _kk[1792];
+    _kk[1847] = _kk[745] * _kk[1835] - _kk[1841] * _kk[842] - _kk[1840] * _kk[746]
+        - _kk[874] * _kk[1842] - _kk[1843] * _kk[805];
+    _kk[1848] = _kk[1796] + _kk[1847];
+    _kk[1849] = _kk[1797]
+        + (-(_kk[736] * _kk[1847]) - _kk[840] * _kk[1841] + _kk[649] * _kk[1834]
+            - _kk[1843] * _kk[801] - _kk[870] * _kk[1842] - _kk[1840] * _kk[885]);
+    _kk[1850] = _kk[1841] + _kk[1793];
+    _kk[1851] = -(_kk[1844] * _kk[761]) + _kk[1843] + _kk[1795] - _kk[861] * _kk[1845]
+        + _kk[1814] - _kk[99] * _kk[1846] - _kk[1848] * _kk[692] - _kk[470] * _kk[1849]
+        - _kk[1850] * _kk[815];
+    _kk[1852] = 9.81 * _kk[20];
+    _kk[1853] = 0.1946 * _kk[1848];
+    _kk[1854] = -(0.0875 * _kk[1844]);
+    _kk[1855] = _kk[1794] + _kk[1852] - (_kk[1853] + _kk[1854]) + _kk[1842];
+    _kk[1856] = _kk[1855] * _kk[6];
+    _kk[1857] = 19.62 * _kk[16];
+    _kk[1858] = _kk[1857] + 0.1946 * _kk[1849] + _kk[1841] + _kk[1793];
+    _kk[1859] = -(_kk[1858] * _kk[5]);
+    _kk[1860] = 0.014 * _kk[1851] + _kk[1856] + _kk[1094] + _kk[1859];
+    _kk[1861] = -(_kk[0] * _kk[1860]);
+    _kk[1862] = -(_kk[1848] * _kk[5]) - _kk[1042] + _kk[6] * _kk[1849];
+    _kk[1863] = -(0.0875 * _kk[1849]);
+    _kk[1864] = _kk[1840] - 0.014 * _kk[1862] + _kk[1863] + _kk[1792] + _kk[941];
+    _kk[1865] = _kk[1] * _kk[1864];
+    _kk[1866] = _kk[1861] + _kk[1069] + _kk[1865];
+    _kk[1867] = -(0.01169101578415 * _kk[1866]);
+    _kk[1868] = _kk[0] * _kk[1851] + _kk[1] * _kk[1862] + _kk[1047];
+    _kk[1869] = _kk[1] * _kk[1851] + _kk[1040] - _kk[0] * _kk[1862];
+    _kk[1870] = _kk[1868] * _kk[12] + _kk[1076] + _kk[11] * _kk[1869];
+    _kk[1871] = 3.3497340042275575e-5 * _kk[1870];
+    _kk[1872] = -(3.9595442777388946e-8 * _kk[1869]);
+    _kk[1873] = _kk[1] * _kk[1860];
+    _kk[1874] = _kk[0] * _kk[1864];
+    _kk[1875] = _kk[1059] + _kk[1873] + _kk[1874] + 0.03745 * _kk[1869];
+    _kk[1876] = _kk[1848] * _kk[6];
+    _kk[1877] = -(_kk[1849] * _kk[363]);
+    _kk[1878] = _kk[5] * _kk[1849];
+    _kk[1879] = -(_kk[860] * _kk[1845]);
+    _kk[1880] = -(_kk[1848] * _kk[653]);
+    _kk[1881] = -(_kk[1844] * _kk[762]);
+    _kk[1882] = -(_kk[816] * _kk[1850]);
+    _kk[1883] = -(_kk[1846] * _kk[89]);
+    _kk[1884] = _kk[1876] + _kk[1877] + _kk[1066] + _kk[1878] + _kk[1812] + _kk[1879]
+        + _kk[1880] + _kk[1881] + _kk[1882] + _kk[1883];
+    _kk[1885] = _kk[1861] - (0.16 * _kk[1884] + 0.03745 * _kk[1868]) + _kk[1069]
+        + _kk[1865];
+    _kk[1886] = -(_kk[1875] * _kk[11]) + _kk[1079] + _kk[12] * _kk[1885];
+    _kk[1887] = -(0.0038482516772413 * _kk[1886]);
+    _kk[1888] = _kk[1059] + _kk[1873] + _kk[1874];
+    _kk[1889] = -(2.0453744565e-6 * _kk[1888]);
+    _kk[1890] = 0.0013320948074879001 * _kk[1884];
+    _kk[1891] = (_kk[1876] + _kk[1877] - _kk[93] * _kk[1846] + _kk[1066] + _kk[1878]
+        + _kk[1812] + _kk[1879] - _kk[814] * _kk[1850] + _kk[1880] + _kk[1816]
+        - _kk[1844] * _kk[763] - _kk[859] * _kk[1845] - _kk[1848] * _kk[689]
+        - _kk[530] * _kk[1849] + _kk[1881] + _kk[1882]) + (_kk[1883]);
+    _kk[1892] = 0.0005426192213171667 * _kk[1891];
+    _kk[1893] = _kk[12] * _kk[1869] - _kk[1868] * _kk[11] + _kk[1049];
+    _kk[1894] = _kk[12] * _kk[1875] + _kk[1885] * _kk[11] + _kk[1072];
+    _kk[1895] = 0.0002972952667644 * _kk[1893] + 0.03763607 * _kk[1894] + _kk[1117]
+        + _kk[1119];
+    _kk[1896] = _kk[1895] * _kk[11];
+    _kk[1897] = _kk[1113] + 0.03763607 * _kk[1886] + _kk[1114]
+        - 0.0038482516772413 * _kk[1891] - 0.0002972952667644 * _kk[1870];
+    _kk[1898] = _kk[1897] * _kk[12];
+    _kk[1899] = _kk[1896] + _kk[1898];
+    _kk[1900] = -(0.16 * _kk[1899]);
+    _kk[1901] = 0.0002730308797879413 * _kk[1868];
+    _kk[1902] = -tau_FL_HFE
+        + ((_kk[1867] + _kk[1086] + _kk[1871] + _kk[1872] + _kk[1887] + _kk[1089]
+            + _kk[1091] + _kk[1100] + _kk[1889] + _kk[1103] + _kk[1105] + _kk[1890]
+            + _kk[1892] + _kk[1900] + _kk[1130] + _kk[1901]) + (_kk[1132]));
+    _kk[1903] = 4.0 * _kk[56] * _kk[13];
+    _kk[1904] = 4.0 * _kk[16] * _kk[16];
+    _kk[1905] = 4.0 * _kk[13] * _kk[13];
+    _kk[1906] = _kk[20] * _kk[20];
+    _kk[1907] = 1.0
+        / (_kk[777] * _kk[777] + _kk[1904] + _kk[309] * _kk[309] + _kk[315] * _kk[315]
+            + _kk[1905] + _kk[655] * _kk[655] + _kk[304] * _kk[304] + _kk[352] * _kk[352]
+            + _kk[1906]);
+    _kk[1908] = _kk[769] * _kk[777] + _kk[1904] + _kk[664] * _kk[655] + _kk[1905]
+        + _kk[352] * _kk[245] + _kk[1906];
+    _kk[1909] = _kk[1907] * _kk[1908];
+    _kk[1910] = 2.0 * _kk[53] * _kk[20];
+    _kk[1911] = 2.0 * _kk[16] * _kk[52];
+    _kk[1912] = _kk[316] * _kk[315] + _kk[1903] + _kk[655] * _kk[656] + _kk[1910]
+        + _kk[311] * _kk[304] + _kk[775] * _kk[777] + _kk[1911] + _kk[309] * _kk[307]
+        + _kk[352] * _kk[354];
+    _kk[1913] = _kk[769] * _kk[775] + _kk[1903] + _kk[245] * _kk[354]
+        - _kk[1909] * _kk[1912] + _kk[1910] + _kk[664] * _kk[656] + _kk[1911];
+    _kk[1914] = 4.0 * _kk[53] * _kk[53];
+    _kk[1915] = 4.0 * _kk[56] * _kk[56];
+    _kk[1916] = _kk[1907] * _kk[1912];
+    _kk[1917] = _kk[52] * _kk[52];
+    _kk[1918] = 1.0
+        / (_kk[1914] + _kk[1915] + _kk[354] * _kk[354] - _kk[1916] * _kk[1912]
+            + _kk[1917] + _kk[656] * _kk[656] + _kk[307] * _kk[307] + _kk[311] * _kk[311]
+            + _kk[775] * _kk[775] + _kk[316] * _kk[316]);
+    _kk[1919] = _kk[1913] * _kk[1918];
+    _kk[1920] = 4.0 * _kk[53] * _kk[9];
+    _kk[1921] = 2.0 * _kk[38] * _kk[56];
+    _kk[1922] = 2.0 * _kk[52] * _kk[4];
+    _kk[1923] = 2.0 * _kk[38] * _kk[13];
+    _kk[1924] = 2.0 * _kk[9] * _kk[20];
+    _kk[1925] = 4.0 * _kk[16] * _kk[4];
+    _kk[1926] = _kk[318] * _kk[309] + _kk[1923] + _kk[1924] + _kk[776] * _kk[777]
+        + _kk[313] * _kk[304] + _kk[315] * _kk[290] + _kk[1925] + _kk[352] * _kk[355]
+        + _kk[654] * _kk[655];
+    _kk[1927] = _kk[1907] * _kk[1926];
+    _kk[1928] = _kk[1920] + _kk[1921] + _kk[318] * _kk[307] + _kk[354] * _kk[355]
+        + _kk[1922] + _kk[654] * _kk[656] + _kk[316] * _kk[290] - _kk[1927] * _kk[1912]
+        + _kk[776] * _kk[775] + _kk[313] * _kk[311];
+    _kk[1929] = _kk[1928] * _kk[1918];
+    _kk[1930] = _kk[38] * _kk[38];
+    _kk[1931] = 4.0 * _kk[4] * _kk[4];
+    _kk[1932] = 4.0 * _kk[9] * _kk[9];
+    _kk[1933] = 1.0
+        / (_kk[313] * _kk[313] + _kk[290] * _kk[290] - _kk[1928] * _kk[1929] + _kk[1930]
+            + _kk[654] * _kk[654] + _kk[355] * _kk[355] + _kk[1931] + _kk[318] * _kk[318]
+            + _kk[1932] - _kk[1927] * _kk[1926] + _kk[776] * _kk[776]);
+    _kk[1934] = _kk[1923] - _kk[1913] * _kk[1929] + _kk[1924] + _kk[664] * _kk[654]
+        + _kk[776] * _kk[769] + _kk[1925] + _kk[245] * _kk[355] - _kk[1927] * _kk[1908];
+    _kk[1935] = _kk[1933] * _kk[1934];
+    _kk[1936] = 1.0
+        / (_kk[664] * _kk[664] + _kk[190] * _kk[190] + _kk[1904] + _kk[769] * _kk[769]
+            - _kk[1913] * _kk[1919] + _kk[245] * _kk[245] - _kk[1935] * _kk[1934]
+            + _kk[1905] - _kk[1909] * _kk[1908] + _kk[162] * _kk[162]
+            + _kk[184] * _kk[184] + _kk[1906]);
+    _kk[1937] = _kk[1904] + _kk[1905] + _kk[352] * _kk[361] + _kk[759] * _kk[777]
+        + _kk[652] * _kk[655] + _kk[1906];
+    _kk[1938] = _kk[1937] * _kk[1907];
+    _kk[1939] = _kk[354] * _kk[361] + _kk[1903] + _kk[1910] - _kk[1938] * _kk[1912]
+        + _kk[1911] + _kk[652] * _kk[656] + _kk[759] * _kk[775];
+    _kk[1940] = -(_kk[1938] * _kk[1926]) + _kk[1923] - _kk[1939] * _kk[1929] + _kk[1924]
+        + _kk[1925] + _kk[361] * _kk[355] + _kk[652] * _kk[654] + _kk[759] * _kk[776];
+    _kk[1941] = _kk[1933] * _kk[1940];
+    _kk[1942] = -(_kk[1938] * _kk[1908]) + _kk[1904] + _kk[1905] - _kk[1939] * _kk[1919]
+        + _kk[652] * _kk[664] + _kk[245] * _kk[361] + _kk[759] * _kk[769]
+        - _kk[1941] * _kk[1934] + _kk[1906];
+    _kk[1943] = _kk[1936] * _kk[1942];
+    _kk[1944] = _kk[1903] + _kk[1910] + _kk[1911] + _kk[352] * _kk[244]
+        + _kk[663] * _kk[655] + _kk[768] * _kk[777];
+    _kk[1945] = _kk[1914] + _kk[1915] + _kk[1917] + _kk[354] * _kk[244]
+        + _kk[663] * _kk[656] + _kk[768] * _kk[775] - _kk[1916] * _kk[1944];
+    _kk[1946] = _kk[1920] + _kk[1921] + _kk[1922] - _kk[1945] * _kk[1929]
+        + _kk[244] * _kk[355] + _kk[776] * _kk[768] + _kk[663] * _kk[654]
+        - _kk[1927] * _kk[1944];
+    _kk[1947] = _kk[1903] - _kk[1909] * _kk[1944] + _kk[664] * _kk[663] + _kk[1910]
+        + _kk[188] * _kk[190] + _kk[245] * _kk[244] + _kk[1911] + _kk[184] * _kk[180]
+        - _kk[1945] * _kk[1919] - _kk[1946] * _kk[1935] + _kk[162] * _kk[182]
+        + _kk[768] * _kk[769];
+    _kk[1948] = _kk[1939] * _kk[1918];
+    _kk[1949] = _kk[759] * _kk[768] + _kk[361] * _kk[244] + _kk[1903]
+        - _kk[1943] * _kk[1947] + _kk[1910] + _kk[652] * _kk[663] - _kk[1948] * _kk[1945]
+        + _kk[1911] - _kk[1938] * _kk[1944] - _kk[1941] * _kk[1946];
+    _kk[1950] = _kk[1903] + _kk[650] * _kk[655] + _kk[352] * _kk[362] + _kk[1910]
+        + _kk[758] * _kk[777] + _kk[1911];
+    _kk[1951] = _kk[1907] * _kk[1950];
+    _kk[1952] = _kk[1914] + _kk[1915] + _kk[650] * _kk[656] + _kk[1917]
+        - _kk[1951] * _kk[1912] + _kk[758] * _kk[775] + _kk[362] * _kk[354];
+    _kk[1953] = _kk[1920] + _kk[1921] - _kk[1952] * _kk[1929] + _kk[650] * _kk[654]
+        + _kk[1922] - _kk[1951] * _kk[1926] + _kk[776] * _kk[758] + _kk[362] * _kk[355];
+    _kk[1954] = _kk[758] * _kk[769] + _kk[1903] + _kk[1910] - _kk[1935] * _kk[1953]
+        + _kk[245] * _kk[362] - _kk[1951] * _kk[1908] + _kk[1911] + _kk[664] * _kk[650]
+        - _kk[1952] * _kk[1919];
+    _kk[1955] = _kk[1954] * _kk[1936];
+    _kk[1956] = _kk[1933] * _kk[1953];
+    _kk[1957] = _kk[1952] * _kk[1918];
+    _kk[1958] = -(_kk[1947] * _kk[1955]) + _kk[1914] + _kk[650] * _kk[663] + _kk[1915]
+        - _kk[1951] * _kk[1944] + _kk[758] * _kk[768] + _kk[1917] - _kk[1946] * _kk[1956]
+        + _kk[362] * _kk[244] - _kk[1945] * _kk[1957];
+    _kk[1959] = _kk[1907] * _kk[1944];
+    _kk[1960] = _kk[1936] * _kk[1947];
+    _kk[1961] = _kk[1945] * _kk[1918];
+    _kk[1962] = _kk[1946] * _kk[1933];
+    _kk[1963] = 1.0
+        / (-(_kk[1959] * _kk[1944]) - _kk[1947] * _kk[1960] + _kk[663] * _kk[663]
+            + _kk[1914] + _kk[182] * _kk[182] - _kk[1945] * _kk[1961]
+            + _kk[244] * _kk[244] + _kk[1915] - _kk[1946] * _kk[1962]
+            + _kk[188] * _kk[188] + _kk[1917] + _kk[180] * _kk[180]
+            + _kk[768] * _kk[768]);
+    _kk[1964] = _kk[1958] * _kk[1963];
+    _kk[1965] = _kk[1904] + _kk[1905] + _kk[660] * _kk[655] + _kk[352] * _kk[455]
+        + _kk[747] * _kk[777] + _kk[1906];
+    _kk[1966] = _kk[1907] * _kk[1965];
+    _kk[1967] = _kk[1903] + _kk[354] * _kk[455] + _kk[1910] - _kk[1966] * _kk[1912]
+        + _kk[747] * _kk[775] + _kk[1911] + _kk[660] * _kk[656];
+    _kk[1968] = _kk[1923] + _kk[660] * _kk[654] - _kk[1966] * _kk[1926] + _kk[1924]
+        + _kk[747] * _kk[776] - _kk[1967] * _kk[1929] + _kk[1925] + _kk[455] * _kk[355];
+    _kk[1969] = _kk[1904] - _kk[1908] * _kk[1966] - _kk[1967] * _kk[1919] + _kk[1905]
+        + _kk[245] * _kk[455] - _kk[1935] * _kk[1968] + _kk[664] * _kk[660]
+        + _kk[747] * _kk[769] + _kk[1906];
+    _kk[1970] = _kk[1969] * _kk[1936];
+    _kk[1971] = _kk[1949] * _kk[1963];
+    _kk[1972] = _kk[1933] * _kk[1968];
+    _kk[1973] = -(_kk[1944] * _kk[1966]) + _kk[1903] - _kk[1947] * _kk[1970] + _kk[1910]
+        + _kk[455] * _kk[244] - _kk[1967] * _kk[1961] + _kk[1911] + _kk[663] * _kk[660]
+        - _kk[1946] * _kk[1972] + _kk[747] * _kk[768];
+    _kk[1974] = _kk[665] * _kk[655] + _kk[1923] + _kk[1924] + _kk[1925]
+        + _kk[767] * _kk[777] + _kk[352] * _kk[241];
+    _kk[1975] = _kk[1907] * _kk[1974];
+    _kk[1976] = _kk[1920] + _kk[1921] + _kk[241] * _kk[354] + _kk[1922]
+        + _kk[767] * _kk[775] + _kk[665] * _kk[656] - _kk[1916] * _kk[1974];
+    _kk[1977] = _kk[1918] * _kk[1976];
+    _kk[1978] = _kk[665] * _kk[654] + _kk[1930] + _kk[1931] - _kk[1929] * _kk[1976]
+        - _kk[1927] * _kk[1974] + _kk[767] * _kk[776] + _kk[1932] + _kk[241] * _kk[355];
+    _kk[1979] = _kk[1978] * _kk[1933];
+    _kk[1980] = _kk[184] * _kk[192] + _kk[1923] - _kk[1979] * _kk[1934]
+        + _kk[665] * _kk[664] - _kk[1909] * _kk[1974] + _kk[1924] - _kk[1919] * _kk[1976]
+        + _kk[190] * _kk[195] + _kk[162] * _kk[194] + _kk[767] * _kk[769] + _kk[1925]
+        + _kk[245] * _kk[241];
+    _kk[1981] = _kk[1936] * _kk[1980];
+    _kk[1982] = _kk[767] * _kk[768] + _kk[1920] + _kk[1921] - _kk[1975] * _kk[1944]
+        - _kk[1977] * _kk[1945] + _kk[241] * _kk[244] - _kk[1947] * _kk[1981]
+        + _kk[180] * _kk[192] + _kk[182] * _kk[194] + _kk[188] * _kk[195] + _kk[1922]
+        + _kk[665] * _kk[663] - _kk[1946] * _kk[1979];
+    _kk[1983] = _kk[1982] * _kk[1963];
+    _kk[1984] = 1.0
+        / (-(_kk[1982] * _kk[1983]) + _kk[241] * _kk[241] + _kk[767] * _kk[767]
+            + _kk[195] * _kk[195] + _kk[192] * _kk[192] - _kk[1977] * _kk[1976]
+            + _kk[1930] + _kk[1931] - _kk[1980] * _kk[1981] - _kk[1978] * _kk[1979]
+            + _kk[194] * _kk[194] + _kk[665] * _kk[665] + _kk[1932]
+            - _kk[1975] * _kk[1974]);
+    _kk[1985] = -(_kk[1979] * _kk[1940]) - _kk[1942] * _kk[1981] + _kk[1923]
+        - _kk[1938] * _kk[1974] + _kk[759] * _kk[767] - _kk[1939] * _kk[1977] + _kk[1924]
+        + _kk[1925] + _kk[652] * _kk[665] - _kk[1971] * _kk[1982] + _kk[241] * _kk[361];
+    _kk[1986] = _kk[1984] * _kk[1985];
+    _kk[1987] = _kk[665] * _kk[660] - _kk[1973] * _kk[1983] + _kk[1923]
+        - _kk[1966] * _kk[1974] + _kk[1924] - _kk[1969] * _kk[1981]
+        - _kk[1979] * _kk[1968] + _kk[241] * _kk[455] + _kk[1925] + _kk[747] * _kk[767]
+        - _kk[1967] * _kk[1977];
+    _kk[1988] = -(_kk[1970] * _kk[1942]) + _kk[1904] + _kk[652] * _kk[660]
+        - _kk[1937] * _kk[1966] + _kk[759] * _kk[747] + _kk[1905] - _kk[1941] * _kk[1968]
+        + _kk[455] * _kk[361] - _kk[1971] * _kk[1973] - _kk[1986] * _kk[1987]
+        - _kk[1948] * _kk[1967] + _kk[1906];
+    _kk[1989] = -(_kk[1979] * _kk[1953]) - _kk[1955] * _kk[1980] + _kk[1920] + _kk[1921]
+        + _kk[767] * _kk[758] + _kk[1922] + _kk[665] * _kk[650] - _kk[1951] * _kk[1974]
+        + _kk[241] * _kk[362] - _kk[1964] * _kk[1982] - _kk[1977] * _kk[1952];
+    _kk[1990] = _kk[1984] * _kk[1989];
+    _kk[1991] = -(_kk[1950] * _kk[1966]) + _kk[362] * _kk[455] - _kk[1969] * _kk[1955]
+        + _kk[1903] + _kk[747] * _kk[758] + _kk[1910] - _kk[1964] * _kk[1973]
+        - _kk[1967] * _kk[1957] + _kk[1911] - _kk[1956] * _kk[1968] + _kk[650] * _kk[660]
+        - _kk[1990] * _kk[1987];
+    _kk[1992] = _kk[1984] * _kk[1987];
+    _kk[1993] = _kk[1963] * _kk[1973];
+    _kk[1994] = _kk[1967] * _kk[1918];
+    _kk[1995] = 1.0
+        / (_kk[418] * _kk[418] + _kk[1904] - _kk[1969] * _kk[1970] + _kk[747] * _kk[747]
+            - _kk[1972] * _kk[1968] + _kk[1905] - _kk[1966] * _kk[1965]
+            + _kk[417] * _kk[417] + _kk[455] * _kk[455] - _kk[1992] * _kk[1987]
+            + _kk[422] * _kk[422] + _kk[660] * _kk[660] - _kk[1993] * _kk[1973]
+            - _kk[1967] * _kk[1994] + _kk[1906]);
+    _kk[1996] = _kk[1991] * _kk[1995];
+    _kk[1997] = _kk[1903] + _kk[1910] + _kk[1911] + _kk[748] * _kk[777]
+        + _kk[352] * _kk[458] + _kk[661] * _kk[655];
+    _kk[1998] = _kk[1907] * _kk[1997];
+    _kk[1999] = _kk[1914] + _kk[354] * _kk[458] + _kk[748] * _kk[775] + _kk[1915]
+        - _kk[1998] * _kk[1912] + _kk[1917] + _kk[661] * _kk[656];
+    _kk[2000] = _kk[1999] * _kk[1918];
+    _kk[2001] = _kk[776] * _kk[748] - _kk[1998] * _kk[1926] + _kk[661] * _kk[654]
+        + _kk[1920] + _kk[1921] - _kk[1999] * _kk[1929] + _kk[1922]
+        + _kk[458] * _kk[355];
+    _kk[2002] = _kk[661] * _kk[664] + _kk[1903] - _kk[2001] * _kk[1935] + _kk[1910]
+        + _kk[748] * _kk[769] + _kk[1911] - _kk[1999] * _kk[1919] - _kk[1998] * _kk[1908]
+        + _kk[245] * _kk[458];
+    _kk[2003] = _kk[2002] * _kk[1936];
+    _kk[2004] = _kk[2001] * _kk[1933];
+    _kk[2005] = _kk[1914] + _kk[1915] + _kk[661] * _kk[663] + _kk[748] * _kk[768]
+        + _kk[1917] - _kk[1946] * _kk[2004] - _kk[1945] * _kk[2000] + _kk[458] * _kk[244]
+        - _kk[1947] * _kk[2003] - _kk[1998] * _kk[1944];
+    _kk[2006] = _kk[241] * _kk[458] + _kk[1920] + _kk[1921] - _kk[1998] * _kk[1974]
+        + _kk[1922] - _kk[2005] * _kk[1983] - _kk[2003] * _kk[1980] + _kk[661] * _kk[665]
+        - _kk[1999] * _kk[1977] + _kk[767] * _kk[748] - _kk[2001] * _kk[1979];
+    _kk[2007] = _kk[1984] * _kk[2006];
+    _kk[2008] = _kk[2005] * _kk[1963];
+    _kk[2009] = -(_kk[2001] * _kk[1972]) - _kk[2005] * _kk[1993] - _kk[2007] * _kk[1987]
+        + _kk[1903] - _kk[1967] * _kk[2000] + _kk[421] * _kk[422] + _kk[1910]
+        + _kk[418] * _kk[413] + _kk[417] * _kk[409] + _kk[1911] - _kk[1997] * _kk[1966]
+        + _kk[747] * _kk[748] - _kk[1969] * _kk[2003] + _kk[455] * _kk[458]
+        + _kk[661] * _kk[660];
+    _kk[2010] = _kk[2009] * _kk[1995];
+    _kk[2011] = 1.0
+        / (_kk[421] * _kk[421] + _kk[1914] + _kk[1915] + _kk[1917] + _kk[409] * _kk[409]
+            + _kk[661] * _kk[661] - _kk[1999] * _kk[2000] + _kk[413] * _kk[413]
+            - _kk[2002] * _kk[2003] - _kk[2007] * _kk[2006] - _kk[2001] * _kk[2004]
+            - _kk[1998] * _kk[1997] + _kk[748] * _kk[748] - _kk[2005] * _kk[2008]
+            + _kk[458] * _kk[458] - _kk[2009] * _kk[2010]);
+    _kk[2012] = _kk[1988] * _kk[1995];
+    _kk[2013] = -(_kk[2003] * _kk[1942]) + _kk[1903] + _kk[1910] - _kk[1938] * _kk[1997]
+        - _kk[1948] * _kk[1999] - _kk[1986] * _kk[2006] + _kk[1911] + _kk[759] * _kk[748]
+        - _kk[1941] * _kk[2001] + _kk[361] * _kk[458] + _kk[652] * _kk[661]
+        - _kk[2005] * _kk[1971] - _kk[2012] * _kk[2009];
+    _kk[2014] = _kk[2011] * _kk[2013];
+    _kk[2015] = -(_kk[1954] * _kk[2003]) + _kk[362] * _kk[458] + _kk[1914]
+        + _kk[748] * _kk[758] + _kk[1915] - _kk[1964] * _kk[2005] + _kk[1917]
+        - _kk[1990] * _kk[2006] - _kk[1951] * _kk[1997] - _kk[1952] * _kk[2000]
+        - _kk[2009] * _kk[1996] - _kk[2001] * _kk[1956] + _kk[661] * _kk[650];
+    _kk[2016] = _kk[352] * _kk[457] + _kk[1923] + _kk[1924] + _kk[659] * _kk[655]
+        + _kk[777] * _kk[749] + _kk[1925];
+    _kk[2017] = _kk[1907] * _kk[2016];
+    _kk[2018] = _kk[1920] + _kk[1921] - _kk[2017] * _kk[1912] + _kk[1922]
+        + _kk[659] * _kk[656] + _kk[354] * _kk[457] + _kk[775] * _kk[749];
+    _kk[2019] = _kk[2018] * _kk[1918];
+    _kk[2020] = _kk[1930] + _kk[1931] - _kk[2018] * _kk[1929] - _kk[2017] * _kk[1926]
+        + _kk[776] * _kk[749] + _kk[457] * _kk[355] + _kk[659] * _kk[654] + _kk[1932];
+    _kk[2021] = _kk[1923] + _kk[1924] - _kk[2017] * _kk[1908] + _kk[1925]
+        + _kk[769] * _kk[749] - _kk[1935] * _kk[2020] + _kk[664] * _kk[659]
+        - _kk[1913] * _kk[2019] + _kk[245] * _kk[457];
+    _kk[2022] = _kk[1936] * _kk[2021];
+    _kk[2023] = _kk[1933] * _kk[2020];
+    _kk[2024] = _kk[1920] + _kk[1921] - _kk[1945] * _kk[2019] + _kk[659] * _kk[663]
+        - _kk[2023] * _kk[1946] + _kk[1922] - _kk[2017] * _kk[1944] + _kk[457] * _kk[244]
+        + _kk[768] * _kk[749] - _kk[1947] * _kk[2022];
+    _kk[2025] = _kk[1963] * _kk[2024];
+    _kk[2026] = _kk[665] * _kk[659] + _kk[1930] + _kk[1931] - _kk[1979] * _kk[2020]
+        + _kk[241] * _kk[457] - _kk[2025] * _kk[1982] - _kk[2021] * _kk[1981]
+        - _kk[2017] * _kk[1974] + _kk[1932] + _kk[767] * _kk[749]
+        - _kk[2019] * _kk[1976];
+    _kk[2027] = _kk[2026] * _kk[1984];
+    _kk[2028] = _kk[418] * _kk[396] - _kk[1966] * _kk[2016] - _kk[1967] * _kk[2019]
+        + _kk[659] * _kk[660] + _kk[1923] + _kk[1924] + _kk[457] * _kk[455]
+        - _kk[1969] * _kk[2022] + _kk[747] * _kk[749] + _kk[1925] - _kk[2025] * _kk[1973]
+        + _kk[417] * _kk[411] - _kk[2027] * _kk[1987] + _kk[416] * _kk[422]
+        - _kk[1972] * _kk[2020];
+    _kk[2029] = -(_kk[2028] * _kk[2010]) + _kk[1920] + _kk[1921] + _kk[396] * _kk[413]
+        + _kk[457] * _kk[458] - _kk[2023] * _kk[2001] + _kk[411] * _kk[409] + _kk[1922]
+        + _kk[748] * _kk[749] - _kk[1999] * _kk[2019] + _kk[416] * _kk[421]
+        - _kk[2027] * _kk[2006] - _kk[2005] * _kk[2025] - _kk[2003] * _kk[2021]
+        - _kk[2017] * _kk[1997] + _kk[661] * _kk[659];
+    _kk[2030] = _kk[2011] * _kk[2029];
+    _kk[2031] = _kk[758] * _kk[749] + _kk[1920] + _kk[1921] - _kk[1952] * _kk[2019]
+        + _kk[362] * _kk[457] - _kk[2028] * _kk[1996] + _kk[1922] - _kk[1964] * _kk[2024]
+        + _kk[659] * _kk[650] - _kk[1956] * _kk[2020] - _kk[1955] * _kk[2021]
+        - _kk[2030] * _kk[2015] - _kk[1951] * _kk[2016] - _kk[1989] * _kk[2027];
+    _kk[2032] = -(_kk[1938] * _kk[2016]) - _kk[1949] * _kk[2025] - _kk[1985] * _kk[2027]
+        + _kk[652] * _kk[659] + _kk[1923] - _kk[1941] * _kk[2020] + _kk[759] * _kk[749]
+        - _kk[1942] * _kk[2022] + _kk[457] * _kk[361] + _kk[1924] - _kk[2028] * _kk[2012]
+        - _kk[2030] * _kk[2013] + _kk[1925] - _kk[1939] * _kk[2019];
+    _kk[2033] = _kk[2028] * _kk[1995];
+    _kk[2034] = 1.0
+        / ((-(_kk[2025] * _kk[2024]) - _kk[2030] * _kk[2029] + _kk[749] * _kk[749]
+            + _kk[411] * _kk[411] + _kk[1930] + _kk[1931] - _kk[2023] * _kk[2020]
+            - _kk[2018] * _kk[2019] + _kk[416] * _kk[416] + _kk[457] * _kk[457]
+            + _kk[659] * _kk[659] + _kk[396] * _kk[396] - _kk[2017] * _kk[2016]
+            - _kk[2028] * _kk[2033] - _kk[2026] * _kk[2027] + _kk[1932])
+            + (-(_kk[2022] * _kk[2021])));
+    _kk[2035] = _kk[2032] * _kk[2034];
+    _kk[2036] = (-(_kk[1949] * _kk[1964]) + _kk[1903] - _kk[1988] * _kk[1996]
+        - _kk[1942] * _kk[1955] + _kk[759] * _kk[758] + _kk[652] * _kk[650]
+        - _kk[1941] * _kk[1953] - _kk[2014] * _kk[2015] + _kk[1910] + _kk[51] * _kk[73]
+        - _kk[2031] * _kk[2035] + _kk[1911] + _kk[362] * _kk[361] - _kk[1948] * _kk[1952]
+        - _kk[1986] * _kk[1989] - _kk[1937] * _kk[1951])
+        + (_kk[71] * _kk[69] + _kk[81] * _kk[80]);
+    _kk[2037] = 1.0
+        / ((_kk[1904] - _kk[1949] * _kk[1971] - _kk[2032] * _kk[2035]
+            - _kk[1943] * _kk[1942] - _kk[1986] * _kk[1985] + _kk[1905]
+            - _kk[2012] * _kk[1988] + _kk[759] * _kk[759] - _kk[1937] * _kk[1938]
+            + _kk[69] * _kk[69] + _kk[73] * _kk[73] - _kk[1941] * _kk[1940]
+            + _kk[361] * _kk[361] + _kk[652] * _kk[652] + _kk[81] * _kk[81]
+            - _kk[1948] * _kk[1939]) + (-(_kk[2014] * _kk[2013]) + _kk[1906]));
+    _kk[2038] = _kk[2036] * _kk[2037];
+    _kk[2039] = _kk[1855] * _kk[5];
+    _kk[2040] = _kk[1858] * _kk[6];
+    _kk[2041] = _kk[2039] + 0.16 * _kk[1869] + _kk[2040] + _kk[1056];
+    _kk[2042] = _kk[1683] + 0.0005446477058047093 * _kk[1893] + _kk[1684] + _kk[1685]
+        + 0.0038482516772413 * _kk[2041] + _kk[1686] + 0.0002972952667644 * _kk[1894];
+    _kk[2043] = -(_kk[1897] * _kk[11]);
+    _kk[2044] = _kk[12] * _kk[1895];
+    _kk[2045] = _kk[2039] + _kk[2040] + _kk[1056];
+    _kk[2046] = 0.0038482516772413 * _kk[1893];
+    _kk[2047] = 0.03763607 * _kk[2041];
+    _kk[2048] = _kk[1677] + 5.03848448754259e-6 * _kk[1870]
+        - 0.0002972952667644 * _kk[1886] + _kk[1678] + _kk[1680]
+        + 3.3497340042275575e-5 * _kk[1891] + _kk[1681];
+    _kk[2049] = -(3.9595442777388946e-8 * _kk[1884]) + _kk[12] * _kk[2042] + _kk[1694]
+        + _kk[1695] + 0.03745 * (_kk[2043] + _kk[2044]) + _kk[1696] + _kk[1697]
+        + 0.01169101578415 * _kk[2045]
+        + 0.16 * (_kk[1628] + _kk[2046] + _kk[1635] + _kk[2047]) + _kk[11] * _kk[2048]
+        + 0.0028754860404785 * _kk[1888] + 1.609852873477455e-7 * _kk[1868]
+        + 0.0013868999621022783 * _kk[1869];
+    _kk[2050] = _kk[1675] + _kk[1676] + 0.0002730308797879413 * _kk[1884]
+        - 0.03745 * _kk[1899] + 1.609852873477455e-7 * _kk[1869]
+        - 0.0028754860404785 * _kk[1866] + 2.0453744565e-6 * _kk[2045] + _kk[1688]
+        + _kk[1689] + 8.590521094399053e-5 * _kk[1868] - _kk[2042] * _kk[11]
+        + _kk[12] * _kk[2048];
+    _kk[2051] = _kk[1840] + _kk[1863] + _kk[1792] + _kk[941];
+    _kk[2052] = -(0.0014853845 * _kk[2051]);
+    _kk[2053] = _kk[2043] + _kk[2044] + _kk[1590] + 0.0028754860404785 * _kk[1869]
+        - 2.0453744565e-6 * _kk[1884] + 0.14853845 * _kk[1888] + _kk[1592];
+    _kk[2054] = _kk[0] * _kk[2053];
+    _kk[2055] = 0.14853845 * _kk[1866] + _kk[1896] - 0.0028754860404785 * _kk[1868]
+        + _kk[1600] + _kk[1898] - 0.01169101578415 * _kk[1884] + _kk[1601];
+    _kk[2056] = _kk[2055] * _kk[1];
+    _kk[2057] = _kk[1672] + _kk[1673] + 0.001346088624323094 * _kk[1862]
+        - _kk[0] * _kk[2049] + _kk[1] * _kk[2050] + _kk[2052] + _kk[1692]
+        - 0.014 * (_kk[2054] + _kk[2056]) - 0.01169101578415 * _kk[2045] + _kk[1693];
+    _kk[2058] = _kk[1] * _kk[2053];
+    _kk[2059] = _kk[1876] + _kk[1066] + _kk[1878];
+    _kk[2060] = _kk[1856] + _kk[1094] + _kk[1859];
+    _kk[2061] = -(_kk[0] * _kk[2055]);
+    _kk[2062] = _kk[2058] + 0.01169101578415 * _kk[2059] + 0.14853845 * _kk[2060]
+        + _kk[2061] + 0.0014853845 * _kk[1851] + _kk[1642] + _kk[1643];
+    _kk[2063] = _kk[6] * _kk[2062];
+    _kk[2064] = 0.14853845 * _kk[2045];
+    _kk[2065] = _kk[1625] + _kk[1627] + _kk[1628] + _kk[1629] + _kk[2064] + _kk[2064]
+        + _kk[2046] + 2.0453744565e-6 * _kk[1868] + _kk[1634]
+        + 0.01169101578415 * _kk[1869] + _kk[1635] + _kk[2047]
+        - 0.01169101578415 * _kk[1862];
+    _kk[2066] = _kk[5] * _kk[2065];
+    _kk[2067] = _kk[2063] + _kk[2066];
+    _kk[2068] = _kk[136] * _kk[1849];
+    _kk[2069] = _kk[1848] * _kk[137];
+    _kk[2070] = _kk[2068] + _kk[929] + _kk[2069];
+    _kk[2071] = _kk[1843] + _kk[1809] + _kk[1795] - _kk[818] * _kk[1850]
+        - _kk[1848] * _kk[666] - _kk[850] * _kk[1845] - _kk[219] * _kk[1846]
+        - _kk[246] * _kk[1849] - _kk[1844] * _kk[770];
+    _kk[2072] = _kk[1857] + _kk[1841] + _kk[1793] - 0.1946 * _kk[1849];
+    _kk[2073] = -(_kk[2072] * _kk[136]);
+    _kk[2074] = -(0.1946 * _kk[1848]);
+    _kk[2075] = _kk[1794] + _kk[1852] - (_kk[1854] + _kk[2074]) + _kk[1842];
+    _kk[2076] = _kk[2075] * _kk[137];
+    _kk[2077] = _kk[945] + _kk[2073] + _kk[2076] + 0.014 * _kk[2071];
+    _kk[2078] = _kk[122] * _kk[2077];
+    _kk[2079] = -(_kk[1848] * _kk[136]) + _kk[137] * _kk[1849] - _kk[914];
+    _kk[2080] = -(0.014 * _kk[2079]) + _kk[1840] + _kk[1863] + _kk[1792] + _kk[941];
+    _kk[2081] = _kk[2080] * _kk[121];
+    _kk[2082] = _kk[952] + _kk[2078] + _kk[2081];
+    _kk[2083] = -(2.0453744565e-6 * _kk[2082]);
+    _kk[2084] = _kk[916] + _kk[122] * _kk[2071] - _kk[2079] * _kk[121];
+    _kk[2085] = _kk[952] + _kk[2078] + _kk[2081] + 0.03745 * _kk[2084];
+    _kk[2086] = _kk[122] * _kk[2080];
+    _kk[2087] = -(_kk[851] * _kk[1845]);
+    _kk[2088] = -(_kk[1848] * _kk[688]);
+    _kk[2089] = -(_kk[773] * _kk[1844]);
+    _kk[2090] = -(_kk[820] * _kk[1850]);
+    _kk[2091] = -(_kk[496] * _kk[1849]);
+    _kk[2092] = -(_kk[204] * _kk[1846]);
+    _kk[2093] = _kk[2068] + _kk[929] + _kk[1805] + _kk[2087] + _kk[2088] + _kk[2069]
+        + _kk[2089] + _kk[2090] + _kk[2091] + _kk[2092];
+    _kk[2094] = _kk[122] * _kk[2079] + _kk[919] + _kk[2071] * _kk[121];
+    _kk[2095] = -(_kk[2077] * _kk[121]);
+    _kk[2096] = _kk[2086] - (0.16 * _kk[2093] + 0.03745 * _kk[2094]) + _kk[2095]
+        + _kk[949];
+    _kk[2097] = -(_kk[2085] * _kk[123]) + _kk[2096] * _kk[124] + _kk[940];
+    _kk[2098] = -(0.0038482516772413 * _kk[2097]);
+    _kk[2099] = (-(_kk[693] * _kk[1848]) - _kk[1844] * _kk[772] - _kk[849] * _kk[1845]
+        + _kk[1807] + _kk[2068] + _kk[929] - _kk[1849] * _kk[250] + _kk[1805] + _kk[2087]
+        + _kk[2088] + _kk[2069] + _kk[2089] - _kk[1846] * _kk[200] + _kk[2090]
+        + _kk[2091] - _kk[819] * _kk[1850]) + (_kk[2092]);
+    _kk[2100] = _kk[2084] * _kk[123] + _kk[2094] * _kk[124] + _kk[922];
+    _kk[2101] = -(0.0038482516772413 * _kk[2099]) + 0.03763607 * _kk[2097]
+        - 0.0002972952667644 * _kk[2100] + _kk[928] + _kk[939];
+    _kk[2102] = _kk[2101] * _kk[124];
+    _kk[2103] = _kk[963] + _kk[2096] * _kk[123] + _kk[2085] * _kk[124];
+    _kk[2104] = _kk[2084] * _kk[124] - _kk[2094] * _kk[123] + _kk[966];
+    _kk[2105] = 0.03763607 * _kk[2103] + _kk[965] + _kk[969]
+        + 0.0002972952667644 * _kk[2104];
+    _kk[2106] = _kk[2105] * _kk[123];
+    _kk[2107] = _kk[2102] + _kk[2106];
+    _kk[2108] = -(0.16 * _kk[2107]);
+    _kk[2109] = _kk[945] + _kk[2073] + _kk[2076];
+    _kk[2110] = -(3.9595442777388946e-8 * _kk[2084]);
+    _kk[2111] = 0.0005426192213171667 * _kk[2099];
+    _kk[2112] = 0.0013320948074879001 * _kk[2093];
+    _kk[2113] = _kk[2086] + _kk[2095] + _kk[949];
+    _kk[2114] = -(0.01169101578415 * _kk[2113]);
+    _kk[2115] = 3.3497340042275575e-5 * _kk[2100];
+    _kk[2116] = 0.0002730308797879413 * _kk[2094];
+    _kk[2117] = (0.001332094779323094 * _kk[2070] + _kk[912]
+        - 7.02001578415e-5 * _kk[2071] + _kk[2083] + _kk[1544] + _kk[978] + _kk[1545]
+        + _kk[982] + _kk[2098] + _kk[1548] + _kk[2108] + _kk[1550]
+        - 0.01169101578415 * _kk[2109] + _kk[985] + _kk[987] + _kk[989])
+        + (_kk[991] + _kk[2110] + _kk[2111] + _kk[2112] + _kk[2114] + _kk[2115]
+            + _kk[2116] + _kk[995]);
+    _kk[2118] = _kk[2072] * _kk[137];
+    _kk[2119] = _kk[2075] * _kk[136];
+    _kk[2120] = _kk[1005] + _kk[2118] + _kk[2119];
+    _kk[2121] = 0.01169101578415 * _kk[2120];
+    _kk[2122] = 0.0038482516772413 * _kk[2104];
+    _kk[2123] = 0.16 * _kk[2084] + _kk[1005] + _kk[2118] + _kk[2119];
+    _kk[2124] = 0.03763607 * _kk[2123];
+    _kk[2125] = -(0.0002972952667644 * _kk[2097]) + _kk[1558]
+        + 3.3497340042275575e-5 * _kk[2099] + _kk[1559] + 5.03848448754259e-6 * _kk[2100]
+        + _kk[1560] + _kk[1562];
+    _kk[2126] = _kk[2105] * _kk[124];
+    _kk[2127] = -(_kk[2101] * _kk[123]);
+    _kk[2128] = _kk[1565] + _kk[1566] + 0.0038482516772413 * _kk[2123] + _kk[1567]
+        + 0.0002972952667644 * _kk[2103] + 0.0005446477058047093 * _kk[2104] + _kk[1568];
+    _kk[2129] = _kk[2121] + 0.16 * (_kk[1521] + _kk[2122] + _kk[1522] + _kk[2124])
+        + _kk[1573] + _kk[2125] * _kk[123] - 3.9595442777388946e-8 * _kk[2093]
+        + 0.03745 * (_kk[2126] + _kk[2127]) + _kk[1574] + _kk[124] * _kk[2128]
+        + 1.609852873477455e-7 * _kk[2094] + 0.0013868999621022783 * _kk[2084]
+        + _kk[1576] + 0.0028754860404785 * _kk[2082] + _kk[1577];
+    _kk[2130] = _kk[2102] - 0.0028754860404785 * _kk[2094] - 0.01169101578415 * _kk[2093]
+        + _kk[1496] + 0.14853845 * _kk[2113] + _kk[1497] + _kk[2106];
+    _kk[2131] = _kk[122] * _kk[2130];
+    _kk[2132] = 0.0028754860404785 * _kk[2084] + _kk[1501] + _kk[2126]
+        - 2.0453744565e-6 * _kk[2093] + 0.14853845 * _kk[2082] + _kk[2127] + _kk[1504];
+    _kk[2133] = _kk[2132] * _kk[121];
+    _kk[2134] = _kk[1556] + 1.609852873477455e-7 * _kk[2084] + _kk[1557]
+        - 0.03745 * _kk[2107] + 2.0453744565e-6 * _kk[2120] + _kk[1564]
+        - _kk[123] * _kk[2128] + _kk[1570] - 0.0028754860404785 * _kk[2113]
+        + _kk[2125] * _kk[124] + 0.0002730308797879413 * _kk[2093]
+        + 8.590521094399053e-5 * _kk[2094];
+    _kk[2135] = _kk[2121] - _kk[2129] * _kk[121] + 0.001346088624323094 * _kk[2079]
+        + _kk[2052] - 0.014 * (_kk[2131] + _kk[2133]) + _kk[1572] + _kk[1579] + _kk[1583]
+        + _kk[1584] + _kk[122] * _kk[2134];
+    _kk[2136] = _kk[1843] + _kk[1824] + _kk[1795] - _kk[439] * _kk[1846]
+        - _kk[1850] * _kk[828] - _kk[533] * _kk[1849] - _kk[855] * _kk[1845]
+        - _kk[1848] * _kk[662] - _kk[1844] * _kk[750];
+    _kk[2137] = -(_kk[1848] * _kk[364]) + _kk[365] * _kk[1849] - _kk[1359];
+    _kk[2138] = _kk[370] * _kk[2136] + _kk[2137] * _kk[371] + _kk[1368];
+    _kk[2139] = -(_kk[370] * _kk[2137]) + _kk[371] * _kk[2136] + _kk[1361];
+    _kk[2140] = _kk[2138] * _kk[374] + _kk[373] * _kk[2139] + _kk[1388];
+    _kk[2141] = -(3.3497340042275575e-5 * _kk[2140]);
+    _kk[2142] = -(3.9595442777388946e-8 * _kk[2139]);
+    _kk[2143] = -(0.0002730308797879413 * _kk[2138]);
+    _kk[2144] = -(_kk[429] * _kk[1846]);
+    _kk[2145] = -(_kk[827] * _kk[1850]);
+    _kk[2146] = -(_kk[1848] * _kk[690]);
+    _kk[2147] = -(_kk[514] * _kk[1849]);
+    _kk[2148] = -(_kk[1845] * _kk[854]);
+    _kk[2149] = -(_kk[753] * _kk[1844]);
+    _kk[2150] = _kk[1849] * _kk[364];
+    _kk[2151] = _kk[1848] * _kk[365];
+    _kk[2152] = (_kk[1370] - _kk[1844] * _kk[751] + _kk[1822] + _kk[2144] + _kk[2145]
+        - _kk[1848] * _kk[694] + _kk[2146] + _kk[1820] + _kk[2147] - _kk[829] * _kk[1850]
+        - _kk[435] * _kk[1846] - _kk[1845] * _kk[856] + _kk[2148] + _kk[2149] + _kk[2150]
+        - _kk[459] * _kk[1849]) + (_kk[2151]);
+    _kk[2153] = 0.0005426192213171667 * _kk[2152];
+    _kk[2154] = -(_kk[1858] * _kk[364]);
+    _kk[2155] = 0.0875 * _kk[1844];
+    _kk[2156] = -(_kk[1853] + _kk[2155]) + _kk[1794] + _kk[1852] + _kk[1842];
+    _kk[2157] = _kk[2156] * _kk[365];
+    _kk[2158] = _kk[2154] + _kk[1412] - 0.014 * _kk[2136] + _kk[2157];
+    _kk[2159] = _kk[2158] * _kk[371];
+    _kk[2160] = 0.0875 * _kk[1849];
+    _kk[2161] = _kk[1840] + _kk[1792] + 0.014 * _kk[2137] + _kk[2160] + _kk[941];
+    _kk[2162] = _kk[370] * _kk[2161];
+    _kk[2163] = _kk[1355] + _kk[2159] - 0.03745 * _kk[2139] + _kk[2162];
+    _kk[2164] = _kk[1370] + _kk[2144] + _kk[2145] + _kk[2146] + _kk[1820] + _kk[2147]
+        + _kk[2148] + _kk[2149] + _kk[2150] + _kk[2151];
+    _kk[2165] = -(_kk[2158] * _kk[370]);
+    _kk[2166] = _kk[371] * _kk[2161];
+    _kk[2167] = -(0.16 * _kk[2164] - 0.03745 * _kk[2138]) + _kk[2165] + _kk[1366]
+        + _kk[2166];
+    _kk[2168] = _kk[1387] - _kk[373] * _kk[2163] + _kk[2167] * _kk[374];
+    _kk[2169] = -(0.0038482516772413 * _kk[2168]);
+    _kk[2170] = 0.0013320948074879001 * _kk[2164];
+    _kk[2171] = _kk[1370] + _kk[2150] + _kk[2151];
+    _kk[2172] = _kk[1355] + _kk[2159] + _kk[2162];
+    _kk[2173] = 2.0453744565e-6 * _kk[2172];
+    _kk[2174] = _kk[2165] + _kk[1366] + _kk[2166];
+    _kk[2175] = -(0.01169101578415 * _kk[2174]);
+    _kk[2176] = 0.0002972952667644 * _kk[2140] + 0.03763607 * _kk[2168]
+        - 0.0038482516772413 * _kk[2152] + _kk[1431] + _kk[1432];
+    _kk[2177] = _kk[2176] * _kk[374];
+    _kk[2178] = _kk[2167] * _kk[373] + _kk[1353] + _kk[2163] * _kk[374];
+    _kk[2179] = _kk[1376] + _kk[2139] * _kk[374] - _kk[2138] * _kk[373];
+    _kk[2180] = 0.03763607 * _kk[2178] + _kk[1436] + _kk[1437]
+        - 0.0002972952667644 * _kk[2179];
+    _kk[2181] = _kk[2180] * _kk[373];
+    _kk[2182] = _kk[2177] + _kk[2181];
+    _kk[2183] = -(0.16 * _kk[2182]);
+    _kk[2184] = _kk[2154] + _kk[1412] + _kk[2157];
+    _kk[2185] = (_kk[1650] + _kk[1651] + _kk[1653] + _kk[2141] + _kk[2142] + _kk[2143]
+        + _kk[2153] + _kk[1655] + _kk[2169] + _kk[1657] + _kk[2170]
+        - 0.0001636201578415 * _kk[2136] + 0.001332094779323094 * _kk[2171] + _kk[1659]
+        + _kk[1660] + _kk[1661])
+        + (_kk[2173] + _kk[1662] + _kk[1664] + _kk[2175] + _kk[1667] + _kk[2183]
+            + 0.01169101578415 * _kk[2184] + _kk[1669]);
+    _kk[2186] = -(_kk[1848] * _kk[260]) - _kk[1150] + _kk[1849] * _kk[261];
+    _kk[2187] = _kk[1843] + _kk[1795] - _kk[846] * _kk[1845] - _kk[1848] * _kk[691]
+        - _kk[1850] * _kk[823] - _kk[334] * _kk[1846] - _kk[497] * _kk[1849] + _kk[1798]
+        - _kk[779] * _kk[1844];
+    _kk[2188] = _kk[2186] * _kk[252] + _kk[251] * _kk[2187] + _kk[1173];
+    _kk[2189] = _kk[252] * _kk[2187] + _kk[1166] - _kk[2186] * _kk[251];
+    _kk[2190] = _kk[1218] + _kk[254] * _kk[2188] + _kk[253] * _kk[2189];
+    _kk[2191] = -(_kk[356] * _kk[1849]);
+    _kk[2192] = -(_kk[847] * _kk[1845]);
+    _kk[2193] = -(_kk[1844] * _kk[778]);
+    _kk[2194] = -(_kk[824] * _kk[1850]);
+    _kk[2195] = _kk[1849] * _kk[260];
+    _kk[2196] = _kk[1848] * _kk[261];
+    _kk[2197] = -(_kk[1848] * _kk[657]);
+    _kk[2198] = -(_kk[328] * _kk[1846]);
+    _kk[2199] = (_kk[2191] + _kk[2192] - _kk[1849] * _kk[469] - _kk[1848] * _kk[658]
+        + _kk[1171] - _kk[780] * _kk[1844] - _kk[825] * _kk[1850] + _kk[2193]
+        - _kk[845] * _kk[1845] + _kk[2194] + _kk[2195] + _kk[1800] - _kk[1846] * _kk[324]
+        + _kk[2196] + _kk[1802] + _kk[2197]) + (_kk[2198]);
+    _kk[2200] = _kk[1840] + _kk[1792] + 0.014 * _kk[2186] + _kk[2160] + _kk[941];
+    _kk[2201] = _kk[251] * _kk[2200];
+    _kk[2202] = _kk[1794] + _kk[1852] - (_kk[2155] + _kk[2074]) + _kk[1842];
+    _kk[2203] = _kk[2202] * _kk[261];
+    _kk[2204] = -(_kk[2072] * _kk[260]);
+    _kk[2205] = _kk[2203] - 0.014 * _kk[2187] + _kk[2204] + _kk[1144];
+    _kk[2206] = _kk[252] * _kk[2205];
+    _kk[2207] = _kk[2201] + _kk[2206] + _kk[1163] - 0.03745 * _kk[2189];
+    _kk[2208] = -(_kk[2205] * _kk[251]);
+    _kk[2209] = _kk[2191] + _kk[2192] + _kk[1171] + _kk[2193] + _kk[2194] + _kk[2195]
+        + _kk[2196] + _kk[1802] + _kk[2197] + _kk[2198];
+    _kk[2210] = _kk[252] * _kk[2200];
+    _kk[2211] = _kk[2208] - (-(0.03745 * _kk[2188]) + 0.16 * _kk[2209]) + _kk[1181]
+        + _kk[2210];
+    _kk[2212] = _kk[1223] - _kk[253] * _kk[2207] + _kk[254] * _kk[2211];
+    _kk[2213] = _kk[1236] + 0.0002972952667644 * _kk[2190] + _kk[1237]
+        - 0.0038482516772413 * _kk[2199] + 0.03763607 * _kk[2212];
+    _kk[2214] = _kk[254] * _kk[2213];
+    _kk[2215] = _kk[2208] + _kk[1181] + _kk[2210];
+    _kk[2216] = _kk[1204] - _kk[253] * _kk[2188] + _kk[254] * _kk[2189];
+    _kk[2217] = _kk[253] * _kk[2211] + _kk[1190] + _kk[254] * _kk[2207];
+    _kk[2218] = -(0.0002972952667644 * _kk[2216]) + _kk[1232] + _kk[1233]
+        + 0.03763607 * _kk[2217];
+    _kk[2219] = _kk[253] * _kk[2218];
+    _kk[2220] = _kk[1263] + _kk[2214] + 0.14853845 * _kk[2215] + _kk[1265]
+        + 0.0028754860404785 * _kk[2188] - 0.01169101578415 * _kk[2209] + _kk[2219];
+    _kk[2221] = -(_kk[251] * _kk[2220]);
+    _kk[2222] = _kk[2203] + _kk[2204] + _kk[1144];
+    _kk[2223] = _kk[1171] + _kk[2195] + _kk[2196];
+    _kk[2224] = _kk[2201] + _kk[2206] + _kk[1163];
+    _kk[2225] = -(_kk[253] * _kk[2213]);
+    _kk[2226] = _kk[254] * _kk[2218];
+    _kk[2227] = _kk[1256] + 0.14853845 * _kk[2224] + _kk[2225]
+        - 0.0028754860404785 * _kk[2189] + _kk[1258] + 2.0453744565e-6 * _kk[2209]
+        + _kk[2226];
+    _kk[2228] = _kk[252] * _kk[2227];
+    _kk[2229] = _kk[2221] + 0.14853845 * _kk[2222] - 0.01169101578415 * _kk[2223]
+        + _kk[1700] - 0.0014853845 * _kk[2187] + _kk[2228] + _kk[1701];
+    _kk[2230] = _kk[2229] * _kk[261];
+    _kk[2231] = _kk[2202] * _kk[260];
+    _kk[2232] = _kk[2072] * _kk[261];
+    _kk[2233] = _kk[1207] + _kk[2231] + _kk[2232];
+    _kk[2234] = 0.14853845 * _kk[2233];
+    _kk[2235] = 0.0038482516772413 * _kk[2216];
+    _kk[2236] = _kk[1207] + _kk[2231] + 0.16 * _kk[2189] + _kk[2232];
+    _kk[2237] = 0.03763607 * _kk[2236];
+    _kk[2238] = _kk[1704] + _kk[2234] + _kk[2234] + _kk[2235] + _kk[1281]
+        - 2.0453744565e-6 * _kk[2188] + _kk[1705] + 0.01169101578415 * _kk[2186]
+        + _kk[1284] + 0.01169101578415 * _kk[2189] + _kk[1706] + _kk[1707] + _kk[2237];
+    _kk[2239] = _kk[2238] * _kk[260];
+    _kk[2240] = _kk[2230] + _kk[2239];
+    _kk[2241] = -(_kk[2130] * _kk[121]);
+    _kk[2242] = _kk[2132] * _kk[122];
+    _kk[2243] = 0.0014853845 * _kk[2071] + _kk[1510] + _kk[2241]
+        - 0.01169101578415 * _kk[2070] + _kk[2242] + _kk[1512] + 0.14853845 * _kk[2109];
+    _kk[2244] = _kk[137] * _kk[2243];
+    _kk[2245] = 0.14853845 * _kk[2120];
+    _kk[2246] = _kk[1521] + _kk[2122] + _kk[1522] + _kk[1523]
+        + 2.0453744565e-6 * _kk[2094] + 0.01169101578415 * _kk[2079] + _kk[2245]
+        + _kk[2245] + _kk[1525] + _kk[1526] + _kk[2124] + _kk[1527]
+        + 0.01169101578415 * _kk[2084];
+    _kk[2247] = _kk[2246] * _kk[136];
+    _kk[2248] = _kk[2244] + _kk[2247];
+    _kk[2249] = (_kk[1867] + _kk[1086] + _kk[1871] + _kk[1872] + _kk[1887] + _kk[1089]
+        + _kk[1091] + _kk[1613] + _kk[1615] + _kk[1100] + _kk[1889] + _kk[1103]
+        + _kk[1105] + _kk[1617] + _kk[1890] + _kk[1892])
+        + (0.0001636201578415 * _kk[1851] + _kk[1900] + 0.01169101578415 * _kk[2060]
+            + 0.001332094779323094 * _kk[2059] + _kk[1130] + _kk[1901] + _kk[1132]
+            + _kk[1619]);
+    _kk[2250] = -(_kk[373] * _kk[2176]);
+    _kk[2251] = _kk[2180] * _kk[374];
+    _kk[2252] = 2.0453744565e-6 * _kk[2164] + 0.14853845 * _kk[2172] + _kk[2250]
+        + _kk[2251] + _kk[1452] - 0.0028754860404785 * _kk[2139] + _kk[1453];
+    _kk[2253] = _kk[371] * _kk[2252];
+    _kk[2254] = -(0.01169101578415 * _kk[2164]) + 0.0028754860404785 * _kk[2138]
+        + _kk[1457] + _kk[2177] + _kk[2181] + 0.14853845 * _kk[2174] + _kk[1458];
+    _kk[2255] = -(_kk[370] * _kk[2254]);
+    _kk[2256] = _kk[2253] + _kk[1540] + _kk[2255] + _kk[1541] + 0.14853845 * _kk[2184]
+        + 0.01169101578415 * _kk[2171] - 0.0014853845 * _kk[2136];
+    _kk[2257] = _kk[365] * _kk[2256];
+    _kk[2258] = _kk[1858] * _kk[365];
+    _kk[2259] = _kk[2156] * _kk[364];
+    _kk[2260] = 0.16 * _kk[2139] + _kk[2258] + _kk[1383] + _kk[2259];
+    _kk[2261] = 0.03763607 * _kk[2260];
+    _kk[2262] = _kk[2258] + _kk[1383] + _kk[2259];
+    _kk[2263] = 0.14853845 * _kk[2262];
+    _kk[2264] = 0.0038482516772413 * _kk[2179];
+    _kk[2265] = 0.01169101578415 * _kk[2139] + _kk[1531] - 0.01169101578415 * _kk[2137]
+        + _kk[1533] + _kk[2261] + _kk[1474] + _kk[1534] + _kk[2263] + _kk[2263]
+        + _kk[1535] - 2.0453744565e-6 * _kk[2138] + _kk[2264] + _kk[1476];
+    _kk[2266] = _kk[2265] * _kk[364];
+    _kk[2267] = _kk[2257] + _kk[2266];
+    _kk[2268] = 0.0005426192213171667 * _kk[2199];
+    _kk[2269] = -(0.0038482516772413 * _kk[2212]);
+    _kk[2270] = -(0.01169101578415 * _kk[2215]);
+    _kk[2271] = _kk[2214] + _kk[2219];
+    _kk[2272] = -(0.16 * _kk[2271]);
+    _kk[2273] = -(0.0002730308797879413 * _kk[2188]);
+    _kk[2274] = 0.0013320948074879001 * _kk[2209];
+    _kk[2275] = 2.0453744565e-6 * _kk[2224];
+    _kk[2276] = -(3.9595442777388946e-8 * _kk[2189]);
+    _kk[2277] = -(3.3497340042275575e-5 * _kk[2190]);
+    _kk[2278] = (_kk[1306] + _kk[1308] + _kk[2268] + _kk[1488] + _kk[2269] + _kk[1309]
+        + _kk[1310] + _kk[2270] + _kk[2272] + _kk[2273] + _kk[1489] + _kk[1490]
+        + 0.001332094779323094 * _kk[2223] + _kk[1313] + _kk[1314] + _kk[2274])
+        + (_kk[1317] + _kk[2275] + _kk[2276] + _kk[1492] - 0.01169101578415 * _kk[2222]
+            + _kk[2277] + 7.02001578415e-5 * _kk[2187] + _kk[1320]);
+    _kk[2279] = _kk[1406] + _kk[1409] - 0.0002972952667644 * _kk[2178] + _kk[1422]
+        + 0.0038482516772413 * _kk[2260] + _kk[1424] + 0.0005446477058047093 * _kk[2179];
+    _kk[2280] = _kk[1441] + _kk[1442] + 0.0002972952667644 * _kk[2168] + _kk[1444]
+        - 3.3497340042275575e-5 * _kk[2152] + _kk[1445]
+        + 5.03848448754259e-6 * _kk[2140];
+    _kk[2281] = 0.01169101578415 * _kk[2262] + _kk[1471]
+        + 0.16 * (_kk[2261] + _kk[1474] + _kk[2264] + _kk[1476]) + _kk[1472]
+        + _kk[2279] * _kk[374] - 1.609852873477455e-7 * _kk[2138] + _kk[2280] * _kk[373]
+        - 0.03745 * (_kk[2250] + _kk[2251]) - 3.9595442777388946e-8 * _kk[2164]
+        + 0.0013868999621022783 * _kk[2139] + _kk[1477] + _kk[1479]
+        - 0.0028754860404785 * _kk[2172];
+    _kk[2282] = _kk[1840] + _kk[1792] + _kk[2160] + _kk[941];
+    _kk[2283] = 0.0014853845 * _kk[2282];
+    _kk[2284] = _kk[371] * _kk[2254];
+    _kk[2285] = _kk[370] * _kk[2252];
+    _kk[2286] = 0.0028754860404785 * _kk[2174] + _kk[2280] * _kk[374]
+        - 2.0453744565e-6 * _kk[2262] + 8.590521094399053e-5 * _kk[2138] + _kk[1399]
+        - 0.0002730308797879413 * _kk[2164] - _kk[373] * _kk[2279] + _kk[1401]
+        + _kk[1427] + _kk[1429] + 0.03745 * _kk[2182] - 1.609852873477455e-7 * _kk[2139];
+    _kk[2287] = -(_kk[370] * _kk[2281]) + _kk[1462] + _kk[1465]
+        - 0.01169101578415 * _kk[2262] + 0.001346088624323094 * _kk[2137] + _kk[1467]
+        + _kk[2283] + 0.014 * (_kk[2284] + _kk[2285]) + _kk[1470] + _kk[371] * _kk[2286];
+    _kk[2288] = 0.01169101578415 * _kk[2233];
+    _kk[2289] = _kk[1217] + 0.0002972952667644 * _kk[2212] + _kk[1220]
+        + 5.03848448754259e-6 * _kk[2190] + _kk[1222] + _kk[1226]
+        - 3.3497340042275575e-5 * _kk[2199];
+    _kk[2290] = 0.0005446477058047093 * _kk[2216] + _kk[1199]
+        - 0.0002972952667644 * _kk[2217] + _kk[1203] + 0.0038482516772413 * _kk[2236]
+        + _kk[1213] + _kk[1215];
+    _kk[2291] = 0.0013868999621022783 * _kk[2189] - 0.03745 * (_kk[2225] + _kk[2226])
+        + _kk[1276] + _kk[2288] - 1.609852873477455e-7 * _kk[2188]
+        + 0.16 * (_kk[2235] + _kk[1281] + _kk[1284] + _kk[2237])
+        - 3.9595442777388946e-8 * _kk[2209] + _kk[253] * _kk[2289] + _kk[1277]
+        + _kk[1278] + _kk[1280] - 0.0028754860404785 * _kk[2224] + _kk[254] * _kk[2290];
+    _kk[2292] = _kk[251] * _kk[2227];
+    _kk[2293] = _kk[252] * _kk[2220];
+    _kk[2294] = _kk[1229] + _kk[254] * _kk[2289] - _kk[253] * _kk[2290]
+        + 0.0028754860404785 * _kk[2215] + _kk[1231] + 0.03745 * _kk[2271]
+        - 0.0002730308797879413 * _kk[2209] + _kk[1243] + _kk[1246]
+        - 1.609852873477455e-7 * _kk[2189] - 2.0453744565e-6 * _kk[2233]
+        + 8.590521094399053e-5 * _kk[2188];
+    _kk[2295] = _kk[1606] + _kk[1607] + _kk[2288] + _kk[1608] - _kk[2291] * _kk[251]
+        + _kk[1609] + 0.014 * (_kk[2292] + _kk[2293]) + _kk[2283] + _kk[252] * _kk[2294]
+        + 0.001346088624323094 * _kk[2186];
+    _kk[2296] = -base_my
+        + ((_kk[1753] - _kk[2057] * _kk[5] - 0.1946 * _kk[2067] + _kk[2117] * _kk[137]
+            - _kk[2135] * _kk[136] + _kk[365] * _kk[2185] + 0.1946 * _kk[2240]
+            + 0.1946 * _kk[2248] + _kk[2249] * _kk[6] + _kk[1764] - 0.1946 * _kk[2267]
+            + _kk[2278] * _kk[261] + 0.01938108 * _kk[1848] - _kk[2287] * _kk[364]
+            - _kk[2295] * _kk[260] + _kk[1768]) + (_kk[1769]));
+    _kk[2297] = 0.14853845 * _kk[2282];
+    _kk[2298] = 0.0014853845 * _kk[2186];
+    _kk[2299] = -(_kk[136] * _kk[2243]);
+    _kk[2300] = _kk[2246] * _kk[137];
+    _kk[2301] = 0.14853845 * _kk[2051];
+    _kk[2302] = -(0.0014853845 * _kk[1862]);
+    _kk[2303] = _kk[2238] * _kk[261];
+    _kk[2304] = -(_kk[2229] * _kk[260]);
+    _kk[2305] = 0.0014853845 * _kk[2137];
+    _kk[2306] = -(0.0014853845 * _kk[2079]);
+    _kk[2307] = -(_kk[2256] * _kk[364]);
+    _kk[2308] = _kk[2265] * _kk[365];
+    _kk[2309] = -(_kk[5] * _kk[2062]);
+    _kk[2310] = _kk[2065] * _kk[6];
+    _kk[2311] = (_kk[2249] * _kk[5] + _kk[1553] + _kk[1587] + _kk[2135] * _kk[137]
+        + _kk[2287] * _kk[365] + _kk[1605]
+        + 0.0875
+            * (_kk[1621] + _kk[2297] + _kk[1623] + _kk[2298] + _kk[2292] + _kk[2293])
+        - 0.1946 * (_kk[2299] + _kk[2300])
+        - 0.0875
+            * (_kk[2301] + _kk[2054] + _kk[1597] + _kk[2056] + _kk[2302] + _kk[1599])
+        + _kk[2117] * _kk[136] - 0.1946 * (_kk[2303] + _kk[2304]) + _kk[2295] * _kk[261]
+        + 0.0875
+            * (_kk[1482] + _kk[2284] + _kk[2297] + _kk[2285] + _kk[1486] + _kk[2305])
+        + _kk[1624] + _kk[2278] * _kk[260] + 0.02476124 * _kk[1849])
+        + (-(0.0875
+            * (_kk[2131] + _kk[2301] + _kk[2306] + _kk[1647] + _kk[2133] + _kk[1648]))
+            + _kk[364] * _kk[2185] + 0.1946 * (_kk[2307] + _kk[2308])
+            + _kk[2057] * _kk[6] + 0.1946 * (_kk[2309] + _kk[2310])) - base_mz;
+    _kk[2312] = -(0.014 * (_kk[2221] + _kk[2228]));
+    _kk[2313] = -(0.0014853845 * _kk[2222]);
+    _kk[2314] = 4.5093845e-5 * _kk[2187];
+    _kk[2315] = _kk[2291] * _kk[252];
+    _kk[2316] = 7.02001578415e-5 * _kk[2223];
+    _kk[2317] = _kk[251] * _kk[2294];
+    _kk[2318] = _kk[2312] + _kk[2313] + _kk[2314] + _kk[2315] + _kk[2316] + _kk[1252]
+        + _kk[1254] + _kk[2317] + _kk[1270] + _kk[1274] - tau_HR_HAA;
+    _kk[2319] = (_kk[1482] + _kk[2284] + _kk[2131] + _kk[1621] + _kk[2301] + _kk[2301]
+        + _kk[2054] + _kk[2297] + _kk[2297] + _kk[1772] + _kk[2306] + _kk[1597]
+        + _kk[2056] + _kk[1773] + _kk[2285]
+        + 1.16115091 * (_kk[1840] + _kk[1792] + _kk[941]))
+        + (_kk[1647] + _kk[2133] + _kk[2302] + _kk[1486] + _kk[1599] + _kk[1623]
+            + _kk[2298] + _kk[1648] + _kk[2292] + _kk[2305] + _kk[2293]) - base_fx;
+    _kk[2320] = 2.0 * _kk[13] * _kk[2319];
+    _kk[2321] = (_kk[1306] + _kk[1308] + _kk[2268] + _kk[2269] + _kk[1309] + _kk[1310]
+        + _kk[2270] + _kk[2272] + _kk[2273] + _kk[1313] + _kk[1314] + _kk[2274]
+        + _kk[1317] + _kk[2275] + _kk[2276] + _kk[2277]) + (_kk[1320]) - tau_HR_HFE;
+    _kk[2322] = -base_fz
+        + (_kk[2230] + 1.16115091 * (_kk[1794] + _kk[1852] + _kk[1842]) + _kk[2257]
+            + _kk[2063] + _kk[1783] + _kk[1784] + _kk[2066] + _kk[2239] + _kk[2266]
+            + _kk[2244] + _kk[2247]);
+    _kk[2323] = _kk[2322] * _kk[20];
+    _kk[2324] = 4.5093845e-5 * _kk[2136];
+    _kk[2325] = 0.0001636201578415 * _kk[2059];
+    _kk[2326] = -(0.0001636201578415 * _kk[2171]);
+    _kk[2327] = _kk[122] * _kk[2129];
+    _kk[2328] = _kk[370] * _kk[2286];
+    _kk[2329] = 0.0014853845 * _kk[2060];
+    _kk[2330] = 0.014 * (_kk[2241] + _kk[2242]);
+    _kk[2331] = _kk[2134] * _kk[121];
+    _kk[2332] = 0.0014853845 * _kk[2109];
+    _kk[2333] = 4.5093845e-5 * _kk[1851];
+    _kk[2334] = 0.014 * (_kk[2058] + _kk[2061]);
+    _kk[2335] = -(0.014 * (_kk[2253] + _kk[2255]));
+    _kk[2336] = _kk[371] * _kk[2281];
+    _kk[2337] = _kk[2049] * _kk[1];
+    _kk[2338] = 4.5093845e-5 * _kk[2071];
+    _kk[2339] = -(0.0014853845 * _kk[2184]);
+    _kk[2340] = -(7.02001578415e-5 * _kk[2070]);
+    _kk[2341] = _kk[0] * _kk[2050];
+    _kk[2342] = (_kk[2324] + _kk[1738] + 0.0875 * _kk[2067] + _kk[2325] + _kk[2326]
+        + _kk[2327] + _kk[2312] + _kk[2313] + _kk[1712] + _kk[1713] + _kk[2328]
+        + _kk[1776] + _kk[1739] + _kk[1729] + _kk[2329] + _kk[2330])
+        + (_kk[2314] + 0.00578574 * _kk[1844] + _kk[2315] + _kk[1715] + _kk[2331]
+            + _kk[2332] + _kk[1740] + _kk[1730] + _kk[2333] + _kk[1778]
+            - 0.0875 * _kk[2267] - 0.0875 * _kk[2240] + _kk[1717] + _kk[2334] + _kk[1741]
+            + 0.0875 * _kk[2248])
+        + (_kk[2316] + _kk[1252] + _kk[1254] + _kk[1779] + _kk[2335] + _kk[2317]
+            + _kk[2336] + _kk[2337] + _kk[2338] + _kk[2339] + _kk[1780] + _kk[2340]
+            + _kk[1270] + _kk[1734] + _kk[1274] + _kk[1735]) + (_kk[2341]) - base_mx;
+    _kk[2343] = -tau_HR_KFE
+        + (_kk[1306] + _kk[2268] + _kk[2269] + _kk[1309] + _kk[1313] + _kk[2277]
+            + _kk[1320]);
+    _kk[2344] = -base_fy
+        + (_kk[2307] + _kk[2303] + _kk[1787]
+            + 1.16115091 * (_kk[1857] + _kk[1841] + _kk[1793]) + _kk[2299] + _kk[2300]
+            + _kk[2304] + _kk[2309] + _kk[2308] + _kk[2310] + _kk[1788]);
+    _kk[2345] = 2.0 * _kk[16] * _kk[2344];
+    _kk[2346] = _kk[304] * _kk[2318] + _kk[352] * _kk[2311] + _kk[2320]
+        + _kk[655] * _kk[2296] + _kk[309] * _kk[2321] + _kk[2323] + _kk[2342] * _kk[777]
+        + _kk[2343] * _kk[315] + _kk[2345];
+    _kk[2347] = _kk[52] * _kk[2344];
+    _kk[2348] = 2.0 * _kk[56] * _kk[2319];
+    _kk[2349] = 2.0 * _kk[53] * _kk[2322];
+    _kk[2350] = _kk[307] * _kk[2321] + _kk[2347] - _kk[1916] * _kk[2346] + _kk[2348]
+        + _kk[311] * _kk[2318] + _kk[2342] * _kk[775] + _kk[2311] * _kk[354] + _kk[2349]
+        + _kk[316] * _kk[2343] + _kk[656] * _kk[2296];
+    _kk[2351] = _kk[38] * _kk[2319];
+    _kk[2352] = 2.0 * _kk[4] * _kk[2344];
+    _kk[2353] = 2.0 * _kk[9] * _kk[2322];
+    _kk[2354] = -(_kk[2350] * _kk[1929]) + _kk[2311] * _kk[355] - _kk[1927] * _kk[2346]
+        + _kk[654] * _kk[2296] + _kk[2351] + _kk[2352] + _kk[2343] * _kk[290]
+        + _kk[318] * _kk[2321] + _kk[313] * _kk[2318] + _kk[776] * _kk[2342] + _kk[2353];
+    _kk[2355] = (_kk[1650] + _kk[1653] + _kk[2141] + _kk[2142] + _kk[2143] + _kk[2153]
+        + _kk[2169] + _kk[1657] + _kk[2170] + _kk[1659] + _kk[1660] + _kk[1661]
+        + _kk[2173] + _kk[1664] + _kk[2175] + _kk[1667]) + (_kk[2183]) - tau_FR_HFE;
+    _kk[2356] = _kk[2327] + _kk[1712] + _kk[1713] + _kk[2330] + _kk[1715] + _kk[2331]
+        + _kk[2332] + _kk[1717] + _kk[2338] + _kk[2340] - tau_HL_HAA;
+    _kk[2357] = -tau_HL_HFE
+        + ((_kk[912] + _kk[2083] + _kk[978] + _kk[982] + _kk[2098] + _kk[2108] + _kk[985]
+            + _kk[987] + _kk[989] + _kk[991] + _kk[2110] + _kk[2111] + _kk[2112]
+            + _kk[2114] + _kk[2115] + _kk[2116]) + (_kk[995]));
+    _kk[2358] = _kk[978] + _kk[982] + _kk[2098] + _kk[985] + _kk[2111] + _kk[2115]
+        + _kk[995] - tau_HL_KFE;
+    _kk[2359] = _kk[664] * _kk[2296] - _kk[1909] * _kk[2346] - _kk[2350] * _kk[1919]
+        + _kk[162] * _kk[2356] + _kk[2320] + _kk[2323] + _kk[184] * _kk[2357]
+        + _kk[245] * _kk[2311] + _kk[2345] - _kk[1935] * _kk[2354] + _kk[190] * _kk[2358]
+        + _kk[2342] * _kk[769];
+    _kk[2360] = -(_kk[1959] * _kk[2346]) + _kk[2311] * _kk[244] + _kk[2342] * _kk[768]
+        + _kk[182] * _kk[2356] + _kk[2357] * _kk[180] + _kk[2347] + _kk[188] * _kk[2358]
+        + _kk[663] * _kk[2296] + _kk[2348] + _kk[2349] - _kk[1960] * _kk[2359]
+        - _kk[2350] * _kk[1961] - _kk[2354] * _kk[1962];
+    _kk[2361] = _kk[2356] * _kk[194] - _kk[2359] * _kk[1981] + _kk[2311] * _kk[241]
+        - _kk[2354] * _kk[1979] + _kk[2357] * _kk[192] - _kk[1975] * _kk[2346]
+        + _kk[2358] * _kk[195] + _kk[2351] - _kk[2360] * _kk[1983] + _kk[767] * _kk[2342]
+        + _kk[2352] - _kk[2350] * _kk[1977] + _kk[665] * _kk[2296] + _kk[2353];
+    _kk[2362] = _kk[1653] + _kk[2141] + _kk[2153] + _kk[2169] + _kk[1659] + _kk[1661]
+        + _kk[1664] - tau_FR_KFE;
+    _kk[2363] = -tau_FR_HAA
+        + (_kk[2324] + _kk[1738] + _kk[2326] + _kk[2328] + _kk[1739] + _kk[1740]
+            + _kk[1741] + _kk[2335] + _kk[2336] + _kk[2339]);
+    _kk[2364] = -(_kk[1992] * _kk[2361]) + _kk[2311] * _kk[455] + _kk[660] * _kk[2296]
+        - _kk[1970] * _kk[2359] - _kk[1993] * _kk[2360] + _kk[2320] + _kk[2323]
+        - _kk[2346] * _kk[1966] + _kk[2345] - _kk[2354] * _kk[1972]
+        + _kk[422] * _kk[2355] + _kk[747] * _kk[2342] + _kk[417] * _kk[2362]
+        - _kk[2350] * _kk[1994] + _kk[418] * _kk[2363];
+    _kk[2365] = _kk[661] * _kk[2296] - _kk[2350] * _kk[2000] + _kk[421] * _kk[2355]
+        - _kk[1998] * _kk[2346] - _kk[2007] * _kk[2361] + _kk[2347]
+        - _kk[2010] * _kk[2364] - _kk[2003] * _kk[2359] + _kk[2342] * _kk[748]
+        + _kk[2348] + _kk[2311] * _kk[458] + _kk[2362] * _kk[409] + _kk[2349]
+        - _kk[2360] * _kk[2008] + _kk[2363] * _kk[413] - _kk[2004] * _kk[2354];
+    _kk[2366] = (-(_kk[2364] * _kk[2033]) - _kk[2017] * _kk[2346] - _kk[2361] * _kk[2027]
+        + _kk[416] * _kk[2355] + _kk[2342] * _kk[749] + _kk[659] * _kk[2296]
+        - _kk[2025] * _kk[2360] + _kk[2351] - _kk[2023] * _kk[2354] + _kk[2352]
+        - _kk[2030] * _kk[2365] - _kk[2359] * _kk[2022] + _kk[411] * _kk[2362]
+        - _kk[2350] * _kk[2019] + _kk[2311] * _kk[457] + _kk[2363] * _kk[396])
+        + (_kk[2353]);
+    _kk[2367] = _kk[2325] + _kk[1729] + _kk[2329] + _kk[1730] + _kk[2333] + _kk[2334]
+        + _kk[2337] + _kk[1734] + _kk[1735] + _kk[2341] - tau_FL_HAA;
+    _kk[2368] = -tau_FL_KFE
+        + (_kk[1871] + _kk[1887] + _kk[1091] + _kk[1100] + _kk[1105] + _kk[1892]
+            + _kk[1132]);
+    _kk[2369] = (_kk[652] * _kk[2296] + _kk[2311] * _kk[361] - _kk[2346] * _kk[1938]
+        - _kk[1941] * _kk[2354] - _kk[2014] * _kk[2365] - _kk[1943] * _kk[2359]
+        + _kk[2320] - _kk[2366] * _kk[2035] + _kk[1902] * _kk[73] + _kk[2323]
+        - _kk[1986] * _kk[2361] + _kk[2345] - _kk[2350] * _kk[1948]
+        - _kk[2012] * _kk[2364] + _kk[81] * _kk[2367] - _kk[1971] * _kk[2360])
+        + (_kk[2368] * _kk[69] + _kk[759] * _kk[2342]);
+    _kk[2370] = _kk[2031] * _kk[2034];
+    _kk[2371] = _kk[2011] * _kk[2015];
+    _kk[2372] = (-(_kk[2038] * _kk[2369]) - _kk[1990] * _kk[2361] + _kk[650] * _kk[2296]
+        - _kk[2366] * _kk[2370] + _kk[80] * _kk[2367] - _kk[2371] * _kk[2365] + _kk[2347]
+        + _kk[2348] + _kk[2311] * _kk[362] - _kk[2359] * _kk[1955] + _kk[2349]
+        - _kk[2364] * _kk[1996] + _kk[51] * _kk[1902] - _kk[1956] * _kk[2354]
+        + _kk[71] * _kk[2368] - _kk[1964] * _kk[2360])
+        + (_kk[2342] * _kk[758] - _kk[2346] * _kk[1951] - _kk[2350] * _kk[1957]);
+    _kk[2373] = 1.0
+        / ((-(_kk[1990] * _kk[1989]) - _kk[2370] * _kk[2031] + _kk[758] * _kk[758]
+            + _kk[1914] - _kk[1956] * _kk[1953] - _kk[1964] * _kk[1958] + _kk[1915]
+            - _kk[1954] * _kk[1955] + _kk[51] * _kk[51] - _kk[1950] * _kk[1951]
+            + _kk[1917] - _kk[2036] * _kk[2038] - _kk[2371] * _kk[2015]
+            + _kk[650] * _kk[650] + _kk[362] * _kk[362] + _kk[80] * _kk[80])
+            + (-(_kk[1991] * _kk[1996]) - _kk[1952] * _kk[1957] + _kk[71] * _kk[71]));
+    _kk[2374] = _kk[1923] + _kk[1924] + _kk[651] * _kk[655] + _kk[352] * _kk[359]
+        + _kk[1925] + _kk[760] * _kk[777];
+    _kk[2375] = _kk[1907] * _kk[2374];
+    _kk[2376] = _kk[1920] + _kk[1921] + _kk[651] * _kk[656] + _kk[1922]
+        - _kk[2375] * _kk[1912] + _kk[354] * _kk[359] + _kk[760] * _kk[775];
+    _kk[2377] = _kk[2376] * _kk[1918];
+    _kk[2378] = -(_kk[2375] * _kk[1926]) + _kk[1930] + _kk[651] * _kk[654] + _kk[1931]
+        - _kk[2376] * _kk[1929] + _kk[355] * _kk[359] + _kk[1932] + _kk[760] * _kk[776];
+    _kk[2379] = _kk[1933] * _kk[2378];
+    _kk[2380] = -(_kk[1934] * _kk[2379]) + _kk[1923] + _kk[1924] + _kk[760] * _kk[769]
+        + _kk[651] * _kk[664] + _kk[1925] - _kk[1908] * _kk[2375] - _kk[2376] * _kk[1919]
+        + _kk[245] * _kk[359];
+    _kk[2381] = _kk[1936] * _kk[2380];
+    _kk[2382] = -(_kk[1946] * _kk[2379]) + _kk[1920] + _kk[1921] - _kk[2381] * _kk[1947]
+        + _kk[1922] + _kk[651] * _kk[663] - _kk[2377] * _kk[1945] - _kk[1944] * _kk[2375]
+        + _kk[760] * _kk[768] + _kk[244] * _kk[359];
+    _kk[2383] = -(_kk[2382] * _kk[1983]) - _kk[2375] * _kk[1974] + _kk[1930] + _kk[1931]
+        + _kk[651] * _kk[665] + _kk[241] * _kk[359] + _kk[1932] - _kk[2377] * _kk[1976]
+        - _kk[1978] * _kk[2379] + _kk[760] * _kk[767] - _kk[2380] * _kk[1981];
+    _kk[2384] = _kk[1984] * _kk[2383];
+    _kk[2385] = _kk[1923] - _kk[2382] * _kk[1993] + _kk[1924] - _kk[1970] * _kk[2380]
+        - _kk[1966] * _kk[2374] + _kk[1925] + _kk[760] * _kk[747] - _kk[1968] * _kk[2379]
+        + _kk[455] * _kk[359] + _kk[651] * _kk[660] - _kk[2384] * _kk[1987]
+        - _kk[2377] * _kk[1967];
+    _kk[2386] = _kk[1995] * _kk[2385];
+    _kk[2387] = -(_kk[2001] * _kk[2379]) + _kk[1920] + _kk[651] * _kk[661] + _kk[1921]
+        + _kk[458] * _kk[359] - _kk[2382] * _kk[2008] - _kk[2377] * _kk[1999] + _kk[1922]
+        + _kk[760] * _kk[748] - _kk[1997] * _kk[2375] - _kk[2384] * _kk[2006]
+        - _kk[2380] * _kk[2003] - _kk[2386] * _kk[2009];
+    _kk[2388] = -(_kk[2376] * _kk[2019]) - _kk[2382] * _kk[2025] + _kk[651] * _kk[659]
+        - _kk[2386] * _kk[2028] + _kk[1930] + _kk[760] * _kk[749] + _kk[1931]
+        - _kk[2384] * _kk[2026] - _kk[2379] * _kk[2020] - _kk[2380] * _kk[2022]
+        - _kk[2375] * _kk[2016] - _kk[2030] * _kk[2387] + _kk[457] * _kk[359]
+        + _kk[1932];
+    _kk[2389] = (-(_kk[1939] * _kk[2377]) - _kk[2388] * _kk[2035] - _kk[2012] * _kk[2385]
+        + _kk[73] * _kk[84] + _kk[1923] - _kk[2384] * _kk[1985] + _kk[78] * _kk[69]
+        + _kk[1924] + _kk[760] * _kk[759] + _kk[651] * _kk[652] - _kk[2014] * _kk[2387]
+        + _kk[1925] + _kk[81] * _kk[77] - _kk[1971] * _kk[2382] - _kk[1940] * _kk[2379]
+        - _kk[1937] * _kk[2375]) + (-(_kk[1943] * _kk[2380]) + _kk[361] * _kk[359]);
+    _kk[2390] = _kk[2389] * _kk[2037];
+    _kk[2391] = _kk[2388] * _kk[2034];
+    _kk[2392] = (-(_kk[2036] * _kk[2390]) - _kk[1964] * _kk[2382] - _kk[2377] * _kk[1952]
+        + _kk[1920] + _kk[1921] - _kk[2384] * _kk[1989] - _kk[1996] * _kk[2385]
+        - _kk[2391] * _kk[2031] + _kk[78] * _kk[71] - _kk[2371] * _kk[2387]
+        + _kk[651] * _kk[650] + _kk[760] * _kk[758] + _kk[1922] + _kk[362] * _kk[359]
+        - _kk[2380] * _kk[1955] - _kk[1953] * _kk[2379])
+        + (_kk[51] * _kk[84] + _kk[80] * _kk[77] - _kk[1950] * _kk[2375]);
+    _kk[2393] = _kk[2373] * _kk[2392];
+    _kk[2394] = _kk[2011] * _kk[2387];
+    _kk[2395] = _kk[2382] * _kk[1963];
+    _kk[2396] = ((_kk[1902] * _kk[84] - _kk[2372] * _kk[2393] - _kk[2386] * _kk[2364]
+        - _kk[2350] * _kk[2377] - _kk[2390] * _kk[2369] + _kk[78] * _kk[2368]
+        - _kk[2394] * _kk[2365] + _kk[77] * _kk[2367] + _kk[2351] - _kk[2391] * _kk[2366]
+        - _kk[2346] * _kk[2375] + _kk[651] * _kk[2296] + _kk[760] * _kk[2342] + _kk[2352]
+        - _kk[2381] * _kk[2359] + _kk[2311] * _kk[359])
+        + (-(_kk[2360] * _kk[2395]) - _kk[2384] * _kk[2361] - _kk[2354] * _kk[2379]
+            + _kk[2353]))
+        * (1.0
+            / ((-(_kk[2384] * _kk[2383]) - _kk[2391] * _kk[2388] - _kk[2375] * _kk[2374]
+                + _kk[760] * _kk[760] + _kk[1930] + _kk[1931] - _kk[2394] * _kk[2387]
+                - _kk[2377] * _kk[2376] + _kk[84] * _kk[84] - _kk[2381] * _kk[2380]
+                + _kk[359] * _kk[359] - _kk[2378] * _kk[2379] - _kk[2386] * _kk[2385]
+                - _kk[2392] * _kk[2393] - _kk[2382] * _kk[2395] + _kk[77] * _kk[77])
+                + (_kk[1932] + _kk[78] * _kk[78] - _kk[2390] * _kk[2389]
+                    + _kk[651] * _kk[651])));
+    _kk[2397] = _kk[2373] * _kk[2372] - _kk[2396] * _kk[2393];
+    _kk[2398] = _kk[2037] * _kk[2369] - _kk[2397] * _kk[2038] - _kk[2390] * _kk[2396];
+    _kk[2399] = -(_kk[2370] * _kk[2397]) - _kk[2398] * _kk[2035] - _kk[2391] * _kk[2396]
+        + _kk[2366] * _kk[2034];
+    _kk[2400] = -(_kk[2398] * _kk[2014]) + _kk[2011] * _kk[2365] - _kk[2030] * _kk[2399]
+        - _kk[2394] * _kk[2396] - _kk[2371] * _kk[2397];
+    _kk[2401] = -(_kk[2386] * _kk[2396]) - _kk[2012] * _kk[2398] - _kk[2400] * _kk[2010]
+        + _kk[2364] * _kk[1995] - _kk[2397] * _kk[1996] - _kk[2399] * _kk[2033];
+    _kk[2402] = -(_kk[1986] * _kk[2398]) + _kk[2361] * _kk[1984] - _kk[1992] * _kk[2401]
+        - _kk[2384] * _kk[2396] - _kk[2400] * _kk[2007] - _kk[2399] * _kk[2027]
+        - _kk[1990] * _kk[2397];
+    _kk[2403] = -(_kk[1964] * _kk[2397]) - _kk[2400] * _kk[2008] + _kk[2360] * _kk[1963]
+        - _kk[2025] * _kk[2399] - _kk[2401] * _kk[1993] - _kk[2396] * _kk[2395]
+        - _kk[1971] * _kk[2398] - _kk[2402] * _kk[1983];
+    _kk[2404] = -(_kk[2381] * _kk[2396]) - _kk[2402] * _kk[1981] - _kk[2397] * _kk[1955]
+        - _kk[2398] * _kk[1943] - _kk[2400] * _kk[2003] + _kk[1936] * _kk[2359]
+        - _kk[2399] * _kk[2022] - _kk[2401] * _kk[1970] - _kk[1960] * _kk[2403];
+    _kk[2405] = -(_kk[2404] * _kk[1935]) + _kk[1933] * _kk[2354] - _kk[1962] * _kk[2403]
+        - _kk[2401] * _kk[1972] - _kk[2400] * _kk[2004] - _kk[2023] * _kk[2399]
+        - _kk[2396] * _kk[2379] - _kk[1941] * _kk[2398] - _kk[2397] * _kk[1956]
+        - _kk[2402] * _kk[1979];
+    _kk[2406] = -(_kk[2397] * _kk[1957]) - _kk[2402] * _kk[1977] - _kk[1961] * _kk[2403]
+        - _kk[2405] * _kk[1929] - _kk[2404] * _kk[1919] - _kk[2399] * _kk[2019]
+        - _kk[2400] * _kk[2000] - _kk[1948] * _kk[2398] - _kk[2377] * _kk[2396]
+        - _kk[2401] * _kk[1994] + _kk[2350] * _kk[1918];
+    _out[0] = _kk[2396];
+    _out[1] = _kk[2397];
+    _out[2] = _kk[2398];
+    _out[3] = _kk[2399];
+    _out[4] = _kk[2400];
+    _out[5] = _kk[2401];
+    _out[6] = _kk[2402];
+    _out[7] = _kk[2403];
+    _out[8] = _kk[2404];
+    _out[9] = _kk[2405];
+    _out[10] = _kk[2406];
+    _out[11] = -(_kk[1975] * _kk[2402]) - _kk[2401] * _kk[1966] - _kk[2397] * _kk[1951]
+        - _kk[2404] * _kk[1909] - _kk[2405] * _kk[1927] - _kk[1959] * _kk[2403]
+        - _kk[2396] * _kk[2375] - _kk[2400] * _kk[1998] - _kk[1916] * _kk[2406]
+        + _kk[1907] * _kk[2346] - _kk[2398] * _kk[1938] - _kk[2017] * _kk[2399];
     commit(_out, out, "contact_forces")
 }
 
@@ -7140,6 +9303,13 @@ pub fn contact_forces(
 /// its normal component, the ground's normal being the world's `z`), in the order of the point
 /// contacts with the ground in [`CONTACTS`]: the contact holds without slipping while it stays below the
 /// friction coefficient and `f_n > 0`.
+///
+/// First levels (1230 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `mu_FL_FOOT = sqrt([12098 ops]^2 + [12045 ops]^2*[2803 ops]^2)/(-1/[2110 ops]*(-[11646 ops] - [11039 ops] + [9205 ops] + [9724 ops] + [8531 ops] + [15 more terms, 150438 ops])*(-[1284 ops] + [148 ops] - [367 ops] + [10 ops] + [154 ops] + [13 more terms, 9535 ops])*1/[2802 ops] + 1/[2110 ops]*(-[10814 ops] - [10303 ops] - [9988 ops] - [11308 ops] + [9724 ops] + [13 more terms, 124780 ops]) - 1/[2110 ops]*([11734 ops] - [12096 ops])*([8 ops] + [141 ops] + [142 ops] + [10 ops] + [148 ops] + [13 more terms, 11036 ops]))`
+/// - `mu_FR_FOOT = sqrt([12117 ops]^2 + [12131 ops]^2)/(1/[1253 ops]*([8531 ops] - [10432 ops] - [10172 ops] + [9724 ops] - [10303 ops] + [10 more terms, 94591 ops]) - 1/[1253 ops]*(-[12096 ops] + [11424 ops] - [12100 ops])*(-[1139 ops] + [5 ops] - [553 ops] + [174 ops] - [1321 ops] + [7 more terms, 2365 ops]) - ([181 ops] + [8 ops] + [180 ops] + [10 ops] - [1322 ops] + [7 more terms, 3899 ops])*1/[1253 ops]*([11734 ops] - [12096 ops]) - ([10890 ops] - [12100 ops] - [12108 ops] - [12096 ops] - [12119 ops])*([8 ops] + [148 ops] + [10 ops] + [147 ops] + [154 ops] + [10 more terms, 5234 ops])*1/[1253 ops] - 1/[1253 ops]*(-[11646 ops] - [11039 ops] + [9205 ops] + [9724 ops] + [8531 ops] + [15 more terms, 150438 ops])*([10 ops] + [10 ops] - [566 ops] + [8 ops] + [181 ops] + [7 more terms, 4837 ops])*1/[2802 ops] - 1/[1253 ops]*(-[12100 ops] - [12108 ops] + [11127 ops] - [12096 ops])*(-[1102 ops] + [148 ops] + [141 ops] + [10 ops] - [1284 ops] + [10 more terms, 3029 ops]))`
+/// - `mu_HL_FOOT = sqrt([12191 ops]^2 + [12168 ops]^2)/(-(-[12096 ops] + [11424 ops] - [12100 ops])*1/[655 ops]*([5 ops] - [397 ops] + [5 ops] + [174 ops] + [176 ops] + [4 more terms, 1411 ops]) - ([10 ops] - [675 ops] + [10 ops] + [181 ops] + [180 ops] + [4 more terms, 1163 ops])*1/[655 ops]*(-[11646 ops] - [11039 ops] + [9205 ops] + [9724 ops] + [8531 ops] + [15 more terms, 150438 ops])*1/[2802 ops] + (-[9988 ops] - [10172 ops] + [9724 ops] + [8574 ops] + [9528 ops] + [7 more terms, 64433 ops])*1/[655 ops] - 1/[655 ops]*(-[12170 ops] - [12096 ops] - [12133 ops] - [12100 ops] - [12108 ops] + [3 more terms, 34633 ops])*(-[365 ops] + [8 ops] + [142 ops] + [10 ops] - [635 ops] + [7 more terms, 1263 ops]) - (-[12100 ops] - [12108 ops] + [11127 ops] - [12096 ops])*1/[655 ops]*([10 ops] - [674 ops] + [10 ops] - [565 ops] + [8 ops] + [4 more terms, 953 ops]) + [4 more terms, 48557 ops])`
+/// - `mu_HR_FOOT = sqrt([12278 ops]^2 + [12246 ops]^2)/(-1/[208 ops]*(-[11646 ops] - [11039 ops] + [9205 ops] + [9724 ops] + [8531 ops] + [15 more terms, 150438 ops])*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops])*1/[2802 ops] - 1/[208 ops]*([8 ops] + [10 ops] + [10 ops] + [181 ops] + [181 ops] + [180 ops])*(-[12170 ops] - [12096 ops] - [12133 ops] - [12100 ops] - [12108 ops] + [3 more terms, 34633 ops]) - 1/[208 ops]*(-[12100 ops] - [12108 ops] + [11127 ops] - [12096 ops])*([181 ops] + [10 ops] + [10 ops] + [180 ops] + [181 ops] + [8 ops]) - 1/[208 ops]*(-[12150 ops] - [12108 ops] - [12100 ops] - [12119 ops] - [12133 ops] + [2 more terms, 22600 ops])*([180 ops] + [10 ops] + [10 ops] + [8 ops] + [181 ops] + [181 ops]) - (-[12150 ops] - [12193 ops] - [12100 ops] - [12133 ops] - [12170 ops] + [5 more terms, 58685 ops])*1/[208 ops]*([148 ops] + [10 ops] + [10 ops] + [142 ops] + [148 ops] + [4 more terms, 449 ops]) + [7 more terms, 82976 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -7149,8 +9319,8 @@ pub fn contact_forces(
 /// - `w`: inputs, in the order of [`INPUTS`]
 ///
 /// # Errors
-/// As [`u_dot`], whose `u'` it is computed from ([`EvalError::Singular`] at a toggle position of
-/// the contact set's dependent speeds); [`EvalError::NonFinite`] when an output is NaN or infinite.
+/// [`EvalError::NonFinite`] when an output is NaN or infinite: at a toggle position of the
+/// contact set's dependent speeds, where `u'` is singular too.
 #[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
 #[allow(dead_code)]
 pub fn friction_cone_ratios(
@@ -7162,11 +9332,6 @@ pub fn friction_cone_ratios(
     out: &mut [f64; N_POINT_CONTACTS],
 ) -> Result<(), EvalError> {
     let mut _out = [0.0; N_POINT_CONTACTS];
-    let u_dot = &{
-        let mut accelerations = [0.0; NU];
-        self::u_dot(t, q, u, p, w, &mut accelerations)?;
-        accelerations
-    };
     let base_x = q[0];
     let base_y = q[1];
     let base_z = q[2];
@@ -7204,24 +9369,6 @@ pub fn friction_cone_ratios(
     let u_HR_HAA = u[15];
     let u_HR_HFE = u[16];
     let u_HR_KFE = u[17];
-    let base_vx_dot = u_dot[0];
-    let base_vy_dot = u_dot[1];
-    let base_vz_dot = u_dot[2];
-    let base_wx_dot = u_dot[3];
-    let base_wy_dot = u_dot[4];
-    let base_wz_dot = u_dot[5];
-    let u_FL_KFE_dot = u_dot[6];
-    let u_FL_HFE_dot = u_dot[7];
-    let u_FL_HAA_dot = u_dot[8];
-    let u_FR_KFE_dot = u_dot[9];
-    let u_FR_HFE_dot = u_dot[10];
-    let u_FR_HAA_dot = u_dot[11];
-    let u_HL_KFE_dot = u_dot[12];
-    let u_HL_HFE_dot = u_dot[13];
-    let u_HL_HAA_dot = u_dot[14];
-    let u_HR_HAA_dot = u_dot[15];
-    let u_HR_HFE_dot = u_dot[16];
-    let u_HR_KFE_dot = u_dot[17];
     let base_fx = w[0];
     let base_fy = w[1];
     let base_fz = w[2];
@@ -7240,1512 +9387,3702 @@ pub fn friction_cone_ratios(
     let tau_HR_HAA = w[15];
     let tau_HR_HFE = w[16];
     let tau_HR_KFE = w[17];
-    let _k0 = base_qx * base_qy;
-    let _k1 = base_qz * base_qw;
-    let _k2 = _k0 + _k1;
-    let _k3 = -(0.3892 * _k2);
-    let (_k4, _k5) = ::libm::sincos(HL_HFE);
-    let _k6 = base_qy * base_qz;
-    let _k7 = base_qx * base_qw;
-    let _k8 = _k6 - _k7;
-    let (_k9, _k10) = ::libm::sincos(HL_HAA);
-    let _k11 = base_qz * base_qz;
-    let _k12 = base_qx * base_qx;
-    let _k13 = 1.0 - 2.0 * (_k11 + _k12);
-    let _k14 = 2.0 * _k8 * _k10 - _k13 * _k9;
-    let (_k15, _k16) = ::libm::sincos(HL_KFE);
-    let _k17 = _k5 * _k14 + 2.0 * _k2 * _k4;
-    let _k18 = -(0.16 * ((2.0 * _k5 * _k2 - _k14 * _k4) * _k15 + _k17 * _k16));
-    let _k19 = 0.0875 * _k13;
-    let _k20 = 2.0 * _k8 * _k9 + _k13 * _k10;
-    let _k21 = 0.03745 * _k20;
-    let _k22 = 0.008 * _k20;
-    let _k23 = 0.014 * _k20;
-    let _k24 = -base_y;
-    let _k25 = -(0.16 * _k17);
-    let _k26 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 + _k24 + _k25;
-    let _k27 = base_qy * base_qw;
-    let _k28 = base_qx * base_qz;
-    let _k29 = -_k27 + _k28;
-    let _k30 = base_qy * base_qy;
-    let _k31 = 1.0 - 2.0 * (_k12 + _k30);
-    let _k32 = _k6 + _k7;
-    let _k33 = _k9 * _k31 + 2.0 * _k32 * _k10;
-    let _k34 = 0.008 * _k33;
-    let _k35 = -(0.3892 * _k29);
-    let _k36 = 0.175 * _k32;
-    let _k37 = -base_z;
-    let _k38 = _k10 * _k31 - 2.0 * _k32 * _k9;
-    let _k39 = _k5 * _k38 + 2.0 * _k29 * _k4;
-    let _k40 = -(0.16 * ((-(_k38 * _k4) + 2.0 * _k5 * _k29) * _k15 + _k16 * _k39));
-    let _k41 = 0.014 * _k33;
-    let _k42 = 0.03745 * _k33;
-    let _k43 = -(0.16 * _k39);
-    let _k44 = base_z + _k34 + _k35 + _k36 + _k37 + _k40 + _k41 + _k42 + _k43;
-    let _k45 = -(2.0 * _k26 * _k29) + 2.0 * _k44 * _k2;
-    let _k46 = 1.0 - 2.0 * (_k11 + _k30);
-    let _k47 = _k0 - _k1;
-    let _k48 = _k27 + _k28;
-    let _k49 = -(2.0 * _k47 * _k9) + 2.0 * _k48 * _k10;
-    let _k50 = _k5 * _k49 + _k46 * _k4;
-    let _k51 = -(0.16 * _k50);
-    let _k52 = 0.175 * _k47;
-    let _k53 = 2.0 * _k48 * _k9 + 2.0 * _k47 * _k10;
-    let _k54 = 0.008 * _k53;
-    let _k55 = 0.03745 * _k53;
-    let _k56 = 0.014 * _k53;
-    let _k57 = -(0.1946 * _k46);
-    let _k58 = -base_x;
-    let _k59 = -(0.16 * ((_k5 * _k46 - _k4 * _k49) * _k15 + _k50 * _k16));
-    let _k60 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57 + _k58 + _k59;
-    let _k61 = -(_k44 * _k46) + 2.0 * _k29 * _k60;
-    let _k62 = 4.0 * _k8 * _k48;
-    let _k63 = 2.0 * _k46 * _k2;
-    let (_k64, _k65) = ::libm::sincos(HR_HAA);
-    let _k66 = 2.0 * _k48 * _k64 + 2.0 * _k47 * _k65;
-    let _k67 = -(0.014 * _k66);
-    let _k68 = -(2.0 * _k47 * _k64) + 2.0 * _k48 * _k65;
-    let (_k69, _k70) = ::libm::sincos(HR_HFE);
-    let _k71 = _k68 * _k70 + _k69 * _k46;
-    let _k72 = -(0.16 * _k71);
-    let _k73 = -(0.008 * _k66);
-    let _k74 = -(0.03745 * _k66);
-    let (_k75, _k76) = ::libm::sincos(HR_KFE);
-    let _k77 = -(0.16 * (_k75 * (-(_k68 * _k69) + _k70 * _k46) + _k76 * _k71));
-    let _k78 = -(0.175 * _k47);
-    let _k79 = base_x + _k67 + _k57 + _k72 + _k73 + _k74 + _k58 + _k77 + _k78;
-    let _k80 = _k13 * _k65 + 2.0 * _k8 * _k64;
-    let _k81 = -(0.014 * _k80);
-    let _k82 = -(_k13 * _k64) + 2.0 * _k8 * _k65;
-    let _k83 = _k70 * _k82 + 2.0 * _k69 * _k2;
-    let _k84 = -(0.16 * (_k75 * (2.0 * _k70 * _k2 - _k69 * _k82) + _k76 * _k83));
-    let _k85 = -(0.008 * _k80);
-    let _k86 = -(0.0875 * _k13);
-    let _k87 = -(0.03745 * _k80);
-    let _k88 = -(0.16 * _k83);
-    let _k89 = base_y + _k3 + _k81 + _k84 + _k85 + _k24 + _k86 + _k87 + _k88;
-    let _k90 = -(2.0 * _k79 * _k2) + _k89 * _k46;
-    let _k91 = 4.0 * _k32 * _k32;
-    let _k92 = base_y - (base_y + _k3 + _k81 + _k86) + _k3 + _k81 + _k84 + _k85 + _k86
-        + _k87 + _k88;
-    let _k93 = base_x + _k67 + _k57 + _k72 - (base_x + _k67 + _k57 + _k78) + _k73 + _k74
-        + _k77 + _k78;
-    let _k94 = _k92 * _k66 - _k93 * _k80;
-    let _k95 = base_y - (base_y + _k3 + _k81 + _k86 + _k87 + _k88) + _k3 + _k81 + _k84
-        + _k85 + _k86 + _k87 + _k88;
-    let _k96 = base_x - (base_x + _k67 + _k57 + _k72 + _k74 + _k78) + _k67 + _k57 + _k72
-        + _k73 + _k74 + _k77 + _k78;
-    let _k97 = _k95 * _k66 - _k80 * _k96;
-    let _k98 = 4.0 * _k29 * _k29;
-    let _k99 = 2.0 * _k89 * _k47 - _k13 * _k79;
-    let _k100 = base_y - (base_y + _k3 + _k86) + _k3 + _k81 + _k84 + _k85 + _k86 + _k87
-        + _k88;
-    let _k101 = base_x + _k67 + _k57 + _k72 - (base_x + _k57 + _k78) + _k73 + _k74 + _k77
-        + _k78;
-    let _k102 = _k100 * _k46 - 2.0 * _k101 * _k2;
-    let _k103 = 2.0 * _k89 * _k48 - 2.0 * _k8 * _k79;
-    let _k104 = _k31 * _k31;
-    let _k105 = 1.0
-        / (_k90 * _k90 + _k91 + _k94 * _k94 + _k97 * _k97 + _k98 + _k99 * _k99
-            + _k102 * _k102 + _k103 * _k103 + _k104);
-    let _k106 = _k44 * _k13 - 2.0 * _k32 * _k26;
-    let _k107 = 2.0 * _k46 * _k29;
-    let _k108 = 2.0 * _k48 * _k31;
-    let _k109 = 4.0 * _k32 * _k47;
-    let _k110 = 2.0 * _k44 * _k8 - _k26 * _k31;
-    let _k111 = _k106 * _k99 + _k107 + _k108 + _k109 + _k45 * _k90 + _k103 * _k110;
-    let _k112 = _k105 * _k111;
-    let _k113 = 4.0 * _k2 * _k29;
-    let _k114 = 2.0 * _k8 * _k31;
-    let _k115 = 2.0 * _k32 * _k13;
-    let _k116 = -(2.0 * _k44 * _k48) + _k31 * _k60;
-    let _k117 = -(2.0 * _k44 * _k47) + 2.0 * _k32 * _k60;
-    let _k118 = _k113 + _k114 + _k115 + _k103 * _k116 + _k117 * _k99 + _k61 * _k90;
-    let _k119 = 4.0 * _k8 * _k8;
-    let _k120 = 4.0 * _k2 * _k2;
-    let _k121 = 2.0 * _k32 * _k65 + _k64 * _k31;
-    let _k122 = -(0.03745 * _k121);
-    let _k123 = -(0.175 * _k32);
-    let _k124 = _k65 * _k31 - 2.0 * _k32 * _k64;
-    let _k125 = _k70 * _k124 + 2.0 * _k69 * _k29;
-    let _k126 = -(0.16 * _k125);
-    let _k127 = -(0.014 * _k121);
-    let _k128 = -(0.008 * _k121);
-    let _k129 = -(0.16 * (_k75 * (-(_k69 * _k124) + 2.0 * _k70 * _k29) + _k76 * _k125));
-    let _k130 = base_z + _k35 + _k122 + _k123 + _k37 + _k126 + _k127 + _k128 + _k129;
-    let _k131 = -(2.0 * _k48 * _k130) + _k79 * _k31;
-    let _k132 = base_z + _k35 + _k122 + _k123
-        - (base_z + _k35 + _k122 + _k123 + _k126 + _k127) + _k126 + _k127 + _k128
-        + _k129;
-    let _k133 = -(_k132 * _k66) + _k96 * _k121;
-    let _k134 = -(2.0 * _k47 * _k130) + 2.0 * _k32 * _k79;
-    let _k135 = base_z + _k35 + _k122 + _k123 - (base_z + _k35 + _k123) + _k126 + _k127
-        + _k128 + _k129;
-    let _k136 = 2.0 * _k101 * _k29 - _k135 * _k46;
-    let _k137 = -(_k46 * _k130) + 2.0 * _k79 * _k29;
-    let _k138 = base_z + _k35 + _k122 + _k123 + _k126 + _k127 + _k128
-        - (base_z + _k35 + _k123 + _k127) + _k129;
-    let _k139 = -(_k66 * _k138) + _k93 * _k121;
-    let _k140 = _k133 * _k97 + _k113 + _k99 * _k134 + _k114 + _k136 * _k102
-        + _k137 * _k90 + _k115 + _k94 * _k139 + _k103 * _k131;
-    let _k141 = _k105 * _k140;
-    let _k142 = _k13 * _k13;
-    let _k143 = 1.0
-        / (_k119 + _k120 + _k131 * _k131 - _k141 * _k140 + _k142 + _k134 * _k134
-            + _k139 * _k139 + _k136 * _k136 + _k137 * _k137 + _k133 * _k133);
-    let _k144 = 2.0 * _k13 * _k47;
-    let _k145 = _k62 + _k63 + _k110 * _k131 + _k144 + _k45 * _k137 + _k106 * _k134
-        - _k141 * _k111;
-    let _k146 = _k143 * _k145;
-    let _k147 = _k119 + _k120 + _k142 + _k131 * _k116 + _k117 * _k134 + _k61 * _k137
-        - _k141 * _k118;
-    let _k148 = _k26 * _k46 - 2.0 * _k2 * _k60;
-    let _k149 = -(_k13 * _k60) + 2.0 * _k26 * _k47;
-    let _k150 = 2.0 * _k26 * _k48 - 2.0 * _k8 * _k60;
-    let _k151 = _k148 * _k90 + _k91 + _k149 * _k99 + _k98 + _k103 * _k150 + _k104;
-    let _k152 = _k105 * _k151;
-    let _k153 = base_z + _k34 + _k35 + _k36 + _k40 + _k41
-        - (base_z + _k35 + _k36 + _k41 + _k42 + _k43) + _k42 + _k43;
-    let _k154 = base_x + _k51 + _k52 + _k54 + _k55
-        - (base_x + _k51 + _k52 + _k55 + _k56 + _k57) + _k56 + _k57 + _k59;
-    let _k155 = -(_k153 * _k53) + _k154 * _k33;
-    let _k156 = base_y + _k3 + _k18 - (base_y + _k3 + _k19 + _k21 + _k23 + _k25) + _k19
-        + _k21 + _k22 + _k23 + _k25;
-    let _k157 = -(_k20 * _k154) + _k53 * _k156;
-    let _k158 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 + _k25
-        - (base_y + _k3 + _k19 + _k23);
-    let _k159 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57
-        - (base_x + _k52 + _k56 + _k57) + _k59;
-    let _k160 = _k53 * _k158 - _k20 * _k159;
-    let _k161 = base_z + _k34 + _k35 + _k36 + _k40 + _k41 - (base_z + _k35 + _k36 + _k41)
-        + _k42 + _k43;
-    let _k162 = _k159 * _k33 - _k53 * _k161;
-    let _k163 = _k148 * _k137 + _k113 + _k150 * _k131 - _k152 * _k140 + _k114
-        + _k149 * _k134 + _k115;
-    let _k164 = _k163 * _k143;
-    let _k165 = _k80 * _k138 - _k92 * _k121;
-    let _k166 = -(_k89 * _k31) + 2.0 * _k8 * _k130;
-    let _k167 = -(2.0 * _k32 * _k89) + _k13 * _k130;
-    let _k168 = _k80 * _k132 - _k95 * _k121;
-    let _k169 = -(2.0 * _k89 * _k29) + 2.0 * _k2 * _k130;
-    let _k170 = 2.0 * _k135 * _k2 - 2.0 * _k100 * _k29;
-    let _k171 = _k165 * _k94 + _k107 + _k108 + _k169 * _k90 + _k170 * _k102
-        + _k97 * _k168 + _k109 + _k103 * _k166 + _k167 * _k99;
-    let _k172 = _k105 * _k171;
-    let _k173 = _k62 + _k63 + _k165 * _k139 + _k131 * _k166 + _k144 + _k167 * _k134
-        + _k133 * _k168 - _k172 * _k140 + _k169 * _k137 + _k170 * _k136;
-    let _k174 = _k173 * _k143;
-    let _k175 = _k62 + _k63 + _k144 - _k147 * _k174 + _k116 * _k166 + _k169 * _k61
-        + _k117 * _k167 - _k172 * _k118;
-    let _k176 = _k46 * _k46;
-    let _k177 = 4.0 * _k47 * _k47;
-    let _k178 = 4.0 * _k48 * _k48;
-    let _k179 = 1.0
-        / (_k170 * _k170 + _k168 * _k168 - _k173 * _k174 + _k176 + _k167 * _k167
-            + _k166 * _k166 + _k177 + _k165 * _k165 + _k178 - _k172 * _k171
-            + _k169 * _k169);
-    let _k180 = _k107 - _k163 * _k174 + _k108 + _k149 * _k167 + _k169 * _k148 + _k109
-        + _k150 * _k166 - _k172 * _k151;
-    let _k181 = _k179 * _k180;
-    let _k182 = base_x + _k51 + _k52 + _k54 + _k55 + _k56 + _k57 - (base_x + _k52 + _k57)
-        + _k59;
-    let _k183 = base_y + _k3 + _k18 + _k19 + _k21 + _k22 + _k23 - (base_y + _k3 + _k19)
-        + _k25;
-    let _k184 = -(2.0 * _k182 * _k2) + _k183 * _k46;
-    let _k185 = base_z - (base_z + _k35 + _k36) + _k34 + _k35 + _k36 + _k40 + _k41 + _k42
-        + _k43;
-    let _k186 = 2.0 * _k182 * _k29 - _k46 * _k185;
-    let _k187 = _k113 - _k152 * _k118 + _k149 * _k117 + _k114 + _k155 * _k157
-        + _k150 * _k116 + _k115 + _k160 * _k162 - _k147 * _k164 - _k175 * _k181
-        + _k184 * _k186 + _k61 * _k148;
-    let _k188 = 1.0
-        / (_k149 * _k149 + _k157 * _k157 + _k91 + _k148 * _k148 - _k163 * _k164
-            + _k150 * _k150 - _k181 * _k180 + _k98 - _k152 * _k151 + _k184 * _k184
-            + _k160 * _k160 + _k104);
-    let _k189 = _k20 * _k161 - _k158 * _k33;
-    let _k190 = _k106 * _k167 + _k176 + _k177 - _k174 * _k145 - _k172 * _k111
-        + _k45 * _k169 + _k178 + _k110 * _k166;
-    let _k191 = _k190 * _k179;
-    let _k192 = _k153 * _k20 - _k156 * _k33;
-    let _k193 = 2.0 * _k2 * _k185 - 2.0 * _k183 * _k29;
-    let _k194 = _k160 * _k189 + _k107 - _k191 * _k180 + _k106 * _k149 - _k152 * _k111
-        + _k108 - _k164 * _k145 + _k157 * _k192 + _k184 * _k193 + _k45 * _k148 + _k109
-        + _k150 * _k110;
-    let _k195 = _k188 * _k194;
-    let _k196 = _k45 * _k61 + _k62 + _k63 - _k112 * _k118 - _k146 * _k147 + _k110 * _k116
-        - _k187 * _k195 + _k162 * _k189 + _k186 * _k193 + _k155 * _k192 + _k144
-        + _k106 * _k117 - _k175 * _k191;
-    let _k197 = _k105 * _k118;
-    let _k198 = _k188 * _k187;
-    let _k199 = _k147 * _k143;
-    let _k200 = _k175 * _k179;
-    let _k201 = 1.0
-        / (-(_k197 * _k118) - _k187 * _k198 + _k117 * _k117 + _k119 + _k186 * _k186
-            - _k147 * _k199 + _k116 * _k116 + _k120 - _k175 * _k200 + _k155 * _k155
-            + _k142 + _k162 * _k162 + _k61 * _k61);
-    let _k202 = _k196 * _k201;
-    let _k203 = 1.0
-        / (-(_k196 * _k202) + _k110 * _k110 + _k45 * _k45 + _k192 * _k192 + _k189 * _k189
-            - _k146 * _k145 + _k176 + _k177 - _k194 * _k195 - _k190 * _k191
-            + _k193 * _k193 + _k106 * _k106 + _k178 - _k112 * _k111);
-    let _k204 = 0.1946 * _k46;
-    let (_k205, _k206) = ::libm::sincos(FL_KFE);
-    let (_k207, _k208) = ::libm::sincos(FL_HFE);
-    let (_k209, _k210) = ::libm::sincos(FL_HAA);
-    let _k211 = -(2.0 * _k47 * _k209) + 2.0 * _k48 * _k210;
-    let _k212 = _k207 * _k46 + _k208 * _k211;
-    let _k213 = -(0.16 * (_k206 * _k212 + _k205 * (_k208 * _k46 - _k207 * _k211)));
-    let _k214 = -(0.16 * _k212);
-    let _k215 = 2.0 * _k47 * _k210 + 2.0 * _k48 * _k209;
-    let _k216 = 0.014 * _k215;
-    let _k217 = 0.03745 * _k215;
-    let _k218 = 0.008 * _k215;
-    let _k219 = base_x + _k204 + _k52 + _k213 + _k214 + _k216 + _k58 + _k217 + _k218;
-    let _k220 = -(2.0 * _k32 * _k209) + _k210 * _k31;
-    let _k221 = 2.0 * _k207 * _k29 + _k220 * _k208;
-    let _k222 = -(0.16 * (_k205 * (2.0 * _k208 * _k29 - _k207 * _k220) + _k221 * _k206));
-    let _k223 = 2.0 * _k32 * _k210 + _k209 * _k31;
-    let _k224 = 0.008 * _k223;
-    let _k225 = 0.014 * _k223;
-    let _k226 = 0.03745 * _k223;
-    let _k227 = -(0.16 * _k221);
-    let _k228 = 0.3892 * _k29;
-    let _k229 = base_z + _k222 + _k36 + _k224 + _k37 + _k225 + _k226 + _k227 + _k228;
-    let _k230 = 2.0 * _k32 * _k219 - 2.0 * _k47 * _k229;
-    let _k231 = -(2.0 * _k48 * _k229) + _k219 * _k31;
-    let _k232 = 2.0 * _k219 * _k29 - _k46 * _k229;
-    let _k233 = _k113 + _k230 * _k99 + _k103 * _k231 + _k114 + _k232 * _k90 + _k115;
-    let _k234 = _k105 * _k233;
-    let _k235 = _k119 + _k120 + _k230 * _k134 + _k142 - _k234 * _k140 + _k232 * _k137
-        + _k231 * _k131;
-    let _k236 = _k62 + _k63 - _k235 * _k174 + _k230 * _k167 + _k144 - _k234 * _k171
-        + _k169 * _k232 + _k231 * _k166;
-    let _k237 = _k232 * _k148 + _k113 + _k114 - _k181 * _k236 + _k150 * _k231
-        - _k234 * _k151 + _k115 + _k149 * _k230 - _k235 * _k164;
-    let _k238 = _k237 * _k188;
-    let _k239 = _k179 * _k236;
-    let _k240 = _k235 * _k143;
-    let _k241 = -(_k187 * _k238) + _k119 + _k230 * _k117 + _k120 - _k234 * _k118
-        + _k232 * _k61 + _k142 - _k175 * _k239 + _k231 * _k116 - _k147 * _k240;
-    let _k242 = _k241 * _k201;
-    let _k243 = -(_k191 * _k236) - _k238 * _k194 + _k62 + _k63 + _k45 * _k232 + _k144
-        + _k106 * _k230 - _k234 * _k111 + _k110 * _k231 - _k242 * _k196 - _k146 * _k235;
-    let _k244 = _k203 * _k243;
-    let (_k245, _k246) = ::libm::sincos(FR_HAA);
-    let _k247 = 2.0 * _k8 * _k245 + _k246 * _k13;
-    let _k248 = -(0.03745 * _k247);
-    let _k249 = 0.3892 * _k2;
-    let _k250 = -(0.014 * _k247);
-    let _k251 = -(_k13 * _k245) + 2.0 * _k246 * _k8;
-    let (_k252, _k253) = ::libm::sincos(FR_HFE);
-    let _k254 = _k251 * _k253 + 2.0 * _k252 * _k2;
-    let (_k255, _k256) = ::libm::sincos(FR_KFE);
-    let _k257 = -(0.16
-        * (_k254 * _k256 + (-(_k251 * _k252) + 2.0 * _k253 * _k2) * _k255));
-    let _k258 = -(0.16 * _k254);
-    let _k259 = -(0.008 * _k247);
-    let _k260 = base_y + _k248 + _k249 + _k250 + _k257 + _k258 + _k259 + _k24 + _k86;
-    let _k261 = _k246 * _k31 - 2.0 * _k32 * _k245;
-    let _k262 = 2.0 * _k252 * _k29 + _k253 * _k261;
-    let _k263 = -(0.16 * _k262);
-    let _k264 = 2.0 * _k32 * _k246 + _k245 * _k31;
-    let _k265 = -(0.008 * _k264);
-    let _k266 = -(0.16 * (_k262 * _k256 + (2.0 * _k253 * _k29 - _k252 * _k261) * _k255));
-    let _k267 = -(0.014 * _k264);
-    let _k268 = -(0.03745 * _k264);
-    let _k269 = base_z + _k263 + _k123 + _k265 + _k37 + _k266 + _k267 + _k268 + _k228;
-    let _k270 = -(2.0 * _k260 * _k29) + 2.0 * _k269 * _k2;
-    let _k271 = 2.0 * _k269 * _k8 - _k260 * _k31;
-    let _k272 = _k269 * _k13 - 2.0 * _k32 * _k260;
-    let _k273 = _k103 * _k271 + _k107 + _k108 + _k272 * _k99 + _k90 * _k270 + _k109;
-    let _k274 = _k105 * _k273;
-    let _k275 = _k62 + _k63 - _k274 * _k140 + _k144 + _k272 * _k134 + _k131 * _k271
-        + _k137 * _k270;
-    let _k276 = _k275 * _k143;
-    let _k277 = base_y + _k248 + _k249 - (base_y + _k249 + _k86) + _k250 + _k257 + _k258
-        + _k259 + _k86;
-    let _k278 = 2.0 * _k48 * _k245 + 2.0 * _k246 * _k47;
-    let _k279 = -(0.03745 * _k278);
-    let _k280 = -(2.0 * _k47 * _k245) + 2.0 * _k246 * _k48;
-    let _k281 = _k253 * _k280 + _k252 * _k46;
-    let _k282 = -(0.16 * _k281);
-    let _k283 = -(0.008 * _k278);
-    let _k284 = -(0.16 * (_k256 * _k281 + _k255 * (_k253 * _k46 - _k252 * _k280)));
-    let _k285 = -(0.014 * _k278);
-    let _k286 = base_x + _k204 + _k279 + _k282 + _k283 + _k284 + _k285 + _k78
-        - (base_x + _k204 + _k78);
-    let _k287 = _k46 * _k277 - 2.0 * _k2 * _k286;
-    let _k288 = base_z + _k263 + _k123 + _k265 - (base_z + _k123 + _k228) + _k266 + _k267
-        + _k268 + _k228;
-    let _k289 = -(2.0 * _k277 * _k29) + 2.0 * _k288 * _k2;
-    let _k290 = base_x + _k204 + _k279 + _k282 + _k283 + _k284 + _k285 + _k58 + _k78;
-    let _k291 = 2.0 * _k260 * _k47 - _k290 * _k13;
-    let _k292 = -(2.0 * _k290 * _k8) + 2.0 * _k48 * _k260;
-    let _k293 = _k260 * _k46 - 2.0 * _k290 * _k2;
-    let _k294 = _k91 + _k98 + _k291 * _k99 + _k103 * _k292 + _k293 * _k90 + _k104;
-    let _k295 = _k105 * _k294;
-    let _k296 = _k113 + _k131 * _k292 + _k114 - _k295 * _k140 + _k293 * _k137 + _k115
-        + _k291 * _k134;
-    let _k297 = _k107 + _k291 * _k167 - _k295 * _k171 + _k108 + _k293 * _k169
-        - _k296 * _k174 + _k109 + _k292 * _k166;
-    let _k298 = _k91 - _k151 * _k295 - _k296 * _k164 + _k98 + _k150 * _k292
-        - _k181 * _k297 + _k149 * _k291 + _k293 * _k148 + _k104;
-    let _k299 = _k176 + _k177 - _k275 * _k174 - _k274 * _k171 + _k169 * _k270
-        + _k271 * _k166 + _k272 * _k167 + _k178;
-    let _k300 = _k107 + _k108 - _k274 * _k151 + _k109 + _k148 * _k270 - _k181 * _k299
-        + _k149 * _k272 - _k163 * _k276 + _k150 * _k271;
-    let _k301 = _k188 * _k300;
-    let _k302 = _k179 * _k299;
-    let _k303 = _k62 + _k63 - _k147 * _k276 + _k272 * _k117 - _k302 * _k175 + _k144
-        - _k274 * _k118 + _k271 * _k116 + _k61 * _k270 - _k187 * _k301;
-    let _k304 = _k201 * _k303;
-    let _k305 = _k298 * _k188;
-    let _k306 = _k179 * _k297;
-    let _k307 = -(_k118 * _k295) + _k113 - _k187 * _k305 + _k114 + _k292 * _k116
-        - _k296 * _k199 + _k115 + _k117 * _k291 - _k175 * _k306 + _k293 * _k61;
-    let _k308 = base_x + _k204 - (base_x + _k204 + _k279 + _k282 + _k285 + _k78) + _k279
-        + _k282 + _k283 + _k284 + _k285 + _k78;
-    let _k309 = base_y + _k248 + _k249 + _k250 + _k257 + _k258 + _k259 + _k86
-        - (base_y + _k248 + _k249 + _k250 + _k258 + _k86);
-    let _k310 = -(_k308 * _k247) + _k309 * _k278;
-    let _k311 = base_z + _k263 + _k123 + _k265 + _k266 + _k267
-        - (base_z + _k263 + _k123 + _k267 + _k268 + _k228) + _k268 + _k228;
-    let _k312 = -(_k309 * _k264) + _k311 * _k247;
-    let _k313 = _k106 * _k272 + _k176 + _k177 - _k191 * _k299 + _k110 * _k271
-        - _k304 * _k196 - _k300 * _k195 - _k274 * _k111 + _k178 + _k45 * _k270
-        - _k276 * _k145;
-    let _k314 = _k313 * _k203;
-    let _k315 = _k106 * _k291 - _k307 * _k202 + _k107 - _k295 * _k111 + _k108
-        - _k298 * _k195 - _k191 * _k297 + _k110 * _k292 + _k109 + _k293 * _k45
-        - _k296 * _k146;
-    let _k316 = base_z + _k263 + _k123 + _k265 + _k266 + _k267
-        - (base_z + _k123 + _k267 + _k228) + _k268 + _k228;
-    let _k317 = base_y + _k248 + _k249 + _k250 + _k257 + _k258 + _k259 + _k86
-        - (base_y + _k249 + _k250 + _k86);
-    let _k318 = _k316 * _k247 - _k264 * _k317;
-    let _k319 = base_x + _k204 + _k279 + _k282 + _k283 + _k284 + _k285 + _k78
-        - (base_x + _k204 + _k285 + _k78);
-    let _k320 = _k317 * _k278 - _k319 * _k247;
-    let _k321 = _k287 * _k289 - _k295 * _k273 - _k296 * _k276 + _k272 * _k291 + _k107
-        + _k108 + _k271 * _k292 - _k298 * _k301 + _k293 * _k270 + _k109 - _k304 * _k307
-        + _k310 * _k312 - _k314 * _k315 + _k318 * _k320 - _k306 * _k299;
-    let _k322 = -(_k233 * _k295) + _k231 * _k292 - _k298 * _k238 + _k113 + _k293 * _k232
-        + _k114 - _k242 * _k307 - _k296 * _k240 + _k115 - _k239 * _k297 + _k230 * _k291
-        - _k244 * _k315;
-    let _k323 = _k203 * _k315;
-    let _k324 = _k201 * _k307;
-    let _k325 = _k296 * _k143;
-    let _k326 = 1.0
-        / (_k287 * _k287 + _k91 - _k298 * _k305 + _k293 * _k293 - _k306 * _k297 + _k98
-            - _k295 * _k294 + _k310 * _k310 + _k292 * _k292 - _k323 * _k315
-            + _k320 * _k320 + _k291 * _k291 - _k324 * _k307 - _k296 * _k325 + _k104);
-    let _k327 = _k322 * _k326;
-    let _k328 = -(_k316 * _k278) + _k264 * _k319;
-    let _k329 = _k308 * _k264 - _k311 * _k278;
-    let _k330 = -(2.0 * _k269 * _k47) + 2.0 * _k290 * _k32;
-    let _k331 = -(2.0 * _k269 * _k48) + _k290 * _k31;
-    let _k332 = 2.0 * _k290 * _k29 - _k269 * _k46;
-    let _k333 = _k113 + _k114 + _k115 + _k332 * _k90 + _k103 * _k331 + _k330 * _k99;
-    let _k334 = _k105 * _k333;
-    let _k335 = _k119 + _k131 * _k331 + _k332 * _k137 + _k120 - _k334 * _k140 + _k142
-        + _k330 * _k134;
-    let _k336 = _k335 * _k143;
-    let _k337 = 2.0 * _k29 * _k286 - _k288 * _k46;
-    let _k338 = _k169 * _k332 - _k334 * _k171 + _k330 * _k167 + _k62 + _k63
-        - _k335 * _k174 + _k144 + _k331 * _k166;
-    let _k339 = _k330 * _k149 + _k113 - _k338 * _k181 + _k114 + _k332 * _k148 + _k115
-        - _k335 * _k164 - _k334 * _k151 + _k150 * _k331;
-    let _k340 = _k339 * _k188;
-    let _k341 = _k338 * _k179;
-    let _k342 = _k119 + _k120 + _k330 * _k117 + _k332 * _k61 + _k142 - _k175 * _k341
-        - _k147 * _k336 + _k331 * _k116 - _k187 * _k340 - _k334 * _k118;
-    let _k343 = _k110 * _k331 + _k62 + _k63 - _k334 * _k111 + _k144 - _k342 * _k202
-        - _k340 * _k194 + _k330 * _k106 - _k335 * _k146 + _k45 * _k332 - _k338 * _k191;
-    let _k344 = _k203 * _k343;
-    let _k345 = _k342 * _k201;
-    let _k346 = -(_k338 * _k306) - _k342 * _k324 - _k344 * _k315 + _k113 - _k296 * _k336
-        + _k328 * _k320 + _k114 + _k287 * _k337 + _k310 * _k329 + _k115 - _k333 * _k295
-        + _k293 * _k332 - _k298 * _k340 + _k292 * _k331 + _k330 * _k291;
-    let _k347 = _k346 * _k326;
-    let _k348 = 1.0
-        / (_k328 * _k328 + _k119 + _k120 + _k142 + _k329 * _k329 + _k330 * _k330
-            - _k335 * _k336 + _k337 * _k337 - _k339 * _k340 - _k344 * _k343
-            - _k338 * _k341 - _k334 * _k333 + _k332 * _k332 - _k342 * _k345
-            + _k331 * _k331 - _k346 * _k347);
-    let _k349 = -(_k321 * _k347) + _k62 + _k63 + _k289 * _k337 + _k271 * _k331
-        - _k302 * _k338 + _k312 * _k329 + _k144 + _k332 * _k270 - _k335 * _k276
-        + _k318 * _k328 - _k314 * _k343 - _k342 * _k304 - _k340 * _k300 - _k274 * _k333
-        + _k330 * _k272;
-    let _k350 = _k348 * _k349;
-    let _k351 = -(_k237 * _k340) + _k231 * _k331 + _k119 + _k332 * _k232 + _k120
-        - _k242 * _k342 + _k142 - _k244 * _k343 - _k234 * _k333 - _k235 * _k336
-        - _k346 * _k327 - _k338 * _k239 + _k330 * _k230;
-    let _k352 = _k232 * _k270 + _k62 + _k63 - _k235 * _k276 + _k231 * _k271
-        - _k321 * _k327 + _k144 - _k242 * _k303 + _k272 * _k230 - _k239 * _k299
-        - _k238 * _k300 - _k350 * _k351 - _k234 * _k273 - _k243 * _k314;
-    let _k353 = _k321 * _k326;
-    let _k354 = 1.0
-        / ((-(_k304 * _k303) - _k350 * _k349 + _k270 * _k270 + _k312 * _k312 + _k176
-            + _k177 - _k302 * _k299 - _k275 * _k276 + _k318 * _k318 + _k271 * _k271
-            + _k272 * _k272 + _k289 * _k289 - _k274 * _k273 - _k321 * _k353
-            - _k313 * _k314 + _k178) + (-(_k301 * _k300)));
-    let _k355 = _k352 * _k354;
-    let _k356 = base_z + _k222 + _k36 + _k224 + _k225 + _k226
-        - (base_z + _k36 + _k225 + _k228) + _k227 + _k228;
-    let _k357 = base_x + _k204 + _k52 + _k213 + _k214 + _k216 + _k217
-        - (base_x + _k204 + _k52 + _k216) + _k218;
-    let _k358 = -(_k215 * _k356) + _k357 * _k223;
-    let _k359 = -(_k13 * _k209) + 2.0 * _k8 * _k210;
-    let _k360 = 2.0 * _k207 * _k2 + _k359 * _k208;
-    let _k361 = -(0.16 * _k360);
-    let _k362 = _k13 * _k210 + 2.0 * _k8 * _k209;
-    let _k363 = 0.03745 * _k362;
-    let _k364 = -(0.16
-        * (_k360 * _k206 + (-(_k207 * _k359) + 2.0 * _k208 * _k2) * _k205));
-    let _k365 = 0.008 * _k362;
-    let _k366 = 0.014 * _k362;
-    let _k367 = base_y + _k249 + _k19 + _k361 + _k363 + _k24 + _k364 + _k365 + _k366;
-    let _k368 = -(2.0 * _k219 * _k2) + _k367 * _k46;
-    let _k369 = 2.0 * _k367 * _k48 - 2.0 * _k219 * _k8;
-    let _k370 = 2.0 * _k367 * _k47 - _k219 * _k13;
-    let _k371 = _k91 + _k98 + _k103 * _k369 + _k368 * _k90 + _k370 * _k99 + _k104;
-    let _k372 = _k371 * _k105;
-    let _k373 = _k131 * _k369 + _k113 + _k114 - _k372 * _k140 + _k115 + _k370 * _k134
-        + _k368 * _k137;
-    let _k374 = -(_k372 * _k171) + _k107 - _k373 * _k174 + _k108 + _k109 + _k369 * _k166
-        + _k370 * _k167 + _k368 * _k169;
-    let _k375 = _k179 * _k374;
-    let _k376 = -(_k372 * _k151) + _k91 + _k98 - _k373 * _k164 + _k370 * _k149
-        + _k150 * _k369 + _k368 * _k148 - _k375 * _k180 + _k104;
-    let _k377 = _k188 * _k376;
-    let _k378 = _k373 * _k143;
-    let _k379 = _k368 * _k61 + _k369 * _k116 + _k113 - _k377 * _k187 + _k114
-        + _k370 * _k117 - _k378 * _k147 + _k115 - _k372 * _k118 - _k375 * _k175;
-    let _k380 = _k379 * _k201;
-    let _k381 = -(_k191 * _k374) - _k376 * _k195 + _k107 - _k372 * _k111 + _k368 * _k45
-        - _k373 * _k146 + _k108 + _k109 + _k370 * _k106 - _k380 * _k196 + _k110 * _k369;
-    let _k382 = _k203 * _k381;
-    let _k383 = -(_k305 * _k376) + _k91 + _k370 * _k291 - _k371 * _k295 + _k368 * _k293
-        + _k98 - _k375 * _k297 + _k292 * _k369 - _k380 * _k307 - _k382 * _k315
-        - _k378 * _k296 + _k104;
-    let _k384 = _k383 * _k326;
-    let _k385 = -(_k340 * _k376) + _k113 + _k114 - _k372 * _k333 - _k378 * _k335
-        - _k382 * _k343 + _k115 + _k368 * _k332 - _k375 * _k338 + _k369 * _k331
-        + _k370 * _k330 - _k342 * _k380 - _k384 * _k346;
-    let _k386 = _k348 * _k385;
-    let _k387 = base_y + _k249 - (base_y + _k249 + _k19 + _k366) + _k19 + _k361 + _k363
-        + _k364 + _k365 + _k366;
-    let _k388 = _k215 * _k387 - _k357 * _k362;
-    let _k389 = -(_k372 * _k273) - _k379 * _k304 - _k381 * _k314 + _k370 * _k272 + _k107
-        - _k375 * _k299 + _k368 * _k270 - _k376 * _k301 + _k271 * _k369 + _k108
-        - _k321 * _k384 - _k350 * _k385 + _k109 - _k373 * _k276;
-    let _k390 = _k389 * _k354;
-    let _k391 = base_x + _k204 + _k52 + _k213
-        - (base_x + _k204 + _k52 + _k214 + _k216 + _k217) + _k214 + _k216 + _k217
-        + _k218;
-    let _k392 = base_z + _k222 - (base_z + _k36 + _k225 + _k226 + _k227 + _k228) + _k36
-        + _k224 + _k225 + _k226 + _k227 + _k228;
-    let _k393 = _k223 * _k391 - _k215 * _k392;
-    let _k394 = base_y + _k249 - (base_y + _k249 + _k19 + _k361 + _k363 + _k366) + _k19
-        + _k361 + _k363 + _k364 + _k365 + _k366;
-    let _k395 = -(_k362 * _k391) + _k215 * _k394;
-    let _k396 = base_x + _k204 + _k52 + _k213 + _k214 + _k216 - (base_x + _k204 + _k52)
-        + _k217 + _k218;
-    let _k397 = base_y + _k249 - (base_y + _k249 + _k19) + _k19 + _k361 + _k363 + _k364
-        + _k365 + _k366;
-    let _k398 = -(2.0 * _k396 * _k2) + _k397 * _k46;
-    let _k399 = base_z + _k222 - (base_z + _k36 + _k228) + _k36 + _k224 + _k225 + _k226
-        + _k227 + _k228;
-    let _k400 = -(_k399 * _k46) + 2.0 * _k396 * _k29;
-    let _k401 = (-(_k379 * _k242) + _k113 - _k383 * _k327 - _k376 * _k238 + _k368 * _k232
-        + _k370 * _k230 - _k375 * _k236 - _k386 * _k351 + _k114 + _k358 * _k388
-        - _k352 * _k390 + _k115 + _k231 * _k369 - _k378 * _k235 - _k382 * _k243
-        - _k371 * _k234) + (_k393 * _k395 + _k398 * _k400);
-    let _k402 = 1.0
-        / ((_k91 - _k379 * _k380 - _k389 * _k390 - _k377 * _k376 - _k382 * _k381 + _k98
-            - _k384 * _k383 + _k368 * _k368 - _k371 * _k372 + _k395 * _k395
-            + _k388 * _k388 - _k375 * _k374 + _k369 * _k369 + _k370 * _k370
-            + _k398 * _k398 - _k378 * _k373) + (-(_k386 * _k385) + _k104));
-    let _k403 = _k401 * _k402;
-    let _k404 = _k348 * _k351;
-    let _k405 = 1.0
-        / ((-(_k244 * _k243) - _k355 * _k352 + _k232 * _k232 + _k119 - _k239 * _k236
-            - _k242 * _k241 + _k120 - _k237 * _k238 + _k358 * _k358 - _k233 * _k234
-            + _k142 - _k401 * _k403 - _k404 * _k351 + _k230 * _k230 + _k231 * _k231
-            + _k400 * _k400) + (-(_k322 * _k327) - _k235 * _k240 + _k393 * _k393));
-    let _k406 = base_wz * _k210 - base_wy * _k209;
-    let _k407 = base_wx + u_FL_HAA;
-    let _k408 = -(_k207 * _k406) + _k208 * _k407;
-    let _k409 = _k208 * _k406 + _k207 * _k407;
-    let _k410 = _k206 * _k408 - _k205 * _k409;
-    let _k411 = base_vy + 0.1946 * base_wz;
-    let _k412 = -(_k411 * _k209);
-    let _k413 = -(0.0875 * base_wx);
-    let _k414 = 0.1946 * base_wy;
-    let _k415 = base_vz - (_k413 + _k414);
-    let _k416 = _k415 * _k210;
-    let _k417 = _k412 + 0.014 * _k407 + _k416;
-    let _k418 = _k208 * _k417;
-    let _k419 = -(0.0875 * base_wz);
-    let _k420 = base_vx + _k419 - 0.014 * _k406;
-    let _k421 = _k207 * _k420;
-    let _k422 = 0.03745 * _k408 + _k418 + _k421;
-    let _k423 = _k208 * _k420;
-    let _k424 = base_wy * _k210;
-    let _k425 = base_wz * _k209;
-    let _k426 = u_FL_HFE + _k424 + _k425;
-    let _k427 = -(_k207 * _k417);
-    let _k428 = _k423 - (0.03745 * _k409 + 0.16 * _k426) + _k427;
-    let _k429 = _k422 * _k206 + _k428 * _k205;
-    let _k430 = 0.0002972952667644 * _k410 + 0.03763607 * _k429;
-    let _k431 = _k428 * _k206 - _k422 * _k205;
-    let _k432 = -(_k430 * _k431);
-    let _k433 = _k206 * _k409 + _k205 * _k408;
-    let _k434 = u_FL_KFE + u_FL_HFE + _k424 + _k425;
-    let _k435 = -(0.0002972952667644 * _k433) + 0.03763607 * _k431
-        - 0.0038482516772413 * _k434;
-    let _k436 = _k429 * _k435;
-    let _k437 = -(0.0002972952667644 * _k431) + 5.03848448754259e-6 * _k433
-        + 3.3497340042275575e-5 * _k434;
-    let _k438 = -(_k437 * _k410);
-    let _k439 = _k424 + _k425;
-    let _k440 = -(base_wy_dot * _k209) + base_wz_dot * _k210 - u_FL_HAA * _k439;
-    let _k441 = base_wx_dot + u_FL_HAA_dot;
-    let _k442 = _k208 * _k440 + _k207 * _k441 + u_FL_HFE * _k408;
-    let _k443 = -(u_FL_HFE * _k409) - _k207 * _k440 + _k441 * _k208;
-    let _k444 = u_FL_KFE * _k410 + _k206 * _k442 + _k443 * _k205;
-    let _k445 = 3.3497340042275575e-5 * _k444;
-    let _k446 = _k423 + _k427;
-    let _k447 = u_FL_HFE * _k446;
-    let _k448 = -(0.0875 * base_wz_dot);
-    let _k449 = 19.62 * _k29;
-    let _k450 = base_vx_dot + _k448 + _k449 - 0.014 * _k440;
-    let _k451 = _k207 * _k450;
-    let _k452 = _k411 * _k210;
-    let _k453 = _k415 * _k209;
-    let _k454 = _k452 + _k453;
-    let _k455 = -(u_FL_HAA * _k454);
-    let _k456 = 9.81 * _k31;
-    let _k457 = 0.1946 * base_wy_dot;
-    let _k458 = -(0.0875 * base_wx_dot);
-    let _k459 = base_vz_dot + _k456 - (_k457 + _k458);
-    let _k460 = _k459 * _k210;
-    let _k461 = 19.62 * _k32;
-    let _k462 = base_vy_dot + 0.1946 * base_wz_dot + _k461;
-    let _k463 = -(_k209 * _k462);
-    let _k464 = _k455 + 0.014 * _k441 + _k460 + _k463;
-    let _k465 = _k208 * _k464;
-    let _k466 = _k447 + 0.03745 * _k443 + _k451 + _k465;
-    let _k467 = u_FL_HAA * _k406;
-    let _k468 = base_wy_dot * _k210;
-    let _k469 = base_wz_dot * _k209;
-    let _k470 = u_FL_HFE_dot + _k467 + _k468 + _k469;
-    let _k471 = -(_k207 * _k464);
-    let _k472 = _k450 * _k208;
-    let _k473 = _k418 + _k421;
-    let _k474 = -(u_FL_HFE * _k473);
-    let _k475 = -(0.03745 * _k442 + 0.16 * _k470) + _k471 + _k472 + _k474;
-    let _k476 = -(_k466 * _k205) + _k475 * _k206 - u_FL_KFE * _k429;
-    let _k477 = -(0.0038482516772413 * _k476);
-    let _k478 = u_FL_KFE_dot + u_FL_HFE_dot + _k467 + _k468 + _k469;
-    let _k479 = 0.0005426192213171667 * _k478;
-    let _k480 = _k452 + _k453 + 0.16 * _k408;
-    let _k481 = 0.0002972952667644 * _k429 + 0.0038482516772413 * _k480
-        + 0.0005446477058047093 * _k410;
-    let _k482 = _k481 * _k433;
-    let _k483 = -tau_FL_KFE + (_k432 + _k436 + _k438 + _k445 + _k477 + _k479 + _k482);
-    let _k484 = base_wz * _k65 - base_wy * _k64;
-    let _k485 = base_wx + u_HR_HAA;
-    let _k486 = _k70 * _k484 + _k485 * _k69;
-    let _k487 = 0.0875 * base_wz;
-    let _k488 = base_vx + 0.014 * _k484 + _k487;
-    let _k489 = _k488 * _k70;
-    let _k490 = 0.0875 * base_wx;
-    let _k491 = -(0.1946 * base_wy);
-    let _k492 = base_vz - (_k490 + _k491);
-    let _k493 = _k492 * _k65;
-    let _k494 = base_vy - 0.1946 * base_wz;
-    let _k495 = -(_k494 * _k64);
-    let _k496 = _k493 - 0.014 * _k485 + _k495;
-    let _k497 = -(_k496 * _k69);
-    let _k498 = _k489 + _k497;
-    let _k499 = base_wy * _k65;
-    let _k500 = base_wz * _k64;
-    let _k501 = u_HR_HFE + _k499 + _k500;
-    let _k502 = 0.0028754860404785 * _k486 + 0.14853845 * _k498
-        - 0.01169101578415 * _k501;
-    let _k503 = -(_k69 * _k484) + _k485 * _k70;
-    let _k504 = _k486 * _k76 + _k75 * _k503;
-    let _k505 = base_wx_dot + u_HR_HAA_dot;
-    let _k506 = _k499 + _k500;
-    let _k507 = -(base_wy_dot * _k64) - u_HR_HAA * _k506 + base_wz_dot * _k65;
-    let _k508 = _k70 * _k505 - _k69 * _k507 - u_HR_HFE * _k486;
-    let _k509 = _k70 * _k507 + _k69 * _k505 + u_HR_HFE * _k503;
-    let _k510 = -(u_HR_KFE * _k504) + _k508 * _k76 - _k75 * _k509;
-    let _k511 = 0.0038482516772413 * _k510;
-    let _k512 = _k493 + _k495;
-    let _k513 = u_HR_HAA * _k512;
-    let _k514 = base_vy_dot + _k461 - 0.1946 * base_wz_dot;
-    let _k515 = _k514 * _k65;
-    let _k516 = -(0.1946 * base_wy_dot);
-    let _k517 = 0.0875 * base_wx_dot;
-    let _k518 = base_vz_dot + _k456 - (_k516 + _k517);
-    let _k519 = _k64 * _k518;
-    let _k520 = _k513 + _k515 + _k519 + 0.16 * _k508;
-    let _k521 = 0.03763607 * _k520;
-    let _k522 = _k496 * _k70;
-    let _k523 = _k488 * _k69;
-    let _k524 = -(0.03745 * _k503) + _k522 + _k523;
-    let _k525 = -(0.16 * _k501 - 0.03745 * _k486) + _k489 + _k497;
-    let _k526 = -(_k75 * _k524) + _k76 * _k525;
-    let _k527 = u_HR_HFE + u_HR_KFE + _k499 + _k500;
-    let _k528 = 0.0002972952667644 * _k504 + 0.03763607 * _k526
-        - 0.0038482516772413 * _k527;
-    let _k529 = _k504 * _k528;
-    let _k530 = base_vx + _k487;
-    let _k531 = 0.14853845 * _k530;
-    let _k532 = _k531 + 0.0014853845 * _k484;
-    let _k533 = _k513 + _k515 + _k519;
-    let _k534 = 0.14853845 * _k533;
-    let _k535 = _k76 * _k503 - _k75 * _k486;
-    let _k536 = _k75 * _k525 + _k76 * _k524;
-    let _k537 = -(0.0002972952667644 * _k535) + 0.03763607 * _k536;
-    let _k538 = -(_k535 * _k537);
-    let _k539 = _k522 + _k523;
-    let _k540 = 0.14853845 * _k539 + 2.0453744565e-6 * _k501
-        - 0.0028754860404785 * _k503;
-    let _k541 = -(0.0014853845 * _k485) + 0.14853845 * _k512 - 0.01169101578415 * _k506;
-    let _k542 = _k486 * _k502 + _k511 + _k521 + _k529 + _k532 * _k484 + _k534 + _k534
-        + _k538 - 2.0453744565e-6 * _k509 - _k540 * _k503 - _k485 * _k541
-        + 0.01169101578415 * _k507 + 0.01169101578415 * _k508;
-    let _k543 = _k65 * _k542;
-    let _k544 = base_wx_dot + u_FR_HAA_dot;
-    let _k545 = base_wy * _k246;
-    let _k546 = base_wz * _k245;
-    let _k547 = _k545 + _k546;
-    let _k548 = -(base_wy_dot * _k245) + base_wz_dot * _k246 - u_FR_HAA * _k547;
-    let _k549 = base_wx + u_FR_HAA;
-    let _k550 = base_wz * _k246 - base_wy * _k245;
-    let _k551 = _k252 * _k549 + _k550 * _k253;
-    let _k552 = _k253 * _k544 - _k252 * _k548 - u_FR_HFE * _k551;
-    let _k553 = u_FR_HFE + _k545 + _k546;
-    let _k554 = -(_k411 * _k245);
-    let _k555 = base_vz - (_k490 + _k414);
-    let _k556 = _k555 * _k246;
-    let _k557 = _k554 - 0.014 * _k549 + _k556;
-    let _k558 = -(_k252 * _k557);
-    let _k559 = base_vx + 0.014 * _k550 + _k487;
-    let _k560 = _k253 * _k559;
-    let _k561 = _k558 + _k560;
-    let _k562 = -(0.01169101578415 * _k553) + 0.0028754860404785 * _k551
-        + 0.14853845 * _k561;
-    let _k563 = _k554 + _k556;
-    let _k564 = u_FR_HAA * _k563;
-    let _k565 = _k246 * _k462;
-    let _k566 = base_vz_dot - (_k517 + _k457) + _k456;
-    let _k567 = _k566 * _k245;
-    let _k568 = _k564 + _k565 + _k567;
-    let _k569 = 0.14853845 * _k568;
-    let _k570 = 0.01169101578415 * _k547 + 0.14853845 * _k563 - 0.0014853845 * _k549;
-    let _k571 = _k557 * _k253;
-    let _k572 = _k252 * _k559;
-    let _k573 = _k253 * _k549 - _k550 * _k252;
-    let _k574 = _k571 + _k572 - 0.03745 * _k573;
-    let _k575 = _k558 - (0.16 * _k553 - 0.03745 * _k551) + _k560;
-    let _k576 = _k574 * _k256 + _k575 * _k255;
-    let _k577 = _k573 * _k256 - _k255 * _k551;
-    let _k578 = 0.03763607 * _k576 - 0.0002972952667644 * _k577;
-    let _k579 = -(_k578 * _k577);
-    let _k580 = 0.16 * _k552 + _k564 + _k565 + _k567;
-    let _k581 = 0.03763607 * _k580;
-    let _k582 = _k571 + _k572;
-    let _k583 = 0.14853845 * _k582 - 0.0028754860404785 * _k573
-        + 2.0453744565e-6 * _k553;
-    let _k584 = _k531 + 0.0014853845 * _k550;
-    let _k585 = _k253 * _k548 + _k252 * _k544 + u_FR_HFE * _k573;
-    let _k586 = _k573 * _k255 + _k551 * _k256;
-    let _k587 = -(_k585 * _k255) - u_FR_KFE * _k586 + _k552 * _k256;
-    let _k588 = 0.0038482516772413 * _k587;
-    let _k589 = u_FR_KFE + u_FR_HFE + _k545 + _k546;
-    let _k590 = -(_k255 * _k574) + _k575 * _k256;
-    let _k591 = 0.0002972952667644 * _k586 - 0.0038482516772413 * _k589
-        + 0.03763607 * _k590;
-    let _k592 = _k591 * _k586;
-    let _k593 = 0.01169101578415 * _k552 + _k551 * _k562 + _k569 + _k569 - _k570 * _k549
-        + _k579 + _k581 - _k573 * _k583 + _k550 * _k584 - 2.0453744565e-6 * _k585
-        - 0.01169101578415 * _k548 + _k588 + _k592;
-    let _k594 = _k593 * _k246;
-    let _k595 = _k467 + _k468 + _k469;
-    let _k596 = _k455 + _k460 + _k463;
-    let _k597 = 0.14853845 * _k454;
-    let _k598 = _k597 - 0.01169101578415 * _k406;
-    let _k599 = base_vx + _k419;
-    let _k600 = 0.14853845 * _k599;
-    let _k601 = -(0.0014853845 * _k406) + _k600;
-    let _k602 = _k597 + 0.01169101578415 * _k408 + 2.0453744565e-6 * _k409;
-    let _k603 = _k466 * _k206 + u_FL_KFE * _k431 + _k475 * _k205;
-    let _k604 = -(_k442 * _k205) - u_FL_KFE * _k433 + _k443 * _k206;
-    let _k605 = 0.0038482516772413 * _k410 + 0.03763607 * _k480;
-    let _k606 = 0.03763607 * _k603 - _k435 * _k434 + 0.0002972952667644 * _k604
-        + _k605 * _k410;
-    let _k607 = _k606 * _k206;
-    let _k608 = _k447 + _k451 + _k465;
-    let _k609 = -(_k605 * _k433) + 0.03763607 * _k476 - 0.0002972952667644 * _k444
-        + _k430 * _k434 - 0.0038482516772413 * _k478;
-    let _k610 = -(_k205 * _k609);
-    let _k611 = -(0.01169101578415 * _k426) - 0.0028754860404785 * _k409
-        + 0.14853845 * _k446;
-    let _k612 = _k602 * _k408 - 2.0453744565e-6 * _k470 + 0.0028754860404785 * _k443
-        + _k607 + 0.14853845 * _k608 + _k610 - _k426 * _k611;
-    let _k613 = _k208 * _k612;
-    let _k614 = _k206 * _k609;
-    let _k615 = _k471 + _k472 + _k474;
-    let _k616 = _k606 * _k205;
-    let _k617 = -(2.0453744565e-6 * _k426) + 0.0028754860404785 * _k408
-        + 0.14853845 * _k473;
-    let _k618 = _k614 + 0.14853845 * _k615 - 0.01169101578415 * _k470 + _k616
-        - _k602 * _k409 - 0.0028754860404785 * _k442 + _k617 * _k426;
-    let _k619 = -(_k207 * _k618);
-    let _k620 = 0.01169101578415 * _k595 + 0.0014853845 * _k441 + 0.14853845 * _k596
-        + _k407 * _k598 - _k439 * _k601 + _k613 + _k619;
-    let _k621 = -(_k620 * _k209);
-    let _k622 = base_wx + u_HL_HAA;
-    let _k623 = base_wz * _k10 - base_wy * _k9;
-    let _k624 = _k622 * _k4 + _k5 * _k623;
-    let _k625 = base_wy * _k10;
-    let _k626 = base_wz * _k9;
-    let _k627 = _k625 + _k626;
-    let _k628 = base_wz_dot * _k10 - base_wy_dot * _k9 - u_HL_HAA * _k627;
-    let _k629 = base_wx_dot + u_HL_HAA_dot;
-    let _k630 = -(u_HL_HFE * _k624) - _k628 * _k4 + _k5 * _k629;
-    let _k631 = _k514 * _k10;
-    let _k632 = base_vz - (_k413 + _k491);
-    let _k633 = _k632 * _k10;
-    let _k634 = -(_k494 * _k9);
-    let _k635 = _k633 + _k634;
-    let _k636 = u_HL_HAA * _k635;
-    let _k637 = base_vz_dot + _k456 - (_k516 + _k458);
-    let _k638 = _k9 * _k637;
-    let _k639 = _k631 + _k636 + 0.16 * _k630 + _k638;
-    let _k640 = 0.03763607 * _k639;
-    let _k641 = _k633 + _k634 + 0.014 * _k622;
-    let _k642 = -(_k641 * _k4);
-    let _k643 = base_vx + _k419 - 0.014 * _k623;
-    let _k644 = _k5 * _k643;
-    let _k645 = u_HL_HFE + _k625 + _k626;
-    let _k646 = _k642 + _k644 - (0.16 * _k645 + 0.03745 * _k624);
-    let _k647 = _k643 * _k4;
-    let _k648 = -(_k623 * _k4) + _k5 * _k622;
-    let _k649 = _k5 * _k641;
-    let _k650 = _k647 + 0.03745 * _k648 + _k649;
-    let _k651 = _k15 * _k646 + _k16 * _k650;
-    let _k652 = _k16 * _k648 - _k624 * _k15;
-    let _k653 = 0.03763607 * _k651 + 0.0002972952667644 * _k652;
-    let _k654 = -(_k653 * _k652);
-    let _k655 = _k648 * _k15 + _k624 * _k16;
-    let _k656 = -(_k15 * _k650) + _k16 * _k646;
-    let _k657 = u_HL_KFE + u_HL_HFE + _k625 + _k626;
-    let _k658 = -(0.0002972952667644 * _k655) + 0.03763607 * _k656
-        - 0.0038482516772413 * _k657;
-    let _k659 = _k655 * _k658;
-    let _k660 = _k647 + _k649;
-    let _k661 = -(2.0453744565e-6 * _k645) + 0.14853845 * _k660
-        + 0.0028754860404785 * _k648;
-    let _k662 = -(0.01169101578415 * _k627) + 0.0014853845 * _k622 + 0.14853845 * _k635;
-    let _k663 = _k631 + _k636 + _k638;
-    let _k664 = 0.14853845 * _k663;
-    let _k665 = _k642 + _k644;
-    let _k666 = -(0.01169101578415 * _k645) - 0.0028754860404785 * _k624
-        + 0.14853845 * _k665;
-    let _k667 = u_HL_HFE * _k648 + _k628 * _k5 + _k629 * _k4;
-    let _k668 = -(0.0014853845 * _k623) + _k600;
-    let _k669 = _k16 * _k630 - _k667 * _k15 - u_HL_KFE * _k655;
-    let _k670 = 0.0038482516772413 * _k669;
-    let _k671 = 0.01169101578415 * _k630 + _k640 + 0.01169101578415 * _k628 + _k654
-        + _k659 - _k661 * _k648 - _k622 * _k662 + _k664 + _k664 + _k666 * _k624
-        + 2.0453744565e-6 * _k667 + _k668 * _k623 + _k670;
-    let _k672 = _k671 * _k10;
-    let _k673 = -(_k514 * _k64);
-    let _k674 = _k518 * _k65;
-    let _k675 = _k492 * _k64;
-    let _k676 = _k494 * _k65;
-    let _k677 = _k675 + _k676;
-    let _k678 = -(u_HR_HAA * _k677);
-    let _k679 = _k673 + _k674 + _k678;
-    let _k680 = 0.14853845 * _k677;
-    let _k681 = _k680 + 0.01169101578415 * _k503 - 2.0453744565e-6 * _k486;
-    let _k682 = 0.0875 * base_wz_dot;
-    let _k683 = base_vx_dot + _k682 + _k449 + 0.014 * _k507;
-    let _k684 = _k683 * _k69;
-    let _k685 = u_HR_HFE * _k498;
-    let _k686 = _k673 + _k674 - 0.014 * _k505 + _k678;
-    let _k687 = _k70 * _k686;
-    let _k688 = _k684 + _k685 + _k687;
-    let _k689 = 0.16 * _k503 + _k675 + _k676;
-    let _k690 = 0.03763607 * _k689 + 0.0038482516772413 * _k535;
-    let _k691 = u_HR_HAA * _k484;
-    let _k692 = base_wz_dot * _k64;
-    let _k693 = base_wy_dot * _k65;
-    let _k694 = u_HR_HFE_dot + u_HR_KFE_dot + _k691 + _k692 + _k693;
-    let _k695 = -(0.03745 * _k508) + _k684 + _k685 + _k687;
-    let _k696 = _k683 * _k70;
-    let _k697 = u_HR_HFE_dot + _k691 + _k692 + _k693;
-    let _k698 = -(_k69 * _k686);
-    let _k699 = -(u_HR_HFE * _k539);
-    let _k700 = _k696 - (0.16 * _k697 - 0.03745 * _k509) + _k698 + _k699;
-    let _k701 = -(_k75 * _k695) + _k700 * _k76 - u_HR_KFE * _k536;
-    let _k702 = _k509 * _k76 + u_HR_KFE * _k535 + _k75 * _k508;
-    let _k703 = _k527 * _k537 - _k690 * _k504 - 0.0038482516772413 * _k694
-        + 0.03763607 * _k701 + 0.0002972952667644 * _k702;
-    let _k704 = -(_k75 * _k703);
-    let _k705 = _k75 * _k700 + u_HR_KFE * _k526 + _k76 * _k695;
-    let _k706 = 0.03763607 * _k705 - 0.0002972952667644 * _k510 + _k535 * _k690
-        - _k527 * _k528;
-    let _k707 = _k76 * _k706;
-    let _k708 = _k681 * _k503 - 0.0028754860404785 * _k508 + 0.14853845 * _k688 + _k704
-        - _k502 * _k501 + 2.0453744565e-6 * _k697 + _k707;
-    let _k709 = _k708 * _k70;
-    let _k710 = _k696 + _k698 + _k699;
-    let _k711 = _k76 * _k703;
-    let _k712 = _k75 * _k706;
-    let _k713 = _k540 * _k501 + 0.14853845 * _k710 - 0.01169101578415 * _k697 + _k711
-        - _k486 * _k681 + _k712 + 0.0028754860404785 * _k509;
-    let _k714 = -(_k69 * _k713);
-    let _k715 = _k691 + _k692 + _k693;
-    let _k716 = 0.01169101578415 * _k484 + _k680;
-    let _k717 = 0.14853845 * _k679 + _k709 + _k714 - _k532 * _k506
-        - 0.01169101578415 * _k715 + _k485 * _k716 - 0.0014853845 * _k505;
-    let _k718 = -(_k717 * _k64);
-    let _k719 = base_wz_dot * _k9;
-    let _k720 = u_HL_HAA * _k623;
-    let _k721 = base_wy_dot * _k10;
-    let _k722 = u_HL_HFE_dot + _k719 + _k720 + _k721;
-    let _k723 = base_vx_dot - 0.014 * _k628 + _k448 + _k449;
-    let _k724 = _k723 * _k5;
-    let _k725 = _k494 * _k10;
-    let _k726 = _k632 * _k9;
-    let _k727 = _k725 + _k726;
-    let _k728 = -(u_HL_HAA * _k727);
-    let _k729 = -(_k514 * _k9);
-    let _k730 = _k10 * _k637;
-    let _k731 = _k728 + 0.014 * _k629 + _k729 + _k730;
-    let _k732 = -(_k731 * _k4);
-    let _k733 = -(u_HL_HFE * _k660);
-    let _k734 = _k724 + _k732 + _k733;
-    let _k735 = _k725 + 0.16 * _k648 + _k726;
-    let _k736 = 0.03763607 * _k735 + 0.0038482516772413 * _k652;
-    let _k737 = u_HL_HFE * _k665;
-    let _k738 = _k5 * _k731;
-    let _k739 = _k723 * _k4;
-    let _k740 = 0.03745 * _k630 + _k737 + _k738 + _k739;
-    let _k741 = _k724 - (0.16 * _k722 + 0.03745 * _k667) + _k732 + _k733;
-    let _k742 = _k740 * _k16 + _k741 * _k15 + u_HL_KFE * _k656;
-    let _k743 = _k652 * _k736 + 0.0002972952667644 * _k669 + 0.03763607 * _k742
-        - _k658 * _k657;
-    let _k744 = _k15 * _k743;
-    let _k745 = -(_k740 * _k15) - u_HL_KFE * _k651 + _k16 * _k741;
-    let _k746 = u_HL_KFE_dot + u_HL_HFE_dot + _k719 + _k720 + _k721;
-    let _k747 = _k667 * _k16 + _k15 * _k630 + u_HL_KFE * _k652;
-    let _k748 = 0.03763607 * _k745 - _k655 * _k736 - 0.0038482516772413 * _k746
-        - 0.0002972952667644 * _k747 + _k653 * _k657;
-    let _k749 = _k748 * _k16;
-    let _k750 = 0.14853845 * _k727;
-    let _k751 = 0.01169101578415 * _k648 + 2.0453744565e-6 * _k624 + _k750;
-    let _k752 = -(0.01169101578415 * _k722) + 0.14853845 * _k734 + _k744 + _k749
-        - 0.0028754860404785 * _k667 - _k751 * _k624 + _k645 * _k661;
-    let _k753 = -(_k752 * _k4);
-    let _k754 = _k16 * _k743;
-    let _k755 = -(_k748 * _k15);
-    let _k756 = _k737 + _k738 + _k739;
-    let _k757 = 0.0028754860404785 * _k630 + _k751 * _k648 + _k754 + _k755
-        - 2.0453744565e-6 * _k722 - _k645 * _k666 + 0.14853845 * _k756;
-    let _k758 = _k5 * _k757;
-    let _k759 = _k719 + _k720 + _k721;
-    let _k760 = _k728 + _k729 + _k730;
-    let _k761 = _k750 + 0.01169101578415 * _k623;
-    let _k762 = _k753 + 0.0014853845 * _k629 + _k758 - _k627 * _k668
-        - 0.01169101578415 * _k759 + 0.14853845 * _k760 + _k761 * _k622;
-    let _k763 = -(_k762 * _k9);
-    let _k764 = _k555 * _k245;
-    let _k765 = _k246 * _k411;
-    let _k766 = _k764 + _k765 + 0.16 * _k573;
-    let _k767 = 0.03763607 * _k766 + 0.0038482516772413 * _k577;
-    let _k768 = u_FR_HFE * _k561;
-    let _k769 = base_vx_dot + 0.014 * _k548 + _k682 + _k449;
-    let _k770 = _k252 * _k769;
-    let _k771 = _k566 * _k246;
-    let _k772 = -(_k462 * _k245);
-    let _k773 = _k764 + _k765;
-    let _k774 = -(u_FR_HAA * _k773);
-    let _k775 = _k771 + _k772 - 0.014 * _k544 + _k774;
-    let _k776 = _k253 * _k775;
-    let _k777 = _k768 + _k770 - 0.03745 * _k552 + _k776;
-    let _k778 = -(_k252 * _k775);
-    let _k779 = u_FR_HAA * _k550;
-    let _k780 = base_wz_dot * _k245;
-    let _k781 = base_wy_dot * _k246;
-    let _k782 = u_FR_HFE_dot + _k779 + _k780 + _k781;
-    let _k783 = -(u_FR_HFE * _k582);
-    let _k784 = _k253 * _k769;
-    let _k785 = _k778 - (-(0.03745 * _k585) + 0.16 * _k782) + _k783 + _k784;
-    let _k786 = u_FR_KFE * _k590 + _k777 * _k256 + _k255 * _k785;
-    let _k787 = -(_k591 * _k589) - 0.0002972952667644 * _k587 + _k767 * _k577
-        + 0.03763607 * _k786;
-    let _k788 = _k787 * _k255;
-    let _k789 = -(u_FR_KFE * _k576) - _k777 * _k255 + _k785 * _k256;
-    let _k790 = _k585 * _k256 + _k552 * _k255 + u_FR_KFE * _k577;
-    let _k791 = u_FR_KFE_dot + u_FR_HFE_dot + _k779 + _k780 + _k781;
-    let _k792 = 0.03763607 * _k789 - _k586 * _k767 + 0.0002972952667644 * _k790
-        + _k589 * _k578 - 0.0038482516772413 * _k791;
-    let _k793 = _k256 * _k792;
-    let _k794 = _k778 + _k783 + _k784;
-    let _k795 = 0.14853845 * _k773;
-    let _k796 = _k795 - 2.0453744565e-6 * _k551 + 0.01169101578415 * _k573;
-    let _k797 = 0.0028754860404785 * _k585 + _k553 * _k583 + _k788 + _k793
-        - 0.01169101578415 * _k782 + 0.14853845 * _k794 - _k551 * _k796;
-    let _k798 = -(_k252 * _k797);
-    let _k799 = _k768 + _k770 + _k776;
-    let _k800 = _k787 * _k256;
-    let _k801 = -(_k255 * _k792);
-    let _k802 = -(0.0028754860404785 * _k552) + _k573 * _k796 + 2.0453744565e-6 * _k782
-        + 0.14853845 * _k799 + _k800 - _k553 * _k562 + _k801;
-    let _k803 = _k253 * _k802;
-    let _k804 = _k779 + _k780 + _k781;
-    let _k805 = _k795 - 0.01169101578415 * _k550;
-    let _k806 = _k771 + _k772 + _k774;
-    let _k807 = _k798 - 0.0014853845 * _k544 + _k803 + 0.01169101578415 * _k804
-        - _k584 * _k547 + _k549 * _k805 + 0.14853845 * _k806;
-    let _k808 = -(_k807 * _k245);
-    let _k809 = _k412 + _k416;
-    let _k810 = 0.0014853845 * _k407 + 0.01169101578415 * _k439 + 0.14853845 * _k809;
-    let _k811 = _k462 * _k210;
-    let _k812 = u_FL_HAA * _k809;
-    let _k813 = _k459 * _k209;
-    let _k814 = 0.16 * _k443 + _k811 + _k812 + _k813;
-    let _k815 = 0.03763607 * _k814;
-    let _k816 = -(_k430 * _k410);
-    let _k817 = 0.0038482516772413 * _k604;
-    let _k818 = _k433 * _k435;
-    let _k819 = _k811 + _k812 + _k813;
-    let _k820 = 0.14853845 * _k819;
-    let _k821 = -(_k407 * _k810) - 0.01169101578415 * _k440 + 0.01169101578415 * _k443
-        - _k617 * _k408 + _k815 + _k816 + _k817 + _k406 * _k601 + _k409 * _k611 + _k818
-        + _k820 + _k820 + 2.0453744565e-6 * _k442;
-    let _k822 = _k821 * _k210;
-    let _k823 = -base_fy
-        + (-(1.16115091 * base_vz * base_wx) + _k543 + _k594 + _k621 + _k672 + _k718
-            + _k763 + _k808 + 1.16115091 * (base_vy_dot + _k461) + _k822
-            + 1.16115091 * base_vx * base_wz);
-    let _k824 = _k823 * _k13;
-    let _k825 = -(0.0002730308797879413 * _k486) + 2.0453744565e-6 * _k539
-        - 3.9595442777388946e-8 * _k503 - 0.01169101578415 * _k498
-        + 0.0013320948074879001 * _k501;
-    let _k826 = _k711 + _k712;
-    let _k827 = 0.01169101578415 * _k677;
-    let _k828 = -(1.609852873477455e-7 * _k486) + _k827 + 0.0013868999621022783 * _k503
-        - 0.0028754860404785 * _k539 - 3.9595442777388946e-8 * _k501;
-    let _k829 = -(3.3497340042275575e-5 * _k504) - 0.0038482516772413 * _k526
-        + 0.0005426192213171667 * _k527;
-    let _k830 = -(0.0002972952667644 * _k536) + 0.0005446477058047093 * _k535
-        + 0.0038482516772413 * _k689;
-    let _k831 = _k526 * _k690 + 0.0002972952667644 * _k701 + _k535 * _k829
-        + 5.03848448754259e-6 * _k702 - _k830 * _k527 - 3.3497340042275575e-5 * _k694
-        - _k689 * _k528;
-    let _k832 = 0.0002972952667644 * _k526 - 3.3497340042275575e-5 * _k527
-        + 5.03848448754259e-6 * _k504;
-    let _k833 = -(_k536 * _k690) + _k527 * _k832 + 0.0005446477058047093 * _k510
-        + 0.0038482516772413 * _k520 - _k829 * _k504 + _k689 * _k537
-        - 0.0002972952667644 * _k705;
-    let _k834 = _k825 * _k503 - 1.609852873477455e-7 * _k508
-        - 0.0002730308797879413 * _k697 - _k502 * _k677 - 2.0453744565e-6 * _k533
-        + 0.03745 * _k826 + _k498 * _k681 - _k501 * _k828 + _k831 * _k76
-        + 0.0028754860404785 * _k710 + 8.590521094399053e-5 * _k509 - _k75 * _k833;
-    let _k835 = _k708 * _k69;
-    let _k836 = _k70 * _k713;
-    let _k837 = 7.02001578415e-5 * _k506 - 0.0014853845 * _k512 + 4.5093845e-5 * _k485;
-    let _k838 = -(0.0002730308797879413 * _k501) + 0.0028754860404785 * _k498
-        - 1.609852873477455e-7 * _k503 - 2.0453744565e-6 * _k677
-        + 8.590521094399053e-5 * _k486;
-    let _k839 = 0.01169101578415 * _k533;
-    let _k840 = 0.0013868999621022783 * _k508 - 1.609852873477455e-7 * _k509
-        + _k540 * _k677 - 3.9595442777388946e-8 * _k697 - _k681 * _k539 - _k825 * _k486
-        + _k838 * _k501 + _k76 * _k833 - 0.03745 * (_k704 + _k707) + _k839
-        - 0.0028754860404785 * _k688 + 0.16 * (_k511 + _k521 + _k529 + _k538)
-        + _k75 * _k831;
-    let _k841 = 0.001332094779323094 * _k506 - 0.01169101578415 * _k512
-        + 7.02001578415e-5 * _k485;
-    let _k842 = base_vx_dot + _k682 + _k449;
-    let _k843 = 0.0014853845 * _k842;
-    let _k844 = _k70 * _k834 + 0.014 * (_k835 + _k836) - _k837 * _k506 - _k532 * _k677
-        + 0.001346088624323094 * _k507 - _k840 * _k69 + _k485 * _k841 + _k530 * _k716
-        + _k843 + _k839;
-    let _k845 = base_wx * base_wy;
-    let _k846 = base_vx * base_vy;
-    let _k847 = -(3.9595442777388946e-8 * _k573) + 2.0453744565e-6 * _k582
-        + 0.0013320948074879001 * _k553 - 0.01169101578415 * _k561
-        - 0.0002730308797879413 * _k551;
-    let _k848 = 0.0005426192213171667 * _k589 - 0.0038482516772413 * _k590
-        - 3.3497340042275575e-5 * _k586;
-    let _k849 = -(0.0002972952667644 * _k576) + 0.0005446477058047093 * _k577
-        + 0.0038482516772413 * _k766;
-    let _k850 = _k767 * _k590 + _k848 * _k577 - _k589 * _k849
-        - 3.3497340042275575e-5 * _k791 - _k766 * _k591 + 5.03848448754259e-6 * _k790
-        + 0.0002972952667644 * _k789;
-    let _k851 = 8.590521094399053e-5 * _k551 - 2.0453744565e-6 * _k773
-        + 0.0028754860404785 * _k561 - 0.0002730308797879413 * _k553
-        - 1.609852873477455e-7 * _k573;
-    let _k852 = -(3.3497340042275575e-5 * _k589) + 5.03848448754259e-6 * _k586
-        + 0.0002972952667644 * _k590;
-    let _k853 = -(_k848 * _k586) + 0.0038482516772413 * _k580
-        - 0.0002972952667644 * _k786 - _k576 * _k767 + _k766 * _k578
-        + 0.0005446477058047093 * _k587 + _k589 * _k852;
-    let _k854 = -(3.9595442777388946e-8 * _k782) - _k847 * _k551 + _k583 * _k773
-        - 0.03745 * (_k800 + _k801) + 0.01169101578415 * _k568 + _k850 * _k255
-        - 0.0028754860404785 * _k799 + 0.0013868999621022783 * _k552
-        - 1.609852873477455e-7 * _k585 - _k796 * _k582 + _k553 * _k851
-        + 0.16 * (_k579 + _k581 + _k588 + _k592) + _k853 * _k256;
-    let _k855 = _k253 * _k797;
-    let _k856 = _k252 * _k802;
-    let _k857 = -(0.0028754860404785 * _k582) + 0.0013868999621022783 * _k573
-        - 3.9595442777388946e-8 * _k553 + 0.01169101578415 * _k773
-        - 1.609852873477455e-7 * _k551;
-    let _k858 = _k788 + _k793;
-    let _k859 = _k561 * _k796 - _k553 * _k857 - 2.0453744565e-6 * _k568 + _k850 * _k256
-        - _k255 * _k853 + _k573 * _k847 - _k773 * _k562 + 8.590521094399053e-5 * _k585
-        + 0.03745 * _k858 - 0.0002730308797879413 * _k782 + 0.0028754860404785 * _k794
-        - 1.609852873477455e-7 * _k552;
-    let _k860 = 0.01169101578415 * _k563 + 0.001332094779323094 * _k547
-        - 0.0001636201578415 * _k549;
-    let _k861 = -(0.0001636201578415 * _k547) + 4.5093845e-5 * _k549
-        - 0.0014853845 * _k563;
-    let _k862 = -(_k252 * _k854) + 0.014 * (_k855 + _k856) + _k530 * _k805
-        - _k584 * _k773 + _k253 * _k859 + _k549 * _k860 + 0.001346088624323094 * _k548
-        + _k843 - _k547 * _k861 - 0.01169101578415 * _k568;
-    let _k863 = 0.0002730308797879413 * _k426 + 1.609852873477455e-7 * _k408
-        + 2.0453744565e-6 * _k454 + 8.590521094399053e-5 * _k409
-        - 0.0028754860404785 * _k446;
-    let _k864 = -(_k863 * _k408);
-    let _k865 = -(_k617 * _k446);
-    let _k866 = -(2.0453744565e-6 * _k608);
-    let _k867 = 0.0014853845 * _k809 + 0.0001636201578415 * _k439 + 4.5093845e-5 * _k407;
-    let _k868 = -(0.01169101578415 * _k615);
-    let _k869 = -(3.9595442777388946e-8 * _k443);
-    let _k870 = _k473 * _k611;
-    let _k871 = _k614 + _k616;
-    let _k872 = -(0.16 * _k871);
-    let _k873 = 0.0013320948074879001 * _k470;
-    let _k874 = 1.609852873477455e-7 * _k409 + 0.0013868999621022783 * _k408
-        - 3.9595442777388946e-8 * _k426 + 0.01169101578415 * _k454
-        + 0.0028754860404785 * _k473;
-    let _k875 = _k409 * _k874;
-    let _k876 = 0.0002730308797879413 * _k442;
-    let _k877 = -(0.0014853845 * _k599);
-    let _k878 = _k877 - 0.01169101578415 * _k454 + 0.001346088624323094 * _k406;
-    let _k879 = (_k864 + _k865 + _k432 - _k599 * _k810 + _k866 + _k867 * _k406 + _k868
-        + _k436 + _k869 + _k870 + _k438 + _k445 + _k477 + _k809 * _k601
-        + 0.0001636201578415 * _k441 + _k872)
-        + (_k479 + _k873 + _k875 + _k876 + 0.001332094779323094 * _k595 + _k482
-            - _k878 * _k407 + 0.01169101578415 * _k596);
-    let _k880 = 0.14853845 * _k842;
-    let _k881 = -(_k716 * _k484);
-    let _k882 = 0.0014853845 * _k507;
-    let _k883 = _k506 * _k541;
-    let _k884 = base_vx_dot + _k448 + _k449;
-    let _k885 = 0.14853845 * _k884;
-    let _k886 = -(_k406 * _k598);
-    let _k887 = -(0.0014853845 * _k440);
-    let _k888 = _k207 * _k612;
-    let _k889 = _k439 * _k810;
-    let _k890 = _k618 * _k208;
-    let _k891 = 0.01169101578415 * _k663;
-    let _k892 = 0.0005446477058047093 * _k652 + 0.0038482516772413 * _k735
-        + 0.0002972952667644 * _k651;
-    let _k893 = -(0.0038482516772413 * _k656) + 0.0005426192213171667 * _k657
-        + 3.3497340042275575e-5 * _k655;
-    let _k894 = _k736 * _k656 - _k658 * _k735 - _k892 * _k657
-        + 5.03848448754259e-6 * _k747 - 0.0002972952667644 * _k745 + _k652 * _k893
-        + 3.3497340042275575e-5 * _k746;
-    let _k895 = 3.3497340042275575e-5 * _k657 - 0.0002972952667644 * _k656
-        + 5.03848448754259e-6 * _k655;
-    let _k896 = 0.0038482516772413 * _k639 + _k657 * _k895 + _k653 * _k735
-        - _k655 * _k893 + 0.0005446477058047093 * _k669 + 0.0002972952667644 * _k742
-        - _k651 * _k736;
-    let _k897 = 0.0002730308797879413 * _k624 - 2.0453744565e-6 * _k660
-        - 0.01169101578415 * _k665 + 0.0013320948074879001 * _k645
-        - 3.9595442777388946e-8 * _k648;
-    let _k898 = 1.609852873477455e-7 * _k648 + 2.0453744565e-6 * _k727
-        + 8.590521094399053e-5 * _k624 + 0.0002730308797879413 * _k645
-        - 0.0028754860404785 * _k665;
-    let _k899 = 0.03745 * (_k754 + _k755) + _k661 * _k727
-        + 0.16 * (_k640 + _k654 + _k659 + _k670) + _k891 + _k894 * _k15
-        + 1.609852873477455e-7 * _k667 - _k751 * _k660 + 0.0013868999621022783 * _k630
-        + _k896 * _k16 + 0.0028754860404785 * _k756 - 3.9595442777388946e-8 * _k722
-        - _k624 * _k897 + _k645 * _k898;
-    let _k900 = _k757 * _k4;
-    let _k901 = _k5 * _k752;
-    let _k902 = 4.5093845e-5 * _k622 - 7.02001578415e-5 * _k627 + 0.0014853845 * _k635;
-    let _k903 = _k744 + _k749;
-    let _k904 = 0.01169101578415 * _k727;
-    let _k905 = 1.609852873477455e-7 * _k624 + 0.0028754860404785 * _k660
-        + 0.0013868999621022783 * _k648 - 3.9595442777388946e-8 * _k645 + _k904;
-    let _k906 = -(0.03745 * _k903) + _k648 * _k897 + _k751 * _k665
-        + 2.0453744565e-6 * _k663 + 1.609852873477455e-7 * _k630 - _k666 * _k727
-        + 8.590521094399053e-5 * _k667 - 0.0028754860404785 * _k734 - _k645 * _k905
-        - _k896 * _k15 + 0.0002730308797879413 * _k722 + _k894 * _k16;
-    let _k907 = 0.001332094779323094 * _k627 - 7.02001578415e-5 * _k622
-        - 0.01169101578415 * _k635;
-    let _k908 = -(0.0014853845 * _k884);
-    let _k909 = -(_k899 * _k4) + 0.001346088624323094 * _k628 + _k891
-        - 0.014 * (_k900 + _k901) + _k761 * _k599 - _k902 * _k627 + _k5 * _k906
-        + _k622 * _k907 - _k668 * _k727 + _k908;
-    let _k910 = 3.3497340042275575e-5 * _k433 + 0.0005426192213171667 * _k434
-        - 0.0038482516772413 * _k431;
-    let _k911 = 0.0005446477058047093 * _k604 + _k437 * _k434 - _k429 * _k605
-        - _k910 * _k433 + _k430 * _k480 + 0.0038482516772413 * _k814
-        + 0.0002972952667644 * _k603;
-    let _k912 = -(0.01169101578415 * _k446) - 3.9595442777388946e-8 * _k408
-        + 0.0013320948074879001 * _k426 - 2.0453744565e-6 * _k473
-        + 0.0002730308797879413 * _k409;
-    let _k913 = 5.03848448754259e-6 * _k444 - _k480 * _k435 - _k481 * _k434
-        - 0.0002972952667644 * _k476 + _k910 * _k410 + 3.3497340042275575e-5 * _k478
-        + _k431 * _k605;
-    let _k914 = -(_k205 * _k911) + _k912 * _k408 - 0.0028754860404785 * _k615
-        - _k454 * _k611 + 0.0002730308797879413 * _k470 + _k206 * _k913 - _k426 * _k874
-        + 8.590521094399053e-5 * _k442 + 1.609852873477455e-7 * _k443 + _k602 * _k446
-        - 0.03745 * _k871 + 2.0453744565e-6 * _k819;
-    let _k915 = 0.01169101578415 * _k809 + 0.001332094779323094 * _k439
-        + 0.0001636201578415 * _k407;
-    let _k916 = _k617 * _k454 + 0.01169101578415 * _k819 + _k863 * _k426 + _k913 * _k205
-        - 3.9595442777388946e-8 * _k470 - _k473 * _k602 - _k912 * _k409
-        + 0.16 * (_k815 + _k816 + _k817 + _k818) + 0.03745 * (_k607 + _k610)
-        + 0.0028754860404785 * _k608 + 1.609852873477455e-7 * _k442 + _k206 * _k911
-        + 0.0013868999621022783 * _k443;
-    let _k917 = _k208 * _k914 + _k599 * _k598 - _k454 * _k601 - 0.014 * (_k888 + _k890)
-        + _k915 * _k407 - 0.01169101578415 * _k819 - _k207 * _k916
-        + 0.001346088624323094 * _k440 + _k908 - _k867 * _k439;
-    let _k918 = _k551 * _k857;
-    let _k919 = 2.0453744565e-6 * _k799;
-    let _k920 = -(3.9595442777388946e-8 * _k552);
-    let _k921 = -(0.0038482516772413 * _k789);
-    let _k922 = _k586 * _k849;
-    let _k923 = -(3.3497340042275575e-5 * _k790);
-    let _k924 = 0.0005426192213171667 * _k791;
-    let _k925 = 0.0014853845 * _k530;
-    let _k926 = 0.001346088624323094 * _k550 + _k925 - 0.01169101578415 * _k773;
-    let _k927 = _k562 * _k582;
-    let _k928 = -(0.16 * _k858);
-    let _k929 = 0.0013320948074879001 * _k782;
-    let _k930 = -(_k852 * _k577);
-    let _k931 = -(_k561 * _k583);
-    let _k932 = _k591 * _k576;
-    let _k933 = -(0.01169101578415 * _k794);
-    let _k934 = -(_k578 * _k590);
-    let _k935 = -(_k573 * _k851);
-    let _k936 = -(0.0002730308797879413 * _k585);
-    let _k937 = (0.001332094779323094 * _k804 + _k918 - _k530 * _k570 + _k919 + _k920
-        + _k921 + _k922 + _k923 + _k924 - _k549 * _k926 + _k927 + _k928
-        + 0.01169101578415 * _k806 + _k929 - 0.0001636201578415 * _k544 + _k930)
-        + (_k931 + _k932 + _k933 + _k563 * _k584 + _k934 + _k935 + _k936
-            + _k550 * _k861);
-    let _k938 = _k624 * _k905;
-    let _k939 = -(0.01169101578415 * _k734);
-    let _k940 = -(0.16 * _k903);
-    let _k941 = _k892 * _k655;
-    let _k942 = -(2.0453744565e-6 * _k756);
-    let _k943 = -(_k653 * _k656);
-    let _k944 = 0.001346088624323094 * _k623 + _k877 + _k904;
-    let _k945 = 0.0013320948074879001 * _k722;
-    let _k946 = 3.3497340042275575e-5 * _k747;
-    let _k947 = 0.0005426192213171667 * _k746;
-    let _k948 = _k658 * _k651;
-    let _k949 = -(_k648 * _k898);
-    let _k950 = _k666 * _k660;
-    let _k951 = -(_k661 * _k665);
-    let _k952 = -(0.0038482516772413 * _k745);
-    let _k953 = 0.0002730308797879413 * _k667;
-    let _k954 = -(3.9595442777388946e-8 * _k630);
-    let _k955 = -(_k652 * _k895);
-    let _k956 = (_k938 + _k939 - _k662 * _k599 + _k940 + _k941
-        + 0.001332094779323094 * _k759 + _k942 + _k635 * _k668 + _k943 - _k622 * _k944
-        + _k945 - 7.02001578415e-5 * _k629 + _k902 * _k623 + _k946 + _k947 + _k948)
-        + (_k949 + _k950 + _k951 - 0.01169101578415 * _k760 + _k952 + _k953 + _k954
-            + _k955);
-    let _k957 = _k536 * _k528;
-    let _k958 = -(_k838 * _k503);
-    let _k959 = 0.0005426192213171667 * _k694;
-    let _k960 = -(0.0002730308797879413 * _k509);
-    let _k961 = _k830 * _k504;
-    let _k962 = _k486 * _k828;
-    let _k963 = -(0.01169101578415 * _k710);
-    let _k964 = 0.0013320948074879001 * _k697;
-    let _k965 = -(3.3497340042275575e-5 * _k702);
-    let _k966 = 0.001346088624323094 * _k484 + _k925 + _k827;
-    let _k967 = -(_k526 * _k537);
-    let _k968 = _k502 * _k539;
-    let _k969 = -(0.0038482516772413 * _k701);
-    let _k970 = -(_k498 * _k540);
-    let _k971 = -(3.9595442777388946e-8 * _k508);
-    let _k972 = 2.0453744565e-6 * _k688;
-    let _k973 = -(0.16 * _k826);
-    let _k974 = -(_k535 * _k832);
-    let _k975 = (_k957 + _k958 + _k959 + _k960 + _k532 * _k512 + _k961 + _k962
-        + 7.02001578415e-5 * _k505 - 0.01169101578415 * _k679 + _k963 + _k964
-        - _k530 * _k541 + _k965 - _k485 * _k966 + _k967 + _k968)
-        + (_k969 + 0.001332094779323094 * _k715 + _k970 + _k971 + _k972 + _k837 * _k484
-            + _k973 + _k974);
-    let _k976 = _k627 * _k662;
-    let _k977 = -(0.0014853845 * _k628);
-    let _k978 = -(_k761 * _k623);
-    let _k979 = -(_k550 * _k805);
-    let _k980 = 0.0014853845 * _k548;
-    let _k981 = _k570 * _k547;
-    let _k982 = -base_mz
-        + ((_k844 * _k65 + 0.02476124 * base_wz_dot - 0.00578574 * _k845
-            - 1.16115091 * _k846 + _k862 * _k246 + _k879 * _k209
-            + 0.0875 * (_k880 + _k881 + _k882 + _k835 + _k883 + _k836)
-            - 0.1946 * (_k543 + _k718)
-            - 0.0875 * (_k885 + _k886 + _k887 + _k888 + _k889 + _k890) + _k909 * _k10
-            + 0.01938108 * _k845 + 0.1946 * (_k621 + _k822) + 1.16115091 * _k846
-            + _k210 * _k917 - 0.1946 * (_k672 + _k763) + _k937 * _k245)
-            + (_k9 * _k956 + _k975 * _k64
-                - 0.0875 * (_k885 + _k976 + _k900 + _k901 + _k977 + _k978)
-                + 0.1946 * (_k594 + _k808)
-                + 0.0875 * (_k880 + _k979 + _k855 + _k980 + _k981 + _k856)));
-    let _k983 = _k547 * _k926;
-    let _k984 = -(0.0014853845 * _k806);
-    let _k985 = -(_k563 * _k805);
-    let _k986 = 4.5093845e-5 * _k544;
-    let _k987 = -(_k550 * _k860);
-    let _k988 = _k252 * _k859;
-    let _k989 = _k570 * _k773;
-    let _k990 = -(0.014 * (_k798 + _k803));
-    let _k991 = _k253 * _k854;
-    let _k992 = -(0.0001636201578415 * _k804);
-    let _k993 = -tau_FR_HAA
-        + (_k983 + _k984 + _k985 + _k986 + _k987 + _k988 + _k989 + _k990 + _k991
-            + _k992);
-    let _k994 = base_wx * base_wz;
-    let _k995 = _k246 * _k807;
-    let _k996 = _k593 * _k245;
-    let _k997 = _k995 + _k996;
-    let _k998 = _k671 * _k9;
-    let _k999 = _k762 * _k10;
-    let _k1000 = _k998 + _k999;
-    let _k1001 = _k717 * _k65;
-    let _k1002 = _k64 * _k542;
-    let _k1003 = _k1001 + _k1002;
-    let _k1004 = base_vx * base_vz;
-    let _k1005 = _k620 * _k210;
-    let _k1006 = _k821 * _k209;
-    let _k1007 = _k1005 + _k1006;
-    let _k1008 = -base_my
-        + ((-(0.02476124 * _k994) - _k209 * _k917 - _k909 * _k9 - 0.1946 * _k997
-            + _k975 * _k65 + 0.1946 * _k1000 + _k879 * _k210 + 0.1946 * _k1003
-            + _k10 * _k956 - 1.16115091 * _k1004 - _k862 * _k245 - 0.1946 * _k1007
-            - _k844 * _k64 + 0.00578574 * _k994 + 0.01938108 * base_wy_dot
-            + _k937 * _k246) + (1.16115091 * _k1004));
-    let _k1009 = -base_fx
-        + ((_k880 + _k880 + _k979 + _k855 + _k980 + _k881 + _k882 + _k885 + _k885
-            + 1.16115091 * base_vz * base_wy + _k835 + _k886
-            - 1.16115091 * base_vy * base_wz + _k887 + _k976 + _k981)
-            + (_k888 + _k889 + _k856 + _k900 + _k901 + _k883 + _k890 + _k977 + _k978
-                + _k836 + 1.16115091 * (base_vx_dot + _k449)));
-    let _k1010 = 2.0 * _k1009 * _k29;
-    let _k1011 = -(7.02001578415e-5 * _k759);
-    let _k1012 = 0.0014853845 * _k596;
-    let _k1013 = 0.0001636201578415 * _k595;
-    let _k1014 = _k662 * _k727;
-    let _k1015 = -(0.0014853845 * _k679);
-    let _k1016 = -(_k907 * _k623);
-    let _k1017 = 4.5093845e-5 * _k441;
-    let _k1018 = base_vy * base_vz;
-    let _k1019 = _k878 * _k439;
-    let _k1020 = 7.02001578415e-5 * _k715;
-    let _k1021 = _k627 * _k944;
-    let _k1022 = -(_k915 * _k406);
-    let _k1023 = _k208 * _k916;
-    let _k1024 = _k207 * _k914;
-    let _k1025 = base_wy * base_wz;
-    let _k1026 = -(_k635 * _k761);
-    let _k1027 = 0.014 * (_k753 + _k758);
-    let _k1028 = _k840 * _k70;
-    let _k1029 = _k677 * _k541;
-    let _k1030 = -(_k512 * _k716);
-    let _k1031 = 4.5093845e-5 * _k629;
-    let _k1032 = _k69 * _k834;
-    let _k1033 = _k4 * _k906;
-    let _k1034 = -(0.014 * (_k709 + _k714));
-    let _k1035 = 0.014 * (_k613 + _k619);
-    let _k1036 = -(_k484 * _k841);
-    let _k1037 = _k454 * _k810;
-    let _k1038 = _k506 * _k966;
-    let _k1039 = 0.0014853845 * _k760;
-    let _k1040 = 4.5093845e-5 * _k505;
-    let _k1041 = -(_k809 * _k598);
-    let _k1042 = _k5 * _k899;
-    let _k1043 = (_k983 + _k1011 + _k1012 + _k1013 + _k1014 + _k1015 + _k1016
-        + 0.00578574 * base_wx_dot + _k1017 + _k984 - 1.16115091 * _k1018 + _k985
-        + _k1019 + _k986 + _k1020 + _k1021)
-        + (_k987 + _k1022 + _k1023 + _k1024 + _k988 - 0.01938108 * _k1025 + _k1026
-            + _k1027 + _k989 + _k1028 + _k1029 + _k1030 + _k1031 + _k1032 + _k1033
-            + 0.0875 * _k1000)
-        + (_k1034 + 0.02476124 * _k1025 - 0.0875 * _k997 + _k990 + _k991 + _k1035
-            + 0.0875 * _k1007 + 1.16115091 * _k1018 + _k992 + _k1036 + _k1037 + _k1038
-            + _k1039 + _k1040 + _k1041 - 0.0875 * _k1003) + (_k1042) - base_mx;
-    let _k1044 = -tau_HR_KFE + (_k957 + _k959 + _k961 + _k965 + _k967 + _k969 + _k974);
-    let _k1045 = 2.0 * _k823 * _k32;
-    let _k1046 = -tau_HR_HAA
-        + (_k1015 + _k1020 + _k1028 + _k1029 + _k1030 + _k1032 + _k1034 + _k1036 + _k1038
-            + _k1040);
-    let _k1047 = (_k957 + _k958 + _k959 + _k960 + _k961 + _k962 + _k963 + _k964 + _k965
-        + _k967 + _k968 + _k969 + _k970 + _k971 + _k972 + _k973) + (_k974) - tau_HR_HFE;
-    let _k1048 = -base_fz
-        + (_k998 + _k1001 + _k999 + _k995 + _k996 + 1.16115091 * base_vy * base_wx
-            - 1.16115091 * base_vx * base_wy + _k1002 + _k1005 + _k1006
-            + 1.16115091 * (base_vz_dot + _k456));
-    let _k1049 = _k1048 * _k31;
-    let _k1050 = _k103 * _k982 + _k1043 * _k90 + _k1008 * _k99 + _k1010 + _k1044 * _k97
-        + _k1045 + _k1046 * _k102 + _k94 * _k1047 + _k1049;
-    let _k1051 = (_k938 + _k939 + _k940 + _k941 + _k942 + _k943 + _k945 + _k946 + _k947
-        + _k948 + _k949 + _k950 + _k951 + _k952 + _k953 + _k954) + (_k955) - tau_HL_HFE;
-    let _k1052 = -tau_HL_KFE + (_k941 + _k943 + _k946 + _k947 + _k948 + _k952 + _k955);
-    let _k1053 = _k1009 * _k46;
-    let _k1054 = 2.0 * _k48 * _k1048;
-    let _k1055 = 2.0 * _k8 * _k1048;
-    let _k1056 = 2.0 * _k1009 * _k2;
-    let _k1057 = _k824 + _k1043 * _k137 + _k136 * _k1046 + _k1055 + _k1056
-        + _k131 * _k982 + _k1008 * _k134 + _k133 * _k1044 - _k141 * _k1050
-        + _k1047 * _k139;
-    let _k1058 = 2.0 * _k823 * _k47;
-    let _k1059 = _k170 * _k1046 + _k1053 + _k982 * _k166 + _k1054 - _k174 * _k1057
-        + _k1008 * _k167 + _k1058 + _k165 * _k1047 + _k1044 * _k168 - _k1050 * _k172
-        + _k169 * _k1043;
-    let _k1060 = _k1011 + _k1014 + _k1016 + _k1021 + _k1026 + _k1027 + _k1031 + _k1033
-        + _k1039 + _k1042 - tau_HL_HAA;
-    let _k1061 = _k160 * _k1051 + _k1010 + _k1052 * _k157 - _k181 * _k1059
-        + _k149 * _k1008 + _k1043 * _k148 + _k1045 + _k150 * _k982 - _k164 * _k1057
-        + _k184 * _k1060 - _k1050 * _k152 + _k1049;
-    let _k1062 = _k824 + _k1043 * _k61 + _k982 * _k116 - _k1061 * _k198 + _k186 * _k1060
-        - _k197 * _k1050 + _k1051 * _k162 + _k1055 + _k117 * _k1008 + _k1056
-        + _k155 * _k1052 - _k199 * _k1057 - _k200 * _k1059;
-    let _k1063 = _k1053 + _k1060 * _k193 - _k112 * _k1050 + _k1054 + _k1051 * _k189
-        + _k1058 + _k106 * _k1008 + _k45 * _k1043 + _k110 * _k982 + _k1052 * _k192
-        - _k146 * _k1057 - _k202 * _k1062 - _k191 * _k1059 - _k1061 * _k195;
-    let _k1064 = -tau_FR_KFE + (_k921 + _k922 + _k923 + _k924 + _k930 + _k932 + _k934);
-    let _k1065 = (_k918 + _k919 + _k920 + _k921 + _k922 + _k923 + _k924 + _k927 + _k928
-        + _k929 + _k930 + _k931 + _k932 + _k933 + _k934 + _k935) + (_k936) - tau_FR_HFE;
-    let _k1066 = _k292 * _k982 + _k287 * _k993 + _k1008 * _k291 + _k1010 - _k1050 * _k295
-        + _k293 * _k1043 - _k324 * _k1062 - _k306 * _k1059 - _k323 * _k1063 + _k1045
-        + _k310 * _k1064 + _k1065 * _k320 - _k325 * _k1057 - _k1061 * _k305 + _k1049;
-    let _k1067 = -(_k345 * _k1062) + _k824 + _k1064 * _k329 - _k1061 * _k340
-        - _k336 * _k1057 - _k1050 * _k334 - _k341 * _k1059 + _k1055 + _k1065 * _k328
-        - _k1066 * _k347 + _k1056 - _k344 * _k1063 + _k332 * _k1043 + _k993 * _k337
-        + _k330 * _k1008 + _k331 * _k982;
-    let _k1068 = (_k1053 - _k1050 * _k274 + _k1054 + _k272 * _k1008 - _k1061 * _k301
-        + _k1058 - _k350 * _k1067 - _k1066 * _k353 + _k1043 * _k270 + _k271 * _k982
-        - _k276 * _k1057 + _k993 * _k289 + _k1065 * _k318 - _k302 * _k1059
-        - _k314 * _k1063 - _k304 * _k1062) + (_k312 * _k1064);
-    let _k1069 = (_k864 + _k865 + _k432 + _k866 + _k868 + _k436 + _k869 + _k870 + _k438
-        + _k445 + _k477 + _k872 + _k479 + _k873 + _k875 + _k876) + (_k482) - tau_FL_HFE;
-    let _k1070 = -tau_FL_HAA
-        + (_k1012 + _k1013 + _k1017 + _k1019 + _k1022 + _k1023 + _k1024 + _k1035 + _k1037
-            + _k1041);
-    let _k1071 = (-(_k1068 * _k390) - _k1061 * _k377 - _k380 * _k1062 + _k370 * _k1008
-        - _k1066 * _k384 + _k1010 - _k375 * _k1059 + _k1069 * _k388 - _k378 * _k1057
-        - _k386 * _k1067 + _k368 * _k1043 - _k382 * _k1063 + _k369 * _k982 + _k1045
-        + _k398 * _k1070 - _k1050 * _k372) + (_k483 * _k395 + _k1049);
-    let _k1072 = (_k483 * _k393 + _k824 - _k1066 * _k327 - _k1071 * _k403
-        - _k1050 * _k234 - _k240 * _k1057 - _k239 * _k1059 + _k1070 * _k400
-        - _k242 * _k1062 - _k1061 * _k238 + _k1055 + _k231 * _k982 + _k230 * _k1008
-        - _k404 * _k1067 + _k1056 - _k1068 * _k355)
-        + (_k358 * _k1069 + _k1043 * _k232 - _k244 * _k1063);
-    let _k1073 = _k13 * _k229 - 2.0 * _k32 * _k367;
-    let _k1074 = 2.0 * _k8 * _k229 - _k367 * _k31;
-    let _k1075 = 2.0 * _k2 * _k229 - 2.0 * _k367 * _k29;
-    let _k1076 = _k107 + _k108 + _k1073 * _k99 + _k103 * _k1074 + _k109 + _k1075 * _k90;
-    let _k1077 = _k105 * _k1076;
-    let _k1078 = _k62 + _k63 + _k1073 * _k134 + _k144 - _k1077 * _k140 + _k131 * _k1074
-        + _k1075 * _k137;
-    let _k1079 = -(_k1077 * _k171) + _k176 + _k1073 * _k167 + _k177 - _k1078 * _k174
-        + _k166 * _k1074 + _k178 + _k1075 * _k169;
-    let _k1080 = _k179 * _k1079;
-    let _k1081 = -(_k180 * _k1080) + _k107 + _k108 + _k1075 * _k148 + _k1073 * _k149
-        + _k109 - _k151 * _k1077 - _k1078 * _k164 + _k150 * _k1074;
-    let _k1082 = _k188 * _k1081;
-    let _k1083 = _k1078 * _k143;
-    let _k1084 = -(_k175 * _k1080) + _k62 + _k63 - _k1082 * _k187 + _k144
-        + _k1073 * _k117 - _k1083 * _k147 - _k118 * _k1077 + _k1075 * _k61
-        + _k116 * _k1074;
-    let _k1085 = -(_k1084 * _k202) - _k1077 * _k111 + _k176 + _k177 + _k1073 * _k106
-        + _k110 * _k1074 + _k178 - _k1083 * _k145 - _k190 * _k1080 + _k1075 * _k45
-        - _k1081 * _k195;
-    let _k1086 = _k203 * _k1085;
-    let _k1087 = _k107 - _k1084 * _k324 + _k108 - _k305 * _k1081 - _k295 * _k1076 + _k109
-        + _k1075 * _k293 - _k297 * _k1080 + _k292 * _k1074 + _k1073 * _k291
-        - _k1086 * _k315 - _k1083 * _k296;
-    let _k1088 = _k326 * _k1087;
-    let _k1089 = -(_k338 * _k1080) + _k62 + _k1073 * _k330 + _k63 + _k331 * _k1074
-        - _k1084 * _k345 - _k1083 * _k335 + _k144 + _k1075 * _k332 - _k333 * _k1077
-        - _k1086 * _k343 - _k1081 * _k340 - _k1088 * _k346;
-    let _k1090 = -(_k1078 * _k276) - _k1084 * _k304 + _k1073 * _k272 - _k1088 * _k321
-        + _k176 + _k1075 * _k270 + _k177 - _k1086 * _k313 - _k1080 * _k299
-        - _k1081 * _k301 - _k1077 * _k273 - _k350 * _k1089 + _k271 * _k1074 + _k178;
-    let _k1091 = _k1090 * _k354;
-    let _k1092 = _k348 * _k1089;
-    let _k1093 = -(_k387 * _k223) + _k362 * _k356;
-    let _k1094 = -(_k223 * _k394) + _k362 * _k392;
-    let _k1095 = -(2.0 * _k397 * _k29) + 2.0 * _k399 * _k2;
-    let _k1096 = (-(_k373 * _k1083) - _k1090 * _k390 - _k384 * _k1087 + _k388 * _k1093
-        + _k107 - _k1086 * _k381 + _k1094 * _k395 + _k108 + _k1075 * _k368
-        + _k1073 * _k370 - _k386 * _k1089 + _k109 + _k398 * _k1095 - _k380 * _k1084
-        - _k374 * _k1080 - _k371 * _k1077) + (-(_k377 * _k1081) + _k369 * _k1074);
-    let _k1097 = _k1096 * _k402;
-    let _k1098 = (-(_k401 * _k1097) - _k242 * _k1084 - _k1083 * _k235 + _k62 + _k63
-        - _k1086 * _k243 - _k327 * _k1087 - _k1091 * _k352 + _k1094 * _k393
-        - _k404 * _k1089 + _k1073 * _k230 + _k1075 * _k232 + _k144 + _k231 * _k1074
-        - _k1081 * _k238 - _k236 * _k1080)
-        + (_k358 * _k1093 + _k400 * _k1095 - _k233 * _k1077);
-    let _k1099 = _k405 * _k1098;
-    let _k1100 = _k1084 * _k201;
-    let _k1101 = 1.0
-        / ((-(_k1086 * _k1085) - _k1091 * _k1090 - _k1077 * _k1076 + _k1075 * _k1075
-            + _k176 + _k177 - _k1092 * _k1089 - _k1083 * _k1078 + _k1093 * _k1093
-            - _k1082 * _k1081 + _k1074 * _k1074 - _k1079 * _k1080 - _k1088 * _k1087
-            - _k1098 * _k1099 - _k1084 * _k1100 + _k1095 * _k1095)
-            + (_k178 + _k1094 * _k1094 - _k1097 * _k1096 + _k1073 * _k1073));
-    let _k1102 = (_k1053 - _k1086 * _k1063 + _k1069 * _k1093 + _k1054 + _k1075 * _k1043
-        - _k1100 * _k1062 - _k1050 * _k1077 + _k1058 - _k1083 * _k1057 - _k1068 * _k1091
-        + _k1073 * _k1008 - _k1059 * _k1080 + _k982 * _k1074 + _k1070 * _k1095
-        - _k1071 * _k1097 - _k1061 * _k1082)
-        + (-(_k1092 * _k1067) + _k483 * _k1094 - _k1072 * _k1099 - _k1088 * _k1066);
-    let _k1103 = _k1101 * _k1102;
-    let _k1104 = _k405 * _k1072 - _k1103 * _k1099;
-    let _k1105 = -(_k1104 * _k403) + _k1071 * _k402 - _k1097 * _k1103;
-    let _k1106 = -(_k1105 * _k390) + _k1068 * _k354 - _k1104 * _k355 - _k1091 * _k1103;
-    let _k1107 = _k348 * _k1067 - _k404 * _k1104 - _k386 * _k1105 - _k350 * _k1106
-        - _k1092 * _k1103;
-    let _k1108 = -(_k1088 * _k1103) - _k1106 * _k353 - _k1104 * _k327 + _k1066 * _k326
-        - _k1107 * _k347 - _k384 * _k1105;
-    let _k1109 = -(_k344 * _k1107) + _k203 * _k1063 - _k382 * _k1105 - _k244 * _k1104
-        - _k1106 * _k314 - _k1086 * _k1103 - _k323 * _k1108;
-    let _k1110 = -(_k304 * _k1106) - _k1109 * _k202 - _k1103 * _k1100 - _k380 * _k1105
-        - _k1107 * _k345 - _k1104 * _k242 + _k201 * _k1062 - _k324 * _k1108;
-    let _k1111 = -(_k1105 * _k377) - _k1104 * _k238 - _k198 * _k1110 - _k1106 * _k301
-        - _k1082 * _k1103 - _k1107 * _k340 - _k305 * _k1108 + _k1061 * _k188
-        - _k1109 * _k195;
-    let _k1112 = -(_k1110 * _k200) - _k375 * _k1105 - _k1107 * _k341 + _k179 * _k1059
-        - _k306 * _k1108 - _k302 * _k1106 - _k1104 * _k239 - _k1109 * _k191
-        - _k1111 * _k181 - _k1103 * _k1080;
-    let _k1113 = -(_k1107 * _k336) - _k1111 * _k164 - _k1112 * _k174 - _k1109 * _k146
-        - _k1083 * _k1103 - _k378 * _k1105 - _k1104 * _k240 - _k325 * _k1108
-        + _k143 * _k1057 - _k1106 * _k276 - _k199 * _k1110;
-    _out[0] = ::libm::sqrt(_k1104 * _k1104 + _k1103 * _k1101 * _k1102) / _k1105;
-    _out[1] = ::libm::sqrt(_k1106 * _k1106 + _k1107 * _k1107) / _k1108;
-    _out[2] = ::libm::sqrt(_k1110 * _k1110 + _k1109 * _k1109) / _k1111;
-    _out[3] = ::libm::sqrt(_k1113 * _k1113 + _k1112 * _k1112)
-        / (-(_k197 * _k1110) - _k1107 * _k334 - _k1104 * _k234 - _k1111 * _k152
-            - _k141 * _k1113 - _k1108 * _k295 - _k1103 * _k1077 - _k112 * _k1109
-            - _k1112 * _k172 - _k1105 * _k372 - _k274 * _k1106 + _k1050 * _k105);
+    let mut _kk = [0.0; 2409];
+    _kk[0] = base_qx * base_qy;
+    _kk[1] = base_qz * base_qw;
+    _kk[2] = _kk[0] + _kk[1];
+    _kk[3] = -(0.3892 * _kk[2]);
+    (_kk[4], _kk[5]) = ::libm::sincos(HL_HFE);
+    _kk[6] = base_qy * base_qz;
+    _kk[7] = base_qx * base_qw;
+    _kk[8] = _kk[6] - _kk[7];
+    (_kk[9], _kk[10]) = ::libm::sincos(HL_HAA);
+    _kk[11] = base_qz * base_qz;
+    _kk[12] = base_qx * base_qx;
+    _kk[13] = 1.0 - 2.0 * (_kk[11] + _kk[12]);
+    _kk[14] = 2.0 * _kk[8] * _kk[10] - _kk[13] * _kk[9];
+    _kk[15] = 2.0 * _kk[5] * _kk[2] - _kk[14] * _kk[4];
+    (_kk[16], _kk[17]) = ::libm::sincos(HL_KFE);
+    _kk[18] = _kk[5] * _kk[14] + 2.0 * _kk[2] * _kk[4];
+    _kk[19] = _kk[15] * _kk[16] + _kk[18] * _kk[17];
+    _kk[20] = -(0.16 * _kk[19]);
+    _kk[21] = 0.0875 * _kk[13];
+    _kk[22] = 2.0 * _kk[8] * _kk[9] + _kk[13] * _kk[10];
+    _kk[23] = 0.03745 * _kk[22];
+    _kk[24] = 0.008 * _kk[22];
+    _kk[25] = 0.014 * _kk[22];
+    _kk[26] = -base_y;
+    _kk[27] = -(0.16 * _kk[18]);
+    _kk[28] = base_y + _kk[3] + _kk[20] + _kk[21] + _kk[23] + _kk[24] + _kk[25] + _kk[26]
+        + _kk[27];
+    _kk[29] = base_qy * base_qw;
+    _kk[30] = base_qx * base_qz;
+    _kk[31] = -_kk[29] + _kk[30];
+    _kk[32] = base_qy * base_qy;
+    _kk[33] = 1.0 - 2.0 * (_kk[12] + _kk[32]);
+    _kk[34] = _kk[9] * _kk[33];
+    _kk[35] = _kk[6] + _kk[7];
+    _kk[36] = _kk[35] * _kk[10];
+    _kk[37] = _kk[34] + 2.0 * _kk[36];
+    _kk[38] = 0.008 * _kk[37];
+    _kk[39] = -(0.3892 * _kk[31]);
+    _kk[40] = 0.175 * _kk[35];
+    _kk[41] = -base_z;
+    _kk[42] = _kk[10] * _kk[33];
+    _kk[43] = _kk[35] * _kk[9];
+    _kk[44] = _kk[42] - 2.0 * _kk[43];
+    _kk[45] = -(_kk[44] * _kk[4]) + 2.0 * _kk[5] * _kk[31];
+    _kk[46] = _kk[5] * _kk[44] + 2.0 * _kk[31] * _kk[4];
+    _kk[47] = _kk[45] * _kk[16] + _kk[17] * _kk[46];
+    _kk[48] = -(0.16 * _kk[47]);
+    _kk[49] = 0.014 * _kk[37];
+    _kk[50] = 0.03745 * _kk[37];
+    _kk[51] = -(0.16 * _kk[46]);
+    _kk[52] = base_z + _kk[38] + _kk[39] + _kk[40] + _kk[41] + _kk[48] + _kk[49]
+        + _kk[50] + _kk[51];
+    _kk[53] = -(2.0 * _kk[28] * _kk[31]) + 2.0 * _kk[52] * _kk[2];
+    _kk[54] = 1.0 - 2.0 * (_kk[11] + _kk[32]);
+    _kk[55] = _kk[0] - _kk[1];
+    _kk[56] = _kk[29] + _kk[30];
+    _kk[57] = -(2.0 * _kk[55] * _kk[9]) + 2.0 * _kk[56] * _kk[10];
+    _kk[58] = _kk[5] * _kk[57] + _kk[54] * _kk[4];
+    _kk[59] = -(0.16 * _kk[58]);
+    _kk[60] = 0.175 * _kk[55];
+    _kk[61] = 2.0 * _kk[56] * _kk[9] + 2.0 * _kk[55] * _kk[10];
+    _kk[62] = 0.008 * _kk[61];
+    _kk[63] = 0.03745 * _kk[61];
+    _kk[64] = 0.014 * _kk[61];
+    _kk[65] = -(0.1946 * _kk[54]);
+    _kk[66] = -base_x;
+    _kk[67] = _kk[5] * _kk[54] - _kk[4] * _kk[57];
+    _kk[68] = _kk[67] * _kk[16] + _kk[58] * _kk[17];
+    _kk[69] = -(0.16 * _kk[68]);
+    _kk[70] = base_x + _kk[59] + _kk[60] + _kk[62] + _kk[63] + _kk[64] + _kk[65]
+        + _kk[66] + _kk[69];
+    _kk[71] = -(_kk[52] * _kk[54]) + 2.0 * _kk[31] * _kk[70];
+    _kk[72] = 4.0 * _kk[8] * _kk[56];
+    _kk[73] = 2.0 * _kk[54] * _kk[2];
+    (_kk[74], _kk[75]) = ::libm::sincos(HR_HAA);
+    _kk[76] = 2.0 * _kk[56] * _kk[74] + 2.0 * _kk[55] * _kk[75];
+    _kk[77] = -(0.014 * _kk[76]);
+    _kk[78] = -(2.0 * _kk[55] * _kk[74]) + 2.0 * _kk[56] * _kk[75];
+    (_kk[79], _kk[80]) = ::libm::sincos(HR_HFE);
+    _kk[81] = _kk[78] * _kk[80] + _kk[79] * _kk[54];
+    _kk[82] = -(0.16 * _kk[81]);
+    _kk[83] = -(0.008 * _kk[76]);
+    _kk[84] = -(0.03745 * _kk[76]);
+    (_kk[85], _kk[86]) = ::libm::sincos(HR_KFE);
+    _kk[87] = -(_kk[78] * _kk[79]) + _kk[80] * _kk[54];
+    _kk[88] = _kk[85] * _kk[87] + _kk[86] * _kk[81];
+    _kk[89] = -(0.16 * _kk[88]);
+    _kk[90] = -(0.175 * _kk[55]);
+    _kk[91] = base_x + _kk[77] + _kk[65] + _kk[82] + _kk[83] + _kk[84] + _kk[66]
+        + _kk[89] + _kk[90];
+    _kk[92] = _kk[13] * _kk[75] + 2.0 * _kk[8] * _kk[74];
+    _kk[93] = -(0.014 * _kk[92]);
+    _kk[94] = -(_kk[13] * _kk[74]) + 2.0 * _kk[8] * _kk[75];
+    _kk[95] = 2.0 * _kk[80] * _kk[2] - _kk[79] * _kk[94];
+    _kk[96] = _kk[80] * _kk[94] + 2.0 * _kk[79] * _kk[2];
+    _kk[97] = _kk[85] * _kk[95] + _kk[86] * _kk[96];
+    _kk[98] = -(0.16 * _kk[97]);
+    _kk[99] = -(0.008 * _kk[92]);
+    _kk[100] = -(0.0875 * _kk[13]);
+    _kk[101] = -(0.03745 * _kk[92]);
+    _kk[102] = -(0.16 * _kk[96]);
+    _kk[103] = base_y + _kk[3] + _kk[93] + _kk[98] + _kk[99] + _kk[26] + _kk[100]
+        + _kk[101] + _kk[102];
+    _kk[104] = -(2.0 * _kk[91] * _kk[2]) + _kk[103] * _kk[54];
+    _kk[105] = 4.0 * _kk[35] * _kk[35];
+    _kk[106] = base_y - (base_y + _kk[3] + _kk[93] + _kk[100]) + _kk[3] + _kk[93]
+        + _kk[98] + _kk[99] + _kk[100] + _kk[101] + _kk[102];
+    _kk[107] = base_x + _kk[77] + _kk[65] + _kk[82]
+        - (base_x + _kk[77] + _kk[65] + _kk[90]) + _kk[83] + _kk[84] + _kk[89] + _kk[90];
+    _kk[108] = _kk[106] * _kk[76] - _kk[107] * _kk[92];
+    _kk[109] = base_y - (base_y + _kk[3] + _kk[93] + _kk[100] + _kk[101] + _kk[102])
+        + _kk[3] + _kk[93] + _kk[98] + _kk[99] + _kk[100] + _kk[101] + _kk[102];
+    _kk[110] = base_x - (base_x + _kk[77] + _kk[65] + _kk[82] + _kk[84] + _kk[90])
+        + _kk[77] + _kk[65] + _kk[82] + _kk[83] + _kk[84] + _kk[89] + _kk[90];
+    _kk[111] = _kk[109] * _kk[76] - _kk[92] * _kk[110];
+    _kk[112] = 4.0 * _kk[31] * _kk[31];
+    _kk[113] = 2.0 * _kk[103] * _kk[55] - _kk[13] * _kk[91];
+    _kk[114] = base_y - (base_y + _kk[3] + _kk[100]) + _kk[3] + _kk[93] + _kk[98]
+        + _kk[99] + _kk[100] + _kk[101] + _kk[102];
+    _kk[115] = base_x + _kk[77] + _kk[65] + _kk[82] - (base_x + _kk[65] + _kk[90])
+        + _kk[83] + _kk[84] + _kk[89] + _kk[90];
+    _kk[116] = _kk[114] * _kk[54] - 2.0 * _kk[115] * _kk[2];
+    _kk[117] = 2.0 * _kk[103] * _kk[56] - 2.0 * _kk[8] * _kk[91];
+    _kk[118] = _kk[33] * _kk[33];
+    _kk[119] = 1.0
+        / (_kk[104] * _kk[104] + _kk[105] + _kk[108] * _kk[108] + _kk[111] * _kk[111]
+            + _kk[112] + _kk[113] * _kk[113] + _kk[116] * _kk[116] + _kk[117] * _kk[117]
+            + _kk[118]);
+    _kk[120] = _kk[52] * _kk[13] - 2.0 * _kk[35] * _kk[28];
+    _kk[121] = 2.0 * _kk[54] * _kk[31];
+    _kk[122] = 2.0 * _kk[56] * _kk[33];
+    _kk[123] = 4.0 * _kk[35] * _kk[55];
+    _kk[124] = 2.0 * _kk[52] * _kk[8] - _kk[28] * _kk[33];
+    _kk[125] = _kk[120] * _kk[113] + _kk[121] + _kk[122] + _kk[123] + _kk[53] * _kk[104]
+        + _kk[117] * _kk[124];
+    _kk[126] = _kk[119] * _kk[125];
+    _kk[127] = 4.0 * _kk[2] * _kk[31];
+    _kk[128] = 2.0 * _kk[8] * _kk[33];
+    _kk[129] = 2.0 * _kk[35] * _kk[13];
+    _kk[130] = -(2.0 * _kk[52] * _kk[56]) + _kk[33] * _kk[70];
+    _kk[131] = -(2.0 * _kk[52] * _kk[55]) + 2.0 * _kk[35] * _kk[70];
+    _kk[132] = _kk[127] + _kk[128] + _kk[129] + _kk[117] * _kk[130] + _kk[131] * _kk[113]
+        + _kk[71] * _kk[104];
+    _kk[133] = 4.0 * _kk[8] * _kk[8];
+    _kk[134] = 4.0 * _kk[2] * _kk[2];
+    _kk[135] = _kk[35] * _kk[75];
+    _kk[136] = _kk[74] * _kk[33];
+    _kk[137] = 2.0 * _kk[135] + _kk[136];
+    _kk[138] = -(0.03745 * _kk[137]);
+    _kk[139] = -(0.175 * _kk[35]);
+    _kk[140] = _kk[75] * _kk[33];
+    _kk[141] = _kk[35] * _kk[74];
+    _kk[142] = _kk[140] - 2.0 * _kk[141];
+    _kk[143] = _kk[80] * _kk[142] + 2.0 * _kk[79] * _kk[31];
+    _kk[144] = -(0.16 * _kk[143]);
+    _kk[145] = -(0.014 * _kk[137]);
+    _kk[146] = -(0.008 * _kk[137]);
+    _kk[147] = -(_kk[79] * _kk[142]) + 2.0 * _kk[80] * _kk[31];
+    _kk[148] = _kk[85] * _kk[147] + _kk[86] * _kk[143];
+    _kk[149] = -(0.16 * _kk[148]);
+    _kk[150] = base_z + _kk[39] + _kk[138] + _kk[139] + _kk[41] + _kk[144] + _kk[145]
+        + _kk[146] + _kk[149];
+    _kk[151] = -(2.0 * _kk[56] * _kk[150]) + _kk[91] * _kk[33];
+    _kk[152] = base_z + _kk[39] + _kk[138] + _kk[139]
+        - (base_z + _kk[39] + _kk[138] + _kk[139] + _kk[144] + _kk[145]) + _kk[144]
+        + _kk[145] + _kk[146] + _kk[149];
+    _kk[153] = -(_kk[152] * _kk[76]) + _kk[110] * _kk[137];
+    _kk[154] = -(2.0 * _kk[55] * _kk[150]) + 2.0 * _kk[35] * _kk[91];
+    _kk[155] = base_z + _kk[39] + _kk[138] + _kk[139] - (base_z + _kk[39] + _kk[139])
+        + _kk[144] + _kk[145] + _kk[146] + _kk[149];
+    _kk[156] = 2.0 * _kk[115] * _kk[31] - _kk[155] * _kk[54];
+    _kk[157] = -(_kk[54] * _kk[150]) + 2.0 * _kk[91] * _kk[31];
+    _kk[158] = base_z + _kk[39] + _kk[138] + _kk[139] + _kk[144] + _kk[145] + _kk[146]
+        - (base_z + _kk[39] + _kk[139] + _kk[145]) + _kk[149];
+    _kk[159] = -(_kk[76] * _kk[158]) + _kk[107] * _kk[137];
+    _kk[160] = _kk[153] * _kk[111] + _kk[127] + _kk[113] * _kk[154] + _kk[128]
+        + _kk[156] * _kk[116] + _kk[157] * _kk[104] + _kk[129] + _kk[108] * _kk[159]
+        + _kk[117] * _kk[151];
+    _kk[161] = _kk[119] * _kk[160];
+    _kk[162] = _kk[13] * _kk[13];
+    _kk[163] = 1.0
+        / (_kk[133] + _kk[134] + _kk[151] * _kk[151] - _kk[161] * _kk[160] + _kk[162]
+            + _kk[154] * _kk[154] + _kk[159] * _kk[159] + _kk[156] * _kk[156]
+            + _kk[157] * _kk[157] + _kk[153] * _kk[153]);
+    _kk[164] = 2.0 * _kk[13] * _kk[55];
+    _kk[165] = _kk[72] + _kk[73] + _kk[124] * _kk[151] + _kk[164] + _kk[53] * _kk[157]
+        + _kk[120] * _kk[154] - _kk[161] * _kk[125];
+    _kk[166] = _kk[163] * _kk[165];
+    _kk[167] = _kk[133] + _kk[134] + _kk[162] + _kk[151] * _kk[130] + _kk[131] * _kk[154]
+        + _kk[71] * _kk[157] - _kk[161] * _kk[132];
+    _kk[168] = _kk[28] * _kk[54] - 2.0 * _kk[2] * _kk[70];
+    _kk[169] = -(_kk[13] * _kk[70]) + 2.0 * _kk[28] * _kk[55];
+    _kk[170] = 2.0 * _kk[28] * _kk[56] - 2.0 * _kk[8] * _kk[70];
+    _kk[171] = _kk[168] * _kk[104] + _kk[105] + _kk[169] * _kk[113] + _kk[112]
+        + _kk[117] * _kk[170] + _kk[118];
+    _kk[172] = _kk[119] * _kk[171];
+    _kk[173] = base_z + _kk[38] + _kk[39] + _kk[40] + _kk[48] + _kk[49]
+        - (base_z + _kk[39] + _kk[40] + _kk[49] + _kk[50] + _kk[51]) + _kk[50] + _kk[51];
+    _kk[174] = base_x + _kk[59] + _kk[60] + _kk[62] + _kk[63]
+        - (base_x + _kk[59] + _kk[60] + _kk[63] + _kk[64] + _kk[65]) + _kk[64] + _kk[65]
+        + _kk[69];
+    _kk[175] = -(_kk[173] * _kk[61]) + _kk[174] * _kk[37];
+    _kk[176] = base_y + _kk[3] + _kk[20]
+        - (base_y + _kk[3] + _kk[21] + _kk[23] + _kk[25] + _kk[27]) + _kk[21] + _kk[23]
+        + _kk[24] + _kk[25] + _kk[27];
+    _kk[177] = -(_kk[22] * _kk[174]) + _kk[61] * _kk[176];
+    _kk[178] = base_y + _kk[3] + _kk[20] + _kk[21] + _kk[23] + _kk[24] + _kk[25]
+        + _kk[27] - (base_y + _kk[3] + _kk[21] + _kk[25]);
+    _kk[179] = base_x + _kk[59] + _kk[60] + _kk[62] + _kk[63] + _kk[64] + _kk[65]
+        - (base_x + _kk[60] + _kk[64] + _kk[65]) + _kk[69];
+    _kk[180] = _kk[61] * _kk[178] - _kk[22] * _kk[179];
+    _kk[181] = base_z + _kk[38] + _kk[39] + _kk[40] + _kk[48] + _kk[49]
+        - (base_z + _kk[39] + _kk[40] + _kk[49]) + _kk[50] + _kk[51];
+    _kk[182] = _kk[179] * _kk[37] - _kk[61] * _kk[181];
+    _kk[183] = _kk[168] * _kk[157] + _kk[127] + _kk[170] * _kk[151] - _kk[172] * _kk[160]
+        + _kk[128] + _kk[169] * _kk[154] + _kk[129];
+    _kk[184] = _kk[183] * _kk[163];
+    _kk[185] = _kk[92] * _kk[158] - _kk[106] * _kk[137];
+    _kk[186] = -(_kk[103] * _kk[33]) + 2.0 * _kk[8] * _kk[150];
+    _kk[187] = -(2.0 * _kk[35] * _kk[103]) + _kk[13] * _kk[150];
+    _kk[188] = _kk[92] * _kk[152] - _kk[109] * _kk[137];
+    _kk[189] = -(2.0 * _kk[103] * _kk[31]) + 2.0 * _kk[2] * _kk[150];
+    _kk[190] = 2.0 * _kk[155] * _kk[2] - 2.0 * _kk[114] * _kk[31];
+    _kk[191] = _kk[185] * _kk[108] + _kk[121] + _kk[122] + _kk[189] * _kk[104]
+        + _kk[190] * _kk[116] + _kk[111] * _kk[188] + _kk[123] + _kk[117] * _kk[186]
+        + _kk[187] * _kk[113];
+    _kk[192] = _kk[119] * _kk[191];
+    _kk[193] = _kk[72] + _kk[73] + _kk[185] * _kk[159] + _kk[151] * _kk[186] + _kk[164]
+        + _kk[187] * _kk[154] + _kk[153] * _kk[188] - _kk[192] * _kk[160]
+        + _kk[189] * _kk[157] + _kk[190] * _kk[156];
+    _kk[194] = _kk[193] * _kk[163];
+    _kk[195] = _kk[72] + _kk[73] + _kk[164] - _kk[167] * _kk[194] + _kk[130] * _kk[186]
+        + _kk[189] * _kk[71] + _kk[131] * _kk[187] - _kk[192] * _kk[132];
+    _kk[196] = _kk[54] * _kk[54];
+    _kk[197] = 4.0 * _kk[55] * _kk[55];
+    _kk[198] = 4.0 * _kk[56] * _kk[56];
+    _kk[199] = 1.0
+        / (_kk[190] * _kk[190] + _kk[188] * _kk[188] - _kk[193] * _kk[194] + _kk[196]
+            + _kk[187] * _kk[187] + _kk[186] * _kk[186] + _kk[197] + _kk[185] * _kk[185]
+            + _kk[198] - _kk[192] * _kk[191] + _kk[189] * _kk[189]);
+    _kk[200] = _kk[121] - _kk[183] * _kk[194] + _kk[122] + _kk[169] * _kk[187]
+        + _kk[189] * _kk[168] + _kk[123] + _kk[170] * _kk[186] - _kk[192] * _kk[171];
+    _kk[201] = _kk[199] * _kk[200];
+    _kk[202] = base_x + _kk[59] + _kk[60] + _kk[62] + _kk[63] + _kk[64] + _kk[65]
+        - (base_x + _kk[60] + _kk[65]) + _kk[69];
+    _kk[203] = base_y + _kk[3] + _kk[20] + _kk[21] + _kk[23] + _kk[24] + _kk[25]
+        - (base_y + _kk[3] + _kk[21]) + _kk[27];
+    _kk[204] = -(2.0 * _kk[202] * _kk[2]) + _kk[203] * _kk[54];
+    _kk[205] = base_z - (base_z + _kk[39] + _kk[40]) + _kk[38] + _kk[39] + _kk[40]
+        + _kk[48] + _kk[49] + _kk[50] + _kk[51];
+    _kk[206] = 2.0 * _kk[202] * _kk[31] - _kk[54] * _kk[205];
+    _kk[207] = _kk[127] - _kk[172] * _kk[132] + _kk[169] * _kk[131] + _kk[128]
+        + _kk[175] * _kk[177] + _kk[170] * _kk[130] + _kk[129] + _kk[180] * _kk[182]
+        - _kk[167] * _kk[184] - _kk[195] * _kk[201] + _kk[204] * _kk[206]
+        + _kk[71] * _kk[168];
+    _kk[208] = 1.0
+        / (_kk[169] * _kk[169] + _kk[177] * _kk[177] + _kk[105] + _kk[168] * _kk[168]
+            - _kk[183] * _kk[184] + _kk[170] * _kk[170] - _kk[201] * _kk[200] + _kk[112]
+            - _kk[172] * _kk[171] + _kk[204] * _kk[204] + _kk[180] * _kk[180]
+            + _kk[118]);
+    _kk[209] = _kk[22] * _kk[181] - _kk[178] * _kk[37];
+    _kk[210] = _kk[120] * _kk[187] + _kk[196] + _kk[197] - _kk[194] * _kk[165]
+        - _kk[192] * _kk[125] + _kk[53] * _kk[189] + _kk[198] + _kk[124] * _kk[186];
+    _kk[211] = _kk[210] * _kk[199];
+    _kk[212] = _kk[173] * _kk[22] - _kk[176] * _kk[37];
+    _kk[213] = 2.0 * _kk[2] * _kk[205] - 2.0 * _kk[203] * _kk[31];
+    _kk[214] = _kk[180] * _kk[209] + _kk[121] - _kk[211] * _kk[200] + _kk[120] * _kk[169]
+        - _kk[172] * _kk[125] + _kk[122] - _kk[184] * _kk[165] + _kk[177] * _kk[212]
+        + _kk[204] * _kk[213] + _kk[53] * _kk[168] + _kk[123] + _kk[170] * _kk[124];
+    _kk[215] = _kk[208] * _kk[214];
+    _kk[216] = _kk[53] * _kk[71] + _kk[72] + _kk[73] - _kk[126] * _kk[132]
+        - _kk[166] * _kk[167] + _kk[124] * _kk[130] - _kk[207] * _kk[215]
+        + _kk[182] * _kk[209] + _kk[206] * _kk[213] + _kk[175] * _kk[212] + _kk[164]
+        + _kk[120] * _kk[131] - _kk[195] * _kk[211];
+    _kk[217] = _kk[119] * _kk[132];
+    _kk[218] = _kk[208] * _kk[207];
+    _kk[219] = _kk[167] * _kk[163];
+    _kk[220] = _kk[195] * _kk[199];
+    _kk[221] = 1.0
+        / (-(_kk[217] * _kk[132]) - _kk[207] * _kk[218] + _kk[131] * _kk[131] + _kk[133]
+            + _kk[206] * _kk[206] - _kk[167] * _kk[219] + _kk[130] * _kk[130] + _kk[134]
+            - _kk[195] * _kk[220] + _kk[175] * _kk[175] + _kk[162] + _kk[182] * _kk[182]
+            + _kk[71] * _kk[71]);
+    _kk[222] = _kk[216] * _kk[221];
+    _kk[223] = 1.0
+        / (-(_kk[216] * _kk[222]) + _kk[124] * _kk[124] + _kk[53] * _kk[53]
+            + _kk[212] * _kk[212] + _kk[209] * _kk[209] - _kk[166] * _kk[165] + _kk[196]
+            + _kk[197] - _kk[214] * _kk[215] - _kk[210] * _kk[211] + _kk[213] * _kk[213]
+            + _kk[120] * _kk[120] + _kk[198] - _kk[126] * _kk[125]);
+    _kk[224] = 0.1946 * _kk[54];
+    (_kk[225], _kk[226]) = ::libm::sincos(FL_KFE);
+    (_kk[227], _kk[228]) = ::libm::sincos(FL_HFE);
+    (_kk[229], _kk[230]) = ::libm::sincos(FL_HAA);
+    _kk[231] = -(2.0 * _kk[55] * _kk[229]) + 2.0 * _kk[56] * _kk[230];
+    _kk[232] = _kk[227] * _kk[54] + _kk[228] * _kk[231];
+    _kk[233] = _kk[228] * _kk[54] - _kk[227] * _kk[231];
+    _kk[234] = _kk[226] * _kk[232] + _kk[225] * _kk[233];
+    _kk[235] = -(0.16 * _kk[234]);
+    _kk[236] = -(0.16 * _kk[232]);
+    _kk[237] = 2.0 * _kk[55] * _kk[230] + 2.0 * _kk[56] * _kk[229];
+    _kk[238] = 0.014 * _kk[237];
+    _kk[239] = 0.03745 * _kk[237];
+    _kk[240] = 0.008 * _kk[237];
+    _kk[241] = base_x + _kk[224] + _kk[60] + _kk[235] + _kk[236] + _kk[238] + _kk[66]
+        + _kk[239] + _kk[240];
+    _kk[242] = _kk[35] * _kk[229];
+    _kk[243] = _kk[230] * _kk[33];
+    _kk[244] = -(2.0 * _kk[242]) + _kk[243];
+    _kk[245] = 2.0 * _kk[228] * _kk[31] - _kk[227] * _kk[244];
+    _kk[246] = 2.0 * _kk[227] * _kk[31] + _kk[244] * _kk[228];
+    _kk[247] = _kk[225] * _kk[245] + _kk[246] * _kk[226];
+    _kk[248] = -(0.16 * _kk[247]);
+    _kk[249] = _kk[35] * _kk[230];
+    _kk[250] = _kk[229] * _kk[33];
+    _kk[251] = 2.0 * _kk[249] + _kk[250];
+    _kk[252] = 0.008 * _kk[251];
+    _kk[253] = 0.014 * _kk[251];
+    _kk[254] = 0.03745 * _kk[251];
+    _kk[255] = -(0.16 * _kk[246]);
+    _kk[256] = 0.3892 * _kk[31];
+    _kk[257] = base_z + _kk[248] + _kk[40] + _kk[252] + _kk[41] + _kk[253] + _kk[254]
+        + _kk[255] + _kk[256];
+    _kk[258] = 2.0 * _kk[35] * _kk[241] - 2.0 * _kk[55] * _kk[257];
+    _kk[259] = -(2.0 * _kk[56] * _kk[257]) + _kk[241] * _kk[33];
+    _kk[260] = 2.0 * _kk[241] * _kk[31] - _kk[54] * _kk[257];
+    _kk[261] = _kk[127] + _kk[258] * _kk[113] + _kk[117] * _kk[259] + _kk[128]
+        + _kk[260] * _kk[104] + _kk[129];
+    _kk[262] = _kk[119] * _kk[261];
+    _kk[263] = _kk[133] + _kk[134] + _kk[258] * _kk[154] + _kk[162] - _kk[262] * _kk[160]
+        + _kk[260] * _kk[157] + _kk[259] * _kk[151];
+    _kk[264] = _kk[72] + _kk[73] - _kk[263] * _kk[194] + _kk[258] * _kk[187] + _kk[164]
+        - _kk[262] * _kk[191] + _kk[189] * _kk[260] + _kk[259] * _kk[186];
+    _kk[265] = _kk[260] * _kk[168] + _kk[127] + _kk[128] - _kk[201] * _kk[264]
+        + _kk[170] * _kk[259] - _kk[262] * _kk[171] + _kk[129] + _kk[169] * _kk[258]
+        - _kk[263] * _kk[184];
+    _kk[266] = _kk[265] * _kk[208];
+    _kk[267] = _kk[199] * _kk[264];
+    _kk[268] = _kk[263] * _kk[163];
+    _kk[269] = -(_kk[207] * _kk[266]) + _kk[133] + _kk[258] * _kk[131] + _kk[134]
+        - _kk[262] * _kk[132] + _kk[260] * _kk[71] + _kk[162] - _kk[195] * _kk[267]
+        + _kk[259] * _kk[130] - _kk[167] * _kk[268];
+    _kk[270] = _kk[269] * _kk[221];
+    _kk[271] = -(_kk[211] * _kk[264]) - _kk[266] * _kk[214] + _kk[72] + _kk[73]
+        + _kk[53] * _kk[260] + _kk[164] + _kk[120] * _kk[258] - _kk[262] * _kk[125]
+        + _kk[124] * _kk[259] - _kk[270] * _kk[216] - _kk[166] * _kk[263];
+    _kk[272] = _kk[223] * _kk[271];
+    (_kk[273], _kk[274]) = ::libm::sincos(FR_HAA);
+    _kk[275] = 2.0 * _kk[8] * _kk[273] + _kk[274] * _kk[13];
+    _kk[276] = -(0.03745 * _kk[275]);
+    _kk[277] = 0.3892 * _kk[2];
+    _kk[278] = -(0.014 * _kk[275]);
+    _kk[279] = -(_kk[13] * _kk[273]) + 2.0 * _kk[274] * _kk[8];
+    (_kk[280], _kk[281]) = ::libm::sincos(FR_HFE);
+    _kk[282] = _kk[279] * _kk[281] + 2.0 * _kk[280] * _kk[2];
+    (_kk[283], _kk[284]) = ::libm::sincos(FR_KFE);
+    _kk[285] = -(_kk[279] * _kk[280]) + 2.0 * _kk[281] * _kk[2];
+    _kk[286] = _kk[282] * _kk[284] + _kk[285] * _kk[283];
+    _kk[287] = -(0.16 * _kk[286]);
+    _kk[288] = -(0.16 * _kk[282]);
+    _kk[289] = -(0.008 * _kk[275]);
+    _kk[290] = base_y + _kk[276] + _kk[277] + _kk[278] + _kk[287] + _kk[288] + _kk[289]
+        + _kk[26] + _kk[100];
+    _kk[291] = _kk[274] * _kk[33];
+    _kk[292] = _kk[35] * _kk[273];
+    _kk[293] = _kk[291] - 2.0 * _kk[292];
+    _kk[294] = 2.0 * _kk[280] * _kk[31] + _kk[281] * _kk[293];
+    _kk[295] = -(0.16 * _kk[294]);
+    _kk[296] = _kk[35] * _kk[274];
+    _kk[297] = _kk[273] * _kk[33];
+    _kk[298] = 2.0 * _kk[296] + _kk[297];
+    _kk[299] = -(0.008 * _kk[298]);
+    _kk[300] = 2.0 * _kk[281] * _kk[31] - _kk[280] * _kk[293];
+    _kk[301] = _kk[294] * _kk[284] + _kk[300] * _kk[283];
+    _kk[302] = -(0.16 * _kk[301]);
+    _kk[303] = -(0.014 * _kk[298]);
+    _kk[304] = -(0.03745 * _kk[298]);
+    _kk[305] = base_z + _kk[295] + _kk[139] + _kk[299] + _kk[41] + _kk[302] + _kk[303]
+        + _kk[304] + _kk[256];
+    _kk[306] = -(2.0 * _kk[290] * _kk[31]) + 2.0 * _kk[305] * _kk[2];
+    _kk[307] = 2.0 * _kk[305] * _kk[8] - _kk[290] * _kk[33];
+    _kk[308] = _kk[305] * _kk[13] - 2.0 * _kk[35] * _kk[290];
+    _kk[309] = _kk[117] * _kk[307] + _kk[121] + _kk[122] + _kk[308] * _kk[113]
+        + _kk[104] * _kk[306] + _kk[123];
+    _kk[310] = _kk[119] * _kk[309];
+    _kk[311] = _kk[72] + _kk[73] - _kk[310] * _kk[160] + _kk[164] + _kk[308] * _kk[154]
+        + _kk[151] * _kk[307] + _kk[157] * _kk[306];
+    _kk[312] = _kk[311] * _kk[163];
+    _kk[313] = base_y + _kk[276] + _kk[277] - (base_y + _kk[277] + _kk[100]) + _kk[278]
+        + _kk[287] + _kk[288] + _kk[289] + _kk[100];
+    _kk[314] = 2.0 * _kk[56] * _kk[273] + 2.0 * _kk[274] * _kk[55];
+    _kk[315] = -(0.03745 * _kk[314]);
+    _kk[316] = -(2.0 * _kk[55] * _kk[273]) + 2.0 * _kk[274] * _kk[56];
+    _kk[317] = _kk[281] * _kk[316] + _kk[280] * _kk[54];
+    _kk[318] = -(0.16 * _kk[317]);
+    _kk[319] = -(0.008 * _kk[314]);
+    _kk[320] = _kk[281] * _kk[54] - _kk[280] * _kk[316];
+    _kk[321] = _kk[284] * _kk[317] + _kk[283] * _kk[320];
+    _kk[322] = -(0.16 * _kk[321]);
+    _kk[323] = -(0.014 * _kk[314]);
+    _kk[324] = base_x + _kk[224] + _kk[315] + _kk[318] + _kk[319] + _kk[322] + _kk[323]
+        + _kk[90] - (base_x + _kk[224] + _kk[90]);
+    _kk[325] = _kk[54] * _kk[313] - 2.0 * _kk[2] * _kk[324];
+    _kk[326] = base_z + _kk[295] + _kk[139] + _kk[299] - (base_z + _kk[139] + _kk[256])
+        + _kk[302] + _kk[303] + _kk[304] + _kk[256];
+    _kk[327] = -(2.0 * _kk[313] * _kk[31]) + 2.0 * _kk[326] * _kk[2];
+    _kk[328] = base_x + _kk[224] + _kk[315] + _kk[318] + _kk[319] + _kk[322] + _kk[323]
+        + _kk[66] + _kk[90];
+    _kk[329] = 2.0 * _kk[290] * _kk[55] - _kk[328] * _kk[13];
+    _kk[330] = -(2.0 * _kk[328] * _kk[8]) + 2.0 * _kk[56] * _kk[290];
+    _kk[331] = _kk[290] * _kk[54] - 2.0 * _kk[328] * _kk[2];
+    _kk[332] = _kk[105] + _kk[112] + _kk[329] * _kk[113] + _kk[117] * _kk[330]
+        + _kk[331] * _kk[104] + _kk[118];
+    _kk[333] = _kk[119] * _kk[332];
+    _kk[334] = _kk[127] + _kk[151] * _kk[330] + _kk[128] - _kk[333] * _kk[160]
+        + _kk[331] * _kk[157] + _kk[129] + _kk[329] * _kk[154];
+    _kk[335] = _kk[121] + _kk[329] * _kk[187] - _kk[333] * _kk[191] + _kk[122]
+        + _kk[331] * _kk[189] - _kk[334] * _kk[194] + _kk[123] + _kk[330] * _kk[186];
+    _kk[336] = _kk[105] - _kk[171] * _kk[333] - _kk[334] * _kk[184] + _kk[112]
+        + _kk[170] * _kk[330] - _kk[201] * _kk[335] + _kk[169] * _kk[329]
+        + _kk[331] * _kk[168] + _kk[118];
+    _kk[337] = _kk[196] + _kk[197] - _kk[311] * _kk[194] - _kk[310] * _kk[191]
+        + _kk[189] * _kk[306] + _kk[307] * _kk[186] + _kk[308] * _kk[187] + _kk[198];
+    _kk[338] = _kk[121] + _kk[122] - _kk[310] * _kk[171] + _kk[123] + _kk[168] * _kk[306]
+        - _kk[201] * _kk[337] + _kk[169] * _kk[308] - _kk[183] * _kk[312]
+        + _kk[170] * _kk[307];
+    _kk[339] = _kk[208] * _kk[338];
+    _kk[340] = _kk[199] * _kk[337];
+    _kk[341] = _kk[72] + _kk[73] - _kk[167] * _kk[312] + _kk[308] * _kk[131]
+        - _kk[340] * _kk[195] + _kk[164] - _kk[310] * _kk[132] + _kk[307] * _kk[130]
+        + _kk[71] * _kk[306] - _kk[207] * _kk[339];
+    _kk[342] = _kk[221] * _kk[341];
+    _kk[343] = _kk[336] * _kk[208];
+    _kk[344] = _kk[199] * _kk[335];
+    _kk[345] = -(_kk[132] * _kk[333]) + _kk[127] - _kk[207] * _kk[343] + _kk[128]
+        + _kk[330] * _kk[130] - _kk[334] * _kk[219] + _kk[129] + _kk[131] * _kk[329]
+        - _kk[195] * _kk[344] + _kk[331] * _kk[71];
+    _kk[346] = base_x + _kk[224]
+        - (base_x + _kk[224] + _kk[315] + _kk[318] + _kk[323] + _kk[90]) + _kk[315]
+        + _kk[318] + _kk[319] + _kk[322] + _kk[323] + _kk[90];
+    _kk[347] = base_y + _kk[276] + _kk[277] + _kk[278] + _kk[287] + _kk[288] + _kk[289]
+        + _kk[100] - (base_y + _kk[276] + _kk[277] + _kk[278] + _kk[288] + _kk[100]);
+    _kk[348] = -(_kk[346] * _kk[275]) + _kk[347] * _kk[314];
+    _kk[349] = base_z + _kk[295] + _kk[139] + _kk[299] + _kk[302] + _kk[303]
+        - (base_z + _kk[295] + _kk[139] + _kk[303] + _kk[304] + _kk[256]) + _kk[304]
+        + _kk[256];
+    _kk[350] = -(_kk[347] * _kk[298]) + _kk[349] * _kk[275];
+    _kk[351] = _kk[120] * _kk[308] + _kk[196] + _kk[197] - _kk[211] * _kk[337]
+        + _kk[124] * _kk[307] - _kk[342] * _kk[216] - _kk[338] * _kk[215]
+        - _kk[310] * _kk[125] + _kk[198] + _kk[53] * _kk[306] - _kk[312] * _kk[165];
+    _kk[352] = _kk[351] * _kk[223];
+    _kk[353] = _kk[120] * _kk[329] - _kk[345] * _kk[222] + _kk[121] - _kk[333] * _kk[125]
+        + _kk[122] - _kk[336] * _kk[215] - _kk[211] * _kk[335] + _kk[124] * _kk[330]
+        + _kk[123] + _kk[331] * _kk[53] - _kk[334] * _kk[166];
+    _kk[354] = base_z + _kk[295] + _kk[139] + _kk[299] + _kk[302] + _kk[303]
+        - (base_z + _kk[139] + _kk[303] + _kk[256]) + _kk[304] + _kk[256];
+    _kk[355] = base_y + _kk[276] + _kk[277] + _kk[278] + _kk[287] + _kk[288] + _kk[289]
+        + _kk[100] - (base_y + _kk[277] + _kk[278] + _kk[100]);
+    _kk[356] = _kk[354] * _kk[275] - _kk[298] * _kk[355];
+    _kk[357] = base_x + _kk[224] + _kk[315] + _kk[318] + _kk[319] + _kk[322] + _kk[323]
+        + _kk[90] - (base_x + _kk[224] + _kk[323] + _kk[90]);
+    _kk[358] = _kk[355] * _kk[314] - _kk[357] * _kk[275];
+    _kk[359] = _kk[325] * _kk[327] - _kk[333] * _kk[309] - _kk[334] * _kk[312]
+        + _kk[308] * _kk[329] + _kk[121] + _kk[122] + _kk[307] * _kk[330]
+        - _kk[336] * _kk[339] + _kk[331] * _kk[306] + _kk[123] - _kk[342] * _kk[345]
+        + _kk[348] * _kk[350] - _kk[352] * _kk[353] + _kk[356] * _kk[358]
+        - _kk[344] * _kk[337];
+    _kk[360] = -(_kk[261] * _kk[333]) + _kk[259] * _kk[330] - _kk[336] * _kk[266]
+        + _kk[127] + _kk[331] * _kk[260] + _kk[128] - _kk[270] * _kk[345]
+        - _kk[334] * _kk[268] + _kk[129] - _kk[267] * _kk[335] + _kk[258] * _kk[329]
+        - _kk[272] * _kk[353];
+    _kk[361] = _kk[223] * _kk[353];
+    _kk[362] = _kk[221] * _kk[345];
+    _kk[363] = _kk[334] * _kk[163];
+    _kk[364] = 1.0
+        / (_kk[325] * _kk[325] + _kk[105] - _kk[336] * _kk[343] + _kk[331] * _kk[331]
+            - _kk[344] * _kk[335] + _kk[112] - _kk[333] * _kk[332] + _kk[348] * _kk[348]
+            + _kk[330] * _kk[330] - _kk[361] * _kk[353] + _kk[358] * _kk[358]
+            + _kk[329] * _kk[329] - _kk[362] * _kk[345] - _kk[334] * _kk[363]
+            + _kk[118]);
+    _kk[365] = _kk[360] * _kk[364];
+    _kk[366] = -(_kk[354] * _kk[314]) + _kk[298] * _kk[357];
+    _kk[367] = _kk[346] * _kk[298] - _kk[349] * _kk[314];
+    _kk[368] = -(2.0 * _kk[305] * _kk[55]) + 2.0 * _kk[328] * _kk[35];
+    _kk[369] = -(2.0 * _kk[305] * _kk[56]) + _kk[328] * _kk[33];
+    _kk[370] = 2.0 * _kk[328] * _kk[31] - _kk[305] * _kk[54];
+    _kk[371] = _kk[127] + _kk[128] + _kk[129] + _kk[370] * _kk[104] + _kk[117] * _kk[369]
+        + _kk[368] * _kk[113];
+    _kk[372] = _kk[119] * _kk[371];
+    _kk[373] = _kk[133] + _kk[151] * _kk[369] + _kk[370] * _kk[157] + _kk[134]
+        - _kk[372] * _kk[160] + _kk[162] + _kk[368] * _kk[154];
+    _kk[374] = _kk[373] * _kk[163];
+    _kk[375] = 2.0 * _kk[31] * _kk[324] - _kk[326] * _kk[54];
+    _kk[376] = _kk[189] * _kk[370] - _kk[372] * _kk[191] + _kk[368] * _kk[187] + _kk[72]
+        + _kk[73] - _kk[373] * _kk[194] + _kk[164] + _kk[369] * _kk[186];
+    _kk[377] = _kk[368] * _kk[169] + _kk[127] - _kk[376] * _kk[201] + _kk[128]
+        + _kk[370] * _kk[168] + _kk[129] - _kk[373] * _kk[184] - _kk[372] * _kk[171]
+        + _kk[170] * _kk[369];
+    _kk[378] = _kk[377] * _kk[208];
+    _kk[379] = _kk[376] * _kk[199];
+    _kk[380] = _kk[133] + _kk[134] + _kk[368] * _kk[131] + _kk[370] * _kk[71] + _kk[162]
+        - _kk[195] * _kk[379] - _kk[167] * _kk[374] + _kk[369] * _kk[130]
+        - _kk[207] * _kk[378] - _kk[372] * _kk[132];
+    _kk[381] = _kk[124] * _kk[369] + _kk[72] + _kk[73] - _kk[372] * _kk[125] + _kk[164]
+        - _kk[380] * _kk[222] - _kk[378] * _kk[214] + _kk[368] * _kk[120]
+        - _kk[373] * _kk[166] + _kk[53] * _kk[370] - _kk[376] * _kk[211];
+    _kk[382] = _kk[223] * _kk[381];
+    _kk[383] = _kk[380] * _kk[221];
+    _kk[384] = -(_kk[376] * _kk[344]) - _kk[380] * _kk[362] - _kk[382] * _kk[353]
+        + _kk[127] - _kk[334] * _kk[374] + _kk[366] * _kk[358] + _kk[128]
+        + _kk[325] * _kk[375] + _kk[348] * _kk[367] + _kk[129] - _kk[371] * _kk[333]
+        + _kk[331] * _kk[370] - _kk[336] * _kk[378] + _kk[330] * _kk[369]
+        + _kk[368] * _kk[329];
+    _kk[385] = _kk[384] * _kk[364];
+    _kk[386] = 1.0
+        / (_kk[366] * _kk[366] + _kk[133] + _kk[134] + _kk[162] + _kk[367] * _kk[367]
+            + _kk[368] * _kk[368] - _kk[373] * _kk[374] + _kk[375] * _kk[375]
+            - _kk[377] * _kk[378] - _kk[382] * _kk[381] - _kk[376] * _kk[379]
+            - _kk[372] * _kk[371] + _kk[370] * _kk[370] - _kk[380] * _kk[383]
+            + _kk[369] * _kk[369] - _kk[384] * _kk[385]);
+    _kk[387] = -(_kk[359] * _kk[385]) + _kk[72] + _kk[73] + _kk[327] * _kk[375]
+        + _kk[307] * _kk[369] - _kk[340] * _kk[376] + _kk[350] * _kk[367] + _kk[164]
+        + _kk[370] * _kk[306] - _kk[373] * _kk[312] + _kk[356] * _kk[366]
+        - _kk[352] * _kk[381] - _kk[380] * _kk[342] - _kk[378] * _kk[338]
+        - _kk[310] * _kk[371] + _kk[368] * _kk[308];
+    _kk[388] = _kk[386] * _kk[387];
+    _kk[389] = -(_kk[265] * _kk[378]) + _kk[259] * _kk[369] + _kk[133]
+        + _kk[370] * _kk[260] + _kk[134] - _kk[270] * _kk[380] + _kk[162]
+        - _kk[272] * _kk[381] - _kk[262] * _kk[371] - _kk[263] * _kk[374]
+        - _kk[384] * _kk[365] - _kk[376] * _kk[267] + _kk[368] * _kk[258];
+    _kk[390] = _kk[260] * _kk[306] + _kk[72] + _kk[73] - _kk[263] * _kk[312]
+        + _kk[259] * _kk[307] - _kk[359] * _kk[365] + _kk[164] - _kk[270] * _kk[341]
+        + _kk[308] * _kk[258] - _kk[267] * _kk[337] - _kk[266] * _kk[338]
+        - _kk[388] * _kk[389] - _kk[262] * _kk[309] - _kk[271] * _kk[352];
+    _kk[391] = _kk[359] * _kk[364];
+    _kk[392] = 1.0
+        / ((-(_kk[342] * _kk[341]) - _kk[388] * _kk[387] + _kk[306] * _kk[306]
+            + _kk[350] * _kk[350] + _kk[196] + _kk[197] - _kk[340] * _kk[337]
+            - _kk[311] * _kk[312] + _kk[356] * _kk[356] + _kk[307] * _kk[307]
+            + _kk[308] * _kk[308] + _kk[327] * _kk[327] - _kk[310] * _kk[309]
+            - _kk[359] * _kk[391] - _kk[351] * _kk[352] + _kk[198])
+            + (-(_kk[339] * _kk[338])));
+    _kk[393] = _kk[390] * _kk[392];
+    _kk[394] = base_z + _kk[248] + _kk[40] + _kk[252] + _kk[253] + _kk[254]
+        - (base_z + _kk[40] + _kk[253] + _kk[256]) + _kk[255] + _kk[256];
+    _kk[395] = base_x + _kk[224] + _kk[60] + _kk[235] + _kk[236] + _kk[238] + _kk[239]
+        - (base_x + _kk[224] + _kk[60] + _kk[238]) + _kk[240];
+    _kk[396] = -(_kk[237] * _kk[394]) + _kk[395] * _kk[251];
+    _kk[397] = -(_kk[13] * _kk[229]) + 2.0 * _kk[8] * _kk[230];
+    _kk[398] = 2.0 * _kk[227] * _kk[2] + _kk[397] * _kk[228];
+    _kk[399] = -(0.16 * _kk[398]);
+    _kk[400] = _kk[13] * _kk[230] + 2.0 * _kk[8] * _kk[229];
+    _kk[401] = 0.03745 * _kk[400];
+    _kk[402] = -(_kk[227] * _kk[397]) + 2.0 * _kk[228] * _kk[2];
+    _kk[403] = _kk[398] * _kk[226] + _kk[402] * _kk[225];
+    _kk[404] = -(0.16 * _kk[403]);
+    _kk[405] = 0.008 * _kk[400];
+    _kk[406] = 0.014 * _kk[400];
+    _kk[407] = base_y + _kk[277] + _kk[21] + _kk[399] + _kk[401] + _kk[26] + _kk[404]
+        + _kk[405] + _kk[406];
+    _kk[408] = -(2.0 * _kk[241] * _kk[2]) + _kk[407] * _kk[54];
+    _kk[409] = 2.0 * _kk[407] * _kk[56] - 2.0 * _kk[241] * _kk[8];
+    _kk[410] = 2.0 * _kk[407] * _kk[55] - _kk[241] * _kk[13];
+    _kk[411] = _kk[105] + _kk[112] + _kk[117] * _kk[409] + _kk[408] * _kk[104]
+        + _kk[410] * _kk[113] + _kk[118];
+    _kk[412] = _kk[411] * _kk[119];
+    _kk[413] = _kk[151] * _kk[409] + _kk[127] + _kk[128] - _kk[412] * _kk[160] + _kk[129]
+        + _kk[410] * _kk[154] + _kk[408] * _kk[157];
+    _kk[414] = -(_kk[412] * _kk[191]) + _kk[121] - _kk[413] * _kk[194] + _kk[122]
+        + _kk[123] + _kk[409] * _kk[186] + _kk[410] * _kk[187] + _kk[408] * _kk[189];
+    _kk[415] = _kk[199] * _kk[414];
+    _kk[416] = -(_kk[412] * _kk[171]) + _kk[105] + _kk[112] - _kk[413] * _kk[184]
+        + _kk[410] * _kk[169] + _kk[170] * _kk[409] + _kk[408] * _kk[168]
+        - _kk[415] * _kk[200] + _kk[118];
+    _kk[417] = _kk[208] * _kk[416];
+    _kk[418] = _kk[413] * _kk[163];
+    _kk[419] = _kk[408] * _kk[71] + _kk[409] * _kk[130] + _kk[127] - _kk[417] * _kk[207]
+        + _kk[128] + _kk[410] * _kk[131] - _kk[418] * _kk[167] + _kk[129]
+        - _kk[412] * _kk[132] - _kk[415] * _kk[195];
+    _kk[420] = _kk[419] * _kk[221];
+    _kk[421] = -(_kk[211] * _kk[414]) - _kk[416] * _kk[215] + _kk[121]
+        - _kk[412] * _kk[125] + _kk[408] * _kk[53] - _kk[413] * _kk[166] + _kk[122]
+        + _kk[123] + _kk[410] * _kk[120] - _kk[420] * _kk[216] + _kk[124] * _kk[409];
+    _kk[422] = _kk[223] * _kk[421];
+    _kk[423] = -(_kk[343] * _kk[416]) + _kk[105] + _kk[410] * _kk[329]
+        - _kk[411] * _kk[333] + _kk[408] * _kk[331] + _kk[112] - _kk[415] * _kk[335]
+        + _kk[330] * _kk[409] - _kk[420] * _kk[345] - _kk[422] * _kk[353]
+        - _kk[418] * _kk[334] + _kk[118];
+    _kk[424] = _kk[423] * _kk[364];
+    _kk[425] = -(_kk[378] * _kk[416]) + _kk[127] + _kk[128] - _kk[412] * _kk[371]
+        - _kk[418] * _kk[373] - _kk[422] * _kk[381] + _kk[129] + _kk[408] * _kk[370]
+        - _kk[415] * _kk[376] + _kk[409] * _kk[369] + _kk[410] * _kk[368]
+        - _kk[380] * _kk[420] - _kk[424] * _kk[384];
+    _kk[426] = _kk[386] * _kk[425];
+    _kk[427] = base_y + _kk[277] - (base_y + _kk[277] + _kk[21] + _kk[406]) + _kk[21]
+        + _kk[399] + _kk[401] + _kk[404] + _kk[405] + _kk[406];
+    _kk[428] = _kk[237] * _kk[427] - _kk[395] * _kk[400];
+    _kk[429] = -(_kk[412] * _kk[309]) - _kk[419] * _kk[342] - _kk[421] * _kk[352]
+        + _kk[410] * _kk[308] + _kk[121] - _kk[415] * _kk[337] + _kk[408] * _kk[306]
+        - _kk[416] * _kk[339] + _kk[307] * _kk[409] + _kk[122] - _kk[359] * _kk[424]
+        - _kk[388] * _kk[425] + _kk[123] - _kk[413] * _kk[312];
+    _kk[430] = _kk[429] * _kk[392];
+    _kk[431] = base_x + _kk[224] + _kk[60] + _kk[235]
+        - (base_x + _kk[224] + _kk[60] + _kk[236] + _kk[238] + _kk[239]) + _kk[236]
+        + _kk[238] + _kk[239] + _kk[240];
+    _kk[432] = base_z + _kk[248]
+        - (base_z + _kk[40] + _kk[253] + _kk[254] + _kk[255] + _kk[256]) + _kk[40]
+        + _kk[252] + _kk[253] + _kk[254] + _kk[255] + _kk[256];
+    _kk[433] = _kk[251] * _kk[431] - _kk[237] * _kk[432];
+    _kk[434] = base_y + _kk[277]
+        - (base_y + _kk[277] + _kk[21] + _kk[399] + _kk[401] + _kk[406]) + _kk[21]
+        + _kk[399] + _kk[401] + _kk[404] + _kk[405] + _kk[406];
+    _kk[435] = -(_kk[400] * _kk[431]) + _kk[237] * _kk[434];
+    _kk[436] = base_x + _kk[224] + _kk[60] + _kk[235] + _kk[236] + _kk[238]
+        - (base_x + _kk[224] + _kk[60]) + _kk[239] + _kk[240];
+    _kk[437] = base_y + _kk[277] - (base_y + _kk[277] + _kk[21]) + _kk[21] + _kk[399]
+        + _kk[401] + _kk[404] + _kk[405] + _kk[406];
+    _kk[438] = -(2.0 * _kk[436] * _kk[2]) + _kk[437] * _kk[54];
+    _kk[439] = base_z + _kk[248] - (base_z + _kk[40] + _kk[256]) + _kk[40] + _kk[252]
+        + _kk[253] + _kk[254] + _kk[255] + _kk[256];
+    _kk[440] = -(_kk[439] * _kk[54]) + 2.0 * _kk[436] * _kk[31];
+    _kk[441] = (-(_kk[419] * _kk[270]) + _kk[127] - _kk[423] * _kk[365]
+        - _kk[416] * _kk[266] + _kk[408] * _kk[260] + _kk[410] * _kk[258]
+        - _kk[415] * _kk[264] - _kk[426] * _kk[389] + _kk[128] + _kk[396] * _kk[428]
+        - _kk[390] * _kk[430] + _kk[129] + _kk[259] * _kk[409] - _kk[418] * _kk[263]
+        - _kk[422] * _kk[271] - _kk[411] * _kk[262])
+        + (_kk[433] * _kk[435] + _kk[438] * _kk[440]);
+    _kk[442] = 1.0
+        / ((_kk[105] - _kk[419] * _kk[420] - _kk[429] * _kk[430] - _kk[417] * _kk[416]
+            - _kk[422] * _kk[421] + _kk[112] - _kk[424] * _kk[423] + _kk[408] * _kk[408]
+            - _kk[411] * _kk[412] + _kk[435] * _kk[435] + _kk[428] * _kk[428]
+            - _kk[415] * _kk[414] + _kk[409] * _kk[409] + _kk[410] * _kk[410]
+            + _kk[438] * _kk[438] - _kk[418] * _kk[413])
+            + (-(_kk[426] * _kk[425]) + _kk[118]));
+    _kk[443] = _kk[441] * _kk[442];
+    _kk[444] = _kk[386] * _kk[389];
+    _kk[445] = 1.0
+        / ((-(_kk[272] * _kk[271]) - _kk[393] * _kk[390] + _kk[260] * _kk[260] + _kk[133]
+            - _kk[267] * _kk[264] - _kk[270] * _kk[269] + _kk[134] - _kk[265] * _kk[266]
+            + _kk[396] * _kk[396] - _kk[261] * _kk[262] + _kk[162] - _kk[441] * _kk[443]
+            - _kk[444] * _kk[389] + _kk[258] * _kk[258] + _kk[259] * _kk[259]
+            + _kk[440] * _kk[440])
+            + (-(_kk[360] * _kk[365]) - _kk[263] * _kk[268] + _kk[433] * _kk[433]));
+    _kk[446] = base_wx * base_wz;
+    _kk[447] = -(0.02476124 * _kk[446]);
+    _kk[448] = -(0.0875 * base_wz);
+    _kk[449] = base_vx + _kk[448];
+    _kk[450] = base_vy + 0.1946 * base_wz;
+    _kk[451] = _kk[450] * _kk[230];
+    _kk[452] = -(0.0875 * base_wx);
+    _kk[453] = 0.1946 * base_wy;
+    _kk[454] = base_vz - (_kk[452] + _kk[453]);
+    _kk[455] = _kk[454] * _kk[229];
+    _kk[456] = _kk[451] + _kk[455];
+    _kk[457] = 0.14853845 * _kk[456];
+    _kk[458] = base_wz * _kk[230] - base_wy * _kk[229];
+    _kk[459] = _kk[457] - 0.01169101578415 * _kk[458];
+    _kk[460] = _kk[449] * _kk[459];
+    _kk[461] = 0.14853845 * _kk[449];
+    _kk[462] = -(0.0014853845 * _kk[458]) + _kk[461];
+    _kk[463] = -(_kk[456] * _kk[462]);
+    _kk[464] = _kk[204] * _kk[175] - _kk[206] * _kk[177];
+    _kk[465] = -(_kk[177] * _kk[182]) + _kk[175] * _kk[180];
+    _kk[466] = _kk[204] * _kk[182] - _kk[206] * _kk[180];
+    _kk[467] = 1.0
+        / (-(_kk[464] * _kk[209]) + _kk[465] * _kk[213] + _kk[466] * _kk[212]);
+    _kk[468] = _kk[464] * _kk[467];
+    _kk[469] = (_kk[204] * _kk[212] - _kk[177] * _kk[213]) * _kk[467];
+    _kk[470] = (_kk[206] * _kk[212] - _kk[175] * _kk[213]) * _kk[467];
+    _kk[471] = -(_kk[468] * _kk[54]) + 2.0 * _kk[2] * _kk[469]
+        - 2.0 * _kk[470] * _kk[31];
+    _kk[472] = base_wx + u_HL_HAA;
+    _kk[473] = base_wz * _kk[10] - base_wy * _kk[9];
+    _kk[474] = _kk[472] * _kk[4] + _kk[5] * _kk[473];
+    _kk[475] = base_vx + _kk[448] - 0.014 * _kk[473];
+    _kk[476] = _kk[475] * _kk[4];
+    _kk[477] = -(0.1946 * base_wy);
+    _kk[478] = base_vz - (_kk[452] + _kk[477]);
+    _kk[479] = _kk[478] * _kk[10];
+    _kk[480] = base_vy - 0.1946 * base_wz;
+    _kk[481] = -(_kk[480] * _kk[9]);
+    _kk[482] = _kk[479] + _kk[481] + 0.014 * _kk[472];
+    _kk[483] = _kk[5] * _kk[482];
+    _kk[484] = _kk[476] + _kk[483];
+    _kk[485] = -(_kk[473] * _kk[4]) + _kk[5] * _kk[472];
+    _kk[486] = base_wy * _kk[10];
+    _kk[487] = base_wz * _kk[9];
+    _kk[488] = u_HL_HFE + _kk[486] + _kk[487];
+    _kk[489] = _kk[480] * _kk[10];
+    _kk[490] = _kk[478] * _kk[9];
+    _kk[491] = _kk[489] + _kk[490];
+    _kk[492] = 0.01169101578415 * _kk[491];
+    _kk[493] = 1.609852873477455e-7 * _kk[474] + 0.0028754860404785 * _kk[484]
+        + 0.0013868999621022783 * _kk[485] - 3.9595442777388946e-8 * _kk[488] + _kk[492];
+    _kk[494] = _kk[474] * _kk[493];
+    _kk[495] = _kk[486] + _kk[487];
+    _kk[496] = u_HL_HAA * _kk[495];
+    _kk[497] = _kk[496] * _kk[4];
+    _kk[498] = -(u_HL_HFE * _kk[474]);
+    _kk[499] = _kk[497] + _kk[498];
+    _kk[500] = _kk[5] * _kk[496];
+    _kk[501] = u_HL_HFE * _kk[485];
+    _kk[502] = -_kk[500] + _kk[501];
+    _kk[503] = _kk[17] * _kk[485] - _kk[474] * _kk[16];
+    _kk[504] = u_HL_KFE * _kk[503];
+    _kk[505] = _kk[499] * _kk[16] + _kk[17] * _kk[502] + _kk[504];
+    _kk[506] = _kk[485] * _kk[16] + _kk[474] * _kk[17];
+    _kk[507] = 0.16 * _kk[485];
+    _kk[508] = _kk[489] + _kk[507] + _kk[490];
+    _kk[509] = 0.03763607 * _kk[508] + 0.0038482516772413 * _kk[503];
+    _kk[510] = -(_kk[506] * _kk[509]);
+    _kk[511] = u_HL_HAA * _kk[473];
+    _kk[512] = -(_kk[482] * _kk[4]);
+    _kk[513] = _kk[5] * _kk[475];
+    _kk[514] = _kk[512] + _kk[513] - (0.16 * _kk[488] + 0.03745 * _kk[474]);
+    _kk[515] = _kk[16] * _kk[514];
+    _kk[516] = _kk[476] + 0.03745 * _kk[485] + _kk[483];
+    _kk[517] = _kk[17] * _kk[516];
+    _kk[518] = _kk[515] + _kk[517];
+    _kk[519] = 0.03763607 * _kk[518] + 0.0002972952667644 * _kk[503];
+    _kk[520] = u_HL_KFE + u_HL_HFE + _kk[486] + _kk[487];
+    _kk[521] = _kk[519] * _kk[520];
+    _kk[522] = -(u_HL_KFE * _kk[518]);
+    _kk[523] = 19.62 * _kk[31];
+    _kk[524] = 0.014 * _kk[496] + _kk[523];
+    _kk[525] = _kk[5] * _kk[524];
+    _kk[526] = u_HL_HAA * _kk[491];
+    _kk[527] = -_kk[526];
+    _kk[528] = _kk[527] + 9.81 * _kk[42] - 19.62 * _kk[43];
+    _kk[529] = -(_kk[528] * _kk[4]);
+    _kk[530] = -(0.03745 * _kk[502] + 0.16 * _kk[511]);
+    _kk[531] = -(u_HL_HFE * _kk[484]);
+    _kk[532] = _kk[525] + _kk[529] + _kk[530] + _kk[531];
+    _kk[533] = _kk[512] + _kk[513];
+    _kk[534] = u_HL_HFE * _kk[533];
+    _kk[535] = _kk[524] * _kk[4];
+    _kk[536] = 0.03745 * _kk[499];
+    _kk[537] = _kk[5] * _kk[528];
+    _kk[538] = _kk[534] + _kk[535] + _kk[536] + _kk[537];
+    _kk[539] = _kk[522] + _kk[17] * _kk[532] - _kk[538] * _kk[16];
+    _kk[540] = -(0.0002972952667644 * _kk[505]) + _kk[510]
+        - 0.0038482516772413 * _kk[511] + _kk[521] + 0.03763607 * _kk[539];
+    _kk[541] = _kk[540] * _kk[17];
+    _kk[542] = -(_kk[16] * _kk[516]);
+    _kk[543] = _kk[17] * _kk[514];
+    _kk[544] = _kk[542] + _kk[543];
+    _kk[545] = u_HL_KFE * _kk[544];
+    _kk[546] = _kk[532] * _kk[16] + _kk[538] * _kk[17] + _kk[545];
+    _kk[547] = _kk[503] * _kk[509];
+    _kk[548] = -(u_HL_KFE * _kk[506]);
+    _kk[549] = -(_kk[16] * _kk[502]) + _kk[548] + _kk[499] * _kk[17];
+    _kk[550] = -(0.0002972952667644 * _kk[506]) + 0.03763607 * _kk[544]
+        - 0.0038482516772413 * _kk[520];
+    _kk[551] = -(_kk[550] * _kk[520]);
+    _kk[552] = 0.03763607 * _kk[546] + _kk[547] + 0.0002972952667644 * _kk[549]
+        + _kk[551];
+    _kk[553] = _kk[552] * _kk[16];
+    _kk[554] = _kk[541] + _kk[553];
+    _kk[555] = -(0.16 * _kk[554]);
+    _kk[556] = _kk[534] + _kk[535] + _kk[537];
+    _kk[557] = -(2.0453744565e-6 * _kk[556]);
+    _kk[558] = 3.3497340042275575e-5 * _kk[505];
+    _kk[559] = 0.0005446477058047093 * _kk[503] + 0.0038482516772413 * _kk[508]
+        + 0.0002972952667644 * _kk[518];
+    _kk[560] = _kk[559] * _kk[506];
+    _kk[561] = _kk[525] + _kk[529] + _kk[531];
+    _kk[562] = -(0.01169101578415 * _kk[561]);
+    _kk[563] = -(0.0038482516772413 * _kk[539]);
+    _kk[564] = -(_kk[519] * _kk[544]);
+    _kk[565] = 0.0002730308797879413 * _kk[502];
+    _kk[566] = 0.0005426192213171667 * _kk[511];
+    _kk[567] = _kk[550] * _kk[518];
+    _kk[568] = 1.609852873477455e-7 * _kk[485] + 2.0453744565e-6 * _kk[491]
+        + 8.590521094399053e-5 * _kk[474] + 0.0002730308797879413 * _kk[488]
+        - 0.0028754860404785 * _kk[533];
+    _kk[569] = -(_kk[485] * _kk[568]);
+    _kk[570] = -(0.01169101578415 * _kk[488]) - 0.0028754860404785 * _kk[474]
+        + 0.14853845 * _kk[533];
+    _kk[571] = _kk[570] * _kk[484];
+    _kk[572] = -(2.0453744565e-6 * _kk[488]) + 0.14853845 * _kk[484]
+        + 0.0028754860404785 * _kk[485];
+    _kk[573] = -(_kk[572] * _kk[533]);
+    _kk[574] = 0.0013320948074879001 * _kk[511];
+    _kk[575] = -(3.9595442777388946e-8 * _kk[499]);
+    _kk[576] = 3.3497340042275575e-5 * _kk[520] - 0.0002972952667644 * _kk[544]
+        + 5.03848448754259e-6 * _kk[506];
+    _kk[577] = -(_kk[503] * _kk[576]);
+    _kk[578] = tau_HL_HFE
+        - ((_kk[494] + _kk[555] + _kk[557] + _kk[558] + _kk[560] + _kk[562] + _kk[563]
+            + _kk[564] + _kk[565] + _kk[566] + _kk[567] + _kk[569] + _kk[571] + _kk[573]
+            + _kk[574] + _kk[575]) + (_kk[577]));
+    _kk[579] = 0.000615720268358608 * _kk[17];
+    _kk[580] = 0.0005426192213171667 + _kk[579];
+    _kk[581] = (_kk[204] * _kk[209] - _kk[180] * _kk[213]) * _kk[467];
+    _kk[582] = 0.014 * _kk[497] + _kk[534] - _kk[5] * _kk[526] + _kk[536];
+    _kk[583] = -(0.16 * _kk[520]) + _kk[542] + _kk[543] - 0.008 * _kk[506];
+    _kk[584] = _kk[526] * _kk[4] + 0.014 * _kk[500] + _kk[530] + _kk[531];
+    _kk[585] = _kk[489] + _kk[507] + 0.16 * _kk[503] + _kk[490];
+    _kk[586] = _kk[582] * _kk[17] - _kk[583] * _kk[520] + _kk[584] * _kk[16] + _kk[545]
+        + _kk[585] * _kk[503] + 0.008 * _kk[549];
+    _kk[587] = _kk[515] + _kk[517] + 0.008 * _kk[503];
+    _kk[588] = -(_kk[582] * _kk[16]) + _kk[520] * _kk[587] + _kk[17] * _kk[584]
+        + _kk[522] - _kk[585] * _kk[506] - 0.16 * _kk[511] - 0.008 * _kk[505];
+    _kk[589] = _kk[479] + _kk[481];
+    _kk[590] = u_HL_HAA * _kk[589];
+    _kk[591] = 0.16 * _kk[499];
+    _kk[592] = -(_kk[503] * _kk[587]) + _kk[590] + _kk[506] * _kk[583] + _kk[591]
+        + 0.16 * _kk[549];
+    _kk[593] = _kk[586] * _kk[19] + _kk[588] * (-(_kk[18] * _kk[16]) + _kk[15] * _kk[17])
+        + _kk[22] * _kk[592];
+    _kk[594] = _kk[588] * (-(_kk[46] * _kk[16]) + _kk[45] * _kk[17]) + _kk[592] * _kk[37]
+        + _kk[586] * _kk[47];
+    _kk[595] = (_kk[206] * _kk[209] - _kk[182] * _kk[213]) * _kk[467];
+    _kk[596] = _kk[466] * _kk[467];
+    _kk[597] = _kk[588] * (_kk[67] * _kk[17] - _kk[58] * _kk[16]) + _kk[586] * _kk[68]
+        + _kk[592] * _kk[61];
+    _kk[598] = -(_kk[581] * _kk[593]) + _kk[594] * _kk[595] + _kk[596] * _kk[597];
+    _kk[599] = -1.113370774032678e-5;
+    _kk[600] = 2.0 * (1.113370774032678e-5 + _kk[579]);
+    _kk[601] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[599]
+        + _kk[599] + _kk[600];
+    _kk[602] = -(_kk[468] * _kk[597]) - _kk[470] * _kk[594] + _kk[593] * _kk[469];
+    _kk[603] = 2.0453744565e-6 - 0.0038482516772413 * _kk[16];
+    _kk[604] = _kk[5] * _kk[603];
+    _kk[605] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[17];
+    _kk[606] = _kk[605] * _kk[4];
+    _kk[607] = -_kk[604] - _kk[606];
+    _kk[608] = 0.014 * _kk[607];
+    _kk[609] = 0.00014411702531268668 * _kk[17];
+    _kk[610] = 3.3497340042275575e-5 * _kk[17];
+    _kk[611] = 0.000273082574122304 + 0.0002730308797879413 + _kk[609] + _kk[610];
+    _kk[612] = _kk[611] * _kk[4];
+    _kk[613] = 3.3497340042275575e-5 * _kk[16];
+    _kk[614] = -3.9595442777388946e-8;
+    _kk[615] = 0.00014411702531268668 * _kk[16];
+    _kk[616] = _kk[613] + _kk[614] + _kk[615];
+    _kk[617] = _kk[616] * _kk[5];
+    _kk[618] = _kk[608] + _kk[612] + _kk[617];
+    _kk[619] = (_kk[212] * _kk[182] - _kk[175] * _kk[209]) * _kk[467];
+    _kk[620] = (-(_kk[177] * _kk[209]) + _kk[180] * _kk[212]) * _kk[467];
+    _kk[621] = _kk[465] * _kk[467];
+    _kk[622] = _kk[619] * _kk[594] - _kk[593] * _kk[620] + _kk[597] * _kk[621];
+    _kk[623] = _kk[578] + _kk[580] * _kk[598] + _kk[601] * _kk[602]
+        + _kk[618] * _kk[622];
+    _kk[624] = 0.00014411702531268668 * _kk[225];
+    _kk[625] = 3.3497340042275575e-5 * _kk[225];
+    _kk[626] = _kk[624] + _kk[614] + _kk[625];
+    _kk[627] = _kk[228] * _kk[626];
+    _kk[628] = 2.0453744565e-6 - 0.0038482516772413 * _kk[225];
+    _kk[629] = _kk[228] * _kk[628];
+    _kk[630] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[226];
+    _kk[631] = _kk[227] * _kk[630];
+    _kk[632] = -_kk[629] - _kk[631];
+    _kk[633] = 0.014 * _kk[632];
+    _kk[634] = 0.00014411702531268668 * _kk[226];
+    _kk[635] = 3.3497340042275575e-5 * _kk[226];
+    _kk[636] = 0.000273082574122304 + 0.0002730308797879413 + _kk[634] + _kk[635];
+    _kk[637] = _kk[227] * _kk[636];
+    _kk[638] = _kk[627] + _kk[633] + _kk[637];
+    _kk[639] = base_wy * _kk[230];
+    _kk[640] = base_wz * _kk[229];
+    _kk[641] = u_FL_KFE + u_FL_HFE + _kk[639] + _kk[640];
+    _kk[642] = base_wx + u_FL_HAA;
+    _kk[643] = _kk[228] * _kk[458] + _kk[227] * _kk[642];
+    _kk[644] = -(_kk[227] * _kk[458]) + _kk[228] * _kk[642];
+    _kk[645] = _kk[226] * _kk[643] + _kk[225] * _kk[644];
+    _kk[646] = base_vx + _kk[448] - 0.014 * _kk[458];
+    _kk[647] = _kk[228] * _kk[646];
+    _kk[648] = u_FL_HFE + _kk[639] + _kk[640];
+    _kk[649] = -(_kk[450] * _kk[229]);
+    _kk[650] = _kk[454] * _kk[230];
+    _kk[651] = _kk[649] + 0.014 * _kk[642] + _kk[650];
+    _kk[652] = -(_kk[227] * _kk[651]);
+    _kk[653] = _kk[647] - (0.03745 * _kk[643] + 0.16 * _kk[648]) + _kk[652];
+    _kk[654] = _kk[653] * _kk[226];
+    _kk[655] = _kk[228] * _kk[651];
+    _kk[656] = _kk[227] * _kk[646];
+    _kk[657] = 0.03745 * _kk[644] + _kk[655] + _kk[656];
+    _kk[658] = -(_kk[657] * _kk[225]);
+    _kk[659] = -(0.16 * _kk[641]) - 0.008 * _kk[645] + _kk[654] + _kk[658];
+    _kk[660] = -(u_FL_HFE * _kk[643]);
+    _kk[661] = _kk[639] + _kk[640];
+    _kk[662] = u_FL_HAA * _kk[661];
+    _kk[663] = _kk[227] * _kk[662];
+    _kk[664] = _kk[660] + _kk[663];
+    _kk[665] = 0.16 * _kk[664];
+    _kk[666] = _kk[228] * _kk[662];
+    _kk[667] = u_FL_HFE * _kk[644];
+    _kk[668] = -_kk[666] + _kk[667];
+    _kk[669] = -(u_FL_KFE * _kk[645]);
+    _kk[670] = -(_kk[668] * _kk[225]) + _kk[664] * _kk[226] + _kk[669];
+    _kk[671] = _kk[226] * _kk[644] - _kk[225] * _kk[643];
+    _kk[672] = _kk[657] * _kk[226];
+    _kk[673] = _kk[653] * _kk[225];
+    _kk[674] = 0.008 * _kk[671] + _kk[672] + _kk[673];
+    _kk[675] = _kk[649] + _kk[650];
+    _kk[676] = u_FL_HAA * _kk[675];
+    _kk[677] = _kk[659] * _kk[645] + _kk[665] + 0.16 * _kk[670] - _kk[671] * _kk[674]
+        + _kk[676];
+    _kk[678] = _kk[647] + _kk[652];
+    _kk[679] = u_FL_HFE * _kk[678];
+    _kk[680] = u_FL_HAA * _kk[456];
+    _kk[681] = 0.03745 * _kk[664];
+    _kk[682] = _kk[679] + 0.014 * _kk[663] - _kk[228] * _kk[680] + _kk[681];
+    _kk[683] = u_FL_HAA * _kk[458];
+    _kk[684] = -(0.16 * _kk[683] + 0.03745 * _kk[668]);
+    _kk[685] = _kk[655] + _kk[656];
+    _kk[686] = -(u_FL_HFE * _kk[685]);
+    _kk[687] = _kk[227] * _kk[680] + 0.014 * _kk[666] + _kk[684] + _kk[686];
+    _kk[688] = _kk[654] + _kk[658];
+    _kk[689] = u_FL_KFE * _kk[688];
+    _kk[690] = 0.16 * _kk[644];
+    _kk[691] = _kk[451] + _kk[455] + _kk[690] + 0.16 * _kk[671];
+    _kk[692] = -(_kk[659] * _kk[641]) + 0.008 * _kk[670] + _kk[226] * _kk[682]
+        + _kk[687] * _kk[225] + _kk[689] + _kk[691] * _kk[671];
+    _kk[693] = u_FL_KFE * _kk[671];
+    _kk[694] = _kk[664] * _kk[225] + _kk[693] + _kk[668] * _kk[226];
+    _kk[695] = _kk[672] + _kk[673];
+    _kk[696] = -(u_FL_KFE * _kk[695]);
+    _kk[697] = -(0.16 * _kk[683]) - 0.008 * _kk[694] + _kk[674] * _kk[641]
+        + _kk[226] * _kk[687] - _kk[682] * _kk[225] - _kk[691] * _kk[645] + _kk[696];
+    _kk[698] = _kk[237] * _kk[677] + _kk[234] * _kk[692]
+        + (_kk[226] * _kk[233] - _kk[232] * _kk[225]) * _kk[697];
+    _kk[699] = -(_kk[396] * _kk[435]) + _kk[433] * _kk[428];
+    _kk[700] = -(2.0 * _kk[437] * _kk[31]) + 2.0 * _kk[439] * _kk[2];
+    _kk[701] = -(_kk[251] * _kk[434]) + _kk[400] * _kk[432];
+    _kk[702] = -(_kk[440] * _kk[428]) + _kk[396] * _kk[438];
+    _kk[703] = -(_kk[440] * _kk[435]) + _kk[433] * _kk[438];
+    _kk[704] = -(_kk[427] * _kk[251]) + _kk[400] * _kk[394];
+    _kk[705] = 1.0 / (_kk[699] * _kk[700] + _kk[701] * _kk[702] - _kk[703] * _kk[704]);
+    _kk[706] = _kk[705] * _kk[699];
+    _kk[707] = _kk[705] * (-(_kk[704] * _kk[435]) + _kk[701] * _kk[428]);
+    _kk[708] = _kk[400] * _kk[677]
+        + (_kk[402] * _kk[226] - _kk[398] * _kk[225]) * _kk[697] + _kk[692] * _kk[403];
+    _kk[709] = _kk[705] * (_kk[701] * _kk[396] - _kk[433] * _kk[704]);
+    _kk[710] = _kk[247] * _kk[692]
+        + (-(_kk[246] * _kk[225]) + _kk[226] * _kk[245]) * _kk[697]
+        + _kk[251] * _kk[677];
+    _kk[711] = _kk[698] * _kk[706] - _kk[707] * _kk[708] + _kk[709] * _kk[710];
+    _kk[712] = 0.0002730308797879413 * _kk[648] + 1.609852873477455e-7 * _kk[644]
+        + 2.0453744565e-6 * _kk[456] + 8.590521094399053e-5 * _kk[643]
+        - 0.0028754860404785 * _kk[678];
+    _kk[713] = -(_kk[712] * _kk[644]);
+    _kk[714] = -(3.9595442777388946e-8 * _kk[664]);
+    _kk[715] = -(2.0453744565e-6 * _kk[648]) + 0.0028754860404785 * _kk[644]
+        + 0.14853845 * _kk[685];
+    _kk[716] = -(_kk[715] * _kk[678]);
+    _kk[717] = 0.0002972952667644 * _kk[671] + 0.03763607 * _kk[695];
+    _kk[718] = -(_kk[717] * _kk[688]);
+    _kk[719] = 0.014 * _kk[662] + _kk[523];
+    _kk[720] = _kk[228] * _kk[719];
+    _kk[721] = -_kk[680];
+    _kk[722] = 9.81 * _kk[243] + _kk[721] - 19.62 * _kk[242];
+    _kk[723] = -(_kk[227] * _kk[722]);
+    _kk[724] = _kk[720] + _kk[723] + _kk[686];
+    _kk[725] = -(0.01169101578415 * _kk[724]);
+    _kk[726] = -(0.0002972952667644 * _kk[645]) + 0.03763607 * _kk[688]
+        - 0.0038482516772413 * _kk[641];
+    _kk[727] = _kk[695] * _kk[726];
+    _kk[728] = 0.0002730308797879413 * _kk[668];
+    _kk[729] = -(0.01169101578415 * _kk[648]) - 0.0028754860404785 * _kk[643]
+        + 0.14853845 * _kk[678];
+    _kk[730] = _kk[685] * _kk[729];
+    _kk[731] = -(0.0002972952667644 * _kk[688]) + 5.03848448754259e-6 * _kk[645]
+        + 3.3497340042275575e-5 * _kk[641];
+    _kk[732] = -(_kk[731] * _kk[671]);
+    _kk[733] = _kk[722] * _kk[228];
+    _kk[734] = _kk[227] * _kk[719];
+    _kk[735] = _kk[679] + _kk[733] + _kk[734] + _kk[681];
+    _kk[736] = _kk[720] + _kk[723] + _kk[684] + _kk[686];
+    _kk[737] = -(_kk[735] * _kk[225]) + _kk[736] * _kk[226] + _kk[696];
+    _kk[738] = _kk[451] + _kk[455] + _kk[690];
+    _kk[739] = 0.0038482516772413 * _kk[671] + 0.03763607 * _kk[738];
+    _kk[740] = -(_kk[739] * _kk[645]);
+    _kk[741] = _kk[717] * _kk[641];
+    _kk[742] = 0.03763607 * _kk[737] - 0.0002972952667644 * _kk[694] + _kk[740]
+        - 0.0038482516772413 * _kk[683] + _kk[741];
+    _kk[743] = _kk[226] * _kk[742];
+    _kk[744] = -(_kk[726] * _kk[641]);
+    _kk[745] = _kk[736] * _kk[225] + _kk[689] + _kk[226] * _kk[735];
+    _kk[746] = _kk[739] * _kk[671];
+    _kk[747] = _kk[744] + 0.0002972952667644 * _kk[670] + 0.03763607 * _kk[745]
+        + _kk[746];
+    _kk[748] = _kk[225] * _kk[747];
+    _kk[749] = _kk[743] + _kk[748];
+    _kk[750] = -(0.16 * _kk[749]);
+    _kk[751] = _kk[679] + _kk[733] + _kk[734];
+    _kk[752] = -(2.0453744565e-6 * _kk[751]);
+    _kk[753] = 3.3497340042275575e-5 * _kk[694];
+    _kk[754] = 0.0013320948074879001 * _kk[683];
+    _kk[755] = -(0.0038482516772413 * _kk[737]);
+    _kk[756] = 1.609852873477455e-7 * _kk[643] + 0.0013868999621022783 * _kk[644]
+        - 3.9595442777388946e-8 * _kk[648] + 0.01169101578415 * _kk[456]
+        + 0.0028754860404785 * _kk[685];
+    _kk[757] = _kk[643] * _kk[756];
+    _kk[758] = 0.0002972952667644 * _kk[695] + 0.0038482516772413 * _kk[738]
+        + 0.0005446477058047093 * _kk[671];
+    _kk[759] = _kk[758] * _kk[645];
+    _kk[760] = 0.0005426192213171667 * _kk[683];
+    _kk[761] = tau_FL_HFE
+        - ((_kk[713] + _kk[714] + _kk[716] + _kk[718] + _kk[725] + _kk[727] + _kk[728]
+            + _kk[730] + _kk[732] + _kk[750] + _kk[752] + _kk[753] + _kk[754] + _kk[755]
+            + _kk[757] + _kk[759]) + (_kk[760]));
+    _kk[762] = _kk[705] * (_kk[701] * _kk[440] - _kk[433] * _kk[700]);
+    _kk[763] = _kk[705] * _kk[703];
+    _kk[764] = _kk[705] * (_kk[701] * _kk[438] - _kk[700] * _kk[435]);
+    _kk[765] = -(_kk[762] * _kk[710]) - _kk[698] * _kk[763] + _kk[764] * _kk[708];
+    _kk[766] = 0.000615720268358608 * _kk[226];
+    _kk[767] = 2.0 * (1.113370774032678e-5 + _kk[766]);
+    _kk[768] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[599]
+        + _kk[599] + _kk[767];
+    _kk[769] = _kk[705] * (_kk[440] * _kk[704] - _kk[396] * _kk[700]);
+    _kk[770] = _kk[705] * _kk[702];
+    _kk[771] = _kk[705] * (-(_kk[700] * _kk[428]) + _kk[438] * _kk[704]);
+    _kk[772] = _kk[769] * _kk[710] + _kk[770] * _kk[698] - _kk[771] * _kk[708];
+    _kk[773] = 0.0005426192213171667 + _kk[766];
+    _kk[774] = _kk[638] * _kk[711] + _kk[761] + _kk[765] * _kk[768]
+        + _kk[772] * _kk[773];
+    _kk[775] = -(2.0 * _kk[762] * _kk[31]) - _kk[54] * _kk[763]
+        + 2.0 * _kk[2] * _kk[764];
+    _kk[776] = 0.0875 * base_wx;
+    _kk[777] = base_vz - (_kk[776] + _kk[477]);
+    _kk[778] = _kk[777] * _kk[74];
+    _kk[779] = _kk[480] * _kk[75];
+    _kk[780] = _kk[778] + _kk[779];
+    _kk[781] = u_HR_HAA * _kk[780];
+    _kk[782] = -_kk[781];
+    _kk[783] = 9.81 * _kk[140] + _kk[782] - 19.62 * _kk[141];
+    _kk[784] = -(0.0014853845 * _kk[783]);
+    _kk[785] = base_wy * _kk[75];
+    _kk[786] = base_wz * _kk[74];
+    _kk[787] = _kk[785] + _kk[786];
+    _kk[788] = u_HR_HAA * _kk[787];
+    _kk[789] = -(0.014 * _kk[788]) + _kk[523];
+    _kk[790] = _kk[79] * _kk[789];
+    _kk[791] = base_wz * _kk[75] - base_wy * _kk[74];
+    _kk[792] = 0.0875 * base_wz;
+    _kk[793] = base_vx + 0.014 * _kk[791] + _kk[792];
+    _kk[794] = _kk[793] * _kk[80];
+    _kk[795] = _kk[777] * _kk[75];
+    _kk[796] = base_wx + u_HR_HAA;
+    _kk[797] = -(_kk[480] * _kk[74]);
+    _kk[798] = _kk[795] - 0.014 * _kk[796] + _kk[797];
+    _kk[799] = -(_kk[798] * _kk[79]);
+    _kk[800] = _kk[794] + _kk[799];
+    _kk[801] = u_HR_HFE * _kk[800];
+    _kk[802] = _kk[80] * _kk[783];
+    _kk[803] = _kk[80] * _kk[791] + _kk[796] * _kk[79];
+    _kk[804] = -(u_HR_HFE * _kk[803]);
+    _kk[805] = _kk[79] * _kk[788];
+    _kk[806] = _kk[804] + _kk[805];
+    _kk[807] = -(0.03745 * _kk[806]);
+    _kk[808] = _kk[790] + _kk[801] + _kk[802] + _kk[807];
+    _kk[809] = u_HR_HAA * _kk[791];
+    _kk[810] = -(_kk[79] * _kk[791]) + _kk[796] * _kk[80];
+    _kk[811] = u_HR_HFE * _kk[810];
+    _kk[812] = _kk[80] * _kk[788];
+    _kk[813] = _kk[811] - _kk[812];
+    _kk[814] = -(0.16 * _kk[809] - 0.03745 * _kk[813]);
+    _kk[815] = -(_kk[79] * _kk[783]);
+    _kk[816] = _kk[798] * _kk[80];
+    _kk[817] = _kk[793] * _kk[79];
+    _kk[818] = _kk[816] + _kk[817];
+    _kk[819] = -(u_HR_HFE * _kk[818]);
+    _kk[820] = _kk[80] * _kk[789];
+    _kk[821] = _kk[814] + _kk[815] + _kk[819] + _kk[820];
+    _kk[822] = -(0.03745 * _kk[810]) + _kk[816] + _kk[817];
+    _kk[823] = -(_kk[85] * _kk[822]);
+    _kk[824] = u_HR_HFE + _kk[785] + _kk[786];
+    _kk[825] = -(0.16 * _kk[824] - 0.03745 * _kk[803]) + _kk[794] + _kk[799];
+    _kk[826] = _kk[86] * _kk[825];
+    _kk[827] = _kk[823] + _kk[826];
+    _kk[828] = u_HR_KFE * _kk[827];
+    _kk[829] = _kk[86] * _kk[808] + _kk[85] * _kk[821] + _kk[828];
+    _kk[830] = _kk[85] * _kk[825];
+    _kk[831] = _kk[86] * _kk[822];
+    _kk[832] = _kk[830] + _kk[831];
+    _kk[833] = 0.16 * _kk[810];
+    _kk[834] = _kk[833] + _kk[778] + _kk[779];
+    _kk[835] = _kk[86] * _kk[810] - _kk[85] * _kk[803];
+    _kk[836] = 0.03763607 * _kk[834] + 0.0038482516772413 * _kk[835];
+    _kk[837] = -(_kk[832] * _kk[836]);
+    _kk[838] = u_HR_HFE + u_HR_KFE + _kk[785] + _kk[786];
+    _kk[839] = _kk[803] * _kk[86] + _kk[85] * _kk[810];
+    _kk[840] = 0.0002972952667644 * _kk[827] - 3.3497340042275575e-5 * _kk[838]
+        + 5.03848448754259e-6 * _kk[839];
+    _kk[841] = _kk[838] * _kk[840];
+    _kk[842] = -(u_HR_KFE * _kk[839]);
+    _kk[843] = _kk[842] + _kk[806] * _kk[86] - _kk[85] * _kk[813];
+    _kk[844] = _kk[795] + _kk[797];
+    _kk[845] = u_HR_HAA * _kk[844];
+    _kk[846] = 9.81 * _kk[136];
+    _kk[847] = 0.16 * _kk[806];
+    _kk[848] = 19.62 * _kk[135];
+    _kk[849] = _kk[845] + _kk[846] + _kk[847] + _kk[848];
+    _kk[850] = -(3.3497340042275575e-5 * _kk[839]) - 0.0038482516772413 * _kk[827]
+        + 0.0005426192213171667 * _kk[838];
+    _kk[851] = -(_kk[850] * _kk[839]);
+    _kk[852] = -(0.0002972952667644 * _kk[835]) + 0.03763607 * _kk[832];
+    _kk[853] = _kk[834] * _kk[852];
+    _kk[854] = -(0.0002972952667644 * _kk[829]) + _kk[837] + _kk[841]
+        + 0.0005446477058047093 * _kk[843] + 0.0038482516772413 * _kk[849] + _kk[851]
+        + _kk[853];
+    _kk[855] = _kk[827] * _kk[836];
+    _kk[856] = u_HR_KFE * _kk[835];
+    _kk[857] = _kk[856] + _kk[85] * _kk[806] + _kk[86] * _kk[813];
+    _kk[858] = _kk[835] * _kk[850];
+    _kk[859] = -(0.0002972952667644 * _kk[832]) + 0.0005446477058047093 * _kk[835]
+        + 0.0038482516772413 * _kk[834];
+    _kk[860] = -(_kk[859] * _kk[838]);
+    _kk[861] = -(u_HR_KFE * _kk[832]);
+    _kk[862] = -(_kk[85] * _kk[808]) + _kk[861] + _kk[86] * _kk[821];
+    _kk[863] = 0.0002972952667644 * _kk[839] + 0.03763607 * _kk[827]
+        - 0.0038482516772413 * _kk[838];
+    _kk[864] = -(_kk[834] * _kk[863]);
+    _kk[865] = _kk[855] + 5.03848448754259e-6 * _kk[857] + _kk[858] + _kk[860]
+        - 3.3497340042275575e-5 * _kk[809] + 0.0002972952667644 * _kk[862] + _kk[864];
+    _kk[866] = -(0.0002730308797879413 * _kk[803]) + 2.0453744565e-6 * _kk[818]
+        - 3.9595442777388946e-8 * _kk[810] - 0.01169101578415 * _kk[800]
+        + 0.0013320948074879001 * _kk[824];
+    _kk[867] = _kk[866] * _kk[810];
+    _kk[868] = 0.0028754860404785 * _kk[803] + 0.14853845 * _kk[800]
+        - 0.01169101578415 * _kk[824];
+    _kk[869] = -(_kk[868] * _kk[780]);
+    _kk[870] = _kk[835] * _kk[836];
+    _kk[871] = -(_kk[838] * _kk[863]);
+    _kk[872] = -(0.0002972952667644 * _kk[843]) + _kk[870] + _kk[871]
+        + 0.03763607 * _kk[829];
+    _kk[873] = _kk[85] * _kk[872];
+    _kk[874] = _kk[838] * _kk[852];
+    _kk[875] = -(_kk[836] * _kk[839]);
+    _kk[876] = _kk[874] + 0.0002972952667644 * _kk[857] - 0.0038482516772413 * _kk[809]
+        + _kk[875] + 0.03763607 * _kk[862];
+    _kk[877] = _kk[876] * _kk[86];
+    _kk[878] = _kk[873] + _kk[877];
+    _kk[879] = 0.14853845 * _kk[780];
+    _kk[880] = _kk[879] + 0.01169101578415 * _kk[810] - 2.0453744565e-6 * _kk[803];
+    _kk[881] = _kk[800] * _kk[880];
+    _kk[882] = 0.01169101578415 * _kk[780];
+    _kk[883] = -(1.609852873477455e-7 * _kk[803]) + _kk[882]
+        + 0.0013868999621022783 * _kk[810] - 0.0028754860404785 * _kk[818]
+        - 3.9595442777388946e-8 * _kk[824];
+    _kk[884] = -(_kk[824] * _kk[883]);
+    _kk[885] = _kk[845] + _kk[846] + _kk[848];
+    _kk[886] = _kk[815] + _kk[819] + _kk[820];
+    _kk[887] = -(_kk[85] * _kk[854]) + _kk[865] * _kk[86] + _kk[867]
+        - 1.609852873477455e-7 * _kk[806] - 0.0002730308797879413 * _kk[809] + _kk[869]
+        + 0.03745 * _kk[878] + _kk[881] + _kk[884] - 2.0453744565e-6 * _kk[885]
+        + 8.590521094399053e-5 * _kk[813] + 0.0028754860404785 * _kk[886];
+    _kk[888] = _kk[887] * _kk[79];
+    _kk[889] = -(0.0014853845 * _kk[796]) + 0.14853845 * _kk[844]
+        - 0.01169101578415 * _kk[787];
+    _kk[890] = _kk[780] * _kk[889];
+    _kk[891] = 0.01169101578415 * _kk[791] + _kk[879];
+    _kk[892] = -(_kk[844] * _kk[891]);
+    _kk[893] = _kk[790] + _kk[801] + _kk[802];
+    _kk[894] = _kk[880] * _kk[810];
+    _kk[895] = -(_kk[85] * _kk[876]);
+    _kk[896] = -(_kk[868] * _kk[824]);
+    _kk[897] = _kk[872] * _kk[86];
+    _kk[898] = 0.14853845 * _kk[893] + _kk[894] - 0.0028754860404785 * _kk[806]
+        + _kk[895] + _kk[896] + _kk[897] + 2.0453744565e-6 * _kk[809];
+    _kk[899] = _kk[898] * _kk[80];
+    _kk[900] = 0.14853845 * _kk[818] + 2.0453744565e-6 * _kk[824]
+        - 0.0028754860404785 * _kk[810];
+    _kk[901] = _kk[900] * _kk[824];
+    _kk[902] = -(0.01169101578415 * _kk[809]);
+    _kk[903] = -(_kk[803] * _kk[880]);
+    _kk[904] = _kk[901] + 0.0028754860404785 * _kk[813] + _kk[902]
+        + 0.14853845 * _kk[886] + _kk[903] + _kk[873] + _kk[877];
+    _kk[905] = -(_kk[79] * _kk[904]);
+    _kk[906] = -(0.014 * (_kk[899] + _kk[905]));
+    _kk[907] = 0.001332094779323094 * _kk[787] - 0.01169101578415 * _kk[844]
+        + 7.02001578415e-5 * _kk[796];
+    _kk[908] = -(_kk[791] * _kk[907]);
+    _kk[909] = base_vx + _kk[792];
+    _kk[910] = 0.0014853845 * _kk[909];
+    _kk[911] = 0.001346088624323094 * _kk[791] + _kk[910] + _kk[882];
+    _kk[912] = _kk[787] * _kk[911];
+    _kk[913] = 0.01169101578415 * _kk[885];
+    _kk[914] = _kk[900] * _kk[780];
+    _kk[915] = -(_kk[880] * _kk[818]);
+    _kk[916] = -(_kk[866] * _kk[803]);
+    _kk[917] = -(0.0002730308797879413 * _kk[824]) + 0.0028754860404785 * _kk[800]
+        - 1.609852873477455e-7 * _kk[810] - 2.0453744565e-6 * _kk[780]
+        + 8.590521094399053e-5 * _kk[803];
+    _kk[918] = _kk[917] * _kk[824];
+    _kk[919] = _kk[839] * _kk[863];
+    _kk[920] = 0.03763607 * _kk[849];
+    _kk[921] = 0.0038482516772413 * _kk[843];
+    _kk[922] = -(_kk[835] * _kk[852]);
+    _kk[923] = _kk[86] * _kk[854] + _kk[913] - 0.0028754860404785 * _kk[893]
+        - 0.03745 * (_kk[895] + _kk[897]) + _kk[914] + _kk[915]
+        - 3.9595442777388946e-8 * _kk[809] + _kk[916] + _kk[918] + _kk[85] * _kk[865]
+        + 0.0013868999621022783 * _kk[806]
+        + 0.16 * (_kk[919] + _kk[920] + _kk[921] + _kk[922])
+        - 1.609852873477455e-7 * _kk[813];
+    _kk[924] = _kk[80] * _kk[923];
+    _kk[925] = 7.02001578415e-5 * _kk[809];
+    _kk[926] = tau_HR_HAA
+        - (_kk[784] + _kk[888] + _kk[890] + _kk[892] + _kk[906] + _kk[908] + _kk[912]
+            + _kk[924] + _kk[925]);
+    _kk[927] = 0.0038482516772413 * _kk[86] * _kk[79]
+        + 0.0038482516772413 * _kk[85] * _kk[80];
+    _kk[928] = -(0.014 * _kk[927]);
+    _kk[929] = -(3.3497340042275575e-5 * _kk[85]);
+    _kk[930] = -(0.00014411702531268668 * _kk[85]);
+    _kk[931] = _kk[929] + _kk[930];
+    _kk[932] = _kk[80] * _kk[931];
+    _kk[933] = -(3.3497340042275575e-5 * _kk[86]);
+    _kk[934] = -(0.00014411702531268668 * _kk[86]);
+    _kk[935] = _kk[933] + _kk[934];
+    _kk[936] = _kk[79] * _kk[935];
+    _kk[937] = _kk[928] + _kk[932] + _kk[936];
+    _kk[938] = _kk[830] - 0.008 * _kk[835] + _kk[831];
+    _kk[939] = _kk[833] + 0.16 * _kk[835] + _kk[778] + _kk[779];
+    _kk[940] = -(0.014 * _kk[812]) + _kk[814] + _kk[819] + _kk[79] * _kk[781];
+    _kk[941] = -(0.014 * _kk[805]) + _kk[801] - _kk[80] * _kk[781] + _kk[807];
+    _kk[942] = -(0.16 * _kk[809]) + _kk[938] * _kk[838] + 0.008 * _kk[857] + _kk[861]
+        - _kk[939] * _kk[839] + _kk[86] * _kk[940] - _kk[85] * _kk[941];
+    _kk[943] = _kk[823] - 0.16 * _kk[838] + _kk[826] + 0.008 * _kk[839];
+    _kk[944] = -(_kk[943] * _kk[838]) - 0.008 * _kk[843] + _kk[86] * _kk[941] + _kk[828]
+        + _kk[939] * _kk[835] + _kk[85] * _kk[940];
+    _kk[945] = _kk[845] - _kk[938] * _kk[835] + _kk[847] + 0.16 * _kk[843]
+        + _kk[943] * _kk[839];
+    _kk[946] = _kk[942] * (_kk[86] * _kk[147] - _kk[85] * _kk[143]) + _kk[148] * _kk[944]
+        + _kk[945] * _kk[137];
+    _kk[947] = -(_kk[116] * _kk[159]) + _kk[108] * _kk[156];
+    _kk[948] = _kk[159] * _kk[111] - _kk[153] * _kk[108];
+    _kk[949] = _kk[156] * _kk[111] - _kk[153] * _kk[116];
+    _kk[950] = 1.0 / (_kk[188] * _kk[947] + _kk[190] * _kk[948] - _kk[185] * _kk[949]);
+    _kk[951] = _kk[950] * (_kk[190] * _kk[159] - _kk[185] * _kk[156]);
+    _kk[952] = _kk[950] * _kk[947];
+    _kk[953] = _kk[945] * _kk[76] + _kk[942] * (-(_kk[85] * _kk[81]) + _kk[86] * _kk[87])
+        + _kk[88] * _kk[944];
+    _kk[954] = _kk[950] * (_kk[190] * _kk[108] - _kk[185] * _kk[116]);
+    _kk[955] = _kk[944] * _kk[97] + _kk[945] * _kk[92]
+        + _kk[942] * (_kk[95] * _kk[86] - _kk[85] * _kk[96]);
+    _kk[956] = _kk[946] * _kk[951] + _kk[952] * _kk[953] - _kk[954] * _kk[955];
+    _kk[957] = _kk[86] * _kk[86];
+    _kk[958] = -(0.000615720268358608 * _kk[86]);
+    _kk[959] = _kk[85] * _kk[85];
+    _kk[960] = 0.000615720268358608 * _kk[86];
+    _kk[961] = 2.0 * (1.113370774032678e-5 + _kk[960]);
+    _kk[962] = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _kk[957]
+        + _kk[958] + _kk[958] + 0.0005446477058047093 * _kk[959] + _kk[961];
+    _kk[963] = _kk[85] * _kk[86];
+    _kk[964] = -1.609852873477455e-7;
+    _kk[965] = -(0.0005446477058047093 * _kk[963]) - 0.000615720268358608 * _kk[85]
+        + _kk[964] + 5.03848448754259e-6 * _kk[963];
+    _kk[966] = _kk[965] * _kk[80];
+    _kk[967] = _kk[962] * _kk[79] + _kk[966];
+    _kk[968] = _kk[967] * _kk[79];
+    _kk[969] = _kk[965] * _kk[79];
+    _kk[970] = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _kk[959] + 0.0005446477058047093 * _kk[957] + _kk[961];
+    _kk[971] = _kk[969] + _kk[80] * _kk[970];
+    _kk[972] = _kk[971] * _kk[80];
+    _kk[973] = 0.0001647932655248012 + 4.5093845e-5 + _kk[968] + _kk[972];
+    _kk[974] = _kk[950] * (-(_kk[108] * _kk[188]) + _kk[185] * _kk[111]);
+    _kk[975] = _kk[950] * _kk[948];
+    _kk[976] = (-(_kk[159] * _kk[188]) + _kk[185] * _kk[153]) * _kk[950];
+    _kk[977] = -(_kk[955] * _kk[974]) + _kk[953] * _kk[975] + _kk[946] * _kk[976];
+    _kk[978] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[86];
+    _kk[979] = _kk[79] * _kk[978];
+    _kk[980] = -2.0453744565e-6 - 0.0038482516772413 * _kk[85];
+    _kk[981] = _kk[980] * _kk[80];
+    _kk[982] = -_kk[979] - _kk[981];
+    _kk[983] = -(0.014 * _kk[982]);
+    _kk[984] = _kk[929] + _kk[614] + _kk[930];
+    _kk[985] = _kk[80] * _kk[984];
+    _kk[986] = -0.0002730308797879413;
+    _kk[987] = -0.000273082574122304 + _kk[933] + _kk[934] + _kk[986];
+    _kk[988] = _kk[79] * _kk[987];
+    _kk[989] = _kk[983] + _kk[985] + _kk[988];
+    _kk[990] = _kk[950] * (-(_kk[156] * _kk[188]) + _kk[190] * _kk[153]);
+    _kk[991] = _kk[950] * (_kk[190] * _kk[111] - _kk[116] * _kk[188]);
+    _kk[992] = _kk[950] * _kk[949];
+    _kk[993] = -(_kk[946] * _kk[990]) + _kk[991] * _kk[955] - _kk[992] * _kk[953];
+    _kk[994] = _kk[926] + _kk[937] * _kk[956] + _kk[973] * _kk[977]
+        + _kk[989] * _kk[993];
+    _kk[995] = _kk[54] * _kk[975] - 2.0 * _kk[2] * _kk[974] + 2.0 * _kk[976] * _kk[31];
+    _kk[996] = 2.0 * _kk[769] * _kk[31] + _kk[770] * _kk[54] - 2.0 * _kk[2] * _kk[771];
+    _kk[997] = _kk[624] + _kk[625];
+    _kk[998] = _kk[228] * _kk[997];
+    _kk[999] = _kk[634] + _kk[635];
+    _kk[1000] = _kk[227] * _kk[999];
+    _kk[1001] = 0.0038482516772413 * _kk[227] * _kk[226]
+        + 0.0038482516772413 * _kk[228] * _kk[225];
+    _kk[1002] = 0.014 * _kk[1001];
+    _kk[1003] = _kk[998] + _kk[1000] + _kk[1002];
+    _kk[1004] = tau_FL_KFE
+        - (_kk[718] + _kk[727] + _kk[732] + _kk[753] + _kk[755] + _kk[759] + _kk[760]);
+    _kk[1005] = _kk[1003] * _kk[711] + _kk[1004] + 0.0005426192213171667 * _kk[772]
+        + _kk[765] * _kk[773];
+    _kk[1006] = 2.0 * _kk[991] * _kk[2] - _kk[992] * _kk[54] - 2.0 * _kk[990] * _kk[31];
+    _kk[1007] = 0.0005426192213171667 + _kk[960];
+    _kk[1008] = _kk[832] * _kk[863];
+    _kk[1009] = -(0.0038482516772413 * _kk[862]);
+    _kk[1010] = -(_kk[917] * _kk[810]);
+    _kk[1011] = _kk[859] * _kk[839];
+    _kk[1012] = _kk[803] * _kk[883];
+    _kk[1013] = -(0.16 * _kk[878]);
+    _kk[1014] = -(3.9595442777388946e-8 * _kk[806]);
+    _kk[1015] = -(_kk[827] * _kk[852]);
+    _kk[1016] = _kk[868] * _kk[818];
+    _kk[1017] = -(0.0002730308797879413 * _kk[813]);
+    _kk[1018] = 0.0005426192213171667 * _kk[809];
+    _kk[1019] = -(_kk[800] * _kk[900]);
+    _kk[1020] = -(3.3497340042275575e-5 * _kk[857]);
+    _kk[1021] = -(0.01169101578415 * _kk[886]);
+    _kk[1022] = -(_kk[835] * _kk[840]);
+    _kk[1023] = 0.0013320948074879001 * _kk[809];
+    _kk[1024] = 2.0453744565e-6 * _kk[893];
+    _kk[1025] = tau_HR_HFE
+        - ((_kk[1008] + _kk[1009] + _kk[1010] + _kk[1011] + _kk[1012] + _kk[1013]
+            + _kk[1014] + _kk[1015] + _kk[1016] + _kk[1017] + _kk[1018] + _kk[1019]
+            + _kk[1020] + _kk[1021] + _kk[1022] + _kk[1023]) + (_kk[1024]));
+    _kk[1026] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[599]
+        + _kk[599] + _kk[961];
+    _kk[1027] = _kk[977] * _kk[989] + _kk[956] * _kk[1007] + _kk[1025]
+        + _kk[1026] * _kk[993];
+    _kk[1028] = tau_HR_KFE
+        - (_kk[1008] + _kk[1009] + _kk[1011] + _kk[1015] + _kk[1018] + _kk[1020]
+            + _kk[1022]);
+    _kk[1029] = _kk[1007] * _kk[993] + _kk[1028] + 0.0005426192213171667 * _kk[956]
+        + _kk[937] * _kk[977];
+    _kk[1030] = 2.0 * _kk[951] * _kk[31] - 2.0 * _kk[2] * _kk[954] + _kk[952] * _kk[54];
+    _kk[1031] = -(_kk[603] * _kk[4]) + _kk[5] * _kk[605];
+    _kk[1032] = -(_kk[616] * _kk[4]) - 0.014 * _kk[1031] + _kk[5] * _kk[611];
+    _kk[1033] = _kk[1032] * _kk[10];
+    _kk[1034] = _kk[607] * _kk[9];
+    _kk[1035] = _kk[601] * _kk[9] + _kk[1033] + 0.1946 * _kk[1034] - 0.0875 * _kk[1031];
+    _kk[1036] = 0.0038482516772413 * _kk[227] * _kk[225]
+        - 0.0038482516772413 * _kk[228] * _kk[226];
+    _kk[1037] = _kk[1001] * _kk[229];
+    _kk[1038] = _kk[228] * _kk[999] - 0.014 * _kk[1036] - _kk[227] * _kk[997];
+    _kk[1039] = _kk[229] * _kk[773] - 0.0875 * _kk[1036] - 0.1946 * _kk[1037]
+        + _kk[230] * _kk[1038];
+    _kk[1040] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[284];
+    _kk[1041] = -2.0453744565e-6 - 0.0038482516772413 * _kk[283];
+    _kk[1042] = _kk[281] * _kk[1040] - _kk[280] * _kk[1041];
+    _kk[1043] = _kk[1042] * _kk[274];
+    _kk[1044] = 0.0086740799087429 * _kk[273] - _kk[1043];
+    _kk[1045] = _kk[283] * _kk[284];
+    _kk[1046] = -(0.0005446477058047093 * _kk[1045]) - 0.000615720268358608 * _kk[283]
+        + _kk[964] + 5.03848448754259e-6 * _kk[1045];
+    _kk[1047] = _kk[281] * _kk[1046];
+    _kk[1048] = 0.000615720268358608 * _kk[284];
+    _kk[1049] = 2.0 * (1.113370774032678e-5 + _kk[1048]);
+    _kk[1050] = _kk[284] * _kk[284];
+    _kk[1051] = _kk[283] * _kk[283];
+    _kk[1052] = 0.001016268074265175 + 0.0013868999621022783 + _kk[1049]
+        + 0.0005446477058047093 * _kk[1050] + 5.03848448754259e-6 * _kk[1051];
+    _kk[1053] = _kk[1047] - _kk[280] * _kk[1052];
+    _kk[1054] = _kk[280] * _kk[1046];
+    _kk[1055] = -(0.000615720268358608 * _kk[284]);
+    _kk[1056] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[1049] + _kk[1055]
+        + _kk[1055] + 0.0005446477058047093 * _kk[1051]
+        + 5.03848448754259e-6 * _kk[1050];
+    _kk[1057] = -_kk[1054] + _kk[281] * _kk[1056];
+    _kk[1058] = _kk[281] * _kk[1053] + _kk[280] * _kk[1057];
+    _kk[1059] = _kk[281] * _kk[1041];
+    _kk[1060] = _kk[280] * _kk[1040];
+    _kk[1061] = -(3.3497340042275575e-5 * _kk[284]);
+    _kk[1062] = -(0.00014411702531268668 * _kk[284]);
+    _kk[1063] = -0.000273082574122304 + _kk[1061] + _kk[1062] + _kk[986];
+    _kk[1064] = _kk[280] * _kk[1063];
+    _kk[1065] = -(3.3497340042275575e-5 * _kk[283]);
+    _kk[1066] = -(0.00014411702531268668 * _kk[283]);
+    _kk[1067] = _kk[1065] + _kk[614] + _kk[1066];
+    _kk[1068] = _kk[281] * _kk[1067];
+    _kk[1069] = -0.0001636201578415 + 0.014 * (_kk[1059] + _kk[1060]) + _kk[1064]
+        + _kk[1068];
+    _kk[1070] = _kk[1069] * _kk[273];
+    _kk[1071] = 0.1946 * _kk[1044] + _kk[274] * _kk[1058] + _kk[1070];
+    _kk[1072] = -(_kk[348] * _kk[375]) + _kk[325] * _kk[367];
+    _kk[1073] = _kk[325] * _kk[366] - _kk[375] * _kk[358];
+    _kk[1074] = -(_kk[348] * _kk[366]) + _kk[358] * _kk[367];
+    _kk[1075] = 1.0
+        / (-(_kk[356] * _kk[1072]) + _kk[1073] * _kk[350] + _kk[1074] * _kk[327]);
+    _kk[1076] = (-(_kk[356] * _kk[367]) + _kk[350] * _kk[366]) * _kk[1075];
+    _kk[1077] = base_wx + u_FR_HAA;
+    _kk[1078] = base_wz * _kk[274] - base_wy * _kk[273];
+    _kk[1079] = _kk[281] * _kk[1077] - _kk[1078] * _kk[280];
+    _kk[1080] = _kk[280] * _kk[1077] + _kk[1078] * _kk[281];
+    _kk[1081] = _kk[1079] * _kk[284] - _kk[283] * _kk[1080];
+    _kk[1082] = base_vz - (_kk[776] + _kk[453]);
+    _kk[1083] = _kk[1082] * _kk[273];
+    _kk[1084] = _kk[274] * _kk[450];
+    _kk[1085] = 0.16 * _kk[1079];
+    _kk[1086] = _kk[1083] + 0.16 * _kk[1081] + _kk[1084] + _kk[1085];
+    _kk[1087] = -(_kk[450] * _kk[273]);
+    _kk[1088] = _kk[1082] * _kk[274];
+    _kk[1089] = _kk[1087] - 0.014 * _kk[1077] + _kk[1088];
+    _kk[1090] = _kk[1089] * _kk[281];
+    _kk[1091] = base_vx + 0.014 * _kk[1078] + _kk[792];
+    _kk[1092] = _kk[280] * _kk[1091];
+    _kk[1093] = _kk[1090] + _kk[1092] - 0.03745 * _kk[1079];
+    _kk[1094] = -(_kk[283] * _kk[1093]);
+    _kk[1095] = -(_kk[280] * _kk[1089]);
+    _kk[1096] = base_wy * _kk[274];
+    _kk[1097] = base_wz * _kk[273];
+    _kk[1098] = u_FR_HFE + _kk[1096] + _kk[1097];
+    _kk[1099] = _kk[281] * _kk[1091];
+    _kk[1100] = _kk[1095] - (0.16 * _kk[1098] - 0.03745 * _kk[1080]) + _kk[1099];
+    _kk[1101] = _kk[1100] * _kk[284];
+    _kk[1102] = _kk[1094] + _kk[1101];
+    _kk[1103] = u_FR_KFE * _kk[1102];
+    _kk[1104] = _kk[1095] + _kk[1099];
+    _kk[1105] = u_FR_HFE * _kk[1104];
+    _kk[1106] = _kk[1083] + _kk[1084];
+    _kk[1107] = u_FR_HAA * _kk[1106];
+    _kk[1108] = _kk[1096] + _kk[1097];
+    _kk[1109] = u_FR_HAA * _kk[1108];
+    _kk[1110] = _kk[280] * _kk[1109];
+    _kk[1111] = -(u_FR_HFE * _kk[1080]);
+    _kk[1112] = _kk[1110] + _kk[1111];
+    _kk[1113] = -(0.03745 * _kk[1112]);
+    _kk[1114] = _kk[1105] - _kk[281] * _kk[1107] + _kk[1113] - 0.014 * _kk[1110];
+    _kk[1115] = _kk[1090] + _kk[1092];
+    _kk[1116] = -(u_FR_HFE * _kk[1115]);
+    _kk[1117] = _kk[281] * _kk[1109];
+    _kk[1118] = u_FR_HFE * _kk[1079];
+    _kk[1119] = -_kk[1117] + _kk[1118];
+    _kk[1120] = u_FR_HAA * _kk[1078];
+    _kk[1121] = -(-(0.03745 * _kk[1119]) + 0.16 * _kk[1120]);
+    _kk[1122] = _kk[1116] + _kk[1121] - 0.014 * _kk[1117] + _kk[280] * _kk[1107];
+    _kk[1123] = u_FR_KFE + u_FR_HFE + _kk[1096] + _kk[1097];
+    _kk[1124] = _kk[1079] * _kk[283] + _kk[1080] * _kk[284];
+    _kk[1125] = -(0.16 * _kk[1123]) + _kk[1094] + 0.008 * _kk[1124] + _kk[1101];
+    _kk[1126] = -(u_FR_KFE * _kk[1124]);
+    _kk[1127] = -(_kk[1119] * _kk[283]) + _kk[284] * _kk[1112] + _kk[1126];
+    _kk[1128] = _kk[1081] * _kk[1086] + _kk[1103] + _kk[1114] * _kk[284]
+        + _kk[283] * _kk[1122] - _kk[1123] * _kk[1125] - 0.008 * _kk[1127];
+    _kk[1129] = _kk[1093] * _kk[284];
+    _kk[1130] = _kk[1100] * _kk[283];
+    _kk[1131] = _kk[1129] + _kk[1130] - 0.008 * _kk[1081];
+    _kk[1132] = _kk[1087] + _kk[1088];
+    _kk[1133] = u_FR_HAA * _kk[1132];
+    _kk[1134] = 0.16 * _kk[1112];
+    _kk[1135] = -(_kk[1131] * _kk[1081]) + _kk[1133] + 0.16 * _kk[1127] + _kk[1134]
+        + _kk[1124] * _kk[1125];
+    _kk[1136] = _kk[1129] + _kk[1130];
+    _kk[1137] = -(u_FR_KFE * _kk[1136]);
+    _kk[1138] = u_FR_KFE * _kk[1081];
+    _kk[1139] = _kk[1119] * _kk[284] + _kk[283] * _kk[1112] + _kk[1138];
+    _kk[1140] = -(0.16 * _kk[1120]) - _kk[1124] * _kk[1086] + _kk[1137]
+        + _kk[1122] * _kk[284] + 0.008 * _kk[1139] - _kk[1114] * _kk[283]
+        + _kk[1123] * _kk[1131];
+    _kk[1141] = _kk[1128] * _kk[301] + _kk[298] * _kk[1135]
+        + _kk[1140] * (_kk[300] * _kk[284] - _kk[294] * _kk[283]);
+    _kk[1142] = _kk[286] * _kk[1128]
+        + _kk[1140] * (_kk[285] * _kk[284] - _kk[283] * _kk[282]) + _kk[1135] * _kk[275];
+    _kk[1143] = _kk[1075] * (-(_kk[348] * _kk[356]) + _kk[350] * _kk[358]);
+    _kk[1144] = _kk[1074] * _kk[1075];
+    _kk[1145] = _kk[321] * _kk[1128]
+        + _kk[1140] * (-(_kk[283] * _kk[317]) + _kk[284] * _kk[320])
+        + _kk[1135] * _kk[314];
+    _kk[1146] = _kk[1076] * _kk[1141] - _kk[1142] * _kk[1143] + _kk[1144] * _kk[1145];
+    _kk[1147] = -(_kk[227] * _kk[628]) + _kk[630] * _kk[228];
+    _kk[1148] = _kk[1147] * _kk[230];
+    _kk[1149] = -_kk[1148] - 0.0086740799087429 * _kk[229];
+    _kk[1150] = _kk[226] * _kk[226];
+    _kk[1151] = 5.03848448754259e-6 * _kk[225];
+    _kk[1152] = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _kk[1150] + _kk[767] + _kk[1151] * _kk[225];
+    _kk[1153] = 0.0005446477058047093 * _kk[225];
+    _kk[1154] = 1.609852873477455e-7 + _kk[226] * _kk[1151] - _kk[1153] * _kk[226]
+        - 0.000615720268358608 * _kk[225];
+    _kk[1155] = _kk[228] * _kk[1154];
+    _kk[1156] = -(_kk[227] * _kk[1152]) + _kk[1155];
+    _kk[1157] = _kk[227] * _kk[1154];
+    _kk[1158] = -(0.000615720268358608 * _kk[226]);
+    _kk[1159] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[1153] * _kk[225]
+        + _kk[1158] + _kk[1158] + 5.03848448754259e-6 * _kk[1150] + _kk[767];
+    _kk[1160] = -_kk[1157] + _kk[228] * _kk[1159];
+    _kk[1161] = _kk[228] * _kk[1156] + _kk[227] * _kk[1160];
+    _kk[1162] = 0.0001636201578415 - 0.014 * (_kk[629] + _kk[631]) + _kk[627] + _kk[637];
+    _kk[1163] = _kk[229] * _kk[1162];
+    _kk[1164] = 0.1946 * _kk[1149] + _kk[1161] * _kk[230] + _kk[1163];
+    _kk[1165] = -_kk[1059] - _kk[1060];
+    _kk[1166] = _kk[1165] * _kk[273];
+    _kk[1167] = -(_kk[280] * _kk[1067]) + 0.014 * _kk[1042] + _kk[281] * _kk[1063];
+    _kk[1168] = _kk[274] * _kk[1167];
+    _kk[1169] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[599]
+        + _kk[599] + _kk[1049];
+    _kk[1170] = 0.0875 * _kk[1042] - 0.1946 * _kk[1166] + _kk[1168]
+        + _kk[1169] * _kk[273];
+    _kk[1171] = _kk[1075] * (-(_kk[348] * _kk[327]) + _kk[325] * _kk[350]);
+    _kk[1172] = (-(_kk[327] * _kk[367]) + _kk[350] * _kk[375]) * _kk[1075];
+    _kk[1173] = _kk[1075] * _kk[1072];
+    _kk[1174] = _kk[1142] * _kk[1171] - _kk[1141] * _kk[1172] - _kk[1173] * _kk[1145];
+    _kk[1175] = _kk[927] * _kk[74];
+    _kk[1176] = -(0.0038482516772413 * _kk[86] * _kk[80])
+        + 0.0038482516772413 * _kk[85] * _kk[79];
+    _kk[1177] = 0.014 * _kk[1176] - _kk[79] * _kk[931] + _kk[80] * _kk[935];
+    _kk[1178] = 0.1946 * _kk[1175] + _kk[1007] * _kk[74] + 0.0875 * _kk[1176]
+        + _kk[1177] * _kk[75];
+    _kk[1179] = -(_kk[227] * _kk[626]) + _kk[228] * _kk[636] - 0.014 * _kk[1147];
+    _kk[1180] = _kk[1179] * _kk[230];
+    _kk[1181] = _kk[229] * _kk[632];
+    _kk[1182] = -(0.0875 * _kk[1147]) + _kk[229] * _kk[768] + _kk[1180]
+        - 0.1946 * _kk[1181];
+    _kk[1183] = 5.03848448754259e-6 * _kk[17];
+    _kk[1184] = -(0.000615720268358608 * _kk[17]);
+    _kk[1185] = _kk[16] * _kk[16];
+    _kk[1186] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[1183] * _kk[17]
+        + _kk[600] + _kk[1184] + _kk[1184] + 0.0005446477058047093 * _kk[1185];
+    _kk[1187] = 0.0005446477058047093 * _kk[17];
+    _kk[1188] = 1.609852873477455e-7 + _kk[1183] * _kk[16] - _kk[1187] * _kk[16]
+        - 0.000615720268358608 * _kk[16];
+    _kk[1189] = _kk[4] * _kk[1188];
+    _kk[1190] = _kk[5] * _kk[1186] - _kk[1189];
+    _kk[1191] = 0.001016268074265175 + 0.0013868999621022783 + _kk[17] * _kk[1187]
+        + _kk[600] + 5.03848448754259e-6 * _kk[1185];
+    _kk[1192] = _kk[5] * _kk[1188];
+    _kk[1193] = -(_kk[1191] * _kk[4]) + _kk[1192];
+    _kk[1194] = _kk[4] * _kk[1190] + _kk[5] * _kk[1193];
+    _kk[1195] = _kk[1031] * _kk[10];
+    _kk[1196] = -(0.0086740799087429 * _kk[9]) - _kk[1195];
+    _kk[1197] = -7.02001578415e-5 + _kk[612] - 0.014 * (_kk[604] + _kk[606]) + _kk[617];
+    _kk[1198] = _kk[9] * _kk[1197];
+    _kk[1199] = _kk[10] * _kk[1194] - 0.1946 * _kk[1196] + _kk[1198];
+    _kk[1200] = _kk[80] * _kk[978] - _kk[980] * _kk[79];
+    _kk[1201] = _kk[80] * _kk[987] + 0.014 * _kk[1200] - _kk[79] * _kk[984];
+    _kk[1202] = _kk[1201] * _kk[75];
+    _kk[1203] = _kk[982] * _kk[74];
+    _kk[1204] = _kk[1202] + _kk[1026] * _kk[74] + 0.1946 * _kk[1203]
+        + 0.0875 * _kk[1200];
+    _kk[1205] = 0.0038482516772413 * _kk[281] * _kk[283]
+        + 0.0038482516772413 * _kk[280] * _kk[284];
+    _kk[1206] = _kk[1205] * _kk[273];
+    _kk[1207] = -(0.0038482516772413 * _kk[281] * _kk[284])
+        + 0.0038482516772413 * _kk[280] * _kk[283];
+    _kk[1208] = _kk[1061] + _kk[1062];
+    _kk[1209] = _kk[1065] + _kk[1066];
+    _kk[1210] = 0.014 * _kk[1207] + _kk[281] * _kk[1208] - _kk[1209] * _kk[280];
+    _kk[1211] = 0.0005426192213171667 + _kk[1048];
+    _kk[1212] = -(0.1946 * _kk[1206]) + 0.0875 * _kk[1207] + _kk[274] * _kk[1210]
+        + _kk[1211] * _kk[273];
+    _kk[1213] = (-(_kk[327] * _kk[358]) + _kk[325] * _kk[356]) * _kk[1075];
+    _kk[1214] = _kk[1073] * _kk[1075];
+    _kk[1215] = (-(_kk[327] * _kk[366]) + _kk[356] * _kk[375]) * _kk[1075];
+    _kk[1216] = -(_kk[1142] * _kk[1213]) + _kk[1214] * _kk[1145] + _kk[1215] * _kk[1141];
+    _kk[1217] = 0.14853845 * _kk[1106];
+    _kk[1218] = _kk[1217] - 2.0453744565e-6 * _kk[1080] + 0.01169101578415 * _kk[1079];
+    _kk[1219] = _kk[1104] * _kk[1218];
+    _kk[1220] = -(0.0028754860404785 * _kk[1115]) + 0.0013868999621022783 * _kk[1079]
+        - 3.9595442777388946e-8 * _kk[1098] + 0.01169101578415 * _kk[1106]
+        - 1.609852873477455e-7 * _kk[1080];
+    _kk[1221] = -(_kk[1098] * _kk[1220]);
+    _kk[1222] = 9.81 * _kk[297];
+    _kk[1223] = 19.62 * _kk[296];
+    _kk[1224] = _kk[1222] + _kk[1133] + _kk[1223];
+    _kk[1225] = 0.0005426192213171667 * _kk[1123] - 0.0038482516772413 * _kk[1102]
+        - 3.3497340042275575e-5 * _kk[1124];
+    _kk[1226] = -(_kk[1225] * _kk[1124]);
+    _kk[1227] = _kk[1083] + _kk[1084] + _kk[1085];
+    _kk[1228] = 0.03763607 * _kk[1227] + 0.0038482516772413 * _kk[1081];
+    _kk[1229] = -(_kk[1136] * _kk[1228]);
+    _kk[1230] = _kk[523] - 0.014 * _kk[1109];
+    _kk[1231] = _kk[280] * _kk[1230];
+    _kk[1232] = -_kk[1107];
+    _kk[1233] = 9.81 * _kk[291] - 19.62 * _kk[292] + _kk[1232];
+    _kk[1234] = _kk[281] * _kk[1233];
+    _kk[1235] = _kk[1105] + _kk[1231] + _kk[1113] + _kk[1234];
+    _kk[1236] = -(_kk[280] * _kk[1233]);
+    _kk[1237] = _kk[281] * _kk[1230];
+    _kk[1238] = _kk[1236] + _kk[1116] + _kk[1121] + _kk[1237];
+    _kk[1239] = _kk[1235] * _kk[284] + _kk[1103] + _kk[1238] * _kk[283];
+    _kk[1240] = _kk[1222] + _kk[1133] + _kk[1223] + _kk[1134];
+    _kk[1241] = 0.03763607 * _kk[1136] - 0.0002972952667644 * _kk[1081];
+    _kk[1242] = _kk[1227] * _kk[1241];
+    _kk[1243] = -(3.3497340042275575e-5 * _kk[1123]) + 5.03848448754259e-6 * _kk[1124]
+        + 0.0002972952667644 * _kk[1102];
+    _kk[1244] = _kk[1123] * _kk[1243];
+    _kk[1245] = _kk[1226] + _kk[1229] + 0.0005446477058047093 * _kk[1127]
+        - 0.0002972952667644 * _kk[1239] + 0.0038482516772413 * _kk[1240] + _kk[1242]
+        + _kk[1244];
+    _kk[1246] = -(3.9595442777388946e-8 * _kk[1079]) + 2.0453744565e-6 * _kk[1115]
+        + 0.0013320948074879001 * _kk[1098] - 0.01169101578415 * _kk[1104]
+        - 0.0002730308797879413 * _kk[1080];
+    _kk[1247] = _kk[1079] * _kk[1246];
+    _kk[1248] = -(0.01169101578415 * _kk[1098]) + 0.0028754860404785 * _kk[1080]
+        + 0.14853845 * _kk[1104];
+    _kk[1249] = -(_kk[1106] * _kk[1248]);
+    _kk[1250] = _kk[1238] * _kk[284] + _kk[1137] - _kk[283] * _kk[1235];
+    _kk[1251] = -(_kk[1124] * _kk[1228]);
+    _kk[1252] = _kk[1123] * _kk[1241];
+    _kk[1253] = 0.0002972952667644 * _kk[1139] + 0.03763607 * _kk[1250]
+        - 0.0038482516772413 * _kk[1120] + _kk[1251] + _kk[1252];
+    _kk[1254] = _kk[284] * _kk[1253];
+    _kk[1255] = 0.0002972952667644 * _kk[1124] - 0.0038482516772413 * _kk[1123]
+        + 0.03763607 * _kk[1102];
+    _kk[1256] = -(_kk[1255] * _kk[1123]);
+    _kk[1257] = _kk[1228] * _kk[1081];
+    _kk[1258] = -(0.0002972952667644 * _kk[1127]) + _kk[1256] + _kk[1257]
+        + 0.03763607 * _kk[1239];
+    _kk[1259] = _kk[1258] * _kk[283];
+    _kk[1260] = _kk[1254] + _kk[1259];
+    _kk[1261] = _kk[1228] * _kk[1102];
+    _kk[1262] = _kk[1225] * _kk[1081];
+    _kk[1263] = -(0.0002972952667644 * _kk[1136]) + 0.0005446477058047093 * _kk[1081]
+        + 0.0038482516772413 * _kk[1227];
+    _kk[1264] = -(_kk[1123] * _kk[1263]);
+    _kk[1265] = -(_kk[1227] * _kk[1255]);
+    _kk[1266] = _kk[1261] + 0.0002972952667644 * _kk[1250] + _kk[1262]
+        + 5.03848448754259e-6 * _kk[1139] + _kk[1264] - 3.3497340042275575e-5 * _kk[1120]
+        + _kk[1265];
+    _kk[1267] = _kk[1236] + _kk[1116] + _kk[1237];
+    _kk[1268] = _kk[1219] - 0.0002730308797879413 * _kk[1120]
+        + 8.590521094399053e-5 * _kk[1119] + _kk[1221] - 2.0453744565e-6 * _kk[1224]
+        - _kk[283] * _kk[1245] + _kk[1247] + _kk[1249] - 1.609852873477455e-7 * _kk[1112]
+        + 0.03745 * _kk[1260] + _kk[1266] * _kk[284] + 0.0028754860404785 * _kk[1267];
+    _kk[1269] = _kk[1105] + _kk[1231] + _kk[1234];
+    _kk[1270] = -(_kk[283] * _kk[1253]);
+    _kk[1271] = _kk[1258] * _kk[284];
+    _kk[1272] = _kk[1079] * _kk[1218];
+    _kk[1273] = -(_kk[1098] * _kk[1248]);
+    _kk[1274] = 0.14853845 * _kk[1269] + 2.0453744565e-6 * _kk[1120] + _kk[1270]
+        + _kk[1271] + _kk[1272] - 0.0028754860404785 * _kk[1112] + _kk[1273];
+    _kk[1275] = _kk[280] * _kk[1274];
+    _kk[1276] = 0.14853845 * _kk[1115] - 0.0028754860404785 * _kk[1079]
+        + 2.0453744565e-6 * _kk[1098];
+    _kk[1277] = _kk[1098] * _kk[1276];
+    _kk[1278] = -(_kk[1080] * _kk[1218]);
+    _kk[1279] = _kk[1254] + _kk[1259] + 0.14853845 * _kk[1267] + _kk[1277]
+        - 0.01169101578415 * _kk[1120] + 0.0028754860404785 * _kk[1119] + _kk[1278];
+    _kk[1280] = _kk[1279] * _kk[281];
+    _kk[1281] = _kk[1217] - 0.01169101578415 * _kk[1078];
+    _kk[1282] = _kk[909] * _kk[1281];
+    _kk[1283] = 0.14853845 * _kk[909];
+    _kk[1284] = _kk[1283] + 0.0014853845 * _kk[1078];
+    _kk[1285] = -(_kk[1284] * _kk[1106]);
+    _kk[1286] = 0.01169101578415 * _kk[1132] + 0.001332094779323094 * _kk[1108]
+        - 0.0001636201578415 * _kk[1077];
+    _kk[1287] = _kk[1077] * _kk[1286];
+    _kk[1288] = 0.02914324389 * _kk[31];
+    _kk[1289] = -(0.0001636201578415 * _kk[1108]) + 4.5093845e-5 * _kk[1077]
+        - 0.0014853845 * _kk[1132];
+    _kk[1290] = -(_kk[1108] * _kk[1289]);
+    _kk[1291] = -(_kk[1246] * _kk[1080]);
+    _kk[1292] = _kk[1276] * _kk[1106];
+    _kk[1293] = 0.0038482516772413 * _kk[1127];
+    _kk[1294] = -(_kk[1241] * _kk[1081]);
+    _kk[1295] = 0.03763607 * _kk[1240];
+    _kk[1296] = _kk[1255] * _kk[1124];
+    _kk[1297] = -(_kk[1218] * _kk[1115]);
+    _kk[1298] = 8.590521094399053e-5 * _kk[1080] - 2.0453744565e-6 * _kk[1106]
+        + 0.0028754860404785 * _kk[1104] - 0.0002730308797879413 * _kk[1098]
+        - 1.609852873477455e-7 * _kk[1079];
+    _kk[1299] = _kk[1098] * _kk[1298];
+    _kk[1300] = -(0.0028754860404785 * _kk[1269]) + _kk[1291]
+        - 1.609852873477455e-7 * _kk[1119] + _kk[1292] + _kk[1266] * _kk[283]
+        - 3.9595442777388946e-8 * _kk[1120] + 0.0013868999621022783 * _kk[1112]
+        + 0.16 * (_kk[1293] + _kk[1294] + _kk[1295] + _kk[1296])
+        - 0.03745 * (_kk[1270] + _kk[1271]) + _kk[1297] + _kk[1299]
+        + _kk[284] * _kk[1245] + 0.01169101578415 * _kk[1224];
+    _kk[1301] = _kk[281] * _kk[1268] - 0.01169101578415 * _kk[1224]
+        + 0.014 * (_kk[1275] + _kk[1280]) + _kk[1282] - 0.001346088624323094 * _kk[1109]
+        + _kk[1285] + _kk[1287] + _kk[1288] + _kk[1290] - _kk[280] * _kk[1300];
+    _kk[1302] = -(_kk[1078] * _kk[1281]);
+    _kk[1303] = 2.914324389 * _kk[31];
+    _kk[1304] = -(0.0014853845 * _kk[1109]);
+    _kk[1305] = 0.01169101578415 * _kk[1108] + 0.14853845 * _kk[1132]
+        - 0.0014853845 * _kk[1077];
+    _kk[1306] = _kk[1305] * _kk[1108];
+    _kk[1307] = _kk[1283] + 0.0014853845 * _kk[791];
+    _kk[1308] = _kk[1307] * _kk[844];
+    _kk[1309] = -(_kk[909] * _kk[889]);
+    _kk[1310] = -(_kk[796] * _kk[911]);
+    _kk[1311] = 7.02001578415e-5 * _kk[787] - 0.0014853845 * _kk[844]
+        + 4.5093845e-5 * _kk[796];
+    _kk[1312] = _kk[1311] * _kk[791];
+    _kk[1313] = (_kk[1008] + _kk[1009] + _kk[1010] + _kk[1308] + _kk[1011] + _kk[1012]
+        + _kk[1013] + _kk[1014] + _kk[1309] + _kk[1310] + _kk[1015] + _kk[1016]
+        + _kk[1017] + 0.001332094779323094 * _kk[809] + _kk[1018] + _kk[1019])
+        + (_kk[1020] + _kk[1021] + _kk[1312] - 0.01169101578415 * _kk[783] + _kk[1022]
+            + _kk[1023] + _kk[1024]);
+    _kk[1314] = 0.14853845 * _kk[491];
+    _kk[1315] = 0.01169101578415 * _kk[485] + 2.0453744565e-6 * _kk[474] + _kk[1314];
+    _kk[1316] = -(_kk[1315] * _kk[474]);
+    _kk[1317] = _kk[488] * _kk[572];
+    _kk[1318] = -(0.01169101578415 * _kk[511]);
+    _kk[1319] = -(0.0028754860404785 * _kk[502]) + _kk[541] + _kk[553]
+        + 0.14853845 * _kk[561] + _kk[1316] + _kk[1317] + _kk[1318];
+    _kk[1320] = -(_kk[4] * _kk[1319]);
+    _kk[1321] = _kk[1315] * _kk[485];
+    _kk[1322] = -(_kk[540] * _kk[16]);
+    _kk[1323] = _kk[552] * _kk[17];
+    _kk[1324] = -(_kk[488] * _kk[570]);
+    _kk[1325] = 0.0028754860404785 * _kk[499] + _kk[1321] - 2.0453744565e-6 * _kk[511]
+        + 0.14853845 * _kk[556] + _kk[1322] + _kk[1323] + _kk[1324];
+    _kk[1326] = _kk[5] * _kk[1325];
+    _kk[1327] = -(0.0014853845 * _kk[473]) + _kk[461];
+    _kk[1328] = -(_kk[495] * _kk[1327]);
+    _kk[1329] = _kk[1314] + 0.01169101578415 * _kk[473];
+    _kk[1330] = _kk[1329] * _kk[472];
+    _kk[1331] = _kk[1320] + _kk[1326] + 0.14853845 * _kk[528] + _kk[1328] + _kk[1318]
+        + _kk[1330];
+    _kk[1332] = -(_kk[1331] * _kk[9]);
+    _kk[1333] = 19.62 * _kk[36];
+    _kk[1334] = 9.81 * _kk[34];
+    _kk[1335] = _kk[590] + _kk[1333] + _kk[1334];
+    _kk[1336] = 0.14853845 * _kk[1335];
+    _kk[1337] = _kk[590] + _kk[591] + _kk[1333] + _kk[1334];
+    _kk[1338] = 0.03763607 * _kk[1337];
+    _kk[1339] = -(_kk[519] * _kk[503]);
+    _kk[1340] = _kk[506] * _kk[550];
+    _kk[1341] = -(_kk[572] * _kk[485]);
+    _kk[1342] = -(0.01169101578415 * _kk[495]) + 0.0014853845 * _kk[472]
+        + 0.14853845 * _kk[589];
+    _kk[1343] = -(_kk[472] * _kk[1342]);
+    _kk[1344] = _kk[570] * _kk[474];
+    _kk[1345] = _kk[1327] * _kk[473];
+    _kk[1346] = 0.0038482516772413 * _kk[549];
+    _kk[1347] = _kk[1336] + _kk[1336] + _kk[1338] + _kk[1339]
+        + 2.0453744565e-6 * _kk[502] + 0.01169101578415 * _kk[499] + _kk[1340]
+        + _kk[1341] - 0.01169101578415 * _kk[496] + _kk[1343] + _kk[1344] + _kk[1345]
+        + _kk[1346];
+    _kk[1348] = _kk[1347] * _kk[10];
+    _kk[1349] = _kk[1080] * _kk[1248];
+    _kk[1350] = 0.14853845 * _kk[1224];
+    _kk[1351] = -(_kk[1305] * _kk[1077]);
+    _kk[1352] = -(_kk[1079] * _kk[1276]);
+    _kk[1353] = _kk[1078] * _kk[1284];
+    _kk[1354] = _kk[1349] + 0.01169101578415 * _kk[1112] + _kk[1350] + _kk[1350]
+        + _kk[1351] + 0.01169101578415 * _kk[1109] + _kk[1293] + _kk[1294] + _kk[1352]
+        + _kk[1353] - 2.0453744565e-6 * _kk[1119] + _kk[1295] + _kk[1296];
+    _kk[1355] = _kk[274] * _kk[1354];
+    _kk[1356] = -(_kk[1279] * _kk[280]);
+    _kk[1357] = _kk[281] * _kk[1274];
+    _kk[1358] = -(_kk[1284] * _kk[1108]);
+    _kk[1359] = _kk[1077] * _kk[1281];
+    _kk[1360] = _kk[1356] + _kk[1357] + _kk[1358] + 0.14853845 * _kk[1233] + _kk[1359]
+        + 0.01169101578415 * _kk[1120];
+    _kk[1361] = -(_kk[1360] * _kk[273]);
+    _kk[1362] = -(_kk[1342] * _kk[449]);
+    _kk[1363] = _kk[589] * _kk[1327];
+    _kk[1364] = -(0.0014853845 * _kk[449]);
+    _kk[1365] = 0.001346088624323094 * _kk[473] + _kk[1364] + _kk[492];
+    _kk[1366] = -(_kk[472] * _kk[1365]);
+    _kk[1367] = 4.5093845e-5 * _kk[472] - 7.02001578415e-5 * _kk[495]
+        + 0.0014853845 * _kk[589];
+    _kk[1368] = _kk[1367] * _kk[473];
+    _kk[1369] = (_kk[494] + _kk[555] + _kk[557] + _kk[1362] + _kk[558] + _kk[560]
+        + _kk[562] + _kk[1363] + _kk[563] + _kk[564] + _kk[1366] + _kk[565] + _kk[566]
+        + _kk[1368] + 0.001332094779323094 * _kk[511] + _kk[567])
+        + (_kk[569] + _kk[571] + _kk[573] - 0.01169101578415 * _kk[528] + _kk[574]
+            + _kk[575] + _kk[577]);
+    _kk[1370] = base_wx * base_wy;
+    _kk[1371] = -(0.00578574 * _kk[1370]);
+    _kk[1372] = -(0.02914324389 * _kk[31]);
+    _kk[1373] = 0.0002730308797879413 * _kk[474] - 2.0453744565e-6 * _kk[484]
+        - 0.01169101578415 * _kk[533] + 0.0013320948074879001 * _kk[488]
+        - 3.9595442777388946e-8 * _kk[485];
+    _kk[1374] = _kk[485] * _kk[1373];
+    _kk[1375] = _kk[1315] * _kk[533];
+    _kk[1376] = _kk[509] * _kk[544];
+    _kk[1377] = -(_kk[550] * _kk[508]);
+    _kk[1378] = -(_kk[559] * _kk[520]);
+    _kk[1379] = -(0.0038482516772413 * _kk[544]) + 0.0005426192213171667 * _kk[520]
+        + 3.3497340042275575e-5 * _kk[506];
+    _kk[1380] = _kk[503] * _kk[1379];
+    _kk[1381] = 3.3497340042275575e-5 * _kk[511] + _kk[1376] + _kk[1377]
+        + 5.03848448754259e-6 * _kk[505] + _kk[1378] - 0.0002972952667644 * _kk[539]
+        + _kk[1380];
+    _kk[1382] = -(_kk[570] * _kk[491]);
+    _kk[1383] = _kk[520] * _kk[576];
+    _kk[1384] = _kk[519] * _kk[508];
+    _kk[1385] = -(_kk[506] * _kk[1379]);
+    _kk[1386] = -(_kk[518] * _kk[509]);
+    _kk[1387] = _kk[1383] + _kk[1384] + _kk[1385] + 0.0002972952667644 * _kk[546]
+        + 0.0005446477058047093 * _kk[549] + 0.0038482516772413 * _kk[1337] + _kk[1386];
+    _kk[1388] = -(_kk[488] * _kk[493]);
+    _kk[1389] = _kk[1374] + _kk[1375] + _kk[1381] * _kk[17]
+        - 0.0028754860404785 * _kk[561] + _kk[1382] - 0.03745 * _kk[554]
+        - _kk[1387] * _kk[16] + 8.590521094399053e-5 * _kk[502] + _kk[1388]
+        + 2.0453744565e-6 * _kk[1335] + 0.0002730308797879413 * _kk[511]
+        + 1.609852873477455e-7 * _kk[499];
+    _kk[1390] = _kk[1329] * _kk[449];
+    _kk[1391] = _kk[572] * _kk[491];
+    _kk[1392] = -(_kk[1315] * _kk[484]);
+    _kk[1393] = 0.01169101578415 * _kk[1335];
+    _kk[1394] = -(_kk[474] * _kk[1373]);
+    _kk[1395] = _kk[488] * _kk[568];
+    _kk[1396] = 0.0028754860404785 * _kk[556] + _kk[1391]
+        + 0.0013868999621022783 * _kk[499] + _kk[1392] + _kk[1387] * _kk[17]
+        - 3.9595442777388946e-8 * _kk[511] + 0.03745 * (_kk[1322] + _kk[1323])
+        + 1.609852873477455e-7 * _kk[502]
+        + 0.16 * (_kk[1338] + _kk[1339] + _kk[1340] + _kk[1346]) + _kk[1381] * _kk[16]
+        + _kk[1393] + _kk[1394] + _kk[1395];
+    _kk[1397] = -(_kk[1367] * _kk[495]);
+    _kk[1398] = _kk[5] * _kk[1319];
+    _kk[1399] = _kk[1325] * _kk[4];
+    _kk[1400] = 0.001332094779323094 * _kk[495] - 7.02001578415e-5 * _kk[472]
+        - 0.01169101578415 * _kk[589];
+    _kk[1401] = _kk[472] * _kk[1400];
+    _kk[1402] = -(_kk[1327] * _kk[491]);
+    _kk[1403] = -(0.001346088624323094 * _kk[496]) + _kk[1372] + _kk[5] * _kk[1389]
+        + _kk[1390] - _kk[1396] * _kk[4] + _kk[1397] - 0.014 * (_kk[1398] + _kk[1399])
+        + _kk[1401] + _kk[1402] + _kk[1393];
+    _kk[1404] = base_vx * base_vy;
+    _kk[1405] = -(1.16115091 * _kk[1404]);
+    _kk[1406] = _kk[457] + 0.01169101578415 * _kk[644] + 2.0453744565e-6 * _kk[643];
+    _kk[1407] = _kk[1406] * _kk[644];
+    _kk[1408] = -(_kk[742] * _kk[225]);
+    _kk[1409] = -(_kk[648] * _kk[729]);
+    _kk[1410] = _kk[226] * _kk[747];
+    _kk[1411] = _kk[1407] - 2.0453744565e-6 * _kk[683] + _kk[1408]
+        + 0.0028754860404785 * _kk[664] + _kk[1409] + 0.14853845 * _kk[751] + _kk[1410];
+    _kk[1412] = _kk[227] * _kk[1411];
+    _kk[1413] = -(_kk[458] * _kk[459]);
+    _kk[1414] = 0.0014853845 * _kk[642] + 0.01169101578415 * _kk[661]
+        + 0.14853845 * _kk[675];
+    _kk[1415] = _kk[661] * _kk[1414];
+    _kk[1416] = -(_kk[1406] * _kk[643]);
+    _kk[1417] = _kk[715] * _kk[648];
+    _kk[1418] = 0.14853845 * _kk[724] + _kk[743] - 0.01169101578415 * _kk[683]
+        + _kk[1416] + _kk[1417] + _kk[748] - 0.0028754860404785 * _kk[668];
+    _kk[1419] = _kk[228] * _kk[1418];
+    _kk[1420] = 0.0014853845 * _kk[662];
+    _kk[1421] = 0.01938108 * _kk[1370];
+    _kk[1422] = -(_kk[1311] * _kk[787]);
+    _kk[1423] = -(_kk[1307] * _kk[780]);
+    _kk[1424] = _kk[796] * _kk[907];
+    _kk[1425] = _kk[909] * _kk[891];
+    _kk[1426] = _kk[898] * _kk[79];
+    _kk[1427] = _kk[80] * _kk[904];
+    _kk[1428] = _kk[913] - _kk[79] * _kk[923] + _kk[1422] + _kk[1423] + _kk[1424]
+        + _kk[887] * _kk[80] + _kk[1425] + _kk[1288] - 0.001346088624323094 * _kk[788]
+        + 0.014 * (_kk[1426] + _kk[1427]);
+    _kk[1429] = -(_kk[449] * _kk[1414]);
+    _kk[1430] = 0.0014853845 * _kk[675] + 0.0001636201578415 * _kk[661]
+        + 4.5093845e-5 * _kk[642];
+    _kk[1431] = _kk[1430] * _kk[458];
+    _kk[1432] = _kk[675] * _kk[462];
+    _kk[1433] = _kk[1364] - 0.01169101578415 * _kk[456]
+        + 0.001346088624323094 * _kk[458];
+    _kk[1434] = -(_kk[1433] * _kk[642]);
+    _kk[1435] = (_kk[713] + _kk[714] + _kk[716] + _kk[718] + _kk[1429]
+        + 0.01169101578415 * _kk[722] + _kk[1431] + _kk[725] + _kk[727] + _kk[728]
+        + _kk[730] + _kk[732] + _kk[750] + 0.001332094779323094 * _kk[683] + _kk[752]
+        + _kk[1432])
+        + (_kk[753] + _kk[754] + _kk[755] + _kk[757] + _kk[759] + _kk[760] + _kk[1434]);
+    _kk[1436] = -(_kk[891] * _kk[791]);
+    _kk[1437] = -(0.0014853845 * _kk[788]);
+    _kk[1438] = _kk[787] * _kk[889];
+    _kk[1439] = 1.16115091 * _kk[1404];
+    _kk[1440] = -(_kk[642] * _kk[1414]);
+    _kk[1441] = 0.0038482516772413 * _kk[670];
+    _kk[1442] = -(_kk[715] * _kk[644]);
+    _kk[1443] = -(_kk[717] * _kk[671]);
+    _kk[1444] = _kk[458] * _kk[462];
+    _kk[1445] = 19.62 * _kk[249];
+    _kk[1446] = 9.81 * _kk[250];
+    _kk[1447] = _kk[1445] + _kk[1446] + _kk[676];
+    _kk[1448] = 0.14853845 * _kk[1447];
+    _kk[1449] = _kk[643] * _kk[729];
+    _kk[1450] = _kk[645] * _kk[726];
+    _kk[1451] = _kk[1445] + _kk[1446] + _kk[665] + _kk[676];
+    _kk[1452] = 0.03763607 * _kk[1451];
+    _kk[1453] = _kk[1440] + _kk[1441] + 0.01169101578415 * _kk[662] + _kk[1442]
+        + _kk[1443] + _kk[1444] + 2.0453744565e-6 * _kk[668] + _kk[1448] + _kk[1448]
+        + _kk[1449] + _kk[1450] + 0.01169101578415 * _kk[664] + _kk[1452];
+    _kk[1454] = _kk[1453] * _kk[230];
+    _kk[1455] = _kk[228] * _kk[1411];
+    _kk[1456] = -(_kk[227] * _kk[1418]);
+    _kk[1457] = _kk[642] * _kk[459];
+    _kk[1458] = -(_kk[661] * _kk[462]);
+    _kk[1459] = _kk[1455] + 0.01169101578415 * _kk[683] + _kk[1456] + _kk[1457]
+        + _kk[1458] + 0.14853845 * _kk[722];
+    _kk[1460] = -(_kk[1459] * _kk[229]);
+    _kk[1461] = 0.0014853845 * _kk[496];
+    _kk[1462] = _kk[495] * _kk[1342];
+    _kk[1463] = -(_kk[1329] * _kk[473]);
+    _kk[1464] = -(0.0038482516772413 * _kk[1250]);
+    _kk[1465] = _kk[1080] * _kk[1220];
+    _kk[1466] = -(_kk[909] * _kk[1305]);
+    _kk[1467] = 0.0005426192213171667 * _kk[1120];
+    _kk[1468] = _kk[1124] * _kk[1263];
+    _kk[1469] = 0.001346088624323094 * _kk[1078] + _kk[910]
+        - 0.01169101578415 * _kk[1106];
+    _kk[1470] = -(_kk[1077] * _kk[1469]);
+    _kk[1471] = 0.0013320948074879001 * _kk[1120];
+    _kk[1472] = _kk[1248] * _kk[1115];
+    _kk[1473] = -(3.3497340042275575e-5 * _kk[1139]);
+    _kk[1474] = -(_kk[1243] * _kk[1081]);
+    _kk[1475] = -(_kk[1104] * _kk[1276]);
+    _kk[1476] = _kk[1255] * _kk[1136];
+    _kk[1477] = _kk[1132] * _kk[1284];
+    _kk[1478] = -(0.16 * _kk[1260]);
+    _kk[1479] = -(_kk[1241] * _kk[1102]);
+    _kk[1480] = 2.0453744565e-6 * _kk[1269];
+    _kk[1481] = -(3.9595442777388946e-8 * _kk[1112]);
+    _kk[1482] = -(_kk[1079] * _kk[1298]);
+    _kk[1483] = -(0.0002730308797879413 * _kk[1119]);
+    _kk[1484] = _kk[1078] * _kk[1289];
+    _kk[1485] = -(0.01169101578415 * _kk[1267]);
+    _kk[1486] = (_kk[1464] + _kk[1465] + _kk[1466] + _kk[1467] + _kk[1468] + _kk[1470]
+        + 0.01169101578415 * _kk[1233] + _kk[1471] + _kk[1472] + _kk[1473] + _kk[1474]
+        + _kk[1475] + _kk[1476] + _kk[1477] + _kk[1478] + _kk[1479])
+        + (_kk[1480] + _kk[1481] + _kk[1482] + _kk[1483]
+            + 0.001332094779323094 * _kk[1120] + _kk[1484] + _kk[1485]);
+    _kk[1487] = -(0.01169101578415 * _kk[678]) - 3.9595442777388946e-8 * _kk[644]
+        + 0.0013320948074879001 * _kk[648] - 2.0453744565e-6 * _kk[685]
+        + 0.0002730308797879413 * _kk[643];
+    _kk[1488] = _kk[1487] * _kk[644];
+    _kk[1489] = -(_kk[456] * _kk[729]);
+    _kk[1490] = -(_kk[738] * _kk[726]);
+    _kk[1491] = -(_kk[758] * _kk[641]);
+    _kk[1492] = 3.3497340042275575e-5 * _kk[645] + 0.0005426192213171667 * _kk[641]
+        - 0.0038482516772413 * _kk[688];
+    _kk[1493] = _kk[1492] * _kk[671];
+    _kk[1494] = _kk[688] * _kk[739];
+    _kk[1495] = _kk[1490] + 3.3497340042275575e-5 * _kk[683] + _kk[1491] + _kk[1493]
+        - 0.0002972952667644 * _kk[737] + 5.03848448754259e-6 * _kk[694] + _kk[1494];
+    _kk[1496] = _kk[731] * _kk[641];
+    _kk[1497] = -(_kk[695] * _kk[739]);
+    _kk[1498] = -(_kk[1492] * _kk[645]);
+    _kk[1499] = _kk[717] * _kk[738];
+    _kk[1500] = _kk[1496] + _kk[1497] + _kk[1498] + 0.0038482516772413 * _kk[1451]
+        + _kk[1499] + 0.0005446477058047093 * _kk[670] + 0.0002972952667644 * _kk[745];
+    _kk[1501] = -(_kk[648] * _kk[756]);
+    _kk[1502] = _kk[1406] * _kk[678];
+    _kk[1503] = _kk[1488] + _kk[1489] + 1.609852873477455e-7 * _kk[664]
+        + 8.590521094399053e-5 * _kk[668] - 0.0028754860404785 * _kk[724]
+        + _kk[226] * _kk[1495] - _kk[1500] * _kk[225] + _kk[1501]
+        + 2.0453744565e-6 * _kk[1447] + _kk[1502] + 0.0002730308797879413 * _kk[683]
+        - 0.03745 * _kk[749];
+    _kk[1504] = 0.01169101578415 * _kk[675] + 0.001332094779323094 * _kk[661]
+        + 0.0001636201578415 * _kk[642];
+    _kk[1505] = _kk[1504] * _kk[642];
+    _kk[1506] = -(_kk[1430] * _kk[661]);
+    _kk[1507] = _kk[715] * _kk[456];
+    _kk[1508] = _kk[712] * _kk[648];
+    _kk[1509] = -(_kk[685] * _kk[1406]);
+    _kk[1510] = -(_kk[1487] * _kk[643]);
+    _kk[1511] = _kk[1507] + _kk[1495] * _kk[225]
+        + 0.16 * (_kk[1441] + _kk[1443] + _kk[1450] + _kk[1452]) + _kk[226] * _kk[1500]
+        + 0.0028754860404785 * _kk[751] + _kk[1508] + _kk[1509] + _kk[1510]
+        + 0.03745 * (_kk[1408] + _kk[1410]) + 0.01169101578415 * _kk[1447]
+        + 1.609852873477455e-7 * _kk[668] + 0.0013868999621022783 * _kk[664]
+        - 3.9595442777388946e-8 * _kk[683];
+    _kk[1512] = _kk[460] + _kk[463] - 0.01169101578415 * _kk[1447] + _kk[1503] * _kk[228]
+        + _kk[1372] + _kk[1505] - 0.014 * (_kk[1412] + _kk[1419])
+        - 0.001346088624323094 * _kk[662] + _kk[1506] - _kk[227] * _kk[1511];
+    _kk[1513] = -(_kk[1307] * _kk[787]);
+    _kk[1514] = _kk[796] * _kk[891];
+    _kk[1515] = _kk[902] + _kk[899] + _kk[1513] + 0.14853845 * _kk[783] + _kk[905]
+        + _kk[1514];
+    _kk[1516] = -(_kk[74] * _kk[1515]);
+    _kk[1517] = _kk[803] * _kk[868];
+    _kk[1518] = _kk[1307] * _kk[791];
+    _kk[1519] = -(_kk[900] * _kk[810]);
+    _kk[1520] = -(_kk[796] * _kk[889]);
+    _kk[1521] = 0.14853845 * _kk[885];
+    _kk[1522] = _kk[1517] + _kk[919] - 2.0453744565e-6 * _kk[813] + _kk[1518] + _kk[920]
+        + _kk[921] + _kk[922] - 0.01169101578415 * _kk[788] + _kk[1519] + _kk[1520]
+        + 0.01169101578415 * _kk[806] + _kk[1521] + _kk[1521];
+    _kk[1523] = _kk[1522] * _kk[75];
+    _kk[1524] = base_mz
+        - ((_kk[1301] * _kk[274]
+            + 0.0875
+                * (_kk[1302] + _kk[1303] + _kk[1304] + _kk[1306] + _kk[1275] + _kk[1280])
+            + _kk[1313] * _kk[74] - 0.1946 * (_kk[1332] + _kk[1348])
+            + 0.1946 * (_kk[1355] + _kk[1361]) + _kk[9] * _kk[1369] + _kk[1371]
+            + _kk[1403] * _kk[10] + _kk[1405]
+            - 0.0875
+                * (_kk[1303] + _kk[1412] + _kk[1413] + _kk[1415] + _kk[1419] + _kk[1420])
+            + _kk[1421] + _kk[75] * _kk[1428] + _kk[229] * _kk[1435]
+            + 0.0875
+                * (_kk[1426] + _kk[1303] + _kk[1436] + _kk[1437] + _kk[1438] + _kk[1427])
+            + _kk[1439] + 0.1946 * (_kk[1454] + _kk[1460]))
+            + (-(0.0875
+                * (_kk[1398] + _kk[1303] + _kk[1461] + _kk[1399] + _kk[1462]
+                    + _kk[1463])) + _kk[1486] * _kk[273] + _kk[230] * _kk[1512]
+                - 0.1946 * (_kk[1516] + _kk[1523])));
+    _kk[1525] = -(_kk[79] * _kk[970]) + _kk[966];
+    _kk[1526] = -_kk[969] + _kk[962] * _kk[80];
+    _kk[1527] = _kk[1525] * _kk[80] + _kk[79] * _kk[1526];
+    _kk[1528] = _kk[1200] * _kk[75];
+    _kk[1529] = 0.0086740799087429 * _kk[74] - _kk[1528];
+    _kk[1530] = 7.02001578415e-5 + 0.014 * (_kk[981] + _kk[979]) + _kk[985] + _kk[988];
+    _kk[1531] = _kk[1530] * _kk[74];
+    _kk[1532] = _kk[1527] * _kk[75] - 0.1946 * _kk[1529] + _kk[1531];
+    _kk[1533] = 0.0038482516772413 * _kk[4] * _kk[16]
+        - 0.0038482516772413 * _kk[5] * _kk[17];
+    _kk[1534] = 0.0038482516772413 * _kk[17] * _kk[4]
+        + 0.0038482516772413 * _kk[5] * _kk[16];
+    _kk[1535] = _kk[1534] * _kk[9];
+    _kk[1536] = _kk[613] + _kk[615];
+    _kk[1537] = _kk[609] + _kk[610];
+    _kk[1538] = -(_kk[1536] * _kk[4]) + _kk[5] * _kk[1537] - 0.014 * _kk[1533];
+    _kk[1539] = -(0.0875 * _kk[1533]) + 0.1946 * _kk[1535] + _kk[9] * _kk[580]
+        + _kk[10] * _kk[1538];
+    _kk[1540] = _kk[1342] * _kk[491];
+    _kk[1541] = -(_kk[1400] * _kk[473]);
+    _kk[1542] = -(7.02001578415e-5 * _kk[511]);
+    _kk[1543] = _kk[495] * _kk[1365];
+    _kk[1544] = _kk[1389] * _kk[4];
+    _kk[1545] = -(_kk[589] * _kk[1329]);
+    _kk[1546] = 0.014 * (_kk[1320] + _kk[1326]);
+    _kk[1547] = 0.0014853845 * _kk[528];
+    _kk[1548] = _kk[5] * _kk[1396];
+    _kk[1549] = tau_HL_HAA
+        - (_kk[1540] + _kk[1541] + _kk[1542] + _kk[1543] + _kk[1544] + _kk[1545]
+            + _kk[1546] + _kk[1547] + _kk[1548]);
+    _kk[1550] = _kk[4] * _kk[1537];
+    _kk[1551] = 0.014 * _kk[1534];
+    _kk[1552] = _kk[5] * _kk[1536];
+    _kk[1553] = _kk[1550] + _kk[1551] + _kk[1552];
+    _kk[1554] = _kk[1186] * _kk[4] + _kk[1192];
+    _kk[1555] = _kk[1554] * _kk[4];
+    _kk[1556] = _kk[1189] + _kk[5] * _kk[1191];
+    _kk[1557] = _kk[5] * _kk[1556];
+    _kk[1558] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1555] + _kk[1557];
+    _kk[1559] = _kk[1549] + _kk[602] * _kk[618] + _kk[1553] * _kk[598]
+        + _kk[622] * _kk[1558];
+    _kk[1560] = _kk[124] * _kk[621] - _kk[130] * _kk[620] + _kk[170] * _kk[619];
+    _kk[1561] = -(_kk[117] * _kk[990]) + _kk[991] * _kk[151] - _kk[992] * _kk[186];
+    _kk[1562] = tau_HL_KFE
+        - (_kk[558] + _kk[560] + _kk[563] + _kk[564] + _kk[566] + _kk[567] + _kk[577]);
+    _kk[1563] = 0.0005426192213171667 * _kk[598] + _kk[1562] + _kk[602] * _kk[580]
+        + _kk[1553] * _kk[622];
+    _kk[1564] = -(_kk[581] * _kk[130]) + _kk[124] * _kk[596] + _kk[170] * _kk[595];
+    _kk[1565] = -(_kk[307] * _kk[1173]) + _kk[369] * _kk[1171] - _kk[330] * _kk[1172];
+    _kk[1566] = -(0.014 * _kk[1165]);
+    _kk[1567] = _kk[1566] + _kk[1064] + _kk[1068];
+    _kk[1568] = tau_FR_HFE
+        - ((_kk[1464] + _kk[1465] + _kk[1467] + _kk[1468] + _kk[1471] + _kk[1472]
+            + _kk[1473] + _kk[1474] + _kk[1475] + _kk[1476] + _kk[1478] + _kk[1479]
+            + _kk[1480] + _kk[1481] + _kk[1482] + _kk[1483]) + (_kk[1485]));
+    _kk[1569] = _kk[1216] * _kk[1211] + _kk[1567] * _kk[1146] + _kk[1169] * _kk[1174]
+        + _kk[1568];
+    _kk[1570] = 2.0 * _kk[8] * _kk[257] - _kk[407] * _kk[33];
+    _kk[1571] = -(_kk[763] * _kk[1570]) - _kk[762] * _kk[409] + _kk[259] * _kk[764];
+    _kk[1572] = -(_kk[259] * _kk[707]) + _kk[706] * _kk[1570] + _kk[709] * _kk[409];
+    _kk[1573] = 0.014 * (_kk[1455] + _kk[1456]);
+    _kk[1574] = 0.0001636201578415 * _kk[683];
+    _kk[1575] = _kk[1433] * _kk[661];
+    _kk[1576] = -(_kk[1504] * _kk[458]);
+    _kk[1577] = _kk[228] * _kk[1511];
+    _kk[1578] = _kk[227] * _kk[1503];
+    _kk[1579] = 0.0014853845 * _kk[722];
+    _kk[1580] = _kk[456] * _kk[1414];
+    _kk[1581] = -(_kk[675] * _kk[459]);
+    _kk[1582] = tau_FL_HAA
+        - (_kk[1573] + _kk[1574] + _kk[1575] + _kk[1576] + _kk[1577] + _kk[1578]
+            + _kk[1579] + _kk[1580] + _kk[1581]);
+    _kk[1583] = _kk[227] * _kk[1159] + _kk[1155];
+    _kk[1584] = _kk[227] * _kk[1583];
+    _kk[1585] = _kk[1157] + _kk[228] * _kk[1152];
+    _kk[1586] = _kk[228] * _kk[1585];
+    _kk[1587] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1584] + _kk[1586];
+    _kk[1588] = _kk[765] * _kk[638] + _kk[772] * _kk[1003] + _kk[1582]
+        + _kk[1587] * _kk[711];
+    _kk[1589] = -(_kk[259] * _kk[771]) + _kk[769] * _kk[409] + _kk[770] * _kk[1570];
+    _kk[1590] = -(_kk[151] * _kk[974]) + _kk[117] * _kk[976] + _kk[186] * _kk[975];
+    _kk[1591] = -(_kk[369] * _kk[1143]) + _kk[330] * _kk[1076] + _kk[1144] * _kk[307];
+    _kk[1592] = _kk[1108] * _kk[1469];
+    _kk[1593] = -(_kk[1132] * _kk[1281]);
+    _kk[1594] = -(_kk[1078] * _kk[1286]);
+    _kk[1595] = _kk[1305] * _kk[1106];
+    _kk[1596] = -(0.014 * (_kk[1356] + _kk[1357]));
+    _kk[1597] = _kk[281] * _kk[1300];
+    _kk[1598] = -(0.0001636201578415 * _kk[1120]);
+    _kk[1599] = -(0.0014853845 * _kk[1233]);
+    _kk[1600] = _kk[280] * _kk[1268];
+    _kk[1601] = tau_FR_HAA
+        - (_kk[1592] + _kk[1593] + _kk[1594] + _kk[1595] + _kk[1596] + _kk[1597]
+            + _kk[1598] + _kk[1599] + _kk[1600]);
+    _kk[1602] = _kk[1054] + _kk[281] * _kk[1052];
+    _kk[1603] = _kk[1602] * _kk[281];
+    _kk[1604] = _kk[1047] + _kk[280] * _kk[1056];
+    _kk[1605] = _kk[280] * _kk[1604];
+    _kk[1606] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1603] + _kk[1605];
+    _kk[1607] = -(0.014 * _kk[1205]);
+    _kk[1608] = _kk[280] * _kk[1208];
+    _kk[1609] = _kk[1209] * _kk[281];
+    _kk[1610] = _kk[1607] + _kk[1608] + _kk[1609];
+    _kk[1611] = _kk[1601] + _kk[1606] * _kk[1146] + _kk[1567] * _kk[1174]
+        + _kk[1216] * _kk[1610];
+    _kk[1612] = _kk[130] * _kk[469] - _kk[170] * _kk[470] - _kk[124] * _kk[468];
+    _kk[1613] = _kk[1215] * _kk[330] + _kk[1214] * _kk[307] - _kk[369] * _kk[1213];
+    _kk[1614] = tau_FR_KFE
+        - (_kk[1464] + _kk[1467] + _kk[1468] + _kk[1473] + _kk[1474] + _kk[1476]
+            + _kk[1479]);
+    _kk[1615] = 0.0005426192213171667 * _kk[1216] + _kk[1614] + _kk[1610] * _kk[1146]
+        + _kk[1211] * _kk[1174];
+    _kk[1616] = _kk[117] * _kk[951] - _kk[151] * _kk[954] + _kk[952] * _kk[186];
+    _kk[1617] = _kk[1035] * _kk[602] + _kk[772] * _kk[1039] + _kk[1071] * _kk[1146]
+        + _kk[1164] * _kk[711] + _kk[1170] * _kk[1174] + _kk[1178] * _kk[956]
+        + _kk[765] * _kk[1182] + _kk[1199] * _kk[622] + _kk[1204] * _kk[993]
+        + _kk[1212] * _kk[1216] + _kk[1524] + _kk[1532] * _kk[977] + _kk[1539] * _kk[598]
+        - _kk[1559] * _kk[1560] - _kk[1561] * _kk[1027] - _kk[1563] * _kk[1564]
+        - _kk[1565] * _kk[1569] - _kk[774] * _kk[1571] - _kk[1572] * _kk[1588]
+        - _kk[1589] * _kk[1005] - _kk[994] * _kk[1590] - _kk[1591] * _kk[1611]
+        - _kk[1612] * _kk[623] - _kk[1613] * _kk[1615] - _kk[1029] * _kk[1616];
+    _kk[1618] = 0.01169101578415 + _kk[604] + _kk[606];
+    _kk[1619] = 0.0086740799087429 * _kk[10];
+    _kk[1620] = -(_kk[1031] * _kk[9]);
+    _kk[1621] = _kk[1619] + _kk[1620];
+    _kk[1622] = 0.0875 * _kk[1621];
+    _kk[1623] = 2.0 * (-(0.1946 * _kk[1618]) + _kk[1622]);
+    _kk[1624] = 0.0001647932655248012 + 0.001346088624323094 + _kk[228] * _kk[1160]
+        - _kk[227] * _kk[1156];
+    _kk[1625] = _kk[1179] * _kk[229];
+    _kk[1626] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[599] + _kk[599] + _kk[767];
+    _kk[1627] = -0.01169101578415 + _kk[1059] + _kk[1060];
+    _kk[1628] = -(0.0086740799087429 * _kk[274]);
+    _kk[1629] = -(_kk[1042] * _kk[273]);
+    _kk[1630] = _kk[1628] + _kk[1629];
+    _kk[1631] = -(0.0875 * _kk[1630]);
+    _kk[1632] = 2.0 * (0.1946 * _kk[1627] + _kk[1631]);
+    _kk[1633] = 0.0001647932655248012 + 0.001346088624323094 + _kk[5] * _kk[1190]
+        - _kk[1193] * _kk[4];
+    _kk[1634] = _kk[1032] * _kk[9];
+    _kk[1635] = _kk[1201] * _kk[74];
+    _kk[1636] = 0.0001647932655248012 + 0.001346088624323094 + _kk[80] * _kk[1526]
+        - _kk[1525] * _kk[79];
+    _kk[1637] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[599] + _kk[599] + _kk[600];
+    _kk[1638] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[599] + _kk[599] + _kk[1049];
+    _kk[1639] = -0.01169101578415 + _kk[629] + _kk[631];
+    _kk[1640] = 0.0086740799087429 * _kk[230];
+    _kk[1641] = -(_kk[1147] * _kk[229]);
+    _kk[1642] = _kk[1640] + _kk[1641];
+    _kk[1643] = 0.0875 * _kk[1642];
+    _kk[1644] = 2.0 * (0.1946 * _kk[1639] + _kk[1643]);
+    _kk[1645] = -(_kk[1200] * _kk[74]);
+    _kk[1646] = -(0.0086740799087429 * _kk[75]);
+    _kk[1647] = _kk[1645] + _kk[1646];
+    _kk[1648] = -(0.0875 * _kk[1647]);
+    _kk[1649] = 0.01169101578415 + _kk[981] + _kk[979];
+    _kk[1650] = 2.0 * (_kk[1648] - 0.1946 * _kk[1649]);
+    _kk[1651] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _kk[599] + _kk[599] + _kk[961];
+    _kk[1652] = _kk[1167] * _kk[273];
+    _kk[1653] = 0.0001647932655248012 + 0.001346088624323094 - _kk[280] * _kk[1053]
+        + _kk[281] * _kk[1057];
+    _kk[1654] = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _kk[1623]
+        + (_kk[1624] * _kk[230] + _kk[1625]) * _kk[230]
+        + (_kk[1626] * _kk[229] + _kk[1180]) * _kk[229] + _kk[1632]
+        + _kk[10] * (_kk[1633] * _kk[10] + _kk[1634])
+        + (_kk[1635] + _kk[1636] * _kk[75]) * _kk[75]
+        + _kk[9] * (_kk[1033] + _kk[9] * _kk[1637])
+        + (_kk[1638] * _kk[273] + _kk[1168]) * _kk[273] + _kk[1644] + _kk[1650]
+        + (_kk[1202] + _kk[1651] * _kk[74]) * _kk[74])
+        + (_kk[274] * (_kk[1652] + _kk[274] * _kk[1653]));
+    _kk[1655] = -(_kk[1572]
+        * (_kk[1164] - _kk[1589] * _kk[1003] - _kk[1572] * _kk[1587]
+            - _kk[638] * _kk[1571]))
+        - (-(_kk[1007] * _kk[1561]) + _kk[1178] - _kk[937] * _kk[1590]
+            - 0.0005426192213171667 * _kk[1616]) * _kk[1616]
+        - (_kk[1182] - _kk[1572] * _kk[638] - _kk[1589] * _kk[773]
+            - _kk[1571] * _kk[768]) * _kk[1571]
+        - (-(_kk[1007] * _kk[1616]) + _kk[1204] - _kk[1026] * _kk[1561]
+            - _kk[1590] * _kk[989]) * _kk[1561]
+        - _kk[1591]
+            * (_kk[1071] - _kk[1613] * _kk[1610] - _kk[1565] * _kk[1567]
+                - _kk[1591] * _kk[1606])
+        - _kk[1565]
+            * (-(_kk[1565] * _kk[1169]) + _kk[1170] - _kk[1591] * _kk[1567]
+                - _kk[1613] * _kk[1211])
+        - _kk[1612]
+            * (-(_kk[580] * _kk[1564]) - _kk[1560] * _kk[618] + _kk[1035]
+                - _kk[1612] * _kk[601])
+        - _kk[1613]
+            * (_kk[1212] - _kk[1591] * _kk[1610] - 0.0005426192213171667 * _kk[1613]
+                - _kk[1565] * _kk[1211])
+        - _kk[1560]
+            * (_kk[1199] - _kk[1612] * _kk[618] - _kk[1560] * _kk[1558]
+                - _kk[1553] * _kk[1564])
+        + (-(_kk[1539] * _kk[1564]) - _kk[1572] * _kk[1164] - _kk[1204] * _kk[1561]
+            + _kk[1654] - _kk[1182] * _kk[1571] - _kk[1565] * _kk[1170]
+            - _kk[1039] * _kk[1589] - _kk[1178] * _kk[1616] - _kk[1612] * _kk[1035]
+            - _kk[1591] * _kk[1071] - _kk[1212] * _kk[1613] - _kk[1590] * _kk[1532]
+            - _kk[1199] * _kk[1560])
+        - _kk[1590]
+            * (-(_kk[1590] * _kk[973]) + _kk[1532] - _kk[937] * _kk[1616]
+                - _kk[1561] * _kk[989])
+        - (_kk[1539] - _kk[1560] * _kk[1553] - _kk[1612] * _kk[580]
+            - 0.0005426192213171667 * _kk[1564]) * _kk[1564]
+        - _kk[1589]
+            * (_kk[1039] - _kk[773] * _kk[1571] - 0.0005426192213171667 * _kk[1589]
+                - _kk[1572] * _kk[1003]);
+    _kk[1656] = 1.0 / _kk[1655];
+    _kk[1657] = _kk[596] * _kk[54] + 2.0 * _kk[31] * _kk[595] - 2.0 * _kk[581] * _kk[2];
+    _kk[1658] = _kk[54] * _kk[621] + 2.0 * _kk[619] * _kk[31] - 2.0 * _kk[2] * _kk[620];
+    _kk[1659] = -(_kk[1553] * _kk[1657]) - _kk[471] * _kk[618] - _kk[1658] * _kk[1558];
+    _kk[1660] = -(0.0005426192213171667 * _kk[1657]) + _kk[1533] - _kk[1658] * _kk[1553]
+        - _kk[471] * _kk[580];
+    _kk[1661] = _kk[1200] - _kk[1007] * _kk[1030] - _kk[1006] * _kk[1026]
+        - _kk[995] * _kk[989];
+    _kk[1662] = 2.0 * _kk[709] * _kk[31] - 2.0 * _kk[707] * _kk[2] + _kk[54] * _kk[706];
+    _kk[1663] = -(_kk[996] * _kk[773]) - _kk[1662] * _kk[638] + _kk[1147]
+        - _kk[775] * _kk[768];
+    _kk[1664] = -(2.0 * _kk[31] * _kk[1172]) - _kk[54] * _kk[1173]
+        + 2.0 * _kk[2] * _kk[1171];
+    _kk[1665] = _kk[1214] * _kk[54] + 2.0 * _kk[1215] * _kk[31]
+        - 2.0 * _kk[2] * _kk[1213];
+    _kk[1666] = _kk[1144] * _kk[54] + 2.0 * _kk[1076] * _kk[31]
+        - 2.0 * _kk[2] * _kk[1143];
+    _kk[1667] = -(_kk[1664] * _kk[1211]) - 0.0005426192213171667 * _kk[1665]
+        - _kk[1666] * _kk[1610] + _kk[1207];
+    _kk[1668] = -(_kk[1006] * _kk[1007]) - 0.0005426192213171667 * _kk[1030] + _kk[1176]
+        - _kk[937] * _kk[995];
+    _kk[1669] = -(_kk[775] * _kk[638]) - _kk[1003] * _kk[996] - _kk[1587] * _kk[1662];
+    _kk[1670] = _kk[1031] - _kk[471] * _kk[601] - _kk[1658] * _kk[618]
+        - _kk[1657] * _kk[580];
+    _kk[1671] = -(_kk[973] * _kk[995]) - _kk[937] * _kk[1030] - _kk[1006] * _kk[989];
+    _kk[1672] = _kk[1042] - _kk[1665] * _kk[1211] - _kk[1664] * _kk[1169]
+        - _kk[1666] * _kk[1567];
+    _kk[1673] = -(_kk[1003] * _kk[1662]) - 0.0005426192213171667 * _kk[996]
+        - _kk[773] * _kk[775] + _kk[1036];
+    _kk[1674] = -(_kk[1567] * _kk[1664]) - _kk[1665] * _kk[1610] - _kk[1666] * _kk[1606];
+    _kk[1675] = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _kk[1645] + _kk[1619] + _kk[1628] + _kk[1640] + _kk[1646] + _kk[1629]
+        + _kk[1641] + _kk[1620];
+    _kk[1676] = -(_kk[1659] * _kk[1560]) - _kk[1660] * _kk[1564] - _kk[1661] * _kk[1561]
+        - _kk[1571] * _kk[1663] - _kk[1667] * _kk[1613] - _kk[1668] * _kk[1616]
+        - _kk[1572] * _kk[1669] - _kk[1670] * _kk[1612] - _kk[1590] * _kk[1671]
+        - _kk[1565] * _kk[1672] - _kk[1589] * _kk[1673] - _kk[1591] * _kk[1674]
+        + (-(_kk[1006] * _kk[1204]) - _kk[1664] * _kk[1170] - _kk[1665] * _kk[1212]
+            - _kk[1675] - _kk[1532] * _kk[995] - _kk[1164] * _kk[1662]
+            - _kk[1199] * _kk[1658] - _kk[1071] * _kk[1666] - _kk[1039] * _kk[996]
+            - _kk[1178] * _kk[1030] - _kk[1182] * _kk[775] - _kk[1539] * _kk[1657]
+            - _kk[471] * _kk[1035]);
+    _kk[1677] = _kk[1656] * _kk[1676];
+    _kk[1678] = _kk[13] * _kk[257] - 2.0 * _kk[35] * _kk[407];
+    _kk[1679] = _kk[258] * _kk[764] - _kk[1678] * _kk[763] - _kk[410] * _kk[762];
+    _kk[1680] = -(_kk[992] * _kk[187]) - _kk[990] * _kk[113] + _kk[991] * _kk[154];
+    _kk[1681] = _kk[951] * _kk[113] - _kk[954] * _kk[154] + _kk[952] * _kk[187];
+    _kk[1682] = _kk[1144] * _kk[308] + _kk[1076] * _kk[329] - _kk[368] * _kk[1143];
+    _kk[1683] = -(_kk[131] * _kk[620]) + _kk[619] * _kk[169] + _kk[120] * _kk[621];
+    _kk[1684] = -_kk[1652];
+    _kk[1685] = _kk[274] * _kk[1638] + _kk[1684];
+    _kk[1686] = 0.0086740799087429 * _kk[9];
+    _kk[1687] = _kk[1195] + _kk[1686];
+    _kk[1688] = 0.0086740799087429 * _kk[229];
+    _kk[1689] = _kk[1688] + _kk[1148];
+    _kk[1690] = -(_kk[1636] * _kk[74]) + _kk[1202];
+    _kk[1691] = -(_kk[1624] * _kk[229]) + _kk[1180];
+    _kk[1692] = -_kk[1625];
+    _kk[1693] = _kk[1626] * _kk[230] + _kk[1692];
+    _kk[1694] = -(0.0086740799087429 * _kk[74]);
+    _kk[1695] = _kk[1528] + _kk[1694];
+    _kk[1696] = -_kk[1634];
+    _kk[1697] = _kk[1696] + _kk[10] * _kk[1637];
+    _kk[1698] = _kk[1033] - _kk[1633] * _kk[9];
+    _kk[1699] = -(0.0086740799087429 * _kk[273]);
+    _kk[1700] = _kk[1699] + _kk[1043];
+    _kk[1701] = -(_kk[1653] * _kk[273]) + _kk[1168];
+    _kk[1702] = -_kk[1635];
+    _kk[1703] = _kk[1702] + _kk[1651] * _kk[75];
+    _kk[1704] = _kk[1685] * _kk[273] - 0.0875 * _kk[1687] - 0.0875 * _kk[1689]
+        + _kk[1690] * _kk[75] + _kk[1691] * _kk[230] + _kk[229] * _kk[1693]
+        + 0.0875 * _kk[1695] + _kk[9] * _kk[1697] + _kk[1698] * _kk[10]
+        + 0.0875 * _kk[1700] + _kk[274] * _kk[1701] + _kk[1703] * _kk[74];
+    _kk[1705] = _kk[131] * _kk[469] - _kk[120] * _kk[468] - _kk[470] * _kk[169];
+    _kk[1706] = -(_kk[258] * _kk[771]) + _kk[770] * _kk[1678] + _kk[769] * _kk[410];
+    _kk[1707] = _kk[368] * _kk[1171] - _kk[308] * _kk[1173] - _kk[329] * _kk[1172];
+    _kk[1708] = _kk[976] * _kk[113] + _kk[187] * _kk[975] - _kk[974] * _kk[154];
+    _kk[1709] = -(_kk[707] * _kk[258]) + _kk[1678] * _kk[706] + _kk[410] * _kk[709];
+    _kk[1710] = -(_kk[581] * _kk[131]) + _kk[169] * _kk[595] + _kk[120] * _kk[596];
+    _kk[1711] = _kk[1215] * _kk[329] - _kk[368] * _kk[1213] + _kk[1214] * _kk[308];
+    _kk[1712] = _kk[607] * _kk[10];
+    _kk[1713] = _kk[601] * _kk[10] + _kk[1696] + 0.1946 * _kk[1712];
+    _kk[1714] = -(_kk[1683] * _kk[618]) - _kk[601] * _kk[1705] - _kk[1710] * _kk[580]
+        + _kk[1713];
+    _kk[1715] = _kk[274] * _kk[1165];
+    _kk[1716] = -(0.1946 * _kk[1715]) + _kk[1684] + _kk[274] * _kk[1169];
+    _kk[1717] = -(_kk[1711] * _kk[1211]) + _kk[1716] - _kk[1567] * _kk[1682]
+        - _kk[1169] * _kk[1707];
+    _kk[1718] = _kk[927] * _kk[75];
+    _kk[1719] = 0.1946 * _kk[1718] + _kk[1007] * _kk[75] - _kk[1177] * _kk[74];
+    _kk[1720] = _kk[1719] - 0.0005426192213171667 * _kk[1681] - _kk[937] * _kk[1708]
+        - _kk[1680] * _kk[1007];
+    _kk[1721] = _kk[230] * _kk[632];
+    _kk[1722] = _kk[230] * _kk[768] - 0.1946 * _kk[1721] + _kk[1692];
+    _kk[1723] = -(_kk[773] * _kk[1706]) + _kk[1722] - _kk[1679] * _kk[768]
+        - _kk[1709] * _kk[638];
+    _kk[1724] = 0.1946 * _kk[1647];
+    _kk[1725] = _kk[1530] * _kk[75];
+    _kk[1726] = _kk[1724] + _kk[1725] - _kk[1527] * _kk[74];
+    _kk[1727] = -(_kk[1680] * _kk[989]) - _kk[973] * _kk[1708] + _kk[1726]
+        - _kk[937] * _kk[1681];
+    _kk[1728] = _kk[1001] * _kk[230];
+    _kk[1729] = -(_kk[229] * _kk[1038]) + _kk[230] * _kk[773] - 0.1946 * _kk[1728];
+    _kk[1730] = -(0.0005426192213171667 * _kk[1706]) - _kk[1003] * _kk[1709]
+        - _kk[773] * _kk[1679] + _kk[1729];
+    _kk[1731] = 0.1946 * _kk[1621];
+    _kk[1732] = _kk[10] * _kk[1197];
+    _kk[1733] = _kk[1731] - _kk[9] * _kk[1194] + _kk[1732];
+    _kk[1734] = -(_kk[1683] * _kk[1558]) - _kk[618] * _kk[1705] - _kk[1710] * _kk[1553]
+        + _kk[1733];
+    _kk[1735] = _kk[1205] * _kk[274];
+    _kk[1736] = _kk[274] * _kk[1211] - 0.1946 * _kk[1735] - _kk[1210] * _kk[273];
+    _kk[1737] = -(_kk[1211] * _kk[1707]) - _kk[1682] * _kk[1610] + _kk[1736]
+        - 0.0005426192213171667 * _kk[1711];
+    _kk[1738] = _kk[274] * _kk[1069];
+    _kk[1739] = -(0.1946 * _kk[1630]);
+    _kk[1740] = _kk[1738] - _kk[1058] * _kk[273] + _kk[1739];
+    _kk[1741] = -(_kk[1711] * _kk[1610]) + _kk[1740] - _kk[1567] * _kk[1707]
+        - _kk[1606] * _kk[1682];
+    _kk[1742] = -(0.1946 * _kk[1642]);
+    _kk[1743] = _kk[230] * _kk[1162];
+    _kk[1744] = _kk[1742] - _kk[1161] * _kk[229] + _kk[1743];
+    _kk[1745] = _kk[1744] - _kk[1587] * _kk[1709] - _kk[1003] * _kk[1706]
+        - _kk[638] * _kk[1679];
+    _kk[1746] = _kk[982] * _kk[75];
+    _kk[1747] = _kk[1026] * _kk[75] + _kk[1702] + 0.1946 * _kk[1746];
+    _kk[1748] = -(_kk[1680] * _kk[1026]) + _kk[1747] - _kk[1007] * _kk[1681]
+        - _kk[1708] * _kk[989];
+    _kk[1749] = _kk[1534] * _kk[10];
+    _kk[1750] = -(_kk[9] * _kk[1538]) + _kk[10] * _kk[580] + 0.1946 * _kk[1749];
+    _kk[1751] = -(_kk[580] * _kk[1705]) - 0.0005426192213171667 * _kk[1710]
+        - _kk[1683] * _kk[1553] + _kk[1750];
+    _kk[1752] = -(_kk[1182] * _kk[1679]) - _kk[1680] * _kk[1204] - _kk[1178] * _kk[1681]
+        - _kk[1071] * _kk[1682] - _kk[1199] * _kk[1683] + _kk[1704]
+        - _kk[1035] * _kk[1705] - _kk[1039] * _kk[1706] - _kk[1170] * _kk[1707]
+        - _kk[1532] * _kk[1708] - _kk[1164] * _kk[1709] - _kk[1710] * _kk[1539]
+        - _kk[1212] * _kk[1711] - _kk[1714] * _kk[1612] - _kk[1565] * _kk[1717]
+        - _kk[1720] * _kk[1616] - _kk[1723] * _kk[1571] - _kk[1727] * _kk[1590]
+        - _kk[1589] * _kk[1730] - _kk[1560] * _kk[1734] - _kk[1737] * _kk[1613]
+        - _kk[1591] * _kk[1741] - _kk[1572] * _kk[1745] - _kk[1748] * _kk[1561]
+        - _kk[1564] * _kk[1751];
+    _kk[1753] = _kk[1656] * _kk[1752];
+    _kk[1754] = _kk[1699] + _kk[1195] + _kk[1688] + _kk[1528] + _kk[1043] + _kk[1686]
+        + _kk[1694] + _kk[1148];
+    _kk[1755] = -(_kk[1676] * _kk[1753])
+        + (-(_kk[1664] * _kk[1716]) - _kk[1665] * _kk[1736] - _kk[1666] * _kk[1740]
+            - _kk[1722] * _kk[775] - _kk[1744] * _kk[1662] - _kk[1658] * _kk[1733]
+            - _kk[471] * _kk[1713] + _kk[1754] - _kk[1657] * _kk[1750]
+            - _kk[995] * _kk[1726] - _kk[996] * _kk[1729] - _kk[1006] * _kk[1747]
+            - _kk[1719] * _kk[1030]) - _kk[1659] * _kk[1683] - _kk[1661] * _kk[1680]
+        - _kk[1667] * _kk[1711] - _kk[1679] * _kk[1663] - _kk[1668] * _kk[1681]
+        - _kk[1671] * _kk[1708] - _kk[1673] * _kk[1706] - _kk[1672] * _kk[1707]
+        - _kk[1670] * _kk[1705] - _kk[1709] * _kk[1669] - _kk[1710] * _kk[1660]
+        - _kk[1674] * _kk[1682];
+    _kk[1756] = 0.0875 * _kk[1630];
+    _kk[1757] = -(0.0875 * _kk[1621]);
+    _kk[1758] = -(0.0875 * _kk[1642]);
+    _kk[1759] = 0.0875 * _kk[1647];
+    _kk[1760] = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _kk[1623] - _kk[1701] * _kk[273] + _kk[1756]
+        + _kk[1756] - _kk[1690] * _kk[74] + _kk[1685] * _kk[274] + _kk[1632]
+        + _kk[230] * _kk[1693] - _kk[1691] * _kk[229] + _kk[1757] + _kk[1757])
+        + (-(_kk[1698] * _kk[9]) + _kk[1644] + _kk[1650] + _kk[10] * _kk[1697]
+            + _kk[1758] + _kk[1758] + _kk[1759] + _kk[1759] + _kk[1703] * _kk[75]);
+    _kk[1761] = -(_kk[1680] * _kk[1748]) - _kk[1730] * _kk[1706] - _kk[1683] * _kk[1734]
+        - _kk[1752] * _kk[1753] - _kk[1681] * _kk[1720] - _kk[1710] * _kk[1751]
+        - _kk[1727] * _kk[1708]
+        + (-(_kk[1729] * _kk[1706]) - _kk[1740] * _kk[1682] + _kk[1760]
+            - _kk[1708] * _kk[1726] - _kk[1710] * _kk[1750] - _kk[1722] * _kk[1679]
+            - _kk[1716] * _kk[1707] - _kk[1683] * _kk[1733] - _kk[1680] * _kk[1747]
+            - _kk[1736] * _kk[1711] - _kk[1719] * _kk[1681] - _kk[1744] * _kk[1709]
+            - _kk[1713] * _kk[1705]) - _kk[1707] * _kk[1717] - _kk[1741] * _kk[1682]
+        - _kk[1737] * _kk[1711] - _kk[1745] * _kk[1709] - _kk[1723] * _kk[1679]
+        - _kk[1714] * _kk[1705];
+    _kk[1762] = 1.0 / _kk[1761];
+    _kk[1763] = _kk[1755] * _kk[1762];
+    _kk[1764] = _kk[1354] * _kk[273];
+    _kk[1765] = _kk[1360] * _kk[274];
+    _kk[1766] = _kk[1764] + _kk[1765];
+    _kk[1767] = _kk[1522] * _kk[74];
+    _kk[1768] = _kk[75] * _kk[1515];
+    _kk[1769] = _kk[1767] + _kk[1768];
+    _kk[1770] = _kk[1453] * _kk[229];
+    _kk[1771] = _kk[1459] * _kk[230];
+    _kk[1772] = _kk[1770] + _kk[1771];
+    _kk[1773] = base_vx * base_vz;
+    _kk[1774] = -(1.16115091 * _kk[1773]);
+    _kk[1775] = _kk[1347] * _kk[9];
+    _kk[1776] = _kk[1331] * _kk[10];
+    _kk[1777] = _kk[1775] + _kk[1776];
+    _kk[1778] = 0.00578574 * _kk[446];
+    _kk[1779] = 1.16115091 * _kk[1773];
+    _kk[1780] = base_my
+        - (_kk[447] - _kk[229] * _kk[1512] + _kk[10] * _kk[1369] + _kk[1435] * _kk[230]
+            - 0.1946 * _kk[1766] + _kk[1486] * _kk[274] + 0.1946 * _kk[1769]
+            - _kk[1403] * _kk[9] - 0.1946 * _kk[1772] - _kk[1301] * _kk[273] + _kk[1774]
+            + 0.1946 * _kk[1777] + _kk[1778] - _kk[74] * _kk[1428] + _kk[1779]
+            + _kk[1313] * _kk[75]);
+    _kk[1781] = -(_kk[1563] * _kk[1710]) - _kk[994] * _kk[1708] - _kk[1711] * _kk[1615]
+        - _kk[1005] * _kk[1706] - _kk[1569] * _kk[1707] - _kk[1617] * _kk[1753]
+        - _kk[1709] * _kk[1588]
+        + (_kk[1744] * _kk[711] + _kk[1716] * _kk[1174] + _kk[772] * _kk[1729]
+            + _kk[1750] * _kk[598] + _kk[1780] + _kk[1719] * _kk[956]
+            + _kk[622] * _kk[1733] + _kk[1722] * _kk[765] + _kk[1216] * _kk[1736]
+            + _kk[1747] * _kk[993] + _kk[1740] * _kk[1146] + _kk[1713] * _kk[602]
+            + _kk[977] * _kk[1726]) - _kk[623] * _kk[1705] - _kk[1559] * _kk[1683]
+        - _kk[774] * _kk[1679] - _kk[1680] * _kk[1027] - _kk[1611] * _kk[1682]
+        - _kk[1029] * _kk[1681];
+    _kk[1782] = 1.16115091 * base_vz * base_wy;
+    _kk[1783] = -(1.16115091 * base_vy * base_wz);
+    _kk[1784] = base_fx
+        - ((_kk[1302] + _kk[1398] + _kk[1426] + 22.7817808542 * _kk[31] + _kk[1303]
+            + _kk[1303] + _kk[1303] + _kk[1303] + _kk[1461] + _kk[1399] + _kk[1436]
+            + _kk[1412] + _kk[1437] + _kk[1304] + _kk[1782] + _kk[1413])
+            + (_kk[1783] + _kk[1462] + _kk[1306] + _kk[1415] + _kk[1419] + _kk[1420]
+                + _kk[1275] + _kk[1438] + _kk[1463] + _kk[1280] + _kk[1427]));
+    _kk[1785] = _kk[331] * _kk[1076] - _kk[370] * _kk[1143] + _kk[1144] * _kk[306];
+    _kk[1786] = _kk[331] * _kk[1215] + _kk[1214] * _kk[306] - _kk[370] * _kk[1213];
+    _kk[1787] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1603] + _kk[1605] + _kk[1631];
+    _kk[1788] = _kk[370] * _kk[1171] - _kk[1173] * _kk[306] - _kk[331] * _kk[1172];
+    _kk[1789] = -(_kk[1606] * _kk[1785]) - _kk[1786] * _kk[1610] + _kk[1787]
+        - _kk[1788] * _kk[1567];
+    _kk[1790] = _kk[1607] - 0.0875 * _kk[1735] + _kk[1608] + _kk[1609];
+    _kk[1791] = -(_kk[1785] * _kk[1610]) - 0.0005426192213171667 * _kk[1786]
+        - _kk[1788] * _kk[1211] + _kk[1790];
+    _kk[1792] = _kk[627] + 0.0875 * _kk[1721] + _kk[633] + _kk[637];
+    _kk[1793] = 2.0 * _kk[2] * _kk[257] - 2.0 * _kk[407] * _kk[31];
+    _kk[1794] = -(_kk[707] * _kk[260]) + _kk[408] * _kk[709] + _kk[1793] * _kk[706];
+    _kk[1795] = _kk[260] * _kk[764] - _kk[408] * _kk[762] - _kk[1793] * _kk[763];
+    _kk[1796] = -(_kk[260] * _kk[771]) + _kk[770] * _kk[1793] + _kk[769] * _kk[408];
+    _kk[1797] = _kk[1792] - _kk[1794] * _kk[638] - _kk[1795] * _kk[768]
+        - _kk[773] * _kk[1796];
+    _kk[1798] = -(0.0875 * _kk[1715]) + _kk[1566] + _kk[1064] + _kk[1068];
+    _kk[1799] = _kk[1798] - _kk[1567] * _kk[1785] - _kk[1788] * _kk[1169]
+        - _kk[1786] * _kk[1211];
+    _kk[1800] = _kk[53] * _kk[621] - _kk[71] * _kk[620] + _kk[619] * _kk[168];
+    _kk[1801] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1555] + _kk[1557] + _kk[1622];
+    _kk[1802] = -(_kk[581] * _kk[71]) + _kk[53] * _kk[596] + _kk[168] * _kk[595];
+    _kk[1803] = _kk[71] * _kk[469] - _kk[470] * _kk[168] - _kk[53] * _kk[468];
+    _kk[1804] = -(_kk[1800] * _kk[1558]) + _kk[1801] - _kk[1553] * _kk[1802]
+        - _kk[1803] * _kk[618];
+    _kk[1805] = _kk[991] * _kk[157] - _kk[189] * _kk[992] - _kk[990] * _kk[104];
+    _kk[1806] = _kk[189] * _kk[975] - _kk[157] * _kk[974] + _kk[976] * _kk[104];
+    _kk[1807] = -(_kk[954] * _kk[157]) + _kk[951] * _kk[104] + _kk[952] * _kk[189];
+    _kk[1808] = -(0.0875 * _kk[1746]) + _kk[983] + _kk[985] + _kk[988];
+    _kk[1809] = -(_kk[1026] * _kk[1805]) - _kk[1806] * _kk[989] - _kk[1807] * _kk[1007]
+        + _kk[1808];
+    _kk[1810] = _kk[998] + _kk[1000] + 0.0875 * _kk[1728] + _kk[1002];
+    _kk[1811] = -(_kk[1003] * _kk[1794]) + _kk[1810] - _kk[1795] * _kk[773]
+        - 0.0005426192213171667 * _kk[1796];
+    _kk[1812] = 0.0875 * _kk[1749] + _kk[1550] + _kk[1551] + _kk[1552];
+    _kk[1813] = -(_kk[1803] * _kk[580]) - 0.0005426192213171667 * _kk[1802]
+        - _kk[1800] * _kk[1553] + _kk[1812];
+    _kk[1814] = _kk[928] - 0.0875 * _kk[1718] + _kk[932] + _kk[936];
+    _kk[1815] = -(0.0005426192213171667 * _kk[1807]) - _kk[1806] * _kk[937] + _kk[1814]
+        - _kk[1805] * _kk[1007];
+    _kk[1816] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1648] + _kk[968] + _kk[972];
+    _kk[1817] = -(_kk[1806] * _kk[973]) - _kk[1805] * _kk[989] - _kk[937] * _kk[1807]
+        + _kk[1816];
+    _kk[1818] = _kk[967] * _kk[80] - _kk[971] * _kk[79];
+    _kk[1819] = _kk[5] * _kk[1554] - _kk[1556] * _kk[4];
+    _kk[1820] = _kk[1583] * _kk[228] - _kk[227] * _kk[1585];
+    _kk[1821] = _kk[281] * _kk[1604] - _kk[280] * _kk[1602];
+    _kk[1822] = _kk[1818] * _kk[75] + _kk[10] * _kk[1819] - 0.1946 * _kk[1689]
+        + _kk[1163] + _kk[1820] * _kk[230] + 0.1946 * _kk[1687] + 0.1946 * _kk[1695]
+        + _kk[1070] + _kk[1531] - 0.1946 * _kk[1700] + _kk[1821] * _kk[274] + _kk[1198];
+    _kk[1823] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1584] + _kk[1586] + _kk[1643];
+    _kk[1824] = _kk[1823] - _kk[1587] * _kk[1794] - _kk[1795] * _kk[638]
+        - _kk[1003] * _kk[1796];
+    _kk[1825] = 0.0875 * _kk[1712] + _kk[608] + _kk[612] + _kk[617];
+    _kk[1826] = -(_kk[1800] * _kk[618]) - _kk[1802] * _kk[580] - _kk[1803] * _kk[601]
+        + _kk[1825];
+    _kk[1827] = -(_kk[1791] * _kk[1613]) - _kk[1591] * _kk[1789] - _kk[1797] * _kk[1571]
+        - _kk[1565] * _kk[1799] - _kk[1560] * _kk[1804] - _kk[1561] * _kk[1809]
+        - _kk[1589] * _kk[1811] - _kk[1564] * _kk[1813] - _kk[1815] * _kk[1616]
+        - _kk[1590] * _kk[1817]
+        + (-(_kk[1806] * _kk[1532]) - _kk[1039] * _kk[1796] - _kk[1788] * _kk[1170]
+            - _kk[1164] * _kk[1794] - _kk[1795] * _kk[1182] - _kk[1803] * _kk[1035]
+            - _kk[1212] * _kk[1786] - _kk[1199] * _kk[1800] - _kk[1071] * _kk[1785]
+            + _kk[1822] - _kk[1178] * _kk[1807] - _kk[1805] * _kk[1204]
+            - _kk[1539] * _kk[1802]) - _kk[1572] * _kk[1824] - _kk[1826] * _kk[1612];
+    _kk[1828] = _kk[1656] * _kk[1827];
+    _kk[1829] = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _kk[1627] + _kk[1738] + _kk[1742] + _kk[1724]
+        - _kk[1818] * _kk[74] + _kk[1725] - 0.0875 * _kk[1639] + _kk[1731]
+        - _kk[9] * _kk[1819] + _kk[1739] + 0.0875 * _kk[1649] + _kk[1743])
+        + (-(_kk[1820] * _kk[229]) - 0.0875 * _kk[1618] + _kk[1732]
+            - _kk[1821] * _kk[273]);
+    _kk[1830] = -(_kk[1682] * _kk[1789]) - _kk[1752] * _kk[1828]
+        + (-(_kk[1786] * _kk[1736]) - _kk[1806] * _kk[1726] + _kk[1829]
+            - _kk[1805] * _kk[1747] - _kk[1744] * _kk[1794] - _kk[1740] * _kk[1785]
+            - _kk[1729] * _kk[1796] - _kk[1800] * _kk[1733] - _kk[1803] * _kk[1713]
+            - _kk[1802] * _kk[1750] - _kk[1788] * _kk[1716] - _kk[1719] * _kk[1807]
+            - _kk[1722] * _kk[1795]) - _kk[1826] * _kk[1705] - _kk[1680] * _kk[1809]
+        - _kk[1811] * _kk[1706] - _kk[1681] * _kk[1815] - _kk[1707] * _kk[1799]
+        - _kk[1710] * _kk[1813] - _kk[1797] * _kk[1679] - _kk[1791] * _kk[1711]
+        - _kk[1709] * _kk[1824] - _kk[1683] * _kk[1804] - _kk[1817] * _kk[1708];
+    _kk[1831] = -(_kk[1763] * _kk[1830]) - _kk[1660] * _kk[1802] - _kk[1676] * _kk[1828]
+        - _kk[1670] * _kk[1803] - _kk[1806] * _kk[1671] - _kk[1669] * _kk[1794]
+        - _kk[1667] * _kk[1786] - _kk[1661] * _kk[1805] - _kk[1785] * _kk[1674]
+        - _kk[1668] * _kk[1807] - _kk[1673] * _kk[1796]
+        + (-(_kk[1798] * _kk[1664]) - _kk[1006] * _kk[1808] - _kk[1665] * _kk[1790]
+            - _kk[996] * _kk[1810] - _kk[1792] * _kk[775] - _kk[1658] * _kk[1801]
+            - _kk[1657] * _kk[1812] - _kk[1666] * _kk[1787] - _kk[1823] * _kk[1662]
+            - _kk[471] * _kk[1825] - _kk[1814] * _kk[1030] - _kk[995] * _kk[1816])
+        - _kk[1788] * _kk[1672] - _kk[1659] * _kk[1800] - _kk[1795] * _kk[1663];
+    _kk[1832] = _kk[1830] * _kk[1762];
+    _kk[1833] = -(0.1946 * _kk[1627]);
+    _kk[1834] = -(0.1946 * _kk[1639]);
+    _kk[1835] = 0.1946 * _kk[1649];
+    _kk[1836] = 0.1946 * _kk[1618];
+    _kk[1837] = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
+        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _kk[1623]
+        + _kk[1833] + _kk[1833])
+        + (_kk[1603] + _kk[1584] + _kk[1632] + _kk[1555] + _kk[1605] + _kk[968]
+            + _kk[1834] + _kk[1834] + _kk[1835] + _kk[1835] + _kk[1586] + _kk[1644]
+            + _kk[1836] + _kk[1836] + _kk[972] + _kk[1650]) + (_kk[1557]);
+    _kk[1838] = -(_kk[1828] * _kk[1827]) - _kk[1807] * _kk[1815] - _kk[1832] * _kk[1830]
+        + (-(_kk[1810] * _kk[1796]) - _kk[1786] * _kk[1790] - _kk[1803] * _kk[1825]
+            - _kk[1808] * _kk[1805] - _kk[1788] * _kk[1798] + _kk[1837]
+            - _kk[1792] * _kk[1795] - _kk[1807] * _kk[1814] - _kk[1802] * _kk[1812]
+            - _kk[1823] * _kk[1794] - _kk[1801] * _kk[1800] - _kk[1785] * _kk[1787]
+            - _kk[1806] * _kk[1816]) - _kk[1806] * _kk[1817] - _kk[1791] * _kk[1786]
+        - _kk[1811] * _kk[1796] - _kk[1802] * _kk[1813] - _kk[1788] * _kk[1799]
+        - _kk[1826] * _kk[1803] - _kk[1800] * _kk[1804] - _kk[1785] * _kk[1789]
+        - _kk[1805] * _kk[1809] - _kk[1797] * _kk[1795] - _kk[1794] * _kk[1824];
+    _kk[1839] = 1.0 / _kk[1838];
+    _kk[1840] = _kk[1831] * _kk[1839];
+    _kk[1841] = base_vy * base_vz;
+    _kk[1842] = -(1.16115091 * _kk[1841]);
+    _kk[1843] = base_wy * base_wz;
+    _kk[1844] = -(0.01938108 * _kk[1843]);
+    _kk[1845] = 0.02476124 * _kk[1843];
+    _kk[1846] = 1.16115091 * _kk[1841];
+    _kk[1847] = base_mx
+        - ((_kk[1592] + _kk[1573] + 0.0875 * _kk[1777] + _kk[1540] + _kk[1541]
+            + _kk[1842] + _kk[1593] + _kk[784] + _kk[1574] + _kk[1575] + _kk[888]
+            + _kk[1542] + _kk[1543] - 0.0875 * _kk[1766] + _kk[1594] + _kk[1576])
+            + (_kk[1544] + _kk[1844] + _kk[1545] + _kk[1595] + _kk[1546] + _kk[890]
+                + _kk[892] - 0.0875 * _kk[1769] + _kk[1547] + _kk[1845] + _kk[1577]
+                + 0.0875 * _kk[1772] + _kk[1846] + _kk[906] + _kk[1596] + _kk[1578])
+            + (_kk[908] + _kk[1579] + _kk[1580] + _kk[912] + _kk[924] + _kk[1548]
+                + _kk[1597] + _kk[1598] + _kk[1581] + _kk[925] + _kk[1599] + _kk[1600]));
+    _kk[1848] = -(_kk[1803] * _kk[623]) - _kk[1805] * _kk[1027] - _kk[1005] * _kk[1796]
+        - _kk[1786] * _kk[1615] - _kk[1806] * _kk[994] - _kk[1559] * _kk[1800]
+        - _kk[1611] * _kk[1785] - _kk[774] * _kk[1795] - _kk[1617] * _kk[1828]
+        - _kk[1794] * _kk[1588] - _kk[1807] * _kk[1029]
+        + (_kk[1216] * _kk[1790] + _kk[1808] * _kk[993] + _kk[1792] * _kk[765]
+            + _kk[1798] * _kk[1174] + _kk[1801] * _kk[622] + _kk[977] * _kk[1816]
+            + _kk[1847] + _kk[1787] * _kk[1146] + _kk[1812] * _kk[598]
+            + _kk[602] * _kk[1825] + _kk[1823] * _kk[711] + _kk[772] * _kk[1810]
+            + _kk[956] * _kk[1814]) - _kk[1832] * _kk[1781] - _kk[1563] * _kk[1802]
+        - _kk[1788] * _kk[1569];
+    _kk[1849] = 2.0 * _kk[596] * _kk[56] + _kk[595] * _kk[33] - 2.0 * _kk[581] * _kk[8];
+    _kk[1850] = 2.0 * _kk[952] * _kk[56] - 2.0 * _kk[8] * _kk[954] + _kk[951] * _kk[33];
+    _kk[1851] = -(2.0 * _kk[992] * _kk[56]) - _kk[990] * _kk[33]
+        + 2.0 * _kk[991] * _kk[8];
+    _kk[1852] = -(2.0 * _kk[8] * _kk[974]) + 2.0 * _kk[56] * _kk[975]
+        + _kk[976] * _kk[33];
+    _kk[1853] = _kk[1647] - _kk[1851] * _kk[989] - _kk[937] * _kk[1850]
+        - _kk[973] * _kk[1852];
+    _kk[1854] = 2.0 * _kk[56] * _kk[621] + _kk[619] * _kk[33] - 2.0 * _kk[8] * _kk[620];
+    _kk[1855] = -(2.0 * _kk[468] * _kk[56]) + 2.0 * _kk[8] * _kk[469]
+        - _kk[470] * _kk[33];
+    _kk[1856] = -(_kk[1553] * _kk[1849]) - _kk[1854] * _kk[1558] - _kk[1855] * _kk[618]
+        + _kk[1621];
+    _kk[1857] = _kk[769] * _kk[33] - 2.0 * _kk[8] * _kk[771] + 2.0 * _kk[770] * _kk[56];
+    _kk[1858] = 2.0 * _kk[8] * _kk[764] - 2.0 * _kk[56] * _kk[763] - _kk[762] * _kk[33];
+    _kk[1859] = _kk[709] * _kk[33] - 2.0 * _kk[707] * _kk[8] + 2.0 * _kk[56] * _kk[706];
+    _kk[1860] = _kk[1721] - _kk[1857] * _kk[773] - _kk[1858] * _kk[768]
+        - _kk[1859] * _kk[638];
+    _kk[1861] = -(_kk[1855] * _kk[601]) - _kk[1854] * _kk[618] - _kk[1849] * _kk[580]
+        + _kk[1712];
+    _kk[1862] = 2.0 * _kk[8] * _kk[1171] - 2.0 * _kk[56] * _kk[1173]
+        - _kk[1172] * _kk[33];
+    _kk[1863] = -(2.0 * _kk[8] * _kk[1143]) + 2.0 * _kk[1144] * _kk[56]
+        + _kk[1076] * _kk[33];
+    _kk[1864] = -(2.0 * _kk[8] * _kk[1213]) + 2.0 * _kk[1214] * _kk[56]
+        + _kk[1215] * _kk[33];
+    _kk[1865] = -(_kk[1567] * _kk[1862]) - _kk[1863] * _kk[1606] + _kk[1630]
+        - _kk[1610] * _kk[1864];
+    _kk[1866] = _kk[1728] - _kk[1858] * _kk[773] - _kk[1003] * _kk[1859]
+        - 0.0005426192213171667 * _kk[1857];
+    _kk[1867] = -(_kk[1003] * _kk[1857]) + _kk[1642] - _kk[1858] * _kk[638]
+        - _kk[1859] * _kk[1587];
+    _kk[1868] = -(_kk[1211] * _kk[1862]) + _kk[1735] - _kk[1863] * _kk[1610]
+        - 0.0005426192213171667 * _kk[1864];
+    _kk[1869] = -(_kk[1211] * _kk[1864]) - _kk[1169] * _kk[1862] - _kk[1863] * _kk[1567]
+        + _kk[1715];
+    _kk[1870] = -(_kk[937] * _kk[1852]) - 0.0005426192213171667 * _kk[1850]
+        - _kk[1851] * _kk[1007] + _kk[1718];
+    _kk[1871] = _kk[1749] - _kk[1855] * _kk[580] - _kk[1553] * _kk[1854]
+        - 0.0005426192213171667 * _kk[1849];
+    _kk[1872] = -(_kk[1852] * _kk[989]) - _kk[1026] * _kk[1851] - _kk[1850] * _kk[1007]
+        + _kk[1746];
+    _kk[1873] = -(_kk[1861] * _kk[1612]) - _kk[1591] * _kk[1865] - _kk[1589] * _kk[1866]
+        - _kk[1572] * _kk[1867] - _kk[1613] * _kk[1868] - _kk[1565] * _kk[1869]
+        - _kk[1870] * _kk[1616] - _kk[1856] * _kk[1560]
+        + (-(_kk[1178] * _kk[1850]) - _kk[1170] * _kk[1862] - _kk[1039] * _kk[1857]
+            - _kk[1212] * _kk[1864] - _kk[1852] * _kk[1532] - _kk[1855] * _kk[1035]
+            - _kk[1851] * _kk[1204] - _kk[1164] * _kk[1859] - _kk[1199] * _kk[1854]
+            - _kk[1858] * _kk[1182] - _kk[1539] * _kk[1849] - _kk[1863] * _kk[1071])
+        - _kk[1871] * _kk[1564] - _kk[1860] * _kk[1571] - _kk[1590] * _kk[1853]
+        - _kk[1872] * _kk[1561];
+    _kk[1874] = _kk[1656] * _kk[1873];
+    _kk[1875] = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _kk[981]
+        + _kk[979] + _kk[629] + _kk[631] + _kk[1059] + _kk[604] + _kk[606] + _kk[1060];
+    _kk[1876] = -(_kk[1708] * _kk[1853]) - _kk[1856] * _kk[1683] - _kk[1860] * _kk[1679]
+        - _kk[1752] * _kk[1874] - _kk[1865] * _kk[1682] - _kk[1866] * _kk[1706]
+        - _kk[1680] * _kk[1872] - _kk[1870] * _kk[1681] - _kk[1867] * _kk[1709]
+        - _kk[1710] * _kk[1871]
+        + (-(_kk[1736] * _kk[1864]) - _kk[1719] * _kk[1850] - _kk[1863] * _kk[1740]
+            - _kk[1875] - _kk[1859] * _kk[1744] - _kk[1722] * _kk[1858]
+            - _kk[1716] * _kk[1862] - _kk[1855] * _kk[1713] - _kk[1747] * _kk[1851]
+            - _kk[1857] * _kk[1729] - _kk[1854] * _kk[1733] - _kk[1849] * _kk[1750]
+            - _kk[1852] * _kk[1726]) - _kk[1869] * _kk[1707] - _kk[1861] * _kk[1705]
+        - _kk[1868] * _kk[1711];
+    _kk[1877] = _kk[1876] * _kk[1762];
+    _kk[1878] = 1.16115091 * base_vy * base_wx;
+    _kk[1879] = -(1.16115091 * base_vx * base_wy);
+    _kk[1880] = base_fz
+        - (_kk[1764] + _kk[1770] + _kk[1767] + _kk[1775] + _kk[1776] + _kk[1771]
+            + _kk[1878] + _kk[1768] + _kk[1879] + _kk[1765] + 11.3908904271 * _kk[33]);
+    _kk[1881] = -(_kk[1856] * _kk[1800]) - _kk[1805] * _kk[1872] - _kk[1786] * _kk[1868]
+        - _kk[1832] * _kk[1876] - _kk[1807] * _kk[1870]
+        + (-(_kk[1792] * _kk[1858]) - _kk[1857] * _kk[1810] - _kk[1798] * _kk[1862]
+            - _kk[1850] * _kk[1814] - _kk[1801] * _kk[1854] - _kk[1808] * _kk[1851]
+            - _kk[1859] * _kk[1823] - _kk[1852] * _kk[1816] - _kk[1855] * _kk[1825]
+            - _kk[1863] * _kk[1787] + _kk[1675] - _kk[1849] * _kk[1812]
+            - _kk[1790] * _kk[1864]) - _kk[1795] * _kk[1860] - _kk[1873] * _kk[1828]
+        - _kk[1788] * _kk[1869] - _kk[1866] * _kk[1796] - _kk[1806] * _kk[1853]
+        - _kk[1861] * _kk[1803] - _kk[1865] * _kk[1785] - _kk[1871] * _kk[1802]
+        - _kk[1867] * _kk[1794];
+    _kk[1882] = _kk[1881] * _kk[1839];
+    _kk[1883] = -(_kk[1563] * _kk[1849]) - _kk[1850] * _kk[1029] - _kk[1877] * _kk[1781]
+        - _kk[1615] * _kk[1864] - _kk[1859] * _kk[1588] - _kk[1863] * _kk[1611]
+        - _kk[1855] * _kk[623]
+        + (_kk[1174] * _kk[1715] + _kk[1647] * _kk[977] + _kk[1721] * _kk[765]
+            + _kk[1630] * _kk[1146] + _kk[1880] + _kk[956] * _kk[1718]
+            + _kk[1712] * _kk[602] + _kk[1621] * _kk[622] + _kk[1746] * _kk[993]
+            + _kk[1749] * _kk[598] + _kk[1642] * _kk[711] + _kk[1735] * _kk[1216]
+            + _kk[772] * _kk[1728]) - _kk[774] * _kk[1858] - _kk[1617] * _kk[1874]
+        - _kk[994] * _kk[1852] - _kk[1851] * _kk[1027] - _kk[1857] * _kk[1005]
+        - _kk[1569] * _kk[1862] - _kk[1882] * _kk[1848] - _kk[1559] * _kk[1854];
+    _kk[1884] = -(_kk[1850] * _kk[1870]) - _kk[1881] * _kk[1882] - _kk[1873] * _kk[1874]
+        - _kk[1851] * _kk[1872]
+        + (2.50000279 - _kk[1857] * _kk[1728] - _kk[1854] * _kk[1621]
+            - _kk[1647] * _kk[1852] - _kk[1712] * _kk[1855] - _kk[1735] * _kk[1864]
+            - _kk[1721] * _kk[1858] - _kk[1859] * _kk[1642] - _kk[1851] * _kk[1746]
+            - _kk[1862] * _kk[1715] - _kk[1749] * _kk[1849] - _kk[1850] * _kk[1718]
+            - _kk[1863] * _kk[1630]) - _kk[1857] * _kk[1866] - _kk[1861] * _kk[1855]
+        - _kk[1862] * _kk[1869] - _kk[1877] * _kk[1876] - _kk[1852] * _kk[1853]
+        - _kk[1856] * _kk[1854] - _kk[1867] * _kk[1859] - _kk[1868] * _kk[1864]
+        - _kk[1863] * _kk[1865] - _kk[1871] * _kk[1849] - _kk[1858] * _kk[1860];
+    _kk[1885] = 1.0 / _kk[1884];
+    _kk[1886] = -(_kk[1859] * _kk[1669]) - _kk[1661] * _kk[1851] - _kk[1659] * _kk[1854]
+        - _kk[1667] * _kk[1864] - _kk[1676] * _kk[1874] - _kk[1857] * _kk[1673]
+        - _kk[1863] * _kk[1674] - _kk[1858] * _kk[1663]
+        + (-(_kk[996] * _kk[1728]) - _kk[1030] * _kk[1718] - _kk[471] * _kk[1712]
+            - _kk[1665] * _kk[1735] - _kk[1721] * _kk[775] - _kk[1658] * _kk[1621]
+            - _kk[1664] * _kk[1715] - _kk[1006] * _kk[1746] - _kk[1642] * _kk[1662]
+            - _kk[1647] * _kk[995] - _kk[1749] * _kk[1657] - _kk[1666] * _kk[1630])
+        - _kk[1849] * _kk[1660] - _kk[1670] * _kk[1855] - _kk[1668] * _kk[1850]
+        - _kk[1852] * _kk[1671] - _kk[1763] * _kk[1876] - _kk[1672] * _kk[1862]
+        - _kk[1881] * _kk[1840];
+    _kk[1887] = _kk[1885] * _kk[1886];
+    _kk[1888] = -(_kk[13] * _kk[771]) + 2.0 * _kk[769] * _kk[35]
+        + 2.0 * _kk[770] * _kk[55];
+    _kk[1889] = 2.0 * _kk[35] * _kk[709] + 2.0 * _kk[55] * _kk[706] - _kk[707] * _kk[13];
+    _kk[1890] = -(2.0 * _kk[55] * _kk[763]) + _kk[13] * _kk[764]
+        - 2.0 * _kk[35] * _kk[762];
+    _kk[1891] = _kk[1149] - _kk[1003] * _kk[1888] - _kk[1587] * _kk[1889]
+        - _kk[1890] * _kk[638];
+    _kk[1892] = 2.0 * _kk[35] * _kk[619] + 2.0 * _kk[55] * _kk[621] - _kk[13] * _kk[620];
+    _kk[1893] = 2.0 * _kk[596] * _kk[55] + 2.0 * _kk[35] * _kk[595] - _kk[581] * _kk[13];
+    _kk[1894] = _kk[13] * _kk[469] - 2.0 * _kk[35] * _kk[470] - 2.0 * _kk[468] * _kk[55];
+    _kk[1895] = -(_kk[1892] * _kk[618]) - _kk[1893] * _kk[580] - _kk[1034]
+        - _kk[1894] * _kk[601];
+    _kk[1896] = -(_kk[1003] * _kk[1889]) - 0.0005426192213171667 * _kk[1888]
+        - _kk[1890] * _kk[773] - _kk[1037];
+    _kk[1897] = 2.0 * _kk[55] * _kk[975] + 2.0 * _kk[35] * _kk[976] - _kk[13] * _kk[974];
+    _kk[1898] = -(2.0 * _kk[35] * _kk[990]) + _kk[991] * _kk[13]
+        - 2.0 * _kk[992] * _kk[55];
+    _kk[1899] = -(_kk[13] * _kk[954]) + 2.0 * _kk[952] * _kk[55]
+        + 2.0 * _kk[35] * _kk[951];
+    _kk[1900] = -_kk[1175] - _kk[937] * _kk[1897] - _kk[1898] * _kk[1007]
+        - 0.0005426192213171667 * _kk[1899];
+    _kk[1901] = -(2.0 * _kk[55] * _kk[1173]) - 2.0 * _kk[35] * _kk[1172]
+        + _kk[13] * _kk[1171];
+    _kk[1902] = -(_kk[13] * _kk[1143]) + 2.0 * _kk[1144] * _kk[55]
+        + 2.0 * _kk[35] * _kk[1076];
+    _kk[1903] = 2.0 * _kk[35] * _kk[1215] - _kk[13] * _kk[1213]
+        + 2.0 * _kk[1214] * _kk[55];
+    _kk[1904] = -(_kk[1169] * _kk[1901]) - _kk[1567] * _kk[1902] - _kk[1903] * _kk[1211]
+        - _kk[1166];
+    _kk[1905] = -(0.0005426192213171667 * _kk[1893]) - _kk[1894] * _kk[580]
+        - _kk[1892] * _kk[1553] - _kk[1535];
+    _kk[1906] = -(_kk[1901] * _kk[1211]) - 0.0005426192213171667 * _kk[1903] - _kk[1206]
+        - _kk[1902] * _kk[1610];
+    _kk[1907] = -(_kk[1903] * _kk[1610]) - _kk[1606] * _kk[1902] + _kk[1044]
+        - _kk[1567] * _kk[1901];
+    _kk[1908] = -(_kk[1893] * _kk[1553]) + _kk[1196] - _kk[1894] * _kk[618]
+        - _kk[1892] * _kk[1558];
+    _kk[1909] = -(_kk[1898] * _kk[989]) + _kk[1529] - _kk[1899] * _kk[937]
+        - _kk[973] * _kk[1897];
+    _kk[1910] = -_kk[1203] - _kk[1898] * _kk[1026] - _kk[1899] * _kk[1007]
+        - _kk[989] * _kk[1897];
+    _kk[1911] = -(_kk[1890] * _kk[768]) - _kk[638] * _kk[1889] - _kk[1888] * _kk[773]
+        - _kk[1181];
+    _kk[1912] = -(_kk[1572] * _kk[1891]) - _kk[1565] * _kk[1904] - _kk[1900] * _kk[1616]
+        - _kk[1906] * _kk[1613] - _kk[1591] * _kk[1907] - _kk[1908] * _kk[1560]
+        - _kk[1905] * _kk[1564] - _kk[1909] * _kk[1590] - _kk[1910] * _kk[1561]
+        - _kk[1612] * _kk[1895]
+        + (-(_kk[1901] * _kk[1170]) - _kk[1894] * _kk[1035] - _kk[1898] * _kk[1204]
+            + _kk[1875] - _kk[1532] * _kk[1897] - _kk[1199] * _kk[1892]
+            - _kk[1903] * _kk[1212] - _kk[1893] * _kk[1539] - _kk[1071] * _kk[1902]
+            - _kk[1039] * _kk[1888] - _kk[1890] * _kk[1182] - _kk[1164] * _kk[1889]
+            - _kk[1178] * _kk[1899]) - _kk[1911] * _kk[1571] - _kk[1896] * _kk[1589];
+    _kk[1913] = _kk[1656] * _kk[1912];
+    _kk[1914] = -(_kk[1904] * _kk[1707]) - _kk[1895] * _kk[1705] - _kk[1905] * _kk[1710]
+        - _kk[1752] * _kk[1913] - _kk[1909] * _kk[1708] - _kk[1906] * _kk[1711]
+        - _kk[1910] * _kk[1680] - _kk[1896] * _kk[1706]
+        + (-(_kk[1903] * _kk[1736]) - _kk[1890] * _kk[1722] - _kk[1740] * _kk[1902]
+            - _kk[1719] * _kk[1899] - _kk[1894] * _kk[1713] - _kk[1744] * _kk[1889]
+            - _kk[1893] * _kk[1750] - _kk[1898] * _kk[1747] - _kk[1726] * _kk[1897]
+            - _kk[1729] * _kk[1888] - _kk[1892] * _kk[1733] - _kk[1901] * _kk[1716])
+        - _kk[1907] * _kk[1682] - _kk[1908] * _kk[1683] - _kk[1911] * _kk[1679]
+        - _kk[1681] * _kk[1900] - _kk[1891] * _kk[1709];
+    _kk[1915] = _kk[1914] * _kk[1762];
+    _kk[1916] = -(_kk[1803] * _kk[1895]) - _kk[1896] * _kk[1796] - _kk[1807] * _kk[1900]
+        - _kk[1830] * _kk[1915] - _kk[1911] * _kk[1795] - _kk[1788] * _kk[1904]
+        - _kk[1891] * _kk[1794]
+        + (-(_kk[1894] * _kk[1825]) - _kk[1893] * _kk[1812] - _kk[1810] * _kk[1888]
+            - _kk[1787] * _kk[1902] - _kk[1823] * _kk[1889] - _kk[1801] * _kk[1892]
+            - _kk[1903] * _kk[1790] - _kk[1899] * _kk[1814] - _kk[1816] * _kk[1897]
+            - _kk[1898] * _kk[1808] - _kk[1890] * _kk[1792] - _kk[1798] * _kk[1901]
+            - _kk[1754]) - _kk[1906] * _kk[1786] - _kk[1910] * _kk[1805]
+        - _kk[1800] * _kk[1908] - _kk[1907] * _kk[1785] - _kk[1913] * _kk[1827]
+        - _kk[1905] * _kk[1802] - _kk[1806] * _kk[1909];
+    _kk[1917] = _kk[1916] * _kk[1839];
+    _kk[1918] = -(_kk[1910] * _kk[1851]) - _kk[1850] * _kk[1900] - _kk[1876] * _kk[1915]
+        - _kk[1905] * _kk[1849] - _kk[1859] * _kk[1891] - _kk[1873] * _kk[1913]
+        - _kk[1906] * _kk[1864] - _kk[1917] * _kk[1881] - _kk[1909] * _kk[1852]
+        - _kk[1863] * _kk[1907]
+        + (-(_kk[1892] * _kk[1621]) - _kk[1647] * _kk[1897] - _kk[1898] * _kk[1746]
+            - _kk[1893] * _kk[1749] - _kk[1728] * _kk[1888] - _kk[1901] * _kk[1715]
+            - _kk[1890] * _kk[1721] - _kk[1642] * _kk[1889] - _kk[1630] * _kk[1902]
+            - _kk[1894] * _kk[1712] - _kk[1903] * _kk[1735] - _kk[1899] * _kk[1718])
+        - _kk[1904] * _kk[1862] - _kk[1908] * _kk[1854] - _kk[1855] * _kk[1895]
+        - _kk[1896] * _kk[1857] - _kk[1911] * _kk[1858];
+    _kk[1919] = _kk[1885] * _kk[1918];
+    _kk[1920] = (-(_kk[1891] * _kk[1889]) - _kk[1917] * _kk[1916] - _kk[1919] * _kk[1918]
+        + (2.50000279 + _kk[1903] * _kk[1206] + _kk[1898] * _kk[1203]
+            - _kk[1529] * _kk[1897] + _kk[1894] * _kk[1034] - _kk[1149] * _kk[1889]
+            + _kk[1037] * _kk[1888] + _kk[1893] * _kk[1535] - _kk[1044] * _kk[1902]
+            + _kk[1166] * _kk[1901] + _kk[1175] * _kk[1899] - _kk[1196] * _kk[1892]
+            + _kk[1890] * _kk[1181]) - _kk[1899] * _kk[1900] - _kk[1908] * _kk[1892]
+        - _kk[1896] * _kk[1888] - _kk[1890] * _kk[1911] - _kk[1894] * _kk[1895]
+        - _kk[1910] * _kk[1898] - _kk[1907] * _kk[1902] - _kk[1914] * _kk[1915]
+        - _kk[1909] * _kk[1897] - _kk[1912] * _kk[1913] - _kk[1893] * _kk[1905]
+        - _kk[1904] * _kk[1901]) + (-(_kk[1903] * _kk[1906]));
+    _kk[1921] = 1.0 / _kk[1920];
+    _kk[1922] = (-(_kk[1672] * _kk[1901]) - _kk[1888] * _kk[1673] - _kk[1670] * _kk[1894]
+        - _kk[1661] * _kk[1898] - _kk[1671] * _kk[1897] - _kk[1893] * _kk[1660]
+        - _kk[1676] * _kk[1913] - _kk[1903] * _kk[1667] - _kk[1674] * _kk[1902]
+        - _kk[1916] * _kk[1840] - _kk[1918] * _kk[1887]
+        + (_kk[1006] * _kk[1203] + _kk[1166] * _kk[1664] - _kk[1529] * _kk[995]
+            - _kk[1149] * _kk[1662] + _kk[471] * _kk[1034] + _kk[1175] * _kk[1030]
+            + _kk[1657] * _kk[1535] - _kk[1196] * _kk[1658] + _kk[996] * _kk[1037]
+            + _kk[1181] * _kk[775] - _kk[1666] * _kk[1044] + _kk[1665] * _kk[1206])
+        - _kk[1890] * _kk[1663] - _kk[1668] * _kk[1899] - _kk[1659] * _kk[1892]
+        - _kk[1755] * _kk[1915]) + (-(_kk[1669] * _kk[1889]));
+    _kk[1923] = _kk[1921] * _kk[1922];
+    _kk[1924] = -(1.16115091 * base_vz * base_wx);
+    _kk[1925] = 1.16115091 * base_vx * base_wz;
+    _kk[1926] = base_fy
+        - (_kk[1454] + _kk[1924] + _kk[1460] + _kk[1516] + _kk[1355] + _kk[1361]
+            + _kk[1523] + 22.7817808542 * _kk[35] + _kk[1925] + _kk[1332] + _kk[1348]);
+    _kk[1927] = (-(_kk[1559] * _kk[1892]) - _kk[1890] * _kk[774]
+        + (_kk[1529] * _kk[977] - _kk[765] * _kk[1181] - _kk[1535] * _kk[598]
+            - _kk[1203] * _kk[993] - _kk[1166] * _kk[1174] - _kk[1216] * _kk[1206]
+            + _kk[1926] + _kk[1196] * _kk[622] + _kk[1044] * _kk[1146]
+            - _kk[1034] * _kk[602] - _kk[772] * _kk[1037] - _kk[1175] * _kk[956]
+            + _kk[1149] * _kk[711]) - _kk[1919] * _kk[1883] - _kk[1917] * _kk[1848]
+        - _kk[1899] * _kk[1029] - _kk[1888] * _kk[1005] - _kk[1889] * _kk[1588]
+        - _kk[1901] * _kk[1569] - _kk[994] * _kk[1897] - _kk[1898] * _kk[1027]
+        - _kk[1611] * _kk[1902] - _kk[1903] * _kk[1615] - _kk[1617] * _kk[1913]
+        - _kk[1915] * _kk[1781] - _kk[1893] * _kk[1563]) + (-(_kk[1894] * _kk[623]));
+    _kk[1928] = (-(_kk[471] * _kk[623]) - _kk[774] * _kk[775] - _kk[994] * _kk[995]
+        - _kk[996] * _kk[1005] - _kk[1006] * _kk[1027] - _kk[1029] * _kk[1030]
+        - _kk[1617] * _kk[1677] - _kk[1763] * _kk[1781] - _kk[1658] * _kk[1559]
+        + (_kk[1216] * _kk[1207] + _kk[1042] * _kk[1174] + _kk[765] * _kk[1147]
+            + _kk[772] * _kk[1036] + _kk[1784] + _kk[1176] * _kk[956]
+            + _kk[1200] * _kk[993] + _kk[1533] * _kk[598] + _kk[1031] * _kk[602])
+        - _kk[1662] * _kk[1588] - _kk[1840] * _kk[1848] - _kk[1563] * _kk[1657]
+        - _kk[1883] * _kk[1887] - _kk[1664] * _kk[1569] - _kk[1665] * _kk[1615])
+        + (-(_kk[1923] * _kk[1927]) - _kk[1611] * _kk[1666]);
+    _kk[1929] = (-(_kk[775] * _kk[1663]) - _kk[1831] * _kk[1840] - _kk[1763] * _kk[1755]
+        - _kk[1659] * _kk[1658] - _kk[1923] * _kk[1922] - _kk[1666] * _kk[1674]
+        + (2.50000279 - _kk[996] * _kk[1036] - _kk[1006] * _kk[1200]
+            - _kk[1147] * _kk[775] - _kk[1533] * _kk[1657] - _kk[1031] * _kk[471]
+            - _kk[1176] * _kk[1030] - _kk[1665] * _kk[1207] - _kk[1042] * _kk[1664])
+        - _kk[1006] * _kk[1661] - _kk[1662] * _kk[1669] - _kk[1670] * _kk[471]
+        - _kk[1886] * _kk[1887] - _kk[1676] * _kk[1677] - _kk[1668] * _kk[1030]
+        - _kk[995] * _kk[1671] - _kk[1657] * _kk[1660] - _kk[1664] * _kk[1672])
+        + (-(_kk[1665] * _kk[1667]) - _kk[996] * _kk[1673]);
+    _kk[1930] = 1.0 / _kk[1929];
+    _kk[1931] = _kk[1928] * _kk[1930];
+    _kk[1932] = -(_kk[1923] * _kk[1931]) + _kk[1921] * _kk[1927];
+    _kk[1933] = -(_kk[1931] * _kk[1887]) + _kk[1885] * _kk[1883] - _kk[1919] * _kk[1932];
+    _kk[1934] = -(_kk[1933] * _kk[1882]) - _kk[1931] * _kk[1840] - _kk[1917] * _kk[1932]
+        + _kk[1848] * _kk[1839];
+    _kk[1935] = -(_kk[1933] * _kk[1877]) + _kk[1762] * _kk[1781] - _kk[1934] * _kk[1832]
+        - _kk[1763] * _kk[1931] - _kk[1932] * _kk[1915];
+    _kk[1936] = -(_kk[1934] * _kk[1828]) + _kk[1656] * _kk[1617] - _kk[1913] * _kk[1932]
+        - _kk[1931] * _kk[1677] - _kk[1935] * _kk[1753] - _kk[1933] * _kk[1874];
+    _kk[1937] = -_kk[977];
+    _kk[1938] = -(_kk[1806] * _kk[1934]) - _kk[1936] * _kk[1590] - _kk[1931] * _kk[995]
+        - _kk[1935] * _kk[1708] + _kk[1937] - _kk[1932] * _kk[1897]
+        - _kk[1933] * _kk[1852];
+    _kk[1939] = -_kk[956];
+    _kk[1940] = -(_kk[1936] * _kk[1616]) - _kk[1933] * _kk[1850] - _kk[1899] * _kk[1932]
+        - _kk[1931] * _kk[1030] - _kk[1934] * _kk[1807] - _kk[1935] * _kk[1681]
+        + _kk[1939];
+    _kk[1941] = -_kk[993];
+    _kk[1942] = -(_kk[1006] * _kk[1931]) - _kk[1680] * _kk[1935] - _kk[1933] * _kk[1851]
+        - _kk[1934] * _kk[1805] - _kk[1898] * _kk[1932] - _kk[1936] * _kk[1561]
+        + _kk[1941];
+    _kk[1943] = -(_kk[1933] * _kk[1718]) - _kk[1934] * _kk[1814] - _kk[937] * _kk[1938]
+        + _kk[1175] * _kk[1932] - _kk[1178] * _kk[1936] - _kk[1176] * _kk[1931]
+        - _kk[1719] * _kk[1935] - 0.0005426192213171667 * _kk[1940]
+        - _kk[1007] * _kk[1942] + _kk[1028];
+    _kk[1944] = -_kk[602];
+    _kk[1945] = -(_kk[1803] * _kk[1934]) - _kk[1935] * _kk[1705] - _kk[1936] * _kk[1612]
+        - _kk[1894] * _kk[1932] - _kk[471] * _kk[1931] + _kk[1944]
+        - _kk[1933] * _kk[1855];
+    _kk[1946] = -_kk[598];
+    _kk[1947] = -(_kk[1936] * _kk[1564]) + _kk[1946] - _kk[1933] * _kk[1849]
+        - _kk[1710] * _kk[1935] - _kk[1931] * _kk[1657] - _kk[1934] * _kk[1802]
+        - _kk[1893] * _kk[1932];
+    _kk[1948] = -_kk[622];
+    _kk[1949] = _kk[1948] - _kk[1936] * _kk[1560] - _kk[1934] * _kk[1800]
+        - _kk[1935] * _kk[1683] - _kk[1658] * _kk[1931] - _kk[1933] * _kk[1854]
+        - _kk[1892] * _kk[1932];
+    _kk[1950] = _kk[1549] - _kk[1933] * _kk[1621] - _kk[1196] * _kk[1932]
+        - _kk[1945] * _kk[618] - _kk[1553] * _kk[1947] - _kk[1935] * _kk[1733]
+        - _kk[1949] * _kk[1558] - _kk[1934] * _kk[1801] - _kk[1199] * _kk[1936];
+    _kk[1951] = -_kk[765];
+    _kk[1952] = -(_kk[1935] * _kk[1679]) + _kk[1951] - _kk[1934] * _kk[1795]
+        - _kk[1931] * _kk[775] - _kk[1936] * _kk[1571] - _kk[1933] * _kk[1858]
+        - _kk[1890] * _kk[1932];
+    _kk[1953] = -_kk[711];
+    _kk[1954] = -(_kk[1931] * _kk[1662]) - _kk[1934] * _kk[1794] + _kk[1953]
+        - _kk[1933] * _kk[1859] - _kk[1932] * _kk[1889] - _kk[1572] * _kk[1936]
+        - _kk[1935] * _kk[1709];
+    _kk[1955] = -_kk[772];
+    _kk[1956] = -(_kk[1933] * _kk[1857]) - _kk[1935] * _kk[1706] - _kk[1934] * _kk[1796]
+        - _kk[1936] * _kk[1589] - _kk[996] * _kk[1931] - _kk[1888] * _kk[1932]
+        + _kk[1955];
+    _kk[1957] = -(_kk[1952] * _kk[638]) - _kk[1933] * _kk[1642] - _kk[1587] * _kk[1954]
+        - _kk[1935] * _kk[1744] - _kk[1149] * _kk[1932] - _kk[1934] * _kk[1823]
+        - _kk[1003] * _kk[1956] - _kk[1164] * _kk[1936] + _kk[1582];
+    _kk[1958] = _kk[578] - _kk[1949] * _kk[618] - _kk[1934] * _kk[1825]
+        - _kk[1936] * _kk[1035] - _kk[1947] * _kk[580] - _kk[1031] * _kk[1931]
+        + _kk[1034] * _kk[1932] - _kk[1933] * _kk[1712] - _kk[1935] * _kk[1713]
+        - _kk[1945] * _kk[601];
+    _kk[1959] = -_kk[1174];
+    _kk[1960] = -(_kk[1565] * _kk[1936]) + _kk[1959] - _kk[1788] * _kk[1934]
+        - _kk[1664] * _kk[1931] - _kk[1933] * _kk[1862] - _kk[1935] * _kk[1707]
+        - _kk[1901] * _kk[1932];
+    _kk[1961] = -_kk[1216];
+    _kk[1962] = -(_kk[1933] * _kk[1864]) + _kk[1961] - _kk[1903] * _kk[1932]
+        - _kk[1934] * _kk[1786] - _kk[1936] * _kk[1613] - _kk[1665] * _kk[1931]
+        - _kk[1935] * _kk[1711];
+    _kk[1963] = -_kk[1146];
+    _kk[1964] = -(_kk[1666] * _kk[1931]) + _kk[1963] - _kk[1863] * _kk[1933]
+        - _kk[1935] * _kk[1682] - _kk[1932] * _kk[1902] - _kk[1934] * _kk[1785]
+        - _kk[1591] * _kk[1936];
+    _kk[1965] = _kk[1601] - _kk[1567] * _kk[1960] - _kk[1044] * _kk[1932]
+        - _kk[1962] * _kk[1610] - _kk[1934] * _kk[1787] - _kk[1935] * _kk[1740]
+        - _kk[1964] * _kk[1606] - _kk[1071] * _kk[1936] - _kk[1933] * _kk[1630];
+    _kk[1966] = _kk[1037] * _kk[1932] - _kk[1931] * _kk[1036] - _kk[1935] * _kk[1729]
+        - _kk[1933] * _kk[1728] + _kk[1004] - _kk[1934] * _kk[1810]
+        - _kk[1003] * _kk[1954] - _kk[1952] * _kk[773] - _kk[1039] * _kk[1936]
+        - 0.0005426192213171667 * _kk[1956];
+    _kk[1967] = -(_kk[1945] * _kk[580]) - _kk[1936] * _kk[1539]
+        - 0.0005426192213171667 * _kk[1947] - _kk[1533] * _kk[1931]
+        - _kk[1749] * _kk[1933] + _kk[1562] + _kk[1932] * _kk[1535]
+        - _kk[1949] * _kk[1553] - _kk[1935] * _kk[1750] - _kk[1934] * _kk[1812];
+    _kk[1968] = _kk[926] - _kk[989] * _kk[1942] - _kk[1936] * _kk[1532]
+        - _kk[1647] * _kk[1933] - _kk[1934] * _kk[1816] - _kk[973] * _kk[1938]
+        - _kk[937] * _kk[1940] - _kk[1935] * _kk[1726] - _kk[1529] * _kk[1932];
+    _kk[1969] = _kk[1166] * _kk[1932] - _kk[1567] * _kk[1964] - _kk[1042] * _kk[1931]
+        - _kk[1936] * _kk[1170] - _kk[1962] * _kk[1211] + _kk[1568]
+        - _kk[1169] * _kk[1960] - _kk[1934] * _kk[1798] - _kk[1933] * _kk[1715]
+        - _kk[1935] * _kk[1716];
+    _kk[1970] = -(0.0005426192213171667 * _kk[1962]) - _kk[1964] * _kk[1610] + _kk[1614]
+        - _kk[1212] * _kk[1936] - _kk[1207] * _kk[1931] - _kk[1934] * _kk[1790]
+        - _kk[1935] * _kk[1736] - _kk[1211] * _kk[1960] - _kk[1933] * _kk[1735]
+        + _kk[1206] * _kk[1932];
+    _kk[1971] = -(_kk[1936] * _kk[1182]) - _kk[1934] * _kk[1792] - _kk[1933] * _kk[1721]
+        - _kk[638] * _kk[1954] - _kk[1931] * _kk[1147] + _kk[1181] * _kk[1932]
+        - _kk[1952] * _kk[768] + _kk[761] - _kk[773] * _kk[1956] - _kk[1722] * _kk[1935];
+    _kk[1972] = -(_kk[1936] * _kk[1204]) + _kk[1025] - _kk[1200] * _kk[1931]
+        - _kk[1940] * _kk[1007] - _kk[1933] * _kk[1746] - _kk[1935] * _kk[1747]
+        + _kk[1203] * _kk[1932] - _kk[1938] * _kk[989] - _kk[1026] * _kk[1942]
+        - _kk[1934] * _kk[1808];
+    _kk[1973] = -(_kk[1591] * _kk[1965]) - _kk[1943] * _kk[1616] - _kk[1589] * _kk[1966]
+        - _kk[1612] * _kk[1958] - _kk[1967] * _kk[1564] - _kk[1590] * _kk[1968]
+        - _kk[1572] * _kk[1957] - _kk[1969] * _kk[1565]
+        + ((-(_kk[1875] * _kk[1932]) - _kk[1945] * _kk[1035] - _kk[1199] * _kk[1949]
+            - _kk[1164] * _kk[1954] - _kk[1934] * _kk[1822] - _kk[1935] * _kk[1704]
+            - _kk[1539] * _kk[1947] - _kk[1938] * _kk[1532] - _kk[1071] * _kk[1964]
+            + _kk[1931] * _kk[1675] - _kk[1962] * _kk[1212] - _kk[1204] * _kk[1942]
+            - _kk[1170] * _kk[1960] - _kk[1936] * _kk[1654] + _kk[1524]
+            - _kk[1178] * _kk[1940])
+            + (-(_kk[1039] * _kk[1956]) - _kk[1952] * _kk[1182])) - _kk[1970] * _kk[1613]
+        - _kk[1971] * _kk[1571] - _kk[1950] * _kk[1560] - _kk[1972] * _kk[1561];
+    _kk[1974] = -(_kk[1681] * _kk[1943]) - _kk[1950] * _kk[1683] - _kk[1957] * _kk[1709]
+        - _kk[1958] * _kk[1705] - _kk[1753] * _kk[1973] - _kk[1968] * _kk[1708]
+        + ((-(_kk[1936] * _kk[1704]) + _kk[1875] * _kk[1933] - _kk[1722] * _kk[1952]
+            - _kk[1935] * _kk[1760] + _kk[1780] - _kk[1719] * _kk[1940]
+            - _kk[1744] * _kk[1954] - _kk[1716] * _kk[1960] - _kk[1962] * _kk[1736]
+            - _kk[1931] * _kk[1754] - _kk[1949] * _kk[1733] - _kk[1947] * _kk[1750]
+            - _kk[1729] * _kk[1956] - _kk[1945] * _kk[1713] - _kk[1964] * _kk[1740]
+            - _kk[1747] * _kk[1942])
+            + (-(_kk[1934] * _kk[1829]) - _kk[1938] * _kk[1726])) - _kk[1965] * _kk[1682]
+        - _kk[1966] * _kk[1706] - _kk[1710] * _kk[1967] - _kk[1680] * _kk[1972]
+        - _kk[1969] * _kk[1707] - _kk[1970] * _kk[1711] - _kk[1971] * _kk[1679];
+    _kk[1975] = -(_kk[1966] * _kk[1796]) - _kk[1971] * _kk[1795] - _kk[1807] * _kk[1943]
+        - _kk[1806] * _kk[1968] - _kk[1950] * _kk[1800] - _kk[1969] * _kk[1788]
+        - _kk[1803] * _kk[1958] - _kk[1957] * _kk[1794] - _kk[1828] * _kk[1973]
+        - _kk[1967] * _kk[1802] - _kk[1970] * _kk[1786] - _kk[1972] * _kk[1805]
+        - _kk[1965] * _kk[1785] - _kk[1832] * _kk[1974]
+        + ((-(_kk[1938] * _kk[1816]) - _kk[1949] * _kk[1801] - _kk[1823] * _kk[1954]
+            - _kk[1810] * _kk[1956] - _kk[1933] * _kk[1675] - _kk[1798] * _kk[1960]
+            + _kk[1754] * _kk[1932] - _kk[1940] * _kk[1814] - _kk[1936] * _kk[1822]
+            - _kk[1945] * _kk[1825] - _kk[1792] * _kk[1952] - _kk[1962] * _kk[1790]
+            + _kk[1847] - _kk[1808] * _kk[1942] - _kk[1935] * _kk[1829]
+            - _kk[1947] * _kk[1812])
+            + (-(_kk[1934] * _kk[1837]) - _kk[1964] * _kk[1787]));
+    _kk[1976] = -(_kk[1942] * _kk[1746]) - _kk[1721] * _kk[1952] - _kk[1749] * _kk[1947]
+        - _kk[1964] * _kk[1630] - 2.50000279 * _kk[1933] - _kk[1647] * _kk[1938]
+        + _kk[1875] * _kk[1935] - _kk[1728] * _kk[1956] - _kk[1642] * _kk[1954]
+        - _kk[1945] * _kk[1712] + _kk[1880] - _kk[1962] * _kk[1735]
+        - _kk[1940] * _kk[1718] - _kk[1949] * _kk[1621] - _kk[1934] * _kk[1675]
+        - _kk[1715] * _kk[1960] - _kk[1852] * _kk[1968] - _kk[1975] * _kk[1882]
+        - _kk[1972] * _kk[1851] - _kk[1855] * _kk[1958] - _kk[1967] * _kk[1849]
+        - _kk[1857] * _kk[1966] - _kk[1877] * _kk[1974] - _kk[1969] * _kk[1862]
+        - _kk[1950] * _kk[1854] - _kk[1863] * _kk[1965] - _kk[1874] * _kk[1973]
+        - _kk[1970] * _kk[1864] - _kk[1850] * _kk[1943] - _kk[1957] * _kk[1859]
+        - _kk[1971] * _kk[1858];
+    _kk[1977] = (-(_kk[1890] * _kk[1971]) - _kk[1919] * _kk[1976] - _kk[1899] * _kk[1943]
+        - _kk[1950] * _kk[1892] - _kk[1894] * _kk[1958] - _kk[1974] * _kk[1915]
+        - _kk[1957] * _kk[1889] - _kk[1913] * _kk[1973] - _kk[1965] * _kk[1902]
+        - _kk[1888] * _kk[1966] - _kk[1898] * _kk[1972] - _kk[1917] * _kk[1975]
+        - _kk[1969] * _kk[1901] - _kk[1968] * _kk[1897] - _kk[1903] * _kk[1970]
+        + (_kk[1175] * _kk[1940] + _kk[1947] * _kk[1535] - _kk[1964] * _kk[1044]
+            + _kk[1166] * _kk[1960] - _kk[1196] * _kk[1949] + _kk[1934] * _kk[1754]
+            + _kk[1203] * _kk[1942] + _kk[1037] * _kk[1956] - _kk[1938] * _kk[1529]
+            + _kk[1926] + _kk[1952] * _kk[1181] + _kk[1945] * _kk[1034]
+            - 2.50000279 * _kk[1932] + _kk[1962] * _kk[1206] - _kk[1149] * _kk[1954]
+            - _kk[1875] * _kk[1936])) + (-(_kk[1893] * _kk[1967]));
+    _kk[1978] = (-(_kk[1763] * _kk[1974]) - _kk[471] * _kk[1958] - _kk[1968] * _kk[995]
+        - _kk[1975] * _kk[1840] - _kk[1967] * _kk[1657] - _kk[996] * _kk[1966]
+        - _kk[1943] * _kk[1030] - _kk[1658] * _kk[1950] - _kk[1971] * _kk[775]
+        - _kk[1666] * _kk[1965]
+        + (-(_kk[1036] * _kk[1956]) - _kk[1945] * _kk[1031] - _kk[1200] * _kk[1942]
+            - _kk[1940] * _kk[1176] + _kk[1784] - _kk[1935] * _kk[1754]
+            - 2.50000279 * _kk[1931] - _kk[1042] * _kk[1960] - _kk[1533] * _kk[1947]
+            - _kk[1952] * _kk[1147] + _kk[1936] * _kk[1675] - _kk[1962] * _kk[1207])
+        - _kk[1006] * _kk[1972] - _kk[1969] * _kk[1664] - _kk[1677] * _kk[1973]
+        - _kk[1957] * _kk[1662] - _kk[1665] * _kk[1970])
+        + (-(_kk[1887] * _kk[1976]) - _kk[1923] * _kk[1977]);
+    _kk[1979] = _kk[1930] * _kk[1978];
+    _kk[1980] = _kk[1921] * _kk[1977] - _kk[1923] * _kk[1979];
+    _kk[1981] = -(_kk[1919] * _kk[1980]) + _kk[1885] * _kk[1976] - _kk[1979] * _kk[1887];
+    _kk[1982] = -(_kk[1979] * _kk[1840]) + _kk[1975] * _kk[1839] - _kk[1981] * _kk[1882]
+        - _kk[1917] * _kk[1980];
+    _kk[1983] = _kk[1762] * _kk[1974] - _kk[1980] * _kk[1915] - _kk[1979] * _kk[1763]
+        - _kk[1877] * _kk[1981] - _kk[1982] * _kk[1832];
+    _kk[1984] = _kk[1935] + _kk[1983];
+    _kk[1985] = _kk[1936]
+        + (-(_kk[1753] * _kk[1983]) - _kk[1913] * _kk[1980] + _kk[1656] * _kk[1973]
+            - _kk[1982] * _kk[1828] - _kk[1874] * _kk[1981] - _kk[1979] * _kk[1677]);
+    _kk[1986] = -(_kk[1984] * _kk[229]) - _kk[662] + _kk[230] * _kk[1985];
+    _kk[1987] = _kk[1984] * _kk[230];
+    _kk[1988] = -(_kk[1985] * _kk[1571]);
+    _kk[1989] = _kk[229] * _kk[1985];
+    _kk[1990] = _kk[1933] + _kk[1981];
+    _kk[1991] = -(_kk[1858] * _kk[1990]);
+    _kk[1992] = -(_kk[1984] * _kk[1679]);
+    _kk[1993] = _kk[1982] + _kk[1934];
+    _kk[1994] = -(_kk[1993] * _kk[1795]);
+    _kk[1995] = _kk[1980] + _kk[1932];
+    _kk[1996] = -(_kk[1890] * _kk[1995]);
+    _kk[1997] = _kk[1979] + _kk[1931];
+    _kk[1998] = -(_kk[1997] * _kk[775]);
+    _kk[1999] = _kk[1987] + _kk[1988] + _kk[683] + _kk[1989] + _kk[1951] + _kk[1991]
+        + _kk[1992] + _kk[1994] + _kk[1996] + _kk[1998];
+    _kk[2000] = -(_kk[1993] * _kk[1794]) + _kk[1982] + _kk[1934] - _kk[1859] * _kk[1990]
+        + _kk[1953] - _kk[1662] * _kk[1997] - _kk[1984] * _kk[1709]
+        - _kk[1572] * _kk[1985] - _kk[1995] * _kk[1889];
+    _kk[2001] = _kk[228] * _kk[2000] + _kk[660] - _kk[227] * _kk[1986];
+    _kk[2002] = _kk[227] * _kk[2000] + _kk[228] * _kk[1986] + _kk[667];
+    _kk[2003] = _kk[226] * _kk[2001] - _kk[2002] * _kk[225] + _kk[669];
+    _kk[2004] = 9.81 * _kk[33];
+    _kk[2005] = 0.1946 * _kk[1984];
+    _kk[2006] = -(0.0875 * _kk[1993]);
+    _kk[2007] = _kk[1933] + _kk[2004] - (_kk[2005] + _kk[2006]) + _kk[1981];
+    _kk[2008] = _kk[2007] * _kk[229];
+    _kk[2009] = 19.62 * _kk[35];
+    _kk[2010] = _kk[2009] + 0.1946 * _kk[1985] + _kk[1980] + _kk[1932];
+    _kk[2011] = _kk[2010] * _kk[230];
+    _kk[2012] = _kk[2008] + 0.16 * _kk[2001] + _kk[2011] + _kk[676];
+    _kk[2013] = _kk[2007] * _kk[230];
+    _kk[2014] = -(_kk[2010] * _kk[229]);
+    _kk[2015] = 0.014 * _kk[2000] + _kk[2013] + _kk[721] + _kk[2014];
+    _kk[2016] = _kk[228] * _kk[2015];
+    _kk[2017] = -(0.0875 * _kk[1985]);
+    _kk[2018] = _kk[1979] - 0.014 * _kk[1986] + _kk[2017] + _kk[1931] + _kk[523];
+    _kk[2019] = _kk[227] * _kk[2018];
+    _kk[2020] = _kk[679] + _kk[2016] + _kk[2019] + 0.03745 * _kk[2001];
+    _kk[2021] = -(_kk[227] * _kk[2015]);
+    _kk[2022] = _kk[228] * _kk[2018];
+    _kk[2023] = _kk[2021] - (0.16 * _kk[1999] + 0.03745 * _kk[2002]) + _kk[686]
+        + _kk[2022];
+    _kk[2024] = _kk[226] * _kk[2020] + _kk[2023] * _kk[225] + _kk[689];
+    _kk[2025] = _kk[1496] + 0.0005446477058047093 * _kk[2003] + _kk[1497] + _kk[1498]
+        + 0.0038482516772413 * _kk[2012] + _kk[1499] + 0.0002972952667644 * _kk[2024];
+    _kk[2026] = -(_kk[2020] * _kk[225]) + _kk[696] + _kk[226] * _kk[2023];
+    _kk[2027] = (_kk[1987] + _kk[1988] - _kk[996] * _kk[1997] + _kk[683] + _kk[1989]
+        + _kk[1951] + _kk[1991] - _kk[1888] * _kk[1995] + _kk[1992] + _kk[1955]
+        - _kk[1993] * _kk[1796] - _kk[1857] * _kk[1990] - _kk[1984] * _kk[1706]
+        - _kk[1589] * _kk[1985] + _kk[1994] + _kk[1996]) + (_kk[1998]);
+    _kk[2028] = _kk[2002] * _kk[226] + _kk[693] + _kk[225] * _kk[2001];
+    _kk[2029] = _kk[740] + 0.03763607 * _kk[2026] + _kk[741]
+        - 0.0038482516772413 * _kk[2027] - 0.0002972952667644 * _kk[2028];
+    _kk[2030] = -(_kk[2029] * _kk[225]);
+    _kk[2031] = 0.0002972952667644 * _kk[2003] + 0.03763607 * _kk[2024] + _kk[744]
+        + _kk[746];
+    _kk[2032] = _kk[226] * _kk[2031];
+    _kk[2033] = _kk[2008] + _kk[2011] + _kk[676];
+    _kk[2034] = 0.0038482516772413 * _kk[2003];
+    _kk[2035] = 0.03763607 * _kk[2012];
+    _kk[2036] = _kk[1490] + 5.03848448754259e-6 * _kk[2028]
+        - 0.0002972952667644 * _kk[2026] + _kk[1491] + _kk[1493]
+        + 3.3497340042275575e-5 * _kk[2027] + _kk[1494];
+    _kk[2037] = _kk[679] + _kk[2016] + _kk[2019];
+    _kk[2038] = -(3.9595442777388946e-8 * _kk[1999]) + _kk[226] * _kk[2025] + _kk[1507]
+        + _kk[1508] + 0.03745 * (_kk[2030] + _kk[2032]) + _kk[1509] + _kk[1510]
+        + 0.01169101578415 * _kk[2033]
+        + 0.16 * (_kk[1443] + _kk[2034] + _kk[1450] + _kk[2035]) + _kk[225] * _kk[2036]
+        + 0.0028754860404785 * _kk[2037] + 1.609852873477455e-7 * _kk[2002]
+        + 0.0013868999621022783 * _kk[2001];
+    _kk[2039] = _kk[2031] * _kk[225];
+    _kk[2040] = _kk[2029] * _kk[226];
+    _kk[2041] = _kk[2039] + _kk[2040];
+    _kk[2042] = _kk[2021] + _kk[686] + _kk[2022];
+    _kk[2043] = _kk[1488] + _kk[1489] + 0.0002730308797879413 * _kk[1999]
+        - 0.03745 * _kk[2041] + 1.609852873477455e-7 * _kk[2001]
+        - 0.0028754860404785 * _kk[2042] + 2.0453744565e-6 * _kk[2033] + _kk[1501]
+        + _kk[1502] + 8.590521094399053e-5 * _kk[2002] - _kk[2025] * _kk[225]
+        + _kk[226] * _kk[2036];
+    _kk[2044] = _kk[1979] + _kk[2017] + _kk[1931] + _kk[523];
+    _kk[2045] = -(0.0014853845 * _kk[2044]);
+    _kk[2046] = _kk[2030] + _kk[2032] + _kk[1407] + 0.0028754860404785 * _kk[2001]
+        - 2.0453744565e-6 * _kk[1999] + 0.14853845 * _kk[2037] + _kk[1409];
+    _kk[2047] = _kk[227] * _kk[2046];
+    _kk[2048] = 0.14853845 * _kk[2042] + _kk[2039] - 0.0028754860404785 * _kk[2002]
+        + _kk[1416] + _kk[2040] - 0.01169101578415 * _kk[1999] + _kk[1417];
+    _kk[2049] = _kk[2048] * _kk[228];
+    _kk[2050] = _kk[460] + _kk[463] + 0.001346088624323094 * _kk[1986]
+        - _kk[227] * _kk[2038] + _kk[228] * _kk[2043] + _kk[2045] + _kk[1505]
+        - 0.014 * (_kk[2047] + _kk[2049]) - 0.01169101578415 * _kk[2033] + _kk[1506];
+    _kk[2051] = _kk[228] * _kk[2046];
+    _kk[2052] = _kk[1987] + _kk[683] + _kk[1989];
+    _kk[2053] = _kk[2013] + _kk[721] + _kk[2014];
+    _kk[2054] = -(_kk[227] * _kk[2048]);
+    _kk[2055] = _kk[2051] + 0.01169101578415 * _kk[2052] + 0.14853845 * _kk[2053]
+        + _kk[2054] + 0.0014853845 * _kk[2000] + _kk[1457] + _kk[1458];
+    _kk[2056] = _kk[230] * _kk[2055];
+    _kk[2057] = 0.14853845 * _kk[2033];
+    _kk[2058] = _kk[1440] + _kk[1442] + _kk[1443] + _kk[1444] + _kk[2057] + _kk[2057]
+        + _kk[2034] + 2.0453744565e-6 * _kk[2002] + _kk[1449]
+        + 0.01169101578415 * _kk[2001] + _kk[1450] + _kk[2035]
+        - 0.01169101578415 * _kk[1986];
+    _kk[2059] = _kk[229] * _kk[2058];
+    _kk[2060] = _kk[2056] + _kk[2059];
+    _kk[2061] = _kk[9] * _kk[1985];
+    _kk[2062] = _kk[1984] * _kk[10];
+    _kk[2063] = _kk[2061] + _kk[511] + _kk[2062];
+    _kk[2064] = _kk[1982] + _kk[1948] + _kk[1934] - _kk[1892] * _kk[1995]
+        - _kk[1984] * _kk[1683] - _kk[1854] * _kk[1990] - _kk[1658] * _kk[1997]
+        - _kk[1560] * _kk[1985] - _kk[1993] * _kk[1800];
+    _kk[2065] = _kk[2009] + _kk[1980] + _kk[1932] - 0.1946 * _kk[1985];
+    _kk[2066] = -(_kk[2065] * _kk[9]);
+    _kk[2067] = -(0.1946 * _kk[1984]);
+    _kk[2068] = _kk[1933] + _kk[2004] - (_kk[2006] + _kk[2067]) + _kk[1981];
+    _kk[2069] = _kk[2068] * _kk[10];
+    _kk[2070] = _kk[527] + _kk[2066] + _kk[2069] + 0.014 * _kk[2064];
+    _kk[2071] = _kk[5] * _kk[2070];
+    _kk[2072] = -(_kk[1984] * _kk[9]) + _kk[10] * _kk[1985] - _kk[496];
+    _kk[2073] = -(0.014 * _kk[2072]) + _kk[1979] + _kk[2017] + _kk[1931] + _kk[523];
+    _kk[2074] = _kk[2073] * _kk[4];
+    _kk[2075] = _kk[534] + _kk[2071] + _kk[2074];
+    _kk[2076] = -(2.0453744565e-6 * _kk[2075]);
+    _kk[2077] = _kk[498] + _kk[5] * _kk[2064] - _kk[2072] * _kk[4];
+    _kk[2078] = _kk[534] + _kk[2071] + _kk[2074] + 0.03745 * _kk[2077];
+    _kk[2079] = _kk[5] * _kk[2073];
+    _kk[2080] = -(_kk[1855] * _kk[1990]);
+    _kk[2081] = -(_kk[1984] * _kk[1705]);
+    _kk[2082] = -(_kk[1803] * _kk[1993]);
+    _kk[2083] = -(_kk[1894] * _kk[1995]);
+    _kk[2084] = -(_kk[1612] * _kk[1985]);
+    _kk[2085] = -(_kk[471] * _kk[1997]);
+    _kk[2086] = _kk[2061] + _kk[511] + _kk[1944] + _kk[2080] + _kk[2081] + _kk[2062]
+        + _kk[2082] + _kk[2083] + _kk[2084] + _kk[2085];
+    _kk[2087] = _kk[5] * _kk[2072] + _kk[501] + _kk[2064] * _kk[4];
+    _kk[2088] = -(_kk[2070] * _kk[4]);
+    _kk[2089] = _kk[2079] - (0.16 * _kk[2086] + 0.03745 * _kk[2087]) + _kk[2088]
+        + _kk[531];
+    _kk[2090] = -(_kk[2078] * _kk[16]) + _kk[2089] * _kk[17] + _kk[522];
+    _kk[2091] = -(0.0038482516772413 * _kk[2090]);
+    _kk[2092] = (-(_kk[1710] * _kk[1984]) - _kk[1993] * _kk[1802] - _kk[1849] * _kk[1990]
+        + _kk[1946] + _kk[2061] + _kk[511] - _kk[1985] * _kk[1564] + _kk[1944]
+        + _kk[2080] + _kk[2081] + _kk[2062] + _kk[2082] - _kk[1997] * _kk[1657]
+        + _kk[2083] + _kk[2084] - _kk[1893] * _kk[1995]) + (_kk[2085]);
+    _kk[2093] = _kk[2077] * _kk[16] + _kk[2087] * _kk[17] + _kk[504];
+    _kk[2094] = -(0.0038482516772413 * _kk[2092]) + 0.03763607 * _kk[2090]
+        - 0.0002972952667644 * _kk[2093] + _kk[510] + _kk[521];
+    _kk[2095] = _kk[2094] * _kk[17];
+    _kk[2096] = _kk[545] + _kk[2089] * _kk[16] + _kk[2078] * _kk[17];
+    _kk[2097] = _kk[2077] * _kk[17] - _kk[2087] * _kk[16] + _kk[548];
+    _kk[2098] = 0.03763607 * _kk[2096] + _kk[547] + _kk[551]
+        + 0.0002972952667644 * _kk[2097];
+    _kk[2099] = _kk[2098] * _kk[16];
+    _kk[2100] = _kk[2095] + _kk[2099];
+    _kk[2101] = -(0.16 * _kk[2100]);
+    _kk[2102] = _kk[527] + _kk[2066] + _kk[2069];
+    _kk[2103] = -(3.9595442777388946e-8 * _kk[2077]);
+    _kk[2104] = 0.0005426192213171667 * _kk[2092];
+    _kk[2105] = 0.0013320948074879001 * _kk[2086];
+    _kk[2106] = _kk[2079] + _kk[2088] + _kk[531];
+    _kk[2107] = -(0.01169101578415 * _kk[2106]);
+    _kk[2108] = 3.3497340042275575e-5 * _kk[2093];
+    _kk[2109] = 0.0002730308797879413 * _kk[2087];
+    _kk[2110] = (0.001332094779323094 * _kk[2063] + _kk[494]
+        - 7.02001578415e-5 * _kk[2064] + _kk[2076] + _kk[1362] + _kk[560] + _kk[1363]
+        + _kk[564] + _kk[2091] + _kk[1366] + _kk[2101] + _kk[1368]
+        - 0.01169101578415 * _kk[2102] + _kk[567] + _kk[569] + _kk[571])
+        + (_kk[573] + _kk[2103] + _kk[2104] + _kk[2105] + _kk[2107] + _kk[2108]
+            + _kk[2109] + _kk[577]);
+    _kk[2111] = _kk[2065] * _kk[10];
+    _kk[2112] = _kk[2068] * _kk[9];
+    _kk[2113] = _kk[590] + _kk[2111] + _kk[2112];
+    _kk[2114] = 0.01169101578415 * _kk[2113];
+    _kk[2115] = 0.0038482516772413 * _kk[2097];
+    _kk[2116] = 0.16 * _kk[2077] + _kk[590] + _kk[2111] + _kk[2112];
+    _kk[2117] = 0.03763607 * _kk[2116];
+    _kk[2118] = -(0.0002972952667644 * _kk[2090]) + _kk[1376]
+        + 3.3497340042275575e-5 * _kk[2092] + _kk[1377] + 5.03848448754259e-6 * _kk[2093]
+        + _kk[1378] + _kk[1380];
+    _kk[2119] = _kk[2098] * _kk[17];
+    _kk[2120] = -(_kk[2094] * _kk[16]);
+    _kk[2121] = _kk[1383] + _kk[1384] + 0.0038482516772413 * _kk[2116] + _kk[1385]
+        + 0.0002972952667644 * _kk[2096] + 0.0005446477058047093 * _kk[2097] + _kk[1386];
+    _kk[2122] = _kk[2114] + 0.16 * (_kk[1339] + _kk[2115] + _kk[1340] + _kk[2117])
+        + _kk[1391] + _kk[2118] * _kk[16] - 3.9595442777388946e-8 * _kk[2086]
+        + 0.03745 * (_kk[2119] + _kk[2120]) + _kk[1392] + _kk[17] * _kk[2121]
+        + 1.609852873477455e-7 * _kk[2087] + 0.0013868999621022783 * _kk[2077]
+        + _kk[1394] + 0.0028754860404785 * _kk[2075] + _kk[1395];
+    _kk[2123] = _kk[2095] - 0.0028754860404785 * _kk[2087] - 0.01169101578415 * _kk[2086]
+        + _kk[1316] + 0.14853845 * _kk[2106] + _kk[1317] + _kk[2099];
+    _kk[2124] = _kk[5] * _kk[2123];
+    _kk[2125] = 0.0028754860404785 * _kk[2077] + _kk[1321] + _kk[2119]
+        - 2.0453744565e-6 * _kk[2086] + 0.14853845 * _kk[2075] + _kk[2120] + _kk[1324];
+    _kk[2126] = _kk[2125] * _kk[4];
+    _kk[2127] = _kk[1374] + 1.609852873477455e-7 * _kk[2077] + _kk[1375]
+        - 0.03745 * _kk[2100] + 2.0453744565e-6 * _kk[2113] + _kk[1382]
+        - _kk[16] * _kk[2121] + _kk[1388] - 0.0028754860404785 * _kk[2106]
+        + _kk[2118] * _kk[17] + 0.0002730308797879413 * _kk[2086]
+        + 8.590521094399053e-5 * _kk[2087];
+    _kk[2128] = _kk[2114] - _kk[2122] * _kk[4] + 0.001346088624323094 * _kk[2072]
+        + _kk[2045] - 0.014 * (_kk[2124] + _kk[2126]) + _kk[1390] + _kk[1397] + _kk[1401]
+        + _kk[1402] + _kk[5] * _kk[2127];
+    _kk[2129] = _kk[1982] + _kk[1963] + _kk[1934] - _kk[1666] * _kk[1997]
+        - _kk[1995] * _kk[1902] - _kk[1591] * _kk[1985] - _kk[1863] * _kk[1990]
+        - _kk[1984] * _kk[1682] - _kk[1993] * _kk[1785];
+    _kk[2130] = -(_kk[1984] * _kk[273]) + _kk[274] * _kk[1985] - _kk[1109];
+    _kk[2131] = _kk[280] * _kk[2129] + _kk[2130] * _kk[281] + _kk[1118];
+    _kk[2132] = -(_kk[280] * _kk[2130]) + _kk[281] * _kk[2129] + _kk[1111];
+    _kk[2133] = _kk[2131] * _kk[284] + _kk[283] * _kk[2132] + _kk[1138];
+    _kk[2134] = -(3.3497340042275575e-5 * _kk[2133]);
+    _kk[2135] = -(3.9595442777388946e-8 * _kk[2132]);
+    _kk[2136] = -(0.0002730308797879413 * _kk[2131]);
+    _kk[2137] = -(_kk[1664] * _kk[1997]);
+    _kk[2138] = -(_kk[1901] * _kk[1995]);
+    _kk[2139] = -(_kk[1984] * _kk[1707]);
+    _kk[2140] = -(_kk[1565] * _kk[1985]);
+    _kk[2141] = -(_kk[1990] * _kk[1862]);
+    _kk[2142] = -(_kk[1788] * _kk[1993]);
+    _kk[2143] = _kk[1985] * _kk[273];
+    _kk[2144] = _kk[1984] * _kk[274];
+    _kk[2145] = (_kk[1120] - _kk[1993] * _kk[1786] + _kk[1961] + _kk[2137] + _kk[2138]
+        - _kk[1984] * _kk[1711] + _kk[2139] + _kk[1959] + _kk[2140]
+        - _kk[1903] * _kk[1995] - _kk[1665] * _kk[1997] - _kk[1990] * _kk[1864]
+        + _kk[2141] + _kk[2142] + _kk[2143] - _kk[1613] * _kk[1985]) + (_kk[2144]);
+    _kk[2146] = 0.0005426192213171667 * _kk[2145];
+    _kk[2147] = -(_kk[2010] * _kk[273]);
+    _kk[2148] = 0.0875 * _kk[1993];
+    _kk[2149] = -(_kk[2005] + _kk[2148]) + _kk[1933] + _kk[2004] + _kk[1981];
+    _kk[2150] = _kk[2149] * _kk[274];
+    _kk[2151] = _kk[2147] + _kk[1232] - 0.014 * _kk[2129] + _kk[2150];
+    _kk[2152] = _kk[2151] * _kk[281];
+    _kk[2153] = 0.0875 * _kk[1985];
+    _kk[2154] = _kk[1979] + _kk[1931] + 0.014 * _kk[2130] + _kk[2153] + _kk[523];
+    _kk[2155] = _kk[280] * _kk[2154];
+    _kk[2156] = _kk[1105] + _kk[2152] - 0.03745 * _kk[2132] + _kk[2155];
+    _kk[2157] = _kk[1120] + _kk[2137] + _kk[2138] + _kk[2139] + _kk[1959] + _kk[2140]
+        + _kk[2141] + _kk[2142] + _kk[2143] + _kk[2144];
+    _kk[2158] = -(_kk[2151] * _kk[280]);
+    _kk[2159] = _kk[281] * _kk[2154];
+    _kk[2160] = -(0.16 * _kk[2157] - 0.03745 * _kk[2131]) + _kk[2158] + _kk[1116]
+        + _kk[2159];
+    _kk[2161] = _kk[1137] - _kk[283] * _kk[2156] + _kk[2160] * _kk[284];
+    _kk[2162] = -(0.0038482516772413 * _kk[2161]);
+    _kk[2163] = 0.0013320948074879001 * _kk[2157];
+    _kk[2164] = _kk[1120] + _kk[2143] + _kk[2144];
+    _kk[2165] = _kk[1105] + _kk[2152] + _kk[2155];
+    _kk[2166] = 2.0453744565e-6 * _kk[2165];
+    _kk[2167] = _kk[2158] + _kk[1116] + _kk[2159];
+    _kk[2168] = -(0.01169101578415 * _kk[2167]);
+    _kk[2169] = 0.0002972952667644 * _kk[2133] + 0.03763607 * _kk[2161]
+        - 0.0038482516772413 * _kk[2145] + _kk[1251] + _kk[1252];
+    _kk[2170] = _kk[2169] * _kk[284];
+    _kk[2171] = _kk[2160] * _kk[283] + _kk[1103] + _kk[2156] * _kk[284];
+    _kk[2172] = _kk[1126] + _kk[2132] * _kk[284] - _kk[2131] * _kk[283];
+    _kk[2173] = 0.03763607 * _kk[2171] + _kk[1256] + _kk[1257]
+        - 0.0002972952667644 * _kk[2172];
+    _kk[2174] = _kk[2173] * _kk[283];
+    _kk[2175] = _kk[2170] + _kk[2174];
+    _kk[2176] = -(0.16 * _kk[2175]);
+    _kk[2177] = _kk[2147] + _kk[1232] + _kk[2150];
+    _kk[2178] = (_kk[1465] + _kk[1466] + _kk[1468] + _kk[2134] + _kk[2135] + _kk[2136]
+        + _kk[2146] + _kk[1470] + _kk[2162] + _kk[1472] + _kk[2163]
+        - 0.0001636201578415 * _kk[2129] + 0.001332094779323094 * _kk[2164] + _kk[1474]
+        + _kk[1475] + _kk[1476])
+        + (_kk[2166] + _kk[1477] + _kk[1479] + _kk[2168] + _kk[1482] + _kk[2176]
+            + 0.01169101578415 * _kk[2177] + _kk[1484]);
+    _kk[2179] = -(_kk[1984] * _kk[74]) - _kk[788] + _kk[1985] * _kk[75];
+    _kk[2180] = _kk[1982] + _kk[1934] - _kk[1852] * _kk[1990] - _kk[1984] * _kk[1708]
+        - _kk[1995] * _kk[1897] - _kk[995] * _kk[1997] - _kk[1590] * _kk[1985]
+        + _kk[1937] - _kk[1806] * _kk[1993];
+    _kk[2181] = _kk[2179] * _kk[80] + _kk[79] * _kk[2180] + _kk[811];
+    _kk[2182] = _kk[80] * _kk[2180] + _kk[804] - _kk[2179] * _kk[79];
+    _kk[2183] = _kk[856] + _kk[86] * _kk[2181] + _kk[85] * _kk[2182];
+    _kk[2184] = -(_kk[1561] * _kk[1985]);
+    _kk[2185] = -(_kk[1851] * _kk[1990]);
+    _kk[2186] = -(_kk[1993] * _kk[1805]);
+    _kk[2187] = -(_kk[1898] * _kk[1995]);
+    _kk[2188] = _kk[1985] * _kk[74];
+    _kk[2189] = _kk[1984] * _kk[75];
+    _kk[2190] = -(_kk[1984] * _kk[1680]);
+    _kk[2191] = -(_kk[1006] * _kk[1997]);
+    _kk[2192] = (_kk[2184] + _kk[2185] - _kk[1985] * _kk[1616] - _kk[1984] * _kk[1681]
+        + _kk[809] - _kk[1807] * _kk[1993] - _kk[1899] * _kk[1995] + _kk[2186]
+        - _kk[1850] * _kk[1990] + _kk[2187] + _kk[2188] + _kk[1939]
+        - _kk[1997] * _kk[1030] + _kk[2189] + _kk[1941] + _kk[2190]) + (_kk[2191]);
+    _kk[2193] = _kk[1979] + _kk[1931] + 0.014 * _kk[2179] + _kk[2153] + _kk[523];
+    _kk[2194] = _kk[79] * _kk[2193];
+    _kk[2195] = _kk[1933] + _kk[2004] - (_kk[2148] + _kk[2067]) + _kk[1981];
+    _kk[2196] = _kk[2195] * _kk[75];
+    _kk[2197] = -(_kk[2065] * _kk[74]);
+    _kk[2198] = _kk[2196] - 0.014 * _kk[2180] + _kk[2197] + _kk[782];
+    _kk[2199] = _kk[80] * _kk[2198];
+    _kk[2200] = _kk[2194] + _kk[2199] + _kk[801] - 0.03745 * _kk[2182];
+    _kk[2201] = -(_kk[2198] * _kk[79]);
+    _kk[2202] = _kk[2184] + _kk[2185] + _kk[809] + _kk[2186] + _kk[2187] + _kk[2188]
+        + _kk[2189] + _kk[1941] + _kk[2190] + _kk[2191];
+    _kk[2203] = _kk[80] * _kk[2193];
+    _kk[2204] = _kk[2201] - (-(0.03745 * _kk[2181]) + 0.16 * _kk[2202]) + _kk[819]
+        + _kk[2203];
+    _kk[2205] = _kk[861] - _kk[85] * _kk[2200] + _kk[86] * _kk[2204];
+    _kk[2206] = _kk[874] + 0.0002972952667644 * _kk[2183] + _kk[875]
+        - 0.0038482516772413 * _kk[2192] + 0.03763607 * _kk[2205];
+    _kk[2207] = _kk[86] * _kk[2206];
+    _kk[2208] = _kk[2201] + _kk[819] + _kk[2203];
+    _kk[2209] = _kk[842] - _kk[85] * _kk[2181] + _kk[86] * _kk[2182];
+    _kk[2210] = _kk[85] * _kk[2204] + _kk[828] + _kk[86] * _kk[2200];
+    _kk[2211] = -(0.0002972952667644 * _kk[2209]) + _kk[870] + _kk[871]
+        + 0.03763607 * _kk[2210];
+    _kk[2212] = _kk[85] * _kk[2211];
+    _kk[2213] = _kk[901] + _kk[2207] + 0.14853845 * _kk[2208] + _kk[903]
+        + 0.0028754860404785 * _kk[2181] - 0.01169101578415 * _kk[2202] + _kk[2212];
+    _kk[2214] = -(_kk[79] * _kk[2213]);
+    _kk[2215] = _kk[2196] + _kk[2197] + _kk[782];
+    _kk[2216] = _kk[809] + _kk[2188] + _kk[2189];
+    _kk[2217] = _kk[2194] + _kk[2199] + _kk[801];
+    _kk[2218] = -(_kk[85] * _kk[2206]);
+    _kk[2219] = _kk[86] * _kk[2211];
+    _kk[2220] = _kk[894] + 0.14853845 * _kk[2217] + _kk[2218]
+        - 0.0028754860404785 * _kk[2182] + _kk[896] + 2.0453744565e-6 * _kk[2202]
+        + _kk[2219];
+    _kk[2221] = _kk[80] * _kk[2220];
+    _kk[2222] = _kk[2214] + 0.14853845 * _kk[2215] - 0.01169101578415 * _kk[2216]
+        + _kk[1513] - 0.0014853845 * _kk[2180] + _kk[2221] + _kk[1514];
+    _kk[2223] = _kk[2222] * _kk[75];
+    _kk[2224] = _kk[2195] * _kk[74];
+    _kk[2225] = _kk[2065] * _kk[75];
+    _kk[2226] = _kk[845] + _kk[2224] + _kk[2225];
+    _kk[2227] = 0.14853845 * _kk[2226];
+    _kk[2228] = 0.0038482516772413 * _kk[2209];
+    _kk[2229] = _kk[845] + _kk[2224] + 0.16 * _kk[2182] + _kk[2225];
+    _kk[2230] = 0.03763607 * _kk[2229];
+    _kk[2231] = _kk[1517] + _kk[2227] + _kk[2227] + _kk[2228] + _kk[919]
+        - 2.0453744565e-6 * _kk[2181] + _kk[1518] + 0.01169101578415 * _kk[2179]
+        + _kk[922] + 0.01169101578415 * _kk[2182] + _kk[1519] + _kk[1520] + _kk[2230];
+    _kk[2232] = _kk[2231] * _kk[74];
+    _kk[2233] = _kk[2223] + _kk[2232];
+    _kk[2234] = -(_kk[2123] * _kk[4]);
+    _kk[2235] = _kk[2125] * _kk[5];
+    _kk[2236] = 0.0014853845 * _kk[2064] + _kk[1328] + _kk[2234]
+        - 0.01169101578415 * _kk[2063] + _kk[2235] + _kk[1330] + 0.14853845 * _kk[2102];
+    _kk[2237] = _kk[10] * _kk[2236];
+    _kk[2238] = 0.14853845 * _kk[2113];
+    _kk[2239] = _kk[1339] + _kk[2115] + _kk[1340] + _kk[1341]
+        + 2.0453744565e-6 * _kk[2087] + 0.01169101578415 * _kk[2072] + _kk[2238]
+        + _kk[2238] + _kk[1343] + _kk[1344] + _kk[2117] + _kk[1345]
+        + 0.01169101578415 * _kk[2077];
+    _kk[2240] = _kk[2239] * _kk[9];
+    _kk[2241] = _kk[2237] + _kk[2240];
+    _kk[2242] = -(0.01169101578415 * _kk[2042]);
+    _kk[2243] = 3.3497340042275575e-5 * _kk[2028];
+    _kk[2244] = -(3.9595442777388946e-8 * _kk[2001]);
+    _kk[2245] = -(0.0038482516772413 * _kk[2026]);
+    _kk[2246] = -(2.0453744565e-6 * _kk[2037]);
+    _kk[2247] = 0.0013320948074879001 * _kk[1999];
+    _kk[2248] = 0.0005426192213171667 * _kk[2027];
+    _kk[2249] = -(0.16 * _kk[2041]);
+    _kk[2250] = 0.0002730308797879413 * _kk[2002];
+    _kk[2251] = (_kk[2242] + _kk[713] + _kk[2243] + _kk[2244] + _kk[2245] + _kk[716]
+        + _kk[718] + _kk[1429] + _kk[1431] + _kk[727] + _kk[2246] + _kk[730] + _kk[732]
+        + _kk[1432] + _kk[2247] + _kk[2248])
+        + (0.0001636201578415 * _kk[2000] + _kk[2249] + 0.01169101578415 * _kk[2053]
+            + 0.001332094779323094 * _kk[2052] + _kk[757] + _kk[2250] + _kk[759]
+            + _kk[1434]);
+    _kk[2252] = -(_kk[283] * _kk[2169]);
+    _kk[2253] = _kk[2173] * _kk[284];
+    _kk[2254] = 2.0453744565e-6 * _kk[2157] + 0.14853845 * _kk[2165] + _kk[2252]
+        + _kk[2253] + _kk[1272] - 0.0028754860404785 * _kk[2132] + _kk[1273];
+    _kk[2255] = _kk[281] * _kk[2254];
+    _kk[2256] = -(0.01169101578415 * _kk[2157]) + 0.0028754860404785 * _kk[2131]
+        + _kk[1277] + _kk[2170] + _kk[2174] + 0.14853845 * _kk[2167] + _kk[1278];
+    _kk[2257] = -(_kk[280] * _kk[2256]);
+    _kk[2258] = _kk[2255] + _kk[1358] + _kk[2257] + _kk[1359] + 0.14853845 * _kk[2177]
+        + 0.01169101578415 * _kk[2164] - 0.0014853845 * _kk[2129];
+    _kk[2259] = _kk[274] * _kk[2258];
+    _kk[2260] = _kk[2010] * _kk[274];
+    _kk[2261] = _kk[2149] * _kk[273];
+    _kk[2262] = 0.16 * _kk[2132] + _kk[2260] + _kk[1133] + _kk[2261];
+    _kk[2263] = 0.03763607 * _kk[2262];
+    _kk[2264] = _kk[2260] + _kk[1133] + _kk[2261];
+    _kk[2265] = 0.14853845 * _kk[2264];
+    _kk[2266] = 0.0038482516772413 * _kk[2172];
+    _kk[2267] = 0.01169101578415 * _kk[2132] + _kk[1349] - 0.01169101578415 * _kk[2130]
+        + _kk[1351] + _kk[2263] + _kk[1294] + _kk[1352] + _kk[2265] + _kk[2265]
+        + _kk[1353] - 2.0453744565e-6 * _kk[2131] + _kk[2266] + _kk[1296];
+    _kk[2268] = _kk[2267] * _kk[273];
+    _kk[2269] = _kk[2259] + _kk[2268];
+    _kk[2270] = 0.0005426192213171667 * _kk[2192];
+    _kk[2271] = -(0.0038482516772413 * _kk[2205]);
+    _kk[2272] = -(0.01169101578415 * _kk[2208]);
+    _kk[2273] = _kk[2207] + _kk[2212];
+    _kk[2274] = -(0.16 * _kk[2273]);
+    _kk[2275] = -(0.0002730308797879413 * _kk[2181]);
+    _kk[2276] = 0.0013320948074879001 * _kk[2202];
+    _kk[2277] = 2.0453744565e-6 * _kk[2217];
+    _kk[2278] = -(3.9595442777388946e-8 * _kk[2182]);
+    _kk[2279] = -(3.3497340042275575e-5 * _kk[2183]);
+    _kk[2280] = (_kk[1008] + _kk[1010] + _kk[2270] + _kk[1308] + _kk[2271] + _kk[1011]
+        + _kk[1012] + _kk[2272] + _kk[2274] + _kk[2275] + _kk[1309] + _kk[1310]
+        + 0.001332094779323094 * _kk[2216] + _kk[1015] + _kk[1016] + _kk[2276])
+        + (_kk[1019] + _kk[2277] + _kk[2278] + _kk[1312] - 0.01169101578415 * _kk[2215]
+            + _kk[2279] + 7.02001578415e-5 * _kk[2180] + _kk[1022]);
+    _kk[2281] = _kk[1226] + _kk[1229] - 0.0002972952667644 * _kk[2171] + _kk[1242]
+        + 0.0038482516772413 * _kk[2262] + _kk[1244] + 0.0005446477058047093 * _kk[2172];
+    _kk[2282] = _kk[1261] + _kk[1262] + 0.0002972952667644 * _kk[2161] + _kk[1264]
+        - 3.3497340042275575e-5 * _kk[2145] + _kk[1265]
+        + 5.03848448754259e-6 * _kk[2133];
+    _kk[2283] = 0.01169101578415 * _kk[2264] + _kk[1291]
+        + 0.16 * (_kk[2263] + _kk[1294] + _kk[2266] + _kk[1296]) + _kk[1292]
+        + _kk[2281] * _kk[284] - 1.609852873477455e-7 * _kk[2131] + _kk[2282] * _kk[283]
+        - 0.03745 * (_kk[2252] + _kk[2253]) - 3.9595442777388946e-8 * _kk[2157]
+        + 0.0013868999621022783 * _kk[2132] + _kk[1297] + _kk[1299]
+        - 0.0028754860404785 * _kk[2165];
+    _kk[2284] = _kk[1979] + _kk[1931] + _kk[2153] + _kk[523];
+    _kk[2285] = 0.0014853845 * _kk[2284];
+    _kk[2286] = _kk[281] * _kk[2256];
+    _kk[2287] = _kk[280] * _kk[2254];
+    _kk[2288] = 0.0028754860404785 * _kk[2167] + _kk[2282] * _kk[284]
+        - 2.0453744565e-6 * _kk[2264] + 8.590521094399053e-5 * _kk[2131] + _kk[1219]
+        - 0.0002730308797879413 * _kk[2157] - _kk[283] * _kk[2281] + _kk[1221]
+        + _kk[1247] + _kk[1249] + 0.03745 * _kk[2175] - 1.609852873477455e-7 * _kk[2132];
+    _kk[2289] = -(_kk[280] * _kk[2283]) + _kk[1282] + _kk[1285]
+        - 0.01169101578415 * _kk[2264] + 0.001346088624323094 * _kk[2130] + _kk[1287]
+        + _kk[2285] + 0.014 * (_kk[2286] + _kk[2287]) + _kk[1290] + _kk[281] * _kk[2288];
+    _kk[2290] = 0.01169101578415 * _kk[2226];
+    _kk[2291] = _kk[855] + 0.0002972952667644 * _kk[2205] + _kk[858]
+        + 5.03848448754259e-6 * _kk[2183] + _kk[860] + _kk[864]
+        - 3.3497340042275575e-5 * _kk[2192];
+    _kk[2292] = 0.0005446477058047093 * _kk[2209] + _kk[837]
+        - 0.0002972952667644 * _kk[2210] + _kk[841] + 0.0038482516772413 * _kk[2229]
+        + _kk[851] + _kk[853];
+    _kk[2293] = 0.0013868999621022783 * _kk[2182] - 0.03745 * (_kk[2218] + _kk[2219])
+        + _kk[914] + _kk[2290] - 1.609852873477455e-7 * _kk[2181]
+        + 0.16 * (_kk[2228] + _kk[919] + _kk[922] + _kk[2230])
+        - 3.9595442777388946e-8 * _kk[2202] + _kk[85] * _kk[2291] + _kk[915] + _kk[916]
+        + _kk[918] - 0.0028754860404785 * _kk[2217] + _kk[86] * _kk[2292];
+    _kk[2294] = _kk[79] * _kk[2220];
+    _kk[2295] = _kk[80] * _kk[2213];
+    _kk[2296] = _kk[867] + _kk[86] * _kk[2291] - _kk[85] * _kk[2292]
+        + 0.0028754860404785 * _kk[2208] + _kk[869] + 0.03745 * _kk[2273]
+        - 0.0002730308797879413 * _kk[2202] + _kk[881] + _kk[884]
+        - 1.609852873477455e-7 * _kk[2182] - 2.0453744565e-6 * _kk[2226]
+        + 8.590521094399053e-5 * _kk[2181];
+    _kk[2297] = _kk[1422] + _kk[1423] + _kk[2290] + _kk[1424] - _kk[2293] * _kk[79]
+        + _kk[1425] + 0.014 * (_kk[2294] + _kk[2295]) + _kk[2285] + _kk[80] * _kk[2296]
+        + 0.001346088624323094 * _kk[2179];
+    _kk[2298] = -base_my
+        + ((_kk[447] - _kk[2050] * _kk[229] - 0.1946 * _kk[2060] + _kk[2110] * _kk[10]
+            - _kk[2128] * _kk[9] + _kk[274] * _kk[2178] + 0.1946 * _kk[2233]
+            + 0.1946 * _kk[2241] + _kk[2251] * _kk[230] + _kk[1774] - 0.1946 * _kk[2269]
+            + _kk[2280] * _kk[75] + 0.01938108 * _kk[1984] - _kk[2289] * _kk[273]
+            - _kk[2297] * _kk[74] + _kk[1778]) + (_kk[1779]));
+    _kk[2299] = 0.14853845 * _kk[2284];
+    _kk[2300] = 0.0014853845 * _kk[2179];
+    _kk[2301] = -(_kk[9] * _kk[2236]);
+    _kk[2302] = _kk[2239] * _kk[10];
+    _kk[2303] = 0.14853845 * _kk[2044];
+    _kk[2304] = -(0.0014853845 * _kk[1986]);
+    _kk[2305] = _kk[2231] * _kk[75];
+    _kk[2306] = -(_kk[2222] * _kk[74]);
+    _kk[2307] = 0.0014853845 * _kk[2130];
+    _kk[2308] = -(0.0014853845 * _kk[2072]);
+    _kk[2309] = -(_kk[2258] * _kk[273]);
+    _kk[2310] = _kk[2267] * _kk[274];
+    _kk[2311] = -(_kk[229] * _kk[2055]);
+    _kk[2312] = _kk[2058] * _kk[230];
+    _kk[2313] = (_kk[2251] * _kk[229] + _kk[1371] + _kk[1405] + _kk[2128] * _kk[10]
+        + _kk[2289] * _kk[274] + _kk[1421]
+        + 0.0875
+            * (_kk[1436] + _kk[2299] + _kk[1438] + _kk[2300] + _kk[2294] + _kk[2295])
+        - 0.1946 * (_kk[2301] + _kk[2302])
+        - 0.0875
+            * (_kk[2303] + _kk[2047] + _kk[1413] + _kk[2049] + _kk[2304] + _kk[1415])
+        + _kk[2110] * _kk[9] - 0.1946 * (_kk[2305] + _kk[2306]) + _kk[2297] * _kk[75]
+        + 0.0875
+            * (_kk[1302] + _kk[2286] + _kk[2299] + _kk[2287] + _kk[1306] + _kk[2307])
+        + _kk[1439] + _kk[2280] * _kk[74] + 0.02476124 * _kk[1985])
+        + (-(0.0875
+            * (_kk[2124] + _kk[2303] + _kk[2308] + _kk[1462] + _kk[2126] + _kk[1463]))
+            + _kk[273] * _kk[2178] + 0.1946 * (_kk[2309] + _kk[2310])
+            + _kk[2050] * _kk[230] + 0.1946 * (_kk[2311] + _kk[2312])) - base_mz;
+    _kk[2314] = -(0.014 * (_kk[2214] + _kk[2221]));
+    _kk[2315] = -(0.0014853845 * _kk[2215]);
+    _kk[2316] = 4.5093845e-5 * _kk[2180];
+    _kk[2317] = _kk[2293] * _kk[80];
+    _kk[2318] = 7.02001578415e-5 * _kk[2216];
+    _kk[2319] = _kk[79] * _kk[2296];
+    _kk[2320] = _kk[2314] + _kk[2315] + _kk[2316] + _kk[2317] + _kk[2318] + _kk[890]
+        + _kk[892] + _kk[2319] + _kk[908] + _kk[912] - tau_HR_HAA;
+    _kk[2321] = (_kk[1302] + _kk[2286] + _kk[2124] + _kk[1436] + _kk[2303] + _kk[2303]
+        + _kk[2047] + _kk[2299] + _kk[2299] + _kk[1782] + _kk[2308] + _kk[1413]
+        + _kk[2049] + _kk[1783] + _kk[2287]
+        + 1.16115091 * (_kk[1979] + _kk[1931] + _kk[523]))
+        + (_kk[1462] + _kk[2126] + _kk[2304] + _kk[1306] + _kk[1415] + _kk[1438]
+            + _kk[2300] + _kk[1463] + _kk[2294] + _kk[2307] + _kk[2295]) - base_fx;
+    _kk[2322] = 2.0 * _kk[31] * _kk[2321];
+    _kk[2323] = (_kk[1008] + _kk[1010] + _kk[2270] + _kk[2271] + _kk[1011] + _kk[1012]
+        + _kk[2272] + _kk[2274] + _kk[2275] + _kk[1015] + _kk[1016] + _kk[2276]
+        + _kk[1019] + _kk[2277] + _kk[2278] + _kk[2279]) + (_kk[1022]) - tau_HR_HFE;
+    _kk[2324] = -base_fz
+        + (_kk[2223] + 1.16115091 * (_kk[1933] + _kk[2004] + _kk[1981]) + _kk[2259]
+            + _kk[2056] + _kk[1878] + _kk[1879] + _kk[2059] + _kk[2232] + _kk[2268]
+            + _kk[2237] + _kk[2240]);
+    _kk[2325] = _kk[2324] * _kk[33];
+    _kk[2326] = 4.5093845e-5 * _kk[2129];
+    _kk[2327] = 0.0001636201578415 * _kk[2052];
+    _kk[2328] = -(0.0001636201578415 * _kk[2164]);
+    _kk[2329] = _kk[5] * _kk[2122];
+    _kk[2330] = _kk[280] * _kk[2288];
+    _kk[2331] = 0.0014853845 * _kk[2053];
+    _kk[2332] = 0.014 * (_kk[2234] + _kk[2235]);
+    _kk[2333] = _kk[2127] * _kk[4];
+    _kk[2334] = 0.0014853845 * _kk[2102];
+    _kk[2335] = 4.5093845e-5 * _kk[2000];
+    _kk[2336] = 0.014 * (_kk[2051] + _kk[2054]);
+    _kk[2337] = -(0.014 * (_kk[2255] + _kk[2257]));
+    _kk[2338] = _kk[281] * _kk[2283];
+    _kk[2339] = _kk[2038] * _kk[228];
+    _kk[2340] = 4.5093845e-5 * _kk[2064];
+    _kk[2341] = -(0.0014853845 * _kk[2177]);
+    _kk[2342] = -(7.02001578415e-5 * _kk[2063]);
+    _kk[2343] = _kk[227] * _kk[2043];
+    _kk[2344] = (_kk[2326] + _kk[1592] + 0.0875 * _kk[2060] + _kk[2327] + _kk[2328]
+        + _kk[2329] + _kk[2314] + _kk[2315] + _kk[1540] + _kk[1541] + _kk[2330]
+        + _kk[1842] + _kk[1593] + _kk[1575] + _kk[2331] + _kk[2332])
+        + (_kk[2316] + 0.00578574 * _kk[1993] + _kk[2317] + _kk[1543] + _kk[2333]
+            + _kk[2334] + _kk[1594] + _kk[1576] + _kk[2335] + _kk[1844]
+            - 0.0875 * _kk[2269] - 0.0875 * _kk[2233] + _kk[1545] + _kk[2336] + _kk[1595]
+            + 0.0875 * _kk[2241])
+        + (_kk[2318] + _kk[890] + _kk[892] + _kk[1845] + _kk[2337] + _kk[2319]
+            + _kk[2338] + _kk[2339] + _kk[2340] + _kk[2341] + _kk[1846] + _kk[2342]
+            + _kk[908] + _kk[1580] + _kk[912] + _kk[1581]) + (_kk[2343]) - base_mx;
+    _kk[2345] = -tau_HR_KFE
+        + (_kk[1008] + _kk[2270] + _kk[2271] + _kk[1011] + _kk[1015] + _kk[2279]
+            + _kk[1022]);
+    _kk[2346] = -base_fy
+        + (_kk[2309] + _kk[2305] + _kk[1924]
+            + 1.16115091 * (_kk[2009] + _kk[1980] + _kk[1932]) + _kk[2301] + _kk[2302]
+            + _kk[2306] + _kk[2311] + _kk[2310] + _kk[2312] + _kk[1925]);
+    _kk[2347] = 2.0 * _kk[35] * _kk[2346];
+    _kk[2348] = _kk[116] * _kk[2320] + _kk[117] * _kk[2313] + _kk[2322]
+        + _kk[113] * _kk[2298] + _kk[108] * _kk[2323] + _kk[2325] + _kk[2344] * _kk[104]
+        + _kk[2345] * _kk[111] + _kk[2347];
+    _kk[2349] = _kk[13] * _kk[2346];
+    _kk[2350] = 2.0 * _kk[2] * _kk[2321];
+    _kk[2351] = 2.0 * _kk[8] * _kk[2324];
+    _kk[2352] = _kk[159] * _kk[2323] + _kk[2349] - _kk[161] * _kk[2348] + _kk[2350]
+        + _kk[156] * _kk[2320] + _kk[2344] * _kk[157] + _kk[2313] * _kk[151] + _kk[2351]
+        + _kk[153] * _kk[2345] + _kk[154] * _kk[2298];
+    _kk[2353] = _kk[54] * _kk[2321];
+    _kk[2354] = 2.0 * _kk[55] * _kk[2346];
+    _kk[2355] = 2.0 * _kk[56] * _kk[2324];
+    _kk[2356] = -(_kk[2352] * _kk[194]) + _kk[2313] * _kk[186] - _kk[192] * _kk[2348]
+        + _kk[187] * _kk[2298] + _kk[2353] + _kk[2354] + _kk[2345] * _kk[188]
+        + _kk[185] * _kk[2323] + _kk[190] * _kk[2320] + _kk[189] * _kk[2344] + _kk[2355];
+    _kk[2357] = (_kk[1465] + _kk[1468] + _kk[2134] + _kk[2135] + _kk[2136] + _kk[2146]
+        + _kk[2162] + _kk[1472] + _kk[2163] + _kk[1474] + _kk[1475] + _kk[1476]
+        + _kk[2166] + _kk[1479] + _kk[2168] + _kk[1482]) + (_kk[2176]) - tau_FR_HFE;
+    _kk[2358] = _kk[2329] + _kk[1540] + _kk[1541] + _kk[2332] + _kk[1543] + _kk[2333]
+        + _kk[2334] + _kk[1545] + _kk[2340] + _kk[2342] - tau_HL_HAA;
+    _kk[2359] = -tau_HL_HFE
+        + ((_kk[494] + _kk[2076] + _kk[560] + _kk[564] + _kk[2091] + _kk[2101] + _kk[567]
+            + _kk[569] + _kk[571] + _kk[573] + _kk[2103] + _kk[2104] + _kk[2105]
+            + _kk[2107] + _kk[2108] + _kk[2109]) + (_kk[577]));
+    _kk[2360] = _kk[560] + _kk[564] + _kk[2091] + _kk[567] + _kk[2104] + _kk[2108]
+        + _kk[577] - tau_HL_KFE;
+    _kk[2361] = _kk[169] * _kk[2298] - _kk[172] * _kk[2348] - _kk[2352] * _kk[184]
+        + _kk[204] * _kk[2358] + _kk[2322] + _kk[2325] + _kk[180] * _kk[2359]
+        + _kk[170] * _kk[2313] + _kk[2347] - _kk[201] * _kk[2356] + _kk[177] * _kk[2360]
+        + _kk[2344] * _kk[168];
+    _kk[2362] = -(_kk[217] * _kk[2348]) + _kk[2313] * _kk[130] + _kk[2344] * _kk[71]
+        + _kk[206] * _kk[2358] + _kk[2359] * _kk[182] + _kk[2349] + _kk[175] * _kk[2360]
+        + _kk[131] * _kk[2298] + _kk[2350] + _kk[2351] - _kk[218] * _kk[2361]
+        - _kk[2352] * _kk[219] - _kk[2356] * _kk[220];
+    _kk[2363] = _kk[2358] * _kk[213] - _kk[2361] * _kk[215] + _kk[2313] * _kk[124]
+        - _kk[2356] * _kk[211] + _kk[2359] * _kk[209] - _kk[126] * _kk[2348]
+        + _kk[2360] * _kk[212] + _kk[2353] - _kk[2362] * _kk[222] + _kk[53] * _kk[2344]
+        + _kk[2354] - _kk[2352] * _kk[166] + _kk[120] * _kk[2298] + _kk[2355];
+    _kk[2364] = _kk[1468] + _kk[2134] + _kk[2146] + _kk[2162] + _kk[1474] + _kk[1476]
+        + _kk[1479] - tau_FR_KFE;
+    _kk[2365] = -tau_FR_HAA
+        + (_kk[2326] + _kk[1592] + _kk[2328] + _kk[2330] + _kk[1593] + _kk[1594]
+            + _kk[1595] + _kk[2337] + _kk[2338] + _kk[2341]);
+    _kk[2366] = -(_kk[361] * _kk[2363]) + _kk[2313] * _kk[330] + _kk[329] * _kk[2298]
+        - _kk[343] * _kk[2361] - _kk[362] * _kk[2362] + _kk[2322] + _kk[2325]
+        - _kk[2348] * _kk[333] + _kk[2347] - _kk[2356] * _kk[344] + _kk[358] * _kk[2357]
+        + _kk[331] * _kk[2344] + _kk[348] * _kk[2364] - _kk[2352] * _kk[363]
+        + _kk[325] * _kk[2365];
+    _kk[2367] = _kk[368] * _kk[2298] - _kk[2352] * _kk[374] + _kk[366] * _kk[2357]
+        - _kk[372] * _kk[2348] - _kk[382] * _kk[2363] + _kk[2349] - _kk[385] * _kk[2366]
+        - _kk[378] * _kk[2361] + _kk[2344] * _kk[370] + _kk[2350] + _kk[2313] * _kk[369]
+        + _kk[2364] * _kk[367] + _kk[2351] - _kk[2362] * _kk[383] + _kk[2365] * _kk[375]
+        - _kk[379] * _kk[2356];
+    _kk[2368] = (-(_kk[2366] * _kk[391]) - _kk[310] * _kk[2348] - _kk[2363] * _kk[352]
+        + _kk[356] * _kk[2357] + _kk[2344] * _kk[306] + _kk[308] * _kk[2298]
+        - _kk[342] * _kk[2362] + _kk[2353] - _kk[340] * _kk[2356] + _kk[2354]
+        - _kk[388] * _kk[2367] - _kk[2361] * _kk[339] + _kk[350] * _kk[2364]
+        - _kk[2352] * _kk[312] + _kk[2313] * _kk[307] + _kk[2365] * _kk[327])
+        + (_kk[2355]);
+    _kk[2369] = -tau_FL_HFE
+        + ((_kk[2242] + _kk[713] + _kk[2243] + _kk[2244] + _kk[2245] + _kk[716]
+            + _kk[718] + _kk[727] + _kk[2246] + _kk[730] + _kk[732] + _kk[2247]
+            + _kk[2248] + _kk[2249] + _kk[757] + _kk[2250]) + (_kk[759]));
+    _kk[2370] = _kk[2327] + _kk[1575] + _kk[2331] + _kk[1576] + _kk[2335] + _kk[2336]
+        + _kk[2339] + _kk[1580] + _kk[1581] + _kk[2343] - tau_FL_HAA;
+    _kk[2371] = -tau_FL_KFE
+        + (_kk[2243] + _kk[2245] + _kk[718] + _kk[727] + _kk[732] + _kk[2248]
+            + _kk[759]);
+    _kk[2372] = (_kk[410] * _kk[2298] + _kk[2313] * _kk[409] - _kk[2348] * _kk[412]
+        - _kk[415] * _kk[2356] - _kk[426] * _kk[2367] - _kk[417] * _kk[2361] + _kk[2322]
+        - _kk[2368] * _kk[430] + _kk[2369] * _kk[428] + _kk[2325] - _kk[422] * _kk[2363]
+        + _kk[2347] - _kk[2352] * _kk[418] - _kk[424] * _kk[2366] + _kk[438] * _kk[2370]
+        - _kk[420] * _kk[2362]) + (_kk[2371] * _kk[435] + _kk[408] * _kk[2344]);
+    _kk[2373] = (-(_kk[443] * _kk[2372]) - _kk[272] * _kk[2363] + _kk[258] * _kk[2298]
+        - _kk[2368] * _kk[393] + _kk[440] * _kk[2370] - _kk[444] * _kk[2367] + _kk[2349]
+        + _kk[2350] + _kk[2313] * _kk[259] - _kk[2361] * _kk[266] + _kk[2351]
+        - _kk[2366] * _kk[365] + _kk[396] * _kk[2369] - _kk[267] * _kk[2356]
+        + _kk[433] * _kk[2371] - _kk[270] * _kk[2362])
+        + (_kk[2344] * _kk[260] - _kk[2348] * _kk[262] - _kk[2352] * _kk[268]);
+    _kk[2374] = _kk[121] + _kk[122] + _kk[1678] * _kk[113] + _kk[117] * _kk[1570]
+        + _kk[123] + _kk[1793] * _kk[104];
+    _kk[2375] = _kk[119] * _kk[2374];
+    _kk[2376] = _kk[72] + _kk[73] + _kk[1678] * _kk[154] + _kk[164]
+        - _kk[2375] * _kk[160] + _kk[151] * _kk[1570] + _kk[1793] * _kk[157];
+    _kk[2377] = _kk[2376] * _kk[163];
+    _kk[2378] = -(_kk[2375] * _kk[191]) + _kk[196] + _kk[1678] * _kk[187] + _kk[197]
+        - _kk[2376] * _kk[194] + _kk[186] * _kk[1570] + _kk[198] + _kk[1793] * _kk[189];
+    _kk[2379] = _kk[199] * _kk[2378];
+    _kk[2380] = -(_kk[200] * _kk[2379]) + _kk[121] + _kk[122] + _kk[1793] * _kk[168]
+        + _kk[1678] * _kk[169] + _kk[123] - _kk[171] * _kk[2375] - _kk[2376] * _kk[184]
+        + _kk[170] * _kk[1570];
+    _kk[2381] = _kk[208] * _kk[2380];
+    _kk[2382] = -(_kk[195] * _kk[2379]) + _kk[72] + _kk[73] - _kk[2381] * _kk[207]
+        + _kk[164] + _kk[1678] * _kk[131] - _kk[2377] * _kk[167] - _kk[132] * _kk[2375]
+        + _kk[1793] * _kk[71] + _kk[130] * _kk[1570];
+    _kk[2383] = -(_kk[2382] * _kk[222]) - _kk[2375] * _kk[125] + _kk[196] + _kk[197]
+        + _kk[1678] * _kk[120] + _kk[124] * _kk[1570] + _kk[198] - _kk[2377] * _kk[165]
+        - _kk[210] * _kk[2379] + _kk[1793] * _kk[53] - _kk[2380] * _kk[215];
+    _kk[2384] = _kk[223] * _kk[2383];
+    _kk[2385] = _kk[121] - _kk[2382] * _kk[362] + _kk[122] - _kk[343] * _kk[2380]
+        - _kk[333] * _kk[2374] + _kk[123] + _kk[1793] * _kk[331] - _kk[335] * _kk[2379]
+        + _kk[330] * _kk[1570] + _kk[1678] * _kk[329] - _kk[2384] * _kk[353]
+        - _kk[2377] * _kk[334];
+    _kk[2386] = _kk[364] * _kk[2385];
+    _kk[2387] = -(_kk[376] * _kk[2379]) + _kk[72] + _kk[1678] * _kk[368] + _kk[73]
+        + _kk[369] * _kk[1570] - _kk[2382] * _kk[383] - _kk[2377] * _kk[373] + _kk[164]
+        + _kk[1793] * _kk[370] - _kk[371] * _kk[2375] - _kk[2384] * _kk[381]
+        - _kk[2380] * _kk[378] - _kk[2386] * _kk[384];
+    _kk[2388] = -(_kk[2376] * _kk[312]) - _kk[2382] * _kk[342] + _kk[1678] * _kk[308]
+        - _kk[2386] * _kk[359] + _kk[196] + _kk[1793] * _kk[306] + _kk[197]
+        - _kk[2384] * _kk[351] - _kk[2379] * _kk[337] - _kk[2380] * _kk[339]
+        - _kk[2375] * _kk[309] - _kk[388] * _kk[2387] + _kk[307] * _kk[1570] + _kk[198];
+    _kk[2389] = (-(_kk[413] * _kk[2377]) - _kk[2388] * _kk[430] - _kk[424] * _kk[2385]
+        + _kk[428] * _kk[704] + _kk[121] - _kk[2384] * _kk[421] + _kk[701] * _kk[435]
+        + _kk[122] + _kk[1793] * _kk[408] + _kk[1678] * _kk[410] - _kk[426] * _kk[2387]
+        + _kk[123] + _kk[438] * _kk[700] - _kk[420] * _kk[2382] - _kk[414] * _kk[2379]
+        - _kk[411] * _kk[2375]) + (-(_kk[417] * _kk[2380]) + _kk[409] * _kk[1570]);
+    _kk[2390] = _kk[2389] * _kk[442];
+    _kk[2391] = _kk[2388] * _kk[392];
+    _kk[2392] = (-(_kk[441] * _kk[2390]) - _kk[270] * _kk[2382] - _kk[2377] * _kk[263]
+        + _kk[72] + _kk[73] - _kk[2384] * _kk[271] - _kk[365] * _kk[2385]
+        - _kk[2391] * _kk[390] + _kk[701] * _kk[433] - _kk[444] * _kk[2387]
+        + _kk[1678] * _kk[258] + _kk[1793] * _kk[260] + _kk[164] + _kk[259] * _kk[1570]
+        - _kk[2380] * _kk[266] - _kk[264] * _kk[2379])
+        + (_kk[396] * _kk[704] + _kk[440] * _kk[700] - _kk[261] * _kk[2375]);
+    _kk[2393] = _kk[445] * _kk[2392];
+    _kk[2394] = _kk[386] * _kk[2387];
+    _kk[2395] = _kk[2382] * _kk[221];
+    _kk[2396] = (_kk[2369] * _kk[704] - _kk[2373] * _kk[2393] - _kk[2386] * _kk[2366]
+        - _kk[2352] * _kk[2377] - _kk[2390] * _kk[2372] + _kk[701] * _kk[2371]
+        - _kk[2394] * _kk[2367] + _kk[700] * _kk[2370] + _kk[2353]
+        - _kk[2391] * _kk[2368] - _kk[2348] * _kk[2375] + _kk[1678] * _kk[2298]
+        + _kk[1793] * _kk[2344] + _kk[2354] - _kk[2381] * _kk[2361]
+        + _kk[2313] * _kk[1570])
+        + (-(_kk[2362] * _kk[2395]) - _kk[2384] * _kk[2363] - _kk[2356] * _kk[2379]
+            + _kk[2355]);
+    _kk[2397] = 1.0
+        / ((-(_kk[2384] * _kk[2383]) - _kk[2391] * _kk[2388] - _kk[2375] * _kk[2374]
+            + _kk[1793] * _kk[1793] + _kk[196] + _kk[197] - _kk[2394] * _kk[2387]
+            - _kk[2377] * _kk[2376] + _kk[704] * _kk[704] - _kk[2381] * _kk[2380]
+            + _kk[1570] * _kk[1570] - _kk[2378] * _kk[2379] - _kk[2386] * _kk[2385]
+            - _kk[2392] * _kk[2393] - _kk[2382] * _kk[2395] + _kk[700] * _kk[700])
+            + (_kk[198] + _kk[701] * _kk[701] - _kk[2390] * _kk[2389]
+                + _kk[1678] * _kk[1678]));
+    _kk[2398] = _kk[2396] * _kk[2397];
+    _kk[2399] = _kk[445] * _kk[2373] - _kk[2398] * _kk[2393];
+    _kk[2400] = _kk[442] * _kk[2372] - _kk[2399] * _kk[443] - _kk[2390] * _kk[2398];
+    _kk[2401] = -(_kk[393] * _kk[2399]) - _kk[2400] * _kk[430] - _kk[2391] * _kk[2398]
+        + _kk[2368] * _kk[392];
+    _kk[2402] = -(_kk[2400] * _kk[426]) + _kk[386] * _kk[2367] - _kk[388] * _kk[2401]
+        - _kk[2394] * _kk[2398] - _kk[444] * _kk[2399];
+    _kk[2403] = -(_kk[2386] * _kk[2398]) - _kk[424] * _kk[2400] - _kk[2402] * _kk[385]
+        + _kk[2366] * _kk[364] - _kk[2399] * _kk[365] - _kk[2401] * _kk[391];
+    _kk[2404] = -(_kk[422] * _kk[2400]) + _kk[2363] * _kk[223] - _kk[361] * _kk[2403]
+        - _kk[2384] * _kk[2398] - _kk[2402] * _kk[382] - _kk[2401] * _kk[352]
+        - _kk[272] * _kk[2399];
+    _kk[2405] = -(_kk[270] * _kk[2399]) - _kk[2402] * _kk[383] + _kk[2362] * _kk[221]
+        - _kk[342] * _kk[2401] - _kk[2403] * _kk[362] - _kk[2398] * _kk[2395]
+        - _kk[420] * _kk[2400] - _kk[2404] * _kk[222];
+    _kk[2406] = -(_kk[2381] * _kk[2398]) - _kk[2404] * _kk[215] - _kk[2399] * _kk[266]
+        - _kk[2400] * _kk[417] - _kk[2402] * _kk[378] + _kk[208] * _kk[2361]
+        - _kk[2401] * _kk[339] - _kk[2403] * _kk[343] - _kk[218] * _kk[2405];
+    _kk[2407] = -(_kk[2406] * _kk[201]) + _kk[199] * _kk[2356] - _kk[220] * _kk[2405]
+        - _kk[2403] * _kk[344] - _kk[2402] * _kk[379] - _kk[340] * _kk[2401]
+        - _kk[2398] * _kk[2379] - _kk[415] * _kk[2400] - _kk[2399] * _kk[267]
+        - _kk[2404] * _kk[211];
+    _kk[2408] = -(_kk[2399] * _kk[268]) - _kk[2404] * _kk[166] - _kk[219] * _kk[2405]
+        - _kk[2407] * _kk[194] - _kk[2406] * _kk[184] - _kk[2401] * _kk[312]
+        - _kk[2402] * _kk[374] - _kk[418] * _kk[2400] - _kk[2377] * _kk[2398]
+        - _kk[2403] * _kk[363] + _kk[2352] * _kk[163];
+    _out[0] = ::libm::sqrt(_kk[2399] * _kk[2399] + _kk[2396] * _kk[2398] * _kk[2397])
+        / _kk[2400];
+    _out[1] = ::libm::sqrt(_kk[2402] * _kk[2402] + _kk[2401] * _kk[2401]) / _kk[2403];
+    _out[2] = ::libm::sqrt(_kk[2404] * _kk[2404] + _kk[2405] * _kk[2405]) / _kk[2406];
+    _out[3] = ::libm::sqrt(_kk[2408] * _kk[2408] + _kk[2407] * _kk[2407])
+        / (-(_kk[126] * _kk[2404]) - _kk[2403] * _kk[333] - _kk[2399] * _kk[262]
+            - _kk[2406] * _kk[172] - _kk[2407] * _kk[192] - _kk[217] * _kk[2405]
+            - _kk[2398] * _kk[2375] - _kk[2402] * _kk[372] - _kk[161] * _kk[2408]
+            + _kk[119] * _kk[2348] - _kk[2400] * _kk[412] - _kk[310] * _kk[2401]);
     commit(_out, out, "friction_cone_ratios")
 }
 

@@ -374,7 +374,7 @@ pub(super) fn builtin(eqs: &Equations, numeric: Option<&Numeric>) -> Result<Vec<
         fns.extend(constraint_fns(eqs)?);
     }
     if let Some(c) = &eqs.contacts {
-        fns.extend(contact_fns(c)?);
+        fns.extend(contact_fns(c, &eqs.graph)?);
     }
     if let Some(e) = &eqs.energy {
         let summary = "Kinetic and potential energy `[T, V]`. With the inputs zero, `T + V` is conserved on an\nexact motion (every other load vanishes then), so its drift measures integration error.";
@@ -473,25 +473,30 @@ pub(super) fn further(o: &Output) -> Result<StateFn, EmitError> {
 
 /// `contact_forces` and, with point contacts, `friction_cone_ratios`: functions of the state
 /// that solve for `u'` first.
-fn contact_fns(c: &crate::equations::ContactForces) -> Result<Vec<StateFn>, EmitError> {
+fn contact_fns(c: &crate::equations::ContactForces, graph: &Graph) -> Result<Vec<StateFn>, EmitError> {
     let n: usize = c.contacts.iter().map(|(_, k)| k).sum();
     check_len("contact force components", c.forces.len(), n, "the contacts' sizes")?;
     let axes = ["fx", "fy", "fz", "mx", "my", "mz"];
     let names = c.contacts.iter().flat_map(|(f, k)| axes[..*k].iter().map(move |a| format!("{a}_{f}"))).collect();
-    let state_fn = |name: &str, summary: &str, len: TokenStream, roots: &[NodeId], names: Vec<String>| StateFn {
-        name: name.into(),
-        summary: summary.into(),
-        entry_names: Some(names),
-        errors: "\n# Errors\nAs [`u_dot`], whose `u'` it is computed from ([`EvalError::Singular`] at a toggle position of\nthe contact set's dependent speeds); [`EvalError::NonFinite`] when an output is NaN or infinite.\n",
-        args: Args::STATE,
-        len,
-        compute: Compute::AfterUDot(roots.to_vec()),
-        backs: None,
-        counts_label: format!("{name} (besides its u_dot call)"),
+    // Forces written in the accelerations are computed after a call of `u_dot`; in closed
+    // form (a tree's contact set), in one pass that shares the forward pass with `u'`.
+    let state_fn = |name: &str, summary: &str, len: TokenStream, roots: &[NodeId], names: Vec<String>| {
+        let after = graph.vars_used(roots).iter().any(|v| v.kind == VarKind::Acceleration);
+        StateFn {
+            name: name.into(),
+            summary: summary.into(),
+            entry_names: Some(names),
+            errors: "\n# Errors\n[`EvalError::NonFinite`] when an output is NaN or infinite: at a toggle position of the\ncontact set's dependent speeds, where `u'` is singular too.\n",
+            args: Args::STATE,
+            len,
+            compute: if after { Compute::AfterUDot(roots.to_vec()) } else { Compute::Roots(roots.to_vec()) },
+            backs: None,
+            counts_label: if after { format!("{name} (besides its u_dot call)") } else { name.into() },
+        }
     };
     let mut fns = vec![state_fn(
         "contact_forces",
-        "The contact forces: what holds each contact frame, on the robot, in world axes, contact by\ncontact in the order of [`CONTACTS`]: a point contact's force (3 numbers), a revolute closure's\nforce and its moment about the first frame's x and y axes (5), a rigid contact's force and then\nits moment about the frame's origin (6); a loop closure's on its first frame (the second bears\nthe opposite). From the generalized constraint forces\n`F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of\n[`u_dot`], which it calls.",
+        "The contact forces: what holds each contact frame, on the robot, in world axes, contact by\ncontact in the order of [`CONTACTS`]: a point contact's force (3 numbers), a revolute closure's\nforce and its moment about the first frame's x and y axes (5), a rigid contact's force and then\nits moment about the frame's origin (6); a loop closure's on its first frame (the second bears\nthe opposite). From the generalized constraint forces\n`F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of\n[`u_dot`].",
         quote!(N_CONTACT_FORCES),
         &c.forces,
         names,

@@ -169,16 +169,22 @@ impl Tree {
             None
         };
 
-        let fc_tree: Vec<NodeId> = {
-            let id = rnea(&mut g, &bodies, &kin, &vars.u, &vars.u_dot)?;
-            (0..n)
+        // F^c = inverse dynamics - w (Eq. 96): in the accelerations for `constraint_forces`
+        // (which takes them), and at the closed-form u' for the contact forces, so that one
+        // evaluation shares the forward pass with u' itself.
+        let generalized = |g: &mut Graph, accelerations: &[NodeId]| -> Result<Vec<NodeId>> {
+            let id = rnea(g, &bodies, &kin, &vars.u, accelerations)?;
+            Ok((0..n)
                 .map(|k| {
                     let minus = g.neg(vars.w[k]);
                     g.add_kept([id[k], minus])
                 })
-                .collect()
+                .collect())
         };
-        let lambda = forces_of(&mut g, &rows, &fc_tree);
+        let fc_tree = generalized(&mut g, &vars.u_dot)?;
+        let solved: Vec<NodeId> = (0..n).map(|k| u_dot[position[k]]).collect();
+        let fc_solved = generalized(&mut g, &solved)?;
+        let lambda = forces_of(&mut g, &rows, &fc_solved);
         let contacts = contact_forces(&mut g, set, lambda);
         let residual_velocity: Vec<NodeId> = (0..m)
             .map(|r| {
