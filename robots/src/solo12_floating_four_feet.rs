@@ -8,8 +8,8 @@
 //   residual_position: 168 adds, 252 muls, 0 divs, 12 sincos (432 total)
 //   residual_velocity: 908 adds, 940 muls, 4 divs, 12 sincos (1864 total)
 //   position_jacobian: 623 adds, 1072 muls, 0 divs, 12 sincos (1707 total)
-//   contact_forces: 6044 adds, 5389 muls, 22 divs, 12 sincos (11467 total)
-//   friction_cone_ratios: 6048 adds, 5398 muls, 26 divs, 12 sincos, 4 sqrt (11488 total)
+//   contact_forces: 5238 adds, 5099 muls, 22 divs, 12 sincos (10371 total)
+//   friction_cone_ratios: 5242 adds, 5108 muls, 26 divs, 12 sincos, 4 sqrt (10392 total)
 //   energy: 461 adds, 569 muls, 0 divs, 12 sincos (1042 total)
 
 /// Model name.
@@ -5521,20 +5521,20 @@ pub fn position_jacobian(
 /// `F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of
 /// [`u_dot`].
 ///
-/// First levels (1230 named quantities left out; `ClosedForms` prints them all):
+/// First levels (1098 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `fx_FL_FOOT = (-1/[2110 ops]*(-[10814 ops] - [10303 ops] - [9988 ops] - [11308 ops] + [9724 ops] + [13 more terms, 124780 ops])*(-[1284 ops] + [148 ops] - [367 ops] + [10 ops] + [154 ops] + [13 more terms, 9535 ops]) - 1/[1504 ops]*([8 ops] + [181 ops] + [10 ops] + [180 ops] - [928 ops] + [8 more terms, 5986 ops])*([8663 ops] + [8531 ops] + [8574 ops] + [9724 ops] + [9204 ops] + [11 more terms, 109884 ops]) + 2*[3 ops]*[9203 ops] + ([9722 ops] - base_mz)*([54 ops] - [56 ops]) + (-[66 ops] + [66 ops])*(-tau_FL_KFE + [8529 ops]) + [15 more terms, 150438 ops])*1/(-[1728 ops]*[1952 ops]^2 + [98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [209 ops]*[212 ops]^2 + [15 more terms, 12853 ops])`
-/// - `fy_FL_FOOT = 1/(-[1459 ops] - [1993 ops] - [986 ops] + [98 ops] + [5 ops] + [14 more terms, 7955 ops])*(-[9958 ops]*[209 ops]*[212 ops] + [9689 ops]*[98 ops] + [102 ops]*[8573 ops] - [1113 ops]*[965 ops]*[10471 ops] - [10111 ops]*[436 ops]*[530 ops] + [14 more terms, 139544 ops]) - (4*[7 ops] + 2*[9 ops] - [1728 ops]*[1952 ops]*[1952 ops] + [106 ops]*[106 ops] - [2111 ops]*[2379 ops]*[2380 ops] + [14 more terms, 9115 ops])*1/(-[1459 ops] - [1993 ops] - [986 ops] + [98 ops] + [5 ops] + [14 more terms, 7955 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops])`
-/// - `fz_FL_FOOT = -1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [13 more terms, 8863 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*(-[1113 ops]*[1113 ops]*[965 ops] + [102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [13 more terms, 9535 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) + 1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [13 more terms, 8863 ops])*(-[1254 ops]*[10660 ops]*[1345 ops] - [10227 ops]*[656 ops]*[689 ops] - [9958 ops]*[211 ops]*[209 ops] - [1952 ops]*[1728 ops]*[11087 ops] + [98 ops]*[9723 ops] + [13 more terms, 124780 ops]) - 1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [13 more terms, 8863 ops])*([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [13 more terms, 11036 ops])`
-/// - `fx_FR_FOOT = -([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops])*([97 ops]*[98 ops] - [209 ops]*[212 ops]*[211 ops] + 4*[7 ops] + 2*[9 ops] - [656 ops]*[690 ops]*[689 ops] + [9 more terms, 7679 ops]) - (-[533 ops]*[436 ops]*[530 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [97 ops]*[98 ops] + [9 more terms, 7983 ops])*1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops])*(-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops]) + 1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops])*(-[1113 ops]*[965 ops]*[10471 ops] - [829 ops]*[957 ops]*[10333 ops] + 2*[9204 ops] - [1505 ops]*[1653 ops]*[10853 ops] - [343 ops]*[10020 ops]*[436 ops] + [12 more terms, 114284 ops]) - 1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops])*(-[438 ops]*[343 ops]*[436 ops] + [97 ops]*[97 ops] - [533 ops]*[535 ops]*[436 ops] + [5 ops]^2 + [98 ops]*[98 ops] + [9 more terms, 7580 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops])`
-/// - `fy_FR_FOOT = 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*([101 ops]*[8662 ops] + [106 ops]*[8530 ops] + [8573 ops]*[102 ops] + [97 ops]*[9723 ops] + [9203 ops]*[5 ops] + [11 more terms, 109884 ops]) - 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*(-[431 ops]*[343 ops]*[429 ops] + [97 ops]*[97 ops] - [209 ops]*[212 ops]*[211 ops] + 4*[4 ops] + [97 ops]*[97 ops] + [8 more terms, 5929 ops]) - 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*(-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops])*(4*[7 ops] - [436 ops]*[528 ops]*[530 ops] + 2*[9 ops] - [1436 ops]*[1254 ops]*[1345 ops] + 2*[9 ops] + [8 more terms, 4898 ops]) - 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*(4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] - [689 ops]*[690 ops]*[656 ops] + [8 more terms, 5986 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*(-[12098 ops]*[1728 ops]*[1952 ops] - [1952 ops]*[1728 ops]*[12106 ops] + [1728 ops]*[11087 ops] - [1728 ops]*[1952 ops]*[12045 ops]*[2803 ops])*(-[689 ops]*[656 ops]*[689 ops] + 4*[7 ops] + 2*[9 ops] + [102 ops]*[101 ops] - [1436 ops]*[1254 ops]*[1437 ops] + [11 more terms, 4666 ops])`
-/// - `fz_FR_FOOT = 1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*([106 ops]*[8530 ops] - [957 ops]*[829 ops]*[10333 ops] - [10111 ops]*[436 ops]*[528 ops] + [98 ops]*[9723 ops] - [10227 ops]*[656 ops]*[689 ops] + [10 more terms, 94591 ops]) - 1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*(-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops])*(-[957 ops]*[829 ops]*[957 ops] + 4*[4 ops] - [343 ops]*[424 ops]*[426 ops] + [97 ops]*[97 ops] - [1113 ops]*[1113 ops]*[965 ops] + [7 more terms, 2365 ops]) - ([97 ops]*[98 ops] + 4*[7 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [1113 ops]*[1113 ops]*[965 ops] + [7 more terms, 3899 ops])*1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops]) - ([1505 ops]*[10853 ops] - [1505 ops]*[12098 ops]*[1700 ops] - [1505 ops]*[12106 ops]*[1700 ops] - [1505 ops]*[12045 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[12117 ops]*[1653 ops])*(4*[7 ops] + [102 ops]*[102 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [106 ops]*[106 ops] + [10 more terms, 5234 ops])*1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops]) - 1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*(2*[9 ops] + 2*[9 ops] - [438 ops]*[343 ops]*[424 ops] + 4*[7 ops] + [98 ops]*[97 ops] + [7 more terms, 4837 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - 1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*(-[12098 ops]*[1728 ops]*[1952 ops] - [1952 ops]*[1728 ops]*[12106 ops] + [1728 ops]*[11087 ops] - [1728 ops]*[1952 ops]*[12045 ops]*[2803 ops])*(-[957 ops]*[829 ops]*[957 ops] + [101 ops]*[102 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [1113 ops]*[1113 ops]*[965 ops] + [10 more terms, 3029 ops])`
-/// - `fx_HL_FOOT = -(-[209 ops]*[211 ops]*[209 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [436 ops]*[533 ops]*[528 ops] + 2*[9 ops] + [6 more terms, 2975 ops])*([1254 ops]*[10660 ops] - [1254 ops]*[12106 ops]*[1345 ops] - [1346 ops]*[1254 ops]*[12098 ops] - [12131 ops]*[1436 ops]*[1254 ops] - [1254 ops]*[12045 ops]*[1346 ops]*[2803 ops] - [1254 ops]*[12117 ops]*[1437 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops])*(2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [436 ops]*[343 ops]*[426 ops] + [6 more terms, 3082 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - ([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*(-[431 ops]*[436 ops]*[343 ops] + 4*[7 ops] + 2*[9 ops] - [779 ops]*[656 ops]*[690 ops] + [98 ops]*[97 ops] + [6 more terms, 2555 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[12098 ops]*[1728 ops]*[1952 ops] - [1952 ops]*[1728 ops]*[12106 ops] + [1728 ops]*[11087 ops] - [1728 ops]*[1952 ops]*[12045 ops]*[2803 ops])*(-[829 ops]*[908 ops]*[957 ops] + [97 ops]*[97 ops] - [779 ops]*[656 ops]*[689 ops] - [436 ops]*[343 ops]*[436 ops] + [5 ops]^2 + [6 more terms, 1449 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - ([1505 ops]*[10853 ops] - [1505 ops]*[12098 ops]*[1700 ops] - [1505 ops]*[12106 ops]*[1700 ops] - [1505 ops]*[12045 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[12117 ops]*[1653 ops])*([97 ops]*[97 ops] - [829 ops]*[908 ops]*[957 ops] + 4*[7 ops] + 2*[9 ops] - [436 ops]*[528 ops]*[533 ops] + [6 more terms, 2296 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) + [2 more terms, 22600 ops]`
-/// - `fy_HL_FOOT = -1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [209 ops]*[211 ops]*[211 ops] + [97 ops]*[97 ops] + [8 more terms, 2655 ops])*(-[1113 ops]*[12148 ops]*[965 ops] - [12106 ops]*[1113 ops]*[965 ops] - [12098 ops]*[1113 ops]*[965 ops] - [12117 ops]*[1113 ops]*[965 ops] - [12131 ops]*[1113 ops]*[965 ops] + [2 more terms, 22600 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*(-[209 ops]*[211 ops]*[212 ops] - [528 ops]*[535 ops]*[436 ops] + 4*[7 ops] + 2*[9 ops] - [438 ops]*[429 ops]*[343 ops] + [5 more terms, 1496 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([1505 ops]*[10853 ops] - [1505 ops]*[12098 ops]*[1700 ops] - [1505 ops]*[12106 ops]*[1700 ops] - [1505 ops]*[12045 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[12117 ops]*[1653 ops])*(-[209 ops]*[211 ops]*[211 ops] + 4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [5 more terms, 2353 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*(-[209 ops]*[212 ops]*[211 ops] + 4*[4 ops] - [528 ops]*[436 ops]*[530 ops] + [98 ops]*[98 ops] + 4*[4 ops] + [5 more terms, 1851 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [5 more terms, 2364 ops])*(-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops]) + [3 more terms, 34633 ops]`
-/// - `fz_HL_FOOT = -(-[2111 ops]*[12045 ops]*[2380 ops]*[2803 ops] + [2111 ops]*[11381 ops] - [2111 ops]*[12098 ops]*[2379 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(4*[4 ops] - [211 ops]*[209 ops]*[209 ops] + 4*[4 ops] + [97 ops]*[97 ops] + [98 ops]*[98 ops] + [4 more terms, 1411 ops]) - (2*[9 ops] - [528 ops]*[535 ops]*[436 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops] + [4 more terms, 1163 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) + (-[9958 ops]*[209 ops]*[209 ops] - [528 ops]*[10111 ops]*[436 ops] + [98 ops]*[9723 ops] + [8573 ops]*[102 ops] + [9527 ops]*[97 ops] + [7 more terms, 64433 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops]) - 1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[829 ops]*[908 ops]*[12168 ops] - [829 ops]*[12045 ops]*[957 ops]*[2803 ops] - [829 ops]*[12131 ops]*[957 ops] - [829 ops]*[12098 ops]*[957 ops] - [829 ops]*[957 ops]*[12106 ops] + [3 more terms, 34633 ops])*(-[209 ops]*[209 ops]*[211 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [528 ops]*[528 ops]*[436 ops] + [7 more terms, 1263 ops]) - (-[12098 ops]*[1728 ops]*[1952 ops] - [1952 ops]*[1728 ops]*[12106 ops] + [1728 ops]*[11087 ops] - [1728 ops]*[1952 ops]*[12045 ops]*[2803 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(2*[9 ops] - [533 ops]*[528 ops]*[436 ops] + 2*[9 ops] - [343 ops]*[424 ops]*[436 ops] + 4*[7 ops] + [4 more terms, 953 ops]) + [4 more terms, 48557 ops]`
-/// - `fx_HR_FOOT = -([1254 ops]*[10660 ops] - [1254 ops]*[12106 ops]*[1345 ops] - [1346 ops]*[1254 ops]*[12098 ops] - [12131 ops]*[1436 ops]*[1254 ops] - [1254 ops]*[12045 ops]*[1346 ops]*[2803 ops] - [1254 ops]*[12117 ops]*[1437 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(-[209 ops]*[301 ops]*[209 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [343 ops]*[424 ops]*[387 ops] + [3 more terms, 373 ops]) - (4*[7 ops] + 2*[9 ops] - [429 ops]*[343 ops]*[387 ops] - [209 ops]*[211 ops]*[301 ops] + 2*[9 ops] + [3 more terms, 545 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(-[829 ops]*[908 ops]*[12168 ops] - [829 ops]*[12045 ops]*[957 ops]*[2803 ops] - [829 ops]*[12131 ops]*[957 ops] - [829 ops]*[12098 ops]*[957 ops] - [829 ops]*[957 ops]*[12106 ops] + [3 more terms, 34633 ops]) - ([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops]) - ([1505 ops]*[10853 ops] - [1505 ops]*[12098 ops]*[1700 ops] - [1505 ops]*[12106 ops]*[1700 ops] - [1505 ops]*[12045 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[12117 ops]*[1653 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([98 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [3 more terms, 1121 ops]) - (-[1113 ops]*[12148 ops]*[965 ops] - [12106 ops]*[1113 ops]*[965 ops] - [12098 ops]*[1113 ops]*[965 ops] - [12117 ops]*[1113 ops]*[965 ops] - [12131 ops]*[1113 ops]*[965 ops] + [2 more terms, 22600 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([97 ops]*[97 ops] + [5 ops]^2 + 4*[4 ops] - [209 ops]*[211 ops]*[301 ops] + [98 ops]*[98 ops] + [3 more terms, 698 ops]) + [5 more terms, 58685 ops]`
-/// - `fy_HR_FOOT = -1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([97 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 427 ops])*(-[12106 ops]*[656 ops]*[689 ops] - [690 ops]*[656 ops]*[12045 ops]*[2803 ops] + [10227 ops]*[656 ops] - [656 ops]*[12191 ops]*[778 ops] - [12117 ops]*[656 ops]*[689 ops] + [4 more terms, 48557 ops]) - (4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - ([1505 ops]*[10853 ops] - [1505 ops]*[12098 ops]*[1700 ops] - [1505 ops]*[12106 ops]*[1700 ops] - [1505 ops]*[12045 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[12117 ops]*[1653 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(4*[4 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [5 ops]^2 + [2 more terms, 593 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([2466 ops]*[11688 ops] - [2710 ops]*[2466 ops]*[12045 ops]*[2803 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[209 ops]*[300 ops]*[209 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 193 ops])*([1254 ops]*[10660 ops] - [1254 ops]*[12106 ops]*[1345 ops] - [1346 ops]*[1254 ops]*[12098 ops] - [12131 ops]*[1436 ops]*[1254 ops] - [1254 ops]*[12045 ops]*[1346 ops]*[2803 ops] - [1254 ops]*[12117 ops]*[1437 ops]) + [6 more terms, 70888 ops]`
-/// - `fz_HR_FOOT = -1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[2111 ops]*[11381 ops]*[2380 ops] - [1505 ops]*[1700 ops]*[10853 ops] + 2*[9204 ops] + [9723 ops]*[97 ops] + [106 ops]*[8530 ops] + [15 more terms, 150438 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops])*(-[829 ops]*[908 ops]*[12168 ops] - [829 ops]*[12045 ops]*[957 ops]*[2803 ops] - [829 ops]*[12131 ops]*[957 ops] - [829 ops]*[12098 ops]*[957 ops] - [829 ops]*[957 ops]*[12106 ops] + [3 more terms, 34633 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[12098 ops]*[1728 ops]*[1952 ops] - [1952 ops]*[1728 ops]*[12106 ops] + [1728 ops]*[11087 ops] - [1728 ops]*[1952 ops]*[12045 ops]*[2803 ops])*([98 ops]*[97 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 4*[7 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[1113 ops]*[12148 ops]*[965 ops] - [12106 ops]*[1113 ops]*[965 ops] - [12098 ops]*[1113 ops]*[965 ops] - [12117 ops]*[1113 ops]*[965 ops] - [12131 ops]*[1113 ops]*[965 ops] + [2 more terms, 22600 ops])*([97 ops]*[97 ops] + 2*[9 ops] + 2*[9 ops] + 4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops]) - (-[12148 ops]*[436 ops]*[528 ops] - [528 ops]*[436 ops]*[12191 ops] - [12098 ops]*[436 ops]*[530 ops] - [12131 ops]*[436 ops]*[528 ops] - [12168 ops]*[436 ops]*[533 ops] + [5 more terms, 58685 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops]) + [7 more terms, 82976 ops]`
+/// - `fx_FL_FOOT = ((-2*[57 ops] + [58 ops])*([8362 ops] - [389 ops] + [8422 ops] + [8387 ops] + [8373 ops] + [4 more terms, 33606 ops]) + 2*[8591 ops]*[3 ops] - ([10 ops] - [675 ops] + [10 ops] + [181 ops] + [180 ops] + [4 more terms, 1163 ops])*1/[655 ops]*([8588 ops] + [8588 ops] + [8593 ops] - [8858 ops] + [8466 ops] + [7 more terms, 60620 ops]) - ([8 ops] + [10 ops] - [2218 ops] + [154 ops] - [2668 ops] + [14 more terms, 9115 ops])*(-[8864 ops] + [8529 ops] - [9728 ops] - [9488 ops] - [8934 ops] + [14 more terms, 126675 ops])*1/[2465 ops] - 1/[1727 ops]*(-[565 ops] + [174 ops] - [674 ops] + [6 ops] + [176 ops] + [9 more terms, 7580 ops])*([8593 ops] + [8588 ops] - [9195 ops] - [8864 ops] + [8462 ops] + [12 more terms, 107740 ops]) + [15 more terms, 135759 ops])*1/(-[1728 ops]*[1952 ops]^2 + [98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [209 ops]*[212 ops]^2 + [15 more terms, 12853 ops])`
+/// - `fy_FL_FOOT = (-[209 ops]*[8828 ops]*[212 ops] + 2*[8528 ops] - [1346 ops]*[1254 ops]*[9574 ops] - [9363 ops]*[1113 ops]*[965 ops] - [431 ops]*[343 ops]*[8890 ops] + [14 more terms, 126675 ops])*1/(-[1459 ops] - [1993 ops] - [986 ops] + [98 ops] + [5 ops] + [14 more terms, 7955 ops]) - (4*[7 ops] + 2*[9 ops] - [1728 ops]*[1952 ops]*[1952 ops] + [106 ops]*[106 ops] - [2111 ops]*[2379 ops]*[2380 ops] + [14 more terms, 9115 ops])*([102 ops]*[8461 ops] + 2*[8592 ops] - [690 ops]*[656 ops]*[9119 ops] - [2710 ops]*[10624 ops]*[2466 ops] - [1728 ops]*[1952 ops]*[10001 ops] + [15 more terms, 135759 ops])*1/(-[1459 ops] - [1993 ops] - [986 ops] + [98 ops] + [5 ops] + [14 more terms, 7955 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops])`
+/// - `fz_FL_FOOT = -([102 ops]*[8461 ops] + 2*[8592 ops] - [690 ops]*[656 ops]*[9119 ops] - [2710 ops]*[10624 ops]*[2466 ops] - [1728 ops]*[1952 ops]*[10001 ops] + [15 more terms, 135759 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [13 more terms, 8863 ops])*(-[1113 ops]*[1113 ops]*[965 ops] + [102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [13 more terms, 9535 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - 1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [13 more terms, 8863 ops])*([10624 ops]*[2466 ops] - [2710 ops]*[10981 ops]*[2466 ops]*[2803 ops])*(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [13 more terms, 11036 ops]) + 1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [13 more terms, 8863 ops])*([97 ops]*[8587 ops] - [656 ops]*[9119 ops]*[689 ops] - [343 ops]*[8890 ops]*[426 ops] - [211 ops]*[209 ops]*[8828 ops] + [8465 ops]*[102 ops] + [13 more terms, 117588 ops])`
+/// - `fx_FR_FOOT = -1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops])*([10624 ops]*[2466 ops] - [2710 ops]*[10981 ops]*[2466 ops]*[2803 ops])*([97 ops]*[98 ops] - [209 ops]*[212 ops]*[211 ops] + 4*[7 ops] + 2*[9 ops] - [656 ops]*[690 ops]*[689 ops] + [9 more terms, 7679 ops]) + 1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops])*(2*[8592 ops] + [8587 ops]*[98 ops] - [656 ops]*[689 ops]*[9119 ops] - [209 ops]*[8828 ops]*[211 ops] + [8461 ops]*[102 ops] + [12 more terms, 107740 ops]) - (-[10981 ops]*[2111 ops]*[2380 ops]*[2803 ops] - [2111 ops]*[11034 ops]*[2379 ops] + [2111 ops]*[10317 ops])*(-[533 ops]*[436 ops]*[530 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [97 ops]*[98 ops] + [9 more terms, 7983 ops])*1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops]) - ([102 ops]*[8461 ops] + 2*[8592 ops] - [690 ops]*[656 ops]*[9119 ops] - [2710 ops]*[10624 ops]*[2466 ops] - [1728 ops]*[1952 ops]*[10001 ops] + [15 more terms, 135759 ops])*1/(-[556 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [12 more terms, 7278 ops])*(-[438 ops]*[343 ops]*[436 ops] + [97 ops]*[97 ops] - [533 ops]*[535 ops]*[436 ops] + [5 ops]^2 + [98 ops]*[98 ops] + [9 more terms, 7580 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops])`
+/// - `fy_FR_FOOT = -1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*([102 ops]*[8461 ops] + 2*[8592 ops] - [690 ops]*[656 ops]*[9119 ops] - [2710 ops]*[10624 ops]*[2466 ops] - [1728 ops]*[1952 ops]*[10001 ops] + [15 more terms, 135759 ops])*(4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] - [689 ops]*[690 ops]*[656 ops] + [8 more terms, 5986 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*(-[1728 ops]*[11034 ops]*[1952 ops] + [1728 ops]*[10001 ops] - [11042 ops]*[1952 ops]*[1728 ops] - [10981 ops]*[1728 ops]*[1952 ops]*[2803 ops])*(-[689 ops]*[656 ops]*[689 ops] + 4*[7 ops] + 2*[9 ops] + [102 ops]*[101 ops] - [1436 ops]*[1254 ops]*[1437 ops] + [11 more terms, 4666 ops]) - 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*(-[10981 ops]*[2111 ops]*[2380 ops]*[2803 ops] - [2111 ops]*[11034 ops]*[2379 ops] + [2111 ops]*[10317 ops])*(4*[7 ops] - [436 ops]*[528 ops]*[530 ops] + 2*[9 ops] - [1436 ops]*[1254 ops]*[1345 ops] + 2*[9 ops] + [8 more terms, 4898 ops]) - 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*([10624 ops]*[2466 ops] - [2710 ops]*[10981 ops]*[2466 ops]*[2803 ops])*(-[431 ops]*[343 ops]*[429 ops] + [97 ops]*[97 ops] - [209 ops]*[212 ops]*[211 ops] + 4*[4 ops] + [97 ops]*[97 ops] + [8 more terms, 5929 ops]) + 1/(-[311 ops] + [103 ops] - [556 ops] + [5 ops] - [986 ops] + [11 more terms, 4384 ops])*([8465 ops]*[102 ops] + [8587 ops]*[97 ops] - [829 ops]*[9225 ops]*[957 ops] + 2*[8528 ops] + [8587 ops]*[97 ops] + [11 more terms, 97969 ops])`
+/// - `fz_FR_FOOT = -([97 ops]*[98 ops] + 4*[7 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [1113 ops]*[1113 ops]*[965 ops] + [7 more terms, 3899 ops])*1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*([10624 ops]*[2466 ops] - [2710 ops]*[10981 ops]*[2466 ops]*[2803 ops]) - (4*[7 ops] + [102 ops]*[102 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [106 ops]*[106 ops] + [10 more terms, 5234 ops])*1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*(-[1505 ops]*[10981 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[11053 ops]*[1653 ops] - [1505 ops]*[11042 ops]*[1700 ops] - [1505 ops]*[11034 ops]*[1700 ops] + [1505 ops]*[9767 ops]) + 1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*(-[343 ops]*[8890 ops]*[424 ops] - [209 ops]*[8828 ops]*[209 ops] + [8587 ops]*[97 ops] + [8587 ops]*[97 ops] + 2*[8592 ops] + [10 more terms, 88162 ops]) - ([102 ops]*[8461 ops] + 2*[8592 ops] - [690 ops]*[656 ops]*[9119 ops] - [2710 ops]*[10624 ops]*[2466 ops] - [1728 ops]*[1952 ops]*[10001 ops] + [15 more terms, 135759 ops])*1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*(2*[9 ops] + 2*[9 ops] - [438 ops]*[343 ops]*[424 ops] + 4*[7 ops] + [98 ops]*[97 ops] + [7 more terms, 4837 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - 1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*(-[1728 ops]*[11034 ops]*[1952 ops] + [1728 ops]*[10001 ops] - [11042 ops]*[1952 ops]*[1728 ops] - [10981 ops]*[1728 ops]*[1952 ops]*[2803 ops])*(-[957 ops]*[829 ops]*[957 ops] + [101 ops]*[102 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [1113 ops]*[1113 ops]*[965 ops] + [10 more terms, 3029 ops]) - (-[10981 ops]*[2111 ops]*[2380 ops]*[2803 ops] - [2111 ops]*[11034 ops]*[2379 ops] + [2111 ops]*[10317 ops])*1/([102 ops] + [5 ops] + [98 ops] - [1145 ops] + [5 ops] + [10 more terms, 3511 ops])*(-[957 ops]*[829 ops]*[957 ops] + 4*[4 ops] - [343 ops]*[424 ops]*[426 ops] + [97 ops]*[97 ops] - [1113 ops]*[1113 ops]*[965 ops] + [7 more terms, 2365 ops])`
+/// - `fx_HL_FOOT = -([102 ops]*[8461 ops] + 2*[8592 ops] - [690 ops]*[656 ops]*[9119 ops] - [2710 ops]*[10624 ops]*[2466 ops] - [1728 ops]*[1952 ops]*[10001 ops] + [15 more terms, 135759 ops])*([5 ops]^2 + 4*[4 ops] - [829 ops]*[908 ops]*[957 ops] - [535 ops]*[436 ops]*[533 ops] + [97 ops]*[97 ops] + [6 more terms, 2270 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops])*1/(-[1993 ops] + [99 ops] + [6 ops] + [5 ops] - [312 ops] + [15 more terms, 12853 ops]) - ([10624 ops]*[2466 ops] - [2710 ops]*[10981 ops]*[2466 ops]*[2803 ops])*(-[431 ops]*[436 ops]*[343 ops] + 4*[7 ops] + 2*[9 ops] - [779 ops]*[656 ops]*[690 ops] + [98 ops]*[97 ops] + [6 more terms, 2555 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - ([97 ops]*[97 ops] - [829 ops]*[908 ops]*[957 ops] + 4*[7 ops] + 2*[9 ops] - [436 ops]*[528 ops]*[533 ops] + [6 more terms, 2296 ops])*(-[1505 ops]*[10981 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[11053 ops]*[1653 ops] - [1505 ops]*[11042 ops]*[1700 ops] - [1505 ops]*[11034 ops]*[1700 ops] + [1505 ops]*[9767 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[1728 ops]*[11034 ops]*[1952 ops] + [1728 ops]*[10001 ops] - [11042 ops]*[1952 ops]*[1728 ops] - [10981 ops]*[1728 ops]*[1952 ops]*[2803 ops])*(-[829 ops]*[908 ops]*[957 ops] + [97 ops]*[97 ops] - [779 ops]*[656 ops]*[689 ops] - [436 ops]*[343 ops]*[436 ops] + [5 ops]^2 + [6 more terms, 1449 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[209 ops]*[211 ops]*[209 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [436 ops]*[533 ops]*[528 ops] + 2*[9 ops] + [6 more terms, 2975 ops])*(-[1346 ops]*[1254 ops]*[11034 ops] - [1436 ops]*[1254 ops]*[11067 ops] + [1254 ops]*[9574 ops] - [10981 ops]*[1254 ops]*[1346 ops]*[2803 ops] - [1254 ops]*[11053 ops]*[1437 ops] - [11042 ops]*[1254 ops]*[1345 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) + [2 more terms, 20440 ops]`
+/// - `fy_HL_FOOT = 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(2*[8528 ops] + [101 ops]*[8461 ops] + [8587 ops]*[97 ops] - [656 ops]*[9119 ops]*[778 ops] + [5 ops]*[8591 ops] + [8 more terms, 69549 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[209 ops]*[212 ops]*[211 ops] + 4*[4 ops] - [528 ops]*[436 ops]*[530 ops] + [98 ops]*[98 ops] + 4*[4 ops] + [5 more terms, 1851 ops])*([10624 ops]*[2466 ops] - [2710 ops]*[10981 ops]*[2466 ops]*[2803 ops]) - (-[10981 ops]*[2111 ops]*[2380 ops]*[2803 ops] - [2111 ops]*[11034 ops]*[2379 ops] + [2111 ops]*[10317 ops])*1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [5 more terms, 2364 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[209 ops]*[211 ops]*[211 ops] + 4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [5 more terms, 2353 ops])*(-[1505 ops]*[10981 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[11053 ops]*[1653 ops] - [1505 ops]*[11042 ops]*[1700 ops] - [1505 ops]*[11034 ops]*[1700 ops] + [1505 ops]*[9767 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [209 ops]*[211 ops]*[211 ops] + [97 ops]*[97 ops] + [8 more terms, 2655 ops])*(-[10981 ops]*[1113 ops]*[965 ops]*[2803 ops] - [11034 ops]*[1113 ops]*[965 ops] - [1113 ops]*[11067 ops]*[965 ops] - [11053 ops]*[1113 ops]*[965 ops] - [1113 ops]*[11084 ops]*[965 ops] + [2 more terms, 20440 ops]) + [3 more terms, 33176 ops]`
+/// - `fz_HL_FOOT = -(-[10981 ops]*[2111 ops]*[2380 ops]*[2803 ops] - [2111 ops]*[11034 ops]*[2379 ops] + [2111 ops]*[10317 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(4*[4 ops] - [211 ops]*[209 ops]*[209 ops] + 4*[4 ops] + [97 ops]*[97 ops] + [98 ops]*[98 ops] + [4 more terms, 1411 ops]) - ([10624 ops]*[2466 ops] - [2710 ops]*[10981 ops]*[2466 ops]*[2803 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[431 ops]*[343 ops]*[424 ops] + [97 ops]*[97 ops] + 4*[7 ops] - [209 ops]*[212 ops]*[209 ops] + 2*[9 ops] + [4 more terms, 1051 ops]) - 1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*([829 ops]*[9225 ops] - [829 ops]*[957 ops]*[11034 ops] - [11042 ops]*[829 ops]*[957 ops] - [829 ops]*[957 ops]*[11067 ops] - [829 ops]*[908 ops]*[11104 ops] + [3 more terms, 33176 ops])*(-[209 ops]*[209 ops]*[211 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [528 ops]*[528 ops]*[436 ops] + [7 more terms, 1263 ops]) - ([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] - [528 ops]*[436 ops]*[528 ops] + [4 more terms, 1153 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[1505 ops]*[10981 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[11053 ops]*[1653 ops] - [1505 ops]*[11042 ops]*[1700 ops] - [1505 ops]*[11034 ops]*[1700 ops] + [1505 ops]*[9767 ops]) - (-[1346 ops]*[1254 ops]*[11034 ops] - [1436 ops]*[1254 ops]*[11067 ops] + [1254 ops]*[9574 ops] - [10981 ops]*[1254 ops]*[1346 ops]*[2803 ops] - [1254 ops]*[11053 ops]*[1437 ops] - [11042 ops]*[1254 ops]*[1345 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[528 ops]*[436 ops]*[528 ops] + 4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] - [209 ops]*[209 ops]*[209 ops] + [4 more terms, 915 ops]) + [4 more terms, 42341 ops]`
+/// - `fx_HR_FOOT = -(4*[7 ops] + 2*[9 ops] - [429 ops]*[343 ops]*[387 ops] - [209 ops]*[211 ops]*[301 ops] + 2*[9 ops] + [3 more terms, 545 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([829 ops]*[9225 ops] - [829 ops]*[957 ops]*[11034 ops] - [11042 ops]*[829 ops]*[957 ops] - [829 ops]*[957 ops]*[11067 ops] - [829 ops]*[908 ops]*[11104 ops] + [3 more terms, 33176 ops]) - ([10624 ops]*[2466 ops] - [2710 ops]*[10981 ops]*[2466 ops]*[2803 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops]) + (2*[8592 ops] - [209 ops]*[8828 ops]*[301 ops] + [8587 ops]*[97 ops] - [343 ops]*[8890 ops]*[387 ops] + [8527 ops]*[5 ops] + [6 more terms, 51169 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([98 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [3 more terms, 1121 ops])*(-[1505 ops]*[10981 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[11053 ops]*[1653 ops] - [1505 ops]*[11042 ops]*[1700 ops] - [1505 ops]*[11034 ops]*[1700 ops] + [1505 ops]*[9767 ops]) - (2*[9 ops] - [209 ops]*[209 ops]*[301 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + [3 more terms, 708 ops])*(-[11042 ops]*[656 ops]*[689 ops] - [11034 ops]*[656 ops]*[690 ops] - [656 ops]*[11127 ops]*[778 ops] - [689 ops]*[656 ops]*[11067 ops] - [11084 ops]*[656 ops]*[689 ops] + [4 more terms, 42341 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) + [5 more terms, 55328 ops]`
+/// - `fy_HR_FOOT = -1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[528 ops]*[436 ops]*[11127 ops] - [11034 ops]*[436 ops]*[530 ops] + [8981 ops]*[436 ops] - [436 ops]*[528 ops]*[11067 ops] - [528 ops]*[11153 ops]*[436 ops] + [5 more terms, 55328 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[209 ops]*[300 ops]*[209 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 193 ops])*(-[1346 ops]*[1254 ops]*[11034 ops] - [1436 ops]*[1254 ops]*[11067 ops] + [1254 ops]*[9574 ops] - [10981 ops]*[1254 ops]*[1346 ops]*[2803 ops] - [1254 ops]*[11053 ops]*[1437 ops] - [11042 ops]*[1254 ops]*[1345 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([10624 ops]*[2466 ops] - [2710 ops]*[10981 ops]*[2466 ops]*[2803 ops]) - (-[10981 ops]*[2111 ops]*[2380 ops]*[2803 ops] - [2111 ops]*[11034 ops]*[2379 ops] + [2111 ops]*[10317 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([97 ops]*[98 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 600 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(4*[4 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [5 ops]^2 + [2 more terms, 593 ops])*(-[1505 ops]*[10981 ops]*[1700 ops]*[2803 ops] - [1505 ops]*[11053 ops]*[1653 ops] - [1505 ops]*[11042 ops]*[1700 ops] - [1505 ops]*[11034 ops]*[1700 ops] + [1505 ops]*[9767 ops]) + [6 more terms, 64397 ops]`
+/// - `fz_HR_FOOT = 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([98 ops]*[8587 ops] + [8587 ops]*[97 ops] + 2*[8592 ops] + [8465 ops]*[102 ops] + [8461 ops]*[101 ops] + [4 more terms, 34179 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[343 ops]*[11182 ops]*[387 ops] - [343 ops]*[424 ops]*[11084 ops] - [431 ops]*[343 ops]*[11034 ops] - [11042 ops]*[343 ops]*[426 ops] - [343 ops]*[429 ops]*[11067 ops] + [6 more terms, 64397 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops]) - (-[10981 ops]*[1113 ops]*[965 ops]*[2803 ops] - [11034 ops]*[1113 ops]*[965 ops] - [1113 ops]*[11067 ops]*[965 ops] - [11053 ops]*[1113 ops]*[965 ops] - [1113 ops]*[11084 ops]*[965 ops] + [2 more terms, 20440 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([97 ops]*[97 ops] + 2*[9 ops] + 2*[9 ops] + 4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops]) - (-[11042 ops]*[656 ops]*[689 ops] - [11034 ops]*[656 ops]*[690 ops] - [656 ops]*[11127 ops]*[778 ops] - [689 ops]*[656 ops]*[11067 ops] - [11084 ops]*[656 ops]*[689 ops] + [4 more terms, 42341 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops])*([10624 ops]*[2466 ops] - [2710 ops]*[10981 ops]*[2466 ops]*[2803 ops]) + [7 more terms, 77606 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -5612,3690 +5612,2699 @@ pub fn contact_forces(
     let tau_HR_HAA = w[15];
     let tau_HR_HFE = w[16];
     let tau_HR_KFE = w[17];
-    let mut _kk = [0.0; 2407];
-    (_kk[0], _kk[1]) = ::libm::sincos(FL_HFE);
-    _kk[2] = base_qx * base_qy;
-    _kk[3] = base_qz * base_qw;
-    _kk[4] = _kk[2] - _kk[3];
-    (_kk[5], _kk[6]) = ::libm::sincos(FL_HAA);
-    _kk[7] = base_qy * base_qw;
-    _kk[8] = base_qx * base_qz;
-    _kk[9] = _kk[7] + _kk[8];
-    _kk[10] = 2.0 * _kk[4] * _kk[6] + 2.0 * _kk[9] * _kk[5];
-    (_kk[11], _kk[12]) = ::libm::sincos(FL_KFE);
-    _kk[13] = -_kk[7] + _kk[8];
-    _kk[14] = base_qy * base_qz;
-    _kk[15] = base_qx * base_qw;
-    _kk[16] = _kk[14] + _kk[15];
-    _kk[17] = _kk[16] * _kk[5];
-    _kk[18] = base_qx * base_qx;
-    _kk[19] = base_qy * base_qy;
-    _kk[20] = 1.0 - 2.0 * (_kk[18] + _kk[19]);
-    _kk[21] = _kk[6] * _kk[20];
-    _kk[22] = -(2.0 * _kk[17]) + _kk[21];
-    _kk[23] = 2.0 * _kk[1] * _kk[13] - _kk[0] * _kk[22];
-    _kk[24] = 2.0 * _kk[0] * _kk[13] + _kk[22] * _kk[1];
-    _kk[25] = _kk[11] * _kk[23] + _kk[24] * _kk[12];
-    _kk[26] = -(0.16 * _kk[25]);
-    _kk[27] = 0.175 * _kk[16];
-    _kk[28] = _kk[16] * _kk[6];
-    _kk[29] = _kk[5] * _kk[20];
-    _kk[30] = 2.0 * _kk[28] + _kk[29];
-    _kk[31] = 0.008 * _kk[30];
-    _kk[32] = 0.014 * _kk[30];
-    _kk[33] = 0.03745 * _kk[30];
-    _kk[34] = 0.3892 * _kk[13];
-    _kk[35] = -(0.16 * _kk[24]);
-    _kk[36] = base_z + _kk[26] + _kk[27] + _kk[31] + _kk[32] + _kk[33]
-        - (base_z + _kk[27] + _kk[32] + _kk[34]) + _kk[35] + _kk[34];
-    _kk[37] = base_qz * base_qz;
-    _kk[38] = 1.0 - 2.0 * (_kk[37] + _kk[19]);
-    _kk[39] = 0.1946 * _kk[38];
-    _kk[40] = 0.175 * _kk[4];
-    _kk[41] = -(2.0 * _kk[4] * _kk[5]) + 2.0 * _kk[9] * _kk[6];
-    _kk[42] = _kk[0] * _kk[38] + _kk[1] * _kk[41];
-    _kk[43] = _kk[1] * _kk[38] - _kk[0] * _kk[41];
-    _kk[44] = _kk[12] * _kk[42] + _kk[11] * _kk[43];
-    _kk[45] = -(0.16 * _kk[44]);
-    _kk[46] = -(0.16 * _kk[42]);
-    _kk[47] = 0.014 * _kk[10];
-    _kk[48] = 0.03745 * _kk[10];
-    _kk[49] = 0.008 * _kk[10];
-    _kk[50] = base_x + _kk[39] + _kk[40] + _kk[45] + _kk[46] + _kk[47] + _kk[48]
-        - (base_x + _kk[39] + _kk[40] + _kk[47]) + _kk[49];
-    _kk[51] = -(_kk[10] * _kk[36]) + _kk[50] * _kk[30];
-    _kk[52] = 1.0 - 2.0 * (_kk[37] + _kk[18]);
-    _kk[53] = _kk[14] - _kk[15];
-    _kk[54] = _kk[52] * _kk[6] + 2.0 * _kk[53] * _kk[5];
-    _kk[55] = base_x + _kk[39] + _kk[40] + _kk[45]
-        - (base_x + _kk[39] + _kk[40] + _kk[46] + _kk[47] + _kk[48]) + _kk[46] + _kk[47]
-        + _kk[48] + _kk[49];
-    _kk[56] = _kk[2] + _kk[3];
-    _kk[57] = 0.3892 * _kk[56];
-    _kk[58] = 0.0875 * _kk[52];
-    _kk[59] = -(_kk[52] * _kk[5]) + 2.0 * _kk[53] * _kk[6];
-    _kk[60] = 2.0 * _kk[0] * _kk[56] + _kk[59] * _kk[1];
-    _kk[61] = -(0.16 * _kk[60]);
-    _kk[62] = 0.03745 * _kk[54];
-    _kk[63] = 0.014 * _kk[54];
-    _kk[64] = -(_kk[0] * _kk[59]) + 2.0 * _kk[1] * _kk[56];
-    _kk[65] = _kk[60] * _kk[12] + _kk[64] * _kk[11];
-    _kk[66] = -(0.16 * _kk[65]);
-    _kk[67] = 0.008 * _kk[54];
-    _kk[68] = base_y + _kk[57]
-        - (base_y + _kk[57] + _kk[58] + _kk[61] + _kk[62] + _kk[63]) + _kk[58] + _kk[61]
-        + _kk[62] + _kk[66] + _kk[67] + _kk[63];
-    _kk[69] = -(_kk[54] * _kk[55]) + _kk[10] * _kk[68];
-    _kk[70] = base_z + _kk[26]
-        - (base_z + _kk[27] + _kk[32] + _kk[33] + _kk[35] + _kk[34]) + _kk[27] + _kk[31]
-        + _kk[32] + _kk[33] + _kk[35] + _kk[34];
-    _kk[71] = _kk[30] * _kk[55] - _kk[10] * _kk[70];
-    _kk[72] = base_y + _kk[57] - (base_y + _kk[57] + _kk[58] + _kk[63]) + _kk[58]
-        + _kk[61] + _kk[62] + _kk[66] + _kk[67] + _kk[63];
-    _kk[73] = _kk[10] * _kk[72] - _kk[50] * _kk[54];
-    _kk[74] = -(_kk[51] * _kk[69]) + _kk[71] * _kk[73];
-    _kk[75] = base_y + _kk[57] - (base_y + _kk[57] + _kk[58]) + _kk[58] + _kk[61]
-        + _kk[62] + _kk[66] + _kk[67] + _kk[63];
-    _kk[76] = base_z + _kk[26] - (base_z + _kk[27] + _kk[34]) + _kk[27] + _kk[31]
-        + _kk[32] + _kk[33] + _kk[35] + _kk[34];
-    _kk[77] = -(2.0 * _kk[75] * _kk[13]) + 2.0 * _kk[76] * _kk[56];
-    _kk[78] = -(_kk[30] * _kk[68]) + _kk[54] * _kk[70];
-    _kk[79] = base_x + _kk[39] + _kk[40] + _kk[45] + _kk[46] + _kk[47]
-        - (base_x + _kk[39] + _kk[40]) + _kk[48] + _kk[49];
-    _kk[80] = -(_kk[76] * _kk[38]) + 2.0 * _kk[79] * _kk[13];
-    _kk[81] = -(2.0 * _kk[79] * _kk[56]) + _kk[75] * _kk[38];
-    _kk[82] = -(_kk[80] * _kk[73]) + _kk[51] * _kk[81];
-    _kk[83] = -(_kk[80] * _kk[69]) + _kk[71] * _kk[81];
-    _kk[84] = -(_kk[72] * _kk[30]) + _kk[54] * _kk[36];
-    _kk[85] = 1.0 / (_kk[74] * _kk[77] + _kk[78] * _kk[82] - _kk[83] * _kk[84]);
-    _kk[86] = _kk[85] * (_kk[78] * _kk[80] - _kk[71] * _kk[77]);
-    _kk[87] = _kk[85] * _kk[83];
-    _kk[88] = _kk[85] * (_kk[78] * _kk[81] - _kk[77] * _kk[69]);
-    _kk[89] = -(2.0 * _kk[86] * _kk[13]) - _kk[38] * _kk[87] + 2.0 * _kk[56] * _kk[88];
-    _kk[90] = _kk[85] * (_kk[80] * _kk[84] - _kk[51] * _kk[77]);
-    _kk[91] = _kk[85] * _kk[82];
-    _kk[92] = _kk[85] * (-(_kk[77] * _kk[73]) + _kk[81] * _kk[84]);
-    _kk[93] = 2.0 * _kk[90] * _kk[13] + _kk[91] * _kk[38] - 2.0 * _kk[56] * _kk[92];
-    _kk[94] = 0.000615720268358608 * _kk[12];
-    _kk[95] = 0.0005426192213171667 + _kk[94];
-    _kk[96] = _kk[85] * (_kk[78] * _kk[51] - _kk[71] * _kk[84]);
-    _kk[97] = _kk[85] * (-(_kk[84] * _kk[69]) + _kk[78] * _kk[73]);
-    _kk[98] = _kk[85] * _kk[74];
-    _kk[99] = 2.0 * _kk[96] * _kk[13] - 2.0 * _kk[97] * _kk[56] + _kk[38] * _kk[98];
-    _kk[100] = 0.00014411702531268668 * _kk[11];
-    _kk[101] = -3.9595442777388946e-8;
-    _kk[102] = 3.3497340042275575e-5 * _kk[11];
-    _kk[103] = _kk[100] + _kk[101] + _kk[102];
-    _kk[104] = _kk[1] * _kk[103];
-    _kk[105] = 2.0453744565e-6 - 0.0038482516772413 * _kk[11];
-    _kk[106] = _kk[1] * _kk[105];
-    _kk[107] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[12];
-    _kk[108] = _kk[0] * _kk[107];
-    _kk[109] = -_kk[106] - _kk[108];
-    _kk[110] = 0.014 * _kk[109];
-    _kk[111] = 0.00014411702531268668 * _kk[12];
-    _kk[112] = 3.3497340042275575e-5 * _kk[12];
-    _kk[113] = 0.000273082574122304 + 0.0002730308797879413 + _kk[111] + _kk[112];
-    _kk[114] = _kk[0] * _kk[113];
-    _kk[115] = _kk[104] + _kk[110] + _kk[114];
-    _kk[116] = -(_kk[0] * _kk[105]) + _kk[107] * _kk[1];
-    _kk[117] = -1.113370774032678e-5;
-    _kk[118] = 2.0 * (1.113370774032678e-5 + _kk[94]);
-    _kk[119] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[117]
-        + _kk[117] + _kk[118];
-    _kk[120] = -(_kk[93] * _kk[95]) - _kk[99] * _kk[115] + _kk[116] - _kk[89] * _kk[119];
-    (_kk[121], _kk[122]) = ::libm::sincos(HL_HFE);
-    (_kk[123], _kk[124]) = ::libm::sincos(HL_KFE);
-    _kk[125] = 0.00014411702531268668 * _kk[124];
-    _kk[126] = 3.3497340042275575e-5 * _kk[124];
-    _kk[127] = _kk[125] + _kk[126];
-    _kk[128] = _kk[121] * _kk[127];
-    _kk[129] = 0.0038482516772413 * _kk[124] * _kk[121]
-        + 0.0038482516772413 * _kk[122] * _kk[123];
-    _kk[130] = 0.014 * _kk[129];
-    _kk[131] = 3.3497340042275575e-5 * _kk[123];
-    _kk[132] = 0.00014411702531268668 * _kk[123];
-    _kk[133] = _kk[131] + _kk[132];
-    _kk[134] = _kk[122] * _kk[133];
-    _kk[135] = _kk[128] + _kk[130] + _kk[134];
-    (_kk[136], _kk[137]) = ::libm::sincos(HL_HAA);
-    _kk[138] = -(2.0 * _kk[4] * _kk[136]) + 2.0 * _kk[9] * _kk[137];
-    _kk[139] = _kk[122] * _kk[138] + _kk[38] * _kk[121];
-    _kk[140] = -(0.16 * _kk[139]);
-    _kk[141] = 2.0 * _kk[9] * _kk[136] + 2.0 * _kk[4] * _kk[137];
-    _kk[142] = 0.008 * _kk[141];
-    _kk[143] = 0.03745 * _kk[141];
-    _kk[144] = 0.014 * _kk[141];
-    _kk[145] = -(0.1946 * _kk[38]);
-    _kk[146] = _kk[122] * _kk[38] - _kk[121] * _kk[138];
-    _kk[147] = _kk[146] * _kk[123] + _kk[139] * _kk[124];
-    _kk[148] = -(0.16 * _kk[147]);
-    _kk[149] = base_x + _kk[140] + _kk[40] + _kk[142] + _kk[143] + _kk[144] + _kk[145]
-        - (base_x + _kk[40] + _kk[145]) + _kk[148];
-    _kk[150] = -(0.3892 * _kk[56]);
-    _kk[151] = 2.0 * _kk[53] * _kk[137] - _kk[52] * _kk[136];
-    _kk[152] = 2.0 * _kk[122] * _kk[56] - _kk[151] * _kk[121];
-    _kk[153] = _kk[122] * _kk[151] + 2.0 * _kk[56] * _kk[121];
-    _kk[154] = _kk[152] * _kk[123] + _kk[153] * _kk[124];
-    _kk[155] = -(0.16 * _kk[154]);
-    _kk[156] = 2.0 * _kk[53] * _kk[136] + _kk[52] * _kk[137];
-    _kk[157] = 0.03745 * _kk[156];
-    _kk[158] = 0.008 * _kk[156];
-    _kk[159] = 0.014 * _kk[156];
-    _kk[160] = -(0.16 * _kk[153]);
-    _kk[161] = base_y + _kk[150] + _kk[155] + _kk[58] + _kk[157] + _kk[158] + _kk[159]
-        - (base_y + _kk[150] + _kk[58]) + _kk[160];
-    _kk[162] = -(2.0 * _kk[149] * _kk[56]) + _kk[161] * _kk[38];
-    _kk[163] = base_x + _kk[140] + _kk[40] + _kk[142] + _kk[143] + _kk[144] + _kk[145]
-        - (base_x + _kk[40] + _kk[144] + _kk[145]) + _kk[148];
-    _kk[164] = _kk[136] * _kk[20];
-    _kk[165] = _kk[16] * _kk[137];
-    _kk[166] = _kk[164] + 2.0 * _kk[165];
-    _kk[167] = 0.008 * _kk[166];
-    _kk[168] = -(0.3892 * _kk[13]);
-    _kk[169] = _kk[137] * _kk[20];
-    _kk[170] = _kk[16] * _kk[136];
-    _kk[171] = _kk[169] - 2.0 * _kk[170];
-    _kk[172] = -(_kk[171] * _kk[121]) + 2.0 * _kk[122] * _kk[13];
-    _kk[173] = _kk[122] * _kk[171] + 2.0 * _kk[13] * _kk[121];
-    _kk[174] = _kk[172] * _kk[123] + _kk[124] * _kk[173];
-    _kk[175] = -(0.16 * _kk[174]);
-    _kk[176] = 0.014 * _kk[166];
-    _kk[177] = 0.03745 * _kk[166];
-    _kk[178] = -(0.16 * _kk[173]);
-    _kk[179] = base_z + _kk[167] + _kk[168] + _kk[27] + _kk[175] + _kk[176]
-        - (base_z + _kk[168] + _kk[27] + _kk[176]) + _kk[177] + _kk[178];
-    _kk[180] = _kk[163] * _kk[166] - _kk[141] * _kk[179];
-    _kk[181] = base_z - (base_z + _kk[168] + _kk[27]) + _kk[167] + _kk[168] + _kk[27]
-        + _kk[175] + _kk[176] + _kk[177] + _kk[178];
-    _kk[182] = 2.0 * _kk[149] * _kk[13] - _kk[38] * _kk[181];
-    _kk[183] = base_y + _kk[150] + _kk[155] + _kk[58] + _kk[157] + _kk[158] + _kk[159]
-        + _kk[160] - (base_y + _kk[150] + _kk[58] + _kk[159]);
-    _kk[184] = _kk[141] * _kk[183] - _kk[156] * _kk[163];
-    _kk[185] = _kk[162] * _kk[180] - _kk[182] * _kk[184];
-    _kk[186] = base_z + _kk[167] + _kk[168] + _kk[27] + _kk[175] + _kk[176]
-        - (base_z + _kk[168] + _kk[27] + _kk[176] + _kk[177] + _kk[178]) + _kk[177]
-        + _kk[178];
-    _kk[187] = base_x + _kk[140] + _kk[40] + _kk[142] + _kk[143]
-        - (base_x + _kk[140] + _kk[40] + _kk[143] + _kk[144] + _kk[145]) + _kk[144]
-        + _kk[145] + _kk[148];
-    _kk[188] = -(_kk[186] * _kk[141]) + _kk[187] * _kk[166];
-    _kk[189] = base_y + _kk[150] + _kk[155]
-        - (base_y + _kk[150] + _kk[58] + _kk[157] + _kk[159] + _kk[160]) + _kk[58]
-        + _kk[157] + _kk[158] + _kk[159] + _kk[160];
-    _kk[190] = -(_kk[156] * _kk[187]) + _kk[141] * _kk[189];
-    _kk[191] = _kk[162] * _kk[188] - _kk[182] * _kk[190];
-    _kk[192] = _kk[156] * _kk[179] - _kk[183] * _kk[166];
-    _kk[193] = -(_kk[190] * _kk[180]) + _kk[188] * _kk[184];
-    _kk[194] = 2.0 * _kk[56] * _kk[181] - 2.0 * _kk[161] * _kk[13];
-    _kk[195] = _kk[186] * _kk[156] - _kk[189] * _kk[166];
-    _kk[196] = 1.0
-        / (-(_kk[191] * _kk[192]) + _kk[193] * _kk[194] + _kk[185] * _kk[195]);
-    _kk[197] = _kk[185] * _kk[196];
-    _kk[198] = (_kk[182] * _kk[192] - _kk[180] * _kk[194]) * _kk[196];
-    _kk[199] = (_kk[162] * _kk[192] - _kk[184] * _kk[194]) * _kk[196];
-    _kk[200] = _kk[197] * _kk[38] + 2.0 * _kk[13] * _kk[198] - 2.0 * _kk[199] * _kk[56];
-    _kk[201] = _kk[191] * _kk[196];
-    _kk[202] = (_kk[162] * _kk[195] - _kk[190] * _kk[194]) * _kk[196];
-    _kk[203] = (_kk[182] * _kk[195] - _kk[188] * _kk[194]) * _kk[196];
-    _kk[204] = -(_kk[201] * _kk[38]) + 2.0 * _kk[56] * _kk[202]
-        - 2.0 * _kk[203] * _kk[13];
-    _kk[205] = 2.0453744565e-6 - 0.0038482516772413 * _kk[123];
-    _kk[206] = _kk[122] * _kk[205];
-    _kk[207] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[124];
-    _kk[208] = _kk[207] * _kk[121];
-    _kk[209] = -_kk[206] - _kk[208];
-    _kk[210] = 0.014 * _kk[209];
-    _kk[211] = 0.000273082574122304 + 0.0002730308797879413 + _kk[125] + _kk[126];
-    _kk[212] = _kk[211] * _kk[121];
-    _kk[213] = _kk[131] + _kk[101] + _kk[132];
-    _kk[214] = _kk[213] * _kk[122];
-    _kk[215] = _kk[210] + _kk[212] + _kk[214];
-    _kk[216] = _kk[193] * _kk[196];
-    _kk[217] = (_kk[195] * _kk[180] - _kk[188] * _kk[192]) * _kk[196];
-    _kk[218] = (-(_kk[190] * _kk[192]) + _kk[184] * _kk[195]) * _kk[196];
-    _kk[219] = _kk[38] * _kk[216] + 2.0 * _kk[217] * _kk[13] - 2.0 * _kk[56] * _kk[218];
-    _kk[220] = 5.03848448754259e-6 * _kk[124];
-    _kk[221] = 0.000615720268358608 * _kk[124];
-    _kk[222] = 2.0 * (1.113370774032678e-5 + _kk[221]);
-    _kk[223] = -(0.000615720268358608 * _kk[124]);
-    _kk[224] = _kk[123] * _kk[123];
-    _kk[225] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[220] * _kk[124] + _kk[222]
-        + _kk[223] + _kk[223] + 0.0005446477058047093 * _kk[224];
-    _kk[226] = 0.0005446477058047093 * _kk[124];
-    _kk[227] = 1.609852873477455e-7 + _kk[220] * _kk[123] - _kk[226] * _kk[123]
-        - 0.000615720268358608 * _kk[123];
-    _kk[228] = _kk[122] * _kk[227];
-    _kk[229] = _kk[225] * _kk[121] + _kk[228];
-    _kk[230] = _kk[229] * _kk[121];
-    _kk[231] = _kk[121] * _kk[227];
-    _kk[232] = 0.001016268074265175 + 0.0013868999621022783 + _kk[124] * _kk[226]
-        + _kk[222] + 5.03848448754259e-6 * _kk[224];
-    _kk[233] = _kk[231] + _kk[122] * _kk[232];
-    _kk[234] = _kk[122] * _kk[233];
-    _kk[235] = 0.0001647932655248012 + 4.5093845e-5 + _kk[230] + _kk[234];
-    _kk[236] = -(_kk[135] * _kk[200]) - _kk[204] * _kk[215] - _kk[219] * _kk[235];
-    _kk[237] = -base_z;
-    _kk[238] = base_z + _kk[167] + _kk[168] + _kk[27] + _kk[237] + _kk[175] + _kk[176]
-        + _kk[177] + _kk[178];
-    _kk[239] = -base_y;
-    _kk[240] = base_y + _kk[150] + _kk[155] + _kk[58] + _kk[157] + _kk[158] + _kk[159]
-        + _kk[239] + _kk[160];
-    _kk[241] = 2.0 * _kk[238] * _kk[53] - _kk[240] * _kk[20];
-    _kk[242] = -base_x;
-    _kk[243] = base_x + _kk[140] + _kk[40] + _kk[142] + _kk[143] + _kk[144] + _kk[145]
-        + _kk[242] + _kk[148];
-    _kk[244] = -(2.0 * _kk[238] * _kk[9]) + _kk[20] * _kk[243];
-    _kk[245] = 2.0 * _kk[240] * _kk[9] - 2.0 * _kk[53] * _kk[243];
-    _kk[246] = _kk[241] * _kk[216] - _kk[244] * _kk[218] + _kk[245] * _kk[217];
-    _kk[247] = 0.0038482516772413 * _kk[121] * _kk[123]
-        - 0.0038482516772413 * _kk[122] * _kk[124];
-    _kk[248] = 0.0005426192213171667 + _kk[221];
-    _kk[249] = -(0.0005426192213171667 * _kk[200]) + _kk[247] - _kk[219] * _kk[135]
-        - _kk[204] * _kk[248];
-    _kk[250] = -(_kk[199] * _kk[244]) + _kk[241] * _kk[197] + _kk[245] * _kk[198];
-    (_kk[251], _kk[252]) = ::libm::sincos(HR_HFE);
-    (_kk[253], _kk[254]) = ::libm::sincos(HR_KFE);
-    _kk[255] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[254];
-    _kk[256] = -2.0453744565e-6 - 0.0038482516772413 * _kk[253];
-    _kk[257] = _kk[252] * _kk[255] - _kk[256] * _kk[251];
-    _kk[258] = 0.000615720268358608 * _kk[254];
-    _kk[259] = 0.0005426192213171667 + _kk[258];
-    (_kk[260], _kk[261]) = ::libm::sincos(HR_HAA);
-    _kk[262] = _kk[52] * _kk[261] + 2.0 * _kk[53] * _kk[260];
-    _kk[263] = _kk[16] * _kk[261];
-    _kk[264] = _kk[260] * _kk[20];
-    _kk[265] = 2.0 * _kk[263] + _kk[264];
-    _kk[266] = -(0.03745 * _kk[265]);
-    _kk[267] = -(0.175 * _kk[16]);
-    _kk[268] = _kk[261] * _kk[20];
-    _kk[269] = _kk[16] * _kk[260];
-    _kk[270] = _kk[268] - 2.0 * _kk[269];
-    _kk[271] = _kk[252] * _kk[270] + 2.0 * _kk[251] * _kk[13];
-    _kk[272] = -(0.16 * _kk[271]);
-    _kk[273] = -(0.014 * _kk[265]);
-    _kk[274] = -(0.008 * _kk[265]);
-    _kk[275] = -(_kk[251] * _kk[270]) + 2.0 * _kk[252] * _kk[13];
-    _kk[276] = _kk[253] * _kk[275] + _kk[254] * _kk[271];
-    _kk[277] = -(0.16 * _kk[276]);
-    _kk[278] = base_z + _kk[168] + _kk[266] + _kk[267]
-        - (base_z + _kk[168] + _kk[266] + _kk[267] + _kk[272] + _kk[273]) + _kk[272]
-        + _kk[273] + _kk[274] + _kk[277];
-    _kk[279] = -(0.014 * _kk[262]);
-    _kk[280] = -(0.0875 * _kk[52]);
-    _kk[281] = -(0.03745 * _kk[262]);
-    _kk[282] = -(_kk[52] * _kk[260]) + 2.0 * _kk[53] * _kk[261];
-    _kk[283] = _kk[252] * _kk[282] + 2.0 * _kk[251] * _kk[56];
-    _kk[284] = -(0.16 * _kk[283]);
-    _kk[285] = 2.0 * _kk[252] * _kk[56] - _kk[251] * _kk[282];
-    _kk[286] = _kk[253] * _kk[285] + _kk[254] * _kk[283];
-    _kk[287] = -(0.16 * _kk[286]);
-    _kk[288] = -(0.008 * _kk[262]);
-    _kk[289] = base_y - (base_y + _kk[150] + _kk[279] + _kk[280] + _kk[281] + _kk[284])
-        + _kk[150] + _kk[279] + _kk[287] + _kk[288] + _kk[280] + _kk[281] + _kk[284];
-    _kk[290] = _kk[262] * _kk[278] - _kk[289] * _kk[265];
-    _kk[291] = base_y - (base_y + _kk[150] + _kk[280]) + _kk[150] + _kk[279] + _kk[287]
-        + _kk[288] + _kk[280] + _kk[281] + _kk[284];
-    _kk[292] = 2.0 * _kk[9] * _kk[260] + 2.0 * _kk[4] * _kk[261];
-    _kk[293] = -(0.014 * _kk[292]);
-    _kk[294] = -(2.0 * _kk[4] * _kk[260]) + 2.0 * _kk[9] * _kk[261];
-    _kk[295] = _kk[294] * _kk[252] + _kk[251] * _kk[38];
-    _kk[296] = -(0.16 * _kk[295]);
-    _kk[297] = -(0.175 * _kk[4]);
-    _kk[298] = -(0.008 * _kk[292]);
-    _kk[299] = -(0.03745 * _kk[292]);
-    _kk[300] = -(_kk[294] * _kk[251]) + _kk[252] * _kk[38];
-    _kk[301] = _kk[253] * _kk[300] + _kk[254] * _kk[295];
-    _kk[302] = -(0.16 * _kk[301]);
-    _kk[303] = base_x + _kk[293] + _kk[145] + _kk[296] - (base_x + _kk[145] + _kk[297])
-        + _kk[298] + _kk[299] + _kk[302] + _kk[297];
-    _kk[304] = _kk[291] * _kk[38] - 2.0 * _kk[303] * _kk[56];
-    _kk[305] = base_z + _kk[168] + _kk[266] + _kk[267] + _kk[272] + _kk[273] + _kk[274]
-        - (base_z + _kk[168] + _kk[267] + _kk[273]) + _kk[277];
-    _kk[306] = base_x + _kk[293] + _kk[145] + _kk[296]
-        - (base_x + _kk[293] + _kk[145] + _kk[297]) + _kk[298] + _kk[299] + _kk[302]
-        + _kk[297];
-    _kk[307] = -(_kk[292] * _kk[305]) + _kk[306] * _kk[265];
-    _kk[308] = base_y - (base_y + _kk[150] + _kk[279] + _kk[280]) + _kk[150] + _kk[279]
-        + _kk[287] + _kk[288] + _kk[280] + _kk[281] + _kk[284];
-    _kk[309] = _kk[308] * _kk[292] - _kk[306] * _kk[262];
-    _kk[310] = base_z + _kk[168] + _kk[266] + _kk[267] - (base_z + _kk[168] + _kk[267])
-        + _kk[272] + _kk[273] + _kk[274] + _kk[277];
-    _kk[311] = 2.0 * _kk[303] * _kk[13] - _kk[310] * _kk[38];
-    _kk[312] = -(_kk[304] * _kk[307]) + _kk[309] * _kk[311];
-    _kk[313] = 2.0 * _kk[310] * _kk[56] - 2.0 * _kk[291] * _kk[13];
-    _kk[314] = base_x - (base_x + _kk[293] + _kk[145] + _kk[296] + _kk[299] + _kk[297])
-        + _kk[293] + _kk[145] + _kk[296] + _kk[298] + _kk[299] + _kk[302] + _kk[297];
-    _kk[315] = _kk[289] * _kk[292] - _kk[262] * _kk[314];
-    _kk[316] = -(_kk[278] * _kk[292]) + _kk[314] * _kk[265];
-    _kk[317] = _kk[307] * _kk[315] - _kk[316] * _kk[309];
-    _kk[318] = _kk[262] * _kk[305] - _kk[308] * _kk[265];
-    _kk[319] = _kk[311] * _kk[315] - _kk[316] * _kk[304];
-    _kk[320] = 1.0 / (_kk[290] * _kk[312] + _kk[313] * _kk[317] - _kk[318] * _kk[319]);
-    _kk[321] = _kk[320] * (_kk[313] * _kk[307] - _kk[318] * _kk[311]);
-    _kk[322] = _kk[320] * (_kk[313] * _kk[309] - _kk[318] * _kk[304]);
-    _kk[323] = _kk[320] * _kk[312];
-    _kk[324] = 2.0 * _kk[321] * _kk[13] - 2.0 * _kk[56] * _kk[322] + _kk[323] * _kk[38];
-    _kk[325] = _kk[320] * (_kk[313] * _kk[315] - _kk[304] * _kk[290]);
-    _kk[326] = _kk[320] * _kk[319];
-    _kk[327] = _kk[320] * (-(_kk[311] * _kk[290]) + _kk[313] * _kk[316]);
-    _kk[328] = 2.0 * _kk[325] * _kk[56] - _kk[326] * _kk[38] - 2.0 * _kk[327] * _kk[13];
-    _kk[329] = 2.0 * (1.113370774032678e-5 + _kk[258]);
-    _kk[330] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[117]
-        + _kk[117] + _kk[329];
-    _kk[331] = _kk[320] * _kk[317];
-    _kk[332] = _kk[320] * (-(_kk[309] * _kk[290]) + _kk[318] * _kk[315]);
-    _kk[333] = (-(_kk[307] * _kk[290]) + _kk[318] * _kk[316]) * _kk[320];
-    _kk[334] = _kk[38] * _kk[331] - 2.0 * _kk[56] * _kk[332] + 2.0 * _kk[333] * _kk[13];
-    _kk[335] = _kk[251] * _kk[255];
-    _kk[336] = _kk[256] * _kk[252];
-    _kk[337] = -_kk[335] - _kk[336];
-    _kk[338] = -(0.014 * _kk[337]);
-    _kk[339] = -(3.3497340042275575e-5 * _kk[253]);
-    _kk[340] = -(0.00014411702531268668 * _kk[253]);
-    _kk[341] = _kk[339] + _kk[101] + _kk[340];
-    _kk[342] = _kk[252] * _kk[341];
-    _kk[343] = -(3.3497340042275575e-5 * _kk[254]);
-    _kk[344] = -(0.00014411702531268668 * _kk[254]);
-    _kk[345] = -0.0002730308797879413;
-    _kk[346] = -0.000273082574122304 + _kk[343] + _kk[344] + _kk[345];
-    _kk[347] = _kk[251] * _kk[346];
-    _kk[348] = _kk[338] + _kk[342] + _kk[347];
-    _kk[349] = _kk[257] - _kk[259] * _kk[324] - _kk[328] * _kk[330]
-        - _kk[334] * _kk[348];
-    _kk[350] = base_y + _kk[150] + _kk[279] + _kk[287] + _kk[288] + _kk[239] + _kk[280]
-        + _kk[281] + _kk[284];
-    _kk[351] = base_x + _kk[293] + _kk[145] + _kk[296] + _kk[298] + _kk[299] + _kk[242]
-        + _kk[302] + _kk[297];
-    _kk[352] = 2.0 * _kk[350] * _kk[9] - 2.0 * _kk[53] * _kk[351];
-    _kk[353] = base_z + _kk[168] + _kk[266] + _kk[267] + _kk[237] + _kk[272] + _kk[273]
-        + _kk[274] + _kk[277];
-    _kk[354] = -(2.0 * _kk[9] * _kk[353]) + _kk[351] * _kk[20];
-    _kk[355] = -(_kk[350] * _kk[20]) + 2.0 * _kk[53] * _kk[353];
-    _kk[356] = -(_kk[352] * _kk[327]) + _kk[325] * _kk[354] - _kk[326] * _kk[355];
-    _kk[357] = base_z + _kk[26] + _kk[27] + _kk[31] + _kk[237] + _kk[32] + _kk[33]
-        + _kk[35] + _kk[34];
-    _kk[358] = base_y + _kk[57] + _kk[58] + _kk[61] + _kk[62] + _kk[239] + _kk[66]
-        + _kk[67] + _kk[63];
-    _kk[359] = 2.0 * _kk[53] * _kk[357] - _kk[358] * _kk[20];
-    _kk[360] = base_x + _kk[39] + _kk[40] + _kk[45] + _kk[46] + _kk[47] + _kk[242]
-        + _kk[48] + _kk[49];
-    _kk[361] = 2.0 * _kk[358] * _kk[9] - 2.0 * _kk[360] * _kk[53];
-    _kk[362] = -(2.0 * _kk[9] * _kk[357]) + _kk[360] * _kk[20];
-    _kk[363] = -(_kk[87] * _kk[359]) - _kk[86] * _kk[361] + _kk[362] * _kk[88];
-    (_kk[364], _kk[365]) = ::libm::sincos(FR_HAA);
-    _kk[366] = 2.0 * _kk[53] * _kk[364] + _kk[365] * _kk[52];
-    _kk[367] = -(0.03745 * _kk[366]);
-    _kk[368] = -(0.014 * _kk[366]);
-    _kk[369] = -(_kk[52] * _kk[364]) + 2.0 * _kk[365] * _kk[53];
-    (_kk[370], _kk[371]) = ::libm::sincos(FR_HFE);
-    _kk[372] = _kk[369] * _kk[371] + 2.0 * _kk[370] * _kk[56];
-    (_kk[373], _kk[374]) = ::libm::sincos(FR_KFE);
-    _kk[375] = -(_kk[369] * _kk[370]) + 2.0 * _kk[371] * _kk[56];
-    _kk[376] = _kk[372] * _kk[374] + _kk[375] * _kk[373];
-    _kk[377] = -(0.16 * _kk[376]);
-    _kk[378] = -(0.16 * _kk[372]);
-    _kk[379] = -(0.008 * _kk[366]);
-    _kk[380] = base_y + _kk[367] + _kk[57] - (base_y + _kk[57] + _kk[280]) + _kk[368]
-        + _kk[377] + _kk[378] + _kk[379] + _kk[280];
-    _kk[381] = _kk[365] * _kk[20];
-    _kk[382] = _kk[16] * _kk[364];
-    _kk[383] = _kk[381] - 2.0 * _kk[382];
-    _kk[384] = 2.0 * _kk[370] * _kk[13] + _kk[371] * _kk[383];
-    _kk[385] = -(0.16 * _kk[384]);
-    _kk[386] = _kk[16] * _kk[365];
-    _kk[387] = _kk[364] * _kk[20];
-    _kk[388] = 2.0 * _kk[386] + _kk[387];
-    _kk[389] = -(0.008 * _kk[388]);
-    _kk[390] = 2.0 * _kk[371] * _kk[13] - _kk[370] * _kk[383];
-    _kk[391] = _kk[384] * _kk[374] + _kk[390] * _kk[373];
-    _kk[392] = -(0.16 * _kk[391]);
-    _kk[393] = -(0.014 * _kk[388]);
-    _kk[394] = -(0.03745 * _kk[388]);
-    _kk[395] = base_z + _kk[385] + _kk[267] + _kk[389] - (base_z + _kk[267] + _kk[34])
-        + _kk[392] + _kk[393] + _kk[394] + _kk[34];
-    _kk[396] = -(2.0 * _kk[380] * _kk[13]) + 2.0 * _kk[395] * _kk[56];
-    _kk[397] = 2.0 * _kk[9] * _kk[364] + 2.0 * _kk[365] * _kk[4];
-    _kk[398] = -(0.03745 * _kk[397]);
-    _kk[399] = -(2.0 * _kk[4] * _kk[364]) + 2.0 * _kk[365] * _kk[9];
-    _kk[400] = _kk[371] * _kk[399] + _kk[370] * _kk[38];
-    _kk[401] = -(0.16 * _kk[400]);
-    _kk[402] = -(0.014 * _kk[397]);
-    _kk[403] = -(0.008 * _kk[397]);
-    _kk[404] = _kk[371] * _kk[38] - _kk[370] * _kk[399];
-    _kk[405] = _kk[374] * _kk[400] + _kk[373] * _kk[404];
-    _kk[406] = -(0.16 * _kk[405]);
-    _kk[407] = base_x + _kk[39]
-        - (base_x + _kk[39] + _kk[398] + _kk[401] + _kk[402] + _kk[297]) + _kk[398]
-        + _kk[401] + _kk[403] + _kk[406] + _kk[402] + _kk[297];
-    _kk[408] = base_z + _kk[385] + _kk[267] + _kk[389] + _kk[392] + _kk[393]
-        - (base_z + _kk[385] + _kk[267] + _kk[393] + _kk[394] + _kk[34]) + _kk[394]
-        + _kk[34];
-    _kk[409] = _kk[407] * _kk[388] - _kk[408] * _kk[397];
-    _kk[410] = base_y + _kk[367] + _kk[57] + _kk[368] + _kk[377] + _kk[378] + _kk[379]
-        + _kk[280] - (base_y + _kk[367] + _kk[57] + _kk[368] + _kk[378] + _kk[280]);
-    _kk[411] = -(_kk[410] * _kk[388]) + _kk[408] * _kk[366];
-    _kk[412] = base_x + _kk[39] + _kk[398] + _kk[401] + _kk[403] + _kk[406] + _kk[402]
-        + _kk[297] - (base_x + _kk[39] + _kk[297]);
-    _kk[413] = 2.0 * _kk[13] * _kk[412] - _kk[395] * _kk[38];
-    _kk[414] = base_z + _kk[385] + _kk[267] + _kk[389] + _kk[392] + _kk[393]
-        - (base_z + _kk[267] + _kk[393] + _kk[34]) + _kk[394] + _kk[34];
-    _kk[415] = base_y + _kk[367] + _kk[57] + _kk[368] + _kk[377] + _kk[378] + _kk[379]
-        + _kk[280] - (base_y + _kk[57] + _kk[368] + _kk[280]);
-    _kk[416] = _kk[414] * _kk[366] - _kk[388] * _kk[415];
-    _kk[417] = -(_kk[407] * _kk[366]) + _kk[410] * _kk[397];
-    _kk[418] = _kk[38] * _kk[380] - 2.0 * _kk[56] * _kk[412];
-    _kk[419] = -(_kk[417] * _kk[413]) + _kk[418] * _kk[409];
-    _kk[420] = base_x + _kk[39] + _kk[398] + _kk[401] + _kk[403] + _kk[406] + _kk[402]
-        + _kk[297] - (base_x + _kk[39] + _kk[402] + _kk[297]);
-    _kk[421] = -(_kk[414] * _kk[397]) + _kk[388] * _kk[420];
-    _kk[422] = _kk[415] * _kk[397] - _kk[420] * _kk[366];
-    _kk[423] = _kk[418] * _kk[421] - _kk[413] * _kk[422];
-    _kk[424] = -(_kk[417] * _kk[421]) + _kk[422] * _kk[409];
-    _kk[425] = 1.0
-        / (-(_kk[416] * _kk[419]) + _kk[423] * _kk[411] + _kk[424] * _kk[396]);
-    _kk[426] = (-(_kk[396] * _kk[409]) + _kk[411] * _kk[413]) * _kk[425];
-    _kk[427] = _kk[425] * _kk[419];
-    _kk[428] = _kk[425] * (-(_kk[417] * _kk[396]) + _kk[418] * _kk[411]);
-    _kk[429] = -(2.0 * _kk[13] * _kk[426]) - _kk[38] * _kk[427]
-        + 2.0 * _kk[56] * _kk[428];
-    _kk[430] = 0.000615720268358608 * _kk[374];
-    _kk[431] = 0.0005426192213171667 + _kk[430];
-    _kk[432] = _kk[423] * _kk[425];
-    _kk[433] = (-(_kk[396] * _kk[421]) + _kk[416] * _kk[413]) * _kk[425];
-    _kk[434] = (-(_kk[396] * _kk[422]) + _kk[418] * _kk[416]) * _kk[425];
-    _kk[435] = _kk[432] * _kk[38] + 2.0 * _kk[433] * _kk[13] - 2.0 * _kk[56] * _kk[434];
-    _kk[436] = _kk[424] * _kk[425];
-    _kk[437] = (-(_kk[416] * _kk[409]) + _kk[411] * _kk[421]) * _kk[425];
-    _kk[438] = _kk[425] * (-(_kk[417] * _kk[416]) + _kk[411] * _kk[422]);
-    _kk[439] = _kk[436] * _kk[38] + 2.0 * _kk[437] * _kk[13] - 2.0 * _kk[56] * _kk[438];
-    _kk[440] = 0.0038482516772413 * _kk[371] * _kk[373]
-        + 0.0038482516772413 * _kk[370] * _kk[374];
-    _kk[441] = -(0.014 * _kk[440]);
-    _kk[442] = -(3.3497340042275575e-5 * _kk[374]);
-    _kk[443] = -(0.00014411702531268668 * _kk[374]);
-    _kk[444] = _kk[442] + _kk[443];
-    _kk[445] = _kk[370] * _kk[444];
-    _kk[446] = -(3.3497340042275575e-5 * _kk[373]);
-    _kk[447] = -(0.00014411702531268668 * _kk[373]);
-    _kk[448] = _kk[446] + _kk[447];
-    _kk[449] = _kk[448] * _kk[371];
-    _kk[450] = _kk[441] + _kk[445] + _kk[449];
-    _kk[451] = -(0.0038482516772413 * _kk[371] * _kk[374])
-        + 0.0038482516772413 * _kk[370] * _kk[373];
-    _kk[452] = -(_kk[429] * _kk[431]) - 0.0005426192213171667 * _kk[435]
-        - _kk[439] * _kk[450] + _kk[451];
-    _kk[453] = base_x + _kk[39] + _kk[398] + _kk[401] + _kk[403] + _kk[406] + _kk[402]
-        + _kk[242] + _kk[297];
-    _kk[454] = base_y + _kk[367] + _kk[57] + _kk[368] + _kk[377] + _kk[378] + _kk[379]
-        + _kk[239] + _kk[280];
-    _kk[455] = -(2.0 * _kk[453] * _kk[53]) + 2.0 * _kk[9] * _kk[454];
-    _kk[456] = base_z + _kk[385] + _kk[267] + _kk[389] + _kk[237] + _kk[392] + _kk[393]
-        + _kk[394] + _kk[34];
-    _kk[457] = 2.0 * _kk[456] * _kk[53] - _kk[454] * _kk[20];
-    _kk[458] = -(2.0 * _kk[456] * _kk[9]) + _kk[453] * _kk[20];
-    _kk[459] = _kk[433] * _kk[455] + _kk[432] * _kk[457] - _kk[458] * _kk[434];
-    _kk[460] = -(0.0038482516772413 * _kk[254] * _kk[252])
-        + 0.0038482516772413 * _kk[253] * _kk[251];
-    _kk[461] = 0.0038482516772413 * _kk[254] * _kk[251]
-        + 0.0038482516772413 * _kk[253] * _kk[252];
-    _kk[462] = -(0.014 * _kk[461]);
-    _kk[463] = _kk[339] + _kk[340];
-    _kk[464] = _kk[252] * _kk[463];
-    _kk[465] = _kk[343] + _kk[344];
-    _kk[466] = _kk[251] * _kk[465];
-    _kk[467] = _kk[462] + _kk[464] + _kk[466];
-    _kk[468] = -(_kk[328] * _kk[259]) - 0.0005426192213171667 * _kk[324] + _kk[460]
-        - _kk[467] * _kk[334];
-    _kk[469] = _kk[352] * _kk[321] - _kk[354] * _kk[322] + _kk[323] * _kk[355];
-    _kk[470] = -(_kk[362] * _kk[97]) + _kk[98] * _kk[359] + _kk[96] * _kk[361];
-    _kk[471] = _kk[100] + _kk[102];
-    _kk[472] = _kk[1] * _kk[471];
-    _kk[473] = _kk[111] + _kk[112];
-    _kk[474] = _kk[0] * _kk[473];
-    _kk[475] = 0.0038482516772413 * _kk[0] * _kk[12]
-        + 0.0038482516772413 * _kk[1] * _kk[11];
-    _kk[476] = 0.014 * _kk[475];
-    _kk[477] = _kk[472] + _kk[474] + _kk[476];
-    _kk[478] = 0.0005446477058047093 * _kk[11];
-    _kk[479] = -(0.000615720268358608 * _kk[12]);
-    _kk[480] = _kk[12] * _kk[12];
-    _kk[481] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[478] * _kk[11] + _kk[479]
-        + _kk[479] + 5.03848448754259e-6 * _kk[480] + _kk[118];
-    _kk[482] = 5.03848448754259e-6 * _kk[11];
-    _kk[483] = 1.609852873477455e-7 + _kk[12] * _kk[482] - _kk[478] * _kk[12]
-        - 0.000615720268358608 * _kk[11];
-    _kk[484] = _kk[1] * _kk[483];
-    _kk[485] = _kk[0] * _kk[481] + _kk[484];
-    _kk[486] = _kk[0] * _kk[485];
-    _kk[487] = _kk[0] * _kk[483];
-    _kk[488] = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _kk[480] + _kk[118] + _kk[482] * _kk[11];
-    _kk[489] = _kk[487] + _kk[1] * _kk[488];
-    _kk[490] = _kk[1] * _kk[489];
-    _kk[491] = 0.0001647932655248012 + 4.5093845e-5 + _kk[486] + _kk[490];
-    _kk[492] = -(_kk[89] * _kk[115]) - _kk[477] * _kk[93] - _kk[491] * _kk[99];
-    _kk[493] = -(_kk[205] * _kk[121]) + _kk[122] * _kk[207];
-    _kk[494] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[117]
-        + _kk[117] + _kk[222];
-    _kk[495] = _kk[493] - _kk[204] * _kk[494] - _kk[219] * _kk[215]
-        - _kk[200] * _kk[248];
-    _kk[496] = _kk[244] * _kk[202] - _kk[245] * _kk[203] - _kk[241] * _kk[201];
-    _kk[497] = -(_kk[354] * _kk[332]) + _kk[352] * _kk[333] + _kk[355] * _kk[331];
-    _kk[498] = _kk[254] * _kk[254];
-    _kk[499] = -(0.000615720268358608 * _kk[254]);
-    _kk[500] = _kk[253] * _kk[253];
-    _kk[501] = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _kk[498]
-        + _kk[499] + _kk[499] + 0.0005446477058047093 * _kk[500] + _kk[329];
-    _kk[502] = _kk[253] * _kk[254];
-    _kk[503] = -1.609852873477455e-7;
-    _kk[504] = -(0.0005446477058047093 * _kk[502]) - 0.000615720268358608 * _kk[253]
-        + _kk[503] + 5.03848448754259e-6 * _kk[502];
-    _kk[505] = _kk[504] * _kk[252];
-    _kk[506] = _kk[501] * _kk[251] + _kk[505];
-    _kk[507] = _kk[506] * _kk[251];
-    _kk[508] = _kk[504] * _kk[251];
-    _kk[509] = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _kk[500] + 0.0005446477058047093 * _kk[498] + _kk[329];
-    _kk[510] = _kk[508] + _kk[252] * _kk[509];
-    _kk[511] = _kk[510] * _kk[252];
-    _kk[512] = 0.0001647932655248012 + 4.5093845e-5 + _kk[507] + _kk[511];
-    _kk[513] = -(_kk[512] * _kk[334]) - _kk[467] * _kk[324] - _kk[328] * _kk[348];
-    _kk[514] = -(_kk[457] * _kk[427]) + _kk[458] * _kk[428] - _kk[455] * _kk[426];
-    _kk[515] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[374];
-    _kk[516] = -2.0453744565e-6 - 0.0038482516772413 * _kk[373];
-    _kk[517] = _kk[371] * _kk[515] - _kk[370] * _kk[516];
-    _kk[518] = 2.0 * (1.113370774032678e-5 + _kk[430]);
-    _kk[519] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[117]
-        + _kk[117] + _kk[518];
-    _kk[520] = _kk[371] * _kk[516];
-    _kk[521] = _kk[370] * _kk[515];
-    _kk[522] = -_kk[520] - _kk[521];
-    _kk[523] = -(0.014 * _kk[522]);
-    _kk[524] = -0.000273082574122304 + _kk[442] + _kk[443] + _kk[345];
-    _kk[525] = _kk[370] * _kk[524];
-    _kk[526] = _kk[446] + _kk[101] + _kk[447];
-    _kk[527] = _kk[371] * _kk[526];
-    _kk[528] = _kk[523] + _kk[525] + _kk[527];
-    _kk[529] = _kk[517] - _kk[435] * _kk[431] - _kk[429] * _kk[519]
-        - _kk[439] * _kk[528];
-    _kk[530] = -(_kk[362] * _kk[92]) + _kk[90] * _kk[361] + _kk[91] * _kk[359];
-    _kk[531] = 0.0038482516772413 * _kk[0] * _kk[11]
-        - 0.0038482516772413 * _kk[1] * _kk[12];
-    _kk[532] = -(_kk[477] * _kk[99]) - 0.0005426192213171667 * _kk[93]
-        - _kk[95] * _kk[89] + _kk[531];
-    _kk[533] = -(_kk[458] * _kk[438]) + _kk[455] * _kk[437] + _kk[436] * _kk[457];
-    _kk[534] = _kk[373] * _kk[374];
-    _kk[535] = -(0.0005446477058047093 * _kk[534]) - 0.000615720268358608 * _kk[373]
-        + _kk[503] + 5.03848448754259e-6 * _kk[534];
-    _kk[536] = _kk[370] * _kk[535];
-    _kk[537] = _kk[374] * _kk[374];
-    _kk[538] = _kk[373] * _kk[373];
-    _kk[539] = 0.001016268074265175 + 0.0013868999621022783 + _kk[518]
-        + 0.0005446477058047093 * _kk[537] + 5.03848448754259e-6 * _kk[538];
-    _kk[540] = _kk[536] + _kk[371] * _kk[539];
-    _kk[541] = _kk[540] * _kk[371];
-    _kk[542] = _kk[371] * _kk[535];
-    _kk[543] = -(0.000615720268358608 * _kk[374]);
-    _kk[544] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[518] + _kk[543] + _kk[543]
-        + 0.0005446477058047093 * _kk[538] + 5.03848448754259e-6 * _kk[537];
-    _kk[545] = _kk[542] + _kk[370] * _kk[544];
-    _kk[546] = _kk[370] * _kk[545];
-    _kk[547] = 0.0001647932655248012 + 4.5093845e-5 + _kk[541] + _kk[546];
-    _kk[548] = -(_kk[528] * _kk[429]) - _kk[435] * _kk[450] - _kk[439] * _kk[547];
-    _kk[549] = _kk[252] * _kk[346] + 0.014 * _kk[257] - _kk[251] * _kk[341];
-    _kk[550] = _kk[549] * _kk[261];
-    _kk[551] = _kk[337] * _kk[260];
-    _kk[552] = _kk[550] + _kk[330] * _kk[260] + 0.1946 * _kk[551] + 0.0875 * _kk[257];
-    _kk[553] = _kk[522] * _kk[364];
-    _kk[554] = -(_kk[370] * _kk[526]) + 0.014 * _kk[517] + _kk[371] * _kk[524];
-    _kk[555] = _kk[365] * _kk[554];
-    _kk[556] = 0.0875 * _kk[517] - 0.1946 * _kk[553] + _kk[555] + _kk[519] * _kk[364];
-    _kk[557] = _kk[440] * _kk[364];
-    _kk[558] = 0.014 * _kk[451] + _kk[371] * _kk[444] - _kk[448] * _kk[370];
-    _kk[559] = -(0.1946 * _kk[557]) + 0.0875 * _kk[451] + _kk[365] * _kk[558]
-        + _kk[431] * _kk[364];
-    _kk[560] = -(_kk[257] * _kk[260]);
-    _kk[561] = 0.0086740799087429 * _kk[137];
-    _kk[562] = -(0.0086740799087429 * _kk[365]);
-    _kk[563] = 0.0086740799087429 * _kk[6];
-    _kk[564] = -(0.0086740799087429 * _kk[261]);
-    _kk[565] = -(_kk[517] * _kk[364]);
-    _kk[566] = -(_kk[116] * _kk[5]);
-    _kk[567] = -(_kk[493] * _kk[136]);
-    _kk[568] = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _kk[560] + _kk[561] + _kk[562] + _kk[563] + _kk[564] + _kk[565] + _kk[566]
-        + _kk[567];
-    _kk[569] = -(_kk[251] * _kk[509]) + _kk[505];
-    _kk[570] = -_kk[508] + _kk[501] * _kk[252];
-    _kk[571] = _kk[569] * _kk[252] + _kk[251] * _kk[570];
-    _kk[572] = _kk[257] * _kk[261];
-    _kk[573] = 0.0086740799087429 * _kk[260] - _kk[572];
-    _kk[574] = 7.02001578415e-5 + 0.014 * (_kk[336] + _kk[335]) + _kk[342] + _kk[347];
-    _kk[575] = _kk[574] * _kk[260];
-    _kk[576] = _kk[571] * _kk[261] - 0.1946 * _kk[573] + _kk[575];
-    _kk[577] = _kk[116] * _kk[6];
-    _kk[578] = -_kk[577] - 0.0086740799087429 * _kk[5];
-    _kk[579] = -(_kk[0] * _kk[488]) + _kk[484];
-    _kk[580] = -_kk[487] + _kk[1] * _kk[481];
-    _kk[581] = _kk[1] * _kk[579] + _kk[0] * _kk[580];
-    _kk[582] = 0.0001636201578415 - 0.014 * (_kk[106] + _kk[108]) + _kk[104] + _kk[114];
-    _kk[583] = _kk[5] * _kk[582];
-    _kk[584] = 0.1946 * _kk[578] + _kk[581] * _kk[6] + _kk[583];
-    _kk[585] = _kk[122] * _kk[225] - _kk[231];
-    _kk[586] = -(_kk[232] * _kk[121]) + _kk[228];
-    _kk[587] = _kk[121] * _kk[585] + _kk[122] * _kk[586];
-    _kk[588] = _kk[493] * _kk[137];
-    _kk[589] = -(0.0086740799087429 * _kk[136]) - _kk[588];
-    _kk[590] = -7.02001578415e-5 + _kk[212] - 0.014 * (_kk[206] + _kk[208]) + _kk[214];
-    _kk[591] = _kk[136] * _kk[590];
-    _kk[592] = _kk[137] * _kk[587] - 0.1946 * _kk[589] + _kk[591];
-    _kk[593] = _kk[517] * _kk[365];
-    _kk[594] = 0.0086740799087429 * _kk[364] - _kk[593];
-    _kk[595] = _kk[542] - _kk[370] * _kk[539];
-    _kk[596] = -_kk[536] + _kk[371] * _kk[544];
-    _kk[597] = _kk[371] * _kk[595] + _kk[370] * _kk[596];
-    _kk[598] = -0.0001636201578415 + 0.014 * (_kk[520] + _kk[521]) + _kk[525] + _kk[527];
-    _kk[599] = _kk[598] * _kk[364];
-    _kk[600] = 0.1946 * _kk[594] + _kk[365] * _kk[597] + _kk[599];
-    _kk[601] = _kk[475] * _kk[5];
-    _kk[602] = _kk[1] * _kk[473] - 0.014 * _kk[531] - _kk[0] * _kk[471];
-    _kk[603] = _kk[5] * _kk[95] - 0.0875 * _kk[531] - 0.1946 * _kk[601]
-        + _kk[6] * _kk[602];
-    _kk[604] = _kk[461] * _kk[260];
-    _kk[605] = 0.014 * _kk[460] - _kk[251] * _kk[463] + _kk[252] * _kk[465];
-    _kk[606] = 0.1946 * _kk[604] + _kk[259] * _kk[260] + 0.0875 * _kk[460]
-        + _kk[605] * _kk[261];
-    _kk[607] = -(_kk[0] * _kk[103]) + _kk[1] * _kk[113] - 0.014 * _kk[116];
-    _kk[608] = _kk[607] * _kk[6];
-    _kk[609] = _kk[5] * _kk[109];
-    _kk[610] = -(0.0875 * _kk[116]) + _kk[5] * _kk[119] + _kk[608] - 0.1946 * _kk[609];
-    _kk[611] = _kk[129] * _kk[136];
-    _kk[612] = -(_kk[133] * _kk[121]) + _kk[122] * _kk[127] - 0.014 * _kk[247];
-    _kk[613] = -(0.0875 * _kk[247]) + 0.1946 * _kk[611] + _kk[136] * _kk[248]
-        + _kk[137] * _kk[612];
-    _kk[614] = -(_kk[213] * _kk[121]) - 0.014 * _kk[493] + _kk[122] * _kk[211];
-    _kk[615] = _kk[614] * _kk[137];
-    _kk[616] = _kk[209] * _kk[136];
-    _kk[617] = _kk[494] * _kk[136] + _kk[615] + 0.1946 * _kk[616] - 0.0875 * _kk[493];
-    _kk[618] = -(_kk[236] * _kk[246]) - _kk[249] * _kk[250] - _kk[349] * _kk[356]
-        - _kk[363] * _kk[120] - _kk[452] * _kk[459] - _kk[468] * _kk[469]
-        - _kk[470] * _kk[492] - _kk[495] * _kk[496] - _kk[497] * _kk[513]
-        - _kk[514] * _kk[529] - _kk[530] * _kk[532] - _kk[533] * _kk[548]
-        + (-(_kk[328] * _kk[552]) - _kk[429] * _kk[556] - _kk[435] * _kk[559] - _kk[568]
-            - _kk[576] * _kk[334] - _kk[584] * _kk[99] - _kk[592] * _kk[219]
-            - _kk[600] * _kk[439] - _kk[603] * _kk[93] - _kk[606] * _kk[324]
-            - _kk[610] * _kk[89] - _kk[613] * _kk[200] - _kk[204] * _kk[617]);
-    _kk[619] = 0.01169101578415 + _kk[206] + _kk[208];
-    _kk[620] = _kk[561] + _kk[567];
-    _kk[621] = 0.0875 * _kk[620];
-    _kk[622] = 2.0 * (-(0.1946 * _kk[619]) + _kk[621]);
-    _kk[623] = 0.0001647932655248012 + 0.001346088624323094 + _kk[1] * _kk[580]
-        - _kk[0] * _kk[579];
-    _kk[624] = _kk[607] * _kk[5];
-    _kk[625] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _kk[117] + _kk[117] + _kk[118];
-    _kk[626] = -0.01169101578415 + _kk[520] + _kk[521];
-    _kk[627] = _kk[562] + _kk[565];
-    _kk[628] = -(0.0875 * _kk[627]);
-    _kk[629] = 2.0 * (0.1946 * _kk[626] + _kk[628]);
-    _kk[630] = 0.0001647932655248012 + 0.001346088624323094 + _kk[122] * _kk[585]
-        - _kk[586] * _kk[121];
-    _kk[631] = _kk[614] * _kk[136];
-    _kk[632] = _kk[549] * _kk[260];
-    _kk[633] = 0.0001647932655248012 + 0.001346088624323094 + _kk[252] * _kk[570]
-        - _kk[569] * _kk[251];
-    _kk[634] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _kk[117] + _kk[117] + _kk[222];
-    _kk[635] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _kk[117] + _kk[117] + _kk[518];
-    _kk[636] = -0.01169101578415 + _kk[106] + _kk[108];
-    _kk[637] = _kk[563] + _kk[566];
-    _kk[638] = 0.0875 * _kk[637];
-    _kk[639] = 2.0 * (0.1946 * _kk[636] + _kk[638]);
-    _kk[640] = _kk[560] + _kk[564];
-    _kk[641] = -(0.0875 * _kk[640]);
-    _kk[642] = 0.01169101578415 + _kk[336] + _kk[335];
-    _kk[643] = 2.0 * (_kk[641] - 0.1946 * _kk[642]);
-    _kk[644] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _kk[117] + _kk[117] + _kk[329];
-    _kk[645] = _kk[554] * _kk[364];
-    _kk[646] = 0.0001647932655248012 + 0.001346088624323094 - _kk[370] * _kk[595]
-        + _kk[371] * _kk[596];
-    _kk[647] = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _kk[622]
-        + (_kk[623] * _kk[6] + _kk[624]) * _kk[6]
-        + (_kk[625] * _kk[5] + _kk[608]) * _kk[5] + _kk[629]
-        + _kk[137] * (_kk[630] * _kk[137] + _kk[631])
-        + (_kk[632] + _kk[633] * _kk[261]) * _kk[261]
-        + _kk[136] * (_kk[615] + _kk[136] * _kk[634])
-        + (_kk[635] * _kk[364] + _kk[555]) * _kk[364] + _kk[639] + _kk[643]
-        + (_kk[550] + _kk[644] * _kk[260]) * _kk[260])
-        + (_kk[365] * (_kk[645] + _kk[365] * _kk[646]));
-    _kk[648] = -(_kk[470]
-        * (_kk[584] - _kk[530] * _kk[477] - _kk[470] * _kk[491] - _kk[115] * _kk[363]))
-        - (-(_kk[259] * _kk[356]) + _kk[606] - _kk[467] * _kk[497]
-            - 0.0005426192213171667 * _kk[469]) * _kk[469]
-        - (_kk[610] - _kk[470] * _kk[115] - _kk[530] * _kk[95] - _kk[363] * _kk[119])
-            * _kk[363]
-        - (-(_kk[259] * _kk[469]) + _kk[552] - _kk[330] * _kk[356] - _kk[497] * _kk[348])
-            * _kk[356]
-        - _kk[533]
-            * (_kk[600] - _kk[459] * _kk[450] - _kk[514] * _kk[528]
-                - _kk[533] * _kk[547])
-        - _kk[514]
-            * (-(_kk[514] * _kk[519]) + _kk[556] - _kk[533] * _kk[528]
-                - _kk[459] * _kk[431])
-        - _kk[496]
-            * (-(_kk[248] * _kk[250]) - _kk[246] * _kk[215] + _kk[617]
-                - _kk[496] * _kk[494])
-        - _kk[459]
-            * (_kk[559] - _kk[533] * _kk[450] - 0.0005426192213171667 * _kk[459]
-                - _kk[514] * _kk[431])
-        - _kk[246]
-            * (_kk[592] - _kk[496] * _kk[215] - _kk[246] * _kk[235]
-                - _kk[135] * _kk[250])
-        + (-(_kk[613] * _kk[250]) - _kk[470] * _kk[584] - _kk[552] * _kk[356] + _kk[647]
-            - _kk[610] * _kk[363] - _kk[514] * _kk[556] - _kk[603] * _kk[530]
-            - _kk[606] * _kk[469] - _kk[496] * _kk[617] - _kk[533] * _kk[600]
-            - _kk[559] * _kk[459] - _kk[497] * _kk[576] - _kk[592] * _kk[246])
-        - _kk[497]
-            * (-(_kk[497] * _kk[512]) + _kk[576] - _kk[467] * _kk[469]
-                - _kk[356] * _kk[348])
-        - (_kk[613] - _kk[246] * _kk[135] - _kk[496] * _kk[248]
-            - 0.0005426192213171667 * _kk[250]) * _kk[250]
-        - _kk[530]
-            * (_kk[603] - _kk[95] * _kk[363] - 0.0005426192213171667 * _kk[530]
-                - _kk[470] * _kk[477]);
-    _kk[649] = 1.0 / _kk[648];
-    _kk[650] = 2.0 * _kk[16] * _kk[360] - 2.0 * _kk[4] * _kk[357];
-    _kk[651] = _kk[52] * _kk[357] - 2.0 * _kk[16] * _kk[358];
-    _kk[652] = 2.0 * _kk[358] * _kk[4] - _kk[360] * _kk[52];
-    _kk[653] = _kk[650] * _kk[88] - _kk[651] * _kk[87] - _kk[652] * _kk[86];
-    _kk[654] = -(2.0 * _kk[16] * _kk[350]) + _kk[52] * _kk[353];
-    _kk[655] = 2.0 * _kk[350] * _kk[4] - _kk[52] * _kk[351];
-    _kk[656] = -(2.0 * _kk[4] * _kk[353]) + 2.0 * _kk[16] * _kk[351];
-    _kk[657] = -(_kk[326] * _kk[654]) - _kk[327] * _kk[655] + _kk[325] * _kk[656];
-    _kk[658] = _kk[321] * _kk[655] - _kk[322] * _kk[656] + _kk[323] * _kk[654];
-    _kk[659] = _kk[456] * _kk[52] - 2.0 * _kk[16] * _kk[454];
-    _kk[660] = 2.0 * _kk[454] * _kk[4] - _kk[453] * _kk[52];
-    _kk[661] = -(2.0 * _kk[456] * _kk[4]) + 2.0 * _kk[453] * _kk[16];
-    _kk[662] = _kk[436] * _kk[659] + _kk[437] * _kk[660] - _kk[661] * _kk[438];
-    _kk[663] = -(2.0 * _kk[238] * _kk[4]) + 2.0 * _kk[16] * _kk[243];
-    _kk[664] = -(_kk[52] * _kk[243]) + 2.0 * _kk[240] * _kk[4];
-    _kk[665] = _kk[238] * _kk[52] - 2.0 * _kk[16] * _kk[240];
-    _kk[666] = -(_kk[663] * _kk[218]) + _kk[217] * _kk[664] + _kk[665] * _kk[216];
-    _kk[667] = -_kk[645];
-    _kk[668] = _kk[365] * _kk[635] + _kk[667];
-    _kk[669] = 0.0086740799087429 * _kk[136];
-    _kk[670] = _kk[588] + _kk[669];
-    _kk[671] = 0.0086740799087429 * _kk[5];
-    _kk[672] = _kk[671] + _kk[577];
-    _kk[673] = -(_kk[633] * _kk[260]) + _kk[550];
-    _kk[674] = -(_kk[623] * _kk[5]) + _kk[608];
-    _kk[675] = -_kk[624];
-    _kk[676] = _kk[625] * _kk[6] + _kk[675];
-    _kk[677] = -(0.0086740799087429 * _kk[260]);
-    _kk[678] = _kk[572] + _kk[677];
-    _kk[679] = -_kk[631];
-    _kk[680] = _kk[679] + _kk[137] * _kk[634];
-    _kk[681] = _kk[615] - _kk[630] * _kk[136];
-    _kk[682] = -(0.0086740799087429 * _kk[364]);
-    _kk[683] = _kk[682] + _kk[593];
-    _kk[684] = -(_kk[646] * _kk[364]) + _kk[555];
-    _kk[685] = -_kk[632];
-    _kk[686] = _kk[685] + _kk[644] * _kk[261];
-    _kk[687] = _kk[668] * _kk[364] - 0.0875 * _kk[670] - 0.0875 * _kk[672]
-        + _kk[673] * _kk[261] + _kk[674] * _kk[6] + _kk[5] * _kk[676] + 0.0875 * _kk[678]
-        + _kk[136] * _kk[680] + _kk[681] * _kk[137] + 0.0875 * _kk[683]
-        + _kk[365] * _kk[684] + _kk[686] * _kk[260];
-    _kk[688] = _kk[663] * _kk[202] - _kk[665] * _kk[201] - _kk[203] * _kk[664];
-    _kk[689] = -(_kk[650] * _kk[92]) + _kk[91] * _kk[651] + _kk[90] * _kk[652];
-    _kk[690] = _kk[661] * _kk[428] - _kk[659] * _kk[427] - _kk[660] * _kk[426];
-    _kk[691] = _kk[333] * _kk[655] + _kk[654] * _kk[331] - _kk[332] * _kk[656];
-    _kk[692] = -(_kk[97] * _kk[650]) + _kk[651] * _kk[98] + _kk[652] * _kk[96];
-    _kk[693] = -(_kk[199] * _kk[663]) + _kk[664] * _kk[198] + _kk[665] * _kk[197];
-    _kk[694] = _kk[433] * _kk[660] - _kk[661] * _kk[434] + _kk[432] * _kk[659];
-    _kk[695] = _kk[209] * _kk[137];
-    _kk[696] = _kk[494] * _kk[137] + _kk[679] + 0.1946 * _kk[695];
-    _kk[697] = -(_kk[666] * _kk[215]) - _kk[494] * _kk[688] - _kk[693] * _kk[248]
-        + _kk[696];
-    _kk[698] = _kk[365] * _kk[522];
-    _kk[699] = -(0.1946 * _kk[698]) + _kk[667] + _kk[365] * _kk[519];
-    _kk[700] = -(_kk[694] * _kk[431]) + _kk[699] - _kk[528] * _kk[662]
-        - _kk[519] * _kk[690];
-    _kk[701] = _kk[461] * _kk[261];
-    _kk[702] = 0.1946 * _kk[701] + _kk[259] * _kk[261] - _kk[605] * _kk[260];
-    _kk[703] = _kk[702] - 0.0005426192213171667 * _kk[658] - _kk[467] * _kk[691]
-        - _kk[657] * _kk[259];
-    _kk[704] = _kk[6] * _kk[109];
-    _kk[705] = _kk[6] * _kk[119] - 0.1946 * _kk[704] + _kk[675];
-    _kk[706] = -(_kk[95] * _kk[689]) + _kk[705] - _kk[653] * _kk[119]
-        - _kk[692] * _kk[115];
-    _kk[707] = 0.1946 * _kk[640];
-    _kk[708] = _kk[574] * _kk[261];
-    _kk[709] = _kk[707] + _kk[708] - _kk[571] * _kk[260];
-    _kk[710] = -(_kk[657] * _kk[348]) - _kk[512] * _kk[691] + _kk[709]
-        - _kk[467] * _kk[658];
-    _kk[711] = _kk[475] * _kk[6];
-    _kk[712] = -(_kk[5] * _kk[602]) + _kk[6] * _kk[95] - 0.1946 * _kk[711];
-    _kk[713] = -(0.0005426192213171667 * _kk[689]) - _kk[477] * _kk[692]
-        - _kk[95] * _kk[653] + _kk[712];
-    _kk[714] = 0.1946 * _kk[620];
-    _kk[715] = _kk[137] * _kk[590];
-    _kk[716] = _kk[714] - _kk[136] * _kk[587] + _kk[715];
-    _kk[717] = -(_kk[666] * _kk[235]) - _kk[215] * _kk[688] - _kk[693] * _kk[135]
-        + _kk[716];
-    _kk[718] = _kk[440] * _kk[365];
-    _kk[719] = _kk[365] * _kk[431] - 0.1946 * _kk[718] - _kk[558] * _kk[364];
-    _kk[720] = -(_kk[431] * _kk[690]) - _kk[662] * _kk[450] + _kk[719]
-        - 0.0005426192213171667 * _kk[694];
-    _kk[721] = _kk[365] * _kk[598];
-    _kk[722] = -(0.1946 * _kk[627]);
-    _kk[723] = _kk[721] - _kk[597] * _kk[364] + _kk[722];
-    _kk[724] = -(_kk[694] * _kk[450]) + _kk[723] - _kk[528] * _kk[690]
-        - _kk[547] * _kk[662];
-    _kk[725] = -(0.1946 * _kk[637]);
-    _kk[726] = _kk[6] * _kk[582];
-    _kk[727] = _kk[725] - _kk[581] * _kk[5] + _kk[726];
-    _kk[728] = _kk[727] - _kk[491] * _kk[692] - _kk[477] * _kk[689]
-        - _kk[115] * _kk[653];
-    _kk[729] = _kk[337] * _kk[261];
-    _kk[730] = _kk[330] * _kk[261] + _kk[685] + 0.1946 * _kk[729];
-    _kk[731] = -(_kk[657] * _kk[330]) + _kk[730] - _kk[259] * _kk[658]
-        - _kk[691] * _kk[348];
-    _kk[732] = _kk[129] * _kk[137];
-    _kk[733] = -(_kk[136] * _kk[612]) + _kk[137] * _kk[248] + 0.1946 * _kk[732];
-    _kk[734] = -(_kk[248] * _kk[688]) - 0.0005426192213171667 * _kk[693]
-        - _kk[666] * _kk[135] + _kk[733];
-    _kk[735] = -(_kk[610] * _kk[653]) - _kk[657] * _kk[552] - _kk[606] * _kk[658]
-        - _kk[600] * _kk[662] - _kk[592] * _kk[666] + _kk[687] - _kk[617] * _kk[688]
-        - _kk[603] * _kk[689] - _kk[556] * _kk[690] - _kk[576] * _kk[691]
-        - _kk[584] * _kk[692] - _kk[693] * _kk[613] - _kk[559] * _kk[694]
-        - _kk[697] * _kk[496] - _kk[514] * _kk[700] - _kk[703] * _kk[469]
-        - _kk[706] * _kk[363] - _kk[710] * _kk[497] - _kk[530] * _kk[713]
-        - _kk[246] * _kk[717] - _kk[720] * _kk[459] - _kk[533] * _kk[724]
-        - _kk[470] * _kk[728] - _kk[731] * _kk[356] - _kk[250] * _kk[734];
-    _kk[736] = _kk[649] * _kk[735];
-    _kk[737] = _kk[682] + _kk[588] + _kk[671] + _kk[572] + _kk[593] + _kk[669] + _kk[677]
-        + _kk[577];
-    _kk[738] = -(_kk[618] * _kk[736])
-        + (-(_kk[429] * _kk[699]) - _kk[435] * _kk[719] - _kk[439] * _kk[723]
-            - _kk[705] * _kk[89] - _kk[727] * _kk[99] - _kk[219] * _kk[716]
-            - _kk[204] * _kk[696] + _kk[737] - _kk[200] * _kk[733] - _kk[334] * _kk[709]
-            - _kk[93] * _kk[712] - _kk[328] * _kk[730] - _kk[702] * _kk[324])
-        - _kk[236] * _kk[666] - _kk[349] * _kk[657] - _kk[452] * _kk[694]
-        - _kk[653] * _kk[120] - _kk[468] * _kk[658] - _kk[513] * _kk[691]
-        - _kk[532] * _kk[689] - _kk[529] * _kk[690] - _kk[495] * _kk[688]
-        - _kk[692] * _kk[492] - _kk[693] * _kk[249] - _kk[548] * _kk[662];
-    _kk[739] = 0.0875 * _kk[627];
-    _kk[740] = -(0.0875 * _kk[620]);
-    _kk[741] = -(0.0875 * _kk[637]);
-    _kk[742] = 0.0875 * _kk[640];
-    _kk[743] = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _kk[622] - _kk[684] * _kk[364] + _kk[739]
-        + _kk[739] - _kk[673] * _kk[260] + _kk[668] * _kk[365] + _kk[629]
-        + _kk[6] * _kk[676] - _kk[674] * _kk[5] + _kk[740] + _kk[740])
-        + (-(_kk[681] * _kk[136]) + _kk[639] + _kk[643] + _kk[137] * _kk[680] + _kk[741]
-            + _kk[741] + _kk[742] + _kk[742] + _kk[686] * _kk[261]);
-    _kk[744] = -(_kk[657] * _kk[731]) - _kk[713] * _kk[689] - _kk[666] * _kk[717]
-        - _kk[735] * _kk[736] - _kk[658] * _kk[703] - _kk[693] * _kk[734]
-        - _kk[710] * _kk[691]
-        + (-(_kk[712] * _kk[689]) - _kk[723] * _kk[662] + _kk[743] - _kk[691] * _kk[709]
-            - _kk[693] * _kk[733] - _kk[705] * _kk[653] - _kk[699] * _kk[690]
-            - _kk[666] * _kk[716] - _kk[657] * _kk[730] - _kk[719] * _kk[694]
-            - _kk[702] * _kk[658] - _kk[727] * _kk[692] - _kk[696] * _kk[688])
-        - _kk[690] * _kk[700] - _kk[724] * _kk[662] - _kk[720] * _kk[694]
-        - _kk[728] * _kk[692] - _kk[706] * _kk[653] - _kk[697] * _kk[688];
-    _kk[745] = 1.0 / _kk[744];
-    _kk[746] = _kk[738] * _kk[745];
-    _kk[747] = _kk[454] * _kk[38] - 2.0 * _kk[453] * _kk[56];
-    _kk[748] = 2.0 * _kk[453] * _kk[13] - _kk[456] * _kk[38];
-    _kk[749] = -(2.0 * _kk[454] * _kk[13]) + 2.0 * _kk[456] * _kk[56];
-    _kk[750] = _kk[747] * _kk[437] - _kk[748] * _kk[438] + _kk[436] * _kk[749];
-    _kk[751] = _kk[747] * _kk[433] + _kk[432] * _kk[749] - _kk[748] * _kk[434];
-    _kk[752] = 0.0001647932655248012 + 4.5093845e-5 + _kk[541] + _kk[546] + _kk[628];
-    _kk[753] = _kk[748] * _kk[428] - _kk[427] * _kk[749] - _kk[747] * _kk[426];
-    _kk[754] = -(_kk[547] * _kk[750]) - _kk[751] * _kk[450] + _kk[752]
-        - _kk[753] * _kk[528];
-    _kk[755] = _kk[441] - 0.0875 * _kk[718] + _kk[445] + _kk[449];
-    _kk[756] = -(_kk[750] * _kk[450]) - 0.0005426192213171667 * _kk[751]
-        - _kk[753] * _kk[431] + _kk[755];
-    _kk[757] = _kk[104] + 0.0875 * _kk[704] + _kk[110] + _kk[114];
-    _kk[758] = 2.0 * _kk[360] * _kk[13] - _kk[38] * _kk[357];
-    _kk[759] = -(2.0 * _kk[360] * _kk[56]) + _kk[358] * _kk[38];
-    _kk[760] = 2.0 * _kk[56] * _kk[357] - 2.0 * _kk[358] * _kk[13];
-    _kk[761] = -(_kk[97] * _kk[758]) + _kk[759] * _kk[96] + _kk[760] * _kk[98];
-    _kk[762] = _kk[758] * _kk[88] - _kk[759] * _kk[86] - _kk[760] * _kk[87];
-    _kk[763] = -(_kk[758] * _kk[92]) + _kk[91] * _kk[760] + _kk[90] * _kk[759];
-    _kk[764] = _kk[757] - _kk[761] * _kk[115] - _kk[762] * _kk[119] - _kk[95] * _kk[763];
-    _kk[765] = -(0.0875 * _kk[698]) + _kk[523] + _kk[525] + _kk[527];
-    _kk[766] = _kk[765] - _kk[528] * _kk[750] - _kk[753] * _kk[519]
-        - _kk[751] * _kk[431];
-    _kk[767] = -(2.0 * _kk[240] * _kk[13]) + 2.0 * _kk[238] * _kk[56];
-    _kk[768] = -(_kk[238] * _kk[38]) + 2.0 * _kk[13] * _kk[243];
-    _kk[769] = _kk[240] * _kk[38] - 2.0 * _kk[56] * _kk[243];
-    _kk[770] = _kk[767] * _kk[216] - _kk[768] * _kk[218] + _kk[217] * _kk[769];
-    _kk[771] = 0.0001647932655248012 + 4.5093845e-5 + _kk[230] + _kk[234] + _kk[621];
-    _kk[772] = -(_kk[199] * _kk[768]) + _kk[767] * _kk[197] + _kk[769] * _kk[198];
-    _kk[773] = _kk[768] * _kk[202] - _kk[203] * _kk[769] - _kk[767] * _kk[201];
-    _kk[774] = -(_kk[770] * _kk[235]) + _kk[771] - _kk[135] * _kk[772]
-        - _kk[773] * _kk[215];
-    _kk[775] = -(_kk[38] * _kk[353]) + 2.0 * _kk[351] * _kk[13];
-    _kk[776] = -(2.0 * _kk[350] * _kk[13]) + 2.0 * _kk[56] * _kk[353];
-    _kk[777] = -(2.0 * _kk[351] * _kk[56]) + _kk[350] * _kk[38];
-    _kk[778] = _kk[325] * _kk[775] - _kk[776] * _kk[326] - _kk[327] * _kk[777];
-    _kk[779] = _kk[776] * _kk[331] - _kk[775] * _kk[332] + _kk[333] * _kk[777];
-    _kk[780] = -(_kk[322] * _kk[775]) + _kk[321] * _kk[777] + _kk[323] * _kk[776];
-    _kk[781] = -(0.0875 * _kk[729]) + _kk[338] + _kk[342] + _kk[347];
-    _kk[782] = -(_kk[330] * _kk[778]) - _kk[779] * _kk[348] - _kk[780] * _kk[259]
-        + _kk[781];
-    _kk[783] = _kk[472] + _kk[474] + 0.0875 * _kk[711] + _kk[476];
-    _kk[784] = -(_kk[477] * _kk[761]) + _kk[783] - _kk[762] * _kk[95]
-        - 0.0005426192213171667 * _kk[763];
-    _kk[785] = 0.0875 * _kk[732] + _kk[128] + _kk[130] + _kk[134];
-    _kk[786] = -(_kk[773] * _kk[248]) - 0.0005426192213171667 * _kk[772]
-        - _kk[770] * _kk[135] + _kk[785];
-    _kk[787] = _kk[462] - 0.0875 * _kk[701] + _kk[464] + _kk[466];
-    _kk[788] = -(0.0005426192213171667 * _kk[780]) - _kk[779] * _kk[467] + _kk[787]
-        - _kk[778] * _kk[259];
-    _kk[789] = 0.0001647932655248012 + 4.5093845e-5 + _kk[641] + _kk[507] + _kk[511];
-    _kk[790] = -(_kk[779] * _kk[512]) - _kk[778] * _kk[348] - _kk[467] * _kk[780]
-        + _kk[789];
-    _kk[791] = _kk[506] * _kk[252] - _kk[510] * _kk[251];
-    _kk[792] = _kk[122] * _kk[229] - _kk[233] * _kk[121];
-    _kk[793] = _kk[485] * _kk[1] - _kk[0] * _kk[489];
-    _kk[794] = _kk[371] * _kk[545] - _kk[370] * _kk[540];
-    _kk[795] = _kk[791] * _kk[261] + _kk[137] * _kk[792] - 0.1946 * _kk[672] + _kk[583]
-        + _kk[793] * _kk[6] + 0.1946 * _kk[670] + 0.1946 * _kk[678] + _kk[599] + _kk[575]
-        - 0.1946 * _kk[683] + _kk[794] * _kk[365] + _kk[591];
-    _kk[796] = 0.0001647932655248012 + 4.5093845e-5 + _kk[486] + _kk[490] + _kk[638];
-    _kk[797] = _kk[796] - _kk[491] * _kk[761] - _kk[762] * _kk[115]
-        - _kk[477] * _kk[763];
-    _kk[798] = 0.0875 * _kk[695] + _kk[210] + _kk[212] + _kk[214];
-    _kk[799] = -(_kk[770] * _kk[215]) - _kk[772] * _kk[248] - _kk[773] * _kk[494]
-        + _kk[798];
-    _kk[800] = -(_kk[756] * _kk[459]) - _kk[533] * _kk[754] - _kk[764] * _kk[363]
-        - _kk[514] * _kk[766] - _kk[246] * _kk[774] - _kk[356] * _kk[782]
-        - _kk[530] * _kk[784] - _kk[250] * _kk[786] - _kk[788] * _kk[469]
-        - _kk[497] * _kk[790]
-        + (-(_kk[779] * _kk[576]) - _kk[603] * _kk[763] - _kk[753] * _kk[556]
-            - _kk[584] * _kk[761] - _kk[762] * _kk[610] - _kk[773] * _kk[617]
-            - _kk[559] * _kk[751] - _kk[592] * _kk[770] - _kk[600] * _kk[750] + _kk[795]
-            - _kk[606] * _kk[780] - _kk[778] * _kk[552] - _kk[613] * _kk[772])
-        - _kk[470] * _kk[797] - _kk[799] * _kk[496];
-    _kk[801] = _kk[649] * _kk[800];
-    _kk[802] = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _kk[626] + _kk[721] + _kk[725] + _kk[707]
-        - _kk[791] * _kk[260] + _kk[708] - 0.0875 * _kk[636] + _kk[714]
-        - _kk[136] * _kk[792] + _kk[722] + 0.0875 * _kk[642] + _kk[726])
-        + (-(_kk[793] * _kk[5]) - 0.0875 * _kk[619] + _kk[715] - _kk[794] * _kk[364]);
-    _kk[803] = -(_kk[662] * _kk[754]) - _kk[735] * _kk[801]
-        + (-(_kk[751] * _kk[719]) - _kk[779] * _kk[709] + _kk[802] - _kk[778] * _kk[730]
-            - _kk[727] * _kk[761] - _kk[723] * _kk[750] - _kk[712] * _kk[763]
-            - _kk[770] * _kk[716] - _kk[773] * _kk[696] - _kk[772] * _kk[733]
-            - _kk[753] * _kk[699] - _kk[702] * _kk[780] - _kk[705] * _kk[762])
-        - _kk[799] * _kk[688] - _kk[657] * _kk[782] - _kk[784] * _kk[689]
-        - _kk[658] * _kk[788] - _kk[690] * _kk[766] - _kk[693] * _kk[786]
-        - _kk[764] * _kk[653] - _kk[756] * _kk[694] - _kk[692] * _kk[797]
-        - _kk[666] * _kk[774] - _kk[790] * _kk[691];
-    _kk[804] = -(_kk[746] * _kk[803]) - _kk[249] * _kk[772] - _kk[618] * _kk[801]
-        - _kk[495] * _kk[773] - _kk[779] * _kk[513] - _kk[492] * _kk[761]
-        - _kk[452] * _kk[751] - _kk[349] * _kk[778] - _kk[750] * _kk[548]
-        - _kk[468] * _kk[780] - _kk[532] * _kk[763]
-        + (-(_kk[765] * _kk[429]) - _kk[328] * _kk[781] - _kk[435] * _kk[755]
-            - _kk[93] * _kk[783] - _kk[757] * _kk[89] - _kk[219] * _kk[771]
-            - _kk[200] * _kk[785] - _kk[439] * _kk[752] - _kk[796] * _kk[99]
-            - _kk[204] * _kk[798] - _kk[787] * _kk[324] - _kk[334] * _kk[789])
-        - _kk[753] * _kk[529] - _kk[236] * _kk[770] - _kk[762] * _kk[120];
-    _kk[805] = _kk[803] * _kk[745];
-    _kk[806] = -(0.1946 * _kk[626]);
-    _kk[807] = -(0.1946 * _kk[636]);
-    _kk[808] = 0.1946 * _kk[642];
-    _kk[809] = 0.1946 * _kk[619];
-    _kk[810] = (0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
-        + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
-        + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
-        + 4.5093845e-5 + 4.5093845e-5 + _kk[622] + _kk[806] + _kk[806])
-        + (_kk[541] + _kk[486] + _kk[629] + _kk[230] + _kk[546] + _kk[507] + _kk[807]
-            + _kk[807] + _kk[808] + _kk[808] + _kk[490] + _kk[639] + _kk[809] + _kk[809]
-            + _kk[511] + _kk[643]) + (_kk[234]);
-    _kk[811] = -(_kk[801] * _kk[800]) - _kk[780] * _kk[788] - _kk[805] * _kk[803]
-        + (-(_kk[783] * _kk[763]) - _kk[751] * _kk[755] - _kk[773] * _kk[798]
-            - _kk[781] * _kk[778] - _kk[753] * _kk[765] + _kk[810] - _kk[757] * _kk[762]
-            - _kk[780] * _kk[787] - _kk[772] * _kk[785] - _kk[796] * _kk[761]
-            - _kk[771] * _kk[770] - _kk[750] * _kk[752] - _kk[779] * _kk[789])
-        - _kk[779] * _kk[790] - _kk[756] * _kk[751] - _kk[784] * _kk[763]
-        - _kk[772] * _kk[786] - _kk[753] * _kk[766] - _kk[799] * _kk[773]
-        - _kk[770] * _kk[774] - _kk[750] * _kk[754] - _kk[778] * _kk[782]
-        - _kk[764] * _kk[762] - _kk[761] * _kk[797];
-    _kk[812] = 1.0 / _kk[811];
-    _kk[813] = _kk[804] * _kk[812];
-    _kk[814] = -(_kk[52] * _kk[92]) + 2.0 * _kk[90] * _kk[16] + 2.0 * _kk[91] * _kk[4];
-    _kk[815] = 2.0 * _kk[16] * _kk[96] + 2.0 * _kk[4] * _kk[98] - _kk[97] * _kk[52];
-    _kk[816] = -(2.0 * _kk[4] * _kk[87]) + _kk[52] * _kk[88] - 2.0 * _kk[16] * _kk[86];
-    _kk[817] = _kk[578] - _kk[477] * _kk[814] - _kk[491] * _kk[815]
-        - _kk[816] * _kk[115];
-    _kk[818] = 2.0 * _kk[16] * _kk[217] + 2.0 * _kk[4] * _kk[216] - _kk[52] * _kk[218];
-    _kk[819] = 2.0 * _kk[197] * _kk[4] + 2.0 * _kk[16] * _kk[198] - _kk[199] * _kk[52];
-    _kk[820] = _kk[52] * _kk[202] - 2.0 * _kk[16] * _kk[203] - 2.0 * _kk[201] * _kk[4];
-    _kk[821] = -(_kk[818] * _kk[215]) - _kk[819] * _kk[248] - _kk[616]
-        - _kk[820] * _kk[494];
-    _kk[822] = -(_kk[477] * _kk[815]) - 0.0005426192213171667 * _kk[814]
-        - _kk[816] * _kk[95] - _kk[601];
-    _kk[823] = 2.0 * _kk[4] * _kk[331] + 2.0 * _kk[16] * _kk[333] - _kk[52] * _kk[332];
-    _kk[824] = -(2.0 * _kk[16] * _kk[327]) + _kk[325] * _kk[52]
-        - 2.0 * _kk[326] * _kk[4];
-    _kk[825] = -(_kk[52] * _kk[322]) + 2.0 * _kk[323] * _kk[4]
-        + 2.0 * _kk[16] * _kk[321];
-    _kk[826] = -_kk[604] - _kk[467] * _kk[823] - _kk[824] * _kk[259]
-        - 0.0005426192213171667 * _kk[825];
-    _kk[827] = -(2.0 * _kk[4] * _kk[427]) - 2.0 * _kk[16] * _kk[426]
-        + _kk[52] * _kk[428];
-    _kk[828] = -(_kk[52] * _kk[438]) + 2.0 * _kk[436] * _kk[4]
-        + 2.0 * _kk[16] * _kk[437];
-    _kk[829] = 2.0 * _kk[16] * _kk[433] - _kk[52] * _kk[434] + 2.0 * _kk[432] * _kk[4];
-    _kk[830] = -(_kk[519] * _kk[827]) - _kk[528] * _kk[828] - _kk[829] * _kk[431]
-        - _kk[553];
-    _kk[831] = -(0.0005426192213171667 * _kk[819]) - _kk[820] * _kk[248]
-        - _kk[818] * _kk[135] - _kk[611];
-    _kk[832] = -(_kk[827] * _kk[431]) - 0.0005426192213171667 * _kk[829] - _kk[557]
-        - _kk[828] * _kk[450];
-    _kk[833] = -(_kk[829] * _kk[450]) - _kk[547] * _kk[828] + _kk[594]
-        - _kk[528] * _kk[827];
-    _kk[834] = -(_kk[819] * _kk[135]) + _kk[589] - _kk[820] * _kk[215]
-        - _kk[818] * _kk[235];
-    _kk[835] = -(_kk[824] * _kk[348]) + _kk[573] - _kk[825] * _kk[467]
-        - _kk[512] * _kk[823];
-    _kk[836] = -_kk[551] - _kk[824] * _kk[330] - _kk[825] * _kk[259]
-        - _kk[348] * _kk[823];
-    _kk[837] = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _kk[336]
-        + _kk[335] + _kk[106] + _kk[108] + _kk[520] + _kk[206] + _kk[208] + _kk[521];
-    _kk[838] = -(_kk[816] * _kk[119]) - _kk[115] * _kk[815] - _kk[814] * _kk[95]
-        - _kk[609];
-    _kk[839] = -(_kk[470] * _kk[817]) - _kk[514] * _kk[830] - _kk[826] * _kk[469]
-        - _kk[832] * _kk[459] - _kk[533] * _kk[833] - _kk[834] * _kk[246]
-        - _kk[831] * _kk[250] - _kk[835] * _kk[497] - _kk[836] * _kk[356]
-        - _kk[496] * _kk[821]
-        + (-(_kk[827] * _kk[556]) - _kk[820] * _kk[617] - _kk[824] * _kk[552] + _kk[837]
-            - _kk[576] * _kk[823] - _kk[592] * _kk[818] - _kk[829] * _kk[559]
-            - _kk[819] * _kk[613] - _kk[600] * _kk[828] - _kk[603] * _kk[814]
-            - _kk[816] * _kk[610] - _kk[584] * _kk[815] - _kk[606] * _kk[825])
-        - _kk[838] * _kk[363] - _kk[822] * _kk[530];
-    _kk[840] = _kk[649] * _kk[839];
-    _kk[841] = -(_kk[830] * _kk[690]) - _kk[821] * _kk[688] - _kk[831] * _kk[693]
-        - _kk[735] * _kk[840] - _kk[835] * _kk[691] - _kk[832] * _kk[694]
-        - _kk[836] * _kk[657] - _kk[822] * _kk[689]
-        + (-(_kk[829] * _kk[719]) - _kk[816] * _kk[705] - _kk[723] * _kk[828]
-            - _kk[702] * _kk[825] - _kk[820] * _kk[696] - _kk[727] * _kk[815]
-            - _kk[819] * _kk[733] - _kk[824] * _kk[730] - _kk[709] * _kk[823]
-            - _kk[712] * _kk[814] - _kk[818] * _kk[716] - _kk[827] * _kk[699])
-        - _kk[833] * _kk[662] - _kk[834] * _kk[666] - _kk[838] * _kk[653]
-        - _kk[658] * _kk[826] - _kk[817] * _kk[692];
-    _kk[842] = _kk[841] * _kk[745];
-    _kk[843] = -(_kk[773] * _kk[821]) - _kk[822] * _kk[763] - _kk[780] * _kk[826]
-        - _kk[803] * _kk[842] - _kk[838] * _kk[762] - _kk[753] * _kk[830]
-        - _kk[817] * _kk[761]
-        + (-(_kk[820] * _kk[798]) - _kk[819] * _kk[785] - _kk[783] * _kk[814]
-            - _kk[752] * _kk[828] - _kk[796] * _kk[815] - _kk[771] * _kk[818]
-            - _kk[829] * _kk[755] - _kk[825] * _kk[787] - _kk[789] * _kk[823]
-            - _kk[824] * _kk[781] - _kk[816] * _kk[757] - _kk[765] * _kk[827] - _kk[737])
-        - _kk[832] * _kk[751] - _kk[836] * _kk[778] - _kk[770] * _kk[834]
-        - _kk[833] * _kk[750] - _kk[840] * _kk[800] - _kk[831] * _kk[772]
-        - _kk[779] * _kk[835];
-    _kk[844] = _kk[843] * _kk[812];
-    _kk[845] = 2.0 * _kk[323] * _kk[9] - 2.0 * _kk[53] * _kk[322] + _kk[321] * _kk[20];
-    _kk[846] = -(2.0 * _kk[53] * _kk[332]) + 2.0 * _kk[9] * _kk[331]
-        + _kk[333] * _kk[20];
-    _kk[847] = -(2.0 * _kk[326] * _kk[9]) - _kk[327] * _kk[20]
-        + 2.0 * _kk[325] * _kk[53];
-    _kk[848] = -(_kk[467] * _kk[846]) - 0.0005426192213171667 * _kk[845]
-        - _kk[847] * _kk[259] + _kk[701];
-    _kk[849] = 2.0 * _kk[197] * _kk[9] + _kk[198] * _kk[20] - 2.0 * _kk[199] * _kk[53];
-    _kk[850] = 2.0 * _kk[9] * _kk[216] + _kk[217] * _kk[20] - 2.0 * _kk[53] * _kk[218];
-    _kk[851] = -(2.0 * _kk[201] * _kk[9]) + 2.0 * _kk[53] * _kk[202]
-        - _kk[203] * _kk[20];
-    _kk[852] = -(_kk[135] * _kk[849]) - _kk[850] * _kk[235] - _kk[851] * _kk[215]
-        + _kk[620];
-    _kk[853] = -(_kk[846] * _kk[348]) - _kk[330] * _kk[847] - _kk[845] * _kk[259]
-        + _kk[729];
-    _kk[854] = 2.0 * _kk[53] * _kk[428] - 2.0 * _kk[9] * _kk[427] - _kk[426] * _kk[20];
-    _kk[855] = -(2.0 * _kk[53] * _kk[438]) + 2.0 * _kk[436] * _kk[9]
-        + _kk[437] * _kk[20];
-    _kk[856] = -(2.0 * _kk[53] * _kk[434]) + 2.0 * _kk[432] * _kk[9]
-        + _kk[433] * _kk[20];
-    _kk[857] = -(_kk[431] * _kk[854]) + _kk[718] - _kk[855] * _kk[450]
-        - 0.0005426192213171667 * _kk[856];
-    _kk[858] = _kk[640] - _kk[847] * _kk[348] - _kk[467] * _kk[845]
-        - _kk[512] * _kk[846];
-    _kk[859] = _kk[90] * _kk[20] - 2.0 * _kk[53] * _kk[92] + 2.0 * _kk[91] * _kk[9];
-    _kk[860] = 2.0 * _kk[53] * _kk[88] - 2.0 * _kk[9] * _kk[87] - _kk[86] * _kk[20];
-    _kk[861] = _kk[96] * _kk[20] - 2.0 * _kk[97] * _kk[53] + 2.0 * _kk[9] * _kk[98];
-    _kk[862] = _kk[704] - _kk[859] * _kk[95] - _kk[860] * _kk[119] - _kk[861] * _kk[115];
-    _kk[863] = -(_kk[851] * _kk[494]) - _kk[850] * _kk[215] - _kk[849] * _kk[248]
-        + _kk[695];
-    _kk[864] = -(_kk[528] * _kk[854]) - _kk[855] * _kk[547] + _kk[627]
-        - _kk[450] * _kk[856];
-    _kk[865] = _kk[711] - _kk[860] * _kk[95] - _kk[477] * _kk[861]
-        - 0.0005426192213171667 * _kk[859];
-    _kk[866] = -(_kk[477] * _kk[859]) + _kk[637] - _kk[860] * _kk[115]
-        - _kk[861] * _kk[491];
-    _kk[867] = -(_kk[431] * _kk[856]) - _kk[519] * _kk[854] - _kk[855] * _kk[528]
-        + _kk[698];
-    _kk[868] = _kk[732] - _kk[851] * _kk[248] - _kk[135] * _kk[850]
-        - 0.0005426192213171667 * _kk[849];
-    _kk[869] = -(_kk[863] * _kk[496]) - _kk[533] * _kk[864] - _kk[530] * _kk[865]
-        - _kk[470] * _kk[866] - _kk[459] * _kk[857] - _kk[514] * _kk[867]
-        - _kk[848] * _kk[469] - _kk[852] * _kk[246]
-        + (-(_kk[606] * _kk[845]) - _kk[556] * _kk[854] - _kk[603] * _kk[859]
-            - _kk[559] * _kk[856] - _kk[846] * _kk[576] - _kk[851] * _kk[617]
-            - _kk[847] * _kk[552] - _kk[584] * _kk[861] - _kk[592] * _kk[850]
-            - _kk[860] * _kk[610] - _kk[613] * _kk[849] - _kk[855] * _kk[600])
-        - _kk[868] * _kk[250] - _kk[862] * _kk[363] - _kk[497] * _kk[858]
-        - _kk[853] * _kk[356];
-    _kk[870] = _kk[649] * _kk[869];
-    _kk[871] = -(_kk[691] * _kk[858]) - _kk[852] * _kk[666] - _kk[862] * _kk[653]
-        - _kk[735] * _kk[870] - _kk[864] * _kk[662] - _kk[865] * _kk[689]
-        - _kk[657] * _kk[853] - _kk[848] * _kk[658] - _kk[866] * _kk[692]
-        - _kk[693] * _kk[868]
-        + (-(_kk[719] * _kk[856]) - _kk[702] * _kk[845] - _kk[855] * _kk[723] - _kk[837]
-            - _kk[861] * _kk[727] - _kk[705] * _kk[860] - _kk[699] * _kk[854]
-            - _kk[851] * _kk[696] - _kk[730] * _kk[847] - _kk[859] * _kk[712]
-            - _kk[850] * _kk[716] - _kk[849] * _kk[733] - _kk[846] * _kk[709])
-        - _kk[867] * _kk[690] - _kk[863] * _kk[688] - _kk[857] * _kk[694];
-    _kk[872] = -(_kk[852] * _kk[770]) - _kk[778] * _kk[853] - _kk[751] * _kk[857]
-        - _kk[805] * _kk[871] - _kk[780] * _kk[848]
-        + (-(_kk[757] * _kk[860]) - _kk[859] * _kk[783] - _kk[765] * _kk[854]
-            - _kk[845] * _kk[787] - _kk[771] * _kk[850] - _kk[781] * _kk[847]
-            - _kk[861] * _kk[796] - _kk[846] * _kk[789] - _kk[851] * _kk[798]
-            - _kk[855] * _kk[752] + _kk[568] - _kk[849] * _kk[785] - _kk[755] * _kk[856])
-        - _kk[762] * _kk[862] - _kk[869] * _kk[801] - _kk[753] * _kk[867]
-        - _kk[865] * _kk[763] - _kk[779] * _kk[858] - _kk[863] * _kk[773]
-        - _kk[864] * _kk[750] - _kk[868] * _kk[772] - _kk[866] * _kk[761];
-    _kk[873] = _kk[872] * _kk[812];
-    _kk[874] = _kk[871] * _kk[745];
-    _kk[875] = -(_kk[845] * _kk[848]) - _kk[872] * _kk[873] - _kk[869] * _kk[870]
-        - _kk[847] * _kk[853]
-        + (2.50000279 - _kk[859] * _kk[711] - _kk[850] * _kk[620] - _kk[640] * _kk[846]
-            - _kk[695] * _kk[851] - _kk[718] * _kk[856] - _kk[704] * _kk[860]
-            - _kk[861] * _kk[637] - _kk[847] * _kk[729] - _kk[854] * _kk[698]
-            - _kk[732] * _kk[849] - _kk[845] * _kk[701] - _kk[855] * _kk[627])
-        - _kk[859] * _kk[865] - _kk[863] * _kk[851] - _kk[854] * _kk[867]
-        - _kk[874] * _kk[871] - _kk[846] * _kk[858] - _kk[852] * _kk[850]
-        - _kk[866] * _kk[861] - _kk[857] * _kk[856] - _kk[855] * _kk[864]
-        - _kk[868] * _kk[849] - _kk[860] * _kk[862];
-    _kk[876] = 1.0 / _kk[875];
-    _kk[877] = -(_kk[836] * _kk[847]) - _kk[845] * _kk[826] - _kk[871] * _kk[842]
-        - _kk[831] * _kk[849] - _kk[861] * _kk[817] - _kk[869] * _kk[840]
-        - _kk[832] * _kk[856] - _kk[844] * _kk[872] - _kk[835] * _kk[846]
-        - _kk[855] * _kk[833]
-        + (-(_kk[818] * _kk[620]) - _kk[640] * _kk[823] - _kk[824] * _kk[729]
-            - _kk[819] * _kk[732] - _kk[711] * _kk[814] - _kk[827] * _kk[698]
-            - _kk[816] * _kk[704] - _kk[637] * _kk[815] - _kk[627] * _kk[828]
-            - _kk[820] * _kk[695] - _kk[829] * _kk[718] - _kk[825] * _kk[701])
-        - _kk[830] * _kk[854] - _kk[834] * _kk[850] - _kk[851] * _kk[821]
-        - _kk[822] * _kk[859] - _kk[838] * _kk[860];
-    _kk[878] = _kk[876] * _kk[877];
-    _kk[879] = (-(_kk[817] * _kk[815]) - _kk[844] * _kk[843] - _kk[878] * _kk[877]
-        + (2.50000279 + _kk[829] * _kk[557] + _kk[824] * _kk[551] - _kk[573] * _kk[823]
-            + _kk[820] * _kk[616] - _kk[578] * _kk[815] + _kk[601] * _kk[814]
-            + _kk[819] * _kk[611] - _kk[594] * _kk[828] + _kk[553] * _kk[827]
-            + _kk[604] * _kk[825] - _kk[589] * _kk[818] + _kk[816] * _kk[609])
-        - _kk[825] * _kk[826] - _kk[834] * _kk[818] - _kk[822] * _kk[814]
-        - _kk[816] * _kk[838] - _kk[820] * _kk[821] - _kk[836] * _kk[824]
-        - _kk[833] * _kk[828] - _kk[841] * _kk[842] - _kk[835] * _kk[823]
-        - _kk[839] * _kk[840] - _kk[819] * _kk[831] - _kk[830] * _kk[827])
-        + (-(_kk[829] * _kk[832]));
-    _kk[880] = 1.0 / _kk[879];
-    _kk[881] = -(_kk[861] * _kk[492]) - _kk[349] * _kk[847] - _kk[236] * _kk[850]
-        - _kk[452] * _kk[856] - _kk[618] * _kk[870] - _kk[859] * _kk[532]
-        - _kk[855] * _kk[548] - _kk[860] * _kk[120]
-        + (-(_kk[93] * _kk[711]) - _kk[324] * _kk[701] - _kk[204] * _kk[695]
-            - _kk[435] * _kk[718] - _kk[704] * _kk[89] - _kk[219] * _kk[620]
-            - _kk[429] * _kk[698] - _kk[328] * _kk[729] - _kk[637] * _kk[99]
-            - _kk[640] * _kk[334] - _kk[732] * _kk[200] - _kk[439] * _kk[627])
-        - _kk[849] * _kk[249] - _kk[495] * _kk[851] - _kk[468] * _kk[845]
-        - _kk[846] * _kk[513] - _kk[746] * _kk[871] - _kk[529] * _kk[854]
-        - _kk[872] * _kk[813];
-    _kk[882] = _kk[876] * _kk[881];
-    _kk[883] = (-(_kk[529] * _kk[827]) - _kk[814] * _kk[532] - _kk[495] * _kk[820]
-        - _kk[349] * _kk[824] - _kk[513] * _kk[823] - _kk[819] * _kk[249]
-        - _kk[618] * _kk[840] - _kk[829] * _kk[452] - _kk[548] * _kk[828]
-        - _kk[843] * _kk[813] - _kk[877] * _kk[882]
-        + (_kk[328] * _kk[551] + _kk[553] * _kk[429] - _kk[573] * _kk[334]
-            - _kk[578] * _kk[99] + _kk[204] * _kk[616] + _kk[604] * _kk[324]
-            + _kk[200] * _kk[611] - _kk[589] * _kk[219] + _kk[93] * _kk[601]
-            + _kk[609] * _kk[89] - _kk[439] * _kk[594] + _kk[435] * _kk[557])
-        - _kk[816] * _kk[120] - _kk[468] * _kk[825] - _kk[236] * _kk[818]
-        - _kk[738] * _kk[842]) + (-(_kk[492] * _kk[815]));
-    _kk[884] = _kk[880] * _kk[883];
-    _kk[885] = _kk[649] * _kk[618];
-    _kk[886] = (-(_kk[89] * _kk[120]) - _kk[804] * _kk[813] - _kk[746] * _kk[738]
-        - _kk[236] * _kk[219] - _kk[884] * _kk[883] - _kk[439] * _kk[548]
-        + (2.50000279 - _kk[93] * _kk[531] - _kk[328] * _kk[257] - _kk[116] * _kk[89]
-            - _kk[247] * _kk[200] - _kk[493] * _kk[204] - _kk[460] * _kk[324]
-            - _kk[435] * _kk[451] - _kk[517] * _kk[429]) - _kk[328] * _kk[349]
-        - _kk[99] * _kk[492] - _kk[495] * _kk[204] - _kk[881] * _kk[882]
-        - _kk[618] * _kk[885] - _kk[468] * _kk[324] - _kk[334] * _kk[513]
-        - _kk[200] * _kk[249] - _kk[429] * _kk[529])
-        + (-(_kk[435] * _kk[452]) - _kk[93] * _kk[532]);
-    _kk[887] = 1.0 / _kk[886];
-    _kk[888] = base_wx + u_HL_HAA;
-    _kk[889] = base_wz * _kk[137] - base_wy * _kk[136];
-    _kk[890] = _kk[888] * _kk[121] + _kk[122] * _kk[889];
-    _kk[891] = -(0.0875 * base_wz);
-    _kk[892] = base_vx + _kk[891] - 0.014 * _kk[889];
-    _kk[893] = _kk[892] * _kk[121];
-    _kk[894] = -(0.0875 * base_wx);
-    _kk[895] = -(0.1946 * base_wy);
-    _kk[896] = base_vz - (_kk[894] + _kk[895]);
-    _kk[897] = _kk[896] * _kk[137];
-    _kk[898] = base_vy - 0.1946 * base_wz;
-    _kk[899] = -(_kk[898] * _kk[136]);
-    _kk[900] = _kk[897] + _kk[899] + 0.014 * _kk[888];
-    _kk[901] = _kk[122] * _kk[900];
-    _kk[902] = _kk[893] + _kk[901];
-    _kk[903] = -(_kk[889] * _kk[121]) + _kk[122] * _kk[888];
-    _kk[904] = base_wy * _kk[137];
-    _kk[905] = base_wz * _kk[136];
-    _kk[906] = u_HL_HFE + _kk[904] + _kk[905];
-    _kk[907] = _kk[898] * _kk[137];
-    _kk[908] = _kk[896] * _kk[136];
-    _kk[909] = _kk[907] + _kk[908];
-    _kk[910] = 0.01169101578415 * _kk[909];
-    _kk[911] = 1.609852873477455e-7 * _kk[890] + 0.0028754860404785 * _kk[902]
-        + 0.0013868999621022783 * _kk[903] - 3.9595442777388946e-8 * _kk[906] + _kk[910];
-    _kk[912] = _kk[890] * _kk[911];
-    _kk[913] = _kk[904] + _kk[905];
-    _kk[914] = u_HL_HAA * _kk[913];
-    _kk[915] = _kk[914] * _kk[121];
-    _kk[916] = -(u_HL_HFE * _kk[890]);
-    _kk[917] = _kk[915] + _kk[916];
-    _kk[918] = _kk[122] * _kk[914];
-    _kk[919] = u_HL_HFE * _kk[903];
-    _kk[920] = -_kk[918] + _kk[919];
-    _kk[921] = _kk[124] * _kk[903] - _kk[890] * _kk[123];
-    _kk[922] = u_HL_KFE * _kk[921];
-    _kk[923] = _kk[917] * _kk[123] + _kk[124] * _kk[920] + _kk[922];
-    _kk[924] = _kk[903] * _kk[123] + _kk[890] * _kk[124];
-    _kk[925] = 0.16 * _kk[903];
-    _kk[926] = _kk[907] + _kk[925] + _kk[908];
-    _kk[927] = 0.03763607 * _kk[926] + 0.0038482516772413 * _kk[921];
-    _kk[928] = -(_kk[924] * _kk[927]);
-    _kk[929] = u_HL_HAA * _kk[889];
-    _kk[930] = -(_kk[900] * _kk[121]);
-    _kk[931] = _kk[122] * _kk[892];
-    _kk[932] = _kk[930] + _kk[931] - (0.16 * _kk[906] + 0.03745 * _kk[890]);
-    _kk[933] = _kk[123] * _kk[932];
-    _kk[934] = _kk[893] + 0.03745 * _kk[903] + _kk[901];
-    _kk[935] = _kk[124] * _kk[934];
-    _kk[936] = _kk[933] + _kk[935];
-    _kk[937] = 0.03763607 * _kk[936] + 0.0002972952667644 * _kk[921];
-    _kk[938] = u_HL_KFE + u_HL_HFE + _kk[904] + _kk[905];
-    _kk[939] = _kk[937] * _kk[938];
-    _kk[940] = -(u_HL_KFE * _kk[936]);
-    _kk[941] = 19.62 * _kk[13];
-    _kk[942] = 0.014 * _kk[914] + _kk[941];
-    _kk[943] = _kk[122] * _kk[942];
-    _kk[944] = u_HL_HAA * _kk[909];
-    _kk[945] = -_kk[944];
-    _kk[946] = _kk[945] + 9.81 * _kk[169] - 19.62 * _kk[170];
-    _kk[947] = -(_kk[946] * _kk[121]);
-    _kk[948] = -(0.03745 * _kk[920] + 0.16 * _kk[929]);
-    _kk[949] = -(u_HL_HFE * _kk[902]);
-    _kk[950] = _kk[943] + _kk[947] + _kk[948] + _kk[949];
-    _kk[951] = _kk[930] + _kk[931];
-    _kk[952] = u_HL_HFE * _kk[951];
-    _kk[953] = _kk[942] * _kk[121];
-    _kk[954] = 0.03745 * _kk[917];
-    _kk[955] = _kk[122] * _kk[946];
-    _kk[956] = _kk[952] + _kk[953] + _kk[954] + _kk[955];
-    _kk[957] = _kk[940] + _kk[124] * _kk[950] - _kk[956] * _kk[123];
-    _kk[958] = -(0.0002972952667644 * _kk[923]) + _kk[928]
-        - 0.0038482516772413 * _kk[929] + _kk[939] + 0.03763607 * _kk[957];
-    _kk[959] = _kk[958] * _kk[124];
-    _kk[960] = -(_kk[123] * _kk[934]);
-    _kk[961] = _kk[124] * _kk[932];
-    _kk[962] = _kk[960] + _kk[961];
-    _kk[963] = u_HL_KFE * _kk[962];
-    _kk[964] = _kk[950] * _kk[123] + _kk[956] * _kk[124] + _kk[963];
-    _kk[965] = _kk[921] * _kk[927];
-    _kk[966] = -(u_HL_KFE * _kk[924]);
-    _kk[967] = -(_kk[123] * _kk[920]) + _kk[966] + _kk[917] * _kk[124];
-    _kk[968] = -(0.0002972952667644 * _kk[924]) + 0.03763607 * _kk[962]
-        - 0.0038482516772413 * _kk[938];
-    _kk[969] = -(_kk[968] * _kk[938]);
-    _kk[970] = 0.03763607 * _kk[964] + _kk[965] + 0.0002972952667644 * _kk[967]
-        + _kk[969];
-    _kk[971] = _kk[970] * _kk[123];
-    _kk[972] = _kk[959] + _kk[971];
-    _kk[973] = -(0.16 * _kk[972]);
-    _kk[974] = _kk[952] + _kk[953] + _kk[955];
-    _kk[975] = -(2.0453744565e-6 * _kk[974]);
-    _kk[976] = 3.3497340042275575e-5 * _kk[923];
-    _kk[977] = 0.0005446477058047093 * _kk[921] + 0.0038482516772413 * _kk[926]
-        + 0.0002972952667644 * _kk[936];
-    _kk[978] = _kk[977] * _kk[924];
-    _kk[979] = _kk[943] + _kk[947] + _kk[949];
-    _kk[980] = -(0.01169101578415 * _kk[979]);
-    _kk[981] = -(0.0038482516772413 * _kk[957]);
-    _kk[982] = -(_kk[937] * _kk[962]);
-    _kk[983] = 0.0002730308797879413 * _kk[920];
-    _kk[984] = 0.0005426192213171667 * _kk[929];
-    _kk[985] = _kk[968] * _kk[936];
-    _kk[986] = 1.609852873477455e-7 * _kk[903] + 2.0453744565e-6 * _kk[909]
-        + 8.590521094399053e-5 * _kk[890] + 0.0002730308797879413 * _kk[906]
-        - 0.0028754860404785 * _kk[951];
-    _kk[987] = -(_kk[903] * _kk[986]);
-    _kk[988] = -(0.01169101578415 * _kk[906]) - 0.0028754860404785 * _kk[890]
-        + 0.14853845 * _kk[951];
-    _kk[989] = _kk[988] * _kk[902];
-    _kk[990] = -(2.0453744565e-6 * _kk[906]) + 0.14853845 * _kk[902]
-        + 0.0028754860404785 * _kk[903];
-    _kk[991] = -(_kk[990] * _kk[951]);
-    _kk[992] = 0.0013320948074879001 * _kk[929];
-    _kk[993] = -(3.9595442777388946e-8 * _kk[917]);
-    _kk[994] = 3.3497340042275575e-5 * _kk[938] - 0.0002972952667644 * _kk[962]
-        + 5.03848448754259e-6 * _kk[924];
-    _kk[995] = -(_kk[921] * _kk[994]);
-    _kk[996] = tau_HL_HFE
-        - ((_kk[912] + _kk[973] + _kk[975] + _kk[976] + _kk[978] + _kk[980] + _kk[981]
-            + _kk[982] + _kk[983] + _kk[984] + _kk[985] + _kk[987] + _kk[989] + _kk[991]
-            + _kk[992] + _kk[993]) + (_kk[995]));
-    _kk[997] = 0.014 * _kk[915] + _kk[952] - _kk[122] * _kk[944] + _kk[954];
-    _kk[998] = -(0.16 * _kk[938]) + _kk[960] + _kk[961] - 0.008 * _kk[924];
-    _kk[999] = _kk[944] * _kk[121] + 0.014 * _kk[918] + _kk[948] + _kk[949];
-    _kk[1000] = _kk[907] + _kk[925] + 0.16 * _kk[921] + _kk[908];
-    _kk[1001] = _kk[997] * _kk[124] - _kk[998] * _kk[938] + _kk[999] * _kk[123]
-        + _kk[963] + _kk[1000] * _kk[921] + 0.008 * _kk[967];
-    _kk[1002] = _kk[933] + _kk[935] + 0.008 * _kk[921];
-    _kk[1003] = -(_kk[997] * _kk[123]) + _kk[938] * _kk[1002] + _kk[124] * _kk[999]
-        + _kk[940] - _kk[1000] * _kk[924] - 0.16 * _kk[929] - 0.008 * _kk[923];
-    _kk[1004] = _kk[897] + _kk[899];
-    _kk[1005] = u_HL_HAA * _kk[1004];
-    _kk[1006] = 0.16 * _kk[917];
-    _kk[1007] = -(_kk[921] * _kk[1002]) + _kk[1005] + _kk[924] * _kk[998] + _kk[1006]
-        + 0.16 * _kk[967];
-    _kk[1008] = _kk[1001] * _kk[154]
-        + _kk[1003] * (-(_kk[153] * _kk[123]) + _kk[152] * _kk[124])
-        + _kk[156] * _kk[1007];
-    _kk[1009] = _kk[1003] * (-(_kk[173] * _kk[123]) + _kk[172] * _kk[124])
-        + _kk[1007] * _kk[166] + _kk[1001] * _kk[174];
-    _kk[1010] = _kk[1003] * (_kk[146] * _kk[124] - _kk[139] * _kk[123])
-        + _kk[1001] * _kk[147] + _kk[1007] * _kk[141];
-    _kk[1011] = -(_kk[199] * _kk[1008]) + _kk[1009] * _kk[198] + _kk[197] * _kk[1010];
-    _kk[1012] = -(_kk[201] * _kk[1010]) - _kk[203] * _kk[1009] + _kk[1008] * _kk[202];
-    _kk[1013] = _kk[217] * _kk[1009] - _kk[1008] * _kk[218] + _kk[1010] * _kk[216];
-    _kk[1014] = _kk[996] + _kk[248] * _kk[1011] + _kk[494] * _kk[1012]
-        + _kk[215] * _kk[1013];
-    _kk[1015] = base_wy * _kk[6];
-    _kk[1016] = base_wz * _kk[5];
-    _kk[1017] = u_FL_KFE + u_FL_HFE + _kk[1015] + _kk[1016];
-    _kk[1018] = base_wz * _kk[6] - base_wy * _kk[5];
-    _kk[1019] = base_wx + u_FL_HAA;
-    _kk[1020] = _kk[1] * _kk[1018] + _kk[0] * _kk[1019];
-    _kk[1021] = -(_kk[0] * _kk[1018]) + _kk[1] * _kk[1019];
-    _kk[1022] = _kk[12] * _kk[1020] + _kk[11] * _kk[1021];
-    _kk[1023] = base_vx + _kk[891] - 0.014 * _kk[1018];
-    _kk[1024] = _kk[1] * _kk[1023];
-    _kk[1025] = u_FL_HFE + _kk[1015] + _kk[1016];
-    _kk[1026] = base_vy + 0.1946 * base_wz;
-    _kk[1027] = -(_kk[1026] * _kk[5]);
-    _kk[1028] = 0.1946 * base_wy;
-    _kk[1029] = base_vz - (_kk[894] + _kk[1028]);
-    _kk[1030] = _kk[1029] * _kk[6];
-    _kk[1031] = _kk[1027] + 0.014 * _kk[1019] + _kk[1030];
-    _kk[1032] = -(_kk[0] * _kk[1031]);
-    _kk[1033] = _kk[1024] - (0.03745 * _kk[1020] + 0.16 * _kk[1025]) + _kk[1032];
-    _kk[1034] = _kk[1033] * _kk[12];
-    _kk[1035] = _kk[1] * _kk[1031];
-    _kk[1036] = _kk[0] * _kk[1023];
-    _kk[1037] = 0.03745 * _kk[1021] + _kk[1035] + _kk[1036];
-    _kk[1038] = -(_kk[1037] * _kk[11]);
-    _kk[1039] = -(0.16 * _kk[1017]) - 0.008 * _kk[1022] + _kk[1034] + _kk[1038];
-    _kk[1040] = -(u_FL_HFE * _kk[1020]);
-    _kk[1041] = _kk[1015] + _kk[1016];
-    _kk[1042] = u_FL_HAA * _kk[1041];
-    _kk[1043] = _kk[0] * _kk[1042];
-    _kk[1044] = _kk[1040] + _kk[1043];
-    _kk[1045] = 0.16 * _kk[1044];
-    _kk[1046] = _kk[1] * _kk[1042];
-    _kk[1047] = u_FL_HFE * _kk[1021];
-    _kk[1048] = -_kk[1046] + _kk[1047];
-    _kk[1049] = -(u_FL_KFE * _kk[1022]);
-    _kk[1050] = -(_kk[1048] * _kk[11]) + _kk[1044] * _kk[12] + _kk[1049];
-    _kk[1051] = _kk[12] * _kk[1021] - _kk[11] * _kk[1020];
-    _kk[1052] = _kk[1037] * _kk[12];
-    _kk[1053] = _kk[1033] * _kk[11];
-    _kk[1054] = 0.008 * _kk[1051] + _kk[1052] + _kk[1053];
-    _kk[1055] = _kk[1027] + _kk[1030];
-    _kk[1056] = u_FL_HAA * _kk[1055];
-    _kk[1057] = _kk[1039] * _kk[1022] + _kk[1045] + 0.16 * _kk[1050]
-        - _kk[1051] * _kk[1054] + _kk[1056];
-    _kk[1058] = _kk[1024] + _kk[1032];
-    _kk[1059] = u_FL_HFE * _kk[1058];
-    _kk[1060] = _kk[1026] * _kk[6];
-    _kk[1061] = _kk[1029] * _kk[5];
-    _kk[1062] = _kk[1060] + _kk[1061];
-    _kk[1063] = u_FL_HAA * _kk[1062];
-    _kk[1064] = 0.03745 * _kk[1044];
-    _kk[1065] = _kk[1059] + 0.014 * _kk[1043] - _kk[1] * _kk[1063] + _kk[1064];
-    _kk[1066] = u_FL_HAA * _kk[1018];
-    _kk[1067] = -(0.16 * _kk[1066] + 0.03745 * _kk[1048]);
-    _kk[1068] = _kk[1035] + _kk[1036];
-    _kk[1069] = -(u_FL_HFE * _kk[1068]);
-    _kk[1070] = _kk[0] * _kk[1063] + 0.014 * _kk[1046] + _kk[1067] + _kk[1069];
-    _kk[1071] = _kk[1034] + _kk[1038];
-    _kk[1072] = u_FL_KFE * _kk[1071];
-    _kk[1073] = 0.16 * _kk[1021];
-    _kk[1074] = _kk[1060] + _kk[1061] + _kk[1073] + 0.16 * _kk[1051];
-    _kk[1075] = -(_kk[1039] * _kk[1017]) + 0.008 * _kk[1050] + _kk[12] * _kk[1065]
-        + _kk[1070] * _kk[11] + _kk[1072] + _kk[1074] * _kk[1051];
-    _kk[1076] = u_FL_KFE * _kk[1051];
-    _kk[1077] = _kk[1044] * _kk[11] + _kk[1076] + _kk[1048] * _kk[12];
-    _kk[1078] = _kk[1052] + _kk[1053];
-    _kk[1079] = -(u_FL_KFE * _kk[1078]);
-    _kk[1080] = -(0.16 * _kk[1066]) - 0.008 * _kk[1077] + _kk[1054] * _kk[1017]
-        + _kk[12] * _kk[1070] - _kk[1065] * _kk[11] - _kk[1074] * _kk[1022] + _kk[1079];
-    _kk[1081] = _kk[10] * _kk[1057] + _kk[44] * _kk[1075]
-        + (_kk[12] * _kk[43] - _kk[42] * _kk[11]) * _kk[1080];
-    _kk[1082] = _kk[54] * _kk[1057] + (_kk[64] * _kk[12] - _kk[60] * _kk[11]) * _kk[1080]
-        + _kk[1075] * _kk[65];
-    _kk[1083] = _kk[25] * _kk[1075]
-        + (-(_kk[24] * _kk[11]) + _kk[12] * _kk[23]) * _kk[1080] + _kk[30] * _kk[1057];
-    _kk[1084] = _kk[1081] * _kk[98] - _kk[97] * _kk[1082] + _kk[96] * _kk[1083];
-    _kk[1085] = 0.0002730308797879413 * _kk[1025] + 1.609852873477455e-7 * _kk[1021]
-        + 2.0453744565e-6 * _kk[1062] + 8.590521094399053e-5 * _kk[1020]
-        - 0.0028754860404785 * _kk[1058];
-    _kk[1086] = -(_kk[1085] * _kk[1021]);
-    _kk[1087] = -(3.9595442777388946e-8 * _kk[1044]);
-    _kk[1088] = -(2.0453744565e-6 * _kk[1025]) + 0.0028754860404785 * _kk[1021]
-        + 0.14853845 * _kk[1068];
-    _kk[1089] = -(_kk[1088] * _kk[1058]);
-    _kk[1090] = 0.0002972952667644 * _kk[1051] + 0.03763607 * _kk[1078];
-    _kk[1091] = -(_kk[1090] * _kk[1071]);
-    _kk[1092] = 0.014 * _kk[1042] + _kk[941];
-    _kk[1093] = _kk[1] * _kk[1092];
-    _kk[1094] = -_kk[1063];
-    _kk[1095] = 9.81 * _kk[21] + _kk[1094] - 19.62 * _kk[17];
-    _kk[1096] = -(_kk[0] * _kk[1095]);
-    _kk[1097] = _kk[1093] + _kk[1096] + _kk[1069];
-    _kk[1098] = -(0.01169101578415 * _kk[1097]);
-    _kk[1099] = -(0.0002972952667644 * _kk[1022]) + 0.03763607 * _kk[1071]
-        - 0.0038482516772413 * _kk[1017];
-    _kk[1100] = _kk[1078] * _kk[1099];
-    _kk[1101] = 0.0002730308797879413 * _kk[1048];
-    _kk[1102] = -(0.01169101578415 * _kk[1025]) - 0.0028754860404785 * _kk[1020]
-        + 0.14853845 * _kk[1058];
-    _kk[1103] = _kk[1068] * _kk[1102];
-    _kk[1104] = -(0.0002972952667644 * _kk[1071]) + 5.03848448754259e-6 * _kk[1022]
-        + 3.3497340042275575e-5 * _kk[1017];
-    _kk[1105] = -(_kk[1104] * _kk[1051]);
-    _kk[1106] = _kk[1095] * _kk[1];
-    _kk[1107] = _kk[0] * _kk[1092];
-    _kk[1108] = _kk[1059] + _kk[1106] + _kk[1107] + _kk[1064];
-    _kk[1109] = _kk[1093] + _kk[1096] + _kk[1067] + _kk[1069];
-    _kk[1110] = -(_kk[1108] * _kk[11]) + _kk[1109] * _kk[12] + _kk[1079];
-    _kk[1111] = _kk[1060] + _kk[1061] + _kk[1073];
-    _kk[1112] = 0.0038482516772413 * _kk[1051] + 0.03763607 * _kk[1111];
-    _kk[1113] = -(_kk[1112] * _kk[1022]);
-    _kk[1114] = _kk[1090] * _kk[1017];
-    _kk[1115] = 0.03763607 * _kk[1110] - 0.0002972952667644 * _kk[1077] + _kk[1113]
-        - 0.0038482516772413 * _kk[1066] + _kk[1114];
-    _kk[1116] = _kk[12] * _kk[1115];
-    _kk[1117] = -(_kk[1099] * _kk[1017]);
-    _kk[1118] = _kk[1109] * _kk[11] + _kk[1072] + _kk[12] * _kk[1108];
-    _kk[1119] = _kk[1112] * _kk[1051];
-    _kk[1120] = _kk[1117] + 0.0002972952667644 * _kk[1050] + 0.03763607 * _kk[1118]
-        + _kk[1119];
-    _kk[1121] = _kk[11] * _kk[1120];
-    _kk[1122] = _kk[1116] + _kk[1121];
-    _kk[1123] = -(0.16 * _kk[1122]);
-    _kk[1124] = _kk[1059] + _kk[1106] + _kk[1107];
-    _kk[1125] = -(2.0453744565e-6 * _kk[1124]);
-    _kk[1126] = 3.3497340042275575e-5 * _kk[1077];
-    _kk[1127] = 0.0013320948074879001 * _kk[1066];
-    _kk[1128] = -(0.0038482516772413 * _kk[1110]);
-    _kk[1129] = 1.609852873477455e-7 * _kk[1020] + 0.0013868999621022783 * _kk[1021]
-        - 3.9595442777388946e-8 * _kk[1025] + 0.01169101578415 * _kk[1062]
-        + 0.0028754860404785 * _kk[1068];
-    _kk[1130] = _kk[1020] * _kk[1129];
-    _kk[1131] = 0.0002972952667644 * _kk[1078] + 0.0038482516772413 * _kk[1111]
-        + 0.0005446477058047093 * _kk[1051];
-    _kk[1132] = _kk[1131] * _kk[1022];
-    _kk[1133] = 0.0005426192213171667 * _kk[1066];
-    _kk[1134] = tau_FL_HFE
-        - ((_kk[1086] + _kk[1087] + _kk[1089] + _kk[1091] + _kk[1098] + _kk[1100]
-            + _kk[1101] + _kk[1103] + _kk[1105] + _kk[1123] + _kk[1125] + _kk[1126]
-            + _kk[1127] + _kk[1128] + _kk[1130] + _kk[1132]) + (_kk[1133]));
-    _kk[1135] = -(_kk[86] * _kk[1083]) - _kk[1081] * _kk[87] + _kk[88] * _kk[1082];
-    _kk[1136] = _kk[90] * _kk[1083] + _kk[91] * _kk[1081] - _kk[92] * _kk[1082];
-    _kk[1137] = _kk[115] * _kk[1084] + _kk[1134] + _kk[1135] * _kk[119]
-        + _kk[1136] * _kk[95];
-    _kk[1138] = 0.0875 * base_wx;
-    _kk[1139] = base_vz - (_kk[1138] + _kk[895]);
-    _kk[1140] = _kk[1139] * _kk[260];
-    _kk[1141] = _kk[898] * _kk[261];
-    _kk[1142] = _kk[1140] + _kk[1141];
-    _kk[1143] = u_HR_HAA * _kk[1142];
-    _kk[1144] = -_kk[1143];
-    _kk[1145] = 9.81 * _kk[268] + _kk[1144] - 19.62 * _kk[269];
-    _kk[1146] = -(0.0014853845 * _kk[1145]);
-    _kk[1147] = base_wy * _kk[261];
-    _kk[1148] = base_wz * _kk[260];
-    _kk[1149] = _kk[1147] + _kk[1148];
-    _kk[1150] = u_HR_HAA * _kk[1149];
-    _kk[1151] = -(0.014 * _kk[1150]) + _kk[941];
-    _kk[1152] = _kk[251] * _kk[1151];
-    _kk[1153] = base_wz * _kk[261] - base_wy * _kk[260];
-    _kk[1154] = 0.0875 * base_wz;
-    _kk[1155] = base_vx + 0.014 * _kk[1153] + _kk[1154];
-    _kk[1156] = _kk[1155] * _kk[252];
-    _kk[1157] = _kk[1139] * _kk[261];
-    _kk[1158] = base_wx + u_HR_HAA;
-    _kk[1159] = -(_kk[898] * _kk[260]);
-    _kk[1160] = _kk[1157] - 0.014 * _kk[1158] + _kk[1159];
-    _kk[1161] = -(_kk[1160] * _kk[251]);
-    _kk[1162] = _kk[1156] + _kk[1161];
-    _kk[1163] = u_HR_HFE * _kk[1162];
-    _kk[1164] = _kk[252] * _kk[1145];
-    _kk[1165] = _kk[252] * _kk[1153] + _kk[1158] * _kk[251];
-    _kk[1166] = -(u_HR_HFE * _kk[1165]);
-    _kk[1167] = _kk[251] * _kk[1150];
-    _kk[1168] = _kk[1166] + _kk[1167];
-    _kk[1169] = -(0.03745 * _kk[1168]);
-    _kk[1170] = _kk[1152] + _kk[1163] + _kk[1164] + _kk[1169];
-    _kk[1171] = u_HR_HAA * _kk[1153];
-    _kk[1172] = -(_kk[251] * _kk[1153]) + _kk[1158] * _kk[252];
-    _kk[1173] = u_HR_HFE * _kk[1172];
-    _kk[1174] = _kk[252] * _kk[1150];
-    _kk[1175] = _kk[1173] - _kk[1174];
-    _kk[1176] = -(0.16 * _kk[1171] - 0.03745 * _kk[1175]);
-    _kk[1177] = -(_kk[251] * _kk[1145]);
-    _kk[1178] = _kk[1160] * _kk[252];
-    _kk[1179] = _kk[1155] * _kk[251];
-    _kk[1180] = _kk[1178] + _kk[1179];
-    _kk[1181] = -(u_HR_HFE * _kk[1180]);
-    _kk[1182] = _kk[252] * _kk[1151];
-    _kk[1183] = _kk[1176] + _kk[1177] + _kk[1181] + _kk[1182];
-    _kk[1184] = -(0.03745 * _kk[1172]) + _kk[1178] + _kk[1179];
-    _kk[1185] = -(_kk[253] * _kk[1184]);
-    _kk[1186] = u_HR_HFE + _kk[1147] + _kk[1148];
-    _kk[1187] = -(0.16 * _kk[1186] - 0.03745 * _kk[1165]) + _kk[1156] + _kk[1161];
-    _kk[1188] = _kk[254] * _kk[1187];
-    _kk[1189] = _kk[1185] + _kk[1188];
-    _kk[1190] = u_HR_KFE * _kk[1189];
-    _kk[1191] = _kk[254] * _kk[1170] + _kk[253] * _kk[1183] + _kk[1190];
-    _kk[1192] = _kk[253] * _kk[1187];
-    _kk[1193] = _kk[254] * _kk[1184];
-    _kk[1194] = _kk[1192] + _kk[1193];
-    _kk[1195] = 0.16 * _kk[1172];
-    _kk[1196] = _kk[1195] + _kk[1140] + _kk[1141];
-    _kk[1197] = _kk[254] * _kk[1172] - _kk[253] * _kk[1165];
-    _kk[1198] = 0.03763607 * _kk[1196] + 0.0038482516772413 * _kk[1197];
-    _kk[1199] = -(_kk[1194] * _kk[1198]);
-    _kk[1200] = u_HR_HFE + u_HR_KFE + _kk[1147] + _kk[1148];
-    _kk[1201] = _kk[1165] * _kk[254] + _kk[253] * _kk[1172];
-    _kk[1202] = 0.0002972952667644 * _kk[1189] - 3.3497340042275575e-5 * _kk[1200]
-        + 5.03848448754259e-6 * _kk[1201];
-    _kk[1203] = _kk[1200] * _kk[1202];
-    _kk[1204] = -(u_HR_KFE * _kk[1201]);
-    _kk[1205] = _kk[1204] + _kk[1168] * _kk[254] - _kk[253] * _kk[1175];
-    _kk[1206] = _kk[1157] + _kk[1159];
-    _kk[1207] = u_HR_HAA * _kk[1206];
-    _kk[1208] = 9.81 * _kk[264];
-    _kk[1209] = 0.16 * _kk[1168];
-    _kk[1210] = 19.62 * _kk[263];
-    _kk[1211] = _kk[1207] + _kk[1208] + _kk[1209] + _kk[1210];
-    _kk[1212] = -(3.3497340042275575e-5 * _kk[1201]) - 0.0038482516772413 * _kk[1189]
-        + 0.0005426192213171667 * _kk[1200];
-    _kk[1213] = -(_kk[1212] * _kk[1201]);
-    _kk[1214] = -(0.0002972952667644 * _kk[1197]) + 0.03763607 * _kk[1194];
-    _kk[1215] = _kk[1196] * _kk[1214];
-    _kk[1216] = -(0.0002972952667644 * _kk[1191]) + _kk[1199] + _kk[1203]
-        + 0.0005446477058047093 * _kk[1205] + 0.0038482516772413 * _kk[1211] + _kk[1213]
-        + _kk[1215];
-    _kk[1217] = _kk[1189] * _kk[1198];
-    _kk[1218] = u_HR_KFE * _kk[1197];
-    _kk[1219] = _kk[1218] + _kk[253] * _kk[1168] + _kk[254] * _kk[1175];
-    _kk[1220] = _kk[1197] * _kk[1212];
-    _kk[1221] = -(0.0002972952667644 * _kk[1194]) + 0.0005446477058047093 * _kk[1197]
-        + 0.0038482516772413 * _kk[1196];
-    _kk[1222] = -(_kk[1221] * _kk[1200]);
-    _kk[1223] = -(u_HR_KFE * _kk[1194]);
-    _kk[1224] = -(_kk[253] * _kk[1170]) + _kk[1223] + _kk[254] * _kk[1183];
-    _kk[1225] = 0.0002972952667644 * _kk[1201] + 0.03763607 * _kk[1189]
-        - 0.0038482516772413 * _kk[1200];
-    _kk[1226] = -(_kk[1196] * _kk[1225]);
-    _kk[1227] = _kk[1217] + 5.03848448754259e-6 * _kk[1219] + _kk[1220] + _kk[1222]
-        - 3.3497340042275575e-5 * _kk[1171] + 0.0002972952667644 * _kk[1224] + _kk[1226];
-    _kk[1228] = -(0.0002730308797879413 * _kk[1165]) + 2.0453744565e-6 * _kk[1180]
-        - 3.9595442777388946e-8 * _kk[1172] - 0.01169101578415 * _kk[1162]
-        + 0.0013320948074879001 * _kk[1186];
-    _kk[1229] = _kk[1228] * _kk[1172];
-    _kk[1230] = 0.0028754860404785 * _kk[1165] + 0.14853845 * _kk[1162]
-        - 0.01169101578415 * _kk[1186];
-    _kk[1231] = -(_kk[1230] * _kk[1142]);
-    _kk[1232] = _kk[1197] * _kk[1198];
-    _kk[1233] = -(_kk[1200] * _kk[1225]);
-    _kk[1234] = -(0.0002972952667644 * _kk[1205]) + _kk[1232] + _kk[1233]
-        + 0.03763607 * _kk[1191];
-    _kk[1235] = _kk[253] * _kk[1234];
-    _kk[1236] = _kk[1200] * _kk[1214];
-    _kk[1237] = -(_kk[1198] * _kk[1201]);
-    _kk[1238] = _kk[1236] + 0.0002972952667644 * _kk[1219]
-        - 0.0038482516772413 * _kk[1171] + _kk[1237] + 0.03763607 * _kk[1224];
-    _kk[1239] = _kk[1238] * _kk[254];
-    _kk[1240] = _kk[1235] + _kk[1239];
-    _kk[1241] = 0.14853845 * _kk[1142];
-    _kk[1242] = _kk[1241] + 0.01169101578415 * _kk[1172] - 2.0453744565e-6 * _kk[1165];
-    _kk[1243] = _kk[1162] * _kk[1242];
-    _kk[1244] = 0.01169101578415 * _kk[1142];
-    _kk[1245] = -(1.609852873477455e-7 * _kk[1165]) + _kk[1244]
-        + 0.0013868999621022783 * _kk[1172] - 0.0028754860404785 * _kk[1180]
-        - 3.9595442777388946e-8 * _kk[1186];
-    _kk[1246] = -(_kk[1186] * _kk[1245]);
-    _kk[1247] = _kk[1207] + _kk[1208] + _kk[1210];
-    _kk[1248] = _kk[1177] + _kk[1181] + _kk[1182];
-    _kk[1249] = -(_kk[253] * _kk[1216]) + _kk[1227] * _kk[254] + _kk[1229]
-        - 1.609852873477455e-7 * _kk[1168] - 0.0002730308797879413 * _kk[1171]
-        + _kk[1231] + 0.03745 * _kk[1240] + _kk[1243] + _kk[1246]
-        - 2.0453744565e-6 * _kk[1247] + 8.590521094399053e-5 * _kk[1175]
-        + 0.0028754860404785 * _kk[1248];
-    _kk[1250] = _kk[1249] * _kk[251];
-    _kk[1251] = -(0.0014853845 * _kk[1158]) + 0.14853845 * _kk[1206]
-        - 0.01169101578415 * _kk[1149];
-    _kk[1252] = _kk[1142] * _kk[1251];
-    _kk[1253] = 0.01169101578415 * _kk[1153] + _kk[1241];
-    _kk[1254] = -(_kk[1206] * _kk[1253]);
-    _kk[1255] = _kk[1152] + _kk[1163] + _kk[1164];
-    _kk[1256] = _kk[1242] * _kk[1172];
-    _kk[1257] = -(_kk[253] * _kk[1238]);
-    _kk[1258] = -(_kk[1230] * _kk[1186]);
-    _kk[1259] = _kk[1234] * _kk[254];
-    _kk[1260] = 0.14853845 * _kk[1255] + _kk[1256] - 0.0028754860404785 * _kk[1168]
-        + _kk[1257] + _kk[1258] + _kk[1259] + 2.0453744565e-6 * _kk[1171];
-    _kk[1261] = _kk[1260] * _kk[252];
-    _kk[1262] = 0.14853845 * _kk[1180] + 2.0453744565e-6 * _kk[1186]
-        - 0.0028754860404785 * _kk[1172];
-    _kk[1263] = _kk[1262] * _kk[1186];
-    _kk[1264] = -(0.01169101578415 * _kk[1171]);
-    _kk[1265] = -(_kk[1165] * _kk[1242]);
-    _kk[1266] = _kk[1263] + 0.0028754860404785 * _kk[1175] + _kk[1264]
-        + 0.14853845 * _kk[1248] + _kk[1265] + _kk[1235] + _kk[1239];
-    _kk[1267] = -(_kk[251] * _kk[1266]);
-    _kk[1268] = -(0.014 * (_kk[1261] + _kk[1267]));
-    _kk[1269] = 0.001332094779323094 * _kk[1149] - 0.01169101578415 * _kk[1206]
-        + 7.02001578415e-5 * _kk[1158];
-    _kk[1270] = -(_kk[1153] * _kk[1269]);
-    _kk[1271] = base_vx + _kk[1154];
-    _kk[1272] = 0.0014853845 * _kk[1271];
-    _kk[1273] = 0.001346088624323094 * _kk[1153] + _kk[1272] + _kk[1244];
-    _kk[1274] = _kk[1149] * _kk[1273];
-    _kk[1275] = 0.01169101578415 * _kk[1247];
-    _kk[1276] = _kk[1262] * _kk[1142];
-    _kk[1277] = -(_kk[1242] * _kk[1180]);
-    _kk[1278] = -(_kk[1228] * _kk[1165]);
-    _kk[1279] = -(0.0002730308797879413 * _kk[1186]) + 0.0028754860404785 * _kk[1162]
-        - 1.609852873477455e-7 * _kk[1172] - 2.0453744565e-6 * _kk[1142]
-        + 8.590521094399053e-5 * _kk[1165];
-    _kk[1280] = _kk[1279] * _kk[1186];
-    _kk[1281] = _kk[1201] * _kk[1225];
-    _kk[1282] = 0.03763607 * _kk[1211];
-    _kk[1283] = 0.0038482516772413 * _kk[1205];
-    _kk[1284] = -(_kk[1197] * _kk[1214]);
-    _kk[1285] = _kk[254] * _kk[1216] + _kk[1275] - 0.0028754860404785 * _kk[1255]
-        - 0.03745 * (_kk[1257] + _kk[1259]) + _kk[1276] + _kk[1277]
-        - 3.9595442777388946e-8 * _kk[1171] + _kk[1278] + _kk[1280]
-        + _kk[253] * _kk[1227] + 0.0013868999621022783 * _kk[1168]
-        + 0.16 * (_kk[1281] + _kk[1282] + _kk[1283] + _kk[1284])
-        - 1.609852873477455e-7 * _kk[1175];
-    _kk[1286] = _kk[252] * _kk[1285];
-    _kk[1287] = 7.02001578415e-5 * _kk[1171];
-    _kk[1288] = tau_HR_HAA
-        - (_kk[1146] + _kk[1250] + _kk[1252] + _kk[1254] + _kk[1268] + _kk[1270]
-            + _kk[1274] + _kk[1286] + _kk[1287]);
-    _kk[1289] = _kk[1192] - 0.008 * _kk[1197] + _kk[1193];
-    _kk[1290] = _kk[1195] + 0.16 * _kk[1197] + _kk[1140] + _kk[1141];
-    _kk[1291] = -(0.014 * _kk[1174]) + _kk[1176] + _kk[1181] + _kk[251] * _kk[1143];
-    _kk[1292] = -(0.014 * _kk[1167]) + _kk[1163] - _kk[252] * _kk[1143] + _kk[1169];
-    _kk[1293] = -(0.16 * _kk[1171]) + _kk[1289] * _kk[1200] + 0.008 * _kk[1219]
-        + _kk[1223] - _kk[1290] * _kk[1201] + _kk[254] * _kk[1291]
-        - _kk[253] * _kk[1292];
-    _kk[1294] = _kk[1185] - 0.16 * _kk[1200] + _kk[1188] + 0.008 * _kk[1201];
-    _kk[1295] = -(_kk[1294] * _kk[1200]) - 0.008 * _kk[1205] + _kk[254] * _kk[1292]
-        + _kk[1190] + _kk[1290] * _kk[1197] + _kk[253] * _kk[1291];
-    _kk[1296] = _kk[1207] - _kk[1289] * _kk[1197] + _kk[1209] + 0.16 * _kk[1205]
-        + _kk[1294] * _kk[1201];
-    _kk[1297] = _kk[1293] * (_kk[254] * _kk[275] - _kk[253] * _kk[271])
-        + _kk[276] * _kk[1295] + _kk[1296] * _kk[265];
-    _kk[1298] = _kk[1296] * _kk[292]
-        + _kk[1293] * (-(_kk[253] * _kk[295]) + _kk[254] * _kk[300])
-        + _kk[301] * _kk[1295];
-    _kk[1299] = _kk[1295] * _kk[286] + _kk[1296] * _kk[262]
-        + _kk[1293] * (_kk[285] * _kk[254] - _kk[253] * _kk[283]);
-    _kk[1300] = _kk[1297] * _kk[321] + _kk[323] * _kk[1298] - _kk[322] * _kk[1299];
-    _kk[1301] = -(_kk[1299] * _kk[332]) + _kk[1298] * _kk[331] + _kk[1297] * _kk[333];
-    _kk[1302] = -(_kk[1297] * _kk[327]) + _kk[325] * _kk[1299] - _kk[326] * _kk[1298];
-    _kk[1303] = _kk[1288] + _kk[467] * _kk[1300] + _kk[512] * _kk[1301]
-        + _kk[348] * _kk[1302];
-    _kk[1304] = tau_FL_KFE
-        - (_kk[1091] + _kk[1100] + _kk[1105] + _kk[1126] + _kk[1128] + _kk[1132]
-            + _kk[1133]);
-    _kk[1305] = _kk[477] * _kk[1084] + _kk[1304] + 0.0005426192213171667 * _kk[1136]
-        + _kk[1135] * _kk[95];
-    _kk[1306] = _kk[1194] * _kk[1225];
-    _kk[1307] = -(0.0038482516772413 * _kk[1224]);
-    _kk[1308] = -(_kk[1279] * _kk[1172]);
-    _kk[1309] = _kk[1221] * _kk[1201];
-    _kk[1310] = _kk[1165] * _kk[1245];
-    _kk[1311] = -(0.16 * _kk[1240]);
-    _kk[1312] = -(3.9595442777388946e-8 * _kk[1168]);
-    _kk[1313] = -(_kk[1189] * _kk[1214]);
-    _kk[1314] = _kk[1230] * _kk[1180];
-    _kk[1315] = -(0.0002730308797879413 * _kk[1175]);
-    _kk[1316] = 0.0005426192213171667 * _kk[1171];
-    _kk[1317] = -(_kk[1162] * _kk[1262]);
-    _kk[1318] = -(3.3497340042275575e-5 * _kk[1219]);
-    _kk[1319] = -(0.01169101578415 * _kk[1248]);
-    _kk[1320] = -(_kk[1197] * _kk[1202]);
-    _kk[1321] = 0.0013320948074879001 * _kk[1171];
-    _kk[1322] = 2.0453744565e-6 * _kk[1255];
-    _kk[1323] = tau_HR_HFE
-        - ((_kk[1306] + _kk[1307] + _kk[1308] + _kk[1309] + _kk[1310] + _kk[1311]
-            + _kk[1312] + _kk[1313] + _kk[1314] + _kk[1315] + _kk[1316] + _kk[1317]
-            + _kk[1318] + _kk[1319] + _kk[1320] + _kk[1321]) + (_kk[1322]));
-    _kk[1324] = _kk[1301] * _kk[348] + _kk[1300] * _kk[259] + _kk[1323]
-        + _kk[330] * _kk[1302];
-    _kk[1325] = tau_HR_KFE
-        - (_kk[1306] + _kk[1307] + _kk[1309] + _kk[1313] + _kk[1316] + _kk[1318]
-            + _kk[1320]);
-    _kk[1326] = _kk[259] * _kk[1302] + _kk[1325] + 0.0005426192213171667 * _kk[1300]
-        + _kk[467] * _kk[1301];
-    _kk[1327] = base_wx + u_FR_HAA;
-    _kk[1328] = base_wz * _kk[365] - base_wy * _kk[364];
-    _kk[1329] = _kk[371] * _kk[1327] - _kk[1328] * _kk[370];
-    _kk[1330] = _kk[370] * _kk[1327] + _kk[1328] * _kk[371];
-    _kk[1331] = _kk[1329] * _kk[374] - _kk[373] * _kk[1330];
-    _kk[1332] = base_vz - (_kk[1138] + _kk[1028]);
-    _kk[1333] = _kk[1332] * _kk[364];
-    _kk[1334] = _kk[365] * _kk[1026];
-    _kk[1335] = 0.16 * _kk[1329];
-    _kk[1336] = _kk[1333] + 0.16 * _kk[1331] + _kk[1334] + _kk[1335];
-    _kk[1337] = -(_kk[1026] * _kk[364]);
-    _kk[1338] = _kk[1332] * _kk[365];
-    _kk[1339] = _kk[1337] - 0.014 * _kk[1327] + _kk[1338];
-    _kk[1340] = _kk[1339] * _kk[371];
-    _kk[1341] = base_vx + 0.014 * _kk[1328] + _kk[1154];
-    _kk[1342] = _kk[370] * _kk[1341];
-    _kk[1343] = _kk[1340] + _kk[1342] - 0.03745 * _kk[1329];
-    _kk[1344] = -(_kk[373] * _kk[1343]);
-    _kk[1345] = -(_kk[370] * _kk[1339]);
-    _kk[1346] = base_wy * _kk[365];
-    _kk[1347] = base_wz * _kk[364];
-    _kk[1348] = u_FR_HFE + _kk[1346] + _kk[1347];
-    _kk[1349] = _kk[371] * _kk[1341];
-    _kk[1350] = _kk[1345] - (0.16 * _kk[1348] - 0.03745 * _kk[1330]) + _kk[1349];
-    _kk[1351] = _kk[1350] * _kk[374];
-    _kk[1352] = _kk[1344] + _kk[1351];
-    _kk[1353] = u_FR_KFE * _kk[1352];
-    _kk[1354] = _kk[1345] + _kk[1349];
-    _kk[1355] = u_FR_HFE * _kk[1354];
-    _kk[1356] = _kk[1333] + _kk[1334];
-    _kk[1357] = u_FR_HAA * _kk[1356];
-    _kk[1358] = _kk[1346] + _kk[1347];
-    _kk[1359] = u_FR_HAA * _kk[1358];
-    _kk[1360] = _kk[370] * _kk[1359];
-    _kk[1361] = -(u_FR_HFE * _kk[1330]);
-    _kk[1362] = _kk[1360] + _kk[1361];
-    _kk[1363] = -(0.03745 * _kk[1362]);
-    _kk[1364] = _kk[1355] - _kk[371] * _kk[1357] + _kk[1363] - 0.014 * _kk[1360];
-    _kk[1365] = _kk[1340] + _kk[1342];
-    _kk[1366] = -(u_FR_HFE * _kk[1365]);
-    _kk[1367] = _kk[371] * _kk[1359];
-    _kk[1368] = u_FR_HFE * _kk[1329];
-    _kk[1369] = -_kk[1367] + _kk[1368];
-    _kk[1370] = u_FR_HAA * _kk[1328];
-    _kk[1371] = -(-(0.03745 * _kk[1369]) + 0.16 * _kk[1370]);
-    _kk[1372] = _kk[1366] + _kk[1371] - 0.014 * _kk[1367] + _kk[370] * _kk[1357];
-    _kk[1373] = u_FR_KFE + u_FR_HFE + _kk[1346] + _kk[1347];
-    _kk[1374] = _kk[1329] * _kk[373] + _kk[1330] * _kk[374];
-    _kk[1375] = -(0.16 * _kk[1373]) + _kk[1344] + 0.008 * _kk[1374] + _kk[1351];
-    _kk[1376] = -(u_FR_KFE * _kk[1374]);
-    _kk[1377] = -(_kk[1369] * _kk[373]) + _kk[374] * _kk[1362] + _kk[1376];
-    _kk[1378] = _kk[1331] * _kk[1336] + _kk[1353] + _kk[1364] * _kk[374]
-        + _kk[373] * _kk[1372] - _kk[1373] * _kk[1375] - 0.008 * _kk[1377];
-    _kk[1379] = _kk[1343] * _kk[374];
-    _kk[1380] = _kk[1350] * _kk[373];
-    _kk[1381] = _kk[1379] + _kk[1380] - 0.008 * _kk[1331];
-    _kk[1382] = _kk[1337] + _kk[1338];
-    _kk[1383] = u_FR_HAA * _kk[1382];
-    _kk[1384] = 0.16 * _kk[1362];
-    _kk[1385] = -(_kk[1381] * _kk[1331]) + _kk[1383] + 0.16 * _kk[1377] + _kk[1384]
-        + _kk[1374] * _kk[1375];
-    _kk[1386] = _kk[1379] + _kk[1380];
-    _kk[1387] = -(u_FR_KFE * _kk[1386]);
-    _kk[1388] = u_FR_KFE * _kk[1331];
-    _kk[1389] = _kk[1369] * _kk[374] + _kk[373] * _kk[1362] + _kk[1388];
-    _kk[1390] = -(0.16 * _kk[1370]) - _kk[1374] * _kk[1336] + _kk[1387]
-        + _kk[1372] * _kk[374] + 0.008 * _kk[1389] - _kk[1364] * _kk[373]
-        + _kk[1373] * _kk[1381];
-    _kk[1391] = _kk[1378] * _kk[391] + _kk[388] * _kk[1385]
-        + _kk[1390] * (_kk[390] * _kk[374] - _kk[384] * _kk[373]);
-    _kk[1392] = _kk[376] * _kk[1378]
-        + _kk[1390] * (_kk[375] * _kk[374] - _kk[373] * _kk[372]) + _kk[1385] * _kk[366];
-    _kk[1393] = _kk[405] * _kk[1378]
-        + _kk[1390] * (-(_kk[373] * _kk[400]) + _kk[374] * _kk[404])
-        + _kk[1385] * _kk[397];
-    _kk[1394] = _kk[437] * _kk[1391] - _kk[1392] * _kk[438] + _kk[436] * _kk[1393];
-    _kk[1395] = _kk[1392] * _kk[428] - _kk[1391] * _kk[426] - _kk[427] * _kk[1393];
-    _kk[1396] = -(_kk[1392] * _kk[434]) + _kk[432] * _kk[1393] + _kk[433] * _kk[1391];
-    _kk[1397] = 0.14853845 * _kk[1356];
-    _kk[1398] = _kk[1397] - 2.0453744565e-6 * _kk[1330] + 0.01169101578415 * _kk[1329];
-    _kk[1399] = _kk[1354] * _kk[1398];
-    _kk[1400] = -(0.0028754860404785 * _kk[1365]) + 0.0013868999621022783 * _kk[1329]
-        - 3.9595442777388946e-8 * _kk[1348] + 0.01169101578415 * _kk[1356]
-        - 1.609852873477455e-7 * _kk[1330];
-    _kk[1401] = -(_kk[1348] * _kk[1400]);
-    _kk[1402] = 9.81 * _kk[387];
-    _kk[1403] = 19.62 * _kk[386];
-    _kk[1404] = _kk[1402] + _kk[1383] + _kk[1403];
-    _kk[1405] = 0.0005426192213171667 * _kk[1373] - 0.0038482516772413 * _kk[1352]
-        - 3.3497340042275575e-5 * _kk[1374];
-    _kk[1406] = -(_kk[1405] * _kk[1374]);
-    _kk[1407] = _kk[1333] + _kk[1334] + _kk[1335];
-    _kk[1408] = 0.03763607 * _kk[1407] + 0.0038482516772413 * _kk[1331];
-    _kk[1409] = -(_kk[1386] * _kk[1408]);
-    _kk[1410] = _kk[941] - 0.014 * _kk[1359];
-    _kk[1411] = _kk[370] * _kk[1410];
-    _kk[1412] = -_kk[1357];
-    _kk[1413] = 9.81 * _kk[381] - 19.62 * _kk[382] + _kk[1412];
-    _kk[1414] = _kk[371] * _kk[1413];
-    _kk[1415] = _kk[1355] + _kk[1411] + _kk[1363] + _kk[1414];
-    _kk[1416] = -(_kk[370] * _kk[1413]);
-    _kk[1417] = _kk[371] * _kk[1410];
-    _kk[1418] = _kk[1416] + _kk[1366] + _kk[1371] + _kk[1417];
-    _kk[1419] = _kk[1415] * _kk[374] + _kk[1353] + _kk[1418] * _kk[373];
-    _kk[1420] = _kk[1402] + _kk[1383] + _kk[1403] + _kk[1384];
-    _kk[1421] = 0.03763607 * _kk[1386] - 0.0002972952667644 * _kk[1331];
-    _kk[1422] = _kk[1407] * _kk[1421];
-    _kk[1423] = -(3.3497340042275575e-5 * _kk[1373]) + 5.03848448754259e-6 * _kk[1374]
-        + 0.0002972952667644 * _kk[1352];
-    _kk[1424] = _kk[1373] * _kk[1423];
-    _kk[1425] = _kk[1406] + _kk[1409] + 0.0005446477058047093 * _kk[1377]
-        - 0.0002972952667644 * _kk[1419] + 0.0038482516772413 * _kk[1420] + _kk[1422]
-        + _kk[1424];
-    _kk[1426] = -(3.9595442777388946e-8 * _kk[1329]) + 2.0453744565e-6 * _kk[1365]
-        + 0.0013320948074879001 * _kk[1348] - 0.01169101578415 * _kk[1354]
-        - 0.0002730308797879413 * _kk[1330];
-    _kk[1427] = _kk[1329] * _kk[1426];
-    _kk[1428] = -(0.01169101578415 * _kk[1348]) + 0.0028754860404785 * _kk[1330]
-        + 0.14853845 * _kk[1354];
-    _kk[1429] = -(_kk[1356] * _kk[1428]);
-    _kk[1430] = _kk[1418] * _kk[374] + _kk[1387] - _kk[373] * _kk[1415];
-    _kk[1431] = -(_kk[1374] * _kk[1408]);
-    _kk[1432] = _kk[1373] * _kk[1421];
-    _kk[1433] = 0.0002972952667644 * _kk[1389] + 0.03763607 * _kk[1430]
-        - 0.0038482516772413 * _kk[1370] + _kk[1431] + _kk[1432];
-    _kk[1434] = _kk[374] * _kk[1433];
-    _kk[1435] = 0.0002972952667644 * _kk[1374] - 0.0038482516772413 * _kk[1373]
-        + 0.03763607 * _kk[1352];
-    _kk[1436] = -(_kk[1435] * _kk[1373]);
-    _kk[1437] = _kk[1408] * _kk[1331];
-    _kk[1438] = -(0.0002972952667644 * _kk[1377]) + _kk[1436] + _kk[1437]
-        + 0.03763607 * _kk[1419];
-    _kk[1439] = _kk[1438] * _kk[373];
-    _kk[1440] = _kk[1434] + _kk[1439];
-    _kk[1441] = _kk[1408] * _kk[1352];
-    _kk[1442] = _kk[1405] * _kk[1331];
-    _kk[1443] = -(0.0002972952667644 * _kk[1386]) + 0.0005446477058047093 * _kk[1331]
-        + 0.0038482516772413 * _kk[1407];
-    _kk[1444] = -(_kk[1373] * _kk[1443]);
-    _kk[1445] = -(_kk[1407] * _kk[1435]);
-    _kk[1446] = _kk[1441] + 0.0002972952667644 * _kk[1430] + _kk[1442]
-        + 5.03848448754259e-6 * _kk[1389] + _kk[1444] - 3.3497340042275575e-5 * _kk[1370]
-        + _kk[1445];
-    _kk[1447] = _kk[1416] + _kk[1366] + _kk[1417];
-    _kk[1448] = _kk[1399] - 0.0002730308797879413 * _kk[1370]
-        + 8.590521094399053e-5 * _kk[1369] + _kk[1401] - 2.0453744565e-6 * _kk[1404]
-        - _kk[373] * _kk[1425] + _kk[1427] + _kk[1429] - 1.609852873477455e-7 * _kk[1362]
-        + 0.03745 * _kk[1440] + _kk[1446] * _kk[374] + 0.0028754860404785 * _kk[1447];
-    _kk[1449] = _kk[1355] + _kk[1411] + _kk[1414];
-    _kk[1450] = -(_kk[373] * _kk[1433]);
-    _kk[1451] = _kk[1438] * _kk[374];
-    _kk[1452] = _kk[1329] * _kk[1398];
-    _kk[1453] = -(_kk[1348] * _kk[1428]);
-    _kk[1454] = 0.14853845 * _kk[1449] + 2.0453744565e-6 * _kk[1370] + _kk[1450]
-        + _kk[1451] + _kk[1452] - 0.0028754860404785 * _kk[1362] + _kk[1453];
-    _kk[1455] = _kk[370] * _kk[1454];
-    _kk[1456] = 0.14853845 * _kk[1365] - 0.0028754860404785 * _kk[1329]
-        + 2.0453744565e-6 * _kk[1348];
-    _kk[1457] = _kk[1348] * _kk[1456];
-    _kk[1458] = -(_kk[1330] * _kk[1398]);
-    _kk[1459] = _kk[1434] + _kk[1439] + 0.14853845 * _kk[1447] + _kk[1457]
-        - 0.01169101578415 * _kk[1370] + 0.0028754860404785 * _kk[1369] + _kk[1458];
-    _kk[1460] = _kk[1459] * _kk[371];
-    _kk[1461] = _kk[1397] - 0.01169101578415 * _kk[1328];
-    _kk[1462] = _kk[1271] * _kk[1461];
-    _kk[1463] = 0.14853845 * _kk[1271];
-    _kk[1464] = _kk[1463] + 0.0014853845 * _kk[1328];
-    _kk[1465] = -(_kk[1464] * _kk[1356]);
-    _kk[1466] = 0.01169101578415 * _kk[1382] + 0.001332094779323094 * _kk[1358]
-        - 0.0001636201578415 * _kk[1327];
-    _kk[1467] = _kk[1327] * _kk[1466];
-    _kk[1468] = 0.02914324389 * _kk[13];
-    _kk[1469] = -(0.0001636201578415 * _kk[1358]) + 4.5093845e-5 * _kk[1327]
-        - 0.0014853845 * _kk[1382];
-    _kk[1470] = -(_kk[1358] * _kk[1469]);
-    _kk[1471] = -(_kk[1426] * _kk[1330]);
-    _kk[1472] = _kk[1456] * _kk[1356];
-    _kk[1473] = 0.0038482516772413 * _kk[1377];
-    _kk[1474] = -(_kk[1421] * _kk[1331]);
-    _kk[1475] = 0.03763607 * _kk[1420];
-    _kk[1476] = _kk[1435] * _kk[1374];
-    _kk[1477] = -(_kk[1398] * _kk[1365]);
-    _kk[1478] = 8.590521094399053e-5 * _kk[1330] - 2.0453744565e-6 * _kk[1356]
-        + 0.0028754860404785 * _kk[1354] - 0.0002730308797879413 * _kk[1348]
-        - 1.609852873477455e-7 * _kk[1329];
-    _kk[1479] = _kk[1348] * _kk[1478];
-    _kk[1480] = -(0.0028754860404785 * _kk[1449]) + _kk[1471]
-        - 1.609852873477455e-7 * _kk[1369] + _kk[1472] + _kk[1446] * _kk[373]
-        - 3.9595442777388946e-8 * _kk[1370] + 0.0013868999621022783 * _kk[1362]
-        + 0.16 * (_kk[1473] + _kk[1474] + _kk[1475] + _kk[1476])
-        - 0.03745 * (_kk[1450] + _kk[1451]) + _kk[1477] + _kk[1479]
-        + _kk[374] * _kk[1425] + 0.01169101578415 * _kk[1404];
-    _kk[1481] = _kk[371] * _kk[1448] - 0.01169101578415 * _kk[1404]
-        + 0.014 * (_kk[1455] + _kk[1460]) + _kk[1462] - 0.001346088624323094 * _kk[1359]
-        + _kk[1465] + _kk[1467] + _kk[1468] + _kk[1470] - _kk[370] * _kk[1480];
-    _kk[1482] = -(_kk[1328] * _kk[1461]);
-    _kk[1483] = 2.914324389 * _kk[13];
-    _kk[1484] = -(0.0014853845 * _kk[1359]);
-    _kk[1485] = 0.01169101578415 * _kk[1358] + 0.14853845 * _kk[1382]
-        - 0.0014853845 * _kk[1327];
-    _kk[1486] = _kk[1485] * _kk[1358];
-    _kk[1487] = _kk[1463] + 0.0014853845 * _kk[1153];
-    _kk[1488] = _kk[1487] * _kk[1206];
-    _kk[1489] = -(_kk[1271] * _kk[1251]);
-    _kk[1490] = -(_kk[1158] * _kk[1273]);
-    _kk[1491] = 7.02001578415e-5 * _kk[1149] - 0.0014853845 * _kk[1206]
-        + 4.5093845e-5 * _kk[1158];
-    _kk[1492] = _kk[1491] * _kk[1153];
-    _kk[1493] = (_kk[1306] + _kk[1307] + _kk[1308] + _kk[1488] + _kk[1309] + _kk[1310]
-        + _kk[1311] + _kk[1312] + _kk[1489] + _kk[1490] + _kk[1313] + _kk[1314]
-        + _kk[1315] + 0.001332094779323094 * _kk[1171] + _kk[1316] + _kk[1317])
-        + (_kk[1318] + _kk[1319] + _kk[1492] - 0.01169101578415 * _kk[1145] + _kk[1320]
-            + _kk[1321] + _kk[1322]);
-    _kk[1494] = 0.14853845 * _kk[909];
-    _kk[1495] = 0.01169101578415 * _kk[903] + 2.0453744565e-6 * _kk[890] + _kk[1494];
-    _kk[1496] = -(_kk[1495] * _kk[890]);
-    _kk[1497] = _kk[906] * _kk[990];
-    _kk[1498] = -(0.01169101578415 * _kk[929]);
-    _kk[1499] = -(0.0028754860404785 * _kk[920]) + _kk[959] + _kk[971]
-        + 0.14853845 * _kk[979] + _kk[1496] + _kk[1497] + _kk[1498];
-    _kk[1500] = -(_kk[121] * _kk[1499]);
-    _kk[1501] = _kk[1495] * _kk[903];
-    _kk[1502] = -(_kk[958] * _kk[123]);
-    _kk[1503] = _kk[970] * _kk[124];
-    _kk[1504] = -(_kk[906] * _kk[988]);
-    _kk[1505] = 0.0028754860404785 * _kk[917] + _kk[1501] - 2.0453744565e-6 * _kk[929]
-        + 0.14853845 * _kk[974] + _kk[1502] + _kk[1503] + _kk[1504];
-    _kk[1506] = _kk[122] * _kk[1505];
-    _kk[1507] = base_vx + _kk[891];
-    _kk[1508] = 0.14853845 * _kk[1507];
-    _kk[1509] = -(0.0014853845 * _kk[889]) + _kk[1508];
-    _kk[1510] = -(_kk[913] * _kk[1509]);
-    _kk[1511] = _kk[1494] + 0.01169101578415 * _kk[889];
-    _kk[1512] = _kk[1511] * _kk[888];
-    _kk[1513] = _kk[1500] + _kk[1506] + 0.14853845 * _kk[946] + _kk[1510] + _kk[1498]
-        + _kk[1512];
-    _kk[1514] = -(_kk[1513] * _kk[136]);
-    _kk[1515] = 19.62 * _kk[165];
-    _kk[1516] = 9.81 * _kk[164];
-    _kk[1517] = _kk[1005] + _kk[1515] + _kk[1516];
-    _kk[1518] = 0.14853845 * _kk[1517];
-    _kk[1519] = _kk[1005] + _kk[1006] + _kk[1515] + _kk[1516];
-    _kk[1520] = 0.03763607 * _kk[1519];
-    _kk[1521] = -(_kk[937] * _kk[921]);
-    _kk[1522] = _kk[924] * _kk[968];
-    _kk[1523] = -(_kk[990] * _kk[903]);
-    _kk[1524] = -(0.01169101578415 * _kk[913]) + 0.0014853845 * _kk[888]
-        + 0.14853845 * _kk[1004];
-    _kk[1525] = -(_kk[888] * _kk[1524]);
-    _kk[1526] = _kk[988] * _kk[890];
-    _kk[1527] = _kk[1509] * _kk[889];
-    _kk[1528] = 0.0038482516772413 * _kk[967];
-    _kk[1529] = _kk[1518] + _kk[1518] + _kk[1520] + _kk[1521]
-        + 2.0453744565e-6 * _kk[920] + 0.01169101578415 * _kk[917] + _kk[1522]
-        + _kk[1523] - 0.01169101578415 * _kk[914] + _kk[1525] + _kk[1526] + _kk[1527]
-        + _kk[1528];
-    _kk[1530] = _kk[1529] * _kk[137];
-    _kk[1531] = _kk[1330] * _kk[1428];
-    _kk[1532] = 0.14853845 * _kk[1404];
-    _kk[1533] = -(_kk[1485] * _kk[1327]);
-    _kk[1534] = -(_kk[1329] * _kk[1456]);
-    _kk[1535] = _kk[1328] * _kk[1464];
-    _kk[1536] = _kk[1531] + 0.01169101578415 * _kk[1362] + _kk[1532] + _kk[1532]
-        + _kk[1533] + 0.01169101578415 * _kk[1359] + _kk[1473] + _kk[1474] + _kk[1534]
-        + _kk[1535] - 2.0453744565e-6 * _kk[1369] + _kk[1475] + _kk[1476];
-    _kk[1537] = _kk[365] * _kk[1536];
-    _kk[1538] = -(_kk[1459] * _kk[370]);
-    _kk[1539] = _kk[371] * _kk[1454];
-    _kk[1540] = -(_kk[1464] * _kk[1358]);
-    _kk[1541] = _kk[1327] * _kk[1461];
-    _kk[1542] = _kk[1538] + _kk[1539] + _kk[1540] + 0.14853845 * _kk[1413] + _kk[1541]
-        + 0.01169101578415 * _kk[1370];
-    _kk[1543] = -(_kk[1542] * _kk[364]);
-    _kk[1544] = -(_kk[1524] * _kk[1507]);
-    _kk[1545] = _kk[1004] * _kk[1509];
-    _kk[1546] = -(0.0014853845 * _kk[1507]);
-    _kk[1547] = 0.001346088624323094 * _kk[889] + _kk[1546] + _kk[910];
-    _kk[1548] = -(_kk[888] * _kk[1547]);
-    _kk[1549] = 4.5093845e-5 * _kk[888] - 7.02001578415e-5 * _kk[913]
-        + 0.0014853845 * _kk[1004];
-    _kk[1550] = _kk[1549] * _kk[889];
-    _kk[1551] = (_kk[912] + _kk[973] + _kk[975] + _kk[1544] + _kk[976] + _kk[978]
-        + _kk[980] + _kk[1545] + _kk[981] + _kk[982] + _kk[1548] + _kk[983] + _kk[984]
-        + _kk[1550] + 0.001332094779323094 * _kk[929] + _kk[985])
-        + (_kk[987] + _kk[989] + _kk[991] - 0.01169101578415 * _kk[946] + _kk[992]
-            + _kk[993] + _kk[995]);
-    _kk[1552] = base_wx * base_wy;
-    _kk[1553] = -(0.00578574 * _kk[1552]);
-    _kk[1554] = -(0.02914324389 * _kk[13]);
-    _kk[1555] = 0.0002730308797879413 * _kk[890] - 2.0453744565e-6 * _kk[902]
-        - 0.01169101578415 * _kk[951] + 0.0013320948074879001 * _kk[906]
-        - 3.9595442777388946e-8 * _kk[903];
-    _kk[1556] = _kk[903] * _kk[1555];
-    _kk[1557] = _kk[1495] * _kk[951];
-    _kk[1558] = _kk[927] * _kk[962];
-    _kk[1559] = -(_kk[968] * _kk[926]);
-    _kk[1560] = -(_kk[977] * _kk[938]);
-    _kk[1561] = -(0.0038482516772413 * _kk[962]) + 0.0005426192213171667 * _kk[938]
-        + 3.3497340042275575e-5 * _kk[924];
-    _kk[1562] = _kk[921] * _kk[1561];
-    _kk[1563] = 3.3497340042275575e-5 * _kk[929] + _kk[1558] + _kk[1559]
-        + 5.03848448754259e-6 * _kk[923] + _kk[1560] - 0.0002972952667644 * _kk[957]
-        + _kk[1562];
-    _kk[1564] = -(_kk[988] * _kk[909]);
-    _kk[1565] = _kk[938] * _kk[994];
-    _kk[1566] = _kk[937] * _kk[926];
-    _kk[1567] = -(_kk[924] * _kk[1561]);
-    _kk[1568] = -(_kk[936] * _kk[927]);
-    _kk[1569] = _kk[1565] + _kk[1566] + _kk[1567] + 0.0002972952667644 * _kk[964]
-        + 0.0005446477058047093 * _kk[967] + 0.0038482516772413 * _kk[1519] + _kk[1568];
-    _kk[1570] = -(_kk[906] * _kk[911]);
-    _kk[1571] = _kk[1556] + _kk[1557] + _kk[1563] * _kk[124]
-        - 0.0028754860404785 * _kk[979] + _kk[1564] - 0.03745 * _kk[972]
-        - _kk[1569] * _kk[123] + 8.590521094399053e-5 * _kk[920] + _kk[1570]
-        + 2.0453744565e-6 * _kk[1517] + 0.0002730308797879413 * _kk[929]
-        + 1.609852873477455e-7 * _kk[917];
-    _kk[1572] = _kk[1511] * _kk[1507];
-    _kk[1573] = _kk[990] * _kk[909];
-    _kk[1574] = -(_kk[1495] * _kk[902]);
-    _kk[1575] = 0.01169101578415 * _kk[1517];
-    _kk[1576] = -(_kk[890] * _kk[1555]);
-    _kk[1577] = _kk[906] * _kk[986];
-    _kk[1578] = 0.0028754860404785 * _kk[974] + _kk[1573]
-        + 0.0013868999621022783 * _kk[917] + _kk[1574] + _kk[1569] * _kk[124]
-        - 3.9595442777388946e-8 * _kk[929] + 0.03745 * (_kk[1502] + _kk[1503])
-        + 1.609852873477455e-7 * _kk[920]
-        + 0.16 * (_kk[1520] + _kk[1521] + _kk[1522] + _kk[1528]) + _kk[1563] * _kk[123]
-        + _kk[1575] + _kk[1576] + _kk[1577];
-    _kk[1579] = -(_kk[1549] * _kk[913]);
-    _kk[1580] = _kk[122] * _kk[1499];
-    _kk[1581] = _kk[1505] * _kk[121];
-    _kk[1582] = 0.001332094779323094 * _kk[913] - 7.02001578415e-5 * _kk[888]
-        - 0.01169101578415 * _kk[1004];
-    _kk[1583] = _kk[888] * _kk[1582];
-    _kk[1584] = -(_kk[1509] * _kk[909]);
-    _kk[1585] = -(0.001346088624323094 * _kk[914]) + _kk[1554] + _kk[122] * _kk[1571]
-        + _kk[1572] - _kk[1578] * _kk[121] + _kk[1579] - 0.014 * (_kk[1580] + _kk[1581])
-        + _kk[1583] + _kk[1584] + _kk[1575];
-    _kk[1586] = base_vx * base_vy;
-    _kk[1587] = -(1.16115091 * _kk[1586]);
-    _kk[1588] = 0.14853845 * _kk[1062];
-    _kk[1589] = _kk[1588] + 0.01169101578415 * _kk[1021] + 2.0453744565e-6 * _kk[1020];
-    _kk[1590] = _kk[1589] * _kk[1021];
-    _kk[1591] = -(_kk[1115] * _kk[11]);
-    _kk[1592] = -(_kk[1025] * _kk[1102]);
-    _kk[1593] = _kk[12] * _kk[1120];
-    _kk[1594] = _kk[1590] - 2.0453744565e-6 * _kk[1066] + _kk[1591]
-        + 0.0028754860404785 * _kk[1044] + _kk[1592] + 0.14853845 * _kk[1124]
-        + _kk[1593];
-    _kk[1595] = _kk[0] * _kk[1594];
-    _kk[1596] = _kk[1588] - 0.01169101578415 * _kk[1018];
-    _kk[1597] = -(_kk[1018] * _kk[1596]);
-    _kk[1598] = 0.0014853845 * _kk[1019] + 0.01169101578415 * _kk[1041]
-        + 0.14853845 * _kk[1055];
-    _kk[1599] = _kk[1041] * _kk[1598];
-    _kk[1600] = -(_kk[1589] * _kk[1020]);
-    _kk[1601] = _kk[1088] * _kk[1025];
-    _kk[1602] = 0.14853845 * _kk[1097] + _kk[1116] - 0.01169101578415 * _kk[1066]
-        + _kk[1600] + _kk[1601] + _kk[1121] - 0.0028754860404785 * _kk[1048];
-    _kk[1603] = _kk[1] * _kk[1602];
-    _kk[1604] = 0.0014853845 * _kk[1042];
-    _kk[1605] = 0.01938108 * _kk[1552];
-    _kk[1606] = -(_kk[1491] * _kk[1149]);
-    _kk[1607] = -(_kk[1487] * _kk[1142]);
-    _kk[1608] = _kk[1158] * _kk[1269];
-    _kk[1609] = _kk[1271] * _kk[1253];
-    _kk[1610] = _kk[1260] * _kk[251];
-    _kk[1611] = _kk[252] * _kk[1266];
-    _kk[1612] = _kk[1275] - _kk[251] * _kk[1285] + _kk[1606] + _kk[1607] + _kk[1608]
-        + _kk[1249] * _kk[252] + _kk[1609] + _kk[1468] - 0.001346088624323094 * _kk[1150]
-        + 0.014 * (_kk[1610] + _kk[1611]);
-    _kk[1613] = -(_kk[1507] * _kk[1598]);
-    _kk[1614] = 0.0014853845 * _kk[1055] + 0.0001636201578415 * _kk[1041]
-        + 4.5093845e-5 * _kk[1019];
-    _kk[1615] = _kk[1614] * _kk[1018];
-    _kk[1616] = -(0.0014853845 * _kk[1018]) + _kk[1508];
-    _kk[1617] = _kk[1055] * _kk[1616];
-    _kk[1618] = _kk[1546] - 0.01169101578415 * _kk[1062]
-        + 0.001346088624323094 * _kk[1018];
-    _kk[1619] = -(_kk[1618] * _kk[1019]);
-    _kk[1620] = (_kk[1086] + _kk[1087] + _kk[1089] + _kk[1091] + _kk[1613]
-        + 0.01169101578415 * _kk[1095] + _kk[1615] + _kk[1098] + _kk[1100] + _kk[1101]
-        + _kk[1103] + _kk[1105] + _kk[1123] + 0.001332094779323094 * _kk[1066]
-        + _kk[1125] + _kk[1617])
-        + (_kk[1126] + _kk[1127] + _kk[1128] + _kk[1130] + _kk[1132] + _kk[1133]
-            + _kk[1619]);
-    _kk[1621] = -(_kk[1253] * _kk[1153]);
-    _kk[1622] = -(0.0014853845 * _kk[1150]);
-    _kk[1623] = _kk[1149] * _kk[1251];
-    _kk[1624] = 1.16115091 * _kk[1586];
-    _kk[1625] = -(_kk[1019] * _kk[1598]);
-    _kk[1626] = 0.0038482516772413 * _kk[1050];
-    _kk[1627] = -(_kk[1088] * _kk[1021]);
-    _kk[1628] = -(_kk[1090] * _kk[1051]);
-    _kk[1629] = _kk[1018] * _kk[1616];
-    _kk[1630] = 19.62 * _kk[28];
-    _kk[1631] = 9.81 * _kk[29];
-    _kk[1632] = _kk[1630] + _kk[1631] + _kk[1056];
-    _kk[1633] = 0.14853845 * _kk[1632];
-    _kk[1634] = _kk[1020] * _kk[1102];
-    _kk[1635] = _kk[1022] * _kk[1099];
-    _kk[1636] = _kk[1630] + _kk[1631] + _kk[1045] + _kk[1056];
-    _kk[1637] = 0.03763607 * _kk[1636];
-    _kk[1638] = _kk[1625] + _kk[1626] + 0.01169101578415 * _kk[1042] + _kk[1627]
-        + _kk[1628] + _kk[1629] + 2.0453744565e-6 * _kk[1048] + _kk[1633] + _kk[1633]
-        + _kk[1634] + _kk[1635] + 0.01169101578415 * _kk[1044] + _kk[1637];
-    _kk[1639] = _kk[1638] * _kk[6];
-    _kk[1640] = _kk[1] * _kk[1594];
-    _kk[1641] = -(_kk[0] * _kk[1602]);
-    _kk[1642] = _kk[1019] * _kk[1596];
-    _kk[1643] = -(_kk[1041] * _kk[1616]);
-    _kk[1644] = _kk[1640] + 0.01169101578415 * _kk[1066] + _kk[1641] + _kk[1642]
-        + _kk[1643] + 0.14853845 * _kk[1095];
-    _kk[1645] = -(_kk[1644] * _kk[5]);
-    _kk[1646] = 0.0014853845 * _kk[914];
-    _kk[1647] = _kk[913] * _kk[1524];
-    _kk[1648] = -(_kk[1511] * _kk[889]);
-    _kk[1649] = -(0.0038482516772413 * _kk[1430]);
-    _kk[1650] = _kk[1330] * _kk[1400];
-    _kk[1651] = -(_kk[1271] * _kk[1485]);
-    _kk[1652] = 0.0005426192213171667 * _kk[1370];
-    _kk[1653] = _kk[1374] * _kk[1443];
-    _kk[1654] = 0.001346088624323094 * _kk[1328] + _kk[1272]
-        - 0.01169101578415 * _kk[1356];
-    _kk[1655] = -(_kk[1327] * _kk[1654]);
-    _kk[1656] = 0.0013320948074879001 * _kk[1370];
-    _kk[1657] = _kk[1428] * _kk[1365];
-    _kk[1658] = -(3.3497340042275575e-5 * _kk[1389]);
-    _kk[1659] = -(_kk[1423] * _kk[1331]);
-    _kk[1660] = -(_kk[1354] * _kk[1456]);
-    _kk[1661] = _kk[1435] * _kk[1386];
-    _kk[1662] = _kk[1382] * _kk[1464];
-    _kk[1663] = -(0.16 * _kk[1440]);
-    _kk[1664] = -(_kk[1421] * _kk[1352]);
-    _kk[1665] = 2.0453744565e-6 * _kk[1449];
-    _kk[1666] = -(3.9595442777388946e-8 * _kk[1362]);
-    _kk[1667] = -(_kk[1329] * _kk[1478]);
-    _kk[1668] = -(0.0002730308797879413 * _kk[1369]);
-    _kk[1669] = _kk[1328] * _kk[1469];
-    _kk[1670] = -(0.01169101578415 * _kk[1447]);
-    _kk[1671] = (_kk[1649] + _kk[1650] + _kk[1651] + _kk[1652] + _kk[1653] + _kk[1655]
-        + 0.01169101578415 * _kk[1413] + _kk[1656] + _kk[1657] + _kk[1658] + _kk[1659]
-        + _kk[1660] + _kk[1661] + _kk[1662] + _kk[1663] + _kk[1664])
-        + (_kk[1665] + _kk[1666] + _kk[1667] + _kk[1668]
-            + 0.001332094779323094 * _kk[1370] + _kk[1669] + _kk[1670]);
-    _kk[1672] = _kk[1507] * _kk[1596];
-    _kk[1673] = -(_kk[1062] * _kk[1616]);
-    _kk[1674] = -(0.01169101578415 * _kk[1058]) - 3.9595442777388946e-8 * _kk[1021]
-        + 0.0013320948074879001 * _kk[1025] - 2.0453744565e-6 * _kk[1068]
-        + 0.0002730308797879413 * _kk[1020];
-    _kk[1675] = _kk[1674] * _kk[1021];
-    _kk[1676] = -(_kk[1062] * _kk[1102]);
-    _kk[1677] = -(_kk[1111] * _kk[1099]);
-    _kk[1678] = -(_kk[1131] * _kk[1017]);
-    _kk[1679] = 3.3497340042275575e-5 * _kk[1022] + 0.0005426192213171667 * _kk[1017]
-        - 0.0038482516772413 * _kk[1071];
-    _kk[1680] = _kk[1679] * _kk[1051];
-    _kk[1681] = _kk[1071] * _kk[1112];
-    _kk[1682] = _kk[1677] + 3.3497340042275575e-5 * _kk[1066] + _kk[1678] + _kk[1680]
-        - 0.0002972952667644 * _kk[1110] + 5.03848448754259e-6 * _kk[1077] + _kk[1681];
-    _kk[1683] = _kk[1104] * _kk[1017];
-    _kk[1684] = -(_kk[1078] * _kk[1112]);
-    _kk[1685] = -(_kk[1679] * _kk[1022]);
-    _kk[1686] = _kk[1090] * _kk[1111];
-    _kk[1687] = _kk[1683] + _kk[1684] + _kk[1685] + 0.0038482516772413 * _kk[1636]
-        + _kk[1686] + 0.0005446477058047093 * _kk[1050] + 0.0002972952667644 * _kk[1118];
-    _kk[1688] = -(_kk[1025] * _kk[1129]);
-    _kk[1689] = _kk[1589] * _kk[1058];
-    _kk[1690] = _kk[1675] + _kk[1676] + 1.609852873477455e-7 * _kk[1044]
-        + 8.590521094399053e-5 * _kk[1048] - 0.0028754860404785 * _kk[1097]
-        + _kk[12] * _kk[1682] - _kk[1687] * _kk[11] + _kk[1688]
-        + 2.0453744565e-6 * _kk[1632] + _kk[1689] + 0.0002730308797879413 * _kk[1066]
-        - 0.03745 * _kk[1122];
-    _kk[1691] = 0.01169101578415 * _kk[1055] + 0.001332094779323094 * _kk[1041]
-        + 0.0001636201578415 * _kk[1019];
-    _kk[1692] = _kk[1691] * _kk[1019];
-    _kk[1693] = -(_kk[1614] * _kk[1041]);
-    _kk[1694] = _kk[1088] * _kk[1062];
-    _kk[1695] = _kk[1085] * _kk[1025];
-    _kk[1696] = -(_kk[1068] * _kk[1589]);
-    _kk[1697] = -(_kk[1674] * _kk[1020]);
-    _kk[1698] = _kk[1694] + _kk[1682] * _kk[11]
-        + 0.16 * (_kk[1626] + _kk[1628] + _kk[1635] + _kk[1637]) + _kk[12] * _kk[1687]
-        + 0.0028754860404785 * _kk[1124] + _kk[1695] + _kk[1696] + _kk[1697]
-        + 0.03745 * (_kk[1591] + _kk[1593]) + 0.01169101578415 * _kk[1632]
-        + 1.609852873477455e-7 * _kk[1048] + 0.0013868999621022783 * _kk[1044]
-        - 3.9595442777388946e-8 * _kk[1066];
-    _kk[1699] = _kk[1672] + _kk[1673] - 0.01169101578415 * _kk[1632] + _kk[1690] * _kk[1]
-        + _kk[1554] + _kk[1692] - 0.014 * (_kk[1595] + _kk[1603])
-        - 0.001346088624323094 * _kk[1042] + _kk[1693] - _kk[0] * _kk[1698];
-    _kk[1700] = -(_kk[1487] * _kk[1149]);
-    _kk[1701] = _kk[1158] * _kk[1253];
-    _kk[1702] = _kk[1264] + _kk[1261] + _kk[1700] + 0.14853845 * _kk[1145] + _kk[1267]
-        + _kk[1701];
-    _kk[1703] = -(_kk[260] * _kk[1702]);
-    _kk[1704] = _kk[1165] * _kk[1230];
-    _kk[1705] = _kk[1487] * _kk[1153];
-    _kk[1706] = -(_kk[1262] * _kk[1172]);
-    _kk[1707] = -(_kk[1158] * _kk[1251]);
-    _kk[1708] = 0.14853845 * _kk[1247];
-    _kk[1709] = _kk[1704] + _kk[1281] - 2.0453744565e-6 * _kk[1175] + _kk[1705]
-        + _kk[1282] + _kk[1283] + _kk[1284] - 0.01169101578415 * _kk[1150] + _kk[1706]
-        + _kk[1707] + 0.01169101578415 * _kk[1168] + _kk[1708] + _kk[1708];
-    _kk[1710] = _kk[1709] * _kk[261];
-    _kk[1711] = base_mz
-        - ((_kk[1481] * _kk[365]
-            + 0.0875
-                * (_kk[1482] + _kk[1483] + _kk[1484] + _kk[1486] + _kk[1455] + _kk[1460])
-            + _kk[1493] * _kk[260] - 0.1946 * (_kk[1514] + _kk[1530])
-            + 0.1946 * (_kk[1537] + _kk[1543]) + _kk[136] * _kk[1551] + _kk[1553]
-            + _kk[1585] * _kk[137] + _kk[1587]
-            - 0.0875
-                * (_kk[1483] + _kk[1595] + _kk[1597] + _kk[1599] + _kk[1603] + _kk[1604])
-            + _kk[1605] + _kk[261] * _kk[1612] + _kk[5] * _kk[1620]
-            + 0.0875
-                * (_kk[1610] + _kk[1483] + _kk[1621] + _kk[1622] + _kk[1623] + _kk[1611])
-            + _kk[1624] + 0.1946 * (_kk[1639] + _kk[1645]))
-            + (-(0.0875
-                * (_kk[1580] + _kk[1483] + _kk[1646] + _kk[1581] + _kk[1647]
-                    + _kk[1648])) + _kk[1671] * _kk[364] + _kk[6] * _kk[1699]
-                - 0.1946 * (_kk[1703] + _kk[1710])));
-    _kk[1712] = _kk[1524] * _kk[909];
-    _kk[1713] = -(_kk[1582] * _kk[889]);
-    _kk[1714] = -(7.02001578415e-5 * _kk[929]);
-    _kk[1715] = _kk[913] * _kk[1547];
-    _kk[1716] = _kk[1571] * _kk[121];
-    _kk[1717] = -(_kk[1004] * _kk[1511]);
-    _kk[1718] = 0.014 * (_kk[1500] + _kk[1506]);
-    _kk[1719] = 0.0014853845 * _kk[946];
-    _kk[1720] = _kk[122] * _kk[1578];
-    _kk[1721] = tau_HL_HAA
-        - (_kk[1712] + _kk[1713] + _kk[1714] + _kk[1715] + _kk[1716] + _kk[1717]
-            + _kk[1718] + _kk[1719] + _kk[1720]);
-    _kk[1722] = _kk[1721] + _kk[1012] * _kk[215] + _kk[135] * _kk[1011]
-        + _kk[1013] * _kk[235];
-    _kk[1723] = tau_HL_KFE
-        - (_kk[976] + _kk[978] + _kk[981] + _kk[982] + _kk[984] + _kk[985] + _kk[995]);
-    _kk[1724] = 0.0005426192213171667 * _kk[1011] + _kk[1723] + _kk[1012] * _kk[248]
-        + _kk[135] * _kk[1013];
-    _kk[1725] = tau_FR_HFE
-        - ((_kk[1649] + _kk[1650] + _kk[1652] + _kk[1653] + _kk[1656] + _kk[1657]
-            + _kk[1658] + _kk[1659] + _kk[1660] + _kk[1661] + _kk[1663] + _kk[1664]
-            + _kk[1665] + _kk[1666] + _kk[1667] + _kk[1668]) + (_kk[1670]));
-    _kk[1726] = _kk[1396] * _kk[431] + _kk[528] * _kk[1394] + _kk[519] * _kk[1395]
-        + _kk[1725];
-    _kk[1727] = 0.014 * (_kk[1640] + _kk[1641]);
-    _kk[1728] = 0.0001636201578415 * _kk[1066];
-    _kk[1729] = _kk[1618] * _kk[1041];
-    _kk[1730] = -(_kk[1691] * _kk[1018]);
-    _kk[1731] = _kk[1] * _kk[1698];
-    _kk[1732] = _kk[0] * _kk[1690];
-    _kk[1733] = 0.0014853845 * _kk[1095];
-    _kk[1734] = _kk[1062] * _kk[1598];
-    _kk[1735] = -(_kk[1055] * _kk[1596]);
-    _kk[1736] = tau_FL_HAA
-        - (_kk[1727] + _kk[1728] + _kk[1729] + _kk[1730] + _kk[1731] + _kk[1732]
-            + _kk[1733] + _kk[1734] + _kk[1735]);
-    _kk[1737] = _kk[1135] * _kk[115] + _kk[1136] * _kk[477] + _kk[1736]
-        + _kk[491] * _kk[1084];
-    _kk[1738] = _kk[1358] * _kk[1654];
-    _kk[1739] = -(_kk[1382] * _kk[1461]);
-    _kk[1740] = -(_kk[1328] * _kk[1466]);
-    _kk[1741] = _kk[1485] * _kk[1356];
-    _kk[1742] = -(0.014 * (_kk[1538] + _kk[1539]));
-    _kk[1743] = _kk[371] * _kk[1480];
-    _kk[1744] = -(0.0001636201578415 * _kk[1370]);
-    _kk[1745] = -(0.0014853845 * _kk[1413]);
-    _kk[1746] = _kk[370] * _kk[1448];
-    _kk[1747] = tau_FR_HAA
-        - (_kk[1738] + _kk[1739] + _kk[1740] + _kk[1741] + _kk[1742] + _kk[1743]
-            + _kk[1744] + _kk[1745] + _kk[1746]);
-    _kk[1748] = _kk[1747] + _kk[547] * _kk[1394] + _kk[528] * _kk[1395]
-        + _kk[1396] * _kk[450];
-    _kk[1749] = tau_FR_KFE
-        - (_kk[1649] + _kk[1652] + _kk[1653] + _kk[1658] + _kk[1659] + _kk[1661]
-            + _kk[1664]);
-    _kk[1750] = 0.0005426192213171667 * _kk[1396] + _kk[1749] + _kk[450] * _kk[1394]
-        + _kk[431] * _kk[1395];
-    _kk[1751] = _kk[617] * _kk[1012] + _kk[1136] * _kk[603] + _kk[600] * _kk[1394]
-        + _kk[584] * _kk[1084] + _kk[556] * _kk[1395] + _kk[606] * _kk[1300]
-        + _kk[1135] * _kk[610] + _kk[592] * _kk[1013] + _kk[552] * _kk[1302]
-        + _kk[559] * _kk[1396] + _kk[1711] + _kk[576] * _kk[1301] + _kk[613] * _kk[1011]
-        - _kk[1722] * _kk[246] - _kk[356] * _kk[1324] - _kk[1724] * _kk[250]
-        - _kk[514] * _kk[1726] - _kk[1137] * _kk[363] - _kk[470] * _kk[1737]
-        - _kk[530] * _kk[1305] - _kk[1303] * _kk[497] - _kk[533] * _kk[1748]
-        - _kk[496] * _kk[1014] - _kk[459] * _kk[1750] - _kk[1326] * _kk[469];
-    _kk[1752] = base_wx * base_wz;
-    _kk[1753] = -(0.02476124 * _kk[1752]);
-    _kk[1754] = _kk[1536] * _kk[364];
-    _kk[1755] = _kk[1542] * _kk[365];
-    _kk[1756] = _kk[1754] + _kk[1755];
-    _kk[1757] = _kk[1709] * _kk[260];
-    _kk[1758] = _kk[261] * _kk[1702];
-    _kk[1759] = _kk[1757] + _kk[1758];
-    _kk[1760] = _kk[1638] * _kk[5];
-    _kk[1761] = _kk[1644] * _kk[6];
-    _kk[1762] = _kk[1760] + _kk[1761];
-    _kk[1763] = base_vx * base_vz;
-    _kk[1764] = -(1.16115091 * _kk[1763]);
-    _kk[1765] = _kk[1529] * _kk[136];
-    _kk[1766] = _kk[1513] * _kk[137];
-    _kk[1767] = _kk[1765] + _kk[1766];
-    _kk[1768] = 0.00578574 * _kk[1752];
-    _kk[1769] = 1.16115091 * _kk[1763];
-    _kk[1770] = base_my
-        - (_kk[1753] - _kk[5] * _kk[1699] + _kk[137] * _kk[1551] + _kk[1620] * _kk[6]
-            - 0.1946 * _kk[1756] + _kk[1671] * _kk[365] + 0.1946 * _kk[1759]
-            - _kk[1585] * _kk[136] - 0.1946 * _kk[1762] - _kk[1481] * _kk[364]
-            + _kk[1764] + 0.1946 * _kk[1767] + _kk[1768] - _kk[260] * _kk[1612]
-            + _kk[1769] + _kk[1493] * _kk[261]);
-    _kk[1771] = -(_kk[1724] * _kk[693]) - _kk[1303] * _kk[691] - _kk[694] * _kk[1750]
-        - _kk[1305] * _kk[689] - _kk[1726] * _kk[690] - _kk[1751] * _kk[736]
-        - _kk[692] * _kk[1737]
-        + (_kk[727] * _kk[1084] + _kk[699] * _kk[1395] + _kk[1136] * _kk[712]
-            + _kk[733] * _kk[1011] + _kk[1770] + _kk[702] * _kk[1300]
-            + _kk[1013] * _kk[716] + _kk[705] * _kk[1135] + _kk[1396] * _kk[719]
-            + _kk[730] * _kk[1302] + _kk[723] * _kk[1394] + _kk[696] * _kk[1012]
-            + _kk[1301] * _kk[709]) - _kk[1014] * _kk[688] - _kk[1722] * _kk[666]
-        - _kk[1137] * _kk[653] - _kk[657] * _kk[1324] - _kk[1748] * _kk[662]
-        - _kk[1326] * _kk[658];
-    _kk[1772] = 1.16115091 * base_vz * base_wy;
-    _kk[1773] = -(1.16115091 * base_vy * base_wz);
-    _kk[1774] = base_fx
-        - ((_kk[1482] + _kk[1580] + _kk[1610] + 22.7817808542 * _kk[13] + _kk[1483]
-            + _kk[1483] + _kk[1483] + _kk[1483] + _kk[1646] + _kk[1581] + _kk[1621]
-            + _kk[1595] + _kk[1622] + _kk[1484] + _kk[1772] + _kk[1597])
-            + (_kk[1773] + _kk[1647] + _kk[1486] + _kk[1599] + _kk[1603] + _kk[1604]
-                + _kk[1455] + _kk[1623] + _kk[1648] + _kk[1460] + _kk[1611]));
-    _kk[1775] = base_vy * base_vz;
-    _kk[1776] = -(1.16115091 * _kk[1775]);
-    _kk[1777] = base_wy * base_wz;
-    _kk[1778] = -(0.01938108 * _kk[1777]);
-    _kk[1779] = 0.02476124 * _kk[1777];
-    _kk[1780] = 1.16115091 * _kk[1775];
-    _kk[1781] = base_mx
-        - ((_kk[1738] + _kk[1727] + 0.0875 * _kk[1767] + _kk[1712] + _kk[1713]
-            + _kk[1776] + _kk[1739] + _kk[1146] + _kk[1728] + _kk[1729] + _kk[1250]
-            + _kk[1714] + _kk[1715] - 0.0875 * _kk[1756] + _kk[1740] + _kk[1730])
-            + (_kk[1716] + _kk[1778] + _kk[1717] + _kk[1741] + _kk[1718] + _kk[1252]
-                + _kk[1254] - 0.0875 * _kk[1759] + _kk[1719] + _kk[1779] + _kk[1731]
-                + 0.0875 * _kk[1762] + _kk[1780] + _kk[1268] + _kk[1742] + _kk[1732])
-            + (_kk[1270] + _kk[1733] + _kk[1734] + _kk[1274] + _kk[1286] + _kk[1720]
-                + _kk[1743] + _kk[1744] + _kk[1735] + _kk[1287] + _kk[1745]
-                + _kk[1746]));
-    _kk[1782] = -(_kk[773] * _kk[1014]) - _kk[778] * _kk[1324] - _kk[1305] * _kk[763]
-        - _kk[751] * _kk[1750] - _kk[779] * _kk[1303] - _kk[1722] * _kk[770]
-        - _kk[1748] * _kk[750] - _kk[1137] * _kk[762] - _kk[1751] * _kk[801]
-        - _kk[761] * _kk[1737] - _kk[780] * _kk[1326]
-        + (_kk[1396] * _kk[755] + _kk[781] * _kk[1302] + _kk[757] * _kk[1135]
-            + _kk[765] * _kk[1395] + _kk[771] * _kk[1013] + _kk[1301] * _kk[789]
-            + _kk[1781] + _kk[752] * _kk[1394] + _kk[785] * _kk[1011]
-            + _kk[1012] * _kk[798] + _kk[796] * _kk[1084] + _kk[1136] * _kk[783]
-            + _kk[1300] * _kk[787]) - _kk[805] * _kk[1771] - _kk[1724] * _kk[772]
-        - _kk[753] * _kk[1726];
-    _kk[1783] = 1.16115091 * base_vy * base_wx;
-    _kk[1784] = -(1.16115091 * base_vx * base_wy);
-    _kk[1785] = base_fz
-        - (_kk[1754] + _kk[1760] + _kk[1757] + _kk[1765] + _kk[1766] + _kk[1761]
-            + _kk[1783] + _kk[1758] + _kk[1784] + _kk[1755] + 11.3908904271 * _kk[20]);
-    _kk[1786] = -(_kk[1724] * _kk[849]) - _kk[845] * _kk[1326] - _kk[874] * _kk[1771]
-        - _kk[1750] * _kk[856] - _kk[861] * _kk[1737] - _kk[855] * _kk[1748]
-        - _kk[851] * _kk[1014]
-        + (_kk[1395] * _kk[698] + _kk[640] * _kk[1301] + _kk[704] * _kk[1135]
-            + _kk[627] * _kk[1394] + _kk[1785] + _kk[1300] * _kk[701]
-            + _kk[695] * _kk[1012] + _kk[620] * _kk[1013] + _kk[729] * _kk[1302]
-            + _kk[732] * _kk[1011] + _kk[637] * _kk[1084] + _kk[718] * _kk[1396]
-            + _kk[1136] * _kk[711]) - _kk[1137] * _kk[860] - _kk[1751] * _kk[870]
-        - _kk[1303] * _kk[846] - _kk[847] * _kk[1324] - _kk[859] * _kk[1305]
-        - _kk[1726] * _kk[854] - _kk[873] * _kk[1782] - _kk[1722] * _kk[850];
-    _kk[1787] = -(1.16115091 * base_vz * base_wx);
-    _kk[1788] = 1.16115091 * base_vx * base_wz;
-    _kk[1789] = base_fy
-        - (_kk[1639] + _kk[1787] + _kk[1645] + _kk[1703] + _kk[1537] + _kk[1543]
-            + _kk[1710] + 22.7817808542 * _kk[16] + _kk[1788] + _kk[1514] + _kk[1530]);
-    _kk[1790] = (-(_kk[1722] * _kk[818]) - _kk[816] * _kk[1137]
-        + (_kk[573] * _kk[1301] - _kk[1135] * _kk[609] - _kk[611] * _kk[1011]
-            - _kk[551] * _kk[1302] - _kk[553] * _kk[1395] - _kk[1396] * _kk[557]
-            + _kk[1789] + _kk[589] * _kk[1013] + _kk[594] * _kk[1394]
-            - _kk[616] * _kk[1012] - _kk[1136] * _kk[601] - _kk[604] * _kk[1300]
-            + _kk[578] * _kk[1084]) - _kk[878] * _kk[1786] - _kk[844] * _kk[1782]
-        - _kk[825] * _kk[1326] - _kk[814] * _kk[1305] - _kk[815] * _kk[1737]
-        - _kk[827] * _kk[1726] - _kk[1303] * _kk[823] - _kk[824] * _kk[1324]
-        - _kk[1748] * _kk[828] - _kk[829] * _kk[1750] - _kk[1751] * _kk[840]
-        - _kk[842] * _kk[1771] - _kk[819] * _kk[1724]) + (-(_kk[820] * _kk[1014]));
-    _kk[1791] = (-(_kk[204] * _kk[1014]) - _kk[1137] * _kk[89] - _kk[1303] * _kk[334]
-        - _kk[93] * _kk[1305] - _kk[328] * _kk[1324] - _kk[1326] * _kk[324]
-        - _kk[1751] * _kk[885] - _kk[746] * _kk[1771] - _kk[219] * _kk[1722]
-        + (_kk[1396] * _kk[451] + _kk[517] * _kk[1395] + _kk[1135] * _kk[116]
-            + _kk[1136] * _kk[531] + _kk[1774] + _kk[460] * _kk[1300]
-            + _kk[257] * _kk[1302] + _kk[247] * _kk[1011] + _kk[493] * _kk[1012])
-        - _kk[99] * _kk[1737] - _kk[813] * _kk[1782] - _kk[1724] * _kk[200]
-        - _kk[1786] * _kk[882] - _kk[429] * _kk[1726] - _kk[435] * _kk[1750])
-        + (-(_kk[884] * _kk[1790]) - _kk[1748] * _kk[439]);
-    _kk[1792] = _kk[1791] * _kk[887];
-    _kk[1793] = -(_kk[884] * _kk[1792]) + _kk[880] * _kk[1790];
-    _kk[1794] = -(_kk[1792] * _kk[882]) + _kk[876] * _kk[1786] - _kk[878] * _kk[1793];
-    _kk[1795] = -(_kk[1794] * _kk[873]) - _kk[1792] * _kk[813] - _kk[844] * _kk[1793]
-        + _kk[1782] * _kk[812];
-    _kk[1796] = -(_kk[1794] * _kk[874]) + _kk[745] * _kk[1771] - _kk[1795] * _kk[805]
-        - _kk[746] * _kk[1792] - _kk[1793] * _kk[842];
-    _kk[1797] = -(_kk[1795] * _kk[801]) + _kk[649] * _kk[1751] - _kk[840] * _kk[1793]
-        - _kk[1792] * _kk[885] - _kk[1796] * _kk[736] - _kk[1794] * _kk[870];
-    _kk[1798] = -_kk[1301];
-    _kk[1799] = -(_kk[779] * _kk[1795]) - _kk[1797] * _kk[497] - _kk[1792] * _kk[334]
-        - _kk[1796] * _kk[691] + _kk[1798] - _kk[1793] * _kk[823] - _kk[1794] * _kk[846];
-    _kk[1800] = -_kk[1300];
-    _kk[1801] = -(_kk[1797] * _kk[469]) - _kk[1794] * _kk[845] - _kk[825] * _kk[1793]
-        - _kk[1792] * _kk[324] - _kk[1795] * _kk[780] - _kk[1796] * _kk[658] + _kk[1800];
-    _kk[1802] = -_kk[1302];
-    _kk[1803] = -(_kk[328] * _kk[1792]) - _kk[657] * _kk[1796] - _kk[1794] * _kk[847]
-        - _kk[1795] * _kk[778] - _kk[824] * _kk[1793] - _kk[1797] * _kk[356] + _kk[1802];
-    _kk[1804] = -(_kk[1794] * _kk[701]) - _kk[1795] * _kk[787] - _kk[467] * _kk[1799]
-        + _kk[604] * _kk[1793] - _kk[606] * _kk[1797] - _kk[460] * _kk[1792]
-        - _kk[702] * _kk[1796] - 0.0005426192213171667 * _kk[1801] - _kk[259] * _kk[1803]
-        + _kk[1325];
-    _kk[1805] = -_kk[1012];
-    _kk[1806] = -(_kk[773] * _kk[1795]) - _kk[1796] * _kk[688] - _kk[1797] * _kk[496]
-        - _kk[820] * _kk[1793] - _kk[204] * _kk[1792] + _kk[1805] - _kk[1794] * _kk[851];
-    _kk[1807] = -_kk[1011];
-    _kk[1808] = -(_kk[1797] * _kk[250]) + _kk[1807] - _kk[1794] * _kk[849]
-        - _kk[693] * _kk[1796] - _kk[1792] * _kk[200] - _kk[1795] * _kk[772]
-        - _kk[819] * _kk[1793];
-    _kk[1809] = -_kk[1013];
-    _kk[1810] = _kk[1809] - _kk[1797] * _kk[246] - _kk[1795] * _kk[770]
-        - _kk[1796] * _kk[666] - _kk[219] * _kk[1792] - _kk[1794] * _kk[850]
-        - _kk[818] * _kk[1793];
-    _kk[1811] = _kk[1721] - _kk[1794] * _kk[620] - _kk[589] * _kk[1793]
-        - _kk[1806] * _kk[215] - _kk[135] * _kk[1808] - _kk[1796] * _kk[716]
-        - _kk[1810] * _kk[235] - _kk[1795] * _kk[771] - _kk[592] * _kk[1797];
-    _kk[1812] = -_kk[1135];
-    _kk[1813] = -(_kk[1796] * _kk[653]) + _kk[1812] - _kk[1795] * _kk[762]
-        - _kk[1792] * _kk[89] - _kk[1797] * _kk[363] - _kk[1794] * _kk[860]
-        - _kk[816] * _kk[1793];
-    _kk[1814] = -_kk[1084];
-    _kk[1815] = -(_kk[1792] * _kk[99]) - _kk[1795] * _kk[761] + _kk[1814]
-        - _kk[1794] * _kk[861] - _kk[1793] * _kk[815] - _kk[470] * _kk[1797]
-        - _kk[1796] * _kk[692];
-    _kk[1816] = -_kk[1136];
-    _kk[1817] = -(_kk[1794] * _kk[859]) - _kk[1796] * _kk[689] - _kk[1795] * _kk[763]
-        - _kk[1797] * _kk[530] - _kk[93] * _kk[1792] - _kk[814] * _kk[1793] + _kk[1816];
-    _kk[1818] = -(_kk[1813] * _kk[115]) - _kk[1794] * _kk[637] - _kk[491] * _kk[1815]
-        - _kk[1796] * _kk[727] - _kk[578] * _kk[1793] - _kk[1795] * _kk[796]
-        - _kk[477] * _kk[1817] - _kk[584] * _kk[1797] + _kk[1736];
-    _kk[1819] = _kk[996] - _kk[1810] * _kk[215] - _kk[1795] * _kk[798]
-        - _kk[1797] * _kk[617] - _kk[1808] * _kk[248] - _kk[493] * _kk[1792]
-        + _kk[616] * _kk[1793] - _kk[1794] * _kk[695] - _kk[1796] * _kk[696]
-        - _kk[1806] * _kk[494];
-    _kk[1820] = -_kk[1395];
-    _kk[1821] = -(_kk[514] * _kk[1797]) + _kk[1820] - _kk[753] * _kk[1795]
-        - _kk[429] * _kk[1792] - _kk[1794] * _kk[854] - _kk[1796] * _kk[690]
-        - _kk[827] * _kk[1793];
-    _kk[1822] = -_kk[1396];
-    _kk[1823] = -(_kk[1794] * _kk[856]) + _kk[1822] - _kk[829] * _kk[1793]
-        - _kk[1795] * _kk[751] - _kk[1797] * _kk[459] - _kk[435] * _kk[1792]
-        - _kk[1796] * _kk[694];
-    _kk[1824] = -_kk[1394];
-    _kk[1825] = -(_kk[439] * _kk[1792]) + _kk[1824] - _kk[855] * _kk[1794]
-        - _kk[1796] * _kk[662] - _kk[1793] * _kk[828] - _kk[1795] * _kk[750]
-        - _kk[533] * _kk[1797];
-    _kk[1826] = _kk[1747] - _kk[528] * _kk[1821] - _kk[594] * _kk[1793]
-        - _kk[1823] * _kk[450] - _kk[1795] * _kk[752] - _kk[1796] * _kk[723]
-        - _kk[1825] * _kk[547] - _kk[600] * _kk[1797] - _kk[1794] * _kk[627];
-    _kk[1827] = _kk[601] * _kk[1793] - _kk[1792] * _kk[531] - _kk[1796] * _kk[712]
-        - _kk[1794] * _kk[711] + _kk[1304] - _kk[1795] * _kk[783] - _kk[477] * _kk[1815]
-        - _kk[1813] * _kk[95] - _kk[603] * _kk[1797] - 0.0005426192213171667 * _kk[1817];
-    _kk[1828] = -(_kk[1806] * _kk[248]) - _kk[1797] * _kk[613]
-        - 0.0005426192213171667 * _kk[1808] - _kk[247] * _kk[1792] - _kk[732] * _kk[1794]
-        + _kk[1723] + _kk[1793] * _kk[611] - _kk[1810] * _kk[135] - _kk[1796] * _kk[733]
-        - _kk[1795] * _kk[785];
-    _kk[1829] = _kk[1288] - _kk[348] * _kk[1803] - _kk[1797] * _kk[576]
-        - _kk[640] * _kk[1794] - _kk[1795] * _kk[789] - _kk[512] * _kk[1799]
-        - _kk[467] * _kk[1801] - _kk[1796] * _kk[709] - _kk[573] * _kk[1793];
-    _kk[1830] = _kk[553] * _kk[1793] - _kk[528] * _kk[1825] - _kk[517] * _kk[1792]
-        - _kk[1797] * _kk[556] - _kk[1823] * _kk[431] + _kk[1725] - _kk[519] * _kk[1821]
-        - _kk[1795] * _kk[765] - _kk[1794] * _kk[698] - _kk[1796] * _kk[699];
-    _kk[1831] = -(0.0005426192213171667 * _kk[1823]) - _kk[1825] * _kk[450] + _kk[1749]
-        - _kk[559] * _kk[1797] - _kk[451] * _kk[1792] - _kk[1795] * _kk[755]
-        - _kk[1796] * _kk[719] - _kk[431] * _kk[1821] - _kk[1794] * _kk[718]
-        + _kk[557] * _kk[1793];
-    _kk[1832] = -(_kk[1797] * _kk[610]) - _kk[1795] * _kk[757] - _kk[1794] * _kk[704]
-        - _kk[115] * _kk[1815] - _kk[1792] * _kk[116] + _kk[609] * _kk[1793]
-        - _kk[1813] * _kk[119] + _kk[1134] - _kk[95] * _kk[1817] - _kk[705] * _kk[1796];
-    _kk[1833] = -(_kk[1797] * _kk[552]) + _kk[1323] - _kk[257] * _kk[1792]
-        - _kk[1801] * _kk[259] - _kk[1794] * _kk[729] - _kk[1796] * _kk[730]
-        + _kk[551] * _kk[1793] - _kk[1799] * _kk[348] - _kk[330] * _kk[1803]
-        - _kk[1795] * _kk[781];
-    _kk[1834] = -(_kk[533] * _kk[1826]) - _kk[1804] * _kk[469] - _kk[530] * _kk[1827]
-        - _kk[496] * _kk[1819] - _kk[1828] * _kk[250] - _kk[497] * _kk[1829]
-        - _kk[470] * _kk[1818] - _kk[1830] * _kk[514]
-        + ((-(_kk[837] * _kk[1793]) - _kk[1806] * _kk[617] - _kk[592] * _kk[1810]
-            - _kk[584] * _kk[1815] - _kk[1795] * _kk[795] - _kk[1796] * _kk[687]
-            - _kk[613] * _kk[1808] - _kk[1799] * _kk[576] - _kk[600] * _kk[1825]
-            + _kk[1792] * _kk[568] - _kk[1823] * _kk[559] - _kk[552] * _kk[1803]
-            - _kk[556] * _kk[1821] - _kk[1797] * _kk[647] + _kk[1711]
-            - _kk[606] * _kk[1801]) + (-(_kk[603] * _kk[1817]) - _kk[1813] * _kk[610]))
-        - _kk[1831] * _kk[459] - _kk[1832] * _kk[363] - _kk[1811] * _kk[246]
-        - _kk[1833] * _kk[356];
-    _kk[1835] = -(_kk[658] * _kk[1804]) - _kk[1811] * _kk[666] - _kk[1818] * _kk[692]
-        - _kk[1819] * _kk[688] - _kk[736] * _kk[1834] - _kk[1829] * _kk[691]
-        + ((-(_kk[1797] * _kk[687]) + _kk[837] * _kk[1794] - _kk[705] * _kk[1813]
-            - _kk[1796] * _kk[743] + _kk[1770] - _kk[702] * _kk[1801]
-            - _kk[727] * _kk[1815] - _kk[699] * _kk[1821] - _kk[1823] * _kk[719]
-            - _kk[1792] * _kk[737] - _kk[1810] * _kk[716] - _kk[1808] * _kk[733]
-            - _kk[712] * _kk[1817] - _kk[1806] * _kk[696] - _kk[1825] * _kk[723]
-            - _kk[730] * _kk[1803]) + (-(_kk[1795] * _kk[802]) - _kk[1799] * _kk[709]))
-        - _kk[1826] * _kk[662] - _kk[1827] * _kk[689] - _kk[693] * _kk[1828]
-        - _kk[657] * _kk[1833] - _kk[1830] * _kk[690] - _kk[1831] * _kk[694]
-        - _kk[1832] * _kk[653];
-    _kk[1836] = -(_kk[1827] * _kk[763]) - _kk[1832] * _kk[762] - _kk[780] * _kk[1804]
-        - _kk[779] * _kk[1829] - _kk[1811] * _kk[770] - _kk[1830] * _kk[753]
-        - _kk[773] * _kk[1819] - _kk[1818] * _kk[761] - _kk[801] * _kk[1834]
-        - _kk[1828] * _kk[772] - _kk[1831] * _kk[751] - _kk[1833] * _kk[778]
-        - _kk[1826] * _kk[750] - _kk[805] * _kk[1835]
-        + ((-(_kk[1799] * _kk[789]) - _kk[1810] * _kk[771] - _kk[796] * _kk[1815]
-            - _kk[783] * _kk[1817] - _kk[1794] * _kk[568] - _kk[765] * _kk[1821]
-            + _kk[737] * _kk[1793] - _kk[1801] * _kk[787] - _kk[1797] * _kk[795]
-            - _kk[1806] * _kk[798] - _kk[757] * _kk[1813] - _kk[1823] * _kk[755]
-            + _kk[1781] - _kk[781] * _kk[1803] - _kk[1796] * _kk[802]
-            - _kk[1808] * _kk[785]) + (-(_kk[1795] * _kk[810]) - _kk[1825] * _kk[752]));
-    _kk[1837] = -(_kk[1803] * _kk[729]) - _kk[704] * _kk[1813] - _kk[732] * _kk[1808]
-        - _kk[1825] * _kk[627] - 2.50000279 * _kk[1794] - _kk[640] * _kk[1799]
-        + _kk[837] * _kk[1796] - _kk[711] * _kk[1817] - _kk[637] * _kk[1815]
-        - _kk[1806] * _kk[695] + _kk[1785] - _kk[1823] * _kk[718] - _kk[1801] * _kk[701]
-        - _kk[1810] * _kk[620] - _kk[1795] * _kk[568] - _kk[698] * _kk[1821]
-        - _kk[846] * _kk[1829] - _kk[1836] * _kk[873] - _kk[1833] * _kk[847]
-        - _kk[851] * _kk[1819] - _kk[1828] * _kk[849] - _kk[859] * _kk[1827]
-        - _kk[874] * _kk[1835] - _kk[1830] * _kk[854] - _kk[1811] * _kk[850]
-        - _kk[855] * _kk[1826] - _kk[870] * _kk[1834] - _kk[1831] * _kk[856]
-        - _kk[845] * _kk[1804] - _kk[1818] * _kk[861] - _kk[1832] * _kk[860];
-    _kk[1838] = (-(_kk[816] * _kk[1832]) - _kk[878] * _kk[1837] - _kk[825] * _kk[1804]
-        - _kk[1811] * _kk[818] - _kk[820] * _kk[1819] - _kk[1835] * _kk[842]
-        - _kk[1818] * _kk[815] - _kk[840] * _kk[1834] - _kk[1826] * _kk[828]
-        - _kk[814] * _kk[1827] - _kk[824] * _kk[1833] - _kk[844] * _kk[1836]
-        - _kk[1830] * _kk[827] - _kk[1829] * _kk[823] - _kk[829] * _kk[1831]
-        + (_kk[604] * _kk[1801] + _kk[1808] * _kk[611] - _kk[1825] * _kk[594]
-            + _kk[553] * _kk[1821] - _kk[589] * _kk[1810] + _kk[1795] * _kk[737]
-            + _kk[551] * _kk[1803] + _kk[601] * _kk[1817] - _kk[1799] * _kk[573]
-            + _kk[1789] + _kk[1813] * _kk[609] + _kk[1806] * _kk[616]
-            - 2.50000279 * _kk[1793] + _kk[1823] * _kk[557] - _kk[578] * _kk[1815]
-            - _kk[837] * _kk[1797])) + (-(_kk[819] * _kk[1828]));
-    _kk[1839] = (-(_kk[746] * _kk[1835]) - _kk[204] * _kk[1819] - _kk[1829] * _kk[334]
-        - _kk[1836] * _kk[813] - _kk[1828] * _kk[200] - _kk[93] * _kk[1827]
-        - _kk[1804] * _kk[324] - _kk[219] * _kk[1811] - _kk[1832] * _kk[89]
-        - _kk[439] * _kk[1826]
-        + (-(_kk[531] * _kk[1817]) - _kk[1806] * _kk[493] - _kk[257] * _kk[1803]
-            - _kk[1801] * _kk[460] + _kk[1774] - _kk[1796] * _kk[737]
-            - 2.50000279 * _kk[1792] - _kk[517] * _kk[1821] - _kk[247] * _kk[1808]
-            - _kk[1813] * _kk[116] + _kk[1797] * _kk[568] - _kk[1823] * _kk[451])
-        - _kk[328] * _kk[1833] - _kk[1830] * _kk[429] - _kk[885] * _kk[1834]
-        - _kk[1818] * _kk[99] - _kk[435] * _kk[1831])
-        + (-(_kk[882] * _kk[1837]) - _kk[884] * _kk[1838]);
-    _kk[1840] = _kk[887] * _kk[1839];
-    _kk[1841] = _kk[880] * _kk[1838] - _kk[884] * _kk[1840];
-    _kk[1842] = -(_kk[878] * _kk[1841]) + _kk[876] * _kk[1837] - _kk[1840] * _kk[882];
-    _kk[1843] = -(_kk[1840] * _kk[813]) + _kk[1836] * _kk[812] - _kk[1842] * _kk[873]
-        - _kk[844] * _kk[1841];
-    _kk[1844] = _kk[1843] + _kk[1795];
-    _kk[1845] = _kk[1794] + _kk[1842];
-    _kk[1846] = _kk[1840] + _kk[1792];
-    _kk[1847] = _kk[745] * _kk[1835] - _kk[1841] * _kk[842] - _kk[1840] * _kk[746]
-        - _kk[874] * _kk[1842] - _kk[1843] * _kk[805];
-    _kk[1848] = _kk[1796] + _kk[1847];
-    _kk[1849] = _kk[1797]
-        + (-(_kk[736] * _kk[1847]) - _kk[840] * _kk[1841] + _kk[649] * _kk[1834]
-            - _kk[1843] * _kk[801] - _kk[870] * _kk[1842] - _kk[1840] * _kk[885]);
-    _kk[1850] = _kk[1841] + _kk[1793];
-    _kk[1851] = -(_kk[1844] * _kk[761]) + _kk[1843] + _kk[1795] - _kk[861] * _kk[1845]
-        + _kk[1814] - _kk[99] * _kk[1846] - _kk[1848] * _kk[692] - _kk[470] * _kk[1849]
-        - _kk[1850] * _kk[815];
-    _kk[1852] = 9.81 * _kk[20];
-    _kk[1853] = 0.1946 * _kk[1848];
-    _kk[1854] = -(0.0875 * _kk[1844]);
-    _kk[1855] = _kk[1794] + _kk[1852] - (_kk[1853] + _kk[1854]) + _kk[1842];
-    _kk[1856] = _kk[1855] * _kk[6];
-    _kk[1857] = 19.62 * _kk[16];
-    _kk[1858] = _kk[1857] + 0.1946 * _kk[1849] + _kk[1841] + _kk[1793];
-    _kk[1859] = -(_kk[1858] * _kk[5]);
-    _kk[1860] = 0.014 * _kk[1851] + _kk[1856] + _kk[1094] + _kk[1859];
-    _kk[1861] = -(_kk[0] * _kk[1860]);
-    _kk[1862] = -(_kk[1848] * _kk[5]) - _kk[1042] + _kk[6] * _kk[1849];
-    _kk[1863] = -(0.0875 * _kk[1849]);
-    _kk[1864] = _kk[1840] - 0.014 * _kk[1862] + _kk[1863] + _kk[1792] + _kk[941];
-    _kk[1865] = _kk[1] * _kk[1864];
-    _kk[1866] = _kk[1861] + _kk[1069] + _kk[1865];
-    _kk[1867] = -(0.01169101578415 * _kk[1866]);
-    _kk[1868] = _kk[0] * _kk[1851] + _kk[1] * _kk[1862] + _kk[1047];
-    _kk[1869] = _kk[1] * _kk[1851] + _kk[1040] - _kk[0] * _kk[1862];
-    _kk[1870] = _kk[1868] * _kk[12] + _kk[1076] + _kk[11] * _kk[1869];
-    _kk[1871] = 3.3497340042275575e-5 * _kk[1870];
-    _kk[1872] = -(3.9595442777388946e-8 * _kk[1869]);
-    _kk[1873] = _kk[1] * _kk[1860];
-    _kk[1874] = _kk[0] * _kk[1864];
-    _kk[1875] = _kk[1059] + _kk[1873] + _kk[1874] + 0.03745 * _kk[1869];
-    _kk[1876] = _kk[1848] * _kk[6];
-    _kk[1877] = -(_kk[1849] * _kk[363]);
-    _kk[1878] = _kk[5] * _kk[1849];
-    _kk[1879] = -(_kk[860] * _kk[1845]);
-    _kk[1880] = -(_kk[1848] * _kk[653]);
-    _kk[1881] = -(_kk[1844] * _kk[762]);
-    _kk[1882] = -(_kk[816] * _kk[1850]);
-    _kk[1883] = -(_kk[1846] * _kk[89]);
-    _kk[1884] = _kk[1876] + _kk[1877] + _kk[1066] + _kk[1878] + _kk[1812] + _kk[1879]
-        + _kk[1880] + _kk[1881] + _kk[1882] + _kk[1883];
-    _kk[1885] = _kk[1861] - (0.16 * _kk[1884] + 0.03745 * _kk[1868]) + _kk[1069]
-        + _kk[1865];
-    _kk[1886] = -(_kk[1875] * _kk[11]) + _kk[1079] + _kk[12] * _kk[1885];
-    _kk[1887] = -(0.0038482516772413 * _kk[1886]);
-    _kk[1888] = _kk[1059] + _kk[1873] + _kk[1874];
-    _kk[1889] = -(2.0453744565e-6 * _kk[1888]);
-    _kk[1890] = 0.0013320948074879001 * _kk[1884];
-    _kk[1891] = (_kk[1876] + _kk[1877] - _kk[93] * _kk[1846] + _kk[1066] + _kk[1878]
-        + _kk[1812] + _kk[1879] - _kk[814] * _kk[1850] + _kk[1880] + _kk[1816]
-        - _kk[1844] * _kk[763] - _kk[859] * _kk[1845] - _kk[1848] * _kk[689]
-        - _kk[530] * _kk[1849] + _kk[1881] + _kk[1882]) + (_kk[1883]);
-    _kk[1892] = 0.0005426192213171667 * _kk[1891];
-    _kk[1893] = _kk[12] * _kk[1869] - _kk[1868] * _kk[11] + _kk[1049];
-    _kk[1894] = _kk[12] * _kk[1875] + _kk[1885] * _kk[11] + _kk[1072];
-    _kk[1895] = 0.0002972952667644 * _kk[1893] + 0.03763607 * _kk[1894] + _kk[1117]
-        + _kk[1119];
-    _kk[1896] = _kk[1895] * _kk[11];
-    _kk[1897] = _kk[1113] + 0.03763607 * _kk[1886] + _kk[1114]
-        - 0.0038482516772413 * _kk[1891] - 0.0002972952667644 * _kk[1870];
-    _kk[1898] = _kk[1897] * _kk[12];
-    _kk[1899] = _kk[1896] + _kk[1898];
-    _kk[1900] = -(0.16 * _kk[1899]);
-    _kk[1901] = 0.0002730308797879413 * _kk[1868];
-    _kk[1902] = -tau_FL_HFE
-        + ((_kk[1867] + _kk[1086] + _kk[1871] + _kk[1872] + _kk[1887] + _kk[1089]
-            + _kk[1091] + _kk[1100] + _kk[1889] + _kk[1103] + _kk[1105] + _kk[1890]
-            + _kk[1892] + _kk[1900] + _kk[1130] + _kk[1901]) + (_kk[1132]));
-    _kk[1903] = 4.0 * _kk[56] * _kk[13];
-    _kk[1904] = 4.0 * _kk[16] * _kk[16];
-    _kk[1905] = 4.0 * _kk[13] * _kk[13];
-    _kk[1906] = _kk[20] * _kk[20];
-    _kk[1907] = 1.0
-        / (_kk[777] * _kk[777] + _kk[1904] + _kk[309] * _kk[309] + _kk[315] * _kk[315]
-            + _kk[1905] + _kk[655] * _kk[655] + _kk[304] * _kk[304] + _kk[352] * _kk[352]
-            + _kk[1906]);
-    _kk[1908] = _kk[769] * _kk[777] + _kk[1904] + _kk[664] * _kk[655] + _kk[1905]
-        + _kk[352] * _kk[245] + _kk[1906];
-    _kk[1909] = _kk[1907] * _kk[1908];
-    _kk[1910] = 2.0 * _kk[53] * _kk[20];
-    _kk[1911] = 2.0 * _kk[16] * _kk[52];
-    _kk[1912] = _kk[316] * _kk[315] + _kk[1903] + _kk[655] * _kk[656] + _kk[1910]
-        + _kk[311] * _kk[304] + _kk[775] * _kk[777] + _kk[1911] + _kk[309] * _kk[307]
-        + _kk[352] * _kk[354];
-    _kk[1913] = _kk[769] * _kk[775] + _kk[1903] + _kk[245] * _kk[354]
-        - _kk[1909] * _kk[1912] + _kk[1910] + _kk[664] * _kk[656] + _kk[1911];
-    _kk[1914] = 4.0 * _kk[53] * _kk[53];
-    _kk[1915] = 4.0 * _kk[56] * _kk[56];
-    _kk[1916] = _kk[1907] * _kk[1912];
-    _kk[1917] = _kk[52] * _kk[52];
-    _kk[1918] = 1.0
-        / (_kk[1914] + _kk[1915] + _kk[354] * _kk[354] - _kk[1916] * _kk[1912]
-            + _kk[1917] + _kk[656] * _kk[656] + _kk[307] * _kk[307] + _kk[311] * _kk[311]
-            + _kk[775] * _kk[775] + _kk[316] * _kk[316]);
-    _kk[1919] = _kk[1913] * _kk[1918];
-    _kk[1920] = 4.0 * _kk[53] * _kk[9];
-    _kk[1921] = 2.0 * _kk[38] * _kk[56];
-    _kk[1922] = 2.0 * _kk[52] * _kk[4];
-    _kk[1923] = 2.0 * _kk[38] * _kk[13];
-    _kk[1924] = 2.0 * _kk[9] * _kk[20];
-    _kk[1925] = 4.0 * _kk[16] * _kk[4];
-    _kk[1926] = _kk[318] * _kk[309] + _kk[1923] + _kk[1924] + _kk[776] * _kk[777]
-        + _kk[313] * _kk[304] + _kk[315] * _kk[290] + _kk[1925] + _kk[352] * _kk[355]
-        + _kk[654] * _kk[655];
-    _kk[1927] = _kk[1907] * _kk[1926];
-    _kk[1928] = _kk[1920] + _kk[1921] + _kk[318] * _kk[307] + _kk[354] * _kk[355]
-        + _kk[1922] + _kk[654] * _kk[656] + _kk[316] * _kk[290] - _kk[1927] * _kk[1912]
-        + _kk[776] * _kk[775] + _kk[313] * _kk[311];
-    _kk[1929] = _kk[1928] * _kk[1918];
-    _kk[1930] = _kk[38] * _kk[38];
-    _kk[1931] = 4.0 * _kk[4] * _kk[4];
-    _kk[1932] = 4.0 * _kk[9] * _kk[9];
-    _kk[1933] = 1.0
-        / (_kk[313] * _kk[313] + _kk[290] * _kk[290] - _kk[1928] * _kk[1929] + _kk[1930]
-            + _kk[654] * _kk[654] + _kk[355] * _kk[355] + _kk[1931] + _kk[318] * _kk[318]
-            + _kk[1932] - _kk[1927] * _kk[1926] + _kk[776] * _kk[776]);
-    _kk[1934] = _kk[1923] - _kk[1913] * _kk[1929] + _kk[1924] + _kk[664] * _kk[654]
-        + _kk[776] * _kk[769] + _kk[1925] + _kk[245] * _kk[355] - _kk[1927] * _kk[1908];
-    _kk[1935] = _kk[1933] * _kk[1934];
-    _kk[1936] = 1.0
-        / (_kk[664] * _kk[664] + _kk[190] * _kk[190] + _kk[1904] + _kk[769] * _kk[769]
-            - _kk[1913] * _kk[1919] + _kk[245] * _kk[245] - _kk[1935] * _kk[1934]
-            + _kk[1905] - _kk[1909] * _kk[1908] + _kk[162] * _kk[162]
-            + _kk[184] * _kk[184] + _kk[1906]);
-    _kk[1937] = _kk[1904] + _kk[1905] + _kk[352] * _kk[361] + _kk[759] * _kk[777]
-        + _kk[652] * _kk[655] + _kk[1906];
-    _kk[1938] = _kk[1937] * _kk[1907];
-    _kk[1939] = _kk[354] * _kk[361] + _kk[1903] + _kk[1910] - _kk[1938] * _kk[1912]
-        + _kk[1911] + _kk[652] * _kk[656] + _kk[759] * _kk[775];
-    _kk[1940] = -(_kk[1938] * _kk[1926]) + _kk[1923] - _kk[1939] * _kk[1929] + _kk[1924]
-        + _kk[1925] + _kk[361] * _kk[355] + _kk[652] * _kk[654] + _kk[759] * _kk[776];
-    _kk[1941] = _kk[1933] * _kk[1940];
-    _kk[1942] = -(_kk[1938] * _kk[1908]) + _kk[1904] + _kk[1905] - _kk[1939] * _kk[1919]
-        + _kk[652] * _kk[664] + _kk[245] * _kk[361] + _kk[759] * _kk[769]
-        - _kk[1941] * _kk[1934] + _kk[1906];
-    _kk[1943] = _kk[1936] * _kk[1942];
-    _kk[1944] = _kk[1903] + _kk[1910] + _kk[1911] + _kk[352] * _kk[244]
-        + _kk[663] * _kk[655] + _kk[768] * _kk[777];
-    _kk[1945] = _kk[1914] + _kk[1915] + _kk[1917] + _kk[354] * _kk[244]
-        + _kk[663] * _kk[656] + _kk[768] * _kk[775] - _kk[1916] * _kk[1944];
-    _kk[1946] = _kk[1920] + _kk[1921] + _kk[1922] - _kk[1945] * _kk[1929]
-        + _kk[244] * _kk[355] + _kk[776] * _kk[768] + _kk[663] * _kk[654]
-        - _kk[1927] * _kk[1944];
-    _kk[1947] = _kk[1903] - _kk[1909] * _kk[1944] + _kk[664] * _kk[663] + _kk[1910]
-        + _kk[188] * _kk[190] + _kk[245] * _kk[244] + _kk[1911] + _kk[184] * _kk[180]
-        - _kk[1945] * _kk[1919] - _kk[1946] * _kk[1935] + _kk[162] * _kk[182]
-        + _kk[768] * _kk[769];
-    _kk[1948] = _kk[1939] * _kk[1918];
-    _kk[1949] = _kk[759] * _kk[768] + _kk[361] * _kk[244] + _kk[1903]
-        - _kk[1943] * _kk[1947] + _kk[1910] + _kk[652] * _kk[663] - _kk[1948] * _kk[1945]
-        + _kk[1911] - _kk[1938] * _kk[1944] - _kk[1941] * _kk[1946];
-    _kk[1950] = _kk[1903] + _kk[650] * _kk[655] + _kk[352] * _kk[362] + _kk[1910]
-        + _kk[758] * _kk[777] + _kk[1911];
-    _kk[1951] = _kk[1907] * _kk[1950];
-    _kk[1952] = _kk[1914] + _kk[1915] + _kk[650] * _kk[656] + _kk[1917]
-        - _kk[1951] * _kk[1912] + _kk[758] * _kk[775] + _kk[362] * _kk[354];
-    _kk[1953] = _kk[1920] + _kk[1921] - _kk[1952] * _kk[1929] + _kk[650] * _kk[654]
-        + _kk[1922] - _kk[1951] * _kk[1926] + _kk[776] * _kk[758] + _kk[362] * _kk[355];
-    _kk[1954] = _kk[758] * _kk[769] + _kk[1903] + _kk[1910] - _kk[1935] * _kk[1953]
-        + _kk[245] * _kk[362] - _kk[1951] * _kk[1908] + _kk[1911] + _kk[664] * _kk[650]
-        - _kk[1952] * _kk[1919];
-    _kk[1955] = _kk[1954] * _kk[1936];
-    _kk[1956] = _kk[1933] * _kk[1953];
-    _kk[1957] = _kk[1952] * _kk[1918];
-    _kk[1958] = -(_kk[1947] * _kk[1955]) + _kk[1914] + _kk[650] * _kk[663] + _kk[1915]
-        - _kk[1951] * _kk[1944] + _kk[758] * _kk[768] + _kk[1917] - _kk[1946] * _kk[1956]
-        + _kk[362] * _kk[244] - _kk[1945] * _kk[1957];
-    _kk[1959] = _kk[1907] * _kk[1944];
-    _kk[1960] = _kk[1936] * _kk[1947];
-    _kk[1961] = _kk[1945] * _kk[1918];
-    _kk[1962] = _kk[1946] * _kk[1933];
-    _kk[1963] = 1.0
-        / (-(_kk[1959] * _kk[1944]) - _kk[1947] * _kk[1960] + _kk[663] * _kk[663]
-            + _kk[1914] + _kk[182] * _kk[182] - _kk[1945] * _kk[1961]
-            + _kk[244] * _kk[244] + _kk[1915] - _kk[1946] * _kk[1962]
-            + _kk[188] * _kk[188] + _kk[1917] + _kk[180] * _kk[180]
-            + _kk[768] * _kk[768]);
-    _kk[1964] = _kk[1958] * _kk[1963];
-    _kk[1965] = _kk[1904] + _kk[1905] + _kk[660] * _kk[655] + _kk[352] * _kk[455]
-        + _kk[747] * _kk[777] + _kk[1906];
-    _kk[1966] = _kk[1907] * _kk[1965];
-    _kk[1967] = _kk[1903] + _kk[354] * _kk[455] + _kk[1910] - _kk[1966] * _kk[1912]
-        + _kk[747] * _kk[775] + _kk[1911] + _kk[660] * _kk[656];
-    _kk[1968] = _kk[1923] + _kk[660] * _kk[654] - _kk[1966] * _kk[1926] + _kk[1924]
-        + _kk[747] * _kk[776] - _kk[1967] * _kk[1929] + _kk[1925] + _kk[455] * _kk[355];
-    _kk[1969] = _kk[1904] - _kk[1908] * _kk[1966] - _kk[1967] * _kk[1919] + _kk[1905]
-        + _kk[245] * _kk[455] - _kk[1935] * _kk[1968] + _kk[664] * _kk[660]
-        + _kk[747] * _kk[769] + _kk[1906];
-    _kk[1970] = _kk[1969] * _kk[1936];
-    _kk[1971] = _kk[1949] * _kk[1963];
-    _kk[1972] = _kk[1933] * _kk[1968];
-    _kk[1973] = -(_kk[1944] * _kk[1966]) + _kk[1903] - _kk[1947] * _kk[1970] + _kk[1910]
-        + _kk[455] * _kk[244] - _kk[1967] * _kk[1961] + _kk[1911] + _kk[663] * _kk[660]
-        - _kk[1946] * _kk[1972] + _kk[747] * _kk[768];
-    _kk[1974] = _kk[665] * _kk[655] + _kk[1923] + _kk[1924] + _kk[1925]
-        + _kk[767] * _kk[777] + _kk[352] * _kk[241];
-    _kk[1975] = _kk[1907] * _kk[1974];
-    _kk[1976] = _kk[1920] + _kk[1921] + _kk[241] * _kk[354] + _kk[1922]
-        + _kk[767] * _kk[775] + _kk[665] * _kk[656] - _kk[1916] * _kk[1974];
-    _kk[1977] = _kk[1918] * _kk[1976];
-    _kk[1978] = _kk[665] * _kk[654] + _kk[1930] + _kk[1931] - _kk[1929] * _kk[1976]
-        - _kk[1927] * _kk[1974] + _kk[767] * _kk[776] + _kk[1932] + _kk[241] * _kk[355];
-    _kk[1979] = _kk[1978] * _kk[1933];
-    _kk[1980] = _kk[184] * _kk[192] + _kk[1923] - _kk[1979] * _kk[1934]
-        + _kk[665] * _kk[664] - _kk[1909] * _kk[1974] + _kk[1924] - _kk[1919] * _kk[1976]
-        + _kk[190] * _kk[195] + _kk[162] * _kk[194] + _kk[767] * _kk[769] + _kk[1925]
-        + _kk[245] * _kk[241];
-    _kk[1981] = _kk[1936] * _kk[1980];
-    _kk[1982] = _kk[767] * _kk[768] + _kk[1920] + _kk[1921] - _kk[1975] * _kk[1944]
-        - _kk[1977] * _kk[1945] + _kk[241] * _kk[244] - _kk[1947] * _kk[1981]
-        + _kk[180] * _kk[192] + _kk[182] * _kk[194] + _kk[188] * _kk[195] + _kk[1922]
-        + _kk[665] * _kk[663] - _kk[1946] * _kk[1979];
-    _kk[1983] = _kk[1982] * _kk[1963];
-    _kk[1984] = 1.0
-        / (-(_kk[1982] * _kk[1983]) + _kk[241] * _kk[241] + _kk[767] * _kk[767]
-            + _kk[195] * _kk[195] + _kk[192] * _kk[192] - _kk[1977] * _kk[1976]
-            + _kk[1930] + _kk[1931] - _kk[1980] * _kk[1981] - _kk[1978] * _kk[1979]
-            + _kk[194] * _kk[194] + _kk[665] * _kk[665] + _kk[1932]
-            - _kk[1975] * _kk[1974]);
-    _kk[1985] = -(_kk[1979] * _kk[1940]) - _kk[1942] * _kk[1981] + _kk[1923]
-        - _kk[1938] * _kk[1974] + _kk[759] * _kk[767] - _kk[1939] * _kk[1977] + _kk[1924]
-        + _kk[1925] + _kk[652] * _kk[665] - _kk[1971] * _kk[1982] + _kk[241] * _kk[361];
-    _kk[1986] = _kk[1984] * _kk[1985];
-    _kk[1987] = _kk[665] * _kk[660] - _kk[1973] * _kk[1983] + _kk[1923]
-        - _kk[1966] * _kk[1974] + _kk[1924] - _kk[1969] * _kk[1981]
-        - _kk[1979] * _kk[1968] + _kk[241] * _kk[455] + _kk[1925] + _kk[747] * _kk[767]
-        - _kk[1967] * _kk[1977];
-    _kk[1988] = -(_kk[1970] * _kk[1942]) + _kk[1904] + _kk[652] * _kk[660]
-        - _kk[1937] * _kk[1966] + _kk[759] * _kk[747] + _kk[1905] - _kk[1941] * _kk[1968]
-        + _kk[455] * _kk[361] - _kk[1971] * _kk[1973] - _kk[1986] * _kk[1987]
-        - _kk[1948] * _kk[1967] + _kk[1906];
-    _kk[1989] = -(_kk[1979] * _kk[1953]) - _kk[1955] * _kk[1980] + _kk[1920] + _kk[1921]
-        + _kk[767] * _kk[758] + _kk[1922] + _kk[665] * _kk[650] - _kk[1951] * _kk[1974]
-        + _kk[241] * _kk[362] - _kk[1964] * _kk[1982] - _kk[1977] * _kk[1952];
-    _kk[1990] = _kk[1984] * _kk[1989];
-    _kk[1991] = -(_kk[1950] * _kk[1966]) + _kk[362] * _kk[455] - _kk[1969] * _kk[1955]
-        + _kk[1903] + _kk[747] * _kk[758] + _kk[1910] - _kk[1964] * _kk[1973]
-        - _kk[1967] * _kk[1957] + _kk[1911] - _kk[1956] * _kk[1968] + _kk[650] * _kk[660]
-        - _kk[1990] * _kk[1987];
-    _kk[1992] = _kk[1984] * _kk[1987];
-    _kk[1993] = _kk[1963] * _kk[1973];
-    _kk[1994] = _kk[1967] * _kk[1918];
-    _kk[1995] = 1.0
-        / (_kk[418] * _kk[418] + _kk[1904] - _kk[1969] * _kk[1970] + _kk[747] * _kk[747]
-            - _kk[1972] * _kk[1968] + _kk[1905] - _kk[1966] * _kk[1965]
-            + _kk[417] * _kk[417] + _kk[455] * _kk[455] - _kk[1992] * _kk[1987]
-            + _kk[422] * _kk[422] + _kk[660] * _kk[660] - _kk[1993] * _kk[1973]
-            - _kk[1967] * _kk[1994] + _kk[1906]);
-    _kk[1996] = _kk[1991] * _kk[1995];
-    _kk[1997] = _kk[1903] + _kk[1910] + _kk[1911] + _kk[748] * _kk[777]
-        + _kk[352] * _kk[458] + _kk[661] * _kk[655];
-    _kk[1998] = _kk[1907] * _kk[1997];
-    _kk[1999] = _kk[1914] + _kk[354] * _kk[458] + _kk[748] * _kk[775] + _kk[1915]
-        - _kk[1998] * _kk[1912] + _kk[1917] + _kk[661] * _kk[656];
-    _kk[2000] = _kk[1999] * _kk[1918];
-    _kk[2001] = _kk[776] * _kk[748] - _kk[1998] * _kk[1926] + _kk[661] * _kk[654]
-        + _kk[1920] + _kk[1921] - _kk[1999] * _kk[1929] + _kk[1922]
-        + _kk[458] * _kk[355];
-    _kk[2002] = _kk[661] * _kk[664] + _kk[1903] - _kk[2001] * _kk[1935] + _kk[1910]
-        + _kk[748] * _kk[769] + _kk[1911] - _kk[1999] * _kk[1919] - _kk[1998] * _kk[1908]
-        + _kk[245] * _kk[458];
-    _kk[2003] = _kk[2002] * _kk[1936];
-    _kk[2004] = _kk[2001] * _kk[1933];
-    _kk[2005] = _kk[1914] + _kk[1915] + _kk[661] * _kk[663] + _kk[748] * _kk[768]
-        + _kk[1917] - _kk[1946] * _kk[2004] - _kk[1945] * _kk[2000] + _kk[458] * _kk[244]
-        - _kk[1947] * _kk[2003] - _kk[1998] * _kk[1944];
-    _kk[2006] = _kk[241] * _kk[458] + _kk[1920] + _kk[1921] - _kk[1998] * _kk[1974]
-        + _kk[1922] - _kk[2005] * _kk[1983] - _kk[2003] * _kk[1980] + _kk[661] * _kk[665]
-        - _kk[1999] * _kk[1977] + _kk[767] * _kk[748] - _kk[2001] * _kk[1979];
-    _kk[2007] = _kk[1984] * _kk[2006];
-    _kk[2008] = _kk[2005] * _kk[1963];
-    _kk[2009] = -(_kk[2001] * _kk[1972]) - _kk[2005] * _kk[1993] - _kk[2007] * _kk[1987]
-        + _kk[1903] - _kk[1967] * _kk[2000] + _kk[421] * _kk[422] + _kk[1910]
-        + _kk[418] * _kk[413] + _kk[417] * _kk[409] + _kk[1911] - _kk[1997] * _kk[1966]
-        + _kk[747] * _kk[748] - _kk[1969] * _kk[2003] + _kk[455] * _kk[458]
-        + _kk[661] * _kk[660];
-    _kk[2010] = _kk[2009] * _kk[1995];
-    _kk[2011] = 1.0
-        / (_kk[421] * _kk[421] + _kk[1914] + _kk[1915] + _kk[1917] + _kk[409] * _kk[409]
-            + _kk[661] * _kk[661] - _kk[1999] * _kk[2000] + _kk[413] * _kk[413]
-            - _kk[2002] * _kk[2003] - _kk[2007] * _kk[2006] - _kk[2001] * _kk[2004]
-            - _kk[1998] * _kk[1997] + _kk[748] * _kk[748] - _kk[2005] * _kk[2008]
-            + _kk[458] * _kk[458] - _kk[2009] * _kk[2010]);
-    _kk[2012] = _kk[1988] * _kk[1995];
-    _kk[2013] = -(_kk[2003] * _kk[1942]) + _kk[1903] + _kk[1910] - _kk[1938] * _kk[1997]
-        - _kk[1948] * _kk[1999] - _kk[1986] * _kk[2006] + _kk[1911] + _kk[759] * _kk[748]
-        - _kk[1941] * _kk[2001] + _kk[361] * _kk[458] + _kk[652] * _kk[661]
-        - _kk[2005] * _kk[1971] - _kk[2012] * _kk[2009];
-    _kk[2014] = _kk[2011] * _kk[2013];
-    _kk[2015] = -(_kk[1954] * _kk[2003]) + _kk[362] * _kk[458] + _kk[1914]
-        + _kk[748] * _kk[758] + _kk[1915] - _kk[1964] * _kk[2005] + _kk[1917]
-        - _kk[1990] * _kk[2006] - _kk[1951] * _kk[1997] - _kk[1952] * _kk[2000]
-        - _kk[2009] * _kk[1996] - _kk[2001] * _kk[1956] + _kk[661] * _kk[650];
-    _kk[2016] = _kk[352] * _kk[457] + _kk[1923] + _kk[1924] + _kk[659] * _kk[655]
-        + _kk[777] * _kk[749] + _kk[1925];
-    _kk[2017] = _kk[1907] * _kk[2016];
-    _kk[2018] = _kk[1920] + _kk[1921] - _kk[2017] * _kk[1912] + _kk[1922]
-        + _kk[659] * _kk[656] + _kk[354] * _kk[457] + _kk[775] * _kk[749];
-    _kk[2019] = _kk[2018] * _kk[1918];
-    _kk[2020] = _kk[1930] + _kk[1931] - _kk[2018] * _kk[1929] - _kk[2017] * _kk[1926]
-        + _kk[776] * _kk[749] + _kk[457] * _kk[355] + _kk[659] * _kk[654] + _kk[1932];
-    _kk[2021] = _kk[1923] + _kk[1924] - _kk[2017] * _kk[1908] + _kk[1925]
-        + _kk[769] * _kk[749] - _kk[1935] * _kk[2020] + _kk[664] * _kk[659]
-        - _kk[1913] * _kk[2019] + _kk[245] * _kk[457];
-    _kk[2022] = _kk[1936] * _kk[2021];
-    _kk[2023] = _kk[1933] * _kk[2020];
-    _kk[2024] = _kk[1920] + _kk[1921] - _kk[1945] * _kk[2019] + _kk[659] * _kk[663]
-        - _kk[2023] * _kk[1946] + _kk[1922] - _kk[2017] * _kk[1944] + _kk[457] * _kk[244]
-        + _kk[768] * _kk[749] - _kk[1947] * _kk[2022];
-    _kk[2025] = _kk[1963] * _kk[2024];
-    _kk[2026] = _kk[665] * _kk[659] + _kk[1930] + _kk[1931] - _kk[1979] * _kk[2020]
-        + _kk[241] * _kk[457] - _kk[2025] * _kk[1982] - _kk[2021] * _kk[1981]
-        - _kk[2017] * _kk[1974] + _kk[1932] + _kk[767] * _kk[749]
-        - _kk[2019] * _kk[1976];
-    _kk[2027] = _kk[2026] * _kk[1984];
-    _kk[2028] = _kk[418] * _kk[396] - _kk[1966] * _kk[2016] - _kk[1967] * _kk[2019]
-        + _kk[659] * _kk[660] + _kk[1923] + _kk[1924] + _kk[457] * _kk[455]
-        - _kk[1969] * _kk[2022] + _kk[747] * _kk[749] + _kk[1925] - _kk[2025] * _kk[1973]
-        + _kk[417] * _kk[411] - _kk[2027] * _kk[1987] + _kk[416] * _kk[422]
-        - _kk[1972] * _kk[2020];
-    _kk[2029] = -(_kk[2028] * _kk[2010]) + _kk[1920] + _kk[1921] + _kk[396] * _kk[413]
-        + _kk[457] * _kk[458] - _kk[2023] * _kk[2001] + _kk[411] * _kk[409] + _kk[1922]
-        + _kk[748] * _kk[749] - _kk[1999] * _kk[2019] + _kk[416] * _kk[421]
-        - _kk[2027] * _kk[2006] - _kk[2005] * _kk[2025] - _kk[2003] * _kk[2021]
-        - _kk[2017] * _kk[1997] + _kk[661] * _kk[659];
-    _kk[2030] = _kk[2011] * _kk[2029];
-    _kk[2031] = _kk[758] * _kk[749] + _kk[1920] + _kk[1921] - _kk[1952] * _kk[2019]
-        + _kk[362] * _kk[457] - _kk[2028] * _kk[1996] + _kk[1922] - _kk[1964] * _kk[2024]
-        + _kk[659] * _kk[650] - _kk[1956] * _kk[2020] - _kk[1955] * _kk[2021]
-        - _kk[2030] * _kk[2015] - _kk[1951] * _kk[2016] - _kk[1989] * _kk[2027];
-    _kk[2032] = -(_kk[1938] * _kk[2016]) - _kk[1949] * _kk[2025] - _kk[1985] * _kk[2027]
-        + _kk[652] * _kk[659] + _kk[1923] - _kk[1941] * _kk[2020] + _kk[759] * _kk[749]
-        - _kk[1942] * _kk[2022] + _kk[457] * _kk[361] + _kk[1924] - _kk[2028] * _kk[2012]
-        - _kk[2030] * _kk[2013] + _kk[1925] - _kk[1939] * _kk[2019];
-    _kk[2033] = _kk[2028] * _kk[1995];
-    _kk[2034] = 1.0
-        / ((-(_kk[2025] * _kk[2024]) - _kk[2030] * _kk[2029] + _kk[749] * _kk[749]
-            + _kk[411] * _kk[411] + _kk[1930] + _kk[1931] - _kk[2023] * _kk[2020]
-            - _kk[2018] * _kk[2019] + _kk[416] * _kk[416] + _kk[457] * _kk[457]
-            + _kk[659] * _kk[659] + _kk[396] * _kk[396] - _kk[2017] * _kk[2016]
-            - _kk[2028] * _kk[2033] - _kk[2026] * _kk[2027] + _kk[1932])
-            + (-(_kk[2022] * _kk[2021])));
-    _kk[2035] = _kk[2032] * _kk[2034];
-    _kk[2036] = (-(_kk[1949] * _kk[1964]) + _kk[1903] - _kk[1988] * _kk[1996]
-        - _kk[1942] * _kk[1955] + _kk[759] * _kk[758] + _kk[652] * _kk[650]
-        - _kk[1941] * _kk[1953] - _kk[2014] * _kk[2015] + _kk[1910] + _kk[51] * _kk[73]
-        - _kk[2031] * _kk[2035] + _kk[1911] + _kk[362] * _kk[361] - _kk[1948] * _kk[1952]
-        - _kk[1986] * _kk[1989] - _kk[1937] * _kk[1951])
-        + (_kk[71] * _kk[69] + _kk[81] * _kk[80]);
-    _kk[2037] = 1.0
-        / ((_kk[1904] - _kk[1949] * _kk[1971] - _kk[2032] * _kk[2035]
-            - _kk[1943] * _kk[1942] - _kk[1986] * _kk[1985] + _kk[1905]
-            - _kk[2012] * _kk[1988] + _kk[759] * _kk[759] - _kk[1937] * _kk[1938]
-            + _kk[69] * _kk[69] + _kk[73] * _kk[73] - _kk[1941] * _kk[1940]
-            + _kk[361] * _kk[361] + _kk[652] * _kk[652] + _kk[81] * _kk[81]
-            - _kk[1948] * _kk[1939]) + (-(_kk[2014] * _kk[2013]) + _kk[1906]));
-    _kk[2038] = _kk[2036] * _kk[2037];
-    _kk[2039] = _kk[1855] * _kk[5];
-    _kk[2040] = _kk[1858] * _kk[6];
-    _kk[2041] = _kk[2039] + 0.16 * _kk[1869] + _kk[2040] + _kk[1056];
-    _kk[2042] = _kk[1683] + 0.0005446477058047093 * _kk[1893] + _kk[1684] + _kk[1685]
-        + 0.0038482516772413 * _kk[2041] + _kk[1686] + 0.0002972952667644 * _kk[1894];
-    _kk[2043] = -(_kk[1897] * _kk[11]);
-    _kk[2044] = _kk[12] * _kk[1895];
-    _kk[2045] = _kk[2039] + _kk[2040] + _kk[1056];
-    _kk[2046] = 0.0038482516772413 * _kk[1893];
-    _kk[2047] = 0.03763607 * _kk[2041];
-    _kk[2048] = _kk[1677] + 5.03848448754259e-6 * _kk[1870]
-        - 0.0002972952667644 * _kk[1886] + _kk[1678] + _kk[1680]
-        + 3.3497340042275575e-5 * _kk[1891] + _kk[1681];
-    _kk[2049] = -(3.9595442777388946e-8 * _kk[1884]) + _kk[12] * _kk[2042] + _kk[1694]
-        + _kk[1695] + 0.03745 * (_kk[2043] + _kk[2044]) + _kk[1696] + _kk[1697]
-        + 0.01169101578415 * _kk[2045]
-        + 0.16 * (_kk[1628] + _kk[2046] + _kk[1635] + _kk[2047]) + _kk[11] * _kk[2048]
-        + 0.0028754860404785 * _kk[1888] + 1.609852873477455e-7 * _kk[1868]
-        + 0.0013868999621022783 * _kk[1869];
-    _kk[2050] = _kk[1675] + _kk[1676] + 0.0002730308797879413 * _kk[1884]
-        - 0.03745 * _kk[1899] + 1.609852873477455e-7 * _kk[1869]
-        - 0.0028754860404785 * _kk[1866] + 2.0453744565e-6 * _kk[2045] + _kk[1688]
-        + _kk[1689] + 8.590521094399053e-5 * _kk[1868] - _kk[2042] * _kk[11]
-        + _kk[12] * _kk[2048];
-    _kk[2051] = _kk[1840] + _kk[1863] + _kk[1792] + _kk[941];
-    _kk[2052] = -(0.0014853845 * _kk[2051]);
-    _kk[2053] = _kk[2043] + _kk[2044] + _kk[1590] + 0.0028754860404785 * _kk[1869]
-        - 2.0453744565e-6 * _kk[1884] + 0.14853845 * _kk[1888] + _kk[1592];
-    _kk[2054] = _kk[0] * _kk[2053];
-    _kk[2055] = 0.14853845 * _kk[1866] + _kk[1896] - 0.0028754860404785 * _kk[1868]
-        + _kk[1600] + _kk[1898] - 0.01169101578415 * _kk[1884] + _kk[1601];
-    _kk[2056] = _kk[2055] * _kk[1];
-    _kk[2057] = _kk[1672] + _kk[1673] + 0.001346088624323094 * _kk[1862]
-        - _kk[0] * _kk[2049] + _kk[1] * _kk[2050] + _kk[2052] + _kk[1692]
-        - 0.014 * (_kk[2054] + _kk[2056]) - 0.01169101578415 * _kk[2045] + _kk[1693];
-    _kk[2058] = _kk[1] * _kk[2053];
-    _kk[2059] = _kk[1876] + _kk[1066] + _kk[1878];
-    _kk[2060] = _kk[1856] + _kk[1094] + _kk[1859];
-    _kk[2061] = -(_kk[0] * _kk[2055]);
-    _kk[2062] = _kk[2058] + 0.01169101578415 * _kk[2059] + 0.14853845 * _kk[2060]
-        + _kk[2061] + 0.0014853845 * _kk[1851] + _kk[1642] + _kk[1643];
-    _kk[2063] = _kk[6] * _kk[2062];
-    _kk[2064] = 0.14853845 * _kk[2045];
-    _kk[2065] = _kk[1625] + _kk[1627] + _kk[1628] + _kk[1629] + _kk[2064] + _kk[2064]
-        + _kk[2046] + 2.0453744565e-6 * _kk[1868] + _kk[1634]
-        + 0.01169101578415 * _kk[1869] + _kk[1635] + _kk[2047]
-        - 0.01169101578415 * _kk[1862];
-    _kk[2066] = _kk[5] * _kk[2065];
-    _kk[2067] = _kk[2063] + _kk[2066];
-    _kk[2068] = _kk[136] * _kk[1849];
-    _kk[2069] = _kk[1848] * _kk[137];
-    _kk[2070] = _kk[2068] + _kk[929] + _kk[2069];
-    _kk[2071] = _kk[1843] + _kk[1809] + _kk[1795] - _kk[818] * _kk[1850]
-        - _kk[1848] * _kk[666] - _kk[850] * _kk[1845] - _kk[219] * _kk[1846]
-        - _kk[246] * _kk[1849] - _kk[1844] * _kk[770];
-    _kk[2072] = _kk[1857] + _kk[1841] + _kk[1793] - 0.1946 * _kk[1849];
-    _kk[2073] = -(_kk[2072] * _kk[136]);
-    _kk[2074] = -(0.1946 * _kk[1848]);
-    _kk[2075] = _kk[1794] + _kk[1852] - (_kk[1854] + _kk[2074]) + _kk[1842];
-    _kk[2076] = _kk[2075] * _kk[137];
-    _kk[2077] = _kk[945] + _kk[2073] + _kk[2076] + 0.014 * _kk[2071];
-    _kk[2078] = _kk[122] * _kk[2077];
-    _kk[2079] = -(_kk[1848] * _kk[136]) + _kk[137] * _kk[1849] - _kk[914];
-    _kk[2080] = -(0.014 * _kk[2079]) + _kk[1840] + _kk[1863] + _kk[1792] + _kk[941];
-    _kk[2081] = _kk[2080] * _kk[121];
-    _kk[2082] = _kk[952] + _kk[2078] + _kk[2081];
-    _kk[2083] = -(2.0453744565e-6 * _kk[2082]);
-    _kk[2084] = _kk[916] + _kk[122] * _kk[2071] - _kk[2079] * _kk[121];
-    _kk[2085] = _kk[952] + _kk[2078] + _kk[2081] + 0.03745 * _kk[2084];
-    _kk[2086] = _kk[122] * _kk[2080];
-    _kk[2087] = -(_kk[851] * _kk[1845]);
-    _kk[2088] = -(_kk[1848] * _kk[688]);
-    _kk[2089] = -(_kk[773] * _kk[1844]);
-    _kk[2090] = -(_kk[820] * _kk[1850]);
-    _kk[2091] = -(_kk[496] * _kk[1849]);
-    _kk[2092] = -(_kk[204] * _kk[1846]);
-    _kk[2093] = _kk[2068] + _kk[929] + _kk[1805] + _kk[2087] + _kk[2088] + _kk[2069]
-        + _kk[2089] + _kk[2090] + _kk[2091] + _kk[2092];
-    _kk[2094] = _kk[122] * _kk[2079] + _kk[919] + _kk[2071] * _kk[121];
-    _kk[2095] = -(_kk[2077] * _kk[121]);
-    _kk[2096] = _kk[2086] - (0.16 * _kk[2093] + 0.03745 * _kk[2094]) + _kk[2095]
-        + _kk[949];
-    _kk[2097] = -(_kk[2085] * _kk[123]) + _kk[2096] * _kk[124] + _kk[940];
-    _kk[2098] = -(0.0038482516772413 * _kk[2097]);
-    _kk[2099] = (-(_kk[693] * _kk[1848]) - _kk[1844] * _kk[772] - _kk[849] * _kk[1845]
-        + _kk[1807] + _kk[2068] + _kk[929] - _kk[1849] * _kk[250] + _kk[1805] + _kk[2087]
-        + _kk[2088] + _kk[2069] + _kk[2089] - _kk[1846] * _kk[200] + _kk[2090]
-        + _kk[2091] - _kk[819] * _kk[1850]) + (_kk[2092]);
-    _kk[2100] = _kk[2084] * _kk[123] + _kk[2094] * _kk[124] + _kk[922];
-    _kk[2101] = -(0.0038482516772413 * _kk[2099]) + 0.03763607 * _kk[2097]
-        - 0.0002972952667644 * _kk[2100] + _kk[928] + _kk[939];
-    _kk[2102] = _kk[2101] * _kk[124];
-    _kk[2103] = _kk[963] + _kk[2096] * _kk[123] + _kk[2085] * _kk[124];
-    _kk[2104] = _kk[2084] * _kk[124] - _kk[2094] * _kk[123] + _kk[966];
-    _kk[2105] = 0.03763607 * _kk[2103] + _kk[965] + _kk[969]
-        + 0.0002972952667644 * _kk[2104];
-    _kk[2106] = _kk[2105] * _kk[123];
-    _kk[2107] = _kk[2102] + _kk[2106];
-    _kk[2108] = -(0.16 * _kk[2107]);
-    _kk[2109] = _kk[945] + _kk[2073] + _kk[2076];
-    _kk[2110] = -(3.9595442777388946e-8 * _kk[2084]);
-    _kk[2111] = 0.0005426192213171667 * _kk[2099];
-    _kk[2112] = 0.0013320948074879001 * _kk[2093];
-    _kk[2113] = _kk[2086] + _kk[2095] + _kk[949];
-    _kk[2114] = -(0.01169101578415 * _kk[2113]);
-    _kk[2115] = 3.3497340042275575e-5 * _kk[2100];
-    _kk[2116] = 0.0002730308797879413 * _kk[2094];
-    _kk[2117] = (0.001332094779323094 * _kk[2070] + _kk[912]
-        - 7.02001578415e-5 * _kk[2071] + _kk[2083] + _kk[1544] + _kk[978] + _kk[1545]
-        + _kk[982] + _kk[2098] + _kk[1548] + _kk[2108] + _kk[1550]
-        - 0.01169101578415 * _kk[2109] + _kk[985] + _kk[987] + _kk[989])
-        + (_kk[991] + _kk[2110] + _kk[2111] + _kk[2112] + _kk[2114] + _kk[2115]
-            + _kk[2116] + _kk[995]);
-    _kk[2118] = _kk[2072] * _kk[137];
-    _kk[2119] = _kk[2075] * _kk[136];
-    _kk[2120] = _kk[1005] + _kk[2118] + _kk[2119];
-    _kk[2121] = 0.01169101578415 * _kk[2120];
-    _kk[2122] = 0.0038482516772413 * _kk[2104];
-    _kk[2123] = 0.16 * _kk[2084] + _kk[1005] + _kk[2118] + _kk[2119];
-    _kk[2124] = 0.03763607 * _kk[2123];
-    _kk[2125] = -(0.0002972952667644 * _kk[2097]) + _kk[1558]
-        + 3.3497340042275575e-5 * _kk[2099] + _kk[1559] + 5.03848448754259e-6 * _kk[2100]
-        + _kk[1560] + _kk[1562];
-    _kk[2126] = _kk[2105] * _kk[124];
-    _kk[2127] = -(_kk[2101] * _kk[123]);
-    _kk[2128] = _kk[1565] + _kk[1566] + 0.0038482516772413 * _kk[2123] + _kk[1567]
-        + 0.0002972952667644 * _kk[2103] + 0.0005446477058047093 * _kk[2104] + _kk[1568];
-    _kk[2129] = _kk[2121] + 0.16 * (_kk[1521] + _kk[2122] + _kk[1522] + _kk[2124])
-        + _kk[1573] + _kk[2125] * _kk[123] - 3.9595442777388946e-8 * _kk[2093]
-        + 0.03745 * (_kk[2126] + _kk[2127]) + _kk[1574] + _kk[124] * _kk[2128]
-        + 1.609852873477455e-7 * _kk[2094] + 0.0013868999621022783 * _kk[2084]
-        + _kk[1576] + 0.0028754860404785 * _kk[2082] + _kk[1577];
-    _kk[2130] = _kk[2102] - 0.0028754860404785 * _kk[2094] - 0.01169101578415 * _kk[2093]
-        + _kk[1496] + 0.14853845 * _kk[2113] + _kk[1497] + _kk[2106];
-    _kk[2131] = _kk[122] * _kk[2130];
-    _kk[2132] = 0.0028754860404785 * _kk[2084] + _kk[1501] + _kk[2126]
-        - 2.0453744565e-6 * _kk[2093] + 0.14853845 * _kk[2082] + _kk[2127] + _kk[1504];
-    _kk[2133] = _kk[2132] * _kk[121];
-    _kk[2134] = _kk[1556] + 1.609852873477455e-7 * _kk[2084] + _kk[1557]
-        - 0.03745 * _kk[2107] + 2.0453744565e-6 * _kk[2120] + _kk[1564]
-        - _kk[123] * _kk[2128] + _kk[1570] - 0.0028754860404785 * _kk[2113]
-        + _kk[2125] * _kk[124] + 0.0002730308797879413 * _kk[2093]
-        + 8.590521094399053e-5 * _kk[2094];
-    _kk[2135] = _kk[2121] - _kk[2129] * _kk[121] + 0.001346088624323094 * _kk[2079]
-        + _kk[2052] - 0.014 * (_kk[2131] + _kk[2133]) + _kk[1572] + _kk[1579] + _kk[1583]
-        + _kk[1584] + _kk[122] * _kk[2134];
-    _kk[2136] = _kk[1843] + _kk[1824] + _kk[1795] - _kk[439] * _kk[1846]
-        - _kk[1850] * _kk[828] - _kk[533] * _kk[1849] - _kk[855] * _kk[1845]
-        - _kk[1848] * _kk[662] - _kk[1844] * _kk[750];
-    _kk[2137] = -(_kk[1848] * _kk[364]) + _kk[365] * _kk[1849] - _kk[1359];
-    _kk[2138] = _kk[370] * _kk[2136] + _kk[2137] * _kk[371] + _kk[1368];
-    _kk[2139] = -(_kk[370] * _kk[2137]) + _kk[371] * _kk[2136] + _kk[1361];
-    _kk[2140] = _kk[2138] * _kk[374] + _kk[373] * _kk[2139] + _kk[1388];
-    _kk[2141] = -(3.3497340042275575e-5 * _kk[2140]);
-    _kk[2142] = -(3.9595442777388946e-8 * _kk[2139]);
-    _kk[2143] = -(0.0002730308797879413 * _kk[2138]);
-    _kk[2144] = -(_kk[429] * _kk[1846]);
-    _kk[2145] = -(_kk[827] * _kk[1850]);
-    _kk[2146] = -(_kk[1848] * _kk[690]);
-    _kk[2147] = -(_kk[514] * _kk[1849]);
-    _kk[2148] = -(_kk[1845] * _kk[854]);
-    _kk[2149] = -(_kk[753] * _kk[1844]);
-    _kk[2150] = _kk[1849] * _kk[364];
-    _kk[2151] = _kk[1848] * _kk[365];
-    _kk[2152] = (_kk[1370] - _kk[1844] * _kk[751] + _kk[1822] + _kk[2144] + _kk[2145]
-        - _kk[1848] * _kk[694] + _kk[2146] + _kk[1820] + _kk[2147] - _kk[829] * _kk[1850]
-        - _kk[435] * _kk[1846] - _kk[1845] * _kk[856] + _kk[2148] + _kk[2149] + _kk[2150]
-        - _kk[459] * _kk[1849]) + (_kk[2151]);
-    _kk[2153] = 0.0005426192213171667 * _kk[2152];
-    _kk[2154] = -(_kk[1858] * _kk[364]);
-    _kk[2155] = 0.0875 * _kk[1844];
-    _kk[2156] = -(_kk[1853] + _kk[2155]) + _kk[1794] + _kk[1852] + _kk[1842];
-    _kk[2157] = _kk[2156] * _kk[365];
-    _kk[2158] = _kk[2154] + _kk[1412] - 0.014 * _kk[2136] + _kk[2157];
-    _kk[2159] = _kk[2158] * _kk[371];
-    _kk[2160] = 0.0875 * _kk[1849];
-    _kk[2161] = _kk[1840] + _kk[1792] + 0.014 * _kk[2137] + _kk[2160] + _kk[941];
-    _kk[2162] = _kk[370] * _kk[2161];
-    _kk[2163] = _kk[1355] + _kk[2159] - 0.03745 * _kk[2139] + _kk[2162];
-    _kk[2164] = _kk[1370] + _kk[2144] + _kk[2145] + _kk[2146] + _kk[1820] + _kk[2147]
-        + _kk[2148] + _kk[2149] + _kk[2150] + _kk[2151];
-    _kk[2165] = -(_kk[2158] * _kk[370]);
-    _kk[2166] = _kk[371] * _kk[2161];
-    _kk[2167] = -(0.16 * _kk[2164] - 0.03745 * _kk[2138]) + _kk[2165] + _kk[1366]
-        + _kk[2166];
-    _kk[2168] = _kk[1387] - _kk[373] * _kk[2163] + _kk[2167] * _kk[374];
-    _kk[2169] = -(0.0038482516772413 * _kk[2168]);
-    _kk[2170] = 0.0013320948074879001 * _kk[2164];
-    _kk[2171] = _kk[1370] + _kk[2150] + _kk[2151];
-    _kk[2172] = _kk[1355] + _kk[2159] + _kk[2162];
-    _kk[2173] = 2.0453744565e-6 * _kk[2172];
-    _kk[2174] = _kk[2165] + _kk[1366] + _kk[2166];
-    _kk[2175] = -(0.01169101578415 * _kk[2174]);
-    _kk[2176] = 0.0002972952667644 * _kk[2140] + 0.03763607 * _kk[2168]
-        - 0.0038482516772413 * _kk[2152] + _kk[1431] + _kk[1432];
-    _kk[2177] = _kk[2176] * _kk[374];
-    _kk[2178] = _kk[2167] * _kk[373] + _kk[1353] + _kk[2163] * _kk[374];
-    _kk[2179] = _kk[1376] + _kk[2139] * _kk[374] - _kk[2138] * _kk[373];
-    _kk[2180] = 0.03763607 * _kk[2178] + _kk[1436] + _kk[1437]
-        - 0.0002972952667644 * _kk[2179];
-    _kk[2181] = _kk[2180] * _kk[373];
-    _kk[2182] = _kk[2177] + _kk[2181];
-    _kk[2183] = -(0.16 * _kk[2182]);
-    _kk[2184] = _kk[2154] + _kk[1412] + _kk[2157];
-    _kk[2185] = (_kk[1650] + _kk[1651] + _kk[1653] + _kk[2141] + _kk[2142] + _kk[2143]
-        + _kk[2153] + _kk[1655] + _kk[2169] + _kk[1657] + _kk[2170]
-        - 0.0001636201578415 * _kk[2136] + 0.001332094779323094 * _kk[2171] + _kk[1659]
-        + _kk[1660] + _kk[1661])
-        + (_kk[2173] + _kk[1662] + _kk[1664] + _kk[2175] + _kk[1667] + _kk[2183]
-            + 0.01169101578415 * _kk[2184] + _kk[1669]);
-    _kk[2186] = -(_kk[1848] * _kk[260]) - _kk[1150] + _kk[1849] * _kk[261];
-    _kk[2187] = _kk[1843] + _kk[1795] - _kk[846] * _kk[1845] - _kk[1848] * _kk[691]
-        - _kk[1850] * _kk[823] - _kk[334] * _kk[1846] - _kk[497] * _kk[1849] + _kk[1798]
-        - _kk[779] * _kk[1844];
-    _kk[2188] = _kk[2186] * _kk[252] + _kk[251] * _kk[2187] + _kk[1173];
-    _kk[2189] = _kk[252] * _kk[2187] + _kk[1166] - _kk[2186] * _kk[251];
-    _kk[2190] = _kk[1218] + _kk[254] * _kk[2188] + _kk[253] * _kk[2189];
-    _kk[2191] = -(_kk[356] * _kk[1849]);
-    _kk[2192] = -(_kk[847] * _kk[1845]);
-    _kk[2193] = -(_kk[1844] * _kk[778]);
-    _kk[2194] = -(_kk[824] * _kk[1850]);
-    _kk[2195] = _kk[1849] * _kk[260];
-    _kk[2196] = _kk[1848] * _kk[261];
-    _kk[2197] = -(_kk[1848] * _kk[657]);
-    _kk[2198] = -(_kk[328] * _kk[1846]);
-    _kk[2199] = (_kk[2191] + _kk[2192] - _kk[1849] * _kk[469] - _kk[1848] * _kk[658]
-        + _kk[1171] - _kk[780] * _kk[1844] - _kk[825] * _kk[1850] + _kk[2193]
-        - _kk[845] * _kk[1845] + _kk[2194] + _kk[2195] + _kk[1800] - _kk[1846] * _kk[324]
-        + _kk[2196] + _kk[1802] + _kk[2197]) + (_kk[2198]);
-    _kk[2200] = _kk[1840] + _kk[1792] + 0.014 * _kk[2186] + _kk[2160] + _kk[941];
-    _kk[2201] = _kk[251] * _kk[2200];
-    _kk[2202] = _kk[1794] + _kk[1852] - (_kk[2155] + _kk[2074]) + _kk[1842];
-    _kk[2203] = _kk[2202] * _kk[261];
-    _kk[2204] = -(_kk[2072] * _kk[260]);
-    _kk[2205] = _kk[2203] - 0.014 * _kk[2187] + _kk[2204] + _kk[1144];
-    _kk[2206] = _kk[252] * _kk[2205];
-    _kk[2207] = _kk[2201] + _kk[2206] + _kk[1163] - 0.03745 * _kk[2189];
-    _kk[2208] = -(_kk[2205] * _kk[251]);
-    _kk[2209] = _kk[2191] + _kk[2192] + _kk[1171] + _kk[2193] + _kk[2194] + _kk[2195]
-        + _kk[2196] + _kk[1802] + _kk[2197] + _kk[2198];
-    _kk[2210] = _kk[252] * _kk[2200];
-    _kk[2211] = _kk[2208] - (-(0.03745 * _kk[2188]) + 0.16 * _kk[2209]) + _kk[1181]
-        + _kk[2210];
-    _kk[2212] = _kk[1223] - _kk[253] * _kk[2207] + _kk[254] * _kk[2211];
-    _kk[2213] = _kk[1236] + 0.0002972952667644 * _kk[2190] + _kk[1237]
-        - 0.0038482516772413 * _kk[2199] + 0.03763607 * _kk[2212];
-    _kk[2214] = _kk[254] * _kk[2213];
-    _kk[2215] = _kk[2208] + _kk[1181] + _kk[2210];
-    _kk[2216] = _kk[1204] - _kk[253] * _kk[2188] + _kk[254] * _kk[2189];
-    _kk[2217] = _kk[253] * _kk[2211] + _kk[1190] + _kk[254] * _kk[2207];
-    _kk[2218] = -(0.0002972952667644 * _kk[2216]) + _kk[1232] + _kk[1233]
-        + 0.03763607 * _kk[2217];
-    _kk[2219] = _kk[253] * _kk[2218];
-    _kk[2220] = _kk[1263] + _kk[2214] + 0.14853845 * _kk[2215] + _kk[1265]
-        + 0.0028754860404785 * _kk[2188] - 0.01169101578415 * _kk[2209] + _kk[2219];
-    _kk[2221] = -(_kk[251] * _kk[2220]);
-    _kk[2222] = _kk[2203] + _kk[2204] + _kk[1144];
-    _kk[2223] = _kk[1171] + _kk[2195] + _kk[2196];
-    _kk[2224] = _kk[2201] + _kk[2206] + _kk[1163];
-    _kk[2225] = -(_kk[253] * _kk[2213]);
-    _kk[2226] = _kk[254] * _kk[2218];
-    _kk[2227] = _kk[1256] + 0.14853845 * _kk[2224] + _kk[2225]
-        - 0.0028754860404785 * _kk[2189] + _kk[1258] + 2.0453744565e-6 * _kk[2209]
-        + _kk[2226];
-    _kk[2228] = _kk[252] * _kk[2227];
-    _kk[2229] = _kk[2221] + 0.14853845 * _kk[2222] - 0.01169101578415 * _kk[2223]
-        + _kk[1700] - 0.0014853845 * _kk[2187] + _kk[2228] + _kk[1701];
-    _kk[2230] = _kk[2229] * _kk[261];
-    _kk[2231] = _kk[2202] * _kk[260];
-    _kk[2232] = _kk[2072] * _kk[261];
-    _kk[2233] = _kk[1207] + _kk[2231] + _kk[2232];
-    _kk[2234] = 0.14853845 * _kk[2233];
-    _kk[2235] = 0.0038482516772413 * _kk[2216];
-    _kk[2236] = _kk[1207] + _kk[2231] + 0.16 * _kk[2189] + _kk[2232];
-    _kk[2237] = 0.03763607 * _kk[2236];
-    _kk[2238] = _kk[1704] + _kk[2234] + _kk[2234] + _kk[2235] + _kk[1281]
-        - 2.0453744565e-6 * _kk[2188] + _kk[1705] + 0.01169101578415 * _kk[2186]
-        + _kk[1284] + 0.01169101578415 * _kk[2189] + _kk[1706] + _kk[1707] + _kk[2237];
-    _kk[2239] = _kk[2238] * _kk[260];
-    _kk[2240] = _kk[2230] + _kk[2239];
-    _kk[2241] = -(_kk[2130] * _kk[121]);
-    _kk[2242] = _kk[2132] * _kk[122];
-    _kk[2243] = 0.0014853845 * _kk[2071] + _kk[1510] + _kk[2241]
-        - 0.01169101578415 * _kk[2070] + _kk[2242] + _kk[1512] + 0.14853845 * _kk[2109];
-    _kk[2244] = _kk[137] * _kk[2243];
-    _kk[2245] = 0.14853845 * _kk[2120];
-    _kk[2246] = _kk[1521] + _kk[2122] + _kk[1522] + _kk[1523]
-        + 2.0453744565e-6 * _kk[2094] + 0.01169101578415 * _kk[2079] + _kk[2245]
-        + _kk[2245] + _kk[1525] + _kk[1526] + _kk[2124] + _kk[1527]
-        + 0.01169101578415 * _kk[2084];
-    _kk[2247] = _kk[2246] * _kk[136];
-    _kk[2248] = _kk[2244] + _kk[2247];
-    _kk[2249] = (_kk[1867] + _kk[1086] + _kk[1871] + _kk[1872] + _kk[1887] + _kk[1089]
-        + _kk[1091] + _kk[1613] + _kk[1615] + _kk[1100] + _kk[1889] + _kk[1103]
-        + _kk[1105] + _kk[1617] + _kk[1890] + _kk[1892])
-        + (0.0001636201578415 * _kk[1851] + _kk[1900] + 0.01169101578415 * _kk[2060]
-            + 0.001332094779323094 * _kk[2059] + _kk[1130] + _kk[1901] + _kk[1132]
-            + _kk[1619]);
-    _kk[2250] = -(_kk[373] * _kk[2176]);
-    _kk[2251] = _kk[2180] * _kk[374];
-    _kk[2252] = 2.0453744565e-6 * _kk[2164] + 0.14853845 * _kk[2172] + _kk[2250]
-        + _kk[2251] + _kk[1452] - 0.0028754860404785 * _kk[2139] + _kk[1453];
-    _kk[2253] = _kk[371] * _kk[2252];
-    _kk[2254] = -(0.01169101578415 * _kk[2164]) + 0.0028754860404785 * _kk[2138]
-        + _kk[1457] + _kk[2177] + _kk[2181] + 0.14853845 * _kk[2174] + _kk[1458];
-    _kk[2255] = -(_kk[370] * _kk[2254]);
-    _kk[2256] = _kk[2253] + _kk[1540] + _kk[2255] + _kk[1541] + 0.14853845 * _kk[2184]
-        + 0.01169101578415 * _kk[2171] - 0.0014853845 * _kk[2136];
-    _kk[2257] = _kk[365] * _kk[2256];
-    _kk[2258] = _kk[1858] * _kk[365];
-    _kk[2259] = _kk[2156] * _kk[364];
-    _kk[2260] = 0.16 * _kk[2139] + _kk[2258] + _kk[1383] + _kk[2259];
-    _kk[2261] = 0.03763607 * _kk[2260];
-    _kk[2262] = _kk[2258] + _kk[1383] + _kk[2259];
-    _kk[2263] = 0.14853845 * _kk[2262];
-    _kk[2264] = 0.0038482516772413 * _kk[2179];
-    _kk[2265] = 0.01169101578415 * _kk[2139] + _kk[1531] - 0.01169101578415 * _kk[2137]
-        + _kk[1533] + _kk[2261] + _kk[1474] + _kk[1534] + _kk[2263] + _kk[2263]
-        + _kk[1535] - 2.0453744565e-6 * _kk[2138] + _kk[2264] + _kk[1476];
-    _kk[2266] = _kk[2265] * _kk[364];
-    _kk[2267] = _kk[2257] + _kk[2266];
-    _kk[2268] = 0.0005426192213171667 * _kk[2199];
-    _kk[2269] = -(0.0038482516772413 * _kk[2212]);
-    _kk[2270] = -(0.01169101578415 * _kk[2215]);
-    _kk[2271] = _kk[2214] + _kk[2219];
-    _kk[2272] = -(0.16 * _kk[2271]);
-    _kk[2273] = -(0.0002730308797879413 * _kk[2188]);
-    _kk[2274] = 0.0013320948074879001 * _kk[2209];
-    _kk[2275] = 2.0453744565e-6 * _kk[2224];
-    _kk[2276] = -(3.9595442777388946e-8 * _kk[2189]);
-    _kk[2277] = -(3.3497340042275575e-5 * _kk[2190]);
-    _kk[2278] = (_kk[1306] + _kk[1308] + _kk[2268] + _kk[1488] + _kk[2269] + _kk[1309]
-        + _kk[1310] + _kk[2270] + _kk[2272] + _kk[2273] + _kk[1489] + _kk[1490]
-        + 0.001332094779323094 * _kk[2223] + _kk[1313] + _kk[1314] + _kk[2274])
-        + (_kk[1317] + _kk[2275] + _kk[2276] + _kk[1492] - 0.01169101578415 * _kk[2222]
-            + _kk[2277] + 7.02001578415e-5 * _kk[2187] + _kk[1320]);
-    _kk[2279] = _kk[1406] + _kk[1409] - 0.0002972952667644 * _kk[2178] + _kk[1422]
-        + 0.0038482516772413 * _kk[2260] + _kk[1424] + 0.0005446477058047093 * _kk[2179];
-    _kk[2280] = _kk[1441] + _kk[1442] + 0.0002972952667644 * _kk[2168] + _kk[1444]
-        - 3.3497340042275575e-5 * _kk[2152] + _kk[1445]
-        + 5.03848448754259e-6 * _kk[2140];
-    _kk[2281] = 0.01169101578415 * _kk[2262] + _kk[1471]
-        + 0.16 * (_kk[2261] + _kk[1474] + _kk[2264] + _kk[1476]) + _kk[1472]
-        + _kk[2279] * _kk[374] - 1.609852873477455e-7 * _kk[2138] + _kk[2280] * _kk[373]
-        - 0.03745 * (_kk[2250] + _kk[2251]) - 3.9595442777388946e-8 * _kk[2164]
-        + 0.0013868999621022783 * _kk[2139] + _kk[1477] + _kk[1479]
-        - 0.0028754860404785 * _kk[2172];
-    _kk[2282] = _kk[1840] + _kk[1792] + _kk[2160] + _kk[941];
-    _kk[2283] = 0.0014853845 * _kk[2282];
-    _kk[2284] = _kk[371] * _kk[2254];
-    _kk[2285] = _kk[370] * _kk[2252];
-    _kk[2286] = 0.0028754860404785 * _kk[2174] + _kk[2280] * _kk[374]
-        - 2.0453744565e-6 * _kk[2262] + 8.590521094399053e-5 * _kk[2138] + _kk[1399]
-        - 0.0002730308797879413 * _kk[2164] - _kk[373] * _kk[2279] + _kk[1401]
-        + _kk[1427] + _kk[1429] + 0.03745 * _kk[2182] - 1.609852873477455e-7 * _kk[2139];
-    _kk[2287] = -(_kk[370] * _kk[2281]) + _kk[1462] + _kk[1465]
-        - 0.01169101578415 * _kk[2262] + 0.001346088624323094 * _kk[2137] + _kk[1467]
-        + _kk[2283] + 0.014 * (_kk[2284] + _kk[2285]) + _kk[1470] + _kk[371] * _kk[2286];
-    _kk[2288] = 0.01169101578415 * _kk[2233];
-    _kk[2289] = _kk[1217] + 0.0002972952667644 * _kk[2212] + _kk[1220]
-        + 5.03848448754259e-6 * _kk[2190] + _kk[1222] + _kk[1226]
-        - 3.3497340042275575e-5 * _kk[2199];
-    _kk[2290] = 0.0005446477058047093 * _kk[2216] + _kk[1199]
-        - 0.0002972952667644 * _kk[2217] + _kk[1203] + 0.0038482516772413 * _kk[2236]
-        + _kk[1213] + _kk[1215];
-    _kk[2291] = 0.0013868999621022783 * _kk[2189] - 0.03745 * (_kk[2225] + _kk[2226])
-        + _kk[1276] + _kk[2288] - 1.609852873477455e-7 * _kk[2188]
-        + 0.16 * (_kk[2235] + _kk[1281] + _kk[1284] + _kk[2237])
-        - 3.9595442777388946e-8 * _kk[2209] + _kk[253] * _kk[2289] + _kk[1277]
-        + _kk[1278] + _kk[1280] - 0.0028754860404785 * _kk[2224] + _kk[254] * _kk[2290];
-    _kk[2292] = _kk[251] * _kk[2227];
-    _kk[2293] = _kk[252] * _kk[2220];
-    _kk[2294] = _kk[1229] + _kk[254] * _kk[2289] - _kk[253] * _kk[2290]
-        + 0.0028754860404785 * _kk[2215] + _kk[1231] + 0.03745 * _kk[2271]
-        - 0.0002730308797879413 * _kk[2209] + _kk[1243] + _kk[1246]
-        - 1.609852873477455e-7 * _kk[2189] - 2.0453744565e-6 * _kk[2233]
-        + 8.590521094399053e-5 * _kk[2188];
-    _kk[2295] = _kk[1606] + _kk[1607] + _kk[2288] + _kk[1608] - _kk[2291] * _kk[251]
-        + _kk[1609] + 0.014 * (_kk[2292] + _kk[2293]) + _kk[2283] + _kk[252] * _kk[2294]
-        + 0.001346088624323094 * _kk[2186];
-    _kk[2296] = -base_my
-        + ((_kk[1753] - _kk[2057] * _kk[5] - 0.1946 * _kk[2067] + _kk[2117] * _kk[137]
-            - _kk[2135] * _kk[136] + _kk[365] * _kk[2185] + 0.1946 * _kk[2240]
-            + 0.1946 * _kk[2248] + _kk[2249] * _kk[6] + _kk[1764] - 0.1946 * _kk[2267]
-            + _kk[2278] * _kk[261] + 0.01938108 * _kk[1848] - _kk[2287] * _kk[364]
-            - _kk[2295] * _kk[260] + _kk[1768]) + (_kk[1769]));
-    _kk[2297] = 0.14853845 * _kk[2282];
-    _kk[2298] = 0.0014853845 * _kk[2186];
-    _kk[2299] = -(_kk[136] * _kk[2243]);
-    _kk[2300] = _kk[2246] * _kk[137];
-    _kk[2301] = 0.14853845 * _kk[2051];
-    _kk[2302] = -(0.0014853845 * _kk[1862]);
-    _kk[2303] = _kk[2238] * _kk[261];
-    _kk[2304] = -(_kk[2229] * _kk[260]);
-    _kk[2305] = 0.0014853845 * _kk[2137];
-    _kk[2306] = -(0.0014853845 * _kk[2079]);
-    _kk[2307] = -(_kk[2256] * _kk[364]);
-    _kk[2308] = _kk[2265] * _kk[365];
-    _kk[2309] = -(_kk[5] * _kk[2062]);
-    _kk[2310] = _kk[2065] * _kk[6];
-    _kk[2311] = (_kk[2249] * _kk[5] + _kk[1553] + _kk[1587] + _kk[2135] * _kk[137]
-        + _kk[2287] * _kk[365] + _kk[1605]
-        + 0.0875
-            * (_kk[1621] + _kk[2297] + _kk[1623] + _kk[2298] + _kk[2292] + _kk[2293])
-        - 0.1946 * (_kk[2299] + _kk[2300])
-        - 0.0875
-            * (_kk[2301] + _kk[2054] + _kk[1597] + _kk[2056] + _kk[2302] + _kk[1599])
-        + _kk[2117] * _kk[136] - 0.1946 * (_kk[2303] + _kk[2304]) + _kk[2295] * _kk[261]
-        + 0.0875
-            * (_kk[1482] + _kk[2284] + _kk[2297] + _kk[2285] + _kk[1486] + _kk[2305])
-        + _kk[1624] + _kk[2278] * _kk[260] + 0.02476124 * _kk[1849])
-        + (-(0.0875
-            * (_kk[2131] + _kk[2301] + _kk[2306] + _kk[1647] + _kk[2133] + _kk[1648]))
-            + _kk[364] * _kk[2185] + 0.1946 * (_kk[2307] + _kk[2308])
-            + _kk[2057] * _kk[6] + 0.1946 * (_kk[2309] + _kk[2310])) - base_mz;
-    _kk[2312] = -(0.014 * (_kk[2221] + _kk[2228]));
-    _kk[2313] = -(0.0014853845 * _kk[2222]);
-    _kk[2314] = 4.5093845e-5 * _kk[2187];
-    _kk[2315] = _kk[2291] * _kk[252];
-    _kk[2316] = 7.02001578415e-5 * _kk[2223];
-    _kk[2317] = _kk[251] * _kk[2294];
-    _kk[2318] = _kk[2312] + _kk[2313] + _kk[2314] + _kk[2315] + _kk[2316] + _kk[1252]
-        + _kk[1254] + _kk[2317] + _kk[1270] + _kk[1274] - tau_HR_HAA;
-    _kk[2319] = (_kk[1482] + _kk[2284] + _kk[2131] + _kk[1621] + _kk[2301] + _kk[2301]
-        + _kk[2054] + _kk[2297] + _kk[2297] + _kk[1772] + _kk[2306] + _kk[1597]
-        + _kk[2056] + _kk[1773] + _kk[2285]
-        + 1.16115091 * (_kk[1840] + _kk[1792] + _kk[941]))
-        + (_kk[1647] + _kk[2133] + _kk[2302] + _kk[1486] + _kk[1599] + _kk[1623]
-            + _kk[2298] + _kk[1648] + _kk[2292] + _kk[2305] + _kk[2293]) - base_fx;
-    _kk[2320] = 2.0 * _kk[13] * _kk[2319];
-    _kk[2321] = (_kk[1306] + _kk[1308] + _kk[2268] + _kk[2269] + _kk[1309] + _kk[1310]
-        + _kk[2270] + _kk[2272] + _kk[2273] + _kk[1313] + _kk[1314] + _kk[2274]
-        + _kk[1317] + _kk[2275] + _kk[2276] + _kk[2277]) + (_kk[1320]) - tau_HR_HFE;
-    _kk[2322] = -base_fz
-        + (_kk[2230] + 1.16115091 * (_kk[1794] + _kk[1852] + _kk[1842]) + _kk[2257]
-            + _kk[2063] + _kk[1783] + _kk[1784] + _kk[2066] + _kk[2239] + _kk[2266]
-            + _kk[2244] + _kk[2247]);
-    _kk[2323] = _kk[2322] * _kk[20];
-    _kk[2324] = 4.5093845e-5 * _kk[2136];
-    _kk[2325] = 0.0001636201578415 * _kk[2059];
-    _kk[2326] = -(0.0001636201578415 * _kk[2171]);
-    _kk[2327] = _kk[122] * _kk[2129];
-    _kk[2328] = _kk[370] * _kk[2286];
-    _kk[2329] = 0.0014853845 * _kk[2060];
-    _kk[2330] = 0.014 * (_kk[2241] + _kk[2242]);
-    _kk[2331] = _kk[2134] * _kk[121];
-    _kk[2332] = 0.0014853845 * _kk[2109];
-    _kk[2333] = 4.5093845e-5 * _kk[1851];
-    _kk[2334] = 0.014 * (_kk[2058] + _kk[2061]);
-    _kk[2335] = -(0.014 * (_kk[2253] + _kk[2255]));
-    _kk[2336] = _kk[371] * _kk[2281];
-    _kk[2337] = _kk[2049] * _kk[1];
-    _kk[2338] = 4.5093845e-5 * _kk[2071];
-    _kk[2339] = -(0.0014853845 * _kk[2184]);
-    _kk[2340] = -(7.02001578415e-5 * _kk[2070]);
-    _kk[2341] = _kk[0] * _kk[2050];
-    _kk[2342] = (_kk[2324] + _kk[1738] + 0.0875 * _kk[2067] + _kk[2325] + _kk[2326]
-        + _kk[2327] + _kk[2312] + _kk[2313] + _kk[1712] + _kk[1713] + _kk[2328]
-        + _kk[1776] + _kk[1739] + _kk[1729] + _kk[2329] + _kk[2330])
-        + (_kk[2314] + 0.00578574 * _kk[1844] + _kk[2315] + _kk[1715] + _kk[2331]
-            + _kk[2332] + _kk[1740] + _kk[1730] + _kk[2333] + _kk[1778]
-            - 0.0875 * _kk[2267] - 0.0875 * _kk[2240] + _kk[1717] + _kk[2334] + _kk[1741]
-            + 0.0875 * _kk[2248])
-        + (_kk[2316] + _kk[1252] + _kk[1254] + _kk[1779] + _kk[2335] + _kk[2317]
-            + _kk[2336] + _kk[2337] + _kk[2338] + _kk[2339] + _kk[1780] + _kk[2340]
-            + _kk[1270] + _kk[1734] + _kk[1274] + _kk[1735]) + (_kk[2341]) - base_mx;
-    _kk[2343] = -tau_HR_KFE
-        + (_kk[1306] + _kk[2268] + _kk[2269] + _kk[1309] + _kk[1313] + _kk[2277]
-            + _kk[1320]);
-    _kk[2344] = -base_fy
-        + (_kk[2307] + _kk[2303] + _kk[1787]
-            + 1.16115091 * (_kk[1857] + _kk[1841] + _kk[1793]) + _kk[2299] + _kk[2300]
-            + _kk[2304] + _kk[2309] + _kk[2308] + _kk[2310] + _kk[1788]);
-    _kk[2345] = 2.0 * _kk[16] * _kk[2344];
-    _kk[2346] = _kk[304] * _kk[2318] + _kk[352] * _kk[2311] + _kk[2320]
-        + _kk[655] * _kk[2296] + _kk[309] * _kk[2321] + _kk[2323] + _kk[2342] * _kk[777]
-        + _kk[2343] * _kk[315] + _kk[2345];
-    _kk[2347] = _kk[52] * _kk[2344];
-    _kk[2348] = 2.0 * _kk[56] * _kk[2319];
-    _kk[2349] = 2.0 * _kk[53] * _kk[2322];
-    _kk[2350] = _kk[307] * _kk[2321] + _kk[2347] - _kk[1916] * _kk[2346] + _kk[2348]
-        + _kk[311] * _kk[2318] + _kk[2342] * _kk[775] + _kk[2311] * _kk[354] + _kk[2349]
-        + _kk[316] * _kk[2343] + _kk[656] * _kk[2296];
-    _kk[2351] = _kk[38] * _kk[2319];
-    _kk[2352] = 2.0 * _kk[4] * _kk[2344];
-    _kk[2353] = 2.0 * _kk[9] * _kk[2322];
-    _kk[2354] = -(_kk[2350] * _kk[1929]) + _kk[2311] * _kk[355] - _kk[1927] * _kk[2346]
-        + _kk[654] * _kk[2296] + _kk[2351] + _kk[2352] + _kk[2343] * _kk[290]
-        + _kk[318] * _kk[2321] + _kk[313] * _kk[2318] + _kk[776] * _kk[2342] + _kk[2353];
-    _kk[2355] = (_kk[1650] + _kk[1653] + _kk[2141] + _kk[2142] + _kk[2143] + _kk[2153]
-        + _kk[2169] + _kk[1657] + _kk[2170] + _kk[1659] + _kk[1660] + _kk[1661]
-        + _kk[2173] + _kk[1664] + _kk[2175] + _kk[1667]) + (_kk[2183]) - tau_FR_HFE;
-    _kk[2356] = _kk[2327] + _kk[1712] + _kk[1713] + _kk[2330] + _kk[1715] + _kk[2331]
-        + _kk[2332] + _kk[1717] + _kk[2338] + _kk[2340] - tau_HL_HAA;
-    _kk[2357] = -tau_HL_HFE
-        + ((_kk[912] + _kk[2083] + _kk[978] + _kk[982] + _kk[2098] + _kk[2108] + _kk[985]
-            + _kk[987] + _kk[989] + _kk[991] + _kk[2110] + _kk[2111] + _kk[2112]
-            + _kk[2114] + _kk[2115] + _kk[2116]) + (_kk[995]));
-    _kk[2358] = _kk[978] + _kk[982] + _kk[2098] + _kk[985] + _kk[2111] + _kk[2115]
-        + _kk[995] - tau_HL_KFE;
-    _kk[2359] = _kk[664] * _kk[2296] - _kk[1909] * _kk[2346] - _kk[2350] * _kk[1919]
-        + _kk[162] * _kk[2356] + _kk[2320] + _kk[2323] + _kk[184] * _kk[2357]
-        + _kk[245] * _kk[2311] + _kk[2345] - _kk[1935] * _kk[2354] + _kk[190] * _kk[2358]
-        + _kk[2342] * _kk[769];
-    _kk[2360] = -(_kk[1959] * _kk[2346]) + _kk[2311] * _kk[244] + _kk[2342] * _kk[768]
-        + _kk[182] * _kk[2356] + _kk[2357] * _kk[180] + _kk[2347] + _kk[188] * _kk[2358]
-        + _kk[663] * _kk[2296] + _kk[2348] + _kk[2349] - _kk[1960] * _kk[2359]
-        - _kk[2350] * _kk[1961] - _kk[2354] * _kk[1962];
-    _kk[2361] = _kk[2356] * _kk[194] - _kk[2359] * _kk[1981] + _kk[2311] * _kk[241]
-        - _kk[2354] * _kk[1979] + _kk[2357] * _kk[192] - _kk[1975] * _kk[2346]
-        + _kk[2358] * _kk[195] + _kk[2351] - _kk[2360] * _kk[1983] + _kk[767] * _kk[2342]
-        + _kk[2352] - _kk[2350] * _kk[1977] + _kk[665] * _kk[2296] + _kk[2353];
-    _kk[2362] = _kk[1653] + _kk[2141] + _kk[2153] + _kk[2169] + _kk[1659] + _kk[1661]
-        + _kk[1664] - tau_FR_KFE;
-    _kk[2363] = -tau_FR_HAA
-        + (_kk[2324] + _kk[1738] + _kk[2326] + _kk[2328] + _kk[1739] + _kk[1740]
-            + _kk[1741] + _kk[2335] + _kk[2336] + _kk[2339]);
-    _kk[2364] = -(_kk[1992] * _kk[2361]) + _kk[2311] * _kk[455] + _kk[660] * _kk[2296]
-        - _kk[1970] * _kk[2359] - _kk[1993] * _kk[2360] + _kk[2320] + _kk[2323]
-        - _kk[2346] * _kk[1966] + _kk[2345] - _kk[2354] * _kk[1972]
-        + _kk[422] * _kk[2355] + _kk[747] * _kk[2342] + _kk[417] * _kk[2362]
-        - _kk[2350] * _kk[1994] + _kk[418] * _kk[2363];
-    _kk[2365] = _kk[661] * _kk[2296] - _kk[2350] * _kk[2000] + _kk[421] * _kk[2355]
-        - _kk[1998] * _kk[2346] - _kk[2007] * _kk[2361] + _kk[2347]
-        - _kk[2010] * _kk[2364] - _kk[2003] * _kk[2359] + _kk[2342] * _kk[748]
-        + _kk[2348] + _kk[2311] * _kk[458] + _kk[2362] * _kk[409] + _kk[2349]
-        - _kk[2360] * _kk[2008] + _kk[2363] * _kk[413] - _kk[2004] * _kk[2354];
-    _kk[2366] = (-(_kk[2364] * _kk[2033]) - _kk[2017] * _kk[2346] - _kk[2361] * _kk[2027]
-        + _kk[416] * _kk[2355] + _kk[2342] * _kk[749] + _kk[659] * _kk[2296]
-        - _kk[2025] * _kk[2360] + _kk[2351] - _kk[2023] * _kk[2354] + _kk[2352]
-        - _kk[2030] * _kk[2365] - _kk[2359] * _kk[2022] + _kk[411] * _kk[2362]
-        - _kk[2350] * _kk[2019] + _kk[2311] * _kk[457] + _kk[2363] * _kk[396])
-        + (_kk[2353]);
-    _kk[2367] = _kk[2325] + _kk[1729] + _kk[2329] + _kk[1730] + _kk[2333] + _kk[2334]
-        + _kk[2337] + _kk[1734] + _kk[1735] + _kk[2341] - tau_FL_HAA;
-    _kk[2368] = -tau_FL_KFE
-        + (_kk[1871] + _kk[1887] + _kk[1091] + _kk[1100] + _kk[1105] + _kk[1892]
-            + _kk[1132]);
-    _kk[2369] = (_kk[652] * _kk[2296] + _kk[2311] * _kk[361] - _kk[2346] * _kk[1938]
-        - _kk[1941] * _kk[2354] - _kk[2014] * _kk[2365] - _kk[1943] * _kk[2359]
-        + _kk[2320] - _kk[2366] * _kk[2035] + _kk[1902] * _kk[73] + _kk[2323]
-        - _kk[1986] * _kk[2361] + _kk[2345] - _kk[2350] * _kk[1948]
-        - _kk[2012] * _kk[2364] + _kk[81] * _kk[2367] - _kk[1971] * _kk[2360])
-        + (_kk[2368] * _kk[69] + _kk[759] * _kk[2342]);
-    _kk[2370] = _kk[2031] * _kk[2034];
-    _kk[2371] = _kk[2011] * _kk[2015];
-    _kk[2372] = (-(_kk[2038] * _kk[2369]) - _kk[1990] * _kk[2361] + _kk[650] * _kk[2296]
-        - _kk[2366] * _kk[2370] + _kk[80] * _kk[2367] - _kk[2371] * _kk[2365] + _kk[2347]
-        + _kk[2348] + _kk[2311] * _kk[362] - _kk[2359] * _kk[1955] + _kk[2349]
-        - _kk[2364] * _kk[1996] + _kk[51] * _kk[1902] - _kk[1956] * _kk[2354]
-        + _kk[71] * _kk[2368] - _kk[1964] * _kk[2360])
-        + (_kk[2342] * _kk[758] - _kk[2346] * _kk[1951] - _kk[2350] * _kk[1957]);
-    _kk[2373] = 1.0
-        / ((-(_kk[1990] * _kk[1989]) - _kk[2370] * _kk[2031] + _kk[758] * _kk[758]
-            + _kk[1914] - _kk[1956] * _kk[1953] - _kk[1964] * _kk[1958] + _kk[1915]
-            - _kk[1954] * _kk[1955] + _kk[51] * _kk[51] - _kk[1950] * _kk[1951]
-            + _kk[1917] - _kk[2036] * _kk[2038] - _kk[2371] * _kk[2015]
-            + _kk[650] * _kk[650] + _kk[362] * _kk[362] + _kk[80] * _kk[80])
-            + (-(_kk[1991] * _kk[1996]) - _kk[1952] * _kk[1957] + _kk[71] * _kk[71]));
-    _kk[2374] = _kk[1923] + _kk[1924] + _kk[651] * _kk[655] + _kk[352] * _kk[359]
-        + _kk[1925] + _kk[760] * _kk[777];
-    _kk[2375] = _kk[1907] * _kk[2374];
-    _kk[2376] = _kk[1920] + _kk[1921] + _kk[651] * _kk[656] + _kk[1922]
-        - _kk[2375] * _kk[1912] + _kk[354] * _kk[359] + _kk[760] * _kk[775];
-    _kk[2377] = _kk[2376] * _kk[1918];
-    _kk[2378] = -(_kk[2375] * _kk[1926]) + _kk[1930] + _kk[651] * _kk[654] + _kk[1931]
-        - _kk[2376] * _kk[1929] + _kk[355] * _kk[359] + _kk[1932] + _kk[760] * _kk[776];
-    _kk[2379] = _kk[1933] * _kk[2378];
-    _kk[2380] = -(_kk[1934] * _kk[2379]) + _kk[1923] + _kk[1924] + _kk[760] * _kk[769]
-        + _kk[651] * _kk[664] + _kk[1925] - _kk[1908] * _kk[2375] - _kk[2376] * _kk[1919]
-        + _kk[245] * _kk[359];
-    _kk[2381] = _kk[1936] * _kk[2380];
-    _kk[2382] = -(_kk[1946] * _kk[2379]) + _kk[1920] + _kk[1921] - _kk[2381] * _kk[1947]
-        + _kk[1922] + _kk[651] * _kk[663] - _kk[2377] * _kk[1945] - _kk[1944] * _kk[2375]
-        + _kk[760] * _kk[768] + _kk[244] * _kk[359];
-    _kk[2383] = -(_kk[2382] * _kk[1983]) - _kk[2375] * _kk[1974] + _kk[1930] + _kk[1931]
-        + _kk[651] * _kk[665] + _kk[241] * _kk[359] + _kk[1932] - _kk[2377] * _kk[1976]
-        - _kk[1978] * _kk[2379] + _kk[760] * _kk[767] - _kk[2380] * _kk[1981];
-    _kk[2384] = _kk[1984] * _kk[2383];
-    _kk[2385] = _kk[1923] - _kk[2382] * _kk[1993] + _kk[1924] - _kk[1970] * _kk[2380]
-        - _kk[1966] * _kk[2374] + _kk[1925] + _kk[760] * _kk[747] - _kk[1968] * _kk[2379]
-        + _kk[455] * _kk[359] + _kk[651] * _kk[660] - _kk[2384] * _kk[1987]
-        - _kk[2377] * _kk[1967];
-    _kk[2386] = _kk[1995] * _kk[2385];
-    _kk[2387] = -(_kk[2001] * _kk[2379]) + _kk[1920] + _kk[651] * _kk[661] + _kk[1921]
-        + _kk[458] * _kk[359] - _kk[2382] * _kk[2008] - _kk[2377] * _kk[1999] + _kk[1922]
-        + _kk[760] * _kk[748] - _kk[1997] * _kk[2375] - _kk[2384] * _kk[2006]
-        - _kk[2380] * _kk[2003] - _kk[2386] * _kk[2009];
-    _kk[2388] = -(_kk[2376] * _kk[2019]) - _kk[2382] * _kk[2025] + _kk[651] * _kk[659]
-        - _kk[2386] * _kk[2028] + _kk[1930] + _kk[760] * _kk[749] + _kk[1931]
-        - _kk[2384] * _kk[2026] - _kk[2379] * _kk[2020] - _kk[2380] * _kk[2022]
-        - _kk[2375] * _kk[2016] - _kk[2030] * _kk[2387] + _kk[457] * _kk[359]
-        + _kk[1932];
-    _kk[2389] = (-(_kk[1939] * _kk[2377]) - _kk[2388] * _kk[2035] - _kk[2012] * _kk[2385]
-        + _kk[73] * _kk[84] + _kk[1923] - _kk[2384] * _kk[1985] + _kk[78] * _kk[69]
-        + _kk[1924] + _kk[760] * _kk[759] + _kk[651] * _kk[652] - _kk[2014] * _kk[2387]
-        + _kk[1925] + _kk[81] * _kk[77] - _kk[1971] * _kk[2382] - _kk[1940] * _kk[2379]
-        - _kk[1937] * _kk[2375]) + (-(_kk[1943] * _kk[2380]) + _kk[361] * _kk[359]);
-    _kk[2390] = _kk[2389] * _kk[2037];
-    _kk[2391] = _kk[2388] * _kk[2034];
-    _kk[2392] = (-(_kk[2036] * _kk[2390]) - _kk[1964] * _kk[2382] - _kk[2377] * _kk[1952]
-        + _kk[1920] + _kk[1921] - _kk[2384] * _kk[1989] - _kk[1996] * _kk[2385]
-        - _kk[2391] * _kk[2031] + _kk[78] * _kk[71] - _kk[2371] * _kk[2387]
-        + _kk[651] * _kk[650] + _kk[760] * _kk[758] + _kk[1922] + _kk[362] * _kk[359]
-        - _kk[2380] * _kk[1955] - _kk[1953] * _kk[2379])
-        + (_kk[51] * _kk[84] + _kk[80] * _kk[77] - _kk[1950] * _kk[2375]);
-    _kk[2393] = _kk[2373] * _kk[2392];
-    _kk[2394] = _kk[2011] * _kk[2387];
-    _kk[2395] = _kk[2382] * _kk[1963];
-    _kk[2396] = ((_kk[1902] * _kk[84] - _kk[2372] * _kk[2393] - _kk[2386] * _kk[2364]
-        - _kk[2350] * _kk[2377] - _kk[2390] * _kk[2369] + _kk[78] * _kk[2368]
-        - _kk[2394] * _kk[2365] + _kk[77] * _kk[2367] + _kk[2351] - _kk[2391] * _kk[2366]
-        - _kk[2346] * _kk[2375] + _kk[651] * _kk[2296] + _kk[760] * _kk[2342] + _kk[2352]
-        - _kk[2381] * _kk[2359] + _kk[2311] * _kk[359])
-        + (-(_kk[2360] * _kk[2395]) - _kk[2384] * _kk[2361] - _kk[2354] * _kk[2379]
-            + _kk[2353]))
+    let (_k0, _k1) = ::libm::sincos(HR_HAA);
+    let (_k2, _k3) = ::libm::sincos(HR_HFE);
+    let (_k4, _k5) = ::libm::sincos(HR_KFE);
+    let _k6 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k5;
+    let _k7 = -2.0453744565e-6 - 0.0038482516772413 * _k4;
+    let _k8 = _k3 * _k6 - _k7 * _k2;
+    let _k9 = _k8 * _k1;
+    let _k10 = 0.0086740799087429 * _k0 - _k9;
+    let (_k11, _k12) = ::libm::sincos(FL_HFE);
+    let (_k13, _k14) = ::libm::sincos(FL_KFE);
+    let _k15 = 2.0453744565e-6 - 0.0038482516772413 * _k13;
+    let _k16 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k14;
+    let _k17 = -(_k11 * _k15) + _k16 * _k12;
+    let (_k18, _k19) = ::libm::sincos(FL_HAA);
+    let _k20 = _k17 * _k19;
+    let _k21 = -_k20 - 0.0086740799087429 * _k18;
+    let _k22 = 0.00014411702531268668 * _k13;
+    let _k23 = 3.3497340042275575e-5 * _k13;
+    let _k24 = _k22 + _k23;
+    let _k25 = _k12 * _k24;
+    let _k26 = 0.00014411702531268668 * _k14;
+    let _k27 = 3.3497340042275575e-5 * _k14;
+    let _k28 = _k26 + _k27;
+    let _k29 = _k11 * _k28;
+    let _k30 = 0.0038482516772413 * _k11 * _k14 + 0.0038482516772413 * _k12 * _k13;
+    let _k31 = 0.014 * _k30;
+    let _k32 = _k25 + _k29 + _k31;
+    let _k33 = base_qz * base_qz;
+    let _k34 = base_qx * base_qx;
+    let _k35 = 1.0 - 2.0 * (_k33 + _k34);
+    let _k36 = base_qx * base_qy;
+    let _k37 = base_qz * base_qw;
+    let _k38 = _k36 - _k37;
+    let _k39 = base_qy * base_qw;
+    let _k40 = base_qx * base_qz;
+    let _k41 = _k39 + _k40;
+    let _k42 = 2.0 * _k38 * _k19 + 2.0 * _k41 * _k18;
+    let _k43 = -_k39 + _k40;
+    let _k44 = base_qy * base_qz;
+    let _k45 = base_qx * base_qw;
+    let _k46 = _k44 + _k45;
+    let _k47 = _k46 * _k18;
+    let _k48 = base_qy * base_qy;
+    let _k49 = 1.0 - 2.0 * (_k34 + _k48);
+    let _k50 = _k19 * _k49;
+    let _k51 = -(2.0 * _k47) + _k50;
+    let _k52 = 2.0 * _k12 * _k43 - _k11 * _k51;
+    let _k53 = 2.0 * _k11 * _k43 + _k51 * _k12;
+    let _k54 = _k13 * _k52 + _k53 * _k14;
+    let _k55 = -(0.16 * _k54);
+    let _k56 = 0.175 * _k46;
+    let _k57 = _k46 * _k19;
+    let _k58 = _k18 * _k49;
+    let _k59 = 2.0 * _k57 + _k58;
+    let _k60 = 0.008 * _k59;
+    let _k61 = 0.014 * _k59;
+    let _k62 = 0.03745 * _k59;
+    let _k63 = 0.3892 * _k43;
+    let _k64 = -(0.16 * _k53);
+    let _k65 = base_z + _k55 + _k56 + _k60 + _k61 + _k62 - (base_z + _k56 + _k61 + _k63)
+        + _k64 + _k63;
+    let _k66 = 1.0 - 2.0 * (_k33 + _k48);
+    let _k67 = 0.1946 * _k66;
+    let _k68 = 0.175 * _k38;
+    let _k69 = -(2.0 * _k38 * _k18) + 2.0 * _k41 * _k19;
+    let _k70 = _k11 * _k66 + _k12 * _k69;
+    let _k71 = _k12 * _k66 - _k11 * _k69;
+    let _k72 = _k14 * _k70 + _k13 * _k71;
+    let _k73 = -(0.16 * _k72);
+    let _k74 = -(0.16 * _k70);
+    let _k75 = 0.014 * _k42;
+    let _k76 = 0.03745 * _k42;
+    let _k77 = 0.008 * _k42;
+    let _k78 = base_x + _k67 + _k68 + _k73 + _k74 + _k75 + _k76
+        - (base_x + _k67 + _k68 + _k75) + _k77;
+    let _k79 = -(_k42 * _k65) + _k78 * _k59;
+    let _k80 = _k44 - _k45;
+    let _k81 = _k35 * _k19 + 2.0 * _k80 * _k18;
+    let _k82 = base_x + _k67 + _k68 + _k73 - (base_x + _k67 + _k68 + _k74 + _k75 + _k76)
+        + _k74 + _k75 + _k76 + _k77;
+    let _k83 = _k36 + _k37;
+    let _k84 = 0.3892 * _k83;
+    let _k85 = 0.0875 * _k35;
+    let _k86 = -(_k35 * _k18) + 2.0 * _k80 * _k19;
+    let _k87 = 2.0 * _k11 * _k83 + _k86 * _k12;
+    let _k88 = -(0.16 * _k87);
+    let _k89 = 0.03745 * _k81;
+    let _k90 = 0.014 * _k81;
+    let _k91 = -(_k11 * _k86) + 2.0 * _k12 * _k83;
+    let _k92 = _k87 * _k14 + _k91 * _k13;
+    let _k93 = -(0.16 * _k92);
+    let _k94 = 0.008 * _k81;
+    let _k95 = base_y + _k84 - (base_y + _k84 + _k85 + _k88 + _k89 + _k90) + _k85 + _k88
+        + _k89 + _k93 + _k94 + _k90;
+    let _k96 = -(_k81 * _k82) + _k42 * _k95;
+    let _k97 = base_z + _k55 - (base_z + _k56 + _k61 + _k62 + _k64 + _k63) + _k56 + _k60
+        + _k61 + _k62 + _k64 + _k63;
+    let _k98 = _k59 * _k82 - _k42 * _k97;
+    let _k99 = base_y + _k84 - (base_y + _k84 + _k85 + _k90) + _k85 + _k88 + _k89 + _k93
+        + _k94 + _k90;
+    let _k100 = _k42 * _k99 - _k78 * _k81;
+    let _k101 = -(_k79 * _k96) + _k98 * _k100;
+    let _k102 = base_y + _k84 - (base_y + _k84 + _k85) + _k85 + _k88 + _k89 + _k93 + _k94
+        + _k90;
+    let _k103 = base_z + _k55 - (base_z + _k56 + _k63) + _k56 + _k60 + _k61 + _k62 + _k64
+        + _k63;
+    let _k104 = -(2.0 * _k102 * _k43) + 2.0 * _k103 * _k83;
+    let _k105 = -(_k59 * _k95) + _k81 * _k97;
+    let _k106 = base_x + _k67 + _k68 + _k73 + _k74 + _k75 - (base_x + _k67 + _k68) + _k76
+        + _k77;
+    let _k107 = -(_k103 * _k66) + 2.0 * _k106 * _k43;
+    let _k108 = -(2.0 * _k106 * _k83) + _k102 * _k66;
+    let _k109 = -(_k107 * _k100) + _k79 * _k108;
+    let _k110 = -(_k107 * _k96) + _k98 * _k108;
+    let _k111 = -(_k99 * _k59) + _k81 * _k65;
+    let _k112 = 1.0 / (_k101 * _k104 + _k105 * _k109 - _k110 * _k111);
+    let _k113 = _k112 * (-(_k104 * _k100) + _k108 * _k111);
+    let _k114 = _k112 * (_k107 * _k111 - _k79 * _k104);
+    let _k115 = _k112 * _k109;
+    let _k116 = -(_k35 * _k113) + 2.0 * _k114 * _k46 + 2.0 * _k115 * _k38;
+    let _k117 = 0.0005446477058047093 * _k13;
+    let _k118 = -(0.000615720268358608 * _k14);
+    let _k119 = _k14 * _k14;
+    let _k120 = 0.000615720268358608 * _k14;
+    let _k121 = 2.0 * (1.113370774032678e-5 + _k120);
+    let _k122 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k117 * _k13 + _k118 + _k118
+        + 5.03848448754259e-6 * _k119 + _k121;
+    let _k123 = 5.03848448754259e-6 * _k13;
+    let _k124 = 1.609852873477455e-7 + _k14 * _k123 - _k117 * _k14
+        - 0.000615720268358608 * _k13;
+    let _k125 = _k12 * _k124;
+    let _k126 = _k11 * _k122 + _k125;
+    let _k127 = _k11 * _k126;
+    let _k128 = _k11 * _k124;
+    let _k129 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k119 + _k121 + _k123 * _k13;
+    let _k130 = _k128 + _k12 * _k129;
+    let _k131 = _k12 * _k130;
+    let _k132 = 0.0001647932655248012 + 4.5093845e-5 + _k127 + _k131;
+    let _k133 = _k112 * (_k105 * _k79 - _k98 * _k111);
+    let _k134 = _k112 * _k101;
+    let _k135 = _k112 * (-(_k111 * _k96) + _k105 * _k100);
+    let _k136 = 2.0 * _k46 * _k133 + 2.0 * _k38 * _k134 - _k135 * _k35;
+    let _k137 = _k112 * _k110;
+    let _k138 = _k112 * (_k105 * _k108 - _k104 * _k96);
+    let _k139 = _k112 * (_k105 * _k107 - _k98 * _k104);
+    let _k140 = -(2.0 * _k38 * _k137) + _k35 * _k138 - 2.0 * _k46 * _k139;
+    let _k141 = -3.9595442777388946e-8;
+    let _k142 = _k22 + _k141 + _k23;
+    let _k143 = _k12 * _k142;
+    let _k144 = _k12 * _k15;
+    let _k145 = _k11 * _k16;
+    let _k146 = -_k144 - _k145;
+    let _k147 = 0.014 * _k146;
+    let _k148 = 0.000273082574122304 + 0.0002730308797879413 + _k26 + _k27;
+    let _k149 = _k11 * _k148;
+    let _k150 = _k143 + _k147 + _k149;
+    let _k151 = _k21 - _k32 * _k116 - _k132 * _k136 - _k140 * _k150;
+    let (_k152, _k153) = ::libm::sincos(HL_HAA);
+    let _k154 = _k152 * _k49;
+    let _k155 = _k46 * _k153;
+    let _k156 = _k154 + 2.0 * _k155;
+    let _k157 = 0.008 * _k156;
+    let _k158 = -(0.3892 * _k43);
+    let _k159 = -base_z;
+    let _k160 = _k153 * _k49;
+    let _k161 = _k46 * _k152;
+    let _k162 = _k160 - 2.0 * _k161;
+    let (_k163, _k164) = ::libm::sincos(HL_HFE);
+    let _k165 = -(_k162 * _k163) + 2.0 * _k164 * _k43;
+    let (_k166, _k167) = ::libm::sincos(HL_KFE);
+    let _k168 = _k164 * _k162 + 2.0 * _k43 * _k163;
+    let _k169 = _k165 * _k166 + _k167 * _k168;
+    let _k170 = -(0.16 * _k169);
+    let _k171 = 0.014 * _k156;
+    let _k172 = 0.03745 * _k156;
+    let _k173 = -(0.16 * _k168);
+    let _k174 = base_z + _k157 + _k158 + _k56 + _k159 + _k170 + _k171 + _k172 + _k173;
+    let _k175 = -(2.0 * _k38 * _k152) + 2.0 * _k41 * _k153;
+    let _k176 = _k164 * _k175 + _k66 * _k163;
+    let _k177 = -(0.16 * _k176);
+    let _k178 = 2.0 * _k41 * _k152 + 2.0 * _k38 * _k153;
+    let _k179 = 0.008 * _k178;
+    let _k180 = 0.03745 * _k178;
+    let _k181 = 0.014 * _k178;
+    let _k182 = -(0.1946 * _k66);
+    let _k183 = -base_x;
+    let _k184 = _k164 * _k66 - _k163 * _k175;
+    let _k185 = _k184 * _k166 + _k176 * _k167;
+    let _k186 = -(0.16 * _k185);
+    let _k187 = base_x + _k177 + _k68 + _k179 + _k180 + _k181 + _k182 + _k183 + _k186;
+    let _k188 = -(_k174 * _k66) + 2.0 * _k43 * _k187;
+    let _k189 = base_x + _k177 + _k68 + _k179 + _k180 + _k181 + _k182
+        - (base_x + _k68 + _k182) + _k186;
+    let _k190 = -(0.3892 * _k83);
+    let _k191 = 2.0 * _k80 * _k153 - _k35 * _k152;
+    let _k192 = 2.0 * _k164 * _k83 - _k191 * _k163;
+    let _k193 = _k164 * _k191 + 2.0 * _k83 * _k163;
+    let _k194 = _k192 * _k166 + _k193 * _k167;
+    let _k195 = -(0.16 * _k194);
+    let _k196 = 2.0 * _k80 * _k152 + _k35 * _k153;
+    let _k197 = 0.03745 * _k196;
+    let _k198 = 0.008 * _k196;
+    let _k199 = 0.014 * _k196;
+    let _k200 = -(0.16 * _k193);
+    let _k201 = base_y + _k190 + _k195 + _k85 + _k197 + _k198 + _k199
+        - (base_y + _k190 + _k85) + _k200;
+    let _k202 = -(2.0 * _k189 * _k83) + _k201 * _k66;
+    let _k203 = base_z + _k157 + _k158 + _k56 + _k170 + _k171
+        - (base_z + _k158 + _k56 + _k171 + _k172 + _k173) + _k172 + _k173;
+    let _k204 = base_y + _k190 + _k195 - (base_y + _k190 + _k85 + _k197 + _k199 + _k200)
+        + _k85 + _k197 + _k198 + _k199 + _k200;
+    let _k205 = _k203 * _k196 - _k204 * _k156;
+    let _k206 = base_x + _k177 + _k68 + _k179 + _k180
+        - (base_x + _k177 + _k68 + _k180 + _k181 + _k182) + _k181 + _k182 + _k186;
+    let _k207 = -(_k196 * _k206) + _k178 * _k204;
+    let _k208 = base_z - (base_z + _k158 + _k56) + _k157 + _k158 + _k56 + _k170 + _k171
+        + _k172 + _k173;
+    let _k209 = 2.0 * _k83 * _k208 - 2.0 * _k201 * _k43;
+    let _k210 = -(_k203 * _k178) + _k206 * _k156;
+    let _k211 = 2.0 * _k189 * _k43 - _k66 * _k208;
+    let _k212 = _k202 * _k210 - _k211 * _k207;
+    let _k213 = base_z + _k157 + _k158 + _k56 + _k170 + _k171
+        - (base_z + _k158 + _k56 + _k171) + _k172 + _k173;
+    let _k214 = base_y + _k190 + _k195 + _k85 + _k197 + _k198 + _k199 + _k200
+        - (base_y + _k190 + _k85 + _k199);
+    let _k215 = _k196 * _k213 - _k214 * _k156;
+    let _k216 = base_x + _k177 + _k68 + _k179 + _k180 + _k181 + _k182
+        - (base_x + _k68 + _k181 + _k182) + _k186;
+    let _k217 = _k216 * _k156 - _k178 * _k213;
+    let _k218 = _k178 * _k214 - _k196 * _k216;
+    let _k219 = -(_k207 * _k217) + _k210 * _k218;
+    let _k220 = _k202 * _k217 - _k211 * _k218;
+    let _k221 = 1.0 / (-(_k212 * _k215) + _k219 * _k209 + _k220 * _k205);
+    let _k222 = (_k202 * _k205 - _k207 * _k209) * _k221;
+    let _k223 = (_k211 * _k205 - _k210 * _k209) * _k221;
+    let _k224 = -base_y;
+    let _k225 = base_y + _k190 + _k195 + _k85 + _k197 + _k198 + _k199 + _k224 + _k200;
+    let _k226 = _k225 * _k66 - 2.0 * _k83 * _k187;
+    let _k227 = -(2.0 * _k225 * _k43) + 2.0 * _k174 * _k83;
+    let _k228 = _k212 * _k221;
+    let _k229 = _k188 * _k222 - _k223 * _k226 - _k227 * _k228;
+    let _k230 = (_k205 * _k217 - _k210 * _k215) * _k221;
+    let _k231 = _k219 * _k221;
+    let _k232 = (-(_k207 * _k215) + _k218 * _k205) * _k221;
+    let _k233 = 2.0 * _k46 * _k230 + 2.0 * _k38 * _k231 - _k35 * _k232;
+    let _k234 = 2.0453744565e-6 - 0.0038482516772413 * _k166;
+    let _k235 = _k164 * _k234;
+    let _k236 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k167;
+    let _k237 = _k236 * _k163;
+    let _k238 = -_k235 - _k237;
+    let _k239 = 0.014 * _k238;
+    let _k240 = 0.00014411702531268668 * _k167;
+    let _k241 = 3.3497340042275575e-5 * _k167;
+    let _k242 = 0.000273082574122304 + 0.0002730308797879413 + _k240 + _k241;
+    let _k243 = _k242 * _k163;
+    let _k244 = 3.3497340042275575e-5 * _k166;
+    let _k245 = 0.00014411702531268668 * _k166;
+    let _k246 = _k244 + _k141 + _k245;
+    let _k247 = _k246 * _k164;
+    let _k248 = _k239 + _k243 + _k247;
+    let _k249 = _k220 * _k221;
+    let _k250 = (_k211 * _k215 - _k217 * _k209) * _k221;
+    let _k251 = (_k202 * _k215 - _k218 * _k209) * _k221;
+    let _k252 = 2.0 * _k249 * _k38 + 2.0 * _k46 * _k250 - _k251 * _k35;
+    let _k253 = 0.000615720268358608 * _k167;
+    let _k254 = 0.0005426192213171667 + _k253;
+    let _k255 = _k238 * _k152;
+    let _k256 = _k35 * _k222 - 2.0 * _k46 * _k223 - 2.0 * _k228 * _k38;
+    let _k257 = -1.113370774032678e-5;
+    let _k258 = 2.0 * (1.113370774032678e-5 + _k253);
+    let _k259 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k257
+        + _k257 + _k258;
+    let _k260 = -(_k233 * _k248) - _k252 * _k254 - _k255 - _k256 * _k259;
+    let _k261 = 0.0005426192213171667 + _k120;
+    let _k262 = _k30 * _k18;
+    let _k263 = -(_k32 * _k136) - 0.0005426192213171667 * _k116 - _k140 * _k261 - _k262;
+    let _k264 = base_x + _k67 + _k68 + _k73 + _k74 + _k75 + _k183 + _k76 + _k77;
+    let _k265 = base_z + _k55 + _k56 + _k60 + _k159 + _k61 + _k62 + _k64 + _k63;
+    let _k266 = 2.0 * _k264 * _k43 - _k66 * _k265;
+    let _k267 = base_y + _k84 + _k85 + _k88 + _k89 + _k224 + _k93 + _k94 + _k90;
+    let _k268 = 2.0 * _k83 * _k265 - 2.0 * _k267 * _k43;
+    let _k269 = -(2.0 * _k264 * _k83) + _k267 * _k66;
+    let _k270 = -(_k266 * _k113) + _k115 * _k268 + _k114 * _k269;
+    let _k271 = _k35 * _k1 + 2.0 * _k80 * _k0;
+    let _k272 = _k46 * _k1;
+    let _k273 = _k0 * _k49;
+    let _k274 = 2.0 * _k272 + _k273;
+    let _k275 = -(0.03745 * _k274);
+    let _k276 = -(0.175 * _k46);
+    let _k277 = _k1 * _k49;
+    let _k278 = _k46 * _k0;
+    let _k279 = _k277 - 2.0 * _k278;
+    let _k280 = _k3 * _k279 + 2.0 * _k2 * _k43;
+    let _k281 = -(0.16 * _k280);
+    let _k282 = -(0.014 * _k274);
+    let _k283 = -(0.008 * _k274);
+    let _k284 = -(_k2 * _k279) + 2.0 * _k3 * _k43;
+    let _k285 = _k4 * _k284 + _k5 * _k280;
+    let _k286 = -(0.16 * _k285);
+    let _k287 = base_z + _k158 + _k275 + _k276
+        - (base_z + _k158 + _k275 + _k276 + _k281 + _k282) + _k281 + _k282 + _k283
+        + _k286;
+    let _k288 = -(0.014 * _k271);
+    let _k289 = -(0.0875 * _k35);
+    let _k290 = -(0.03745 * _k271);
+    let _k291 = -(_k35 * _k0) + 2.0 * _k80 * _k1;
+    let _k292 = _k3 * _k291 + 2.0 * _k2 * _k83;
+    let _k293 = -(0.16 * _k292);
+    let _k294 = 2.0 * _k3 * _k83 - _k2 * _k291;
+    let _k295 = _k4 * _k294 + _k5 * _k292;
+    let _k296 = -(0.16 * _k295);
+    let _k297 = -(0.008 * _k271);
+    let _k298 = base_y - (base_y + _k190 + _k288 + _k289 + _k290 + _k293) + _k190 + _k288
+        + _k296 + _k297 + _k289 + _k290 + _k293;
+    let _k299 = _k271 * _k287 - _k298 * _k274;
+    let _k300 = base_y - (base_y + _k190 + _k289) + _k190 + _k288 + _k296 + _k297 + _k289
+        + _k290 + _k293;
+    let _k301 = 2.0 * _k41 * _k0 + 2.0 * _k38 * _k1;
+    let _k302 = -(0.014 * _k301);
+    let _k303 = -(2.0 * _k38 * _k0) + 2.0 * _k41 * _k1;
+    let _k304 = _k303 * _k3 + _k2 * _k66;
+    let _k305 = -(0.16 * _k304);
+    let _k306 = -(0.175 * _k38);
+    let _k307 = -(0.008 * _k301);
+    let _k308 = -(0.03745 * _k301);
+    let _k309 = -(_k303 * _k2) + _k3 * _k66;
+    let _k310 = _k4 * _k309 + _k5 * _k304;
+    let _k311 = -(0.16 * _k310);
+    let _k312 = base_x + _k302 + _k182 + _k305 - (base_x + _k182 + _k306) + _k307 + _k308
+        + _k311 + _k306;
+    let _k313 = _k300 * _k66 - 2.0 * _k312 * _k83;
+    let _k314 = base_z + _k158 + _k275 + _k276 + _k281 + _k282 + _k283
+        - (base_z + _k158 + _k276 + _k282) + _k286;
+    let _k315 = base_x + _k302 + _k182 + _k305 - (base_x + _k302 + _k182 + _k306) + _k307
+        + _k308 + _k311 + _k306;
+    let _k316 = -(_k301 * _k314) + _k315 * _k274;
+    let _k317 = base_y - (base_y + _k190 + _k288 + _k289) + _k190 + _k288 + _k296 + _k297
+        + _k289 + _k290 + _k293;
+    let _k318 = _k317 * _k301 - _k315 * _k271;
+    let _k319 = base_z + _k158 + _k275 + _k276 - (base_z + _k158 + _k276) + _k281 + _k282
+        + _k283 + _k286;
+    let _k320 = 2.0 * _k312 * _k43 - _k319 * _k66;
+    let _k321 = -(_k313 * _k316) + _k318 * _k320;
+    let _k322 = 2.0 * _k319 * _k83 - 2.0 * _k300 * _k43;
+    let _k323 = base_x - (base_x + _k302 + _k182 + _k305 + _k308 + _k306) + _k302 + _k182
+        + _k305 + _k307 + _k308 + _k311 + _k306;
+    let _k324 = _k298 * _k301 - _k271 * _k323;
+    let _k325 = -(_k287 * _k301) + _k323 * _k274;
+    let _k326 = _k316 * _k324 - _k325 * _k318;
+    let _k327 = _k271 * _k314 - _k317 * _k274;
+    let _k328 = _k320 * _k324 - _k325 * _k313;
+    let _k329 = 1.0 / (_k299 * _k321 + _k322 * _k326 - _k327 * _k328);
+    let _k330 = _k329 * (_k322 * _k318 - _k327 * _k313);
+    let _k331 = base_z + _k158 + _k275 + _k276 + _k159 + _k281 + _k282 + _k283 + _k286;
+    let _k332 = base_x + _k302 + _k182 + _k305 + _k307 + _k308 + _k183 + _k311 + _k306;
+    let _k333 = -(_k66 * _k331) + 2.0 * _k332 * _k43;
+    let _k334 = _k329 * (_k322 * _k316 - _k327 * _k320);
+    let _k335 = base_y + _k190 + _k288 + _k296 + _k297 + _k224 + _k289 + _k290 + _k293;
+    let _k336 = -(2.0 * _k332 * _k83) + _k335 * _k66;
+    let _k337 = _k329 * _k321;
+    let _k338 = -(2.0 * _k335 * _k43) + 2.0 * _k83 * _k331;
+    let _k339 = -(_k330 * _k333) + _k334 * _k336 + _k337 * _k338;
+    let _k340 = 0.0038482516772413 * _k5 * _k2 + 0.0038482516772413 * _k4 * _k3;
+    let _k341 = _k340 * _k0;
+    let _k342 = -(0.014 * _k340);
+    let _k343 = -(3.3497340042275575e-5 * _k4);
+    let _k344 = -(0.00014411702531268668 * _k4);
+    let _k345 = _k343 + _k344;
+    let _k346 = _k3 * _k345;
+    let _k347 = -(3.3497340042275575e-5 * _k5);
+    let _k348 = -(0.00014411702531268668 * _k5);
+    let _k349 = _k347 + _k348;
+    let _k350 = _k2 * _k349;
+    let _k351 = _k342 + _k346 + _k350;
+    let _k352 = _k329 * _k326;
+    let _k353 = (-(_k316 * _k299) + _k327 * _k325) * _k329;
+    let _k354 = _k329 * (-(_k318 * _k299) + _k327 * _k324);
+    let _k355 = 2.0 * _k38 * _k352 + 2.0 * _k46 * _k353 - _k35 * _k354;
+    let _k356 = _k329 * (-(_k320 * _k299) + _k322 * _k325);
+    let _k357 = _k329 * (_k322 * _k324 - _k313 * _k299);
+    let _k358 = _k329 * _k328;
+    let _k359 = -(2.0 * _k46 * _k356) + _k357 * _k35 - 2.0 * _k358 * _k38;
+    let _k360 = 0.000615720268358608 * _k5;
+    let _k361 = 0.0005426192213171667 + _k360;
+    let _k362 = -(_k35 * _k330) + 2.0 * _k337 * _k38 + 2.0 * _k46 * _k334;
+    let _k363 = -_k341 - _k351 * _k355 - _k359 * _k361 - 0.0005426192213171667 * _k362;
+    let (_k364, _k365) = ::libm::sincos(FR_HAA);
+    let _k366 = 2.0 * _k41 * _k364 + 2.0 * _k365 * _k38;
+    let _k367 = -(0.03745 * _k366);
+    let (_k368, _k369) = ::libm::sincos(FR_HFE);
+    let _k370 = -(2.0 * _k38 * _k364) + 2.0 * _k365 * _k41;
+    let _k371 = _k369 * _k370 + _k368 * _k66;
+    let _k372 = -(0.16 * _k371);
+    let _k373 = -(0.014 * _k366);
+    let _k374 = -(0.008 * _k366);
+    let (_k375, _k376) = ::libm::sincos(FR_KFE);
+    let _k377 = _k369 * _k66 - _k368 * _k370;
+    let _k378 = _k376 * _k371 + _k375 * _k377;
+    let _k379 = -(0.16 * _k378);
+    let _k380 = base_x + _k67 - (base_x + _k67 + _k367 + _k372 + _k373 + _k306) + _k367
+        + _k372 + _k374 + _k379 + _k373 + _k306;
+    let _k381 = 2.0 * _k80 * _k364 + _k365 * _k35;
+    let _k382 = -(0.03745 * _k381);
+    let _k383 = -(0.014 * _k381);
+    let _k384 = -(_k35 * _k364) + 2.0 * _k365 * _k80;
+    let _k385 = _k384 * _k369 + 2.0 * _k368 * _k83;
+    let _k386 = -(_k384 * _k368) + 2.0 * _k369 * _k83;
+    let _k387 = _k385 * _k376 + _k386 * _k375;
+    let _k388 = -(0.16 * _k387);
+    let _k389 = -(0.16 * _k385);
+    let _k390 = -(0.008 * _k381);
+    let _k391 = base_y + _k382 + _k84 + _k383 + _k388 + _k389 + _k390 + _k289
+        - (base_y + _k382 + _k84 + _k383 + _k389 + _k289);
+    let _k392 = -(_k380 * _k381) + _k391 * _k366;
+    let _k393 = _k365 * _k49;
+    let _k394 = _k46 * _k364;
+    let _k395 = _k393 - 2.0 * _k394;
+    let _k396 = 2.0 * _k368 * _k43 + _k369 * _k395;
+    let _k397 = -(0.16 * _k396);
+    let _k398 = _k46 * _k365;
+    let _k399 = _k364 * _k49;
+    let _k400 = 2.0 * _k398 + _k399;
+    let _k401 = -(0.008 * _k400);
+    let _k402 = 2.0 * _k369 * _k43 - _k368 * _k395;
+    let _k403 = _k396 * _k376 + _k402 * _k375;
+    let _k404 = -(0.16 * _k403);
+    let _k405 = -(0.014 * _k400);
+    let _k406 = -(0.03745 * _k400);
+    let _k407 = base_z + _k397 + _k276 + _k401 + _k404 + _k405
+        - (base_z + _k276 + _k405 + _k63) + _k406 + _k63;
+    let _k408 = base_x + _k67 + _k367 + _k372 + _k374 + _k379 + _k373 + _k306
+        - (base_x + _k67 + _k373 + _k306);
+    let _k409 = -(_k407 * _k366) + _k400 * _k408;
+    let _k410 = base_y + _k382 + _k84 + _k383 + _k388 + _k389 + _k390 + _k289
+        - (base_y + _k84 + _k383 + _k289);
+    let _k411 = _k410 * _k366 - _k408 * _k381;
+    let _k412 = base_z + _k397 + _k276 + _k401 + _k404 + _k405
+        - (base_z + _k397 + _k276 + _k405 + _k406 + _k63) + _k406 + _k63;
+    let _k413 = _k380 * _k400 - _k412 * _k366;
+    let _k414 = -(_k392 * _k409) + _k411 * _k413;
+    let _k415 = _k407 * _k381 - _k400 * _k410;
+    let _k416 = base_x + _k67 + _k367 + _k372 + _k374 + _k379 + _k373 + _k306
+        - (base_x + _k67 + _k306);
+    let _k417 = base_z + _k397 + _k276 + _k401 - (base_z + _k276 + _k63) + _k404 + _k405
+        + _k406 + _k63;
+    let _k418 = 2.0 * _k43 * _k416 - _k417 * _k66;
+    let _k419 = base_y + _k382 + _k84 - (base_y + _k84 + _k289) + _k383 + _k388 + _k389
+        + _k390 + _k289;
+    let _k420 = _k66 * _k419 - 2.0 * _k83 * _k416;
+    let _k421 = -(_k392 * _k418) + _k420 * _k413;
+    let _k422 = _k420 * _k409 - _k418 * _k411;
+    let _k423 = -(_k391 * _k400) + _k412 * _k381;
+    let _k424 = -(2.0 * _k419 * _k43) + 2.0 * _k417 * _k83;
+    let _k425 = 1.0 / (-(_k415 * _k421) + _k422 * _k423 + _k414 * _k424);
+    let _k426 = _k414 * _k425;
+    let _k427 = base_z + _k397 + _k276 + _k401 + _k159 + _k404 + _k405 + _k406 + _k63;
+    let _k428 = base_y + _k382 + _k84 + _k383 + _k388 + _k389 + _k390 + _k224 + _k289;
+    let _k429 = _k427 * _k35 - 2.0 * _k46 * _k428;
+    let _k430 = (-(_k415 * _k413) + _k423 * _k409) * _k425;
+    let _k431 = base_x + _k67 + _k367 + _k372 + _k374 + _k379 + _k373 + _k183 + _k306;
+    let _k432 = 2.0 * _k428 * _k38 - _k431 * _k35;
+    let _k433 = -(2.0 * _k427 * _k38) + 2.0 * _k431 * _k46;
+    let _k434 = _k425 * (-(_k392 * _k415) + _k423 * _k411);
+    let _k435 = _k426 * _k429 + _k430 * _k432 - _k433 * _k434;
+    let _k436 = _k375 * _k376;
+    let _k437 = -1.609852873477455e-7;
+    let _k438 = -(0.0005446477058047093 * _k436) - 0.000615720268358608 * _k375 + _k437
+        + 5.03848448754259e-6 * _k436;
+    let _k439 = _k368 * _k438;
+    let _k440 = 0.000615720268358608 * _k376;
+    let _k441 = 2.0 * (1.113370774032678e-5 + _k440);
+    let _k442 = _k376 * _k376;
+    let _k443 = _k375 * _k375;
+    let _k444 = 0.001016268074265175 + 0.0013868999621022783 + _k441
+        + 0.0005446477058047093 * _k442 + 5.03848448754259e-6 * _k443;
+    let _k445 = _k439 + _k369 * _k444;
+    let _k446 = _k445 * _k369;
+    let _k447 = _k369 * _k438;
+    let _k448 = -(0.000615720268358608 * _k376);
+    let _k449 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k441 + _k448 + _k448
+        + 0.0005446477058047093 * _k443 + 5.03848448754259e-6 * _k442;
+    let _k450 = _k447 + _k368 * _k449;
+    let _k451 = _k368 * _k450;
+    let _k452 = 0.0001647932655248012 + 4.5093845e-5 + _k446 + _k451;
+    let _k453 = _k428 * _k66 - 2.0 * _k431 * _k83;
+    let _k454 = 2.0 * _k431 * _k43 - _k427 * _k66;
+    let _k455 = -(2.0 * _k428 * _k43) + 2.0 * _k427 * _k83;
+    let _k456 = _k453 * _k430 - _k454 * _k434 + _k426 * _k455;
+    let _k457 = (-(_k424 * _k409) + _k415 * _k418) * _k425;
+    let _k458 = _k422 * _k425;
+    let _k459 = (-(_k424 * _k411) + _k420 * _k415) * _k425;
+    let _k460 = _k453 * _k457 + _k458 * _k455 - _k454 * _k459;
+    let _k461 = 0.0038482516772413 * _k369 * _k375 + 0.0038482516772413 * _k368 * _k376;
+    let _k462 = -(0.014 * _k461);
+    let _k463 = -(3.3497340042275575e-5 * _k376);
+    let _k464 = -(0.00014411702531268668 * _k376);
+    let _k465 = _k463 + _k464;
+    let _k466 = _k368 * _k465;
+    let _k467 = -(3.3497340042275575e-5 * _k375);
+    let _k468 = -(0.00014411702531268668 * _k375);
+    let _k469 = _k467 + _k468;
+    let _k470 = _k469 * _k369;
+    let _k471 = _k462 + _k466 + _k470;
+    let _k472 = -(0.0086740799087429 * _k365);
+    let _k473 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k376;
+    let _k474 = -2.0453744565e-6 - 0.0038482516772413 * _k375;
+    let _k475 = _k369 * _k473 - _k368 * _k474;
+    let _k476 = -(_k475 * _k364);
+    let _k477 = _k472 + _k476;
+    let _k478 = -(0.0875 * _k477);
+    let _k479 = 0.0001647932655248012 + 4.5093845e-5 + _k446 + _k451 + _k478;
+    let _k480 = _k425 * (-(_k392 * _k424) + _k420 * _k423);
+    let _k481 = _k425 * _k421;
+    let _k482 = (-(_k424 * _k413) + _k423 * _k418) * _k425;
+    let _k483 = _k454 * _k480 - _k481 * _k455 - _k453 * _k482;
+    let _k484 = _k369 * _k474;
+    let _k485 = _k368 * _k473;
+    let _k486 = -_k484 - _k485;
+    let _k487 = -(0.014 * _k486);
+    let _k488 = -0.0002730308797879413;
+    let _k489 = -0.000273082574122304 + _k463 + _k464 + _k488;
+    let _k490 = _k368 * _k489;
+    let _k491 = _k467 + _k141 + _k468;
+    let _k492 = _k369 * _k491;
+    let _k493 = _k487 + _k490 + _k492;
+    let _k494 = -(_k452 * _k456) - _k460 * _k471 + _k479 - _k483 * _k493;
+    let _k495 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k257
+        + _k257 + _k121;
+    let _k496 = -(_k11 * _k142) + _k12 * _k148 - 0.014 * _k17;
+    let _k497 = _k496 * _k19;
+    let _k498 = _k18 * _k146;
+    let _k499 = -(0.0875 * _k17) + _k18 * _k495 + _k497 - 0.1946 * _k498;
+    let _k500 = 2.0 * _k46 * _k264 - 2.0 * _k38 * _k265;
+    let _k501 = _k35 * _k265 - 2.0 * _k46 * _k267;
+    let _k502 = 2.0 * _k267 * _k38 - _k264 * _k35;
+    let _k503 = _k500 * _k138 - _k501 * _k137 - _k502 * _k139;
+    let _k504 = -(2.0 * _k46 * _k335) + _k35 * _k331;
+    let _k505 = 2.0 * _k335 * _k38 - _k35 * _k332;
+    let _k506 = -(2.0 * _k38 * _k331) + 2.0 * _k46 * _k332;
+    let _k507 = -(_k358 * _k504) - _k356 * _k505 + _k357 * _k506;
+    let _k508 = -0.000273082574122304 + _k347 + _k348 + _k488;
+    let _k509 = _k343 + _k141 + _k344;
+    let _k510 = _k3 * _k508 + 0.014 * _k8 - _k2 * _k509;
+    let _k511 = _k510 * _k1;
+    let _k512 = 2.0 * (1.113370774032678e-5 + _k360);
+    let _k513 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k257
+        + _k257 + _k512;
+    let _k514 = _k2 * _k6;
+    let _k515 = _k7 * _k3;
+    let _k516 = -_k514 - _k515;
+    let _k517 = _k516 * _k0;
+    let _k518 = _k511 + _k513 * _k0 + 0.1946 * _k517 + 0.0875 * _k8;
+    let _k519 = -(0.0038482516772413 * _k5 * _k3) + 0.0038482516772413 * _k4 * _k2;
+    let _k520 = 0.014 * _k519 - _k2 * _k345 + _k3 * _k349;
+    let _k521 = 0.1946 * _k341 + _k361 * _k0 + 0.0875 * _k519 + _k520 * _k1;
+    let _k522 = _k334 * _k505 - _k330 * _k506 + _k337 * _k504;
+    let _k523 = _k475 * _k365;
+    let _k524 = 0.0086740799087429 * _k364 - _k523;
+    let _k525 = _k447 - _k368 * _k444;
+    let _k526 = -_k439 + _k369 * _k449;
+    let _k527 = _k369 * _k525 + _k368 * _k526;
+    let _k528 = -0.0001636201578415 + 0.014 * (_k484 + _k485) + _k490 + _k492;
+    let _k529 = _k528 * _k364;
+    let _k530 = 0.1946 * _k524 + _k365 * _k527 + _k529;
+    let _k531 = 5.03848448754259e-6 * _k167;
+    let _k532 = -(0.000615720268358608 * _k167);
+    let _k533 = _k166 * _k166;
+    let _k534 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k531 * _k167 + _k258 + _k532
+        + _k532 + 0.0005446477058047093 * _k533;
+    let _k535 = 0.0005446477058047093 * _k167;
+    let _k536 = 1.609852873477455e-7 + _k531 * _k166 - _k535 * _k166
+        - 0.000615720268358608 * _k166;
+    let _k537 = _k163 * _k536;
+    let _k538 = _k164 * _k534 - _k537;
+    let _k539 = 0.001016268074265175 + 0.0013868999621022783 + _k167 * _k535 + _k258
+        + 5.03848448754259e-6 * _k533;
+    let _k540 = _k164 * _k536;
+    let _k541 = -(_k539 * _k163) + _k540;
+    let _k542 = _k163 * _k538 + _k164 * _k541;
+    let _k543 = -(_k234 * _k163) + _k164 * _k236;
+    let _k544 = _k543 * _k153;
+    let _k545 = -(0.0086740799087429 * _k152) - _k544;
+    let _k546 = -7.02001578415e-5 + _k243 - 0.014 * (_k235 + _k237) + _k247;
+    let _k547 = _k152 * _k546;
+    let _k548 = _k153 * _k542 - 0.1946 * _k545 + _k547;
+    let _k549 = -(2.0 * _k174 * _k38) + 2.0 * _k46 * _k187;
+    let _k550 = -(_k35 * _k187) + 2.0 * _k225 * _k38;
+    let _k551 = _k174 * _k35 - 2.0 * _k46 * _k225;
+    let _k552 = -(_k549 * _k232) + _k230 * _k550 + _k551 * _k231;
+    let _k553 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k257 + _k257 + _k441;
+    let _k554 = -(_k368 * _k491) + 0.014 * _k475 + _k369 * _k489;
+    let _k555 = _k554 * _k364;
+    let _k556 = -_k555;
+    let _k557 = _k365 * _k553 + _k556;
+    let _k558 = 0.0086740799087429 * _k152;
+    let _k559 = _k544 + _k558;
+    let _k560 = 0.0086740799087429 * _k18;
+    let _k561 = _k560 + _k20;
+    let _k562 = _k4 * _k5;
+    let _k563 = -(0.0005446477058047093 * _k562) - 0.000615720268358608 * _k4 + _k437
+        + 5.03848448754259e-6 * _k562;
+    let _k564 = _k563 * _k2;
+    let _k565 = _k5 * _k5;
+    let _k566 = -(0.000615720268358608 * _k5);
+    let _k567 = _k4 * _k4;
+    let _k568 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k565
+        + _k566 + _k566 + 0.0005446477058047093 * _k567 + _k512;
+    let _k569 = -_k564 + _k568 * _k3;
+    let _k570 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k567 + 0.0005446477058047093 * _k565 + _k512;
+    let _k571 = _k563 * _k3;
+    let _k572 = -(_k2 * _k570) + _k571;
+    let _k573 = 0.0001647932655248012 + 0.001346088624323094 + _k3 * _k569 - _k572 * _k2;
+    let _k574 = -(_k573 * _k0) + _k511;
+    let _k575 = -_k128 + _k12 * _k122;
+    let _k576 = -(_k11 * _k129) + _k125;
+    let _k577 = 0.0001647932655248012 + 0.001346088624323094 + _k12 * _k575
+        - _k11 * _k576;
+    let _k578 = -(_k577 * _k18) + _k497;
+    let _k579 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k257 + _k257 + _k121;
+    let _k580 = _k496 * _k18;
+    let _k581 = -_k580;
+    let _k582 = _k579 * _k19 + _k581;
+    let _k583 = -(0.0086740799087429 * _k0);
+    let _k584 = _k9 + _k583;
+    let _k585 = -(_k246 * _k163) - 0.014 * _k543 + _k164 * _k242;
+    let _k586 = _k585 * _k152;
+    let _k587 = -_k586;
+    let _k588 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k257 + _k257 + _k258;
+    let _k589 = _k587 + _k153 * _k588;
+    let _k590 = _k585 * _k153;
+    let _k591 = 0.0001647932655248012 + 0.001346088624323094 + _k164 * _k538
+        - _k541 * _k163;
+    let _k592 = _k590 - _k591 * _k152;
+    let _k593 = -(0.0086740799087429 * _k364);
+    let _k594 = _k593 + _k523;
+    let _k595 = 0.0001647932655248012 + 0.001346088624323094 - _k368 * _k525
+        + _k369 * _k526;
+    let _k596 = _k365 * _k554;
+    let _k597 = -(_k595 * _k364) + _k596;
+    let _k598 = _k510 * _k0;
+    let _k599 = -_k598;
+    let _k600 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k257 + _k257 + _k512;
+    let _k601 = _k599 + _k600 * _k1;
+    let _k602 = _k557 * _k364 - 0.0875 * _k559 - 0.0875 * _k561 + _k574 * _k1
+        + _k578 * _k19 + _k18 * _k582 + 0.0875 * _k584 + _k152 * _k589 + _k592 * _k153
+        + 0.0875 * _k594 + _k365 * _k597 + _k601 * _k0;
+    let _k603 = _k259 * _k152 + _k590 + 0.1946 * _k255 - 0.0875 * _k543;
+    let _k604 = _k549 * _k222 - _k551 * _k228 - _k223 * _k550;
+    let _k605 = 0.0038482516772413 * _k11 * _k13 - 0.0038482516772413 * _k12 * _k14;
+    let _k606 = _k12 * _k28 - 0.014 * _k605 - _k11 * _k24;
+    let _k607 = _k18 * _k261 - 0.0875 * _k605 - 0.1946 * _k262 + _k19 * _k606;
+    let _k608 = -(_k500 * _k113) + _k115 * _k501 + _k114 * _k502;
+    let _k609 = _k486 * _k364;
+    let _k610 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k257
+        + _k257 + _k441;
+    let _k611 = 0.0875 * _k475 - 0.1946 * _k609 + _k596 + _k610 * _k364;
+    let _k612 = _k433 * _k480 - _k429 * _k481 - _k432 * _k482;
+    let _k613 = _k572 * _k3 + _k2 * _k569;
+    let _k614 = _k3 * _k509;
+    let _k615 = _k2 * _k508;
+    let _k616 = 7.02001578415e-5 + 0.014 * (_k515 + _k514) + _k614 + _k615;
+    let _k617 = _k616 * _k0;
+    let _k618 = _k613 * _k1 - 0.1946 * _k10 + _k617;
+    let _k619 = _k353 * _k505 + _k504 * _k352 - _k354 * _k506;
+    let _k620 = _k12 * _k576 + _k11 * _k575;
+    let _k621 = 0.0001636201578415 - 0.014 * (_k144 + _k145) + _k143 + _k149;
+    let _k622 = _k18 * _k621;
+    let _k623 = 0.1946 * _k21 + _k620 * _k19 + _k622;
+    let _k624 = -(_k135 * _k500) + _k501 * _k134 + _k502 * _k133;
+    let _k625 = -(_k251 * _k549) + _k550 * _k250 + _k551 * _k249;
+    let _k626 = 0.0038482516772413 * _k163 * _k166 - 0.0038482516772413 * _k164 * _k167;
+    let _k627 = 0.0038482516772413 * _k167 * _k163 + 0.0038482516772413 * _k164 * _k166;
+    let _k628 = _k627 * _k152;
+    let _k629 = _k244 + _k245;
+    let _k630 = _k240 + _k241;
+    let _k631 = -(_k629 * _k163) + _k164 * _k630 - 0.014 * _k626;
+    let _k632 = -(0.0875 * _k626) + 0.1946 * _k628 + _k152 * _k254 + _k153 * _k631;
+    let _k633 = _k461 * _k364;
+    let _k634 = -(0.0038482516772413 * _k369 * _k376)
+        + 0.0038482516772413 * _k368 * _k375;
+    let _k635 = 0.014 * _k634 + _k369 * _k465 - _k469 * _k368;
+    let _k636 = 0.0005426192213171667 + _k440;
+    let _k637 = -(0.1946 * _k633) + 0.0875 * _k634 + _k365 * _k635 + _k636 * _k364;
+    let _k638 = _k457 * _k432 - _k433 * _k459 + _k458 * _k429;
+    let _k639 = _k238 * _k153;
+    let _k640 = _k259 * _k153 + _k587 + 0.1946 * _k639;
+    let _k641 = -(_k552 * _k248) - _k259 * _k604 - _k625 * _k254 + _k640;
+    let _k642 = -(2.0 * _k174 * _k41) + _k49 * _k187;
+    let _k643 = 2.0 * _k225 * _k41 - 2.0 * _k80 * _k187;
+    let _k644 = 2.0 * _k174 * _k80 - _k225 * _k49;
+    let _k645 = _k642 * _k222 - _k643 * _k223 - _k644 * _k228;
+    let _k646 = 2.0 * _k427 * _k80 - _k428 * _k49;
+    let _k647 = -(2.0 * _k427 * _k41) + _k431 * _k49;
+    let _k648 = -(2.0 * _k431 * _k80) + 2.0 * _k41 * _k428;
+    let _k649 = -(_k646 * _k481) + _k647 * _k480 - _k648 * _k482;
+    let _k650 = _k365 * _k486;
+    let _k651 = -(0.1946 * _k650) + _k556 + _k365 * _k610;
+    let _k652 = -(_k638 * _k636) + _k651 - _k493 * _k435 - _k610 * _k612;
+    let _k653 = _k340 * _k1;
+    let _k654 = 0.1946 * _k653 + _k361 * _k1 - _k520 * _k0;
+    let _k655 = _k654 - 0.0005426192213171667 * _k522 - _k351 * _k619 - _k507 * _k361;
+    let _k656 = 2.0 * _k335 * _k41 - 2.0 * _k80 * _k332;
+    let _k657 = -(2.0 * _k41 * _k331) + _k332 * _k49;
+    let _k658 = -(_k335 * _k49) + 2.0 * _k80 * _k331;
+    let _k659 = _k656 * _k334 - _k657 * _k330 + _k337 * _k658;
+    let _k660 = _k19 * _k146;
+    let _k661 = _k19 * _k495 - 0.1946 * _k660 + _k581;
+    let _k662 = -(_k261 * _k608) + _k661 - _k503 * _k495 - _k624 * _k150;
+    let _k663 = 2.0 * _k80 * _k265 - _k267 * _k49;
+    let _k664 = 2.0 * _k267 * _k41 - 2.0 * _k264 * _k80;
+    let _k665 = -(2.0 * _k41 * _k265) + _k264 * _k49;
+    let _k666 = -(_k137 * _k663) - _k139 * _k664 + _k665 * _k138;
+    let _k667 = -(0.014 * _k516);
+    let _k668 = _k667 + _k614 + _k615;
+    let _k669 = _k568 * _k2 + _k571;
+    let _k670 = _k669 * _k2;
+    let _k671 = _k564 + _k3 * _k570;
+    let _k672 = _k671 * _k3;
+    let _k673 = 0.0001647932655248012 + 4.5093845e-5 + _k670 + _k672;
+    let _k674 = -(_k8 * _k0);
+    let _k675 = -(0.0086740799087429 * _k1);
+    let _k676 = _k674 + _k675;
+    let _k677 = 0.1946 * _k676;
+    let _k678 = _k616 * _k1;
+    let _k679 = _k677 + _k678 - _k613 * _k0;
+    let _k680 = -(_k507 * _k668) - _k673 * _k619 + _k679 - _k351 * _k522;
+    let _k681 = -(_k657 * _k354) + _k656 * _k353 + _k658 * _k352;
+    let _k682 = -(_k665 * _k113) + _k114 * _k664 + _k115 * _k663;
+    let _k683 = _k30 * _k19;
+    let _k684 = -(_k18 * _k606) + _k19 * _k261 - 0.1946 * _k683;
+    let _k685 = -(0.0005426192213171667 * _k608) - _k32 * _k624 - _k261 * _k503 + _k684;
+    let _k686 = _k644 * _k231 - _k642 * _k232 + _k643 * _k230;
+    let _k687 = _k534 * _k163 + _k540;
+    let _k688 = _k687 * _k163;
+    let _k689 = _k537 + _k164 * _k539;
+    let _k690 = _k164 * _k689;
+    let _k691 = 0.0001647932655248012 + 4.5093845e-5 + _k688 + _k690;
+    let _k692 = _k163 * _k630;
+    let _k693 = 0.014 * _k627;
+    let _k694 = _k164 * _k629;
+    let _k695 = _k692 + _k693 + _k694;
+    let _k696 = 0.0086740799087429 * _k153;
+    let _k697 = -(_k543 * _k152);
+    let _k698 = _k696 + _k697;
+    let _k699 = 0.1946 * _k698;
+    let _k700 = _k153 * _k546;
+    let _k701 = _k699 - _k152 * _k542 + _k700;
+    let _k702 = -(_k552 * _k691) - _k248 * _k604 - _k625 * _k695 + _k701;
+    let _k703 = _k461 * _k365;
+    let _k704 = _k365 * _k636 - 0.1946 * _k703 - _k635 * _k364;
+    let _k705 = -(_k636 * _k612) - _k435 * _k471 + _k704 - 0.0005426192213171667 * _k638;
+    let _k706 = _k457 * _k648 + _k458 * _k646 - _k647 * _k459;
+    let _k707 = -(_k647 * _k434) + _k648 * _k430 + _k426 * _k646;
+    let _k708 = _k365 * _k528;
+    let _k709 = -(0.1946 * _k477);
+    let _k710 = _k708 - _k527 * _k364 + _k709;
+    let _k711 = -(_k638 * _k471) + _k710 - _k493 * _k612 - _k452 * _k435;
+    let _k712 = -(_k665 * _k135) + _k134 * _k663 + _k133 * _k664;
+    let _k713 = 0.0086740799087429 * _k19;
+    let _k714 = -(_k17 * _k18);
+    let _k715 = _k713 + _k714;
+    let _k716 = -(0.1946 * _k715);
+    let _k717 = _k19 * _k621;
+    let _k718 = _k716 - _k620 * _k18 + _k717;
+    let _k719 = _k718 - _k132 * _k624 - _k32 * _k608 - _k150 * _k503;
+    let _k720 = _k516 * _k1;
+    let _k721 = _k513 * _k1 + _k599 + 0.1946 * _k720;
+    let _k722 = -(_k507 * _k513) + _k721 - _k361 * _k522 - _k619 * _k668;
+    let _k723 = -(_k656 * _k356) + _k357 * _k657 - _k358 * _k658;
+    let _k724 = -(_k251 * _k642) + _k644 * _k249 + _k643 * _k250;
+    let _k725 = _k627 * _k153;
+    let _k726 = -(_k152 * _k631) + _k153 * _k254 + 0.1946 * _k725;
+    let _k727 = -(_k254 * _k604) - 0.0005426192213171667 * _k625 - _k552 * _k695 + _k726;
+    let _k728 = -(_k499 * _k503) - _k507 * _k518 - _k521 * _k522 - _k530 * _k435
+        - _k548 * _k552 + _k602 - _k603 * _k604 - _k607 * _k608 - _k611 * _k612
+        - _k618 * _k619 - _k623 * _k624 - _k625 * _k632 - _k637 * _k638 - _k641 * _k645
+        - _k649 * _k652 - _k655 * _k659 - _k662 * _k666 - _k680 * _k681 - _k682 * _k685
+        - _k686 * _k702 - _k705 * _k706 - _k707 * _k711 - _k712 * _k719 - _k722 * _k723
+        - _k724 * _k727;
+    let _k729 = 0.01169101578415 + _k235 + _k237;
+    let _k730 = 0.0875 * _k698;
+    let _k731 = 2.0 * (-(0.1946 * _k729) + _k730);
+    let _k732 = -0.01169101578415 + _k484 + _k485;
+    let _k733 = 2.0 * (0.1946 * _k732 + _k478);
+    let _k734 = -0.01169101578415 + _k144 + _k145;
+    let _k735 = 0.0875 * _k715;
+    let _k736 = 2.0 * (0.1946 * _k734 + _k735);
+    let _k737 = -(0.0875 * _k676);
+    let _k738 = 0.01169101578415 + _k515 + _k514;
+    let _k739 = 2.0 * (_k737 - 0.1946 * _k738);
+    let _k740 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k731 + (_k577 * _k19 + _k580) * _k19
+        + (_k579 * _k18 + _k497) * _k18 + _k733 + _k153 * (_k591 * _k153 + _k586)
+        + (_k598 + _k573 * _k1) * _k1 + _k152 * (_k590 + _k152 * _k588)
+        + (_k553 * _k364 + _k596) * _k364 + _k736 + _k739 + (_k511 + _k600 * _k0) * _k0)
+        + (_k365 * (_k555 + _k365 * _k595));
+    let _k741 = -(_k712 * (_k623 - _k682 * _k32 - _k712 * _k132 - _k150 * _k666))
+        - (-(_k361 * _k723) + _k521 - _k351 * _k681 - 0.0005426192213171667 * _k659)
+            * _k659 - (_k499 - _k712 * _k150 - _k682 * _k261 - _k666 * _k495) * _k666
+        - (-(_k361 * _k659) + _k518 - _k513 * _k723 - _k681 * _k668) * _k723
+        - _k707 * (_k530 - _k706 * _k471 - _k649 * _k493 - _k707 * _k452)
+        - _k649 * (-(_k649 * _k610) + _k611 - _k707 * _k493 - _k706 * _k636)
+        - _k645 * (-(_k254 * _k724) - _k686 * _k248 + _k603 - _k645 * _k259)
+        - _k706 * (_k637 - _k707 * _k471 - 0.0005426192213171667 * _k706 - _k649 * _k636)
+        - _k686 * (_k548 - _k645 * _k248 - _k686 * _k691 - _k695 * _k724)
+        + (-(_k632 * _k724) - _k712 * _k623 - _k518 * _k723 + _k740 - _k499 * _k666
+            - _k649 * _k611 - _k607 * _k682 - _k521 * _k659 - _k645 * _k603
+            - _k707 * _k530 - _k637 * _k706 - _k681 * _k618 - _k548 * _k686)
+        - _k681 * (-(_k681 * _k673) + _k618 - _k351 * _k659 - _k723 * _k668)
+        - (_k632 - _k686 * _k695 - _k645 * _k254 - 0.0005426192213171667 * _k724) * _k724
+        - _k682 * (_k607 - _k261 * _k666 - 0.0005426192213171667 * _k682 - _k712 * _k32);
+    let _k742 = 1.0 / _k741;
+    let _k743 = _k462 - 0.0875 * _k703 + _k466 + _k470;
+    let _k744 = -(_k456 * _k471) - 0.0005426192213171667 * _k460 - _k483 * _k636 + _k743;
+    let _k745 = _k143 + 0.0875 * _k660 + _k147 + _k149;
+    let _k746 = -(_k135 * _k266) + _k269 * _k133 + _k268 * _k134;
+    let _k747 = _k266 * _k138 - _k269 * _k139 - _k268 * _k137;
+    let _k748 = _k745 - _k746 * _k150 - _k747 * _k495 - _k261 * _k270;
+    let _k749 = -(0.0875 * _k650) + _k487 + _k490 + _k492;
+    let _k750 = _k749 - _k493 * _k456 - _k483 * _k610 - _k460 * _k636;
+    let _k751 = _k227 * _k231 - _k188 * _k232 + _k230 * _k226;
+    let _k752 = 0.0001647932655248012 + 4.5093845e-5 + _k688 + _k690 + _k730;
+    let _k753 = -(_k251 * _k188) + _k227 * _k249 + _k226 * _k250;
+    let _k754 = -(_k751 * _k691) + _k752 - _k695 * _k753 - _k229 * _k248;
+    let _k755 = _k357 * _k333 - _k338 * _k358 - _k356 * _k336;
+    let _k756 = _k338 * _k352 - _k333 * _k354 + _k353 * _k336;
+    let _k757 = -(0.0875 * _k720) + _k667 + _k614 + _k615;
+    let _k758 = -(_k513 * _k755) - _k756 * _k668 - _k339 * _k361 + _k757;
+    let _k759 = _k25 + _k29 + 0.0875 * _k683 + _k31;
+    let _k760 = -(_k32 * _k746) + _k759 - _k747 * _k261 - 0.0005426192213171667 * _k270;
+    let _k761 = 0.0875 * _k725 + _k692 + _k693 + _k694;
+    let _k762 = -(_k229 * _k254) - 0.0005426192213171667 * _k753 - _k751 * _k695 + _k761;
+    let _k763 = _k342 - 0.0875 * _k653 + _k346 + _k350;
+    let _k764 = -(0.0005426192213171667 * _k339) - _k756 * _k351 + _k763 - _k755 * _k361;
+    let _k765 = 0.0001647932655248012 + 4.5093845e-5 + _k737 + _k670 + _k672;
+    let _k766 = -(_k756 * _k673) - _k755 * _k668 - _k351 * _k339 + _k765;
+    let _k767 = _k669 * _k3 - _k671 * _k2;
+    let _k768 = _k164 * _k687 - _k689 * _k163;
+    let _k769 = _k126 * _k12 - _k11 * _k130;
+    let _k770 = _k369 * _k450 - _k368 * _k445;
+    let _k771 = _k767 * _k1 + _k153 * _k768 - 0.1946 * _k561 + _k622 + _k769 * _k19
+        + 0.1946 * _k559 + 0.1946 * _k584 + _k529 + _k617 - 0.1946 * _k594
+        + _k770 * _k365 + _k547;
+    let _k772 = 0.0001647932655248012 + 4.5093845e-5 + _k127 + _k131 + _k735;
+    let _k773 = _k772 - _k132 * _k746 - _k747 * _k150 - _k32 * _k270;
+    let _k774 = 0.0875 * _k639 + _k239 + _k243 + _k247;
+    let _k775 = -(_k751 * _k248) - _k753 * _k254 - _k229 * _k259 + _k774;
+    let _k776 = -(_k744 * _k706) - _k707 * _k494 - _k748 * _k666 - _k649 * _k750
+        - _k686 * _k754 - _k723 * _k758 - _k682 * _k760 - _k724 * _k762 - _k764 * _k659
+        - _k681 * _k766
+        + (-(_k756 * _k618) - _k607 * _k270 - _k483 * _k611 - _k623 * _k746
+            - _k747 * _k499 - _k229 * _k603 - _k637 * _k460 - _k548 * _k751
+            - _k530 * _k456 + _k771 - _k521 * _k339 - _k755 * _k518 - _k632 * _k753)
+        - _k712 * _k773 - _k775 * _k645;
+    let _k777 = _k742 * _k776;
+    let _k778 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k732 + _k708 + _k716 + _k677 - _k767 * _k0
+        + _k678 - 0.0875 * _k734 + _k699 - _k152 * _k768 + _k709 + 0.0875 * _k738
+        + _k717) + (-(_k769 * _k18) - 0.0875 * _k729 + _k700 - _k770 * _k364);
+    let _k779 = -(_k435 * _k494) - _k728 * _k777
+        + (-(_k460 * _k704) - _k756 * _k679 + _k778 - _k755 * _k721 - _k718 * _k746
+            - _k710 * _k456 - _k684 * _k270 - _k751 * _k701 - _k229 * _k640
+            - _k753 * _k726 - _k483 * _k651 - _k654 * _k339 - _k661 * _k747)
+        - _k775 * _k604 - _k507 * _k758 - _k760 * _k608 - _k522 * _k764 - _k612 * _k750
+        - _k625 * _k762 - _k748 * _k503 - _k744 * _k638 - _k624 * _k773 - _k552 * _k754
+        - _k766 * _k619;
+    let _k780 = -(2.0 * _k38 * _k481) - 2.0 * _k46 * _k482 + _k35 * _k480;
+    let _k781 = -(_k35 * _k434) + 2.0 * _k426 * _k38 + 2.0 * _k46 * _k430;
+    let _k782 = 2.0 * _k46 * _k457 - _k35 * _k459 + 2.0 * _k458 * _k38;
+    let _k783 = -(_k610 * _k780) - _k493 * _k781 - _k782 * _k636 - _k609;
+    let _k784 = -(0.0005426192213171667 * _k252) - _k256 * _k254 - _k233 * _k695 - _k628;
+    let _k785 = -(_k780 * _k636) - 0.0005426192213171667 * _k782 - _k633 - _k781 * _k471;
+    let _k786 = -(_k782 * _k471) - _k452 * _k781 + _k524 - _k493 * _k780;
+    let _k787 = -(_k252 * _k695) + _k545 - _k256 * _k248 - _k233 * _k691;
+    let _k788 = -(_k359 * _k668) + _k10 - _k362 * _k351 - _k673 * _k355;
+    let _k789 = -_k517 - _k359 * _k513 - _k362 * _k361 - _k668 * _k355;
+    let _k790 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k515
+        + _k514 + _k144 + _k145 + _k484 + _k235 + _k237 + _k485;
+    let _k791 = -(_k140 * _k495) - _k150 * _k136 - _k116 * _k261 - _k498;
+    let _k792 = -(_k712 * _k151) - _k649 * _k783 - _k363 * _k659 - _k785 * _k706
+        - _k707 * _k786 - _k787 * _k686 - _k784 * _k724 - _k788 * _k681 - _k789 * _k723
+        - _k645 * _k260
+        + (-(_k780 * _k611) - _k256 * _k603 - _k359 * _k518 + _k790 - _k618 * _k355
+            - _k548 * _k233 - _k782 * _k637 - _k252 * _k632 - _k530 * _k781
+            - _k607 * _k116 - _k140 * _k499 - _k623 * _k136 - _k521 * _k362)
+        - _k791 * _k666 - _k263 * _k682;
+    let _k793 = _k742 * _k792;
+    let _k794 = -(_k783 * _k612) - _k260 * _k604 - _k784 * _k625 - _k728 * _k793
+        - _k788 * _k619 - _k785 * _k638 - _k789 * _k507 - _k263 * _k608
+        + (-(_k782 * _k704) - _k140 * _k661 - _k710 * _k781 - _k654 * _k362
+            - _k256 * _k640 - _k718 * _k136 - _k252 * _k726 - _k359 * _k721
+            - _k679 * _k355 - _k684 * _k116 - _k233 * _k701 - _k780 * _k651)
+        - _k786 * _k435 - _k787 * _k552 - _k791 * _k503 - _k522 * _k363 - _k151 * _k624;
+    let _k795 = _k742 * _k728;
+    let _k796 = 0.0875 * _k477;
+    let _k797 = -(0.0875 * _k698);
+    let _k798 = -(0.0875 * _k715);
+    let _k799 = 0.0875 * _k676;
+    let _k800 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k731 - _k597 * _k364 + _k796 + _k796
+        - _k574 * _k0 + _k557 * _k365 + _k733 + _k19 * _k582 - _k578 * _k18 + _k797
+        + _k797)
+        + (-(_k592 * _k152) + _k736 + _k739 + _k153 * _k589 + _k798 + _k798 + _k799
+            + _k799 + _k601 * _k1);
+    let _k801 = -(_k507 * _k722) - _k685 * _k608 - _k552 * _k702 - _k728 * _k795
+        - _k522 * _k655 - _k625 * _k727 - _k680 * _k619
+        + (-(_k684 * _k608) - _k710 * _k435 + _k800 - _k619 * _k679 - _k625 * _k726
+            - _k661 * _k503 - _k651 * _k612 - _k552 * _k701 - _k507 * _k721
+            - _k704 * _k638 - _k654 * _k522 - _k718 * _k624 - _k640 * _k604)
+        - _k612 * _k652 - _k711 * _k435 - _k705 * _k638 - _k719 * _k624 - _k662 * _k503
+        - _k641 * _k604;
+    let _k802 = 1.0 / _k801;
+    let _k803 = _k794 * _k802;
+    let _k804 = _k593 + _k544 + _k560 + _k9 + _k523 + _k558 + _k583 + _k20;
+    let _k805 = -(_k229 * _k260) - _k263 * _k270 - _k339 * _k363 - _k779 * _k803
+        - _k791 * _k747 - _k483 * _k783 - _k151 * _k746
+        + (-(_k256 * _k774) - _k252 * _k761 - _k759 * _k116 - _k479 * _k781
+            - _k772 * _k136 - _k752 * _k233 - _k782 * _k743 - _k362 * _k763
+            - _k765 * _k355 - _k359 * _k757 - _k140 * _k745 - _k749 * _k780 - _k804)
+        - _k785 * _k460 - _k789 * _k755 - _k751 * _k787 - _k786 * _k456 - _k793 * _k776
+        - _k784 * _k753 - _k756 * _k788;
+    let _k806 = _k779 * _k802;
+    let _k807 = -(0.1946 * _k732);
+    let _k808 = -(0.1946 * _k734);
+    let _k809 = 0.1946 * _k738;
+    let _k810 = 0.1946 * _k729;
+    let _k811 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
+        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k731 + _k807
+        + _k807)
+        + (_k446 + _k127 + _k733 + _k688 + _k451 + _k670 + _k808 + _k808 + _k809 + _k809
+            + _k131 + _k736 + _k810 + _k810 + _k672 + _k739) + (_k690);
+    let _k812 = -(_k777 * _k776) - _k339 * _k764 - _k806 * _k779
+        + (-(_k759 * _k270) - _k460 * _k743 - _k229 * _k774 - _k757 * _k755
+            - _k483 * _k749 + _k811 - _k745 * _k747 - _k339 * _k763 - _k753 * _k761
+            - _k772 * _k746 - _k752 * _k751 - _k456 * _k479 - _k756 * _k765)
+        - _k756 * _k766 - _k744 * _k460 - _k760 * _k270 - _k753 * _k762 - _k483 * _k750
+        - _k775 * _k229 - _k751 * _k754 - _k456 * _k494 - _k755 * _k758 - _k748 * _k747
+        - _k746 * _k773;
+    let _k813 = 1.0 / _k812;
+    let _k814 = _k805 * _k813;
+    let _k815 = 2.0 * _k337 * _k41 - 2.0 * _k80 * _k330 + _k334 * _k49;
+    let _k816 = -(2.0 * _k80 * _k354) + 2.0 * _k41 * _k352 + _k353 * _k49;
+    let _k817 = -(2.0 * _k358 * _k41) - _k356 * _k49 + 2.0 * _k357 * _k80;
+    let _k818 = -(_k351 * _k816) - 0.0005426192213171667 * _k815 - _k817 * _k361 + _k653;
+    let _k819 = 2.0 * _k249 * _k41 + _k250 * _k49 - 2.0 * _k251 * _k80;
+    let _k820 = 2.0 * _k41 * _k231 + _k230 * _k49 - 2.0 * _k80 * _k232;
+    let _k821 = -(2.0 * _k228 * _k41) + 2.0 * _k80 * _k222 - _k223 * _k49;
+    let _k822 = -(_k695 * _k819) - _k820 * _k691 - _k821 * _k248 + _k698;
+    let _k823 = -(_k816 * _k668) - _k513 * _k817 - _k815 * _k361 + _k720;
+    let _k824 = 2.0 * _k80 * _k480 - 2.0 * _k41 * _k481 - _k482 * _k49;
+    let _k825 = -(2.0 * _k80 * _k434) + 2.0 * _k426 * _k41 + _k430 * _k49;
+    let _k826 = -(2.0 * _k80 * _k459) + 2.0 * _k458 * _k41 + _k457 * _k49;
+    let _k827 = -(_k636 * _k824) + _k703 - _k825 * _k471 - 0.0005426192213171667 * _k826;
+    let _k828 = _k676 - _k817 * _k668 - _k351 * _k815 - _k673 * _k816;
+    let _k829 = _k114 * _k49 - 2.0 * _k80 * _k113 + 2.0 * _k115 * _k41;
+    let _k830 = 2.0 * _k80 * _k138 - 2.0 * _k41 * _k137 - _k139 * _k49;
+    let _k831 = _k133 * _k49 - 2.0 * _k135 * _k80 + 2.0 * _k41 * _k134;
+    let _k832 = _k660 - _k829 * _k261 - _k830 * _k495 - _k831 * _k150;
+    let _k833 = -(_k821 * _k259) - _k820 * _k248 - _k819 * _k254 + _k639;
+    let _k834 = -(_k493 * _k824) - _k825 * _k452 + _k477 - _k471 * _k826;
+    let _k835 = _k683 - _k830 * _k261 - _k32 * _k831 - 0.0005426192213171667 * _k829;
+    let _k836 = -(_k32 * _k829) + _k715 - _k830 * _k150 - _k831 * _k132;
+    let _k837 = -(_k636 * _k826) - _k610 * _k824 - _k825 * _k493 + _k650;
+    let _k838 = _k725 - _k821 * _k254 - _k695 * _k820 - 0.0005426192213171667 * _k819;
+    let _k839 = -(_k833 * _k645) - _k707 * _k834 - _k682 * _k835 - _k712 * _k836
+        - _k706 * _k827 - _k649 * _k837 - _k818 * _k659 - _k822 * _k686
+        + (-(_k521 * _k815) - _k611 * _k824 - _k607 * _k829 - _k637 * _k826
+            - _k816 * _k618 - _k821 * _k603 - _k817 * _k518 - _k623 * _k831
+            - _k548 * _k820 - _k830 * _k499 - _k632 * _k819 - _k825 * _k530)
+        - _k838 * _k724 - _k832 * _k666 - _k681 * _k828 - _k823 * _k723;
+    let _k840 = _k742 * _k839;
+    let _k841 = -(_k619 * _k828) - _k822 * _k552 - _k832 * _k503 - _k728 * _k840
+        - _k834 * _k435 - _k835 * _k608 - _k507 * _k823 - _k818 * _k522 - _k836 * _k624
+        - _k625 * _k838
+        + (-(_k704 * _k826) - _k654 * _k815 - _k825 * _k710 - _k790 - _k831 * _k718
+            - _k661 * _k830 - _k651 * _k824 - _k821 * _k640 - _k721 * _k817
+            - _k829 * _k684 - _k820 * _k701 - _k819 * _k726 - _k816 * _k679)
+        - _k837 * _k612 - _k833 * _k604 - _k827 * _k638;
+    let _k842 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k674 + _k696 + _k472 + _k713 + _k675 + _k476 + _k714 + _k697;
+    let _k843 = -(_k822 * _k751) - _k755 * _k823 - _k460 * _k827 - _k806 * _k841
+        - _k339 * _k818
+        + (-(_k745 * _k830) - _k829 * _k759 - _k749 * _k824 - _k815 * _k763
+            - _k752 * _k820 - _k757 * _k817 - _k831 * _k772 - _k816 * _k765
+            - _k821 * _k774 - _k825 * _k479 + _k842 - _k819 * _k761 - _k743 * _k826)
+        - _k747 * _k832 - _k839 * _k777 - _k483 * _k837 - _k835 * _k270 - _k756 * _k828
+        - _k833 * _k229 - _k834 * _k456 - _k838 * _k753 - _k836 * _k746;
+    let _k844 = _k843 * _k813;
+    let _k845 = _k841 * _k802;
+    let _k846 = -(_k815 * _k818) - _k843 * _k844 - _k839 * _k840 - _k817 * _k823
+        + (2.50000279 - _k829 * _k683 - _k820 * _k698 - _k676 * _k816 - _k639 * _k821
+            - _k703 * _k826 - _k660 * _k830 - _k831 * _k715 - _k817 * _k720
+            - _k824 * _k650 - _k725 * _k819 - _k815 * _k653 - _k825 * _k477)
+        - _k829 * _k835 - _k833 * _k821 - _k824 * _k837 - _k845 * _k841 - _k816 * _k828
+        - _k822 * _k820 - _k836 * _k831 - _k827 * _k826 - _k825 * _k834 - _k838 * _k819
+        - _k830 * _k832;
+    let _k847 = 1.0 / _k846;
+    let _k848 = -(_k789 * _k817) - _k815 * _k363 - _k841 * _k803 - _k784 * _k819
+        - _k831 * _k151 - _k839 * _k793 - _k785 * _k826 - _k814 * _k843 - _k788 * _k816
+        - _k825 * _k786
+        + (-(_k233 * _k698) - _k676 * _k355 - _k359 * _k720 - _k252 * _k725
+            - _k683 * _k116 - _k780 * _k650 - _k140 * _k660 - _k715 * _k136
+            - _k477 * _k781 - _k256 * _k639 - _k782 * _k703 - _k362 * _k653)
+        - _k783 * _k824 - _k787 * _k820 - _k821 * _k260 - _k263 * _k829 - _k791 * _k830;
+    let _k849 = _k847 * _k848;
+    let _k850 = (-(_k151 * _k136) - _k814 * _k805 - _k849 * _k848
+        + (2.50000279 + _k782 * _k633 + _k359 * _k517 - _k10 * _k355 + _k256 * _k255
+            - _k21 * _k136 + _k262 * _k116 + _k252 * _k628 - _k524 * _k781
+            + _k609 * _k780 + _k341 * _k362 - _k545 * _k233 + _k140 * _k498)
+        - _k362 * _k363 - _k787 * _k233 - _k263 * _k116 - _k140 * _k791 - _k256 * _k260
+        - _k789 * _k359 - _k786 * _k781 - _k794 * _k803 - _k788 * _k355 - _k792 * _k793
+        - _k252 * _k784 - _k783 * _k780) + (-(_k782 * _k785));
+    let _k851 = 1.0 / _k850;
+    let _k852 = -(_k228 * _k66) + 2.0 * _k83 * _k222 - 2.0 * _k223 * _k43;
+    let _k853 = base_wx + u_HL_HAA;
+    let _k854 = base_wz * _k153 - base_wy * _k152;
+    let _k855 = _k853 * _k163 + _k164 * _k854;
+    let _k856 = -(0.0875 * base_wz);
+    let _k857 = base_vx + _k856 - 0.014 * _k854;
+    let _k858 = _k857 * _k163;
+    let _k859 = -(0.0875 * base_wx);
+    let _k860 = -(0.1946 * base_wy);
+    let _k861 = base_vz - (_k859 + _k860);
+    let _k862 = _k861 * _k153;
+    let _k863 = base_vy - 0.1946 * base_wz;
+    let _k864 = -(_k863 * _k152);
+    let _k865 = _k862 + _k864 + 0.014 * _k853;
+    let _k866 = _k164 * _k865;
+    let _k867 = _k858 + _k866;
+    let _k868 = -(_k854 * _k163) + _k164 * _k853;
+    let _k869 = base_wy * _k153;
+    let _k870 = base_wz * _k152;
+    let _k871 = u_HL_HFE + _k869 + _k870;
+    let _k872 = _k863 * _k153;
+    let _k873 = _k861 * _k152;
+    let _k874 = _k872 + _k873;
+    let _k875 = 0.01169101578415 * _k874;
+    let _k876 = 1.609852873477455e-7 * _k855 + 0.0028754860404785 * _k867
+        + 0.0013868999621022783 * _k868 - 3.9595442777388946e-8 * _k871 + _k875;
+    let _k877 = _k855 * _k876;
+    let _k878 = _k869 + _k870;
+    let _k879 = u_HL_HAA * _k878;
+    let _k880 = _k879 * _k163;
+    let _k881 = _k880 - u_HL_HFE * _k855;
+    let _k882 = _k164 * _k879;
+    let _k883 = -_k882 + u_HL_HFE * _k868;
+    let _k884 = _k167 * _k868 - _k855 * _k166;
+    let _k885 = _k881 * _k166 + _k167 * _k883 + u_HL_KFE * _k884;
+    let _k886 = _k868 * _k166 + _k855 * _k167;
+    let _k887 = 0.16 * _k868;
+    let _k888 = _k872 + _k887 + _k873;
+    let _k889 = 0.03763607 * _k888 + 0.0038482516772413 * _k884;
+    let _k890 = u_HL_HAA * _k854;
+    let _k891 = -(_k865 * _k163);
+    let _k892 = _k164 * _k857;
+    let _k893 = _k891 + _k892 - (0.16 * _k871 + 0.03745 * _k855);
+    let _k894 = _k166 * _k893;
+    let _k895 = _k858 + 0.03745 * _k868 + _k866;
+    let _k896 = _k167 * _k895;
+    let _k897 = _k894 + _k896;
+    let _k898 = 0.03763607 * _k897 + 0.0002972952667644 * _k884;
+    let _k899 = u_HL_KFE + u_HL_HFE + _k869 + _k870;
+    let _k900 = -(u_HL_KFE * _k897);
+    let _k901 = 19.62 * _k43;
+    let _k902 = 0.014 * _k879 + _k901;
+    let _k903 = _k164 * _k902;
+    let _k904 = u_HL_HAA * _k874;
+    let _k905 = -_k904 + 9.81 * _k160 - 19.62 * _k161;
+    let _k906 = -(_k905 * _k163);
+    let _k907 = -(0.03745 * _k883 + 0.16 * _k890);
+    let _k908 = -(u_HL_HFE * _k867);
+    let _k909 = _k903 + _k906 + _k907 + _k908;
+    let _k910 = _k891 + _k892;
+    let _k911 = u_HL_HFE * _k910;
+    let _k912 = _k902 * _k163;
+    let _k913 = 0.03745 * _k881;
+    let _k914 = _k164 * _k905;
+    let _k915 = _k911 + _k912 + _k913 + _k914;
+    let _k916 = _k900 + _k167 * _k909 - _k915 * _k166;
+    let _k917 = -(0.0002972952667644 * _k885) - _k886 * _k889
+        - 0.0038482516772413 * _k890 + _k898 * _k899 + 0.03763607 * _k916;
+    let _k918 = _k917 * _k167;
+    let _k919 = -(_k166 * _k895);
+    let _k920 = _k167 * _k893;
+    let _k921 = _k919 + _k920;
+    let _k922 = u_HL_KFE * _k921;
+    let _k923 = _k909 * _k166 + _k915 * _k167 + _k922;
+    let _k924 = -(_k166 * _k883) - u_HL_KFE * _k886 + _k881 * _k167;
+    let _k925 = -(0.0002972952667644 * _k886) + 0.03763607 * _k921
+        - 0.0038482516772413 * _k899;
+    let _k926 = 0.03763607 * _k923 + _k884 * _k889 + 0.0002972952667644 * _k924
+        - _k925 * _k899;
+    let _k927 = _k926 * _k166;
+    let _k928 = _k918 + _k927;
+    let _k929 = -(0.16 * _k928);
+    let _k930 = _k911 + _k912 + _k914;
+    let _k931 = -(2.0453744565e-6 * _k930);
+    let _k932 = 3.3497340042275575e-5 * _k885;
+    let _k933 = 0.0005446477058047093 * _k884 + 0.0038482516772413 * _k888
+        + 0.0002972952667644 * _k897;
+    let _k934 = _k933 * _k886;
+    let _k935 = _k903 + _k906 + _k908;
+    let _k936 = -(0.01169101578415 * _k935);
+    let _k937 = -(0.0038482516772413 * _k916);
+    let _k938 = -(_k898 * _k921);
+    let _k939 = 0.0002730308797879413 * _k883;
+    let _k940 = 0.0005426192213171667 * _k890;
+    let _k941 = _k925 * _k897;
+    let _k942 = 1.609852873477455e-7 * _k868 + 2.0453744565e-6 * _k874
+        + 8.590521094399053e-5 * _k855 + 0.0002730308797879413 * _k871
+        - 0.0028754860404785 * _k910;
+    let _k943 = -(_k868 * _k942);
+    let _k944 = -(0.01169101578415 * _k871) - 0.0028754860404785 * _k855
+        + 0.14853845 * _k910;
+    let _k945 = _k944 * _k867;
+    let _k946 = -(2.0453744565e-6 * _k871) + 0.14853845 * _k867
+        + 0.0028754860404785 * _k868;
+    let _k947 = -(_k946 * _k910);
+    let _k948 = 0.0013320948074879001 * _k890;
+    let _k949 = -(3.9595442777388946e-8 * _k881);
+    let _k950 = 3.3497340042275575e-5 * _k899 - 0.0002972952667644 * _k921
+        + 5.03848448754259e-6 * _k886;
+    let _k951 = -(_k884 * _k950);
+    let _k952 = tau_HL_HFE
+        - ((_k877 + _k929 + _k931 + _k932 + _k934 + _k936 + _k937 + _k938 + _k939 + _k940
+            + _k941 + _k943 + _k945 + _k947 + _k948 + _k949) + (_k951));
+    let _k953 = 0.014 * _k880 + _k911 - _k164 * _k904 + _k913;
+    let _k954 = -(0.16 * _k899) + _k919 + _k920 - 0.008 * _k886;
+    let _k955 = _k904 * _k163 + 0.014 * _k882 + _k907 + _k908;
+    let _k956 = _k872 + _k887 + 0.16 * _k884 + _k873;
+    let _k957 = _k953 * _k167 - _k954 * _k899 + _k955 * _k166 + _k922 + _k956 * _k884
+        + 0.008 * _k924;
+    let _k958 = _k894 + _k896 + 0.008 * _k884;
+    let _k959 = -(_k953 * _k166) + _k899 * _k958 + _k167 * _k955 + _k900 - _k956 * _k886
+        - 0.16 * _k890 - 0.008 * _k885;
+    let _k960 = _k862 + _k864;
+    let _k961 = u_HL_HAA * _k960;
+    let _k962 = 0.16 * _k881;
+    let _k963 = -(_k884 * _k958) + _k961 + _k886 * _k954 + _k962 + 0.16 * _k924;
+    let _k964 = _k957 * _k194 + _k959 * (-(_k193 * _k166) + _k192 * _k167)
+        + _k196 * _k963;
+    let _k965 = _k959 * (-(_k168 * _k166) + _k165 * _k167) + _k963 * _k156
+        + _k957 * _k169;
+    let _k966 = _k959 * (_k184 * _k167 - _k176 * _k166) + _k957 * _k185 + _k963 * _k178;
+    let _k967 = -(_k251 * _k964) + _k965 * _k250 + _k249 * _k966;
+    let _k968 = -(_k228 * _k966) - _k223 * _k965 + _k964 * _k222;
+    let _k969 = _k230 * _k965 - _k964 * _k232 + _k966 * _k231;
+    let _k970 = _k952 + _k254 * _k967 + _k259 * _k968 + _k248 * _k969;
+    let _k971 = base_wy * _k19;
+    let _k972 = base_wz * _k18;
+    let _k973 = u_FL_KFE + u_FL_HFE + _k971 + _k972;
+    let _k974 = base_wz * _k19 - base_wy * _k18;
+    let _k975 = base_wx + u_FL_HAA;
+    let _k976 = _k12 * _k974 + _k11 * _k975;
+    let _k977 = -(_k11 * _k974) + _k12 * _k975;
+    let _k978 = _k14 * _k976 + _k13 * _k977;
+    let _k979 = base_vx + _k856 - 0.014 * _k974;
+    let _k980 = _k12 * _k979;
+    let _k981 = u_FL_HFE + _k971 + _k972;
+    let _k982 = base_vy + 0.1946 * base_wz;
+    let _k983 = -(_k982 * _k18);
+    let _k984 = 0.1946 * base_wy;
+    let _k985 = base_vz - (_k859 + _k984);
+    let _k986 = _k985 * _k19;
+    let _k987 = _k983 + 0.014 * _k975 + _k986;
+    let _k988 = -(_k11 * _k987);
+    let _k989 = _k980 - (0.03745 * _k976 + 0.16 * _k981) + _k988;
+    let _k990 = _k989 * _k14;
+    let _k991 = _k12 * _k987;
+    let _k992 = _k11 * _k979;
+    let _k993 = 0.03745 * _k977 + _k991 + _k992;
+    let _k994 = -(_k993 * _k13);
+    let _k995 = -(0.16 * _k973) - 0.008 * _k978 + _k990 + _k994;
+    let _k996 = _k971 + _k972;
+    let _k997 = u_FL_HAA * _k996;
+    let _k998 = _k11 * _k997;
+    let _k999 = -(u_FL_HFE * _k976) + _k998;
+    let _k1000 = 0.16 * _k999;
+    let _k1001 = _k12 * _k997;
+    let _k1002 = -_k1001 + u_FL_HFE * _k977;
+    let _k1003 = -(_k1002 * _k13) + _k999 * _k14 - u_FL_KFE * _k978;
+    let _k1004 = _k14 * _k977 - _k13 * _k976;
+    let _k1005 = _k993 * _k14;
+    let _k1006 = _k989 * _k13;
+    let _k1007 = 0.008 * _k1004 + _k1005 + _k1006;
+    let _k1008 = _k983 + _k986;
+    let _k1009 = u_FL_HAA * _k1008;
+    let _k1010 = _k995 * _k978 + _k1000 + 0.16 * _k1003 - _k1004 * _k1007 + _k1009;
+    let _k1011 = _k980 + _k988;
+    let _k1012 = u_FL_HFE * _k1011;
+    let _k1013 = _k982 * _k19;
+    let _k1014 = _k985 * _k18;
+    let _k1015 = _k1013 + _k1014;
+    let _k1016 = u_FL_HAA * _k1015;
+    let _k1017 = 0.03745 * _k999;
+    let _k1018 = _k1012 + 0.014 * _k998 - _k12 * _k1016 + _k1017;
+    let _k1019 = u_FL_HAA * _k974;
+    let _k1020 = -(0.16 * _k1019 + 0.03745 * _k1002);
+    let _k1021 = _k991 + _k992;
+    let _k1022 = -(u_FL_HFE * _k1021);
+    let _k1023 = _k11 * _k1016 + 0.014 * _k1001 + _k1020 + _k1022;
+    let _k1024 = _k990 + _k994;
+    let _k1025 = u_FL_KFE * _k1024;
+    let _k1026 = 0.16 * _k977;
+    let _k1027 = _k1013 + _k1014 + _k1026 + 0.16 * _k1004;
+    let _k1028 = -(_k995 * _k973) + 0.008 * _k1003 + _k14 * _k1018 + _k1023 * _k13
+        + _k1025 + _k1027 * _k1004;
+    let _k1029 = _k999 * _k13 + u_FL_KFE * _k1004 + _k1002 * _k14;
+    let _k1030 = _k1005 + _k1006;
+    let _k1031 = -(u_FL_KFE * _k1030);
+    let _k1032 = -(0.16 * _k1019) - 0.008 * _k1029 + _k1007 * _k973 + _k14 * _k1023
+        - _k1018 * _k13 - _k1027 * _k978 + _k1031;
+    let _k1033 = _k42 * _k1010 + _k72 * _k1028 + (_k14 * _k71 - _k70 * _k13) * _k1032;
+    let _k1034 = _k81 * _k1010 + (_k91 * _k14 - _k87 * _k13) * _k1032 + _k1028 * _k92;
+    let _k1035 = _k54 * _k1028 + (-(_k53 * _k13) + _k14 * _k52) * _k1032 + _k59 * _k1010;
+    let _k1036 = _k1033 * _k134 - _k135 * _k1034 + _k133 * _k1035;
+    let _k1037 = 0.0002730308797879413 * _k981 + 1.609852873477455e-7 * _k977
+        + 2.0453744565e-6 * _k1015 + 8.590521094399053e-5 * _k976
+        - 0.0028754860404785 * _k1011;
+    let _k1038 = -(_k1037 * _k977);
+    let _k1039 = -(3.9595442777388946e-8 * _k999);
+    let _k1040 = -(2.0453744565e-6 * _k981) + 0.0028754860404785 * _k977
+        + 0.14853845 * _k1021;
+    let _k1041 = -(_k1040 * _k1011);
+    let _k1042 = 0.0002972952667644 * _k1004 + 0.03763607 * _k1030;
+    let _k1043 = -(_k1042 * _k1024);
+    let _k1044 = 0.014 * _k997 + _k901;
+    let _k1045 = _k12 * _k1044;
+    let _k1046 = 9.81 * _k50 - _k1016 - 19.62 * _k47;
+    let _k1047 = -(_k11 * _k1046);
+    let _k1048 = _k1045 + _k1047 + _k1022;
+    let _k1049 = -(0.01169101578415 * _k1048);
+    let _k1050 = -(0.0002972952667644 * _k978) + 0.03763607 * _k1024
+        - 0.0038482516772413 * _k973;
+    let _k1051 = _k1030 * _k1050;
+    let _k1052 = 0.0002730308797879413 * _k1002;
+    let _k1053 = -(0.01169101578415 * _k981) - 0.0028754860404785 * _k976
+        + 0.14853845 * _k1011;
+    let _k1054 = _k1021 * _k1053;
+    let _k1055 = -(0.0002972952667644 * _k1024) + 5.03848448754259e-6 * _k978
+        + 3.3497340042275575e-5 * _k973;
+    let _k1056 = -(_k1055 * _k1004);
+    let _k1057 = _k1046 * _k12;
+    let _k1058 = _k11 * _k1044;
+    let _k1059 = _k1012 + _k1057 + _k1058 + _k1017;
+    let _k1060 = _k1045 + _k1047 + _k1020 + _k1022;
+    let _k1061 = -(_k1059 * _k13) + _k1060 * _k14 + _k1031;
+    let _k1062 = _k1013 + _k1014 + _k1026;
+    let _k1063 = 0.0038482516772413 * _k1004 + 0.03763607 * _k1062;
+    let _k1064 = 0.03763607 * _k1061 - 0.0002972952667644 * _k1029 - _k1063 * _k978
+        - 0.0038482516772413 * _k1019 + _k1042 * _k973;
+    let _k1065 = _k14 * _k1064;
+    let _k1066 = _k1060 * _k13 + _k1025 + _k14 * _k1059;
+    let _k1067 = -(_k1050 * _k973) + 0.0002972952667644 * _k1003 + 0.03763607 * _k1066
+        + _k1063 * _k1004;
+    let _k1068 = _k13 * _k1067;
+    let _k1069 = _k1065 + _k1068;
+    let _k1070 = -(0.16 * _k1069);
+    let _k1071 = _k1012 + _k1057 + _k1058;
+    let _k1072 = -(2.0453744565e-6 * _k1071);
+    let _k1073 = 3.3497340042275575e-5 * _k1029;
+    let _k1074 = 0.0013320948074879001 * _k1019;
+    let _k1075 = -(0.0038482516772413 * _k1061);
+    let _k1076 = 1.609852873477455e-7 * _k976 + 0.0013868999621022783 * _k977
+        - 3.9595442777388946e-8 * _k981 + 0.01169101578415 * _k1015
+        + 0.0028754860404785 * _k1021;
+    let _k1077 = _k976 * _k1076;
+    let _k1078 = 0.0002972952667644 * _k1030 + 0.0038482516772413 * _k1062
+        + 0.0005446477058047093 * _k1004;
+    let _k1079 = _k1078 * _k978;
+    let _k1080 = 0.0005426192213171667 * _k1019;
+    let _k1081 = tau_FL_HFE
+        - ((_k1038 + _k1039 + _k1041 + _k1043 + _k1049 + _k1051 + _k1052 + _k1054
+            + _k1056 + _k1070 + _k1072 + _k1073 + _k1074 + _k1075 + _k1077 + _k1079)
+            + (_k1080));
+    let _k1082 = -(_k139 * _k1035) - _k1033 * _k137 + _k138 * _k1034;
+    let _k1083 = _k114 * _k1035 + _k115 * _k1033 - _k113 * _k1034;
+    let _k1084 = _k150 * _k1036 + _k1081 + _k1082 * _k495 + _k1083 * _k261;
+    let _k1085 = -(2.0 * _k139 * _k43) - _k66 * _k137 + 2.0 * _k83 * _k138;
+    let _k1086 = 0.0875 * base_wx;
+    let _k1087 = base_vz - (_k1086 + _k860);
+    let _k1088 = _k1087 * _k0;
+    let _k1089 = _k863 * _k1;
+    let _k1090 = _k1088 + _k1089;
+    let _k1091 = u_HR_HAA * _k1090;
+    let _k1092 = 9.81 * _k277 - _k1091 - 19.62 * _k278;
+    let _k1093 = -(0.0014853845 * _k1092);
+    let _k1094 = base_wy * _k1;
+    let _k1095 = base_wz * _k0;
+    let _k1096 = _k1094 + _k1095;
+    let _k1097 = u_HR_HAA * _k1096;
+    let _k1098 = -(0.014 * _k1097) + _k901;
+    let _k1099 = _k2 * _k1098;
+    let _k1100 = base_wz * _k1 - base_wy * _k0;
+    let _k1101 = 0.0875 * base_wz;
+    let _k1102 = base_vx + 0.014 * _k1100 + _k1101;
+    let _k1103 = _k1102 * _k3;
+    let _k1104 = _k1087 * _k1;
+    let _k1105 = base_wx + u_HR_HAA;
+    let _k1106 = -(_k863 * _k0);
+    let _k1107 = _k1104 - 0.014 * _k1105 + _k1106;
+    let _k1108 = -(_k1107 * _k2);
+    let _k1109 = _k1103 + _k1108;
+    let _k1110 = u_HR_HFE * _k1109;
+    let _k1111 = _k3 * _k1092;
+    let _k1112 = _k3 * _k1100 + _k1105 * _k2;
+    let _k1113 = _k2 * _k1097;
+    let _k1114 = -(u_HR_HFE * _k1112) + _k1113;
+    let _k1115 = -(0.03745 * _k1114);
+    let _k1116 = _k1099 + _k1110 + _k1111 + _k1115;
+    let _k1117 = u_HR_HAA * _k1100;
+    let _k1118 = -(_k2 * _k1100) + _k1105 * _k3;
+    let _k1119 = _k3 * _k1097;
+    let _k1120 = u_HR_HFE * _k1118 - _k1119;
+    let _k1121 = -(0.16 * _k1117 - 0.03745 * _k1120);
+    let _k1122 = -(_k2 * _k1092);
+    let _k1123 = _k1107 * _k3;
+    let _k1124 = _k1102 * _k2;
+    let _k1125 = _k1123 + _k1124;
+    let _k1126 = -(u_HR_HFE * _k1125);
+    let _k1127 = _k3 * _k1098;
+    let _k1128 = _k1121 + _k1122 + _k1126 + _k1127;
+    let _k1129 = -(0.03745 * _k1118) + _k1123 + _k1124;
+    let _k1130 = -(_k4 * _k1129);
+    let _k1131 = u_HR_HFE + _k1094 + _k1095;
+    let _k1132 = -(0.16 * _k1131 - 0.03745 * _k1112) + _k1103 + _k1108;
+    let _k1133 = _k5 * _k1132;
+    let _k1134 = _k1130 + _k1133;
+    let _k1135 = u_HR_KFE * _k1134;
+    let _k1136 = _k5 * _k1116 + _k4 * _k1128 + _k1135;
+    let _k1137 = _k4 * _k1132;
+    let _k1138 = _k5 * _k1129;
+    let _k1139 = _k1137 + _k1138;
+    let _k1140 = 0.16 * _k1118;
+    let _k1141 = _k1140 + _k1088 + _k1089;
+    let _k1142 = _k5 * _k1118 - _k4 * _k1112;
+    let _k1143 = 0.03763607 * _k1141 + 0.0038482516772413 * _k1142;
+    let _k1144 = u_HR_HFE + u_HR_KFE + _k1094 + _k1095;
+    let _k1145 = _k1112 * _k5 + _k4 * _k1118;
+    let _k1146 = 0.0002972952667644 * _k1134 - 3.3497340042275575e-5 * _k1144
+        + 5.03848448754259e-6 * _k1145;
+    let _k1147 = -(u_HR_KFE * _k1145) + _k1114 * _k5 - _k4 * _k1120;
+    let _k1148 = _k1104 + _k1106;
+    let _k1149 = u_HR_HAA * _k1148;
+    let _k1150 = 9.81 * _k273;
+    let _k1151 = 0.16 * _k1114;
+    let _k1152 = 19.62 * _k272;
+    let _k1153 = _k1149 + _k1150 + _k1151 + _k1152;
+    let _k1154 = -(3.3497340042275575e-5 * _k1145) - 0.0038482516772413 * _k1134
+        + 0.0005426192213171667 * _k1144;
+    let _k1155 = -(0.0002972952667644 * _k1142) + 0.03763607 * _k1139;
+    let _k1156 = -(0.0002972952667644 * _k1136) - _k1139 * _k1143 + _k1144 * _k1146
+        + 0.0005446477058047093 * _k1147 + 0.0038482516772413 * _k1153 - _k1154 * _k1145
+        + _k1141 * _k1155;
+    let _k1157 = u_HR_KFE * _k1142 + _k4 * _k1114 + _k5 * _k1120;
+    let _k1158 = -(0.0002972952667644 * _k1139) + 0.0005446477058047093 * _k1142
+        + 0.0038482516772413 * _k1141;
+    let _k1159 = -(u_HR_KFE * _k1139);
+    let _k1160 = -(_k4 * _k1116) + _k1159 + _k5 * _k1128;
+    let _k1161 = 0.0002972952667644 * _k1145 + 0.03763607 * _k1134
+        - 0.0038482516772413 * _k1144;
+    let _k1162 = _k1134 * _k1143 + 5.03848448754259e-6 * _k1157 + _k1142 * _k1154
+        - _k1158 * _k1144 - 3.3497340042275575e-5 * _k1117 + 0.0002972952667644 * _k1160
+        - _k1141 * _k1161;
+    let _k1163 = -(0.0002730308797879413 * _k1112) + 2.0453744565e-6 * _k1125
+        - 3.9595442777388946e-8 * _k1118 - 0.01169101578415 * _k1109
+        + 0.0013320948074879001 * _k1131;
+    let _k1164 = 0.0028754860404785 * _k1112 + 0.14853845 * _k1109
+        - 0.01169101578415 * _k1131;
+    let _k1165 = -(0.0002972952667644 * _k1147) + _k1142 * _k1143 - _k1144 * _k1161
+        + 0.03763607 * _k1136;
+    let _k1166 = _k4 * _k1165;
+    let _k1167 = _k1144 * _k1155 + 0.0002972952667644 * _k1157
+        - 0.0038482516772413 * _k1117 - _k1143 * _k1145 + 0.03763607 * _k1160;
+    let _k1168 = _k1167 * _k5;
+    let _k1169 = _k1166 + _k1168;
+    let _k1170 = 0.14853845 * _k1090;
+    let _k1171 = _k1170 + 0.01169101578415 * _k1118 - 2.0453744565e-6 * _k1112;
+    let _k1172 = 0.01169101578415 * _k1090;
+    let _k1173 = -(1.609852873477455e-7 * _k1112) + _k1172
+        + 0.0013868999621022783 * _k1118 - 0.0028754860404785 * _k1125
+        - 3.9595442777388946e-8 * _k1131;
+    let _k1174 = _k1149 + _k1150 + _k1152;
+    let _k1175 = _k1122 + _k1126 + _k1127;
+    let _k1176 = -(_k4 * _k1156) + _k1162 * _k5 + _k1163 * _k1118
+        - 1.609852873477455e-7 * _k1114 - 0.0002730308797879413 * _k1117
+        - _k1164 * _k1090 + 0.03745 * _k1169 + _k1109 * _k1171 - _k1131 * _k1173
+        - 2.0453744565e-6 * _k1174 + 8.590521094399053e-5 * _k1120
+        + 0.0028754860404785 * _k1175;
+    let _k1177 = _k1176 * _k2;
+    let _k1178 = -(0.0014853845 * _k1105) + 0.14853845 * _k1148
+        - 0.01169101578415 * _k1096;
+    let _k1179 = _k1090 * _k1178;
+    let _k1180 = 0.01169101578415 * _k1100 + _k1170;
+    let _k1181 = -(_k1148 * _k1180);
+    let _k1182 = _k1099 + _k1110 + _k1111;
+    let _k1183 = -(_k4 * _k1167);
+    let _k1184 = _k1165 * _k5;
+    let _k1185 = 0.14853845 * _k1182 + _k1171 * _k1118 - 0.0028754860404785 * _k1114
+        + _k1183 - _k1164 * _k1131 + _k1184 + 2.0453744565e-6 * _k1117;
+    let _k1186 = _k1185 * _k3;
+    let _k1187 = 0.14853845 * _k1125 + 2.0453744565e-6 * _k1131
+        - 0.0028754860404785 * _k1118;
+    let _k1188 = -(0.01169101578415 * _k1117);
+    let _k1189 = _k1187 * _k1131 + 0.0028754860404785 * _k1120 + _k1188
+        + 0.14853845 * _k1175 - _k1112 * _k1171 + _k1166 + _k1168;
+    let _k1190 = -(_k2 * _k1189);
+    let _k1191 = -(0.014 * (_k1186 + _k1190));
+    let _k1192 = 0.001332094779323094 * _k1096 - 0.01169101578415 * _k1148
+        + 7.02001578415e-5 * _k1105;
+    let _k1193 = -(_k1100 * _k1192);
+    let _k1194 = base_vx + _k1101;
+    let _k1195 = 0.0014853845 * _k1194;
+    let _k1196 = 0.001346088624323094 * _k1100 + _k1195 + _k1172;
+    let _k1197 = _k1096 * _k1196;
+    let _k1198 = 0.01169101578415 * _k1174;
+    let _k1199 = -(0.0002730308797879413 * _k1131) + 0.0028754860404785 * _k1109
+        - 1.609852873477455e-7 * _k1118 - 2.0453744565e-6 * _k1090
+        + 8.590521094399053e-5 * _k1112;
+    let _k1200 = _k1145 * _k1161;
+    let _k1201 = 0.03763607 * _k1153;
+    let _k1202 = 0.0038482516772413 * _k1147;
+    let _k1203 = -(_k1142 * _k1155);
+    let _k1204 = _k5 * _k1156 + _k1198 - 0.0028754860404785 * _k1182
+        - 0.03745 * (_k1183 + _k1184) + _k1187 * _k1090 - _k1171 * _k1125
+        - 3.9595442777388946e-8 * _k1117 - _k1163 * _k1112 + _k1199 * _k1131
+        + _k4 * _k1162 + 0.0013868999621022783 * _k1114
+        + 0.16 * (_k1200 + _k1201 + _k1202 + _k1203) - 1.609852873477455e-7 * _k1120;
+    let _k1205 = _k3 * _k1204;
+    let _k1206 = 7.02001578415e-5 * _k1117;
+    let _k1207 = tau_HR_HAA
+        - (_k1093 + _k1177 + _k1179 + _k1181 + _k1191 + _k1193 + _k1197 + _k1205
+            + _k1206);
+    let _k1208 = _k1137 - 0.008 * _k1142 + _k1138;
+    let _k1209 = _k1140 + 0.16 * _k1142 + _k1088 + _k1089;
+    let _k1210 = -(0.014 * _k1119) + _k1121 + _k1126 + _k2 * _k1091;
+    let _k1211 = -(0.014 * _k1113) + _k1110 - _k3 * _k1091 + _k1115;
+    let _k1212 = -(0.16 * _k1117) + _k1208 * _k1144 + 0.008 * _k1157 + _k1159
+        - _k1209 * _k1145 + _k5 * _k1210 - _k4 * _k1211;
+    let _k1213 = _k1130 - 0.16 * _k1144 + _k1133 + 0.008 * _k1145;
+    let _k1214 = -(_k1213 * _k1144) - 0.008 * _k1147 + _k5 * _k1211 + _k1135
+        + _k1209 * _k1142 + _k4 * _k1210;
+    let _k1215 = _k1149 - _k1208 * _k1142 + _k1151 + 0.16 * _k1147 + _k1213 * _k1145;
+    let _k1216 = _k1212 * (_k5 * _k284 - _k4 * _k280) + _k285 * _k1214 + _k1215 * _k274;
+    let _k1217 = _k1215 * _k301 + _k1212 * (-(_k4 * _k304) + _k5 * _k309)
+        + _k310 * _k1214;
+    let _k1218 = _k1214 * _k295 + _k1215 * _k271 + _k1212 * (_k294 * _k5 - _k4 * _k292);
+    let _k1219 = _k1216 * _k334 + _k337 * _k1217 - _k330 * _k1218;
+    let _k1220 = -(_k1218 * _k354) + _k1217 * _k352 + _k1216 * _k353;
+    let _k1221 = -(_k1216 * _k356) + _k357 * _k1218 - _k358 * _k1217;
+    let _k1222 = _k1207 + _k351 * _k1219 + _k673 * _k1220 + _k668 * _k1221;
+    let _k1223 = _k66 * _k352 - 2.0 * _k83 * _k354 + 2.0 * _k353 * _k43;
+    let _k1224 = 2.0 * _k114 * _k43 + _k115 * _k66 - 2.0 * _k83 * _k113;
+    let _k1225 = tau_FL_KFE
+        - (_k1043 + _k1051 + _k1056 + _k1073 + _k1075 + _k1079 + _k1080);
+    let _k1226 = _k32 * _k1036 + _k1225 + 0.0005426192213171667 * _k1083
+        + _k1082 * _k261;
+    let _k1227 = 2.0 * _k357 * _k83 - _k358 * _k66 - 2.0 * _k356 * _k43;
+    let _k1228 = _k1139 * _k1161;
+    let _k1229 = -(0.0038482516772413 * _k1160);
+    let _k1230 = -(_k1199 * _k1118);
+    let _k1231 = _k1158 * _k1145;
+    let _k1232 = _k1112 * _k1173;
+    let _k1233 = -(0.16 * _k1169);
+    let _k1234 = -(3.9595442777388946e-8 * _k1114);
+    let _k1235 = -(_k1134 * _k1155);
+    let _k1236 = _k1164 * _k1125;
+    let _k1237 = -(0.0002730308797879413 * _k1120);
+    let _k1238 = 0.0005426192213171667 * _k1117;
+    let _k1239 = -(_k1109 * _k1187);
+    let _k1240 = -(3.3497340042275575e-5 * _k1157);
+    let _k1241 = -(0.01169101578415 * _k1175);
+    let _k1242 = -(_k1142 * _k1146);
+    let _k1243 = 0.0013320948074879001 * _k1117;
+    let _k1244 = 2.0453744565e-6 * _k1182;
+    let _k1245 = tau_HR_HFE
+        - ((_k1228 + _k1229 + _k1230 + _k1231 + _k1232 + _k1233 + _k1234 + _k1235
+            + _k1236 + _k1237 + _k1238 + _k1239 + _k1240 + _k1241 + _k1242 + _k1243)
+            + (_k1244));
+    let _k1246 = _k1220 * _k668 + _k1219 * _k361 + _k1245 + _k513 * _k1221;
+    let _k1247 = tau_HR_KFE
+        - (_k1228 + _k1229 + _k1231 + _k1235 + _k1238 + _k1240 + _k1242);
+    let _k1248 = _k361 * _k1221 + _k1247 + 0.0005426192213171667 * _k1219
+        + _k351 * _k1220;
+    let _k1249 = 2.0 * _k334 * _k43 - 2.0 * _k83 * _k330 + _k337 * _k66;
+    let _k1250 = base_wx + u_FR_HAA;
+    let _k1251 = base_wz * _k365 - base_wy * _k364;
+    let _k1252 = _k369 * _k1250 - _k1251 * _k368;
+    let _k1253 = _k368 * _k1250 + _k1251 * _k369;
+    let _k1254 = _k1252 * _k376 - _k375 * _k1253;
+    let _k1255 = base_vz - (_k1086 + _k984);
+    let _k1256 = _k1255 * _k364;
+    let _k1257 = _k365 * _k982;
+    let _k1258 = 0.16 * _k1252;
+    let _k1259 = _k1256 + 0.16 * _k1254 + _k1257 + _k1258;
+    let _k1260 = -(_k982 * _k364);
+    let _k1261 = _k1255 * _k365;
+    let _k1262 = _k1260 - 0.014 * _k1250 + _k1261;
+    let _k1263 = _k1262 * _k369;
+    let _k1264 = base_vx + 0.014 * _k1251 + _k1101;
+    let _k1265 = _k368 * _k1264;
+    let _k1266 = _k1263 + _k1265 - 0.03745 * _k1252;
+    let _k1267 = -(_k375 * _k1266);
+    let _k1268 = -(_k368 * _k1262);
+    let _k1269 = base_wy * _k365;
+    let _k1270 = base_wz * _k364;
+    let _k1271 = u_FR_HFE + _k1269 + _k1270;
+    let _k1272 = _k369 * _k1264;
+    let _k1273 = _k1268 - (0.16 * _k1271 - 0.03745 * _k1253) + _k1272;
+    let _k1274 = _k1273 * _k376;
+    let _k1275 = _k1267 + _k1274;
+    let _k1276 = u_FR_KFE * _k1275;
+    let _k1277 = _k1268 + _k1272;
+    let _k1278 = u_FR_HFE * _k1277;
+    let _k1279 = _k1256 + _k1257;
+    let _k1280 = u_FR_HAA * _k1279;
+    let _k1281 = _k1269 + _k1270;
+    let _k1282 = u_FR_HAA * _k1281;
+    let _k1283 = _k368 * _k1282;
+    let _k1284 = _k1283 - u_FR_HFE * _k1253;
+    let _k1285 = -(0.03745 * _k1284);
+    let _k1286 = _k1278 - _k369 * _k1280 + _k1285 - 0.014 * _k1283;
+    let _k1287 = _k1263 + _k1265;
+    let _k1288 = -(u_FR_HFE * _k1287);
+    let _k1289 = _k369 * _k1282;
+    let _k1290 = -_k1289 + u_FR_HFE * _k1252;
+    let _k1291 = u_FR_HAA * _k1251;
+    let _k1292 = -(-(0.03745 * _k1290) + 0.16 * _k1291);
+    let _k1293 = _k1288 + _k1292 - 0.014 * _k1289 + _k368 * _k1280;
+    let _k1294 = u_FR_KFE + u_FR_HFE + _k1269 + _k1270;
+    let _k1295 = _k1252 * _k375 + _k1253 * _k376;
+    let _k1296 = -(0.16 * _k1294) + _k1267 + 0.008 * _k1295 + _k1274;
+    let _k1297 = -(_k1290 * _k375) + _k376 * _k1284 - u_FR_KFE * _k1295;
+    let _k1298 = _k1254 * _k1259 + _k1276 + _k1286 * _k376 + _k375 * _k1293
+        - _k1294 * _k1296 - 0.008 * _k1297;
+    let _k1299 = _k1266 * _k376;
+    let _k1300 = _k1273 * _k375;
+    let _k1301 = _k1299 + _k1300 - 0.008 * _k1254;
+    let _k1302 = _k1260 + _k1261;
+    let _k1303 = u_FR_HAA * _k1302;
+    let _k1304 = 0.16 * _k1284;
+    let _k1305 = -(_k1301 * _k1254) + _k1303 + 0.16 * _k1297 + _k1304 + _k1295 * _k1296;
+    let _k1306 = _k1299 + _k1300;
+    let _k1307 = -(u_FR_KFE * _k1306);
+    let _k1308 = _k1290 * _k376 + _k375 * _k1284 + u_FR_KFE * _k1254;
+    let _k1309 = -(0.16 * _k1291) - _k1295 * _k1259 + _k1307 + _k1293 * _k376
+        + 0.008 * _k1308 - _k1286 * _k375 + _k1294 * _k1301;
+    let _k1310 = _k1298 * _k403 + _k400 * _k1305
+        + _k1309 * (_k402 * _k376 - _k396 * _k375);
+    let _k1311 = _k387 * _k1298 + _k1309 * (_k386 * _k376 - _k375 * _k385)
+        + _k1305 * _k381;
+    let _k1312 = _k378 * _k1298 + _k1309 * (-(_k375 * _k371) + _k376 * _k377)
+        + _k1305 * _k366;
+    let _k1313 = _k430 * _k1310 - _k1311 * _k434 + _k426 * _k1312;
+    let _k1314 = _k1311 * _k480 - _k1310 * _k482 - _k481 * _k1312;
+    let _k1315 = -(_k1311 * _k459) + _k458 * _k1312 + _k457 * _k1310;
+    let _k1316 = 0.14853845 * _k1279;
+    let _k1317 = _k1316 - 2.0453744565e-6 * _k1253 + 0.01169101578415 * _k1252;
+    let _k1318 = -(0.0028754860404785 * _k1287) + 0.0013868999621022783 * _k1252
+        - 3.9595442777388946e-8 * _k1271 + 0.01169101578415 * _k1279
+        - 1.609852873477455e-7 * _k1253;
+    let _k1319 = 9.81 * _k399;
+    let _k1320 = 19.62 * _k398;
+    let _k1321 = _k1319 + _k1303 + _k1320;
+    let _k1322 = 0.0005426192213171667 * _k1294 - 0.0038482516772413 * _k1275
+        - 3.3497340042275575e-5 * _k1295;
+    let _k1323 = _k1256 + _k1257 + _k1258;
+    let _k1324 = 0.03763607 * _k1323 + 0.0038482516772413 * _k1254;
+    let _k1325 = _k901 - 0.014 * _k1282;
+    let _k1326 = _k368 * _k1325;
+    let _k1327 = 9.81 * _k393 - 19.62 * _k394 - _k1280;
+    let _k1328 = _k369 * _k1327;
+    let _k1329 = _k1278 + _k1326 + _k1285 + _k1328;
+    let _k1330 = -(_k368 * _k1327);
+    let _k1331 = _k369 * _k1325;
+    let _k1332 = _k1330 + _k1288 + _k1292 + _k1331;
+    let _k1333 = _k1329 * _k376 + _k1276 + _k1332 * _k375;
+    let _k1334 = _k1319 + _k1303 + _k1320 + _k1304;
+    let _k1335 = 0.03763607 * _k1306 - 0.0002972952667644 * _k1254;
+    let _k1336 = -(3.3497340042275575e-5 * _k1294) + 5.03848448754259e-6 * _k1295
+        + 0.0002972952667644 * _k1275;
+    let _k1337 = -(_k1322 * _k1295) - _k1306 * _k1324 + 0.0005446477058047093 * _k1297
+        - 0.0002972952667644 * _k1333 + 0.0038482516772413 * _k1334 + _k1323 * _k1335
+        + _k1294 * _k1336;
+    let _k1338 = -(3.9595442777388946e-8 * _k1252) + 2.0453744565e-6 * _k1287
+        + 0.0013320948074879001 * _k1271 - 0.01169101578415 * _k1277
+        - 0.0002730308797879413 * _k1253;
+    let _k1339 = -(0.01169101578415 * _k1271) + 0.0028754860404785 * _k1253
+        + 0.14853845 * _k1277;
+    let _k1340 = _k1332 * _k376 + _k1307 - _k375 * _k1329;
+    let _k1341 = 0.0002972952667644 * _k1308 + 0.03763607 * _k1340
+        - 0.0038482516772413 * _k1291 - _k1295 * _k1324 + _k1294 * _k1335;
+    let _k1342 = _k376 * _k1341;
+    let _k1343 = 0.0002972952667644 * _k1295 - 0.0038482516772413 * _k1294
+        + 0.03763607 * _k1275;
+    let _k1344 = -(0.0002972952667644 * _k1297) - _k1343 * _k1294 + _k1324 * _k1254
+        + 0.03763607 * _k1333;
+    let _k1345 = _k1344 * _k375;
+    let _k1346 = _k1342 + _k1345;
+    let _k1347 = -(0.0002972952667644 * _k1306) + 0.0005446477058047093 * _k1254
+        + 0.0038482516772413 * _k1323;
+    let _k1348 = _k1324 * _k1275 + 0.0002972952667644 * _k1340 + _k1322 * _k1254
+        + 5.03848448754259e-6 * _k1308 - _k1294 * _k1347 - 3.3497340042275575e-5 * _k1291
+        - _k1323 * _k1343;
+    let _k1349 = _k1330 + _k1288 + _k1331;
+    let _k1350 = _k1277 * _k1317 - 0.0002730308797879413 * _k1291
+        + 8.590521094399053e-5 * _k1290 - _k1271 * _k1318 - 2.0453744565e-6 * _k1321
+        - _k375 * _k1337 + _k1252 * _k1338 - _k1279 * _k1339
+        - 1.609852873477455e-7 * _k1284 + 0.03745 * _k1346 + _k1348 * _k376
+        + 0.0028754860404785 * _k1349;
+    let _k1351 = _k1278 + _k1326 + _k1328;
+    let _k1352 = -(_k375 * _k1341);
+    let _k1353 = _k1344 * _k376;
+    let _k1354 = 0.14853845 * _k1351 + 2.0453744565e-6 * _k1291 + _k1352 + _k1353
+        + _k1252 * _k1317 - 0.0028754860404785 * _k1284 - _k1271 * _k1339;
+    let _k1355 = _k368 * _k1354;
+    let _k1356 = 0.14853845 * _k1287 - 0.0028754860404785 * _k1252
+        + 2.0453744565e-6 * _k1271;
+    let _k1357 = _k1342 + _k1345 + 0.14853845 * _k1349 + _k1271 * _k1356
+        - 0.01169101578415 * _k1291 + 0.0028754860404785 * _k1290 - _k1253 * _k1317;
+    let _k1358 = _k1357 * _k369;
+    let _k1359 = _k1316 - 0.01169101578415 * _k1251;
+    let _k1360 = 0.14853845 * _k1194;
+    let _k1361 = _k1360 + 0.0014853845 * _k1251;
+    let _k1362 = 0.01169101578415 * _k1302 + 0.001332094779323094 * _k1281
+        - 0.0001636201578415 * _k1250;
+    let _k1363 = 0.02914324389 * _k43;
+    let _k1364 = -(0.0001636201578415 * _k1281) + 4.5093845e-5 * _k1250
+        - 0.0014853845 * _k1302;
+    let _k1365 = 0.0038482516772413 * _k1297;
+    let _k1366 = -(_k1335 * _k1254);
+    let _k1367 = 0.03763607 * _k1334;
+    let _k1368 = _k1343 * _k1295;
+    let _k1369 = 8.590521094399053e-5 * _k1253 - 2.0453744565e-6 * _k1279
+        + 0.0028754860404785 * _k1277 - 0.0002730308797879413 * _k1271
+        - 1.609852873477455e-7 * _k1252;
+    let _k1370 = -(0.0028754860404785 * _k1351) - _k1338 * _k1253
+        - 1.609852873477455e-7 * _k1290 + _k1356 * _k1279 + _k1348 * _k375
+        - 3.9595442777388946e-8 * _k1291 + 0.0013868999621022783 * _k1284
+        + 0.16 * (_k1365 + _k1366 + _k1367 + _k1368) - 0.03745 * (_k1352 + _k1353)
+        - _k1317 * _k1287 + _k1271 * _k1369 + _k376 * _k1337 + 0.01169101578415 * _k1321;
+    let _k1371 = _k369 * _k1350 - 0.01169101578415 * _k1321 + 0.014 * (_k1355 + _k1358)
+        + _k1194 * _k1359 - 0.001346088624323094 * _k1282 - _k1361 * _k1279
+        + _k1250 * _k1362 + _k1363 - _k1281 * _k1364 - _k368 * _k1370;
+    let _k1372 = -(_k1251 * _k1359);
+    let _k1373 = 2.914324389 * _k43;
+    let _k1374 = -(0.0014853845 * _k1282);
+    let _k1375 = 0.01169101578415 * _k1281 + 0.14853845 * _k1302 - 0.0014853845 * _k1250;
+    let _k1376 = _k1375 * _k1281;
+    let _k1377 = _k1360 + 0.0014853845 * _k1100;
+    let _k1378 = 7.02001578415e-5 * _k1096 - 0.0014853845 * _k1148
+        + 4.5093845e-5 * _k1105;
+    let _k1379 = (_k1228 + _k1229 + _k1230 + _k1377 * _k1148 + _k1231 + _k1232 + _k1233
+        + _k1234 - _k1194 * _k1178 - _k1105 * _k1196 + _k1235 + _k1236 + _k1237
+        + 0.001332094779323094 * _k1117 + _k1238 + _k1239)
+        + (_k1240 + _k1241 + _k1378 * _k1100 - 0.01169101578415 * _k1092 + _k1242
+            + _k1243 + _k1244);
+    let _k1380 = 0.14853845 * _k874;
+    let _k1381 = 0.01169101578415 * _k868 + 2.0453744565e-6 * _k855 + _k1380;
+    let _k1382 = -(0.01169101578415 * _k890);
+    let _k1383 = -(0.0028754860404785 * _k883) + _k918 + _k927 + 0.14853845 * _k935
+        - _k1381 * _k855 + _k871 * _k946 + _k1382;
+    let _k1384 = -(_k163 * _k1383);
+    let _k1385 = -(_k917 * _k166);
+    let _k1386 = _k926 * _k167;
+    let _k1387 = 0.0028754860404785 * _k881 + _k1381 * _k868 - 2.0453744565e-6 * _k890
+        + 0.14853845 * _k930 + _k1385 + _k1386 - _k871 * _k944;
+    let _k1388 = _k164 * _k1387;
+    let _k1389 = base_vx + _k856;
+    let _k1390 = 0.14853845 * _k1389;
+    let _k1391 = -(0.0014853845 * _k854) + _k1390;
+    let _k1392 = _k1380 + 0.01169101578415 * _k854;
+    let _k1393 = _k1384 + _k1388 + 0.14853845 * _k905 - _k878 * _k1391 + _k1382
+        + _k1392 * _k853;
+    let _k1394 = -(_k1393 * _k152);
+    let _k1395 = 19.62 * _k155;
+    let _k1396 = 9.81 * _k154;
+    let _k1397 = _k961 + _k1395 + _k1396;
+    let _k1398 = 0.14853845 * _k1397;
+    let _k1399 = _k961 + _k962 + _k1395 + _k1396;
+    let _k1400 = 0.03763607 * _k1399;
+    let _k1401 = -(_k898 * _k884);
+    let _k1402 = _k886 * _k925;
+    let _k1403 = -(0.01169101578415 * _k878) + 0.0014853845 * _k853 + 0.14853845 * _k960;
+    let _k1404 = 0.0038482516772413 * _k924;
+    let _k1405 = _k1398 + _k1398 + _k1400 + _k1401 + 2.0453744565e-6 * _k883
+        + 0.01169101578415 * _k881 + _k1402 - _k946 * _k868 - 0.01169101578415 * _k879
+        - _k853 * _k1403 + _k944 * _k855 + _k1391 * _k854 + _k1404;
+    let _k1406 = _k1405 * _k153;
+    let _k1407 = 0.14853845 * _k1321;
+    let _k1408 = _k1253 * _k1339 + 0.01169101578415 * _k1284 + _k1407 + _k1407
+        - _k1375 * _k1250 + 0.01169101578415 * _k1282 + _k1365 + _k1366 - _k1252 * _k1356
+        + _k1251 * _k1361 - 2.0453744565e-6 * _k1290 + _k1367 + _k1368;
+    let _k1409 = _k365 * _k1408;
+    let _k1410 = -(_k1357 * _k368);
+    let _k1411 = _k369 * _k1354;
+    let _k1412 = _k1410 + _k1411 - _k1361 * _k1281 + 0.14853845 * _k1327
+        + _k1250 * _k1359 + 0.01169101578415 * _k1291;
+    let _k1413 = -(_k1412 * _k364);
+    let _k1414 = -(0.0014853845 * _k1389);
+    let _k1415 = 0.001346088624323094 * _k854 + _k1414 + _k875;
+    let _k1416 = 4.5093845e-5 * _k853 - 7.02001578415e-5 * _k878 + 0.0014853845 * _k960;
+    let _k1417 = (_k877 + _k929 + _k931 - _k1403 * _k1389 + _k932 + _k934 + _k936
+        + _k960 * _k1391 + _k937 + _k938 - _k853 * _k1415 + _k939 + _k940
+        + _k1416 * _k854 + 0.001332094779323094 * _k890 + _k941)
+        + (_k943 + _k945 + _k947 - 0.01169101578415 * _k905 + _k948 + _k949 + _k951);
+    let _k1418 = base_wx * base_wy;
+    let _k1419 = -(0.02914324389 * _k43);
+    let _k1420 = 0.0002730308797879413 * _k855 - 2.0453744565e-6 * _k867
+        - 0.01169101578415 * _k910 + 0.0013320948074879001 * _k871
+        - 3.9595442777388946e-8 * _k868;
+    let _k1421 = -(0.0038482516772413 * _k921) + 0.0005426192213171667 * _k899
+        + 3.3497340042275575e-5 * _k886;
+    let _k1422 = 3.3497340042275575e-5 * _k890 + _k889 * _k921 - _k925 * _k888
+        + 5.03848448754259e-6 * _k885 - _k933 * _k899 - 0.0002972952667644 * _k916
+        + _k884 * _k1421;
+    let _k1423 = _k899 * _k950 + _k898 * _k888 - _k886 * _k1421
+        + 0.0002972952667644 * _k923 + 0.0005446477058047093 * _k924
+        + 0.0038482516772413 * _k1399 - _k897 * _k889;
+    let _k1424 = _k868 * _k1420 + _k1381 * _k910 + _k1422 * _k167
+        - 0.0028754860404785 * _k935 - _k944 * _k874 - 0.03745 * _k928 - _k1423 * _k166
+        + 8.590521094399053e-5 * _k883 - _k871 * _k876 + 2.0453744565e-6 * _k1397
+        + 0.0002730308797879413 * _k890 + 1.609852873477455e-7 * _k881;
+    let _k1425 = 0.01169101578415 * _k1397;
+    let _k1426 = 0.0028754860404785 * _k930 + _k946 * _k874
+        + 0.0013868999621022783 * _k881 - _k1381 * _k867 + _k1423 * _k167
+        - 3.9595442777388946e-8 * _k890 + 0.03745 * (_k1385 + _k1386)
+        + 1.609852873477455e-7 * _k883 + 0.16 * (_k1400 + _k1401 + _k1402 + _k1404)
+        + _k1422 * _k166 + _k1425 - _k855 * _k1420 + _k871 * _k942;
+    let _k1427 = _k164 * _k1383;
+    let _k1428 = _k1387 * _k163;
+    let _k1429 = 0.001332094779323094 * _k878 - 7.02001578415e-5 * _k853
+        - 0.01169101578415 * _k960;
+    let _k1430 = -(0.001346088624323094 * _k879) + _k1419 + _k164 * _k1424
+        + _k1392 * _k1389 - _k1426 * _k163 - _k1416 * _k878 - 0.014 * (_k1427 + _k1428)
+        + _k853 * _k1429 - _k1391 * _k874 + _k1425;
+    let _k1431 = base_vx * base_vy;
+    let _k1432 = 0.14853845 * _k1015;
+    let _k1433 = _k1432 + 0.01169101578415 * _k977 + 2.0453744565e-6 * _k976;
+    let _k1434 = -(_k1064 * _k13);
+    let _k1435 = _k14 * _k1067;
+    let _k1436 = _k1433 * _k977 - 2.0453744565e-6 * _k1019 + _k1434
+        + 0.0028754860404785 * _k999 - _k981 * _k1053 + 0.14853845 * _k1071 + _k1435;
+    let _k1437 = _k11 * _k1436;
+    let _k1438 = _k1432 - 0.01169101578415 * _k974;
+    let _k1439 = -(_k974 * _k1438);
+    let _k1440 = 0.0014853845 * _k975 + 0.01169101578415 * _k996 + 0.14853845 * _k1008;
+    let _k1441 = _k996 * _k1440;
+    let _k1442 = 0.14853845 * _k1048 + _k1065 - 0.01169101578415 * _k1019
+        - _k1433 * _k976 + _k1040 * _k981 + _k1068 - 0.0028754860404785 * _k1002;
+    let _k1443 = _k12 * _k1442;
+    let _k1444 = 0.0014853845 * _k997;
+    let _k1445 = _k1185 * _k2;
+    let _k1446 = _k3 * _k1189;
+    let _k1447 = _k1198 - _k2 * _k1204 - _k1378 * _k1096 - _k1377 * _k1090
+        + _k1105 * _k1192 + _k1176 * _k3 + _k1194 * _k1180 + _k1363
+        - 0.001346088624323094 * _k1097 + 0.014 * (_k1445 + _k1446);
+    let _k1448 = 0.0014853845 * _k1008 + 0.0001636201578415 * _k996
+        + 4.5093845e-5 * _k975;
+    let _k1449 = -(0.0014853845 * _k974) + _k1390;
+    let _k1450 = _k1414 - 0.01169101578415 * _k1015 + 0.001346088624323094 * _k974;
+    let _k1451 = (_k1038 + _k1039 + _k1041 + _k1043 - _k1389 * _k1440
+        + 0.01169101578415 * _k1046 + _k1448 * _k974 + _k1049 + _k1051 + _k1052 + _k1054
+        + _k1056 + _k1070 + 0.001332094779323094 * _k1019 + _k1072 + _k1008 * _k1449)
+        + (_k1073 + _k1074 + _k1075 + _k1077 + _k1079 + _k1080 - _k1450 * _k975);
+    let _k1452 = -(_k1180 * _k1100);
+    let _k1453 = -(0.0014853845 * _k1097);
+    let _k1454 = _k1096 * _k1178;
+    let _k1455 = 0.0038482516772413 * _k1003;
+    let _k1456 = -(_k1042 * _k1004);
+    let _k1457 = 19.62 * _k57;
+    let _k1458 = 9.81 * _k58;
+    let _k1459 = _k1457 + _k1458 + _k1009;
+    let _k1460 = 0.14853845 * _k1459;
+    let _k1461 = _k978 * _k1050;
+    let _k1462 = _k1457 + _k1458 + _k1000 + _k1009;
+    let _k1463 = 0.03763607 * _k1462;
+    let _k1464 = -(_k975 * _k1440) + _k1455 + 0.01169101578415 * _k997 - _k1040 * _k977
+        + _k1456 + _k974 * _k1449 + 2.0453744565e-6 * _k1002 + _k1460 + _k1460
+        + _k976 * _k1053 + _k1461 + 0.01169101578415 * _k999 + _k1463;
+    let _k1465 = _k1464 * _k19;
+    let _k1466 = _k12 * _k1436;
+    let _k1467 = -(_k11 * _k1442);
+    let _k1468 = _k1466 + 0.01169101578415 * _k1019 + _k1467 + _k975 * _k1438
+        - _k996 * _k1449 + 0.14853845 * _k1046;
+    let _k1469 = -(_k1468 * _k18);
+    let _k1470 = 0.0014853845 * _k879;
+    let _k1471 = _k878 * _k1403;
+    let _k1472 = -(_k1392 * _k854);
+    let _k1473 = -(0.0038482516772413 * _k1340);
+    let _k1474 = _k1253 * _k1318;
+    let _k1475 = 0.0005426192213171667 * _k1291;
+    let _k1476 = _k1295 * _k1347;
+    let _k1477 = 0.001346088624323094 * _k1251 + _k1195 - 0.01169101578415 * _k1279;
+    let _k1478 = 0.0013320948074879001 * _k1291;
+    let _k1479 = _k1339 * _k1287;
+    let _k1480 = -(3.3497340042275575e-5 * _k1308);
+    let _k1481 = -(_k1336 * _k1254);
+    let _k1482 = -(_k1277 * _k1356);
+    let _k1483 = _k1343 * _k1306;
+    let _k1484 = -(0.16 * _k1346);
+    let _k1485 = -(_k1335 * _k1275);
+    let _k1486 = 2.0453744565e-6 * _k1351;
+    let _k1487 = -(3.9595442777388946e-8 * _k1284);
+    let _k1488 = -(_k1252 * _k1369);
+    let _k1489 = -(0.0002730308797879413 * _k1290);
+    let _k1490 = -(0.01169101578415 * _k1349);
+    let _k1491 = (_k1473 + _k1474 - _k1194 * _k1375 + _k1475 + _k1476 - _k1250 * _k1477
+        + 0.01169101578415 * _k1327 + _k1478 + _k1479 + _k1480 + _k1481 + _k1482 + _k1483
+        + _k1302 * _k1361 + _k1484 + _k1485)
+        + (_k1486 + _k1487 + _k1488 + _k1489 + 0.001332094779323094 * _k1291
+            + _k1251 * _k1364 + _k1490);
+    let _k1492 = -(0.01169101578415 * _k1011) - 3.9595442777388946e-8 * _k977
+        + 0.0013320948074879001 * _k981 - 2.0453744565e-6 * _k1021
+        + 0.0002730308797879413 * _k976;
+    let _k1493 = 3.3497340042275575e-5 * _k978 + 0.0005426192213171667 * _k973
+        - 0.0038482516772413 * _k1024;
+    let _k1494 = -(_k1062 * _k1050) + 3.3497340042275575e-5 * _k1019 - _k1078 * _k973
+        + _k1493 * _k1004 - 0.0002972952667644 * _k1061 + 5.03848448754259e-6 * _k1029
+        + _k1024 * _k1063;
+    let _k1495 = _k1055 * _k973 - _k1030 * _k1063 - _k1493 * _k978
+        + 0.0038482516772413 * _k1462 + _k1042 * _k1062 + 0.0005446477058047093 * _k1003
+        + 0.0002972952667644 * _k1066;
+    let _k1496 = _k1492 * _k977 - _k1015 * _k1053 + 1.609852873477455e-7 * _k999
+        + 8.590521094399053e-5 * _k1002 - 0.0028754860404785 * _k1048 + _k14 * _k1494
+        - _k1495 * _k13 - _k981 * _k1076 + 2.0453744565e-6 * _k1459 + _k1433 * _k1011
+        + 0.0002730308797879413 * _k1019 - 0.03745 * _k1069;
+    let _k1497 = 0.01169101578415 * _k1008 + 0.001332094779323094 * _k996
+        + 0.0001636201578415 * _k975;
+    let _k1498 = _k1040 * _k1015 + _k1494 * _k13
+        + 0.16 * (_k1455 + _k1456 + _k1461 + _k1463) + _k14 * _k1495
+        + 0.0028754860404785 * _k1071 + _k1037 * _k981 - _k1021 * _k1433 - _k1492 * _k976
+        + 0.03745 * (_k1434 + _k1435) + 0.01169101578415 * _k1459
+        + 1.609852873477455e-7 * _k1002 + 0.0013868999621022783 * _k999
+        - 3.9595442777388946e-8 * _k1019;
+    let _k1499 = _k1389 * _k1438 - _k1015 * _k1449 - 0.01169101578415 * _k1459
+        + _k1496 * _k12 + _k1419 + _k1497 * _k975 - 0.014 * (_k1437 + _k1443)
+        - 0.001346088624323094 * _k997 - _k1448 * _k996 - _k11 * _k1498;
+    let _k1500 = _k1188 + _k1186 - _k1377 * _k1096 + 0.14853845 * _k1092 + _k1190
+        + _k1105 * _k1180;
+    let _k1501 = -(_k0 * _k1500);
+    let _k1502 = 0.14853845 * _k1174;
+    let _k1503 = _k1112 * _k1164 + _k1200 - 2.0453744565e-6 * _k1120 + _k1377 * _k1100
+        + _k1201 + _k1202 + _k1203 - 0.01169101578415 * _k1097 - _k1187 * _k1118
+        - _k1105 * _k1178 + 0.01169101578415 * _k1114 + _k1502 + _k1502;
+    let _k1504 = _k1503 * _k1;
+    let _k1505 = base_mz
+        - ((_k1371 * _k365
+            + 0.0875 * (_k1372 + _k1373 + _k1374 + _k1376 + _k1355 + _k1358)
+            + _k1379 * _k0 - 0.1946 * (_k1394 + _k1406) + 0.1946 * (_k1409 + _k1413)
+            + _k152 * _k1417 - 0.00578574 * _k1418 + _k1430 * _k153 - 1.16115091 * _k1431
+            - 0.0875 * (_k1373 + _k1437 + _k1439 + _k1441 + _k1443 + _k1444)
+            + 0.01938108 * _k1418 + _k1 * _k1447 + _k18 * _k1451
+            + 0.0875 * (_k1445 + _k1373 + _k1452 + _k1453 + _k1454 + _k1446)
+            + 1.16115091 * _k1431 + 0.1946 * (_k1465 + _k1469))
+            + (-(0.0875 * (_k1427 + _k1373 + _k1470 + _k1428 + _k1471 + _k1472))
+                + _k1491 * _k364 + _k19 * _k1499 - 0.1946 * (_k1501 + _k1504)));
+    let _k1506 = _k1403 * _k874;
+    let _k1507 = -(_k1429 * _k854);
+    let _k1508 = -(7.02001578415e-5 * _k890);
+    let _k1509 = _k878 * _k1415;
+    let _k1510 = _k1424 * _k163;
+    let _k1511 = -(_k960 * _k1392);
+    let _k1512 = 0.014 * (_k1384 + _k1388);
+    let _k1513 = 0.0014853845 * _k905;
+    let _k1514 = _k164 * _k1426;
+    let _k1515 = tau_HL_HAA
+        - (_k1506 + _k1507 + _k1508 + _k1509 + _k1510 + _k1511 + _k1512 + _k1513
+            + _k1514);
+    let _k1516 = _k1515 + _k968 * _k248 + _k695 * _k967 + _k969 * _k691;
+    let _k1517 = tau_HL_KFE - (_k932 + _k934 + _k937 + _k938 + _k940 + _k941 + _k951);
+    let _k1518 = 0.0005426192213171667 * _k967 + _k1517 + _k968 * _k254 + _k695 * _k969;
+    let _k1519 = tau_FR_HFE
+        - ((_k1473 + _k1474 + _k1475 + _k1476 + _k1478 + _k1479 + _k1480 + _k1481
+            + _k1482 + _k1483 + _k1484 + _k1485 + _k1486 + _k1487 + _k1488 + _k1489)
+            + (_k1490));
+    let _k1520 = _k1315 * _k636 + _k493 * _k1313 + _k610 * _k1314 + _k1519;
+    let _k1521 = 0.014 * (_k1466 + _k1467);
+    let _k1522 = 0.0001636201578415 * _k1019;
+    let _k1523 = _k1450 * _k996;
+    let _k1524 = -(_k1497 * _k974);
+    let _k1525 = _k12 * _k1498;
+    let _k1526 = _k11 * _k1496;
+    let _k1527 = 0.0014853845 * _k1046;
+    let _k1528 = _k1015 * _k1440;
+    let _k1529 = -(_k1008 * _k1438);
+    let _k1530 = tau_FL_HAA
+        - (_k1521 + _k1522 + _k1523 + _k1524 + _k1525 + _k1526 + _k1527 + _k1528
+            + _k1529);
+    let _k1531 = _k1082 * _k150 + _k1083 * _k32 + _k1530 + _k132 * _k1036;
+    let _k1532 = _k1281 * _k1477;
+    let _k1533 = -(_k1302 * _k1359);
+    let _k1534 = -(_k1251 * _k1362);
+    let _k1535 = _k1375 * _k1279;
+    let _k1536 = -(0.014 * (_k1410 + _k1411));
+    let _k1537 = _k369 * _k1370;
+    let _k1538 = -(0.0001636201578415 * _k1291);
+    let _k1539 = -(0.0014853845 * _k1327);
+    let _k1540 = _k368 * _k1350;
+    let _k1541 = tau_FR_HAA
+        - (_k1532 + _k1533 + _k1534 + _k1535 + _k1536 + _k1537 + _k1538 + _k1539
+            + _k1540);
+    let _k1542 = _k1541 + _k452 * _k1313 + _k493 * _k1314 + _k1315 * _k471;
+    let _k1543 = tau_FR_KFE
+        - (_k1473 + _k1475 + _k1476 + _k1480 + _k1481 + _k1483 + _k1485);
+    let _k1544 = 0.0005426192213171667 * _k1315 + _k1543 + _k471 * _k1313
+        + _k636 * _k1314;
+    let _k1545 = _k603 * _k968 + _k1083 * _k607 + _k530 * _k1313 + _k623 * _k1036
+        + _k611 * _k1314 + _k521 * _k1219 + _k1082 * _k499 + _k548 * _k969
+        + _k518 * _k1221 + _k637 * _k1315 + _k1505 + _k618 * _k1220 + _k632 * _k967
+        - _k1516 * _k686 - _k723 * _k1246 - _k1518 * _k724 - _k649 * _k1520
+        - _k1084 * _k666 - _k712 * _k1531 - _k682 * _k1226 - _k1222 * _k681
+        - _k707 * _k1542 - _k645 * _k970 - _k706 * _k1544 - _k1248 * _k659;
+    let _k1546 = _k249 * _k66 + 2.0 * _k43 * _k250 - 2.0 * _k251 * _k83;
+    let _k1547 = _k66 * _k231 + 2.0 * _k230 * _k43 - 2.0 * _k83 * _k232;
+    let _k1548 = -(_k695 * _k1546) - _k852 * _k248 - _k1547 * _k691;
+    let _k1549 = -(0.0005426192213171667 * _k1546) + _k626 - _k1547 * _k695
+        - _k852 * _k254;
+    let _k1550 = _k8 - _k361 * _k1249 - _k1227 * _k513 - _k1223 * _k668;
+    let _k1551 = 2.0 * _k133 * _k43 - 2.0 * _k135 * _k83 + _k66 * _k134;
+    let _k1552 = -(_k1224 * _k261) - _k1551 * _k150 + _k17 - _k1085 * _k495;
+    let _k1553 = -(2.0 * _k43 * _k482) - _k66 * _k481 + 2.0 * _k83 * _k480;
+    let _k1554 = _k458 * _k66 + 2.0 * _k457 * _k43 - 2.0 * _k83 * _k459;
+    let _k1555 = _k426 * _k66 + 2.0 * _k430 * _k43 - 2.0 * _k83 * _k434;
+    let _k1556 = -(_k1553 * _k636) - 0.0005426192213171667 * _k1554 - _k1555 * _k471
+        + _k634;
+    let _k1557 = -(_k1227 * _k361) - 0.0005426192213171667 * _k1249 + _k519
+        - _k351 * _k1223;
+    let _k1558 = -(_k1085 * _k150) - _k32 * _k1224 - _k132 * _k1551;
+    let _k1559 = _k543 - _k852 * _k259 - _k1547 * _k248 - _k1546 * _k254;
+    let _k1560 = -(_k673 * _k1223) - _k351 * _k1249 - _k1227 * _k668;
+    let _k1561 = _k475 - _k1554 * _k636 - _k1553 * _k610 - _k1555 * _k493;
+    let _k1562 = -(_k32 * _k1551) - 0.0005426192213171667 * _k1224 - _k261 * _k1085
+        + _k605;
+    let _k1563 = -(_k493 * _k1553) - _k1554 * _k471 - _k1555 * _k452;
+    let _k1564 = -(_k1548 * _k686) - _k1549 * _k724 - _k1550 * _k723 - _k666 * _k1552
+        - _k1556 * _k706 - _k1557 * _k659 - _k712 * _k1558 - _k1559 * _k645
+        - _k681 * _k1560 - _k649 * _k1561 - _k682 * _k1562 - _k707 * _k1563
+        + (-(_k1227 * _k518) - _k1553 * _k611 - _k1554 * _k637 - _k842 - _k618 * _k1223
+            - _k623 * _k1551 - _k548 * _k1547 - _k530 * _k1555 - _k607 * _k1224
+            - _k521 * _k1249 - _k499 * _k1085 - _k632 * _k1546 - _k852 * _k603);
+    let _k1565 = _k742 * _k1564;
+    let _k1566 = -(_k1564 * _k795)
+        + (-(_k1553 * _k651) - _k1554 * _k704 - _k1555 * _k710 - _k661 * _k1085
+            - _k718 * _k1551 - _k1547 * _k701 - _k852 * _k640 + _k804 - _k1546 * _k726
+            - _k1223 * _k679 - _k1224 * _k684 - _k1227 * _k721 - _k654 * _k1249)
+        - _k1548 * _k552 - _k1550 * _k507 - _k1556 * _k638 - _k503 * _k1552
+        - _k1557 * _k522 - _k1560 * _k619 - _k1562 * _k608 - _k1561 * _k612
+        - _k1559 * _k604 - _k624 * _k1558 - _k625 * _k1549 - _k1563 * _k435;
+    let _k1567 = _k1566 * _k802;
+    let _k1568 = base_wx * base_wz;
+    let _k1569 = _k1408 * _k364;
+    let _k1570 = _k1412 * _k365;
+    let _k1571 = _k1569 + _k1570;
+    let _k1572 = _k1503 * _k0;
+    let _k1573 = _k1 * _k1500;
+    let _k1574 = _k1572 + _k1573;
+    let _k1575 = _k1464 * _k18;
+    let _k1576 = _k1468 * _k19;
+    let _k1577 = _k1575 + _k1576;
+    let _k1578 = base_vx * base_vz;
+    let _k1579 = _k1405 * _k152;
+    let _k1580 = _k1393 * _k153;
+    let _k1581 = _k1579 + _k1580;
+    let _k1582 = base_my
+        - (-(0.02476124 * _k1568) - _k18 * _k1499 + _k153 * _k1417 + _k1451 * _k19
+            - 0.1946 * _k1571 + _k1491 * _k365 + 0.1946 * _k1574 - _k1430 * _k152
+            - 0.1946 * _k1577 - _k1371 * _k364 - 1.16115091 * _k1578 + 0.1946 * _k1581
+            + 0.00578574 * _k1568 - _k0 * _k1447 + 1.16115091 * _k1578 + _k1379 * _k1);
+    let _k1583 = -(_k1518 * _k625) - _k1222 * _k619 - _k638 * _k1544 - _k1226 * _k608
+        - _k1520 * _k612 - _k1545 * _k795 - _k624 * _k1531
+        + (_k718 * _k1036 + _k651 * _k1314 + _k1083 * _k684 + _k726 * _k967 + _k1582
+            + _k654 * _k1219 + _k969 * _k701 + _k661 * _k1082 + _k1315 * _k704
+            + _k721 * _k1221 + _k710 * _k1313 + _k640 * _k968 + _k1220 * _k679)
+        - _k970 * _k604 - _k1516 * _k552 - _k1084 * _k503 - _k507 * _k1246
+        - _k1542 * _k435 - _k1248 * _k522;
+    let _k1584 = base_fx
+        - ((_k1372 + _k1427 + _k1445 + 22.7817808542 * _k43 + _k1373 + _k1373 + _k1373
+            + _k1373 + _k1470 + _k1428 + _k1452 + _k1437 + _k1453 + _k1374
+            + 1.16115091 * base_vz * base_wy + _k1439)
+            + (-(1.16115091 * base_vy * base_wz) + _k1471 + _k1376 + _k1441 + _k1443
+                + _k1444 + _k1355 + _k1454 + _k1472 + _k1358 + _k1446));
+    let _k1585 = -(_k1567 * _k779) - _k1549 * _k753 - _k1564 * _k777 - _k1559 * _k229
+        - _k756 * _k1560 - _k1558 * _k746 - _k1556 * _k460 - _k1550 * _k755
+        - _k456 * _k1563 - _k1557 * _k339 - _k1562 * _k270
+        + (-(_k749 * _k1553) - _k1227 * _k757 - _k1554 * _k743 - _k1224 * _k759
+            - _k745 * _k1085 - _k1547 * _k752 - _k1546 * _k761 - _k1555 * _k479
+            - _k772 * _k1551 - _k852 * _k774 - _k763 * _k1249 - _k1223 * _k765)
+        - _k483 * _k1561 - _k1548 * _k751 - _k747 * _k1552;
+    let _k1586 = _k1585 * _k813;
+    let _k1587 = base_vy * base_vz;
+    let _k1588 = base_wy * base_wz;
+    let _k1589 = base_mx
+        - ((_k1532 + _k1521 + 0.0875 * _k1581 + _k1506 + _k1507 - 1.16115091 * _k1587
+            + _k1533 + _k1093 + _k1522 + _k1523 + _k1177 + _k1508 + _k1509
+            - 0.0875 * _k1571 + _k1534 + _k1524)
+            + (_k1510 - 0.01938108 * _k1588 + _k1511 + _k1535 + _k1512 + _k1179 + _k1181
+                - 0.0875 * _k1574 + _k1513 + 0.02476124 * _k1588 + _k1525
+                + 0.0875 * _k1577 + 1.16115091 * _k1587 + _k1191 + _k1536 + _k1526)
+            + (_k1193 + _k1527 + _k1528 + _k1197 + _k1205 + _k1514 + _k1537 + _k1538
+                + _k1529 + _k1206 + _k1539 + _k1540));
+    let _k1590 = -(_k229 * _k970) - _k755 * _k1246 - _k1226 * _k270 - _k460 * _k1544
+        - _k756 * _k1222 - _k1516 * _k751 - _k1542 * _k456 - _k1084 * _k747
+        - _k1545 * _k777 - _k746 * _k1531 - _k339 * _k1248
+        + (_k1315 * _k743 + _k757 * _k1221 + _k745 * _k1082 + _k749 * _k1314
+            + _k752 * _k969 + _k1220 * _k765 + _k1589 + _k479 * _k1313 + _k761 * _k967
+            + _k968 * _k774 + _k772 * _k1036 + _k1083 * _k759 + _k1219 * _k763)
+        - _k806 * _k1583 - _k1518 * _k753 - _k483 * _k1520;
+    let _k1591 = base_fz
+        - (_k1569 + _k1575 + _k1572 + _k1579 + _k1580 + _k1576
+            + 1.16115091 * base_vy * base_wx + _k1573 - 1.16115091 * base_vx * base_wy
+            + _k1570 + 11.3908904271 * _k49);
+    let _k1592 = -(_k1518 * _k819) - _k815 * _k1248 - _k845 * _k1583 - _k1544 * _k826
+        - _k831 * _k1531 - _k825 * _k1542 - _k821 * _k970
+        + (_k1314 * _k650 + _k676 * _k1220 + _k660 * _k1082 + _k477 * _k1313 + _k1591
+            + _k1219 * _k653 + _k639 * _k968 + _k698 * _k969 + _k720 * _k1221
+            + _k725 * _k967 + _k715 * _k1036 + _k703 * _k1315 + _k1083 * _k683)
+        - _k1084 * _k830 - _k1545 * _k840 - _k1222 * _k816 - _k817 * _k1246
+        - _k829 * _k1226 - _k1520 * _k824 - _k844 * _k1590 - _k1516 * _k820;
+    let _k1593 = -(_k831 * _k1558) - _k1550 * _k817 - _k1548 * _k820 - _k1556 * _k826
+        - _k1564 * _k840 - _k829 * _k1562 - _k825 * _k1563 - _k830 * _k1552
+        + (-(_k1224 * _k683) - _k1249 * _k653 - _k852 * _k639 - _k1554 * _k703
+            - _k660 * _k1085 - _k1547 * _k698 - _k1553 * _k650 - _k1227 * _k720
+            - _k715 * _k1551 - _k676 * _k1223 - _k725 * _k1546 - _k1555 * _k477)
+        - _k819 * _k1549 - _k1559 * _k821 - _k1557 * _k815 - _k816 * _k1560
+        - _k1567 * _k841 - _k1561 * _k824 - _k843 * _k1586;
+    let _k1594 = _k847 * _k1593;
+    let _k1595 = (-(_k1561 * _k780) - _k116 * _k1562 - _k1559 * _k256 - _k1550 * _k359
+        - _k1560 * _k355 - _k252 * _k1549 - _k1564 * _k793 - _k782 * _k1556
+        - _k1563 * _k781 - _k805 * _k1586 - _k848 * _k1594
+        + (_k1227 * _k517 + _k609 * _k1553 - _k10 * _k1223 - _k21 * _k1551
+            + _k852 * _k255 + _k341 * _k1249 + _k1546 * _k628 - _k545 * _k1547
+            + _k1224 * _k262 + _k498 * _k1085 - _k1555 * _k524 + _k1554 * _k633)
+        - _k140 * _k1552 - _k1557 * _k362 - _k1548 * _k233 - _k1566 * _k803)
+        + (-(_k1558 * _k136));
+    let _k1596 = _k851 * _k1595;
+    let _k1597 = base_fy
+        - (_k1465 - 1.16115091 * base_vz * base_wx + _k1469 + _k1501 + _k1409 + _k1413
+            + _k1504 + 22.7817808542 * _k46 + 1.16115091 * base_vx * base_wz + _k1394
+            + _k1406);
+    let _k1598 = (-(_k1516 * _k233) - _k140 * _k1084
+        + (_k10 * _k1220 - _k1082 * _k498 - _k628 * _k967 - _k517 * _k1221
+            - _k609 * _k1314 - _k1315 * _k633 + _k1597 + _k545 * _k969 + _k524 * _k1313
+            - _k255 * _k968 - _k1083 * _k262 - _k341 * _k1219 + _k21 * _k1036)
+        - _k849 * _k1592 - _k814 * _k1590 - _k362 * _k1248 - _k116 * _k1226
+        - _k136 * _k1531 - _k780 * _k1520 - _k1222 * _k355 - _k359 * _k1246
+        - _k1542 * _k781 - _k782 * _k1544 - _k1545 * _k793 - _k803 * _k1583
+        - _k252 * _k1518) + (-(_k256 * _k970));
+    let _k1599 = (-(_k852 * _k970) - _k1084 * _k1085 - _k1222 * _k1223 - _k1224 * _k1226
+        - _k1227 * _k1246 - _k1248 * _k1249 - _k1545 * _k1565 - _k1567 * _k1583
+        - _k1547 * _k1516
+        + (_k1315 * _k634 + _k475 * _k1314 + _k1082 * _k17 + _k1083 * _k605 + _k1584
+            + _k519 * _k1219 + _k8 * _k1221 + _k626 * _k967 + _k543 * _k968)
+        - _k1551 * _k1531 - _k1586 * _k1590 - _k1518 * _k1546 - _k1592 * _k1594
+        - _k1553 * _k1520 - _k1554 * _k1544) + (-(_k1596 * _k1598) - _k1542 * _k1555);
+    let _k1600 = (-(_k1085 * _k1552) - _k1585 * _k1586 - _k1567 * _k1566
+        - _k1548 * _k1547 - _k1596 * _k1595 - _k1555 * _k1563
+        + (2.50000279 - _k1224 * _k605 - _k1227 * _k8 - _k17 * _k1085 - _k626 * _k1546
+            - _k543 * _k852 - _k519 * _k1249 - _k1554 * _k634 - _k475 * _k1553)
+        - _k1227 * _k1550 - _k1551 * _k1558 - _k1559 * _k852 - _k1593 * _k1594
+        - _k1564 * _k1565 - _k1557 * _k1249 - _k1223 * _k1560 - _k1546 * _k1549
+        - _k1553 * _k1561) + (-(_k1554 * _k1556) - _k1224 * _k1562);
+    let _k1601 = 1.0 / _k1600;
+    let _k1602 = _k1599 * _k1601;
+    let _k1603 = -(_k1596 * _k1602) + _k851 * _k1598;
+    let _k1604 = -(_k1602 * _k1594) + _k847 * _k1592 - _k849 * _k1603;
+    let _k1605 = -(_k1604 * _k844) - _k1602 * _k1586 - _k814 * _k1603 + _k1590 * _k813;
+    let _k1606 = -(_k1604 * _k845) + _k802 * _k1583 - _k1605 * _k806 - _k1567 * _k1602
+        - _k1603 * _k803;
+    let _k1607 = -(_k1605 * _k777) + _k742 * _k1545 - _k793 * _k1603 - _k1602 * _k1565
+        - _k1606 * _k795 - _k1604 * _k840;
+    let _k1608 = -_k1036;
+    let _k1609 = -(_k1602 * _k1551) - _k1605 * _k746 + _k1608 - _k1604 * _k831
+        - _k1603 * _k136 - _k712 * _k1607 - _k1606 * _k624;
+    let _k1610 = -_k1082;
+    let _k1611 = -(_k1606 * _k503) + _k1610 - _k1605 * _k747 - _k1602 * _k1085
+        - _k1607 * _k666 - _k1604 * _k830 - _k140 * _k1603;
+    let _k1612 = -_k1083;
+    let _k1613 = -(_k1604 * _k829) - _k1606 * _k608 - _k1605 * _k270 - _k1607 * _k682
+        - _k1224 * _k1602 - _k116 * _k1603 + _k1612;
+    let _k1614 = -(_k1607 * _k499) - _k1605 * _k745 - _k1604 * _k660 - _k150 * _k1609
+        - _k1602 * _k17 + _k498 * _k1603 - _k1611 * _k495 + _k1081 - _k261 * _k1613
+        - _k661 * _k1606;
+    let _k1615 = -_k1221;
+    let _k1616 = -(_k1227 * _k1602) - _k507 * _k1606 - _k1604 * _k817 - _k1605 * _k755
+        - _k359 * _k1603 - _k1607 * _k723 + _k1615;
+    let _k1617 = -_k967;
+    let _k1618 = -(_k1607 * _k724) + _k1617 - _k1604 * _k819 - _k625 * _k1606
+        - _k1602 * _k1546 - _k1605 * _k753 - _k252 * _k1603;
+    let _k1619 = -_k1313;
+    let _k1620 = -(_k1555 * _k1602) + _k1619 - _k825 * _k1604 - _k1606 * _k435
+        - _k1603 * _k781 - _k1605 * _k456 - _k707 * _k1607;
+    let _k1621 = -_k1220;
+    let _k1622 = -(_k756 * _k1605) - _k1607 * _k681 - _k1602 * _k1223 - _k1606 * _k619
+        + _k1621 - _k1603 * _k355 - _k1604 * _k816;
+    let _k1623 = -_k968;
+    let _k1624 = -(_k229 * _k1605) - _k1606 * _k604 - _k1607 * _k645 - _k256 * _k1603
+        - _k852 * _k1602 + _k1623 - _k1604 * _k821;
+    let _k1625 = -_k1315;
+    let _k1626 = -(_k1604 * _k826) + _k1625 - _k782 * _k1603 - _k1605 * _k460
+        - _k1607 * _k706 - _k1554 * _k1602 - _k1606 * _k638;
+    let _k1627 = -_k1219;
+    let _k1628 = -(_k1607 * _k659) - _k1604 * _k815 - _k362 * _k1603 - _k1602 * _k1249
+        - _k1605 * _k339 - _k1606 * _k522 + _k1627;
+    let _k1629 = -_k969;
+    let _k1630 = _k1629 - _k1607 * _k686 - _k1605 * _k751 - _k1606 * _k552
+        - _k1547 * _k1602 - _k1604 * _k820 - _k233 * _k1603;
+    let _k1631 = -_k1314;
+    let _k1632 = -(_k649 * _k1607) + _k1631 - _k483 * _k1605 - _k1553 * _k1602
+        - _k1604 * _k824 - _k1606 * _k612 - _k780 * _k1603;
+    let _k1633 = _k1207 - _k668 * _k1616 - _k1607 * _k618 - _k676 * _k1604
+        - _k1605 * _k765 - _k673 * _k1622 - _k351 * _k1628 - _k1606 * _k679
+        - _k10 * _k1603;
+    let _k1634 = _k262 * _k1603 - _k1602 * _k605 - _k1606 * _k684 - _k1604 * _k683
+        + _k1225 - _k1605 * _k759 - _k32 * _k1609 - _k1611 * _k261 - _k607 * _k1607
+        - 0.0005426192213171667 * _k1613;
+    let _k1635 = -(_k1604 * _k653) - _k1605 * _k763 - _k351 * _k1622 + _k341 * _k1603
+        - _k521 * _k1607 - _k519 * _k1602 - _k654 * _k1606
+        - 0.0005426192213171667 * _k1628 - _k361 * _k1616 + _k1247;
+    let _k1636 = _k1515 - _k1604 * _k698 - _k545 * _k1603 - _k1624 * _k248
+        - _k695 * _k1618 - _k1606 * _k701 - _k1630 * _k691 - _k1605 * _k752
+        - _k548 * _k1607;
+    let _k1637 = _k609 * _k1603 - _k493 * _k1620 - _k475 * _k1602 - _k1607 * _k611
+        - _k1626 * _k636 + _k1519 - _k610 * _k1632 - _k1605 * _k749 - _k1604 * _k650
+        - _k1606 * _k651;
+    let _k1638 = _k952 - _k1630 * _k248 - _k1605 * _k774 - _k1607 * _k603
+        - _k1618 * _k254 - _k543 * _k1602 + _k255 * _k1603 - _k1604 * _k639
+        - _k1606 * _k640 - _k1624 * _k259;
+    let _k1639 = -(_k1611 * _k150) - _k1604 * _k715 - _k132 * _k1609 - _k1606 * _k718
+        - _k21 * _k1603 - _k1605 * _k772 - _k32 * _k1613 - _k623 * _k1607 + _k1530;
+    let _k1640 = _k1541 - _k493 * _k1632 - _k524 * _k1603 - _k1626 * _k471
+        - _k1605 * _k479 - _k1606 * _k710 - _k1620 * _k452 - _k530 * _k1607
+        - _k1604 * _k477;
+    let _k1641 = -(_k1624 * _k254) - _k1607 * _k632 - 0.0005426192213171667 * _k1618
+        - _k626 * _k1602 - _k725 * _k1604 + _k1517 + _k1603 * _k628 - _k1630 * _k695
+        - _k1606 * _k726 - _k1605 * _k761;
+    let _k1642 = -(0.0005426192213171667 * _k1626) - _k1620 * _k471 + _k1543
+        - _k637 * _k1607 - _k634 * _k1602 - _k1605 * _k743 - _k1606 * _k704
+        - _k636 * _k1632 - _k1604 * _k703 + _k633 * _k1603;
+    let _k1643 = -(_k1607 * _k518) + _k1245 - _k8 * _k1602 - _k1628 * _k361
+        - _k1604 * _k720 - _k1606 * _k721 + _k517 * _k1603 - _k1622 * _k668
+        - _k513 * _k1616 - _k1605 * _k757;
+    let _k1644 = -(_k707 * _k1640) - _k1635 * _k659 - _k682 * _k1634 - _k645 * _k1638
+        - _k1641 * _k724 - _k681 * _k1633 - _k712 * _k1639 - _k1637 * _k649
+        + ((-(_k790 * _k1603) - _k1624 * _k603 - _k548 * _k1630 - _k623 * _k1609
+            - _k1605 * _k771 - _k1606 * _k602 - _k632 * _k1618 - _k1622 * _k618
+            - _k530 * _k1620 + _k1602 * _k842 - _k1626 * _k637 - _k518 * _k1616
+            - _k611 * _k1632 - _k1607 * _k740 + _k1505 - _k521 * _k1628)
+            + (-(_k607 * _k1613) - _k1611 * _k499)) - _k1642 * _k706 - _k1614 * _k666
+        - _k1636 * _k686 - _k1643 * _k723;
+    let _k1645 = -(_k522 * _k1635) - _k1636 * _k552 - _k1639 * _k624 - _k1638 * _k604
+        - _k795 * _k1644 - _k1633 * _k619
+        + ((-(_k1607 * _k602) + _k790 * _k1604 - _k661 * _k1611 - _k1606 * _k800 + _k1582
+            - _k654 * _k1628 - _k718 * _k1609 - _k651 * _k1632 - _k1626 * _k704
+            - _k1602 * _k804 - _k1630 * _k701 - _k1618 * _k726 - _k684 * _k1613
+            - _k1624 * _k640 - _k1620 * _k710 - _k721 * _k1616)
+            + (-(_k1605 * _k778) - _k1622 * _k679)) - _k1640 * _k435 - _k1634 * _k608
+        - _k625 * _k1641 - _k507 * _k1643 - _k1637 * _k612 - _k1642 * _k638
+        - _k1614 * _k503;
+    let _k1646 = -(_k1634 * _k270) - _k1614 * _k747 - _k339 * _k1635 - _k756 * _k1633
+        - _k1636 * _k751 - _k1637 * _k483 - _k229 * _k1638 - _k1639 * _k746
+        - _k777 * _k1644 - _k1641 * _k753 - _k1642 * _k460 - _k1643 * _k755
+        - _k1640 * _k456 - _k806 * _k1645
+        + ((-(_k1622 * _k765) - _k1630 * _k752 - _k772 * _k1609 - _k759 * _k1613
+            - _k1604 * _k842 - _k749 * _k1632 + _k804 * _k1603 - _k1628 * _k763
+            - _k1607 * _k771 - _k1624 * _k774 - _k745 * _k1611 - _k1626 * _k743 + _k1589
+            - _k757 * _k1616 - _k1606 * _k778 - _k1618 * _k761)
+            + (-(_k1605 * _k811) - _k1620 * _k479));
+    let _k1647 = -(_k1616 * _k720) - _k660 * _k1611 - _k725 * _k1618 - _k1620 * _k477
+        - 2.50000279 * _k1604 - _k676 * _k1622 + _k790 * _k1606 - _k683 * _k1613
+        - _k715 * _k1609 - _k1624 * _k639 + _k1591 - _k1626 * _k703 - _k1628 * _k653
+        - _k1630 * _k698 - _k1605 * _k842 - _k650 * _k1632 - _k816 * _k1633
+        - _k1646 * _k844 - _k1643 * _k817 - _k821 * _k1638 - _k1641 * _k819
+        - _k829 * _k1634 - _k845 * _k1645 - _k1637 * _k824 - _k1636 * _k820
+        - _k825 * _k1640 - _k840 * _k1644 - _k1642 * _k826 - _k815 * _k1635
+        - _k1639 * _k831 - _k1614 * _k830;
+    let _k1648 = (-(_k140 * _k1614) - _k849 * _k1647 - _k362 * _k1635 - _k1636 * _k233
+        - _k256 * _k1638 - _k1645 * _k803 - _k1639 * _k136 - _k793 * _k1644
+        - _k1640 * _k781 - _k116 * _k1634 - _k359 * _k1643 - _k814 * _k1646
+        - _k1637 * _k780 - _k1633 * _k355 - _k782 * _k1642
+        + (_k341 * _k1628 + _k1618 * _k628 - _k1620 * _k524 + _k609 * _k1632
+            - _k545 * _k1630 + _k1605 * _k804 + _k517 * _k1616 + _k262 * _k1613
+            - _k1622 * _k10 + _k1597 + _k1611 * _k498 + _k1624 * _k255
+            - 2.50000279 * _k1603 + _k1626 * _k633 - _k21 * _k1609 - _k790 * _k1607))
+        + (-(_k252 * _k1641));
+    let _k1649 = (-(_k1567 * _k1645) - _k852 * _k1638 - _k1633 * _k1223 - _k1646 * _k1586
+        - _k1641 * _k1546 - _k1224 * _k1634 - _k1635 * _k1249 - _k1547 * _k1636
+        - _k1614 * _k1085 - _k1555 * _k1640
+        + (-(_k605 * _k1613) - _k1624 * _k543 - _k8 * _k1616 - _k1628 * _k519 + _k1584
+            - _k1606 * _k804 - 2.50000279 * _k1602 - _k475 * _k1632 - _k626 * _k1618
+            - _k1611 * _k17 + _k1607 * _k842 - _k1626 * _k634) - _k1227 * _k1643
+        - _k1637 * _k1553 - _k1565 * _k1644 - _k1639 * _k1551 - _k1554 * _k1642)
+        + (-(_k1594 * _k1647) - _k1596 * _k1648);
+    let _k1650 = _k1601 * _k1649;
+    let _k1651 = _k851 * _k1648 - _k1596 * _k1650;
+    let _k1652 = _k1651 + _k1603;
+    let _k1653 = -(_k849 * _k1651) + _k847 * _k1647 - _k1650 * _k1594;
+    let _k1654 = _k1604 + _k1653;
+    let _k1655 = -(_k1650 * _k1586) + _k1646 * _k813 - _k1653 * _k844 - _k814 * _k1651;
+    let _k1656 = _k802 * _k1645 - _k1651 * _k803 - _k1650 * _k1567 - _k845 * _k1653
+        - _k1655 * _k806;
+    let _k1657 = _k1607
+        + (-(_k795 * _k1656) - _k793 * _k1651 + _k742 * _k1644 - _k1655 * _k777
+            - _k840 * _k1653 - _k1650 * _k1565);
+    let _k1658 = _k1655 + _k1605;
+    let _k1659 = _k1606 + _k1656;
+    let _k1660 = _k1650 + _k1602;
+    let _k1661 = -(_k723 * _k1657) - _k817 * _k1654 - _k1658 * _k755 - _k359 * _k1652
+        + _k1615 - _k1659 * _k507 - _k1227 * _k1660;
+    let _k1662 = -(_k1657 * _k659) - _k1659 * _k522 - _k339 * _k1658 - _k362 * _k1652
+        - _k815 * _k1654 + _k1627 - _k1660 * _k1249;
+    let _k1663 = -(_k816 * _k1654) - _k1659 * _k619 - _k1652 * _k355 - _k1223 * _k1660
+        - _k681 * _k1657 + _k1621 - _k756 * _k1658;
+    let _k1664 = _k10 * _k1652 + _k676 * _k1654 + _k618 * _k1657 + _k1661 * _k668
+        + _k1658 * _k765 + _k351 * _k1662 + _k1659 * _k679 + _k673 * _k1663 - _k1207;
+    let _k1665 = _k1619 - _k1555 * _k1660 - _k1652 * _k781 - _k707 * _k1657
+        - _k825 * _k1654 - _k1659 * _k435 - _k1658 * _k456;
+    let _k1666 = -(_k1553 * _k1660) - _k780 * _k1652 - _k1659 * _k612 + _k1631
+        - _k649 * _k1657 - _k1654 * _k824 - _k483 * _k1658;
+    let _k1667 = _k1623 - _k821 * _k1654 - _k1659 * _k604 - _k229 * _k1658
+        - _k256 * _k1652 - _k645 * _k1657 - _k852 * _k1660;
+    let _k1668 = -(_k1224 * _k1660) - _k116 * _k1652 + _k1612 - _k1658 * _k270
+        - _k829 * _k1654 - _k1659 * _k608 - _k682 * _k1657;
+    let _k1669 = -(_k1657 * _k666) + _k1610 - _k830 * _k1654 - _k1659 * _k503
+        - _k1658 * _k747 - _k140 * _k1652 - _k1660 * _k1085;
+    let _k1670 = _k1629 - _k233 * _k1652 - _k1659 * _k552 - _k820 * _k1654
+        - _k1547 * _k1660 - _k686 * _k1657 - _k1658 * _k751;
+    let _k1671 = -(_k1658 * _k746) - _k831 * _k1654 + _k1608 - _k1551 * _k1660
+        - _k1659 * _k624 - _k712 * _k1657 - _k1652 * _k136;
+    let _k1672 = -(_k625 * _k1659) - _k1658 * _k753 - _k819 * _k1654 + _k1617
+        - _k1657 * _k724 - _k1660 * _k1546 - _k252 * _k1652;
+    let _k1673 = -(_k1658 * _k460) + _k1625 - _k1659 * _k638 - _k782 * _k1652
+        - _k1554 * _k1660 - _k1654 * _k826 - _k706 * _k1657;
+    let _k1674 = (_k710 * _k1665 + _k651 * _k1666 + _k1659 * _k800 - _k1582
+        + _k602 * _k1657 + _k1667 * _k640 - _k790 * _k1654 + _k1668 * _k684
+        + _k1658 * _k778 + _k661 * _k1669 + _k804 * _k1660 + _k679 * _k1663
+        + _k1670 * _k701 + _k1671 * _k718 + _k1672 * _k726 + _k654 * _k1662)
+        + (_k1673 * _k704 + _k1661 * _k721);
+    let _k1675 = _k518 * _k1657 + _k513 * _k1661 + _k8 * _k1660 + _k668 * _k1663
+        + _k1662 * _k361 - _k1245 - _k517 * _k1652 + _k1658 * _k757 + _k1659 * _k721
+        + _k1654 * _k720;
+    let _k1676 = (_k1673 * _k743 + _k479 * _k1665 + _k1671 * _k772 + _k1662 * _k763
+        + _k745 * _k1669 + _k1661 * _k757 + _k1659 * _k778 + _k761 * _k1672
+        + _k749 * _k1666 + _k765 * _k1663 - _k1589 + _k1667 * _k774 + _k1657 * _k771
+        + _k1670 * _k752 - _k804 * _k1652 + _k1658 * _k811)
+        + (_k1654 * _k842 + _k1668 * _k759);
+    let _k1677 = 4.0 * _k46 * _k46;
+    let _k1678 = 4.0 * _k43 * _k43;
+    let _k1679 = _k49 * _k49;
+    let _k1680 = 1.0
+        / (_k336 * _k336 + _k1677 + _k318 * _k318 + _k324 * _k324 + _k1678
+            + _k505 * _k505 + _k313 * _k313 + _k656 * _k656 + _k1679);
+    let _k1681 = 4.0 * _k83 * _k43;
+    let _k1682 = 2.0 * _k80 * _k49;
+    let _k1683 = 2.0 * _k46 * _k35;
+    let _k1684 = _k325 * _k324 + _k1681 + _k505 * _k506 + _k1682 + _k320 * _k313
+        + _k333 * _k336 + _k1683 + _k318 * _k316 + _k656 * _k657;
+    let _k1685 = _k1680 * _k1684;
+    let _k1686 = 2.50000279 * _k1654 + _k1661 * _k720 + _k660 * _k1669 + _k1673 * _k703
+        - _k790 * _k1659 + _k725 * _k1672 + _k1662 * _k653 + _k1667 * _k639
+        + _k1668 * _k683 + _k1670 * _k698 + _k676 * _k1663 - _k1591 + _k650 * _k1666
+        + _k1658 * _k842 + _k477 * _k1665 + _k1671 * _k715;
+    let _k1687 = _k1686 * _k49;
+    let _k1688 = 0.0005426192213171667 * _k1662 + _k1654 * _k653 - _k1247
+        + _k351 * _k1663 + _k521 * _k1657 + _k1658 * _k763 + _k519 * _k1660
+        - _k341 * _k1652 + _k1661 * _k361 + _k1659 * _k654;
+    let _k1689 = (_k1661 * _k518 + _k611 * _k1666 + _k1669 * _k499 + _k632 * _k1672
+        + _k548 * _k1670 + _k623 * _k1671 + _k1673 * _k637 + _k618 * _k1663
+        + _k530 * _k1665 + _k521 * _k1662 + _k1658 * _k771 + _k1667 * _k603
+        + _k607 * _k1668 + _k740 * _k1657 - _k1660 * _k842 + _k790 * _k1652)
+        + (-_k1505 + _k1659 * _k602);
+    let _k1690 = _k1669 * _k17 + _k626 * _k1672 + _k1668 * _k605 + _k1673 * _k634
+        + _k475 * _k1666 + _k8 * _k1661 - _k1584 + _k519 * _k1662 + _k1667 * _k543
+        + 2.50000279 * _k1660 - _k1657 * _k842 + _k1659 * _k804;
+    let _k1691 = 2.0 * _k1690 * _k43;
+    let _k1692 = 2.50000279 * _k1652 - _k1667 * _k255 - _k1672 * _k628 + _k21 * _k1671
+        - _k1661 * _k517 - _k1658 * _k804 - _k1669 * _k498 + _k790 * _k1657 - _k1597
+        - _k1668 * _k262 + _k1670 * _k545 + _k10 * _k1663 - _k1673 * _k633
+        - _k609 * _k1666 + _k524 * _k1665 - _k341 * _k1662;
+    let _k1693 = 2.0 * _k1692 * _k46;
+    let _k1694 = _k1687 + _k336 * _k1676 + _k1688 * _k324 + _k656 * _k1689 + _k1691
+        + _k1674 * _k505 + _k318 * _k1675 + _k1693 + _k1664 * _k313;
+    let _k1695 = _k1692 * _k35;
+    let _k1696 = 2.0 * _k83 * _k1690;
+    let _k1697 = 2.0 * _k80 * _k1686;
+    let _k1698 = _k1664 * _k320 + _k1675 * _k316 + _k333 * _k1676 - _k1685 * _k1694
+        + _k1695 + _k1674 * _k506 + _k1696 + _k1697 + _k1688 * _k325 + _k1689 * _k657;
+    let _k1699 = 4.0 * _k80 * _k41;
+    let _k1700 = 2.0 * _k66 * _k83;
+    let _k1701 = 2.0 * _k35 * _k38;
+    let _k1702 = 2.0 * _k66 * _k43;
+    let _k1703 = 2.0 * _k41 * _k49;
+    let _k1704 = 4.0 * _k46 * _k38;
+    let _k1705 = _k327 * _k318 + _k1702 + _k1703 + _k338 * _k336 + _k322 * _k313
+        + _k324 * _k299 + _k1704 + _k656 * _k658 + _k504 * _k505;
+    let _k1706 = _k1680 * _k1705;
+    let _k1707 = _k1699 + _k1700 + _k327 * _k316 + _k657 * _k658 + _k1701 + _k504 * _k506
+        + _k325 * _k299 - _k1706 * _k1684 + _k338 * _k333 + _k322 * _k320;
+    let _k1708 = 4.0 * _k80 * _k80;
+    let _k1709 = 4.0 * _k83 * _k83;
+    let _k1710 = _k35 * _k35;
+    let _k1711 = 1.0
+        / (_k1708 + _k1709 + _k657 * _k657 - _k1685 * _k1684 + _k1710 + _k506 * _k506
+            + _k316 * _k316 + _k320 * _k320 + _k333 * _k333 + _k325 * _k325);
+    let _k1712 = _k1707 * _k1711;
+    let _k1713 = 2.0 * _k41 * _k1686;
+    let _k1714 = _k66 * _k1690;
+    let _k1715 = 2.0 * _k1692 * _k38;
+    let _k1716 = _k1664 * _k322 + _k1674 * _k504 + _k327 * _k1675 - _k1698 * _k1712
+        + _k1688 * _k299 + _k1713 + _k338 * _k1676 + _k1689 * _k658 + _k1714 + _k1715
+        - _k1706 * _k1694;
+    let _k1717 = _k66 * _k66;
+    let _k1718 = 4.0 * _k38 * _k38;
+    let _k1719 = _k551 * _k505 + _k1702 + _k1703 + _k1704 + _k227 * _k336
+        + _k656 * _k644;
+    let _k1720 = _k1699 + _k1700 + _k644 * _k657 + _k1701 + _k227 * _k333 + _k551 * _k506
+        - _k1685 * _k1719;
+    let _k1721 = 4.0 * _k41 * _k41;
+    let _k1722 = _k551 * _k504 + _k1717 + _k1718 - _k1712 * _k1720 - _k1706 * _k1719
+        + _k227 * _k338 + _k1721 + _k644 * _k658;
+    let _k1723 = 1.0
+        / (_k322 * _k322 + _k299 * _k299 - _k1707 * _k1712 + _k1717 + _k504 * _k504
+            + _k658 * _k658 + _k1718 + _k327 * _k327 + _k1721 - _k1706 * _k1705
+            + _k338 * _k338);
+    let _k1724 = _k1722 * _k1723;
+    let _k1725 = _k1711 * _k1720;
+    let _k1726 = -_k1517 + _k1667 * _k254 + 0.0005426192213171667 * _k1672
+        + _k632 * _k1657 - _k1652 * _k628 + _k725 * _k1654 + _k1670 * _k695
+        + _k1658 * _k761 + _k626 * _k1660 + _k1659 * _k726;
+    let _k1727 = _k695 * _k1672 - _k1515 + _k545 * _k1652 + _k548 * _k1657
+        + _k1654 * _k698 + _k1667 * _k248 + _k1659 * _k701 + _k1670 * _k691
+        + _k752 * _k1658;
+    let _k1728 = -(_k255 * _k1652) + _k603 * _k1657 + _k543 * _k1660 + _k1670 * _k248
+        + _k639 * _k1654 + _k254 * _k1672 + _k1658 * _k774 + _k1659 * _k640
+        + _k1667 * _k259 - _k952;
+    let _k1729 = _k226 * _k336 + _k1677 + _k550 * _k505 + _k1678 + _k656 * _k643
+        + _k1679;
+    let _k1730 = _k1680 * _k1729;
+    let _k1731 = _k226 * _k333 + _k1681 + _k643 * _k657 - _k1730 * _k1684 + _k1682
+        + _k550 * _k506 + _k1683;
+    let _k1732 = _k1731 * _k1711;
+    let _k1733 = _k1702 - _k1731 * _k1712 + _k1703 + _k550 * _k504 + _k338 * _k226
+        + _k1704 + _k643 * _k658 - _k1706 * _k1729;
+    let _k1734 = _k1723 * _k1733;
+    let _k1735 = 1.0
+        / (_k550 * _k550 + _k207 * _k207 + _k1677 + _k226 * _k226 - _k1731 * _k1732
+            + _k643 * _k643 - _k1734 * _k1733 + _k1678 - _k1730 * _k1729 + _k202 * _k202
+            + _k218 * _k218 + _k1679);
+    let _k1736 = _k1681 + _k1682 + _k1683 + _k656 * _k642 + _k549 * _k505
+        + _k188 * _k336;
+    let _k1737 = _k1708 + _k1709 + _k1710 + _k657 * _k642 + _k549 * _k506 + _k188 * _k333
+        - _k1685 * _k1736;
+    let _k1738 = _k1699 + _k1700 + _k1701 - _k1737 * _k1712 + _k642 * _k658
+        + _k338 * _k188 + _k549 * _k504 - _k1706 * _k1736;
+    let _k1739 = _k1681 - _k1730 * _k1736 + _k550 * _k549 + _k1682 + _k210 * _k207
+        + _k643 * _k642 + _k1683 + _k218 * _k217 - _k1737 * _k1732 - _k1738 * _k1734
+        + _k202 * _k211 + _k188 * _k226;
+    let _k1740 = _k1735 * _k1739;
+    let _k1741 = _k550 * _k1674 + _k1687 - _k1734 * _k1716 + _k207 * _k1726
+        + _k218 * _k1728 + _k202 * _k1727 - _k1730 * _k1694 + _k1691 - _k1698 * _k1732
+        + _k1693 + _k226 * _k1676 + _k643 * _k1689;
+    let _k1742 = _k1737 * _k1711;
+    let _k1743 = _k1738 * _k1723;
+    let _k1744 = _k1680 * _k1736;
+    let _k1745 = _k210 * _k1726 + _k1728 * _k217 - _k1740 * _k1741 - _k1698 * _k1742
+        + _k211 * _k1727 + _k549 * _k1674 + _k1695 + _k1696 + _k1689 * _k642
+        - _k1716 * _k1743 - _k1744 * _k1694 + _k1697 + _k188 * _k1676;
+    let _k1746 = _k1680 * _k1719;
+    let _k1747 = _k218 * _k215 + _k1702 - _k1724 * _k1733 + _k551 * _k550
+        - _k1730 * _k1719 + _k1703 - _k1732 * _k1720 + _k207 * _k205 + _k202 * _k209
+        + _k227 * _k226 + _k1704 + _k643 * _k644;
+    let _k1748 = _k1735 * _k1747;
+    let _k1749 = _k227 * _k188 + _k1699 + _k1700 - _k1746 * _k1736 - _k1725 * _k1737
+        + _k644 * _k642 - _k1739 * _k1748 + _k217 * _k215 + _k211 * _k209 + _k210 * _k205
+        + _k1701 + _k551 * _k549 - _k1738 * _k1724;
+    let _k1750 = 1.0
+        / (-(_k1744 * _k1736) - _k1739 * _k1740 + _k549 * _k549 + _k1708 + _k211 * _k211
+            - _k1737 * _k1742 + _k642 * _k642 + _k1709 - _k1738 * _k1743 + _k210 * _k210
+            + _k1710 + _k217 * _k217 + _k188 * _k188);
+    let _k1751 = _k1749 * _k1750;
+    let _k1752 = -(_k1716 * _k1724) - _k1698 * _k1725 + _k205 * _k1726 + _k1727 * _k209
+        + _k1689 * _k644 + _k551 * _k1674 + _k1728 * _k215 - _k1745 * _k1751 + _k1713
+        - _k1741 * _k1748 + _k1714 + _k1715 - _k1746 * _k1694 + _k227 * _k1676;
+    let _k1753 = 1.0
+        / (-(_k1749 * _k1751) + _k644 * _k644 + _k227 * _k227 + _k205 * _k205
+            + _k215 * _k215 - _k1725 * _k1720 + _k1717 + _k1718 - _k1747 * _k1748
+            - _k1722 * _k1724 + _k209 * _k209 + _k551 * _k551 + _k1721
+            - _k1746 * _k1719);
+    let _k1754 = _k1702 + _k1703 + _k501 * _k505 + _k656 * _k663 + _k1704
+        + _k268 * _k336;
+    let _k1755 = _k1680 * _k1754;
+    let _k1756 = _k1699 + _k1700 + _k501 * _k506 + _k1701 - _k1755 * _k1684
+        + _k657 * _k663 + _k268 * _k333;
+    let _k1757 = -(_k1755 * _k1705) + _k1717 + _k501 * _k504 + _k1718 - _k1756 * _k1712
+        + _k658 * _k663 + _k1721 + _k268 * _k338;
+    let _k1758 = _k1723 * _k1757;
+    let _k1759 = -(_k1733 * _k1758) + _k1702 + _k1703 + _k268 * _k226 + _k501 * _k550
+        + _k1704 - _k1729 * _k1755 - _k1756 * _k1732 + _k643 * _k663;
+    let _k1760 = _k1735 * _k1759;
+    let _k1761 = _k1756 * _k1711;
+    let _k1762 = -(_k1738 * _k1758) + _k1699 + _k1700 - _k1760 * _k1739 + _k1701
+        + _k501 * _k549 - _k1761 * _k1737 - _k1736 * _k1755 + _k268 * _k188
+        + _k642 * _k663;
+    let _k1763 = -(_k1762 * _k1751) - _k1755 * _k1719 + _k1717 + _k1718 + _k501 * _k551
+        + _k644 * _k663 + _k1721 - _k1761 * _k1720 - _k1722 * _k1758 + _k268 * _k227
+        - _k1759 * _k1748;
+    let _k1764 = _k1753 * _k1763;
+    let _k1765 = _k1668 * _k32 + _k1659 * _k718 + _k715 * _k1654 - _k1530
+        + _k1658 * _k772 + _k21 * _k1652 + _k1671 * _k132 + _k623 * _k1657
+        + _k1669 * _k150;
+    let _k1766 = _k1677 + _k1678 + _k656 * _k664 + _k269 * _k336 + _k502 * _k505
+        + _k1679;
+    let _k1767 = _k1766 * _k1680;
+    let _k1768 = _k657 * _k664 + _k1681 + _k1682 - _k1767 * _k1684 + _k1683
+        + _k502 * _k506 + _k269 * _k333;
+    let _k1769 = _k656 * _k646 + _k1702 + _k1703 + _k429 * _k505 + _k336 * _k455
+        + _k1704;
+    let _k1770 = _k1680 * _k1769;
+    let _k1771 = _k1699 + _k1700 - _k1770 * _k1684 + _k1701 + _k429 * _k506
+        + _k657 * _k646 + _k333 * _k455;
+    let _k1772 = _k1771 * _k1711;
+    let _k1773 = _k1717 + _k1718 - _k1771 * _k1712 - _k1770 * _k1705 + _k338 * _k455
+        + _k646 * _k658 + _k429 * _k504 + _k1721;
+    let _k1774 = _k1723 * _k1773;
+    let _k1775 = _k1702 + _k1703 - _k1770 * _k1729 + _k1704 + _k226 * _k455
+        - _k1734 * _k1773 + _k550 * _k429 - _k1731 * _k1772 + _k643 * _k646;
+    let _k1776 = _k1735 * _k1775;
+    let _k1777 = _k1699 + _k1700 - _k1737 * _k1772 + _k429 * _k549 - _k1774 * _k1738
+        + _k1701 - _k1770 * _k1736 + _k646 * _k642 + _k188 * _k455 - _k1739 * _k1776;
+    let _k1778 = _k1750 * _k1777;
+    let _k1779 = _k1677 + _k1678 + _k432 * _k505 + _k656 * _k648 + _k453 * _k336
+        + _k1679;
+    let _k1780 = _k1680 * _k1779;
+    let _k1781 = _k1681 + _k657 * _k648 + _k1682 - _k1780 * _k1684 + _k453 * _k333
+        + _k1683 + _k432 * _k506;
+    let _k1782 = _k1702 + _k432 * _k504 - _k1780 * _k1705 + _k1703 + _k453 * _k338
+        - _k1781 * _k1712 + _k1704 + _k648 * _k658;
+    let _k1783 = _k1677 - _k1729 * _k1780 - _k1781 * _k1732 + _k1678 + _k643 * _k648
+        - _k1734 * _k1782 + _k550 * _k432 + _k453 * _k226 + _k1679;
+    let _k1784 = _k1783 * _k1735;
+    let _k1785 = _k1723 * _k1782;
+    let _k1786 = -(_k1736 * _k1780) + _k1681 - _k1739 * _k1784 + _k1682 + _k648 * _k642
+        - _k1781 * _k1742 + _k1683 + _k549 * _k432 - _k1738 * _k1785 + _k453 * _k188;
+    let _k1787 = _k551 * _k432 - _k1786 * _k1751 + _k1702 - _k1780 * _k1719 + _k1703
+        - _k1783 * _k1748 - _k1724 * _k1782 + _k644 * _k648 + _k1704 + _k453 * _k227
+        - _k1781 * _k1725;
+    let _k1788 = _k1753 * _k1787;
+    let _k1789 = _k1750 * _k1786;
+    let _k1790 = _k1781 * _k1711;
+    let _k1791 = 1.0
+        / (_k420 * _k420 + _k1677 - _k1783 * _k1784 + _k453 * _k453 - _k1785 * _k1782
+            + _k1678 - _k1780 * _k1779 + _k392 * _k392 + _k648 * _k648 - _k1788 * _k1787
+            + _k411 * _k411 + _k432 * _k432 - _k1789 * _k1786 - _k1781 * _k1790
+            + _k1679);
+    let _k1792 = _k1702 - _k1762 * _k1789 + _k1703 - _k1784 * _k1759 - _k1780 * _k1754
+        + _k1704 + _k268 * _k453 - _k1782 * _k1758 + _k648 * _k663 + _k501 * _k432
+        - _k1764 * _k1787 - _k1761 * _k1781;
+    let _k1793 = _k1791 * _k1792;
+    let _k1794 = _k551 * _k429 + _k1717 + _k1718 - _k1724 * _k1773 + _k644 * _k646
+        - _k1778 * _k1749 - _k1775 * _k1748 - _k1770 * _k1719 + _k1721 + _k227 * _k455
+        - _k1772 * _k1720;
+    let _k1795 = _k1794 * _k1753;
+    let _k1796 = _k420 * _k424 - _k1780 * _k1769 - _k1781 * _k1772 + _k429 * _k432
+        + _k1702 + _k1703 + _k646 * _k648 - _k1783 * _k1776 + _k453 * _k455 + _k1704
+        - _k1778 * _k1786 + _k392 * _k423 - _k1795 * _k1787 + _k415 * _k411
+        - _k1785 * _k1773;
+    let _k1797 = _k1681 + _k1682 + _k1683 + _k454 * _k336 + _k656 * _k647
+        + _k433 * _k505;
+    let _k1798 = _k1680 * _k1797;
+    let _k1799 = _k1708 + _k657 * _k647 + _k454 * _k333 + _k1709 - _k1798 * _k1684
+        + _k1710 + _k433 * _k506;
+    let _k1800 = _k1799 * _k1711;
+    let _k1801 = _k338 * _k454 - _k1798 * _k1705 + _k433 * _k504 + _k1699 + _k1700
+        - _k1799 * _k1712 + _k1701 + _k647 * _k658;
+    let _k1802 = _k433 * _k550 + _k1681 - _k1801 * _k1734 + _k1682 + _k454 * _k226
+        + _k1683 - _k1799 * _k1732 - _k1798 * _k1729 + _k643 * _k647;
+    let _k1803 = _k1802 * _k1735;
+    let _k1804 = _k1801 * _k1723;
+    let _k1805 = _k1708 + _k1709 + _k433 * _k549 + _k454 * _k188 + _k1710
+        - _k1738 * _k1804 - _k1737 * _k1800 + _k647 * _k642 - _k1739 * _k1803
+        - _k1798 * _k1736;
+    let _k1806 = _k644 * _k647 + _k1699 + _k1700 - _k1798 * _k1719 + _k1701
+        - _k1805 * _k1751 - _k1803 * _k1747 + _k433 * _k551 - _k1799 * _k1725
+        + _k227 * _k454 - _k1801 * _k1724;
+    let _k1807 = _k1753 * _k1806;
+    let _k1808 = _k1805 * _k1750;
+    let _k1809 = -(_k1801 * _k1785) - _k1805 * _k1789 - _k1807 * _k1787 + _k1681
+        - _k1781 * _k1800 + _k409 * _k411 + _k1682 + _k420 * _k418 + _k392 * _k413
+        + _k1683 - _k1797 * _k1780 + _k453 * _k454 - _k1783 * _k1803 + _k648 * _k647
+        + _k433 * _k432;
+    let _k1810 = _k1809 * _k1791;
+    let _k1811 = 1.0
+        / (_k409 * _k409 + _k1708 + _k1709 + _k1710 + _k413 * _k413 + _k433 * _k433
+            - _k1799 * _k1800 + _k418 * _k418 - _k1802 * _k1803 - _k1807 * _k1806
+            - _k1801 * _k1804 - _k1798 * _k1797 + _k454 * _k454 - _k1805 * _k1808
+            + _k647 * _k647 - _k1809 * _k1810);
+    let _k1812 = -(_k1796 * _k1810) + _k1699 + _k1700 + _k424 * _k418 + _k646 * _k647
+        - _k1774 * _k1801 + _k423 * _k413 + _k1701 + _k454 * _k455 - _k1799 * _k1772
+        + _k415 * _k409 - _k1795 * _k1806 - _k1805 * _k1778 - _k1803 * _k1775
+        - _k1770 * _k1797 + _k433 * _k429;
+    let _k1813 = _k1811 * _k1812;
+    let _k1814 = -(_k1801 * _k1758) + _k1699 + _k501 * _k433 + _k1700 + _k647 * _k663
+        - _k1762 * _k1808 - _k1761 * _k1799 + _k1701 + _k268 * _k454 - _k1797 * _k1755
+        - _k1764 * _k1806 - _k1759 * _k1803 - _k1793 * _k1809;
+    let _k1815 = -(_k1756 * _k1772) - _k1762 * _k1778 + _k501 * _k429 - _k1793 * _k1796
+        + _k1717 + _k268 * _k455 + _k1718 - _k1764 * _k1794 - _k1758 * _k1773
+        - _k1759 * _k1776 - _k1755 * _k1769 - _k1813 * _k1814 + _k646 * _k663 + _k1721;
+    let _k1816 = -(_k1767 * _k1705) + _k1702 - _k1768 * _k1712 + _k1703 + _k1704
+        + _k664 * _k658 + _k502 * _k504 + _k269 * _k338;
+    let _k1817 = _k1723 * _k1816;
+    let _k1818 = -(_k1767 * _k1729) + _k1677 + _k1678 - _k1768 * _k1732 + _k502 * _k550
+        + _k643 * _k664 + _k269 * _k226 - _k1817 * _k1733 + _k1679;
+    let _k1819 = _k1735 * _k1818;
+    let _k1820 = _k1768 * _k1711;
+    let _k1821 = _k269 * _k188 + _k664 * _k642 + _k1681 - _k1819 * _k1739 + _k1682
+        + _k502 * _k549 - _k1820 * _k1737 + _k1683 - _k1767 * _k1736 - _k1817 * _k1738;
+    let _k1822 = _k1821 * _k1750;
+    let _k1823 = -(_k1724 * _k1816) - _k1818 * _k1748 + _k1702 - _k1767 * _k1719
+        + _k269 * _k227 - _k1768 * _k1725 + _k1703 + _k1704 + _k502 * _k551
+        - _k1822 * _k1749 + _k644 * _k664;
+    let _k1824 = _k1753 * _k1823;
+    let _k1825 = -(_k1784 * _k1818) + _k1677 + _k502 * _k432 - _k1766 * _k1780
+        + _k269 * _k453 + _k1678 - _k1817 * _k1782 + _k648 * _k664 - _k1822 * _k1786
+        - _k1824 * _k1787 - _k1820 * _k1781 + _k1679;
+    let _k1826 = _k1825 * _k1791;
+    let _k1827 = -(_k1803 * _k1818) + _k1681 + _k1682 - _k1767 * _k1797 - _k1820 * _k1799
+        - _k1824 * _k1806 + _k1683 + _k269 * _k454 - _k1817 * _k1801 + _k664 * _k647
+        + _k502 * _k433 - _k1805 * _k1822 - _k1826 * _k1809;
+    let _k1828 = -(_k1767 * _k1769) - _k1821 * _k1778 - _k1823 * _k1795 + _k502 * _k429
+        + _k1702 - _k1817 * _k1773 + _k269 * _k455 - _k1818 * _k1776 + _k646 * _k664
+        + _k1703 - _k1796 * _k1826 - _k1813 * _k1827 + _k1704 - _k1768 * _k1772;
+    let _k1829 = _k1796 * _k1791;
+    let _k1830 = 1.0
+        / ((-(_k1778 * _k1777) - _k1813 * _k1812 + _k455 * _k455 + _k423 * _k423 + _k1717
+            + _k1718 - _k1774 * _k1773 - _k1771 * _k1772 + _k415 * _k415 + _k646 * _k646
+            + _k429 * _k429 + _k424 * _k424 - _k1770 * _k1769 - _k1796 * _k1829
+            - _k1794 * _k1795 + _k1721) + (-(_k1776 * _k1775)));
+    let _k1831 = _k1828 * _k1830;
+    let _k1832 = _k1811 * _k1827;
+    let _k1833 = (-(_k1768 * _k1761) - _k1815 * _k1831 - _k1826 * _k1792 + _k100 * _k111
+        + _k1702 - _k1764 * _k1823 + _k105 * _k96 + _k1703 + _k268 * _k269
+        + _k501 * _k502 - _k1832 * _k1814 + _k1704 + _k108 * _k104 - _k1822 * _k1762
+        - _k1816 * _k1758 - _k1766 * _k1755) + (-(_k1819 * _k1759) + _k664 * _k663);
+    let _k1834 = 1.0
+        / ((_k1677 - _k1821 * _k1822 - _k1828 * _k1831 - _k1819 * _k1818
+            - _k1824 * _k1823 + _k1678 - _k1826 * _k1825 + _k269 * _k269
+            - _k1766 * _k1767 + _k96 * _k96 + _k100 * _k100 - _k1817 * _k1816
+            + _k664 * _k664 + _k502 * _k502 + _k108 * _k108 - _k1820 * _k1768)
+            + (-(_k1832 * _k1827) + _k1679));
+    let _k1835 = _k1833 * _k1834;
+    let _k1836 = _k1654 * _k477 - _k1541 + _k1658 * _k479 + _k524 * _k1652
+        + _k452 * _k1665 + _k1659 * _k710 + _k530 * _k1657 + _k1673 * _k471
+        + _k493 * _k1666;
+    let _k1837 = _k1659 * _k704 + _k1665 * _k471 + _k636 * _k1666 + _k634 * _k1660
+        + _k637 * _k1657 - _k633 * _k1652 + _k1658 * _k743 + _k703 * _k1654 - _k1543
+        + 0.0005426192213171667 * _k1673;
+    let _k1838 = -(_k609 * _k1652) + _k610 * _k1666 + _k493 * _k1665 + _k749 * _k1658
+        + _k1673 * _k636 + _k475 * _k1660 + _k1659 * _k651 + _k611 * _k1657
+        + _k1654 * _k650 - _k1519;
+    let _k1839 = _k1687 - _k1752 * _k1788 - _k1780 * _k1694 + _k1674 * _k432
+        + _k420 * _k1836 - _k1789 * _k1745 + _k1689 * _k648 + _k1691 - _k1716 * _k1785
+        + _k1693 + _k392 * _k1837 - _k1741 * _k1784 - _k1698 * _k1790 + _k453 * _k1676
+        + _k411 * _k1838;
+    let _k1840 = _k409 * _k1838 - _k1752 * _k1807 + _k1689 * _k647 - _k1798 * _k1694
+        - _k1698 * _k1800 + _k1836 * _k418 - _k1810 * _k1839 + _k1695 + _k1696
+        + _k433 * _k1674 - _k1808 * _k1745 + _k454 * _k1676 - _k1741 * _k1803
+        - _k1804 * _k1716 + _k1697 + _k1837 * _k413;
+    let _k1841 = (-(_k1741 * _k1776) + _k1689 * _k646 - _k1774 * _k1716 - _k1839 * _k1829
+        - _k1770 * _k1694 - _k1698 * _k1772 - _k1778 * _k1745 - _k1813 * _k1840
+        + _k1836 * _k424 + _k1713 + _k415 * _k1838 + _k1714 - _k1752 * _k1795 + _k1715
+        + _k1676 * _k455 + _k429 * _k1674) + (_k423 * _k1837);
+    let _k1842 = -(_k498 * _k1652) - _k1081 + _k17 * _k1660 + _k1669 * _k495
+        + _k1668 * _k261 + _k660 * _k1654 + _k1671 * _k150 + _k1659 * _k661
+        + _k745 * _k1658 + _k499 * _k1657;
+    let _k1843 = -(_k262 * _k1652) + _k607 * _k1657 + _k1669 * _k261 + _k1659 * _k684
+        + _k605 * _k1660 - _k1225 + _k1658 * _k759 + 0.0005426192213171667 * _k1668
+        + _k683 * _k1654 + _k1671 * _k32;
+    let _k1844 = (-(_k1824 * _k1752) + _k1687 - _k1826 * _k1839 - _k1832 * _k1840
+        + _k502 * _k1674 - _k1820 * _k1698 - _k1767 * _k1694 - _k1822 * _k1745
+        + _k269 * _k1676 - _k1841 * _k1831 - _k1819 * _k1741 + _k1689 * _k664
+        + _k1842 * _k100 + _k1843 * _k96 - _k1817 * _k1716 + _k1691)
+        + (_k1693 + _k1765 * _k108);
+    let _k1845 = _k1762 * _k1750;
+    let _k1846 = _k1811 * _k1814;
+    let _k1847 = _k1681 + _k500 * _k505 + _k656 * _k665 + _k1682 + _k266 * _k336
+        + _k1683;
+    let _k1848 = _k1680 * _k1847;
+    let _k1849 = _k1708 + _k1709 + _k500 * _k506 + _k1710 - _k1848 * _k1684
+        + _k266 * _k333 + _k665 * _k657;
+    let _k1850 = _k1699 + _k1700 - _k1849 * _k1712 + _k500 * _k504 + _k1701
+        - _k1848 * _k1705 + _k338 * _k266 + _k665 * _k658;
+    let _k1851 = _k266 * _k226 + _k1681 + _k1682 - _k1734 * _k1850 + _k643 * _k665
+        - _k1848 * _k1729 + _k1683 + _k550 * _k500 - _k1849 * _k1732;
+    let _k1852 = _k1851 * _k1735;
+    let _k1853 = _k1723 * _k1850;
+    let _k1854 = _k1849 * _k1711;
+    let _k1855 = -(_k1739 * _k1852) + _k1708 + _k500 * _k549 + _k1709 - _k1848 * _k1736
+        + _k266 * _k188 + _k1710 - _k1738 * _k1853 + _k665 * _k642 - _k1737 * _k1854;
+    let _k1856 = _k1855 * _k1750;
+    let _k1857 = -(_k1724 * _k1850) - _k1852 * _k1747 + _k1699 + _k1700 + _k227 * _k266
+        + _k1701 + _k551 * _k500 - _k1848 * _k1719 + _k644 * _k665 - _k1856 * _k1749
+        - _k1725 * _k1849;
+    let _k1858 = _k1753 * _k1857;
+    let _k1859 = -(_k1847 * _k1780) + _k665 * _k648 - _k1783 * _k1852 + _k1681
+        + _k453 * _k266 + _k1682 - _k1856 * _k1786 - _k1781 * _k1854 + _k1683
+        - _k1853 * _k1782 + _k500 * _k432 - _k1858 * _k1787;
+    let _k1860 = _k1859 * _k1791;
+    let _k1861 = -(_k1851 * _k1803) + _k665 * _k647 + _k1708 + _k454 * _k266 + _k1709
+        - _k1856 * _k1805 + _k1710 - _k1858 * _k1806 - _k1848 * _k1797 - _k1849 * _k1800
+        - _k1809 * _k1860 - _k1801 * _k1853 + _k433 * _k500;
+    let _k1862 = _k1811 * _k1861;
+    let _k1863 = _k266 * _k455 + _k1699 + _k1700 - _k1849 * _k1772 + _k665 * _k646
+        - _k1796 * _k1860 + _k1701 - _k1856 * _k1777 + _k429 * _k500 - _k1853 * _k1773
+        - _k1852 * _k1775 - _k1813 * _k1861 - _k1848 * _k1769 - _k1857 * _k1795;
+    let _k1864 = _k1863 * _k1830;
+    let _k1865 = (-(_k1821 * _k1856) + _k1681 - _k1825 * _k1860 - _k1818 * _k1852
+        + _k269 * _k266 + _k502 * _k500 - _k1817 * _k1850 - _k1832 * _k1861 + _k1682
+        + _k79 * _k100 - _k1863 * _k1831 + _k1683 + _k665 * _k664 - _k1820 * _k1849
+        - _k1824 * _k1857 - _k1766 * _k1848) + (_k98 * _k96 + _k108 * _k107);
+    let _k1866 = _k1865 * _k1834;
+    let _k1867 = (-(_k1741 * _k1852) - _k1752 * _k1858 + _k500 * _k1674 - _k1698 * _k1854
+        - _k1862 * _k1840 + _k79 * _k1842 + _k1695 + _k1696 - _k1841 * _k1864
+        + _k1765 * _k107 - _k1844 * _k1866 - _k1856 * _k1745 - _k1853 * _k1716
+        + _k98 * _k1843 + _k1689 * _k665 - _k1848 * _k1694)
+        + (_k1697 + _k266 * _k1676 - _k1860 * _k1839);
+    let _k1868 = 1.0
+        / ((-(_k1858 * _k1857) - _k1864 * _k1863 + _k266 * _k266 + _k1708
+            - _k1853 * _k1850 - _k1856 * _k1855 + _k1709 - _k1851 * _k1852 + _k79 * _k79
+            - _k1847 * _k1848 + _k1710 - _k1865 * _k1866 - _k1862 * _k1861
+            + _k500 * _k500 + _k665 * _k665 + _k107 * _k107)
+            + (-(_k1859 * _k1860) - _k1849 * _k1854 + _k98 * _k98));
+    let _k1869 = _k1815 * _k1830;
+    let _k1870 = (-(_k1865 * _k1835) - _k1856 * _k1762 - _k1761 * _k1849 + _k1699
+        + _k1700 - _k1764 * _k1857 - _k1860 * _k1792 - _k1869 * _k1863 + _k105 * _k98
+        - _k1862 * _k1814 + _k501 * _k500 + _k268 * _k266 + _k1701 + _k665 * _k663
+        - _k1759 * _k1852 - _k1850 * _k1758)
+        + (_k79 * _k111 + _k107 * _k104 - _k1847 * _k1755);
+    let _k1871 = _k1868 * _k1870;
+    let _k1872 = ((-(_k1752 * _k1764) - _k1755 * _k1694 + _k501 * _k1674 + _k1765 * _k104
+        + _k268 * _k1676 - _k1835 * _k1844 - _k1716 * _k1758 + _k1842 * _k111
+        - _k1845 * _k1745 + _k1713 - _k1846 * _k1840 + _k1714 - _k1698 * _k1761
+        - _k1760 * _k1741 - _k1793 * _k1839 + _k105 * _k1843)
+        + (_k1715 - _k1867 * _k1871 + _k1689 * _k663 - _k1869 * _k1841))
         * (1.0
-            / ((-(_kk[2384] * _kk[2383]) - _kk[2391] * _kk[2388] - _kk[2375] * _kk[2374]
-                + _kk[760] * _kk[760] + _kk[1930] + _kk[1931] - _kk[2394] * _kk[2387]
-                - _kk[2377] * _kk[2376] + _kk[84] * _kk[84] - _kk[2381] * _kk[2380]
-                + _kk[359] * _kk[359] - _kk[2378] * _kk[2379] - _kk[2386] * _kk[2385]
-                - _kk[2392] * _kk[2393] - _kk[2382] * _kk[2395] + _kk[77] * _kk[77])
-                + (_kk[1932] + _kk[78] * _kk[78] - _kk[2390] * _kk[2389]
-                    + _kk[651] * _kk[651])));
-    _kk[2397] = _kk[2373] * _kk[2372] - _kk[2396] * _kk[2393];
-    _kk[2398] = _kk[2037] * _kk[2369] - _kk[2397] * _kk[2038] - _kk[2390] * _kk[2396];
-    _kk[2399] = -(_kk[2370] * _kk[2397]) - _kk[2398] * _kk[2035] - _kk[2391] * _kk[2396]
-        + _kk[2366] * _kk[2034];
-    _kk[2400] = -(_kk[2398] * _kk[2014]) + _kk[2011] * _kk[2365] - _kk[2030] * _kk[2399]
-        - _kk[2394] * _kk[2396] - _kk[2371] * _kk[2397];
-    _kk[2401] = -(_kk[2386] * _kk[2396]) - _kk[2012] * _kk[2398] - _kk[2400] * _kk[2010]
-        + _kk[2364] * _kk[1995] - _kk[2397] * _kk[1996] - _kk[2399] * _kk[2033];
-    _kk[2402] = -(_kk[1986] * _kk[2398]) + _kk[2361] * _kk[1984] - _kk[1992] * _kk[2401]
-        - _kk[2384] * _kk[2396] - _kk[2400] * _kk[2007] - _kk[2399] * _kk[2027]
-        - _kk[1990] * _kk[2397];
-    _kk[2403] = -(_kk[1964] * _kk[2397]) - _kk[2400] * _kk[2008] + _kk[2360] * _kk[1963]
-        - _kk[2025] * _kk[2399] - _kk[2401] * _kk[1993] - _kk[2396] * _kk[2395]
-        - _kk[1971] * _kk[2398] - _kk[2402] * _kk[1983];
-    _kk[2404] = -(_kk[2381] * _kk[2396]) - _kk[2402] * _kk[1981] - _kk[2397] * _kk[1955]
-        - _kk[2398] * _kk[1943] - _kk[2400] * _kk[2003] + _kk[1936] * _kk[2359]
-        - _kk[2399] * _kk[2022] - _kk[2401] * _kk[1970] - _kk[1960] * _kk[2403];
-    _kk[2405] = -(_kk[2404] * _kk[1935]) + _kk[1933] * _kk[2354] - _kk[1962] * _kk[2403]
-        - _kk[2401] * _kk[1972] - _kk[2400] * _kk[2004] - _kk[2023] * _kk[2399]
-        - _kk[2396] * _kk[2379] - _kk[1941] * _kk[2398] - _kk[2397] * _kk[1956]
-        - _kk[2402] * _kk[1979];
-    _kk[2406] = -(_kk[2397] * _kk[1957]) - _kk[2402] * _kk[1977] - _kk[1961] * _kk[2403]
-        - _kk[2405] * _kk[1929] - _kk[2404] * _kk[1919] - _kk[2399] * _kk[2019]
-        - _kk[2400] * _kk[2000] - _kk[1948] * _kk[2398] - _kk[2377] * _kk[2396]
-        - _kk[2401] * _kk[1994] + _kk[2350] * _kk[1918];
-    _out[0] = _kk[2396];
-    _out[1] = _kk[2397];
-    _out[2] = _kk[2398];
-    _out[3] = _kk[2399];
-    _out[4] = _kk[2400];
-    _out[5] = _kk[2401];
-    _out[6] = _kk[2402];
-    _out[7] = _kk[2403];
-    _out[8] = _kk[2404];
-    _out[9] = _kk[2405];
-    _out[10] = _kk[2406];
-    _out[11] = -(_kk[1975] * _kk[2402]) - _kk[2401] * _kk[1966] - _kk[2397] * _kk[1951]
-        - _kk[2404] * _kk[1909] - _kk[2405] * _kk[1927] - _kk[1959] * _kk[2403]
-        - _kk[2396] * _kk[2375] - _kk[2400] * _kk[1998] - _kk[1916] * _kk[2406]
-        + _kk[1907] * _kk[2346] - _kk[2398] * _kk[1938] - _kk[2017] * _kk[2399];
+            / ((-(_k1764 * _k1763) - _k1869 * _k1815 - _k1755 * _k1754 + _k268 * _k268
+                + _k1717 + _k1718 - _k1846 * _k1814 - _k1761 * _k1756 + _k111 * _k111
+                - _k1760 * _k1759 + _k663 * _k663 - _k1757 * _k1758 - _k1793 * _k1792
+                - _k1870 * _k1871 - _k1762 * _k1845 + _k104 * _k104)
+                + (_k1721 + _k105 * _k105 - _k1835 * _k1833 + _k501 * _k501)));
+    let _k1873 = _k1868 * _k1867 - _k1872 * _k1871;
+    let _k1874 = -(_k1872 * _k1835) + _k1844 * _k1834 - _k1873 * _k1866;
+    let _k1875 = -(_k1873 * _k1864) + _k1841 * _k1830 - _k1874 * _k1831
+        - _k1869 * _k1872;
+    let _k1876 = -(_k1862 * _k1873) - _k1846 * _k1872 - _k1813 * _k1875 + _k1811 * _k1840
+        - _k1832 * _k1874;
+    let _k1877 = -(_k1793 * _k1872) - _k1876 * _k1810 + _k1839 * _k1791 - _k1873 * _k1860
+        - _k1826 * _k1874 - _k1875 * _k1829;
+    let _k1878 = -(_k1788 * _k1877) - _k1764 * _k1872 - _k1858 * _k1873 - _k1824 * _k1874
+        + _k1752 * _k1753 - _k1876 * _k1807 - _k1875 * _k1795;
+    let _k1879 = -(_k1878 * _k1751) - _k1856 * _k1873 + _k1750 * _k1745 - _k1778 * _k1875
+        - _k1822 * _k1874 - _k1789 * _k1877 - _k1876 * _k1808 - _k1872 * _k1845;
+    let _k1880 = _k1735 * _k1741 - _k1876 * _k1803 - _k1879 * _k1740 - _k1875 * _k1776
+        - _k1878 * _k1748 - _k1784 * _k1877 - _k1873 * _k1852 - _k1819 * _k1874
+        - _k1760 * _k1872;
+    let _k1881 = -(_k1785 * _k1877) - _k1774 * _k1875 - _k1817 * _k1874 - _k1879 * _k1743
+        - _k1878 * _k1724 - _k1876 * _k1804 + _k1723 * _k1716 - _k1880 * _k1734
+        - _k1872 * _k1758 - _k1873 * _k1853;
+    let _k1882 = -(_k1761 * _k1872) - _k1820 * _k1874 - _k1790 * _k1877 - _k1875 * _k1772
+        - _k1725 * _k1878 - _k1879 * _k1742 - _k1881 * _k1712 - _k1873 * _k1854
+        - _k1876 * _k1800 - _k1880 * _k1732 + _k1698 * _k1711;
+    _out[0] = _k1872;
+    _out[1] = _k1873;
+    _out[2] = _k1874;
+    _out[3] = _k1875;
+    _out[4] = _k1876;
+    _out[5] = _k1877;
+    _out[6] = _k1878;
+    _out[7] = _k1879;
+    _out[8] = _k1880;
+    _out[9] = _k1881;
+    _out[10] = _k1882;
+    _out[11] = -(_k1770 * _k1875) - _k1872 * _k1755 - _k1873 * _k1848 - _k1880 * _k1730
+        + _k1680 * _k1694 - _k1685 * _k1882 - _k1746 * _k1878 - _k1876 * _k1798
+        - _k1744 * _k1879 - _k1767 * _k1874 - _k1780 * _k1877 - _k1881 * _k1706;
     commit(_out, out, "contact_forces")
 }
 
@@ -9304,12 +8313,12 @@ pub fn contact_forces(
 /// contacts with the ground in [`CONTACTS`]: the contact holds without slipping while it stays below the
 /// friction coefficient and `f_n > 0`.
 ///
-/// First levels (1230 named quantities left out; `ClosedForms` prints them all):
+/// First levels (1098 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `mu_FL_FOOT = sqrt([12098 ops]^2 + [12045 ops]^2*[2803 ops]^2)/(-1/[2110 ops]*(-[11646 ops] - [11039 ops] + [9205 ops] + [9724 ops] + [8531 ops] + [15 more terms, 150438 ops])*(-[1284 ops] + [148 ops] - [367 ops] + [10 ops] + [154 ops] + [13 more terms, 9535 ops])*1/[2802 ops] + 1/[2110 ops]*(-[10814 ops] - [10303 ops] - [9988 ops] - [11308 ops] + [9724 ops] + [13 more terms, 124780 ops]) - 1/[2110 ops]*([11734 ops] - [12096 ops])*([8 ops] + [141 ops] + [142 ops] + [10 ops] + [148 ops] + [13 more terms, 11036 ops]))`
-/// - `mu_FR_FOOT = sqrt([12117 ops]^2 + [12131 ops]^2)/(1/[1253 ops]*([8531 ops] - [10432 ops] - [10172 ops] + [9724 ops] - [10303 ops] + [10 more terms, 94591 ops]) - 1/[1253 ops]*(-[12096 ops] + [11424 ops] - [12100 ops])*(-[1139 ops] + [5 ops] - [553 ops] + [174 ops] - [1321 ops] + [7 more terms, 2365 ops]) - ([181 ops] + [8 ops] + [180 ops] + [10 ops] - [1322 ops] + [7 more terms, 3899 ops])*1/[1253 ops]*([11734 ops] - [12096 ops]) - ([10890 ops] - [12100 ops] - [12108 ops] - [12096 ops] - [12119 ops])*([8 ops] + [148 ops] + [10 ops] + [147 ops] + [154 ops] + [10 more terms, 5234 ops])*1/[1253 ops] - 1/[1253 ops]*(-[11646 ops] - [11039 ops] + [9205 ops] + [9724 ops] + [8531 ops] + [15 more terms, 150438 ops])*([10 ops] + [10 ops] - [566 ops] + [8 ops] + [181 ops] + [7 more terms, 4837 ops])*1/[2802 ops] - 1/[1253 ops]*(-[12100 ops] - [12108 ops] + [11127 ops] - [12096 ops])*(-[1102 ops] + [148 ops] + [141 ops] + [10 ops] - [1284 ops] + [10 more terms, 3029 ops]))`
-/// - `mu_HL_FOOT = sqrt([12191 ops]^2 + [12168 ops]^2)/(-(-[12096 ops] + [11424 ops] - [12100 ops])*1/[655 ops]*([5 ops] - [397 ops] + [5 ops] + [174 ops] + [176 ops] + [4 more terms, 1411 ops]) - ([10 ops] - [675 ops] + [10 ops] + [181 ops] + [180 ops] + [4 more terms, 1163 ops])*1/[655 ops]*(-[11646 ops] - [11039 ops] + [9205 ops] + [9724 ops] + [8531 ops] + [15 more terms, 150438 ops])*1/[2802 ops] + (-[9988 ops] - [10172 ops] + [9724 ops] + [8574 ops] + [9528 ops] + [7 more terms, 64433 ops])*1/[655 ops] - 1/[655 ops]*(-[12170 ops] - [12096 ops] - [12133 ops] - [12100 ops] - [12108 ops] + [3 more terms, 34633 ops])*(-[365 ops] + [8 ops] + [142 ops] + [10 ops] - [635 ops] + [7 more terms, 1263 ops]) - (-[12100 ops] - [12108 ops] + [11127 ops] - [12096 ops])*1/[655 ops]*([10 ops] - [674 ops] + [10 ops] - [565 ops] + [8 ops] + [4 more terms, 953 ops]) + [4 more terms, 48557 ops])`
-/// - `mu_HR_FOOT = sqrt([12278 ops]^2 + [12246 ops]^2)/(-1/[208 ops]*(-[11646 ops] - [11039 ops] + [9205 ops] + [9724 ops] + [8531 ops] + [15 more terms, 150438 ops])*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops])*1/[2802 ops] - 1/[208 ops]*([8 ops] + [10 ops] + [10 ops] + [181 ops] + [181 ops] + [180 ops])*(-[12170 ops] - [12096 ops] - [12133 ops] - [12100 ops] - [12108 ops] + [3 more terms, 34633 ops]) - 1/[208 ops]*(-[12100 ops] - [12108 ops] + [11127 ops] - [12096 ops])*([181 ops] + [10 ops] + [10 ops] + [180 ops] + [181 ops] + [8 ops]) - 1/[208 ops]*(-[12150 ops] - [12108 ops] - [12100 ops] - [12119 ops] - [12133 ops] + [2 more terms, 22600 ops])*([180 ops] + [10 ops] + [10 ops] + [8 ops] + [181 ops] + [181 ops]) - (-[12150 ops] - [12193 ops] - [12100 ops] - [12133 ops] - [12170 ops] + [5 more terms, 58685 ops])*1/[208 ops]*([148 ops] + [10 ops] + [10 ops] + [142 ops] + [148 ops] + [4 more terms, 449 ops]) + [7 more terms, 82976 ops])`
+/// - `mu_FL_FOOT = sqrt([10981 ops]^2*[2803 ops]^2 + [11034 ops]^2)/(-([8462 ops] + [8593 ops] - [9195 ops] - [10936 ops] - [10222 ops] + [15 more terms, 135759 ops])*1/[2110 ops]*(-[1284 ops] + [148 ops] - [367 ops] + [10 ops] + [154 ops] + [13 more terms, 9535 ops])*1/[2802 ops] - 1/[2110 ops]*([10670 ops] - [11032 ops])*([8 ops] + [141 ops] + [142 ops] + [10 ops] + [148 ops] + [13 more terms, 11036 ops]) + 1/[2110 ops]*([8588 ops] - [9195 ops] - [8934 ops] - [8858 ops] + [8466 ops] + [13 more terms, 117588 ops]))`
+/// - `mu_FR_FOOT = sqrt([11067 ops]^2 + [11053 ops]^2)/(-([181 ops] + [8 ops] + [180 ops] + [10 ops] - [1322 ops] + [7 more terms, 3899 ops])*1/[1253 ops]*([10670 ops] - [11032 ops]) - ([8 ops] + [148 ops] + [10 ops] + [147 ops] + [154 ops] + [10 more terms, 5234 ops])*1/[1253 ops]*(-[11032 ops] - [11055 ops] - [11044 ops] - [11036 ops] + [9804 ops]) + 1/[1253 ops]*(-[8934 ops] - [8858 ops] + [8588 ops] + [8588 ops] + [8593 ops] + [10 more terms, 88162 ops]) - ([8462 ops] + [8593 ops] - [9195 ops] - [10936 ops] - [10222 ops] + [15 more terms, 135759 ops])*1/[1253 ops]*([10 ops] + [10 ops] - [566 ops] + [8 ops] + [181 ops] + [7 more terms, 4837 ops])*1/[2802 ops] - 1/[1253 ops]*(-[11036 ops] + [10041 ops] - [11044 ops] - [11032 ops])*(-[1102 ops] + [148 ops] + [141 ops] + [10 ops] - [1284 ops] + [10 more terms, 3029 ops]) - (-[11032 ops] - [11036 ops] + [10360 ops])*1/[1253 ops]*(-[1139 ops] + [5 ops] - [553 ops] + [174 ops] - [1321 ops] + [7 more terms, 2365 ops]))`
+/// - `mu_HL_FOOT = sqrt([11127 ops]^2 + [11104 ops]^2)/(-(-[11032 ops] - [11036 ops] + [10360 ops])*1/[655 ops]*([5 ops] - [397 ops] + [5 ops] + [174 ops] + [176 ops] + [4 more terms, 1411 ops]) - ([10670 ops] - [11032 ops])*1/[655 ops]*(-[554 ops] + [180 ops] + [8 ops] - [404 ops] + [10 ops] + [4 more terms, 1051 ops]) - 1/[655 ops]*([9253 ops] - [11036 ops] - [11044 ops] - [11069 ops] - [11106 ops] + [3 more terms, 33176 ops])*(-[365 ops] + [8 ops] + [142 ops] + [10 ops] - [635 ops] + [7 more terms, 1263 ops]) - ([182 ops] + [8 ops] + [10 ops] + [181 ops] - [674 ops] + [4 more terms, 1153 ops])*1/[655 ops]*(-[11032 ops] - [11055 ops] - [11044 ops] - [11036 ops] + [9804 ops]) - (-[11036 ops] - [11069 ops] + [9608 ops] - [11032 ops] - [11055 ops] - [11044 ops])*1/[655 ops]*(-[674 ops] + [5 ops] + [5 ops] + [178 ops] - [397 ops] + [4 more terms, 915 ops]) + [4 more terms, 42341 ops])`
+/// - `mu_HR_FOOT = sqrt([11214 ops]^2 + [11182 ops]^2)/(1/[208 ops]*([8588 ops] + [8588 ops] + [8593 ops] + [8466 ops] + [8462 ops] + [4 more terms, 34179 ops]) - 1/[208 ops]*(-[11184 ops] - [11086 ops] - [11036 ops] - [11044 ops] - [11069 ops] + [6 more terms, 64397 ops])*([154 ops] + [8 ops] + [142 ops] + [10 ops] + [147 ops] + [4 more terms, 445 ops]) - (-[11032 ops] - [11036 ops] - [11069 ops] - [11055 ops] - [11086 ops] + [2 more terms, 20440 ops])*1/[208 ops]*([180 ops] + [10 ops] + [10 ops] + [8 ops] + [181 ops] + [181 ops]) - (-[11044 ops] - [11036 ops] - [11129 ops] - [11069 ops] - [11086 ops] + [4 more terms, 42341 ops])*1/[208 ops]*([174 ops] + [5 ops] + [174 ops] + [5 ops] + [176 ops] + [6 ops]) - 1/[208 ops]*([8 ops] + [182 ops] + [182 ops] + [10 ops] + [181 ops] + [10 ops])*([10670 ops] - [11032 ops]) + [7 more terms, 77606 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -9387,3702 +8396,2689 @@ pub fn friction_cone_ratios(
     let tau_HR_HAA = w[15];
     let tau_HR_HFE = w[16];
     let tau_HR_KFE = w[17];
-    let mut _kk = [0.0; 2409];
-    _kk[0] = base_qx * base_qy;
-    _kk[1] = base_qz * base_qw;
-    _kk[2] = _kk[0] + _kk[1];
-    _kk[3] = -(0.3892 * _kk[2]);
-    (_kk[4], _kk[5]) = ::libm::sincos(HL_HFE);
-    _kk[6] = base_qy * base_qz;
-    _kk[7] = base_qx * base_qw;
-    _kk[8] = _kk[6] - _kk[7];
-    (_kk[9], _kk[10]) = ::libm::sincos(HL_HAA);
-    _kk[11] = base_qz * base_qz;
-    _kk[12] = base_qx * base_qx;
-    _kk[13] = 1.0 - 2.0 * (_kk[11] + _kk[12]);
-    _kk[14] = 2.0 * _kk[8] * _kk[10] - _kk[13] * _kk[9];
-    _kk[15] = 2.0 * _kk[5] * _kk[2] - _kk[14] * _kk[4];
-    (_kk[16], _kk[17]) = ::libm::sincos(HL_KFE);
-    _kk[18] = _kk[5] * _kk[14] + 2.0 * _kk[2] * _kk[4];
-    _kk[19] = _kk[15] * _kk[16] + _kk[18] * _kk[17];
-    _kk[20] = -(0.16 * _kk[19]);
-    _kk[21] = 0.0875 * _kk[13];
-    _kk[22] = 2.0 * _kk[8] * _kk[9] + _kk[13] * _kk[10];
-    _kk[23] = 0.03745 * _kk[22];
-    _kk[24] = 0.008 * _kk[22];
-    _kk[25] = 0.014 * _kk[22];
-    _kk[26] = -base_y;
-    _kk[27] = -(0.16 * _kk[18]);
-    _kk[28] = base_y + _kk[3] + _kk[20] + _kk[21] + _kk[23] + _kk[24] + _kk[25] + _kk[26]
-        + _kk[27];
-    _kk[29] = base_qy * base_qw;
-    _kk[30] = base_qx * base_qz;
-    _kk[31] = -_kk[29] + _kk[30];
-    _kk[32] = base_qy * base_qy;
-    _kk[33] = 1.0 - 2.0 * (_kk[12] + _kk[32]);
-    _kk[34] = _kk[9] * _kk[33];
-    _kk[35] = _kk[6] + _kk[7];
-    _kk[36] = _kk[35] * _kk[10];
-    _kk[37] = _kk[34] + 2.0 * _kk[36];
-    _kk[38] = 0.008 * _kk[37];
-    _kk[39] = -(0.3892 * _kk[31]);
-    _kk[40] = 0.175 * _kk[35];
-    _kk[41] = -base_z;
-    _kk[42] = _kk[10] * _kk[33];
-    _kk[43] = _kk[35] * _kk[9];
-    _kk[44] = _kk[42] - 2.0 * _kk[43];
-    _kk[45] = -(_kk[44] * _kk[4]) + 2.0 * _kk[5] * _kk[31];
-    _kk[46] = _kk[5] * _kk[44] + 2.0 * _kk[31] * _kk[4];
-    _kk[47] = _kk[45] * _kk[16] + _kk[17] * _kk[46];
-    _kk[48] = -(0.16 * _kk[47]);
-    _kk[49] = 0.014 * _kk[37];
-    _kk[50] = 0.03745 * _kk[37];
-    _kk[51] = -(0.16 * _kk[46]);
-    _kk[52] = base_z + _kk[38] + _kk[39] + _kk[40] + _kk[41] + _kk[48] + _kk[49]
-        + _kk[50] + _kk[51];
-    _kk[53] = -(2.0 * _kk[28] * _kk[31]) + 2.0 * _kk[52] * _kk[2];
-    _kk[54] = 1.0 - 2.0 * (_kk[11] + _kk[32]);
-    _kk[55] = _kk[0] - _kk[1];
-    _kk[56] = _kk[29] + _kk[30];
-    _kk[57] = -(2.0 * _kk[55] * _kk[9]) + 2.0 * _kk[56] * _kk[10];
-    _kk[58] = _kk[5] * _kk[57] + _kk[54] * _kk[4];
-    _kk[59] = -(0.16 * _kk[58]);
-    _kk[60] = 0.175 * _kk[55];
-    _kk[61] = 2.0 * _kk[56] * _kk[9] + 2.0 * _kk[55] * _kk[10];
-    _kk[62] = 0.008 * _kk[61];
-    _kk[63] = 0.03745 * _kk[61];
-    _kk[64] = 0.014 * _kk[61];
-    _kk[65] = -(0.1946 * _kk[54]);
-    _kk[66] = -base_x;
-    _kk[67] = _kk[5] * _kk[54] - _kk[4] * _kk[57];
-    _kk[68] = _kk[67] * _kk[16] + _kk[58] * _kk[17];
-    _kk[69] = -(0.16 * _kk[68]);
-    _kk[70] = base_x + _kk[59] + _kk[60] + _kk[62] + _kk[63] + _kk[64] + _kk[65]
-        + _kk[66] + _kk[69];
-    _kk[71] = -(_kk[52] * _kk[54]) + 2.0 * _kk[31] * _kk[70];
-    _kk[72] = 4.0 * _kk[8] * _kk[56];
-    _kk[73] = 2.0 * _kk[54] * _kk[2];
-    (_kk[74], _kk[75]) = ::libm::sincos(HR_HAA);
-    _kk[76] = 2.0 * _kk[56] * _kk[74] + 2.0 * _kk[55] * _kk[75];
-    _kk[77] = -(0.014 * _kk[76]);
-    _kk[78] = -(2.0 * _kk[55] * _kk[74]) + 2.0 * _kk[56] * _kk[75];
-    (_kk[79], _kk[80]) = ::libm::sincos(HR_HFE);
-    _kk[81] = _kk[78] * _kk[80] + _kk[79] * _kk[54];
-    _kk[82] = -(0.16 * _kk[81]);
-    _kk[83] = -(0.008 * _kk[76]);
-    _kk[84] = -(0.03745 * _kk[76]);
-    (_kk[85], _kk[86]) = ::libm::sincos(HR_KFE);
-    _kk[87] = -(_kk[78] * _kk[79]) + _kk[80] * _kk[54];
-    _kk[88] = _kk[85] * _kk[87] + _kk[86] * _kk[81];
-    _kk[89] = -(0.16 * _kk[88]);
-    _kk[90] = -(0.175 * _kk[55]);
-    _kk[91] = base_x + _kk[77] + _kk[65] + _kk[82] + _kk[83] + _kk[84] + _kk[66]
-        + _kk[89] + _kk[90];
-    _kk[92] = _kk[13] * _kk[75] + 2.0 * _kk[8] * _kk[74];
-    _kk[93] = -(0.014 * _kk[92]);
-    _kk[94] = -(_kk[13] * _kk[74]) + 2.0 * _kk[8] * _kk[75];
-    _kk[95] = 2.0 * _kk[80] * _kk[2] - _kk[79] * _kk[94];
-    _kk[96] = _kk[80] * _kk[94] + 2.0 * _kk[79] * _kk[2];
-    _kk[97] = _kk[85] * _kk[95] + _kk[86] * _kk[96];
-    _kk[98] = -(0.16 * _kk[97]);
-    _kk[99] = -(0.008 * _kk[92]);
-    _kk[100] = -(0.0875 * _kk[13]);
-    _kk[101] = -(0.03745 * _kk[92]);
-    _kk[102] = -(0.16 * _kk[96]);
-    _kk[103] = base_y + _kk[3] + _kk[93] + _kk[98] + _kk[99] + _kk[26] + _kk[100]
-        + _kk[101] + _kk[102];
-    _kk[104] = -(2.0 * _kk[91] * _kk[2]) + _kk[103] * _kk[54];
-    _kk[105] = 4.0 * _kk[35] * _kk[35];
-    _kk[106] = base_y - (base_y + _kk[3] + _kk[93] + _kk[100]) + _kk[3] + _kk[93]
-        + _kk[98] + _kk[99] + _kk[100] + _kk[101] + _kk[102];
-    _kk[107] = base_x + _kk[77] + _kk[65] + _kk[82]
-        - (base_x + _kk[77] + _kk[65] + _kk[90]) + _kk[83] + _kk[84] + _kk[89] + _kk[90];
-    _kk[108] = _kk[106] * _kk[76] - _kk[107] * _kk[92];
-    _kk[109] = base_y - (base_y + _kk[3] + _kk[93] + _kk[100] + _kk[101] + _kk[102])
-        + _kk[3] + _kk[93] + _kk[98] + _kk[99] + _kk[100] + _kk[101] + _kk[102];
-    _kk[110] = base_x - (base_x + _kk[77] + _kk[65] + _kk[82] + _kk[84] + _kk[90])
-        + _kk[77] + _kk[65] + _kk[82] + _kk[83] + _kk[84] + _kk[89] + _kk[90];
-    _kk[111] = _kk[109] * _kk[76] - _kk[92] * _kk[110];
-    _kk[112] = 4.0 * _kk[31] * _kk[31];
-    _kk[113] = 2.0 * _kk[103] * _kk[55] - _kk[13] * _kk[91];
-    _kk[114] = base_y - (base_y + _kk[3] + _kk[100]) + _kk[3] + _kk[93] + _kk[98]
-        + _kk[99] + _kk[100] + _kk[101] + _kk[102];
-    _kk[115] = base_x + _kk[77] + _kk[65] + _kk[82] - (base_x + _kk[65] + _kk[90])
-        + _kk[83] + _kk[84] + _kk[89] + _kk[90];
-    _kk[116] = _kk[114] * _kk[54] - 2.0 * _kk[115] * _kk[2];
-    _kk[117] = 2.0 * _kk[103] * _kk[56] - 2.0 * _kk[8] * _kk[91];
-    _kk[118] = _kk[33] * _kk[33];
-    _kk[119] = 1.0
-        / (_kk[104] * _kk[104] + _kk[105] + _kk[108] * _kk[108] + _kk[111] * _kk[111]
-            + _kk[112] + _kk[113] * _kk[113] + _kk[116] * _kk[116] + _kk[117] * _kk[117]
-            + _kk[118]);
-    _kk[120] = _kk[52] * _kk[13] - 2.0 * _kk[35] * _kk[28];
-    _kk[121] = 2.0 * _kk[54] * _kk[31];
-    _kk[122] = 2.0 * _kk[56] * _kk[33];
-    _kk[123] = 4.0 * _kk[35] * _kk[55];
-    _kk[124] = 2.0 * _kk[52] * _kk[8] - _kk[28] * _kk[33];
-    _kk[125] = _kk[120] * _kk[113] + _kk[121] + _kk[122] + _kk[123] + _kk[53] * _kk[104]
-        + _kk[117] * _kk[124];
-    _kk[126] = _kk[119] * _kk[125];
-    _kk[127] = 4.0 * _kk[2] * _kk[31];
-    _kk[128] = 2.0 * _kk[8] * _kk[33];
-    _kk[129] = 2.0 * _kk[35] * _kk[13];
-    _kk[130] = -(2.0 * _kk[52] * _kk[56]) + _kk[33] * _kk[70];
-    _kk[131] = -(2.0 * _kk[52] * _kk[55]) + 2.0 * _kk[35] * _kk[70];
-    _kk[132] = _kk[127] + _kk[128] + _kk[129] + _kk[117] * _kk[130] + _kk[131] * _kk[113]
-        + _kk[71] * _kk[104];
-    _kk[133] = 4.0 * _kk[8] * _kk[8];
-    _kk[134] = 4.0 * _kk[2] * _kk[2];
-    _kk[135] = _kk[35] * _kk[75];
-    _kk[136] = _kk[74] * _kk[33];
-    _kk[137] = 2.0 * _kk[135] + _kk[136];
-    _kk[138] = -(0.03745 * _kk[137]);
-    _kk[139] = -(0.175 * _kk[35]);
-    _kk[140] = _kk[75] * _kk[33];
-    _kk[141] = _kk[35] * _kk[74];
-    _kk[142] = _kk[140] - 2.0 * _kk[141];
-    _kk[143] = _kk[80] * _kk[142] + 2.0 * _kk[79] * _kk[31];
-    _kk[144] = -(0.16 * _kk[143]);
-    _kk[145] = -(0.014 * _kk[137]);
-    _kk[146] = -(0.008 * _kk[137]);
-    _kk[147] = -(_kk[79] * _kk[142]) + 2.0 * _kk[80] * _kk[31];
-    _kk[148] = _kk[85] * _kk[147] + _kk[86] * _kk[143];
-    _kk[149] = -(0.16 * _kk[148]);
-    _kk[150] = base_z + _kk[39] + _kk[138] + _kk[139] + _kk[41] + _kk[144] + _kk[145]
-        + _kk[146] + _kk[149];
-    _kk[151] = -(2.0 * _kk[56] * _kk[150]) + _kk[91] * _kk[33];
-    _kk[152] = base_z + _kk[39] + _kk[138] + _kk[139]
-        - (base_z + _kk[39] + _kk[138] + _kk[139] + _kk[144] + _kk[145]) + _kk[144]
-        + _kk[145] + _kk[146] + _kk[149];
-    _kk[153] = -(_kk[152] * _kk[76]) + _kk[110] * _kk[137];
-    _kk[154] = -(2.0 * _kk[55] * _kk[150]) + 2.0 * _kk[35] * _kk[91];
-    _kk[155] = base_z + _kk[39] + _kk[138] + _kk[139] - (base_z + _kk[39] + _kk[139])
-        + _kk[144] + _kk[145] + _kk[146] + _kk[149];
-    _kk[156] = 2.0 * _kk[115] * _kk[31] - _kk[155] * _kk[54];
-    _kk[157] = -(_kk[54] * _kk[150]) + 2.0 * _kk[91] * _kk[31];
-    _kk[158] = base_z + _kk[39] + _kk[138] + _kk[139] + _kk[144] + _kk[145] + _kk[146]
-        - (base_z + _kk[39] + _kk[139] + _kk[145]) + _kk[149];
-    _kk[159] = -(_kk[76] * _kk[158]) + _kk[107] * _kk[137];
-    _kk[160] = _kk[153] * _kk[111] + _kk[127] + _kk[113] * _kk[154] + _kk[128]
-        + _kk[156] * _kk[116] + _kk[157] * _kk[104] + _kk[129] + _kk[108] * _kk[159]
-        + _kk[117] * _kk[151];
-    _kk[161] = _kk[119] * _kk[160];
-    _kk[162] = _kk[13] * _kk[13];
-    _kk[163] = 1.0
-        / (_kk[133] + _kk[134] + _kk[151] * _kk[151] - _kk[161] * _kk[160] + _kk[162]
-            + _kk[154] * _kk[154] + _kk[159] * _kk[159] + _kk[156] * _kk[156]
-            + _kk[157] * _kk[157] + _kk[153] * _kk[153]);
-    _kk[164] = 2.0 * _kk[13] * _kk[55];
-    _kk[165] = _kk[72] + _kk[73] + _kk[124] * _kk[151] + _kk[164] + _kk[53] * _kk[157]
-        + _kk[120] * _kk[154] - _kk[161] * _kk[125];
-    _kk[166] = _kk[163] * _kk[165];
-    _kk[167] = _kk[133] + _kk[134] + _kk[162] + _kk[151] * _kk[130] + _kk[131] * _kk[154]
-        + _kk[71] * _kk[157] - _kk[161] * _kk[132];
-    _kk[168] = _kk[28] * _kk[54] - 2.0 * _kk[2] * _kk[70];
-    _kk[169] = -(_kk[13] * _kk[70]) + 2.0 * _kk[28] * _kk[55];
-    _kk[170] = 2.0 * _kk[28] * _kk[56] - 2.0 * _kk[8] * _kk[70];
-    _kk[171] = _kk[168] * _kk[104] + _kk[105] + _kk[169] * _kk[113] + _kk[112]
-        + _kk[117] * _kk[170] + _kk[118];
-    _kk[172] = _kk[119] * _kk[171];
-    _kk[173] = base_z + _kk[38] + _kk[39] + _kk[40] + _kk[48] + _kk[49]
-        - (base_z + _kk[39] + _kk[40] + _kk[49] + _kk[50] + _kk[51]) + _kk[50] + _kk[51];
-    _kk[174] = base_x + _kk[59] + _kk[60] + _kk[62] + _kk[63]
-        - (base_x + _kk[59] + _kk[60] + _kk[63] + _kk[64] + _kk[65]) + _kk[64] + _kk[65]
-        + _kk[69];
-    _kk[175] = -(_kk[173] * _kk[61]) + _kk[174] * _kk[37];
-    _kk[176] = base_y + _kk[3] + _kk[20]
-        - (base_y + _kk[3] + _kk[21] + _kk[23] + _kk[25] + _kk[27]) + _kk[21] + _kk[23]
-        + _kk[24] + _kk[25] + _kk[27];
-    _kk[177] = -(_kk[22] * _kk[174]) + _kk[61] * _kk[176];
-    _kk[178] = base_y + _kk[3] + _kk[20] + _kk[21] + _kk[23] + _kk[24] + _kk[25]
-        + _kk[27] - (base_y + _kk[3] + _kk[21] + _kk[25]);
-    _kk[179] = base_x + _kk[59] + _kk[60] + _kk[62] + _kk[63] + _kk[64] + _kk[65]
-        - (base_x + _kk[60] + _kk[64] + _kk[65]) + _kk[69];
-    _kk[180] = _kk[61] * _kk[178] - _kk[22] * _kk[179];
-    _kk[181] = base_z + _kk[38] + _kk[39] + _kk[40] + _kk[48] + _kk[49]
-        - (base_z + _kk[39] + _kk[40] + _kk[49]) + _kk[50] + _kk[51];
-    _kk[182] = _kk[179] * _kk[37] - _kk[61] * _kk[181];
-    _kk[183] = _kk[168] * _kk[157] + _kk[127] + _kk[170] * _kk[151] - _kk[172] * _kk[160]
-        + _kk[128] + _kk[169] * _kk[154] + _kk[129];
-    _kk[184] = _kk[183] * _kk[163];
-    _kk[185] = _kk[92] * _kk[158] - _kk[106] * _kk[137];
-    _kk[186] = -(_kk[103] * _kk[33]) + 2.0 * _kk[8] * _kk[150];
-    _kk[187] = -(2.0 * _kk[35] * _kk[103]) + _kk[13] * _kk[150];
-    _kk[188] = _kk[92] * _kk[152] - _kk[109] * _kk[137];
-    _kk[189] = -(2.0 * _kk[103] * _kk[31]) + 2.0 * _kk[2] * _kk[150];
-    _kk[190] = 2.0 * _kk[155] * _kk[2] - 2.0 * _kk[114] * _kk[31];
-    _kk[191] = _kk[185] * _kk[108] + _kk[121] + _kk[122] + _kk[189] * _kk[104]
-        + _kk[190] * _kk[116] + _kk[111] * _kk[188] + _kk[123] + _kk[117] * _kk[186]
-        + _kk[187] * _kk[113];
-    _kk[192] = _kk[119] * _kk[191];
-    _kk[193] = _kk[72] + _kk[73] + _kk[185] * _kk[159] + _kk[151] * _kk[186] + _kk[164]
-        + _kk[187] * _kk[154] + _kk[153] * _kk[188] - _kk[192] * _kk[160]
-        + _kk[189] * _kk[157] + _kk[190] * _kk[156];
-    _kk[194] = _kk[193] * _kk[163];
-    _kk[195] = _kk[72] + _kk[73] + _kk[164] - _kk[167] * _kk[194] + _kk[130] * _kk[186]
-        + _kk[189] * _kk[71] + _kk[131] * _kk[187] - _kk[192] * _kk[132];
-    _kk[196] = _kk[54] * _kk[54];
-    _kk[197] = 4.0 * _kk[55] * _kk[55];
-    _kk[198] = 4.0 * _kk[56] * _kk[56];
-    _kk[199] = 1.0
-        / (_kk[190] * _kk[190] + _kk[188] * _kk[188] - _kk[193] * _kk[194] + _kk[196]
-            + _kk[187] * _kk[187] + _kk[186] * _kk[186] + _kk[197] + _kk[185] * _kk[185]
-            + _kk[198] - _kk[192] * _kk[191] + _kk[189] * _kk[189]);
-    _kk[200] = _kk[121] - _kk[183] * _kk[194] + _kk[122] + _kk[169] * _kk[187]
-        + _kk[189] * _kk[168] + _kk[123] + _kk[170] * _kk[186] - _kk[192] * _kk[171];
-    _kk[201] = _kk[199] * _kk[200];
-    _kk[202] = base_x + _kk[59] + _kk[60] + _kk[62] + _kk[63] + _kk[64] + _kk[65]
-        - (base_x + _kk[60] + _kk[65]) + _kk[69];
-    _kk[203] = base_y + _kk[3] + _kk[20] + _kk[21] + _kk[23] + _kk[24] + _kk[25]
-        - (base_y + _kk[3] + _kk[21]) + _kk[27];
-    _kk[204] = -(2.0 * _kk[202] * _kk[2]) + _kk[203] * _kk[54];
-    _kk[205] = base_z - (base_z + _kk[39] + _kk[40]) + _kk[38] + _kk[39] + _kk[40]
-        + _kk[48] + _kk[49] + _kk[50] + _kk[51];
-    _kk[206] = 2.0 * _kk[202] * _kk[31] - _kk[54] * _kk[205];
-    _kk[207] = _kk[127] - _kk[172] * _kk[132] + _kk[169] * _kk[131] + _kk[128]
-        + _kk[175] * _kk[177] + _kk[170] * _kk[130] + _kk[129] + _kk[180] * _kk[182]
-        - _kk[167] * _kk[184] - _kk[195] * _kk[201] + _kk[204] * _kk[206]
-        + _kk[71] * _kk[168];
-    _kk[208] = 1.0
-        / (_kk[169] * _kk[169] + _kk[177] * _kk[177] + _kk[105] + _kk[168] * _kk[168]
-            - _kk[183] * _kk[184] + _kk[170] * _kk[170] - _kk[201] * _kk[200] + _kk[112]
-            - _kk[172] * _kk[171] + _kk[204] * _kk[204] + _kk[180] * _kk[180]
-            + _kk[118]);
-    _kk[209] = _kk[22] * _kk[181] - _kk[178] * _kk[37];
-    _kk[210] = _kk[120] * _kk[187] + _kk[196] + _kk[197] - _kk[194] * _kk[165]
-        - _kk[192] * _kk[125] + _kk[53] * _kk[189] + _kk[198] + _kk[124] * _kk[186];
-    _kk[211] = _kk[210] * _kk[199];
-    _kk[212] = _kk[173] * _kk[22] - _kk[176] * _kk[37];
-    _kk[213] = 2.0 * _kk[2] * _kk[205] - 2.0 * _kk[203] * _kk[31];
-    _kk[214] = _kk[180] * _kk[209] + _kk[121] - _kk[211] * _kk[200] + _kk[120] * _kk[169]
-        - _kk[172] * _kk[125] + _kk[122] - _kk[184] * _kk[165] + _kk[177] * _kk[212]
-        + _kk[204] * _kk[213] + _kk[53] * _kk[168] + _kk[123] + _kk[170] * _kk[124];
-    _kk[215] = _kk[208] * _kk[214];
-    _kk[216] = _kk[53] * _kk[71] + _kk[72] + _kk[73] - _kk[126] * _kk[132]
-        - _kk[166] * _kk[167] + _kk[124] * _kk[130] - _kk[207] * _kk[215]
-        + _kk[182] * _kk[209] + _kk[206] * _kk[213] + _kk[175] * _kk[212] + _kk[164]
-        + _kk[120] * _kk[131] - _kk[195] * _kk[211];
-    _kk[217] = _kk[119] * _kk[132];
-    _kk[218] = _kk[208] * _kk[207];
-    _kk[219] = _kk[167] * _kk[163];
-    _kk[220] = _kk[195] * _kk[199];
-    _kk[221] = 1.0
-        / (-(_kk[217] * _kk[132]) - _kk[207] * _kk[218] + _kk[131] * _kk[131] + _kk[133]
-            + _kk[206] * _kk[206] - _kk[167] * _kk[219] + _kk[130] * _kk[130] + _kk[134]
-            - _kk[195] * _kk[220] + _kk[175] * _kk[175] + _kk[162] + _kk[182] * _kk[182]
-            + _kk[71] * _kk[71]);
-    _kk[222] = _kk[216] * _kk[221];
-    _kk[223] = 1.0
-        / (-(_kk[216] * _kk[222]) + _kk[124] * _kk[124] + _kk[53] * _kk[53]
-            + _kk[212] * _kk[212] + _kk[209] * _kk[209] - _kk[166] * _kk[165] + _kk[196]
-            + _kk[197] - _kk[214] * _kk[215] - _kk[210] * _kk[211] + _kk[213] * _kk[213]
-            + _kk[120] * _kk[120] + _kk[198] - _kk[126] * _kk[125]);
-    _kk[224] = 0.1946 * _kk[54];
-    (_kk[225], _kk[226]) = ::libm::sincos(FL_KFE);
-    (_kk[227], _kk[228]) = ::libm::sincos(FL_HFE);
-    (_kk[229], _kk[230]) = ::libm::sincos(FL_HAA);
-    _kk[231] = -(2.0 * _kk[55] * _kk[229]) + 2.0 * _kk[56] * _kk[230];
-    _kk[232] = _kk[227] * _kk[54] + _kk[228] * _kk[231];
-    _kk[233] = _kk[228] * _kk[54] - _kk[227] * _kk[231];
-    _kk[234] = _kk[226] * _kk[232] + _kk[225] * _kk[233];
-    _kk[235] = -(0.16 * _kk[234]);
-    _kk[236] = -(0.16 * _kk[232]);
-    _kk[237] = 2.0 * _kk[55] * _kk[230] + 2.0 * _kk[56] * _kk[229];
-    _kk[238] = 0.014 * _kk[237];
-    _kk[239] = 0.03745 * _kk[237];
-    _kk[240] = 0.008 * _kk[237];
-    _kk[241] = base_x + _kk[224] + _kk[60] + _kk[235] + _kk[236] + _kk[238] + _kk[66]
-        + _kk[239] + _kk[240];
-    _kk[242] = _kk[35] * _kk[229];
-    _kk[243] = _kk[230] * _kk[33];
-    _kk[244] = -(2.0 * _kk[242]) + _kk[243];
-    _kk[245] = 2.0 * _kk[228] * _kk[31] - _kk[227] * _kk[244];
-    _kk[246] = 2.0 * _kk[227] * _kk[31] + _kk[244] * _kk[228];
-    _kk[247] = _kk[225] * _kk[245] + _kk[246] * _kk[226];
-    _kk[248] = -(0.16 * _kk[247]);
-    _kk[249] = _kk[35] * _kk[230];
-    _kk[250] = _kk[229] * _kk[33];
-    _kk[251] = 2.0 * _kk[249] + _kk[250];
-    _kk[252] = 0.008 * _kk[251];
-    _kk[253] = 0.014 * _kk[251];
-    _kk[254] = 0.03745 * _kk[251];
-    _kk[255] = -(0.16 * _kk[246]);
-    _kk[256] = 0.3892 * _kk[31];
-    _kk[257] = base_z + _kk[248] + _kk[40] + _kk[252] + _kk[41] + _kk[253] + _kk[254]
-        + _kk[255] + _kk[256];
-    _kk[258] = 2.0 * _kk[35] * _kk[241] - 2.0 * _kk[55] * _kk[257];
-    _kk[259] = -(2.0 * _kk[56] * _kk[257]) + _kk[241] * _kk[33];
-    _kk[260] = 2.0 * _kk[241] * _kk[31] - _kk[54] * _kk[257];
-    _kk[261] = _kk[127] + _kk[258] * _kk[113] + _kk[117] * _kk[259] + _kk[128]
-        + _kk[260] * _kk[104] + _kk[129];
-    _kk[262] = _kk[119] * _kk[261];
-    _kk[263] = _kk[133] + _kk[134] + _kk[258] * _kk[154] + _kk[162] - _kk[262] * _kk[160]
-        + _kk[260] * _kk[157] + _kk[259] * _kk[151];
-    _kk[264] = _kk[72] + _kk[73] - _kk[263] * _kk[194] + _kk[258] * _kk[187] + _kk[164]
-        - _kk[262] * _kk[191] + _kk[189] * _kk[260] + _kk[259] * _kk[186];
-    _kk[265] = _kk[260] * _kk[168] + _kk[127] + _kk[128] - _kk[201] * _kk[264]
-        + _kk[170] * _kk[259] - _kk[262] * _kk[171] + _kk[129] + _kk[169] * _kk[258]
-        - _kk[263] * _kk[184];
-    _kk[266] = _kk[265] * _kk[208];
-    _kk[267] = _kk[199] * _kk[264];
-    _kk[268] = _kk[263] * _kk[163];
-    _kk[269] = -(_kk[207] * _kk[266]) + _kk[133] + _kk[258] * _kk[131] + _kk[134]
-        - _kk[262] * _kk[132] + _kk[260] * _kk[71] + _kk[162] - _kk[195] * _kk[267]
-        + _kk[259] * _kk[130] - _kk[167] * _kk[268];
-    _kk[270] = _kk[269] * _kk[221];
-    _kk[271] = -(_kk[211] * _kk[264]) - _kk[266] * _kk[214] + _kk[72] + _kk[73]
-        + _kk[53] * _kk[260] + _kk[164] + _kk[120] * _kk[258] - _kk[262] * _kk[125]
-        + _kk[124] * _kk[259] - _kk[270] * _kk[216] - _kk[166] * _kk[263];
-    _kk[272] = _kk[223] * _kk[271];
-    (_kk[273], _kk[274]) = ::libm::sincos(FR_HAA);
-    _kk[275] = 2.0 * _kk[8] * _kk[273] + _kk[274] * _kk[13];
-    _kk[276] = -(0.03745 * _kk[275]);
-    _kk[277] = 0.3892 * _kk[2];
-    _kk[278] = -(0.014 * _kk[275]);
-    _kk[279] = -(_kk[13] * _kk[273]) + 2.0 * _kk[274] * _kk[8];
-    (_kk[280], _kk[281]) = ::libm::sincos(FR_HFE);
-    _kk[282] = _kk[279] * _kk[281] + 2.0 * _kk[280] * _kk[2];
-    (_kk[283], _kk[284]) = ::libm::sincos(FR_KFE);
-    _kk[285] = -(_kk[279] * _kk[280]) + 2.0 * _kk[281] * _kk[2];
-    _kk[286] = _kk[282] * _kk[284] + _kk[285] * _kk[283];
-    _kk[287] = -(0.16 * _kk[286]);
-    _kk[288] = -(0.16 * _kk[282]);
-    _kk[289] = -(0.008 * _kk[275]);
-    _kk[290] = base_y + _kk[276] + _kk[277] + _kk[278] + _kk[287] + _kk[288] + _kk[289]
-        + _kk[26] + _kk[100];
-    _kk[291] = _kk[274] * _kk[33];
-    _kk[292] = _kk[35] * _kk[273];
-    _kk[293] = _kk[291] - 2.0 * _kk[292];
-    _kk[294] = 2.0 * _kk[280] * _kk[31] + _kk[281] * _kk[293];
-    _kk[295] = -(0.16 * _kk[294]);
-    _kk[296] = _kk[35] * _kk[274];
-    _kk[297] = _kk[273] * _kk[33];
-    _kk[298] = 2.0 * _kk[296] + _kk[297];
-    _kk[299] = -(0.008 * _kk[298]);
-    _kk[300] = 2.0 * _kk[281] * _kk[31] - _kk[280] * _kk[293];
-    _kk[301] = _kk[294] * _kk[284] + _kk[300] * _kk[283];
-    _kk[302] = -(0.16 * _kk[301]);
-    _kk[303] = -(0.014 * _kk[298]);
-    _kk[304] = -(0.03745 * _kk[298]);
-    _kk[305] = base_z + _kk[295] + _kk[139] + _kk[299] + _kk[41] + _kk[302] + _kk[303]
-        + _kk[304] + _kk[256];
-    _kk[306] = -(2.0 * _kk[290] * _kk[31]) + 2.0 * _kk[305] * _kk[2];
-    _kk[307] = 2.0 * _kk[305] * _kk[8] - _kk[290] * _kk[33];
-    _kk[308] = _kk[305] * _kk[13] - 2.0 * _kk[35] * _kk[290];
-    _kk[309] = _kk[117] * _kk[307] + _kk[121] + _kk[122] + _kk[308] * _kk[113]
-        + _kk[104] * _kk[306] + _kk[123];
-    _kk[310] = _kk[119] * _kk[309];
-    _kk[311] = _kk[72] + _kk[73] - _kk[310] * _kk[160] + _kk[164] + _kk[308] * _kk[154]
-        + _kk[151] * _kk[307] + _kk[157] * _kk[306];
-    _kk[312] = _kk[311] * _kk[163];
-    _kk[313] = base_y + _kk[276] + _kk[277] - (base_y + _kk[277] + _kk[100]) + _kk[278]
-        + _kk[287] + _kk[288] + _kk[289] + _kk[100];
-    _kk[314] = 2.0 * _kk[56] * _kk[273] + 2.0 * _kk[274] * _kk[55];
-    _kk[315] = -(0.03745 * _kk[314]);
-    _kk[316] = -(2.0 * _kk[55] * _kk[273]) + 2.0 * _kk[274] * _kk[56];
-    _kk[317] = _kk[281] * _kk[316] + _kk[280] * _kk[54];
-    _kk[318] = -(0.16 * _kk[317]);
-    _kk[319] = -(0.008 * _kk[314]);
-    _kk[320] = _kk[281] * _kk[54] - _kk[280] * _kk[316];
-    _kk[321] = _kk[284] * _kk[317] + _kk[283] * _kk[320];
-    _kk[322] = -(0.16 * _kk[321]);
-    _kk[323] = -(0.014 * _kk[314]);
-    _kk[324] = base_x + _kk[224] + _kk[315] + _kk[318] + _kk[319] + _kk[322] + _kk[323]
-        + _kk[90] - (base_x + _kk[224] + _kk[90]);
-    _kk[325] = _kk[54] * _kk[313] - 2.0 * _kk[2] * _kk[324];
-    _kk[326] = base_z + _kk[295] + _kk[139] + _kk[299] - (base_z + _kk[139] + _kk[256])
-        + _kk[302] + _kk[303] + _kk[304] + _kk[256];
-    _kk[327] = -(2.0 * _kk[313] * _kk[31]) + 2.0 * _kk[326] * _kk[2];
-    _kk[328] = base_x + _kk[224] + _kk[315] + _kk[318] + _kk[319] + _kk[322] + _kk[323]
-        + _kk[66] + _kk[90];
-    _kk[329] = 2.0 * _kk[290] * _kk[55] - _kk[328] * _kk[13];
-    _kk[330] = -(2.0 * _kk[328] * _kk[8]) + 2.0 * _kk[56] * _kk[290];
-    _kk[331] = _kk[290] * _kk[54] - 2.0 * _kk[328] * _kk[2];
-    _kk[332] = _kk[105] + _kk[112] + _kk[329] * _kk[113] + _kk[117] * _kk[330]
-        + _kk[331] * _kk[104] + _kk[118];
-    _kk[333] = _kk[119] * _kk[332];
-    _kk[334] = _kk[127] + _kk[151] * _kk[330] + _kk[128] - _kk[333] * _kk[160]
-        + _kk[331] * _kk[157] + _kk[129] + _kk[329] * _kk[154];
-    _kk[335] = _kk[121] + _kk[329] * _kk[187] - _kk[333] * _kk[191] + _kk[122]
-        + _kk[331] * _kk[189] - _kk[334] * _kk[194] + _kk[123] + _kk[330] * _kk[186];
-    _kk[336] = _kk[105] - _kk[171] * _kk[333] - _kk[334] * _kk[184] + _kk[112]
-        + _kk[170] * _kk[330] - _kk[201] * _kk[335] + _kk[169] * _kk[329]
-        + _kk[331] * _kk[168] + _kk[118];
-    _kk[337] = _kk[196] + _kk[197] - _kk[311] * _kk[194] - _kk[310] * _kk[191]
-        + _kk[189] * _kk[306] + _kk[307] * _kk[186] + _kk[308] * _kk[187] + _kk[198];
-    _kk[338] = _kk[121] + _kk[122] - _kk[310] * _kk[171] + _kk[123] + _kk[168] * _kk[306]
-        - _kk[201] * _kk[337] + _kk[169] * _kk[308] - _kk[183] * _kk[312]
-        + _kk[170] * _kk[307];
-    _kk[339] = _kk[208] * _kk[338];
-    _kk[340] = _kk[199] * _kk[337];
-    _kk[341] = _kk[72] + _kk[73] - _kk[167] * _kk[312] + _kk[308] * _kk[131]
-        - _kk[340] * _kk[195] + _kk[164] - _kk[310] * _kk[132] + _kk[307] * _kk[130]
-        + _kk[71] * _kk[306] - _kk[207] * _kk[339];
-    _kk[342] = _kk[221] * _kk[341];
-    _kk[343] = _kk[336] * _kk[208];
-    _kk[344] = _kk[199] * _kk[335];
-    _kk[345] = -(_kk[132] * _kk[333]) + _kk[127] - _kk[207] * _kk[343] + _kk[128]
-        + _kk[330] * _kk[130] - _kk[334] * _kk[219] + _kk[129] + _kk[131] * _kk[329]
-        - _kk[195] * _kk[344] + _kk[331] * _kk[71];
-    _kk[346] = base_x + _kk[224]
-        - (base_x + _kk[224] + _kk[315] + _kk[318] + _kk[323] + _kk[90]) + _kk[315]
-        + _kk[318] + _kk[319] + _kk[322] + _kk[323] + _kk[90];
-    _kk[347] = base_y + _kk[276] + _kk[277] + _kk[278] + _kk[287] + _kk[288] + _kk[289]
-        + _kk[100] - (base_y + _kk[276] + _kk[277] + _kk[278] + _kk[288] + _kk[100]);
-    _kk[348] = -(_kk[346] * _kk[275]) + _kk[347] * _kk[314];
-    _kk[349] = base_z + _kk[295] + _kk[139] + _kk[299] + _kk[302] + _kk[303]
-        - (base_z + _kk[295] + _kk[139] + _kk[303] + _kk[304] + _kk[256]) + _kk[304]
-        + _kk[256];
-    _kk[350] = -(_kk[347] * _kk[298]) + _kk[349] * _kk[275];
-    _kk[351] = _kk[120] * _kk[308] + _kk[196] + _kk[197] - _kk[211] * _kk[337]
-        + _kk[124] * _kk[307] - _kk[342] * _kk[216] - _kk[338] * _kk[215]
-        - _kk[310] * _kk[125] + _kk[198] + _kk[53] * _kk[306] - _kk[312] * _kk[165];
-    _kk[352] = _kk[351] * _kk[223];
-    _kk[353] = _kk[120] * _kk[329] - _kk[345] * _kk[222] + _kk[121] - _kk[333] * _kk[125]
-        + _kk[122] - _kk[336] * _kk[215] - _kk[211] * _kk[335] + _kk[124] * _kk[330]
-        + _kk[123] + _kk[331] * _kk[53] - _kk[334] * _kk[166];
-    _kk[354] = base_z + _kk[295] + _kk[139] + _kk[299] + _kk[302] + _kk[303]
-        - (base_z + _kk[139] + _kk[303] + _kk[256]) + _kk[304] + _kk[256];
-    _kk[355] = base_y + _kk[276] + _kk[277] + _kk[278] + _kk[287] + _kk[288] + _kk[289]
-        + _kk[100] - (base_y + _kk[277] + _kk[278] + _kk[100]);
-    _kk[356] = _kk[354] * _kk[275] - _kk[298] * _kk[355];
-    _kk[357] = base_x + _kk[224] + _kk[315] + _kk[318] + _kk[319] + _kk[322] + _kk[323]
-        + _kk[90] - (base_x + _kk[224] + _kk[323] + _kk[90]);
-    _kk[358] = _kk[355] * _kk[314] - _kk[357] * _kk[275];
-    _kk[359] = _kk[325] * _kk[327] - _kk[333] * _kk[309] - _kk[334] * _kk[312]
-        + _kk[308] * _kk[329] + _kk[121] + _kk[122] + _kk[307] * _kk[330]
-        - _kk[336] * _kk[339] + _kk[331] * _kk[306] + _kk[123] - _kk[342] * _kk[345]
-        + _kk[348] * _kk[350] - _kk[352] * _kk[353] + _kk[356] * _kk[358]
-        - _kk[344] * _kk[337];
-    _kk[360] = -(_kk[261] * _kk[333]) + _kk[259] * _kk[330] - _kk[336] * _kk[266]
-        + _kk[127] + _kk[331] * _kk[260] + _kk[128] - _kk[270] * _kk[345]
-        - _kk[334] * _kk[268] + _kk[129] - _kk[267] * _kk[335] + _kk[258] * _kk[329]
-        - _kk[272] * _kk[353];
-    _kk[361] = _kk[223] * _kk[353];
-    _kk[362] = _kk[221] * _kk[345];
-    _kk[363] = _kk[334] * _kk[163];
-    _kk[364] = 1.0
-        / (_kk[325] * _kk[325] + _kk[105] - _kk[336] * _kk[343] + _kk[331] * _kk[331]
-            - _kk[344] * _kk[335] + _kk[112] - _kk[333] * _kk[332] + _kk[348] * _kk[348]
-            + _kk[330] * _kk[330] - _kk[361] * _kk[353] + _kk[358] * _kk[358]
-            + _kk[329] * _kk[329] - _kk[362] * _kk[345] - _kk[334] * _kk[363]
-            + _kk[118]);
-    _kk[365] = _kk[360] * _kk[364];
-    _kk[366] = -(_kk[354] * _kk[314]) + _kk[298] * _kk[357];
-    _kk[367] = _kk[346] * _kk[298] - _kk[349] * _kk[314];
-    _kk[368] = -(2.0 * _kk[305] * _kk[55]) + 2.0 * _kk[328] * _kk[35];
-    _kk[369] = -(2.0 * _kk[305] * _kk[56]) + _kk[328] * _kk[33];
-    _kk[370] = 2.0 * _kk[328] * _kk[31] - _kk[305] * _kk[54];
-    _kk[371] = _kk[127] + _kk[128] + _kk[129] + _kk[370] * _kk[104] + _kk[117] * _kk[369]
-        + _kk[368] * _kk[113];
-    _kk[372] = _kk[119] * _kk[371];
-    _kk[373] = _kk[133] + _kk[151] * _kk[369] + _kk[370] * _kk[157] + _kk[134]
-        - _kk[372] * _kk[160] + _kk[162] + _kk[368] * _kk[154];
-    _kk[374] = _kk[373] * _kk[163];
-    _kk[375] = 2.0 * _kk[31] * _kk[324] - _kk[326] * _kk[54];
-    _kk[376] = _kk[189] * _kk[370] - _kk[372] * _kk[191] + _kk[368] * _kk[187] + _kk[72]
-        + _kk[73] - _kk[373] * _kk[194] + _kk[164] + _kk[369] * _kk[186];
-    _kk[377] = _kk[368] * _kk[169] + _kk[127] - _kk[376] * _kk[201] + _kk[128]
-        + _kk[370] * _kk[168] + _kk[129] - _kk[373] * _kk[184] - _kk[372] * _kk[171]
-        + _kk[170] * _kk[369];
-    _kk[378] = _kk[377] * _kk[208];
-    _kk[379] = _kk[376] * _kk[199];
-    _kk[380] = _kk[133] + _kk[134] + _kk[368] * _kk[131] + _kk[370] * _kk[71] + _kk[162]
-        - _kk[195] * _kk[379] - _kk[167] * _kk[374] + _kk[369] * _kk[130]
-        - _kk[207] * _kk[378] - _kk[372] * _kk[132];
-    _kk[381] = _kk[124] * _kk[369] + _kk[72] + _kk[73] - _kk[372] * _kk[125] + _kk[164]
-        - _kk[380] * _kk[222] - _kk[378] * _kk[214] + _kk[368] * _kk[120]
-        - _kk[373] * _kk[166] + _kk[53] * _kk[370] - _kk[376] * _kk[211];
-    _kk[382] = _kk[223] * _kk[381];
-    _kk[383] = _kk[380] * _kk[221];
-    _kk[384] = -(_kk[376] * _kk[344]) - _kk[380] * _kk[362] - _kk[382] * _kk[353]
-        + _kk[127] - _kk[334] * _kk[374] + _kk[366] * _kk[358] + _kk[128]
-        + _kk[325] * _kk[375] + _kk[348] * _kk[367] + _kk[129] - _kk[371] * _kk[333]
-        + _kk[331] * _kk[370] - _kk[336] * _kk[378] + _kk[330] * _kk[369]
-        + _kk[368] * _kk[329];
-    _kk[385] = _kk[384] * _kk[364];
-    _kk[386] = 1.0
-        / (_kk[366] * _kk[366] + _kk[133] + _kk[134] + _kk[162] + _kk[367] * _kk[367]
-            + _kk[368] * _kk[368] - _kk[373] * _kk[374] + _kk[375] * _kk[375]
-            - _kk[377] * _kk[378] - _kk[382] * _kk[381] - _kk[376] * _kk[379]
-            - _kk[372] * _kk[371] + _kk[370] * _kk[370] - _kk[380] * _kk[383]
-            + _kk[369] * _kk[369] - _kk[384] * _kk[385]);
-    _kk[387] = -(_kk[359] * _kk[385]) + _kk[72] + _kk[73] + _kk[327] * _kk[375]
-        + _kk[307] * _kk[369] - _kk[340] * _kk[376] + _kk[350] * _kk[367] + _kk[164]
-        + _kk[370] * _kk[306] - _kk[373] * _kk[312] + _kk[356] * _kk[366]
-        - _kk[352] * _kk[381] - _kk[380] * _kk[342] - _kk[378] * _kk[338]
-        - _kk[310] * _kk[371] + _kk[368] * _kk[308];
-    _kk[388] = _kk[386] * _kk[387];
-    _kk[389] = -(_kk[265] * _kk[378]) + _kk[259] * _kk[369] + _kk[133]
-        + _kk[370] * _kk[260] + _kk[134] - _kk[270] * _kk[380] + _kk[162]
-        - _kk[272] * _kk[381] - _kk[262] * _kk[371] - _kk[263] * _kk[374]
-        - _kk[384] * _kk[365] - _kk[376] * _kk[267] + _kk[368] * _kk[258];
-    _kk[390] = _kk[260] * _kk[306] + _kk[72] + _kk[73] - _kk[263] * _kk[312]
-        + _kk[259] * _kk[307] - _kk[359] * _kk[365] + _kk[164] - _kk[270] * _kk[341]
-        + _kk[308] * _kk[258] - _kk[267] * _kk[337] - _kk[266] * _kk[338]
-        - _kk[388] * _kk[389] - _kk[262] * _kk[309] - _kk[271] * _kk[352];
-    _kk[391] = _kk[359] * _kk[364];
-    _kk[392] = 1.0
-        / ((-(_kk[342] * _kk[341]) - _kk[388] * _kk[387] + _kk[306] * _kk[306]
-            + _kk[350] * _kk[350] + _kk[196] + _kk[197] - _kk[340] * _kk[337]
-            - _kk[311] * _kk[312] + _kk[356] * _kk[356] + _kk[307] * _kk[307]
-            + _kk[308] * _kk[308] + _kk[327] * _kk[327] - _kk[310] * _kk[309]
-            - _kk[359] * _kk[391] - _kk[351] * _kk[352] + _kk[198])
-            + (-(_kk[339] * _kk[338])));
-    _kk[393] = _kk[390] * _kk[392];
-    _kk[394] = base_z + _kk[248] + _kk[40] + _kk[252] + _kk[253] + _kk[254]
-        - (base_z + _kk[40] + _kk[253] + _kk[256]) + _kk[255] + _kk[256];
-    _kk[395] = base_x + _kk[224] + _kk[60] + _kk[235] + _kk[236] + _kk[238] + _kk[239]
-        - (base_x + _kk[224] + _kk[60] + _kk[238]) + _kk[240];
-    _kk[396] = -(_kk[237] * _kk[394]) + _kk[395] * _kk[251];
-    _kk[397] = -(_kk[13] * _kk[229]) + 2.0 * _kk[8] * _kk[230];
-    _kk[398] = 2.0 * _kk[227] * _kk[2] + _kk[397] * _kk[228];
-    _kk[399] = -(0.16 * _kk[398]);
-    _kk[400] = _kk[13] * _kk[230] + 2.0 * _kk[8] * _kk[229];
-    _kk[401] = 0.03745 * _kk[400];
-    _kk[402] = -(_kk[227] * _kk[397]) + 2.0 * _kk[228] * _kk[2];
-    _kk[403] = _kk[398] * _kk[226] + _kk[402] * _kk[225];
-    _kk[404] = -(0.16 * _kk[403]);
-    _kk[405] = 0.008 * _kk[400];
-    _kk[406] = 0.014 * _kk[400];
-    _kk[407] = base_y + _kk[277] + _kk[21] + _kk[399] + _kk[401] + _kk[26] + _kk[404]
-        + _kk[405] + _kk[406];
-    _kk[408] = -(2.0 * _kk[241] * _kk[2]) + _kk[407] * _kk[54];
-    _kk[409] = 2.0 * _kk[407] * _kk[56] - 2.0 * _kk[241] * _kk[8];
-    _kk[410] = 2.0 * _kk[407] * _kk[55] - _kk[241] * _kk[13];
-    _kk[411] = _kk[105] + _kk[112] + _kk[117] * _kk[409] + _kk[408] * _kk[104]
-        + _kk[410] * _kk[113] + _kk[118];
-    _kk[412] = _kk[411] * _kk[119];
-    _kk[413] = _kk[151] * _kk[409] + _kk[127] + _kk[128] - _kk[412] * _kk[160] + _kk[129]
-        + _kk[410] * _kk[154] + _kk[408] * _kk[157];
-    _kk[414] = -(_kk[412] * _kk[191]) + _kk[121] - _kk[413] * _kk[194] + _kk[122]
-        + _kk[123] + _kk[409] * _kk[186] + _kk[410] * _kk[187] + _kk[408] * _kk[189];
-    _kk[415] = _kk[199] * _kk[414];
-    _kk[416] = -(_kk[412] * _kk[171]) + _kk[105] + _kk[112] - _kk[413] * _kk[184]
-        + _kk[410] * _kk[169] + _kk[170] * _kk[409] + _kk[408] * _kk[168]
-        - _kk[415] * _kk[200] + _kk[118];
-    _kk[417] = _kk[208] * _kk[416];
-    _kk[418] = _kk[413] * _kk[163];
-    _kk[419] = _kk[408] * _kk[71] + _kk[409] * _kk[130] + _kk[127] - _kk[417] * _kk[207]
-        + _kk[128] + _kk[410] * _kk[131] - _kk[418] * _kk[167] + _kk[129]
-        - _kk[412] * _kk[132] - _kk[415] * _kk[195];
-    _kk[420] = _kk[419] * _kk[221];
-    _kk[421] = -(_kk[211] * _kk[414]) - _kk[416] * _kk[215] + _kk[121]
-        - _kk[412] * _kk[125] + _kk[408] * _kk[53] - _kk[413] * _kk[166] + _kk[122]
-        + _kk[123] + _kk[410] * _kk[120] - _kk[420] * _kk[216] + _kk[124] * _kk[409];
-    _kk[422] = _kk[223] * _kk[421];
-    _kk[423] = -(_kk[343] * _kk[416]) + _kk[105] + _kk[410] * _kk[329]
-        - _kk[411] * _kk[333] + _kk[408] * _kk[331] + _kk[112] - _kk[415] * _kk[335]
-        + _kk[330] * _kk[409] - _kk[420] * _kk[345] - _kk[422] * _kk[353]
-        - _kk[418] * _kk[334] + _kk[118];
-    _kk[424] = _kk[423] * _kk[364];
-    _kk[425] = -(_kk[378] * _kk[416]) + _kk[127] + _kk[128] - _kk[412] * _kk[371]
-        - _kk[418] * _kk[373] - _kk[422] * _kk[381] + _kk[129] + _kk[408] * _kk[370]
-        - _kk[415] * _kk[376] + _kk[409] * _kk[369] + _kk[410] * _kk[368]
-        - _kk[380] * _kk[420] - _kk[424] * _kk[384];
-    _kk[426] = _kk[386] * _kk[425];
-    _kk[427] = base_y + _kk[277] - (base_y + _kk[277] + _kk[21] + _kk[406]) + _kk[21]
-        + _kk[399] + _kk[401] + _kk[404] + _kk[405] + _kk[406];
-    _kk[428] = _kk[237] * _kk[427] - _kk[395] * _kk[400];
-    _kk[429] = -(_kk[412] * _kk[309]) - _kk[419] * _kk[342] - _kk[421] * _kk[352]
-        + _kk[410] * _kk[308] + _kk[121] - _kk[415] * _kk[337] + _kk[408] * _kk[306]
-        - _kk[416] * _kk[339] + _kk[307] * _kk[409] + _kk[122] - _kk[359] * _kk[424]
-        - _kk[388] * _kk[425] + _kk[123] - _kk[413] * _kk[312];
-    _kk[430] = _kk[429] * _kk[392];
-    _kk[431] = base_x + _kk[224] + _kk[60] + _kk[235]
-        - (base_x + _kk[224] + _kk[60] + _kk[236] + _kk[238] + _kk[239]) + _kk[236]
-        + _kk[238] + _kk[239] + _kk[240];
-    _kk[432] = base_z + _kk[248]
-        - (base_z + _kk[40] + _kk[253] + _kk[254] + _kk[255] + _kk[256]) + _kk[40]
-        + _kk[252] + _kk[253] + _kk[254] + _kk[255] + _kk[256];
-    _kk[433] = _kk[251] * _kk[431] - _kk[237] * _kk[432];
-    _kk[434] = base_y + _kk[277]
-        - (base_y + _kk[277] + _kk[21] + _kk[399] + _kk[401] + _kk[406]) + _kk[21]
-        + _kk[399] + _kk[401] + _kk[404] + _kk[405] + _kk[406];
-    _kk[435] = -(_kk[400] * _kk[431]) + _kk[237] * _kk[434];
-    _kk[436] = base_x + _kk[224] + _kk[60] + _kk[235] + _kk[236] + _kk[238]
-        - (base_x + _kk[224] + _kk[60]) + _kk[239] + _kk[240];
-    _kk[437] = base_y + _kk[277] - (base_y + _kk[277] + _kk[21]) + _kk[21] + _kk[399]
-        + _kk[401] + _kk[404] + _kk[405] + _kk[406];
-    _kk[438] = -(2.0 * _kk[436] * _kk[2]) + _kk[437] * _kk[54];
-    _kk[439] = base_z + _kk[248] - (base_z + _kk[40] + _kk[256]) + _kk[40] + _kk[252]
-        + _kk[253] + _kk[254] + _kk[255] + _kk[256];
-    _kk[440] = -(_kk[439] * _kk[54]) + 2.0 * _kk[436] * _kk[31];
-    _kk[441] = (-(_kk[419] * _kk[270]) + _kk[127] - _kk[423] * _kk[365]
-        - _kk[416] * _kk[266] + _kk[408] * _kk[260] + _kk[410] * _kk[258]
-        - _kk[415] * _kk[264] - _kk[426] * _kk[389] + _kk[128] + _kk[396] * _kk[428]
-        - _kk[390] * _kk[430] + _kk[129] + _kk[259] * _kk[409] - _kk[418] * _kk[263]
-        - _kk[422] * _kk[271] - _kk[411] * _kk[262])
-        + (_kk[433] * _kk[435] + _kk[438] * _kk[440]);
-    _kk[442] = 1.0
-        / ((_kk[105] - _kk[419] * _kk[420] - _kk[429] * _kk[430] - _kk[417] * _kk[416]
-            - _kk[422] * _kk[421] + _kk[112] - _kk[424] * _kk[423] + _kk[408] * _kk[408]
-            - _kk[411] * _kk[412] + _kk[435] * _kk[435] + _kk[428] * _kk[428]
-            - _kk[415] * _kk[414] + _kk[409] * _kk[409] + _kk[410] * _kk[410]
-            + _kk[438] * _kk[438] - _kk[418] * _kk[413])
-            + (-(_kk[426] * _kk[425]) + _kk[118]));
-    _kk[443] = _kk[441] * _kk[442];
-    _kk[444] = _kk[386] * _kk[389];
-    _kk[445] = 1.0
-        / ((-(_kk[272] * _kk[271]) - _kk[393] * _kk[390] + _kk[260] * _kk[260] + _kk[133]
-            - _kk[267] * _kk[264] - _kk[270] * _kk[269] + _kk[134] - _kk[265] * _kk[266]
-            + _kk[396] * _kk[396] - _kk[261] * _kk[262] + _kk[162] - _kk[441] * _kk[443]
-            - _kk[444] * _kk[389] + _kk[258] * _kk[258] + _kk[259] * _kk[259]
-            + _kk[440] * _kk[440])
-            + (-(_kk[360] * _kk[365]) - _kk[263] * _kk[268] + _kk[433] * _kk[433]));
-    _kk[446] = base_wx * base_wz;
-    _kk[447] = -(0.02476124 * _kk[446]);
-    _kk[448] = -(0.0875 * base_wz);
-    _kk[449] = base_vx + _kk[448];
-    _kk[450] = base_vy + 0.1946 * base_wz;
-    _kk[451] = _kk[450] * _kk[230];
-    _kk[452] = -(0.0875 * base_wx);
-    _kk[453] = 0.1946 * base_wy;
-    _kk[454] = base_vz - (_kk[452] + _kk[453]);
-    _kk[455] = _kk[454] * _kk[229];
-    _kk[456] = _kk[451] + _kk[455];
-    _kk[457] = 0.14853845 * _kk[456];
-    _kk[458] = base_wz * _kk[230] - base_wy * _kk[229];
-    _kk[459] = _kk[457] - 0.01169101578415 * _kk[458];
-    _kk[460] = _kk[449] * _kk[459];
-    _kk[461] = 0.14853845 * _kk[449];
-    _kk[462] = -(0.0014853845 * _kk[458]) + _kk[461];
-    _kk[463] = -(_kk[456] * _kk[462]);
-    _kk[464] = _kk[204] * _kk[175] - _kk[206] * _kk[177];
-    _kk[465] = -(_kk[177] * _kk[182]) + _kk[175] * _kk[180];
-    _kk[466] = _kk[204] * _kk[182] - _kk[206] * _kk[180];
-    _kk[467] = 1.0
-        / (-(_kk[464] * _kk[209]) + _kk[465] * _kk[213] + _kk[466] * _kk[212]);
-    _kk[468] = _kk[464] * _kk[467];
-    _kk[469] = (_kk[204] * _kk[212] - _kk[177] * _kk[213]) * _kk[467];
-    _kk[470] = (_kk[206] * _kk[212] - _kk[175] * _kk[213]) * _kk[467];
-    _kk[471] = -(_kk[468] * _kk[54]) + 2.0 * _kk[2] * _kk[469]
-        - 2.0 * _kk[470] * _kk[31];
-    _kk[472] = base_wx + u_HL_HAA;
-    _kk[473] = base_wz * _kk[10] - base_wy * _kk[9];
-    _kk[474] = _kk[472] * _kk[4] + _kk[5] * _kk[473];
-    _kk[475] = base_vx + _kk[448] - 0.014 * _kk[473];
-    _kk[476] = _kk[475] * _kk[4];
-    _kk[477] = -(0.1946 * base_wy);
-    _kk[478] = base_vz - (_kk[452] + _kk[477]);
-    _kk[479] = _kk[478] * _kk[10];
-    _kk[480] = base_vy - 0.1946 * base_wz;
-    _kk[481] = -(_kk[480] * _kk[9]);
-    _kk[482] = _kk[479] + _kk[481] + 0.014 * _kk[472];
-    _kk[483] = _kk[5] * _kk[482];
-    _kk[484] = _kk[476] + _kk[483];
-    _kk[485] = -(_kk[473] * _kk[4]) + _kk[5] * _kk[472];
-    _kk[486] = base_wy * _kk[10];
-    _kk[487] = base_wz * _kk[9];
-    _kk[488] = u_HL_HFE + _kk[486] + _kk[487];
-    _kk[489] = _kk[480] * _kk[10];
-    _kk[490] = _kk[478] * _kk[9];
-    _kk[491] = _kk[489] + _kk[490];
-    _kk[492] = 0.01169101578415 * _kk[491];
-    _kk[493] = 1.609852873477455e-7 * _kk[474] + 0.0028754860404785 * _kk[484]
-        + 0.0013868999621022783 * _kk[485] - 3.9595442777388946e-8 * _kk[488] + _kk[492];
-    _kk[494] = _kk[474] * _kk[493];
-    _kk[495] = _kk[486] + _kk[487];
-    _kk[496] = u_HL_HAA * _kk[495];
-    _kk[497] = _kk[496] * _kk[4];
-    _kk[498] = -(u_HL_HFE * _kk[474]);
-    _kk[499] = _kk[497] + _kk[498];
-    _kk[500] = _kk[5] * _kk[496];
-    _kk[501] = u_HL_HFE * _kk[485];
-    _kk[502] = -_kk[500] + _kk[501];
-    _kk[503] = _kk[17] * _kk[485] - _kk[474] * _kk[16];
-    _kk[504] = u_HL_KFE * _kk[503];
-    _kk[505] = _kk[499] * _kk[16] + _kk[17] * _kk[502] + _kk[504];
-    _kk[506] = _kk[485] * _kk[16] + _kk[474] * _kk[17];
-    _kk[507] = 0.16 * _kk[485];
-    _kk[508] = _kk[489] + _kk[507] + _kk[490];
-    _kk[509] = 0.03763607 * _kk[508] + 0.0038482516772413 * _kk[503];
-    _kk[510] = -(_kk[506] * _kk[509]);
-    _kk[511] = u_HL_HAA * _kk[473];
-    _kk[512] = -(_kk[482] * _kk[4]);
-    _kk[513] = _kk[5] * _kk[475];
-    _kk[514] = _kk[512] + _kk[513] - (0.16 * _kk[488] + 0.03745 * _kk[474]);
-    _kk[515] = _kk[16] * _kk[514];
-    _kk[516] = _kk[476] + 0.03745 * _kk[485] + _kk[483];
-    _kk[517] = _kk[17] * _kk[516];
-    _kk[518] = _kk[515] + _kk[517];
-    _kk[519] = 0.03763607 * _kk[518] + 0.0002972952667644 * _kk[503];
-    _kk[520] = u_HL_KFE + u_HL_HFE + _kk[486] + _kk[487];
-    _kk[521] = _kk[519] * _kk[520];
-    _kk[522] = -(u_HL_KFE * _kk[518]);
-    _kk[523] = 19.62 * _kk[31];
-    _kk[524] = 0.014 * _kk[496] + _kk[523];
-    _kk[525] = _kk[5] * _kk[524];
-    _kk[526] = u_HL_HAA * _kk[491];
-    _kk[527] = -_kk[526];
-    _kk[528] = _kk[527] + 9.81 * _kk[42] - 19.62 * _kk[43];
-    _kk[529] = -(_kk[528] * _kk[4]);
-    _kk[530] = -(0.03745 * _kk[502] + 0.16 * _kk[511]);
-    _kk[531] = -(u_HL_HFE * _kk[484]);
-    _kk[532] = _kk[525] + _kk[529] + _kk[530] + _kk[531];
-    _kk[533] = _kk[512] + _kk[513];
-    _kk[534] = u_HL_HFE * _kk[533];
-    _kk[535] = _kk[524] * _kk[4];
-    _kk[536] = 0.03745 * _kk[499];
-    _kk[537] = _kk[5] * _kk[528];
-    _kk[538] = _kk[534] + _kk[535] + _kk[536] + _kk[537];
-    _kk[539] = _kk[522] + _kk[17] * _kk[532] - _kk[538] * _kk[16];
-    _kk[540] = -(0.0002972952667644 * _kk[505]) + _kk[510]
-        - 0.0038482516772413 * _kk[511] + _kk[521] + 0.03763607 * _kk[539];
-    _kk[541] = _kk[540] * _kk[17];
-    _kk[542] = -(_kk[16] * _kk[516]);
-    _kk[543] = _kk[17] * _kk[514];
-    _kk[544] = _kk[542] + _kk[543];
-    _kk[545] = u_HL_KFE * _kk[544];
-    _kk[546] = _kk[532] * _kk[16] + _kk[538] * _kk[17] + _kk[545];
-    _kk[547] = _kk[503] * _kk[509];
-    _kk[548] = -(u_HL_KFE * _kk[506]);
-    _kk[549] = -(_kk[16] * _kk[502]) + _kk[548] + _kk[499] * _kk[17];
-    _kk[550] = -(0.0002972952667644 * _kk[506]) + 0.03763607 * _kk[544]
-        - 0.0038482516772413 * _kk[520];
-    _kk[551] = -(_kk[550] * _kk[520]);
-    _kk[552] = 0.03763607 * _kk[546] + _kk[547] + 0.0002972952667644 * _kk[549]
-        + _kk[551];
-    _kk[553] = _kk[552] * _kk[16];
-    _kk[554] = _kk[541] + _kk[553];
-    _kk[555] = -(0.16 * _kk[554]);
-    _kk[556] = _kk[534] + _kk[535] + _kk[537];
-    _kk[557] = -(2.0453744565e-6 * _kk[556]);
-    _kk[558] = 3.3497340042275575e-5 * _kk[505];
-    _kk[559] = 0.0005446477058047093 * _kk[503] + 0.0038482516772413 * _kk[508]
-        + 0.0002972952667644 * _kk[518];
-    _kk[560] = _kk[559] * _kk[506];
-    _kk[561] = _kk[525] + _kk[529] + _kk[531];
-    _kk[562] = -(0.01169101578415 * _kk[561]);
-    _kk[563] = -(0.0038482516772413 * _kk[539]);
-    _kk[564] = -(_kk[519] * _kk[544]);
-    _kk[565] = 0.0002730308797879413 * _kk[502];
-    _kk[566] = 0.0005426192213171667 * _kk[511];
-    _kk[567] = _kk[550] * _kk[518];
-    _kk[568] = 1.609852873477455e-7 * _kk[485] + 2.0453744565e-6 * _kk[491]
-        + 8.590521094399053e-5 * _kk[474] + 0.0002730308797879413 * _kk[488]
-        - 0.0028754860404785 * _kk[533];
-    _kk[569] = -(_kk[485] * _kk[568]);
-    _kk[570] = -(0.01169101578415 * _kk[488]) - 0.0028754860404785 * _kk[474]
-        + 0.14853845 * _kk[533];
-    _kk[571] = _kk[570] * _kk[484];
-    _kk[572] = -(2.0453744565e-6 * _kk[488]) + 0.14853845 * _kk[484]
-        + 0.0028754860404785 * _kk[485];
-    _kk[573] = -(_kk[572] * _kk[533]);
-    _kk[574] = 0.0013320948074879001 * _kk[511];
-    _kk[575] = -(3.9595442777388946e-8 * _kk[499]);
-    _kk[576] = 3.3497340042275575e-5 * _kk[520] - 0.0002972952667644 * _kk[544]
-        + 5.03848448754259e-6 * _kk[506];
-    _kk[577] = -(_kk[503] * _kk[576]);
-    _kk[578] = tau_HL_HFE
-        - ((_kk[494] + _kk[555] + _kk[557] + _kk[558] + _kk[560] + _kk[562] + _kk[563]
-            + _kk[564] + _kk[565] + _kk[566] + _kk[567] + _kk[569] + _kk[571] + _kk[573]
-            + _kk[574] + _kk[575]) + (_kk[577]));
-    _kk[579] = 0.000615720268358608 * _kk[17];
-    _kk[580] = 0.0005426192213171667 + _kk[579];
-    _kk[581] = (_kk[204] * _kk[209] - _kk[180] * _kk[213]) * _kk[467];
-    _kk[582] = 0.014 * _kk[497] + _kk[534] - _kk[5] * _kk[526] + _kk[536];
-    _kk[583] = -(0.16 * _kk[520]) + _kk[542] + _kk[543] - 0.008 * _kk[506];
-    _kk[584] = _kk[526] * _kk[4] + 0.014 * _kk[500] + _kk[530] + _kk[531];
-    _kk[585] = _kk[489] + _kk[507] + 0.16 * _kk[503] + _kk[490];
-    _kk[586] = _kk[582] * _kk[17] - _kk[583] * _kk[520] + _kk[584] * _kk[16] + _kk[545]
-        + _kk[585] * _kk[503] + 0.008 * _kk[549];
-    _kk[587] = _kk[515] + _kk[517] + 0.008 * _kk[503];
-    _kk[588] = -(_kk[582] * _kk[16]) + _kk[520] * _kk[587] + _kk[17] * _kk[584]
-        + _kk[522] - _kk[585] * _kk[506] - 0.16 * _kk[511] - 0.008 * _kk[505];
-    _kk[589] = _kk[479] + _kk[481];
-    _kk[590] = u_HL_HAA * _kk[589];
-    _kk[591] = 0.16 * _kk[499];
-    _kk[592] = -(_kk[503] * _kk[587]) + _kk[590] + _kk[506] * _kk[583] + _kk[591]
-        + 0.16 * _kk[549];
-    _kk[593] = _kk[586] * _kk[19] + _kk[588] * (-(_kk[18] * _kk[16]) + _kk[15] * _kk[17])
-        + _kk[22] * _kk[592];
-    _kk[594] = _kk[588] * (-(_kk[46] * _kk[16]) + _kk[45] * _kk[17]) + _kk[592] * _kk[37]
-        + _kk[586] * _kk[47];
-    _kk[595] = (_kk[206] * _kk[209] - _kk[182] * _kk[213]) * _kk[467];
-    _kk[596] = _kk[466] * _kk[467];
-    _kk[597] = _kk[588] * (_kk[67] * _kk[17] - _kk[58] * _kk[16]) + _kk[586] * _kk[68]
-        + _kk[592] * _kk[61];
-    _kk[598] = -(_kk[581] * _kk[593]) + _kk[594] * _kk[595] + _kk[596] * _kk[597];
-    _kk[599] = -1.113370774032678e-5;
-    _kk[600] = 2.0 * (1.113370774032678e-5 + _kk[579]);
-    _kk[601] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[599]
-        + _kk[599] + _kk[600];
-    _kk[602] = -(_kk[468] * _kk[597]) - _kk[470] * _kk[594] + _kk[593] * _kk[469];
-    _kk[603] = 2.0453744565e-6 - 0.0038482516772413 * _kk[16];
-    _kk[604] = _kk[5] * _kk[603];
-    _kk[605] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[17];
-    _kk[606] = _kk[605] * _kk[4];
-    _kk[607] = -_kk[604] - _kk[606];
-    _kk[608] = 0.014 * _kk[607];
-    _kk[609] = 0.00014411702531268668 * _kk[17];
-    _kk[610] = 3.3497340042275575e-5 * _kk[17];
-    _kk[611] = 0.000273082574122304 + 0.0002730308797879413 + _kk[609] + _kk[610];
-    _kk[612] = _kk[611] * _kk[4];
-    _kk[613] = 3.3497340042275575e-5 * _kk[16];
-    _kk[614] = -3.9595442777388946e-8;
-    _kk[615] = 0.00014411702531268668 * _kk[16];
-    _kk[616] = _kk[613] + _kk[614] + _kk[615];
-    _kk[617] = _kk[616] * _kk[5];
-    _kk[618] = _kk[608] + _kk[612] + _kk[617];
-    _kk[619] = (_kk[212] * _kk[182] - _kk[175] * _kk[209]) * _kk[467];
-    _kk[620] = (-(_kk[177] * _kk[209]) + _kk[180] * _kk[212]) * _kk[467];
-    _kk[621] = _kk[465] * _kk[467];
-    _kk[622] = _kk[619] * _kk[594] - _kk[593] * _kk[620] + _kk[597] * _kk[621];
-    _kk[623] = _kk[578] + _kk[580] * _kk[598] + _kk[601] * _kk[602]
-        + _kk[618] * _kk[622];
-    _kk[624] = 0.00014411702531268668 * _kk[225];
-    _kk[625] = 3.3497340042275575e-5 * _kk[225];
-    _kk[626] = _kk[624] + _kk[614] + _kk[625];
-    _kk[627] = _kk[228] * _kk[626];
-    _kk[628] = 2.0453744565e-6 - 0.0038482516772413 * _kk[225];
-    _kk[629] = _kk[228] * _kk[628];
-    _kk[630] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[226];
-    _kk[631] = _kk[227] * _kk[630];
-    _kk[632] = -_kk[629] - _kk[631];
-    _kk[633] = 0.014 * _kk[632];
-    _kk[634] = 0.00014411702531268668 * _kk[226];
-    _kk[635] = 3.3497340042275575e-5 * _kk[226];
-    _kk[636] = 0.000273082574122304 + 0.0002730308797879413 + _kk[634] + _kk[635];
-    _kk[637] = _kk[227] * _kk[636];
-    _kk[638] = _kk[627] + _kk[633] + _kk[637];
-    _kk[639] = base_wy * _kk[230];
-    _kk[640] = base_wz * _kk[229];
-    _kk[641] = u_FL_KFE + u_FL_HFE + _kk[639] + _kk[640];
-    _kk[642] = base_wx + u_FL_HAA;
-    _kk[643] = _kk[228] * _kk[458] + _kk[227] * _kk[642];
-    _kk[644] = -(_kk[227] * _kk[458]) + _kk[228] * _kk[642];
-    _kk[645] = _kk[226] * _kk[643] + _kk[225] * _kk[644];
-    _kk[646] = base_vx + _kk[448] - 0.014 * _kk[458];
-    _kk[647] = _kk[228] * _kk[646];
-    _kk[648] = u_FL_HFE + _kk[639] + _kk[640];
-    _kk[649] = -(_kk[450] * _kk[229]);
-    _kk[650] = _kk[454] * _kk[230];
-    _kk[651] = _kk[649] + 0.014 * _kk[642] + _kk[650];
-    _kk[652] = -(_kk[227] * _kk[651]);
-    _kk[653] = _kk[647] - (0.03745 * _kk[643] + 0.16 * _kk[648]) + _kk[652];
-    _kk[654] = _kk[653] * _kk[226];
-    _kk[655] = _kk[228] * _kk[651];
-    _kk[656] = _kk[227] * _kk[646];
-    _kk[657] = 0.03745 * _kk[644] + _kk[655] + _kk[656];
-    _kk[658] = -(_kk[657] * _kk[225]);
-    _kk[659] = -(0.16 * _kk[641]) - 0.008 * _kk[645] + _kk[654] + _kk[658];
-    _kk[660] = -(u_FL_HFE * _kk[643]);
-    _kk[661] = _kk[639] + _kk[640];
-    _kk[662] = u_FL_HAA * _kk[661];
-    _kk[663] = _kk[227] * _kk[662];
-    _kk[664] = _kk[660] + _kk[663];
-    _kk[665] = 0.16 * _kk[664];
-    _kk[666] = _kk[228] * _kk[662];
-    _kk[667] = u_FL_HFE * _kk[644];
-    _kk[668] = -_kk[666] + _kk[667];
-    _kk[669] = -(u_FL_KFE * _kk[645]);
-    _kk[670] = -(_kk[668] * _kk[225]) + _kk[664] * _kk[226] + _kk[669];
-    _kk[671] = _kk[226] * _kk[644] - _kk[225] * _kk[643];
-    _kk[672] = _kk[657] * _kk[226];
-    _kk[673] = _kk[653] * _kk[225];
-    _kk[674] = 0.008 * _kk[671] + _kk[672] + _kk[673];
-    _kk[675] = _kk[649] + _kk[650];
-    _kk[676] = u_FL_HAA * _kk[675];
-    _kk[677] = _kk[659] * _kk[645] + _kk[665] + 0.16 * _kk[670] - _kk[671] * _kk[674]
-        + _kk[676];
-    _kk[678] = _kk[647] + _kk[652];
-    _kk[679] = u_FL_HFE * _kk[678];
-    _kk[680] = u_FL_HAA * _kk[456];
-    _kk[681] = 0.03745 * _kk[664];
-    _kk[682] = _kk[679] + 0.014 * _kk[663] - _kk[228] * _kk[680] + _kk[681];
-    _kk[683] = u_FL_HAA * _kk[458];
-    _kk[684] = -(0.16 * _kk[683] + 0.03745 * _kk[668]);
-    _kk[685] = _kk[655] + _kk[656];
-    _kk[686] = -(u_FL_HFE * _kk[685]);
-    _kk[687] = _kk[227] * _kk[680] + 0.014 * _kk[666] + _kk[684] + _kk[686];
-    _kk[688] = _kk[654] + _kk[658];
-    _kk[689] = u_FL_KFE * _kk[688];
-    _kk[690] = 0.16 * _kk[644];
-    _kk[691] = _kk[451] + _kk[455] + _kk[690] + 0.16 * _kk[671];
-    _kk[692] = -(_kk[659] * _kk[641]) + 0.008 * _kk[670] + _kk[226] * _kk[682]
-        + _kk[687] * _kk[225] + _kk[689] + _kk[691] * _kk[671];
-    _kk[693] = u_FL_KFE * _kk[671];
-    _kk[694] = _kk[664] * _kk[225] + _kk[693] + _kk[668] * _kk[226];
-    _kk[695] = _kk[672] + _kk[673];
-    _kk[696] = -(u_FL_KFE * _kk[695]);
-    _kk[697] = -(0.16 * _kk[683]) - 0.008 * _kk[694] + _kk[674] * _kk[641]
-        + _kk[226] * _kk[687] - _kk[682] * _kk[225] - _kk[691] * _kk[645] + _kk[696];
-    _kk[698] = _kk[237] * _kk[677] + _kk[234] * _kk[692]
-        + (_kk[226] * _kk[233] - _kk[232] * _kk[225]) * _kk[697];
-    _kk[699] = -(_kk[396] * _kk[435]) + _kk[433] * _kk[428];
-    _kk[700] = -(2.0 * _kk[437] * _kk[31]) + 2.0 * _kk[439] * _kk[2];
-    _kk[701] = -(_kk[251] * _kk[434]) + _kk[400] * _kk[432];
-    _kk[702] = -(_kk[440] * _kk[428]) + _kk[396] * _kk[438];
-    _kk[703] = -(_kk[440] * _kk[435]) + _kk[433] * _kk[438];
-    _kk[704] = -(_kk[427] * _kk[251]) + _kk[400] * _kk[394];
-    _kk[705] = 1.0 / (_kk[699] * _kk[700] + _kk[701] * _kk[702] - _kk[703] * _kk[704]);
-    _kk[706] = _kk[705] * _kk[699];
-    _kk[707] = _kk[705] * (-(_kk[704] * _kk[435]) + _kk[701] * _kk[428]);
-    _kk[708] = _kk[400] * _kk[677]
-        + (_kk[402] * _kk[226] - _kk[398] * _kk[225]) * _kk[697] + _kk[692] * _kk[403];
-    _kk[709] = _kk[705] * (_kk[701] * _kk[396] - _kk[433] * _kk[704]);
-    _kk[710] = _kk[247] * _kk[692]
-        + (-(_kk[246] * _kk[225]) + _kk[226] * _kk[245]) * _kk[697]
-        + _kk[251] * _kk[677];
-    _kk[711] = _kk[698] * _kk[706] - _kk[707] * _kk[708] + _kk[709] * _kk[710];
-    _kk[712] = 0.0002730308797879413 * _kk[648] + 1.609852873477455e-7 * _kk[644]
-        + 2.0453744565e-6 * _kk[456] + 8.590521094399053e-5 * _kk[643]
-        - 0.0028754860404785 * _kk[678];
-    _kk[713] = -(_kk[712] * _kk[644]);
-    _kk[714] = -(3.9595442777388946e-8 * _kk[664]);
-    _kk[715] = -(2.0453744565e-6 * _kk[648]) + 0.0028754860404785 * _kk[644]
-        + 0.14853845 * _kk[685];
-    _kk[716] = -(_kk[715] * _kk[678]);
-    _kk[717] = 0.0002972952667644 * _kk[671] + 0.03763607 * _kk[695];
-    _kk[718] = -(_kk[717] * _kk[688]);
-    _kk[719] = 0.014 * _kk[662] + _kk[523];
-    _kk[720] = _kk[228] * _kk[719];
-    _kk[721] = -_kk[680];
-    _kk[722] = 9.81 * _kk[243] + _kk[721] - 19.62 * _kk[242];
-    _kk[723] = -(_kk[227] * _kk[722]);
-    _kk[724] = _kk[720] + _kk[723] + _kk[686];
-    _kk[725] = -(0.01169101578415 * _kk[724]);
-    _kk[726] = -(0.0002972952667644 * _kk[645]) + 0.03763607 * _kk[688]
-        - 0.0038482516772413 * _kk[641];
-    _kk[727] = _kk[695] * _kk[726];
-    _kk[728] = 0.0002730308797879413 * _kk[668];
-    _kk[729] = -(0.01169101578415 * _kk[648]) - 0.0028754860404785 * _kk[643]
-        + 0.14853845 * _kk[678];
-    _kk[730] = _kk[685] * _kk[729];
-    _kk[731] = -(0.0002972952667644 * _kk[688]) + 5.03848448754259e-6 * _kk[645]
-        + 3.3497340042275575e-5 * _kk[641];
-    _kk[732] = -(_kk[731] * _kk[671]);
-    _kk[733] = _kk[722] * _kk[228];
-    _kk[734] = _kk[227] * _kk[719];
-    _kk[735] = _kk[679] + _kk[733] + _kk[734] + _kk[681];
-    _kk[736] = _kk[720] + _kk[723] + _kk[684] + _kk[686];
-    _kk[737] = -(_kk[735] * _kk[225]) + _kk[736] * _kk[226] + _kk[696];
-    _kk[738] = _kk[451] + _kk[455] + _kk[690];
-    _kk[739] = 0.0038482516772413 * _kk[671] + 0.03763607 * _kk[738];
-    _kk[740] = -(_kk[739] * _kk[645]);
-    _kk[741] = _kk[717] * _kk[641];
-    _kk[742] = 0.03763607 * _kk[737] - 0.0002972952667644 * _kk[694] + _kk[740]
-        - 0.0038482516772413 * _kk[683] + _kk[741];
-    _kk[743] = _kk[226] * _kk[742];
-    _kk[744] = -(_kk[726] * _kk[641]);
-    _kk[745] = _kk[736] * _kk[225] + _kk[689] + _kk[226] * _kk[735];
-    _kk[746] = _kk[739] * _kk[671];
-    _kk[747] = _kk[744] + 0.0002972952667644 * _kk[670] + 0.03763607 * _kk[745]
-        + _kk[746];
-    _kk[748] = _kk[225] * _kk[747];
-    _kk[749] = _kk[743] + _kk[748];
-    _kk[750] = -(0.16 * _kk[749]);
-    _kk[751] = _kk[679] + _kk[733] + _kk[734];
-    _kk[752] = -(2.0453744565e-6 * _kk[751]);
-    _kk[753] = 3.3497340042275575e-5 * _kk[694];
-    _kk[754] = 0.0013320948074879001 * _kk[683];
-    _kk[755] = -(0.0038482516772413 * _kk[737]);
-    _kk[756] = 1.609852873477455e-7 * _kk[643] + 0.0013868999621022783 * _kk[644]
-        - 3.9595442777388946e-8 * _kk[648] + 0.01169101578415 * _kk[456]
-        + 0.0028754860404785 * _kk[685];
-    _kk[757] = _kk[643] * _kk[756];
-    _kk[758] = 0.0002972952667644 * _kk[695] + 0.0038482516772413 * _kk[738]
-        + 0.0005446477058047093 * _kk[671];
-    _kk[759] = _kk[758] * _kk[645];
-    _kk[760] = 0.0005426192213171667 * _kk[683];
-    _kk[761] = tau_FL_HFE
-        - ((_kk[713] + _kk[714] + _kk[716] + _kk[718] + _kk[725] + _kk[727] + _kk[728]
-            + _kk[730] + _kk[732] + _kk[750] + _kk[752] + _kk[753] + _kk[754] + _kk[755]
-            + _kk[757] + _kk[759]) + (_kk[760]));
-    _kk[762] = _kk[705] * (_kk[701] * _kk[440] - _kk[433] * _kk[700]);
-    _kk[763] = _kk[705] * _kk[703];
-    _kk[764] = _kk[705] * (_kk[701] * _kk[438] - _kk[700] * _kk[435]);
-    _kk[765] = -(_kk[762] * _kk[710]) - _kk[698] * _kk[763] + _kk[764] * _kk[708];
-    _kk[766] = 0.000615720268358608 * _kk[226];
-    _kk[767] = 2.0 * (1.113370774032678e-5 + _kk[766]);
-    _kk[768] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[599]
-        + _kk[599] + _kk[767];
-    _kk[769] = _kk[705] * (_kk[440] * _kk[704] - _kk[396] * _kk[700]);
-    _kk[770] = _kk[705] * _kk[702];
-    _kk[771] = _kk[705] * (-(_kk[700] * _kk[428]) + _kk[438] * _kk[704]);
-    _kk[772] = _kk[769] * _kk[710] + _kk[770] * _kk[698] - _kk[771] * _kk[708];
-    _kk[773] = 0.0005426192213171667 + _kk[766];
-    _kk[774] = _kk[638] * _kk[711] + _kk[761] + _kk[765] * _kk[768]
-        + _kk[772] * _kk[773];
-    _kk[775] = -(2.0 * _kk[762] * _kk[31]) - _kk[54] * _kk[763]
-        + 2.0 * _kk[2] * _kk[764];
-    _kk[776] = 0.0875 * base_wx;
-    _kk[777] = base_vz - (_kk[776] + _kk[477]);
-    _kk[778] = _kk[777] * _kk[74];
-    _kk[779] = _kk[480] * _kk[75];
-    _kk[780] = _kk[778] + _kk[779];
-    _kk[781] = u_HR_HAA * _kk[780];
-    _kk[782] = -_kk[781];
-    _kk[783] = 9.81 * _kk[140] + _kk[782] - 19.62 * _kk[141];
-    _kk[784] = -(0.0014853845 * _kk[783]);
-    _kk[785] = base_wy * _kk[75];
-    _kk[786] = base_wz * _kk[74];
-    _kk[787] = _kk[785] + _kk[786];
-    _kk[788] = u_HR_HAA * _kk[787];
-    _kk[789] = -(0.014 * _kk[788]) + _kk[523];
-    _kk[790] = _kk[79] * _kk[789];
-    _kk[791] = base_wz * _kk[75] - base_wy * _kk[74];
-    _kk[792] = 0.0875 * base_wz;
-    _kk[793] = base_vx + 0.014 * _kk[791] + _kk[792];
-    _kk[794] = _kk[793] * _kk[80];
-    _kk[795] = _kk[777] * _kk[75];
-    _kk[796] = base_wx + u_HR_HAA;
-    _kk[797] = -(_kk[480] * _kk[74]);
-    _kk[798] = _kk[795] - 0.014 * _kk[796] + _kk[797];
-    _kk[799] = -(_kk[798] * _kk[79]);
-    _kk[800] = _kk[794] + _kk[799];
-    _kk[801] = u_HR_HFE * _kk[800];
-    _kk[802] = _kk[80] * _kk[783];
-    _kk[803] = _kk[80] * _kk[791] + _kk[796] * _kk[79];
-    _kk[804] = -(u_HR_HFE * _kk[803]);
-    _kk[805] = _kk[79] * _kk[788];
-    _kk[806] = _kk[804] + _kk[805];
-    _kk[807] = -(0.03745 * _kk[806]);
-    _kk[808] = _kk[790] + _kk[801] + _kk[802] + _kk[807];
-    _kk[809] = u_HR_HAA * _kk[791];
-    _kk[810] = -(_kk[79] * _kk[791]) + _kk[796] * _kk[80];
-    _kk[811] = u_HR_HFE * _kk[810];
-    _kk[812] = _kk[80] * _kk[788];
-    _kk[813] = _kk[811] - _kk[812];
-    _kk[814] = -(0.16 * _kk[809] - 0.03745 * _kk[813]);
-    _kk[815] = -(_kk[79] * _kk[783]);
-    _kk[816] = _kk[798] * _kk[80];
-    _kk[817] = _kk[793] * _kk[79];
-    _kk[818] = _kk[816] + _kk[817];
-    _kk[819] = -(u_HR_HFE * _kk[818]);
-    _kk[820] = _kk[80] * _kk[789];
-    _kk[821] = _kk[814] + _kk[815] + _kk[819] + _kk[820];
-    _kk[822] = -(0.03745 * _kk[810]) + _kk[816] + _kk[817];
-    _kk[823] = -(_kk[85] * _kk[822]);
-    _kk[824] = u_HR_HFE + _kk[785] + _kk[786];
-    _kk[825] = -(0.16 * _kk[824] - 0.03745 * _kk[803]) + _kk[794] + _kk[799];
-    _kk[826] = _kk[86] * _kk[825];
-    _kk[827] = _kk[823] + _kk[826];
-    _kk[828] = u_HR_KFE * _kk[827];
-    _kk[829] = _kk[86] * _kk[808] + _kk[85] * _kk[821] + _kk[828];
-    _kk[830] = _kk[85] * _kk[825];
-    _kk[831] = _kk[86] * _kk[822];
-    _kk[832] = _kk[830] + _kk[831];
-    _kk[833] = 0.16 * _kk[810];
-    _kk[834] = _kk[833] + _kk[778] + _kk[779];
-    _kk[835] = _kk[86] * _kk[810] - _kk[85] * _kk[803];
-    _kk[836] = 0.03763607 * _kk[834] + 0.0038482516772413 * _kk[835];
-    _kk[837] = -(_kk[832] * _kk[836]);
-    _kk[838] = u_HR_HFE + u_HR_KFE + _kk[785] + _kk[786];
-    _kk[839] = _kk[803] * _kk[86] + _kk[85] * _kk[810];
-    _kk[840] = 0.0002972952667644 * _kk[827] - 3.3497340042275575e-5 * _kk[838]
-        + 5.03848448754259e-6 * _kk[839];
-    _kk[841] = _kk[838] * _kk[840];
-    _kk[842] = -(u_HR_KFE * _kk[839]);
-    _kk[843] = _kk[842] + _kk[806] * _kk[86] - _kk[85] * _kk[813];
-    _kk[844] = _kk[795] + _kk[797];
-    _kk[845] = u_HR_HAA * _kk[844];
-    _kk[846] = 9.81 * _kk[136];
-    _kk[847] = 0.16 * _kk[806];
-    _kk[848] = 19.62 * _kk[135];
-    _kk[849] = _kk[845] + _kk[846] + _kk[847] + _kk[848];
-    _kk[850] = -(3.3497340042275575e-5 * _kk[839]) - 0.0038482516772413 * _kk[827]
-        + 0.0005426192213171667 * _kk[838];
-    _kk[851] = -(_kk[850] * _kk[839]);
-    _kk[852] = -(0.0002972952667644 * _kk[835]) + 0.03763607 * _kk[832];
-    _kk[853] = _kk[834] * _kk[852];
-    _kk[854] = -(0.0002972952667644 * _kk[829]) + _kk[837] + _kk[841]
-        + 0.0005446477058047093 * _kk[843] + 0.0038482516772413 * _kk[849] + _kk[851]
-        + _kk[853];
-    _kk[855] = _kk[827] * _kk[836];
-    _kk[856] = u_HR_KFE * _kk[835];
-    _kk[857] = _kk[856] + _kk[85] * _kk[806] + _kk[86] * _kk[813];
-    _kk[858] = _kk[835] * _kk[850];
-    _kk[859] = -(0.0002972952667644 * _kk[832]) + 0.0005446477058047093 * _kk[835]
-        + 0.0038482516772413 * _kk[834];
-    _kk[860] = -(_kk[859] * _kk[838]);
-    _kk[861] = -(u_HR_KFE * _kk[832]);
-    _kk[862] = -(_kk[85] * _kk[808]) + _kk[861] + _kk[86] * _kk[821];
-    _kk[863] = 0.0002972952667644 * _kk[839] + 0.03763607 * _kk[827]
-        - 0.0038482516772413 * _kk[838];
-    _kk[864] = -(_kk[834] * _kk[863]);
-    _kk[865] = _kk[855] + 5.03848448754259e-6 * _kk[857] + _kk[858] + _kk[860]
-        - 3.3497340042275575e-5 * _kk[809] + 0.0002972952667644 * _kk[862] + _kk[864];
-    _kk[866] = -(0.0002730308797879413 * _kk[803]) + 2.0453744565e-6 * _kk[818]
-        - 3.9595442777388946e-8 * _kk[810] - 0.01169101578415 * _kk[800]
-        + 0.0013320948074879001 * _kk[824];
-    _kk[867] = _kk[866] * _kk[810];
-    _kk[868] = 0.0028754860404785 * _kk[803] + 0.14853845 * _kk[800]
-        - 0.01169101578415 * _kk[824];
-    _kk[869] = -(_kk[868] * _kk[780]);
-    _kk[870] = _kk[835] * _kk[836];
-    _kk[871] = -(_kk[838] * _kk[863]);
-    _kk[872] = -(0.0002972952667644 * _kk[843]) + _kk[870] + _kk[871]
-        + 0.03763607 * _kk[829];
-    _kk[873] = _kk[85] * _kk[872];
-    _kk[874] = _kk[838] * _kk[852];
-    _kk[875] = -(_kk[836] * _kk[839]);
-    _kk[876] = _kk[874] + 0.0002972952667644 * _kk[857] - 0.0038482516772413 * _kk[809]
-        + _kk[875] + 0.03763607 * _kk[862];
-    _kk[877] = _kk[876] * _kk[86];
-    _kk[878] = _kk[873] + _kk[877];
-    _kk[879] = 0.14853845 * _kk[780];
-    _kk[880] = _kk[879] + 0.01169101578415 * _kk[810] - 2.0453744565e-6 * _kk[803];
-    _kk[881] = _kk[800] * _kk[880];
-    _kk[882] = 0.01169101578415 * _kk[780];
-    _kk[883] = -(1.609852873477455e-7 * _kk[803]) + _kk[882]
-        + 0.0013868999621022783 * _kk[810] - 0.0028754860404785 * _kk[818]
-        - 3.9595442777388946e-8 * _kk[824];
-    _kk[884] = -(_kk[824] * _kk[883]);
-    _kk[885] = _kk[845] + _kk[846] + _kk[848];
-    _kk[886] = _kk[815] + _kk[819] + _kk[820];
-    _kk[887] = -(_kk[85] * _kk[854]) + _kk[865] * _kk[86] + _kk[867]
-        - 1.609852873477455e-7 * _kk[806] - 0.0002730308797879413 * _kk[809] + _kk[869]
-        + 0.03745 * _kk[878] + _kk[881] + _kk[884] - 2.0453744565e-6 * _kk[885]
-        + 8.590521094399053e-5 * _kk[813] + 0.0028754860404785 * _kk[886];
-    _kk[888] = _kk[887] * _kk[79];
-    _kk[889] = -(0.0014853845 * _kk[796]) + 0.14853845 * _kk[844]
-        - 0.01169101578415 * _kk[787];
-    _kk[890] = _kk[780] * _kk[889];
-    _kk[891] = 0.01169101578415 * _kk[791] + _kk[879];
-    _kk[892] = -(_kk[844] * _kk[891]);
-    _kk[893] = _kk[790] + _kk[801] + _kk[802];
-    _kk[894] = _kk[880] * _kk[810];
-    _kk[895] = -(_kk[85] * _kk[876]);
-    _kk[896] = -(_kk[868] * _kk[824]);
-    _kk[897] = _kk[872] * _kk[86];
-    _kk[898] = 0.14853845 * _kk[893] + _kk[894] - 0.0028754860404785 * _kk[806]
-        + _kk[895] + _kk[896] + _kk[897] + 2.0453744565e-6 * _kk[809];
-    _kk[899] = _kk[898] * _kk[80];
-    _kk[900] = 0.14853845 * _kk[818] + 2.0453744565e-6 * _kk[824]
-        - 0.0028754860404785 * _kk[810];
-    _kk[901] = _kk[900] * _kk[824];
-    _kk[902] = -(0.01169101578415 * _kk[809]);
-    _kk[903] = -(_kk[803] * _kk[880]);
-    _kk[904] = _kk[901] + 0.0028754860404785 * _kk[813] + _kk[902]
-        + 0.14853845 * _kk[886] + _kk[903] + _kk[873] + _kk[877];
-    _kk[905] = -(_kk[79] * _kk[904]);
-    _kk[906] = -(0.014 * (_kk[899] + _kk[905]));
-    _kk[907] = 0.001332094779323094 * _kk[787] - 0.01169101578415 * _kk[844]
-        + 7.02001578415e-5 * _kk[796];
-    _kk[908] = -(_kk[791] * _kk[907]);
-    _kk[909] = base_vx + _kk[792];
-    _kk[910] = 0.0014853845 * _kk[909];
-    _kk[911] = 0.001346088624323094 * _kk[791] + _kk[910] + _kk[882];
-    _kk[912] = _kk[787] * _kk[911];
-    _kk[913] = 0.01169101578415 * _kk[885];
-    _kk[914] = _kk[900] * _kk[780];
-    _kk[915] = -(_kk[880] * _kk[818]);
-    _kk[916] = -(_kk[866] * _kk[803]);
-    _kk[917] = -(0.0002730308797879413 * _kk[824]) + 0.0028754860404785 * _kk[800]
-        - 1.609852873477455e-7 * _kk[810] - 2.0453744565e-6 * _kk[780]
-        + 8.590521094399053e-5 * _kk[803];
-    _kk[918] = _kk[917] * _kk[824];
-    _kk[919] = _kk[839] * _kk[863];
-    _kk[920] = 0.03763607 * _kk[849];
-    _kk[921] = 0.0038482516772413 * _kk[843];
-    _kk[922] = -(_kk[835] * _kk[852]);
-    _kk[923] = _kk[86] * _kk[854] + _kk[913] - 0.0028754860404785 * _kk[893]
-        - 0.03745 * (_kk[895] + _kk[897]) + _kk[914] + _kk[915]
-        - 3.9595442777388946e-8 * _kk[809] + _kk[916] + _kk[918] + _kk[85] * _kk[865]
-        + 0.0013868999621022783 * _kk[806]
-        + 0.16 * (_kk[919] + _kk[920] + _kk[921] + _kk[922])
-        - 1.609852873477455e-7 * _kk[813];
-    _kk[924] = _kk[80] * _kk[923];
-    _kk[925] = 7.02001578415e-5 * _kk[809];
-    _kk[926] = tau_HR_HAA
-        - (_kk[784] + _kk[888] + _kk[890] + _kk[892] + _kk[906] + _kk[908] + _kk[912]
-            + _kk[924] + _kk[925]);
-    _kk[927] = 0.0038482516772413 * _kk[86] * _kk[79]
-        + 0.0038482516772413 * _kk[85] * _kk[80];
-    _kk[928] = -(0.014 * _kk[927]);
-    _kk[929] = -(3.3497340042275575e-5 * _kk[85]);
-    _kk[930] = -(0.00014411702531268668 * _kk[85]);
-    _kk[931] = _kk[929] + _kk[930];
-    _kk[932] = _kk[80] * _kk[931];
-    _kk[933] = -(3.3497340042275575e-5 * _kk[86]);
-    _kk[934] = -(0.00014411702531268668 * _kk[86]);
-    _kk[935] = _kk[933] + _kk[934];
-    _kk[936] = _kk[79] * _kk[935];
-    _kk[937] = _kk[928] + _kk[932] + _kk[936];
-    _kk[938] = _kk[830] - 0.008 * _kk[835] + _kk[831];
-    _kk[939] = _kk[833] + 0.16 * _kk[835] + _kk[778] + _kk[779];
-    _kk[940] = -(0.014 * _kk[812]) + _kk[814] + _kk[819] + _kk[79] * _kk[781];
-    _kk[941] = -(0.014 * _kk[805]) + _kk[801] - _kk[80] * _kk[781] + _kk[807];
-    _kk[942] = -(0.16 * _kk[809]) + _kk[938] * _kk[838] + 0.008 * _kk[857] + _kk[861]
-        - _kk[939] * _kk[839] + _kk[86] * _kk[940] - _kk[85] * _kk[941];
-    _kk[943] = _kk[823] - 0.16 * _kk[838] + _kk[826] + 0.008 * _kk[839];
-    _kk[944] = -(_kk[943] * _kk[838]) - 0.008 * _kk[843] + _kk[86] * _kk[941] + _kk[828]
-        + _kk[939] * _kk[835] + _kk[85] * _kk[940];
-    _kk[945] = _kk[845] - _kk[938] * _kk[835] + _kk[847] + 0.16 * _kk[843]
-        + _kk[943] * _kk[839];
-    _kk[946] = _kk[942] * (_kk[86] * _kk[147] - _kk[85] * _kk[143]) + _kk[148] * _kk[944]
-        + _kk[945] * _kk[137];
-    _kk[947] = -(_kk[116] * _kk[159]) + _kk[108] * _kk[156];
-    _kk[948] = _kk[159] * _kk[111] - _kk[153] * _kk[108];
-    _kk[949] = _kk[156] * _kk[111] - _kk[153] * _kk[116];
-    _kk[950] = 1.0 / (_kk[188] * _kk[947] + _kk[190] * _kk[948] - _kk[185] * _kk[949]);
-    _kk[951] = _kk[950] * (_kk[190] * _kk[159] - _kk[185] * _kk[156]);
-    _kk[952] = _kk[950] * _kk[947];
-    _kk[953] = _kk[945] * _kk[76] + _kk[942] * (-(_kk[85] * _kk[81]) + _kk[86] * _kk[87])
-        + _kk[88] * _kk[944];
-    _kk[954] = _kk[950] * (_kk[190] * _kk[108] - _kk[185] * _kk[116]);
-    _kk[955] = _kk[944] * _kk[97] + _kk[945] * _kk[92]
-        + _kk[942] * (_kk[95] * _kk[86] - _kk[85] * _kk[96]);
-    _kk[956] = _kk[946] * _kk[951] + _kk[952] * _kk[953] - _kk[954] * _kk[955];
-    _kk[957] = _kk[86] * _kk[86];
-    _kk[958] = -(0.000615720268358608 * _kk[86]);
-    _kk[959] = _kk[85] * _kk[85];
-    _kk[960] = 0.000615720268358608 * _kk[86];
-    _kk[961] = 2.0 * (1.113370774032678e-5 + _kk[960]);
-    _kk[962] = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _kk[957]
-        + _kk[958] + _kk[958] + 0.0005446477058047093 * _kk[959] + _kk[961];
-    _kk[963] = _kk[85] * _kk[86];
-    _kk[964] = -1.609852873477455e-7;
-    _kk[965] = -(0.0005446477058047093 * _kk[963]) - 0.000615720268358608 * _kk[85]
-        + _kk[964] + 5.03848448754259e-6 * _kk[963];
-    _kk[966] = _kk[965] * _kk[80];
-    _kk[967] = _kk[962] * _kk[79] + _kk[966];
-    _kk[968] = _kk[967] * _kk[79];
-    _kk[969] = _kk[965] * _kk[79];
-    _kk[970] = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _kk[959] + 0.0005446477058047093 * _kk[957] + _kk[961];
-    _kk[971] = _kk[969] + _kk[80] * _kk[970];
-    _kk[972] = _kk[971] * _kk[80];
-    _kk[973] = 0.0001647932655248012 + 4.5093845e-5 + _kk[968] + _kk[972];
-    _kk[974] = _kk[950] * (-(_kk[108] * _kk[188]) + _kk[185] * _kk[111]);
-    _kk[975] = _kk[950] * _kk[948];
-    _kk[976] = (-(_kk[159] * _kk[188]) + _kk[185] * _kk[153]) * _kk[950];
-    _kk[977] = -(_kk[955] * _kk[974]) + _kk[953] * _kk[975] + _kk[946] * _kk[976];
-    _kk[978] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[86];
-    _kk[979] = _kk[79] * _kk[978];
-    _kk[980] = -2.0453744565e-6 - 0.0038482516772413 * _kk[85];
-    _kk[981] = _kk[980] * _kk[80];
-    _kk[982] = -_kk[979] - _kk[981];
-    _kk[983] = -(0.014 * _kk[982]);
-    _kk[984] = _kk[929] + _kk[614] + _kk[930];
-    _kk[985] = _kk[80] * _kk[984];
-    _kk[986] = -0.0002730308797879413;
-    _kk[987] = -0.000273082574122304 + _kk[933] + _kk[934] + _kk[986];
-    _kk[988] = _kk[79] * _kk[987];
-    _kk[989] = _kk[983] + _kk[985] + _kk[988];
-    _kk[990] = _kk[950] * (-(_kk[156] * _kk[188]) + _kk[190] * _kk[153]);
-    _kk[991] = _kk[950] * (_kk[190] * _kk[111] - _kk[116] * _kk[188]);
-    _kk[992] = _kk[950] * _kk[949];
-    _kk[993] = -(_kk[946] * _kk[990]) + _kk[991] * _kk[955] - _kk[992] * _kk[953];
-    _kk[994] = _kk[926] + _kk[937] * _kk[956] + _kk[973] * _kk[977]
-        + _kk[989] * _kk[993];
-    _kk[995] = _kk[54] * _kk[975] - 2.0 * _kk[2] * _kk[974] + 2.0 * _kk[976] * _kk[31];
-    _kk[996] = 2.0 * _kk[769] * _kk[31] + _kk[770] * _kk[54] - 2.0 * _kk[2] * _kk[771];
-    _kk[997] = _kk[624] + _kk[625];
-    _kk[998] = _kk[228] * _kk[997];
-    _kk[999] = _kk[634] + _kk[635];
-    _kk[1000] = _kk[227] * _kk[999];
-    _kk[1001] = 0.0038482516772413 * _kk[227] * _kk[226]
-        + 0.0038482516772413 * _kk[228] * _kk[225];
-    _kk[1002] = 0.014 * _kk[1001];
-    _kk[1003] = _kk[998] + _kk[1000] + _kk[1002];
-    _kk[1004] = tau_FL_KFE
-        - (_kk[718] + _kk[727] + _kk[732] + _kk[753] + _kk[755] + _kk[759] + _kk[760]);
-    _kk[1005] = _kk[1003] * _kk[711] + _kk[1004] + 0.0005426192213171667 * _kk[772]
-        + _kk[765] * _kk[773];
-    _kk[1006] = 2.0 * _kk[991] * _kk[2] - _kk[992] * _kk[54] - 2.0 * _kk[990] * _kk[31];
-    _kk[1007] = 0.0005426192213171667 + _kk[960];
-    _kk[1008] = _kk[832] * _kk[863];
-    _kk[1009] = -(0.0038482516772413 * _kk[862]);
-    _kk[1010] = -(_kk[917] * _kk[810]);
-    _kk[1011] = _kk[859] * _kk[839];
-    _kk[1012] = _kk[803] * _kk[883];
-    _kk[1013] = -(0.16 * _kk[878]);
-    _kk[1014] = -(3.9595442777388946e-8 * _kk[806]);
-    _kk[1015] = -(_kk[827] * _kk[852]);
-    _kk[1016] = _kk[868] * _kk[818];
-    _kk[1017] = -(0.0002730308797879413 * _kk[813]);
-    _kk[1018] = 0.0005426192213171667 * _kk[809];
-    _kk[1019] = -(_kk[800] * _kk[900]);
-    _kk[1020] = -(3.3497340042275575e-5 * _kk[857]);
-    _kk[1021] = -(0.01169101578415 * _kk[886]);
-    _kk[1022] = -(_kk[835] * _kk[840]);
-    _kk[1023] = 0.0013320948074879001 * _kk[809];
-    _kk[1024] = 2.0453744565e-6 * _kk[893];
-    _kk[1025] = tau_HR_HFE
-        - ((_kk[1008] + _kk[1009] + _kk[1010] + _kk[1011] + _kk[1012] + _kk[1013]
-            + _kk[1014] + _kk[1015] + _kk[1016] + _kk[1017] + _kk[1018] + _kk[1019]
-            + _kk[1020] + _kk[1021] + _kk[1022] + _kk[1023]) + (_kk[1024]));
-    _kk[1026] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[599]
-        + _kk[599] + _kk[961];
-    _kk[1027] = _kk[977] * _kk[989] + _kk[956] * _kk[1007] + _kk[1025]
-        + _kk[1026] * _kk[993];
-    _kk[1028] = tau_HR_KFE
-        - (_kk[1008] + _kk[1009] + _kk[1011] + _kk[1015] + _kk[1018] + _kk[1020]
-            + _kk[1022]);
-    _kk[1029] = _kk[1007] * _kk[993] + _kk[1028] + 0.0005426192213171667 * _kk[956]
-        + _kk[937] * _kk[977];
-    _kk[1030] = 2.0 * _kk[951] * _kk[31] - 2.0 * _kk[2] * _kk[954] + _kk[952] * _kk[54];
-    _kk[1031] = -(_kk[603] * _kk[4]) + _kk[5] * _kk[605];
-    _kk[1032] = -(_kk[616] * _kk[4]) - 0.014 * _kk[1031] + _kk[5] * _kk[611];
-    _kk[1033] = _kk[1032] * _kk[10];
-    _kk[1034] = _kk[607] * _kk[9];
-    _kk[1035] = _kk[601] * _kk[9] + _kk[1033] + 0.1946 * _kk[1034] - 0.0875 * _kk[1031];
-    _kk[1036] = 0.0038482516772413 * _kk[227] * _kk[225]
-        - 0.0038482516772413 * _kk[228] * _kk[226];
-    _kk[1037] = _kk[1001] * _kk[229];
-    _kk[1038] = _kk[228] * _kk[999] - 0.014 * _kk[1036] - _kk[227] * _kk[997];
-    _kk[1039] = _kk[229] * _kk[773] - 0.0875 * _kk[1036] - 0.1946 * _kk[1037]
-        + _kk[230] * _kk[1038];
-    _kk[1040] = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _kk[284];
-    _kk[1041] = -2.0453744565e-6 - 0.0038482516772413 * _kk[283];
-    _kk[1042] = _kk[281] * _kk[1040] - _kk[280] * _kk[1041];
-    _kk[1043] = _kk[1042] * _kk[274];
-    _kk[1044] = 0.0086740799087429 * _kk[273] - _kk[1043];
-    _kk[1045] = _kk[283] * _kk[284];
-    _kk[1046] = -(0.0005446477058047093 * _kk[1045]) - 0.000615720268358608 * _kk[283]
-        + _kk[964] + 5.03848448754259e-6 * _kk[1045];
-    _kk[1047] = _kk[281] * _kk[1046];
-    _kk[1048] = 0.000615720268358608 * _kk[284];
-    _kk[1049] = 2.0 * (1.113370774032678e-5 + _kk[1048]);
-    _kk[1050] = _kk[284] * _kk[284];
-    _kk[1051] = _kk[283] * _kk[283];
-    _kk[1052] = 0.001016268074265175 + 0.0013868999621022783 + _kk[1049]
-        + 0.0005446477058047093 * _kk[1050] + 5.03848448754259e-6 * _kk[1051];
-    _kk[1053] = _kk[1047] - _kk[280] * _kk[1052];
-    _kk[1054] = _kk[280] * _kk[1046];
-    _kk[1055] = -(0.000615720268358608 * _kk[284]);
-    _kk[1056] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[1049] + _kk[1055]
-        + _kk[1055] + 0.0005446477058047093 * _kk[1051]
-        + 5.03848448754259e-6 * _kk[1050];
-    _kk[1057] = -_kk[1054] + _kk[281] * _kk[1056];
-    _kk[1058] = _kk[281] * _kk[1053] + _kk[280] * _kk[1057];
-    _kk[1059] = _kk[281] * _kk[1041];
-    _kk[1060] = _kk[280] * _kk[1040];
-    _kk[1061] = -(3.3497340042275575e-5 * _kk[284]);
-    _kk[1062] = -(0.00014411702531268668 * _kk[284]);
-    _kk[1063] = -0.000273082574122304 + _kk[1061] + _kk[1062] + _kk[986];
-    _kk[1064] = _kk[280] * _kk[1063];
-    _kk[1065] = -(3.3497340042275575e-5 * _kk[283]);
-    _kk[1066] = -(0.00014411702531268668 * _kk[283]);
-    _kk[1067] = _kk[1065] + _kk[614] + _kk[1066];
-    _kk[1068] = _kk[281] * _kk[1067];
-    _kk[1069] = -0.0001636201578415 + 0.014 * (_kk[1059] + _kk[1060]) + _kk[1064]
-        + _kk[1068];
-    _kk[1070] = _kk[1069] * _kk[273];
-    _kk[1071] = 0.1946 * _kk[1044] + _kk[274] * _kk[1058] + _kk[1070];
-    _kk[1072] = -(_kk[348] * _kk[375]) + _kk[325] * _kk[367];
-    _kk[1073] = _kk[325] * _kk[366] - _kk[375] * _kk[358];
-    _kk[1074] = -(_kk[348] * _kk[366]) + _kk[358] * _kk[367];
-    _kk[1075] = 1.0
-        / (-(_kk[356] * _kk[1072]) + _kk[1073] * _kk[350] + _kk[1074] * _kk[327]);
-    _kk[1076] = (-(_kk[356] * _kk[367]) + _kk[350] * _kk[366]) * _kk[1075];
-    _kk[1077] = base_wx + u_FR_HAA;
-    _kk[1078] = base_wz * _kk[274] - base_wy * _kk[273];
-    _kk[1079] = _kk[281] * _kk[1077] - _kk[1078] * _kk[280];
-    _kk[1080] = _kk[280] * _kk[1077] + _kk[1078] * _kk[281];
-    _kk[1081] = _kk[1079] * _kk[284] - _kk[283] * _kk[1080];
-    _kk[1082] = base_vz - (_kk[776] + _kk[453]);
-    _kk[1083] = _kk[1082] * _kk[273];
-    _kk[1084] = _kk[274] * _kk[450];
-    _kk[1085] = 0.16 * _kk[1079];
-    _kk[1086] = _kk[1083] + 0.16 * _kk[1081] + _kk[1084] + _kk[1085];
-    _kk[1087] = -(_kk[450] * _kk[273]);
-    _kk[1088] = _kk[1082] * _kk[274];
-    _kk[1089] = _kk[1087] - 0.014 * _kk[1077] + _kk[1088];
-    _kk[1090] = _kk[1089] * _kk[281];
-    _kk[1091] = base_vx + 0.014 * _kk[1078] + _kk[792];
-    _kk[1092] = _kk[280] * _kk[1091];
-    _kk[1093] = _kk[1090] + _kk[1092] - 0.03745 * _kk[1079];
-    _kk[1094] = -(_kk[283] * _kk[1093]);
-    _kk[1095] = -(_kk[280] * _kk[1089]);
-    _kk[1096] = base_wy * _kk[274];
-    _kk[1097] = base_wz * _kk[273];
-    _kk[1098] = u_FR_HFE + _kk[1096] + _kk[1097];
-    _kk[1099] = _kk[281] * _kk[1091];
-    _kk[1100] = _kk[1095] - (0.16 * _kk[1098] - 0.03745 * _kk[1080]) + _kk[1099];
-    _kk[1101] = _kk[1100] * _kk[284];
-    _kk[1102] = _kk[1094] + _kk[1101];
-    _kk[1103] = u_FR_KFE * _kk[1102];
-    _kk[1104] = _kk[1095] + _kk[1099];
-    _kk[1105] = u_FR_HFE * _kk[1104];
-    _kk[1106] = _kk[1083] + _kk[1084];
-    _kk[1107] = u_FR_HAA * _kk[1106];
-    _kk[1108] = _kk[1096] + _kk[1097];
-    _kk[1109] = u_FR_HAA * _kk[1108];
-    _kk[1110] = _kk[280] * _kk[1109];
-    _kk[1111] = -(u_FR_HFE * _kk[1080]);
-    _kk[1112] = _kk[1110] + _kk[1111];
-    _kk[1113] = -(0.03745 * _kk[1112]);
-    _kk[1114] = _kk[1105] - _kk[281] * _kk[1107] + _kk[1113] - 0.014 * _kk[1110];
-    _kk[1115] = _kk[1090] + _kk[1092];
-    _kk[1116] = -(u_FR_HFE * _kk[1115]);
-    _kk[1117] = _kk[281] * _kk[1109];
-    _kk[1118] = u_FR_HFE * _kk[1079];
-    _kk[1119] = -_kk[1117] + _kk[1118];
-    _kk[1120] = u_FR_HAA * _kk[1078];
-    _kk[1121] = -(-(0.03745 * _kk[1119]) + 0.16 * _kk[1120]);
-    _kk[1122] = _kk[1116] + _kk[1121] - 0.014 * _kk[1117] + _kk[280] * _kk[1107];
-    _kk[1123] = u_FR_KFE + u_FR_HFE + _kk[1096] + _kk[1097];
-    _kk[1124] = _kk[1079] * _kk[283] + _kk[1080] * _kk[284];
-    _kk[1125] = -(0.16 * _kk[1123]) + _kk[1094] + 0.008 * _kk[1124] + _kk[1101];
-    _kk[1126] = -(u_FR_KFE * _kk[1124]);
-    _kk[1127] = -(_kk[1119] * _kk[283]) + _kk[284] * _kk[1112] + _kk[1126];
-    _kk[1128] = _kk[1081] * _kk[1086] + _kk[1103] + _kk[1114] * _kk[284]
-        + _kk[283] * _kk[1122] - _kk[1123] * _kk[1125] - 0.008 * _kk[1127];
-    _kk[1129] = _kk[1093] * _kk[284];
-    _kk[1130] = _kk[1100] * _kk[283];
-    _kk[1131] = _kk[1129] + _kk[1130] - 0.008 * _kk[1081];
-    _kk[1132] = _kk[1087] + _kk[1088];
-    _kk[1133] = u_FR_HAA * _kk[1132];
-    _kk[1134] = 0.16 * _kk[1112];
-    _kk[1135] = -(_kk[1131] * _kk[1081]) + _kk[1133] + 0.16 * _kk[1127] + _kk[1134]
-        + _kk[1124] * _kk[1125];
-    _kk[1136] = _kk[1129] + _kk[1130];
-    _kk[1137] = -(u_FR_KFE * _kk[1136]);
-    _kk[1138] = u_FR_KFE * _kk[1081];
-    _kk[1139] = _kk[1119] * _kk[284] + _kk[283] * _kk[1112] + _kk[1138];
-    _kk[1140] = -(0.16 * _kk[1120]) - _kk[1124] * _kk[1086] + _kk[1137]
-        + _kk[1122] * _kk[284] + 0.008 * _kk[1139] - _kk[1114] * _kk[283]
-        + _kk[1123] * _kk[1131];
-    _kk[1141] = _kk[1128] * _kk[301] + _kk[298] * _kk[1135]
-        + _kk[1140] * (_kk[300] * _kk[284] - _kk[294] * _kk[283]);
-    _kk[1142] = _kk[286] * _kk[1128]
-        + _kk[1140] * (_kk[285] * _kk[284] - _kk[283] * _kk[282]) + _kk[1135] * _kk[275];
-    _kk[1143] = _kk[1075] * (-(_kk[348] * _kk[356]) + _kk[350] * _kk[358]);
-    _kk[1144] = _kk[1074] * _kk[1075];
-    _kk[1145] = _kk[321] * _kk[1128]
-        + _kk[1140] * (-(_kk[283] * _kk[317]) + _kk[284] * _kk[320])
-        + _kk[1135] * _kk[314];
-    _kk[1146] = _kk[1076] * _kk[1141] - _kk[1142] * _kk[1143] + _kk[1144] * _kk[1145];
-    _kk[1147] = -(_kk[227] * _kk[628]) + _kk[630] * _kk[228];
-    _kk[1148] = _kk[1147] * _kk[230];
-    _kk[1149] = -_kk[1148] - 0.0086740799087429 * _kk[229];
-    _kk[1150] = _kk[226] * _kk[226];
-    _kk[1151] = 5.03848448754259e-6 * _kk[225];
-    _kk[1152] = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _kk[1150] + _kk[767] + _kk[1151] * _kk[225];
-    _kk[1153] = 0.0005446477058047093 * _kk[225];
-    _kk[1154] = 1.609852873477455e-7 + _kk[226] * _kk[1151] - _kk[1153] * _kk[226]
-        - 0.000615720268358608 * _kk[225];
-    _kk[1155] = _kk[228] * _kk[1154];
-    _kk[1156] = -(_kk[227] * _kk[1152]) + _kk[1155];
-    _kk[1157] = _kk[227] * _kk[1154];
-    _kk[1158] = -(0.000615720268358608 * _kk[226]);
-    _kk[1159] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[1153] * _kk[225]
-        + _kk[1158] + _kk[1158] + 5.03848448754259e-6 * _kk[1150] + _kk[767];
-    _kk[1160] = -_kk[1157] + _kk[228] * _kk[1159];
-    _kk[1161] = _kk[228] * _kk[1156] + _kk[227] * _kk[1160];
-    _kk[1162] = 0.0001636201578415 - 0.014 * (_kk[629] + _kk[631]) + _kk[627] + _kk[637];
-    _kk[1163] = _kk[229] * _kk[1162];
-    _kk[1164] = 0.1946 * _kk[1149] + _kk[1161] * _kk[230] + _kk[1163];
-    _kk[1165] = -_kk[1059] - _kk[1060];
-    _kk[1166] = _kk[1165] * _kk[273];
-    _kk[1167] = -(_kk[280] * _kk[1067]) + 0.014 * _kk[1042] + _kk[281] * _kk[1063];
-    _kk[1168] = _kk[274] * _kk[1167];
-    _kk[1169] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _kk[599]
-        + _kk[599] + _kk[1049];
-    _kk[1170] = 0.0875 * _kk[1042] - 0.1946 * _kk[1166] + _kk[1168]
-        + _kk[1169] * _kk[273];
-    _kk[1171] = _kk[1075] * (-(_kk[348] * _kk[327]) + _kk[325] * _kk[350]);
-    _kk[1172] = (-(_kk[327] * _kk[367]) + _kk[350] * _kk[375]) * _kk[1075];
-    _kk[1173] = _kk[1075] * _kk[1072];
-    _kk[1174] = _kk[1142] * _kk[1171] - _kk[1141] * _kk[1172] - _kk[1173] * _kk[1145];
-    _kk[1175] = _kk[927] * _kk[74];
-    _kk[1176] = -(0.0038482516772413 * _kk[86] * _kk[80])
-        + 0.0038482516772413 * _kk[85] * _kk[79];
-    _kk[1177] = 0.014 * _kk[1176] - _kk[79] * _kk[931] + _kk[80] * _kk[935];
-    _kk[1178] = 0.1946 * _kk[1175] + _kk[1007] * _kk[74] + 0.0875 * _kk[1176]
-        + _kk[1177] * _kk[75];
-    _kk[1179] = -(_kk[227] * _kk[626]) + _kk[228] * _kk[636] - 0.014 * _kk[1147];
-    _kk[1180] = _kk[1179] * _kk[230];
-    _kk[1181] = _kk[229] * _kk[632];
-    _kk[1182] = -(0.0875 * _kk[1147]) + _kk[229] * _kk[768] + _kk[1180]
-        - 0.1946 * _kk[1181];
-    _kk[1183] = 5.03848448754259e-6 * _kk[17];
-    _kk[1184] = -(0.000615720268358608 * _kk[17]);
-    _kk[1185] = _kk[16] * _kk[16];
-    _kk[1186] = 5.2784682265175e-5 + 8.590521094399053e-5 + _kk[1183] * _kk[17]
-        + _kk[600] + _kk[1184] + _kk[1184] + 0.0005446477058047093 * _kk[1185];
-    _kk[1187] = 0.0005446477058047093 * _kk[17];
-    _kk[1188] = 1.609852873477455e-7 + _kk[1183] * _kk[16] - _kk[1187] * _kk[16]
-        - 0.000615720268358608 * _kk[16];
-    _kk[1189] = _kk[4] * _kk[1188];
-    _kk[1190] = _kk[5] * _kk[1186] - _kk[1189];
-    _kk[1191] = 0.001016268074265175 + 0.0013868999621022783 + _kk[17] * _kk[1187]
-        + _kk[600] + 5.03848448754259e-6 * _kk[1185];
-    _kk[1192] = _kk[5] * _kk[1188];
-    _kk[1193] = -(_kk[1191] * _kk[4]) + _kk[1192];
-    _kk[1194] = _kk[4] * _kk[1190] + _kk[5] * _kk[1193];
-    _kk[1195] = _kk[1031] * _kk[10];
-    _kk[1196] = -(0.0086740799087429 * _kk[9]) - _kk[1195];
-    _kk[1197] = -7.02001578415e-5 + _kk[612] - 0.014 * (_kk[604] + _kk[606]) + _kk[617];
-    _kk[1198] = _kk[9] * _kk[1197];
-    _kk[1199] = _kk[10] * _kk[1194] - 0.1946 * _kk[1196] + _kk[1198];
-    _kk[1200] = _kk[80] * _kk[978] - _kk[980] * _kk[79];
-    _kk[1201] = _kk[80] * _kk[987] + 0.014 * _kk[1200] - _kk[79] * _kk[984];
-    _kk[1202] = _kk[1201] * _kk[75];
-    _kk[1203] = _kk[982] * _kk[74];
-    _kk[1204] = _kk[1202] + _kk[1026] * _kk[74] + 0.1946 * _kk[1203]
-        + 0.0875 * _kk[1200];
-    _kk[1205] = 0.0038482516772413 * _kk[281] * _kk[283]
-        + 0.0038482516772413 * _kk[280] * _kk[284];
-    _kk[1206] = _kk[1205] * _kk[273];
-    _kk[1207] = -(0.0038482516772413 * _kk[281] * _kk[284])
-        + 0.0038482516772413 * _kk[280] * _kk[283];
-    _kk[1208] = _kk[1061] + _kk[1062];
-    _kk[1209] = _kk[1065] + _kk[1066];
-    _kk[1210] = 0.014 * _kk[1207] + _kk[281] * _kk[1208] - _kk[1209] * _kk[280];
-    _kk[1211] = 0.0005426192213171667 + _kk[1048];
-    _kk[1212] = -(0.1946 * _kk[1206]) + 0.0875 * _kk[1207] + _kk[274] * _kk[1210]
-        + _kk[1211] * _kk[273];
-    _kk[1213] = (-(_kk[327] * _kk[358]) + _kk[325] * _kk[356]) * _kk[1075];
-    _kk[1214] = _kk[1073] * _kk[1075];
-    _kk[1215] = (-(_kk[327] * _kk[366]) + _kk[356] * _kk[375]) * _kk[1075];
-    _kk[1216] = -(_kk[1142] * _kk[1213]) + _kk[1214] * _kk[1145] + _kk[1215] * _kk[1141];
-    _kk[1217] = 0.14853845 * _kk[1106];
-    _kk[1218] = _kk[1217] - 2.0453744565e-6 * _kk[1080] + 0.01169101578415 * _kk[1079];
-    _kk[1219] = _kk[1104] * _kk[1218];
-    _kk[1220] = -(0.0028754860404785 * _kk[1115]) + 0.0013868999621022783 * _kk[1079]
-        - 3.9595442777388946e-8 * _kk[1098] + 0.01169101578415 * _kk[1106]
-        - 1.609852873477455e-7 * _kk[1080];
-    _kk[1221] = -(_kk[1098] * _kk[1220]);
-    _kk[1222] = 9.81 * _kk[297];
-    _kk[1223] = 19.62 * _kk[296];
-    _kk[1224] = _kk[1222] + _kk[1133] + _kk[1223];
-    _kk[1225] = 0.0005426192213171667 * _kk[1123] - 0.0038482516772413 * _kk[1102]
-        - 3.3497340042275575e-5 * _kk[1124];
-    _kk[1226] = -(_kk[1225] * _kk[1124]);
-    _kk[1227] = _kk[1083] + _kk[1084] + _kk[1085];
-    _kk[1228] = 0.03763607 * _kk[1227] + 0.0038482516772413 * _kk[1081];
-    _kk[1229] = -(_kk[1136] * _kk[1228]);
-    _kk[1230] = _kk[523] - 0.014 * _kk[1109];
-    _kk[1231] = _kk[280] * _kk[1230];
-    _kk[1232] = -_kk[1107];
-    _kk[1233] = 9.81 * _kk[291] - 19.62 * _kk[292] + _kk[1232];
-    _kk[1234] = _kk[281] * _kk[1233];
-    _kk[1235] = _kk[1105] + _kk[1231] + _kk[1113] + _kk[1234];
-    _kk[1236] = -(_kk[280] * _kk[1233]);
-    _kk[1237] = _kk[281] * _kk[1230];
-    _kk[1238] = _kk[1236] + _kk[1116] + _kk[1121] + _kk[1237];
-    _kk[1239] = _kk[1235] * _kk[284] + _kk[1103] + _kk[1238] * _kk[283];
-    _kk[1240] = _kk[1222] + _kk[1133] + _kk[1223] + _kk[1134];
-    _kk[1241] = 0.03763607 * _kk[1136] - 0.0002972952667644 * _kk[1081];
-    _kk[1242] = _kk[1227] * _kk[1241];
-    _kk[1243] = -(3.3497340042275575e-5 * _kk[1123]) + 5.03848448754259e-6 * _kk[1124]
-        + 0.0002972952667644 * _kk[1102];
-    _kk[1244] = _kk[1123] * _kk[1243];
-    _kk[1245] = _kk[1226] + _kk[1229] + 0.0005446477058047093 * _kk[1127]
-        - 0.0002972952667644 * _kk[1239] + 0.0038482516772413 * _kk[1240] + _kk[1242]
-        + _kk[1244];
-    _kk[1246] = -(3.9595442777388946e-8 * _kk[1079]) + 2.0453744565e-6 * _kk[1115]
-        + 0.0013320948074879001 * _kk[1098] - 0.01169101578415 * _kk[1104]
-        - 0.0002730308797879413 * _kk[1080];
-    _kk[1247] = _kk[1079] * _kk[1246];
-    _kk[1248] = -(0.01169101578415 * _kk[1098]) + 0.0028754860404785 * _kk[1080]
-        + 0.14853845 * _kk[1104];
-    _kk[1249] = -(_kk[1106] * _kk[1248]);
-    _kk[1250] = _kk[1238] * _kk[284] + _kk[1137] - _kk[283] * _kk[1235];
-    _kk[1251] = -(_kk[1124] * _kk[1228]);
-    _kk[1252] = _kk[1123] * _kk[1241];
-    _kk[1253] = 0.0002972952667644 * _kk[1139] + 0.03763607 * _kk[1250]
-        - 0.0038482516772413 * _kk[1120] + _kk[1251] + _kk[1252];
-    _kk[1254] = _kk[284] * _kk[1253];
-    _kk[1255] = 0.0002972952667644 * _kk[1124] - 0.0038482516772413 * _kk[1123]
-        + 0.03763607 * _kk[1102];
-    _kk[1256] = -(_kk[1255] * _kk[1123]);
-    _kk[1257] = _kk[1228] * _kk[1081];
-    _kk[1258] = -(0.0002972952667644 * _kk[1127]) + _kk[1256] + _kk[1257]
-        + 0.03763607 * _kk[1239];
-    _kk[1259] = _kk[1258] * _kk[283];
-    _kk[1260] = _kk[1254] + _kk[1259];
-    _kk[1261] = _kk[1228] * _kk[1102];
-    _kk[1262] = _kk[1225] * _kk[1081];
-    _kk[1263] = -(0.0002972952667644 * _kk[1136]) + 0.0005446477058047093 * _kk[1081]
-        + 0.0038482516772413 * _kk[1227];
-    _kk[1264] = -(_kk[1123] * _kk[1263]);
-    _kk[1265] = -(_kk[1227] * _kk[1255]);
-    _kk[1266] = _kk[1261] + 0.0002972952667644 * _kk[1250] + _kk[1262]
-        + 5.03848448754259e-6 * _kk[1139] + _kk[1264] - 3.3497340042275575e-5 * _kk[1120]
-        + _kk[1265];
-    _kk[1267] = _kk[1236] + _kk[1116] + _kk[1237];
-    _kk[1268] = _kk[1219] - 0.0002730308797879413 * _kk[1120]
-        + 8.590521094399053e-5 * _kk[1119] + _kk[1221] - 2.0453744565e-6 * _kk[1224]
-        - _kk[283] * _kk[1245] + _kk[1247] + _kk[1249] - 1.609852873477455e-7 * _kk[1112]
-        + 0.03745 * _kk[1260] + _kk[1266] * _kk[284] + 0.0028754860404785 * _kk[1267];
-    _kk[1269] = _kk[1105] + _kk[1231] + _kk[1234];
-    _kk[1270] = -(_kk[283] * _kk[1253]);
-    _kk[1271] = _kk[1258] * _kk[284];
-    _kk[1272] = _kk[1079] * _kk[1218];
-    _kk[1273] = -(_kk[1098] * _kk[1248]);
-    _kk[1274] = 0.14853845 * _kk[1269] + 2.0453744565e-6 * _kk[1120] + _kk[1270]
-        + _kk[1271] + _kk[1272] - 0.0028754860404785 * _kk[1112] + _kk[1273];
-    _kk[1275] = _kk[280] * _kk[1274];
-    _kk[1276] = 0.14853845 * _kk[1115] - 0.0028754860404785 * _kk[1079]
-        + 2.0453744565e-6 * _kk[1098];
-    _kk[1277] = _kk[1098] * _kk[1276];
-    _kk[1278] = -(_kk[1080] * _kk[1218]);
-    _kk[1279] = _kk[1254] + _kk[1259] + 0.14853845 * _kk[1267] + _kk[1277]
-        - 0.01169101578415 * _kk[1120] + 0.0028754860404785 * _kk[1119] + _kk[1278];
-    _kk[1280] = _kk[1279] * _kk[281];
-    _kk[1281] = _kk[1217] - 0.01169101578415 * _kk[1078];
-    _kk[1282] = _kk[909] * _kk[1281];
-    _kk[1283] = 0.14853845 * _kk[909];
-    _kk[1284] = _kk[1283] + 0.0014853845 * _kk[1078];
-    _kk[1285] = -(_kk[1284] * _kk[1106]);
-    _kk[1286] = 0.01169101578415 * _kk[1132] + 0.001332094779323094 * _kk[1108]
-        - 0.0001636201578415 * _kk[1077];
-    _kk[1287] = _kk[1077] * _kk[1286];
-    _kk[1288] = 0.02914324389 * _kk[31];
-    _kk[1289] = -(0.0001636201578415 * _kk[1108]) + 4.5093845e-5 * _kk[1077]
-        - 0.0014853845 * _kk[1132];
-    _kk[1290] = -(_kk[1108] * _kk[1289]);
-    _kk[1291] = -(_kk[1246] * _kk[1080]);
-    _kk[1292] = _kk[1276] * _kk[1106];
-    _kk[1293] = 0.0038482516772413 * _kk[1127];
-    _kk[1294] = -(_kk[1241] * _kk[1081]);
-    _kk[1295] = 0.03763607 * _kk[1240];
-    _kk[1296] = _kk[1255] * _kk[1124];
-    _kk[1297] = -(_kk[1218] * _kk[1115]);
-    _kk[1298] = 8.590521094399053e-5 * _kk[1080] - 2.0453744565e-6 * _kk[1106]
-        + 0.0028754860404785 * _kk[1104] - 0.0002730308797879413 * _kk[1098]
-        - 1.609852873477455e-7 * _kk[1079];
-    _kk[1299] = _kk[1098] * _kk[1298];
-    _kk[1300] = -(0.0028754860404785 * _kk[1269]) + _kk[1291]
-        - 1.609852873477455e-7 * _kk[1119] + _kk[1292] + _kk[1266] * _kk[283]
-        - 3.9595442777388946e-8 * _kk[1120] + 0.0013868999621022783 * _kk[1112]
-        + 0.16 * (_kk[1293] + _kk[1294] + _kk[1295] + _kk[1296])
-        - 0.03745 * (_kk[1270] + _kk[1271]) + _kk[1297] + _kk[1299]
-        + _kk[284] * _kk[1245] + 0.01169101578415 * _kk[1224];
-    _kk[1301] = _kk[281] * _kk[1268] - 0.01169101578415 * _kk[1224]
-        + 0.014 * (_kk[1275] + _kk[1280]) + _kk[1282] - 0.001346088624323094 * _kk[1109]
-        + _kk[1285] + _kk[1287] + _kk[1288] + _kk[1290] - _kk[280] * _kk[1300];
-    _kk[1302] = -(_kk[1078] * _kk[1281]);
-    _kk[1303] = 2.914324389 * _kk[31];
-    _kk[1304] = -(0.0014853845 * _kk[1109]);
-    _kk[1305] = 0.01169101578415 * _kk[1108] + 0.14853845 * _kk[1132]
-        - 0.0014853845 * _kk[1077];
-    _kk[1306] = _kk[1305] * _kk[1108];
-    _kk[1307] = _kk[1283] + 0.0014853845 * _kk[791];
-    _kk[1308] = _kk[1307] * _kk[844];
-    _kk[1309] = -(_kk[909] * _kk[889]);
-    _kk[1310] = -(_kk[796] * _kk[911]);
-    _kk[1311] = 7.02001578415e-5 * _kk[787] - 0.0014853845 * _kk[844]
-        + 4.5093845e-5 * _kk[796];
-    _kk[1312] = _kk[1311] * _kk[791];
-    _kk[1313] = (_kk[1008] + _kk[1009] + _kk[1010] + _kk[1308] + _kk[1011] + _kk[1012]
-        + _kk[1013] + _kk[1014] + _kk[1309] + _kk[1310] + _kk[1015] + _kk[1016]
-        + _kk[1017] + 0.001332094779323094 * _kk[809] + _kk[1018] + _kk[1019])
-        + (_kk[1020] + _kk[1021] + _kk[1312] - 0.01169101578415 * _kk[783] + _kk[1022]
-            + _kk[1023] + _kk[1024]);
-    _kk[1314] = 0.14853845 * _kk[491];
-    _kk[1315] = 0.01169101578415 * _kk[485] + 2.0453744565e-6 * _kk[474] + _kk[1314];
-    _kk[1316] = -(_kk[1315] * _kk[474]);
-    _kk[1317] = _kk[488] * _kk[572];
-    _kk[1318] = -(0.01169101578415 * _kk[511]);
-    _kk[1319] = -(0.0028754860404785 * _kk[502]) + _kk[541] + _kk[553]
-        + 0.14853845 * _kk[561] + _kk[1316] + _kk[1317] + _kk[1318];
-    _kk[1320] = -(_kk[4] * _kk[1319]);
-    _kk[1321] = _kk[1315] * _kk[485];
-    _kk[1322] = -(_kk[540] * _kk[16]);
-    _kk[1323] = _kk[552] * _kk[17];
-    _kk[1324] = -(_kk[488] * _kk[570]);
-    _kk[1325] = 0.0028754860404785 * _kk[499] + _kk[1321] - 2.0453744565e-6 * _kk[511]
-        + 0.14853845 * _kk[556] + _kk[1322] + _kk[1323] + _kk[1324];
-    _kk[1326] = _kk[5] * _kk[1325];
-    _kk[1327] = -(0.0014853845 * _kk[473]) + _kk[461];
-    _kk[1328] = -(_kk[495] * _kk[1327]);
-    _kk[1329] = _kk[1314] + 0.01169101578415 * _kk[473];
-    _kk[1330] = _kk[1329] * _kk[472];
-    _kk[1331] = _kk[1320] + _kk[1326] + 0.14853845 * _kk[528] + _kk[1328] + _kk[1318]
-        + _kk[1330];
-    _kk[1332] = -(_kk[1331] * _kk[9]);
-    _kk[1333] = 19.62 * _kk[36];
-    _kk[1334] = 9.81 * _kk[34];
-    _kk[1335] = _kk[590] + _kk[1333] + _kk[1334];
-    _kk[1336] = 0.14853845 * _kk[1335];
-    _kk[1337] = _kk[590] + _kk[591] + _kk[1333] + _kk[1334];
-    _kk[1338] = 0.03763607 * _kk[1337];
-    _kk[1339] = -(_kk[519] * _kk[503]);
-    _kk[1340] = _kk[506] * _kk[550];
-    _kk[1341] = -(_kk[572] * _kk[485]);
-    _kk[1342] = -(0.01169101578415 * _kk[495]) + 0.0014853845 * _kk[472]
-        + 0.14853845 * _kk[589];
-    _kk[1343] = -(_kk[472] * _kk[1342]);
-    _kk[1344] = _kk[570] * _kk[474];
-    _kk[1345] = _kk[1327] * _kk[473];
-    _kk[1346] = 0.0038482516772413 * _kk[549];
-    _kk[1347] = _kk[1336] + _kk[1336] + _kk[1338] + _kk[1339]
-        + 2.0453744565e-6 * _kk[502] + 0.01169101578415 * _kk[499] + _kk[1340]
-        + _kk[1341] - 0.01169101578415 * _kk[496] + _kk[1343] + _kk[1344] + _kk[1345]
-        + _kk[1346];
-    _kk[1348] = _kk[1347] * _kk[10];
-    _kk[1349] = _kk[1080] * _kk[1248];
-    _kk[1350] = 0.14853845 * _kk[1224];
-    _kk[1351] = -(_kk[1305] * _kk[1077]);
-    _kk[1352] = -(_kk[1079] * _kk[1276]);
-    _kk[1353] = _kk[1078] * _kk[1284];
-    _kk[1354] = _kk[1349] + 0.01169101578415 * _kk[1112] + _kk[1350] + _kk[1350]
-        + _kk[1351] + 0.01169101578415 * _kk[1109] + _kk[1293] + _kk[1294] + _kk[1352]
-        + _kk[1353] - 2.0453744565e-6 * _kk[1119] + _kk[1295] + _kk[1296];
-    _kk[1355] = _kk[274] * _kk[1354];
-    _kk[1356] = -(_kk[1279] * _kk[280]);
-    _kk[1357] = _kk[281] * _kk[1274];
-    _kk[1358] = -(_kk[1284] * _kk[1108]);
-    _kk[1359] = _kk[1077] * _kk[1281];
-    _kk[1360] = _kk[1356] + _kk[1357] + _kk[1358] + 0.14853845 * _kk[1233] + _kk[1359]
-        + 0.01169101578415 * _kk[1120];
-    _kk[1361] = -(_kk[1360] * _kk[273]);
-    _kk[1362] = -(_kk[1342] * _kk[449]);
-    _kk[1363] = _kk[589] * _kk[1327];
-    _kk[1364] = -(0.0014853845 * _kk[449]);
-    _kk[1365] = 0.001346088624323094 * _kk[473] + _kk[1364] + _kk[492];
-    _kk[1366] = -(_kk[472] * _kk[1365]);
-    _kk[1367] = 4.5093845e-5 * _kk[472] - 7.02001578415e-5 * _kk[495]
-        + 0.0014853845 * _kk[589];
-    _kk[1368] = _kk[1367] * _kk[473];
-    _kk[1369] = (_kk[494] + _kk[555] + _kk[557] + _kk[1362] + _kk[558] + _kk[560]
-        + _kk[562] + _kk[1363] + _kk[563] + _kk[564] + _kk[1366] + _kk[565] + _kk[566]
-        + _kk[1368] + 0.001332094779323094 * _kk[511] + _kk[567])
-        + (_kk[569] + _kk[571] + _kk[573] - 0.01169101578415 * _kk[528] + _kk[574]
-            + _kk[575] + _kk[577]);
-    _kk[1370] = base_wx * base_wy;
-    _kk[1371] = -(0.00578574 * _kk[1370]);
-    _kk[1372] = -(0.02914324389 * _kk[31]);
-    _kk[1373] = 0.0002730308797879413 * _kk[474] - 2.0453744565e-6 * _kk[484]
-        - 0.01169101578415 * _kk[533] + 0.0013320948074879001 * _kk[488]
-        - 3.9595442777388946e-8 * _kk[485];
-    _kk[1374] = _kk[485] * _kk[1373];
-    _kk[1375] = _kk[1315] * _kk[533];
-    _kk[1376] = _kk[509] * _kk[544];
-    _kk[1377] = -(_kk[550] * _kk[508]);
-    _kk[1378] = -(_kk[559] * _kk[520]);
-    _kk[1379] = -(0.0038482516772413 * _kk[544]) + 0.0005426192213171667 * _kk[520]
-        + 3.3497340042275575e-5 * _kk[506];
-    _kk[1380] = _kk[503] * _kk[1379];
-    _kk[1381] = 3.3497340042275575e-5 * _kk[511] + _kk[1376] + _kk[1377]
-        + 5.03848448754259e-6 * _kk[505] + _kk[1378] - 0.0002972952667644 * _kk[539]
-        + _kk[1380];
-    _kk[1382] = -(_kk[570] * _kk[491]);
-    _kk[1383] = _kk[520] * _kk[576];
-    _kk[1384] = _kk[519] * _kk[508];
-    _kk[1385] = -(_kk[506] * _kk[1379]);
-    _kk[1386] = -(_kk[518] * _kk[509]);
-    _kk[1387] = _kk[1383] + _kk[1384] + _kk[1385] + 0.0002972952667644 * _kk[546]
-        + 0.0005446477058047093 * _kk[549] + 0.0038482516772413 * _kk[1337] + _kk[1386];
-    _kk[1388] = -(_kk[488] * _kk[493]);
-    _kk[1389] = _kk[1374] + _kk[1375] + _kk[1381] * _kk[17]
-        - 0.0028754860404785 * _kk[561] + _kk[1382] - 0.03745 * _kk[554]
-        - _kk[1387] * _kk[16] + 8.590521094399053e-5 * _kk[502] + _kk[1388]
-        + 2.0453744565e-6 * _kk[1335] + 0.0002730308797879413 * _kk[511]
-        + 1.609852873477455e-7 * _kk[499];
-    _kk[1390] = _kk[1329] * _kk[449];
-    _kk[1391] = _kk[572] * _kk[491];
-    _kk[1392] = -(_kk[1315] * _kk[484]);
-    _kk[1393] = 0.01169101578415 * _kk[1335];
-    _kk[1394] = -(_kk[474] * _kk[1373]);
-    _kk[1395] = _kk[488] * _kk[568];
-    _kk[1396] = 0.0028754860404785 * _kk[556] + _kk[1391]
-        + 0.0013868999621022783 * _kk[499] + _kk[1392] + _kk[1387] * _kk[17]
-        - 3.9595442777388946e-8 * _kk[511] + 0.03745 * (_kk[1322] + _kk[1323])
-        + 1.609852873477455e-7 * _kk[502]
-        + 0.16 * (_kk[1338] + _kk[1339] + _kk[1340] + _kk[1346]) + _kk[1381] * _kk[16]
-        + _kk[1393] + _kk[1394] + _kk[1395];
-    _kk[1397] = -(_kk[1367] * _kk[495]);
-    _kk[1398] = _kk[5] * _kk[1319];
-    _kk[1399] = _kk[1325] * _kk[4];
-    _kk[1400] = 0.001332094779323094 * _kk[495] - 7.02001578415e-5 * _kk[472]
-        - 0.01169101578415 * _kk[589];
-    _kk[1401] = _kk[472] * _kk[1400];
-    _kk[1402] = -(_kk[1327] * _kk[491]);
-    _kk[1403] = -(0.001346088624323094 * _kk[496]) + _kk[1372] + _kk[5] * _kk[1389]
-        + _kk[1390] - _kk[1396] * _kk[4] + _kk[1397] - 0.014 * (_kk[1398] + _kk[1399])
-        + _kk[1401] + _kk[1402] + _kk[1393];
-    _kk[1404] = base_vx * base_vy;
-    _kk[1405] = -(1.16115091 * _kk[1404]);
-    _kk[1406] = _kk[457] + 0.01169101578415 * _kk[644] + 2.0453744565e-6 * _kk[643];
-    _kk[1407] = _kk[1406] * _kk[644];
-    _kk[1408] = -(_kk[742] * _kk[225]);
-    _kk[1409] = -(_kk[648] * _kk[729]);
-    _kk[1410] = _kk[226] * _kk[747];
-    _kk[1411] = _kk[1407] - 2.0453744565e-6 * _kk[683] + _kk[1408]
-        + 0.0028754860404785 * _kk[664] + _kk[1409] + 0.14853845 * _kk[751] + _kk[1410];
-    _kk[1412] = _kk[227] * _kk[1411];
-    _kk[1413] = -(_kk[458] * _kk[459]);
-    _kk[1414] = 0.0014853845 * _kk[642] + 0.01169101578415 * _kk[661]
-        + 0.14853845 * _kk[675];
-    _kk[1415] = _kk[661] * _kk[1414];
-    _kk[1416] = -(_kk[1406] * _kk[643]);
-    _kk[1417] = _kk[715] * _kk[648];
-    _kk[1418] = 0.14853845 * _kk[724] + _kk[743] - 0.01169101578415 * _kk[683]
-        + _kk[1416] + _kk[1417] + _kk[748] - 0.0028754860404785 * _kk[668];
-    _kk[1419] = _kk[228] * _kk[1418];
-    _kk[1420] = 0.0014853845 * _kk[662];
-    _kk[1421] = 0.01938108 * _kk[1370];
-    _kk[1422] = -(_kk[1311] * _kk[787]);
-    _kk[1423] = -(_kk[1307] * _kk[780]);
-    _kk[1424] = _kk[796] * _kk[907];
-    _kk[1425] = _kk[909] * _kk[891];
-    _kk[1426] = _kk[898] * _kk[79];
-    _kk[1427] = _kk[80] * _kk[904];
-    _kk[1428] = _kk[913] - _kk[79] * _kk[923] + _kk[1422] + _kk[1423] + _kk[1424]
-        + _kk[887] * _kk[80] + _kk[1425] + _kk[1288] - 0.001346088624323094 * _kk[788]
-        + 0.014 * (_kk[1426] + _kk[1427]);
-    _kk[1429] = -(_kk[449] * _kk[1414]);
-    _kk[1430] = 0.0014853845 * _kk[675] + 0.0001636201578415 * _kk[661]
-        + 4.5093845e-5 * _kk[642];
-    _kk[1431] = _kk[1430] * _kk[458];
-    _kk[1432] = _kk[675] * _kk[462];
-    _kk[1433] = _kk[1364] - 0.01169101578415 * _kk[456]
-        + 0.001346088624323094 * _kk[458];
-    _kk[1434] = -(_kk[1433] * _kk[642]);
-    _kk[1435] = (_kk[713] + _kk[714] + _kk[716] + _kk[718] + _kk[1429]
-        + 0.01169101578415 * _kk[722] + _kk[1431] + _kk[725] + _kk[727] + _kk[728]
-        + _kk[730] + _kk[732] + _kk[750] + 0.001332094779323094 * _kk[683] + _kk[752]
-        + _kk[1432])
-        + (_kk[753] + _kk[754] + _kk[755] + _kk[757] + _kk[759] + _kk[760] + _kk[1434]);
-    _kk[1436] = -(_kk[891] * _kk[791]);
-    _kk[1437] = -(0.0014853845 * _kk[788]);
-    _kk[1438] = _kk[787] * _kk[889];
-    _kk[1439] = 1.16115091 * _kk[1404];
-    _kk[1440] = -(_kk[642] * _kk[1414]);
-    _kk[1441] = 0.0038482516772413 * _kk[670];
-    _kk[1442] = -(_kk[715] * _kk[644]);
-    _kk[1443] = -(_kk[717] * _kk[671]);
-    _kk[1444] = _kk[458] * _kk[462];
-    _kk[1445] = 19.62 * _kk[249];
-    _kk[1446] = 9.81 * _kk[250];
-    _kk[1447] = _kk[1445] + _kk[1446] + _kk[676];
-    _kk[1448] = 0.14853845 * _kk[1447];
-    _kk[1449] = _kk[643] * _kk[729];
-    _kk[1450] = _kk[645] * _kk[726];
-    _kk[1451] = _kk[1445] + _kk[1446] + _kk[665] + _kk[676];
-    _kk[1452] = 0.03763607 * _kk[1451];
-    _kk[1453] = _kk[1440] + _kk[1441] + 0.01169101578415 * _kk[662] + _kk[1442]
-        + _kk[1443] + _kk[1444] + 2.0453744565e-6 * _kk[668] + _kk[1448] + _kk[1448]
-        + _kk[1449] + _kk[1450] + 0.01169101578415 * _kk[664] + _kk[1452];
-    _kk[1454] = _kk[1453] * _kk[230];
-    _kk[1455] = _kk[228] * _kk[1411];
-    _kk[1456] = -(_kk[227] * _kk[1418]);
-    _kk[1457] = _kk[642] * _kk[459];
-    _kk[1458] = -(_kk[661] * _kk[462]);
-    _kk[1459] = _kk[1455] + 0.01169101578415 * _kk[683] + _kk[1456] + _kk[1457]
-        + _kk[1458] + 0.14853845 * _kk[722];
-    _kk[1460] = -(_kk[1459] * _kk[229]);
-    _kk[1461] = 0.0014853845 * _kk[496];
-    _kk[1462] = _kk[495] * _kk[1342];
-    _kk[1463] = -(_kk[1329] * _kk[473]);
-    _kk[1464] = -(0.0038482516772413 * _kk[1250]);
-    _kk[1465] = _kk[1080] * _kk[1220];
-    _kk[1466] = -(_kk[909] * _kk[1305]);
-    _kk[1467] = 0.0005426192213171667 * _kk[1120];
-    _kk[1468] = _kk[1124] * _kk[1263];
-    _kk[1469] = 0.001346088624323094 * _kk[1078] + _kk[910]
-        - 0.01169101578415 * _kk[1106];
-    _kk[1470] = -(_kk[1077] * _kk[1469]);
-    _kk[1471] = 0.0013320948074879001 * _kk[1120];
-    _kk[1472] = _kk[1248] * _kk[1115];
-    _kk[1473] = -(3.3497340042275575e-5 * _kk[1139]);
-    _kk[1474] = -(_kk[1243] * _kk[1081]);
-    _kk[1475] = -(_kk[1104] * _kk[1276]);
-    _kk[1476] = _kk[1255] * _kk[1136];
-    _kk[1477] = _kk[1132] * _kk[1284];
-    _kk[1478] = -(0.16 * _kk[1260]);
-    _kk[1479] = -(_kk[1241] * _kk[1102]);
-    _kk[1480] = 2.0453744565e-6 * _kk[1269];
-    _kk[1481] = -(3.9595442777388946e-8 * _kk[1112]);
-    _kk[1482] = -(_kk[1079] * _kk[1298]);
-    _kk[1483] = -(0.0002730308797879413 * _kk[1119]);
-    _kk[1484] = _kk[1078] * _kk[1289];
-    _kk[1485] = -(0.01169101578415 * _kk[1267]);
-    _kk[1486] = (_kk[1464] + _kk[1465] + _kk[1466] + _kk[1467] + _kk[1468] + _kk[1470]
-        + 0.01169101578415 * _kk[1233] + _kk[1471] + _kk[1472] + _kk[1473] + _kk[1474]
-        + _kk[1475] + _kk[1476] + _kk[1477] + _kk[1478] + _kk[1479])
-        + (_kk[1480] + _kk[1481] + _kk[1482] + _kk[1483]
-            + 0.001332094779323094 * _kk[1120] + _kk[1484] + _kk[1485]);
-    _kk[1487] = -(0.01169101578415 * _kk[678]) - 3.9595442777388946e-8 * _kk[644]
-        + 0.0013320948074879001 * _kk[648] - 2.0453744565e-6 * _kk[685]
-        + 0.0002730308797879413 * _kk[643];
-    _kk[1488] = _kk[1487] * _kk[644];
-    _kk[1489] = -(_kk[456] * _kk[729]);
-    _kk[1490] = -(_kk[738] * _kk[726]);
-    _kk[1491] = -(_kk[758] * _kk[641]);
-    _kk[1492] = 3.3497340042275575e-5 * _kk[645] + 0.0005426192213171667 * _kk[641]
-        - 0.0038482516772413 * _kk[688];
-    _kk[1493] = _kk[1492] * _kk[671];
-    _kk[1494] = _kk[688] * _kk[739];
-    _kk[1495] = _kk[1490] + 3.3497340042275575e-5 * _kk[683] + _kk[1491] + _kk[1493]
-        - 0.0002972952667644 * _kk[737] + 5.03848448754259e-6 * _kk[694] + _kk[1494];
-    _kk[1496] = _kk[731] * _kk[641];
-    _kk[1497] = -(_kk[695] * _kk[739]);
-    _kk[1498] = -(_kk[1492] * _kk[645]);
-    _kk[1499] = _kk[717] * _kk[738];
-    _kk[1500] = _kk[1496] + _kk[1497] + _kk[1498] + 0.0038482516772413 * _kk[1451]
-        + _kk[1499] + 0.0005446477058047093 * _kk[670] + 0.0002972952667644 * _kk[745];
-    _kk[1501] = -(_kk[648] * _kk[756]);
-    _kk[1502] = _kk[1406] * _kk[678];
-    _kk[1503] = _kk[1488] + _kk[1489] + 1.609852873477455e-7 * _kk[664]
-        + 8.590521094399053e-5 * _kk[668] - 0.0028754860404785 * _kk[724]
-        + _kk[226] * _kk[1495] - _kk[1500] * _kk[225] + _kk[1501]
-        + 2.0453744565e-6 * _kk[1447] + _kk[1502] + 0.0002730308797879413 * _kk[683]
-        - 0.03745 * _kk[749];
-    _kk[1504] = 0.01169101578415 * _kk[675] + 0.001332094779323094 * _kk[661]
-        + 0.0001636201578415 * _kk[642];
-    _kk[1505] = _kk[1504] * _kk[642];
-    _kk[1506] = -(_kk[1430] * _kk[661]);
-    _kk[1507] = _kk[715] * _kk[456];
-    _kk[1508] = _kk[712] * _kk[648];
-    _kk[1509] = -(_kk[685] * _kk[1406]);
-    _kk[1510] = -(_kk[1487] * _kk[643]);
-    _kk[1511] = _kk[1507] + _kk[1495] * _kk[225]
-        + 0.16 * (_kk[1441] + _kk[1443] + _kk[1450] + _kk[1452]) + _kk[226] * _kk[1500]
-        + 0.0028754860404785 * _kk[751] + _kk[1508] + _kk[1509] + _kk[1510]
-        + 0.03745 * (_kk[1408] + _kk[1410]) + 0.01169101578415 * _kk[1447]
-        + 1.609852873477455e-7 * _kk[668] + 0.0013868999621022783 * _kk[664]
-        - 3.9595442777388946e-8 * _kk[683];
-    _kk[1512] = _kk[460] + _kk[463] - 0.01169101578415 * _kk[1447] + _kk[1503] * _kk[228]
-        + _kk[1372] + _kk[1505] - 0.014 * (_kk[1412] + _kk[1419])
-        - 0.001346088624323094 * _kk[662] + _kk[1506] - _kk[227] * _kk[1511];
-    _kk[1513] = -(_kk[1307] * _kk[787]);
-    _kk[1514] = _kk[796] * _kk[891];
-    _kk[1515] = _kk[902] + _kk[899] + _kk[1513] + 0.14853845 * _kk[783] + _kk[905]
-        + _kk[1514];
-    _kk[1516] = -(_kk[74] * _kk[1515]);
-    _kk[1517] = _kk[803] * _kk[868];
-    _kk[1518] = _kk[1307] * _kk[791];
-    _kk[1519] = -(_kk[900] * _kk[810]);
-    _kk[1520] = -(_kk[796] * _kk[889]);
-    _kk[1521] = 0.14853845 * _kk[885];
-    _kk[1522] = _kk[1517] + _kk[919] - 2.0453744565e-6 * _kk[813] + _kk[1518] + _kk[920]
-        + _kk[921] + _kk[922] - 0.01169101578415 * _kk[788] + _kk[1519] + _kk[1520]
-        + 0.01169101578415 * _kk[806] + _kk[1521] + _kk[1521];
-    _kk[1523] = _kk[1522] * _kk[75];
-    _kk[1524] = base_mz
-        - ((_kk[1301] * _kk[274]
-            + 0.0875
-                * (_kk[1302] + _kk[1303] + _kk[1304] + _kk[1306] + _kk[1275] + _kk[1280])
-            + _kk[1313] * _kk[74] - 0.1946 * (_kk[1332] + _kk[1348])
-            + 0.1946 * (_kk[1355] + _kk[1361]) + _kk[9] * _kk[1369] + _kk[1371]
-            + _kk[1403] * _kk[10] + _kk[1405]
-            - 0.0875
-                * (_kk[1303] + _kk[1412] + _kk[1413] + _kk[1415] + _kk[1419] + _kk[1420])
-            + _kk[1421] + _kk[75] * _kk[1428] + _kk[229] * _kk[1435]
-            + 0.0875
-                * (_kk[1426] + _kk[1303] + _kk[1436] + _kk[1437] + _kk[1438] + _kk[1427])
-            + _kk[1439] + 0.1946 * (_kk[1454] + _kk[1460]))
-            + (-(0.0875
-                * (_kk[1398] + _kk[1303] + _kk[1461] + _kk[1399] + _kk[1462]
-                    + _kk[1463])) + _kk[1486] * _kk[273] + _kk[230] * _kk[1512]
-                - 0.1946 * (_kk[1516] + _kk[1523])));
-    _kk[1525] = -(_kk[79] * _kk[970]) + _kk[966];
-    _kk[1526] = -_kk[969] + _kk[962] * _kk[80];
-    _kk[1527] = _kk[1525] * _kk[80] + _kk[79] * _kk[1526];
-    _kk[1528] = _kk[1200] * _kk[75];
-    _kk[1529] = 0.0086740799087429 * _kk[74] - _kk[1528];
-    _kk[1530] = 7.02001578415e-5 + 0.014 * (_kk[981] + _kk[979]) + _kk[985] + _kk[988];
-    _kk[1531] = _kk[1530] * _kk[74];
-    _kk[1532] = _kk[1527] * _kk[75] - 0.1946 * _kk[1529] + _kk[1531];
-    _kk[1533] = 0.0038482516772413 * _kk[4] * _kk[16]
-        - 0.0038482516772413 * _kk[5] * _kk[17];
-    _kk[1534] = 0.0038482516772413 * _kk[17] * _kk[4]
-        + 0.0038482516772413 * _kk[5] * _kk[16];
-    _kk[1535] = _kk[1534] * _kk[9];
-    _kk[1536] = _kk[613] + _kk[615];
-    _kk[1537] = _kk[609] + _kk[610];
-    _kk[1538] = -(_kk[1536] * _kk[4]) + _kk[5] * _kk[1537] - 0.014 * _kk[1533];
-    _kk[1539] = -(0.0875 * _kk[1533]) + 0.1946 * _kk[1535] + _kk[9] * _kk[580]
-        + _kk[10] * _kk[1538];
-    _kk[1540] = _kk[1342] * _kk[491];
-    _kk[1541] = -(_kk[1400] * _kk[473]);
-    _kk[1542] = -(7.02001578415e-5 * _kk[511]);
-    _kk[1543] = _kk[495] * _kk[1365];
-    _kk[1544] = _kk[1389] * _kk[4];
-    _kk[1545] = -(_kk[589] * _kk[1329]);
-    _kk[1546] = 0.014 * (_kk[1320] + _kk[1326]);
-    _kk[1547] = 0.0014853845 * _kk[528];
-    _kk[1548] = _kk[5] * _kk[1396];
-    _kk[1549] = tau_HL_HAA
-        - (_kk[1540] + _kk[1541] + _kk[1542] + _kk[1543] + _kk[1544] + _kk[1545]
-            + _kk[1546] + _kk[1547] + _kk[1548]);
-    _kk[1550] = _kk[4] * _kk[1537];
-    _kk[1551] = 0.014 * _kk[1534];
-    _kk[1552] = _kk[5] * _kk[1536];
-    _kk[1553] = _kk[1550] + _kk[1551] + _kk[1552];
-    _kk[1554] = _kk[1186] * _kk[4] + _kk[1192];
-    _kk[1555] = _kk[1554] * _kk[4];
-    _kk[1556] = _kk[1189] + _kk[5] * _kk[1191];
-    _kk[1557] = _kk[5] * _kk[1556];
-    _kk[1558] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1555] + _kk[1557];
-    _kk[1559] = _kk[1549] + _kk[602] * _kk[618] + _kk[1553] * _kk[598]
-        + _kk[622] * _kk[1558];
-    _kk[1560] = _kk[124] * _kk[621] - _kk[130] * _kk[620] + _kk[170] * _kk[619];
-    _kk[1561] = -(_kk[117] * _kk[990]) + _kk[991] * _kk[151] - _kk[992] * _kk[186];
-    _kk[1562] = tau_HL_KFE
-        - (_kk[558] + _kk[560] + _kk[563] + _kk[564] + _kk[566] + _kk[567] + _kk[577]);
-    _kk[1563] = 0.0005426192213171667 * _kk[598] + _kk[1562] + _kk[602] * _kk[580]
-        + _kk[1553] * _kk[622];
-    _kk[1564] = -(_kk[581] * _kk[130]) + _kk[124] * _kk[596] + _kk[170] * _kk[595];
-    _kk[1565] = -(_kk[307] * _kk[1173]) + _kk[369] * _kk[1171] - _kk[330] * _kk[1172];
-    _kk[1566] = -(0.014 * _kk[1165]);
-    _kk[1567] = _kk[1566] + _kk[1064] + _kk[1068];
-    _kk[1568] = tau_FR_HFE
-        - ((_kk[1464] + _kk[1465] + _kk[1467] + _kk[1468] + _kk[1471] + _kk[1472]
-            + _kk[1473] + _kk[1474] + _kk[1475] + _kk[1476] + _kk[1478] + _kk[1479]
-            + _kk[1480] + _kk[1481] + _kk[1482] + _kk[1483]) + (_kk[1485]));
-    _kk[1569] = _kk[1216] * _kk[1211] + _kk[1567] * _kk[1146] + _kk[1169] * _kk[1174]
-        + _kk[1568];
-    _kk[1570] = 2.0 * _kk[8] * _kk[257] - _kk[407] * _kk[33];
-    _kk[1571] = -(_kk[763] * _kk[1570]) - _kk[762] * _kk[409] + _kk[259] * _kk[764];
-    _kk[1572] = -(_kk[259] * _kk[707]) + _kk[706] * _kk[1570] + _kk[709] * _kk[409];
-    _kk[1573] = 0.014 * (_kk[1455] + _kk[1456]);
-    _kk[1574] = 0.0001636201578415 * _kk[683];
-    _kk[1575] = _kk[1433] * _kk[661];
-    _kk[1576] = -(_kk[1504] * _kk[458]);
-    _kk[1577] = _kk[228] * _kk[1511];
-    _kk[1578] = _kk[227] * _kk[1503];
-    _kk[1579] = 0.0014853845 * _kk[722];
-    _kk[1580] = _kk[456] * _kk[1414];
-    _kk[1581] = -(_kk[675] * _kk[459]);
-    _kk[1582] = tau_FL_HAA
-        - (_kk[1573] + _kk[1574] + _kk[1575] + _kk[1576] + _kk[1577] + _kk[1578]
-            + _kk[1579] + _kk[1580] + _kk[1581]);
-    _kk[1583] = _kk[227] * _kk[1159] + _kk[1155];
-    _kk[1584] = _kk[227] * _kk[1583];
-    _kk[1585] = _kk[1157] + _kk[228] * _kk[1152];
-    _kk[1586] = _kk[228] * _kk[1585];
-    _kk[1587] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1584] + _kk[1586];
-    _kk[1588] = _kk[765] * _kk[638] + _kk[772] * _kk[1003] + _kk[1582]
-        + _kk[1587] * _kk[711];
-    _kk[1589] = -(_kk[259] * _kk[771]) + _kk[769] * _kk[409] + _kk[770] * _kk[1570];
-    _kk[1590] = -(_kk[151] * _kk[974]) + _kk[117] * _kk[976] + _kk[186] * _kk[975];
-    _kk[1591] = -(_kk[369] * _kk[1143]) + _kk[330] * _kk[1076] + _kk[1144] * _kk[307];
-    _kk[1592] = _kk[1108] * _kk[1469];
-    _kk[1593] = -(_kk[1132] * _kk[1281]);
-    _kk[1594] = -(_kk[1078] * _kk[1286]);
-    _kk[1595] = _kk[1305] * _kk[1106];
-    _kk[1596] = -(0.014 * (_kk[1356] + _kk[1357]));
-    _kk[1597] = _kk[281] * _kk[1300];
-    _kk[1598] = -(0.0001636201578415 * _kk[1120]);
-    _kk[1599] = -(0.0014853845 * _kk[1233]);
-    _kk[1600] = _kk[280] * _kk[1268];
-    _kk[1601] = tau_FR_HAA
-        - (_kk[1592] + _kk[1593] + _kk[1594] + _kk[1595] + _kk[1596] + _kk[1597]
-            + _kk[1598] + _kk[1599] + _kk[1600]);
-    _kk[1602] = _kk[1054] + _kk[281] * _kk[1052];
-    _kk[1603] = _kk[1602] * _kk[281];
-    _kk[1604] = _kk[1047] + _kk[280] * _kk[1056];
-    _kk[1605] = _kk[280] * _kk[1604];
-    _kk[1606] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1603] + _kk[1605];
-    _kk[1607] = -(0.014 * _kk[1205]);
-    _kk[1608] = _kk[280] * _kk[1208];
-    _kk[1609] = _kk[1209] * _kk[281];
-    _kk[1610] = _kk[1607] + _kk[1608] + _kk[1609];
-    _kk[1611] = _kk[1601] + _kk[1606] * _kk[1146] + _kk[1567] * _kk[1174]
-        + _kk[1216] * _kk[1610];
-    _kk[1612] = _kk[130] * _kk[469] - _kk[170] * _kk[470] - _kk[124] * _kk[468];
-    _kk[1613] = _kk[1215] * _kk[330] + _kk[1214] * _kk[307] - _kk[369] * _kk[1213];
-    _kk[1614] = tau_FR_KFE
-        - (_kk[1464] + _kk[1467] + _kk[1468] + _kk[1473] + _kk[1474] + _kk[1476]
-            + _kk[1479]);
-    _kk[1615] = 0.0005426192213171667 * _kk[1216] + _kk[1614] + _kk[1610] * _kk[1146]
-        + _kk[1211] * _kk[1174];
-    _kk[1616] = _kk[117] * _kk[951] - _kk[151] * _kk[954] + _kk[952] * _kk[186];
-    _kk[1617] = _kk[1035] * _kk[602] + _kk[772] * _kk[1039] + _kk[1071] * _kk[1146]
-        + _kk[1164] * _kk[711] + _kk[1170] * _kk[1174] + _kk[1178] * _kk[956]
-        + _kk[765] * _kk[1182] + _kk[1199] * _kk[622] + _kk[1204] * _kk[993]
-        + _kk[1212] * _kk[1216] + _kk[1524] + _kk[1532] * _kk[977] + _kk[1539] * _kk[598]
-        - _kk[1559] * _kk[1560] - _kk[1561] * _kk[1027] - _kk[1563] * _kk[1564]
-        - _kk[1565] * _kk[1569] - _kk[774] * _kk[1571] - _kk[1572] * _kk[1588]
-        - _kk[1589] * _kk[1005] - _kk[994] * _kk[1590] - _kk[1591] * _kk[1611]
-        - _kk[1612] * _kk[623] - _kk[1613] * _kk[1615] - _kk[1029] * _kk[1616];
-    _kk[1618] = 0.01169101578415 + _kk[604] + _kk[606];
-    _kk[1619] = 0.0086740799087429 * _kk[10];
-    _kk[1620] = -(_kk[1031] * _kk[9]);
-    _kk[1621] = _kk[1619] + _kk[1620];
-    _kk[1622] = 0.0875 * _kk[1621];
-    _kk[1623] = 2.0 * (-(0.1946 * _kk[1618]) + _kk[1622]);
-    _kk[1624] = 0.0001647932655248012 + 0.001346088624323094 + _kk[228] * _kk[1160]
-        - _kk[227] * _kk[1156];
-    _kk[1625] = _kk[1179] * _kk[229];
-    _kk[1626] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _kk[599] + _kk[599] + _kk[767];
-    _kk[1627] = -0.01169101578415 + _kk[1059] + _kk[1060];
-    _kk[1628] = -(0.0086740799087429 * _kk[274]);
-    _kk[1629] = -(_kk[1042] * _kk[273]);
-    _kk[1630] = _kk[1628] + _kk[1629];
-    _kk[1631] = -(0.0875 * _kk[1630]);
-    _kk[1632] = 2.0 * (0.1946 * _kk[1627] + _kk[1631]);
-    _kk[1633] = 0.0001647932655248012 + 0.001346088624323094 + _kk[5] * _kk[1190]
-        - _kk[1193] * _kk[4];
-    _kk[1634] = _kk[1032] * _kk[9];
-    _kk[1635] = _kk[1201] * _kk[74];
-    _kk[1636] = 0.0001647932655248012 + 0.001346088624323094 + _kk[80] * _kk[1526]
-        - _kk[1525] * _kk[79];
-    _kk[1637] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _kk[599] + _kk[599] + _kk[600];
-    _kk[1638] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _kk[599] + _kk[599] + _kk[1049];
-    _kk[1639] = -0.01169101578415 + _kk[629] + _kk[631];
-    _kk[1640] = 0.0086740799087429 * _kk[230];
-    _kk[1641] = -(_kk[1147] * _kk[229]);
-    _kk[1642] = _kk[1640] + _kk[1641];
-    _kk[1643] = 0.0875 * _kk[1642];
-    _kk[1644] = 2.0 * (0.1946 * _kk[1639] + _kk[1643]);
-    _kk[1645] = -(_kk[1200] * _kk[74]);
-    _kk[1646] = -(0.0086740799087429 * _kk[75]);
-    _kk[1647] = _kk[1645] + _kk[1646];
-    _kk[1648] = -(0.0875 * _kk[1647]);
-    _kk[1649] = 0.01169101578415 + _kk[981] + _kk[979];
-    _kk[1650] = 2.0 * (_kk[1648] - 0.1946 * _kk[1649]);
-    _kk[1651] = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _kk[599] + _kk[599] + _kk[961];
-    _kk[1652] = _kk[1167] * _kk[273];
-    _kk[1653] = 0.0001647932655248012 + 0.001346088624323094 - _kk[280] * _kk[1053]
-        + _kk[281] * _kk[1057];
-    _kk[1654] = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _kk[1623]
-        + (_kk[1624] * _kk[230] + _kk[1625]) * _kk[230]
-        + (_kk[1626] * _kk[229] + _kk[1180]) * _kk[229] + _kk[1632]
-        + _kk[10] * (_kk[1633] * _kk[10] + _kk[1634])
-        + (_kk[1635] + _kk[1636] * _kk[75]) * _kk[75]
-        + _kk[9] * (_kk[1033] + _kk[9] * _kk[1637])
-        + (_kk[1638] * _kk[273] + _kk[1168]) * _kk[273] + _kk[1644] + _kk[1650]
-        + (_kk[1202] + _kk[1651] * _kk[74]) * _kk[74])
-        + (_kk[274] * (_kk[1652] + _kk[274] * _kk[1653]));
-    _kk[1655] = -(_kk[1572]
-        * (_kk[1164] - _kk[1589] * _kk[1003] - _kk[1572] * _kk[1587]
-            - _kk[638] * _kk[1571]))
-        - (-(_kk[1007] * _kk[1561]) + _kk[1178] - _kk[937] * _kk[1590]
-            - 0.0005426192213171667 * _kk[1616]) * _kk[1616]
-        - (_kk[1182] - _kk[1572] * _kk[638] - _kk[1589] * _kk[773]
-            - _kk[1571] * _kk[768]) * _kk[1571]
-        - (-(_kk[1007] * _kk[1616]) + _kk[1204] - _kk[1026] * _kk[1561]
-            - _kk[1590] * _kk[989]) * _kk[1561]
-        - _kk[1591]
-            * (_kk[1071] - _kk[1613] * _kk[1610] - _kk[1565] * _kk[1567]
-                - _kk[1591] * _kk[1606])
-        - _kk[1565]
-            * (-(_kk[1565] * _kk[1169]) + _kk[1170] - _kk[1591] * _kk[1567]
-                - _kk[1613] * _kk[1211])
-        - _kk[1612]
-            * (-(_kk[580] * _kk[1564]) - _kk[1560] * _kk[618] + _kk[1035]
-                - _kk[1612] * _kk[601])
-        - _kk[1613]
-            * (_kk[1212] - _kk[1591] * _kk[1610] - 0.0005426192213171667 * _kk[1613]
-                - _kk[1565] * _kk[1211])
-        - _kk[1560]
-            * (_kk[1199] - _kk[1612] * _kk[618] - _kk[1560] * _kk[1558]
-                - _kk[1553] * _kk[1564])
-        + (-(_kk[1539] * _kk[1564]) - _kk[1572] * _kk[1164] - _kk[1204] * _kk[1561]
-            + _kk[1654] - _kk[1182] * _kk[1571] - _kk[1565] * _kk[1170]
-            - _kk[1039] * _kk[1589] - _kk[1178] * _kk[1616] - _kk[1612] * _kk[1035]
-            - _kk[1591] * _kk[1071] - _kk[1212] * _kk[1613] - _kk[1590] * _kk[1532]
-            - _kk[1199] * _kk[1560])
-        - _kk[1590]
-            * (-(_kk[1590] * _kk[973]) + _kk[1532] - _kk[937] * _kk[1616]
-                - _kk[1561] * _kk[989])
-        - (_kk[1539] - _kk[1560] * _kk[1553] - _kk[1612] * _kk[580]
-            - 0.0005426192213171667 * _kk[1564]) * _kk[1564]
-        - _kk[1589]
-            * (_kk[1039] - _kk[773] * _kk[1571] - 0.0005426192213171667 * _kk[1589]
-                - _kk[1572] * _kk[1003]);
-    _kk[1656] = 1.0 / _kk[1655];
-    _kk[1657] = _kk[596] * _kk[54] + 2.0 * _kk[31] * _kk[595] - 2.0 * _kk[581] * _kk[2];
-    _kk[1658] = _kk[54] * _kk[621] + 2.0 * _kk[619] * _kk[31] - 2.0 * _kk[2] * _kk[620];
-    _kk[1659] = -(_kk[1553] * _kk[1657]) - _kk[471] * _kk[618] - _kk[1658] * _kk[1558];
-    _kk[1660] = -(0.0005426192213171667 * _kk[1657]) + _kk[1533] - _kk[1658] * _kk[1553]
-        - _kk[471] * _kk[580];
-    _kk[1661] = _kk[1200] - _kk[1007] * _kk[1030] - _kk[1006] * _kk[1026]
-        - _kk[995] * _kk[989];
-    _kk[1662] = 2.0 * _kk[709] * _kk[31] - 2.0 * _kk[707] * _kk[2] + _kk[54] * _kk[706];
-    _kk[1663] = -(_kk[996] * _kk[773]) - _kk[1662] * _kk[638] + _kk[1147]
-        - _kk[775] * _kk[768];
-    _kk[1664] = -(2.0 * _kk[31] * _kk[1172]) - _kk[54] * _kk[1173]
-        + 2.0 * _kk[2] * _kk[1171];
-    _kk[1665] = _kk[1214] * _kk[54] + 2.0 * _kk[1215] * _kk[31]
-        - 2.0 * _kk[2] * _kk[1213];
-    _kk[1666] = _kk[1144] * _kk[54] + 2.0 * _kk[1076] * _kk[31]
-        - 2.0 * _kk[2] * _kk[1143];
-    _kk[1667] = -(_kk[1664] * _kk[1211]) - 0.0005426192213171667 * _kk[1665]
-        - _kk[1666] * _kk[1610] + _kk[1207];
-    _kk[1668] = -(_kk[1006] * _kk[1007]) - 0.0005426192213171667 * _kk[1030] + _kk[1176]
-        - _kk[937] * _kk[995];
-    _kk[1669] = -(_kk[775] * _kk[638]) - _kk[1003] * _kk[996] - _kk[1587] * _kk[1662];
-    _kk[1670] = _kk[1031] - _kk[471] * _kk[601] - _kk[1658] * _kk[618]
-        - _kk[1657] * _kk[580];
-    _kk[1671] = -(_kk[973] * _kk[995]) - _kk[937] * _kk[1030] - _kk[1006] * _kk[989];
-    _kk[1672] = _kk[1042] - _kk[1665] * _kk[1211] - _kk[1664] * _kk[1169]
-        - _kk[1666] * _kk[1567];
-    _kk[1673] = -(_kk[1003] * _kk[1662]) - 0.0005426192213171667 * _kk[996]
-        - _kk[773] * _kk[775] + _kk[1036];
-    _kk[1674] = -(_kk[1567] * _kk[1664]) - _kk[1665] * _kk[1610] - _kk[1666] * _kk[1606];
-    _kk[1675] = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _kk[1645] + _kk[1619] + _kk[1628] + _kk[1640] + _kk[1646] + _kk[1629]
-        + _kk[1641] + _kk[1620];
-    _kk[1676] = -(_kk[1659] * _kk[1560]) - _kk[1660] * _kk[1564] - _kk[1661] * _kk[1561]
-        - _kk[1571] * _kk[1663] - _kk[1667] * _kk[1613] - _kk[1668] * _kk[1616]
-        - _kk[1572] * _kk[1669] - _kk[1670] * _kk[1612] - _kk[1590] * _kk[1671]
-        - _kk[1565] * _kk[1672] - _kk[1589] * _kk[1673] - _kk[1591] * _kk[1674]
-        + (-(_kk[1006] * _kk[1204]) - _kk[1664] * _kk[1170] - _kk[1665] * _kk[1212]
-            - _kk[1675] - _kk[1532] * _kk[995] - _kk[1164] * _kk[1662]
-            - _kk[1199] * _kk[1658] - _kk[1071] * _kk[1666] - _kk[1039] * _kk[996]
-            - _kk[1178] * _kk[1030] - _kk[1182] * _kk[775] - _kk[1539] * _kk[1657]
-            - _kk[471] * _kk[1035]);
-    _kk[1677] = _kk[1656] * _kk[1676];
-    _kk[1678] = _kk[13] * _kk[257] - 2.0 * _kk[35] * _kk[407];
-    _kk[1679] = _kk[258] * _kk[764] - _kk[1678] * _kk[763] - _kk[410] * _kk[762];
-    _kk[1680] = -(_kk[992] * _kk[187]) - _kk[990] * _kk[113] + _kk[991] * _kk[154];
-    _kk[1681] = _kk[951] * _kk[113] - _kk[954] * _kk[154] + _kk[952] * _kk[187];
-    _kk[1682] = _kk[1144] * _kk[308] + _kk[1076] * _kk[329] - _kk[368] * _kk[1143];
-    _kk[1683] = -(_kk[131] * _kk[620]) + _kk[619] * _kk[169] + _kk[120] * _kk[621];
-    _kk[1684] = -_kk[1652];
-    _kk[1685] = _kk[274] * _kk[1638] + _kk[1684];
-    _kk[1686] = 0.0086740799087429 * _kk[9];
-    _kk[1687] = _kk[1195] + _kk[1686];
-    _kk[1688] = 0.0086740799087429 * _kk[229];
-    _kk[1689] = _kk[1688] + _kk[1148];
-    _kk[1690] = -(_kk[1636] * _kk[74]) + _kk[1202];
-    _kk[1691] = -(_kk[1624] * _kk[229]) + _kk[1180];
-    _kk[1692] = -_kk[1625];
-    _kk[1693] = _kk[1626] * _kk[230] + _kk[1692];
-    _kk[1694] = -(0.0086740799087429 * _kk[74]);
-    _kk[1695] = _kk[1528] + _kk[1694];
-    _kk[1696] = -_kk[1634];
-    _kk[1697] = _kk[1696] + _kk[10] * _kk[1637];
-    _kk[1698] = _kk[1033] - _kk[1633] * _kk[9];
-    _kk[1699] = -(0.0086740799087429 * _kk[273]);
-    _kk[1700] = _kk[1699] + _kk[1043];
-    _kk[1701] = -(_kk[1653] * _kk[273]) + _kk[1168];
-    _kk[1702] = -_kk[1635];
-    _kk[1703] = _kk[1702] + _kk[1651] * _kk[75];
-    _kk[1704] = _kk[1685] * _kk[273] - 0.0875 * _kk[1687] - 0.0875 * _kk[1689]
-        + _kk[1690] * _kk[75] + _kk[1691] * _kk[230] + _kk[229] * _kk[1693]
-        + 0.0875 * _kk[1695] + _kk[9] * _kk[1697] + _kk[1698] * _kk[10]
-        + 0.0875 * _kk[1700] + _kk[274] * _kk[1701] + _kk[1703] * _kk[74];
-    _kk[1705] = _kk[131] * _kk[469] - _kk[120] * _kk[468] - _kk[470] * _kk[169];
-    _kk[1706] = -(_kk[258] * _kk[771]) + _kk[770] * _kk[1678] + _kk[769] * _kk[410];
-    _kk[1707] = _kk[368] * _kk[1171] - _kk[308] * _kk[1173] - _kk[329] * _kk[1172];
-    _kk[1708] = _kk[976] * _kk[113] + _kk[187] * _kk[975] - _kk[974] * _kk[154];
-    _kk[1709] = -(_kk[707] * _kk[258]) + _kk[1678] * _kk[706] + _kk[410] * _kk[709];
-    _kk[1710] = -(_kk[581] * _kk[131]) + _kk[169] * _kk[595] + _kk[120] * _kk[596];
-    _kk[1711] = _kk[1215] * _kk[329] - _kk[368] * _kk[1213] + _kk[1214] * _kk[308];
-    _kk[1712] = _kk[607] * _kk[10];
-    _kk[1713] = _kk[601] * _kk[10] + _kk[1696] + 0.1946 * _kk[1712];
-    _kk[1714] = -(_kk[1683] * _kk[618]) - _kk[601] * _kk[1705] - _kk[1710] * _kk[580]
-        + _kk[1713];
-    _kk[1715] = _kk[274] * _kk[1165];
-    _kk[1716] = -(0.1946 * _kk[1715]) + _kk[1684] + _kk[274] * _kk[1169];
-    _kk[1717] = -(_kk[1711] * _kk[1211]) + _kk[1716] - _kk[1567] * _kk[1682]
-        - _kk[1169] * _kk[1707];
-    _kk[1718] = _kk[927] * _kk[75];
-    _kk[1719] = 0.1946 * _kk[1718] + _kk[1007] * _kk[75] - _kk[1177] * _kk[74];
-    _kk[1720] = _kk[1719] - 0.0005426192213171667 * _kk[1681] - _kk[937] * _kk[1708]
-        - _kk[1680] * _kk[1007];
-    _kk[1721] = _kk[230] * _kk[632];
-    _kk[1722] = _kk[230] * _kk[768] - 0.1946 * _kk[1721] + _kk[1692];
-    _kk[1723] = -(_kk[773] * _kk[1706]) + _kk[1722] - _kk[1679] * _kk[768]
-        - _kk[1709] * _kk[638];
-    _kk[1724] = 0.1946 * _kk[1647];
-    _kk[1725] = _kk[1530] * _kk[75];
-    _kk[1726] = _kk[1724] + _kk[1725] - _kk[1527] * _kk[74];
-    _kk[1727] = -(_kk[1680] * _kk[989]) - _kk[973] * _kk[1708] + _kk[1726]
-        - _kk[937] * _kk[1681];
-    _kk[1728] = _kk[1001] * _kk[230];
-    _kk[1729] = -(_kk[229] * _kk[1038]) + _kk[230] * _kk[773] - 0.1946 * _kk[1728];
-    _kk[1730] = -(0.0005426192213171667 * _kk[1706]) - _kk[1003] * _kk[1709]
-        - _kk[773] * _kk[1679] + _kk[1729];
-    _kk[1731] = 0.1946 * _kk[1621];
-    _kk[1732] = _kk[10] * _kk[1197];
-    _kk[1733] = _kk[1731] - _kk[9] * _kk[1194] + _kk[1732];
-    _kk[1734] = -(_kk[1683] * _kk[1558]) - _kk[618] * _kk[1705] - _kk[1710] * _kk[1553]
-        + _kk[1733];
-    _kk[1735] = _kk[1205] * _kk[274];
-    _kk[1736] = _kk[274] * _kk[1211] - 0.1946 * _kk[1735] - _kk[1210] * _kk[273];
-    _kk[1737] = -(_kk[1211] * _kk[1707]) - _kk[1682] * _kk[1610] + _kk[1736]
-        - 0.0005426192213171667 * _kk[1711];
-    _kk[1738] = _kk[274] * _kk[1069];
-    _kk[1739] = -(0.1946 * _kk[1630]);
-    _kk[1740] = _kk[1738] - _kk[1058] * _kk[273] + _kk[1739];
-    _kk[1741] = -(_kk[1711] * _kk[1610]) + _kk[1740] - _kk[1567] * _kk[1707]
-        - _kk[1606] * _kk[1682];
-    _kk[1742] = -(0.1946 * _kk[1642]);
-    _kk[1743] = _kk[230] * _kk[1162];
-    _kk[1744] = _kk[1742] - _kk[1161] * _kk[229] + _kk[1743];
-    _kk[1745] = _kk[1744] - _kk[1587] * _kk[1709] - _kk[1003] * _kk[1706]
-        - _kk[638] * _kk[1679];
-    _kk[1746] = _kk[982] * _kk[75];
-    _kk[1747] = _kk[1026] * _kk[75] + _kk[1702] + 0.1946 * _kk[1746];
-    _kk[1748] = -(_kk[1680] * _kk[1026]) + _kk[1747] - _kk[1007] * _kk[1681]
-        - _kk[1708] * _kk[989];
-    _kk[1749] = _kk[1534] * _kk[10];
-    _kk[1750] = -(_kk[9] * _kk[1538]) + _kk[10] * _kk[580] + 0.1946 * _kk[1749];
-    _kk[1751] = -(_kk[580] * _kk[1705]) - 0.0005426192213171667 * _kk[1710]
-        - _kk[1683] * _kk[1553] + _kk[1750];
-    _kk[1752] = -(_kk[1182] * _kk[1679]) - _kk[1680] * _kk[1204] - _kk[1178] * _kk[1681]
-        - _kk[1071] * _kk[1682] - _kk[1199] * _kk[1683] + _kk[1704]
-        - _kk[1035] * _kk[1705] - _kk[1039] * _kk[1706] - _kk[1170] * _kk[1707]
-        - _kk[1532] * _kk[1708] - _kk[1164] * _kk[1709] - _kk[1710] * _kk[1539]
-        - _kk[1212] * _kk[1711] - _kk[1714] * _kk[1612] - _kk[1565] * _kk[1717]
-        - _kk[1720] * _kk[1616] - _kk[1723] * _kk[1571] - _kk[1727] * _kk[1590]
-        - _kk[1589] * _kk[1730] - _kk[1560] * _kk[1734] - _kk[1737] * _kk[1613]
-        - _kk[1591] * _kk[1741] - _kk[1572] * _kk[1745] - _kk[1748] * _kk[1561]
-        - _kk[1564] * _kk[1751];
-    _kk[1753] = _kk[1656] * _kk[1752];
-    _kk[1754] = _kk[1699] + _kk[1195] + _kk[1688] + _kk[1528] + _kk[1043] + _kk[1686]
-        + _kk[1694] + _kk[1148];
-    _kk[1755] = -(_kk[1676] * _kk[1753])
-        + (-(_kk[1664] * _kk[1716]) - _kk[1665] * _kk[1736] - _kk[1666] * _kk[1740]
-            - _kk[1722] * _kk[775] - _kk[1744] * _kk[1662] - _kk[1658] * _kk[1733]
-            - _kk[471] * _kk[1713] + _kk[1754] - _kk[1657] * _kk[1750]
-            - _kk[995] * _kk[1726] - _kk[996] * _kk[1729] - _kk[1006] * _kk[1747]
-            - _kk[1719] * _kk[1030]) - _kk[1659] * _kk[1683] - _kk[1661] * _kk[1680]
-        - _kk[1667] * _kk[1711] - _kk[1679] * _kk[1663] - _kk[1668] * _kk[1681]
-        - _kk[1671] * _kk[1708] - _kk[1673] * _kk[1706] - _kk[1672] * _kk[1707]
-        - _kk[1670] * _kk[1705] - _kk[1709] * _kk[1669] - _kk[1710] * _kk[1660]
-        - _kk[1674] * _kk[1682];
-    _kk[1756] = 0.0875 * _kk[1630];
-    _kk[1757] = -(0.0875 * _kk[1621]);
-    _kk[1758] = -(0.0875 * _kk[1642]);
-    _kk[1759] = 0.0875 * _kk[1647];
-    _kk[1760] = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _kk[1623] - _kk[1701] * _kk[273] + _kk[1756]
-        + _kk[1756] - _kk[1690] * _kk[74] + _kk[1685] * _kk[274] + _kk[1632]
-        + _kk[230] * _kk[1693] - _kk[1691] * _kk[229] + _kk[1757] + _kk[1757])
-        + (-(_kk[1698] * _kk[9]) + _kk[1644] + _kk[1650] + _kk[10] * _kk[1697]
-            + _kk[1758] + _kk[1758] + _kk[1759] + _kk[1759] + _kk[1703] * _kk[75]);
-    _kk[1761] = -(_kk[1680] * _kk[1748]) - _kk[1730] * _kk[1706] - _kk[1683] * _kk[1734]
-        - _kk[1752] * _kk[1753] - _kk[1681] * _kk[1720] - _kk[1710] * _kk[1751]
-        - _kk[1727] * _kk[1708]
-        + (-(_kk[1729] * _kk[1706]) - _kk[1740] * _kk[1682] + _kk[1760]
-            - _kk[1708] * _kk[1726] - _kk[1710] * _kk[1750] - _kk[1722] * _kk[1679]
-            - _kk[1716] * _kk[1707] - _kk[1683] * _kk[1733] - _kk[1680] * _kk[1747]
-            - _kk[1736] * _kk[1711] - _kk[1719] * _kk[1681] - _kk[1744] * _kk[1709]
-            - _kk[1713] * _kk[1705]) - _kk[1707] * _kk[1717] - _kk[1741] * _kk[1682]
-        - _kk[1737] * _kk[1711] - _kk[1745] * _kk[1709] - _kk[1723] * _kk[1679]
-        - _kk[1714] * _kk[1705];
-    _kk[1762] = 1.0 / _kk[1761];
-    _kk[1763] = _kk[1755] * _kk[1762];
-    _kk[1764] = _kk[1354] * _kk[273];
-    _kk[1765] = _kk[1360] * _kk[274];
-    _kk[1766] = _kk[1764] + _kk[1765];
-    _kk[1767] = _kk[1522] * _kk[74];
-    _kk[1768] = _kk[75] * _kk[1515];
-    _kk[1769] = _kk[1767] + _kk[1768];
-    _kk[1770] = _kk[1453] * _kk[229];
-    _kk[1771] = _kk[1459] * _kk[230];
-    _kk[1772] = _kk[1770] + _kk[1771];
-    _kk[1773] = base_vx * base_vz;
-    _kk[1774] = -(1.16115091 * _kk[1773]);
-    _kk[1775] = _kk[1347] * _kk[9];
-    _kk[1776] = _kk[1331] * _kk[10];
-    _kk[1777] = _kk[1775] + _kk[1776];
-    _kk[1778] = 0.00578574 * _kk[446];
-    _kk[1779] = 1.16115091 * _kk[1773];
-    _kk[1780] = base_my
-        - (_kk[447] - _kk[229] * _kk[1512] + _kk[10] * _kk[1369] + _kk[1435] * _kk[230]
-            - 0.1946 * _kk[1766] + _kk[1486] * _kk[274] + 0.1946 * _kk[1769]
-            - _kk[1403] * _kk[9] - 0.1946 * _kk[1772] - _kk[1301] * _kk[273] + _kk[1774]
-            + 0.1946 * _kk[1777] + _kk[1778] - _kk[74] * _kk[1428] + _kk[1779]
-            + _kk[1313] * _kk[75]);
-    _kk[1781] = -(_kk[1563] * _kk[1710]) - _kk[994] * _kk[1708] - _kk[1711] * _kk[1615]
-        - _kk[1005] * _kk[1706] - _kk[1569] * _kk[1707] - _kk[1617] * _kk[1753]
-        - _kk[1709] * _kk[1588]
-        + (_kk[1744] * _kk[711] + _kk[1716] * _kk[1174] + _kk[772] * _kk[1729]
-            + _kk[1750] * _kk[598] + _kk[1780] + _kk[1719] * _kk[956]
-            + _kk[622] * _kk[1733] + _kk[1722] * _kk[765] + _kk[1216] * _kk[1736]
-            + _kk[1747] * _kk[993] + _kk[1740] * _kk[1146] + _kk[1713] * _kk[602]
-            + _kk[977] * _kk[1726]) - _kk[623] * _kk[1705] - _kk[1559] * _kk[1683]
-        - _kk[774] * _kk[1679] - _kk[1680] * _kk[1027] - _kk[1611] * _kk[1682]
-        - _kk[1029] * _kk[1681];
-    _kk[1782] = 1.16115091 * base_vz * base_wy;
-    _kk[1783] = -(1.16115091 * base_vy * base_wz);
-    _kk[1784] = base_fx
-        - ((_kk[1302] + _kk[1398] + _kk[1426] + 22.7817808542 * _kk[31] + _kk[1303]
-            + _kk[1303] + _kk[1303] + _kk[1303] + _kk[1461] + _kk[1399] + _kk[1436]
-            + _kk[1412] + _kk[1437] + _kk[1304] + _kk[1782] + _kk[1413])
-            + (_kk[1783] + _kk[1462] + _kk[1306] + _kk[1415] + _kk[1419] + _kk[1420]
-                + _kk[1275] + _kk[1438] + _kk[1463] + _kk[1280] + _kk[1427]));
-    _kk[1785] = _kk[331] * _kk[1076] - _kk[370] * _kk[1143] + _kk[1144] * _kk[306];
-    _kk[1786] = _kk[331] * _kk[1215] + _kk[1214] * _kk[306] - _kk[370] * _kk[1213];
-    _kk[1787] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1603] + _kk[1605] + _kk[1631];
-    _kk[1788] = _kk[370] * _kk[1171] - _kk[1173] * _kk[306] - _kk[331] * _kk[1172];
-    _kk[1789] = -(_kk[1606] * _kk[1785]) - _kk[1786] * _kk[1610] + _kk[1787]
-        - _kk[1788] * _kk[1567];
-    _kk[1790] = _kk[1607] - 0.0875 * _kk[1735] + _kk[1608] + _kk[1609];
-    _kk[1791] = -(_kk[1785] * _kk[1610]) - 0.0005426192213171667 * _kk[1786]
-        - _kk[1788] * _kk[1211] + _kk[1790];
-    _kk[1792] = _kk[627] + 0.0875 * _kk[1721] + _kk[633] + _kk[637];
-    _kk[1793] = 2.0 * _kk[2] * _kk[257] - 2.0 * _kk[407] * _kk[31];
-    _kk[1794] = -(_kk[707] * _kk[260]) + _kk[408] * _kk[709] + _kk[1793] * _kk[706];
-    _kk[1795] = _kk[260] * _kk[764] - _kk[408] * _kk[762] - _kk[1793] * _kk[763];
-    _kk[1796] = -(_kk[260] * _kk[771]) + _kk[770] * _kk[1793] + _kk[769] * _kk[408];
-    _kk[1797] = _kk[1792] - _kk[1794] * _kk[638] - _kk[1795] * _kk[768]
-        - _kk[773] * _kk[1796];
-    _kk[1798] = -(0.0875 * _kk[1715]) + _kk[1566] + _kk[1064] + _kk[1068];
-    _kk[1799] = _kk[1798] - _kk[1567] * _kk[1785] - _kk[1788] * _kk[1169]
-        - _kk[1786] * _kk[1211];
-    _kk[1800] = _kk[53] * _kk[621] - _kk[71] * _kk[620] + _kk[619] * _kk[168];
-    _kk[1801] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1555] + _kk[1557] + _kk[1622];
-    _kk[1802] = -(_kk[581] * _kk[71]) + _kk[53] * _kk[596] + _kk[168] * _kk[595];
-    _kk[1803] = _kk[71] * _kk[469] - _kk[470] * _kk[168] - _kk[53] * _kk[468];
-    _kk[1804] = -(_kk[1800] * _kk[1558]) + _kk[1801] - _kk[1553] * _kk[1802]
-        - _kk[1803] * _kk[618];
-    _kk[1805] = _kk[991] * _kk[157] - _kk[189] * _kk[992] - _kk[990] * _kk[104];
-    _kk[1806] = _kk[189] * _kk[975] - _kk[157] * _kk[974] + _kk[976] * _kk[104];
-    _kk[1807] = -(_kk[954] * _kk[157]) + _kk[951] * _kk[104] + _kk[952] * _kk[189];
-    _kk[1808] = -(0.0875 * _kk[1746]) + _kk[983] + _kk[985] + _kk[988];
-    _kk[1809] = -(_kk[1026] * _kk[1805]) - _kk[1806] * _kk[989] - _kk[1807] * _kk[1007]
-        + _kk[1808];
-    _kk[1810] = _kk[998] + _kk[1000] + 0.0875 * _kk[1728] + _kk[1002];
-    _kk[1811] = -(_kk[1003] * _kk[1794]) + _kk[1810] - _kk[1795] * _kk[773]
-        - 0.0005426192213171667 * _kk[1796];
-    _kk[1812] = 0.0875 * _kk[1749] + _kk[1550] + _kk[1551] + _kk[1552];
-    _kk[1813] = -(_kk[1803] * _kk[580]) - 0.0005426192213171667 * _kk[1802]
-        - _kk[1800] * _kk[1553] + _kk[1812];
-    _kk[1814] = _kk[928] - 0.0875 * _kk[1718] + _kk[932] + _kk[936];
-    _kk[1815] = -(0.0005426192213171667 * _kk[1807]) - _kk[1806] * _kk[937] + _kk[1814]
-        - _kk[1805] * _kk[1007];
-    _kk[1816] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1648] + _kk[968] + _kk[972];
-    _kk[1817] = -(_kk[1806] * _kk[973]) - _kk[1805] * _kk[989] - _kk[937] * _kk[1807]
-        + _kk[1816];
-    _kk[1818] = _kk[967] * _kk[80] - _kk[971] * _kk[79];
-    _kk[1819] = _kk[5] * _kk[1554] - _kk[1556] * _kk[4];
-    _kk[1820] = _kk[1583] * _kk[228] - _kk[227] * _kk[1585];
-    _kk[1821] = _kk[281] * _kk[1604] - _kk[280] * _kk[1602];
-    _kk[1822] = _kk[1818] * _kk[75] + _kk[10] * _kk[1819] - 0.1946 * _kk[1689]
-        + _kk[1163] + _kk[1820] * _kk[230] + 0.1946 * _kk[1687] + 0.1946 * _kk[1695]
-        + _kk[1070] + _kk[1531] - 0.1946 * _kk[1700] + _kk[1821] * _kk[274] + _kk[1198];
-    _kk[1823] = 0.0001647932655248012 + 4.5093845e-5 + _kk[1584] + _kk[1586] + _kk[1643];
-    _kk[1824] = _kk[1823] - _kk[1587] * _kk[1794] - _kk[1795] * _kk[638]
-        - _kk[1003] * _kk[1796];
-    _kk[1825] = 0.0875 * _kk[1712] + _kk[608] + _kk[612] + _kk[617];
-    _kk[1826] = -(_kk[1800] * _kk[618]) - _kk[1802] * _kk[580] - _kk[1803] * _kk[601]
-        + _kk[1825];
-    _kk[1827] = -(_kk[1791] * _kk[1613]) - _kk[1591] * _kk[1789] - _kk[1797] * _kk[1571]
-        - _kk[1565] * _kk[1799] - _kk[1560] * _kk[1804] - _kk[1561] * _kk[1809]
-        - _kk[1589] * _kk[1811] - _kk[1564] * _kk[1813] - _kk[1815] * _kk[1616]
-        - _kk[1590] * _kk[1817]
-        + (-(_kk[1806] * _kk[1532]) - _kk[1039] * _kk[1796] - _kk[1788] * _kk[1170]
-            - _kk[1164] * _kk[1794] - _kk[1795] * _kk[1182] - _kk[1803] * _kk[1035]
-            - _kk[1212] * _kk[1786] - _kk[1199] * _kk[1800] - _kk[1071] * _kk[1785]
-            + _kk[1822] - _kk[1178] * _kk[1807] - _kk[1805] * _kk[1204]
-            - _kk[1539] * _kk[1802]) - _kk[1572] * _kk[1824] - _kk[1826] * _kk[1612];
-    _kk[1828] = _kk[1656] * _kk[1827];
-    _kk[1829] = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _kk[1627] + _kk[1738] + _kk[1742] + _kk[1724]
-        - _kk[1818] * _kk[74] + _kk[1725] - 0.0875 * _kk[1639] + _kk[1731]
-        - _kk[9] * _kk[1819] + _kk[1739] + 0.0875 * _kk[1649] + _kk[1743])
-        + (-(_kk[1820] * _kk[229]) - 0.0875 * _kk[1618] + _kk[1732]
-            - _kk[1821] * _kk[273]);
-    _kk[1830] = -(_kk[1682] * _kk[1789]) - _kk[1752] * _kk[1828]
-        + (-(_kk[1786] * _kk[1736]) - _kk[1806] * _kk[1726] + _kk[1829]
-            - _kk[1805] * _kk[1747] - _kk[1744] * _kk[1794] - _kk[1740] * _kk[1785]
-            - _kk[1729] * _kk[1796] - _kk[1800] * _kk[1733] - _kk[1803] * _kk[1713]
-            - _kk[1802] * _kk[1750] - _kk[1788] * _kk[1716] - _kk[1719] * _kk[1807]
-            - _kk[1722] * _kk[1795]) - _kk[1826] * _kk[1705] - _kk[1680] * _kk[1809]
-        - _kk[1811] * _kk[1706] - _kk[1681] * _kk[1815] - _kk[1707] * _kk[1799]
-        - _kk[1710] * _kk[1813] - _kk[1797] * _kk[1679] - _kk[1791] * _kk[1711]
-        - _kk[1709] * _kk[1824] - _kk[1683] * _kk[1804] - _kk[1817] * _kk[1708];
-    _kk[1831] = -(_kk[1763] * _kk[1830]) - _kk[1660] * _kk[1802] - _kk[1676] * _kk[1828]
-        - _kk[1670] * _kk[1803] - _kk[1806] * _kk[1671] - _kk[1669] * _kk[1794]
-        - _kk[1667] * _kk[1786] - _kk[1661] * _kk[1805] - _kk[1785] * _kk[1674]
-        - _kk[1668] * _kk[1807] - _kk[1673] * _kk[1796]
-        + (-(_kk[1798] * _kk[1664]) - _kk[1006] * _kk[1808] - _kk[1665] * _kk[1790]
-            - _kk[996] * _kk[1810] - _kk[1792] * _kk[775] - _kk[1658] * _kk[1801]
-            - _kk[1657] * _kk[1812] - _kk[1666] * _kk[1787] - _kk[1823] * _kk[1662]
-            - _kk[471] * _kk[1825] - _kk[1814] * _kk[1030] - _kk[995] * _kk[1816])
-        - _kk[1788] * _kk[1672] - _kk[1659] * _kk[1800] - _kk[1795] * _kk[1663];
-    _kk[1832] = _kk[1830] * _kk[1762];
-    _kk[1833] = -(0.1946 * _kk[1627]);
-    _kk[1834] = -(0.1946 * _kk[1639]);
-    _kk[1835] = 0.1946 * _kk[1649];
-    _kk[1836] = 0.1946 * _kk[1618];
-    _kk[1837] = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+    let _k0 = base_qx * base_qy;
+    let _k1 = base_qz * base_qw;
+    let _k2 = _k0 + _k1;
+    let _k3 = -(0.3892 * _k2);
+    let (_k4, _k5) = ::libm::sincos(HL_HFE);
+    let _k6 = base_qy * base_qz;
+    let _k7 = base_qx * base_qw;
+    let _k8 = _k6 - _k7;
+    let (_k9, _k10) = ::libm::sincos(HL_HAA);
+    let _k11 = base_qz * base_qz;
+    let _k12 = base_qx * base_qx;
+    let _k13 = 1.0 - 2.0 * (_k11 + _k12);
+    let _k14 = 2.0 * _k8 * _k10 - _k13 * _k9;
+    let _k15 = 2.0 * _k5 * _k2 - _k14 * _k4;
+    let (_k16, _k17) = ::libm::sincos(HL_KFE);
+    let _k18 = _k5 * _k14 + 2.0 * _k2 * _k4;
+    let _k19 = _k15 * _k16 + _k18 * _k17;
+    let _k20 = -(0.16 * _k19);
+    let _k21 = 0.0875 * _k13;
+    let _k22 = 2.0 * _k8 * _k9 + _k13 * _k10;
+    let _k23 = 0.03745 * _k22;
+    let _k24 = 0.008 * _k22;
+    let _k25 = 0.014 * _k22;
+    let _k26 = -base_y;
+    let _k27 = -(0.16 * _k18);
+    let _k28 = base_y + _k3 + _k20 + _k21 + _k23 + _k24 + _k25 + _k26 + _k27;
+    let _k29 = base_qy * base_qw;
+    let _k30 = base_qx * base_qz;
+    let _k31 = -_k29 + _k30;
+    let _k32 = base_qy * base_qy;
+    let _k33 = 1.0 - 2.0 * (_k12 + _k32);
+    let _k34 = _k9 * _k33;
+    let _k35 = _k6 + _k7;
+    let _k36 = _k35 * _k10;
+    let _k37 = _k34 + 2.0 * _k36;
+    let _k38 = 0.008 * _k37;
+    let _k39 = -(0.3892 * _k31);
+    let _k40 = 0.175 * _k35;
+    let _k41 = -base_z;
+    let _k42 = _k10 * _k33;
+    let _k43 = _k35 * _k9;
+    let _k44 = _k42 - 2.0 * _k43;
+    let _k45 = -(_k44 * _k4) + 2.0 * _k5 * _k31;
+    let _k46 = _k5 * _k44 + 2.0 * _k31 * _k4;
+    let _k47 = _k45 * _k16 + _k17 * _k46;
+    let _k48 = -(0.16 * _k47);
+    let _k49 = 0.014 * _k37;
+    let _k50 = 0.03745 * _k37;
+    let _k51 = -(0.16 * _k46);
+    let _k52 = base_z + _k38 + _k39 + _k40 + _k41 + _k48 + _k49 + _k50 + _k51;
+    let _k53 = -(2.0 * _k28 * _k31) + 2.0 * _k52 * _k2;
+    let _k54 = 1.0 - 2.0 * (_k11 + _k32);
+    let _k55 = _k0 - _k1;
+    let _k56 = _k29 + _k30;
+    let _k57 = -(2.0 * _k55 * _k9) + 2.0 * _k56 * _k10;
+    let _k58 = _k5 * _k57 + _k54 * _k4;
+    let _k59 = -(0.16 * _k58);
+    let _k60 = 0.175 * _k55;
+    let _k61 = 2.0 * _k56 * _k9 + 2.0 * _k55 * _k10;
+    let _k62 = 0.008 * _k61;
+    let _k63 = 0.03745 * _k61;
+    let _k64 = 0.014 * _k61;
+    let _k65 = -(0.1946 * _k54);
+    let _k66 = -base_x;
+    let _k67 = _k5 * _k54 - _k4 * _k57;
+    let _k68 = _k67 * _k16 + _k58 * _k17;
+    let _k69 = -(0.16 * _k68);
+    let _k70 = base_x + _k59 + _k60 + _k62 + _k63 + _k64 + _k65 + _k66 + _k69;
+    let _k71 = -(_k52 * _k54) + 2.0 * _k31 * _k70;
+    let _k72 = 4.0 * _k8 * _k56;
+    let _k73 = 2.0 * _k54 * _k2;
+    let (_k74, _k75) = ::libm::sincos(HR_HAA);
+    let _k76 = 2.0 * _k56 * _k74 + 2.0 * _k55 * _k75;
+    let _k77 = -(0.014 * _k76);
+    let _k78 = -(2.0 * _k55 * _k74) + 2.0 * _k56 * _k75;
+    let (_k79, _k80) = ::libm::sincos(HR_HFE);
+    let _k81 = _k78 * _k80 + _k79 * _k54;
+    let _k82 = -(0.16 * _k81);
+    let _k83 = -(0.008 * _k76);
+    let _k84 = -(0.03745 * _k76);
+    let (_k85, _k86) = ::libm::sincos(HR_KFE);
+    let _k87 = -(_k78 * _k79) + _k80 * _k54;
+    let _k88 = _k85 * _k87 + _k86 * _k81;
+    let _k89 = -(0.16 * _k88);
+    let _k90 = -(0.175 * _k55);
+    let _k91 = base_x + _k77 + _k65 + _k82 + _k83 + _k84 + _k66 + _k89 + _k90;
+    let _k92 = _k13 * _k75 + 2.0 * _k8 * _k74;
+    let _k93 = -(0.014 * _k92);
+    let _k94 = -(_k13 * _k74) + 2.0 * _k8 * _k75;
+    let _k95 = 2.0 * _k80 * _k2 - _k79 * _k94;
+    let _k96 = _k80 * _k94 + 2.0 * _k79 * _k2;
+    let _k97 = _k85 * _k95 + _k86 * _k96;
+    let _k98 = -(0.16 * _k97);
+    let _k99 = -(0.008 * _k92);
+    let _k100 = -(0.0875 * _k13);
+    let _k101 = -(0.03745 * _k92);
+    let _k102 = -(0.16 * _k96);
+    let _k103 = base_y + _k3 + _k93 + _k98 + _k99 + _k26 + _k100 + _k101 + _k102;
+    let _k104 = -(2.0 * _k91 * _k2) + _k103 * _k54;
+    let _k105 = 4.0 * _k35 * _k35;
+    let _k106 = base_y - (base_y + _k3 + _k93 + _k100) + _k3 + _k93 + _k98 + _k99 + _k100
+        + _k101 + _k102;
+    let _k107 = base_x + _k77 + _k65 + _k82 - (base_x + _k77 + _k65 + _k90) + _k83 + _k84
+        + _k89 + _k90;
+    let _k108 = _k106 * _k76 - _k107 * _k92;
+    let _k109 = base_y - (base_y + _k3 + _k93 + _k100 + _k101 + _k102) + _k3 + _k93
+        + _k98 + _k99 + _k100 + _k101 + _k102;
+    let _k110 = base_x - (base_x + _k77 + _k65 + _k82 + _k84 + _k90) + _k77 + _k65 + _k82
+        + _k83 + _k84 + _k89 + _k90;
+    let _k111 = _k109 * _k76 - _k92 * _k110;
+    let _k112 = 4.0 * _k31 * _k31;
+    let _k113 = 2.0 * _k103 * _k55 - _k13 * _k91;
+    let _k114 = base_y - (base_y + _k3 + _k100) + _k3 + _k93 + _k98 + _k99 + _k100
+        + _k101 + _k102;
+    let _k115 = base_x + _k77 + _k65 + _k82 - (base_x + _k65 + _k90) + _k83 + _k84 + _k89
+        + _k90;
+    let _k116 = _k114 * _k54 - 2.0 * _k115 * _k2;
+    let _k117 = 2.0 * _k103 * _k56 - 2.0 * _k8 * _k91;
+    let _k118 = _k33 * _k33;
+    let _k119 = 1.0
+        / (_k104 * _k104 + _k105 + _k108 * _k108 + _k111 * _k111 + _k112 + _k113 * _k113
+            + _k116 * _k116 + _k117 * _k117 + _k118);
+    let _k120 = _k52 * _k13 - 2.0 * _k35 * _k28;
+    let _k121 = 2.0 * _k54 * _k31;
+    let _k122 = 2.0 * _k56 * _k33;
+    let _k123 = 4.0 * _k35 * _k55;
+    let _k124 = 2.0 * _k52 * _k8 - _k28 * _k33;
+    let _k125 = _k120 * _k113 + _k121 + _k122 + _k123 + _k53 * _k104 + _k117 * _k124;
+    let _k126 = _k119 * _k125;
+    let _k127 = 4.0 * _k2 * _k31;
+    let _k128 = 2.0 * _k8 * _k33;
+    let _k129 = 2.0 * _k35 * _k13;
+    let _k130 = -(2.0 * _k52 * _k56) + _k33 * _k70;
+    let _k131 = -(2.0 * _k52 * _k55) + 2.0 * _k35 * _k70;
+    let _k132 = _k127 + _k128 + _k129 + _k117 * _k130 + _k131 * _k113 + _k71 * _k104;
+    let _k133 = 4.0 * _k8 * _k8;
+    let _k134 = 4.0 * _k2 * _k2;
+    let _k135 = _k35 * _k75;
+    let _k136 = _k74 * _k33;
+    let _k137 = 2.0 * _k135 + _k136;
+    let _k138 = -(0.03745 * _k137);
+    let _k139 = -(0.175 * _k35);
+    let _k140 = _k75 * _k33;
+    let _k141 = _k35 * _k74;
+    let _k142 = _k140 - 2.0 * _k141;
+    let _k143 = _k80 * _k142 + 2.0 * _k79 * _k31;
+    let _k144 = -(0.16 * _k143);
+    let _k145 = -(0.014 * _k137);
+    let _k146 = -(0.008 * _k137);
+    let _k147 = -(_k79 * _k142) + 2.0 * _k80 * _k31;
+    let _k148 = _k85 * _k147 + _k86 * _k143;
+    let _k149 = -(0.16 * _k148);
+    let _k150 = base_z + _k39 + _k138 + _k139 + _k41 + _k144 + _k145 + _k146 + _k149;
+    let _k151 = -(2.0 * _k56 * _k150) + _k91 * _k33;
+    let _k152 = base_z + _k39 + _k138 + _k139
+        - (base_z + _k39 + _k138 + _k139 + _k144 + _k145) + _k144 + _k145 + _k146
+        + _k149;
+    let _k153 = -(_k152 * _k76) + _k110 * _k137;
+    let _k154 = -(2.0 * _k55 * _k150) + 2.0 * _k35 * _k91;
+    let _k155 = base_z + _k39 + _k138 + _k139 - (base_z + _k39 + _k139) + _k144 + _k145
+        + _k146 + _k149;
+    let _k156 = 2.0 * _k115 * _k31 - _k155 * _k54;
+    let _k157 = -(_k54 * _k150) + 2.0 * _k91 * _k31;
+    let _k158 = base_z + _k39 + _k138 + _k139 + _k144 + _k145 + _k146
+        - (base_z + _k39 + _k139 + _k145) + _k149;
+    let _k159 = -(_k76 * _k158) + _k107 * _k137;
+    let _k160 = _k153 * _k111 + _k127 + _k113 * _k154 + _k128 + _k156 * _k116
+        + _k157 * _k104 + _k129 + _k108 * _k159 + _k117 * _k151;
+    let _k161 = _k119 * _k160;
+    let _k162 = _k13 * _k13;
+    let _k163 = 1.0
+        / (_k133 + _k134 + _k151 * _k151 - _k161 * _k160 + _k162 + _k154 * _k154
+            + _k159 * _k159 + _k156 * _k156 + _k157 * _k157 + _k153 * _k153);
+    let _k164 = 2.0 * _k13 * _k55;
+    let _k165 = _k72 + _k73 + _k124 * _k151 + _k164 + _k53 * _k157 + _k120 * _k154
+        - _k161 * _k125;
+    let _k166 = _k163 * _k165;
+    let _k167 = _k133 + _k134 + _k162 + _k151 * _k130 + _k131 * _k154 + _k71 * _k157
+        - _k161 * _k132;
+    let _k168 = _k28 * _k54 - 2.0 * _k2 * _k70;
+    let _k169 = -(_k13 * _k70) + 2.0 * _k28 * _k55;
+    let _k170 = 2.0 * _k28 * _k56 - 2.0 * _k8 * _k70;
+    let _k171 = _k168 * _k104 + _k105 + _k169 * _k113 + _k112 + _k117 * _k170 + _k118;
+    let _k172 = _k119 * _k171;
+    let _k173 = base_z + _k38 + _k39 + _k40 + _k48 + _k49
+        - (base_z + _k39 + _k40 + _k49 + _k50 + _k51) + _k50 + _k51;
+    let _k174 = base_x + _k59 + _k60 + _k62 + _k63
+        - (base_x + _k59 + _k60 + _k63 + _k64 + _k65) + _k64 + _k65 + _k69;
+    let _k175 = -(_k173 * _k61) + _k174 * _k37;
+    let _k176 = base_y + _k3 + _k20 - (base_y + _k3 + _k21 + _k23 + _k25 + _k27) + _k21
+        + _k23 + _k24 + _k25 + _k27;
+    let _k177 = -(_k22 * _k174) + _k61 * _k176;
+    let _k178 = base_y + _k3 + _k20 + _k21 + _k23 + _k24 + _k25 + _k27
+        - (base_y + _k3 + _k21 + _k25);
+    let _k179 = base_x + _k59 + _k60 + _k62 + _k63 + _k64 + _k65
+        - (base_x + _k60 + _k64 + _k65) + _k69;
+    let _k180 = _k61 * _k178 - _k22 * _k179;
+    let _k181 = base_z + _k38 + _k39 + _k40 + _k48 + _k49 - (base_z + _k39 + _k40 + _k49)
+        + _k50 + _k51;
+    let _k182 = _k179 * _k37 - _k61 * _k181;
+    let _k183 = _k168 * _k157 + _k127 + _k170 * _k151 - _k172 * _k160 + _k128
+        + _k169 * _k154 + _k129;
+    let _k184 = _k183 * _k163;
+    let _k185 = _k92 * _k158 - _k106 * _k137;
+    let _k186 = -(_k103 * _k33) + 2.0 * _k8 * _k150;
+    let _k187 = -(2.0 * _k35 * _k103) + _k13 * _k150;
+    let _k188 = _k92 * _k152 - _k109 * _k137;
+    let _k189 = -(2.0 * _k103 * _k31) + 2.0 * _k2 * _k150;
+    let _k190 = 2.0 * _k155 * _k2 - 2.0 * _k114 * _k31;
+    let _k191 = _k185 * _k108 + _k121 + _k122 + _k189 * _k104 + _k190 * _k116
+        + _k111 * _k188 + _k123 + _k117 * _k186 + _k187 * _k113;
+    let _k192 = _k119 * _k191;
+    let _k193 = _k72 + _k73 + _k185 * _k159 + _k151 * _k186 + _k164 + _k187 * _k154
+        + _k153 * _k188 - _k192 * _k160 + _k189 * _k157 + _k190 * _k156;
+    let _k194 = _k193 * _k163;
+    let _k195 = _k72 + _k73 + _k164 - _k167 * _k194 + _k130 * _k186 + _k189 * _k71
+        + _k131 * _k187 - _k192 * _k132;
+    let _k196 = _k54 * _k54;
+    let _k197 = 4.0 * _k55 * _k55;
+    let _k198 = 4.0 * _k56 * _k56;
+    let _k199 = 1.0
+        / (_k190 * _k190 + _k188 * _k188 - _k193 * _k194 + _k196 + _k187 * _k187
+            + _k186 * _k186 + _k197 + _k185 * _k185 + _k198 - _k192 * _k191
+            + _k189 * _k189);
+    let _k200 = _k121 - _k183 * _k194 + _k122 + _k169 * _k187 + _k189 * _k168 + _k123
+        + _k170 * _k186 - _k192 * _k171;
+    let _k201 = _k199 * _k200;
+    let _k202 = base_x + _k59 + _k60 + _k62 + _k63 + _k64 + _k65 - (base_x + _k60 + _k65)
+        + _k69;
+    let _k203 = base_y + _k3 + _k20 + _k21 + _k23 + _k24 + _k25 - (base_y + _k3 + _k21)
+        + _k27;
+    let _k204 = -(2.0 * _k202 * _k2) + _k203 * _k54;
+    let _k205 = base_z - (base_z + _k39 + _k40) + _k38 + _k39 + _k40 + _k48 + _k49 + _k50
+        + _k51;
+    let _k206 = 2.0 * _k202 * _k31 - _k54 * _k205;
+    let _k207 = _k127 - _k172 * _k132 + _k169 * _k131 + _k128 + _k175 * _k177
+        + _k170 * _k130 + _k129 + _k180 * _k182 - _k167 * _k184 - _k195 * _k201
+        + _k204 * _k206 + _k71 * _k168;
+    let _k208 = 1.0
+        / (_k169 * _k169 + _k177 * _k177 + _k105 + _k168 * _k168 - _k183 * _k184
+            + _k170 * _k170 - _k201 * _k200 + _k112 - _k172 * _k171 + _k204 * _k204
+            + _k180 * _k180 + _k118);
+    let _k209 = _k22 * _k181 - _k178 * _k37;
+    let _k210 = _k120 * _k187 + _k196 + _k197 - _k194 * _k165 - _k192 * _k125
+        + _k53 * _k189 + _k198 + _k124 * _k186;
+    let _k211 = _k210 * _k199;
+    let _k212 = _k173 * _k22 - _k176 * _k37;
+    let _k213 = 2.0 * _k2 * _k205 - 2.0 * _k203 * _k31;
+    let _k214 = _k180 * _k209 + _k121 - _k211 * _k200 + _k120 * _k169 - _k172 * _k125
+        + _k122 - _k184 * _k165 + _k177 * _k212 + _k204 * _k213 + _k53 * _k168 + _k123
+        + _k170 * _k124;
+    let _k215 = _k208 * _k214;
+    let _k216 = _k53 * _k71 + _k72 + _k73 - _k126 * _k132 - _k166 * _k167 + _k124 * _k130
+        - _k207 * _k215 + _k182 * _k209 + _k206 * _k213 + _k175 * _k212 + _k164
+        + _k120 * _k131 - _k195 * _k211;
+    let _k217 = _k119 * _k132;
+    let _k218 = _k208 * _k207;
+    let _k219 = _k167 * _k163;
+    let _k220 = _k195 * _k199;
+    let _k221 = 1.0
+        / (-(_k217 * _k132) - _k207 * _k218 + _k131 * _k131 + _k133 + _k206 * _k206
+            - _k167 * _k219 + _k130 * _k130 + _k134 - _k195 * _k220 + _k175 * _k175
+            + _k162 + _k182 * _k182 + _k71 * _k71);
+    let _k222 = _k216 * _k221;
+    let _k223 = 1.0
+        / (-(_k216 * _k222) + _k124 * _k124 + _k53 * _k53 + _k212 * _k212 + _k209 * _k209
+            - _k166 * _k165 + _k196 + _k197 - _k214 * _k215 - _k210 * _k211
+            + _k213 * _k213 + _k120 * _k120 + _k198 - _k126 * _k125);
+    let _k224 = 0.1946 * _k54;
+    let (_k225, _k226) = ::libm::sincos(FL_KFE);
+    let (_k227, _k228) = ::libm::sincos(FL_HFE);
+    let (_k229, _k230) = ::libm::sincos(FL_HAA);
+    let _k231 = -(2.0 * _k55 * _k229) + 2.0 * _k56 * _k230;
+    let _k232 = _k227 * _k54 + _k228 * _k231;
+    let _k233 = _k228 * _k54 - _k227 * _k231;
+    let _k234 = _k226 * _k232 + _k225 * _k233;
+    let _k235 = -(0.16 * _k234);
+    let _k236 = -(0.16 * _k232);
+    let _k237 = 2.0 * _k55 * _k230 + 2.0 * _k56 * _k229;
+    let _k238 = 0.014 * _k237;
+    let _k239 = 0.03745 * _k237;
+    let _k240 = 0.008 * _k237;
+    let _k241 = base_x + _k224 + _k60 + _k235 + _k236 + _k238 + _k66 + _k239 + _k240;
+    let _k242 = _k35 * _k229;
+    let _k243 = _k230 * _k33;
+    let _k244 = -(2.0 * _k242) + _k243;
+    let _k245 = 2.0 * _k228 * _k31 - _k227 * _k244;
+    let _k246 = 2.0 * _k227 * _k31 + _k244 * _k228;
+    let _k247 = _k225 * _k245 + _k246 * _k226;
+    let _k248 = -(0.16 * _k247);
+    let _k249 = _k35 * _k230;
+    let _k250 = _k229 * _k33;
+    let _k251 = 2.0 * _k249 + _k250;
+    let _k252 = 0.008 * _k251;
+    let _k253 = 0.014 * _k251;
+    let _k254 = 0.03745 * _k251;
+    let _k255 = -(0.16 * _k246);
+    let _k256 = 0.3892 * _k31;
+    let _k257 = base_z + _k248 + _k40 + _k252 + _k41 + _k253 + _k254 + _k255 + _k256;
+    let _k258 = 2.0 * _k35 * _k241 - 2.0 * _k55 * _k257;
+    let _k259 = -(2.0 * _k56 * _k257) + _k241 * _k33;
+    let _k260 = 2.0 * _k241 * _k31 - _k54 * _k257;
+    let _k261 = _k127 + _k258 * _k113 + _k117 * _k259 + _k128 + _k260 * _k104 + _k129;
+    let _k262 = _k119 * _k261;
+    let _k263 = _k133 + _k134 + _k258 * _k154 + _k162 - _k262 * _k160 + _k260 * _k157
+        + _k259 * _k151;
+    let _k264 = _k72 + _k73 - _k263 * _k194 + _k258 * _k187 + _k164 - _k262 * _k191
+        + _k189 * _k260 + _k259 * _k186;
+    let _k265 = _k260 * _k168 + _k127 + _k128 - _k201 * _k264 + _k170 * _k259
+        - _k262 * _k171 + _k129 + _k169 * _k258 - _k263 * _k184;
+    let _k266 = _k265 * _k208;
+    let _k267 = _k199 * _k264;
+    let _k268 = _k263 * _k163;
+    let _k269 = -(_k207 * _k266) + _k133 + _k258 * _k131 + _k134 - _k262 * _k132
+        + _k260 * _k71 + _k162 - _k195 * _k267 + _k259 * _k130 - _k167 * _k268;
+    let _k270 = _k269 * _k221;
+    let _k271 = -(_k211 * _k264) - _k266 * _k214 + _k72 + _k73 + _k53 * _k260 + _k164
+        + _k120 * _k258 - _k262 * _k125 + _k124 * _k259 - _k270 * _k216 - _k166 * _k263;
+    let _k272 = _k223 * _k271;
+    let (_k273, _k274) = ::libm::sincos(FR_HAA);
+    let _k275 = 2.0 * _k8 * _k273 + _k274 * _k13;
+    let _k276 = -(0.03745 * _k275);
+    let _k277 = 0.3892 * _k2;
+    let _k278 = -(0.014 * _k275);
+    let _k279 = -(_k13 * _k273) + 2.0 * _k274 * _k8;
+    let (_k280, _k281) = ::libm::sincos(FR_HFE);
+    let _k282 = _k279 * _k281 + 2.0 * _k280 * _k2;
+    let (_k283, _k284) = ::libm::sincos(FR_KFE);
+    let _k285 = -(_k279 * _k280) + 2.0 * _k281 * _k2;
+    let _k286 = _k282 * _k284 + _k285 * _k283;
+    let _k287 = -(0.16 * _k286);
+    let _k288 = -(0.16 * _k282);
+    let _k289 = -(0.008 * _k275);
+    let _k290 = base_y + _k276 + _k277 + _k278 + _k287 + _k288 + _k289 + _k26 + _k100;
+    let _k291 = _k274 * _k33;
+    let _k292 = _k35 * _k273;
+    let _k293 = _k291 - 2.0 * _k292;
+    let _k294 = 2.0 * _k280 * _k31 + _k281 * _k293;
+    let _k295 = -(0.16 * _k294);
+    let _k296 = _k35 * _k274;
+    let _k297 = _k273 * _k33;
+    let _k298 = 2.0 * _k296 + _k297;
+    let _k299 = -(0.008 * _k298);
+    let _k300 = 2.0 * _k281 * _k31 - _k280 * _k293;
+    let _k301 = _k294 * _k284 + _k300 * _k283;
+    let _k302 = -(0.16 * _k301);
+    let _k303 = -(0.014 * _k298);
+    let _k304 = -(0.03745 * _k298);
+    let _k305 = base_z + _k295 + _k139 + _k299 + _k41 + _k302 + _k303 + _k304 + _k256;
+    let _k306 = -(2.0 * _k290 * _k31) + 2.0 * _k305 * _k2;
+    let _k307 = 2.0 * _k305 * _k8 - _k290 * _k33;
+    let _k308 = _k305 * _k13 - 2.0 * _k35 * _k290;
+    let _k309 = _k117 * _k307 + _k121 + _k122 + _k308 * _k113 + _k104 * _k306 + _k123;
+    let _k310 = _k119 * _k309;
+    let _k311 = _k72 + _k73 - _k310 * _k160 + _k164 + _k308 * _k154 + _k151 * _k307
+        + _k157 * _k306;
+    let _k312 = _k311 * _k163;
+    let _k313 = base_y + _k276 + _k277 - (base_y + _k277 + _k100) + _k278 + _k287 + _k288
+        + _k289 + _k100;
+    let _k314 = 2.0 * _k56 * _k273 + 2.0 * _k274 * _k55;
+    let _k315 = -(0.03745 * _k314);
+    let _k316 = -(2.0 * _k55 * _k273) + 2.0 * _k274 * _k56;
+    let _k317 = _k281 * _k316 + _k280 * _k54;
+    let _k318 = -(0.16 * _k317);
+    let _k319 = -(0.008 * _k314);
+    let _k320 = _k281 * _k54 - _k280 * _k316;
+    let _k321 = _k284 * _k317 + _k283 * _k320;
+    let _k322 = -(0.16 * _k321);
+    let _k323 = -(0.014 * _k314);
+    let _k324 = base_x + _k224 + _k315 + _k318 + _k319 + _k322 + _k323 + _k90
+        - (base_x + _k224 + _k90);
+    let _k325 = _k54 * _k313 - 2.0 * _k2 * _k324;
+    let _k326 = base_z + _k295 + _k139 + _k299 - (base_z + _k139 + _k256) + _k302 + _k303
+        + _k304 + _k256;
+    let _k327 = -(2.0 * _k313 * _k31) + 2.0 * _k326 * _k2;
+    let _k328 = base_x + _k224 + _k315 + _k318 + _k319 + _k322 + _k323 + _k66 + _k90;
+    let _k329 = 2.0 * _k290 * _k55 - _k328 * _k13;
+    let _k330 = -(2.0 * _k328 * _k8) + 2.0 * _k56 * _k290;
+    let _k331 = _k290 * _k54 - 2.0 * _k328 * _k2;
+    let _k332 = _k105 + _k112 + _k329 * _k113 + _k117 * _k330 + _k331 * _k104 + _k118;
+    let _k333 = _k119 * _k332;
+    let _k334 = _k127 + _k151 * _k330 + _k128 - _k333 * _k160 + _k331 * _k157 + _k129
+        + _k329 * _k154;
+    let _k335 = _k121 + _k329 * _k187 - _k333 * _k191 + _k122 + _k331 * _k189
+        - _k334 * _k194 + _k123 + _k330 * _k186;
+    let _k336 = _k105 - _k171 * _k333 - _k334 * _k184 + _k112 + _k170 * _k330
+        - _k201 * _k335 + _k169 * _k329 + _k331 * _k168 + _k118;
+    let _k337 = _k196 + _k197 - _k311 * _k194 - _k310 * _k191 + _k189 * _k306
+        + _k307 * _k186 + _k308 * _k187 + _k198;
+    let _k338 = _k121 + _k122 - _k310 * _k171 + _k123 + _k168 * _k306 - _k201 * _k337
+        + _k169 * _k308 - _k183 * _k312 + _k170 * _k307;
+    let _k339 = _k208 * _k338;
+    let _k340 = _k199 * _k337;
+    let _k341 = _k72 + _k73 - _k167 * _k312 + _k308 * _k131 - _k340 * _k195 + _k164
+        - _k310 * _k132 + _k307 * _k130 + _k71 * _k306 - _k207 * _k339;
+    let _k342 = _k221 * _k341;
+    let _k343 = _k336 * _k208;
+    let _k344 = _k199 * _k335;
+    let _k345 = -(_k132 * _k333) + _k127 - _k207 * _k343 + _k128 + _k330 * _k130
+        - _k334 * _k219 + _k129 + _k131 * _k329 - _k195 * _k344 + _k331 * _k71;
+    let _k346 = base_x + _k224 - (base_x + _k224 + _k315 + _k318 + _k323 + _k90) + _k315
+        + _k318 + _k319 + _k322 + _k323 + _k90;
+    let _k347 = base_y + _k276 + _k277 + _k278 + _k287 + _k288 + _k289 + _k100
+        - (base_y + _k276 + _k277 + _k278 + _k288 + _k100);
+    let _k348 = -(_k346 * _k275) + _k347 * _k314;
+    let _k349 = base_z + _k295 + _k139 + _k299 + _k302 + _k303
+        - (base_z + _k295 + _k139 + _k303 + _k304 + _k256) + _k304 + _k256;
+    let _k350 = -(_k347 * _k298) + _k349 * _k275;
+    let _k351 = _k120 * _k308 + _k196 + _k197 - _k211 * _k337 + _k124 * _k307
+        - _k342 * _k216 - _k338 * _k215 - _k310 * _k125 + _k198 + _k53 * _k306
+        - _k312 * _k165;
+    let _k352 = _k351 * _k223;
+    let _k353 = _k120 * _k329 - _k345 * _k222 + _k121 - _k333 * _k125 + _k122
+        - _k336 * _k215 - _k211 * _k335 + _k124 * _k330 + _k123 + _k331 * _k53
+        - _k334 * _k166;
+    let _k354 = base_z + _k295 + _k139 + _k299 + _k302 + _k303
+        - (base_z + _k139 + _k303 + _k256) + _k304 + _k256;
+    let _k355 = base_y + _k276 + _k277 + _k278 + _k287 + _k288 + _k289 + _k100
+        - (base_y + _k277 + _k278 + _k100);
+    let _k356 = _k354 * _k275 - _k298 * _k355;
+    let _k357 = base_x + _k224 + _k315 + _k318 + _k319 + _k322 + _k323 + _k90
+        - (base_x + _k224 + _k323 + _k90);
+    let _k358 = _k355 * _k314 - _k357 * _k275;
+    let _k359 = _k325 * _k327 - _k333 * _k309 - _k334 * _k312 + _k308 * _k329 + _k121
+        + _k122 + _k307 * _k330 - _k336 * _k339 + _k331 * _k306 + _k123 - _k342 * _k345
+        + _k348 * _k350 - _k352 * _k353 + _k356 * _k358 - _k344 * _k337;
+    let _k360 = -(_k261 * _k333) + _k259 * _k330 - _k336 * _k266 + _k127 + _k331 * _k260
+        + _k128 - _k270 * _k345 - _k334 * _k268 + _k129 - _k267 * _k335 + _k258 * _k329
+        - _k272 * _k353;
+    let _k361 = _k223 * _k353;
+    let _k362 = _k221 * _k345;
+    let _k363 = _k334 * _k163;
+    let _k364 = 1.0
+        / (_k325 * _k325 + _k105 - _k336 * _k343 + _k331 * _k331 - _k344 * _k335 + _k112
+            - _k333 * _k332 + _k348 * _k348 + _k330 * _k330 - _k361 * _k353
+            + _k358 * _k358 + _k329 * _k329 - _k362 * _k345 - _k334 * _k363 + _k118);
+    let _k365 = _k360 * _k364;
+    let _k366 = -(_k354 * _k314) + _k298 * _k357;
+    let _k367 = _k346 * _k298 - _k349 * _k314;
+    let _k368 = -(2.0 * _k305 * _k55) + 2.0 * _k328 * _k35;
+    let _k369 = -(2.0 * _k305 * _k56) + _k328 * _k33;
+    let _k370 = 2.0 * _k328 * _k31 - _k305 * _k54;
+    let _k371 = _k127 + _k128 + _k129 + _k370 * _k104 + _k117 * _k369 + _k368 * _k113;
+    let _k372 = _k119 * _k371;
+    let _k373 = _k133 + _k151 * _k369 + _k370 * _k157 + _k134 - _k372 * _k160 + _k162
+        + _k368 * _k154;
+    let _k374 = _k373 * _k163;
+    let _k375 = 2.0 * _k31 * _k324 - _k326 * _k54;
+    let _k376 = _k189 * _k370 - _k372 * _k191 + _k368 * _k187 + _k72 + _k73
+        - _k373 * _k194 + _k164 + _k369 * _k186;
+    let _k377 = _k368 * _k169 + _k127 - _k376 * _k201 + _k128 + _k370 * _k168 + _k129
+        - _k373 * _k184 - _k372 * _k171 + _k170 * _k369;
+    let _k378 = _k377 * _k208;
+    let _k379 = _k376 * _k199;
+    let _k380 = _k133 + _k134 + _k368 * _k131 + _k370 * _k71 + _k162 - _k195 * _k379
+        - _k167 * _k374 + _k369 * _k130 - _k207 * _k378 - _k372 * _k132;
+    let _k381 = _k124 * _k369 + _k72 + _k73 - _k372 * _k125 + _k164 - _k380 * _k222
+        - _k378 * _k214 + _k368 * _k120 - _k373 * _k166 + _k53 * _k370 - _k376 * _k211;
+    let _k382 = _k223 * _k381;
+    let _k383 = _k380 * _k221;
+    let _k384 = -(_k376 * _k344) - _k380 * _k362 - _k382 * _k353 + _k127 - _k334 * _k374
+        + _k366 * _k358 + _k128 + _k325 * _k375 + _k348 * _k367 + _k129 - _k371 * _k333
+        + _k331 * _k370 - _k336 * _k378 + _k330 * _k369 + _k368 * _k329;
+    let _k385 = _k384 * _k364;
+    let _k386 = 1.0
+        / (_k366 * _k366 + _k133 + _k134 + _k162 + _k367 * _k367 + _k368 * _k368
+            - _k373 * _k374 + _k375 * _k375 - _k377 * _k378 - _k382 * _k381
+            - _k376 * _k379 - _k372 * _k371 + _k370 * _k370 - _k380 * _k383
+            + _k369 * _k369 - _k384 * _k385);
+    let _k387 = -(_k359 * _k385) + _k72 + _k73 + _k327 * _k375 + _k307 * _k369
+        - _k340 * _k376 + _k350 * _k367 + _k164 + _k370 * _k306 - _k373 * _k312
+        + _k356 * _k366 - _k352 * _k381 - _k380 * _k342 - _k378 * _k338 - _k310 * _k371
+        + _k368 * _k308;
+    let _k388 = _k386 * _k387;
+    let _k389 = -(_k265 * _k378) + _k259 * _k369 + _k133 + _k370 * _k260 + _k134
+        - _k270 * _k380 + _k162 - _k272 * _k381 - _k262 * _k371 - _k263 * _k374
+        - _k384 * _k365 - _k376 * _k267 + _k368 * _k258;
+    let _k390 = _k260 * _k306 + _k72 + _k73 - _k263 * _k312 + _k259 * _k307
+        - _k359 * _k365 + _k164 - _k270 * _k341 + _k308 * _k258 - _k267 * _k337
+        - _k266 * _k338 - _k388 * _k389 - _k262 * _k309 - _k271 * _k352;
+    let _k391 = _k359 * _k364;
+    let _k392 = 1.0
+        / ((-(_k342 * _k341) - _k388 * _k387 + _k306 * _k306 + _k350 * _k350 + _k196
+            + _k197 - _k340 * _k337 - _k311 * _k312 + _k356 * _k356 + _k307 * _k307
+            + _k308 * _k308 + _k327 * _k327 - _k310 * _k309 - _k359 * _k391
+            - _k351 * _k352 + _k198) + (-(_k339 * _k338)));
+    let _k393 = _k390 * _k392;
+    let _k394 = base_z + _k248 + _k40 + _k252 + _k253 + _k254
+        - (base_z + _k40 + _k253 + _k256) + _k255 + _k256;
+    let _k395 = base_x + _k224 + _k60 + _k235 + _k236 + _k238 + _k239
+        - (base_x + _k224 + _k60 + _k238) + _k240;
+    let _k396 = -(_k237 * _k394) + _k395 * _k251;
+    let _k397 = -(_k13 * _k229) + 2.0 * _k8 * _k230;
+    let _k398 = 2.0 * _k227 * _k2 + _k397 * _k228;
+    let _k399 = -(0.16 * _k398);
+    let _k400 = _k13 * _k230 + 2.0 * _k8 * _k229;
+    let _k401 = 0.03745 * _k400;
+    let _k402 = -(_k227 * _k397) + 2.0 * _k228 * _k2;
+    let _k403 = _k398 * _k226 + _k402 * _k225;
+    let _k404 = -(0.16 * _k403);
+    let _k405 = 0.008 * _k400;
+    let _k406 = 0.014 * _k400;
+    let _k407 = base_y + _k277 + _k21 + _k399 + _k401 + _k26 + _k404 + _k405 + _k406;
+    let _k408 = -(2.0 * _k241 * _k2) + _k407 * _k54;
+    let _k409 = 2.0 * _k407 * _k56 - 2.0 * _k241 * _k8;
+    let _k410 = 2.0 * _k407 * _k55 - _k241 * _k13;
+    let _k411 = _k105 + _k112 + _k117 * _k409 + _k408 * _k104 + _k410 * _k113 + _k118;
+    let _k412 = _k411 * _k119;
+    let _k413 = _k151 * _k409 + _k127 + _k128 - _k412 * _k160 + _k129 + _k410 * _k154
+        + _k408 * _k157;
+    let _k414 = -(_k412 * _k191) + _k121 - _k413 * _k194 + _k122 + _k123 + _k409 * _k186
+        + _k410 * _k187 + _k408 * _k189;
+    let _k415 = _k199 * _k414;
+    let _k416 = -(_k412 * _k171) + _k105 + _k112 - _k413 * _k184 + _k410 * _k169
+        + _k170 * _k409 + _k408 * _k168 - _k415 * _k200 + _k118;
+    let _k417 = _k208 * _k416;
+    let _k418 = _k413 * _k163;
+    let _k419 = _k408 * _k71 + _k409 * _k130 + _k127 - _k417 * _k207 + _k128
+        + _k410 * _k131 - _k418 * _k167 + _k129 - _k412 * _k132 - _k415 * _k195;
+    let _k420 = _k419 * _k221;
+    let _k421 = -(_k211 * _k414) - _k416 * _k215 + _k121 - _k412 * _k125 + _k408 * _k53
+        - _k413 * _k166 + _k122 + _k123 + _k410 * _k120 - _k420 * _k216 + _k124 * _k409;
+    let _k422 = _k223 * _k421;
+    let _k423 = -(_k343 * _k416) + _k105 + _k410 * _k329 - _k411 * _k333 + _k408 * _k331
+        + _k112 - _k415 * _k335 + _k330 * _k409 - _k420 * _k345 - _k422 * _k353
+        - _k418 * _k334 + _k118;
+    let _k424 = _k423 * _k364;
+    let _k425 = -(_k378 * _k416) + _k127 + _k128 - _k412 * _k371 - _k418 * _k373
+        - _k422 * _k381 + _k129 + _k408 * _k370 - _k415 * _k376 + _k409 * _k369
+        + _k410 * _k368 - _k380 * _k420 - _k424 * _k384;
+    let _k426 = _k386 * _k425;
+    let _k427 = base_y + _k277 - (base_y + _k277 + _k21 + _k406) + _k21 + _k399 + _k401
+        + _k404 + _k405 + _k406;
+    let _k428 = _k237 * _k427 - _k395 * _k400;
+    let _k429 = -(_k412 * _k309) - _k419 * _k342 - _k421 * _k352 + _k410 * _k308 + _k121
+        - _k415 * _k337 + _k408 * _k306 - _k416 * _k339 + _k307 * _k409 + _k122
+        - _k359 * _k424 - _k388 * _k425 + _k123 - _k413 * _k312;
+    let _k430 = _k429 * _k392;
+    let _k431 = base_x + _k224 + _k60 + _k235
+        - (base_x + _k224 + _k60 + _k236 + _k238 + _k239) + _k236 + _k238 + _k239
+        + _k240;
+    let _k432 = base_z + _k248 - (base_z + _k40 + _k253 + _k254 + _k255 + _k256) + _k40
+        + _k252 + _k253 + _k254 + _k255 + _k256;
+    let _k433 = _k251 * _k431 - _k237 * _k432;
+    let _k434 = base_y + _k277 - (base_y + _k277 + _k21 + _k399 + _k401 + _k406) + _k21
+        + _k399 + _k401 + _k404 + _k405 + _k406;
+    let _k435 = -(_k400 * _k431) + _k237 * _k434;
+    let _k436 = base_x + _k224 + _k60 + _k235 + _k236 + _k238 - (base_x + _k224 + _k60)
+        + _k239 + _k240;
+    let _k437 = base_y + _k277 - (base_y + _k277 + _k21) + _k21 + _k399 + _k401 + _k404
+        + _k405 + _k406;
+    let _k438 = -(2.0 * _k436 * _k2) + _k437 * _k54;
+    let _k439 = base_z + _k248 - (base_z + _k40 + _k256) + _k40 + _k252 + _k253 + _k254
+        + _k255 + _k256;
+    let _k440 = -(_k439 * _k54) + 2.0 * _k436 * _k31;
+    let _k441 = (-(_k419 * _k270) + _k127 - _k423 * _k365 - _k416 * _k266 + _k408 * _k260
+        + _k410 * _k258 - _k415 * _k264 - _k426 * _k389 + _k128 + _k396 * _k428
+        - _k390 * _k430 + _k129 + _k259 * _k409 - _k418 * _k263 - _k422 * _k271
+        - _k411 * _k262) + (_k433 * _k435 + _k438 * _k440);
+    let _k442 = 1.0
+        / ((_k105 - _k419 * _k420 - _k429 * _k430 - _k417 * _k416 - _k422 * _k421 + _k112
+            - _k424 * _k423 + _k408 * _k408 - _k411 * _k412 + _k435 * _k435
+            + _k428 * _k428 - _k415 * _k414 + _k409 * _k409 + _k410 * _k410
+            + _k438 * _k438 - _k418 * _k413) + (-(_k426 * _k425) + _k118));
+    let _k443 = _k441 * _k442;
+    let _k444 = _k386 * _k389;
+    let _k445 = 1.0
+        / ((-(_k272 * _k271) - _k393 * _k390 + _k260 * _k260 + _k133 - _k267 * _k264
+            - _k270 * _k269 + _k134 - _k265 * _k266 + _k396 * _k396 - _k261 * _k262
+            + _k162 - _k441 * _k443 - _k444 * _k389 + _k258 * _k258 + _k259 * _k259
+            + _k440 * _k440) + (-(_k360 * _k365) - _k263 * _k268 + _k433 * _k433));
+    let _k446 = -2.0453744565e-6 - 0.0038482516772413 * _k283;
+    let _k447 = _k281 * _k446;
+    let _k448 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k284;
+    let _k449 = _k280 * _k448;
+    let _k450 = -(3.3497340042275575e-5 * _k284);
+    let _k451 = -(0.00014411702531268668 * _k284);
+    let _k452 = -0.0002730308797879413;
+    let _k453 = -0.000273082574122304 + _k450 + _k451 + _k452;
+    let _k454 = _k280 * _k453;
+    let _k455 = -(3.3497340042275575e-5 * _k283);
+    let _k456 = -3.9595442777388946e-8;
+    let _k457 = -(0.00014411702531268668 * _k283);
+    let _k458 = _k455 + _k456 + _k457;
+    let _k459 = _k281 * _k458;
+    let _k460 = -0.0001636201578415 + 0.014 * (_k447 + _k449) + _k454 + _k459;
+    let _k461 = _k274 * _k460;
+    let _k462 = _k283 * _k284;
+    let _k463 = -1.609852873477455e-7;
+    let _k464 = -(0.0005446477058047093 * _k462) - 0.000615720268358608 * _k283 + _k463
+        + 5.03848448754259e-6 * _k462;
+    let _k465 = _k281 * _k464;
+    let _k466 = 0.000615720268358608 * _k284;
+    let _k467 = 2.0 * (1.113370774032678e-5 + _k466);
+    let _k468 = _k284 * _k284;
+    let _k469 = _k283 * _k283;
+    let _k470 = 0.001016268074265175 + 0.0013868999621022783 + _k467
+        + 0.0005446477058047093 * _k468 + 5.03848448754259e-6 * _k469;
+    let _k471 = _k465 - _k280 * _k470;
+    let _k472 = _k280 * _k464;
+    let _k473 = -(0.000615720268358608 * _k284);
+    let _k474 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k467 + _k473 + _k473
+        + 0.0005446477058047093 * _k469 + 5.03848448754259e-6 * _k468;
+    let _k475 = -_k472 + _k281 * _k474;
+    let _k476 = _k281 * _k471 + _k280 * _k475;
+    let _k477 = -(0.0086740799087429 * _k274);
+    let _k478 = _k281 * _k448 - _k280 * _k446;
+    let _k479 = -(_k478 * _k273);
+    let _k480 = _k477 + _k479;
+    let _k481 = -(0.1946 * _k480);
+    let _k482 = _k461 - _k476 * _k273 + _k481;
+    let _k483 = -(_k348 * _k375) + _k325 * _k367;
+    let _k484 = _k325 * _k366 - _k375 * _k358;
+    let _k485 = -(_k348 * _k366) + _k358 * _k367;
+    let _k486 = 1.0 / (-(_k356 * _k483) + _k484 * _k350 + _k485 * _k327);
+    let _k487 = (-(_k356 * _k367) + _k350 * _k366) * _k486;
+    let _k488 = base_wx + u_FR_HAA;
+    let _k489 = base_wz * _k274 - base_wy * _k273;
+    let _k490 = _k281 * _k488 - _k489 * _k280;
+    let _k491 = _k280 * _k488 + _k489 * _k281;
+    let _k492 = _k490 * _k284 - _k283 * _k491;
+    let _k493 = 0.0875 * base_wx;
+    let _k494 = 0.1946 * base_wy;
+    let _k495 = base_vz - (_k493 + _k494);
+    let _k496 = _k495 * _k273;
+    let _k497 = base_vy + 0.1946 * base_wz;
+    let _k498 = _k274 * _k497;
+    let _k499 = 0.16 * _k490;
+    let _k500 = _k496 + 0.16 * _k492 + _k498 + _k499;
+    let _k501 = -(_k497 * _k273);
+    let _k502 = _k495 * _k274;
+    let _k503 = _k501 - 0.014 * _k488 + _k502;
+    let _k504 = _k503 * _k281;
+    let _k505 = 0.0875 * base_wz;
+    let _k506 = base_vx + 0.014 * _k489 + _k505;
+    let _k507 = _k280 * _k506;
+    let _k508 = _k504 + _k507 - 0.03745 * _k490;
+    let _k509 = -(_k283 * _k508);
+    let _k510 = -(_k280 * _k503);
+    let _k511 = base_wy * _k274;
+    let _k512 = base_wz * _k273;
+    let _k513 = u_FR_HFE + _k511 + _k512;
+    let _k514 = _k281 * _k506;
+    let _k515 = _k510 - (0.16 * _k513 - 0.03745 * _k491) + _k514;
+    let _k516 = _k515 * _k284;
+    let _k517 = _k509 + _k516;
+    let _k518 = u_FR_KFE * _k517;
+    let _k519 = _k510 + _k514;
+    let _k520 = u_FR_HFE * _k519;
+    let _k521 = _k496 + _k498;
+    let _k522 = u_FR_HAA * _k521;
+    let _k523 = _k511 + _k512;
+    let _k524 = u_FR_HAA * _k523;
+    let _k525 = _k280 * _k524;
+    let _k526 = _k525 - u_FR_HFE * _k491;
+    let _k527 = -(0.03745 * _k526);
+    let _k528 = _k520 - _k281 * _k522 + _k527 - 0.014 * _k525;
+    let _k529 = _k504 + _k507;
+    let _k530 = -(u_FR_HFE * _k529);
+    let _k531 = _k281 * _k524;
+    let _k532 = -_k531 + u_FR_HFE * _k490;
+    let _k533 = u_FR_HAA * _k489;
+    let _k534 = -(-(0.03745 * _k532) + 0.16 * _k533);
+    let _k535 = _k530 + _k534 - 0.014 * _k531 + _k280 * _k522;
+    let _k536 = u_FR_KFE + u_FR_HFE + _k511 + _k512;
+    let _k537 = _k490 * _k283 + _k491 * _k284;
+    let _k538 = -(0.16 * _k536) + _k509 + 0.008 * _k537 + _k516;
+    let _k539 = -(_k532 * _k283) + _k284 * _k526 - u_FR_KFE * _k537;
+    let _k540 = _k492 * _k500 + _k518 + _k528 * _k284 + _k283 * _k535 - _k536 * _k538
+        - 0.008 * _k539;
+    let _k541 = _k508 * _k284;
+    let _k542 = _k515 * _k283;
+    let _k543 = _k541 + _k542 - 0.008 * _k492;
+    let _k544 = _k501 + _k502;
+    let _k545 = u_FR_HAA * _k544;
+    let _k546 = 0.16 * _k526;
+    let _k547 = -(_k543 * _k492) + _k545 + 0.16 * _k539 + _k546 + _k537 * _k538;
+    let _k548 = _k541 + _k542;
+    let _k549 = -(u_FR_KFE * _k548);
+    let _k550 = _k532 * _k284 + _k283 * _k526 + u_FR_KFE * _k492;
+    let _k551 = -(0.16 * _k533) - _k537 * _k500 + _k549 + _k535 * _k284 + 0.008 * _k550
+        - _k528 * _k283 + _k536 * _k543;
+    let _k552 = _k540 * _k301 + _k298 * _k547 + _k551 * (_k300 * _k284 - _k294 * _k283);
+    let _k553 = _k286 * _k540 + _k551 * (_k285 * _k284 - _k283 * _k282) + _k547 * _k275;
+    let _k554 = _k486 * (-(_k348 * _k356) + _k350 * _k358);
+    let _k555 = _k485 * _k486;
+    let _k556 = _k321 * _k540 + _k551 * (-(_k283 * _k317) + _k284 * _k320)
+        + _k547 * _k314;
+    let _k557 = _k487 * _k552 - _k553 * _k554 + _k555 * _k556;
+    let _k558 = -_k557;
+    let _k559 = _k555 * _k54 + 2.0 * _k487 * _k31 - 2.0 * _k2 * _k554;
+    let _k560 = -(_k396 * _k435) + _k433 * _k428;
+    let _k561 = -(2.0 * _k437 * _k31) + 2.0 * _k439 * _k2;
+    let _k562 = -(_k251 * _k434) + _k400 * _k432;
+    let _k563 = -(_k440 * _k428) + _k396 * _k438;
+    let _k564 = -(_k440 * _k435) + _k433 * _k438;
+    let _k565 = -(_k427 * _k251) + _k400 * _k394;
+    let _k566 = 1.0 / (_k560 * _k561 + _k562 * _k563 - _k564 * _k565);
+    let _k567 = _k566 * (_k562 * _k440 - _k433 * _k561);
+    let _k568 = _k566 * _k564;
+    let _k569 = _k566 * (_k562 * _k438 - _k561 * _k435);
+    let _k570 = -(2.0 * _k567 * _k31) - _k54 * _k568 + 2.0 * _k2 * _k569;
+    let _k571 = _k566 * (_k440 * _k565 - _k396 * _k561);
+    let _k572 = _k566 * _k563;
+    let _k573 = _k566 * (-(_k561 * _k428) + _k438 * _k565);
+    let _k574 = 2.0 * _k571 * _k31 + _k572 * _k54 - 2.0 * _k2 * _k573;
+    let _k575 = 0.000615720268358608 * _k226;
+    let _k576 = 0.0005426192213171667 + _k575;
+    let _k577 = _k566 * (_k562 * _k396 - _k433 * _k565);
+    let _k578 = _k566 * (-(_k565 * _k435) + _k562 * _k428);
+    let _k579 = _k566 * _k560;
+    let _k580 = 2.0 * _k577 * _k31 - 2.0 * _k578 * _k2 + _k54 * _k579;
+    let _k581 = 0.00014411702531268668 * _k225;
+    let _k582 = 3.3497340042275575e-5 * _k225;
+    let _k583 = _k581 + _k456 + _k582;
+    let _k584 = _k228 * _k583;
+    let _k585 = 2.0453744565e-6 - 0.0038482516772413 * _k225;
+    let _k586 = _k228 * _k585;
+    let _k587 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k226;
+    let _k588 = _k227 * _k587;
+    let _k589 = -_k586 - _k588;
+    let _k590 = 0.014 * _k589;
+    let _k591 = 0.00014411702531268668 * _k226;
+    let _k592 = 3.3497340042275575e-5 * _k226;
+    let _k593 = 0.000273082574122304 + 0.0002730308797879413 + _k591 + _k592;
+    let _k594 = _k227 * _k593;
+    let _k595 = _k584 + _k590 + _k594;
+    let _k596 = -(_k227 * _k585) + _k587 * _k228;
+    let _k597 = -1.113370774032678e-5;
+    let _k598 = 2.0 * (1.113370774032678e-5 + _k575);
+    let _k599 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k597
+        + _k597 + _k598;
+    let _k600 = -(_k574 * _k576) - _k580 * _k595 + _k596 - _k570 * _k599;
+    let _k601 = 0.00014411702531268668 * _k17;
+    let _k602 = 3.3497340042275575e-5 * _k17;
+    let _k603 = _k601 + _k602;
+    let _k604 = _k4 * _k603;
+    let _k605 = 0.0038482516772413 * _k17 * _k4 + 0.0038482516772413 * _k5 * _k16;
+    let _k606 = 0.014 * _k605;
+    let _k607 = 3.3497340042275575e-5 * _k16;
+    let _k608 = 0.00014411702531268668 * _k16;
+    let _k609 = _k607 + _k608;
+    let _k610 = _k5 * _k609;
+    let _k611 = _k604 + _k606 + _k610;
+    let _k612 = _k204 * _k182 - _k206 * _k180;
+    let _k613 = _k204 * _k175 - _k206 * _k177;
+    let _k614 = -(_k177 * _k182) + _k175 * _k180;
+    let _k615 = 1.0 / (-(_k613 * _k209) + _k614 * _k213 + _k612 * _k212);
+    let _k616 = _k612 * _k615;
+    let _k617 = (_k206 * _k209 - _k182 * _k213) * _k615;
+    let _k618 = (_k204 * _k209 - _k180 * _k213) * _k615;
+    let _k619 = _k616 * _k54 + 2.0 * _k31 * _k617 - 2.0 * _k618 * _k2;
+    let _k620 = _k613 * _k615;
+    let _k621 = (_k204 * _k212 - _k177 * _k213) * _k615;
+    let _k622 = (_k206 * _k212 - _k175 * _k213) * _k615;
+    let _k623 = -(_k620 * _k54) + 2.0 * _k2 * _k621 - 2.0 * _k622 * _k31;
+    let _k624 = 2.0453744565e-6 - 0.0038482516772413 * _k16;
+    let _k625 = _k5 * _k624;
+    let _k626 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k17;
+    let _k627 = _k626 * _k4;
+    let _k628 = -_k625 - _k627;
+    let _k629 = 0.014 * _k628;
+    let _k630 = 0.000273082574122304 + 0.0002730308797879413 + _k601 + _k602;
+    let _k631 = _k630 * _k4;
+    let _k632 = _k607 + _k456 + _k608;
+    let _k633 = _k632 * _k5;
+    let _k634 = _k629 + _k631 + _k633;
+    let _k635 = _k614 * _k615;
+    let _k636 = (_k212 * _k182 - _k175 * _k209) * _k615;
+    let _k637 = (-(_k177 * _k209) + _k180 * _k212) * _k615;
+    let _k638 = _k54 * _k635 + 2.0 * _k636 * _k31 - 2.0 * _k2 * _k637;
+    let _k639 = 5.03848448754259e-6 * _k17;
+    let _k640 = 0.000615720268358608 * _k17;
+    let _k641 = 2.0 * (1.113370774032678e-5 + _k640);
+    let _k642 = -(0.000615720268358608 * _k17);
+    let _k643 = _k16 * _k16;
+    let _k644 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k639 * _k17 + _k641 + _k642
+        + _k642 + 0.0005446477058047093 * _k643;
+    let _k645 = 0.0005446477058047093 * _k17;
+    let _k646 = 1.609852873477455e-7 + _k639 * _k16 - _k645 * _k16
+        - 0.000615720268358608 * _k16;
+    let _k647 = _k5 * _k646;
+    let _k648 = _k644 * _k4 + _k647;
+    let _k649 = _k648 * _k4;
+    let _k650 = _k4 * _k646;
+    let _k651 = 0.001016268074265175 + 0.0013868999621022783 + _k17 * _k645 + _k641
+        + 5.03848448754259e-6 * _k643;
+    let _k652 = _k650 + _k5 * _k651;
+    let _k653 = _k5 * _k652;
+    let _k654 = 0.0001647932655248012 + 4.5093845e-5 + _k649 + _k653;
+    let _k655 = -(_k611 * _k619) - _k623 * _k634 - _k638 * _k654;
+    let _k656 = _k124 * _k635 - _k130 * _k637 + _k170 * _k636;
+    let _k657 = 0.0038482516772413 * _k4 * _k16 - 0.0038482516772413 * _k5 * _k17;
+    let _k658 = 0.0005426192213171667 + _k640;
+    let _k659 = -(0.0005426192213171667 * _k619) + _k657 - _k638 * _k611 - _k623 * _k658;
+    let _k660 = -(_k618 * _k130) + _k124 * _k616 + _k170 * _k617;
+    let _k661 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k86;
+    let _k662 = -2.0453744565e-6 - 0.0038482516772413 * _k85;
+    let _k663 = _k80 * _k661 - _k662 * _k79;
+    let _k664 = 0.000615720268358608 * _k86;
+    let _k665 = 0.0005426192213171667 + _k664;
+    let _k666 = -(_k116 * _k159) + _k108 * _k156;
+    let _k667 = _k159 * _k111 - _k153 * _k108;
+    let _k668 = _k156 * _k111 - _k153 * _k116;
+    let _k669 = 1.0 / (_k188 * _k666 + _k190 * _k667 - _k185 * _k668);
+    let _k670 = _k669 * (_k190 * _k159 - _k185 * _k156);
+    let _k671 = _k669 * (_k190 * _k108 - _k185 * _k116);
+    let _k672 = _k669 * _k666;
+    let _k673 = 2.0 * _k670 * _k31 - 2.0 * _k2 * _k671 + _k672 * _k54;
+    let _k674 = _k669 * (_k190 * _k111 - _k116 * _k188);
+    let _k675 = _k669 * _k668;
+    let _k676 = _k669 * (-(_k156 * _k188) + _k190 * _k153);
+    let _k677 = 2.0 * _k674 * _k2 - _k675 * _k54 - 2.0 * _k676 * _k31;
+    let _k678 = 2.0 * (1.113370774032678e-5 + _k664);
+    let _k679 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k597
+        + _k597 + _k678;
+    let _k680 = _k669 * _k667;
+    let _k681 = _k669 * (-(_k108 * _k188) + _k185 * _k111);
+    let _k682 = (-(_k159 * _k188) + _k185 * _k153) * _k669;
+    let _k683 = _k54 * _k680 - 2.0 * _k2 * _k681 + 2.0 * _k682 * _k31;
+    let _k684 = _k79 * _k661;
+    let _k685 = _k662 * _k80;
+    let _k686 = -_k684 - _k685;
+    let _k687 = -(0.014 * _k686);
+    let _k688 = -(3.3497340042275575e-5 * _k85);
+    let _k689 = -(0.00014411702531268668 * _k85);
+    let _k690 = _k688 + _k456 + _k689;
+    let _k691 = _k80 * _k690;
+    let _k692 = -(3.3497340042275575e-5 * _k86);
+    let _k693 = -(0.00014411702531268668 * _k86);
+    let _k694 = -0.000273082574122304 + _k692 + _k693 + _k452;
+    let _k695 = _k79 * _k694;
+    let _k696 = _k687 + _k691 + _k695;
+    let _k697 = _k663 - _k665 * _k673 - _k677 * _k679 - _k683 * _k696;
+    let _k698 = -(_k117 * _k676) + _k674 * _k151 - _k675 * _k186;
+    let _k699 = 2.0 * _k8 * _k257 - _k407 * _k33;
+    let _k700 = -(_k568 * _k699) - _k567 * _k409 + _k259 * _k569;
+    let _k701 = (-(_k327 * _k367) + _k350 * _k375) * _k486;
+    let _k702 = _k486 * _k483;
+    let _k703 = _k486 * (-(_k348 * _k327) + _k325 * _k350);
+    let _k704 = -(2.0 * _k31 * _k701) - _k54 * _k702 + 2.0 * _k2 * _k703;
+    let _k705 = 0.0005426192213171667 + _k466;
+    let _k706 = _k484 * _k486;
+    let _k707 = (-(_k327 * _k366) + _k356 * _k375) * _k486;
+    let _k708 = (-(_k327 * _k358) + _k325 * _k356) * _k486;
+    let _k709 = _k706 * _k54 + 2.0 * _k707 * _k31 - 2.0 * _k2 * _k708;
+    let _k710 = 0.0038482516772413 * _k281 * _k283 + 0.0038482516772413 * _k280 * _k284;
+    let _k711 = -(0.014 * _k710);
+    let _k712 = _k450 + _k451;
+    let _k713 = _k280 * _k712;
+    let _k714 = _k455 + _k457;
+    let _k715 = _k714 * _k281;
+    let _k716 = _k711 + _k713 + _k715;
+    let _k717 = -(0.0038482516772413 * _k281 * _k284)
+        + 0.0038482516772413 * _k280 * _k283;
+    let _k718 = -(_k704 * _k705) - 0.0005426192213171667 * _k709 - _k559 * _k716 + _k717;
+    let _k719 = _k707 * _k330 + _k706 * _k307 - _k369 * _k708;
+    let _k720 = -(0.0038482516772413 * _k86 * _k80) + 0.0038482516772413 * _k85 * _k79;
+    let _k721 = 0.0038482516772413 * _k86 * _k79 + 0.0038482516772413 * _k85 * _k80;
+    let _k722 = -(0.014 * _k721);
+    let _k723 = _k688 + _k689;
+    let _k724 = _k80 * _k723;
+    let _k725 = _k692 + _k693;
+    let _k726 = _k79 * _k725;
+    let _k727 = _k722 + _k724 + _k726;
+    let _k728 = -(_k677 * _k665) - 0.0005426192213171667 * _k673 + _k720 - _k727 * _k683;
+    let _k729 = _k117 * _k670 - _k151 * _k671 + _k672 * _k186;
+    let _k730 = -(_k259 * _k578) + _k579 * _k699 + _k577 * _k409;
+    let _k731 = _k581 + _k582;
+    let _k732 = _k228 * _k731;
+    let _k733 = _k591 + _k592;
+    let _k734 = _k227 * _k733;
+    let _k735 = 0.0038482516772413 * _k227 * _k226 + 0.0038482516772413 * _k228 * _k225;
+    let _k736 = 0.014 * _k735;
+    let _k737 = _k732 + _k734 + _k736;
+    let _k738 = 0.0005446477058047093 * _k225;
+    let _k739 = -(0.000615720268358608 * _k226);
+    let _k740 = _k226 * _k226;
+    let _k741 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k738 * _k225 + _k739 + _k739
+        + 5.03848448754259e-6 * _k740 + _k598;
+    let _k742 = 5.03848448754259e-6 * _k225;
+    let _k743 = 1.609852873477455e-7 + _k226 * _k742 - _k738 * _k226
+        - 0.000615720268358608 * _k225;
+    let _k744 = _k228 * _k743;
+    let _k745 = _k227 * _k741 + _k744;
+    let _k746 = _k227 * _k745;
+    let _k747 = _k227 * _k743;
+    let _k748 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k740 + _k598 + _k742 * _k225;
+    let _k749 = _k747 + _k228 * _k748;
+    let _k750 = _k228 * _k749;
+    let _k751 = 0.0001647932655248012 + 4.5093845e-5 + _k746 + _k750;
+    let _k752 = -(_k570 * _k595) - _k737 * _k574 - _k751 * _k580;
+    let _k753 = -(_k624 * _k4) + _k5 * _k626;
+    let _k754 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k597
+        + _k597 + _k641;
+    let _k755 = _k753 - _k623 * _k754 - _k638 * _k634 - _k619 * _k658;
+    let _k756 = _k130 * _k621 - _k170 * _k622 - _k124 * _k620;
+    let _k757 = -(_k151 * _k681) + _k117 * _k682 + _k186 * _k680;
+    let _k758 = _k86 * _k86;
+    let _k759 = -(0.000615720268358608 * _k86);
+    let _k760 = _k85 * _k85;
+    let _k761 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k758
+        + _k759 + _k759 + 0.0005446477058047093 * _k760 + _k678;
+    let _k762 = _k85 * _k86;
+    let _k763 = -(0.0005446477058047093 * _k762) - 0.000615720268358608 * _k85 + _k463
+        + 5.03848448754259e-6 * _k762;
+    let _k764 = _k763 * _k80;
+    let _k765 = _k761 * _k79 + _k764;
+    let _k766 = _k765 * _k79;
+    let _k767 = _k763 * _k79;
+    let _k768 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k760 + 0.0005446477058047093 * _k758 + _k678;
+    let _k769 = _k767 + _k80 * _k768;
+    let _k770 = _k769 * _k80;
+    let _k771 = 0.0001647932655248012 + 4.5093845e-5 + _k766 + _k770;
+    let _k772 = -(_k771 * _k683) - _k727 * _k673 - _k677 * _k696;
+    let _k773 = -(_k307 * _k702) + _k369 * _k703 - _k330 * _k701;
+    let _k774 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k597
+        + _k597 + _k467;
+    let _k775 = -_k447 - _k449;
+    let _k776 = -(0.014 * _k775);
+    let _k777 = _k776 + _k454 + _k459;
+    let _k778 = _k478 - _k709 * _k705 - _k704 * _k774 - _k559 * _k777;
+    let _k779 = -(_k259 * _k573) + _k571 * _k409 + _k572 * _k699;
+    let _k780 = 0.0038482516772413 * _k227 * _k225 - 0.0038482516772413 * _k228 * _k226;
+    let _k781 = -(_k737 * _k580) - 0.0005426192213171667 * _k574 - _k576 * _k570 + _k780;
+    let _k782 = -(_k369 * _k554) + _k330 * _k487 + _k555 * _k307;
+    let _k783 = _k472 + _k281 * _k470;
+    let _k784 = _k783 * _k281;
+    let _k785 = _k465 + _k280 * _k474;
+    let _k786 = _k280 * _k785;
+    let _k787 = 0.0001647932655248012 + 4.5093845e-5 + _k784 + _k786;
+    let _k788 = -(_k777 * _k704) - _k709 * _k716 - _k559 * _k787;
+    let _k789 = _k80 * _k694 + 0.014 * _k663 - _k79 * _k690;
+    let _k790 = _k789 * _k75;
+    let _k791 = _k686 * _k74;
+    let _k792 = _k790 + _k679 * _k74 + 0.1946 * _k791 + 0.0875 * _k663;
+    let _k793 = _k775 * _k273;
+    let _k794 = -(_k280 * _k458) + 0.014 * _k478 + _k281 * _k453;
+    let _k795 = _k274 * _k794;
+    let _k796 = 0.0875 * _k478 - 0.1946 * _k793 + _k795 + _k774 * _k273;
+    let _k797 = _k710 * _k273;
+    let _k798 = 0.014 * _k717 + _k281 * _k712 - _k714 * _k280;
+    let _k799 = -(0.1946 * _k797) + 0.0875 * _k717 + _k274 * _k798 + _k705 * _k273;
+    let _k800 = -(_k663 * _k74);
+    let _k801 = 0.0086740799087429 * _k10;
+    let _k802 = 0.0086740799087429 * _k230;
+    let _k803 = -(0.0086740799087429 * _k75);
+    let _k804 = -(_k596 * _k229);
+    let _k805 = -(_k753 * _k9);
+    let _k806 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k800 + _k801 + _k477 + _k802 + _k803 + _k479 + _k804 + _k805;
+    let _k807 = -(_k79 * _k768) + _k764;
+    let _k808 = -_k767 + _k761 * _k80;
+    let _k809 = _k807 * _k80 + _k79 * _k808;
+    let _k810 = _k663 * _k75;
+    let _k811 = 0.0086740799087429 * _k74 - _k810;
+    let _k812 = 7.02001578415e-5 + 0.014 * (_k685 + _k684) + _k691 + _k695;
+    let _k813 = _k812 * _k74;
+    let _k814 = _k809 * _k75 - 0.1946 * _k811 + _k813;
+    let _k815 = _k596 * _k230;
+    let _k816 = -_k815 - 0.0086740799087429 * _k229;
+    let _k817 = -(_k227 * _k748) + _k744;
+    let _k818 = -_k747 + _k228 * _k741;
+    let _k819 = _k228 * _k817 + _k227 * _k818;
+    let _k820 = 0.0001636201578415 - 0.014 * (_k586 + _k588) + _k584 + _k594;
+    let _k821 = _k229 * _k820;
+    let _k822 = 0.1946 * _k816 + _k819 * _k230 + _k821;
+    let _k823 = _k5 * _k644 - _k650;
+    let _k824 = -(_k651 * _k4) + _k647;
+    let _k825 = _k4 * _k823 + _k5 * _k824;
+    let _k826 = _k753 * _k10;
+    let _k827 = -(0.0086740799087429 * _k9) - _k826;
+    let _k828 = -7.02001578415e-5 + _k631 - 0.014 * (_k625 + _k627) + _k633;
+    let _k829 = _k9 * _k828;
+    let _k830 = _k10 * _k825 - 0.1946 * _k827 + _k829;
+    let _k831 = _k478 * _k274;
+    let _k832 = 0.0086740799087429 * _k273 - _k831;
+    let _k833 = _k460 * _k273;
+    let _k834 = 0.1946 * _k832 + _k274 * _k476 + _k833;
+    let _k835 = _k735 * _k229;
+    let _k836 = _k228 * _k733 - 0.014 * _k780 - _k227 * _k731;
+    let _k837 = _k229 * _k576 - 0.0875 * _k780 - 0.1946 * _k835 + _k230 * _k836;
+    let _k838 = _k721 * _k74;
+    let _k839 = 0.014 * _k720 - _k79 * _k723 + _k80 * _k725;
+    let _k840 = 0.1946 * _k838 + _k665 * _k74 + 0.0875 * _k720 + _k839 * _k75;
+    let _k841 = -(_k227 * _k583) + _k228 * _k593 - 0.014 * _k596;
+    let _k842 = _k841 * _k230;
+    let _k843 = _k229 * _k589;
+    let _k844 = -(0.0875 * _k596) + _k229 * _k599 + _k842 - 0.1946 * _k843;
+    let _k845 = _k605 * _k9;
+    let _k846 = -(_k609 * _k4) + _k5 * _k603 - 0.014 * _k657;
+    let _k847 = -(0.0875 * _k657) + 0.1946 * _k845 + _k9 * _k658 + _k10 * _k846;
+    let _k848 = -(_k632 * _k4) - 0.014 * _k753 + _k5 * _k630;
+    let _k849 = _k848 * _k10;
+    let _k850 = _k628 * _k9;
+    let _k851 = _k754 * _k9 + _k849 + 0.1946 * _k850 - 0.0875 * _k753;
+    let _k852 = -(_k655 * _k656) - _k659 * _k660 - _k697 * _k698 - _k700 * _k600
+        - _k718 * _k719 - _k728 * _k729 - _k730 * _k752 - _k755 * _k756 - _k757 * _k772
+        - _k773 * _k778 - _k779 * _k781 - _k782 * _k788
+        + (-(_k677 * _k792) - _k704 * _k796 - _k709 * _k799 - _k806 - _k814 * _k683
+            - _k822 * _k580 - _k830 * _k638 - _k834 * _k559 - _k837 * _k574
+            - _k840 * _k673 - _k844 * _k570 - _k847 * _k619 - _k623 * _k851);
+    let _k853 = 0.01169101578415 + _k625 + _k627;
+    let _k854 = _k801 + _k805;
+    let _k855 = 0.0875 * _k854;
+    let _k856 = 2.0 * (-(0.1946 * _k853) + _k855);
+    let _k857 = 0.0001647932655248012 + 0.001346088624323094 + _k228 * _k818
+        - _k227 * _k817;
+    let _k858 = _k841 * _k229;
+    let _k859 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k597 + _k597 + _k598;
+    let _k860 = -0.01169101578415 + _k447 + _k449;
+    let _k861 = -(0.0875 * _k480);
+    let _k862 = 2.0 * (0.1946 * _k860 + _k861);
+    let _k863 = 0.0001647932655248012 + 0.001346088624323094 + _k5 * _k823 - _k824 * _k4;
+    let _k864 = _k848 * _k9;
+    let _k865 = _k789 * _k74;
+    let _k866 = 0.0001647932655248012 + 0.001346088624323094 + _k80 * _k808
+        - _k807 * _k79;
+    let _k867 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k597 + _k597 + _k641;
+    let _k868 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k597 + _k597 + _k467;
+    let _k869 = -0.01169101578415 + _k586 + _k588;
+    let _k870 = _k802 + _k804;
+    let _k871 = 0.0875 * _k870;
+    let _k872 = 2.0 * (0.1946 * _k869 + _k871);
+    let _k873 = _k800 + _k803;
+    let _k874 = -(0.0875 * _k873);
+    let _k875 = 0.01169101578415 + _k685 + _k684;
+    let _k876 = 2.0 * (_k874 - 0.1946 * _k875);
+    let _k877 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k597 + _k597 + _k678;
+    let _k878 = _k794 * _k273;
+    let _k879 = 0.0001647932655248012 + 0.001346088624323094 - _k280 * _k471
+        + _k281 * _k475;
+    let _k880 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k856 + (_k857 * _k230 + _k858) * _k230
+        + (_k859 * _k229 + _k842) * _k229 + _k862 + _k10 * (_k863 * _k10 + _k864)
+        + (_k865 + _k866 * _k75) * _k75 + _k9 * (_k849 + _k9 * _k867)
+        + (_k868 * _k273 + _k795) * _k273 + _k872 + _k876
+        + (_k790 + _k877 * _k74) * _k74) + (_k274 * (_k878 + _k274 * _k879));
+    let _k881 = -(_k730 * (_k822 - _k779 * _k737 - _k730 * _k751 - _k595 * _k700))
+        - (-(_k665 * _k698) + _k840 - _k727 * _k757 - 0.0005426192213171667 * _k729)
+            * _k729 - (_k844 - _k730 * _k595 - _k779 * _k576 - _k700 * _k599) * _k700
+        - (-(_k665 * _k729) + _k792 - _k679 * _k698 - _k757 * _k696) * _k698
+        - _k782 * (_k834 - _k719 * _k716 - _k773 * _k777 - _k782 * _k787)
+        - _k773 * (-(_k773 * _k774) + _k796 - _k782 * _k777 - _k719 * _k705)
+        - _k756 * (-(_k658 * _k660) - _k656 * _k634 + _k851 - _k756 * _k754)
+        - _k719 * (_k799 - _k782 * _k716 - 0.0005426192213171667 * _k719 - _k773 * _k705)
+        - _k656 * (_k830 - _k756 * _k634 - _k656 * _k654 - _k611 * _k660)
+        + (-(_k847 * _k660) - _k730 * _k822 - _k792 * _k698 + _k880 - _k844 * _k700
+            - _k773 * _k796 - _k837 * _k779 - _k840 * _k729 - _k756 * _k851
+            - _k782 * _k834 - _k799 * _k719 - _k757 * _k814 - _k830 * _k656)
+        - _k757 * (-(_k757 * _k771) + _k814 - _k727 * _k729 - _k698 * _k696)
+        - (_k847 - _k656 * _k611 - _k756 * _k658 - 0.0005426192213171667 * _k660) * _k660
+        - _k779
+            * (_k837 - _k576 * _k700 - 0.0005426192213171667 * _k779 - _k730 * _k737);
+    let _k882 = 1.0 / _k881;
+    let _k883 = _k13 * _k257 - 2.0 * _k35 * _k407;
+    let _k884 = _k258 * _k569 - _k883 * _k568 - _k410 * _k567;
+    let _k885 = -(_k675 * _k187) - _k676 * _k113 + _k674 * _k154;
+    let _k886 = _k670 * _k113 - _k671 * _k154 + _k672 * _k187;
+    let _k887 = _k555 * _k308 + _k487 * _k329 - _k368 * _k554;
+    let _k888 = -(_k131 * _k637) + _k636 * _k169 + _k120 * _k635;
+    let _k889 = -_k878;
+    let _k890 = _k274 * _k868 + _k889;
+    let _k891 = 0.0086740799087429 * _k9;
+    let _k892 = _k826 + _k891;
+    let _k893 = 0.0086740799087429 * _k229;
+    let _k894 = _k893 + _k815;
+    let _k895 = -(_k866 * _k74) + _k790;
+    let _k896 = -(_k857 * _k229) + _k842;
+    let _k897 = -_k858;
+    let _k898 = _k859 * _k230 + _k897;
+    let _k899 = -(0.0086740799087429 * _k74);
+    let _k900 = _k810 + _k899;
+    let _k901 = -_k864;
+    let _k902 = _k901 + _k10 * _k867;
+    let _k903 = _k849 - _k863 * _k9;
+    let _k904 = -(0.0086740799087429 * _k273);
+    let _k905 = _k904 + _k831;
+    let _k906 = -(_k879 * _k273) + _k795;
+    let _k907 = -_k865;
+    let _k908 = _k907 + _k877 * _k75;
+    let _k909 = _k890 * _k273 - 0.0875 * _k892 - 0.0875 * _k894 + _k895 * _k75
+        + _k896 * _k230 + _k229 * _k898 + 0.0875 * _k900 + _k9 * _k902 + _k903 * _k10
+        + 0.0875 * _k905 + _k274 * _k906 + _k908 * _k74;
+    let _k910 = _k131 * _k621 - _k120 * _k620 - _k622 * _k169;
+    let _k911 = -(_k258 * _k573) + _k572 * _k883 + _k571 * _k410;
+    let _k912 = _k368 * _k703 - _k308 * _k702 - _k329 * _k701;
+    let _k913 = _k682 * _k113 + _k187 * _k680 - _k681 * _k154;
+    let _k914 = -(_k578 * _k258) + _k883 * _k579 + _k410 * _k577;
+    let _k915 = -(_k618 * _k131) + _k169 * _k617 + _k120 * _k616;
+    let _k916 = _k707 * _k329 - _k368 * _k708 + _k706 * _k308;
+    let _k917 = _k628 * _k10;
+    let _k918 = _k754 * _k10 + _k901 + 0.1946 * _k917;
+    let _k919 = -(_k888 * _k634) - _k754 * _k910 - _k915 * _k658 + _k918;
+    let _k920 = _k274 * _k775;
+    let _k921 = -(0.1946 * _k920) + _k889 + _k274 * _k774;
+    let _k922 = -(_k916 * _k705) + _k921 - _k777 * _k887 - _k774 * _k912;
+    let _k923 = _k721 * _k75;
+    let _k924 = 0.1946 * _k923 + _k665 * _k75 - _k839 * _k74;
+    let _k925 = _k924 - 0.0005426192213171667 * _k886 - _k727 * _k913 - _k885 * _k665;
+    let _k926 = _k230 * _k589;
+    let _k927 = _k230 * _k599 - 0.1946 * _k926 + _k897;
+    let _k928 = -(_k576 * _k911) + _k927 - _k884 * _k599 - _k914 * _k595;
+    let _k929 = 0.1946 * _k873;
+    let _k930 = _k812 * _k75;
+    let _k931 = _k929 + _k930 - _k809 * _k74;
+    let _k932 = -(_k885 * _k696) - _k771 * _k913 + _k931 - _k727 * _k886;
+    let _k933 = _k735 * _k230;
+    let _k934 = -(_k229 * _k836) + _k230 * _k576 - 0.1946 * _k933;
+    let _k935 = -(0.0005426192213171667 * _k911) - _k737 * _k914 - _k576 * _k884 + _k934;
+    let _k936 = 0.1946 * _k854;
+    let _k937 = _k10 * _k828;
+    let _k938 = _k936 - _k9 * _k825 + _k937;
+    let _k939 = -(_k888 * _k654) - _k634 * _k910 - _k915 * _k611 + _k938;
+    let _k940 = _k710 * _k274;
+    let _k941 = _k274 * _k705 - 0.1946 * _k940 - _k798 * _k273;
+    let _k942 = -(_k705 * _k912) - _k887 * _k716 + _k941 - 0.0005426192213171667 * _k916;
+    let _k943 = -(_k916 * _k716) + _k482 - _k777 * _k912 - _k787 * _k887;
+    let _k944 = -(0.1946 * _k870);
+    let _k945 = _k230 * _k820;
+    let _k946 = _k944 - _k819 * _k229 + _k945;
+    let _k947 = _k946 - _k751 * _k914 - _k737 * _k911 - _k595 * _k884;
+    let _k948 = _k686 * _k75;
+    let _k949 = _k679 * _k75 + _k907 + 0.1946 * _k948;
+    let _k950 = -(_k885 * _k679) + _k949 - _k665 * _k886 - _k913 * _k696;
+    let _k951 = _k605 * _k10;
+    let _k952 = -(_k9 * _k846) + _k10 * _k658 + 0.1946 * _k951;
+    let _k953 = -(_k658 * _k910) - 0.0005426192213171667 * _k915 - _k888 * _k611 + _k952;
+    let _k954 = -(_k844 * _k884) - _k885 * _k792 - _k840 * _k886 - _k834 * _k887
+        - _k830 * _k888 + _k909 - _k851 * _k910 - _k837 * _k911 - _k796 * _k912
+        - _k814 * _k913 - _k822 * _k914 - _k915 * _k847 - _k799 * _k916 - _k919 * _k756
+        - _k773 * _k922 - _k925 * _k729 - _k928 * _k700 - _k932 * _k757 - _k779 * _k935
+        - _k656 * _k939 - _k942 * _k719 - _k782 * _k943 - _k730 * _k947 - _k950 * _k698
+        - _k660 * _k953;
+    let _k955 = _k882 * _k954;
+    let _k956 = _k904 + _k826 + _k893 + _k810 + _k831 + _k891 + _k899 + _k815;
+    let _k957 = -(_k852 * _k955)
+        + (-(_k704 * _k921) - _k709 * _k941 - _k559 * _k482 - _k927 * _k570
+            - _k946 * _k580 - _k638 * _k938 - _k623 * _k918 + _k956 - _k619 * _k952
+            - _k683 * _k931 - _k574 * _k934 - _k677 * _k949 - _k924 * _k673)
+        - _k655 * _k888 - _k697 * _k885 - _k718 * _k916 - _k884 * _k600 - _k728 * _k886
+        - _k772 * _k913 - _k781 * _k911 - _k778 * _k912 - _k755 * _k910 - _k914 * _k752
+        - _k915 * _k659 - _k788 * _k887;
+    let _k958 = 0.0875 * _k480;
+    let _k959 = -(0.0875 * _k854);
+    let _k960 = -(0.0875 * _k870);
+    let _k961 = 0.0875 * _k873;
+    let _k962 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k856 - _k906 * _k273 + _k958 + _k958
+        - _k895 * _k74 + _k890 * _k274 + _k862 + _k230 * _k898 - _k896 * _k229 + _k959
+        + _k959)
+        + (-(_k903 * _k9) + _k872 + _k876 + _k10 * _k902 + _k960 + _k960 + _k961 + _k961
+            + _k908 * _k75);
+    let _k963 = -(_k885 * _k950) - _k935 * _k911 - _k888 * _k939 - _k954 * _k955
+        - _k886 * _k925 - _k915 * _k953 - _k932 * _k913
+        + (-(_k934 * _k911) - _k482 * _k887 + _k962 - _k913 * _k931 - _k915 * _k952
+            - _k927 * _k884 - _k921 * _k912 - _k888 * _k938 - _k885 * _k949
+            - _k941 * _k916 - _k924 * _k886 - _k946 * _k914 - _k918 * _k910)
+        - _k912 * _k922 - _k943 * _k887 - _k942 * _k916 - _k947 * _k914 - _k928 * _k884
+        - _k919 * _k910;
+    let _k964 = 1.0 / _k963;
+    let _k965 = _k957 * _k964;
+    let _k966 = _k331 * _k487 - _k370 * _k554 + _k555 * _k306;
+    let _k967 = _k331 * _k707 + _k706 * _k306 - _k370 * _k708;
+    let _k968 = 0.0001647932655248012 + 4.5093845e-5 + _k784 + _k786 + _k861;
+    let _k969 = _k370 * _k703 - _k702 * _k306 - _k331 * _k701;
+    let _k970 = -(_k787 * _k966) - _k967 * _k716 + _k968 - _k969 * _k777;
+    let _k971 = _k711 - 0.0875 * _k940 + _k713 + _k715;
+    let _k972 = -(_k966 * _k716) - 0.0005426192213171667 * _k967 - _k969 * _k705 + _k971;
+    let _k973 = _k584 + 0.0875 * _k926 + _k590 + _k594;
+    let _k974 = 2.0 * _k2 * _k257 - 2.0 * _k407 * _k31;
+    let _k975 = -(_k578 * _k260) + _k408 * _k577 + _k974 * _k579;
+    let _k976 = _k260 * _k569 - _k408 * _k567 - _k974 * _k568;
+    let _k977 = -(_k260 * _k573) + _k572 * _k974 + _k571 * _k408;
+    let _k978 = _k973 - _k975 * _k595 - _k976 * _k599 - _k576 * _k977;
+    let _k979 = -(0.0875 * _k920) + _k776 + _k454 + _k459;
+    let _k980 = _k979 - _k777 * _k966 - _k969 * _k774 - _k967 * _k705;
+    let _k981 = _k53 * _k635 - _k71 * _k637 + _k636 * _k168;
+    let _k982 = 0.0001647932655248012 + 4.5093845e-5 + _k649 + _k653 + _k855;
+    let _k983 = -(_k618 * _k71) + _k53 * _k616 + _k168 * _k617;
+    let _k984 = _k71 * _k621 - _k622 * _k168 - _k53 * _k620;
+    let _k985 = -(_k981 * _k654) + _k982 - _k611 * _k983 - _k984 * _k634;
+    let _k986 = _k674 * _k157 - _k189 * _k675 - _k676 * _k104;
+    let _k987 = _k189 * _k680 - _k157 * _k681 + _k682 * _k104;
+    let _k988 = -(_k671 * _k157) + _k670 * _k104 + _k672 * _k189;
+    let _k989 = -(0.0875 * _k948) + _k687 + _k691 + _k695;
+    let _k990 = -(_k679 * _k986) - _k987 * _k696 - _k988 * _k665 + _k989;
+    let _k991 = _k732 + _k734 + 0.0875 * _k933 + _k736;
+    let _k992 = -(_k737 * _k975) + _k991 - _k976 * _k576 - 0.0005426192213171667 * _k977;
+    let _k993 = 0.0875 * _k951 + _k604 + _k606 + _k610;
+    let _k994 = -(_k984 * _k658) - 0.0005426192213171667 * _k983 - _k981 * _k611 + _k993;
+    let _k995 = _k722 - 0.0875 * _k923 + _k724 + _k726;
+    let _k996 = -(0.0005426192213171667 * _k988) - _k987 * _k727 + _k995 - _k986 * _k665;
+    let _k997 = 0.0001647932655248012 + 4.5093845e-5 + _k874 + _k766 + _k770;
+    let _k998 = -(_k987 * _k771) - _k986 * _k696 - _k727 * _k988 + _k997;
+    let _k999 = _k765 * _k80 - _k769 * _k79;
+    let _k1000 = _k5 * _k648 - _k652 * _k4;
+    let _k1001 = _k745 * _k228 - _k227 * _k749;
+    let _k1002 = _k281 * _k785 - _k280 * _k783;
+    let _k1003 = _k999 * _k75 + _k10 * _k1000 - 0.1946 * _k894 + _k821 + _k1001 * _k230
+        + 0.1946 * _k892 + 0.1946 * _k900 + _k833 + _k813 - 0.1946 * _k905
+        + _k1002 * _k274 + _k829;
+    let _k1004 = 0.0001647932655248012 + 4.5093845e-5 + _k746 + _k750 + _k871;
+    let _k1005 = _k1004 - _k751 * _k975 - _k976 * _k595 - _k737 * _k977;
+    let _k1006 = 0.0875 * _k917 + _k629 + _k631 + _k633;
+    let _k1007 = -(_k981 * _k634) - _k983 * _k658 - _k984 * _k754 + _k1006;
+    let _k1008 = -(_k972 * _k719) - _k782 * _k970 - _k978 * _k700 - _k773 * _k980
+        - _k656 * _k985 - _k698 * _k990 - _k779 * _k992 - _k660 * _k994 - _k996 * _k729
+        - _k757 * _k998
+        + (-(_k987 * _k814) - _k837 * _k977 - _k969 * _k796 - _k822 * _k975
+            - _k976 * _k844 - _k984 * _k851 - _k799 * _k967 - _k830 * _k981
+            - _k834 * _k966 + _k1003 - _k840 * _k988 - _k986 * _k792 - _k847 * _k983)
+        - _k730 * _k1005 - _k1007 * _k756;
+    let _k1009 = _k882 * _k1008;
+    let _k1010 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k860 + _k461 + _k944 + _k929 - _k999 * _k74
+        + _k930 - 0.0875 * _k869 + _k936 - _k9 * _k1000 + _k481 + 0.0875 * _k875 + _k945)
+        + (-(_k1001 * _k229) - 0.0875 * _k853 + _k937 - _k1002 * _k273);
+    let _k1011 = -(_k887 * _k970) - _k954 * _k1009
+        + (-(_k967 * _k941) - _k987 * _k931 + _k1010 - _k986 * _k949 - _k946 * _k975
+            - _k482 * _k966 - _k934 * _k977 - _k981 * _k938 - _k984 * _k918
+            - _k983 * _k952 - _k969 * _k921 - _k924 * _k988 - _k927 * _k976)
+        - _k1007 * _k910 - _k885 * _k990 - _k992 * _k911 - _k886 * _k996 - _k912 * _k980
+        - _k915 * _k994 - _k978 * _k884 - _k972 * _k916 - _k914 * _k1005 - _k888 * _k985
+        - _k998 * _k913;
+    let _k1012 = -(_k965 * _k1011) - _k659 * _k983 - _k852 * _k1009 - _k755 * _k984
+        - _k987 * _k772 - _k752 * _k975 - _k718 * _k967 - _k697 * _k986 - _k966 * _k788
+        - _k728 * _k988 - _k781 * _k977
+        + (-(_k979 * _k704) - _k677 * _k989 - _k709 * _k971 - _k574 * _k991
+            - _k973 * _k570 - _k638 * _k982 - _k619 * _k993 - _k559 * _k968
+            - _k1004 * _k580 - _k623 * _k1006 - _k995 * _k673 - _k683 * _k997)
+        - _k969 * _k778 - _k655 * _k981 - _k976 * _k600;
+    let _k1013 = _k1011 * _k964;
+    let _k1014 = -(0.1946 * _k860);
+    let _k1015 = -(0.1946 * _k869);
+    let _k1016 = 0.1946 * _k875;
+    let _k1017 = 0.1946 * _k853;
+    let _k1018 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
         + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
         + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _kk[1623]
-        + _kk[1833] + _kk[1833])
-        + (_kk[1603] + _kk[1584] + _kk[1632] + _kk[1555] + _kk[1605] + _kk[968]
-            + _kk[1834] + _kk[1834] + _kk[1835] + _kk[1835] + _kk[1586] + _kk[1644]
-            + _kk[1836] + _kk[1836] + _kk[972] + _kk[1650]) + (_kk[1557]);
-    _kk[1838] = -(_kk[1828] * _kk[1827]) - _kk[1807] * _kk[1815] - _kk[1832] * _kk[1830]
-        + (-(_kk[1810] * _kk[1796]) - _kk[1786] * _kk[1790] - _kk[1803] * _kk[1825]
-            - _kk[1808] * _kk[1805] - _kk[1788] * _kk[1798] + _kk[1837]
-            - _kk[1792] * _kk[1795] - _kk[1807] * _kk[1814] - _kk[1802] * _kk[1812]
-            - _kk[1823] * _kk[1794] - _kk[1801] * _kk[1800] - _kk[1785] * _kk[1787]
-            - _kk[1806] * _kk[1816]) - _kk[1806] * _kk[1817] - _kk[1791] * _kk[1786]
-        - _kk[1811] * _kk[1796] - _kk[1802] * _kk[1813] - _kk[1788] * _kk[1799]
-        - _kk[1826] * _kk[1803] - _kk[1800] * _kk[1804] - _kk[1785] * _kk[1789]
-        - _kk[1805] * _kk[1809] - _kk[1797] * _kk[1795] - _kk[1794] * _kk[1824];
-    _kk[1839] = 1.0 / _kk[1838];
-    _kk[1840] = _kk[1831] * _kk[1839];
-    _kk[1841] = base_vy * base_vz;
-    _kk[1842] = -(1.16115091 * _kk[1841]);
-    _kk[1843] = base_wy * base_wz;
-    _kk[1844] = -(0.01938108 * _kk[1843]);
-    _kk[1845] = 0.02476124 * _kk[1843];
-    _kk[1846] = 1.16115091 * _kk[1841];
-    _kk[1847] = base_mx
-        - ((_kk[1592] + _kk[1573] + 0.0875 * _kk[1777] + _kk[1540] + _kk[1541]
-            + _kk[1842] + _kk[1593] + _kk[784] + _kk[1574] + _kk[1575] + _kk[888]
-            + _kk[1542] + _kk[1543] - 0.0875 * _kk[1766] + _kk[1594] + _kk[1576])
-            + (_kk[1544] + _kk[1844] + _kk[1545] + _kk[1595] + _kk[1546] + _kk[890]
-                + _kk[892] - 0.0875 * _kk[1769] + _kk[1547] + _kk[1845] + _kk[1577]
-                + 0.0875 * _kk[1772] + _kk[1846] + _kk[906] + _kk[1596] + _kk[1578])
-            + (_kk[908] + _kk[1579] + _kk[1580] + _kk[912] + _kk[924] + _kk[1548]
-                + _kk[1597] + _kk[1598] + _kk[1581] + _kk[925] + _kk[1599] + _kk[1600]));
-    _kk[1848] = -(_kk[1803] * _kk[623]) - _kk[1805] * _kk[1027] - _kk[1005] * _kk[1796]
-        - _kk[1786] * _kk[1615] - _kk[1806] * _kk[994] - _kk[1559] * _kk[1800]
-        - _kk[1611] * _kk[1785] - _kk[774] * _kk[1795] - _kk[1617] * _kk[1828]
-        - _kk[1794] * _kk[1588] - _kk[1807] * _kk[1029]
-        + (_kk[1216] * _kk[1790] + _kk[1808] * _kk[993] + _kk[1792] * _kk[765]
-            + _kk[1798] * _kk[1174] + _kk[1801] * _kk[622] + _kk[977] * _kk[1816]
-            + _kk[1847] + _kk[1787] * _kk[1146] + _kk[1812] * _kk[598]
-            + _kk[602] * _kk[1825] + _kk[1823] * _kk[711] + _kk[772] * _kk[1810]
-            + _kk[956] * _kk[1814]) - _kk[1832] * _kk[1781] - _kk[1563] * _kk[1802]
-        - _kk[1788] * _kk[1569];
-    _kk[1849] = 2.0 * _kk[596] * _kk[56] + _kk[595] * _kk[33] - 2.0 * _kk[581] * _kk[8];
-    _kk[1850] = 2.0 * _kk[952] * _kk[56] - 2.0 * _kk[8] * _kk[954] + _kk[951] * _kk[33];
-    _kk[1851] = -(2.0 * _kk[992] * _kk[56]) - _kk[990] * _kk[33]
-        + 2.0 * _kk[991] * _kk[8];
-    _kk[1852] = -(2.0 * _kk[8] * _kk[974]) + 2.0 * _kk[56] * _kk[975]
-        + _kk[976] * _kk[33];
-    _kk[1853] = _kk[1647] - _kk[1851] * _kk[989] - _kk[937] * _kk[1850]
-        - _kk[973] * _kk[1852];
-    _kk[1854] = 2.0 * _kk[56] * _kk[621] + _kk[619] * _kk[33] - 2.0 * _kk[8] * _kk[620];
-    _kk[1855] = -(2.0 * _kk[468] * _kk[56]) + 2.0 * _kk[8] * _kk[469]
-        - _kk[470] * _kk[33];
-    _kk[1856] = -(_kk[1553] * _kk[1849]) - _kk[1854] * _kk[1558] - _kk[1855] * _kk[618]
-        + _kk[1621];
-    _kk[1857] = _kk[769] * _kk[33] - 2.0 * _kk[8] * _kk[771] + 2.0 * _kk[770] * _kk[56];
-    _kk[1858] = 2.0 * _kk[8] * _kk[764] - 2.0 * _kk[56] * _kk[763] - _kk[762] * _kk[33];
-    _kk[1859] = _kk[709] * _kk[33] - 2.0 * _kk[707] * _kk[8] + 2.0 * _kk[56] * _kk[706];
-    _kk[1860] = _kk[1721] - _kk[1857] * _kk[773] - _kk[1858] * _kk[768]
-        - _kk[1859] * _kk[638];
-    _kk[1861] = -(_kk[1855] * _kk[601]) - _kk[1854] * _kk[618] - _kk[1849] * _kk[580]
-        + _kk[1712];
-    _kk[1862] = 2.0 * _kk[8] * _kk[1171] - 2.0 * _kk[56] * _kk[1173]
-        - _kk[1172] * _kk[33];
-    _kk[1863] = -(2.0 * _kk[8] * _kk[1143]) + 2.0 * _kk[1144] * _kk[56]
-        + _kk[1076] * _kk[33];
-    _kk[1864] = -(2.0 * _kk[8] * _kk[1213]) + 2.0 * _kk[1214] * _kk[56]
-        + _kk[1215] * _kk[33];
-    _kk[1865] = -(_kk[1567] * _kk[1862]) - _kk[1863] * _kk[1606] + _kk[1630]
-        - _kk[1610] * _kk[1864];
-    _kk[1866] = _kk[1728] - _kk[1858] * _kk[773] - _kk[1003] * _kk[1859]
-        - 0.0005426192213171667 * _kk[1857];
-    _kk[1867] = -(_kk[1003] * _kk[1857]) + _kk[1642] - _kk[1858] * _kk[638]
-        - _kk[1859] * _kk[1587];
-    _kk[1868] = -(_kk[1211] * _kk[1862]) + _kk[1735] - _kk[1863] * _kk[1610]
-        - 0.0005426192213171667 * _kk[1864];
-    _kk[1869] = -(_kk[1211] * _kk[1864]) - _kk[1169] * _kk[1862] - _kk[1863] * _kk[1567]
-        + _kk[1715];
-    _kk[1870] = -(_kk[937] * _kk[1852]) - 0.0005426192213171667 * _kk[1850]
-        - _kk[1851] * _kk[1007] + _kk[1718];
-    _kk[1871] = _kk[1749] - _kk[1855] * _kk[580] - _kk[1553] * _kk[1854]
-        - 0.0005426192213171667 * _kk[1849];
-    _kk[1872] = -(_kk[1852] * _kk[989]) - _kk[1026] * _kk[1851] - _kk[1850] * _kk[1007]
-        + _kk[1746];
-    _kk[1873] = -(_kk[1861] * _kk[1612]) - _kk[1591] * _kk[1865] - _kk[1589] * _kk[1866]
-        - _kk[1572] * _kk[1867] - _kk[1613] * _kk[1868] - _kk[1565] * _kk[1869]
-        - _kk[1870] * _kk[1616] - _kk[1856] * _kk[1560]
-        + (-(_kk[1178] * _kk[1850]) - _kk[1170] * _kk[1862] - _kk[1039] * _kk[1857]
-            - _kk[1212] * _kk[1864] - _kk[1852] * _kk[1532] - _kk[1855] * _kk[1035]
-            - _kk[1851] * _kk[1204] - _kk[1164] * _kk[1859] - _kk[1199] * _kk[1854]
-            - _kk[1858] * _kk[1182] - _kk[1539] * _kk[1849] - _kk[1863] * _kk[1071])
-        - _kk[1871] * _kk[1564] - _kk[1860] * _kk[1571] - _kk[1590] * _kk[1853]
-        - _kk[1872] * _kk[1561];
-    _kk[1874] = _kk[1656] * _kk[1873];
-    _kk[1875] = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _kk[981]
-        + _kk[979] + _kk[629] + _kk[631] + _kk[1059] + _kk[604] + _kk[606] + _kk[1060];
-    _kk[1876] = -(_kk[1708] * _kk[1853]) - _kk[1856] * _kk[1683] - _kk[1860] * _kk[1679]
-        - _kk[1752] * _kk[1874] - _kk[1865] * _kk[1682] - _kk[1866] * _kk[1706]
-        - _kk[1680] * _kk[1872] - _kk[1870] * _kk[1681] - _kk[1867] * _kk[1709]
-        - _kk[1710] * _kk[1871]
-        + (-(_kk[1736] * _kk[1864]) - _kk[1719] * _kk[1850] - _kk[1863] * _kk[1740]
-            - _kk[1875] - _kk[1859] * _kk[1744] - _kk[1722] * _kk[1858]
-            - _kk[1716] * _kk[1862] - _kk[1855] * _kk[1713] - _kk[1747] * _kk[1851]
-            - _kk[1857] * _kk[1729] - _kk[1854] * _kk[1733] - _kk[1849] * _kk[1750]
-            - _kk[1852] * _kk[1726]) - _kk[1869] * _kk[1707] - _kk[1861] * _kk[1705]
-        - _kk[1868] * _kk[1711];
-    _kk[1877] = _kk[1876] * _kk[1762];
-    _kk[1878] = 1.16115091 * base_vy * base_wx;
-    _kk[1879] = -(1.16115091 * base_vx * base_wy);
-    _kk[1880] = base_fz
-        - (_kk[1764] + _kk[1770] + _kk[1767] + _kk[1775] + _kk[1776] + _kk[1771]
-            + _kk[1878] + _kk[1768] + _kk[1879] + _kk[1765] + 11.3908904271 * _kk[33]);
-    _kk[1881] = -(_kk[1856] * _kk[1800]) - _kk[1805] * _kk[1872] - _kk[1786] * _kk[1868]
-        - _kk[1832] * _kk[1876] - _kk[1807] * _kk[1870]
-        + (-(_kk[1792] * _kk[1858]) - _kk[1857] * _kk[1810] - _kk[1798] * _kk[1862]
-            - _kk[1850] * _kk[1814] - _kk[1801] * _kk[1854] - _kk[1808] * _kk[1851]
-            - _kk[1859] * _kk[1823] - _kk[1852] * _kk[1816] - _kk[1855] * _kk[1825]
-            - _kk[1863] * _kk[1787] + _kk[1675] - _kk[1849] * _kk[1812]
-            - _kk[1790] * _kk[1864]) - _kk[1795] * _kk[1860] - _kk[1873] * _kk[1828]
-        - _kk[1788] * _kk[1869] - _kk[1866] * _kk[1796] - _kk[1806] * _kk[1853]
-        - _kk[1861] * _kk[1803] - _kk[1865] * _kk[1785] - _kk[1871] * _kk[1802]
-        - _kk[1867] * _kk[1794];
-    _kk[1882] = _kk[1881] * _kk[1839];
-    _kk[1883] = -(_kk[1563] * _kk[1849]) - _kk[1850] * _kk[1029] - _kk[1877] * _kk[1781]
-        - _kk[1615] * _kk[1864] - _kk[1859] * _kk[1588] - _kk[1863] * _kk[1611]
-        - _kk[1855] * _kk[623]
-        + (_kk[1174] * _kk[1715] + _kk[1647] * _kk[977] + _kk[1721] * _kk[765]
-            + _kk[1630] * _kk[1146] + _kk[1880] + _kk[956] * _kk[1718]
-            + _kk[1712] * _kk[602] + _kk[1621] * _kk[622] + _kk[1746] * _kk[993]
-            + _kk[1749] * _kk[598] + _kk[1642] * _kk[711] + _kk[1735] * _kk[1216]
-            + _kk[772] * _kk[1728]) - _kk[774] * _kk[1858] - _kk[1617] * _kk[1874]
-        - _kk[994] * _kk[1852] - _kk[1851] * _kk[1027] - _kk[1857] * _kk[1005]
-        - _kk[1569] * _kk[1862] - _kk[1882] * _kk[1848] - _kk[1559] * _kk[1854];
-    _kk[1884] = -(_kk[1850] * _kk[1870]) - _kk[1881] * _kk[1882] - _kk[1873] * _kk[1874]
-        - _kk[1851] * _kk[1872]
-        + (2.50000279 - _kk[1857] * _kk[1728] - _kk[1854] * _kk[1621]
-            - _kk[1647] * _kk[1852] - _kk[1712] * _kk[1855] - _kk[1735] * _kk[1864]
-            - _kk[1721] * _kk[1858] - _kk[1859] * _kk[1642] - _kk[1851] * _kk[1746]
-            - _kk[1862] * _kk[1715] - _kk[1749] * _kk[1849] - _kk[1850] * _kk[1718]
-            - _kk[1863] * _kk[1630]) - _kk[1857] * _kk[1866] - _kk[1861] * _kk[1855]
-        - _kk[1862] * _kk[1869] - _kk[1877] * _kk[1876] - _kk[1852] * _kk[1853]
-        - _kk[1856] * _kk[1854] - _kk[1867] * _kk[1859] - _kk[1868] * _kk[1864]
-        - _kk[1863] * _kk[1865] - _kk[1871] * _kk[1849] - _kk[1858] * _kk[1860];
-    _kk[1885] = 1.0 / _kk[1884];
-    _kk[1886] = -(_kk[1859] * _kk[1669]) - _kk[1661] * _kk[1851] - _kk[1659] * _kk[1854]
-        - _kk[1667] * _kk[1864] - _kk[1676] * _kk[1874] - _kk[1857] * _kk[1673]
-        - _kk[1863] * _kk[1674] - _kk[1858] * _kk[1663]
-        + (-(_kk[996] * _kk[1728]) - _kk[1030] * _kk[1718] - _kk[471] * _kk[1712]
-            - _kk[1665] * _kk[1735] - _kk[1721] * _kk[775] - _kk[1658] * _kk[1621]
-            - _kk[1664] * _kk[1715] - _kk[1006] * _kk[1746] - _kk[1642] * _kk[1662]
-            - _kk[1647] * _kk[995] - _kk[1749] * _kk[1657] - _kk[1666] * _kk[1630])
-        - _kk[1849] * _kk[1660] - _kk[1670] * _kk[1855] - _kk[1668] * _kk[1850]
-        - _kk[1852] * _kk[1671] - _kk[1763] * _kk[1876] - _kk[1672] * _kk[1862]
-        - _kk[1881] * _kk[1840];
-    _kk[1887] = _kk[1885] * _kk[1886];
-    _kk[1888] = -(_kk[13] * _kk[771]) + 2.0 * _kk[769] * _kk[35]
-        + 2.0 * _kk[770] * _kk[55];
-    _kk[1889] = 2.0 * _kk[35] * _kk[709] + 2.0 * _kk[55] * _kk[706] - _kk[707] * _kk[13];
-    _kk[1890] = -(2.0 * _kk[55] * _kk[763]) + _kk[13] * _kk[764]
-        - 2.0 * _kk[35] * _kk[762];
-    _kk[1891] = _kk[1149] - _kk[1003] * _kk[1888] - _kk[1587] * _kk[1889]
-        - _kk[1890] * _kk[638];
-    _kk[1892] = 2.0 * _kk[35] * _kk[619] + 2.0 * _kk[55] * _kk[621] - _kk[13] * _kk[620];
-    _kk[1893] = 2.0 * _kk[596] * _kk[55] + 2.0 * _kk[35] * _kk[595] - _kk[581] * _kk[13];
-    _kk[1894] = _kk[13] * _kk[469] - 2.0 * _kk[35] * _kk[470] - 2.0 * _kk[468] * _kk[55];
-    _kk[1895] = -(_kk[1892] * _kk[618]) - _kk[1893] * _kk[580] - _kk[1034]
-        - _kk[1894] * _kk[601];
-    _kk[1896] = -(_kk[1003] * _kk[1889]) - 0.0005426192213171667 * _kk[1888]
-        - _kk[1890] * _kk[773] - _kk[1037];
-    _kk[1897] = 2.0 * _kk[55] * _kk[975] + 2.0 * _kk[35] * _kk[976] - _kk[13] * _kk[974];
-    _kk[1898] = -(2.0 * _kk[35] * _kk[990]) + _kk[991] * _kk[13]
-        - 2.0 * _kk[992] * _kk[55];
-    _kk[1899] = -(_kk[13] * _kk[954]) + 2.0 * _kk[952] * _kk[55]
-        + 2.0 * _kk[35] * _kk[951];
-    _kk[1900] = -_kk[1175] - _kk[937] * _kk[1897] - _kk[1898] * _kk[1007]
-        - 0.0005426192213171667 * _kk[1899];
-    _kk[1901] = -(2.0 * _kk[55] * _kk[1173]) - 2.0 * _kk[35] * _kk[1172]
-        + _kk[13] * _kk[1171];
-    _kk[1902] = -(_kk[13] * _kk[1143]) + 2.0 * _kk[1144] * _kk[55]
-        + 2.0 * _kk[35] * _kk[1076];
-    _kk[1903] = 2.0 * _kk[35] * _kk[1215] - _kk[13] * _kk[1213]
-        + 2.0 * _kk[1214] * _kk[55];
-    _kk[1904] = -(_kk[1169] * _kk[1901]) - _kk[1567] * _kk[1902] - _kk[1903] * _kk[1211]
-        - _kk[1166];
-    _kk[1905] = -(0.0005426192213171667 * _kk[1893]) - _kk[1894] * _kk[580]
-        - _kk[1892] * _kk[1553] - _kk[1535];
-    _kk[1906] = -(_kk[1901] * _kk[1211]) - 0.0005426192213171667 * _kk[1903] - _kk[1206]
-        - _kk[1902] * _kk[1610];
-    _kk[1907] = -(_kk[1903] * _kk[1610]) - _kk[1606] * _kk[1902] + _kk[1044]
-        - _kk[1567] * _kk[1901];
-    _kk[1908] = -(_kk[1893] * _kk[1553]) + _kk[1196] - _kk[1894] * _kk[618]
-        - _kk[1892] * _kk[1558];
-    _kk[1909] = -(_kk[1898] * _kk[989]) + _kk[1529] - _kk[1899] * _kk[937]
-        - _kk[973] * _kk[1897];
-    _kk[1910] = -_kk[1203] - _kk[1898] * _kk[1026] - _kk[1899] * _kk[1007]
-        - _kk[989] * _kk[1897];
-    _kk[1911] = -(_kk[1890] * _kk[768]) - _kk[638] * _kk[1889] - _kk[1888] * _kk[773]
-        - _kk[1181];
-    _kk[1912] = -(_kk[1572] * _kk[1891]) - _kk[1565] * _kk[1904] - _kk[1900] * _kk[1616]
-        - _kk[1906] * _kk[1613] - _kk[1591] * _kk[1907] - _kk[1908] * _kk[1560]
-        - _kk[1905] * _kk[1564] - _kk[1909] * _kk[1590] - _kk[1910] * _kk[1561]
-        - _kk[1612] * _kk[1895]
-        + (-(_kk[1901] * _kk[1170]) - _kk[1894] * _kk[1035] - _kk[1898] * _kk[1204]
-            + _kk[1875] - _kk[1532] * _kk[1897] - _kk[1199] * _kk[1892]
-            - _kk[1903] * _kk[1212] - _kk[1893] * _kk[1539] - _kk[1071] * _kk[1902]
-            - _kk[1039] * _kk[1888] - _kk[1890] * _kk[1182] - _kk[1164] * _kk[1889]
-            - _kk[1178] * _kk[1899]) - _kk[1911] * _kk[1571] - _kk[1896] * _kk[1589];
-    _kk[1913] = _kk[1656] * _kk[1912];
-    _kk[1914] = -(_kk[1904] * _kk[1707]) - _kk[1895] * _kk[1705] - _kk[1905] * _kk[1710]
-        - _kk[1752] * _kk[1913] - _kk[1909] * _kk[1708] - _kk[1906] * _kk[1711]
-        - _kk[1910] * _kk[1680] - _kk[1896] * _kk[1706]
-        + (-(_kk[1903] * _kk[1736]) - _kk[1890] * _kk[1722] - _kk[1740] * _kk[1902]
-            - _kk[1719] * _kk[1899] - _kk[1894] * _kk[1713] - _kk[1744] * _kk[1889]
-            - _kk[1893] * _kk[1750] - _kk[1898] * _kk[1747] - _kk[1726] * _kk[1897]
-            - _kk[1729] * _kk[1888] - _kk[1892] * _kk[1733] - _kk[1901] * _kk[1716])
-        - _kk[1907] * _kk[1682] - _kk[1908] * _kk[1683] - _kk[1911] * _kk[1679]
-        - _kk[1681] * _kk[1900] - _kk[1891] * _kk[1709];
-    _kk[1915] = _kk[1914] * _kk[1762];
-    _kk[1916] = -(_kk[1803] * _kk[1895]) - _kk[1896] * _kk[1796] - _kk[1807] * _kk[1900]
-        - _kk[1830] * _kk[1915] - _kk[1911] * _kk[1795] - _kk[1788] * _kk[1904]
-        - _kk[1891] * _kk[1794]
-        + (-(_kk[1894] * _kk[1825]) - _kk[1893] * _kk[1812] - _kk[1810] * _kk[1888]
-            - _kk[1787] * _kk[1902] - _kk[1823] * _kk[1889] - _kk[1801] * _kk[1892]
-            - _kk[1903] * _kk[1790] - _kk[1899] * _kk[1814] - _kk[1816] * _kk[1897]
-            - _kk[1898] * _kk[1808] - _kk[1890] * _kk[1792] - _kk[1798] * _kk[1901]
-            - _kk[1754]) - _kk[1906] * _kk[1786] - _kk[1910] * _kk[1805]
-        - _kk[1800] * _kk[1908] - _kk[1907] * _kk[1785] - _kk[1913] * _kk[1827]
-        - _kk[1905] * _kk[1802] - _kk[1806] * _kk[1909];
-    _kk[1917] = _kk[1916] * _kk[1839];
-    _kk[1918] = -(_kk[1910] * _kk[1851]) - _kk[1850] * _kk[1900] - _kk[1876] * _kk[1915]
-        - _kk[1905] * _kk[1849] - _kk[1859] * _kk[1891] - _kk[1873] * _kk[1913]
-        - _kk[1906] * _kk[1864] - _kk[1917] * _kk[1881] - _kk[1909] * _kk[1852]
-        - _kk[1863] * _kk[1907]
-        + (-(_kk[1892] * _kk[1621]) - _kk[1647] * _kk[1897] - _kk[1898] * _kk[1746]
-            - _kk[1893] * _kk[1749] - _kk[1728] * _kk[1888] - _kk[1901] * _kk[1715]
-            - _kk[1890] * _kk[1721] - _kk[1642] * _kk[1889] - _kk[1630] * _kk[1902]
-            - _kk[1894] * _kk[1712] - _kk[1903] * _kk[1735] - _kk[1899] * _kk[1718])
-        - _kk[1904] * _kk[1862] - _kk[1908] * _kk[1854] - _kk[1855] * _kk[1895]
-        - _kk[1896] * _kk[1857] - _kk[1911] * _kk[1858];
-    _kk[1919] = _kk[1885] * _kk[1918];
-    _kk[1920] = (-(_kk[1891] * _kk[1889]) - _kk[1917] * _kk[1916] - _kk[1919] * _kk[1918]
-        + (2.50000279 + _kk[1903] * _kk[1206] + _kk[1898] * _kk[1203]
-            - _kk[1529] * _kk[1897] + _kk[1894] * _kk[1034] - _kk[1149] * _kk[1889]
-            + _kk[1037] * _kk[1888] + _kk[1893] * _kk[1535] - _kk[1044] * _kk[1902]
-            + _kk[1166] * _kk[1901] + _kk[1175] * _kk[1899] - _kk[1196] * _kk[1892]
-            + _kk[1890] * _kk[1181]) - _kk[1899] * _kk[1900] - _kk[1908] * _kk[1892]
-        - _kk[1896] * _kk[1888] - _kk[1890] * _kk[1911] - _kk[1894] * _kk[1895]
-        - _kk[1910] * _kk[1898] - _kk[1907] * _kk[1902] - _kk[1914] * _kk[1915]
-        - _kk[1909] * _kk[1897] - _kk[1912] * _kk[1913] - _kk[1893] * _kk[1905]
-        - _kk[1904] * _kk[1901]) + (-(_kk[1903] * _kk[1906]));
-    _kk[1921] = 1.0 / _kk[1920];
-    _kk[1922] = (-(_kk[1672] * _kk[1901]) - _kk[1888] * _kk[1673] - _kk[1670] * _kk[1894]
-        - _kk[1661] * _kk[1898] - _kk[1671] * _kk[1897] - _kk[1893] * _kk[1660]
-        - _kk[1676] * _kk[1913] - _kk[1903] * _kk[1667] - _kk[1674] * _kk[1902]
-        - _kk[1916] * _kk[1840] - _kk[1918] * _kk[1887]
-        + (_kk[1006] * _kk[1203] + _kk[1166] * _kk[1664] - _kk[1529] * _kk[995]
-            - _kk[1149] * _kk[1662] + _kk[471] * _kk[1034] + _kk[1175] * _kk[1030]
-            + _kk[1657] * _kk[1535] - _kk[1196] * _kk[1658] + _kk[996] * _kk[1037]
-            + _kk[1181] * _kk[775] - _kk[1666] * _kk[1044] + _kk[1665] * _kk[1206])
-        - _kk[1890] * _kk[1663] - _kk[1668] * _kk[1899] - _kk[1659] * _kk[1892]
-        - _kk[1755] * _kk[1915]) + (-(_kk[1669] * _kk[1889]));
-    _kk[1923] = _kk[1921] * _kk[1922];
-    _kk[1924] = -(1.16115091 * base_vz * base_wx);
-    _kk[1925] = 1.16115091 * base_vx * base_wz;
-    _kk[1926] = base_fy
-        - (_kk[1454] + _kk[1924] + _kk[1460] + _kk[1516] + _kk[1355] + _kk[1361]
-            + _kk[1523] + 22.7817808542 * _kk[35] + _kk[1925] + _kk[1332] + _kk[1348]);
-    _kk[1927] = (-(_kk[1559] * _kk[1892]) - _kk[1890] * _kk[774]
-        + (_kk[1529] * _kk[977] - _kk[765] * _kk[1181] - _kk[1535] * _kk[598]
-            - _kk[1203] * _kk[993] - _kk[1166] * _kk[1174] - _kk[1216] * _kk[1206]
-            + _kk[1926] + _kk[1196] * _kk[622] + _kk[1044] * _kk[1146]
-            - _kk[1034] * _kk[602] - _kk[772] * _kk[1037] - _kk[1175] * _kk[956]
-            + _kk[1149] * _kk[711]) - _kk[1919] * _kk[1883] - _kk[1917] * _kk[1848]
-        - _kk[1899] * _kk[1029] - _kk[1888] * _kk[1005] - _kk[1889] * _kk[1588]
-        - _kk[1901] * _kk[1569] - _kk[994] * _kk[1897] - _kk[1898] * _kk[1027]
-        - _kk[1611] * _kk[1902] - _kk[1903] * _kk[1615] - _kk[1617] * _kk[1913]
-        - _kk[1915] * _kk[1781] - _kk[1893] * _kk[1563]) + (-(_kk[1894] * _kk[623]));
-    _kk[1928] = (-(_kk[471] * _kk[623]) - _kk[774] * _kk[775] - _kk[994] * _kk[995]
-        - _kk[996] * _kk[1005] - _kk[1006] * _kk[1027] - _kk[1029] * _kk[1030]
-        - _kk[1617] * _kk[1677] - _kk[1763] * _kk[1781] - _kk[1658] * _kk[1559]
-        + (_kk[1216] * _kk[1207] + _kk[1042] * _kk[1174] + _kk[765] * _kk[1147]
-            + _kk[772] * _kk[1036] + _kk[1784] + _kk[1176] * _kk[956]
-            + _kk[1200] * _kk[993] + _kk[1533] * _kk[598] + _kk[1031] * _kk[602])
-        - _kk[1662] * _kk[1588] - _kk[1840] * _kk[1848] - _kk[1563] * _kk[1657]
-        - _kk[1883] * _kk[1887] - _kk[1664] * _kk[1569] - _kk[1665] * _kk[1615])
-        + (-(_kk[1923] * _kk[1927]) - _kk[1611] * _kk[1666]);
-    _kk[1929] = (-(_kk[775] * _kk[1663]) - _kk[1831] * _kk[1840] - _kk[1763] * _kk[1755]
-        - _kk[1659] * _kk[1658] - _kk[1923] * _kk[1922] - _kk[1666] * _kk[1674]
-        + (2.50000279 - _kk[996] * _kk[1036] - _kk[1006] * _kk[1200]
-            - _kk[1147] * _kk[775] - _kk[1533] * _kk[1657] - _kk[1031] * _kk[471]
-            - _kk[1176] * _kk[1030] - _kk[1665] * _kk[1207] - _kk[1042] * _kk[1664])
-        - _kk[1006] * _kk[1661] - _kk[1662] * _kk[1669] - _kk[1670] * _kk[471]
-        - _kk[1886] * _kk[1887] - _kk[1676] * _kk[1677] - _kk[1668] * _kk[1030]
-        - _kk[995] * _kk[1671] - _kk[1657] * _kk[1660] - _kk[1664] * _kk[1672])
-        + (-(_kk[1665] * _kk[1667]) - _kk[996] * _kk[1673]);
-    _kk[1930] = 1.0 / _kk[1929];
-    _kk[1931] = _kk[1928] * _kk[1930];
-    _kk[1932] = -(_kk[1923] * _kk[1931]) + _kk[1921] * _kk[1927];
-    _kk[1933] = -(_kk[1931] * _kk[1887]) + _kk[1885] * _kk[1883] - _kk[1919] * _kk[1932];
-    _kk[1934] = -(_kk[1933] * _kk[1882]) - _kk[1931] * _kk[1840] - _kk[1917] * _kk[1932]
-        + _kk[1848] * _kk[1839];
-    _kk[1935] = -(_kk[1933] * _kk[1877]) + _kk[1762] * _kk[1781] - _kk[1934] * _kk[1832]
-        - _kk[1763] * _kk[1931] - _kk[1932] * _kk[1915];
-    _kk[1936] = -(_kk[1934] * _kk[1828]) + _kk[1656] * _kk[1617] - _kk[1913] * _kk[1932]
-        - _kk[1931] * _kk[1677] - _kk[1935] * _kk[1753] - _kk[1933] * _kk[1874];
-    _kk[1937] = -_kk[977];
-    _kk[1938] = -(_kk[1806] * _kk[1934]) - _kk[1936] * _kk[1590] - _kk[1931] * _kk[995]
-        - _kk[1935] * _kk[1708] + _kk[1937] - _kk[1932] * _kk[1897]
-        - _kk[1933] * _kk[1852];
-    _kk[1939] = -_kk[956];
-    _kk[1940] = -(_kk[1936] * _kk[1616]) - _kk[1933] * _kk[1850] - _kk[1899] * _kk[1932]
-        - _kk[1931] * _kk[1030] - _kk[1934] * _kk[1807] - _kk[1935] * _kk[1681]
-        + _kk[1939];
-    _kk[1941] = -_kk[993];
-    _kk[1942] = -(_kk[1006] * _kk[1931]) - _kk[1680] * _kk[1935] - _kk[1933] * _kk[1851]
-        - _kk[1934] * _kk[1805] - _kk[1898] * _kk[1932] - _kk[1936] * _kk[1561]
-        + _kk[1941];
-    _kk[1943] = -(_kk[1933] * _kk[1718]) - _kk[1934] * _kk[1814] - _kk[937] * _kk[1938]
-        + _kk[1175] * _kk[1932] - _kk[1178] * _kk[1936] - _kk[1176] * _kk[1931]
-        - _kk[1719] * _kk[1935] - 0.0005426192213171667 * _kk[1940]
-        - _kk[1007] * _kk[1942] + _kk[1028];
-    _kk[1944] = -_kk[602];
-    _kk[1945] = -(_kk[1803] * _kk[1934]) - _kk[1935] * _kk[1705] - _kk[1936] * _kk[1612]
-        - _kk[1894] * _kk[1932] - _kk[471] * _kk[1931] + _kk[1944]
-        - _kk[1933] * _kk[1855];
-    _kk[1946] = -_kk[598];
-    _kk[1947] = -(_kk[1936] * _kk[1564]) + _kk[1946] - _kk[1933] * _kk[1849]
-        - _kk[1710] * _kk[1935] - _kk[1931] * _kk[1657] - _kk[1934] * _kk[1802]
-        - _kk[1893] * _kk[1932];
-    _kk[1948] = -_kk[622];
-    _kk[1949] = _kk[1948] - _kk[1936] * _kk[1560] - _kk[1934] * _kk[1800]
-        - _kk[1935] * _kk[1683] - _kk[1658] * _kk[1931] - _kk[1933] * _kk[1854]
-        - _kk[1892] * _kk[1932];
-    _kk[1950] = _kk[1549] - _kk[1933] * _kk[1621] - _kk[1196] * _kk[1932]
-        - _kk[1945] * _kk[618] - _kk[1553] * _kk[1947] - _kk[1935] * _kk[1733]
-        - _kk[1949] * _kk[1558] - _kk[1934] * _kk[1801] - _kk[1199] * _kk[1936];
-    _kk[1951] = -_kk[765];
-    _kk[1952] = -(_kk[1935] * _kk[1679]) + _kk[1951] - _kk[1934] * _kk[1795]
-        - _kk[1931] * _kk[775] - _kk[1936] * _kk[1571] - _kk[1933] * _kk[1858]
-        - _kk[1890] * _kk[1932];
-    _kk[1953] = -_kk[711];
-    _kk[1954] = -(_kk[1931] * _kk[1662]) - _kk[1934] * _kk[1794] + _kk[1953]
-        - _kk[1933] * _kk[1859] - _kk[1932] * _kk[1889] - _kk[1572] * _kk[1936]
-        - _kk[1935] * _kk[1709];
-    _kk[1955] = -_kk[772];
-    _kk[1956] = -(_kk[1933] * _kk[1857]) - _kk[1935] * _kk[1706] - _kk[1934] * _kk[1796]
-        - _kk[1936] * _kk[1589] - _kk[996] * _kk[1931] - _kk[1888] * _kk[1932]
-        + _kk[1955];
-    _kk[1957] = -(_kk[1952] * _kk[638]) - _kk[1933] * _kk[1642] - _kk[1587] * _kk[1954]
-        - _kk[1935] * _kk[1744] - _kk[1149] * _kk[1932] - _kk[1934] * _kk[1823]
-        - _kk[1003] * _kk[1956] - _kk[1164] * _kk[1936] + _kk[1582];
-    _kk[1958] = _kk[578] - _kk[1949] * _kk[618] - _kk[1934] * _kk[1825]
-        - _kk[1936] * _kk[1035] - _kk[1947] * _kk[580] - _kk[1031] * _kk[1931]
-        + _kk[1034] * _kk[1932] - _kk[1933] * _kk[1712] - _kk[1935] * _kk[1713]
-        - _kk[1945] * _kk[601];
-    _kk[1959] = -_kk[1174];
-    _kk[1960] = -(_kk[1565] * _kk[1936]) + _kk[1959] - _kk[1788] * _kk[1934]
-        - _kk[1664] * _kk[1931] - _kk[1933] * _kk[1862] - _kk[1935] * _kk[1707]
-        - _kk[1901] * _kk[1932];
-    _kk[1961] = -_kk[1216];
-    _kk[1962] = -(_kk[1933] * _kk[1864]) + _kk[1961] - _kk[1903] * _kk[1932]
-        - _kk[1934] * _kk[1786] - _kk[1936] * _kk[1613] - _kk[1665] * _kk[1931]
-        - _kk[1935] * _kk[1711];
-    _kk[1963] = -_kk[1146];
-    _kk[1964] = -(_kk[1666] * _kk[1931]) + _kk[1963] - _kk[1863] * _kk[1933]
-        - _kk[1935] * _kk[1682] - _kk[1932] * _kk[1902] - _kk[1934] * _kk[1785]
-        - _kk[1591] * _kk[1936];
-    _kk[1965] = _kk[1601] - _kk[1567] * _kk[1960] - _kk[1044] * _kk[1932]
-        - _kk[1962] * _kk[1610] - _kk[1934] * _kk[1787] - _kk[1935] * _kk[1740]
-        - _kk[1964] * _kk[1606] - _kk[1071] * _kk[1936] - _kk[1933] * _kk[1630];
-    _kk[1966] = _kk[1037] * _kk[1932] - _kk[1931] * _kk[1036] - _kk[1935] * _kk[1729]
-        - _kk[1933] * _kk[1728] + _kk[1004] - _kk[1934] * _kk[1810]
-        - _kk[1003] * _kk[1954] - _kk[1952] * _kk[773] - _kk[1039] * _kk[1936]
-        - 0.0005426192213171667 * _kk[1956];
-    _kk[1967] = -(_kk[1945] * _kk[580]) - _kk[1936] * _kk[1539]
-        - 0.0005426192213171667 * _kk[1947] - _kk[1533] * _kk[1931]
-        - _kk[1749] * _kk[1933] + _kk[1562] + _kk[1932] * _kk[1535]
-        - _kk[1949] * _kk[1553] - _kk[1935] * _kk[1750] - _kk[1934] * _kk[1812];
-    _kk[1968] = _kk[926] - _kk[989] * _kk[1942] - _kk[1936] * _kk[1532]
-        - _kk[1647] * _kk[1933] - _kk[1934] * _kk[1816] - _kk[973] * _kk[1938]
-        - _kk[937] * _kk[1940] - _kk[1935] * _kk[1726] - _kk[1529] * _kk[1932];
-    _kk[1969] = _kk[1166] * _kk[1932] - _kk[1567] * _kk[1964] - _kk[1042] * _kk[1931]
-        - _kk[1936] * _kk[1170] - _kk[1962] * _kk[1211] + _kk[1568]
-        - _kk[1169] * _kk[1960] - _kk[1934] * _kk[1798] - _kk[1933] * _kk[1715]
-        - _kk[1935] * _kk[1716];
-    _kk[1970] = -(0.0005426192213171667 * _kk[1962]) - _kk[1964] * _kk[1610] + _kk[1614]
-        - _kk[1212] * _kk[1936] - _kk[1207] * _kk[1931] - _kk[1934] * _kk[1790]
-        - _kk[1935] * _kk[1736] - _kk[1211] * _kk[1960] - _kk[1933] * _kk[1735]
-        + _kk[1206] * _kk[1932];
-    _kk[1971] = -(_kk[1936] * _kk[1182]) - _kk[1934] * _kk[1792] - _kk[1933] * _kk[1721]
-        - _kk[638] * _kk[1954] - _kk[1931] * _kk[1147] + _kk[1181] * _kk[1932]
-        - _kk[1952] * _kk[768] + _kk[761] - _kk[773] * _kk[1956] - _kk[1722] * _kk[1935];
-    _kk[1972] = -(_kk[1936] * _kk[1204]) + _kk[1025] - _kk[1200] * _kk[1931]
-        - _kk[1940] * _kk[1007] - _kk[1933] * _kk[1746] - _kk[1935] * _kk[1747]
-        + _kk[1203] * _kk[1932] - _kk[1938] * _kk[989] - _kk[1026] * _kk[1942]
-        - _kk[1934] * _kk[1808];
-    _kk[1973] = -(_kk[1591] * _kk[1965]) - _kk[1943] * _kk[1616] - _kk[1589] * _kk[1966]
-        - _kk[1612] * _kk[1958] - _kk[1967] * _kk[1564] - _kk[1590] * _kk[1968]
-        - _kk[1572] * _kk[1957] - _kk[1969] * _kk[1565]
-        + ((-(_kk[1875] * _kk[1932]) - _kk[1945] * _kk[1035] - _kk[1199] * _kk[1949]
-            - _kk[1164] * _kk[1954] - _kk[1934] * _kk[1822] - _kk[1935] * _kk[1704]
-            - _kk[1539] * _kk[1947] - _kk[1938] * _kk[1532] - _kk[1071] * _kk[1964]
-            + _kk[1931] * _kk[1675] - _kk[1962] * _kk[1212] - _kk[1204] * _kk[1942]
-            - _kk[1170] * _kk[1960] - _kk[1936] * _kk[1654] + _kk[1524]
-            - _kk[1178] * _kk[1940])
-            + (-(_kk[1039] * _kk[1956]) - _kk[1952] * _kk[1182])) - _kk[1970] * _kk[1613]
-        - _kk[1971] * _kk[1571] - _kk[1950] * _kk[1560] - _kk[1972] * _kk[1561];
-    _kk[1974] = -(_kk[1681] * _kk[1943]) - _kk[1950] * _kk[1683] - _kk[1957] * _kk[1709]
-        - _kk[1958] * _kk[1705] - _kk[1753] * _kk[1973] - _kk[1968] * _kk[1708]
-        + ((-(_kk[1936] * _kk[1704]) + _kk[1875] * _kk[1933] - _kk[1722] * _kk[1952]
-            - _kk[1935] * _kk[1760] + _kk[1780] - _kk[1719] * _kk[1940]
-            - _kk[1744] * _kk[1954] - _kk[1716] * _kk[1960] - _kk[1962] * _kk[1736]
-            - _kk[1931] * _kk[1754] - _kk[1949] * _kk[1733] - _kk[1947] * _kk[1750]
-            - _kk[1729] * _kk[1956] - _kk[1945] * _kk[1713] - _kk[1964] * _kk[1740]
-            - _kk[1747] * _kk[1942])
-            + (-(_kk[1934] * _kk[1829]) - _kk[1938] * _kk[1726])) - _kk[1965] * _kk[1682]
-        - _kk[1966] * _kk[1706] - _kk[1710] * _kk[1967] - _kk[1680] * _kk[1972]
-        - _kk[1969] * _kk[1707] - _kk[1970] * _kk[1711] - _kk[1971] * _kk[1679];
-    _kk[1975] = -(_kk[1966] * _kk[1796]) - _kk[1971] * _kk[1795] - _kk[1807] * _kk[1943]
-        - _kk[1806] * _kk[1968] - _kk[1950] * _kk[1800] - _kk[1969] * _kk[1788]
-        - _kk[1803] * _kk[1958] - _kk[1957] * _kk[1794] - _kk[1828] * _kk[1973]
-        - _kk[1967] * _kk[1802] - _kk[1970] * _kk[1786] - _kk[1972] * _kk[1805]
-        - _kk[1965] * _kk[1785] - _kk[1832] * _kk[1974]
-        + ((-(_kk[1938] * _kk[1816]) - _kk[1949] * _kk[1801] - _kk[1823] * _kk[1954]
-            - _kk[1810] * _kk[1956] - _kk[1933] * _kk[1675] - _kk[1798] * _kk[1960]
-            + _kk[1754] * _kk[1932] - _kk[1940] * _kk[1814] - _kk[1936] * _kk[1822]
-            - _kk[1945] * _kk[1825] - _kk[1792] * _kk[1952] - _kk[1962] * _kk[1790]
-            + _kk[1847] - _kk[1808] * _kk[1942] - _kk[1935] * _kk[1829]
-            - _kk[1947] * _kk[1812])
-            + (-(_kk[1934] * _kk[1837]) - _kk[1964] * _kk[1787]));
-    _kk[1976] = -(_kk[1942] * _kk[1746]) - _kk[1721] * _kk[1952] - _kk[1749] * _kk[1947]
-        - _kk[1964] * _kk[1630] - 2.50000279 * _kk[1933] - _kk[1647] * _kk[1938]
-        + _kk[1875] * _kk[1935] - _kk[1728] * _kk[1956] - _kk[1642] * _kk[1954]
-        - _kk[1945] * _kk[1712] + _kk[1880] - _kk[1962] * _kk[1735]
-        - _kk[1940] * _kk[1718] - _kk[1949] * _kk[1621] - _kk[1934] * _kk[1675]
-        - _kk[1715] * _kk[1960] - _kk[1852] * _kk[1968] - _kk[1975] * _kk[1882]
-        - _kk[1972] * _kk[1851] - _kk[1855] * _kk[1958] - _kk[1967] * _kk[1849]
-        - _kk[1857] * _kk[1966] - _kk[1877] * _kk[1974] - _kk[1969] * _kk[1862]
-        - _kk[1950] * _kk[1854] - _kk[1863] * _kk[1965] - _kk[1874] * _kk[1973]
-        - _kk[1970] * _kk[1864] - _kk[1850] * _kk[1943] - _kk[1957] * _kk[1859]
-        - _kk[1971] * _kk[1858];
-    _kk[1977] = (-(_kk[1890] * _kk[1971]) - _kk[1919] * _kk[1976] - _kk[1899] * _kk[1943]
-        - _kk[1950] * _kk[1892] - _kk[1894] * _kk[1958] - _kk[1974] * _kk[1915]
-        - _kk[1957] * _kk[1889] - _kk[1913] * _kk[1973] - _kk[1965] * _kk[1902]
-        - _kk[1888] * _kk[1966] - _kk[1898] * _kk[1972] - _kk[1917] * _kk[1975]
-        - _kk[1969] * _kk[1901] - _kk[1968] * _kk[1897] - _kk[1903] * _kk[1970]
-        + (_kk[1175] * _kk[1940] + _kk[1947] * _kk[1535] - _kk[1964] * _kk[1044]
-            + _kk[1166] * _kk[1960] - _kk[1196] * _kk[1949] + _kk[1934] * _kk[1754]
-            + _kk[1203] * _kk[1942] + _kk[1037] * _kk[1956] - _kk[1938] * _kk[1529]
-            + _kk[1926] + _kk[1952] * _kk[1181] + _kk[1945] * _kk[1034]
-            - 2.50000279 * _kk[1932] + _kk[1962] * _kk[1206] - _kk[1149] * _kk[1954]
-            - _kk[1875] * _kk[1936])) + (-(_kk[1893] * _kk[1967]));
-    _kk[1978] = (-(_kk[1763] * _kk[1974]) - _kk[471] * _kk[1958] - _kk[1968] * _kk[995]
-        - _kk[1975] * _kk[1840] - _kk[1967] * _kk[1657] - _kk[996] * _kk[1966]
-        - _kk[1943] * _kk[1030] - _kk[1658] * _kk[1950] - _kk[1971] * _kk[775]
-        - _kk[1666] * _kk[1965]
-        + (-(_kk[1036] * _kk[1956]) - _kk[1945] * _kk[1031] - _kk[1200] * _kk[1942]
-            - _kk[1940] * _kk[1176] + _kk[1784] - _kk[1935] * _kk[1754]
-            - 2.50000279 * _kk[1931] - _kk[1042] * _kk[1960] - _kk[1533] * _kk[1947]
-            - _kk[1952] * _kk[1147] + _kk[1936] * _kk[1675] - _kk[1962] * _kk[1207])
-        - _kk[1006] * _kk[1972] - _kk[1969] * _kk[1664] - _kk[1677] * _kk[1973]
-        - _kk[1957] * _kk[1662] - _kk[1665] * _kk[1970])
-        + (-(_kk[1887] * _kk[1976]) - _kk[1923] * _kk[1977]);
-    _kk[1979] = _kk[1930] * _kk[1978];
-    _kk[1980] = _kk[1921] * _kk[1977] - _kk[1923] * _kk[1979];
-    _kk[1981] = -(_kk[1919] * _kk[1980]) + _kk[1885] * _kk[1976] - _kk[1979] * _kk[1887];
-    _kk[1982] = -(_kk[1979] * _kk[1840]) + _kk[1975] * _kk[1839] - _kk[1981] * _kk[1882]
-        - _kk[1917] * _kk[1980];
-    _kk[1983] = _kk[1762] * _kk[1974] - _kk[1980] * _kk[1915] - _kk[1979] * _kk[1763]
-        - _kk[1877] * _kk[1981] - _kk[1982] * _kk[1832];
-    _kk[1984] = _kk[1935] + _kk[1983];
-    _kk[1985] = _kk[1936]
-        + (-(_kk[1753] * _kk[1983]) - _kk[1913] * _kk[1980] + _kk[1656] * _kk[1973]
-            - _kk[1982] * _kk[1828] - _kk[1874] * _kk[1981] - _kk[1979] * _kk[1677]);
-    _kk[1986] = -(_kk[1984] * _kk[229]) - _kk[662] + _kk[230] * _kk[1985];
-    _kk[1987] = _kk[1984] * _kk[230];
-    _kk[1988] = -(_kk[1985] * _kk[1571]);
-    _kk[1989] = _kk[229] * _kk[1985];
-    _kk[1990] = _kk[1933] + _kk[1981];
-    _kk[1991] = -(_kk[1858] * _kk[1990]);
-    _kk[1992] = -(_kk[1984] * _kk[1679]);
-    _kk[1993] = _kk[1982] + _kk[1934];
-    _kk[1994] = -(_kk[1993] * _kk[1795]);
-    _kk[1995] = _kk[1980] + _kk[1932];
-    _kk[1996] = -(_kk[1890] * _kk[1995]);
-    _kk[1997] = _kk[1979] + _kk[1931];
-    _kk[1998] = -(_kk[1997] * _kk[775]);
-    _kk[1999] = _kk[1987] + _kk[1988] + _kk[683] + _kk[1989] + _kk[1951] + _kk[1991]
-        + _kk[1992] + _kk[1994] + _kk[1996] + _kk[1998];
-    _kk[2000] = -(_kk[1993] * _kk[1794]) + _kk[1982] + _kk[1934] - _kk[1859] * _kk[1990]
-        + _kk[1953] - _kk[1662] * _kk[1997] - _kk[1984] * _kk[1709]
-        - _kk[1572] * _kk[1985] - _kk[1995] * _kk[1889];
-    _kk[2001] = _kk[228] * _kk[2000] + _kk[660] - _kk[227] * _kk[1986];
-    _kk[2002] = _kk[227] * _kk[2000] + _kk[228] * _kk[1986] + _kk[667];
-    _kk[2003] = _kk[226] * _kk[2001] - _kk[2002] * _kk[225] + _kk[669];
-    _kk[2004] = 9.81 * _kk[33];
-    _kk[2005] = 0.1946 * _kk[1984];
-    _kk[2006] = -(0.0875 * _kk[1993]);
-    _kk[2007] = _kk[1933] + _kk[2004] - (_kk[2005] + _kk[2006]) + _kk[1981];
-    _kk[2008] = _kk[2007] * _kk[229];
-    _kk[2009] = 19.62 * _kk[35];
-    _kk[2010] = _kk[2009] + 0.1946 * _kk[1985] + _kk[1980] + _kk[1932];
-    _kk[2011] = _kk[2010] * _kk[230];
-    _kk[2012] = _kk[2008] + 0.16 * _kk[2001] + _kk[2011] + _kk[676];
-    _kk[2013] = _kk[2007] * _kk[230];
-    _kk[2014] = -(_kk[2010] * _kk[229]);
-    _kk[2015] = 0.014 * _kk[2000] + _kk[2013] + _kk[721] + _kk[2014];
-    _kk[2016] = _kk[228] * _kk[2015];
-    _kk[2017] = -(0.0875 * _kk[1985]);
-    _kk[2018] = _kk[1979] - 0.014 * _kk[1986] + _kk[2017] + _kk[1931] + _kk[523];
-    _kk[2019] = _kk[227] * _kk[2018];
-    _kk[2020] = _kk[679] + _kk[2016] + _kk[2019] + 0.03745 * _kk[2001];
-    _kk[2021] = -(_kk[227] * _kk[2015]);
-    _kk[2022] = _kk[228] * _kk[2018];
-    _kk[2023] = _kk[2021] - (0.16 * _kk[1999] + 0.03745 * _kk[2002]) + _kk[686]
-        + _kk[2022];
-    _kk[2024] = _kk[226] * _kk[2020] + _kk[2023] * _kk[225] + _kk[689];
-    _kk[2025] = _kk[1496] + 0.0005446477058047093 * _kk[2003] + _kk[1497] + _kk[1498]
-        + 0.0038482516772413 * _kk[2012] + _kk[1499] + 0.0002972952667644 * _kk[2024];
-    _kk[2026] = -(_kk[2020] * _kk[225]) + _kk[696] + _kk[226] * _kk[2023];
-    _kk[2027] = (_kk[1987] + _kk[1988] - _kk[996] * _kk[1997] + _kk[683] + _kk[1989]
-        + _kk[1951] + _kk[1991] - _kk[1888] * _kk[1995] + _kk[1992] + _kk[1955]
-        - _kk[1993] * _kk[1796] - _kk[1857] * _kk[1990] - _kk[1984] * _kk[1706]
-        - _kk[1589] * _kk[1985] + _kk[1994] + _kk[1996]) + (_kk[1998]);
-    _kk[2028] = _kk[2002] * _kk[226] + _kk[693] + _kk[225] * _kk[2001];
-    _kk[2029] = _kk[740] + 0.03763607 * _kk[2026] + _kk[741]
-        - 0.0038482516772413 * _kk[2027] - 0.0002972952667644 * _kk[2028];
-    _kk[2030] = -(_kk[2029] * _kk[225]);
-    _kk[2031] = 0.0002972952667644 * _kk[2003] + 0.03763607 * _kk[2024] + _kk[744]
-        + _kk[746];
-    _kk[2032] = _kk[226] * _kk[2031];
-    _kk[2033] = _kk[2008] + _kk[2011] + _kk[676];
-    _kk[2034] = 0.0038482516772413 * _kk[2003];
-    _kk[2035] = 0.03763607 * _kk[2012];
-    _kk[2036] = _kk[1490] + 5.03848448754259e-6 * _kk[2028]
-        - 0.0002972952667644 * _kk[2026] + _kk[1491] + _kk[1493]
-        + 3.3497340042275575e-5 * _kk[2027] + _kk[1494];
-    _kk[2037] = _kk[679] + _kk[2016] + _kk[2019];
-    _kk[2038] = -(3.9595442777388946e-8 * _kk[1999]) + _kk[226] * _kk[2025] + _kk[1507]
-        + _kk[1508] + 0.03745 * (_kk[2030] + _kk[2032]) + _kk[1509] + _kk[1510]
-        + 0.01169101578415 * _kk[2033]
-        + 0.16 * (_kk[1443] + _kk[2034] + _kk[1450] + _kk[2035]) + _kk[225] * _kk[2036]
-        + 0.0028754860404785 * _kk[2037] + 1.609852873477455e-7 * _kk[2002]
-        + 0.0013868999621022783 * _kk[2001];
-    _kk[2039] = _kk[2031] * _kk[225];
-    _kk[2040] = _kk[2029] * _kk[226];
-    _kk[2041] = _kk[2039] + _kk[2040];
-    _kk[2042] = _kk[2021] + _kk[686] + _kk[2022];
-    _kk[2043] = _kk[1488] + _kk[1489] + 0.0002730308797879413 * _kk[1999]
-        - 0.03745 * _kk[2041] + 1.609852873477455e-7 * _kk[2001]
-        - 0.0028754860404785 * _kk[2042] + 2.0453744565e-6 * _kk[2033] + _kk[1501]
-        + _kk[1502] + 8.590521094399053e-5 * _kk[2002] - _kk[2025] * _kk[225]
-        + _kk[226] * _kk[2036];
-    _kk[2044] = _kk[1979] + _kk[2017] + _kk[1931] + _kk[523];
-    _kk[2045] = -(0.0014853845 * _kk[2044]);
-    _kk[2046] = _kk[2030] + _kk[2032] + _kk[1407] + 0.0028754860404785 * _kk[2001]
-        - 2.0453744565e-6 * _kk[1999] + 0.14853845 * _kk[2037] + _kk[1409];
-    _kk[2047] = _kk[227] * _kk[2046];
-    _kk[2048] = 0.14853845 * _kk[2042] + _kk[2039] - 0.0028754860404785 * _kk[2002]
-        + _kk[1416] + _kk[2040] - 0.01169101578415 * _kk[1999] + _kk[1417];
-    _kk[2049] = _kk[2048] * _kk[228];
-    _kk[2050] = _kk[460] + _kk[463] + 0.001346088624323094 * _kk[1986]
-        - _kk[227] * _kk[2038] + _kk[228] * _kk[2043] + _kk[2045] + _kk[1505]
-        - 0.014 * (_kk[2047] + _kk[2049]) - 0.01169101578415 * _kk[2033] + _kk[1506];
-    _kk[2051] = _kk[228] * _kk[2046];
-    _kk[2052] = _kk[1987] + _kk[683] + _kk[1989];
-    _kk[2053] = _kk[2013] + _kk[721] + _kk[2014];
-    _kk[2054] = -(_kk[227] * _kk[2048]);
-    _kk[2055] = _kk[2051] + 0.01169101578415 * _kk[2052] + 0.14853845 * _kk[2053]
-        + _kk[2054] + 0.0014853845 * _kk[2000] + _kk[1457] + _kk[1458];
-    _kk[2056] = _kk[230] * _kk[2055];
-    _kk[2057] = 0.14853845 * _kk[2033];
-    _kk[2058] = _kk[1440] + _kk[1442] + _kk[1443] + _kk[1444] + _kk[2057] + _kk[2057]
-        + _kk[2034] + 2.0453744565e-6 * _kk[2002] + _kk[1449]
-        + 0.01169101578415 * _kk[2001] + _kk[1450] + _kk[2035]
-        - 0.01169101578415 * _kk[1986];
-    _kk[2059] = _kk[229] * _kk[2058];
-    _kk[2060] = _kk[2056] + _kk[2059];
-    _kk[2061] = _kk[9] * _kk[1985];
-    _kk[2062] = _kk[1984] * _kk[10];
-    _kk[2063] = _kk[2061] + _kk[511] + _kk[2062];
-    _kk[2064] = _kk[1982] + _kk[1948] + _kk[1934] - _kk[1892] * _kk[1995]
-        - _kk[1984] * _kk[1683] - _kk[1854] * _kk[1990] - _kk[1658] * _kk[1997]
-        - _kk[1560] * _kk[1985] - _kk[1993] * _kk[1800];
-    _kk[2065] = _kk[2009] + _kk[1980] + _kk[1932] - 0.1946 * _kk[1985];
-    _kk[2066] = -(_kk[2065] * _kk[9]);
-    _kk[2067] = -(0.1946 * _kk[1984]);
-    _kk[2068] = _kk[1933] + _kk[2004] - (_kk[2006] + _kk[2067]) + _kk[1981];
-    _kk[2069] = _kk[2068] * _kk[10];
-    _kk[2070] = _kk[527] + _kk[2066] + _kk[2069] + 0.014 * _kk[2064];
-    _kk[2071] = _kk[5] * _kk[2070];
-    _kk[2072] = -(_kk[1984] * _kk[9]) + _kk[10] * _kk[1985] - _kk[496];
-    _kk[2073] = -(0.014 * _kk[2072]) + _kk[1979] + _kk[2017] + _kk[1931] + _kk[523];
-    _kk[2074] = _kk[2073] * _kk[4];
-    _kk[2075] = _kk[534] + _kk[2071] + _kk[2074];
-    _kk[2076] = -(2.0453744565e-6 * _kk[2075]);
-    _kk[2077] = _kk[498] + _kk[5] * _kk[2064] - _kk[2072] * _kk[4];
-    _kk[2078] = _kk[534] + _kk[2071] + _kk[2074] + 0.03745 * _kk[2077];
-    _kk[2079] = _kk[5] * _kk[2073];
-    _kk[2080] = -(_kk[1855] * _kk[1990]);
-    _kk[2081] = -(_kk[1984] * _kk[1705]);
-    _kk[2082] = -(_kk[1803] * _kk[1993]);
-    _kk[2083] = -(_kk[1894] * _kk[1995]);
-    _kk[2084] = -(_kk[1612] * _kk[1985]);
-    _kk[2085] = -(_kk[471] * _kk[1997]);
-    _kk[2086] = _kk[2061] + _kk[511] + _kk[1944] + _kk[2080] + _kk[2081] + _kk[2062]
-        + _kk[2082] + _kk[2083] + _kk[2084] + _kk[2085];
-    _kk[2087] = _kk[5] * _kk[2072] + _kk[501] + _kk[2064] * _kk[4];
-    _kk[2088] = -(_kk[2070] * _kk[4]);
-    _kk[2089] = _kk[2079] - (0.16 * _kk[2086] + 0.03745 * _kk[2087]) + _kk[2088]
-        + _kk[531];
-    _kk[2090] = -(_kk[2078] * _kk[16]) + _kk[2089] * _kk[17] + _kk[522];
-    _kk[2091] = -(0.0038482516772413 * _kk[2090]);
-    _kk[2092] = (-(_kk[1710] * _kk[1984]) - _kk[1993] * _kk[1802] - _kk[1849] * _kk[1990]
-        + _kk[1946] + _kk[2061] + _kk[511] - _kk[1985] * _kk[1564] + _kk[1944]
-        + _kk[2080] + _kk[2081] + _kk[2062] + _kk[2082] - _kk[1997] * _kk[1657]
-        + _kk[2083] + _kk[2084] - _kk[1893] * _kk[1995]) + (_kk[2085]);
-    _kk[2093] = _kk[2077] * _kk[16] + _kk[2087] * _kk[17] + _kk[504];
-    _kk[2094] = -(0.0038482516772413 * _kk[2092]) + 0.03763607 * _kk[2090]
-        - 0.0002972952667644 * _kk[2093] + _kk[510] + _kk[521];
-    _kk[2095] = _kk[2094] * _kk[17];
-    _kk[2096] = _kk[545] + _kk[2089] * _kk[16] + _kk[2078] * _kk[17];
-    _kk[2097] = _kk[2077] * _kk[17] - _kk[2087] * _kk[16] + _kk[548];
-    _kk[2098] = 0.03763607 * _kk[2096] + _kk[547] + _kk[551]
-        + 0.0002972952667644 * _kk[2097];
-    _kk[2099] = _kk[2098] * _kk[16];
-    _kk[2100] = _kk[2095] + _kk[2099];
-    _kk[2101] = -(0.16 * _kk[2100]);
-    _kk[2102] = _kk[527] + _kk[2066] + _kk[2069];
-    _kk[2103] = -(3.9595442777388946e-8 * _kk[2077]);
-    _kk[2104] = 0.0005426192213171667 * _kk[2092];
-    _kk[2105] = 0.0013320948074879001 * _kk[2086];
-    _kk[2106] = _kk[2079] + _kk[2088] + _kk[531];
-    _kk[2107] = -(0.01169101578415 * _kk[2106]);
-    _kk[2108] = 3.3497340042275575e-5 * _kk[2093];
-    _kk[2109] = 0.0002730308797879413 * _kk[2087];
-    _kk[2110] = (0.001332094779323094 * _kk[2063] + _kk[494]
-        - 7.02001578415e-5 * _kk[2064] + _kk[2076] + _kk[1362] + _kk[560] + _kk[1363]
-        + _kk[564] + _kk[2091] + _kk[1366] + _kk[2101] + _kk[1368]
-        - 0.01169101578415 * _kk[2102] + _kk[567] + _kk[569] + _kk[571])
-        + (_kk[573] + _kk[2103] + _kk[2104] + _kk[2105] + _kk[2107] + _kk[2108]
-            + _kk[2109] + _kk[577]);
-    _kk[2111] = _kk[2065] * _kk[10];
-    _kk[2112] = _kk[2068] * _kk[9];
-    _kk[2113] = _kk[590] + _kk[2111] + _kk[2112];
-    _kk[2114] = 0.01169101578415 * _kk[2113];
-    _kk[2115] = 0.0038482516772413 * _kk[2097];
-    _kk[2116] = 0.16 * _kk[2077] + _kk[590] + _kk[2111] + _kk[2112];
-    _kk[2117] = 0.03763607 * _kk[2116];
-    _kk[2118] = -(0.0002972952667644 * _kk[2090]) + _kk[1376]
-        + 3.3497340042275575e-5 * _kk[2092] + _kk[1377] + 5.03848448754259e-6 * _kk[2093]
-        + _kk[1378] + _kk[1380];
-    _kk[2119] = _kk[2098] * _kk[17];
-    _kk[2120] = -(_kk[2094] * _kk[16]);
-    _kk[2121] = _kk[1383] + _kk[1384] + 0.0038482516772413 * _kk[2116] + _kk[1385]
-        + 0.0002972952667644 * _kk[2096] + 0.0005446477058047093 * _kk[2097] + _kk[1386];
-    _kk[2122] = _kk[2114] + 0.16 * (_kk[1339] + _kk[2115] + _kk[1340] + _kk[2117])
-        + _kk[1391] + _kk[2118] * _kk[16] - 3.9595442777388946e-8 * _kk[2086]
-        + 0.03745 * (_kk[2119] + _kk[2120]) + _kk[1392] + _kk[17] * _kk[2121]
-        + 1.609852873477455e-7 * _kk[2087] + 0.0013868999621022783 * _kk[2077]
-        + _kk[1394] + 0.0028754860404785 * _kk[2075] + _kk[1395];
-    _kk[2123] = _kk[2095] - 0.0028754860404785 * _kk[2087] - 0.01169101578415 * _kk[2086]
-        + _kk[1316] + 0.14853845 * _kk[2106] + _kk[1317] + _kk[2099];
-    _kk[2124] = _kk[5] * _kk[2123];
-    _kk[2125] = 0.0028754860404785 * _kk[2077] + _kk[1321] + _kk[2119]
-        - 2.0453744565e-6 * _kk[2086] + 0.14853845 * _kk[2075] + _kk[2120] + _kk[1324];
-    _kk[2126] = _kk[2125] * _kk[4];
-    _kk[2127] = _kk[1374] + 1.609852873477455e-7 * _kk[2077] + _kk[1375]
-        - 0.03745 * _kk[2100] + 2.0453744565e-6 * _kk[2113] + _kk[1382]
-        - _kk[16] * _kk[2121] + _kk[1388] - 0.0028754860404785 * _kk[2106]
-        + _kk[2118] * _kk[17] + 0.0002730308797879413 * _kk[2086]
-        + 8.590521094399053e-5 * _kk[2087];
-    _kk[2128] = _kk[2114] - _kk[2122] * _kk[4] + 0.001346088624323094 * _kk[2072]
-        + _kk[2045] - 0.014 * (_kk[2124] + _kk[2126]) + _kk[1390] + _kk[1397] + _kk[1401]
-        + _kk[1402] + _kk[5] * _kk[2127];
-    _kk[2129] = _kk[1982] + _kk[1963] + _kk[1934] - _kk[1666] * _kk[1997]
-        - _kk[1995] * _kk[1902] - _kk[1591] * _kk[1985] - _kk[1863] * _kk[1990]
-        - _kk[1984] * _kk[1682] - _kk[1993] * _kk[1785];
-    _kk[2130] = -(_kk[1984] * _kk[273]) + _kk[274] * _kk[1985] - _kk[1109];
-    _kk[2131] = _kk[280] * _kk[2129] + _kk[2130] * _kk[281] + _kk[1118];
-    _kk[2132] = -(_kk[280] * _kk[2130]) + _kk[281] * _kk[2129] + _kk[1111];
-    _kk[2133] = _kk[2131] * _kk[284] + _kk[283] * _kk[2132] + _kk[1138];
-    _kk[2134] = -(3.3497340042275575e-5 * _kk[2133]);
-    _kk[2135] = -(3.9595442777388946e-8 * _kk[2132]);
-    _kk[2136] = -(0.0002730308797879413 * _kk[2131]);
-    _kk[2137] = -(_kk[1664] * _kk[1997]);
-    _kk[2138] = -(_kk[1901] * _kk[1995]);
-    _kk[2139] = -(_kk[1984] * _kk[1707]);
-    _kk[2140] = -(_kk[1565] * _kk[1985]);
-    _kk[2141] = -(_kk[1990] * _kk[1862]);
-    _kk[2142] = -(_kk[1788] * _kk[1993]);
-    _kk[2143] = _kk[1985] * _kk[273];
-    _kk[2144] = _kk[1984] * _kk[274];
-    _kk[2145] = (_kk[1120] - _kk[1993] * _kk[1786] + _kk[1961] + _kk[2137] + _kk[2138]
-        - _kk[1984] * _kk[1711] + _kk[2139] + _kk[1959] + _kk[2140]
-        - _kk[1903] * _kk[1995] - _kk[1665] * _kk[1997] - _kk[1990] * _kk[1864]
-        + _kk[2141] + _kk[2142] + _kk[2143] - _kk[1613] * _kk[1985]) + (_kk[2144]);
-    _kk[2146] = 0.0005426192213171667 * _kk[2145];
-    _kk[2147] = -(_kk[2010] * _kk[273]);
-    _kk[2148] = 0.0875 * _kk[1993];
-    _kk[2149] = -(_kk[2005] + _kk[2148]) + _kk[1933] + _kk[2004] + _kk[1981];
-    _kk[2150] = _kk[2149] * _kk[274];
-    _kk[2151] = _kk[2147] + _kk[1232] - 0.014 * _kk[2129] + _kk[2150];
-    _kk[2152] = _kk[2151] * _kk[281];
-    _kk[2153] = 0.0875 * _kk[1985];
-    _kk[2154] = _kk[1979] + _kk[1931] + 0.014 * _kk[2130] + _kk[2153] + _kk[523];
-    _kk[2155] = _kk[280] * _kk[2154];
-    _kk[2156] = _kk[1105] + _kk[2152] - 0.03745 * _kk[2132] + _kk[2155];
-    _kk[2157] = _kk[1120] + _kk[2137] + _kk[2138] + _kk[2139] + _kk[1959] + _kk[2140]
-        + _kk[2141] + _kk[2142] + _kk[2143] + _kk[2144];
-    _kk[2158] = -(_kk[2151] * _kk[280]);
-    _kk[2159] = _kk[281] * _kk[2154];
-    _kk[2160] = -(0.16 * _kk[2157] - 0.03745 * _kk[2131]) + _kk[2158] + _kk[1116]
-        + _kk[2159];
-    _kk[2161] = _kk[1137] - _kk[283] * _kk[2156] + _kk[2160] * _kk[284];
-    _kk[2162] = -(0.0038482516772413 * _kk[2161]);
-    _kk[2163] = 0.0013320948074879001 * _kk[2157];
-    _kk[2164] = _kk[1120] + _kk[2143] + _kk[2144];
-    _kk[2165] = _kk[1105] + _kk[2152] + _kk[2155];
-    _kk[2166] = 2.0453744565e-6 * _kk[2165];
-    _kk[2167] = _kk[2158] + _kk[1116] + _kk[2159];
-    _kk[2168] = -(0.01169101578415 * _kk[2167]);
-    _kk[2169] = 0.0002972952667644 * _kk[2133] + 0.03763607 * _kk[2161]
-        - 0.0038482516772413 * _kk[2145] + _kk[1251] + _kk[1252];
-    _kk[2170] = _kk[2169] * _kk[284];
-    _kk[2171] = _kk[2160] * _kk[283] + _kk[1103] + _kk[2156] * _kk[284];
-    _kk[2172] = _kk[1126] + _kk[2132] * _kk[284] - _kk[2131] * _kk[283];
-    _kk[2173] = 0.03763607 * _kk[2171] + _kk[1256] + _kk[1257]
-        - 0.0002972952667644 * _kk[2172];
-    _kk[2174] = _kk[2173] * _kk[283];
-    _kk[2175] = _kk[2170] + _kk[2174];
-    _kk[2176] = -(0.16 * _kk[2175]);
-    _kk[2177] = _kk[2147] + _kk[1232] + _kk[2150];
-    _kk[2178] = (_kk[1465] + _kk[1466] + _kk[1468] + _kk[2134] + _kk[2135] + _kk[2136]
-        + _kk[2146] + _kk[1470] + _kk[2162] + _kk[1472] + _kk[2163]
-        - 0.0001636201578415 * _kk[2129] + 0.001332094779323094 * _kk[2164] + _kk[1474]
-        + _kk[1475] + _kk[1476])
-        + (_kk[2166] + _kk[1477] + _kk[1479] + _kk[2168] + _kk[1482] + _kk[2176]
-            + 0.01169101578415 * _kk[2177] + _kk[1484]);
-    _kk[2179] = -(_kk[1984] * _kk[74]) - _kk[788] + _kk[1985] * _kk[75];
-    _kk[2180] = _kk[1982] + _kk[1934] - _kk[1852] * _kk[1990] - _kk[1984] * _kk[1708]
-        - _kk[1995] * _kk[1897] - _kk[995] * _kk[1997] - _kk[1590] * _kk[1985]
-        + _kk[1937] - _kk[1806] * _kk[1993];
-    _kk[2181] = _kk[2179] * _kk[80] + _kk[79] * _kk[2180] + _kk[811];
-    _kk[2182] = _kk[80] * _kk[2180] + _kk[804] - _kk[2179] * _kk[79];
-    _kk[2183] = _kk[856] + _kk[86] * _kk[2181] + _kk[85] * _kk[2182];
-    _kk[2184] = -(_kk[1561] * _kk[1985]);
-    _kk[2185] = -(_kk[1851] * _kk[1990]);
-    _kk[2186] = -(_kk[1993] * _kk[1805]);
-    _kk[2187] = -(_kk[1898] * _kk[1995]);
-    _kk[2188] = _kk[1985] * _kk[74];
-    _kk[2189] = _kk[1984] * _kk[75];
-    _kk[2190] = -(_kk[1984] * _kk[1680]);
-    _kk[2191] = -(_kk[1006] * _kk[1997]);
-    _kk[2192] = (_kk[2184] + _kk[2185] - _kk[1985] * _kk[1616] - _kk[1984] * _kk[1681]
-        + _kk[809] - _kk[1807] * _kk[1993] - _kk[1899] * _kk[1995] + _kk[2186]
-        - _kk[1850] * _kk[1990] + _kk[2187] + _kk[2188] + _kk[1939]
-        - _kk[1997] * _kk[1030] + _kk[2189] + _kk[1941] + _kk[2190]) + (_kk[2191]);
-    _kk[2193] = _kk[1979] + _kk[1931] + 0.014 * _kk[2179] + _kk[2153] + _kk[523];
-    _kk[2194] = _kk[79] * _kk[2193];
-    _kk[2195] = _kk[1933] + _kk[2004] - (_kk[2148] + _kk[2067]) + _kk[1981];
-    _kk[2196] = _kk[2195] * _kk[75];
-    _kk[2197] = -(_kk[2065] * _kk[74]);
-    _kk[2198] = _kk[2196] - 0.014 * _kk[2180] + _kk[2197] + _kk[782];
-    _kk[2199] = _kk[80] * _kk[2198];
-    _kk[2200] = _kk[2194] + _kk[2199] + _kk[801] - 0.03745 * _kk[2182];
-    _kk[2201] = -(_kk[2198] * _kk[79]);
-    _kk[2202] = _kk[2184] + _kk[2185] + _kk[809] + _kk[2186] + _kk[2187] + _kk[2188]
-        + _kk[2189] + _kk[1941] + _kk[2190] + _kk[2191];
-    _kk[2203] = _kk[80] * _kk[2193];
-    _kk[2204] = _kk[2201] - (-(0.03745 * _kk[2181]) + 0.16 * _kk[2202]) + _kk[819]
-        + _kk[2203];
-    _kk[2205] = _kk[861] - _kk[85] * _kk[2200] + _kk[86] * _kk[2204];
-    _kk[2206] = _kk[874] + 0.0002972952667644 * _kk[2183] + _kk[875]
-        - 0.0038482516772413 * _kk[2192] + 0.03763607 * _kk[2205];
-    _kk[2207] = _kk[86] * _kk[2206];
-    _kk[2208] = _kk[2201] + _kk[819] + _kk[2203];
-    _kk[2209] = _kk[842] - _kk[85] * _kk[2181] + _kk[86] * _kk[2182];
-    _kk[2210] = _kk[85] * _kk[2204] + _kk[828] + _kk[86] * _kk[2200];
-    _kk[2211] = -(0.0002972952667644 * _kk[2209]) + _kk[870] + _kk[871]
-        + 0.03763607 * _kk[2210];
-    _kk[2212] = _kk[85] * _kk[2211];
-    _kk[2213] = _kk[901] + _kk[2207] + 0.14853845 * _kk[2208] + _kk[903]
-        + 0.0028754860404785 * _kk[2181] - 0.01169101578415 * _kk[2202] + _kk[2212];
-    _kk[2214] = -(_kk[79] * _kk[2213]);
-    _kk[2215] = _kk[2196] + _kk[2197] + _kk[782];
-    _kk[2216] = _kk[809] + _kk[2188] + _kk[2189];
-    _kk[2217] = _kk[2194] + _kk[2199] + _kk[801];
-    _kk[2218] = -(_kk[85] * _kk[2206]);
-    _kk[2219] = _kk[86] * _kk[2211];
-    _kk[2220] = _kk[894] + 0.14853845 * _kk[2217] + _kk[2218]
-        - 0.0028754860404785 * _kk[2182] + _kk[896] + 2.0453744565e-6 * _kk[2202]
-        + _kk[2219];
-    _kk[2221] = _kk[80] * _kk[2220];
-    _kk[2222] = _kk[2214] + 0.14853845 * _kk[2215] - 0.01169101578415 * _kk[2216]
-        + _kk[1513] - 0.0014853845 * _kk[2180] + _kk[2221] + _kk[1514];
-    _kk[2223] = _kk[2222] * _kk[75];
-    _kk[2224] = _kk[2195] * _kk[74];
-    _kk[2225] = _kk[2065] * _kk[75];
-    _kk[2226] = _kk[845] + _kk[2224] + _kk[2225];
-    _kk[2227] = 0.14853845 * _kk[2226];
-    _kk[2228] = 0.0038482516772413 * _kk[2209];
-    _kk[2229] = _kk[845] + _kk[2224] + 0.16 * _kk[2182] + _kk[2225];
-    _kk[2230] = 0.03763607 * _kk[2229];
-    _kk[2231] = _kk[1517] + _kk[2227] + _kk[2227] + _kk[2228] + _kk[919]
-        - 2.0453744565e-6 * _kk[2181] + _kk[1518] + 0.01169101578415 * _kk[2179]
-        + _kk[922] + 0.01169101578415 * _kk[2182] + _kk[1519] + _kk[1520] + _kk[2230];
-    _kk[2232] = _kk[2231] * _kk[74];
-    _kk[2233] = _kk[2223] + _kk[2232];
-    _kk[2234] = -(_kk[2123] * _kk[4]);
-    _kk[2235] = _kk[2125] * _kk[5];
-    _kk[2236] = 0.0014853845 * _kk[2064] + _kk[1328] + _kk[2234]
-        - 0.01169101578415 * _kk[2063] + _kk[2235] + _kk[1330] + 0.14853845 * _kk[2102];
-    _kk[2237] = _kk[10] * _kk[2236];
-    _kk[2238] = 0.14853845 * _kk[2113];
-    _kk[2239] = _kk[1339] + _kk[2115] + _kk[1340] + _kk[1341]
-        + 2.0453744565e-6 * _kk[2087] + 0.01169101578415 * _kk[2072] + _kk[2238]
-        + _kk[2238] + _kk[1343] + _kk[1344] + _kk[2117] + _kk[1345]
-        + 0.01169101578415 * _kk[2077];
-    _kk[2240] = _kk[2239] * _kk[9];
-    _kk[2241] = _kk[2237] + _kk[2240];
-    _kk[2242] = -(0.01169101578415 * _kk[2042]);
-    _kk[2243] = 3.3497340042275575e-5 * _kk[2028];
-    _kk[2244] = -(3.9595442777388946e-8 * _kk[2001]);
-    _kk[2245] = -(0.0038482516772413 * _kk[2026]);
-    _kk[2246] = -(2.0453744565e-6 * _kk[2037]);
-    _kk[2247] = 0.0013320948074879001 * _kk[1999];
-    _kk[2248] = 0.0005426192213171667 * _kk[2027];
-    _kk[2249] = -(0.16 * _kk[2041]);
-    _kk[2250] = 0.0002730308797879413 * _kk[2002];
-    _kk[2251] = (_kk[2242] + _kk[713] + _kk[2243] + _kk[2244] + _kk[2245] + _kk[716]
-        + _kk[718] + _kk[1429] + _kk[1431] + _kk[727] + _kk[2246] + _kk[730] + _kk[732]
-        + _kk[1432] + _kk[2247] + _kk[2248])
-        + (0.0001636201578415 * _kk[2000] + _kk[2249] + 0.01169101578415 * _kk[2053]
-            + 0.001332094779323094 * _kk[2052] + _kk[757] + _kk[2250] + _kk[759]
-            + _kk[1434]);
-    _kk[2252] = -(_kk[283] * _kk[2169]);
-    _kk[2253] = _kk[2173] * _kk[284];
-    _kk[2254] = 2.0453744565e-6 * _kk[2157] + 0.14853845 * _kk[2165] + _kk[2252]
-        + _kk[2253] + _kk[1272] - 0.0028754860404785 * _kk[2132] + _kk[1273];
-    _kk[2255] = _kk[281] * _kk[2254];
-    _kk[2256] = -(0.01169101578415 * _kk[2157]) + 0.0028754860404785 * _kk[2131]
-        + _kk[1277] + _kk[2170] + _kk[2174] + 0.14853845 * _kk[2167] + _kk[1278];
-    _kk[2257] = -(_kk[280] * _kk[2256]);
-    _kk[2258] = _kk[2255] + _kk[1358] + _kk[2257] + _kk[1359] + 0.14853845 * _kk[2177]
-        + 0.01169101578415 * _kk[2164] - 0.0014853845 * _kk[2129];
-    _kk[2259] = _kk[274] * _kk[2258];
-    _kk[2260] = _kk[2010] * _kk[274];
-    _kk[2261] = _kk[2149] * _kk[273];
-    _kk[2262] = 0.16 * _kk[2132] + _kk[2260] + _kk[1133] + _kk[2261];
-    _kk[2263] = 0.03763607 * _kk[2262];
-    _kk[2264] = _kk[2260] + _kk[1133] + _kk[2261];
-    _kk[2265] = 0.14853845 * _kk[2264];
-    _kk[2266] = 0.0038482516772413 * _kk[2172];
-    _kk[2267] = 0.01169101578415 * _kk[2132] + _kk[1349] - 0.01169101578415 * _kk[2130]
-        + _kk[1351] + _kk[2263] + _kk[1294] + _kk[1352] + _kk[2265] + _kk[2265]
-        + _kk[1353] - 2.0453744565e-6 * _kk[2131] + _kk[2266] + _kk[1296];
-    _kk[2268] = _kk[2267] * _kk[273];
-    _kk[2269] = _kk[2259] + _kk[2268];
-    _kk[2270] = 0.0005426192213171667 * _kk[2192];
-    _kk[2271] = -(0.0038482516772413 * _kk[2205]);
-    _kk[2272] = -(0.01169101578415 * _kk[2208]);
-    _kk[2273] = _kk[2207] + _kk[2212];
-    _kk[2274] = -(0.16 * _kk[2273]);
-    _kk[2275] = -(0.0002730308797879413 * _kk[2181]);
-    _kk[2276] = 0.0013320948074879001 * _kk[2202];
-    _kk[2277] = 2.0453744565e-6 * _kk[2217];
-    _kk[2278] = -(3.9595442777388946e-8 * _kk[2182]);
-    _kk[2279] = -(3.3497340042275575e-5 * _kk[2183]);
-    _kk[2280] = (_kk[1008] + _kk[1010] + _kk[2270] + _kk[1308] + _kk[2271] + _kk[1011]
-        + _kk[1012] + _kk[2272] + _kk[2274] + _kk[2275] + _kk[1309] + _kk[1310]
-        + 0.001332094779323094 * _kk[2216] + _kk[1015] + _kk[1016] + _kk[2276])
-        + (_kk[1019] + _kk[2277] + _kk[2278] + _kk[1312] - 0.01169101578415 * _kk[2215]
-            + _kk[2279] + 7.02001578415e-5 * _kk[2180] + _kk[1022]);
-    _kk[2281] = _kk[1226] + _kk[1229] - 0.0002972952667644 * _kk[2171] + _kk[1242]
-        + 0.0038482516772413 * _kk[2262] + _kk[1244] + 0.0005446477058047093 * _kk[2172];
-    _kk[2282] = _kk[1261] + _kk[1262] + 0.0002972952667644 * _kk[2161] + _kk[1264]
-        - 3.3497340042275575e-5 * _kk[2145] + _kk[1265]
-        + 5.03848448754259e-6 * _kk[2133];
-    _kk[2283] = 0.01169101578415 * _kk[2264] + _kk[1291]
-        + 0.16 * (_kk[2263] + _kk[1294] + _kk[2266] + _kk[1296]) + _kk[1292]
-        + _kk[2281] * _kk[284] - 1.609852873477455e-7 * _kk[2131] + _kk[2282] * _kk[283]
-        - 0.03745 * (_kk[2252] + _kk[2253]) - 3.9595442777388946e-8 * _kk[2157]
-        + 0.0013868999621022783 * _kk[2132] + _kk[1297] + _kk[1299]
-        - 0.0028754860404785 * _kk[2165];
-    _kk[2284] = _kk[1979] + _kk[1931] + _kk[2153] + _kk[523];
-    _kk[2285] = 0.0014853845 * _kk[2284];
-    _kk[2286] = _kk[281] * _kk[2256];
-    _kk[2287] = _kk[280] * _kk[2254];
-    _kk[2288] = 0.0028754860404785 * _kk[2167] + _kk[2282] * _kk[284]
-        - 2.0453744565e-6 * _kk[2264] + 8.590521094399053e-5 * _kk[2131] + _kk[1219]
-        - 0.0002730308797879413 * _kk[2157] - _kk[283] * _kk[2281] + _kk[1221]
-        + _kk[1247] + _kk[1249] + 0.03745 * _kk[2175] - 1.609852873477455e-7 * _kk[2132];
-    _kk[2289] = -(_kk[280] * _kk[2283]) + _kk[1282] + _kk[1285]
-        - 0.01169101578415 * _kk[2264] + 0.001346088624323094 * _kk[2130] + _kk[1287]
-        + _kk[2285] + 0.014 * (_kk[2286] + _kk[2287]) + _kk[1290] + _kk[281] * _kk[2288];
-    _kk[2290] = 0.01169101578415 * _kk[2226];
-    _kk[2291] = _kk[855] + 0.0002972952667644 * _kk[2205] + _kk[858]
-        + 5.03848448754259e-6 * _kk[2183] + _kk[860] + _kk[864]
-        - 3.3497340042275575e-5 * _kk[2192];
-    _kk[2292] = 0.0005446477058047093 * _kk[2209] + _kk[837]
-        - 0.0002972952667644 * _kk[2210] + _kk[841] + 0.0038482516772413 * _kk[2229]
-        + _kk[851] + _kk[853];
-    _kk[2293] = 0.0013868999621022783 * _kk[2182] - 0.03745 * (_kk[2218] + _kk[2219])
-        + _kk[914] + _kk[2290] - 1.609852873477455e-7 * _kk[2181]
-        + 0.16 * (_kk[2228] + _kk[919] + _kk[922] + _kk[2230])
-        - 3.9595442777388946e-8 * _kk[2202] + _kk[85] * _kk[2291] + _kk[915] + _kk[916]
-        + _kk[918] - 0.0028754860404785 * _kk[2217] + _kk[86] * _kk[2292];
-    _kk[2294] = _kk[79] * _kk[2220];
-    _kk[2295] = _kk[80] * _kk[2213];
-    _kk[2296] = _kk[867] + _kk[86] * _kk[2291] - _kk[85] * _kk[2292]
-        + 0.0028754860404785 * _kk[2208] + _kk[869] + 0.03745 * _kk[2273]
-        - 0.0002730308797879413 * _kk[2202] + _kk[881] + _kk[884]
-        - 1.609852873477455e-7 * _kk[2182] - 2.0453744565e-6 * _kk[2226]
-        + 8.590521094399053e-5 * _kk[2181];
-    _kk[2297] = _kk[1422] + _kk[1423] + _kk[2290] + _kk[1424] - _kk[2293] * _kk[79]
-        + _kk[1425] + 0.014 * (_kk[2294] + _kk[2295]) + _kk[2285] + _kk[80] * _kk[2296]
-        + 0.001346088624323094 * _kk[2179];
-    _kk[2298] = -base_my
-        + ((_kk[447] - _kk[2050] * _kk[229] - 0.1946 * _kk[2060] + _kk[2110] * _kk[10]
-            - _kk[2128] * _kk[9] + _kk[274] * _kk[2178] + 0.1946 * _kk[2233]
-            + 0.1946 * _kk[2241] + _kk[2251] * _kk[230] + _kk[1774] - 0.1946 * _kk[2269]
-            + _kk[2280] * _kk[75] + 0.01938108 * _kk[1984] - _kk[2289] * _kk[273]
-            - _kk[2297] * _kk[74] + _kk[1778]) + (_kk[1779]));
-    _kk[2299] = 0.14853845 * _kk[2284];
-    _kk[2300] = 0.0014853845 * _kk[2179];
-    _kk[2301] = -(_kk[9] * _kk[2236]);
-    _kk[2302] = _kk[2239] * _kk[10];
-    _kk[2303] = 0.14853845 * _kk[2044];
-    _kk[2304] = -(0.0014853845 * _kk[1986]);
-    _kk[2305] = _kk[2231] * _kk[75];
-    _kk[2306] = -(_kk[2222] * _kk[74]);
-    _kk[2307] = 0.0014853845 * _kk[2130];
-    _kk[2308] = -(0.0014853845 * _kk[2072]);
-    _kk[2309] = -(_kk[2258] * _kk[273]);
-    _kk[2310] = _kk[2267] * _kk[274];
-    _kk[2311] = -(_kk[229] * _kk[2055]);
-    _kk[2312] = _kk[2058] * _kk[230];
-    _kk[2313] = (_kk[2251] * _kk[229] + _kk[1371] + _kk[1405] + _kk[2128] * _kk[10]
-        + _kk[2289] * _kk[274] + _kk[1421]
-        + 0.0875
-            * (_kk[1436] + _kk[2299] + _kk[1438] + _kk[2300] + _kk[2294] + _kk[2295])
-        - 0.1946 * (_kk[2301] + _kk[2302])
-        - 0.0875
-            * (_kk[2303] + _kk[2047] + _kk[1413] + _kk[2049] + _kk[2304] + _kk[1415])
-        + _kk[2110] * _kk[9] - 0.1946 * (_kk[2305] + _kk[2306]) + _kk[2297] * _kk[75]
-        + 0.0875
-            * (_kk[1302] + _kk[2286] + _kk[2299] + _kk[2287] + _kk[1306] + _kk[2307])
-        + _kk[1439] + _kk[2280] * _kk[74] + 0.02476124 * _kk[1985])
-        + (-(0.0875
-            * (_kk[2124] + _kk[2303] + _kk[2308] + _kk[1462] + _kk[2126] + _kk[1463]))
-            + _kk[273] * _kk[2178] + 0.1946 * (_kk[2309] + _kk[2310])
-            + _kk[2050] * _kk[230] + 0.1946 * (_kk[2311] + _kk[2312])) - base_mz;
-    _kk[2314] = -(0.014 * (_kk[2214] + _kk[2221]));
-    _kk[2315] = -(0.0014853845 * _kk[2215]);
-    _kk[2316] = 4.5093845e-5 * _kk[2180];
-    _kk[2317] = _kk[2293] * _kk[80];
-    _kk[2318] = 7.02001578415e-5 * _kk[2216];
-    _kk[2319] = _kk[79] * _kk[2296];
-    _kk[2320] = _kk[2314] + _kk[2315] + _kk[2316] + _kk[2317] + _kk[2318] + _kk[890]
-        + _kk[892] + _kk[2319] + _kk[908] + _kk[912] - tau_HR_HAA;
-    _kk[2321] = (_kk[1302] + _kk[2286] + _kk[2124] + _kk[1436] + _kk[2303] + _kk[2303]
-        + _kk[2047] + _kk[2299] + _kk[2299] + _kk[1782] + _kk[2308] + _kk[1413]
-        + _kk[2049] + _kk[1783] + _kk[2287]
-        + 1.16115091 * (_kk[1979] + _kk[1931] + _kk[523]))
-        + (_kk[1462] + _kk[2126] + _kk[2304] + _kk[1306] + _kk[1415] + _kk[1438]
-            + _kk[2300] + _kk[1463] + _kk[2294] + _kk[2307] + _kk[2295]) - base_fx;
-    _kk[2322] = 2.0 * _kk[31] * _kk[2321];
-    _kk[2323] = (_kk[1008] + _kk[1010] + _kk[2270] + _kk[2271] + _kk[1011] + _kk[1012]
-        + _kk[2272] + _kk[2274] + _kk[2275] + _kk[1015] + _kk[1016] + _kk[2276]
-        + _kk[1019] + _kk[2277] + _kk[2278] + _kk[2279]) + (_kk[1022]) - tau_HR_HFE;
-    _kk[2324] = -base_fz
-        + (_kk[2223] + 1.16115091 * (_kk[1933] + _kk[2004] + _kk[1981]) + _kk[2259]
-            + _kk[2056] + _kk[1878] + _kk[1879] + _kk[2059] + _kk[2232] + _kk[2268]
-            + _kk[2237] + _kk[2240]);
-    _kk[2325] = _kk[2324] * _kk[33];
-    _kk[2326] = 4.5093845e-5 * _kk[2129];
-    _kk[2327] = 0.0001636201578415 * _kk[2052];
-    _kk[2328] = -(0.0001636201578415 * _kk[2164]);
-    _kk[2329] = _kk[5] * _kk[2122];
-    _kk[2330] = _kk[280] * _kk[2288];
-    _kk[2331] = 0.0014853845 * _kk[2053];
-    _kk[2332] = 0.014 * (_kk[2234] + _kk[2235]);
-    _kk[2333] = _kk[2127] * _kk[4];
-    _kk[2334] = 0.0014853845 * _kk[2102];
-    _kk[2335] = 4.5093845e-5 * _kk[2000];
-    _kk[2336] = 0.014 * (_kk[2051] + _kk[2054]);
-    _kk[2337] = -(0.014 * (_kk[2255] + _kk[2257]));
-    _kk[2338] = _kk[281] * _kk[2283];
-    _kk[2339] = _kk[2038] * _kk[228];
-    _kk[2340] = 4.5093845e-5 * _kk[2064];
-    _kk[2341] = -(0.0014853845 * _kk[2177]);
-    _kk[2342] = -(7.02001578415e-5 * _kk[2063]);
-    _kk[2343] = _kk[227] * _kk[2043];
-    _kk[2344] = (_kk[2326] + _kk[1592] + 0.0875 * _kk[2060] + _kk[2327] + _kk[2328]
-        + _kk[2329] + _kk[2314] + _kk[2315] + _kk[1540] + _kk[1541] + _kk[2330]
-        + _kk[1842] + _kk[1593] + _kk[1575] + _kk[2331] + _kk[2332])
-        + (_kk[2316] + 0.00578574 * _kk[1993] + _kk[2317] + _kk[1543] + _kk[2333]
-            + _kk[2334] + _kk[1594] + _kk[1576] + _kk[2335] + _kk[1844]
-            - 0.0875 * _kk[2269] - 0.0875 * _kk[2233] + _kk[1545] + _kk[2336] + _kk[1595]
-            + 0.0875 * _kk[2241])
-        + (_kk[2318] + _kk[890] + _kk[892] + _kk[1845] + _kk[2337] + _kk[2319]
-            + _kk[2338] + _kk[2339] + _kk[2340] + _kk[2341] + _kk[1846] + _kk[2342]
-            + _kk[908] + _kk[1580] + _kk[912] + _kk[1581]) + (_kk[2343]) - base_mx;
-    _kk[2345] = -tau_HR_KFE
-        + (_kk[1008] + _kk[2270] + _kk[2271] + _kk[1011] + _kk[1015] + _kk[2279]
-            + _kk[1022]);
-    _kk[2346] = -base_fy
-        + (_kk[2309] + _kk[2305] + _kk[1924]
-            + 1.16115091 * (_kk[2009] + _kk[1980] + _kk[1932]) + _kk[2301] + _kk[2302]
-            + _kk[2306] + _kk[2311] + _kk[2310] + _kk[2312] + _kk[1925]);
-    _kk[2347] = 2.0 * _kk[35] * _kk[2346];
-    _kk[2348] = _kk[116] * _kk[2320] + _kk[117] * _kk[2313] + _kk[2322]
-        + _kk[113] * _kk[2298] + _kk[108] * _kk[2323] + _kk[2325] + _kk[2344] * _kk[104]
-        + _kk[2345] * _kk[111] + _kk[2347];
-    _kk[2349] = _kk[13] * _kk[2346];
-    _kk[2350] = 2.0 * _kk[2] * _kk[2321];
-    _kk[2351] = 2.0 * _kk[8] * _kk[2324];
-    _kk[2352] = _kk[159] * _kk[2323] + _kk[2349] - _kk[161] * _kk[2348] + _kk[2350]
-        + _kk[156] * _kk[2320] + _kk[2344] * _kk[157] + _kk[2313] * _kk[151] + _kk[2351]
-        + _kk[153] * _kk[2345] + _kk[154] * _kk[2298];
-    _kk[2353] = _kk[54] * _kk[2321];
-    _kk[2354] = 2.0 * _kk[55] * _kk[2346];
-    _kk[2355] = 2.0 * _kk[56] * _kk[2324];
-    _kk[2356] = -(_kk[2352] * _kk[194]) + _kk[2313] * _kk[186] - _kk[192] * _kk[2348]
-        + _kk[187] * _kk[2298] + _kk[2353] + _kk[2354] + _kk[2345] * _kk[188]
-        + _kk[185] * _kk[2323] + _kk[190] * _kk[2320] + _kk[189] * _kk[2344] + _kk[2355];
-    _kk[2357] = (_kk[1465] + _kk[1468] + _kk[2134] + _kk[2135] + _kk[2136] + _kk[2146]
-        + _kk[2162] + _kk[1472] + _kk[2163] + _kk[1474] + _kk[1475] + _kk[1476]
-        + _kk[2166] + _kk[1479] + _kk[2168] + _kk[1482]) + (_kk[2176]) - tau_FR_HFE;
-    _kk[2358] = _kk[2329] + _kk[1540] + _kk[1541] + _kk[2332] + _kk[1543] + _kk[2333]
-        + _kk[2334] + _kk[1545] + _kk[2340] + _kk[2342] - tau_HL_HAA;
-    _kk[2359] = -tau_HL_HFE
-        + ((_kk[494] + _kk[2076] + _kk[560] + _kk[564] + _kk[2091] + _kk[2101] + _kk[567]
-            + _kk[569] + _kk[571] + _kk[573] + _kk[2103] + _kk[2104] + _kk[2105]
-            + _kk[2107] + _kk[2108] + _kk[2109]) + (_kk[577]));
-    _kk[2360] = _kk[560] + _kk[564] + _kk[2091] + _kk[567] + _kk[2104] + _kk[2108]
-        + _kk[577] - tau_HL_KFE;
-    _kk[2361] = _kk[169] * _kk[2298] - _kk[172] * _kk[2348] - _kk[2352] * _kk[184]
-        + _kk[204] * _kk[2358] + _kk[2322] + _kk[2325] + _kk[180] * _kk[2359]
-        + _kk[170] * _kk[2313] + _kk[2347] - _kk[201] * _kk[2356] + _kk[177] * _kk[2360]
-        + _kk[2344] * _kk[168];
-    _kk[2362] = -(_kk[217] * _kk[2348]) + _kk[2313] * _kk[130] + _kk[2344] * _kk[71]
-        + _kk[206] * _kk[2358] + _kk[2359] * _kk[182] + _kk[2349] + _kk[175] * _kk[2360]
-        + _kk[131] * _kk[2298] + _kk[2350] + _kk[2351] - _kk[218] * _kk[2361]
-        - _kk[2352] * _kk[219] - _kk[2356] * _kk[220];
-    _kk[2363] = _kk[2358] * _kk[213] - _kk[2361] * _kk[215] + _kk[2313] * _kk[124]
-        - _kk[2356] * _kk[211] + _kk[2359] * _kk[209] - _kk[126] * _kk[2348]
-        + _kk[2360] * _kk[212] + _kk[2353] - _kk[2362] * _kk[222] + _kk[53] * _kk[2344]
-        + _kk[2354] - _kk[2352] * _kk[166] + _kk[120] * _kk[2298] + _kk[2355];
-    _kk[2364] = _kk[1468] + _kk[2134] + _kk[2146] + _kk[2162] + _kk[1474] + _kk[1476]
-        + _kk[1479] - tau_FR_KFE;
-    _kk[2365] = -tau_FR_HAA
-        + (_kk[2326] + _kk[1592] + _kk[2328] + _kk[2330] + _kk[1593] + _kk[1594]
-            + _kk[1595] + _kk[2337] + _kk[2338] + _kk[2341]);
-    _kk[2366] = -(_kk[361] * _kk[2363]) + _kk[2313] * _kk[330] + _kk[329] * _kk[2298]
-        - _kk[343] * _kk[2361] - _kk[362] * _kk[2362] + _kk[2322] + _kk[2325]
-        - _kk[2348] * _kk[333] + _kk[2347] - _kk[2356] * _kk[344] + _kk[358] * _kk[2357]
-        + _kk[331] * _kk[2344] + _kk[348] * _kk[2364] - _kk[2352] * _kk[363]
-        + _kk[325] * _kk[2365];
-    _kk[2367] = _kk[368] * _kk[2298] - _kk[2352] * _kk[374] + _kk[366] * _kk[2357]
-        - _kk[372] * _kk[2348] - _kk[382] * _kk[2363] + _kk[2349] - _kk[385] * _kk[2366]
-        - _kk[378] * _kk[2361] + _kk[2344] * _kk[370] + _kk[2350] + _kk[2313] * _kk[369]
-        + _kk[2364] * _kk[367] + _kk[2351] - _kk[2362] * _kk[383] + _kk[2365] * _kk[375]
-        - _kk[379] * _kk[2356];
-    _kk[2368] = (-(_kk[2366] * _kk[391]) - _kk[310] * _kk[2348] - _kk[2363] * _kk[352]
-        + _kk[356] * _kk[2357] + _kk[2344] * _kk[306] + _kk[308] * _kk[2298]
-        - _kk[342] * _kk[2362] + _kk[2353] - _kk[340] * _kk[2356] + _kk[2354]
-        - _kk[388] * _kk[2367] - _kk[2361] * _kk[339] + _kk[350] * _kk[2364]
-        - _kk[2352] * _kk[312] + _kk[2313] * _kk[307] + _kk[2365] * _kk[327])
-        + (_kk[2355]);
-    _kk[2369] = -tau_FL_HFE
-        + ((_kk[2242] + _kk[713] + _kk[2243] + _kk[2244] + _kk[2245] + _kk[716]
-            + _kk[718] + _kk[727] + _kk[2246] + _kk[730] + _kk[732] + _kk[2247]
-            + _kk[2248] + _kk[2249] + _kk[757] + _kk[2250]) + (_kk[759]));
-    _kk[2370] = _kk[2327] + _kk[1575] + _kk[2331] + _kk[1576] + _kk[2335] + _kk[2336]
-        + _kk[2339] + _kk[1580] + _kk[1581] + _kk[2343] - tau_FL_HAA;
-    _kk[2371] = -tau_FL_KFE
-        + (_kk[2243] + _kk[2245] + _kk[718] + _kk[727] + _kk[732] + _kk[2248]
-            + _kk[759]);
-    _kk[2372] = (_kk[410] * _kk[2298] + _kk[2313] * _kk[409] - _kk[2348] * _kk[412]
-        - _kk[415] * _kk[2356] - _kk[426] * _kk[2367] - _kk[417] * _kk[2361] + _kk[2322]
-        - _kk[2368] * _kk[430] + _kk[2369] * _kk[428] + _kk[2325] - _kk[422] * _kk[2363]
-        + _kk[2347] - _kk[2352] * _kk[418] - _kk[424] * _kk[2366] + _kk[438] * _kk[2370]
-        - _kk[420] * _kk[2362]) + (_kk[2371] * _kk[435] + _kk[408] * _kk[2344]);
-    _kk[2373] = (-(_kk[443] * _kk[2372]) - _kk[272] * _kk[2363] + _kk[258] * _kk[2298]
-        - _kk[2368] * _kk[393] + _kk[440] * _kk[2370] - _kk[444] * _kk[2367] + _kk[2349]
-        + _kk[2350] + _kk[2313] * _kk[259] - _kk[2361] * _kk[266] + _kk[2351]
-        - _kk[2366] * _kk[365] + _kk[396] * _kk[2369] - _kk[267] * _kk[2356]
-        + _kk[433] * _kk[2371] - _kk[270] * _kk[2362])
-        + (_kk[2344] * _kk[260] - _kk[2348] * _kk[262] - _kk[2352] * _kk[268]);
-    _kk[2374] = _kk[121] + _kk[122] + _kk[1678] * _kk[113] + _kk[117] * _kk[1570]
-        + _kk[123] + _kk[1793] * _kk[104];
-    _kk[2375] = _kk[119] * _kk[2374];
-    _kk[2376] = _kk[72] + _kk[73] + _kk[1678] * _kk[154] + _kk[164]
-        - _kk[2375] * _kk[160] + _kk[151] * _kk[1570] + _kk[1793] * _kk[157];
-    _kk[2377] = _kk[2376] * _kk[163];
-    _kk[2378] = -(_kk[2375] * _kk[191]) + _kk[196] + _kk[1678] * _kk[187] + _kk[197]
-        - _kk[2376] * _kk[194] + _kk[186] * _kk[1570] + _kk[198] + _kk[1793] * _kk[189];
-    _kk[2379] = _kk[199] * _kk[2378];
-    _kk[2380] = -(_kk[200] * _kk[2379]) + _kk[121] + _kk[122] + _kk[1793] * _kk[168]
-        + _kk[1678] * _kk[169] + _kk[123] - _kk[171] * _kk[2375] - _kk[2376] * _kk[184]
-        + _kk[170] * _kk[1570];
-    _kk[2381] = _kk[208] * _kk[2380];
-    _kk[2382] = -(_kk[195] * _kk[2379]) + _kk[72] + _kk[73] - _kk[2381] * _kk[207]
-        + _kk[164] + _kk[1678] * _kk[131] - _kk[2377] * _kk[167] - _kk[132] * _kk[2375]
-        + _kk[1793] * _kk[71] + _kk[130] * _kk[1570];
-    _kk[2383] = -(_kk[2382] * _kk[222]) - _kk[2375] * _kk[125] + _kk[196] + _kk[197]
-        + _kk[1678] * _kk[120] + _kk[124] * _kk[1570] + _kk[198] - _kk[2377] * _kk[165]
-        - _kk[210] * _kk[2379] + _kk[1793] * _kk[53] - _kk[2380] * _kk[215];
-    _kk[2384] = _kk[223] * _kk[2383];
-    _kk[2385] = _kk[121] - _kk[2382] * _kk[362] + _kk[122] - _kk[343] * _kk[2380]
-        - _kk[333] * _kk[2374] + _kk[123] + _kk[1793] * _kk[331] - _kk[335] * _kk[2379]
-        + _kk[330] * _kk[1570] + _kk[1678] * _kk[329] - _kk[2384] * _kk[353]
-        - _kk[2377] * _kk[334];
-    _kk[2386] = _kk[364] * _kk[2385];
-    _kk[2387] = -(_kk[376] * _kk[2379]) + _kk[72] + _kk[1678] * _kk[368] + _kk[73]
-        + _kk[369] * _kk[1570] - _kk[2382] * _kk[383] - _kk[2377] * _kk[373] + _kk[164]
-        + _kk[1793] * _kk[370] - _kk[371] * _kk[2375] - _kk[2384] * _kk[381]
-        - _kk[2380] * _kk[378] - _kk[2386] * _kk[384];
-    _kk[2388] = -(_kk[2376] * _kk[312]) - _kk[2382] * _kk[342] + _kk[1678] * _kk[308]
-        - _kk[2386] * _kk[359] + _kk[196] + _kk[1793] * _kk[306] + _kk[197]
-        - _kk[2384] * _kk[351] - _kk[2379] * _kk[337] - _kk[2380] * _kk[339]
-        - _kk[2375] * _kk[309] - _kk[388] * _kk[2387] + _kk[307] * _kk[1570] + _kk[198];
-    _kk[2389] = (-(_kk[413] * _kk[2377]) - _kk[2388] * _kk[430] - _kk[424] * _kk[2385]
-        + _kk[428] * _kk[704] + _kk[121] - _kk[2384] * _kk[421] + _kk[701] * _kk[435]
-        + _kk[122] + _kk[1793] * _kk[408] + _kk[1678] * _kk[410] - _kk[426] * _kk[2387]
-        + _kk[123] + _kk[438] * _kk[700] - _kk[420] * _kk[2382] - _kk[414] * _kk[2379]
-        - _kk[411] * _kk[2375]) + (-(_kk[417] * _kk[2380]) + _kk[409] * _kk[1570]);
-    _kk[2390] = _kk[2389] * _kk[442];
-    _kk[2391] = _kk[2388] * _kk[392];
-    _kk[2392] = (-(_kk[441] * _kk[2390]) - _kk[270] * _kk[2382] - _kk[2377] * _kk[263]
-        + _kk[72] + _kk[73] - _kk[2384] * _kk[271] - _kk[365] * _kk[2385]
-        - _kk[2391] * _kk[390] + _kk[701] * _kk[433] - _kk[444] * _kk[2387]
-        + _kk[1678] * _kk[258] + _kk[1793] * _kk[260] + _kk[164] + _kk[259] * _kk[1570]
-        - _kk[2380] * _kk[266] - _kk[264] * _kk[2379])
-        + (_kk[396] * _kk[704] + _kk[440] * _kk[700] - _kk[261] * _kk[2375]);
-    _kk[2393] = _kk[445] * _kk[2392];
-    _kk[2394] = _kk[386] * _kk[2387];
-    _kk[2395] = _kk[2382] * _kk[221];
-    _kk[2396] = (_kk[2369] * _kk[704] - _kk[2373] * _kk[2393] - _kk[2386] * _kk[2366]
-        - _kk[2352] * _kk[2377] - _kk[2390] * _kk[2372] + _kk[701] * _kk[2371]
-        - _kk[2394] * _kk[2367] + _kk[700] * _kk[2370] + _kk[2353]
-        - _kk[2391] * _kk[2368] - _kk[2348] * _kk[2375] + _kk[1678] * _kk[2298]
-        + _kk[1793] * _kk[2344] + _kk[2354] - _kk[2381] * _kk[2361]
-        + _kk[2313] * _kk[1570])
-        + (-(_kk[2362] * _kk[2395]) - _kk[2384] * _kk[2363] - _kk[2356] * _kk[2379]
-            + _kk[2355]);
-    _kk[2397] = 1.0
-        / ((-(_kk[2384] * _kk[2383]) - _kk[2391] * _kk[2388] - _kk[2375] * _kk[2374]
-            + _kk[1793] * _kk[1793] + _kk[196] + _kk[197] - _kk[2394] * _kk[2387]
-            - _kk[2377] * _kk[2376] + _kk[704] * _kk[704] - _kk[2381] * _kk[2380]
-            + _kk[1570] * _kk[1570] - _kk[2378] * _kk[2379] - _kk[2386] * _kk[2385]
-            - _kk[2392] * _kk[2393] - _kk[2382] * _kk[2395] + _kk[700] * _kk[700])
-            + (_kk[198] + _kk[701] * _kk[701] - _kk[2390] * _kk[2389]
-                + _kk[1678] * _kk[1678]));
-    _kk[2398] = _kk[2396] * _kk[2397];
-    _kk[2399] = _kk[445] * _kk[2373] - _kk[2398] * _kk[2393];
-    _kk[2400] = _kk[442] * _kk[2372] - _kk[2399] * _kk[443] - _kk[2390] * _kk[2398];
-    _kk[2401] = -(_kk[393] * _kk[2399]) - _kk[2400] * _kk[430] - _kk[2391] * _kk[2398]
-        + _kk[2368] * _kk[392];
-    _kk[2402] = -(_kk[2400] * _kk[426]) + _kk[386] * _kk[2367] - _kk[388] * _kk[2401]
-        - _kk[2394] * _kk[2398] - _kk[444] * _kk[2399];
-    _kk[2403] = -(_kk[2386] * _kk[2398]) - _kk[424] * _kk[2400] - _kk[2402] * _kk[385]
-        + _kk[2366] * _kk[364] - _kk[2399] * _kk[365] - _kk[2401] * _kk[391];
-    _kk[2404] = -(_kk[422] * _kk[2400]) + _kk[2363] * _kk[223] - _kk[361] * _kk[2403]
-        - _kk[2384] * _kk[2398] - _kk[2402] * _kk[382] - _kk[2401] * _kk[352]
-        - _kk[272] * _kk[2399];
-    _kk[2405] = -(_kk[270] * _kk[2399]) - _kk[2402] * _kk[383] + _kk[2362] * _kk[221]
-        - _kk[342] * _kk[2401] - _kk[2403] * _kk[362] - _kk[2398] * _kk[2395]
-        - _kk[420] * _kk[2400] - _kk[2404] * _kk[222];
-    _kk[2406] = -(_kk[2381] * _kk[2398]) - _kk[2404] * _kk[215] - _kk[2399] * _kk[266]
-        - _kk[2400] * _kk[417] - _kk[2402] * _kk[378] + _kk[208] * _kk[2361]
-        - _kk[2401] * _kk[339] - _kk[2403] * _kk[343] - _kk[218] * _kk[2405];
-    _kk[2407] = -(_kk[2406] * _kk[201]) + _kk[199] * _kk[2356] - _kk[220] * _kk[2405]
-        - _kk[2403] * _kk[344] - _kk[2402] * _kk[379] - _kk[340] * _kk[2401]
-        - _kk[2398] * _kk[2379] - _kk[415] * _kk[2400] - _kk[2399] * _kk[267]
-        - _kk[2404] * _kk[211];
-    _kk[2408] = -(_kk[2399] * _kk[268]) - _kk[2404] * _kk[166] - _kk[219] * _kk[2405]
-        - _kk[2407] * _kk[194] - _kk[2406] * _kk[184] - _kk[2401] * _kk[312]
-        - _kk[2402] * _kk[374] - _kk[418] * _kk[2400] - _kk[2377] * _kk[2398]
-        - _kk[2403] * _kk[363] + _kk[2352] * _kk[163];
-    _out[0] = ::libm::sqrt(_kk[2399] * _kk[2399] + _kk[2396] * _kk[2398] * _kk[2397])
-        / _kk[2400];
-    _out[1] = ::libm::sqrt(_kk[2402] * _kk[2402] + _kk[2401] * _kk[2401]) / _kk[2403];
-    _out[2] = ::libm::sqrt(_kk[2404] * _kk[2404] + _kk[2405] * _kk[2405]) / _kk[2406];
-    _out[3] = ::libm::sqrt(_kk[2408] * _kk[2408] + _kk[2407] * _kk[2407])
-        / (-(_kk[126] * _kk[2404]) - _kk[2403] * _kk[333] - _kk[2399] * _kk[262]
-            - _kk[2406] * _kk[172] - _kk[2407] * _kk[192] - _kk[217] * _kk[2405]
-            - _kk[2398] * _kk[2375] - _kk[2402] * _kk[372] - _kk[161] * _kk[2408]
-            + _kk[119] * _kk[2348] - _kk[2400] * _kk[412] - _kk[310] * _kk[2401]);
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k856 + _k1014
+        + _k1014)
+        + (_k784 + _k746 + _k862 + _k649 + _k786 + _k766 + _k1015 + _k1015 + _k1016
+            + _k1016 + _k750 + _k872 + _k1017 + _k1017 + _k770 + _k876) + (_k653);
+    let _k1019 = -(_k1009 * _k1008) - _k988 * _k996 - _k1013 * _k1011
+        + (-(_k991 * _k977) - _k967 * _k971 - _k984 * _k1006 - _k989 * _k986
+            - _k969 * _k979 + _k1018 - _k973 * _k976 - _k988 * _k995 - _k983 * _k993
+            - _k1004 * _k975 - _k982 * _k981 - _k966 * _k968 - _k987 * _k997)
+        - _k987 * _k998 - _k972 * _k967 - _k992 * _k977 - _k983 * _k994 - _k969 * _k980
+        - _k1007 * _k984 - _k981 * _k985 - _k966 * _k970 - _k986 * _k990 - _k978 * _k976
+        - _k975 * _k1005;
+    let _k1020 = 1.0 / _k1019;
+    let _k1021 = _k1012 * _k1020;
+    let _k1022 = -(_k13 * _k573) + 2.0 * _k571 * _k35 + 2.0 * _k572 * _k55;
+    let _k1023 = 2.0 * _k35 * _k577 + 2.0 * _k55 * _k579 - _k578 * _k13;
+    let _k1024 = -(2.0 * _k55 * _k568) + _k13 * _k569 - 2.0 * _k35 * _k567;
+    let _k1025 = _k816 - _k737 * _k1022 - _k751 * _k1023 - _k1024 * _k595;
+    let _k1026 = 2.0 * _k35 * _k636 + 2.0 * _k55 * _k635 - _k13 * _k637;
+    let _k1027 = 2.0 * _k616 * _k55 + 2.0 * _k35 * _k617 - _k618 * _k13;
+    let _k1028 = _k13 * _k621 - 2.0 * _k35 * _k622 - 2.0 * _k620 * _k55;
+    let _k1029 = -(_k1026 * _k634) - _k1027 * _k658 - _k850 - _k1028 * _k754;
+    let _k1030 = -(_k737 * _k1023) - 0.0005426192213171667 * _k1022 - _k1024 * _k576
+        - _k835;
+    let _k1031 = 2.0 * _k55 * _k680 + 2.0 * _k35 * _k682 - _k13 * _k681;
+    let _k1032 = -(2.0 * _k35 * _k676) + _k674 * _k13 - 2.0 * _k675 * _k55;
+    let _k1033 = -(_k13 * _k671) + 2.0 * _k672 * _k55 + 2.0 * _k35 * _k670;
+    let _k1034 = -_k838 - _k727 * _k1031 - _k1032 * _k665
+        - 0.0005426192213171667 * _k1033;
+    let _k1035 = -(2.0 * _k55 * _k702) - 2.0 * _k35 * _k701 + _k13 * _k703;
+    let _k1036 = -(_k13 * _k554) + 2.0 * _k555 * _k55 + 2.0 * _k35 * _k487;
+    let _k1037 = 2.0 * _k35 * _k707 - _k13 * _k708 + 2.0 * _k706 * _k55;
+    let _k1038 = -(_k774 * _k1035) - _k777 * _k1036 - _k1037 * _k705 - _k793;
+    let _k1039 = -(0.0005426192213171667 * _k1027) - _k1028 * _k658 - _k1026 * _k611
+        - _k845;
+    let _k1040 = -(_k1035 * _k705) - 0.0005426192213171667 * _k1037 - _k797
+        - _k1036 * _k716;
+    let _k1041 = -(_k1037 * _k716) - _k787 * _k1036 + _k832 - _k777 * _k1035;
+    let _k1042 = -(_k1027 * _k611) + _k827 - _k1028 * _k634 - _k1026 * _k654;
+    let _k1043 = -(_k1032 * _k696) + _k811 - _k1033 * _k727 - _k771 * _k1031;
+    let _k1044 = -_k791 - _k1032 * _k679 - _k1033 * _k665 - _k696 * _k1031;
+    let _k1045 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415
+        - 0.01169101578415 + 0.065135143962 + 0.065135143962 - 0.065135143962
+        - 0.065135143962 + _k685 + _k684 + _k586 + _k588 + _k447 + _k625 + _k627 + _k449;
+    let _k1046 = -(_k1024 * _k599) - _k595 * _k1023 - _k1022 * _k576 - _k843;
+    let _k1047 = -(_k730 * _k1025) - _k773 * _k1038 - _k1034 * _k729 - _k1040 * _k719
+        - _k782 * _k1041 - _k1042 * _k656 - _k1039 * _k660 - _k1043 * _k757
+        - _k1044 * _k698 - _k756 * _k1029
+        + (-(_k1035 * _k796) - _k1028 * _k851 - _k1032 * _k792 + _k1045 - _k814 * _k1031
+            - _k830 * _k1026 - _k1037 * _k799 - _k1027 * _k847 - _k834 * _k1036
+            - _k837 * _k1022 - _k1024 * _k844 - _k822 * _k1023 - _k840 * _k1033)
+        - _k1046 * _k700 - _k1030 * _k779;
+    let _k1048 = _k882 * _k1047;
+    let _k1049 = -(_k1038 * _k912) - _k1029 * _k910 - _k1039 * _k915 - _k954 * _k1048
+        - _k1043 * _k913 - _k1040 * _k916 - _k1044 * _k885 - _k1030 * _k911
+        + (-(_k1037 * _k941) - _k1024 * _k927 - _k482 * _k1036 - _k924 * _k1033
+            - _k1028 * _k918 - _k946 * _k1023 - _k1027 * _k952 - _k1032 * _k949
+            - _k931 * _k1031 - _k934 * _k1022 - _k1026 * _k938 - _k1035 * _k921)
+        - _k1041 * _k887 - _k1042 * _k888 - _k1046 * _k884 - _k886 * _k1034
+        - _k1025 * _k914;
+    let _k1050 = _k1049 * _k964;
+    let _k1051 = -(_k984 * _k1029) - _k1030 * _k977 - _k988 * _k1034 - _k1011 * _k1050
+        - _k1046 * _k976 - _k969 * _k1038 - _k1025 * _k975
+        + (-(_k1028 * _k1006) - _k1027 * _k993 - _k991 * _k1022 - _k968 * _k1036
+            - _k1004 * _k1023 - _k982 * _k1026 - _k1037 * _k971 - _k1033 * _k995
+            - _k997 * _k1031 - _k1032 * _k989 - _k1024 * _k973 - _k979 * _k1035 - _k956)
+        - _k1040 * _k967 - _k1044 * _k986 - _k981 * _k1042 - _k1041 * _k966
+        - _k1048 * _k1008 - _k1039 * _k983 - _k987 * _k1043;
+    let _k1052 = _k1051 * _k1020;
+    let _k1053 = 2.0 * _k672 * _k56 - 2.0 * _k8 * _k671 + _k670 * _k33;
+    let _k1054 = -(2.0 * _k8 * _k681) + 2.0 * _k56 * _k680 + _k682 * _k33;
+    let _k1055 = -(2.0 * _k675 * _k56) - _k676 * _k33 + 2.0 * _k674 * _k8;
+    let _k1056 = -(_k727 * _k1054) - 0.0005426192213171667 * _k1053 - _k1055 * _k665
+        + _k923;
+    let _k1057 = 2.0 * _k616 * _k56 + _k617 * _k33 - 2.0 * _k618 * _k8;
+    let _k1058 = 2.0 * _k56 * _k635 + _k636 * _k33 - 2.0 * _k8 * _k637;
+    let _k1059 = -(2.0 * _k620 * _k56) + 2.0 * _k8 * _k621 - _k622 * _k33;
+    let _k1060 = -(_k611 * _k1057) - _k1058 * _k654 - _k1059 * _k634 + _k854;
+    let _k1061 = -(_k1054 * _k696) - _k679 * _k1055 - _k1053 * _k665 + _k948;
+    let _k1062 = 2.0 * _k8 * _k703 - 2.0 * _k56 * _k702 - _k701 * _k33;
+    let _k1063 = -(2.0 * _k8 * _k554) + 2.0 * _k555 * _k56 + _k487 * _k33;
+    let _k1064 = -(2.0 * _k8 * _k708) + 2.0 * _k706 * _k56 + _k707 * _k33;
+    let _k1065 = -(_k705 * _k1062) + _k940 - _k1063 * _k716
+        - 0.0005426192213171667 * _k1064;
+    let _k1066 = _k873 - _k1055 * _k696 - _k727 * _k1053 - _k771 * _k1054;
+    let _k1067 = _k571 * _k33 - 2.0 * _k8 * _k573 + 2.0 * _k572 * _k56;
+    let _k1068 = 2.0 * _k8 * _k569 - 2.0 * _k56 * _k568 - _k567 * _k33;
+    let _k1069 = _k577 * _k33 - 2.0 * _k578 * _k8 + 2.0 * _k56 * _k579;
+    let _k1070 = _k926 - _k1067 * _k576 - _k1068 * _k599 - _k1069 * _k595;
+    let _k1071 = -(_k1059 * _k754) - _k1058 * _k634 - _k1057 * _k658 + _k917;
+    let _k1072 = -(_k777 * _k1062) - _k1063 * _k787 + _k480 - _k716 * _k1064;
+    let _k1073 = _k933 - _k1068 * _k576 - _k737 * _k1069
+        - 0.0005426192213171667 * _k1067;
+    let _k1074 = -(_k737 * _k1067) + _k870 - _k1068 * _k595 - _k1069 * _k751;
+    let _k1075 = -(_k705 * _k1064) - _k774 * _k1062 - _k1063 * _k777 + _k920;
+    let _k1076 = _k951 - _k1059 * _k658 - _k611 * _k1058
+        - 0.0005426192213171667 * _k1057;
+    let _k1077 = -(_k1071 * _k756) - _k782 * _k1072 - _k779 * _k1073 - _k730 * _k1074
+        - _k719 * _k1065 - _k773 * _k1075 - _k1056 * _k729 - _k1060 * _k656
+        + (-(_k840 * _k1053) - _k796 * _k1062 - _k837 * _k1067 - _k799 * _k1064
+            - _k1054 * _k814 - _k1059 * _k851 - _k1055 * _k792 - _k822 * _k1069
+            - _k830 * _k1058 - _k1068 * _k844 - _k847 * _k1057 - _k1063 * _k834)
+        - _k1076 * _k660 - _k1070 * _k700 - _k757 * _k1066 - _k1061 * _k698;
+    let _k1078 = _k882 * _k1077;
+    let _k1079 = -(_k913 * _k1066) - _k1060 * _k888 - _k1070 * _k884 - _k954 * _k1078
+        - _k1072 * _k887 - _k1073 * _k911 - _k885 * _k1061 - _k1056 * _k886
+        - _k1074 * _k914 - _k915 * _k1076
+        + (-(_k941 * _k1064) - _k924 * _k1053 - _k1063 * _k482 - _k1045 - _k1069 * _k946
+            - _k927 * _k1068 - _k921 * _k1062 - _k1059 * _k918 - _k949 * _k1055
+            - _k1067 * _k934 - _k1058 * _k938 - _k1057 * _k952 - _k1054 * _k931)
+        - _k1075 * _k912 - _k1071 * _k910 - _k1065 * _k916;
+    let _k1080 = -(_k1060 * _k981) - _k986 * _k1061 - _k967 * _k1065 - _k1013 * _k1079
+        - _k988 * _k1056
+        + (-(_k973 * _k1068) - _k1067 * _k991 - _k979 * _k1062 - _k1053 * _k995
+            - _k982 * _k1058 - _k989 * _k1055 - _k1069 * _k1004 - _k1054 * _k997
+            - _k1059 * _k1006 - _k1063 * _k968 + _k806 - _k1057 * _k993 - _k971 * _k1064)
+        - _k976 * _k1070 - _k1077 * _k1009 - _k969 * _k1075 - _k1073 * _k977
+        - _k987 * _k1066 - _k1071 * _k984 - _k1072 * _k966 - _k1076 * _k983
+        - _k1074 * _k975;
+    let _k1081 = _k1080 * _k1020;
+    let _k1082 = _k1079 * _k964;
+    let _k1083 = -(_k1053 * _k1056) - _k1080 * _k1081 - _k1077 * _k1078 - _k1055 * _k1061
+        + (2.50000279 - _k1067 * _k933 - _k1058 * _k854 - _k873 * _k1054 - _k917 * _k1059
+            - _k940 * _k1064 - _k926 * _k1068 - _k1069 * _k870 - _k1055 * _k948
+            - _k1062 * _k920 - _k951 * _k1057 - _k1053 * _k923 - _k1063 * _k480)
+        - _k1067 * _k1073 - _k1071 * _k1059 - _k1062 * _k1075 - _k1082 * _k1079
+        - _k1054 * _k1066 - _k1060 * _k1058 - _k1074 * _k1069 - _k1065 * _k1064
+        - _k1063 * _k1072 - _k1076 * _k1057 - _k1068 * _k1070;
+    let _k1084 = 1.0 / _k1083;
+    let _k1085 = -(_k1044 * _k1055) - _k1053 * _k1034 - _k1079 * _k1050 - _k1039 * _k1057
+        - _k1069 * _k1025 - _k1077 * _k1048 - _k1040 * _k1064 - _k1052 * _k1080
+        - _k1043 * _k1054 - _k1063 * _k1041
+        + (-(_k1026 * _k854) - _k873 * _k1031 - _k1032 * _k948 - _k1027 * _k951
+            - _k933 * _k1022 - _k1035 * _k920 - _k1024 * _k926 - _k870 * _k1023
+            - _k480 * _k1036 - _k1028 * _k917 - _k1037 * _k940 - _k1033 * _k923)
+        - _k1038 * _k1062 - _k1042 * _k1058 - _k1059 * _k1029 - _k1030 * _k1067
+        - _k1046 * _k1068;
+    let _k1086 = _k1084 * _k1085;
+    let _k1087 = (-(_k1025 * _k1023) - _k1052 * _k1051 - _k1086 * _k1085
+        + (2.50000279 + _k1037 * _k797 + _k1032 * _k791 - _k811 * _k1031 + _k1028 * _k850
+            - _k816 * _k1023 + _k835 * _k1022 + _k1027 * _k845 - _k832 * _k1036
+            + _k793 * _k1035 + _k838 * _k1033 - _k827 * _k1026 + _k1024 * _k843)
+        - _k1033 * _k1034 - _k1042 * _k1026 - _k1030 * _k1022 - _k1024 * _k1046
+        - _k1028 * _k1029 - _k1044 * _k1032 - _k1041 * _k1036 - _k1049 * _k1050
+        - _k1043 * _k1031 - _k1047 * _k1048 - _k1027 * _k1039 - _k1038 * _k1035)
+        + (-(_k1037 * _k1040));
+    let _k1088 = 1.0 / _k1087;
+    let _k1089 = -(_k1069 * _k752) - _k697 * _k1055 - _k655 * _k1058 - _k718 * _k1064
+        - _k852 * _k1078 - _k1067 * _k781 - _k1063 * _k788 - _k1068 * _k600
+        + (-(_k574 * _k933) - _k673 * _k923 - _k623 * _k917 - _k709 * _k940
+            - _k926 * _k570 - _k638 * _k854 - _k704 * _k920 - _k677 * _k948
+            - _k870 * _k580 - _k873 * _k683 - _k951 * _k619 - _k559 * _k480)
+        - _k1057 * _k659 - _k755 * _k1059 - _k728 * _k1053 - _k1054 * _k772
+        - _k965 * _k1079 - _k778 * _k1062 - _k1080 * _k1021;
+    let _k1090 = _k1084 * _k1089;
+    let _k1091 = (-(_k778 * _k1035) - _k1022 * _k781 - _k755 * _k1028 - _k697 * _k1032
+        - _k772 * _k1031 - _k1027 * _k659 - _k852 * _k1048 - _k1037 * _k718
+        - _k788 * _k1036 - _k1051 * _k1021 - _k1085 * _k1090
+        + (_k677 * _k791 + _k793 * _k704 - _k811 * _k683 - _k816 * _k580 + _k623 * _k850
+            + _k838 * _k673 + _k619 * _k845 - _k827 * _k638 + _k574 * _k835
+            + _k843 * _k570 - _k559 * _k832 + _k709 * _k797) - _k1024 * _k600
+        - _k728 * _k1033 - _k655 * _k1026 - _k957 * _k1050) + (-(_k752 * _k1023));
+    let _k1092 = _k1088 * _k1091;
+    let _k1093 = _k882 * _k852;
+    let _k1094 = (-(_k570 * _k600) - _k1012 * _k1021 - _k965 * _k957 - _k655 * _k638
+        - _k1092 * _k1091 - _k559 * _k788
+        + (2.50000279 - _k574 * _k780 - _k677 * _k663 - _k596 * _k570 - _k657 * _k619
+            - _k753 * _k623 - _k720 * _k673 - _k709 * _k717 - _k478 * _k704)
+        - _k677 * _k697 - _k580 * _k752 - _k755 * _k623 - _k1089 * _k1090
+        - _k852 * _k1093 - _k728 * _k673 - _k683 * _k772 - _k619 * _k659 - _k704 * _k778)
+        + (-(_k709 * _k718) - _k574 * _k781);
+    let _k1095 = 1.0 / _k1094;
+    let _k1096 = base_wx + u_HL_HAA;
+    let _k1097 = base_wz * _k10 - base_wy * _k9;
+    let _k1098 = _k1096 * _k4 + _k5 * _k1097;
+    let _k1099 = -(0.0875 * base_wz);
+    let _k1100 = base_vx + _k1099 - 0.014 * _k1097;
+    let _k1101 = _k1100 * _k4;
+    let _k1102 = -(0.0875 * base_wx);
+    let _k1103 = -(0.1946 * base_wy);
+    let _k1104 = base_vz - (_k1102 + _k1103);
+    let _k1105 = _k1104 * _k10;
+    let _k1106 = base_vy - 0.1946 * base_wz;
+    let _k1107 = -(_k1106 * _k9);
+    let _k1108 = _k1105 + _k1107 + 0.014 * _k1096;
+    let _k1109 = _k5 * _k1108;
+    let _k1110 = _k1101 + _k1109;
+    let _k1111 = -(_k1097 * _k4) + _k5 * _k1096;
+    let _k1112 = base_wy * _k10;
+    let _k1113 = base_wz * _k9;
+    let _k1114 = u_HL_HFE + _k1112 + _k1113;
+    let _k1115 = _k1106 * _k10;
+    let _k1116 = _k1104 * _k9;
+    let _k1117 = _k1115 + _k1116;
+    let _k1118 = 0.01169101578415 * _k1117;
+    let _k1119 = 1.609852873477455e-7 * _k1098 + 0.0028754860404785 * _k1110
+        + 0.0013868999621022783 * _k1111 - 3.9595442777388946e-8 * _k1114 + _k1118;
+    let _k1120 = _k1098 * _k1119;
+    let _k1121 = _k1112 + _k1113;
+    let _k1122 = u_HL_HAA * _k1121;
+    let _k1123 = _k1122 * _k4;
+    let _k1124 = _k1123 - u_HL_HFE * _k1098;
+    let _k1125 = _k5 * _k1122;
+    let _k1126 = -_k1125 + u_HL_HFE * _k1111;
+    let _k1127 = _k17 * _k1111 - _k1098 * _k16;
+    let _k1128 = _k1124 * _k16 + _k17 * _k1126 + u_HL_KFE * _k1127;
+    let _k1129 = _k1111 * _k16 + _k1098 * _k17;
+    let _k1130 = 0.16 * _k1111;
+    let _k1131 = _k1115 + _k1130 + _k1116;
+    let _k1132 = 0.03763607 * _k1131 + 0.0038482516772413 * _k1127;
+    let _k1133 = u_HL_HAA * _k1097;
+    let _k1134 = -(_k1108 * _k4);
+    let _k1135 = _k5 * _k1100;
+    let _k1136 = _k1134 + _k1135 - (0.16 * _k1114 + 0.03745 * _k1098);
+    let _k1137 = _k16 * _k1136;
+    let _k1138 = _k1101 + 0.03745 * _k1111 + _k1109;
+    let _k1139 = _k17 * _k1138;
+    let _k1140 = _k1137 + _k1139;
+    let _k1141 = 0.03763607 * _k1140 + 0.0002972952667644 * _k1127;
+    let _k1142 = u_HL_KFE + u_HL_HFE + _k1112 + _k1113;
+    let _k1143 = -(u_HL_KFE * _k1140);
+    let _k1144 = 19.62 * _k31;
+    let _k1145 = 0.014 * _k1122 + _k1144;
+    let _k1146 = _k5 * _k1145;
+    let _k1147 = u_HL_HAA * _k1117;
+    let _k1148 = -_k1147 + 9.81 * _k42 - 19.62 * _k43;
+    let _k1149 = -(_k1148 * _k4);
+    let _k1150 = -(0.03745 * _k1126 + 0.16 * _k1133);
+    let _k1151 = -(u_HL_HFE * _k1110);
+    let _k1152 = _k1146 + _k1149 + _k1150 + _k1151;
+    let _k1153 = _k1134 + _k1135;
+    let _k1154 = u_HL_HFE * _k1153;
+    let _k1155 = _k1145 * _k4;
+    let _k1156 = 0.03745 * _k1124;
+    let _k1157 = _k5 * _k1148;
+    let _k1158 = _k1154 + _k1155 + _k1156 + _k1157;
+    let _k1159 = _k1143 + _k17 * _k1152 - _k1158 * _k16;
+    let _k1160 = -(0.0002972952667644 * _k1128) - _k1129 * _k1132
+        - 0.0038482516772413 * _k1133 + _k1141 * _k1142 + 0.03763607 * _k1159;
+    let _k1161 = _k1160 * _k17;
+    let _k1162 = -(_k16 * _k1138);
+    let _k1163 = _k17 * _k1136;
+    let _k1164 = _k1162 + _k1163;
+    let _k1165 = u_HL_KFE * _k1164;
+    let _k1166 = _k1152 * _k16 + _k1158 * _k17 + _k1165;
+    let _k1167 = -(_k16 * _k1126) - u_HL_KFE * _k1129 + _k1124 * _k17;
+    let _k1168 = -(0.0002972952667644 * _k1129) + 0.03763607 * _k1164
+        - 0.0038482516772413 * _k1142;
+    let _k1169 = 0.03763607 * _k1166 + _k1127 * _k1132 + 0.0002972952667644 * _k1167
+        - _k1168 * _k1142;
+    let _k1170 = _k1169 * _k16;
+    let _k1171 = _k1161 + _k1170;
+    let _k1172 = -(0.16 * _k1171);
+    let _k1173 = _k1154 + _k1155 + _k1157;
+    let _k1174 = -(2.0453744565e-6 * _k1173);
+    let _k1175 = 3.3497340042275575e-5 * _k1128;
+    let _k1176 = 0.0005446477058047093 * _k1127 + 0.0038482516772413 * _k1131
+        + 0.0002972952667644 * _k1140;
+    let _k1177 = _k1176 * _k1129;
+    let _k1178 = _k1146 + _k1149 + _k1151;
+    let _k1179 = -(0.01169101578415 * _k1178);
+    let _k1180 = -(0.0038482516772413 * _k1159);
+    let _k1181 = -(_k1141 * _k1164);
+    let _k1182 = 0.0002730308797879413 * _k1126;
+    let _k1183 = 0.0005426192213171667 * _k1133;
+    let _k1184 = _k1168 * _k1140;
+    let _k1185 = 1.609852873477455e-7 * _k1111 + 2.0453744565e-6 * _k1117
+        + 8.590521094399053e-5 * _k1098 + 0.0002730308797879413 * _k1114
+        - 0.0028754860404785 * _k1153;
+    let _k1186 = -(_k1111 * _k1185);
+    let _k1187 = -(0.01169101578415 * _k1114) - 0.0028754860404785 * _k1098
+        + 0.14853845 * _k1153;
+    let _k1188 = _k1187 * _k1110;
+    let _k1189 = -(2.0453744565e-6 * _k1114) + 0.14853845 * _k1110
+        + 0.0028754860404785 * _k1111;
+    let _k1190 = -(_k1189 * _k1153);
+    let _k1191 = 0.0013320948074879001 * _k1133;
+    let _k1192 = -(3.9595442777388946e-8 * _k1124);
+    let _k1193 = 3.3497340042275575e-5 * _k1142 - 0.0002972952667644 * _k1164
+        + 5.03848448754259e-6 * _k1129;
+    let _k1194 = -(_k1127 * _k1193);
+    let _k1195 = tau_HL_HFE
+        - ((_k1120 + _k1172 + _k1174 + _k1175 + _k1177 + _k1179 + _k1180 + _k1181
+            + _k1182 + _k1183 + _k1184 + _k1186 + _k1188 + _k1190 + _k1191 + _k1192)
+            + (_k1194));
+    let _k1196 = 0.014 * _k1123 + _k1154 - _k5 * _k1147 + _k1156;
+    let _k1197 = -(0.16 * _k1142) + _k1162 + _k1163 - 0.008 * _k1129;
+    let _k1198 = _k1147 * _k4 + 0.014 * _k1125 + _k1150 + _k1151;
+    let _k1199 = _k1115 + _k1130 + 0.16 * _k1127 + _k1116;
+    let _k1200 = _k1196 * _k17 - _k1197 * _k1142 + _k1198 * _k16 + _k1165
+        + _k1199 * _k1127 + 0.008 * _k1167;
+    let _k1201 = _k1137 + _k1139 + 0.008 * _k1127;
+    let _k1202 = -(_k1196 * _k16) + _k1142 * _k1201 + _k17 * _k1198 + _k1143
+        - _k1199 * _k1129 - 0.16 * _k1133 - 0.008 * _k1128;
+    let _k1203 = _k1105 + _k1107;
+    let _k1204 = u_HL_HAA * _k1203;
+    let _k1205 = 0.16 * _k1124;
+    let _k1206 = -(_k1127 * _k1201) + _k1204 + _k1129 * _k1197 + _k1205 + 0.16 * _k1167;
+    let _k1207 = _k1200 * _k19 + _k1202 * (-(_k18 * _k16) + _k15 * _k17) + _k22 * _k1206;
+    let _k1208 = _k1202 * (-(_k46 * _k16) + _k45 * _k17) + _k1206 * _k37 + _k1200 * _k47;
+    let _k1209 = _k1202 * (_k67 * _k17 - _k58 * _k16) + _k1200 * _k68 + _k1206 * _k61;
+    let _k1210 = -(_k618 * _k1207) + _k1208 * _k617 + _k616 * _k1209;
+    let _k1211 = -(_k620 * _k1209) - _k622 * _k1208 + _k1207 * _k621;
+    let _k1212 = _k636 * _k1208 - _k1207 * _k637 + _k1209 * _k635;
+    let _k1213 = _k1195 + _k658 * _k1210 + _k754 * _k1211 + _k634 * _k1212;
+    let _k1214 = base_wy * _k230;
+    let _k1215 = base_wz * _k229;
+    let _k1216 = u_FL_KFE + u_FL_HFE + _k1214 + _k1215;
+    let _k1217 = base_wz * _k230 - base_wy * _k229;
+    let _k1218 = base_wx + u_FL_HAA;
+    let _k1219 = _k228 * _k1217 + _k227 * _k1218;
+    let _k1220 = -(_k227 * _k1217) + _k228 * _k1218;
+    let _k1221 = _k226 * _k1219 + _k225 * _k1220;
+    let _k1222 = base_vx + _k1099 - 0.014 * _k1217;
+    let _k1223 = _k228 * _k1222;
+    let _k1224 = u_FL_HFE + _k1214 + _k1215;
+    let _k1225 = -(_k497 * _k229);
+    let _k1226 = base_vz - (_k1102 + _k494);
+    let _k1227 = _k1226 * _k230;
+    let _k1228 = _k1225 + 0.014 * _k1218 + _k1227;
+    let _k1229 = -(_k227 * _k1228);
+    let _k1230 = _k1223 - (0.03745 * _k1219 + 0.16 * _k1224) + _k1229;
+    let _k1231 = _k1230 * _k226;
+    let _k1232 = _k228 * _k1228;
+    let _k1233 = _k227 * _k1222;
+    let _k1234 = 0.03745 * _k1220 + _k1232 + _k1233;
+    let _k1235 = -(_k1234 * _k225);
+    let _k1236 = -(0.16 * _k1216) - 0.008 * _k1221 + _k1231 + _k1235;
+    let _k1237 = _k1214 + _k1215;
+    let _k1238 = u_FL_HAA * _k1237;
+    let _k1239 = _k227 * _k1238;
+    let _k1240 = -(u_FL_HFE * _k1219) + _k1239;
+    let _k1241 = 0.16 * _k1240;
+    let _k1242 = _k228 * _k1238;
+    let _k1243 = -_k1242 + u_FL_HFE * _k1220;
+    let _k1244 = -(_k1243 * _k225) + _k1240 * _k226 - u_FL_KFE * _k1221;
+    let _k1245 = _k226 * _k1220 - _k225 * _k1219;
+    let _k1246 = _k1234 * _k226;
+    let _k1247 = _k1230 * _k225;
+    let _k1248 = 0.008 * _k1245 + _k1246 + _k1247;
+    let _k1249 = _k1225 + _k1227;
+    let _k1250 = u_FL_HAA * _k1249;
+    let _k1251 = _k1236 * _k1221 + _k1241 + 0.16 * _k1244 - _k1245 * _k1248 + _k1250;
+    let _k1252 = _k1223 + _k1229;
+    let _k1253 = u_FL_HFE * _k1252;
+    let _k1254 = _k497 * _k230;
+    let _k1255 = _k1226 * _k229;
+    let _k1256 = _k1254 + _k1255;
+    let _k1257 = u_FL_HAA * _k1256;
+    let _k1258 = 0.03745 * _k1240;
+    let _k1259 = _k1253 + 0.014 * _k1239 - _k228 * _k1257 + _k1258;
+    let _k1260 = u_FL_HAA * _k1217;
+    let _k1261 = -(0.16 * _k1260 + 0.03745 * _k1243);
+    let _k1262 = _k1232 + _k1233;
+    let _k1263 = -(u_FL_HFE * _k1262);
+    let _k1264 = _k227 * _k1257 + 0.014 * _k1242 + _k1261 + _k1263;
+    let _k1265 = _k1231 + _k1235;
+    let _k1266 = u_FL_KFE * _k1265;
+    let _k1267 = 0.16 * _k1220;
+    let _k1268 = _k1254 + _k1255 + _k1267 + 0.16 * _k1245;
+    let _k1269 = -(_k1236 * _k1216) + 0.008 * _k1244 + _k226 * _k1259 + _k1264 * _k225
+        + _k1266 + _k1268 * _k1245;
+    let _k1270 = _k1240 * _k225 + u_FL_KFE * _k1245 + _k1243 * _k226;
+    let _k1271 = _k1246 + _k1247;
+    let _k1272 = -(u_FL_KFE * _k1271);
+    let _k1273 = -(0.16 * _k1260) - 0.008 * _k1270 + _k1248 * _k1216 + _k226 * _k1264
+        - _k1259 * _k225 - _k1268 * _k1221 + _k1272;
+    let _k1274 = _k237 * _k1251 + _k234 * _k1269
+        + (_k226 * _k233 - _k232 * _k225) * _k1273;
+    let _k1275 = _k400 * _k1251 + (_k402 * _k226 - _k398 * _k225) * _k1273
+        + _k1269 * _k403;
+    let _k1276 = _k247 * _k1269 + (-(_k246 * _k225) + _k226 * _k245) * _k1273
+        + _k251 * _k1251;
+    let _k1277 = _k1274 * _k579 - _k578 * _k1275 + _k577 * _k1276;
+    let _k1278 = 0.0002730308797879413 * _k1224 + 1.609852873477455e-7 * _k1220
+        + 2.0453744565e-6 * _k1256 + 8.590521094399053e-5 * _k1219
+        - 0.0028754860404785 * _k1252;
+    let _k1279 = -(_k1278 * _k1220);
+    let _k1280 = -(3.9595442777388946e-8 * _k1240);
+    let _k1281 = -(2.0453744565e-6 * _k1224) + 0.0028754860404785 * _k1220
+        + 0.14853845 * _k1262;
+    let _k1282 = -(_k1281 * _k1252);
+    let _k1283 = 0.0002972952667644 * _k1245 + 0.03763607 * _k1271;
+    let _k1284 = -(_k1283 * _k1265);
+    let _k1285 = 0.014 * _k1238 + _k1144;
+    let _k1286 = _k228 * _k1285;
+    let _k1287 = 9.81 * _k243 - _k1257 - 19.62 * _k242;
+    let _k1288 = -(_k227 * _k1287);
+    let _k1289 = _k1286 + _k1288 + _k1263;
+    let _k1290 = -(0.01169101578415 * _k1289);
+    let _k1291 = -(0.0002972952667644 * _k1221) + 0.03763607 * _k1265
+        - 0.0038482516772413 * _k1216;
+    let _k1292 = _k1271 * _k1291;
+    let _k1293 = 0.0002730308797879413 * _k1243;
+    let _k1294 = -(0.01169101578415 * _k1224) - 0.0028754860404785 * _k1219
+        + 0.14853845 * _k1252;
+    let _k1295 = _k1262 * _k1294;
+    let _k1296 = -(0.0002972952667644 * _k1265) + 5.03848448754259e-6 * _k1221
+        + 3.3497340042275575e-5 * _k1216;
+    let _k1297 = -(_k1296 * _k1245);
+    let _k1298 = _k1287 * _k228;
+    let _k1299 = _k227 * _k1285;
+    let _k1300 = _k1253 + _k1298 + _k1299 + _k1258;
+    let _k1301 = _k1286 + _k1288 + _k1261 + _k1263;
+    let _k1302 = -(_k1300 * _k225) + _k1301 * _k226 + _k1272;
+    let _k1303 = _k1254 + _k1255 + _k1267;
+    let _k1304 = 0.0038482516772413 * _k1245 + 0.03763607 * _k1303;
+    let _k1305 = 0.03763607 * _k1302 - 0.0002972952667644 * _k1270 - _k1304 * _k1221
+        - 0.0038482516772413 * _k1260 + _k1283 * _k1216;
+    let _k1306 = _k226 * _k1305;
+    let _k1307 = _k1301 * _k225 + _k1266 + _k226 * _k1300;
+    let _k1308 = -(_k1291 * _k1216) + 0.0002972952667644 * _k1244 + 0.03763607 * _k1307
+        + _k1304 * _k1245;
+    let _k1309 = _k225 * _k1308;
+    let _k1310 = _k1306 + _k1309;
+    let _k1311 = -(0.16 * _k1310);
+    let _k1312 = _k1253 + _k1298 + _k1299;
+    let _k1313 = -(2.0453744565e-6 * _k1312);
+    let _k1314 = 3.3497340042275575e-5 * _k1270;
+    let _k1315 = 0.0013320948074879001 * _k1260;
+    let _k1316 = -(0.0038482516772413 * _k1302);
+    let _k1317 = 1.609852873477455e-7 * _k1219 + 0.0013868999621022783 * _k1220
+        - 3.9595442777388946e-8 * _k1224 + 0.01169101578415 * _k1256
+        + 0.0028754860404785 * _k1262;
+    let _k1318 = _k1219 * _k1317;
+    let _k1319 = 0.0002972952667644 * _k1271 + 0.0038482516772413 * _k1303
+        + 0.0005446477058047093 * _k1245;
+    let _k1320 = _k1319 * _k1221;
+    let _k1321 = 0.0005426192213171667 * _k1260;
+    let _k1322 = tau_FL_HFE
+        - ((_k1279 + _k1280 + _k1282 + _k1284 + _k1290 + _k1292 + _k1293 + _k1295
+            + _k1297 + _k1311 + _k1313 + _k1314 + _k1315 + _k1316 + _k1318 + _k1320)
+            + (_k1321));
+    let _k1323 = -(_k567 * _k1276) - _k1274 * _k568 + _k569 * _k1275;
+    let _k1324 = _k571 * _k1276 + _k572 * _k1274 - _k573 * _k1275;
+    let _k1325 = _k595 * _k1277 + _k1322 + _k1323 * _k599 + _k1324 * _k576;
+    let _k1326 = base_vz - (_k493 + _k1103);
+    let _k1327 = _k1326 * _k74;
+    let _k1328 = _k1106 * _k75;
+    let _k1329 = _k1327 + _k1328;
+    let _k1330 = u_HR_HAA * _k1329;
+    let _k1331 = 9.81 * _k140 - _k1330 - 19.62 * _k141;
+    let _k1332 = -(0.0014853845 * _k1331);
+    let _k1333 = base_wy * _k75;
+    let _k1334 = base_wz * _k74;
+    let _k1335 = _k1333 + _k1334;
+    let _k1336 = u_HR_HAA * _k1335;
+    let _k1337 = -(0.014 * _k1336) + _k1144;
+    let _k1338 = _k79 * _k1337;
+    let _k1339 = base_wz * _k75 - base_wy * _k74;
+    let _k1340 = base_vx + 0.014 * _k1339 + _k505;
+    let _k1341 = _k1340 * _k80;
+    let _k1342 = _k1326 * _k75;
+    let _k1343 = base_wx + u_HR_HAA;
+    let _k1344 = -(_k1106 * _k74);
+    let _k1345 = _k1342 - 0.014 * _k1343 + _k1344;
+    let _k1346 = -(_k1345 * _k79);
+    let _k1347 = _k1341 + _k1346;
+    let _k1348 = u_HR_HFE * _k1347;
+    let _k1349 = _k80 * _k1331;
+    let _k1350 = _k80 * _k1339 + _k1343 * _k79;
+    let _k1351 = _k79 * _k1336;
+    let _k1352 = -(u_HR_HFE * _k1350) + _k1351;
+    let _k1353 = -(0.03745 * _k1352);
+    let _k1354 = _k1338 + _k1348 + _k1349 + _k1353;
+    let _k1355 = u_HR_HAA * _k1339;
+    let _k1356 = -(_k79 * _k1339) + _k1343 * _k80;
+    let _k1357 = _k80 * _k1336;
+    let _k1358 = u_HR_HFE * _k1356 - _k1357;
+    let _k1359 = -(0.16 * _k1355 - 0.03745 * _k1358);
+    let _k1360 = -(_k79 * _k1331);
+    let _k1361 = _k1345 * _k80;
+    let _k1362 = _k1340 * _k79;
+    let _k1363 = _k1361 + _k1362;
+    let _k1364 = -(u_HR_HFE * _k1363);
+    let _k1365 = _k80 * _k1337;
+    let _k1366 = _k1359 + _k1360 + _k1364 + _k1365;
+    let _k1367 = -(0.03745 * _k1356) + _k1361 + _k1362;
+    let _k1368 = -(_k85 * _k1367);
+    let _k1369 = u_HR_HFE + _k1333 + _k1334;
+    let _k1370 = -(0.16 * _k1369 - 0.03745 * _k1350) + _k1341 + _k1346;
+    let _k1371 = _k86 * _k1370;
+    let _k1372 = _k1368 + _k1371;
+    let _k1373 = u_HR_KFE * _k1372;
+    let _k1374 = _k86 * _k1354 + _k85 * _k1366 + _k1373;
+    let _k1375 = _k85 * _k1370;
+    let _k1376 = _k86 * _k1367;
+    let _k1377 = _k1375 + _k1376;
+    let _k1378 = 0.16 * _k1356;
+    let _k1379 = _k1378 + _k1327 + _k1328;
+    let _k1380 = _k86 * _k1356 - _k85 * _k1350;
+    let _k1381 = 0.03763607 * _k1379 + 0.0038482516772413 * _k1380;
+    let _k1382 = u_HR_HFE + u_HR_KFE + _k1333 + _k1334;
+    let _k1383 = _k1350 * _k86 + _k85 * _k1356;
+    let _k1384 = 0.0002972952667644 * _k1372 - 3.3497340042275575e-5 * _k1382
+        + 5.03848448754259e-6 * _k1383;
+    let _k1385 = -(u_HR_KFE * _k1383) + _k1352 * _k86 - _k85 * _k1358;
+    let _k1386 = _k1342 + _k1344;
+    let _k1387 = u_HR_HAA * _k1386;
+    let _k1388 = 9.81 * _k136;
+    let _k1389 = 0.16 * _k1352;
+    let _k1390 = 19.62 * _k135;
+    let _k1391 = _k1387 + _k1388 + _k1389 + _k1390;
+    let _k1392 = -(3.3497340042275575e-5 * _k1383) - 0.0038482516772413 * _k1372
+        + 0.0005426192213171667 * _k1382;
+    let _k1393 = -(0.0002972952667644 * _k1380) + 0.03763607 * _k1377;
+    let _k1394 = -(0.0002972952667644 * _k1374) - _k1377 * _k1381 + _k1382 * _k1384
+        + 0.0005446477058047093 * _k1385 + 0.0038482516772413 * _k1391 - _k1392 * _k1383
+        + _k1379 * _k1393;
+    let _k1395 = u_HR_KFE * _k1380 + _k85 * _k1352 + _k86 * _k1358;
+    let _k1396 = -(0.0002972952667644 * _k1377) + 0.0005446477058047093 * _k1380
+        + 0.0038482516772413 * _k1379;
+    let _k1397 = -(u_HR_KFE * _k1377);
+    let _k1398 = -(_k85 * _k1354) + _k1397 + _k86 * _k1366;
+    let _k1399 = 0.0002972952667644 * _k1383 + 0.03763607 * _k1372
+        - 0.0038482516772413 * _k1382;
+    let _k1400 = _k1372 * _k1381 + 5.03848448754259e-6 * _k1395 + _k1380 * _k1392
+        - _k1396 * _k1382 - 3.3497340042275575e-5 * _k1355 + 0.0002972952667644 * _k1398
+        - _k1379 * _k1399;
+    let _k1401 = -(0.0002730308797879413 * _k1350) + 2.0453744565e-6 * _k1363
+        - 3.9595442777388946e-8 * _k1356 - 0.01169101578415 * _k1347
+        + 0.0013320948074879001 * _k1369;
+    let _k1402 = 0.0028754860404785 * _k1350 + 0.14853845 * _k1347
+        - 0.01169101578415 * _k1369;
+    let _k1403 = -(0.0002972952667644 * _k1385) + _k1380 * _k1381 - _k1382 * _k1399
+        + 0.03763607 * _k1374;
+    let _k1404 = _k85 * _k1403;
+    let _k1405 = _k1382 * _k1393 + 0.0002972952667644 * _k1395
+        - 0.0038482516772413 * _k1355 - _k1381 * _k1383 + 0.03763607 * _k1398;
+    let _k1406 = _k1405 * _k86;
+    let _k1407 = _k1404 + _k1406;
+    let _k1408 = 0.14853845 * _k1329;
+    let _k1409 = _k1408 + 0.01169101578415 * _k1356 - 2.0453744565e-6 * _k1350;
+    let _k1410 = 0.01169101578415 * _k1329;
+    let _k1411 = -(1.609852873477455e-7 * _k1350) + _k1410
+        + 0.0013868999621022783 * _k1356 - 0.0028754860404785 * _k1363
+        - 3.9595442777388946e-8 * _k1369;
+    let _k1412 = _k1387 + _k1388 + _k1390;
+    let _k1413 = _k1360 + _k1364 + _k1365;
+    let _k1414 = -(_k85 * _k1394) + _k1400 * _k86 + _k1401 * _k1356
+        - 1.609852873477455e-7 * _k1352 - 0.0002730308797879413 * _k1355
+        - _k1402 * _k1329 + 0.03745 * _k1407 + _k1347 * _k1409 - _k1369 * _k1411
+        - 2.0453744565e-6 * _k1412 + 8.590521094399053e-5 * _k1358
+        + 0.0028754860404785 * _k1413;
+    let _k1415 = _k1414 * _k79;
+    let _k1416 = -(0.0014853845 * _k1343) + 0.14853845 * _k1386
+        - 0.01169101578415 * _k1335;
+    let _k1417 = _k1329 * _k1416;
+    let _k1418 = 0.01169101578415 * _k1339 + _k1408;
+    let _k1419 = -(_k1386 * _k1418);
+    let _k1420 = _k1338 + _k1348 + _k1349;
+    let _k1421 = -(_k85 * _k1405);
+    let _k1422 = _k1403 * _k86;
+    let _k1423 = 0.14853845 * _k1420 + _k1409 * _k1356 - 0.0028754860404785 * _k1352
+        + _k1421 - _k1402 * _k1369 + _k1422 + 2.0453744565e-6 * _k1355;
+    let _k1424 = _k1423 * _k80;
+    let _k1425 = 0.14853845 * _k1363 + 2.0453744565e-6 * _k1369
+        - 0.0028754860404785 * _k1356;
+    let _k1426 = -(0.01169101578415 * _k1355);
+    let _k1427 = _k1425 * _k1369 + 0.0028754860404785 * _k1358 + _k1426
+        + 0.14853845 * _k1413 - _k1350 * _k1409 + _k1404 + _k1406;
+    let _k1428 = -(_k79 * _k1427);
+    let _k1429 = -(0.014 * (_k1424 + _k1428));
+    let _k1430 = 0.001332094779323094 * _k1335 - 0.01169101578415 * _k1386
+        + 7.02001578415e-5 * _k1343;
+    let _k1431 = -(_k1339 * _k1430);
+    let _k1432 = base_vx + _k505;
+    let _k1433 = 0.0014853845 * _k1432;
+    let _k1434 = 0.001346088624323094 * _k1339 + _k1433 + _k1410;
+    let _k1435 = _k1335 * _k1434;
+    let _k1436 = 0.01169101578415 * _k1412;
+    let _k1437 = -(0.0002730308797879413 * _k1369) + 0.0028754860404785 * _k1347
+        - 1.609852873477455e-7 * _k1356 - 2.0453744565e-6 * _k1329
+        + 8.590521094399053e-5 * _k1350;
+    let _k1438 = _k1383 * _k1399;
+    let _k1439 = 0.03763607 * _k1391;
+    let _k1440 = 0.0038482516772413 * _k1385;
+    let _k1441 = -(_k1380 * _k1393);
+    let _k1442 = _k86 * _k1394 + _k1436 - 0.0028754860404785 * _k1420
+        - 0.03745 * (_k1421 + _k1422) + _k1425 * _k1329 - _k1409 * _k1363
+        - 3.9595442777388946e-8 * _k1355 - _k1401 * _k1350 + _k1437 * _k1369
+        + _k85 * _k1400 + 0.0013868999621022783 * _k1352
+        + 0.16 * (_k1438 + _k1439 + _k1440 + _k1441) - 1.609852873477455e-7 * _k1358;
+    let _k1443 = _k80 * _k1442;
+    let _k1444 = 7.02001578415e-5 * _k1355;
+    let _k1445 = tau_HR_HAA
+        - (_k1332 + _k1415 + _k1417 + _k1419 + _k1429 + _k1431 + _k1435 + _k1443
+            + _k1444);
+    let _k1446 = _k1375 - 0.008 * _k1380 + _k1376;
+    let _k1447 = _k1378 + 0.16 * _k1380 + _k1327 + _k1328;
+    let _k1448 = -(0.014 * _k1357) + _k1359 + _k1364 + _k79 * _k1330;
+    let _k1449 = -(0.014 * _k1351) + _k1348 - _k80 * _k1330 + _k1353;
+    let _k1450 = -(0.16 * _k1355) + _k1446 * _k1382 + 0.008 * _k1395 + _k1397
+        - _k1447 * _k1383 + _k86 * _k1448 - _k85 * _k1449;
+    let _k1451 = _k1368 - 0.16 * _k1382 + _k1371 + 0.008 * _k1383;
+    let _k1452 = -(_k1451 * _k1382) - 0.008 * _k1385 + _k86 * _k1449 + _k1373
+        + _k1447 * _k1380 + _k85 * _k1448;
+    let _k1453 = _k1387 - _k1446 * _k1380 + _k1389 + 0.16 * _k1385 + _k1451 * _k1383;
+    let _k1454 = _k1450 * (_k86 * _k147 - _k85 * _k143) + _k148 * _k1452
+        + _k1453 * _k137;
+    let _k1455 = _k1453 * _k76 + _k1450 * (-(_k85 * _k81) + _k86 * _k87) + _k88 * _k1452;
+    let _k1456 = _k1452 * _k97 + _k1453 * _k92 + _k1450 * (_k95 * _k86 - _k85 * _k96);
+    let _k1457 = _k1454 * _k670 + _k672 * _k1455 - _k671 * _k1456;
+    let _k1458 = -(_k1456 * _k681) + _k1455 * _k680 + _k1454 * _k682;
+    let _k1459 = -(_k1454 * _k676) + _k674 * _k1456 - _k675 * _k1455;
+    let _k1460 = _k1445 + _k727 * _k1457 + _k771 * _k1458 + _k696 * _k1459;
+    let _k1461 = tau_FL_KFE
+        - (_k1284 + _k1292 + _k1297 + _k1314 + _k1316 + _k1320 + _k1321);
+    let _k1462 = _k737 * _k1277 + _k1461 + 0.0005426192213171667 * _k1324
+        + _k1323 * _k576;
+    let _k1463 = _k1377 * _k1399;
+    let _k1464 = -(0.0038482516772413 * _k1398);
+    let _k1465 = -(_k1437 * _k1356);
+    let _k1466 = _k1396 * _k1383;
+    let _k1467 = _k1350 * _k1411;
+    let _k1468 = -(0.16 * _k1407);
+    let _k1469 = -(3.9595442777388946e-8 * _k1352);
+    let _k1470 = -(_k1372 * _k1393);
+    let _k1471 = _k1402 * _k1363;
+    let _k1472 = -(0.0002730308797879413 * _k1358);
+    let _k1473 = 0.0005426192213171667 * _k1355;
+    let _k1474 = -(_k1347 * _k1425);
+    let _k1475 = -(3.3497340042275575e-5 * _k1395);
+    let _k1476 = -(0.01169101578415 * _k1413);
+    let _k1477 = -(_k1380 * _k1384);
+    let _k1478 = 0.0013320948074879001 * _k1355;
+    let _k1479 = 2.0453744565e-6 * _k1420;
+    let _k1480 = tau_HR_HFE
+        - ((_k1463 + _k1464 + _k1465 + _k1466 + _k1467 + _k1468 + _k1469 + _k1470
+            + _k1471 + _k1472 + _k1473 + _k1474 + _k1475 + _k1476 + _k1477 + _k1478)
+            + (_k1479));
+    let _k1481 = _k1458 * _k696 + _k1457 * _k665 + _k1480 + _k679 * _k1459;
+    let _k1482 = tau_HR_KFE
+        - (_k1463 + _k1464 + _k1466 + _k1470 + _k1473 + _k1475 + _k1477);
+    let _k1483 = _k665 * _k1459 + _k1482 + 0.0005426192213171667 * _k1457
+        + _k727 * _k1458;
+    let _k1484 = _k553 * _k703 - _k552 * _k701 - _k702 * _k556;
+    let _k1485 = -(_k553 * _k708) + _k706 * _k556 + _k707 * _k552;
+    let _k1486 = 0.14853845 * _k521;
+    let _k1487 = _k1486 - 2.0453744565e-6 * _k491 + 0.01169101578415 * _k490;
+    let _k1488 = -(0.0028754860404785 * _k529) + 0.0013868999621022783 * _k490
+        - 3.9595442777388946e-8 * _k513 + 0.01169101578415 * _k521
+        - 1.609852873477455e-7 * _k491;
+    let _k1489 = 9.81 * _k297;
+    let _k1490 = 19.62 * _k296;
+    let _k1491 = _k1489 + _k545 + _k1490;
+    let _k1492 = 0.0005426192213171667 * _k536 - 0.0038482516772413 * _k517
+        - 3.3497340042275575e-5 * _k537;
+    let _k1493 = _k496 + _k498 + _k499;
+    let _k1494 = 0.03763607 * _k1493 + 0.0038482516772413 * _k492;
+    let _k1495 = _k1144 - 0.014 * _k524;
+    let _k1496 = _k280 * _k1495;
+    let _k1497 = 9.81 * _k291 - 19.62 * _k292 - _k522;
+    let _k1498 = _k281 * _k1497;
+    let _k1499 = _k520 + _k1496 + _k527 + _k1498;
+    let _k1500 = -(_k280 * _k1497);
+    let _k1501 = _k281 * _k1495;
+    let _k1502 = _k1500 + _k530 + _k534 + _k1501;
+    let _k1503 = _k1499 * _k284 + _k518 + _k1502 * _k283;
+    let _k1504 = _k1489 + _k545 + _k1490 + _k546;
+    let _k1505 = 0.03763607 * _k548 - 0.0002972952667644 * _k492;
+    let _k1506 = -(3.3497340042275575e-5 * _k536) + 5.03848448754259e-6 * _k537
+        + 0.0002972952667644 * _k517;
+    let _k1507 = -(_k1492 * _k537) - _k548 * _k1494 + 0.0005446477058047093 * _k539
+        - 0.0002972952667644 * _k1503 + 0.0038482516772413 * _k1504 + _k1493 * _k1505
+        + _k536 * _k1506;
+    let _k1508 = -(3.9595442777388946e-8 * _k490) + 2.0453744565e-6 * _k529
+        + 0.0013320948074879001 * _k513 - 0.01169101578415 * _k519
+        - 0.0002730308797879413 * _k491;
+    let _k1509 = -(0.01169101578415 * _k513) + 0.0028754860404785 * _k491
+        + 0.14853845 * _k519;
+    let _k1510 = _k1502 * _k284 + _k549 - _k283 * _k1499;
+    let _k1511 = 0.0002972952667644 * _k550 + 0.03763607 * _k1510
+        - 0.0038482516772413 * _k533 - _k537 * _k1494 + _k536 * _k1505;
+    let _k1512 = _k284 * _k1511;
+    let _k1513 = 0.0002972952667644 * _k537 - 0.0038482516772413 * _k536
+        + 0.03763607 * _k517;
+    let _k1514 = -(0.0002972952667644 * _k539) - _k1513 * _k536 + _k1494 * _k492
+        + 0.03763607 * _k1503;
+    let _k1515 = _k1514 * _k283;
+    let _k1516 = _k1512 + _k1515;
+    let _k1517 = -(0.0002972952667644 * _k548) + 0.0005446477058047093 * _k492
+        + 0.0038482516772413 * _k1493;
+    let _k1518 = _k1494 * _k517 + 0.0002972952667644 * _k1510 + _k1492 * _k492
+        + 5.03848448754259e-6 * _k550 - _k536 * _k1517 - 3.3497340042275575e-5 * _k533
+        - _k1493 * _k1513;
+    let _k1519 = _k1500 + _k530 + _k1501;
+    let _k1520 = _k519 * _k1487 - 0.0002730308797879413 * _k533
+        + 8.590521094399053e-5 * _k532 - _k513 * _k1488 - 2.0453744565e-6 * _k1491
+        - _k283 * _k1507 + _k490 * _k1508 - _k521 * _k1509 - 1.609852873477455e-7 * _k526
+        + 0.03745 * _k1516 + _k1518 * _k284 + 0.0028754860404785 * _k1519;
+    let _k1521 = _k520 + _k1496 + _k1498;
+    let _k1522 = -(_k283 * _k1511);
+    let _k1523 = _k1514 * _k284;
+    let _k1524 = 0.14853845 * _k1521 + 2.0453744565e-6 * _k533 + _k1522 + _k1523
+        + _k490 * _k1487 - 0.0028754860404785 * _k526 - _k513 * _k1509;
+    let _k1525 = _k280 * _k1524;
+    let _k1526 = 0.14853845 * _k529 - 0.0028754860404785 * _k490
+        + 2.0453744565e-6 * _k513;
+    let _k1527 = _k1512 + _k1515 + 0.14853845 * _k1519 + _k513 * _k1526
+        - 0.01169101578415 * _k533 + 0.0028754860404785 * _k532 - _k491 * _k1487;
+    let _k1528 = _k1527 * _k281;
+    let _k1529 = _k1486 - 0.01169101578415 * _k489;
+    let _k1530 = 0.14853845 * _k1432;
+    let _k1531 = _k1530 + 0.0014853845 * _k489;
+    let _k1532 = 0.01169101578415 * _k544 + 0.001332094779323094 * _k523
+        - 0.0001636201578415 * _k488;
+    let _k1533 = 0.02914324389 * _k31;
+    let _k1534 = -(0.0001636201578415 * _k523) + 4.5093845e-5 * _k488
+        - 0.0014853845 * _k544;
+    let _k1535 = 0.0038482516772413 * _k539;
+    let _k1536 = -(_k1505 * _k492);
+    let _k1537 = 0.03763607 * _k1504;
+    let _k1538 = _k1513 * _k537;
+    let _k1539 = 8.590521094399053e-5 * _k491 - 2.0453744565e-6 * _k521
+        + 0.0028754860404785 * _k519 - 0.0002730308797879413 * _k513
+        - 1.609852873477455e-7 * _k490;
+    let _k1540 = -(0.0028754860404785 * _k1521) - _k1508 * _k491
+        - 1.609852873477455e-7 * _k532 + _k1526 * _k521 + _k1518 * _k283
+        - 3.9595442777388946e-8 * _k533 + 0.0013868999621022783 * _k526
+        + 0.16 * (_k1535 + _k1536 + _k1537 + _k1538) - 0.03745 * (_k1522 + _k1523)
+        - _k1487 * _k529 + _k513 * _k1539 + _k284 * _k1507 + 0.01169101578415 * _k1491;
+    let _k1541 = _k281 * _k1520 - 0.01169101578415 * _k1491 + 0.014 * (_k1525 + _k1528)
+        + _k1432 * _k1529 - 0.001346088624323094 * _k524 - _k1531 * _k521
+        + _k488 * _k1532 + _k1533 - _k523 * _k1534 - _k280 * _k1540;
+    let _k1542 = -(_k489 * _k1529);
+    let _k1543 = 2.914324389 * _k31;
+    let _k1544 = -(0.0014853845 * _k524);
+    let _k1545 = 0.01169101578415 * _k523 + 0.14853845 * _k544 - 0.0014853845 * _k488;
+    let _k1546 = _k1545 * _k523;
+    let _k1547 = _k1530 + 0.0014853845 * _k1339;
+    let _k1548 = 7.02001578415e-5 * _k1335 - 0.0014853845 * _k1386
+        + 4.5093845e-5 * _k1343;
+    let _k1549 = (_k1463 + _k1464 + _k1465 + _k1547 * _k1386 + _k1466 + _k1467 + _k1468
+        + _k1469 - _k1432 * _k1416 - _k1343 * _k1434 + _k1470 + _k1471 + _k1472
+        + 0.001332094779323094 * _k1355 + _k1473 + _k1474)
+        + (_k1475 + _k1476 + _k1548 * _k1339 - 0.01169101578415 * _k1331 + _k1477
+            + _k1478 + _k1479);
+    let _k1550 = 0.14853845 * _k1117;
+    let _k1551 = 0.01169101578415 * _k1111 + 2.0453744565e-6 * _k1098 + _k1550;
+    let _k1552 = -(0.01169101578415 * _k1133);
+    let _k1553 = -(0.0028754860404785 * _k1126) + _k1161 + _k1170 + 0.14853845 * _k1178
+        - _k1551 * _k1098 + _k1114 * _k1189 + _k1552;
+    let _k1554 = -(_k4 * _k1553);
+    let _k1555 = -(_k1160 * _k16);
+    let _k1556 = _k1169 * _k17;
+    let _k1557 = 0.0028754860404785 * _k1124 + _k1551 * _k1111 - 2.0453744565e-6 * _k1133
+        + 0.14853845 * _k1173 + _k1555 + _k1556 - _k1114 * _k1187;
+    let _k1558 = _k5 * _k1557;
+    let _k1559 = base_vx + _k1099;
+    let _k1560 = 0.14853845 * _k1559;
+    let _k1561 = -(0.0014853845 * _k1097) + _k1560;
+    let _k1562 = _k1550 + 0.01169101578415 * _k1097;
+    let _k1563 = _k1554 + _k1558 + 0.14853845 * _k1148 - _k1121 * _k1561 + _k1552
+        + _k1562 * _k1096;
+    let _k1564 = -(_k1563 * _k9);
+    let _k1565 = 19.62 * _k36;
+    let _k1566 = 9.81 * _k34;
+    let _k1567 = _k1204 + _k1565 + _k1566;
+    let _k1568 = 0.14853845 * _k1567;
+    let _k1569 = _k1204 + _k1205 + _k1565 + _k1566;
+    let _k1570 = 0.03763607 * _k1569;
+    let _k1571 = -(_k1141 * _k1127);
+    let _k1572 = _k1129 * _k1168;
+    let _k1573 = -(0.01169101578415 * _k1121) + 0.0014853845 * _k1096
+        + 0.14853845 * _k1203;
+    let _k1574 = 0.0038482516772413 * _k1167;
+    let _k1575 = _k1568 + _k1568 + _k1570 + _k1571 + 2.0453744565e-6 * _k1126
+        + 0.01169101578415 * _k1124 + _k1572 - _k1189 * _k1111
+        - 0.01169101578415 * _k1122 - _k1096 * _k1573 + _k1187 * _k1098 + _k1561 * _k1097
+        + _k1574;
+    let _k1576 = _k1575 * _k10;
+    let _k1577 = 0.14853845 * _k1491;
+    let _k1578 = _k491 * _k1509 + 0.01169101578415 * _k526 + _k1577 + _k1577
+        - _k1545 * _k488 + 0.01169101578415 * _k524 + _k1535 + _k1536 - _k490 * _k1526
+        + _k489 * _k1531 - 2.0453744565e-6 * _k532 + _k1537 + _k1538;
+    let _k1579 = _k274 * _k1578;
+    let _k1580 = -(_k1527 * _k280);
+    let _k1581 = _k281 * _k1524;
+    let _k1582 = _k1580 + _k1581 - _k1531 * _k523 + 0.14853845 * _k1497 + _k488 * _k1529
+        + 0.01169101578415 * _k533;
+    let _k1583 = -(_k1582 * _k273);
+    let _k1584 = -(0.0014853845 * _k1559);
+    let _k1585 = 0.001346088624323094 * _k1097 + _k1584 + _k1118;
+    let _k1586 = 4.5093845e-5 * _k1096 - 7.02001578415e-5 * _k1121
+        + 0.0014853845 * _k1203;
+    let _k1587 = (_k1120 + _k1172 + _k1174 - _k1573 * _k1559 + _k1175 + _k1177 + _k1179
+        + _k1203 * _k1561 + _k1180 + _k1181 - _k1096 * _k1585 + _k1182 + _k1183
+        + _k1586 * _k1097 + 0.001332094779323094 * _k1133 + _k1184)
+        + (_k1186 + _k1188 + _k1190 - 0.01169101578415 * _k1148 + _k1191 + _k1192
+            + _k1194);
+    let _k1588 = base_wx * base_wy;
+    let _k1589 = -(0.02914324389 * _k31);
+    let _k1590 = 0.0002730308797879413 * _k1098 - 2.0453744565e-6 * _k1110
+        - 0.01169101578415 * _k1153 + 0.0013320948074879001 * _k1114
+        - 3.9595442777388946e-8 * _k1111;
+    let _k1591 = -(0.0038482516772413 * _k1164) + 0.0005426192213171667 * _k1142
+        + 3.3497340042275575e-5 * _k1129;
+    let _k1592 = 3.3497340042275575e-5 * _k1133 + _k1132 * _k1164 - _k1168 * _k1131
+        + 5.03848448754259e-6 * _k1128 - _k1176 * _k1142 - 0.0002972952667644 * _k1159
+        + _k1127 * _k1591;
+    let _k1593 = _k1142 * _k1193 + _k1141 * _k1131 - _k1129 * _k1591
+        + 0.0002972952667644 * _k1166 + 0.0005446477058047093 * _k1167
+        + 0.0038482516772413 * _k1569 - _k1140 * _k1132;
+    let _k1594 = _k1111 * _k1590 + _k1551 * _k1153 + _k1592 * _k17
+        - 0.0028754860404785 * _k1178 - _k1187 * _k1117 - 0.03745 * _k1171
+        - _k1593 * _k16 + 8.590521094399053e-5 * _k1126 - _k1114 * _k1119
+        + 2.0453744565e-6 * _k1567 + 0.0002730308797879413 * _k1133
+        + 1.609852873477455e-7 * _k1124;
+    let _k1595 = 0.01169101578415 * _k1567;
+    let _k1596 = 0.0028754860404785 * _k1173 + _k1189 * _k1117
+        + 0.0013868999621022783 * _k1124 - _k1551 * _k1110 + _k1593 * _k17
+        - 3.9595442777388946e-8 * _k1133 + 0.03745 * (_k1555 + _k1556)
+        + 1.609852873477455e-7 * _k1126 + 0.16 * (_k1570 + _k1571 + _k1572 + _k1574)
+        + _k1592 * _k16 + _k1595 - _k1098 * _k1590 + _k1114 * _k1185;
+    let _k1597 = _k5 * _k1553;
+    let _k1598 = _k1557 * _k4;
+    let _k1599 = 0.001332094779323094 * _k1121 - 7.02001578415e-5 * _k1096
+        - 0.01169101578415 * _k1203;
+    let _k1600 = -(0.001346088624323094 * _k1122) + _k1589 + _k5 * _k1594
+        + _k1562 * _k1559 - _k1596 * _k4 - _k1586 * _k1121 - 0.014 * (_k1597 + _k1598)
+        + _k1096 * _k1599 - _k1561 * _k1117 + _k1595;
+    let _k1601 = base_vx * base_vy;
+    let _k1602 = 0.14853845 * _k1256;
+    let _k1603 = _k1602 + 0.01169101578415 * _k1220 + 2.0453744565e-6 * _k1219;
+    let _k1604 = -(_k1305 * _k225);
+    let _k1605 = _k226 * _k1308;
+    let _k1606 = _k1603 * _k1220 - 2.0453744565e-6 * _k1260 + _k1604
+        + 0.0028754860404785 * _k1240 - _k1224 * _k1294 + 0.14853845 * _k1312 + _k1605;
+    let _k1607 = _k227 * _k1606;
+    let _k1608 = _k1602 - 0.01169101578415 * _k1217;
+    let _k1609 = -(_k1217 * _k1608);
+    let _k1610 = 0.0014853845 * _k1218 + 0.01169101578415 * _k1237 + 0.14853845 * _k1249;
+    let _k1611 = _k1237 * _k1610;
+    let _k1612 = 0.14853845 * _k1289 + _k1306 - 0.01169101578415 * _k1260
+        - _k1603 * _k1219 + _k1281 * _k1224 + _k1309 - 0.0028754860404785 * _k1243;
+    let _k1613 = _k228 * _k1612;
+    let _k1614 = 0.0014853845 * _k1238;
+    let _k1615 = _k1423 * _k79;
+    let _k1616 = _k80 * _k1427;
+    let _k1617 = _k1436 - _k79 * _k1442 - _k1548 * _k1335 - _k1547 * _k1329
+        + _k1343 * _k1430 + _k1414 * _k80 + _k1432 * _k1418 + _k1533
+        - 0.001346088624323094 * _k1336 + 0.014 * (_k1615 + _k1616);
+    let _k1618 = 0.0014853845 * _k1249 + 0.0001636201578415 * _k1237
+        + 4.5093845e-5 * _k1218;
+    let _k1619 = -(0.0014853845 * _k1217) + _k1560;
+    let _k1620 = _k1584 - 0.01169101578415 * _k1256 + 0.001346088624323094 * _k1217;
+    let _k1621 = (_k1279 + _k1280 + _k1282 + _k1284 - _k1559 * _k1610
+        + 0.01169101578415 * _k1287 + _k1618 * _k1217 + _k1290 + _k1292 + _k1293 + _k1295
+        + _k1297 + _k1311 + 0.001332094779323094 * _k1260 + _k1313 + _k1249 * _k1619)
+        + (_k1314 + _k1315 + _k1316 + _k1318 + _k1320 + _k1321 - _k1620 * _k1218);
+    let _k1622 = -(_k1418 * _k1339);
+    let _k1623 = -(0.0014853845 * _k1336);
+    let _k1624 = _k1335 * _k1416;
+    let _k1625 = 0.0038482516772413 * _k1244;
+    let _k1626 = -(_k1283 * _k1245);
+    let _k1627 = 19.62 * _k249;
+    let _k1628 = 9.81 * _k250;
+    let _k1629 = _k1627 + _k1628 + _k1250;
+    let _k1630 = 0.14853845 * _k1629;
+    let _k1631 = _k1221 * _k1291;
+    let _k1632 = _k1627 + _k1628 + _k1241 + _k1250;
+    let _k1633 = 0.03763607 * _k1632;
+    let _k1634 = -(_k1218 * _k1610) + _k1625 + 0.01169101578415 * _k1238
+        - _k1281 * _k1220 + _k1626 + _k1217 * _k1619 + 2.0453744565e-6 * _k1243 + _k1630
+        + _k1630 + _k1219 * _k1294 + _k1631 + 0.01169101578415 * _k1240 + _k1633;
+    let _k1635 = _k1634 * _k230;
+    let _k1636 = _k228 * _k1606;
+    let _k1637 = -(_k227 * _k1612);
+    let _k1638 = _k1636 + 0.01169101578415 * _k1260 + _k1637 + _k1218 * _k1608
+        - _k1237 * _k1619 + 0.14853845 * _k1287;
+    let _k1639 = -(_k1638 * _k229);
+    let _k1640 = 0.0014853845 * _k1122;
+    let _k1641 = _k1121 * _k1573;
+    let _k1642 = -(_k1562 * _k1097);
+    let _k1643 = -(0.0038482516772413 * _k1510);
+    let _k1644 = _k491 * _k1488;
+    let _k1645 = 0.0005426192213171667 * _k533;
+    let _k1646 = _k537 * _k1517;
+    let _k1647 = 0.001346088624323094 * _k489 + _k1433 - 0.01169101578415 * _k521;
+    let _k1648 = 0.0013320948074879001 * _k533;
+    let _k1649 = _k1509 * _k529;
+    let _k1650 = -(3.3497340042275575e-5 * _k550);
+    let _k1651 = -(_k1506 * _k492);
+    let _k1652 = -(_k519 * _k1526);
+    let _k1653 = _k1513 * _k548;
+    let _k1654 = -(0.16 * _k1516);
+    let _k1655 = -(_k1505 * _k517);
+    let _k1656 = 2.0453744565e-6 * _k1521;
+    let _k1657 = -(3.9595442777388946e-8 * _k526);
+    let _k1658 = -(_k490 * _k1539);
+    let _k1659 = -(0.0002730308797879413 * _k532);
+    let _k1660 = -(0.01169101578415 * _k1519);
+    let _k1661 = (_k1643 + _k1644 - _k1432 * _k1545 + _k1645 + _k1646 - _k488 * _k1647
+        + 0.01169101578415 * _k1497 + _k1648 + _k1649 + _k1650 + _k1651 + _k1652 + _k1653
+        + _k544 * _k1531 + _k1654 + _k1655)
+        + (_k1656 + _k1657 + _k1658 + _k1659 + 0.001332094779323094 * _k533
+            + _k489 * _k1534 + _k1660);
+    let _k1662 = -(0.01169101578415 * _k1252) - 3.9595442777388946e-8 * _k1220
+        + 0.0013320948074879001 * _k1224 - 2.0453744565e-6 * _k1262
+        + 0.0002730308797879413 * _k1219;
+    let _k1663 = 3.3497340042275575e-5 * _k1221 + 0.0005426192213171667 * _k1216
+        - 0.0038482516772413 * _k1265;
+    let _k1664 = -(_k1303 * _k1291) + 3.3497340042275575e-5 * _k1260 - _k1319 * _k1216
+        + _k1663 * _k1245 - 0.0002972952667644 * _k1302 + 5.03848448754259e-6 * _k1270
+        + _k1265 * _k1304;
+    let _k1665 = _k1296 * _k1216 - _k1271 * _k1304 - _k1663 * _k1221
+        + 0.0038482516772413 * _k1632 + _k1283 * _k1303 + 0.0005446477058047093 * _k1244
+        + 0.0002972952667644 * _k1307;
+    let _k1666 = _k1662 * _k1220 - _k1256 * _k1294 + 1.609852873477455e-7 * _k1240
+        + 8.590521094399053e-5 * _k1243 - 0.0028754860404785 * _k1289 + _k226 * _k1664
+        - _k1665 * _k225 - _k1224 * _k1317 + 2.0453744565e-6 * _k1629 + _k1603 * _k1252
+        + 0.0002730308797879413 * _k1260 - 0.03745 * _k1310;
+    let _k1667 = 0.01169101578415 * _k1249 + 0.001332094779323094 * _k1237
+        + 0.0001636201578415 * _k1218;
+    let _k1668 = _k1281 * _k1256 + _k1664 * _k225
+        + 0.16 * (_k1625 + _k1626 + _k1631 + _k1633) + _k226 * _k1665
+        + 0.0028754860404785 * _k1312 + _k1278 * _k1224 - _k1262 * _k1603
+        - _k1662 * _k1219 + 0.03745 * (_k1604 + _k1605) + 0.01169101578415 * _k1629
+        + 1.609852873477455e-7 * _k1243 + 0.0013868999621022783 * _k1240
+        - 3.9595442777388946e-8 * _k1260;
+    let _k1669 = _k1559 * _k1608 - _k1256 * _k1619 - 0.01169101578415 * _k1629
+        + _k1666 * _k228 + _k1589 + _k1667 * _k1218 - 0.014 * (_k1607 + _k1613)
+        - 0.001346088624323094 * _k1238 - _k1618 * _k1237 - _k227 * _k1668;
+    let _k1670 = _k1426 + _k1424 - _k1547 * _k1335 + 0.14853845 * _k1331 + _k1428
+        + _k1343 * _k1418;
+    let _k1671 = -(_k74 * _k1670);
+    let _k1672 = 0.14853845 * _k1412;
+    let _k1673 = _k1350 * _k1402 + _k1438 - 2.0453744565e-6 * _k1358 + _k1547 * _k1339
+        + _k1439 + _k1440 + _k1441 - 0.01169101578415 * _k1336 - _k1425 * _k1356
+        - _k1343 * _k1416 + 0.01169101578415 * _k1352 + _k1672 + _k1672;
+    let _k1674 = _k1673 * _k75;
+    let _k1675 = base_mz
+        - ((_k1541 * _k274
+            + 0.0875 * (_k1542 + _k1543 + _k1544 + _k1546 + _k1525 + _k1528)
+            + _k1549 * _k74 - 0.1946 * (_k1564 + _k1576) + 0.1946 * (_k1579 + _k1583)
+            + _k9 * _k1587 - 0.00578574 * _k1588 + _k1600 * _k10 - 1.16115091 * _k1601
+            - 0.0875 * (_k1543 + _k1607 + _k1609 + _k1611 + _k1613 + _k1614)
+            + 0.01938108 * _k1588 + _k75 * _k1617 + _k229 * _k1621
+            + 0.0875 * (_k1615 + _k1543 + _k1622 + _k1623 + _k1624 + _k1616)
+            + 1.16115091 * _k1601 + 0.1946 * (_k1635 + _k1639))
+            + (-(0.0875 * (_k1597 + _k1543 + _k1640 + _k1598 + _k1641 + _k1642))
+                + _k1661 * _k273 + _k230 * _k1669 - 0.1946 * (_k1671 + _k1674)));
+    let _k1676 = _k1573 * _k1117;
+    let _k1677 = -(_k1599 * _k1097);
+    let _k1678 = -(7.02001578415e-5 * _k1133);
+    let _k1679 = _k1121 * _k1585;
+    let _k1680 = _k1594 * _k4;
+    let _k1681 = -(_k1203 * _k1562);
+    let _k1682 = 0.014 * (_k1554 + _k1558);
+    let _k1683 = 0.0014853845 * _k1148;
+    let _k1684 = _k5 * _k1596;
+    let _k1685 = tau_HL_HAA
+        - (_k1676 + _k1677 + _k1678 + _k1679 + _k1680 + _k1681 + _k1682 + _k1683
+            + _k1684);
+    let _k1686 = _k1685 + _k1211 * _k634 + _k611 * _k1210 + _k1212 * _k654;
+    let _k1687 = tau_HL_KFE
+        - (_k1175 + _k1177 + _k1180 + _k1181 + _k1183 + _k1184 + _k1194);
+    let _k1688 = 0.0005426192213171667 * _k1210 + _k1687 + _k1211 * _k658
+        + _k611 * _k1212;
+    let _k1689 = tau_FR_HFE
+        - ((_k1643 + _k1644 + _k1645 + _k1646 + _k1648 + _k1649 + _k1650 + _k1651
+            + _k1652 + _k1653 + _k1654 + _k1655 + _k1656 + _k1657 + _k1658 + _k1659)
+            + (_k1660));
+    let _k1690 = _k1485 * _k705 + _k777 * _k557 + _k774 * _k1484 + _k1689;
+    let _k1691 = 0.014 * (_k1636 + _k1637);
+    let _k1692 = 0.0001636201578415 * _k1260;
+    let _k1693 = _k1620 * _k1237;
+    let _k1694 = -(_k1667 * _k1217);
+    let _k1695 = _k228 * _k1668;
+    let _k1696 = _k227 * _k1666;
+    let _k1697 = 0.0014853845 * _k1287;
+    let _k1698 = _k1256 * _k1610;
+    let _k1699 = -(_k1249 * _k1608);
+    let _k1700 = tau_FL_HAA
+        - (_k1691 + _k1692 + _k1693 + _k1694 + _k1695 + _k1696 + _k1697 + _k1698
+            + _k1699);
+    let _k1701 = _k1323 * _k595 + _k1324 * _k737 + _k1700 + _k751 * _k1277;
+    let _k1702 = _k523 * _k1647;
+    let _k1703 = -(_k544 * _k1529);
+    let _k1704 = -(_k489 * _k1532);
+    let _k1705 = _k1545 * _k521;
+    let _k1706 = -(0.014 * (_k1580 + _k1581));
+    let _k1707 = _k281 * _k1540;
+    let _k1708 = -(0.0001636201578415 * _k533);
+    let _k1709 = -(0.0014853845 * _k1497);
+    let _k1710 = _k280 * _k1520;
+    let _k1711 = tau_FR_HAA
+        - (_k1702 + _k1703 + _k1704 + _k1705 + _k1706 + _k1707 + _k1708 + _k1709
+            + _k1710);
+    let _k1712 = _k1711 + _k787 * _k557 + _k777 * _k1484 + _k1485 * _k716;
+    let _k1713 = tau_FR_KFE
+        - (_k1643 + _k1645 + _k1646 + _k1650 + _k1651 + _k1653 + _k1655);
+    let _k1714 = 0.0005426192213171667 * _k1485 + _k1713 + _k716 * _k557
+        + _k705 * _k1484;
+    let _k1715 = _k851 * _k1211 + _k1324 * _k837 + _k834 * _k557 + _k822 * _k1277
+        + _k796 * _k1484 + _k840 * _k1457 + _k1323 * _k844 + _k830 * _k1212
+        + _k792 * _k1459 + _k799 * _k1485 + _k1675 + _k814 * _k1458 + _k847 * _k1210
+        - _k1686 * _k656 - _k698 * _k1481 - _k1688 * _k660 - _k773 * _k1690
+        - _k1325 * _k700 - _k730 * _k1701 - _k779 * _k1462 - _k1460 * _k757
+        - _k782 * _k1712 - _k756 * _k1213 - _k719 * _k1714 - _k1483 * _k729;
+    let _k1716 = base_wx * base_wz;
+    let _k1717 = _k1578 * _k273;
+    let _k1718 = _k1582 * _k274;
+    let _k1719 = _k1717 + _k1718;
+    let _k1720 = _k1673 * _k74;
+    let _k1721 = _k75 * _k1670;
+    let _k1722 = _k1720 + _k1721;
+    let _k1723 = _k1634 * _k229;
+    let _k1724 = _k1638 * _k230;
+    let _k1725 = _k1723 + _k1724;
+    let _k1726 = base_vx * base_vz;
+    let _k1727 = _k1575 * _k9;
+    let _k1728 = _k1563 * _k10;
+    let _k1729 = _k1727 + _k1728;
+    let _k1730 = base_my
+        - (-(0.02476124 * _k1716) - _k229 * _k1669 + _k10 * _k1587 + _k1621 * _k230
+            - 0.1946 * _k1719 + _k1661 * _k274 + 0.1946 * _k1722 - _k1600 * _k9
+            - 0.1946 * _k1725 - _k1541 * _k273 - 1.16115091 * _k1726 + 0.1946 * _k1729
+            + 0.00578574 * _k1716 - _k74 * _k1617 + 1.16115091 * _k1726 + _k1549 * _k75);
+    let _k1731 = -(_k1688 * _k915) - _k1460 * _k913 - _k916 * _k1714 - _k1462 * _k911
+        - _k1690 * _k912 - _k1715 * _k955 - _k914 * _k1701
+        + (_k946 * _k1277 + _k921 * _k1484 + _k1324 * _k934 + _k952 * _k1210 + _k1730
+            + _k924 * _k1457 + _k1212 * _k938 + _k927 * _k1323 + _k1485 * _k941
+            + _k949 * _k1459 + _k482 * _k557 + _k918 * _k1211 + _k1458 * _k931)
+        - _k1213 * _k910 - _k1686 * _k888 - _k1325 * _k884 - _k885 * _k1481
+        - _k1712 * _k887 - _k1483 * _k886;
+    let _k1732 = base_fx
+        - ((_k1542 + _k1597 + _k1615 + 22.7817808542 * _k31 + _k1543 + _k1543 + _k1543
+            + _k1543 + _k1640 + _k1598 + _k1622 + _k1607 + _k1623 + _k1544
+            + 1.16115091 * base_vz * base_wy + _k1609)
+            + (-(1.16115091 * base_vy * base_wz) + _k1641 + _k1546 + _k1611 + _k1613
+                + _k1614 + _k1525 + _k1624 + _k1642 + _k1528 + _k1616));
+    let _k1733 = base_vy * base_vz;
+    let _k1734 = base_wy * base_wz;
+    let _k1735 = base_mx
+        - ((_k1702 + _k1691 + 0.0875 * _k1729 + _k1676 + _k1677 - 1.16115091 * _k1733
+            + _k1703 + _k1332 + _k1692 + _k1693 + _k1415 + _k1678 + _k1679
+            - 0.0875 * _k1719 + _k1704 + _k1694)
+            + (_k1680 - 0.01938108 * _k1734 + _k1681 + _k1705 + _k1682 + _k1417 + _k1419
+                - 0.0875 * _k1722 + _k1683 + 0.02476124 * _k1734 + _k1695
+                + 0.0875 * _k1725 + 1.16115091 * _k1733 + _k1429 + _k1706 + _k1696)
+            + (_k1431 + _k1697 + _k1698 + _k1435 + _k1443 + _k1684 + _k1707 + _k1708
+                + _k1699 + _k1444 + _k1709 + _k1710));
+    let _k1736 = -(_k984 * _k1213) - _k986 * _k1481 - _k1462 * _k977 - _k967 * _k1714
+        - _k987 * _k1460 - _k1686 * _k981 - _k1712 * _k966 - _k1325 * _k976
+        - _k1715 * _k1009 - _k975 * _k1701 - _k988 * _k1483
+        + (_k1485 * _k971 + _k989 * _k1459 + _k973 * _k1323 + _k979 * _k1484
+            + _k982 * _k1212 + _k1458 * _k997 + _k1735 + _k968 * _k557 + _k993 * _k1210
+            + _k1211 * _k1006 + _k1004 * _k1277 + _k1324 * _k991 + _k1457 * _k995)
+        - _k1013 * _k1731 - _k1688 * _k983 - _k969 * _k1690;
+    let _k1737 = base_fz
+        - (_k1717 + _k1723 + _k1720 + _k1727 + _k1728 + _k1724
+            + 1.16115091 * base_vy * base_wx + _k1721 - 1.16115091 * base_vx * base_wy
+            + _k1718 + 11.3908904271 * _k33);
+    let _k1738 = -(_k1688 * _k1057) - _k1053 * _k1483 - _k1082 * _k1731 - _k1714 * _k1064
+        - _k1069 * _k1701 - _k1063 * _k1712 - _k1059 * _k1213
+        + (_k1484 * _k920 + _k873 * _k1458 + _k926 * _k1323 + _k480 * _k557 + _k1737
+            + _k1457 * _k923 + _k917 * _k1211 + _k854 * _k1212 + _k948 * _k1459
+            + _k951 * _k1210 + _k870 * _k1277 + _k940 * _k1485 + _k1324 * _k933)
+        - _k1325 * _k1068 - _k1715 * _k1078 - _k1460 * _k1054 - _k1055 * _k1481
+        - _k1067 * _k1462 - _k1690 * _k1062 - _k1081 * _k1736 - _k1686 * _k1058;
+    let _k1739 = base_fy
+        - (_k1635 - 1.16115091 * base_vz * base_wx + _k1639 + _k1671 + _k1579 + _k1583
+            + _k1674 + 22.7817808542 * _k35 + 1.16115091 * base_vx * base_wz + _k1564
+            + _k1576);
+    let _k1740 = (-(_k1686 * _k1026) - _k1024 * _k1325
+        + (_k811 * _k1458 - _k1323 * _k843 - _k845 * _k1210 - _k791 * _k1459
+            - _k793 * _k1484 - _k1485 * _k797 + _k1739 + _k827 * _k1212 + _k832 * _k557
+            - _k850 * _k1211 - _k1324 * _k835 - _k838 * _k1457 + _k816 * _k1277)
+        - _k1086 * _k1738 - _k1052 * _k1736 - _k1033 * _k1483 - _k1022 * _k1462
+        - _k1023 * _k1701 - _k1035 * _k1690 - _k1460 * _k1031 - _k1032 * _k1481
+        - _k1712 * _k1036 - _k1037 * _k1714 - _k1715 * _k1048 - _k1050 * _k1731
+        - _k1027 * _k1688) + (-(_k1028 * _k1213));
+    let _k1741 = (-(_k623 * _k1213) - _k1325 * _k570 - _k1460 * _k683 - _k574 * _k1462
+        - _k677 * _k1481 - _k1483 * _k673 - _k1715 * _k1093 - _k965 * _k1731
+        - _k638 * _k1686
+        + (_k1485 * _k717 + _k478 * _k1484 + _k1323 * _k596 + _k1324 * _k780 + _k1732
+            + _k720 * _k1457 + _k663 * _k1459 + _k657 * _k1210 + _k753 * _k1211)
+        - _k580 * _k1701 - _k1021 * _k1736 - _k1688 * _k619 - _k1738 * _k1090
+        - _k704 * _k1690 - _k709 * _k1714) + (-(_k1092 * _k1740) - _k1712 * _k559);
+    let _k1742 = _k1741 * _k1095;
+    let _k1743 = -(_k1092 * _k1742) + _k1088 * _k1740;
+    let _k1744 = -(_k1742 * _k1090) + _k1084 * _k1738 - _k1086 * _k1743;
+    let _k1745 = -(_k1744 * _k1081) - _k1742 * _k1021 - _k1052 * _k1743
+        + _k1736 * _k1020;
+    let _k1746 = -(_k1744 * _k1082) + _k964 * _k1731 - _k1745 * _k1013 - _k965 * _k1742
+        - _k1743 * _k1050;
+    let _k1747 = -(_k1745 * _k1009) + _k882 * _k1715 - _k1048 * _k1743 - _k1742 * _k1093
+        - _k1746 * _k955 - _k1744 * _k1078;
+    let _k1748 = -_k1458;
+    let _k1749 = -(_k987 * _k1745) - _k1747 * _k757 - _k1742 * _k683 - _k1746 * _k913
+        + _k1748 - _k1743 * _k1031 - _k1744 * _k1054;
+    let _k1750 = -_k1457;
+    let _k1751 = -(_k1747 * _k729) - _k1744 * _k1053 - _k1033 * _k1743 - _k1742 * _k673
+        - _k1745 * _k988 - _k1746 * _k886 + _k1750;
+    let _k1752 = -_k1459;
+    let _k1753 = -(_k677 * _k1742) - _k885 * _k1746 - _k1744 * _k1055 - _k1745 * _k986
+        - _k1032 * _k1743 - _k1747 * _k698 + _k1752;
+    let _k1754 = -(_k1744 * _k923) - _k1745 * _k995 - _k727 * _k1749 + _k838 * _k1743
+        - _k840 * _k1747 - _k720 * _k1742 - _k924 * _k1746
+        - 0.0005426192213171667 * _k1751 - _k665 * _k1753 + _k1482;
+    let _k1755 = -_k1211;
+    let _k1756 = -(_k984 * _k1745) - _k1746 * _k910 - _k1747 * _k756 - _k1028 * _k1743
+        - _k623 * _k1742 + _k1755 - _k1744 * _k1059;
+    let _k1757 = -_k1210;
+    let _k1758 = -(_k1747 * _k660) + _k1757 - _k1744 * _k1057 - _k915 * _k1746
+        - _k1742 * _k619 - _k1745 * _k983 - _k1027 * _k1743;
+    let _k1759 = -_k1212;
+    let _k1760 = _k1759 - _k1747 * _k656 - _k1745 * _k981 - _k1746 * _k888
+        - _k638 * _k1742 - _k1744 * _k1058 - _k1026 * _k1743;
+    let _k1761 = _k1685 - _k1744 * _k854 - _k827 * _k1743 - _k1756 * _k634
+        - _k611 * _k1758 - _k1746 * _k938 - _k1760 * _k654 - _k1745 * _k982
+        - _k830 * _k1747;
+    let _k1762 = -_k1323;
+    let _k1763 = -(_k1746 * _k884) + _k1762 - _k1745 * _k976 - _k1742 * _k570
+        - _k1747 * _k700 - _k1744 * _k1068 - _k1024 * _k1743;
+    let _k1764 = -_k1277;
+    let _k1765 = -(_k1742 * _k580) - _k1745 * _k975 + _k1764 - _k1744 * _k1069
+        - _k1743 * _k1023 - _k730 * _k1747 - _k1746 * _k914;
+    let _k1766 = -_k1324;
+    let _k1767 = -(_k1744 * _k1067) - _k1746 * _k911 - _k1745 * _k977 - _k1747 * _k779
+        - _k574 * _k1742 - _k1022 * _k1743 + _k1766;
+    let _k1768 = -(_k1763 * _k595) - _k1744 * _k870 - _k751 * _k1765 - _k1746 * _k946
+        - _k816 * _k1743 - _k1745 * _k1004 - _k737 * _k1767 - _k822 * _k1747 + _k1700;
+    let _k1769 = _k1195 - _k1760 * _k634 - _k1745 * _k1006 - _k1747 * _k851
+        - _k1758 * _k658 - _k753 * _k1742 + _k850 * _k1743 - _k1744 * _k917
+        - _k1746 * _k918 - _k1756 * _k754;
+    let _k1770 = -_k1484;
+    let _k1771 = -(_k773 * _k1747) + _k1770 - _k969 * _k1745 - _k704 * _k1742
+        - _k1744 * _k1062 - _k1746 * _k912 - _k1035 * _k1743;
+    let _k1772 = -_k1485;
+    let _k1773 = -(_k1744 * _k1064) + _k1772 - _k1037 * _k1743 - _k1745 * _k967
+        - _k1747 * _k719 - _k709 * _k1742 - _k1746 * _k916;
+    let _k1774 = -(_k559 * _k1742) + _k558 - _k1063 * _k1744 - _k1746 * _k887
+        - _k1743 * _k1036 - _k1745 * _k966 - _k782 * _k1747;
+    let _k1775 = _k1711 - _k777 * _k1771 - _k832 * _k1743 - _k1773 * _k716
+        - _k1745 * _k968 - _k1746 * _k482 - _k1774 * _k787 - _k834 * _k1747
+        - _k1744 * _k480;
+    let _k1776 = _k835 * _k1743 - _k1742 * _k780 - _k1746 * _k934 - _k1744 * _k933
+        + _k1461 - _k1745 * _k991 - _k737 * _k1765 - _k1763 * _k576 - _k837 * _k1747
+        - 0.0005426192213171667 * _k1767;
+    let _k1777 = -(_k1756 * _k658) - _k1747 * _k847 - 0.0005426192213171667 * _k1758
+        - _k657 * _k1742 - _k951 * _k1744 + _k1687 + _k1743 * _k845 - _k1760 * _k611
+        - _k1746 * _k952 - _k1745 * _k993;
+    let _k1778 = _k1445 - _k696 * _k1753 - _k1747 * _k814 - _k873 * _k1744
+        - _k1745 * _k997 - _k771 * _k1749 - _k727 * _k1751 - _k1746 * _k931
+        - _k811 * _k1743;
+    let _k1779 = _k793 * _k1743 - _k777 * _k1774 - _k478 * _k1742 - _k1747 * _k796
+        - _k1773 * _k705 + _k1689 - _k774 * _k1771 - _k1745 * _k979 - _k1744 * _k920
+        - _k1746 * _k921;
+    let _k1780 = -(0.0005426192213171667 * _k1773) - _k1774 * _k716 + _k1713
+        - _k799 * _k1747 - _k717 * _k1742 - _k1745 * _k971 - _k1746 * _k941
+        - _k705 * _k1771 - _k1744 * _k940 + _k797 * _k1743;
+    let _k1781 = -(_k1747 * _k844) - _k1745 * _k973 - _k1744 * _k926 - _k595 * _k1765
+        - _k1742 * _k596 + _k843 * _k1743 - _k1763 * _k599 + _k1322 - _k576 * _k1767
+        - _k927 * _k1746;
+    let _k1782 = -(_k1747 * _k792) + _k1480 - _k663 * _k1742 - _k1751 * _k665
+        - _k1744 * _k948 - _k1746 * _k949 + _k791 * _k1743 - _k1749 * _k696
+        - _k679 * _k1753 - _k1745 * _k989;
+    let _k1783 = -(_k782 * _k1775) - _k1754 * _k729 - _k779 * _k1776 - _k756 * _k1769
+        - _k1777 * _k660 - _k757 * _k1778 - _k730 * _k1768 - _k1779 * _k773
+        + ((-(_k1045 * _k1743) - _k1756 * _k851 - _k830 * _k1760 - _k822 * _k1765
+            - _k1745 * _k1003 - _k1746 * _k909 - _k847 * _k1758 - _k1749 * _k814
+            - _k834 * _k1774 + _k1742 * _k806 - _k1773 * _k799 - _k792 * _k1753
+            - _k796 * _k1771 - _k1747 * _k880 + _k1675 - _k840 * _k1751)
+            + (-(_k837 * _k1767) - _k1763 * _k844)) - _k1780 * _k719 - _k1781 * _k700
+        - _k1761 * _k656 - _k1782 * _k698;
+    let _k1784 = -(_k886 * _k1754) - _k1761 * _k888 - _k1768 * _k914 - _k1769 * _k910
+        - _k955 * _k1783 - _k1778 * _k913
+        + ((-(_k1747 * _k909) + _k1045 * _k1744 - _k927 * _k1763 - _k1746 * _k962
+            + _k1730 - _k924 * _k1751 - _k946 * _k1765 - _k921 * _k1771 - _k1773 * _k941
+            - _k1742 * _k956 - _k1760 * _k938 - _k1758 * _k952 - _k934 * _k1767
+            - _k1756 * _k918 - _k1774 * _k482 - _k949 * _k1753)
+            + (-(_k1745 * _k1010) - _k1749 * _k931)) - _k1775 * _k887 - _k1776 * _k911
+        - _k915 * _k1777 - _k885 * _k1782 - _k1779 * _k912 - _k1780 * _k916
+        - _k1781 * _k884;
+    let _k1785 = -(_k1776 * _k977) - _k1781 * _k976 - _k988 * _k1754 - _k987 * _k1778
+        - _k1761 * _k981 - _k1779 * _k969 - _k984 * _k1769 - _k1768 * _k975
+        - _k1009 * _k1783 - _k1777 * _k983 - _k1780 * _k967 - _k1782 * _k986
+        - _k1775 * _k966 - _k1013 * _k1784
+        + ((-(_k1749 * _k997) - _k1760 * _k982 - _k1004 * _k1765 - _k991 * _k1767
+            - _k1744 * _k806 - _k979 * _k1771 + _k956 * _k1743 - _k1751 * _k995
+            - _k1747 * _k1003 - _k1756 * _k1006 - _k973 * _k1763 - _k1773 * _k971
+            + _k1735 - _k989 * _k1753 - _k1746 * _k1010 - _k1758 * _k993)
+            + (-(_k1745 * _k1018) - _k1774 * _k968));
+    let _k1786 = -(_k1753 * _k948) - _k926 * _k1763 - _k951 * _k1758 - _k1774 * _k480
+        - 2.50000279 * _k1744 - _k873 * _k1749 + _k1045 * _k1746 - _k933 * _k1767
+        - _k870 * _k1765 - _k1756 * _k917 + _k1737 - _k1773 * _k940 - _k1751 * _k923
+        - _k1760 * _k854 - _k1745 * _k806 - _k920 * _k1771 - _k1054 * _k1778
+        - _k1785 * _k1081 - _k1782 * _k1055 - _k1059 * _k1769 - _k1777 * _k1057
+        - _k1067 * _k1776 - _k1082 * _k1784 - _k1779 * _k1062 - _k1761 * _k1058
+        - _k1063 * _k1775 - _k1078 * _k1783 - _k1780 * _k1064 - _k1053 * _k1754
+        - _k1768 * _k1069 - _k1781 * _k1068;
+    let _k1787 = (-(_k1024 * _k1781) - _k1086 * _k1786 - _k1033 * _k1754
+        - _k1761 * _k1026 - _k1028 * _k1769 - _k1784 * _k1050 - _k1768 * _k1023
+        - _k1048 * _k1783 - _k1775 * _k1036 - _k1022 * _k1776 - _k1032 * _k1782
+        - _k1052 * _k1785 - _k1779 * _k1035 - _k1778 * _k1031 - _k1037 * _k1780
+        + (_k838 * _k1751 + _k1758 * _k845 - _k1774 * _k832 + _k793 * _k1771
+            - _k827 * _k1760 + _k1745 * _k956 + _k791 * _k1753 + _k835 * _k1767
+            - _k1749 * _k811 + _k1739 + _k1763 * _k843 + _k1756 * _k850
+            - 2.50000279 * _k1743 + _k1773 * _k797 - _k816 * _k1765 - _k1045 * _k1747))
+        + (-(_k1027 * _k1777));
+    let _k1788 = (-(_k965 * _k1784) - _k623 * _k1769 - _k1778 * _k683 - _k1785 * _k1021
+        - _k1777 * _k619 - _k574 * _k1776 - _k1754 * _k673 - _k638 * _k1761
+        - _k1781 * _k570 - _k559 * _k1775
+        + (-(_k780 * _k1767) - _k1756 * _k753 - _k663 * _k1753 - _k1751 * _k720 + _k1732
+            - _k1746 * _k956 - 2.50000279 * _k1742 - _k478 * _k1771 - _k657 * _k1758
+            - _k1763 * _k596 + _k1747 * _k806 - _k1773 * _k717) - _k677 * _k1782
+        - _k1779 * _k704 - _k1093 * _k1783 - _k1768 * _k580 - _k709 * _k1780)
+        + (-(_k1090 * _k1786) - _k1092 * _k1787);
+    let _k1789 = _k1095 * _k1788;
+    let _k1790 = _k1789 + _k1742;
+    let _k1791 = _k1088 * _k1787 - _k1092 * _k1789;
+    let _k1792 = _k1791 + _k1743;
+    let _k1793 = -(_k1086 * _k1791) + _k1084 * _k1786 - _k1789 * _k1090;
+    let _k1794 = -(_k1789 * _k1021) + _k1785 * _k1020 - _k1793 * _k1081
+        - _k1052 * _k1791;
+    let _k1795 = _k964 * _k1784 - _k1791 * _k1050 - _k1789 * _k965 - _k1082 * _k1793
+        - _k1794 * _k1013;
+    let _k1796 = _k1747
+        + (-(_k955 * _k1795) - _k1048 * _k1791 + _k882 * _k1783 - _k1794 * _k1009
+            - _k1078 * _k1793 - _k1789 * _k1093);
+    let _k1797 = _k1744 + _k1793;
+    let _k1798 = _k1746 + _k1795;
+    let _k1799 = _k1794 + _k1745;
+    let _k1800 = _k558 - _k559 * _k1790 - _k1792 * _k1036 - _k782 * _k1796
+        - _k1063 * _k1797 - _k1798 * _k887 - _k1799 * _k966;
+    let _k1801 = -(_k704 * _k1790) - _k1035 * _k1792 - _k1798 * _k912 + _k1770
+        - _k773 * _k1796 - _k1797 * _k1062 - _k969 * _k1799;
+    let _k1802 = _k1755 - _k1059 * _k1797 - _k1798 * _k910 - _k984 * _k1799
+        - _k1028 * _k1792 - _k756 * _k1796 - _k623 * _k1790;
+    let _k1803 = -(_k574 * _k1790) - _k1022 * _k1792 + _k1766 - _k1799 * _k977
+        - _k1067 * _k1797 - _k1798 * _k911 - _k779 * _k1796;
+    let _k1804 = -(_k1796 * _k700) + _k1762 - _k1068 * _k1797 - _k1798 * _k884
+        - _k1799 * _k976 - _k1024 * _k1792 - _k1790 * _k570;
+    let _k1805 = -(_k1054 * _k1797) - _k1798 * _k913 - _k1792 * _k1031 - _k683 * _k1790
+        - _k757 * _k1796 + _k1748 - _k987 * _k1799;
+    let _k1806 = _k1759 - _k1026 * _k1792 - _k1798 * _k888 - _k1058 * _k1797
+        - _k638 * _k1790 - _k656 * _k1796 - _k1799 * _k981;
+    let _k1807 = -(_k1799 * _k975) - _k1069 * _k1797 + _k1764 - _k580 * _k1790
+        - _k1798 * _k914 - _k730 * _k1796 - _k1792 * _k1023;
+    let _k1808 = -(_k915 * _k1798) - _k1799 * _k983 - _k1057 * _k1797 + _k1757
+        - _k1796 * _k660 - _k1790 * _k619 - _k1027 * _k1792;
+    let _k1809 = -(_k1796 * _k729) - _k1798 * _k886 - _k988 * _k1799 - _k1033 * _k1792
+        - _k1053 * _k1797 + _k1750 - _k1790 * _k673;
+    let _k1810 = -(_k1799 * _k967) + _k1772 - _k1798 * _k916 - _k1037 * _k1792
+        - _k709 * _k1790 - _k1797 * _k1064 - _k719 * _k1796;
+    let _k1811 = -(_k698 * _k1796) - _k1055 * _k1797 - _k1799 * _k986 - _k1032 * _k1792
+        + _k1752 - _k1798 * _k885 - _k677 * _k1790;
+    let _k1812 = (_k482 * _k1800 + _k921 * _k1801 + _k1798 * _k962 - _k1730
+        + _k909 * _k1796 + _k1802 * _k918 - _k1045 * _k1797 + _k1803 * _k934
+        + _k1799 * _k1010 + _k927 * _k1804 + _k956 * _k1790 + _k931 * _k1805
+        + _k1806 * _k938 + _k1807 * _k946 + _k1808 * _k952 + _k924 * _k1809)
+        + (_k1810 * _k941 + _k1811 * _k949);
+    let _k1813 = 2.50000279 * _k1797 + _k1811 * _k948 + _k926 * _k1804 + _k1810 * _k940
+        - _k1045 * _k1798 + _k951 * _k1808 + _k1809 * _k923 + _k1802 * _k917
+        + _k1803 * _k933 + _k1806 * _k854 + _k873 * _k1805 - _k1737 + _k920 * _k1801
+        + _k1799 * _k806 + _k480 * _k1800 + _k1807 * _k870;
+    let _k1814 = _k1813 * _k33;
+    let _k1815 = _k811 * _k1792 + _k873 * _k1797 + _k814 * _k1796 + _k1811 * _k696
+        + _k1799 * _k997 + _k727 * _k1809 + _k1798 * _k931 + _k771 * _k1805 - _k1445;
+    let _k1816 = _k792 * _k1796 + _k679 * _k1811 + _k663 * _k1790 + _k696 * _k1805
+        + _k1809 * _k665 - _k1480 - _k791 * _k1792 + _k1799 * _k989 + _k1798 * _k949
+        + _k1797 * _k948;
+    let _k1817 = (_k1810 * _k971 + _k968 * _k1800 + _k1807 * _k1004 + _k1809 * _k995
+        + _k973 * _k1804 + _k1811 * _k989 + _k1798 * _k1010 + _k993 * _k1808
+        + _k979 * _k1801 + _k997 * _k1805 - _k1735 + _k1802 * _k1006 + _k1796 * _k1003
+        + _k1806 * _k982 - _k956 * _k1792 + _k1799 * _k1018)
+        + (_k1797 * _k806 + _k1803 * _k991);
+    let _k1818 = 0.0005426192213171667 * _k1809 + _k1797 * _k923 - _k1482
+        + _k727 * _k1805 + _k840 * _k1796 + _k1799 * _k995 + _k720 * _k1790
+        - _k838 * _k1792 + _k1811 * _k665 + _k1798 * _k924;
+    let _k1819 = (_k1811 * _k792 + _k796 * _k1801 + _k1804 * _k844 + _k847 * _k1808
+        + _k830 * _k1806 + _k822 * _k1807 + _k1810 * _k799 + _k814 * _k1805
+        + _k834 * _k1800 + _k840 * _k1809 + _k1799 * _k1003 + _k1802 * _k851
+        + _k837 * _k1803 + _k880 * _k1796 - _k1790 * _k806 + _k1045 * _k1792)
+        + (-_k1675 + _k1798 * _k909);
+    let _k1820 = _k1804 * _k596 + _k657 * _k1808 + _k1803 * _k780 + _k1810 * _k717
+        + _k478 * _k1801 + _k663 * _k1811 - _k1732 + _k720 * _k1809 + _k1802 * _k753
+        + 2.50000279 * _k1790 - _k1796 * _k806 + _k1798 * _k956;
+    let _k1821 = 2.0 * _k1820 * _k31;
+    let _k1822 = 2.50000279 * _k1792 - _k1802 * _k850 - _k1808 * _k845 + _k816 * _k1807
+        - _k1811 * _k791 - _k1799 * _k956 - _k1804 * _k843 + _k1045 * _k1796 - _k1739
+        - _k1803 * _k835 + _k1806 * _k827 + _k811 * _k1805 - _k1810 * _k797
+        - _k793 * _k1801 + _k832 * _k1800 - _k838 * _k1809;
+    let _k1823 = 2.0 * _k1822 * _k35;
+    let _k1824 = _k1814 + _k104 * _k1817 + _k1818 * _k111 + _k117 * _k1819 + _k1821
+        + _k1812 * _k113 + _k108 * _k1816 + _k1823 + _k1815 * _k116;
+    let _k1825 = _k1822 * _k13;
+    let _k1826 = 2.0 * _k2 * _k1820;
+    let _k1827 = 2.0 * _k8 * _k1813;
+    let _k1828 = _k1815 * _k156 + _k1816 * _k159 + _k157 * _k1817 - _k161 * _k1824
+        + _k1825 + _k1812 * _k154 + _k1826 + _k1827 + _k1818 * _k153 + _k1819 * _k151;
+    let _k1829 = 2.0 * _k56 * _k1813;
+    let _k1830 = _k54 * _k1820;
+    let _k1831 = 2.0 * _k1822 * _k55;
+    let _k1832 = _k1815 * _k190 + _k1812 * _k187 + _k185 * _k1816 - _k1828 * _k194
+        + _k1818 * _k188 + _k1829 + _k189 * _k1817 + _k1819 * _k186 + _k1830 + _k1831
+        - _k192 * _k1824;
+    let _k1833 = -_k1687 + _k1802 * _k658 + 0.0005426192213171667 * _k1808
+        + _k847 * _k1796 - _k1792 * _k845 + _k951 * _k1797 + _k1806 * _k611
+        + _k1799 * _k993 + _k657 * _k1790 + _k1798 * _k952;
+    let _k1834 = -(_k850 * _k1792) + _k851 * _k1796 + _k753 * _k1790 + _k1806 * _k634
+        + _k917 * _k1797 + _k658 * _k1808 + _k1799 * _k1006 + _k1798 * _k918
+        + _k1802 * _k754 - _k1195;
+    let _k1835 = _k611 * _k1808 - _k1685 + _k827 * _k1792 + _k830 * _k1796
+        + _k1797 * _k854 + _k1802 * _k634 + _k1798 * _k938 + _k1806 * _k654
+        + _k982 * _k1799;
+    let _k1836 = _k169 * _k1812 + _k1814 - _k201 * _k1832 + _k177 * _k1833
+        + _k180 * _k1834 + _k204 * _k1835 - _k172 * _k1824 + _k1821 - _k1828 * _k184
+        + _k1823 + _k168 * _k1817 + _k170 * _k1819;
+    let _k1837 = _k175 * _k1833 + _k1834 * _k182 - _k218 * _k1836 - _k1828 * _k219
+        + _k206 * _k1835 + _k131 * _k1812 + _k1825 + _k1826 + _k1819 * _k130
+        - _k1832 * _k220 - _k217 * _k1824 + _k1827 + _k71 * _k1817;
+    let _k1838 = -(_k1832 * _k211) - _k1828 * _k166 + _k212 * _k1833 + _k1835 * _k213
+        + _k1819 * _k124 + _k120 * _k1812 + _k1834 * _k209 - _k1837 * _k222 + _k1829
+        - _k1836 * _k215 + _k1830 + _k1831 - _k126 * _k1824 + _k53 * _k1817;
+    let _k1839 = -(_k793 * _k1792) + _k774 * _k1801 + _k777 * _k1800 + _k979 * _k1799
+        + _k1810 * _k705 + _k478 * _k1790 + _k1798 * _k921 + _k796 * _k1796
+        + _k1797 * _k920 - _k1689;
+    let _k1840 = _k1797 * _k480 - _k1711 + _k1799 * _k968 + _k832 * _k1792
+        + _k787 * _k1800 + _k1798 * _k482 + _k834 * _k1796 + _k1810 * _k716
+        + _k777 * _k1801;
+    let _k1841 = _k1798 * _k941 + _k1800 * _k716 + _k705 * _k1801 + _k717 * _k1790
+        + _k799 * _k1796 - _k797 * _k1792 + _k1799 * _k971 + _k940 * _k1797 - _k1713
+        + 0.0005426192213171667 * _k1810;
+    let _k1842 = _k1814 - _k1838 * _k361 - _k333 * _k1824 + _k1812 * _k329
+        + _k325 * _k1840 - _k362 * _k1837 + _k1819 * _k330 + _k1821 - _k1832 * _k344
+        + _k1823 + _k348 * _k1841 - _k1836 * _k343 - _k1828 * _k363 + _k331 * _k1817
+        + _k358 * _k1839;
+    let _k1843 = _k366 * _k1839 - _k1838 * _k382 + _k1819 * _k369 - _k372 * _k1824
+        - _k1828 * _k374 + _k1840 * _k375 - _k385 * _k1842 + _k1825 + _k1826
+        + _k368 * _k1812 - _k383 * _k1837 + _k370 * _k1817 - _k1836 * _k378
+        - _k379 * _k1832 + _k1827 + _k1841 * _k367;
+    let _k1844 = -(_k843 * _k1792) - _k1322 + _k596 * _k1790 + _k1804 * _k599
+        + _k1803 * _k576 + _k926 * _k1797 + _k1807 * _k595 + _k1798 * _k927
+        + _k973 * _k1799 + _k844 * _k1796;
+    let _k1845 = (-(_k1836 * _k339) + _k1819 * _k307 - _k340 * _k1832 - _k1842 * _k391
+        - _k310 * _k1824 - _k1828 * _k312 - _k342 * _k1837 - _k388 * _k1843
+        + _k1840 * _k327 + _k1829 + _k356 * _k1839 + _k1830 - _k1838 * _k352 + _k1831
+        + _k1817 * _k306 + _k308 * _k1812) + (_k350 * _k1841);
+    let _k1846 = _k1803 * _k737 + _k1798 * _k946 + _k870 * _k1797 - _k1700
+        + _k1799 * _k1004 + _k816 * _k1792 + _k1807 * _k751 + _k822 * _k1796
+        + _k1804 * _k595;
+    let _k1847 = -(_k835 * _k1792) + _k837 * _k1796 + _k1804 * _k576 + _k1798 * _k934
+        + _k780 * _k1790 - _k1461 + _k1799 * _k991 + 0.0005426192213171667 * _k1803
+        + _k933 * _k1797 + _k1807 * _k737;
+    let _k1848 = (-(_k422 * _k1838) + _k1814 - _k424 * _k1842 - _k426 * _k1843
+        + _k410 * _k1812 - _k418 * _k1828 - _k412 * _k1824 - _k420 * _k1837
+        + _k408 * _k1817 - _k1845 * _k430 - _k417 * _k1836 + _k1819 * _k409
+        + _k1844 * _k428 + _k1847 * _k435 - _k415 * _k1832 + _k1821)
+        + (_k1823 + _k1846 * _k438);
+    let _k1849 = (-(_k1836 * _k266) - _k1838 * _k272 + _k258 * _k1812 - _k1828 * _k268
+        - _k444 * _k1843 + _k396 * _k1844 + _k1825 + _k1826 - _k1845 * _k393
+        + _k1846 * _k440 - _k1848 * _k443 - _k270 * _k1837 - _k267 * _k1832
+        + _k433 * _k1847 + _k1819 * _k259 - _k262 * _k1824)
+        + (_k1827 + _k260 * _k1817 - _k365 * _k1842);
+    let _k1850 = _k121 + _k122 + _k883 * _k113 + _k117 * _k699 + _k123 + _k974 * _k104;
+    let _k1851 = _k119 * _k1850;
+    let _k1852 = _k72 + _k73 + _k883 * _k154 + _k164 - _k1851 * _k160 + _k151 * _k699
+        + _k974 * _k157;
+    let _k1853 = -(_k1851 * _k191) + _k196 + _k883 * _k187 + _k197 - _k1852 * _k194
+        + _k186 * _k699 + _k198 + _k974 * _k189;
+    let _k1854 = _k199 * _k1853;
+    let _k1855 = -(_k200 * _k1854) + _k121 + _k122 + _k974 * _k168 + _k883 * _k169
+        + _k123 - _k171 * _k1851 - _k1852 * _k184 + _k170 * _k699;
+    let _k1856 = _k208 * _k1855;
+    let _k1857 = _k1852 * _k163;
+    let _k1858 = -(_k195 * _k1854) + _k72 + _k73 - _k1856 * _k207 + _k164 + _k883 * _k131
+        - _k1857 * _k167 - _k132 * _k1851 + _k974 * _k71 + _k130 * _k699;
+    let _k1859 = -(_k1858 * _k222) - _k1851 * _k125 + _k196 + _k197 + _k883 * _k120
+        + _k124 * _k699 + _k198 - _k1857 * _k165 - _k210 * _k1854 + _k974 * _k53
+        - _k1855 * _k215;
+    let _k1860 = _k223 * _k1859;
+    let _k1861 = _k121 - _k1858 * _k362 + _k122 - _k343 * _k1855 - _k333 * _k1850 + _k123
+        + _k974 * _k331 - _k335 * _k1854 + _k330 * _k699 + _k883 * _k329 - _k1860 * _k353
+        - _k1857 * _k334;
+    let _k1862 = _k364 * _k1861;
+    let _k1863 = -(_k376 * _k1854) + _k72 + _k883 * _k368 + _k73 + _k369 * _k699
+        - _k1858 * _k383 - _k1857 * _k373 + _k164 + _k974 * _k370 - _k371 * _k1851
+        - _k1860 * _k381 - _k1855 * _k378 - _k1862 * _k384;
+    let _k1864 = -(_k1852 * _k312) - _k1858 * _k342 + _k883 * _k308 - _k1862 * _k359
+        + _k196 + _k974 * _k306 + _k197 - _k1860 * _k351 - _k1854 * _k337
+        - _k1855 * _k339 - _k1851 * _k309 - _k388 * _k1863 + _k307 * _k699 + _k198;
+    let _k1865 = (-(_k413 * _k1857) - _k1864 * _k430 - _k424 * _k1861 + _k428 * _k565
+        + _k121 - _k1860 * _k421 + _k562 * _k435 + _k122 + _k974 * _k408 + _k883 * _k410
+        - _k426 * _k1863 + _k123 + _k438 * _k561 - _k420 * _k1858 - _k414 * _k1854
+        - _k411 * _k1851) + (-(_k417 * _k1855) + _k409 * _k699);
+    let _k1866 = _k1865 * _k442;
+    let _k1867 = _k1858 * _k221;
+    let _k1868 = _k386 * _k1863;
+    let _k1869 = _k1864 * _k392;
+    let _k1870 = (-(_k441 * _k1866) - _k270 * _k1858 - _k1857 * _k263 + _k72 + _k73
+        - _k1860 * _k271 - _k365 * _k1861 - _k1869 * _k390 + _k562 * _k433
+        - _k444 * _k1863 + _k883 * _k258 + _k974 * _k260 + _k164 + _k259 * _k699
+        - _k1855 * _k266 - _k264 * _k1854)
+        + (_k396 * _k565 + _k440 * _k561 - _k261 * _k1851);
+    let _k1871 = _k445 * _k1870;
+    let _k1872 = (-(_k1838 * _k1860) - _k1851 * _k1824 + _k883 * _k1812 + _k1846 * _k561
+        + _k974 * _k1817 - _k1866 * _k1848 - _k1832 * _k1854 + _k1844 * _k565
+        - _k1867 * _k1837 + _k1829 - _k1868 * _k1843 + _k1830 - _k1828 * _k1857
+        - _k1856 * _k1836 - _k1862 * _k1842 + _k562 * _k1847)
+        + (_k1831 - _k1849 * _k1871 + _k1819 * _k699 - _k1869 * _k1845);
+    let _k1873 = 1.0
+        / ((-(_k1860 * _k1859) - _k1869 * _k1864 - _k1851 * _k1850 + _k974 * _k974
+            + _k196 + _k197 - _k1868 * _k1863 - _k1857 * _k1852 + _k565 * _k565
+            - _k1856 * _k1855 + _k699 * _k699 - _k1853 * _k1854 - _k1862 * _k1861
+            - _k1870 * _k1871 - _k1858 * _k1867 + _k561 * _k561)
+            + (_k198 + _k562 * _k562 - _k1866 * _k1865 + _k883 * _k883));
+    let _k1874 = _k1872 * _k1873;
+    let _k1875 = _k445 * _k1849 - _k1874 * _k1871;
+    let _k1876 = -(_k1874 * _k1866) + _k1848 * _k442 - _k1875 * _k443;
+    let _k1877 = -(_k1875 * _k393) + _k1845 * _k392 - _k1876 * _k430 - _k1869 * _k1874;
+    let _k1878 = -(_k444 * _k1875) - _k1868 * _k1874 - _k388 * _k1877 + _k386 * _k1843
+        - _k426 * _k1876;
+    let _k1879 = -(_k1862 * _k1874) - _k1878 * _k385 + _k1842 * _k364 - _k1875 * _k365
+        - _k424 * _k1876 - _k1877 * _k391;
+    let _k1880 = -(_k361 * _k1879) - _k1860 * _k1874 - _k272 * _k1875 - _k422 * _k1876
+        + _k1838 * _k223 - _k1878 * _k382 - _k1877 * _k352;
+    let _k1881 = -(_k1880 * _k222) - _k270 * _k1875 + _k221 * _k1837 - _k342 * _k1877
+        - _k420 * _k1876 - _k362 * _k1879 - _k1878 * _k383 - _k1874 * _k1867;
+    let _k1882 = _k208 * _k1836 - _k1878 * _k378 - _k1881 * _k218 - _k1877 * _k339
+        - _k1880 * _k215 - _k343 * _k1879 - _k1875 * _k266 - _k417 * _k1876
+        - _k1856 * _k1874;
+    let _k1883 = -(_k344 * _k1879) - _k340 * _k1877 - _k415 * _k1876 - _k1881 * _k220
+        - _k1880 * _k211 - _k1878 * _k379 + _k199 * _k1832 - _k1882 * _k201
+        - _k1874 * _k1854 - _k1875 * _k267;
+    let _k1884 = -(_k1857 * _k1874) - _k418 * _k1876 - _k363 * _k1879 - _k1877 * _k312
+        - _k166 * _k1880 - _k1881 * _k219 - _k1883 * _k194 - _k1875 * _k268
+        - _k1878 * _k374 - _k1882 * _k184 + _k1828 * _k163;
+    _out[0] = ::libm::sqrt(_k1875 * _k1875 + _k1874 * _k1872 * _k1873) / _k1876;
+    _out[1] = ::libm::sqrt(_k1877 * _k1877 + _k1878 * _k1878) / _k1879;
+    _out[2] = ::libm::sqrt(_k1881 * _k1881 + _k1880 * _k1880) / _k1882;
+    _out[3] = ::libm::sqrt(_k1883 * _k1883 + _k1884 * _k1884)
+        / (-(_k310 * _k1877) - _k1874 * _k1851 - _k1875 * _k262 - _k1882 * _k172
+            + _k119 * _k1824 - _k161 * _k1884 - _k126 * _k1880 - _k1878 * _k372
+            - _k217 * _k1881 - _k412 * _k1876 - _k333 * _k1879 - _k1883 * _k192);
     commit(_out, out, "friction_cone_ratios")
 }
 

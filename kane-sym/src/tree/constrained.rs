@@ -169,9 +169,9 @@ impl Tree {
             None
         };
 
-        // F^c = inverse dynamics - w (Eq. 96): in the accelerations for `constraint_forces`
-        // (which takes them), and at the closed-form u' for the contact forces, so that one
-        // evaluation shares the forward pass with u' itself.
+        // F^c = inverse dynamics - w (Eq. 96), in the accelerations for `constraint_forces`
+        // (which takes them); for the contact forces at the closed-form u', so that one
+        // evaluation shares everything with u' itself.
         let generalized = |g: &mut Graph, accelerations: &[NodeId]| -> Result<Vec<NodeId>> {
             let id = rnea(g, &bodies, &kin, &vars.u, accelerations)?;
             Ok((0..n)
@@ -182,8 +182,20 @@ impl Tree {
                 .collect())
         };
         let fc_tree = generalized(&mut g, &vars.u_dot)?;
+        // At the solved u', `M u' - f` from the `M` and `f` u' was solved with (only the
+        // speeds the contact rows touch are emitted: the graph keeps what is used).
         let solved: Vec<NodeId> = (0..n).map(|k| u_dot[position[k]]).collect();
-        let fc_solved = generalized(&mut g, &solved)?;
+        let fc_solved: Vec<NodeId> = (0..n)
+            .map(|k| {
+                let mut terms = vec![g.neg(force[k])];
+                for (j, &a) in solved.iter().enumerate() {
+                    if !super::inverse::is_zero(&g, mass[k * n + j]) {
+                        terms.push(g.mul([mass[k * n + j], a]));
+                    }
+                }
+                g.add_kept(terms)
+            })
+            .collect();
         let lambda = forces_of(&mut g, &rows, &fc_solved);
         let contacts = contact_forces(&mut g, set, lambda);
         let residual_velocity: Vec<NodeId> = (0..m)
