@@ -1,6 +1,7 @@
 //! Robots held by contacts (`Tree::contact_set`, `Tree::derive_contacts`): the paper's form
-//! (no multipliers, `u_D = A u_I`, the contact forces from Eq. 96) against the KKT solution
-//! with multipliers, from Pinocchio's `M`, `nle`, contact Jacobians and classical
+//! (no multipliers, `u_D = A u_I`, the contact forces from Eq. 96, the plastic impact onto the
+//! set) against the KKT solution with multipliers (and the impact's, cross-checked against
+//! Pinocchio's `impulseDynamics` for contacts with the ground), from Pinocchio's `M`, `nle`, contact Jacobians and classical
 //! accelerations (`tests/reference/contacts_pinocchio.py`, which also checks that solution
 //! against Pinocchio's own `constraintDynamics`: 1.7e-12 at worst), on 100 random consistent
 //! states per set (every contact frame at rest).
@@ -54,9 +55,10 @@ fn check_set(label: &str, tree: &Tree, contacts: &[Contact], fixture: &Value) ->
     assert_eq!(eqs.n_independent + set.rows(), order.len());
     let states = fixture["states"].as_array().expect("states");
     assert!(states.len() >= 20, "{label}: too few states");
-    let (mut worst_a, mut worst_f) = (0.0f64, 0.0f64);
+    let (mut worst_a, mut worst_f, mut worst_i) = (0.0f64, 0.0f64, 0.0f64);
     for (k, s) in states.iter().enumerate() {
         let (q, v, tau) = (numbers(&s["q"]), numbers(&s["v"]), numbers(&s["tau"]));
+        let none = vec![0.0; v.len()];
         let u: Vec<f64> = order.iter().map(|&i| v[i]).collect();
         let u_dot = solve(&eqs, &q, &u, &tau);
         let mut ddq = vec![0.0; u.len()];
@@ -79,8 +81,21 @@ fn check_set(label: &str, tree: &Tree, contacts: &[Contact], fixture: &Value) ->
             "{label}, state {k}: u_D - A u_I = {worst:e} (|A| |u| = {scale:e})"
         );
         (worst_a, worst_f) = (worst_a.max(ea), worst_f.max(ef));
+        // A plastic impact onto the set from speeds that break it.
+        let v_minus = numbers(&s["v_minus"]);
+        let before: Vec<f64> = order.iter().map(|&i| v_minus[i]).collect();
+        let output = |name: &str| &eqs.outputs.iter().find(|o| o.name == name).expect("emitted").entries;
+        let after = eqs.graph.eval(output("impact"), &at(&q, &before, &none, &tau));
+        let mut v_plus = vec![0.0; after.len()];
+        order.iter().zip(&after).for_each(|(&i, &a)| v_plus[i] = a);
+        let impulse = eqs.graph.eval(output("contact_impulses"), &at(&q, &before, &none, &tau));
+        let (ei, ej) = (relative(&v_plus, &numbers(&s["v_plus"])), relative(&impulse, &numbers(&s["impulse"])));
+        assert!(ei <= bound && ej <= bound, "{label}, state {k}: impact off by {ei:e}, impulses by {ej:e}");
+        worst_i = worst_i.max(ei.max(ej));
     }
-    eprintln!("{label}: worst relative error u' {worst_a:.1e}, contact forces {worst_f:.1e}");
+    eprintln!(
+        "{label}: worst relative error u' {worst_a:.1e}, contact forces {worst_f:.1e}, impact and impulses {worst_i:.1e}"
+    );
     (worst_a, worst_f)
 }
 
@@ -245,6 +260,14 @@ fn the_committed_four_feet_module_matches_pinocchio() {
             assert!((ratio - reference).abs() <= within, "state {k}, foot {c}: ratio {ratio} vs {reference}");
         }
         (worst_a, worst_f) = (worst_a.max(ea), worst_f.max(ef));
+        let v_minus = numbers(&s["v_minus"]);
+        let before: [f64; m::NU] = std::array::from_fn(|i| v_minus[order[i]]);
+        let mut after = [0.0; m::NU];
+        m::impact(0.0, &q, &before, &[0.0; m::NP], &mut after).unwrap();
+        let mut v_plus = vec![0.0; m::NU];
+        order.iter().zip(&after).for_each(|(&i, &a)| v_plus[i] = a);
+        let ei = relative(&v_plus, &numbers(&s["v_plus"]));
+        assert!(ei <= bound, "state {k}: impact off by {ei:e}");
     }
     eprintln!(
         "solo12_floating_four_feet (compiled): worst relative error u' {worst_a:.1e}, contact forces {worst_f:.1e}"

@@ -11,6 +11,8 @@
 //   contact_forces: 3816 adds, 3728 muls, 19 divs, 12 sincos (7575 total)
 //   friction_cone_ratios: 3818 adds, 3733 muls, 21 divs, 12 sincos, 2 sqrt (7586 total)
 //   energy: 461 adds, 569 muls, 0 divs, 12 sincos (1042 total)
+//   impact: 2349 adds, 2292 muls, 13 divs, 12 sincos (4666 total)
+//   contact_impulses: 2753 adds, 2705 muls, 19 divs, 12 sincos (5489 total)
 
 /// Model name.
 #[allow(dead_code)]
@@ -271,24 +273,24 @@ pub fn q_dot(
 ///
 /// First levels (795 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `base_vx' = 1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])*(-[1956 ops]*[1821 ops]*[6873 ops] - [1458 ops]*[6805 ops]*[1428 ops] - [2573 ops]*[2822 ops]*[7022 ops] - [1 ops]*[9 ops]*[6316 ops] - [1 ops]*[6316 ops]*[9 ops] + [13 more terms, 83685 ops]) + (-[550 ops]*[272 ops] - [272 ops]*[642 ops] - [15 ops]*[23 ops]*[259 ops] - [1458 ops]*[3621 ops]*[1428 ops] - [5145 ops]*[2573 ops]*[2822 ops] + [13 more terms, 21800 ops])*1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])`
-/// - `base_vy' = (1/[2960 ops]*(-[6353 ops] + [6319 ops] - [6875 ops] - [6285 ops] - [7024 ops] + [12 more terms, 77107 ops]) - 1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops])*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops])) + (1/[2960 ops]*(-[835 ops] - [834 ops] - [653 ops] - [561 ops] - [4505 ops] + [12 more terms, 19659 ops]) - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops]))`
-/// - `base_vz' = (-1/[2572 ops]*([7105 ops] - [7175 ops])*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops]) + 1/[2572 ops]*(-[6353 ops] - [6945 ops] - [6280 ops] - [6353 ops] - [6285 ops] + [11 more terms, 70722 ops]) - 1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops]*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops])) + ((-[556 ops] + [1793 ops] - [561 ops] - [561 ops] - [557 ops] + [11 more terms, 17480 ops])*1/[2572 ops] - 1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops])*([5670 ops] - [6172 ops]) - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops])`
-/// - `base_wx' = (-1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])*([7105 ops] - [7175 ops]) + 1/[2226 ops]*([6492 ops] - [6387 ops] - [6318 ops] - [6875 ops] - [6280 ops] + [10 more terms, 63648 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*(-[7179 ops] + [7023 ops] - [7175 ops]) - 1/[2226 ops]*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops])*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops])) + (1/[2226 ops]*(-[568 ops] - [596 ops] - [688 ops] + [2543 ops] - [869 ops] + [10 more terms, 12421 ops]) - 1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])*([5670 ops] - [6172 ops]) - 1/[2226 ops]*(-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*([5206 ops] - [6176 ops] - [6172 ops]))`
-/// - `base_wy' = (-(-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*([7105 ops] - [7175 ops])*1/[1820 ops] - (-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*(-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*1/[1820 ops] + 1/[1820 ops]*(-[6318 ops] - [6353 ops] - [6387 ops] - [6318 ops] - [6285 ops] + [9 more terms, 57458 ops]) - 1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops])*1/[1820 ops] - (-[7179 ops] + [7023 ops] - [7175 ops])*(-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*1/[1820 ops]) + (-(-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*([5206 ops] - [6176 ops] - [6172 ops])*1/[1820 ops] - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*1/[1820 ops] - (-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*([5670 ops] - [6172 ops])*1/[1820 ops] - (-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops])*1/[1820 ops] + (-[869 ops] - [596 ops] - [688 ops] - [193 ops] - [603 ops] + [9 more terms, 10566 ops])*1/[1820 ops])`
-/// - `base_wz' = (-1/[3375 ops]*1/[1457 ops]*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops])*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops]) - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*([7105 ops] - [7175 ops])*1/[1457 ops] - (-[7179 ops] + [7023 ops] - [7175 ops])*(-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops] + 1/[1457 ops]*([6489 ops] - [6353 ops] - [6387 ops] - [6318 ops] - [6285 ops] + [8 more terms, 50481 ops]) - (-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops])*(-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops] - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*(-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*1/[1457 ops]) + (1/[1457 ops]*(-[596 ops] - [338 ops] - [195 ops] + [2882 ops] - [195 ops] + [8 more terms, 5270 ops]) - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[3375 ops]*1/[1457 ops]*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops]*(-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops]) - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops])*1/[1457 ops] - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*1/[1457 ops]*([5670 ops] - [6172 ops]) - (-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops]*([5206 ops] - [6176 ops] - [6172 ops]))`
-/// - `u_FR_HAA' = (-(-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3375 ops]*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops])*1/[99 ops] - (-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops])*1/[99 ops] + (-[6318 ops] - [6248 ops] - [6270 ops] - [6183 ops] - [6296 ops] + [6 more terms, 31558 ops])*1/[99 ops] + [2 more terms, 14368 ops]) + (-([5670 ops] - [6172 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] + (tau_FR_HAA - [180 ops] - [388 ops] - [309 ops])*1/[99 ops] - (-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [63 ops] - [14 ops] - [25 ops])*([5206 ops] - [6176 ops] - [6172 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[3375 ops]*1/[99 ops] + [2 more terms, 12406 ops])`
-/// - `u_FR_HFE' = (-(-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops]) - 1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3375 ops]*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops]) - 1/[14 ops]*(-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops])*(-(973/5000)*[14 ops] - [38 ops] - [28 ops] + [11 ops]) + 1/[14 ops]*([246 ops] - [6197 ops] - [6228 ops] - [6171 ops] - [6184 ops] + [6 more terms, 37521 ops]) - 1/[14 ops]*(-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops])*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) + [3 more terms, 21618 ops]) + (-(-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops]) - 1/[14 ops]*(-[14 ops] + [16 ops])*([5670 ops] - [6172 ops]) - 1/[14 ops]*(-[16 ops] + [14 ops])*([5206 ops] - [6176 ops] - [6172 ops]) - 1/[14 ops]*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops])*(-[6176 ops] + [538 ops] - [6226 ops] - [6184 ops] - [6172 ops] + [2 more terms, 12406 ops]) + 1/[14 ops]*(tau_FR_HFE - [166 ops] - [245 ops]) + [3 more terms, 18610 ops])`
-/// - `u_FR_KFE' = (-1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops]) - 1/0.0005426192213171667*(-(7/500)*[9 ops] + [6 ops] + [6 ops])*(-[6176 ops] + [538 ops] - [6226 ops] - [6184 ops] - [6172 ops] + [2 more terms, 12406 ops]) - 1/0.0005426192213171667*([4 ops] + [4 ops])*cos(FR_HAA)*([5206 ops] - [6176 ops] - [6172 ops]) - 1/0.0005426192213171667*(-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*1/[3375 ops] - 1/0.0005426192213171667*(0.0005426192213171667 + [2 ops])*(-[6195 ops] - [6176 ops] - [6184 ops] - [6246 ops] + [271 ops] + [3 more terms, 18610 ops]) + [4 more terms, 18748 ops]) + (1/0.0005426192213171667*(-[6268 ops] - [6194 ops] + [161 ops] - [6171 ops] - [6296 ops] + [5 more terms, 31043 ops]) - 1/0.0005426192213171667*(-[7179 ops] + [7023 ops] - [7175 ops])*([4 ops] + [4 ops])*cos(FR_HAA) - 1/0.0005426192213171667*(-[7229 ops] - [7175 ops] - [7198 ops] - [7212 ops] + [6386 ops] + [2 more terms, 14368 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops])*([5 ops] - (973/5000)*[11 ops] - [22 ops]) + [4 more terms, 28860 ops])`
-/// - `u_HL_HAA' = (-(-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*1/[99 ops]*(-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops]) - 1/[99 ops]*([5206 ops] - [6176 ops] - [6172 ops])*([2 ops] - [63 ops] - [14 ops] - [25 ops]) - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*1/[3375 ops]*(-[28 ops] - [68 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [14 ops] - [63 ops] + [25 ops])*([5670 ops] - [6172 ops])*1/[99 ops] + (tau_HL_HAA - [180 ops] - [309 ops] - [387 ops])*1/[99 ops] + [2 more terms, 12423 ops]) + ((-[6296 ops] - [6353 ops] - [6198 ops] - [6183 ops] - [6227 ops] + [6 more terms, 31615 ops])*1/[99 ops] - (-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*(-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [14 ops] - [63 ops] + [25 ops])*([7105 ops] - [7175 ops])*1/[99 ops] - (-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] - [29 ops] + [27 ops] + [2 more terms, 50 ops])*1/[99 ops] - (-[45 ops] - (973/5000)*[17 ops] - [101 ops] + [45 ops] + [29 ops])*(-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops])*1/[99 ops] + [2 more terms, 14364 ops])`
-/// - `u_HL_HFE' = (-1/[14 ops]*([11 ops] + [28 ops] - [40 ops] + [15 ops] - (7/80)*[12 ops])*([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops]) - (-[29 ops] + [15 ops] + [13 ops] + [8 ops] + [7 ops])*1/[14 ops]*([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops]) - 1/[14 ops]*([11 ops] - [28 ops] - [38 ops] + [15 ops])*(-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops]) + 1/[14 ops]*(tau_HL_HFE - [166 ops] - [245 ops]) - (-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*(-[14 ops] - [5 ops] + [6 ops])*1/[14 ops]*1/[3375 ops] + [3 more terms, 18609 ops]) + (-(-[14 ops] + [16 ops])*([7105 ops] - [7175 ops])*1/[14 ops] - (-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops])*1/[14 ops]*([11 ops] + [28 ops] - [40 ops] + [15 ops] - (7/80)*[12 ops]) - ([13 ops] + [8 ops] + [7 ops] - [25 ops])*1/[14 ops]*([6386 ops] - [7212 ops] - [7179 ops] - [7198 ops] - [7229 ops] + [2 more terms, 14364 ops]) - ([14 ops] - [16 ops])*(-[7179 ops] + [7023 ops] - [7175 ops])*1/[14 ops] - (-[14 ops] - [5 ops] + [6 ops])*1/[14 ops]*1/[3375 ops]*(-[6875 ops] - [6807 ops] - [7024 ops] - [6318 ops] - [6318 ops] + [13 more terms, 83685 ops]) + [3 more terms, 20765 ops])`
-/// - `u_HL_KFE' = (-1/0.0005426192213171667*(-(7/80)*[9 ops] + [12 ops] + [5 ops] + [22 ops])*(-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([4 ops] + [4 ops])*1/0.0005426192213171667*([7105 ops] - [7175 ops])*sin(HL_HAA) - 1/0.0005426192213171667*(-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops])*([12 ops] + [6 ops] + [10 ops] + [6 ops]) - 1/0.0005426192213171667*([6 ops] + [10 ops] + [6 ops])*([6386 ops] - [7212 ops] - [7179 ops] - [7198 ops] - [7229 ops] + [2 more terms, 14364 ops]) - 1/0.0005426192213171667*(0.0005426192213171667 + [2 ops])*(-[7179 ops] - [7229 ops] - [7249 ops] - [7187 ops] - [7175 ops] + [3 more terms, 20765 ops]) + [4 more terms, 27896 ops]) + (-1/0.0005426192213171667*(-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops])*(-[22 ops] + [5 ops] + [12 ops]) - 1/0.0005426192213171667*([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops])*([12 ops] + [6 ops] + [10 ops] + [6 ops]) - 1/0.0005426192213171667*(-[561 ops] - [653 ops] - [288 ops] - [3991 ops] - [5516 ops] + [13 more terms, 21800 ops])*([4 ops] - (38482516772413/10000000000000000)*[3 ops])*1/[3375 ops] + 1/0.0005426192213171667*(tau_HL_KFE - [160 ops]) + ([4 ops] + [4 ops])*1/0.0005426192213171667*([5670 ops] - [6172 ops])*sin(HL_HAA) + [4 more terms, 24930 ops])`
-/// - `u_FL_KFE' = -(-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops])*(([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops])) - ([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops])*((-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops]) + (-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops])) - ([3376 ops]*[7172 ops] + [6115 ops]*[3376 ops])*([256 ops]*[5 ops]*[188 ops] + 2*[261 ops] - 2*[256 ops]*[189 ops]*[3 ops]) - (1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[158 ops] + [158 ops]) - 1/[255 ops]*(-[159 ops] + [158 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*([158 ops] - [159 ops])*([145 ops] + [145 ops] + [105 ops])) - ([256 ops]*[189 ops]*[98 ops] + [256 ops]*[188 ops]*[97 ops] - [256 ops]*[97 ops]*[189 ops])*((-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])) + [2 more terms, 14387 ops]`
-/// - `u_FL_HFE' = -(-2*[256 ops]*[3 ops]*[195 ops] - [256 ops]*[5 ops]*[194 ops] + 2*[261 ops])*([3376 ops]*[7172 ops] + [6115 ops]*[3376 ops]) - (-[97 ops]*[256 ops]*[194 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[97 ops]*[195 ops])*((-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops]) + (-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops])) - (-1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([162 ops] - [163 ops]) + 1/[255 ops]*([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops]) - 1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[162 ops] + [162 ops])) - (-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops])*(([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops])) - (-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops])*((-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])) + [2 more terms, 14387 ops]`
-/// - `u_FL_HAA' = -(([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops]) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops])*((-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])) - ([3376 ops]*[7172 ops] + [6115 ops]*[3376 ops])*([256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[195 ops]*[3 ops] + 2*[261 ops]) - (1/[255 ops]*([163 ops] - [163 ops])*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*(-[163 ops] + [163 ops])*([104 ops] + [144 ops] + [144 ops])) - ([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops])*((-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops]) + ([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops])) + [2 more terms, 14401 ops]`
-/// - `u_HR_HAA' = -([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops])*((-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])) - ([195 ops]*[256 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[195 ops]*[98 ops])*((-[7179 ops] - [7198 ops] + [6874 ops] - [7175 ops] - [7187 ops]) + (-[6184 ops] - [6172 ops] - [6176 ops] - [6195 ops] + [4279 ops])) - ((-[163 ops] + [163 ops])*1/[255 ops]*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([163 ops] - [163 ops])) - (2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops])*(([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops])) - ((-[7179 ops] + [7023 ops] - [7175 ops]) + ([5206 ops] - [6176 ops] - [6172 ops]))*([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops]) + [2 more terms, 14375 ops]`
-/// - `u_HR_HFE' = -((-[7179 ops] + [7023 ops] - [7175 ops]) + ([5206 ops] - [6176 ops] - [6172 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops]) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[194 ops])*((-[7179 ops] + [6944 ops] - [7187 ops] - [7175 ops]) + ([4787 ops] - [6176 ops] - [6172 ops] - [6184 ops])) - (-1/[255 ops]*(-[162 ops] + [163 ops])*([145 ops] + [145 ops] + [105 ops]) + 1/[255 ops]*([163 ops] - [162 ops])*([145 ops] + [105 ops] + [145 ops]) - ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([162 ops] - [162 ops])) - (([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops]))*(-2*[256 ops]*[194 ops]*[3 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops]) - ([3376 ops]*[7172 ops] + [6115 ops]*[3376 ops])*(-2*[256 ops]*[195 ops]*[3 ops] - [256 ops]*[194 ops]*[5 ops] + 2*[261 ops]) + [2 more terms, 14443 ops]`
-/// - `u_HR_KFE' = -((-[7179 ops] + [7023 ops] - [7175 ops]) + ([5206 ops] - [6176 ops] - [6172 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[7175 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7212 ops] - [7198 ops]) + ([3825 ops] - [6172 ops] - [6209 ops] - [6195 ops] - [6176 ops] - [6184 ops])) - (([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*(-[158 ops] + [158 ops]) + 1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([159 ops] - [158 ops]) - 1/[255 ops]*([159 ops] - [158 ops])*([145 ops] + [105 ops] + [145 ops])) - (-[256 ops]*[189 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops])*(([7105 ops] - [7175 ops]) + ([5670 ops] - [6172 ops])) - (-2*[256 ops]*[189 ops]*[3 ops] + [256 ops]*[5 ops]*[188 ops] + 2*[261 ops])*([3376 ops]*[7172 ops] + [6115 ops]*[3376 ops]) + [2 more terms, 14412 ops]`
+/// - `base_vx' = (-[71 ops]*[100 ops]*[6385 ops] - [6284 ops]*[272 ops] - [2573 ops]*[2822 ops]*[7022 ops] - [6284 ops]*[272 ops] - [6279 ops]*[272 ops] + [13 more terms, 84766 ops])*1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops]) + 1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])*(-[1956 ops]*[4196 ops]*[1821 ops] - [642 ops]*[272 ops] - [15 ops]*[23 ops]*[259 ops] - [2573 ops]*[2822 ops]*[5145 ops] - [550 ops]*[272 ops] + [13 more terms, 21294 ops])`
+/// - `base_vy' = (-(-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops]) + 1/[2960 ops]*(-[6280 ops] - [6285 ops] - [6285 ops] - [7024 ops] - [6353 ops] + [12 more terms, 77736 ops])) + ((-[561 ops] + [1793 ops] + [170 ops] - [561 ops] - [653 ops] + [12 more terms, 23309 ops])*1/[2960 ops] - 1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]))`
+/// - `base_vz' = (-(-[7175 ops] + [7105 ops])*1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops]) - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops] + 1/[2572 ops]*(-[6875 ops] - [6319 ops] - [6285 ops] - [6387 ops] - [6280 ops] + [11 more terms, 70792 ops])) + (1/[2572 ops]*(-[556 ops] - [3995 ops] - [557 ops] - [290 ops] - [653 ops] + [11 more terms, 15457 ops]) - 1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]) - 1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops])*([5670 ops] - [6172 ops]))`
+/// - `base_wx' = (-(-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*([5206 ops] - [6172 ops] - [6176 ops]) - 1/[2226 ops]*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]) - 1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])*([5670 ops] - [6172 ops]) + (-[568 ops] - [688 ops] - [596 ops] - [4601 ops] - [869 ops] + [10 more terms, 10363 ops])*1/[2226 ops]) + (-(-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[2226 ops]*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops]) - (-[7175 ops] + [7105 ops])*1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops]) + 1/[2226 ops]*(-[6285 ops] - [6318 ops] - [6318 ops] - [6387 ops] - [6875 ops] + [10 more terms, 63817 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*(-[7179 ops] - [7175 ops] + [7023 ops]))`
+/// - `base_wy' = (-(-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops])*1/[1820 ops] - (-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*([5206 ops] - [6172 ops] - [6176 ops])*1/[1820 ops] + (-[596 ops] + [2833 ops] - [869 ops] - [193 ops] - [603 ops] + [9 more terms, 8421 ops])*1/[1820 ops] - 1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*1/[1820 ops] - (-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*([5670 ops] - [6172 ops])*1/[1820 ops]) + (-(-[7175 ops] + [7105 ops])*(-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*1/[1820 ops] - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*1/[1820 ops] - (-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*(-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops])*1/[1820 ops] - (-[7179 ops] - [7175 ops] + [7023 ops])*(-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*1/[1820 ops] + (-[6285 ops] + [6487 ops] - [6387 ops] - [6387 ops] - [6807 ops] + [9 more terms, 56766 ops])*1/[1820 ops])`
+/// - `base_wz' = (-(-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops]*(-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops]) - (-[7179 ops] - [7175 ops] + [7023 ops])*(-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops] - (-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops]*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops]) - (-[7175 ops] + [7105 ops])*(-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*1/[1457 ops] - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[3375 ops]*1/[1457 ops]*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) + (-[6285 ops] + [6489 ops] - [6387 ops] - [6318 ops] - [6285 ops] + [8 more terms, 50549 ops])*1/[1457 ops]) + (([2882 ops] - [338 ops] - [195 ops] - [195 ops] - [596 ops] + [8 more terms, 5270 ops])*1/[1457 ops] - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*1/[1457 ops]*([5670 ops] - [6172 ops]) - 1/[3375 ops]*1/[1457 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops]*([5206 ops] - [6172 ops] - [6176 ops]) - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops]*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) - (-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*(-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops])`
+/// - `u_FR_HAA' = ((tau_FR_HAA - [180 ops] - [388 ops] - [309 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3375 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*1/[99 ops] - ([5670 ops] - [6172 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] - (-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] + [2 more terms, 12412 ops]) + (-(-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])*1/[99 ops] + ([389 ops] - [6353 ops] - [6323 ops] - [6318 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[3375 ops]*1/[99 ops] - (-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] + [2 more terms, 14368 ops])`
+/// - `u_FR_HFE' = (-1/[14 ops]*([538 ops] - [6172 ops] - [6209 ops] - [6176 ops] - [6195 ops] + [2 more terms, 12412 ops])*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops]) - 1/[14 ops]*(-[16 ops] + [14 ops])*([5206 ops] - [6172 ops] - [6176 ops]) - 1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops])*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - 1/[14 ops]*(-[14 ops] + [16 ops])*([5670 ops] - [6172 ops]) - (-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + [3 more terms, 12655 ops]) + (-1/[14 ops]*(-(973/5000)*[14 ops] - [38 ops] - [28 ops] + [11 ops])*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops]) - (-[7175 ops] + [7105 ops])*1/[14 ops]*(-[14 ops] + [16 ops]) - 1/[14 ops]*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops])*(-[7198 ops] - [7212 ops] + [6386 ops] - [7175 ops] - [7229 ops] + [2 more terms, 14368 ops]) - (-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops])*1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) - (-[7179 ops] - [7175 ops] + [7023 ops])*1/[14 ops]*(-[16 ops] + [14 ops]) + [3 more terms, 20728 ops])`
+/// - `u_FR_KFE' = (-1/0.0005426192213171667*(-[7198 ops] - [7212 ops] + [6386 ops] - [7175 ops] - [7229 ops] + [2 more terms, 14368 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/0.0005426192213171667*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*1/[3375 ops] + 1/0.0005426192213171667*(-[6315 ops] + [161 ops]) - 1/0.0005426192213171667*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])*([5 ops] - (973/5000)*[11 ops] - [22 ops]) + [4 more terms, 28873 ops]) + (-1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - 1/0.0005426192213171667*([4 ops] + [4 ops])*cos(FR_HAA)*([5206 ops] - [6172 ops] - [6176 ops]) - 1/0.0005426192213171667*([538 ops] - [6172 ops] - [6209 ops] - [6176 ops] - [6195 ops] + [2 more terms, 12412 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - (-[6246 ops] - [6184 ops] - [6226 ops] - [6176 ops] - [6195 ops] + [3 more terms, 12655 ops])*1/0.0005426192213171667*(0.0005426192213171667 + [2 ops]) + 1/0.0005426192213171667*(tau_FR_KFE - [160 ops]) + [4 more terms, 24757 ops])`
+/// - `u_HL_HAA' = (-(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] - [29 ops] + [27 ops] + [2 more terms, 50 ops])*1/[99 ops]*(-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops]) - (-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops])*(-[45 ops] - (973/5000)*[17 ops] - [101 ops] + [45 ops] + [29 ops])*1/[99 ops] + 1/[99 ops]*(-[6323 ops] - [6318 ops] - [6353 ops] + [388 ops]) - (-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])*1/[99 ops] - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[3375 ops]*(-[28 ops] - [68 ops])*1/[99 ops] + [2 more terms, 14368 ops]) + (-(-(86740799087429/10000000000000000)*[1 ops] - [14 ops] - [63 ops] + [25 ops])*1/[99 ops]*([5670 ops] - [6172 ops]) - (-[45 ops] - (973/5000)*[17 ops] - [101 ops] + [45 ops] + [29 ops])*1/[99 ops]*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - 1/[3375 ops]*(-[28 ops] - [68 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*1/[99 ops] - (-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*1/[99 ops] - 1/[99 ops]*([5206 ops] - [6172 ops] - [6176 ops])*([2 ops] - [63 ops] - [14 ops] - [25 ops]) + [2 more terms, 6734 ops])`
+/// - `u_HL_HFE' = (-(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*1/[14 ops]*([11 ops] - [28 ops] - [38 ops] + [15 ops]) - 1/[14 ops]*([11 ops] + [28 ops] - [40 ops] + [15 ops] - (7/80)*[12 ops])*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - (-[14 ops] + [16 ops])*1/[14 ops]*([5670 ops] - [6172 ops]) - ([13 ops] + [8 ops] + [7 ops] - [25 ops])*1/[14 ops]*(-[6176 ops] - [6226 ops] - [6172 ops] - [6209 ops] - [6184 ops] + [2 more terms, 6734 ops]) - (-[14 ops] - [5 ops] + [6 ops])*1/[14 ops]*1/[3375 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]) + [3 more terms, 12653 ops]) + (-1/[14 ops]*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])*([11 ops] - [28 ops] - [38 ops] + [15 ops]) - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*(-[14 ops] - [5 ops] + [6 ops])*1/[14 ops]*1/[3375 ops] - ([14 ops] - [16 ops])*(-[7179 ops] - [7175 ops] + [7023 ops])*1/[14 ops] + 1/[14 ops]*([246 ops] - [6318 ops] - [6325 ops]) - (-[7175 ops] + [7105 ops])*(-[14 ops] + [16 ops])*1/[14 ops] + [3 more terms, 21679 ops])`
+/// - `u_HL_KFE' = (-1/0.0005426192213171667*(-[6209 ops] - [6226 ops] - [6176 ops] - [6246 ops] - [6172 ops] + [3 more terms, 12653 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*([6 ops] + [10 ops] + [6 ops])*(-[6176 ops] - [6226 ops] - [6172 ops] - [6209 ops] - [6184 ops] + [2 more terms, 6734 ops]) - 1/0.0005426192213171667*(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*(-[22 ops] + [5 ops] + [12 ops]) + 1/0.0005426192213171667*(tau_HL_KFE - [160 ops]) - 1/0.0005426192213171667*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops])*([12 ops] + [6 ops] + [10 ops] + [6 ops]) + [4 more terms, 24764 ops]) + (-1/0.0005426192213171667*(-[7198 ops] - [7229 ops] + [6386 ops] - [7212 ops] - [7175 ops] + [2 more terms, 14368 ops])*([6 ops] + [10 ops] + [6 ops]) - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/0.0005426192213171667*([4 ops] - (38482516772413/10000000000000000)*[3 ops])*1/[3375 ops] + 1/0.0005426192213171667*(-[6315 ops] + [161 ops]) + ([4 ops] + [4 ops])*1/0.0005426192213171667*(-[7175 ops] + [7105 ops])*sin(HL_HAA) - (-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops])*1/0.0005426192213171667*(-(7/80)*[9 ops] + [12 ops] + [5 ops] + [22 ops]) + [4 more terms, 28874 ops])`
+/// - `u_FL_KFE' = -(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops])*((-[7179 ops] - [7175 ops] + [7023 ops]) + ([5206 ops] - [6172 ops] - [6176 ops])) - ([7172 ops]*[3376 ops] + [3376 ops]*[6115 ops])*([256 ops]*[5 ops]*[188 ops] + 2*[261 ops] - 2*[256 ops]*[189 ops]*[3 ops]) - ((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops]))*([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops]) - (-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops])*((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops])) - (1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[158 ops] + [158 ops]) - 1/[255 ops]*(-[159 ops] + [158 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*([158 ops] - [159 ops])*([145 ops] + [145 ops] + [105 ops])) + [2 more terms, 14429 ops]`
+/// - `u_FL_HFE' = -(-1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([162 ops] - [163 ops]) + 1/[255 ops]*([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops]) - 1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[162 ops] + [162 ops])) - (-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops])*((-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops])) - (-[256 ops]*[97 ops]*[195 ops] - [256 ops]*[98 ops]*[194 ops] + [256 ops]*[195 ops]*[97 ops])*((-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops])) - (-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops])*((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops])) - (-[256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[3 ops]*[194 ops] + 2*[261 ops])*((-[7179 ops] - [7175 ops] + [7023 ops]) + ([5206 ops] - [6172 ops] - [6176 ops])) + [2 more terms, 14389 ops]`
+/// - `u_FL_HAA' = -((-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops]))*([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops]) - (1/[255 ops]*([163 ops] - [163 ops])*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*(-[163 ops] + [163 ops])*([104 ops] + [144 ops] + [144 ops])) - ((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops]) - ((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops]))*([97 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[195 ops]*[98 ops]) - ((-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops]) + [2 more terms, 14364 ops]`
+/// - `u_HR_HAA' = -((-[163 ops] + [163 ops])*1/[255 ops]*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([163 ops] - [163 ops])) - ([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops])*((-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops])) - (2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops])*((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops])) - ([195 ops]*[256 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[195 ops]*[98 ops])*((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])) - ([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops])*((-[7179 ops] - [7175 ops] + [7023 ops]) + ([5206 ops] - [6172 ops] - [6176 ops])) + [2 more terms, 14375 ops]`
+/// - `u_HR_HFE' = -(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops])*((-[7179 ops] - [7175 ops] + [7023 ops]) + ([5206 ops] - [6172 ops] - [6176 ops])) - (-[98 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[194 ops]*[97 ops])*((-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops])) - ((-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[194 ops]) - (-1/[255 ops]*(-[162 ops] + [163 ops])*([145 ops] + [145 ops] + [105 ops]) + 1/[255 ops]*([163 ops] - [162 ops])*([145 ops] + [105 ops] + [145 ops]) - ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([162 ops] - [162 ops])) - (-2*[256 ops]*[194 ops]*[3 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops])*((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops])) + [2 more terms, 14389 ops]`
+/// - `u_HR_KFE' = -([256 ops]*[97 ops]*[188 ops] - [256 ops]*[189 ops]*[98 ops] + [256 ops]*[97 ops]*[189 ops])*((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])) - ([7172 ops]*[3376 ops] + [3376 ops]*[6115 ops])*(-2*[256 ops]*[189 ops]*[3 ops] + [256 ops]*[5 ops]*[188 ops] + 2*[261 ops]) - (([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*(-[158 ops] + [158 ops]) + 1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([159 ops] - [158 ops]) - 1/[255 ops]*([159 ops] - [158 ops])*([145 ops] + [105 ops] + [145 ops])) - (-[256 ops]*[189 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops])*((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops])) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops])) + [2 more terms, 14387 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -1376,1001 +1378,1012 @@ pub fn u_dot(
     let _k837 = -(0.16 * _k815) - 0.008 * _k820 + _k832 + _k836;
     let _k838 = _k813 + _k814;
     let _k839 = u_FL_HAA * _k838;
-    let _k840 = _k11 * _k839;
-    let _k841 = -(u_FL_HFE * _k818) + _k840;
-    let _k842 = 0.16 * _k841;
-    let _k843 = _k12 * _k839;
-    let _k844 = -_k843 + u_FL_HFE * _k819;
-    let _k845 = -(_k844 * _k9) + _k841 * _k10 - u_FL_KFE * _k820;
-    let _k846 = _k10 * _k819 - _k9 * _k818;
-    let _k847 = _k835 * _k10;
-    let _k848 = _k831 * _k9;
-    let _k849 = 0.008 * _k846 + _k847 + _k848;
-    let _k850 = _k825 + _k828;
-    let _k851 = u_FL_HAA * _k850;
-    let _k852 = _k837 * _k820 + _k842 + 0.16 * _k845 - _k846 * _k849 + _k851;
-    let _k853 = _k822 + _k830;
-    let _k854 = u_FL_HFE * _k853;
-    let _k855 = _k824 * _k4;
-    let _k856 = _k827 * _k3;
-    let _k857 = _k855 + _k856;
-    let _k858 = u_FL_HAA * _k857;
-    let _k859 = 0.03745 * _k841;
-    let _k860 = _k854 + 0.014 * _k840 - _k12 * _k858 + _k859;
-    let _k861 = u_FL_HAA * _k816;
-    let _k862 = -(0.16 * _k861 + 0.03745 * _k844);
-    let _k863 = _k833 + _k834;
-    let _k864 = -(u_FL_HFE * _k863);
-    let _k865 = _k11 * _k858 + 0.014 * _k843 + _k862 + _k864;
-    let _k866 = _k832 + _k836;
-    let _k867 = u_FL_KFE * _k866;
-    let _k868 = 0.16 * _k819;
-    let _k869 = _k855 + _k856 + _k868 + 0.16 * _k846;
-    let _k870 = -(_k837 * _k815) + 0.008 * _k845 + _k10 * _k860 + _k865 * _k9 + _k867
-        + _k869 * _k846;
-    let _k871 = _k841 * _k9 + u_FL_KFE * _k846 + _k844 * _k10;
-    let _k872 = _k847 + _k848;
-    let _k873 = -(u_FL_KFE * _k872);
-    let _k874 = -(0.16 * _k861) - 0.008 * _k871 + _k849 * _k815 + _k10 * _k865
-        - _k860 * _k9 - _k869 * _k820 + _k873;
-    let _k875 = _k8 * _k852 + _k44 * _k870 + (_k10 * _k43 - _k42 * _k9) * _k874;
-    let _k876 = _k54 * _k852 + (_k64 * _k10 - _k60 * _k9) * _k874 + _k870 * _k65;
-    let _k877 = _k25 * _k870 + (-(_k24 * _k9) + _k10 * _k23) * _k874 + _k30 * _k852;
-    let _k878 = _k875 * _k98 - _k97 * _k876 + _k96 * _k877;
-    let _k879 = 0.0002730308797879413 * _k823 + 1.609852873477455e-7 * _k819
-        + 2.0453744565e-6 * _k857 + 8.590521094399053e-5 * _k818
-        - 0.0028754860404785 * _k853;
-    let _k880 = -(_k879 * _k819);
-    let _k881 = -(3.9595442777388946e-8 * _k841);
-    let _k882 = -(2.0453744565e-6 * _k823) + 0.0028754860404785 * _k819
-        + 0.14853845 * _k863;
-    let _k883 = -(_k882 * _k853);
-    let _k884 = 0.0002972952667644 * _k846 + 0.03763607 * _k872;
-    let _k885 = -(_k884 * _k866);
-    let _k886 = 0.014 * _k839 + _k786;
-    let _k887 = _k12 * _k886;
-    let _k888 = 9.81 * _k21 - _k858 - 19.62 * _k17;
-    let _k889 = -(_k11 * _k888);
-    let _k890 = _k887 + _k889 + _k864;
-    let _k891 = -(0.01169101578415 * _k890);
-    let _k892 = -(0.0002972952667644 * _k820) + 0.03763607 * _k866
+    let _k840 = _k12 * _k839;
+    let _k841 = -_k840 + u_FL_HFE * _k819;
+    let _k842 = _k11 * _k839;
+    let _k843 = -(u_FL_HFE * _k818) + _k842;
+    let _k844 = -(_k841 * _k9) + _k843 * _k10 - u_FL_KFE * _k820;
+    let _k845 = _k822 + _k830;
+    let _k846 = u_FL_HFE * _k845;
+    let _k847 = _k824 * _k4;
+    let _k848 = _k827 * _k3;
+    let _k849 = _k847 + _k848;
+    let _k850 = u_FL_HAA * _k849;
+    let _k851 = 0.03745 * _k843;
+    let _k852 = _k846 + 0.014 * _k842 - _k12 * _k850 + _k851;
+    let _k853 = u_FL_HAA * _k816;
+    let _k854 = -(0.16 * _k853 + 0.03745 * _k841);
+    let _k855 = _k833 + _k834;
+    let _k856 = -(u_FL_HFE * _k855);
+    let _k857 = _k11 * _k850 + 0.014 * _k840 + _k854 + _k856;
+    let _k858 = _k832 + _k836;
+    let _k859 = u_FL_KFE * _k858;
+    let _k860 = 0.16 * _k819;
+    let _k861 = _k10 * _k819 - _k9 * _k818;
+    let _k862 = _k847 + _k848 + _k860 + 0.16 * _k861;
+    let _k863 = -(_k837 * _k815) + 0.008 * _k844 + _k10 * _k852 + _k857 * _k9 + _k859
+        + _k862 * _k861;
+    let _k864 = _k843 * _k9 + u_FL_KFE * _k861 + _k841 * _k10;
+    let _k865 = _k835 * _k10;
+    let _k866 = _k831 * _k9;
+    let _k867 = 0.008 * _k861 + _k865 + _k866;
+    let _k868 = _k865 + _k866;
+    let _k869 = -(u_FL_KFE * _k868);
+    let _k870 = -(0.16 * _k853) - 0.008 * _k864 + _k867 * _k815 + _k10 * _k857
+        - _k852 * _k9 - _k862 * _k820 + _k869;
+    let _k871 = 0.16 * _k843;
+    let _k872 = _k825 + _k828;
+    let _k873 = u_FL_HAA * _k872;
+    let _k874 = _k837 * _k820 + _k871 + 0.16 * _k844 - _k861 * _k867 + _k873;
+    let _k875 = _k25 * _k863 + (-(_k24 * _k9) + _k10 * _k23) * _k870 + _k30 * _k874;
+    let _k876 = _k8 * _k874 + _k44 * _k863 + (_k10 * _k43 - _k42 * _k9) * _k870;
+    let _k877 = _k54 * _k874 + (_k64 * _k10 - _k60 * _k9) * _k870 + _k863 * _k65;
+    let _k878 = _k90 * _k875 + _k91 * _k876 - _k92 * _k877;
+    let _k879 = -(_k86 * _k875) - _k876 * _k87 + _k88 * _k877;
+    let _k880 = base_wz * _k122 - base_wy * _k121;
+    let _k881 = u_HR_HAA * _k880;
+    let _k882 = base_wy * _k122;
+    let _k883 = base_wz * _k121;
+    let _k884 = u_HR_HFE + _k882 + _k883;
+    let _k885 = base_wx + u_HR_HAA;
+    let _k886 = _k131 * _k880 + _k885 * _k130;
+    let _k887 = 0.0875 * base_wz;
+    let _k888 = base_vx + 0.014 * _k880 + _k887;
+    let _k889 = _k888 * _k131;
+    let _k890 = 0.0875 * base_wx;
+    let _k891 = base_vz - (_k890 + _k766);
+    let _k892 = _k891 * _k122;
+    let _k893 = -(_k763 * _k121);
+    let _k894 = _k892 - 0.014 * _k885 + _k893;
+    let _k895 = -(_k894 * _k130);
+    let _k896 = -(0.16 * _k884 - 0.03745 * _k886) + _k889 + _k895;
+    let _k897 = _k139 * _k896;
+    let _k898 = -(_k130 * _k880) + _k885 * _k131;
+    let _k899 = _k140 * _k898 - _k139 * _k886;
+    let _k900 = _k894 * _k131;
+    let _k901 = _k888 * _k130;
+    let _k902 = -(0.03745 * _k898) + _k900 + _k901;
+    let _k903 = _k140 * _k902;
+    let _k904 = _k897 - 0.008 * _k899 + _k903;
+    let _k905 = u_HR_HFE + u_HR_KFE + _k882 + _k883;
+    let _k906 = _k882 + _k883;
+    let _k907 = u_HR_HAA * _k906;
+    let _k908 = _k130 * _k907;
+    let _k909 = -(u_HR_HFE * _k886) + _k908;
+    let _k910 = _k131 * _k907;
+    let _k911 = u_HR_HFE * _k898 - _k910;
+    let _k912 = u_HR_KFE * _k899 + _k139 * _k909 + _k140 * _k911;
+    let _k913 = _k897 + _k903;
+    let _k914 = -(u_HR_KFE * _k913);
+    let _k915 = 0.16 * _k898;
+    let _k916 = _k891 * _k121;
+    let _k917 = _k763 * _k122;
+    let _k918 = _k915 + 0.16 * _k899 + _k916 + _k917;
+    let _k919 = _k886 * _k140 + _k139 * _k898;
+    let _k920 = -(0.16 * _k881 - 0.03745 * _k911);
+    let _k921 = _k900 + _k901;
+    let _k922 = -(u_HR_HFE * _k921);
+    let _k923 = _k916 + _k917;
+    let _k924 = u_HR_HAA * _k923;
+    let _k925 = -(0.014 * _k910) + _k920 + _k922 + _k130 * _k924;
+    let _k926 = _k889 + _k895;
+    let _k927 = u_HR_HFE * _k926;
+    let _k928 = -(0.03745 * _k909);
+    let _k929 = -(0.014 * _k908) + _k927 - _k131 * _k924 + _k928;
+    let _k930 = -(0.16 * _k881) + _k904 * _k905 + 0.008 * _k912 + _k914 - _k918 * _k919
+        + _k140 * _k925 - _k139 * _k929;
+    let _k931 = -(_k139 * _k902);
+    let _k932 = _k140 * _k896;
+    let _k933 = _k931 - 0.16 * _k905 + _k932 + 0.008 * _k919;
+    let _k934 = -(u_HR_KFE * _k919) + _k909 * _k140 - _k139 * _k911;
+    let _k935 = _k931 + _k932;
+    let _k936 = u_HR_KFE * _k935;
+    let _k937 = -(_k933 * _k905) - 0.008 * _k934 + _k140 * _k929 + _k936 + _k918 * _k899
+        + _k139 * _k925;
+    let _k938 = _k892 + _k893;
+    let _k939 = u_HR_HAA * _k938;
+    let _k940 = 0.16 * _k909;
+    let _k941 = _k939 - _k904 * _k899 + _k940 + 0.16 * _k934 + _k933 * _k919;
+    let _k942 = _k930 * (_k140 * _k141 - _k139 * _k135) + _k142 * _k937 + _k941 * _k127;
+    let _k943 = _k937 * _k153 + _k941 * _k123 + _k930 * (_k152 * _k140 - _k139 * _k150);
+    let _k944 = _k941 * _k159 + _k930 * (-(_k139 * _k163) + _k140 * _k168)
+        + _k169 * _k937;
+    let _k945 = -(_k942 * _k195) + _k199 * _k943 - _k189 * _k944;
+    let _k946 = _k942 * _k224 + _k226 * _k944 - _k225 * _k943;
+    let _k947 = base_wz * _k374 - base_wy * _k373;
+    let _k948 = base_vz - (_k890 + _k826);
+    let _k949 = _k948 * _k373;
+    let _k950 = _k374 * _k824;
+    let _k951 = _k949 + _k950;
+    let _k952 = 0.14853845 * _k951;
+    let _k953 = _k952 - 0.01169101578415 * _k947;
+    let _k954 = -(_k947 * _k953);
+    let _k955 = -(0.014 * _k907) + _k786;
+    let _k956 = _k130 * _k955;
+    let _k957 = 9.81 * _k132 - _k924 - 19.62 * _k133;
+    let _k958 = _k131 * _k957;
+    let _k959 = _k956 + _k927 + _k958;
+    let _k960 = 0.14853845 * _k923;
+    let _k961 = _k960 + 0.01169101578415 * _k898 - 2.0453744565e-6 * _k886;
+    let _k962 = -(0.0002972952667644 * _k899) + 0.03763607 * _k913;
+    let _k963 = _k915 + _k916 + _k917;
+    let _k964 = 0.03763607 * _k963 + 0.0038482516772413 * _k899;
+    let _k965 = _k956 + _k927 + _k958 + _k928;
+    let _k966 = -(_k130 * _k957);
+    let _k967 = _k131 * _k955;
+    let _k968 = _k920 + _k966 + _k922 + _k967;
+    let _k969 = -(_k139 * _k965) + _k914 + _k140 * _k968;
+    let _k970 = _k905 * _k962 + 0.0002972952667644 * _k912 - 0.0038482516772413 * _k881
+        - _k964 * _k919 + 0.03763607 * _k969;
+    let _k971 = -(_k139 * _k970);
+    let _k972 = 0.0028754860404785 * _k886 + 0.14853845 * _k926
+        - 0.01169101578415 * _k884;
+    let _k973 = 0.0002972952667644 * _k919 + 0.03763607 * _k935
+        - 0.0038482516772413 * _k905;
+    let _k974 = _k140 * _k965 + _k139 * _k968 + _k936;
+    let _k975 = -(0.0002972952667644 * _k934) + _k899 * _k964 - _k905 * _k973
+        + 0.03763607 * _k974;
+    let _k976 = _k975 * _k140;
+    let _k977 = 0.14853845 * _k959 + _k961 * _k898 - 0.0028754860404785 * _k909 + _k971
+        - _k972 * _k884 + _k976 + 2.0453744565e-6 * _k881;
+    let _k978 = _k977 * _k130;
+    let _k979 = 2.914324389 * _k13;
+    let _k980 = 0.0014853845 * _k753;
+    let _k981 = 9.81 * _k374 * _k20 - 19.62 * _k16 * _k373 - u_FR_HAA * _k951;
+    let _k982 = -(_k380 * _k981);
+    let _k983 = -(_k824 * _k373);
+    let _k984 = base_wx + u_FR_HAA;
+    let _k985 = _k948 * _k374;
+    let _k986 = _k983 - 0.014 * _k984 + _k985;
+    let _k987 = _k986 * _k381;
+    let _k988 = base_vx + 0.014 * _k947 + _k887;
+    let _k989 = _k380 * _k988;
+    let _k990 = _k987 + _k989;
+    let _k991 = -(u_FR_HFE * _k990);
+    let _k992 = base_wy * _k374;
+    let _k993 = base_wz * _k373;
+    let _k994 = _k992 + _k993;
+    let _k995 = u_FR_HAA * _k994;
+    let _k996 = _k786 - 0.014 * _k995;
+    let _k997 = _k381 * _k996;
+    let _k998 = _k982 + _k991 + _k997;
+    let _k999 = u_FR_HFE + _k992 + _k993;
+    let _k1000 = _k381 * _k984 - _k947 * _k380;
+    let _k1001 = 0.14853845 * _k990 - 0.0028754860404785 * _k1000
+        + 2.0453744565e-6 * _k999;
+    let _k1002 = u_FR_HAA * _k947;
+    let _k1003 = -(_k381 * _k995) + u_FR_HFE * _k1000;
+    let _k1004 = _k380 * _k984 + _k947 * _k381;
+    let _k1005 = _k380 * _k995 - u_FR_HFE * _k1004;
+    let _k1006 = _k1000 * _k375 + _k1004 * _k376;
+    let _k1007 = -(_k1003 * _k375) + _k376 * _k1005 - u_FR_KFE * _k1006;
+    let _k1008 = _k949 + _k950 + 0.16 * _k1000;
+    let _k1009 = _k1000 * _k376 - _k375 * _k1004;
+    let _k1010 = 0.03763607 * _k1008 + 0.0038482516772413 * _k1009;
+    let _k1011 = u_FR_HFE + u_FR_KFE + _k992 + _k993;
+    let _k1012 = _k987 + _k989 - 0.03745 * _k1000;
+    let _k1013 = -(_k380 * _k986);
+    let _k1014 = _k381 * _k988;
+    let _k1015 = _k1013 - (0.16 * _k999 - 0.03745 * _k1004) + _k1014;
+    let _k1016 = -(_k375 * _k1012) + _k1015 * _k376;
+    let _k1017 = 0.0002972952667644 * _k1006 - 0.0038482516772413 * _k1011
+        + 0.03763607 * _k1016;
+    let _k1018 = _k1013 + _k1014;
+    let _k1019 = u_FR_HFE * _k1018;
+    let _k1020 = _k380 * _k996;
+    let _k1021 = _k381 * _k981;
+    let _k1022 = _k1019 + _k1020 - 0.03745 * _k1005 + _k1021;
+    let _k1023 = _k982 + _k991 - (-(0.03745 * _k1003) + 0.16 * _k1002) + _k997;
+    let _k1024 = _k1022 * _k376 + u_FR_KFE * _k1016 + _k1023 * _k375;
+    let _k1025 = -(0.0002972952667644 * _k1007) + _k1010 * _k1009 - _k1017 * _k1011
+        + 0.03763607 * _k1024;
+    let _k1026 = _k375 * _k1025;
+    let _k1027 = _k1003 * _k376 + _k375 * _k1005 + u_FR_KFE * _k1009;
+    let _k1028 = _k1012 * _k376 + _k1015 * _k375;
+    let _k1029 = 0.03763607 * _k1028 - 0.0002972952667644 * _k1009;
+    let _k1030 = _k1023 * _k376 - u_FR_KFE * _k1028 - _k375 * _k1022;
+    let _k1031 = 0.0002972952667644 * _k1027 + _k1029 * _k1011 + 0.03763607 * _k1030
+        - 0.0038482516772413 * _k1002 - _k1006 * _k1010;
+    let _k1032 = _k376 * _k1031;
+    let _k1033 = _k952 - 2.0453744565e-6 * _k1004 + 0.01169101578415 * _k1000;
+    let _k1034 = 0.14853845 * _k998 + _k999 * _k1001 - 0.01169101578415 * _k1002 + _k1026
+        + 0.0028754860404785 * _k1003 + _k1032 - _k1004 * _k1033;
+    let _k1035 = _k381 * _k1034;
+    let _k1036 = 0.01169101578415 * _k880 + _k960;
+    let _k1037 = -(_k1036 * _k880);
+    let _k1038 = 0.14853845 * _k849;
+    let _k1039 = _k1038 + 0.01169101578415 * _k819 + 2.0453744565e-6 * _k818;
+    let _k1040 = 9.81 * _k21 - _k850 - 19.62 * _k17;
+    let _k1041 = _k1040 * _k12;
+    let _k1042 = 0.014 * _k839 + _k786;
+    let _k1043 = _k11 * _k1042;
+    let _k1044 = _k846 + _k1041 + _k1043 + _k851;
+    let _k1045 = _k12 * _k1042;
+    let _k1046 = -(_k11 * _k1040);
+    let _k1047 = _k1045 + _k1046 + _k854 + _k856;
+    let _k1048 = -(_k1044 * _k9) + _k1047 * _k10 + _k869;
+    let _k1049 = _k847 + _k848 + _k860;
+    let _k1050 = 0.0038482516772413 * _k861 + 0.03763607 * _k1049;
+    let _k1051 = 0.0002972952667644 * _k861 + 0.03763607 * _k868;
+    let _k1052 = 0.03763607 * _k1048 - 0.0002972952667644 * _k864 - _k1050 * _k820
+        - 0.0038482516772413 * _k853 + _k1051 * _k815;
+    let _k1053 = -(_k1052 * _k9);
+    let _k1054 = -(0.01169101578415 * _k823) - 0.0028754860404785 * _k818
+        + 0.14853845 * _k845;
+    let _k1055 = _k846 + _k1041 + _k1043;
+    let _k1056 = -(0.0002972952667644 * _k820) + 0.03763607 * _k858
         - 0.0038482516772413 * _k815;
-    let _k893 = _k872 * _k892;
-    let _k894 = 0.0002730308797879413 * _k844;
-    let _k895 = -(0.01169101578415 * _k823) - 0.0028754860404785 * _k818
-        + 0.14853845 * _k853;
-    let _k896 = _k863 * _k895;
-    let _k897 = -(0.0002972952667644 * _k866) + 5.03848448754259e-6 * _k820
-        + 3.3497340042275575e-5 * _k815;
-    let _k898 = -(_k897 * _k846);
-    let _k899 = _k888 * _k12;
-    let _k900 = _k11 * _k886;
-    let _k901 = _k854 + _k899 + _k900 + _k859;
-    let _k902 = _k887 + _k889 + _k862 + _k864;
-    let _k903 = -(_k901 * _k9) + _k902 * _k10 + _k873;
-    let _k904 = _k855 + _k856 + _k868;
-    let _k905 = 0.0038482516772413 * _k846 + 0.03763607 * _k904;
-    let _k906 = 0.03763607 * _k903 - 0.0002972952667644 * _k871 - _k905 * _k820
-        - 0.0038482516772413 * _k861 + _k884 * _k815;
-    let _k907 = _k10 * _k906;
-    let _k908 = _k902 * _k9 + _k867 + _k10 * _k901;
-    let _k909 = -(_k892 * _k815) + 0.0002972952667644 * _k845 + 0.03763607 * _k908
-        + _k905 * _k846;
-    let _k910 = _k9 * _k909;
-    let _k911 = _k907 + _k910;
-    let _k912 = -(0.16 * _k911);
-    let _k913 = _k854 + _k899 + _k900;
-    let _k914 = -(2.0453744565e-6 * _k913);
-    let _k915 = 3.3497340042275575e-5 * _k871;
-    let _k916 = 0.0013320948074879001 * _k861;
-    let _k917 = -(0.0038482516772413 * _k903);
-    let _k918 = 1.609852873477455e-7 * _k818 + 0.0013868999621022783 * _k819
-        - 3.9595442777388946e-8 * _k823 + 0.01169101578415 * _k857
-        + 0.0028754860404785 * _k863;
-    let _k919 = _k818 * _k918;
-    let _k920 = 0.0002972952667644 * _k872 + 0.0038482516772413 * _k904
-        + 0.0005446477058047093 * _k846;
-    let _k921 = _k920 * _k820;
-    let _k922 = 0.0005426192213171667 * _k861;
-    let _k923 = tau_FL_HFE
-        - ((_k880 + _k881 + _k883 + _k885 + _k891 + _k893 + _k894 + _k896 + _k898 + _k912
-            + _k914 + _k915 + _k916 + _k917 + _k919 + _k921) + (_k922));
-    let _k924 = -(_k86 * _k877) - _k875 * _k87 + _k88 * _k876;
-    let _k925 = _k90 * _k877 + _k91 * _k875 - _k92 * _k876;
-    let _k926 = _k115 * _k878 + _k923 + _k924 * _k119 + _k925 * _k95;
-    let _k927 = 0.0875 * base_wx;
-    let _k928 = base_vz - (_k927 + _k826);
-    let _k929 = _k928 * _k373;
-    let _k930 = _k374 * _k824;
-    let _k931 = _k929 + _k930;
-    let _k932 = 9.81 * _k374 * _k20 - 19.62 * _k16 * _k373 - u_FR_HAA * _k931;
-    let _k933 = -(_k380 * _k932);
-    let _k934 = -(_k824 * _k373);
-    let _k935 = base_wx + u_FR_HAA;
-    let _k936 = _k928 * _k374;
-    let _k937 = _k934 - 0.014 * _k935 + _k936;
-    let _k938 = _k937 * _k381;
-    let _k939 = base_wz * _k374 - base_wy * _k373;
-    let _k940 = 0.0875 * base_wz;
-    let _k941 = base_vx + 0.014 * _k939 + _k940;
-    let _k942 = _k380 * _k941;
-    let _k943 = _k938 + _k942;
-    let _k944 = -(u_FR_HFE * _k943);
-    let _k945 = base_wy * _k374;
-    let _k946 = base_wz * _k373;
-    let _k947 = _k945 + _k946;
-    let _k948 = u_FR_HAA * _k947;
-    let _k949 = _k381 * _k935 - _k939 * _k380;
-    let _k950 = -(_k381 * _k948) + u_FR_HFE * _k949;
-    let _k951 = u_FR_HAA * _k939;
-    let _k952 = _k786 - 0.014 * _k948;
-    let _k953 = _k381 * _k952;
-    let _k954 = _k933 + _k944 - (-(0.03745 * _k950) + 0.16 * _k951) + _k953;
-    let _k955 = _k938 + _k942 - 0.03745 * _k949;
-    let _k956 = -(_k380 * _k937);
-    let _k957 = u_FR_HFE + _k945 + _k946;
-    let _k958 = _k380 * _k935 + _k939 * _k381;
-    let _k959 = _k381 * _k941;
-    let _k960 = _k956 - (0.16 * _k957 - 0.03745 * _k958) + _k959;
-    let _k961 = _k955 * _k376 + _k960 * _k375;
-    let _k962 = _k956 + _k959;
-    let _k963 = u_FR_HFE * _k962;
-    let _k964 = _k380 * _k952;
-    let _k965 = _k380 * _k948 - u_FR_HFE * _k958;
-    let _k966 = _k381 * _k932;
-    let _k967 = _k963 + _k964 - 0.03745 * _k965 + _k966;
-    let _k968 = _k954 * _k376 - u_FR_KFE * _k961 - _k375 * _k967;
-    let _k969 = -(0.0038482516772413 * _k968);
-    let _k970 = 0.0005426192213171667 * _k951;
-    let _k971 = _k949 * _k375 + _k958 * _k376;
-    let _k972 = u_FR_HFE + u_FR_KFE + _k945 + _k946;
-    let _k973 = -(_k375 * _k955) + _k960 * _k376;
-    let _k974 = 0.0002972952667644 * _k971 - 0.0038482516772413 * _k972
-        + 0.03763607 * _k973;
-    let _k975 = _k974 * _k961;
-    let _k976 = _k949 * _k376 - _k375 * _k958;
-    let _k977 = _k929 + _k930 + 0.16 * _k949;
-    let _k978 = -(0.0002972952667644 * _k961) + 0.0005446477058047093 * _k976
-        + 0.0038482516772413 * _k977;
-    let _k979 = _k971 * _k978;
-    let _k980 = _k950 * _k376 + _k375 * _k965 + u_FR_KFE * _k976;
-    let _k981 = -(3.3497340042275575e-5 * _k980);
-    let _k982 = -(3.3497340042275575e-5 * _k972) + 5.03848448754259e-6 * _k971
-        + 0.0002972952667644 * _k973;
-    let _k983 = -(_k976 * _k982);
-    let _k984 = 0.03763607 * _k961 - 0.0002972952667644 * _k976;
-    let _k985 = -(_k984 * _k973);
-    let _k986 = tau_FR_KFE - (_k969 + _k970 + _k975 + _k979 + _k981 + _k983 + _k985);
-    let _k987 = -(0.0028754860404785 * _k943) + 0.0013868999621022783 * _k949
-        - 3.9595442777388946e-8 * _k957 + 0.01169101578415 * _k931
-        - 1.609852873477455e-7 * _k958;
-    let _k988 = _k958 * _k987;
-    let _k989 = 0.0013320948074879001 * _k951;
-    let _k990 = -(0.01169101578415 * _k957) + 0.0028754860404785 * _k958
-        + 0.14853845 * _k962;
-    let _k991 = _k990 * _k943;
-    let _k992 = 0.14853845 * _k943 - 0.0028754860404785 * _k949
-        + 2.0453744565e-6 * _k957;
-    let _k993 = -(_k962 * _k992);
-    let _k994 = _k963 + _k964 + _k966;
-    let _k995 = 2.0453744565e-6 * _k994;
-    let _k996 = -(3.9595442777388946e-8 * _k965);
-    let _k997 = 8.590521094399053e-5 * _k958 - 2.0453744565e-6 * _k931
-        + 0.0028754860404785 * _k962 - 0.0002730308797879413 * _k957
-        - 1.609852873477455e-7 * _k949;
-    let _k998 = -(_k949 * _k997);
-    let _k999 = -(0.0002730308797879413 * _k950);
-    let _k1000 = -(_k950 * _k375) + _k376 * _k965 - u_FR_KFE * _k971;
-    let _k1001 = 0.03763607 * _k977 + 0.0038482516772413 * _k976;
-    let _k1002 = _k967 * _k376 + u_FR_KFE * _k973 + _k954 * _k375;
-    let _k1003 = -(0.0002972952667644 * _k1000) + _k1001 * _k976 - _k974 * _k972
-        + 0.03763607 * _k1002;
-    let _k1004 = _k375 * _k1003;
-    let _k1005 = 0.0002972952667644 * _k980 + _k984 * _k972 + 0.03763607 * _k968
-        - 0.0038482516772413 * _k951 - _k971 * _k1001;
-    let _k1006 = _k376 * _k1005;
-    let _k1007 = _k1004 + _k1006;
-    let _k1008 = -(0.16 * _k1007);
-    let _k1009 = _k933 + _k944 + _k953;
-    let _k1010 = -(0.01169101578415 * _k1009);
-    let _k1011 = -((_k969 + _k988 + _k970 + _k975 + _k979 + _k989 + _k991 + _k981 + _k993
-        + _k983 + _k985 + _k995 + _k996 + _k998 + _k999 + _k1008) + (_k1010));
-    let _k1012 = tau_FR_HFE - _k507 * _k986 + _k1011;
-    let _k1013 = base_wx * base_wz;
-    let _k1014 = base_vx + _k774;
-    let _k1015 = 0.14853845 * _k857;
-    let _k1016 = _k1015 - 0.01169101578415 * _k816;
-    let _k1017 = 0.14853845 * _k1014;
-    let _k1018 = -(0.0014853845 * _k816) + _k1017;
-    let _k1019 = 19.62 * _k28;
-    let _k1020 = 9.81 * _k29;
-    let _k1021 = _k1019 + _k1020 + _k851;
-    let _k1022 = -(0.01169101578415 * _k853) - 3.9595442777388946e-8 * _k819
-        + 0.0013320948074879001 * _k823 - 2.0453744565e-6 * _k863
-        + 0.0002730308797879413 * _k818;
-    let _k1023 = 3.3497340042275575e-5 * _k820 + 0.0005426192213171667 * _k815
-        - 0.0038482516772413 * _k866;
-    let _k1024 = -(_k904 * _k892) + 3.3497340042275575e-5 * _k861 - _k920 * _k815
-        + _k1023 * _k846 - 0.0002972952667644 * _k903 + 5.03848448754259e-6 * _k871
-        + _k866 * _k905;
-    let _k1025 = _k1019 + _k1020 + _k842 + _k851;
-    let _k1026 = _k897 * _k815 - _k872 * _k905 - _k1023 * _k820
-        + 0.0038482516772413 * _k1025 + _k884 * _k904 + 0.0005446477058047093 * _k845
-        + 0.0002972952667644 * _k908;
-    let _k1027 = _k1015 + 0.01169101578415 * _k819 + 2.0453744565e-6 * _k818;
-    let _k1028 = _k1022 * _k819 - _k857 * _k895 + 1.609852873477455e-7 * _k841
-        + 8.590521094399053e-5 * _k844 - 0.0028754860404785 * _k890 + _k10 * _k1024
-        - _k1026 * _k9 - _k823 * _k918 + 2.0453744565e-6 * _k1021 + _k1027 * _k853
-        + 0.0002730308797879413 * _k861 - 0.03745 * _k911;
-    let _k1029 = -(0.02914324389 * _k13);
-    let _k1030 = 0.01169101578415 * _k850 + 0.001332094779323094 * _k838
-        + 0.0001636201578415 * _k817;
-    let _k1031 = -(_k906 * _k9);
-    let _k1032 = _k10 * _k909;
-    let _k1033 = _k1027 * _k819 - 2.0453744565e-6 * _k861 + _k1031
-        + 0.0028754860404785 * _k841 - _k823 * _k895 + 0.14853845 * _k913 + _k1032;
-    let _k1034 = _k11 * _k1033;
-    let _k1035 = 0.14853845 * _k890 + _k907 - 0.01169101578415 * _k861 - _k1027 * _k818
-        + _k882 * _k823 + _k910 - 0.0028754860404785 * _k844;
-    let _k1036 = _k12 * _k1035;
-    let _k1037 = 0.0014853845 * _k850 + 0.0001636201578415 * _k838
-        + 4.5093845e-5 * _k817;
-    let _k1038 = 0.0038482516772413 * _k845;
-    let _k1039 = -(_k884 * _k846);
-    let _k1040 = _k820 * _k892;
-    let _k1041 = 0.03763607 * _k1025;
-    let _k1042 = _k882 * _k857 + _k1024 * _k9
-        + 0.16 * (_k1038 + _k1039 + _k1040 + _k1041) + _k10 * _k1026
-        + 0.0028754860404785 * _k913 + _k879 * _k823 - _k863 * _k1027 - _k1022 * _k818
-        + 0.03745 * (_k1031 + _k1032) + 0.01169101578415 * _k1021
-        + 1.609852873477455e-7 * _k844 + 0.0013868999621022783 * _k841
-        - 3.9595442777388946e-8 * _k861;
-    let _k1043 = _k1014 * _k1016 - _k857 * _k1018 - 0.01169101578415 * _k1021
-        + _k1028 * _k12 + _k1029 + _k1030 * _k817 - 0.014 * (_k1034 + _k1036)
-        - 0.001346088624323094 * _k839 - _k1037 * _k838 - _k11 * _k1042;
-    let _k1044 = _k770 + _k771;
-    let _k1045 = u_HL_HAA * _k1044;
-    let _k1046 = 19.62 * _k16 * _k287;
-    let _k1047 = 9.81 * _k286 * _k20;
-    let _k1048 = _k1045 + _k1046 + _k1047;
-    let _k1049 = 0.14853845 * _k1048;
-    let _k1050 = _k1045 + 0.16 * _k757 + _k1046 + _k1047;
-    let _k1051 = 0.03763607 * _k1050;
-    let _k1052 = -(_k803 * _k760);
-    let _k1053 = -(2.0453744565e-6 * _k777) + 0.14853845 * _k793
-        + 0.0028754860404785 * _k758;
-    let _k1054 = -(0.01169101578415 * _k752) + 0.0014853845 * _k754
-        + 0.14853845 * _k1044;
-    let _k1055 = -(0.01169101578415 * _k777) - 0.0028754860404785 * _k756
-        + 0.14853845 * _k796;
-    let _k1056 = -(0.0014853845 * _k755) + _k1017;
-    let _k1057 = -(_k239 * _k759) - u_HL_KFE * _k784 + _k757 * _k240;
-    let _k1058 = 0.0038482516772413 * _k1057;
-    let _k1059 = _k784 * _k810;
-    let _k1060 = _k1049 + _k1049 + _k1051 + _k1052 + 2.0453744565e-6 * _k759
-        + 0.01169101578415 * _k757 - _k1053 * _k758 - 0.01169101578415 * _k753
-        - _k754 * _k1054 + _k1055 * _k756 + _k1056 * _k755 + _k1058 + _k1059;
-    let _k1061 = _k286 * _k1060;
-    let _k1062 = 0.03763607 * _k769 + 0.0038482516772413 * _k760;
-    let _k1063 = -(0.0002972952667644 * _k761) + _k803 * _k806 - _k784 * _k1062
+    let _k1057 = _k1047 * _k9 + _k859 + _k10 * _k1044;
+    let _k1058 = -(_k1056 * _k815) + 0.0002972952667644 * _k844 + 0.03763607 * _k1057
+        + _k1050 * _k861;
+    let _k1059 = _k10 * _k1058;
+    let _k1060 = _k1039 * _k819 - 2.0453744565e-6 * _k853 + _k1053
+        + 0.0028754860404785 * _k843 - _k823 * _k1054 + 0.14853845 * _k1055 + _k1059;
+    let _k1061 = _k11 * _k1060;
+    let _k1062 = -(0.0014853845 * _k907);
+    let _k1063 = -(0.0014853845 * _k995);
+    let _k1064 = _k1038 - 0.01169101578415 * _k816;
+    let _k1065 = -(_k816 * _k1064);
+    let _k1066 = 0.03763607 * _k769 + 0.0038482516772413 * _k760;
+    let _k1067 = -(0.0002972952667644 * _k761) + _k803 * _k806 - _k784 * _k1066
         - 0.0038482516772413 * _k792 + 0.03763607 * _k801;
-    let _k1064 = -(_k1063 * _k239);
-    let _k1065 = _k795 * _k239 + _k800 * _k240 + u_HL_KFE * _k804;
-    let _k1066 = 0.03763607 * _k1065 + _k760 * _k1062 + 0.0002972952667644 * _k1057
+    let _k1068 = -(_k1067 * _k239);
+    let _k1069 = _k795 * _k239 + _k800 * _k240 + u_HL_KFE * _k804;
+    let _k1070 = -(_k239 * _k759) - u_HL_KFE * _k784 + _k757 * _k240;
+    let _k1071 = 0.03763607 * _k1069 + _k760 * _k1066 + 0.0002972952667644 * _k1070
         - _k810 * _k806;
-    let _k1067 = _k1066 * _k240;
-    let _k1068 = 0.14853845 * _k789;
-    let _k1069 = 0.01169101578415 * _k758 + 2.0453744565e-6 * _k756 + _k1068;
-    let _k1070 = _k797 + _k798 + _k799;
-    let _k1071 = _k1064 + 0.0028754860404785 * _k757 + _k1067 + _k1069 * _k758
-        - 2.0453744565e-6 * _k792 + 0.14853845 * _k1070 - _k777 * _k1055;
-    let _k1072 = _k238 * _k1071;
-    let _k1073 = _k1066 * _k239;
-    let _k1074 = _k240 * _k1063;
-    let _k1075 = _k788 + _k791 + _k794;
-    let _k1076 = -(0.01169101578415 * _k792);
-    let _k1077 = -(0.0028754860404785 * _k759) + _k1073 + _k1074 + 0.14853845 * _k1075
-        - _k1069 * _k756 + _k777 * _k1053 + _k1076;
-    let _k1078 = -(_k1077 * _k237);
-    let _k1079 = _k1068 + 0.01169101578415 * _k755;
-    let _k1080 = _k1072 + _k1078 + 0.14853845 * _k790 - _k752 * _k1056 + _k1076
-        + _k1079 * _k754;
-    let _k1081 = _k1080 * _k287;
-    let _k1082 = _k1061 + _k1081;
-    let _k1083 = 9.81 * _k373 * _k20;
-    let _k1084 = _k934 + _k936;
-    let _k1085 = u_FR_HAA * _k1084;
-    let _k1086 = 19.62 * _k16 * _k374;
-    let _k1087 = _k1083 + _k1085 + _k1086;
-    let _k1088 = 0.14853845 * _k1087;
-    let _k1089 = 0.01169101578415 * _k947 + 0.14853845 * _k1084 - 0.0014853845 * _k935;
-    let _k1090 = _k974 * _k971;
-    let _k1091 = 0.0038482516772413 * _k1000;
-    let _k1092 = -(_k984 * _k976);
-    let _k1093 = base_vx + _k940;
-    let _k1094 = 0.14853845 * _k1093;
-    let _k1095 = _k1094 + 0.0014853845 * _k939;
-    let _k1096 = _k1083 + _k1085 + _k1086 + 0.16 * _k965;
-    let _k1097 = 0.03763607 * _k1096;
-    let _k1098 = _k958 * _k990 + 0.01169101578415 * _k965 + _k1088 + _k1088
-        - _k1089 * _k935 + 0.01169101578415 * _k948 + _k1090 + _k1091 + _k1092
-        - _k949 * _k992 + _k939 * _k1095 - 2.0453744565e-6 * _k950 + _k1097;
-    let _k1099 = _k1098 * _k373;
-    let _k1100 = -(_k375 * _k1005);
-    let _k1101 = _k376 * _k1003;
-    let _k1102 = 0.14853845 * _k931;
-    let _k1103 = _k1102 - 2.0453744565e-6 * _k958 + 0.01169101578415 * _k949;
-    let _k1104 = 0.14853845 * _k994 + 2.0453744565e-6 * _k951 + _k1100 + _k1101
-        + _k949 * _k1103 - 0.0028754860404785 * _k965 - _k957 * _k990;
-    let _k1105 = _k381 * _k1104;
-    let _k1106 = 0.14853845 * _k1009 + _k957 * _k992 - 0.01169101578415 * _k951 + _k1004
-        + 0.0028754860404785 * _k950 + _k1006 - _k958 * _k1103;
-    let _k1107 = -(_k380 * _k1106);
-    let _k1108 = _k1102 - 0.01169101578415 * _k939;
-    let _k1109 = _k1105 + _k1107 - _k1095 * _k947 + 0.14853845 * _k932 + _k935 * _k1108
-        + 0.01169101578415 * _k951;
-    let _k1110 = _k374 * _k1109;
-    let _k1111 = _k1099 + _k1110;
-    let _k1112 = 0.0014853845 * _k817 + 0.01169101578415 * _k838 + 0.14853845 * _k850;
-    let _k1113 = -(0.0014853845 * _k1014);
-    let _k1114 = _k1113 - 0.01169101578415 * _k857 + 0.001346088624323094 * _k816;
-    let _k1115 = (_k880 + _k881 + _k883 + _k885 - _k1014 * _k1112
-        + 0.01169101578415 * _k888 + _k1037 * _k816 + _k891 + _k893 + _k894 + _k896
-        + _k898 + _k912 + 0.001332094779323094 * _k861 + _k914 + _k850 * _k1018)
-        + (_k915 + _k916 + _k917 + _k919 + _k921 + _k922 - _k1114 * _k817);
-    let _k1116 = base_wz * _k122 - base_wy * _k121;
-    let _k1117 = base_wx + u_HR_HAA;
-    let _k1118 = _k131 * _k1116 + _k1117 * _k130;
-    let _k1119 = base_vx + 0.014 * _k1116 + _k940;
-    let _k1120 = _k1119 * _k131;
-    let _k1121 = base_vz - (_k927 + _k766);
-    let _k1122 = _k1121 * _k122;
-    let _k1123 = -(_k763 * _k121);
-    let _k1124 = _k1122 - 0.014 * _k1117 + _k1123;
-    let _k1125 = -(_k1124 * _k130);
-    let _k1126 = _k1120 + _k1125;
-    let _k1127 = base_wy * _k122;
-    let _k1128 = base_wz * _k121;
-    let _k1129 = u_HR_HFE + _k1127 + _k1128;
-    let _k1130 = 0.0028754860404785 * _k1118 + 0.14853845 * _k1126
-        - 0.01169101578415 * _k1129;
-    let _k1131 = -(_k130 * _k1116) + _k1117 * _k131;
-    let _k1132 = _k1118 * _k140 + _k139 * _k1131;
-    let _k1133 = _k1124 * _k131;
-    let _k1134 = _k1119 * _k130;
-    let _k1135 = -(0.03745 * _k1131) + _k1133 + _k1134;
-    let _k1136 = -(_k139 * _k1135);
-    let _k1137 = -(0.16 * _k1129 - 0.03745 * _k1118) + _k1120 + _k1125;
-    let _k1138 = _k140 * _k1137;
-    let _k1139 = _k1136 + _k1138;
-    let _k1140 = u_HR_HFE + u_HR_KFE + _k1127 + _k1128;
-    let _k1141 = 0.0002972952667644 * _k1132 + 0.03763607 * _k1139
-        - 0.0038482516772413 * _k1140;
-    let _k1142 = _k1132 * _k1141;
-    let _k1143 = _k1127 + _k1128;
-    let _k1144 = u_HR_HAA * _k1143;
-    let _k1145 = _k131 * _k1144;
-    let _k1146 = u_HR_HFE * _k1131 - _k1145;
-    let _k1147 = _k1094 + 0.0014853845 * _k1116;
-    let _k1148 = _k1122 + _k1123;
-    let _k1149 = u_HR_HAA * _k1148;
-    let _k1150 = 9.81 * _k126;
-    let _k1151 = _k130 * _k1144;
-    let _k1152 = -(u_HR_HFE * _k1118) + _k1151;
-    let _k1153 = 0.16 * _k1152;
-    let _k1154 = 19.62 * _k125;
-    let _k1155 = _k1149 + _k1150 + _k1153 + _k1154;
-    let _k1156 = 0.03763607 * _k1155;
-    let _k1157 = -(u_HR_KFE * _k1132) + _k1152 * _k140 - _k139 * _k1146;
-    let _k1158 = 0.0038482516772413 * _k1157;
-    let _k1159 = _k140 * _k1131 - _k139 * _k1118;
-    let _k1160 = _k139 * _k1137;
-    let _k1161 = _k140 * _k1135;
-    let _k1162 = _k1160 + _k1161;
-    let _k1163 = -(0.0002972952667644 * _k1159) + 0.03763607 * _k1162;
-    let _k1164 = -(_k1159 * _k1163);
-    let _k1165 = _k1133 + _k1134;
-    let _k1166 = 0.14853845 * _k1165 + 2.0453744565e-6 * _k1129
-        - 0.0028754860404785 * _k1131;
-    let _k1167 = -(0.0014853845 * _k1117) + 0.14853845 * _k1148
-        - 0.01169101578415 * _k1143;
-    let _k1168 = _k1149 + _k1150 + _k1154;
-    let _k1169 = 0.14853845 * _k1168;
-    let _k1170 = _k1118 * _k1130 + _k1142 - 2.0453744565e-6 * _k1146 + _k1147 * _k1116
-        + _k1156 + _k1158 + _k1164 - 0.01169101578415 * _k1144 - _k1166 * _k1131
-        - _k1117 * _k1167 + 0.01169101578415 * _k1152 + _k1169 + _k1169;
-    let _k1171 = _k1170 * _k121;
-    let _k1172 = u_HR_HAA * _k1116;
-    let _k1173 = -(0.01169101578415 * _k1172);
-    let _k1174 = -(0.014 * _k1144) + _k786;
-    let _k1175 = _k130 * _k1174;
-    let _k1176 = u_HR_HFE * _k1126;
-    let _k1177 = _k1121 * _k121;
-    let _k1178 = _k763 * _k122;
-    let _k1179 = _k1177 + _k1178;
-    let _k1180 = u_HR_HAA * _k1179;
-    let _k1181 = 9.81 * _k132 - _k1180 - 19.62 * _k133;
-    let _k1182 = _k131 * _k1181;
-    let _k1183 = _k1175 + _k1176 + _k1182;
-    let _k1184 = 0.14853845 * _k1179;
-    let _k1185 = _k1184 + 0.01169101578415 * _k1131 - 2.0453744565e-6 * _k1118;
-    let _k1186 = u_HR_KFE * _k1159 + _k139 * _k1152 + _k140 * _k1146;
-    let _k1187 = 0.16 * _k1131;
-    let _k1188 = _k1187 + _k1177 + _k1178;
-    let _k1189 = 0.03763607 * _k1188 + 0.0038482516772413 * _k1159;
-    let _k1190 = -(0.03745 * _k1152);
-    let _k1191 = _k1175 + _k1176 + _k1182 + _k1190;
-    let _k1192 = -(u_HR_KFE * _k1162);
-    let _k1193 = -(0.16 * _k1172 - 0.03745 * _k1146);
-    let _k1194 = -(_k130 * _k1181);
-    let _k1195 = -(u_HR_HFE * _k1165);
-    let _k1196 = _k131 * _k1174;
-    let _k1197 = _k1193 + _k1194 + _k1195 + _k1196;
-    let _k1198 = -(_k139 * _k1191) + _k1192 + _k140 * _k1197;
-    let _k1199 = _k1140 * _k1163 + 0.0002972952667644 * _k1186
-        - 0.0038482516772413 * _k1172 - _k1189 * _k1132 + 0.03763607 * _k1198;
-    let _k1200 = -(_k139 * _k1199);
-    let _k1201 = u_HR_KFE * _k1139;
-    let _k1202 = _k140 * _k1191 + _k139 * _k1197 + _k1201;
-    let _k1203 = -(0.0002972952667644 * _k1157) + _k1159 * _k1189 - _k1140 * _k1141
-        + 0.03763607 * _k1202;
-    let _k1204 = _k1203 * _k140;
-    let _k1205 = 0.14853845 * _k1183 + _k1185 * _k1131 - 0.0028754860404785 * _k1152
-        + _k1200 - _k1130 * _k1129 + _k1204 + 2.0453744565e-6 * _k1172;
-    let _k1206 = _k1205 * _k131;
-    let _k1207 = _k1194 + _k1195 + _k1196;
-    let _k1208 = _k139 * _k1203;
-    let _k1209 = _k1199 * _k140;
-    let _k1210 = _k1166 * _k1129 + 0.0028754860404785 * _k1146 + _k1173
-        + 0.14853845 * _k1207 - _k1118 * _k1185 + _k1208 + _k1209;
-    let _k1211 = -(_k130 * _k1210);
-    let _k1212 = 0.01169101578415 * _k1116 + _k1184;
-    let _k1213 = _k1173 + _k1206 - _k1147 * _k1143 + 0.14853845 * _k1181 + _k1211
-        + _k1117 * _k1212;
-    let _k1214 = _k122 * _k1213;
-    let _k1215 = _k1171 + _k1214;
-    let _k1216 = _k1071 * _k237;
-    let _k1217 = _k238 * _k1077;
-    let _k1218 = 4.5093845e-5 * _k754 - 7.02001578415e-5 * _k752 + 0.0014853845 * _k1044;
-    let _k1219 = 0.0002730308797879413 * _k756 - 2.0453744565e-6 * _k793
-        - 0.01169101578415 * _k796 + 0.0013320948074879001 * _k777
-        - 3.9595442777388946e-8 * _k758;
-    let _k1220 = -(0.0038482516772413 * _k804) + 0.0005426192213171667 * _k806
-        + 3.3497340042275575e-5 * _k784;
-    let _k1221 = -(_k784 * _k1220) + _k807 * _k806 + _k803 * _k769
-        + 0.0002972952667644 * _k1065 + 0.0005446477058047093 * _k1057
-        + 0.0038482516772413 * _k1050 - _k782 * _k1062;
-    let _k1222 = _k1073 + _k1074;
-    let _k1223 = -(_k769 * _k810) + 3.3497340042275575e-5 * _k792 + _k1062 * _k804
-        - _k783 * _k806 + 5.03848448754259e-6 * _k761 - 0.0002972952667644 * _k801
-        + _k760 * _k1220;
-    let _k1224 = 0.01169101578415 * _k789;
-    let _k1225 = 1.609852873477455e-7 * _k756 + 0.0028754860404785 * _k793
-        + 0.0013868999621022783 * _k758 - 3.9595442777388946e-8 * _k777 + _k1224;
-    let _k1226 = _k758 * _k1219 + _k1069 * _k796 - 0.0028754860404785 * _k1075
-        - _k1055 * _k789 - _k1221 * _k239 - 0.03745 * _k1222 + _k240 * _k1223
-        + 8.590521094399053e-5 * _k759 - _k777 * _k1225 + 2.0453744565e-6 * _k1048
-        + 0.0002730308797879413 * _k792 + 1.609852873477455e-7 * _k757;
-    let _k1227 = 0.01169101578415 * _k1048;
-    let _k1228 = 1.609852873477455e-7 * _k758 + 2.0453744565e-6 * _k789
+    let _k1072 = _k1071 * _k240;
+    let _k1073 = 0.14853845 * _k789;
+    let _k1074 = 0.01169101578415 * _k758 + 2.0453744565e-6 * _k756 + _k1073;
+    let _k1075 = _k797 + _k798 + _k799;
+    let _k1076 = -(0.01169101578415 * _k777) - 0.0028754860404785 * _k756
+        + 0.14853845 * _k796;
+    let _k1077 = _k1068 + 0.0028754860404785 * _k757 + _k1072 + _k1074 * _k758
+        - 2.0453744565e-6 * _k792 + 0.14853845 * _k1075 - _k777 * _k1076;
+    let _k1078 = _k1077 * _k237;
+    let _k1079 = _k770 + _k771;
+    let _k1080 = -(0.01169101578415 * _k752) + 0.0014853845 * _k754
+        + 0.14853845 * _k1079;
+    let _k1081 = _k752 * _k1080;
+    let _k1082 = _k983 + _k985;
+    let _k1083 = 0.01169101578415 * _k994 + 0.14853845 * _k1082 - 0.0014853845 * _k984;
+    let _k1084 = _k1083 * _k994;
+    let _k1085 = _k1019 + _k1020 + _k1021;
+    let _k1086 = -(_k375 * _k1031);
+    let _k1087 = _k376 * _k1025;
+    let _k1088 = -(0.01169101578415 * _k999) + 0.0028754860404785 * _k1004
+        + 0.14853845 * _k1018;
+    let _k1089 = 0.14853845 * _k1085 + 2.0453744565e-6 * _k1002 + _k1086 + _k1087
+        + _k1000 * _k1033 - 0.0028754860404785 * _k1005 - _k999 * _k1088;
+    let _k1090 = _k380 * _k1089;
+    let _k1091 = 0.0014853845 * _k817 + 0.01169101578415 * _k838 + 0.14853845 * _k872;
+    let _k1092 = _k838 * _k1091;
+    let _k1093 = _k1045 + _k1046 + _k856;
+    let _k1094 = _k10 * _k1052;
+    let _k1095 = -(2.0453744565e-6 * _k823) + 0.0028754860404785 * _k819
+        + 0.14853845 * _k855;
+    let _k1096 = _k9 * _k1058;
+    let _k1097 = 0.14853845 * _k1093 + _k1094 - 0.01169101578415 * _k853 - _k1039 * _k818
+        + _k1095 * _k823 + _k1096 - 0.0028754860404785 * _k841;
+    let _k1098 = _k12 * _k1097;
+    let _k1099 = 0.0014853845 * _k839;
+    let _k1100 = -(0.0014853845 * _k885) + 0.14853845 * _k938 - 0.01169101578415 * _k906;
+    let _k1101 = _k906 * _k1100;
+    let _k1102 = _k1071 * _k239;
+    let _k1103 = _k240 * _k1067;
+    let _k1104 = _k788 + _k791 + _k794;
+    let _k1105 = -(2.0453744565e-6 * _k777) + 0.14853845 * _k793
+        + 0.0028754860404785 * _k758;
+    let _k1106 = -(0.01169101578415 * _k792);
+    let _k1107 = -(0.0028754860404785 * _k759) + _k1102 + _k1103 + 0.14853845 * _k1104
+        - _k1074 * _k756 + _k777 * _k1105 + _k1106;
+    let _k1108 = _k238 * _k1107;
+    let _k1109 = _k1073 + 0.01169101578415 * _k755;
+    let _k1110 = -(_k1109 * _k755);
+    let _k1111 = 0.14853845 * _k921 + 2.0453744565e-6 * _k884
+        - 0.0028754860404785 * _k898;
+    let _k1112 = -(0.01169101578415 * _k881);
+    let _k1113 = _k966 + _k922 + _k967;
+    let _k1114 = _k139 * _k975;
+    let _k1115 = _k970 * _k140;
+    let _k1116 = _k1111 * _k884 + 0.0028754860404785 * _k911 + _k1112
+        + 0.14853845 * _k1113 - _k886 * _k961 + _k1114 + _k1115;
+    let _k1117 = _k131 * _k1116;
+    let _k1118 = base_fx
+        - ((_k954 + _k978 + 22.7817808542 * _k13 + _k979 + _k979 + _k979 + _k979 + _k980
+            + _k1035 + _k1037 + _k1061 + _k1062 + _k1063 + 1.16115091 * base_vz * base_wy
+            + _k1065 + _k1078)
+            + (-(1.16115091 * base_vy * base_wz) + _k1081 + _k1084 + _k1090 + _k1092
+                + _k1098 + _k1099 + _k1101 + _k1108 + _k1110 + _k1117));
+    let _k1119 = -(0.0038482516772413 * _k1030);
+    let _k1120 = 0.0005426192213171667 * _k1002;
+    let _k1121 = _k1017 * _k1028;
+    let _k1122 = -(0.0002972952667644 * _k1028) + 0.0005446477058047093 * _k1009
+        + 0.0038482516772413 * _k1008;
+    let _k1123 = _k1006 * _k1122;
+    let _k1124 = -(3.3497340042275575e-5 * _k1027);
+    let _k1125 = -(3.3497340042275575e-5 * _k1011) + 5.03848448754259e-6 * _k1006
+        + 0.0002972952667644 * _k1016;
+    let _k1126 = -(_k1009 * _k1125);
+    let _k1127 = -(_k1029 * _k1016);
+    let _k1128 = tau_FR_KFE
+        - (_k1119 + _k1120 + _k1121 + _k1123 + _k1124 + _k1126 + _k1127);
+    let _k1129 = -(0.0028754860404785 * _k990) + 0.0013868999621022783 * _k1000
+        - 3.9595442777388946e-8 * _k999 + 0.01169101578415 * _k951
+        - 1.609852873477455e-7 * _k1004;
+    let _k1130 = _k1004 * _k1129;
+    let _k1131 = 0.0013320948074879001 * _k1002;
+    let _k1132 = _k1088 * _k990;
+    let _k1133 = -(_k1018 * _k1001);
+    let _k1134 = 2.0453744565e-6 * _k1085;
+    let _k1135 = -(3.9595442777388946e-8 * _k1005);
+    let _k1136 = 8.590521094399053e-5 * _k1004 - 2.0453744565e-6 * _k951
+        + 0.0028754860404785 * _k1018 - 0.0002730308797879413 * _k999
+        - 1.609852873477455e-7 * _k1000;
+    let _k1137 = -(_k1000 * _k1136);
+    let _k1138 = -(0.0002730308797879413 * _k1003);
+    let _k1139 = _k1026 + _k1032;
+    let _k1140 = -(0.16 * _k1139);
+    let _k1141 = -(0.01169101578415 * _k998);
+    let _k1142 = -((_k1119 + _k1130 + _k1120 + _k1121 + _k1123 + _k1131 + _k1132 + _k1124
+        + _k1133 + _k1126 + _k1127 + _k1134 + _k1135 + _k1137 + _k1138 + _k1140)
+        + (_k1141));
+    let _k1143 = tau_FR_HFE - _k507 * _k1128 + _k1142;
+    let _k1144 = base_vx + _k887;
+    let _k1145 = 0.0014853845 * _k1144;
+    let _k1146 = 0.001346088624323094 * _k947 + _k1145 - 0.01169101578415 * _k951;
+    let _k1147 = _k994 * _k1146;
+    let _k1148 = _k381 * _k1089;
+    let _k1149 = -(_k380 * _k1034);
+    let _k1150 = -(0.014 * (_k1148 + _k1149));
+    let _k1151 = -(_k1082 * _k953);
+    let _k1152 = 0.01169101578415 * _k1082 + 0.001332094779323094 * _k994
+        - 0.0001636201578415 * _k984;
+    let _k1153 = -(_k947 * _k1152);
+    let _k1154 = -(3.9595442777388946e-8 * _k1000) + 2.0453744565e-6 * _k990
+        + 0.0013320948074879001 * _k999 - 0.01169101578415 * _k1018
+        - 0.0002730308797879413 * _k1004;
+    let _k1155 = 9.81 * _k373 * _k20;
+    let _k1156 = u_FR_HAA * _k1082;
+    let _k1157 = 19.62 * _k16 * _k374;
+    let _k1158 = _k1155 + _k1156 + _k1157 + 0.16 * _k1005;
+    let _k1159 = 0.0005426192213171667 * _k1011 - 0.0038482516772413 * _k1016
+        - 3.3497340042275575e-5 * _k1006;
+    let _k1160 = -(_k1028 * _k1010) + 0.0005446477058047093 * _k1007
+        - 0.0002972952667644 * _k1024 + 0.0038482516772413 * _k1158 + _k1008 * _k1029
+        + _k1011 * _k1125 - _k1159 * _k1006;
+    let _k1161 = _k1010 * _k1016 + 0.0002972952667644 * _k1030
+        + 5.03848448754259e-6 * _k1027 - _k1008 * _k1017 - 3.3497340042275575e-5 * _k1002
+        - _k1011 * _k1122 + _k1159 * _k1009;
+    let _k1162 = _k1017 * _k1006;
+    let _k1163 = 0.0038482516772413 * _k1007;
+    let _k1164 = -(_k1029 * _k1009);
+    let _k1165 = 0.03763607 * _k1158;
+    let _k1166 = _k1155 + _k1156 + _k1157;
+    let _k1167 = -(0.0028754860404785 * _k1085) - _k1154 * _k1004
+        - 1.609852873477455e-7 * _k1003 + _k1001 * _k951 - 3.9595442777388946e-8 * _k1002
+        + _k376 * _k1160 + _k375 * _k1161 + 0.0013868999621022783 * _k1005
+        + 0.16 * (_k1162 + _k1163 + _k1164 + _k1165) - 0.03745 * (_k1086 + _k1087)
+        - _k1033 * _k990 + _k999 * _k1136 + 0.01169101578415 * _k1166;
+    let _k1168 = _k381 * _k1167;
+    let _k1169 = _k1083 * _k951;
+    let _k1170 = 0.03745 * _k1139 - _k375 * _k1160 + _k1018 * _k1033 + _k1161 * _k376
+        - 0.0002730308797879413 * _k1002 + 8.590521094399053e-5 * _k1003 - _k999 * _k1129
+        - 2.0453744565e-6 * _k1166 + _k1000 * _k1154 - _k951 * _k1088
+        - 1.609852873477455e-7 * _k1005 + 0.0028754860404785 * _k998;
+    let _k1171 = _k380 * _k1170;
+    let _k1172 = -(0.0001636201578415 * _k1002);
+    let _k1173 = -(0.0014853845 * _k981);
+    let _k1174 = -(_k1147 + _k1150 + _k1151 + _k1153 + _k1168 + _k1169 + _k1171 + _k1172
+        + _k1173);
+    let _k1175 = tau_FR_HAA - _k509 * _k1143 + _k1174 - _k1128 * _k502;
+    let _k1176 = -(_k1051 * _k858);
+    let _k1177 = _k868 * _k1056;
+    let _k1178 = -(0.0002972952667644 * _k858) + 5.03848448754259e-6 * _k820
+        + 3.3497340042275575e-5 * _k815;
+    let _k1179 = -(_k1178 * _k861);
+    let _k1180 = 3.3497340042275575e-5 * _k864;
+    let _k1181 = -(0.0038482516772413 * _k1048);
+    let _k1182 = 0.0002972952667644 * _k868 + 0.0038482516772413 * _k1049
+        + 0.0005446477058047093 * _k861;
+    let _k1183 = _k1182 * _k820;
+    let _k1184 = 0.0005426192213171667 * _k853;
+    let _k1185 = tau_FL_KFE
+        - (_k1176 + _k1177 + _k1179 + _k1180 + _k1181 + _k1183 + _k1184);
+    let _k1186 = _k876 * _k98 - _k97 * _k877 + _k96 * _k875;
+    let _k1187 = _k1185
+        - (-(_k329 * _k1186) - 0.0005426192213171667 * _k878 - _k879 * _k95);
+    let _k1188 = _k913 * _k973;
+    let _k1189 = -(0.0038482516772413 * _k969);
+    let _k1190 = -(0.0002730308797879413 * _k884) + 0.0028754860404785 * _k926
+        - 1.609852873477455e-7 * _k898 - 2.0453744565e-6 * _k923
+        + 8.590521094399053e-5 * _k886;
+    let _k1191 = -(_k1190 * _k898);
+    let _k1192 = -(0.0002972952667644 * _k913) + 0.0005446477058047093 * _k899
+        + 0.0038482516772413 * _k963;
+    let _k1193 = _k1192 * _k919;
+    let _k1194 = 0.01169101578415 * _k923;
+    let _k1195 = -(1.609852873477455e-7 * _k886) + _k1194 + 0.0013868999621022783 * _k898
+        - 0.0028754860404785 * _k921 - 3.9595442777388946e-8 * _k884;
+    let _k1196 = _k886 * _k1195;
+    let _k1197 = _k1114 + _k1115;
+    let _k1198 = -(0.16 * _k1197);
+    let _k1199 = -(3.9595442777388946e-8 * _k909);
+    let _k1200 = -(_k935 * _k962);
+    let _k1201 = _k972 * _k921;
+    let _k1202 = -(0.0002730308797879413 * _k911);
+    let _k1203 = 0.0005426192213171667 * _k881;
+    let _k1204 = -(_k926 * _k1111);
+    let _k1205 = -(3.3497340042275575e-5 * _k912);
+    let _k1206 = -(0.01169101578415 * _k1113);
+    let _k1207 = 0.0002972952667644 * _k935 - 3.3497340042275575e-5 * _k905
+        + 5.03848448754259e-6 * _k919;
+    let _k1208 = -(_k899 * _k1207);
+    let _k1209 = 0.0013320948074879001 * _k881;
+    let _k1210 = 2.0453744565e-6 * _k959;
+    let _k1211 = tau_HR_HFE
+        - ((_k1188 + _k1189 + _k1191 + _k1193 + _k1196 + _k1198 + _k1199 + _k1200
+            + _k1201 + _k1202 + _k1203 + _k1204 + _k1205 + _k1206 + _k1208 + _k1209)
+            + (_k1210));
+    let _k1212 = -(_k943 * _k230) + _k944 * _k229 + _k942 * _k228;
+    let _k1213 = _k1211 - (-(_k946 * _k223) - _k1212 * _k235 - _k204 * _k945);
+    let _k1214 = _k1102 + _k1103;
+    let _k1215 = -(0.16 * _k1214);
+    let _k1216 = 0.01169101578415 * _k789;
+    let _k1217 = 1.609852873477455e-7 * _k756 + 0.0028754860404785 * _k793
+        + 0.0013868999621022783 * _k758 - 3.9595442777388946e-8 * _k777 + _k1216;
+    let _k1218 = _k756 * _k1217;
+    let _k1219 = -(2.0453744565e-6 * _k1075);
+    let _k1220 = -(0.01169101578415 * _k1104);
+    let _k1221 = 0.0002730308797879413 * _k759;
+    let _k1222 = 1.609852873477455e-7 * _k758 + 2.0453744565e-6 * _k789
         + 8.590521094399053e-5 * _k756 + 0.0002730308797879413 * _k777
         - 0.0028754860404785 * _k796;
-    let _k1229 = 0.0028754860404785 * _k1070 + _k1053 * _k789
-        + 0.0013868999621022783 * _k757 - _k1069 * _k793 + 0.03745 * (_k1064 + _k1067)
-        + _k239 * _k1223 - 3.9595442777388946e-8 * _k792 + 1.609852873477455e-7 * _k759
-        + _k1221 * _k240 + 0.16 * (_k1051 + _k1052 + _k1058 + _k1059) + _k1227
-        - _k756 * _k1219 + _k777 * _k1228;
-    let _k1230 = 0.001332094779323094 * _k752 - 7.02001578415e-5 * _k754
-        - 0.01169101578415 * _k1044;
-    let _k1231 = -(0.001346088624323094 * _k753) - 0.014 * (_k1216 + _k1217) + _k1029
-        + _k1079 * _k1014 - _k1218 * _k752 + _k238 * _k1226 - _k1229 * _k237
-        + _k754 * _k1230 - _k1056 * _k789 + _k1227;
-    let _k1232 = 0.14853845 * _k1021;
-    let _k1233 = -(_k817 * _k1112) + _k1038 + 0.01169101578415 * _k839 - _k882 * _k819
-        + _k1039 + _k816 * _k1018 + 2.0453744565e-6 * _k844 + _k1232 + _k1232
-        + _k818 * _k895 + _k1040 + 0.01169101578415 * _k841 + _k1041;
-    let _k1234 = _k1233 * _k3;
-    let _k1235 = _k12 * _k1033;
-    let _k1236 = -(_k11 * _k1035);
-    let _k1237 = _k1235 + 0.01169101578415 * _k861 + _k1236 + _k817 * _k1016
-        - _k838 * _k1018 + 0.14853845 * _k888;
-    let _k1238 = _k1237 * _k4;
-    let _k1239 = _k1234 + _k1238;
-    let _k1240 = base_vx * base_vz;
-    let _k1241 = -(3.9595442777388946e-8 * _k949) + 2.0453744565e-6 * _k943
-        + 0.0013320948074879001 * _k957 - 0.01169101578415 * _k962
-        - 0.0002730308797879413 * _k958;
-    let _k1242 = 0.0005426192213171667 * _k972 - 0.0038482516772413 * _k973
-        - 3.3497340042275575e-5 * _k971;
-    let _k1243 = -(_k961 * _k1001) + 0.0005446477058047093 * _k1000
-        - 0.0002972952667644 * _k1002 + 0.0038482516772413 * _k1096 + _k977 * _k984
-        + _k972 * _k982 - _k1242 * _k971;
-    let _k1244 = _k1001 * _k973 + 0.0002972952667644 * _k968
-        + 5.03848448754259e-6 * _k980 - _k977 * _k974 - 3.3497340042275575e-5 * _k951
-        - _k972 * _k978 + _k1242 * _k976;
-    let _k1245 = -(0.0028754860404785 * _k994) - _k1241 * _k958
-        - 1.609852873477455e-7 * _k950 + _k992 * _k931 - 3.9595442777388946e-8 * _k951
-        + _k376 * _k1243 + _k375 * _k1244 + 0.0013868999621022783 * _k965
-        + 0.16 * (_k1090 + _k1091 + _k1092 + _k1097) - 0.03745 * (_k1100 + _k1101)
-        - _k1103 * _k943 + _k957 * _k997 + 0.01169101578415 * _k1087;
-    let _k1246 = _k381 * _k1106;
-    let _k1247 = _k380 * _k1104;
-    let _k1248 = 0.01169101578415 * _k1084 + 0.001332094779323094 * _k947
-        - 0.0001636201578415 * _k935;
-    let _k1249 = 0.03745 * _k1007 - _k375 * _k1243 + _k962 * _k1103 + _k1244 * _k376
-        - 0.0002730308797879413 * _k951 + 8.590521094399053e-5 * _k950 - _k957 * _k987
-        - 2.0453744565e-6 * _k1087 + _k949 * _k1241 - _k931 * _k990
-        - 1.609852873477455e-7 * _k965 + 0.0028754860404785 * _k1009;
-    let _k1250 = 0.02914324389 * _k13;
-    let _k1251 = -(0.0001636201578415 * _k947) + 4.5093845e-5 * _k935
-        - 0.0014853845 * _k1084;
-    let _k1252 = -(0.01169101578415 * _k1087) - _k380 * _k1245 + _k1093 * _k1108
-        - 0.001346088624323094 * _k948 - _k1095 * _k931 + 0.014 * (_k1246 + _k1247)
-        + _k935 * _k1248 + _k381 * _k1249 + _k1250 - _k947 * _k1251;
-    let _k1253 = -(0.16 * _k1222);
-    let _k1254 = _k756 * _k1225;
-    let _k1255 = -(2.0453744565e-6 * _k1070);
-    let _k1256 = -(0.01169101578415 * _k1075);
-    let _k1257 = 0.001346088624323094 * _k755 + _k1113 + _k1224;
-    let _k1258 = 0.0002730308797879413 * _k759;
-    let _k1259 = -(_k758 * _k1228);
-    let _k1260 = _k1055 * _k793;
-    let _k1261 = -(_k1053 * _k796);
-    let _k1262 = 0.0013320948074879001 * _k792;
-    let _k1263 = -(3.9595442777388946e-8 * _k757);
-    let _k1264 = (_k1253 + _k1254 + _k1255 - _k1054 * _k1014 + _k762 + _k785 + _k1256
-        + _k1044 * _k1056 + _k802 + _k805 + _k808 - _k754 * _k1257 + _k1258 + _k809
-        + _k1218 * _k755 + 0.001332094779323094 * _k792)
-        + (_k1259 + _k1260 + _k1261 - 0.01169101578415 * _k790 + _k1262 + _k811
-            + _k1263);
-    let _k1265 = 0.01169101578415 * _k1168;
-    let _k1266 = 0.0002972952667644 * _k1139 - 3.3497340042275575e-5 * _k1140
-        + 5.03848448754259e-6 * _k1132;
-    let _k1267 = -(3.3497340042275575e-5 * _k1132) - 0.0038482516772413 * _k1139
-        + 0.0005426192213171667 * _k1140;
-    let _k1268 = -(0.0002972952667644 * _k1202) - _k1162 * _k1189 + _k1140 * _k1266
-        + 0.0005446477058047093 * _k1157 + 0.0038482516772413 * _k1155 - _k1267 * _k1132
-        + _k1188 * _k1163;
-    let _k1269 = -(0.0002730308797879413 * _k1118) + 2.0453744565e-6 * _k1165
-        - 3.9595442777388946e-8 * _k1131 - 0.01169101578415 * _k1126
-        + 0.0013320948074879001 * _k1129;
-    let _k1270 = -(0.0002730308797879413 * _k1129) + 0.0028754860404785 * _k1126
-        - 1.609852873477455e-7 * _k1131 - 2.0453744565e-6 * _k1179
-        + 8.590521094399053e-5 * _k1118;
-    let _k1271 = -(0.0002972952667644 * _k1162) + 0.0005446477058047093 * _k1159
-        + 0.0038482516772413 * _k1188;
-    let _k1272 = _k1139 * _k1189 + 5.03848448754259e-6 * _k1186 + _k1159 * _k1267
-        - _k1271 * _k1140 - 3.3497340042275575e-5 * _k1172 + 0.0002972952667644 * _k1198
-        - _k1188 * _k1141;
-    let _k1273 = _k140 * _k1268 + _k1265 - 0.0028754860404785 * _k1183
-        - 0.03745 * (_k1200 + _k1204) + _k1166 * _k1179 - _k1185 * _k1165
-        - 3.9595442777388946e-8 * _k1172 - _k1269 * _k1118 + _k1270 * _k1129
-        + _k139 * _k1272 + 0.0013868999621022783 * _k1152
-        + 0.16 * (_k1142 + _k1156 + _k1158 + _k1164) - 1.609852873477455e-7 * _k1146;
-    let _k1274 = 7.02001578415e-5 * _k1143 - 0.0014853845 * _k1148
-        + 4.5093845e-5 * _k1117;
-    let _k1275 = 0.001332094779323094 * _k1143 - 0.01169101578415 * _k1148
-        + 7.02001578415e-5 * _k1117;
-    let _k1276 = _k1208 + _k1209;
-    let _k1277 = 0.01169101578415 * _k1179;
-    let _k1278 = -(1.609852873477455e-7 * _k1118) + _k1277
-        + 0.0013868999621022783 * _k1131 - 0.0028754860404785 * _k1165
-        - 3.9595442777388946e-8 * _k1129;
-    let _k1279 = -(_k139 * _k1268) + _k1272 * _k140 + _k1269 * _k1131
-        - 1.609852873477455e-7 * _k1152 - 0.0002730308797879413 * _k1172
-        - _k1130 * _k1179 + 0.03745 * _k1276 + _k1126 * _k1185 - _k1129 * _k1278
-        - 2.0453744565e-6 * _k1168 + 8.590521094399053e-5 * _k1146
-        + 0.0028754860404785 * _k1207;
-    let _k1280 = _k1205 * _k130;
-    let _k1281 = _k131 * _k1210;
-    let _k1282 = _k1265 - _k130 * _k1273 - _k1274 * _k1143 - _k1147 * _k1179
-        + _k1117 * _k1275 + _k1279 * _k131 + _k1093 * _k1212 + _k1250
-        - 0.001346088624323094 * _k1144 + 0.014 * (_k1280 + _k1281);
-    let _k1283 = 0.0014853845 * _k1093;
-    let _k1284 = 0.001346088624323094 * _k939 + _k1283 - 0.01169101578415 * _k931;
-    let _k1285 = (_k969 + _k988 - _k1093 * _k1089 + _k970 + _k975 + _k979
-        - _k935 * _k1284 + 0.01169101578415 * _k932 + _k989 + _k991 + _k981 + _k993
-        + _k983 + _k1084 * _k1095 + _k985 + _k995)
-        + (_k996 + _k998 + _k999 + 0.001332094779323094 * _k951 + _k1008 + _k939 * _k1251
-            + _k1010);
-    let _k1286 = _k1162 * _k1141;
-    let _k1287 = -(0.0038482516772413 * _k1198);
-    let _k1288 = -(_k1270 * _k1131);
-    let _k1289 = _k1271 * _k1132;
-    let _k1290 = _k1118 * _k1278;
-    let _k1291 = -(0.16 * _k1276);
-    let _k1292 = -(3.9595442777388946e-8 * _k1152);
-    let _k1293 = 0.001346088624323094 * _k1116 + _k1283 + _k1277;
-    let _k1294 = -(_k1139 * _k1163);
-    let _k1295 = _k1130 * _k1165;
-    let _k1296 = -(0.0002730308797879413 * _k1146);
-    let _k1297 = 0.0005426192213171667 * _k1172;
-    let _k1298 = -(_k1126 * _k1166);
-    let _k1299 = -(3.3497340042275575e-5 * _k1186);
-    let _k1300 = -(0.01169101578415 * _k1207);
-    let _k1301 = -(_k1159 * _k1266);
-    let _k1302 = 0.0013320948074879001 * _k1172;
-    let _k1303 = 2.0453744565e-6 * _k1183;
-    let _k1304 = (_k1286 + _k1287 + _k1288 + _k1147 * _k1148 + _k1289 + _k1290 + _k1291
-        + _k1292 - _k1093 * _k1167 - _k1117 * _k1293 + _k1294 + _k1295 + _k1296
-        + 0.001332094779323094 * _k1172 + _k1297 + _k1298)
-        + (_k1299 + _k1300 + _k1274 * _k1116 - 0.01169101578415 * _k1181 + _k1301
-            + _k1302 + _k1303);
-    let _k1305 = base_my
-        - (-(0.02476124 * _k1013) - _k3 * _k1043 + 0.1946 * _k1082 - 0.1946 * _k1111
-            + _k1115 * _k4 + 0.1946 * _k1215 - _k1231 * _k286 - 0.1946 * _k1239
-            - 1.16115091 * _k1240 - _k1252 * _k373 + _k1264 * _k287 + 0.00578574 * _k1013
-            - _k121 * _k1282 + _k374 * _k1285 + 1.16115091 * _k1240 + _k1304 * _k122);
-    let _k1306 = _k1160 - 0.008 * _k1159 + _k1161;
-    let _k1307 = _k1187 + 0.16 * _k1159 + _k1177 + _k1178;
-    let _k1308 = -(0.014 * _k1145) + _k1193 + _k1195 + _k130 * _k1180;
-    let _k1309 = -(0.014 * _k1151) + _k1176 - _k131 * _k1180 + _k1190;
-    let _k1310 = -(0.16 * _k1172) + _k1306 * _k1140 + 0.008 * _k1186 + _k1192
-        - _k1307 * _k1132 + _k140 * _k1308 - _k139 * _k1309;
-    let _k1311 = _k1136 - 0.16 * _k1140 + _k1138 + 0.008 * _k1132;
-    let _k1312 = -(_k1311 * _k1140) - 0.008 * _k1157 + _k140 * _k1309 + _k1201
-        + _k1307 * _k1159 + _k139 * _k1308;
-    let _k1313 = _k1149 - _k1306 * _k1159 + _k1153 + 0.16 * _k1157 + _k1311 * _k1132;
-    let _k1314 = _k1310 * (_k140 * _k141 - _k139 * _k135) + _k142 * _k1312
-        + _k1313 * _k127;
-    let _k1315 = _k1313 * _k159 + _k1310 * (-(_k139 * _k163) + _k140 * _k168)
-        + _k169 * _k1312;
-    let _k1316 = _k1312 * _k153 + _k1313 * _k123
-        + _k1310 * (_k152 * _k140 - _k139 * _k150);
-    let _k1317 = _k1314 * _k224 + _k226 * _k1315 - _k225 * _k1316;
-    let _k1318 = -(_k1314 * _k195) + _k199 * _k1316 - _k189 * _k1315;
-    let _k1319 = -(_k1316 * _k230) + _k1315 * _k229 + _k1314 * _k228;
-    let _k1320 = -(0.0014853845 * _k1181);
-    let _k1321 = _k1279 * _k130;
-    let _k1322 = _k1179 * _k1167;
-    let _k1323 = -(_k1148 * _k1212);
-    let _k1324 = -(0.014 * (_k1206 + _k1211));
-    let _k1325 = -(_k1116 * _k1275);
-    let _k1326 = _k1143 * _k1293;
-    let _k1327 = _k131 * _k1273;
-    let _k1328 = 7.02001578415e-5 * _k1172;
-    let _k1329 = tau_HR_HAA
-        - (_k1320 + _k1321 + _k1322 + _k1323 + _k1324 + _k1325 + _k1326 + _k1327
-            + _k1328);
-    let _k1330 = _k1329 + _k347 * _k1317 + _k476 * _k1319 + _k235 * _k1318;
-    let _k1331 = tau_HR_HFE
-        - ((_k1286 + _k1287 + _k1288 + _k1289 + _k1290 + _k1291 + _k1292 + _k1294
-            + _k1295 + _k1296 + _k1297 + _k1298 + _k1299 + _k1300 + _k1301 + _k1302)
-            + (_k1303));
-    let _k1332 = _k1319 * _k235 + _k1317 * _k223 + _k1331 + _k204 * _k1318;
-    let _k1333 = -((_k1253 + _k1254 + _k1255 + _k762 + _k785 + _k1256 + _k802 + _k805
-        + _k808 + _k1258 + _k809 + _k1259 + _k1260 + _k1261 + _k1262 + _k811)
-        + (_k1263));
-    let _k1334 = tau_HL_HFE - _k277 * _k812 + _k1333;
-    let _k1335 = base_wx * base_wy;
-    let _k1336 = base_vx * base_vy;
-    let _k1337 = _k287 * _k1060;
-    let _k1338 = -(_k1080 * _k286);
-    let _k1339 = 2.914324389 * _k13;
-    let _k1340 = -(_k816 * _k1016);
-    let _k1341 = _k838 * _k1112;
-    let _k1342 = 0.0014853845 * _k839;
-    let _k1343 = 0.0014853845 * _k753;
-    let _k1344 = _k752 * _k1054;
-    let _k1345 = -(_k1079 * _k755);
-    let _k1346 = -(_k1212 * _k1116);
-    let _k1347 = -(0.0014853845 * _k1144);
-    let _k1348 = _k1143 * _k1167;
-    let _k1349 = _k1233 * _k4;
-    let _k1350 = -(_k1237 * _k3);
-    let _k1351 = -(_k1109 * _k373);
-    let _k1352 = _k374 * _k1098;
-    let _k1353 = -(_k939 * _k1108);
-    let _k1354 = -(0.0014853845 * _k948);
-    let _k1355 = _k1089 * _k947;
-    let _k1356 = -(_k121 * _k1213);
-    let _k1357 = _k1170 * _k122;
-    let _k1358 = base_mz
-        - ((_k1304 * _k121 + _k1285 * _k373 - 0.00578574 * _k1335 + _k1231 * _k287
-            - 1.16115091 * _k1336 - 0.1946 * (_k1337 + _k1338)
-            - 0.0875 * (_k1339 + _k1034 + _k1340 + _k1341 + _k1036 + _k1342)
-            - 0.0875 * (_k1339 + _k1343 + _k1216 + _k1344 + _k1217 + _k1345)
-            + 0.01938108 * _k1335 + _k1264 * _k286 + _k122 * _k1282 + _k3 * _k1115
-            + 0.0875 * (_k1280 + _k1339 + _k1346 + _k1347 + _k1348 + _k1281)
-            + 1.16115091 * _k1336 + 0.1946 * (_k1349 + _k1350) + _k1252 * _k374)
-            + (0.1946 * (_k1351 + _k1352) + _k4 * _k1043
-                + 0.0875 * (_k1353 + _k1339 + _k1246 + _k1354 + _k1355 + _k1247)
-                - 0.1946 * (_k1356 + _k1357)));
-    let _k1359 = 0.014 * (_k1235 + _k1236);
-    let _k1360 = 0.0001636201578415 * _k861;
-    let _k1361 = _k1114 * _k838;
-    let _k1362 = -(_k1030 * _k816);
-    let _k1363 = _k12 * _k1042;
-    let _k1364 = _k11 * _k1028;
-    let _k1365 = 0.0014853845 * _k888;
-    let _k1366 = _k857 * _k1112;
-    let _k1367 = -(_k850 * _k1016);
-    let _k1368 = tau_FL_HAA
-        - (_k1359 + _k1360 + _k1361 + _k1362 + _k1363 + _k1364 + _k1365 + _k1366
-            + _k1367);
-    let _k1369 = _k924 * _k115 + _k925 * _k329 + _k1368 + _k570 * _k878;
-    let _k1370 = _k947 * _k1284;
-    let _k1371 = -(0.014 * (_k1105 + _k1107));
-    let _k1372 = -(_k1084 * _k1108);
-    let _k1373 = -(_k939 * _k1248);
-    let _k1374 = _k381 * _k1245;
-    let _k1375 = _k1089 * _k931;
-    let _k1376 = _k380 * _k1249;
-    let _k1377 = -(0.0001636201578415 * _k951);
-    let _k1378 = -(0.0014853845 * _k932);
-    let _k1379 = -(_k1370 + _k1371 + _k1372 + _k1373 + _k1374 + _k1375 + _k1376 + _k1377
-        + _k1378);
-    let _k1380 = tau_FR_HAA - _k509 * _k1012 + _k1379 - _k986 * _k502;
-    let _k1381 = tau_FL_KFE - (_k885 + _k893 + _k898 + _k915 + _k917 + _k921 + _k922);
-    let _k1382 = _k329 * _k878 + _k1381 + 0.0005426192213171667 * _k925 + _k924 * _k95;
-    let _k1383 = 0.014 * (_k1072 + _k1078);
-    let _k1384 = _k1054 * _k789;
-    let _k1385 = -(_k1230 * _k755);
-    let _k1386 = _k237 * _k1226;
-    let _k1387 = -(7.02001578415e-5 * _k792);
-    let _k1388 = _k752 * _k1257;
-    let _k1389 = -(_k1044 * _k1079);
-    let _k1390 = 0.0014853845 * _k790;
-    let _k1391 = _k238 * _k1229;
-    let _k1392 = -(_k1383 + _k1384 + _k1385 + _k1386 + _k1387 + _k1388 + _k1389 + _k1390
-        + _k1391);
-    let _k1393 = tau_HL_HAA - _k812 * _k253 + _k1392 - _k1334 * _k279;
-    let _k1394 = tau_HR_KFE
-        - (_k1286 + _k1287 + _k1289 + _k1294 + _k1297 + _k1299 + _k1301);
-    let _k1395 = _k223 * _k1318 + _k1394 + 0.0005426192213171667 * _k1317
-        + _k347 * _k1319;
-    let _k1396 = -(_k572 * _k1332) - _k986 * _k522 - _k589 * _k1012 - _k1334 * _k556
-        + (_k1358 + _k925 * _k461 + _k471 * _k878 + _k372 * _k1317 + _k924 * _k367
-            + _k370 * _k1318 + _k466 * _k1319) - _k926 * _k362 - _k559 * _k1369
-        - _k535 * _k1380 - _k490 * _k1382 - _k1330 * _k484 - _k1393 * _k587
-        - _k1395 * _k352 - _k588 * _k812;
-    let _k1397 = -(_k1012 * _k550)
-        + (_k1305 + _k565 * _k878 + _k925 * _k335 + _k343 * _k1317 + _k357 * _k924
-            + _k222 * _k1318 + _k1319 * _k482) - _k1330 * _k231 - _k1396 * _k591
-        - _k1382 * _k322 - _k302 * _k1334 - _k330 * _k1369 - _k986 * _k542
-        - _k314 * _k1393 - _k597 * _k1380 - _k926 * _k331 - _k201 * _k1332
-        - _k1395 * _k227 - _k315 * _k812;
-    let _k1398 = base_fz
-        - (_k1234 + _k1061 + _k1171 + _k1099 + _k1110 + _k1238
-            + 1.16115091 * base_vy * base_wx + _k1214 + _k1081
-            - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k20);
+    let _k1223 = -(_k758 * _k1222);
+    let _k1224 = _k1076 * _k793;
+    let _k1225 = -(_k1105 * _k796);
+    let _k1226 = 0.0013320948074879001 * _k792;
+    let _k1227 = -(3.9595442777388946e-8 * _k757);
+    let _k1228 = -((_k1215 + _k1218 + _k1219 + _k762 + _k785 + _k1220 + _k802 + _k805
+        + _k808 + _k1221 + _k809 + _k1223 + _k1224 + _k1225 + _k1226 + _k811)
+        + (_k1227));
+    let _k1229 = tau_HL_HFE - _k277 * _k812 + _k1228;
+    let _k1230 = _k12 * _k1060;
+    let _k1231 = -(_k11 * _k1097);
+    let _k1232 = 0.014 * (_k1230 + _k1231);
+    let _k1233 = 0.0001636201578415 * _k853;
+    let _k1234 = base_vx + _k774;
+    let _k1235 = -(0.0014853845 * _k1234);
+    let _k1236 = _k1235 - 0.01169101578415 * _k849 + 0.001346088624323094 * _k816;
+    let _k1237 = _k1236 * _k838;
+    let _k1238 = 0.01169101578415 * _k872 + 0.001332094779323094 * _k838
+        + 0.0001636201578415 * _k817;
+    let _k1239 = -(_k1238 * _k816);
+    let _k1240 = 3.3497340042275575e-5 * _k820 + 0.0005426192213171667 * _k815
+        - 0.0038482516772413 * _k858;
+    let _k1241 = -(_k1049 * _k1056) + 3.3497340042275575e-5 * _k853 - _k1182 * _k815
+        + _k1240 * _k861 - 0.0002972952667644 * _k1048 + 5.03848448754259e-6 * _k864
+        + _k858 * _k1050;
+    let _k1242 = 0.0038482516772413 * _k844;
+    let _k1243 = -(_k1051 * _k861);
+    let _k1244 = _k820 * _k1056;
+    let _k1245 = 19.62 * _k28;
+    let _k1246 = 9.81 * _k29;
+    let _k1247 = _k1245 + _k1246 + _k871 + _k873;
+    let _k1248 = 0.03763607 * _k1247;
+    let _k1249 = _k1178 * _k815 - _k868 * _k1050 - _k1240 * _k820
+        + 0.0038482516772413 * _k1247 + _k1051 * _k1049 + 0.0005446477058047093 * _k844
+        + 0.0002972952667644 * _k1057;
+    let _k1250 = 0.0002730308797879413 * _k823 + 1.609852873477455e-7 * _k819
+        + 2.0453744565e-6 * _k849 + 8.590521094399053e-5 * _k818
+        - 0.0028754860404785 * _k845;
+    let _k1251 = -(0.01169101578415 * _k845) - 3.9595442777388946e-8 * _k819
+        + 0.0013320948074879001 * _k823 - 2.0453744565e-6 * _k855
+        + 0.0002730308797879413 * _k818;
+    let _k1252 = _k1245 + _k1246 + _k873;
+    let _k1253 = _k1095 * _k849 + _k1241 * _k9
+        + 0.16 * (_k1242 + _k1243 + _k1244 + _k1248) + _k10 * _k1249
+        + 0.0028754860404785 * _k1055 + _k1250 * _k823 - _k855 * _k1039 - _k1251 * _k818
+        + 0.03745 * (_k1053 + _k1059) + 0.01169101578415 * _k1252
+        + 1.609852873477455e-7 * _k841 + 0.0013868999621022783 * _k843
+        - 3.9595442777388946e-8 * _k853;
+    let _k1254 = _k12 * _k1253;
+    let _k1255 = 1.609852873477455e-7 * _k818 + 0.0013868999621022783 * _k819
+        - 3.9595442777388946e-8 * _k823 + 0.01169101578415 * _k849
+        + 0.0028754860404785 * _k855;
+    let _k1256 = _k1094 + _k1096;
+    let _k1257 = _k1251 * _k819 - _k849 * _k1054 + 1.609852873477455e-7 * _k843
+        + 8.590521094399053e-5 * _k841 - 0.0028754860404785 * _k1093 + _k10 * _k1241
+        - _k1249 * _k9 - _k823 * _k1255 + 2.0453744565e-6 * _k1252 + _k1039 * _k845
+        + 0.0002730308797879413 * _k853 - 0.03745 * _k1256;
+    let _k1258 = _k11 * _k1257;
+    let _k1259 = 0.0014853845 * _k1040;
+    let _k1260 = _k849 * _k1091;
+    let _k1261 = -(_k872 * _k1064);
+    let _k1262 = tau_FL_HAA
+        - (_k1232 + _k1233 + _k1237 + _k1239 + _k1254 + _k1258 + _k1259 + _k1260
+            + _k1261);
+    let _k1263 = -(-(_k570 * _k1186) - _k878 * _k329 - _k879 * _k115) + _k1262;
+    let _k1264 = -(_k1250 * _k819);
+    let _k1265 = -(3.9595442777388946e-8 * _k843);
+    let _k1266 = -(_k1095 * _k845);
+    let _k1267 = -(0.01169101578415 * _k1093);
+    let _k1268 = 0.0002730308797879413 * _k841;
+    let _k1269 = _k855 * _k1054;
+    let _k1270 = -(0.16 * _k1256);
+    let _k1271 = -(2.0453744565e-6 * _k1055);
+    let _k1272 = 0.0013320948074879001 * _k853;
+    let _k1273 = _k818 * _k1255;
+    let _k1274 = tau_FL_HFE
+        - ((_k1264 + _k1265 + _k1266 + _k1176 + _k1267 + _k1177 + _k1268 + _k1269
+            + _k1179 + _k1270 + _k1271 + _k1180 + _k1272 + _k1181 + _k1273 + _k1183)
+            + (_k1184));
+    let _k1275 = -(-(_k115 * _k1186) - _k878 * _k95 - _k879 * _k119) + _k1274;
+    let _k1276 = -(0.0014853845 * _k957);
+    let _k1277 = 9.81 * _k126;
+    let _k1278 = 19.62 * _k125;
+    let _k1279 = _k939 + _k1277 + _k940 + _k1278;
+    let _k1280 = -(3.3497340042275575e-5 * _k919) - 0.0038482516772413 * _k935
+        + 0.0005426192213171667 * _k905;
+    let _k1281 = -(0.0002972952667644 * _k974) - _k913 * _k964 + _k905 * _k1207
+        + 0.0005446477058047093 * _k934 + 0.0038482516772413 * _k1279 - _k1280 * _k919
+        + _k963 * _k962;
+    let _k1282 = _k935 * _k964 + 5.03848448754259e-6 * _k912 + _k899 * _k1280
+        - _k1192 * _k905 - 3.3497340042275575e-5 * _k881 + 0.0002972952667644 * _k969
+        - _k963 * _k973;
+    let _k1283 = -(0.0002730308797879413 * _k886) + 2.0453744565e-6 * _k921
+        - 3.9595442777388946e-8 * _k898 - 0.01169101578415 * _k926
+        + 0.0013320948074879001 * _k884;
+    let _k1284 = _k939 + _k1277 + _k1278;
+    let _k1285 = -(_k139 * _k1281) + _k1282 * _k140 + _k1283 * _k898
+        - 1.609852873477455e-7 * _k909 - 0.0002730308797879413 * _k881 - _k972 * _k923
+        + 0.03745 * _k1197 + _k926 * _k961 - _k884 * _k1195 - 2.0453744565e-6 * _k1284
+        + 8.590521094399053e-5 * _k911 + 0.0028754860404785 * _k1113;
+    let _k1286 = _k1285 * _k130;
+    let _k1287 = _k923 * _k1100;
+    let _k1288 = -(_k938 * _k1036);
+    let _k1289 = _k977 * _k131;
+    let _k1290 = -(_k130 * _k1116);
+    let _k1291 = -(0.014 * (_k1289 + _k1290));
+    let _k1292 = 0.001332094779323094 * _k906 - 0.01169101578415 * _k938
+        + 7.02001578415e-5 * _k885;
+    let _k1293 = -(_k880 * _k1292);
+    let _k1294 = 0.001346088624323094 * _k880 + _k1145 + _k1194;
+    let _k1295 = _k906 * _k1294;
+    let _k1296 = 0.01169101578415 * _k1284;
+    let _k1297 = _k919 * _k973;
+    let _k1298 = 0.03763607 * _k1279;
+    let _k1299 = 0.0038482516772413 * _k934;
+    let _k1300 = -(_k899 * _k962);
+    let _k1301 = _k140 * _k1281 + _k1296 - 0.0028754860404785 * _k959
+        - 0.03745 * (_k971 + _k976) + _k1111 * _k923 - _k961 * _k921
+        - 3.9595442777388946e-8 * _k881 - _k1283 * _k886 + _k1190 * _k884
+        + _k139 * _k1282 + 0.0013868999621022783 * _k909
+        + 0.16 * (_k1297 + _k1298 + _k1299 + _k1300) - 1.609852873477455e-7 * _k911;
+    let _k1302 = _k131 * _k1301;
+    let _k1303 = 7.02001578415e-5 * _k881;
+    let _k1304 = tau_HR_HAA
+        - (_k1276 + _k1286 + _k1287 + _k1288 + _k1291 + _k1293 + _k1295 + _k1302
+            + _k1303);
+    let _k1305 = -(-(_k476 * _k1212) - _k347 * _k946 - _k235 * _k945) + _k1304;
+    let _k1306 = _k238 * _k1077;
+    let _k1307 = -(_k1107 * _k237);
+    let _k1308 = 0.014 * (_k1306 + _k1307);
+    let _k1309 = _k1080 * _k789;
+    let _k1310 = 0.001332094779323094 * _k752 - 7.02001578415e-5 * _k754
+        - 0.01169101578415 * _k1079;
+    let _k1311 = -(_k1310 * _k755);
+    let _k1312 = 0.0002730308797879413 * _k756 - 2.0453744565e-6 * _k793
+        - 0.01169101578415 * _k796 + 0.0013320948074879001 * _k777
+        - 3.9595442777388946e-8 * _k758;
+    let _k1313 = -(0.0038482516772413 * _k804) + 0.0005426192213171667 * _k806
+        + 3.3497340042275575e-5 * _k784;
+    let _k1314 = u_HL_HAA * _k1079;
+    let _k1315 = 19.62 * _k16 * _k287;
+    let _k1316 = 9.81 * _k286 * _k20;
+    let _k1317 = _k1314 + 0.16 * _k757 + _k1315 + _k1316;
+    let _k1318 = -(_k784 * _k1313) + _k807 * _k806 + _k803 * _k769
+        + 0.0002972952667644 * _k1069 + 0.0005446477058047093 * _k1070
+        + 0.0038482516772413 * _k1317 - _k782 * _k1066;
+    let _k1319 = -(_k769 * _k810) + 3.3497340042275575e-5 * _k792 + _k1066 * _k804
+        - _k783 * _k806 + 5.03848448754259e-6 * _k761 - 0.0002972952667644 * _k801
+        + _k760 * _k1313;
+    let _k1320 = _k1314 + _k1315 + _k1316;
+    let _k1321 = _k758 * _k1312 + _k1074 * _k796 - 0.0028754860404785 * _k1104
+        - _k1076 * _k789 - _k1318 * _k239 - 0.03745 * _k1214 + _k240 * _k1319
+        + 8.590521094399053e-5 * _k759 - _k777 * _k1217 + 2.0453744565e-6 * _k1320
+        + 0.0002730308797879413 * _k792 + 1.609852873477455e-7 * _k757;
+    let _k1322 = _k237 * _k1321;
+    let _k1323 = -(7.02001578415e-5 * _k792);
+    let _k1324 = 0.001346088624323094 * _k755 + _k1235 + _k1216;
+    let _k1325 = _k752 * _k1324;
+    let _k1326 = -(_k1079 * _k1109);
+    let _k1327 = 0.0014853845 * _k790;
+    let _k1328 = 0.03763607 * _k1317;
+    let _k1329 = -(_k803 * _k760);
+    let _k1330 = 0.0038482516772413 * _k1070;
+    let _k1331 = _k784 * _k810;
+    let _k1332 = 0.01169101578415 * _k1320;
+    let _k1333 = 0.0028754860404785 * _k1075 + _k1105 * _k789
+        + 0.0013868999621022783 * _k757 - _k1074 * _k793 + 0.03745 * (_k1068 + _k1072)
+        + _k239 * _k1319 - 3.9595442777388946e-8 * _k792 + 1.609852873477455e-7 * _k759
+        + _k1318 * _k240 + 0.16 * (_k1328 + _k1329 + _k1330 + _k1331) + _k1332
+        - _k756 * _k1312 + _k777 * _k1222;
+    let _k1334 = _k238 * _k1333;
+    let _k1335 = -(_k1308 + _k1309 + _k1311 + _k1322 + _k1323 + _k1325 + _k1326 + _k1327
+        + _k1334);
+    let _k1336 = tau_HL_HAA - _k812 * _k253 + _k1335 - _k1229 * _k279;
+    let _k1337 = tau_HR_KFE
+        - (_k1188 + _k1189 + _k1193 + _k1200 + _k1203 + _k1205 + _k1208);
+    let _k1338 = -(-(_k347 * _k1212) - 0.0005426192213171667 * _k946 - _k223 * _k945)
+        + _k1337;
+    let _k1339 = 0.14853845 * _k1144;
+    let _k1340 = _k1339 + 0.0014853845 * _k880;
+    let _k1341 = 7.02001578415e-5 * _k906 - 0.0014853845 * _k938 + 4.5093845e-5 * _k885;
+    let _k1342 = (_k1188 + _k1189 + _k1191 + _k1340 * _k938 + _k1193 + _k1196 + _k1198
+        + _k1199 - _k1144 * _k1100 - _k885 * _k1294 + _k1200 + _k1201 + _k1202
+        + 0.001332094779323094 * _k881 + _k1203 + _k1204)
+        + (_k1205 + _k1206 + _k1341 * _k880 - 0.01169101578415 * _k957 + _k1208 + _k1209
+            + _k1210);
+    let _k1343 = _k1339 + 0.0014853845 * _k947;
+    let _k1344 = -(0.0001636201578415 * _k994) + 4.5093845e-5 * _k984
+        - 0.0014853845 * _k1082;
+    let _k1345 = (_k1119 + _k1130 - _k1144 * _k1083 + _k1120 + _k1121 + _k1123
+        - _k984 * _k1146 + 0.01169101578415 * _k981 + _k1131 + _k1132 + _k1124 + _k1133
+        + _k1126 + _k1082 * _k1343 + _k1127 + _k1134)
+        + (_k1135 + _k1137 + _k1138 + 0.001332094779323094 * _k1002 + _k1140
+            + _k947 * _k1344 + _k1141);
+    let _k1346 = base_wx * base_wy;
+    let _k1347 = -(0.02914324389 * _k13);
+    let _k1348 = 4.5093845e-5 * _k754 - 7.02001578415e-5 * _k752 + 0.0014853845 * _k1079;
+    let _k1349 = 0.14853845 * _k1234;
+    let _k1350 = -(0.0014853845 * _k755) + _k1349;
+    let _k1351 = -(0.001346088624323094 * _k753) - 0.014 * (_k1078 + _k1108) + _k1347
+        + _k1109 * _k1234 - _k1348 * _k752 + _k238 * _k1321 - _k1333 * _k237
+        + _k754 * _k1310 - _k1350 * _k789 + _k1332;
+    let _k1352 = base_vx * base_vy;
+    let _k1353 = 0.14853845 * _k1320;
+    let _k1354 = _k1353 + _k1353 + _k1328 + _k1329 + 2.0453744565e-6 * _k759
+        + 0.01169101578415 * _k757 - _k1105 * _k758 - 0.01169101578415 * _k753
+        - _k754 * _k1080 + _k1076 * _k756 + _k1350 * _k755 + _k1330 + _k1331;
+    let _k1355 = _k287 * _k1354;
+    let _k1356 = _k1306 + _k1307 + 0.14853845 * _k790 - _k752 * _k1350 + _k1106
+        + _k1109 * _k754;
+    let _k1357 = -(_k1356 * _k286);
+    let _k1358 = (_k1215 + _k1218 + _k1219 - _k1080 * _k1234 + _k762 + _k785 + _k1220
+        + _k1079 * _k1350 + _k802 + _k805 + _k808 - _k754 * _k1324 + _k1221 + _k809
+        + _k1348 * _k755 + 0.001332094779323094 * _k792)
+        + (_k1223 + _k1224 + _k1225 - 0.01169101578415 * _k790 + _k1226 + _k811
+            + _k1227);
+    let _k1359 = 0.02914324389 * _k13;
+    let _k1360 = _k1296 - _k130 * _k1301 - _k1341 * _k906 - _k1340 * _k923
+        + _k885 * _k1292 + _k1285 * _k131 + _k1144 * _k1036 + _k1359
+        - 0.001346088624323094 * _k907 + 0.014 * (_k978 + _k1117);
+    let _k1361 = 0.0014853845 * _k872 + 0.0001636201578415 * _k838
+        + 4.5093845e-5 * _k817;
+    let _k1362 = -(0.0014853845 * _k816) + _k1349;
+    let _k1363 = (_k1264 + _k1265 + _k1266 + _k1176 - _k1234 * _k1091
+        + 0.01169101578415 * _k1040 + _k1361 * _k816 + _k1267 + _k1177 + _k1268 + _k1269
+        + _k1179 + _k1270 + 0.001332094779323094 * _k853 + _k1271 + _k872 * _k1362)
+        + (_k1180 + _k1272 + _k1181 + _k1273 + _k1183 + _k1184 - _k1236 * _k817);
+    let _k1364 = 0.14853845 * _k1252;
+    let _k1365 = -(_k817 * _k1091) + _k1242 + 0.01169101578415 * _k839 - _k1095 * _k819
+        + _k1243 + _k816 * _k1362 + 2.0453744565e-6 * _k841 + _k1364 + _k1364
+        + _k818 * _k1054 + _k1244 + 0.01169101578415 * _k843 + _k1248;
+    let _k1366 = _k1365 * _k4;
+    let _k1367 = _k1230 + 0.01169101578415 * _k853 + _k1231 + _k817 * _k1064
+        - _k838 * _k1362 + 0.14853845 * _k1040;
+    let _k1368 = -(_k1367 * _k3);
+    let _k1369 = -(0.01169101578415 * _k1166) - _k380 * _k1167 + _k1144 * _k953
+        - 0.001346088624323094 * _k995 - _k1343 * _k951 + 0.014 * (_k1035 + _k1090)
+        + _k984 * _k1152 + _k381 * _k1170 + _k1359 - _k994 * _k1344;
+    let _k1370 = _k1148 + _k1149 - _k1343 * _k994 + 0.14853845 * _k981 + _k984 * _k953
+        + 0.01169101578415 * _k1002;
+    let _k1371 = -(_k1370 * _k373);
+    let _k1372 = 0.14853845 * _k1166;
+    let _k1373 = _k1004 * _k1088 + 0.01169101578415 * _k1005 + _k1372 + _k1372
+        - _k1083 * _k984 + 0.01169101578415 * _k995 + _k1162 + _k1163 + _k1164
+        - _k1000 * _k1001 + _k947 * _k1343 - 2.0453744565e-6 * _k1003 + _k1165;
+    let _k1374 = _k374 * _k1373;
+    let _k1375 = _k1234 * _k1064 - _k849 * _k1362 - 0.01169101578415 * _k1252
+        + _k1257 * _k12 + _k1347 + _k1238 * _k817 - 0.014 * (_k1061 + _k1098)
+        - 0.001346088624323094 * _k839 - _k1361 * _k838 - _k11 * _k1253;
+    let _k1376 = _k1112 + _k1289 - _k1340 * _k906 + 0.14853845 * _k957 + _k1290
+        + _k885 * _k1036;
+    let _k1377 = -(_k121 * _k1376);
+    let _k1378 = 0.14853845 * _k1284;
+    let _k1379 = _k886 * _k972 + _k1297 - 2.0453744565e-6 * _k911 + _k1340 * _k880
+        + _k1298 + _k1299 + _k1300 - 0.01169101578415 * _k907 - _k1111 * _k898
+        - _k885 * _k1100 + 0.01169101578415 * _k909 + _k1378 + _k1378;
+    let _k1380 = _k1379 * _k122;
+    let _k1381 = base_mz
+        - ((_k1342 * _k121 + _k1345 * _k373 - 0.00578574 * _k1346 + _k1351 * _k287
+            - 1.16115091 * _k1352 - 0.1946 * (_k1355 + _k1357)
+            - 0.0875 * (_k979 + _k1061 + _k1065 + _k1092 + _k1098 + _k1099)
+            - 0.0875 * (_k979 + _k980 + _k1078 + _k1081 + _k1108 + _k1110)
+            + 0.01938108 * _k1346 + _k1358 * _k286 + _k122 * _k1360 + _k3 * _k1363
+            + 0.0875 * (_k978 + _k979 + _k1037 + _k1062 + _k1101 + _k1117)
+            + 1.16115091 * _k1352 + 0.1946 * (_k1366 + _k1368) + _k1369 * _k374)
+            + (0.1946 * (_k1371 + _k1374) + _k4 * _k1375
+                + 0.0875 * (_k954 + _k979 + _k1035 + _k1063 + _k1084 + _k1090)
+                - 0.1946 * (_k1377 + _k1380)));
+    let _k1382 = -(_k1128 * _k522) - _k1338 * _k352 - _k1275 * _k362 - _k589 * _k1143
+        - _k1229 * _k556
+        + (_k1381
+            - (-(_k372 * _k946) - _k466 * _k1212 - _k471 * _k1186 - _k878 * _k461
+                - _k370 * _k945 - _k879 * _k367)) - _k1305 * _k484 - _k535 * _k1175
+        - _k1336 * _k587 - _k1213 * _k572 - _k559 * _k1263 - _k490 * _k1187
+        - _k588 * _k812;
+    let _k1383 = base_wx * base_wz;
+    let _k1384 = _k286 * _k1354;
+    let _k1385 = _k1356 * _k287;
+    let _k1386 = _k1384 + _k1385;
+    let _k1387 = _k1373 * _k373;
+    let _k1388 = _k374 * _k1370;
+    let _k1389 = _k1387 + _k1388;
+    let _k1390 = _k1379 * _k121;
+    let _k1391 = _k122 * _k1376;
+    let _k1392 = _k1390 + _k1391;
+    let _k1393 = _k1365 * _k3;
+    let _k1394 = _k1367 * _k4;
+    let _k1395 = _k1393 + _k1394;
+    let _k1396 = base_vx * base_vz;
+    let _k1397 = base_my
+        - (-(0.02476124 * _k1383) - _k3 * _k1375 + 0.1946 * _k1386 - 0.1946 * _k1389
+            + _k1363 * _k4 + 0.1946 * _k1392 - _k1351 * _k286 - 0.1946 * _k1395
+            - 1.16115091 * _k1396 - _k1369 * _k373 + _k1358 * _k287 + 0.00578574 * _k1383
+            - _k121 * _k1360 + _k374 * _k1345 + 1.16115091 * _k1396 + _k1342 * _k122);
+    let _k1398 = -(_k1143 * _k550) - _k1275 * _k331 - _k330 * _k1263 - _k302 * _k1229
+        - _k1187 * _k322 - _k1305 * _k231 - _k1128 * _k542 - _k314 * _k1336
+        - _k591 * _k1382 - _k597 * _k1175
+        + (_k1397
+            - (-(_k878 * _k335) - _k1212 * _k482 - _k565 * _k1186 - _k343 * _k946
+                - _k222 * _k945 - _k357 * _k879)) - _k201 * _k1213 - _k1338 * _k227
+        - _k315 * _k812;
     let _k1399 = base_vy * base_vz;
     let _k1400 = base_wy * base_wz;
     let _k1401 = base_mx
-        - ((_k1370 + _k1383 + _k1359 + _k1384 + _k1385 + _k1371 + 0.0875 * _k1082
-            + _k1386 - 1.16115091 * _k1399 + _k1372 + _k1320 + _k1360 + _k1361 + _k1321
-            + _k1387 + _k1388)
-            + (_k1373 + _k1362 - 0.01938108 * _k1400 + _k1374 + _k1389 + _k1375 + _k1322
-                + _k1323 - 0.0875 * _k1215 + _k1390 + 0.02476124 * _k1400 + _k1391
-                + _k1363 + _k1376 + 0.0875 * _k1239 + 1.16115091 * _k1399)
-            + (_k1324 + _k1364 + _k1325 + _k1365 + _k1366 + _k1326 + _k1327 + _k1377
-                + _k1367 - 0.0875 * _k1111 + _k1328 + _k1378));
-    let _k1402 = -(_k1397 * _k698) - _k677 * _k1334
-        + (_k1401 + _k669 * _k1318 + _k667 * _k924 + _k1319 * _k675 + _k680 * _k878
-            + _k925 * _k671 + _k1317 * _k673) - _k635 * _k1332 - _k1382 * _k659
-        - _k697 * _k1012 - _k642 * _k1380 - _k666 * _k812 - _k658 * _k1330
-        - _k926 * _k646 - _k660 * _k1369 - _k637 * _k1395 - _k1393 * _k679
-        - _k986 * _k638 - _k1396 * _k683;
-    let _k1403 = -(_k627 * _k1395)
-        + (_k1398 + _k479 * _k1319 + _k353 * _k924 + _k1317 * _k338 + _k221 * _k1318
-            + _k562 * _k878 + _k925 * _k334) - _k649 * _k1369 - _k654 * _k1334
-        - _k695 * _k1397 - _k652 * _k812 - _k1012 * _k686 - _k926 * _k648 - _k986 * _k623
-        - _k1396 * _k707 - _k688 * _k1393 - _k1330 * _k628 - _k629 * _k1332
-        - _k647 * _k1382 - _k626 * _k1380 - _k706 * _k1402;
-    let _k1404 = base_fx
-        - ((_k1353 + _k1280 + 22.7817808542 * _k13 + _k1339 + _k1339 + _k1339 + _k1339
-            + _k1343 + _k1246 + _k1346 + _k1034 + _k1347 + _k1354
-            + 1.16115091 * base_vz * base_wy + _k1340 + _k1216)
-            + (-(1.16115091 * base_vy * base_wz) + _k1344 + _k1355 + _k1247 + _k1341
-                + _k1036 + _k1342 + _k1348 + _k1217 + _k1345 + _k1281));
+        - ((_k1147 + _k1308 + _k1232 + _k1309 + _k1311 + _k1150 + 0.0875 * _k1386
+            + _k1322 - 1.16115091 * _k1399 + _k1151 + _k1276 + _k1233 + _k1237 + _k1286
+            + _k1323 + _k1325)
+            + (_k1153 + _k1239 - 0.01938108 * _k1400 + _k1168 + _k1326 + _k1169 + _k1287
+                + _k1288 - 0.0875 * _k1392 + _k1327 + 0.02476124 * _k1400 + _k1334
+                + _k1254 + _k1171 + 0.0875 * _k1395 + 1.16115091 * _k1399)
+            + (_k1291 + _k1258 + _k1293 + _k1259 + _k1260 + _k1295 + _k1302 + _k1172
+                + _k1261 - 0.0875 * _k1389 + _k1303 + _k1173));
+    let _k1402 = -(_k1398 * _k698) - _k637 * _k1338 - _k658 * _k1305 - _k660 * _k1263
+        - _k677 * _k1229 - _k697 * _k1143 - _k642 * _k1175 - _k666 * _k812
+        + (_k1401
+            - (-(_k680 * _k1186) - _k878 * _k671 - _k669 * _k945 - _k667 * _k879
+                - _k946 * _k673 - _k1212 * _k675)) - _k1187 * _k659 - _k1275 * _k646
+        - _k1336 * _k679 - _k1128 * _k638 - _k1213 * _k635 - _k683 * _k1382;
+    let _k1403 = base_fz
+        - (_k1393 + _k1384 + _k1390 + _k1387 + _k1388 + _k1394
+            + 1.16115091 * base_vy * base_wx + _k1391 + _k1385
+            - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k20);
+    let _k1404 = -(_k649 * _k1263) - _k706 * _k1402 - _k1398 * _k695 - _k1305 * _k628
+        - _k654 * _k1229 - _k1213 * _k629 - _k652 * _k812 - _k1143 * _k686
+        - _k1128 * _k623 - _k627 * _k1338 - _k647 * _k1187 - _k688 * _k1336
+        - _k1382 * _k707 - _k1275 * _k648 - _k626 * _k1175
+        + (_k1403
+            - (-(_k946 * _k338) - _k479 * _k1212 - _k562 * _k1186 - _k878 * _k334
+                - _k353 * _k879 - _k221 * _k945));
     let _k1405 = base_fy
-        - (_k1349 - 1.16115091 * base_vz * base_wx + _k1350 + _k1356 + _k1337 + _k1351
-            + _k1352 + _k1338 + _k1357 + 22.7817808542 * _k16
+        - (_k1366 - 1.16115091 * base_vz * base_wx + _k1368 + _k1377 + _k1355 + _k1371
+            + _k1374 + _k1357 + _k1380 + 22.7817808542 * _k16
             + 1.16115091 * base_vx * base_wz);
-    let _k1406 = (-(_k1012 * _k722) - _k1393 * _k733 + _k986 * _k717 - _k715 * _k926
-        - _k738 * _k1397 - _k720 * _k1395 - _k713 * _k1382 - _k714 * _k1369
-        + (_k463 * _k1319 - _k924 * _k366 - _k369 * _k1318 + _k1405 - _k925 * _k460
-            - _k371 * _k1317 + _k467 * _k878) - _k740 * _k1402 - _k1330 * _k719
-        - _k718 * _k1332 + _k724 * _k812 - _k1380 * _k730 - _k1334 * _k726
-        - _k1403 * _k742) + (-(_k736 * _k1396));
-    let _k1407 = _k749
-        * ((-(_k614 * _k812) - _k926 * _k89 - _k1397 * _k621 - _k609 * _k1380
-            - _k1330 * _k601 - _k1334 * _k611 - _k93 * _k1382 - _k600 * _k1332
-            - _k1395 * _k599 - _k986 * _k605 - _k1403 * _k712
-            + (_k1404 + _k924 * _k116 + _k925 * _k332 + _k339 * _k1317 + _k211 * _k1318)
-            - _k747 * _k1402 - _k99 * _k1369 - _k619 * _k1396 - _k746 * _k1406)
-            + (-(_k1393 * _k748) - _k607 * _k1012));
-    let _k1408 = _k744 * _k1406 - _k1407 * _k746;
-    let _k1409 = -(_k1407 * _k712) + _k1403 * _k709 - _k1408 * _k742;
-    let _k1410 = -(_k706 * _k1409) + _k705 * _k1402 - _k1408 * _k740 - _k1407 * _k747;
-    let _k1411 = -(_k1407 * _k621) - _k695 * _k1409 - _k1408 * _k738 + _k598 * _k1397
-        - _k1410 * _k698;
-    let _k1412 = -(_k1408 * _k736) - _k1410 * _k683 - _k1411 * _k591 - _k1409 * _k707
-        + _k1396 * _k590 - _k619 * _k1407;
-    let _k1413 = -_k924;
-    let _k1414 = -(_k1410 * _k646) - _k1411 * _k331 - _k1407 * _k89 - _k1412 * _k362
-        - _k1409 * _k648 + _k1413 - _k715 * _k1408;
-    let _k1415 = -_k1319;
-    let _k1416 = -(_k1411 * _k231) - _k484 * _k1412 - _k1407 * _k601 - _k1408 * _k719
-        - _k628 * _k1409 + _k1415 - _k658 * _k1410;
-    let _k1417 = -_k878;
-    let _k1418 = _k1417 - _k1411 * _k330 - _k559 * _k1412 - _k1408 * _k714
-        - _k649 * _k1409 - _k1407 * _k99 - _k1410 * _k660;
-    let _k1419 = -_k925;
-    let _k1420 = -(_k647 * _k1409) - _k1408 * _k713 - _k1410 * _k659 - _k490 * _k1412
-        + _k1419 - _k1407 * _k93 - _k1411 * _k322;
-    let _k1421 = _k639 + _k494 + _k504 + _k505;
-    let _k1422 = -(_k1407 * _k609) + _k514 * _k1380 - _k535 * _k1412 - _k1408 * _k730
-        - _k1411 * _k597 - _k1410 * _k642 - _k626 * _k1409;
-    let _k1423 = -(_k1411 * _k550) - _k1409 * _k686 + _k508 * _k1012 - _k1408 * _k722
-        - _k589 * _k1412 - _k697 * _k1410 - _k509 * _k1422 - _k607 * _k1407;
-    let _k1424 = 0.0001647932655248012 + 4.5093845e-5 + _k264 + _k283 + _k575;
-    let _k1425 = -(_k688 * _k1409) - _k1410 * _k679 - _k1407 * _k748 - _k1412 * _k587
-        + _k1393 * _k284 - _k1408 * _k733 - _k314 * _k1411;
-    let _k1426 = 0.0001647932655248012 + 4.5093845e-5 + _k511 + _k513 + _k578;
-    let _k1427 = -_k1318;
-    let _k1428 = -(_k600 * _k1407) - _k1408 * _k718 - _k1410 * _k635 - _k629 * _k1409
-        - _k1412 * _k572 - _k201 * _k1411 + _k1427;
-    let _k1429 = -_k1317;
-    let _k1430 = -(_k1412 * _k352) - _k1411 * _k227 - _k627 * _k1409 - _k1408 * _k720
-        - _k637 * _k1410 + _k1429 - _k1407 * _k599;
-    let _k1431 = _k278 * _k1334 - _k677 * _k1410 - _k1425 * _k279 - _k654 * _k1409
-        - _k1411 * _k302 - _k1408 * _k726 - _k556 * _k1412 - _k1407 * _k611;
-    let _k1432 = _k655 + _k271 + _k273 + _k275;
-    let _k1433 = -(_k1409 * _k623) - _k1410 * _k638 - _k1411 * _k542 - _k507 * _k1423
-        - _k502 * _k1422 + _k1408 * _k717 - _k1412 * _k522 + _k252 * _k986
-        - _k1407 * _k605;
-    let _k1434 = -(_k652 * _k1409) - _k1425 * _k253 - _k1407 * _k614 - _k277 * _k1431
-        - _k588 * _k1412 - _k666 * _k1410 - _k1411 * _k315 + _k252 * _k812
-        + _k1408 * _k724;
-    let _k1435 = _k551 + _k555 + _k557;
-    let _k1436 = _k515 + _k517 + _k455 + _k524;
-    let _k1437 = _k529 + _k531 + _k533;
-    let _k1438 = _k485 + _k437 + _k487 + _k488;
-    let _k1439 = _k1329 - _k1430 * _k347 - _k479 * _k1409 - _k235 * _k1428
-        - _k476 * _k1416 - _k1408 * _k463 - _k1410 * _k675 - _k466 * _k1412
-        - _k1411 * _k482;
-    let _k1440 = -(_k680 * _k1410) - _k570 * _k1418 - _k329 * _k1420 - _k1411 * _k565
-        - _k471 * _k1412 - _k562 * _k1409 + _k1368 - _k1408 * _k467 - _k1414 * _k115;
-    let _k1441 = _k306 + _k310 + _k312;
-    let _k1442 = -(0.0005426192213171667 * _k1434) - _k1431 * _k265 - _k1407 * _k289
-        - _k1410 * _k656 - _k1411 * _k292 - _k1425 * _k251 - _k291 * _k1409
-        - _k364 * _k1412 + _k1408 * _k363 + _k812;
-    let _k1443 = _k288 + _k298 + _k300;
-    let _k1444 = _k271 + _k273 + _k275;
-    let _k1445 = -(_k295 * _k1407) - _k285 * _k1431 + _k1408 * _k486 - _k299 * _k1409
-        + (tau_HL_HFE + _k1333) - _k1442 * _k277 - _k1411 * _k1443 - _k1425 * _k1444
-        - _k1434 * _k265 - _k1438 * _k1412 - _k1410 * _k1432;
-    let _k1446 = -(_k554 * _k1408) - _k1411 * _k1441 - _k1442 * _k253 - _k1409 * _k305
-        - _k1434 * _k251 - _k1424 * _k1410
-        - _k1425 * (0.0001647932655248012 + 4.5093845e-5 + _k264 + _k283)
-        - _k1435 * _k1412 - _k1445 * _k279 + (tau_HL_HAA + _k1392) - _k1431 * _k1444;
-    let _k1447 = -(_k1407 * _k339) + _k1408 * _k371 - _k347 * _k1416
-        - 0.0005426192213171667 * _k1430 - _k223 * _k1428 - _k372 * _k1412
-        - _k1409 * _k338 - _k1410 * _k673 + _k1394 - _k343 * _k1411;
-    let _k1448 = _k536 + _k539 + _k548;
-    let _k1449 = _k986 - _k1407 * _k519 - _k1411 * _k538 + _k1408 * _k518
-        - _k537 * _k1409 - _k1423 * _k503 - _k1422 * _k501
-        - 0.0005426192213171667 * _k1433 - _k521 * _k1412 - _k1410 * _k631;
-    let _k1450 = _k494 + _k504 + _k505;
-    let _k1451 = _k541 + _k395 + _k543;
-    let _k1452 = -(_k1421 * _k1410) + _k516 * _k1408 - _k389 * _k1407 - _k503 * _k1433
-        - _k1450 * _k1422 - _k1411 * _k1451 - _k507 * _k1449 - _k523 * _k1423
-        + (tau_FR_HFE + _k1011) - _k1436 * _k1412 - _k1409 * _k540;
-    let _k1453 = -(_k1411 * _k1448) - _k1410 * _k1426 - _k1409 * _k547 - _k502 * _k1449
-        - _k509 * _k1452 - _k1450 * _k1423 + (tau_FR_HAA + _k1379) - _k1437 * _k1412
-        - (0.0001647932655248012 + 4.5093845e-5 + _k511 + _k513) * _k1422
-        - _k1408 * _k528 - _k501 * _k1433;
-    let _k1454 = _k1331 - _k1411 * _k222 - _k204 * _k1428 - _k1430 * _k223
-        - _k370 * _k1412 - _k669 * _k1410 - _k1409 * _k221 - _k211 * _k1407
-        + _k1408 * _k369 - _k235 * _k1416;
-    let _k1455 = -(_k1410 * _k671) - 0.0005426192213171667 * _k1420 - _k1407 * _k332
-        - _k1411 * _k335 - _k1409 * _k334 + _k1381 + _k1408 * _k460 - _k461 * _k1412
-        - _k1414 * _k95 - _k329 * _k1418;
-    let _k1456 = _k1408 * _k366 - _k1407 * _k116 - _k95 * _k1420 - _k1412 * _k367
-        - _k1414 * _k119 + _k923 - _k667 * _k1410 - _k353 * _k1409 - _k1418 * _k115
-        - _k1411 * _k357;
-    let _k1457 = (-(_k1435 * _k1425) + _k1358 - _k1436 * _k1423 - _k586 * _k1412
-        - _k370 * _k1428 - _k1437 * _k1422 - _k471 * _k1418 - _k521 * _k1433
-        - _k1414 * _k367 - _k466 * _k1416 - _k1438 * _k1431 - _k1430 * _k372
-        - _k1408 * _k693 + _k1407 * _k604 - _k364 * _k1434 - _k1410 * _k665)
-        + (-(_k461 * _k1420) - _k1411 * _k459) - _k484 * _k1439 - _k559 * _k1440
-        - _k1446 * _k587 - _k1447 * _k352 - _k1453 * _k535 - _k1454 * _k572
-        - _k1449 * _k522 - _k490 * _k1455 - _k588 * _k1442 - _k589 * _k1452
-        - _k1456 * _k362 - _k1445 * _k556;
-    let _k1458 = -(_k1457 * _k591) - _k314 * _k1446
-        + ((-(_k459 * _k1412) + _k1305 - _k1434 * _k292 - _k538 * _k1433 - _k1411 * _k596
-            - _k691 * _k1410 - _k1425 * _k1441 - _k1448 * _k1422 + _k693 * _k1409
-            - _k335 * _k1420 - _k565 * _k1418 - _k1451 * _k1423 - _k1407 * _k603
-            - _k1430 * _k343 - _k1443 * _k1431 - _k482 * _k1416)
-            + (-(_k222 * _k1428) - _k357 * _k1414)) - _k330 * _k1440 - _k550 * _k1452
-        - _k1447 * _k227 - _k231 * _k1439 - _k1454 * _k201 - _k1456 * _k331
-        - _k1442 * _k315 - _k542 * _k1449 - _k1445 * _k302 - _k1453 * _k597
-        - _k1455 * _k322;
-    let _k1459 = (-(_k667 * _k1414) - _k675 * _k1416 - _k680 * _k1418 - _k671 * _k1420
-        - _k1411 * _k691 - _k1421 * _k1423 + _k1401 - _k1424 * _k1425 - _k1422 * _k1426
-        - _k1410 * _k703 - _k669 * _k1428 - _k1430 * _k673 - _k1409 * _k604
-        + _k1408 * _k603 - _k1431 * _k1432 - _k1433 * _k631)
-        + (-(_k1434 * _k656) - _k1412 * _k665) - _k698 * _k1458 - _k1442 * _k666
-        - _k637 * _k1447 - _k1440 * _k660 - _k638 * _k1449 - _k1457 * _k683
-        - _k646 * _k1456 - _k697 * _k1452 - _k1453 * _k642 - _k1454 * _k635
-        - _k677 * _k1445 - _k1446 * _k679 - _k658 * _k1439 - _k1455 * _k659;
-    let _k1460 = -(_k1453 * _k626) - _k1442 * _k652
-        + (-(_k562 * _k1418) - 2.50000279 * _k1409 - _k1410 * _k604 - _k353 * _k1414
-            - _k1423 * _k540 - _k291 * _k1434 - _k334 * _k1420 + _k1398 - _k537 * _k1433
-            - _k1430 * _k338 - _k221 * _k1428 - _k1425 * _k305 - _k299 * _k1431
-            - _k1422 * _k547 - _k479 * _k1416 + _k693 * _k1411) - _k1454 * _k629
-        - _k648 * _k1456 - _k688 * _k1446 - _k647 * _k1455 - _k627 * _k1447
-        - _k1457 * _k707 - _k695 * _k1458 - _k649 * _k1440 - _k686 * _k1452
-        - _k654 * _k1445 - _k628 * _k1439 - _k1449 * _k623 - _k706 * _k1459;
-    let _k1461 = (-(_k738 * _k1458) + _k1449 * _k717 - _k1440 * _k714 - _k720 * _k1447
-        + _k724 * _k1442 - _k1454 * _k718 - _k1459 * _k740 - _k1446 * _k733
-        - _k1439 * _k719 - _k1457 * _k736 - _k1455 * _k713 - _k715 * _k1456
-        - _k742 * _k1460 - _k1453 * _k730
-        + (-(_k1422 * _k528) - _k554 * _k1425 + _k1430 * _k371 + _k1414 * _k366
-            + _k369 * _k1428 + _k1434 * _k363 - 2.50000279 * _k1408 + _k516 * _k1423
-            + _k1410 * _k603 + _k486 * _k1431 + _k1405 + _k460 * _k1420 - _k463 * _k1416
-            - _k693 * _k1412 - _k467 * _k1418 + _k518 * _k1433) - _k1445 * _k726)
-        + (-(_k722 * _k1452));
-    let _k1462 = (-(_k747 * _k1459) - _k600 * _k1454 - _k712 * _k1460
-        + (-(_k332 * _k1420) - _k289 * _k1434 + _k1404 - _k295 * _k1431 - _k1430 * _k339
-            - _k389 * _k1423 - _k1411 * _k603 - _k1414 * _k116 - 2.50000279 * _k1407
-            + _k1412 * _k604 - _k211 * _k1428 - _k519 * _k1433) - _k93 * _k1455
-        - _k746 * _k1461 - _k1446 * _k748 - _k607 * _k1452 - _k1453 * _k609
-        - _k1456 * _k89 - _k1445 * _k611 - _k1447 * _k599 - _k99 * _k1440
-        - _k621 * _k1458 - _k1457 * _k619 - _k1442 * _k614)
-        + (-(_k601 * _k1439) - _k605 * _k1449);
-    let _k1463 = _k749 * _k1462;
-    let _k1464 = _k1463 + _k1407;
-    let _k1465 = -(_k1463 * _k746) + _k744 * _k1461;
-    let _k1466 = _k1408 + _k1465;
-    let _k1467 = _k709 * _k1460 - _k1463 * _k712 - _k1465 * _k742;
-    let _k1468 = _k1467 + _k1409;
-    let _k1469 = _k705 * _k1459 - _k1465 * _k740 - _k706 * _k1467 - _k1463 * _k747;
-    let _k1470 = _k1410 + _k1469;
-    let _k1471 = -(_k695 * _k1467) - _k1463 * _k621 + _k598 * _k1458 - _k738 * _k1465
-        - _k698 * _k1469;
-    let _k1472 = _k1471 + _k1411;
-    let _k1473 = -(_k619 * _k1463) - _k736 * _k1465 - _k1467 * _k707 + _k1457 * _k590
-        - _k1471 * _k591 - _k683 * _k1469;
-    let _k1474 = _k1412 + _k1473;
-    let _k1475 = -(_k1463 * _k609) - _k1471 * _k597 - _k626 * _k1467 - _k1465 * _k730
-        - _k535 * _k1473 - _k642 * _k1469 + _k514 * _k1453;
-    let _k1476 = _k508 * _k1452 - _k589 * _k1473 - _k1465 * _k722 - _k1471 * _k550
-        - _k697 * _k1469 - _k1475 * _k509 - _k607 * _k1463 - _k1467 * _k686;
-    let _k1477 = _k1446 * _k284 - _k679 * _k1469 - _k314 * _k1471 - _k1465 * _k733
-        - _k1473 * _k587 - _k1463 * _k748 - _k688 * _k1467;
-    let _k1478 = -(_k1463 * _k611) + _k1445 * _k278 - _k1471 * _k302 - _k1465 * _k726
-        - _k677 * _k1469 - _k556 * _k1473 - _k1477 * _k279 - _k654 * _k1467;
-    _out[0] = _k1464;
-    _out[1] = _k1466;
-    _out[2] = _k1468;
-    _out[3] = _k1470;
-    _out[4] = _k1472;
-    _out[5] = _k1474;
-    _out[6] = _k1475 + _k1422;
-    _out[7] = _k1476 + _k1423;
-    _out[8] = _k1433
-        + (-(_k1463 * _k605) - _k522 * _k1473 - _k507 * _k1476 - _k1471 * _k542
-            + _k1465 * _k717 + _k252 * _k1449 - _k1467 * _k623 - _k638 * _k1469
-            - _k1475 * _k502);
-    _out[9] = _k1477 + _k1425;
-    _out[10] = _k1478 + _k1431;
-    _out[11] = -(_k1471 * _k315) - _k588 * _k1473 + _k252 * _k1442 - _k666 * _k1469
-        - _k1463 * _k614 + _k724 * _k1465 - _k1477 * _k253 - _k1478 * _k277
-        - _k652 * _k1467 + _k1434;
-    _out[12] = -(_k713 * _k1466) - _k93 * _k1464 - _k1470 * _k659 - _k1472 * _k322
-        - _k647 * _k1468 + _k1419 - _k1474 * _k490;
-    _out[13] = -(_k1474 * _k362) - _k1472 * _k331 - _k715 * _k1466 + _k1413
-        - _k89 * _k1464 - _k1470 * _k646 - _k648 * _k1468;
-    _out[14] = -(_k714 * _k1466) - _k1472 * _k330 + _k1417 - _k649 * _k1468
-        - _k1470 * _k660 - _k99 * _k1464 - _k559 * _k1474;
-    _out[15] = -(_k658 * _k1470) - _k601 * _k1464 - _k1472 * _k231 - _k719 * _k1466
-        + _k1415 - _k628 * _k1468 - _k1474 * _k484;
-    _out[16] = -(_k1474 * _k572) - _k718 * _k1466 - _k1470 * _k635 - _k600 * _k1464
-        - _k201 * _k1472 - _k629 * _k1468 + _k1427;
-    _out[17] = -(_k1474 * _k352) - _k720 * _k1466 - _k627 * _k1468 - _k1470 * _k637
-        + _k1429 - _k1472 * _k227 - _k599 * _k1464;
+    let _k1406 = (-(_k1143 * _k722) - _k1336 * _k733 + _k1128 * _k717
+        + (-(_k371 * _k946 + _k878 * _k460 - _k467 * _k1186 + _k369 * _k945
+            - _k463 * _k1212 + _k879 * _k366) + _k1405) - _k1187 * _k713 - _k715 * _k1275
+        - _k1213 * _k718 - _k720 * _k1338 + _k724 * _k812 - _k1175 * _k730
+        - _k1229 * _k726 - _k714 * _k1263 - _k742 * _k1404 - _k740 * _k1402
+        - _k1305 * _k719 - _k736 * _k1382) + (-(_k738 * _k1398));
+    let _k1407 = (-(_k614 * _k812)
+        + (-(-(_k878 * _k332) - _k879 * _k116 - _k211 * _k945 - _k339 * _k946) + _k1118)
+        - _k609 * _k1175 - _k93 * _k1187 - _k600 * _k1213 - _k1229 * _k611
+        - _k99 * _k1263 - _k1275 * _k89 - _k1128 * _k605 - _k712 * _k1404
+        - _k1338 * _k599 - _k1398 * _k621 - _k747 * _k1402 - _k1305 * _k601
+        - _k746 * _k1406 - _k619 * _k1382) + (-(_k1336 * _k748) - _k607 * _k1143);
+    let _k1408 = _k749 * _k1407;
+    let _k1409 = _k744 * _k1406 - _k746 * _k1408;
+    let _k1410 = -(_k712 * _k1408) + _k709 * _k1404 - _k1409 * _k742;
+    let _k1411 = -(_k747 * _k1408) - _k1410 * _k706 - _k1409 * _k740 + _k705 * _k1402;
+    let _k1412 = -_k879;
+    let _k1413 = -(_k1409 * _k738) - _k1408 * _k621 - _k1410 * _k695 - _k1411 * _k698
+        + _k1398 * _k598;
+    let _k1414 = -(_k1410 * _k707) - _k683 * _k1411 - _k736 * _k1409 + _k590 * _k1382
+        - _k619 * _k1408 - _k1413 * _k591;
+    let _k1415 = -(_k646 * _k1411) + _k1412 - _k715 * _k1409 - _k1408 * _k89
+        - _k1413 * _k331 - _k1414 * _k362 - _k1410 * _k648;
+    let _k1416 = -_k1186;
+    let _k1417 = -(_k559 * _k1414) - _k1413 * _k330 - _k1410 * _k649 + _k1416
+        - _k1411 * _k660 - _k99 * _k1408 - _k1409 * _k714;
+    let _k1418 = -_k878;
+    let _k1419 = -(_k1413 * _k322) - _k1409 * _k713 - _k490 * _k1414 - _k93 * _k1408
+        + _k1418 - _k1411 * _k659 - _k647 * _k1410;
+    let _k1420 = _k1274
+        - (_k1415 * _k119 + _k353 * _k1410 + _k1414 * _k367 + _k115 * _k1417
+            + _k1408 * _k116 + _k667 * _k1411 - _k1409 * _k366 + _k95 * _k1419
+            + _k357 * _k1413);
+    let _k1421 = -_k946;
+    let _k1422 = -(_k1410 * _k627) - _k1414 * _k352 - _k1413 * _k227 - _k1409 * _k720
+        - _k637 * _k1411 + _k1421 - _k1408 * _k599;
+    let _k1423 = -_k1212;
+    let _k1424 = -(_k658 * _k1411) - _k1408 * _k601 - _k1410 * _k628 - _k1413 * _k231
+        - _k484 * _k1414 + _k1423 - _k1409 * _k719;
+    let _k1425 = -_k945;
+    let _k1426 = -(_k201 * _k1413) - _k1414 * _k572 - _k1409 * _k718 - _k635 * _k1411
+        - _k1410 * _k629 - _k600 * _k1408 + _k1425;
+    let _k1427 = _k1304
+        - (_k1413 * _k482 + _k466 * _k1414 + _k347 * _k1422 + _k1411 * _k675
+            + _k1424 * _k476 + _k1409 * _k463 + _k1426 * _k235 + _k479 * _k1410);
+    let _k1428 = -(_k748 * _k1408) - _k679 * _k1411 - _k1414 * _k587 - _k1409 * _k733
+        + _k1336 * _k284 - _k688 * _k1410 - _k314 * _k1413;
+    let _k1429 = -(_k654 * _k1410) - _k1409 * _k726 - _k556 * _k1414 - _k677 * _k1411
+        + _k278 * _k1229 - _k302 * _k1413 - _k1428 * _k279 - _k1408 * _k611;
+    let _k1430 = -(_k588 * _k1414) - _k1429 * _k277 - _k1413 * _k315 - _k1410 * _k652
+        - _k666 * _k1411 - _k614 * _k1408 + _k252 * _k812 + _k1409 * _k724
+        - _k1428 * _k253;
+    let _k1431 = -(-(_k1409 * _k363) + _k1411 * _k656 + _k1429 * _k265 + _k291 * _k1410
+        + _k1413 * _k292 + _k251 * _k1428 + 0.0005426192213171667 * _k1430
+        + _k289 * _k1408 + _k364 * _k1414) + _k812;
+    let _k1432 = _k288 + _k298 + _k300;
+    let _k1433 = _k655 + _k271 + _k273 + _k275;
+    let _k1434 = _k271 + _k273 + _k275;
+    let _k1435 = _k485 + _k437 + _k487 + _k488;
+    let _k1436 = -(_k1431 * _k277)
+        - (_k1429 * _k285 + _k1413 * _k1432 - _k1409 * _k486 + _k1411 * _k1433
+            + _k265 * _k1430 + _k295 * _k1408 + _k1428 * _k1434 + _k1410 * _k299
+            + _k1414 * _k1435) + (tau_HL_HFE + _k1228);
+    let _k1437 = _k551 + _k555 + _k557;
+    let _k1438 = _k306 + _k310 + _k312;
+    let _k1439 = 0.0001647932655248012 + 4.5093845e-5 + _k264 + _k283 + _k575;
+    let _k1440 = -(_k1436 * _k279)
+        - (_k1428 * (0.0001647932655248012 + 4.5093845e-5 + _k264 + _k283)
+            + _k554 * _k1409 + _k1410 * _k305 + _k1437 * _k1414 + _k1429 * _k1434
+            + _k1413 * _k1438 + _k1439 * _k1411 + _k251 * _k1430) - _k1431 * _k253
+        + (tau_HL_HAA + _k1335);
+    let _k1441 = _k639 + _k494 + _k504 + _k505;
+    let _k1442 = _k515 + _k517 + _k455 + _k524;
+    let _k1443 = -(_k1408 * _k609) - _k1411 * _k642 - _k1409 * _k730 - _k1410 * _k626
+        - _k1413 * _k597 + _k514 * _k1175 - _k535 * _k1414;
+    let _k1444 = -(_k589 * _k1414) - _k607 * _k1408 - _k697 * _k1411 + _k508 * _k1143
+        - _k1413 * _k550 - _k1409 * _k722 - _k1443 * _k509 - _k1410 * _k686;
+    let _k1445 = _k1409 * _k717 - _k542 * _k1413 - _k1443 * _k502 - _k605 * _k1408
+        - _k1410 * _k623 - _k638 * _k1411 - _k507 * _k1444 - _k1414 * _k522
+        + _k252 * _k1128;
+    let _k1446 = _k541 + _k395 + _k543;
+    let _k1447 = _k494 + _k504 + _k505;
+    let _k1448 = _k1128
+        - (_k521 * _k1414 + _k519 * _k1408 + _k1443 * _k501
+            + 0.0005426192213171667 * _k1445 + _k537 * _k1410 + _k1413 * _k538
+            + _k1411 * _k631 + _k1444 * _k503 - _k1409 * _k518);
+    let _k1449 = -(-(_k516 * _k1409) + _k1441 * _k1411 + _k1414 * _k1442 + _k1445 * _k503
+        + _k1413 * _k1446 + _k1443 * _k1447 + _k389 * _k1408 + _k1410 * _k540
+        + _k523 * _k1444) - _k507 * _k1448 + (tau_FR_HFE + _k1142);
+    let _k1450 = -(_k471 * _k1414 + _k680 * _k1411 + _k570 * _k1417 + _k1415 * _k115
+        + _k1409 * _k467 + _k1413 * _k565 + _k329 * _k1419 + _k1410 * _k562) + _k1262;
+    let _k1451 = -(_k671 * _k1411 + _k1408 * _k332 + _k1410 * _k334 + _k329 * _k1417
+        - _k1409 * _k460 + _k1413 * _k335 + 0.0005426192213171667 * _k1419
+        + _k461 * _k1414 + _k1415 * _k95) + _k1185;
+    let _k1452 = _k529 + _k531 + _k533;
+    let _k1453 = _k536 + _k539 + _k548;
+    let _k1454 = 0.0001647932655248012 + 4.5093845e-5 + _k511 + _k513 + _k578;
+    let _k1455 = -(_k502 * _k1448) + (tau_FR_HAA + _k1174) - _k1449 * _k509
+        - (_k1410 * _k547 + _k1447 * _k1444 + _k1409 * _k528 + _k1445 * _k501
+            + _k1453 * _k1413 + _k1454 * _k1411
+            + _k1443 * (0.0001647932655248012 + 4.5093845e-5 + _k511 + _k513)
+            + _k1452 * _k1414);
+    let _k1456 = _k1211
+        - (_k211 * _k1408 + _k1414 * _k370 + _k669 * _k1411 + _k1410 * _k221
+            + _k1424 * _k235 + _k223 * _k1422 + _k1413 * _k222 + _k204 * _k1426
+            - _k1409 * _k369);
+    let _k1457 = -(_k372 * _k1414 + _k343 * _k1413 + _k673 * _k1411 + _k339 * _k1408
+        + _k1410 * _k338 - _k1409 * _k371 + 0.0005426192213171667 * _k1422
+        + _k1424 * _k347 + _k223 * _k1426) + _k1337;
+    let _k1458 = -(_k1420 * _k362) - _k1427 * _k484 - _k1440 * _k587 - _k589 * _k1449
+        - _k1448 * _k522 - _k1436 * _k556 - _k559 * _k1450 - _k1451 * _k490
+        - _k588 * _k1431
+        + (-((_k1437 * _k1428 + _k1415 * _k367 + _k1443 * _k1452 + _k1429 * _k1435
+            + _k1411 * _k665 + _k1442 * _k1444 - _k1408 * _k604 + _k461 * _k1419
+            + _k693 * _k1409 + _k586 * _k1414 + _k471 * _k1417 + _k1413 * _k459
+            + _k372 * _k1422 + _k1445 * _k521 + _k364 * _k1430 + _k1424 * _k466)
+            + (_k370 * _k1426)) + _k1381) - _k535 * _k1455 - _k572 * _k1456
+        - _k1457 * _k352;
+    let _k1459 = -(_k201 * _k1456) - _k542 * _k1448 - _k1427 * _k231 - _k591 * _k1458
+        - _k1431 * _k315 - _k314 * _k1440 - _k1450 * _k330
+        + (_k1397
+            - ((_k222 * _k1426 + _k691 * _k1411 - _k693 * _k1410 + _k1428 * _k1438
+                + _k335 * _k1419 + _k459 * _k1414 + _k1408 * _k603 + _k1424 * _k482
+                + _k357 * _k1415 + _k1446 * _k1444 + _k1429 * _k1432 + _k565 * _k1417
+                + _k343 * _k1422 + _k292 * _k1430 + _k1443 * _k1453 + _k1445 * _k538)
+                + (_k1413 * _k596))) - _k597 * _k1455 - _k302 * _k1436 - _k1457 * _k227
+        - _k1451 * _k322 - _k331 * _k1420 - _k1449 * _k550;
+    let _k1460 = -(_k637 * _k1457) - _k635 * _k1456 - _k677 * _k1436 - _k1440 * _k679
+        + (-((_k673 * _k1422 + _k703 * _k1411 + _k1445 * _k631 + _k671 * _k1419
+            + _k1413 * _k691 + _k1443 * _k1454 + _k1439 * _k1428 + _k667 * _k1415
+            + _k669 * _k1426 + _k1429 * _k1433 + _k656 * _k1430 + _k1424 * _k675
+            + _k1410 * _k604 - _k1409 * _k603 + _k1441 * _k1444 + _k680 * _k1417)
+            + (_k1414 * _k665)) + _k1401) - _k658 * _k1427 - _k1451 * _k659
+        - _k1450 * _k660 - _k666 * _k1431 - _k1455 * _k642 - _k638 * _k1448
+        - _k683 * _k1458 - _k1449 * _k697 - _k1459 * _k698 - _k646 * _k1420;
+    let _k1461 = -(_k1460 * _k706) - _k1451 * _k647 - _k627 * _k1457 - _k629 * _k1456
+        + (-(_k1445 * _k537 + _k291 * _k1430 + _k479 * _k1424 + _k1443 * _k547
+            + _k562 * _k1417 - _k693 * _k1413 + _k1426 * _k221 + _k305 * _k1428
+            + _k1411 * _k604 + _k353 * _k1415 + _k1422 * _k338 + 2.50000279 * _k1410
+            + _k1444 * _k540 + _k334 * _k1419 + _k1429 * _k299) + _k1403)
+        - _k695 * _k1459 - _k626 * _k1455 - _k707 * _k1458 - _k652 * _k1431
+        - _k688 * _k1440 - _k623 * _k1448 - _k1427 * _k628 - _k654 * _k1436
+        - _k648 * _k1420 - _k649 * _k1450 - _k1449 * _k686;
+    let _k1462 = (_k724 * _k1431 - _k720 * _k1457 - _k1455 * _k730 - _k715 * _k1420
+        - _k718 * _k1456 - _k1427 * _k719 - _k738 * _k1459 - _k1450 * _k714
+        - _k1436 * _k726 - _k733 * _k1440 - _k1451 * _k713 - _k1449 * _k722
+        - _k736 * _k1458 + _k1448 * _k717 - _k1461 * _k742
+        + (-(-(_k460 * _k1419) - _k516 * _k1444 + _k554 * _k1428 + _k693 * _k1414
+            + _k1424 * _k463 - _k366 * _k1415 - _k603 * _k1411 - _k1430 * _k363
+            + 2.50000279 * _k1409 + _k1443 * _k528 + _k467 * _k1417 - _k1445 * _k518
+            - _k1429 * _k486 - _k369 * _k1426 - _k371 * _k1422) + _k1405))
+        + (-(_k1460 * _k740));
+    let _k1463 = (-(_k619 * _k1458) - _k89 * _k1420 - _k605 * _k1448 - _k1460 * _k747
+        - _k614 * _k1431 - _k748 * _k1440 - _k1451 * _k93 - _k1449 * _k607
+        - _k621 * _k1459 - _k1455 * _k609
+        + (_k1118
+            - (_k295 * _k1429 + _k332 * _k1419 - _k1414 * _k604 + _k1413 * _k603
+                + _k289 * _k1430 + _k339 * _k1422 + _k389 * _k1444 + _k1415 * _k116
+                + _k1445 * _k519 + _k211 * _k1426 + 2.50000279 * _k1408)) - _k1450 * _k99
+        - _k1436 * _k611 - _k1427 * _k601 - _k600 * _k1456 - _k712 * _k1461)
+        + (-(_k1457 * _k599) - _k1462 * _k746);
+    let _k1464 = _k749 * _k1463;
+    let _k1465 = _k1408 + _k1464;
+    let _k1466 = -(_k746 * _k1464) + _k1462 * _k744;
+    let _k1467 = _k1409 + _k1466;
+    let _k1468 = -(_k712 * _k1464) + _k1461 * _k709 - _k742 * _k1466;
+    let _k1469 = _k1468 + _k1410;
+    let _k1470 = _k1460 * _k705 - _k1468 * _k706 - _k747 * _k1464 - _k740 * _k1466;
+    let _k1471 = _k1470 + _k1411;
+    let _k1472 = _k598 * _k1459 - _k738 * _k1466 - _k1464 * _k621 - _k1470 * _k698
+        - _k1468 * _k695;
+    let _k1473 = _k1472 + _k1413;
+    let _k1474 = -(_k619 * _k1464) - _k1470 * _k683 - _k1468 * _k707 - _k1472 * _k591
+        + _k590 * _k1458 - _k736 * _k1466;
+    let _k1475 = _k1474 + _k1414;
+    let _k1476 = -(_k1466 * _k730) - _k1468 * _k626 - _k1470 * _k642 - _k1474 * _k535
+        + _k514 * _k1455 - _k1464 * _k609 - _k1472 * _k597;
+    let _k1477 = -(_k1476 * _k509) - _k1470 * _k697 + _k1449 * _k508 - _k1468 * _k686
+        - _k722 * _k1466 - _k1472 * _k550 - _k589 * _k1474 - _k607 * _k1464;
+    let _k1478 = -(_k688 * _k1468) - _k314 * _k1472 - _k733 * _k1466 - _k1470 * _k679
+        + _k1440 * _k284 - _k1474 * _k587 - _k748 * _k1464;
+    let _k1479 = _k1436 * _k278 - _k1478 * _k279 - _k677 * _k1470 - _k1468 * _k654
+        - _k1474 * _k556 - _k1472 * _k302 - _k1464 * _k611 - _k726 * _k1466;
+    _out[0] = _k1465;
+    _out[1] = _k1467;
+    _out[2] = _k1469;
+    _out[3] = _k1471;
+    _out[4] = _k1473;
+    _out[5] = _k1475;
+    _out[6] = _k1476 + _k1443;
+    _out[7] = _k1477 + _k1444;
+    _out[8] = _k1445
+        + (-(_k1472 * _k542) + _k252 * _k1448 - _k1476 * _k502 + _k717 * _k1466
+            - _k1474 * _k522 - _k507 * _k1477 - _k1468 * _k623 - _k605 * _k1464
+            - _k1470 * _k638);
+    _out[9] = _k1478 + _k1428;
+    _out[10] = _k1479 + _k1429;
+    _out[11] = _k252 * _k1431 - _k614 * _k1464 + _k724 * _k1466 - _k1479 * _k277
+        - _k1468 * _k652 - _k588 * _k1474 - _k1478 * _k253 - _k1470 * _k666
+        - _k1472 * _k315 + _k1430;
+    _out[12] = -(_k1473 * _k322) - _k1471 * _k659 - _k1465 * _k93 - _k713 * _k1467
+        - _k647 * _k1469 + _k1418 - _k490 * _k1475;
+    _out[13] = -(_k715 * _k1467) - _k648 * _k1469 - _k1471 * _k646 + _k1412
+        - _k1475 * _k362 - _k1465 * _k89 - _k1473 * _k331;
+    _out[14] = -(_k1471 * _k660) - _k1473 * _k330 + _k1416 - _k1467 * _k714
+        - _k1465 * _k99 - _k649 * _k1469 - _k559 * _k1475;
+    _out[15] = -(_k658 * _k1471) - _k1473 * _k231 - _k628 * _k1469 - _k484 * _k1475
+        - _k1467 * _k719 - _k1465 * _k601 + _k1423;
+    _out[16] = -(_k572 * _k1475) - _k1471 * _k635 - _k201 * _k1473 - _k718 * _k1467
+        - _k629 * _k1469 - _k600 * _k1465 + _k1425;
+    _out[17] = -(_k637 * _k1471) - _k1475 * _k352 - _k1473 * _k227 - _k1465 * _k599
+        - _k720 * _k1467 + _k1421 - _k627 * _k1469;
     commit(_out, out, "u_dot")
 }
 
@@ -4534,12 +4547,12 @@ pub fn position_jacobian(
 ///
 /// First levels (841 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `fx_FL_FOOT = 1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [209 ops]*[212 ops]^2 - [911 ops]^2*[832 ops] + [9 more terms, 2352 ops])*(([7198 ops] + [7249 ops] + [7249 ops] + [7247 ops] + [7300 ops] + [13 more terms, 88826 ops])*([54 ops] - [56 ops]) + 2*[7492 ops]*[3 ops] - ([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops]*([7493 ops] + [7452 ops] + [7494 ops] + [7291 ops] + [7489 ops] + [5 more terms, 37332 ops]) + ([7175 ops] + [7247 ops] + [7212 ops] + [7188 ops] - [7180 ops] + [5 more terms, 29172 ops])*(-[64 ops] + [64 ops]) - ([6 ops] + [176 ops] + [5 ops] + [176 ops] + [5 ops] + [3 more terms, 1117 ops])*1/[435 ops]*([7494 ops] - [7859 ops] + [7291 ops] + [7287 ops] + [7494 ops] + [6 more terms, 44986 ops]) + [9 more terms, 68614 ops])`
-/// - `fy_FL_FOOT = (-[436 ops]*[530 ops]*[7882 ops] + [7492 ops]*[5 ops] + [102 ops]*[7290 ops] + [98 ops]*[7488 ops] + 2*[7451 ops] + [8 more terms, 60760 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops]) - (4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [8 more terms, 2386 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([7488 ops]*[97 ops] + 2*[7493 ops] - [438 ops]*[343 ops]*[7791 ops] + [7290 ops]*[102 ops] - [535 ops]*[436 ops]*[7882 ops] + [9 more terms, 68614 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops])`
-/// - `fz_FL_FOOT = 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(-[436 ops]*[7882 ops]*[530 ops] + [97 ops]*[7488 ops] - [343 ops]*[7791 ops]*[426 ops] + 2*[7493 ops] + [7290 ops]*[102 ops] + [7 more terms, 52267 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [7 more terms, 1982 ops])*([8126 ops]*[832 ops] - [911 ops]*[968 ops]*[8264 ops]*[832 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([7488 ops]*[97 ops] + 2*[7493 ops] - [438 ops]*[343 ops]*[7791 ops] + [7290 ops]*[102 ops] - [535 ops]*[436 ops]*[7882 ops] + [9 more terms, 68614 ops])*([102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + 2*[9 ops] + [7 more terms, 1755 ops])`
-/// - `fx_HR_FOOT = -([658 ops]*[8020 ops] - [658 ops]*[781 ops]*[8299 ops] - [658 ops]*[968 ops]*[8264 ops]*[782 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) + 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(2*[7493 ops] - [343 ops]*[7791 ops]*[387 ops] + [7290 ops]*[106 ops] + [102 ops]*[7286 ops] + 2*[7493 ops] + [6 more terms, 44986 ops]) - 1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([5 ops]^2 + [97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [3 more terms, 1117 ops])*([7488 ops]*[97 ops] + 2*[7493 ops] - [438 ops]*[343 ops]*[7791 ops] + [7290 ops]*[102 ops] - [535 ops]*[436 ops]*[7882 ops] + [9 more terms, 68614 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - ([8126 ops]*[832 ops] - [911 ops]*[968 ops]*[8264 ops]*[832 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops])`
-/// - `fy_HR_FOOT = -(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([8126 ops]*[832 ops] - [911 ops]*[968 ops]*[8264 ops]*[832 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([658 ops]*[8020 ops] - [658 ops]*[781 ops]*[8299 ops] - [658 ops]*[968 ops]*[8264 ops]*[782 ops])*([97 ops]*[98 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 600 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[8307 ops]*[436 ops]*[530 ops] + [436 ops]*[7882 ops] - [968 ops]*[535 ops]*[8264 ops]*[436 ops] - [8299 ops]*[436 ops]*[530 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops]) + 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([7492 ops]*[5 ops] + 2*[7451 ops] + 2*[7493 ops] + [7290 ops]*[102 ops] + [7488 ops]*[98 ops] + [5 more terms, 37332 ops]) - (4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([7488 ops]*[97 ops] + 2*[7493 ops] - [438 ops]*[343 ops]*[7791 ops] + [7290 ops]*[102 ops] - [535 ops]*[436 ops]*[7882 ops] + [9 more terms, 68614 ops])`
-/// - `fz_HR_FOOT = 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([7488 ops]*[97 ops] + [7488 ops]*[97 ops] + 2*[7493 ops] + [7290 ops]*[106 ops] + [7492 ops]*[5 ops] + [4 more terms, 29523 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2)*([658 ops]*[8020 ops] - [658 ops]*[781 ops]*[8299 ops] - [658 ops]*[968 ops]*[8264 ops]*[782 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[8307 ops]*[436 ops]*[530 ops] + [436 ops]*[7882 ops] - [968 ops]*[535 ops]*[8264 ops]*[436 ops] - [8299 ops]*[436 ops]*[530 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([7488 ops]*[97 ops] + 2*[7493 ops] - [438 ops]*[343 ops]*[7791 ops] + [7290 ops]*[102 ops] - [535 ops]*[436 ops]*[7882 ops] + [9 more terms, 68614 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[431 ops]*[343 ops]*[8299 ops] - [343 ops]*[8307 ops]*[426 ops] - [343 ops]*[8318 ops]*[387 ops] + [343 ops]*[7791 ops] - [438 ops]*[343 ops]*[968 ops]*[8264 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops])*([8126 ops]*[832 ops] - [911 ops]*[968 ops]*[8264 ops]*[832 ops])`
+/// - `fx_FL_FOOT = (-(-[7771 ops] + [7291 ops] + [7494 ops] + [7489 ops] + [7291 ops] + [6 more terms, 45075 ops])*([6 ops] + [176 ops] + [5 ops] + [176 ops] + [5 ops] + [3 more terms, 1117 ops])*1/[435 ops] - ([7493 ops] - [7943 ops] + [7291 ops] + [7287 ops] + [7489 ops] + [8 more terms, 60925 ops])*([8 ops] + [10 ops] + [154 ops] - [638 ops] + [142 ops] + [8 more terms, 2386 ops])*1/[831 ops] + 2*[3 ops]*[7492 ops] + (-2*[57 ops] + [58 ops])*([7229 ops] + [7198 ops] + [7212 ops] - [389 ops] + [7187 ops] + [4 more terms, 28924 ops]) - ([7287 ops] + [7493 ops] + [7291 ops] + [7291 ops] + [7489 ops] + [5 more terms, 37700 ops])*([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops] + [9 more terms, 67870 ops])*1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [209 ops]*[212 ops]^2 - [911 ops]^2*[832 ops] + [9 more terms, 2352 ops])`
+/// - `fy_FL_FOOT = ([5 ops]*[7492 ops] - [7882 ops]*[436 ops]*[530 ops] + [102 ops]*[7290 ops] + [101 ops]*[7286 ops] + [98 ops]*[7488 ops] + [8 more terms, 60925 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops]) - (4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [8 more terms, 2386 ops])*(-[7882 ops]*[535 ops]*[436 ops] - [8126 ops]*[911 ops]*[832 ops] + 2*[7493 ops] + [102 ops]*[7286 ops] - [7791 ops]*[438 ops]*[343 ops] + [9 more terms, 67870 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops])`
+/// - `fz_FL_FOOT = -1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(-[7882 ops]*[535 ops]*[436 ops] - [8126 ops]*[911 ops]*[832 ops] + 2*[7493 ops] + [102 ops]*[7286 ops] - [7791 ops]*[438 ops]*[343 ops] + [9 more terms, 67870 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + 2*[9 ops] + [7 more terms, 1755 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [7 more terms, 1982 ops])*([8126 ops]*[832 ops] - [911 ops]*[8264 ops]*[968 ops]*[832 ops]) + 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*([97 ops]*[7488 ops] - [7729 ops]*[211 ops]*[209 ops] + [97 ops]*[7488 ops] - [7882 ops]*[436 ops]*[530 ops] - [7791 ops]*[343 ops]*[426 ops] + [7 more terms, 51804 ops])`
+/// - `fx_HR_FOOT = -(-[658 ops]*[8264 ops]*[968 ops]*[782 ops] - [658 ops]*[781 ops]*[8299 ops] + [658 ops]*[8020 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) - (-[7882 ops]*[535 ops]*[436 ops] - [8126 ops]*[911 ops]*[832 ops] + 2*[7493 ops] + [102 ops]*[7286 ops] - [7791 ops]*[438 ops]*[343 ops] + [9 more terms, 67870 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([5 ops]^2 + [97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [3 more terms, 1117 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([8126 ops]*[832 ops] - [911 ops]*[8264 ops]*[968 ops]*[832 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops]) + (-[7729 ops]*[209 ops]*[301 ops] + [7290 ops]*[106 ops] + 2*[7493 ops] + [97 ops]*[7488 ops] + [102 ops]*[7290 ops] + [6 more terms, 45075 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])`
+/// - `fy_HR_FOOT = ([101 ops]*[7286 ops] + [5 ops]*[7492 ops] + [106 ops]*[7290 ops] + [7290 ops]*[102 ops] + [7488 ops]*[97 ops] + [5 more terms, 37700 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([8126 ops]*[832 ops] - [911 ops]*[8264 ops]*[968 ops]*[832 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[658 ops]*[8264 ops]*[968 ops]*[782 ops] - [658 ops]*[781 ops]*[8299 ops] + [658 ops]*[8020 ops])*([97 ops]*[98 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 600 ops]) - (4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[7882 ops]*[535 ops]*[436 ops] - [8126 ops]*[911 ops]*[832 ops] + 2*[7493 ops] + [102 ops]*[7286 ops] - [7791 ops]*[438 ops]*[343 ops] + [9 more terms, 67870 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[8307 ops]*[436 ops]*[530 ops] - [8264 ops]*[968 ops]*[535 ops]*[436 ops] - [436 ops]*[8299 ops]*[530 ops] + [7882 ops]*[436 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops])`
+/// - `fz_HR_FOOT = ([7290 ops]*[102 ops] + [7290 ops]*[106 ops] + [98 ops]*[7488 ops] + [7492 ops]*[5 ops] + [101 ops]*[7286 ops] + [4 more terms, 29928 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops])*([8126 ops]*[832 ops] - [911 ops]*[8264 ops]*[968 ops]*[832 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2)*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[658 ops]*[8264 ops]*[968 ops]*[782 ops] - [658 ops]*[781 ops]*[8299 ops] + [658 ops]*[8020 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[7882 ops]*[535 ops]*[436 ops] - [8126 ops]*[911 ops]*[832 ops] + 2*[7493 ops] + [102 ops]*[7286 ops] - [7791 ops]*[438 ops]*[343 ops] + [9 more terms, 67870 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops]) - ([7791 ops]*[343 ops] - [431 ops]*[343 ops]*[8299 ops] - [343 ops]*[8307 ops]*[426 ops] - [438 ops]*[343 ops]*[8264 ops]*[968 ops] - [343 ops]*[8318 ops]*[387 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[8307 ops]*[436 ops]*[530 ops] - [8264 ops]*[968 ops]*[535 ops]*[436 ops] - [436 ops]*[8299 ops]*[530 ops] + [7882 ops]*[436 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -4885,1904 +4898,1918 @@ pub fn contact_forces(
             + _k152 + _k209 * _k209 + _k210 * _k210 + _k218 * _k218 - _k219 * _k220
             - _k214 * _k223 + _k215 * _k215);
     let _k225 = _k221 * _k224;
-    let _k226 = -(_k217 * _k200) + _k215 * _k195;
-    let _k227 = -(_k218 * _k195) + _k217 * _k202;
-    let _k228 = -(_k218 * _k200) + _k215 * _k202;
-    let _k229 = 1.0 / (_k226 * _k174 + _k198 * _k227 - _k228 * _k157);
-    let _k230 = _k229 * (_k198 * _k218 - _k215 * _k174);
-    let _k231 = _k229 * _k228;
-    let _k232 = _k229 * (_k198 * _k202 - _k174 * _k200);
-    let _k233 = -(2.0 * _k230 * _k58) - _k12 * _k231 + 2.0 * _k29 * _k232;
-    let _k234 = _k229 * (_k218 * _k157 - _k217 * _k174);
-    let _k235 = _k229 * _k227;
-    let _k236 = _k229 * (-(_k174 * _k195) + _k202 * _k157);
-    let _k237 = 2.0 * _k234 * _k58 + _k235 * _k12 - 2.0 * _k29 * _k236;
-    let _k238 = 0.000615720268358608 * _k71;
-    let _k239 = 0.0005426192213171667 + _k238;
-    let _k240 = _k229 * (_k198 * _k217 - _k215 * _k157);
-    let _k241 = _k229 * (-(_k157 * _k200) + _k198 * _k195);
-    let _k242 = _k229 * _k226;
-    let _k243 = 2.0 * _k240 * _k58 - 2.0 * _k241 * _k29 + _k12 * _k242;
-    let _k244 = 0.00014411702531268668 * _k70;
-    let _k245 = -3.9595442777388946e-8;
-    let _k246 = 3.3497340042275575e-5 * _k70;
-    let _k247 = _k244 + _k245 + _k246;
-    let _k248 = _k73 * _k247;
-    let _k249 = 2.0453744565e-6 - 0.0038482516772413 * _k70;
-    let _k250 = _k73 * _k249;
-    let _k251 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k71;
-    let _k252 = _k72 * _k251;
-    let _k253 = -_k250 - _k252;
-    let _k254 = 0.014 * _k253;
-    let _k255 = 0.00014411702531268668 * _k71;
-    let _k256 = 3.3497340042275575e-5 * _k71;
-    let _k257 = 0.000273082574122304 + 0.0002730308797879413 + _k255 + _k256;
-    let _k258 = _k72 * _k257;
-    let _k259 = _k248 + _k254 + _k258;
-    let _k260 = -(_k72 * _k249) + _k251 * _k73;
-    let _k261 = -1.113370774032678e-5;
-    let _k262 = 2.0 * (1.113370774032678e-5 + _k238);
-    let _k263 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k261
-        + _k261 + _k262;
-    let _k264 = -(_k237 * _k239) - _k243 * _k259 + _k260 - _k233 * _k263;
-    let _k265 = -(_k63 * _k145) + _k54 * _k141;
-    let _k266 = _k145 * _k57 - _k137 * _k54;
-    let _k267 = _k141 * _k57 - _k137 * _k63;
-    let _k268 = 1.0 / (_k161 * _k265 + _k160 * _k266 - _k158 * _k267);
-    let _k269 = _k268 * _k267;
-    let _k270 = _k268 * (-(_k141 * _k161) + _k160 * _k137);
-    let _k271 = _k268 * (_k160 * _k57 - _k63 * _k161);
-    let _k272 = -(_k269 * _k163) - _k270 * _k60 + _k271 * _k134;
-    let _k273 = 0.000615720268358608 * _k23;
-    let _k274 = 2.0 * (1.113370774032678e-5 + _k273);
-    let _k275 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k261
-        + _k261 + _k274;
-    let _k276 = -(3.3497340042275575e-5 * _k23);
-    let _k277 = -(0.00014411702531268668 * _k23);
-    let _k278 = -0.0002730308797879413;
-    let _k279 = -0.000273082574122304 + _k276 + _k277 + _k278;
-    let _k280 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k23;
-    let _k281 = -2.0453744565e-6 - 0.0038482516772413 * _k22;
-    let _k282 = _k16 * _k280 - _k281 * _k15;
-    let _k283 = -(3.3497340042275575e-5 * _k22);
-    let _k284 = -(0.00014411702531268668 * _k22);
-    let _k285 = _k283 + _k245 + _k284;
-    let _k286 = _k16 * _k279 + 0.014 * _k282 - _k15 * _k285;
-    let _k287 = _k286 * _k3;
-    let _k288 = -_k287;
-    let _k289 = _k15 * _k280;
-    let _k290 = _k281 * _k16;
-    let _k291 = -_k289 - _k290;
-    let _k292 = _k291 * _k4;
-    let _k293 = _k275 * _k4 + _k288 + 0.1946 * _k292;
-    let _k294 = 0.0005426192213171667 + _k273;
-    let _k295 = _k268 * (_k160 * _k145 - _k158 * _k141);
-    let _k296 = _k268 * (_k160 * _k54 - _k158 * _k63);
-    let _k297 = _k268 * _k265;
-    let _k298 = _k295 * _k60 - _k296 * _k134 + _k297 * _k163;
-    let _k299 = (-(_k145 * _k161) + _k158 * _k137) * _k268;
-    let _k300 = _k268 * _k266;
-    let _k301 = _k268 * (-(_k54 * _k161) + _k158 * _k57);
-    let _k302 = _k299 * _k60 + _k163 * _k300 - _k301 * _k134;
-    let _k303 = -(0.014 * _k291);
-    let _k304 = _k16 * _k285;
-    let _k305 = _k15 * _k279;
-    let _k306 = _k303 + _k304 + _k305;
-    let _k307 = -(_k272 * _k275) + _k293 - _k294 * _k298 - _k302 * _k306;
-    let (_k308, _k309) = ::libm::sincos(HL_HFE);
-    let (_k310, _k311) = ::libm::sincos(HL_KFE);
-    let _k312 = 0.00014411702531268668 * _k311;
-    let _k313 = 3.3497340042275575e-5 * _k311;
-    let _k314 = _k312 + _k313;
-    let _k315 = _k308 * _k314;
-    let _k316 = 0.0038482516772413 * _k311 * _k308 + 0.0038482516772413 * _k309 * _k310;
-    let _k317 = 0.014 * _k316;
-    let _k318 = 3.3497340042275575e-5 * _k310;
-    let _k319 = 0.00014411702531268668 * _k310;
-    let _k320 = _k318 + _k319;
-    let _k321 = _k309 * _k320;
-    let _k322 = _k315 + _k317 + _k321;
-    let _k323 = 1.0 / 0.0005426192213171667;
-    let _k324 = _k323 * _k322;
-    let _k325 = 5.03848448754259e-6 * _k311;
-    let _k326 = 0.000615720268358608 * _k311;
-    let _k327 = 2.0 * (1.113370774032678e-5 + _k326);
-    let _k328 = -(0.000615720268358608 * _k311);
-    let _k329 = _k310 * _k310;
-    let _k330 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k325 * _k311 + _k327 + _k328
-        + _k328 + 0.0005446477058047093 * _k329;
-    let _k331 = 0.0005446477058047093 * _k311;
-    let _k332 = 1.609852873477455e-7 + _k325 * _k310 - _k331 * _k310
-        - 0.000615720268358608 * _k310;
-    let _k333 = _k309 * _k332;
-    let _k334 = _k330 * _k308 + _k333;
-    let _k335 = _k334 * _k308;
-    let _k336 = 0.0005426192213171667 + _k326;
-    let _k337 = 2.0453744565e-6 - 0.0038482516772413 * _k310;
-    let _k338 = _k309 * _k337;
-    let _k339 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k311;
-    let _k340 = _k339 * _k308;
-    let _k341 = -_k338 - _k340;
-    let _k342 = 0.014 * _k341;
-    let _k343 = 0.000273082574122304 + 0.0002730308797879413 + _k312 + _k313;
-    let _k344 = _k343 * _k308;
-    let _k345 = _k318 + _k245 + _k319;
-    let _k346 = _k345 * _k309;
-    let _k347 = -(_k336 * _k324) + _k342 + _k344 + _k346;
-    let _k348 = _k323 * _k336;
-    let _k349 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k261 + _k261
-            - _k348 * _k336 + _k327);
-    let _k350 = _k349 * _k347;
-    let _k351 = _k308 * _k332;
-    let _k352 = 0.001016268074265175 + 0.0013868999621022783 + _k311 * _k331 + _k327
-        + 5.03848448754259e-6 * _k329;
-    let _k353 = _k351 + _k309 * _k352;
-    let _k354 = _k309 * _k353;
-    let _k355 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k322 * _k324 + _k335 - _k347 * _k350
-            + _k354);
-    let _k356 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k261
-        + _k261 + _k327;
-    let (_k357, _k358) = ::libm::sincos(HL_HAA);
-    let _k359 = _k356 * _k358;
-    let _k360 = 0.0038482516772413 * _k308 * _k310 - 0.0038482516772413 * _k309 * _k311;
-    let _k361 = -(_k320 * _k308) + _k309 * _k314 - 0.014 * _k360;
-    let _k362 = _k316 * _k358;
-    let _k363 = -(_k357 * _k361) + _k358 * _k336 + 0.1946 * _k362;
-    let _k364 = -(_k337 * _k308);
-    let _k365 = _k309 * _k339;
-    let _k366 = _k364 + _k365;
-    let _k367 = -(_k345 * _k308) - 0.014 * _k366 + _k309 * _k343;
-    let _k368 = _k367 * _k357;
-    let _k369 = -_k368;
-    let _k370 = _k341 * _k358;
-    let _k371 = 0.1946 * _k370;
-    let _k372 = _k359 - _k348 * _k363 + _k369 + _k371;
-    let _k373 = _k349 * _k372;
-    let _k374 = 0.0086740799087429 * _k358;
-    let _k375 = -(_k366 * _k357);
-    let _k376 = _k374 + _k375;
-    let _k377 = 0.1946 * _k376;
-    let _k378 = _k309 * _k330 - _k351;
-    let _k379 = -(_k352 * _k308) + _k333;
-    let _k380 = _k308 * _k378 + _k309 * _k379;
-    let _k381 = -(_k357 * _k380);
-    let _k382 = -7.02001578415e-5 + _k344 - 0.014 * (_k338 + _k340) + _k346;
-    let _k383 = _k358 * _k382;
-    let _k384 = -(_k373 * _k347) + _k377 - _k363 * _k324 + _k381 + _k383;
-    let _k385 = _k355 * _k384;
-    let _k386 = _k323 * _k363;
-    let _k387 = -(_k209 * _k236) + _k235 * _k107 + _k234 * _k190;
-    let _k388 = _k244 + _k246;
-    let _k389 = _k73 * _k388;
-    let _k390 = _k255 + _k256;
-    let _k391 = _k72 * _k390;
-    let _k392 = 0.0038482516772413 * _k72 * _k71 + 0.0038482516772413 * _k73 * _k70;
-    let _k393 = 0.014 * _k392;
-    let _k394 = _k389 + _k391 + _k393;
-    let _k395 = -(_k241 * _k209) + _k107 * _k242 + _k190 * _k240;
-    let _k396 = _k209 * _k232 - _k107 * _k231 - _k190 * _k230;
-    let _k397 = 0.0038482516772413 * _k72 * _k70 - 0.0038482516772413 * _k73 * _k71;
-    let _k398 = _k73 * _k390 - 0.014 * _k397 - _k72 * _k388;
-    let _k399 = _k392 * _k75;
-    let _k400 = -(_k74 * _k398) + _k75 * _k239 - 0.1946 * _k399;
-    let _k401 = -(0.0005426192213171667 * _k387) - _k394 * _k395 - _k239 * _k396 + _k400;
-    let _k402 = 0.0038482516772413 * _k23 * _k15 + 0.0038482516772413 * _k22 * _k16;
-    let _k403 = _k402 * _k4;
-    let _k404 = -(0.0038482516772413 * _k23 * _k16) + 0.0038482516772413 * _k22 * _k15;
-    let _k405 = _k283 + _k284;
-    let _k406 = _k276 + _k277;
-    let _k407 = 0.014 * _k404 - _k15 * _k405 + _k16 * _k406;
-    let _k408 = 0.1946 * _k403 + _k294 * _k4 - _k407 * _k3;
-    let _k409 = -(0.014 * _k402);
-    let _k410 = _k16 * _k405;
-    let _k411 = _k15 * _k406;
-    let _k412 = _k409 + _k410 + _k411;
-    let _k413 = _k408 - 0.0005426192213171667 * _k298 - _k412 * _k302 - _k272 * _k294;
-    let _k414 = _k64 * _k295 - _k146 * _k296 + _k297 * _k162;
-    let _k415 = _k75 * _k253;
-    let _k416 = -(_k72 * _k247) + _k73 * _k257 - 0.014 * _k260;
-    let _k417 = _k416 * _k74;
-    let _k418 = -_k417;
-    let _k419 = _k75 * _k263 - 0.1946 * _k415 + _k418;
-    let _k420 = -(_k239 * _k387) + _k419 - _k396 * _k263 - _k395 * _k259;
-    let _k421 = -(_k231 * _k108) - _k230 * _k188 + _k210 * _k232;
-    let _k422 = _k316 * _k357;
-    let _k423 = -(0.0875 * _k360) + 0.1946 * _k422 + _k357 * _k336 + _k358 * _k361;
-    let _k424 = _k416 * _k75;
-    let _k425 = _k74 * _k253;
-    let _k426 = -(0.0875 * _k260) + _k74 * _k263 + _k424 - 0.1946 * _k425;
-    let _k427 = _k286 * _k4;
-    let _k428 = _k291 * _k3;
-    let _k429 = _k427 + _k275 * _k3 + 0.1946 * _k428 + 0.0875 * _k282;
-    let _k430 = _k402 * _k3;
-    let _k431 = 0.1946 * _k430 + _k294 * _k3 + 0.0875 * _k404 + _k407 * _k4;
-    let (_k432, _k433) = ::libm::sincos(FR_HAA);
-    let (_k434, _k435) = ::libm::sincos(FR_KFE);
-    let _k436 = 0.000615720268358608 * _k435;
-    let _k437 = 2.0 * (1.113370774032678e-5 + _k436);
-    let _k438 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k261 + _k261 + _k437;
-    let (_k439, _k440) = ::libm::sincos(FR_HFE);
-    let _k441 = -(3.3497340042275575e-5 * _k434);
-    let _k442 = -(0.00014411702531268668 * _k434);
-    let _k443 = _k441 + _k245 + _k442;
-    let _k444 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k435;
-    let _k445 = _k440 * _k444;
-    let _k446 = -2.0453744565e-6 - 0.0038482516772413 * _k434;
-    let _k447 = -(_k439 * _k446);
-    let _k448 = _k445 + _k447;
-    let _k449 = -(3.3497340042275575e-5 * _k435);
-    let _k450 = -(0.00014411702531268668 * _k435);
-    let _k451 = -0.000273082574122304 + _k449 + _k450 + _k278;
-    let _k452 = -(_k439 * _k443) + 0.014 * _k448 + _k440 * _k451;
-    let _k453 = _k452 * _k432;
-    let _k454 = -_k453;
-    let _k455 = _k433 * _k438 + _k454;
-    let _k456 = _k366 * _k358;
-    let _k457 = 0.0086740799087429 * _k357;
-    let _k458 = _k456 + _k457;
-    let _k459 = 0.0086740799087429 * _k74;
-    let _k460 = _k260 * _k75;
-    let _k461 = _k459 + _k460;
-    let _k462 = _k22 * _k23;
-    let _k463 = -1.609852873477455e-7;
-    let _k464 = -(0.0005446477058047093 * _k462) - 0.000615720268358608 * _k22 + _k463
-        + 5.03848448754259e-6 * _k462;
-    let _k465 = _k464 * _k15;
-    let _k466 = _k23 * _k23;
-    let _k467 = -(0.000615720268358608 * _k23);
-    let _k468 = _k22 * _k22;
-    let _k469 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k466
-        + _k467 + _k467 + 0.0005446477058047093 * _k468 + _k274;
-    let _k470 = -_k465 + _k469 * _k16;
-    let _k471 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k468 + 0.0005446477058047093 * _k466 + _k274;
-    let _k472 = _k464 * _k16;
-    let _k473 = -(_k15 * _k471) + _k472;
-    let _k474 = 0.0001647932655248012 + 0.001346088624323094 + _k16 * _k470
-        - _k473 * _k15;
-    let _k475 = -(_k474 * _k3) + _k427;
-    let _k476 = 5.03848448754259e-6 * _k70;
-    let _k477 = 0.0005446477058047093 * _k70;
-    let _k478 = 1.609852873477455e-7 + _k71 * _k476 - _k477 * _k71
+    let _k226 = 0.000615720268358608 * _k71;
+    let _k227 = 0.0005426192213171667 + _k226;
+    let _k228 = -(_k217 * _k200) + _k215 * _k195;
+    let _k229 = -(_k218 * _k195) + _k217 * _k202;
+    let _k230 = -(_k218 * _k200) + _k215 * _k202;
+    let _k231 = 1.0 / (_k228 * _k174 + _k198 * _k229 - _k230 * _k157);
+    let _k232 = _k231 * _k230;
+    let _k233 = _k231 * (_k198 * _k202 - _k174 * _k200);
+    let _k234 = _k231 * (_k198 * _k218 - _k215 * _k174);
+    let _k235 = -(2.0 * _k7 * _k232) + _k32 * _k233 - 2.0 * _k50 * _k234;
+    let _k236 = 2.0453744565e-6 - 0.0038482516772413 * _k70;
+    let _k237 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k71;
+    let _k238 = -(_k72 * _k236) + _k237 * _k73;
+    let _k239 = _k238 * _k75;
+    let _k240 = -_k239 - 0.0086740799087429 * _k74;
+    let _k241 = 0.00014411702531268668 * _k70;
+    let _k242 = 3.3497340042275575e-5 * _k70;
+    let _k243 = _k241 + _k242;
+    let _k244 = _k73 * _k243;
+    let _k245 = 0.00014411702531268668 * _k71;
+    let _k246 = 3.3497340042275575e-5 * _k71;
+    let _k247 = _k245 + _k246;
+    let _k248 = _k72 * _k247;
+    let _k249 = 0.0038482516772413 * _k72 * _k71 + 0.0038482516772413 * _k73 * _k70;
+    let _k250 = 0.014 * _k249;
+    let _k251 = _k244 + _k248 + _k250;
+    let _k252 = _k231 * (-(_k174 * _k195) + _k202 * _k157);
+    let _k253 = _k231 * (_k218 * _k157 - _k217 * _k174);
+    let _k254 = _k231 * _k229;
+    let _k255 = -(_k32 * _k252) + 2.0 * _k253 * _k50 + 2.0 * _k254 * _k7;
+    let _k256 = 0.0005446477058047093 * _k70;
+    let _k257 = -(0.000615720268358608 * _k71);
+    let _k258 = _k71 * _k71;
+    let _k259 = 2.0 * (1.113370774032678e-5 + _k226);
+    let _k260 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k256 * _k70 + _k257 + _k257
+        + 5.03848448754259e-6 * _k258 + _k259;
+    let _k261 = 5.03848448754259e-6 * _k70;
+    let _k262 = 1.609852873477455e-7 + _k71 * _k261 - _k256 * _k71
         - 0.000615720268358608 * _k70;
-    let _k479 = _k72 * _k478;
-    let _k480 = -(0.000615720268358608 * _k71);
-    let _k481 = _k71 * _k71;
-    let _k482 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k477 * _k70 + _k480 + _k480
-        + 5.03848448754259e-6 * _k481 + _k262;
-    let _k483 = -_k479 + _k73 * _k482;
-    let _k484 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k481 + _k262 + _k476 * _k70;
-    let _k485 = _k73 * _k478;
-    let _k486 = -(_k72 * _k484) + _k485;
-    let _k487 = 0.0001647932655248012 + 0.001346088624323094 + _k73 * _k483
-        - _k72 * _k486;
-    let _k488 = -(_k487 * _k74) + _k424;
-    let _k489 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k261 + _k261 + _k262;
-    let _k490 = _k489 * _k75 + _k418;
-    let _k491 = _k282 * _k4;
-    let _k492 = -(0.0086740799087429 * _k3);
-    let _k493 = _k491 + _k492;
-    let _k494 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k261 + _k261 + _k327;
-    let _k495 = _k369 + _k358 * _k494;
-    let _k496 = _k367 * _k358;
-    let _k497 = 0.0001647932655248012 + 0.001346088624323094 + _k309 * _k378
-        - _k379 * _k308;
-    let _k498 = _k496 - _k497 * _k357;
-    let _k499 = -(0.0086740799087429 * _k432);
-    let _k500 = _k448 * _k433;
-    let _k501 = _k499 + _k500;
-    let _k502 = _k434 * _k435;
-    let _k503 = -(0.0005446477058047093 * _k502) - 0.000615720268358608 * _k434 + _k463
-        + 5.03848448754259e-6 * _k502;
-    let _k504 = _k440 * _k503;
-    let _k505 = _k435 * _k435;
-    let _k506 = _k434 * _k434;
-    let _k507 = 0.001016268074265175 + 0.0013868999621022783 + _k437
-        + 0.0005446477058047093 * _k505 + 5.03848448754259e-6 * _k506;
-    let _k508 = _k504 - _k439 * _k507;
-    let _k509 = _k439 * _k503;
-    let _k510 = -(0.000615720268358608 * _k435);
-    let _k511 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k437 + _k510 + _k510
-        + 0.0005446477058047093 * _k506 + 5.03848448754259e-6 * _k505;
-    let _k512 = -_k509 + _k440 * _k511;
-    let _k513 = 0.0001647932655248012 + 0.001346088624323094 - _k439 * _k508
-        + _k440 * _k512;
-    let _k514 = _k433 * _k452;
-    let _k515 = -(_k513 * _k432) + _k514;
-    let _k516 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k261 + _k261 + _k274;
-    let _k517 = _k288 + _k516 * _k4;
-    let _k518 = _k455 * _k432 - 0.0875 * _k458 - 0.0875 * _k461 + _k475 * _k4
-        + _k488 * _k75 + _k74 * _k490 + 0.0875 * _k493 + _k357 * _k495 + _k498 * _k358
-        + 0.0875 * _k501 + _k433 * _k515 + _k517 * _k3;
-    let _k519 = _k392 * _k74;
-    let _k520 = _k74 * _k239 - 0.0875 * _k397 - 0.1946 * _k519 + _k75 * _k398;
-    let _k521 = _k473 * _k16 + _k15 * _k470;
-    let _k522 = 0.0086740799087429 * _k3 - _k491;
-    let _k523 = 7.02001578415e-5 + 0.014 * (_k290 + _k289) + _k304 + _k305;
-    let _k524 = _k523 * _k3;
-    let _k525 = _k521 * _k4 - 0.1946 * _k522 + _k524;
-    let _k526 = -_k460 - 0.0086740799087429 * _k74;
-    let _k527 = _k73 * _k486 + _k72 * _k483;
-    let _k528 = 0.0001636201578415 - 0.014 * (_k250 + _k252) + _k248 + _k258;
-    let _k529 = _k74 * _k528;
-    let _k530 = 0.1946 * _k526 + _k527 * _k75 + _k529;
-    let _k531 = _k469 * _k15 + _k472;
-    let _k532 = _k531 * _k15;
-    let _k533 = _k465 + _k16 * _k471;
-    let _k534 = _k533 * _k16;
-    let _k535 = 0.0001647932655248012 + 4.5093845e-5 + _k532 + _k534;
-    let _k536 = -(_k282 * _k3);
-    let _k537 = -(0.0086740799087429 * _k4);
-    let _k538 = _k536 + _k537;
-    let _k539 = 0.1946 * _k538;
-    let _k540 = _k523 * _k4;
-    let _k541 = _k539 + _k540 - _k521 * _k3;
-    let _k542 = -(_k272 * _k306) - _k535 * _k302 + _k541 - _k412 * _k298;
-    let _k543 = -(_k146 * _k301) + _k64 * _k299 + _k162 * _k300;
-    let _k544 = _k356 * _k357;
-    let _k545 = _k341 * _k357;
-    let _k546 = 0.1946 * _k545;
-    let _k547 = -(0.0875 * _k366);
-    let _k548 = _k544 + _k496 - _k423 * _k348 + _k546 + _k547;
-    let _k549 = -(_k210 * _k236) + _k234 * _k188 + _k235 * _k108;
-    let _k550 = _k440 * _k446;
-    let _k551 = _k439 * _k444;
-    let _k552 = -_k550 - _k551;
-    let _k553 = -(0.014 * _k552);
-    let _k554 = 0.0038482516772413 * _k440 * _k434 + 0.0038482516772413 * _k439 * _k435;
-    let _k555 = -(0.014 * _k554);
-    let _k556 = _k449 + _k450;
-    let _k557 = _k439 * _k556;
-    let _k558 = _k441 + _k442;
-    let _k559 = _k558 * _k440;
-    let _k560 = _k555 + _k557 + _k559;
-    let _k561 = _k323 * _k560;
-    let _k562 = 0.0005426192213171667 + _k436;
-    let _k563 = _k439 * _k451;
-    let _k564 = _k440 * _k443;
-    let _k565 = _k553 - _k561 * _k562 + _k563 + _k564;
-    let _k566 = _k323 * _k562;
-    let _k567 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k261 + _k261
-            + _k437 - _k566 * _k562);
-    let _k568 = _k565 * _k567;
-    let _k569 = _k509 + _k440 * _k507;
-    let _k570 = _k569 * _k440;
-    let _k571 = _k504 + _k439 * _k511;
-    let _k572 = _k439 * _k571;
-    let _k573 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k565 * _k568 + _k570 + _k572
-            - _k561 * _k560);
-    let _k574 = 0.0875 * _k448;
-    let _k575 = _k552 * _k432;
-    let _k576 = -(0.1946 * _k575);
-    let _k577 = _k554 * _k432;
-    let _k578 = -(0.0038482516772413 * _k440 * _k435)
-        + 0.0038482516772413 * _k439 * _k434;
-    let _k579 = 0.014 * _k578 + _k440 * _k556 - _k558 * _k439;
-    let _k580 = -(0.1946 * _k577) + 0.0875 * _k578 + _k433 * _k579 + _k562 * _k432;
-    let _k581 = _k323 * _k580;
-    let _k582 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k261
-        + _k261 + _k437;
-    let _k583 = _k582 * _k432;
-    let _k584 = _k574 + _k576 - _k562 * _k581 + _k514 + _k583;
-    let _k585 = 0.0086740799087429 * _k432;
-    let _k586 = -_k500;
-    let _k587 = _k585 + _k586;
-    let _k588 = 0.1946 * _k587;
-    let _k589 = _k440 * _k508 + _k439 * _k512;
-    let _k590 = _k433 * _k589;
-    let _k591 = -0.0001636201578415 + 0.014 * (_k550 + _k551) + _k563 + _k564;
-    let _k592 = _k591 * _k432;
-    let _k593 = -(_k568 * _k584) + _k588 + _k590 - _k560 * _k581 + _k592;
-    let _k594 = _k573 * _k593;
-    let _k595 = _k433 * _k591;
-    let _k596 = _k554 * _k433;
-    let _k597 = _k433 * _k562 - 0.1946 * _k596 - _k579 * _k432;
-    let _k598 = -(_k589 * _k432);
-    let _k599 = _k433 * _k552;
-    let _k600 = -(0.1946 * _k599);
-    let _k601 = _k323 * _k597;
-    let _k602 = _k433 * _k582;
-    let _k603 = _k600 + _k454 - _k601 * _k562 + _k602;
-    let _k604 = -(0.0086740799087429 * _k433);
-    let _k605 = -(_k448 * _k432);
-    let _k606 = _k604 + _k605;
-    let _k607 = -(0.1946 * _k606);
-    let _k608 = _k595 - _k561 * _k597 + _k598 - _k568 * _k603 + _k607;
-    let _k609 = _k567 * _k603;
-    let _k610 = _k358 * _k380;
-    let _k611 = -(0.0086740799087429 * _k357);
-    let _k612 = -_k456;
-    let _k613 = _k611 + _k612;
-    let _k614 = -(0.1946 * _k613);
-    let _k615 = _k548 * _k349;
-    let _k616 = _k357 * _k382;
-    let _k617 = _k610 + _k614 - _k423 * _k324 - _k347 * _k615 + _k616;
-    let _k618 = -(_k210 * _k241) + _k242 * _k108 + _k240 * _k188;
-    let _k619 = 0.0086740799087429 * _k75;
-    let _k620 = -(_k260 * _k74);
-    let _k621 = _k619 + _k620;
-    let _k622 = -(0.1946 * _k621);
-    let _k623 = _k75 * _k528;
-    let _k624 = _k622 - _k527 * _k74 + _k623;
-    let _k625 = _k72 * _k482 + _k485;
-    let _k626 = _k72 * _k625;
-    let _k627 = _k479 + _k73 * _k484;
-    let _k628 = _k73 * _k627;
-    let _k629 = 0.0001647932655248012 + 4.5093845e-5 + _k626 + _k628;
-    let _k630 = _k624 - _k629 * _k395 - _k394 * _k387 - _k259 * _k396;
-    let _k631 = -(_k64 * _k270) + _k271 * _k146 - _k269 * _k162;
-    let _k632 = -(_k413 * _k414) - _k420 * _k421 - _k423 * _k386
-        + (-(_k426 * _k396) - _k272 * _k429 - _k431 * _k298 + _k518 - _k520 * _k387
-            - _k525 * _k302 - _k530 * _k395) - _k542 * _k543 - _k548 * _k373
-        - _k549 * _k401 - _k594 * _k608 - _k584 * _k609 - _k385 * _k617 - _k597 * _k581
-        - _k618 * _k630 - _k307 * _k631;
-    let _k633 = 0.01169101578415 + _k338 + _k340;
-    let _k634 = 0.0875 * _k376;
-    let _k635 = 2.0 * (-(0.1946 * _k633) + _k634);
-    let _k636 = -0.01169101578415 + _k550 + _k551;
-    let _k637 = -(0.0875 * _k606);
-    let _k638 = 2.0 * (0.1946 * _k636 + _k637);
-    let _k639 = -0.01169101578415 + _k250 + _k252;
-    let _k640 = 0.0875 * _k621;
-    let _k641 = 2.0 * (0.1946 * _k639 + _k640);
-    let _k642 = -(0.0875 * _k538);
-    let _k643 = 0.01169101578415 + _k290 + _k289;
-    let _k644 = 2.0 * (_k642 - 0.1946 * _k643);
-    let _k645 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k635 + (_k487 * _k75 + _k417) * _k75
-        + (_k489 * _k74 + _k424) * _k74 + _k638 + _k358 * (_k497 * _k358 + _k368)
-        + (_k287 + _k474 * _k4) * _k4 + _k357 * (_k496 + _k357 * _k494)
-        + (_k438 * _k432 + _k514) * _k432 + _k641 + _k644 + (_k427 + _k516 * _k3) * _k3)
-        + (_k433 * (_k453 + _k433 * _k513));
-    let _k646 = _k355 * _k617;
-    let _k647 = _k323 * _k423;
-    let _k648 = _k567 * _k584;
-    let _k649 = 1.0
-        / (-(_k618 * (_k530 - _k549 * _k394 - _k618 * _k629 - _k259 * _k421))
-            - (-(_k294 * _k631) + _k431 - _k412 * _k543 - 0.0005426192213171667 * _k414)
-                * _k414
-            + (-(_k618 * _k530) - _k429 * _k631 + _k645 - _k426 * _k421 - _k520 * _k549
-                - _k431 * _k414 - _k543 * _k525) - _k617 * _k646 - _k647 * _k423
-            - (_k426 - _k618 * _k259 - _k549 * _k239 - _k421 * _k263) * _k421
-            - (-(_k294 * _k414) + _k429 - _k275 * _k631 - _k543 * _k306) * _k631
-            - _k648 * _k584
-            - _k543 * (-(_k543 * _k535) + _k525 - _k412 * _k414 - _k631 * _k306)
-            - _k594 * _k593 - _k580 * _k581
-            - _k549
-                * (_k520 - _k239 * _k421 - 0.0005426192213171667 * _k549 - _k618 * _k394)
-            - _k548 * _k615);
-    let _k650 = _k632 * _k649;
-    let _k651 = 0.0875 * _k606;
-    let _k652 = -(0.0875 * _k376);
-    let _k653 = -(0.0875 * _k621);
-    let _k654 = 0.0875 * _k538;
-    let _k655 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k635 - _k515 * _k432 + _k651 + _k651
-        - _k475 * _k3 + _k455 * _k433 + _k638 + _k75 * _k490 - _k488 * _k74 + _k652
-        + _k652)
-        + (-(_k498 * _k357) + _k641 + _k644 + _k358 * _k495 + _k653 + _k653 + _k654
-            + _k654 + _k517 * _k4);
-    let _k656 = _k573 * _k608;
-    let _k657 = 1.0
-        / (-(_k272 * _k307) - _k385 * _k384 - _k386 * _k363 - _k401 * _k387
-            - _k632 * _k650 - _k603 * _k609 - _k298 * _k413
-            + (-(_k400 * _k387) + _k655 - _k302 * _k541 - _k419 * _k396 - _k272 * _k293
-                - _k408 * _k298 - _k624 * _k395) - _k542 * _k302 - _k373 * _k372
-            - _k601 * _k597 - _k656 * _k608 - _k630 * _k395 - _k420 * _k396);
-    let _k658 = 2.0 * _k295 * _k58 - 2.0 * _k29 * _k296 + _k297 * _k12;
-    let _k659 = 2.0 * _k271 * _k29 - _k269 * _k12 - 2.0 * _k270 * _k58;
-    let _k660 = _k12 * _k300 - 2.0 * _k29 * _k301 + 2.0 * _k299 * _k58;
-    let _k661 = _k282 - _k294 * _k658 - _k659 * _k275 - _k660 * _k306;
-    let _k662 = _k499 + _k456 + _k459 + _k491 + _k500 + _k457 + _k492 + _k460;
-    let _k663 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k536 + _k374 + _k604 + _k619 + _k537 + _k605 + _k620 + _k375;
-    let _k664 = _k323 * _k578;
-    let _k665 = -(_k664 * _k562) + _k445 + _k447;
-    let _k666 = _k567 * _k665;
-    let _k667 = -(_k568 * _k665) - _k578 * _k561;
-    let _k668 = _k573 * _k667;
-    let _k669 = -(_k360 * _k348) + _k364 + _k365;
-    let _k670 = _k349 * _k669;
-    let _k671 = -(_k360 * _k324) - _k347 * _k670;
-    let _k672 = -(_k659 * _k294) - 0.0005426192213171667 * _k658 + _k404 - _k412 * _k660;
-    let _k673 = _k323 * _k360;
-    let _k674 = -(_k233 * _k259) - _k394 * _k237 - _k629 * _k243;
-    let _k675 = -(_k535 * _k660) - _k412 * _k658 - _k659 * _k306;
-    let _k676 = -(_k394 * _k243) - 0.0005426192213171667 * _k237 - _k239 * _k233 + _k397;
-    let _k677 = -(_k659 * _k429) - _k663 - _k525 * _k660 - _k530 * _k243 - _k520 * _k237
-        - _k431 * _k658 - _k426 * _k233 - _k661 * _k631 - _k666 * _k584 - _k668 * _k593
-        - _k421 * _k264 - _k671 * _k646 - _k672 * _k414 - _k423 * _k673 - _k618 * _k674
-        - _k543 * _k675 - _k549 * _k676 - _k615 * _k669 - _k578 * _k581;
-    let _k678 = _k677 * _k649;
-    let _k679 = -(_k360 * _k386) - _k661 * _k272
-        + (-(_k419 * _k233) - _k624 * _k243 + _k662 - _k660 * _k541 - _k237 * _k400
-            - _k659 * _k293 - _k408 * _k658) - _k396 * _k264 - _k632 * _k678
-        - _k672 * _k298 - _k675 * _k302 - _k385 * _k671 - _k664 * _k597 - _k676 * _k387
-        - _k395 * _k674 - _k665 * _k609 - _k373 * _k669 - _k608 * _k668;
-    let _k680 = _k657 * _k679;
-    let _k681 = _k323 * _k554;
-    let _k682 = _k681 * _k433;
-    let _k683 = -(_k682 * _k562) + _k599;
-    let _k684 = -(_k682 * _k560) - _k683 * _k568 + _k604 + _k605;
-    let _k685 = _k573 * _k684;
-    let _k686 = 2.0 * _k297 * _k2 - 2.0 * _k35 * _k296 + _k295 * _k65;
-    let _k687 = -(2.0 * _k35 * _k301) + 2.0 * _k2 * _k300 + _k299 * _k65;
-    let _k688 = -(2.0 * _k269 * _k2) - _k270 * _k65 + 2.0 * _k271 * _k35;
-    let _k689 = -(_k412 * _k687) - 0.0005426192213171667 * _k686 - _k688 * _k294 + _k403;
-    let _k690 = _k555 - 0.0875 * _k596 + _k557 + _k559;
-    let _k691 = _k271 * _k142 - _k159 * _k269 - _k270 * _k49;
-    let _k692 = -(_k687 * _k306) - _k275 * _k688 - _k686 * _k294 + _k292;
-    let _k693 = -(_k296 * _k142) + _k295 * _k49 + _k297 * _k159;
-    let _k694 = _k323 * _k690;
-    let _k695 = -(0.0875 * _k599);
-    let _k696 = _k695 + _k553 - _k694 * _k562 + _k563 + _k564;
-    let _k697 = 0.0001647932655248012 + 4.5093845e-5 + _k570 + _k572 - _k694 * _k560
-        - _k568 * _k696 + _k637;
-    let _k698 = _k573 * _k697;
-    let _k699 = _k211 * _k232 - _k189 * _k230 - _k110 * _k231;
-    let _k700 = _k234 * _k65 - 2.0 * _k35 * _k236 + 2.0 * _k235 * _k2;
-    let _k701 = 2.0 * _k35 * _k232 - 2.0 * _k2 * _k231 - _k230 * _k65;
-    let _k702 = _k240 * _k65 - 2.0 * _k241 * _k35 + 2.0 * _k2 * _k242;
-    let _k703 = _k415 - _k700 * _k239 - _k701 * _k263 - _k702 * _k259;
-    let _k704 = _k316 * _k323;
-    let _k705 = _k704 * _k358;
-    let _k706 = _k370 - _k705 * _k336;
-    let _k707 = _k706 * _k349;
-    let _k708 = 0.0875 * _k370;
-    let _k709 = 0.0875 * _k362 + _k315 + _k317 + _k321;
-    let _k710 = _k708 + _k342 + _k344 - _k348 * _k709 + _k346;
-    let _k711 = _k159 * _k300 - _k142 * _k301 + _k299 * _k49;
-    let _k712 = -(_k211 * _k236) + _k235 * _k110 + _k234 * _k189;
-    let _k713 = -(_k241 * _k211) + _k189 * _k240 + _k110 * _k242;
-    let _k714 = _k531 * _k16 - _k533 * _k15;
-    let _k715 = _k309 * _k334 - _k353 * _k308;
-    let _k716 = _k625 * _k73 - _k72 * _k627;
-    let _k717 = _k440 * _k571 - _k439 * _k569;
-    let _k718 = _k714 * _k4 + _k358 * _k715 - 0.1946 * _k461 + _k529 + _k716 * _k75
-        + 0.1946 * _k458 + 0.1946 * _k493 + _k592 + _k524 - 0.1946 * _k501
-        + _k717 * _k433 + _k616;
-    let _k719 = _k323 * _k709;
-    let _k720 = _k248 + 0.0875 * _k415 + _k254 + _k258;
-    let _k721 = _k720 - _k713 * _k259 - _k699 * _k263 - _k239 * _k712;
-    let _k722 = -(0.0875 * _k292) + _k303 + _k304 + _k305;
-    let _k723 = -(_k275 * _k691) - _k711 * _k306 - _k693 * _k294 + _k722;
-    let _k724 = _k389 + _k391 + 0.0875 * _k399 + _k393;
-    let _k725 = -(_k394 * _k713) + _k724 - _k699 * _k239 - 0.0005426192213171667 * _k712;
-    let _k726 = _k409 - 0.0875 * _k403 + _k410 + _k411;
-    let _k727 = -(0.0005426192213171667 * _k693) - _k711 * _k412 + _k726 - _k691 * _k294;
-    let _k728 = 0.0001647932655248012 + 4.5093845e-5 + _k642 + _k532 + _k534;
-    let _k729 = -(_k711 * _k535) - _k691 * _k306 - _k412 * _k693 + _k728;
-    let _k730 = _k349 * _k710;
-    let _k731 = 0.0001647932655248012 + 4.5093845e-5 - _k709 * _k324 - _k730 * _k347
-        + _k335 + _k354 + _k634;
-    let _k732 = _k731 * _k355;
-    let _k733 = 0.0001647932655248012 + 4.5093845e-5 + _k626 + _k628 + _k640;
-    let _k734 = _k733 - _k629 * _k713 - _k699 * _k259 - _k394 * _k712;
-    let _k735 = -(_k711 * _k525) - _k520 * _k712 - _k530 * _k713 - _k699 * _k426 + _k718
-        - _k431 * _k693 - _k691 * _k429 - _k423 * _k719 - _k721 * _k421 - _k648 * _k696
-        - _k698 * _k593 - _k631 * _k723 - _k549 * _k725 - _k727 * _k414 - _k581 * _k690
-        - _k543 * _k729 - _k732 * _k617 - _k618 * _k734 - _k615 * _k710;
-    let _k736 = _k649 * _k735;
-    let _k737 = _k399 - _k701 * _k239 - _k394 * _k702 - 0.0005426192213171667 * _k700;
-    let _k738 = -(_k394 * _k700) + _k621 - _k701 * _k259 - _k702 * _k629;
-    let _k739 = _k683 * _k567;
-    let _k740 = _k374 + _k375 - _k707 * _k347 - _k705 * _k322;
-    let _k741 = _k740 * _k355;
-    let _k742 = _k538 - _k688 * _k306 - _k412 * _k686 - _k535 * _k687;
-    let _k743 = -(_k549 * _k737) - _k618 * _k738 - _k584 * _k739
-        + (-(_k431 * _k686) - _k520 * _k700 - _k687 * _k525 - _k688 * _k429
-            - _k530 * _k702 - _k701 * _k426) - _k689 * _k414 - _k423 * _k705
-        - _k741 * _k617 - _k706 * _k615 - _k594 * _k684 - _k580 * _k682 - _k703 * _k421
-        - _k543 * _k742 - _k692 * _k631;
-    let _k744 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k636 + _k595 + _k622 + _k539 - _k714 * _k3
-        + _k540 - 0.0875 * _k639 + _k377 - _k357 * _k715 + _k607 + 0.0875 * _k643
-        + _k623) + (-(_k716 * _k74) - 0.0875 * _k633 + _k383 - _k717 * _k432);
-    let _k745 = -(_k694 * _k597) - _k373 * _k710
-        + (-(_k711 * _k541) + _k744 - _k691 * _k293 - _k624 * _k713 - _k400 * _k712
-            - _k408 * _k693 - _k419 * _k699) - _k272 * _k723 - _k725 * _k387
-        - _k298 * _k727 - _k609 * _k696 - _k721 * _k396 - _k608 * _k698 - _k650 * _k735
-        - _k386 * _k709 - _k384 * _k732 - _k395 * _k734 - _k729 * _k302;
-    let _k746 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k290
-        + _k289 + _k250 + _k252 + _k550 + _k338 + _k340 + _k551;
-    let _k747 = -(_k683 * _k609) - _k302 * _k742 - _k373 * _k706 - _k682 * _k597
-        - _k703 * _k396 - _k385 * _k740 - _k705 * _k363 - _k685 * _k608 - _k650 * _k743
-        - _k737 * _k387 - _k272 * _k692 - _k689 * _k298 - _k738 * _k395
-        + (-(_k408 * _k686) - _k746 - _k702 * _k624 - _k419 * _k701 - _k293 * _k688
-            - _k700 * _k400 - _k687 * _k541);
-    let _k748 = _k657 * _k747;
-    let _k749 = -(_k682 * _k690) - _k691 * _k692 - _k693 * _k689 - _k684 * _k698
-        - _k699 * _k703 - _k707 * _k710 - _k736 * _k743 - _k740 * _k732 - _k737 * _k712
-        - _k711 * _k742 - _k739 * _k696 - _k745 * _k748 - _k705 * _k709
-        + (-(_k720 * _k701) - _k700 * _k724 - _k686 * _k726 - _k722 * _k688
-            - _k702 * _k733 - _k687 * _k728 + _k663) - _k738 * _k713;
-    let _k750 = _k567 * _k696;
-    let _k751 = _k657 * _k745;
-    let _k752 = -(0.1946 * _k636);
-    let _k753 = -(0.1946 * _k639);
-    let _k754 = 0.1946 * _k643;
-    let _k755 = 0.1946 * _k633;
-    let _k756 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+    let _k263 = _k73 * _k262;
+    let _k264 = _k72 * _k260 + _k263;
+    let _k265 = _k72 * _k264;
+    let _k266 = _k72 * _k262;
+    let _k267 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k258 + _k259 + _k261 * _k70;
+    let _k268 = _k266 + _k73 * _k267;
+    let _k269 = _k73 * _k268;
+    let _k270 = 0.0001647932655248012 + 4.5093845e-5 + _k265 + _k269;
+    let _k271 = _k231 * (_k198 * _k217 - _k215 * _k157);
+    let _k272 = _k231 * _k228;
+    let _k273 = _k231 * (-(_k157 * _k200) + _k198 * _k195);
+    let _k274 = 2.0 * _k50 * _k271 + 2.0 * _k7 * _k272 - _k273 * _k32;
+    let _k275 = -3.9595442777388946e-8;
+    let _k276 = _k241 + _k275 + _k242;
+    let _k277 = _k73 * _k276;
+    let _k278 = _k73 * _k236;
+    let _k279 = _k72 * _k237;
+    let _k280 = -_k278 - _k279;
+    let _k281 = 0.014 * _k280;
+    let _k282 = 0.000273082574122304 + 0.0002730308797879413 + _k245 + _k246;
+    let _k283 = _k72 * _k282;
+    let _k284 = _k277 + _k281 + _k283;
+    let _k285 = _k240 - _k251 * _k255 - _k270 * _k274 - _k235 * _k284;
+    let (_k286, _k287) = ::libm::sincos(FR_HFE);
+    let (_k288, _k289) = ::libm::sincos(FR_KFE);
+    let _k290 = 0.0038482516772413 * _k287 * _k288 + 0.0038482516772413 * _k286 * _k289;
+    let (_k291, _k292) = ::libm::sincos(FR_HAA);
+    let _k293 = _k290 * _k291;
+    let _k294 = 1.0 / 0.0005426192213171667;
+    let _k295 = _k294 * _k290;
+    let _k296 = _k295 * _k291;
+    let _k297 = -(_k63 * _k145) + _k54 * _k141;
+    let _k298 = _k145 * _k57 - _k137 * _k54;
+    let _k299 = _k141 * _k57 - _k137 * _k63;
+    let _k300 = 1.0 / (_k161 * _k297 + _k160 * _k298 - _k158 * _k299);
+    let _k301 = _k300 * (-(_k141 * _k161) + _k160 * _k137);
+    let _k302 = _k300 * (_k160 * _k57 - _k63 * _k161);
+    let _k303 = _k300 * _k299;
+    let _k304 = -(2.0 * _k50 * _k301) + _k302 * _k32 - 2.0 * _k303 * _k7;
+    let _k305 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k23;
+    let _k306 = _k15 * _k305;
+    let _k307 = -2.0453744565e-6 - 0.0038482516772413 * _k22;
+    let _k308 = _k307 * _k16;
+    let _k309 = -_k306 - _k308;
+    let _k310 = _k309 * _k3;
+    let _k311 = _k16 * _k305 - _k307 * _k15;
+    let _k312 = _k311 * _k4;
+    let _k313 = 0.0086740799087429 * _k3 - _k312;
+    let _k314 = _k300 * _k298;
+    let _k315 = (-(_k145 * _k161) + _k158 * _k137) * _k300;
+    let _k316 = _k300 * (-(_k54 * _k161) + _k158 * _k57);
+    let _k317 = 2.0 * _k7 * _k314 + 2.0 * _k50 * _k315 - _k32 * _k316;
+    let _k318 = _k249 * _k74;
+    let _k319 = 0.0038482516772413 * _k23 * _k15 + 0.0038482516772413 * _k22 * _k16;
+    let _k320 = _k319 * _k3;
+    let _k321 = _k300 * (_k160 * _k54 - _k158 * _k63);
+    let _k322 = _k300 * _k297;
+    let _k323 = _k300 * (_k160 * _k145 - _k158 * _k141);
+    let _k324 = -(_k32 * _k321) + 2.0 * _k322 * _k7 + 2.0 * _k50 * _k323;
+    let _k325 = _k74 * _k280;
+    let _k326 = -(_k210 * _k273) + _k272 * _k108 + _k271 * _k188;
+    let _k327 = -(_k72 * _k267) + _k263;
+    let _k328 = -_k266 + _k73 * _k260;
+    let _k329 = _k73 * _k327 + _k72 * _k328;
+    let _k330 = 0.0001636201578415 - 0.014 * (_k278 + _k279) + _k277 + _k283;
+    let _k331 = _k74 * _k330;
+    let _k332 = 0.1946 * _k240 + _k329 * _k75 + _k331;
+    let _k333 = -(_k210 * _k252) + _k253 * _k188 + _k254 * _k108;
+    let _k334 = -(_k232 * _k108) - _k234 * _k188 + _k210 * _k233;
+    let _k335 = 0.000615720268358608 * _k23;
+    let _k336 = 0.0005426192213171667 + _k335;
+    let _k337 = -(_k64 * _k301) + _k302 * _k146 - _k303 * _k162;
+    let _k338 = -(0.0038482516772413 * _k23 * _k16) + 0.0038482516772413 * _k22 * _k15;
+    let _k339 = -(3.3497340042275575e-5 * _k22);
+    let _k340 = -(0.00014411702531268668 * _k22);
+    let _k341 = _k339 + _k340;
+    let _k342 = -(3.3497340042275575e-5 * _k23);
+    let _k343 = -(0.00014411702531268668 * _k23);
+    let _k344 = _k342 + _k343;
+    let _k345 = 0.014 * _k338 - _k15 * _k341 + _k16 * _k344;
+    let _k346 = 0.1946 * _k320 + _k336 * _k3 + 0.0875 * _k338 + _k345 * _k4;
+    let _k347 = -(0.014 * _k319);
+    let _k348 = _k16 * _k341;
+    let _k349 = _k15 * _k344;
+    let _k350 = _k347 + _k348 + _k349;
+    let _k351 = -(_k146 * _k316) + _k64 * _k315 + _k162 * _k314;
+    let _k352 = _k64 * _k323 - _k146 * _k321 + _k322 * _k162;
+    let _k353 = -0.0002730308797879413;
+    let _k354 = -0.000273082574122304 + _k342 + _k343 + _k353;
+    let _k355 = _k339 + _k275 + _k340;
+    let _k356 = _k16 * _k354 + 0.014 * _k311 - _k15 * _k355;
+    let _k357 = _k356 * _k4;
+    let _k358 = -1.113370774032678e-5;
+    let _k359 = 2.0 * (1.113370774032678e-5 + _k335);
+    let _k360 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358
+        + _k358 + _k359;
+    let _k361 = _k357 + _k360 * _k3 + 0.1946 * _k310 + 0.0875 * _k311;
+    let (_k362, _k363) = ::libm::sincos(HL_HFE);
+    let (_k364, _k365) = ::libm::sincos(HL_KFE);
+    let _k366 = 2.0453744565e-6 - 0.0038482516772413 * _k364;
+    let _k367 = _k363 * _k366;
+    let _k368 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k365;
+    let _k369 = _k368 * _k362;
+    let _k370 = 0.01169101578415 + _k367 + _k369;
+    let (_k371, _k372) = ::libm::sincos(HL_HAA);
+    let _k373 = 0.0086740799087429 * _k372;
+    let _k374 = -(_k366 * _k362);
+    let _k375 = _k363 * _k368;
+    let _k376 = _k374 + _k375;
+    let _k377 = -(_k376 * _k371);
+    let _k378 = _k373 + _k377;
+    let _k379 = 0.0875 * _k378;
+    let _k380 = 2.0 * (-(0.1946 * _k370) + _k379);
+    let _k381 = 0.0001647932655248012 + 0.001346088624323094 + _k73 * _k328
+        - _k72 * _k327;
+    let _k382 = -(_k72 * _k276) + _k73 * _k282 - 0.014 * _k238;
+    let _k383 = _k382 * _k74;
+    let _k384 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k358 + _k358 + _k259;
+    let _k385 = _k382 * _k75;
+    let _k386 = -2.0453744565e-6 - 0.0038482516772413 * _k288;
+    let _k387 = _k287 * _k386;
+    let _k388 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k289;
+    let _k389 = _k286 * _k388;
+    let _k390 = -0.01169101578415 + _k387 + _k389;
+    let _k391 = -(0.0086740799087429 * _k292);
+    let _k392 = _k287 * _k388;
+    let _k393 = -(_k286 * _k386);
+    let _k394 = _k392 + _k393;
+    let _k395 = -(_k394 * _k291);
+    let _k396 = _k391 + _k395;
+    let _k397 = -(0.0875 * _k396);
+    let _k398 = 2.0 * (0.1946 * _k390 + _k397);
+    let _k399 = 5.03848448754259e-6 * _k365;
+    let _k400 = 0.000615720268358608 * _k365;
+    let _k401 = 2.0 * (1.113370774032678e-5 + _k400);
+    let _k402 = -(0.000615720268358608 * _k365);
+    let _k403 = _k364 * _k364;
+    let _k404 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k399 * _k365 + _k401 + _k402
+        + _k402 + 0.0005446477058047093 * _k403;
+    let _k405 = 0.0005446477058047093 * _k365;
+    let _k406 = 1.609852873477455e-7 + _k399 * _k364 - _k405 * _k364
+        - 0.000615720268358608 * _k364;
+    let _k407 = _k362 * _k406;
+    let _k408 = _k363 * _k404 - _k407;
+    let _k409 = 0.001016268074265175 + 0.0013868999621022783 + _k365 * _k405 + _k401
+        + 5.03848448754259e-6 * _k403;
+    let _k410 = _k363 * _k406;
+    let _k411 = -(_k409 * _k362) + _k410;
+    let _k412 = 0.0001647932655248012 + 0.001346088624323094 + _k363 * _k408
+        - _k411 * _k362;
+    let _k413 = 3.3497340042275575e-5 * _k364;
+    let _k414 = 0.00014411702531268668 * _k364;
+    let _k415 = _k413 + _k275 + _k414;
+    let _k416 = 0.00014411702531268668 * _k365;
+    let _k417 = 3.3497340042275575e-5 * _k365;
+    let _k418 = 0.000273082574122304 + 0.0002730308797879413 + _k416 + _k417;
+    let _k419 = -(_k415 * _k362) - 0.014 * _k376 + _k363 * _k418;
+    let _k420 = _k419 * _k371;
+    let _k421 = _k356 * _k3;
+    let _k422 = _k22 * _k23;
+    let _k423 = -1.609852873477455e-7;
+    let _k424 = -(0.0005446477058047093 * _k422) - 0.000615720268358608 * _k22 + _k423
+        + 5.03848448754259e-6 * _k422;
+    let _k425 = _k424 * _k15;
+    let _k426 = _k23 * _k23;
+    let _k427 = -(0.000615720268358608 * _k23);
+    let _k428 = _k22 * _k22;
+    let _k429 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k426
+        + _k427 + _k427 + 0.0005446477058047093 * _k428 + _k359;
+    let _k430 = -_k425 + _k429 * _k16;
+    let _k431 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k428 + 0.0005446477058047093 * _k426 + _k359;
+    let _k432 = _k424 * _k16;
+    let _k433 = -(_k15 * _k431) + _k432;
+    let _k434 = 0.0001647932655248012 + 0.001346088624323094 + _k16 * _k430
+        - _k433 * _k15;
+    let _k435 = _k419 * _k372;
+    let _k436 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k358 + _k358 + _k401;
+    let _k437 = 0.000615720268358608 * _k289;
+    let _k438 = 2.0 * (1.113370774032678e-5 + _k437);
+    let _k439 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k358 + _k358 + _k438;
+    let _k440 = -(3.3497340042275575e-5 * _k288);
+    let _k441 = -(0.00014411702531268668 * _k288);
+    let _k442 = _k440 + _k275 + _k441;
+    let _k443 = -(3.3497340042275575e-5 * _k289);
+    let _k444 = -(0.00014411702531268668 * _k289);
+    let _k445 = -0.000273082574122304 + _k443 + _k444 + _k353;
+    let _k446 = -(_k286 * _k442) + 0.014 * _k394 + _k287 * _k445;
+    let _k447 = _k292 * _k446;
+    let _k448 = -0.01169101578415 + _k278 + _k279;
+    let _k449 = 0.0086740799087429 * _k75;
+    let _k450 = -(_k238 * _k74);
+    let _k451 = _k449 + _k450;
+    let _k452 = 0.0875 * _k451;
+    let _k453 = 2.0 * (0.1946 * _k448 + _k452);
+    let _k454 = -(_k311 * _k3);
+    let _k455 = -(0.0086740799087429 * _k4);
+    let _k456 = _k454 + _k455;
+    let _k457 = -(0.0875 * _k456);
+    let _k458 = 0.01169101578415 + _k308 + _k306;
+    let _k459 = 2.0 * (_k457 - 0.1946 * _k458);
+    let _k460 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k358 + _k358 + _k359;
+    let _k461 = _k446 * _k291;
+    let _k462 = _k288 * _k289;
+    let _k463 = -(0.0005446477058047093 * _k462) - 0.000615720268358608 * _k288 + _k423
+        + 5.03848448754259e-6 * _k462;
+    let _k464 = _k287 * _k463;
+    let _k465 = _k289 * _k289;
+    let _k466 = _k288 * _k288;
+    let _k467 = 0.001016268074265175 + 0.0013868999621022783 + _k438
+        + 0.0005446477058047093 * _k465 + 5.03848448754259e-6 * _k466;
+    let _k468 = _k464 - _k286 * _k467;
+    let _k469 = _k286 * _k463;
+    let _k470 = -(0.000615720268358608 * _k289);
+    let _k471 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k438 + _k470 + _k470
+        + 0.0005446477058047093 * _k466 + 5.03848448754259e-6 * _k465;
+    let _k472 = -_k469 + _k287 * _k471;
+    let _k473 = 0.0001647932655248012 + 0.001346088624323094 - _k286 * _k468
+        + _k287 * _k472;
+    let _k474 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k380 + (_k381 * _k75 + _k383) * _k75
+        + (_k384 * _k74 + _k385) * _k74 + _k398 + _k372 * (_k412 * _k372 + _k420)
+        + (_k421 + _k434 * _k4) * _k4 + _k371 * (_k435 + _k371 * _k436)
+        + (_k439 * _k291 + _k447) * _k291 + _k453 + _k459 + (_k357 + _k460 * _k3) * _k3)
+        + (_k292 * (_k461 + _k292 * _k473));
+    let _k475 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358
+        + _k358 + _k259;
+    let _k476 = -(0.0875 * _k238) + _k74 * _k475 + _k385 - 0.1946 * _k325;
+    let _k477 = 0.0038482516772413 * _k72 * _k70 - 0.0038482516772413 * _k73 * _k71;
+    let _k478 = _k73 * _k247 - 0.014 * _k477 - _k72 * _k243;
+    let _k479 = _k74 * _k227 - 0.0875 * _k477 - 0.1946 * _k318 + _k75 * _k478;
+    let _k480 = _k433 * _k16 + _k15 * _k430;
+    let _k481 = _k16 * _k355;
+    let _k482 = _k15 * _k354;
+    let _k483 = 7.02001578415e-5 + 0.014 * (_k308 + _k306) + _k481 + _k482;
+    let _k484 = _k483 * _k3;
+    let _k485 = _k480 * _k4 - 0.1946 * _k313 + _k484;
+    let _k486 = _k362 * _k408 + _k363 * _k411;
+    let _k487 = _k372 * _k486;
+    let _k488 = -(0.0086740799087429 * _k371);
+    let _k489 = _k376 * _k372;
+    let _k490 = -_k489;
+    let _k491 = _k488 + _k490;
+    let _k492 = -(0.1946 * _k491);
+    let _k493 = 0.0038482516772413 * _k362 * _k364 - 0.0038482516772413 * _k363 * _k365;
+    let _k494 = 0.0038482516772413 * _k365 * _k362 + 0.0038482516772413 * _k363 * _k364;
+    let _k495 = _k494 * _k371;
+    let _k496 = 0.0005426192213171667 + _k400;
+    let _k497 = _k413 + _k414;
+    let _k498 = _k416 + _k417;
+    let _k499 = -(_k497 * _k362) + _k363 * _k498 - 0.014 * _k493;
+    let _k500 = -(0.0875 * _k493) + 0.1946 * _k495 + _k371 * _k496 + _k372 * _k499;
+    let _k501 = _k362 * _k498;
+    let _k502 = 0.014 * _k494;
+    let _k503 = _k363 * _k497;
+    let _k504 = _k501 + _k502 + _k503;
+    let _k505 = _k294 * _k504;
+    let _k506 = -_k367 - _k369;
+    let _k507 = 0.014 * _k506;
+    let _k508 = _k418 * _k362;
+    let _k509 = _k415 * _k363;
+    let _k510 = -(_k496 * _k505) + _k507 + _k508 + _k509;
+    let _k511 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358
+        + _k358 + _k401;
+    let _k512 = _k511 * _k371;
+    let _k513 = _k294 * _k496;
+    let _k514 = _k506 * _k371;
+    let _k515 = 0.1946 * _k514;
+    let _k516 = -(0.0875 * _k376);
+    let _k517 = _k512 + _k435 - _k500 * _k513 + _k515 + _k516;
+    let _k518 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358 + _k358
+            - _k513 * _k496 + _k401);
+    let _k519 = _k517 * _k518;
+    let _k520 = -7.02001578415e-5 + _k508 - 0.014 * (_k367 + _k369) + _k509;
+    let _k521 = _k371 * _k520;
+    let _k522 = _k487 + _k492 - _k500 * _k505 - _k510 * _k519 + _k521;
+    let _k523 = _k404 * _k362 + _k410;
+    let _k524 = _k523 * _k362;
+    let _k525 = _k518 * _k510;
+    let _k526 = _k407 + _k363 * _k409;
+    let _k527 = _k363 * _k526;
+    let _k528 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k504 * _k505 + _k524 - _k510 * _k525
+            + _k527);
+    let _k529 = _k528 * _k522;
+    let _k530 = _k294 * _k500;
+    let _k531 = -(0.014 * _k309);
+    let _k532 = _k531 + _k481 + _k482;
+    let _k533 = 0.0005426192213171667 + _k437;
+    let _k534 = _k294 * _k533;
+    let _k535 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358 + _k358
+            + _k438 - _k534 * _k533);
+    let _k536 = 0.0875 * _k394;
+    let _k537 = -_k387 - _k389;
+    let _k538 = _k537 * _k291;
+    let _k539 = -(0.1946 * _k538);
+    let _k540 = -(0.0038482516772413 * _k287 * _k289)
+        + 0.0038482516772413 * _k286 * _k288;
+    let _k541 = _k443 + _k444;
+    let _k542 = _k440 + _k441;
+    let _k543 = 0.014 * _k540 + _k287 * _k541 - _k542 * _k286;
+    let _k544 = -(0.1946 * _k293) + 0.0875 * _k540 + _k292 * _k543 + _k533 * _k291;
+    let _k545 = _k294 * _k544;
+    let _k546 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358
+        + _k358 + _k438;
+    let _k547 = _k546 * _k291;
+    let _k548 = _k536 + _k539 - _k533 * _k545 + _k447 + _k547;
+    let _k549 = _k535 * _k548;
+    let _k550 = _k429 * _k15 + _k432;
+    let _k551 = _k550 * _k15;
+    let _k552 = _k425 + _k16 * _k431;
+    let _k553 = _k552 * _k16;
+    let _k554 = 0.0001647932655248012 + 4.5093845e-5 + _k551 + _k553;
+    let _k555 = -(0.014 * _k537);
+    let _k556 = -(0.014 * _k290);
+    let _k557 = _k286 * _k541;
+    let _k558 = _k542 * _k287;
+    let _k559 = _k556 + _k557 + _k558;
+    let _k560 = _k294 * _k559;
+    let _k561 = _k286 * _k445;
+    let _k562 = _k287 * _k442;
+    let _k563 = _k555 - _k560 * _k533 + _k561 + _k562;
+    let _k564 = _k563 * _k535;
+    let _k565 = _k469 + _k287 * _k467;
+    let _k566 = _k565 * _k287;
+    let _k567 = _k464 + _k286 * _k471;
+    let _k568 = _k286 * _k567;
+    let _k569 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k563 * _k564 + _k566 + _k568
+            - _k560 * _k559);
+    let _k570 = 0.0086740799087429 * _k291;
+    let _k571 = _k394 * _k292;
+    let _k572 = -_k571;
+    let _k573 = _k570 + _k572;
+    let _k574 = 0.1946 * _k573;
+    let _k575 = _k287 * _k468 + _k286 * _k472;
+    let _k576 = _k292 * _k575;
+    let _k577 = -0.0001636201578415 + 0.014 * (_k387 + _k389) + _k561 + _k562;
+    let _k578 = _k577 * _k291;
+    let _k579 = -(_k564 * _k548) + _k574 + _k576 - _k559 * _k545 + _k578;
+    let _k580 = _k569 * _k579;
+    let _k581 = 1.0
+        / (-(_k326 * (_k332 - _k333 * _k251 - _k326 * _k270 - _k284 * _k334))
+            - (-(_k336 * _k337) + _k346 - _k350 * _k351 - 0.0005426192213171667 * _k352)
+                * _k352
+            + (-(_k326 * _k332) - _k361 * _k337 + _k474 - _k476 * _k334 - _k479 * _k333
+                - _k346 * _k352 - _k351 * _k485) - _k522 * _k529 - _k530 * _k500
+            - (_k476 - _k326 * _k284 - _k333 * _k227 - _k334 * _k475) * _k334
+            - (-(_k336 * _k352) + _k361 - _k360 * _k337 - _k351 * _k532) * _k337
+            - _k549 * _k548
+            - _k351 * (-(_k351 * _k554) + _k485 - _k350 * _k352 - _k337 * _k532)
+            - _k580 * _k579 - _k544 * _k545
+            - _k333
+                * (_k479 - _k227 * _k334 - 0.0005426192213171667 * _k333 - _k326 * _k251)
+            - _k517 * _k519);
+    let _k582 = _k533 * _k296 - _k538;
+    let _k583 = _k582 * _k535;
+    let _k584 = -_k320 - _k350 * _k317 - _k304 * _k336 - 0.0005426192213171667 * _k324;
+    let _k585 = _k494 * _k294;
+    let _k586 = _k585 * _k371;
+    let _k587 = -_k514 + _k586 * _k496;
+    let _k588 = _k518 * _k587;
+    let _k589 = -(_k304 * _k532) + _k313 - _k324 * _k350 - _k554 * _k317;
+    let _k590 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k308
+        + _k306 + _k278 + _k279 + _k387 + _k367 + _k369 + _k389;
+    let _k591 = -_k310 - _k304 * _k360 - _k324 * _k336 - _k532 * _k317;
+    let _k592 = _k559 * _k296 + _k570 + _k572 - _k564 * _k582;
+    let _k593 = _k569 * _k592;
+    let _k594 = -(_k235 * _k475) - _k284 * _k274 - _k255 * _k227 - _k325;
+    let _k595 = _k488 + _k586 * _k504 + _k490 - _k510 * _k588;
+    let _k596 = _k595 * _k528;
+    let _k597 = -(_k251 * _k274) - 0.0005426192213171667 * _k255 - _k235 * _k227 - _k318;
+    let _k598 = -(_k326 * _k285) - _k548 * _k583 - _k584 * _k352 - _k517 * _k588
+        + _k544 * _k296 - _k589 * _k351
+        + (-(_k304 * _k361) + _k590 - _k485 * _k317 - _k479 * _k255 - _k235 * _k476
+            - _k332 * _k274 - _k346 * _k324) + _k586 * _k500 - _k591 * _k337
+        - _k579 * _k593 - _k594 * _k334 - _k596 * _k522 - _k597 * _k333;
+    let _k599 = _k581 * _k598;
+    let _k600 = -(_k303 * _k163) - _k301 * _k60 + _k302 * _k134;
+    let _k601 = -_k421;
+    let _k602 = _k309 * _k4;
+    let _k603 = _k360 * _k4 + _k601 + 0.1946 * _k602;
+    let _k604 = _k323 * _k60 - _k321 * _k134 + _k322 * _k163;
+    let _k605 = _k315 * _k60 + _k163 * _k314 - _k316 * _k134;
+    let _k606 = -(_k600 * _k360) + _k603 - _k336 * _k604 - _k605 * _k532;
+    let _k607 = _k511 * _k372;
+    let _k608 = _k494 * _k372;
+    let _k609 = -(_k371 * _k499) + _k372 * _k496 + 0.1946 * _k608;
+    let _k610 = -_k420;
+    let _k611 = _k506 * _k372;
+    let _k612 = 0.1946 * _k611;
+    let _k613 = _k607 - _k513 * _k609 + _k610 + _k612;
+    let _k614 = _k518 * _k613;
+    let _k615 = 0.1946 * _k378;
+    let _k616 = -(_k371 * _k486);
+    let _k617 = _k372 * _k520;
+    let _k618 = -(_k614 * _k510) + _k615 - _k609 * _k505 + _k616 + _k617;
+    let _k619 = _k528 * _k618;
+    let _k620 = _k294 * _k609;
+    let _k621 = -(_k209 * _k252) + _k254 * _k107 + _k253 * _k190;
+    let _k622 = -(_k273 * _k209) + _k107 * _k272 + _k190 * _k271;
+    let _k623 = _k209 * _k233 - _k107 * _k232 - _k190 * _k234;
+    let _k624 = _k249 * _k75;
+    let _k625 = -(_k74 * _k478) + _k75 * _k227 - 0.1946 * _k624;
+    let _k626 = -(0.0005426192213171667 * _k621) - _k251 * _k622 - _k227 * _k623 + _k625;
+    let _k627 = _k319 * _k4;
+    let _k628 = 0.1946 * _k627 + _k336 * _k4 - _k345 * _k3;
+    let _k629 = _k628 - 0.0005426192213171667 * _k604 - _k350 * _k605 - _k600 * _k336;
+    let _k630 = _k75 * _k280;
+    let _k631 = -_k383;
+    let _k632 = _k75 * _k475 - 0.1946 * _k630 + _k631;
+    let _k633 = -(_k227 * _k621) + _k632 - _k623 * _k475 - _k622 * _k284;
+    let _k634 = -_k461;
+    let _k635 = _k292 * _k439 + _k634;
+    let _k636 = 0.0086740799087429 * _k371;
+    let _k637 = _k489 + _k636;
+    let _k638 = 0.0086740799087429 * _k74;
+    let _k639 = _k638 + _k239;
+    let _k640 = -(_k434 * _k3) + _k357;
+    let _k641 = -(_k381 * _k74) + _k385;
+    let _k642 = _k384 * _k75 + _k631;
+    let _k643 = -(0.0086740799087429 * _k3);
+    let _k644 = _k312 + _k643;
+    let _k645 = _k610 + _k372 * _k436;
+    let _k646 = _k435 - _k412 * _k371;
+    let _k647 = -(0.0086740799087429 * _k291);
+    let _k648 = _k647 + _k571;
+    let _k649 = -(_k473 * _k291) + _k447;
+    let _k650 = _k601 + _k460 * _k4;
+    let _k651 = _k635 * _k291 - 0.0875 * _k637 - 0.0875 * _k639 + _k640 * _k4
+        + _k641 * _k75 + _k74 * _k642 + 0.0875 * _k644 + _k371 * _k645 + _k646 * _k372
+        + 0.0875 * _k648 + _k292 * _k649 + _k650 * _k3;
+    let _k652 = 0.1946 * _k456;
+    let _k653 = _k483 * _k4;
+    let _k654 = _k652 + _k653 - _k480 * _k3;
+    let _k655 = -(_k600 * _k532) - _k554 * _k605 + _k654 - _k350 * _k604;
+    let _k656 = _k292 * _k577;
+    let _k657 = _k290 * _k292;
+    let _k658 = _k292 * _k533 - 0.1946 * _k657 - _k543 * _k291;
+    let _k659 = -(_k575 * _k291);
+    let _k660 = _k292 * _k537;
+    let _k661 = -(0.1946 * _k660);
+    let _k662 = _k294 * _k658;
+    let _k663 = _k292 * _k546;
+    let _k664 = _k661 + _k634 - _k662 * _k533 + _k663;
+    let _k665 = -(0.1946 * _k396);
+    let _k666 = _k656 - _k560 * _k658 + _k659 - _k564 * _k664 + _k665;
+    let _k667 = _k535 * _k664;
+    let _k668 = -(0.1946 * _k451);
+    let _k669 = _k75 * _k330;
+    let _k670 = _k668 - _k329 * _k74 + _k669;
+    let _k671 = _k670 - _k270 * _k622 - _k251 * _k621 - _k284 * _k623;
+    let _k672 = -(_k629 * _k352) - _k633 * _k334 - _k500 * _k620
+        + (-(_k476 * _k623) - _k600 * _k361 - _k346 * _k604 + _k651 - _k479 * _k621
+            - _k485 * _k605 - _k332 * _k622) - _k655 * _k351 - _k517 * _k614
+        - _k333 * _k626 - _k580 * _k666 - _k548 * _k667 - _k619 * _k522 - _k658 * _k545
+        - _k326 * _k671 - _k606 * _k337;
+    let _k673 = _k672 * _k581;
+    let _k674 = 0.0875 * _k396;
+    let _k675 = -(0.0875 * _k378);
+    let _k676 = -(0.0875 * _k451);
+    let _k677 = 0.0875 * _k456;
+    let _k678 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k380 - _k649 * _k291 + _k674 + _k674
+        - _k640 * _k3 + _k635 * _k292 + _k398 + _k75 * _k642 - _k641 * _k74 + _k675
+        + _k675)
+        + (-(_k646 * _k371) + _k453 + _k459 + _k372 * _k645 + _k676 + _k676 + _k677
+            + _k677 + _k650 * _k4);
+    let _k679 = _k569 * _k666;
+    let _k680 = 1.0
+        / (-(_k600 * _k606) - _k619 * _k618 - _k620 * _k609 - _k626 * _k621
+            - _k672 * _k673 - _k664 * _k667 - _k604 * _k629
+            + (-(_k625 * _k621) + _k678 - _k605 * _k654 - _k632 * _k623 - _k600 * _k603
+                - _k628 * _k604 - _k670 * _k622) - _k655 * _k605 - _k614 * _k613
+            - _k662 * _k658 - _k679 * _k666 - _k671 * _k622 - _k633 * _k623);
+    let _k681 = -(_k666 * _k593) - _k673 * _k598 - _k589 * _k605 - _k591 * _k600
+        - _k619 * _k595 - _k597 * _k621
+        + (-(_k235 * _k632) - _k628 * _k324 - _k670 * _k274 - _k304 * _k603
+            - _k654 * _k317 - _k625 * _k255) - _k582 * _k667 + _k586 * _k609
+        - _k594 * _k623 - _k614 * _k587 + _k658 * _k296 - _k604 * _k584 - _k285 * _k622;
+    let _k682 = _k680 * _k681;
+    let _k683 = 0.0875 * _k611;
+    let _k684 = 0.0875 * _k608 + _k501 + _k502 + _k503;
+    let _k685 = _k683 + _k507 + _k508 - _k513 * _k684 + _k509;
+    let _k686 = -(_k211 * _k252) + _k254 * _k110 + _k253 * _k189;
+    let _k687 = _k556 - 0.0875 * _k657 + _k557 + _k558;
+    let _k688 = _k294 * _k687;
+    let _k689 = -(0.0875 * _k660);
+    let _k690 = _k689 + _k555 - _k688 * _k533 + _k561 + _k562;
+    let _k691 = 0.0001647932655248012 + 4.5093845e-5 + _k566 + _k568 - _k688 * _k559
+        - _k564 * _k690 + _k397;
+    let _k692 = _k569 * _k691;
+    let _k693 = -(_k321 * _k142) + _k323 * _k49 + _k322 * _k159;
+    let _k694 = _k211 * _k233 - _k189 * _k234 - _k110 * _k232;
+    let _k695 = -(_k273 * _k211) + _k189 * _k271 + _k110 * _k272;
+    let _k696 = _k159 * _k314 - _k142 * _k316 + _k315 * _k49;
+    let _k697 = _k550 * _k16 - _k552 * _k15;
+    let _k698 = _k363 * _k523 - _k526 * _k362;
+    let _k699 = _k264 * _k73 - _k72 * _k268;
+    let _k700 = _k287 * _k567 - _k286 * _k565;
+    let _k701 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k390 + _k656 + _k668 + _k652 - _k697 * _k3
+        + _k653 - 0.0875 * _k448 + _k615 - _k371 * _k698 + _k665 + 0.0875 * _k458
+        + _k669) + (-(_k699 * _k74) - 0.0875 * _k370 + _k617 - _k700 * _k291);
+    let _k702 = _k302 * _k142 - _k159 * _k303 - _k301 * _k49;
+    let _k703 = -(0.0875 * _k602) + _k531 + _k481 + _k482;
+    let _k704 = -(_k360 * _k702) - _k696 * _k532 - _k693 * _k336 + _k703;
+    let _k705 = _k244 + _k248 + 0.0875 * _k624 + _k250;
+    let _k706 = -(_k251 * _k695) + _k705 - _k694 * _k227 - 0.0005426192213171667 * _k686;
+    let _k707 = _k347 - 0.0875 * _k627 + _k348 + _k349;
+    let _k708 = -(0.0005426192213171667 * _k693) - _k696 * _k350 + _k707 - _k702 * _k336;
+    let _k709 = _k277 + 0.0875 * _k630 + _k281 + _k283;
+    let _k710 = _k709 - _k695 * _k284 - _k694 * _k475 - _k227 * _k686;
+    let _k711 = _k697 * _k4 + _k372 * _k698 - 0.1946 * _k639 + _k331 + _k699 * _k75
+        + 0.1946 * _k637 + 0.1946 * _k644 + _k578 + _k484 - 0.1946 * _k648
+        + _k700 * _k292 + _k521;
+    let _k712 = _k294 * _k684;
+    let _k713 = 0.0001647932655248012 + 4.5093845e-5 + _k457 + _k551 + _k553;
+    let _k714 = -(_k696 * _k554) - _k702 * _k532 - _k350 * _k693 + _k713;
+    let _k715 = _k518 * _k685;
+    let _k716 = 0.0001647932655248012 + 4.5093845e-5 - _k684 * _k505 - _k715 * _k510
+        + _k524 + _k527 + _k379;
+    let _k717 = _k716 * _k528;
+    let _k718 = 0.0001647932655248012 + 4.5093845e-5 + _k265 + _k269 + _k452;
+    let _k719 = _k718 - _k270 * _k695 - _k694 * _k284 - _k251 * _k686;
+    let _k720 = -(_k696 * _k485) - _k479 * _k686 - _k332 * _k695 - _k694 * _k476 + _k711
+        - _k346 * _k693 - _k702 * _k361 - _k500 * _k712 - _k710 * _k334 - _k549 * _k690
+        - _k692 * _k579 - _k337 * _k704 - _k333 * _k706 - _k708 * _k352 - _k545 * _k687
+        - _k351 * _k714 - _k717 * _k522 - _k326 * _k719 - _k519 * _k685;
+    let _k721 = -(_k688 * _k658) - _k614 * _k685
+        + (-(_k696 * _k654) + _k701 - _k702 * _k603 - _k670 * _k695 - _k625 * _k686
+            - _k628 * _k693 - _k632 * _k694) - _k600 * _k704 - _k706 * _k621
+        - _k604 * _k708 - _k667 * _k690 - _k710 * _k623 - _k666 * _k692 - _k673 * _k720
+        - _k620 * _k684 - _k618 * _k717 - _k622 * _k719 - _k714 * _k605;
+    let _k722 = _k680 * _k721;
+    let _k723 = _k647 + _k489 + _k638 + _k312 + _k571 + _k636 + _k643 + _k239;
+    let _k724 = -(_k685 * _k588) - _k597 * _k686 - _k592 * _k692 - _k693 * _k584
+        + _k296 * _k687 - _k594 * _k694 - _k285 * _k695 - _k681 * _k722 - _k591 * _k702
+        - _k595 * _k717 - _k583 * _k690 - _k599 * _k720
+        + (-(_k705 * _k255) - _k718 * _k274 - _k324 * _k707 - _k713 * _k317
+            - _k304 * _k703 - _k235 * _k709 - _k723) - _k696 * _k589 + _k586 * _k684;
+    let _k725 = _k581 * _k720;
+    let _k726 = _k535 * _k690;
+    let _k727 = -(0.1946 * _k390);
+    let _k728 = -(0.1946 * _k448);
+    let _k729 = 0.1946 * _k458;
+    let _k730 = 0.1946 * _k370;
+    let _k731 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
         + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
         + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k635 + _k752
-        + _k752)
-        + (_k570 + _k626 + _k638 + _k335 + _k572 + _k532 + _k753 + _k753 + _k754 + _k754
-            + _k628 + _k641 + _k755 + _k755 + _k534 + _k644) + (_k354);
-    let _k757 = -(_k736 * _k735) - _k693 * _k727 - _k730 * _k710 - _k694 * _k690
-        - _k731 * _k732 - _k750 * _k696 - _k711 * _k729 - _k745 * _k751 - _k725 * _k712
-        - _k697 * _k698 - _k719 * _k709
-        + (-(_k724 * _k712) - _k722 * _k691 + _k756 - _k720 * _k699 - _k693 * _k726
-            - _k733 * _k713 - _k711 * _k728) - _k691 * _k723 - _k721 * _k699
-        - _k713 * _k734;
-    let _k758 = 1.0 / _k757;
-    let _k759 = _k749 * _k758;
-    let _k760 = _k649 * _k743;
-    let _k761 = -(_k685 * _k684) - _k686 * _k689 - _k749 * _k759 - _k741 * _k740
-        - _k688 * _k692 - _k760 * _k743 - _k596 * _k682 - _k747 * _k748
-        + (2.50000279 - _k700 * _k399 - _k538 * _k687 - _k415 * _k701 - _k702 * _k621
-            - _k688 * _k292 - _k686 * _k403) - _k700 * _k737 - _k687 * _k742
-        - _k738 * _k702 - _k362 * _k705 - _k683 * _k739 - _k701 * _k703 - _k707 * _k706;
-    let _k762 = 1.0 / _k761;
-    let _k763 = -(_k360 * _k719) - _k711 * _k675 - _k674 * _k713 - _k666 * _k696
-        - _k678 * _k735 - _k710 * _k670 - _k661 * _k691 - _k578 * _k694 - _k672 * _k693
-        - _k698 * _k667 - _k676 * _k712
-        + (-(_k659 * _k722) - _k237 * _k724 - _k720 * _k233 - _k733 * _k243
-            - _k726 * _k658 - _k660 * _k728) - _k745 * _k680 - _k671 * _k732
-        - _k699 * _k264;
-    let _k764 = -(_k666 * _k683) - _k702 * _k674 - _k748 * _k679 - _k661 * _k688
-        - _k706 * _k670 - _k700 * _k676 - _k678 * _k743 - _k759 * _k763 - _k701 * _k264
-        - _k684 * _k668 - _k672 * _k686 - _k360 * _k705 - _k687 * _k675 - _k741 * _k671
-        + (-(_k237 * _k399) - _k658 * _k403 - _k415 * _k233 - _k659 * _k292
-            - _k621 * _k243 - _k538 * _k660) - _k578 * _k682;
-    let _k765 = _k762 * _k764;
-    let _k766 = -(_k32 * _k236) + 2.0 * _k234 * _k50 + 2.0 * _k235 * _k7;
-    let _k767 = 2.0 * _k50 * _k240 + 2.0 * _k7 * _k242 - _k241 * _k32;
-    let _k768 = -(2.0 * _k7 * _k231) + _k32 * _k232 - 2.0 * _k50 * _k230;
-    let _k769 = _k526 - _k394 * _k766 - _k629 * _k767 - _k768 * _k259;
-    let _k770 = _k681 * _k432;
-    let _k771 = -(2.0 * _k50 * _k270) + _k271 * _k32 - 2.0 * _k269 * _k7;
-    let _k772 = 2.0 * _k7 * _k300 + 2.0 * _k50 * _k299 - _k32 * _k301;
-    let _k773 = -(_k32 * _k296) + 2.0 * _k297 * _k7 + 2.0 * _k50 * _k295;
-    let _k774 = _k562 * _k770 - _k575;
-    let _k775 = _k774 * _k567;
-    let _k776 = -_k430 - _k412 * _k772 - _k771 * _k294 - 0.0005426192213171667 * _k773;
-    let _k777 = _k704 * _k357;
-    let _k778 = -_k545 + _k777 * _k336;
-    let _k779 = _k349 * _k778;
-    let _k780 = -(_k771 * _k306) + _k522 - _k773 * _k412 - _k535 * _k772;
-    let _k781 = -_k428 - _k771 * _k275 - _k773 * _k294 - _k306 * _k772;
-    let _k782 = _k560 * _k770 + _k585 + _k586 - _k568 * _k774;
-    let _k783 = _k573 * _k782;
-    let _k784 = -(_k768 * _k263) - _k259 * _k767 - _k766 * _k239 - _k425;
-    let _k785 = _k611 + _k777 * _k322 + _k612 - _k347 * _k779;
-    let _k786 = _k785 * _k355;
-    let _k787 = -(_k394 * _k767) - 0.0005426192213171667 * _k766 - _k768 * _k239 - _k519;
-    let _k788 = -(_k618 * _k769) - _k584 * _k775 - _k776 * _k414 - _k548 * _k779
-        + _k580 * _k770 - _k780 * _k543
-        + (-(_k771 * _k429) + _k746 - _k525 * _k772 - _k520 * _k766 - _k768 * _k426
-            - _k530 * _k767 - _k431 * _k773) + _k777 * _k423 - _k781 * _k631
-        - _k593 * _k783 - _k784 * _k421 - _k786 * _k617 - _k787 * _k549;
-    let _k789 = _k649 * _k788;
-    let _k790 = -(_k608 * _k783) - _k650 * _k788 - _k780 * _k302 - _k781 * _k272
-        - _k385 * _k785 - _k787 * _k387
-        + (-(_k768 * _k419) - _k408 * _k773 - _k624 * _k767 - _k771 * _k293
-            - _k541 * _k772 - _k400 * _k766) - _k774 * _k609 + _k777 * _k363
-        - _k784 * _k396 - _k373 * _k778 + _k597 * _k770 - _k298 * _k776 - _k769 * _k395;
-    let _k791 = _k657 * _k790;
-    let _k792 = -(_k710 * _k779) - _k787 * _k712 - _k782 * _k698 - _k693 * _k776
-        + _k770 * _k690 - _k784 * _k699 - _k769 * _k713 - _k790 * _k751 - _k781 * _k691
-        - _k785 * _k732 - _k775 * _k696 - _k789 * _k735
-        + (-(_k724 * _k766) - _k733 * _k767 - _k773 * _k726 - _k728 * _k772
-            - _k771 * _k722 - _k768 * _k720 - _k662) - _k711 * _k780 + _k777 * _k709;
-    let _k793 = _k758 * _k792;
-    let _k794 = -(_k781 * _k688) - _k786 * _k740 - _k686 * _k776 - _k706 * _k779
-        - _k748 * _k790 - _k702 * _k769
-        + (-(_k538 * _k772) - _k771 * _k292 - _k399 * _k766 - _k768 * _k415
-            - _k621 * _k767 - _k773 * _k403) - _k684 * _k783 - _k759 * _k792
-        - _k780 * _k687 + _k705 * _k422 - _k683 * _k775 + _k596 * _k770 - _k789 * _k743
-        - _k787 * _k700 - _k784 * _k701;
-    let _k795 = _k794 * _k762;
-    let _k796 = (-(_k769 * _k767) - _k577 * _k770
-        + (2.50000279 + _k771 * _k428 - _k522 * _k772 - _k526 * _k767 + _k519 * _k766
-            + _k430 * _k773 + _k768 * _k425) - _k789 * _k788 - _k773 * _k776
-        - _k791 * _k790 - _k787 * _k766 - _k768 * _k784 - _k781 * _k771 - _k774 * _k775
-        - _k778 * _k779 - _k792 * _k793 - _k780 * _k772 - _k785 * _k786 - _k777 * _k422
-        - _k782 * _k783) + (-(_k794 * _k795));
-    let _k797 = 1.0 / _k796;
-    let _k798 = (-(_k669 * _k779) - _k680 * _k790 - _k671 * _k786 - _k766 * _k676
-        - _k661 * _k771 - _k675 * _k772 - _k793 * _k763 - _k666 * _k774 - _k794 * _k765
-        - _k782 * _k668 - _k768 * _k264 - _k672 * _k773 + _k578 * _k770
-        + (_k659 * _k428 - _k522 * _k660 - _k526 * _k243 + _k430 * _k658 + _k237 * _k519
-            + _k425 * _k233) + _k777 * _k360 - _k674 * _k767) + (-(_k678 * _k788));
-    let _k799 = _k797 * _k798;
-    let _k800 = _k758 * _k763;
-    let _k801 = _k671 * _k355;
-    let _k802 = 1.0
-        / ((-(_k233 * _k264) - _k680 * _k679 - _k765 * _k764 - _k799 * _k798
-            - _k659 * _k661 - _k800 * _k763 - _k243 * _k674 - _k671 * _k801
-            - _k360 * _k673 - _k678 * _k677 - _k669 * _k670 - _k666 * _k665
-            + (2.50000279 - _k237 * _k397 - _k659 * _k282 - _k260 * _k233
-                - _k404 * _k658) - _k672 * _k658 - _k660 * _k675 - _k578 * _k664)
-            + (-(_k668 * _k667) - _k237 * _k676));
-    let _k803 = base_wy * _k358;
-    let _k804 = base_wz * _k357;
-    let _k805 = _k803 + _k804;
-    let _k806 = u_HL_HAA * _k805;
-    let _k807 = base_wx + u_HL_HAA;
-    let _k808 = base_wz * _k358 - base_wy * _k357;
-    let _k809 = _k807 * _k308 + _k309 * _k808;
-    let _k810 = _k806 * _k308 - u_HL_HFE * _k809;
-    let _k811 = -(_k808 * _k308) + _k309 * _k807;
-    let _k812 = -(_k309 * _k806) + u_HL_HFE * _k811;
-    let _k813 = _k311 * _k811 - _k809 * _k310;
-    let _k814 = _k810 * _k310 + _k311 * _k812 + u_HL_KFE * _k813;
-    let _k815 = 3.3497340042275575e-5 * _k814;
-    let _k816 = base_vy - 0.1946 * base_wz;
-    let _k817 = _k816 * _k358;
-    let _k818 = -(0.0875 * base_wx);
-    let _k819 = -(0.1946 * base_wy);
-    let _k820 = base_vz - (_k818 + _k819);
-    let _k821 = _k820 * _k357;
-    let _k822 = _k817 + 0.16 * _k811 + _k821;
-    let _k823 = _k820 * _k358;
-    let _k824 = -(_k816 * _k357);
-    let _k825 = _k823 + _k824 + 0.014 * _k807;
-    let _k826 = -(_k825 * _k308);
-    let _k827 = -(0.0875 * base_wz);
-    let _k828 = base_vx + _k827 - 0.014 * _k808;
-    let _k829 = _k309 * _k828;
-    let _k830 = u_HL_HFE + _k803 + _k804;
-    let _k831 = _k826 + _k829 - (0.16 * _k830 + 0.03745 * _k809);
-    let _k832 = _k828 * _k308;
-    let _k833 = _k309 * _k825;
-    let _k834 = _k832 + 0.03745 * _k811 + _k833;
-    let _k835 = _k310 * _k831 + _k311 * _k834;
-    let _k836 = 0.0005446477058047093 * _k813 + 0.0038482516772413 * _k822
-        + 0.0002972952667644 * _k835;
-    let _k837 = _k811 * _k310 + _k809 * _k311;
-    let _k838 = _k836 * _k837;
-    let _k839 = 19.62 * _k58;
-    let _k840 = 0.014 * _k806 + _k839;
-    let _k841 = _k309 * _k840;
-    let _k842 = _k817 + _k821;
-    let _k843 = -(u_HL_HAA * _k842) + 9.81 * _k358 * _k65 - 19.62 * _k50 * _k357;
-    let _k844 = -(_k843 * _k308);
-    let _k845 = u_HL_HAA * _k808;
-    let _k846 = _k832 + _k833;
-    let _k847 = -(u_HL_HFE * _k846);
-    let _k848 = _k841 + _k844 - (0.03745 * _k812 + 0.16 * _k845) + _k847;
-    let _k849 = _k826 + _k829;
-    let _k850 = u_HL_HFE * _k849;
-    let _k851 = _k840 * _k308;
-    let _k852 = _k309 * _k843;
-    let _k853 = _k850 + _k851 + 0.03745 * _k810 + _k852;
-    let _k854 = -(u_HL_KFE * _k835) + _k311 * _k848 - _k853 * _k310;
-    let _k855 = -(0.0038482516772413 * _k854);
-    let _k856 = 0.03763607 * _k835 + 0.0002972952667644 * _k813;
-    let _k857 = -(_k310 * _k834) + _k311 * _k831;
-    let _k858 = -(_k856 * _k857);
-    let _k859 = u_HL_HFE + u_HL_KFE + _k803 + _k804;
-    let _k860 = -(0.0002972952667644 * _k857) + 3.3497340042275575e-5 * _k859
-        + 5.03848448754259e-6 * _k837;
-    let _k861 = -(_k860 * _k813);
-    let _k862 = 0.0005426192213171667 * _k845;
-    let _k863 = -(0.0002972952667644 * _k837) + 0.03763607 * _k857
-        - 0.0038482516772413 * _k859;
-    let _k864 = _k863 * _k835;
-    let _k865 = tau_HL_KFE - (_k815 + _k838 + _k855 + _k858 + _k861 + _k862 + _k864);
-    let _k866 = base_wy * _k75;
-    let _k867 = base_wz * _k74;
-    let _k868 = u_FL_KFE + u_FL_HFE + _k866 + _k867;
-    let _k869 = base_wz * _k75 - base_wy * _k74;
-    let _k870 = base_wx + u_FL_HAA;
-    let _k871 = _k73 * _k869 + _k72 * _k870;
-    let _k872 = -(_k72 * _k869) + _k73 * _k870;
-    let _k873 = _k71 * _k871 + _k70 * _k872;
-    let _k874 = base_vx + _k827 - 0.014 * _k869;
-    let _k875 = _k73 * _k874;
-    let _k876 = u_FL_HFE + _k866 + _k867;
-    let _k877 = base_vy + 0.1946 * base_wz;
-    let _k878 = -(_k877 * _k74);
-    let _k879 = 0.1946 * base_wy;
-    let _k880 = base_vz - (_k818 + _k879);
-    let _k881 = _k880 * _k75;
-    let _k882 = _k878 + 0.014 * _k870 + _k881;
-    let _k883 = -(_k72 * _k882);
-    let _k884 = _k875 - (0.03745 * _k871 + 0.16 * _k876) + _k883;
-    let _k885 = _k884 * _k71;
-    let _k886 = _k73 * _k882;
-    let _k887 = _k72 * _k874;
-    let _k888 = 0.03745 * _k872 + _k886 + _k887;
-    let _k889 = -(_k888 * _k70);
-    let _k890 = -(0.16 * _k868) - 0.008 * _k873 + _k885 + _k889;
-    let _k891 = _k866 + _k867;
-    let _k892 = u_FL_HAA * _k891;
-    let _k893 = _k72 * _k892;
-    let _k894 = -(u_FL_HFE * _k871) + _k893;
-    let _k895 = 0.16 * _k894;
-    let _k896 = _k73 * _k892;
-    let _k897 = -_k896 + u_FL_HFE * _k872;
-    let _k898 = -(_k897 * _k70) + _k894 * _k71 - u_FL_KFE * _k873;
-    let _k899 = _k71 * _k872 - _k70 * _k871;
-    let _k900 = _k888 * _k71;
-    let _k901 = _k884 * _k70;
-    let _k902 = 0.008 * _k899 + _k900 + _k901;
-    let _k903 = _k878 + _k881;
-    let _k904 = u_FL_HAA * _k903;
-    let _k905 = _k890 * _k873 + _k895 + 0.16 * _k898 - _k899 * _k902 + _k904;
-    let _k906 = _k875 + _k883;
-    let _k907 = u_FL_HFE * _k906;
-    let _k908 = _k877 * _k75;
-    let _k909 = _k880 * _k74;
-    let _k910 = _k908 + _k909;
-    let _k911 = u_FL_HAA * _k910;
-    let _k912 = 0.03745 * _k894;
-    let _k913 = _k907 + 0.014 * _k893 - _k73 * _k911 + _k912;
-    let _k914 = u_FL_HAA * _k869;
-    let _k915 = -(0.16 * _k914 + 0.03745 * _k897);
-    let _k916 = _k886 + _k887;
-    let _k917 = -(u_FL_HFE * _k916);
-    let _k918 = _k72 * _k911 + 0.014 * _k896 + _k915 + _k917;
-    let _k919 = _k885 + _k889;
-    let _k920 = u_FL_KFE * _k919;
-    let _k921 = 0.16 * _k872;
-    let _k922 = _k908 + _k909 + _k921 + 0.16 * _k899;
-    let _k923 = -(_k890 * _k868) + 0.008 * _k898 + _k71 * _k913 + _k918 * _k70 + _k920
-        + _k922 * _k899;
-    let _k924 = _k894 * _k70 + u_FL_KFE * _k899 + _k897 * _k71;
-    let _k925 = _k900 + _k901;
-    let _k926 = -(u_FL_KFE * _k925);
-    let _k927 = -(0.16 * _k914) - 0.008 * _k924 + _k902 * _k868 + _k71 * _k918
-        - _k913 * _k70 - _k922 * _k873 + _k926;
-    let _k928 = _k183 * _k905 + _k180 * _k923 + (_k71 * _k179 - _k178 * _k70) * _k927;
-    let _k929 = _k99 * _k905 + (_k101 * _k71 - _k97 * _k70) * _k927 + _k923 * _k102;
-    let _k930 = _k81 * _k923 + (-(_k80 * _k70) + _k71 * _k79) * _k927 + _k86 * _k905;
-    let _k931 = _k928 * _k242 - _k241 * _k929 + _k240 * _k930;
-    let _k932 = 0.0002730308797879413 * _k876 + 1.609852873477455e-7 * _k872
-        + 2.0453744565e-6 * _k910 + 8.590521094399053e-5 * _k871
-        - 0.0028754860404785 * _k906;
-    let _k933 = -(_k932 * _k872);
-    let _k934 = -(3.9595442777388946e-8 * _k894);
-    let _k935 = -(2.0453744565e-6 * _k876) + 0.0028754860404785 * _k872
-        + 0.14853845 * _k916;
-    let _k936 = -(_k935 * _k906);
-    let _k937 = 0.0002972952667644 * _k899 + 0.03763607 * _k925;
-    let _k938 = -(_k937 * _k919);
-    let _k939 = 0.014 * _k892 + _k839;
-    let _k940 = _k73 * _k939;
-    let _k941 = 9.81 * _k77 - _k911 - 19.62 * _k76;
-    let _k942 = -(_k72 * _k941);
-    let _k943 = _k940 + _k942 + _k917;
-    let _k944 = -(0.01169101578415 * _k943);
-    let _k945 = -(0.0002972952667644 * _k873) + 0.03763607 * _k919
-        - 0.0038482516772413 * _k868;
-    let _k946 = _k925 * _k945;
-    let _k947 = 0.0002730308797879413 * _k897;
-    let _k948 = -(0.01169101578415 * _k876) - 0.0028754860404785 * _k871
-        + 0.14853845 * _k906;
-    let _k949 = _k916 * _k948;
-    let _k950 = -(0.0002972952667644 * _k919) + 5.03848448754259e-6 * _k873
-        + 3.3497340042275575e-5 * _k868;
-    let _k951 = -(_k950 * _k899);
-    let _k952 = _k941 * _k73;
-    let _k953 = _k72 * _k939;
-    let _k954 = _k907 + _k952 + _k953 + _k912;
-    let _k955 = _k940 + _k942 + _k915 + _k917;
-    let _k956 = -(_k954 * _k70) + _k955 * _k71 + _k926;
-    let _k957 = _k908 + _k909 + _k921;
-    let _k958 = 0.0038482516772413 * _k899 + 0.03763607 * _k957;
-    let _k959 = 0.03763607 * _k956 - 0.0002972952667644 * _k924 - _k958 * _k873
-        - 0.0038482516772413 * _k914 + _k937 * _k868;
-    let _k960 = _k71 * _k959;
-    let _k961 = _k955 * _k70 + _k920 + _k71 * _k954;
-    let _k962 = -(_k945 * _k868) + 0.0002972952667644 * _k898 + 0.03763607 * _k961
-        + _k958 * _k899;
-    let _k963 = _k70 * _k962;
-    let _k964 = _k960 + _k963;
-    let _k965 = -(0.16 * _k964);
-    let _k966 = _k907 + _k952 + _k953;
-    let _k967 = -(2.0453744565e-6 * _k966);
-    let _k968 = 3.3497340042275575e-5 * _k924;
-    let _k969 = 0.0013320948074879001 * _k914;
-    let _k970 = -(0.0038482516772413 * _k956);
-    let _k971 = 1.609852873477455e-7 * _k871 + 0.0013868999621022783 * _k872
-        - 3.9595442777388946e-8 * _k876 + 0.01169101578415 * _k910
-        + 0.0028754860404785 * _k916;
-    let _k972 = _k871 * _k971;
-    let _k973 = 0.0002972952667644 * _k925 + 0.0038482516772413 * _k957
-        + 0.0005446477058047093 * _k899;
-    let _k974 = _k973 * _k873;
-    let _k975 = 0.0005426192213171667 * _k914;
-    let _k976 = tau_FL_HFE
-        - ((_k933 + _k934 + _k936 + _k938 + _k944 + _k946 + _k947 + _k949 + _k951 + _k965
-            + _k967 + _k968 + _k969 + _k970 + _k972 + _k974) + (_k975));
-    let _k977 = -(_k230 * _k930) - _k928 * _k231 + _k232 * _k929;
-    let _k978 = _k234 * _k930 + _k235 * _k928 - _k236 * _k929;
-    let _k979 = _k259 * _k931 + _k976 + _k977 * _k263 + _k978 * _k239;
-    let _k980 = 0.0875 * base_wx;
-    let _k981 = base_vz - (_k980 + _k879);
-    let _k982 = _k981 * _k432;
-    let _k983 = _k433 * _k877;
-    let _k984 = _k982 + _k983;
-    let _k985 = 9.81 * _k433 * _k65 - 19.62 * _k50 * _k432 - u_FR_HAA * _k984;
-    let _k986 = -(_k439 * _k985);
-    let _k987 = -(_k877 * _k432);
-    let _k988 = base_wx + u_FR_HAA;
-    let _k989 = _k981 * _k433;
-    let _k990 = _k987 - 0.014 * _k988 + _k989;
-    let _k991 = _k990 * _k440;
-    let _k992 = base_wz * _k433 - base_wy * _k432;
-    let _k993 = 0.0875 * base_wz;
-    let _k994 = base_vx + 0.014 * _k992 + _k993;
-    let _k995 = _k439 * _k994;
-    let _k996 = _k991 + _k995;
-    let _k997 = -(u_FR_HFE * _k996);
-    let _k998 = base_wy * _k433;
-    let _k999 = base_wz * _k432;
-    let _k1000 = _k998 + _k999;
-    let _k1001 = u_FR_HAA * _k1000;
-    let _k1002 = _k440 * _k988 - _k992 * _k439;
-    let _k1003 = -(_k440 * _k1001) + u_FR_HFE * _k1002;
-    let _k1004 = u_FR_HAA * _k992;
-    let _k1005 = _k839 - 0.014 * _k1001;
-    let _k1006 = _k440 * _k1005;
-    let _k1007 = _k986 + _k997 - (-(0.03745 * _k1003) + 0.16 * _k1004) + _k1006;
-    let _k1008 = _k991 + _k995 - 0.03745 * _k1002;
-    let _k1009 = -(_k439 * _k990);
-    let _k1010 = u_FR_HFE + _k998 + _k999;
-    let _k1011 = _k439 * _k988 + _k992 * _k440;
-    let _k1012 = _k440 * _k994;
-    let _k1013 = _k1009 - (0.16 * _k1010 - 0.03745 * _k1011) + _k1012;
-    let _k1014 = _k1008 * _k435 + _k1013 * _k434;
-    let _k1015 = _k1009 + _k1012;
-    let _k1016 = u_FR_HFE * _k1015;
-    let _k1017 = _k439 * _k1005;
-    let _k1018 = _k439 * _k1001 - u_FR_HFE * _k1011;
-    let _k1019 = _k440 * _k985;
-    let _k1020 = _k1016 + _k1017 - 0.03745 * _k1018 + _k1019;
-    let _k1021 = _k1007 * _k435 - u_FR_KFE * _k1014 - _k434 * _k1020;
-    let _k1022 = -(0.0038482516772413 * _k1021);
-    let _k1023 = 0.0005426192213171667 * _k1004;
-    let _k1024 = _k1002 * _k434 + _k1011 * _k435;
-    let _k1025 = u_FR_HFE + u_FR_KFE + _k998 + _k999;
-    let _k1026 = -(_k434 * _k1008) + _k1013 * _k435;
-    let _k1027 = 0.0002972952667644 * _k1024 - 0.0038482516772413 * _k1025
-        + 0.03763607 * _k1026;
-    let _k1028 = _k1027 * _k1014;
-    let _k1029 = _k1002 * _k435 - _k434 * _k1011;
-    let _k1030 = _k982 + _k983 + 0.16 * _k1002;
-    let _k1031 = -(0.0002972952667644 * _k1014) + 0.0005446477058047093 * _k1029
-        + 0.0038482516772413 * _k1030;
-    let _k1032 = _k1024 * _k1031;
-    let _k1033 = _k1003 * _k435 + _k434 * _k1018 + u_FR_KFE * _k1029;
-    let _k1034 = -(3.3497340042275575e-5 * _k1033);
-    let _k1035 = -(3.3497340042275575e-5 * _k1025) + 5.03848448754259e-6 * _k1024
-        + 0.0002972952667644 * _k1026;
-    let _k1036 = -(_k1029 * _k1035);
-    let _k1037 = 0.03763607 * _k1014 - 0.0002972952667644 * _k1029;
-    let _k1038 = -(_k1037 * _k1026);
-    let _k1039 = tau_FR_KFE
-        - (_k1022 + _k1023 + _k1028 + _k1032 + _k1034 + _k1036 + _k1038);
-    let _k1040 = -(0.0028754860404785 * _k996) + 0.0013868999621022783 * _k1002
-        - 3.9595442777388946e-8 * _k1010 + 0.01169101578415 * _k984
-        - 1.609852873477455e-7 * _k1011;
-    let _k1041 = _k1011 * _k1040;
-    let _k1042 = 0.0013320948074879001 * _k1004;
-    let _k1043 = -(0.01169101578415 * _k1010) + 0.0028754860404785 * _k1011
-        + 0.14853845 * _k1015;
-    let _k1044 = _k1043 * _k996;
-    let _k1045 = 0.14853845 * _k996 - 0.0028754860404785 * _k1002
-        + 2.0453744565e-6 * _k1010;
-    let _k1046 = -(_k1015 * _k1045);
-    let _k1047 = _k1016 + _k1017 + _k1019;
-    let _k1048 = 2.0453744565e-6 * _k1047;
-    let _k1049 = -(3.9595442777388946e-8 * _k1018);
-    let _k1050 = 8.590521094399053e-5 * _k1011 - 2.0453744565e-6 * _k984
-        + 0.0028754860404785 * _k1015 - 0.0002730308797879413 * _k1010
-        - 1.609852873477455e-7 * _k1002;
-    let _k1051 = -(_k1002 * _k1050);
-    let _k1052 = -(0.0002730308797879413 * _k1003);
-    let _k1053 = -(_k1003 * _k434) + _k435 * _k1018 - u_FR_KFE * _k1024;
-    let _k1054 = 0.03763607 * _k1030 + 0.0038482516772413 * _k1029;
-    let _k1055 = _k1020 * _k435 + u_FR_KFE * _k1026 + _k1007 * _k434;
-    let _k1056 = -(0.0002972952667644 * _k1053) + _k1054 * _k1029 - _k1027 * _k1025
-        + 0.03763607 * _k1055;
-    let _k1057 = _k434 * _k1056;
-    let _k1058 = 0.0002972952667644 * _k1033 + _k1037 * _k1025 + 0.03763607 * _k1021
-        - 0.0038482516772413 * _k1004 - _k1024 * _k1054;
-    let _k1059 = _k435 * _k1058;
-    let _k1060 = _k1057 + _k1059;
-    let _k1061 = -(0.16 * _k1060);
-    let _k1062 = _k986 + _k997 + _k1006;
-    let _k1063 = -(0.01169101578415 * _k1062);
-    let _k1064 = -((_k1022 + _k1041 + _k1023 + _k1028 + _k1032 + _k1042 + _k1044 + _k1034
-        + _k1046 + _k1036 + _k1038 + _k1048 + _k1049 + _k1051 + _k1052 + _k1061)
-        + (_k1063));
-    let _k1065 = tau_FR_HFE - _k566 * _k1039 + _k1064;
-    let _k1066 = base_wx * base_wz;
-    let _k1067 = base_vx + _k827;
-    let _k1068 = 0.14853845 * _k910;
-    let _k1069 = _k1068 - 0.01169101578415 * _k869;
-    let _k1070 = 0.14853845 * _k1067;
-    let _k1071 = -(0.0014853845 * _k869) + _k1070;
-    let _k1072 = 19.62 * _k84;
-    let _k1073 = 9.81 * _k85;
-    let _k1074 = _k1072 + _k1073 + _k904;
-    let _k1075 = -(0.01169101578415 * _k906) - 3.9595442777388946e-8 * _k872
-        + 0.0013320948074879001 * _k876 - 2.0453744565e-6 * _k916
-        + 0.0002730308797879413 * _k871;
-    let _k1076 = 3.3497340042275575e-5 * _k873 + 0.0005426192213171667 * _k868
-        - 0.0038482516772413 * _k919;
-    let _k1077 = -(_k957 * _k945) + 3.3497340042275575e-5 * _k914 - _k973 * _k868
-        + _k1076 * _k899 - 0.0002972952667644 * _k956 + 5.03848448754259e-6 * _k924
-        + _k919 * _k958;
-    let _k1078 = _k1072 + _k1073 + _k895 + _k904;
-    let _k1079 = _k950 * _k868 - _k925 * _k958 - _k1076 * _k873
-        + 0.0038482516772413 * _k1078 + _k937 * _k957 + 0.0005446477058047093 * _k898
-        + 0.0002972952667644 * _k961;
-    let _k1080 = _k1068 + 0.01169101578415 * _k872 + 2.0453744565e-6 * _k871;
-    let _k1081 = _k1075 * _k872 - _k910 * _k948 + 1.609852873477455e-7 * _k894
-        + 8.590521094399053e-5 * _k897 - 0.0028754860404785 * _k943 + _k71 * _k1077
-        - _k1079 * _k70 - _k876 * _k971 + 2.0453744565e-6 * _k1074 + _k1080 * _k906
-        + 0.0002730308797879413 * _k914 - 0.03745 * _k964;
-    let _k1082 = -(0.02914324389 * _k58);
-    let _k1083 = 0.01169101578415 * _k903 + 0.001332094779323094 * _k891
-        + 0.0001636201578415 * _k870;
-    let _k1084 = -(_k959 * _k70);
-    let _k1085 = _k71 * _k962;
-    let _k1086 = _k1080 * _k872 - 2.0453744565e-6 * _k914 + _k1084
-        + 0.0028754860404785 * _k894 - _k876 * _k948 + 0.14853845 * _k966 + _k1085;
-    let _k1087 = _k72 * _k1086;
-    let _k1088 = 0.14853845 * _k943 + _k960 - 0.01169101578415 * _k914 - _k1080 * _k871
-        + _k935 * _k876 + _k963 - 0.0028754860404785 * _k897;
-    let _k1089 = _k73 * _k1088;
-    let _k1090 = 0.0014853845 * _k903 + 0.0001636201578415 * _k891
-        + 4.5093845e-5 * _k870;
-    let _k1091 = 0.0038482516772413 * _k898;
-    let _k1092 = -(_k937 * _k899);
-    let _k1093 = _k873 * _k945;
-    let _k1094 = 0.03763607 * _k1078;
-    let _k1095 = _k935 * _k910 + _k1077 * _k70
-        + 0.16 * (_k1091 + _k1092 + _k1093 + _k1094) + _k71 * _k1079
-        + 0.0028754860404785 * _k966 + _k932 * _k876 - _k916 * _k1080 - _k1075 * _k871
-        + 0.03745 * (_k1084 + _k1085) + 0.01169101578415 * _k1074
-        + 1.609852873477455e-7 * _k897 + 0.0013868999621022783 * _k894
-        - 3.9595442777388946e-8 * _k914;
-    let _k1096 = _k1067 * _k1069 - _k910 * _k1071 - 0.01169101578415 * _k1074
-        + _k1081 * _k73 + _k1082 + _k1083 * _k870 - 0.014 * (_k1087 + _k1089)
-        - 0.001346088624323094 * _k892 - _k1090 * _k891 - _k72 * _k1095;
-    let _k1097 = _k823 + _k824;
-    let _k1098 = u_HL_HAA * _k1097;
-    let _k1099 = 19.62 * _k50 * _k358;
-    let _k1100 = 9.81 * _k357 * _k65;
-    let _k1101 = _k1098 + _k1099 + _k1100;
-    let _k1102 = 0.14853845 * _k1101;
-    let _k1103 = _k1098 + 0.16 * _k810 + _k1099 + _k1100;
-    let _k1104 = 0.03763607 * _k1103;
-    let _k1105 = -(_k856 * _k813);
-    let _k1106 = -(2.0453744565e-6 * _k830) + 0.14853845 * _k846
-        + 0.0028754860404785 * _k811;
-    let _k1107 = -(0.01169101578415 * _k805) + 0.0014853845 * _k807
-        + 0.14853845 * _k1097;
-    let _k1108 = -(0.01169101578415 * _k830) - 0.0028754860404785 * _k809
-        + 0.14853845 * _k849;
-    let _k1109 = -(0.0014853845 * _k808) + _k1070;
-    let _k1110 = -(_k310 * _k812) - u_HL_KFE * _k837 + _k810 * _k311;
-    let _k1111 = 0.0038482516772413 * _k1110;
-    let _k1112 = _k837 * _k863;
-    let _k1113 = _k1102 + _k1102 + _k1104 + _k1105 + 2.0453744565e-6 * _k812
-        + 0.01169101578415 * _k810 - _k1106 * _k811 - 0.01169101578415 * _k806
-        - _k807 * _k1107 + _k1108 * _k809 + _k1109 * _k808 + _k1111 + _k1112;
-    let _k1114 = _k357 * _k1113;
-    let _k1115 = 0.03763607 * _k822 + 0.0038482516772413 * _k813;
-    let _k1116 = -(0.0002972952667644 * _k814) + _k856 * _k859 - _k837 * _k1115
-        - 0.0038482516772413 * _k845 + 0.03763607 * _k854;
-    let _k1117 = -(_k1116 * _k310);
-    let _k1118 = _k848 * _k310 + _k853 * _k311 + u_HL_KFE * _k857;
-    let _k1119 = 0.03763607 * _k1118 + _k813 * _k1115 + 0.0002972952667644 * _k1110
-        - _k863 * _k859;
-    let _k1120 = _k1119 * _k311;
-    let _k1121 = 0.14853845 * _k842;
-    let _k1122 = 0.01169101578415 * _k811 + 2.0453744565e-6 * _k809 + _k1121;
-    let _k1123 = _k850 + _k851 + _k852;
-    let _k1124 = _k1117 + 0.0028754860404785 * _k810 + _k1120 + _k1122 * _k811
-        - 2.0453744565e-6 * _k845 + 0.14853845 * _k1123 - _k830 * _k1108;
-    let _k1125 = _k309 * _k1124;
-    let _k1126 = _k1119 * _k310;
-    let _k1127 = _k311 * _k1116;
-    let _k1128 = _k841 + _k844 + _k847;
-    let _k1129 = -(0.01169101578415 * _k845);
-    let _k1130 = -(0.0028754860404785 * _k812) + _k1126 + _k1127 + 0.14853845 * _k1128
-        - _k1122 * _k809 + _k830 * _k1106 + _k1129;
-    let _k1131 = -(_k1130 * _k308);
-    let _k1132 = _k1121 + 0.01169101578415 * _k808;
-    let _k1133 = _k1125 + _k1131 + 0.14853845 * _k843 - _k805 * _k1109 + _k1129
-        + _k1132 * _k807;
-    let _k1134 = _k1133 * _k358;
-    let _k1135 = _k1114 + _k1134;
-    let _k1136 = 9.81 * _k432 * _k65;
-    let _k1137 = _k987 + _k989;
-    let _k1138 = u_FR_HAA * _k1137;
-    let _k1139 = 19.62 * _k50 * _k433;
-    let _k1140 = _k1136 + _k1138 + _k1139;
-    let _k1141 = 0.14853845 * _k1140;
-    let _k1142 = 0.01169101578415 * _k1000 + 0.14853845 * _k1137 - 0.0014853845 * _k988;
-    let _k1143 = _k1027 * _k1024;
-    let _k1144 = 0.0038482516772413 * _k1053;
-    let _k1145 = -(_k1037 * _k1029);
-    let _k1146 = base_vx + _k993;
-    let _k1147 = 0.14853845 * _k1146;
-    let _k1148 = _k1147 + 0.0014853845 * _k992;
-    let _k1149 = _k1136 + _k1138 + _k1139 + 0.16 * _k1018;
-    let _k1150 = 0.03763607 * _k1149;
-    let _k1151 = _k1011 * _k1043 + 0.01169101578415 * _k1018 + _k1141 + _k1141
-        - _k1142 * _k988 + 0.01169101578415 * _k1001 + _k1143 + _k1144 + _k1145
-        - _k1002 * _k1045 + _k992 * _k1148 - 2.0453744565e-6 * _k1003 + _k1150;
-    let _k1152 = _k1151 * _k432;
-    let _k1153 = -(_k434 * _k1058);
-    let _k1154 = _k435 * _k1056;
-    let _k1155 = 0.14853845 * _k984;
-    let _k1156 = _k1155 - 2.0453744565e-6 * _k1011 + 0.01169101578415 * _k1002;
-    let _k1157 = 0.14853845 * _k1047 + 2.0453744565e-6 * _k1004 + _k1153 + _k1154
-        + _k1002 * _k1156 - 0.0028754860404785 * _k1018 - _k1010 * _k1043;
-    let _k1158 = _k440 * _k1157;
-    let _k1159 = 0.14853845 * _k1062 + _k1010 * _k1045 - 0.01169101578415 * _k1004
-        + _k1057 + 0.0028754860404785 * _k1003 + _k1059 - _k1011 * _k1156;
-    let _k1160 = -(_k439 * _k1159);
-    let _k1161 = _k1155 - 0.01169101578415 * _k992;
-    let _k1162 = _k1158 + _k1160 - _k1148 * _k1000 + 0.14853845 * _k985 + _k988 * _k1161
-        + 0.01169101578415 * _k1004;
-    let _k1163 = _k433 * _k1162;
-    let _k1164 = _k1152 + _k1163;
-    let _k1165 = 0.0014853845 * _k870 + 0.01169101578415 * _k891 + 0.14853845 * _k903;
-    let _k1166 = -(0.0014853845 * _k1067);
-    let _k1167 = _k1166 - 0.01169101578415 * _k910 + 0.001346088624323094 * _k869;
-    let _k1168 = (_k933 + _k934 + _k936 + _k938 - _k1067 * _k1165
-        + 0.01169101578415 * _k941 + _k1090 * _k869 + _k944 + _k946 + _k947 + _k949
-        + _k951 + _k965 + 0.001332094779323094 * _k914 + _k967 + _k903 * _k1071)
-        + (_k968 + _k969 + _k970 + _k972 + _k974 + _k975 - _k1167 * _k870);
-    let _k1169 = base_wz * _k4 - base_wy * _k3;
-    let _k1170 = base_wx + u_HR_HAA;
-    let _k1171 = _k16 * _k1169 + _k1170 * _k15;
-    let _k1172 = base_vx + 0.014 * _k1169 + _k993;
-    let _k1173 = _k1172 * _k16;
-    let _k1174 = base_vz - (_k980 + _k819);
-    let _k1175 = _k1174 * _k4;
-    let _k1176 = -(_k816 * _k3);
-    let _k1177 = _k1175 - 0.014 * _k1170 + _k1176;
-    let _k1178 = -(_k1177 * _k15);
-    let _k1179 = _k1173 + _k1178;
-    let _k1180 = base_wy * _k4;
-    let _k1181 = base_wz * _k3;
-    let _k1182 = u_HR_HFE + _k1180 + _k1181;
-    let _k1183 = 0.0028754860404785 * _k1171 + 0.14853845 * _k1179
-        - 0.01169101578415 * _k1182;
-    let _k1184 = -(_k15 * _k1169) + _k1170 * _k16;
-    let _k1185 = _k1171 * _k23 + _k22 * _k1184;
-    let _k1186 = _k1177 * _k16;
-    let _k1187 = _k1172 * _k15;
-    let _k1188 = -(0.03745 * _k1184) + _k1186 + _k1187;
-    let _k1189 = -(_k22 * _k1188);
-    let _k1190 = -(0.16 * _k1182 - 0.03745 * _k1171) + _k1173 + _k1178;
-    let _k1191 = _k23 * _k1190;
-    let _k1192 = _k1189 + _k1191;
-    let _k1193 = u_HR_HFE + u_HR_KFE + _k1180 + _k1181;
-    let _k1194 = 0.0002972952667644 * _k1185 + 0.03763607 * _k1192
-        - 0.0038482516772413 * _k1193;
-    let _k1195 = _k1185 * _k1194;
-    let _k1196 = _k1180 + _k1181;
-    let _k1197 = u_HR_HAA * _k1196;
-    let _k1198 = _k16 * _k1197;
-    let _k1199 = u_HR_HFE * _k1184 - _k1198;
-    let _k1200 = _k1147 + 0.0014853845 * _k1169;
-    let _k1201 = _k1175 + _k1176;
-    let _k1202 = u_HR_HAA * _k1201;
-    let _k1203 = 9.81 * _k119;
-    let _k1204 = _k15 * _k1197;
-    let _k1205 = -(u_HR_HFE * _k1171) + _k1204;
-    let _k1206 = 0.16 * _k1205;
-    let _k1207 = 19.62 * _k118;
-    let _k1208 = _k1202 + _k1203 + _k1206 + _k1207;
-    let _k1209 = 0.03763607 * _k1208;
-    let _k1210 = -(u_HR_KFE * _k1185) + _k1205 * _k23 - _k22 * _k1199;
-    let _k1211 = 0.0038482516772413 * _k1210;
-    let _k1212 = _k23 * _k1184 - _k22 * _k1171;
-    let _k1213 = _k22 * _k1190;
-    let _k1214 = _k23 * _k1188;
-    let _k1215 = _k1213 + _k1214;
-    let _k1216 = -(0.0002972952667644 * _k1212) + 0.03763607 * _k1215;
-    let _k1217 = -(_k1212 * _k1216);
-    let _k1218 = _k1186 + _k1187;
-    let _k1219 = 0.14853845 * _k1218 + 2.0453744565e-6 * _k1182
-        - 0.0028754860404785 * _k1184;
-    let _k1220 = -(0.0014853845 * _k1170) + 0.14853845 * _k1201
-        - 0.01169101578415 * _k1196;
-    let _k1221 = _k1202 + _k1203 + _k1207;
-    let _k1222 = 0.14853845 * _k1221;
-    let _k1223 = _k1171 * _k1183 + _k1195 - 2.0453744565e-6 * _k1199 + _k1200 * _k1169
-        + _k1209 + _k1211 + _k1217 - 0.01169101578415 * _k1197 - _k1219 * _k1184
-        - _k1170 * _k1220 + 0.01169101578415 * _k1205 + _k1222 + _k1222;
-    let _k1224 = _k1223 * _k3;
-    let _k1225 = u_HR_HAA * _k1169;
-    let _k1226 = -(0.01169101578415 * _k1225);
-    let _k1227 = -(0.014 * _k1197) + _k839;
-    let _k1228 = _k15 * _k1227;
-    let _k1229 = u_HR_HFE * _k1179;
-    let _k1230 = _k1174 * _k3;
-    let _k1231 = _k816 * _k4;
-    let _k1232 = _k1230 + _k1231;
-    let _k1233 = u_HR_HAA * _k1232;
-    let _k1234 = 9.81 * _k123 - _k1233 - 19.62 * _k124;
-    let _k1235 = _k16 * _k1234;
-    let _k1236 = _k1228 + _k1229 + _k1235;
-    let _k1237 = 0.14853845 * _k1232;
-    let _k1238 = _k1237 + 0.01169101578415 * _k1184 - 2.0453744565e-6 * _k1171;
-    let _k1239 = u_HR_KFE * _k1212 + _k22 * _k1205 + _k23 * _k1199;
-    let _k1240 = 0.16 * _k1184;
-    let _k1241 = _k1240 + _k1230 + _k1231;
-    let _k1242 = 0.03763607 * _k1241 + 0.0038482516772413 * _k1212;
-    let _k1243 = -(0.03745 * _k1205);
-    let _k1244 = _k1228 + _k1229 + _k1235 + _k1243;
-    let _k1245 = -(u_HR_KFE * _k1215);
-    let _k1246 = -(0.16 * _k1225 - 0.03745 * _k1199);
-    let _k1247 = -(_k15 * _k1234);
-    let _k1248 = -(u_HR_HFE * _k1218);
-    let _k1249 = _k16 * _k1227;
-    let _k1250 = _k1246 + _k1247 + _k1248 + _k1249;
-    let _k1251 = -(_k22 * _k1244) + _k1245 + _k23 * _k1250;
-    let _k1252 = _k1193 * _k1216 + 0.0002972952667644 * _k1239
-        - 0.0038482516772413 * _k1225 - _k1242 * _k1185 + 0.03763607 * _k1251;
-    let _k1253 = -(_k22 * _k1252);
-    let _k1254 = u_HR_KFE * _k1192;
-    let _k1255 = _k23 * _k1244 + _k22 * _k1250 + _k1254;
-    let _k1256 = -(0.0002972952667644 * _k1210) + _k1212 * _k1242 - _k1193 * _k1194
-        + 0.03763607 * _k1255;
-    let _k1257 = _k1256 * _k23;
-    let _k1258 = 0.14853845 * _k1236 + _k1238 * _k1184 - 0.0028754860404785 * _k1205
-        + _k1253 - _k1183 * _k1182 + _k1257 + 2.0453744565e-6 * _k1225;
-    let _k1259 = _k1258 * _k16;
-    let _k1260 = _k1247 + _k1248 + _k1249;
-    let _k1261 = _k22 * _k1256;
-    let _k1262 = _k1252 * _k23;
-    let _k1263 = _k1219 * _k1182 + 0.0028754860404785 * _k1199 + _k1226
-        + 0.14853845 * _k1260 - _k1171 * _k1238 + _k1261 + _k1262;
-    let _k1264 = -(_k15 * _k1263);
-    let _k1265 = 0.01169101578415 * _k1169 + _k1237;
-    let _k1266 = _k1226 + _k1259 - _k1200 * _k1196 + 0.14853845 * _k1234 + _k1264
-        + _k1170 * _k1265;
-    let _k1267 = _k4 * _k1266;
-    let _k1268 = _k1224 + _k1267;
-    let _k1269 = _k1124 * _k308;
-    let _k1270 = _k309 * _k1130;
-    let _k1271 = 4.5093845e-5 * _k807 - 7.02001578415e-5 * _k805 + 0.0014853845 * _k1097;
-    let _k1272 = 0.0002730308797879413 * _k809 - 2.0453744565e-6 * _k846
-        - 0.01169101578415 * _k849 + 0.0013320948074879001 * _k830
-        - 3.9595442777388946e-8 * _k811;
-    let _k1273 = -(0.0038482516772413 * _k857) + 0.0005426192213171667 * _k859
-        + 3.3497340042275575e-5 * _k837;
-    let _k1274 = -(_k837 * _k1273) + _k860 * _k859 + _k856 * _k822
-        + 0.0002972952667644 * _k1118 + 0.0005446477058047093 * _k1110
-        + 0.0038482516772413 * _k1103 - _k835 * _k1115;
-    let _k1275 = _k1126 + _k1127;
-    let _k1276 = -(_k822 * _k863) + 3.3497340042275575e-5 * _k845 + _k1115 * _k857
-        - _k836 * _k859 + 5.03848448754259e-6 * _k814 - 0.0002972952667644 * _k854
-        + _k813 * _k1273;
-    let _k1277 = 0.01169101578415 * _k842;
-    let _k1278 = 1.609852873477455e-7 * _k809 + 0.0028754860404785 * _k846
-        + 0.0013868999621022783 * _k811 - 3.9595442777388946e-8 * _k830 + _k1277;
-    let _k1279 = _k811 * _k1272 + _k1122 * _k849 - 0.0028754860404785 * _k1128
-        - _k1108 * _k842 - _k1274 * _k310 - 0.03745 * _k1275 + _k311 * _k1276
-        + 8.590521094399053e-5 * _k812 - _k830 * _k1278 + 2.0453744565e-6 * _k1101
-        + 0.0002730308797879413 * _k845 + 1.609852873477455e-7 * _k810;
-    let _k1280 = 0.01169101578415 * _k1101;
-    let _k1281 = 1.609852873477455e-7 * _k811 + 2.0453744565e-6 * _k842
-        + 8.590521094399053e-5 * _k809 + 0.0002730308797879413 * _k830
-        - 0.0028754860404785 * _k849;
-    let _k1282 = 0.0028754860404785 * _k1123 + _k1106 * _k842
-        + 0.0013868999621022783 * _k810 - _k1122 * _k846 + 0.03745 * (_k1117 + _k1120)
-        + _k310 * _k1276 - 3.9595442777388946e-8 * _k845 + 1.609852873477455e-7 * _k812
-        + _k1274 * _k311 + 0.16 * (_k1104 + _k1105 + _k1111 + _k1112) + _k1280
-        - _k809 * _k1272 + _k830 * _k1281;
-    let _k1283 = 0.001332094779323094 * _k805 - 7.02001578415e-5 * _k807
-        - 0.01169101578415 * _k1097;
-    let _k1284 = -(0.001346088624323094 * _k806) - 0.014 * (_k1269 + _k1270) + _k1082
-        + _k1132 * _k1067 - _k1271 * _k805 + _k309 * _k1279 - _k1282 * _k308
-        + _k807 * _k1283 - _k1109 * _k842 + _k1280;
-    let _k1285 = 0.14853845 * _k1074;
-    let _k1286 = -(_k870 * _k1165) + _k1091 + 0.01169101578415 * _k892 - _k935 * _k872
-        + _k1092 + _k869 * _k1071 + 2.0453744565e-6 * _k897 + _k1285 + _k1285
-        + _k871 * _k948 + _k1093 + 0.01169101578415 * _k894 + _k1094;
-    let _k1287 = _k1286 * _k74;
-    let _k1288 = _k73 * _k1086;
-    let _k1289 = -(_k72 * _k1088);
-    let _k1290 = _k1288 + 0.01169101578415 * _k914 + _k1289 + _k870 * _k1069
-        - _k891 * _k1071 + 0.14853845 * _k941;
-    let _k1291 = _k1290 * _k75;
-    let _k1292 = _k1287 + _k1291;
-    let _k1293 = base_vx * base_vz;
-    let _k1294 = -(3.9595442777388946e-8 * _k1002) + 2.0453744565e-6 * _k996
-        + 0.0013320948074879001 * _k1010 - 0.01169101578415 * _k1015
-        - 0.0002730308797879413 * _k1011;
-    let _k1295 = 0.0005426192213171667 * _k1025 - 0.0038482516772413 * _k1026
-        - 3.3497340042275575e-5 * _k1024;
-    let _k1296 = -(_k1014 * _k1054) + 0.0005446477058047093 * _k1053
-        - 0.0002972952667644 * _k1055 + 0.0038482516772413 * _k1149 + _k1030 * _k1037
-        + _k1025 * _k1035 - _k1295 * _k1024;
-    let _k1297 = _k1054 * _k1026 + 0.0002972952667644 * _k1021
-        + 5.03848448754259e-6 * _k1033 - _k1030 * _k1027 - 3.3497340042275575e-5 * _k1004
-        - _k1025 * _k1031 + _k1295 * _k1029;
-    let _k1298 = -(0.0028754860404785 * _k1047) - _k1294 * _k1011
-        - 1.609852873477455e-7 * _k1003 + _k1045 * _k984 - 3.9595442777388946e-8 * _k1004
-        + _k435 * _k1296 + _k434 * _k1297 + 0.0013868999621022783 * _k1018
-        + 0.16 * (_k1143 + _k1144 + _k1145 + _k1150) - 0.03745 * (_k1153 + _k1154)
-        - _k1156 * _k996 + _k1010 * _k1050 + 0.01169101578415 * _k1140;
-    let _k1299 = _k440 * _k1159;
-    let _k1300 = _k439 * _k1157;
-    let _k1301 = 0.01169101578415 * _k1137 + 0.001332094779323094 * _k1000
-        - 0.0001636201578415 * _k988;
-    let _k1302 = 0.03745 * _k1060 - _k434 * _k1296 + _k1015 * _k1156 + _k1297 * _k435
-        - 0.0002730308797879413 * _k1004 + 8.590521094399053e-5 * _k1003
-        - _k1010 * _k1040 - 2.0453744565e-6 * _k1140 + _k1002 * _k1294 - _k984 * _k1043
-        - 1.609852873477455e-7 * _k1018 + 0.0028754860404785 * _k1062;
-    let _k1303 = 0.02914324389 * _k58;
-    let _k1304 = -(0.0001636201578415 * _k1000) + 4.5093845e-5 * _k988
-        - 0.0014853845 * _k1137;
-    let _k1305 = -(0.01169101578415 * _k1140) - _k439 * _k1298 + _k1146 * _k1161
-        - 0.001346088624323094 * _k1001 - _k1148 * _k984 + 0.014 * (_k1299 + _k1300)
-        + _k988 * _k1301 + _k440 * _k1302 + _k1303 - _k1000 * _k1304;
-    let _k1306 = -(0.16 * _k1275);
-    let _k1307 = _k809 * _k1278;
-    let _k1308 = -(2.0453744565e-6 * _k1123);
-    let _k1309 = -(0.01169101578415 * _k1128);
-    let _k1310 = 0.001346088624323094 * _k808 + _k1166 + _k1277;
-    let _k1311 = 0.0002730308797879413 * _k812;
-    let _k1312 = -(_k811 * _k1281);
-    let _k1313 = _k1108 * _k846;
-    let _k1314 = -(_k1106 * _k849);
-    let _k1315 = 0.0013320948074879001 * _k845;
-    let _k1316 = -(3.9595442777388946e-8 * _k810);
-    let _k1317 = (_k1306 + _k1307 + _k1308 - _k1107 * _k1067 + _k815 + _k838 + _k1309
-        + _k1097 * _k1109 + _k855 + _k858 + _k861 - _k807 * _k1310 + _k1311 + _k862
-        + _k1271 * _k808 + 0.001332094779323094 * _k845)
-        + (_k1312 + _k1313 + _k1314 - 0.01169101578415 * _k843 + _k1315 + _k864
-            + _k1316);
-    let _k1318 = 0.01169101578415 * _k1221;
-    let _k1319 = 0.0002972952667644 * _k1192 - 3.3497340042275575e-5 * _k1193
-        + 5.03848448754259e-6 * _k1185;
-    let _k1320 = -(3.3497340042275575e-5 * _k1185) - 0.0038482516772413 * _k1192
-        + 0.0005426192213171667 * _k1193;
-    let _k1321 = -(0.0002972952667644 * _k1255) - _k1215 * _k1242 + _k1193 * _k1319
-        + 0.0005446477058047093 * _k1210 + 0.0038482516772413 * _k1208 - _k1320 * _k1185
-        + _k1241 * _k1216;
-    let _k1322 = -(0.0002730308797879413 * _k1171) + 2.0453744565e-6 * _k1218
-        - 3.9595442777388946e-8 * _k1184 - 0.01169101578415 * _k1179
-        + 0.0013320948074879001 * _k1182;
-    let _k1323 = -(0.0002730308797879413 * _k1182) + 0.0028754860404785 * _k1179
-        - 1.609852873477455e-7 * _k1184 - 2.0453744565e-6 * _k1232
-        + 8.590521094399053e-5 * _k1171;
-    let _k1324 = -(0.0002972952667644 * _k1215) + 0.0005446477058047093 * _k1212
-        + 0.0038482516772413 * _k1241;
-    let _k1325 = _k1192 * _k1242 + 5.03848448754259e-6 * _k1239 + _k1212 * _k1320
-        - _k1324 * _k1193 - 3.3497340042275575e-5 * _k1225 + 0.0002972952667644 * _k1251
-        - _k1241 * _k1194;
-    let _k1326 = _k23 * _k1321 + _k1318 - 0.0028754860404785 * _k1236
-        - 0.03745 * (_k1253 + _k1257) + _k1219 * _k1232 - _k1238 * _k1218
-        - 3.9595442777388946e-8 * _k1225 - _k1322 * _k1171 + _k1323 * _k1182
-        + _k22 * _k1325 + 0.0013868999621022783 * _k1205
-        + 0.16 * (_k1195 + _k1209 + _k1211 + _k1217) - 1.609852873477455e-7 * _k1199;
-    let _k1327 = 7.02001578415e-5 * _k1196 - 0.0014853845 * _k1201
-        + 4.5093845e-5 * _k1170;
-    let _k1328 = 0.001332094779323094 * _k1196 - 0.01169101578415 * _k1201
-        + 7.02001578415e-5 * _k1170;
-    let _k1329 = _k1261 + _k1262;
-    let _k1330 = 0.01169101578415 * _k1232;
-    let _k1331 = -(1.609852873477455e-7 * _k1171) + _k1330
-        + 0.0013868999621022783 * _k1184 - 0.0028754860404785 * _k1218
-        - 3.9595442777388946e-8 * _k1182;
-    let _k1332 = -(_k22 * _k1321) + _k1325 * _k23 + _k1322 * _k1184
-        - 1.609852873477455e-7 * _k1205 - 0.0002730308797879413 * _k1225
-        - _k1183 * _k1232 + 0.03745 * _k1329 + _k1179 * _k1238 - _k1182 * _k1331
-        - 2.0453744565e-6 * _k1221 + 8.590521094399053e-5 * _k1199
-        + 0.0028754860404785 * _k1260;
-    let _k1333 = _k1258 * _k15;
-    let _k1334 = _k16 * _k1263;
-    let _k1335 = _k1318 - _k15 * _k1326 - _k1327 * _k1196 - _k1200 * _k1232
-        + _k1170 * _k1328 + _k1332 * _k16 + _k1146 * _k1265 + _k1303
-        - 0.001346088624323094 * _k1197 + 0.014 * (_k1333 + _k1334);
-    let _k1336 = 0.0014853845 * _k1146;
-    let _k1337 = 0.001346088624323094 * _k992 + _k1336 - 0.01169101578415 * _k984;
-    let _k1338 = (_k1022 + _k1041 - _k1146 * _k1142 + _k1023 + _k1028 + _k1032
-        - _k988 * _k1337 + 0.01169101578415 * _k985 + _k1042 + _k1044 + _k1034 + _k1046
-        + _k1036 + _k1137 * _k1148 + _k1038 + _k1048)
-        + (_k1049 + _k1051 + _k1052 + 0.001332094779323094 * _k1004 + _k1061
-            + _k992 * _k1304 + _k1063);
-    let _k1339 = _k1215 * _k1194;
-    let _k1340 = -(0.0038482516772413 * _k1251);
-    let _k1341 = -(_k1323 * _k1184);
-    let _k1342 = _k1324 * _k1185;
-    let _k1343 = _k1171 * _k1331;
-    let _k1344 = -(0.16 * _k1329);
-    let _k1345 = -(3.9595442777388946e-8 * _k1205);
-    let _k1346 = 0.001346088624323094 * _k1169 + _k1336 + _k1330;
-    let _k1347 = -(_k1192 * _k1216);
-    let _k1348 = _k1183 * _k1218;
-    let _k1349 = -(0.0002730308797879413 * _k1199);
-    let _k1350 = 0.0005426192213171667 * _k1225;
-    let _k1351 = -(_k1179 * _k1219);
-    let _k1352 = -(3.3497340042275575e-5 * _k1239);
-    let _k1353 = -(0.01169101578415 * _k1260);
-    let _k1354 = -(_k1212 * _k1319);
-    let _k1355 = 0.0013320948074879001 * _k1225;
-    let _k1356 = 2.0453744565e-6 * _k1236;
-    let _k1357 = (_k1339 + _k1340 + _k1341 + _k1200 * _k1201 + _k1342 + _k1343 + _k1344
-        + _k1345 - _k1146 * _k1220 - _k1170 * _k1346 + _k1347 + _k1348 + _k1349
-        + 0.001332094779323094 * _k1225 + _k1350 + _k1351)
-        + (_k1352 + _k1353 + _k1327 * _k1169 - 0.01169101578415 * _k1234 + _k1354
-            + _k1355 + _k1356);
-    let _k1358 = base_my
-        - (-(0.02476124 * _k1066) - _k74 * _k1096 + 0.1946 * _k1135 - 0.1946 * _k1164
-            + _k1168 * _k75 + 0.1946 * _k1268 - _k1284 * _k357 - 0.1946 * _k1292
-            - 1.16115091 * _k1293 - _k1305 * _k432 + _k1317 * _k358 + 0.00578574 * _k1066
-            - _k3 * _k1335 + _k433 * _k1338 + 1.16115091 * _k1293 + _k1357 * _k4);
-    let _k1359 = _k1213 - 0.008 * _k1212 + _k1214;
-    let _k1360 = _k1240 + 0.16 * _k1212 + _k1230 + _k1231;
-    let _k1361 = -(0.014 * _k1198) + _k1246 + _k1248 + _k15 * _k1233;
-    let _k1362 = -(0.014 * _k1204) + _k1229 - _k16 * _k1233 + _k1243;
-    let _k1363 = -(0.16 * _k1225) + _k1359 * _k1193 + 0.008 * _k1239 + _k1245
-        - _k1360 * _k1185 + _k23 * _k1361 - _k22 * _k1362;
-    let _k1364 = _k1189 - 0.16 * _k1193 + _k1191 + 0.008 * _k1185;
-    let _k1365 = -(_k1364 * _k1193) - 0.008 * _k1210 + _k23 * _k1362 + _k1254
-        + _k1360 * _k1212 + _k22 * _k1361;
-    let _k1366 = _k1202 - _k1359 * _k1212 + _k1206 + 0.16 * _k1210 + _k1364 * _k1185;
-    let _k1367 = _k1363 * (_k23 * _k130 - _k22 * _k126) + _k131 * _k1365
-        + _k1366 * _k120;
-    let _k1368 = _k1366 * _k8 + _k1363 * (-(_k22 * _k17) + _k23 * _k24) + _k25 * _k1365;
-    let _k1369 = _k1365 * _k41 + _k1366 * _k36 + _k1363 * (_k39 * _k23 - _k22 * _k40);
-    let _k1370 = _k1367 * _k295 + _k297 * _k1368 - _k296 * _k1369;
-    let _k1371 = -(_k1367 * _k270) + _k271 * _k1369 - _k269 * _k1368;
-    let _k1372 = -(_k1369 * _k301) + _k1368 * _k300 + _k1367 * _k299;
-    let _k1373 = -(0.0014853845 * _k1234);
-    let _k1374 = _k1332 * _k15;
-    let _k1375 = _k1232 * _k1220;
-    let _k1376 = -(_k1201 * _k1265);
-    let _k1377 = -(0.014 * (_k1259 + _k1264));
-    let _k1378 = -(_k1169 * _k1328);
-    let _k1379 = _k1196 * _k1346;
-    let _k1380 = _k16 * _k1326;
-    let _k1381 = 7.02001578415e-5 * _k1225;
-    let _k1382 = tau_HR_HAA
-        - (_k1373 + _k1374 + _k1375 + _k1376 + _k1377 + _k1378 + _k1379 + _k1380
-            + _k1381);
-    let _k1383 = _k1382 + _k412 * _k1370 + _k535 * _k1372 + _k306 * _k1371;
-    let _k1384 = tau_HR_HFE
-        - ((_k1339 + _k1340 + _k1341 + _k1342 + _k1343 + _k1344 + _k1345 + _k1347
-            + _k1348 + _k1349 + _k1350 + _k1351 + _k1352 + _k1353 + _k1354 + _k1355)
-            + (_k1356));
-    let _k1385 = _k1372 * _k306 + _k1370 * _k294 + _k1384 + _k275 * _k1371;
-    let _k1386 = -((_k1306 + _k1307 + _k1308 + _k815 + _k838 + _k1309 + _k855 + _k858
-        + _k861 + _k1311 + _k862 + _k1312 + _k1313 + _k1314 + _k1315 + _k864)
-        + (_k1316));
-    let _k1387 = tau_HL_HFE - _k348 * _k865 + _k1386;
-    let _k1388 = base_wx * base_wy;
-    let _k1389 = base_vx * base_vy;
-    let _k1390 = _k358 * _k1113;
-    let _k1391 = -(_k1133 * _k357);
-    let _k1392 = 2.914324389 * _k58;
-    let _k1393 = -(_k869 * _k1069);
-    let _k1394 = _k891 * _k1165;
-    let _k1395 = 0.0014853845 * _k892;
-    let _k1396 = 0.0014853845 * _k806;
-    let _k1397 = _k805 * _k1107;
-    let _k1398 = -(_k1132 * _k808);
-    let _k1399 = -(_k1265 * _k1169);
-    let _k1400 = -(0.0014853845 * _k1197);
-    let _k1401 = _k1196 * _k1220;
-    let _k1402 = _k1286 * _k75;
-    let _k1403 = -(_k1290 * _k74);
-    let _k1404 = -(_k1162 * _k432);
-    let _k1405 = _k433 * _k1151;
-    let _k1406 = -(_k992 * _k1161);
-    let _k1407 = -(0.0014853845 * _k1001);
-    let _k1408 = _k1142 * _k1000;
-    let _k1409 = -(_k3 * _k1266);
-    let _k1410 = _k1223 * _k4;
-    let _k1411 = base_mz
-        - ((_k1357 * _k3 + _k1338 * _k432 - 0.00578574 * _k1388 + _k1284 * _k358
-            - 1.16115091 * _k1389 - 0.1946 * (_k1390 + _k1391)
-            - 0.0875 * (_k1392 + _k1087 + _k1393 + _k1394 + _k1089 + _k1395)
-            - 0.0875 * (_k1392 + _k1396 + _k1269 + _k1397 + _k1270 + _k1398)
-            + 0.01938108 * _k1388 + _k1317 * _k357 + _k4 * _k1335 + _k74 * _k1168
-            + 0.0875 * (_k1333 + _k1392 + _k1399 + _k1400 + _k1401 + _k1334)
-            + 1.16115091 * _k1389 + 0.1946 * (_k1402 + _k1403) + _k1305 * _k433)
-            + (0.1946 * (_k1404 + _k1405) + _k75 * _k1096
-                + 0.0875 * (_k1406 + _k1392 + _k1299 + _k1407 + _k1408 + _k1300)
-                - 0.1946 * (_k1409 + _k1410)));
-    let _k1412 = 0.014 * (_k1288 + _k1289);
-    let _k1413 = 0.0001636201578415 * _k914;
-    let _k1414 = _k1167 * _k891;
-    let _k1415 = -(_k1083 * _k869);
-    let _k1416 = _k73 * _k1095;
-    let _k1417 = _k72 * _k1081;
-    let _k1418 = 0.0014853845 * _k941;
-    let _k1419 = _k910 * _k1165;
-    let _k1420 = -(_k903 * _k1069);
-    let _k1421 = tau_FL_HAA
-        - (_k1412 + _k1413 + _k1414 + _k1415 + _k1416 + _k1417 + _k1418 + _k1419
-            + _k1420);
-    let _k1422 = _k977 * _k259 + _k978 * _k394 + _k1421 + _k629 * _k931;
-    let _k1423 = _k1000 * _k1337;
-    let _k1424 = -(0.014 * (_k1158 + _k1160));
-    let _k1425 = -(_k1137 * _k1161);
-    let _k1426 = -(_k992 * _k1301);
-    let _k1427 = _k440 * _k1298;
-    let _k1428 = _k1142 * _k984;
-    let _k1429 = _k439 * _k1302;
-    let _k1430 = -(0.0001636201578415 * _k1004);
-    let _k1431 = -(0.0014853845 * _k985);
-    let _k1432 = -(_k1423 + _k1424 + _k1425 + _k1426 + _k1427 + _k1428 + _k1429 + _k1430
-        + _k1431);
-    let _k1433 = tau_FR_HAA - _k568 * _k1065 + _k1432 - _k1039 * _k561;
-    let _k1434 = tau_FL_KFE - (_k938 + _k946 + _k951 + _k968 + _k970 + _k974 + _k975);
-    let _k1435 = _k394 * _k931 + _k1434 + 0.0005426192213171667 * _k978 + _k977 * _k239;
-    let _k1436 = 0.014 * (_k1125 + _k1131);
-    let _k1437 = _k1107 * _k842;
-    let _k1438 = -(_k1283 * _k808);
-    let _k1439 = _k308 * _k1279;
-    let _k1440 = -(7.02001578415e-5 * _k845);
-    let _k1441 = _k805 * _k1310;
-    let _k1442 = -(_k1097 * _k1132);
-    let _k1443 = 0.0014853845 * _k843;
-    let _k1444 = _k309 * _k1282;
-    let _k1445 = -(_k1436 + _k1437 + _k1438 + _k1439 + _k1440 + _k1441 + _k1442 + _k1443
-        + _k1444);
-    let _k1446 = tau_HL_HAA - _k865 * _k324 + _k1445 - _k1387 * _k350;
-    let _k1447 = tau_HR_KFE
-        - (_k1339 + _k1340 + _k1342 + _k1347 + _k1350 + _k1352 + _k1354);
-    let _k1448 = _k294 * _k1371 + _k1447 + 0.0005426192213171667 * _k1370
-        + _k412 * _k1372;
-    let _k1449 = -(_k631 * _k1385) - _k1039 * _k581 - _k648 * _k1065 - _k1387 * _k615
-        + (_k1411 + _k978 * _k520 + _k530 * _k931 + _k431 * _k1370 + _k977 * _k426
-            + _k429 * _k1371 + _k525 * _k1372) - _k979 * _k421 - _k618 * _k1422
-        - _k594 * _k1433 - _k549 * _k1435 - _k1383 * _k543 - _k1446 * _k646
-        - _k1448 * _k414 - _k647 * _k865;
-    let _k1450 = -(_k1065 * _k609)
-        + (_k1358 + _k624 * _k931 + _k978 * _k400 + _k408 * _k1370 + _k419 * _k977
-            + _k293 * _k1371 + _k1372 * _k541) - _k1383 * _k302 - _k1449 * _k650
-        - _k1435 * _k387 - _k373 * _k1387 - _k395 * _k1422 - _k1039 * _k601
-        - _k385 * _k1446 - _k656 * _k1433 - _k979 * _k396 - _k272 * _k1385
-        - _k1448 * _k298 - _k386 * _k865;
-    let _k1451 = base_fz
-        - (_k1287 + _k1114 + _k1224 + _k1152 + _k1163 + _k1291
-            + 1.16115091 * base_vy * base_wx + _k1267 + _k1134
-            - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k65);
-    let _k1452 = base_vy * base_vz;
-    let _k1453 = base_wy * base_wz;
-    let _k1454 = base_mx
-        - ((_k1423 + _k1436 + _k1412 + _k1437 + _k1438 + _k1424 + 0.0875 * _k1135
-            + _k1439 - 1.16115091 * _k1452 + _k1425 + _k1373 + _k1413 + _k1414 + _k1374
-            + _k1440 + _k1441)
-            + (_k1426 + _k1415 - 0.01938108 * _k1453 + _k1427 + _k1442 + _k1428 + _k1375
-                + _k1376 - 0.0875 * _k1268 + _k1443 + 0.02476124 * _k1453 + _k1444
-                + _k1416 + _k1429 + 0.0875 * _k1292 + 1.16115091 * _k1452)
-            + (_k1377 + _k1417 + _k1378 + _k1418 + _k1419 + _k1379 + _k1380 + _k1430
-                + _k1420 - 0.0875 * _k1164 + _k1381 + _k1431));
-    let _k1455 = -(_k1450 * _k751) - _k730 * _k1387
-        + (_k1454 + _k722 * _k1371 + _k720 * _k977 + _k1372 * _k728 + _k733 * _k931
-            + _k978 * _k724 + _k1370 * _k726) - _k691 * _k1385 - _k1435 * _k712
-        - _k750 * _k1065 - _k698 * _k1433 - _k719 * _k865 - _k711 * _k1383
-        - _k979 * _k699 - _k713 * _k1422 - _k693 * _k1448 - _k1446 * _k732
-        - _k1039 * _k694 - _k1449 * _k736;
-    let _k1456 = -(_k686 * _k1448)
-        + (_k1451 + _k538 * _k1372 + _k415 * _k977 + _k1370 * _k403 + _k292 * _k1371
-            + _k621 * _k931 + _k978 * _k399) - _k702 * _k1422 - _k707 * _k1387
-        - _k748 * _k1450 - _k705 * _k865 - _k1065 * _k739 - _k979 * _k701
-        - _k1039 * _k682 - _k1449 * _k760 - _k741 * _k1446 - _k1383 * _k687
-        - _k688 * _k1385 - _k700 * _k1435 - _k685 * _k1433 - _k759 * _k1455;
-    let _k1457 = base_fx
-        - ((_k1406 + _k1333 + 22.7817808542 * _k58 + _k1392 + _k1392 + _k1392 + _k1392
-            + _k1396 + _k1299 + _k1399 + _k1087 + _k1400 + _k1407
-            + 1.16115091 * base_vz * base_wy + _k1393 + _k1269)
-            + (-(1.16115091 * base_vy * base_wz) + _k1397 + _k1408 + _k1300 + _k1394
-                + _k1089 + _k1395 + _k1401 + _k1270 + _k1398 + _k1334));
-    let _k1458 = base_fy
-        - (_k1402 - 1.16115091 * base_vz * base_wx + _k1403 + _k1409 + _k1390 + _k1404
-            + _k1405 + _k1391 + _k1410 + 22.7817808542 * _k50
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k380 + _k727
+        + _k727)
+        + (_k566 + _k265 + _k398 + _k524 + _k568 + _k551 + _k728 + _k728 + _k729 + _k729
+            + _k269 + _k453 + _k730 + _k730 + _k553 + _k459) + (_k527);
+    let _k732 = -(_k725 * _k720) - _k693 * _k708 - _k715 * _k685 - _k688 * _k687
+        - _k716 * _k717 - _k726 * _k690 - _k696 * _k714 - _k721 * _k722 - _k706 * _k686
+        - _k691 * _k692 - _k712 * _k684
+        + (-(_k705 * _k686) - _k703 * _k702 + _k731 - _k709 * _k694 - _k693 * _k707
+            - _k718 * _k695 - _k696 * _k713) - _k702 * _k704 - _k710 * _k694
+        - _k695 * _k719;
+    let _k733 = 1.0 / _k732;
+    let _k734 = _k733 * _k724;
+    let _k735 = -(2.0 * _k303 * _k2) - _k301 * _k65 + 2.0 * _k302 * _k35;
+    let _k736 = _k585 * _k372;
+    let _k737 = _k611 - _k736 * _k496;
+    let _k738 = _k737 * _k518;
+    let _k739 = _k373 + _k377 - _k738 * _k510 - _k736 * _k504;
+    let _k740 = 2.0 * _k322 * _k2 - 2.0 * _k35 * _k321 + _k323 * _k65;
+    let _k741 = _k295 * _k292;
+    let _k742 = -(_k741 * _k533) + _k660;
+    let _k743 = -(2.0 * _k35 * _k316) + 2.0 * _k2 * _k314 + _k315 * _k65;
+    let _k744 = _k456 - _k735 * _k532 - _k350 * _k740 - _k554 * _k743;
+    let _k745 = _k253 * _k65 - 2.0 * _k35 * _k252 + 2.0 * _k254 * _k2;
+    let _k746 = 2.0 * _k35 * _k233 - 2.0 * _k2 * _k232 - _k234 * _k65;
+    let _k747 = _k271 * _k65 - 2.0 * _k273 * _k35 + 2.0 * _k2 * _k272;
+    let _k748 = _k630 - _k745 * _k227 - _k746 * _k475 - _k747 * _k284;
+    let _k749 = -(_k741 * _k559) - _k742 * _k564 + _k391 + _k395;
+    let _k750 = _k569 * _k749;
+    let _k751 = _k624 - _k746 * _k227 - _k251 * _k747 - 0.0005426192213171667 * _k745;
+    let _k752 = -(_k251 * _k745) + _k451 - _k746 * _k284 - _k747 * _k270;
+    let _k753 = _k742 * _k535;
+    let _k754 = -(_k350 * _k743) - 0.0005426192213171667 * _k740 - _k735 * _k336 + _k627;
+    let _k755 = _k739 * _k528;
+    let _k756 = -(_k743 * _k532) - _k360 * _k735 - _k740 * _k336 + _k602;
+    let _k757 = -(_k333 * _k751) - _k326 * _k752 - _k548 * _k753
+        + (-(_k346 * _k740) - _k479 * _k745 - _k743 * _k485 - _k735 * _k361
+            - _k332 * _k747 - _k746 * _k476) - _k754 * _k352 - _k500 * _k736
+        - _k755 * _k522 - _k737 * _k519 - _k580 * _k749 - _k544 * _k741 - _k748 * _k334
+        - _k351 * _k744 - _k756 * _k337;
+    let _k758 = -(_k742 * _k667) - _k605 * _k744 - _k614 * _k737 - _k741 * _k658
+        - _k748 * _k623 - _k619 * _k739 - _k736 * _k609 - _k750 * _k666 - _k673 * _k757
+        - _k751 * _k621 - _k600 * _k756 - _k754 * _k604 - _k752 * _k622
+        + (-(_k628 * _k740) - _k590 - _k747 * _k670 - _k632 * _k746 - _k603 * _k735
+            - _k745 * _k625 - _k743 * _k654);
+    let _k759 = _k680 * _k758;
+    let _k760 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k454 + _k373 + _k391 + _k449 + _k455 + _k395 + _k450 + _k377;
+    let _k761 = -(_k741 * _k687) - _k702 * _k756 - _k693 * _k754 - _k749 * _k692
+        - _k694 * _k748 - _k738 * _k685 - _k725 * _k757 - _k739 * _k717 - _k751 * _k686
+        - _k696 * _k744 - _k753 * _k690 - _k721 * _k759 - _k736 * _k684
+        + (-(_k709 * _k746) - _k745 * _k705 - _k740 * _k707 - _k703 * _k735
+            - _k747 * _k718 - _k743 * _k713 + _k760) - _k752 * _k695;
+    let _k762 = _k761 * _k733;
+    let _k763 = -(_k591 * _k735) - _k596 * _k739 - _k740 * _k584 - _k737 * _k588
+        - _k759 * _k681 - _k747 * _k285
+        + (-(_k456 * _k317) - _k304 * _k602 - _k624 * _k255 - _k235 * _k630
+            - _k451 * _k274 - _k324 * _k627) - _k749 * _k593 - _k762 * _k724
+        - _k589 * _k743 + _k736 * _k495 - _k742 * _k583 + _k657 * _k296 - _k599 * _k757
+        - _k597 * _k745 - _k594 * _k746;
+    let _k764 = _k581 * _k757;
+    let _k765 = -(_k750 * _k749) - _k740 * _k754 - _k761 * _k762 - _k755 * _k739
+        - _k735 * _k756 - _k764 * _k757 - _k657 * _k741 - _k758 * _k759
+        + (2.50000279 - _k745 * _k624 - _k456 * _k743 - _k630 * _k746 - _k747 * _k451
+            - _k735 * _k602 - _k740 * _k627) - _k745 * _k751 - _k743 * _k744
+        - _k752 * _k747 - _k608 * _k736 - _k742 * _k753 - _k746 * _k748 - _k738 * _k737;
+    let _k766 = 1.0 / _k765;
+    let _k767 = _k763 * _k766;
+    let _k768 = (-(_k285 * _k274) - _k293 * _k296
+        + (2.50000279 + _k304 * _k310 - _k313 * _k317 - _k240 * _k274 + _k318 * _k255
+            + _k320 * _k324 + _k235 * _k325) - _k599 * _k598 - _k324 * _k584
+        - _k682 * _k681 - _k597 * _k255 - _k235 * _k594 - _k591 * _k304 - _k582 * _k583
+        - _k587 * _k588 - _k724 * _k734 - _k589 * _k317 - _k595 * _k596 - _k586 * _k495
+        - _k592 * _k593) + (-(_k763 * _k767));
+    let _k769 = 1.0 / _k768;
+    let _k770 = 0.0875 * base_wx;
+    let _k771 = 0.1946 * base_wy;
+    let _k772 = base_vz - (_k770 + _k771);
+    let _k773 = _k772 * _k291;
+    let _k774 = base_vy + 0.1946 * base_wz;
+    let _k775 = _k292 * _k774;
+    let _k776 = _k773 + _k775;
+    let _k777 = 9.81 * _k292 * _k65 - 19.62 * _k50 * _k291 - u_FR_HAA * _k776;
+    let _k778 = -(_k286 * _k777);
+    let _k779 = -(_k774 * _k291);
+    let _k780 = base_wx + u_FR_HAA;
+    let _k781 = _k772 * _k292;
+    let _k782 = _k779 - 0.014 * _k780 + _k781;
+    let _k783 = _k782 * _k287;
+    let _k784 = base_wz * _k292 - base_wy * _k291;
+    let _k785 = 0.0875 * base_wz;
+    let _k786 = base_vx + 0.014 * _k784 + _k785;
+    let _k787 = _k286 * _k786;
+    let _k788 = _k783 + _k787;
+    let _k789 = -(u_FR_HFE * _k788);
+    let _k790 = base_wy * _k292;
+    let _k791 = base_wz * _k291;
+    let _k792 = _k790 + _k791;
+    let _k793 = u_FR_HAA * _k792;
+    let _k794 = _k287 * _k780 - _k784 * _k286;
+    let _k795 = -(_k287 * _k793) + u_FR_HFE * _k794;
+    let _k796 = u_FR_HAA * _k784;
+    let _k797 = 19.62 * _k58;
+    let _k798 = _k797 - 0.014 * _k793;
+    let _k799 = _k287 * _k798;
+    let _k800 = _k778 + _k789 - (-(0.03745 * _k795) + 0.16 * _k796) + _k799;
+    let _k801 = _k783 + _k787 - 0.03745 * _k794;
+    let _k802 = -(_k286 * _k782);
+    let _k803 = u_FR_HFE + _k790 + _k791;
+    let _k804 = _k286 * _k780 + _k784 * _k287;
+    let _k805 = _k287 * _k786;
+    let _k806 = _k802 - (0.16 * _k803 - 0.03745 * _k804) + _k805;
+    let _k807 = _k801 * _k289 + _k806 * _k288;
+    let _k808 = _k802 + _k805;
+    let _k809 = u_FR_HFE * _k808;
+    let _k810 = _k286 * _k798;
+    let _k811 = _k286 * _k793 - u_FR_HFE * _k804;
+    let _k812 = _k287 * _k777;
+    let _k813 = _k809 + _k810 - 0.03745 * _k811 + _k812;
+    let _k814 = _k800 * _k289 - u_FR_KFE * _k807 - _k288 * _k813;
+    let _k815 = -(0.0038482516772413 * _k814);
+    let _k816 = 0.0005426192213171667 * _k796;
+    let _k817 = _k794 * _k288 + _k804 * _k289;
+    let _k818 = u_FR_HFE + u_FR_KFE + _k790 + _k791;
+    let _k819 = -(_k288 * _k801) + _k806 * _k289;
+    let _k820 = 0.0002972952667644 * _k817 - 0.0038482516772413 * _k818
+        + 0.03763607 * _k819;
+    let _k821 = _k820 * _k807;
+    let _k822 = _k794 * _k289 - _k288 * _k804;
+    let _k823 = _k773 + _k775 + 0.16 * _k794;
+    let _k824 = -(0.0002972952667644 * _k807) + 0.0005446477058047093 * _k822
+        + 0.0038482516772413 * _k823;
+    let _k825 = _k817 * _k824;
+    let _k826 = _k795 * _k289 + _k288 * _k811 + u_FR_KFE * _k822;
+    let _k827 = -(3.3497340042275575e-5 * _k826);
+    let _k828 = -(3.3497340042275575e-5 * _k818) + 5.03848448754259e-6 * _k817
+        + 0.0002972952667644 * _k819;
+    let _k829 = -(_k822 * _k828);
+    let _k830 = 0.03763607 * _k807 - 0.0002972952667644 * _k822;
+    let _k831 = -(_k830 * _k819);
+    let _k832 = tau_FR_KFE - (_k815 + _k816 + _k821 + _k825 + _k827 + _k829 + _k831);
+    let _k833 = -(0.0028754860404785 * _k788) + 0.0013868999621022783 * _k794
+        - 3.9595442777388946e-8 * _k803 + 0.01169101578415 * _k776
+        - 1.609852873477455e-7 * _k804;
+    let _k834 = _k804 * _k833;
+    let _k835 = 0.0013320948074879001 * _k796;
+    let _k836 = -(0.01169101578415 * _k803) + 0.0028754860404785 * _k804
+        + 0.14853845 * _k808;
+    let _k837 = _k836 * _k788;
+    let _k838 = 0.14853845 * _k788 - 0.0028754860404785 * _k794
+        + 2.0453744565e-6 * _k803;
+    let _k839 = -(_k808 * _k838);
+    let _k840 = _k809 + _k810 + _k812;
+    let _k841 = 2.0453744565e-6 * _k840;
+    let _k842 = -(3.9595442777388946e-8 * _k811);
+    let _k843 = 8.590521094399053e-5 * _k804 - 2.0453744565e-6 * _k776
+        + 0.0028754860404785 * _k808 - 0.0002730308797879413 * _k803
+        - 1.609852873477455e-7 * _k794;
+    let _k844 = -(_k794 * _k843);
+    let _k845 = -(0.0002730308797879413 * _k795);
+    let _k846 = -(_k795 * _k288) + _k289 * _k811 - u_FR_KFE * _k817;
+    let _k847 = 0.03763607 * _k823 + 0.0038482516772413 * _k822;
+    let _k848 = _k813 * _k289 + u_FR_KFE * _k819 + _k800 * _k288;
+    let _k849 = -(0.0002972952667644 * _k846) + _k847 * _k822 - _k820 * _k818
+        + 0.03763607 * _k848;
+    let _k850 = _k288 * _k849;
+    let _k851 = 0.0002972952667644 * _k826 + _k830 * _k818 + 0.03763607 * _k814
+        - 0.0038482516772413 * _k796 - _k817 * _k847;
+    let _k852 = _k289 * _k851;
+    let _k853 = _k850 + _k852;
+    let _k854 = -(0.16 * _k853);
+    let _k855 = _k778 + _k789 + _k799;
+    let _k856 = -(0.01169101578415 * _k855);
+    let _k857 = -((_k815 + _k834 + _k816 + _k821 + _k825 + _k835 + _k837 + _k827 + _k839
+        + _k829 + _k831 + _k841 + _k842 + _k844 + _k845 + _k854) + (_k856));
+    let _k858 = tau_FR_HFE - _k534 * _k832 + _k857;
+    let _k859 = base_wy * _k372;
+    let _k860 = base_wz * _k371;
+    let _k861 = _k859 + _k860;
+    let _k862 = u_HL_HAA * _k861;
+    let _k863 = base_wx + u_HL_HAA;
+    let _k864 = base_wz * _k372 - base_wy * _k371;
+    let _k865 = _k863 * _k362 + _k363 * _k864;
+    let _k866 = _k862 * _k362 - u_HL_HFE * _k865;
+    let _k867 = -(_k864 * _k362) + _k363 * _k863;
+    let _k868 = -(_k363 * _k862) + u_HL_HFE * _k867;
+    let _k869 = _k365 * _k867 - _k865 * _k364;
+    let _k870 = _k866 * _k364 + _k365 * _k868 + u_HL_KFE * _k869;
+    let _k871 = 3.3497340042275575e-5 * _k870;
+    let _k872 = base_vy - 0.1946 * base_wz;
+    let _k873 = _k872 * _k372;
+    let _k874 = -(0.0875 * base_wx);
+    let _k875 = -(0.1946 * base_wy);
+    let _k876 = base_vz - (_k874 + _k875);
+    let _k877 = _k876 * _k371;
+    let _k878 = _k873 + 0.16 * _k867 + _k877;
+    let _k879 = _k876 * _k372;
+    let _k880 = -(_k872 * _k371);
+    let _k881 = _k879 + _k880 + 0.014 * _k863;
+    let _k882 = -(_k881 * _k362);
+    let _k883 = -(0.0875 * base_wz);
+    let _k884 = base_vx + _k883 - 0.014 * _k864;
+    let _k885 = _k363 * _k884;
+    let _k886 = u_HL_HFE + _k859 + _k860;
+    let _k887 = _k882 + _k885 - (0.16 * _k886 + 0.03745 * _k865);
+    let _k888 = _k884 * _k362;
+    let _k889 = _k363 * _k881;
+    let _k890 = _k888 + 0.03745 * _k867 + _k889;
+    let _k891 = _k364 * _k887 + _k365 * _k890;
+    let _k892 = 0.0005446477058047093 * _k869 + 0.0038482516772413 * _k878
+        + 0.0002972952667644 * _k891;
+    let _k893 = _k867 * _k364 + _k865 * _k365;
+    let _k894 = _k892 * _k893;
+    let _k895 = 0.014 * _k862 + _k797;
+    let _k896 = _k363 * _k895;
+    let _k897 = _k873 + _k877;
+    let _k898 = -(u_HL_HAA * _k897) + 9.81 * _k372 * _k65 - 19.62 * _k50 * _k371;
+    let _k899 = -(_k898 * _k362);
+    let _k900 = u_HL_HAA * _k864;
+    let _k901 = _k888 + _k889;
+    let _k902 = -(u_HL_HFE * _k901);
+    let _k903 = _k896 + _k899 - (0.03745 * _k868 + 0.16 * _k900) + _k902;
+    let _k904 = _k882 + _k885;
+    let _k905 = u_HL_HFE * _k904;
+    let _k906 = _k895 * _k362;
+    let _k907 = _k363 * _k898;
+    let _k908 = _k905 + _k906 + 0.03745 * _k866 + _k907;
+    let _k909 = -(u_HL_KFE * _k891) + _k365 * _k903 - _k908 * _k364;
+    let _k910 = -(0.0038482516772413 * _k909);
+    let _k911 = 0.03763607 * _k891 + 0.0002972952667644 * _k869;
+    let _k912 = -(_k364 * _k890) + _k365 * _k887;
+    let _k913 = -(_k911 * _k912);
+    let _k914 = u_HL_HFE + u_HL_KFE + _k859 + _k860;
+    let _k915 = -(0.0002972952667644 * _k912) + 3.3497340042275575e-5 * _k914
+        + 5.03848448754259e-6 * _k893;
+    let _k916 = -(_k915 * _k869);
+    let _k917 = 0.0005426192213171667 * _k900;
+    let _k918 = -(0.0002972952667644 * _k893) + 0.03763607 * _k912
+        - 0.0038482516772413 * _k914;
+    let _k919 = _k918 * _k891;
+    let _k920 = tau_HL_KFE - (_k871 + _k894 + _k910 + _k913 + _k916 + _k917 + _k919);
+    let _k921 = 0.03763607 * _k878 + 0.0038482516772413 * _k869;
+    let _k922 = -(0.0002972952667644 * _k870) + _k911 * _k914 - _k893 * _k921
+        - 0.0038482516772413 * _k900 + 0.03763607 * _k909;
+    let _k923 = -(_k922 * _k364);
+    let _k924 = _k903 * _k364 + _k908 * _k365 + u_HL_KFE * _k912;
+    let _k925 = -(_k364 * _k868) - u_HL_KFE * _k893 + _k866 * _k365;
+    let _k926 = 0.03763607 * _k924 + _k869 * _k921 + 0.0002972952667644 * _k925
+        - _k918 * _k914;
+    let _k927 = _k926 * _k365;
+    let _k928 = 0.14853845 * _k897;
+    let _k929 = 0.01169101578415 * _k867 + 2.0453744565e-6 * _k865 + _k928;
+    let _k930 = _k905 + _k906 + _k907;
+    let _k931 = -(0.01169101578415 * _k886) - 0.0028754860404785 * _k865
+        + 0.14853845 * _k904;
+    let _k932 = _k923 + 0.0028754860404785 * _k866 + _k927 + _k929 * _k867
+        - 2.0453744565e-6 * _k900 + 0.14853845 * _k930 - _k886 * _k931;
+    let _k933 = _k363 * _k932;
+    let _k934 = _k926 * _k364;
+    let _k935 = _k365 * _k922;
+    let _k936 = _k896 + _k899 + _k902;
+    let _k937 = -(2.0453744565e-6 * _k886) + 0.14853845 * _k901
+        + 0.0028754860404785 * _k867;
+    let _k938 = -(0.01169101578415 * _k900);
+    let _k939 = -(0.0028754860404785 * _k868) + _k934 + _k935 + 0.14853845 * _k936
+        - _k929 * _k865 + _k886 * _k937 + _k938;
+    let _k940 = -(_k939 * _k362);
+    let _k941 = 0.014 * (_k933 + _k940);
+    let _k942 = _k879 + _k880;
+    let _k943 = -(0.01169101578415 * _k861) + 0.0014853845 * _k863 + 0.14853845 * _k942;
+    let _k944 = _k943 * _k897;
+    let _k945 = 0.001332094779323094 * _k861 - 7.02001578415e-5 * _k863
+        - 0.01169101578415 * _k942;
+    let _k946 = -(_k945 * _k864);
+    let _k947 = 0.0002730308797879413 * _k865 - 2.0453744565e-6 * _k901
+        - 0.01169101578415 * _k904 + 0.0013320948074879001 * _k886
+        - 3.9595442777388946e-8 * _k867;
+    let _k948 = -(0.0038482516772413 * _k912) + 0.0005426192213171667 * _k914
+        + 3.3497340042275575e-5 * _k893;
+    let _k949 = u_HL_HAA * _k942;
+    let _k950 = 19.62 * _k50 * _k372;
+    let _k951 = 9.81 * _k371 * _k65;
+    let _k952 = _k949 + 0.16 * _k866 + _k950 + _k951;
+    let _k953 = -(_k893 * _k948) + _k915 * _k914 + _k911 * _k878
+        + 0.0002972952667644 * _k924 + 0.0005446477058047093 * _k925
+        + 0.0038482516772413 * _k952 - _k891 * _k921;
+    let _k954 = _k934 + _k935;
+    let _k955 = -(_k878 * _k918) + 3.3497340042275575e-5 * _k900 + _k921 * _k912
+        - _k892 * _k914 + 5.03848448754259e-6 * _k870 - 0.0002972952667644 * _k909
+        + _k869 * _k948;
+    let _k956 = 0.01169101578415 * _k897;
+    let _k957 = 1.609852873477455e-7 * _k865 + 0.0028754860404785 * _k901
+        + 0.0013868999621022783 * _k867 - 3.9595442777388946e-8 * _k886 + _k956;
+    let _k958 = _k949 + _k950 + _k951;
+    let _k959 = _k867 * _k947 + _k929 * _k904 - 0.0028754860404785 * _k936
+        - _k931 * _k897 - _k953 * _k364 - 0.03745 * _k954 + _k365 * _k955
+        + 8.590521094399053e-5 * _k868 - _k886 * _k957 + 2.0453744565e-6 * _k958
+        + 0.0002730308797879413 * _k900 + 1.609852873477455e-7 * _k866;
+    let _k960 = _k362 * _k959;
+    let _k961 = -(7.02001578415e-5 * _k900);
+    let _k962 = base_vx + _k883;
+    let _k963 = -(0.0014853845 * _k962);
+    let _k964 = 0.001346088624323094 * _k864 + _k963 + _k956;
+    let _k965 = _k861 * _k964;
+    let _k966 = _k928 + 0.01169101578415 * _k864;
+    let _k967 = -(_k942 * _k966);
+    let _k968 = 0.0014853845 * _k898;
+    let _k969 = 0.03763607 * _k952;
+    let _k970 = -(_k911 * _k869);
+    let _k971 = 0.0038482516772413 * _k925;
+    let _k972 = _k893 * _k918;
+    let _k973 = 0.01169101578415 * _k958;
+    let _k974 = 1.609852873477455e-7 * _k867 + 2.0453744565e-6 * _k897
+        + 8.590521094399053e-5 * _k865 + 0.0002730308797879413 * _k886
+        - 0.0028754860404785 * _k904;
+    let _k975 = 0.0028754860404785 * _k930 + _k937 * _k897
+        + 0.0013868999621022783 * _k866 - _k929 * _k901 + 0.03745 * (_k923 + _k927)
+        + _k364 * _k955 - 3.9595442777388946e-8 * _k900 + 1.609852873477455e-7 * _k868
+        + _k953 * _k365 + 0.16 * (_k969 + _k970 + _k971 + _k972) + _k973 - _k865 * _k947
+        + _k886 * _k974;
+    let _k976 = _k363 * _k975;
+    let _k977 = -(_k941 + _k944 + _k946 + _k960 + _k961 + _k965 + _k967 + _k968 + _k976);
+    let _k978 = -(0.16 * _k954);
+    let _k979 = _k865 * _k957;
+    let _k980 = -(2.0453744565e-6 * _k930);
+    let _k981 = -(0.01169101578415 * _k936);
+    let _k982 = 0.0002730308797879413 * _k868;
+    let _k983 = -(_k867 * _k974);
+    let _k984 = _k931 * _k901;
+    let _k985 = -(_k937 * _k904);
+    let _k986 = 0.0013320948074879001 * _k900;
+    let _k987 = -(3.9595442777388946e-8 * _k866);
+    let _k988 = -((_k978 + _k979 + _k980 + _k871 + _k894 + _k981 + _k910 + _k913 + _k916
+        + _k982 + _k917 + _k983 + _k984 + _k985 + _k986 + _k919) + (_k987));
+    let _k989 = tau_HL_HFE - _k513 * _k920 + _k988;
+    let _k990 = tau_HL_HAA - _k920 * _k505 + _k977 - _k989 * _k525;
+    let _k991 = base_wz * _k4 - base_wy * _k3;
+    let _k992 = u_HR_HAA * _k991;
+    let _k993 = base_wy * _k4;
+    let _k994 = base_wz * _k3;
+    let _k995 = u_HR_HFE + _k993 + _k994;
+    let _k996 = base_wx + u_HR_HAA;
+    let _k997 = _k16 * _k991 + _k996 * _k15;
+    let _k998 = base_vx + 0.014 * _k991 + _k785;
+    let _k999 = _k998 * _k16;
+    let _k1000 = base_vz - (_k770 + _k875);
+    let _k1001 = _k1000 * _k4;
+    let _k1002 = -(_k872 * _k3);
+    let _k1003 = _k1001 - 0.014 * _k996 + _k1002;
+    let _k1004 = -(_k1003 * _k15);
+    let _k1005 = -(0.16 * _k995 - 0.03745 * _k997) + _k999 + _k1004;
+    let _k1006 = _k22 * _k1005;
+    let _k1007 = -(_k15 * _k991) + _k996 * _k16;
+    let _k1008 = _k23 * _k1007 - _k22 * _k997;
+    let _k1009 = _k1003 * _k16;
+    let _k1010 = _k998 * _k15;
+    let _k1011 = -(0.03745 * _k1007) + _k1009 + _k1010;
+    let _k1012 = _k23 * _k1011;
+    let _k1013 = _k1006 - 0.008 * _k1008 + _k1012;
+    let _k1014 = u_HR_HFE + u_HR_KFE + _k993 + _k994;
+    let _k1015 = _k993 + _k994;
+    let _k1016 = u_HR_HAA * _k1015;
+    let _k1017 = _k15 * _k1016;
+    let _k1018 = -(u_HR_HFE * _k997) + _k1017;
+    let _k1019 = _k16 * _k1016;
+    let _k1020 = u_HR_HFE * _k1007 - _k1019;
+    let _k1021 = u_HR_KFE * _k1008 + _k22 * _k1018 + _k23 * _k1020;
+    let _k1022 = _k1006 + _k1012;
+    let _k1023 = -(u_HR_KFE * _k1022);
+    let _k1024 = 0.16 * _k1007;
+    let _k1025 = _k1000 * _k3;
+    let _k1026 = _k872 * _k4;
+    let _k1027 = _k1024 + 0.16 * _k1008 + _k1025 + _k1026;
+    let _k1028 = _k997 * _k23 + _k22 * _k1007;
+    let _k1029 = -(0.16 * _k992 - 0.03745 * _k1020);
+    let _k1030 = _k1009 + _k1010;
+    let _k1031 = -(u_HR_HFE * _k1030);
+    let _k1032 = _k1025 + _k1026;
+    let _k1033 = u_HR_HAA * _k1032;
+    let _k1034 = -(0.014 * _k1019) + _k1029 + _k1031 + _k15 * _k1033;
+    let _k1035 = _k999 + _k1004;
+    let _k1036 = u_HR_HFE * _k1035;
+    let _k1037 = -(0.03745 * _k1018);
+    let _k1038 = -(0.014 * _k1017) + _k1036 - _k16 * _k1033 + _k1037;
+    let _k1039 = -(0.16 * _k992) + _k1013 * _k1014 + 0.008 * _k1021 + _k1023
+        - _k1027 * _k1028 + _k23 * _k1034 - _k22 * _k1038;
+    let _k1040 = -(_k22 * _k1011);
+    let _k1041 = _k23 * _k1005;
+    let _k1042 = _k1040 - 0.16 * _k1014 + _k1041 + 0.008 * _k1028;
+    let _k1043 = -(u_HR_KFE * _k1028) + _k1018 * _k23 - _k22 * _k1020;
+    let _k1044 = _k1040 + _k1041;
+    let _k1045 = u_HR_KFE * _k1044;
+    let _k1046 = -(_k1042 * _k1014) - 0.008 * _k1043 + _k23 * _k1038 + _k1045
+        + _k1027 * _k1008 + _k22 * _k1034;
+    let _k1047 = _k1001 + _k1002;
+    let _k1048 = u_HR_HAA * _k1047;
+    let _k1049 = 0.16 * _k1018;
+    let _k1050 = _k1048 - _k1013 * _k1008 + _k1049 + 0.16 * _k1043 + _k1042 * _k1028;
+    let _k1051 = _k1039 * (_k23 * _k130 - _k22 * _k126) + _k131 * _k1046
+        + _k1050 * _k120;
+    let _k1052 = _k1050 * _k8 + _k1039 * (-(_k22 * _k17) + _k23 * _k24) + _k25 * _k1046;
+    let _k1053 = _k1046 * _k41 + _k1050 * _k36 + _k1039 * (_k39 * _k23 - _k22 * _k40);
+    let _k1054 = _k1051 * _k323 + _k322 * _k1052 - _k321 * _k1053;
+    let _k1055 = base_wy * _k75;
+    let _k1056 = base_wz * _k74;
+    let _k1057 = u_FL_KFE + u_FL_HFE + _k1055 + _k1056;
+    let _k1058 = base_wz * _k75 - base_wy * _k74;
+    let _k1059 = base_wx + u_FL_HAA;
+    let _k1060 = _k73 * _k1058 + _k72 * _k1059;
+    let _k1061 = -(_k72 * _k1058) + _k73 * _k1059;
+    let _k1062 = _k71 * _k1060 + _k70 * _k1061;
+    let _k1063 = base_vx + _k883 - 0.014 * _k1058;
+    let _k1064 = _k73 * _k1063;
+    let _k1065 = u_FL_HFE + _k1055 + _k1056;
+    let _k1066 = -(_k774 * _k74);
+    let _k1067 = base_vz - (_k874 + _k771);
+    let _k1068 = _k1067 * _k75;
+    let _k1069 = _k1066 + 0.014 * _k1059 + _k1068;
+    let _k1070 = -(_k72 * _k1069);
+    let _k1071 = _k1064 - (0.03745 * _k1060 + 0.16 * _k1065) + _k1070;
+    let _k1072 = _k1071 * _k71;
+    let _k1073 = _k73 * _k1069;
+    let _k1074 = _k72 * _k1063;
+    let _k1075 = 0.03745 * _k1061 + _k1073 + _k1074;
+    let _k1076 = -(_k1075 * _k70);
+    let _k1077 = -(0.16 * _k1057) - 0.008 * _k1062 + _k1072 + _k1076;
+    let _k1078 = _k1055 + _k1056;
+    let _k1079 = u_FL_HAA * _k1078;
+    let _k1080 = _k73 * _k1079;
+    let _k1081 = -_k1080 + u_FL_HFE * _k1061;
+    let _k1082 = _k72 * _k1079;
+    let _k1083 = -(u_FL_HFE * _k1060) + _k1082;
+    let _k1084 = -(_k1081 * _k70) + _k1083 * _k71 - u_FL_KFE * _k1062;
+    let _k1085 = _k1064 + _k1070;
+    let _k1086 = u_FL_HFE * _k1085;
+    let _k1087 = _k774 * _k75;
+    let _k1088 = _k1067 * _k74;
+    let _k1089 = _k1087 + _k1088;
+    let _k1090 = u_FL_HAA * _k1089;
+    let _k1091 = 0.03745 * _k1083;
+    let _k1092 = _k1086 + 0.014 * _k1082 - _k73 * _k1090 + _k1091;
+    let _k1093 = u_FL_HAA * _k1058;
+    let _k1094 = -(0.16 * _k1093 + 0.03745 * _k1081);
+    let _k1095 = _k1073 + _k1074;
+    let _k1096 = -(u_FL_HFE * _k1095);
+    let _k1097 = _k72 * _k1090 + 0.014 * _k1080 + _k1094 + _k1096;
+    let _k1098 = _k1072 + _k1076;
+    let _k1099 = u_FL_KFE * _k1098;
+    let _k1100 = 0.16 * _k1061;
+    let _k1101 = _k71 * _k1061 - _k70 * _k1060;
+    let _k1102 = _k1087 + _k1088 + _k1100 + 0.16 * _k1101;
+    let _k1103 = -(_k1077 * _k1057) + 0.008 * _k1084 + _k71 * _k1092 + _k1097 * _k70
+        + _k1099 + _k1102 * _k1101;
+    let _k1104 = _k1083 * _k70 + u_FL_KFE * _k1101 + _k1081 * _k71;
+    let _k1105 = _k1075 * _k71;
+    let _k1106 = _k1071 * _k70;
+    let _k1107 = 0.008 * _k1101 + _k1105 + _k1106;
+    let _k1108 = _k1105 + _k1106;
+    let _k1109 = -(u_FL_KFE * _k1108);
+    let _k1110 = -(0.16 * _k1093) - 0.008 * _k1104 + _k1107 * _k1057 + _k71 * _k1097
+        - _k1092 * _k70 - _k1102 * _k1062 + _k1109;
+    let _k1111 = 0.16 * _k1083;
+    let _k1112 = _k1066 + _k1068;
+    let _k1113 = u_FL_HAA * _k1112;
+    let _k1114 = _k1077 * _k1062 + _k1111 + 0.16 * _k1084 - _k1101 * _k1107 + _k1113;
+    let _k1115 = _k81 * _k1103 + (-(_k80 * _k70) + _k71 * _k79) * _k1110 + _k86 * _k1114;
+    let _k1116 = _k183 * _k1114 + _k180 * _k1103
+        + (_k71 * _k179 - _k178 * _k70) * _k1110;
+    let _k1117 = _k99 * _k1114 + (_k101 * _k71 - _k97 * _k70) * _k1110 + _k1103 * _k102;
+    let _k1118 = _k253 * _k1115 + _k254 * _k1116 - _k252 * _k1117;
+    let _k1119 = _k1116 * _k272 - _k273 * _k1117 + _k271 * _k1115;
+    let _k1120 = -(_k1051 * _k301) + _k302 * _k1053 - _k303 * _k1052;
+    let _k1121 = -(_k1053 * _k316) + _k1052 * _k314 + _k1051 * _k315;
+    let _k1122 = -(_k234 * _k1115) - _k1116 * _k232 + _k233 * _k1117;
+    let _k1123 = 0.0014853845 * _k1059 + 0.01169101578415 * _k1078 + 0.14853845 * _k1112;
+    let _k1124 = 0.0038482516772413 * _k1084;
+    let _k1125 = -(2.0453744565e-6 * _k1065) + 0.0028754860404785 * _k1061
+        + 0.14853845 * _k1095;
+    let _k1126 = 0.0002972952667644 * _k1101 + 0.03763607 * _k1108;
+    let _k1127 = -(_k1126 * _k1101);
+    let _k1128 = 0.14853845 * _k962;
+    let _k1129 = -(0.0014853845 * _k1058) + _k1128;
+    let _k1130 = 19.62 * _k84;
+    let _k1131 = 9.81 * _k85;
+    let _k1132 = _k1130 + _k1131 + _k1113;
+    let _k1133 = 0.14853845 * _k1132;
+    let _k1134 = -(0.01169101578415 * _k1065) - 0.0028754860404785 * _k1060
+        + 0.14853845 * _k1085;
+    let _k1135 = -(0.0002972952667644 * _k1062) + 0.03763607 * _k1098
+        - 0.0038482516772413 * _k1057;
+    let _k1136 = _k1062 * _k1135;
+    let _k1137 = _k1130 + _k1131 + _k1111 + _k1113;
+    let _k1138 = 0.03763607 * _k1137;
+    let _k1139 = -(_k1059 * _k1123) + _k1124 + 0.01169101578415 * _k1079
+        - _k1125 * _k1061 + _k1127 + _k1058 * _k1129 + 2.0453744565e-6 * _k1081 + _k1133
+        + _k1133 + _k1060 * _k1134 + _k1136 + 0.01169101578415 * _k1083 + _k1138;
+    let _k1140 = _k1139 * _k75;
+    let _k1141 = 0.14853845 * _k1089;
+    let _k1142 = _k1141 + 0.01169101578415 * _k1061 + 2.0453744565e-6 * _k1060;
+    let _k1143 = 9.81 * _k77 - _k1090 - 19.62 * _k76;
+    let _k1144 = _k1143 * _k73;
+    let _k1145 = 0.014 * _k1079 + _k797;
+    let _k1146 = _k72 * _k1145;
+    let _k1147 = _k1086 + _k1144 + _k1146 + _k1091;
+    let _k1148 = _k73 * _k1145;
+    let _k1149 = -(_k72 * _k1143);
+    let _k1150 = _k1148 + _k1149 + _k1094 + _k1096;
+    let _k1151 = -(_k1147 * _k70) + _k1150 * _k71 + _k1109;
+    let _k1152 = _k1087 + _k1088 + _k1100;
+    let _k1153 = 0.0038482516772413 * _k1101 + 0.03763607 * _k1152;
+    let _k1154 = 0.03763607 * _k1151 - 0.0002972952667644 * _k1104 - _k1153 * _k1062
+        - 0.0038482516772413 * _k1093 + _k1126 * _k1057;
+    let _k1155 = -(_k1154 * _k70);
+    let _k1156 = _k1086 + _k1144 + _k1146;
+    let _k1157 = _k1150 * _k70 + _k1099 + _k71 * _k1147;
+    let _k1158 = -(_k1135 * _k1057) + 0.0002972952667644 * _k1084 + 0.03763607 * _k1157
+        + _k1153 * _k1101;
+    let _k1159 = _k71 * _k1158;
+    let _k1160 = _k1142 * _k1061 - 2.0453744565e-6 * _k1093 + _k1155
+        + 0.0028754860404785 * _k1083 - _k1065 * _k1134 + 0.14853845 * _k1156 + _k1159;
+    let _k1161 = _k73 * _k1160;
+    let _k1162 = _k1148 + _k1149 + _k1096;
+    let _k1163 = _k71 * _k1154;
+    let _k1164 = _k70 * _k1158;
+    let _k1165 = 0.14853845 * _k1162 + _k1163 - 0.01169101578415 * _k1093
+        - _k1142 * _k1060 + _k1125 * _k1065 + _k1164 - 0.0028754860404785 * _k1081;
+    let _k1166 = -(_k72 * _k1165);
+    let _k1167 = _k1141 - 0.01169101578415 * _k1058;
+    let _k1168 = _k1161 + 0.01169101578415 * _k1093 + _k1166 + _k1059 * _k1167
+        - _k1078 * _k1129 + 0.14853845 * _k1143;
+    let _k1169 = -(_k1168 * _k74);
+    let _k1170 = -(0.01169101578415 * _k992);
+    let _k1171 = -(0.014 * _k1016) + _k797;
+    let _k1172 = _k15 * _k1171;
+    let _k1173 = 9.81 * _k123 - _k1033 - 19.62 * _k124;
+    let _k1174 = _k16 * _k1173;
+    let _k1175 = _k1172 + _k1036 + _k1174;
+    let _k1176 = 0.14853845 * _k1032;
+    let _k1177 = _k1176 + 0.01169101578415 * _k1007 - 2.0453744565e-6 * _k997;
+    let _k1178 = -(0.0002972952667644 * _k1008) + 0.03763607 * _k1022;
+    let _k1179 = _k1024 + _k1025 + _k1026;
+    let _k1180 = 0.03763607 * _k1179 + 0.0038482516772413 * _k1008;
+    let _k1181 = _k1172 + _k1036 + _k1174 + _k1037;
+    let _k1182 = -(_k15 * _k1173);
+    let _k1183 = _k16 * _k1171;
+    let _k1184 = _k1029 + _k1182 + _k1031 + _k1183;
+    let _k1185 = -(_k22 * _k1181) + _k1023 + _k23 * _k1184;
+    let _k1186 = _k1014 * _k1178 + 0.0002972952667644 * _k1021
+        - 0.0038482516772413 * _k992 - _k1180 * _k1028 + 0.03763607 * _k1185;
+    let _k1187 = -(_k22 * _k1186);
+    let _k1188 = 0.0028754860404785 * _k997 + 0.14853845 * _k1035
+        - 0.01169101578415 * _k995;
+    let _k1189 = 0.0002972952667644 * _k1028 + 0.03763607 * _k1044
+        - 0.0038482516772413 * _k1014;
+    let _k1190 = _k23 * _k1181 + _k22 * _k1184 + _k1045;
+    let _k1191 = -(0.0002972952667644 * _k1043) + _k1008 * _k1180 - _k1014 * _k1189
+        + 0.03763607 * _k1190;
+    let _k1192 = _k1191 * _k23;
+    let _k1193 = 0.14853845 * _k1175 + _k1177 * _k1007 - 0.0028754860404785 * _k1018
+        + _k1187 - _k1188 * _k995 + _k1192 + 2.0453744565e-6 * _k992;
+    let _k1194 = _k1193 * _k16;
+    let _k1195 = base_vx + _k785;
+    let _k1196 = 0.14853845 * _k1195;
+    let _k1197 = _k1196 + 0.0014853845 * _k991;
+    let _k1198 = 0.14853845 * _k1030 + 2.0453744565e-6 * _k995
+        - 0.0028754860404785 * _k1007;
+    let _k1199 = _k1182 + _k1031 + _k1183;
+    let _k1200 = _k22 * _k1191;
+    let _k1201 = _k1186 * _k23;
+    let _k1202 = _k1198 * _k995 + 0.0028754860404785 * _k1020 + _k1170
+        + 0.14853845 * _k1199 - _k997 * _k1177 + _k1200 + _k1201;
+    let _k1203 = -(_k15 * _k1202);
+    let _k1204 = 0.01169101578415 * _k991 + _k1176;
+    let _k1205 = _k1170 + _k1194 - _k1197 * _k1015 + 0.14853845 * _k1173 + _k1203
+        + _k996 * _k1204;
+    let _k1206 = -(_k3 * _k1205);
+    let _k1207 = 0.14853845 * _k958;
+    let _k1208 = -(0.0014853845 * _k864) + _k1128;
+    let _k1209 = _k1207 + _k1207 + _k969 + _k970 + 2.0453744565e-6 * _k868
+        + 0.01169101578415 * _k866 - _k937 * _k867 - 0.01169101578415 * _k862
+        - _k863 * _k943 + _k931 * _k865 + _k1208 * _k864 + _k971 + _k972;
+    let _k1210 = _k372 * _k1209;
+    let _k1211 = -(_k288 * _k851);
+    let _k1212 = _k289 * _k849;
+    let _k1213 = 0.14853845 * _k776;
+    let _k1214 = _k1213 - 2.0453744565e-6 * _k804 + 0.01169101578415 * _k794;
+    let _k1215 = 0.14853845 * _k840 + 2.0453744565e-6 * _k796 + _k1211 + _k1212
+        + _k794 * _k1214 - 0.0028754860404785 * _k811 - _k803 * _k836;
+    let _k1216 = _k287 * _k1215;
+    let _k1217 = 0.14853845 * _k855 + _k803 * _k838 - 0.01169101578415 * _k796 + _k850
+        + 0.0028754860404785 * _k795 + _k852 - _k804 * _k1214;
+    let _k1218 = -(_k286 * _k1217);
+    let _k1219 = _k1196 + 0.0014853845 * _k784;
+    let _k1220 = _k1213 - 0.01169101578415 * _k784;
+    let _k1221 = _k1216 + _k1218 - _k1219 * _k792 + 0.14853845 * _k777 + _k780 * _k1220
+        + 0.01169101578415 * _k796;
+    let _k1222 = -(_k1221 * _k291);
+    let _k1223 = 9.81 * _k291 * _k65;
+    let _k1224 = _k779 + _k781;
+    let _k1225 = u_FR_HAA * _k1224;
+    let _k1226 = 19.62 * _k50 * _k292;
+    let _k1227 = _k1223 + _k1225 + _k1226;
+    let _k1228 = 0.14853845 * _k1227;
+    let _k1229 = 0.01169101578415 * _k792 + 0.14853845 * _k1224 - 0.0014853845 * _k780;
+    let _k1230 = _k820 * _k817;
+    let _k1231 = 0.0038482516772413 * _k846;
+    let _k1232 = -(_k830 * _k822);
+    let _k1233 = _k1223 + _k1225 + _k1226 + 0.16 * _k811;
+    let _k1234 = 0.03763607 * _k1233;
+    let _k1235 = _k804 * _k836 + 0.01169101578415 * _k811 + _k1228 + _k1228
+        - _k1229 * _k780 + 0.01169101578415 * _k793 + _k1230 + _k1231 + _k1232
+        - _k794 * _k838 + _k784 * _k1219 - 2.0453744565e-6 * _k795 + _k1234;
+    let _k1236 = _k292 * _k1235;
+    let _k1237 = _k933 + _k940 + 0.14853845 * _k898 - _k861 * _k1208 + _k938
+        + _k966 * _k863;
+    let _k1238 = -(_k1237 * _k371);
+    let _k1239 = _k1028 * _k1189;
+    let _k1240 = 9.81 * _k119;
+    let _k1241 = 19.62 * _k118;
+    let _k1242 = _k1048 + _k1240 + _k1049 + _k1241;
+    let _k1243 = 0.03763607 * _k1242;
+    let _k1244 = 0.0038482516772413 * _k1043;
+    let _k1245 = -(_k1008 * _k1178);
+    let _k1246 = -(0.0014853845 * _k996) + 0.14853845 * _k1047
+        - 0.01169101578415 * _k1015;
+    let _k1247 = _k1048 + _k1240 + _k1241;
+    let _k1248 = 0.14853845 * _k1247;
+    let _k1249 = _k997 * _k1188 + _k1239 - 2.0453744565e-6 * _k1020 + _k1197 * _k991
+        + _k1243 + _k1244 + _k1245 - 0.01169101578415 * _k1016 - _k1198 * _k1007
+        - _k996 * _k1246 + 0.01169101578415 * _k1018 + _k1248 + _k1248;
+    let _k1250 = _k1249 * _k4;
+    let _k1251 = base_fy
+        - (_k1140 - 1.16115091 * base_vz * base_wx + _k1169 + _k1206 + _k1210 + _k1222
+            + _k1236 + _k1238 + _k1250 + 22.7817808542 * _k50
             + 1.16115091 * base_vx * base_wz);
-    let _k1459 = (-(_k1065 * _k775) - _k1446 * _k786 + _k1039 * _k770 - _k768 * _k979
-        - _k791 * _k1450 - _k773 * _k1448 - _k766 * _k1435 - _k767 * _k1422
-        + (_k522 * _k1372 - _k977 * _k425 - _k428 * _k1371 + _k1458 - _k978 * _k519
-            - _k430 * _k1370 + _k526 * _k931) - _k793 * _k1455 - _k1383 * _k772
-        - _k771 * _k1385 + _k777 * _k865 - _k1433 * _k783 - _k1387 * _k779
-        - _k1456 * _k795) + (-(_k789 * _k1449));
-    let _k1460 = _k802
-        * ((-(_k673 * _k865) - _k979 * _k233 - _k1450 * _k680 - _k668 * _k1433
-            - _k1383 * _k660 - _k1387 * _k670 - _k237 * _k1435 - _k659 * _k1385
-            - _k1448 * _k658 - _k1039 * _k664 - _k1456 * _k765
-            + (_k1457 + _k977 * _k260 + _k978 * _k397 + _k404 * _k1370 + _k282 * _k1371)
-            - _k800 * _k1455 - _k243 * _k1422 - _k678 * _k1449 - _k799 * _k1459)
-            + (-(_k1446 * _k801) - _k666 * _k1065));
-    let _k1461 = _k797 * _k1459 - _k1460 * _k799;
-    let _k1462 = -(_k1460 * _k765) + _k1456 * _k762 - _k1461 * _k795;
-    let _k1463 = -(_k759 * _k1462) + _k758 * _k1455 - _k1461 * _k793 - _k1460 * _k800;
-    let _k1464 = -(_k1460 * _k680) - _k748 * _k1462 - _k1461 * _k791 + _k657 * _k1450
-        - _k1463 * _k751;
-    let _k1465 = -(_k1461 * _k789) - _k1463 * _k736 - _k1464 * _k650 - _k1462 * _k760
-        + _k1449 * _k649 - _k678 * _k1460;
-    let _k1466 = -_k977;
-    let _k1467 = -(_k1463 * _k699) - _k1464 * _k396 - _k1460 * _k233 - _k1465 * _k421
-        - _k1462 * _k701 + _k1466 - _k768 * _k1461;
-    let _k1468 = -_k1372;
-    let _k1469 = -(_k1464 * _k302) - _k543 * _k1465 - _k1460 * _k660 - _k1461 * _k772
-        - _k687 * _k1462 + _k1468 - _k711 * _k1463;
-    let _k1470 = -_k931;
-    let _k1471 = _k1470 - _k1464 * _k395 - _k618 * _k1465 - _k1461 * _k767
-        - _k702 * _k1462 - _k1460 * _k243 - _k1463 * _k713;
-    let _k1472 = -_k978;
-    let _k1473 = -(_k700 * _k1462) - _k1461 * _k766 - _k1463 * _k712 - _k549 * _k1465
-        + _k1472 - _k1460 * _k237 - _k1464 * _k387;
-    let _k1474 = _k695 + _k553 + _k563 + _k564;
-    let _k1475 = -(_k1460 * _k668) + _k573 * _k1433 - _k594 * _k1465 - _k1461 * _k783
-        - _k1464 * _k656 - _k1463 * _k698 - _k685 * _k1462;
-    let _k1476 = -(_k1464 * _k609) - _k1462 * _k739 + _k567 * _k1065 - _k1461 * _k775
-        - _k648 * _k1465 - _k750 * _k1463 - _k568 * _k1475 - _k666 * _k1460;
-    let _k1477 = 0.0001647932655248012 + 4.5093845e-5 + _k335 + _k354 + _k634;
-    let _k1478 = -(_k741 * _k1462) - _k1463 * _k732 - _k1460 * _k801 - _k1465 * _k646
-        + _k1446 * _k355 - _k1461 * _k786 - _k385 * _k1464;
-    let _k1479 = 0.0001647932655248012 + 4.5093845e-5 + _k570 + _k572 + _k637;
-    let _k1480 = -_k1371;
-    let _k1481 = -(_k659 * _k1460) - _k1461 * _k771 - _k1463 * _k691 - _k688 * _k1462
-        - _k1465 * _k631 - _k272 * _k1464 + _k1480;
-    let _k1482 = -_k1370;
-    let _k1483 = -(_k1465 * _k414) - _k1464 * _k298 - _k686 * _k1462 - _k1461 * _k773
-        - _k693 * _k1463 + _k1482 - _k1460 * _k658;
-    let _k1484 = _k349 * _k1387 - _k730 * _k1463 - _k1478 * _k350 - _k707 * _k1462
-        - _k1464 * _k373 - _k1461 * _k779 - _k615 * _k1465 - _k1460 * _k670;
-    let _k1485 = _k708 + _k342 + _k344 + _k346;
-    let _k1486 = -(_k1462 * _k682) - _k1463 * _k694 - _k1464 * _k601 - _k566 * _k1476
-        - _k561 * _k1475 + _k1461 * _k770 - _k1465 * _k581 + _k323 * _k1039
-        - _k1460 * _k664;
-    let _k1487 = -(_k705 * _k1462) - _k1478 * _k324 - _k1460 * _k673 - _k348 * _k1484
-        - _k647 * _k1465 - _k719 * _k1463 - _k1464 * _k386 + _k323 * _k865
-        + _k1461 * _k777;
-    let _k1488 = _k610 + _k614 + _k616;
-    let _k1489 = _k574 + _k576 + _k514 + _k583;
-    let _k1490 = _k588 + _k590 + _k592;
-    let _k1491 = _k544 + _k496 + _k546 + _k547;
-    let _k1492 = _k1382 - _k1483 * _k412 - _k538 * _k1462 - _k306 * _k1481
-        - _k535 * _k1469 - _k1461 * _k522 - _k1463 * _k728 - _k525 * _k1465
-        - _k1464 * _k541;
-    let _k1493 = -(_k733 * _k1463) - _k629 * _k1471 - _k394 * _k1473 - _k1464 * _k624
-        - _k530 * _k1465 - _k621 * _k1462 + _k1421 - _k1461 * _k526 - _k1467 * _k259;
-    let _k1494 = _k377 + _k381 + _k383;
-    let _k1495 = -(0.0005426192213171667 * _k1487) - _k1484 * _k336 - _k1460 * _k360
-        - _k1463 * _k709 - _k1464 * _k363 - _k1478 * _k322 - _k362 * _k1462
-        - _k423 * _k1465 + _k1461 * _k422 + _k865;
-    let _k1496 = _k359 + _k369 + _k371;
-    let _k1497 = _k342 + _k344 + _k346;
-    let _k1498 = -(_k366 * _k1460) - _k356 * _k1484 + _k1461 * _k545 - _k370 * _k1462
-        + (tau_HL_HFE + _k1386) - _k1495 * _k348 - _k1464 * _k1496 - _k1478 * _k1497
-        - _k1487 * _k336 - _k1491 * _k1465 - _k1463 * _k1485;
-    let _k1499 = -(_k613 * _k1461) - _k1464 * _k1494 - _k1495 * _k324 - _k1462 * _k376
-        - _k1487 * _k322 - _k1477 * _k1463
-        - _k1478 * (0.0001647932655248012 + 4.5093845e-5 + _k335 + _k354)
-        - _k1488 * _k1465 - _k1498 * _k350 + (tau_HL_HAA + _k1445) - _k1484 * _k1497;
-    let _k1500 = -(_k1460 * _k404) + _k1461 * _k430 - _k412 * _k1469
-        - 0.0005426192213171667 * _k1483 - _k294 * _k1481 - _k431 * _k1465
-        - _k1462 * _k403 - _k1463 * _k726 + _k1447 - _k408 * _k1464;
-    let _k1501 = _k595 + _k598 + _k607;
-    let _k1502 = _k1039 - _k1460 * _k578 - _k1464 * _k597 + _k1461 * _k577
-        - _k596 * _k1462 - _k1476 * _k562 - _k1475 * _k560
-        - 0.0005426192213171667 * _k1486 - _k580 * _k1465 - _k1463 * _k690;
-    let _k1503 = _k553 + _k563 + _k564;
-    let _k1504 = _k600 + _k454 + _k602;
-    let _k1505 = -(_k1474 * _k1463) + _k575 * _k1461 - _k448 * _k1460 - _k562 * _k1486
-        - _k1503 * _k1475 - _k1464 * _k1504 - _k566 * _k1502 - _k582 * _k1476
-        + (tau_FR_HFE + _k1064) - _k1489 * _k1465 - _k1462 * _k599;
-    let _k1506 = -(_k1464 * _k1501) - _k1463 * _k1479 - _k1462 * _k606 - _k561 * _k1502
-        - _k568 * _k1505 - _k1503 * _k1476 + (tau_FR_HAA + _k1432) - _k1490 * _k1465
-        - (0.0001647932655248012 + 4.5093845e-5 + _k570 + _k572) * _k1475
-        - _k1461 * _k587 - _k560 * _k1486;
-    let _k1507 = _k1384 - _k1464 * _k293 - _k275 * _k1481 - _k1483 * _k294
-        - _k429 * _k1465 - _k722 * _k1463 - _k1462 * _k292 - _k282 * _k1460
-        + _k1461 * _k428 - _k306 * _k1469;
-    let _k1508 = -(_k1463 * _k724) - 0.0005426192213171667 * _k1473 - _k1460 * _k397
-        - _k1464 * _k400 - _k1462 * _k399 + _k1434 + _k1461 * _k519 - _k520 * _k1465
-        - _k1467 * _k239 - _k394 * _k1471;
-    let _k1509 = _k1461 * _k425 - _k1460 * _k260 - _k239 * _k1473 - _k1465 * _k426
-        - _k1467 * _k263 + _k976 - _k720 * _k1463 - _k415 * _k1462 - _k1471 * _k259
-        - _k1464 * _k419;
-    let _k1510 = (-(_k1488 * _k1478) + _k1411 - _k1489 * _k1476 - _k645 * _k1465
-        - _k429 * _k1481 - _k1490 * _k1475 - _k530 * _k1471 - _k580 * _k1486
-        - _k1467 * _k426 - _k525 * _k1469 - _k1491 * _k1484 - _k1483 * _k431
-        - _k1461 * _k746 + _k1460 * _k663 - _k423 * _k1487 - _k1463 * _k718)
-        + (-(_k520 * _k1473) - _k1464 * _k518) - _k543 * _k1492 - _k618 * _k1493
-        - _k1499 * _k646 - _k1500 * _k414 - _k1506 * _k594 - _k1507 * _k631
-        - _k1502 * _k581 - _k549 * _k1508 - _k647 * _k1495 - _k648 * _k1505
-        - _k1509 * _k421 - _k1498 * _k615;
-    let _k1511 = -(_k1510 * _k650) - _k385 * _k1499
-        + ((-(_k518 * _k1465) + _k1358 - _k1487 * _k363 - _k597 * _k1486 - _k1464 * _k655
-            - _k744 * _k1463 - _k1478 * _k1494 - _k1501 * _k1475 + _k746 * _k1462
-            - _k400 * _k1473 - _k624 * _k1471 - _k1504 * _k1476 - _k1460 * _k662
-            - _k1483 * _k408 - _k1496 * _k1484 - _k541 * _k1469)
-            + (-(_k293 * _k1481) - _k419 * _k1467)) - _k395 * _k1493 - _k609 * _k1505
-        - _k1500 * _k298 - _k302 * _k1492 - _k1507 * _k272 - _k1509 * _k396
-        - _k1495 * _k386 - _k601 * _k1502 - _k1498 * _k373 - _k1506 * _k656
-        - _k1508 * _k387;
-    let _k1512 = (-(_k720 * _k1467) - _k728 * _k1469 - _k733 * _k1471 - _k724 * _k1473
-        - _k1464 * _k744 - _k1474 * _k1476 + _k1454 - _k1477 * _k1478 - _k1475 * _k1479
-        - _k1463 * _k756 - _k722 * _k1481 - _k1483 * _k726 - _k1462 * _k663
-        + _k1461 * _k662 - _k1484 * _k1485 - _k1486 * _k690)
-        + (-(_k1487 * _k709) - _k1465 * _k718) - _k751 * _k1511 - _k1495 * _k719
-        - _k693 * _k1500 - _k1493 * _k713 - _k694 * _k1502 - _k1510 * _k736
-        - _k699 * _k1509 - _k750 * _k1505 - _k1506 * _k698 - _k1507 * _k691
-        - _k730 * _k1498 - _k1499 * _k732 - _k711 * _k1492 - _k1508 * _k712;
-    let _k1513 = -(_k1506 * _k685) - _k1495 * _k705
-        + (-(_k621 * _k1471) - 2.50000279 * _k1462 - _k1463 * _k663 - _k415 * _k1467
-            - _k1476 * _k599 - _k362 * _k1487 - _k399 * _k1473 + _k1451 - _k596 * _k1486
-            - _k1483 * _k403 - _k292 * _k1481 - _k1478 * _k376 - _k370 * _k1484
-            - _k1475 * _k606 - _k538 * _k1469 + _k746 * _k1464) - _k1507 * _k688
-        - _k701 * _k1509 - _k741 * _k1499 - _k700 * _k1508 - _k686 * _k1500
-        - _k1510 * _k760 - _k748 * _k1511 - _k702 * _k1493 - _k739 * _k1505
-        - _k707 * _k1498 - _k687 * _k1492 - _k1502 * _k682 - _k759 * _k1512;
-    let _k1514 = (-(_k791 * _k1511) + _k1502 * _k770 - _k1493 * _k767 - _k773 * _k1500
-        + _k777 * _k1495 - _k1507 * _k771 - _k1512 * _k793 - _k1499 * _k786
-        - _k1492 * _k772 - _k1510 * _k789 - _k1508 * _k766 - _k768 * _k1509
-        - _k795 * _k1513 - _k1506 * _k783
-        + (-(_k1475 * _k587) - _k613 * _k1478 + _k1483 * _k430 + _k1467 * _k425
-            + _k428 * _k1481 + _k1487 * _k422 - 2.50000279 * _k1461 + _k575 * _k1476
-            + _k1463 * _k662 + _k545 * _k1484 + _k1458 + _k519 * _k1473 - _k522 * _k1469
-            - _k746 * _k1465 - _k526 * _k1471 + _k577 * _k1486) - _k1498 * _k779)
-        + (-(_k775 * _k1505));
-    let _k1515 = (-(_k800 * _k1512) - _k659 * _k1507 - _k765 * _k1513
-        + (-(_k397 * _k1473) - _k360 * _k1487 + _k1457 - _k366 * _k1484 - _k1483 * _k404
-            - _k448 * _k1476 - _k1464 * _k662 - _k1467 * _k260 - 2.50000279 * _k1460
-            + _k1465 * _k663 - _k282 * _k1481 - _k578 * _k1486) - _k237 * _k1508
-        - _k799 * _k1514 - _k1499 * _k801 - _k666 * _k1505 - _k1506 * _k668
-        - _k1509 * _k233 - _k1498 * _k670 - _k1500 * _k658 - _k243 * _k1493
-        - _k680 * _k1511 - _k1510 * _k678 - _k1495 * _k673)
-        + (-(_k660 * _k1492) - _k664 * _k1502);
-    let _k1516 = _k802 * _k1515;
-    let _k1517 = -(_k1516 * _k799) + _k797 * _k1514;
-    let _k1518 = _k762 * _k1513 - _k1516 * _k765 - _k1517 * _k795;
-    let _k1519 = _k758 * _k1512 - _k1517 * _k793 - _k759 * _k1518 - _k1516 * _k800;
-    let _k1520 = -(_k748 * _k1518) - _k1516 * _k680 + _k657 * _k1511 - _k791 * _k1517
-        - _k751 * _k1519;
-    let _k1521 = -(_k678 * _k1516) - _k789 * _k1517 - _k1518 * _k760 + _k1510 * _k649
-        - _k1520 * _k650 - _k736 * _k1519;
-    let _k1522 = _k1499 * _k355 - _k732 * _k1519 - _k385 * _k1520 - _k1517 * _k786
-        - _k1521 * _k646 - _k1516 * _k801 - _k741 * _k1518;
-    let _k1523 = -(_k1516 * _k670) + _k1498 * _k349 - _k1520 * _k373 - _k1517 * _k779
-        - _k730 * _k1519 - _k615 * _k1521 - _k1522 * _k350 - _k707 * _k1518;
-    let _k1524 = _k1523 + _k1484;
-    let _k1525 = -(_k1516 * _k668) - _k1520 * _k656 - _k685 * _k1518 - _k1517 * _k783
-        - _k594 * _k1521 - _k698 * _k1519 + _k573 * _k1506;
-    let _k1526 = _k567 * _k1505 - _k648 * _k1521 - _k1517 * _k775 - _k1520 * _k609
-        - _k750 * _k1519 - _k1525 * _k568 - _k666 * _k1516 - _k1518 * _k739;
-    let _k1527 = _k1486
-        + (-(_k1516 * _k664) - _k581 * _k1521 - _k566 * _k1526 - _k1520 * _k601
-            + _k1517 * _k770 + _k323 * _k1502 - _k1518 * _k682 - _k694 * _k1519
-            - _k1525 * _k561);
-    let _k1528 = -(_k1520 * _k386) - _k647 * _k1521 + _k323 * _k1495 - _k719 * _k1519
-        - _k1516 * _k673 + _k777 * _k1517 - _k1522 * _k324 - _k1523 * _k348
-        - _k705 * _k1518 + _k1487;
-    let _k1529 = _k1461 + _k1517;
-    let _k1530 = _k1516 + _k1460;
-    let _k1531 = _k1463 + _k1519;
-    let _k1532 = _k1520 + _k1464;
-    let _k1533 = _k1518 + _k1462;
-    let _k1534 = _k1465 + _k1521;
-    let _k1535 = -(_k766 * _k1529) - _k237 * _k1530 - _k1531 * _k712 - _k1532 * _k387
-        - _k700 * _k1533 + _k1472 - _k1534 * _k549;
-    let _k1536 = -(_k1534 * _k631) - _k771 * _k1529 - _k1531 * _k691 - _k659 * _k1530
-        - _k272 * _k1532 - _k688 * _k1533 + _k1480;
-    let _k1537 = -(_k1534 * _k414) - _k773 * _k1529 - _k686 * _k1533 - _k1531 * _k693
-        + _k1482 - _k1532 * _k298 - _k658 * _k1530;
-    let _k1538 = _k1526 + _k1476;
-    let _k1539 = -(_k1534 * _k421) - _k1532 * _k396 - _k768 * _k1529 + _k1466
-        - _k233 * _k1530 - _k1531 * _k699 - _k701 * _k1533;
-    let _k1540 = _k1524 * _k366 + _k578 * _k1527 + _k360 * _k1528 + _k1535 * _k397
-        + _k282 * _k1536 + _k404 * _k1537 - _k1534 * _k663 + _k1532 * _k662
-        + _k448 * _k1538 + _k1539 * _k260 + 2.50000279 * _k1530 - _k1457;
-    let _k1541 = 2.0 * _k1540 * _k29;
-    let _k1542 = -(_k711 * _k1531) - _k660 * _k1530 - _k1532 * _k302 - _k772 * _k1529
-        + _k1468 - _k687 * _k1533 - _k1534 * _k543;
-    let _k1543 = _k431 * _k1534 - _k1447 + _k1536 * _k294
-        + 0.0005426192213171667 * _k1537 + _k1531 * _k726 - _k430 * _k1529
-        + _k1542 * _k412 + _k408 * _k1532 + _k1533 * _k403 + _k404 * _k1530;
-    let _k1544 = _k1542 * _k535 + _k1532 * _k541 + _k1534 * _k525 + _k522 * _k1529
-        + _k1531 * _k728 + _k538 * _k1533 + _k412 * _k1537 - _k1382 + _k1536 * _k306;
-    let _k1545 = -(_k767 * _k1529) - _k1532 * _k395 + _k1470 - _k702 * _k1533
-        - _k1531 * _k713 - _k243 * _k1530 - _k618 * _k1534;
-    let _k1546 = _k1525 + _k1475;
-    let _k1547 = _k1522 + _k1478;
-    let _k1548 = -(_k1539 * _k425) - _k519 * _k1535 - _k1531 * _k662 - _k577 * _k1527
-        + _k1545 * _k526 - _k1458 - _k1528 * _k422 + _k1546 * _k587 - _k1524 * _k545
-        - _k1536 * _k428 + 2.50000279 * _k1529 - _k430 * _k1537 + _k746 * _k1534
-        - _k575 * _k1538 + _k613 * _k1547 + _k1542 * _k522;
-    let _k1549 = 2.0 * _k50 * _k1548;
-    let _k1550 = 2.50000279 * _k1533 + _k1546 * _k606 + _k1538 * _k599 + _k1547 * _k376
-        + _k415 * _k1539 - _k746 * _k1532 + _k596 * _k1527 + _k1537 * _k403
-        + _k1535 * _k399 - _k1451 + _k1531 * _k663 + _k1524 * _k370 + _k538 * _k1542
-        + _k1536 * _k292 + _k1545 * _k621 + _k362 * _k1528;
-    let _k1551 = _k1550 * _k65;
-    let _k1552 = _k282 * _k1530 - _k428 * _k1529 + _k294 * _k1537 - _k1384
-        + _k1534 * _k429 + _k1542 * _k306 + _k1536 * _k275 + _k1532 * _k293
-        + _k1533 * _k292 + _k1531 * _k722;
-    let _k1553 = (_k1546 * _k1479 + _k709 * _k1528 + _k1535 * _k724 + _k1536 * _k722
-        + _k1531 * _k756 + _k1524 * _k1485 + _k1477 * _k1547 + _k720 * _k1539
-        + _k744 * _k1532 - _k662 * _k1529 + _k726 * _k1537 + _k1545 * _k733 - _k1454
-        + _k1527 * _k690 + _k1534 * _k718 + _k1474 * _k1538)
-        + (_k1533 * _k663 + _k1542 * _k728);
-    let _k1554 = (_k1542 * _k525 + _k1534 * _k645 + _k1531 * _k718 + _k423 * _k1528
-        + _k1539 * _k426 + _k1488 * _k1547 - _k1411 + _k1536 * _k429 + _k1532 * _k518
-        + _k520 * _k1535 + _k1524 * _k1491 + _k1489 * _k1538 + _k580 * _k1527
-        + _k746 * _k1529 + _k530 * _k1545 - _k1530 * _k663)
-        + (_k431 * _k1537 + _k1490 * _k1546);
-    let _k1555 = (_k1504 * _k1538 + _k1542 * _k541 + _k662 * _k1530 + _k1536 * _k293
-        + _k408 * _k1537 + _k1545 * _k624 + _k1528 * _k363 + _k1532 * _k655
-        + _k1534 * _k518 - _k746 * _k1533 + _k1531 * _k744 + _k1547 * _k1494
-        + _k597 * _k1527 + _k1535 * _k400 + _k1524 * _k1496 + _k419 * _k1539)
-        + (-_k1358 + _k1501 * _k1546);
-    let _k1556 = 2.0 * _k1540 * _k58;
-    let _k1557 = _k1543 * _k57 + _k1549 + _k1551 + _k54 * _k1552 + _k1553 * _k49
-        + _k1544 * _k63 + _k64 * _k1554 + _k1555 * _k60 + _k1556;
-    let _k1558 = 2.0 * _k1550 * _k35;
-    let _k1559 = _k32 * _k1548;
-    let _k1560 = _k137 * _k1543 + _k1544 * _k141 + _k1541 - _k151 * _k1557
-        + _k146 * _k1554 + _k1558 + _k1552 * _k145 + _k1559 + _k1553 * _k142
-        + _k1555 * _k134;
-    let _k1561 = _k1545 * _k629 + _k1532 * _k624 + _k621 * _k1533 - _k1421
-        + _k1531 * _k733 + _k394 * _k1535 + _k526 * _k1529 + _k530 * _k1534
-        + _k1539 * _k259;
-    let _k1562 = 2.0 * _k7 * _k1548;
-    let _k1563 = _k1540 * _k12;
-    let _k1564 = 2.0 * _k1550 * _k2;
-    let _k1565 = -(_k1560 * _k167) - _k165 * _k1557 + _k1544 * _k160 + _k1555 * _k163
-        + _k1562 + _k1563 + _k1543 * _k161 + _k158 * _k1552 + _k159 * _k1553
-        + _k1554 * _k162 + _k1564;
-    let _k1566 = -(_k519 * _k1529) + _k520 * _k1534 + _k399 * _k1533 + _k397 * _k1530
-        + 0.0005426192213171667 * _k1535 + _k1531 * _k724 - _k1434 + _k1532 * _k400
-        + _k1545 * _k394 + _k1539 * _k239;
-    let _k1567 = _k1545 * _k259 + _k1539 * _k263 + _k1535 * _k239 - _k976
-        + _k260 * _k1530 + _k419 * _k1532 + _k415 * _k1533 + _k1534 * _k426
-        - _k425 * _k1529 + _k1531 * _k720;
-    let _k1568 = _k1549 + _k1551 + _k1561 * _k202 + _k1566 * _k200 + _k190 * _k1555
-        - _k1560 * _k206 + _k189 * _k1553 + _k1554 * _k188 + _k1567 * _k195 + _k1556
-        - _k192 * _k1557 - _k205 * _k1565;
-    let _k1569 = _k1541 - _k1560 * _k223 + _k1561 * _k218 + _k1553 * _k211 + _k1558
-        + _k1559 + _k210 * _k1554 - _k222 * _k1565 + _k1566 * _k215 + _k1555 * _k209
-        + _k217 * _k1567 - _k213 * _k1557 - _k1568 * _k220;
-    let _k1570 = 1.0
+    let _k1252 = -(_k1126 * _k1098);
+    let _k1253 = _k1108 * _k1135;
+    let _k1254 = -(0.0002972952667644 * _k1098) + 5.03848448754259e-6 * _k1062
+        + 3.3497340042275575e-5 * _k1057;
+    let _k1255 = -(_k1254 * _k1101);
+    let _k1256 = 3.3497340042275575e-5 * _k1104;
+    let _k1257 = -(0.0038482516772413 * _k1151);
+    let _k1258 = 0.0002972952667644 * _k1108 + 0.0038482516772413 * _k1152
+        + 0.0005446477058047093 * _k1101;
+    let _k1259 = _k1258 * _k1062;
+    let _k1260 = 0.0005426192213171667 * _k1093;
+    let _k1261 = tau_FL_KFE
+        - (_k1252 + _k1253 + _k1255 + _k1256 + _k1257 + _k1259 + _k1260);
+    let _k1262 = _k1261
+        - (-(_k251 * _k1119) - 0.0005426192213171667 * _k1118 - _k1122 * _k227);
+    let _k1263 = 0.0002730308797879413 * _k1065 + 1.609852873477455e-7 * _k1061
+        + 2.0453744565e-6 * _k1089 + 8.590521094399053e-5 * _k1060
+        - 0.0028754860404785 * _k1085;
+    let _k1264 = -(_k1263 * _k1061);
+    let _k1265 = -(3.9595442777388946e-8 * _k1083);
+    let _k1266 = -(_k1125 * _k1085);
+    let _k1267 = -(0.01169101578415 * _k1162);
+    let _k1268 = 0.0002730308797879413 * _k1081;
+    let _k1269 = _k1095 * _k1134;
+    let _k1270 = _k1163 + _k1164;
+    let _k1271 = -(0.16 * _k1270);
+    let _k1272 = -(2.0453744565e-6 * _k1156);
+    let _k1273 = 0.0013320948074879001 * _k1093;
+    let _k1274 = 1.609852873477455e-7 * _k1060 + 0.0013868999621022783 * _k1061
+        - 3.9595442777388946e-8 * _k1065 + 0.01169101578415 * _k1089
+        + 0.0028754860404785 * _k1095;
+    let _k1275 = _k1060 * _k1274;
+    let _k1276 = tau_FL_HFE
+        - ((_k1264 + _k1265 + _k1266 + _k1252 + _k1267 + _k1253 + _k1268 + _k1269
+            + _k1255 + _k1271 + _k1272 + _k1256 + _k1273 + _k1257 + _k1275 + _k1259)
+            + (_k1260));
+    let _k1277 = -(-(_k284 * _k1119) - _k1118 * _k227 - _k1122 * _k475) + _k1276;
+    let _k1278 = _k1022 * _k1189;
+    let _k1279 = -(0.0038482516772413 * _k1185);
+    let _k1280 = -(0.0002730308797879413 * _k995) + 0.0028754860404785 * _k1035
+        - 1.609852873477455e-7 * _k1007 - 2.0453744565e-6 * _k1032
+        + 8.590521094399053e-5 * _k997;
+    let _k1281 = -(_k1280 * _k1007);
+    let _k1282 = -(0.0002972952667644 * _k1022) + 0.0005446477058047093 * _k1008
+        + 0.0038482516772413 * _k1179;
+    let _k1283 = _k1282 * _k1028;
+    let _k1284 = 0.01169101578415 * _k1032;
+    let _k1285 = -(1.609852873477455e-7 * _k997) + _k1284
+        + 0.0013868999621022783 * _k1007 - 0.0028754860404785 * _k1030
+        - 3.9595442777388946e-8 * _k995;
+    let _k1286 = _k997 * _k1285;
+    let _k1287 = _k1200 + _k1201;
+    let _k1288 = -(0.16 * _k1287);
+    let _k1289 = -(3.9595442777388946e-8 * _k1018);
+    let _k1290 = -(_k1044 * _k1178);
+    let _k1291 = _k1188 * _k1030;
+    let _k1292 = -(0.0002730308797879413 * _k1020);
+    let _k1293 = 0.0005426192213171667 * _k992;
+    let _k1294 = -(_k1035 * _k1198);
+    let _k1295 = -(3.3497340042275575e-5 * _k1021);
+    let _k1296 = -(0.01169101578415 * _k1199);
+    let _k1297 = 0.0002972952667644 * _k1044 - 3.3497340042275575e-5 * _k1014
+        + 5.03848448754259e-6 * _k1028;
+    let _k1298 = -(_k1008 * _k1297);
+    let _k1299 = 0.0013320948074879001 * _k992;
+    let _k1300 = 2.0453744565e-6 * _k1175;
+    let _k1301 = tau_HR_HFE
+        - ((_k1278 + _k1279 + _k1281 + _k1283 + _k1286 + _k1288 + _k1289 + _k1290
+            + _k1291 + _k1292 + _k1293 + _k1294 + _k1295 + _k1296 + _k1298 + _k1299)
+            + (_k1300));
+    let _k1302 = _k1301 - (-(_k1054 * _k336) - _k1121 * _k532 - _k360 * _k1120);
+    let _k1303 = tau_HR_KFE
+        - (_k1278 + _k1279 + _k1283 + _k1290 + _k1293 + _k1295 + _k1298);
+    let _k1304 = -(-(_k350 * _k1121) - 0.0005426192213171667 * _k1054 - _k336 * _k1120)
+        + _k1303;
+    let _k1305 = 0.0014853845 * _k1195;
+    let _k1306 = 0.001346088624323094 * _k784 + _k1305 - 0.01169101578415 * _k776;
+    let _k1307 = _k792 * _k1306;
+    let _k1308 = -(0.014 * (_k1216 + _k1218));
+    let _k1309 = -(_k1224 * _k1220);
+    let _k1310 = 0.01169101578415 * _k1224 + 0.001332094779323094 * _k792
+        - 0.0001636201578415 * _k780;
+    let _k1311 = -(_k784 * _k1310);
+    let _k1312 = -(3.9595442777388946e-8 * _k794) + 2.0453744565e-6 * _k788
+        + 0.0013320948074879001 * _k803 - 0.01169101578415 * _k808
+        - 0.0002730308797879413 * _k804;
+    let _k1313 = 0.0005426192213171667 * _k818 - 0.0038482516772413 * _k819
+        - 3.3497340042275575e-5 * _k817;
+    let _k1314 = -(_k807 * _k847) + 0.0005446477058047093 * _k846
+        - 0.0002972952667644 * _k848 + 0.0038482516772413 * _k1233 + _k823 * _k830
+        + _k818 * _k828 - _k1313 * _k817;
+    let _k1315 = _k847 * _k819 + 0.0002972952667644 * _k814 + 5.03848448754259e-6 * _k826
+        - _k823 * _k820 - 3.3497340042275575e-5 * _k796 - _k818 * _k824 + _k1313 * _k822;
+    let _k1316 = -(0.0028754860404785 * _k840) - _k1312 * _k804
+        - 1.609852873477455e-7 * _k795 + _k838 * _k776 - 3.9595442777388946e-8 * _k796
+        + _k289 * _k1314 + _k288 * _k1315 + 0.0013868999621022783 * _k811
+        + 0.16 * (_k1230 + _k1231 + _k1232 + _k1234) - 0.03745 * (_k1211 + _k1212)
+        - _k1214 * _k788 + _k803 * _k843 + 0.01169101578415 * _k1227;
+    let _k1317 = _k287 * _k1316;
+    let _k1318 = _k1229 * _k776;
+    let _k1319 = 0.03745 * _k853 - _k288 * _k1314 + _k808 * _k1214 + _k1315 * _k289
+        - 0.0002730308797879413 * _k796 + 8.590521094399053e-5 * _k795 - _k803 * _k833
+        - 2.0453744565e-6 * _k1227 + _k794 * _k1312 - _k776 * _k836
+        - 1.609852873477455e-7 * _k811 + 0.0028754860404785 * _k855;
+    let _k1320 = _k286 * _k1319;
+    let _k1321 = -(0.0001636201578415 * _k796);
+    let _k1322 = -(0.0014853845 * _k777);
+    let _k1323 = -(_k1307 + _k1308 + _k1309 + _k1311 + _k1317 + _k1318 + _k1320 + _k1321
+        + _k1322);
+    let _k1324 = tau_FR_HAA - _k564 * _k858 + _k1323 - _k832 * _k560;
+    let _k1325 = 0.014 * (_k1161 + _k1166);
+    let _k1326 = 0.0001636201578415 * _k1093;
+    let _k1327 = _k963 - 0.01169101578415 * _k1089 + 0.001346088624323094 * _k1058;
+    let _k1328 = _k1327 * _k1078;
+    let _k1329 = 0.01169101578415 * _k1112 + 0.001332094779323094 * _k1078
+        + 0.0001636201578415 * _k1059;
+    let _k1330 = -(_k1329 * _k1058);
+    let _k1331 = 3.3497340042275575e-5 * _k1062 + 0.0005426192213171667 * _k1057
+        - 0.0038482516772413 * _k1098;
+    let _k1332 = -(_k1152 * _k1135) + 3.3497340042275575e-5 * _k1093 - _k1258 * _k1057
+        + _k1331 * _k1101 - 0.0002972952667644 * _k1151 + 5.03848448754259e-6 * _k1104
+        + _k1098 * _k1153;
+    let _k1333 = _k1254 * _k1057 - _k1108 * _k1153 - _k1331 * _k1062
+        + 0.0038482516772413 * _k1137 + _k1126 * _k1152 + 0.0005446477058047093 * _k1084
+        + 0.0002972952667644 * _k1157;
+    let _k1334 = -(0.01169101578415 * _k1085) - 3.9595442777388946e-8 * _k1061
+        + 0.0013320948074879001 * _k1065 - 2.0453744565e-6 * _k1095
+        + 0.0002730308797879413 * _k1060;
+    let _k1335 = _k1125 * _k1089 + _k1332 * _k70
+        + 0.16 * (_k1124 + _k1127 + _k1136 + _k1138) + _k71 * _k1333
+        + 0.0028754860404785 * _k1156 + _k1263 * _k1065 - _k1095 * _k1142
+        - _k1334 * _k1060 + 0.03745 * (_k1155 + _k1159) + 0.01169101578415 * _k1132
+        + 1.609852873477455e-7 * _k1081 + 0.0013868999621022783 * _k1083
+        - 3.9595442777388946e-8 * _k1093;
+    let _k1336 = _k73 * _k1335;
+    let _k1337 = _k1334 * _k1061 - _k1089 * _k1134 + 1.609852873477455e-7 * _k1083
+        + 8.590521094399053e-5 * _k1081 - 0.0028754860404785 * _k1162 + _k71 * _k1332
+        - _k1333 * _k70 - _k1065 * _k1274 + 2.0453744565e-6 * _k1132 + _k1142 * _k1085
+        + 0.0002730308797879413 * _k1093 - 0.03745 * _k1270;
+    let _k1338 = _k72 * _k1337;
+    let _k1339 = 0.0014853845 * _k1143;
+    let _k1340 = _k1089 * _k1123;
+    let _k1341 = -(_k1112 * _k1167);
+    let _k1342 = tau_FL_HAA
+        - (_k1325 + _k1326 + _k1328 + _k1330 + _k1336 + _k1338 + _k1339 + _k1340
+            + _k1341);
+    let _k1343 = -(-(_k270 * _k1119) - _k1118 * _k251 - _k1122 * _k284) + _k1342;
+    let _k1344 = -(0.0014853845 * _k1173);
+    let _k1345 = -(3.3497340042275575e-5 * _k1028) - 0.0038482516772413 * _k1044
+        + 0.0005426192213171667 * _k1014;
+    let _k1346 = -(0.0002972952667644 * _k1190) - _k1022 * _k1180 + _k1014 * _k1297
+        + 0.0005446477058047093 * _k1043 + 0.0038482516772413 * _k1242 - _k1345 * _k1028
+        + _k1179 * _k1178;
+    let _k1347 = _k1044 * _k1180 + 5.03848448754259e-6 * _k1021 + _k1008 * _k1345
+        - _k1282 * _k1014 - 3.3497340042275575e-5 * _k992 + 0.0002972952667644 * _k1185
+        - _k1179 * _k1189;
+    let _k1348 = -(0.0002730308797879413 * _k997) + 2.0453744565e-6 * _k1030
+        - 3.9595442777388946e-8 * _k1007 - 0.01169101578415 * _k1035
+        + 0.0013320948074879001 * _k995;
+    let _k1349 = -(_k22 * _k1346) + _k1347 * _k23 + _k1348 * _k1007
+        - 1.609852873477455e-7 * _k1018 - 0.0002730308797879413 * _k992 - _k1188 * _k1032
+        + 0.03745 * _k1287 + _k1035 * _k1177 - _k995 * _k1285 - 2.0453744565e-6 * _k1247
+        + 8.590521094399053e-5 * _k1020 + 0.0028754860404785 * _k1199;
+    let _k1350 = _k1349 * _k15;
+    let _k1351 = _k1032 * _k1246;
+    let _k1352 = -(_k1047 * _k1204);
+    let _k1353 = -(0.014 * (_k1194 + _k1203));
+    let _k1354 = 0.001332094779323094 * _k1015 - 0.01169101578415 * _k1047
+        + 7.02001578415e-5 * _k996;
+    let _k1355 = -(_k991 * _k1354);
+    let _k1356 = 0.001346088624323094 * _k991 + _k1305 + _k1284;
+    let _k1357 = _k1015 * _k1356;
+    let _k1358 = 0.01169101578415 * _k1247;
+    let _k1359 = _k23 * _k1346 + _k1358 - 0.0028754860404785 * _k1175
+        - 0.03745 * (_k1187 + _k1192) + _k1198 * _k1032 - _k1177 * _k1030
+        - 3.9595442777388946e-8 * _k992 - _k1348 * _k997 + _k1280 * _k995 + _k22 * _k1347
+        + 0.0013868999621022783 * _k1018 + 0.16 * (_k1239 + _k1243 + _k1244 + _k1245)
+        - 1.609852873477455e-7 * _k1020;
+    let _k1360 = _k16 * _k1359;
+    let _k1361 = 7.02001578415e-5 * _k992;
+    let _k1362 = tau_HR_HAA
+        - (_k1344 + _k1350 + _k1351 + _k1352 + _k1353 + _k1355 + _k1357 + _k1360
+            + _k1361);
+    let _k1363 = -(-(_k554 * _k1121) - _k350 * _k1054 - _k532 * _k1120) + _k1362;
+    let _k1364 = 7.02001578415e-5 * _k1015 - 0.0014853845 * _k1047
+        + 4.5093845e-5 * _k996;
+    let _k1365 = (_k1278 + _k1279 + _k1281 + _k1197 * _k1047 + _k1283 + _k1286 + _k1288
+        + _k1289 - _k1195 * _k1246 - _k996 * _k1356 + _k1290 + _k1291 + _k1292
+        + 0.001332094779323094 * _k992 + _k1293 + _k1294)
+        + (_k1295 + _k1296 + _k1364 * _k991 - 0.01169101578415 * _k1173 + _k1298 + _k1299
+            + _k1300);
+    let _k1366 = -(0.0001636201578415 * _k792) + 4.5093845e-5 * _k780
+        - 0.0014853845 * _k1224;
+    let _k1367 = (_k815 + _k834 - _k1195 * _k1229 + _k816 + _k821 + _k825
+        - _k780 * _k1306 + 0.01169101578415 * _k777 + _k835 + _k837 + _k827 + _k839
+        + _k829 + _k1224 * _k1219 + _k831 + _k841)
+        + (_k842 + _k844 + _k845 + 0.001332094779323094 * _k796 + _k854 + _k784 * _k1366
+            + _k856);
+    let _k1368 = base_wx * base_wy;
+    let _k1369 = _k932 * _k362;
+    let _k1370 = _k363 * _k939;
+    let _k1371 = -(0.02914324389 * _k58);
+    let _k1372 = 4.5093845e-5 * _k863 - 7.02001578415e-5 * _k861 + 0.0014853845 * _k942;
+    let _k1373 = -(0.001346088624323094 * _k862) - 0.014 * (_k1369 + _k1370) + _k1371
+        + _k966 * _k962 - _k1372 * _k861 + _k363 * _k959 - _k975 * _k362 + _k863 * _k945
+        - _k1208 * _k897 + _k973;
+    let _k1374 = base_vx * base_vy;
+    let _k1375 = 2.914324389 * _k58;
+    let _k1376 = _k72 * _k1160;
+    let _k1377 = -(_k1058 * _k1167);
+    let _k1378 = _k1078 * _k1123;
+    let _k1379 = _k73 * _k1165;
+    let _k1380 = 0.0014853845 * _k1079;
+    let _k1381 = 0.0014853845 * _k862;
+    let _k1382 = _k861 * _k943;
+    let _k1383 = -(_k966 * _k864);
+    let _k1384 = (_k978 + _k979 + _k980 - _k943 * _k962 + _k871 + _k894 + _k981
+        + _k942 * _k1208 + _k910 + _k913 + _k916 - _k863 * _k964 + _k982 + _k917
+        + _k1372 * _k864 + 0.001332094779323094 * _k900)
+        + (_k983 + _k984 + _k985 - 0.01169101578415 * _k898 + _k986 + _k919 + _k987);
+    let _k1385 = 0.02914324389 * _k58;
+    let _k1386 = _k1193 * _k15;
+    let _k1387 = _k16 * _k1202;
+    let _k1388 = _k1358 - _k15 * _k1359 - _k1364 * _k1015 - _k1197 * _k1032
+        + _k996 * _k1354 + _k1349 * _k16 + _k1195 * _k1204 + _k1385
+        - 0.001346088624323094 * _k1016 + 0.014 * (_k1386 + _k1387);
+    let _k1389 = 0.0014853845 * _k1112 + 0.0001636201578415 * _k1078
+        + 4.5093845e-5 * _k1059;
+    let _k1390 = (_k1264 + _k1265 + _k1266 + _k1252 - _k962 * _k1123
+        + 0.01169101578415 * _k1143 + _k1389 * _k1058 + _k1267 + _k1253 + _k1268 + _k1269
+        + _k1255 + _k1271 + 0.001332094779323094 * _k1093 + _k1272 + _k1112 * _k1129)
+        + (_k1256 + _k1273 + _k1257 + _k1275 + _k1259 + _k1260 - _k1327 * _k1059);
+    let _k1391 = -(_k1204 * _k991);
+    let _k1392 = -(0.0014853845 * _k1016);
+    let _k1393 = _k1015 * _k1246;
+    let _k1394 = _k287 * _k1217;
+    let _k1395 = _k286 * _k1215;
+    let _k1396 = -(0.01169101578415 * _k1227) - _k286 * _k1316 + _k1195 * _k1220
+        - 0.001346088624323094 * _k793 - _k1219 * _k776 + 0.014 * (_k1394 + _k1395)
+        + _k780 * _k1310 + _k287 * _k1319 + _k1385 - _k792 * _k1366;
+    let _k1397 = _k962 * _k1167 - _k1089 * _k1129 - 0.01169101578415 * _k1132
+        + _k1337 * _k73 + _k1371 + _k1329 * _k1059 - 0.014 * (_k1376 + _k1379)
+        - 0.001346088624323094 * _k1079 - _k1389 * _k1078 - _k72 * _k1335;
+    let _k1398 = -(_k784 * _k1220);
+    let _k1399 = -(0.0014853845 * _k793);
+    let _k1400 = _k1229 * _k792;
+    let _k1401 = base_mz
+        - ((_k1365 * _k3 + _k1367 * _k291 - 0.00578574 * _k1368 + _k1373 * _k372
+            - 1.16115091 * _k1374 - 0.1946 * (_k1210 + _k1238)
+            - 0.0875 * (_k1375 + _k1376 + _k1377 + _k1378 + _k1379 + _k1380)
+            - 0.0875 * (_k1375 + _k1381 + _k1369 + _k1382 + _k1370 + _k1383)
+            + 0.01938108 * _k1368 + _k1384 * _k371 + _k4 * _k1388 + _k74 * _k1390
+            + 0.0875 * (_k1386 + _k1375 + _k1391 + _k1392 + _k1393 + _k1387)
+            + 1.16115091 * _k1374 + 0.1946 * (_k1140 + _k1169) + _k1396 * _k292)
+            + (0.1946 * (_k1222 + _k1236) + _k75 * _k1397
+                + 0.0875 * (_k1398 + _k1375 + _k1394 + _k1399 + _k1400 + _k1395)
+                - 0.1946 * (_k1206 + _k1250)));
+    let _k1402 = -(_k832 * _k545) - _k1304 * _k352 - _k1277 * _k334 - _k549 * _k858
+        - _k989 * _k519
+        + (_k1401
+            - (-(_k346 * _k1054) - _k485 * _k1121 - _k332 * _k1119 - _k1118 * _k479
+                - _k361 * _k1120 - _k1122 * _k476)) - _k1363 * _k351 - _k580 * _k1324
+        - _k990 * _k529 - _k1302 * _k337 - _k326 * _k1343 - _k333 * _k1262
+        - _k530 * _k920;
+    let _k1403 = base_wx * base_wz;
+    let _k1404 = _k371 * _k1209;
+    let _k1405 = _k1237 * _k372;
+    let _k1406 = _k1404 + _k1405;
+    let _k1407 = _k1235 * _k291;
+    let _k1408 = _k292 * _k1221;
+    let _k1409 = _k1407 + _k1408;
+    let _k1410 = _k1249 * _k3;
+    let _k1411 = _k4 * _k1205;
+    let _k1412 = _k1410 + _k1411;
+    let _k1413 = _k1139 * _k74;
+    let _k1414 = _k1168 * _k75;
+    let _k1415 = _k1413 + _k1414;
+    let _k1416 = base_vx * base_vz;
+    let _k1417 = base_my
+        - (-(0.02476124 * _k1403) - _k74 * _k1397 + 0.1946 * _k1406 - 0.1946 * _k1409
+            + _k1390 * _k75 + 0.1946 * _k1412 - _k1373 * _k371 - 0.1946 * _k1415
+            - 1.16115091 * _k1416 - _k1396 * _k291 + _k1384 * _k372 + 0.00578574 * _k1403
+            - _k3 * _k1388 + _k292 * _k1367 + 1.16115091 * _k1416 + _k1365 * _k4);
+    let _k1418 = -(_k858 * _k667) - _k1277 * _k623 - _k622 * _k1343 - _k614 * _k989
+        - _k1262 * _k621 - _k1363 * _k605 - _k832 * _k662 - _k619 * _k990
+        - _k673 * _k1402 - _k679 * _k1324
+        + (_k1417
+            - (-(_k1118 * _k625) - _k1121 * _k654 - _k670 * _k1119 - _k628 * _k1054
+                - _k603 * _k1120 - _k632 * _k1122)) - _k600 * _k1302 - _k1304 * _k604
+        - _k620 * _k920;
+    let _k1419 = base_vy * base_vz;
+    let _k1420 = base_wy * base_wz;
+    let _k1421 = base_mx
+        - ((_k1307 + _k941 + _k1325 + _k944 + _k946 + _k1308 + 0.0875 * _k1406 + _k960
+            - 1.16115091 * _k1419 + _k1309 + _k1344 + _k1326 + _k1328 + _k1350 + _k961
+            + _k965)
+            + (_k1311 + _k1330 - 0.01938108 * _k1420 + _k1317 + _k967 + _k1318 + _k1351
+                + _k1352 - 0.0875 * _k1412 + _k968 + 0.02476124 * _k1420 + _k976 + _k1336
+                + _k1320 + 0.0875 * _k1415 + 1.16115091 * _k1419)
+            + (_k1353 + _k1338 + _k1355 + _k1339 + _k1340 + _k1357 + _k1360 + _k1321
+                + _k1341 - 0.0875 * _k1409 + _k1361 + _k1322));
+    let _k1422 = -(_k1418 * _k722) - _k693 * _k1304 - _k696 * _k1363 - _k695 * _k1343
+        - _k715 * _k989 - _k726 * _k858 - _k692 * _k1324 - _k712 * _k920
+        + (_k1421
+            - (-(_k718 * _k1119) - _k1118 * _k705 - _k703 * _k1120 - _k709 * _k1122
+                - _k1054 * _k707 - _k1121 * _k713)) - _k1262 * _k686 - _k1277 * _k694
+        - _k990 * _k717 - _k832 * _k688 - _k1302 * _k702 - _k725 * _k1402;
+    let _k1423 = base_fz
+        - (_k1413 + _k1404 + _k1410 + _k1407 + _k1408 + _k1414
+            + 1.16115091 * base_vy * base_wx + _k1411 + _k1405
+            - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k65);
+    let _k1424 = -(_k747 * _k1343) - _k762 * _k1422 - _k1418 * _k759 - _k1363 * _k743
+        - _k738 * _k989 - _k1302 * _k735 - _k736 * _k920 - _k858 * _k753 - _k832 * _k741
+        - _k740 * _k1304 - _k745 * _k1262 - _k755 * _k990 - _k1402 * _k764
+        - _k1277 * _k746 - _k750 * _k1324
+        + (_k1423
+            - (-(_k1054 * _k627) - _k456 * _k1121 - _k451 * _k1119 - _k1118 * _k624
+                - _k630 * _k1122 - _k602 * _k1120));
+    let _k1425 = (-(_k858 * _k583) - _k990 * _k596 + _k832 * _k296
+        + (-(_k320 * _k1054 + _k1118 * _k318 - _k240 * _k1119 + _k310 * _k1120
+            - _k313 * _k1121 + _k1122 * _k325) + _k1251) - _k1262 * _k255
+        - _k235 * _k1277 - _k1302 * _k304 - _k324 * _k1304 + _k586 * _k920
+        - _k1324 * _k593 - _k989 * _k588 - _k274 * _k1343 - _k767 * _k1424
+        - _k734 * _k1422 - _k1363 * _k317 - _k599 * _k1402) + (-(_k682 * _k1418));
+    let _k1426 = -(_k493 * _k513) + _k374 + _k375;
+    let _k1427 = 2.0 * _k323 * _k58 - 2.0 * _k29 * _k321 + _k322 * _k12;
+    let _k1428 = 2.0 * _k302 * _k29 - _k303 * _k12 - 2.0 * _k301 * _k58;
+    let _k1429 = _k12 * _k314 - 2.0 * _k29 * _k316 + 2.0 * _k315 * _k58;
+    let _k1430 = _k311 - _k336 * _k1427 - _k1428 * _k360 - _k1429 * _k532;
+    let _k1431 = -(2.0 * _k234 * _k58) - _k12 * _k232 + 2.0 * _k29 * _k233;
+    let _k1432 = 2.0 * _k271 * _k58 - 2.0 * _k273 * _k29 + _k12 * _k272;
+    let _k1433 = 2.0 * _k253 * _k58 + _k254 * _k12 - 2.0 * _k29 * _k252;
+    let _k1434 = -(_k1433 * _k227) - _k1432 * _k284 + _k238 - _k1431 * _k475;
+    let _k1435 = _k294 * _k540;
+    let _k1436 = -(_k1435 * _k533) + _k392 + _k393;
+    let _k1437 = _k535 * _k1436;
+    let _k1438 = -(_k564 * _k1436) - _k540 * _k560;
+    let _k1439 = _k569 * _k1438;
+    let _k1440 = _k518 * _k1426;
+    let _k1441 = -(_k493 * _k505) - _k510 * _k1440;
+    let _k1442 = -(_k1428 * _k336) - 0.0005426192213171667 * _k1427 + _k338
+        - _k350 * _k1429;
+    let _k1443 = _k294 * _k493;
+    let _k1444 = -(_k1431 * _k284) - _k251 * _k1433 - _k270 * _k1432;
+    let _k1445 = -(_k554 * _k1429) - _k350 * _k1427 - _k1428 * _k532;
+    let _k1446 = -(_k251 * _k1432) - 0.0005426192213171667 * _k1433 - _k227 * _k1431
+        + _k477;
+    let _k1447 = -(_k1428 * _k361) - _k760 - _k485 * _k1429 - _k332 * _k1432
+        - _k479 * _k1433 - _k346 * _k1427 - _k476 * _k1431 - _k1430 * _k337
+        - _k1437 * _k548 - _k1439 * _k579 - _k334 * _k1434 - _k1441 * _k529
+        - _k1442 * _k352 - _k500 * _k1443 - _k326 * _k1444 - _k351 * _k1445
+        - _k333 * _k1446 - _k519 * _k1426 - _k540 * _k545;
+    let _k1448 = _k1447 * _k581;
+    let _k1449 = -(_k493 * _k620) - _k1430 * _k600
+        + (-(_k632 * _k1431) - _k670 * _k1432 + _k723 - _k1429 * _k654 - _k1433 * _k625
+            - _k1428 * _k603 - _k628 * _k1427) - _k623 * _k1434 - _k672 * _k1448
+        - _k1442 * _k604 - _k1445 * _k605 - _k619 * _k1441 - _k1435 * _k658
+        - _k1446 * _k621 - _k622 * _k1444 - _k1436 * _k667 - _k614 * _k1426
+        - _k666 * _k1439;
+    let _k1450 = _k680 * _k1449;
+    let _k1451 = -(_k493 * _k712) - _k696 * _k1445 - _k1444 * _k695 - _k1437 * _k690
+        - _k1448 * _k720 - _k685 * _k1440 - _k1430 * _k702 - _k540 * _k688
+        - _k1442 * _k693 - _k692 * _k1438 - _k1446 * _k686
+        + (-(_k1428 * _k703) - _k1433 * _k705 - _k709 * _k1431 - _k718 * _k1432
+            - _k707 * _k1427 - _k1429 * _k713) - _k721 * _k1450 - _k1441 * _k717
+        - _k694 * _k1434;
+    let _k1452 = -(_k1437 * _k742) - _k747 * _k1444 - _k759 * _k1449 - _k1430 * _k735
+        - _k737 * _k1440 - _k745 * _k1446 - _k1448 * _k757 - _k762 * _k1451
+        - _k746 * _k1434 - _k749 * _k1439 - _k1442 * _k740 - _k493 * _k736
+        - _k743 * _k1445 - _k755 * _k1441
+        + (-(_k1433 * _k624) - _k1427 * _k627 - _k630 * _k1431 - _k1428 * _k602
+            - _k451 * _k1432 - _k456 * _k1429) - _k540 * _k741;
+    let _k1453 = _k766 * _k1452;
+    let _k1454 = (-(_k1426 * _k588) - _k1450 * _k681 - _k1441 * _k596 - _k255 * _k1446
+        - _k1430 * _k304 - _k1445 * _k317 - _k734 * _k1451 - _k1437 * _k582
+        - _k763 * _k1453 - _k592 * _k1439 - _k235 * _k1434 - _k1442 * _k324
+        + _k540 * _k296
+        + (_k1428 * _k310 - _k313 * _k1429 - _k240 * _k1432 + _k320 * _k1427
+            + _k1433 * _k318 + _k325 * _k1431) + _k586 * _k493 - _k1444 * _k274)
+        + (-(_k1448 * _k598));
+    let _k1455 = _k769 * _k1454;
+    let _k1456 = _k733 * _k1451;
+    let _k1457 = _k1441 * _k528;
+    let _k1458 = 1.0
+        / ((-(_k1431 * _k1434) - _k1450 * _k1449 - _k1453 * _k1452 - _k1455 * _k1454
+            - _k1428 * _k1430 - _k1456 * _k1451 - _k1432 * _k1444 - _k1441 * _k1457
+            - _k493 * _k1443 - _k1448 * _k1447 - _k1426 * _k1440 - _k1437 * _k1436
+            + (2.50000279 - _k1433 * _k477 - _k1428 * _k311 - _k238 * _k1431
+                - _k338 * _k1427) - _k1442 * _k1427 - _k1429 * _k1445 - _k540 * _k1435)
+            + (-(_k1439 * _k1438) - _k1433 * _k1446));
+    let _k1459 = base_fx
+        - ((_k1398 + _k1386 + 22.7817808542 * _k58 + _k1375 + _k1375 + _k1375 + _k1375
+            + _k1381 + _k1394 + _k1391 + _k1376 + _k1392 + _k1399
+            + 1.16115091 * base_vz * base_wy + _k1377 + _k1369)
+            + (-(1.16115091 * base_vy * base_wz) + _k1382 + _k1400 + _k1395 + _k1378
+                + _k1379 + _k1380 + _k1393 + _k1370 + _k1383 + _k1387));
+    let _k1460 = (-(_k1443 * _k920)
+        + (-(-(_k1118 * _k477) - _k1122 * _k238 - _k311 * _k1120 - _k338 * _k1054)
+            + _k1459) - _k1439 * _k1324 - _k1433 * _k1262 - _k1428 * _k1302
+        - _k989 * _k1440 - _k1432 * _k1343 - _k1277 * _k1431 - _k832 * _k1435
+        - _k1453 * _k1424 - _k1304 * _k1427 - _k1418 * _k1450 - _k1456 * _k1422
+        - _k1363 * _k1429 - _k1455 * _k1425 - _k1448 * _k1402)
+        + (-(_k990 * _k1457) - _k1437 * _k858);
+    let _k1461 = _k1458 * _k1460;
+    let _k1462 = _k769 * _k1425 - _k1455 * _k1461;
+    let _k1463 = -(_k1453 * _k1461) + _k766 * _k1424 - _k1462 * _k767;
+    let _k1464 = -(_k1456 * _k1461) - _k1463 * _k762 - _k1462 * _k734 + _k733 * _k1422;
+    let _k1465 = -_k1122;
+    let _k1466 = -(_k1462 * _k682) - _k1461 * _k1450 - _k1463 * _k759 - _k1464 * _k722
+        + _k1418 * _k680;
+    let _k1467 = -(_k1463 * _k764) - _k725 * _k1464 - _k599 * _k1462 + _k581 * _k1402
+        - _k1448 * _k1461 - _k1466 * _k673;
+    let _k1468 = -(_k694 * _k1464) + _k1465 - _k235 * _k1462 - _k1461 * _k1431
+        - _k1466 * _k623 - _k1467 * _k334 - _k1463 * _k746;
+    let _k1469 = -_k1119;
+    let _k1470 = -(_k326 * _k1467) - _k1466 * _k622 - _k1463 * _k747 + _k1469
+        - _k1464 * _k695 - _k1432 * _k1461 - _k1462 * _k274;
+    let _k1471 = -_k1118;
+    let _k1472 = -(_k1466 * _k621) - _k1462 * _k255 - _k333 * _k1467 - _k1433 * _k1461
+        + _k1471 - _k1464 * _k686 - _k745 * _k1463;
+    let _k1473 = _k1276
+        - (_k1468 * _k475 + _k630 * _k1463 + _k1467 * _k476 + _k284 * _k1470
+            + _k1461 * _k238 + _k709 * _k1464 - _k1462 * _k325 + _k227 * _k1472
+            + _k632 * _k1466);
+    let _k1474 = -_k1054;
+    let _k1475 = -(_k1463 * _k740) - _k1467 * _k352 - _k1466 * _k604 - _k1462 * _k324
+        - _k693 * _k1464 + _k1474 - _k1461 * _k1427;
+    let _k1476 = -_k1121;
+    let _k1477 = -(_k696 * _k1464) - _k1461 * _k1429 - _k1463 * _k743 - _k1466 * _k605
+        - _k351 * _k1467 + _k1476 - _k1462 * _k317;
+    let _k1478 = -_k1120;
+    let _k1479 = -(_k600 * _k1466) - _k1467 * _k337 - _k1462 * _k304 - _k702 * _k1464
+        - _k1463 * _k735 - _k1428 * _k1461 + _k1478;
+    let _k1480 = _k1362
+        - (_k1466 * _k654 + _k485 * _k1467 + _k350 * _k1475 + _k1464 * _k713
+            + _k1477 * _k554 + _k1462 * _k313 + _k1479 * _k532 + _k456 * _k1463);
+    let _k1481 = -(_k1457 * _k1461) - _k717 * _k1464 - _k1467 * _k529 - _k1462 * _k596
+        + _k990 * _k528 - _k755 * _k1463 - _k619 * _k1466;
+    let _k1482 = -(_k738 * _k1463) - _k1462 * _k588 - _k519 * _k1467 - _k715 * _k1464
+        + _k518 * _k989 - _k614 * _k1466 - _k1481 * _k525 - _k1461 * _k1440;
+    let _k1483 = -(_k530 * _k1467) - _k1482 * _k513 - _k1466 * _k620 - _k1463 * _k736
+        - _k712 * _k1464 - _k1443 * _k1461 + _k294 * _k920 + _k1462 * _k586
+        - _k1481 * _k505;
+    let _k1484 = -(-(_k1462 * _k495) + _k1464 * _k684 + _k1482 * _k496 + _k608 * _k1463
+        + _k1466 * _k609 + _k504 * _k1481 + 0.0005426192213171667 * _k1483
+        + _k493 * _k1461 + _k500 * _k1467) + _k920;
+    let _k1485 = _k607 + _k610 + _k612;
+    let _k1486 = _k683 + _k507 + _k508 + _k509;
+    let _k1487 = _k507 + _k508 + _k509;
+    let _k1488 = _k512 + _k435 + _k515 + _k516;
+    let _k1489 = -(_k1484 * _k513)
+        - (_k1482 * _k511 + _k1466 * _k1485 - _k1462 * _k514 + _k1464 * _k1486
+            + _k496 * _k1483 + _k376 * _k1461 + _k1481 * _k1487 + _k1463 * _k611
+            + _k1467 * _k1488) + (tau_HL_HFE + _k988);
+    let _k1490 = _k487 + _k492 + _k521;
+    let _k1491 = _k615 + _k616 + _k617;
+    let _k1492 = 0.0001647932655248012 + 4.5093845e-5 + _k524 + _k527 + _k379;
+    let _k1493 = -(_k1489 * _k525)
+        - (_k1481 * (0.0001647932655248012 + 4.5093845e-5 + _k524 + _k527)
+            + _k491 * _k1462 + _k1463 * _k378 + _k1490 * _k1467 + _k1482 * _k1487
+            + _k1466 * _k1491 + _k1492 * _k1464 + _k504 * _k1483) - _k1484 * _k505
+        + (tau_HL_HAA + _k977);
+    let _k1494 = _k689 + _k555 + _k561 + _k562;
+    let _k1495 = _k536 + _k539 + _k447 + _k547;
+    let _k1496 = -(_k1461 * _k1439) - _k1464 * _k692 - _k1462 * _k593 - _k1463 * _k750
+        - _k1466 * _k679 + _k569 * _k1324 - _k580 * _k1467;
+    let _k1497 = -(_k549 * _k1467) - _k1437 * _k1461 - _k726 * _k1464 + _k535 * _k858
+        - _k1466 * _k667 - _k1462 * _k583 - _k1496 * _k564 - _k1463 * _k753;
+    let _k1498 = _k1462 * _k296 - _k662 * _k1466 - _k1496 * _k560 - _k1435 * _k1461
+        - _k1463 * _k741 - _k688 * _k1464 - _k534 * _k1497 - _k1467 * _k545
+        + _k294 * _k832;
+    let _k1499 = _k661 + _k634 + _k663;
+    let _k1500 = _k555 + _k561 + _k562;
+    let _k1501 = _k832
+        - (_k544 * _k1467 + _k540 * _k1461 + _k1496 * _k559
+            + 0.0005426192213171667 * _k1498 + _k657 * _k1463 + _k1466 * _k658
+            + _k1464 * _k687 + _k1497 * _k533 - _k1462 * _k293);
+    let _k1502 = -(-(_k538 * _k1462) + _k1494 * _k1464 + _k1467 * _k1495 + _k1498 * _k533
+        + _k1466 * _k1499 + _k1496 * _k1500 + _k394 * _k1461 + _k1463 * _k660
+        + _k546 * _k1497) - _k534 * _k1501 + (tau_FR_HFE + _k857);
+    let _k1503 = -(_k332 * _k1467 + _k718 * _k1464 + _k270 * _k1470 + _k1468 * _k284
+        + _k1462 * _k240 + _k1466 * _k670 + _k251 * _k1472 + _k1463 * _k451) + _k1342;
+    let _k1504 = -(_k705 * _k1464 + _k1461 * _k477 + _k1463 * _k624 + _k251 * _k1470
+        - _k1462 * _k318 + _k1466 * _k625 + 0.0005426192213171667 * _k1472
+        + _k479 * _k1467 + _k1468 * _k227) + _k1261;
+    let _k1505 = _k574 + _k576 + _k578;
+    let _k1506 = _k656 + _k659 + _k665;
+    let _k1507 = 0.0001647932655248012 + 4.5093845e-5 + _k566 + _k568 + _k397;
+    let _k1508 = -(_k560 * _k1501) + (tau_FR_HAA + _k1323) - _k1502 * _k564
+        - (_k1463 * _k396 + _k1500 * _k1497 + _k1462 * _k573 + _k1498 * _k559
+            + _k1506 * _k1466 + _k1507 * _k1464
+            + _k1496 * (0.0001647932655248012 + 4.5093845e-5 + _k566 + _k568)
+            + _k1505 * _k1467);
+    let _k1509 = _k1301
+        - (_k311 * _k1461 + _k1467 * _k361 + _k703 * _k1464 + _k1463 * _k602
+            + _k1477 * _k532 + _k336 * _k1475 + _k1466 * _k603 + _k360 * _k1479
+            - _k1462 * _k310);
+    let _k1510 = -(_k346 * _k1467 + _k628 * _k1466 + _k707 * _k1464 + _k338 * _k1461
+        + _k1463 * _k627 - _k1462 * _k320 + 0.0005426192213171667 * _k1475
+        + _k1477 * _k350 + _k336 * _k1479) + _k1303;
+    let _k1511 = -(_k1473 * _k334) - _k1480 * _k351 - _k1493 * _k529 - _k549 * _k1502
+        - _k1501 * _k545 - _k1489 * _k519 - _k326 * _k1503 - _k1504 * _k333
+        - _k530 * _k1484
+        + (-((_k1490 * _k1481 + _k1468 * _k476 + _k1496 * _k1505 + _k1482 * _k1488
+            + _k1464 * _k711 + _k1495 * _k1497 - _k1461 * _k760 + _k479 * _k1472
+            + _k590 * _k1462 + _k474 * _k1467 + _k332 * _k1470 + _k1466 * _k651
+            + _k346 * _k1475 + _k1498 * _k544 + _k500 * _k1483 + _k1477 * _k485)
+            + (_k361 * _k1479)) + _k1401) - _k580 * _k1508 - _k337 * _k1509
+        - _k1510 * _k352;
+    let _k1512 = -(_k600 * _k1509) - _k662 * _k1501 - _k1480 * _k605 - _k673 * _k1511
+        - _k1484 * _k620 - _k619 * _k1493 - _k1503 * _k622
+        + (_k1417
+            - ((_k603 * _k1479 + _k701 * _k1464 - _k590 * _k1463 + _k1481 * _k1491
+                + _k625 * _k1472 + _k651 * _k1467 + _k1461 * _k723 + _k1477 * _k654
+                + _k632 * _k1468 + _k1499 * _k1497 + _k1482 * _k1485 + _k670 * _k1470
+                + _k628 * _k1475 + _k609 * _k1483 + _k1496 * _k1506 + _k1498 * _k658)
+                + (_k1466 * _k678))) - _k679 * _k1508 - _k614 * _k1489 - _k1510 * _k604
+        - _k1504 * _k621 - _k623 * _k1473 - _k1502 * _k667;
+    let _k1513 = -(_k693 * _k1510) - _k702 * _k1509 - _k715 * _k1489 - _k1493 * _k717
+        + (-((_k707 * _k1475 + _k731 * _k1464 + _k1498 * _k687 + _k705 * _k1472
+            + _k1466 * _k701 + _k1496 * _k1507 + _k1492 * _k1481 + _k709 * _k1468
+            + _k703 * _k1479 + _k1482 * _k1486 + _k684 * _k1483 + _k1477 * _k713
+            + _k1463 * _k760 - _k1462 * _k723 + _k1494 * _k1497 + _k718 * _k1470)
+            + (_k1467 * _k711)) + _k1421) - _k696 * _k1480 - _k1504 * _k686
+        - _k1503 * _k695 - _k712 * _k1484 - _k1508 * _k692 - _k688 * _k1501
+        - _k725 * _k1511 - _k1502 * _k726 - _k1512 * _k722 - _k694 * _k1473;
+    let _k1514 = -(_k1513 * _k762) - _k1504 * _k745 - _k740 * _k1510 - _k735 * _k1509
+        + (-(_k1498 * _k657 + _k608 * _k1483 + _k456 * _k1477 + _k1496 * _k396
+            + _k451 * _k1470 - _k590 * _k1466 + _k1479 * _k602 + _k378 * _k1481
+            + _k1464 * _k760 + _k630 * _k1468 + _k1475 * _k627 + 2.50000279 * _k1463
+            + _k1497 * _k660 + _k624 * _k1472 + _k1482 * _k611) + _k1423)
+        - _k759 * _k1512 - _k750 * _k1508 - _k764 * _k1511 - _k736 * _k1484
+        - _k755 * _k1493 - _k741 * _k1501 - _k1480 * _k743 - _k738 * _k1489
+        - _k746 * _k1473 - _k747 * _k1503 - _k1502 * _k753;
+    let _k1515 = (_k586 * _k1484 - _k324 * _k1510 - _k1508 * _k593 - _k235 * _k1473
+        - _k304 * _k1509 - _k1480 * _k317 - _k682 * _k1512 - _k1503 * _k274
+        - _k1489 * _k588 - _k596 * _k1493 - _k1504 * _k255 - _k1502 * _k583
+        - _k599 * _k1511 + _k1501 * _k296 - _k1514 * _k767
+        + (-(-(_k318 * _k1472) - _k538 * _k1497 + _k491 * _k1481 + _k590 * _k1467
+            + _k1477 * _k313 - _k325 * _k1468 - _k723 * _k1464 - _k1483 * _k495
+            + 2.50000279 * _k1462 + _k1496 * _k573 + _k240 * _k1470 - _k1498 * _k293
+            - _k1482 * _k514 - _k310 * _k1479 - _k320 * _k1475) + _k1251))
+        + (-(_k1513 * _k734));
+    let _k1516 = (-(_k1448 * _k1511) - _k1431 * _k1473 - _k1435 * _k1501
+        - _k1513 * _k1456 - _k1443 * _k1484 - _k1457 * _k1493 - _k1504 * _k1433
+        - _k1502 * _k1437 - _k1450 * _k1512 - _k1508 * _k1439
+        + (_k1459
+            - (_k376 * _k1482 + _k477 * _k1472 - _k1467 * _k760 + _k1466 * _k723
+                + _k493 * _k1483 + _k338 * _k1475 + _k394 * _k1497 + _k1468 * _k238
+                + _k1498 * _k540 + _k311 * _k1479 + 2.50000279 * _k1461))
+        - _k1503 * _k1432 - _k1489 * _k1440 - _k1480 * _k1429 - _k1428 * _k1509
+        - _k1453 * _k1514) + (-(_k1510 * _k1427) - _k1515 * _k1455);
+    let _k1517 = _k1458 * _k1516;
+    let _k1518 = -(_k1455 * _k1517) + _k1515 * _k769;
+    let _k1519 = _k1462 + _k1518;
+    let _k1520 = -(_k1453 * _k1517) + _k1514 * _k766 - _k767 * _k1518;
+    let _k1521 = _k1520 + _k1463;
+    let _k1522 = _k1513 * _k733 - _k1520 * _k762 - _k1456 * _k1517 - _k734 * _k1518;
+    let _k1523 = _k1522 + _k1464;
+    let _k1524 = _k680 * _k1512 - _k682 * _k1518 - _k1517 * _k1450 - _k1522 * _k722
+        - _k1520 * _k759;
+    let _k1525 = -(_k1448 * _k1517) - _k1522 * _k725 - _k1520 * _k764 - _k1524 * _k673
+        + _k581 * _k1511 - _k599 * _k1518;
+    let _k1526 = _k1525 + _k1467;
+    let _k1527 = _k1461 + _k1517;
+    let _k1528 = _k1524 + _k1466;
+    let _k1529 = -(_k235 * _k1519) - _k746 * _k1521 - _k1523 * _k694 + _k1465
+        - _k1526 * _k334 - _k1527 * _k1431 - _k1528 * _k623;
+    let _k1530 = -(_k1528 * _k621) - _k1523 * _k686 - _k1527 * _k1433 - _k255 * _k1519
+        - _k745 * _k1521 + _k1471 - _k333 * _k1526;
+    let _k1531 = -(_k1523 * _k695) - _k1528 * _k622 + _k1469 - _k1519 * _k274
+        - _k1527 * _k1432 - _k747 * _k1521 - _k326 * _k1526;
+    let _k1532 = _k227 * _k1529 - _k318 * _k1519 + _k1527 * _k477 + _k479 * _k1526
+        + _k1528 * _k625 - _k1261 + 0.0005426192213171667 * _k1530 + _k251 * _k1531
+        + _k1523 * _k705 + _k624 * _k1521;
+    let _k1533 = -(_k1518 * _k593) - _k1520 * _k750 - _k1522 * _k692 - _k1525 * _k580
+        + _k569 * _k1508 - _k1517 * _k1439 - _k1524 * _k679;
+    let _k1534 = -(_k1533 * _k564) - _k1522 * _k726 + _k1502 * _k535 - _k1520 * _k753
+        - _k583 * _k1518 - _k1524 * _k667 - _k549 * _k1525 - _k1437 * _k1517;
+    let _k1535 = _k1498
+        + (-(_k1524 * _k662) + _k294 * _k1501 - _k1533 * _k560 + _k296 * _k1518
+            - _k1525 * _k545 - _k534 * _k1534 - _k1520 * _k741 - _k1435 * _k1517
+            - _k1522 * _k688);
+    let _k1536 = -(_k755 * _k1520) - _k619 * _k1524 - _k596 * _k1518 - _k1522 * _k717
+        + _k1493 * _k528 - _k1525 * _k529 - _k1457 * _k1517;
+    let _k1537 = _k1489 * _k518 - _k1536 * _k525 - _k715 * _k1522 - _k1520 * _k738
+        - _k1525 * _k519 - _k1524 * _k614 - _k1517 * _k1440 - _k588 * _k1518;
+    let _k1538 = _k294 * _k1484 - _k1443 * _k1517 + _k586 * _k1518 - _k1537 * _k513
+        - _k1520 * _k736 - _k530 * _k1525 - _k1536 * _k505 - _k1522 * _k712
+        - _k1524 * _k620 + _k1483;
+    let _k1539 = _k1537 + _k1482;
+    let _k1540 = -(_k337 * _k1526) - _k1523 * _k702 - _k600 * _k1528 - _k304 * _k1519
+        - _k735 * _k1521 - _k1428 * _k1527 + _k1478;
+    let _k1541 = -(_k696 * _k1523) - _k1528 * _k605 - _k743 * _k1521 - _k351 * _k1526
+        - _k1519 * _k317 - _k1527 * _k1429 + _k1476;
+    let _k1542 = _k1536 + _k1481;
+    let _k1543 = _k1533 + _k1496;
+    let _k1544 = -(_k693 * _k1523) - _k1526 * _k352 - _k1528 * _k604 - _k1527 * _k1427
+        - _k324 * _k1519 + _k1474 - _k740 * _k1521;
+    let _k1545 = _k1534 + _k1497;
+    let _k1546 = -(_k325 * _k1529) + _k240 * _k1531 - _k1535 * _k293 - _k1538 * _k495
+        - _k1251 - _k514 * _k1539 - _k1540 * _k310 + _k1541 * _k313 - _k1523 * _k723
+        + _k491 * _k1542 + _k573 * _k1543 - _k1544 * _k320 + _k590 * _k1526
+        + 2.50000279 * _k1519 - _k538 * _k1545 - _k1530 * _k318;
+    let _k1547 = _k1546 * _k32;
+    let _k1548 = -_k1303 + _k1527 * _k338 + 0.0005426192213171667 * _k1544
+        + _k1521 * _k627 + _k346 * _k1526 + _k1523 * _k707 + _k350 * _k1541
+        - _k320 * _k1519 + _k628 * _k1528 + _k1540 * _k336;
+    let _k1549 = _k1540 * _k532 + _k456 * _k1521 + _k485 * _k1526 + _k1528 * _k654
+        + _k1544 * _k350 + _k1541 * _k554 + _k313 * _k1519 - _k1362 + _k1523 * _k713;
+    let _k1550 = _k360 * _k1540 + _k1523 * _k703 + _k602 * _k1521 + _k361 * _k1526
+        - _k1301 + _k1528 * _k603 + _k1541 * _k532 - _k310 * _k1519 + _k1544 * _k336
+        + _k311 * _k1527;
+    let _k1551 = _k311 * _k1540 + _k1544 * _k338 + _k493 * _k1538 + _k1528 * _k723
+        + _k376 * _k1539 - _k1526 * _k760 + 2.50000279 * _k1527 + _k1535 * _k540
+        + _k238 * _k1529 + _k394 * _k1545 - _k1459 + _k1530 * _k477;
+    let _k1552 = 2.0 * _k29 * _k1551;
+    let _k1553 = _k1535 * _k657 + _k1544 * _k627 + _k396 * _k1543 + _k1530 * _k624
+        - _k590 * _k1528 + _k1542 * _k378 - _k1423 + _k1545 * _k660 + _k611 * _k1539
+        + _k630 * _k1529 + _k1540 * _k602 + _k456 * _k1541 + 2.50000279 * _k1521
+        + _k1523 * _k760 + _k608 * _k1538 + _k451 * _k1531;
+    let _k1554 = 2.0 * _k35 * _k1553;
+    let _k1555 = (_k1528 * _k701 + _k1494 * _k1545 + _k711 * _k1526 + _k1538 * _k684
+        + _k1544 * _k707 + _k1530 * _k705 + _k1507 * _k1543 + _k1540 * _k703
+        + _k1535 * _k687 + _k1539 * _k1486 + _k1492 * _k1542 - _k1421 + _k718 * _k1531
+        + _k1523 * _k731 - _k723 * _k1519 + _k760 * _k1521)
+        + (_k1541 * _k713 + _k709 * _k1529);
+    let _k1556 = (_k1499 * _k1545 + _k1535 * _k658 + _k1506 * _k1543 + _k1540 * _k603
+        + _k1528 * _k678 + _k651 * _k1526 + _k632 * _k1529 + _k1544 * _k628
+        - _k590 * _k1521 + _k1541 * _k654 + _k670 * _k1531 + _k1538 * _k609
+        + _k1527 * _k723 + _k1542 * _k1491 - _k1417 + _k1530 * _k625)
+        + (_k1485 * _k1539 + _k1523 * _k701);
+    let _k1557 = (_k474 * _k1526 + _k1535 * _k544 + _k1528 * _k651 + _k500 * _k1538
+        + _k1540 * _k361 + _k1541 * _k485 + _k1495 * _k1545 + _k332 * _k1531 - _k1401
+        + _k1544 * _k346 + _k1488 * _k1539 + _k1505 * _k1543 + _k1523 * _k711
+        + _k476 * _k1529 - _k1527 * _k760 + _k590 * _k1519)
+        + (_k479 * _k1530 + _k1490 * _k1542);
+    let _k1558 = 2.0 * _k50 * _k1546;
+    let _k1559 = _k1553 * _k65;
+    let _k1560 = 2.0 * _k58 * _k1551;
+    let _k1561 = _k1558 + _k54 * _k1550 + _k1559 + _k1549 * _k63 + _k64 * _k1557 + _k1560
+        + _k1548 * _k57 + _k1555 * _k49 + _k60 * _k1556;
+    let _k1562 = _k1547 + _k137 * _k1548 + _k1549 * _k141 + _k1550 * _k145 + _k1552
+        + _k1554 + _k1555 * _k142 + _k1556 * _k134 + _k146 * _k1557 - _k151 * _k1561;
+    let _k1563 = 2.0 * _k1546 * _k7;
+    let _k1564 = 2.0 * _k2 * _k1553;
+    let _k1565 = _k12 * _k1551;
+    let _k1566 = _k1563 - _k165 * _k1561 + _k1564 + _k1565 + _k158 * _k1550
+        + _k162 * _k1557 + _k159 * _k1555 - _k1562 * _k167 + _k1548 * _k161
+        + _k160 * _k1549 + _k163 * _k1556;
+    let _k1567 = _k451 * _k1521 + _k240 * _k1519 + _k1530 * _k251 - _k1342
+        + _k1528 * _k670 + _k332 * _k1526 + _k284 * _k1529 + _k270 * _k1531
+        + _k1523 * _k718;
+    let _k1568 = _k1529 * _k475 + _k284 * _k1531 - _k1276 - _k325 * _k1519
+        + _k1527 * _k238 + _k476 * _k1526 + _k632 * _k1528 + _k630 * _k1521
+        + _k1530 * _k227 + _k709 * _k1523;
+    let _k1569 = _k1558 - _k192 * _k1561 + _k1532 * _k200 + _k1559 + _k190 * _k1556
+        + _k1567 * _k202 + _k189 * _k1555 + _k195 * _k1568 - _k206 * _k1562 + _k1560
+        + _k188 * _k1557 - _k205 * _k1566;
+    let _k1570 = -(_k1562 * _k223) + _k1547 + _k210 * _k1557 + _k1555 * _k211
+        + _k1532 * _k215 + _k1552 - _k213 * _k1561 - _k222 * _k1566 - _k1569 * _k220
+        + _k1554 + _k209 * _k1556 + _k217 * _k1568 + _k1567 * _k218;
+    let _k1571 = 1.0
         / (-(_k112 * _k111) + _k110 * _k110 + _k113 + _k114 - _k154 * _k148
             + _k157 * _k157 + _k108 * _k108 - _k169 * _k171 + _k174 * _k174 + _k168
             - _k208 * _k204 + _k198 * _k198 + _k107 * _k107 - _k225 * _k221)
-        * (-(_k1569 * _k225) - _k1560 * _k154 + _k110 * _k1553 + _k1566 * _k198
-            + _k1561 * _k174 - _k1557 * _k112 + _k1562 + _k1563 + _k1554 * _k108
-            - _k1568 * _k208 + _k1567 * _k157 + _k107 * _k1555 + _k1564
-            - _k1565 * _k171);
-    let _k1571 = _k1569 * _k224 - _k1570 * _k225;
-    let _k1572 = _k1568 * _k207 - _k208 * _k1570 - _k1571 * _k220;
-    let _k1573 = -(_k1570 * _k171) - _k222 * _k1571 + _k170 * _k1565 - _k1572 * _k205;
-    let _k1574 = -(_k1572 * _k206) - _k1571 * _k223 + _k1560 * _k153 - _k154 * _k1570
-        - _k1573 * _k167;
-    _out[0] = _k1570;
-    _out[1] = _k1571;
-    _out[2] = _k1572;
-    _out[3] = _k1573;
-    _out[4] = _k1574;
-    _out[5] = _k67 * _k1557 - _k1573 * _k165 - _k1570 * _k112 - _k1571 * _k213
-        - _k151 * _k1574 - _k1572 * _k192;
+        * (_k198 * _k1532 - _k1570 * _k225 - _k112 * _k1561 - _k154 * _k1562 + _k1563
+            + _k157 * _k1568 + _k1564 - _k208 * _k1569 - _k171 * _k1566 + _k1565
+            + _k1567 * _k174 + _k110 * _k1555 + _k107 * _k1556 + _k1557 * _k108);
+    let _k1572 = -(_k1571 * _k225) + _k1570 * _k224;
+    let _k1573 = -(_k1572 * _k220) + _k1569 * _k207 - _k208 * _k1571;
+    let _k1574 = -(_k1571 * _k171) - _k205 * _k1573 + _k170 * _k1566 - _k1572 * _k222;
+    let _k1575 = -(_k1574 * _k167) - _k154 * _k1571 - _k1572 * _k223 + _k1562 * _k153
+        - _k206 * _k1573;
+    _out[0] = _k1571;
+    _out[1] = _k1572;
+    _out[2] = _k1573;
+    _out[3] = _k1574;
+    _out[4] = _k1575;
+    _out[5] = -(_k192 * _k1573) - _k1571 * _k112 + _k67 * _k1561 - _k165 * _k1574
+        - _k1572 * _k213 - _k151 * _k1575;
     commit(_out, out, "contact_forces")
 }
 
@@ -6793,8 +6820,8 @@ pub fn contact_forces(
 ///
 /// First levels (841 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `mu_FL_FOOT = sqrt([8299 ops]^2 + [968 ops]^2*[8264 ops]^2)/(1/[657 ops]*(-[7943 ops] + [7489 ops] - [7835 ops] + [7494 ops] + [7291 ops] + [7 more terms, 52267 ops]) - 1/[657 ops]*([8 ops] + [141 ops] + [142 ops] + [10 ops] + [148 ops] + [7 more terms, 1982 ops])*([8154 ops] - [8297 ops]) - 1/[657 ops]*1/[967 ops]*([7489 ops] + [7494 ops] - [7847 ops] + [7291 ops] - [7943 ops] + [9 more terms, 68614 ops])*([148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 ops] + [7 more terms, 1755 ops]))`
-/// - `mu_HR_FOOT = sqrt([8332 ops]^2 + [8318 ops]^2)/(1/[208 ops]*([7489 ops] + [7489 ops] + [7494 ops] + [7291 ops] + [7493 ops] + [4 more terms, 29523 ops]) - ([5 ops] + [5 ops] + [178 ops] + [176 ops] + [176 ops] + [6 ops])*([8045 ops] - [8301 ops] - [8297 ops])*1/[208 ops] - 1/[208 ops]*(-[8309 ops] + [7909 ops] - [8297 ops] - [8301 ops])*([148 ops] + [10 ops] + [10 ops] + [142 ops] + [148 ops] + [4 more terms, 449 ops]) - 1/[208 ops]*1/[967 ops]*([7489 ops] + [7494 ops] - [7847 ops] + [7291 ops] - [7943 ops] + [9 more terms, 68614 ops])*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops]) - 1/[208 ops]*(-[8301 ops] - [8309 ops] - [8320 ops] + [7815 ops] - [8297 ops])*([154 ops] + [8 ops] + [142 ops] + [10 ops] + [147 ops] + [4 more terms, 445 ops]) - 1/[208 ops]*([8 ops] + [182 ops] + [182 ops] + [10 ops] + [181 ops] + [10 ops])*([8154 ops] - [8297 ops]))`
+/// - `mu_FL_FOOT = sqrt([8299 ops]^2 + [8264 ops]^2*[968 ops]^2)/(-1/[657 ops]*(-[7943 ops] - [8237 ops] + [7494 ops] + [7287 ops] - [7847 ops] + [9 more terms, 67870 ops])*1/[967 ops]*([148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 ops] + [7 more terms, 1755 ops]) - 1/[657 ops]*([8 ops] + [141 ops] + [142 ops] + [10 ops] + [148 ops] + [7 more terms, 1982 ops])*([8154 ops] - [8297 ops]) + 1/[657 ops]*([7489 ops] - [7759 ops] + [7489 ops] - [7943 ops] - [7835 ops] + [7 more terms, 51804 ops]))`
+/// - `mu_HR_FOOT = sqrt([8332 ops]^2 + [8318 ops]^2)/(([7291 ops] + [7291 ops] + [7489 ops] + [7493 ops] + [7287 ops] + [4 more terms, 29928 ops])*1/[208 ops] - 1/[208 ops]*([8 ops] + [182 ops] + [182 ops] + [10 ops] + [181 ops] + [10 ops])*([8154 ops] - [8297 ops]) - ([5 ops] + [5 ops] + [178 ops] + [176 ops] + [176 ops] + [6 ops])*1/[208 ops]*(-[8297 ops] - [8301 ops] + [8045 ops]) - 1/[208 ops]*(-[7943 ops] - [8237 ops] + [7494 ops] + [7287 ops] - [7847 ops] + [9 more terms, 67870 ops])*1/[967 ops]*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops]) - ([7815 ops] - [8301 ops] - [8309 ops] - [8297 ops] - [8320 ops])*1/[208 ops]*([154 ops] + [8 ops] + [142 ops] + [10 ops] + [147 ops] + [4 more terms, 445 ops]) - 1/[208 ops]*(-[8309 ops] - [8297 ops] - [8301 ops] + [7909 ops])*([148 ops] + [10 ops] + [10 ops] + [142 ops] + [148 ops] + [4 more terms, 449 ops]))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -7144,1897 +7171,1912 @@ pub fn friction_cone_ratios(
         / (-(_k112 * _k111) + _k110 * _k110 + _k113 + _k114 - _k154 * _k148
             + _k157 * _k157 + _k108 * _k108 - _k169 * _k171 + _k174 * _k174 + _k168
             - _k208 * _k204 + _k198 * _k198 + _k107 * _k107 - _k225 * _k221);
-    let _k227 = -(_k217 * _k200) + _k215 * _k195;
-    let _k228 = -(_k218 * _k195) + _k217 * _k202;
-    let _k229 = -(_k218 * _k200) + _k215 * _k202;
-    let _k230 = 1.0 / (_k227 * _k174 + _k198 * _k228 - _k229 * _k157);
-    let _k231 = _k230 * (_k198 * _k218 - _k215 * _k174);
-    let _k232 = _k230 * _k229;
-    let _k233 = _k230 * (_k198 * _k202 - _k174 * _k200);
-    let _k234 = -(2.0 * _k231 * _k58) - _k12 * _k232 + 2.0 * _k29 * _k233;
-    let _k235 = _k230 * (_k218 * _k157 - _k217 * _k174);
-    let _k236 = _k230 * _k228;
-    let _k237 = _k230 * (-(_k174 * _k195) + _k202 * _k157);
-    let _k238 = 2.0 * _k235 * _k58 + _k236 * _k12 - 2.0 * _k29 * _k237;
-    let _k239 = 0.000615720268358608 * _k71;
-    let _k240 = 0.0005426192213171667 + _k239;
-    let _k241 = _k230 * (_k198 * _k217 - _k215 * _k157);
-    let _k242 = _k230 * (-(_k157 * _k200) + _k198 * _k195);
-    let _k243 = _k230 * _k227;
-    let _k244 = 2.0 * _k241 * _k58 - 2.0 * _k242 * _k29 + _k12 * _k243;
-    let _k245 = 0.00014411702531268668 * _k70;
-    let _k246 = -3.9595442777388946e-8;
-    let _k247 = 3.3497340042275575e-5 * _k70;
-    let _k248 = _k245 + _k246 + _k247;
-    let _k249 = _k73 * _k248;
-    let _k250 = 2.0453744565e-6 - 0.0038482516772413 * _k70;
-    let _k251 = _k73 * _k250;
-    let _k252 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k71;
-    let _k253 = _k72 * _k252;
-    let _k254 = -_k251 - _k253;
-    let _k255 = 0.014 * _k254;
-    let _k256 = 0.00014411702531268668 * _k71;
-    let _k257 = 3.3497340042275575e-5 * _k71;
-    let _k258 = 0.000273082574122304 + 0.0002730308797879413 + _k256 + _k257;
-    let _k259 = _k72 * _k258;
-    let _k260 = _k249 + _k255 + _k259;
-    let _k261 = -(_k72 * _k250) + _k252 * _k73;
-    let _k262 = -1.113370774032678e-5;
-    let _k263 = 2.0 * (1.113370774032678e-5 + _k239);
-    let _k264 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k262
-        + _k262 + _k263;
-    let _k265 = -(_k238 * _k240) - _k244 * _k260 + _k261 - _k234 * _k264;
-    let _k266 = -(_k63 * _k145) + _k54 * _k141;
-    let _k267 = _k145 * _k57 - _k137 * _k54;
-    let _k268 = _k141 * _k57 - _k137 * _k63;
-    let _k269 = 1.0 / (_k161 * _k266 + _k160 * _k267 - _k158 * _k268);
-    let _k270 = _k269 * _k268;
-    let _k271 = _k269 * (-(_k141 * _k161) + _k160 * _k137);
-    let _k272 = _k269 * (_k160 * _k57 - _k63 * _k161);
-    let _k273 = -(_k270 * _k163) - _k271 * _k60 + _k272 * _k134;
-    let _k274 = 0.000615720268358608 * _k23;
-    let _k275 = 2.0 * (1.113370774032678e-5 + _k274);
-    let _k276 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k262
-        + _k262 + _k275;
-    let _k277 = -(3.3497340042275575e-5 * _k23);
-    let _k278 = -(0.00014411702531268668 * _k23);
-    let _k279 = -0.0002730308797879413;
-    let _k280 = -0.000273082574122304 + _k277 + _k278 + _k279;
-    let _k281 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k23;
-    let _k282 = -2.0453744565e-6 - 0.0038482516772413 * _k22;
-    let _k283 = _k16 * _k281 - _k282 * _k15;
-    let _k284 = -(3.3497340042275575e-5 * _k22);
-    let _k285 = -(0.00014411702531268668 * _k22);
-    let _k286 = _k284 + _k246 + _k285;
-    let _k287 = _k16 * _k280 + 0.014 * _k283 - _k15 * _k286;
-    let _k288 = _k287 * _k3;
-    let _k289 = -_k288;
-    let _k290 = _k15 * _k281;
-    let _k291 = _k282 * _k16;
-    let _k292 = -_k290 - _k291;
-    let _k293 = _k292 * _k4;
-    let _k294 = _k276 * _k4 + _k289 + 0.1946 * _k293;
-    let _k295 = 0.0005426192213171667 + _k274;
-    let _k296 = _k269 * (_k160 * _k145 - _k158 * _k141);
-    let _k297 = _k269 * (_k160 * _k54 - _k158 * _k63);
-    let _k298 = _k269 * _k266;
-    let _k299 = _k296 * _k60 - _k297 * _k134 + _k298 * _k163;
-    let _k300 = (-(_k145 * _k161) + _k158 * _k137) * _k269;
-    let _k301 = _k269 * _k267;
-    let _k302 = _k269 * (-(_k54 * _k161) + _k158 * _k57);
-    let _k303 = _k300 * _k60 + _k163 * _k301 - _k302 * _k134;
-    let _k304 = -(0.014 * _k292);
-    let _k305 = _k16 * _k286;
-    let _k306 = _k15 * _k280;
-    let _k307 = _k304 + _k305 + _k306;
-    let _k308 = -(_k273 * _k276) + _k294 - _k295 * _k299 - _k303 * _k307;
-    let (_k309, _k310) = ::libm::sincos(HL_HFE);
-    let (_k311, _k312) = ::libm::sincos(HL_KFE);
-    let _k313 = 0.00014411702531268668 * _k312;
-    let _k314 = 3.3497340042275575e-5 * _k312;
-    let _k315 = _k313 + _k314;
-    let _k316 = _k309 * _k315;
-    let _k317 = 0.0038482516772413 * _k312 * _k309 + 0.0038482516772413 * _k310 * _k311;
-    let _k318 = 0.014 * _k317;
-    let _k319 = 3.3497340042275575e-5 * _k311;
-    let _k320 = 0.00014411702531268668 * _k311;
-    let _k321 = _k319 + _k320;
-    let _k322 = _k310 * _k321;
-    let _k323 = _k316 + _k318 + _k322;
-    let _k324 = 1.0 / 0.0005426192213171667;
-    let _k325 = _k324 * _k323;
-    let _k326 = 5.03848448754259e-6 * _k312;
-    let _k327 = 0.000615720268358608 * _k312;
-    let _k328 = 2.0 * (1.113370774032678e-5 + _k327);
-    let _k329 = -(0.000615720268358608 * _k312);
-    let _k330 = _k311 * _k311;
-    let _k331 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k326 * _k312 + _k328 + _k329
-        + _k329 + 0.0005446477058047093 * _k330;
-    let _k332 = 0.0005446477058047093 * _k312;
-    let _k333 = 1.609852873477455e-7 + _k326 * _k311 - _k332 * _k311
-        - 0.000615720268358608 * _k311;
-    let _k334 = _k310 * _k333;
-    let _k335 = _k331 * _k309 + _k334;
-    let _k336 = _k335 * _k309;
-    let _k337 = 0.0005426192213171667 + _k327;
-    let _k338 = 2.0453744565e-6 - 0.0038482516772413 * _k311;
-    let _k339 = _k310 * _k338;
-    let _k340 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k312;
-    let _k341 = _k340 * _k309;
-    let _k342 = -_k339 - _k341;
-    let _k343 = 0.014 * _k342;
-    let _k344 = 0.000273082574122304 + 0.0002730308797879413 + _k313 + _k314;
-    let _k345 = _k344 * _k309;
-    let _k346 = _k319 + _k246 + _k320;
-    let _k347 = _k346 * _k310;
-    let _k348 = -(_k337 * _k325) + _k343 + _k345 + _k347;
-    let _k349 = _k324 * _k337;
-    let _k350 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k262 + _k262
-            - _k349 * _k337 + _k328);
-    let _k351 = _k350 * _k348;
-    let _k352 = _k309 * _k333;
-    let _k353 = 0.001016268074265175 + 0.0013868999621022783 + _k312 * _k332 + _k328
-        + 5.03848448754259e-6 * _k330;
-    let _k354 = _k352 + _k310 * _k353;
-    let _k355 = _k310 * _k354;
-    let _k356 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k323 * _k325 + _k336 - _k348 * _k351
-            + _k355);
-    let _k357 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k262
-        + _k262 + _k328;
-    let (_k358, _k359) = ::libm::sincos(HL_HAA);
-    let _k360 = _k357 * _k359;
-    let _k361 = 0.0038482516772413 * _k309 * _k311 - 0.0038482516772413 * _k310 * _k312;
-    let _k362 = -(_k321 * _k309) + _k310 * _k315 - 0.014 * _k361;
-    let _k363 = _k317 * _k359;
-    let _k364 = -(_k358 * _k362) + _k359 * _k337 + 0.1946 * _k363;
-    let _k365 = -(_k338 * _k309);
-    let _k366 = _k310 * _k340;
-    let _k367 = _k365 + _k366;
-    let _k368 = -(_k346 * _k309) - 0.014 * _k367 + _k310 * _k344;
-    let _k369 = _k368 * _k358;
-    let _k370 = -_k369;
-    let _k371 = _k342 * _k359;
-    let _k372 = 0.1946 * _k371;
-    let _k373 = _k360 - _k349 * _k364 + _k370 + _k372;
-    let _k374 = _k350 * _k373;
-    let _k375 = 0.0086740799087429 * _k359;
-    let _k376 = -(_k367 * _k358);
-    let _k377 = _k375 + _k376;
-    let _k378 = 0.1946 * _k377;
-    let _k379 = _k310 * _k331 - _k352;
-    let _k380 = -(_k353 * _k309) + _k334;
-    let _k381 = _k309 * _k379 + _k310 * _k380;
-    let _k382 = -(_k358 * _k381);
-    let _k383 = -7.02001578415e-5 + _k345 - 0.014 * (_k339 + _k341) + _k347;
-    let _k384 = _k359 * _k383;
-    let _k385 = -(_k374 * _k348) + _k378 - _k364 * _k325 + _k382 + _k384;
-    let _k386 = _k356 * _k385;
-    let _k387 = _k324 * _k364;
-    let _k388 = -(_k209 * _k237) + _k236 * _k107 + _k235 * _k190;
-    let _k389 = _k245 + _k247;
-    let _k390 = _k73 * _k389;
-    let _k391 = _k256 + _k257;
-    let _k392 = _k72 * _k391;
-    let _k393 = 0.0038482516772413 * _k72 * _k71 + 0.0038482516772413 * _k73 * _k70;
-    let _k394 = 0.014 * _k393;
-    let _k395 = _k390 + _k392 + _k394;
-    let _k396 = -(_k242 * _k209) + _k107 * _k243 + _k190 * _k241;
-    let _k397 = _k209 * _k233 - _k107 * _k232 - _k190 * _k231;
-    let _k398 = 0.0038482516772413 * _k72 * _k70 - 0.0038482516772413 * _k73 * _k71;
-    let _k399 = _k73 * _k391 - 0.014 * _k398 - _k72 * _k389;
-    let _k400 = _k393 * _k75;
-    let _k401 = -(_k74 * _k399) + _k75 * _k240 - 0.1946 * _k400;
-    let _k402 = -(0.0005426192213171667 * _k388) - _k395 * _k396 - _k240 * _k397 + _k401;
-    let _k403 = 0.0038482516772413 * _k23 * _k15 + 0.0038482516772413 * _k22 * _k16;
-    let _k404 = _k403 * _k4;
-    let _k405 = -(0.0038482516772413 * _k23 * _k16) + 0.0038482516772413 * _k22 * _k15;
-    let _k406 = _k284 + _k285;
-    let _k407 = _k277 + _k278;
-    let _k408 = 0.014 * _k405 - _k15 * _k406 + _k16 * _k407;
-    let _k409 = 0.1946 * _k404 + _k295 * _k4 - _k408 * _k3;
-    let _k410 = -(0.014 * _k403);
-    let _k411 = _k16 * _k406;
-    let _k412 = _k15 * _k407;
-    let _k413 = _k410 + _k411 + _k412;
-    let _k414 = _k409 - 0.0005426192213171667 * _k299 - _k413 * _k303 - _k273 * _k295;
-    let _k415 = _k64 * _k296 - _k146 * _k297 + _k298 * _k162;
-    let _k416 = _k75 * _k254;
-    let _k417 = -(_k72 * _k248) + _k73 * _k258 - 0.014 * _k261;
-    let _k418 = _k417 * _k74;
-    let _k419 = -_k418;
-    let _k420 = _k75 * _k264 - 0.1946 * _k416 + _k419;
-    let _k421 = -(_k240 * _k388) + _k420 - _k397 * _k264 - _k396 * _k260;
-    let _k422 = -(_k232 * _k108) - _k231 * _k188 + _k210 * _k233;
-    let _k423 = _k317 * _k358;
-    let _k424 = -(0.0875 * _k361) + 0.1946 * _k423 + _k358 * _k337 + _k359 * _k362;
-    let _k425 = _k417 * _k75;
-    let _k426 = _k74 * _k254;
-    let _k427 = -(0.0875 * _k261) + _k74 * _k264 + _k425 - 0.1946 * _k426;
-    let _k428 = _k287 * _k4;
-    let _k429 = _k292 * _k3;
-    let _k430 = _k428 + _k276 * _k3 + 0.1946 * _k429 + 0.0875 * _k283;
-    let _k431 = _k403 * _k3;
-    let _k432 = 0.1946 * _k431 + _k295 * _k3 + 0.0875 * _k405 + _k408 * _k4;
-    let (_k433, _k434) = ::libm::sincos(FR_HAA);
-    let (_k435, _k436) = ::libm::sincos(FR_KFE);
-    let _k437 = 0.000615720268358608 * _k436;
-    let _k438 = 2.0 * (1.113370774032678e-5 + _k437);
-    let _k439 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k262 + _k262 + _k438;
-    let (_k440, _k441) = ::libm::sincos(FR_HFE);
-    let _k442 = -(3.3497340042275575e-5 * _k435);
-    let _k443 = -(0.00014411702531268668 * _k435);
-    let _k444 = _k442 + _k246 + _k443;
-    let _k445 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k436;
-    let _k446 = _k441 * _k445;
-    let _k447 = -2.0453744565e-6 - 0.0038482516772413 * _k435;
-    let _k448 = -(_k440 * _k447);
-    let _k449 = _k446 + _k448;
-    let _k450 = -(3.3497340042275575e-5 * _k436);
-    let _k451 = -(0.00014411702531268668 * _k436);
-    let _k452 = -0.000273082574122304 + _k450 + _k451 + _k279;
-    let _k453 = -(_k440 * _k444) + 0.014 * _k449 + _k441 * _k452;
-    let _k454 = _k453 * _k433;
-    let _k455 = -_k454;
-    let _k456 = _k434 * _k439 + _k455;
-    let _k457 = _k367 * _k359;
-    let _k458 = 0.0086740799087429 * _k358;
-    let _k459 = _k457 + _k458;
-    let _k460 = 0.0086740799087429 * _k74;
-    let _k461 = _k261 * _k75;
-    let _k462 = _k460 + _k461;
-    let _k463 = _k22 * _k23;
-    let _k464 = -1.609852873477455e-7;
-    let _k465 = -(0.0005446477058047093 * _k463) - 0.000615720268358608 * _k22 + _k464
-        + 5.03848448754259e-6 * _k463;
-    let _k466 = _k465 * _k15;
-    let _k467 = _k23 * _k23;
-    let _k468 = -(0.000615720268358608 * _k23);
-    let _k469 = _k22 * _k22;
-    let _k470 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k467
-        + _k468 + _k468 + 0.0005446477058047093 * _k469 + _k275;
-    let _k471 = -_k466 + _k470 * _k16;
-    let _k472 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k469 + 0.0005446477058047093 * _k467 + _k275;
-    let _k473 = _k465 * _k16;
-    let _k474 = -(_k15 * _k472) + _k473;
-    let _k475 = 0.0001647932655248012 + 0.001346088624323094 + _k16 * _k471
-        - _k474 * _k15;
-    let _k476 = -(_k475 * _k3) + _k428;
-    let _k477 = 5.03848448754259e-6 * _k70;
-    let _k478 = 0.0005446477058047093 * _k70;
-    let _k479 = 1.609852873477455e-7 + _k71 * _k477 - _k478 * _k71
+    let _k227 = 0.000615720268358608 * _k71;
+    let _k228 = 0.0005426192213171667 + _k227;
+    let _k229 = -(_k217 * _k200) + _k215 * _k195;
+    let _k230 = -(_k218 * _k195) + _k217 * _k202;
+    let _k231 = -(_k218 * _k200) + _k215 * _k202;
+    let _k232 = 1.0 / (_k229 * _k174 + _k198 * _k230 - _k231 * _k157);
+    let _k233 = _k232 * _k231;
+    let _k234 = _k232 * (_k198 * _k202 - _k174 * _k200);
+    let _k235 = _k232 * (_k198 * _k218 - _k215 * _k174);
+    let _k236 = -(2.0 * _k7 * _k233) + _k32 * _k234 - 2.0 * _k50 * _k235;
+    let _k237 = 2.0453744565e-6 - 0.0038482516772413 * _k70;
+    let _k238 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k71;
+    let _k239 = -(_k72 * _k237) + _k238 * _k73;
+    let _k240 = _k239 * _k75;
+    let _k241 = -_k240 - 0.0086740799087429 * _k74;
+    let _k242 = 0.00014411702531268668 * _k70;
+    let _k243 = 3.3497340042275575e-5 * _k70;
+    let _k244 = _k242 + _k243;
+    let _k245 = _k73 * _k244;
+    let _k246 = 0.00014411702531268668 * _k71;
+    let _k247 = 3.3497340042275575e-5 * _k71;
+    let _k248 = _k246 + _k247;
+    let _k249 = _k72 * _k248;
+    let _k250 = 0.0038482516772413 * _k72 * _k71 + 0.0038482516772413 * _k73 * _k70;
+    let _k251 = 0.014 * _k250;
+    let _k252 = _k245 + _k249 + _k251;
+    let _k253 = _k232 * (-(_k174 * _k195) + _k202 * _k157);
+    let _k254 = _k232 * (_k218 * _k157 - _k217 * _k174);
+    let _k255 = _k232 * _k230;
+    let _k256 = -(_k32 * _k253) + 2.0 * _k254 * _k50 + 2.0 * _k255 * _k7;
+    let _k257 = 0.0005446477058047093 * _k70;
+    let _k258 = -(0.000615720268358608 * _k71);
+    let _k259 = _k71 * _k71;
+    let _k260 = 2.0 * (1.113370774032678e-5 + _k227);
+    let _k261 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k257 * _k70 + _k258 + _k258
+        + 5.03848448754259e-6 * _k259 + _k260;
+    let _k262 = 5.03848448754259e-6 * _k70;
+    let _k263 = 1.609852873477455e-7 + _k71 * _k262 - _k257 * _k71
         - 0.000615720268358608 * _k70;
-    let _k480 = _k72 * _k479;
-    let _k481 = -(0.000615720268358608 * _k71);
-    let _k482 = _k71 * _k71;
-    let _k483 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k478 * _k70 + _k481 + _k481
-        + 5.03848448754259e-6 * _k482 + _k263;
-    let _k484 = -_k480 + _k73 * _k483;
-    let _k485 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k482 + _k263 + _k477 * _k70;
-    let _k486 = _k73 * _k479;
-    let _k487 = -(_k72 * _k485) + _k486;
-    let _k488 = 0.0001647932655248012 + 0.001346088624323094 + _k73 * _k484
-        - _k72 * _k487;
-    let _k489 = -(_k488 * _k74) + _k425;
-    let _k490 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k262 + _k262 + _k263;
-    let _k491 = _k490 * _k75 + _k419;
-    let _k492 = _k283 * _k4;
-    let _k493 = -(0.0086740799087429 * _k3);
-    let _k494 = _k492 + _k493;
-    let _k495 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k262 + _k262 + _k328;
-    let _k496 = _k370 + _k359 * _k495;
-    let _k497 = _k368 * _k359;
-    let _k498 = 0.0001647932655248012 + 0.001346088624323094 + _k310 * _k379
-        - _k380 * _k309;
-    let _k499 = _k497 - _k498 * _k358;
-    let _k500 = -(0.0086740799087429 * _k433);
-    let _k501 = _k449 * _k434;
-    let _k502 = _k500 + _k501;
-    let _k503 = _k435 * _k436;
-    let _k504 = -(0.0005446477058047093 * _k503) - 0.000615720268358608 * _k435 + _k464
-        + 5.03848448754259e-6 * _k503;
-    let _k505 = _k441 * _k504;
-    let _k506 = _k436 * _k436;
-    let _k507 = _k435 * _k435;
-    let _k508 = 0.001016268074265175 + 0.0013868999621022783 + _k438
-        + 0.0005446477058047093 * _k506 + 5.03848448754259e-6 * _k507;
-    let _k509 = _k505 - _k440 * _k508;
-    let _k510 = _k440 * _k504;
-    let _k511 = -(0.000615720268358608 * _k436);
-    let _k512 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k438 + _k511 + _k511
-        + 0.0005446477058047093 * _k507 + 5.03848448754259e-6 * _k506;
-    let _k513 = -_k510 + _k441 * _k512;
-    let _k514 = 0.0001647932655248012 + 0.001346088624323094 - _k440 * _k509
-        + _k441 * _k513;
-    let _k515 = _k434 * _k453;
-    let _k516 = -(_k514 * _k433) + _k515;
-    let _k517 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k262 + _k262 + _k275;
-    let _k518 = _k289 + _k517 * _k4;
-    let _k519 = _k456 * _k433 - 0.0875 * _k459 - 0.0875 * _k462 + _k476 * _k4
-        + _k489 * _k75 + _k74 * _k491 + 0.0875 * _k494 + _k358 * _k496 + _k499 * _k359
-        + 0.0875 * _k502 + _k434 * _k516 + _k518 * _k3;
-    let _k520 = _k393 * _k74;
-    let _k521 = _k74 * _k240 - 0.0875 * _k398 - 0.1946 * _k520 + _k75 * _k399;
-    let _k522 = _k474 * _k16 + _k15 * _k471;
-    let _k523 = 0.0086740799087429 * _k3 - _k492;
-    let _k524 = 7.02001578415e-5 + 0.014 * (_k291 + _k290) + _k305 + _k306;
-    let _k525 = _k524 * _k3;
-    let _k526 = _k522 * _k4 - 0.1946 * _k523 + _k525;
-    let _k527 = -_k461 - 0.0086740799087429 * _k74;
-    let _k528 = _k73 * _k487 + _k72 * _k484;
-    let _k529 = 0.0001636201578415 - 0.014 * (_k251 + _k253) + _k249 + _k259;
-    let _k530 = _k74 * _k529;
-    let _k531 = 0.1946 * _k527 + _k528 * _k75 + _k530;
-    let _k532 = _k470 * _k15 + _k473;
-    let _k533 = _k532 * _k15;
-    let _k534 = _k466 + _k16 * _k472;
-    let _k535 = _k534 * _k16;
-    let _k536 = 0.0001647932655248012 + 4.5093845e-5 + _k533 + _k535;
-    let _k537 = -(_k283 * _k3);
-    let _k538 = -(0.0086740799087429 * _k4);
-    let _k539 = _k537 + _k538;
-    let _k540 = 0.1946 * _k539;
-    let _k541 = _k524 * _k4;
-    let _k542 = _k540 + _k541 - _k522 * _k3;
-    let _k543 = -(_k273 * _k307) - _k536 * _k303 + _k542 - _k413 * _k299;
-    let _k544 = -(_k146 * _k302) + _k64 * _k300 + _k162 * _k301;
-    let _k545 = _k357 * _k358;
-    let _k546 = _k342 * _k358;
-    let _k547 = 0.1946 * _k546;
-    let _k548 = -(0.0875 * _k367);
-    let _k549 = _k545 + _k497 - _k424 * _k349 + _k547 + _k548;
-    let _k550 = -(_k210 * _k237) + _k235 * _k188 + _k236 * _k108;
-    let _k551 = _k441 * _k447;
-    let _k552 = _k440 * _k445;
-    let _k553 = -_k551 - _k552;
-    let _k554 = -(0.014 * _k553);
-    let _k555 = 0.0038482516772413 * _k441 * _k435 + 0.0038482516772413 * _k440 * _k436;
-    let _k556 = -(0.014 * _k555);
-    let _k557 = _k450 + _k451;
-    let _k558 = _k440 * _k557;
-    let _k559 = _k442 + _k443;
-    let _k560 = _k559 * _k441;
-    let _k561 = _k556 + _k558 + _k560;
-    let _k562 = _k324 * _k561;
-    let _k563 = 0.0005426192213171667 + _k437;
-    let _k564 = _k440 * _k452;
-    let _k565 = _k441 * _k444;
-    let _k566 = _k554 - _k562 * _k563 + _k564 + _k565;
-    let _k567 = _k324 * _k563;
-    let _k568 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k262 + _k262
-            + _k438 - _k567 * _k563);
-    let _k569 = _k566 * _k568;
-    let _k570 = _k510 + _k441 * _k508;
-    let _k571 = _k570 * _k441;
-    let _k572 = _k505 + _k440 * _k512;
-    let _k573 = _k440 * _k572;
-    let _k574 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k566 * _k569 + _k571 + _k573
-            - _k562 * _k561);
-    let _k575 = 0.0875 * _k449;
-    let _k576 = _k553 * _k433;
-    let _k577 = -(0.1946 * _k576);
-    let _k578 = _k555 * _k433;
-    let _k579 = -(0.0038482516772413 * _k441 * _k436)
-        + 0.0038482516772413 * _k440 * _k435;
-    let _k580 = 0.014 * _k579 + _k441 * _k557 - _k559 * _k440;
-    let _k581 = -(0.1946 * _k578) + 0.0875 * _k579 + _k434 * _k580 + _k563 * _k433;
-    let _k582 = _k324 * _k581;
-    let _k583 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k262
-        + _k262 + _k438;
-    let _k584 = _k583 * _k433;
-    let _k585 = _k575 + _k577 - _k563 * _k582 + _k515 + _k584;
-    let _k586 = 0.0086740799087429 * _k433;
-    let _k587 = -_k501;
-    let _k588 = _k586 + _k587;
-    let _k589 = 0.1946 * _k588;
-    let _k590 = _k441 * _k509 + _k440 * _k513;
-    let _k591 = _k434 * _k590;
-    let _k592 = -0.0001636201578415 + 0.014 * (_k551 + _k552) + _k564 + _k565;
-    let _k593 = _k592 * _k433;
-    let _k594 = -(_k569 * _k585) + _k589 + _k591 - _k561 * _k582 + _k593;
-    let _k595 = _k574 * _k594;
-    let _k596 = _k434 * _k592;
-    let _k597 = _k555 * _k434;
-    let _k598 = _k434 * _k563 - 0.1946 * _k597 - _k580 * _k433;
-    let _k599 = -(_k590 * _k433);
-    let _k600 = _k434 * _k553;
-    let _k601 = -(0.1946 * _k600);
-    let _k602 = _k324 * _k598;
-    let _k603 = _k434 * _k583;
-    let _k604 = _k601 + _k455 - _k602 * _k563 + _k603;
-    let _k605 = -(0.0086740799087429 * _k434);
-    let _k606 = -(_k449 * _k433);
-    let _k607 = _k605 + _k606;
-    let _k608 = -(0.1946 * _k607);
-    let _k609 = _k596 - _k562 * _k598 + _k599 - _k569 * _k604 + _k608;
-    let _k610 = _k568 * _k604;
-    let _k611 = _k359 * _k381;
-    let _k612 = -(0.0086740799087429 * _k358);
-    let _k613 = -_k457;
-    let _k614 = _k612 + _k613;
-    let _k615 = -(0.1946 * _k614);
-    let _k616 = _k549 * _k350;
-    let _k617 = _k358 * _k383;
-    let _k618 = _k611 + _k615 - _k424 * _k325 - _k348 * _k616 + _k617;
-    let _k619 = -(_k210 * _k242) + _k243 * _k108 + _k241 * _k188;
-    let _k620 = 0.0086740799087429 * _k75;
-    let _k621 = -(_k261 * _k74);
-    let _k622 = _k620 + _k621;
-    let _k623 = -(0.1946 * _k622);
-    let _k624 = _k75 * _k529;
-    let _k625 = _k623 - _k528 * _k74 + _k624;
-    let _k626 = _k72 * _k483 + _k486;
-    let _k627 = _k72 * _k626;
-    let _k628 = _k480 + _k73 * _k485;
-    let _k629 = _k73 * _k628;
-    let _k630 = 0.0001647932655248012 + 4.5093845e-5 + _k627 + _k629;
-    let _k631 = _k625 - _k630 * _k396 - _k395 * _k388 - _k260 * _k397;
-    let _k632 = -(_k64 * _k271) + _k272 * _k146 - _k270 * _k162;
-    let _k633 = -(_k414 * _k415) - _k421 * _k422 - _k424 * _k387
-        + (-(_k427 * _k397) - _k273 * _k430 - _k432 * _k299 + _k519 - _k521 * _k388
-            - _k526 * _k303 - _k531 * _k396) - _k543 * _k544 - _k549 * _k374
-        - _k550 * _k402 - _k595 * _k609 - _k585 * _k610 - _k386 * _k618 - _k598 * _k582
-        - _k619 * _k631 - _k308 * _k632;
-    let _k634 = 0.01169101578415 + _k339 + _k341;
-    let _k635 = 0.0875 * _k377;
-    let _k636 = 2.0 * (-(0.1946 * _k634) + _k635);
-    let _k637 = -0.01169101578415 + _k551 + _k552;
-    let _k638 = -(0.0875 * _k607);
-    let _k639 = 2.0 * (0.1946 * _k637 + _k638);
-    let _k640 = -0.01169101578415 + _k251 + _k253;
-    let _k641 = 0.0875 * _k622;
-    let _k642 = 2.0 * (0.1946 * _k640 + _k641);
-    let _k643 = -(0.0875 * _k539);
-    let _k644 = 0.01169101578415 + _k291 + _k290;
-    let _k645 = 2.0 * (_k643 - 0.1946 * _k644);
-    let _k646 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k636 + (_k488 * _k75 + _k418) * _k75
-        + (_k490 * _k74 + _k425) * _k74 + _k639 + _k359 * (_k498 * _k359 + _k369)
-        + (_k288 + _k475 * _k4) * _k4 + _k358 * (_k497 + _k358 * _k495)
-        + (_k439 * _k433 + _k515) * _k433 + _k642 + _k645 + (_k428 + _k517 * _k3) * _k3)
-        + (_k434 * (_k454 + _k434 * _k514));
-    let _k647 = _k356 * _k618;
-    let _k648 = _k324 * _k424;
-    let _k649 = _k568 * _k585;
-    let _k650 = 1.0
-        / (-(_k619 * (_k531 - _k550 * _k395 - _k619 * _k630 - _k260 * _k422))
-            - (-(_k295 * _k632) + _k432 - _k413 * _k544 - 0.0005426192213171667 * _k415)
-                * _k415
-            + (-(_k619 * _k531) - _k430 * _k632 + _k646 - _k427 * _k422 - _k521 * _k550
-                - _k432 * _k415 - _k544 * _k526) - _k618 * _k647 - _k648 * _k424
-            - (_k427 - _k619 * _k260 - _k550 * _k240 - _k422 * _k264) * _k422
-            - (-(_k295 * _k415) + _k430 - _k276 * _k632 - _k544 * _k307) * _k632
-            - _k649 * _k585
-            - _k544 * (-(_k544 * _k536) + _k526 - _k413 * _k415 - _k632 * _k307)
-            - _k595 * _k594 - _k581 * _k582
-            - _k550
-                * (_k521 - _k240 * _k422 - 0.0005426192213171667 * _k550 - _k619 * _k395)
-            - _k549 * _k616);
-    let _k651 = _k633 * _k650;
-    let _k652 = 0.0875 * _k607;
-    let _k653 = -(0.0875 * _k377);
-    let _k654 = -(0.0875 * _k622);
-    let _k655 = 0.0875 * _k539;
-    let _k656 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k636 - _k516 * _k433 + _k652 + _k652
-        - _k476 * _k3 + _k456 * _k434 + _k639 + _k75 * _k491 - _k489 * _k74 + _k653
-        + _k653)
-        + (-(_k499 * _k358) + _k642 + _k645 + _k359 * _k496 + _k654 + _k654 + _k655
-            + _k655 + _k518 * _k4);
-    let _k657 = _k574 * _k609;
-    let _k658 = 1.0
-        / (-(_k273 * _k308) - _k386 * _k385 - _k387 * _k364 - _k402 * _k388
-            - _k633 * _k651 - _k604 * _k610 - _k299 * _k414
-            + (-(_k401 * _k388) + _k656 - _k303 * _k542 - _k420 * _k397 - _k273 * _k294
-                - _k409 * _k299 - _k625 * _k396) - _k543 * _k303 - _k374 * _k373
-            - _k602 * _k598 - _k657 * _k609 - _k631 * _k396 - _k421 * _k397);
-    let _k659 = 2.0 * _k296 * _k58 - 2.0 * _k29 * _k297 + _k298 * _k12;
-    let _k660 = 2.0 * _k272 * _k29 - _k270 * _k12 - 2.0 * _k271 * _k58;
-    let _k661 = _k12 * _k301 - 2.0 * _k29 * _k302 + 2.0 * _k300 * _k58;
-    let _k662 = _k283 - _k295 * _k659 - _k660 * _k276 - _k661 * _k307;
-    let _k663 = _k500 + _k457 + _k460 + _k492 + _k501 + _k458 + _k493 + _k461;
-    let _k664 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k537 + _k375 + _k605 + _k620 + _k538 + _k606 + _k621 + _k376;
-    let _k665 = _k324 * _k579;
-    let _k666 = -(_k665 * _k563) + _k446 + _k448;
-    let _k667 = _k568 * _k666;
-    let _k668 = -(_k569 * _k666) - _k579 * _k562;
-    let _k669 = _k574 * _k668;
-    let _k670 = -(_k361 * _k349) + _k365 + _k366;
-    let _k671 = _k350 * _k670;
-    let _k672 = -(_k361 * _k325) - _k348 * _k671;
-    let _k673 = -(_k660 * _k295) - 0.0005426192213171667 * _k659 + _k405 - _k413 * _k661;
-    let _k674 = _k324 * _k361;
-    let _k675 = -(_k234 * _k260) - _k395 * _k238 - _k630 * _k244;
-    let _k676 = -(_k536 * _k661) - _k413 * _k659 - _k660 * _k307;
-    let _k677 = -(_k395 * _k244) - 0.0005426192213171667 * _k238 - _k240 * _k234 + _k398;
-    let _k678 = -(_k660 * _k430) - _k664 - _k526 * _k661 - _k531 * _k244 - _k521 * _k238
-        - _k432 * _k659 - _k427 * _k234 - _k662 * _k632 - _k667 * _k585 - _k669 * _k594
-        - _k422 * _k265 - _k672 * _k647 - _k673 * _k415 - _k424 * _k674 - _k619 * _k675
-        - _k544 * _k676 - _k550 * _k677 - _k616 * _k670 - _k579 * _k582;
-    let _k679 = _k678 * _k650;
-    let _k680 = -(_k361 * _k387) - _k662 * _k273
-        + (-(_k420 * _k234) - _k625 * _k244 + _k663 - _k661 * _k542 - _k238 * _k401
-            - _k660 * _k294 - _k409 * _k659) - _k397 * _k265 - _k633 * _k679
-        - _k673 * _k299 - _k676 * _k303 - _k386 * _k672 - _k665 * _k598 - _k677 * _k388
-        - _k396 * _k675 - _k666 * _k610 - _k374 * _k670 - _k609 * _k669;
-    let _k681 = _k658 * _k680;
-    let _k682 = _k324 * _k555;
-    let _k683 = _k682 * _k434;
-    let _k684 = -(_k683 * _k563) + _k600;
-    let _k685 = -(_k683 * _k561) - _k684 * _k569 + _k605 + _k606;
-    let _k686 = _k574 * _k685;
-    let _k687 = 2.0 * _k298 * _k2 - 2.0 * _k35 * _k297 + _k296 * _k65;
-    let _k688 = -(2.0 * _k35 * _k302) + 2.0 * _k2 * _k301 + _k300 * _k65;
-    let _k689 = -(2.0 * _k270 * _k2) - _k271 * _k65 + 2.0 * _k272 * _k35;
-    let _k690 = -(_k413 * _k688) - 0.0005426192213171667 * _k687 - _k689 * _k295 + _k404;
-    let _k691 = _k556 - 0.0875 * _k597 + _k558 + _k560;
-    let _k692 = _k272 * _k142 - _k159 * _k270 - _k271 * _k49;
-    let _k693 = -(_k688 * _k307) - _k276 * _k689 - _k687 * _k295 + _k293;
-    let _k694 = -(_k297 * _k142) + _k296 * _k49 + _k298 * _k159;
-    let _k695 = _k324 * _k691;
-    let _k696 = -(0.0875 * _k600);
-    let _k697 = _k696 + _k554 - _k695 * _k563 + _k564 + _k565;
-    let _k698 = 0.0001647932655248012 + 4.5093845e-5 + _k571 + _k573 - _k695 * _k561
-        - _k569 * _k697 + _k638;
-    let _k699 = _k574 * _k698;
-    let _k700 = _k211 * _k233 - _k189 * _k231 - _k110 * _k232;
-    let _k701 = _k235 * _k65 - 2.0 * _k35 * _k237 + 2.0 * _k236 * _k2;
-    let _k702 = 2.0 * _k35 * _k233 - 2.0 * _k2 * _k232 - _k231 * _k65;
-    let _k703 = _k241 * _k65 - 2.0 * _k242 * _k35 + 2.0 * _k2 * _k243;
-    let _k704 = _k416 - _k701 * _k240 - _k702 * _k264 - _k703 * _k260;
-    let _k705 = _k317 * _k324;
-    let _k706 = _k705 * _k359;
-    let _k707 = _k371 - _k706 * _k337;
-    let _k708 = _k707 * _k350;
-    let _k709 = 0.0875 * _k371;
-    let _k710 = 0.0875 * _k363 + _k316 + _k318 + _k322;
-    let _k711 = _k709 + _k343 + _k345 - _k349 * _k710 + _k347;
-    let _k712 = _k159 * _k301 - _k142 * _k302 + _k300 * _k49;
-    let _k713 = -(_k211 * _k237) + _k236 * _k110 + _k235 * _k189;
-    let _k714 = -(_k242 * _k211) + _k189 * _k241 + _k110 * _k243;
-    let _k715 = _k532 * _k16 - _k534 * _k15;
-    let _k716 = _k310 * _k335 - _k354 * _k309;
-    let _k717 = _k626 * _k73 - _k72 * _k628;
-    let _k718 = _k441 * _k572 - _k440 * _k570;
-    let _k719 = _k715 * _k4 + _k359 * _k716 - 0.1946 * _k462 + _k530 + _k717 * _k75
-        + 0.1946 * _k459 + 0.1946 * _k494 + _k593 + _k525 - 0.1946 * _k502
-        + _k718 * _k434 + _k617;
-    let _k720 = _k324 * _k710;
-    let _k721 = _k249 + 0.0875 * _k416 + _k255 + _k259;
-    let _k722 = _k721 - _k714 * _k260 - _k700 * _k264 - _k240 * _k713;
-    let _k723 = -(0.0875 * _k293) + _k304 + _k305 + _k306;
-    let _k724 = -(_k276 * _k692) - _k712 * _k307 - _k694 * _k295 + _k723;
-    let _k725 = _k390 + _k392 + 0.0875 * _k400 + _k394;
-    let _k726 = -(_k395 * _k714) + _k725 - _k700 * _k240 - 0.0005426192213171667 * _k713;
-    let _k727 = _k410 - 0.0875 * _k404 + _k411 + _k412;
-    let _k728 = -(0.0005426192213171667 * _k694) - _k712 * _k413 + _k727 - _k692 * _k295;
-    let _k729 = 0.0001647932655248012 + 4.5093845e-5 + _k643 + _k533 + _k535;
-    let _k730 = -(_k712 * _k536) - _k692 * _k307 - _k413 * _k694 + _k729;
-    let _k731 = _k350 * _k711;
-    let _k732 = 0.0001647932655248012 + 4.5093845e-5 - _k710 * _k325 - _k731 * _k348
-        + _k336 + _k355 + _k635;
-    let _k733 = _k732 * _k356;
-    let _k734 = 0.0001647932655248012 + 4.5093845e-5 + _k627 + _k629 + _k641;
-    let _k735 = _k734 - _k630 * _k714 - _k700 * _k260 - _k395 * _k713;
-    let _k736 = -(_k712 * _k526) - _k521 * _k713 - _k531 * _k714 - _k700 * _k427 + _k719
-        - _k432 * _k694 - _k692 * _k430 - _k424 * _k720 - _k722 * _k422 - _k649 * _k697
-        - _k699 * _k594 - _k632 * _k724 - _k550 * _k726 - _k728 * _k415 - _k582 * _k691
-        - _k544 * _k730 - _k733 * _k618 - _k619 * _k735 - _k616 * _k711;
-    let _k737 = _k650 * _k736;
-    let _k738 = _k400 - _k702 * _k240 - _k395 * _k703 - 0.0005426192213171667 * _k701;
-    let _k739 = -(_k395 * _k701) + _k622 - _k702 * _k260 - _k703 * _k630;
-    let _k740 = _k684 * _k568;
-    let _k741 = _k375 + _k376 - _k708 * _k348 - _k706 * _k323;
-    let _k742 = _k741 * _k356;
-    let _k743 = _k539 - _k689 * _k307 - _k413 * _k687 - _k536 * _k688;
-    let _k744 = -(_k550 * _k738) - _k619 * _k739 - _k585 * _k740
-        + (-(_k432 * _k687) - _k521 * _k701 - _k688 * _k526 - _k689 * _k430
-            - _k531 * _k703 - _k702 * _k427) - _k690 * _k415 - _k424 * _k706
-        - _k742 * _k618 - _k707 * _k616 - _k595 * _k685 - _k581 * _k683 - _k704 * _k422
-        - _k544 * _k743 - _k693 * _k632;
-    let _k745 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k637 + _k596 + _k623 + _k540 - _k715 * _k3
-        + _k541 - 0.0875 * _k640 + _k378 - _k358 * _k716 + _k608 + 0.0875 * _k644
-        + _k624) + (-(_k717 * _k74) - 0.0875 * _k634 + _k384 - _k718 * _k433);
-    let _k746 = -(_k695 * _k598) - _k374 * _k711
-        + (-(_k712 * _k542) + _k745 - _k692 * _k294 - _k625 * _k714 - _k401 * _k713
-            - _k409 * _k694 - _k420 * _k700) - _k273 * _k724 - _k726 * _k388
-        - _k299 * _k728 - _k610 * _k697 - _k722 * _k397 - _k609 * _k699 - _k651 * _k736
-        - _k387 * _k710 - _k385 * _k733 - _k396 * _k735 - _k730 * _k303;
-    let _k747 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k291
-        + _k290 + _k251 + _k253 + _k551 + _k339 + _k341 + _k552;
-    let _k748 = -(_k684 * _k610) - _k303 * _k743 - _k374 * _k707 - _k683 * _k598
-        - _k704 * _k397 - _k386 * _k741 - _k706 * _k364 - _k686 * _k609 - _k651 * _k744
-        - _k738 * _k388 - _k273 * _k693 - _k690 * _k299 - _k739 * _k396
-        + (-(_k409 * _k687) - _k747 - _k703 * _k625 - _k420 * _k702 - _k294 * _k689
-            - _k701 * _k401 - _k688 * _k542);
-    let _k749 = _k658 * _k748;
-    let _k750 = -(_k683 * _k691) - _k692 * _k693 - _k694 * _k690 - _k685 * _k699
-        - _k700 * _k704 - _k708 * _k711 - _k737 * _k744 - _k741 * _k733 - _k738 * _k713
-        - _k712 * _k743 - _k740 * _k697 - _k746 * _k749 - _k706 * _k710
-        + (-(_k721 * _k702) - _k701 * _k725 - _k687 * _k727 - _k723 * _k689
-            - _k703 * _k734 - _k688 * _k729 + _k664) - _k739 * _k714;
-    let _k751 = _k568 * _k697;
-    let _k752 = _k658 * _k746;
-    let _k753 = -(0.1946 * _k637);
-    let _k754 = -(0.1946 * _k640);
-    let _k755 = 0.1946 * _k644;
-    let _k756 = 0.1946 * _k634;
-    let _k757 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+    let _k264 = _k73 * _k263;
+    let _k265 = _k72 * _k261 + _k264;
+    let _k266 = _k72 * _k265;
+    let _k267 = _k72 * _k263;
+    let _k268 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k259 + _k260 + _k262 * _k70;
+    let _k269 = _k267 + _k73 * _k268;
+    let _k270 = _k73 * _k269;
+    let _k271 = 0.0001647932655248012 + 4.5093845e-5 + _k266 + _k270;
+    let _k272 = _k232 * (_k198 * _k217 - _k215 * _k157);
+    let _k273 = _k232 * _k229;
+    let _k274 = _k232 * (-(_k157 * _k200) + _k198 * _k195);
+    let _k275 = 2.0 * _k50 * _k272 + 2.0 * _k7 * _k273 - _k274 * _k32;
+    let _k276 = -3.9595442777388946e-8;
+    let _k277 = _k242 + _k276 + _k243;
+    let _k278 = _k73 * _k277;
+    let _k279 = _k73 * _k237;
+    let _k280 = _k72 * _k238;
+    let _k281 = -_k279 - _k280;
+    let _k282 = 0.014 * _k281;
+    let _k283 = 0.000273082574122304 + 0.0002730308797879413 + _k246 + _k247;
+    let _k284 = _k72 * _k283;
+    let _k285 = _k278 + _k282 + _k284;
+    let _k286 = _k241 - _k252 * _k256 - _k271 * _k275 - _k236 * _k285;
+    let (_k287, _k288) = ::libm::sincos(FR_HFE);
+    let (_k289, _k290) = ::libm::sincos(FR_KFE);
+    let _k291 = 0.0038482516772413 * _k288 * _k289 + 0.0038482516772413 * _k287 * _k290;
+    let (_k292, _k293) = ::libm::sincos(FR_HAA);
+    let _k294 = _k291 * _k292;
+    let _k295 = 1.0 / 0.0005426192213171667;
+    let _k296 = _k295 * _k291;
+    let _k297 = _k296 * _k292;
+    let _k298 = -(_k63 * _k145) + _k54 * _k141;
+    let _k299 = _k145 * _k57 - _k137 * _k54;
+    let _k300 = _k141 * _k57 - _k137 * _k63;
+    let _k301 = 1.0 / (_k161 * _k298 + _k160 * _k299 - _k158 * _k300);
+    let _k302 = _k301 * (-(_k141 * _k161) + _k160 * _k137);
+    let _k303 = _k301 * (_k160 * _k57 - _k63 * _k161);
+    let _k304 = _k301 * _k300;
+    let _k305 = -(2.0 * _k50 * _k302) + _k303 * _k32 - 2.0 * _k304 * _k7;
+    let _k306 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k23;
+    let _k307 = _k15 * _k306;
+    let _k308 = -2.0453744565e-6 - 0.0038482516772413 * _k22;
+    let _k309 = _k308 * _k16;
+    let _k310 = -_k307 - _k309;
+    let _k311 = _k310 * _k3;
+    let _k312 = _k16 * _k306 - _k308 * _k15;
+    let _k313 = _k312 * _k4;
+    let _k314 = 0.0086740799087429 * _k3 - _k313;
+    let _k315 = _k301 * _k299;
+    let _k316 = (-(_k145 * _k161) + _k158 * _k137) * _k301;
+    let _k317 = _k301 * (-(_k54 * _k161) + _k158 * _k57);
+    let _k318 = 2.0 * _k7 * _k315 + 2.0 * _k50 * _k316 - _k32 * _k317;
+    let _k319 = _k250 * _k74;
+    let _k320 = 0.0038482516772413 * _k23 * _k15 + 0.0038482516772413 * _k22 * _k16;
+    let _k321 = _k320 * _k3;
+    let _k322 = _k301 * (_k160 * _k54 - _k158 * _k63);
+    let _k323 = _k301 * _k298;
+    let _k324 = _k301 * (_k160 * _k145 - _k158 * _k141);
+    let _k325 = -(_k32 * _k322) + 2.0 * _k323 * _k7 + 2.0 * _k50 * _k324;
+    let _k326 = _k74 * _k281;
+    let _k327 = -(_k210 * _k274) + _k273 * _k108 + _k272 * _k188;
+    let _k328 = -(_k72 * _k268) + _k264;
+    let _k329 = -_k267 + _k73 * _k261;
+    let _k330 = _k73 * _k328 + _k72 * _k329;
+    let _k331 = 0.0001636201578415 - 0.014 * (_k279 + _k280) + _k278 + _k284;
+    let _k332 = _k74 * _k331;
+    let _k333 = 0.1946 * _k241 + _k330 * _k75 + _k332;
+    let _k334 = -(_k210 * _k253) + _k254 * _k188 + _k255 * _k108;
+    let _k335 = -(_k233 * _k108) - _k235 * _k188 + _k210 * _k234;
+    let _k336 = 0.000615720268358608 * _k23;
+    let _k337 = 0.0005426192213171667 + _k336;
+    let _k338 = -(_k64 * _k302) + _k303 * _k146 - _k304 * _k162;
+    let _k339 = -(0.0038482516772413 * _k23 * _k16) + 0.0038482516772413 * _k22 * _k15;
+    let _k340 = -(3.3497340042275575e-5 * _k22);
+    let _k341 = -(0.00014411702531268668 * _k22);
+    let _k342 = _k340 + _k341;
+    let _k343 = -(3.3497340042275575e-5 * _k23);
+    let _k344 = -(0.00014411702531268668 * _k23);
+    let _k345 = _k343 + _k344;
+    let _k346 = 0.014 * _k339 - _k15 * _k342 + _k16 * _k345;
+    let _k347 = 0.1946 * _k321 + _k337 * _k3 + 0.0875 * _k339 + _k346 * _k4;
+    let _k348 = -(0.014 * _k320);
+    let _k349 = _k16 * _k342;
+    let _k350 = _k15 * _k345;
+    let _k351 = _k348 + _k349 + _k350;
+    let _k352 = -(_k146 * _k317) + _k64 * _k316 + _k162 * _k315;
+    let _k353 = _k64 * _k324 - _k146 * _k322 + _k323 * _k162;
+    let _k354 = -0.0002730308797879413;
+    let _k355 = -0.000273082574122304 + _k343 + _k344 + _k354;
+    let _k356 = _k340 + _k276 + _k341;
+    let _k357 = _k16 * _k355 + 0.014 * _k312 - _k15 * _k356;
+    let _k358 = _k357 * _k4;
+    let _k359 = -1.113370774032678e-5;
+    let _k360 = 2.0 * (1.113370774032678e-5 + _k336);
+    let _k361 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359
+        + _k359 + _k360;
+    let _k362 = _k358 + _k361 * _k3 + 0.1946 * _k311 + 0.0875 * _k312;
+    let (_k363, _k364) = ::libm::sincos(HL_HFE);
+    let (_k365, _k366) = ::libm::sincos(HL_KFE);
+    let _k367 = 2.0453744565e-6 - 0.0038482516772413 * _k365;
+    let _k368 = _k364 * _k367;
+    let _k369 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k366;
+    let _k370 = _k369 * _k363;
+    let _k371 = 0.01169101578415 + _k368 + _k370;
+    let (_k372, _k373) = ::libm::sincos(HL_HAA);
+    let _k374 = 0.0086740799087429 * _k373;
+    let _k375 = -(_k367 * _k363);
+    let _k376 = _k364 * _k369;
+    let _k377 = _k375 + _k376;
+    let _k378 = -(_k377 * _k372);
+    let _k379 = _k374 + _k378;
+    let _k380 = 0.0875 * _k379;
+    let _k381 = 2.0 * (-(0.1946 * _k371) + _k380);
+    let _k382 = 0.0001647932655248012 + 0.001346088624323094 + _k73 * _k329
+        - _k72 * _k328;
+    let _k383 = -(_k72 * _k277) + _k73 * _k283 - 0.014 * _k239;
+    let _k384 = _k383 * _k74;
+    let _k385 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k359 + _k359 + _k260;
+    let _k386 = _k383 * _k75;
+    let _k387 = -2.0453744565e-6 - 0.0038482516772413 * _k289;
+    let _k388 = _k288 * _k387;
+    let _k389 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k290;
+    let _k390 = _k287 * _k389;
+    let _k391 = -0.01169101578415 + _k388 + _k390;
+    let _k392 = -(0.0086740799087429 * _k293);
+    let _k393 = _k288 * _k389;
+    let _k394 = -(_k287 * _k387);
+    let _k395 = _k393 + _k394;
+    let _k396 = -(_k395 * _k292);
+    let _k397 = _k392 + _k396;
+    let _k398 = -(0.0875 * _k397);
+    let _k399 = 2.0 * (0.1946 * _k391 + _k398);
+    let _k400 = 5.03848448754259e-6 * _k366;
+    let _k401 = 0.000615720268358608 * _k366;
+    let _k402 = 2.0 * (1.113370774032678e-5 + _k401);
+    let _k403 = -(0.000615720268358608 * _k366);
+    let _k404 = _k365 * _k365;
+    let _k405 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k400 * _k366 + _k402 + _k403
+        + _k403 + 0.0005446477058047093 * _k404;
+    let _k406 = 0.0005446477058047093 * _k366;
+    let _k407 = 1.609852873477455e-7 + _k400 * _k365 - _k406 * _k365
+        - 0.000615720268358608 * _k365;
+    let _k408 = _k363 * _k407;
+    let _k409 = _k364 * _k405 - _k408;
+    let _k410 = 0.001016268074265175 + 0.0013868999621022783 + _k366 * _k406 + _k402
+        + 5.03848448754259e-6 * _k404;
+    let _k411 = _k364 * _k407;
+    let _k412 = -(_k410 * _k363) + _k411;
+    let _k413 = 0.0001647932655248012 + 0.001346088624323094 + _k364 * _k409
+        - _k412 * _k363;
+    let _k414 = 3.3497340042275575e-5 * _k365;
+    let _k415 = 0.00014411702531268668 * _k365;
+    let _k416 = _k414 + _k276 + _k415;
+    let _k417 = 0.00014411702531268668 * _k366;
+    let _k418 = 3.3497340042275575e-5 * _k366;
+    let _k419 = 0.000273082574122304 + 0.0002730308797879413 + _k417 + _k418;
+    let _k420 = -(_k416 * _k363) - 0.014 * _k377 + _k364 * _k419;
+    let _k421 = _k420 * _k372;
+    let _k422 = _k357 * _k3;
+    let _k423 = _k22 * _k23;
+    let _k424 = -1.609852873477455e-7;
+    let _k425 = -(0.0005446477058047093 * _k423) - 0.000615720268358608 * _k22 + _k424
+        + 5.03848448754259e-6 * _k423;
+    let _k426 = _k425 * _k15;
+    let _k427 = _k23 * _k23;
+    let _k428 = -(0.000615720268358608 * _k23);
+    let _k429 = _k22 * _k22;
+    let _k430 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k427
+        + _k428 + _k428 + 0.0005446477058047093 * _k429 + _k360;
+    let _k431 = -_k426 + _k430 * _k16;
+    let _k432 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k429 + 0.0005446477058047093 * _k427 + _k360;
+    let _k433 = _k425 * _k16;
+    let _k434 = -(_k15 * _k432) + _k433;
+    let _k435 = 0.0001647932655248012 + 0.001346088624323094 + _k16 * _k431
+        - _k434 * _k15;
+    let _k436 = _k420 * _k373;
+    let _k437 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k359 + _k359 + _k402;
+    let _k438 = 0.000615720268358608 * _k290;
+    let _k439 = 2.0 * (1.113370774032678e-5 + _k438);
+    let _k440 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k359 + _k359 + _k439;
+    let _k441 = -(3.3497340042275575e-5 * _k289);
+    let _k442 = -(0.00014411702531268668 * _k289);
+    let _k443 = _k441 + _k276 + _k442;
+    let _k444 = -(3.3497340042275575e-5 * _k290);
+    let _k445 = -(0.00014411702531268668 * _k290);
+    let _k446 = -0.000273082574122304 + _k444 + _k445 + _k354;
+    let _k447 = -(_k287 * _k443) + 0.014 * _k395 + _k288 * _k446;
+    let _k448 = _k293 * _k447;
+    let _k449 = -0.01169101578415 + _k279 + _k280;
+    let _k450 = 0.0086740799087429 * _k75;
+    let _k451 = -(_k239 * _k74);
+    let _k452 = _k450 + _k451;
+    let _k453 = 0.0875 * _k452;
+    let _k454 = 2.0 * (0.1946 * _k449 + _k453);
+    let _k455 = -(_k312 * _k3);
+    let _k456 = -(0.0086740799087429 * _k4);
+    let _k457 = _k455 + _k456;
+    let _k458 = -(0.0875 * _k457);
+    let _k459 = 0.01169101578415 + _k309 + _k307;
+    let _k460 = 2.0 * (_k458 - 0.1946 * _k459);
+    let _k461 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k359 + _k359 + _k360;
+    let _k462 = _k447 * _k292;
+    let _k463 = _k289 * _k290;
+    let _k464 = -(0.0005446477058047093 * _k463) - 0.000615720268358608 * _k289 + _k424
+        + 5.03848448754259e-6 * _k463;
+    let _k465 = _k288 * _k464;
+    let _k466 = _k290 * _k290;
+    let _k467 = _k289 * _k289;
+    let _k468 = 0.001016268074265175 + 0.0013868999621022783 + _k439
+        + 0.0005446477058047093 * _k466 + 5.03848448754259e-6 * _k467;
+    let _k469 = _k465 - _k287 * _k468;
+    let _k470 = _k287 * _k464;
+    let _k471 = -(0.000615720268358608 * _k290);
+    let _k472 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k439 + _k471 + _k471
+        + 0.0005446477058047093 * _k467 + 5.03848448754259e-6 * _k466;
+    let _k473 = -_k470 + _k288 * _k472;
+    let _k474 = 0.0001647932655248012 + 0.001346088624323094 - _k287 * _k469
+        + _k288 * _k473;
+    let _k475 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k381 + (_k382 * _k75 + _k384) * _k75
+        + (_k385 * _k74 + _k386) * _k74 + _k399 + _k373 * (_k413 * _k373 + _k421)
+        + (_k422 + _k435 * _k4) * _k4 + _k372 * (_k436 + _k372 * _k437)
+        + (_k440 * _k292 + _k448) * _k292 + _k454 + _k460 + (_k358 + _k461 * _k3) * _k3)
+        + (_k293 * (_k462 + _k293 * _k474));
+    let _k476 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359
+        + _k359 + _k260;
+    let _k477 = -(0.0875 * _k239) + _k74 * _k476 + _k386 - 0.1946 * _k326;
+    let _k478 = 0.0038482516772413 * _k72 * _k70 - 0.0038482516772413 * _k73 * _k71;
+    let _k479 = _k73 * _k248 - 0.014 * _k478 - _k72 * _k244;
+    let _k480 = _k74 * _k228 - 0.0875 * _k478 - 0.1946 * _k319 + _k75 * _k479;
+    let _k481 = _k434 * _k16 + _k15 * _k431;
+    let _k482 = _k16 * _k356;
+    let _k483 = _k15 * _k355;
+    let _k484 = 7.02001578415e-5 + 0.014 * (_k309 + _k307) + _k482 + _k483;
+    let _k485 = _k484 * _k3;
+    let _k486 = _k481 * _k4 - 0.1946 * _k314 + _k485;
+    let _k487 = _k363 * _k409 + _k364 * _k412;
+    let _k488 = _k373 * _k487;
+    let _k489 = -(0.0086740799087429 * _k372);
+    let _k490 = _k377 * _k373;
+    let _k491 = -_k490;
+    let _k492 = _k489 + _k491;
+    let _k493 = -(0.1946 * _k492);
+    let _k494 = 0.0038482516772413 * _k363 * _k365 - 0.0038482516772413 * _k364 * _k366;
+    let _k495 = 0.0038482516772413 * _k366 * _k363 + 0.0038482516772413 * _k364 * _k365;
+    let _k496 = _k495 * _k372;
+    let _k497 = 0.0005426192213171667 + _k401;
+    let _k498 = _k414 + _k415;
+    let _k499 = _k417 + _k418;
+    let _k500 = -(_k498 * _k363) + _k364 * _k499 - 0.014 * _k494;
+    let _k501 = -(0.0875 * _k494) + 0.1946 * _k496 + _k372 * _k497 + _k373 * _k500;
+    let _k502 = _k363 * _k499;
+    let _k503 = 0.014 * _k495;
+    let _k504 = _k364 * _k498;
+    let _k505 = _k502 + _k503 + _k504;
+    let _k506 = _k295 * _k505;
+    let _k507 = -_k368 - _k370;
+    let _k508 = 0.014 * _k507;
+    let _k509 = _k419 * _k363;
+    let _k510 = _k416 * _k364;
+    let _k511 = -(_k497 * _k506) + _k508 + _k509 + _k510;
+    let _k512 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359
+        + _k359 + _k402;
+    let _k513 = _k512 * _k372;
+    let _k514 = _k295 * _k497;
+    let _k515 = _k507 * _k372;
+    let _k516 = 0.1946 * _k515;
+    let _k517 = -(0.0875 * _k377);
+    let _k518 = _k513 + _k436 - _k501 * _k514 + _k516 + _k517;
+    let _k519 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359 + _k359
+            - _k514 * _k497 + _k402);
+    let _k520 = _k518 * _k519;
+    let _k521 = -7.02001578415e-5 + _k509 - 0.014 * (_k368 + _k370) + _k510;
+    let _k522 = _k372 * _k521;
+    let _k523 = _k488 + _k493 - _k501 * _k506 - _k511 * _k520 + _k522;
+    let _k524 = _k405 * _k363 + _k411;
+    let _k525 = _k524 * _k363;
+    let _k526 = _k519 * _k511;
+    let _k527 = _k408 + _k364 * _k410;
+    let _k528 = _k364 * _k527;
+    let _k529 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k505 * _k506 + _k525 - _k511 * _k526
+            + _k528);
+    let _k530 = _k529 * _k523;
+    let _k531 = _k295 * _k501;
+    let _k532 = -(0.014 * _k310);
+    let _k533 = _k532 + _k482 + _k483;
+    let _k534 = 0.0005426192213171667 + _k438;
+    let _k535 = _k295 * _k534;
+    let _k536 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359 + _k359
+            + _k439 - _k535 * _k534);
+    let _k537 = 0.0875 * _k395;
+    let _k538 = -_k388 - _k390;
+    let _k539 = _k538 * _k292;
+    let _k540 = -(0.1946 * _k539);
+    let _k541 = -(0.0038482516772413 * _k288 * _k290)
+        + 0.0038482516772413 * _k287 * _k289;
+    let _k542 = _k444 + _k445;
+    let _k543 = _k441 + _k442;
+    let _k544 = 0.014 * _k541 + _k288 * _k542 - _k543 * _k287;
+    let _k545 = -(0.1946 * _k294) + 0.0875 * _k541 + _k293 * _k544 + _k534 * _k292;
+    let _k546 = _k295 * _k545;
+    let _k547 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359
+        + _k359 + _k439;
+    let _k548 = _k547 * _k292;
+    let _k549 = _k537 + _k540 - _k534 * _k546 + _k448 + _k548;
+    let _k550 = _k536 * _k549;
+    let _k551 = _k430 * _k15 + _k433;
+    let _k552 = _k551 * _k15;
+    let _k553 = _k426 + _k16 * _k432;
+    let _k554 = _k553 * _k16;
+    let _k555 = 0.0001647932655248012 + 4.5093845e-5 + _k552 + _k554;
+    let _k556 = -(0.014 * _k538);
+    let _k557 = -(0.014 * _k291);
+    let _k558 = _k287 * _k542;
+    let _k559 = _k543 * _k288;
+    let _k560 = _k557 + _k558 + _k559;
+    let _k561 = _k295 * _k560;
+    let _k562 = _k287 * _k446;
+    let _k563 = _k288 * _k443;
+    let _k564 = _k556 - _k561 * _k534 + _k562 + _k563;
+    let _k565 = _k564 * _k536;
+    let _k566 = _k470 + _k288 * _k468;
+    let _k567 = _k566 * _k288;
+    let _k568 = _k465 + _k287 * _k472;
+    let _k569 = _k287 * _k568;
+    let _k570 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k564 * _k565 + _k567 + _k569
+            - _k561 * _k560);
+    let _k571 = 0.0086740799087429 * _k292;
+    let _k572 = _k395 * _k293;
+    let _k573 = -_k572;
+    let _k574 = _k571 + _k573;
+    let _k575 = 0.1946 * _k574;
+    let _k576 = _k288 * _k469 + _k287 * _k473;
+    let _k577 = _k293 * _k576;
+    let _k578 = -0.0001636201578415 + 0.014 * (_k388 + _k390) + _k562 + _k563;
+    let _k579 = _k578 * _k292;
+    let _k580 = -(_k565 * _k549) + _k575 + _k577 - _k560 * _k546 + _k579;
+    let _k581 = _k570 * _k580;
+    let _k582 = 1.0
+        / (-(_k327 * (_k333 - _k334 * _k252 - _k327 * _k271 - _k285 * _k335))
+            - (-(_k337 * _k338) + _k347 - _k351 * _k352 - 0.0005426192213171667 * _k353)
+                * _k353
+            + (-(_k327 * _k333) - _k362 * _k338 + _k475 - _k477 * _k335 - _k480 * _k334
+                - _k347 * _k353 - _k352 * _k486) - _k523 * _k530 - _k531 * _k501
+            - (_k477 - _k327 * _k285 - _k334 * _k228 - _k335 * _k476) * _k335
+            - (-(_k337 * _k353) + _k362 - _k361 * _k338 - _k352 * _k533) * _k338
+            - _k550 * _k549
+            - _k352 * (-(_k352 * _k555) + _k486 - _k351 * _k353 - _k338 * _k533)
+            - _k581 * _k580 - _k545 * _k546
+            - _k334
+                * (_k480 - _k228 * _k335 - 0.0005426192213171667 * _k334 - _k327 * _k252)
+            - _k518 * _k520);
+    let _k583 = _k534 * _k297 - _k539;
+    let _k584 = _k583 * _k536;
+    let _k585 = -_k321 - _k351 * _k318 - _k305 * _k337 - 0.0005426192213171667 * _k325;
+    let _k586 = _k495 * _k295;
+    let _k587 = _k586 * _k372;
+    let _k588 = -_k515 + _k587 * _k497;
+    let _k589 = _k519 * _k588;
+    let _k590 = -(_k305 * _k533) + _k314 - _k325 * _k351 - _k555 * _k318;
+    let _k591 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k309
+        + _k307 + _k279 + _k280 + _k388 + _k368 + _k370 + _k390;
+    let _k592 = -_k311 - _k305 * _k361 - _k325 * _k337 - _k533 * _k318;
+    let _k593 = _k560 * _k297 + _k571 + _k573 - _k565 * _k583;
+    let _k594 = _k570 * _k593;
+    let _k595 = -(_k236 * _k476) - _k285 * _k275 - _k256 * _k228 - _k326;
+    let _k596 = _k489 + _k587 * _k505 + _k491 - _k511 * _k589;
+    let _k597 = _k596 * _k529;
+    let _k598 = -(_k252 * _k275) - 0.0005426192213171667 * _k256 - _k236 * _k228 - _k319;
+    let _k599 = -(_k327 * _k286) - _k549 * _k584 - _k585 * _k353 - _k518 * _k589
+        + _k545 * _k297 - _k590 * _k352
+        + (-(_k305 * _k362) + _k591 - _k486 * _k318 - _k480 * _k256 - _k236 * _k477
+            - _k333 * _k275 - _k347 * _k325) + _k587 * _k501 - _k592 * _k338
+        - _k580 * _k594 - _k595 * _k335 - _k597 * _k523 - _k598 * _k334;
+    let _k600 = _k582 * _k599;
+    let _k601 = -(_k304 * _k163) - _k302 * _k60 + _k303 * _k134;
+    let _k602 = -_k422;
+    let _k603 = _k310 * _k4;
+    let _k604 = _k361 * _k4 + _k602 + 0.1946 * _k603;
+    let _k605 = _k324 * _k60 - _k322 * _k134 + _k323 * _k163;
+    let _k606 = _k316 * _k60 + _k163 * _k315 - _k317 * _k134;
+    let _k607 = -(_k601 * _k361) + _k604 - _k337 * _k605 - _k606 * _k533;
+    let _k608 = _k512 * _k373;
+    let _k609 = _k495 * _k373;
+    let _k610 = -(_k372 * _k500) + _k373 * _k497 + 0.1946 * _k609;
+    let _k611 = -_k421;
+    let _k612 = _k507 * _k373;
+    let _k613 = 0.1946 * _k612;
+    let _k614 = _k608 - _k514 * _k610 + _k611 + _k613;
+    let _k615 = _k519 * _k614;
+    let _k616 = 0.1946 * _k379;
+    let _k617 = -(_k372 * _k487);
+    let _k618 = _k373 * _k521;
+    let _k619 = -(_k615 * _k511) + _k616 - _k610 * _k506 + _k617 + _k618;
+    let _k620 = _k529 * _k619;
+    let _k621 = _k295 * _k610;
+    let _k622 = -(_k209 * _k253) + _k255 * _k107 + _k254 * _k190;
+    let _k623 = -(_k274 * _k209) + _k107 * _k273 + _k190 * _k272;
+    let _k624 = _k209 * _k234 - _k107 * _k233 - _k190 * _k235;
+    let _k625 = _k250 * _k75;
+    let _k626 = -(_k74 * _k479) + _k75 * _k228 - 0.1946 * _k625;
+    let _k627 = -(0.0005426192213171667 * _k622) - _k252 * _k623 - _k228 * _k624 + _k626;
+    let _k628 = _k320 * _k4;
+    let _k629 = 0.1946 * _k628 + _k337 * _k4 - _k346 * _k3;
+    let _k630 = _k629 - 0.0005426192213171667 * _k605 - _k351 * _k606 - _k601 * _k337;
+    let _k631 = _k75 * _k281;
+    let _k632 = -_k384;
+    let _k633 = _k75 * _k476 - 0.1946 * _k631 + _k632;
+    let _k634 = -(_k228 * _k622) + _k633 - _k624 * _k476 - _k623 * _k285;
+    let _k635 = -_k462;
+    let _k636 = _k293 * _k440 + _k635;
+    let _k637 = 0.0086740799087429 * _k372;
+    let _k638 = _k490 + _k637;
+    let _k639 = 0.0086740799087429 * _k74;
+    let _k640 = _k639 + _k240;
+    let _k641 = -(_k435 * _k3) + _k358;
+    let _k642 = -(_k382 * _k74) + _k386;
+    let _k643 = _k385 * _k75 + _k632;
+    let _k644 = -(0.0086740799087429 * _k3);
+    let _k645 = _k313 + _k644;
+    let _k646 = _k611 + _k373 * _k437;
+    let _k647 = _k436 - _k413 * _k372;
+    let _k648 = -(0.0086740799087429 * _k292);
+    let _k649 = _k648 + _k572;
+    let _k650 = -(_k474 * _k292) + _k448;
+    let _k651 = _k602 + _k461 * _k4;
+    let _k652 = _k636 * _k292 - 0.0875 * _k638 - 0.0875 * _k640 + _k641 * _k4
+        + _k642 * _k75 + _k74 * _k643 + 0.0875 * _k645 + _k372 * _k646 + _k647 * _k373
+        + 0.0875 * _k649 + _k293 * _k650 + _k651 * _k3;
+    let _k653 = 0.1946 * _k457;
+    let _k654 = _k484 * _k4;
+    let _k655 = _k653 + _k654 - _k481 * _k3;
+    let _k656 = -(_k601 * _k533) - _k555 * _k606 + _k655 - _k351 * _k605;
+    let _k657 = _k293 * _k578;
+    let _k658 = _k291 * _k293;
+    let _k659 = _k293 * _k534 - 0.1946 * _k658 - _k544 * _k292;
+    let _k660 = -(_k576 * _k292);
+    let _k661 = _k293 * _k538;
+    let _k662 = -(0.1946 * _k661);
+    let _k663 = _k295 * _k659;
+    let _k664 = _k293 * _k547;
+    let _k665 = _k662 + _k635 - _k663 * _k534 + _k664;
+    let _k666 = -(0.1946 * _k397);
+    let _k667 = _k657 - _k561 * _k659 + _k660 - _k565 * _k665 + _k666;
+    let _k668 = _k536 * _k665;
+    let _k669 = -(0.1946 * _k452);
+    let _k670 = _k75 * _k331;
+    let _k671 = _k669 - _k330 * _k74 + _k670;
+    let _k672 = _k671 - _k271 * _k623 - _k252 * _k622 - _k285 * _k624;
+    let _k673 = -(_k630 * _k353) - _k634 * _k335 - _k501 * _k621
+        + (-(_k477 * _k624) - _k601 * _k362 - _k347 * _k605 + _k652 - _k480 * _k622
+            - _k486 * _k606 - _k333 * _k623) - _k656 * _k352 - _k518 * _k615
+        - _k334 * _k627 - _k581 * _k667 - _k549 * _k668 - _k620 * _k523 - _k659 * _k546
+        - _k327 * _k672 - _k607 * _k338;
+    let _k674 = _k673 * _k582;
+    let _k675 = 0.0875 * _k397;
+    let _k676 = -(0.0875 * _k379);
+    let _k677 = -(0.0875 * _k452);
+    let _k678 = 0.0875 * _k457;
+    let _k679 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k381 - _k650 * _k292 + _k675 + _k675
+        - _k641 * _k3 + _k636 * _k293 + _k399 + _k75 * _k643 - _k642 * _k74 + _k676
+        + _k676)
+        + (-(_k647 * _k372) + _k454 + _k460 + _k373 * _k646 + _k677 + _k677 + _k678
+            + _k678 + _k651 * _k4);
+    let _k680 = _k570 * _k667;
+    let _k681 = 1.0
+        / (-(_k601 * _k607) - _k620 * _k619 - _k621 * _k610 - _k627 * _k622
+            - _k673 * _k674 - _k665 * _k668 - _k605 * _k630
+            + (-(_k626 * _k622) + _k679 - _k606 * _k655 - _k633 * _k624 - _k601 * _k604
+                - _k629 * _k605 - _k671 * _k623) - _k656 * _k606 - _k615 * _k614
+            - _k663 * _k659 - _k680 * _k667 - _k672 * _k623 - _k634 * _k624);
+    let _k682 = -(_k667 * _k594) - _k674 * _k599 - _k590 * _k606 - _k592 * _k601
+        - _k620 * _k596 - _k598 * _k622
+        + (-(_k236 * _k633) - _k629 * _k325 - _k671 * _k275 - _k305 * _k604
+            - _k655 * _k318 - _k626 * _k256) - _k583 * _k668 + _k587 * _k610
+        - _k595 * _k624 - _k615 * _k588 + _k659 * _k297 - _k605 * _k585 - _k286 * _k623;
+    let _k683 = _k681 * _k682;
+    let _k684 = 0.0875 * _k612;
+    let _k685 = 0.0875 * _k609 + _k502 + _k503 + _k504;
+    let _k686 = _k684 + _k508 + _k509 - _k514 * _k685 + _k510;
+    let _k687 = -(_k211 * _k253) + _k255 * _k110 + _k254 * _k189;
+    let _k688 = _k557 - 0.0875 * _k658 + _k558 + _k559;
+    let _k689 = _k295 * _k688;
+    let _k690 = -(0.0875 * _k661);
+    let _k691 = _k690 + _k556 - _k689 * _k534 + _k562 + _k563;
+    let _k692 = 0.0001647932655248012 + 4.5093845e-5 + _k567 + _k569 - _k689 * _k560
+        - _k565 * _k691 + _k398;
+    let _k693 = _k570 * _k692;
+    let _k694 = -(_k322 * _k142) + _k324 * _k49 + _k323 * _k159;
+    let _k695 = _k211 * _k234 - _k189 * _k235 - _k110 * _k233;
+    let _k696 = -(_k274 * _k211) + _k189 * _k272 + _k110 * _k273;
+    let _k697 = _k159 * _k315 - _k142 * _k317 + _k316 * _k49;
+    let _k698 = _k551 * _k16 - _k553 * _k15;
+    let _k699 = _k364 * _k524 - _k527 * _k363;
+    let _k700 = _k265 * _k73 - _k72 * _k269;
+    let _k701 = _k288 * _k568 - _k287 * _k566;
+    let _k702 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k391 + _k657 + _k669 + _k653 - _k698 * _k3
+        + _k654 - 0.0875 * _k449 + _k616 - _k372 * _k699 + _k666 + 0.0875 * _k459
+        + _k670) + (-(_k700 * _k74) - 0.0875 * _k371 + _k618 - _k701 * _k292);
+    let _k703 = _k303 * _k142 - _k159 * _k304 - _k302 * _k49;
+    let _k704 = -(0.0875 * _k603) + _k532 + _k482 + _k483;
+    let _k705 = -(_k361 * _k703) - _k697 * _k533 - _k694 * _k337 + _k704;
+    let _k706 = _k245 + _k249 + 0.0875 * _k625 + _k251;
+    let _k707 = -(_k252 * _k696) + _k706 - _k695 * _k228 - 0.0005426192213171667 * _k687;
+    let _k708 = _k348 - 0.0875 * _k628 + _k349 + _k350;
+    let _k709 = -(0.0005426192213171667 * _k694) - _k697 * _k351 + _k708 - _k703 * _k337;
+    let _k710 = _k278 + 0.0875 * _k631 + _k282 + _k284;
+    let _k711 = _k710 - _k696 * _k285 - _k695 * _k476 - _k228 * _k687;
+    let _k712 = _k698 * _k4 + _k373 * _k699 - 0.1946 * _k640 + _k332 + _k700 * _k75
+        + 0.1946 * _k638 + 0.1946 * _k645 + _k579 + _k485 - 0.1946 * _k649
+        + _k701 * _k293 + _k522;
+    let _k713 = _k295 * _k685;
+    let _k714 = 0.0001647932655248012 + 4.5093845e-5 + _k458 + _k552 + _k554;
+    let _k715 = -(_k697 * _k555) - _k703 * _k533 - _k351 * _k694 + _k714;
+    let _k716 = _k519 * _k686;
+    let _k717 = 0.0001647932655248012 + 4.5093845e-5 - _k685 * _k506 - _k716 * _k511
+        + _k525 + _k528 + _k380;
+    let _k718 = _k717 * _k529;
+    let _k719 = 0.0001647932655248012 + 4.5093845e-5 + _k266 + _k270 + _k453;
+    let _k720 = _k719 - _k271 * _k696 - _k695 * _k285 - _k252 * _k687;
+    let _k721 = -(_k697 * _k486) - _k480 * _k687 - _k333 * _k696 - _k695 * _k477 + _k712
+        - _k347 * _k694 - _k703 * _k362 - _k501 * _k713 - _k711 * _k335 - _k550 * _k691
+        - _k693 * _k580 - _k338 * _k705 - _k334 * _k707 - _k709 * _k353 - _k546 * _k688
+        - _k352 * _k715 - _k718 * _k523 - _k327 * _k720 - _k520 * _k686;
+    let _k722 = -(_k689 * _k659) - _k615 * _k686
+        + (-(_k697 * _k655) + _k702 - _k703 * _k604 - _k671 * _k696 - _k626 * _k687
+            - _k629 * _k694 - _k633 * _k695) - _k601 * _k705 - _k707 * _k622
+        - _k605 * _k709 - _k668 * _k691 - _k711 * _k624 - _k667 * _k693 - _k674 * _k721
+        - _k621 * _k685 - _k619 * _k718 - _k623 * _k720 - _k715 * _k606;
+    let _k723 = _k681 * _k722;
+    let _k724 = _k648 + _k490 + _k639 + _k313 + _k572 + _k637 + _k644 + _k240;
+    let _k725 = -(_k686 * _k589) - _k598 * _k687 - _k593 * _k693 - _k694 * _k585
+        + _k297 * _k688 - _k595 * _k695 - _k286 * _k696 - _k682 * _k723 - _k592 * _k703
+        - _k596 * _k718 - _k584 * _k691 - _k600 * _k721
+        + (-(_k706 * _k256) - _k719 * _k275 - _k325 * _k708 - _k714 * _k318
+            - _k305 * _k704 - _k236 * _k710 - _k724) - _k697 * _k590 + _k587 * _k685;
+    let _k726 = _k582 * _k721;
+    let _k727 = _k536 * _k691;
+    let _k728 = -(0.1946 * _k391);
+    let _k729 = -(0.1946 * _k449);
+    let _k730 = 0.1946 * _k459;
+    let _k731 = 0.1946 * _k371;
+    let _k732 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
         + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
         + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k636 + _k753
-        + _k753)
-        + (_k571 + _k627 + _k639 + _k336 + _k573 + _k533 + _k754 + _k754 + _k755 + _k755
-            + _k629 + _k642 + _k756 + _k756 + _k535 + _k645) + (_k355);
-    let _k758 = -(_k737 * _k736) - _k694 * _k728 - _k731 * _k711 - _k695 * _k691
-        - _k732 * _k733 - _k751 * _k697 - _k712 * _k730 - _k746 * _k752 - _k726 * _k713
-        - _k698 * _k699 - _k720 * _k710
-        + (-(_k725 * _k713) - _k723 * _k692 + _k757 - _k721 * _k700 - _k694 * _k727
-            - _k734 * _k714 - _k712 * _k729) - _k692 * _k724 - _k722 * _k700
-        - _k714 * _k735;
-    let _k759 = 1.0 / _k758;
-    let _k760 = _k750 * _k759;
-    let _k761 = _k650 * _k744;
-    let _k762 = -(_k686 * _k685) - _k687 * _k690 - _k750 * _k760 - _k742 * _k741
-        - _k689 * _k693 - _k761 * _k744 - _k597 * _k683 - _k748 * _k749
-        + (2.50000279 - _k701 * _k400 - _k539 * _k688 - _k416 * _k702 - _k703 * _k622
-            - _k689 * _k293 - _k687 * _k404) - _k701 * _k738 - _k688 * _k743
-        - _k739 * _k703 - _k363 * _k706 - _k684 * _k740 - _k702 * _k704 - _k708 * _k707;
-    let _k763 = 1.0 / _k762;
-    let _k764 = -(_k361 * _k720) - _k712 * _k676 - _k675 * _k714 - _k667 * _k697
-        - _k679 * _k736 - _k711 * _k671 - _k662 * _k692 - _k579 * _k695 - _k673 * _k694
-        - _k699 * _k668 - _k677 * _k713
-        + (-(_k660 * _k723) - _k238 * _k725 - _k721 * _k234 - _k734 * _k244
-            - _k727 * _k659 - _k661 * _k729) - _k746 * _k681 - _k672 * _k733
-        - _k700 * _k265;
-    let _k765 = -(_k667 * _k684) - _k703 * _k675 - _k749 * _k680 - _k662 * _k689
-        - _k707 * _k671 - _k701 * _k677 - _k679 * _k744 - _k760 * _k764 - _k702 * _k265
-        - _k685 * _k669 - _k673 * _k687 - _k361 * _k706 - _k688 * _k676 - _k742 * _k672
-        + (-(_k238 * _k400) - _k659 * _k404 - _k416 * _k234 - _k660 * _k293
-            - _k622 * _k244 - _k539 * _k661) - _k579 * _k683;
-    let _k766 = _k763 * _k765;
-    let _k767 = -(_k32 * _k237) + 2.0 * _k235 * _k50 + 2.0 * _k236 * _k7;
-    let _k768 = 2.0 * _k50 * _k241 + 2.0 * _k7 * _k243 - _k242 * _k32;
-    let _k769 = -(2.0 * _k7 * _k232) + _k32 * _k233 - 2.0 * _k50 * _k231;
-    let _k770 = _k527 - _k395 * _k767 - _k630 * _k768 - _k769 * _k260;
-    let _k771 = _k682 * _k433;
-    let _k772 = -(2.0 * _k50 * _k271) + _k272 * _k32 - 2.0 * _k270 * _k7;
-    let _k773 = 2.0 * _k7 * _k301 + 2.0 * _k50 * _k300 - _k32 * _k302;
-    let _k774 = -(_k32 * _k297) + 2.0 * _k298 * _k7 + 2.0 * _k50 * _k296;
-    let _k775 = _k563 * _k771 - _k576;
-    let _k776 = _k775 * _k568;
-    let _k777 = -_k431 - _k413 * _k773 - _k772 * _k295 - 0.0005426192213171667 * _k774;
-    let _k778 = _k705 * _k358;
-    let _k779 = -_k546 + _k778 * _k337;
-    let _k780 = _k350 * _k779;
-    let _k781 = -(_k772 * _k307) + _k523 - _k774 * _k413 - _k536 * _k773;
-    let _k782 = -_k429 - _k772 * _k276 - _k774 * _k295 - _k307 * _k773;
-    let _k783 = _k561 * _k771 + _k586 + _k587 - _k569 * _k775;
-    let _k784 = _k574 * _k783;
-    let _k785 = -(_k769 * _k264) - _k260 * _k768 - _k767 * _k240 - _k426;
-    let _k786 = _k612 + _k778 * _k323 + _k613 - _k348 * _k780;
-    let _k787 = _k786 * _k356;
-    let _k788 = -(_k395 * _k768) - 0.0005426192213171667 * _k767 - _k769 * _k240 - _k520;
-    let _k789 = -(_k619 * _k770) - _k585 * _k776 - _k777 * _k415 - _k549 * _k780
-        + _k581 * _k771 - _k781 * _k544
-        + (-(_k772 * _k430) + _k747 - _k526 * _k773 - _k521 * _k767 - _k769 * _k427
-            - _k531 * _k768 - _k432 * _k774) + _k778 * _k424 - _k782 * _k632
-        - _k594 * _k784 - _k785 * _k422 - _k787 * _k618 - _k788 * _k550;
-    let _k790 = _k650 * _k789;
-    let _k791 = -(_k609 * _k784) - _k651 * _k789 - _k781 * _k303 - _k782 * _k273
-        - _k386 * _k786 - _k788 * _k388
-        + (-(_k769 * _k420) - _k409 * _k774 - _k625 * _k768 - _k772 * _k294
-            - _k542 * _k773 - _k401 * _k767) - _k775 * _k610 + _k778 * _k364
-        - _k785 * _k397 - _k374 * _k779 + _k598 * _k771 - _k299 * _k777 - _k770 * _k396;
-    let _k792 = _k658 * _k791;
-    let _k793 = -(_k711 * _k780) - _k788 * _k713 - _k783 * _k699 - _k694 * _k777
-        + _k771 * _k691 - _k785 * _k700 - _k770 * _k714 - _k791 * _k752 - _k782 * _k692
-        - _k786 * _k733 - _k776 * _k697 - _k790 * _k736
-        + (-(_k725 * _k767) - _k734 * _k768 - _k774 * _k727 - _k729 * _k773
-            - _k772 * _k723 - _k769 * _k721 - _k663) - _k712 * _k781 + _k778 * _k710;
-    let _k794 = _k759 * _k793;
-    let _k795 = -(_k782 * _k689) - _k787 * _k741 - _k687 * _k777 - _k707 * _k780
-        - _k749 * _k791 - _k703 * _k770
-        + (-(_k539 * _k773) - _k772 * _k293 - _k400 * _k767 - _k769 * _k416
-            - _k622 * _k768 - _k774 * _k404) - _k685 * _k784 - _k760 * _k793
-        - _k781 * _k688 + _k706 * _k423 - _k684 * _k776 + _k597 * _k771 - _k790 * _k744
-        - _k788 * _k701 - _k785 * _k702;
-    let _k796 = _k795 * _k763;
-    let _k797 = (-(_k770 * _k768) - _k578 * _k771
-        + (2.50000279 + _k772 * _k429 - _k523 * _k773 - _k527 * _k768 + _k520 * _k767
-            + _k431 * _k774 + _k769 * _k426) - _k790 * _k789 - _k774 * _k777
-        - _k792 * _k791 - _k788 * _k767 - _k769 * _k785 - _k782 * _k772 - _k775 * _k776
-        - _k779 * _k780 - _k793 * _k794 - _k781 * _k773 - _k786 * _k787 - _k778 * _k423
-        - _k783 * _k784) + (-(_k795 * _k796));
-    let _k798 = 1.0 / _k797;
-    let _k799 = (-(_k670 * _k780) - _k681 * _k791 - _k672 * _k787 - _k767 * _k677
-        - _k662 * _k772 - _k676 * _k773 - _k794 * _k764 - _k667 * _k775 - _k795 * _k766
-        - _k783 * _k669 - _k769 * _k265 - _k673 * _k774 + _k579 * _k771
-        + (_k660 * _k429 - _k523 * _k661 - _k527 * _k244 + _k431 * _k659 + _k238 * _k520
-            + _k426 * _k234) + _k778 * _k361 - _k675 * _k768) + (-(_k679 * _k789));
-    let _k800 = _k798 * _k799;
-    let _k801 = _k759 * _k764;
-    let _k802 = _k672 * _k356;
-    let _k803 = 1.0
-        / ((-(_k234 * _k265) - _k681 * _k680 - _k766 * _k765 - _k800 * _k799
-            - _k660 * _k662 - _k801 * _k764 - _k244 * _k675 - _k672 * _k802
-            - _k361 * _k674 - _k679 * _k678 - _k670 * _k671 - _k667 * _k666
-            + (2.50000279 - _k238 * _k398 - _k660 * _k283 - _k261 * _k234
-                - _k405 * _k659) - _k673 * _k659 - _k661 * _k676 - _k579 * _k665)
-            + (-(_k669 * _k668) - _k238 * _k677));
-    let _k804 = base_wy * _k359;
-    let _k805 = base_wz * _k358;
-    let _k806 = _k804 + _k805;
-    let _k807 = u_HL_HAA * _k806;
-    let _k808 = base_wx + u_HL_HAA;
-    let _k809 = base_wz * _k359 - base_wy * _k358;
-    let _k810 = _k808 * _k309 + _k310 * _k809;
-    let _k811 = _k807 * _k309 - u_HL_HFE * _k810;
-    let _k812 = -(_k809 * _k309) + _k310 * _k808;
-    let _k813 = -(_k310 * _k807) + u_HL_HFE * _k812;
-    let _k814 = _k312 * _k812 - _k810 * _k311;
-    let _k815 = _k811 * _k311 + _k312 * _k813 + u_HL_KFE * _k814;
-    let _k816 = 3.3497340042275575e-5 * _k815;
-    let _k817 = base_vy - 0.1946 * base_wz;
-    let _k818 = _k817 * _k359;
-    let _k819 = -(0.0875 * base_wx);
-    let _k820 = -(0.1946 * base_wy);
-    let _k821 = base_vz - (_k819 + _k820);
-    let _k822 = _k821 * _k358;
-    let _k823 = _k818 + 0.16 * _k812 + _k822;
-    let _k824 = _k821 * _k359;
-    let _k825 = -(_k817 * _k358);
-    let _k826 = _k824 + _k825 + 0.014 * _k808;
-    let _k827 = -(_k826 * _k309);
-    let _k828 = -(0.0875 * base_wz);
-    let _k829 = base_vx + _k828 - 0.014 * _k809;
-    let _k830 = _k310 * _k829;
-    let _k831 = u_HL_HFE + _k804 + _k805;
-    let _k832 = _k827 + _k830 - (0.16 * _k831 + 0.03745 * _k810);
-    let _k833 = _k829 * _k309;
-    let _k834 = _k310 * _k826;
-    let _k835 = _k833 + 0.03745 * _k812 + _k834;
-    let _k836 = _k311 * _k832 + _k312 * _k835;
-    let _k837 = 0.0005446477058047093 * _k814 + 0.0038482516772413 * _k823
-        + 0.0002972952667644 * _k836;
-    let _k838 = _k812 * _k311 + _k810 * _k312;
-    let _k839 = _k837 * _k838;
-    let _k840 = 19.62 * _k58;
-    let _k841 = 0.014 * _k807 + _k840;
-    let _k842 = _k310 * _k841;
-    let _k843 = _k818 + _k822;
-    let _k844 = -(u_HL_HAA * _k843) + 9.81 * _k359 * _k65 - 19.62 * _k50 * _k358;
-    let _k845 = -(_k844 * _k309);
-    let _k846 = u_HL_HAA * _k809;
-    let _k847 = _k833 + _k834;
-    let _k848 = -(u_HL_HFE * _k847);
-    let _k849 = _k842 + _k845 - (0.03745 * _k813 + 0.16 * _k846) + _k848;
-    let _k850 = _k827 + _k830;
-    let _k851 = u_HL_HFE * _k850;
-    let _k852 = _k841 * _k309;
-    let _k853 = _k310 * _k844;
-    let _k854 = _k851 + _k852 + 0.03745 * _k811 + _k853;
-    let _k855 = -(u_HL_KFE * _k836) + _k312 * _k849 - _k854 * _k311;
-    let _k856 = -(0.0038482516772413 * _k855);
-    let _k857 = 0.03763607 * _k836 + 0.0002972952667644 * _k814;
-    let _k858 = -(_k311 * _k835) + _k312 * _k832;
-    let _k859 = -(_k857 * _k858);
-    let _k860 = u_HL_HFE + u_HL_KFE + _k804 + _k805;
-    let _k861 = -(0.0002972952667644 * _k858) + 3.3497340042275575e-5 * _k860
-        + 5.03848448754259e-6 * _k838;
-    let _k862 = -(_k861 * _k814);
-    let _k863 = 0.0005426192213171667 * _k846;
-    let _k864 = -(0.0002972952667644 * _k838) + 0.03763607 * _k858
-        - 0.0038482516772413 * _k860;
-    let _k865 = _k864 * _k836;
-    let _k866 = tau_HL_KFE - (_k816 + _k839 + _k856 + _k859 + _k862 + _k863 + _k865);
-    let _k867 = base_wy * _k75;
-    let _k868 = base_wz * _k74;
-    let _k869 = u_FL_KFE + u_FL_HFE + _k867 + _k868;
-    let _k870 = base_wz * _k75 - base_wy * _k74;
-    let _k871 = base_wx + u_FL_HAA;
-    let _k872 = _k73 * _k870 + _k72 * _k871;
-    let _k873 = -(_k72 * _k870) + _k73 * _k871;
-    let _k874 = _k71 * _k872 + _k70 * _k873;
-    let _k875 = base_vx + _k828 - 0.014 * _k870;
-    let _k876 = _k73 * _k875;
-    let _k877 = u_FL_HFE + _k867 + _k868;
-    let _k878 = base_vy + 0.1946 * base_wz;
-    let _k879 = -(_k878 * _k74);
-    let _k880 = 0.1946 * base_wy;
-    let _k881 = base_vz - (_k819 + _k880);
-    let _k882 = _k881 * _k75;
-    let _k883 = _k879 + 0.014 * _k871 + _k882;
-    let _k884 = -(_k72 * _k883);
-    let _k885 = _k876 - (0.03745 * _k872 + 0.16 * _k877) + _k884;
-    let _k886 = _k885 * _k71;
-    let _k887 = _k73 * _k883;
-    let _k888 = _k72 * _k875;
-    let _k889 = 0.03745 * _k873 + _k887 + _k888;
-    let _k890 = -(_k889 * _k70);
-    let _k891 = -(0.16 * _k869) - 0.008 * _k874 + _k886 + _k890;
-    let _k892 = _k867 + _k868;
-    let _k893 = u_FL_HAA * _k892;
-    let _k894 = _k72 * _k893;
-    let _k895 = -(u_FL_HFE * _k872) + _k894;
-    let _k896 = 0.16 * _k895;
-    let _k897 = _k73 * _k893;
-    let _k898 = -_k897 + u_FL_HFE * _k873;
-    let _k899 = -(_k898 * _k70) + _k895 * _k71 - u_FL_KFE * _k874;
-    let _k900 = _k71 * _k873 - _k70 * _k872;
-    let _k901 = _k889 * _k71;
-    let _k902 = _k885 * _k70;
-    let _k903 = 0.008 * _k900 + _k901 + _k902;
-    let _k904 = _k879 + _k882;
-    let _k905 = u_FL_HAA * _k904;
-    let _k906 = _k891 * _k874 + _k896 + 0.16 * _k899 - _k900 * _k903 + _k905;
-    let _k907 = _k876 + _k884;
-    let _k908 = u_FL_HFE * _k907;
-    let _k909 = _k878 * _k75;
-    let _k910 = _k881 * _k74;
-    let _k911 = _k909 + _k910;
-    let _k912 = u_FL_HAA * _k911;
-    let _k913 = 0.03745 * _k895;
-    let _k914 = _k908 + 0.014 * _k894 - _k73 * _k912 + _k913;
-    let _k915 = u_FL_HAA * _k870;
-    let _k916 = -(0.16 * _k915 + 0.03745 * _k898);
-    let _k917 = _k887 + _k888;
-    let _k918 = -(u_FL_HFE * _k917);
-    let _k919 = _k72 * _k912 + 0.014 * _k897 + _k916 + _k918;
-    let _k920 = _k886 + _k890;
-    let _k921 = u_FL_KFE * _k920;
-    let _k922 = 0.16 * _k873;
-    let _k923 = _k909 + _k910 + _k922 + 0.16 * _k900;
-    let _k924 = -(_k891 * _k869) + 0.008 * _k899 + _k71 * _k914 + _k919 * _k70 + _k921
-        + _k923 * _k900;
-    let _k925 = _k895 * _k70 + u_FL_KFE * _k900 + _k898 * _k71;
-    let _k926 = _k901 + _k902;
-    let _k927 = -(u_FL_KFE * _k926);
-    let _k928 = -(0.16 * _k915) - 0.008 * _k925 + _k903 * _k869 + _k71 * _k919
-        - _k914 * _k70 - _k923 * _k874 + _k927;
-    let _k929 = _k183 * _k906 + _k180 * _k924 + (_k71 * _k179 - _k178 * _k70) * _k928;
-    let _k930 = _k99 * _k906 + (_k101 * _k71 - _k97 * _k70) * _k928 + _k924 * _k102;
-    let _k931 = _k81 * _k924 + (-(_k80 * _k70) + _k71 * _k79) * _k928 + _k86 * _k906;
-    let _k932 = _k929 * _k243 - _k242 * _k930 + _k241 * _k931;
-    let _k933 = 0.0002730308797879413 * _k877 + 1.609852873477455e-7 * _k873
-        + 2.0453744565e-6 * _k911 + 8.590521094399053e-5 * _k872
-        - 0.0028754860404785 * _k907;
-    let _k934 = -(_k933 * _k873);
-    let _k935 = -(3.9595442777388946e-8 * _k895);
-    let _k936 = -(2.0453744565e-6 * _k877) + 0.0028754860404785 * _k873
-        + 0.14853845 * _k917;
-    let _k937 = -(_k936 * _k907);
-    let _k938 = 0.0002972952667644 * _k900 + 0.03763607 * _k926;
-    let _k939 = -(_k938 * _k920);
-    let _k940 = 0.014 * _k893 + _k840;
-    let _k941 = _k73 * _k940;
-    let _k942 = 9.81 * _k77 - _k912 - 19.62 * _k76;
-    let _k943 = -(_k72 * _k942);
-    let _k944 = _k941 + _k943 + _k918;
-    let _k945 = -(0.01169101578415 * _k944);
-    let _k946 = -(0.0002972952667644 * _k874) + 0.03763607 * _k920
-        - 0.0038482516772413 * _k869;
-    let _k947 = _k926 * _k946;
-    let _k948 = 0.0002730308797879413 * _k898;
-    let _k949 = -(0.01169101578415 * _k877) - 0.0028754860404785 * _k872
-        + 0.14853845 * _k907;
-    let _k950 = _k917 * _k949;
-    let _k951 = -(0.0002972952667644 * _k920) + 5.03848448754259e-6 * _k874
-        + 3.3497340042275575e-5 * _k869;
-    let _k952 = -(_k951 * _k900);
-    let _k953 = _k942 * _k73;
-    let _k954 = _k72 * _k940;
-    let _k955 = _k908 + _k953 + _k954 + _k913;
-    let _k956 = _k941 + _k943 + _k916 + _k918;
-    let _k957 = -(_k955 * _k70) + _k956 * _k71 + _k927;
-    let _k958 = _k909 + _k910 + _k922;
-    let _k959 = 0.0038482516772413 * _k900 + 0.03763607 * _k958;
-    let _k960 = 0.03763607 * _k957 - 0.0002972952667644 * _k925 - _k959 * _k874
-        - 0.0038482516772413 * _k915 + _k938 * _k869;
-    let _k961 = _k71 * _k960;
-    let _k962 = _k956 * _k70 + _k921 + _k71 * _k955;
-    let _k963 = -(_k946 * _k869) + 0.0002972952667644 * _k899 + 0.03763607 * _k962
-        + _k959 * _k900;
-    let _k964 = _k70 * _k963;
-    let _k965 = _k961 + _k964;
-    let _k966 = -(0.16 * _k965);
-    let _k967 = _k908 + _k953 + _k954;
-    let _k968 = -(2.0453744565e-6 * _k967);
-    let _k969 = 3.3497340042275575e-5 * _k925;
-    let _k970 = 0.0013320948074879001 * _k915;
-    let _k971 = -(0.0038482516772413 * _k957);
-    let _k972 = 1.609852873477455e-7 * _k872 + 0.0013868999621022783 * _k873
-        - 3.9595442777388946e-8 * _k877 + 0.01169101578415 * _k911
-        + 0.0028754860404785 * _k917;
-    let _k973 = _k872 * _k972;
-    let _k974 = 0.0002972952667644 * _k926 + 0.0038482516772413 * _k958
-        + 0.0005446477058047093 * _k900;
-    let _k975 = _k974 * _k874;
-    let _k976 = 0.0005426192213171667 * _k915;
-    let _k977 = tau_FL_HFE
-        - ((_k934 + _k935 + _k937 + _k939 + _k945 + _k947 + _k948 + _k950 + _k952 + _k966
-            + _k968 + _k969 + _k970 + _k971 + _k973 + _k975) + (_k976));
-    let _k978 = -(_k231 * _k931) - _k929 * _k232 + _k233 * _k930;
-    let _k979 = _k235 * _k931 + _k236 * _k929 - _k237 * _k930;
-    let _k980 = _k260 * _k932 + _k977 + _k978 * _k264 + _k979 * _k240;
-    let _k981 = 0.0875 * base_wx;
-    let _k982 = base_vz - (_k981 + _k880);
-    let _k983 = _k982 * _k433;
-    let _k984 = _k434 * _k878;
-    let _k985 = _k983 + _k984;
-    let _k986 = 9.81 * _k434 * _k65 - 19.62 * _k50 * _k433 - u_FR_HAA * _k985;
-    let _k987 = -(_k440 * _k986);
-    let _k988 = -(_k878 * _k433);
-    let _k989 = base_wx + u_FR_HAA;
-    let _k990 = _k982 * _k434;
-    let _k991 = _k988 - 0.014 * _k989 + _k990;
-    let _k992 = _k991 * _k441;
-    let _k993 = base_wz * _k434 - base_wy * _k433;
-    let _k994 = 0.0875 * base_wz;
-    let _k995 = base_vx + 0.014 * _k993 + _k994;
-    let _k996 = _k440 * _k995;
-    let _k997 = _k992 + _k996;
-    let _k998 = -(u_FR_HFE * _k997);
-    let _k999 = base_wy * _k434;
-    let _k1000 = base_wz * _k433;
-    let _k1001 = _k999 + _k1000;
-    let _k1002 = u_FR_HAA * _k1001;
-    let _k1003 = _k441 * _k989 - _k993 * _k440;
-    let _k1004 = -(_k441 * _k1002) + u_FR_HFE * _k1003;
-    let _k1005 = u_FR_HAA * _k993;
-    let _k1006 = _k840 - 0.014 * _k1002;
-    let _k1007 = _k441 * _k1006;
-    let _k1008 = _k987 + _k998 - (-(0.03745 * _k1004) + 0.16 * _k1005) + _k1007;
-    let _k1009 = _k992 + _k996 - 0.03745 * _k1003;
-    let _k1010 = -(_k440 * _k991);
-    let _k1011 = u_FR_HFE + _k999 + _k1000;
-    let _k1012 = _k440 * _k989 + _k993 * _k441;
-    let _k1013 = _k441 * _k995;
-    let _k1014 = _k1010 - (0.16 * _k1011 - 0.03745 * _k1012) + _k1013;
-    let _k1015 = _k1009 * _k436 + _k1014 * _k435;
-    let _k1016 = _k1010 + _k1013;
-    let _k1017 = u_FR_HFE * _k1016;
-    let _k1018 = _k440 * _k1006;
-    let _k1019 = _k440 * _k1002 - u_FR_HFE * _k1012;
-    let _k1020 = _k441 * _k986;
-    let _k1021 = _k1017 + _k1018 - 0.03745 * _k1019 + _k1020;
-    let _k1022 = _k1008 * _k436 - u_FR_KFE * _k1015 - _k435 * _k1021;
-    let _k1023 = -(0.0038482516772413 * _k1022);
-    let _k1024 = 0.0005426192213171667 * _k1005;
-    let _k1025 = _k1003 * _k435 + _k1012 * _k436;
-    let _k1026 = u_FR_HFE + u_FR_KFE + _k999 + _k1000;
-    let _k1027 = -(_k435 * _k1009) + _k1014 * _k436;
-    let _k1028 = 0.0002972952667644 * _k1025 - 0.0038482516772413 * _k1026
-        + 0.03763607 * _k1027;
-    let _k1029 = _k1028 * _k1015;
-    let _k1030 = _k1003 * _k436 - _k435 * _k1012;
-    let _k1031 = _k983 + _k984 + 0.16 * _k1003;
-    let _k1032 = -(0.0002972952667644 * _k1015) + 0.0005446477058047093 * _k1030
-        + 0.0038482516772413 * _k1031;
-    let _k1033 = _k1025 * _k1032;
-    let _k1034 = _k1004 * _k436 + _k435 * _k1019 + u_FR_KFE * _k1030;
-    let _k1035 = -(3.3497340042275575e-5 * _k1034);
-    let _k1036 = -(3.3497340042275575e-5 * _k1026) + 5.03848448754259e-6 * _k1025
-        + 0.0002972952667644 * _k1027;
-    let _k1037 = -(_k1030 * _k1036);
-    let _k1038 = 0.03763607 * _k1015 - 0.0002972952667644 * _k1030;
-    let _k1039 = -(_k1038 * _k1027);
-    let _k1040 = tau_FR_KFE
-        - (_k1023 + _k1024 + _k1029 + _k1033 + _k1035 + _k1037 + _k1039);
-    let _k1041 = -(0.0028754860404785 * _k997) + 0.0013868999621022783 * _k1003
-        - 3.9595442777388946e-8 * _k1011 + 0.01169101578415 * _k985
-        - 1.609852873477455e-7 * _k1012;
-    let _k1042 = _k1012 * _k1041;
-    let _k1043 = 0.0013320948074879001 * _k1005;
-    let _k1044 = -(0.01169101578415 * _k1011) + 0.0028754860404785 * _k1012
-        + 0.14853845 * _k1016;
-    let _k1045 = _k1044 * _k997;
-    let _k1046 = 0.14853845 * _k997 - 0.0028754860404785 * _k1003
-        + 2.0453744565e-6 * _k1011;
-    let _k1047 = -(_k1016 * _k1046);
-    let _k1048 = _k1017 + _k1018 + _k1020;
-    let _k1049 = 2.0453744565e-6 * _k1048;
-    let _k1050 = -(3.9595442777388946e-8 * _k1019);
-    let _k1051 = 8.590521094399053e-5 * _k1012 - 2.0453744565e-6 * _k985
-        + 0.0028754860404785 * _k1016 - 0.0002730308797879413 * _k1011
-        - 1.609852873477455e-7 * _k1003;
-    let _k1052 = -(_k1003 * _k1051);
-    let _k1053 = -(0.0002730308797879413 * _k1004);
-    let _k1054 = -(_k1004 * _k435) + _k436 * _k1019 - u_FR_KFE * _k1025;
-    let _k1055 = 0.03763607 * _k1031 + 0.0038482516772413 * _k1030;
-    let _k1056 = _k1021 * _k436 + u_FR_KFE * _k1027 + _k1008 * _k435;
-    let _k1057 = -(0.0002972952667644 * _k1054) + _k1055 * _k1030 - _k1028 * _k1026
-        + 0.03763607 * _k1056;
-    let _k1058 = _k435 * _k1057;
-    let _k1059 = 0.0002972952667644 * _k1034 + _k1038 * _k1026 + 0.03763607 * _k1022
-        - 0.0038482516772413 * _k1005 - _k1025 * _k1055;
-    let _k1060 = _k436 * _k1059;
-    let _k1061 = _k1058 + _k1060;
-    let _k1062 = -(0.16 * _k1061);
-    let _k1063 = _k987 + _k998 + _k1007;
-    let _k1064 = -(0.01169101578415 * _k1063);
-    let _k1065 = -((_k1023 + _k1042 + _k1024 + _k1029 + _k1033 + _k1043 + _k1045 + _k1035
-        + _k1047 + _k1037 + _k1039 + _k1049 + _k1050 + _k1052 + _k1053 + _k1062)
-        + (_k1064));
-    let _k1066 = tau_FR_HFE - _k567 * _k1040 + _k1065;
-    let _k1067 = base_wx * base_wz;
-    let _k1068 = base_vx + _k828;
-    let _k1069 = 0.14853845 * _k911;
-    let _k1070 = _k1069 - 0.01169101578415 * _k870;
-    let _k1071 = 0.14853845 * _k1068;
-    let _k1072 = -(0.0014853845 * _k870) + _k1071;
-    let _k1073 = 19.62 * _k84;
-    let _k1074 = 9.81 * _k85;
-    let _k1075 = _k1073 + _k1074 + _k905;
-    let _k1076 = -(0.01169101578415 * _k907) - 3.9595442777388946e-8 * _k873
-        + 0.0013320948074879001 * _k877 - 2.0453744565e-6 * _k917
-        + 0.0002730308797879413 * _k872;
-    let _k1077 = 3.3497340042275575e-5 * _k874 + 0.0005426192213171667 * _k869
-        - 0.0038482516772413 * _k920;
-    let _k1078 = -(_k958 * _k946) + 3.3497340042275575e-5 * _k915 - _k974 * _k869
-        + _k1077 * _k900 - 0.0002972952667644 * _k957 + 5.03848448754259e-6 * _k925
-        + _k920 * _k959;
-    let _k1079 = _k1073 + _k1074 + _k896 + _k905;
-    let _k1080 = _k951 * _k869 - _k926 * _k959 - _k1077 * _k874
-        + 0.0038482516772413 * _k1079 + _k938 * _k958 + 0.0005446477058047093 * _k899
-        + 0.0002972952667644 * _k962;
-    let _k1081 = _k1069 + 0.01169101578415 * _k873 + 2.0453744565e-6 * _k872;
-    let _k1082 = _k1076 * _k873 - _k911 * _k949 + 1.609852873477455e-7 * _k895
-        + 8.590521094399053e-5 * _k898 - 0.0028754860404785 * _k944 + _k71 * _k1078
-        - _k1080 * _k70 - _k877 * _k972 + 2.0453744565e-6 * _k1075 + _k1081 * _k907
-        + 0.0002730308797879413 * _k915 - 0.03745 * _k965;
-    let _k1083 = -(0.02914324389 * _k58);
-    let _k1084 = 0.01169101578415 * _k904 + 0.001332094779323094 * _k892
-        + 0.0001636201578415 * _k871;
-    let _k1085 = -(_k960 * _k70);
-    let _k1086 = _k71 * _k963;
-    let _k1087 = _k1081 * _k873 - 2.0453744565e-6 * _k915 + _k1085
-        + 0.0028754860404785 * _k895 - _k877 * _k949 + 0.14853845 * _k967 + _k1086;
-    let _k1088 = _k72 * _k1087;
-    let _k1089 = 0.14853845 * _k944 + _k961 - 0.01169101578415 * _k915 - _k1081 * _k872
-        + _k936 * _k877 + _k964 - 0.0028754860404785 * _k898;
-    let _k1090 = _k73 * _k1089;
-    let _k1091 = 0.0014853845 * _k904 + 0.0001636201578415 * _k892
-        + 4.5093845e-5 * _k871;
-    let _k1092 = 0.0038482516772413 * _k899;
-    let _k1093 = -(_k938 * _k900);
-    let _k1094 = _k874 * _k946;
-    let _k1095 = 0.03763607 * _k1079;
-    let _k1096 = _k936 * _k911 + _k1078 * _k70
-        + 0.16 * (_k1092 + _k1093 + _k1094 + _k1095) + _k71 * _k1080
-        + 0.0028754860404785 * _k967 + _k933 * _k877 - _k917 * _k1081 - _k1076 * _k872
-        + 0.03745 * (_k1085 + _k1086) + 0.01169101578415 * _k1075
-        + 1.609852873477455e-7 * _k898 + 0.0013868999621022783 * _k895
-        - 3.9595442777388946e-8 * _k915;
-    let _k1097 = _k1068 * _k1070 - _k911 * _k1072 - 0.01169101578415 * _k1075
-        + _k1082 * _k73 + _k1083 + _k1084 * _k871 - 0.014 * (_k1088 + _k1090)
-        - 0.001346088624323094 * _k893 - _k1091 * _k892 - _k72 * _k1096;
-    let _k1098 = _k824 + _k825;
-    let _k1099 = u_HL_HAA * _k1098;
-    let _k1100 = 19.62 * _k50 * _k359;
-    let _k1101 = 9.81 * _k358 * _k65;
-    let _k1102 = _k1099 + _k1100 + _k1101;
-    let _k1103 = 0.14853845 * _k1102;
-    let _k1104 = _k1099 + 0.16 * _k811 + _k1100 + _k1101;
-    let _k1105 = 0.03763607 * _k1104;
-    let _k1106 = -(_k857 * _k814);
-    let _k1107 = -(2.0453744565e-6 * _k831) + 0.14853845 * _k847
-        + 0.0028754860404785 * _k812;
-    let _k1108 = -(0.01169101578415 * _k806) + 0.0014853845 * _k808
-        + 0.14853845 * _k1098;
-    let _k1109 = -(0.01169101578415 * _k831) - 0.0028754860404785 * _k810
-        + 0.14853845 * _k850;
-    let _k1110 = -(0.0014853845 * _k809) + _k1071;
-    let _k1111 = -(_k311 * _k813) - u_HL_KFE * _k838 + _k811 * _k312;
-    let _k1112 = 0.0038482516772413 * _k1111;
-    let _k1113 = _k838 * _k864;
-    let _k1114 = _k1103 + _k1103 + _k1105 + _k1106 + 2.0453744565e-6 * _k813
-        + 0.01169101578415 * _k811 - _k1107 * _k812 - 0.01169101578415 * _k807
-        - _k808 * _k1108 + _k1109 * _k810 + _k1110 * _k809 + _k1112 + _k1113;
-    let _k1115 = _k358 * _k1114;
-    let _k1116 = 0.03763607 * _k823 + 0.0038482516772413 * _k814;
-    let _k1117 = -(0.0002972952667644 * _k815) + _k857 * _k860 - _k838 * _k1116
-        - 0.0038482516772413 * _k846 + 0.03763607 * _k855;
-    let _k1118 = -(_k1117 * _k311);
-    let _k1119 = _k849 * _k311 + _k854 * _k312 + u_HL_KFE * _k858;
-    let _k1120 = 0.03763607 * _k1119 + _k814 * _k1116 + 0.0002972952667644 * _k1111
-        - _k864 * _k860;
-    let _k1121 = _k1120 * _k312;
-    let _k1122 = 0.14853845 * _k843;
-    let _k1123 = 0.01169101578415 * _k812 + 2.0453744565e-6 * _k810 + _k1122;
-    let _k1124 = _k851 + _k852 + _k853;
-    let _k1125 = _k1118 + 0.0028754860404785 * _k811 + _k1121 + _k1123 * _k812
-        - 2.0453744565e-6 * _k846 + 0.14853845 * _k1124 - _k831 * _k1109;
-    let _k1126 = _k310 * _k1125;
-    let _k1127 = _k1120 * _k311;
-    let _k1128 = _k312 * _k1117;
-    let _k1129 = _k842 + _k845 + _k848;
-    let _k1130 = -(0.01169101578415 * _k846);
-    let _k1131 = -(0.0028754860404785 * _k813) + _k1127 + _k1128 + 0.14853845 * _k1129
-        - _k1123 * _k810 + _k831 * _k1107 + _k1130;
-    let _k1132 = -(_k1131 * _k309);
-    let _k1133 = _k1122 + 0.01169101578415 * _k809;
-    let _k1134 = _k1126 + _k1132 + 0.14853845 * _k844 - _k806 * _k1110 + _k1130
-        + _k1133 * _k808;
-    let _k1135 = _k1134 * _k359;
-    let _k1136 = _k1115 + _k1135;
-    let _k1137 = 9.81 * _k433 * _k65;
-    let _k1138 = _k988 + _k990;
-    let _k1139 = u_FR_HAA * _k1138;
-    let _k1140 = 19.62 * _k50 * _k434;
-    let _k1141 = _k1137 + _k1139 + _k1140;
-    let _k1142 = 0.14853845 * _k1141;
-    let _k1143 = 0.01169101578415 * _k1001 + 0.14853845 * _k1138 - 0.0014853845 * _k989;
-    let _k1144 = _k1028 * _k1025;
-    let _k1145 = 0.0038482516772413 * _k1054;
-    let _k1146 = -(_k1038 * _k1030);
-    let _k1147 = base_vx + _k994;
-    let _k1148 = 0.14853845 * _k1147;
-    let _k1149 = _k1148 + 0.0014853845 * _k993;
-    let _k1150 = _k1137 + _k1139 + _k1140 + 0.16 * _k1019;
-    let _k1151 = 0.03763607 * _k1150;
-    let _k1152 = _k1012 * _k1044 + 0.01169101578415 * _k1019 + _k1142 + _k1142
-        - _k1143 * _k989 + 0.01169101578415 * _k1002 + _k1144 + _k1145 + _k1146
-        - _k1003 * _k1046 + _k993 * _k1149 - 2.0453744565e-6 * _k1004 + _k1151;
-    let _k1153 = _k1152 * _k433;
-    let _k1154 = -(_k435 * _k1059);
-    let _k1155 = _k436 * _k1057;
-    let _k1156 = 0.14853845 * _k985;
-    let _k1157 = _k1156 - 2.0453744565e-6 * _k1012 + 0.01169101578415 * _k1003;
-    let _k1158 = 0.14853845 * _k1048 + 2.0453744565e-6 * _k1005 + _k1154 + _k1155
-        + _k1003 * _k1157 - 0.0028754860404785 * _k1019 - _k1011 * _k1044;
-    let _k1159 = _k441 * _k1158;
-    let _k1160 = 0.14853845 * _k1063 + _k1011 * _k1046 - 0.01169101578415 * _k1005
-        + _k1058 + 0.0028754860404785 * _k1004 + _k1060 - _k1012 * _k1157;
-    let _k1161 = -(_k440 * _k1160);
-    let _k1162 = _k1156 - 0.01169101578415 * _k993;
-    let _k1163 = _k1159 + _k1161 - _k1149 * _k1001 + 0.14853845 * _k986 + _k989 * _k1162
-        + 0.01169101578415 * _k1005;
-    let _k1164 = _k434 * _k1163;
-    let _k1165 = _k1153 + _k1164;
-    let _k1166 = 0.0014853845 * _k871 + 0.01169101578415 * _k892 + 0.14853845 * _k904;
-    let _k1167 = -(0.0014853845 * _k1068);
-    let _k1168 = _k1167 - 0.01169101578415 * _k911 + 0.001346088624323094 * _k870;
-    let _k1169 = (_k934 + _k935 + _k937 + _k939 - _k1068 * _k1166
-        + 0.01169101578415 * _k942 + _k1091 * _k870 + _k945 + _k947 + _k948 + _k950
-        + _k952 + _k966 + 0.001332094779323094 * _k915 + _k968 + _k904 * _k1072)
-        + (_k969 + _k970 + _k971 + _k973 + _k975 + _k976 - _k1168 * _k871);
-    let _k1170 = base_wz * _k4 - base_wy * _k3;
-    let _k1171 = base_wx + u_HR_HAA;
-    let _k1172 = _k16 * _k1170 + _k1171 * _k15;
-    let _k1173 = base_vx + 0.014 * _k1170 + _k994;
-    let _k1174 = _k1173 * _k16;
-    let _k1175 = base_vz - (_k981 + _k820);
-    let _k1176 = _k1175 * _k4;
-    let _k1177 = -(_k817 * _k3);
-    let _k1178 = _k1176 - 0.014 * _k1171 + _k1177;
-    let _k1179 = -(_k1178 * _k15);
-    let _k1180 = _k1174 + _k1179;
-    let _k1181 = base_wy * _k4;
-    let _k1182 = base_wz * _k3;
-    let _k1183 = u_HR_HFE + _k1181 + _k1182;
-    let _k1184 = 0.0028754860404785 * _k1172 + 0.14853845 * _k1180
-        - 0.01169101578415 * _k1183;
-    let _k1185 = -(_k15 * _k1170) + _k1171 * _k16;
-    let _k1186 = _k1172 * _k23 + _k22 * _k1185;
-    let _k1187 = _k1178 * _k16;
-    let _k1188 = _k1173 * _k15;
-    let _k1189 = -(0.03745 * _k1185) + _k1187 + _k1188;
-    let _k1190 = -(_k22 * _k1189);
-    let _k1191 = -(0.16 * _k1183 - 0.03745 * _k1172) + _k1174 + _k1179;
-    let _k1192 = _k23 * _k1191;
-    let _k1193 = _k1190 + _k1192;
-    let _k1194 = u_HR_HFE + u_HR_KFE + _k1181 + _k1182;
-    let _k1195 = 0.0002972952667644 * _k1186 + 0.03763607 * _k1193
-        - 0.0038482516772413 * _k1194;
-    let _k1196 = _k1186 * _k1195;
-    let _k1197 = _k1181 + _k1182;
-    let _k1198 = u_HR_HAA * _k1197;
-    let _k1199 = _k16 * _k1198;
-    let _k1200 = u_HR_HFE * _k1185 - _k1199;
-    let _k1201 = _k1148 + 0.0014853845 * _k1170;
-    let _k1202 = _k1176 + _k1177;
-    let _k1203 = u_HR_HAA * _k1202;
-    let _k1204 = 9.81 * _k119;
-    let _k1205 = _k15 * _k1198;
-    let _k1206 = -(u_HR_HFE * _k1172) + _k1205;
-    let _k1207 = 0.16 * _k1206;
-    let _k1208 = 19.62 * _k118;
-    let _k1209 = _k1203 + _k1204 + _k1207 + _k1208;
-    let _k1210 = 0.03763607 * _k1209;
-    let _k1211 = -(u_HR_KFE * _k1186) + _k1206 * _k23 - _k22 * _k1200;
-    let _k1212 = 0.0038482516772413 * _k1211;
-    let _k1213 = _k23 * _k1185 - _k22 * _k1172;
-    let _k1214 = _k22 * _k1191;
-    let _k1215 = _k23 * _k1189;
-    let _k1216 = _k1214 + _k1215;
-    let _k1217 = -(0.0002972952667644 * _k1213) + 0.03763607 * _k1216;
-    let _k1218 = -(_k1213 * _k1217);
-    let _k1219 = _k1187 + _k1188;
-    let _k1220 = 0.14853845 * _k1219 + 2.0453744565e-6 * _k1183
-        - 0.0028754860404785 * _k1185;
-    let _k1221 = -(0.0014853845 * _k1171) + 0.14853845 * _k1202
-        - 0.01169101578415 * _k1197;
-    let _k1222 = _k1203 + _k1204 + _k1208;
-    let _k1223 = 0.14853845 * _k1222;
-    let _k1224 = _k1172 * _k1184 + _k1196 - 2.0453744565e-6 * _k1200 + _k1201 * _k1170
-        + _k1210 + _k1212 + _k1218 - 0.01169101578415 * _k1198 - _k1220 * _k1185
-        - _k1171 * _k1221 + 0.01169101578415 * _k1206 + _k1223 + _k1223;
-    let _k1225 = _k1224 * _k3;
-    let _k1226 = u_HR_HAA * _k1170;
-    let _k1227 = -(0.01169101578415 * _k1226);
-    let _k1228 = -(0.014 * _k1198) + _k840;
-    let _k1229 = _k15 * _k1228;
-    let _k1230 = u_HR_HFE * _k1180;
-    let _k1231 = _k1175 * _k3;
-    let _k1232 = _k817 * _k4;
-    let _k1233 = _k1231 + _k1232;
-    let _k1234 = u_HR_HAA * _k1233;
-    let _k1235 = 9.81 * _k123 - _k1234 - 19.62 * _k124;
-    let _k1236 = _k16 * _k1235;
-    let _k1237 = _k1229 + _k1230 + _k1236;
-    let _k1238 = 0.14853845 * _k1233;
-    let _k1239 = _k1238 + 0.01169101578415 * _k1185 - 2.0453744565e-6 * _k1172;
-    let _k1240 = u_HR_KFE * _k1213 + _k22 * _k1206 + _k23 * _k1200;
-    let _k1241 = 0.16 * _k1185;
-    let _k1242 = _k1241 + _k1231 + _k1232;
-    let _k1243 = 0.03763607 * _k1242 + 0.0038482516772413 * _k1213;
-    let _k1244 = -(0.03745 * _k1206);
-    let _k1245 = _k1229 + _k1230 + _k1236 + _k1244;
-    let _k1246 = -(u_HR_KFE * _k1216);
-    let _k1247 = -(0.16 * _k1226 - 0.03745 * _k1200);
-    let _k1248 = -(_k15 * _k1235);
-    let _k1249 = -(u_HR_HFE * _k1219);
-    let _k1250 = _k16 * _k1228;
-    let _k1251 = _k1247 + _k1248 + _k1249 + _k1250;
-    let _k1252 = -(_k22 * _k1245) + _k1246 + _k23 * _k1251;
-    let _k1253 = _k1194 * _k1217 + 0.0002972952667644 * _k1240
-        - 0.0038482516772413 * _k1226 - _k1243 * _k1186 + 0.03763607 * _k1252;
-    let _k1254 = -(_k22 * _k1253);
-    let _k1255 = u_HR_KFE * _k1193;
-    let _k1256 = _k23 * _k1245 + _k22 * _k1251 + _k1255;
-    let _k1257 = -(0.0002972952667644 * _k1211) + _k1213 * _k1243 - _k1194 * _k1195
-        + 0.03763607 * _k1256;
-    let _k1258 = _k1257 * _k23;
-    let _k1259 = 0.14853845 * _k1237 + _k1239 * _k1185 - 0.0028754860404785 * _k1206
-        + _k1254 - _k1184 * _k1183 + _k1258 + 2.0453744565e-6 * _k1226;
-    let _k1260 = _k1259 * _k16;
-    let _k1261 = _k1248 + _k1249 + _k1250;
-    let _k1262 = _k22 * _k1257;
-    let _k1263 = _k1253 * _k23;
-    let _k1264 = _k1220 * _k1183 + 0.0028754860404785 * _k1200 + _k1227
-        + 0.14853845 * _k1261 - _k1172 * _k1239 + _k1262 + _k1263;
-    let _k1265 = -(_k15 * _k1264);
-    let _k1266 = 0.01169101578415 * _k1170 + _k1238;
-    let _k1267 = _k1227 + _k1260 - _k1201 * _k1197 + 0.14853845 * _k1235 + _k1265
-        + _k1171 * _k1266;
-    let _k1268 = _k4 * _k1267;
-    let _k1269 = _k1225 + _k1268;
-    let _k1270 = _k1125 * _k309;
-    let _k1271 = _k310 * _k1131;
-    let _k1272 = 4.5093845e-5 * _k808 - 7.02001578415e-5 * _k806 + 0.0014853845 * _k1098;
-    let _k1273 = 0.0002730308797879413 * _k810 - 2.0453744565e-6 * _k847
-        - 0.01169101578415 * _k850 + 0.0013320948074879001 * _k831
-        - 3.9595442777388946e-8 * _k812;
-    let _k1274 = -(0.0038482516772413 * _k858) + 0.0005426192213171667 * _k860
-        + 3.3497340042275575e-5 * _k838;
-    let _k1275 = -(_k838 * _k1274) + _k861 * _k860 + _k857 * _k823
-        + 0.0002972952667644 * _k1119 + 0.0005446477058047093 * _k1111
-        + 0.0038482516772413 * _k1104 - _k836 * _k1116;
-    let _k1276 = _k1127 + _k1128;
-    let _k1277 = -(_k823 * _k864) + 3.3497340042275575e-5 * _k846 + _k1116 * _k858
-        - _k837 * _k860 + 5.03848448754259e-6 * _k815 - 0.0002972952667644 * _k855
-        + _k814 * _k1274;
-    let _k1278 = 0.01169101578415 * _k843;
-    let _k1279 = 1.609852873477455e-7 * _k810 + 0.0028754860404785 * _k847
-        + 0.0013868999621022783 * _k812 - 3.9595442777388946e-8 * _k831 + _k1278;
-    let _k1280 = _k812 * _k1273 + _k1123 * _k850 - 0.0028754860404785 * _k1129
-        - _k1109 * _k843 - _k1275 * _k311 - 0.03745 * _k1276 + _k312 * _k1277
-        + 8.590521094399053e-5 * _k813 - _k831 * _k1279 + 2.0453744565e-6 * _k1102
-        + 0.0002730308797879413 * _k846 + 1.609852873477455e-7 * _k811;
-    let _k1281 = 0.01169101578415 * _k1102;
-    let _k1282 = 1.609852873477455e-7 * _k812 + 2.0453744565e-6 * _k843
-        + 8.590521094399053e-5 * _k810 + 0.0002730308797879413 * _k831
-        - 0.0028754860404785 * _k850;
-    let _k1283 = 0.0028754860404785 * _k1124 + _k1107 * _k843
-        + 0.0013868999621022783 * _k811 - _k1123 * _k847 + 0.03745 * (_k1118 + _k1121)
-        + _k311 * _k1277 - 3.9595442777388946e-8 * _k846 + 1.609852873477455e-7 * _k813
-        + _k1275 * _k312 + 0.16 * (_k1105 + _k1106 + _k1112 + _k1113) + _k1281
-        - _k810 * _k1273 + _k831 * _k1282;
-    let _k1284 = 0.001332094779323094 * _k806 - 7.02001578415e-5 * _k808
-        - 0.01169101578415 * _k1098;
-    let _k1285 = -(0.001346088624323094 * _k807) - 0.014 * (_k1270 + _k1271) + _k1083
-        + _k1133 * _k1068 - _k1272 * _k806 + _k310 * _k1280 - _k1283 * _k309
-        + _k808 * _k1284 - _k1110 * _k843 + _k1281;
-    let _k1286 = 0.14853845 * _k1075;
-    let _k1287 = -(_k871 * _k1166) + _k1092 + 0.01169101578415 * _k893 - _k936 * _k873
-        + _k1093 + _k870 * _k1072 + 2.0453744565e-6 * _k898 + _k1286 + _k1286
-        + _k872 * _k949 + _k1094 + 0.01169101578415 * _k895 + _k1095;
-    let _k1288 = _k1287 * _k74;
-    let _k1289 = _k73 * _k1087;
-    let _k1290 = -(_k72 * _k1089);
-    let _k1291 = _k1289 + 0.01169101578415 * _k915 + _k1290 + _k871 * _k1070
-        - _k892 * _k1072 + 0.14853845 * _k942;
-    let _k1292 = _k1291 * _k75;
-    let _k1293 = _k1288 + _k1292;
-    let _k1294 = base_vx * base_vz;
-    let _k1295 = -(3.9595442777388946e-8 * _k1003) + 2.0453744565e-6 * _k997
-        + 0.0013320948074879001 * _k1011 - 0.01169101578415 * _k1016
-        - 0.0002730308797879413 * _k1012;
-    let _k1296 = 0.0005426192213171667 * _k1026 - 0.0038482516772413 * _k1027
-        - 3.3497340042275575e-5 * _k1025;
-    let _k1297 = -(_k1015 * _k1055) + 0.0005446477058047093 * _k1054
-        - 0.0002972952667644 * _k1056 + 0.0038482516772413 * _k1150 + _k1031 * _k1038
-        + _k1026 * _k1036 - _k1296 * _k1025;
-    let _k1298 = _k1055 * _k1027 + 0.0002972952667644 * _k1022
-        + 5.03848448754259e-6 * _k1034 - _k1031 * _k1028 - 3.3497340042275575e-5 * _k1005
-        - _k1026 * _k1032 + _k1296 * _k1030;
-    let _k1299 = -(0.0028754860404785 * _k1048) - _k1295 * _k1012
-        - 1.609852873477455e-7 * _k1004 + _k1046 * _k985 - 3.9595442777388946e-8 * _k1005
-        + _k436 * _k1297 + _k435 * _k1298 + 0.0013868999621022783 * _k1019
-        + 0.16 * (_k1144 + _k1145 + _k1146 + _k1151) - 0.03745 * (_k1154 + _k1155)
-        - _k1157 * _k997 + _k1011 * _k1051 + 0.01169101578415 * _k1141;
-    let _k1300 = _k441 * _k1160;
-    let _k1301 = _k440 * _k1158;
-    let _k1302 = 0.01169101578415 * _k1138 + 0.001332094779323094 * _k1001
-        - 0.0001636201578415 * _k989;
-    let _k1303 = 0.03745 * _k1061 - _k435 * _k1297 + _k1016 * _k1157 + _k1298 * _k436
-        - 0.0002730308797879413 * _k1005 + 8.590521094399053e-5 * _k1004
-        - _k1011 * _k1041 - 2.0453744565e-6 * _k1141 + _k1003 * _k1295 - _k985 * _k1044
-        - 1.609852873477455e-7 * _k1019 + 0.0028754860404785 * _k1063;
-    let _k1304 = 0.02914324389 * _k58;
-    let _k1305 = -(0.0001636201578415 * _k1001) + 4.5093845e-5 * _k989
-        - 0.0014853845 * _k1138;
-    let _k1306 = -(0.01169101578415 * _k1141) - _k440 * _k1299 + _k1147 * _k1162
-        - 0.001346088624323094 * _k1002 - _k1149 * _k985 + 0.014 * (_k1300 + _k1301)
-        + _k989 * _k1302 + _k441 * _k1303 + _k1304 - _k1001 * _k1305;
-    let _k1307 = -(0.16 * _k1276);
-    let _k1308 = _k810 * _k1279;
-    let _k1309 = -(2.0453744565e-6 * _k1124);
-    let _k1310 = -(0.01169101578415 * _k1129);
-    let _k1311 = 0.001346088624323094 * _k809 + _k1167 + _k1278;
-    let _k1312 = 0.0002730308797879413 * _k813;
-    let _k1313 = -(_k812 * _k1282);
-    let _k1314 = _k1109 * _k847;
-    let _k1315 = -(_k1107 * _k850);
-    let _k1316 = 0.0013320948074879001 * _k846;
-    let _k1317 = -(3.9595442777388946e-8 * _k811);
-    let _k1318 = (_k1307 + _k1308 + _k1309 - _k1108 * _k1068 + _k816 + _k839 + _k1310
-        + _k1098 * _k1110 + _k856 + _k859 + _k862 - _k808 * _k1311 + _k1312 + _k863
-        + _k1272 * _k809 + 0.001332094779323094 * _k846)
-        + (_k1313 + _k1314 + _k1315 - 0.01169101578415 * _k844 + _k1316 + _k865
-            + _k1317);
-    let _k1319 = 0.01169101578415 * _k1222;
-    let _k1320 = 0.0002972952667644 * _k1193 - 3.3497340042275575e-5 * _k1194
-        + 5.03848448754259e-6 * _k1186;
-    let _k1321 = -(3.3497340042275575e-5 * _k1186) - 0.0038482516772413 * _k1193
-        + 0.0005426192213171667 * _k1194;
-    let _k1322 = -(0.0002972952667644 * _k1256) - _k1216 * _k1243 + _k1194 * _k1320
-        + 0.0005446477058047093 * _k1211 + 0.0038482516772413 * _k1209 - _k1321 * _k1186
-        + _k1242 * _k1217;
-    let _k1323 = -(0.0002730308797879413 * _k1172) + 2.0453744565e-6 * _k1219
-        - 3.9595442777388946e-8 * _k1185 - 0.01169101578415 * _k1180
-        + 0.0013320948074879001 * _k1183;
-    let _k1324 = -(0.0002730308797879413 * _k1183) + 0.0028754860404785 * _k1180
-        - 1.609852873477455e-7 * _k1185 - 2.0453744565e-6 * _k1233
-        + 8.590521094399053e-5 * _k1172;
-    let _k1325 = -(0.0002972952667644 * _k1216) + 0.0005446477058047093 * _k1213
-        + 0.0038482516772413 * _k1242;
-    let _k1326 = _k1193 * _k1243 + 5.03848448754259e-6 * _k1240 + _k1213 * _k1321
-        - _k1325 * _k1194 - 3.3497340042275575e-5 * _k1226 + 0.0002972952667644 * _k1252
-        - _k1242 * _k1195;
-    let _k1327 = _k23 * _k1322 + _k1319 - 0.0028754860404785 * _k1237
-        - 0.03745 * (_k1254 + _k1258) + _k1220 * _k1233 - _k1239 * _k1219
-        - 3.9595442777388946e-8 * _k1226 - _k1323 * _k1172 + _k1324 * _k1183
-        + _k22 * _k1326 + 0.0013868999621022783 * _k1206
-        + 0.16 * (_k1196 + _k1210 + _k1212 + _k1218) - 1.609852873477455e-7 * _k1200;
-    let _k1328 = 7.02001578415e-5 * _k1197 - 0.0014853845 * _k1202
-        + 4.5093845e-5 * _k1171;
-    let _k1329 = 0.001332094779323094 * _k1197 - 0.01169101578415 * _k1202
-        + 7.02001578415e-5 * _k1171;
-    let _k1330 = _k1262 + _k1263;
-    let _k1331 = 0.01169101578415 * _k1233;
-    let _k1332 = -(1.609852873477455e-7 * _k1172) + _k1331
-        + 0.0013868999621022783 * _k1185 - 0.0028754860404785 * _k1219
-        - 3.9595442777388946e-8 * _k1183;
-    let _k1333 = -(_k22 * _k1322) + _k1326 * _k23 + _k1323 * _k1185
-        - 1.609852873477455e-7 * _k1206 - 0.0002730308797879413 * _k1226
-        - _k1184 * _k1233 + 0.03745 * _k1330 + _k1180 * _k1239 - _k1183 * _k1332
-        - 2.0453744565e-6 * _k1222 + 8.590521094399053e-5 * _k1200
-        + 0.0028754860404785 * _k1261;
-    let _k1334 = _k1259 * _k15;
-    let _k1335 = _k16 * _k1264;
-    let _k1336 = _k1319 - _k15 * _k1327 - _k1328 * _k1197 - _k1201 * _k1233
-        + _k1171 * _k1329 + _k1333 * _k16 + _k1147 * _k1266 + _k1304
-        - 0.001346088624323094 * _k1198 + 0.014 * (_k1334 + _k1335);
-    let _k1337 = 0.0014853845 * _k1147;
-    let _k1338 = 0.001346088624323094 * _k993 + _k1337 - 0.01169101578415 * _k985;
-    let _k1339 = (_k1023 + _k1042 - _k1147 * _k1143 + _k1024 + _k1029 + _k1033
-        - _k989 * _k1338 + 0.01169101578415 * _k986 + _k1043 + _k1045 + _k1035 + _k1047
-        + _k1037 + _k1138 * _k1149 + _k1039 + _k1049)
-        + (_k1050 + _k1052 + _k1053 + 0.001332094779323094 * _k1005 + _k1062
-            + _k993 * _k1305 + _k1064);
-    let _k1340 = _k1216 * _k1195;
-    let _k1341 = -(0.0038482516772413 * _k1252);
-    let _k1342 = -(_k1324 * _k1185);
-    let _k1343 = _k1325 * _k1186;
-    let _k1344 = _k1172 * _k1332;
-    let _k1345 = -(0.16 * _k1330);
-    let _k1346 = -(3.9595442777388946e-8 * _k1206);
-    let _k1347 = 0.001346088624323094 * _k1170 + _k1337 + _k1331;
-    let _k1348 = -(_k1193 * _k1217);
-    let _k1349 = _k1184 * _k1219;
-    let _k1350 = -(0.0002730308797879413 * _k1200);
-    let _k1351 = 0.0005426192213171667 * _k1226;
-    let _k1352 = -(_k1180 * _k1220);
-    let _k1353 = -(3.3497340042275575e-5 * _k1240);
-    let _k1354 = -(0.01169101578415 * _k1261);
-    let _k1355 = -(_k1213 * _k1320);
-    let _k1356 = 0.0013320948074879001 * _k1226;
-    let _k1357 = 2.0453744565e-6 * _k1237;
-    let _k1358 = (_k1340 + _k1341 + _k1342 + _k1201 * _k1202 + _k1343 + _k1344 + _k1345
-        + _k1346 - _k1147 * _k1221 - _k1171 * _k1347 + _k1348 + _k1349 + _k1350
-        + 0.001332094779323094 * _k1226 + _k1351 + _k1352)
-        + (_k1353 + _k1354 + _k1328 * _k1170 - 0.01169101578415 * _k1235 + _k1355
-            + _k1356 + _k1357);
-    let _k1359 = base_my
-        - (-(0.02476124 * _k1067) - _k74 * _k1097 + 0.1946 * _k1136 - 0.1946 * _k1165
-            + _k1169 * _k75 + 0.1946 * _k1269 - _k1285 * _k358 - 0.1946 * _k1293
-            - 1.16115091 * _k1294 - _k1306 * _k433 + _k1318 * _k359 + 0.00578574 * _k1067
-            - _k3 * _k1336 + _k434 * _k1339 + 1.16115091 * _k1294 + _k1358 * _k4);
-    let _k1360 = _k1214 - 0.008 * _k1213 + _k1215;
-    let _k1361 = _k1241 + 0.16 * _k1213 + _k1231 + _k1232;
-    let _k1362 = -(0.014 * _k1199) + _k1247 + _k1249 + _k15 * _k1234;
-    let _k1363 = -(0.014 * _k1205) + _k1230 - _k16 * _k1234 + _k1244;
-    let _k1364 = -(0.16 * _k1226) + _k1360 * _k1194 + 0.008 * _k1240 + _k1246
-        - _k1361 * _k1186 + _k23 * _k1362 - _k22 * _k1363;
-    let _k1365 = _k1190 - 0.16 * _k1194 + _k1192 + 0.008 * _k1186;
-    let _k1366 = -(_k1365 * _k1194) - 0.008 * _k1211 + _k23 * _k1363 + _k1255
-        + _k1361 * _k1213 + _k22 * _k1362;
-    let _k1367 = _k1203 - _k1360 * _k1213 + _k1207 + 0.16 * _k1211 + _k1365 * _k1186;
-    let _k1368 = _k1364 * (_k23 * _k130 - _k22 * _k126) + _k131 * _k1366
-        + _k1367 * _k120;
-    let _k1369 = _k1367 * _k8 + _k1364 * (-(_k22 * _k17) + _k23 * _k24) + _k25 * _k1366;
-    let _k1370 = _k1366 * _k41 + _k1367 * _k36 + _k1364 * (_k39 * _k23 - _k22 * _k40);
-    let _k1371 = _k1368 * _k296 + _k298 * _k1369 - _k297 * _k1370;
-    let _k1372 = -(_k1368 * _k271) + _k272 * _k1370 - _k270 * _k1369;
-    let _k1373 = -(_k1370 * _k302) + _k1369 * _k301 + _k1368 * _k300;
-    let _k1374 = -(0.0014853845 * _k1235);
-    let _k1375 = _k1333 * _k15;
-    let _k1376 = _k1233 * _k1221;
-    let _k1377 = -(_k1202 * _k1266);
-    let _k1378 = -(0.014 * (_k1260 + _k1265));
-    let _k1379 = -(_k1170 * _k1329);
-    let _k1380 = _k1197 * _k1347;
-    let _k1381 = _k16 * _k1327;
-    let _k1382 = 7.02001578415e-5 * _k1226;
-    let _k1383 = tau_HR_HAA
-        - (_k1374 + _k1375 + _k1376 + _k1377 + _k1378 + _k1379 + _k1380 + _k1381
-            + _k1382);
-    let _k1384 = _k1383 + _k413 * _k1371 + _k536 * _k1373 + _k307 * _k1372;
-    let _k1385 = tau_HR_HFE
-        - ((_k1340 + _k1341 + _k1342 + _k1343 + _k1344 + _k1345 + _k1346 + _k1348
-            + _k1349 + _k1350 + _k1351 + _k1352 + _k1353 + _k1354 + _k1355 + _k1356)
-            + (_k1357));
-    let _k1386 = _k1373 * _k307 + _k1371 * _k295 + _k1385 + _k276 * _k1372;
-    let _k1387 = -((_k1307 + _k1308 + _k1309 + _k816 + _k839 + _k1310 + _k856 + _k859
-        + _k862 + _k1312 + _k863 + _k1313 + _k1314 + _k1315 + _k1316 + _k865)
-        + (_k1317));
-    let _k1388 = tau_HL_HFE - _k349 * _k866 + _k1387;
-    let _k1389 = base_wx * base_wy;
-    let _k1390 = base_vx * base_vy;
-    let _k1391 = _k359 * _k1114;
-    let _k1392 = -(_k1134 * _k358);
-    let _k1393 = 2.914324389 * _k58;
-    let _k1394 = -(_k870 * _k1070);
-    let _k1395 = _k892 * _k1166;
-    let _k1396 = 0.0014853845 * _k893;
-    let _k1397 = 0.0014853845 * _k807;
-    let _k1398 = _k806 * _k1108;
-    let _k1399 = -(_k1133 * _k809);
-    let _k1400 = -(_k1266 * _k1170);
-    let _k1401 = -(0.0014853845 * _k1198);
-    let _k1402 = _k1197 * _k1221;
-    let _k1403 = _k1287 * _k75;
-    let _k1404 = -(_k1291 * _k74);
-    let _k1405 = -(_k1163 * _k433);
-    let _k1406 = _k434 * _k1152;
-    let _k1407 = -(_k993 * _k1162);
-    let _k1408 = -(0.0014853845 * _k1002);
-    let _k1409 = _k1143 * _k1001;
-    let _k1410 = -(_k3 * _k1267);
-    let _k1411 = _k1224 * _k4;
-    let _k1412 = base_mz
-        - ((_k1358 * _k3 + _k1339 * _k433 - 0.00578574 * _k1389 + _k1285 * _k359
-            - 1.16115091 * _k1390 - 0.1946 * (_k1391 + _k1392)
-            - 0.0875 * (_k1393 + _k1088 + _k1394 + _k1395 + _k1090 + _k1396)
-            - 0.0875 * (_k1393 + _k1397 + _k1270 + _k1398 + _k1271 + _k1399)
-            + 0.01938108 * _k1389 + _k1318 * _k358 + _k4 * _k1336 + _k74 * _k1169
-            + 0.0875 * (_k1334 + _k1393 + _k1400 + _k1401 + _k1402 + _k1335)
-            + 1.16115091 * _k1390 + 0.1946 * (_k1403 + _k1404) + _k1306 * _k434)
-            + (0.1946 * (_k1405 + _k1406) + _k75 * _k1097
-                + 0.0875 * (_k1407 + _k1393 + _k1300 + _k1408 + _k1409 + _k1301)
-                - 0.1946 * (_k1410 + _k1411)));
-    let _k1413 = 0.014 * (_k1289 + _k1290);
-    let _k1414 = 0.0001636201578415 * _k915;
-    let _k1415 = _k1168 * _k892;
-    let _k1416 = -(_k1084 * _k870);
-    let _k1417 = _k73 * _k1096;
-    let _k1418 = _k72 * _k1082;
-    let _k1419 = 0.0014853845 * _k942;
-    let _k1420 = _k911 * _k1166;
-    let _k1421 = -(_k904 * _k1070);
-    let _k1422 = tau_FL_HAA
-        - (_k1413 + _k1414 + _k1415 + _k1416 + _k1417 + _k1418 + _k1419 + _k1420
-            + _k1421);
-    let _k1423 = _k978 * _k260 + _k979 * _k395 + _k1422 + _k630 * _k932;
-    let _k1424 = _k1001 * _k1338;
-    let _k1425 = -(0.014 * (_k1159 + _k1161));
-    let _k1426 = -(_k1138 * _k1162);
-    let _k1427 = -(_k993 * _k1302);
-    let _k1428 = _k441 * _k1299;
-    let _k1429 = _k1143 * _k985;
-    let _k1430 = _k440 * _k1303;
-    let _k1431 = -(0.0001636201578415 * _k1005);
-    let _k1432 = -(0.0014853845 * _k986);
-    let _k1433 = -(_k1424 + _k1425 + _k1426 + _k1427 + _k1428 + _k1429 + _k1430 + _k1431
-        + _k1432);
-    let _k1434 = tau_FR_HAA - _k569 * _k1066 + _k1433 - _k1040 * _k562;
-    let _k1435 = tau_FL_KFE - (_k939 + _k947 + _k952 + _k969 + _k971 + _k975 + _k976);
-    let _k1436 = _k395 * _k932 + _k1435 + 0.0005426192213171667 * _k979 + _k978 * _k240;
-    let _k1437 = 0.014 * (_k1126 + _k1132);
-    let _k1438 = _k1108 * _k843;
-    let _k1439 = -(_k1284 * _k809);
-    let _k1440 = _k309 * _k1280;
-    let _k1441 = -(7.02001578415e-5 * _k846);
-    let _k1442 = _k806 * _k1311;
-    let _k1443 = -(_k1098 * _k1133);
-    let _k1444 = 0.0014853845 * _k844;
-    let _k1445 = _k310 * _k1283;
-    let _k1446 = -(_k1437 + _k1438 + _k1439 + _k1440 + _k1441 + _k1442 + _k1443 + _k1444
-        + _k1445);
-    let _k1447 = tau_HL_HAA - _k866 * _k325 + _k1446 - _k1388 * _k351;
-    let _k1448 = tau_HR_KFE
-        - (_k1340 + _k1341 + _k1343 + _k1348 + _k1351 + _k1353 + _k1355);
-    let _k1449 = _k295 * _k1372 + _k1448 + 0.0005426192213171667 * _k1371
-        + _k413 * _k1373;
-    let _k1450 = -(_k632 * _k1386) - _k1040 * _k582 - _k649 * _k1066 - _k1388 * _k616
-        + (_k1412 + _k979 * _k521 + _k531 * _k932 + _k432 * _k1371 + _k978 * _k427
-            + _k430 * _k1372 + _k526 * _k1373) - _k980 * _k422 - _k619 * _k1423
-        - _k595 * _k1434 - _k550 * _k1436 - _k1384 * _k544 - _k1447 * _k647
-        - _k1449 * _k415 - _k648 * _k866;
-    let _k1451 = -(_k1066 * _k610)
-        + (_k1359 + _k625 * _k932 + _k979 * _k401 + _k409 * _k1371 + _k420 * _k978
-            + _k294 * _k1372 + _k1373 * _k542) - _k1384 * _k303 - _k1450 * _k651
-        - _k1436 * _k388 - _k374 * _k1388 - _k396 * _k1423 - _k1040 * _k602
-        - _k386 * _k1447 - _k657 * _k1434 - _k980 * _k397 - _k273 * _k1386
-        - _k1449 * _k299 - _k387 * _k866;
-    let _k1452 = base_fz
-        - (_k1288 + _k1115 + _k1225 + _k1153 + _k1164 + _k1292
-            + 1.16115091 * base_vy * base_wx + _k1268 + _k1135
-            - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k65);
-    let _k1453 = base_vy * base_vz;
-    let _k1454 = base_wy * base_wz;
-    let _k1455 = base_mx
-        - ((_k1424 + _k1437 + _k1413 + _k1438 + _k1439 + _k1425 + 0.0875 * _k1136
-            + _k1440 - 1.16115091 * _k1453 + _k1426 + _k1374 + _k1414 + _k1415 + _k1375
-            + _k1441 + _k1442)
-            + (_k1427 + _k1416 - 0.01938108 * _k1454 + _k1428 + _k1443 + _k1429 + _k1376
-                + _k1377 - 0.0875 * _k1269 + _k1444 + 0.02476124 * _k1454 + _k1445
-                + _k1417 + _k1430 + 0.0875 * _k1293 + 1.16115091 * _k1453)
-            + (_k1378 + _k1418 + _k1379 + _k1419 + _k1420 + _k1380 + _k1381 + _k1431
-                + _k1421 - 0.0875 * _k1165 + _k1382 + _k1432));
-    let _k1456 = -(_k1451 * _k752) - _k731 * _k1388
-        + (_k1455 + _k723 * _k1372 + _k721 * _k978 + _k1373 * _k729 + _k734 * _k932
-            + _k979 * _k725 + _k1371 * _k727) - _k692 * _k1386 - _k1436 * _k713
-        - _k751 * _k1066 - _k699 * _k1434 - _k720 * _k866 - _k712 * _k1384
-        - _k980 * _k700 - _k714 * _k1423 - _k694 * _k1449 - _k1447 * _k733
-        - _k1040 * _k695 - _k1450 * _k737;
-    let _k1457 = -(_k687 * _k1449)
-        + (_k1452 + _k539 * _k1373 + _k416 * _k978 + _k1371 * _k404 + _k293 * _k1372
-            + _k622 * _k932 + _k979 * _k400) - _k703 * _k1423 - _k708 * _k1388
-        - _k749 * _k1451 - _k706 * _k866 - _k1066 * _k740 - _k980 * _k702
-        - _k1040 * _k683 - _k1450 * _k761 - _k742 * _k1447 - _k1384 * _k688
-        - _k689 * _k1386 - _k701 * _k1436 - _k686 * _k1434 - _k760 * _k1456;
-    let _k1458 = base_fx
-        - ((_k1407 + _k1334 + 22.7817808542 * _k58 + _k1393 + _k1393 + _k1393 + _k1393
-            + _k1397 + _k1300 + _k1400 + _k1088 + _k1401 + _k1408
-            + 1.16115091 * base_vz * base_wy + _k1394 + _k1270)
-            + (-(1.16115091 * base_vy * base_wz) + _k1398 + _k1409 + _k1301 + _k1395
-                + _k1090 + _k1396 + _k1402 + _k1271 + _k1399 + _k1335));
-    let _k1459 = base_fy
-        - (_k1403 - 1.16115091 * base_vz * base_wx + _k1404 + _k1410 + _k1391 + _k1405
-            + _k1406 + _k1392 + _k1411 + 22.7817808542 * _k50
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k381 + _k728
+        + _k728)
+        + (_k567 + _k266 + _k399 + _k525 + _k569 + _k552 + _k729 + _k729 + _k730 + _k730
+            + _k270 + _k454 + _k731 + _k731 + _k554 + _k460) + (_k528);
+    let _k733 = -(_k726 * _k721) - _k694 * _k709 - _k716 * _k686 - _k689 * _k688
+        - _k717 * _k718 - _k727 * _k691 - _k697 * _k715 - _k722 * _k723 - _k707 * _k687
+        - _k692 * _k693 - _k713 * _k685
+        + (-(_k706 * _k687) - _k704 * _k703 + _k732 - _k710 * _k695 - _k694 * _k708
+            - _k719 * _k696 - _k697 * _k714) - _k703 * _k705 - _k711 * _k695
+        - _k696 * _k720;
+    let _k734 = 1.0 / _k733;
+    let _k735 = _k734 * _k725;
+    let _k736 = -(2.0 * _k304 * _k2) - _k302 * _k65 + 2.0 * _k303 * _k35;
+    let _k737 = _k586 * _k373;
+    let _k738 = _k612 - _k737 * _k497;
+    let _k739 = _k738 * _k519;
+    let _k740 = _k374 + _k378 - _k739 * _k511 - _k737 * _k505;
+    let _k741 = 2.0 * _k323 * _k2 - 2.0 * _k35 * _k322 + _k324 * _k65;
+    let _k742 = _k296 * _k293;
+    let _k743 = -(_k742 * _k534) + _k661;
+    let _k744 = -(2.0 * _k35 * _k317) + 2.0 * _k2 * _k315 + _k316 * _k65;
+    let _k745 = _k457 - _k736 * _k533 - _k351 * _k741 - _k555 * _k744;
+    let _k746 = _k254 * _k65 - 2.0 * _k35 * _k253 + 2.0 * _k255 * _k2;
+    let _k747 = 2.0 * _k35 * _k234 - 2.0 * _k2 * _k233 - _k235 * _k65;
+    let _k748 = _k272 * _k65 - 2.0 * _k274 * _k35 + 2.0 * _k2 * _k273;
+    let _k749 = _k631 - _k746 * _k228 - _k747 * _k476 - _k748 * _k285;
+    let _k750 = -(_k742 * _k560) - _k743 * _k565 + _k392 + _k396;
+    let _k751 = _k570 * _k750;
+    let _k752 = _k625 - _k747 * _k228 - _k252 * _k748 - 0.0005426192213171667 * _k746;
+    let _k753 = -(_k252 * _k746) + _k452 - _k747 * _k285 - _k748 * _k271;
+    let _k754 = _k743 * _k536;
+    let _k755 = -(_k351 * _k744) - 0.0005426192213171667 * _k741 - _k736 * _k337 + _k628;
+    let _k756 = _k740 * _k529;
+    let _k757 = -(_k744 * _k533) - _k361 * _k736 - _k741 * _k337 + _k603;
+    let _k758 = -(_k334 * _k752) - _k327 * _k753 - _k549 * _k754
+        + (-(_k347 * _k741) - _k480 * _k746 - _k744 * _k486 - _k736 * _k362
+            - _k333 * _k748 - _k747 * _k477) - _k755 * _k353 - _k501 * _k737
+        - _k756 * _k523 - _k738 * _k520 - _k581 * _k750 - _k545 * _k742 - _k749 * _k335
+        - _k352 * _k745 - _k757 * _k338;
+    let _k759 = -(_k743 * _k668) - _k606 * _k745 - _k615 * _k738 - _k742 * _k659
+        - _k749 * _k624 - _k620 * _k740 - _k737 * _k610 - _k751 * _k667 - _k674 * _k758
+        - _k752 * _k622 - _k601 * _k757 - _k755 * _k605 - _k753 * _k623
+        + (-(_k629 * _k741) - _k591 - _k748 * _k671 - _k633 * _k747 - _k604 * _k736
+            - _k746 * _k626 - _k744 * _k655);
+    let _k760 = _k681 * _k759;
+    let _k761 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k455 + _k374 + _k392 + _k450 + _k456 + _k396 + _k451 + _k378;
+    let _k762 = -(_k742 * _k688) - _k703 * _k757 - _k694 * _k755 - _k750 * _k693
+        - _k695 * _k749 - _k739 * _k686 - _k726 * _k758 - _k740 * _k718 - _k752 * _k687
+        - _k697 * _k745 - _k754 * _k691 - _k722 * _k760 - _k737 * _k685
+        + (-(_k710 * _k747) - _k746 * _k706 - _k741 * _k708 - _k704 * _k736
+            - _k748 * _k719 - _k744 * _k714 + _k761) - _k753 * _k696;
+    let _k763 = _k762 * _k734;
+    let _k764 = -(_k592 * _k736) - _k597 * _k740 - _k741 * _k585 - _k738 * _k589
+        - _k760 * _k682 - _k748 * _k286
+        + (-(_k457 * _k318) - _k305 * _k603 - _k625 * _k256 - _k236 * _k631
+            - _k452 * _k275 - _k325 * _k628) - _k750 * _k594 - _k763 * _k725
+        - _k590 * _k744 + _k737 * _k496 - _k743 * _k584 + _k658 * _k297 - _k600 * _k758
+        - _k598 * _k746 - _k595 * _k747;
+    let _k765 = _k582 * _k758;
+    let _k766 = -(_k751 * _k750) - _k741 * _k755 - _k762 * _k763 - _k756 * _k740
+        - _k736 * _k757 - _k765 * _k758 - _k658 * _k742 - _k759 * _k760
+        + (2.50000279 - _k746 * _k625 - _k457 * _k744 - _k631 * _k747 - _k748 * _k452
+            - _k736 * _k603 - _k741 * _k628) - _k746 * _k752 - _k744 * _k745
+        - _k753 * _k748 - _k609 * _k737 - _k743 * _k754 - _k747 * _k749 - _k739 * _k738;
+    let _k767 = 1.0 / _k766;
+    let _k768 = _k764 * _k767;
+    let _k769 = (-(_k286 * _k275) - _k294 * _k297
+        + (2.50000279 + _k305 * _k311 - _k314 * _k318 - _k241 * _k275 + _k319 * _k256
+            + _k321 * _k325 + _k236 * _k326) - _k600 * _k599 - _k325 * _k585
+        - _k683 * _k682 - _k598 * _k256 - _k236 * _k595 - _k592 * _k305 - _k583 * _k584
+        - _k588 * _k589 - _k725 * _k735 - _k590 * _k318 - _k596 * _k597 - _k587 * _k496
+        - _k593 * _k594) + (-(_k764 * _k768));
+    let _k770 = 1.0 / _k769;
+    let _k771 = 0.0875 * base_wx;
+    let _k772 = 0.1946 * base_wy;
+    let _k773 = base_vz - (_k771 + _k772);
+    let _k774 = _k773 * _k292;
+    let _k775 = base_vy + 0.1946 * base_wz;
+    let _k776 = _k293 * _k775;
+    let _k777 = _k774 + _k776;
+    let _k778 = 9.81 * _k293 * _k65 - 19.62 * _k50 * _k292 - u_FR_HAA * _k777;
+    let _k779 = -(_k287 * _k778);
+    let _k780 = -(_k775 * _k292);
+    let _k781 = base_wx + u_FR_HAA;
+    let _k782 = _k773 * _k293;
+    let _k783 = _k780 - 0.014 * _k781 + _k782;
+    let _k784 = _k783 * _k288;
+    let _k785 = base_wz * _k293 - base_wy * _k292;
+    let _k786 = 0.0875 * base_wz;
+    let _k787 = base_vx + 0.014 * _k785 + _k786;
+    let _k788 = _k287 * _k787;
+    let _k789 = _k784 + _k788;
+    let _k790 = -(u_FR_HFE * _k789);
+    let _k791 = base_wy * _k293;
+    let _k792 = base_wz * _k292;
+    let _k793 = _k791 + _k792;
+    let _k794 = u_FR_HAA * _k793;
+    let _k795 = _k288 * _k781 - _k785 * _k287;
+    let _k796 = -(_k288 * _k794) + u_FR_HFE * _k795;
+    let _k797 = u_FR_HAA * _k785;
+    let _k798 = 19.62 * _k58;
+    let _k799 = _k798 - 0.014 * _k794;
+    let _k800 = _k288 * _k799;
+    let _k801 = _k779 + _k790 - (-(0.03745 * _k796) + 0.16 * _k797) + _k800;
+    let _k802 = _k784 + _k788 - 0.03745 * _k795;
+    let _k803 = -(_k287 * _k783);
+    let _k804 = u_FR_HFE + _k791 + _k792;
+    let _k805 = _k287 * _k781 + _k785 * _k288;
+    let _k806 = _k288 * _k787;
+    let _k807 = _k803 - (0.16 * _k804 - 0.03745 * _k805) + _k806;
+    let _k808 = _k802 * _k290 + _k807 * _k289;
+    let _k809 = _k803 + _k806;
+    let _k810 = u_FR_HFE * _k809;
+    let _k811 = _k287 * _k799;
+    let _k812 = _k287 * _k794 - u_FR_HFE * _k805;
+    let _k813 = _k288 * _k778;
+    let _k814 = _k810 + _k811 - 0.03745 * _k812 + _k813;
+    let _k815 = _k801 * _k290 - u_FR_KFE * _k808 - _k289 * _k814;
+    let _k816 = -(0.0038482516772413 * _k815);
+    let _k817 = 0.0005426192213171667 * _k797;
+    let _k818 = _k795 * _k289 + _k805 * _k290;
+    let _k819 = u_FR_HFE + u_FR_KFE + _k791 + _k792;
+    let _k820 = -(_k289 * _k802) + _k807 * _k290;
+    let _k821 = 0.0002972952667644 * _k818 - 0.0038482516772413 * _k819
+        + 0.03763607 * _k820;
+    let _k822 = _k821 * _k808;
+    let _k823 = _k795 * _k290 - _k289 * _k805;
+    let _k824 = _k774 + _k776 + 0.16 * _k795;
+    let _k825 = -(0.0002972952667644 * _k808) + 0.0005446477058047093 * _k823
+        + 0.0038482516772413 * _k824;
+    let _k826 = _k818 * _k825;
+    let _k827 = _k796 * _k290 + _k289 * _k812 + u_FR_KFE * _k823;
+    let _k828 = -(3.3497340042275575e-5 * _k827);
+    let _k829 = -(3.3497340042275575e-5 * _k819) + 5.03848448754259e-6 * _k818
+        + 0.0002972952667644 * _k820;
+    let _k830 = -(_k823 * _k829);
+    let _k831 = 0.03763607 * _k808 - 0.0002972952667644 * _k823;
+    let _k832 = -(_k831 * _k820);
+    let _k833 = tau_FR_KFE - (_k816 + _k817 + _k822 + _k826 + _k828 + _k830 + _k832);
+    let _k834 = -(0.0028754860404785 * _k789) + 0.0013868999621022783 * _k795
+        - 3.9595442777388946e-8 * _k804 + 0.01169101578415 * _k777
+        - 1.609852873477455e-7 * _k805;
+    let _k835 = _k805 * _k834;
+    let _k836 = 0.0013320948074879001 * _k797;
+    let _k837 = -(0.01169101578415 * _k804) + 0.0028754860404785 * _k805
+        + 0.14853845 * _k809;
+    let _k838 = _k837 * _k789;
+    let _k839 = 0.14853845 * _k789 - 0.0028754860404785 * _k795
+        + 2.0453744565e-6 * _k804;
+    let _k840 = -(_k809 * _k839);
+    let _k841 = _k810 + _k811 + _k813;
+    let _k842 = 2.0453744565e-6 * _k841;
+    let _k843 = -(3.9595442777388946e-8 * _k812);
+    let _k844 = 8.590521094399053e-5 * _k805 - 2.0453744565e-6 * _k777
+        + 0.0028754860404785 * _k809 - 0.0002730308797879413 * _k804
+        - 1.609852873477455e-7 * _k795;
+    let _k845 = -(_k795 * _k844);
+    let _k846 = -(0.0002730308797879413 * _k796);
+    let _k847 = -(_k796 * _k289) + _k290 * _k812 - u_FR_KFE * _k818;
+    let _k848 = 0.03763607 * _k824 + 0.0038482516772413 * _k823;
+    let _k849 = _k814 * _k290 + u_FR_KFE * _k820 + _k801 * _k289;
+    let _k850 = -(0.0002972952667644 * _k847) + _k848 * _k823 - _k821 * _k819
+        + 0.03763607 * _k849;
+    let _k851 = _k289 * _k850;
+    let _k852 = 0.0002972952667644 * _k827 + _k831 * _k819 + 0.03763607 * _k815
+        - 0.0038482516772413 * _k797 - _k818 * _k848;
+    let _k853 = _k290 * _k852;
+    let _k854 = _k851 + _k853;
+    let _k855 = -(0.16 * _k854);
+    let _k856 = _k779 + _k790 + _k800;
+    let _k857 = -(0.01169101578415 * _k856);
+    let _k858 = -((_k816 + _k835 + _k817 + _k822 + _k826 + _k836 + _k838 + _k828 + _k840
+        + _k830 + _k832 + _k842 + _k843 + _k845 + _k846 + _k855) + (_k857));
+    let _k859 = tau_FR_HFE - _k535 * _k833 + _k858;
+    let _k860 = base_wy * _k373;
+    let _k861 = base_wz * _k372;
+    let _k862 = _k860 + _k861;
+    let _k863 = u_HL_HAA * _k862;
+    let _k864 = base_wx + u_HL_HAA;
+    let _k865 = base_wz * _k373 - base_wy * _k372;
+    let _k866 = _k864 * _k363 + _k364 * _k865;
+    let _k867 = _k863 * _k363 - u_HL_HFE * _k866;
+    let _k868 = -(_k865 * _k363) + _k364 * _k864;
+    let _k869 = -(_k364 * _k863) + u_HL_HFE * _k868;
+    let _k870 = _k366 * _k868 - _k866 * _k365;
+    let _k871 = _k867 * _k365 + _k366 * _k869 + u_HL_KFE * _k870;
+    let _k872 = 3.3497340042275575e-5 * _k871;
+    let _k873 = base_vy - 0.1946 * base_wz;
+    let _k874 = _k873 * _k373;
+    let _k875 = -(0.0875 * base_wx);
+    let _k876 = -(0.1946 * base_wy);
+    let _k877 = base_vz - (_k875 + _k876);
+    let _k878 = _k877 * _k372;
+    let _k879 = _k874 + 0.16 * _k868 + _k878;
+    let _k880 = _k877 * _k373;
+    let _k881 = -(_k873 * _k372);
+    let _k882 = _k880 + _k881 + 0.014 * _k864;
+    let _k883 = -(_k882 * _k363);
+    let _k884 = -(0.0875 * base_wz);
+    let _k885 = base_vx + _k884 - 0.014 * _k865;
+    let _k886 = _k364 * _k885;
+    let _k887 = u_HL_HFE + _k860 + _k861;
+    let _k888 = _k883 + _k886 - (0.16 * _k887 + 0.03745 * _k866);
+    let _k889 = _k885 * _k363;
+    let _k890 = _k364 * _k882;
+    let _k891 = _k889 + 0.03745 * _k868 + _k890;
+    let _k892 = _k365 * _k888 + _k366 * _k891;
+    let _k893 = 0.0005446477058047093 * _k870 + 0.0038482516772413 * _k879
+        + 0.0002972952667644 * _k892;
+    let _k894 = _k868 * _k365 + _k866 * _k366;
+    let _k895 = _k893 * _k894;
+    let _k896 = 0.014 * _k863 + _k798;
+    let _k897 = _k364 * _k896;
+    let _k898 = _k874 + _k878;
+    let _k899 = -(u_HL_HAA * _k898) + 9.81 * _k373 * _k65 - 19.62 * _k50 * _k372;
+    let _k900 = -(_k899 * _k363);
+    let _k901 = u_HL_HAA * _k865;
+    let _k902 = _k889 + _k890;
+    let _k903 = -(u_HL_HFE * _k902);
+    let _k904 = _k897 + _k900 - (0.03745 * _k869 + 0.16 * _k901) + _k903;
+    let _k905 = _k883 + _k886;
+    let _k906 = u_HL_HFE * _k905;
+    let _k907 = _k896 * _k363;
+    let _k908 = _k364 * _k899;
+    let _k909 = _k906 + _k907 + 0.03745 * _k867 + _k908;
+    let _k910 = -(u_HL_KFE * _k892) + _k366 * _k904 - _k909 * _k365;
+    let _k911 = -(0.0038482516772413 * _k910);
+    let _k912 = 0.03763607 * _k892 + 0.0002972952667644 * _k870;
+    let _k913 = -(_k365 * _k891) + _k366 * _k888;
+    let _k914 = -(_k912 * _k913);
+    let _k915 = u_HL_HFE + u_HL_KFE + _k860 + _k861;
+    let _k916 = -(0.0002972952667644 * _k913) + 3.3497340042275575e-5 * _k915
+        + 5.03848448754259e-6 * _k894;
+    let _k917 = -(_k916 * _k870);
+    let _k918 = 0.0005426192213171667 * _k901;
+    let _k919 = -(0.0002972952667644 * _k894) + 0.03763607 * _k913
+        - 0.0038482516772413 * _k915;
+    let _k920 = _k919 * _k892;
+    let _k921 = tau_HL_KFE - (_k872 + _k895 + _k911 + _k914 + _k917 + _k918 + _k920);
+    let _k922 = 0.03763607 * _k879 + 0.0038482516772413 * _k870;
+    let _k923 = -(0.0002972952667644 * _k871) + _k912 * _k915 - _k894 * _k922
+        - 0.0038482516772413 * _k901 + 0.03763607 * _k910;
+    let _k924 = -(_k923 * _k365);
+    let _k925 = _k904 * _k365 + _k909 * _k366 + u_HL_KFE * _k913;
+    let _k926 = -(_k365 * _k869) - u_HL_KFE * _k894 + _k867 * _k366;
+    let _k927 = 0.03763607 * _k925 + _k870 * _k922 + 0.0002972952667644 * _k926
+        - _k919 * _k915;
+    let _k928 = _k927 * _k366;
+    let _k929 = 0.14853845 * _k898;
+    let _k930 = 0.01169101578415 * _k868 + 2.0453744565e-6 * _k866 + _k929;
+    let _k931 = _k906 + _k907 + _k908;
+    let _k932 = -(0.01169101578415 * _k887) - 0.0028754860404785 * _k866
+        + 0.14853845 * _k905;
+    let _k933 = _k924 + 0.0028754860404785 * _k867 + _k928 + _k930 * _k868
+        - 2.0453744565e-6 * _k901 + 0.14853845 * _k931 - _k887 * _k932;
+    let _k934 = _k364 * _k933;
+    let _k935 = _k927 * _k365;
+    let _k936 = _k366 * _k923;
+    let _k937 = _k897 + _k900 + _k903;
+    let _k938 = -(2.0453744565e-6 * _k887) + 0.14853845 * _k902
+        + 0.0028754860404785 * _k868;
+    let _k939 = -(0.01169101578415 * _k901);
+    let _k940 = -(0.0028754860404785 * _k869) + _k935 + _k936 + 0.14853845 * _k937
+        - _k930 * _k866 + _k887 * _k938 + _k939;
+    let _k941 = -(_k940 * _k363);
+    let _k942 = 0.014 * (_k934 + _k941);
+    let _k943 = _k880 + _k881;
+    let _k944 = -(0.01169101578415 * _k862) + 0.0014853845 * _k864 + 0.14853845 * _k943;
+    let _k945 = _k944 * _k898;
+    let _k946 = 0.001332094779323094 * _k862 - 7.02001578415e-5 * _k864
+        - 0.01169101578415 * _k943;
+    let _k947 = -(_k946 * _k865);
+    let _k948 = 0.0002730308797879413 * _k866 - 2.0453744565e-6 * _k902
+        - 0.01169101578415 * _k905 + 0.0013320948074879001 * _k887
+        - 3.9595442777388946e-8 * _k868;
+    let _k949 = -(0.0038482516772413 * _k913) + 0.0005426192213171667 * _k915
+        + 3.3497340042275575e-5 * _k894;
+    let _k950 = u_HL_HAA * _k943;
+    let _k951 = 19.62 * _k50 * _k373;
+    let _k952 = 9.81 * _k372 * _k65;
+    let _k953 = _k950 + 0.16 * _k867 + _k951 + _k952;
+    let _k954 = -(_k894 * _k949) + _k916 * _k915 + _k912 * _k879
+        + 0.0002972952667644 * _k925 + 0.0005446477058047093 * _k926
+        + 0.0038482516772413 * _k953 - _k892 * _k922;
+    let _k955 = _k935 + _k936;
+    let _k956 = -(_k879 * _k919) + 3.3497340042275575e-5 * _k901 + _k922 * _k913
+        - _k893 * _k915 + 5.03848448754259e-6 * _k871 - 0.0002972952667644 * _k910
+        + _k870 * _k949;
+    let _k957 = 0.01169101578415 * _k898;
+    let _k958 = 1.609852873477455e-7 * _k866 + 0.0028754860404785 * _k902
+        + 0.0013868999621022783 * _k868 - 3.9595442777388946e-8 * _k887 + _k957;
+    let _k959 = _k950 + _k951 + _k952;
+    let _k960 = _k868 * _k948 + _k930 * _k905 - 0.0028754860404785 * _k937
+        - _k932 * _k898 - _k954 * _k365 - 0.03745 * _k955 + _k366 * _k956
+        + 8.590521094399053e-5 * _k869 - _k887 * _k958 + 2.0453744565e-6 * _k959
+        + 0.0002730308797879413 * _k901 + 1.609852873477455e-7 * _k867;
+    let _k961 = _k363 * _k960;
+    let _k962 = -(7.02001578415e-5 * _k901);
+    let _k963 = base_vx + _k884;
+    let _k964 = -(0.0014853845 * _k963);
+    let _k965 = 0.001346088624323094 * _k865 + _k964 + _k957;
+    let _k966 = _k862 * _k965;
+    let _k967 = _k929 + 0.01169101578415 * _k865;
+    let _k968 = -(_k943 * _k967);
+    let _k969 = 0.0014853845 * _k899;
+    let _k970 = 0.03763607 * _k953;
+    let _k971 = -(_k912 * _k870);
+    let _k972 = 0.0038482516772413 * _k926;
+    let _k973 = _k894 * _k919;
+    let _k974 = 0.01169101578415 * _k959;
+    let _k975 = 1.609852873477455e-7 * _k868 + 2.0453744565e-6 * _k898
+        + 8.590521094399053e-5 * _k866 + 0.0002730308797879413 * _k887
+        - 0.0028754860404785 * _k905;
+    let _k976 = 0.0028754860404785 * _k931 + _k938 * _k898
+        + 0.0013868999621022783 * _k867 - _k930 * _k902 + 0.03745 * (_k924 + _k928)
+        + _k365 * _k956 - 3.9595442777388946e-8 * _k901 + 1.609852873477455e-7 * _k869
+        + _k954 * _k366 + 0.16 * (_k970 + _k971 + _k972 + _k973) + _k974 - _k866 * _k948
+        + _k887 * _k975;
+    let _k977 = _k364 * _k976;
+    let _k978 = -(_k942 + _k945 + _k947 + _k961 + _k962 + _k966 + _k968 + _k969 + _k977);
+    let _k979 = -(0.16 * _k955);
+    let _k980 = _k866 * _k958;
+    let _k981 = -(2.0453744565e-6 * _k931);
+    let _k982 = -(0.01169101578415 * _k937);
+    let _k983 = 0.0002730308797879413 * _k869;
+    let _k984 = -(_k868 * _k975);
+    let _k985 = _k932 * _k902;
+    let _k986 = -(_k938 * _k905);
+    let _k987 = 0.0013320948074879001 * _k901;
+    let _k988 = -(3.9595442777388946e-8 * _k867);
+    let _k989 = -((_k979 + _k980 + _k981 + _k872 + _k895 + _k982 + _k911 + _k914 + _k917
+        + _k983 + _k918 + _k984 + _k985 + _k986 + _k987 + _k920) + (_k988));
+    let _k990 = tau_HL_HFE - _k514 * _k921 + _k989;
+    let _k991 = tau_HL_HAA - _k921 * _k506 + _k978 - _k990 * _k526;
+    let _k992 = base_wz * _k4 - base_wy * _k3;
+    let _k993 = u_HR_HAA * _k992;
+    let _k994 = base_wy * _k4;
+    let _k995 = base_wz * _k3;
+    let _k996 = u_HR_HFE + _k994 + _k995;
+    let _k997 = base_wx + u_HR_HAA;
+    let _k998 = _k16 * _k992 + _k997 * _k15;
+    let _k999 = base_vx + 0.014 * _k992 + _k786;
+    let _k1000 = _k999 * _k16;
+    let _k1001 = base_vz - (_k771 + _k876);
+    let _k1002 = _k1001 * _k4;
+    let _k1003 = -(_k873 * _k3);
+    let _k1004 = _k1002 - 0.014 * _k997 + _k1003;
+    let _k1005 = -(_k1004 * _k15);
+    let _k1006 = -(0.16 * _k996 - 0.03745 * _k998) + _k1000 + _k1005;
+    let _k1007 = _k22 * _k1006;
+    let _k1008 = -(_k15 * _k992) + _k997 * _k16;
+    let _k1009 = _k23 * _k1008 - _k22 * _k998;
+    let _k1010 = _k1004 * _k16;
+    let _k1011 = _k999 * _k15;
+    let _k1012 = -(0.03745 * _k1008) + _k1010 + _k1011;
+    let _k1013 = _k23 * _k1012;
+    let _k1014 = _k1007 - 0.008 * _k1009 + _k1013;
+    let _k1015 = u_HR_HFE + u_HR_KFE + _k994 + _k995;
+    let _k1016 = _k994 + _k995;
+    let _k1017 = u_HR_HAA * _k1016;
+    let _k1018 = _k15 * _k1017;
+    let _k1019 = -(u_HR_HFE * _k998) + _k1018;
+    let _k1020 = _k16 * _k1017;
+    let _k1021 = u_HR_HFE * _k1008 - _k1020;
+    let _k1022 = u_HR_KFE * _k1009 + _k22 * _k1019 + _k23 * _k1021;
+    let _k1023 = _k1007 + _k1013;
+    let _k1024 = -(u_HR_KFE * _k1023);
+    let _k1025 = 0.16 * _k1008;
+    let _k1026 = _k1001 * _k3;
+    let _k1027 = _k873 * _k4;
+    let _k1028 = _k1025 + 0.16 * _k1009 + _k1026 + _k1027;
+    let _k1029 = _k998 * _k23 + _k22 * _k1008;
+    let _k1030 = -(0.16 * _k993 - 0.03745 * _k1021);
+    let _k1031 = _k1010 + _k1011;
+    let _k1032 = -(u_HR_HFE * _k1031);
+    let _k1033 = _k1026 + _k1027;
+    let _k1034 = u_HR_HAA * _k1033;
+    let _k1035 = -(0.014 * _k1020) + _k1030 + _k1032 + _k15 * _k1034;
+    let _k1036 = _k1000 + _k1005;
+    let _k1037 = u_HR_HFE * _k1036;
+    let _k1038 = -(0.03745 * _k1019);
+    let _k1039 = -(0.014 * _k1018) + _k1037 - _k16 * _k1034 + _k1038;
+    let _k1040 = -(0.16 * _k993) + _k1014 * _k1015 + 0.008 * _k1022 + _k1024
+        - _k1028 * _k1029 + _k23 * _k1035 - _k22 * _k1039;
+    let _k1041 = -(_k22 * _k1012);
+    let _k1042 = _k23 * _k1006;
+    let _k1043 = _k1041 - 0.16 * _k1015 + _k1042 + 0.008 * _k1029;
+    let _k1044 = -(u_HR_KFE * _k1029) + _k1019 * _k23 - _k22 * _k1021;
+    let _k1045 = _k1041 + _k1042;
+    let _k1046 = u_HR_KFE * _k1045;
+    let _k1047 = -(_k1043 * _k1015) - 0.008 * _k1044 + _k23 * _k1039 + _k1046
+        + _k1028 * _k1009 + _k22 * _k1035;
+    let _k1048 = _k1002 + _k1003;
+    let _k1049 = u_HR_HAA * _k1048;
+    let _k1050 = 0.16 * _k1019;
+    let _k1051 = _k1049 - _k1014 * _k1009 + _k1050 + 0.16 * _k1044 + _k1043 * _k1029;
+    let _k1052 = _k1040 * (_k23 * _k130 - _k22 * _k126) + _k131 * _k1047
+        + _k1051 * _k120;
+    let _k1053 = _k1051 * _k8 + _k1040 * (-(_k22 * _k17) + _k23 * _k24) + _k25 * _k1047;
+    let _k1054 = _k1047 * _k41 + _k1051 * _k36 + _k1040 * (_k39 * _k23 - _k22 * _k40);
+    let _k1055 = _k1052 * _k324 + _k323 * _k1053 - _k322 * _k1054;
+    let _k1056 = base_wy * _k75;
+    let _k1057 = base_wz * _k74;
+    let _k1058 = u_FL_KFE + u_FL_HFE + _k1056 + _k1057;
+    let _k1059 = base_wz * _k75 - base_wy * _k74;
+    let _k1060 = base_wx + u_FL_HAA;
+    let _k1061 = _k73 * _k1059 + _k72 * _k1060;
+    let _k1062 = -(_k72 * _k1059) + _k73 * _k1060;
+    let _k1063 = _k71 * _k1061 + _k70 * _k1062;
+    let _k1064 = base_vx + _k884 - 0.014 * _k1059;
+    let _k1065 = _k73 * _k1064;
+    let _k1066 = u_FL_HFE + _k1056 + _k1057;
+    let _k1067 = -(_k775 * _k74);
+    let _k1068 = base_vz - (_k875 + _k772);
+    let _k1069 = _k1068 * _k75;
+    let _k1070 = _k1067 + 0.014 * _k1060 + _k1069;
+    let _k1071 = -(_k72 * _k1070);
+    let _k1072 = _k1065 - (0.03745 * _k1061 + 0.16 * _k1066) + _k1071;
+    let _k1073 = _k1072 * _k71;
+    let _k1074 = _k73 * _k1070;
+    let _k1075 = _k72 * _k1064;
+    let _k1076 = 0.03745 * _k1062 + _k1074 + _k1075;
+    let _k1077 = -(_k1076 * _k70);
+    let _k1078 = -(0.16 * _k1058) - 0.008 * _k1063 + _k1073 + _k1077;
+    let _k1079 = _k1056 + _k1057;
+    let _k1080 = u_FL_HAA * _k1079;
+    let _k1081 = _k73 * _k1080;
+    let _k1082 = -_k1081 + u_FL_HFE * _k1062;
+    let _k1083 = _k72 * _k1080;
+    let _k1084 = -(u_FL_HFE * _k1061) + _k1083;
+    let _k1085 = -(_k1082 * _k70) + _k1084 * _k71 - u_FL_KFE * _k1063;
+    let _k1086 = _k1065 + _k1071;
+    let _k1087 = u_FL_HFE * _k1086;
+    let _k1088 = _k775 * _k75;
+    let _k1089 = _k1068 * _k74;
+    let _k1090 = _k1088 + _k1089;
+    let _k1091 = u_FL_HAA * _k1090;
+    let _k1092 = 0.03745 * _k1084;
+    let _k1093 = _k1087 + 0.014 * _k1083 - _k73 * _k1091 + _k1092;
+    let _k1094 = u_FL_HAA * _k1059;
+    let _k1095 = -(0.16 * _k1094 + 0.03745 * _k1082);
+    let _k1096 = _k1074 + _k1075;
+    let _k1097 = -(u_FL_HFE * _k1096);
+    let _k1098 = _k72 * _k1091 + 0.014 * _k1081 + _k1095 + _k1097;
+    let _k1099 = _k1073 + _k1077;
+    let _k1100 = u_FL_KFE * _k1099;
+    let _k1101 = 0.16 * _k1062;
+    let _k1102 = _k71 * _k1062 - _k70 * _k1061;
+    let _k1103 = _k1088 + _k1089 + _k1101 + 0.16 * _k1102;
+    let _k1104 = -(_k1078 * _k1058) + 0.008 * _k1085 + _k71 * _k1093 + _k1098 * _k70
+        + _k1100 + _k1103 * _k1102;
+    let _k1105 = _k1084 * _k70 + u_FL_KFE * _k1102 + _k1082 * _k71;
+    let _k1106 = _k1076 * _k71;
+    let _k1107 = _k1072 * _k70;
+    let _k1108 = 0.008 * _k1102 + _k1106 + _k1107;
+    let _k1109 = _k1106 + _k1107;
+    let _k1110 = -(u_FL_KFE * _k1109);
+    let _k1111 = -(0.16 * _k1094) - 0.008 * _k1105 + _k1108 * _k1058 + _k71 * _k1098
+        - _k1093 * _k70 - _k1103 * _k1063 + _k1110;
+    let _k1112 = 0.16 * _k1084;
+    let _k1113 = _k1067 + _k1069;
+    let _k1114 = u_FL_HAA * _k1113;
+    let _k1115 = _k1078 * _k1063 + _k1112 + 0.16 * _k1085 - _k1102 * _k1108 + _k1114;
+    let _k1116 = _k81 * _k1104 + (-(_k80 * _k70) + _k71 * _k79) * _k1111 + _k86 * _k1115;
+    let _k1117 = _k183 * _k1115 + _k180 * _k1104
+        + (_k71 * _k179 - _k178 * _k70) * _k1111;
+    let _k1118 = _k99 * _k1115 + (_k101 * _k71 - _k97 * _k70) * _k1111 + _k1104 * _k102;
+    let _k1119 = _k254 * _k1116 + _k255 * _k1117 - _k253 * _k1118;
+    let _k1120 = _k1117 * _k273 - _k274 * _k1118 + _k272 * _k1116;
+    let _k1121 = -(_k1052 * _k302) + _k303 * _k1054 - _k304 * _k1053;
+    let _k1122 = -(_k1054 * _k317) + _k1053 * _k315 + _k1052 * _k316;
+    let _k1123 = -(_k235 * _k1116) - _k1117 * _k233 + _k234 * _k1118;
+    let _k1124 = 0.0014853845 * _k1060 + 0.01169101578415 * _k1079 + 0.14853845 * _k1113;
+    let _k1125 = 0.0038482516772413 * _k1085;
+    let _k1126 = -(2.0453744565e-6 * _k1066) + 0.0028754860404785 * _k1062
+        + 0.14853845 * _k1096;
+    let _k1127 = 0.0002972952667644 * _k1102 + 0.03763607 * _k1109;
+    let _k1128 = -(_k1127 * _k1102);
+    let _k1129 = 0.14853845 * _k963;
+    let _k1130 = -(0.0014853845 * _k1059) + _k1129;
+    let _k1131 = 19.62 * _k84;
+    let _k1132 = 9.81 * _k85;
+    let _k1133 = _k1131 + _k1132 + _k1114;
+    let _k1134 = 0.14853845 * _k1133;
+    let _k1135 = -(0.01169101578415 * _k1066) - 0.0028754860404785 * _k1061
+        + 0.14853845 * _k1086;
+    let _k1136 = -(0.0002972952667644 * _k1063) + 0.03763607 * _k1099
+        - 0.0038482516772413 * _k1058;
+    let _k1137 = _k1063 * _k1136;
+    let _k1138 = _k1131 + _k1132 + _k1112 + _k1114;
+    let _k1139 = 0.03763607 * _k1138;
+    let _k1140 = -(_k1060 * _k1124) + _k1125 + 0.01169101578415 * _k1080
+        - _k1126 * _k1062 + _k1128 + _k1059 * _k1130 + 2.0453744565e-6 * _k1082 + _k1134
+        + _k1134 + _k1061 * _k1135 + _k1137 + 0.01169101578415 * _k1084 + _k1139;
+    let _k1141 = _k1140 * _k75;
+    let _k1142 = 0.14853845 * _k1090;
+    let _k1143 = _k1142 + 0.01169101578415 * _k1062 + 2.0453744565e-6 * _k1061;
+    let _k1144 = 9.81 * _k77 - _k1091 - 19.62 * _k76;
+    let _k1145 = _k1144 * _k73;
+    let _k1146 = 0.014 * _k1080 + _k798;
+    let _k1147 = _k72 * _k1146;
+    let _k1148 = _k1087 + _k1145 + _k1147 + _k1092;
+    let _k1149 = _k73 * _k1146;
+    let _k1150 = -(_k72 * _k1144);
+    let _k1151 = _k1149 + _k1150 + _k1095 + _k1097;
+    let _k1152 = -(_k1148 * _k70) + _k1151 * _k71 + _k1110;
+    let _k1153 = _k1088 + _k1089 + _k1101;
+    let _k1154 = 0.0038482516772413 * _k1102 + 0.03763607 * _k1153;
+    let _k1155 = 0.03763607 * _k1152 - 0.0002972952667644 * _k1105 - _k1154 * _k1063
+        - 0.0038482516772413 * _k1094 + _k1127 * _k1058;
+    let _k1156 = -(_k1155 * _k70);
+    let _k1157 = _k1087 + _k1145 + _k1147;
+    let _k1158 = _k1151 * _k70 + _k1100 + _k71 * _k1148;
+    let _k1159 = -(_k1136 * _k1058) + 0.0002972952667644 * _k1085 + 0.03763607 * _k1158
+        + _k1154 * _k1102;
+    let _k1160 = _k71 * _k1159;
+    let _k1161 = _k1143 * _k1062 - 2.0453744565e-6 * _k1094 + _k1156
+        + 0.0028754860404785 * _k1084 - _k1066 * _k1135 + 0.14853845 * _k1157 + _k1160;
+    let _k1162 = _k73 * _k1161;
+    let _k1163 = _k1149 + _k1150 + _k1097;
+    let _k1164 = _k71 * _k1155;
+    let _k1165 = _k70 * _k1159;
+    let _k1166 = 0.14853845 * _k1163 + _k1164 - 0.01169101578415 * _k1094
+        - _k1143 * _k1061 + _k1126 * _k1066 + _k1165 - 0.0028754860404785 * _k1082;
+    let _k1167 = -(_k72 * _k1166);
+    let _k1168 = _k1142 - 0.01169101578415 * _k1059;
+    let _k1169 = _k1162 + 0.01169101578415 * _k1094 + _k1167 + _k1060 * _k1168
+        - _k1079 * _k1130 + 0.14853845 * _k1144;
+    let _k1170 = -(_k1169 * _k74);
+    let _k1171 = -(0.01169101578415 * _k993);
+    let _k1172 = -(0.014 * _k1017) + _k798;
+    let _k1173 = _k15 * _k1172;
+    let _k1174 = 9.81 * _k123 - _k1034 - 19.62 * _k124;
+    let _k1175 = _k16 * _k1174;
+    let _k1176 = _k1173 + _k1037 + _k1175;
+    let _k1177 = 0.14853845 * _k1033;
+    let _k1178 = _k1177 + 0.01169101578415 * _k1008 - 2.0453744565e-6 * _k998;
+    let _k1179 = -(0.0002972952667644 * _k1009) + 0.03763607 * _k1023;
+    let _k1180 = _k1025 + _k1026 + _k1027;
+    let _k1181 = 0.03763607 * _k1180 + 0.0038482516772413 * _k1009;
+    let _k1182 = _k1173 + _k1037 + _k1175 + _k1038;
+    let _k1183 = -(_k15 * _k1174);
+    let _k1184 = _k16 * _k1172;
+    let _k1185 = _k1030 + _k1183 + _k1032 + _k1184;
+    let _k1186 = -(_k22 * _k1182) + _k1024 + _k23 * _k1185;
+    let _k1187 = _k1015 * _k1179 + 0.0002972952667644 * _k1022
+        - 0.0038482516772413 * _k993 - _k1181 * _k1029 + 0.03763607 * _k1186;
+    let _k1188 = -(_k22 * _k1187);
+    let _k1189 = 0.0028754860404785 * _k998 + 0.14853845 * _k1036
+        - 0.01169101578415 * _k996;
+    let _k1190 = 0.0002972952667644 * _k1029 + 0.03763607 * _k1045
+        - 0.0038482516772413 * _k1015;
+    let _k1191 = _k23 * _k1182 + _k22 * _k1185 + _k1046;
+    let _k1192 = -(0.0002972952667644 * _k1044) + _k1009 * _k1181 - _k1015 * _k1190
+        + 0.03763607 * _k1191;
+    let _k1193 = _k1192 * _k23;
+    let _k1194 = 0.14853845 * _k1176 + _k1178 * _k1008 - 0.0028754860404785 * _k1019
+        + _k1188 - _k1189 * _k996 + _k1193 + 2.0453744565e-6 * _k993;
+    let _k1195 = _k1194 * _k16;
+    let _k1196 = base_vx + _k786;
+    let _k1197 = 0.14853845 * _k1196;
+    let _k1198 = _k1197 + 0.0014853845 * _k992;
+    let _k1199 = 0.14853845 * _k1031 + 2.0453744565e-6 * _k996
+        - 0.0028754860404785 * _k1008;
+    let _k1200 = _k1183 + _k1032 + _k1184;
+    let _k1201 = _k22 * _k1192;
+    let _k1202 = _k1187 * _k23;
+    let _k1203 = _k1199 * _k996 + 0.0028754860404785 * _k1021 + _k1171
+        + 0.14853845 * _k1200 - _k998 * _k1178 + _k1201 + _k1202;
+    let _k1204 = -(_k15 * _k1203);
+    let _k1205 = 0.01169101578415 * _k992 + _k1177;
+    let _k1206 = _k1171 + _k1195 - _k1198 * _k1016 + 0.14853845 * _k1174 + _k1204
+        + _k997 * _k1205;
+    let _k1207 = -(_k3 * _k1206);
+    let _k1208 = 0.14853845 * _k959;
+    let _k1209 = -(0.0014853845 * _k865) + _k1129;
+    let _k1210 = _k1208 + _k1208 + _k970 + _k971 + 2.0453744565e-6 * _k869
+        + 0.01169101578415 * _k867 - _k938 * _k868 - 0.01169101578415 * _k863
+        - _k864 * _k944 + _k932 * _k866 + _k1209 * _k865 + _k972 + _k973;
+    let _k1211 = _k373 * _k1210;
+    let _k1212 = -(_k289 * _k852);
+    let _k1213 = _k290 * _k850;
+    let _k1214 = 0.14853845 * _k777;
+    let _k1215 = _k1214 - 2.0453744565e-6 * _k805 + 0.01169101578415 * _k795;
+    let _k1216 = 0.14853845 * _k841 + 2.0453744565e-6 * _k797 + _k1212 + _k1213
+        + _k795 * _k1215 - 0.0028754860404785 * _k812 - _k804 * _k837;
+    let _k1217 = _k288 * _k1216;
+    let _k1218 = 0.14853845 * _k856 + _k804 * _k839 - 0.01169101578415 * _k797 + _k851
+        + 0.0028754860404785 * _k796 + _k853 - _k805 * _k1215;
+    let _k1219 = -(_k287 * _k1218);
+    let _k1220 = _k1197 + 0.0014853845 * _k785;
+    let _k1221 = _k1214 - 0.01169101578415 * _k785;
+    let _k1222 = _k1217 + _k1219 - _k1220 * _k793 + 0.14853845 * _k778 + _k781 * _k1221
+        + 0.01169101578415 * _k797;
+    let _k1223 = -(_k1222 * _k292);
+    let _k1224 = 9.81 * _k292 * _k65;
+    let _k1225 = _k780 + _k782;
+    let _k1226 = u_FR_HAA * _k1225;
+    let _k1227 = 19.62 * _k50 * _k293;
+    let _k1228 = _k1224 + _k1226 + _k1227;
+    let _k1229 = 0.14853845 * _k1228;
+    let _k1230 = 0.01169101578415 * _k793 + 0.14853845 * _k1225 - 0.0014853845 * _k781;
+    let _k1231 = _k821 * _k818;
+    let _k1232 = 0.0038482516772413 * _k847;
+    let _k1233 = -(_k831 * _k823);
+    let _k1234 = _k1224 + _k1226 + _k1227 + 0.16 * _k812;
+    let _k1235 = 0.03763607 * _k1234;
+    let _k1236 = _k805 * _k837 + 0.01169101578415 * _k812 + _k1229 + _k1229
+        - _k1230 * _k781 + 0.01169101578415 * _k794 + _k1231 + _k1232 + _k1233
+        - _k795 * _k839 + _k785 * _k1220 - 2.0453744565e-6 * _k796 + _k1235;
+    let _k1237 = _k293 * _k1236;
+    let _k1238 = _k934 + _k941 + 0.14853845 * _k899 - _k862 * _k1209 + _k939
+        + _k967 * _k864;
+    let _k1239 = -(_k1238 * _k372);
+    let _k1240 = _k1029 * _k1190;
+    let _k1241 = 9.81 * _k119;
+    let _k1242 = 19.62 * _k118;
+    let _k1243 = _k1049 + _k1241 + _k1050 + _k1242;
+    let _k1244 = 0.03763607 * _k1243;
+    let _k1245 = 0.0038482516772413 * _k1044;
+    let _k1246 = -(_k1009 * _k1179);
+    let _k1247 = -(0.0014853845 * _k997) + 0.14853845 * _k1048
+        - 0.01169101578415 * _k1016;
+    let _k1248 = _k1049 + _k1241 + _k1242;
+    let _k1249 = 0.14853845 * _k1248;
+    let _k1250 = _k998 * _k1189 + _k1240 - 2.0453744565e-6 * _k1021 + _k1198 * _k992
+        + _k1244 + _k1245 + _k1246 - 0.01169101578415 * _k1017 - _k1199 * _k1008
+        - _k997 * _k1247 + 0.01169101578415 * _k1019 + _k1249 + _k1249;
+    let _k1251 = _k1250 * _k4;
+    let _k1252 = base_fy
+        - (_k1141 - 1.16115091 * base_vz * base_wx + _k1170 + _k1207 + _k1211 + _k1223
+            + _k1237 + _k1239 + _k1251 + 22.7817808542 * _k50
             + 1.16115091 * base_vx * base_wz);
-    let _k1460 = (-(_k1066 * _k776) - _k1447 * _k787 + _k1040 * _k771 - _k769 * _k980
-        - _k792 * _k1451 - _k774 * _k1449 - _k767 * _k1436 - _k768 * _k1423
-        + (_k523 * _k1373 - _k978 * _k426 - _k429 * _k1372 + _k1459 - _k979 * _k520
-            - _k431 * _k1371 + _k527 * _k932) - _k794 * _k1456 - _k1384 * _k773
-        - _k772 * _k1386 + _k778 * _k866 - _k1434 * _k784 - _k1388 * _k780
-        - _k1457 * _k796) + (-(_k790 * _k1450));
-    let _k1461 = _k803
-        * ((-(_k674 * _k866) - _k980 * _k234 - _k1451 * _k681 - _k669 * _k1434
-            - _k1384 * _k661 - _k1388 * _k671 - _k238 * _k1436 - _k660 * _k1386
-            - _k1449 * _k659 - _k1040 * _k665 - _k1457 * _k766
-            + (_k1458 + _k978 * _k261 + _k979 * _k398 + _k405 * _k1371 + _k283 * _k1372)
-            - _k801 * _k1456 - _k244 * _k1423 - _k679 * _k1450 - _k800 * _k1460)
-            + (-(_k1447 * _k802) - _k667 * _k1066));
-    let _k1462 = _k798 * _k1460 - _k1461 * _k800;
-    let _k1463 = -(_k1461 * _k766) + _k1457 * _k763 - _k1462 * _k796;
-    let _k1464 = -(_k760 * _k1463) + _k759 * _k1456 - _k1462 * _k794 - _k1461 * _k801;
-    let _k1465 = -(_k1461 * _k681) - _k749 * _k1463 - _k1462 * _k792 + _k658 * _k1451
-        - _k1464 * _k752;
-    let _k1466 = -(_k1462 * _k790) - _k1464 * _k737 - _k1465 * _k651 - _k1463 * _k761
-        + _k1450 * _k650 - _k679 * _k1461;
-    let _k1467 = -_k978;
-    let _k1468 = -(_k1464 * _k700) - _k1465 * _k397 - _k1461 * _k234 - _k1466 * _k422
-        - _k1463 * _k702 + _k1467 - _k769 * _k1462;
-    let _k1469 = -_k1373;
-    let _k1470 = -(_k1465 * _k303) - _k544 * _k1466 - _k1461 * _k661 - _k1462 * _k773
-        - _k688 * _k1463 + _k1469 - _k712 * _k1464;
-    let _k1471 = -_k932;
-    let _k1472 = _k1471 - _k1465 * _k396 - _k619 * _k1466 - _k1462 * _k768
-        - _k703 * _k1463 - _k1461 * _k244 - _k1464 * _k714;
-    let _k1473 = -_k979;
-    let _k1474 = -(_k701 * _k1463) - _k1462 * _k767 - _k1464 * _k713 - _k550 * _k1466
-        + _k1473 - _k1461 * _k238 - _k1465 * _k388;
-    let _k1475 = _k696 + _k554 + _k564 + _k565;
-    let _k1476 = -(_k1461 * _k669) + _k574 * _k1434 - _k595 * _k1466 - _k1462 * _k784
-        - _k1465 * _k657 - _k1464 * _k699 - _k686 * _k1463;
-    let _k1477 = -(_k1465 * _k610) - _k1463 * _k740 + _k568 * _k1066 - _k1462 * _k776
-        - _k649 * _k1466 - _k751 * _k1464 - _k569 * _k1476 - _k667 * _k1461;
-    let _k1478 = 0.0001647932655248012 + 4.5093845e-5 + _k336 + _k355 + _k635;
-    let _k1479 = -(_k742 * _k1463) - _k1464 * _k733 - _k1461 * _k802 - _k1466 * _k647
-        + _k1447 * _k356 - _k1462 * _k787 - _k386 * _k1465;
-    let _k1480 = 0.0001647932655248012 + 4.5093845e-5 + _k571 + _k573 + _k638;
-    let _k1481 = -_k1372;
-    let _k1482 = -(_k660 * _k1461) - _k1462 * _k772 - _k1464 * _k692 - _k689 * _k1463
-        - _k1466 * _k632 - _k273 * _k1465 + _k1481;
-    let _k1483 = -_k1371;
-    let _k1484 = -(_k1466 * _k415) - _k1465 * _k299 - _k687 * _k1463 - _k1462 * _k774
-        - _k694 * _k1464 + _k1483 - _k1461 * _k659;
-    let _k1485 = _k350 * _k1388 - _k731 * _k1464 - _k1479 * _k351 - _k708 * _k1463
-        - _k1465 * _k374 - _k1462 * _k780 - _k616 * _k1466 - _k1461 * _k671;
-    let _k1486 = _k709 + _k343 + _k345 + _k347;
-    let _k1487 = -(_k1463 * _k683) - _k1464 * _k695 - _k1465 * _k602 - _k567 * _k1477
-        - _k562 * _k1476 + _k1462 * _k771 - _k1466 * _k582 + _k324 * _k1040
-        - _k1461 * _k665;
-    let _k1488 = -(_k706 * _k1463) - _k1479 * _k325 - _k1461 * _k674 - _k349 * _k1485
-        - _k648 * _k1466 - _k720 * _k1464 - _k1465 * _k387 + _k324 * _k866
-        + _k1462 * _k778;
-    let _k1489 = _k611 + _k615 + _k617;
-    let _k1490 = _k575 + _k577 + _k515 + _k584;
-    let _k1491 = _k589 + _k591 + _k593;
-    let _k1492 = _k545 + _k497 + _k547 + _k548;
-    let _k1493 = _k1383 - _k1484 * _k413 - _k539 * _k1463 - _k307 * _k1482
-        - _k536 * _k1470 - _k1462 * _k523 - _k1464 * _k729 - _k526 * _k1466
-        - _k1465 * _k542;
-    let _k1494 = -(_k734 * _k1464) - _k630 * _k1472 - _k395 * _k1474 - _k1465 * _k625
-        - _k531 * _k1466 - _k622 * _k1463 + _k1422 - _k1462 * _k527 - _k1468 * _k260;
-    let _k1495 = _k378 + _k382 + _k384;
-    let _k1496 = -(0.0005426192213171667 * _k1488) - _k1485 * _k337 - _k1461 * _k361
-        - _k1464 * _k710 - _k1465 * _k364 - _k1479 * _k323 - _k363 * _k1463
-        - _k424 * _k1466 + _k1462 * _k423 + _k866;
-    let _k1497 = _k360 + _k370 + _k372;
-    let _k1498 = _k343 + _k345 + _k347;
-    let _k1499 = -(_k367 * _k1461) - _k357 * _k1485 + _k1462 * _k546 - _k371 * _k1463
-        + (tau_HL_HFE + _k1387) - _k1496 * _k349 - _k1465 * _k1497 - _k1479 * _k1498
-        - _k1488 * _k337 - _k1492 * _k1466 - _k1464 * _k1486;
-    let _k1500 = -(_k614 * _k1462) - _k1465 * _k1495 - _k1496 * _k325 - _k1463 * _k377
-        - _k1488 * _k323 - _k1478 * _k1464
-        - _k1479 * (0.0001647932655248012 + 4.5093845e-5 + _k336 + _k355)
-        - _k1489 * _k1466 - _k1499 * _k351 + (tau_HL_HAA + _k1446) - _k1485 * _k1498;
-    let _k1501 = -(_k1461 * _k405) + _k1462 * _k431 - _k413 * _k1470
-        - 0.0005426192213171667 * _k1484 - _k295 * _k1482 - _k432 * _k1466
-        - _k1463 * _k404 - _k1464 * _k727 + _k1448 - _k409 * _k1465;
-    let _k1502 = _k596 + _k599 + _k608;
-    let _k1503 = _k1040 - _k1461 * _k579 - _k1465 * _k598 + _k1462 * _k578
-        - _k597 * _k1463 - _k1477 * _k563 - _k1476 * _k561
-        - 0.0005426192213171667 * _k1487 - _k581 * _k1466 - _k1464 * _k691;
-    let _k1504 = _k554 + _k564 + _k565;
-    let _k1505 = _k601 + _k455 + _k603;
-    let _k1506 = -(_k1475 * _k1464) + _k576 * _k1462 - _k449 * _k1461 - _k563 * _k1487
-        - _k1504 * _k1476 - _k1465 * _k1505 - _k567 * _k1503 - _k583 * _k1477
-        + (tau_FR_HFE + _k1065) - _k1490 * _k1466 - _k1463 * _k600;
-    let _k1507 = -(_k1465 * _k1502) - _k1464 * _k1480 - _k1463 * _k607 - _k562 * _k1503
-        - _k569 * _k1506 - _k1504 * _k1477 + (tau_FR_HAA + _k1433) - _k1491 * _k1466
-        - (0.0001647932655248012 + 4.5093845e-5 + _k571 + _k573) * _k1476
-        - _k1462 * _k588 - _k561 * _k1487;
-    let _k1508 = _k1385 - _k1465 * _k294 - _k276 * _k1482 - _k1484 * _k295
-        - _k430 * _k1466 - _k723 * _k1464 - _k1463 * _k293 - _k283 * _k1461
-        + _k1462 * _k429 - _k307 * _k1470;
-    let _k1509 = -(_k1464 * _k725) - 0.0005426192213171667 * _k1474 - _k1461 * _k398
-        - _k1465 * _k401 - _k1463 * _k400 + _k1435 + _k1462 * _k520 - _k521 * _k1466
-        - _k1468 * _k240 - _k395 * _k1472;
-    let _k1510 = _k1462 * _k426 - _k1461 * _k261 - _k240 * _k1474 - _k1466 * _k427
-        - _k1468 * _k264 + _k977 - _k721 * _k1464 - _k416 * _k1463 - _k1472 * _k260
-        - _k1465 * _k420;
-    let _k1511 = (-(_k1489 * _k1479) + _k1412 - _k1490 * _k1477 - _k646 * _k1466
-        - _k430 * _k1482 - _k1491 * _k1476 - _k531 * _k1472 - _k581 * _k1487
-        - _k1468 * _k427 - _k526 * _k1470 - _k1492 * _k1485 - _k1484 * _k432
-        - _k1462 * _k747 + _k1461 * _k664 - _k424 * _k1488 - _k1464 * _k719)
-        + (-(_k521 * _k1474) - _k1465 * _k519) - _k544 * _k1493 - _k619 * _k1494
-        - _k1500 * _k647 - _k1501 * _k415 - _k1507 * _k595 - _k1508 * _k632
-        - _k1503 * _k582 - _k550 * _k1509 - _k648 * _k1496 - _k649 * _k1506
-        - _k1510 * _k422 - _k1499 * _k616;
-    let _k1512 = -(_k1511 * _k651) - _k386 * _k1500
-        + ((-(_k519 * _k1466) + _k1359 - _k1488 * _k364 - _k598 * _k1487 - _k1465 * _k656
-            - _k745 * _k1464 - _k1479 * _k1495 - _k1502 * _k1476 + _k747 * _k1463
-            - _k401 * _k1474 - _k625 * _k1472 - _k1505 * _k1477 - _k1461 * _k663
-            - _k1484 * _k409 - _k1497 * _k1485 - _k542 * _k1470)
-            + (-(_k294 * _k1482) - _k420 * _k1468)) - _k396 * _k1494 - _k610 * _k1506
-        - _k1501 * _k299 - _k303 * _k1493 - _k1508 * _k273 - _k1510 * _k397
-        - _k1496 * _k387 - _k602 * _k1503 - _k1499 * _k374 - _k1507 * _k657
-        - _k1509 * _k388;
-    let _k1513 = (-(_k721 * _k1468) - _k729 * _k1470 - _k734 * _k1472 - _k725 * _k1474
-        - _k1465 * _k745 - _k1475 * _k1477 + _k1455 - _k1478 * _k1479 - _k1476 * _k1480
-        - _k1464 * _k757 - _k723 * _k1482 - _k1484 * _k727 - _k1463 * _k664
-        + _k1462 * _k663 - _k1485 * _k1486 - _k1487 * _k691)
-        + (-(_k1488 * _k710) - _k1466 * _k719) - _k752 * _k1512 - _k1496 * _k720
-        - _k694 * _k1501 - _k1494 * _k714 - _k695 * _k1503 - _k1511 * _k737
-        - _k700 * _k1510 - _k751 * _k1506 - _k1507 * _k699 - _k1508 * _k692
-        - _k731 * _k1499 - _k1500 * _k733 - _k712 * _k1493 - _k1509 * _k713;
-    let _k1514 = -(_k1507 * _k686) - _k1496 * _k706
-        + (-(_k622 * _k1472) - 2.50000279 * _k1463 - _k1464 * _k664 - _k416 * _k1468
-            - _k1477 * _k600 - _k363 * _k1488 - _k400 * _k1474 + _k1452 - _k597 * _k1487
-            - _k1484 * _k404 - _k293 * _k1482 - _k1479 * _k377 - _k371 * _k1485
-            - _k1476 * _k607 - _k539 * _k1470 + _k747 * _k1465) - _k1508 * _k689
-        - _k702 * _k1510 - _k742 * _k1500 - _k701 * _k1509 - _k687 * _k1501
-        - _k1511 * _k761 - _k749 * _k1512 - _k703 * _k1494 - _k740 * _k1506
-        - _k708 * _k1499 - _k688 * _k1493 - _k1503 * _k683 - _k760 * _k1513;
-    let _k1515 = (-(_k792 * _k1512) + _k1503 * _k771 - _k1494 * _k768 - _k774 * _k1501
-        + _k778 * _k1496 - _k1508 * _k772 - _k1513 * _k794 - _k1500 * _k787
-        - _k1493 * _k773 - _k1511 * _k790 - _k1509 * _k767 - _k769 * _k1510
-        - _k796 * _k1514 - _k1507 * _k784
-        + (-(_k1476 * _k588) - _k614 * _k1479 + _k1484 * _k431 + _k1468 * _k426
-            + _k429 * _k1482 + _k1488 * _k423 - 2.50000279 * _k1462 + _k576 * _k1477
-            + _k1464 * _k663 + _k546 * _k1485 + _k1459 + _k520 * _k1474 - _k523 * _k1470
-            - _k747 * _k1466 - _k527 * _k1472 + _k578 * _k1487) - _k1499 * _k780)
-        + (-(_k776 * _k1506));
-    let _k1516 = (-(_k801 * _k1513) - _k660 * _k1508 - _k766 * _k1514
-        + (-(_k398 * _k1474) - _k361 * _k1488 + _k1458 - _k367 * _k1485 - _k1484 * _k405
-            - _k449 * _k1477 - _k1465 * _k663 - _k1468 * _k261 - 2.50000279 * _k1461
-            + _k1466 * _k664 - _k283 * _k1482 - _k579 * _k1487) - _k238 * _k1509
-        - _k800 * _k1515 - _k1500 * _k802 - _k667 * _k1506 - _k1507 * _k669
-        - _k1510 * _k234 - _k1499 * _k671 - _k1501 * _k659 - _k244 * _k1494
-        - _k681 * _k1512 - _k1511 * _k679 - _k1496 * _k674)
-        + (-(_k661 * _k1493) - _k665 * _k1503);
-    let _k1517 = _k803 * _k1516;
-    let _k1518 = -(_k1517 * _k800) + _k798 * _k1515;
-    let _k1519 = _k763 * _k1514 - _k1517 * _k766 - _k1518 * _k796;
-    let _k1520 = _k759 * _k1513 - _k1518 * _k794 - _k760 * _k1519 - _k1517 * _k801;
-    let _k1521 = -(_k749 * _k1519) - _k1517 * _k681 + _k658 * _k1512 - _k792 * _k1518
-        - _k752 * _k1520;
-    let _k1522 = -(_k679 * _k1517) - _k790 * _k1518 - _k1519 * _k761 + _k1511 * _k650
-        - _k1521 * _k651 - _k737 * _k1520;
-    let _k1523 = _k1500 * _k356 - _k733 * _k1520 - _k386 * _k1521 - _k1518 * _k787
-        - _k1522 * _k647 - _k1517 * _k802 - _k742 * _k1519;
-    let _k1524 = -(_k1517 * _k671) + _k1499 * _k350 - _k1521 * _k374 - _k1518 * _k780
-        - _k731 * _k1520 - _k616 * _k1522 - _k1523 * _k351 - _k708 * _k1519;
-    let _k1525 = _k1524 + _k1485;
-    let _k1526 = -(_k1517 * _k669) - _k1521 * _k657 - _k686 * _k1519 - _k1518 * _k784
-        - _k595 * _k1522 - _k699 * _k1520 + _k574 * _k1507;
-    let _k1527 = _k568 * _k1506 - _k649 * _k1522 - _k1518 * _k776 - _k1521 * _k610
-        - _k751 * _k1520 - _k1526 * _k569 - _k667 * _k1517 - _k1519 * _k740;
-    let _k1528 = _k1487
-        + (-(_k1517 * _k665) - _k582 * _k1522 - _k567 * _k1527 - _k1521 * _k602
-            + _k1518 * _k771 + _k324 * _k1503 - _k1519 * _k683 - _k695 * _k1520
-            - _k1526 * _k562);
-    let _k1529 = -(_k1521 * _k387) - _k648 * _k1522 + _k324 * _k1496 - _k720 * _k1520
-        - _k1517 * _k674 + _k778 * _k1518 - _k1523 * _k325 - _k1524 * _k349
-        - _k706 * _k1519 + _k1488;
-    let _k1530 = _k1462 + _k1518;
-    let _k1531 = _k1517 + _k1461;
-    let _k1532 = _k1464 + _k1520;
-    let _k1533 = _k1521 + _k1465;
-    let _k1534 = _k1519 + _k1463;
-    let _k1535 = _k1466 + _k1522;
-    let _k1536 = -(_k767 * _k1530) - _k238 * _k1531 - _k1532 * _k713 - _k1533 * _k388
-        - _k701 * _k1534 + _k1473 - _k1535 * _k550;
-    let _k1537 = -(_k1535 * _k632) - _k772 * _k1530 - _k1532 * _k692 - _k660 * _k1531
-        - _k273 * _k1533 - _k689 * _k1534 + _k1481;
-    let _k1538 = -(_k1535 * _k415) - _k774 * _k1530 - _k687 * _k1534 - _k1532 * _k694
-        + _k1483 - _k1533 * _k299 - _k659 * _k1531;
-    let _k1539 = _k1527 + _k1477;
-    let _k1540 = -(_k1535 * _k422) - _k1533 * _k397 - _k769 * _k1530 + _k1467
-        - _k234 * _k1531 - _k1532 * _k700 - _k702 * _k1534;
-    let _k1541 = _k1525 * _k367 + _k579 * _k1528 + _k361 * _k1529 + _k1536 * _k398
-        + _k283 * _k1537 + _k405 * _k1538 - _k1535 * _k664 + _k1533 * _k663
-        + _k449 * _k1539 + _k1540 * _k261 + 2.50000279 * _k1531 - _k1458;
-    let _k1542 = 2.0 * _k1541 * _k29;
-    let _k1543 = -(_k712 * _k1532) - _k661 * _k1531 - _k1533 * _k303 - _k773 * _k1530
-        + _k1469 - _k688 * _k1534 - _k1535 * _k544;
-    let _k1544 = _k432 * _k1535 - _k1448 + _k1537 * _k295
-        + 0.0005426192213171667 * _k1538 + _k1532 * _k727 - _k431 * _k1530
-        + _k1543 * _k413 + _k409 * _k1533 + _k1534 * _k404 + _k405 * _k1531;
-    let _k1545 = _k1543 * _k536 + _k1533 * _k542 + _k1535 * _k526 + _k523 * _k1530
-        + _k1532 * _k729 + _k539 * _k1534 + _k413 * _k1538 - _k1383 + _k1537 * _k307;
-    let _k1546 = -(_k768 * _k1530) - _k1533 * _k396 + _k1471 - _k703 * _k1534
-        - _k1532 * _k714 - _k244 * _k1531 - _k619 * _k1535;
-    let _k1547 = _k1526 + _k1476;
-    let _k1548 = _k1523 + _k1479;
-    let _k1549 = -(_k1540 * _k426) - _k520 * _k1536 - _k1532 * _k663 - _k578 * _k1528
-        + _k1546 * _k527 - _k1459 - _k1529 * _k423 + _k1547 * _k588 - _k1525 * _k546
-        - _k1537 * _k429 + 2.50000279 * _k1530 - _k431 * _k1538 + _k747 * _k1535
-        - _k576 * _k1539 + _k614 * _k1548 + _k1543 * _k523;
-    let _k1550 = 2.0 * _k50 * _k1549;
-    let _k1551 = 2.50000279 * _k1534 + _k1547 * _k607 + _k1539 * _k600 + _k1548 * _k377
-        + _k416 * _k1540 - _k747 * _k1533 + _k597 * _k1528 + _k1538 * _k404
-        + _k1536 * _k400 - _k1452 + _k1532 * _k664 + _k1525 * _k371 + _k539 * _k1543
-        + _k1537 * _k293 + _k1546 * _k622 + _k363 * _k1529;
-    let _k1552 = _k1551 * _k65;
-    let _k1553 = _k283 * _k1531 - _k429 * _k1530 + _k295 * _k1538 - _k1385
-        + _k1535 * _k430 + _k1543 * _k307 + _k1537 * _k276 + _k1533 * _k294
-        + _k1534 * _k293 + _k1532 * _k723;
-    let _k1554 = (_k1547 * _k1480 + _k710 * _k1529 + _k1536 * _k725 + _k1537 * _k723
-        + _k1532 * _k757 + _k1525 * _k1486 + _k1478 * _k1548 + _k721 * _k1540
-        + _k745 * _k1533 - _k663 * _k1530 + _k727 * _k1538 + _k1546 * _k734 - _k1455
-        + _k1528 * _k691 + _k1535 * _k719 + _k1475 * _k1539)
-        + (_k1534 * _k664 + _k1543 * _k729);
-    let _k1555 = (_k1543 * _k526 + _k1535 * _k646 + _k1532 * _k719 + _k424 * _k1529
-        + _k1540 * _k427 + _k1489 * _k1548 - _k1412 + _k1537 * _k430 + _k1533 * _k519
-        + _k521 * _k1536 + _k1525 * _k1492 + _k1490 * _k1539 + _k581 * _k1528
-        + _k747 * _k1530 + _k531 * _k1546 - _k1531 * _k664)
-        + (_k432 * _k1538 + _k1491 * _k1547);
-    let _k1556 = (_k1505 * _k1539 + _k1543 * _k542 + _k663 * _k1531 + _k1537 * _k294
-        + _k409 * _k1538 + _k1546 * _k625 + _k1529 * _k364 + _k1533 * _k656
-        + _k1535 * _k519 - _k747 * _k1534 + _k1532 * _k745 + _k1548 * _k1495
-        + _k598 * _k1528 + _k1536 * _k401 + _k1525 * _k1497 + _k420 * _k1540)
-        + (-_k1359 + _k1502 * _k1547);
-    let _k1557 = 2.0 * _k1541 * _k58;
-    let _k1558 = _k1544 * _k57 + _k1550 + _k1552 + _k54 * _k1553 + _k1554 * _k49
-        + _k1545 * _k63 + _k64 * _k1555 + _k1556 * _k60 + _k1557;
-    let _k1559 = 2.0 * _k1551 * _k35;
-    let _k1560 = _k32 * _k1549;
-    let _k1561 = _k137 * _k1544 + _k1545 * _k141 + _k1542 - _k151 * _k1558
-        + _k146 * _k1555 + _k1559 + _k1553 * _k145 + _k1560 + _k1554 * _k142
-        + _k1556 * _k134;
-    let _k1562 = _k1546 * _k630 + _k1533 * _k625 + _k622 * _k1534 - _k1422
-        + _k1532 * _k734 + _k395 * _k1536 + _k527 * _k1530 + _k531 * _k1535
-        + _k1540 * _k260;
-    let _k1563 = 2.0 * _k7 * _k1549;
-    let _k1564 = _k1541 * _k12;
-    let _k1565 = 2.0 * _k1551 * _k2;
-    let _k1566 = -(_k1561 * _k167) - _k165 * _k1558 + _k1545 * _k160 + _k1556 * _k163
-        + _k1563 + _k1564 + _k1544 * _k161 + _k158 * _k1553 + _k159 * _k1554
-        + _k1555 * _k162 + _k1565;
-    let _k1567 = -(_k520 * _k1530) + _k521 * _k1535 + _k400 * _k1534 + _k398 * _k1531
-        + 0.0005426192213171667 * _k1536 + _k1532 * _k725 - _k1435 + _k1533 * _k401
-        + _k1546 * _k395 + _k1540 * _k240;
-    let _k1568 = _k1546 * _k260 + _k1540 * _k264 + _k1536 * _k240 - _k977
-        + _k261 * _k1531 + _k420 * _k1533 + _k416 * _k1534 + _k1535 * _k427
-        - _k426 * _k1530 + _k1532 * _k721;
-    let _k1569 = _k1550 + _k1552 + _k1562 * _k202 + _k1567 * _k200 + _k190 * _k1556
-        - _k1561 * _k206 + _k189 * _k1554 + _k1555 * _k188 + _k1568 * _k195 + _k1557
-        - _k192 * _k1558 - _k205 * _k1566;
-    let _k1570 = _k1542 - _k1561 * _k223 + _k1562 * _k218 + _k1554 * _k211 + _k1559
-        + _k1560 + _k210 * _k1555 - _k222 * _k1566 + _k1567 * _k215 + _k1556 * _k209
-        + _k217 * _k1568 - _k213 * _k1558 - _k1569 * _k220;
-    let _k1571 = -(_k1570 * _k225) - _k1561 * _k154 + _k110 * _k1554 + _k1567 * _k198
-        + _k1562 * _k174 - _k1558 * _k112 + _k1563 + _k1564 + _k1555 * _k108
-        - _k1569 * _k208 + _k1568 * _k157 + _k107 * _k1556 + _k1565 - _k1566 * _k171;
-    let _k1572 = _k226 * _k1571;
-    let _k1573 = _k1570 * _k224 - _k1572 * _k225;
-    let _k1574 = _k1569 * _k207 - _k208 * _k1572 - _k1573 * _k220;
-    let _k1575 = -(_k1572 * _k171) - _k222 * _k1573 + _k170 * _k1566 - _k1574 * _k205;
-    let _k1576 = -(_k1574 * _k206) - _k1573 * _k223 + _k1561 * _k153 - _k154 * _k1572
-        - _k1575 * _k167;
-    _out[0] = ::libm::sqrt(_k226 * _k1572 * _k1571 + _k1573 * _k1573) / _k1574;
-    _out[1] = ::libm::sqrt(_k1575 * _k1575 + _k1576 * _k1576)
-        / (_k67 * _k1558 - _k1575 * _k165 - _k1572 * _k112 - _k1573 * _k213
-            - _k151 * _k1576 - _k1574 * _k192);
+    let _k1253 = -(_k1127 * _k1099);
+    let _k1254 = _k1109 * _k1136;
+    let _k1255 = -(0.0002972952667644 * _k1099) + 5.03848448754259e-6 * _k1063
+        + 3.3497340042275575e-5 * _k1058;
+    let _k1256 = -(_k1255 * _k1102);
+    let _k1257 = 3.3497340042275575e-5 * _k1105;
+    let _k1258 = -(0.0038482516772413 * _k1152);
+    let _k1259 = 0.0002972952667644 * _k1109 + 0.0038482516772413 * _k1153
+        + 0.0005446477058047093 * _k1102;
+    let _k1260 = _k1259 * _k1063;
+    let _k1261 = 0.0005426192213171667 * _k1094;
+    let _k1262 = tau_FL_KFE
+        - (_k1253 + _k1254 + _k1256 + _k1257 + _k1258 + _k1260 + _k1261);
+    let _k1263 = _k1262
+        - (-(_k252 * _k1120) - 0.0005426192213171667 * _k1119 - _k1123 * _k228);
+    let _k1264 = 0.0002730308797879413 * _k1066 + 1.609852873477455e-7 * _k1062
+        + 2.0453744565e-6 * _k1090 + 8.590521094399053e-5 * _k1061
+        - 0.0028754860404785 * _k1086;
+    let _k1265 = -(_k1264 * _k1062);
+    let _k1266 = -(3.9595442777388946e-8 * _k1084);
+    let _k1267 = -(_k1126 * _k1086);
+    let _k1268 = -(0.01169101578415 * _k1163);
+    let _k1269 = 0.0002730308797879413 * _k1082;
+    let _k1270 = _k1096 * _k1135;
+    let _k1271 = _k1164 + _k1165;
+    let _k1272 = -(0.16 * _k1271);
+    let _k1273 = -(2.0453744565e-6 * _k1157);
+    let _k1274 = 0.0013320948074879001 * _k1094;
+    let _k1275 = 1.609852873477455e-7 * _k1061 + 0.0013868999621022783 * _k1062
+        - 3.9595442777388946e-8 * _k1066 + 0.01169101578415 * _k1090
+        + 0.0028754860404785 * _k1096;
+    let _k1276 = _k1061 * _k1275;
+    let _k1277 = tau_FL_HFE
+        - ((_k1265 + _k1266 + _k1267 + _k1253 + _k1268 + _k1254 + _k1269 + _k1270
+            + _k1256 + _k1272 + _k1273 + _k1257 + _k1274 + _k1258 + _k1276 + _k1260)
+            + (_k1261));
+    let _k1278 = -(-(_k285 * _k1120) - _k1119 * _k228 - _k1123 * _k476) + _k1277;
+    let _k1279 = _k1023 * _k1190;
+    let _k1280 = -(0.0038482516772413 * _k1186);
+    let _k1281 = -(0.0002730308797879413 * _k996) + 0.0028754860404785 * _k1036
+        - 1.609852873477455e-7 * _k1008 - 2.0453744565e-6 * _k1033
+        + 8.590521094399053e-5 * _k998;
+    let _k1282 = -(_k1281 * _k1008);
+    let _k1283 = -(0.0002972952667644 * _k1023) + 0.0005446477058047093 * _k1009
+        + 0.0038482516772413 * _k1180;
+    let _k1284 = _k1283 * _k1029;
+    let _k1285 = 0.01169101578415 * _k1033;
+    let _k1286 = -(1.609852873477455e-7 * _k998) + _k1285
+        + 0.0013868999621022783 * _k1008 - 0.0028754860404785 * _k1031
+        - 3.9595442777388946e-8 * _k996;
+    let _k1287 = _k998 * _k1286;
+    let _k1288 = _k1201 + _k1202;
+    let _k1289 = -(0.16 * _k1288);
+    let _k1290 = -(3.9595442777388946e-8 * _k1019);
+    let _k1291 = -(_k1045 * _k1179);
+    let _k1292 = _k1189 * _k1031;
+    let _k1293 = -(0.0002730308797879413 * _k1021);
+    let _k1294 = 0.0005426192213171667 * _k993;
+    let _k1295 = -(_k1036 * _k1199);
+    let _k1296 = -(3.3497340042275575e-5 * _k1022);
+    let _k1297 = -(0.01169101578415 * _k1200);
+    let _k1298 = 0.0002972952667644 * _k1045 - 3.3497340042275575e-5 * _k1015
+        + 5.03848448754259e-6 * _k1029;
+    let _k1299 = -(_k1009 * _k1298);
+    let _k1300 = 0.0013320948074879001 * _k993;
+    let _k1301 = 2.0453744565e-6 * _k1176;
+    let _k1302 = tau_HR_HFE
+        - ((_k1279 + _k1280 + _k1282 + _k1284 + _k1287 + _k1289 + _k1290 + _k1291
+            + _k1292 + _k1293 + _k1294 + _k1295 + _k1296 + _k1297 + _k1299 + _k1300)
+            + (_k1301));
+    let _k1303 = _k1302 - (-(_k1055 * _k337) - _k1122 * _k533 - _k361 * _k1121);
+    let _k1304 = tau_HR_KFE
+        - (_k1279 + _k1280 + _k1284 + _k1291 + _k1294 + _k1296 + _k1299);
+    let _k1305 = -(-(_k351 * _k1122) - 0.0005426192213171667 * _k1055 - _k337 * _k1121)
+        + _k1304;
+    let _k1306 = 0.0014853845 * _k1196;
+    let _k1307 = 0.001346088624323094 * _k785 + _k1306 - 0.01169101578415 * _k777;
+    let _k1308 = _k793 * _k1307;
+    let _k1309 = -(0.014 * (_k1217 + _k1219));
+    let _k1310 = -(_k1225 * _k1221);
+    let _k1311 = 0.01169101578415 * _k1225 + 0.001332094779323094 * _k793
+        - 0.0001636201578415 * _k781;
+    let _k1312 = -(_k785 * _k1311);
+    let _k1313 = -(3.9595442777388946e-8 * _k795) + 2.0453744565e-6 * _k789
+        + 0.0013320948074879001 * _k804 - 0.01169101578415 * _k809
+        - 0.0002730308797879413 * _k805;
+    let _k1314 = 0.0005426192213171667 * _k819 - 0.0038482516772413 * _k820
+        - 3.3497340042275575e-5 * _k818;
+    let _k1315 = -(_k808 * _k848) + 0.0005446477058047093 * _k847
+        - 0.0002972952667644 * _k849 + 0.0038482516772413 * _k1234 + _k824 * _k831
+        + _k819 * _k829 - _k1314 * _k818;
+    let _k1316 = _k848 * _k820 + 0.0002972952667644 * _k815 + 5.03848448754259e-6 * _k827
+        - _k824 * _k821 - 3.3497340042275575e-5 * _k797 - _k819 * _k825 + _k1314 * _k823;
+    let _k1317 = -(0.0028754860404785 * _k841) - _k1313 * _k805
+        - 1.609852873477455e-7 * _k796 + _k839 * _k777 - 3.9595442777388946e-8 * _k797
+        + _k290 * _k1315 + _k289 * _k1316 + 0.0013868999621022783 * _k812
+        + 0.16 * (_k1231 + _k1232 + _k1233 + _k1235) - 0.03745 * (_k1212 + _k1213)
+        - _k1215 * _k789 + _k804 * _k844 + 0.01169101578415 * _k1228;
+    let _k1318 = _k288 * _k1317;
+    let _k1319 = _k1230 * _k777;
+    let _k1320 = 0.03745 * _k854 - _k289 * _k1315 + _k809 * _k1215 + _k1316 * _k290
+        - 0.0002730308797879413 * _k797 + 8.590521094399053e-5 * _k796 - _k804 * _k834
+        - 2.0453744565e-6 * _k1228 + _k795 * _k1313 - _k777 * _k837
+        - 1.609852873477455e-7 * _k812 + 0.0028754860404785 * _k856;
+    let _k1321 = _k287 * _k1320;
+    let _k1322 = -(0.0001636201578415 * _k797);
+    let _k1323 = -(0.0014853845 * _k778);
+    let _k1324 = -(_k1308 + _k1309 + _k1310 + _k1312 + _k1318 + _k1319 + _k1321 + _k1322
+        + _k1323);
+    let _k1325 = tau_FR_HAA - _k565 * _k859 + _k1324 - _k833 * _k561;
+    let _k1326 = 0.014 * (_k1162 + _k1167);
+    let _k1327 = 0.0001636201578415 * _k1094;
+    let _k1328 = _k964 - 0.01169101578415 * _k1090 + 0.001346088624323094 * _k1059;
+    let _k1329 = _k1328 * _k1079;
+    let _k1330 = 0.01169101578415 * _k1113 + 0.001332094779323094 * _k1079
+        + 0.0001636201578415 * _k1060;
+    let _k1331 = -(_k1330 * _k1059);
+    let _k1332 = 3.3497340042275575e-5 * _k1063 + 0.0005426192213171667 * _k1058
+        - 0.0038482516772413 * _k1099;
+    let _k1333 = -(_k1153 * _k1136) + 3.3497340042275575e-5 * _k1094 - _k1259 * _k1058
+        + _k1332 * _k1102 - 0.0002972952667644 * _k1152 + 5.03848448754259e-6 * _k1105
+        + _k1099 * _k1154;
+    let _k1334 = _k1255 * _k1058 - _k1109 * _k1154 - _k1332 * _k1063
+        + 0.0038482516772413 * _k1138 + _k1127 * _k1153 + 0.0005446477058047093 * _k1085
+        + 0.0002972952667644 * _k1158;
+    let _k1335 = -(0.01169101578415 * _k1086) - 3.9595442777388946e-8 * _k1062
+        + 0.0013320948074879001 * _k1066 - 2.0453744565e-6 * _k1096
+        + 0.0002730308797879413 * _k1061;
+    let _k1336 = _k1126 * _k1090 + _k1333 * _k70
+        + 0.16 * (_k1125 + _k1128 + _k1137 + _k1139) + _k71 * _k1334
+        + 0.0028754860404785 * _k1157 + _k1264 * _k1066 - _k1096 * _k1143
+        - _k1335 * _k1061 + 0.03745 * (_k1156 + _k1160) + 0.01169101578415 * _k1133
+        + 1.609852873477455e-7 * _k1082 + 0.0013868999621022783 * _k1084
+        - 3.9595442777388946e-8 * _k1094;
+    let _k1337 = _k73 * _k1336;
+    let _k1338 = _k1335 * _k1062 - _k1090 * _k1135 + 1.609852873477455e-7 * _k1084
+        + 8.590521094399053e-5 * _k1082 - 0.0028754860404785 * _k1163 + _k71 * _k1333
+        - _k1334 * _k70 - _k1066 * _k1275 + 2.0453744565e-6 * _k1133 + _k1143 * _k1086
+        + 0.0002730308797879413 * _k1094 - 0.03745 * _k1271;
+    let _k1339 = _k72 * _k1338;
+    let _k1340 = 0.0014853845 * _k1144;
+    let _k1341 = _k1090 * _k1124;
+    let _k1342 = -(_k1113 * _k1168);
+    let _k1343 = tau_FL_HAA
+        - (_k1326 + _k1327 + _k1329 + _k1331 + _k1337 + _k1339 + _k1340 + _k1341
+            + _k1342);
+    let _k1344 = -(-(_k271 * _k1120) - _k1119 * _k252 - _k1123 * _k285) + _k1343;
+    let _k1345 = -(0.0014853845 * _k1174);
+    let _k1346 = -(3.3497340042275575e-5 * _k1029) - 0.0038482516772413 * _k1045
+        + 0.0005426192213171667 * _k1015;
+    let _k1347 = -(0.0002972952667644 * _k1191) - _k1023 * _k1181 + _k1015 * _k1298
+        + 0.0005446477058047093 * _k1044 + 0.0038482516772413 * _k1243 - _k1346 * _k1029
+        + _k1180 * _k1179;
+    let _k1348 = _k1045 * _k1181 + 5.03848448754259e-6 * _k1022 + _k1009 * _k1346
+        - _k1283 * _k1015 - 3.3497340042275575e-5 * _k993 + 0.0002972952667644 * _k1186
+        - _k1180 * _k1190;
+    let _k1349 = -(0.0002730308797879413 * _k998) + 2.0453744565e-6 * _k1031
+        - 3.9595442777388946e-8 * _k1008 - 0.01169101578415 * _k1036
+        + 0.0013320948074879001 * _k996;
+    let _k1350 = -(_k22 * _k1347) + _k1348 * _k23 + _k1349 * _k1008
+        - 1.609852873477455e-7 * _k1019 - 0.0002730308797879413 * _k993 - _k1189 * _k1033
+        + 0.03745 * _k1288 + _k1036 * _k1178 - _k996 * _k1286 - 2.0453744565e-6 * _k1248
+        + 8.590521094399053e-5 * _k1021 + 0.0028754860404785 * _k1200;
+    let _k1351 = _k1350 * _k15;
+    let _k1352 = _k1033 * _k1247;
+    let _k1353 = -(_k1048 * _k1205);
+    let _k1354 = -(0.014 * (_k1195 + _k1204));
+    let _k1355 = 0.001332094779323094 * _k1016 - 0.01169101578415 * _k1048
+        + 7.02001578415e-5 * _k997;
+    let _k1356 = -(_k992 * _k1355);
+    let _k1357 = 0.001346088624323094 * _k992 + _k1306 + _k1285;
+    let _k1358 = _k1016 * _k1357;
+    let _k1359 = 0.01169101578415 * _k1248;
+    let _k1360 = _k23 * _k1347 + _k1359 - 0.0028754860404785 * _k1176
+        - 0.03745 * (_k1188 + _k1193) + _k1199 * _k1033 - _k1178 * _k1031
+        - 3.9595442777388946e-8 * _k993 - _k1349 * _k998 + _k1281 * _k996 + _k22 * _k1348
+        + 0.0013868999621022783 * _k1019 + 0.16 * (_k1240 + _k1244 + _k1245 + _k1246)
+        - 1.609852873477455e-7 * _k1021;
+    let _k1361 = _k16 * _k1360;
+    let _k1362 = 7.02001578415e-5 * _k993;
+    let _k1363 = tau_HR_HAA
+        - (_k1345 + _k1351 + _k1352 + _k1353 + _k1354 + _k1356 + _k1358 + _k1361
+            + _k1362);
+    let _k1364 = -(-(_k555 * _k1122) - _k351 * _k1055 - _k533 * _k1121) + _k1363;
+    let _k1365 = 7.02001578415e-5 * _k1016 - 0.0014853845 * _k1048
+        + 4.5093845e-5 * _k997;
+    let _k1366 = (_k1279 + _k1280 + _k1282 + _k1198 * _k1048 + _k1284 + _k1287 + _k1289
+        + _k1290 - _k1196 * _k1247 - _k997 * _k1357 + _k1291 + _k1292 + _k1293
+        + 0.001332094779323094 * _k993 + _k1294 + _k1295)
+        + (_k1296 + _k1297 + _k1365 * _k992 - 0.01169101578415 * _k1174 + _k1299 + _k1300
+            + _k1301);
+    let _k1367 = -(0.0001636201578415 * _k793) + 4.5093845e-5 * _k781
+        - 0.0014853845 * _k1225;
+    let _k1368 = (_k816 + _k835 - _k1196 * _k1230 + _k817 + _k822 + _k826
+        - _k781 * _k1307 + 0.01169101578415 * _k778 + _k836 + _k838 + _k828 + _k840
+        + _k830 + _k1225 * _k1220 + _k832 + _k842)
+        + (_k843 + _k845 + _k846 + 0.001332094779323094 * _k797 + _k855 + _k785 * _k1367
+            + _k857);
+    let _k1369 = base_wx * base_wy;
+    let _k1370 = _k933 * _k363;
+    let _k1371 = _k364 * _k940;
+    let _k1372 = -(0.02914324389 * _k58);
+    let _k1373 = 4.5093845e-5 * _k864 - 7.02001578415e-5 * _k862 + 0.0014853845 * _k943;
+    let _k1374 = -(0.001346088624323094 * _k863) - 0.014 * (_k1370 + _k1371) + _k1372
+        + _k967 * _k963 - _k1373 * _k862 + _k364 * _k960 - _k976 * _k363 + _k864 * _k946
+        - _k1209 * _k898 + _k974;
+    let _k1375 = base_vx * base_vy;
+    let _k1376 = 2.914324389 * _k58;
+    let _k1377 = _k72 * _k1161;
+    let _k1378 = -(_k1059 * _k1168);
+    let _k1379 = _k1079 * _k1124;
+    let _k1380 = _k73 * _k1166;
+    let _k1381 = 0.0014853845 * _k1080;
+    let _k1382 = 0.0014853845 * _k863;
+    let _k1383 = _k862 * _k944;
+    let _k1384 = -(_k967 * _k865);
+    let _k1385 = (_k979 + _k980 + _k981 - _k944 * _k963 + _k872 + _k895 + _k982
+        + _k943 * _k1209 + _k911 + _k914 + _k917 - _k864 * _k965 + _k983 + _k918
+        + _k1373 * _k865 + 0.001332094779323094 * _k901)
+        + (_k984 + _k985 + _k986 - 0.01169101578415 * _k899 + _k987 + _k920 + _k988);
+    let _k1386 = 0.02914324389 * _k58;
+    let _k1387 = _k1194 * _k15;
+    let _k1388 = _k16 * _k1203;
+    let _k1389 = _k1359 - _k15 * _k1360 - _k1365 * _k1016 - _k1198 * _k1033
+        + _k997 * _k1355 + _k1350 * _k16 + _k1196 * _k1205 + _k1386
+        - 0.001346088624323094 * _k1017 + 0.014 * (_k1387 + _k1388);
+    let _k1390 = 0.0014853845 * _k1113 + 0.0001636201578415 * _k1079
+        + 4.5093845e-5 * _k1060;
+    let _k1391 = (_k1265 + _k1266 + _k1267 + _k1253 - _k963 * _k1124
+        + 0.01169101578415 * _k1144 + _k1390 * _k1059 + _k1268 + _k1254 + _k1269 + _k1270
+        + _k1256 + _k1272 + 0.001332094779323094 * _k1094 + _k1273 + _k1113 * _k1130)
+        + (_k1257 + _k1274 + _k1258 + _k1276 + _k1260 + _k1261 - _k1328 * _k1060);
+    let _k1392 = -(_k1205 * _k992);
+    let _k1393 = -(0.0014853845 * _k1017);
+    let _k1394 = _k1016 * _k1247;
+    let _k1395 = _k288 * _k1218;
+    let _k1396 = _k287 * _k1216;
+    let _k1397 = -(0.01169101578415 * _k1228) - _k287 * _k1317 + _k1196 * _k1221
+        - 0.001346088624323094 * _k794 - _k1220 * _k777 + 0.014 * (_k1395 + _k1396)
+        + _k781 * _k1311 + _k288 * _k1320 + _k1386 - _k793 * _k1367;
+    let _k1398 = _k963 * _k1168 - _k1090 * _k1130 - 0.01169101578415 * _k1133
+        + _k1338 * _k73 + _k1372 + _k1330 * _k1060 - 0.014 * (_k1377 + _k1380)
+        - 0.001346088624323094 * _k1080 - _k1390 * _k1079 - _k72 * _k1336;
+    let _k1399 = -(_k785 * _k1221);
+    let _k1400 = -(0.0014853845 * _k794);
+    let _k1401 = _k1230 * _k793;
+    let _k1402 = base_mz
+        - ((_k1366 * _k3 + _k1368 * _k292 - 0.00578574 * _k1369 + _k1374 * _k373
+            - 1.16115091 * _k1375 - 0.1946 * (_k1211 + _k1239)
+            - 0.0875 * (_k1376 + _k1377 + _k1378 + _k1379 + _k1380 + _k1381)
+            - 0.0875 * (_k1376 + _k1382 + _k1370 + _k1383 + _k1371 + _k1384)
+            + 0.01938108 * _k1369 + _k1385 * _k372 + _k4 * _k1389 + _k74 * _k1391
+            + 0.0875 * (_k1387 + _k1376 + _k1392 + _k1393 + _k1394 + _k1388)
+            + 1.16115091 * _k1375 + 0.1946 * (_k1141 + _k1170) + _k1397 * _k293)
+            + (0.1946 * (_k1223 + _k1237) + _k75 * _k1398
+                + 0.0875 * (_k1399 + _k1376 + _k1395 + _k1400 + _k1401 + _k1396)
+                - 0.1946 * (_k1207 + _k1251)));
+    let _k1403 = -(_k833 * _k546) - _k1305 * _k353 - _k1278 * _k335 - _k550 * _k859
+        - _k990 * _k520
+        + (_k1402
+            - (-(_k347 * _k1055) - _k486 * _k1122 - _k333 * _k1120 - _k1119 * _k480
+                - _k362 * _k1121 - _k1123 * _k477)) - _k1364 * _k352 - _k581 * _k1325
+        - _k991 * _k530 - _k1303 * _k338 - _k327 * _k1344 - _k334 * _k1263
+        - _k531 * _k921;
+    let _k1404 = base_wx * base_wz;
+    let _k1405 = _k372 * _k1210;
+    let _k1406 = _k1238 * _k373;
+    let _k1407 = _k1405 + _k1406;
+    let _k1408 = _k1236 * _k292;
+    let _k1409 = _k293 * _k1222;
+    let _k1410 = _k1408 + _k1409;
+    let _k1411 = _k1250 * _k3;
+    let _k1412 = _k4 * _k1206;
+    let _k1413 = _k1411 + _k1412;
+    let _k1414 = _k1140 * _k74;
+    let _k1415 = _k1169 * _k75;
+    let _k1416 = _k1414 + _k1415;
+    let _k1417 = base_vx * base_vz;
+    let _k1418 = base_my
+        - (-(0.02476124 * _k1404) - _k74 * _k1398 + 0.1946 * _k1407 - 0.1946 * _k1410
+            + _k1391 * _k75 + 0.1946 * _k1413 - _k1374 * _k372 - 0.1946 * _k1416
+            - 1.16115091 * _k1417 - _k1397 * _k292 + _k1385 * _k373 + 0.00578574 * _k1404
+            - _k3 * _k1389 + _k293 * _k1368 + 1.16115091 * _k1417 + _k1366 * _k4);
+    let _k1419 = -(_k859 * _k668) - _k1278 * _k624 - _k623 * _k1344 - _k615 * _k990
+        - _k1263 * _k622 - _k1364 * _k606 - _k833 * _k663 - _k620 * _k991
+        - _k674 * _k1403 - _k680 * _k1325
+        + (_k1418
+            - (-(_k1119 * _k626) - _k1122 * _k655 - _k671 * _k1120 - _k629 * _k1055
+                - _k604 * _k1121 - _k633 * _k1123)) - _k601 * _k1303 - _k1305 * _k605
+        - _k621 * _k921;
+    let _k1420 = base_vy * base_vz;
+    let _k1421 = base_wy * base_wz;
+    let _k1422 = base_mx
+        - ((_k1308 + _k942 + _k1326 + _k945 + _k947 + _k1309 + 0.0875 * _k1407 + _k961
+            - 1.16115091 * _k1420 + _k1310 + _k1345 + _k1327 + _k1329 + _k1351 + _k962
+            + _k966)
+            + (_k1312 + _k1331 - 0.01938108 * _k1421 + _k1318 + _k968 + _k1319 + _k1352
+                + _k1353 - 0.0875 * _k1413 + _k969 + 0.02476124 * _k1421 + _k977 + _k1337
+                + _k1321 + 0.0875 * _k1416 + 1.16115091 * _k1420)
+            + (_k1354 + _k1339 + _k1356 + _k1340 + _k1341 + _k1358 + _k1361 + _k1322
+                + _k1342 - 0.0875 * _k1410 + _k1362 + _k1323));
+    let _k1423 = -(_k1419 * _k723) - _k694 * _k1305 - _k697 * _k1364 - _k696 * _k1344
+        - _k716 * _k990 - _k727 * _k859 - _k693 * _k1325 - _k713 * _k921
+        + (_k1422
+            - (-(_k719 * _k1120) - _k1119 * _k706 - _k704 * _k1121 - _k710 * _k1123
+                - _k1055 * _k708 - _k1122 * _k714)) - _k1263 * _k687 - _k1278 * _k695
+        - _k991 * _k718 - _k833 * _k689 - _k1303 * _k703 - _k726 * _k1403;
+    let _k1424 = base_fz
+        - (_k1414 + _k1405 + _k1411 + _k1408 + _k1409 + _k1415
+            + 1.16115091 * base_vy * base_wx + _k1412 + _k1406
+            - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k65);
+    let _k1425 = -(_k748 * _k1344) - _k763 * _k1423 - _k1419 * _k760 - _k1364 * _k744
+        - _k739 * _k990 - _k1303 * _k736 - _k737 * _k921 - _k859 * _k754 - _k833 * _k742
+        - _k741 * _k1305 - _k746 * _k1263 - _k756 * _k991 - _k1403 * _k765
+        - _k1278 * _k747 - _k751 * _k1325
+        + (_k1424
+            - (-(_k1055 * _k628) - _k457 * _k1122 - _k452 * _k1120 - _k1119 * _k625
+                - _k631 * _k1123 - _k603 * _k1121));
+    let _k1426 = (-(_k859 * _k584) - _k991 * _k597 + _k833 * _k297
+        + (-(_k321 * _k1055 + _k1119 * _k319 - _k241 * _k1120 + _k311 * _k1121
+            - _k314 * _k1122 + _k1123 * _k326) + _k1252) - _k1263 * _k256
+        - _k236 * _k1278 - _k1303 * _k305 - _k325 * _k1305 + _k587 * _k921
+        - _k1325 * _k594 - _k990 * _k589 - _k275 * _k1344 - _k768 * _k1425
+        - _k735 * _k1423 - _k1364 * _k318 - _k600 * _k1403) + (-(_k683 * _k1419));
+    let _k1427 = -(_k494 * _k514) + _k375 + _k376;
+    let _k1428 = 2.0 * _k324 * _k58 - 2.0 * _k29 * _k322 + _k323 * _k12;
+    let _k1429 = 2.0 * _k303 * _k29 - _k304 * _k12 - 2.0 * _k302 * _k58;
+    let _k1430 = _k12 * _k315 - 2.0 * _k29 * _k317 + 2.0 * _k316 * _k58;
+    let _k1431 = _k312 - _k337 * _k1428 - _k1429 * _k361 - _k1430 * _k533;
+    let _k1432 = -(2.0 * _k235 * _k58) - _k12 * _k233 + 2.0 * _k29 * _k234;
+    let _k1433 = 2.0 * _k272 * _k58 - 2.0 * _k274 * _k29 + _k12 * _k273;
+    let _k1434 = 2.0 * _k254 * _k58 + _k255 * _k12 - 2.0 * _k29 * _k253;
+    let _k1435 = -(_k1434 * _k228) - _k1433 * _k285 + _k239 - _k1432 * _k476;
+    let _k1436 = _k295 * _k541;
+    let _k1437 = -(_k1436 * _k534) + _k393 + _k394;
+    let _k1438 = _k536 * _k1437;
+    let _k1439 = -(_k565 * _k1437) - _k541 * _k561;
+    let _k1440 = _k570 * _k1439;
+    let _k1441 = _k519 * _k1427;
+    let _k1442 = -(_k494 * _k506) - _k511 * _k1441;
+    let _k1443 = -(_k1429 * _k337) - 0.0005426192213171667 * _k1428 + _k339
+        - _k351 * _k1430;
+    let _k1444 = _k295 * _k494;
+    let _k1445 = -(_k1432 * _k285) - _k252 * _k1434 - _k271 * _k1433;
+    let _k1446 = -(_k555 * _k1430) - _k351 * _k1428 - _k1429 * _k533;
+    let _k1447 = -(_k252 * _k1433) - 0.0005426192213171667 * _k1434 - _k228 * _k1432
+        + _k478;
+    let _k1448 = -(_k1429 * _k362) - _k761 - _k486 * _k1430 - _k333 * _k1433
+        - _k480 * _k1434 - _k347 * _k1428 - _k477 * _k1432 - _k1431 * _k338
+        - _k1438 * _k549 - _k1440 * _k580 - _k335 * _k1435 - _k1442 * _k530
+        - _k1443 * _k353 - _k501 * _k1444 - _k327 * _k1445 - _k352 * _k1446
+        - _k334 * _k1447 - _k520 * _k1427 - _k541 * _k546;
+    let _k1449 = _k1448 * _k582;
+    let _k1450 = -(_k494 * _k621) - _k1431 * _k601
+        + (-(_k633 * _k1432) - _k671 * _k1433 + _k724 - _k1430 * _k655 - _k1434 * _k626
+            - _k1429 * _k604 - _k629 * _k1428) - _k624 * _k1435 - _k673 * _k1449
+        - _k1443 * _k605 - _k1446 * _k606 - _k620 * _k1442 - _k1436 * _k659
+        - _k1447 * _k622 - _k623 * _k1445 - _k1437 * _k668 - _k615 * _k1427
+        - _k667 * _k1440;
+    let _k1451 = _k681 * _k1450;
+    let _k1452 = -(_k494 * _k713) - _k697 * _k1446 - _k1445 * _k696 - _k1438 * _k691
+        - _k1449 * _k721 - _k686 * _k1441 - _k1431 * _k703 - _k541 * _k689
+        - _k1443 * _k694 - _k693 * _k1439 - _k1447 * _k687
+        + (-(_k1429 * _k704) - _k1434 * _k706 - _k710 * _k1432 - _k719 * _k1433
+            - _k708 * _k1428 - _k1430 * _k714) - _k722 * _k1451 - _k1442 * _k718
+        - _k695 * _k1435;
+    let _k1453 = -(_k1438 * _k743) - _k748 * _k1445 - _k760 * _k1450 - _k1431 * _k736
+        - _k738 * _k1441 - _k746 * _k1447 - _k1449 * _k758 - _k763 * _k1452
+        - _k747 * _k1435 - _k750 * _k1440 - _k1443 * _k741 - _k494 * _k737
+        - _k744 * _k1446 - _k756 * _k1442
+        + (-(_k1434 * _k625) - _k1428 * _k628 - _k631 * _k1432 - _k1429 * _k603
+            - _k452 * _k1433 - _k457 * _k1430) - _k541 * _k742;
+    let _k1454 = _k767 * _k1453;
+    let _k1455 = (-(_k1427 * _k589) - _k1451 * _k682 - _k1442 * _k597 - _k256 * _k1447
+        - _k1431 * _k305 - _k1446 * _k318 - _k735 * _k1452 - _k1438 * _k583
+        - _k764 * _k1454 - _k593 * _k1440 - _k236 * _k1435 - _k1443 * _k325
+        + _k541 * _k297
+        + (_k1429 * _k311 - _k314 * _k1430 - _k241 * _k1433 + _k321 * _k1428
+            + _k1434 * _k319 + _k326 * _k1432) + _k587 * _k494 - _k1445 * _k275)
+        + (-(_k1449 * _k599));
+    let _k1456 = _k770 * _k1455;
+    let _k1457 = _k734 * _k1452;
+    let _k1458 = _k1442 * _k529;
+    let _k1459 = 1.0
+        / ((-(_k1432 * _k1435) - _k1451 * _k1450 - _k1454 * _k1453 - _k1456 * _k1455
+            - _k1429 * _k1431 - _k1457 * _k1452 - _k1433 * _k1445 - _k1442 * _k1458
+            - _k494 * _k1444 - _k1449 * _k1448 - _k1427 * _k1441 - _k1438 * _k1437
+            + (2.50000279 - _k1434 * _k478 - _k1429 * _k312 - _k239 * _k1432
+                - _k339 * _k1428) - _k1443 * _k1428 - _k1430 * _k1446 - _k541 * _k1436)
+            + (-(_k1440 * _k1439) - _k1434 * _k1447));
+    let _k1460 = base_fx
+        - ((_k1399 + _k1387 + 22.7817808542 * _k58 + _k1376 + _k1376 + _k1376 + _k1376
+            + _k1382 + _k1395 + _k1392 + _k1377 + _k1393 + _k1400
+            + 1.16115091 * base_vz * base_wy + _k1378 + _k1370)
+            + (-(1.16115091 * base_vy * base_wz) + _k1383 + _k1401 + _k1396 + _k1379
+                + _k1380 + _k1381 + _k1394 + _k1371 + _k1384 + _k1388));
+    let _k1461 = (-(_k1444 * _k921)
+        + (-(-(_k1119 * _k478) - _k1123 * _k239 - _k312 * _k1121 - _k339 * _k1055)
+            + _k1460) - _k1440 * _k1325 - _k1434 * _k1263 - _k1429 * _k1303
+        - _k990 * _k1441 - _k1433 * _k1344 - _k1278 * _k1432 - _k833 * _k1436
+        - _k1454 * _k1425 - _k1305 * _k1428 - _k1419 * _k1451 - _k1457 * _k1423
+        - _k1364 * _k1430 - _k1456 * _k1426 - _k1449 * _k1403)
+        + (-(_k991 * _k1458) - _k1438 * _k859);
+    let _k1462 = _k1459 * _k1461;
+    let _k1463 = _k770 * _k1426 - _k1456 * _k1462;
+    let _k1464 = -(_k1454 * _k1462) + _k767 * _k1425 - _k1463 * _k768;
+    let _k1465 = -(_k1457 * _k1462) - _k1464 * _k763 - _k1463 * _k735 + _k734 * _k1423;
+    let _k1466 = -_k1123;
+    let _k1467 = -(_k1463 * _k683) - _k1462 * _k1451 - _k1464 * _k760 - _k1465 * _k723
+        + _k1419 * _k681;
+    let _k1468 = -(_k1464 * _k765) - _k726 * _k1465 - _k600 * _k1463 + _k582 * _k1403
+        - _k1449 * _k1462 - _k1467 * _k674;
+    let _k1469 = -(_k695 * _k1465) + _k1466 - _k236 * _k1463 - _k1462 * _k1432
+        - _k1467 * _k624 - _k1468 * _k335 - _k1464 * _k747;
+    let _k1470 = -_k1120;
+    let _k1471 = -(_k327 * _k1468) - _k1467 * _k623 - _k1464 * _k748 + _k1470
+        - _k1465 * _k696 - _k1433 * _k1462 - _k1463 * _k275;
+    let _k1472 = -_k1119;
+    let _k1473 = -(_k1467 * _k622) - _k1463 * _k256 - _k334 * _k1468 - _k1434 * _k1462
+        + _k1472 - _k1465 * _k687 - _k746 * _k1464;
+    let _k1474 = _k1277
+        - (_k1469 * _k476 + _k631 * _k1464 + _k1468 * _k477 + _k285 * _k1471
+            + _k1462 * _k239 + _k710 * _k1465 - _k1463 * _k326 + _k228 * _k1473
+            + _k633 * _k1467);
+    let _k1475 = -_k1055;
+    let _k1476 = -(_k1464 * _k741) - _k1468 * _k353 - _k1467 * _k605 - _k1463 * _k325
+        - _k694 * _k1465 + _k1475 - _k1462 * _k1428;
+    let _k1477 = -_k1122;
+    let _k1478 = -(_k697 * _k1465) - _k1462 * _k1430 - _k1464 * _k744 - _k1467 * _k606
+        - _k352 * _k1468 + _k1477 - _k1463 * _k318;
+    let _k1479 = -_k1121;
+    let _k1480 = -(_k601 * _k1467) - _k1468 * _k338 - _k1463 * _k305 - _k703 * _k1465
+        - _k1464 * _k736 - _k1429 * _k1462 + _k1479;
+    let _k1481 = _k1363
+        - (_k1467 * _k655 + _k486 * _k1468 + _k351 * _k1476 + _k1465 * _k714
+            + _k1478 * _k555 + _k1463 * _k314 + _k1480 * _k533 + _k457 * _k1464);
+    let _k1482 = -(_k1458 * _k1462) - _k718 * _k1465 - _k1468 * _k530 - _k1463 * _k597
+        + _k991 * _k529 - _k756 * _k1464 - _k620 * _k1467;
+    let _k1483 = -(_k739 * _k1464) - _k1463 * _k589 - _k520 * _k1468 - _k716 * _k1465
+        + _k519 * _k990 - _k615 * _k1467 - _k1482 * _k526 - _k1462 * _k1441;
+    let _k1484 = -(_k531 * _k1468) - _k1483 * _k514 - _k1467 * _k621 - _k1464 * _k737
+        - _k713 * _k1465 - _k1444 * _k1462 + _k295 * _k921 + _k1463 * _k587
+        - _k1482 * _k506;
+    let _k1485 = -(-(_k1463 * _k496) + _k1465 * _k685 + _k1483 * _k497 + _k609 * _k1464
+        + _k1467 * _k610 + _k505 * _k1482 + 0.0005426192213171667 * _k1484
+        + _k494 * _k1462 + _k501 * _k1468) + _k921;
+    let _k1486 = _k608 + _k611 + _k613;
+    let _k1487 = _k684 + _k508 + _k509 + _k510;
+    let _k1488 = _k508 + _k509 + _k510;
+    let _k1489 = _k513 + _k436 + _k516 + _k517;
+    let _k1490 = -(_k1485 * _k514)
+        - (_k1483 * _k512 + _k1467 * _k1486 - _k1463 * _k515 + _k1465 * _k1487
+            + _k497 * _k1484 + _k377 * _k1462 + _k1482 * _k1488 + _k1464 * _k612
+            + _k1468 * _k1489) + (tau_HL_HFE + _k989);
+    let _k1491 = _k488 + _k493 + _k522;
+    let _k1492 = _k616 + _k617 + _k618;
+    let _k1493 = 0.0001647932655248012 + 4.5093845e-5 + _k525 + _k528 + _k380;
+    let _k1494 = -(_k1490 * _k526)
+        - (_k1482 * (0.0001647932655248012 + 4.5093845e-5 + _k525 + _k528)
+            + _k492 * _k1463 + _k1464 * _k379 + _k1491 * _k1468 + _k1483 * _k1488
+            + _k1467 * _k1492 + _k1493 * _k1465 + _k505 * _k1484) - _k1485 * _k506
+        + (tau_HL_HAA + _k978);
+    let _k1495 = _k690 + _k556 + _k562 + _k563;
+    let _k1496 = _k537 + _k540 + _k448 + _k548;
+    let _k1497 = -(_k1462 * _k1440) - _k1465 * _k693 - _k1463 * _k594 - _k1464 * _k751
+        - _k1467 * _k680 + _k570 * _k1325 - _k581 * _k1468;
+    let _k1498 = -(_k550 * _k1468) - _k1438 * _k1462 - _k727 * _k1465 + _k536 * _k859
+        - _k1467 * _k668 - _k1463 * _k584 - _k1497 * _k565 - _k1464 * _k754;
+    let _k1499 = _k1463 * _k297 - _k663 * _k1467 - _k1497 * _k561 - _k1436 * _k1462
+        - _k1464 * _k742 - _k689 * _k1465 - _k535 * _k1498 - _k1468 * _k546
+        + _k295 * _k833;
+    let _k1500 = _k662 + _k635 + _k664;
+    let _k1501 = _k556 + _k562 + _k563;
+    let _k1502 = _k833
+        - (_k545 * _k1468 + _k541 * _k1462 + _k1497 * _k560
+            + 0.0005426192213171667 * _k1499 + _k658 * _k1464 + _k1467 * _k659
+            + _k1465 * _k688 + _k1498 * _k534 - _k1463 * _k294);
+    let _k1503 = -(-(_k539 * _k1463) + _k1495 * _k1465 + _k1468 * _k1496 + _k1499 * _k534
+        + _k1467 * _k1500 + _k1497 * _k1501 + _k395 * _k1462 + _k1464 * _k661
+        + _k547 * _k1498) - _k535 * _k1502 + (tau_FR_HFE + _k858);
+    let _k1504 = -(_k333 * _k1468 + _k719 * _k1465 + _k271 * _k1471 + _k1469 * _k285
+        + _k1463 * _k241 + _k1467 * _k671 + _k252 * _k1473 + _k1464 * _k452) + _k1343;
+    let _k1505 = -(_k706 * _k1465 + _k1462 * _k478 + _k1464 * _k625 + _k252 * _k1471
+        - _k1463 * _k319 + _k1467 * _k626 + 0.0005426192213171667 * _k1473
+        + _k480 * _k1468 + _k1469 * _k228) + _k1262;
+    let _k1506 = _k575 + _k577 + _k579;
+    let _k1507 = _k657 + _k660 + _k666;
+    let _k1508 = 0.0001647932655248012 + 4.5093845e-5 + _k567 + _k569 + _k398;
+    let _k1509 = -(_k561 * _k1502) + (tau_FR_HAA + _k1324) - _k1503 * _k565
+        - (_k1464 * _k397 + _k1501 * _k1498 + _k1463 * _k574 + _k1499 * _k560
+            + _k1507 * _k1467 + _k1508 * _k1465
+            + _k1497 * (0.0001647932655248012 + 4.5093845e-5 + _k567 + _k569)
+            + _k1506 * _k1468);
+    let _k1510 = _k1302
+        - (_k312 * _k1462 + _k1468 * _k362 + _k704 * _k1465 + _k1464 * _k603
+            + _k1478 * _k533 + _k337 * _k1476 + _k1467 * _k604 + _k361 * _k1480
+            - _k1463 * _k311);
+    let _k1511 = -(_k347 * _k1468 + _k629 * _k1467 + _k708 * _k1465 + _k339 * _k1462
+        + _k1464 * _k628 - _k1463 * _k321 + 0.0005426192213171667 * _k1476
+        + _k1478 * _k351 + _k337 * _k1480) + _k1304;
+    let _k1512 = -(_k1474 * _k335) - _k1481 * _k352 - _k1494 * _k530 - _k550 * _k1503
+        - _k1502 * _k546 - _k1490 * _k520 - _k327 * _k1504 - _k1505 * _k334
+        - _k531 * _k1485
+        + (-((_k1491 * _k1482 + _k1469 * _k477 + _k1497 * _k1506 + _k1483 * _k1489
+            + _k1465 * _k712 + _k1496 * _k1498 - _k1462 * _k761 + _k480 * _k1473
+            + _k591 * _k1463 + _k475 * _k1468 + _k333 * _k1471 + _k1467 * _k652
+            + _k347 * _k1476 + _k1499 * _k545 + _k501 * _k1484 + _k1478 * _k486)
+            + (_k362 * _k1480)) + _k1402) - _k581 * _k1509 - _k338 * _k1510
+        - _k1511 * _k353;
+    let _k1513 = -(_k601 * _k1510) - _k663 * _k1502 - _k1481 * _k606 - _k674 * _k1512
+        - _k1485 * _k621 - _k620 * _k1494 - _k1504 * _k623
+        + (_k1418
+            - ((_k604 * _k1480 + _k702 * _k1465 - _k591 * _k1464 + _k1482 * _k1492
+                + _k626 * _k1473 + _k652 * _k1468 + _k1462 * _k724 + _k1478 * _k655
+                + _k633 * _k1469 + _k1500 * _k1498 + _k1483 * _k1486 + _k671 * _k1471
+                + _k629 * _k1476 + _k610 * _k1484 + _k1497 * _k1507 + _k1499 * _k659)
+                + (_k1467 * _k679))) - _k680 * _k1509 - _k615 * _k1490 - _k1511 * _k605
+        - _k1505 * _k622 - _k624 * _k1474 - _k1503 * _k668;
+    let _k1514 = -(_k694 * _k1511) - _k703 * _k1510 - _k716 * _k1490 - _k1494 * _k718
+        + (-((_k708 * _k1476 + _k732 * _k1465 + _k1499 * _k688 + _k706 * _k1473
+            + _k1467 * _k702 + _k1497 * _k1508 + _k1493 * _k1482 + _k710 * _k1469
+            + _k704 * _k1480 + _k1483 * _k1487 + _k685 * _k1484 + _k1478 * _k714
+            + _k1464 * _k761 - _k1463 * _k724 + _k1495 * _k1498 + _k719 * _k1471)
+            + (_k1468 * _k712)) + _k1422) - _k697 * _k1481 - _k1505 * _k687
+        - _k1504 * _k696 - _k713 * _k1485 - _k1509 * _k693 - _k689 * _k1502
+        - _k726 * _k1512 - _k1503 * _k727 - _k1513 * _k723 - _k695 * _k1474;
+    let _k1515 = -(_k1514 * _k763) - _k1505 * _k746 - _k741 * _k1511 - _k736 * _k1510
+        + (-(_k1499 * _k658 + _k609 * _k1484 + _k457 * _k1478 + _k1497 * _k397
+            + _k452 * _k1471 - _k591 * _k1467 + _k1480 * _k603 + _k379 * _k1482
+            + _k1465 * _k761 + _k631 * _k1469 + _k1476 * _k628 + 2.50000279 * _k1464
+            + _k1498 * _k661 + _k625 * _k1473 + _k1483 * _k612) + _k1424)
+        - _k760 * _k1513 - _k751 * _k1509 - _k765 * _k1512 - _k737 * _k1485
+        - _k756 * _k1494 - _k742 * _k1502 - _k1481 * _k744 - _k739 * _k1490
+        - _k747 * _k1474 - _k748 * _k1504 - _k1503 * _k754;
+    let _k1516 = (_k587 * _k1485 - _k325 * _k1511 - _k1509 * _k594 - _k236 * _k1474
+        - _k305 * _k1510 - _k1481 * _k318 - _k683 * _k1513 - _k1504 * _k275
+        - _k1490 * _k589 - _k597 * _k1494 - _k1505 * _k256 - _k1503 * _k584
+        - _k600 * _k1512 + _k1502 * _k297 - _k1515 * _k768
+        + (-(-(_k319 * _k1473) - _k539 * _k1498 + _k492 * _k1482 + _k591 * _k1468
+            + _k1478 * _k314 - _k326 * _k1469 - _k724 * _k1465 - _k1484 * _k496
+            + 2.50000279 * _k1463 + _k1497 * _k574 + _k241 * _k1471 - _k1499 * _k294
+            - _k1483 * _k515 - _k311 * _k1480 - _k321 * _k1476) + _k1252))
+        + (-(_k1514 * _k735));
+    let _k1517 = (-(_k1449 * _k1512) - _k1432 * _k1474 - _k1436 * _k1502
+        - _k1514 * _k1457 - _k1444 * _k1485 - _k1458 * _k1494 - _k1505 * _k1434
+        - _k1503 * _k1438 - _k1451 * _k1513 - _k1509 * _k1440
+        + (_k1460
+            - (_k377 * _k1483 + _k478 * _k1473 - _k1468 * _k761 + _k1467 * _k724
+                + _k494 * _k1484 + _k339 * _k1476 + _k395 * _k1498 + _k1469 * _k239
+                + _k1499 * _k541 + _k312 * _k1480 + 2.50000279 * _k1462))
+        - _k1504 * _k1433 - _k1490 * _k1441 - _k1481 * _k1430 - _k1429 * _k1510
+        - _k1454 * _k1515) + (-(_k1511 * _k1428) - _k1516 * _k1456);
+    let _k1518 = _k1459 * _k1517;
+    let _k1519 = -(_k1456 * _k1518) + _k1516 * _k770;
+    let _k1520 = _k1463 + _k1519;
+    let _k1521 = -(_k1454 * _k1518) + _k1515 * _k767 - _k768 * _k1519;
+    let _k1522 = _k1521 + _k1464;
+    let _k1523 = _k1514 * _k734 - _k1521 * _k763 - _k1457 * _k1518 - _k735 * _k1519;
+    let _k1524 = _k1523 + _k1465;
+    let _k1525 = _k681 * _k1513 - _k683 * _k1519 - _k1518 * _k1451 - _k1523 * _k723
+        - _k1521 * _k760;
+    let _k1526 = -(_k1449 * _k1518) - _k1523 * _k726 - _k1521 * _k765 - _k1525 * _k674
+        + _k582 * _k1512 - _k600 * _k1519;
+    let _k1527 = _k1526 + _k1468;
+    let _k1528 = _k1462 + _k1518;
+    let _k1529 = _k1525 + _k1467;
+    let _k1530 = -(_k236 * _k1520) - _k747 * _k1522 - _k1524 * _k695 + _k1466
+        - _k1527 * _k335 - _k1528 * _k1432 - _k1529 * _k624;
+    let _k1531 = -(_k1529 * _k622) - _k1524 * _k687 - _k1528 * _k1434 - _k256 * _k1520
+        - _k746 * _k1522 + _k1472 - _k334 * _k1527;
+    let _k1532 = -(_k1524 * _k696) - _k1529 * _k623 + _k1470 - _k1520 * _k275
+        - _k1528 * _k1433 - _k748 * _k1522 - _k327 * _k1527;
+    let _k1533 = _k228 * _k1530 - _k319 * _k1520 + _k1528 * _k478 + _k480 * _k1527
+        + _k1529 * _k626 - _k1262 + 0.0005426192213171667 * _k1531 + _k252 * _k1532
+        + _k1524 * _k706 + _k625 * _k1522;
+    let _k1534 = -(_k1519 * _k594) - _k1521 * _k751 - _k1523 * _k693 - _k1526 * _k581
+        + _k570 * _k1509 - _k1518 * _k1440 - _k1525 * _k680;
+    let _k1535 = -(_k1534 * _k565) - _k1523 * _k727 + _k1503 * _k536 - _k1521 * _k754
+        - _k584 * _k1519 - _k1525 * _k668 - _k550 * _k1526 - _k1438 * _k1518;
+    let _k1536 = _k1499
+        + (-(_k1525 * _k663) + _k295 * _k1502 - _k1534 * _k561 + _k297 * _k1519
+            - _k1526 * _k546 - _k535 * _k1535 - _k1521 * _k742 - _k1436 * _k1518
+            - _k1523 * _k689);
+    let _k1537 = -(_k756 * _k1521) - _k620 * _k1525 - _k597 * _k1519 - _k1523 * _k718
+        + _k1494 * _k529 - _k1526 * _k530 - _k1458 * _k1518;
+    let _k1538 = _k1490 * _k519 - _k1537 * _k526 - _k716 * _k1523 - _k1521 * _k739
+        - _k1526 * _k520 - _k1525 * _k615 - _k1518 * _k1441 - _k589 * _k1519;
+    let _k1539 = _k295 * _k1485 - _k1444 * _k1518 + _k587 * _k1519 - _k1538 * _k514
+        - _k1521 * _k737 - _k531 * _k1526 - _k1537 * _k506 - _k1523 * _k713
+        - _k1525 * _k621 + _k1484;
+    let _k1540 = _k1538 + _k1483;
+    let _k1541 = -(_k338 * _k1527) - _k1524 * _k703 - _k601 * _k1529 - _k305 * _k1520
+        - _k736 * _k1522 - _k1429 * _k1528 + _k1479;
+    let _k1542 = -(_k697 * _k1524) - _k1529 * _k606 - _k744 * _k1522 - _k352 * _k1527
+        - _k1520 * _k318 - _k1528 * _k1430 + _k1477;
+    let _k1543 = _k1537 + _k1482;
+    let _k1544 = _k1534 + _k1497;
+    let _k1545 = -(_k694 * _k1524) - _k1527 * _k353 - _k1529 * _k605 - _k1528 * _k1428
+        - _k325 * _k1520 + _k1475 - _k741 * _k1522;
+    let _k1546 = _k1535 + _k1498;
+    let _k1547 = -(_k326 * _k1530) + _k241 * _k1532 - _k1536 * _k294 - _k1539 * _k496
+        - _k1252 - _k515 * _k1540 - _k1541 * _k311 + _k1542 * _k314 - _k1524 * _k724
+        + _k492 * _k1543 + _k574 * _k1544 - _k1545 * _k321 + _k591 * _k1527
+        + 2.50000279 * _k1520 - _k539 * _k1546 - _k1531 * _k319;
+    let _k1548 = _k1547 * _k32;
+    let _k1549 = -_k1304 + _k1528 * _k339 + 0.0005426192213171667 * _k1545
+        + _k1522 * _k628 + _k347 * _k1527 + _k1524 * _k708 + _k351 * _k1542
+        - _k321 * _k1520 + _k629 * _k1529 + _k1541 * _k337;
+    let _k1550 = _k1541 * _k533 + _k457 * _k1522 + _k486 * _k1527 + _k1529 * _k655
+        + _k1545 * _k351 + _k1542 * _k555 + _k314 * _k1520 - _k1363 + _k1524 * _k714;
+    let _k1551 = _k361 * _k1541 + _k1524 * _k704 + _k603 * _k1522 + _k362 * _k1527
+        - _k1302 + _k1529 * _k604 + _k1542 * _k533 - _k311 * _k1520 + _k1545 * _k337
+        + _k312 * _k1528;
+    let _k1552 = _k312 * _k1541 + _k1545 * _k339 + _k494 * _k1539 + _k1529 * _k724
+        + _k377 * _k1540 - _k1527 * _k761 + 2.50000279 * _k1528 + _k1536 * _k541
+        + _k239 * _k1530 + _k395 * _k1546 - _k1460 + _k1531 * _k478;
+    let _k1553 = 2.0 * _k29 * _k1552;
+    let _k1554 = _k1536 * _k658 + _k1545 * _k628 + _k397 * _k1544 + _k1531 * _k625
+        - _k591 * _k1529 + _k1543 * _k379 - _k1424 + _k1546 * _k661 + _k612 * _k1540
+        + _k631 * _k1530 + _k1541 * _k603 + _k457 * _k1542 + 2.50000279 * _k1522
+        + _k1524 * _k761 + _k609 * _k1539 + _k452 * _k1532;
+    let _k1555 = 2.0 * _k35 * _k1554;
+    let _k1556 = (_k1529 * _k702 + _k1495 * _k1546 + _k712 * _k1527 + _k1539 * _k685
+        + _k1545 * _k708 + _k1531 * _k706 + _k1508 * _k1544 + _k1541 * _k704
+        + _k1536 * _k688 + _k1540 * _k1487 + _k1493 * _k1543 - _k1422 + _k719 * _k1532
+        + _k1524 * _k732 - _k724 * _k1520 + _k761 * _k1522)
+        + (_k1542 * _k714 + _k710 * _k1530);
+    let _k1557 = (_k1500 * _k1546 + _k1536 * _k659 + _k1507 * _k1544 + _k1541 * _k604
+        + _k1529 * _k679 + _k652 * _k1527 + _k633 * _k1530 + _k1545 * _k629
+        - _k591 * _k1522 + _k1542 * _k655 + _k671 * _k1532 + _k1539 * _k610
+        + _k1528 * _k724 + _k1543 * _k1492 - _k1418 + _k1531 * _k626)
+        + (_k1486 * _k1540 + _k1524 * _k702);
+    let _k1558 = (_k475 * _k1527 + _k1536 * _k545 + _k1529 * _k652 + _k501 * _k1539
+        + _k1541 * _k362 + _k1542 * _k486 + _k1496 * _k1546 + _k333 * _k1532 - _k1402
+        + _k1545 * _k347 + _k1489 * _k1540 + _k1506 * _k1544 + _k1524 * _k712
+        + _k477 * _k1530 - _k1528 * _k761 + _k591 * _k1520)
+        + (_k480 * _k1531 + _k1491 * _k1543);
+    let _k1559 = 2.0 * _k50 * _k1547;
+    let _k1560 = _k1554 * _k65;
+    let _k1561 = 2.0 * _k58 * _k1552;
+    let _k1562 = _k1559 + _k54 * _k1551 + _k1560 + _k1550 * _k63 + _k64 * _k1558 + _k1561
+        + _k1549 * _k57 + _k1556 * _k49 + _k60 * _k1557;
+    let _k1563 = _k1548 + _k137 * _k1549 + _k1550 * _k141 + _k1551 * _k145 + _k1553
+        + _k1555 + _k1556 * _k142 + _k1557 * _k134 + _k146 * _k1558 - _k151 * _k1562;
+    let _k1564 = 2.0 * _k1547 * _k7;
+    let _k1565 = 2.0 * _k2 * _k1554;
+    let _k1566 = _k12 * _k1552;
+    let _k1567 = _k1564 - _k165 * _k1562 + _k1565 + _k1566 + _k158 * _k1551
+        + _k162 * _k1558 + _k159 * _k1556 - _k1563 * _k167 + _k1549 * _k161
+        + _k160 * _k1550 + _k163 * _k1557;
+    let _k1568 = _k452 * _k1522 + _k241 * _k1520 + _k1531 * _k252 - _k1343
+        + _k1529 * _k671 + _k333 * _k1527 + _k285 * _k1530 + _k271 * _k1532
+        + _k1524 * _k719;
+    let _k1569 = _k1530 * _k476 + _k285 * _k1532 - _k1277 - _k326 * _k1520
+        + _k1528 * _k239 + _k477 * _k1527 + _k633 * _k1529 + _k631 * _k1522
+        + _k1531 * _k228 + _k710 * _k1524;
+    let _k1570 = _k1559 - _k192 * _k1562 + _k1533 * _k200 + _k1560 + _k190 * _k1557
+        + _k1568 * _k202 + _k189 * _k1556 + _k195 * _k1569 - _k206 * _k1563 + _k1561
+        + _k188 * _k1558 - _k205 * _k1567;
+    let _k1571 = -(_k1563 * _k223) + _k1548 + _k210 * _k1558 + _k1556 * _k211
+        + _k1533 * _k215 + _k1553 - _k213 * _k1562 - _k222 * _k1567 - _k1570 * _k220
+        + _k1555 + _k209 * _k1557 + _k217 * _k1569 + _k1568 * _k218;
+    let _k1572 = _k198 * _k1533 - _k1571 * _k225 - _k112 * _k1562 - _k154 * _k1563
+        + _k1564 + _k157 * _k1569 + _k1565 - _k208 * _k1570 - _k171 * _k1567 + _k1566
+        + _k1568 * _k174 + _k110 * _k1556 + _k107 * _k1557 + _k1558 * _k108;
+    let _k1573 = _k226 * _k1572;
+    let _k1574 = -(_k1573 * _k225) + _k1571 * _k224;
+    let _k1575 = -(_k1574 * _k220) + _k1570 * _k207 - _k208 * _k1573;
+    let _k1576 = -(_k1573 * _k171) - _k205 * _k1575 + _k170 * _k1567 - _k1574 * _k222;
+    let _k1577 = -(_k1576 * _k167) - _k154 * _k1573 - _k1574 * _k223 + _k1563 * _k153
+        - _k206 * _k1575;
+    _out[0] = ::libm::sqrt(_k226 * _k1573 * _k1572 + _k1574 * _k1574) / _k1575;
+    _out[1] = ::libm::sqrt(_k1576 * _k1576 + _k1577 * _k1577)
+        / (-(_k192 * _k1575) - _k1573 * _k112 + _k67 * _k1562 - _k165 * _k1576
+            - _k1574 * _k213 - _k151 * _k1577);
     commit(_out, out, "friction_cone_ratios")
 }
 
@@ -9529,6 +9571,2728 @@ pub fn unit_norm_residuals(q: &[f64; NQ], out: &mut [f64; 1]) {
     }
 }
 
+/// The speeds just after a plastic impact onto this contact set (every contact frame brought to rest,
+/// restitution 0), from the speeds `u` just before: the closest speeds the contacts allow in the
+/// inertia metric, `u+ = C (C^T M C)^{-1} C^T M u` with `C = [I; A]` (kinetic energy is lost,
+/// never gained); in the order of [`SPEEDS`]. Pinocchio's `impulseDynamics` with `r_coeff = 0`.
+///
+/// First levels (483 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `base_vx+ = 1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])*(-[71 ops]*[272 ops] - [23 ops]*[15 ops]*[145 ops] - [1 ops]*[9 ops]*[71 ops] - [132 ops]*[272 ops] - [2227 ops]*[2681 ops]*[2406 ops] + [13 more terms, 14433 ops]) + (-[15 ops]*[23 ops]*[4250 ops] + (-[4338 ops] + [131 ops]) - [4753 ops]*[1956 ops]*[1821 ops] - [272 ops]*[4183 ops] - [4183 ops]*[272 ops] + [13 more terms, 57395 ops])*1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])`
+/// - `base_vy+ = (-1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops])*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) + (-[275 ops] - [399 ops] - [399 ops] - [160 ops] - [2153 ops] + [12 more terms, 11133 ops])*1/[2960 ops]) + (-1/[2960 ops]*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops]) + 1/[2960 ops]*(-[4755 ops] - [4179 ops] - [4184 ops] - [4252 ops] - [4179 ops] + [12 more terms, 52614 ops]))`
+/// - `base_vz+ = (-1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops] - 1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops])*(-[5055 ops] + [4985 ops]) + 1/[2572 ops]*(-[4184 ops] - [4825 ops] - [4184 ops] - [4755 ops] - [4687 ops] + [11 more terms, 46623 ops])) + (-1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) + (-[75 ops] - [338 ops] - [160 ops] - [2559 ops] - [275 ops] + [11 more terms, 7662 ops])*1/[2572 ops] - (-[4074 ops] + [3591 ops])*1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops]))`
+/// - `base_wx+ = (-1/[2226 ops]*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops])*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*(-[4074 ops] + [3129 ops] - [4078 ops]) + 1/[2226 ops]*(-[2578 ops] - [2173 ops] - [434 ops] - [279 ops] - [74 ops] + [10 more terms, 3224 ops]) - 1/[2226 ops]*(-[4074 ops] + [3591 ops])*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])) + (1/[2226 ops]*(-[4252 ops] - [4184 ops] - [4179 ops] - [4220 ops] - [4220 ops] + [10 more terms, 43371 ops]) - 1/[2226 ops]*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*(-[5055 ops] - [5059 ops] + [4903 ops]) - 1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])*(-[5055 ops] + [4985 ops]))`
+/// - `base_wy+ = (-(-[4074 ops] + [3591 ops])*(-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*1/[1820 ops] - (-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*1/[1820 ops] - 1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops])*1/[1820 ops] + (-[276 ops] - [373 ops] - [74 ops] - [373 ops] - [384 ops] + [9 more terms, 4849 ops])*1/[1820 ops] - (-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*(-[4074 ops] + [3129 ops] - [4078 ops])*1/[1820 ops]) + (-(-[5055 ops] - [5059 ops] + [4903 ops])*(-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*1/[1820 ops] + ([4375 ops] - [4220 ops] - [4184 ops] - [4687 ops] - [4281 ops] + [9 more terms, 37924 ops])*1/[1820 ops] - (-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*1/[1820 ops] - (-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops])*1/[1820 ops] - (-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*(-[5055 ops] + [4985 ops])*1/[1820 ops])`
+/// - `base_wz+ = (-1/[3375 ops]*1/[1457 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops])*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*(-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops] - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*(-[4074 ops] + [3591 ops])*1/[1457 ops] + (-[373 ops] - [277 ops] - [434 ops] - [434 ops] - [162 ops] + [8 more terms, 2509 ops])*1/[1457 ops] - (-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*(-[4074 ops] + [3129 ops] - [4078 ops])*1/[1457 ops] - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops]*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])) + (-(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*1/[1457 ops]*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*1/[1457 ops]*(-[5055 ops] + [4985 ops]) - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops]*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]) - (-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops]*(-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]) - (-[5055 ops] - [5059 ops] + [4903 ops])*(-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops] + (-[4252 ops] - [4184 ops] - [4184 ops] - [4220 ops] + [4375 ops] + [8 more terms, 33768 ops])*1/[1457 ops])`
+/// - `u_FR_HAA+ = (-(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3375 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops])*1/[99 ops] + (-[74 ops] - [161 ops] + [18 ops] + [18 ops] + [46 ops] + [5 more terms, 274 ops])*1/[99 ops] - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] - (-[4074 ops] + [3591 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] + [2 more terms, 8199 ops]) + (-(-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] - ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - ([2 ops] + [25 ops] - [14 ops] - [63 ops])*(-[5055 ops] + [4985 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*1/[99 ops] + [2 more terms, 9349 ops])`
+/// - `u_FR_HFE+ = (-1/[14 ops]*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops])*(-[5109 ops] - [5078 ops] - [5059 ops] - [5092 ops] - [5055 ops] + [2 more terms, 9349 ops]) - 1/[14 ops]*(-(973/5000)*[14 ops] - [38 ops] - [28 ops] + [11 ops])*(-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]) - 1/[14 ops]*(-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) - (-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]) - 1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops] + [3 more terms, 14380 ops]) + (-1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3375 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) + 1/[14 ops]*([46 ops] + [13 ops] + [10 ops] + [31 ops] - [74 ops] + [5 more terms, 114 ops]) - 1/[14 ops]*(-[4097 ops] - [4074 ops] + [262 ops] - [4128 ops] - [4078 ops] + [2 more terms, 8199 ops])*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops]) - (-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) + [3 more terms, 12278 ops])`
+/// - `u_FR_KFE+ = (1/0.0005426192213171667*(-[4217 ops] + [71 ops]) - 1/0.0005426192213171667*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops] - 1/0.0005426192213171667*(-[5055 ops] - [5059 ops] + [4903 ops])*([4 ops] + [4 ops])*cos(FR_HAA) - 1/0.0005426192213171667*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[5109 ops] - [5078 ops] - [5059 ops] - [5092 ops] - [5055 ops] + [2 more terms, 9349 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) + [4 more terms, 20417 ops]) + (1/0.0005426192213171667*([1 ops] + [36 ops] + [21 ops] + [25 ops] + [12 ops] + [4 more terms, 68 ops]) + 1/0.0005426192213171667*(-[4074 ops] + [3591 ops])*([4 ops] + [4 ops])*sin(FR_HAA) - 1/0.0005426192213171667*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[4097 ops] - [4074 ops] + [262 ops] - [4128 ops] - [4078 ops] + [2 more terms, 8199 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[4074 ops] + [3129 ops] - [4078 ops])*([4 ops] + [4 ops])*cos(FR_HAA) + [4 more terms, 16488 ops])`
+/// - `u_HL_HAA+ = (-(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] - [29 ops] + [27 ops] + [2 more terms, 50 ops])*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops])*1/[99 ops] - (-[5055 ops] - [5059 ops] + [4903 ops])*1/[99 ops]*([2 ops] - [63 ops] - [14 ops] - [25 ops]) + ([132 ops] - [4212 ops] - [4252 ops] - [4220 ops])*1/[99 ops] - (-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*(-[28 ops] - [68 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [14 ops] - [63 ops] + [25 ops])*1/[99 ops]*(-[5055 ops] + [4985 ops]) + [2 more terms, 10203 ops]) + (-(-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*(-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*1/[99 ops] - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*(-[45 ops] - (973/5000)*[17 ops] - [101 ops] + [45 ops] + [29 ops])*1/[99 ops] - 1/[3375 ops]*(-[28 ops] - [68 ops])*1/[99 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) - (411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] - [29 ops] + [27 ops] + [2 more terms, 50 ops])*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*1/[99 ops] - (-[4074 ops] + [3129 ops] - [4078 ops])*1/[99 ops]*([2 ops] - [63 ops] - [14 ops] - [25 ops]) + [2 more terms, 4342 ops])`
+/// - `u_HL_HFE+ = (-([14 ops] - [16 ops])*1/[14 ops]*(-[4074 ops] + [3129 ops] - [4078 ops]) - (-[4074 ops] + [3591 ops])*(-[14 ops] + [16 ops])*1/[14 ops] - (-[29 ops] + [15 ops] + [13 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*1/[14 ops]*([11 ops] + [28 ops] - [40 ops] + [15 ops] - (7/80)*[12 ops]) - (-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*1/[14 ops]*([11 ops] - [28 ops] - [38 ops] + [15 ops]) + [3 more terms, 8380 ops]) + (1/[14 ops]*(-[4220 ops] + [82 ops] - [4217 ops]) - 1/[14 ops]*([11 ops] - [28 ops] - [38 ops] + [15 ops])*(-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]) - (-[14 ops] + [16 ops])*1/[14 ops]*(-[5055 ops] + [4985 ops]) - ([14 ops] - [16 ops])*(-[5055 ops] - [5059 ops] + [4903 ops])*1/[14 ops] - (-[29 ops] + [15 ops] + [13 ops] + [8 ops] + [7 ops])*1/[14 ops]*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]) + [3 more terms, 15296 ops])`
+/// - `u_HL_KFE+ = (-([4 ops] + [4 ops])*1/0.0005426192213171667*(-[5055 ops] - [5059 ops] + [4903 ops])*cos(HL_HAA) + ([4 ops] + [4 ops])*1/0.0005426192213171667*sin(HL_HAA)*(-[5055 ops] + [4985 ops]) - 1/0.0005426192213171667*([6 ops] + [10 ops] + [6 ops])*(-[5078 ops] - [5067 ops] + [4280 ops] - [5055 ops] - [5059 ops] + [2 more terms, 10203 ops]) - 1/0.0005426192213171667*(0.0005426192213171667 + [2 ops])*([4251 ops] - [5092 ops] - [5059 ops] - [5067 ops] - [5078 ops] + [3 more terms, 15296 ops]) - 1/0.0005426192213171667*(-(7/80)*[9 ops] + [12 ops] + [5 ops] + [22 ops])*(-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops]) + [4 more terms, 19448 ops]) + (-1/0.0005426192213171667*(-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*(-[22 ops] + [5 ops] + [12 ops]) + ([4 ops] + [4 ops])*1/0.0005426192213171667*(-[4074 ops] + [3591 ops])*sin(HL_HAA) + 1/0.0005426192213171667*([10 ops] - [12 ops] + [36 ops] + [12 ops] + [21 ops] + [4 more terms, 72 ops]) - 1/0.0005426192213171667*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*([12 ops] + [6 ops] + [10 ops] + [6 ops]) - ([4 ops] + [4 ops])*1/0.0005426192213171667*(-[4074 ops] + [3129 ops] - [4078 ops])*cos(HL_HAA) + [4 more terms, 16525 ops])`
+/// - `u_FL_KFE+ = -([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops])*([256 ops]*[5 ops]*[188 ops] + 2*[261 ops] - 2*[256 ops]*[189 ops]*[3 ops]) - ((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops]))*(-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops]) - ((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))*(-[256 ops]*[189 ops]*[97 ops] + [256 ops]*[98 ops]*[188 ops] + [256 ops]*[97 ops]*[189 ops]) - ([256 ops]*[189 ops]*[98 ops] + [256 ops]*[188 ops]*[97 ops] - [256 ops]*[97 ops]*[189 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])) - ((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - ([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]))`
+/// - `u_FL_HFE+ = -(-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops])*((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops])) - (-[97 ops]*[256 ops]*[194 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[97 ops]*[195 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops])) - (-[256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[3 ops]*[194 ops] + 2*[261 ops])*((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops])) - (-2*[256 ops]*[3 ops]*[195 ops] - [256 ops]*[5 ops]*[194 ops] + 2*[261 ops])*([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops]) - (-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])) - (-[256 ops]*[97 ops]*[195 ops] - [256 ops]*[98 ops]*[194 ops] + [256 ops]*[195 ops]*[97 ops])*((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))`
+/// - `u_FL_HAA+ = -((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops]) - ((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops]) - ((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))*([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops]) - ([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops])*([256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[195 ops]*[3 ops] + 2*[261 ops]) - ((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops] + 2*[258 ops]) - ([97 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[195 ops]*[98 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]))`
+/// - `u_HR_HAA+ = -([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])) - ((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops]) - ((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))*([195 ops]*[256 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] - [256 ops]*[195 ops]*[97 ops]) - ((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops]))*(2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops]) - ([195 ops]*[256 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[195 ops]*[98 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops])) - ([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops])*(2*[261 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[5 ops]*[195 ops])`
+/// - `u_HR_HFE+ = -([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops])*(-2*[256 ops]*[195 ops]*[3 ops] - [256 ops]*[194 ops]*[5 ops] + 2*[261 ops]) - ((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[194 ops]) - (-[98 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[194 ops]*[97 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])) - ((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops]))*(-2*[256 ops]*[194 ops]*[3 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops]) - ((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops]) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[194 ops]*[97 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]))`
+/// - `u_HR_KFE+ = -(-[256 ops]*[189 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops])*((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops])) - ([256 ops]*[97 ops]*[188 ops] - [256 ops]*[189 ops]*[98 ops] + [256 ops]*[97 ops]*[189 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops])) - (-2*[256 ops]*[189 ops]*[3 ops] + [256 ops]*[5 ops]*[188 ops] + 2*[261 ops])*([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops]) - ((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])) - ((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))*([256 ops]*[97 ops]*[189 ops] + [256 ops]*[98 ops]*[188 ops] - [256 ops]*[189 ops]*[97 ops])`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
+pub fn impact(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    out: &mut [f64; NU],
+) -> Result<(), EvalError> {
+    let mut _out = [0.0; NU];
+    let base_x = q[0];
+    let base_y = q[1];
+    let base_z = q[2];
+    let base_qx = q[3];
+    let base_qy = q[4];
+    let base_qz = q[5];
+    let base_qw = q[6];
+    let FL_HAA = q[7];
+    let FL_HFE = q[8];
+    let FL_KFE = q[9];
+    let FR_HAA = q[10];
+    let FR_HFE = q[11];
+    let FR_KFE = q[12];
+    let HL_HAA = q[13];
+    let HL_HFE = q[14];
+    let HL_KFE = q[15];
+    let HR_HAA = q[16];
+    let HR_HFE = q[17];
+    let HR_KFE = q[18];
+    let base_vx = u[0];
+    let base_vy = u[1];
+    let base_vz = u[2];
+    let base_wx = u[3];
+    let base_wy = u[4];
+    let base_wz = u[5];
+    let u_FR_HAA = u[6];
+    let u_FR_HFE = u[7];
+    let u_FR_KFE = u[8];
+    let u_HL_HAA = u[9];
+    let u_HL_HFE = u[10];
+    let u_HL_KFE = u[11];
+    let u_FL_KFE = u[12];
+    let u_FL_HFE = u[13];
+    let u_FL_HAA = u[14];
+    let u_HR_HAA = u[15];
+    let u_HR_HFE = u[16];
+    let u_HR_KFE = u[17];
+    let _k0 = base_qx * base_qy;
+    let _k1 = base_qz * base_qw;
+    let _k2 = _k0 - _k1;
+    let (_k3, _k4) = ::libm::sincos(FL_HAA);
+    let _k5 = base_qy * base_qw;
+    let _k6 = base_qx * base_qz;
+    let _k7 = _k5 + _k6;
+    let _k8 = 2.0 * _k2 * _k4 + 2.0 * _k7 * _k3;
+    let (_k9, _k10) = ::libm::sincos(FL_KFE);
+    let (_k11, _k12) = ::libm::sincos(FL_HFE);
+    let _k13 = -_k5 + _k6;
+    let _k14 = base_qy * base_qz;
+    let _k15 = base_qx * base_qw;
+    let _k16 = _k14 + _k15;
+    let _k17 = base_qx * base_qx;
+    let _k18 = base_qy * base_qy;
+    let _k19 = 1.0 - 2.0 * (_k17 + _k18);
+    let _k20 = -(2.0 * _k16 * _k3) + _k4 * _k19;
+    let _k21 = 2.0 * _k11 * _k13 + _k20 * _k12;
+    let _k22 = -(0.16 * (_k9 * (2.0 * _k12 * _k13 - _k11 * _k20) + _k21 * _k10));
+    let _k23 = 0.175 * _k16;
+    let _k24 = 2.0 * _k16 * _k4 + _k3 * _k19;
+    let _k25 = 0.008 * _k24;
+    let _k26 = 0.014 * _k24;
+    let _k27 = 0.03745 * _k24;
+    let _k28 = 0.3892 * _k13;
+    let _k29 = -(0.16 * _k21);
+    let _k30 = base_z + _k22 + _k23 + _k25 + _k26 + _k27 - (base_z + _k23 + _k26 + _k28)
+        + _k29 + _k28;
+    let _k31 = base_qz * base_qz;
+    let _k32 = 1.0 - 2.0 * (_k31 + _k18);
+    let _k33 = 0.1946 * _k32;
+    let _k34 = 0.175 * _k2;
+    let _k35 = -(2.0 * _k2 * _k3) + 2.0 * _k7 * _k4;
+    let _k36 = _k11 * _k32 + _k12 * _k35;
+    let _k37 = -(0.16 * (_k10 * _k36 + _k9 * (_k12 * _k32 - _k11 * _k35)));
+    let _k38 = -(0.16 * _k36);
+    let _k39 = 0.014 * _k8;
+    let _k40 = 0.03745 * _k8;
+    let _k41 = 0.008 * _k8;
+    let _k42 = base_x + _k33 + _k34 + _k37 + _k38 + _k39 + _k40
+        - (base_x + _k33 + _k34 + _k39) + _k41;
+    let _k43 = -(_k8 * _k30) + _k42 * _k24;
+    let _k44 = 1.0 - 2.0 * (_k31 + _k17);
+    let _k45 = _k14 - _k15;
+    let _k46 = _k44 * _k4 + 2.0 * _k45 * _k3;
+    let _k47 = base_x + _k33 + _k34 + _k37 - (base_x + _k33 + _k34 + _k38 + _k39 + _k40)
+        + _k38 + _k39 + _k40 + _k41;
+    let _k48 = _k0 + _k1;
+    let _k49 = 0.3892 * _k48;
+    let _k50 = 0.0875 * _k44;
+    let _k51 = -(_k44 * _k3) + 2.0 * _k45 * _k4;
+    let _k52 = 2.0 * _k11 * _k48 + _k51 * _k12;
+    let _k53 = -(0.16 * _k52);
+    let _k54 = 0.03745 * _k46;
+    let _k55 = 0.014 * _k46;
+    let _k56 = -(0.16 * (_k52 * _k10 + (-(_k11 * _k51) + 2.0 * _k12 * _k48) * _k9));
+    let _k57 = 0.008 * _k46;
+    let _k58 = base_y + _k49 - (base_y + _k49 + _k50 + _k53 + _k54 + _k55) + _k50 + _k53
+        + _k54 + _k56 + _k57 + _k55;
+    let _k59 = -(_k46 * _k47) + _k8 * _k58;
+    let _k60 = base_z + _k22 - (base_z + _k23 + _k26 + _k27 + _k29 + _k28) + _k23 + _k25
+        + _k26 + _k27 + _k29 + _k28;
+    let _k61 = _k24 * _k47 - _k8 * _k60;
+    let _k62 = base_y + _k49 - (base_y + _k49 + _k50 + _k55) + _k50 + _k53 + _k54 + _k56
+        + _k57 + _k55;
+    let _k63 = _k8 * _k62 - _k42 * _k46;
+    let _k64 = -(_k43 * _k59) + _k61 * _k63;
+    let _k65 = base_y + _k49 - (base_y + _k49 + _k50) + _k50 + _k53 + _k54 + _k56 + _k57
+        + _k55;
+    let _k66 = base_z + _k22 - (base_z + _k23 + _k28) + _k23 + _k25 + _k26 + _k27 + _k29
+        + _k28;
+    let _k67 = -(2.0 * _k65 * _k13) + 2.0 * _k66 * _k48;
+    let _k68 = -(_k24 * _k58) + _k46 * _k60;
+    let _k69 = base_x + _k33 + _k34 + _k37 + _k38 + _k39 - (base_x + _k33 + _k34) + _k40
+        + _k41;
+    let _k70 = -(_k66 * _k32) + 2.0 * _k69 * _k13;
+    let _k71 = -(2.0 * _k69 * _k48) + _k65 * _k32;
+    let _k72 = -(_k70 * _k63) + _k43 * _k71;
+    let _k73 = -(_k70 * _k59) + _k61 * _k71;
+    let _k74 = -(_k62 * _k24) + _k46 * _k30;
+    let _k75 = 1.0 / (_k64 * _k67 + _k68 * _k72 - _k73 * _k74);
+    let _k76 = _k75 * (_k68 * _k70 - _k61 * _k67);
+    let _k77 = _k75 * _k73;
+    let _k78 = _k75 * (_k68 * _k71 - _k67 * _k59);
+    let _k79 = -(2.0 * _k76 * _k13) - _k32 * _k77 + 2.0 * _k48 * _k78;
+    let _k80 = _k75 * (_k70 * _k74 - _k43 * _k67);
+    let _k81 = _k75 * _k72;
+    let _k82 = _k75 * (-(_k67 * _k63) + _k71 * _k74);
+    let _k83 = 2.0 * _k80 * _k13 + _k81 * _k32 - 2.0 * _k48 * _k82;
+    let _k84 = 0.000615720268358608 * _k10;
+    let _k85 = 0.0005426192213171667 + _k84;
+    let _k86 = _k75 * (_k68 * _k43 - _k61 * _k74);
+    let _k87 = _k75 * (-(_k74 * _k59) + _k68 * _k63);
+    let _k88 = _k75 * _k64;
+    let _k89 = 2.0 * _k86 * _k13 - 2.0 * _k87 * _k48 + _k32 * _k88;
+    let _k90 = 0.00014411702531268668 * _k9;
+    let _k91 = -3.9595442777388946e-8;
+    let _k92 = 3.3497340042275575e-5 * _k9;
+    let _k93 = _k90 + _k91 + _k92;
+    let _k94 = _k12 * _k93;
+    let _k95 = 2.0453744565e-6 - 0.0038482516772413 * _k9;
+    let _k96 = _k12 * _k95;
+    let _k97 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k10;
+    let _k98 = _k11 * _k97;
+    let _k99 = -_k96 - _k98;
+    let _k100 = 0.014 * _k99;
+    let _k101 = 0.00014411702531268668 * _k10;
+    let _k102 = 3.3497340042275575e-5 * _k10;
+    let _k103 = 0.000273082574122304 + 0.0002730308797879413 + _k101 + _k102;
+    let _k104 = _k11 * _k103;
+    let _k105 = _k94 + _k100 + _k104;
+    let _k106 = -(_k11 * _k95) + _k97 * _k12;
+    let _k107 = -1.113370774032678e-5;
+    let _k108 = 2.0 * (1.113370774032678e-5 + _k84);
+    let _k109 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k107
+        + _k107 + _k108;
+    let _k110 = -(_k83 * _k85) - _k89 * _k105 + _k106 - _k79 * _k109;
+    let (_k111, _k112) = ::libm::sincos(HR_HAA);
+    let _k113 = _k44 * _k112 + 2.0 * _k45 * _k111;
+    let _k114 = -(0.3892 * _k13);
+    let _k115 = 2.0 * _k16 * _k112 + _k111 * _k19;
+    let _k116 = -(0.03745 * _k115);
+    let _k117 = -(0.175 * _k16);
+    let (_k118, _k119) = ::libm::sincos(HR_HFE);
+    let _k120 = _k112 * _k19 - 2.0 * _k16 * _k111;
+    let _k121 = _k119 * _k120 + 2.0 * _k118 * _k13;
+    let _k122 = -(0.16 * _k121);
+    let _k123 = -(0.014 * _k115);
+    let _k124 = -(0.008 * _k115);
+    let (_k125, _k126) = ::libm::sincos(HR_KFE);
+    let _k127 = -(0.16
+        * (_k125 * (-(_k118 * _k120) + 2.0 * _k119 * _k13) + _k126 * _k121));
+    let _k128 = base_z + _k114 + _k116 + _k117
+        - (base_z + _k114 + _k116 + _k117 + _k122 + _k123) + _k122 + _k123 + _k124
+        + _k127;
+    let _k129 = -(0.3892 * _k48);
+    let _k130 = -(0.014 * _k113);
+    let _k131 = -(0.0875 * _k44);
+    let _k132 = -(0.03745 * _k113);
+    let _k133 = -(_k44 * _k111) + 2.0 * _k45 * _k112;
+    let _k134 = _k119 * _k133 + 2.0 * _k118 * _k48;
+    let _k135 = -(0.16 * _k134);
+    let _k136 = -(0.16 * (_k125 * (2.0 * _k119 * _k48 - _k118 * _k133) + _k126 * _k134));
+    let _k137 = -(0.008 * _k113);
+    let _k138 = base_y - (base_y + _k129 + _k130 + _k131 + _k132 + _k135) + _k129 + _k130
+        + _k136 + _k137 + _k131 + _k132 + _k135;
+    let _k139 = _k113 * _k128 - _k138 * _k115;
+    let _k140 = base_y - (base_y + _k129 + _k131) + _k129 + _k130 + _k136 + _k137 + _k131
+        + _k132 + _k135;
+    let _k141 = 2.0 * _k7 * _k111 + 2.0 * _k2 * _k112;
+    let _k142 = -(0.014 * _k141);
+    let _k143 = -(0.1946 * _k32);
+    let _k144 = -(2.0 * _k2 * _k111) + 2.0 * _k7 * _k112;
+    let _k145 = _k144 * _k119 + _k118 * _k32;
+    let _k146 = -(0.16 * _k145);
+    let _k147 = -(0.175 * _k2);
+    let _k148 = -(0.008 * _k141);
+    let _k149 = -(0.03745 * _k141);
+    let _k150 = -(0.16 * (_k125 * (-(_k144 * _k118) + _k119 * _k32) + _k126 * _k145));
+    let _k151 = base_x + _k142 + _k143 + _k146 - (base_x + _k143 + _k147) + _k148 + _k149
+        + _k150 + _k147;
+    let _k152 = _k140 * _k32 - 2.0 * _k151 * _k48;
+    let _k153 = base_z + _k114 + _k116 + _k117 + _k122 + _k123 + _k124
+        - (base_z + _k114 + _k117 + _k123) + _k127;
+    let _k154 = base_x + _k142 + _k143 + _k146 - (base_x + _k142 + _k143 + _k147) + _k148
+        + _k149 + _k150 + _k147;
+    let _k155 = -(_k141 * _k153) + _k154 * _k115;
+    let _k156 = base_y - (base_y + _k129 + _k130 + _k131) + _k129 + _k130 + _k136 + _k137
+        + _k131 + _k132 + _k135;
+    let _k157 = _k156 * _k141 - _k154 * _k113;
+    let _k158 = base_z + _k114 + _k116 + _k117 - (base_z + _k114 + _k117) + _k122 + _k123
+        + _k124 + _k127;
+    let _k159 = 2.0 * _k151 * _k13 - _k158 * _k32;
+    let _k160 = -(_k152 * _k155) + _k157 * _k159;
+    let _k161 = 2.0 * _k158 * _k48 - 2.0 * _k140 * _k13;
+    let _k162 = base_x - (base_x + _k142 + _k143 + _k146 + _k149 + _k147) + _k142 + _k143
+        + _k146 + _k148 + _k149 + _k150 + _k147;
+    let _k163 = _k138 * _k141 - _k113 * _k162;
+    let _k164 = -(_k128 * _k141) + _k162 * _k115;
+    let _k165 = _k155 * _k163 - _k164 * _k157;
+    let _k166 = _k113 * _k153 - _k156 * _k115;
+    let _k167 = _k159 * _k163 - _k164 * _k152;
+    let _k168 = 1.0 / (_k139 * _k160 + _k161 * _k165 - _k166 * _k167);
+    let _k169 = _k168 * _k167;
+    let _k170 = -base_y;
+    let _k171 = base_y + _k129 + _k130 + _k136 + _k137 + _k170 + _k131 + _k132 + _k135;
+    let _k172 = -base_z;
+    let _k173 = base_z + _k114 + _k116 + _k117 + _k172 + _k122 + _k123 + _k124 + _k127;
+    let _k174 = -(2.0 * _k16 * _k171) + _k44 * _k173;
+    let _k175 = _k168 * (-(_k159 * _k139) + _k161 * _k164);
+    let _k176 = -base_x;
+    let _k177 = base_x + _k142 + _k143 + _k146 + _k148 + _k149 + _k176 + _k150 + _k147;
+    let _k178 = 2.0 * _k171 * _k2 - _k44 * _k177;
+    let _k179 = _k168 * (_k161 * _k163 - _k152 * _k139);
+    let _k180 = -(2.0 * _k2 * _k173) + 2.0 * _k16 * _k177;
+    let _k181 = -(_k169 * _k174) - _k175 * _k178 + _k179 * _k180;
+    let _k182 = 0.000615720268358608 * _k126;
+    let _k183 = 2.0 * (1.113370774032678e-5 + _k182);
+    let _k184 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k107
+        + _k107 + _k183;
+    let _k185 = -(3.3497340042275575e-5 * _k126);
+    let _k186 = -(0.00014411702531268668 * _k126);
+    let _k187 = -0.0002730308797879413;
+    let _k188 = -0.000273082574122304 + _k185 + _k186 + _k187;
+    let _k189 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k126;
+    let _k190 = -2.0453744565e-6 - 0.0038482516772413 * _k125;
+    let _k191 = _k119 * _k189 - _k190 * _k118;
+    let _k192 = -(3.3497340042275575e-5 * _k125);
+    let _k193 = -(0.00014411702531268668 * _k125);
+    let _k194 = _k192 + _k91 + _k193;
+    let _k195 = _k119 * _k188 + 0.014 * _k191 - _k118 * _k194;
+    let _k196 = _k195 * _k111;
+    let _k197 = -_k196;
+    let _k198 = _k118 * _k189;
+    let _k199 = _k190 * _k119;
+    let _k200 = -_k198 - _k199;
+    let _k201 = _k200 * _k112;
+    let _k202 = _k184 * _k112 + _k197 + 0.1946 * _k201;
+    let _k203 = 0.0005426192213171667 + _k182;
+    let _k204 = _k168 * (_k161 * _k155 - _k166 * _k159);
+    let _k205 = _k168 * (_k161 * _k157 - _k166 * _k152);
+    let _k206 = _k168 * _k160;
+    let _k207 = _k204 * _k178 - _k205 * _k180 + _k206 * _k174;
+    let _k208 = (-(_k155 * _k139) + _k166 * _k164) * _k168;
+    let _k209 = _k168 * _k165;
+    let _k210 = _k168 * (-(_k157 * _k139) + _k166 * _k163);
+    let _k211 = _k208 * _k178 + _k174 * _k209 - _k210 * _k180;
+    let _k212 = -(0.014 * _k200);
+    let _k213 = _k119 * _k194;
+    let _k214 = _k118 * _k188;
+    let _k215 = _k212 + _k213 + _k214;
+    let _k216 = -(_k181 * _k184) + _k202 - _k203 * _k207 - _k211 * _k215;
+    let (_k217, _k218) = ::libm::sincos(HL_HFE);
+    let (_k219, _k220) = ::libm::sincos(HL_KFE);
+    let _k221 = 0.00014411702531268668 * _k220;
+    let _k222 = 3.3497340042275575e-5 * _k220;
+    let _k223 = _k221 + _k222;
+    let _k224 = _k217 * _k223;
+    let _k225 = 0.0038482516772413 * _k220 * _k217 + 0.0038482516772413 * _k218 * _k219;
+    let _k226 = 0.014 * _k225;
+    let _k227 = 3.3497340042275575e-5 * _k219;
+    let _k228 = 0.00014411702531268668 * _k219;
+    let _k229 = _k227 + _k228;
+    let _k230 = _k218 * _k229;
+    let _k231 = _k224 + _k226 + _k230;
+    let _k232 = 1.0 / 0.0005426192213171667;
+    let _k233 = _k232 * _k231;
+    let _k234 = 5.03848448754259e-6 * _k220;
+    let _k235 = 0.000615720268358608 * _k220;
+    let _k236 = 2.0 * (1.113370774032678e-5 + _k235);
+    let _k237 = -(0.000615720268358608 * _k220);
+    let _k238 = _k219 * _k219;
+    let _k239 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k234 * _k220 + _k236 + _k237
+        + _k237 + 0.0005446477058047093 * _k238;
+    let _k240 = 0.0005446477058047093 * _k220;
+    let _k241 = 1.609852873477455e-7 + _k234 * _k219 - _k240 * _k219
+        - 0.000615720268358608 * _k219;
+    let _k242 = _k218 * _k241;
+    let _k243 = _k239 * _k217 + _k242;
+    let _k244 = _k243 * _k217;
+    let _k245 = 0.0005426192213171667 + _k235;
+    let _k246 = 2.0453744565e-6 - 0.0038482516772413 * _k219;
+    let _k247 = _k218 * _k246;
+    let _k248 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k220;
+    let _k249 = _k248 * _k217;
+    let _k250 = -_k247 - _k249;
+    let _k251 = 0.014 * _k250;
+    let _k252 = 0.000273082574122304 + 0.0002730308797879413 + _k221 + _k222;
+    let _k253 = _k252 * _k217;
+    let _k254 = _k227 + _k91 + _k228;
+    let _k255 = _k254 * _k218;
+    let _k256 = -(_k245 * _k233) + _k251 + _k253 + _k255;
+    let _k257 = _k232 * _k245;
+    let _k258 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k107 + _k107
+            - _k257 * _k245 + _k236);
+    let _k259 = _k258 * _k256;
+    let _k260 = _k217 * _k241;
+    let _k261 = 0.001016268074265175 + 0.0013868999621022783 + _k220 * _k240 + _k236
+        + 5.03848448754259e-6 * _k238;
+    let _k262 = _k260 + _k218 * _k261;
+    let _k263 = _k218 * _k262;
+    let _k264 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k231 * _k233 + _k244 - _k256 * _k259
+            + _k263);
+    let _k265 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k107
+        + _k107 + _k236;
+    let (_k266, _k267) = ::libm::sincos(HL_HAA);
+    let _k268 = _k265 * _k267;
+    let _k269 = 0.0038482516772413 * _k217 * _k219 - 0.0038482516772413 * _k218 * _k220;
+    let _k270 = -(_k229 * _k217) + _k218 * _k223 - 0.014 * _k269;
+    let _k271 = _k225 * _k267;
+    let _k272 = -(_k266 * _k270) + _k267 * _k245 + 0.1946 * _k271;
+    let _k273 = -(_k246 * _k217);
+    let _k274 = _k218 * _k248;
+    let _k275 = _k273 + _k274;
+    let _k276 = -(_k254 * _k217) - 0.014 * _k275 + _k218 * _k252;
+    let _k277 = _k276 * _k266;
+    let _k278 = -_k277;
+    let _k279 = _k250 * _k267;
+    let _k280 = 0.1946 * _k279;
+    let _k281 = _k268 - _k257 * _k272 + _k278 + _k280;
+    let _k282 = _k258 * _k281;
+    let _k283 = 0.0086740799087429 * _k267;
+    let _k284 = -(_k275 * _k266);
+    let _k285 = _k283 + _k284;
+    let _k286 = 0.1946 * _k285;
+    let _k287 = _k218 * _k239 - _k260;
+    let _k288 = -(_k261 * _k217) + _k242;
+    let _k289 = _k217 * _k287 + _k218 * _k288;
+    let _k290 = -(_k266 * _k289);
+    let _k291 = -7.02001578415e-5 + _k253 - 0.014 * (_k247 + _k249) + _k255;
+    let _k292 = _k267 * _k291;
+    let _k293 = -(_k282 * _k256) + _k286 - _k272 * _k233 + _k290 + _k292;
+    let _k294 = _k264 * _k293;
+    let _k295 = _k232 * _k272;
+    let _k296 = base_x + _k33 + _k34 + _k37 + _k38 + _k39 + _k176 + _k40 + _k41;
+    let _k297 = base_z + _k22 + _k23 + _k25 + _k172 + _k26 + _k27 + _k29 + _k28;
+    let _k298 = 2.0 * _k16 * _k296 - 2.0 * _k2 * _k297;
+    let _k299 = base_y + _k49 + _k50 + _k53 + _k54 + _k170 + _k56 + _k57 + _k55;
+    let _k300 = _k44 * _k297 - 2.0 * _k16 * _k299;
+    let _k301 = 2.0 * _k299 * _k2 - _k296 * _k44;
+    let _k302 = -(_k298 * _k82) + _k81 * _k300 + _k80 * _k301;
+    let _k303 = _k90 + _k92;
+    let _k304 = _k12 * _k303;
+    let _k305 = _k101 + _k102;
+    let _k306 = _k11 * _k305;
+    let _k307 = 0.0038482516772413 * _k11 * _k10 + 0.0038482516772413 * _k12 * _k9;
+    let _k308 = 0.014 * _k307;
+    let _k309 = _k304 + _k306 + _k308;
+    let _k310 = -(_k87 * _k298) + _k300 * _k88 + _k301 * _k86;
+    let _k311 = _k298 * _k78 - _k300 * _k77 - _k301 * _k76;
+    let _k312 = 0.0038482516772413 * _k11 * _k9 - 0.0038482516772413 * _k12 * _k10;
+    let _k313 = _k12 * _k305 - 0.014 * _k312 - _k11 * _k303;
+    let _k314 = _k307 * _k4;
+    let _k315 = -(_k3 * _k313) + _k4 * _k85 - 0.1946 * _k314;
+    let _k316 = -(0.0005426192213171667 * _k302) - _k309 * _k310 - _k85 * _k311 + _k315;
+    let _k317 = 0.0038482516772413 * _k126 * _k118 + 0.0038482516772413 * _k125 * _k119;
+    let _k318 = _k317 * _k112;
+    let _k319 = -(0.0038482516772413 * _k126 * _k119)
+        + 0.0038482516772413 * _k125 * _k118;
+    let _k320 = _k192 + _k193;
+    let _k321 = _k185 + _k186;
+    let _k322 = 0.014 * _k319 - _k118 * _k320 + _k119 * _k321;
+    let _k323 = 0.1946 * _k318 + _k203 * _k112 - _k322 * _k111;
+    let _k324 = -(0.014 * _k317);
+    let _k325 = _k119 * _k320;
+    let _k326 = _k118 * _k321;
+    let _k327 = _k324 + _k325 + _k326;
+    let _k328 = _k323 - 0.0005426192213171667 * _k207 - _k327 * _k211 - _k181 * _k203;
+    let _k329 = 2.0 * _k171 * _k7 - 2.0 * _k45 * _k177;
+    let _k330 = -(2.0 * _k7 * _k173) + _k177 * _k19;
+    let _k331 = -(_k171 * _k19) + 2.0 * _k45 * _k173;
+    let _k332 = _k329 * _k204 - _k330 * _k205 + _k206 * _k331;
+    let _k333 = _k4 * _k99;
+    let _k334 = -(_k11 * _k93) + _k12 * _k103 - 0.014 * _k106;
+    let _k335 = _k334 * _k3;
+    let _k336 = -_k335;
+    let _k337 = _k4 * _k109 - 0.1946 * _k333 + _k336;
+    let _k338 = -(_k85 * _k302) + _k337 - _k311 * _k109 - _k310 * _k105;
+    let _k339 = 2.0 * _k45 * _k297 - _k299 * _k19;
+    let _k340 = 2.0 * _k299 * _k7 - 2.0 * _k296 * _k45;
+    let _k341 = -(2.0 * _k7 * _k297) + _k296 * _k19;
+    let _k342 = -(_k77 * _k339) - _k76 * _k340 + _k341 * _k78;
+    let _k343 = _k225 * _k266;
+    let _k344 = -(0.0875 * _k269) + 0.1946 * _k343 + _k266 * _k245 + _k267 * _k270;
+    let _k345 = _k334 * _k4;
+    let _k346 = _k3 * _k99;
+    let _k347 = -(0.0875 * _k106) + _k3 * _k109 + _k345 - 0.1946 * _k346;
+    let _k348 = _k195 * _k112;
+    let _k349 = _k200 * _k111;
+    let _k350 = _k348 + _k184 * _k111 + 0.1946 * _k349 + 0.0875 * _k191;
+    let _k351 = _k317 * _k111;
+    let _k352 = 0.1946 * _k351 + _k203 * _k111 + 0.0875 * _k319 + _k322 * _k112;
+    let (_k353, _k354) = ::libm::sincos(FR_HAA);
+    let (_k355, _k356) = ::libm::sincos(FR_KFE);
+    let _k357 = 0.000615720268358608 * _k356;
+    let _k358 = 2.0 * (1.113370774032678e-5 + _k357);
+    let _k359 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k107 + _k107 + _k358;
+    let (_k360, _k361) = ::libm::sincos(FR_HFE);
+    let _k362 = -(3.3497340042275575e-5 * _k355);
+    let _k363 = -(0.00014411702531268668 * _k355);
+    let _k364 = _k362 + _k91 + _k363;
+    let _k365 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k356;
+    let _k366 = _k361 * _k365;
+    let _k367 = -2.0453744565e-6 - 0.0038482516772413 * _k355;
+    let _k368 = -(_k360 * _k367);
+    let _k369 = _k366 + _k368;
+    let _k370 = -(3.3497340042275575e-5 * _k356);
+    let _k371 = -(0.00014411702531268668 * _k356);
+    let _k372 = -0.000273082574122304 + _k370 + _k371 + _k187;
+    let _k373 = -(_k360 * _k364) + 0.014 * _k369 + _k361 * _k372;
+    let _k374 = _k373 * _k353;
+    let _k375 = -_k374;
+    let _k376 = _k354 * _k359 + _k375;
+    let _k377 = _k275 * _k267;
+    let _k378 = 0.0086740799087429 * _k266;
+    let _k379 = _k377 + _k378;
+    let _k380 = 0.0086740799087429 * _k3;
+    let _k381 = _k106 * _k4;
+    let _k382 = _k380 + _k381;
+    let _k383 = _k125 * _k126;
+    let _k384 = -1.609852873477455e-7;
+    let _k385 = -(0.0005446477058047093 * _k383) - 0.000615720268358608 * _k125 + _k384
+        + 5.03848448754259e-6 * _k383;
+    let _k386 = _k385 * _k118;
+    let _k387 = _k126 * _k126;
+    let _k388 = -(0.000615720268358608 * _k126);
+    let _k389 = _k125 * _k125;
+    let _k390 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k387
+        + _k388 + _k388 + 0.0005446477058047093 * _k389 + _k183;
+    let _k391 = -_k386 + _k390 * _k119;
+    let _k392 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k389 + 0.0005446477058047093 * _k387 + _k183;
+    let _k393 = _k385 * _k119;
+    let _k394 = -(_k118 * _k392) + _k393;
+    let _k395 = 0.0001647932655248012 + 0.001346088624323094 + _k119 * _k391
+        - _k394 * _k118;
+    let _k396 = -(_k395 * _k111) + _k348;
+    let _k397 = 5.03848448754259e-6 * _k9;
+    let _k398 = 0.0005446477058047093 * _k9;
+    let _k399 = 1.609852873477455e-7 + _k10 * _k397 - _k398 * _k10
+        - 0.000615720268358608 * _k9;
+    let _k400 = _k11 * _k399;
+    let _k401 = -(0.000615720268358608 * _k10);
+    let _k402 = _k10 * _k10;
+    let _k403 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k398 * _k9 + _k401 + _k401
+        + 5.03848448754259e-6 * _k402 + _k108;
+    let _k404 = -_k400 + _k12 * _k403;
+    let _k405 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k402 + _k108 + _k397 * _k9;
+    let _k406 = _k12 * _k399;
+    let _k407 = -(_k11 * _k405) + _k406;
+    let _k408 = 0.0001647932655248012 + 0.001346088624323094 + _k12 * _k404
+        - _k11 * _k407;
+    let _k409 = -(_k408 * _k3) + _k345;
+    let _k410 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k107 + _k107 + _k108;
+    let _k411 = _k410 * _k4 + _k336;
+    let _k412 = _k191 * _k112;
+    let _k413 = -(0.0086740799087429 * _k111);
+    let _k414 = _k412 + _k413;
+    let _k415 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k107 + _k107 + _k236;
+    let _k416 = _k278 + _k267 * _k415;
+    let _k417 = _k276 * _k267;
+    let _k418 = 0.0001647932655248012 + 0.001346088624323094 + _k218 * _k287
+        - _k288 * _k217;
+    let _k419 = _k417 - _k418 * _k266;
+    let _k420 = -(0.0086740799087429 * _k353);
+    let _k421 = _k369 * _k354;
+    let _k422 = _k420 + _k421;
+    let _k423 = _k355 * _k356;
+    let _k424 = -(0.0005446477058047093 * _k423) - 0.000615720268358608 * _k355 + _k384
+        + 5.03848448754259e-6 * _k423;
+    let _k425 = _k361 * _k424;
+    let _k426 = _k356 * _k356;
+    let _k427 = _k355 * _k355;
+    let _k428 = 0.001016268074265175 + 0.0013868999621022783 + _k358
+        + 0.0005446477058047093 * _k426 + 5.03848448754259e-6 * _k427;
+    let _k429 = _k425 - _k360 * _k428;
+    let _k430 = _k360 * _k424;
+    let _k431 = -(0.000615720268358608 * _k356);
+    let _k432 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k358 + _k431 + _k431
+        + 0.0005446477058047093 * _k427 + 5.03848448754259e-6 * _k426;
+    let _k433 = -_k430 + _k361 * _k432;
+    let _k434 = 0.0001647932655248012 + 0.001346088624323094 - _k360 * _k429
+        + _k361 * _k433;
+    let _k435 = _k354 * _k373;
+    let _k436 = -(_k434 * _k353) + _k435;
+    let _k437 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k107 + _k107 + _k183;
+    let _k438 = _k197 + _k437 * _k112;
+    let _k439 = _k376 * _k353 - 0.0875 * _k379 - 0.0875 * _k382 + _k396 * _k112
+        + _k409 * _k4 + _k3 * _k411 + 0.0875 * _k414 + _k266 * _k416 + _k419 * _k267
+        + 0.0875 * _k422 + _k354 * _k436 + _k438 * _k111;
+    let _k440 = _k307 * _k3;
+    let _k441 = _k3 * _k85 - 0.0875 * _k312 - 0.1946 * _k440 + _k4 * _k313;
+    let _k442 = _k394 * _k119 + _k118 * _k391;
+    let _k443 = 0.0086740799087429 * _k111 - _k412;
+    let _k444 = 7.02001578415e-5 + 0.014 * (_k199 + _k198) + _k213 + _k214;
+    let _k445 = _k444 * _k111;
+    let _k446 = _k442 * _k112 - 0.1946 * _k443 + _k445;
+    let _k447 = -_k381 - 0.0086740799087429 * _k3;
+    let _k448 = _k12 * _k407 + _k11 * _k404;
+    let _k449 = 0.0001636201578415 - 0.014 * (_k96 + _k98) + _k94 + _k104;
+    let _k450 = _k3 * _k449;
+    let _k451 = 0.1946 * _k447 + _k448 * _k4 + _k450;
+    let _k452 = _k390 * _k118 + _k393;
+    let _k453 = _k452 * _k118;
+    let _k454 = _k386 + _k119 * _k392;
+    let _k455 = _k454 * _k119;
+    let _k456 = 0.0001647932655248012 + 4.5093845e-5 + _k453 + _k455;
+    let _k457 = -(_k191 * _k111);
+    let _k458 = -(0.0086740799087429 * _k112);
+    let _k459 = _k457 + _k458;
+    let _k460 = 0.1946 * _k459;
+    let _k461 = _k444 * _k112;
+    let _k462 = _k460 + _k461 - _k442 * _k111;
+    let _k463 = -(_k181 * _k215) - _k456 * _k211 + _k462 - _k327 * _k207;
+    let _k464 = -(_k330 * _k210) + _k329 * _k208 + _k331 * _k209;
+    let _k465 = _k265 * _k266;
+    let _k466 = _k250 * _k266;
+    let _k467 = 0.1946 * _k466;
+    let _k468 = -(0.0875 * _k275);
+    let _k469 = _k465 + _k417 - _k344 * _k257 + _k467 + _k468;
+    let _k470 = -(_k341 * _k82) + _k80 * _k340 + _k81 * _k339;
+    let _k471 = _k361 * _k367;
+    let _k472 = _k360 * _k365;
+    let _k473 = -_k471 - _k472;
+    let _k474 = -(0.014 * _k473);
+    let _k475 = 0.0038482516772413 * _k361 * _k355 + 0.0038482516772413 * _k360 * _k356;
+    let _k476 = -(0.014 * _k475);
+    let _k477 = _k370 + _k371;
+    let _k478 = _k360 * _k477;
+    let _k479 = _k362 + _k363;
+    let _k480 = _k479 * _k361;
+    let _k481 = _k476 + _k478 + _k480;
+    let _k482 = _k232 * _k481;
+    let _k483 = 0.0005426192213171667 + _k357;
+    let _k484 = _k360 * _k372;
+    let _k485 = _k361 * _k364;
+    let _k486 = _k474 - _k482 * _k483 + _k484 + _k485;
+    let _k487 = _k232 * _k483;
+    let _k488 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k107 + _k107
+            + _k358 - _k487 * _k483);
+    let _k489 = _k486 * _k488;
+    let _k490 = _k430 + _k361 * _k428;
+    let _k491 = _k490 * _k361;
+    let _k492 = _k425 + _k360 * _k432;
+    let _k493 = _k360 * _k492;
+    let _k494 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k486 * _k489 + _k491 + _k493
+            - _k482 * _k481);
+    let _k495 = 0.0875 * _k369;
+    let _k496 = _k473 * _k353;
+    let _k497 = -(0.1946 * _k496);
+    let _k498 = _k475 * _k353;
+    let _k499 = -(0.0038482516772413 * _k361 * _k356)
+        + 0.0038482516772413 * _k360 * _k355;
+    let _k500 = 0.014 * _k499 + _k361 * _k477 - _k479 * _k360;
+    let _k501 = -(0.1946 * _k498) + 0.0875 * _k499 + _k354 * _k500 + _k483 * _k353;
+    let _k502 = _k232 * _k501;
+    let _k503 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k107
+        + _k107 + _k358;
+    let _k504 = _k503 * _k353;
+    let _k505 = _k495 + _k497 - _k483 * _k502 + _k435 + _k504;
+    let _k506 = 0.0086740799087429 * _k353;
+    let _k507 = -_k421;
+    let _k508 = _k506 + _k507;
+    let _k509 = 0.1946 * _k508;
+    let _k510 = _k361 * _k429 + _k360 * _k433;
+    let _k511 = _k354 * _k510;
+    let _k512 = -0.0001636201578415 + 0.014 * (_k471 + _k472) + _k484 + _k485;
+    let _k513 = _k512 * _k353;
+    let _k514 = -(_k489 * _k505) + _k509 + _k511 - _k481 * _k502 + _k513;
+    let _k515 = _k494 * _k514;
+    let _k516 = _k354 * _k512;
+    let _k517 = _k475 * _k354;
+    let _k518 = _k354 * _k483 - 0.1946 * _k517 - _k500 * _k353;
+    let _k519 = -(_k510 * _k353);
+    let _k520 = _k354 * _k473;
+    let _k521 = -(0.1946 * _k520);
+    let _k522 = _k232 * _k518;
+    let _k523 = _k354 * _k503;
+    let _k524 = _k521 + _k375 - _k522 * _k483 + _k523;
+    let _k525 = -(0.0086740799087429 * _k354);
+    let _k526 = -(_k369 * _k353);
+    let _k527 = _k525 + _k526;
+    let _k528 = -(0.1946 * _k527);
+    let _k529 = _k516 - _k482 * _k518 + _k519 - _k489 * _k524 + _k528;
+    let _k530 = _k488 * _k524;
+    let _k531 = _k267 * _k289;
+    let _k532 = -(0.0086740799087429 * _k266);
+    let _k533 = -_k377;
+    let _k534 = _k532 + _k533;
+    let _k535 = -(0.1946 * _k534);
+    let _k536 = _k469 * _k258;
+    let _k537 = _k266 * _k291;
+    let _k538 = _k531 + _k535 - _k344 * _k233 - _k256 * _k536 + _k537;
+    let _k539 = -(_k341 * _k87) + _k88 * _k339 + _k86 * _k340;
+    let _k540 = 0.0086740799087429 * _k4;
+    let _k541 = -(_k106 * _k3);
+    let _k542 = _k540 + _k541;
+    let _k543 = -(0.1946 * _k542);
+    let _k544 = _k4 * _k449;
+    let _k545 = _k543 - _k448 * _k3 + _k544;
+    let _k546 = _k11 * _k403 + _k406;
+    let _k547 = _k11 * _k546;
+    let _k548 = _k400 + _k12 * _k405;
+    let _k549 = _k12 * _k548;
+    let _k550 = 0.0001647932655248012 + 4.5093845e-5 + _k547 + _k549;
+    let _k551 = _k545 - _k550 * _k310 - _k309 * _k302 - _k105 * _k311;
+    let _k552 = -(_k329 * _k175) + _k179 * _k330 - _k169 * _k331;
+    let _k553 = -(_k328 * _k332) - _k338 * _k342 - _k344 * _k295
+        + (-(_k347 * _k311) - _k181 * _k350 - _k352 * _k207 + _k439 - _k441 * _k302
+            - _k446 * _k211 - _k451 * _k310) - _k463 * _k464 - _k469 * _k282
+        - _k470 * _k316 - _k515 * _k529 - _k505 * _k530 - _k294 * _k538 - _k518 * _k502
+        - _k539 * _k551 - _k216 * _k552;
+    let _k554 = 0.01169101578415 + _k247 + _k249;
+    let _k555 = 0.0875 * _k285;
+    let _k556 = 2.0 * (-(0.1946 * _k554) + _k555);
+    let _k557 = -0.01169101578415 + _k471 + _k472;
+    let _k558 = -(0.0875 * _k527);
+    let _k559 = 2.0 * (0.1946 * _k557 + _k558);
+    let _k560 = -0.01169101578415 + _k96 + _k98;
+    let _k561 = 0.0875 * _k542;
+    let _k562 = 2.0 * (0.1946 * _k560 + _k561);
+    let _k563 = -(0.0875 * _k459);
+    let _k564 = 0.01169101578415 + _k199 + _k198;
+    let _k565 = 2.0 * (_k563 - 0.1946 * _k564);
+    let _k566 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k556 + (_k408 * _k4 + _k335) * _k4
+        + (_k410 * _k3 + _k345) * _k3 + _k559 + _k267 * (_k418 * _k267 + _k277)
+        + (_k196 + _k395 * _k112) * _k112 + _k266 * (_k417 + _k266 * _k415)
+        + (_k359 * _k353 + _k435) * _k353 + _k562 + _k565
+        + (_k348 + _k437 * _k111) * _k111) + (_k354 * (_k374 + _k354 * _k434));
+    let _k567 = _k264 * _k538;
+    let _k568 = _k232 * _k344;
+    let _k569 = _k488 * _k505;
+    let _k570 = 1.0
+        / (-(_k539 * (_k451 - _k470 * _k309 - _k539 * _k550 - _k105 * _k342))
+            - (-(_k203 * _k552) + _k352 - _k327 * _k464 - 0.0005426192213171667 * _k332)
+                * _k332
+            + (-(_k539 * _k451) - _k350 * _k552 + _k566 - _k347 * _k342 - _k441 * _k470
+                - _k352 * _k332 - _k464 * _k446) - _k538 * _k567 - _k568 * _k344
+            - (_k347 - _k539 * _k105 - _k470 * _k85 - _k342 * _k109) * _k342
+            - (-(_k203 * _k332) + _k350 - _k184 * _k552 - _k464 * _k215) * _k552
+            - _k569 * _k505
+            - _k464 * (-(_k464 * _k456) + _k446 - _k327 * _k332 - _k552 * _k215)
+            - _k515 * _k514 - _k501 * _k502
+            - _k470
+                * (_k441 - _k85 * _k342 - 0.0005426192213171667 * _k470 - _k539 * _k309)
+            - _k469 * _k536);
+    let _k571 = _k553 * _k570;
+    let _k572 = 0.0875 * _k527;
+    let _k573 = -(0.0875 * _k285);
+    let _k574 = -(0.0875 * _k542);
+    let _k575 = 0.0875 * _k459;
+    let _k576 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k556 - _k436 * _k353 + _k572 + _k572
+        - _k396 * _k111 + _k376 * _k354 + _k559 + _k4 * _k411 - _k409 * _k3 + _k573
+        + _k573)
+        + (-(_k419 * _k266) + _k562 + _k565 + _k267 * _k416 + _k574 + _k574 + _k575
+            + _k575 + _k438 * _k112);
+    let _k577 = _k494 * _k529;
+    let _k578 = 1.0
+        / (-(_k181 * _k216) - _k294 * _k293 - _k295 * _k272 - _k316 * _k302
+            - _k553 * _k571 - _k524 * _k530 - _k207 * _k328
+            + (-(_k315 * _k302) + _k576 - _k211 * _k462 - _k337 * _k311 - _k181 * _k202
+                - _k323 * _k207 - _k545 * _k310) - _k463 * _k211 - _k282 * _k281
+            - _k522 * _k518 - _k577 * _k529 - _k551 * _k310 - _k338 * _k311);
+    let _k579 = 2.0 * _k204 * _k13 - 2.0 * _k48 * _k205 + _k206 * _k32;
+    let _k580 = 2.0 * _k179 * _k48 - _k169 * _k32 - 2.0 * _k175 * _k13;
+    let _k581 = _k32 * _k209 - 2.0 * _k48 * _k210 + 2.0 * _k208 * _k13;
+    let _k582 = _k191 - _k203 * _k579 - _k580 * _k184 - _k581 * _k215;
+    let _k583 = _k420 + _k377 + _k380 + _k412 + _k421 + _k378 + _k413 + _k381;
+    let _k584 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k457 + _k283 + _k525 + _k540 + _k458 + _k526 + _k541 + _k284;
+    let _k585 = _k232 * _k499;
+    let _k586 = -(_k585 * _k483) + _k366 + _k368;
+    let _k587 = _k488 * _k586;
+    let _k588 = -(_k489 * _k586) - _k499 * _k482;
+    let _k589 = _k494 * _k588;
+    let _k590 = -(_k269 * _k257) + _k273 + _k274;
+    let _k591 = _k258 * _k590;
+    let _k592 = -(_k269 * _k233) - _k256 * _k591;
+    let _k593 = -(_k580 * _k203) - 0.0005426192213171667 * _k579 + _k319 - _k327 * _k581;
+    let _k594 = _k232 * _k269;
+    let _k595 = -(_k79 * _k105) - _k309 * _k83 - _k550 * _k89;
+    let _k596 = -(_k456 * _k581) - _k327 * _k579 - _k580 * _k215;
+    let _k597 = -(_k309 * _k89) - 0.0005426192213171667 * _k83 - _k85 * _k79 + _k312;
+    let _k598 = -(_k580 * _k350) - _k584 - _k446 * _k581 - _k451 * _k89 - _k441 * _k83
+        - _k352 * _k579 - _k347 * _k79 - _k582 * _k552 - _k587 * _k505 - _k589 * _k514
+        - _k342 * _k110 - _k592 * _k567 - _k593 * _k332 - _k344 * _k594 - _k539 * _k595
+        - _k464 * _k596 - _k470 * _k597 - _k536 * _k590 - _k499 * _k502;
+    let _k599 = _k598 * _k570;
+    let _k600 = -(_k269 * _k295) - _k582 * _k181
+        + (-(_k337 * _k79) - _k545 * _k89 + _k583 - _k581 * _k462 - _k83 * _k315
+            - _k580 * _k202 - _k323 * _k579) - _k311 * _k110 - _k553 * _k599
+        - _k593 * _k207 - _k596 * _k211 - _k294 * _k592 - _k585 * _k518 - _k597 * _k302
+        - _k310 * _k595 - _k586 * _k530 - _k282 * _k590 - _k529 * _k589;
+    let _k601 = _k578 * _k600;
+    let _k602 = _k232 * _k475;
+    let _k603 = _k602 * _k354;
+    let _k604 = -(_k603 * _k483) + _k520;
+    let _k605 = -(_k603 * _k481) - _k604 * _k489 + _k525 + _k526;
+    let _k606 = _k494 * _k605;
+    let _k607 = 2.0 * _k206 * _k7 - 2.0 * _k45 * _k205 + _k204 * _k19;
+    let _k608 = -(2.0 * _k45 * _k210) + 2.0 * _k7 * _k209 + _k208 * _k19;
+    let _k609 = -(2.0 * _k169 * _k7) - _k175 * _k19 + 2.0 * _k179 * _k45;
+    let _k610 = -(_k327 * _k608) - 0.0005426192213171667 * _k607 - _k609 * _k203 + _k318;
+    let _k611 = _k476 - 0.0875 * _k517 + _k478 + _k480;
+    let _k612 = -(_k32 * _k173) + 2.0 * _k177 * _k13;
+    let _k613 = -(2.0 * _k171 * _k13) + 2.0 * _k48 * _k173;
+    let _k614 = -(2.0 * _k177 * _k48) + _k171 * _k32;
+    let _k615 = _k179 * _k612 - _k613 * _k169 - _k175 * _k614;
+    let _k616 = -(_k608 * _k215) - _k184 * _k609 - _k607 * _k203 + _k201;
+    let _k617 = -(_k205 * _k612) + _k204 * _k614 + _k206 * _k613;
+    let _k618 = _k232 * _k611;
+    let _k619 = -(0.0875 * _k520);
+    let _k620 = _k619 + _k474 - _k618 * _k483 + _k484 + _k485;
+    let _k621 = 0.0001647932655248012 + 4.5093845e-5 + _k491 + _k493 - _k618 * _k481
+        - _k489 * _k620 + _k558;
+    let _k622 = _k494 * _k621;
+    let _k623 = 2.0 * _k296 * _k13 - _k32 * _k297;
+    let _k624 = -(2.0 * _k296 * _k48) + _k299 * _k32;
+    let _k625 = 2.0 * _k48 * _k297 - 2.0 * _k299 * _k13;
+    let _k626 = _k623 * _k78 - _k624 * _k76 - _k625 * _k77;
+    let _k627 = _k80 * _k19 - 2.0 * _k45 * _k82 + 2.0 * _k81 * _k7;
+    let _k628 = 2.0 * _k45 * _k78 - 2.0 * _k7 * _k77 - _k76 * _k19;
+    let _k629 = _k86 * _k19 - 2.0 * _k87 * _k45 + 2.0 * _k7 * _k88;
+    let _k630 = _k333 - _k627 * _k85 - _k628 * _k109 - _k629 * _k105;
+    let _k631 = _k225 * _k232;
+    let _k632 = _k631 * _k267;
+    let _k633 = _k279 - _k632 * _k245;
+    let _k634 = _k633 * _k258;
+    let _k635 = 0.0875 * _k279;
+    let _k636 = 0.0875 * _k271 + _k224 + _k226 + _k230;
+    let _k637 = _k635 + _k251 + _k253 - _k257 * _k636 + _k255;
+    let _k638 = _k613 * _k209 - _k612 * _k210 + _k208 * _k614;
+    let _k639 = -(_k623 * _k82) + _k81 * _k625 + _k80 * _k624;
+    let _k640 = -(_k87 * _k623) + _k624 * _k86 + _k625 * _k88;
+    let _k641 = _k452 * _k119 - _k454 * _k118;
+    let _k642 = _k218 * _k243 - _k262 * _k217;
+    let _k643 = _k546 * _k12 - _k11 * _k548;
+    let _k644 = _k361 * _k492 - _k360 * _k490;
+    let _k645 = _k641 * _k112 + _k267 * _k642 - 0.1946 * _k382 + _k450 + _k643 * _k4
+        + 0.1946 * _k379 + 0.1946 * _k414 + _k513 + _k445 - 0.1946 * _k422
+        + _k644 * _k354 + _k537;
+    let _k646 = _k232 * _k636;
+    let _k647 = _k94 + 0.0875 * _k333 + _k100 + _k104;
+    let _k648 = _k647 - _k640 * _k105 - _k626 * _k109 - _k85 * _k639;
+    let _k649 = -(0.0875 * _k201) + _k212 + _k213 + _k214;
+    let _k650 = -(_k184 * _k615) - _k638 * _k215 - _k617 * _k203 + _k649;
+    let _k651 = _k304 + _k306 + 0.0875 * _k314 + _k308;
+    let _k652 = -(_k309 * _k640) + _k651 - _k626 * _k85 - 0.0005426192213171667 * _k639;
+    let _k653 = _k324 - 0.0875 * _k318 + _k325 + _k326;
+    let _k654 = -(0.0005426192213171667 * _k617) - _k638 * _k327 + _k653 - _k615 * _k203;
+    let _k655 = 0.0001647932655248012 + 4.5093845e-5 + _k563 + _k453 + _k455;
+    let _k656 = -(_k638 * _k456) - _k615 * _k215 - _k327 * _k617 + _k655;
+    let _k657 = _k258 * _k637;
+    let _k658 = 0.0001647932655248012 + 4.5093845e-5 - _k636 * _k233 - _k657 * _k256
+        + _k244 + _k263 + _k555;
+    let _k659 = _k658 * _k264;
+    let _k660 = 0.0001647932655248012 + 4.5093845e-5 + _k547 + _k549 + _k561;
+    let _k661 = _k660 - _k550 * _k640 - _k626 * _k105 - _k309 * _k639;
+    let _k662 = -(_k638 * _k446) - _k441 * _k639 - _k451 * _k640 - _k626 * _k347 + _k645
+        - _k352 * _k617 - _k615 * _k350 - _k344 * _k646 - _k648 * _k342 - _k569 * _k620
+        - _k622 * _k514 - _k552 * _k650 - _k470 * _k652 - _k654 * _k332 - _k502 * _k611
+        - _k464 * _k656 - _k659 * _k538 - _k539 * _k661 - _k536 * _k637;
+    let _k663 = _k570 * _k662;
+    let _k664 = _k314 - _k628 * _k85 - _k309 * _k629 - 0.0005426192213171667 * _k627;
+    let _k665 = -(_k309 * _k627) + _k542 - _k628 * _k105 - _k629 * _k550;
+    let _k666 = _k604 * _k488;
+    let _k667 = _k283 + _k284 - _k634 * _k256 - _k632 * _k231;
+    let _k668 = _k667 * _k264;
+    let _k669 = _k459 - _k609 * _k215 - _k327 * _k607 - _k456 * _k608;
+    let _k670 = -(_k470 * _k664) - _k539 * _k665 - _k505 * _k666
+        + (-(_k352 * _k607) - _k441 * _k627 - _k608 * _k446 - _k609 * _k350
+            - _k451 * _k629 - _k628 * _k347) - _k610 * _k332 - _k344 * _k632
+        - _k668 * _k538 - _k633 * _k536 - _k515 * _k605 - _k501 * _k603 - _k630 * _k342
+        - _k464 * _k669 - _k616 * _k552;
+    let _k671 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k557 + _k516 + _k543 + _k460 - _k641 * _k111
+        + _k461 - 0.0875 * _k560 + _k286 - _k266 * _k642 + _k528 + 0.0875 * _k564
+        + _k544) + (-(_k643 * _k3) - 0.0875 * _k554 + _k292 - _k644 * _k353);
+    let _k672 = -(_k618 * _k518) - _k282 * _k637
+        + (-(_k638 * _k462) + _k671 - _k615 * _k202 - _k545 * _k640 - _k315 * _k639
+            - _k323 * _k617 - _k337 * _k626) - _k181 * _k650 - _k652 * _k302
+        - _k207 * _k654 - _k530 * _k620 - _k648 * _k311 - _k529 * _k622 - _k571 * _k662
+        - _k295 * _k636 - _k293 * _k659 - _k310 * _k661 - _k656 * _k211;
+    let _k673 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k199
+        + _k198 + _k96 + _k98 + _k471 + _k247 + _k249 + _k472;
+    let _k674 = -(_k604 * _k530) - _k211 * _k669 - _k282 * _k633 - _k603 * _k518
+        - _k630 * _k311 - _k294 * _k667 - _k632 * _k272 - _k606 * _k529 - _k571 * _k670
+        - _k664 * _k302 - _k181 * _k616 - _k610 * _k207 - _k665 * _k310
+        + (-(_k323 * _k607) - _k673 - _k629 * _k545 - _k337 * _k628 - _k202 * _k609
+            - _k627 * _k315 - _k608 * _k462);
+    let _k675 = _k578 * _k674;
+    let _k676 = -(_k603 * _k611) - _k615 * _k616 - _k617 * _k610 - _k605 * _k622
+        - _k626 * _k630 - _k634 * _k637 - _k663 * _k670 - _k667 * _k659 - _k664 * _k639
+        - _k638 * _k669 - _k666 * _k620 - _k672 * _k675 - _k632 * _k636
+        + (-(_k647 * _k628) - _k627 * _k651 - _k607 * _k653 - _k649 * _k609
+            - _k629 * _k660 - _k608 * _k655 + _k584) - _k665 * _k640;
+    let _k677 = _k488 * _k620;
+    let _k678 = _k578 * _k672;
+    let _k679 = -(0.1946 * _k557);
+    let _k680 = -(0.1946 * _k560);
+    let _k681 = 0.1946 * _k564;
+    let _k682 = 0.1946 * _k554;
+    let _k683 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
+        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k556 + _k679
+        + _k679)
+        + (_k491 + _k547 + _k559 + _k244 + _k493 + _k453 + _k680 + _k680 + _k681 + _k681
+            + _k549 + _k562 + _k682 + _k682 + _k455 + _k565) + (_k263);
+    let _k684 = -(_k663 * _k662) - _k617 * _k654 - _k657 * _k637 - _k618 * _k611
+        - _k658 * _k659 - _k677 * _k620 - _k638 * _k656 - _k672 * _k678 - _k652 * _k639
+        - _k621 * _k622 - _k646 * _k636
+        + (-(_k651 * _k639) - _k649 * _k615 + _k683 - _k647 * _k626 - _k617 * _k653
+            - _k660 * _k640 - _k638 * _k655) - _k615 * _k650 - _k648 * _k626
+        - _k640 * _k661;
+    let _k685 = 1.0 / _k684;
+    let _k686 = _k676 * _k685;
+    let _k687 = _k570 * _k670;
+    let _k688 = -(_k606 * _k605) - _k607 * _k610 - _k676 * _k686 - _k668 * _k667
+        - _k609 * _k616 - _k687 * _k670 - _k517 * _k603 - _k674 * _k675
+        + (2.50000279 - _k627 * _k314 - _k459 * _k608 - _k333 * _k628 - _k629 * _k542
+            - _k609 * _k201 - _k607 * _k318) - _k627 * _k664 - _k608 * _k669
+        - _k665 * _k629 - _k271 * _k632 - _k604 * _k666 - _k628 * _k630 - _k634 * _k633;
+    let _k689 = 1.0 / _k688;
+    let _k690 = -(_k269 * _k646) - _k638 * _k596 - _k595 * _k640 - _k587 * _k620
+        - _k599 * _k662 - _k637 * _k591 - _k582 * _k615 - _k499 * _k618 - _k593 * _k617
+        - _k622 * _k588 - _k597 * _k639
+        + (-(_k580 * _k649) - _k83 * _k651 - _k647 * _k79 - _k660 * _k89 - _k653 * _k579
+            - _k581 * _k655) - _k672 * _k601 - _k592 * _k659 - _k626 * _k110;
+    let _k691 = -(_k587 * _k604) - _k629 * _k595 - _k675 * _k600 - _k582 * _k609
+        - _k633 * _k591 - _k627 * _k597 - _k599 * _k670 - _k686 * _k690 - _k628 * _k110
+        - _k605 * _k589 - _k593 * _k607 - _k269 * _k632 - _k608 * _k596 - _k668 * _k592
+        + (-(_k83 * _k314) - _k579 * _k318 - _k333 * _k79 - _k580 * _k201 - _k542 * _k89
+            - _k459 * _k581) - _k499 * _k603;
+    let _k692 = _k689 * _k691;
+    let _k693 = -(_k44 * _k82) + 2.0 * _k80 * _k16 + 2.0 * _k81 * _k2;
+    let _k694 = 2.0 * _k16 * _k86 + 2.0 * _k2 * _k88 - _k87 * _k44;
+    let _k695 = -(2.0 * _k2 * _k77) + _k44 * _k78 - 2.0 * _k16 * _k76;
+    let _k696 = _k447 - _k309 * _k693 - _k550 * _k694 - _k695 * _k105;
+    let _k697 = _k602 * _k353;
+    let _k698 = -(2.0 * _k16 * _k175) + _k179 * _k44 - 2.0 * _k169 * _k2;
+    let _k699 = 2.0 * _k2 * _k209 + 2.0 * _k16 * _k208 - _k44 * _k210;
+    let _k700 = -(_k44 * _k205) + 2.0 * _k206 * _k2 + 2.0 * _k16 * _k204;
+    let _k701 = _k483 * _k697 - _k496;
+    let _k702 = _k701 * _k488;
+    let _k703 = -_k351 - _k327 * _k699 - _k698 * _k203 - 0.0005426192213171667 * _k700;
+    let _k704 = _k631 * _k266;
+    let _k705 = -_k466 + _k704 * _k245;
+    let _k706 = _k258 * _k705;
+    let _k707 = -(_k698 * _k215) + _k443 - _k700 * _k327 - _k456 * _k699;
+    let _k708 = -_k349 - _k698 * _k184 - _k700 * _k203 - _k215 * _k699;
+    let _k709 = _k481 * _k697 + _k506 + _k507 - _k489 * _k701;
+    let _k710 = _k494 * _k709;
+    let _k711 = -(_k695 * _k109) - _k105 * _k694 - _k693 * _k85 - _k346;
+    let _k712 = _k532 + _k704 * _k231 + _k533 - _k256 * _k706;
+    let _k713 = _k712 * _k264;
+    let _k714 = -(_k309 * _k694) - 0.0005426192213171667 * _k693 - _k695 * _k85 - _k440;
+    let _k715 = -(_k539 * _k696) - _k505 * _k702 - _k703 * _k332 - _k469 * _k706
+        + _k501 * _k697 - _k707 * _k464
+        + (-(_k698 * _k350) + _k673 - _k446 * _k699 - _k441 * _k693 - _k695 * _k347
+            - _k451 * _k694 - _k352 * _k700) + _k704 * _k344 - _k708 * _k552
+        - _k514 * _k710 - _k711 * _k342 - _k713 * _k538 - _k714 * _k470;
+    let _k716 = _k570 * _k715;
+    let _k717 = -(_k529 * _k710) - _k571 * _k715 - _k707 * _k211 - _k708 * _k181
+        - _k294 * _k712 - _k714 * _k302
+        + (-(_k695 * _k337) - _k323 * _k700 - _k545 * _k694 - _k698 * _k202
+            - _k462 * _k699 - _k315 * _k693) - _k701 * _k530 + _k704 * _k272
+        - _k711 * _k311 - _k282 * _k705 + _k518 * _k697 - _k207 * _k703 - _k696 * _k310;
+    let _k718 = _k578 * _k717;
+    let _k719 = -(_k637 * _k706) - _k714 * _k639 - _k709 * _k622 - _k617 * _k703
+        + _k697 * _k611 - _k711 * _k626 - _k696 * _k640 - _k717 * _k678 - _k708 * _k615
+        - _k712 * _k659 - _k702 * _k620 - _k716 * _k662
+        + (-(_k651 * _k693) - _k660 * _k694 - _k700 * _k653 - _k655 * _k699
+            - _k698 * _k649 - _k695 * _k647 - _k583) - _k638 * _k707 + _k704 * _k636;
+    let _k720 = _k685 * _k719;
+    let _k721 = -(_k708 * _k609) - _k713 * _k667 - _k607 * _k703 - _k633 * _k706
+        - _k675 * _k717 - _k629 * _k696
+        + (-(_k459 * _k699) - _k698 * _k201 - _k314 * _k693 - _k695 * _k333
+            - _k542 * _k694 - _k700 * _k318) - _k605 * _k710 - _k686 * _k719
+        - _k707 * _k608 + _k632 * _k343 - _k604 * _k702 + _k517 * _k697 - _k716 * _k670
+        - _k714 * _k627 - _k711 * _k628;
+    let _k722 = _k721 * _k689;
+    let _k723 = (-(_k696 * _k694) - _k498 * _k697
+        + (2.50000279 + _k698 * _k349 - _k443 * _k699 - _k447 * _k694 + _k440 * _k693
+            + _k351 * _k700 + _k695 * _k346) - _k716 * _k715 - _k700 * _k703
+        - _k718 * _k717 - _k714 * _k693 - _k695 * _k711 - _k708 * _k698 - _k701 * _k702
+        - _k705 * _k706 - _k719 * _k720 - _k707 * _k699 - _k712 * _k713 - _k704 * _k343
+        - _k709 * _k710) + (-(_k721 * _k722));
+    let _k724 = 1.0 / _k723;
+    let _k725 = (-(_k590 * _k706) - _k601 * _k717 - _k592 * _k713 - _k693 * _k597
+        - _k582 * _k698 - _k596 * _k699 - _k720 * _k690 - _k587 * _k701 - _k721 * _k692
+        - _k709 * _k589 - _k695 * _k110 - _k593 * _k700 + _k499 * _k697
+        + (_k580 * _k349 - _k443 * _k581 - _k447 * _k89 + _k351 * _k579 + _k83 * _k440
+            + _k346 * _k79) + _k704 * _k269 - _k595 * _k694) + (-(_k599 * _k715));
+    let _k726 = _k724 * _k725;
+    let _k727 = _k685 * _k690;
+    let _k728 = _k592 * _k264;
+    let _k729 = 1.0
+        / ((-(_k79 * _k110) - _k601 * _k600 - _k692 * _k691 - _k726 * _k725
+            - _k580 * _k582 - _k727 * _k690 - _k89 * _k595 - _k592 * _k728
+            - _k269 * _k594 - _k599 * _k598 - _k590 * _k591 - _k587 * _k586
+            + (2.50000279 - _k83 * _k312 - _k580 * _k191 - _k106 * _k79 - _k319 * _k579)
+            - _k593 * _k579 - _k581 * _k596 - _k499 * _k585)
+            + (-(_k589 * _k588) - _k83 * _k597));
+    let _k730 = _k251 + _k253 + _k255;
+    let _k731 = u_HL_HFE * _k730;
+    let _k732 = _k286 + _k290 + _k292;
+    let _k733 = base_wy * _k732;
+    let _k734 = u_HL_KFE * _k231;
+    let _k735 = base_vx * _k269 + base_wy * _k272 + base_vz * _k271 + u_HL_HAA * _k231
+        + 0.0005426192213171667 * u_HL_KFE + u_HL_HFE * _k245 - base_vy * _k343
+        + base_wz * _k344 + base_wx * _k636;
+    let _k736 = 0.0001647932655248012 + 4.5093845e-5 + _k244 + _k263 + _k555;
+    let _k737 = base_wx * _k736;
+    let _k738 = base_vy * _k534;
+    let _k739 = _k531 + _k535 + _k537;
+    let _k740 = base_wz * _k739;
+    let _k741 = 0.0001647932655248012 + 4.5093845e-5 + _k244 + _k263;
+    let _k742 = u_HL_HAA * _k741;
+    let _k743 = base_vz * _k279;
+    let _k744 = u_HL_KFE * _k245;
+    let _k745 = _k635 + _k251 + _k253 + _k255;
+    let _k746 = base_wx * _k745;
+    let _k747 = base_vx * _k275;
+    let _k748 = _k465 + _k417 + _k467 + _k468;
+    let _k749 = base_wz * _k748;
+    let _k750 = -(base_vy * _k466);
+    let _k751 = _k268 + _k278 + _k280;
+    let _k752 = base_wy * _k751;
+    let _k753 = u_HL_HFE * _k265;
+    let _k754 = u_HL_HAA * _k730;
+    let _k755 = _k743 + _k744 + _k746 + _k747 + _k749 + _k750 + _k752 + _k753
+        - _k257 * _k735 + _k754;
+    let _k756 = base_vz * _k285;
+    let _k757 = _k731 + _k733 + _k734 - _k735 * _k233 + _k737 + _k738 + _k740 + _k742
+        - _k755 * _k259 + _k756;
+    let _k758 = u_HR_HFE * _k203 + base_vz * _k318 + u_HR_HAA * _k327
+        + 0.0005426192213171667 * u_HR_KFE - base_vy * _k351 + base_wy * _k323
+        + base_wx * _k653 + base_vx * _k319 + base_wz * _k352;
+    let _k759 = base_vx * _k106 + base_wz * _k347 + base_wy * _k337 - base_vy * _k346
+        + base_vz * _k333 + u_FL_HFE * _k109 + base_wx * _k647 + u_FL_HAA * _k105
+        + u_FL_KFE * _k85;
+    let _k760 = -(base_vy * _k349) + base_wx * _k649 + base_wz * _k350 + u_HR_HAA * _k215
+        + u_HR_HFE * _k184 + base_vx * _k191 + u_HR_KFE * _k203 + base_vz * _k201
+        + base_wy * _k202;
+    let _k761 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k518 + u_FR_HAA * _k481
+        - base_vy * _k498 + base_wx * _k611 + base_vz * _k517 + base_vx * _k499
+        + base_wz * _k501 + u_FR_HFE * _k483;
+    let _k762 = _k521 + _k375 + _k523;
+    let _k763 = base_wy * _k762;
+    let _k764 = base_vz * _k520;
+    let _k765 = -(base_vy * _k496);
+    let _k766 = base_vx * _k369;
+    let _k767 = u_FR_HFE * _k503;
+    let _k768 = _k619 + _k474 + _k484 + _k485;
+    let _k769 = base_wx * _k768;
+    let _k770 = u_FR_KFE * _k483;
+    let _k771 = _k474 + _k484 + _k485;
+    let _k772 = u_FR_HAA * _k771;
+    let _k773 = _k495 + _k497 + _k435 + _k504;
+    let _k774 = base_wz * _k773;
+    let _k775 = _k763 + _k764 + _k765 + _k766 + _k767 + _k769 - _k487 * _k761 + _k770
+        + _k772 + _k774;
+    let _k776 = u_FL_HFE * _k105 + base_wx * _k660 + base_wz * _k451 + u_FL_KFE * _k309
+        + base_wy * _k545 + base_vz * _k542 + u_FL_HAA * _k550 + base_vy * _k447;
+    let _k777 = base_wy * _k462 + u_HR_KFE * _k327 + base_wx * _k655 + u_HR_HFE * _k215
+        + base_vy * _k443 + base_wz * _k446 + u_HR_HAA * _k456 + base_vz * _k459;
+    let _k778 = base_wx * _k651 + u_FL_HFE * _k85 + base_wz * _k441 + u_FL_HAA * _k309
+        + base_wy * _k315 + base_vx * _k312 + 0.0005426192213171667 * u_FL_KFE
+        + base_vz * _k314 - base_vy * _k440;
+    let _k779 = _k516 + _k519 + _k528;
+    let _k780 = (base_wx * _k671 - base_vz * _k673 + u_FL_KFE * _k315 + u_FL_HFE * _k337
+        + u_HL_KFE * _k272 + u_FR_HFE * _k762 + u_FR_HAA * _k779 + u_HR_HFE * _k202
+        + u_FL_HAA * _k545 + base_vx * _k583 + base_wy * _k576 + u_HL_HFE * _k751
+        + u_HL_HAA * _k732 + u_HR_KFE * _k323 + u_HR_HAA * _k462 + base_wz * _k439)
+        + (u_FR_KFE * _k518);
+    let _k781 = 0.0001647932655248012 + 4.5093845e-5 + _k491 + _k493 + _k558;
+    let _k782 = base_wx * _k781;
+    let _k783 = base_vz * _k527;
+    let _k784 = base_vy * _k508;
+    let _k785 = base_wy * _k779;
+    let _k786 = u_FR_KFE * _k481;
+    let _k787 = _k509 + _k511 + _k513;
+    let _k788 = base_wz * _k787;
+    let _k789 = 0.0001647932655248012 + 4.5093845e-5 + _k491 + _k493;
+    let _k790 = u_FR_HAA * _k789;
+    let _k791 = u_FR_HFE * _k771;
+    let _k792 = -(_k482 * _k761) - _k489 * _k775 + _k782 + _k783 + _k784 + _k785 + _k786
+        + _k788 + _k790 + _k791;
+    let _k793 = (u_FR_KFE * _k501 + u_HR_KFE * _k352 + u_FR_HFE * _k773
+        + u_FL_HFE * _k347 + u_HL_HFE * _k748 + base_wx * _k645 + u_FL_KFE * _k441
+        + base_wz * _k566 + u_HR_HAA * _k446 + u_HR_HFE * _k350 - base_vx * _k584
+        + base_vy * _k673 + u_FL_HAA * _k451 + u_HL_HAA * _k739 + base_wy * _k439
+        + u_HL_KFE * _k344) + (u_FR_HAA * _k787);
+    let _k794 = -(_k755 * _k536) - _k761 * _k502 - _k515 * _k792 + _k793 - _k568 * _k735
+        - _k539 * _k776 - _k464 * _k777 - _k758 * _k332 - _k470 * _k778 - _k342 * _k759
+        - _k569 * _k775 - _k757 * _k567 - _k760 * _k552;
+    let _k795 = -(_k207 * _k758) - _k311 * _k759 - _k755 * _k282 - _k775 * _k530
+        - _k294 * _k757 - _k181 * _k760 - _k776 * _k310 - _k522 * _k761 - _k777 * _k211
+        - _k778 * _k302 + _k780 - _k295 * _k735 - _k794 * _k571 - _k792 * _k577;
+    let _k796 = (u_FL_KFE * _k651 + u_FR_HAA * _k781 + u_HR_HAA * _k655
+        + u_FL_HAA * _k660 + u_FR_HFE * _k768 + base_wx * _k683 + u_HR_KFE * _k653
+        + base_wy * _k671 + base_vz * _k584 + u_FR_KFE * _k611 + u_HR_HFE * _k649
+        + u_FL_HFE * _k647 + u_HL_KFE * _k636 + base_wz * _k645 + u_HL_HAA * _k736
+        - base_vy * _k583) + (u_HL_HFE * _k745);
+    let _k797 = -(_k794 * _k663) - _k792 * _k622 - _k617 * _k758 - _k618 * _k761
+        - _k659 * _k757 - _k760 * _k615 - _k626 * _k759 - _k638 * _k777 - _k646 * _k735
+        - _k677 * _k775 + _k796 - _k776 * _k640 - _k778 * _k639 - _k795 * _k678
+        - _k657 * _k755;
+    let _k798 = -(base_wy * _k673) + base_wx * _k584 + u_FL_HFE * _k333
+        + u_FR_HFE * _k520 + u_FL_HAA * _k542 + u_HL_KFE * _k271 + u_HR_KFE * _k318
+        + 2.50000279 * base_vz + u_HL_HFE * _k279 + u_HR_HAA * _k459 + u_HL_HAA * _k285
+        + u_HR_HFE * _k201 + u_FR_HAA * _k527 + u_FL_KFE * _k314 + u_FR_KFE * _k517;
+    let _k799 = -(_k775 * _k666) - _k761 * _k603 - _k675 * _k795 - _k606 * _k792
+        - _k634 * _k755 - _k632 * _k735 - _k686 * _k797 - _k668 * _k757 - _k760 * _k609
+        + _k798 - _k608 * _k777 - _k628 * _k759 - _k607 * _k758 - _k778 * _k627
+        - _k629 * _k776 - _k794 * _k687;
+    let _k800 = u_FR_HAA * _k508 - u_FL_KFE * _k440 - u_HR_KFE * _k351 + base_wz * _k673
+        + u_HL_HAA * _k534 - base_wx * _k583 - u_HL_KFE * _k343 - u_FR_HFE * _k496
+        + u_FL_HAA * _k447 + u_HR_HAA * _k443 + 2.50000279 * base_vy - u_HL_HFE * _k466
+        - u_FL_HFE * _k346 - u_FR_KFE * _k498 - u_HR_HFE * _k349;
+    let _k801 = (-(_k713 * _k757) - _k700 * _k758 - _k695 * _k759 - _k760 * _k698
+        - _k755 * _k706 + _k761 * _k697 - _k799 * _k722 - _k778 * _k693 - _k716 * _k794
+        + _k704 * _k735 + _k800 - _k720 * _k797 - _k792 * _k710 - _k777 * _k699
+        - _k718 * _k795 - _k776 * _k694) + (-(_k775 * _k702));
+    let _k802 = u_HR_KFE * _k319 + u_HL_KFE * _k269 + 2.50000279 * base_vx
+        + u_HL_HFE * _k275 - base_wz * _k584 + u_FR_HFE * _k369 + u_FL_KFE * _k312
+        + u_FR_KFE * _k499 + base_wy * _k583 + u_FL_HFE * _k106 + u_HR_HFE * _k191;
+    let _k803 = _k729
+        * ((-(_k728 * _k757) - _k726 * _k801 - _k755 * _k591 - _k580 * _k760
+            - _k601 * _k795 - _k587 * _k775 - _k594 * _k735 - _k777 * _k581
+            - _k585 * _k761 - _k799 * _k692 + _k802 - _k579 * _k758 - _k778 * _k83
+            - _k599 * _k794 - _k776 * _k89 - _k792 * _k589)
+            + (-(_k79 * _k759) - _k727 * _k797));
+    let _k804 = -(_k726 * _k803) + _k724 * _k801;
+    let _k805 = -(_k692 * _k803) - _k722 * _k804 + _k799 * _k689;
+    let _k806 = -(_k720 * _k804) - _k727 * _k803 + _k685 * _k797 - _k686 * _k805;
+    let _k807 = -(_k675 * _k805) + _k578 * _k795 - _k806 * _k678 - _k601 * _k803
+        - _k718 * _k804;
+    let _k808 = -(_k599 * _k803) - _k716 * _k804 - _k571 * _k807 + _k794 * _k570
+        - _k805 * _k687 - _k663 * _k806;
+    let _k809 = -(_k804 * _k699) - _k807 * _k211 - _k638 * _k806 - _k805 * _k608
+        - _k581 * _k803 - _k464 * _k808;
+    let _k810 = -(_k580 * _k803) - _k805 * _k609 - _k808 * _k552 - _k698 * _k804
+        - _k615 * _k806 - _k181 * _k807;
+    let _k811 = -(_k700 * _k804) - _k617 * _k806 - _k607 * _k805 - _k808 * _k332
+        - _k803 * _k579 - _k807 * _k207;
+    let _k812 = -(_k653 * _k806 + _k319 * _k803 + _k805 * _k318 + _k327 * _k809
+        + _k810 * _k203 + 0.0005426192213171667 * _k811 - _k351 * _k804 + _k352 * _k808
+        + _k323 * _k807) + _k758;
+    let _k813 = _k760
+        - (_k191 * _k803 + _k202 * _k807 + _k810 * _k184 + _k203 * _k811 - _k349 * _k804
+            + _k350 * _k808 + _k215 * _k809 + _k805 * _k201 + _k649 * _k806);
+    let _k814 = _k264 * _k757 - _k808 * _k567 - _k728 * _k803 - _k659 * _k806
+        - _k294 * _k807 - _k713 * _k804 - _k668 * _k805;
+    let _k815 = -(_k634 * _k805) - _k536 * _k808 + _k755 * _k258 - _k282 * _k807
+        - _k706 * _k804 - _k657 * _k806 - _k591 * _k803 - _k814 * _k259;
+    let _k816 = -(_k815 * _k257) - _k646 * _k806 - _k594 * _k803 - _k814 * _k233
+        + _k232 * _k735 - _k805 * _k632 + _k704 * _k804 - _k295 * _k807 - _k568 * _k808;
+    let _k817 = _k735
+        - (_k271 * _k805 + 0.0005426192213171667 * _k816 + _k807 * _k272 + _k815 * _k245
+            + _k269 * _k803 - _k804 * _k343 + _k344 * _k808 + _k231 * _k814
+            + _k636 * _k806);
+    let _k818 = _k743 + _k744 + _k746 + _k747 + _k749 + _k750 + _k752 + _k753 + _k754
+        - _k817 * _k257
+        - (_k748 * _k808 + _k745 * _k806 - _k466 * _k804 + _k275 * _k803 + _k807 * _k751
+            + _k805 * _k279 + _k814 * _k730 + _k815 * _k265 + _k816 * _k245);
+    let _k819 = -(_k803 * _k589) - _k807 * _k577 - _k515 * _k808 - _k805 * _k606
+        - _k804 * _k710 - _k622 * _k806 + _k494 * _k792;
+    let _k820 = -(_k489 * _k819) - _k587 * _k803 - _k677 * _k806 - _k702 * _k804
+        - _k569 * _k808 + _k775 * _k488 - _k807 * _k530 - _k805 * _k666;
+    let _k821 = -(_k522 * _k807) - _k805 * _k603 - _k585 * _k803 + _k232 * _k761
+        - _k618 * _k806 - _k482 * _k819 - _k808 * _k502 - _k487 * _k820 + _k804 * _k697;
+    let _k822 = _k761
+        - (_k819 * _k481 + _k501 * _k808 + _k517 * _k805 + _k806 * _k611 + _k499 * _k803
+            + _k807 * _k518 + 0.0005426192213171667 * _k821 + _k820 * _k483
+            - _k498 * _k804);
+    let _k823 = -(_k487 * _k822)
+        + (_k763 + _k764 + _k765 + _k766 + _k767 + _k769 + _k770 + _k772 + _k774)
+        - (_k503 * _k820 + _k821 * _k483 + _k768 * _k806 + _k771 * _k819 + _k762 * _k807
+            - _k496 * _k804 + _k773 * _k808 + _k805 * _k520 + _k369 * _k803);
+    let _k824 = -(_k693 * _k804) - _k627 * _k805 - _k639 * _k806 - _k470 * _k808
+        - _k807 * _k302 - _k83 * _k803;
+    let _k825 = -(_k539 * _k808) - _k310 * _k807 - _k629 * _k805 - _k804 * _k694
+        - _k640 * _k806 - _k89 * _k803;
+    let _k826 = -(_k808 * _k342) - _k695 * _k804 - _k803 * _k79 - _k626 * _k806
+        - _k807 * _k311 - _k805 * _k628;
+    let _k827 = _k776
+        - (_k451 * _k808 + _k545 * _k807 + _k542 * _k805 + _k447 * _k804 + _k550 * _k825
+            + _k826 * _k105 + _k660 * _k806 + _k824 * _k309);
+    let _k828 = _k731 + _k733 + _k734 + _k737 + _k738 + _k740 + _k742 + _k756
+        - (_k534 * _k804 + _k815 * _k730 + _k805 * _k285 + _k807 * _k732 + _k814 * _k741
+            + _k736 * _k806 + _k739 * _k808 + _k816 * _k231) - _k817 * _k233
+        - _k818 * _k259;
+    let _k829 = -(_k655 * _k806 + _k327 * _k811 + _k810 * _k215 + _k807 * _k462
+        + _k443 * _k804 + _k456 * _k809 + _k459 * _k805 + _k446 * _k808) + _k777;
+    let _k830 = -(_k337 * _k807 + _k808 * _k347 + _k826 * _k109 + _k333 * _k805
+        + _k105 * _k825 + _k824 * _k85 - _k346 * _k804 + _k106 * _k803 + _k647 * _k806)
+        + _k759;
+    let _k831 = _k782 + _k783 + _k784 + _k785 + _k786 + _k788 + _k790 + _k791
+        - _k489 * _k823 - _k482 * _k822
+        - (_k821 * _k481 + _k805 * _k527 + _k789 * _k819 + _k781 * _k806 + _k508 * _k804
+            + _k779 * _k807 + _k787 * _k808 + _k771 * _k820);
+    let _k832 = _k778
+        - (_k441 * _k808 + _k312 * _k803 + 0.0005426192213171667 * _k824 - _k440 * _k804
+            + _k651 * _k806 + _k826 * _k85 + _k807 * _k315 + _k805 * _k314
+            + _k309 * _k825);
+    let _k833 = _k793
+        - ((_k739 * _k814 + _k439 * _k807 + _k787 * _k819 + _k352 * _k811 + _k446 * _k809
+            + _k441 * _k824 + _k826 * _k347 + _k810 * _k350 + _k815 * _k748
+            + _k344 * _k816 + _k773 * _k820 + _k501 * _k821 + _k673 * _k804
+            + _k645 * _k806 + _k566 * _k808 + _k451 * _k825) + (-(_k803 * _k584)))
+        - _k828 * _k567 - _k812 * _k332 - _k464 * _k829 - _k822 * _k502 - _k569 * _k823
+        - _k830 * _k342 - _k568 * _k817 - _k515 * _k831 - _k552 * _k813 - _k539 * _k827
+        - _k470 * _k832 - _k818 * _k536;
+    let _k834 = -(_k530 * _k823) - _k181 * _k813
+        + (-((_k824 * _k315 + _k576 * _k807 + _k462 * _k809 + _k545 * _k825
+            + _k816 * _k272 + _k439 * _k808 + _k821 * _k518 + _k323 * _k811
+            + _k814 * _k732 + _k337 * _k826 + _k583 * _k803 + _k815 * _k751
+            - _k673 * _k805 + _k779 * _k819 + _k810 * _k202 + _k762 * _k820)
+            + (_k671 * _k806)) + _k780) - _k310 * _k827 - _k522 * _k822 - _k817 * _k295
+        - _k828 * _k294 - _k207 * _k812 - _k571 * _k833 - _k577 * _k831 - _k832 * _k302
+        - _k818 * _k282 - _k830 * _k311 - _k829 * _k211;
+    let _k835 = -(_k828 * _k659) - _k639 * _k832 - _k638 * _k829
+        + (-((_k683 * _k806 + _k810 * _k649 + _k736 * _k814 + _k821 * _k611
+            + _k655 * _k809 + _k660 * _k825 + _k653 * _k811 + _k819 * _k781
+            + _k824 * _k651 - _k583 * _k804 + _k805 * _k584 + _k768 * _k820
+            + _k816 * _k636 + _k815 * _k745 + _k808 * _k645 + _k826 * _k647)
+            + (_k671 * _k807)) + _k796) - _k615 * _k813 - _k657 * _k818 - _k646 * _k817
+        - _k663 * _k833 - _k830 * _k626 - _k678 * _k834 - _k677 * _k823 - _k617 * _k812
+        - _k622 * _k831 - _k640 * _k827 - _k822 * _k618;
+    let _k836 = -(_k818 * _k634) - _k629 * _k827 - _k687 * _k833 - _k822 * _k603
+        - _k686 * _k835 - _k608 * _k829 - _k606 * _k831 - _k823 * _k666 - _k627 * _k832
+        - _k607 * _k812 - _k828 * _k668 - _k632 * _k817
+        + (-(_k542 * _k825 + _k271 * _k816 + _k820 * _k520 + _k517 * _k821
+            + _k819 * _k527 + _k826 * _k333 + _k459 * _k809 + 2.50000279 * _k805
+            + _k811 * _k318 - _k673 * _k807 + _k814 * _k285 + _k584 * _k806
+            + _k810 * _k201 + _k824 * _k314 + _k815 * _k279) + _k798) - _k675 * _k834
+        - _k830 * _k628 - _k609 * _k813;
+    let _k837 = (-(_k718 * _k834)
+        + (_k800
+            - (-(_k826 * _k346) - _k496 * _k820 - _k824 * _k440 - _k351 * _k811
+                - _k583 * _k806 - _k821 * _k498 + _k819 * _k508 + _k673 * _k808
+                - _k466 * _k815 + _k443 * _k809 - _k816 * _k343 + _k534 * _k814
+                + 2.50000279 * _k804 - _k810 * _k349 + _k447 * _k825)) - _k836 * _k722
+        - _k700 * _k812 + _k704 * _k817 - _k818 * _k706 - _k693 * _k832 - _k695 * _k830
+        - _k716 * _k833 - _k828 * _k713 - _k702 * _k823 - _k720 * _k835 - _k694 * _k827
+        + _k822 * _k697 - _k698 * _k813 - _k831 * _k710) + (-(_k829 * _k699));
+    let _k838 = (-(_k579 * _k812) - _k580 * _k813 - _k818 * _k591 - _k587 * _k823
+        - _k601 * _k834 - _k726 * _k837
+        + (_k802
+            - (_k816 * _k269 + _k826 * _k106 - _k808 * _k584 + _k810 * _k191
+                + 2.50000279 * _k803 + _k499 * _k821 + _k583 * _k807 + _k369 * _k820
+                + _k824 * _k312 + _k319 * _k811 + _k275 * _k815)) - _k829 * _k581
+        - _k599 * _k833 - _k836 * _k692 - _k830 * _k79 - _k585 * _k822 - _k83 * _k832
+        - _k727 * _k835 - _k589 * _k831 - _k594 * _k817)
+        + (-(_k828 * _k728) - _k89 * _k827);
+    let _k839 = _k838 * _k729;
+    let _k840 = _k803 + _k839;
+    let _k841 = -(_k726 * _k839) + _k724 * _k837;
+    let _k842 = _k841 + _k804;
+    let _k843 = _k836 * _k689 - _k841 * _k722 - _k692 * _k839;
+    let _k844 = _k805 + _k843;
+    let _k845 = -(_k841 * _k720) - _k686 * _k843 - _k727 * _k839 + _k685 * _k835;
+    let _k846 = _k845 + _k806;
+    let _k847 = -(_k845 * _k678) - _k718 * _k841 - _k601 * _k839 - _k675 * _k843
+        + _k578 * _k834;
+    let _k848 = _k807 + _k847;
+    let _k849 = -(_k571 * _k847) - _k687 * _k843 - _k845 * _k663 - _k599 * _k839
+        + _k570 * _k833 - _k716 * _k841;
+    let _k850 = _k849 + _k808;
+    let _k851 = -(_k589 * _k839) - _k841 * _k710 - _k606 * _k843 - _k577 * _k847
+        - _k845 * _k622 - _k515 * _k849 + _k494 * _k831;
+    let _k852 = -(_k569 * _k849) - _k666 * _k843 + _k488 * _k823 - _k489 * _k851
+        - _k845 * _k677 - _k530 * _k847 - _k841 * _k702 - _k587 * _k839;
+    let _k853 = -(_k845 * _k659) - _k728 * _k839 - _k713 * _k841 + _k828 * _k264
+        - _k849 * _k567 - _k294 * _k847 - _k668 * _k843;
+    let _k854 = -(_k536 * _k849) - _k591 * _k839 - _k853 * _k259 - _k841 * _k706
+        - _k634 * _k843 - _k282 * _k847 + _k818 * _k258 - _k657 * _k845;
+    _out[0] = _k840;
+    _out[1] = _k842;
+    _out[2] = _k844;
+    _out[3] = _k846;
+    _out[4] = _k848;
+    _out[5] = _k850;
+    _out[6] = _k819 + _k851;
+    _out[7] = _k852 + _k820;
+    _out[8] = -(_k487 * _k852) + _k232 * _k822 - _k845 * _k618 + _k841 * _k697
+        - _k849 * _k502 - _k482 * _k851 - _k585 * _k839 - _k522 * _k847 - _k603 * _k843
+        + _k821;
+    _out[9] = _k853 + _k814;
+    _out[10] = _k815 + _k854;
+    _out[11] = _k816
+        + (-(_k594 * _k839) - _k853 * _k233 - _k845 * _k646 + _k704 * _k841
+            - _k295 * _k847 - _k568 * _k849 - _k632 * _k843 - _k257 * _k854
+            + _k232 * _k817);
+    _out[12] = -(_k470 * _k850) - _k848 * _k302 - _k846 * _k639 - _k693 * _k842
+        - _k627 * _k844 - _k83 * _k840;
+    _out[13] = -(_k850 * _k342) - _k79 * _k840 - _k695 * _k842 - _k628 * _k844
+        - _k846 * _k626 - _k848 * _k311;
+    _out[14] = -(_k89 * _k840) - _k846 * _k640 - _k310 * _k848 - _k629 * _k844
+        - _k842 * _k694 - _k539 * _k850;
+    _out[15] = -(_k638 * _k846) - _k581 * _k840 - _k211 * _k848 - _k842 * _k699
+        - _k608 * _k844 - _k464 * _k850;
+    _out[16] = -(_k698 * _k842) - _k615 * _k846 - _k181 * _k848 - _k609 * _k844
+        - _k580 * _k840 - _k850 * _k552;
+    _out[17] = -(_k207 * _k848) - _k607 * _k844 - _k617 * _k846 - _k850 * _k332
+        - _k579 * _k840 - _k700 * _k842;
+    commit(_out, out, "impact")
+}
+
+/// What each contact takes in that impact: the impulse `Λ` with `J^T Λ = M (u+ - u)`, laid out as
+/// [`contact_forces`] (on the robot, world axes).
+///
+/// First levels (538 named quantities left out; `ClosedForms` prints them all):
+///
+/// - `impulse_fx_FL_FOOT = (-([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops]*([5171 ops] + [5176 ops] + [5381 ops] + [5379 ops] - [5654 ops] + [5 more terms, 26659 ops]) + ([5127 ops] + [5153 ops] + [5181 ops] + [5127 ops] - [5110 ops] + [6 more terms, 30743 ops])*(1 - 2*[3 ops]) - 1/[657 ops]*([5338 ops] + [5382 ops] + [5379 ops] + [5379 ops] + [5379 ops] + [7 more terms, 38097 ops])*([148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 ops] + [7 more terms, 1755 ops]) + ([56 ops] - 2*[53 ops])*([5127 ops] - [5068 ops] + [5127 ops] + [5127 ops] + [5181 ops] + [12 more terms, 61478 ops]) - ([5337 ops] - [5654 ops] - [5742 ops] + [5176 ops] + [5379 ops] + [6 more terms, 31875 ops])*([6 ops] + [176 ops] + [5 ops] + [176 ops] + [5 ops] + [3 more terms, 1117 ops])*1/[435 ops] + [9 more terms, 48819 ops])*1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [209 ops]*[212 ops]^2 - [911 ops]^2*[832 ops] + [9 more terms, 2352 ops])`
+/// - `impulse_fy_FL_FOOT = ([101 ops]*[5170 ops] + [5 ops]*[5380 ops] - [209 ops]*[212 ops]*[5612 ops] + [102 ops]*[5175 ops] + [5175 ops]*[106 ops] + [8 more terms, 44391 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops]) - (-[438 ops]*[343 ops]*[5674 ops] + [5336 ops]*[5 ops] - [658 ops]*[5900 ops]*[782 ops] + [97 ops]*[5378 ops] - [5765 ops]*[535 ops]*[436 ops] + [9 more terms, 48819 ops])*(4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [8 more terms, 2386 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops])`
+/// - `impulse_fz_FL_FOOT = 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(2*[5337 ops] + 2*[5381 ops] + [97 ops]*[5378 ops] + [97 ops]*[5378 ops] + [98 ops]*[5378 ops] + [7 more terms, 38097 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [7 more terms, 1982 ops])*([6006 ops]*[832 ops] - [6144 ops]*[911 ops]*[968 ops]*[832 ops]) - (-[438 ops]*[343 ops]*[5674 ops] + [5336 ops]*[5 ops] - [658 ops]*[5900 ops]*[782 ops] + [97 ops]*[5378 ops] - [5765 ops]*[535 ops]*[436 ops] + [9 more terms, 48819 ops])*1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + 2*[9 ops] + [7 more terms, 1755 ops])`
+/// - `impulse_fx_HR_FOOT = -1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([658 ops]*[5900 ops] - [658 ops]*[781 ops]*[6179 ops] - [6144 ops]*[658 ops]*[968 ops]*[782 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) + ([5336 ops]*[5 ops] - [209 ops]*[5612 ops]*[301 ops] - [343 ops]*[5674 ops]*[387 ops] + [5175 ops]*[106 ops] + [97 ops]*[5378 ops] + [6 more terms, 31875 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([6006 ops]*[832 ops] - [6144 ops]*[911 ops]*[968 ops]*[832 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops]) - (-[438 ops]*[343 ops]*[5674 ops] + [5336 ops]*[5 ops] - [658 ops]*[5900 ops]*[782 ops] + [97 ops]*[5378 ops] - [5765 ops]*[535 ops]*[436 ops] + [9 more terms, 48819 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([5 ops]^2 + [97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [3 more terms, 1117 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])`
+/// - `impulse_fy_HR_FOOT = -(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([6006 ops]*[832 ops] - [6144 ops]*[911 ops]*[968 ops]*[832 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([97 ops]*[98 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 600 ops])*([658 ops]*[5900 ops] - [658 ops]*[781 ops]*[6179 ops] - [6144 ops]*[658 ops]*[968 ops]*[782 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[436 ops]*[6187 ops]*[530 ops] + [5765 ops]*[436 ops] - [436 ops]*[6179 ops]*[530 ops] - [6144 ops]*[968 ops]*[535 ops]*[436 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops]) + 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([101 ops]*[5170 ops] + [106 ops]*[5175 ops] + [5 ops]*[5380 ops] + [98 ops]*[5378 ops] - [209 ops]*[5612 ops]*[300 ops] + [5 more terms, 26659 ops]) - (-[438 ops]*[343 ops]*[5674 ops] + [5336 ops]*[5 ops] - [658 ops]*[5900 ops]*[782 ops] + [97 ops]*[5378 ops] - [5765 ops]*[535 ops]*[436 ops] + [9 more terms, 48819 ops])*(4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])`
+/// - `impulse_fz_HR_FOOT = -(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2)*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([658 ops]*[5900 ops] - [658 ops]*[781 ops]*[6179 ops] - [6144 ops]*[658 ops]*[968 ops]*[782 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops])*(-[431 ops]*[343 ops]*[6179 ops] - [343 ops]*[426 ops]*[6187 ops] - [343 ops]*[6198 ops]*[387 ops] + [343 ops]*[5674 ops] - [6144 ops]*[438 ops]*[343 ops]*[968 ops]) - (-[438 ops]*[343 ops]*[5674 ops] + [5336 ops]*[5 ops] - [658 ops]*[5900 ops]*[782 ops] + [97 ops]*[5378 ops] - [5765 ops]*[535 ops]*[436 ops] + [9 more terms, 48819 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops])*(-[436 ops]*[6187 ops]*[530 ops] + [5765 ops]*[436 ops] - [436 ops]*[6179 ops]*[530 ops] - [6144 ops]*[968 ops]*[535 ops]*[436 ops]) + 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(2*[5337 ops] + 2*[5381 ops] + [101 ops]*[5170 ops] + [5380 ops]*[5 ops] + [97 ops]*[5378 ops] + [4 more terms, 21114 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops])*([6006 ops]*[832 ops] - [6144 ops]*[911 ops]*[968 ops]*[832 ops])`
+///
+/// # Arguments
+/// - `t`: time
+/// - `q`: coordinates, in the order of [`COORDINATES`]
+/// - `u`: speeds, in the order of [`SPEEDS`]
+/// - `p`: parameters, in the order of [`PARAMETERS`]
+///
+/// # Errors
+/// [`EvalError::NonFinite`] when an output is NaN or infinite, which happens at singular
+/// configurations (a toggle position, a division by a coordinate that is zero) or when an
+/// input is not finite. Inputs are not otherwise checked: pass finite values.
+#[allow(unused_variables, unused_mut, non_snake_case, clippy::all)]
+#[allow(dead_code)]
+pub fn contact_impulses(
+    t: f64,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    p: &[f64; NP],
+    out: &mut [f64; N_CONTACT_FORCES],
+) -> Result<(), EvalError> {
+    let mut _out = [0.0; N_CONTACT_FORCES];
+    let base_x = q[0];
+    let base_y = q[1];
+    let base_z = q[2];
+    let base_qx = q[3];
+    let base_qy = q[4];
+    let base_qz = q[5];
+    let base_qw = q[6];
+    let FL_HAA = q[7];
+    let FL_HFE = q[8];
+    let FL_KFE = q[9];
+    let FR_HAA = q[10];
+    let FR_HFE = q[11];
+    let FR_KFE = q[12];
+    let HL_HAA = q[13];
+    let HL_HFE = q[14];
+    let HL_KFE = q[15];
+    let HR_HAA = q[16];
+    let HR_HFE = q[17];
+    let HR_KFE = q[18];
+    let base_vx = u[0];
+    let base_vy = u[1];
+    let base_vz = u[2];
+    let base_wx = u[3];
+    let base_wy = u[4];
+    let base_wz = u[5];
+    let u_FR_HAA = u[6];
+    let u_FR_HFE = u[7];
+    let u_FR_KFE = u[8];
+    let u_HL_HAA = u[9];
+    let u_HL_HFE = u[10];
+    let u_HL_KFE = u[11];
+    let u_FL_KFE = u[12];
+    let u_FL_HFE = u[13];
+    let u_FL_HAA = u[14];
+    let u_HR_HAA = u[15];
+    let u_HR_HFE = u[16];
+    let u_HR_KFE = u[17];
+    let _k0 = base_qy * base_qw;
+    let _k1 = base_qx * base_qz;
+    let _k2 = _k0 + _k1;
+    let (_k3, _k4) = ::libm::sincos(HR_HAA);
+    let _k5 = base_qx * base_qy;
+    let _k6 = base_qz * base_qw;
+    let _k7 = _k5 - _k6;
+    let _k8 = 2.0 * _k2 * _k3 + 2.0 * _k7 * _k4;
+    let _k9 = -(0.014 * _k8);
+    let _k10 = base_qz * base_qz;
+    let _k11 = base_qy * base_qy;
+    let _k12 = 1.0 - 2.0 * (_k10 + _k11);
+    let _k13 = -(0.1946 * _k12);
+    let _k14 = -(2.0 * _k7 * _k3) + 2.0 * _k2 * _k4;
+    let (_k15, _k16) = ::libm::sincos(HR_HFE);
+    let _k17 = _k14 * _k16 + _k15 * _k12;
+    let _k18 = -(0.16 * _k17);
+    let _k19 = -(0.008 * _k8);
+    let _k20 = -(0.03745 * _k8);
+    let _k21 = -base_x;
+    let (_k22, _k23) = ::libm::sincos(HR_KFE);
+    let _k24 = -(0.16 * (_k22 * (-(_k14 * _k15) + _k16 * _k12) + _k23 * _k17));
+    let _k25 = -(0.175 * _k7);
+    let _k26 = base_x + _k9 + _k13 + _k18 + _k19 + _k20 + _k21 + _k24 + _k25;
+    let _k27 = _k5 + _k6;
+    let _k28 = -(0.3892 * _k27);
+    let _k29 = base_qx * base_qx;
+    let _k30 = 1.0 - 2.0 * (_k10 + _k29);
+    let _k31 = base_qy * base_qz;
+    let _k32 = base_qx * base_qw;
+    let _k33 = _k31 - _k32;
+    let _k34 = _k30 * _k4 + 2.0 * _k33 * _k3;
+    let _k35 = -(0.014 * _k34);
+    let _k36 = -(_k30 * _k3) + 2.0 * _k33 * _k4;
+    let _k37 = _k16 * _k36 + 2.0 * _k15 * _k27;
+    let _k38 = -(0.16 * (_k22 * (2.0 * _k16 * _k27 - _k15 * _k36) + _k23 * _k37));
+    let _k39 = -(0.008 * _k34);
+    let _k40 = -base_y;
+    let _k41 = -(0.0875 * _k30);
+    let _k42 = -(0.03745 * _k34);
+    let _k43 = -(0.16 * _k37);
+    let _k44 = base_y + _k28 + _k35 + _k38 + _k39 + _k40 + _k41 + _k42 + _k43;
+    let _k45 = -(2.0 * _k26 * _k27) + _k44 * _k12;
+    let _k46 = _k31 + _k32;
+    let _k47 = 4.0 * _k46 * _k46;
+    let _k48 = base_y - (base_y + _k28 + _k35 + _k41) + _k28 + _k35 + _k38 + _k39 + _k41
+        + _k42 + _k43;
+    let _k49 = base_x + _k9 + _k13 + _k18 - (base_x + _k9 + _k13 + _k25) + _k19 + _k20
+        + _k24 + _k25;
+    let _k50 = _k48 * _k8 - _k49 * _k34;
+    let _k51 = base_y - (base_y + _k28 + _k35 + _k41 + _k42 + _k43) + _k28 + _k35 + _k38
+        + _k39 + _k41 + _k42 + _k43;
+    let _k52 = base_x - (base_x + _k9 + _k13 + _k18 + _k20 + _k25) + _k9 + _k13 + _k18
+        + _k19 + _k20 + _k24 + _k25;
+    let _k53 = _k51 * _k8 - _k34 * _k52;
+    let _k54 = -_k0 + _k1;
+    let _k55 = 4.0 * _k54 * _k54;
+    let _k56 = 2.0 * _k44 * _k7 - _k30 * _k26;
+    let _k57 = base_y - (base_y + _k28 + _k41) + _k28 + _k35 + _k38 + _k39 + _k41 + _k42
+        + _k43;
+    let _k58 = base_x + _k9 + _k13 + _k18 - (base_x + _k13 + _k25) + _k19 + _k20 + _k24
+        + _k25;
+    let _k59 = _k57 * _k12 - 2.0 * _k58 * _k27;
+    let _k60 = 2.0 * _k44 * _k2 - 2.0 * _k33 * _k26;
+    let _k61 = 1.0 - 2.0 * (_k29 + _k11);
+    let _k62 = _k61 * _k61;
+    let _k63 = 1.0
+        / (_k45 * _k45 + _k47 + _k50 * _k50 + _k53 * _k53 + _k55 + _k56 * _k56
+            + _k59 * _k59 + _k60 * _k60 + _k62);
+    let _k64 = 2.0 * _k12 * _k54;
+    let _k65 = 2.0 * _k2 * _k61;
+    let (_k66, _k67) = ::libm::sincos(FL_KFE);
+    let (_k68, _k69) = ::libm::sincos(FL_HFE);
+    let (_k70, _k71) = ::libm::sincos(FL_HAA);
+    let _k72 = -(2.0 * _k46 * _k70) + _k71 * _k61;
+    let _k73 = 2.0 * _k68 * _k54 + _k72 * _k69;
+    let _k74 = -(0.16 * (_k66 * (2.0 * _k69 * _k54 - _k68 * _k72) + _k73 * _k67));
+    let _k75 = 0.175 * _k46;
+    let _k76 = 2.0 * _k46 * _k71 + _k70 * _k61;
+    let _k77 = 0.008 * _k76;
+    let _k78 = -base_z;
+    let _k79 = 0.014 * _k76;
+    let _k80 = 0.03745 * _k76;
+    let _k81 = -(0.16 * _k73);
+    let _k82 = 0.3892 * _k54;
+    let _k83 = base_z + _k74 + _k75 + _k77 + _k78 + _k79 + _k80 + _k81 + _k82;
+    let _k84 = 0.3892 * _k27;
+    let _k85 = 0.0875 * _k30;
+    let _k86 = -(_k30 * _k70) + 2.0 * _k33 * _k71;
+    let _k87 = 2.0 * _k68 * _k27 + _k86 * _k69;
+    let _k88 = -(0.16 * _k87);
+    let _k89 = _k30 * _k71 + 2.0 * _k33 * _k70;
+    let _k90 = 0.03745 * _k89;
+    let _k91 = -(0.16 * (_k87 * _k67 + (-(_k68 * _k86) + 2.0 * _k69 * _k27) * _k66));
+    let _k92 = 0.008 * _k89;
+    let _k93 = 0.014 * _k89;
+    let _k94 = base_y + _k84 + _k85 + _k88 + _k90 + _k40 + _k91 + _k92 + _k93;
+    let _k95 = _k30 * _k83 - 2.0 * _k46 * _k94;
+    let _k96 = 2.0 * _k33 * _k83 - _k94 * _k61;
+    let _k97 = 4.0 * _k46 * _k7;
+    let _k98 = 2.0 * _k27 * _k83 - 2.0 * _k94 * _k54;
+    let _k99 = _k64 + _k65 + _k95 * _k56 + _k60 * _k96 + _k97 + _k98 * _k45;
+    let _k100 = _k63 * _k99;
+    let _k101 = _k12 * _k12;
+    let _k102 = 4.0 * _k7 * _k7;
+    let _k103 = 4.0 * _k33 * _k2;
+    let _k104 = 2.0 * _k12 * _k27;
+    let _k105 = -(0.3892 * _k54);
+    let _k106 = 2.0 * _k46 * _k4 + _k3 * _k61;
+    let _k107 = -(0.03745 * _k106);
+    let _k108 = -(0.175 * _k46);
+    let _k109 = _k4 * _k61 - 2.0 * _k46 * _k3;
+    let _k110 = _k16 * _k109 + 2.0 * _k15 * _k54;
+    let _k111 = -(0.16 * _k110);
+    let _k112 = -(0.014 * _k106);
+    let _k113 = -(0.008 * _k106);
+    let _k114 = -(0.16 * (_k22 * (-(_k15 * _k109) + 2.0 * _k16 * _k54) + _k23 * _k110));
+    let _k115 = base_z + _k105 + _k107 + _k108 + _k78 + _k111 + _k112 + _k113 + _k114;
+    let _k116 = -(2.0 * _k7 * _k115) + 2.0 * _k46 * _k26;
+    let _k117 = 2.0 * _k30 * _k7;
+    let _k118 = base_z + _k105 + _k107 + _k108
+        - (base_z + _k105 + _k107 + _k108 + _k111 + _k112) + _k111 + _k112 + _k113
+        + _k114;
+    let _k119 = -(_k118 * _k8) + _k52 * _k106;
+    let _k120 = 4.0 * _k27 * _k54;
+    let _k121 = 2.0 * _k33 * _k61;
+    let _k122 = base_z + _k105 + _k107 + _k108 - (base_z + _k105 + _k108) + _k111 + _k112
+        + _k113 + _k114;
+    let _k123 = 2.0 * _k58 * _k54 - _k122 * _k12;
+    let _k124 = -(_k12 * _k115) + 2.0 * _k26 * _k54;
+    let _k125 = 2.0 * _k46 * _k30;
+    let _k126 = base_z + _k105 + _k107 + _k108 + _k111 + _k112 + _k113
+        - (base_z + _k105 + _k108 + _k112) + _k114;
+    let _k127 = -(_k8 * _k126) + _k49 * _k106;
+    let _k128 = -(2.0 * _k2 * _k115) + _k26 * _k61;
+    let _k129 = _k119 * _k53 + _k120 + _k56 * _k116 + _k121 + _k123 * _k59 + _k124 * _k45
+        + _k125 + _k50 * _k127 + _k60 * _k128;
+    let _k130 = _k103 + _k104 + _k95 * _k116 + _k117 - _k100 * _k129 + _k128 * _k96
+        + _k98 * _k124;
+    let _k131 = 4.0 * _k33 * _k33;
+    let _k132 = 4.0 * _k27 * _k27;
+    let _k133 = _k63 * _k129;
+    let _k134 = _k30 * _k30;
+    let _k135 = 1.0
+        / (_k131 + _k132 + _k128 * _k128 - _k133 * _k129 + _k134 + _k116 * _k116
+            + _k127 * _k127 + _k123 * _k123 + _k124 * _k124 + _k119 * _k119);
+    let _k136 = _k130 * _k135;
+    let _k137 = base_y + _k84 - (base_y + _k84 + _k85 + _k93) + _k85 + _k88 + _k90 + _k91
+        + _k92 + _k93;
+    let _k138 = base_z + _k74 + _k75 + _k77 + _k79 + _k80 - (base_z + _k75 + _k79 + _k82)
+        + _k81 + _k82;
+    let _k139 = -(_k137 * _k76) + _k89 * _k138;
+    let _k140 = _k34 * _k126 - _k48 * _k106;
+    let _k141 = -(2.0 * _k44 * _k54) + 2.0 * _k27 * _k115;
+    let _k142 = 2.0 * _k122 * _k27 - 2.0 * _k57 * _k54;
+    let _k143 = _k34 * _k118 - _k51 * _k106;
+    let _k144 = -(_k44 * _k61) + 2.0 * _k33 * _k115;
+    let _k145 = -(2.0 * _k46 * _k44) + _k30 * _k115;
+    let _k146 = _k140 * _k50 + _k64 + _k65 + _k141 * _k45 + _k142 * _k59 + _k53 * _k143
+        + _k97 + _k60 * _k144 + _k145 * _k56;
+    let _k147 = _k63 * _k146;
+    let _k148 = _k103 + _k104 + _k140 * _k127 + _k128 * _k144 + _k117 + _k145 * _k116
+        + _k119 * _k143 - _k147 * _k129 + _k141 * _k124 + _k142 * _k123;
+    let _k149 = _k148 * _k135;
+    let _k150 = 4.0 * _k2 * _k2;
+    let _k151 = -(_k100 * _k146) + _k101 + _k95 * _k145 + _k102 - _k130 * _k149
+        + _k144 * _k96 + _k150 + _k98 * _k141;
+    let _k152 = 1.0
+        / (_k142 * _k142 + _k143 * _k143 - _k148 * _k149 + _k101 + _k145 * _k145
+            + _k144 * _k144 + _k102 + _k140 * _k140 + _k150 - _k147 * _k146
+            + _k141 * _k141);
+    let _k153 = _k152 * _k151;
+    let _k154 = base_y + _k84 - (base_y + _k84 + _k85) + _k85 + _k88 + _k90 + _k91 + _k92
+        + _k93;
+    let _k155 = base_z + _k74 - (base_z + _k75 + _k82) + _k75 + _k77 + _k79 + _k80 + _k81
+        + _k82;
+    let _k156 = -(2.0 * _k154 * _k54) + 2.0 * _k155 * _k27;
+    let _k157 = 0.1946 * _k12;
+    let _k158 = 0.175 * _k7;
+    let _k159 = -(2.0 * _k7 * _k70) + 2.0 * _k2 * _k71;
+    let _k160 = _k68 * _k12 + _k69 * _k159;
+    let _k161 = -(0.16 * (_k67 * _k160 + _k66 * (_k69 * _k12 - _k68 * _k159)));
+    let _k162 = -(0.16 * _k160);
+    let _k163 = 2.0 * _k7 * _k71 + 2.0 * _k2 * _k70;
+    let _k164 = 0.014 * _k163;
+    let _k165 = 0.03745 * _k163;
+    let _k166 = 0.008 * _k163;
+    let _k167 = base_x + _k157 + _k158 + _k161 + _k162 + _k164 + _k21 + _k165 + _k166;
+    let _k168 = 2.0 * _k94 * _k2 - 2.0 * _k167 * _k33;
+    let _k169 = -(2.0 * _k167 * _k27) + _k94 * _k12;
+    let _k170 = 2.0 * _k94 * _k7 - _k167 * _k30;
+    let _k171 = _k47 + _k55 + _k60 * _k168 + _k169 * _k45 + _k170 * _k56 + _k62;
+    let _k172 = _k171 * _k63;
+    let _k173 = _k128 * _k168 + _k120 + _k121 - _k172 * _k129 + _k125 + _k170 * _k116
+        + _k169 * _k124;
+    let _k174 = base_x + _k157 + _k158 + _k161 + _k162 + _k164 + _k165
+        - (base_x + _k157 + _k158 + _k164) + _k166;
+    let _k175 = _k163 * _k137 - _k174 * _k89;
+    let _k176 = base_y + _k84 - (base_y + _k84 + _k85 + _k88 + _k90 + _k93) + _k85 + _k88
+        + _k90 + _k91 + _k92 + _k93;
+    let _k177 = base_z + _k74 - (base_z + _k75 + _k79 + _k80 + _k81 + _k82) + _k75 + _k77
+        + _k79 + _k80 + _k81 + _k82;
+    let _k178 = -(_k76 * _k176) + _k89 * _k177;
+    let _k179 = base_x + _k157 + _k158 + _k161
+        - (base_x + _k157 + _k158 + _k162 + _k164 + _k165) + _k162 + _k164 + _k165
+        + _k166;
+    let _k180 = -(_k89 * _k179) + _k163 * _k176;
+    let _k181 = base_x + _k157 + _k158 + _k161 + _k162 + _k164 - (base_x + _k157 + _k158)
+        + _k165 + _k166;
+    let _k182 = -(2.0 * _k181 * _k27) + _k154 * _k12;
+    let _k183 = -(_k172 * _k146) + _k64 - _k173 * _k149 + _k65 + _k97 + _k168 * _k144
+        + _k170 * _k145 + _k169 * _k141;
+    let _k184 = -(_k173 * _k136) + _k175 * _k139 + _k64 + _k178 * _k180 + _k65
+        + _k98 * _k169 + _k95 * _k170 + _k97 + _k182 * _k156 - _k183 * _k153
+        - _k171 * _k100 + _k168 * _k96;
+    let _k185 = _k152 * _k183;
+    let _k186 = _k173 * _k135;
+    let _k187 = 1.0
+        / (_k47 + _k55 + _k169 * _k169 - _k171 * _k172 + _k180 * _k180 + _k175 * _k175
+            - _k185 * _k183 + _k168 * _k168 + _k170 * _k170 + _k182 * _k182
+            - _k186 * _k173 + _k62);
+    let _k188 = _k184 * _k187;
+    let _k189 = 2.0 * _k46 * _k167 - 2.0 * _k7 * _k83;
+    let _k190 = -(2.0 * _k2 * _k83) + _k167 * _k61;
+    let _k191 = 2.0 * _k167 * _k54 - _k12 * _k83;
+    let _k192 = _k120 + _k189 * _k56 + _k60 * _k190 + _k121 + _k191 * _k45 + _k125;
+    let _k193 = _k63 * _k192;
+    let _k194 = _k131 + _k132 + _k189 * _k116 + _k134 - _k193 * _k129 + _k191 * _k124
+        + _k190 * _k128;
+    let _k195 = _k76 * _k179 - _k163 * _k177;
+    let _k196 = _k103 + _k104 - _k194 * _k149 + _k189 * _k145 + _k117 - _k193 * _k146
+        + _k141 * _k191 + _k190 * _k144;
+    let _k197 = -(_k163 * _k138) + _k174 * _k76;
+    let _k198 = -(_k155 * _k12) + 2.0 * _k181 * _k54;
+    let _k199 = _k120 + _k169 * _k191 + _k170 * _k189 - _k185 * _k196 + _k121
+        + _k197 * _k175 + _k125 + _k190 * _k168 - _k186 * _k194 - _k171 * _k193
+        + _k195 * _k180 + _k182 * _k198;
+    let _k200 = _k199 * _k187;
+    let _k201 = -(_k136 * _k194) + _k103 + _k104 + _k178 * _k195 + _k95 * _k189
+        + _k98 * _k191 + _k117 + _k190 * _k96 - _k196 * _k153 - _k200 * _k184
+        + _k197 * _k139 + _k198 * _k156 - _k192 * _k100;
+    let _k202 = _k152 * _k196;
+    let _k203 = _k194 * _k135;
+    let _k204 = 1.0
+        / (_k191 * _k191 + _k131 - _k202 * _k196 + _k132 + _k197 * _k197 - _k192 * _k193
+            + _k134 + _k189 * _k189 + _k190 * _k190 + _k198 * _k198 - _k199 * _k200
+            - _k194 * _k203 + _k195 * _k195);
+    let _k205 = _k201 * _k204;
+    let _k206 = -(0.0038482516772413 * _k23 * _k16) + 0.0038482516772413 * _k22 * _k15;
+    let _k207 = -(_k59 * _k127) + _k50 * _k123;
+    let _k208 = _k127 * _k53 - _k119 * _k50;
+    let _k209 = _k123 * _k53 - _k119 * _k59;
+    let _k210 = 1.0 / (_k143 * _k207 + _k142 * _k208 - _k140 * _k209);
+    let _k211 = _k210 * (_k142 * _k127 - _k140 * _k123);
+    let _k212 = _k210 * (_k142 * _k50 - _k140 * _k59);
+    let _k213 = _k210 * _k207;
+    let _k214 = _k211 * _k56 - _k212 * _k116 + _k213 * _k145;
+    let _k215 = _k210 * _k209;
+    let _k216 = _k210 * (-(_k123 * _k143) + _k142 * _k119);
+    let _k217 = _k210 * (_k142 * _k53 - _k59 * _k143);
+    let _k218 = -(_k215 * _k145) - _k216 * _k56 + _k217 * _k116;
+    let _k219 = -1.113370774032678e-5;
+    let _k220 = 0.000615720268358608 * _k23;
+    let _k221 = 2.0 * (1.113370774032678e-5 + _k220);
+    let _k222 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219
+        + _k219 + _k221;
+    let _k223 = -(3.3497340042275575e-5 * _k23);
+    let _k224 = -(0.00014411702531268668 * _k23);
+    let _k225 = -0.0002730308797879413;
+    let _k226 = -0.000273082574122304 + _k223 + _k224 + _k225;
+    let _k227 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k23;
+    let _k228 = -2.0453744565e-6 - 0.0038482516772413 * _k22;
+    let _k229 = _k16 * _k227 - _k228 * _k15;
+    let _k230 = -(3.3497340042275575e-5 * _k22);
+    let _k231 = -3.9595442777388946e-8;
+    let _k232 = -(0.00014411702531268668 * _k22);
+    let _k233 = _k230 + _k231 + _k232;
+    let _k234 = _k16 * _k226 + 0.014 * _k229 - _k15 * _k233;
+    let _k235 = _k234 * _k3;
+    let _k236 = -_k235;
+    let _k237 = _k15 * _k227;
+    let _k238 = _k228 * _k16;
+    let _k239 = -_k237 - _k238;
+    let _k240 = _k239 * _k4;
+    let _k241 = _k222 * _k4 + _k236 + 0.1946 * _k240;
+    let _k242 = 0.0005426192213171667 + _k220;
+    let _k243 = (-(_k127 * _k143) + _k140 * _k119) * _k210;
+    let _k244 = _k210 * _k208;
+    let _k245 = _k210 * (-(_k50 * _k143) + _k140 * _k53);
+    let _k246 = _k243 * _k56 + _k145 * _k244 - _k245 * _k116;
+    let _k247 = -(0.014 * _k239);
+    let _k248 = _k16 * _k233;
+    let _k249 = _k15 * _k226;
+    let _k250 = _k247 + _k248 + _k249;
+    let _k251 = -(_k218 * _k222) + _k241 - _k242 * _k214 - _k246 * _k250;
+    let (_k252, _k253) = ::libm::sincos(HL_HFE);
+    let (_k254, _k255) = ::libm::sincos(HL_KFE);
+    let _k256 = 0.00014411702531268668 * _k255;
+    let _k257 = 3.3497340042275575e-5 * _k255;
+    let _k258 = _k256 + _k257;
+    let _k259 = _k252 * _k258;
+    let _k260 = 0.0038482516772413 * _k255 * _k252 + 0.0038482516772413 * _k253 * _k254;
+    let _k261 = 0.014 * _k260;
+    let _k262 = 3.3497340042275575e-5 * _k254;
+    let _k263 = 0.00014411702531268668 * _k254;
+    let _k264 = _k262 + _k263;
+    let _k265 = _k253 * _k264;
+    let _k266 = _k259 + _k261 + _k265;
+    let _k267 = 1.0 / 0.0005426192213171667;
+    let _k268 = _k267 * _k266;
+    let _k269 = 5.03848448754259e-6 * _k255;
+    let _k270 = 0.000615720268358608 * _k255;
+    let _k271 = 2.0 * (1.113370774032678e-5 + _k270);
+    let _k272 = -(0.000615720268358608 * _k255);
+    let _k273 = _k254 * _k254;
+    let _k274 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k269 * _k255 + _k271 + _k272
+        + _k272 + 0.0005446477058047093 * _k273;
+    let _k275 = 0.0005446477058047093 * _k255;
+    let _k276 = 1.609852873477455e-7 + _k269 * _k254 - _k275 * _k254
+        - 0.000615720268358608 * _k254;
+    let _k277 = _k253 * _k276;
+    let _k278 = _k274 * _k252 + _k277;
+    let _k279 = _k278 * _k252;
+    let _k280 = 0.0005426192213171667 + _k270;
+    let _k281 = 2.0453744565e-6 - 0.0038482516772413 * _k254;
+    let _k282 = _k253 * _k281;
+    let _k283 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k255;
+    let _k284 = _k283 * _k252;
+    let _k285 = -_k282 - _k284;
+    let _k286 = 0.014 * _k285;
+    let _k287 = 0.000273082574122304 + 0.0002730308797879413 + _k256 + _k257;
+    let _k288 = _k287 * _k252;
+    let _k289 = _k262 + _k231 + _k263;
+    let _k290 = _k289 * _k253;
+    let _k291 = -(_k280 * _k268) + _k286 + _k288 + _k290;
+    let _k292 = _k267 * _k280;
+    let _k293 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219 + _k219
+            - _k292 * _k280 + _k271);
+    let _k294 = _k293 * _k291;
+    let _k295 = _k252 * _k276;
+    let _k296 = 0.001016268074265175 + 0.0013868999621022783 + _k255 * _k275 + _k271
+        + 5.03848448754259e-6 * _k273;
+    let _k297 = _k295 + _k253 * _k296;
+    let _k298 = _k253 * _k297;
+    let _k299 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k266 * _k268 + _k279 - _k291 * _k294
+            + _k298);
+    let _k300 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219
+        + _k219 + _k271;
+    let (_k301, _k302) = ::libm::sincos(HL_HAA);
+    let _k303 = _k300 * _k302;
+    let _k304 = 0.0038482516772413 * _k252 * _k254 - 0.0038482516772413 * _k253 * _k255;
+    let _k305 = -(_k264 * _k252) + _k253 * _k258 - 0.014 * _k304;
+    let _k306 = _k260 * _k302;
+    let _k307 = -(_k301 * _k305) + _k302 * _k280 + 0.1946 * _k306;
+    let _k308 = -(_k281 * _k252);
+    let _k309 = _k253 * _k283;
+    let _k310 = _k308 + _k309;
+    let _k311 = -(_k289 * _k252) - 0.014 * _k310 + _k253 * _k287;
+    let _k312 = _k311 * _k301;
+    let _k313 = -_k312;
+    let _k314 = _k285 * _k302;
+    let _k315 = 0.1946 * _k314;
+    let _k316 = _k303 - _k292 * _k307 + _k313 + _k315;
+    let _k317 = _k293 * _k316;
+    let _k318 = 0.0086740799087429 * _k302;
+    let _k319 = -(_k310 * _k301);
+    let _k320 = _k318 + _k319;
+    let _k321 = 0.1946 * _k320;
+    let _k322 = _k253 * _k274 - _k295;
+    let _k323 = -(_k296 * _k252) + _k277;
+    let _k324 = _k252 * _k322 + _k253 * _k323;
+    let _k325 = -(_k301 * _k324);
+    let _k326 = -7.02001578415e-5 + _k288 - 0.014 * (_k282 + _k284) + _k290;
+    let _k327 = _k302 * _k326;
+    let _k328 = -(_k317 * _k291) + _k321 - _k307 * _k268 + _k325 + _k327;
+    let _k329 = _k299 * _k328;
+    let _k330 = _k267 * _k307;
+    let _k331 = -(_k197 * _k180) + _k195 * _k175;
+    let _k332 = -(_k198 * _k175) + _k197 * _k182;
+    let _k333 = -(_k198 * _k180) + _k195 * _k182;
+    let _k334 = 1.0 / (_k331 * _k156 + _k178 * _k332 - _k333 * _k139);
+    let _k335 = _k334 * (-(_k156 * _k175) + _k182 * _k139);
+    let _k336 = _k334 * _k332;
+    let _k337 = _k334 * (_k198 * _k139 - _k197 * _k156);
+    let _k338 = -(_k189 * _k335) + _k336 * _k95 + _k337 * _k170;
+    let _k339 = 0.00014411702531268668 * _k66;
+    let _k340 = 3.3497340042275575e-5 * _k66;
+    let _k341 = _k339 + _k340;
+    let _k342 = _k69 * _k341;
+    let _k343 = 0.00014411702531268668 * _k67;
+    let _k344 = 3.3497340042275575e-5 * _k67;
+    let _k345 = _k343 + _k344;
+    let _k346 = _k68 * _k345;
+    let _k347 = 0.0038482516772413 * _k68 * _k67 + 0.0038482516772413 * _k69 * _k66;
+    let _k348 = 0.014 * _k347;
+    let _k349 = _k342 + _k346 + _k348;
+    let _k350 = _k334 * (-(_k139 * _k180) + _k178 * _k175);
+    let _k351 = _k334 * _k331;
+    let _k352 = _k334 * (_k178 * _k197 - _k195 * _k139);
+    let _k353 = -(_k350 * _k189) + _k95 * _k351 + _k170 * _k352;
+    let _k354 = 0.000615720268358608 * _k67;
+    let _k355 = 0.0005426192213171667 + _k354;
+    let _k356 = _k334 * (_k178 * _k182 - _k156 * _k180);
+    let _k357 = _k334 * _k333;
+    let _k358 = _k334 * (_k178 * _k198 - _k195 * _k156);
+    let _k359 = _k189 * _k356 - _k95 * _k357 - _k170 * _k358;
+    let _k360 = 0.0038482516772413 * _k68 * _k66 - 0.0038482516772413 * _k69 * _k67;
+    let _k361 = _k69 * _k345 - 0.014 * _k360 - _k68 * _k341;
+    let _k362 = _k347 * _k71;
+    let _k363 = -(_k70 * _k361) + _k71 * _k355 - 0.1946 * _k362;
+    let _k364 = -(0.0005426192213171667 * _k338) - _k349 * _k353 - _k355 * _k359 + _k363;
+    let _k365 = 0.0038482516772413 * _k23 * _k15 + 0.0038482516772413 * _k22 * _k16;
+    let _k366 = _k365 * _k4;
+    let _k367 = _k230 + _k232;
+    let _k368 = _k223 + _k224;
+    let _k369 = 0.014 * _k206 - _k15 * _k367 + _k16 * _k368;
+    let _k370 = 0.1946 * _k366 + _k242 * _k4 - _k369 * _k3;
+    let _k371 = -(0.014 * _k365);
+    let _k372 = _k16 * _k367;
+    let _k373 = _k15 * _k368;
+    let _k374 = _k371 + _k372 + _k373;
+    let _k375 = _k370 - 0.0005426192213171667 * _k214 - _k374 * _k246 - _k218 * _k242;
+    let _k376 = _k60 * _k211 - _k128 * _k212 + _k213 * _k144;
+    let _k377 = 2.0 * (1.113370774032678e-5 + _k354);
+    let _k378 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219
+        + _k219 + _k377;
+    let _k379 = 2.0453744565e-6 - 0.0038482516772413 * _k66;
+    let _k380 = _k69 * _k379;
+    let _k381 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k67;
+    let _k382 = _k68 * _k381;
+    let _k383 = -_k380 - _k382;
+    let _k384 = _k71 * _k383;
+    let _k385 = _k339 + _k231 + _k340;
+    let _k386 = 0.000273082574122304 + 0.0002730308797879413 + _k343 + _k344;
+    let _k387 = -(_k68 * _k379) + _k381 * _k69;
+    let _k388 = -(_k68 * _k385) + _k69 * _k386 - 0.014 * _k387;
+    let _k389 = _k388 * _k70;
+    let _k390 = -_k389;
+    let _k391 = _k71 * _k378 - 0.1946 * _k384 + _k390;
+    let _k392 = _k69 * _k385;
+    let _k393 = 0.014 * _k383;
+    let _k394 = _k68 * _k386;
+    let _k395 = _k392 + _k393 + _k394;
+    let _k396 = -(_k355 * _k338) + _k391 - _k359 * _k378 - _k353 * _k395;
+    let _k397 = -(_k357 * _k96) - _k358 * _k168 + _k190 * _k356;
+    let _k398 = _k260 * _k301;
+    let _k399 = -(0.0875 * _k304) + 0.1946 * _k398 + _k301 * _k280 + _k302 * _k305;
+    let _k400 = _k388 * _k71;
+    let _k401 = _k70 * _k383;
+    let _k402 = -(0.0875 * _k387) + _k70 * _k378 + _k400 - 0.1946 * _k401;
+    let _k403 = _k234 * _k4;
+    let _k404 = _k239 * _k3;
+    let _k405 = _k403 + _k222 * _k3 + 0.1946 * _k404 + 0.0875 * _k229;
+    let _k406 = _k365 * _k3;
+    let _k407 = 0.1946 * _k406 + _k242 * _k3 + 0.0875 * _k206 + _k369 * _k4;
+    let (_k408, _k409) = ::libm::sincos(FR_HAA);
+    let (_k410, _k411) = ::libm::sincos(FR_KFE);
+    let _k412 = 0.000615720268358608 * _k411;
+    let _k413 = 2.0 * (1.113370774032678e-5 + _k412);
+    let _k414 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k219 + _k219 + _k413;
+    let (_k415, _k416) = ::libm::sincos(FR_HFE);
+    let _k417 = -(3.3497340042275575e-5 * _k410);
+    let _k418 = -(0.00014411702531268668 * _k410);
+    let _k419 = _k417 + _k231 + _k418;
+    let _k420 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k411;
+    let _k421 = _k416 * _k420;
+    let _k422 = -2.0453744565e-6 - 0.0038482516772413 * _k410;
+    let _k423 = -(_k415 * _k422);
+    let _k424 = _k421 + _k423;
+    let _k425 = -(3.3497340042275575e-5 * _k411);
+    let _k426 = -(0.00014411702531268668 * _k411);
+    let _k427 = -0.000273082574122304 + _k425 + _k426 + _k225;
+    let _k428 = -(_k415 * _k419) + 0.014 * _k424 + _k416 * _k427;
+    let _k429 = _k428 * _k408;
+    let _k430 = -_k429;
+    let _k431 = _k409 * _k414 + _k430;
+    let _k432 = _k310 * _k302;
+    let _k433 = 0.0086740799087429 * _k301;
+    let _k434 = _k432 + _k433;
+    let _k435 = 0.0086740799087429 * _k70;
+    let _k436 = _k387 * _k71;
+    let _k437 = _k435 + _k436;
+    let _k438 = _k22 * _k23;
+    let _k439 = -1.609852873477455e-7;
+    let _k440 = -(0.0005446477058047093 * _k438) - 0.000615720268358608 * _k22 + _k439
+        + 5.03848448754259e-6 * _k438;
+    let _k441 = _k440 * _k15;
+    let _k442 = _k23 * _k23;
+    let _k443 = -(0.000615720268358608 * _k23);
+    let _k444 = _k22 * _k22;
+    let _k445 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k442
+        + _k443 + _k443 + 0.0005446477058047093 * _k444 + _k221;
+    let _k446 = -_k441 + _k445 * _k16;
+    let _k447 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k444 + 0.0005446477058047093 * _k442 + _k221;
+    let _k448 = _k440 * _k16;
+    let _k449 = -(_k15 * _k447) + _k448;
+    let _k450 = 0.0001647932655248012 + 0.001346088624323094 + _k16 * _k446
+        - _k449 * _k15;
+    let _k451 = -(_k450 * _k3) + _k403;
+    let _k452 = 5.03848448754259e-6 * _k66;
+    let _k453 = 0.0005446477058047093 * _k66;
+    let _k454 = 1.609852873477455e-7 + _k67 * _k452 - _k453 * _k67
+        - 0.000615720268358608 * _k66;
+    let _k455 = _k68 * _k454;
+    let _k456 = -(0.000615720268358608 * _k67);
+    let _k457 = _k67 * _k67;
+    let _k458 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k453 * _k66 + _k456 + _k456
+        + 5.03848448754259e-6 * _k457 + _k377;
+    let _k459 = -_k455 + _k69 * _k458;
+    let _k460 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k457 + _k377 + _k452 * _k66;
+    let _k461 = _k69 * _k454;
+    let _k462 = -(_k68 * _k460) + _k461;
+    let _k463 = 0.0001647932655248012 + 0.001346088624323094 + _k69 * _k459
+        - _k68 * _k462;
+    let _k464 = -(_k463 * _k70) + _k400;
+    let _k465 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k219 + _k219 + _k377;
+    let _k466 = _k465 * _k71 + _k390;
+    let _k467 = _k229 * _k4;
+    let _k468 = -(0.0086740799087429 * _k3);
+    let _k469 = _k467 + _k468;
+    let _k470 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k219 + _k219 + _k271;
+    let _k471 = _k313 + _k302 * _k470;
+    let _k472 = _k311 * _k302;
+    let _k473 = 0.0001647932655248012 + 0.001346088624323094 + _k253 * _k322
+        - _k323 * _k252;
+    let _k474 = _k472 - _k473 * _k301;
+    let _k475 = -(0.0086740799087429 * _k408);
+    let _k476 = _k424 * _k409;
+    let _k477 = _k475 + _k476;
+    let _k478 = _k410 * _k411;
+    let _k479 = -(0.0005446477058047093 * _k478) - 0.000615720268358608 * _k410 + _k439
+        + 5.03848448754259e-6 * _k478;
+    let _k480 = _k416 * _k479;
+    let _k481 = _k411 * _k411;
+    let _k482 = _k410 * _k410;
+    let _k483 = 0.001016268074265175 + 0.0013868999621022783 + _k413
+        + 0.0005446477058047093 * _k481 + 5.03848448754259e-6 * _k482;
+    let _k484 = _k480 - _k415 * _k483;
+    let _k485 = _k415 * _k479;
+    let _k486 = -(0.000615720268358608 * _k411);
+    let _k487 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k413 + _k486 + _k486
+        + 0.0005446477058047093 * _k482 + 5.03848448754259e-6 * _k481;
+    let _k488 = -_k485 + _k416 * _k487;
+    let _k489 = 0.0001647932655248012 + 0.001346088624323094 - _k415 * _k484
+        + _k416 * _k488;
+    let _k490 = _k409 * _k428;
+    let _k491 = -(_k489 * _k408) + _k490;
+    let _k492 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k219 + _k219 + _k221;
+    let _k493 = _k236 + _k492 * _k4;
+    let _k494 = _k431 * _k408 - 0.0875 * _k434 - 0.0875 * _k437 + _k451 * _k4
+        + _k464 * _k71 + _k70 * _k466 + 0.0875 * _k469 + _k301 * _k471 + _k474 * _k302
+        + 0.0875 * _k477 + _k409 * _k491 + _k493 * _k3;
+    let _k495 = _k347 * _k70;
+    let _k496 = _k70 * _k355 - 0.0875 * _k360 - 0.1946 * _k495 + _k71 * _k361;
+    let _k497 = _k449 * _k16 + _k15 * _k446;
+    let _k498 = 0.0086740799087429 * _k3 - _k467;
+    let _k499 = 7.02001578415e-5 + 0.014 * (_k238 + _k237) + _k248 + _k249;
+    let _k500 = _k499 * _k3;
+    let _k501 = _k497 * _k4 - 0.1946 * _k498 + _k500;
+    let _k502 = -_k436 - 0.0086740799087429 * _k70;
+    let _k503 = _k69 * _k462 + _k68 * _k459;
+    let _k504 = 0.0001636201578415 - 0.014 * (_k380 + _k382) + _k392 + _k394;
+    let _k505 = _k70 * _k504;
+    let _k506 = 0.1946 * _k502 + _k503 * _k71 + _k505;
+    let _k507 = _k445 * _k15 + _k448;
+    let _k508 = _k507 * _k15;
+    let _k509 = _k441 + _k16 * _k447;
+    let _k510 = _k509 * _k16;
+    let _k511 = 0.0001647932655248012 + 4.5093845e-5 + _k508 + _k510;
+    let _k512 = -(_k229 * _k3);
+    let _k513 = -(0.0086740799087429 * _k4);
+    let _k514 = _k512 + _k513;
+    let _k515 = 0.1946 * _k514;
+    let _k516 = _k499 * _k4;
+    let _k517 = _k515 + _k516 - _k497 * _k3;
+    let _k518 = -(_k218 * _k250) - _k511 * _k246 + _k517 - _k374 * _k214;
+    let _k519 = -(_k128 * _k245) + _k60 * _k243 + _k144 * _k244;
+    let _k520 = _k300 * _k301;
+    let _k521 = _k285 * _k301;
+    let _k522 = 0.1946 * _k521;
+    let _k523 = -(0.0875 * _k310);
+    let _k524 = _k520 + _k472 - _k399 * _k292 + _k522 + _k523;
+    let _k525 = -(_k190 * _k335) + _k337 * _k168 + _k336 * _k96;
+    let _k526 = _k416 * _k422;
+    let _k527 = _k415 * _k420;
+    let _k528 = -_k526 - _k527;
+    let _k529 = -(0.014 * _k528);
+    let _k530 = 0.0038482516772413 * _k416 * _k410 + 0.0038482516772413 * _k415 * _k411;
+    let _k531 = -(0.014 * _k530);
+    let _k532 = _k425 + _k426;
+    let _k533 = _k415 * _k532;
+    let _k534 = _k417 + _k418;
+    let _k535 = _k534 * _k416;
+    let _k536 = _k531 + _k533 + _k535;
+    let _k537 = _k267 * _k536;
+    let _k538 = 0.0005426192213171667 + _k412;
+    let _k539 = _k415 * _k427;
+    let _k540 = _k416 * _k419;
+    let _k541 = _k529 - _k537 * _k538 + _k539 + _k540;
+    let _k542 = _k267 * _k538;
+    let _k543 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219 + _k219
+            + _k413 - _k542 * _k538);
+    let _k544 = _k541 * _k543;
+    let _k545 = _k485 + _k416 * _k483;
+    let _k546 = _k545 * _k416;
+    let _k547 = _k480 + _k415 * _k487;
+    let _k548 = _k415 * _k547;
+    let _k549 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k541 * _k544 + _k546 + _k548
+            - _k537 * _k536);
+    let _k550 = 0.0875 * _k424;
+    let _k551 = _k528 * _k408;
+    let _k552 = -(0.1946 * _k551);
+    let _k553 = _k530 * _k408;
+    let _k554 = -(0.0038482516772413 * _k416 * _k411)
+        + 0.0038482516772413 * _k415 * _k410;
+    let _k555 = 0.014 * _k554 + _k416 * _k532 - _k534 * _k415;
+    let _k556 = -(0.1946 * _k553) + 0.0875 * _k554 + _k409 * _k555 + _k538 * _k408;
+    let _k557 = _k267 * _k556;
+    let _k558 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219
+        + _k219 + _k413;
+    let _k559 = _k558 * _k408;
+    let _k560 = _k550 + _k552 - _k538 * _k557 + _k490 + _k559;
+    let _k561 = 0.0086740799087429 * _k408;
+    let _k562 = -_k476;
+    let _k563 = _k561 + _k562;
+    let _k564 = 0.1946 * _k563;
+    let _k565 = _k416 * _k484 + _k415 * _k488;
+    let _k566 = _k409 * _k565;
+    let _k567 = -0.0001636201578415 + 0.014 * (_k526 + _k527) + _k539 + _k540;
+    let _k568 = _k567 * _k408;
+    let _k569 = -(_k544 * _k560) + _k564 + _k566 - _k536 * _k557 + _k568;
+    let _k570 = _k549 * _k569;
+    let _k571 = _k409 * _k567;
+    let _k572 = _k530 * _k409;
+    let _k573 = _k409 * _k538 - 0.1946 * _k572 - _k555 * _k408;
+    let _k574 = -(_k565 * _k408);
+    let _k575 = _k409 * _k528;
+    let _k576 = -(0.1946 * _k575);
+    let _k577 = _k267 * _k573;
+    let _k578 = _k409 * _k558;
+    let _k579 = _k576 + _k430 - _k577 * _k538 + _k578;
+    let _k580 = -(0.0086740799087429 * _k409);
+    let _k581 = -(_k424 * _k408);
+    let _k582 = _k580 + _k581;
+    let _k583 = -(0.1946 * _k582);
+    let _k584 = _k571 - _k537 * _k573 + _k574 - _k544 * _k579 + _k583;
+    let _k585 = _k543 * _k579;
+    let _k586 = _k302 * _k324;
+    let _k587 = -(0.0086740799087429 * _k301);
+    let _k588 = -_k432;
+    let _k589 = _k587 + _k588;
+    let _k590 = -(0.1946 * _k589);
+    let _k591 = _k524 * _k293;
+    let _k592 = _k301 * _k326;
+    let _k593 = _k586 + _k590 - _k399 * _k268 - _k291 * _k591 + _k592;
+    let _k594 = -(_k190 * _k350) + _k351 * _k96 + _k352 * _k168;
+    let _k595 = 0.0086740799087429 * _k71;
+    let _k596 = -(_k387 * _k70);
+    let _k597 = _k595 + _k596;
+    let _k598 = -(0.1946 * _k597);
+    let _k599 = _k71 * _k504;
+    let _k600 = _k598 - _k503 * _k70 + _k599;
+    let _k601 = _k68 * _k458 + _k461;
+    let _k602 = _k68 * _k601;
+    let _k603 = _k455 + _k69 * _k460;
+    let _k604 = _k69 * _k603;
+    let _k605 = 0.0001647932655248012 + 4.5093845e-5 + _k602 + _k604;
+    let _k606 = _k600 - _k605 * _k353 - _k349 * _k338 - _k395 * _k359;
+    let _k607 = -(_k60 * _k216) + _k217 * _k128 - _k215 * _k144;
+    let _k608 = -(_k375 * _k376) - _k396 * _k397 - _k399 * _k330
+        + (-(_k402 * _k359) - _k218 * _k405 - _k407 * _k214 + _k494 - _k496 * _k338
+            - _k501 * _k246 - _k506 * _k353) - _k518 * _k519 - _k524 * _k317
+        - _k525 * _k364 - _k570 * _k584 - _k560 * _k585 - _k329 * _k593 - _k573 * _k557
+        - _k594 * _k606 - _k251 * _k607;
+    let _k609 = 0.01169101578415 + _k282 + _k284;
+    let _k610 = 0.0875 * _k320;
+    let _k611 = 2.0 * (-(0.1946 * _k609) + _k610);
+    let _k612 = -0.01169101578415 + _k526 + _k527;
+    let _k613 = -(0.0875 * _k582);
+    let _k614 = 2.0 * (0.1946 * _k612 + _k613);
+    let _k615 = -0.01169101578415 + _k380 + _k382;
+    let _k616 = 0.0875 * _k597;
+    let _k617 = 2.0 * (0.1946 * _k615 + _k616);
+    let _k618 = -(0.0875 * _k514);
+    let _k619 = 0.01169101578415 + _k238 + _k237;
+    let _k620 = 2.0 * (_k618 - 0.1946 * _k619);
+    let _k621 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k611 + (_k463 * _k71 + _k389) * _k71
+        + (_k465 * _k70 + _k400) * _k70 + _k614 + _k302 * (_k473 * _k302 + _k312)
+        + (_k235 + _k450 * _k4) * _k4 + _k301 * (_k472 + _k301 * _k470)
+        + (_k414 * _k408 + _k490) * _k408 + _k617 + _k620 + (_k403 + _k492 * _k3) * _k3)
+        + (_k409 * (_k429 + _k409 * _k489));
+    let _k622 = _k299 * _k593;
+    let _k623 = _k267 * _k399;
+    let _k624 = _k543 * _k560;
+    let _k625 = 1.0
+        / (-(_k594 * (_k506 - _k525 * _k349 - _k594 * _k605 - _k395 * _k397))
+            - (-(_k242 * _k607) + _k407 - _k374 * _k519 - 0.0005426192213171667 * _k376)
+                * _k376
+            + (-(_k594 * _k506) - _k405 * _k607 + _k621 - _k402 * _k397 - _k496 * _k525
+                - _k407 * _k376 - _k519 * _k501) - _k593 * _k622 - _k623 * _k399
+            - (_k402 - _k594 * _k395 - _k525 * _k355 - _k397 * _k378) * _k397
+            - (-(_k242 * _k376) + _k405 - _k222 * _k607 - _k519 * _k250) * _k607
+            - _k624 * _k560
+            - _k519 * (-(_k519 * _k511) + _k501 - _k374 * _k376 - _k607 * _k250)
+            - _k570 * _k569 - _k556 * _k557
+            - _k525
+                * (_k496 - _k355 * _k397 - 0.0005426192213171667 * _k525 - _k594 * _k349)
+            - _k524 * _k591);
+    let _k626 = _k608 * _k625;
+    let _k627 = 0.0875 * _k582;
+    let _k628 = -(0.0875 * _k320);
+    let _k629 = -(0.0875 * _k597);
+    let _k630 = 0.0875 * _k514;
+    let _k631 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k611 - _k491 * _k408 + _k627 + _k627
+        - _k451 * _k3 + _k431 * _k409 + _k614 + _k71 * _k466 - _k464 * _k70 + _k628
+        + _k628)
+        + (-(_k474 * _k301) + _k617 + _k620 + _k302 * _k471 + _k629 + _k629 + _k630
+            + _k630 + _k493 * _k4);
+    let _k632 = _k549 * _k584;
+    let _k633 = 1.0
+        / (-(_k218 * _k251) - _k329 * _k328 - _k330 * _k307 - _k364 * _k338
+            - _k608 * _k626 - _k579 * _k585 - _k214 * _k375
+            + (-(_k363 * _k338) + _k631 - _k246 * _k517 - _k391 * _k359 - _k218 * _k241
+                - _k370 * _k214 - _k600 * _k353) - _k518 * _k246 - _k317 * _k316
+            - _k577 * _k573 - _k632 * _k584 - _k606 * _k353 - _k396 * _k359);
+    let _k634 = _k267 * _k530;
+    let _k635 = _k634 * _k409;
+    let _k636 = -(_k635 * _k538) + _k575;
+    let _k637 = -(2.0 * _k215 * _k2) - _k216 * _k61 + 2.0 * _k217 * _k33;
+    let _k638 = 2.0 * _k213 * _k2 - 2.0 * _k33 * _k212 + _k211 * _k61;
+    let _k639 = -(2.0 * _k33 * _k245) + 2.0 * _k2 * _k244 + _k243 * _k61;
+    let _k640 = _k514 - _k637 * _k250 - _k374 * _k638 - _k511 * _k639;
+    let _k641 = _k260 * _k267;
+    let _k642 = _k641 * _k302;
+    let _k643 = _k314 - _k642 * _k280;
+    let _k644 = _k337 * _k61 - 2.0 * _k33 * _k335 + 2.0 * _k336 * _k2;
+    let _k645 = 2.0 * _k33 * _k356 - 2.0 * _k2 * _k357 - _k358 * _k61;
+    let _k646 = _k352 * _k61 - 2.0 * _k350 * _k33 + 2.0 * _k2 * _k351;
+    let _k647 = _k384 - _k644 * _k355 - _k645 * _k378 - _k646 * _k395;
+    let _k648 = _k643 * _k293;
+    let _k649 = _k318 + _k319 - _k648 * _k291 - _k642 * _k266;
+    let _k650 = -(_k635 * _k536) - _k636 * _k544 + _k580 + _k581;
+    let _k651 = _k549 * _k650;
+    let _k652 = _k362 - _k645 * _k355 - _k349 * _k646 - 0.0005426192213171667 * _k644;
+    let _k653 = -(_k349 * _k644) + _k597 - _k645 * _k395 - _k646 * _k605;
+    let _k654 = _k636 * _k543;
+    let _k655 = -(_k374 * _k639) - 0.0005426192213171667 * _k638 - _k637 * _k242 + _k366;
+    let _k656 = _k649 * _k299;
+    let _k657 = -(_k639 * _k250) - _k222 * _k637 - _k638 * _k242 + _k240;
+    let _k658 = -(_k525 * _k652) - _k594 * _k653 - _k560 * _k654
+        + (-(_k407 * _k638) - _k496 * _k644 - _k639 * _k501 - _k637 * _k405
+            - _k506 * _k646 - _k645 * _k402) - _k655 * _k376 - _k399 * _k642
+        - _k656 * _k593 - _k643 * _k591 - _k570 * _k650 - _k556 * _k635 - _k647 * _k397
+        - _k519 * _k640 - _k657 * _k607;
+    let _k659 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k238
+        + _k237 + _k380 + _k382 + _k526 + _k282 + _k284 + _k527;
+    let _k660 = -(_k636 * _k585) - _k246 * _k640 - _k317 * _k643 - _k635 * _k573
+        - _k647 * _k359 - _k329 * _k649 - _k642 * _k307 - _k651 * _k584 - _k626 * _k658
+        - _k652 * _k338 - _k218 * _k657 - _k655 * _k214 - _k653 * _k353
+        + (-(_k370 * _k638) - _k659 - _k646 * _k600 - _k391 * _k645 - _k241 * _k637
+            - _k644 * _k363 - _k639 * _k517);
+    let _k661 = _k633 * _k660;
+    let _k662 = _k531 - 0.0875 * _k572 + _k533 + _k535;
+    let _k663 = _k217 * _k124 - _k141 * _k215 - _k216 * _k45;
+    let _k664 = -(_k212 * _k124) + _k211 * _k45 + _k213 * _k141;
+    let _k665 = _k267 * _k662;
+    let _k666 = -(0.0875 * _k575);
+    let _k667 = _k666 + _k529 - _k665 * _k538 + _k539 + _k540;
+    let _k668 = 0.0001647932655248012 + 4.5093845e-5 + _k546 + _k548 - _k665 * _k536
+        - _k544 * _k667 + _k613;
+    let _k669 = _k549 * _k668;
+    let _k670 = _k191 * _k356 - _k169 * _k358 - _k98 * _k357;
+    let _k671 = 0.0875 * _k314;
+    let _k672 = 0.0875 * _k306 + _k259 + _k261 + _k265;
+    let _k673 = _k671 + _k286 + _k288 - _k292 * _k672 + _k290;
+    let _k674 = _k141 * _k244 - _k124 * _k245 + _k243 * _k45;
+    let _k675 = -(_k191 * _k335) + _k336 * _k98 + _k337 * _k169;
+    let _k676 = -(_k350 * _k191) + _k169 * _k352 + _k98 * _k351;
+    let _k677 = _k507 * _k16 - _k509 * _k15;
+    let _k678 = _k253 * _k278 - _k297 * _k252;
+    let _k679 = _k601 * _k69 - _k68 * _k603;
+    let _k680 = _k416 * _k547 - _k415 * _k545;
+    let _k681 = _k677 * _k4 + _k302 * _k678 - 0.1946 * _k437 + _k505 + _k679 * _k71
+        + 0.1946 * _k434 + 0.1946 * _k469 + _k568 + _k500 - 0.1946 * _k477
+        + _k680 * _k409 + _k592;
+    let _k682 = _k267 * _k672;
+    let _k683 = _k392 + 0.0875 * _k384 + _k393 + _k394;
+    let _k684 = _k683 - _k676 * _k395 - _k670 * _k378 - _k355 * _k675;
+    let _k685 = -(0.0875 * _k240) + _k247 + _k248 + _k249;
+    let _k686 = -(_k222 * _k663) - _k674 * _k250 - _k664 * _k242 + _k685;
+    let _k687 = _k342 + _k346 + 0.0875 * _k362 + _k348;
+    let _k688 = -(_k349 * _k676) + _k687 - _k670 * _k355 - 0.0005426192213171667 * _k675;
+    let _k689 = _k371 - 0.0875 * _k366 + _k372 + _k373;
+    let _k690 = -(0.0005426192213171667 * _k664) - _k674 * _k374 + _k689 - _k663 * _k242;
+    let _k691 = 0.0001647932655248012 + 4.5093845e-5 + _k618 + _k508 + _k510;
+    let _k692 = -(_k674 * _k511) - _k663 * _k250 - _k374 * _k664 + _k691;
+    let _k693 = _k293 * _k673;
+    let _k694 = 0.0001647932655248012 + 4.5093845e-5 - _k672 * _k268 - _k693 * _k291
+        + _k279 + _k298 + _k610;
+    let _k695 = _k694 * _k299;
+    let _k696 = 0.0001647932655248012 + 4.5093845e-5 + _k602 + _k604 + _k616;
+    let _k697 = _k696 - _k605 * _k676 - _k670 * _k395 - _k349 * _k675;
+    let _k698 = -(_k674 * _k501) - _k496 * _k675 - _k506 * _k676 - _k670 * _k402 + _k681
+        - _k407 * _k664 - _k663 * _k405 - _k399 * _k682 - _k684 * _k397 - _k624 * _k667
+        - _k669 * _k569 - _k607 * _k686 - _k525 * _k688 - _k690 * _k376 - _k557 * _k662
+        - _k519 * _k692 - _k695 * _k593 - _k594 * _k697 - _k591 * _k673;
+    let _k699 = _k625 * _k698;
+    let _k700 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k612 + _k571 + _k598 + _k515 - _k677 * _k3
+        + _k516 - 0.0875 * _k615 + _k321 - _k301 * _k678 + _k583 + 0.0875 * _k619
+        + _k599) + (-(_k679 * _k70) - 0.0875 * _k609 + _k327 - _k680 * _k408);
+    let _k701 = -(_k665 * _k573) - _k317 * _k673
+        + (-(_k674 * _k517) + _k700 - _k663 * _k241 - _k600 * _k676 - _k363 * _k675
+            - _k370 * _k664 - _k391 * _k670) - _k218 * _k686 - _k688 * _k338
+        - _k214 * _k690 - _k585 * _k667 - _k684 * _k359 - _k584 * _k669 - _k626 * _k698
+        - _k330 * _k672 - _k328 * _k695 - _k353 * _k697 - _k692 * _k246;
+    let _k702 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k512 + _k318 + _k580 + _k595 + _k513 + _k581 + _k596 + _k319;
+    let _k703 = -(_k635 * _k662) - _k663 * _k657 - _k664 * _k655 - _k650 * _k669
+        - _k670 * _k647 - _k648 * _k673 - _k699 * _k658 - _k649 * _k695 - _k652 * _k675
+        - _k674 * _k640 - _k654 * _k667 - _k701 * _k661 - _k642 * _k672
+        + (-(_k683 * _k645) - _k644 * _k687 - _k638 * _k689 - _k685 * _k637
+            - _k646 * _k696 - _k639 * _k691 + _k702) - _k653 * _k676;
+    let _k704 = _k543 * _k667;
+    let _k705 = _k633 * _k701;
+    let _k706 = -(0.1946 * _k612);
+    let _k707 = -(0.1946 * _k615);
+    let _k708 = 0.1946 * _k619;
+    let _k709 = 0.1946 * _k609;
+    let _k710 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
+        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k611 + _k706
+        + _k706)
+        + (_k546 + _k602 + _k614 + _k279 + _k548 + _k508 + _k707 + _k707 + _k708 + _k708
+            + _k604 + _k617 + _k709 + _k709 + _k510 + _k620) + (_k298);
+    let _k711 = -(_k699 * _k698) - _k664 * _k690 - _k693 * _k673 - _k665 * _k662
+        - _k694 * _k695 - _k704 * _k667 - _k674 * _k692 - _k701 * _k705 - _k688 * _k675
+        - _k668 * _k669 - _k682 * _k672
+        + (-(_k687 * _k675) - _k685 * _k663 + _k710 - _k683 * _k670 - _k664 * _k689
+            - _k696 * _k676 - _k674 * _k691) - _k663 * _k686 - _k684 * _k670
+        - _k676 * _k697;
+    let _k712 = 1.0 / _k711;
+    let _k713 = _k703 * _k712;
+    let _k714 = _k625 * _k658;
+    let _k715 = -(_k651 * _k650) - _k638 * _k655 - _k703 * _k713 - _k656 * _k649
+        - _k637 * _k657 - _k714 * _k658 - _k572 * _k635 - _k660 * _k661
+        + (2.50000279 - _k644 * _k362 - _k514 * _k639 - _k384 * _k645 - _k646 * _k597
+            - _k637 * _k240 - _k638 * _k366) - _k644 * _k652 - _k639 * _k640
+        - _k653 * _k646 - _k306 * _k642 - _k636 * _k654 - _k645 * _k647 - _k648 * _k643;
+    let _k716 = 1.0 / _k715;
+    let _k717 = _k267 * _k554;
+    let _k718 = -(_k717 * _k538) + _k421 + _k423;
+    let _k719 = _k543 * _k718;
+    let _k720 = -(2.0 * _k358 * _k54) - _k12 * _k357 + 2.0 * _k27 * _k356;
+    let _k721 = 2.0 * _k337 * _k54 + _k336 * _k12 - 2.0 * _k27 * _k335;
+    let _k722 = 2.0 * _k352 * _k54 - 2.0 * _k350 * _k27 + _k12 * _k351;
+    let _k723 = -(_k720 * _k395) - _k349 * _k721 - _k605 * _k722;
+    let _k724 = 2.0 * _k211 * _k54 - 2.0 * _k27 * _k212 + _k213 * _k12;
+    let _k725 = 2.0 * _k217 * _k27 - _k215 * _k12 - 2.0 * _k216 * _k54;
+    let _k726 = _k12 * _k244 - 2.0 * _k27 * _k245 + 2.0 * _k243 * _k54;
+    let _k727 = _k229 - _k242 * _k724 - _k725 * _k222 - _k726 * _k250;
+    let _k728 = _k475 + _k432 + _k435 + _k467 + _k476 + _k433 + _k468 + _k436;
+    let _k729 = -(_k721 * _k355) - _k722 * _k395 + _k387 - _k720 * _k378;
+    let _k730 = -(_k544 * _k718) - _k554 * _k537;
+    let _k731 = _k549 * _k730;
+    let _k732 = -(_k304 * _k292) + _k308 + _k309;
+    let _k733 = _k293 * _k732;
+    let _k734 = -(_k304 * _k268) - _k291 * _k733;
+    let _k735 = -(_k725 * _k242) - 0.0005426192213171667 * _k724 + _k206 - _k374 * _k726;
+    let _k736 = _k267 * _k304;
+    let _k737 = -(_k511 * _k726) - _k374 * _k724 - _k725 * _k250;
+    let _k738 = -(_k349 * _k722) - 0.0005426192213171667 * _k721 - _k355 * _k720 + _k360;
+    let _k739 = -(_k725 * _k405) - _k702 - _k501 * _k726 - _k506 * _k722 - _k496 * _k721
+        - _k407 * _k724 - _k402 * _k720 - _k727 * _k607 - _k719 * _k560 - _k731 * _k569
+        - _k397 * _k729 - _k734 * _k622 - _k735 * _k376 - _k399 * _k736 - _k594 * _k723
+        - _k519 * _k737 - _k525 * _k738 - _k591 * _k732 - _k554 * _k557;
+    let _k740 = _k739 * _k625;
+    let _k741 = -(_k304 * _k330) - _k727 * _k218
+        + (-(_k391 * _k720) - _k600 * _k722 + _k728 - _k726 * _k517 - _k721 * _k363
+            - _k725 * _k241 - _k370 * _k724) - _k359 * _k729 - _k608 * _k740
+        - _k735 * _k214 - _k737 * _k246 - _k329 * _k734 - _k717 * _k573 - _k738 * _k338
+        - _k353 * _k723 - _k718 * _k585 - _k317 * _k732 - _k584 * _k731;
+    let _k742 = _k633 * _k741;
+    let _k743 = -(_k304 * _k682) - _k674 * _k737 - _k723 * _k676 - _k719 * _k667
+        - _k740 * _k698 - _k673 * _k733 - _k727 * _k663 - _k554 * _k665 - _k735 * _k664
+        - _k669 * _k730 - _k738 * _k675
+        + (-(_k725 * _k685) - _k721 * _k687 - _k683 * _k720 - _k696 * _k722
+            - _k689 * _k724 - _k726 * _k691) - _k701 * _k742 - _k734 * _k695
+        - _k670 * _k729;
+    let _k744 = -(_k719 * _k636) - _k646 * _k723 - _k661 * _k741 - _k727 * _k637
+        - _k643 * _k733 - _k644 * _k738 - _k740 * _k658 - _k713 * _k743 - _k645 * _k729
+        - _k650 * _k731 - _k735 * _k638 - _k304 * _k642 - _k639 * _k737 - _k656 * _k734
+        + (-(_k721 * _k362) - _k724 * _k366 - _k384 * _k720 - _k725 * _k240
+            - _k597 * _k722 - _k514 * _k726) - _k554 * _k635;
+    let _k745 = _k716 * _k744;
+    let _k746 = -(_k30 * _k335) + 2.0 * _k337 * _k46 + 2.0 * _k336 * _k7;
+    let _k747 = 2.0 * _k46 * _k352 + 2.0 * _k7 * _k351 - _k350 * _k30;
+    let _k748 = -(2.0 * _k7 * _k357) + _k30 * _k356 - 2.0 * _k46 * _k358;
+    let _k749 = _k502 - _k349 * _k746 - _k605 * _k747 - _k748 * _k395;
+    let _k750 = _k634 * _k408;
+    let _k751 = -(2.0 * _k46 * _k216) + _k217 * _k30 - 2.0 * _k215 * _k7;
+    let _k752 = 2.0 * _k7 * _k244 + 2.0 * _k46 * _k243 - _k30 * _k245;
+    let _k753 = -(_k30 * _k212) + 2.0 * _k213 * _k7 + 2.0 * _k46 * _k211;
+    let _k754 = _k538 * _k750 - _k551;
+    let _k755 = _k754 * _k543;
+    let _k756 = -_k406 - _k374 * _k752 - _k751 * _k242 - 0.0005426192213171667 * _k753;
+    let _k757 = _k641 * _k301;
+    let _k758 = -_k521 + _k757 * _k280;
+    let _k759 = _k293 * _k758;
+    let _k760 = -(_k751 * _k250) + _k498 - _k753 * _k374 - _k511 * _k752;
+    let _k761 = -_k404 - _k751 * _k222 - _k753 * _k242 - _k250 * _k752;
+    let _k762 = _k536 * _k750 + _k561 + _k562 - _k544 * _k754;
+    let _k763 = _k549 * _k762;
+    let _k764 = -(_k748 * _k378) - _k395 * _k747 - _k746 * _k355 - _k401;
+    let _k765 = _k587 + _k757 * _k266 + _k588 - _k291 * _k759;
+    let _k766 = _k765 * _k299;
+    let _k767 = -(_k349 * _k747) - 0.0005426192213171667 * _k746 - _k748 * _k355 - _k495;
+    let _k768 = -(_k594 * _k749) - _k560 * _k755 - _k756 * _k376 - _k524 * _k759
+        + _k556 * _k750 - _k760 * _k519
+        + (-(_k751 * _k405) + _k659 - _k501 * _k752 - _k496 * _k746 - _k748 * _k402
+            - _k506 * _k747 - _k407 * _k753) + _k757 * _k399 - _k761 * _k607
+        - _k569 * _k763 - _k764 * _k397 - _k766 * _k593 - _k767 * _k525;
+    let _k769 = _k625 * _k768;
+    let _k770 = -(_k584 * _k763) - _k626 * _k768 - _k760 * _k246 - _k761 * _k218
+        - _k329 * _k765 - _k767 * _k338
+        + (-(_k748 * _k391) - _k370 * _k753 - _k600 * _k747 - _k751 * _k241
+            - _k517 * _k752 - _k363 * _k746) - _k754 * _k585 + _k757 * _k307
+        - _k764 * _k359 - _k317 * _k758 + _k573 * _k750 - _k214 * _k756 - _k749 * _k353;
+    let _k771 = _k633 * _k770;
+    let _k772 = -(_k673 * _k759) - _k767 * _k675 - _k762 * _k669 - _k664 * _k756
+        + _k750 * _k662 - _k764 * _k670 - _k749 * _k676 - _k770 * _k705 - _k761 * _k663
+        - _k765 * _k695 - _k755 * _k667 - _k769 * _k698
+        + (-(_k687 * _k746) - _k696 * _k747 - _k753 * _k689 - _k691 * _k752
+            - _k751 * _k685 - _k748 * _k683 - _k728) - _k674 * _k760 + _k757 * _k672;
+    let _k773 = _k712 * _k772;
+    let _k774 = -(_k761 * _k637) - _k766 * _k649 - _k638 * _k756 - _k643 * _k759
+        - _k661 * _k770 - _k646 * _k749
+        + (-(_k514 * _k752) - _k751 * _k240 - _k362 * _k746 - _k748 * _k384
+            - _k597 * _k747 - _k753 * _k366) - _k650 * _k763 - _k713 * _k772
+        - _k760 * _k639 + _k642 * _k398 - _k636 * _k755 + _k572 * _k750 - _k769 * _k658
+        - _k767 * _k644 - _k764 * _k645;
+    let _k775 = _k774 * _k716;
+    let _k776 = (-(_k749 * _k747) - _k553 * _k750
+        + (2.50000279 + _k751 * _k404 - _k498 * _k752 - _k502 * _k747 + _k495 * _k746
+            + _k406 * _k753 + _k748 * _k401) - _k769 * _k768 - _k753 * _k756
+        - _k771 * _k770 - _k767 * _k746 - _k748 * _k764 - _k761 * _k751 - _k754 * _k755
+        - _k758 * _k759 - _k772 * _k773 - _k760 * _k752 - _k765 * _k766 - _k757 * _k398
+        - _k762 * _k763) + (-(_k774 * _k775));
+    let _k777 = 1.0 / _k776;
+    let _k778 = (-(_k732 * _k759) - _k742 * _k770 - _k734 * _k766 - _k746 * _k738
+        - _k727 * _k751 - _k737 * _k752 - _k773 * _k743 - _k719 * _k754 - _k774 * _k745
+        - _k762 * _k731 - _k748 * _k729 - _k735 * _k753 + _k554 * _k750
+        + (_k725 * _k404 - _k498 * _k726 - _k502 * _k722 + _k406 * _k724 + _k721 * _k495
+            + _k401 * _k720) + _k757 * _k304 - _k723 * _k747) + (-(_k740 * _k768));
+    let _k779 = _k777 * _k778;
+    let _k780 = _k712 * _k743;
+    let _k781 = _k734 * _k299;
+    let _k782 = 1.0
+        / ((-(_k720 * _k729) - _k742 * _k741 - _k745 * _k744 - _k779 * _k778
+            - _k725 * _k727 - _k780 * _k743 - _k722 * _k723 - _k734 * _k781
+            - _k304 * _k736 - _k740 * _k739 - _k732 * _k733 - _k719 * _k718
+            + (2.50000279 - _k721 * _k360 - _k725 * _k229 - _k387 * _k720
+                - _k206 * _k724) - _k735 * _k724 - _k726 * _k737 - _k554 * _k717)
+            + (-(_k731 * _k730) - _k721 * _k738));
+    let _k783 = _k286 + _k288 + _k290;
+    let _k784 = u_HL_HFE * _k783;
+    let _k785 = _k321 + _k325 + _k327;
+    let _k786 = base_wy * _k785;
+    let _k787 = u_HL_KFE * _k266;
+    let _k788 = base_vx * _k304 + base_wy * _k307 + base_vz * _k306 + u_HL_HAA * _k266
+        + 0.0005426192213171667 * u_HL_KFE + u_HL_HFE * _k280 - base_vy * _k398
+        + base_wz * _k399 + base_wx * _k672;
+    let _k789 = 0.0001647932655248012 + 4.5093845e-5 + _k279 + _k298 + _k610;
+    let _k790 = base_wx * _k789;
+    let _k791 = base_vy * _k589;
+    let _k792 = _k586 + _k590 + _k592;
+    let _k793 = base_wz * _k792;
+    let _k794 = 0.0001647932655248012 + 4.5093845e-5 + _k279 + _k298;
+    let _k795 = u_HL_HAA * _k794;
+    let _k796 = base_vz * _k314;
+    let _k797 = u_HL_KFE * _k280;
+    let _k798 = _k671 + _k286 + _k288 + _k290;
+    let _k799 = base_wx * _k798;
+    let _k800 = base_vx * _k310;
+    let _k801 = _k520 + _k472 + _k522 + _k523;
+    let _k802 = base_wz * _k801;
+    let _k803 = -(base_vy * _k521);
+    let _k804 = _k303 + _k313 + _k315;
+    let _k805 = base_wy * _k804;
+    let _k806 = u_HL_HFE * _k300;
+    let _k807 = u_HL_HAA * _k783;
+    let _k808 = _k796 + _k797 + _k799 + _k800 + _k802 + _k803 + _k805 + _k806
+        - _k292 * _k788 + _k807;
+    let _k809 = base_vz * _k320;
+    let _k810 = _k784 + _k786 + _k787 - _k788 * _k268 + _k790 + _k791 + _k793 + _k795
+        - _k808 * _k294 + _k809;
+    let _k811 = u_HR_HFE * _k242 + base_vz * _k366 + u_HR_HAA * _k374
+        + 0.0005426192213171667 * u_HR_KFE - base_vy * _k406 + base_wy * _k370
+        + base_wx * _k689 + base_vx * _k206 + base_wz * _k407;
+    let _k812 = base_vx * _k387 + base_wz * _k402 + base_wy * _k391 - base_vy * _k401
+        + base_vz * _k384 + u_FL_HFE * _k378 + base_wx * _k683 + u_FL_HAA * _k395
+        + u_FL_KFE * _k355;
+    let _k813 = -(base_vy * _k404) + base_wx * _k685 + base_wz * _k405 + u_HR_HAA * _k250
+        + u_HR_HFE * _k222 + base_vx * _k229 + u_HR_KFE * _k242 + base_vz * _k240
+        + base_wy * _k241;
+    let _k814 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k573 + u_FR_HAA * _k536
+        - base_vy * _k553 + base_wx * _k662 + base_vz * _k572 + base_vx * _k554
+        + base_wz * _k556 + u_FR_HFE * _k538;
+    let _k815 = _k576 + _k430 + _k578;
+    let _k816 = base_wy * _k815;
+    let _k817 = base_vz * _k575;
+    let _k818 = -(base_vy * _k551);
+    let _k819 = base_vx * _k424;
+    let _k820 = u_FR_HFE * _k558;
+    let _k821 = _k666 + _k529 + _k539 + _k540;
+    let _k822 = base_wx * _k821;
+    let _k823 = u_FR_KFE * _k538;
+    let _k824 = _k529 + _k539 + _k540;
+    let _k825 = u_FR_HAA * _k824;
+    let _k826 = _k550 + _k552 + _k490 + _k559;
+    let _k827 = base_wz * _k826;
+    let _k828 = _k816 + _k817 + _k818 + _k819 + _k820 + _k822 - _k542 * _k814 + _k823
+        + _k825 + _k827;
+    let _k829 = u_FL_HFE * _k395 + base_wx * _k696 + base_wz * _k506 + u_FL_KFE * _k349
+        + base_wy * _k600 + base_vz * _k597 + u_FL_HAA * _k605 + base_vy * _k502;
+    let _k830 = base_wy * _k517 + u_HR_KFE * _k374 + base_wx * _k691 + u_HR_HFE * _k250
+        + base_vy * _k498 + base_wz * _k501 + u_HR_HAA * _k511 + base_vz * _k514;
+    let _k831 = base_wx * _k687 + u_FL_HFE * _k355 + base_wz * _k496 + u_FL_HAA * _k349
+        + base_wy * _k363 + base_vx * _k360 + 0.0005426192213171667 * u_FL_KFE
+        + base_vz * _k362 - base_vy * _k495;
+    let _k832 = _k571 + _k574 + _k583;
+    let _k833 = (base_wx * _k700 - base_vz * _k659 + u_FL_KFE * _k363 + u_FL_HFE * _k391
+        + u_HL_KFE * _k307 + u_FR_HFE * _k815 + u_FR_HAA * _k832 + u_HR_HFE * _k241
+        + u_FL_HAA * _k600 + base_vx * _k728 + base_wy * _k631 + u_HL_HFE * _k804
+        + u_HL_HAA * _k785 + u_HR_KFE * _k370 + u_HR_HAA * _k517 + base_wz * _k494)
+        + (u_FR_KFE * _k573);
+    let _k834 = 0.0001647932655248012 + 4.5093845e-5 + _k546 + _k548 + _k613;
+    let _k835 = base_wx * _k834;
+    let _k836 = base_vz * _k582;
+    let _k837 = base_vy * _k563;
+    let _k838 = base_wy * _k832;
+    let _k839 = u_FR_KFE * _k536;
+    let _k840 = _k564 + _k566 + _k568;
+    let _k841 = base_wz * _k840;
+    let _k842 = 0.0001647932655248012 + 4.5093845e-5 + _k546 + _k548;
+    let _k843 = u_FR_HAA * _k842;
+    let _k844 = u_FR_HFE * _k824;
+    let _k845 = -(_k537 * _k814) - _k544 * _k828 + _k835 + _k836 + _k837 + _k838 + _k839
+        + _k841 + _k843 + _k844;
+    let _k846 = (u_FR_KFE * _k556 + u_HR_KFE * _k407 + u_FR_HFE * _k826
+        + u_FL_HFE * _k402 + u_HL_HFE * _k801 + base_wx * _k681 + u_FL_KFE * _k496
+        + base_wz * _k621 + u_HR_HAA * _k501 + u_HR_HFE * _k405 - base_vx * _k702
+        + base_vy * _k659 + u_FL_HAA * _k506 + u_HL_HAA * _k792 + base_wy * _k494
+        + u_HL_KFE * _k399) + (u_FR_HAA * _k840);
+    let _k847 = -(_k808 * _k591) - _k814 * _k557 - _k570 * _k845 + _k846 - _k623 * _k788
+        - _k594 * _k829 - _k519 * _k830 - _k811 * _k376 - _k525 * _k831 - _k397 * _k812
+        - _k624 * _k828 - _k810 * _k622 - _k813 * _k607;
+    let _k848 = -(_k214 * _k811) - _k359 * _k812 - _k808 * _k317 - _k828 * _k585
+        - _k329 * _k810 - _k218 * _k813 - _k829 * _k353 - _k577 * _k814 - _k830 * _k246
+        - _k831 * _k338 + _k833 - _k330 * _k788 - _k847 * _k626 - _k845 * _k632;
+    let _k849 = (u_FL_KFE * _k687 + u_FR_HAA * _k834 + u_HR_HAA * _k691
+        + u_FL_HAA * _k696 + u_FR_HFE * _k821 + base_wx * _k710 + u_HR_KFE * _k689
+        + base_wy * _k700 + base_vz * _k702 + u_FR_KFE * _k662 + u_HR_HFE * _k685
+        + u_FL_HFE * _k683 + u_HL_KFE * _k672 + base_wz * _k681 + u_HL_HAA * _k789
+        - base_vy * _k728) + (u_HL_HFE * _k798);
+    let _k850 = -(_k847 * _k699) - _k845 * _k669 - _k664 * _k811 - _k665 * _k814
+        - _k695 * _k810 - _k813 * _k663 - _k670 * _k812 - _k674 * _k830 - _k682 * _k788
+        - _k704 * _k828 + _k849 - _k829 * _k676 - _k831 * _k675 - _k848 * _k705
+        - _k693 * _k808;
+    let _k851 = -(base_wy * _k659) + base_wx * _k702 + u_FL_HFE * _k384
+        + u_FR_HFE * _k575 + u_FL_HAA * _k597 + u_HL_KFE * _k306 + u_HR_KFE * _k366
+        + 2.50000279 * base_vz + u_HL_HFE * _k314 + u_HR_HAA * _k514 + u_HL_HAA * _k320
+        + u_HR_HFE * _k240 + u_FR_HAA * _k582 + u_FL_KFE * _k362 + u_FR_KFE * _k572;
+    let _k852 = -(_k828 * _k654) - _k814 * _k635 - _k661 * _k848 - _k651 * _k845
+        - _k648 * _k808 - _k642 * _k788 - _k713 * _k850 - _k656 * _k810 - _k813 * _k637
+        + _k851 - _k639 * _k830 - _k645 * _k812 - _k638 * _k811 - _k831 * _k644
+        - _k646 * _k829 - _k847 * _k714;
+    let _k853 = u_FR_HAA * _k563 - u_FL_KFE * _k495 - u_HR_KFE * _k406 + base_wz * _k659
+        + u_HL_HAA * _k589 - base_wx * _k728 - u_HL_KFE * _k398 - u_FR_HFE * _k551
+        + u_FL_HAA * _k502 + u_HR_HAA * _k498 + 2.50000279 * base_vy - u_HL_HFE * _k521
+        - u_FL_HFE * _k401 - u_FR_KFE * _k553 - u_HR_HFE * _k404;
+    let _k854 = (-(_k766 * _k810) - _k753 * _k811 - _k748 * _k812 - _k813 * _k751
+        - _k808 * _k759 + _k814 * _k750 - _k852 * _k775 - _k831 * _k746 - _k769 * _k847
+        + _k757 * _k788 + _k853 - _k773 * _k850 - _k845 * _k763 - _k830 * _k752
+        - _k771 * _k848 - _k829 * _k747) + (-(_k828 * _k755));
+    let _k855 = u_HR_KFE * _k206 + u_HL_KFE * _k304 + 2.50000279 * base_vx
+        + u_HL_HFE * _k310 - base_wz * _k702 + u_FR_HFE * _k424 + u_FL_KFE * _k360
+        + u_FR_KFE * _k554 + base_wy * _k728 + u_FL_HFE * _k387 + u_HR_HFE * _k229;
+    let _k856 = _k782
+        * ((-(_k781 * _k810) - _k779 * _k854 - _k808 * _k733 - _k725 * _k813
+            - _k742 * _k848 - _k719 * _k828 - _k736 * _k788 - _k830 * _k726
+            - _k717 * _k814 - _k852 * _k745 + _k855 - _k724 * _k811 - _k831 * _k721
+            - _k740 * _k847 - _k829 * _k722 - _k845 * _k731)
+            + (-(_k720 * _k812) - _k780 * _k850));
+    let _k857 = -(_k779 * _k856) + _k777 * _k854;
+    let _k858 = -(_k745 * _k856) - _k775 * _k857 + _k852 * _k716;
+    let _k859 = -(_k773 * _k857) - _k780 * _k856 + _k712 * _k850 - _k713 * _k858;
+    let _k860 = -(_k661 * _k858) + _k633 * _k848 - _k859 * _k705 - _k742 * _k856
+        - _k771 * _k857;
+    let _k861 = -(_k740 * _k856) - _k769 * _k857 - _k626 * _k860 + _k847 * _k625
+        - _k858 * _k714 - _k699 * _k859;
+    let _k862 = -(_k857 * _k752) - _k860 * _k246 - _k674 * _k859 - _k858 * _k639
+        - _k726 * _k856 - _k519 * _k861;
+    let _k863 = -(_k725 * _k856) - _k858 * _k637 - _k861 * _k607 - _k751 * _k857
+        - _k663 * _k859 - _k218 * _k860;
+    let _k864 = -(_k753 * _k857) - _k664 * _k859 - _k638 * _k858 - _k861 * _k376
+        - _k856 * _k724 - _k860 * _k214;
+    let _k865 = -(_k689 * _k859 + _k206 * _k856 + _k858 * _k366 + _k374 * _k862
+        + _k863 * _k242 + 0.0005426192213171667 * _k864 - _k406 * _k857 + _k407 * _k861
+        + _k370 * _k860) + _k811;
+    let _k866 = _k813
+        - (_k229 * _k856 + _k241 * _k860 + _k863 * _k222 + _k242 * _k864 - _k404 * _k857
+            + _k405 * _k861 + _k250 * _k862 + _k858 * _k240 + _k685 * _k859);
+    let _k867 = _k299 * _k810 - _k861 * _k622 - _k781 * _k856 - _k695 * _k859
+        - _k329 * _k860 - _k766 * _k857 - _k656 * _k858;
+    let _k868 = -(_k648 * _k858) - _k591 * _k861 + _k808 * _k293 - _k317 * _k860
+        - _k759 * _k857 - _k693 * _k859 - _k733 * _k856 - _k867 * _k294;
+    let _k869 = -(_k868 * _k292) - _k682 * _k859 - _k736 * _k856 - _k867 * _k268
+        + _k267 * _k788 - _k858 * _k642 + _k757 * _k857 - _k330 * _k860 - _k623 * _k861;
+    let _k870 = _k788
+        - (_k306 * _k858 + 0.0005426192213171667 * _k869 + _k860 * _k307 + _k868 * _k280
+            + _k304 * _k856 - _k857 * _k398 + _k399 * _k861 + _k266 * _k867
+            + _k672 * _k859);
+    let _k871 = _k796 + _k797 + _k799 + _k800 + _k802 + _k803 + _k805 + _k806 + _k807
+        - _k870 * _k292
+        - (_k801 * _k861 + _k798 * _k859 - _k521 * _k857 + _k310 * _k856 + _k860 * _k804
+            + _k858 * _k314 + _k867 * _k783 + _k868 * _k300 + _k869 * _k280);
+    let _k872 = -(_k856 * _k731) - _k860 * _k632 - _k570 * _k861 - _k858 * _k651
+        - _k857 * _k763 - _k669 * _k859 + _k549 * _k845;
+    let _k873 = -(_k544 * _k872) - _k719 * _k856 - _k704 * _k859 - _k755 * _k857
+        - _k624 * _k861 + _k828 * _k543 - _k860 * _k585 - _k858 * _k654;
+    let _k874 = -(_k577 * _k860) - _k858 * _k635 - _k717 * _k856 + _k267 * _k814
+        - _k665 * _k859 - _k537 * _k872 - _k861 * _k557 - _k542 * _k873 + _k857 * _k750;
+    let _k875 = _k814
+        - (_k872 * _k536 + _k556 * _k861 + _k572 * _k858 + _k859 * _k662 + _k554 * _k856
+            + _k860 * _k573 + 0.0005426192213171667 * _k874 + _k873 * _k538
+            - _k553 * _k857);
+    let _k876 = -(_k542 * _k875)
+        + (_k816 + _k817 + _k818 + _k819 + _k820 + _k822 + _k823 + _k825 + _k827)
+        - (_k558 * _k873 + _k874 * _k538 + _k821 * _k859 + _k824 * _k872 + _k815 * _k860
+            - _k551 * _k857 + _k826 * _k861 + _k858 * _k575 + _k424 * _k856);
+    let _k877 = -(_k746 * _k857) - _k644 * _k858 - _k675 * _k859 - _k525 * _k861
+        - _k860 * _k338 - _k721 * _k856;
+    let _k878 = -(_k594 * _k861) - _k353 * _k860 - _k646 * _k858 - _k857 * _k747
+        - _k676 * _k859 - _k722 * _k856;
+    let _k879 = -(_k861 * _k397) - _k748 * _k857 - _k856 * _k720 - _k670 * _k859
+        - _k860 * _k359 - _k858 * _k645;
+    let _k880 = _k829
+        - (_k506 * _k861 + _k600 * _k860 + _k597 * _k858 + _k502 * _k857 + _k605 * _k878
+            + _k879 * _k395 + _k696 * _k859 + _k877 * _k349);
+    let _k881 = _k784 + _k786 + _k787 + _k790 + _k791 + _k793 + _k795 + _k809
+        - (_k589 * _k857 + _k868 * _k783 + _k858 * _k320 + _k860 * _k785 + _k867 * _k794
+            + _k789 * _k859 + _k792 * _k861 + _k869 * _k266) - _k870 * _k268
+        - _k871 * _k294;
+    let _k882 = -(_k691 * _k859 + _k374 * _k864 + _k863 * _k250 + _k860 * _k517
+        + _k498 * _k857 + _k511 * _k862 + _k514 * _k858 + _k501 * _k861) + _k830;
+    let _k883 = -(_k391 * _k860 + _k861 * _k402 + _k879 * _k378 + _k384 * _k858
+        + _k395 * _k878 + _k877 * _k355 - _k401 * _k857 + _k387 * _k856 + _k683 * _k859)
+        + _k812;
+    let _k884 = _k835 + _k836 + _k837 + _k838 + _k839 + _k841 + _k843 + _k844
+        - _k544 * _k876 - _k537 * _k875
+        - (_k874 * _k536 + _k858 * _k582 + _k842 * _k872 + _k834 * _k859 + _k563 * _k857
+            + _k832 * _k860 + _k840 * _k861 + _k824 * _k873);
+    let _k885 = _k831
+        - (_k496 * _k861 + _k360 * _k856 + 0.0005426192213171667 * _k877 - _k495 * _k857
+            + _k687 * _k859 + _k879 * _k355 + _k860 * _k363 + _k858 * _k362
+            + _k349 * _k878);
+    let _k886 = _k846
+        - ((_k792 * _k867 + _k494 * _k860 + _k840 * _k872 + _k407 * _k864 + _k501 * _k862
+            + _k496 * _k877 + _k879 * _k402 + _k863 * _k405 + _k868 * _k801
+            + _k399 * _k869 + _k826 * _k873 + _k556 * _k874 + _k659 * _k857
+            + _k681 * _k859 + _k621 * _k861 + _k506 * _k878) + (-(_k856 * _k702)))
+        - _k881 * _k622 - _k865 * _k376 - _k519 * _k882 - _k875 * _k557 - _k624 * _k876
+        - _k883 * _k397 - _k623 * _k870 - _k570 * _k884 - _k607 * _k866 - _k594 * _k880
+        - _k525 * _k885 - _k871 * _k591;
+    let _k887 = -(_k585 * _k876) - _k218 * _k866
+        + (-((_k877 * _k363 + _k631 * _k860 + _k517 * _k862 + _k600 * _k878
+            + _k869 * _k307 + _k494 * _k861 + _k874 * _k573 + _k370 * _k864
+            + _k867 * _k785 + _k391 * _k879 + _k728 * _k856 + _k868 * _k804
+            - _k659 * _k858 + _k832 * _k872 + _k863 * _k241 + _k815 * _k873)
+            + (_k700 * _k859)) + _k833) - _k353 * _k880 - _k577 * _k875 - _k870 * _k330
+        - _k881 * _k329 - _k214 * _k865 - _k626 * _k886 - _k632 * _k884 - _k885 * _k338
+        - _k871 * _k317 - _k883 * _k359 - _k882 * _k246;
+    let _k888 = -(_k881 * _k695) - _k675 * _k885 - _k674 * _k882
+        + (-((_k710 * _k859 + _k863 * _k685 + _k789 * _k867 + _k874 * _k662
+            + _k691 * _k862 + _k696 * _k878 + _k689 * _k864 + _k872 * _k834
+            + _k877 * _k687 - _k728 * _k857 + _k858 * _k702 + _k821 * _k873
+            + _k869 * _k672 + _k868 * _k798 + _k861 * _k681 + _k879 * _k683)
+            + (_k700 * _k860)) + _k849) - _k663 * _k866 - _k693 * _k871 - _k682 * _k870
+        - _k699 * _k886 - _k883 * _k670 - _k705 * _k887 - _k704 * _k876 - _k664 * _k865
+        - _k669 * _k884 - _k676 * _k880 - _k875 * _k665;
+    let _k889 = -(_k871 * _k648) - _k646 * _k880 - _k714 * _k886 - _k875 * _k635
+        - _k713 * _k888 - _k639 * _k882 - _k651 * _k884 - _k876 * _k654 - _k644 * _k885
+        - _k638 * _k865 - _k881 * _k656 - _k642 * _k870
+        + (-(_k597 * _k878 + _k306 * _k869 + _k873 * _k575 + _k572 * _k874
+            + _k872 * _k582 + _k879 * _k384 + _k514 * _k862 + 2.50000279 * _k858
+            + _k864 * _k366 - _k659 * _k860 + _k867 * _k320 + _k702 * _k859
+            + _k863 * _k240 + _k877 * _k362 + _k868 * _k314) + _k851) - _k661 * _k887
+        - _k883 * _k645 - _k637 * _k866;
+    let _k890 = (-(_k771 * _k887)
+        + (_k853
+            - (-(_k879 * _k401) - _k551 * _k873 - _k877 * _k495 - _k406 * _k864
+                - _k728 * _k859 - _k874 * _k553 + _k872 * _k563 + _k659 * _k861
+                - _k521 * _k868 + _k498 * _k862 - _k869 * _k398 + _k589 * _k867
+                + 2.50000279 * _k857 - _k863 * _k404 + _k502 * _k878)) - _k889 * _k775
+        - _k753 * _k865 + _k757 * _k870 - _k871 * _k759 - _k746 * _k885 - _k748 * _k883
+        - _k769 * _k886 - _k881 * _k766 - _k755 * _k876 - _k773 * _k888 - _k747 * _k880
+        + _k875 * _k750 - _k751 * _k866 - _k884 * _k763) + (-(_k882 * _k752));
+    let _k891 = (-(_k724 * _k865) - _k725 * _k866 - _k871 * _k733 - _k719 * _k876
+        - _k742 * _k887 - _k779 * _k890
+        + (_k855
+            - (_k869 * _k304 + _k879 * _k387 - _k861 * _k702 + _k863 * _k229
+                + 2.50000279 * _k856 + _k554 * _k874 + _k728 * _k860 + _k424 * _k873
+                + _k877 * _k360 + _k206 * _k864 + _k310 * _k868)) - _k882 * _k726
+        - _k740 * _k886 - _k889 * _k745 - _k883 * _k720 - _k717 * _k875 - _k721 * _k885
+        - _k780 * _k888 - _k731 * _k884 - _k736 * _k870)
+        + (-(_k881 * _k781) - _k722 * _k880);
+    let _k892 = _k891 * _k782;
+    let _k893 = -(_k779 * _k892) + _k777 * _k890;
+    let _k894 = _k889 * _k716 - _k893 * _k775 - _k745 * _k892;
+    let _k895 = -(_k893 * _k773) - _k713 * _k894 - _k780 * _k892 + _k712 * _k888;
+    let _k896 = -(_k895 * _k705) - _k771 * _k893 - _k742 * _k892 - _k661 * _k894
+        + _k633 * _k887;
+    let _k897 = _k860 + _k896;
+    let _k898 = _k858 + _k894;
+    let _k899 = _k895 + _k859;
+    let _k900 = -(_k626 * _k896) - _k714 * _k894 - _k895 * _k699 - _k740 * _k892
+        + _k625 * _k886 - _k769 * _k893;
+    let _k901 = _k900 + _k861;
+    let _k902 = _k856 + _k892;
+    let _k903 = _k893 + _k857;
+    let _k904 = -u_HR_KFE
+        + (-(_k214 * _k897) - _k638 * _k898 - _k664 * _k899 - _k901 * _k376
+            - _k724 * _k902 - _k753 * _k903);
+    let _k905 = -(_k895 * _k695) - _k781 * _k892 - _k766 * _k893 + _k881 * _k299
+        - _k900 * _k622 - _k329 * _k896 - _k656 * _k894;
+    let _k906 = -(_k591 * _k900) - _k733 * _k892 - _k905 * _k294 - _k893 * _k759
+        - _k648 * _k894 - _k317 * _k896 + _k871 * _k293 - _k693 * _k895;
+    let _k907 = _k869
+        + (-(_k736 * _k892) - _k905 * _k268 - _k895 * _k682 + _k757 * _k893
+            - _k330 * _k896 - _k623 * _k900 - _k642 * _k894 - _k292 * _k906
+            + _k267 * _k870) - u_HL_KFE;
+    let _k908 = -u_HL_HFE + (_k868 + _k906);
+    let _k909 = _k901 - base_wz;
+    let _k910 = -u_HR_HFE
+        + (-(_k751 * _k903) - _k663 * _k899 - _k218 * _k897 - _k637 * _k898
+            - _k725 * _k902 - _k901 * _k607);
+    let _k911 = -(_k731 * _k892) - _k893 * _k763 - _k651 * _k894 - _k632 * _k896
+        - _k895 * _k669 - _k570 * _k900 + _k549 * _k884;
+    let _k912 = -(_k624 * _k900) - _k654 * _k894 + _k543 * _k876 - _k544 * _k911
+        - _k895 * _k704 - _k585 * _k896 - _k893 * _k755 - _k719 * _k892;
+    let _k913 = -(_k542 * _k912) + _k267 * _k875 - _k895 * _k665 + _k893 * _k750
+        - _k900 * _k557 - _k537 * _k911 - _k717 * _k892 - _k577 * _k896 - _k635 * _k894
+        + _k874 - u_FR_KFE;
+    let _k914 = -u_FL_HFE
+        + (-(_k901 * _k397) - _k720 * _k902 - _k748 * _k903 - _k645 * _k898
+            - _k899 * _k670 - _k897 * _k359);
+    let _k915 = -base_wy + _k897;
+    let _k916 = _k912 + _k873 - u_FR_HFE;
+    let _k917 = -(_k525 * _k901) - _k897 * _k338 - _k899 * _k675 - _k746 * _k903
+        - _k644 * _k898 - _k721 * _k902 - u_FL_KFE;
+    let _k918 = -base_vx + _k902;
+    let _k919 = _k206 * _k904 + _k304 * _k907 + _k310 * _k908 - _k909 * _k702
+        + _k229 * _k910 + _k554 * _k913 + _k914 * _k387 + _k728 * _k915 + _k424 * _k916
+        + _k917 * _k360 + 2.50000279 * _k918;
+    let _k920 = _k12 * _k919;
+    let _k921 = -u_FR_HAA + (_k872 + _k911);
+    let _k922 = -u_HL_HAA + (_k905 + _k867);
+    let _k923 = -(_k674 * _k899) - _k726 * _k902 - _k246 * _k897 - _k903 * _k752
+        - _k639 * _k898 - _k519 * _k901 - u_HR_HAA;
+    let _k924 = -base_vy + _k903;
+    let _k925 = _k899 - base_wx;
+    let _k926 = -(_k722 * _k902) - _k899 * _k676 - _k353 * _k897 - _k646 * _k898
+        - _k903 * _k747 - _k594 * _k901 - u_FL_HAA;
+    let _k927 = (_k840 * _k921 + _k916 * _k826 + _k792 * _k922 + _k407 * _k904
+        + _k621 * _k909 + _k908 * _k801 - _k702 * _k918 + _k501 * _k923 + _k494 * _k915
+        + _k659 * _k924 + _k556 * _k913 + _k399 * _k907 + _k917 * _k496 + _k914 * _k402
+        + _k925 * _k681 + _k910 * _k405) + (_k506 * _k926);
+    let _k928 = -base_vz + _k898;
+    let _k929 = -(_k495 * _k924) + _k360 * _k918 + _k914 * _k355 + _k349 * _k926
+        + _k925 * _k687 + _k496 * _k909 + _k363 * _k915 + _k928 * _k362
+        + 0.0005426192213171667 * _k917;
+    let _k930 = (_k909 * _k681 + _k925 * _k710 + _k923 * _k691 + _k928 * _k702
+        + _k916 * _k821 + _k700 * _k915 + _k922 * _k789 + _k696 * _k926 + _k913 * _k662
+        + _k917 * _k687 + _k921 * _k834 + _k907 * _k672 + _k689 * _k904 - _k728 * _k924
+        + _k910 * _k685 + _k914 * _k683) + (_k908 * _k798);
+    let _k931 = -(_k659 * _k915) + _k597 * _k926 + 2.50000279 * _k928 + _k314 * _k908
+        + _k917 * _k362 + _k921 * _k582 + _k306 * _k907 + _k514 * _k923 + _k925 * _k702
+        + _k916 * _k575 + _k904 * _k366 + _k572 * _k913 + _k910 * _k240 + _k922 * _k320
+        + _k914 * _k384;
+    let _k932 = 2.0 * _k931 * _k2;
+    let _k933 = _k931 * _k61;
+    let _k934 = (_k916 * _k815 + _k907 * _k307 + _k923 * _k517 + _k832 * _k921
+        + _k922 * _k785 + _k908 * _k804 + _k917 * _k363 + _k631 * _k915 + _k494 * _k909
+        + _k913 * _k573 + _k728 * _k918 + _k914 * _k391 + _k370 * _k904 - _k659 * _k928
+        + _k925 * _k700 + _k600 * _k926) + (_k910 * _k241);
+    let _k935 = 2.0 * _k27 * _k919;
+    let _k936 = _k242 * _k904 + _k925 * _k685 + _k405 * _k909 + _k910 * _k222
+        + _k928 * _k240 + _k229 * _k918 + _k241 * _k915 - _k404 * _k924 + _k923 * _k250;
+    let _k937 = _k928 * _k366 + 0.0005426192213171667 * _k904 + _k374 * _k923
+        + _k910 * _k242 + _k925 * _k689 + _k407 * _k909 - _k406 * _k924 + _k206 * _k918
+        + _k370 * _k915;
+    let _k938 = _k498 * _k924 + _k925 * _k691 + _k910 * _k250 + _k514 * _k928
+        + _k501 * _k909 + _k374 * _k904 + _k517 * _k915 + _k511 * _k923;
+    let _k939 = _k659 * _k909 - _k914 * _k401 + _k589 * _k922 + _k498 * _k923
+        + _k502 * _k926 - _k907 * _k398 - _k910 * _k404 - _k521 * _k908 - _k406 * _k904
+        - _k913 * _k553 + 2.50000279 * _k924 - _k551 * _k916 - _k917 * _k495
+        + _k921 * _k563 - _k925 * _k728;
+    let _k940 = 2.0 * _k939 * _k46;
+    let _k941 = 2.0 * _k919 * _k54;
+    let _k942 = _k933 + _k937 * _k53 + _k934 * _k56 + _k59 * _k938 + _k930 * _k45
+        + _k50 * _k936 + _k940 + _k941 + _k927 * _k60;
+    let _k943 = 2.0 * _k931 * _k33;
+    let _k944 = _k939 * _k30;
+    let _k945 = _k934 * _k116 + _k935 + _k927 * _k128 + _k936 * _k127 - _k133 * _k942
+        + _k930 * _k124 + _k943 + _k123 * _k938 + _k944 + _k119 * _k937;
+    let _k946 = 2.0 * _k939 * _k7;
+    let _k947 = _k920 + _k932 + _k141 * _k930 + _k934 * _k145 - _k945 * _k149
+        + _k142 * _k938 + _k927 * _k144 + _k946 - _k147 * _k942 + _k937 * _k143
+        + _k140 * _k936;
+    let _k948 = _k917 * _k355 + _k914 * _k378 + _k391 * _k915 - _k401 * _k924
+        + _k909 * _k402 + _k928 * _k384 + _k387 * _k918 + _k395 * _k926 + _k683 * _k925;
+    let _k949 = _k928 * _k597 + _k502 * _k924 + _k914 * _k395 + _k917 * _k349
+        + _k506 * _k909 + _k600 * _k915 + _k925 * _k696 + _k605 * _k926;
+    let _k950 = _k933 - _k185 * _k947 - _k172 * _k942 + _k948 * _k175 + _k929 * _k180
+        + _k169 * _k930 + _k927 * _k168 + _k182 * _k949 + _k940 - _k945 * _k186
+        + _k170 * _k934 + _k941;
+    let _k951 = -(_k193 * _k942) + _k927 * _k190 + _k197 * _k948 + _k934 * _k189 + _k935
+        + _k195 * _k929 - _k950 * _k200 + _k943 - _k947 * _k202 + _k949 * _k198 + _k944
+        - _k945 * _k203 + _k930 * _k191;
+    let _k952 = 1.0
+        / (-(_k100 * _k99) + _k98 * _k98 + _k101 + _k102 - _k136 * _k130 + _k139 * _k139
+            + _k96 * _k96 - _k151 * _k153 + _k156 * _k156 + _k150 - _k188 * _k184
+            + _k178 * _k178 + _k95 * _k95 - _k205 * _k201)
+        * (_k920 + _k927 * _k96 + _k178 * _k929 + _k98 * _k930 + _k932 - _k188 * _k950
+            - _k945 * _k136 - _k951 * _k205 - _k947 * _k153 - _k100 * _k942 + _k946
+            + _k95 * _k934 + _k949 * _k156 + _k948 * _k139);
+    let _k953 = _k951 * _k204 - _k952 * _k205;
+    let _k954 = -(_k200 * _k953) - _k188 * _k952 + _k950 * _k187;
+    let _k955 = -(_k202 * _k953) + _k947 * _k152 - _k185 * _k954 - _k952 * _k153;
+    let _k956 = -(_k955 * _k149) + _k945 * _k135 - _k186 * _k954 - _k952 * _k136
+        - _k953 * _k203;
+    _out[0] = _k952;
+    _out[1] = _k953;
+    _out[2] = _k954;
+    _out[3] = _k955;
+    _out[4] = _k956;
+    _out[5] = -(_k133 * _k956) - _k952 * _k100 - _k193 * _k953 + _k63 * _k942
+        - _k147 * _k955 - _k172 * _k954;
+    commit(_out, out, "contact_impulses")
+}
+
 /// Indices of the parameters [`q_dot`] reads.
 #[allow(dead_code)]
 pub const Q_DOT_PARAMETERS: [usize; 0] = [];
@@ -9616,6 +12380,22 @@ pub const ENERGY_PARAMETERS: [usize; 0] = [];
 /// Indices of the inputs [`energy`] reads.
 #[allow(dead_code)]
 pub const ENERGY_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`impact`] reads.
+#[allow(dead_code)]
+pub const IMPACT_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`impact`] reads.
+#[allow(dead_code)]
+pub const IMPACT_INPUTS: [usize; 0] = [];
+
+/// Indices of the parameters [`contact_impulses`] reads.
+#[allow(dead_code)]
+pub const CONTACT_IMPULSES_PARAMETERS: [usize; 0] = [];
+
+/// Indices of the inputs [`contact_impulses`] reads.
+#[allow(dead_code)]
+pub const CONTACT_IMPULSES_INPUTS: [usize; 0] = [];
 
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.

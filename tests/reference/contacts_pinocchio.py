@@ -9,6 +9,9 @@ contact Jacobian, so every contact frame is at rest; random efforts) it records
                        solved densely (numpy, LU), with Pinocchio's M (crba), nle, J
                        (getFrameJacobian, LOCAL_WORLD_ALIGNED, the contact's rows) and gamma
                        (getFrameClassicalAcceleration at ddq = 0, linear then angular);
+  v_minus, v_plus,     a plastic impact onto the set from random velocities v_minus: the dense
+  impulse              solve of M (v+ - v-) = J^T impulse, J v+ = 0 (cross-checked against
+                       pin.impulseDynamics with r_coeff = 0);
   pin_ddq, pin_lambda  pin.constraintDynamics with RigidConstraintModel and
                        ProximalSettings(1e-14, 1e-12, 20) (no Baumgarte terms), as a cross-check:
                        the script refuses to write fixtures where the two differ by more than
@@ -179,14 +182,31 @@ def record(name, path, floating, contacts, out_dir, count):
         pin_ddq = pin.constraintDynamics(model, data, q, v, tau, cmodels, cdatas, settings).copy()
         pin_lam = data.lambda_c.copy()
         worst = max(worst, relative(pin_ddq, ddq), relative(pin_lam, lam))
+        # A plastic impact onto the set from velocities that break it: the dense solve of
+        # M (v+ - v-) = J^T Λ, J v+ = 0, and Pinocchio's impulseDynamics (r_coeff 0).
+        v_minus = rng.normal(0, 1, model.nv)
+        sol = np.linalg.solve(kkt, np.concatenate([m @ v_minus, np.zeros(nc)]))
+        v_plus, imp = sol[:model.nv], np.zeros(len(moving))
+        imp[moving] = sol[model.nv:]
+        # Cross-checked for contacts with the ground (Pinocchio's impulseDynamics does not settle
+        # on a loop closure's impulse, nor where a row constrains nothing: the dense solve alone
+        # is the reference there).
+        if moving.all() and all(o is None for _, o, _ in contacts):
+            pin_plus = pin.impulseDynamics(model, data, q, v_minus, cmodels, cdatas, 0.0,
+                                           pin.ProximalSettings(1e-15, 1e-15, 200)).copy()
+            worst = max(worst, relative(pin_plus, v_plus))
         # The revolute closures' moments about the frame's x and y: zero (planar).
-        out, at = [], 0
-        for _, _, k in contacts:
-            width = 3 if k in (3, 5) else 6
-            out += lam[at:at + width].tolist() + ([0.0, 0.0] if k == 5 else [])
-            at += width
+        def laid_out(x):
+            out, at = [], 0
+            for _, _, k in contacts:
+                width = 3 if k in (3, 5) else 6
+                out += x[at:at + width].tolist() + ([0.0, 0.0] if k == 5 else [])
+                at += width
+            return out
+        out = laid_out(lam)
         states.append({"q": theta.tolist(), "v": v.tolist(), "tau": tau.tolist(), "ddq": ddq.tolist(),
                        "lambda": out, "pin_ddq": pin_ddq.tolist(), "pin_lambda": pin_lam.tolist(),
+                       "v_minus": v_minus.tolist(), "v_plus": v_plus.tolist(), "impulse": laid_out(imp),
                        "kkt_condition": float(np.linalg.cond(kkt))})
     if not worst <= AGREE:
         raise SystemExit(f"{name}: constraintDynamics and the dense KKT solve differ by {worst:.1e}")

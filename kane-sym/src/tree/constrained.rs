@@ -59,7 +59,10 @@ impl Tree {
     /// contact's against where it is held, the module's parameters (`<frame>_x`, `_y`, `_z`,
     /// and for a rigid contact its axes as a quaternion `<frame>_qx` .. `_qw`: set them where
     /// the foot came down; nothing else reads them). The generated `u` is `[u_I; u_D]` (its
-    /// `SPEEDS` say which), the module is named `<tree>_<set>`. Options that do not apply here are
+    /// `SPEEDS` say which), the module is named `<tree>_<set>`. Every contact set's module also
+    /// has `impact(t, q, u, p, out)` (the speeds just after a plastic impact onto the set, the
+    /// closest ones the set allows in the inertia metric: a touchdown) and `contact_impulses`
+    /// (what each contact takes in it). Options that do not apply here are
     /// refused by name: a scene, `Inversion::Symbolic`, the linearization, and the joint-space
     /// functions (the tree's own module has them, in the tree's order of speeds).
     ///
@@ -198,6 +201,8 @@ impl Tree {
             .collect();
         let lambda = forces_of(&mut g, &rows, &fc_solved);
         let contacts = contact_forces(&mut g, set, lambda);
+        let speeds: Vec<String> = order.iter().map(|&k| vars.speeds[k].clone()).collect();
+        let outputs = impact_outputs(&mut g, &reduction, &rows, &mass, &vars.u, &position, set, &speeds);
         let residual_velocity: Vec<NodeId> = (0..m)
             .map(|r| {
                 let mut terms = vec![vars.u[dependent[r]]];
@@ -217,7 +222,7 @@ impl Tree {
             title: self.title_for(Some(&format!("on the contact set `{}`", set.name))),
             coordinates: vars.coordinates,
             n_independent: p,
-            speeds: order.iter().map(|&k| vars.speeds[k].clone()).collect(),
+            speeds,
             parameters,
             inputs: vars.inputs,
             graph: g,
@@ -235,7 +240,7 @@ impl Tree {
             energy,
             unit_norm: if self.floating { vec![super::quaternion::COORDINATES.to_vec()] } else { vec![] },
             frames: vec![],
-            outputs: vec![],
+            outputs,
             contacts: Some(contacts),
         })
     }
@@ -341,6 +346,63 @@ fn contact_forces(g: &mut Graph, set: &ContactSet, kept: Vec<NodeId>) -> Contact
         forces: lambda,
         friction_cone_ratios: ratios,
     }
+}
+
+/// `impact` (the speeds after a plastic impact onto the set, from those before) and
+/// `contact_impulses` (what each contact took, `Λ` with `J^T Λ = M (u+ - u-)`, as the forces
+/// are laid out).
+#[allow(clippy::too_many_arguments)]
+fn impact_outputs(
+    g: &mut Graph,
+    reduction: &super::reduced::Reduction<'_>,
+    rows: &[Vec<NodeId>],
+    mass: &[NodeId],
+    u: &[NodeId],
+    position: &[usize],
+    set: &ContactSet,
+    speeds: &[String],
+) -> Vec<kane_codegen::Output> {
+    let n = u.len();
+    let after = reduction.impact(g, u);
+    let jump: Vec<NodeId> = (0..n)
+        .map(|k| {
+            let minus = g.neg(u[k]);
+            g.add_kept([after[position[k]], minus])
+        })
+        .collect();
+    let momentum: Vec<NodeId> = (0..n)
+        .map(|row| {
+            let terms: Vec<NodeId> = (0..n).map(|col| g.mul([mass[row * n + col], jump[col]])).collect();
+            g.add_kept(terms)
+        })
+        .collect();
+    let lambda = forces_of(g, rows, &momentum);
+    let impulses = contact_forces(g, set, lambda).forces;
+    let names = |prefix: &str| -> Vec<String> {
+        set.contacts
+            .iter()
+            .flat_map(|c| c.kind.row_names().iter().map(move |r| format!("{prefix}{r}_{}", c.name())))
+            .collect()
+    };
+    let reads = kane_codegen::Reads { u: true, u_dot: false, w: false };
+    vec![
+        kane_codegen::Output {
+            name: "impact".into(),
+            doc: "The speeds just after a plastic impact onto this contact set (every contact frame brought to rest,\nrestitution 0), from the speeds `u` just before: the closest speeds the contacts allow in the\ninertia metric, `u+ = C (C^T M C)^{-1} C^T M u` with `C = [I; A]` (kinetic energy is lost,\nnever gained); in the order of [`SPEEDS`]. Pinocchio's `impulseDynamics` with `r_coeff = 0`.".into(),
+            reads,
+            len: "NU".into(),
+            entries: after,
+            entry_names: speeds.iter().map(|s| format!("{s}+")).collect(),
+        },
+        kane_codegen::Output {
+            name: "contact_impulses".into(),
+            doc: "What each contact takes in that impact: the impulse `Λ` with `J^T Λ = M (u+ - u)`, laid out as\n[`contact_forces`] (on the robot, world axes).".into(),
+            reads,
+            len: "N_CONTACT_FORCES".into(),
+            entries: impulses,
+            entry_names: names("impulse_"),
+        },
+    ]
 }
 
 /// `λ` with `J^T λ = F^c`: `F^c` is in the range of `J^T` and `J` has full row rank, so this

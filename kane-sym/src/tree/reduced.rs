@@ -32,7 +32,36 @@ pub(crate) struct Reduction<'a> {
 impl Reduction<'_> {
     /// `u'` in the order `[u_I; u_D]`, for the constraints' right-hand side `e`.
     pub(crate) fn accelerations(&self, g: &mut Graph, e: &[NodeId]) -> Vec<NodeId> {
-        let (n, p) = (self.force.len(), self.independent.len());
+        self.solve(g, self.force, e)
+    }
+
+    /// The speeds just after a plastic impact onto the set's constraints, from `before` (the
+    /// tree's order), in the order `[u_I; u_D]`: the closest consistent speeds in the inertia
+    /// metric, `min (u+ - u-)^T M (u+ - u-)` with `J u+ = 0`, so `u+ = C x` with
+    /// `C^T M C x = C^T M u-` (kinetic energy is lost, never gained).
+    pub(crate) fn impact(&self, g: &mut Graph, before: &[NodeId]) -> Vec<NodeId> {
+        let n = self.force.len();
+        let momentum: Vec<NodeId> = (0..n).map(|row| self.mass_times(g, row, before)).collect();
+        let zero = vec![g.int(0); self.dependent.len()];
+        self.solve(g, &momentum, &zero)
+    }
+
+    /// `(M x)_row`, structural zeros skipped.
+    fn mass_times(&self, g: &mut Graph, row: usize, x: &[NodeId]) -> NodeId {
+        let n = x.len();
+        let mut terms = vec![];
+        for (col, &v) in x.iter().enumerate() {
+            if !super::inverse::is_zero(g, self.mass[row * n + col]) {
+                terms.push(g.mul([self.mass[row * n + col], v]));
+            }
+        }
+        g.add_kept(terms)
+    }
+
+    /// `u = C x + [0; e]` with `C^T M C x = C^T (f - M [0; e])`, refined once against
+    /// `C^T (f - M u)`, in the order `[u_I; u_D]`.
+    fn solve(&self, g: &mut Graph, f: &[NodeId], e: &[NodeId]) -> Vec<NodeId> {
+        let (n, p) = (f.len(), self.independent.len());
         let mc = self.mass_times_c(g);
         let mut k = Vec::with_capacity(p * p);
         for i in 0..p {
@@ -41,7 +70,6 @@ impl Reduction<'_> {
             }
         }
         let parents = self.solve_order(g, &k);
-        // u' = C u_I' + [0; e]: the offset's share of M u'.
         let mut offset = vec![g.int(0); n];
         for (r, &d) in self.dependent.iter().enumerate() {
             offset[d] = e[r];
@@ -49,12 +77,9 @@ impl Reduction<'_> {
         let residual = |g: &mut Graph, u: &[NodeId]| -> Vec<NodeId> {
             let v: Vec<NodeId> = (0..n)
                 .map(|row| {
-                    let mut terms = vec![self.force[row]];
-                    for (col, &x) in u.iter().enumerate() {
-                        let product = g.mul([self.mass[row * n + col], x]);
-                        terms.push(g.neg(product));
-                    }
-                    g.add_kept(terms)
+                    let mu = self.mass_times(g, row, u);
+                    let minus = g.neg(mu);
+                    g.add_kept([f[row], minus])
                 })
                 .collect();
             (0..p).map(|i| self.c_transpose(g, i, &|s| v[s])).collect()
@@ -62,7 +87,6 @@ impl Reduction<'_> {
         let rhs = residual(g, &offset);
         let x = tree_solve(g, &parents, &k, &rhs);
         let full = self.expand(g, &x, e);
-        // One step of refinement against C^T (f - M u').
         let r = residual(g, &full);
         let dx = tree_solve(g, &parents, &k, &r);
         let x: Vec<NodeId> = x.iter().zip(&dx).map(|(&a, &b)| g.add_kept([a, b])).collect();
