@@ -45,8 +45,12 @@ fn contacts(spec: &str) -> Vec<Contact> {
 }
 
 /// The worst errors of one set against its fixture, each state held to its bound.
-fn check_set(label: &str, tree: &Tree, contacts: &[Contact], fixture: &Value) -> (f64, f64) {
-    let set = tree.contact_set("held", contacts).expect("the set is accepted");
+fn check_set(label: &str, tree: &Tree, contacts: &[Contact], spare: Option<&str>, fixture: &Value) -> (f64, f64) {
+    let set = match spare {
+        Some(foot) => tree.contact_set_sparing("held", contacts, foot),
+        None => tree.contact_set("held", contacts),
+    };
+    let set = set.expect("the set is accepted");
     let eqs = tree.derive_contacts(&set, &Options::default()).expect("derived").equations().clone();
     // The generated u is [u_I; u_D]: SPEEDS say which tree speed stands where.
     let tree_speeds = tree.derive(Form::Recursive, &Options::default()).unwrap().equations().speeds.clone();
@@ -150,7 +154,7 @@ fn committed(name: &str, urdf: &str, floating: bool) {
         })
         .collect();
     let tree = xtask::robot_import().floating_base(floating).tree_file(root.join(urdf)).unwrap();
-    check_set(name, &tree, &contacts, &f);
+    check_set(name, &tree, &contacts, None, &f);
 }
 
 #[test]
@@ -208,7 +212,7 @@ fn unseen_contact_sets_match_pinocchio() {
     for line in manifest.lines().filter(|l| !l.trim().is_empty()) {
         let [name, base, spec, urdf] = line.split('\t').collect::<Vec<_>>()[..] else { panic!("line {line:?}") };
         let tree = xtask::robot_import().floating_base(base == "floating").tree_file(urdf).unwrap();
-        check_set(name, &tree, &contacts(spec), &fixture(&dir.join(format!("{name}.json"))));
+        check_set(name, &tree, &contacts(spec), None, &fixture(&dir.join(format!("{name}.json"))));
     }
 }
 
@@ -411,4 +415,48 @@ fn solo12_standing_on_its_feet_keeps_them_still_at_every_sample() {
         worst.0, worst.1
     );
     assert!(worst.0 <= 1e-12 && worst.1 <= 1e-12, "{worst:?}");
+}
+
+/// Partition switching for a contact set: where a stance leg nearly folds (a knee near ±π
+/// among the fixture's states), the set's first partition (that leg's joints dependent) has a
+/// large `A`; the partition that spares that foot (`Tree::contact_set_sparing`: its rows
+/// taken by the base) keeps `A` small there, and gives the same `u'` and forces (checked
+/// against the same fixture at the same bound), so a runtime can switch to it
+/// (`kane_runtime::Partitioned` picks the smallest `max |A|`).
+#[test]
+fn a_partition_sparing_a_folded_leg_keeps_the_equations_well_conditioned() {
+    let root = xtask::workspace_root();
+    let f = fixture(&root.join("tests/reference/contacts/solo12_four_feet.json"));
+    let tree = xtask::robot_import().floating_base(true).tree_file(xtask::robot_file(&root, "solo12")).unwrap();
+    let feet = ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"];
+    let contacts: Vec<Contact> = feet.iter().map(|c| Contact::point(c)).collect();
+    // `max |A|` of a set's equations at state `s` (`A` depends on `q` only).
+    let largest_a = |eqs: &Equations, s: &Value| {
+        let q = numbers(&s["q"]);
+        let a = eqs.graph.eval(&eqs.constraint_matrix, &at(&q, &[], &[], &[]));
+        a.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+    };
+    let derive =
+        |set: &kane_sym::tree::ContactSet| tree.derive_contacts(set, &Options::default()).unwrap().equations().clone();
+    let first = derive(&tree.contact_set("four_feet", &contacts).unwrap());
+    let states = f["states"].as_array().unwrap();
+    let (worst, size) = states
+        .iter()
+        .map(|s| largest_a(&first, s))
+        .enumerate()
+        .fold((0, 0.0f64), |(k, m), (i, x)| if x > m { (i, x) } else { (k, m) });
+    let spared: Vec<(usize, f64)> = feet
+        .iter()
+        .map(|foot| {
+            let set = tree.contact_set_sparing("four_feet_spare", &contacts, foot).unwrap();
+            (set.dependent_speeds().iter().filter(|&&k| k < 6).count(), largest_a(&derive(&set), &states[worst]))
+        })
+        .collect();
+    let best = spared.iter().map(|(_, a)| *a).fold(f64::INFINITY, f64::min);
+    eprintln!("state {worst}: max |A| {size:.3e} with the legs dependent; sparing each foot: {spared:?}");
+    assert!(spared.iter().all(|(base, _)| *base == 3), "a spared foot's rows are taken by the base");
+    assert!(best * 10.0 < size, "sparing the folded leg's foot keeps A small: {best:e} vs {size:e}");
+    // The spared partition is the same dynamics: the fixture again, at the same bound.
+    let spare = feet[spared.iter().position(|(_, a)| *a == best).unwrap()];
+    check_set(&format!("solo12_four_feet sparing {spare}"), &tree, &contacts, Some(spare), &f);
 }

@@ -206,6 +206,24 @@ impl Tree {
     /// assert!(err.to_string().contains("`shank` row `fx`"), "{err}");
     /// ```
     pub fn contact_set(&self, name: &str, contacts: &[Contact]) -> Result<ContactSet> {
+        self.contact_set_with(name, contacts, None)
+    }
+
+    /// [`Tree::contact_set`] with another partition: the rows of the contact at `spare` (a
+    /// frame of `contacts`) take their dependent speeds from a free base (or the shallowest
+    /// joints) instead of its own leg, so the set's equations stay well conditioned where
+    /// that leg folds or stretches, a toggle position of the first partition. The two
+    /// modules have the same speeds in other orders, and `kane_runtime::Partitioned` switches
+    /// between them as it does for the zoo's four-bar.
+    pub fn contact_set_sparing(&self, name: &str, contacts: &[Contact], spare: &str) -> Result<ContactSet> {
+        let Some(k) = contacts.iter().position(|c| c.frame == spare) else {
+            let problem = format!("spares `{spare}`, which none of its contacts holds");
+            return Err(self.error(format!("contact set `{name}`"), problem));
+        };
+        self.contact_set_with(name, contacts, Some(k))
+    }
+
+    fn contact_set_with(&self, name: &str, contacts: &[Contact], spare: Option<usize>) -> Result<ContactSet> {
         crate::allowance::acquire()?;
         crate::symbols::check_model_name(name)?;
         let at = |c: &Contact| format!("contact set `{name}`: contact `{}`", c.name());
@@ -235,7 +253,7 @@ impl Tree {
                 return Err(self.error(at(c), "closes a loop within one rigid body (the frames are welded together)"));
             }
         }
-        let partition = partition(self, contacts, &links).map_err(|(k, row, problem)| {
+        let partition = partition(self, contacts, &links, spare).map_err(|(k, row, problem)| {
             let c = &contacts[k];
             let at = match row {
                 Some(row) => format!("contact set `{name}`: contact `{}` row `{row}`", c.name()),

@@ -44,11 +44,15 @@ pub(crate) const NO_MOTION: f64 = 1e-12;
 /// What is wrong with a set: the contact, the row if it is one row, the problem.
 pub(crate) type Refusal = (usize, Option<&'static str>, String);
 
-/// The partition of `contacts` (held at `links`) on `tree`, or the first problem.
+/// The partition of `contacts` (held at `links`) on `tree`, or the first problem. The rows of
+/// contact `spare`, if given, prefer the opposite way (a free base's speeds first, then the
+/// shallowest joints): that partition's toggle positions are not where the contact's own leg
+/// folds or stretches, so it can take over there.
 pub(crate) fn partition(
     tree: &Tree,
     contacts: &[Contact],
     links: &[(usize, Option<usize>)],
+    spare: Option<usize>,
 ) -> Result<Partition, Refusal> {
     let jacobian = rows_at_generic_state(tree, contacts, links).map_err(|e| (0, None, e.to_string()))?;
     let bodies = tree.bodies();
@@ -81,7 +85,13 @@ pub(crate) fn partition(
         // base's linear speed moves every frame by 1, a joint by its lever arm), so each
         // tier's pivot is weighed against its own tier only.
         let mut col = None;
-        for tier in [&preference[..n - nb], &preference[n - nb..]] {
+        let reversed: Vec<usize> = preference[..n - nb].iter().rev().copied().collect();
+        let tiers: [&[usize]; 2] = if spare == Some(k) {
+            [&preference[n - nb..], &reversed]
+        } else {
+            [&preference[..n - nb], &preference[n - nb..]]
+        };
+        for tier in tiers {
             let free = || tier.iter().copied().filter(|c| !dependent.contains(c));
             let largest = free().fold(0.0f64, |s, c| s.max(row[c].abs()));
             if largest > DEPENDENT * scale {
