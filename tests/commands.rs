@@ -473,6 +473,7 @@ fn usage_errors_have_their_code_and_help_lists_the_codes() {
         // Contact sets: for a robot, without a form of their own to choose, outputs they have.
         (vec!["paper_ex1", "--out", "/nonexistent", "--contacts", "tool0"], "--contacts applies to --urdf robots"),
         (vec!["--urdf", &urdf, "--out", "/nonexistent", "--contact-set", "held"], "give --contacts too"),
+        (vec!["--urdf", &urdf, "--out", "/nonexistent", "--spare", "tool0"], "give --contacts too"),
         (
             vec!["--urdf", &urdf, "--out", "/nonexistent", "--contacts", "tool0", "--form", "dense"],
             "do not apply with --contacts",
