@@ -132,22 +132,8 @@ impl Tree {
         let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
         let mass = mass_matrix(&mut g, &bodies, &kin);
         let (rows, rates) = kept_rows(&mut g, &bodies, set, &kin, &vars.u)?;
-        let jd: Vec<Vec<NodeId>> = rows.iter().map(|row| dependent.iter().map(|&k| row[k]).collect()).collect();
-        let inv = super::inverse::inverse(&mut g, &jd);
-        // A = -J_D^{-1} J_I and the constraints' right-hand side -J_D^{-1} J' u.
-        let a: Vec<Vec<NodeId>> = (0..m)
-            .map(|r| {
-                let column = |k: usize| rows.iter().map(|row| row[k]).collect::<Vec<_>>();
-                independent.iter().map(|&k| neg_dot(&mut g, &inv[r], &column(k))).collect()
-            })
-            .collect();
-        let e: Vec<NodeId> = (0..m).map(|r| neg_dot(&mut g, &inv[r], &rates)).collect();
-        let force: Vec<NodeId> = (0..n)
-            .map(|k| {
-                let minus = g.neg(bias[k]);
-                g.add_kept([vars.w[k], minus])
-            })
-            .collect();
+        let (a, e) = constraint_matrix(&mut g, &rows, &rates, &independent, dependent);
+        let force = difference(&mut g, &vars.w, &bias);
 
         let p = independent.len();
         let parents = super::ltdl::parents(&bodies);
@@ -160,59 +146,19 @@ impl Tree {
             parents: &parents,
         };
         let u_dot = reduction.accelerations(&mut g, &e);
-        let u_dot_corrected = if options.stabilization {
-            let shifted: Vec<NodeId> = (0..m)
-                .map(|r| {
-                    let shift = g.var(kane_codegen::Var { kind: kane_codegen::VarKind::Correction, index: r });
-                    g.add_kept([e[r], shift])
-                })
-                .collect();
-            Some(Corrected::Explicit(reduction.accelerations(&mut g, &shifted)))
-        } else {
-            None
-        };
-
-        // F^c = inverse dynamics - w (Eq. 96), in the accelerations for `constraint_forces`
-        // (which takes them); for the contact forces at the closed-form u', so that one
-        // evaluation shares everything with u' itself.
-        let generalized = |g: &mut Graph, accelerations: &[NodeId]| -> Result<Vec<NodeId>> {
-            let id = rnea(g, &bodies, &kin, &vars.u, accelerations)?;
-            Ok((0..n)
-                .map(|k| {
-                    let minus = g.neg(vars.w[k]);
-                    g.add_kept([id[k], minus])
-                })
-                .collect())
-        };
-        let fc_tree = generalized(&mut g, &vars.u_dot)?;
-        // At the solved u', `M u' - f` from the `M` and `f` u' was solved with (only the
-        // speeds the contact rows touch are emitted: the graph keeps what is used).
+        let u_dot_corrected = options.stabilization.then(|| corrected(&mut g, &reduction, &e));
+        // F^c (Eq. 96): inverse dynamics less w in the accelerations for `constraint_forces`
+        // (which takes them); for the contact forces `M u' - f` at the closed-form u', from
+        // the `M` and `f` u' was solved with, so one evaluation shares everything with u'.
+        let id = rnea(&mut g, &bodies, &kin, &vars.u, &vars.u_dot)?;
+        let fc_tree = difference(&mut g, &id, &vars.w);
         let solved: Vec<NodeId> = (0..n).map(|k| u_dot[position[k]]).collect();
-        let fc_solved: Vec<NodeId> = (0..n)
-            .map(|k| {
-                let mut terms = vec![g.neg(force[k])];
-                for (j, &a) in solved.iter().enumerate() {
-                    if !super::inverse::is_zero(&g, mass[k * n + j]) {
-                        terms.push(g.mul([mass[k * n + j], a]));
-                    }
-                }
-                g.add_kept(terms)
-            })
-            .collect();
+        let fc_solved = residual_forces(&mut g, &mass, &force, &solved);
         let lambda = forces_of(&mut g, &rows, &fc_solved);
         let contacts = contact_forces(&mut g, set, lambda);
         let speeds: Vec<String> = order.iter().map(|&k| vars.speeds[k].clone()).collect();
         let outputs = impact_outputs(&mut g, &reduction, &rows, &mass, &vars.u, &position, set, &speeds);
-        let residual_velocity: Vec<NodeId> = (0..m)
-            .map(|r| {
-                let mut terms = vec![vars.u[dependent[r]]];
-                terms.extend(independent.iter().enumerate().map(|(i, &k)| {
-                    let au = g.mul([a[r][i], vars.u[k]]);
-                    g.neg(au)
-                }));
-                g.add_kept(terms)
-            })
-            .collect();
+        let residual_velocity = velocity_residuals(&mut g, &a, &vars.u, &independent, dependent);
         let residual_position = position_residuals(&mut g, &bodies, &kin, set, &vars.parameters)?;
         let q_dot = q_dot(&mut g, &kin, &vars.q, &vars.u);
         let undamped = bodies.joints.iter().all(|j| j.damping.is_none());
@@ -301,6 +247,82 @@ fn position_residuals(
         set.contacts.iter().scan(0, |at, c| Some(std::mem::replace(at, *at + c.kind.rows()))).collect();
     let kept: Vec<usize> = set.partition.rows.iter().map(|&(k, r)| offsets[k] + r).collect();
     Ok(residual.into_iter().zip(rows).filter(|(_, row)| kept.contains(row)).map(|(r, _)| r).collect())
+}
+
+/// `A = -J_D^{-1} J_I` (`m × p`) and the constraints' right-hand side `e = -J_D^{-1} J' u`,
+/// with `J_D^{-1}` block by block ([`super::inverse`]).
+fn constraint_matrix(
+    g: &mut Graph,
+    rows: &[Vec<NodeId>],
+    rates: &[NodeId],
+    independent: &[usize],
+    dependent: &[usize],
+) -> (Vec<Vec<NodeId>>, Vec<NodeId>) {
+    let jd: Vec<Vec<NodeId>> = rows.iter().map(|row| dependent.iter().map(|&k| row[k]).collect()).collect();
+    let inv = super::inverse::inverse(g, &jd);
+    let column = |k: usize| rows.iter().map(|row| row[k]).collect::<Vec<_>>();
+    let a = inv.iter().map(|inv_r| independent.iter().map(|&k| neg_dot(g, inv_r, &column(k))).collect()).collect();
+    let e = inv.iter().map(|inv_r| neg_dot(g, inv_r, rates)).collect();
+    (a, e)
+}
+
+/// `u'` with the constraints' right-hand side shifted by `shift` (the correction variables):
+/// what Baumgarte's stabilization integrates.
+fn corrected(g: &mut Graph, reduction: &super::reduced::Reduction<'_>, e: &[NodeId]) -> Corrected {
+    let shifted: Vec<NodeId> = (0..e.len())
+        .map(|r| {
+            let shift = g.var(kane_codegen::Var { kind: kane_codegen::VarKind::Correction, index: r });
+            g.add_kept([e[r], shift])
+        })
+        .collect();
+    Corrected::Explicit(reduction.accelerations(g, &shifted))
+}
+
+/// `x - y`, entry by entry.
+fn difference(g: &mut Graph, x: &[NodeId], y: &[NodeId]) -> Vec<NodeId> {
+    x.iter()
+        .zip(y)
+        .map(|(&a, &b)| {
+            let minus = g.neg(b);
+            g.add_kept([a, minus])
+        })
+        .collect()
+}
+
+/// `M u' - f` (`M` row-major), structural zeros skipped.
+fn residual_forces(g: &mut Graph, mass: &[NodeId], force: &[NodeId], u_dot: &[NodeId]) -> Vec<NodeId> {
+    let n = force.len();
+    (0..n)
+        .map(|k| {
+            let mut terms = vec![g.neg(force[k])];
+            for (j, &a) in u_dot.iter().enumerate() {
+                if !super::inverse::is_zero(g, mass[k * n + j]) {
+                    terms.push(g.mul([mass[k * n + j], a]));
+                }
+            }
+            g.add_kept(terms)
+        })
+        .collect()
+}
+
+/// `u_D - A u_I` (`B = 0`), one per constraint row.
+fn velocity_residuals(
+    g: &mut Graph,
+    a: &[Vec<NodeId>],
+    u: &[NodeId],
+    independent: &[usize],
+    dependent: &[usize],
+) -> Vec<NodeId> {
+    (0..dependent.len())
+        .map(|r| {
+            let mut terms = vec![u[dependent[r]]];
+            for (i, &k) in independent.iter().enumerate() {
+                let au = g.mul([a[r][i], u[k]]);
+                terms.push(g.neg(au));
+            }
+            g.add_kept(terms)
+        })
+        .collect()
 }
 
 /// The rows of `J` the set keeps ([`super::contact::constraint_rows`], those some joint moves)
