@@ -153,11 +153,11 @@ pub struct ContactForces {
     /// force), 5 (a revolute closure's force and its moment about two axes) or 6 (a rigid
     /// contact's force, then its moment about the frame's origin).
     pub contacts: Vec<(String, usize)>,
-    /// The components, contact by contact, in world axes, written in the accelerations
-    /// ([`VarKind::Acceleration`](crate::VarKind::Acceleration)): the generated function
-    /// computes `u'` first, with `u_dot`.
+    /// The components, contact by contact, in world axes, in closed form (`u'` substituted,
+    /// no [`VarKind::Acceleration`](crate::VarKind::Acceleration) variable: the emitter
+    /// refuses one).
     pub forces: Vec<NodeId>,
     /// The friction-cone ratio `|f_t| / f_n` (tangential over normal force) of each point
-    /// contact with the ground, by its name, written in the accelerations too.
+    /// contact with the ground, by its name, in closed form too.
     pub friction_cone_ratios: Vec<(String, NodeId)>,
 }

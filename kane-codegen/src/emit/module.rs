@@ -151,19 +151,6 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     for f in table::builtin(eqs, numeric.as_ref())? {
         fns.push(f.emit(eqs, &ctx)?);
     }
-    // A function that calls `u_dot` reads what `u_dot` reads.
-    if let Some(k) = fns.iter().position(|f| f.name == "u_dot") {
-        let (parameters, inputs) = (fns[k].parameters.clone(), fns[k].inputs.clone());
-        for f in fns.iter_mut().filter(|f| f.calls_u_dot) {
-            let merged = |own: &mut Vec<usize>, more: &[usize]| {
-                own.extend_from_slice(more);
-                own.sort_unstable();
-                own.dedup();
-            };
-            merged(&mut f.parameters, &parameters);
-            merged(&mut f.inputs, &inputs);
-        }
-    }
     let n_builtin = fns.len();
     for o in &eqs.outputs {
         fns.push(table::further(o)?.emit(eqs, &ctx)?);

@@ -179,9 +179,6 @@ pub(super) enum Compute {
     /// A numeric solve of `linear_system` into `_out` ([`super::solve`]): its statements, its
     /// operation count and the parameters and inputs it reads.
     Solve { body: TokenStream, counts: OpCounts, reads: (Vec<usize>, Vec<usize>) },
-    /// Entries of the model's graph written in the accelerations, which the function gets
-    /// from a call of `u_dot` first (its count is not included).
-    AfterUDot(Vec<NodeId>),
 }
 
 /// One function of the state, as the module shows it.
@@ -216,8 +213,6 @@ pub(super) struct EmittedFn {
     pub(super) parameters: Vec<usize>,
     pub(super) inputs: Vec<usize>,
     pub(super) backs: Option<Method>,
-    /// It calls `u_dot` (so it reads what `u_dot` reads too).
-    pub(super) calls_u_dot: bool,
 }
 
 impl StateFn {
@@ -252,24 +247,10 @@ impl StateFn {
         doc.push_str(self.errors);
         let (doc, ty, len) = (docs(&doc), &ctx.ty, &self.len);
         let (ident, name, sig) = (format_ident!("{}", self.name), &self.name, self.args.signature(ty));
-        let calls_u_dot = matches!(self.compute, Compute::AfterUDot(_));
         let (allow, body, counts, (parameters, inputs)) = match self.compute {
             Compute::Roots(roots) => roots_body(ctx, &eqs.graph, &roots, &self.name, self.args)?,
             Compute::RootsOf(graph, roots) => roots_body(ctx, &graph, &roots, &self.name, self.args)?,
             Compute::Solve { body, counts, reads } => (quote!(), body, counts, reads),
-            Compute::AfterUDot(roots) => {
-                let (allow, body, counts, (parameters, inputs)) =
-                    roots_body(ctx, &eqs.graph, &roots, &self.name, Args { u_dot: true, ..self.args })?;
-                let body = quote! {
-                    let u_dot = &{
-                        let mut accelerations = [0.0; NU];
-                        self::u_dot(t, q, u, p, w, &mut accelerations)?;
-                        accelerations
-                    };
-                    #body
-                };
-                (allow, body, counts, (parameters, inputs))
-            }
         };
         let item = quote! {
             #doc
@@ -288,7 +269,6 @@ impl StateFn {
             parameters,
             inputs,
             backs: self.backs,
-            calls_u_dot,
         })
     }
 }
@@ -471,28 +451,26 @@ pub(super) fn further(o: &Output) -> Result<StateFn, EmitError> {
     })
 }
 
-/// `contact_forces` and, with point contacts, `friction_cone_ratios`: functions of the state
-/// that solve for `u'` first.
+/// `contact_forces` and, with point contacts, `friction_cone_ratios`: closed forms of the
+/// state (`u'` substituted, so one evaluation shares the forward pass with it).
 fn contact_fns(c: &crate::equations::ContactForces, graph: &Graph) -> Result<Vec<StateFn>, EmitError> {
     let n: usize = c.contacts.iter().map(|(_, k)| k).sum();
     check_len("contact force components", c.forces.len(), n, "the contacts' sizes")?;
     let axes = ["fx", "fy", "fz", "mx", "my", "mz"];
     let names = c.contacts.iter().flat_map(|(f, k)| axes[..*k].iter().map(move |a| format!("{a}_{f}"))).collect();
-    // Forces written in the accelerations are computed after a call of `u_dot`; in closed
-    // form (a tree's contact set), in one pass that shares the forward pass with `u'`.
-    let state_fn = |name: &str, summary: &str, len: TokenStream, roots: &[NodeId], names: Vec<String>| {
-        let after = graph.vars_used(roots).iter().any(|v| v.kind == VarKind::Acceleration);
-        StateFn {
-            name: name.into(),
-            summary: summary.into(),
-            entry_names: Some(names),
-            errors: "\n# Errors\n[`EvalError::NonFinite`] when an output is NaN or infinite: at a toggle position of the\ncontact set's dependent speeds, where `u'` is singular too.\n",
-            args: Args::STATE,
-            len,
-            compute: if after { Compute::AfterUDot(roots.to_vec()) } else { Compute::Roots(roots.to_vec()) },
-            backs: None,
-            counts_label: if after { format!("{name} (besides its u_dot call)") } else { name.into() },
-        }
+    if graph.vars_used(&c.forces).iter().any(|v| v.kind == VarKind::Acceleration) {
+        return Err(EmitError::Shape("the contact forces must be in closed form (not in the accelerations)".into()));
+    }
+    let state_fn = |name: &str, summary: &str, len: TokenStream, roots: &[NodeId], names: Vec<String>| StateFn {
+        name: name.into(),
+        summary: summary.into(),
+        entry_names: Some(names),
+        errors: "\n# Errors\n[`EvalError::NonFinite`] when an output is NaN or infinite: at a toggle position of the\ncontact set's dependent speeds, where `u'` is singular too.\n",
+        args: Args::STATE,
+        len,
+        compute: Compute::Roots(roots.to_vec()),
+        backs: None,
+        counts_label: name.into(),
     };
     let mut fns = vec![state_fn(
         "contact_forces",

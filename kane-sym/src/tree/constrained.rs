@@ -280,13 +280,7 @@ fn corrected(g: &mut Graph, reduction: &super::reduced::Reduction<'_>, e: &[Node
 
 /// `x - y`, entry by entry.
 fn difference(g: &mut Graph, x: &[NodeId], y: &[NodeId]) -> Vec<NodeId> {
-    x.iter()
-        .zip(y)
-        .map(|(&a, &b)| {
-            let minus = g.neg(b);
-            g.add_kept([a, minus])
-        })
-        .collect()
+    x.iter().zip(y).map(|(&a, &b)| super::contact::difference(g, a, b)).collect()
 }
 
 /// `M u' - f` (`M` row-major), structural zeros skipped.

@@ -253,7 +253,7 @@ impl Tree {
                 return Err(self.error(at(c), "closes a loop within one rigid body (the frames are welded together)"));
             }
         }
-        let partition = partition(self, contacts, &links, spare).map_err(|(k, row, problem)| {
+        let partition = partition(&bodies, contacts, &links, spare).map_err(|(k, row, problem)| {
             let c = &contacts[k];
             let at = match row {
                 Some(row) => format!("contact set `{name}`: contact `{}` row `{row}`", c.name()),
@@ -346,7 +346,7 @@ pub(crate) fn constraint_rows(
 }
 
 /// `x - y`, structural zeros dropped.
-fn difference(g: &mut Graph, x: NodeId, y: NodeId) -> NodeId {
+pub(crate) fn difference(g: &mut Graph, x: NodeId, y: NodeId) -> NodeId {
     let minus = g.neg(y);
     g.add_kept([x, minus])
 }

@@ -10,12 +10,12 @@
 //! where a leg is (stretched straight), the partition's toggle positions. A row with no
 //! pivot left is a combination of the rows before it: the set is redundant and is refused,
 //! the row named. Because each row's pivot is its own speed, `J_D` taken in this order has a
-//! nonzero diagonal at the configuration, and [`super::constrained`] eliminates it in that
-//! order on the graph.
+//! nonzero diagonal at the configuration ([`super::inverse`] inverts it by blocks, and
+//! eliminates in that order only a block too large for its adjugate).
 
+use super::bodies::Bodies;
 use super::contact::{Contact, constraint_rows};
 use super::local::{base_sizes, local};
-use super::model::Tree;
 use super::recursive::declare;
 use kane_codegen::{Graph, Var, VarKind};
 
@@ -44,20 +44,19 @@ pub(crate) const NO_MOTION: f64 = 1e-12;
 /// What is wrong with a set: the contact, the row if it is one row, the problem.
 pub(crate) type Refusal = (usize, Option<&'static str>, String);
 
-/// The partition of `contacts` (held at `links`) on `tree`, or the first problem. The rows of
+/// The partition of `contacts` (held at `links`) on the tree's `bodies`, or the first problem. The rows of
 /// contact `spare`, if given, prefer the opposite way (a free base's speeds first, then the
 /// shallowest joints): that partition's toggle positions are not where the contact's own leg
 /// folds or stretches, so it can take over there.
 pub(crate) fn partition(
-    tree: &Tree,
+    bodies: &Bodies,
     contacts: &[Contact],
     links: &[(usize, Option<usize>)],
     spare: Option<usize>,
 ) -> Result<Partition, Refusal> {
-    let jacobian = rows_at_generic_state(tree, contacts, links).map_err(|e| (0, None, e.to_string()))?;
-    let bodies = tree.bodies();
-    let (nb, n) = (base_sizes(&bodies).0, base_sizes(&bodies).0 + bodies.joints.len());
-    let preference = preference(tree, n);
+    let jacobian = rows_at_generic_state(bodies, contacts, links).map_err(|e| (0, None, e.to_string()))?;
+    let (nb, n) = (base_sizes(bodies).0, base_sizes(bodies).0 + bodies.joints.len());
+    let preference = preference(bodies, n);
     let largest = jacobian.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
     let mut candidates: Vec<(usize, usize, &Vec<f64>)> = vec![];
     let mut at = 0;
@@ -112,9 +111,8 @@ pub(crate) fn partition(
 
 /// The tree's speeds, most preferred first: joints by depth (deepest first, later before
 /// earlier among equals), then a free base's six.
-fn preference(tree: &Tree, n: usize) -> Vec<usize> {
-    let bodies = tree.bodies();
-    let nb = base_sizes(&bodies).0;
+fn preference(bodies: &Bodies, n: usize) -> Vec<usize> {
+    let nb = base_sizes(bodies).0;
     let mut depth = vec![0usize; bodies.joints.len()];
     for (k, j) in bodies.joints.iter().enumerate() {
         depth[k] = if j.parent == 0 { 1 } else { depth[j.parent - 1] + 1 };
@@ -133,16 +131,15 @@ fn preference(tree: &Tree, n: usize) -> Vec<usize> {
 /// hold and dependent at every one it does (two arms welded tip to tip: their last joints'
 /// axes fall on one line), so the rank is judged where the loops are closed.
 fn rows_at_generic_state(
-    tree: &Tree,
+    bodies: &Bodies,
     contacts: &[Contact],
     links: &[(usize, Option<usize>)],
 ) -> crate::error::Result<Vec<Vec<f64>>> {
-    let bodies = tree.bodies();
     let mut g = Graph::new();
-    let vars = declare(&mut g, &bodies, &[], None);
-    let kin = local(&mut g, &bodies, &vars.q, &vars.parameters)?;
-    let (rows, _) = constraint_rows(&mut g, &bodies, &kin, contacts, links, &vars.u)?;
-    let closure = super::closure::Closure::new(&mut g, &bodies, &kin, contacts, links)?;
+    let vars = declare(&mut g, bodies, &[], None);
+    let kin = local(&mut g, bodies, &vars.q, &vars.parameters)?;
+    let (rows, _) = constraint_rows(&mut g, bodies, &kin, contacts, links, &vars.u)?;
+    let closure = super::closure::Closure::new(&mut g, bodies, &kin, contacts, links)?;
     let n = vars.u.len();
     let rows = rows.concat();
     let evaluate = |q: &[f64]| -> Vec<Vec<f64>> {
