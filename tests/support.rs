@@ -142,3 +142,20 @@ pub fn compare_with_reference_by(model_name: &str, doc: &Value, script: &str, to
     );
     worst
 }
+
+/// `|x - reference| / |reference|` in the Euclidean norm (absolute when the reference is 0):
+/// how the tests against Pinocchio compare a vector or a matrix, norm-wise.
+pub fn relative(x: &[f64], reference: &[f64]) -> f64 {
+    let diff = x.iter().zip(reference).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+    let norm = reference.iter().map(|b| b * b).sum::<f64>().sqrt();
+    if norm > 0.0 { diff / norm } else { diff }
+}
+
+/// The 2-norm condition number of the symmetric matrix `m` (row-major, `n × n`): how much a
+/// solve with it may multiply the relative rounding of its data.
+pub fn condition_number(m: &[f64]) -> f64 {
+    let n = (m.len() as f64).sqrt() as usize;
+    let eigen = nalgebra::DMatrix::from_row_slice(n, n, m).symmetric_eigen().eigenvalues;
+    let (small, large) = eigen.iter().fold((f64::INFINITY, 0.0f64), |(s, l), &x| (s.min(x.abs()), l.max(x.abs())));
+    large / small
+}

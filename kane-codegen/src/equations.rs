@@ -52,6 +52,23 @@ pub struct Output {
     pub entries: Vec<NodeId>,
     /// Each entry's name, for the doc's list of closed forms.
     pub entry_names: Vec<String>,
+    /// The arrays the function writes when there are more than one (`u_dot_derivatives`'s
+    /// `du_dq`, `du_du`, `du_dw`), in signature order: `entries` holds them one after another
+    /// and `len` is their total. Empty: one array, `out`.
+    pub arrays: Vec<OutArray>,
+}
+
+/// One of the arrays an [`Output`] writes (see [`Output::arrays`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct OutArray {
+    /// The argument's name, a Rust identifier (`du_dq`).
+    pub name: String,
+    /// Its length, as a constant expression of the module (`"NU * NU"`).
+    pub len: String,
+    /// Its length's value: how many of the output's entries it takes.
+    pub count: usize,
+    /// What it holds, for the doc's `# Arguments` (shape and convention).
+    pub doc: String,
 }
 
 /// The optional arguments of an [`Output`].

@@ -34,10 +34,19 @@ pub struct JointSpace {
     pub forward_kinematics: bool,
     /// `frame_jacobian(t, q, p, out)` and `frame_acceleration_bias(t, q, u, p, out)`.
     pub frame_jacobian: bool,
+    /// `mass_matrix_inverse(t, q, p, out)`: `M^{-1}`, row-major (`∂u'/∂w` for joint efforts).
+    pub mass_matrix_inverse: bool,
+    /// `inverse_dynamics_derivatives(t, q, u, u_dot, p, dtau_dq, dtau_du, dtau_da)`: the
+    /// inverse dynamics' Jacobians (`∂τ/∂q` in the tangent space, `∂τ/∂u`, `∂τ/∂u' = M`).
+    pub inverse_dynamics_derivatives: bool,
+    /// `u_dot_derivatives(t, q, u, p, w, du_dq, du_du, du_dw)`: the forward dynamics'
+    /// Jacobians (`∂u'/∂q` in the tangent space, `∂u'/∂u`, `∂u'/∂w`).
+    pub u_dot_derivatives: bool,
 }
 
 impl JointSpace {
-    /// All of them.
+    /// Every function both forms of a tree derive: all but the derivatives
+    /// ([`JointSpace::derivatives`]), which the recursive forms alone have.
     pub fn all() -> Self {
         JointSpace {
             mass_matrix: true,
@@ -46,7 +55,22 @@ impl JointSpace {
             inverse_dynamics: true,
             forward_kinematics: true,
             frame_jacobian: true,
+            ..JointSpace::default()
         }
+    }
+    /// The derivatives a controller calls: `mass_matrix_inverse`,
+    /// `inverse_dynamics_derivatives` and `u_dot_derivatives` (a tree's recursive forms).
+    pub fn derivatives() -> Self {
+        JointSpace {
+            mass_matrix_inverse: true,
+            inverse_dynamics_derivatives: true,
+            u_dot_derivatives: true,
+            ..JointSpace::default()
+        }
+    }
+    /// Whether any of the [`JointSpace::derivatives`] is wanted.
+    pub fn any_derivative(&self) -> bool {
+        self.mass_matrix_inverse || self.inverse_dynamics_derivatives || self.u_dot_derivatives
     }
     /// Whether any kinematic function (over the kinematic frames) is wanted.
     pub fn kinematics(&self) -> bool {
@@ -60,6 +84,7 @@ impl JointSpace {
             || self.inverse_dynamics
             || self.forward_kinematics
             || self.frame_jacobian
+            || self.any_derivative()
     }
 }
 
@@ -197,9 +222,18 @@ pub(crate) fn dynamics<T>(
     Ok(out)
 }
 
-/// Refuse, before any derivation, what `wanted` cannot give for `system`: kinematics
+/// Refuse, before any derivation, what `wanted` cannot give for `system`: the derivatives (the
+/// recursive forms of a tree derive them), and kinematics
 /// without kinematic frames.
 pub(crate) fn check(system: &crate::System, wanted: JointSpace) -> Result<()> {
+    if wanted.any_derivative() {
+        return Err(KaneError::Unsupported {
+            what: format!(
+                "the derivatives (`mass_matrix_inverse`, `inverse_dynamics_derivatives`, `u_dot_derivatives`) of `{}`: they are derived on a tree's recursive forms (`kane_sym::tree::Tree`, `Form::Recursive` or `Form::Articulated`), not yet on a `System`",
+                system.name()
+            ),
+        });
+    }
     if wanted.kinematics() && system.kinematic_frames.is_empty() {
         return Err(KaneError::Unsupported {
             what: format!(

@@ -346,6 +346,7 @@ pub(crate) fn output(g: &mut Graph, e: &Entries<NodeId>, q_dot: &[NodeId], nu: u
         len: e.len.into(),
         entries,
         entry_names: e.names.clone(),
+        arrays: vec![],
     }
 }
 

@@ -7,6 +7,11 @@
 #   python3 -m venv /tmp/erd && /tmp/erd/bin/pip install example-robot-data
 #   python3 -m venv /tmp/pin && /tmp/pin/bin/pip install pin==4.1.0
 #   tests/reference/unseen_robots.sh            # from the workspace root
+#   tests/reference/unseen_robots.sh --derivatives
+#
+# With --derivatives the fixtures are Pinocchio's analytic derivatives (derivatives_pinocchio.py,
+# into /tmp/kane-unseen-derivatives) and the test is tests/derivatives.rs's ignored
+# `unseen_robots_derivatives_match_pinocchio`.
 #
 # Environment: PYTHON (with Pinocchio 4.1.0; bench/peers/.venv's if there, else /tmp/pin's),
 # ROBOTS (example-robot-data's robots directory), OUT (/tmp/kane-unseen), STATES (20).
@@ -17,6 +22,14 @@ if [[ -z "${PYTHON:-}" ]]; then
     [[ -x bench/peers/.venv/bin/python ]] && PYTHON=bench/peers/.venv/bin/python
 fi
 ROBOTS=${ROBOTS:-/tmp/erd/lib/python3.11/site-packages/cmeel.prefix/share/example-robot-data/robots}
+SCRIPT=robots_pinocchio.py TEST=(robots unseen_robots_match_pinocchio) FIXTURES=KANE_PINOCCHIO_FIXTURES
+if [[ "${1:-}" == --derivatives ]]; then
+    SCRIPT=derivatives_pinocchio.py TEST=(derivatives unseen_robots_derivatives_match_pinocchio)
+    FIXTURES=KANE_DERIVATIVE_FIXTURES OUT=${OUT:-/tmp/kane-unseen-derivatives}
+elif [[ -n "${1:-}" ]]; then
+    echo "usage: $0 [--derivatives]" >&2
+    exit 2
+fi
 OUT=${OUT:-/tmp/kane-unseen}
 STATES=${STATES:-20}
 
@@ -100,8 +113,7 @@ while read -r name urdf base; do
     [[ -n "$name" ]] || continue
     floating=()
     [[ "$base" == floating ]] && floating=(--floating)
-    "$PYTHON" tests/reference/robots_pinocchio.py --urdf "$ROBOTS/$urdf" --name "$name" "${floating[@]}" \
+    "$PYTHON" "tests/reference/$SCRIPT" --urdf "$ROBOTS/$urdf" --name "$name" "${floating[@]}" \
         --out "$OUT" --states "$STATES"
 done <<< "$ROBOT_LIST"
-KANE_PINOCCHIO_FIXTURES="$OUT" cargo test -p kane-tests --test robots unseen_robots_match_pinocchio -- \
-    --ignored --nocapture
+env "$FIXTURES=$OUT" cargo test -p kane-tests --test "${TEST[0]}" "${TEST[1]}" -- --ignored --nocapture

@@ -49,9 +49,12 @@ fn usage() -> String {
 }
 
 /// The outputs `--outputs` may list.
-const OUTPUTS: [&str; 9] = [
+const OUTPUTS: [&str; 12] = [
     "u_dot",
     "inverse_dynamics",
+    "inverse_dynamics_derivatives",
+    "u_dot_derivatives",
+    "mass_matrix_inverse",
     "mass_matrix",
     "bias",
     "gravity",
@@ -61,7 +64,7 @@ const OUTPUTS: [&str; 9] = [
     "energy",
 ];
 
-/// Options for `--outputs` (default: all but the linearization). `u_dot` is always emitted;
+/// Options for `--outputs` (default: all but the linearization and the derivatives). `u_dot` is always emitted;
 /// `frame_jacobian` brings `frame_acceleration_bias` (`J' u`) with it.
 fn outputs(list: &str) -> Result<Options, String> {
     let mut o = Options { inversion: kane_sym::Inversion::Numeric, ..Options::default() };
@@ -69,6 +72,9 @@ fn outputs(list: &str) -> Result<Options, String> {
         match name {
             "u_dot" => {}
             "inverse_dynamics" => o.joint_space.inverse_dynamics = true,
+            "inverse_dynamics_derivatives" => o.joint_space.inverse_dynamics_derivatives = true,
+            "u_dot_derivatives" => o.joint_space.u_dot_derivatives = true,
+            "mass_matrix_inverse" => o.joint_space.mass_matrix_inverse = true,
             "mass_matrix" => o.joint_space.mass_matrix = true,
             "bias" => o.joint_space.bias = true,
             "gravity" => o.joint_space.gravity = true,

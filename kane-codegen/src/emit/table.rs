@@ -13,7 +13,7 @@ use super::EmitError;
 use super::counts::OpCounts;
 use super::function::{Context, doc_list, docs};
 use super::solve::Numeric;
-use crate::equations::{Accelerations, Corrected, Equations, Output};
+use crate::equations::{Accelerations, Corrected, Equations, OutArray, Output};
 use crate::ir::{Graph, NodeId, Var, VarKind};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -199,6 +199,8 @@ pub(super) struct StateFn {
     pub(super) backs: Option<Method>,
     /// Its line in the file header's operation counts (its name unless the count needs a note).
     pub(super) counts_label: String,
+    /// The arrays it writes in place of `out` ([`Output::arrays`]; empty: `out` alone).
+    pub(super) arrays: Vec<OutArray>,
 }
 
 /// The doc's `# Errors` section of a function that only checks its entries.
@@ -228,6 +230,7 @@ impl StateFn {
             compute,
             backs: Some(method),
             counts_label: method.name().into(),
+            arrays: vec![],
         }
     }
 
@@ -244,6 +247,9 @@ impl StateFn {
             doc.push_str(&doc_list(eqs, roots, names));
         }
         doc.push_str(&self.args.doc());
+        for a in &self.arrays {
+            doc.push_str(&format!("- `{}`: {}\n", a.name, a.doc));
+        }
         doc.push_str(self.errors);
         let (doc, ty, len) = (docs(&doc), &ctx.ty, &self.len);
         let (ident, name, sig) = (format_ident!("{}", self.name), &self.name, self.args.signature(ty));
@@ -252,13 +258,14 @@ impl StateFn {
             Compute::RootsOf(graph, roots) => roots_body(ctx, &graph, &roots, &self.name, self.args)?,
             Compute::Solve { body, counts, reads } => (quote!(), body, counts, reads),
         };
+        let (outs, hand_out) = hand_out(&self.arrays, name, ty, len)?;
         let item = quote! {
             #doc
             #allow
-            pub fn #ident(t: #ty, #sig out: &mut [#ty; #len]) -> Result<(), EvalError> {
+            pub fn #ident(t: #ty, #sig #outs) -> Result<(), EvalError> {
                 let mut _out = [0.0; #len];
                 #body
-                commit(_out, out, #name)
+                #hand_out
             }
         };
         Ok(EmittedFn {
@@ -271,6 +278,35 @@ impl StateFn {
             backs: self.backs,
         })
     }
+}
+
+/// The output arguments and how `_out` is handed out to them: `out` through `commit`, or, for
+/// several arrays, every entry checked finite first and then each array copied its part.
+fn hand_out(
+    arrays: &[OutArray],
+    name: &str,
+    ty: &proc_macro2::Ident,
+    len: &TokenStream,
+) -> Result<(TokenStream, TokenStream), EmitError> {
+    if arrays.is_empty() {
+        return Ok((quote!(out: &mut [#ty; #len]), quote!(commit(_out, out, #name))));
+    }
+    let (mut args, mut copies, mut at) = (TokenStream::new(), TokenStream::new(), 0usize);
+    for a in arrays {
+        let ident = format_ident!("{}", a.name);
+        let n: syn::Expr =
+            syn::parse_str(&a.len).map_err(|e| EmitError::Shape(format!("`{name}`: length `{}`: {e}", a.len)))?;
+        let (from, to) = (super::function::lit(at), super::function::lit(at + a.count));
+        args.extend(quote!(#ident: &mut [#ty; #n],));
+        copies.extend(quote!(#ident.copy_from_slice(&_out[#from..#to]);));
+        at += a.count;
+    }
+    let hand = quote! {
+        check_finite(&_out, #name)?;
+        #copies
+        Ok(())
+    };
+    Ok((args, hand))
 }
 
 /// A body computing `roots` into `_out`, the lints its bindings need quieted, its count and
@@ -438,6 +474,11 @@ pub(super) fn further(o: &Output) -> Result<StateFn, EmitError> {
     }
     let len: syn::Expr =
         syn::parse_str(&o.len).map_err(|e| EmitError::Shape(format!("`{}`: length `{}`: {e}", o.name, o.len)))?;
+    let parts: usize = o.arrays.iter().map(|a| a.count).sum();
+    if !o.arrays.is_empty() && parts != o.entries.len() {
+        let (n, e) = (&o.name, o.entries.len());
+        return Err(EmitError::Shape(format!("`{n}`: {e} entries for arrays of {parts}")));
+    }
     Ok(StateFn {
         name: o.name.clone(),
         summary: o.doc.clone(),
@@ -448,6 +489,7 @@ pub(super) fn further(o: &Output) -> Result<StateFn, EmitError> {
         compute: Compute::Roots(o.entries.clone()),
         backs: None,
         counts_label: o.name.clone(),
+        arrays: o.arrays.clone(),
     })
 }
 
@@ -471,6 +513,7 @@ fn contact_fns(c: &crate::equations::ContactForces, graph: &Graph) -> Result<Vec
         compute: Compute::Roots(roots.to_vec()),
         backs: None,
         counts_label: name.into(),
+        arrays: vec![],
     };
     let mut fns = vec![state_fn(
         "contact_forces",

@@ -409,6 +409,7 @@ fn impact_outputs(
             len: "NU".into(),
             entries: after,
             entry_names: speeds.iter().map(|s| format!("{s}+")).collect(),
+            arrays: vec![],
         },
         kane_codegen::Output {
             name: "contact_impulses".into(),
@@ -417,6 +418,7 @@ fn impact_outputs(
             len: "N_CONTACT_FORCES".into(),
             entries: impulses,
             entry_names: names("impulse_"),
+            arrays: vec![],
         },
     ]
 }

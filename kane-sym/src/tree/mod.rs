@@ -32,6 +32,7 @@ mod constrained;
 mod contact;
 mod crba;
 mod dense;
+mod derivatives;
 mod energy;
 mod inverse;
 mod kinematics;
@@ -124,7 +125,7 @@ impl Tree {
         self.check()?;
         let speeds = self.movable().count() + if self.floating { BASE_SPEEDS.len() } else { 0 };
         let closed = options.inversion != Inversion::Numeric && speeds <= Inversion::AUTO_MAX_DOF;
-        let dense = closed && !self.named_inertia;
+        let dense = closed && !self.named_inertia && !options.joint_space.any_derivative();
         let mut best: Option<(usize, Derived)> = None;
         for form in [Form::Recursive, Form::Articulated, Form::Dense] {
             if form == Form::Dense && !dense {

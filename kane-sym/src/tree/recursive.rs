@@ -30,6 +30,7 @@
 use super::Form;
 use super::bodies::Bodies;
 use super::crba::mass_matrix;
+use super::derivatives::Parts;
 use super::energy::energies;
 use super::kinematics::{frame_biases, frame_jacobians, poses, world};
 use super::local::{Local, about_origin, local, parameter_names};
@@ -84,7 +85,7 @@ impl Tree {
         let zero = vec![g.int(0); n];
         let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
         let factored = form != Form::Articulated;
-        let mass = factored.then(|| mass_matrix(&mut g, &bodies, &kin));
+        let mass = (factored || wanted.any_derivative()).then(|| mass_matrix(&mut g, &bodies, &kin));
         let rhs: Vec<NodeId> = if factored {
             (0..n)
                 .map(|k| {
@@ -103,12 +104,25 @@ impl Tree {
                 Quantity::InverseDynamics => rnea(&mut g, &bodies, &kin, &vars.u, &vars.u_dot)?,
             })
         })?;
+        let parents = parents(&bodies);
         let u_dot = match &mass {
-            Some(m) => tree_solve(&mut g, &parents(&bodies), m, &rhs),
-            None => self.articulated(&mut g, &bodies, &kin, &vars)?,
+            Some(m) if factored => tree_solve(&mut g, &parents, m, &rhs),
+            _ => self.articulated(&mut g, &bodies, &kin, &vars)?,
         };
         let q_dot = q_dot(&mut g, &kin, &vars.q, &vars.u);
         let mut outputs: Vec<Output> = dynamics.iter().map(|e| crate::lower::output(&mut g, e, &q_dot, n)).collect();
+        if let Some(mass) = mass.as_deref().filter(|_| wanted.any_derivative()) {
+            let parts = Parts {
+                bodies: &bodies,
+                kin: &kin,
+                vars: &vars,
+                parents: &parents,
+                mass,
+                u_dot: &u_dot,
+                q_dot: &q_dot,
+            };
+            outputs.extend(super::derivatives::outputs(&mut g, wanted, &parts)?);
+        }
         let frames: Vec<String> = bodies.links.iter().map(|l| l.0.clone()).collect();
         if wanted.kinematics() {
             let (rotation, origin) = world(&mut g, &bodies, &kin);

@@ -1,0 +1,266 @@
+//! The dynamics' derivatives a controller calls (iLQR, MPC, estimators): the inverse
+//! dynamics' Jacobians, the forward dynamics' and `M^{-1}`, on the graph of the tree's other
+//! functions.
+//!
+//! - **Inverse dynamics** `τ(q, u, u')` (the recursive Newton–Euler sums, `rnea.rs`):
+//!   `∂τ/∂u` by forward mode on the graph, one column per speed; `∂τ/∂u' = M` (the
+//!   composite inertias); `∂τ/∂q` in the **tangent space**: column `k` is the derivative
+//!   along `q' = C(q) u` with `u = e_k`, `Σ_i ∂τ/∂q_i C_ik`. For joints `C = I`; for a free
+//!   base it is the base's local perturbation `q ⊕ δ` (`p + R δ_v`, `Q ⊗ (1, δ_ω / 2)`, `δ`
+//!   in the base's axes), Pinocchio's convention for its free flyer (`integrate(q, v)`), so
+//!   `∂τ/∂q` is `NU × NU` like Pinocchio's `computeRNEADerivatives`.
+//! - **Forward dynamics** `u'(q, u, w)`: `τ(q, u, u'(q, u, w)) = w` holds at every state, so
+//!   differentiating it, `∂τ/∂x + M ∂u'/∂x = ∂w/∂x`: `∂u'/∂q = -M^{-1} ∂τ/∂q`,
+//!   `∂u'/∂u = -M^{-1} ∂τ/∂u` (both at `u' = u'(q, u, w)`), and `∂u'/∂w = M^{-1}` (each input
+//!   is its speed's generalized force). This is how Pinocchio's `computeABADerivatives` is
+//!   built too; each column is one more solve by the tree's `L^T D L` factors, which `u'`
+//!   already has on the graph.
+//!
+//! Forward mode builds a column's nodes only where they read its variable: a joint's column
+//! touches the bodies beyond the joint on the way down and their ancestors on the way up,
+//! so the work is bounded by the number of speeds times the tree's own, never an expansion.
+
+use super::bodies::Bodies;
+use super::local::Local;
+use super::ltdl::tree_solve;
+use super::recursive::Vars;
+use super::rnea::rnea;
+use crate::error::Result;
+use crate::joint_space::JointSpace;
+use kane_codegen::{Graph, Node, NodeId, OutArray, Output, Reads, Var};
+
+const MASS_MATRIX_INVERSE_DOC: &str = "The inverse of the mass matrix, `M(q)^{-1}`, row-major over [`SPEEDS`] (symmetric): `∂u'/∂w`\nfor joint efforts, by the tree's `L^T D L` factors (Pinocchio's `computeMinverse`).";
+const INVERSE_DYNAMICS_DERIVATIVES_DOC: &str = "The inverse dynamics' Jacobians at `(q, u, u_dot)`: `∂τ/∂q`, `∂τ/∂u` and `∂τ/∂u' = M`, each\n`NU × NU`, row-major (row: the input, in the order of [`INPUTS`]; column: the speed, in the\norder of [`SPEEDS`]). `∂τ/∂q` is in the tangent space: column `k` is the derivative along\n`q' = C(q) u` with `u` the `k`-th unit speed (for a free base the local perturbation\n`q ⊕ δ`, `δ` in the base's axes, as Pinocchio's `computeRNEADerivatives`).";
+const U_DOT_DERIVATIVES_DOC: &str = "The forward dynamics' Jacobians at `(q, u, w)`: `∂u'/∂q` and `∂u'/∂u` (`NU × NU`) and `∂u'/∂w`\n(`NU × NW`), row-major (row: the acceleration, in the order of [`SPEEDS`]; column: the speed or the\ninput). From `τ(q, u, u') = w`: `∂u'/∂q = -M^{-1} ∂τ/∂q`, `∂u'/∂u = -M^{-1} ∂τ/∂u`,\n`∂u'/∂w = M^{-1}`. `∂u'/∂q` is in the tangent space, as in [`inverse_dynamics_derivatives`]\n(Pinocchio's `computeABADerivatives`).";
+
+/// What the derivatives are built from: the tree's variables and local quantities, and the
+/// mass matrix, `u'` and `q'` already on the graph.
+pub(super) struct Parts<'a> {
+    pub(super) bodies: &'a Bodies,
+    pub(super) kin: &'a Local,
+    pub(super) vars: &'a Vars,
+    pub(super) parents: &'a [Option<usize>],
+    pub(super) mass: &'a [NodeId],
+    pub(super) u_dot: &'a [NodeId],
+    pub(super) q_dot: &'a [NodeId],
+}
+
+/// The derivative functions `wanted` asks for, in the order `mass_matrix_inverse`,
+/// `inverse_dynamics_derivatives`, `u_dot_derivatives`.
+pub(super) fn outputs(g: &mut Graph, wanted: JointSpace, x: &Parts) -> Result<Vec<Output>> {
+    let mut out = vec![];
+    if !wanted.any_derivative() {
+        return Ok(out);
+    }
+    let n = x.vars.u.len();
+    let inverse = inverse_columns(g, x);
+    if wanted.mass_matrix_inverse {
+        // Symmetric: each entry from the upper triangle, so the two halves share their nodes.
+        let entries = (0..n * n).map(|k| (k / n, k % n)).map(|(r, c)| inverse[r.max(c)][r.min(c)]).collect();
+        let names = pairs(&x.vars.speeds, &x.vars.speeds, "Minv");
+        out.push(single("mass_matrix_inverse", MASS_MATRIX_INVERSE_DOC, Reads::default(), "NU * NU", entries, names));
+    }
+    let tau = rnea(g, x.bodies, x.kin, &x.vars.u, &x.vars.u_dot)?;
+    let (dq, du) = (tangent_columns(g, &tau, x), speed_columns(g, &tau, &x.vars.u));
+    if wanted.inverse_dynamics_derivatives {
+        let arrays = [("dtau_dq", &dq), ("dtau_du", &du)].map(|(name, cols)| (name, row_major(cols, n)));
+        let mut entries: Vec<NodeId> = arrays.iter().flat_map(|(_, e)| e.iter().copied()).collect();
+        entries.extend_from_slice(x.mass);
+        let rows = &x.vars.inputs;
+        let names = [("dtau_dq", "q"), ("dtau_du", "u"), ("dtau_da", "u_dot")]
+            .iter()
+            .flat_map(|(_, by)| pairs_by(rows, &x.vars.speeds, by))
+            .collect();
+        let arrays = vec![
+            array("dtau_dq", "NU * NU", n * n, "`∂τ/∂q` (tangent space)"),
+            array("dtau_du", "NU * NU", n * n, "`∂τ/∂u`"),
+            array("dtau_da", "NU * NU", n * n, "`∂τ/∂u'`, the mass matrix"),
+        ];
+        let reads = Reads { u: true, u_dot: true, w: false };
+        out.push(several(
+            "inverse_dynamics_derivatives",
+            INVERSE_DYNAMICS_DERIVATIVES_DOC,
+            reads,
+            entries,
+            names,
+            arrays,
+        ));
+    }
+    if wanted.u_dot_derivatives {
+        out.push(u_dot_derivatives(g, x, &dq, &du, &inverse));
+    }
+    Ok(out)
+}
+
+/// `u_dot_derivatives`: `-M^{-1}` times the inverse dynamics' columns at `u' = u'(q, u, w)`,
+/// and `M^{-1}` for the inputs.
+fn u_dot_derivatives(
+    g: &mut Graph,
+    x: &Parts,
+    dq: &[Vec<NodeId>],
+    du: &[Vec<NodeId>],
+    inverse: &[Vec<NodeId>],
+) -> Output {
+    let n = x.vars.u.len();
+    let accelerations: Vec<(Var, NodeId)> =
+        x.vars.u_dot.iter().map(|a| var_of(g, *a)).zip(x.u_dot.iter().copied()).collect();
+    let at = |v: Var| accelerations.iter().find(|(a, _)| *a == v).map(|(_, id)| *id);
+    let solved = |g: &mut Graph, cols: &[Vec<NodeId>]| -> Vec<Vec<NodeId>> {
+        cols.iter()
+            .map(|c| {
+                let c = g.substitute(c, &at);
+                let minus: Vec<NodeId> = c.iter().map(|e| g.neg(*e)).collect();
+                tree_solve(g, x.parents, x.mass, &minus)
+            })
+            .collect()
+    };
+    let (by_q, by_u) = (solved(g, dq), solved(g, du));
+    let mut entries = row_major(&by_q, n);
+    entries.extend(row_major(&by_u, n));
+    // ∂u'/∂w = M^{-1} (n × NW with NW = n: one input per speed).
+    let nw = x.vars.inputs.len();
+    entries.extend((0..n * nw).map(|k| (k / nw, k % nw)).map(|(r, c)| inverse[r.max(c)][r.min(c)]));
+    let rows: Vec<String> = x.vars.speeds.iter().map(|s| format!("{s}'")).collect();
+    let names = [("q", &x.vars.speeds), ("u", &x.vars.speeds), ("w", &x.vars.inputs)]
+        .iter()
+        .flat_map(|(by, cols)| pairs_by(&rows, cols, by))
+        .collect();
+    let arrays = vec![
+        array("du_dq", "NU * NU", n * n, "`∂u'/∂q` (tangent space)"),
+        array("du_du", "NU * NU", n * n, "`∂u'/∂u`"),
+        array("du_dw", "NU * NW", n * nw, "`∂u'/∂w`"),
+    ];
+    let reads = Reads { u: true, u_dot: false, w: true };
+    several("u_dot_derivatives", U_DOT_DERIVATIVES_DOC, reads, entries, names, arrays)
+}
+
+/// `M^{-1}`'s columns, each a solve by the tree's factors (those `u'` has) of a unit vector.
+fn inverse_columns(g: &mut Graph, x: &Parts) -> Vec<Vec<NodeId>> {
+    let n = x.vars.u.len();
+    let (zero, one) = (g.int(0), g.int(1));
+    (0..n)
+        .map(|k| {
+            let unit: Vec<NodeId> = (0..n).map(|i| if i == k { one } else { zero }).collect();
+            tree_solve(g, x.parents, x.mass, &unit)
+        })
+        .collect()
+}
+
+/// `∂f/∂q` along each speed's tangent direction: column `k` is `Σ_i ∂f/∂q_i C_ik` with
+/// `C_ik = ∂q'_i/∂u_k` (the kinematic equations are linear in the speeds).
+fn tangent_columns(g: &mut Graph, f: &[NodeId], x: &Parts) -> Vec<Vec<NodeId>> {
+    let coordinates: Vec<Var> = x.vars.q.iter().map(|q| var_of(g, *q)).collect();
+    let by_coordinate: Vec<Vec<NodeId>> = coordinates.into_iter().map(|v| g.derivatives(f, v)).collect();
+    let mut columns = vec![];
+    for u in &x.vars.u {
+        let c = g.derivatives(x.q_dot, var_of(g, *u));
+        let column = (0..f.len())
+            .map(|r| {
+                let terms: Vec<NodeId> = (0..c.len()).map(|i| g.mul([by_coordinate[i][r], c[i]])).collect();
+                g.add(terms)
+            })
+            .collect();
+        columns.push(column);
+    }
+    columns
+}
+
+/// `∂f/∂u`, one column per speed.
+fn speed_columns(g: &mut Graph, f: &[NodeId], u: &[NodeId]) -> Vec<Vec<NodeId>> {
+    let speeds: Vec<Var> = u.iter().map(|u| var_of(g, *u)).collect();
+    speeds.into_iter().map(|v| g.derivatives(f, v)).collect()
+}
+
+/// The variable a node of [`Vars`] is.
+fn var_of(g: &Graph, id: NodeId) -> Var {
+    match g.node(id) {
+        Node::Var(v) => *v,
+        other => unreachable!("a declared variable is a variable node, not {other:?}"),
+    }
+}
+
+/// Columns (each `rows` long) as one row-major matrix.
+fn row_major(columns: &[Vec<NodeId>], rows: usize) -> Vec<NodeId> {
+    (0..rows).flat_map(|r| columns.iter().map(move |c| c[r])).collect()
+}
+
+/// `{what}[{r}][{c}]` for every pair, row-major.
+fn pairs(rows: &[String], cols: &[String], what: &str) -> Vec<String> {
+    rows.iter().flat_map(|r| cols.iter().map(move |c| format!("{what}[{r}][{c}]"))).collect()
+}
+
+/// `d{r}/d{by}[{c}]` for every pair, row-major.
+fn pairs_by(rows: &[String], cols: &[String], by: &str) -> Vec<String> {
+    rows.iter().flat_map(|r| cols.iter().map(move |c| format!("d{r}/d{by}[{c}]"))).collect()
+}
+
+fn array(name: &str, len: &str, count: usize, doc: &str) -> OutArray {
+    OutArray { name: name.into(), len: len.into(), count, doc: format!("{doc}, row-major, `{len}`") }
+}
+
+fn single(name: &str, doc: &str, reads: Reads, len: &str, entries: Vec<NodeId>, entry_names: Vec<String>) -> Output {
+    Output { name: name.into(), doc: doc.into(), reads, len: len.into(), entries, entry_names, arrays: vec![] }
+}
+
+fn several(
+    name: &str,
+    doc: &str,
+    reads: Reads,
+    entries: Vec<NodeId>,
+    entry_names: Vec<String>,
+    arrays: Vec<OutArray>,
+) -> Output {
+    let len = arrays.iter().map(|a| format!("({})", a.len)).collect::<Vec<_>>().join(" + ");
+    Output { name: name.into(), doc: doc.into(), reads, len, entries, entry_names, arrays }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Form, Inertial, JointType, Origin, Tree};
+    use crate::generate::Options;
+    use crate::joint_space::JointSpace;
+    use kane_codegen::{Var, VarKind};
+
+    /// A pendulum on a cart: `∂u'/∂q` and `∂u'/∂u` against central differences of `u'` on
+    /// the graph, and `∂u'/∂w` times `M` against the identity.
+    #[test]
+    fn the_forward_dynamics_derivatives_are_those_of_u_dot() {
+        let mut tree = Tree::new("cart_pole", "ground").unwrap();
+        let cart =
+            tree.joint("slide", JointType::Prismatic, tree.root(), Origin::identity(), [1, 0, 0], "cart").unwrap();
+        tree.inertial(cart, Inertial::point(2, Origin::identity()).unwrap()).unwrap();
+        let pole = tree.joint("swing", JointType::Revolute, cart, Origin::identity(), [0, 1, 0], "pole").unwrap();
+        tree.inertial(pole, Inertial::point(1, Origin::xyz([0.0, 0.0, -0.5]).unwrap()).unwrap()).unwrap();
+        let joint_space = JointSpace { u_dot_derivatives: true, mass_matrix: true, ..JointSpace::default() };
+        let options = Options { joint_space, ..Options::default() };
+        let eqs = tree.derive(Form::Recursive, &options).unwrap().equations().clone();
+        let kane_codegen::Accelerations::Explicit(u_dot) = &eqs.u_dot else { panic!("closed form") };
+        let d = eqs.outputs.iter().find(|o| o.name == "u_dot_derivatives").unwrap();
+        let state = [0.3, 1.1, -0.7, 0.4, 2.0, -1.5];
+        let at = |s: [f64; 6]| {
+            move |v: Var| match v.kind {
+                VarKind::Coordinate => s[v.index],
+                VarKind::Speed => s[2 + v.index],
+                VarKind::Input => s[4 + v.index],
+                _ => 0.0,
+            }
+        };
+        let exact = eqs.graph.eval(&d.entries, &at(state));
+        // Central differences: error h^2 |u'''| / 6 ≈ 1e-11 at h = 1e-5, plus rounding
+        // ε |u'| / h ≈ 1e-11; 1e-8 leaves two orders of margin.
+        let h = 1e-5;
+        for (block, offset) in [(0, 0), (1, 2), (2, 4)] {
+            for c in 0..2 {
+                let (mut plus, mut minus) = (state, state);
+                plus[offset + c] += h;
+                minus[offset + c] -= h;
+                let (up, down) = (eqs.graph.eval(u_dot, &at(plus)), eqs.graph.eval(u_dot, &at(minus)));
+                for r in 0..2 {
+                    let numeric = (up[r] - down[r]) / (2.0 * h);
+                    let e = exact[block * 4 + r * 2 + c];
+                    assert!((e - numeric).abs() < 1e-8, "block {block} ({r}, {c}): {e} vs {numeric}");
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,157 @@
+//! The derivative functions a controller calls (`mass_matrix_inverse`,
+//! `inverse_dynamics_derivatives`, `u_dot_derivatives`) against Pinocchio's analytic
+//! derivatives (`computeMinverse`, `computeRNEADerivatives`, `computeABADerivatives`: the
+//! derivative recursions of Carpentier and Mansard, an independent formulation), on the 100
+//! random states of each committed fixture (`tests/reference/derivatives/<robot>.json`, from
+//! `tests/reference/derivatives_pinocchio.py`), fixed and floating base, both tree forms.
+//!
+//! Bounds, norm-wise per matrix:
+//! - `∂τ/∂q`, `∂τ/∂u`, `∂τ/∂u'`: [`DIRECT`] = 1e-12. No solve: each side sums a few thousand
+//!   products of O(1) terms, some 1e-15 relative each; terms cancel inside a column (the
+//!   derivative of a sum of a body's gravity and its inertia forces), so the norm-wise error is
+//!   held at 1e-12, three orders above the worst seen (reported by the test), where a wrong
+//!   sign, a tangent convention other than Pinocchio's or a missed chain-rule term shows as 1e-2
+//!   or more.
+//! - `M^{-1}`, `∂u'/∂q`, `∂u'/∂u`, `∂u'/∂w`: both sides solve with `M`, each backward stable, so
+//!   each is within `cond(M) ε` of the exact one and the two within twice that: the bound is
+//!   `max(DIRECT, 4 cond(M) ε)` ([`solved`]).
+
+use kane_codegen::{Equations, Var, VarKind};
+use kane_sym::tree::{Form, Tree};
+use kane_tests::{condition_number, relative};
+use serde_json::Value;
+
+const DIRECT: f64 = 1e-12;
+
+/// The bound on a quantity solved with `M` (`m` row-major): `max(DIRECT, 4 cond(M) ε)`.
+fn solved(m: &[f64]) -> f64 {
+    DIRECT.max(4.0 * condition_number(m) * f64::EPSILON)
+}
+
+fn numbers(s: &Value, key: &str) -> Vec<f64> {
+    s[key].as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
+}
+
+/// The fixture state's values: `q`, `v`, then `a` or `tau` as the function reads them.
+fn at(s: &Value) -> impl Fn(Var) -> f64 {
+    let (q, u, a, tau) = (numbers(s, "q"), numbers(s, "v"), numbers(s, "a"), numbers(s, "tau"));
+    move |v| match v.kind {
+        VarKind::Coordinate => q[v.index],
+        VarKind::Speed => u[v.index],
+        VarKind::Acceleration => a[v.index],
+        VarKind::Input => tau[v.index],
+        VarKind::Parameter | VarKind::Time | VarKind::Correction => 0.0,
+    }
+}
+
+/// The derivative functions of `eqs` against fixture `f` on every state; the worst relative
+/// error of each, after checking each state against its bound.
+fn matches_fixture(label: &str, eqs: &Equations, f: &Value) -> Vec<(&'static str, f64)> {
+    let names = f["coordinates"].as_array().unwrap().iter().map(|j| j.as_str().unwrap());
+    let coordinates: Vec<String> = names.map(kane_sym::tree::coordinate_name).collect();
+    assert_eq!(eqs.coordinates, coordinates, "{label}: the coordinates are Pinocchio's joints, in order");
+    let output = |name: &str| &eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("{name}")).entries;
+    let n = eqs.speeds.len();
+    let mut worst: Vec<(&'static str, f64)> = vec![];
+    for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
+        let m = numbers(s, "dtau_da");
+        let (value, by_solve) = (at(s), solved(&m));
+        let id = eqs.graph.eval(output("inverse_dynamics_derivatives"), &value);
+        let fd = eqs.graph.eval(output("u_dot_derivatives"), &value);
+        let minv = eqs.graph.eval(output("mass_matrix_inverse"), &value);
+        let blocks = |x: &[f64]| -> Vec<Vec<f64>> { x.chunks(n * n).map(<[f64]>::to_vec).collect() };
+        let (id, fd) = (blocks(&id), blocks(&fd));
+        let checks: [(&'static str, &[f64], &str, f64); 7] = [
+            ("dtau_dq vs computeRNEADerivatives", &id[0], "dtau_dq", DIRECT),
+            ("dtau_du vs computeRNEADerivatives", &id[1], "dtau_dv", DIRECT),
+            ("dtau_da vs computeRNEADerivatives", &id[2], "dtau_da", DIRECT),
+            ("du_dq vs computeABADerivatives", &fd[0], "ddq_dq", by_solve),
+            ("du_du vs computeABADerivatives", &fd[1], "ddq_dv", by_solve),
+            ("du_dw vs computeABADerivatives", &fd[2], "ddq_dtau", by_solve),
+            ("mass_matrix_inverse vs computeMinverse", &minv, "ddq_dtau", by_solve),
+        ];
+        for (what, x, key, bound) in checks {
+            let e = relative(x, &numbers(s, key));
+            assert!(e <= bound, "{label} state {k}: {what}: {e:.2e} > {bound:.1e}");
+            match worst.iter_mut().find(|(w, _)| *w == what) {
+                Some((_, w)) => *w = w.max(e),
+                None => worst.push((what, e)),
+            }
+        }
+    }
+    worst
+}
+
+fn fixture(path: &std::path::Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("fixture")).expect("JSON")
+}
+
+/// The derivatives, as `Options` asks for them.
+fn options() -> kane_sym::generate::Options {
+    kane_sym::generate::Options { joint_space: kane_sym::JointSpace::derivatives(), ..Default::default() }
+}
+
+fn check_tree(label: &str, tree: &Tree, f: &Value) {
+    for form in [Form::Recursive, Form::Articulated] {
+        let derived = tree.derive(form, &options()).expect("derives");
+        let worst = matches_fixture(&format!("{label} ({form:?})"), derived.equations(), f);
+        let worst: Vec<String> = worst.iter().map(|(w, e)| format!("{w} {e:.1e}")).collect();
+        eprintln!("{label} ({form:?}): worst {}", worst.join(", "));
+    }
+}
+
+#[test]
+fn committed_robots_match_pinocchio_s_derivatives() {
+    for (robot, urdf, floating) in [
+        ("panda", "panda", false),
+        ("ur5", "ur5", false),
+        ("solo12", "solo12", false),
+        ("solo12_floating", "solo12", true),
+    ] {
+        let file = format!("{}/../robots/urdf/{urdf}.urdf", env!("CARGO_MANIFEST_DIR"));
+        let tree = xtask::robot_import().floating_base(floating).tree_file(&file).expect("reads");
+        let path = format!("{}/reference/derivatives/{robot}.json", env!("CARGO_MANIFEST_DIR"));
+        check_tree(robot, &tree, &fixture(std::path::Path::new(&path)));
+    }
+}
+
+/// The same on robots kane has never seen: each robot of
+/// `$KANE_DERIVATIVE_FIXTURES/manifest.tsv` (name, `fixed` or `floating`, the URDF's path) with
+/// its `<name>.json`, both written by `tests/reference/derivatives_pinocchio.py --urdf`
+/// (`tests/reference/unseen_robots.sh --derivatives` makes them from example-robot-data).
+/// A robot kane refuses with a named error is listed, not a failure.
+#[test]
+#[ignore = "needs $KANE_DERIVATIVE_FIXTURES, fixtures made by derivatives_pinocchio.py --urdf"]
+fn unseen_robots_derivatives_match_pinocchio() {
+    let dir = std::env::var("KANE_DERIVATIVE_FIXTURES").expect("KANE_DERIVATIVE_FIXTURES: a directory of fixtures");
+    let dir = std::path::Path::new(&dir);
+    let manifest = std::fs::read_to_string(dir.join("manifest.tsv")).expect("the fixtures' manifest.tsv");
+    let (mut checked, mut refused) = (vec![], vec![]);
+    for line in manifest.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#')) {
+        let [name, base, urdf] = line.split('\t').collect::<Vec<_>>()[..] else { panic!("manifest line {line:?}") };
+        let floating = base == "floating";
+        match xtask::robot_import().floating_base(floating).tree_file(urdf) {
+            Ok(tree) => {
+                check_tree(name, &tree, &fixture(&dir.join(format!("{name}.json"))));
+                checked.push(name);
+            }
+            Err(e) => refused.push(format!("{name}: {e}")),
+        }
+    }
+    eprintln!("matched Pinocchio: {checked:?}\nrefused by kane: {refused:#?}");
+    assert!(!checked.is_empty(), "no robot checked (refused: {refused:#?})");
+}
+
+/// The derivatives are refused by name where they are not derived: on a `System` (the dense
+/// form) and for a contact set.
+#[test]
+fn derivatives_are_refused_by_name_where_not_derived() {
+    let file = format!("{}/../robots/urdf/ur5.urdf", env!("CARGO_MANIFEST_DIR"));
+    let tree = xtask::robot_import().tree_file(&file).expect("reads");
+    let Err(err) = tree.derive(Form::Dense, &options()) else { panic!("the dense form refuses the derivatives") };
+    let err = err.to_string();
+    assert!(err.contains("u_dot_derivatives") && err.contains("not yet on a `System`"), "{err}");
+    // Form::Auto picks among the forms that have them.
+    let auto = tree.derive(Form::Auto, &options()).expect("derives");
+    assert!(auto.equations().outputs.iter().any(|o| o.name == "u_dot_derivatives"));
+}
