@@ -358,6 +358,35 @@ fn cart_pole_lqr_recovers_the_upright() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+#[test]
+fn panda_ilqr_reaches_the_target_under_its_torque_limits() {
+    let dir = std::env::temp_dir().join(format!("kane-ilqr-{}", std::process::id()));
+    let args = ["--out", dir.to_str().unwrap(), "--iterations", "12"];
+    let out = run(env!("CARGO_BIN_EXE_panda-ilqr"), &args, "");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let costs = |key: &str| -> Vec<f64> { v[key].as_array().unwrap().iter().map(|c| c.as_f64().unwrap()).collect() };
+    for key in ["cost_per_iteration_f64", "cost_per_iteration_f32"] {
+        let c = costs(key);
+        // Every accepted iterate lowers the cost (the line search takes no other); from the
+        // gravity-compensated start (1.66 rad from the target: a terminal cost of 1.4e3) the
+        // iterations bring it below 1 % of that (to 0.07 in eight), which wrong Jacobians (a
+        // sign, a transposed block) do not: their steps fail the line search or stall.
+        assert!(c.windows(2).all(|w| w[1] < w[0]), "{key}: {c:?}");
+        assert!(c.last().unwrap() < &(1e-2 * c[0]), "{key}: {c:?}");
+    }
+    // The f32 Jacobians plan the same motion: the costs agree to 1 % (an f32 Jacobian is good
+    // to ~1e-4, examples/embedded-f32; the optimum is the f64 plant's either way, only the
+    // steps towards it differ). Measured: 3e-11 relative.
+    let (c64, c32) =
+        (*costs("cost_per_iteration_f64").last().unwrap(), *costs("cost_per_iteration_f32").last().unwrap());
+    assert!((c64 - c32).abs() < 1e-2 * c64, "f64 {c64} vs f32 {c32}");
+    // The limits bind (the motion is fast enough) and are kept.
+    assert!((v["peak_torque_over_limit"].as_f64().unwrap() - 1.0).abs() < 1e-12, "{v}");
+    assert!(dir.join("panda_ilqr_cost.svg").exists() && dir.join("panda_ilqr_motion.svg").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 // Failing cleanly on the environment: a closed stdout, a full disk, and sizes or steps that
 // cannot be run end the commands with one line and an exit code of `kane_examples::exit`,
 // never a panic or an allocation abort.

@@ -91,13 +91,16 @@ fn options() -> kane_sym::generate::Options {
     kane_sym::generate::Options { joint_space: kane_sym::JointSpace::derivatives(), ..Default::default() }
 }
 
-fn check_tree(label: &str, tree: &Tree, f: &Value) {
+/// Both tree forms of `tree` against fixture `f`; `Err` (kane's named error) where the tree is
+/// refused.
+fn check_tree(label: &str, tree: &Tree, f: &Value) -> Result<(), String> {
     for form in [Form::Recursive, Form::Articulated] {
-        let derived = tree.derive(form, &options()).expect("derives");
+        let derived = tree.derive(form, &options()).map_err(|e| e.to_string())?;
         let worst = matches_fixture(&format!("{label} ({form:?})"), derived.equations(), f);
         let worst: Vec<String> = worst.iter().map(|(w, e)| format!("{w} {e:.1e}")).collect();
         eprintln!("{label} ({form:?}): worst {}", worst.join(", "));
     }
+    Ok(())
 }
 
 #[test]
@@ -111,7 +114,7 @@ fn committed_robots_match_pinocchio_s_derivatives() {
         let file = format!("{}/../robots/urdf/{urdf}.urdf", env!("CARGO_MANIFEST_DIR"));
         let tree = xtask::robot_import().floating_base(floating).tree_file(&file).expect("reads");
         let path = format!("{}/reference/derivatives/{robot}.json", env!("CARGO_MANIFEST_DIR"));
-        check_tree(robot, &tree, &fixture(std::path::Path::new(&path)));
+        check_tree(robot, &tree, &fixture(std::path::Path::new(&path))).expect("derives");
     }
 }
 
@@ -130,11 +133,9 @@ fn unseen_robots_derivatives_match_pinocchio() {
     for line in manifest.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#')) {
         let [name, base, urdf] = line.split('\t').collect::<Vec<_>>()[..] else { panic!("manifest line {line:?}") };
         let floating = base == "floating";
-        match xtask::robot_import().floating_base(floating).tree_file(urdf) {
-            Ok(tree) => {
-                check_tree(name, &tree, &fixture(&dir.join(format!("{name}.json"))));
-                checked.push(name);
-            }
+        let tree = xtask::robot_import().floating_base(floating).tree_file(urdf).map_err(|e| e.to_string());
+        match tree.and_then(|tree| check_tree(name, &tree, &fixture(&dir.join(format!("{name}.json"))))) {
+            Ok(()) => checked.push(name),
             Err(e) => refused.push(format!("{name}: {e}")),
         }
     }

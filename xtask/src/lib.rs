@@ -123,10 +123,17 @@ pub fn contact_set_options() -> Options {
 }
 
 /// Options for a committed robot: forward dynamics by the numeric solve (no closed form of a
-/// 6- to 12-joint inverse), the joint-space functions, libm (no_std) and a `Model` impl.
+/// 6- to 12-joint inverse), the joint-space functions and the derivatives a controller calls
+/// (`u_dot_derivatives`, `inverse_dynamics_derivatives`, `mass_matrix_inverse`), libm
+/// (no_std) and a `Model` impl.
 pub fn robot_options() -> Options {
-    let mut o =
-        Options { inversion: Inversion::Numeric, joint_space: kane_sym::JointSpace::all(), ..Options::default() };
+    let joint_space = kane_sym::JointSpace {
+        mass_matrix_inverse: true,
+        inverse_dynamics_derivatives: true,
+        u_dot_derivatives: true,
+        ..kane_sym::JointSpace::all()
+    };
+    let mut o = Options { inversion: Inversion::Numeric, joint_space, ..Options::default() };
     o.codegen.model_impl("kane_runtime").command(REFRESH_COMMAND);
     o
 }

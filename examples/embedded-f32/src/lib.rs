@@ -18,6 +18,11 @@ pub mod pendulum_cart_2 {
 pub mod pendulum_cart_5 {
     include!(concat!(env!("OUT_DIR"), "/pendulum_cart_5.rs"));
 }
+/// The Franka Panda's forward dynamics and the derivatives a controller calls, in `f32`
+/// (`u_dot_derivatives`, `inverse_dynamics_derivatives`, `mass_matrix_inverse`).
+pub mod panda {
+    include!(concat!(env!("OUT_DIR"), "/panda.rs"));
+}
 
 #[cfg(test)]
 mod tests {
@@ -147,5 +152,69 @@ mod tests {
             p.push(9.81);
             (q, u, p, std::vec![r(-5.0, 5.0)])
         });
+    }
+
+    /// The panda's f32 derivatives against the f64 ones of kane-robots (the same algorithm;
+    /// the committed module, checked against Pinocchio in tests/derivatives.rs) at the same
+    /// f32-rounded inputs, norm-wise per matrix, over 100 random states. `∂τ/∂q` and `∂τ/∂u`
+    /// are sums of products, a few f32 ulps each where nothing cancels: bound 100 ulps (worst
+    /// seen 5). `∂u'/∂·` solves with `M`, which multiplies the rounding by up to its condition
+    /// number (970 for the panda, tests/robots.rs): bound 4 cond(M) ulps, at most 4e3 (5e-4;
+    /// worst seen 37). A wrong term is O(1), 8e6 ulps.
+    /// Printed: `cargo test -p kane-example-embedded-f32 -- --nocapture`.
+    #[test]
+    fn panda_derivatives_in_f32() {
+        extern crate std;
+        use super::panda as m32;
+        use kane_robots::panda as m64;
+        use std::println;
+        const N: usize = m32::NU;
+        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        let mut rnd = move |a: f64, b: f64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            a + (b - a) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        let relative = |x: &[f32], y: &[f64]| {
+            let d: f64 = x.iter().zip(y).map(|(a, b)| (*a as f64 - b).powi(2)).sum::<f64>().sqrt();
+            d / y.iter().map(|b| b * b).sum::<f64>().sqrt().max(f64::MIN_POSITIVE)
+        };
+        let mut worst = [0.0f64; 3];
+        for _ in 0..100 {
+            let q: [f32; N] = core::array::from_fn(|_| rnd(-2.5, 2.5) as f32);
+            let u: [f32; N] = core::array::from_fn(|_| rnd(-1.0, 1.0) as f32);
+            let w: [f32; N] = core::array::from_fn(|_| rnd(-5.0, 5.0) as f32);
+            let a: [f32; N] = core::array::from_fn(|_| rnd(-1.0, 1.0) as f32);
+            let wide = |x: &[f32; N]| -> [f64; N] { core::array::from_fn(|i| x[i] as f64) };
+            let (mut d32, mut e32, mut f32_) = ([0.0f32; N * N], [0.0f32; N * N], [0.0f32; N * N]);
+            let (mut d64, mut e64, mut f64_) = ([0.0f64; N * N], [0.0f64; N * N], [0.0f64; N * N]);
+            m32::u_dot_derivatives(0.0, &q, &u, &[], &w, &mut d32, &mut e32, &mut f32_).unwrap();
+            m64::u_dot_derivatives(0.0, &wide(&q), &wide(&u), &[], &wide(&w), &mut d64, &mut e64, &mut f64_).unwrap();
+            let mut m = [0.0f64; N * N];
+            m64::mass_matrix(0.0, &wide(&q), &[], &mut m).unwrap();
+            let eigen = nalgebra::DMatrix::from_row_slice(N, N, &m).symmetric_eigen().eigenvalues;
+            let condition = eigen.max() / eigen.min();
+            let solved = [relative(&d32, &d64), relative(&e32, &e64), relative(&f32_, &f64_)];
+            let bound = (4.0 * condition).min(4e3) * f32::EPSILON as f64;
+            for (k, e) in solved.iter().enumerate() {
+                assert!(*e < bound, "u_dot_derivatives block {k}: {e:.2e} > {bound:.2e}");
+            }
+            m32::inverse_dynamics_derivatives(0.0, &q, &u, &a, &[], &mut d32, &mut e32, &mut f32_).unwrap();
+            let a64 = wide(&a);
+            m64::inverse_dynamics_derivatives(0.0, &wide(&q), &wide(&u), &a64, &[], &mut d64, &mut e64, &mut f64_)
+                .unwrap();
+            let direct = [relative(&d32, &d64), relative(&e32, &e64), relative(&f32_, &f64_)];
+            for (k, e) in direct.iter().enumerate() {
+                assert!(*e < 100.0 * f32::EPSILON as f64, "inverse_dynamics_derivatives block {k}: {e:.2e}");
+            }
+            for (w, e) in worst.iter_mut().zip([solved[0], solved[1], direct[0]]) {
+                *w = w.max(e / f32::EPSILON as f64);
+            }
+        }
+        println!(
+            "panda f32 derivatives, worst ulps: du_dq {:.0}, du_du {:.0}, dtau_dq {:.0}",
+            worst[0], worst[1], worst[2]
+        );
     }
 }

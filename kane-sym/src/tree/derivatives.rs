@@ -61,7 +61,8 @@ pub(super) fn outputs(g: &mut Graph, wanted: JointSpace, x: &Parts) -> Result<Ve
         out.push(single("mass_matrix_inverse", MASS_MATRIX_INVERSE_DOC, Reads::default(), "NU * NU", entries, names));
     }
     let tau = rnea(g, x.bodies, x.kin, &x.vars.u, &x.vars.u_dot)?;
-    let (dq, du) = (tangent_columns(g, &tau, x), speed_columns(g, &tau, &x.vars.u));
+    let columns = columns(g, &tau, x)?;
+    let (dq, du) = (&columns.dq, &columns.du);
     if wanted.inverse_dynamics_derivatives {
         let arrays = [("dtau_dq", &dq), ("dtau_du", &du)].map(|(name, cols)| (name, row_major(cols, n)));
         let mut entries: Vec<NodeId> = arrays.iter().flat_map(|(_, e)| e.iter().copied()).collect();
@@ -87,34 +88,34 @@ pub(super) fn outputs(g: &mut Graph, wanted: JointSpace, x: &Parts) -> Result<Ve
         ));
     }
     if wanted.u_dot_derivatives {
-        out.push(u_dot_derivatives(g, x, &dq, &du, &inverse));
+        out.push(u_dot_derivatives(g, x, &columns, &inverse));
     }
     Ok(out)
 }
 
 /// `u_dot_derivatives`: `-M^{-1}` times the inverse dynamics' columns at `u' = u'(q, u, w)`,
 /// and `M^{-1}` for the inputs.
-fn u_dot_derivatives(
-    g: &mut Graph,
-    x: &Parts,
-    dq: &[Vec<NodeId>],
-    du: &[Vec<NodeId>],
-    inverse: &[Vec<NodeId>],
-) -> Output {
+fn u_dot_derivatives(g: &mut Graph, x: &Parts, columns: &Columns, inverse: &[Vec<NodeId>]) -> Output {
     let n = x.vars.u.len();
     let accelerations: Vec<(Var, NodeId)> =
         x.vars.u_dot.iter().map(|a| var_of(g, *a)).zip(x.u_dot.iter().copied()).collect();
     let at = |v: Var| accelerations.iter().find(|(a, _)| *a == v).map(|(_, id)| *id);
-    let solved = |g: &mut Graph, cols: &[Vec<NodeId>]| -> Vec<Vec<NodeId>> {
+    let zero = g.int(0);
+    // A column `M [shift; 0]` solves to `[shift; 0]` itself.
+    let solved = |g: &mut Graph, cols: &[Vec<NodeId>], shifts: &[Option<[NodeId; 3]>]| -> Vec<Vec<NodeId>> {
         cols.iter()
-            .map(|c| {
+            .zip(shifts)
+            .map(|(c, shift)| {
+                if let Some(shift) = shift {
+                    return (0..n).map(|r| if r < 3 { g.neg(shift[r]) } else { zero }).collect();
+                }
                 let c = g.substitute(c, &at);
                 let minus: Vec<NodeId> = c.iter().map(|e| g.neg(*e)).collect();
                 tree_solve(g, x.parents, x.mass, &minus)
             })
             .collect()
     };
-    let (by_q, by_u) = (solved(g, dq), solved(g, du));
+    let (by_q, by_u) = (solved(g, &columns.dq, &columns.shift_q), solved(g, &columns.du, &columns.shift_u));
     let mut entries = row_major(&by_q, n);
     entries.extend(row_major(&by_u, n));
     // ∂u'/∂w = M^{-1} (n × NW with NW = n: one input per speed).
@@ -146,11 +147,78 @@ fn inverse_columns(g: &mut Graph, x: &Parts) -> Vec<Vec<NodeId>> {
         .collect()
 }
 
+/// `∂τ/∂q` (tangent space) and `∂τ/∂u`, column by column: by forward mode, but for a free
+/// base's orientation and linear velocity, whose columns need no pass over the tree
+/// ([`base_columns`]).
+fn columns(g: &mut Graph, tau: &[NodeId], x: &Parts) -> Result<Columns> {
+    let n = x.vars.u.len();
+    let quaternion = |i: usize| x.bodies.floating && super::quaternion::COORDINATES.contains(&i);
+    let mut out = Columns {
+        dq: tangent_columns(g, tau, x, &quaternion),
+        du: speed_columns(g, tau, &x.vars.u, x.bodies.floating),
+        shift_q: vec![None; n],
+        shift_u: vec![None; n],
+    };
+    if x.bodies.floating {
+        let zero = vec![g.int(0); n];
+        let (velocity, acceleration) = super::rnea::root_motion(g, x.bodies, x.kin, &x.vars.u, &zero)?;
+        let gamma = acceleration.linear; // R^T (-g), at zero acceleration
+        for (i, (column, shift)) in base_columns(g, x.mass, gamma).into_iter().enumerate() {
+            (out.dq[3 + i], out.shift_q[3 + i]) = (column, Some(shift));
+        }
+        for (i, (column, shift)) in base_columns(g, x.mass, velocity.angular).into_iter().enumerate() {
+            (out.du[i], out.shift_u[i]) = (column, Some(shift));
+        }
+    }
+    Ok(out)
+}
+
+/// `∂τ/∂q` (tangent space) and `∂τ/∂u` by columns; where a column is `M [shift; 0]` (a free
+/// base's, [`base_columns`]), its `shift`, which is all `-M^{-1}` of it takes.
+struct Columns {
+    dq: Vec<Vec<NodeId>>,
+    du: Vec<Vec<NodeId>>,
+    shift_q: Vec<Option<[NodeId; 3]>>,
+    shift_u: Vec<Option<[NodeId; 3]>>,
+}
+
+/// A free base's columns of `∂τ/∂q` (orientation) or `∂τ/∂u` (linear velocity), from `M`
+/// alone. `τ` reads the base's orientation only through gravity in its axes, `γ = R^T (-g)`,
+/// which is added to the base's linear acceleration; rotating the base by `δθ` (in its axes)
+/// turns `γ` into `γ + γ × δθ`. And `τ` reads the base's linear velocity `v` (holding `u'`)
+/// only through the classical acceleration of every point, `v' + ω × v` for the base's origin,
+/// which a change `δv` shifts by `ω × δv` for every point alike (a Galilean boost changes no
+/// force). Either is a change of the base's linear acceleration by `c × e_i` (`c = γ` or `ω`),
+/// so column `i` is `Σ_l M[:, l] (c × e_i)_l` over the three linear speeds: `3 n` products
+/// where forward mode would pass over the whole tree. Each column with its shift `c × e_i`.
+fn base_columns(g: &mut Graph, mass: &[NodeId], c: [NodeId; 3]) -> [(Vec<NodeId>, [NodeId; 3]); 3] {
+    let n = (mass.len() as f64).sqrt() as usize;
+    let zero = g.int(0);
+    let minus: [NodeId; 3] = c.map(|x| g.neg(x));
+    // c × e_x = (0, c_z, -c_y), c × e_y = (-c_z, 0, c_x), c × e_z = (c_y, -c_x, 0).
+    let shifts = [[zero, c[2], minus[1]], [minus[2], zero, c[0]], [c[1], minus[0], zero]];
+    shifts.map(|shift| {
+        let column = (0..n)
+            .map(|r| {
+                let terms: Vec<NodeId> = (0..3).map(|l| g.mul([mass[r * n + l], shift[l]])).collect();
+                g.add(terms)
+            })
+            .collect();
+        (column, shift)
+    })
+}
+
 /// `∂f/∂q` along each speed's tangent direction: column `k` is `Σ_i ∂f/∂q_i C_ik` with
-/// `C_ik = ∂q'_i/∂u_k` (the kinematic equations are linear in the speeds).
-fn tangent_columns(g: &mut Graph, f: &[NodeId], x: &Parts) -> Vec<Vec<NodeId>> {
+/// `C_ik = ∂q'_i/∂u_k` (the kinematic equations are linear in the speeds). Coordinates
+/// `skip` names are left out (their columns are made otherwise: [`columns`]).
+fn tangent_columns(g: &mut Graph, f: &[NodeId], x: &Parts, skip: &dyn Fn(usize) -> bool) -> Vec<Vec<NodeId>> {
     let coordinates: Vec<Var> = x.vars.q.iter().map(|q| var_of(g, *q)).collect();
-    let by_coordinate: Vec<Vec<NodeId>> = coordinates.into_iter().map(|v| g.derivatives(f, v)).collect();
+    let zero = vec![g.int(0); f.len()];
+    let by_coordinate: Vec<Vec<NodeId>> = coordinates
+        .into_iter()
+        .enumerate()
+        .map(|(i, v)| if skip(i) { zero.clone() } else { g.derivatives(f, v) })
+        .collect();
     let mut columns = vec![];
     for u in &x.vars.u {
         let c = g.derivatives(x.q_dot, var_of(g, *u));
@@ -165,10 +233,11 @@ fn tangent_columns(g: &mut Graph, f: &[NodeId], x: &Parts) -> Vec<Vec<NodeId>> {
     columns
 }
 
-/// `∂f/∂u`, one column per speed.
-fn speed_columns(g: &mut Graph, f: &[NodeId], u: &[NodeId]) -> Vec<Vec<NodeId>> {
+/// `∂f/∂u`, one column per speed (a free base's linear speeds left empty when `skip_base`:
+/// [`columns`] makes them).
+fn speed_columns(g: &mut Graph, f: &[NodeId], u: &[NodeId], skip_base: bool) -> Vec<Vec<NodeId>> {
     let speeds: Vec<Var> = u.iter().map(|u| var_of(g, *u)).collect();
-    speeds.into_iter().map(|v| g.derivatives(f, v)).collect()
+    speeds.into_iter().enumerate().map(|(k, v)| if skip_base && k < 3 { vec![] } else { g.derivatives(f, v) }).collect()
 }
 
 /// The variable a node of [`Vars`] is.
