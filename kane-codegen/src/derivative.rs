@@ -32,15 +32,15 @@ impl Graph {
         let mut reads = vec![false; top + 1];
         for i in 0..=top {
             let id = NodeId(i as u32);
-            let node = self.node(id).clone();
-            let children = self.children(id);
-            reads[i] = match &node {
+            let read = match self.node(id) {
                 Node::Var(v) => *v == var,
-                _ => children.iter().any(|c| reads[c.index()]),
+                _ => self.any_child(id, |c| reads[c.index()]),
             };
-            if !reads[i] {
+            reads[i] = read;
+            if !read {
                 continue;
             }
+            let node = self.node(id).clone();
             d[i] = match node {
                 Node::Num(_) | Node::Float(_) => zero,
                 Node::Var(_) => self.int(1),

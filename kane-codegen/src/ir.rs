@@ -484,6 +484,17 @@ impl Graph {
         }
     }
 
+    /// Whether `f` holds for any direct child of a node (without collecting them: the graph
+    /// passes that visit every node ask this once per node).
+    pub(crate) fn any_child(&self, id: NodeId, f: impl Fn(NodeId) -> bool) -> bool {
+        match self.node(id) {
+            Node::Num(_) | Node::Float(_) | Node::Var(_) => false,
+            Node::Add(xs) | Node::Mul(xs) => xs.iter().any(|x| f(*x)),
+            Node::Scale(_, x) | Node::PowRational(x, _) | Node::Call(_, x) => f(*x),
+            Node::Div(a, b) => f(*a) || f(*b),
+        }
+    }
+
     /// The direct children of a node.
     pub fn children(&self, id: NodeId) -> Vec<NodeId> {
         match self.node(id) {

@@ -25,6 +25,14 @@ impl Graph {
         let mut changed = vec![false; top + 1];
         for i in 0..=top {
             let id = NodeId(i as u32);
+            let var = match self.node(id) {
+                Node::Var(v) => Some(*v),
+                _ => None,
+            };
+            if var.is_none() && !self.any_child(id, |c| changed[c.index()]) {
+                map.push(id);
+                continue;
+            }
             let node = self.node(id).clone();
             let m = |x: &NodeId| map[x.index()];
             let touched = |xs: &[NodeId]| xs.iter().any(|x| changed[x.index()]);

@@ -22,7 +22,7 @@
 
 use super::bodies::Bodies;
 use super::local::Local;
-use super::ltdl::tree_solve;
+use super::ltdl::{tree_factor, tree_solve_factored};
 use super::recursive::Vars;
 use super::rnea::rnea;
 use crate::error::Result;
@@ -101,17 +101,21 @@ fn u_dot_derivatives(g: &mut Graph, x: &Parts, columns: &Columns, inverse: &[Vec
         x.vars.u_dot.iter().map(|a| var_of(g, *a)).zip(x.u_dot.iter().copied()).collect();
     let at = |v: Var| accelerations.iter().find(|(a, _)| *a == v).map(|(_, id)| *id);
     let zero = g.int(0);
+    let factors = tree_factor(g, x.parents, x.mass);
     // A column `M [shift; 0]` solves to `[shift; 0]` itself.
     let solved = |g: &mut Graph, cols: &[Vec<NodeId>], shifts: &[Option<[NodeId; 3]>]| -> Vec<Vec<NodeId>> {
-        cols.iter()
+        // One pass over the graph for every column.
+        let flat: Vec<NodeId> = cols.iter().flatten().copied().collect();
+        let at_u_dot = g.substitute(&flat, &at);
+        at_u_dot
+            .chunks(n)
             .zip(shifts)
             .map(|(c, shift)| {
                 if let Some(shift) = shift {
                     return (0..n).map(|r| if r < 3 { g.neg(shift[r]) } else { zero }).collect();
                 }
-                let c = g.substitute(c, &at);
                 let minus: Vec<NodeId> = c.iter().map(|e| g.neg(*e)).collect();
-                tree_solve(g, x.parents, x.mass, &minus)
+                tree_solve_factored(g, x.parents, &factors, &minus)
             })
             .collect()
     };
@@ -139,10 +143,11 @@ fn u_dot_derivatives(g: &mut Graph, x: &Parts, columns: &Columns, inverse: &[Vec
 fn inverse_columns(g: &mut Graph, x: &Parts) -> Vec<Vec<NodeId>> {
     let n = x.vars.u.len();
     let (zero, one) = (g.int(0), g.int(1));
+    let factors = tree_factor(g, x.parents, x.mass);
     (0..n)
         .map(|k| {
             let unit: Vec<NodeId> = (0..n).map(|i| if i == k { one } else { zero }).collect();
-            tree_solve(g, x.parents, x.mass, &unit)
+            tree_solve_factored(g, x.parents, &factors, &unit)
         })
         .collect()
 }

@@ -27,8 +27,19 @@ pub(crate) fn parents(bodies: &Bodies) -> Vec<Option<usize>> {
 /// that sparsity (no fill-in), so the work is the sum over speeds of their depth squared, not
 /// `n^3 / 6`. One division per speed; a singular `M` shows as a non-finite `u'`.
 pub(crate) fn tree_solve(g: &mut Graph, parent: &[Option<usize>], m: &[NodeId], b: &[NodeId]) -> Vec<NodeId> {
+    let factors = tree_factor(g, parent, m);
+    tree_solve_factored(g, parent, &factors, b)
+}
+
+/// [`tree_solve`] by factors [`tree_factor`] made already: many right-hand sides, one
+/// factorization.
+pub(crate) fn tree_solve_factored(
+    g: &mut Graph,
+    parent: &[Option<usize>],
+    (h, inverse): &(Vec<NodeId>, Vec<NodeId>),
+    b: &[NodeId],
+) -> Vec<NodeId> {
     let n = b.len();
-    let (h, inverse) = tree_factor(g, parent, m);
     let mut x = b.to_vec();
     let subtract = |g: &mut Graph, x: &mut [NodeId], target: usize, l: NodeId, by: usize| {
         let product = g.mul([l, x[by]]);
