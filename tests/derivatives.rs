@@ -156,3 +156,75 @@ fn derivatives_are_refused_by_name_where_not_derived() {
     let auto = tree.derive(Form::Auto, &options()).expect("derives");
     assert!(auto.equations().outputs.iter().any(|o| o.name == "u_dot_derivatives"));
 }
+
+/// A `System`'s `u_dot_derivatives` (the zoo's double pendulum on a cart, `u'` in closed form)
+/// against central differences of its own `u'` on the graph, at random states. Bound: the
+/// differences' truncation `h^2 |u'''| / 6` and rounding `ε |u'| / h` at `h = 1e-5` are each
+/// about 1e-11 relative on O(1) terms; 1e-7 (norm-wise per matrix) is far above both and far
+/// below the O(1) a wrong or missing term makes. And what a `System` cannot have is refused by
+/// name before deriving: a constrained one (Example 3), one solved numerically.
+#[test]
+fn a_system_s_u_dot_derivatives_are_those_of_its_u_dot() {
+    let system = kane_sym::models::by_name("pendulum_cart_2").unwrap().unwrap();
+    let joint_space = kane_sym::JointSpace { u_dot_derivatives: true, ..Default::default() };
+    let options = kane_sym::generate::Options { joint_space, ..Default::default() };
+    let derived = kane_sym::generate::derive(&system, &options).expect("derives");
+    let source = derived.emit(&options.codegen).expect("emits").source;
+    assert!(source.contains("du_dq: &mut [f64; NU * NQ]"), "the module's signature");
+    let eqs = derived.equations();
+    let kane_codegen::Accelerations::Explicit(u_dot) = &eqs.u_dot else { panic!("closed form") };
+    let d = &eqs.outputs.iter().find(|o| o.name == "u_dot_derivatives").expect("emitted").entries;
+    let (nq, nu, np, nw) = (eqs.coordinates.len(), eqs.speeds.len(), eqs.parameters.len(), eqs.inputs.len());
+    let mut seed = 7u64;
+    let mut rnd = move || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..20 {
+        let mut x: Vec<f64> = (0..nq + nu + nw).map(|_| 2.0 * rnd() - 1.0).collect();
+        let p: Vec<f64> = (0..np).map(|_| 0.5 + rnd()).collect();
+        let value = |x: &[f64]| {
+            let (x, p) = (x.to_vec(), p.clone());
+            move |v: Var| match v.kind {
+                VarKind::Coordinate => x[v.index],
+                VarKind::Speed => x[nq + v.index],
+                VarKind::Input => x[nq + nu + v.index],
+                VarKind::Parameter => p[v.index],
+                _ => 0.0,
+            }
+        };
+        let exact = eqs.graph.eval(d, &value(&x));
+        let h = 1e-5;
+        let mut numeric = vec![0.0; exact.len()];
+        let mut at = 0;
+        for (offset, count) in [(0, nq), (nq, nu), (nq + nu, nw)] {
+            for c in 0..count {
+                let x0 = x[offset + c];
+                x[offset + c] = x0 + h;
+                let up = eqs.graph.eval(u_dot, &value(&x));
+                x[offset + c] = x0 - h;
+                let down = eqs.graph.eval(u_dot, &value(&x));
+                x[offset + c] = x0;
+                for r in 0..nu {
+                    numeric[at + r * count + c] = (up[r] - down[r]) / (2.0 * h);
+                }
+            }
+            let block = at..at + nu * count;
+            let e = relative(&exact[block.clone()], &numeric[block]);
+            assert!(e < 1e-7, "block at {offset}: {e:.2e}");
+            at += nu * count;
+        }
+    }
+    for (model, inversion, why) in [
+        ("paper_ex3", kane_sym::Inversion::Auto, "has constraints"),
+        ("pendulum_cart_5", kane_sym::Inversion::Auto, "solved numerically"),
+    ] {
+        let system = kane_sym::models::by_name(model).unwrap().unwrap();
+        let Err(err) =
+            kane_sym::generate::derive(&system, &kane_sym::generate::Options { inversion, ..options.clone() })
+        else {
+            panic!("{model}: refused");
+        };
+        assert!(err.to_string().contains(why), "{model}: {err}");
+    }
+}

@@ -138,6 +138,7 @@ pub fn derive(system: &System, options: &Options) -> Result<Derived> {
         &scened
     };
     crate::joint_space::check(system, options.joint_space)?;
+    check_derivatives(system, options)?;
     let eqs = kane::derive_for(system, options.outputs())?;
     let constraint_forces = options.constraint_forces && eqs.n_independent < eqs.n_speeds();
     let sol = eqs.solve_for(options.inversion, kane::Outputs { constraint_forces, ..options.outputs() })?;
@@ -154,8 +155,36 @@ pub fn derive(system: &System, options: &Options) -> Result<Derived> {
         equations.linearization = Some(eqs.dependent_coordinates()?);
     }
     equations.unit_norm = system.unit_norm.clone();
+    if options.joint_space.u_dot_derivatives {
+        let output = crate::derivatives::system_u_dot_derivatives(&mut equations)?;
+        equations.outputs.push(output);
+    }
     let closed_form = matches!(sol.u_dot, kane::Accelerations::Explicit(_));
     Ok(Derived { equations, derive_seconds, lower_seconds: t1.elapsed().as_secs_f64(), closed_form })
+}
+
+/// Refuse `u_dot_derivatives` of `system` before deriving where they would not be defined:
+/// without `u'` in closed form (they differentiate it), or with coordinates of unit norm (a
+/// quaternion's four partials are not the tangent space's three; a tree's recursive forms
+/// have those).
+fn check_derivatives(system: &System, options: &Options) -> Result<()> {
+    if !options.joint_space.u_dot_derivatives {
+        return Ok(());
+    }
+    let n = system.symbols.speeds.len();
+    let closed = match options.inversion {
+        Inversion::Symbolic => true,
+        Inversion::Numeric => false,
+        Inversion::Auto => n <= Inversion::AUTO_MAX_DOF,
+    };
+    let why = if !closed {
+        format!("its u' is solved numerically ({n} speeds, `{:?}`); they need `Inversion::Symbolic`", options.inversion)
+    } else if !system.unit_norm.is_empty() {
+        "it has coordinates of unit norm (a quaternion), whose tangent space a `System` does not know; derive the tree's recursive form".into()
+    } else {
+        return Ok(());
+    };
+    Err(KaneError::Unsupported { what: format!("`u_dot_derivatives` of `{}`: {why}", system.name()) })
 }
 
 impl Derived {

@@ -226,13 +226,18 @@ pub(crate) fn dynamics<T>(
 /// recursive forms of a tree derive them), and kinematics
 /// without kinematic frames.
 pub(crate) fn check(system: &crate::System, wanted: JointSpace) -> Result<()> {
-    if wanted.any_derivative() {
-        return Err(KaneError::Unsupported {
-            what: format!(
-                "the derivatives (`mass_matrix_inverse`, `inverse_dynamics_derivatives`, `u_dot_derivatives`) of `{}`: they are derived on a tree's recursive forms (`kane_sym::tree::Tree`, `Form::Recursive` or `Form::Articulated`), not yet on a `System`",
-                system.name()
-            ),
-        });
+    let refuse = |what: String| Err(KaneError::Unsupported { what });
+    if wanted.mass_matrix_inverse || wanted.inverse_dynamics_derivatives {
+        return refuse(format!(
+            "`mass_matrix_inverse` and `inverse_dynamics_derivatives` of `{}`: they are derived on a tree's recursive forms (`kane_sym::tree::Tree`, `Form::Recursive` or `Form::Articulated`), not yet on a `System` (`u_dot_derivatives` is)",
+            system.name()
+        ));
+    }
+    if wanted.u_dot_derivatives && !system.constraints.is_empty() {
+        return refuse(format!(
+            "`u_dot_derivatives` of `{}`: it has constraints, so its speeds are not free to vary one at a time; its linearization (`Options::linearization`) gives the derivatives along the constraints",
+            system.name()
+        ));
     }
     if wanted.kinematics() && system.kinematic_frames.is_empty() {
         return Err(KaneError::Unsupported {

@@ -26,6 +26,7 @@ pub mod allowance;
 mod arith;
 mod coefficients;
 mod constraints;
+mod derivatives;
 mod energy;
 mod error;
 mod forces;

@@ -25,9 +25,10 @@ use super::local::Local;
 use super::ltdl::{tree_factor, tree_solve_factored};
 use super::recursive::Vars;
 use super::rnea::rnea;
+use crate::derivatives::{array, pairs_by, row_major, several};
 use crate::error::Result;
 use crate::joint_space::JointSpace;
-use kane_codegen::{Graph, Node, NodeId, OutArray, Output, Reads, Var};
+use kane_codegen::{Graph, Node, NodeId, Output, Reads, Var};
 
 const MASS_MATRIX_INVERSE_DOC: &str = "The inverse of the mass matrix, `M(q)^{-1}`, row-major over [`SPEEDS`] (symmetric): `∂u'/∂w`\nfor joint efforts, by the tree's `L^T D L` factors (Pinocchio's `computeMinverse`).";
 const INVERSE_DYNAMICS_DERIVATIVES_DOC: &str = "The inverse dynamics' Jacobians at `(q, u, u_dot)`: `∂τ/∂q`, `∂τ/∂u` and `∂τ/∂u' = M`, each\n`NU × NU`, row-major (row: the input, in the order of [`INPUTS`]; column: the speed, in the\norder of [`SPEEDS`]). `∂τ/∂q` is in the tangent space: column `k` is the derivative along\n`q' = C(q) u` with `u` the `k`-th unit speed (for a free base the local perturbation\n`q ⊕ δ`, `δ` in the base's axes, as Pinocchio's `computeRNEADerivatives`).";
@@ -253,44 +254,19 @@ fn var_of(g: &Graph, id: NodeId) -> Var {
     }
 }
 
-/// Columns (each `rows` long) as one row-major matrix.
-fn row_major(columns: &[Vec<NodeId>], rows: usize) -> Vec<NodeId> {
-    (0..rows).flat_map(|r| columns.iter().map(move |c| c[r])).collect()
-}
-
 /// `{what}[{r}][{c}]` for every pair, row-major.
 fn pairs(rows: &[String], cols: &[String], what: &str) -> Vec<String> {
     rows.iter().flat_map(|r| cols.iter().map(move |c| format!("{what}[{r}][{c}]"))).collect()
-}
-
-/// `d{r}/d{by}[{c}]` for every pair, row-major.
-fn pairs_by(rows: &[String], cols: &[String], by: &str) -> Vec<String> {
-    rows.iter().flat_map(|r| cols.iter().map(move |c| format!("d{r}/d{by}[{c}]"))).collect()
-}
-
-fn array(name: &str, len: &str, count: usize, doc: &str) -> OutArray {
-    OutArray { name: name.into(), len: len.into(), count, doc: format!("{doc}, row-major, `{len}`") }
 }
 
 fn single(name: &str, doc: &str, reads: Reads, len: &str, entries: Vec<NodeId>, entry_names: Vec<String>) -> Output {
     Output { name: name.into(), doc: doc.into(), reads, len: len.into(), entries, entry_names, arrays: vec![] }
 }
 
-fn several(
-    name: &str,
-    doc: &str,
-    reads: Reads,
-    entries: Vec<NodeId>,
-    entry_names: Vec<String>,
-    arrays: Vec<OutArray>,
-) -> Output {
-    let len = arrays.iter().map(|a| format!("({})", a.len)).collect::<Vec<_>>().join(" + ");
-    Output { name: name.into(), doc: doc.into(), reads, len, entries, entry_names, arrays }
-}
-
 #[cfg(test)]
 mod tests {
     use super::super::{Form, Inertial, JointType, Origin, Tree};
+    use crate::derivatives::{array, pairs_by, row_major, several};
     use crate::generate::Options;
     use crate::joint_space::JointSpace;
     use kane_codegen::{Var, VarKind};
