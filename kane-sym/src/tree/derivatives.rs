@@ -266,7 +266,6 @@ fn single(name: &str, doc: &str, reads: Reads, len: &str, entries: Vec<NodeId>, 
 #[cfg(test)]
 mod tests {
     use super::super::{Form, Inertial, JointType, Origin, Tree};
-    use crate::derivatives::{array, pairs_by, row_major, several};
     use crate::generate::Options;
     use crate::joint_space::JointSpace;
     use kane_codegen::{Var, VarKind};
