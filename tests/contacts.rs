@@ -24,16 +24,11 @@
 use kane_codegen::{Accelerations, Equations, Var, VarKind};
 use kane_sym::generate::Options;
 use kane_sym::tree::{Contact, ContactKind, Form, Tree};
+use kane_tests::relative;
 use serde_json::Value;
 use std::path::Path;
 
 const BOUND: f64 = 1e-10;
-
-fn relative(x: &[f64], reference: &[f64]) -> f64 {
-    let diff = x.iter().zip(reference).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
-    let norm = reference.iter().map(|b| b * b).sum::<f64>().sqrt();
-    if norm > 0.0 { diff / norm } else { diff }
-}
 
 fn numbers(v: &Value) -> Vec<f64> {
     v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()

@@ -18,7 +18,7 @@
 
 use kane_codegen::{Equations, Var, VarKind};
 use kane_sym::tree::{Form, Tree};
-use kane_tests::{condition_number, relative};
+use kane_tests::{at_state, condition_number, numbers, relative};
 use serde_json::Value;
 
 const DIRECT: f64 = 1e-12;
@@ -26,22 +26,6 @@ const DIRECT: f64 = 1e-12;
 /// The bound on a quantity solved with `M` (`m` row-major): `max(DIRECT, 4 cond(M) ε)`.
 fn solved(m: &[f64]) -> f64 {
     DIRECT.max(4.0 * condition_number(m) * f64::EPSILON)
-}
-
-fn numbers(s: &Value, key: &str) -> Vec<f64> {
-    s[key].as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
-}
-
-/// The fixture state's values: `q`, `v`, then `a` or `tau` as the function reads them.
-fn at(s: &Value) -> impl Fn(Var) -> f64 {
-    let (q, u, a, tau) = (numbers(s, "q"), numbers(s, "v"), numbers(s, "a"), numbers(s, "tau"));
-    move |v| match v.kind {
-        VarKind::Coordinate => q[v.index],
-        VarKind::Speed => u[v.index],
-        VarKind::Acceleration => a[v.index],
-        VarKind::Input => tau[v.index],
-        VarKind::Parameter | VarKind::Time | VarKind::Correction => 0.0,
-    }
 }
 
 /// The derivative functions of `eqs` against fixture `f` on every state; the worst relative
@@ -55,7 +39,7 @@ fn matches_fixture(label: &str, eqs: &Equations, f: &Value) -> Vec<(&'static str
     let mut worst: Vec<(&'static str, f64)> = vec![];
     for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
         let m = numbers(s, "dtau_da");
-        let (value, by_solve) = (at(s), solved(&m));
+        let (value, by_solve) = (at_state(s, vec![]), solved(&m));
         let id = eqs.graph.eval(output("inverse_dynamics_derivatives"), &value);
         let fd = eqs.graph.eval(output("u_dot_derivatives"), &value);
         let minv = eqs.graph.eval(output("mass_matrix_inverse"), &value);

@@ -11,6 +11,7 @@
 //! `sin`/`cos`, while a wrong inertia, axis, sign or joint order shows as 1e-3 or more.
 
 use kane_robots::{panda, solo12, solo12_floating, ur5};
+use kane_tests::{at_state, numbers, relative};
 use serde_json::Value;
 
 const BOUND: f64 = 1e-13;
@@ -23,33 +24,6 @@ fn fixture(robot: &str) -> Value {
 fn vector<const N: usize>(v: &Value) -> [f64; N] {
     let xs: Vec<f64> = v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect();
     xs.try_into().expect("length")
-}
-
-/// The numbers of fixture state `s` under `key`.
-fn numbers(s: &Value, key: &str) -> Vec<f64> {
-    s[key].as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
-}
-
-/// Each variable's value at fixture state `s` (`q`, `v`, `a`, `tau`), the parameters from
-/// `parameters`: what the derived graphs are evaluated at.
-fn at_state(s: &Value, parameters: Vec<f64>) -> impl Fn(kane_codegen::Var) -> f64 {
-    use kane_codegen::VarKind;
-    let (q, u, a, tau) = (numbers(s, "q"), numbers(s, "v"), numbers(s, "a"), numbers(s, "tau"));
-    move |v| match v.kind {
-        VarKind::Coordinate => q[v.index],
-        VarKind::Speed => u[v.index],
-        VarKind::Acceleration => a[v.index],
-        VarKind::Input => tau[v.index],
-        VarKind::Parameter => parameters[v.index],
-        VarKind::Time | VarKind::Correction => 0.0,
-    }
-}
-
-/// `|x - reference| / |reference|` in the Euclidean norm (absolute when the reference is 0).
-fn relative(x: &[f64], reference: &[f64]) -> f64 {
-    let diff = x.iter().zip(reference).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
-    let norm = reference.iter().map(|b| b * b).sum::<f64>().sqrt();
-    if norm > 0.0 { diff / norm } else { diff }
 }
 
 /// The worst error per output over the fixture's states, after checking each against `BOUND`.
@@ -259,10 +233,7 @@ fn tree_matches_fixture(worst: &mut Worst, eqs: &kane_codegen::Equations, f: &Va
 /// panda and 3.5e4 for the floating Solo-12, yet their `u'` are within 2.4e-15). `m` is
 /// Pinocchio's mass matrix, row-major.
 fn solve_bound(m: &[f64]) -> f64 {
-    let n = (m.len() as f64).sqrt() as usize;
-    let eigen = nalgebra::DMatrix::from_row_slice(n, n, m).symmetric_eigen().eigenvalues;
-    let (small, large) = eigen.iter().fold((f64::INFINITY, 0.0f64), |(s, l), &x| (s.min(x.abs()), l.max(x.abs())));
-    BOUND.max(2.0 * f64::EPSILON * large / small)
+    BOUND.max(2.0 * f64::EPSILON * kane_tests::condition_number(m))
 }
 
 /// The tree forms against Pinocchio on robots kane has never seen (example-robot-data's, or any

@@ -159,3 +159,23 @@ pub fn condition_number(m: &[f64]) -> f64 {
     let (small, large) = eigen.iter().fold((f64::INFINITY, 0.0f64), |(s, l), &x| (s.min(x.abs()), l.max(x.abs())));
     large / small
 }
+
+/// The numbers of fixture state `s` under `key` (a Pinocchio fixture's JSON).
+pub fn numbers(s: &serde_json::Value, key: &str) -> Vec<f64> {
+    s[key].as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
+}
+
+/// Each variable's value at a Pinocchio fixture's state `s` (`q`, `v`, `a`, `tau`), the
+/// parameters from `parameters`: what the derived graphs are evaluated at.
+pub fn at_state(s: &serde_json::Value, parameters: Vec<f64>) -> impl Fn(kane_codegen::Var) -> f64 {
+    use kane_codegen::VarKind;
+    let (q, u, a, tau) = (numbers(s, "q"), numbers(s, "v"), numbers(s, "a"), numbers(s, "tau"));
+    move |v| match v.kind {
+        VarKind::Coordinate => q[v.index],
+        VarKind::Speed => u[v.index],
+        VarKind::Acceleration => a[v.index],
+        VarKind::Input => tau[v.index],
+        VarKind::Parameter => parameters[v.index],
+        VarKind::Time | VarKind::Correction => 0.0,
+    }
+}

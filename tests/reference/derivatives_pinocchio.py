@@ -21,7 +21,6 @@ Any other URDF file (robots kane has never seen; not committed):
 writes <dir>/<name>.json and a line in <dir>/manifest.tsv, which tests/derivatives.rs's ignored
 `unseen_robots_derivatives_match_pinocchio` reads (KANE_DERIVATIVE_FIXTURES=<dir>).
 """
-import argparse
 import json
 import os
 import sys
@@ -31,9 +30,8 @@ import pinocchio as pin
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from robots_pinocchio import BASE, ROBOTS, ROOT, add_to_manifest, configuration, joint_values  # noqa: E402
+from robots_pinocchio import BASE, configuration, joint_values, main  # noqa: E402
 
-STATES = 100
 
 
 def symmetric(upper):
@@ -86,29 +84,5 @@ def record(name, path, floating, out_dir, count):
     return True
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--urdf", help="a URDF file (without it: the committed fixtures of robots/urdf)")
-    parser.add_argument("--name", help="the fixture's name (<name>.json)")
-    parser.add_argument("--floating", action="store_true", help="free the root link (JointModelFreeFlyer)")
-    parser.add_argument("--out", help="the directory to write <name>.json and manifest.tsv into")
-    parser.add_argument("--states", type=int, default=STATES, help=f"random states (default {STATES})")
-    args = parser.parse_args()
-    if args.urdf is None:
-        if args.name or args.floating or args.out or args.states != STATES:
-            parser.error("--name, --floating, --out and --states go with --urdf")
-        for name, urdf, floating in ROBOTS:
-            record(name, os.path.join(ROOT, "robots", "urdf", urdf + ".urdf"), floating,
-                   os.path.join(HERE, "derivatives"), STATES)
-        return
-    if not (args.name and args.out):
-        parser.error("--urdf needs --name and --out")
-    if "\t" in args.name or "/" in args.name or "\t" in os.path.abspath(args.urdf):
-        parser.error("the name and the URDF's path go in a tab-separated manifest")
-    os.makedirs(args.out, exist_ok=True)
-    if record(args.name, args.urdf, args.floating, args.out, args.states):
-            add_to_manifest(args.out, args.name, args.urdf, args.floating)
-
-
 if __name__ == "__main__":
-    main()
+    main(record, os.path.join(HERE, "derivatives"), __doc__)

@@ -118,6 +118,7 @@ def record(name, path, floating, out_dir=os.path.join(HERE, "robots"), count=STA
         json.dump(out, f, separators=(",", ":"))
         f.write("\n")
     print(path, model.nq, model.nv)
+    return True
 
 
 def add_to_manifest(out_dir, name, urdf, floating):
@@ -132,8 +133,11 @@ def add_to_manifest(out_dir, name, urdf, floating):
         f.write("".join(line + "\n" for line in lines))
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def main(record=record, committed=os.path.join(HERE, "robots"), description=__doc__):
+    """The command line of this script and of the scripts built on it: `record(name, urdf,
+    floating, out_dir, count)` writes one fixture (returning whether it did), into `committed`
+    for the committed robots, or, with --urdf, into --out with a line in its manifest."""
+    parser = argparse.ArgumentParser(description=description, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--urdf", help="a URDF file (without it: the committed fixtures of robots/urdf)")
     parser.add_argument("--name", help="the fixture's name (<name>.json)")
     parser.add_argument("--floating", action="store_true", help="free the root link (JointModelFreeFlyer)")
@@ -144,15 +148,15 @@ def main():
         if args.name or args.floating or args.out or args.states != STATES:
             parser.error("--name, --floating, --out and --states go with --urdf")
         for name, urdf, floating in ROBOTS:
-            record(name, os.path.join(ROOT, "robots", "urdf", urdf + ".urdf"), floating)
+            record(name, os.path.join(ROOT, "robots", "urdf", urdf + ".urdf"), floating, committed, STATES)
         return
     if not (args.name and args.out):
         parser.error("--urdf needs --name and --out")
     if "\t" in args.name or "/" in args.name or "\t" in os.path.abspath(args.urdf):
         parser.error("the name and the URDF's path go in a tab-separated manifest")
     os.makedirs(args.out, exist_ok=True)
-    record(args.name, args.urdf, args.floating, args.out, args.states)
-    add_to_manifest(args.out, args.name, args.urdf, args.floating)
+    if record(args.name, args.urdf, args.floating, args.out, args.states):
+        add_to_manifest(args.out, args.name, args.urdf, args.floating)
 
 
 if __name__ == "__main__":

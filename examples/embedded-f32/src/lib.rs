@@ -28,6 +28,17 @@ pub mod panda {
 mod tests {
     use kane_runtime::Model;
 
+    /// Uniform numbers in `[a, b)` from an xorshift sequence started at `seed`: the same
+    /// states on every run.
+    fn uniform(mut seed: u64) -> impl FnMut(f64, f64) -> f64 {
+        move |a, b| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            a + (b - a) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        }
+    }
+
     /// f32 code agrees with the f64 model to f32 accuracy: each output is ~20 operations on
     /// O(1) values, so a few hundred f32 ulps (2^-23 ~ 1.2e-7) bound it; 1e-5 relative.
     #[test]
@@ -66,13 +77,7 @@ mod tests {
         extern crate std;
         use std::println;
         use std::vec::Vec;
-        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
-        let mut rnd = move |a: f64, b: f64| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            a + (b - a) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut rnd = uniform(0x9E37_79B9_7F4A_7C15);
         macro_rules! table {
             ($m32:ident, $m64:ident, $state:expr) => {{
                 use super::$m32 as m;
@@ -169,13 +174,7 @@ mod tests {
         use kane_robots::panda as m64;
         use std::println;
         const N: usize = m32::NU;
-        let mut seed = 0x2545_F491_4F6C_DD1Du64;
-        let mut rnd = move |a: f64, b: f64| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            a + (b - a) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut rnd = uniform(0x2545_F491_4F6C_DD1D);
         let relative = |x: &[f32], y: &[f64]| {
             let d: f64 = x.iter().zip(y).map(|(a, b)| (*a as f64 - b).powi(2)).sum::<f64>().sqrt();
             d / y.iter().map(|b| b * b).sum::<f64>().sqrt().max(f64::MIN_POSITIVE)
