@@ -7766,7 +7766,8 @@ pub const FRAME_ACCELERATION_BIAS_INPUTS: [usize; 0] = [];
 #[allow(dead_code)]
 pub const U_DOT_OPS: usize = 1006;
 
-/// This model as a [`kane_runtime::Model`](#rt::Model).
+/// This model as a value: a `kane_runtime::Model` (in `f64`) and the typed traits of
+/// `kane_runtime::typed` for the functions it has.
 #[derive(Clone, Copy, Debug, Default)]
 #[allow(dead_code)]
 pub struct Model;
@@ -7946,5 +7947,181 @@ impl kane_runtime::Model for Model {
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
+    }
+}
+
+impl kane_runtime::typed::Precision for Model {
+    type Real = f64;
+}
+
+impl kane_runtime::typed::Dynamics<NQ, NU, NP, NW> for Model {
+    fn q_dot_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        out: &mut [f64; NQ],
+    ) -> Result<(), EvalError> {
+        q_dot(t, q, u, p, w, out)
+    }
+    fn u_dot_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        out: &mut [f64; NU],
+    ) -> Result<(), EvalError> {
+        u_dot(t, q, u, p, w, out)
+    }
+}
+
+impl kane_runtime::typed::MassMatrix<NQ, NU, NP, NW> for Model {
+    fn mass_matrix_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        p: &[f64; NP],
+        out: &mut [[f64; NU]; NU],
+    ) -> Result<(), EvalError> {
+        mass_matrix(t, q, p, kane_runtime::support::flat_mut(out, "out")?)
+    }
+}
+
+impl kane_runtime::typed::MassMatrixInverse<NQ, NU, NP, NW> for Model {
+    fn mass_matrix_inverse_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        p: &[f64; NP],
+        out: &mut [[f64; NU]; NU],
+    ) -> Result<(), EvalError> {
+        mass_matrix_inverse(t, q, p, kane_runtime::support::flat_mut(out, "out")?)
+    }
+}
+
+impl kane_runtime::typed::Bias<NQ, NU, NP, NW> for Model {
+    fn bias_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        out: &mut [f64; NU],
+    ) -> Result<(), EvalError> {
+        bias(t, q, u, p, out)
+    }
+}
+
+impl kane_runtime::typed::Gravity<NQ, NU, NP, NW> for Model {
+    fn gravity_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        p: &[f64; NP],
+        out: &mut [f64; NU],
+    ) -> Result<(), EvalError> {
+        gravity(t, q, p, out)
+    }
+}
+
+impl kane_runtime::typed::InverseDynamics<NQ, NU, NP, NW> for Model {
+    fn inverse_dynamics_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        u_dot: &[f64; NU],
+        p: &[f64; NP],
+        out: &mut [f64; NW],
+    ) -> Result<(), EvalError> {
+        inverse_dynamics(t, q, u, u_dot, p, out)
+    }
+}
+
+impl kane_runtime::typed::InverseDynamicsDerivatives<NQ, NU, NP, NW> for Model {
+    fn inverse_dynamics_derivatives_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        u_dot: &[f64; NU],
+        p: &[f64; NP],
+        dtau_dq: &mut [[f64; NU]; NU],
+        dtau_du: &mut [[f64; NU]; NU],
+        dtau_da: &mut [[f64; NU]; NU],
+    ) -> Result<(), EvalError> {
+        inverse_dynamics_derivatives(
+            t,
+            q,
+            u,
+            u_dot,
+            p,
+            kane_runtime::support::flat_mut(dtau_dq, "dtau_dq")?,
+            kane_runtime::support::flat_mut(dtau_du, "dtau_du")?,
+            kane_runtime::support::flat_mut(dtau_da, "dtau_da")?,
+        )
+    }
+}
+
+impl kane_runtime::typed::UDotDerivatives<NQ, NU, NP, NW> for Model {
+    fn u_dot_derivatives_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        du_dq: &mut [[f64; NU]; NU],
+        du_du: &mut [[f64; NU]; NU],
+        du_dw: &mut [[f64; NW]; NU],
+    ) -> Result<(), EvalError> {
+        u_dot_derivatives(
+            t,
+            q,
+            u,
+            p,
+            w,
+            kane_runtime::support::flat_mut(du_dq, "du_dq")?,
+            kane_runtime::support::flat_mut(du_du, "du_du")?,
+            kane_runtime::support::flat_mut(du_dw, "du_dw")?,
+        )
+    }
+}
+
+impl kane_runtime::typed::ForwardKinematics<NQ, NU, NP, NW, NF> for Model {
+    fn forward_kinematics_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        p: &[f64; NP],
+        out: &mut [[f64; 12]; NF],
+    ) -> Result<(), EvalError> {
+        forward_kinematics(t, q, p, kane_runtime::support::flat_mut(out, "out")?)
+    }
+}
+
+impl kane_runtime::typed::FrameJacobian<NQ, NU, NP, NW, NF> for Model {
+    fn frame_jacobian_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        p: &[f64; NP],
+        out: &mut [[[f64; NU]; 6]; NF],
+    ) -> Result<(), EvalError> {
+        frame_jacobian(t, q, p, kane_runtime::support::flat3_mut(out, "out")?)
+    }
+    fn frame_acceleration_bias_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        out: &mut [[f64; 6]; NF],
+    ) -> Result<(), EvalError> {
+        frame_acceleration_bias(t, q, u, p, kane_runtime::support::flat_mut(out, "out")?)
     }
 }

@@ -1163,7 +1163,8 @@ pub const U_DOT_INPUTS: [usize; 1] = [0];
 #[allow(dead_code)]
 pub const U_DOT_OPS: usize = 4472;
 
-/// This model as a [`kane_runtime::Model`](#rt::Model).
+/// This model as a value: a `kane_runtime::Model` (in `f64`) and the typed traits of
+/// `kane_runtime::typed` for the functions it has.
 #[derive(Clone, Copy, Debug, Default)]
 #[allow(dead_code)]
 pub struct Model;
@@ -1343,5 +1344,34 @@ impl kane_runtime::Model for Model {
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         fixed_mut::<0>(out, "out").map(|_| ())
+    }
+}
+
+impl kane_runtime::typed::Precision for Model {
+    type Real = f64;
+}
+
+impl kane_runtime::typed::Dynamics<NQ, NU, NP, NW> for Model {
+    fn q_dot_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        out: &mut [f64; NQ],
+    ) -> Result<(), EvalError> {
+        q_dot(t, q, u, p, w, out)
+    }
+    fn u_dot_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        out: &mut [f64; NU],
+    ) -> Result<(), EvalError> {
+        u_dot(t, q, u, p, w, out)
     }
 }

@@ -19,7 +19,8 @@ pub mod pendulum_cart_5 {
     include!(concat!(env!("OUT_DIR"), "/pendulum_cart_5.rs"));
 }
 /// The Franka Panda's forward dynamics and the derivatives a controller calls, in `f32`
-/// (`u_dot_derivatives`, `inverse_dynamics_derivatives`, `mass_matrix_inverse`).
+/// (`u_dot_derivatives`, `inverse_dynamics_derivatives`, `mass_matrix_inverse`), also as
+/// kane-runtime's typed traits on `panda::Model` (`Dynamics`, `UDotDerivatives`, ...).
 pub mod panda {
     include!(concat!(env!("OUT_DIR"), "/panda.rs"));
 }
@@ -215,5 +216,45 @@ mod tests {
             "panda f32 derivatives, worst ulps: du_dq {:.0}, du_du {:.0}, dtau_dq {:.0}",
             worst[0], worst[1], worst[2]
         );
+    }
+
+    /// The f32 module at the typed traits' nalgebra boundary: a linearization step written
+    /// over `UDotDerivatives<.., Real = f32>` hands out what the module's function computes,
+    /// entry for entry (the same computation, so exactly: tolerance 0), rows as rows.
+    #[test]
+    fn panda_typed_traits_in_f32() {
+        use kane_runtime::typed::{Dynamics, Precision, UDotDerivatives};
+        use nalgebra::{SMatrix, SVector};
+        type V = SVector<f32, 9>;
+        /// `x' ≈ A x + B w` about a state: `[∂u'/∂q  ∂u'/∂u]` and `∂u'/∂w`.
+        fn linearization<M: UDotDerivatives<9, 9, 0, 9> + Precision<Real = f32>>(
+            robot: &M,
+            q: &V,
+            u: &V,
+            w: &V,
+        ) -> (SMatrix<f32, 9, 18>, SMatrix<f32, 9, 9>) {
+            let (dq, du, dw) = robot.u_dot_derivatives(0.0, q, u, &SVector::zeros(), w).unwrap();
+            let mut a = SMatrix::<f32, 9, 18>::zeros();
+            a.fixed_columns_mut::<9>(0).copy_from(&dq);
+            a.fixed_columns_mut::<9>(9).copy_from(&du);
+            (a, dw)
+        }
+        use super::panda as m;
+        let mut rnd = uniform(11);
+        let q = V::from_fn(|_, _| rnd(-2.0, 2.0) as f32);
+        let u = V::from_fn(|_, _| rnd(-1.0, 1.0) as f32);
+        let w = V::from_fn(|_, _| rnd(-5.0, 5.0) as f32);
+        let (a, b) = linearization(&m::Model, &q, &u, &w);
+        let (mut dq, mut du, mut dw) = ([0.0f32; 81], [0.0f32; 81], [0.0f32; 81]);
+        let (qa, ua, wa): ([f32; 9], [f32; 9], [f32; 9]) = (q.into(), u.into(), w.into());
+        m::u_dot_derivatives(0.0, &qa, &ua, &[], &wa, &mut dq, &mut du, &mut dw).unwrap();
+        for i in 0..9 {
+            for j in 0..9 {
+                assert_eq!((a[(i, j)], a[(i, 9 + j)], b[(i, j)]), (dq[9 * i + j], du[9 * i + j], dw[9 * i + j]));
+            }
+        }
+        let mut acc = [0.0f32; 9];
+        m::u_dot(0.0, &qa, &ua, &[], &wa, &mut acc).unwrap();
+        assert_eq!(Dynamics::u_dot(&m::Model, 0.0, &q, &u, &SVector::zeros(), &w).unwrap(), V::from(acc));
     }
 }

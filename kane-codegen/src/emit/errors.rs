@@ -49,7 +49,8 @@ pub(super) fn error_items(ty: &Ident, rt: Option<&TokenStream>) -> TokenStream {
             Ok(())
         }
     });
-    if let Some(rt) = rt {
+    // The runtime's helpers are `f64`'s (its `Model` is); an `f32` module keeps its own check.
+    if let Some(rt) = rt.filter(|_| ty == "f64") {
         items.extend(quote! {
             use #rt::support::{check_finite, fixed, fixed_mut};
         });

@@ -16,6 +16,7 @@ mod model_impl;
 mod module;
 mod solve;
 mod table;
+mod typed_impl;
 mod unit_norm;
 
 pub use counts::OpCounts;
@@ -68,8 +69,11 @@ impl Config {
         self.math = math;
         self
     }
-    /// Also implement `kane_runtime::Model`, reaching the runtime crate at `path`
-    /// (`"::kane_runtime"`, or `"crate"` inside kane-runtime itself). `f64` only.
+    /// Also implement kane-runtime's traits on a `struct Model`, reaching the runtime crate at
+    /// `path` (`"::kane_runtime"`, or `"crate"` inside kane-runtime itself): the typed traits
+    /// of `kane_runtime::typed` for the functions the module has (`Dynamics`, `MassMatrix`,
+    /// ..., in `f64` or `f32`), and in `f64` the dynamic `kane_runtime::Model` (slices, `f64`
+    /// only, so an `f32` module implements the typed traits alone).
     pub fn model_impl(&mut self, path: impl Into<String>) -> &mut Self {
         self.runtime_path = Some(path.into());
         self
@@ -90,7 +94,7 @@ pub enum EmitError {
     NameClash(String),
     /// A literal cannot be represented.
     Literal(String),
-    /// The requested combination is not supported (e.g. `f32` with a `Model` impl).
+    /// The requested combination is not supported (an internal limit the message names).
     Unsupported(String),
     /// Sizes do not agree (e.g. `T` is not `n × n`).
     Shape(String),

@@ -80,7 +80,17 @@ fn linearize_items() -> TokenStream {
     }
 }
 
-/// `struct Model` and its `kane_runtime::Model` impl (the runtime at `rt`) over the emitted
+/// `struct Model`, the type the runtime's traits are implemented for: the model as a value.
+pub(super) fn model_struct() -> TokenStream {
+    quote! {
+        /// This model as a value: a `kane_runtime::Model` (in `f64`) and the typed traits of
+        /// `kane_runtime::typed` for the functions it has.
+        #[derive(Clone, Copy, Debug, Default)]
+        pub struct Model;
+    }
+}
+
+/// The `kane_runtime::Model` impl of `struct Model` (the runtime at `rt`) over the emitted
 /// functions `fns`.
 pub(super) fn model_impl(eqs: &Equations, rt: &TokenStream, fns: &[EmittedFn]) -> TokenStream {
     let backed: Vec<Method> = fns.iter().filter_map(|f| f.backs).collect();
@@ -103,10 +113,6 @@ pub(super) fn model_impl(eqs: &Equations, rt: &TokenStream, fns: &[EmittedFn]) -
         }
     });
     quote! {
-        /// This model as a [`kane_runtime::Model`](#rt::Model).
-        #[derive(Clone, Copy, Debug, Default)]
-        pub struct Model;
-
         impl #rt::Model for Model {
             fn name(&self) -> &'static str { NAME }
             fn coordinates(&self) -> &'static [&'static str] { &COORDINATES }

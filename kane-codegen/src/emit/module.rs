@@ -5,9 +5,10 @@ use super::constants::constants;
 use super::counts::OpCounts;
 use super::errors::error_items;
 use super::function::{Context, lit};
-use super::model_impl::model_impl;
+use super::model_impl::{model_impl, model_struct};
 use super::solve::Numeric;
 use super::table;
+use super::typed_impl::typed_impls;
 use super::unit_norm::unit_norm_fns;
 use super::{Config, EmitError};
 use crate::equations::{Accelerations, Equations};
@@ -134,7 +135,7 @@ pub struct Emitted {
 
 /// [`emit`], also returning operation counts.
 pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitError> {
-    check_shapes(eqs, cfg)?;
+    check_shapes(eqs)?;
     let idents = identifiers(eqs)?;
     let rt = runtime_path(cfg)?;
     // Function bodies, built as syntax trees and put in place after the rest is parsed.
@@ -182,18 +183,19 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         pub const U_DOT_OPS: usize = #total;
     });
     if let Some(rt) = &rt {
-        items.extend(model_impl(eqs, rt, &fns[..n_builtin]));
+        items.extend(model_struct());
+        if cfg.precision == Precision::F64 {
+            items.extend(model_impl(eqs, rt, &fns[..n_builtin]));
+        }
+        items.extend(typed_impls(rt, &ctx.ty, &fns));
     }
     let source = module_source(items, &splices, eqs, cfg, &counts)?;
     Ok(Emitted { source, counts })
 }
 
 /// Fails unless the model's name and sizes make a module.
-fn check_shapes(eqs: &Equations, cfg: &Config) -> Result<(), EmitError> {
+fn check_shapes(eqs: &Equations) -> Result<(), EmitError> {
     check_model_name(&eqs.name)?;
-    if cfg.runtime_path.is_some() && cfg.precision != Precision::F64 {
-        return Err(EmitError::Unsupported("a kane_runtime::Model impl needs f64 code".into()));
-    }
     let (nq, nu) = (eqs.coordinates.len(), eqs.speeds.len());
     if eqs.q_dot.len() != nq {
         return Err(EmitError::Shape(format!("{} kinematic equations for {nq} coordinates", eqs.q_dot.len())));
@@ -320,5 +322,23 @@ mod tests {
         assert!(matches!(&err, EmitError::BadName(m) if m.contains("`kane runtime(`")), "{err}");
         let src = emit(&eqs, Config::new().model_impl("::kane_runtime")).unwrap();
         assert!(src.contains("impl ::kane_runtime::Model for Model"), "{src}");
+    }
+
+    /// With a runtime, the module implements the typed traits of the functions it has, in
+    /// `f64` and `f32`; the dynamic `Model` only in `f64`, as it takes `f64` slices.
+    #[test]
+    fn the_typed_traits_follow_the_functions_and_the_precision() {
+        let eqs = oscillator();
+        let src = emit(&eqs, Config::new().model_impl("::kane_runtime")).unwrap();
+        assert!(src.contains("impl ::kane_runtime::typed::Precision for Model {\n    type Real = f64;"), "{src}");
+        assert!(src.contains("impl ::kane_runtime::typed::Dynamics<NQ, NU, NP, NW> for Model"), "{src}");
+        assert!(!src.contains("typed::MassMatrix"), "no mass_matrix function, no MassMatrix impl:\n{src}");
+        let src = emit(&eqs, Config::new().model_impl("::kane_runtime").precision(Precision::F32)).unwrap();
+        assert!(src.contains("type Real = f32;") && src.contains("typed::Dynamics<NQ, NU, NP, NW> for Model"), "{src}");
+        assert!(
+            !src.contains("impl ::kane_runtime::Model for"),
+            "an f32 module has no slice-and-f64 Model impl:\n{src}"
+        );
+        assert!(!src.contains("support::{check_finite"), "the runtime's checks are f64's:\n{src}");
     }
 }

@@ -720,7 +720,8 @@ pub const ENERGY_INPUTS: [usize; 0] = [];
 #[allow(dead_code)]
 pub const U_DOT_OPS: usize = 144;
 
-/// This model as a [`kane_runtime::Model`](#rt::Model).
+/// This model as a value: a `kane_runtime::Model` (in `f64`) and the typed traits of
+/// `kane_runtime::typed` for the functions it has.
 #[derive(Clone, Copy, Debug, Default)]
 #[allow(dead_code)]
 pub struct Model;
@@ -967,5 +968,34 @@ impl crate::Model for Model {
             fixed(shift, "shift")?,
             fixed_mut(out, "out")?,
         )
+    }
+}
+
+impl crate::typed::Precision for Model {
+    type Real = f64;
+}
+
+impl crate::typed::Dynamics<NQ, NU, NP, NW> for Model {
+    fn q_dot_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        out: &mut [f64; NQ],
+    ) -> Result<(), EvalError> {
+        q_dot(t, q, u, p, w, out)
+    }
+    fn u_dot_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        out: &mut [f64; NU],
+    ) -> Result<(), EvalError> {
+        u_dot(t, q, u, p, w, out)
     }
 }

@@ -1,0 +1,136 @@
+//! The module's impls of kane-runtime's typed traits (`kane_runtime::typed`): `Precision`,
+//! then one trait per function the module has, each method forwarding its arrays to the
+//! function (a matrix's rows viewed as the flat array the function writes, no copy).
+
+use super::table::EmittedFn;
+use proc_macro2::{Ident, TokenStream};
+use quote::quote;
+
+/// The trait a function backs, with its method: the signature after `&self, t: R,` and the
+/// call forwarding it.
+struct Backing {
+    function: &'static str,
+    method: TokenStream,
+}
+
+/// The methods of the functions `kane_runtime::typed` knows, by the function's name.
+fn backings(ty: &Ident, flat: &TokenStream, flat3: &TokenStream) -> Vec<Backing> {
+    let square = quote!(&mut [[#ty; NU]; NU]);
+    let one = |function: &'static str, method: TokenStream| Backing { function, method };
+    vec![
+        one(
+            "q_dot",
+            quote! {
+                fn q_dot_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NQ]) -> Result<(), EvalError> { q_dot(t, q, u, p, w, out) }
+            },
+        ),
+        one(
+            "u_dot",
+            quote! {
+                fn u_dot_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NU]) -> Result<(), EvalError> { u_dot(t, q, u, p, w, out) }
+            },
+        ),
+        one(
+            "mass_matrix",
+            quote! {
+                fn mass_matrix_into(&self, t: #ty, q: &[#ty; NQ], p: &[#ty; NP], out: #square) -> Result<(), EvalError> { mass_matrix(t, q, p, #flat(out, "out")?) }
+            },
+        ),
+        one(
+            "mass_matrix_inverse",
+            quote! {
+                fn mass_matrix_inverse_into(&self, t: #ty, q: &[#ty; NQ], p: &[#ty; NP], out: #square) -> Result<(), EvalError> { mass_matrix_inverse(t, q, p, #flat(out, "out")?) }
+            },
+        ),
+        one(
+            "bias",
+            quote! {
+                fn bias_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], out: &mut [#ty; NU]) -> Result<(), EvalError> { bias(t, q, u, p, out) }
+            },
+        ),
+        one(
+            "gravity",
+            quote! {
+                fn gravity_into(&self, t: #ty, q: &[#ty; NQ], p: &[#ty; NP], out: &mut [#ty; NU]) -> Result<(), EvalError> { gravity(t, q, p, out) }
+            },
+        ),
+        one(
+            "inverse_dynamics",
+            quote! {
+                fn inverse_dynamics_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], u_dot: &[#ty; NU], p: &[#ty; NP], out: &mut [#ty; NW]) -> Result<(), EvalError> { inverse_dynamics(t, q, u, u_dot, p, out) }
+            },
+        ),
+        one(
+            "inverse_dynamics_derivatives",
+            quote! {
+                fn inverse_dynamics_derivatives_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], u_dot: &[#ty; NU], p: &[#ty; NP], dtau_dq: #square, dtau_du: #square, dtau_da: #square) -> Result<(), EvalError> {
+                    inverse_dynamics_derivatives(t, q, u, u_dot, p, #flat(dtau_dq, "dtau_dq")?, #flat(dtau_du, "dtau_du")?, #flat(dtau_da, "dtau_da")?)
+                }
+            },
+        ),
+        one(
+            "u_dot_derivatives",
+            quote! {
+                fn u_dot_derivatives_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], du_dq: #square, du_du: #square, du_dw: &mut [[#ty; NW]; NU]) -> Result<(), EvalError> {
+                    u_dot_derivatives(t, q, u, p, w, #flat(du_dq, "du_dq")?, #flat(du_du, "du_du")?, #flat(du_dw, "du_dw")?)
+                }
+            },
+        ),
+        one(
+            "forward_kinematics",
+            quote! {
+                fn forward_kinematics_into(&self, t: #ty, q: &[#ty; NQ], p: &[#ty; NP], out: &mut [[#ty; 12]; NF]) -> Result<(), EvalError> { forward_kinematics(t, q, p, #flat(out, "out")?) }
+            },
+        ),
+        one(
+            "frame_jacobian",
+            quote! {
+                fn frame_jacobian_into(&self, t: #ty, q: &[#ty; NQ], p: &[#ty; NP], out: &mut [[[#ty; NU]; 6]; NF]) -> Result<(), EvalError> { frame_jacobian(t, q, p, #flat3(out, "out")?) }
+            },
+        ),
+        one(
+            "frame_acceleration_bias",
+            quote! {
+                fn frame_acceleration_bias_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], out: &mut [[#ty; 6]; NF]) -> Result<(), EvalError> { frame_acceleration_bias(t, q, u, p, #flat(out, "out")?) }
+            },
+        ),
+    ]
+}
+
+/// Each trait, with the functions it needs (all of them, or it is not implemented) and
+/// whether the frames' count is one of its sizes.
+const TRAITS: [(&str, &[&str], bool); 10] = [
+    ("Dynamics", &["q_dot", "u_dot"], false),
+    ("MassMatrix", &["mass_matrix"], false),
+    ("MassMatrixInverse", &["mass_matrix_inverse"], false),
+    ("Bias", &["bias"], false),
+    ("Gravity", &["gravity"], false),
+    ("InverseDynamics", &["inverse_dynamics"], false),
+    ("InverseDynamicsDerivatives", &["inverse_dynamics_derivatives"], false),
+    ("UDotDerivatives", &["u_dot_derivatives"], false),
+    ("ForwardKinematics", &["forward_kinematics"], true),
+    ("FrameJacobian", &["frame_jacobian", "frame_acceleration_bias"], true),
+];
+
+/// `impl Precision` and the impl of every trait whose functions are all among `fns`, for the
+/// struct `Model`, in `ty` (`f64`, `f32`), the runtime at `rt`.
+pub(super) fn typed_impls(rt: &TokenStream, ty: &Ident, fns: &[EmittedFn]) -> TokenStream {
+    let (flat, flat3) = (quote!(#rt::support::flat_mut), quote!(#rt::support::flat3_mut));
+    let backings = backings(ty, &flat, &flat3);
+    let has = |name: &str| fns.iter().any(|f| f.name == name);
+    let mut items = quote! {
+        impl #rt::typed::Precision for Model { type Real = #ty; }
+    };
+    for (name, functions, frames) in TRAITS {
+        if !functions.iter().all(|f| has(f)) {
+            continue;
+        }
+        let methods = functions.iter().map(|f| &backings.iter().find(|b| b.function == *f).expect("a backing").method);
+        let trait_ = quote::format_ident!("{name}");
+        let sizes = if frames { quote!(NQ, NU, NP, NW, NF) } else { quote!(NQ, NU, NP, NW) };
+        items.extend(quote! {
+            impl #rt::typed::#trait_<#sizes> for Model { #(#methods)* }
+        });
+    }
+    items
+}
