@@ -51,7 +51,6 @@
 //!     let energy = (0..NU).map(|i| (0..NU).map(|j| u[i] * m[i][j] * u[j]).sum::<f64>()).sum::<f64>() / 2.0;
 //!     Ok((a, energy))
 //! }
-//! # use kane_runtime::typed::{Precision as _};
 //! # struct Point;
 //! # impl Precision for Point { type Real = f64; }
 //! # impl Dynamics<1, 1, 1, 1> for Point {
@@ -65,6 +64,44 @@
 //! let (a, energy) = accelerations_and_energy(&Point, &[0.0], &[3.0], &[2.0], &[1.0]).unwrap();
 //! assert_eq!((a, energy), ([0.5], 9.0));
 //! ```
+#![cfg_attr(
+    feature = "nalgebra",
+    doc = r#"
+With the `nalgebra` feature, the same bounds take and return nalgebra's types:
+
+```
+use kane_runtime::typed::{Dynamics, MassMatrix, Precision};
+use kane_runtime::EvalError;
+use nalgebra::SVector;
+
+/// The power `u · M u'` the accelerations take, for any model with a mass matrix.
+fn inertial_power<M, const NQ: usize, const NU: usize, const NP: usize, const NW: usize>(
+    model: &M,
+    (q, u): (&SVector<f64, NQ>, &SVector<f64, NU>),
+    p: &SVector<f64, NP>,
+    w: &SVector<f64, NW>,
+) -> Result<f64, EvalError>
+where
+    M: Dynamics<NQ, NU, NP, NW> + MassMatrix<NQ, NU, NP, NW> + Precision<Real = f64>,
+{
+    let (a, m) = (model.u_dot(0.0, q, u, p, w)?, model.mass_matrix(0.0, q, p)?);
+    Ok(u.dot(&(m * a)))
+}
+# struct Point;
+# impl Precision for Point { type Real = f64; }
+# impl Dynamics<1, 1, 1, 1> for Point {
+#     fn q_dot_into(&self, _: f64, _: &[f64; 1], u: &[f64; 1], _: &[f64; 1], _: &[f64; 1], out: &mut [f64; 1]) -> Result<(), EvalError> { *out = *u; Ok(()) }
+#     fn u_dot_into(&self, _: f64, _: &[f64; 1], _: &[f64; 1], p: &[f64; 1], w: &[f64; 1], out: &mut [f64; 1]) -> Result<(), EvalError> { out[0] = w[0] / p[0]; Ok(()) }
+# }
+# impl MassMatrix<1, 1, 1, 1> for Point {
+#     fn mass_matrix_into(&self, _: f64, _: &[f64; 1], p: &[f64; 1], out: &mut [[f64; 1]; 1]) -> Result<(), EvalError> { out[0][0] = p[0]; Ok(()) }
+# }
+// A point of mass 2 pushed by 1 N at 3 m/s: the force's power, 3 W.
+let one = |x: f64| SVector::from([x]);
+assert_eq!(inertial_power(&Point, (&one(0.0), &one(3.0)), &one(2.0), &one(1.0)).unwrap(), 3.0);
+```
+"#
+)]
 
 mod derivatives;
 mod frames;
