@@ -124,6 +124,7 @@ rm "$crate/Cargo.toml.new"
 [ -f "$crate/Cargo.lock" ] || cp "$root/Cargo.lock" "$crate/Cargo.lock"
 copy "$here/contacts/build.rs" "$crate/build.rs"
 copy "$here/contacts/main.rs" "$crate/src/main.rs"
+copy "$here/timing.rs" "$crate/src/timing.rs"
 
 echo "building the generated modules (kane $described)" >&2
 t0=$(date +%s)

@@ -10,50 +10,17 @@
 //! Timed as `pinocchio_contacts.cpp` times Pinocchio: every state in turn is one batch,
 //! batches doubled past 50 ms, then the best of 5 rounds, inputs through `std::hint::black_box`.
 
+mod timing;
+
 use serde_json::Value;
 use std::hint::black_box;
-use std::time::Instant;
-
-pub struct Entry {
-    pub name: &'static str,
-    pub title: &'static str,
-    pub run: fn(&Value),
-}
-
-fn best_ns(states: usize, mut f: impl FnMut(usize)) -> f64 {
-    let mut iters = 1u64;
-    let batch = |iters: u64, f: &mut dyn FnMut(usize)| {
-        let t = Instant::now();
-        for _ in 0..iters {
-            (0..states).for_each(&mut *f);
-        }
-        t.elapsed().as_secs_f64()
-    };
-    while batch(iters, &mut f) <= 0.05 {
-        iters *= 2;
-    }
-    (0..5).map(|_| batch(iters, &mut f) * 1e9 / (iters as f64 * states as f64)).fold(f64::INFINITY, f64::min)
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    v.as_array().expect("an array").iter().map(|x| x.as_f64().expect("a number")).collect()
-}
-
-fn relative(x: &[f64], reference: &[f64]) -> f64 {
-    let norm = |v: &mut dyn Iterator<Item = f64>| v.map(|a| a * a).sum::<f64>().sqrt();
-    let n = norm(&mut reference.iter().copied());
-    let d = norm(&mut x.iter().zip(reference).map(|(a, b)| a - b));
-    if n > 0.0 { d / n } else { d }
-}
+pub use timing::Entry;
+use timing::{best_ns, numbers, position, relative};
 
 /// Pinocchio's speeds and efforts by kane's names: the base's six, then one per joint as the
 /// fixture's coordinates list them (tests/contacts.rs maps them so).
 fn tree_names(coordinates: &[String], base: [&str; 6], prefix: &str) -> Vec<String> {
     base.into_iter().map(String::from).chain(coordinates[7..].iter().map(|c| format!("{prefix}{c}"))).collect()
-}
-
-fn position(names: &[String], name: &str) -> usize {
-    names.iter().position(|n| n == name).unwrap_or_else(|| panic!("`{name}` is none of the fixture's"))
 }
 
 macro_rules! run {
