@@ -40,6 +40,7 @@
 
 use crate::error::{KaneError, Result};
 use crate::kane::{self, Inversion};
+use crate::progress::{Progress, Stage, stage};
 use crate::system::System;
 use kane_codegen::{Config, Equations, OpCounts};
 use std::path::{Path, PathBuf};
@@ -67,6 +68,8 @@ pub struct Options {
     pub joint_space: crate::JointSpace,
     /// Code generation settings.
     pub codegen: Config,
+    /// Who is told the derivation's stages ([`crate::progress`]); nobody by default.
+    pub progress: crate::progress::Progress,
 }
 
 impl Options {
@@ -87,6 +90,7 @@ impl Default for Options {
             stabilization: false,
             joint_space: crate::JointSpace::default(),
             codegen: Config::new(),
+            progress: crate::progress::Progress::none(),
         }
     }
 }
@@ -125,11 +129,18 @@ pub struct Derived {
     derive_seconds: f64,
     lower_seconds: f64,
     closed_form: bool,
+    progress: Progress,
 }
 
 /// Derive `system` under `options` (its scene, inversion and outputs; not its `codegen`).
 pub fn derive(system: &System, options: &Options) -> Result<Derived> {
+    options.progress.scope(|| derive_observed(system, options)).map(|d| d.observed(&options.progress))
+}
+
+/// [`derive`], its stages reported to the observer in scope.
+fn derive_observed(system: &System, options: &Options) -> Result<Derived> {
     let t0 = Instant::now();
+    stage(Stage::Checking);
     let scened;
     let system = if options.scene.fixed.is_empty() && options.scene.absent_inputs.is_empty() {
         system
@@ -141,7 +152,11 @@ pub fn derive(system: &System, options: &Options) -> Result<Derived> {
     check_derivatives(system, options)?;
     let eqs = kane::derive_for(system, options.outputs())?;
     let constraint_forces = options.constraint_forces && eqs.n_independent < eqs.n_speeds();
+    stage(Stage::Solving);
     let sol = eqs.solve_for(options.inversion, kane::Outputs { constraint_forces, ..options.outputs() })?;
+    if options.joint_space.any() {
+        stage(Stage::JointSpace);
+    }
     let joint_space = crate::joint_space::derive(system, &eqs, options.joint_space)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
@@ -150,17 +165,20 @@ pub fn derive(system: &System, options: &Options) -> Result<Derived> {
     } else {
         vec![]
     };
+    stage(Stage::Lowering);
     let mut equations = crate::lower::lower_all(&eqs, &sol, &joint_space, &frames)?;
     if options.linearization {
         equations.linearization = Some(eqs.dependent_coordinates()?);
     }
     equations.unit_norm = system.unit_norm.clone();
     if options.joint_space.u_dot_derivatives {
+        stage(Stage::Derivatives);
         let output = crate::derivatives::system_u_dot_derivatives(&mut equations)?;
         equations.outputs.push(output);
     }
     let closed_form = matches!(sol.u_dot, kane::Accelerations::Explicit(_));
-    Ok(Derived { equations, derive_seconds, lower_seconds: t1.elapsed().as_secs_f64(), closed_form })
+    let lower_seconds = t1.elapsed().as_secs_f64();
+    Ok(Derived { equations, derive_seconds, lower_seconds, closed_form, progress: Progress::none() })
 }
 
 /// Refuse `u_dot_derivatives` of `system` before deriving where they would not be defined:
@@ -191,7 +209,13 @@ impl Derived {
     /// Equations formed without the dense derivation (a robot's recursive form), in
     /// `derive_seconds`.
     pub(crate) fn of(equations: Equations, derive_seconds: f64) -> Derived {
-        Derived { equations, derive_seconds, lower_seconds: 0.0, closed_form: false }
+        Derived { equations, derive_seconds, lower_seconds: 0.0, closed_form: false, progress: Progress::none() }
+    }
+
+    /// This derivation, its emission reported to `progress`.
+    pub(crate) fn observed(mut self, progress: &Progress) -> Derived {
+        self.progress = progress.clone();
+        self
     }
 
     /// The code generator's view of the model.
@@ -207,6 +231,7 @@ impl Derived {
 
     /// Emit the module with `config`.
     pub fn emit(&self, config: &Config) -> Result<Generated> {
+        self.progress.scope(|| stage(Stage::Emitting));
         let t = Instant::now();
         let emitted = kane_codegen::emit_with_counts(&self.equations, config)
             .map_err(|source| KaneError::Emit { model: self.equations.name.clone(), source })?;

@@ -179,10 +179,18 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
     let mut order: Vec<usize> = (0..n).filter(|i| !system.dependent.contains(i)).collect();
     let n_independent = order.len();
     order.extend(system.dependent.iter().copied());
+    use crate::progress::{Stage, stage};
+    stage(Stage::Kinematics);
     let q_dot = solve_kinematics(system)?;
+    stage(Stage::PartialVelocities);
     let mut motion = Motion::new(system, q_dot, order)?;
+    stage(Stage::Forces);
     let forces = crate::forces::generalized_forces(&mut motion)?;
+    stage(Stage::Constraints);
     let c = crate::constraints::constraint_matrices(&mut motion, n_independent)?;
+    if want_energy {
+        stage(Stage::Energy);
+    }
     let energy = if want_energy { crate::energy::energies(&mut motion)? } else { None };
     let eqs = KaneEquations {
         energy,

@@ -40,6 +40,7 @@ pub mod models;
 mod motion;
 mod number;
 pub mod prelude;
+pub mod progress;
 mod regularity;
 mod scene;
 mod simplify;

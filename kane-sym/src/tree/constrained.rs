@@ -86,6 +86,11 @@ impl Tree {
     /// assert!(module.source.contains("pub const N_INDEPENDENT: usize = 1;"));
     /// ```
     pub fn derive_contacts(&self, set: &ContactSet, options: &Options) -> Result<Derived> {
+        options.progress.scope(|| self.derive_set(set, options)).map(|d| d.observed(&options.progress))
+    }
+
+    /// [`Tree::derive_contacts`], its stages reported to the observer in scope.
+    fn derive_set(&self, set: &ContactSet, options: &Options) -> Result<Derived> {
         crate::allowance::acquire()?;
         let refuse = |what: &str| {
             Err(KaneError::Unsupported { what: format!("the contact set `{}` of `{}`: {what}", set.name, self.name) })

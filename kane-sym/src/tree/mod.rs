@@ -108,6 +108,11 @@ impl Tree {
     /// assert!(module.source.contains("pub fn u_dot("));
     /// ```
     pub fn derive(&self, form: Form, options: &Options) -> Result<Derived> {
+        options.progress.scope(|| self.derive_form(form, options)).map(|d| d.observed(&options.progress))
+    }
+
+    /// [`Tree::derive`], its stages reported to the observer in scope.
+    fn derive_form(&self, form: Form, options: &Options) -> Result<Derived> {
         match form {
             Form::Dense => crate::generate::derive(&self.system()?, options),
             Form::Auto => self.cheapest(options),
@@ -120,19 +125,25 @@ impl Tree {
     /// candidate; the checks run once.
     fn cheapest(&self, options: &Options) -> Result<Derived> {
         if !recursive_options(options) {
-            return self.derive(Form::Dense, options);
+            return self.derive_form(Form::Dense, options);
         }
+        crate::progress::stage(crate::progress::Stage::Checking);
         self.check()?;
         let speeds = self.movable().count() + if self.floating { BASE_SPEEDS.len() } else { 0 };
         let closed = options.inversion != Inversion::Numeric && speeds <= Inversion::AUTO_MAX_DOF;
         let dense = closed && !self.named_inertia && !options.joint_space.any_derivative();
         let mut best: Option<(usize, Derived)> = None;
-        for form in [Form::Recursive, Form::Articulated, Form::Dense] {
-            if form == Form::Dense && !dense {
-                continue;
-            }
+        let candidates = if dense { 3 } else { 2 };
+        for (k, (form, name)) in
+            [(Form::Recursive, "recursive form"), (Form::Articulated, "articulated form"), (Form::Dense, "dense form")]
+                .into_iter()
+                .take(candidates)
+                .enumerate()
+        {
+            crate::progress::stage(crate::progress::Stage::Candidate(name));
+            crate::progress::items(k, candidates);
             let derived = match form {
-                Form::Dense => self.derive(form, options)?,
+                Form::Dense => self.derive_form(form, options)?,
                 _ => self.derive_checked(form, options)?,
             };
             let (num, den) = if form == Form::Articulated { ARTICULATED_WEIGHT } else { (1, 1) };

@@ -75,17 +75,23 @@ impl Tree {
         energy: bool,
         linearization: bool,
     ) -> Result<Equations> {
+        use crate::progress::{Stage, stage};
         self.check()?;
         let bodies = self.bodies();
         let mut g = Graph::new();
         let parameters = if self.named_inertia { parameter_names(&bodies) } else { vec![] };
         let vars = declare(&mut g, &bodies, &parameters, None);
+        stage(Stage::Kinematics);
         let kin = local(&mut g, &bodies, &vars.q, &vars.parameters)?;
         let n = vars.u.len();
         let zero = vec![g.int(0); n];
+        stage(Stage::Forces);
         let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
         let factored = form != Form::Articulated;
-        let mass = (factored || wanted.any_derivative()).then(|| mass_matrix(&mut g, &bodies, &kin));
+        let mass = (factored || wanted.any_derivative()).then(|| {
+            stage(Stage::MassMatrix);
+            mass_matrix(&mut g, &bodies, &kin)
+        });
         let rhs: Vec<NodeId> = if factored {
             (0..n)
                 .map(|k| {
@@ -105,6 +111,7 @@ impl Tree {
             })
         })?;
         let parents = parents(&bodies);
+        stage(Stage::Solving);
         let u_dot = match &mass {
             Some(m) if factored => tree_solve(&mut g, &parents, m, &rhs),
             _ => self.articulated(&mut g, &bodies, &kin, &vars)?,
@@ -112,6 +119,7 @@ impl Tree {
         let q_dot = q_dot(&mut g, &kin, &vars.q, &vars.u);
         let mut outputs: Vec<Output> = dynamics.iter().map(|e| crate::lower::output(&mut g, e, &q_dot, n)).collect();
         if let Some(mass) = mass.as_deref().filter(|_| wanted.any_derivative()) {
+            stage(Stage::Derivatives);
             let parts = Parts {
                 bodies: &bodies,
                 kin: &kin,
