@@ -1,13 +1,25 @@
-//! The commands' contracts: `kane-derive` (concurrent runs wait for Symbolica's allowance and
-//! agree byte for byte) and `kane-eval` (JSON in, JSON out, errors on stderr only).
+//! The `kane` command's contracts: `kane derive` (concurrent runs wait for Symbolica's
+//! allowance and agree byte for byte), `kane eval` and `kane sim` (JSON in, JSON out, errors on
+//! stderr only), `kane paper` (the README's main job), the exit codes, `--help` and the
+//! completions, and no progress on a stderr that is not a terminal.
 
 use serde_json::Value;
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
-/// Run a command with `args`, feeding `stdin`.
-fn run(bin: &str, args: &[&str], stdin: &str) -> Output {
-    let mut child = Command::new(bin)
+/// The `kane` binary.
+const KANE: &str = env!("CARGO_BIN_EXE_kane");
+
+/// `kane <subcommand>`, to be given its arguments.
+fn kane(subcommand: &str) -> Command {
+    let mut command = Command::new(KANE);
+    command.arg(subcommand);
+    command
+}
+
+/// Run `kane <subcommand>` with `args`, feeding `stdin`.
+fn run(subcommand: &str, args: &[&str], stdin: &str) -> Output {
+    let mut child = kane(subcommand)
         .args(args)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -20,11 +32,11 @@ fn run(bin: &str, args: &[&str], stdin: &str) -> Output {
 }
 
 fn eval(args: &[&str], stdin: &str) -> Output {
-    run(env!("CARGO_BIN_EXE_kane-eval"), args, stdin)
+    run("eval", args, stdin)
 }
 
 fn sim(args: &[&str], stdin: &str) -> Output {
-    run(env!("CARGO_BIN_EXE_kane-sim"), args, stdin)
+    run("sim", args, stdin)
 }
 
 const EX3_CASE: &str = r#"{"cases":[{"t":0.0,"q":{"x":1.2,"y":0.5},"u":{"u1":0.3,"u2":-0.21},"params":{"m":1.0,"K":2.0,"a":1.0,"b":2.0,"c":1.0,"x0":0.5}}]}"#;
@@ -34,7 +46,7 @@ fn two_derivations_at_once_both_succeed_identically() {
     let dir = std::env::temp_dir().join(format!("kane-derive-test-{}", std::process::id()));
     let spawn = |k: usize| {
         let out = dir.join(format!("run{k}"));
-        Command::new(env!("CARGO_BIN_EXE_kane-derive"))
+        kane("derive")
             .args(["paper_ex1", "--out"])
             .arg(&out)
             .arg("--report")
@@ -83,7 +95,7 @@ fn derivations_on_every_path_at_once_all_finish_identically() {
             let out = dir.join(format!("{path}{k}"));
             let home = dir.join(format!("home-{path}{k}"));
             std::fs::create_dir_all(&home).unwrap();
-            let child = Command::new(env!("CARGO_BIN_EXE_kane-derive"))
+            let child = kane("derive")
                 .args(args)
                 .arg("--out")
                 .arg(&out)
@@ -270,16 +282,20 @@ fn sim_baumgarte_pulls_the_four_bar_onto_its_loop_closure() {
 #[test]
 fn sim_errors_name_the_problem() {
     let cases: &[(&[&str], &str, &str)] = &[
-        (&["chaplygin_sleigh"], SLEIGH_START, "--method is required"),
-        (&["chaplygin_sleigh", "--method", "euler"], SLEIGH_START, "unknown method `euler`"),
+        (&["chaplygin_sleigh"], SLEIGH_START, "required arguments were not provided: --method <METHOD>"),
+        (&["chaplygin_sleigh", "--method", "euler"], SLEIGH_START, "invalid value 'euler' for '--method <METHOD>'"),
         (&["chaplygin_sleigh", "--method", "rk4"], SLEIGH_START, "needs --dt"),
         (&["chaplygin_sleigh", "--method", "dopri5"], &SLEIGH_START.replace(r#""t_end":3,"#, ""), "missing `t_end`"),
         (
             &["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "baumgarte", "--alpha", "-3"],
             SLEIGH_START,
-            "--alpha needs a positive number",
+            "'--alpha <ALPHA>': needs a positive number, got `-3`",
         ),
-        (&["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "yes"], SLEIGH_START, "unknown --stabilize `yes`"),
+        (
+            &["chaplygin_sleigh", "--method", "dopri5", "--stabilize", "yes"],
+            SLEIGH_START,
+            "invalid value 'yes' for '--stabilize <STABILIZE>'",
+        ),
         (&["chaplygin_sleigh", "--method", "dopri5", "--rtol", "-1"], SLEIGH_START, "positive number"),
         (
             &["paper_ex3", "--method", "dopri5"],
@@ -300,7 +316,7 @@ fn sim_errors_name_the_problem() {
 #[test]
 fn the_main_job_runs_end_to_end() {
     let dir = std::env::temp_dir().join(format!("kane-paper-test-{}", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_paper")).arg("--out").arg(&dir).output().unwrap();
+    let out = kane("paper").arg("--out").arg(&dir).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let report = std::fs::read_to_string(dir.join("ex3_report.txt")).unwrap();
     assert!(report.contains("Eq.123 - Eq.139"), "{report}");
@@ -317,93 +333,23 @@ fn the_main_job_runs_end_to_end() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-#[test]
-fn whipple_benchmark_prints_the_published_form() {
-    let out = run(env!("CARGO_BIN_EXE_whipple-benchmark"), &[], "");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: Value = serde_json::from_slice(&out.stdout).expect("stdout is pure JSON");
-    for key in ["M", "C1", "K0", "K2"] {
-        let m = v[key].as_array().unwrap_or_else(|| panic!("{key} is a matrix"));
-        assert!(
-            m.len() == 2
-                && m.iter().all(|r| r.as_array().is_some_and(|r| r.len() == 2 && r.iter().all(|x| x.is_f64()))),
-            "{key}: {m:?}"
-        );
-    }
-    // The values themselves are checked against the paper in tests/bicycle_benchmark.rs.
-    assert!(v["v_weave"].as_f64().unwrap() < v["v_capsize"].as_f64().unwrap());
-    let eig = v["eigenvalues"].as_array().unwrap();
-    assert_eq!(eig.len(), 21);
-    for (k, e) in eig.iter().enumerate() {
-        assert_eq!(e["v"].as_f64().unwrap(), 0.5 * k as f64);
-        assert_eq!(e["re"].as_array().unwrap().len(), 4);
-        assert_eq!(e["im"].as_array().unwrap().len(), 4);
-    }
-    let bad = run(env!("CARGO_BIN_EXE_whipple-benchmark"), &["--bogus"], "");
-    assert!(!bad.status.success() && bad.stdout.is_empty());
-}
-
-#[test]
-fn cart_pole_lqr_recovers_the_upright() {
-    let dir = std::env::temp_dir().join(format!("kane-lqr-{}", std::process::id()));
-    let out = run(env!("CARGO_BIN_EXE_cart-pole-lqr"), &["--out", dir.to_str().unwrap()], "");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
-    // From 0.4 rad off upright, the closed loop (discrete poles inside radius ~0.99 at 100 Hz,
-    // time constants below ~1 s) is within 1e-3 rad of upright over the last second of 8 s.
-    assert!(v["closed_loop_spectral_radius"].as_f64().unwrap() < 1.0);
-    assert!((v["initial_angle_error"].as_f64().unwrap() - 0.4).abs() < 1e-12);
-    assert!(v["final_second_max_angle_error"].as_f64().unwrap() < 1e-3, "{v}");
-    assert!(dir.join("cart_pole_lqr.svg").exists());
-    std::fs::remove_dir_all(&dir).ok();
-}
-
-#[test]
-fn panda_ilqr_reaches_the_target_under_its_torque_limits() {
-    let dir = std::env::temp_dir().join(format!("kane-ilqr-{}", std::process::id()));
-    let args = ["--out", dir.to_str().unwrap(), "--iterations", "12"];
-    let out = run(env!("CARGO_BIN_EXE_panda-ilqr"), &args, "");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
-    let costs = |key: &str| -> Vec<f64> { v[key].as_array().unwrap().iter().map(|c| c.as_f64().unwrap()).collect() };
-    for key in ["cost_per_iteration_f64", "cost_per_iteration_f32"] {
-        let c = costs(key);
-        // Every accepted iterate lowers the cost (the line search takes no other); from the
-        // gravity-compensated start (1.66 rad from the target: a terminal cost of 1.4e3) the
-        // iterations bring it below 1 % of that (to 0.07 in eight), which wrong Jacobians (a
-        // sign, a transposed block) do not: their steps fail the line search or stall.
-        assert!(c.windows(2).all(|w| w[1] < w[0]), "{key}: {c:?}");
-        assert!(c.last().unwrap() < &(1e-2 * c[0]), "{key}: {c:?}");
-    }
-    // The f32 Jacobians plan the same motion: the costs agree to 1 % (an f32 Jacobian is good
-    // to ~1e-4, examples/embedded-f32; the optimum is the f64 plant's either way, only the
-    // steps towards it differ). Measured: 3e-11 relative.
-    let (c64, c32) =
-        (*costs("cost_per_iteration_f64").last().unwrap(), *costs("cost_per_iteration_f32").last().unwrap());
-    assert!((c64 - c32).abs() < 1e-2 * c64, "f64 {c64} vs f32 {c32}");
-    // The limits bind (the motion is fast enough) and are kept.
-    assert!((v["peak_torque_over_limit"].as_f64().unwrap() - 1.0).abs() < 1e-12, "{v}");
-    assert!(dir.join("panda_ilqr_cost.svg").exists() && dir.join("panda_ilqr_motion.svg").exists());
-    std::fs::remove_dir_all(&dir).ok();
-}
-
 // Failing cleanly on the environment: a closed stdout, a full disk, and sizes or steps that
-// cannot be run end the commands with one line and an exit code of `kane_examples::exit`,
+// cannot be run end the commands with one line and an exit code of `kane_cli::exit`,
 // never a panic or an allocation abort.
 
 /// Run `bin` with `args` and `stdin`, its stdout being `stdout`; stdin is written and closed
 /// only after the spawn, and the commands read all of it before they write anything.
-fn run_to(bin: &str, args: &[&str], stdin: &str, stdout: Stdio) -> Output {
+fn run_to(subcommand: &str, args: &[&str], stdin: &str, stdout: Stdio) -> Output {
     let mut child =
-        Command::new(bin).args(args).stdin(Stdio::piped()).stdout(stdout).stderr(Stdio::piped()).spawn().unwrap();
+        kane(subcommand).args(args).stdin(Stdio::piped()).stdout(stdout).stderr(Stdio::piped()).spawn().unwrap();
     child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
     child.wait_with_output().unwrap()
 }
 
 /// Run `bin` with its stdout a pipe whose reader has gone: the read end is dropped before
 /// stdin is written, so every write the command makes fails with `EPIPE`.
-fn with_closed_stdout(bin: &str, args: &[&str], stdin: &str) -> Output {
-    let mut child = Command::new(bin)
+fn with_closed_stdout(subcommand: &str, args: &[&str], stdin: &str) -> Output {
+    let mut child = kane(subcommand)
         .args(args)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -424,30 +370,28 @@ const SIM_SLEIGH: &[&str] = &["chaplygin_sleigh", "--method", "dopri5", "--sampl
 
 #[test]
 fn a_closed_stdout_ends_the_commands_quietly_with_the_broken_pipe_code() {
-    for (bin, args, input) in [
-        (env!("CARGO_BIN_EXE_kane-eval"), &["paper_ex3"][..], EX3_CASE),
-        (env!("CARGO_BIN_EXE_kane-sim"), SIM_SLEIGH, SLEIGH_START),
-    ] {
-        let out = with_closed_stdout(bin, args, input);
+    for (subcommand, args, input) in [("eval", &["paper_ex3"][..], EX3_CASE), ("sim", SIM_SLEIGH, SLEIGH_START)] {
+        let out = with_closed_stdout(subcommand, args, input);
         let err = String::from_utf8_lossy(&out.stderr);
         // A panic would exit 101 with "failed printing to stdout"; a SIGPIPE death has no code.
-        assert_eq!(out.status.code(), exit_code(kane_examples::exit::BROKEN_PIPE), "{bin}: {err}");
-        assert!(err.is_empty(), "{bin}: nothing on stderr for a reader that left, got `{err}`");
+        assert_eq!(out.status.code(), exit_code(kane_cli::exit::BROKEN_PIPE), "{subcommand}: {err}");
+        assert!(err.is_empty(), "{subcommand}: nothing on stderr for a reader that left, got `{err}`");
     }
 }
 
 #[test]
 fn a_full_disk_is_one_line_and_the_output_code() {
-    for (bin, name, args, input) in [
-        (env!("CARGO_BIN_EXE_kane-eval"), "kane-eval", &["paper_ex3"][..], EX3_CASE),
-        (env!("CARGO_BIN_EXE_kane-eval"), "kane-eval", &["--list"][..], ""),
-        (env!("CARGO_BIN_EXE_kane-sim"), "kane-sim", SIM_SLEIGH, SLEIGH_START),
+    for (subcommand, name, args, input) in [
+        ("eval", "kane eval", &["paper_ex3"][..], EX3_CASE),
+        ("eval", "kane eval", &["--list"][..], ""),
+        ("sim", "kane sim", SIM_SLEIGH, SLEIGH_START),
+        ("completions", "kane completions", &["bash"][..], ""),
     ] {
         // Every write to /dev/full fails with ENOSPC, as on a full disk.
         let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
-        let out = run_to(bin, args, input, Stdio::from(full));
+        let out = run_to(subcommand, args, input, Stdio::from(full));
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), exit_code(kane_examples::exit::OUTPUT), "{args:?}: {err}");
+        assert_eq!(out.status.code(), exit_code(kane_cli::exit::OUTPUT), "{args:?}: {err}");
         assert_eq!(err, format!("{name}: writing the output: No space left on device\n"), "{args:?}");
     }
 }
@@ -467,7 +411,7 @@ fn sim_refuses_sizes_and_steps_it_cannot_run_before_running() {
     for (args, msg) in cases {
         let out = sim(&[&["chaplygin_sleigh"], *args].concat(), SLEIGH_START);
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), exit_code(kane_examples::exit::INPUT), "{args:?}: {err}");
+        assert_eq!(out.status.code(), exit_code(kane_cli::exit::INPUT), "{args:?}: {err}");
         assert!(out.stdout.is_empty(), "{args:?}: stdout must be empty");
         assert!(err.contains(msg) && err.lines().count() == 1, "{args:?}: stderr `{err}` lacks `{msg}`");
     }
@@ -476,28 +420,38 @@ fn sim_refuses_sizes_and_steps_it_cannot_run_before_running() {
 #[test]
 fn usage_errors_have_their_code_and_help_lists_the_codes() {
     for (out, what) in [
-        (eval(&[], ""), "kane-eval with no model"),
-        (eval(&["--time", "many", "paper_ex3"], EX3_CASE), "kane-eval --time many"),
-        (sim(&["chaplygin_sleigh", "--method", "dopri5", "--bogus"], SLEIGH_START), "kane-sim --bogus"),
-        (sim(&["no_such_model", "--method", "dopri5"], SLEIGH_START), "kane-sim no_such_model"),
+        (eval(&[], ""), "kane eval with no model"),
+        (eval(&["--time", "many", "paper_ex3"], EX3_CASE), "kane eval --time many"),
+        (sim(&["chaplygin_sleigh", "--method", "dopri5", "--bogus"], SLEIGH_START), "kane sim --bogus"),
+        (sim(&["no_such_model", "--method", "dopri5"], SLEIGH_START), "kane sim no_such_model"),
     ] {
         assert_eq!(
             out.status.code(),
-            exit_code(kane_examples::exit::USAGE),
+            exit_code(kane_cli::exit::USAGE),
             "{what}: {}",
             String::from_utf8_lossy(&out.stderr)
         );
     }
-    for out in [eval(&["--help"], ""), sim(&["--help"], "")] {
-        assert!(out.status.success());
+    for (out, what) in [
+        (eval(&["--help"], ""), "eval"),
+        (sim(&["--help"], ""), "sim"),
+        (run("derive", &["--help"], ""), "derive"),
+        (run("paper", &["--help"], ""), "paper"),
+        (run("--help", &[], ""), "kane"),
+    ] {
+        assert!(out.status.success(), "{what}");
         let help = String::from_utf8_lossy(&out.stdout);
-        assert!(help.starts_with("usage: ") && help.contains(kane_examples::exit::CODES_HELP), "{help}");
+        assert!(help.contains("Usage: kane") && help.contains("Examples:"), "{what}: {help}");
+        assert!(help.contains(kane_cli::commands::EXIT_CODES), "{what}: {help}");
     }
-    // kane-derive's forms: one, by a known name, and only for a robot.
+    // kane derive's forms: one, by a known name, and only for a robot.
     let urdf = format!("{}/../robots/urdf/ur5.urdf", env!("CARGO_MANIFEST_DIR"));
     for (args, says) in [
         (vec!["--urdf", &urdf, "--out", "/nonexistent", "--recursive", "--form", "articulated"], "two forms"),
-        (vec!["--urdf", &urdf, "--out", "/nonexistent", "--form", "fastest"], "unknown form `fastest`"),
+        (
+            vec!["--urdf", &urdf, "--out", "/nonexistent", "--form", "fastest"],
+            "invalid value 'fastest' for '--form <FORM>'",
+        ),
         (vec!["paper_ex1", "--out", "/nonexistent", "--form", "dense"], "apply to --urdf robots"),
         // Contact sets: for a robot, without a form of their own to choose, outputs they have.
         (vec!["paper_ex1", "--out", "/nonexistent", "--contacts", "tool0"], "--contacts applies to --urdf robots"),
@@ -512,17 +466,75 @@ fn usage_errors_have_their_code_and_help_lists_the_codes() {
             "`mass_matrix` does not apply",
         ),
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_kane-derive")).args(&args).output().unwrap();
+        let out = kane("derive").args(&args).output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), exit_code(kane_examples::exit::USAGE), "{args:?}: {stderr}");
+        assert_eq!(out.status.code(), exit_code(kane_cli::exit::USAGE), "{args:?}: {stderr}");
         assert!(stderr.contains(says), "{args:?}: {stderr}");
     }
-    // `--quiet` is accepted; with stderr not a terminal there is no progress to silence.
+    // `--quiet` is accepted, after the subcommand or before it; with stderr not a terminal
+    // there is no progress to silence.
     let quiet = sim(&[SIM_SLEIGH, &["--quiet"]].concat(), SLEIGH_START);
+    assert!(quiet.status.success() && quiet.stderr.is_empty(), "{}", String::from_utf8_lossy(&quiet.stderr));
+    let quiet = run("-q", &[&["sim"], SIM_SLEIGH].concat(), SLEIGH_START);
     assert!(quiet.status.success() && quiet.stderr.is_empty(), "{}", String::from_utf8_lossy(&quiet.stderr));
 }
 
-// Writes that lose nothing (kane_sym::write): every output of kane-derive is checked before
+/// What clap refuses (an unknown subcommand or flag, a value not among a flag's) is one line
+/// on stderr, `kane: ...`, exit 2 and nothing on stdout, as the commands' own usage errors.
+#[test]
+fn a_command_line_clap_refuses_is_one_line_and_the_usage_code() {
+    for (args, says) in [
+        (&["frobnicate"][..], "unrecognized subcommand 'frobnicate'"),
+        (&["sim", "chaplygin_sleigh", "--method", "euler"], "invalid value 'euler' for '--method <METHOD>'"),
+        (&["sim", "chaplygin_sleigh", "--method", "rk4", "--dt", "-1"], "--dt"),
+        (&["eval", "paper_ex3", "--list"], "cannot be used with"),
+        (&["work-precision", "no_such_scenario"], "invalid value 'no_such_scenario'"),
+        (&["drift", "soon"], "needs a positive number, got `soon`"),
+        (&["completions", "cmd.exe"], "invalid value 'cmd.exe'"),
+    ] {
+        let out = Command::new(KANE).args(args).stdin(Stdio::null()).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), exit_code(kane_cli::exit::USAGE), "{args:?}: {stderr}");
+        assert!(out.stdout.is_empty(), "{args:?}: stdout must be empty");
+        let signed = if args[0].starts_with('f') { "kane: ".to_string() } else { format!("kane {}: ", args[0]) };
+        assert!(stderr.starts_with(&signed) && stderr.lines().count() == 1, "{args:?}: {stderr}");
+        assert!(stderr.contains(says), "{args:?}: `{stderr}` lacks `{says}`");
+    }
+    // `kane` alone: the help, on stderr, and the usage code.
+    let out = Command::new(KANE).output().unwrap();
+    assert_eq!(out.status.code(), exit_code(kane_cli::exit::USAGE));
+    assert!(out.stdout.is_empty() && String::from_utf8_lossy(&out.stderr).contains("Usage: kane [OPTIONS] <COMMAND>"));
+}
+
+/// `kane completions <shell>` prints a script that knows every subcommand.
+#[test]
+fn completions_know_every_subcommand() {
+    for shell in ["bash", "zsh", "fish", "elvish", "powershell"] {
+        let out = run("completions", &[shell], "");
+        assert!(out.status.success(), "{shell}: {}", String::from_utf8_lossy(&out.stderr));
+        let script = String::from_utf8_lossy(&out.stdout);
+        for sub in ["derive", "eval", "sim", "work-precision", "drift", "paper", "completions"] {
+            assert!(script.contains(sub), "{shell}: no `{sub}` in the script");
+        }
+    }
+}
+
+/// A derivation whose stderr is not a terminal draws no progress there: its stderr is empty
+/// (nothing else was running, so it did not wait for Symbolica's allowance either), or says
+/// only that it waited.
+#[test]
+fn no_progress_on_a_stderr_that_is_not_a_terminal() {
+    let dir = write_scratch("no-progress");
+    let out = kane("derive").args(["paper_ex2", "--out"]).arg(&dir).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let rest: Vec<&str> = stderr.lines().filter(|l| !l.contains("waiting for another kane process")).collect();
+    assert!(rest.is_empty(), "progress on a pipe: {stderr:?}");
+    assert!(!stderr.contains('\r') && !stderr.contains('\x1b'), "{stderr:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+// Writes that lose nothing (kane_sym::write): every output of kane derive is checked before
 // the derivation where its path is known, computed before the first is written, and written
 // as one batch.
 
@@ -561,13 +573,13 @@ fn finished(mut command: Command, dir: &std::path::Path, minutes: u64) -> (std::
     (status, stdout, stderr)
 }
 
-/// `kane-derive args` (logs beside `dir`), failed after `minutes`.
+/// `kane derive args` (logs beside `dir`), failed after `minutes`.
 fn kane_derive(
     dir: &std::path::Path,
     args: &[&std::ffi::OsStr],
     minutes: u64,
 ) -> (std::process::ExitStatus, String, String) {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_kane-derive"));
+    let mut command = kane("derive");
     command.args(args);
     finished(command, dir, minutes)
 }
@@ -576,7 +588,7 @@ fn kane_derive(
 /// its notice on stdout, never ran), saying all of `words` on stderr.
 fn refused_before_deriving(run: &(std::process::ExitStatus, String, String), words: &[&str]) {
     let (status, stdout, stderr) = run;
-    assert_eq!(status.code(), exit_code(kane_examples::exit::OUTPUT), "{status:?}: {stderr}");
+    assert_eq!(status.code(), exit_code(kane_cli::exit::OUTPUT), "{status:?}: {stderr}");
     assert!(stdout.is_empty(), "refused after deriving: stdout {stdout:?}");
     for w in words {
         assert!(stderr.contains(w), "stderr does not say `{w}`: {stderr}");
@@ -704,7 +716,7 @@ fn kane_derive_refuses_a_robots_report_naming_its_module_after_deriving_writing_
     let args = ["--urdf".as_ref(), urdf.as_os_str(), "--outputs".as_ref(), "u_dot".as_ref(), "--out".as_ref()];
     let tail = [dir.as_os_str(), "--report".as_ref(), report.as_os_str(), "--markdown".as_ref(), page.as_os_str()];
     let (status, _, stderr) = kane_derive(&dir, &[&args[..], &tail[..]].concat(), 20);
-    assert_eq!(status.code(), exit_code(kane_examples::exit::OUTPUT), "{status:?}: {stderr}");
+    assert_eq!(status.code(), exit_code(kane_cli::exit::OUTPUT), "{status:?}: {stderr}");
     assert!(stderr.contains("swing.rs") && stderr.contains("two outputs"), "{stderr}");
     assert!(!dir.exists(), "a refused run wrote something");
     std::fs::remove_file(urdf).ok();
@@ -740,14 +752,34 @@ fn kane_derive_under_a_file_size_limit_fails_cleanly_and_changes_nothing() {
     std::fs::write(&page, "old").unwrap();
     std::fs::write(&module, "old").unwrap();
     let mut command = Command::new("sh");
-    command.args(["-c", r#"ulimit -f 16 && exec "$0" "$@""#, env!("CARGO_BIN_EXE_kane-derive"), "paper_ex1"]);
+    command.args(["-c", r#"ulimit -f 16 && exec "$0" "$@""#, KANE, "derive", "paper_ex1"]);
     command.arg("--markdown").arg(&page).arg("--out").arg(&dir);
     let (status, _, stderr) = finished(command, &dir, 20);
     // An output error's exit, not SIGXFSZ.
-    assert_eq!(status.code(), exit_code(kane_examples::exit::OUTPUT), "{status:?}: {stderr}");
+    assert_eq!(status.code(), exit_code(kane_cli::exit::OUTPUT), "{status:?}: {stderr}");
     assert!(stderr.contains("paper_ex1.rs"), "{stderr}");
     assert_eq!(std::fs::read_to_string(&page).unwrap(), "old");
     assert_eq!(std::fs::read_to_string(&module).unwrap(), "old");
     assert!(kane_temporaries(&dir).is_empty(), "{:?}", kane_temporaries(&dir));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// On a terminal (`script` gives the command one), a derivation shows its stages on stderr,
+/// and `--quiet` hides them. Skipped where `script` (util-linux) is not installed.
+#[test]
+fn a_terminal_shows_the_derivations_stages_unless_quiet() {
+    let dir = write_scratch("terminal");
+    let on_a_terminal = |quiet: &str| -> Option<String> {
+        let line = format!("{KANE} {quiet} derive pendulum_cart_4 --out {}", dir.display());
+        let out = Command::new("script").args(["-qec", &line, "/dev/null"]).stdin(Stdio::null()).output().ok()?;
+        assert!(out.status.success(), "{line}: {}", String::from_utf8_lossy(&out.stdout));
+        Some(String::from_utf8_lossy(&out.stdout).into_owned())
+    };
+    let Some(shown) = on_a_terminal("") else { return };
+    for stage in ["kane derive: ", "pendulum_cart_4: ", "kinematics", "emitting"] {
+        assert!(shown.contains(stage), "no `{stage}` on the terminal: {shown:?}");
+    }
+    let quiet = on_a_terminal("--quiet").unwrap();
+    assert!(!quiet.contains("kane derive: "), "progress despite --quiet: {quiet:?}");
     std::fs::remove_dir_all(&dir).ok();
 }

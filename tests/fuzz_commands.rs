@@ -1,9 +1,9 @@
-//! Fuzzing the commands: mutated command lines and JSON states for `kane-eval` and `kane-sim`,
-//! mutated command lines for `kane-derive` on a small robot. Every run must end with one of the
+//! Fuzzing the commands: mutated command lines and JSON states for `kane eval` and `kane sim`,
+//! mutated command lines for `kane derive` on a small robot. Every run must end with one of the
 //! documented exit codes (0, 1, 2, 3; `examples/src/exit.rs`), within a time bound, with no
 //! panic on stderr, with stdout either empty or one JSON document, and with no temporary file
-//! left where `kane-derive` writes. `PROPTEST_CASES` sets the count (default 1000 for
-//! `kane-eval` and `kane-sim`, a tenth of that for `kane-derive`, which runs Symbolica).
+//! left where `kane derive` writes. `PROPTEST_CASES` sets the count (default 1000 for
+//! `kane eval` and `kane sim`, a tenth of that for `kane derive`, which runs Symbolica).
 
 use proptest::prelude::*;
 use std::io::{Read, Write};
@@ -25,10 +25,11 @@ fn cases(scale: u32) -> ProptestConfig {
 /// that waits for Symbolica's lock behind another test binary.
 const HANG: Duration = Duration::from_secs(300);
 
-/// Run `bin` with `args` and `stdin` in the directory `cwd` (so that a stray word taken for a
-/// path writes there), killing it past [`HANG`]: its exit code, stdout, stderr.
-fn run(bin: &str, args: &[String], stdin: &[u8], cwd: &std::path::Path) -> (Option<i32>, Vec<u8>, String) {
-    let mut child = Command::new(bin)
+/// Run `kane <subcommand>` with `args` and `stdin` in the directory `cwd` (so that a stray
+/// word taken for a path writes there), killing it past [`HANG`]: its exit code, stdout, stderr.
+fn run(subcommand: &str, args: &[String], stdin: &[u8], cwd: &std::path::Path) -> (Option<i32>, Vec<u8>, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kane"))
+        .arg(subcommand)
         .args(args)
         .current_dir(cwd)
         .stdin(Stdio::piped())
@@ -55,7 +56,7 @@ fn run(bin: &str, args: &[String], stdin: &[u8], cwd: &std::path::Path) -> (Opti
         }
         if t0.elapsed() > HANG {
             child.kill().unwrap();
-            panic!("{bin} {args:?} ran past {HANG:?}");
+            panic!("kane {subcommand} {args:?} ran past {HANG:?}");
         }
         std::thread::sleep(Duration::from_millis(2));
     };
@@ -69,7 +70,9 @@ fn run(bin: &str, args: &[String], stdin: &[u8], cwd: &std::path::Path) -> (Opti
 /// asks for text (`--help`, `--list`, `--describe`, `--time`) may print text, any other prints
 /// JSON or nothing.
 fn contract(what: &str, code: Option<i32>, stdout: &[u8], stderr: &str) -> Result<(), TestCaseError> {
-    let text = ["--help", "--list", "--describe", "--time"].iter().any(|flag| what.contains(&format!("\"{flag}\"")));
+    let text = ["--help", "-h", "--version", "-V", "--list", "--describe", "--time"]
+        .iter()
+        .any(|flag| what.contains(&format!("\"{flag}\"")));
     prop_assert!(matches!(code, Some(0..=3)), "{what}: exit {code:?} (a signal or an undocumented code)\n{stderr}");
     prop_assert!(!stderr.contains("panicked") && !stderr.contains("RUST_BACKTRACE"), "{what}: a panic\n{stderr}");
     if code != Some(0) {
@@ -130,7 +133,7 @@ fn mutate_json(text: &str, edits: &[(f64, usize, bool)]) -> Vec<u8> {
     out
 }
 
-/// Command-line words for `kane-eval` and `kane-sim`.
+/// Command-line words for `kane eval` and `kane sim`.
 const SIM_WORDS: &[&str] = &[
     "paper_ex3",
     "chaplygin_sleigh",
@@ -160,6 +163,9 @@ const SIM_WORDS: &[&str] = &[
     "--alpha",
     "--beta",
     "--quiet",
+    "-q",
+    "-h",
+    "--version",
     "--list",
     "--describe",
     "--time",
@@ -185,8 +191,8 @@ proptest! {
     ) {
         let mut args = words(&picks, SIM_WORDS);
         if known { args.insert(0, "paper_ex3".into()); }
-        let (code, out, err) = run(env!("CARGO_BIN_EXE_kane-eval"), &args, &mutate_json(EX3_CASES, &edits), &std::env::temp_dir());
-        contract(&format!("kane-eval {args:?}"), code, &out, &err)?;
+        let (code, out, err) = run("eval", &args, &mutate_json(EX3_CASES, &edits), &std::env::temp_dir());
+        contract(&format!("kane eval {args:?}"), code, &out, &err)?;
     }
 
     #[test]
@@ -197,12 +203,12 @@ proptest! {
     ) {
         let mut args = words(&picks, SIM_WORDS);
         if known { args.splice(0..0, ["paper_ex3".to_string(), "--method".into(), "rk4".into(), "--dt".into(), "0.01".into()]); }
-        let (code, out, err) = run(env!("CARGO_BIN_EXE_kane-sim"), &args, &mutate_json(EX3_START, &edits), &std::env::temp_dir());
-        contract(&format!("kane-sim {args:?}"), code, &out, &err)?;
+        let (code, out, err) = run("sim", &args, &mutate_json(EX3_START, &edits), &std::env::temp_dir());
+        contract(&format!("kane sim {args:?}"), code, &out, &err)?;
     }
 }
 
-/// Command-line words for `kane-derive`; `@` stands for the case's output directory.
+/// Command-line words for `kane derive`; `@` stands for the case's output directory.
 const DERIVE_WORDS: &[&str] = &[
     "--urdf",
     "--out",
@@ -217,6 +223,8 @@ const DERIVE_WORDS: &[&str] = &[
     "nosuch",
     "--floating",
     "--recursive",
+    "--form",
+    "articulated",
     "--symbolic-inertia",
     "--mimic",
     "independent",
@@ -241,9 +249,9 @@ proptest! {
         let mut args: Vec<String> =
             words(&picks, DERIVE_WORDS).into_iter().map(|w| w.replace('@', &dir.to_string_lossy())).collect();
         if robot { args.splice(0..0, ["--urdf".to_string(), urdf.clone()]); }
-        let (code, out, err) = run(env!("CARGO_BIN_EXE_kane-derive"), &args, b"", &dir);
-        // kane-derive writes nothing to stdout but Symbolica's licence notice.
-        contract(&format!("kane-derive {args:?}"), code, &[], &err)?;
+        let (code, out, err) = run("derive", &args, b"", &dir);
+        // kane derive writes nothing to stdout but Symbolica's licence notice.
+        contract(&format!("kane derive {args:?}"), code, &[], &err)?;
         prop_assert!(code == Some(0) || !String::from_utf8_lossy(&out).contains('{'), "JSON on stdout");
         let left: Vec<_> = walk(&dir).into_iter().filter(|p| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with(".kane-"))).collect();
         prop_assert!(left.is_empty(), "temporaries left behind: {left:?}");

@@ -1,4 +1,4 @@
-//! How kane's commands end: their result on stdout through one locked, buffered handle, any
+//! How kane's subcommands end: their result on stdout through one locked, buffered handle, any
 //! failure as one line `<command>: <message>` on stderr, and an exit code that says which kind
 //! of failure it was. Writing never panics: a closed pipe or a full disk is an exit code.
 //!
@@ -26,10 +26,6 @@ pub const OUTPUT: u8 = 3;
 /// signal ended, so a pipeline under `set -o pipefail` sees what it sees for `cat`. (Rust
 /// ignores SIGPIPE, so the write returns `EPIPE` and this code is chosen, not signalled.)
 pub const BROKEN_PIPE: u8 = 141;
-
-/// The exit codes, for a command's `--help`.
-pub const CODES_HELP: &str = "exit codes: 0 success; 1 input refused or the model failed; 2 usage; \
-3 writing the output failed (e.g. a full disk); 141 stdout closed early (a broken pipe)";
 
 /// Why a command failed, which decides its exit code.
 #[derive(Debug)]

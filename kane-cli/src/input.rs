@@ -1,21 +1,11 @@
-//! What a command reads: its arguments and its standard input, each bounded and checked
-//! before anything is done with them.
+//! What a subcommand reads from standard input, bounded and checked before anything is done
+//! with it (the arguments are clap's).
 
 use std::io::Read;
 
 /// The most a command reads from standard input (64 MiB: a JSON file of a million cases is
 /// a tenth of that). More is refused by name, before it is held in memory.
 pub const MAX_STDIN_BYTES: u64 = 64 << 20;
-
-/// The command's arguments after its name, refused by name (not a panic, as
-/// `std::env::args` would) when one is not UTF-8.
-pub fn args() -> Result<Vec<String>, String> {
-    std::env::args_os()
-        .skip(1)
-        .enumerate()
-        .map(|(k, a)| a.into_string().map_err(|a| format!("argument {} is not UTF-8: {a:?}", k + 1)))
-        .collect()
-}
 
 /// Standard input as text, at most [`MAX_STDIN_BYTES`].
 pub fn stdin() -> Result<String, String> {
