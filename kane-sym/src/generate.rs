@@ -1,4 +1,4 @@
-//! Deriving and emitting a model in one call, for `build.rs` scripts and the `kane-derive`
+//! Deriving and emitting a model in one call, for `build.rs` scripts and the `kane derive`
 //! command.
 //!
 //! A user's own system in a `build.rs` (kane-sym is the only build-dependency):
