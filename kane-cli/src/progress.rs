@@ -31,15 +31,26 @@ pub fn shown(quiet: bool) -> bool {
 /// A bar of `len` steps labelled `prefix` (e.g. `kane drift`), with a count and an ETA;
 /// hidden unless [`shown`].
 pub fn bar(quiet: bool, prefix: &str, len: u64) -> Bar {
-    let style = ProgressStyle::with_template("{prefix}: [{bar:30}] {pos}/{len} {msg} ({elapsed}, ETA {eta})")
-        .expect("a valid template")
-        .progress_chars("=> ");
+    styled(quiet, prefix, len, "{prefix}: [{bar:30}] {pos}/{len} ({elapsed}, ETA {eta}) {wide_msg}")
+}
+
+/// A bar of a whole split in [`PARTS`] (a simulation's time span), with a percentage and an
+/// ETA; hidden unless [`shown`].
+pub fn share(quiet: bool, prefix: &str) -> Bar {
+    styled(quiet, prefix, PARTS, "{prefix}: [{bar:30}] {percent:>3}% ({elapsed}, ETA {eta}) {wide_msg}")
+}
+
+/// The steps of a [`share`] bar.
+pub const PARTS: u64 = 1000;
+
+fn styled(quiet: bool, prefix: &str, len: u64, template: &str) -> Bar {
+    let style = ProgressStyle::with_template(template).expect("a valid template").progress_chars("=> ");
     make(quiet, prefix, ProgressBar::new(len).with_style(style))
 }
 
 /// A spinner labelled `prefix` whose message is the current stage; hidden unless [`shown`].
 pub fn spinner(quiet: bool, prefix: &str) -> Bar {
-    let style = ProgressStyle::with_template("{prefix}: {spinner} {msg} ({elapsed})").expect("a valid template");
+    let style = ProgressStyle::with_template("{prefix}: {spinner} ({elapsed}) {wide_msg}").expect("a valid template");
     let bar = make(quiet, prefix, ProgressBar::new_spinner().with_style(style));
     bar.enable_steady_tick(Duration::from_millis(120));
     bar

@@ -2,13 +2,15 @@
 //!
 //! - `kane eval --list`: model names;
 //! - `kane eval <model> --describe`: the names it expects and returns;
-//! - `kane eval <model> --time <iterations>`: ns per call of `u'` over the cases, round-robin.
+//! - `kane eval <model> --time <iterations>`: ns per call of `u'` over the cases, round-robin
+//!   (the calls made show on a terminal's stderr).
 //!
 //! Errors go to stderr as one line with a non-zero exit and nothing on stdout ([`crate::exit`]).
 //! This subcommand never runs Symbolica: it only calls the models compiled into kane-runtime.
 
 use crate::eval::{describe, evaluate, parse_cases};
 use crate::exit::Failure;
+use indicatif::ProgressBar;
 use kane_runtime::Model;
 use serde_json::{Value, json};
 use std::time::Instant;
@@ -52,8 +54,12 @@ fn read_stdin() -> Result<Value, String> {
 /// The most iterations `--time` runs (a billion: minutes at the slowest model's `u'`).
 const MAX_ITERATIONS: u64 = 1_000_000_000;
 
-/// `--time`: ns per call of `u'` over the cases from stdin, after a warm-up.
-fn time(iters: &str, name: &str) -> Result<String, Failure> {
+/// Calls between updates of `--time`'s progress bar (a bar update is far below 1 % of them).
+const CHUNK: u64 = 1 << 16;
+
+/// `--time`: ns per call of `u'` over the cases from stdin, after a warm-up; the calls made
+/// show on a progress bar on a terminal's stderr.
+fn time(iters: &str, name: &str, quiet: bool) -> Result<String, Failure> {
     let iters: u64 = iters
         .parse()
         .map_err(|_| Failure::usage(format!("--time needs a positive whole number of iterations, got `{iters}`")))?;
@@ -70,25 +76,35 @@ fn time(iters: &str, name: &str) -> Result<String, Failure> {
         m.u_dot(c.t, &c.q, &c.u, &c.p, &c.w, &mut out).map_err(|e| e.to_string())?;
     }
     let warm = (iters / 10).max(1000);
-    for i in 0..warm {
-        let c = &cases[(i as usize) % cases.len()];
-        let _ = m.u_dot(std::hint::black_box(c.t), std::hint::black_box(&c.q), &c.u, &c.p, &c.w, &mut out);
-    }
+    let bar = crate::progress::bar(quiet, "kane eval", warm + iters);
+    bar.set_message("warming up");
+    calls(m, &cases, 0..warm, &mut out, &bar);
+    bar.set_message("timing u'");
     let t0 = Instant::now();
-    for i in 0..iters {
-        let c = &cases[(i as usize) % cases.len()];
-        let _ = m.u_dot(
-            std::hint::black_box(c.t),
-            std::hint::black_box(&c.q),
-            std::hint::black_box(&c.u),
-            &c.p,
-            &c.w,
-            &mut out,
-        );
-        std::hint::black_box(&out);
-    }
+    calls(m, &cases, 0..iters, &mut out, &bar);
     let ns = t0.elapsed().as_nanos() as f64 / iters as f64;
     Ok(json!({"ns_per_call": ns, "iterations": iters}).to_string() + "\n")
+}
+
+/// Call `u'` of `m` for each `i` in `range` on case `i` (round-robin), advancing `bar` after
+/// every [`CHUNK`] calls (outside the loop that is timed).
+fn calls(m: &dyn Model, cases: &[crate::eval::Case], range: std::ops::Range<u64>, out: &mut [f64], bar: &ProgressBar) {
+    for start in range.clone().step_by(CHUNK as usize) {
+        let end = (start + CHUNK).min(range.end);
+        for i in start..end {
+            let c = &cases[(i as usize) % cases.len()];
+            let _ = m.u_dot(
+                std::hint::black_box(c.t),
+                std::hint::black_box(&c.q),
+                std::hint::black_box(&c.u),
+                &c.p,
+                &c.w,
+                out,
+            );
+            std::hint::black_box(&*out);
+        }
+        bar.inc(end - start);
+    }
 }
 
 /// Evaluate every case from stdin on the model `name`.
@@ -104,11 +120,11 @@ fn cases(name: &str) -> Result<String, Failure> {
 }
 
 /// Run `kane eval`: the JSON for stdout.
-pub fn run(a: Args) -> Result<(), Failure> {
+pub fn run(a: Args, quiet: bool) -> Result<(), Failure> {
     let text = match (&a.model, a.list, a.describe, &a.time) {
         (_, true, _, _) => Ok(kane_runtime::models::ALL.iter().map(|m| m.name().to_string() + "\n").collect()),
         (Some(name), _, true, _) => Ok(serde_json::to_string_pretty(&describe(model(name)?)).expect("json") + "\n"),
-        (Some(name), _, _, Some(iters)) => time(iters, name),
+        (Some(name), _, _, Some(iters)) => time(iters, name, quiet),
         (Some(name), ..) => cases(name),
         (None, ..) => Err(Failure::usage("give a model (kane eval --list lists them)")),
     }?;

@@ -93,7 +93,7 @@ impl Command {
     pub fn run(self, quiet: bool) -> Result<(), Failure> {
         match self {
             Command::Derive(a) => derive::run(a, quiet),
-            Command::Eval(a) => eval::run(a),
+            Command::Eval(a) => eval::run(a, quiet),
             Command::Sim(a) => sim::run(a, quiet),
             Command::WorkPrecision(a) => work_precision::run(a, quiet),
             Command::Drift(a) => drift::run(a, quiet),

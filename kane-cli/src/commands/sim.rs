@@ -146,8 +146,8 @@ fn sim_failure(e: SimError, args: &Args) -> Failure {
     })
 }
 
-/// The run's progress on a bar of [`STEPS`] steps over `t0 ..= t_end`, with the simulated
-/// time as its message; updated every [`CHECK_EVERY`] calls of the observer.
+/// The run's progress on a [`crate::progress::share`] bar over `t0 ..= t_end`, with the
+/// simulated time as its message; updated every [`CHECK_EVERY`] calls of the observer.
 struct Progress {
     bar: crate::progress::Bar,
     t0: f64,
@@ -155,14 +155,14 @@ struct Progress {
     calls: u32,
 }
 
-/// The bar's resolution: a thousandth of the run.
-const STEPS: u64 = 1000;
+/// The bar's resolution.
+const STEPS: u64 = crate::progress::PARTS;
 /// Calls of the observer between updates: a step is cheap, and the report is not urgent.
 const CHECK_EVERY: u32 = 16;
 
 impl Progress {
     fn new(quiet: bool, t0: f64, t_end: f64) -> Self {
-        Progress { bar: crate::progress::bar(quiet, "kane sim", STEPS), t0, t_end, calls: 0 }
+        Progress { bar: crate::progress::share(quiet, "kane sim"), t0, t_end, calls: 0 }
     }
 
     /// The bar's position at time `t`.
