@@ -97,3 +97,10 @@ fn nothing_is_reported_outside_an_observed_derivation() {
     assert_eq!(reports(&log).last().map(String::as_str), Some("emitting"));
     assert_eq!(format!("{:?}", Options::default().progress), "Progress(none)");
 }
+
+#[test]
+fn options_carrying_an_observer_stay_unwind_safe() {
+    fn unwind_safe<T: std::panic::UnwindSafe + std::panic::RefUnwindSafe + Send + Sync>(_: &T) {}
+    let (options, _) = observed(Options::default());
+    unwind_safe(&options);
+}

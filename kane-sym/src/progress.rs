@@ -140,6 +140,12 @@ impl Progress {
     }
 }
 
+// A derivation that panics (`catch_unwind` around one, as the tests do) leaves at most an
+// observer that heard part of it: reporting carries no state the derivation relies on, so
+// options carrying one stay unwind-safe, as they were before they could.
+impl std::panic::UnwindSafe for Progress {}
+impl std::panic::RefUnwindSafe for Progress {}
+
 impl fmt::Debug for Progress {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(if self.0.is_some() { "Progress(observed)" } else { "Progress(none)" })
