@@ -121,4 +121,23 @@ mod tests {
             assert!(help.contains(super::EXIT_CODES), "{}: {help}", sub.get_name());
         }
     }
+
+    #[test]
+    fn every_example_in_the_help_parses() {
+        let mut cli = crate::command();
+        let mut helps = vec![cli.render_long_help().to_string()];
+        helps.extend(cli.get_subcommands_mut().map(|s| s.render_long_help().to_string()));
+        let mut parsed = 0;
+        for line in helps.iter().flat_map(|h| h.lines()).map(str::trim) {
+            // A command line of its own (not `echo ... | kane ...`), up to a redirection.
+            let Some(words) = line.strip_prefix("kane ") else { continue };
+            let words = words.split(['<', '>', '|']).next().unwrap_or_default();
+            let args = std::iter::once("kane").chain(words.split_whitespace());
+            if let Err(e) = <super::Cli as clap::Parser>::try_parse_from(args) {
+                panic!("`{line}`: {e}");
+            }
+            parsed += 1;
+        }
+        assert!(parsed >= 20, "{parsed} examples");
+    }
 }

@@ -34,7 +34,7 @@ fn partitions(name: &str) -> Option<&'static [&'static dyn Model]> {
 /// `kane sim`'s command line.
 #[derive(clap::Args, Debug)]
 #[command(after_help = super::after_help(&[
-    r#"echo '{"t0":0,"t_end":3,"q":{"x":0,"y":0,"theta":0},"u":{"u1":1,"u2":0},"params":{"m":1,"I":0.1,"a":0.2}}' | kane sim chaplygin_sleigh --method dopri5"#,
+    r#"echo '{"t0":0,"t_end":3,"q":{"x":0,"y":0,"theta":1.2},"u":{"u1":0.0725,"u3":2.0},"params":{"m":1.5,"I":0.4,"a":0.3}}' | kane sim chaplygin_sleigh --method dopri5"#,
     "kane sim four_bar --method rk4 --dt 0.001 --stabilize projection < start.json",
     "kane sim four_bar --method dopri5 --rtol 1e-10 --stabilize baumgarte --alpha 20 --beta 20 < start.json",
 ]))]
@@ -46,10 +46,10 @@ pub struct Args {
     #[arg(long, value_enum)]
     method: MethodArg,
     /// DOPRI5's relative tolerance.
-    #[arg(long, default_value_t = 1e-8, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-8", value_parser = positive, allow_negative_numbers = true)]
     rtol: f64,
     /// DOPRI5's absolute tolerance.
-    #[arg(long, default_value_t = 1e-10, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-10", value_parser = positive, allow_negative_numbers = true)]
     atol: f64,
     /// RK4's step (s).
     #[arg(long, value_parser = positive, allow_negative_numbers = true)]
