@@ -118,6 +118,16 @@ pub enum KaneError {
         /// What is wrong there.
         problem: String,
     },
+    /// A MuJoCo model (MJCF, [`crate::mjcf`]) that cannot be read as a mechanism, or asks for
+    /// what kane does not model.
+    Mjcf {
+        /// The file (or the name given for a string).
+        source_name: String,
+        /// Where in it: `body \`torso\``, `joint \`knee\``, `<compiler>`.
+        at: String,
+        /// What is wrong there.
+        problem: String,
+    },
     /// A kinematic tree ([`crate::tree::Tree`]) built in Rust that is not a mechanism.
     Tree {
         /// The model.
@@ -233,7 +243,7 @@ impl fmt::Display for KaneError {
             KaneError::UnknownModel { name, known } => {
                 write!(f, "no model `{name}` in the zoo (known: {})", known.join(", "))
             }
-            KaneError::Urdf { source_name, at, problem } => {
+            KaneError::Urdf { source_name, at, problem } | KaneError::Mjcf { source_name, at, problem } => {
                 // Names and messages quote the file, which may hold line breaks or a terminal's
                 // control sequences: the message stays one line of plain text.
                 let [source_name, at, problem] = [source_name, at, problem].map(|t| kane_codegen::comment_text(t));

@@ -36,6 +36,8 @@ mod joint_space;
 pub mod kane;
 mod linsolve;
 mod lower;
+pub mod mjcf;
+mod model_file;
 pub mod models;
 mod motion;
 mod number;

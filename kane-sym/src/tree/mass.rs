@@ -54,6 +54,42 @@ pub(crate) fn rpy_matrix(rpy: &[Value; 3]) -> Matrix {
     matmul(&rz, &matmul(&ry, &rx))
 }
 
+/// The rotation of the quaternion `q = w x y z` (any nonzero length), exactly: with
+/// `n = |q|²`, `R = I + 2 (w [v]x + [v]x²) / n`, rational in the four numbers and orthogonal.
+pub(crate) fn quaternion_matrix(q: &[Value; 4]) -> Matrix {
+    let [w, x, y, z] = q.clone().map(|v| v.exact);
+    let n = (&w * &w + &x * &x + &y * &y + &z * &z).expand();
+    let two = |a: Atom| (Atom::num(2) * a / &n).expand();
+    let one = Atom::num(1);
+    [
+        [&one - two(&y * &y + &z * &z), two(&x * &y - &w * &z), two(&x * &z + &w * &y)],
+        [two(&x * &y + &w * &z), &one - two(&x * &x + &z * &z), two(&y * &z - &w * &x)],
+        [two(&x * &z - &w * &y), two(&y * &z + &w * &x), &one - two(&x * &x + &y * &y)],
+    ]
+}
+
+/// [`quaternion_matrix`] in `f64`, for the checks that need an order.
+pub(crate) fn quaternion_matrix_f64(q: &[f64; 4]) -> [[f64; 3]; 3] {
+    let [w, x, y, z] = *q;
+    let n = w * w + x * x + y * y + z * z;
+    let two = |a: f64| 2.0 * a / n;
+    [
+        [1.0 - two(y * y + z * z), two(x * y - w * z), two(x * z + w * y)],
+        [two(x * y + w * z), 1.0 - two(x * x + z * z), two(y * z - w * x)],
+        [two(x * z - w * y), two(y * z + w * x), 1.0 - two(x * x + y * y)],
+    ]
+}
+
+/// [`rpy_matrix`] in `f64`.
+pub(crate) fn rpy_matrix_f64(rpy: &[f64; 3]) -> [[f64; 3]; 3] {
+    let ([cr, cp, cy], [sr, sp, sy]) = (rpy.map(f64::cos), rpy.map(f64::sin));
+    [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ]
+}
+
 /// `R v`.
 pub(crate) fn apply(r: &Matrix, v: &[Atom; 3]) -> [Atom; 3] {
     std::array::from_fn(|i| (0..3).fold(Atom::num(0), |acc, k| acc + &r[i][k] * &v[k]))
@@ -64,7 +100,7 @@ impl MassProperties {
     pub(crate) fn of(inertial: &Inertial) -> MassProperties {
         let [ixx, ixy, ixz, iyy, iyz, izz] = inertial.inertia.clone().map(|v| v.exact);
         let in_own_axes = [[ixx, ixy.clone(), ixz.clone()], [ixy, iyy, iyz.clone()], [ixz, iyz, izz]];
-        let r = rpy_matrix(&inertial.origin.rpy);
+        let r = inertial.origin.matrix();
         MassProperties {
             mass: inertial.mass.exact.clone(),
             center: inertial.origin.xyz.clone().map(|v| v.exact),

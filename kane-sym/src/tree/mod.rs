@@ -171,7 +171,7 @@ impl Tree {
     pub(crate) fn title_for(&self, form: Option<&str>) -> String {
         let mut notes: Vec<&str> = vec![];
         if self.source.is_some() {
-            notes.push("from URDF");
+            notes.push(if self.mjcf { "from MJCF" } else { "from URDF" });
         }
         if self.floating {
             notes.push("floating base");

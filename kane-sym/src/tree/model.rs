@@ -29,7 +29,7 @@ impl Value {
     }
 
     /// `value` as a number of the model, or the error naming `at`.
-    fn of(value: impl IntoNumber, at: &str) -> Result<Value> {
+    pub(crate) fn of(value: impl IntoNumber, at: &str) -> Result<Value> {
         let n = value.into_number().map_err(|(value, why)| KaneError::BadValue { name: at.to_string(), value, why })?;
         Ok(Value { exact: n.to_atom(), approx: n.to_f64() })
     }
@@ -38,21 +38,39 @@ impl Value {
         let [x, y, z] = values;
         Ok([Value::of(x, at)?, Value::of(y, at)?, Value::of(z, at)?])
     }
+
+    /// A number as a file writes it: the exact decimal, and its `f64` (finite), or why not.
+    pub(crate) fn parse(text: &str) -> std::result::Result<Value, String> {
+        let exact = crate::number::Number::parse(text).map_err(|why| format!("`{text}`: {why}"))?;
+        let approx: f64 = text.trim().parse().map_err(|_| format!("`{text}` is not a number"))?;
+        if !approx.is_finite() {
+            return Err(format!("`{text}` is out of the range of f64"));
+        }
+        Ok(Value { exact: exact.to_atom(), approx })
+    }
+
+    /// `self - other`, exactly.
+    pub(crate) fn sub(&self, other: &Value) -> Value {
+        Value { exact: &self.exact - &other.exact, approx: self.approx - other.approx }
+    }
 }
 
 /// Where a joint's frame sits in its parent link's frame (or an inertial element in its
-/// link's): a translation `xyz`, then roll-pitch-yaw angles, URDF's `<origin xyz rpy>`
-/// (`R = Rz(yaw) Ry(pitch) Rx(roll)`).
+/// link's): a translation `xyz`, then a rotation: roll-pitch-yaw angles, URDF's `<origin xyz
+/// rpy>` (`R = Rz(yaw) Ry(pitch) Rx(roll)`), or a quaternion ([`Origin::xyz_wxyz`]).
 #[derive(Clone, Debug)]
 pub struct Origin {
     pub(crate) xyz: [Value; 3],
     pub(crate) rpy: [Value; 3],
+    /// A quaternion `w x y z` (not necessarily unit) in place of `rpy` (then zero).
+    pub(crate) quaternion: Option<[Value; 4]>,
 }
 
 impl Origin {
     /// No translation, no rotation.
     pub fn identity() -> Origin {
-        Origin { xyz: std::array::from_fn(|_| Value::zero()), rpy: std::array::from_fn(|_| Value::zero()) }
+        let zero = || std::array::from_fn(|_| Value::zero());
+        Origin { xyz: zero(), rpy: zero(), quaternion: None }
     }
 
     /// A translation only.
@@ -62,11 +80,58 @@ impl Origin {
 
     /// A translation, then the roll-pitch-yaw rotation (radians).
     pub fn xyz_rpy(xyz: [impl IntoNumber; 3], rpy: [impl IntoNumber; 3]) -> Result<Origin> {
-        Ok(Origin { xyz: Value::triple(xyz, "origin xyz")?, rpy: Value::triple(rpy, "origin rpy")? })
+        Ok(Origin { rpy: Value::triple(rpy, "origin rpy")?, ..Origin::xyz(xyz)? })
+    }
+
+    /// A translation, then the rotation of the quaternion `[w, x, y, z]` (scalar first, as
+    /// MuJoCo writes it), which need not be of unit length: the rotation is that of the
+    /// quaternion divided by its norm, exactly (its matrix is rational in the four numbers,
+    /// `R = I + 2 (w [v]x + [v]x²) / |q|²`), so `0.707107 0 0 0.707107` is a rotation, about z
+    /// by the angle those numbers give. The zero quaternion is refused.
+    pub fn xyz_wxyz(xyz: [impl IntoNumber; 3], wxyz: [impl IntoNumber; 4]) -> Result<Origin> {
+        let [w, x, y, z] = wxyz;
+        let at = "origin quaternion";
+        let q = [Value::of(w, at)?, Value::of(x, at)?, Value::of(y, at)?, Value::of(z, at)?];
+        Origin::xyz(xyz)?.with_quaternion(q)
+    }
+
+    /// This translation, turned by the quaternion `q` (`w x y z`) instead of any `rpy`.
+    pub(crate) fn with_quaternion(mut self, q: [Value; 4]) -> Result<Origin> {
+        if q.iter().all(|v| v.exact.is_zero()) {
+            let why = "the zero quaternion is no rotation";
+            return Err(KaneError::BadValue { name: "origin quaternion".into(), value: "0 0 0 0".into(), why });
+        }
+        self.rpy = std::array::from_fn(|_| Value::zero());
+        self.quaternion = Some(q);
+        Ok(self)
     }
 
     pub(crate) fn is_rotated(&self) -> bool {
-        self.rpy.iter().any(|v| !v.exact.is_zero())
+        match &self.quaternion {
+            Some(q) => q[1..].iter().any(|v| !v.exact.is_zero()),
+            None => self.rpy.iter().any(|v| !v.exact.is_zero()),
+        }
+    }
+
+    /// The rotation's matrix (columns: the rotated axes in the reference axes).
+    pub(crate) fn matrix(&self) -> Matrix {
+        match &self.quaternion {
+            Some(q) => super::mass::quaternion_matrix(q),
+            None => super::mass::rpy_matrix(&self.rpy),
+        }
+    }
+
+    /// The point at `p` in the rotated, translated axes, in the reference axes: `xyz + R p`.
+    pub(crate) fn place(&self, p: &[Value; 3]) -> [Value; 3] {
+        let exact = super::mass::apply(&self.matrix(), &p.clone().map(|v| v.exact));
+        let r = match &self.quaternion {
+            Some(q) => super::mass::quaternion_matrix_f64(&q.clone().map(|v| v.approx)),
+            None => super::mass::rpy_matrix_f64(&self.rpy.clone().map(|v| v.approx)),
+        };
+        std::array::from_fn(|i| Value {
+            exact: &self.xyz[i].exact + &exact[i],
+            approx: self.xyz[i].approx + (0..3).map(|k| r[i][k] * p[k].approx).sum::<f64>(),
+        })
     }
 }
 
@@ -168,8 +233,10 @@ pub struct Tree {
     pub(crate) name: String,
     /// What the title says it is: the robot's name.
     pub(crate) title: String,
-    /// The URDF file it was read from: errors are reported against it.
+    /// The URDF (or MJCF) file it was read from: errors are reported against it.
     pub(crate) source: Option<String>,
+    /// The file is MuJoCo's MJCF, not URDF: its errors are [`KaneError::Mjcf`].
+    pub(crate) mjcf: bool,
     pub(crate) floating: bool,
     pub(crate) named_inertia: bool,
     /// The acceleration of gravity in the world's axes.
@@ -187,6 +254,7 @@ impl Tree {
             name: name.into(),
             title: name.into(),
             source: None,
+            mjcf: false,
             floating: false,
             named_inertia: false,
             gravity: [Value::zero(), Value::zero(), Value::of((-981, 100), "gravity")?],
@@ -378,6 +446,9 @@ impl Tree {
     /// read from, or the model.
     pub(crate) fn error(&self, at: impl Into<String>, problem: impl Into<String>) -> KaneError {
         match &self.source {
+            Some(source) if self.mjcf => {
+                KaneError::Mjcf { source_name: source.clone(), at: at.into(), problem: problem.into() }
+            }
             Some(source) => KaneError::Urdf { source_name: source.clone(), at: at.into(), problem: problem.into() },
             None => KaneError::Tree { model: self.name.clone(), at: at.into(), problem: problem.into() },
         }
@@ -390,7 +461,7 @@ impl Tree {
 
     /// The rotation of joint `j`'s frame in its parent's.
     pub(crate) fn rotation(&self, j: usize) -> Matrix {
-        super::mass::rpy_matrix(&self.joints[j].origin.rpy)
+        self.joints[j].origin.matrix()
     }
 }
 

@@ -271,7 +271,7 @@ impl Import {
 
 /// The largest URDF file read, in bytes (16 MiB: the largest robots of example-robot-data are
 /// under 1 MiB). A longer file, or a device that never ends, is refused once this much is read.
-pub const MAX_FILE_BYTES: u64 = 16 << 20;
+pub use crate::model_file::MAX_FILE_BYTES;
 
 /// The most `<link>` elements, and the most `<joint>` elements, a file may have: a tree's
 /// most links.
@@ -279,30 +279,18 @@ pub use crate::tree::MAX_LINKS;
 
 pub use crate::tree::MAX_DEPTH;
 
-/// The text of the URDF file at `path` (at most [`MAX_FILE_BYTES`]), and the name its errors
-/// give it. Only a regular file is read (opened without blocking, so a FIFO or a device is refused
-/// by name instead of waiting), before Symbolica's lock is taken.
+/// The text of the URDF file at `path` and the name its errors give it
+/// ([`crate::model_file::read`]).
 fn read(path: &Path) -> Result<(String, String)> {
-    use std::io::Read;
-    use std::os::unix::fs::OpenOptionsExt;
-    let io = |e| KaneError::Io { path: path.to_path_buf(), action: "reading", source: std::sync::Arc::new(e) };
-    let mut xml = String::new();
-    let file = std::fs::OpenOptions::new().read(true).custom_flags(libc::O_NONBLOCK).open(path).map_err(io)?;
-    let source = path.display().to_string();
-    if !file.metadata().map_err(io)?.is_file() {
-        let problem = "is not a regular file (a directory, a FIFO or a device)".to_string();
-        return Err(KaneError::Urdf { source_name: source, at: "the file".into(), problem });
-    }
-    file.take(MAX_FILE_BYTES + 1).read_to_string(&mut xml).map_err(io)?;
-    if xml.len() as u64 > MAX_FILE_BYTES {
-        let problem = format!("is longer than {} MiB", MAX_FILE_BYTES >> 20);
-        return Err(KaneError::Urdf { source_name: source, at: "the file".into(), problem });
-    }
-    Ok((source, xml))
+    crate::model_file::read(path, |source_name, problem| KaneError::Urdf {
+        source_name,
+        at: "the file".into(),
+        problem,
+    })
 }
 
 /// A valid module name from a robot's name: lower case, other characters as `_`.
-fn module_name(robot: &str) -> String {
+pub(crate) fn module_name(robot: &str) -> String {
     let mut s = crate::tree::coordinate_name(&robot.to_lowercase());
     if kane_codegen::is_keyword(&s) {
         s.push_str("_robot");

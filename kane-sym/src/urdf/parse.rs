@@ -3,7 +3,6 @@
 //! problem reported at the element it is found in.
 
 use crate::error::{KaneError, Result};
-use crate::number::Number;
 use crate::tree::{Inertial, JointType as JointKind, Origin as Pose, Value};
 
 #[derive(Clone, Debug)]
@@ -187,12 +186,7 @@ impl Reader<'_> {
     }
 
     fn number(&self, text: &str, at: &str) -> Result<Value> {
-        let exact = Number::parse(text).map_err(|why| self.error(at, format!("`{text}`: {why}")))?;
-        let approx: f64 = text.trim().parse().map_err(|_| self.error(at, format!("`{text}` is not a number")))?;
-        if !approx.is_finite() {
-            return Err(self.error(at, format!("`{text}` is out of the range of f64")));
-        }
-        Ok(Value { exact: exact.to_atom(), approx })
+        Value::parse(text).map_err(|why| self.error(at, why))
     }
 }
 

@@ -1,0 +1,354 @@
+//! The XML of an MJCF file read into a [`Description`]: the compiler's settings, gravity,
+//! and every body in MuJoCo's order (depth first, in file order) with its joints and
+//! inertial element, `<default>` classes applied; numbers kept as the exact decimals they are
+//! written as, every problem reported at the element it is found in.
+
+use super::defaults::Defaults;
+use super::orientation::{self, Angles};
+use crate::error::{KaneError, Result};
+use crate::tree::{Inertial, Origin, Value};
+use roxmltree::Node;
+
+/// How a joint moves its body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Kind {
+    Hinge,
+    Slide,
+    Free,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Joint {
+    pub(crate) name: String,
+    pub(crate) kind: Kind,
+    /// Where it acts, and its axis, in its body's frame.
+    pub(crate) pos: [Value; 3],
+    pub(crate) axis: [Value; 3],
+    pub(crate) damping: Value,
+    /// The nonzero passive properties kane does not model: `armature`, `stiffness`,
+    /// `frictionloss`, with their values as written.
+    pub(crate) unmodelled: Vec<(&'static str, String)>,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Body {
+    pub(crate) name: String,
+    /// The parent body's index, `None` for a child of `<worldbody>`.
+    pub(crate) parent: Option<usize>,
+    /// Its frame in its parent's: `pos`, then the orientation's quaternion (`w x y z`).
+    pub(crate) frame: Origin,
+    pub(crate) joints: Vec<Joint>,
+    pub(crate) inertial: Option<Inertial>,
+    /// Whether it has a `<geom>` (MuJoCo's inertia of a body without `<inertial>`).
+    pub(crate) has_geom: bool,
+}
+
+/// A model as the file states it.
+#[derive(Clone, Debug)]
+pub(crate) struct Description {
+    pub(crate) name: String,
+    /// The acceleration of gravity (`<option gravity>`, or zero with its flag disabled).
+    pub(crate) gravity: [Value; 3],
+    /// Whether a body without `<inertial>` takes its mass from its geoms (`inertiafromgeom`
+    /// `auto`, the default) rather than none (`false`).
+    pub(crate) inertia_from_geoms: bool,
+    pub(crate) bodies: Vec<Body>,
+}
+
+/// The `<body>` children of `node`, in file order.
+fn children<'a, 'i>(node: Node<'a, 'i>) -> Vec<Node<'a, 'i>> {
+    node.children().filter(|c| c.has_tag_name("body")).collect()
+}
+
+/// Where errors are reported: the file's name.
+pub(crate) struct Reader<'a> {
+    pub(crate) source: &'a str,
+}
+
+/// Elements that make bodies or joints in ways kane does not read: refused by name rather
+/// than passed over.
+const REFUSED: [&str; 6] = ["include", "frame", "replicate", "composite", "flexcomp", "attach"];
+
+impl Reader<'_> {
+    pub(crate) fn error(&self, at: impl Into<String>, problem: impl Into<String>) -> KaneError {
+        KaneError::Mjcf { source_name: self.source.into(), at: at.into(), problem: problem.into() }
+    }
+
+    /// Parse the whole file.
+    pub(crate) fn description(&self, xml: &str) -> Result<Description> {
+        if xml.len() as u64 > super::MAX_FILE_BYTES {
+            return Err(self.error("the file", format!("is longer than {} MiB", super::MAX_FILE_BYTES >> 20)));
+        }
+        let doc = roxmltree::Document::parse(xml).map_err(|e| self.error("the XML", e.to_string()))?;
+        let mujoco = doc.root_element();
+        if mujoco.tag_name().name() != "mujoco" {
+            return Err(self.error("the root element", format!("is <{}>, not <mujoco>", mujoco.tag_name().name())));
+        }
+        self.refuse_elements(mujoco)?;
+        let name = mujoco.attribute("model").unwrap_or("mjcf").to_string();
+        let (angles, inertia_from_geoms) = self.compiler(mujoco)?;
+        let gravity = self.gravity(mujoco)?;
+        let defaults = Defaults::read(self, mujoco)?;
+        let bodies = self.bodies(mujoco, &defaults, &angles)?;
+        Ok(Description { name, gravity, inertia_from_geoms, bodies })
+    }
+
+    /// `<include>`, `<frame>` and the generators of bodies anywhere, and constraints between
+    /// bodies (`<equality>`), are refused by name.
+    fn refuse_elements(&self, mujoco: Node) -> Result<()> {
+        let bodies = mujoco.descendants().filter(|n| n.has_tag_name("body")).count();
+        if bodies > super::MAX_LINKS {
+            let problem = format!("has {bodies} <body> elements; at most {}", super::MAX_LINKS);
+            return Err(self.error("the model", problem));
+        }
+        if let Some(n) = mujoco.descendants().find(|n| REFUSED.iter().any(|t| n.has_tag_name(*t))) {
+            let tag = n.tag_name().name();
+            let problem = match tag {
+                "include" => "is not read: kane reads one self-contained file (paste the included file in)",
+                _ => "is not read: kane reads bodies written out as <body> elements",
+            };
+            return Err(self.error(format!("<{tag}>"), problem));
+        }
+        if let Some(e) = mujoco.children().filter(|c| c.has_tag_name("equality")).find(|e| e.has_children()) {
+            let first = e.children().find(|c| c.is_element()).map_or("", |c| c.tag_name().name());
+            let problem = format!("<{first}>: equality constraints are not modelled (kane derives an open tree)");
+            return Err(self.error("<equality>", problem));
+        }
+        Ok(())
+    }
+
+    /// The `<compiler>` settings the dynamics depend on (every `<compiler>` in order), the
+    /// ones that change the model in ways kane does not follow refused.
+    fn compiler(&self, mujoco: Node) -> Result<(Angles, bool)> {
+        let (mut angles, mut from_geoms) = (Angles::default(), true);
+        for c in mujoco.children().filter(|c| c.has_tag_name("compiler")) {
+            for a in c.attributes() {
+                let (name, value) = (a.name(), a.value());
+                let at = format!("<compiler {name}=\"{value}\">");
+                match (name, value) {
+                    ("angle", "degree") => angles.degree = true,
+                    ("angle", "radian") => angles.degree = false,
+                    ("angle", _) => return Err(self.error(at, "is neither `degree` nor `radian`")),
+                    ("eulerseq", s) => angles.sequence = self.sequence(s, &at)?,
+                    ("inertiafromgeom", "auto") => from_geoms = true,
+                    ("inertiafromgeom", "false") => from_geoms = false,
+                    ("inertiafromgeom", _) => {
+                        return Err(
+                            self.error(at, "takes the bodies' inertia from their geoms, which kane does not compute")
+                        );
+                    }
+                    ("coordinate", "local") | ("balanceinertia", "false") | ("alignfree", "false") => {}
+                    ("coordinate" | "balanceinertia" | "alignfree", _) => {
+                        return Err(self.error(at, "changes the bodies' frames or inertias; kane reads the default"));
+                    }
+                    ("settotalmass" | "boundmass" | "boundinertia", v) if self.number(v, &at)?.approx > 0.0 => {
+                        return Err(self.error(at, "rescales or bounds the masses; kane reads them as written"));
+                    }
+                    _ => {}
+                }
+            }
+        }
+        Ok((angles, from_geoms))
+    }
+
+    fn sequence(&self, s: &str, at: &str) -> Result<[u8; 3]> {
+        match <[u8; 3]>::try_from(s.as_bytes()) {
+            Ok(seq) if seq.iter().all(|c| b"xyzXYZ".contains(c)) => Ok(seq),
+            _ => Err(self.error(at, "is not three of the letters x, y, z, X, Y, Z")),
+        }
+    }
+
+    /// `<option gravity>` (default `0 0 -9.81`), zero when `<flag gravity="disable">`.
+    fn gravity(&self, mujoco: Node) -> Result<[Value; 3]> {
+        let mut gravity = ["0", "0", "-9.81"].map(|t| Value::parse(t).expect("a number"));
+        for option in mujoco.children().filter(|c| c.has_tag_name("option")) {
+            if let Some(g) = option.attribute("gravity") {
+                gravity = self.numbers(g, "<option gravity>")?;
+            }
+            let flags = option.children().filter(|c| c.has_tag_name("flag"));
+            if flags.filter_map(|f| f.attribute("gravity")).any(|v| v == "disable") {
+                gravity = std::array::from_fn(|_| Value::zero());
+            }
+        }
+        Ok(gravity)
+    }
+
+    /// Every body, depth first in file order (MuJoCo's numbering), each with the class its
+    /// children take (`childclass`, inherited).
+    fn bodies(&self, mujoco: Node, defaults: &Defaults, angles: &Angles) -> Result<Vec<Body>> {
+        let mut bodies = vec![];
+        let mut joints = 0;
+        let worlds: Vec<Node> = mujoco.children().filter(|c| c.has_tag_name("worldbody")).collect();
+        for world in &worlds {
+            if let Some(j) = world.children().find(|c| c.has_tag_name("joint") || c.has_tag_name("freejoint")) {
+                return Err(
+                    self.error("<worldbody>", format!("has a <{}>: the world does not move", j.tag_name().name()))
+                );
+            }
+        }
+        let mut stack: Vec<(Node, Option<usize>, String)> = vec![];
+        for world in worlds.iter().rev() {
+            stack.extend(children(*world).into_iter().rev().map(|b| (b, None, "main".to_string())));
+        }
+        while let Some((node, parent, class)) = stack.pop() {
+            let index = bodies.len();
+            let name = node.attribute("name").map_or_else(|| format!("body{}", index + 1), str::to_string);
+            let at = format!("body `{name}`");
+            let class = match node.attribute("childclass") {
+                Some(c) => {
+                    defaults.check_class(self, c, &at)?;
+                    c.to_string()
+                }
+                None => class,
+            };
+            let mut body_joints = vec![];
+            for j in node.children().filter(|c| c.has_tag_name("joint") || c.has_tag_name("freejoint")) {
+                body_joints.push(self.joint(j, defaults, &class, joints, &at)?);
+                joints += 1;
+            }
+            let frame = self.frame(node, angles, &at)?;
+            let inertial = match node.children().find(|c| c.has_tag_name("inertial")) {
+                Some(i) => Some(self.inertial(i, angles, &at)?),
+                None => None,
+            };
+            let has_geom = node.children().any(|c| c.has_tag_name("geom"));
+            bodies.push(Body { name, parent, frame, joints: body_joints, inertial, has_geom });
+            stack.extend(children(node).into_iter().rev().map(|b| (b, Some(index), class.clone())));
+        }
+        Ok(bodies)
+    }
+
+    /// A `<joint>` (its class's defaults under its own attributes) or `<freejoint>`.
+    fn joint(&self, node: Node, defaults: &Defaults, class: &str, index: usize, body: &str) -> Result<Joint> {
+        let name = node.attribute("name").map_or_else(|| format!("joint{index}"), str::to_string);
+        let at = format!("{body}, joint `{name}`");
+        let zero = || std::array::from_fn(|_| Value::zero());
+        if node.has_tag_name("freejoint") {
+            if node.attribute("align").is_some_and(|a| a == "true") {
+                return Err(self.error(at, "<freejoint align=\"true\"> moves the body's frame; kane reads the default"));
+            }
+            let (damping, unmodelled) = (Value::zero(), vec![]);
+            return Ok(Joint { name, kind: Kind::Free, pos: zero(), axis: zero(), damping, unmodelled });
+        }
+        let class = node.attribute("class").unwrap_or(class);
+        let inherited = defaults.joint(self, class, &at)?;
+        let get = |a: &str| node.attribute(a).or_else(|| inherited.get(a).map(String::as_str));
+        let kind = match get("type").unwrap_or("hinge") {
+            "hinge" => Kind::Hinge,
+            "slide" => Kind::Slide,
+            "free" => Kind::Free,
+            "ball" => {
+                let problem =
+                    "is a ball joint: kane's tree has no spherical joint yet (hinge, slide and free are read)";
+                return Err(self.error(at, problem));
+            }
+            other => return Err(self.error(at, format!("`{other}` is not an MJCF joint type"))),
+        };
+        let vector = |a: &str, default: &str| self.numbers(get(a).unwrap_or(default), &format!("{at}, {a}"));
+        let (pos, axis) = (vector("pos", "0 0 0")?, vector("axis", "0 0 1")?);
+        if kind == Kind::Free && pos.iter().any(|p| p.approx != 0.0) {
+            return Err(self.error(at, "a free joint's `pos` is not read: give it none"));
+        }
+        let scalar = |a: &str| self.number(get(a).unwrap_or("0"), &format!("{at}, {a}"));
+        if scalar("ref")?.approx != 0.0 {
+            return Err(self.error(at, "has a nonzero `ref`: kane's coordinate is zero in the body's frame as written"));
+        }
+        let mut unmodelled = vec![];
+        for a in ["armature", "stiffness", "frictionloss"] {
+            if scalar(a)?.approx != 0.0 {
+                unmodelled.push((a, get(a).unwrap_or("").to_string()));
+            }
+        }
+        Ok(Joint { name, kind, pos, axis, damping: scalar("damping")?, unmodelled })
+    }
+
+    /// A body's frame: `pos`, then its orientation.
+    fn frame(&self, node: Node, angles: &Angles, at: &str) -> Result<Origin> {
+        let xyz = match node.attribute("pos") {
+            Some(p) => self.numbers(p, &format!("{at}, pos"))?,
+            None => std::array::from_fn(|_| Value::zero()),
+        };
+        let origin = Origin { xyz, ..Origin::identity() };
+        match self.orientation(node, angles, at)? {
+            Some(q) => origin.with_quaternion(q).map_err(|e| self.error(at, e.to_string())),
+            None => Ok(origin),
+        }
+    }
+
+    /// The quaternion (`w x y z`) of an element's orientation attribute, if it has one.
+    fn orientation(&self, node: Node, angles: &Angles, at: &str) -> Result<Option<[Value; 4]>> {
+        let given: Vec<&str> = ["quat", "axisangle", "euler", "xyaxes", "zaxis"]
+            .into_iter()
+            .filter(|a| node.attribute(*a).is_some())
+            .collect();
+        let [kind] = given.as_slice() else {
+            return match given.len() {
+                0 => Ok(None),
+                _ => {
+                    Err(self.error(at, format!("has {} orientations ({}): one at most", given.len(), given.join(", "))))
+                }
+            };
+        };
+        let text = node.attribute(*kind).expect("given");
+        let at = format!("{at}, {kind}");
+        if *kind == "quat" {
+            return self.numbers::<4>(text, &at).map(Some);
+        }
+        let f = |v: &[Value]| -> Vec<f64> { v.iter().map(|x| x.approx).collect() };
+        let q = match *kind {
+            "axisangle" => angles.axis_angle(f(&self.numbers::<4>(text, &at)?).try_into().expect("4")),
+            "euler" => Some(angles.euler(f(&self.numbers::<3>(text, &at)?).try_into().expect("3"))),
+            "xyaxes" => orientation::xy_axes(f(&self.numbers::<6>(text, &at)?).try_into().expect("6")),
+            _ => orientation::z_axis(f(&self.numbers::<3>(text, &at)?).try_into().expect("3")),
+        };
+        let q = q.ok_or_else(|| self.error(&at, format!("`{text}` has a zero axis")))?;
+        q.into_iter().map(|x| Value::of(x, &at)).collect::<Result<Vec<_>>>().map(|v| v.try_into().ok())
+    }
+
+    /// `<inertial mass pos [orientation] diaginertia|fullinertia>`: MuJoCo's required
+    /// attributes required, `fullinertia`'s order `ixx iyy izz ixy ixz iyz`.
+    fn inertial(&self, node: Node, angles: &Angles, body: &str) -> Result<Inertial> {
+        let at = format!("{body}, <inertial>");
+        let required = |a: &str| node.attribute(a).ok_or_else(|| self.error(&at, format!("has no `{a}` attribute")));
+        let mass = self.number(required("mass")?, &format!("{at} mass"))?;
+        if mass.approx < 0.0 {
+            return Err(self.error(&at, format!("its mass `{}` is negative", mass.approx)));
+        }
+        let xyz = self.numbers(required("pos")?, &format!("{at} pos"))?;
+        let inertia = match (node.attribute("diaginertia"), node.attribute("fullinertia")) {
+            (Some(d), None) => {
+                let [ixx, iyy, izz] = self.numbers(d, &format!("{at} diaginertia"))?;
+                [ixx, Value::zero(), Value::zero(), iyy, Value::zero(), izz]
+            }
+            (None, Some(f)) => {
+                if let Some(kind) =
+                    ["quat", "axisangle", "euler", "xyaxes", "zaxis"].iter().find(|a| node.attribute(**a).is_some())
+                {
+                    return Err(
+                        self.error(&at, format!("has both `fullinertia` and `{kind}`: MuJoCo refuses them together"))
+                    );
+                }
+                let [ixx, iyy, izz, ixy, ixz, iyz] = self.numbers(f, &format!("{at} fullinertia"))?;
+                [ixx, ixy, ixz, iyy, iyz, izz]
+            }
+            (None, None) => return Err(self.error(&at, "has neither `diaginertia` nor `fullinertia`")),
+            (Some(_), Some(_)) => return Err(self.error(&at, "has both `diaginertia` and `fullinertia`")),
+        };
+        let origin = Origin { xyz, ..Origin::identity() };
+        let origin = match self.orientation(node, angles, &at)? {
+            Some(q) => origin.with_quaternion(q).map_err(|e| self.error(&at, e.to_string()))?,
+            None => origin,
+        };
+        Ok(Inertial { origin, mass, inertia })
+    }
+
+    /// Exactly `N` numbers separated by white space.
+    fn numbers<const N: usize>(&self, text: &str, at: &str) -> Result<[Value; N]> {
+        let values = text.split_whitespace().map(|t| self.number(t, at)).collect::<Result<Vec<_>>>()?;
+        <[Value; N]>::try_from(values).map_err(|v| self.error(at, format!("`{text}` has {} numbers, not {N}", v.len())))
+    }
+
+    fn number(&self, text: &str, at: &str) -> Result<Value> {
+        Value::parse(text).map_err(|why| self.error(at, why))
+    }
+}
