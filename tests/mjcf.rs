@@ -19,7 +19,7 @@ use kane_codegen::{Accelerations, Equations, Var, VarKind};
 use kane_sym::generate::Options;
 use kane_sym::mjcf::Import;
 use kane_sym::tree::Form;
-use kane_sym::{Inversion, JointSpace};
+use kane_sym::{Inversion, JointSpace, KaneError};
 use kane_tests::{Rng, relative};
 use serde_json::Value;
 
@@ -165,4 +165,214 @@ fn walker_matches_mujoco() {
 #[test]
 fn humanoid_matches_mujoco() {
     against_mujoco("humanoid");
+}
+
+/// The mass matrix and bias of `xml`'s model at a few states: what two spellings of one model
+/// must agree on.
+fn dynamics(xml: &str) -> Vec<f64> {
+    let tree = Import::new().tree_text("model.xml", xml).unwrap_or_else(|e| panic!("{e}"));
+    let options = Options { joint_space: JointSpace::all(), inversion: Inversion::Numeric, ..Options::default() };
+    let derived = tree.derive(Form::Recursive, &options).unwrap();
+    let eqs = derived.equations();
+    let mut rng = Rng(7);
+    let mut out = vec![];
+    for _ in 0..5 {
+        let state = State::draw(&mut rng, false, eqs.coordinates.len(), eqs.speeds.len());
+        let value = |v: Var| state.value(v);
+        out.extend(output(eqs, "mass_matrix", &value));
+        out.extend(output(eqs, "bias", &value));
+    }
+    out
+}
+
+/// A two-link arm: `{orient}` on the upper body, `{inertial}` its inertial element, `{extra}`
+/// anything else in the file.
+fn arm(orient: &str, inertial: &str, extra: &str) -> String {
+    format!(
+        r#"<mujoco model="arm">{extra}
+  <worldbody>
+    <body name="upper" pos="0 0 1" {orient}>
+      <joint name="shoulder" axis="0 1 0" pos="0 0 0.1"/>
+      {inertial}
+      <body name="lower" pos="0.5 0 0">
+        <joint name="elbow" type="slide" axis="1 0 0.5"/>
+        <inertial pos="0.2 0.1 0" mass="1.5" diaginertia="0.01 0.02 0.03"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>"#
+    )
+}
+
+const UPPER: &str = r#"<inertial pos="0.25 0 0" mass="2" diaginertia="0.01 0.05 0.06"/>"#;
+
+/// Spellings of one model agree to rounding: 1e-14 relative, norm-wise, a few ulps of these
+/// O(1) numbers (the orientations other than `quat` are `f64` sines and cosines).
+fn same(a: &str, b: &str, what: &str) {
+    let e = relative(&dynamics(a), &dynamics(b));
+    assert!(e <= 1e-14, "{what}: the two spellings differ by {e:e}");
+}
+
+#[test]
+fn every_orientation_of_a_quarter_turn_is_one_model() {
+    let quat = arm(r#"quat="0.7071067811865476 0 0 0.7071067811865476""#, UPPER, "");
+    same(&quat, &arm(r#"quat="1 0 0 1""#, UPPER, ""), "a quaternion's length is divided out");
+    same(&quat, &arm(r#"euler="0 0 90""#, UPPER, ""), "euler in degrees (the default)");
+    let radian = r#"<compiler angle="radian"/>"#;
+    same(&quat, &arm(r#"euler="0 0 1.5707963267948966""#, UPPER, radian), "euler in radians");
+    same(&quat, &arm(r#"axisangle="0 0 3 90""#, UPPER, ""), "axisangle");
+    same(&quat, &arm(r#"xyaxes="0 1 0 -2 0 0""#, UPPER, ""), "xyaxes");
+    // The z axis onto x: a quarter turn about y.
+    let about_y = arm(r#"quat="1 0 1 0""#, UPPER, "");
+    same(&about_y, &arm(r#"zaxis="1 0 0""#, UPPER, ""), "zaxis");
+    // Fixed axes XYZ are rotating axes zyx reversed.
+    let fixed = arm(r#"euler="10 20 30""#, UPPER, r#"<compiler eulerseq="XYZ"/>"#);
+    same(&fixed, &arm(r#"euler="30 20 10""#, UPPER, r#"<compiler eulerseq="zyx"/>"#), "eulerseq");
+}
+
+#[test]
+fn fullinertia_is_mujocos_order_and_diaginertia_turns_with_its_quat() {
+    // Skew axes, so that every product of inertia enters.
+    let upper = |i: &str| arm("", i, "").replace(r#"axis="0 1 0""#, r#"axis="1 2 3""#);
+    // A diagonal inertia turned a quarter about z swaps its x and y moments.
+    let turned = r#"<inertial pos="0.25 0 0" quat="1 0 0 1" mass="2" diaginertia="0.05 0.01 0.06"/>"#;
+    same(&upper(UPPER), &upper(turned), "diaginertia with quat");
+    // Turned an eighth: `ixx = iyy = (0.01 + 0.05) / 2`, `ixy = (0.01 - 0.05) / 2`, in MuJoCo's
+    // order `ixx iyy izz ixy ixz iyz`.
+    let eighth = r#"<inertial pos="0.25 0 0" axisangle="0 0 1 45" mass="2" diaginertia="0.01 0.05 0.06"/>"#;
+    let full = r#"<inertial pos="0.25 0 0" mass="2" fullinertia="0.03 0.03 0.06 -0.02 0 0"/>"#;
+    same(&upper(eighth), &upper(full), "fullinertia");
+    let skew = r#"<inertial pos="0.25 0 0" mass="2" fullinertia="0.04 0.05 0.06 0.001 0.002 0.003"/>"#;
+    let permuted = r#"<inertial pos="0.25 0 0" mass="2" fullinertia="0.04 0.05 0.06 0.001 0.003 0.002"/>"#;
+    // They differ by 1e-5 or so, relative: a thousand million times the rounding.
+    assert!(relative(&dynamics(&upper(permuted)), &dynamics(&upper(skew))) > 1e-7, "ixz and iyz are told apart");
+}
+
+#[test]
+fn default_classes_apply_to_joints_by_class_and_childclass() {
+    let written = arm("", UPPER, "");
+    let classes = r#"<default><joint axis="0 1 0"/>
+        <default class="slider"><joint type="slide" axis="1 0 0.5"/><default class="inner"/></default></default>"#;
+    // The shoulder's axis from `main`; the elbow's type and axis from a class's child class,
+    // through the upper body's childclass.
+    let by_class = written
+        .replace(r#"<mujoco model="arm">"#, &format!(r#"<mujoco model="arm">{classes}"#))
+        .replace(
+            r#"<joint name="shoulder" axis="0 1 0" pos="0 0 0.1"/>"#,
+            r#"<joint name="shoulder" class="main" pos="0 0 0.1"/>"#,
+        )
+        .replace(r#"<body name="upper" pos="0 0 1" >"#, r#"<body name="upper" pos="0 0 1" childclass="inner">"#)
+        .replace(r#"<joint name="elbow" type="slide" axis="1 0 0.5"/>"#, r#"<joint name="elbow"/>"#);
+    assert!(by_class.contains("childclass"), "the template changed");
+    same(&written, &by_class, "<default> classes");
+}
+
+#[test]
+fn a_pendulum_is_what_the_hand_derivation_says() {
+    // Mass 2 kg at 0.3 m from a hinge about y, inertia 0.1 about the centre's y: J = 0.28, and
+    // gravity's torque at rest m g r cos q (the centre at height -r sin q... see tests/urdf.rs).
+    let xml = r#"<mujoco><option gravity="0 0 -9.81"/><compiler angle="radian"/><worldbody>
+      <body name="arm" pos="0 0 0.5"><joint name="hinge" axis="0 1 0"/>
+        <inertial pos="0.3 0 0" mass="2" diaginertia="0.05 0.1 0.07"/></body></worldbody></mujoco>"#;
+    let d = dynamics(xml);
+    let tree = Import::new().tree_text("pendulum.xml", xml).unwrap();
+    assert_eq!(tree.coordinate_names(), ["hinge"]);
+    let mut rng = Rng(7);
+    let q = State::draw(&mut rng, false, 1, 1).q[0];
+    assert!((d[0] - 0.28).abs() <= 1e-15, "J = {}", d[0]);
+    let gravity = -2.0 * 9.81 * 0.3 * q.cos();
+    assert!((d[1] - gravity).abs() <= 1e-14, "bias {} against {gravity}", d[1]);
+}
+
+fn refused_by(import: &Import, xml: &str) -> KaneError {
+    import.tree_text("bad.xml", xml).and_then(|t| t.check()).expect_err(&format!("a bad file is refused: {xml}"))
+}
+
+fn says(e: &KaneError, words: &[&str]) {
+    let text = e.to_string();
+    assert!(matches!(e, KaneError::Mjcf { .. }), "not an MJCF error: {text}");
+    for w in words {
+        assert!(text.contains(w), "`{text}` does not say `{w}`");
+    }
+}
+
+#[test]
+fn bad_files_are_refused_by_name() {
+    let refused = |xml: &str| refused_by(&Import::new(), xml);
+    let good = arm("", UPPER, "");
+    let with = |from: &str, to: &str| {
+        assert!(good.contains(from), "`{from}` is not in the template");
+        good.replace(from, to)
+    };
+    says(&refused("<mujoco><worldbody>"), &["bad.xml", "XML"]);
+    says(&refused("<robot name='r'/>"), &["<robot>, not <mujoco>"]);
+    says(
+        &refused(&with(r#"type="slide""#, r#"type="screw""#)),
+        &["joint `elbow`", "`screw` is not an MJCF joint type"],
+    );
+    says(&refused(&with(r#"type="slide""#, r#"type="ball""#)), &["joint `elbow`", "ball", "no spherical joint yet"]);
+    says(
+        &refused(&with(r#"<joint name="elbow" type="slide" axis="1 0 0.5"/>"#, "<freejoint/>")),
+        &["lower", "free joint below"],
+    );
+    says(
+        &refused(&with(r#"<joint name="shoulder""#, r#"<freejoint name="f"/><joint name="shoulder""#)),
+        &["beside other joints"],
+    );
+    let two_free = with(
+        "</worldbody>",
+        r#"<body name="ball2"><freejoint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>"#,
+    )
+    .replace(r#"<joint name="shoulder" axis="0 1 0" pos="0 0 0.1"/>"#, "<freejoint/>");
+    says(&refused(&two_free), &["ball2", "second free body"]);
+    let beside = with(
+        "</worldbody>",
+        r#"<body name="box"><freejoint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>"#,
+    );
+    says(&refused(&beside), &["body `upper`", "beside the free body `box`"]);
+    says(&refused(&with(r#"mass="2""#, "")), &["body `upper`", "<inertial>", "no `mass`"]);
+    says(&refused(&with(r#"mass="2""#, r#"mass="-2""#)), &["body `upper`", "negative"]);
+    says(&refused(&with(r#"<inertial pos="0.25 0 0""#, "<inertial")), &["no `pos`"]);
+    says(&refused(&with(r#"mass="2""#, r#"mass="two""#)), &["upper", "mass", "`two`"]);
+    says(&refused(&with(r#"pos="0 0 1""#, r#"pos="0 1""#)), &["body `upper`", "2 numbers, not 3"]);
+    says(&refused(&with(r#"diaginertia="0.01 0.05 0.06""#, r#"diaginertia="0.01 0.05 0.6""#)), &["upper", "triangle"]);
+    says(
+        &refused(&with(r#"axis="0 1 0""#, r#"axis="0 1 0" class="heavy""#)),
+        &["joint `shoulder`", "class `heavy` is not declared"],
+    );
+    says(&refused(&with(r#"pos="0 0 1""#, r#"pos="0 0 1" childclass="light""#)), &["body `upper`", "class `light`"]);
+    says(&refused(&with(UPPER, r#"<geom type="sphere" size="0.1"/>"#)), &["body `upper`", "no <inertial>", "geoms"]);
+    says(&refused(&with("<worldbody>", r#"<include file="other.xml"/><worldbody>"#)), &["<include>"]);
+    says(
+        &refused(&with("</mujoco>", r#"<equality><weld body1="lower"/></equality></mujoco>"#)),
+        &["<equality>", "weld"],
+    );
+    says(
+        &refused(&with(r#"axis="0 1 0""#, r#"axis="0 1 0" armature="0.1""#)),
+        &["joint `shoulder`", "armature", "ignore_passive"],
+    );
+    says(&refused(&with(r#"axis="0 1 0""#, r#"axis="0 1 0" damping="0.1""#)), &["joint `shoulder`", "damping"]);
+    says(&refused(&with(r#"axis="0 1 0""#, r#"axis="0 1 0" ref="0.3""#)), &["joint `shoulder`", "ref"]);
+    says(&refused(&with(r#"axis="0 1 0""#, r#"axis="0 0 0""#)), &["shoulder", "zero vector"]);
+    says(&refused(&arm(r#"quat="1 0 0 0" euler="0 0 0""#, UPPER, "")), &["body `upper`", "2 orientations"]);
+    says(&refused(&arm(r#"quat="0 0 0 0""#, UPPER, "")), &["body `upper`", "zero quaternion"]);
+    says(&refused(&arm("", UPPER, r#"<compiler angle="gradian"/>"#)), &["<compiler angle=\"gradian\">"]);
+    says(&refused(&arm("", UPPER, r#"<compiler settotalmass="5"/>"#)), &["settotalmass"]);
+    says(&refused(&arm("", UPPER, r#"<compiler inertiafromgeom="true"/>"#)), &["inertiafromgeom"]);
+    let full_and_quat = r#"<inertial pos="0 0 0" quat="1 0 0 1" mass="2" fullinertia="1 1 1 0 0 0"/>"#;
+    says(&refused(&arm("", full_and_quat, "")), &["fullinertia", "quat"]);
+    let lower = r#"<inertial pos="0.2 0.1 0" mass="1.5" diaginertia="0.01 0.02 0.03"/>"#;
+    says(&refused(&with(lower, "")), &["elbow", "moves nothing massive"]);
+    // Passive properties are read on request: the same file is accepted.
+    let damped = with(r#"axis="0 1 0""#, r#"axis="0 1 0" damping="0.1" armature="0.2""#);
+    assert!(Import::new().ignore_passive(true).check_text("ok.xml", &damped).is_ok());
+    let only_damping = with(r#"axis="0 1 0""#, r#"axis="0 1 0" damping="0.1""#);
+    assert!(Import::new().damping(true).check_text("ok.xml", &only_damping).is_ok());
+    // Massless by MuJoCo's own rule: a body with neither <inertial> nor geoms.
+    let frame = with(
+        "</body>\n    </body>",
+        r#"<body name="tip" pos="0.1 0 0"/></body>
+    </body>"#,
+    );
+    assert!(Import::new().check_text("ok.xml", &frame).is_ok());
 }
