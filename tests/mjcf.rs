@@ -15,12 +15,12 @@
 //! heavy torso). Observed worst: printed by each test (about 1e-13). A wrong inertia, axis,
 //! frame, sign, convention or joint order shows as 1e-3 or more.
 
-use kane_codegen::{Accelerations, Equations, Var, VarKind};
+use kane_codegen::Var;
 use kane_sym::generate::Options;
 use kane_sym::mjcf::Import;
 use kane_sym::tree::Form;
 use kane_sym::{Inversion, JointSpace, KaneError};
-use kane_tests::{Rng, relative};
+use kane_tests::{Rng, State, output, relative, u_dot};
 use serde_json::Value;
 
 const BOUND: f64 = 1e-10;
@@ -36,57 +36,21 @@ fn seed(name: &str) -> u64 {
 
 /// A state as `mjcf_mujoco.py` draws it: coordinates (a free base's unit quaternion x y z w),
 /// speeds, accelerations, efforts.
-struct State {
-    q: Vec<f64>,
-    u: Vec<f64>,
-    a: Vec<f64>,
-    w: Vec<f64>,
+fn draw(rng: &mut Rng, floating: bool, nq: usize, nu: usize) -> State {
+    let mut q: Vec<f64> = (0..nq).map(|_| rng.range(-1.5, 1.5)).collect();
+    if floating {
+        let quat: Vec<f64> = (0..4).map(|_| rng.range(-1.0, 1.0)).collect();
+        let norm = (quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]).sqrt();
+        q.splice(3..7, quat.iter().map(|c| c / norm));
+    }
+    let mut draw = |a: f64, b: f64| (0..nu).map(|_| rng.range(a, b)).collect::<Vec<f64>>();
+    let (u, a, w) = (draw(-2.0, 2.0), draw(-3.0, 3.0), draw(-4.0, 4.0));
+    State { q, u, a, w }
 }
 
-impl State {
-    fn draw(rng: &mut Rng, floating: bool, nq: usize, nu: usize) -> State {
-        let mut q: Vec<f64> = (0..nq).map(|_| rng.range(-1.5, 1.5)).collect();
-        if floating {
-            let quat: Vec<f64> = (0..4).map(|_| rng.range(-1.0, 1.0)).collect();
-            let norm = (quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]).sqrt();
-            q.splice(3..7, quat.iter().map(|c| c / norm));
-        }
-        let mut draw = |a: f64, b: f64| (0..nu).map(|_| rng.range(a, b)).collect::<Vec<f64>>();
-        let (u, a, w) = (draw(-2.0, 2.0), draw(-3.0, 3.0), draw(-4.0, 4.0));
-        State { q, u, a, w }
-    }
-
-    fn sum(&self) -> f64 {
-        [&self.q, &self.u, &self.a, &self.w].iter().map(|v| v.iter().sum::<f64>()).sum()
-    }
-
-    fn value(&self, v: Var) -> f64 {
-        match v.kind {
-            VarKind::Coordinate => self.q[v.index],
-            VarKind::Speed => self.u[v.index],
-            VarKind::Acceleration => self.a[v.index],
-            VarKind::Input => self.w[v.index],
-            _ => 0.0,
-        }
-    }
-}
-
-fn output(eqs: &Equations, name: &str, value: &dyn Fn(Var) -> f64) -> Vec<f64> {
-    let o = eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("no output `{name}`"));
-    eqs.graph.eval(&o.entries, value)
-}
-
-/// `u'`: the closed form, or `T u' = rhs` by LU.
-fn u_dot(eqs: &Equations, value: &dyn Fn(Var) -> f64) -> Vec<f64> {
-    match &eqs.u_dot {
-        Accelerations::Explicit(x) => eqs.graph.eval(x, value),
-        Accelerations::Linear { t, rhs } => {
-            let n = rhs.len();
-            let t = nalgebra::DMatrix::from_row_slice(n, n, &eqs.graph.eval(t, value));
-            let rhs = nalgebra::DVector::from_vec(eqs.graph.eval(rhs, value));
-            t.lu().solve(&rhs).expect("regular").as_slice().to_vec()
-        }
-    }
+/// The sum of a state's numbers: the fixture's check that its states are these.
+fn sum(s: &State) -> f64 {
+    [&s.q, &s.u, &s.a, &s.w].iter().map(|v| v.iter().sum::<f64>()).sum()
 }
 
 fn numbers(v: &Value) -> Vec<f64> {
@@ -109,10 +73,10 @@ fn against_mujoco(model: &str) {
     assert_eq!(tree.coordinate_names(), named, "{model}: MuJoCo's joint order (after a free joint's seven)");
     let (nq, nu) = (eqs.coordinates.len(), eqs.speeds.len());
     let mut rng = Rng(seed(model));
-    let (mut worst, mut sum) = (vec![("M", 0.0f64), ("bias", 0.0), ("id", 0.0), ("u_dot", 0.0)], 0.0);
+    let (mut worst, mut total) = (vec![("M", 0.0f64), ("bias", 0.0), ("id", 0.0), ("u_dot", 0.0)], 0.0);
     for (k, s) in fixture["states"].as_array().unwrap().iter().enumerate() {
-        let state = State::draw(&mut rng, floating, nq, nu);
-        sum += state.sum();
+        let state = draw(&mut rng, floating, nq, nu);
+        total += sum(&state);
         let value = |v: Var| state.value(v);
         let mass = output(eqs, "mass_matrix", &value);
         let lower: Vec<f64> =
@@ -133,7 +97,7 @@ fn against_mujoco(model: &str) {
         }
     }
     let input_sum = fixture["input_sum"].as_f64().unwrap();
-    assert!((sum - input_sum).abs() <= 1e-9 * input_sum.abs().max(1.0), "{model}: not the fixture's states");
+    assert!((total - input_sum).abs() <= 1e-9 * input_sum.abs().max(1.0), "{model}: not the fixture's states");
     eprintln!("{model} against MuJoCo, worst relative errors over 100 states: {worst:?}");
 }
 
@@ -177,7 +141,7 @@ fn dynamics(xml: &str) -> Vec<f64> {
     let mut rng = Rng(7);
     let mut out = vec![];
     for _ in 0..5 {
-        let state = State::draw(&mut rng, false, eqs.coordinates.len(), eqs.speeds.len());
+        let state = draw(&mut rng, false, eqs.coordinates.len(), eqs.speeds.len());
         let value = |v: Var| state.value(v);
         out.extend(output(eqs, "mass_matrix", &value));
         out.extend(output(eqs, "bias", &value));
@@ -278,7 +242,7 @@ fn a_pendulum_is_what_the_hand_derivation_says() {
     let tree = Import::new().tree_text("pendulum.xml", xml).unwrap();
     assert_eq!(tree.coordinate_names(), ["hinge"]);
     let mut rng = Rng(7);
-    let q = State::draw(&mut rng, false, 1, 1).q[0];
+    let q = draw(&mut rng, false, 1, 1).q[0];
     assert!((d[0] - 0.28).abs() <= 1e-15, "J = {}", d[0]);
     let gravity = -2.0 * 9.81 * 0.3 * q.cos();
     assert!((d[1] - gravity).abs() <= 1e-14, "bias {} against {gravity}", d[1]);
@@ -365,14 +329,14 @@ fn bad_files_are_refused_by_name() {
     says(&refused(&with(lower, "")), &["elbow", "moves nothing massive"]);
     // Passive properties are read on request: the same file is accepted.
     let damped = with(r#"axis="0 1 0""#, r#"axis="0 1 0" damping="0.1" armature="0.2""#);
-    assert!(Import::new().ignore_passive(true).check_text("ok.xml", &damped).is_ok());
+    assert!(Import::new().ignore_passive(true).tree_text("ok.xml", &damped).and_then(|t| t.check()).is_ok());
     let only_damping = with(r#"axis="0 1 0""#, r#"axis="0 1 0" damping="0.1""#);
-    assert!(Import::new().damping(true).check_text("ok.xml", &only_damping).is_ok());
+    assert!(Import::new().damping(true).tree_text("ok.xml", &only_damping).and_then(|t| t.check()).is_ok());
     // Massless by MuJoCo's own rule: a body with neither <inertial> nor geoms.
     let frame = with(
         "</body>\n    </body>",
         r#"<body name="tip" pos="0.1 0 0"/></body>
     </body>"#,
     );
-    assert!(Import::new().check_text("ok.xml", &frame).is_ok());
+    assert!(Import::new().tree_text("ok.xml", &frame).and_then(|t| t.check()).is_ok());
 }

@@ -179,3 +179,49 @@ pub fn at_state(s: &serde_json::Value, parameters: Vec<f64>) -> impl Fn(kane_cod
         VarKind::Time | VarKind::Correction => 0.0,
     }
 }
+
+/// A state at which derived equations are evaluated: coordinates, speeds, accelerations and
+/// inputs, each in the equations' order.
+pub struct State {
+    /// Coordinates.
+    pub q: Vec<f64>,
+    /// Speeds.
+    pub u: Vec<f64>,
+    /// Accelerations (the speeds' derivatives, for inverse dynamics).
+    pub a: Vec<f64>,
+    /// Inputs.
+    pub w: Vec<f64>,
+}
+
+impl State {
+    /// Each variable's value (parameters, time and corrections 0).
+    pub fn value(&self, v: kane_codegen::Var) -> f64 {
+        use kane_codegen::VarKind;
+        match v.kind {
+            VarKind::Coordinate => self.q[v.index],
+            VarKind::Speed => self.u[v.index],
+            VarKind::Acceleration => self.a[v.index],
+            VarKind::Input => self.w[v.index],
+            _ => 0.0,
+        }
+    }
+}
+
+/// `u'` of derived equations at `value`: the closed form, or `T u' = rhs` by LU.
+pub fn u_dot(eqs: &kane_codegen::Equations, value: &dyn Fn(kane_codegen::Var) -> f64) -> Vec<f64> {
+    match &eqs.u_dot {
+        kane_codegen::Accelerations::Explicit(x) => eqs.graph.eval(x, value),
+        kane_codegen::Accelerations::Linear { t, rhs } => {
+            let n = rhs.len();
+            let t = nalgebra::DMatrix::from_row_slice(n, n, &eqs.graph.eval(t, value));
+            let rhs = nalgebra::DVector::from_vec(eqs.graph.eval(rhs, value));
+            t.lu().solve(&rhs).expect("regular").as_slice().to_vec()
+        }
+    }
+}
+
+/// The values of derived equations' output `name` at `value`.
+pub fn output(eqs: &kane_codegen::Equations, name: &str, value: &dyn Fn(kane_codegen::Var) -> f64) -> Vec<f64> {
+    let o = eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("no output `{name}`"));
+    eqs.graph.eval(&o.entries, value)
+}

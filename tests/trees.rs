@@ -19,10 +19,11 @@
 //! on the branched tree (its floating `u'`), each test prints its own; 1e-12 leaves a margin
 //! of 5 on the chain. A wrong sign, axis, offset or mass shows as 1e-3 or more.
 
-use kane_codegen::{Accelerations, Equations, Var, VarKind};
+use kane_codegen::{Equations, Var, VarKind};
 use kane_sym::generate::{Options, derive};
 use kane_sym::tree::{Form, Inertial, JointType, Origin, Tree};
 use kane_sym::{Inversion, JointSpace, KaneError, Scene};
+use kane_tests::{State, output, u_dot};
 
 const BOUND: f64 = 1e-12;
 
@@ -52,53 +53,15 @@ impl Random {
 
 /// A random state of `eqs`: coordinates in ±1.5 (a free base's quaternion made unit), speeds,
 /// accelerations and inputs.
-struct State {
-    q: Vec<f64>,
-    u: Vec<f64>,
-    a: Vec<f64>,
-    w: Vec<f64>,
-}
-
-impl State {
-    fn random(random: &mut Random, eqs: &Equations, floating: bool) -> State {
-        let mut q = random.vector(eqs.coordinates.len(), -1.5, 1.5);
-        if floating {
-            let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-            q[3..7].iter_mut().for_each(|x| *x /= norm);
-        }
-        let n = eqs.speeds.len();
-        let (u, a, w) = (random.vector(n, -2.0, 2.0), random.vector(n, -3.0, 3.0), random.vector(n, -4.0, 4.0));
-        State { q, u, a, w }
+fn random_state(random: &mut Random, eqs: &Equations, floating: bool) -> State {
+    let mut q = random.vector(eqs.coordinates.len(), -1.5, 1.5);
+    if floating {
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
     }
-
-    fn value(&self, v: Var) -> f64 {
-        match v.kind {
-            VarKind::Coordinate => self.q[v.index],
-            VarKind::Speed => self.u[v.index],
-            VarKind::Acceleration => self.a[v.index],
-            VarKind::Input => self.w[v.index],
-            _ => 0.0,
-        }
-    }
-}
-
-/// `u'` of derived equations at `value`: the closed form, or `T u' = rhs` by LU.
-fn u_dot(eqs: &Equations, value: &dyn Fn(Var) -> f64) -> Vec<f64> {
-    match &eqs.u_dot {
-        Accelerations::Explicit(x) => eqs.graph.eval(x, value),
-        Accelerations::Linear { t, rhs } => {
-            let n = rhs.len();
-            let t = nalgebra::DMatrix::from_row_slice(n, n, &eqs.graph.eval(t, value));
-            let rhs = nalgebra::DVector::from_vec(eqs.graph.eval(rhs, value));
-            t.lu().solve(&rhs).expect("regular").as_slice().to_vec()
-        }
-    }
-}
-
-/// The values of output `name` at `value`.
-fn output(eqs: &Equations, name: &str, value: &dyn Fn(Var) -> f64) -> Vec<f64> {
-    let o = eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("no output `{name}`"));
-    eqs.graph.eval(&o.entries, value)
+    let n = eqs.speeds.len();
+    let (u, a, w) = (random.vector(n, -2.0, 2.0), random.vector(n, -3.0, 3.0), random.vector(n, -4.0, 4.0));
+    State { q, u, a, w }
 }
 
 /// The zoo's values `m0..mn, l1..ln, g` for an `n`-link chain: unequal, so that a swapped
@@ -226,7 +189,7 @@ fn every_form_of_the_committed_robots_is_their_dense_form() {
             assert_eq!((&r.coordinates, &r.speeds, &r.frames), (&d.coordinates, &d.speeds, &d.frames));
             let mut random = Random(11);
             for _ in 0..10 {
-                let state = State::random(&mut random, r, floating);
+                let state = random_state(&mut random, r, floating);
                 let value = |v: Var| state.value(v);
                 let mut pairs = vec![(u_dot(r, &value), u_dot(d, &value))];
                 for o in &d.outputs {
@@ -280,7 +243,7 @@ fn the_recursive_form_of_a_tree_is_its_dense_form() {
         let mut random = Random(0x2545_f491_4f6c_dd1d ^ u64::from(floating));
         let mut worst: Vec<(&str, f64)> = vec![];
         for _ in 0..20 {
-            let state = State::random(&mut random, r, floating);
+            let state = random_state(&mut random, r, floating);
             let value = |v: Var| state.value(v);
             let mut check = |what: &'static str, x: Vec<f64>, reference: Vec<f64>| {
                 let e = relative(&x, &reference);

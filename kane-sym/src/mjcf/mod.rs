@@ -1,15 +1,31 @@
 //! Robots from MuJoCo's MJCF files: a parser (`parse.rs`, with `<default>` classes in
 //! `defaults.rs` and orientations in `orientation.rs`) and a translation of the model into a
 //! [`Tree`] ([`Import::tree_file`]) through the tree's own API, the file's numbers kept exact.
-//! The tree derives the robot in either form ([`Form`]): [`Import::file`] is
-//! [`Tree::system`], [`Import::derive_file`] is [`Tree::derive`] in the recursive form.
+//! The tree derives the robot in any form ([`Form`]): [`Import::derive_file`] is
+//! [`Tree::derive`] in the recursive form, [`Tree::system`] the dense form's [`System`](crate::System).
 //!
-//! ```no_run
+//! ```
 //! use kane_sym::mjcf::Import;
-//! // The walker's joints have armature and damping, which kane's tree does not model: read the
-//! // rigid bodies' equations, MuJoCo's with those zeroed.
-//! let walker = Import::new().ignore_passive(true).tree_file("tests/reference/mjcf/walker.xml").unwrap();
-//! assert_eq!(walker.coordinate_names()[..3], ["rootz", "rootx", "rooty"]);
+//! let xml = r#"<mujoco model="double pendulum">
+//!   <default><joint axis="0 1 0" damping="0.1"/></default>
+//!   <worldbody>
+//!     <body name="upper" pos="0 0 2">
+//!       <joint name="shoulder"/>
+//!       <inertial pos="0 0 -0.5" mass="1" diaginertia="0.02 0.02 0.001"/>
+//!       <body name="lower" pos="0 0 -1" euler="0 30 0">
+//!         <joint name="elbow"/>
+//!         <inertial pos="0 0 -0.5" mass="1" diaginertia="0.02 0.02 0.001"/>
+//!       </body>
+//!     </body>
+//!   </worldbody>
+//! </mujoco>"#;
+//! // Both joints are damped (from the default class): apply it, or `ignore_passive(true)`.
+//! let tree = Import::new().damping(true).tree_text("pendulum.xml", xml).unwrap();
+//! assert_eq!(tree.name(), "double_pendulum");
+//! assert_eq!(tree.coordinate_names(), ["shoulder", "elbow"]);
+//! let options = kane_sym::generate::Options::default();
+//! let module = tree.derive(kane_sym::tree::Form::Recursive, &options).unwrap().emit(&options.codegen).unwrap();
+//! assert!(module.source.contains("pub fn u_dot("));
 //! ```
 //!
 //! What a file becomes:
@@ -76,7 +92,6 @@ mod parse;
 
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
-use crate::system::System;
 use crate::tree::{Form, Inertial, JointType, Origin, Tree, Value};
 use parse::{Body, Description, Kind, Reader};
 use std::path::Path;
@@ -85,8 +100,8 @@ pub use crate::model_file::MAX_FILE_BYTES;
 pub use crate::tree::MAX_LINKS;
 
 /// How an MJCF file is read: a builder whose terminal call takes the robot, as a [`Tree`]
-/// ([`Import::tree_file`]), a [`System`] ([`Import::file`]), derived ([`Import::derive_file`])
-/// or only checked ([`Import::check_file`]); each `_text` twin reads a string instead.
+/// ([`Import::tree_file`], [`Import::tree_text`] for a string), derived
+/// ([`Import::derive_file`]) or only checked ([`Import::check_file`]).
 #[derive(Clone, Debug, Default)]
 pub struct Import {
     damping: bool,
@@ -121,19 +136,10 @@ impl Import {
     }
 
     /// Check the model in the file at `path` as every form does before deriving it, without
-    /// deriving anything. `Ok` means [`Import::file`] and [`Import::derive_file`] accept it.
+    /// deriving anything ([`Tree::check`]; `tree_text(..)?.check()` for a string). `Ok` means
+    /// [`Import::derive_file`] and [`Tree::system`] accept it.
     pub fn check_file(&self, path: impl AsRef<Path>) -> Result<()> {
         self.tree_file(path)?.check()
-    }
-
-    /// [`Import::check_file`] for the model in `xml`; errors name `source_name` as the file.
-    pub fn check_text(&self, source_name: &str, xml: &str) -> Result<()> {
-        self.tree_text(source_name, xml)?.check()
-    }
-
-    /// Read the model in the file at `path` as a [`System`] (the dense form).
-    pub fn file(&self, path: impl AsRef<Path>) -> Result<System> {
-        self.tree_file(path)?.system()
     }
 
     /// Derive the model in the file at `path` in the recursive form ([`Form::Recursive`]), with
