@@ -1,4 +1,4 @@
-//! Fuzzing the URDF importer on the stable toolchain: thousands of mutated files, each of which
+//! Fuzzing the URDF and MJCF importers on the stable toolchain: thousands of mutated files, each of which
 //! must end in `Ok` or a named error, quickly, in both forms, without a panic or an abort (an
 //! abort ends this binary, which fails the test run).
 //!
@@ -209,6 +209,56 @@ proptest! {
             text = apply(&text, m);
         }
         exercise(&String::from_utf8_lossy(&text), case)?;
+    }
+}
+
+/// The MJCF seeds: dm_control's walker (classes, `childclass`, several joints per body) and
+/// humanoid (a free joint, skew axes), as committed for tests/mjcf.rs.
+fn mjcf_seeds() -> [String; 2] {
+    ["walker", "humanoid"].map(|m| {
+        std::fs::read_to_string(format!("{}/reference/mjcf/{m}.xml", env!("CARGO_MANIFEST_DIR"))).expect("committed")
+    })
+}
+
+/// [`exercise`] for an MJCF file: `Ok` or a `KaneError::Mjcf` naming the file, on one line;
+/// one in four accepted files derived in the recursive form and emitted.
+fn exercise_mjcf(xml: &str, case: u64) -> Result<(), TestCaseError> {
+    let t0 = Instant::now();
+    let mut import = kane_sym::mjcf::Import::new();
+    import.ignore_passive(!case.is_multiple_of(5)).damping(case.is_multiple_of(3));
+    let tree = import.tree_text("fuzz.xml", xml);
+    let verdict = tree.as_ref().map_err(Clone::clone).and_then(|t| t.check());
+    if let (Ok(tree), Ok(())) = (&tree, &verdict)
+        && case.is_multiple_of(4)
+    {
+        let options = Options::default();
+        let derived = tree.derive(kane_sym::tree::Form::Recursive, &options).and_then(|d| d.emit(&options.codegen));
+        prop_assert!(derived.is_ok(), "accepted by the verdict, refused by the recursive form: {derived:?}\n{xml}");
+    }
+    if let Err(e) = &verdict {
+        let text = e.to_string();
+        prop_assert!(matches!(e, kane_sym::KaneError::Mjcf { .. }), "not an MJCF error: {text}");
+        prop_assert!(text.starts_with("fuzz.xml: ") && !text.contains('\n'), "an error that names nothing: {text:?}");
+    }
+    prop_assert!(t0.elapsed() < HANG, "{:?} on one case", t0.elapsed());
+    Ok(())
+}
+
+proptest! {
+    // A sixth of the URDF cases: the MJCF seeds are larger (a case takes longer), the parser smaller.
+    #![proptest_config(ProptestConfig { cases: config().cases / 6, ..config() })]
+
+    #[test]
+    fn mutated_mjcf_files_end_in_ok_or_a_named_error(
+        seed in 0..2usize,
+        mutations in prop::collection::vec(mutation(), 1..4),
+        case in any::<u64>(),
+    ) {
+        let mut text = mjcf_seeds()[seed].clone().into_bytes();
+        for m in &mutations {
+            text = apply(&text, m);
+        }
+        exercise_mjcf(&String::from_utf8_lossy(&text), case)?;
     }
 }
 
