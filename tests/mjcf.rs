@@ -59,9 +59,14 @@ fn numbers(v: &Value) -> Vec<f64> {
 
 /// kane's model of `model` against MuJoCo's fixture, output by output and state by state.
 fn against_mujoco(model: &str) {
+    against_mujoco_from(model, model);
+}
+
+/// [`against_mujoco`], kane reading the model from `file.xml` (the same bodies as `model`'s).
+fn against_mujoco_from(model: &str, file: &str) {
     let fixture: Value =
         serde_json::from_str(&std::fs::read_to_string(path(&format!("{model}.json"))).expect("fixture")).expect("JSON");
-    let tree = Import::new().ignore_passive(true).tree_file(path(&format!("{model}.xml"))).unwrap();
+    let tree = Import::new().ignore_passive(true).tree_file(path(&format!("{file}.xml"))).unwrap();
     let options = Options { joint_space: JointSpace::all(), inversion: Inversion::Numeric, ..Options::default() };
     let derived = tree.derive(Form::Recursive, &options).unwrap();
     let eqs = derived.equations();
@@ -98,7 +103,7 @@ fn against_mujoco(model: &str) {
     }
     let input_sum = fixture["input_sum"].as_f64().unwrap();
     assert!((total - input_sum).abs() <= 1e-9 * input_sum.abs().max(1.0), "{model}: not the fixture's states");
-    eprintln!("{model} against MuJoCo, worst relative errors over 100 states: {worst:?}");
+    eprintln!("{file} against MuJoCo, worst relative errors over 100 states: {worst:?}");
 }
 
 #[test]
@@ -129,6 +134,25 @@ fn walker_matches_mujoco() {
 #[test]
 fn humanoid_matches_mujoco() {
     against_mujoco("humanoid");
+}
+
+/// dm_control's walker and humanoid as they are: every body's mass from its geoms (capsules
+/// by `size` and by `fromto`, spheres), as MuJoCo's compiler takes it.
+#[test]
+fn walker_from_its_geoms_matches_mujoco() {
+    against_mujoco_from("walker", "walker_geoms");
+}
+
+#[test]
+fn humanoid_from_its_geoms_matches_mujoco() {
+    against_mujoco_from("humanoid", "humanoid_geoms");
+}
+
+/// kane's own model of every shape (`shapes.xml`: boxes, cylinders, ellipsoids, a geom's
+/// `mass` and `density`, geom classes, a group outside `inertiagrouprange`).
+#[test]
+fn every_geom_shape_matches_mujoco() {
+    against_mujoco("shapes");
 }
 
 /// The mass matrix and bias of `xml`'s model at a few states: what two spellings of one model
@@ -305,7 +329,9 @@ fn bad_files_are_refused_by_name() {
         &["joint `shoulder`", "class `heavy` is not declared"],
     );
     says(&refused(&with(r#"pos="0 0 1""#, r#"pos="0 0 1" childclass="light""#)), &["body `upper`", "class `light`"]);
-    says(&refused(&with(UPPER, r#"<geom type="sphere" size="0.1"/>"#)), &["body `upper`", "no <inertial>", "geoms"]);
+    says(&refused(&with(UPPER, r#"<geom type="mesh" mesh="m"/>"#)), &["body `upper`", "geom `geom0`", "`mesh`"]);
+    says(&refused(&with(UPPER, r#"<geom type="capsule" size="0.1"/>"#)), &["geom `geom0`", "fewer than 2 numbers"]);
+    says(&refused(&with(UPPER, r#"<geom type="box" fromto="0 0 0 1 0 0" size="0.1"/>"#)), &["geom `geom0`", "fromto"]);
     says(&refused(&with("<worldbody>", r#"<include file="other.xml"/><worldbody>"#)), &["<include>"]);
     says(
         &refused(&with("</mujoco>", r#"<equality><weld body1="lower"/></equality></mujoco>"#)),

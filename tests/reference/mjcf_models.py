@@ -16,6 +16,10 @@ script documents where they come from and how they were made; it needs the sourc
   the `<inertial>` MuJoCo computes for it (its compiled body_mass, body_ipos, body_iquat,
   body_inertia, in full precision), `settotalmass` (already applied) and the includes of
   textures and materials are removed.
+- walker_geoms.xml, humanoid_geoms.xml: the same two dm_control models as they are (their
+  masses from their geoms, which kane computes as MuJoCo does), only the includes of textures
+  and materials removed; MuJoCo compiles them to the bodies of walker.xml and humanoid.xml, so
+  tests/mjcf.rs compares them with the same fixtures.
 
   /tmp/mjvenv/bin/python tests/reference/mjcf_models.py --dm-control <unpacked wheel>/dm_control
 """
@@ -50,17 +54,34 @@ def from_urdf(name, urdf_dir):
     saved.write(path)
 
 
-def explicit_inertia(name, suite):
-    source = os.path.join(suite, name + ".xml")
-    model = mujoco.MjModel.from_xml_path(source)
+def self_contained(source):
+    """The model without its includes (textures, materials) and the materials' names."""
     tree = ET.parse(source)
     root = tree.getroot()
     for include in root.findall("include"):
         root.remove(include)
-    for compiler in root.findall("compiler"):
-        compiler.attrib.pop("settotalmass", None)
     for element in root.iter():
         element.attrib.pop("material", None)
+    return tree
+
+
+def as_it_is(name, suite):
+    source = os.path.join(suite, name + ".xml")
+    tree = self_contained(source)
+    ET.indent(tree)
+    path = os.path.join(OUT, name + "_geoms.xml")
+    tree.write(path)
+    model, again = mujoco.MjModel.from_xml_path(source), mujoco.MjModel.from_xml_path(path)
+    assert abs(again.body_mass - model.body_mass).max() == 0 and abs(again.body_inertia - model.body_inertia).max() == 0
+
+
+def explicit_inertia(name, suite):
+    source = os.path.join(suite, name + ".xml")
+    model = mujoco.MjModel.from_xml_path(source)
+    tree = self_contained(source)
+    root = tree.getroot()
+    for compiler in root.findall("compiler"):
+        compiler.attrib.pop("settotalmass", None)
     for body in root.iter("body"):
         b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body.get("name"))
         numbers = lambda xs: " ".join(repr(float(x)) for x in xs)
@@ -85,3 +106,5 @@ if __name__ == "__main__":
         from_urdf(robot, args.urdf)
     for model in ["cheetah", "walker", "humanoid"]:
         explicit_inertia(model, os.path.join(args.dm_control, "suite"))
+    for model in ["walker", "humanoid"]:
+        as_it_is(model, os.path.join(args.dm_control, "suite"))

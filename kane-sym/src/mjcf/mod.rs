@@ -58,7 +58,12 @@
 //!   tree.
 //! - **Inertia**: `<inertial mass pos [orientation] diaginertia>` or `fullinertia` (MuJoCo's
 //!   order `ixx iyy izz ixy ixz iyz`), the inertia about the centre of mass in the element's
-//!   axes. A body without `<inertial>` and without geoms is massless (as in MuJoCo).
+//!   axes, exact. A moving body without `<inertial>` takes its mass from its geoms, as MuJoCo's
+//!   compiler does (`inertiafromgeom="auto"`, `geoms.rs`): every `sphere`, `capsule`,
+//!   `cylinder` (by `size` or `fromto`), `box` and `ellipsoid` in the compiler's
+//!   `inertiagrouprange`, solid, its `mass` or `density` (default 1000) times its volume, with
+//!   their classes' defaults; computed in `f64` as MuJoCo does (the volumes hold π), entering as
+//!   the shortest decimals. A body with neither is massless (as in MuJoCo).
 //! - **Gravity**: `<option gravity>` (default `0 0 -9.81`), zero with `<flag gravity="disable">`.
 //! - **Passive forces** ([`Import::ignore_passive`], [`Import::damping`]): a joint's `damping`
 //!   is the viscous effort `−d u` with [`Import::damping`]. `armature` (rotor inertia added to
@@ -66,8 +71,8 @@
 //!   a joint with one nonzero is refused, naming it, unless [`Import::ignore_passive`] reads the
 //!   rigid bodies' equations without them (MuJoCo's with them zeroed; damping too, unless
 //!   [`Import::damping`]).
-//! - **Not read** (they do not enter the equations of motion of the free tree): geoms (but see
-//!   below), sites, cameras, lights, joint limits, contacts, tendons, sensors, actuators (the
+//! - **Not read** (they do not enter the equations of motion of the free tree): geoms beyond
+//!   their mass, sites, cameras, lights, joint limits, contacts, tendons, sensors, actuators (the
 //!   inputs are joint efforts, not actuator controls: map `ctrl` through the actuator's gear
 //!   yourself), keyframes, assets, visual settings.
 //!
@@ -78,8 +83,8 @@
 //! joint (the tree has no spherical joint yet), an unknown joint type, a free joint below the
 //! world, beside other joints in its body or beside another moving body, an undeclared class, a
 //! joint with a nonzero `ref`, a moving body without `<inertial>` whose mass MuJoCo would take
-//! from its geoms (kane does not compute geom inertia: give it an `<inertial>`, or
-//! `<compiler inertiafromgeom="false">`), `inertiafromgeom="true"`, `settotalmass`,
+//! from a `mesh`, `plane`, `hfield` or `sdf` geom (give it an `<inertial>`), a geom with
+//! `shellinertia`, a `fromto` on a box or ellipsoid, `inertiafromgeom="true"`, `settotalmass`,
 //! `boundmass`, `boundinertia`, `balanceinertia`, `alignfree`, a global `coordinate`, an
 //! `<inertial>` without `mass` or `pos` or with a negative mass, several orientations on one
 //! element, a number that is not one, a vector of the wrong length, and everything
@@ -87,12 +92,14 @@
 //! massive, ...). A file is read up to [`MAX_FILE_BYTES`], with at most [`MAX_LINKS`] bodies.
 
 mod defaults;
+mod geoms;
 mod orientation;
 mod parse;
 
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
 use crate::tree::{Form, Inertial, JointType, Origin, Tree, Value};
+use geoms::Shape;
 use parse::{Body, Description, Kind, Reader};
 use std::path::Path;
 
@@ -286,21 +293,31 @@ impl<'a> Translation<'a> {
         Ok(Placed { link, shift: at.expect("a joint").clone() })
     }
 
-    /// The body's `<inertial>` on its link, moved by the link's shift; a moving body
-    /// without one whose mass MuJoCo takes from its geoms is refused.
+    /// The body's `<inertial>` on its link, moved by the link's shift; without one, a moving
+    /// body's mass from its geoms (a geom whose inertia kane does not compute refused).
     fn inertial(&mut self, body: &Body, placed: &Placed, moving: bool) -> Result<()> {
-        let Some(inertial) = &body.inertial else {
-            if moving && body.has_geom && self.d.inertia_from_geoms {
-                let problem = "has no <inertial>: MuJoCo takes its mass and inertia from its geoms, which kane does \
-                               not compute; give it an <inertial> (or <compiler inertiafromgeom=\"false\"> to make \
-                               it massless)";
-                return Err(self.reader.error(format!("body `{}`", body.name), problem));
+        let at = || format!("body `{}`", body.name);
+        let inertial = match &body.inertial {
+            Some(inertial) => inertial.clone(),
+            None if !moving || !self.d.inertia_from_geoms => return Ok(()),
+            None => {
+                if let Some(g) = body.geoms.iter().find(|g| matches!(g.shape, Shape::Other(_))) {
+                    let Shape::Other(kind) = &g.shape else { unreachable!("matched") };
+                    let problem = format!(
+                        "has no <inertial>, and MuJoCo would take its mass from geom `{}`, a `{kind}`, whose inertia \
+                         kane does not compute (spheres, capsules, cylinders, boxes and ellipsoids it does): give \
+                         the body an <inertial>",
+                        g.name
+                    );
+                    return Err(self.reader.error(at(), problem));
+                }
+                let from_geoms = geoms::inertial(&body.geoms).map_err(|e| self.reader.error(at(), e.to_string()))?;
+                let Some(inertial) = from_geoms else { return Ok(()) };
+                inertial
             }
-            return Ok(());
         };
         let origin = Origin { xyz: sub(&inertial.origin.xyz, &placed.shift), ..inertial.origin.clone() };
-        let inertial = Inertial { origin, ..inertial.clone() };
-        self.tree.links[placed.link].inertial = Some(inertial);
+        self.tree.links[placed.link].inertial = Some(Inertial { origin, ..inertial });
         Ok(())
     }
 

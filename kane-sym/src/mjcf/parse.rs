@@ -4,6 +4,7 @@
 //! written as, every problem reported at the element it is found in.
 
 use super::defaults::Defaults;
+use super::geoms::{Geom, Shape};
 use super::orientation::{self, Angles};
 use crate::error::{KaneError, Result};
 use crate::tree::{Inertial, Origin, Value};
@@ -39,8 +40,9 @@ pub(crate) struct Body {
     pub(crate) frame: Origin,
     pub(crate) joints: Vec<Joint>,
     pub(crate) inertial: Option<Inertial>,
-    /// Whether it has a `<geom>` (MuJoCo's inertia of a body without `<inertial>`).
-    pub(crate) has_geom: bool,
+    /// Its geoms in the compiler's `inertiagrouprange` (MuJoCo's inertia of a body without
+    /// `<inertial>`).
+    pub(crate) geoms: Vec<Geom>,
 }
 
 /// A model as the file states it.
@@ -58,6 +60,16 @@ pub(crate) struct Description {
 /// The `<body>` children of `node`, in file order.
 fn children<'a, 'i>(node: Node<'a, 'i>) -> Vec<Node<'a, 'i>> {
     node.children().filter(|c| c.has_tag_name("body")).collect()
+}
+
+/// The `<compiler>` settings the dynamics depend on.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Compiler {
+    pub(crate) angles: Angles,
+    /// `inertiafromgeom`: `auto` (the default) rather than `false`.
+    pub(crate) from_geoms: bool,
+    /// `inertiagrouprange`: the geom groups that give a body its mass (default 0 to 5).
+    pub(crate) groups: (f64, f64),
 }
 
 /// Where errors are reported: the file's name.
@@ -86,11 +98,11 @@ impl Reader<'_> {
         }
         self.refuse_elements(mujoco)?;
         let name = mujoco.attribute("model").unwrap_or("mjcf").to_string();
-        let (angles, inertia_from_geoms) = self.compiler(mujoco)?;
+        let compiler = self.compiler(mujoco)?;
         let gravity = self.gravity(mujoco)?;
         let defaults = Defaults::read(self, mujoco)?;
-        let bodies = self.bodies(mujoco, &defaults, &angles)?;
-        Ok(Description { name, gravity, inertia_from_geoms, bodies })
+        let bodies = self.bodies(mujoco, &defaults, &compiler)?;
+        Ok(Description { name, gravity, inertia_from_geoms: compiler.from_geoms, bodies })
     }
 
     /// `<include>`, `<frame>` and the generators of bodies anywhere, and constraints between
@@ -119,19 +131,23 @@ impl Reader<'_> {
 
     /// The `<compiler>` settings the dynamics depend on (every `<compiler>` in order), the
     /// ones that change the model in ways kane does not follow refused.
-    fn compiler(&self, mujoco: Node) -> Result<(Angles, bool)> {
-        let (mut angles, mut from_geoms) = (Angles::default(), true);
-        for c in mujoco.children().filter(|c| c.has_tag_name("compiler")) {
-            for a in c.attributes() {
+    fn compiler(&self, mujoco: Node) -> Result<Compiler> {
+        let mut c = Compiler { angles: Angles::default(), from_geoms: true, groups: (0.0, 5.0) };
+        for element in mujoco.children().filter(|c| c.has_tag_name("compiler")) {
+            for a in element.attributes() {
                 let (name, value) = (a.name(), a.value());
                 let at = format!("<compiler {name}=\"{value}\">");
                 match (name, value) {
-                    ("angle", "degree") => angles.degree = true,
-                    ("angle", "radian") => angles.degree = false,
+                    ("angle", "degree") => c.angles.degree = true,
+                    ("angle", "radian") => c.angles.degree = false,
                     ("angle", _) => return Err(self.error(at, "is neither `degree` nor `radian`")),
-                    ("eulerseq", s) => angles.sequence = self.sequence(s, &at)?,
-                    ("inertiafromgeom", "auto") => from_geoms = true,
-                    ("inertiafromgeom", "false") => from_geoms = false,
+                    ("eulerseq", s) => c.angles.sequence = self.sequence(s, &at)?,
+                    ("inertiafromgeom", "auto") => c.from_geoms = true,
+                    ("inertiafromgeom", "false") => c.from_geoms = false,
+                    ("inertiagrouprange", v) => {
+                        let [low, high] = self.numbers(v, &at)?;
+                        c.groups = (low.approx, high.approx);
+                    }
                     ("inertiafromgeom", _) => {
                         return Err(
                             self.error(at, "takes the bodies' inertia from their geoms, which kane does not compute")
@@ -148,7 +164,7 @@ impl Reader<'_> {
                 }
             }
         }
-        Ok((angles, from_geoms))
+        Ok(c)
     }
 
     fn sequence(&self, s: &str, at: &str) -> Result<[u8; 3]> {
@@ -175,7 +191,9 @@ impl Reader<'_> {
 
     /// Every body, depth first in file order (MuJoCo's numbering), each with the class its
     /// children take (`childclass`, inherited).
-    fn bodies(&self, mujoco: Node, defaults: &Defaults, angles: &Angles) -> Result<Vec<Body>> {
+    fn bodies(&self, mujoco: Node, defaults: &Defaults, compiler: &Compiler) -> Result<Vec<Body>> {
+        let angles = &compiler.angles;
+        let mut geom_count = 0;
         let mut bodies = vec![];
         let mut joints = 0;
         let worlds: Vec<Node> = mujoco.children().filter(|c| c.has_tag_name("worldbody")).collect();
@@ -211,8 +229,12 @@ impl Reader<'_> {
                 Some(i) => Some(self.inertial(i, angles, &at)?),
                 None => None,
             };
-            let has_geom = node.children().any(|c| c.has_tag_name("geom"));
-            bodies.push(Body { name, parent, frame, joints: body_joints, inertial, has_geom });
+            let mut geoms = vec![];
+            for g in node.children().filter(|c| c.has_tag_name("geom")) {
+                geoms.extend(self.geom(g, defaults, &class, compiler, geom_count, &at)?);
+                geom_count += 1;
+            }
+            bodies.push(Body { name, parent, frame, joints: body_joints, inertial, geoms });
             stack.extend(children(node).into_iter().rev().map(|b| (b, Some(index), class.clone())));
         }
         Ok(bodies)
@@ -231,7 +253,7 @@ impl Reader<'_> {
             return Ok(Joint { name, kind: Kind::Free, pos: zero(), axis: zero(), damping, unmodelled });
         }
         let class = node.attribute("class").unwrap_or(class);
-        let inherited = defaults.joint(self, class, &at)?;
+        let inherited = defaults.of(self, "joint", class, &at)?;
         let get = |a: &str| node.attribute(a).or_else(|| inherited.get(a).map(String::as_str));
         let kind = match get("type").unwrap_or("hinge") {
             "hinge" => Kind::Hinge,
@@ -260,6 +282,98 @@ impl Reader<'_> {
             }
         }
         Ok(Joint { name, kind, pos, axis, damping: scalar("damping")?, unmodelled })
+    }
+
+    /// A `<geom>` as far as its mass goes (its class's defaults under its own attributes), or
+    /// `None` outside the compiler's `inertiagrouprange`.
+    fn geom(
+        &self,
+        node: Node,
+        defaults: &Defaults,
+        class: &str,
+        c: &Compiler,
+        index: usize,
+        body: &str,
+    ) -> Result<Option<Geom>> {
+        let name = node.attribute("name").map_or_else(|| format!("geom{index}"), str::to_string);
+        let at = format!("{body}, geom `{name}`");
+        let inherited = defaults.of(self, "geom", node.attribute("class").unwrap_or(class), &at)?;
+        let get = |a: &str| node.attribute(a).or_else(|| inherited.get(a).map(String::as_str));
+        let scalar =
+            |a: &str, default: &str| self.number(get(a).unwrap_or(default), &format!("{at}, {a}")).map(|v| v.approx);
+        let group = scalar("group", "0")?;
+        if group < c.groups.0 || group > c.groups.1 {
+            return Ok(None);
+        }
+        if get("shellinertia").is_some_and(|v| v == "true") {
+            return Err(self.error(at, "has `shellinertia`: kane computes the inertia of solids only"));
+        }
+        let size: Vec<f64> = match get("size") {
+            Some(t) => t
+                .split_whitespace()
+                .map(|x| self.number(x, &format!("{at}, size")).map(|v| v.approx))
+                .collect::<Result<_>>()?,
+            None => vec![],
+        };
+        if size.iter().any(|x| *x < 0.0) {
+            return Err(self.error(at, "has a negative `size`"));
+        }
+        let kind = get("type").unwrap_or("sphere");
+        let (pos, quat, half) = self.placement(node, kind, &c.angles, &at)?;
+        let shape = self.shape(kind, &size, half, &at)?;
+        let mass = match get("mass") {
+            Some(m) => Some(self.number(m, &format!("{at}, mass"))?.approx),
+            None => None,
+        };
+        let density = scalar("density", "1000")?;
+        if mass.is_some_and(|m| m < 0.0) || density < 0.0 {
+            return Err(self.error(at, "has a negative mass or density"));
+        }
+        Ok(Some(Geom { name, shape, pos, quat, mass, density }))
+    }
+
+    /// A geom's centre and orientation (unit, `w x y z`) in its body's frame: `pos` and its
+    /// orientation, or its `fromto` (the middle, the z axis along it) with its half-length.
+    fn placement(
+        &self,
+        node: Node,
+        kind: &str,
+        angles: &Angles,
+        at: &str,
+    ) -> Result<([f64; 3], [f64; 4], Option<f64>)> {
+        let pos = self.numbers::<3>(node.attribute("pos").unwrap_or("0 0 0"), &format!("{at}, pos"))?;
+        let mut quat = [1.0, 0.0, 0.0, 0.0];
+        if let Some(q) = self.orientation(node, angles, at)? {
+            let q = q.map(|v| v.approx);
+            let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            quat = q.map(|x| x / n);
+        }
+        let Some(fromto) = node.attribute("fromto") else { return Ok((pos.map(|v| v.approx), quat, None)) };
+        if !matches!(kind, "capsule" | "cylinder") {
+            return Err(self.error(at, format!("a `{kind}` with `fromto` is not read (a capsule's or cylinder's is)")));
+        }
+        let [a, b, c, d, e, f] = self.numbers::<6>(fromto, &format!("{at}, fromto"))?.map(|v| v.approx);
+        let axis = [d - a, e - b, f - c];
+        let quat = orientation::z_axis(axis).ok_or_else(|| self.error(at, "its `fromto` has two equal ends"))?;
+        let half = axis.iter().map(|x| x * x).sum::<f64>().sqrt() / 2.0;
+        Ok(([(a + d) / 2.0, (b + e) / 2.0, (c + f) / 2.0], quat, Some(half)))
+    }
+
+    /// A geom's shape from its `type` and `size` (a `fromto`'s half-length instead of the
+    /// second number).
+    fn shape(&self, kind: &str, size: &[f64], half: Option<f64>, at: &str) -> Result<Shape> {
+        let dimension = |k: usize| {
+            size.get(k).copied().ok_or_else(|| self.error(at, format!("its `size` has fewer than {} numbers", k + 1)))
+        };
+        let length = || half.map_or_else(|| dimension(1), Ok);
+        Ok(match kind {
+            "sphere" => Shape::Sphere(dimension(0)?),
+            "capsule" => Shape::Capsule(dimension(0)?, length()?),
+            "cylinder" => Shape::Cylinder(dimension(0)?, length()?),
+            "box" => Shape::Box([dimension(0)?, dimension(1)?, dimension(2)?]),
+            "ellipsoid" => Shape::Ellipsoid([dimension(0)?, dimension(1)?, dimension(2)?]),
+            other => Shape::Other(other.to_string()),
+        })
     }
 
     /// A body's frame: `pos`, then its orientation.
