@@ -12,8 +12,10 @@
 //! same `f64` quaternion on both sides), so each rounds at some 1e-16 to 1e-15 relative per
 //! operation over a few thousand operations; forward dynamics solves with the mass matrix, which
 //! multiplies that by its condition number (up to some 1e4 for these models: light feet under a
-//! heavy torso). Observed worst: printed by each test (about 1e-13). A wrong inertia, axis,
-//! frame, sign, convention or joint order shows as 1e-3 or more.
+//! heavy torso). Observed worst (each test prints its own): 2.8e-15 for the mass matrix, the
+//! bias and inverse dynamics of every model, `u'` 8.7e-15 to 7.9e-14 but the humanoid's 1.2e-12;
+//! 1e-10 leaves a margin of 80 on the humanoid's `u'`. A wrong inertia, axis, frame, sign,
+//! convention or joint order shows as 1e-3 or more.
 
 use kane_codegen::Var;
 use kane_sym::generate::Options;
@@ -136,8 +138,14 @@ fn humanoid_matches_mujoco() {
     against_mujoco("humanoid");
 }
 
-/// dm_control's walker and humanoid as they are: every body's mass from its geoms (capsules
-/// by `size` and by `fromto`, spheres), as MuJoCo's compiler takes it.
+/// dm_control's cheetah, walker and humanoid as they are: every body's mass from its geoms
+/// (capsules by `size` and by `fromto`, spheres), as MuJoCo's compiler takes it, the cheetah's
+/// scaled by `settotalmass`.
+#[test]
+fn cheetah_from_its_geoms_matches_mujoco() {
+    against_mujoco_from("cheetah", "cheetah_geoms");
+}
+
 #[test]
 fn walker_from_its_geoms_matches_mujoco() {
     against_mujoco_from("walker", "walker_geoms");
@@ -270,6 +278,15 @@ fn a_pendulum_is_what_the_hand_derivation_says() {
     assert!((d[0] - 0.28).abs() <= 1e-15, "J = {}", d[0]);
     let gravity = -2.0 * 9.81 * 0.3 * q.cos();
     assert!((d[1] - gravity).abs() <= 1e-14, "bias {} against {gravity}", d[1]);
+    // With `damping`, the joint's `damping` is the viscous effort `-d u`: the bias gains `d u`.
+    let damped = xml.replace(r#"axis="0 1 0""#, r#"axis="0 1 0" damping="0.3""#);
+    let tree = Import::new().damping(true).tree_text("damped.xml", &damped).unwrap();
+    let options = Options { joint_space: JointSpace::all(), inversion: Inversion::Numeric, ..Options::default() };
+    let derived = tree.derive(Form::Recursive, &options).unwrap();
+    let mut rng = Rng(7);
+    let state = draw(&mut rng, false, 1, 1);
+    let bias = output(derived.equations(), "bias", &|v| state.value(v))[0];
+    assert!((bias - (gravity + 0.3 * state.u[0])).abs() <= 1e-14, "damped bias {bias}");
 }
 
 fn refused_by(import: &Import, xml: &str) -> KaneError {
@@ -347,7 +364,7 @@ fn bad_files_are_refused_by_name() {
     says(&refused(&arm(r#"quat="1 0 0 0" euler="0 0 0""#, UPPER, "")), &["body `upper`", "2 orientations"]);
     says(&refused(&arm(r#"quat="0 0 0 0""#, UPPER, "")), &["body `upper`", "zero quaternion"]);
     says(&refused(&arm("", UPPER, r#"<compiler angle="gradian"/>"#)), &["<compiler angle=\"gradian\">"]);
-    says(&refused(&arm("", UPPER, r#"<compiler settotalmass="5"/>"#)), &["settotalmass"]);
+    says(&refused(&arm("", UPPER, r#"<compiler boundmass="0.5"/>"#)), &["boundmass"]);
     says(&refused(&arm("", UPPER, r#"<compiler inertiafromgeom="true"/>"#)), &["inertiafromgeom"]);
     let full_and_quat = r#"<inertial pos="0 0 0" quat="1 0 0 1" mass="2" fullinertia="1 1 1 0 0 0"/>"#;
     says(&refused(&arm("", full_and_quat, "")), &["fullinertia", "quat"]);

@@ -16,10 +16,11 @@ script documents where they come from and how they were made; it needs the sourc
   the `<inertial>` MuJoCo computes for it (its compiled body_mass, body_ipos, body_iquat,
   body_inertia, in full precision), `settotalmass` (already applied) and the includes of
   textures and materials are removed.
-- walker_geoms.xml, humanoid_geoms.xml: the same two dm_control models as they are (their
-  masses from their geoms, which kane computes as MuJoCo does), only the includes of textures
-  and materials removed; MuJoCo compiles them to the bodies of walker.xml and humanoid.xml, so
-  tests/mjcf.rs compares them with the same fixtures.
+- cheetah_geoms.xml, walker_geoms.xml, humanoid_geoms.xml: the same three dm_control models as
+  they are (their masses from their geoms, which kane computes as MuJoCo does; the cheetah's
+  `settotalmass`), only the includes of textures and materials removed; MuJoCo compiles them
+  to the bodies of cheetah.xml, walker.xml and humanoid.xml, so tests/mjcf.rs compares them
+  with the same fixtures.
 
   /tmp/mjvenv/bin/python tests/reference/mjcf_models.py --dm-control <unpacked wheel>/dm_control
 """
@@ -106,5 +107,5 @@ if __name__ == "__main__":
         from_urdf(robot, args.urdf)
     for model in ["cheetah", "walker", "humanoid"]:
         explicit_inertia(model, os.path.join(args.dm_control, "suite"))
-    for model in ["walker", "humanoid"]:
+    for model in ["cheetah", "walker", "humanoid"]:
         as_it_is(model, os.path.join(args.dm_control, "suite"))

@@ -64,6 +64,8 @@
 //!   `inertiagrouprange`, solid, its `mass` or `density` (default 1000) times its volume, with
 //!   their classes' defaults; computed in `f64` as MuJoCo does (the volumes hold π), entering as
 //!   the shortest decimals. A body with neither is massless (as in MuJoCo).
+//!   `<compiler settotalmass>` scales every body's mass and inertia by the total over their
+//!   sum, exactly, as MuJoCo's compiler does.
 //! - **Gravity**: `<option gravity>` (default `0 0 -9.81`), zero with `<flag gravity="disable">`.
 //! - **Passive forces** ([`Import::ignore_passive`], [`Import::damping`]): a joint's `damping`
 //!   is the viscous effort `−d u` with [`Import::damping`]. `armature` (rotor inertia added to
@@ -84,7 +86,7 @@
 //! world, beside other joints in its body or beside another moving body, an undeclared class, a
 //! joint with a nonzero `ref`, a moving body without `<inertial>` whose mass MuJoCo would take
 //! from a `mesh`, `plane`, `hfield` or `sdf` geom (give it an `<inertial>`), a geom with
-//! `shellinertia`, a `fromto` on a box or ellipsoid, `inertiafromgeom="true"`, `settotalmass`,
+//! `shellinertia`, a `fromto` on a box or ellipsoid, `inertiafromgeom="true"`,
 //! `boundmass`, `boundinertia`, `balanceinertia`, `alignfree`, a global `coordinate`, an
 //! `<inertial>` without `mass` or `pos` or with a negative mass, several orientations on one
 //! element, a number that is not one, a vector of the wrong length, and everything
@@ -248,12 +250,44 @@ impl<'a> Translation<'a> {
                 (false, None) if body.joints.is_empty() => None,
                 (false, None) => return Err(self.beside_the_free_body(body)),
             };
-            if let Some(p) = &here {
-                self.inertial(body, p, moving[b])?;
+            match &here {
+                Some(p) => self.inertial(body, p, moving[b])?,
+                None if self.d.total_mass.is_some() && (body.inertial.is_some() || !body.geoms.is_empty()) => {
+                    return Err(self.static_mass(body));
+                }
+                None => {}
             }
             placed.push(here);
         }
+        self.scale_to_total_mass()?;
         Ok(self.tree)
+    }
+
+    /// `<compiler settotalmass>`: every mass and inertia scaled by `total / Σ m`, exactly (as
+    /// MuJoCo's compiler scales them).
+    fn scale_to_total_mass(&mut self) -> Result<()> {
+        let Some(total) = &self.d.total_mass else { return Ok(()) };
+        let links = self.tree.links.iter_mut().filter_map(|l| l.inertial.as_mut());
+        let sum = links
+            .fold(Value::zero(), |s, i| Value { exact: &s.exact + &i.mass.exact, approx: s.approx + i.mass.approx });
+        if sum.approx <= 0.0 {
+            return Err(self.reader.error("<compiler settotalmass>", "scales the masses of a model without mass"));
+        }
+        let scale = Value { exact: &total.exact / &sum.exact, approx: total.approx / sum.approx };
+        let times = |v: &Value| Value { exact: &v.exact * &scale.exact, approx: v.approx * scale.approx };
+        for inertial in self.tree.links.iter_mut().filter_map(|l| l.inertial.as_mut()) {
+            inertial.mass = times(&inertial.mass);
+            inertial.inertia = inertial.inertia.each_ref().map(times);
+        }
+        Ok(())
+    }
+
+    /// A body that does not move, with a mass `settotalmass` would count: refused rather than
+    /// scaled wrongly.
+    fn static_mass(&self, body: &Body) -> KaneError {
+        let problem = "does not move but has a mass, which <compiler settotalmass> counts: kane leaves such bodies \
+                       out of a free body's tree; remove settotalmass and scale the masses in the file";
+        self.reader.error(format!("body `{}`", body.name), problem)
     }
 
     /// Hang `body` from its parent's link: welded, or through its joints in order.
@@ -299,7 +333,8 @@ impl<'a> Translation<'a> {
         let at = || format!("body `{}`", body.name);
         let inertial = match &body.inertial {
             Some(inertial) => inertial.clone(),
-            None if !moving || !self.d.inertia_from_geoms => return Ok(()),
+            // A body that does not move has no part in the equations, but for the total mass.
+            None if (!moving && self.d.total_mass.is_none()) || !self.d.inertia_from_geoms => return Ok(()),
             None => {
                 if let Some(g) = body.geoms.iter().find(|g| matches!(g.shape, Shape::Other(_))) {
                     let Shape::Other(kind) = &g.shape else { unreachable!("matched") };

@@ -54,6 +54,8 @@ pub(crate) struct Description {
     /// Whether a body without `<inertial>` takes its mass from its geoms (`inertiafromgeom`
     /// `auto`, the default) rather than none (`false`).
     pub(crate) inertia_from_geoms: bool,
+    /// `<compiler settotalmass>`, when positive.
+    pub(crate) total_mass: Option<Value>,
     pub(crate) bodies: Vec<Body>,
 }
 
@@ -63,13 +65,15 @@ fn children<'a, 'i>(node: Node<'a, 'i>) -> Vec<Node<'a, 'i>> {
 }
 
 /// The `<compiler>` settings the dynamics depend on.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub(crate) struct Compiler {
     pub(crate) angles: Angles,
     /// `inertiafromgeom`: `auto` (the default) rather than `false`.
     pub(crate) from_geoms: bool,
     /// `inertiagrouprange`: the geom groups that give a body its mass (default 0 to 5).
     pub(crate) groups: (f64, f64),
+    /// `settotalmass`, when positive: every body's mass and inertia scaled to make it the total.
+    pub(crate) total_mass: Option<Value>,
 }
 
 /// Where errors are reported: the file's name.
@@ -102,7 +106,8 @@ impl Reader<'_> {
         let gravity = self.gravity(mujoco)?;
         let defaults = Defaults::read(self, mujoco)?;
         let bodies = self.bodies(mujoco, &defaults, &compiler)?;
-        Ok(Description { name, gravity, inertia_from_geoms: compiler.from_geoms, bodies })
+        let (inertia_from_geoms, total_mass) = (compiler.from_geoms, compiler.total_mass.clone());
+        Ok(Description { name, gravity, inertia_from_geoms, total_mass, bodies })
     }
 
     /// `<include>`, `<frame>` and the generators of bodies anywhere, and constraints between
@@ -132,7 +137,7 @@ impl Reader<'_> {
     /// The `<compiler>` settings the dynamics depend on (every `<compiler>` in order), the
     /// ones that change the model in ways kane does not follow refused.
     fn compiler(&self, mujoco: Node) -> Result<Compiler> {
-        let mut c = Compiler { angles: Angles::default(), from_geoms: true, groups: (0.0, 5.0) };
+        let mut c = Compiler { angles: Angles::default(), from_geoms: true, groups: (0.0, 5.0), total_mass: None };
         for element in mujoco.children().filter(|c| c.has_tag_name("compiler")) {
             for a in element.attributes() {
                 let (name, value) = (a.name(), a.value());
@@ -157,7 +162,11 @@ impl Reader<'_> {
                     ("coordinate" | "balanceinertia" | "alignfree", _) => {
                         return Err(self.error(at, "changes the bodies' frames or inertias; kane reads the default"));
                     }
-                    ("settotalmass" | "boundmass" | "boundinertia", v) if self.number(v, &at)?.approx > 0.0 => {
+                    ("settotalmass", v) => {
+                        let total = self.number(v, &at)?;
+                        c.total_mass = (total.approx > 0.0).then_some(total);
+                    }
+                    ("boundmass" | "boundinertia", v) if self.number(v, &at)?.approx > 0.0 => {
                         return Err(self.error(at, "rescales or bounds the masses; kane reads them as written"));
                     }
                     _ => {}
