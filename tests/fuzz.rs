@@ -212,10 +212,11 @@ proptest! {
     }
 }
 
-/// The MJCF seeds: dm_control's walker (classes, `childclass`, several joints per body) and
-/// humanoid (a free joint, skew axes), as committed for tests/mjcf.rs.
+/// The MJCF seeds: dm_control's walker (classes, `childclass`, several joints per body,
+/// explicit inertials) and humanoid as it is (a free joint, skew axes, masses from geoms), as
+/// committed for tests/mjcf.rs.
 fn mjcf_seeds() -> [String; 2] {
-    ["walker", "humanoid"].map(|m| {
+    ["walker", "humanoid_geoms"].map(|m| {
         std::fs::read_to_string(format!("{}/reference/mjcf/{m}.xml", env!("CARGO_MANIFEST_DIR"))).expect("committed")
     })
 }
