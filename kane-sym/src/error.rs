@@ -123,7 +123,7 @@ pub enum KaneError {
     Mjcf {
         /// The file (or the name given for a string).
         source_name: String,
-        /// Where in it: `body \`torso\``, `joint \`knee\``, `<compiler>`.
+        /// Where in it: a body, a joint or an element, by name (`body torso, joint knee`).
         at: String,
         /// What is wrong there.
         problem: String,
