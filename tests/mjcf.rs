@@ -370,6 +370,11 @@ fn bad_files_are_refused_by_name() {
     says(&refused(&arm("", full_and_quat, "")), &["fullinertia", "quat"]);
     let lower = r#"<inertial pos="0.2 0.1 0" mass="1.5" diaginertia="0.01 0.02 0.03"/>"#;
     says(&refused(&with(lower, "")), &["elbow", "moves nothing massive"]);
+    let damped_free = with(
+        r#"<joint name="shoulder" axis="0 1 0" pos="0 0 0.1"/>"#,
+        r#"<joint name="float" type="free" damping="1"/>"#,
+    );
+    says(&refused_by(Import::new().damping(true), &damped_free), &["joint `float`", "free joint's damping"]);
     // Passive properties are read on request: the same file is accepted.
     let damped = with(r#"axis="0 1 0""#, r#"axis="0 1 0" damping="0.1" armature="0.2""#);
     assert!(Import::new().ignore_passive(true).tree_text("ok.xml", &damped).and_then(|t| t.check()).is_ok());
