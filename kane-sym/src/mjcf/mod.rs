@@ -176,12 +176,11 @@ impl Import {
     /// A joint with a passive property kane does not model is refused unless asked to leave
     /// them out.
     fn check_passive(&self, reader: &Reader, d: &Description) -> Result<()> {
-        let free = d.bodies.iter().flat_map(|b| b.joints.iter().map(move |j| (b, j)));
-        if let Some((body, joint)) = free.filter(|(_, j)| j.kind == Kind::Free).find(|(_, j)| j.damping.approx != 0.0) {
-            if self.damping {
-                let at = format!("body `{}`, joint `{}`", body.name, joint.name);
-                return Err(reader.error(at, "a free joint's damping is not modelled (a hinge's or slide's is)"));
-            }
+        let mut joints = d.bodies.iter().flat_map(|b| b.joints.iter().map(move |j| (b, j)));
+        let damped_free = |(_, j): &(&Body, &parse::Joint)| j.kind == Kind::Free && j.damping.approx != 0.0;
+        if let (true, Some((body, joint))) = (self.damping, joints.find(damped_free)) {
+            let at = format!("body `{}`, joint `{}`", body.name, joint.name);
+            return Err(reader.error(at, "a free joint's damping is not modelled (a hinge's or slide's is)"));
         }
         if self.ignore_passive {
             return Ok(());
