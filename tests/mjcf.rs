@@ -375,6 +375,13 @@ fn bad_files_are_refused_by_name() {
         r#"<joint name="float" type="free" damping="1"/>"#,
     );
     says(&refused_by(Import::new().damping(true), &damped_free), &["joint `float`", "free joint's damping"]);
+    says(
+        &refused(&with(r#"pos="0 0 1""#, r#"pos="0 0 1" gravcomp="1""#)),
+        &["body `upper`", "gravcomp", "ignore_passive"],
+    );
+    says(&refused(&arm("", UPPER, r#"<option density="1.2"/>"#)), &["<option>", "density", "fluid"]);
+    let tendon = r#"<tendon><fixed name="t"><joint joint="shoulder" coef="1"/></fixed></tendon>"#;
+    says(&refused(&arm("", UPPER, tendon)), &["<tendon>, <fixed>", "ignore_passive"]);
     // Passive properties are read on request: the same file is accepted.
     let damped = with(r#"axis="0 1 0""#, r#"axis="0 1 0" damping="0.1" armature="0.2""#);
     assert!(Import::new().ignore_passive(true).tree_text("ok.xml", &damped).and_then(|t| t.check()).is_ok());

@@ -69,10 +69,11 @@
 //! - **Gravity**: `<option gravity>` (default `0 0 -9.81`), zero with `<flag gravity="disable">`.
 //! - **Passive forces** ([`Import::ignore_passive`], [`Import::damping`]): a joint's `damping`
 //!   is the viscous effort `−d u` with [`Import::damping`]. `armature` (rotor inertia added to
-//!   the mass matrix), `stiffness` (a spring) and `frictionloss` (dry friction) are not modelled:
-//!   a joint with one nonzero is refused, naming it, unless [`Import::ignore_passive`] reads the
-//!   rigid bodies' equations without them (MuJoCo's with them zeroed; damping too, unless
-//!   [`Import::damping`]).
+//!   the mass matrix), `stiffness` (a spring) and `frictionloss` (dry friction) are not modelled,
+//!   nor a body's `gravcomp`, fluid forces (`<option density viscosity wind>`) or tendons
+//!   (their springs, dampers, friction): a model with one of them is refused, naming it, unless
+//!   [`Import::ignore_passive`] reads the rigid bodies' equations without them (MuJoCo's with
+//!   them zeroed; damping too, unless [`Import::damping`]).
 //! - **Not read** (they do not enter the equations of motion of the free tree): geoms beyond
 //!   their mass, sites, cameras, lights, joint limits, contacts, tendons, sensors, actuators (the
 //!   inputs are joint efforts, not actuator controls: map `ctrl` through the actuator's gear
@@ -184,6 +185,13 @@ impl Import {
         }
         if self.ignore_passive {
             return Ok(());
+        }
+        if let Some((at, what)) = d.unmodelled.first() {
+            let problem = format!(
+                "{what}: not modelled (kane derives the rigid bodies' equations with joint efforts); import with \
+                 `ignore_passive` to leave it out"
+            );
+            return Err(reader.error(at, problem));
         }
         for (body, joint) in d.bodies.iter().flat_map(|b| b.joints.iter().map(move |j| (b, j))) {
             let at = format!("body `{}`, joint `{}`", body.name, joint.name);

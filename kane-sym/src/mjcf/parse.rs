@@ -57,6 +57,10 @@ pub(crate) struct Description {
     /// `<compiler settotalmass>`, when positive.
     pub(crate) total_mass: Option<Value>,
     pub(crate) bodies: Vec<Body>,
+    /// Forces MuJoCo applies beyond the joints' that kane does not model, each where it is
+    /// and what it is: a body's `gravcomp`, fluid forces (`<option density viscosity wind>`),
+    /// tendons (their springs, dampers and friction).
+    pub(crate) unmodelled: Vec<(String, String)>,
 }
 
 /// The `<body>` children of `node`, in file order.
@@ -107,7 +111,8 @@ impl Reader<'_> {
         let defaults = Defaults::read(self, mujoco)?;
         let bodies = self.bodies(mujoco, &defaults, &compiler)?;
         let (inertia_from_geoms, total_mass) = (compiler.from_geoms, compiler.total_mass.clone());
-        Ok(Description { name, gravity, inertia_from_geoms, total_mass, bodies })
+        let unmodelled = self.unmodelled(mujoco)?;
+        Ok(Description { name, gravity, inertia_from_geoms, total_mass, bodies, unmodelled })
     }
 
     /// `<include>`, `<frame>` and the generators of bodies anywhere, and constraints between
@@ -196,6 +201,35 @@ impl Reader<'_> {
             }
         }
         Ok(gravity)
+    }
+
+    /// The forces beyond the joints' that MuJoCo would apply and kane does not model.
+    fn unmodelled(&self, mujoco: Node) -> Result<Vec<(String, String)>> {
+        let mut found = vec![];
+        for body in mujoco.descendants().filter(|n| n.has_tag_name("body")) {
+            if let Some(g) = body.attribute("gravcomp") {
+                let name = body.attribute("name").unwrap_or("(unnamed)");
+                if self.number(g, &format!("body `{name}`, gravcomp"))?.approx != 0.0 {
+                    found.push((format!("body `{name}`"), format!("gravcomp=\"{g}\" (gravity compensation)")));
+                }
+            }
+        }
+        for option in mujoco.children().filter(|c| c.has_tag_name("option")) {
+            for a in ["density", "viscosity", "wind"] {
+                let Some(v) = option.attribute(a) else { continue };
+                let values = v.split_whitespace().map(|x| self.number(x, &format!("<option {a}>")));
+                if values.collect::<Result<Vec<_>>>()?.iter().any(|x| x.approx != 0.0) {
+                    found.push(("<option>".into(), format!("{a}=\"{v}\" (fluid forces)")));
+                }
+            }
+        }
+        for tendon in mujoco.children().filter(|c| c.has_tag_name("tendon")) {
+            if let Some(t) = tendon.children().find(|c| c.is_element()) {
+                let what = "its springs, dampers and friction".to_string();
+                found.push((format!("<tendon>, <{}>", t.tag_name().name()), what));
+            }
+        }
+        Ok(found)
     }
 
     /// Every body, depth first in file order (MuJoCo's numbering), each with the class its
