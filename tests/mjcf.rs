@@ -2,7 +2,9 @@
 //! recursive algorithms (`mj_fullM`, `mj_rne`, `qacc` of `mj_forward`), on the committed models
 //! of `tests/reference/mjcf/` (the UR5, the panda and a free-floating Solo-12 as MuJoCo writes
 //! them from URDF; dm_control's cheetah, walker and free-floating humanoid, with `<default>`
-//! classes, `childclass`, `euler` in degrees, several joints per body, skew axes), at the 100
+//! classes, `childclass`, `euler` in degrees, several joints per body, skew axes, both with
+//! MuJoCo's inertials written out and as they are, masses from geoms; kane's own models of every
+//! geom shape and of `<frame>`s), at the 100
 //! states of each fixture (`tests/reference/mjcf_mujoco.py`, which documents the conversion of
 //! MuJoCo's free joint to kane's); and the named error each kind of bad file gets.
 //!
@@ -12,8 +14,9 @@
 //! same `f64` quaternion on both sides), so each rounds at some 1e-16 to 1e-15 relative per
 //! operation over a few thousand operations; forward dynamics solves with the mass matrix, which
 //! multiplies that by its condition number (up to some 1e4 for these models: light feet under a
-//! heavy torso). Observed worst (each test prints its own): 2.8e-15 for the mass matrix, the
-//! bias and inverse dynamics of every model, `u'` 8.7e-15 to 7.9e-14 but the humanoid's 1.2e-12;
+//! heavy torso). Observed worst (each test prints its own): 1.5e-14 for the mass matrix, the
+//! bias and inverse dynamics of every model (most under 3e-15), `u'` under 8e-14 but the
+//! humanoid's 1.2e-12;
 //! 1e-10 leaves a margin of 80 on the humanoid's `u'`. A wrong inertia, axis, frame, sign,
 //! convention or joint order shows as 1e-3 or more.
 
@@ -161,6 +164,13 @@ fn humanoid_from_its_geoms_matches_mujoco() {
 #[test]
 fn every_geom_shape_matches_mujoco() {
     against_mujoco("shapes");
+}
+
+/// kane's own model of `<frame>`s (`frames.xml`: nested, rotated, with a `childclass`, placing
+/// bodies and geoms).
+#[test]
+fn frames_match_mujoco() {
+    against_mujoco("frames");
 }
 
 /// The mass matrix and bias of `xml`'s model at a few states: what two spellings of one model
@@ -350,6 +360,11 @@ fn bad_files_are_refused_by_name() {
     says(&refused(&with(UPPER, r#"<geom type="capsule" size="0.1"/>"#)), &["geom `geom0`", "fewer than 2 numbers"]);
     says(&refused(&with(UPPER, r#"<geom type="box" fromto="0 0 0 1 0 0" size="0.1"/>"#)), &["geom `geom0`", "fromto"]);
     says(&refused(&with("<worldbody>", r#"<include file="other.xml"/><worldbody>"#)), &["<include>"]);
+    let framed_joint = with(
+        r#"<joint name="shoulder" axis="0 1 0" pos="0 0 0.1"/>"#,
+        r#"<frame name="f"><joint name="shoulder"/></frame>"#,
+    );
+    says(&refused(&framed_joint), &["<frame name=\"f\">", "<joint>", "belongs in a <body>"]);
     says(
         &refused(&with("</mujoco>", r#"<equality><weld body1="lower"/></equality></mujoco>"#)),
         &["<equality>", "weld"],

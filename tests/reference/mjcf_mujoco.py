@@ -36,7 +36,7 @@ import mujoco
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-MODELS = ["ur5", "panda", "solo12", "cheetah", "walker", "humanoid", "shapes"]
+MODELS = ["ur5", "panda", "solo12", "cheetah", "walker", "humanoid", "shapes", "frames"]
 STATES = 100
 FULL_M = 10
 MASK = (1 << 64) - 1

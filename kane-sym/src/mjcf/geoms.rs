@@ -36,6 +36,17 @@ pub(crate) struct Geom {
 }
 
 impl Geom {
+    /// The geom as placed in its body by the `<frame>`s around it (`outer`), in `f64`.
+    pub(crate) fn placed_in(mut self, outer: Option<&Origin>) -> Geom {
+        let Some(outer) = outer else { return self };
+        let q = outer.quaternion.clone().map_or([1.0, 0.0, 0.0, 0.0], |q| q.map(|v| v.approx));
+        let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let r = crate::tree::mass::quaternion_matrix_f64(&q);
+        self.pos = std::array::from_fn(|i| outer.xyz[i].approx + (0..3).map(|k| r[i][k] * self.pos[k]).sum::<f64>());
+        self.quat = super::orientation::multiply(&q.map(|x| x / n), &self.quat);
+        self
+    }
+
     fn volume(&self) -> f64 {
         use std::f64::consts::PI;
         match &self.shape {

@@ -35,7 +35,9 @@
 //!   `axisangle`, `euler` (with `<compiler angle>`, degrees unless `radian`, MuJoCo's
 //!   default, and `eulerseq`, default `xyz`), `xyaxes` or `zaxis`. The last four become the
 //!   quaternion MuJoCo's compiler makes of them, in `f64`, entering as the shortest decimals of
-//!   its four numbers. A body without joints is welded to its parent (one rigid body, its
+//!   its four numbers. A `<frame>` places what it holds (bodies, geoms, frames) by its own `pos`
+//!   and orientation, composed exactly, and gives it its `childclass`. A body without joints is
+//!   welded to its parent (one rigid body, its
 //!   inertia merged exactly); `<worldbody>` is the fixed ground.
 //! - **Joints**: one coordinate per `hinge` (radians about `axis`, default `0 0 1`, through
 //!   `pos`, both in the body's frame) or `slide` (metres along `axis`), named as the joint
@@ -81,8 +83,8 @@
 //!
 //! Refused with [`KaneError::Mjcf`] naming the element, body, joint or attribute, before anything
 //! is derived ([`Import::check_file`] runs only the checks): malformed XML, a root element
-//! other than `<mujoco>`, `<include>` (one self-contained file is read), `<frame>`,
-//! `<replicate>`, `<composite>`, `<flexcomp>`, `<attach>`, a nonempty `<equality>`, a `ball`
+//! other than `<mujoco>`, `<include>` (one self-contained file is read), a `<frame>` holding a
+//! joint or an inertial element, `<replicate>`, `<composite>`, `<flexcomp>`, `<attach>`, a nonempty `<equality>`, a `ball`
 //! joint (the tree has no spherical joint yet), an unknown joint type, a free joint below the
 //! world, beside other joints in its body or beside another moving body, an undeclared class, a
 //! joint with a nonzero `ref`, a moving body without `<inertial>` whose mass MuJoCo would take

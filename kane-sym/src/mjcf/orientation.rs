@@ -68,7 +68,7 @@ pub(crate) fn z_axis(v: [f64; 3]) -> Option<[f64; 4]> {
 }
 
 /// The Hamilton product `a b` of quaternions `w x y z`.
-fn multiply(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
+pub(crate) fn multiply(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
     [
         a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
         a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],

@@ -63,11 +63,6 @@ pub(crate) struct Description {
     pub(crate) unmodelled: Vec<(String, String)>,
 }
 
-/// The `<body>` children of `node`, in file order.
-fn children<'a, 'i>(node: Node<'a, 'i>) -> Vec<Node<'a, 'i>> {
-    node.children().filter(|c| c.has_tag_name("body")).collect()
-}
-
 /// The `<compiler>` settings the dynamics depend on.
 #[derive(Clone, Debug)]
 pub(crate) struct Compiler {
@@ -80,6 +75,28 @@ pub(crate) struct Compiler {
     pub(crate) total_mass: Option<Value>,
 }
 
+/// `inner` placed in `outer`: the placement of `outer ∘ inner`, exactly.
+fn compose(outer: &Origin, inner: &Origin) -> Origin {
+    let xyz = outer.place(&inner.xyz);
+    let one = || [Value::one(), Value::zero(), Value::zero(), Value::zero()];
+    let (a, b) = (outer.quaternion.clone().unwrap_or_else(one), inner.quaternion.clone().unwrap_or_else(one));
+    let product = |i: usize, j: usize| Value { exact: &a[i].exact * &b[j].exact, approx: a[i].approx * b[j].approx };
+    let sum = |terms: [(f64, usize, usize); 4]| {
+        terms.iter().fold(Value::zero(), |s, &(sign, i, j)| {
+            let p = product(i, j);
+            if sign > 0.0 { s.add(&p) } else { s.sub(&p) }
+        })
+    };
+    let q = [
+        sum([(1.0, 0, 0), (-1.0, 1, 1), (-1.0, 2, 2), (-1.0, 3, 3)]),
+        sum([(1.0, 0, 1), (1.0, 1, 0), (1.0, 2, 3), (-1.0, 3, 2)]),
+        sum([(1.0, 0, 2), (-1.0, 1, 3), (1.0, 2, 0), (1.0, 3, 1)]),
+        sum([(1.0, 0, 3), (1.0, 1, 2), (-1.0, 2, 1), (1.0, 3, 0)]),
+    ];
+    let rotated = outer.quaternion.is_some() || inner.quaternion.is_some();
+    Origin { xyz, quaternion: rotated.then_some(q), ..Origin::identity() }
+}
+
 /// Where errors are reported: the file's name.
 pub(crate) struct Reader<'a> {
     pub(crate) source: &'a str,
@@ -87,7 +104,14 @@ pub(crate) struct Reader<'a> {
 
 /// Elements that make bodies or joints in ways kane does not read: refused by name rather
 /// than passed over.
-const REFUSED: [&str; 6] = ["include", "frame", "replicate", "composite", "flexcomp", "attach"];
+const REFUSED: [&str; 5] = ["include", "replicate", "composite", "flexcomp", "attach"];
+
+/// The deepest nesting of `<frame>` elements read.
+const MAX_FRAME_DEPTH: usize = 64;
+
+/// An element of a body (or of the world) with the `<frame>`s it sits in: their composed
+/// placement in the body's frame (`None` for none), and the class its contents take.
+type Framed<'a, 'i> = (Node<'a, 'i>, Option<Origin>, String);
 
 impl Reader<'_> {
     pub(crate) fn error(&self, at: impl Into<String>, problem: impl Into<String>) -> KaneError {
@@ -247,11 +271,12 @@ impl Reader<'_> {
                 );
             }
         }
-        let mut stack: Vec<(Node, Option<usize>, String)> = vec![];
+        let mut stack: Vec<(Node, Option<usize>, Option<Origin>, String)> = vec![];
         for world in worlds.iter().rev() {
-            stack.extend(children(*world).into_iter().rev().map(|b| (b, None, "main".to_string())));
+            let framed = self.framed(*world, "body", "main", defaults, angles, 0)?;
+            stack.extend(framed.into_iter().rev().map(|(b, f, c)| (b, None, f, c)));
         }
-        while let Some((node, parent, class)) = stack.pop() {
+        while let Some((node, parent, outer, class)) = stack.pop() {
             let index = bodies.len();
             let name = node.attribute("name").map_or_else(|| format!("body{}", index + 1), str::to_string);
             let at = format!("body `{name}`");
@@ -267,20 +292,67 @@ impl Reader<'_> {
                 body_joints.push(self.joint(j, defaults, &class, joints, &at)?);
                 joints += 1;
             }
-            let frame = self.frame(node, angles, &at)?;
+            let frame = match outer {
+                Some(outer) => compose(&outer, &self.frame(node, angles, &at)?),
+                None => self.frame(node, angles, &at)?,
+            };
             let inertial = match node.children().find(|c| c.has_tag_name("inertial")) {
                 Some(i) => Some(self.inertial(i, angles, &at)?),
                 None => None,
             };
             let mut geoms = vec![];
-            for g in node.children().filter(|c| c.has_tag_name("geom")) {
-                geoms.extend(self.geom(g, defaults, &class, compiler, geom_count, &at)?);
+            for (g, outer, class) in self.framed(node, "geom", &class, defaults, angles, 0)? {
+                let geom = self.geom(g, defaults, &class, compiler, geom_count, &at)?;
+                geoms.extend(geom.map(|g| g.placed_in(outer.as_ref())));
                 geom_count += 1;
             }
             bodies.push(Body { name, parent, frame, joints: body_joints, inertial, geoms });
-            stack.extend(children(node).into_iter().rev().map(|b| (b, Some(index), class.clone())));
+            let framed = self.framed(node, "body", &class, defaults, angles, 0)?;
+            stack.extend(framed.into_iter().rev().map(|(b, f, c)| (b, Some(index), f, c)));
         }
         Ok(bodies)
+    }
+
+    /// The `tag` elements of `node` in file order, looking through `<frame>`s (each placing its
+    /// contents by its `pos` and orientation, and giving them its `childclass`).
+    fn framed<'a, 'i>(
+        &self,
+        node: Node<'a, 'i>,
+        tag: &str,
+        class: &str,
+        defaults: &Defaults,
+        angles: &Angles,
+        depth: usize,
+    ) -> Result<Vec<Framed<'a, 'i>>> {
+        let mut out = vec![];
+        for child in node.children().filter(|c| c.is_element()) {
+            if child.has_tag_name(tag) {
+                out.push((child, None, class.to_string()));
+            } else if child.has_tag_name("frame") {
+                let at =
+                    format!("<frame{}>", child.attribute("name").map(|n| format!(" name=\"{n}\"")).unwrap_or_default());
+                if depth >= MAX_FRAME_DEPTH {
+                    return Err(self.error(at, format!("is nested more than {MAX_FRAME_DEPTH} frames deep")));
+                }
+                if let Some(j) =
+                    child.children().find(|c| ["joint", "freejoint", "inertial"].iter().any(|t| c.has_tag_name(*t)))
+                {
+                    return Err(self.error(at, format!("holds a <{}>, which belongs in a <body>", j.tag_name().name())));
+                }
+                let class = match child.attribute("childclass") {
+                    Some(c) => {
+                        defaults.check_class(self, c, &at)?;
+                        c
+                    }
+                    None => class,
+                };
+                let here = self.frame(child, angles, &at)?;
+                for (n, inner, c) in self.framed(child, tag, class, defaults, angles, depth + 1)? {
+                    out.push((n, Some(inner.map_or_else(|| here.clone(), |i| compose(&here, &i))), c));
+                }
+            }
+        }
+        Ok(out)
     }
 
     /// A `<joint>` (its class's defaults under its own attributes) or `<freejoint>`.

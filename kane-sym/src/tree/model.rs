@@ -49,6 +49,11 @@ impl Value {
         Ok(Value { exact: exact.to_atom(), approx })
     }
 
+    /// `self + other`, exactly.
+    pub(crate) fn add(&self, other: &Value) -> Value {
+        Value { exact: &self.exact + &other.exact, approx: self.approx + other.approx }
+    }
+
     /// `self - other`, exactly.
     pub(crate) fn sub(&self, other: &Value) -> Value {
         Value { exact: &self.exact - &other.exact, approx: self.approx - other.approx }
