@@ -446,15 +446,21 @@ fn usage_errors_have_their_code_and_help_lists_the_codes() {
     }
     // kane derive's forms: one, by a known name, and only for a robot.
     let urdf = format!("{}/../robots/urdf/ur5.urdf", env!("CARGO_MANIFEST_DIR"));
+    let mjcf = format!("{}/../tests/reference/mjcf/walker.xml", env!("CARGO_MANIFEST_DIR"));
     for (args, says) in [
         (vec!["--urdf", &urdf, "--out", "/nonexistent", "--recursive", "--form", "articulated"], "two forms"),
         (
             vec!["--urdf", &urdf, "--out", "/nonexistent", "--form", "fastest"],
             "invalid value 'fastest' for '--form <FORM>'",
         ),
-        (vec!["paper_ex1", "--out", "/nonexistent", "--form", "dense"], "apply to --urdf robots"),
+        (vec!["paper_ex1", "--out", "/nonexistent", "--form", "dense"], "apply to --urdf and --mjcf robots"),
         // Contact sets: for a robot, without a form of their own to choose, outputs they have.
-        (vec!["paper_ex1", "--out", "/nonexistent", "--contacts", "tool0"], "--contacts applies to --urdf robots"),
+        (vec!["paper_ex1", "--out", "/nonexistent", "--contacts", "tool0"], "--contacts applies to --urdf and --mjcf"),
+        // MJCF: what only URDF reads, and the other way round.
+        (vec!["--mjcf", &mjcf, "--out", "/nonexistent", "--floating"], "--floating does not apply to --mjcf"),
+        (vec!["--mjcf", &mjcf, "--out", "/nonexistent", "--mimic", "independent"], "does not apply to --mjcf"),
+        (vec!["--urdf", &urdf, "--out", "/nonexistent", "--ignore-passive"], "--ignore-passive applies to --mjcf"),
+        (vec!["--urdf", &urdf, "--mjcf", &mjcf, "--out", "/nonexistent"], "cannot be used with"),
         (vec!["--urdf", &urdf, "--out", "/nonexistent", "--contact-set", "held"], "give --contacts too"),
         (vec!["--urdf", &urdf, "--out", "/nonexistent", "--spare", "tool0"], "give --contacts too"),
         (
@@ -781,5 +787,31 @@ fn a_terminal_shows_the_derivations_stages_unless_quiet() {
     }
     let quiet = on_a_terminal("--quiet").unwrap();
     assert!(!quiet.contains("kane derive: "), "progress despite --quiet: {quiet:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `kane derive --mjcf`: a MuJoCo model read into the tree and derived like a URDF robot, the
+/// module named after the model, its banner naming the command; `--check` reads it and
+/// writes nothing; passive forces kane does not model (dm_control's walker has armature) are
+/// refused by name (exit 1) unless `--ignore-passive`.
+#[test]
+fn derive_reads_a_mujoco_model() {
+    let walker = format!("{}/../tests/reference/mjcf/walker.xml", env!("CARGO_MANIFEST_DIR"));
+    let refused = kane("derive").args(["--mjcf", &walker, "--check"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), exit_code(kane_cli::exit::INPUT), "{stderr}");
+    assert!(stderr.contains("walker.xml") && stderr.contains("armature"), "the error names the file and why: {stderr}");
+    let check = kane("derive").args(["--mjcf", &walker, "--check", "--ignore-passive"]).output().unwrap();
+    assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stderr));
+
+    let dir = std::env::temp_dir().join(format!("kane-derive-mjcf-{}", std::process::id()));
+    let args = ["--mjcf", &walker, "--ignore-passive", "--outputs", "u_dot,mass_matrix", "--out"];
+    let out = kane("derive").args(args).arg(&dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let modules: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    assert_eq!(modules.len(), 1, "{modules:?}");
+    let source = std::fs::read_to_string(&modules[0]).unwrap();
+    assert!(source.contains("pub fn mass_matrix("), "the outputs asked for");
+    assert!(source.contains(&format!("kane derive --mjcf {walker}")), "the banner names the command");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -1,4 +1,4 @@
-//! `kane derive`: derive a zoo model or a URDF robot, write its generated module to
+//! `kane derive`: derive a zoo model or a URDF or MJCF robot, write its generated module to
 //! `<dir>/<model>.rs`, a JSON report (timings, operation counts) and its equations as Markdown.
 //!
 //! `kane derive <model> --out <dir> [--report <file>] [--markdown <file>]`: a zoo model.
@@ -10,6 +10,10 @@
 //! `--mimic independent` gives a `<mimic>` joint a coordinate of its own (Pinocchio's default
 //! reading; without it such a file is refused). `--check` runs only the checks every form
 //! runs before deriving (`Import::check_file`) and writes nothing.
+//! `kane derive --mjcf <file> ...`: a MuJoCo model instead (`kane_sym::mjcf`; its free joint,
+//! if any, floats it, so `--floating` and `--mimic` do not apply; `--ignore-passive` derives
+//! it without the passive forces MuJoCo adds, which are otherwise refused by name); every
+//! other robot flag applies as to a URDF robot.
 //! `--contacts FL_FOOT,FR_FOOT,...` (point contacts at the frames' origins; `frame:6d` for a
 //! rigid one) derives the robot held by that contact set instead (`Tree::derive_contacts`),
 //! the module `<robot>_<set>` with `--contact-set <set>` (default `contacts`); `--spare
@@ -74,12 +78,19 @@ fn outputs(list: &str) -> Result<Options, String> {
 #[derive(clap::Args, Debug)]
 #[command(after_help = after_help())]
 pub struct Args {
-    /// A zoo model (listed below), or none with --urdf.
+    /// A zoo model (listed below), or none with --urdf or --mjcf.
     #[arg(value_name = "MODEL")]
     model: Option<String>,
     /// A URDF robot to derive instead of a zoo model.
     #[arg(long, value_name = "FILE")]
     urdf: Option<PathBuf>,
+    /// A MuJoCo (MJCF) robot to derive instead of a zoo model.
+    #[arg(long, value_name = "FILE", conflicts_with = "urdf")]
+    mjcf: Option<PathBuf>,
+    /// MJCF: leave out the passive forces kane does not model (armature, springs, friction
+    /// loss, damping) instead of refusing the file.
+    #[arg(long = "ignore-passive")]
+    ignore_passive: bool,
     /// The directory the module `<model>.rs` is written to.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
@@ -152,6 +163,7 @@ fn after_help() -> String {
         "kane derive --urdf robots/urdf/ur5.urdf --out src/generated --outputs u_dot,mass_matrix",
         "kane derive --urdf robots/urdf/solo12.urdf --floating --contacts FL_FOOT,FR_FOOT --out src/generated",
         "kane derive --urdf robots/urdf/ur5.urdf --check",
+        "kane derive --mjcf walker.xml --out src/generated --outputs u_dot,mass_matrix",
     ]);
     format!(
         "Every output is computed before the first is written; nothing goes to stdout.\n\n\
@@ -161,7 +173,30 @@ fn after_help() -> String {
     )
 }
 
+/// Where a robot is read from: the flag that named it and the file.
+#[derive(Clone, Copy)]
+enum Robot<'a> {
+    Urdf(&'a Path),
+    Mjcf(&'a Path),
+}
+
+impl Robot<'_> {
+    /// `--urdf <file>` or `--mjcf <file>`, for the generated file's banner.
+    fn flag(self) -> String {
+        match self {
+            Robot::Urdf(f) => format!("--urdf {}", f.display()),
+            Robot::Mjcf(f) => format!("--mjcf {}", f.display()),
+        }
+    }
+}
+
 impl Args {
+    /// The robot file, if one is given (`--urdf` and `--mjcf` exclude each other).
+    fn robot(&self) -> Option<Robot<'_>> {
+        let urdf = self.urdf.as_deref().map(Robot::Urdf);
+        urdf.or(self.mjcf.as_deref().map(Robot::Mjcf))
+    }
+
     /// The form asked for by --form or --recursive.
     fn form(&self) -> Result<Option<Form>, String> {
         let form = self.form.map(|f| match f {
@@ -192,8 +227,8 @@ impl Args {
 fn check_flags(a: &Args) -> Result<(), String> {
     let form = a.form()?;
     let writes = a.out.is_some() || a.markdown.is_some() || a.report.is_some();
-    if a.check && (writes || a.list.is_some() || form.is_some() || a.symbolic || a.urdf.is_none()) {
-        return Err("--check runs on a --urdf file the checks every form shares and writes nothing: \
+    if a.check && (writes || a.list.is_some() || form.is_some() || a.symbolic || a.robot().is_none()) {
+        return Err("--check runs on a --urdf or --mjcf file the checks every form shares and writes nothing: \
                     --out, --markdown, --report, --outputs, --form, --recursive and --symbolic-inertia do not apply"
             .into());
     }
@@ -204,14 +239,30 @@ fn check_flags(a: &Args) -> Result<(), String> {
         return Err("--report describes the module: it needs --out".into());
     }
     check_contact_flags(a, form)?;
-    match (&a.model, &a.urdf) {
-        (Some(_), None) if a.contacts.is_some() => Err("--contacts applies to --urdf robots".into()),
-        (Some(_), Some(_)) => Err("give a zoo model or --urdf, not both".into()),
-        (None, None) => Err("give a zoo model or --urdf <file> (kane derive --help lists the usage)".into()),
-        (Some(_), None) if a.list.is_some() || a.floating || form.is_some() || a.symbolic || a.mimic.is_some() => {
-            Err("--outputs, --floating, --form, --recursive, --symbolic-inertia and --mimic apply to --urdf robots"
-                .into())
+    check_mjcf_flags(a)?;
+    match (&a.model, a.robot()) {
+        (Some(_), None) if a.contacts.is_some() => Err("--contacts applies to --urdf and --mjcf robots".into()),
+        (Some(_), Some(_)) => Err("give a zoo model or a robot file (--urdf, --mjcf), not both".into()),
+        (None, None) => Err("give a zoo model, --urdf <file> or --mjcf <file> (kane derive --help lists the usage)".into()),
+        (Some(_), None) if a.list.is_some() || a.floating || form.is_some() || a.symbolic || a.mimic.is_some() => Err(
+            "--outputs, --floating, --form, --recursive, --symbolic-inertia and --mimic apply to --urdf and --mjcf robots"
+                .into(),
+        ),
+        _ => Ok(()),
+    }
+}
+
+/// The flags only one robot format reads, refused with the other.
+fn check_mjcf_flags(a: &Args) -> Result<(), String> {
+    match a.robot() {
+        Some(Robot::Mjcf(_)) if a.floating => {
+            Err("--floating does not apply to --mjcf: the file's free joint, if it has one, floats the robot".into())
         }
+        Some(Robot::Mjcf(_)) if a.mimic.is_some() => {
+            Err("--mimic reads URDF's <mimic>: it does not apply to --mjcf".into())
+        }
+        Some(Robot::Mjcf(_)) => Ok(()),
+        _ if a.ignore_passive => Err("--ignore-passive applies to --mjcf robots".into()),
         _ => Ok(()),
     }
 }
@@ -258,19 +309,17 @@ fn derive_model(a: &Args, progress: kane_sym::progress::Progress) -> Result<(Der
         options.codegen.command(format!("kane derive {model}"));
         return Ok((derive(&system, &options).map_err(|e| e.to_string())?, system.name().to_string(), options));
     }
-    let file = a.urdf.as_ref().expect("check_flags asks for a model or a URDF file");
-    let import = import(a);
+    let robot = a.robot().expect("check_flags asks for a model or a robot file");
     if let Some(spec) = &a.contacts {
-        return derive_contacts(a, file, &import, spec, progress);
+        return derive_contacts(a, robot, spec, progress);
     }
     let default = "u_dot,inverse_dynamics,mass_matrix,bias,gravity,forward_kinematics,frame_jacobian,energy";
     let mut options = outputs(a.list.as_deref().unwrap_or(default))?;
     options.progress = progress;
     let form = a.form()?;
     let flag = form.map(|f| format!(" --form {}", form_name(f))).unwrap_or_default();
-    options.codegen.command(format!("kane derive --urdf {}{flag}", file.display()));
-    let derived = import.tree_file(file).and_then(|tree| tree.derive(form.unwrap_or_default(), &options));
-    let derived = derived.map_err(|e| e.to_string())?;
+    options.codegen.command(format!("kane derive {}{flag}", robot.flag()));
+    let derived = tree(a, robot)?.derive(form.unwrap_or_default(), &options).map_err(|e| e.to_string())?;
     let model = derived.equations().name.clone();
     Ok((derived, model, options))
 }
@@ -281,8 +330,7 @@ const CONTACT_OUTPUTS: [&str; 2] = ["u_dot", "energy"];
 /// `--contacts`: the robot held by the contact set, with the outputs a contact set has.
 fn derive_contacts(
     a: &Args,
-    file: &Path,
-    import: &kane_sym::urdf::Import,
+    robot: Robot<'_>,
     spec: &str,
     progress: kane_sym::progress::Progress,
 ) -> Result<(Derived, String, Options), String> {
@@ -291,16 +339,17 @@ fn derive_contacts(
         options.energy = list.split(',').any(|n| n.trim() == "energy");
     }
     let set_name = a.contact_set.as_deref().unwrap_or("contacts");
-    options.codegen.command(format!("kane derive --urdf {} --contacts {spec}", file.display()));
+    options.codegen.command(format!("kane derive {} --contacts {spec}", robot.flag()));
     let contacts: Result<Vec<_>, _> = spec.split(',').map(str::trim).map(kane_sym::tree::Contact::parse).collect();
     let contacts = contacts.map_err(|e| e.to_string())?;
-    let derived = import.tree_file(file).and_then(|tree| {
+    let tree = tree(a, robot)?;
+    let derived = {
         let set = match &a.spare {
             Some(frame) => tree.contact_set_sparing(set_name, &contacts, frame),
             None => tree.contact_set(set_name, &contacts),
         };
         set.and_then(|set| tree.derive_contacts(&set, &options))
-    });
+    };
     let derived = derived.map_err(|e| e.to_string())?;
     let model = derived.equations().name.clone();
     Ok((derived, model, options))
@@ -321,6 +370,26 @@ fn import(a: &Args) -> kane_sym::urdf::Import {
     let mut import = kane_sym::urdf::Import::new();
     import.floating_base(a.floating).symbolic_inertia(a.symbolic).mimic(a.mimic().unwrap_or_default());
     import
+}
+
+/// The MJCF import the flags ask for.
+fn mjcf_import(a: &Args) -> kane_sym::mjcf::Import {
+    let mut import = kane_sym::mjcf::Import::new();
+    import.ignore_passive(a.ignore_passive);
+    import
+}
+
+/// The robot's tree, read as the flags ask (`--symbolic-inertia` names each link's inertial
+/// parameters in either format).
+fn tree(a: &Args, robot: Robot<'_>) -> Result<kane_sym::tree::Tree, String> {
+    let tree = match robot {
+        Robot::Urdf(file) => import(a).tree_file(file),
+        Robot::Mjcf(file) => mjcf_import(a).tree_file(file).map(|mut tree| {
+            tree.name_inertial_parameters(a.symbolic);
+            tree
+        }),
+    };
+    tree.map_err(|e| e.to_string())
 }
 
 /// The JSON report of the module `g` written to `path` (timings up to now, operation counts).
@@ -351,12 +420,15 @@ fn report(model: &str, path: &Path, g: &Generated, t0: Instant) -> String {
 pub fn run(a: Args, quiet: bool) -> Result<(), Failure> {
     let t0 = Instant::now();
     check_flags(&a).map_err(Failure::usage)?;
-    if let (true, Some(file)) = (a.check, &a.urdf) {
-        return Ok(import(&a).check_file(file).map_err(|e| e.to_string())?);
+    match (a.check, a.robot()) {
+        (true, Some(Robot::Urdf(file))) => return Ok(import(&a).check_file(file).map_err(|e| e.to_string())?),
+        (true, Some(Robot::Mjcf(file))) => return Ok(mjcf_import(&a).check_file(file).map_err(|e| e.to_string())?),
+        _ => {}
     }
     check_outputs(&a).map_err(unwritable)?;
     let bar = crate::progress::spinner(quiet, "kane derive");
-    let label = a.model.clone().unwrap_or_else(|| a.urdf.as_ref().map(|f| f.display().to_string()).unwrap_or_default());
+    let file = a.urdf.as_ref().or(a.mjcf.as_ref());
+    let label = a.model.clone().unwrap_or_else(|| file.map(|f| f.display().to_string()).unwrap_or_default());
     bar.set_message(format!("{label}: starting"));
     let (derived, model, options) = derive_model(&a, crate::progress::Stages::progress(&bar, label))?;
     let mut files: Vec<(PathBuf, String)> = Vec::new();
