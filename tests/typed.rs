@@ -154,3 +154,35 @@ fn one_controller_runs_on_every_robot() {
     check_round_trip(&ur5::Model, 2);
     check_round_trip(&solo12_floating::Model, 3);
 }
+
+/// A contact set's functions (Eq. 96's forces in closed form, the cones, the impact) and a
+/// constrained zoo model's generalized constraint forces, at the nalgebra boundary: what the
+/// module's functions compute, exactly (the same computation).
+#[test]
+fn the_contact_and_constraint_traits_hand_out_the_functions_values() {
+    use kane_robots::solo12_floating_four_feet as feet;
+    use kane_runtime::typed::{ConstraintForces, ContactForces, FrictionConeRatios, Impact};
+    let (m, mut rng) = (feet::Model, Rng(42));
+    let (q, u) = state::<19, 18>(&mut rng);
+    let p = SVector::<f64, 12>::from_fn(|_, _| rng.range(-0.3, 0.3));
+    let w = SVector::<f64, 18>::from_fn(|_, _| rng.range(-2.0, 2.0));
+    let (qa, ua, pa, wa): ([f64; 19], [f64; 18], [f64; 12], [f64; 18]) = (q.into(), u.into(), p.into(), w.into());
+    let (mut forces, mut ratios, mut after, mut impulses) = ([0.0; 12], [0.0; 4], [0.0; 18], [0.0; 12]);
+    feet::contact_forces(0.0, &qa, &ua, &pa, &wa, &mut forces).unwrap();
+    feet::friction_cone_ratios(0.0, &qa, &ua, &pa, &wa, &mut ratios).unwrap();
+    feet::impact(0.0, &qa, &ua, &pa, &mut after).unwrap();
+    feet::contact_impulses(0.0, &qa, &ua, &pa, &mut impulses).unwrap();
+    assert_eq!(m.contact_forces(0.0, &q, &u, &p, &w).unwrap(), SVector::from(forces));
+    assert_eq!(m.friction_cone_ratios(0.0, &q, &u, &p, &w).unwrap(), SVector::from(ratios));
+    assert_eq!(m.impact(0.0, &q, &u, &p).unwrap(), SVector::from(after));
+    assert_eq!(m.contact_impulses(0.0, &q, &u, &p).unwrap(), SVector::from(impulses));
+
+    use kane_runtime::models::four_bar as bar;
+    let q = SVector::<f64, 3>::from([0.4, 1.1, -0.7]);
+    let u = SVector::<f64, 3>::from([0.3, -0.2, 0.5]);
+    let a = SVector::<f64, 3>::from([1.0, 2.0, -1.0]);
+    let p = SVector::<f64, 7>::from([1.0, 1.2, 1.5, 2.0, 1.0, 0.7, 0.5]);
+    let mut fc = [0.0; 3];
+    bar::constraint_forces(0.0, &q.into(), &u.into(), &a.into(), &p.into(), &[], &mut fc).unwrap();
+    assert_eq!(bar::Model.constraint_forces(0.0, &q, &u, &a, &p, &SVector::zeros()).unwrap(), SVector::from(fc));
+}

@@ -12664,3 +12664,70 @@ impl kane_runtime::typed::Dynamics<NQ, NU, NP, NW> for Model {
         u_dot(t, q, u, p, w, out)
     }
 }
+
+impl kane_runtime::typed::ConstraintForces<NQ, NU, NP, NW> for Model {
+    fn constraint_forces_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        u_dot: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        out: &mut [f64; NU],
+    ) -> Result<(), EvalError> {
+        constraint_forces(t, q, u, u_dot, p, w, out)
+    }
+}
+
+impl kane_runtime::typed::ContactForces<NQ, NU, NP, NW, N_CONTACT_FORCES> for Model {
+    fn contact_forces_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        out: &mut [f64; N_CONTACT_FORCES],
+    ) -> Result<(), EvalError> {
+        contact_forces(t, q, u, p, w, out)
+    }
+}
+
+impl kane_runtime::typed::FrictionConeRatios<NQ, NU, NP, NW, N_POINT_CONTACTS>
+for Model {
+    fn friction_cone_ratios_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        out: &mut [f64; N_POINT_CONTACTS],
+    ) -> Result<(), EvalError> {
+        friction_cone_ratios(t, q, u, p, w, out)
+    }
+}
+
+impl kane_runtime::typed::Impact<NQ, NU, NP, NW, N_CONTACT_FORCES> for Model {
+    fn impact_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        out: &mut [f64; NU],
+    ) -> Result<(), EvalError> {
+        impact(t, q, u, p, out)
+    }
+    fn contact_impulses_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        out: &mut [f64; N_CONTACT_FORCES],
+    ) -> Result<(), EvalError> {
+        contact_impulses(t, q, u, p, out)
+    }
+}

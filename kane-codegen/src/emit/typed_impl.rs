@@ -94,22 +94,56 @@ fn backings(ty: &Ident, flat: &TokenStream, flat3: &TokenStream) -> Vec<Backing>
                 fn frame_acceleration_bias_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], out: &mut [[#ty; 6]; NF]) -> Result<(), EvalError> { frame_acceleration_bias(t, q, u, p, #flat(out, "out")?) }
             },
         ),
+        one(
+            "constraint_forces",
+            quote! {
+                fn constraint_forces_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], u_dot: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; NU]) -> Result<(), EvalError> { constraint_forces(t, q, u, u_dot, p, w, out) }
+            },
+        ),
+        one(
+            "contact_forces",
+            quote! {
+                fn contact_forces_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; N_CONTACT_FORCES]) -> Result<(), EvalError> { contact_forces(t, q, u, p, w, out) }
+            },
+        ),
+        one(
+            "friction_cone_ratios",
+            quote! {
+                fn friction_cone_ratios_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], out: &mut [#ty; N_POINT_CONTACTS]) -> Result<(), EvalError> { friction_cone_ratios(t, q, u, p, w, out) }
+            },
+        ),
+        one(
+            "impact",
+            quote! {
+                fn impact_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], out: &mut [#ty; NU]) -> Result<(), EvalError> { impact(t, q, u, p, out) }
+            },
+        ),
+        one(
+            "contact_impulses",
+            quote! {
+                fn contact_impulses_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], out: &mut [#ty; N_CONTACT_FORCES]) -> Result<(), EvalError> { contact_impulses(t, q, u, p, out) }
+            },
+        ),
     ]
 }
 
-/// Each trait, with the functions it needs (all of them, or it is not implemented) and
-/// whether the frames' count is one of its sizes.
-const TRAITS: [(&str, &[&str], bool); 10] = [
-    ("Dynamics", &["q_dot", "u_dot"], false),
-    ("MassMatrix", &["mass_matrix"], false),
-    ("MassMatrixInverse", &["mass_matrix_inverse"], false),
-    ("Bias", &["bias"], false),
-    ("Gravity", &["gravity"], false),
-    ("InverseDynamics", &["inverse_dynamics"], false),
-    ("InverseDynamicsDerivatives", &["inverse_dynamics_derivatives"], false),
-    ("UDotDerivatives", &["u_dot_derivatives"], false),
-    ("ForwardKinematics", &["forward_kinematics"], true),
-    ("FrameJacobian", &["frame_jacobian", "frame_acceleration_bias"], true),
+/// Each trait, with the functions it needs (all of them, or it is not implemented) and the
+/// module constant its last size is, if it has one beyond `NQ, NU, NP, NW`.
+const TRAITS: [(&str, &[&str], Option<&str>); 14] = [
+    ("Dynamics", &["q_dot", "u_dot"], None),
+    ("MassMatrix", &["mass_matrix"], None),
+    ("MassMatrixInverse", &["mass_matrix_inverse"], None),
+    ("Bias", &["bias"], None),
+    ("Gravity", &["gravity"], None),
+    ("InverseDynamics", &["inverse_dynamics"], None),
+    ("InverseDynamicsDerivatives", &["inverse_dynamics_derivatives"], None),
+    ("UDotDerivatives", &["u_dot_derivatives"], None),
+    ("ForwardKinematics", &["forward_kinematics"], Some("NF")),
+    ("FrameJacobian", &["frame_jacobian", "frame_acceleration_bias"], Some("NF")),
+    ("ConstraintForces", &["constraint_forces"], None),
+    ("ContactForces", &["contact_forces"], Some("N_CONTACT_FORCES")),
+    ("FrictionConeRatios", &["friction_cone_ratios"], Some("N_POINT_CONTACTS")),
+    ("Impact", &["impact", "contact_impulses"], Some("N_CONTACT_FORCES")),
 ];
 
 /// `impl Precision` and the impl of every trait whose functions are all among `fns`, for the
@@ -121,13 +155,16 @@ pub(super) fn typed_impls(rt: &TokenStream, ty: &Ident, fns: &[EmittedFn]) -> To
     let mut items = quote! {
         impl #rt::typed::Precision for Model { type Real = #ty; }
     };
-    for (name, functions, frames) in TRAITS {
+    for (name, functions, last) in TRAITS {
         if !functions.iter().all(|f| has(f)) {
             continue;
         }
         let methods = functions.iter().map(|f| &backings.iter().find(|b| b.function == *f).expect("a backing").method);
         let trait_ = quote::format_ident!("{name}");
-        let sizes = if frames { quote!(NQ, NU, NP, NW, NF) } else { quote!(NQ, NU, NP, NW) };
+        let sizes = match last.map(|c| quote::format_ident!("{c}")) {
+            Some(c) => quote!(NQ, NU, NP, NW, #c),
+            None => quote!(NQ, NU, NP, NW),
+        };
         items.extend(quote! {
             impl #rt::typed::#trait_<#sizes> for Model { #(#methods)* }
         });

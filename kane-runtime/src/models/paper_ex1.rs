@@ -805,3 +805,18 @@ impl crate::typed::Dynamics<NQ, NU, NP, NW> for Model {
         u_dot(t, q, u, p, w, out)
     }
 }
+
+impl crate::typed::ConstraintForces<NQ, NU, NP, NW> for Model {
+    fn constraint_forces_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        u_dot: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        out: &mut [f64; NU],
+    ) -> Result<(), EvalError> {
+        constraint_forces(t, q, u, u_dot, p, w, out)
+    }
+}

@@ -12,7 +12,8 @@
 //! not implemented: a controller that needs it does not compile against that module.
 //!
 //! Every trait takes the module's sizes as its const parameters in one order,
-//! `<NQ, NU, NP, NW>` (coordinates, speeds, parameters, inputs; the frame traits add `NF`), so
+//! `<NQ, NU, NP, NW>` (coordinates, speeds, parameters, inputs; the frame traits add `NF`, a
+//! contact set's `N_CONTACT_FORCES` or `N_POINT_CONTACTS`), so
 //! bounds read alike: `M: Dynamics<7, 7, 0, 7> + MassMatrix<7, 7, 0, 7>`.
 //!
 //! Each method comes in two forms:
@@ -26,8 +27,8 @@
 //! ([`EvalError::NonFinite`](crate::EvalError)); on an error the `_into` outputs keep what
 //! they held.
 //!
-//! The names `q_dot` and `u_dot` are [`Model`](crate::Model)'s too: code that imports both
-//! `Model` and [`Dynamics`] calls `Dynamics::u_dot(&m, ..)` by its trait.
+//! The names `q_dot`, `u_dot` and `constraint_forces` are [`Model`](crate::Model)'s too: code
+//! that imports both `Model` and a typed trait calls `Dynamics::u_dot(&m, ..)` by its trait.
 //!
 //! ```
 //! use kane_runtime::typed::{Dynamics, MassMatrix, Precision};
@@ -103,12 +104,14 @@ assert_eq!(inertial_power(&Point, (&one(0.0), &one(3.0)), &one(2.0), &one(1.0)).
 "#
 )]
 
+mod contacts;
 mod derivatives;
 mod frames;
 mod joint_space;
 #[cfg(feature = "nalgebra")]
 mod nalgebra;
 
+pub use contacts::{ConstraintForces, ContactForces, FrictionConeRatios, Impact};
 pub use derivatives::{InverseDynamicsDerivatives, UDotDerivatives};
 pub use frames::{ForwardKinematics, FrameJacobian};
 pub use joint_space::{Bias, Gravity, InverseDynamics, MassMatrix, MassMatrixInverse};
