@@ -4,8 +4,8 @@
 //! same user that touches it while another is alive aborts (SIGABRT), whatever its environment
 //! says. Cargo runs build scripts in parallel and users start several `kane-derive` runs at
 //! once, so every kane entry point that can reach Symbolica ([`System::new`](crate::System::new),
-//! the URDF importer's terminal calls, [`number`](crate::number), [`Number::to_atom`](crate::Number::to_atom),
-//! the zoo through them) calls [`acquire`] first: an exclusive OS file lock, held until the
+//! [`number`](crate::number), [`Number::to_atom`](crate::Number::to_atom), a tree's dense
+//! form, the zoo through them) calls [`acquire`] first: an exclusive OS file lock, held until the
 //! process exits. A second process blocks there, says once on stderr what it waits for, and
 //! proceeds when the first is done.
 //!

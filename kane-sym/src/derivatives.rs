@@ -3,11 +3,16 @@
 //! mode on its closed-form `u'`. A tree's recursive forms build theirs from the inverse
 //! dynamics instead (`tree/derivatives.rs`).
 
+#[cfg(feature = "cas")]
 use crate::error::{KaneError, Result};
-use kane_codegen::{Accelerations, Equations, NodeId, OutArray, Output, Reads, Var, VarKind};
+#[cfg(feature = "cas")]
+use kane_codegen::{Accelerations, Equations, Var, VarKind};
+use kane_codegen::{NodeId, OutArray, Output, Reads};
 
+#[cfg(feature = "cas")]
 const SYSTEM_U_DOT_DERIVATIVES_DOC: &str = "The forward dynamics' Jacobians at `(q, u, w)`: `∂u'/∂q` (`NU × NQ`), `∂u'/∂u` (`NU × NU`) and\n`∂u'/∂w` (`NU × NW`), row-major (row: the acceleration, in the order of [`SPEEDS`]; column: the\ncoordinate, the speed or the input): exact derivatives of the closed-form [`u_dot`].";
 
+#[cfg(feature = "cas")]
 /// `u_dot_derivatives` of a `System` whose `u'` is in closed form and free of constraints:
 /// each column the exact derivative of `u'` by one variable (forward mode on the graph).
 pub(crate) fn system_u_dot_derivatives(eqs: &mut Equations) -> Result<Output> {

@@ -196,6 +196,7 @@ impl KaneError {
         KaneError::Unsupported { what: what.into() }
     }
 
+    #[cfg(feature = "cas")]
     pub(crate) fn undefined(what: impl Into<String>) -> Self {
         KaneError::Undefined { what: what.into() }
     }
@@ -289,6 +290,7 @@ impl std::error::Error for KaneError {
 /// Result with [`KaneError`].
 pub type Result<T> = std::result::Result<T, KaneError>;
 
+#[cfg(feature = "cas")]
 /// Run `f`, turning a panic inside the symbolic engine into [`KaneError::Internal`] naming
 /// `stage`, so that no panic escapes a kane entry point.
 pub(crate) fn guarded<T>(stage: &'static str, f: impl FnOnce() -> Result<T>) -> Result<T> {

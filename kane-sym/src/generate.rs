@@ -39,8 +39,11 @@
 //! first file is written: an error in one leaves all files as they were.
 
 use crate::error::{KaneError, Result};
-use crate::kane::{self, Inversion};
+use crate::inversion::Inversion;
+#[cfg(feature = "cas")]
+use crate::kane;
 use crate::progress::{Progress, Stage, stage};
+#[cfg(feature = "cas")]
 use crate::system::System;
 use kane_codegen::{Config, Equations, OpCounts};
 use std::path::{Path, PathBuf};
@@ -72,6 +75,7 @@ pub struct Options {
     pub progress: crate::progress::Progress,
 }
 
+#[cfg(feature = "cas")]
 impl Options {
     /// What the symbolic stages derive for these options.
     pub fn outputs(&self) -> kane::Outputs {
@@ -133,11 +137,13 @@ pub struct Derived {
 }
 
 /// Derive `system` under `options` (its scene, inversion and outputs; not its `codegen`).
+#[cfg(feature = "cas")]
 pub fn derive(system: &System, options: &Options) -> Result<Derived> {
     options.progress.scope(|| derive_observed(system, options)).map(|d| d.observed(&options.progress))
 }
 
 /// [`derive`], its stages reported to the observer in scope.
+#[cfg(feature = "cas")]
 fn derive_observed(system: &System, options: &Options) -> Result<Derived> {
     let t0 = Instant::now();
     stage(Stage::Checking);
@@ -185,6 +191,7 @@ fn derive_observed(system: &System, options: &Options) -> Result<Derived> {
 /// without `u'` in closed form (they differentiate it), or with coordinates of unit norm (a
 /// quaternion's four partials are not the tangent space's three; a tree's recursive forms
 /// have those).
+#[cfg(feature = "cas")]
 fn check_derivatives(system: &System, options: &Options) -> Result<()> {
     if !options.joint_space.u_dot_derivatives {
         return Ok(());
@@ -251,6 +258,7 @@ impl Derived {
 }
 
 /// Derive `system` and emit its module with `options.codegen`.
+#[cfg(feature = "cas")]
 pub fn derive_and_emit(system: &System, options: &Options) -> Result<Generated> {
     derive(system, options)?.emit(&options.codegen)
 }
@@ -266,8 +274,10 @@ pub fn write_atomic(path: &Path, contents: &str) -> Result<bool> {
 #[derive(Clone, Debug)]
 enum Source {
     /// A zoo model by name ([`crate::models::by_module_name`]).
+    #[cfg(feature = "cas")]
     Zoo(String),
     /// The user's own.
+    #[cfg(feature = "cas")]
     System(Box<System>),
     /// Derived already (a robot's recursive form, [`crate::urdf::Import::derive_file`]).
     Derived(Box<Derived>),
@@ -277,6 +287,7 @@ enum Source {
 
 /// A model to emit: a system still to derive, or one derived already.
 enum Resolved<'a> {
+    #[cfg(feature = "cas")]
     System(Box<std::borrow::Cow<'a, System>>),
     Derived(&'a Derived),
     Tree(&'a crate::tree::Tree, crate::tree::Form),
@@ -285,6 +296,7 @@ enum Resolved<'a> {
 impl Resolved<'_> {
     fn name(&self) -> &str {
         match self {
+            #[cfg(feature = "cas")]
             Resolved::System(s) => s.name(),
             Resolved::Derived(d) => &d.equations.name,
             Resolved::Tree(t, _) => t.name(),
@@ -310,12 +322,14 @@ impl Generator {
         Self::default()
     }
     /// Add a system of your own, written to `<its name>.rs` under the generator's options.
+    #[cfg(feature = "cas")]
     pub fn system(&mut self, system: System) -> &mut Self {
         self.models.push((Source::System(Box::new(system)), None));
         self
     }
     /// Add a system with options of its own (its scene, outputs and code generation),
     /// ignoring the generator's.
+    #[cfg(feature = "cas")]
     pub fn system_with(&mut self, system: System, options: Options) -> &mut Self {
         self.models.push((Source::System(Box::new(system)), Some(options)));
         self
@@ -338,6 +352,7 @@ impl Generator {
         self
     }
     /// Add a model of the zoo by name (see [`crate::models::NAMES`]).
+    #[cfg(feature = "cas")]
     pub fn model(&mut self, name: &str) -> &mut Self {
         self.models.push((Source::Zoo(name.into()), None));
         self
@@ -413,12 +428,14 @@ impl Generator {
         let mut stems = std::collections::BTreeSet::new();
         for (source, options) in &self.models {
             let model = match source {
+                #[cfg(feature = "cas")]
                 Source::Zoo(name) => {
                     let unknown =
                         || KaneError::UnknownModel { name: name.clone(), known: crate::models::NAMES.to_vec() };
                     let system = crate::models::by_module_name(name).ok_or_else(unknown)??;
                     Resolved::System(Box::new(std::borrow::Cow::Owned(system)))
                 }
+                #[cfg(feature = "cas")]
                 Source::System(system) => Resolved::System(Box::new(std::borrow::Cow::Borrowed(system.as_ref()))),
                 Source::Derived(derived) => Resolved::Derived(derived),
                 Source::Tree(tree, form) => Resolved::Tree(tree, *form),
@@ -436,6 +453,7 @@ impl Generator {
         let mut pages = Vec::new();
         for (model, options) in &models {
             let derived = match model {
+                #[cfg(feature = "cas")]
                 Resolved::System(system) => std::borrow::Cow::Owned(derive(system, options)?),
                 Resolved::Derived(derived) => std::borrow::Cow::Borrowed(*derived),
                 Resolved::Tree(tree, form) => std::borrow::Cow::Owned(tree.derive(*form, options)?),

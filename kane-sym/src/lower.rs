@@ -6,7 +6,6 @@
 //! than products with reciprocals.
 
 use crate::error::{KaneError, Result};
-use crate::joint_space::{Entries, Form};
 use crate::kane::{Accelerations, KaneEquations, Solution};
 use kane_codegen::{Equations, Func, Graph, NodeId, Rational, Var, VarKind};
 use std::collections::HashMap;
@@ -72,7 +71,7 @@ impl Lowerer {
             AtomView::Num(n) => match n.get_coeff_view() {
                 CoefficientView::Large(..) => {
                     let text = v.to_string();
-                    let x = big_rational_to_f64(&text).ok_or_else(|| {
+                    let x = crate::exact::big_rational_to_f64(&text).ok_or_else(|| {
                         KaneError::unsupported(format!("the number {text} is outside the range of f64"))
                     })?;
                     self.graph.float(x)
@@ -230,7 +229,7 @@ pub fn lower(eqs: &KaneEquations, sol: &Solution) -> Result<Equations> {
 pub(crate) fn lower_all(
     eqs: &KaneEquations,
     sol: &Solution,
-    outputs: &[crate::joint_space::Entries],
+    outputs: &[crate::joint_space::Entries<Atom>],
     frame_names: &[String],
 ) -> Result<Equations> {
     let with_constraint_forces = !sol.constraint_forces.is_empty();
@@ -245,7 +244,7 @@ fn lower_guarded(
     sol: &Solution,
     with_constraint_forces: bool,
     with_energy: bool,
-    outputs: &[crate::joint_space::Entries],
+    outputs: &[crate::joint_space::Entries<Atom>],
     frame_names: &[String],
 ) -> Result<Equations> {
     let s = &eqs.symbols;
@@ -293,7 +292,7 @@ fn lower_guarded(
         .iter()
         .map(|e| {
             let atoms = l.all(&e.atoms)?;
-            Ok(output(&mut l.graph, &e.with(atoms), &q_dot, eqs.n_speeds()))
+            Ok(crate::joint_space::output(&mut l.graph, &e.with(atoms), &q_dot, eqs.n_speeds()))
         })
         .collect::<Result<Vec<_>>>()?;
     let energy = match &eqs.energy {
@@ -331,33 +330,6 @@ fn lower_guarded(
     })
 }
 
-/// One joint-space function for the code generator, its entries formed on `g` as its form
-/// says (the poses' exact Jacobians and `J' u` along `q' = q_dot`, for `nu` speeds).
-pub(crate) fn output(g: &mut Graph, e: &Entries<NodeId>, q_dot: &[NodeId], nu: usize) -> kane_codegen::Output {
-    let entries = match e.form {
-        Form::Direct => e.atoms.clone(),
-        Form::Jacobians => frame_jacobians(g, &e.atoms, q_dot, nu),
-        Form::JacobianRates => frame_rates(g, &e.atoms, q_dot),
-    };
-    kane_codegen::Output {
-        name: e.name.into(),
-        doc: e.doc.into(),
-        reads: e.reads,
-        len: e.len.into(),
-        entries,
-        entry_names: e.names.clone(),
-        arrays: vec![],
-    }
-}
-
-/// A constant (an atom without symbols: a number, or a root of one) as a node of `g`.
-pub(crate) fn constant(g: &mut Graph, atom: &Atom) -> Result<NodeId> {
-    let mut l = Lowerer { graph: std::mem::take(g), vars: HashMap::new(), defs: HashMap::new() };
-    let id = l.lower(atom.as_view());
-    *g = l.graph;
-    id
-}
-
 /// Which entries of `Q` and of the reduced mass matrix `A2 Q A2^T` are not identically zero
 /// (the latter structurally: a product of nonzero entries counts even where it would cancel).
 fn patterns(eqs: &KaneEquations) -> Vec<kane_codegen::Pattern> {
@@ -376,88 +348,6 @@ fn patterns(eqs: &KaneEquations) -> Vec<kane_codegen::Pattern> {
     out
 }
 
-/// The nearest `f64` (within two ulps) to the rational written `[-]digits[/digits]`: each
-/// integer's first 30 digits (a relative error below 1e-29) as a mantissa in `[1, 10)` and a
-/// power of ten, the quotient of the mantissas, then the power applied by one correctly
-/// rounded parse. `None` outside `f64`'s range or for text of another form.
-fn big_rational_to_f64(text: &str) -> Option<f64> {
-    let (negative, body) = match text.strip_prefix('-') {
-        Some(rest) => (true, rest),
-        None => (false, text),
-    };
-    let (num, den) = body.split_once('/').unwrap_or((body, "1"));
-    let split = |digits: &str| -> Option<(f64, i64)> {
-        if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
-            return None;
-        }
-        let head = &digits[..digits.len().min(30)];
-        let mantissa: f64 = format!("{}.{}", &head[..1], &head[1..]).parse().ok()?;
-        Some((mantissa, digits.len() as i64 - 1))
-    };
-    let ((mn, en), (md, ed)) = (split(num)?, split(den)?);
-    let x: f64 = format!("{:?}e{}", mn / md, en - ed).parse().ok()?;
-    (x.is_finite() && x != 0.0).then_some(if negative { -x } else { x })
-}
-
-/// The angular velocity `vee(R' R^T)` of the rotation `r` (row-major, 9 nodes) whose rate is
-/// `r_dot`.
-fn angular_velocity(g: &mut Graph, r: &[NodeId], r_dot: &[NodeId]) -> [NodeId; 3] {
-    let mut w = |a: usize, b: usize| {
-        let terms: Vec<NodeId> = (0..3).map(|c| g.mul([r_dot[3 * a + c], r[3 * b + c]])).collect();
-        g.add(terms)
-    };
-    [w(2, 1), w(0, 2), w(1, 0)]
-}
-
-/// The rates of `poses` (12 per frame: origin, rotation) along the motion `q' = q_dot`
-/// (explicit time dependence included): `sum_i d pose/d q_i q_i' + d pose/d t`.
-fn pose_rates(g: &mut Graph, poses: &[NodeId], q_dot: &[NodeId]) -> Vec<NodeId> {
-    let by_q: Vec<Vec<NodeId>> =
-        (0..q_dot.len()).map(|i| g.derivatives(poses, Var { kind: VarKind::Coordinate, index: i })).collect();
-    let by_t = g.derivatives(poses, Var { kind: VarKind::Time, index: 0 });
-    (0..poses.len())
-        .map(|c| {
-            let mut terms: Vec<NodeId> = (0..q_dot.len()).map(|i| g.mul([by_q[i][c], q_dot[i]])).collect();
-            terms.push(by_t[c]);
-            g.add(terms)
-        })
-        .collect()
-}
-
-/// Per frame, the 6 × `nu` Jacobian (row-major; origin velocity, then angular velocity, in
-/// the inertial frame's axes) of the poses: the velocity's coefficient of each speed, read
-/// off exactly by differentiating the rates with respect to the speeds.
-fn frame_jacobians(g: &mut Graph, poses: &[NodeId], q_dot: &[NodeId], nu: usize) -> Vec<NodeId> {
-    let rates = pose_rates(g, poses, q_dot);
-    let mut out = Vec::with_capacity(poses.len() / 12 * 6 * nu);
-    for (pose, rate) in poses.chunks(12).zip(rates.chunks(12)) {
-        let columns: Vec<Vec<NodeId>> =
-            (0..nu).map(|k| g.derivatives(rate, Var { kind: VarKind::Speed, index: k })).collect();
-        let mut rows: [Vec<NodeId>; 6] = Default::default();
-        for col in &columns {
-            let w = angular_velocity(g, &pose[3..], &col[3..]);
-            for r in 0..3 {
-                rows[r].push(col[r]);
-                rows[3 + r].push(w[r]);
-            }
-        }
-        out.extend(rows.into_iter().flatten());
-    }
-    out
-}
-
-/// Per frame, the classical acceleration at `u' = 0` (6: the origin's, then the angular
-/// acceleration, inertial axes): the rate of `[v; w]` along the motion with the speeds held.
-fn frame_rates(g: &mut Graph, poses: &[NodeId], q_dot: &[NodeId]) -> Vec<NodeId> {
-    let rates = pose_rates(g, poses, q_dot);
-    let mut velocities = Vec::with_capacity(poses.len() / 2);
-    for (pose, rate) in poses.chunks(12).zip(rates.chunks(12)) {
-        velocities.extend_from_slice(&rate[..3]);
-        velocities.extend(angular_velocity(g, &pose[3..], &rate[3..]));
-    }
-    pose_rates(g, &velocities, q_dot)
-}
-
 /// `atoms` as one graph over the model's variables (for numeric checks during derivation).
 pub(crate) fn lower_atoms(eqs: &KaneEquations, atoms: &[Atom]) -> Result<(Graph, Vec<NodeId>)> {
     let mut l = Lowerer::for_equations(eqs, false);
@@ -467,7 +357,7 @@ pub(crate) fn lower_atoms(eqs: &KaneEquations, atoms: &[Atom]) -> Result<(Graph,
 
 #[cfg(test)]
 mod tests {
-    use super::big_rational_to_f64;
+    use crate::exact::big_rational_to_f64;
 
     /// Against `f64` arithmetic on values it holds exactly or rounds once: 2 ulps is the
     /// documented bound.

@@ -6,7 +6,9 @@
 //! is 1/10, not the binary fraction nearest to it), which is what the person who typed the
 //! literal meant.
 
+#[cfg(feature = "cas")]
 use crate::error::{KaneError, Result};
+#[cfg(feature = "cas")]
 use symbolica::atom::Atom;
 
 /// An exact rational `± digits × 10^exponent` or `numerator / denominator`; equal when their
@@ -129,8 +131,24 @@ impl Number {
         decimal / self.denominator as f64
     }
 
+    /// The exact rational.
+    pub fn to_rational(&self) -> num_rational::BigRational {
+        use num_bigint::BigInt;
+        let digits: BigInt = self.digits.parse().expect("decimal digits");
+        let scale = BigInt::from(10).pow(self.exponent.unsigned_abs());
+        let (num, den) = if self.exponent >= 0 { (digits * scale, BigInt::from(1)) } else { (digits, scale) };
+        let value = num_rational::BigRational::new(num, den * BigInt::from(self.denominator));
+        if self.negative { -value } else { value }
+    }
+
+    /// The exact rational as a constant of a tree ([`crate::exact`]).
+    pub(crate) fn to_exact(&self) -> crate::exact::Exact {
+        crate::exact::Exact::rational(self.to_rational())
+    }
+
     /// The exact rational as a symbolic constant. Symbolica's lock is taken first
     /// ([`crate::allowance`]); if it cannot be, the reason is said once on stderr.
+    #[cfg(feature = "cas")]
     pub fn to_atom(&self) -> Atom {
         crate::allowance::acquire_or_warn();
         // The digits in chunks of up to 18, each exact in an i64.
@@ -160,6 +178,7 @@ fn exponent(text: &str) -> std::result::Result<i32, &'static str> {
     }
 }
 
+#[cfg(feature = "cas")]
 fn pow10(k: u32) -> Atom {
     let mut p = Atom::num(1);
     for _ in 0..k / 18 {
@@ -170,7 +189,7 @@ fn pow10(k: u32) -> Atom {
 
 impl PartialEq for Number {
     fn eq(&self, other: &Number) -> bool {
-        self.to_atom() == other.to_atom()
+        self.to_rational() == other.to_rational()
     }
 }
 
@@ -274,6 +293,7 @@ impl IntoNumber for &String {
 /// assert_eq!(kane_sym::number(0.1).unwrap(), kane_sym::number((1, 10)).unwrap());
 /// assert!(kane_sym::number(f64::NAN).is_err());
 /// ```
+#[cfg(feature = "cas")]
 pub fn number(value: impl IntoNumber) -> Result<Atom> {
     crate::allowance::acquire()?;
     let n = value.into_number().map_err(|(value, why)| KaneError::BadValue { name: String::new(), value, why })?;
@@ -286,17 +306,27 @@ mod tests {
 
     #[test]
     fn decimals_are_exact() {
-        assert_eq!(Number::parse("9.80665").unwrap().to_atom(), Atom::num(196133) / Atom::num(20000));
-        assert_eq!(0.0731f64.into_number().unwrap().to_atom(), Atom::num(731) / Atom::num(10000));
-        assert_eq!(Number::parse("-1.5e3").unwrap().to_atom(), Atom::num(-1500));
-        assert_eq!(Number::parse("0.000").unwrap().to_atom(), Atom::num(0));
-        assert_eq!(Number::from((3, -6)).to_atom(), Atom::num(-1) / Atom::num(2));
+        use num_bigint::BigInt;
+        use num_rational::BigRational;
+        let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+        assert_eq!(Number::parse("9.80665").unwrap().to_rational(), q(196133, 20000));
+        assert_eq!(0.0731f64.into_number().unwrap().to_rational(), q(731, 10000));
+        assert_eq!(Number::parse("-1.5e3").unwrap().to_rational(), q(-1500, 1));
+        assert_eq!(Number::parse("0.000").unwrap().to_rational(), q(0, 1));
+        assert_eq!(Number::from((3, -6)).to_rational(), q(-1, 2));
         // More digits than an i64 holds.
-        let big = Number::parse("123456789012345678901234567890").unwrap().to_atom();
-        assert_eq!(
-            big,
-            Atom::num(123456789012345678i64) * Atom::num(1_000_000_000_000i64) + Atom::num(901234567890i64)
-        );
+        let big = Number::parse("123456789012345678901234567890").unwrap().to_rational();
+        let expected = BigInt::from(123456789012345678i64) * BigInt::from(1_000_000_000_000i64) + 901234567890i64;
+        assert_eq!(big, BigRational::from_integer(expected));
+        assert_eq!(1e-30f64.into_number().unwrap().to_rational(), BigRational::new(1.into(), BigInt::from(10).pow(30)));
+    }
+
+    /// The symbolic constant is the same rational.
+    #[cfg(feature = "cas")]
+    #[test]
+    fn atoms_are_the_rationals() {
+        assert_eq!(Number::parse("9.80665").unwrap().to_atom(), Atom::num(196133) / Atom::num(20000));
+        assert_eq!(Number::from((3, -6)).to_atom(), Atom::num(-1) / Atom::num(2));
         assert_eq!(1e-30f64.into_number().unwrap().to_atom(), Atom::num(1) / pow10(30));
     }
 

@@ -11,11 +11,14 @@
 //! sample means singular for all states, up to the chance that all samples hit a special
 //! configuration, which generic values make negligible.
 
+#[cfg(feature = "cas")]
 use crate::error::{KaneError, Result};
+#[cfg(feature = "cas")]
 use crate::kane::KaneEquations;
 use kane_codegen::{Var, VarKind};
 
 /// Samples of the state; the matrix must be singular at every one to be refused.
+#[cfg(feature = "cas")]
 const SAMPLES: usize = 3;
 
 /// A pivot of the unit-diagonal scaled matrix below this counts as zero. Rank-deficient
@@ -25,6 +28,7 @@ pub(crate) const RELATIVE_PIVOT: f64 = 1e-10;
 
 /// Refuse a model whose `A2 Q A2ᵀ` is singular at every sampled state, naming a combination
 /// of independent speeds that carries no mass.
+#[cfg(feature = "cas")]
 pub(crate) fn check(eqs: &KaneEquations) -> Result<()> {
     let (n, p) = (eqs.n_speeds(), eqs.n_independent);
     if p == 0 {
@@ -80,6 +84,7 @@ pub(crate) fn generic_value(v: Var, k: usize) -> f64 {
     }
 }
 
+#[cfg(feature = "cas")]
 /// `A2 Q A2ᵀ` from `Q` (`n × n`, row-major) and `A` (`(n - p) × p`, row-major), `A2 = [I Aᵀ]`.
 fn reduced(q: &[f64], a: &[f64], n: usize, p: usize) -> Vec<f64> {
     // A2[r][j]: 1 for j = r < p, A[j - p][r] for j >= p.
@@ -211,6 +216,7 @@ mod tests {
         assert_eq!(combination(&x, &names[..2]), "0.001*u1 - u2");
     }
 
+    #[cfg(feature = "cas")]
     #[test]
     fn the_reduction_follows_a2() {
         // n = 2, p = 1, A = [2]: A2 = [1 2], A2 Q A2^T = q00 + 4 q01 + 4 q11 with q01 = q10.

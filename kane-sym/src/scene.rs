@@ -7,10 +7,15 @@
 
 use crate::error::{KaneError, Result};
 use crate::number::{IntoNumber, Number};
+#[cfg(feature = "cas")]
 use crate::substitute::substitute;
+#[cfg(feature = "cas")]
 use crate::system::{Body, Constraint, Kinematic, Load, PointMotion, System};
+#[cfg(feature = "cas")]
 use crate::vector::Vector;
+#[cfg(feature = "cas")]
 use std::collections::HashMap;
+#[cfg(feature = "cas")]
 use symbolica::atom::{Atom, Symbol};
 
 /// What one use of a model needs.
@@ -53,6 +58,7 @@ impl Scene {
 
     /// `system` with this scene applied: fixed parameters replaced by their values, absent
     /// inputs by zero, both removed from the model's arguments.
+    #[cfg(feature = "cas")]
     pub fn apply(&self, system: &System) -> Result<System> {
         let mut s = system.clone();
         let mut map: HashMap<Symbol, Atom> = HashMap::new();

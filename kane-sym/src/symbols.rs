@@ -56,13 +56,7 @@ pub struct Symbols {
     names: HashMap<String, Role>,
 }
 
-/// Check a model name: the one name rule, and not a Rust keyword (it names a module and a file).
-pub(crate) fn check_model_name(name: &str) -> Result<()> {
-    if !kane_codegen::is_valid_name(name) || kane_codegen::is_keyword(name) {
-        return Err(KaneError::BadName { name: name.into(), what: "model (not a Rust keyword)" });
-    }
-    Ok(())
-}
+use crate::names::check_model_name;
 
 impl Symbols {
     pub(crate) fn new(namespace: &str) -> Result<Self> {

@@ -284,7 +284,7 @@ impl System {
 
     /// Rename the model (the generated module), keeping its symbols.
     pub fn rename(&mut self, name: &str) -> Result<()> {
-        crate::symbols::check_model_name(name)?;
+        crate::names::check_model_name(name)?;
         self.name = name.into();
         Ok(())
     }

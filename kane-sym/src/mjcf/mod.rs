@@ -169,7 +169,6 @@ impl Import {
 
     /// [`Import::tree_file`] for the model in `xml`; errors name `source_name` as the file.
     pub fn tree_text(&self, source_name: &str, xml: &str) -> Result<Tree> {
-        crate::allowance::acquire()?;
         let reader = Reader { source: source_name };
         let description = reader.description(xml)?;
         self.check_passive(&reader, &description)?;

@@ -1,8 +1,9 @@
 //! A joint's axis as an exact unit vector, which the rotations about it need (both forms get
 //! the same numbers).
 
+use super::mass::{Vector, dot};
 use super::model::Value;
-use symbolica::atom::{Atom, AtomCore};
+use crate::exact::Exact;
 
 /// The axis as an exact unit vector (`None` for the zero vector): as written when its length
 /// is exactly one; divided by its exact, symbolic length when the squared length is a small
@@ -10,20 +11,19 @@ use symbolica::atom::{Atom, AtomCore};
 /// 0.7071067811865475²`, whose exact square root would need the factors of a 40-digit integer,
 /// which is no bounded work) the rational unit vector [`rational_unit`] nearest the `f64`
 /// direction (`None` too when that direction is not finite: a component beyond `f64`).
-pub(crate) fn unit(axis: &[Value; 3]) -> Option<[Atom; 3]> {
+pub(crate) fn unit(axis: &[Value; 3]) -> Option<Vector> {
     let k = axis.clone().map(|v| v.exact);
-    let norm2 = (&k[0] * &k[0] + &k[1] * &k[1] + &k[2] * &k[2]).expand();
+    let norm2 = dot(&k, &k);
     if norm2.is_zero() {
         return None;
     }
-    if norm2 == Atom::num(1) {
+    if norm2.is_one() {
         return Some(k);
     }
     let mut g = kane_codegen::Graph::new();
-    let small = crate::lower::constant(&mut g, &norm2).is_ok_and(|id| matches!(g.node(id), kane_codegen::Node::Num(_)));
-    if small {
-        let norm = norm2.sqrt();
-        return Some(k.map(|c| (&c / &norm).expand()));
+    let small = norm2.node(&mut g).is_ok_and(|id| matches!(g.node(id), kane_codegen::Node::Num(_)));
+    if let Some(norm) = norm2.sqrt().filter(|_| small) {
+        return Some(k.map(|c| &c / &norm));
     }
     let approx = axis.clone().map(|v| v.approx);
     if !approx.iter().all(|x| x.is_finite()) || approx.iter().all(|x| *x == 0.0) {
@@ -36,7 +36,7 @@ pub(crate) fn unit(axis: &[Value; 3]) -> Option<[Atom; 3]> {
 /// inverse stereographic projection `(2 t, 1 - |t|²) / (1 + |t|²)` of the shortest decimals
 /// `t` of the direction's projection (from the pole opposite the direction's `z`, so `|t| <= 1`
 /// and the map is well conditioned). Its length is exactly one.
-fn rational_unit(a: [f64; 3]) -> [Atom; 3] {
+fn rational_unit(a: [f64; 3]) -> Vector {
     // Scaled by the largest component first, so that neither a tiny axis (`1e-170 0 0`) nor
     // a huge one (`0 1e200 0`) under- or overflows when squared.
     let largest = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -44,16 +44,12 @@ fn rational_unit(a: [f64; 3]) -> [Atom; 3] {
     let length = a.iter().map(|x| x * x).sum::<f64>().sqrt();
     let [x, y, z] = a.map(|c| c / length);
     let pole = if z >= 0.0 { 1.0 } else { -1.0 };
-    let exact = |v: f64| crate::number::IntoNumber::into_number(v).expect("a finite projection").to_atom();
+    let exact = |v: f64| crate::number::IntoNumber::into_number(v).expect("a finite projection").to_exact();
     let (t1, t2) = (exact(x / (1.0 + pole * z)), exact(y / (1.0 + pole * z)));
-    let s = (&t1 * &t1 + &t2 * &t2).expand();
-    let d = Atom::num(1) + &s;
-    let two = Atom::num(2);
-    [
-        (&two * &t1 / &d).expand(),
-        (&two * &t2 / &d).expand(),
-        (Atom::num(pole as i64) * (Atom::num(1) - &s) / &d).expand(),
-    ]
+    let s = &t1 * &t1 + &t2 * &t2;
+    let d = Exact::int(1) + &s;
+    let two = Exact::int(2);
+    [&two * &t1 / &d, &two * &t2 / &d, Exact::int(pole as i64) * (Exact::int(1) - &s) / &d]
 }
 
 #[cfg(test)]
@@ -61,9 +57,9 @@ mod tests {
     use super::*;
 
     /// The value of an exact constant, through the code generator's graph.
-    fn value(a: &Atom) -> f64 {
+    fn value(a: &Exact) -> f64 {
         let mut g = kane_codegen::Graph::new();
-        let id = crate::lower::constant(&mut g, a).unwrap();
+        let id = a.node(&mut g).unwrap();
         g.eval(&[id], &|_| f64::NAN)[0]
     }
 
@@ -75,8 +71,7 @@ mod tests {
         let extreme = [[1e-170, 0.0, 0.0], [0.0, 1e200, 0.0], [3e-200, -4e-200, 1e-201]];
         for a in cases.into_iter().chain(extreme) {
             let n = rational_unit(a);
-            let norm2 = (&n[0] * &n[0] + &n[1] * &n[1] + &n[2] * &n[2]).expand();
-            assert_eq!(norm2, Atom::num(1), "{a:?}: not exactly unit");
+            assert!(dot(&n, &n).is_one(), "{a:?}: not exactly unit");
             let largest = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let scaled = a.map(|c| c / largest);
             let length = scaled.iter().map(|x| x * x).sum::<f64>().sqrt();

@@ -1,10 +1,9 @@
 //! The tree as rigid bodies: links welded by fixed joints merged into one body (their
 //! inertias by the parallel-axis theorem, exactly), movable joint `k` carrying body `k + 1`.
 
-use super::mass::{MassProperties, Matrix, apply};
+use super::mass::{MassProperties, Matrix, Vector, add, apply, identity, matmul, zero};
 use super::model::{JointType, Tree};
-use crate::frame::{identity, matmul};
-use symbolica::atom::{Atom, AtomCore};
+use crate::exact::Exact;
 
 /// A movable joint as the recursion needs it: where it sits in its parent body, how it moves.
 pub(crate) struct Joint {
@@ -14,10 +13,10 @@ pub(crate) struct Joint {
     pub(crate) parent: usize,
     /// The joint frame's axes and origin in the parent body's axes.
     pub(crate) rotation: Matrix,
-    pub(crate) offset: [Atom; 3],
+    pub(crate) offset: Vector,
     /// Its unit axis, in the joint frame.
-    pub(crate) axis: [Atom; 3],
-    pub(crate) damping: Option<Atom>,
+    pub(crate) axis: Vector,
+    pub(crate) damping: Option<Exact>,
 }
 
 /// The tree as bodies: movable joint `k` carries body `k + 1`; body 0 is the root link (the
@@ -26,11 +25,11 @@ pub(crate) struct Bodies {
     /// The root floats free: six base speeds come first.
     pub(crate) floating: bool,
     /// Gravity's opposite `-g`, the upward acceleration that stands for gravity at the root.
-    pub(crate) up: [Atom; 3],
+    pub(crate) up: Vector,
     pub(crate) joints: Vec<Joint>,
     pub(crate) mass: Vec<MassProperties>,
     /// Every link in the frames' order (root, then depth-first): its body and its pose in it.
-    pub(crate) links: Vec<(String, usize, Matrix, [Atom; 3])>,
+    pub(crate) links: Vec<(String, usize, Matrix, Vector)>,
     /// Every massive link that moves, its own mass properties (in its axes), by index into
     /// `links`: the unmerged inertial elements, for named inertial parameters.
     pub(crate) link_masses: Vec<(usize, MassProperties)>,
@@ -41,14 +40,13 @@ impl Tree {
     /// welded-link merge every form and check uses.
     pub(crate) fn bodies(&self) -> Bodies {
         let floating = self.floating;
-        let zero = || [Atom::num(0), Atom::num(0), Atom::num(0)];
-        let mut at: Vec<(usize, Matrix, [Atom; 3])> = vec![(0, identity(), zero())];
+        let mut at: Vec<(usize, Matrix, Vector)> = vec![(0, identity(), zero())];
         let mut joints = Vec::new();
         for (j, joint) in self.joints.iter().enumerate() {
             let (body, r, p) = at[joint.parent].clone();
             let moved = apply(&r, &joint.origin.xyz.clone().map(|v| v.exact));
             let rotation = matmul(&r, &self.rotation(j));
-            let offset: [Atom; 3] = std::array::from_fn(|i| (&p[i] + &moved[i]).expand());
+            let offset = add(&p, &moved);
             if joint.kind == JointType::Fixed {
                 at.push((body, rotation, offset));
                 continue;
@@ -72,7 +70,7 @@ impl Tree {
             }
             placed.push((link.name.clone(), body, r, p));
         }
-        let up = self.gravity.clone().map(|v| (-v.exact).expand());
+        let up = self.gravity.clone().map(|v| -v.exact);
         Bodies { floating, up, joints, mass, links: placed, link_masses }
     }
 }

@@ -45,7 +45,7 @@ use super::recursive::declare;
 use super::rnea::rnea;
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
-use crate::kane::Inversion;
+use crate::inversion::Inversion;
 use kane_codegen::{Accelerations, ContactForces, Corrected, Equations, Func, Graph, NodeId};
 
 impl Tree {
@@ -91,7 +91,6 @@ impl Tree {
 
     /// [`Tree::derive_contacts`], its stages reported to the observer in scope.
     fn derive_set(&self, set: &ContactSet, options: &Options) -> Result<Derived> {
-        crate::allowance::acquire()?;
         let refuse = |what: &str| {
             Err(KaneError::Unsupported { what: format!("the contact set `{}` of `{}`: {what}", set.name, self.name) })
         };

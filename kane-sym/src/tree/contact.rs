@@ -224,8 +224,7 @@ impl Tree {
     }
 
     fn contact_set_with(&self, name: &str, contacts: &[Contact], spare: Option<usize>) -> Result<ContactSet> {
-        crate::allowance::acquire()?;
-        crate::symbols::check_model_name(name)?;
+        crate::names::check_model_name(name)?;
         let at = |c: &Contact| format!("contact set `{name}`: contact `{}`", c.name());
         let mut links = Vec::with_capacity(contacts.len());
         for (k, c) in contacts.iter().enumerate() {

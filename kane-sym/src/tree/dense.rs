@@ -10,9 +10,11 @@
 //! [`System::orient_free`] and [`System::point_tracked`], so the partial velocities stay in
 //! the base's axes.
 
+use super::local::{BASE_COORDINATES, BASE_INPUTS, BASE_SPEEDS};
 use super::mass::MassProperties;
 use super::model::{JointType, Tree};
 use crate::error::{KaneError, Result};
+use crate::exact::{atoms, matrix_atoms};
 use crate::frame::{Frame, transpose};
 use crate::system::{Inertia, Point, System};
 use crate::vector::Vector;
@@ -27,15 +29,6 @@ struct FreeBase {
 }
 
 /// The free-flyer's symbols and kinematics ([`crate::urdf`], "Floating base").
-/// The free base's coordinates (position, then the unit quaternion `x y z w`), speeds (the
-/// origin's velocity, then the angular velocity, both in the base's axes) and inputs (the
-/// force at the origin, then the torque, in the base's axes), in order: one list for the
-/// dense form and the recursive one.
-pub(crate) const BASE_COORDINATES: [&str; 7] =
-    ["base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"];
-pub(crate) const BASE_SPEEDS: [&str; 6] = ["base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"];
-pub(crate) const BASE_INPUTS: [&str; 6] = ["base_fx", "base_fy", "base_fz", "base_mx", "base_my", "base_mz"];
-
 fn free_base(s: &mut System, root: &str) -> Result<FreeBase> {
     fn declare(s: &mut System, list: &[&str], what: fn(&mut System, &str) -> Result<Atom>) -> Result<[Atom; 3]> {
         let v = list.iter().map(|n| what(s, n)).collect::<Result<Vec<_>>>()?;
@@ -145,12 +138,12 @@ impl Tree {
             let center = s.point_at(
                 &format!("{}_com", body.name),
                 body.point,
-                Vector::from_components(body.frame, body.mass.center.clone()),
+                Vector::from_components(body.frame, atoms(&body.mass.center)),
             )?;
-            let inertia = Inertia::new(body.frame, body.mass.inertia.clone());
-            s.rigid_body(&body.name, body.frame, center, body.mass.mass.clone(), inertia)?;
+            let inertia = Inertia::new(body.frame, matrix_atoms(&body.mass.inertia));
+            s.rigid_body(&body.name, body.frame, center, body.mass.mass.to_atom(), inertia)?;
         }
-        s.gravity(Vector::from_components(n, self.gravity.clone().map(|v| v.exact)))?;
+        s.gravity(Vector::from_components(n, self.gravity.clone().map(|v| v.exact.to_atom())))?;
         // Every link is a reported frame: the root, then in the joints' order.
         for (l, at) in placed.iter().enumerate() {
             s.kinematic_frame(&self.links[l].name, at.frame, at.point)?;
@@ -193,8 +186,8 @@ impl Tree {
     ) -> Result<Placed> {
         let joint = &self.joints[j];
         let child_name = &self.links[joint.child].name;
-        let rotation = self.rotation(j);
-        let offset = joint.origin.xyz.clone().map(|v| v.exact);
+        let rotation = matrix_atoms(&self.rotation(j));
+        let offset = joint.origin.xyz.clone().map(|v| v.exact.to_atom());
         let frame = if !joint.origin.is_rotated() {
             parent.frame
         } else {
@@ -215,9 +208,9 @@ impl Tree {
         };
         let anchor = point;
         let (frame, point) = match joint.kind {
-            JointType::Revolute => (s.orient_about(child_name, frame, joint.axis.clone(), &sym.q)?, point),
+            JointType::Revolute => (s.orient_about(child_name, frame, atoms(&joint.axis), &sym.q)?, point),
             _ => {
-                let along = Vector::from_components(frame, joint.axis.clone().map(|k| &k * &sym.q));
+                let along = Vector::from_components(frame, atoms(&joint.axis).map(|k| &k * &sym.q));
                 (frame, s.point_at(child_name, point, along)?)
             }
         };
@@ -233,10 +226,10 @@ impl Tree {
         let (child, parent) = (&placed[joint.child], &placed[joint.parent]);
         let mut effort = sym.tau.clone();
         if let Some(d) = &joint.damping {
-            effort -= &d.exact * &sym.u;
+            effort -= &d.exact.to_atom() * &sym.u;
         }
         // The axis's components are the same in the joint frame and the child's frame.
-        let on_child = Vector::from_components(child.frame, joint.axis.clone().map(|k| (&k * &effort).expand()));
+        let on_child = Vector::from_components(child.frame, atoms(&joint.axis).map(|k| (&k * &effort).expand()));
         let grounded = parent.body == 0 && !self.floating;
         match joint.kind {
             JointType::Revolute => {

@@ -5,13 +5,12 @@
 //! `crba.rs`, `kinematics.rs`) read it.
 
 use super::bodies::{Bodies, Joint};
-use super::mass::{MassProperties, Matrix, apply as apply_atoms};
+use super::mass::{MassProperties, Matrix, Vector, apply as apply_exact, dot};
 use super::model::{JointType, coordinate_name};
 use super::spatial::{M3, Spatial, SpatialInertia, V3, add3, scale3};
 use crate::error::Result;
-use crate::lower::constant;
+use crate::exact::Exact;
 use kane_codegen::{Func, Graph, NodeId};
-use symbolica::atom::{Atom, AtomCore};
 
 /// What the recursion knows of each joint and body, in the bodies' own axes: graph nodes, or
 /// their numbers at a state ([`Local::map`]).
@@ -55,13 +54,22 @@ impl<T: Copy> Local<T> {
     }
 }
 
+/// The free base's coordinates (position, then the unit quaternion `x y z w`), speeds (the
+/// origin's velocity, then the angular velocity, both in the base's axes) and inputs (the
+/// force at the origin, then the torque, in the base's axes), in order: one list for the
+/// dense form and the recursive one.
+pub(crate) const BASE_COORDINATES: [&str; 7] =
+    ["base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"];
+pub(crate) const BASE_SPEEDS: [&str; 6] = ["base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"];
+pub(crate) const BASE_INPUTS: [&str; 6] = ["base_fx", "base_fy", "base_fz", "base_mx", "base_my", "base_mz"];
+
 /// The number of base speeds (six for a free base) and base coordinates (seven).
 pub(crate) fn base_sizes(bodies: &Bodies) -> (usize, usize) {
     if bodies.floating { (6, 7) } else { (0, 0) }
 }
 
-pub(crate) fn vector(g: &mut Graph, v: &[Atom; 3]) -> Result<V3> {
-    Ok([constant(g, &v[0])?, constant(g, &v[1])?, constant(g, &v[2])?])
+pub(crate) fn vector(g: &mut Graph, v: &Vector) -> Result<V3> {
+    Ok([v[0].node(g)?, v[1].node(g)?, v[2].node(g)?])
 }
 
 pub(crate) fn matrix(g: &mut Graph, m: &Matrix) -> Result<M3> {
@@ -69,10 +77,10 @@ pub(crate) fn matrix(g: &mut Graph, m: &Matrix) -> Result<M3> {
 }
 
 /// `Σ_i k_i x_i` over the nonzero constants `k_i`.
-fn combination(g: &mut Graph, terms: &[(Atom, NodeId)]) -> Result<NodeId> {
+fn combination(g: &mut Graph, terms: &[(Exact, NodeId)]) -> Result<NodeId> {
     let mut parts = Vec::with_capacity(terms.len());
     for (k, x) in terms.iter().filter(|(k, _)| !k.is_zero()) {
-        let k = constant(g, k)?;
+        let k = k.node(g)?;
         parts.push(g.mul([k, *x]));
     }
     Ok(g.add(parts))
@@ -88,8 +96,8 @@ fn child_axes(g: &mut Graph, j: &Joint, q: NodeId) -> Result<M3> {
     }
     let (c, s) = (g.call(Func::Cos, q), g.call(Func::Sin, q));
     let a = &j.axis;
-    let delta = |i: usize, k: usize| Atom::num(i64::from(i == k));
-    let skew = |i: usize, k: usize| -> Atom {
+    let delta = |i: usize, k: usize| Exact::int(i64::from(i == k));
+    let skew = |i: usize, k: usize| -> Exact {
         // [a]x_ik = -ε_ikl a_l.
         match (i, k) {
             (0, 1) => -&a[2],
@@ -98,16 +106,15 @@ fn child_axes(g: &mut Graph, j: &Joint, q: NodeId) -> Result<M3> {
             (1, 2) => -&a[0],
             (2, 0) => -&a[1],
             (2, 1) => a[0].clone(),
-            _ => Atom::num(0),
+            _ => Exact::zero(),
         }
     };
     let r = &j.rotation;
     let mut m = [[one; 3]; 3];
     for (i, row) in m.iter_mut().enumerate() {
         for (k, entry) in row.iter_mut().enumerate() {
-            let coeff = |f: &dyn Fn(usize, usize) -> Atom| {
-                (0..3).fold(Atom::num(0), |acc, l| acc + &r[i][l] * &f(l, k)).expand()
-            };
+            let coeff =
+                |f: &dyn Fn(usize, usize) -> Exact| (0..3).fold(Exact::zero(), |acc, l| acc + &r[i][l] * &f(l, k));
             let fixed = coeff(&|l, k| &a[l] * &a[k]);
             let cosine = coeff(&|l, k| delta(l, k) - &a[l] * &a[k]);
             let sine = coeff(&skew);
@@ -133,7 +140,7 @@ pub(crate) fn local(g: &mut Graph, bodies: &Bodies, q: &[NodeId], parameters: &[
         let subspace = match j.kind {
             JointType::Revolute => Spatial { angular: axis, linear: [zero; 3] },
             _ => {
-                let along = vector(g, &apply_atoms(&j.rotation, &j.axis).map(|x| x.expand()))?;
+                let along = vector(g, &apply_exact(&j.rotation, &j.axis))?;
                 let slide = scale3(g, q[k], &along);
                 offset = add3(g, &offset, &slide);
                 Spatial { angular: [zero; 3], linear: axis }
@@ -159,22 +166,22 @@ pub(crate) fn local(g: &mut Graph, bodies: &Bodies, q: &[NodeId], parameters: &[
 
 /// Mass, first moment `h = m c` and the inertia about the origin `I_O = I_c + m (|c|^2 1 -
 /// c c^T)` of `props`, exactly.
-pub(crate) fn about_origin(props: &MassProperties) -> (Atom, [Atom; 3], Matrix) {
+pub(crate) fn about_origin(props: &MassProperties) -> (Exact, Vector, Matrix) {
     let (m, c) = (&props.mass, &props.center);
-    let c2 = (&c[0] * &c[0] + &c[1] * &c[1] + &c[2] * &c[2]).expand();
+    let c2 = dot(c, c);
     let about: Matrix = std::array::from_fn(|i| {
         std::array::from_fn(|k| {
             let shift = if i == k { &c2 - &c[i] * &c[k] } else { -(&c[i] * &c[k]) };
-            (&props.inertia[i][k] + m * &shift).expand()
+            &props.inertia[i][k] + m * &shift
         })
     });
-    (m.clone(), c.clone().map(|x| (m * &x).expand()), about)
+    (m.clone(), c.clone().map(|x| m * &x), about)
 }
 
 /// A body's inertia about its origin in its axes, the file's numbers folded in.
 fn body_inertia(g: &mut Graph, props: &MassProperties) -> Result<SpatialInertia> {
     let (m, moment, about) = about_origin(props);
-    Ok(SpatialInertia { mass: constant(g, &m)?, moment: vector(g, &moment)?, about_origin: matrix(g, &about)? })
+    Ok(SpatialInertia { mass: m.node(g)?, moment: vector(g, &moment)?, about_origin: matrix(g, &about)? })
 }
 
 /// The ten inertial parameters of every massive link that moves, in the frames' order.

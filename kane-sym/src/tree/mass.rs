@@ -3,18 +3,50 @@
 //! theorem), and the check that an inertia is physical.
 
 use super::model::{Inertial, Value};
-use crate::frame::{identity, matmul, transpose};
+use crate::exact::Exact;
 use crate::number::IntoNumber;
-use symbolica::atom::{Atom, AtomCore};
 
 /// A rotation matrix (columns: the rotated axes in the reference axes).
-pub(crate) type Matrix = [[Atom; 3]; 3];
+pub(crate) type Matrix = [[Exact; 3]; 3];
+
+/// A vector, exactly.
+pub(crate) type Vector = [Exact; 3];
+
+/// The identity.
+pub(crate) fn identity() -> Matrix {
+    std::array::from_fn(|i| std::array::from_fn(|j| Exact::int(i64::from(i == j))))
+}
+
+/// The zero vector.
+pub(crate) fn zero() -> Vector {
+    std::array::from_fn(|_| Exact::zero())
+}
+
+/// `a b`.
+pub(crate) fn matmul(a: &Matrix, b: &Matrix) -> Matrix {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).fold(Exact::zero(), |acc, k| acc + &a[i][k] * &b[k][j])))
+}
+
+/// `aᵀ`.
+pub(crate) fn transpose(a: &Matrix) -> Matrix {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i].clone()))
+}
+
+/// `a + b`.
+pub(crate) fn add(a: &Vector, b: &Vector) -> Vector {
+    std::array::from_fn(|i| &a[i] + &b[i])
+}
+
+/// `a · b`.
+pub(crate) fn dot(a: &Vector, b: &Vector) -> Exact {
+    (0..3).fold(Exact::zero(), |acc, i| acc + &a[i] * &b[i])
+}
 
 /// Mass, centre of mass and the inertia about it, in one set of axes.
 #[derive(Clone, Debug)]
 pub(crate) struct MassProperties {
-    pub(crate) mass: Atom,
-    pub(crate) center: [Atom; 3],
+    pub(crate) mass: Exact,
+    pub(crate) center: Vector,
     pub(crate) inertia: Matrix,
 }
 
@@ -25,7 +57,7 @@ pub(crate) struct MassProperties {
 /// that multiple, with its exact sine and cosine `0` and `±1`. Otherwise `cos(π/2)` would be
 /// `6.1e-17`, a term that changes nothing a double can hold but doubles the equations'
 /// terms at every such joint. `1.5708` is 3.7e-6 away from π/2 and stays as written.
-fn cos_sin(angle: &Value) -> (Atom, Atom) {
+fn cos_sin(angle: &Value) -> (Exact, Exact) {
     let a = angle.approx;
     let k = (a / std::f64::consts::FRAC_PI_2).round();
     let right = k * std::f64::consts::FRAC_PI_2;
@@ -36,15 +68,15 @@ fn cos_sin(angle: &Value) -> (Atom, Atom) {
             2 => (-1, 0),
             _ => (0, -1),
         };
-        return (Atom::num(c), Atom::num(s));
+        return (Exact::int(c), Exact::int(s));
     }
-    let exact = |x: f64| x.into_number().expect("the cosine and sine of a finite angle are finite").to_atom();
+    let exact = |x: f64| x.into_number().expect("the cosine and sine of a finite angle are finite").to_exact();
     (exact(a.cos()), exact(a.sin()))
 }
 
 /// URDF's `rpy`: `R = Rz(yaw) Ry(pitch) Rx(roll)`, rotating the reference axes onto the new ones.
 pub(crate) fn rpy_matrix(rpy: &[Value; 3]) -> Matrix {
-    let (z, o) = (Atom::num(0), Atom::num(1));
+    let (z, o) = (Exact::zero(), Exact::int(1));
     let (cr, sr) = cos_sin(&rpy[0]);
     let (cp, sp) = cos_sin(&rpy[1]);
     let (cy, sy) = cos_sin(&rpy[2]);
@@ -58,9 +90,9 @@ pub(crate) fn rpy_matrix(rpy: &[Value; 3]) -> Matrix {
 /// `n = |q|²`, `R = I + 2 (w [v]x + [v]x²) / n`, rational in the four numbers and orthogonal.
 pub(crate) fn quaternion_matrix(q: &[Value; 4]) -> Matrix {
     let [w, x, y, z] = q.clone().map(|v| v.exact);
-    let n = (&w * &w + &x * &x + &y * &y + &z * &z).expand();
-    let two = |a: Atom| (Atom::num(2) * a / &n).expand();
-    let one = Atom::num(1);
+    let n = &w * &w + &x * &x + &y * &y + &z * &z;
+    let two = |a: Exact| Exact::int(2) * a / &n;
+    let one = Exact::int(1);
     [
         [&one - two(&y * &y + &z * &z), two(&x * &y - &w * &z), two(&x * &z + &w * &y)],
         [two(&x * &y + &w * &z), &one - two(&x * &x + &z * &z), two(&y * &z - &w * &x)],
@@ -91,8 +123,8 @@ pub(crate) fn rpy_matrix_f64(rpy: &[f64; 3]) -> [[f64; 3]; 3] {
 }
 
 /// `R v`.
-pub(crate) fn apply(r: &Matrix, v: &[Atom; 3]) -> [Atom; 3] {
-    std::array::from_fn(|i| (0..3).fold(Atom::num(0), |acc, k| acc + &r[i][k] * &v[k]))
+pub(crate) fn apply(r: &Matrix, v: &Vector) -> Vector {
+    std::array::from_fn(|i| (0..3).fold(Exact::zero(), |acc, k| acc + &r[i][k] * &v[k]))
 }
 
 impl MassProperties {
@@ -110,7 +142,7 @@ impl MassProperties {
 
     /// The same body described in axes in which the present ones are rotated by `r` and
     /// displaced by `p`.
-    pub(crate) fn moved(&self, r: &Matrix, p: &[Atom; 3]) -> MassProperties {
+    pub(crate) fn moved(&self, r: &Matrix, p: &Vector) -> MassProperties {
         let rc = apply(r, &self.center);
         MassProperties {
             mass: self.mass.clone(),
@@ -125,27 +157,26 @@ impl MassProperties {
         if mass.is_zero() {
             return self.clone();
         }
-        let center: [Atom; 3] =
-            std::array::from_fn(|i| ((&self.mass * &self.center[i] + &other.mass * &other.center[i]) / &mass).expand());
+        let center: Vector =
+            std::array::from_fn(|i| (&self.mass * &self.center[i] + &other.mass * &other.center[i]) / &mass);
         let about = |b: &MassProperties| -> Matrix {
-            let d: [Atom; 3] = std::array::from_fn(|i| &b.center[i] - &center[i]);
-            let d2 = &d[0] * &d[0] + &d[1] * &d[1] + &d[2] * &d[2];
+            let d: Vector = std::array::from_fn(|i| &b.center[i] - &center[i]);
+            let d2 = dot(&d, &d);
             std::array::from_fn(|i| {
                 std::array::from_fn(|j| {
-                    let e = if i == j { d2.clone() } else { Atom::num(0) };
+                    let e = if i == j { d2.clone() } else { Exact::zero() };
                     &b.inertia[i][j] + &b.mass * &(e - &d[i] * &d[j])
                 })
             })
         };
         let (a, b) = (about(self), about(other));
-        let inertia = std::array::from_fn(|i| std::array::from_fn(|j| (&a[i][j] + &b[i][j]).expand()));
+        let inertia = std::array::from_fn(|i| std::array::from_fn(|j| &a[i][j] + &b[i][j]));
         MassProperties { mass, center, inertia }
     }
 
     /// Nothing at all.
     pub(crate) fn none() -> MassProperties {
-        let z = || Atom::num(0);
-        MassProperties { mass: z(), center: [z(), z(), z()], inertia: identity().map(|r| r.map(|_| z())) }
+        MassProperties { mass: Exact::zero(), center: zero(), inertia: identity().map(|r| r.map(|_| Exact::zero())) }
     }
 }
 

@@ -31,6 +31,7 @@ mod closure;
 mod constrained;
 mod contact;
 mod crba;
+#[cfg(feature = "cas")]
 mod dense;
 mod derivatives;
 mod energy;
@@ -54,8 +55,8 @@ pub use model::{Inertial, JointType, LinkId, MAX_DEPTH, MAX_LINKS, Origin, Tree,
 
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
-use crate::kane::Inversion;
-use dense::BASE_SPEEDS;
+use crate::inversion::Inversion;
+use local::BASE_SPEEDS;
 
 /// How much more an operation of the articulated-body form's `u'` costs than one of the
 /// recursive form's, as [`Form::Auto`] weighs them: 1.3. Measured on the pendulum on a cart
@@ -114,7 +115,7 @@ impl Tree {
     /// [`Tree::derive`], its stages reported to the observer in scope.
     fn derive_form(&self, form: Form, options: &Options) -> Result<Derived> {
         match form {
-            Form::Dense => crate::generate::derive(&self.system()?, options),
+            Form::Dense => self.derive_dense(options),
             Form::Auto => self.cheapest(options),
             Form::Recursive | Form::Articulated => self.derive_recursive(form, options),
         }
@@ -131,7 +132,7 @@ impl Tree {
         self.check()?;
         let speeds = self.movable().count() + if self.floating { BASE_SPEEDS.len() } else { 0 };
         let closed = options.inversion != Inversion::Numeric && speeds <= Inversion::AUTO_MAX_DOF;
-        let dense = closed && !self.named_inertia && !options.joint_space.any_derivative();
+        let dense = cfg!(feature = "cas") && closed && !self.named_inertia && !options.joint_space.any_derivative();
         let mut best: Option<(usize, Derived)> = None;
         let candidates = if dense { 3 } else { 2 };
         for (k, (form, name)) in
@@ -155,8 +156,24 @@ impl Tree {
         Ok(best.expect("the recursive form is a candidate").1)
     }
 
+    /// The dense form: the tree as a `System`, through Kane's method (the CAS's work).
+    #[cfg(feature = "cas")]
+    fn derive_dense(&self, options: &Options) -> Result<Derived> {
+        crate::generate::derive(&self.system()?, options)
+    }
+
+    /// The dense form needs the CAS: refused by name without it.
+    #[cfg(not(feature = "cas"))]
+    fn derive_dense(&self, _: &Options) -> Result<Derived> {
+        Err(KaneError::Unsupported {
+            what: format!(
+                "the dense form of `{}` (a scene, `Inversion::Symbolic` or `Form::Dense`): it needs kane-sym's `cas` feature",
+                self.name
+            ),
+        })
+    }
+
     fn derive_recursive(&self, form: Form, options: &Options) -> Result<Derived> {
-        crate::allowance::acquire()?;
         let refuse =
             |what: &str| Err(KaneError::Unsupported { what: format!("the recursive form of `{}`: {what}", self.name) });
         if !options.scene.fixed.is_empty() || !options.scene.absent_inputs.is_empty() {

@@ -9,29 +9,29 @@
 
 use super::mass::Matrix;
 use crate::error::{KaneError, Result};
+use crate::exact::Exact;
 use crate::number::IntoNumber;
-use symbolica::atom::Atom;
 
 /// A number of the model: exact, and as `f64` for the checks that need an order.
 #[derive(Clone, Debug)]
 pub(crate) struct Value {
-    pub(crate) exact: Atom,
+    pub(crate) exact: Exact,
     pub(crate) approx: f64,
 }
 
 impl Value {
     pub(crate) fn zero() -> Value {
-        Value { exact: Atom::num(0), approx: 0.0 }
+        Value { exact: Exact::zero(), approx: 0.0 }
     }
 
     pub(crate) fn one() -> Value {
-        Value { exact: Atom::num(1), approx: 1.0 }
+        Value { exact: Exact::int(1), approx: 1.0 }
     }
 
     /// `value` as a number of the model, or the error naming `at`.
     pub(crate) fn of(value: impl IntoNumber, at: &str) -> Result<Value> {
         let n = value.into_number().map_err(|(value, why)| KaneError::BadValue { name: at.to_string(), value, why })?;
-        Ok(Value { exact: n.to_atom(), approx: n.to_f64() })
+        Ok(Value { exact: n.to_exact(), approx: n.to_f64() })
     }
 
     fn triple(values: [impl IntoNumber; 3], at: &str) -> Result<[Value; 3]> {
@@ -46,7 +46,7 @@ impl Value {
         if !approx.is_finite() {
             return Err(format!("`{text}` is out of the range of f64"));
         }
-        Ok(Value { exact: exact.to_atom(), approx })
+        Ok(Value { exact: exact.to_exact(), approx })
     }
 
     /// `self + other`, exactly.
@@ -111,6 +111,7 @@ impl Origin {
         Ok(self)
     }
 
+    #[cfg(feature = "cas")]
     pub(crate) fn is_rotated(&self) -> bool {
         match &self.quaternion {
             Some(q) => q[1..].iter().any(|v| !v.exact.is_zero()),
@@ -212,7 +213,7 @@ pub(crate) struct Joint {
     pub(crate) child: usize,
     pub(crate) origin: Origin,
     /// The exact unit axis in the joint's frame (`1 0 0` for a fixed joint).
-    pub(crate) axis: [Atom; 3],
+    pub(crate) axis: super::mass::Vector,
     /// A viscous damping coefficient `d` (effort `-d u`), when given.
     pub(crate) damping: Option<Value>,
     /// Its coordinate's name ([`coordinate_name`]).
@@ -254,7 +255,7 @@ impl Tree {
     /// A tree named `name` (a valid identifier: the generated module's name) whose root link
     /// is `root`: the fixed ground, unless [`Tree::float_root`].
     pub fn new(name: &str, root: &str) -> Result<Tree> {
-        crate::symbols::check_model_name(name)?;
+        crate::names::check_model_name(name)?;
         Ok(Tree {
             name: name.into(),
             title: name.into(),
@@ -413,7 +414,7 @@ impl Tree {
             return Err(self.error(format!("link `{child}`"), problem));
         }
         let axis = match kind {
-            JointType::Fixed => [Atom::num(1), Atom::num(0), Atom::num(0)],
+            JointType::Fixed => [Exact::int(1), Exact::zero(), Exact::zero()],
             _ => super::axis::unit(axis).ok_or_else(|| self.error(&at, "its axis is the zero vector"))?,
         };
         self.links.push(Link { name: child.into(), inertial: None, depth });

@@ -41,14 +41,12 @@ use super::rnea::rnea;
 use super::spatial::{Real, Spatial};
 use crate::error::Result;
 use crate::joint_space::{Form as EntryForm, JointSpace, Quantity};
-use crate::lower::constant;
 use kane_codegen::{Accelerations, Equations, Graph, NodeId, Output, Var, VarKind};
 
 impl Tree {
     /// The values of the parameters [`Tree::name_inertial_parameters`] names, in order, as
     /// the shortest `f64` of each exact value.
     pub fn inertial_parameters(&self) -> Result<Vec<(String, f64)>> {
-        crate::allowance::acquire()?;
         let bodies = self.bodies();
         let names = parameter_names(&bodies);
         let values = bodies.link_masses.iter().flat_map(|(_, props)| {
@@ -58,7 +56,7 @@ impl Tree {
         });
         let (mut g, mut out) = (Graph::new(), Vec::with_capacity(names.len()));
         for (name, value) in names.into_iter().zip(values) {
-            let id = constant(&mut g, &value)?;
+            let id = value.node(&mut g)?;
             out.push((name, g.eval(&[id], &|_| 0.0)[0]));
         }
         Ok(out)
@@ -117,7 +115,8 @@ impl Tree {
             _ => self.articulated(&mut g, &bodies, &kin, &vars)?,
         };
         let q_dot = q_dot(&mut g, &kin, &vars.q, &vars.u);
-        let mut outputs: Vec<Output> = dynamics.iter().map(|e| crate::lower::output(&mut g, e, &q_dot, n)).collect();
+        let mut outputs: Vec<Output> =
+            dynamics.iter().map(|e| crate::joint_space::output(&mut g, e, &q_dot, n)).collect();
         if let Some(mass) = mass.as_deref().filter(|_| wanted.any_derivative()) {
             stage(Stage::Derivatives);
             let parts = Parts {
@@ -146,7 +145,7 @@ impl Tree {
                     }
                 };
                 e.form = EntryForm::Direct;
-                outputs.push(crate::lower::output(&mut g, &e, &q_dot, n));
+                outputs.push(crate::joint_space::output(&mut g, &e, &q_dot, n));
             }
         }
         // As in the dense form, the energies are defined when every load but gravity vanishes
@@ -193,7 +192,7 @@ impl Tree {
         for (k, j) in bodies.joints.iter().enumerate() {
             tau.push(match &j.damping {
                 Some(d) => {
-                    let d = constant(g, d)?;
+                    let d = d.node(g)?;
                     let du = g.mul([d, vars.u[nb + k]]);
                     let minus = g.neg(du);
                     g.add([w[nb + k], minus])
@@ -241,11 +240,11 @@ pub(super) fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String], ord
     let mut coordinates: Vec<String> = vec![];
     let mut speeds: Vec<(String, String)> = vec![];
     if bodies.floating {
-        coordinates.extend(super::dense::BASE_COORDINATES.map(String::from));
+        coordinates.extend(super::local::BASE_COORDINATES.map(String::from));
         speeds.extend(
-            super::dense::BASE_SPEEDS
+            super::local::BASE_SPEEDS
                 .into_iter()
-                .zip(super::dense::BASE_INPUTS)
+                .zip(super::local::BASE_INPUTS)
                 .map(|(u, w)| (u.to_string(), w.to_string())),
         );
     }

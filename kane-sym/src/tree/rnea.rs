@@ -8,7 +8,6 @@ use super::bodies::Bodies;
 use super::local::{Local, base_sizes, vector};
 use super::spatial::{Spatial, SpatialInertia, add3, scale3};
 use crate::error::Result;
-use crate::lower::constant;
 use kane_codegen::{Graph, NodeId};
 
 /// `S_k · W_k` per joint: the recursive Newton–Euler sums at speeds `u` and accelerations
@@ -35,7 +34,7 @@ pub(crate) fn rnea(
     for (k, j) in bodies.joints.iter().enumerate().rev() {
         let mut tau = local.subspace[k].pair(g, &wrench[k + 1]);
         if let Some(d) = &j.damping {
-            let d = constant(g, d)?;
+            let d = d.node(g)?;
             let du = g.mul([d, ju[k]]);
             tau = g.add([tau, du]);
         }

@@ -49,7 +49,6 @@ impl Tree {
     /// module's documentation, in order. `Ok` means [`Tree::system`] and [`Tree::derive`]
     /// accept it.
     pub fn check(&self) -> Result<()> {
-        crate::allowance::acquire()?;
         self.check_inertials()?;
         self.check_moves_mass()?;
         if !self.floating && self.movable().next().is_none() {
@@ -108,7 +107,7 @@ impl Tree {
         for props in bodies.mass.iter().skip(usize::from(!floating)) {
             let [r0, r1, r2] = &props.inertia;
             let atoms = [&props.mass, &r0[0], &r0[1], &r0[2], &r1[1], &r1[2], &r2[2]];
-            let ids = atoms.map(|a| crate::lower::constant(&mut g, a)).into_iter().collect::<Result<Vec<_>>>()?;
+            let ids = atoms.map(|a| a.node(&mut g)).into_iter().collect::<Result<Vec<_>>>()?;
             let v = g.eval(&ids, &|_| f64::NAN);
             values.push((v[0], [v[1], v[2], v[3], v[4], v[5], v[6]]));
         }

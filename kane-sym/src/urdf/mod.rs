@@ -66,6 +66,7 @@ mod parse;
 
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
+#[cfg(feature = "cas")]
 use crate::system::System;
 use crate::tree::{Form, Tree};
 use parse::{Description, Reader};
@@ -161,11 +162,13 @@ impl Import {
     }
 
     /// Read the robot in the URDF file at `path` as a [`System`] (the dense form).
+    #[cfg(feature = "cas")]
     pub fn file(&self, path: impl AsRef<Path>) -> Result<System> {
         self.tree_file(path)?.system()
     }
 
     /// [`Import::file`] for the robot in `xml`; errors name `source_name` as the file.
+    #[cfg(feature = "cas")]
     pub fn text(&self, source_name: &str, xml: &str) -> Result<System> {
         self.tree_text(source_name, xml)?.system()
     }
@@ -200,7 +203,6 @@ impl Import {
 
     /// [`Import::tree_file`] for the robot in `xml`; errors name `source_name` as the file.
     pub fn tree_text(&self, source_name: &str, xml: &str) -> Result<Tree> {
-        crate::allowance::acquire()?;
         let reader = Reader { source: source_name };
         let description = reader.description(xml)?;
         let topology = Topology::of(&reader, &description)?;

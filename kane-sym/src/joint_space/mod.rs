@@ -11,13 +11,21 @@
 //! For a system with constraints these are the terms of all its speeds before the
 //! constraints act; inverse dynamics is not defined there (the constraint forces share the
 //! work) and is refused.
+//!
+//! The functions' names, docs and shapes are here, one set for every form of the equations;
+//! `system.rs` derives their entries from a `System`'s Kane's equations (with the CAS), the
+//! tree's recursive forms on the code generator's graph, and `output.rs` turns either into
+//! the code generator's outputs.
 
-use crate::error::{KaneError, Result};
-use crate::kane::KaneEquations;
-use crate::simplify::is_zero;
-use crate::substitute::substitute;
-use std::collections::HashMap;
-use symbolica::atom::{Atom, AtomCore};
+mod output;
+#[cfg(feature = "cas")]
+mod system;
+
+pub(crate) use output::output;
+
+use crate::error::Result;
+#[cfg(feature = "cas")]
+pub(crate) use system::{check, derive};
 
 /// Which of the joint-space functions to derive.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -102,7 +110,7 @@ pub(crate) enum Form {
 
 /// One function: what the code generator is told about it, and its entries in `out` order
 /// (atoms of the dense form, or nodes of the recursive one).
-pub(crate) struct Entries<T = Atom> {
+pub(crate) struct Entries<T> {
     pub(crate) form: Form,
     pub(crate) name: &'static str,
     pub(crate) doc: &'static str,
@@ -113,6 +121,7 @@ pub(crate) struct Entries<T = Atom> {
 }
 
 impl<T> Entries<T> {
+    #[cfg(feature = "cas")]
     /// The same function over other entries (the atoms lowered to nodes).
     pub(crate) fn with<U>(&self, atoms: Vec<U>) -> Entries<U> {
         let Entries { form, name, doc, reads, len, .. } = *self;
@@ -127,50 +136,6 @@ const FORWARD_KINEMATICS_DOC: &str = "Forward kinematics: per frame of [`FRAMES`
 const FRAME_JACOBIAN_DOC: &str = "Frame Jacobians: per frame of [`FRAMES`], a 6 × NU block, row-major: the linear velocity\nof its origin (3 rows, m/s per unit speed), then its angular velocity (3 rows), both in\ninertial-frame axes (Pinocchio's `LOCAL_WORLD_ALIGNED`). Exact derivatives of\n[`forward_kinematics`] composed with `q' = C u + D`.";
 const FRAME_ACCELERATION_BIAS_DOC: &str = "`J'(q, u) u` per frame of [`FRAMES`] (6 each: linear, then angular, inertial-frame axes):\nthe frame's classical acceleration at `u' = 0`, so that its acceleration is\n`J u' + J' u` (for operational-space control).";
 const INVERSE_DYNAMICS_DOC: &str = "Inverse dynamics: the inputs, in the order of [`INPUTS`], that produce the accelerations\n`u_dot` at the state `(q, u)`: `w = M(q) u' + C(q, u) u + g(q)`. Each input is the\ngeneralized force of its own speed (a joint's torque in N m, or force in N).";
-
-/// The wanted functions of `eqs` (derived from `system`), in the order above.
-pub(crate) fn derive(system: &crate::System, eqs: &KaneEquations, wanted: JointSpace) -> Result<Vec<Entries>> {
-    if !wanted.any() {
-        return Ok(Vec::new());
-    }
-    let n = eqs.n_speeds();
-    let zero =
-        |syms: Vec<symbolica::atom::Symbol>| -> HashMap<_, _> { syms.into_iter().map(|s| (s, Atom::num(0))).collect() };
-    let no_inputs = zero(eqs.symbols.inputs.iter().map(|(_, s)| *s).collect());
-    let at_rest = zero((0..n).map(|k| eqs.speed(k).get_symbol().expect("speeds are symbols")).collect());
-    // Not simplified: `L` and `F` keep the shape the derivation gave them (products of
-    // partial velocities and accelerations), which the code generator shares; expanding them
-    // multiplies the operations many times over.
-    let bias: Vec<Atom> = (0..n).map(|k| &eqs.l[k] - &substitute(&eqs.f[k], &no_inputs)).collect();
-    let inputs: Vec<String> = eqs.symbols.inputs.iter().map(|(n, _)| n.clone()).collect();
-    let mut out = dynamics(wanted, &eqs.speed_names(), &inputs, |function| {
-        Ok(match function {
-            Quantity::MassMatrix => eqs.q_matrix.iter().flatten().cloned().collect(),
-            Quantity::Bias => bias.clone(),
-            Quantity::Gravity => bias.iter().map(|b| substitute(b, &at_rest)).collect(),
-            Quantity::InverseDynamics => {
-                check_efforts_are_speeds(eqs)?;
-                (0..n)
-                    .map(|k| {
-                        let terms: Vec<Atom> = (0..n)
-                            .filter(|&j| !eqs.q_matrix[k][j].is_zero())
-                            .map(|j| &eqs.q_matrix[k][j] * &eqs.u_dot_symbol(j))
-                            .chain(std::iter::once(bias[k].clone()))
-                            .collect();
-                        Atom::add_many(terms.iter())
-                    })
-                    .collect()
-            }
-        })
-    })?;
-    if wanted.kinematics() {
-        check(system, wanted)?;
-        let poses = crate::simplify::with_level(system.simplification, || poses(system))?;
-        let frames: Vec<String> = system.kinematic_frame_names().into_iter().map(String::from).collect();
-        out.extend(kinematics(wanted, &frames, &eqs.speed_names(), poses));
-    }
-    Ok(out)
-}
 
 /// The dynamic quantities of the joint space, one function each.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -220,34 +185,6 @@ pub(crate) fn dynamics<T>(
         out.push(Entries { form: Form::Direct, name, doc, reads, len, names, atoms: entries(function)? });
     }
     Ok(out)
-}
-
-/// Refuse, before any derivation, what `wanted` cannot give for `system`: the derivatives (the
-/// recursive forms of a tree derive them), and kinematics
-/// without kinematic frames.
-pub(crate) fn check(system: &crate::System, wanted: JointSpace) -> Result<()> {
-    let refuse = |what: String| Err(KaneError::Unsupported { what });
-    if wanted.mass_matrix_inverse || wanted.inverse_dynamics_derivatives {
-        return refuse(format!(
-            "`mass_matrix_inverse` and `inverse_dynamics_derivatives` of `{}`: they are derived on a tree's recursive forms (`kane_sym::tree::Tree`, `Form::Recursive` or `Form::Articulated`), not yet on a `System` (`u_dot_derivatives` is)",
-            system.name()
-        ));
-    }
-    if wanted.u_dot_derivatives && !system.constraints.is_empty() {
-        return refuse(format!(
-            "`u_dot_derivatives` of `{}`: it has constraints, so its speeds are not free to vary one at a time; its linearization (`Options::linearization`) gives the derivatives along the constraints",
-            system.name()
-        ));
-    }
-    if wanted.kinematics() && system.kinematic_frames.is_empty() {
-        return Err(KaneError::Unsupported {
-            what: format!(
-                "kinematics of `{}`: it declares no kinematic frames (System::kinematic_frame)",
-                system.name()
-            ),
-        });
-    }
-    Ok(())
 }
 
 /// Forward kinematics, and the frames' Jacobians and `J' u`, over `frames` from their
@@ -303,47 +240,4 @@ pub(crate) fn kinematics<T: Clone>(
         });
     }
     out
-}
-
-/// Per kinematic frame: its origin's position from the system's origin in the inertial frame,
-/// then its rotation matrix to the inertial frame (row-major): 12 atoms.
-fn poses(system: &crate::System) -> Result<Vec<Atom>> {
-    let n = system.inertial_frame();
-    let mut out = Vec::with_capacity(12 * system.kinematic_frames.len());
-    for (_, frame, origin) in &system.kinematic_frames {
-        let r = system.frames.express(&system.position(*origin, system.origin())?, n).components(n);
-        out.extend(r.iter().map(crate::simplify::simplify));
-        // `dcm(frame, n)` has the frame's axes as rows; the rotation to the world is its transpose.
-        let dcm = system.frames.dcm(*frame, n);
-        out.extend((0..3).flat_map(|i| (0..3).map(move |j| (i, j))).map(|(i, j)| dcm[j][i].clone()));
-    }
-    Ok(out)
-}
-
-/// Inverse dynamics returns the inputs: it needs as many inputs as speeds, no constraints,
-/// and each input the generalized force of its own speed (`dF_k/dw_j` the identity).
-fn check_efforts_are_speeds(eqs: &KaneEquations) -> Result<()> {
-    let (n, inputs) = (eqs.n_speeds(), &eqs.symbols.inputs);
-    let refuse =
-        |why: String| Err(KaneError::Unsupported { what: format!("inverse dynamics of `{}`: {why}", eqs.name) });
-    if eqs.n_independent < n {
-        return refuse("the system has constraints, whose forces share the work with the inputs".into());
-    }
-    if inputs.len() != n {
-        return refuse(format!("it has {} inputs for {n} speeds; it needs one effort per speed", inputs.len()));
-    }
-    for k in 0..n {
-        for (j, (name, w)) in inputs.iter().enumerate() {
-            let g = eqs.f[k].derivative(*w);
-            let expected = Atom::num(if j == k { 1 } else { 0 });
-            if !is_zero(&(&g - &expected)) {
-                return refuse(format!(
-                    "input `{name}` enters the generalized force of speed `{}` as `{g}`, not as {expected}: \
-                     each input must be the effort of its own speed, in the order of the speeds",
-                    eqs.speed_names()[k]
-                ));
-            }
-        }
-    }
-    Ok(())
 }
