@@ -85,8 +85,13 @@ impl Exact {
         if c.is_zero() || r.is_zero() {
             return;
         }
-        let (root, r) = square_free(r);
-        let c = c * BigRational::from_integer(root);
+        // The rational part, the common case, skips the reduction.
+        let (r, c) = if r.is_one() {
+            (r, c)
+        } else {
+            let (root, r) = square_free(r);
+            (r, if root.is_one() { c } else { c * BigRational::from_integer(root) })
+        };
         match self.terms.binary_search_by(|(s, _)| s.cmp(&r)) {
             Ok(k) => {
                 self.terms[k].1 += c;
@@ -277,6 +282,13 @@ impl Sub for &Exact {
 impl Mul for &Exact {
     type Output = Exact;
     fn mul(self, other: &Exact) -> Exact {
+        // A rotation's entries are mostly 0 and 1: those products cost no arithmetic.
+        if self.is_one() || other.is_zero() {
+            return other.clone();
+        }
+        if other.is_one() || self.is_zero() {
+            return self.clone();
+        }
         let mut product = Exact::zero();
         for (r1, c1) in &self.terms {
             for (r2, c2) in &other.terms {

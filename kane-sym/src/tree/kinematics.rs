@@ -8,21 +8,21 @@
 
 use super::bodies::Bodies;
 use super::local::{Local, base_sizes, matrix, vector};
-use super::spatial::{M3, Spatial, V3, add3, apply, cross, matmul};
+use super::spatial::{M3, Ring, Spatial, V3, add3, apply, cross, matmul};
 use crate::error::Result;
 use kane_codegen::{Graph, NodeId};
 
 /// Every body's twist and acceleration in its axes about its origin, from the root's
 /// (`root`: its twist and acceleration): `V_k = X_k V_parent + S_k u_k` and
 /// `A_k = X_k A_parent + S_k u'_k + V_k ×m S_k u_k`.
-pub(crate) fn motion(
-    g: &mut Graph,
+pub(crate) fn motion<R: Ring>(
+    g: &mut R,
     bodies: &Bodies,
-    local: &Local,
-    u: &[NodeId],
-    u_dot: &[NodeId],
-    root: (Spatial, Spatial),
-) -> (Vec<Spatial>, Vec<Spatial>) {
+    local: &Local<R::T>,
+    u: &[R::T],
+    u_dot: &[R::T],
+    root: (Spatial<R::T>, Spatial<R::T>),
+) -> (Vec<Spatial<R::T>>, Vec<Spatial<R::T>>) {
     let nb = base_sizes(bodies).0;
     let (mut velocity, mut acceleration) = (vec![root.0], vec![root.1]);
     for (k, j) in bodies.joints.iter().enumerate() {

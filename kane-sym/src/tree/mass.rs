@@ -76,14 +76,16 @@ fn cos_sin(angle: &Value) -> (Exact, Exact) {
 
 /// URDF's `rpy`: `R = Rz(yaw) Ry(pitch) Rx(roll)`, rotating the reference axes onto the new ones.
 pub(crate) fn rpy_matrix(rpy: &[Value; 3]) -> Matrix {
-    let (z, o) = (Exact::zero(), Exact::int(1));
     let (cr, sr) = cos_sin(&rpy[0]);
     let (cp, sp) = cos_sin(&rpy[1]);
     let (cy, sy) = cos_sin(&rpy[2]);
-    let rx = [[o.clone(), z.clone(), z.clone()], [z.clone(), cr.clone(), -&sr], [z.clone(), sr, cr]];
-    let ry = [[cp.clone(), z.clone(), sp.clone()], [z.clone(), o.clone(), z.clone()], [-&sp, z.clone(), cp]];
-    let rz = [[cy.clone(), -&sy, z.clone()], [sy, cy, z.clone()], [z.clone(), z, o]];
-    matmul(&rz, &matmul(&ry, &rx))
+    // Rz Ry Rx multiplied out (as `rpy_matrix_f64`): a right angle's zeros and ones cost nothing.
+    let (sp_sr, sp_cr) = (&sp * &sr, &sp * &cr);
+    [
+        [&cy * &cp, &cy * &sp_sr - &sy * &cr, &cy * &sp_cr + &sy * &sr],
+        [&sy * &cp, &sy * &sp_sr + &cy * &cr, &sy * &sp_cr - &cy * &sr],
+        [-&sp, &cp * &sr, &cp * &cr],
+    ]
 }
 
 /// The rotation of the quaternion `q = w x y z` (any nonzero length), exactly: with

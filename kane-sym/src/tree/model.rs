@@ -426,13 +426,25 @@ impl Tree {
     /// The coordinate `q` of a new joint, its speed `u_q` and effort `tau_q` are no name the
     /// tree's other joints' symbols (or time, `t`) have.
     fn check_symbols(&self, q: &str, at: &str) -> Result<()> {
-        let symbols = |c: &str| [c.to_string(), format!("u_{c}"), format!("tau_{c}")];
-        let new = symbols(q);
-        if new.iter().any(|n| n == "t") {
+        // A coordinate `c` has the symbols `c`, `u_c` and `tau_c`; of the new ones only `q`
+        // itself can be `t`.
+        if q == "t" {
             return Err(self.error(at, "its coordinate would be `t`, the name of time"));
         }
+        let is = |name: &str, prefix: &str, c: &str| name.strip_prefix(prefix) == Some(c);
         for other in self.joints.iter().filter(|j| j.kind != JointType::Fixed) {
-            if let Some(clash) = symbols(&other.coordinate).into_iter().find(|n| new.contains(n)) {
+            let c = other.coordinate.as_str();
+            // The two sets share a name when one coordinate is the other's, or the other's
+            // with `u_` or `tau_` before it (`u_c = tau_q` cannot be). No string is built
+            // per pair: a tree of a thousand joints checks half a million of them.
+            let clash = if c == q || is(c, "u_", q) || is(c, "tau_", q) {
+                Some(c)
+            } else if is(q, "u_", c) || is(q, "tau_", c) {
+                Some(q)
+            } else {
+                None
+            };
+            if let Some(clash) = clash {
                 let problem = format!("its symbols and joint `{}`'s are both named `{clash}`", other.name);
                 return Err(self.error(at, problem));
             }

@@ -270,20 +270,18 @@ pub(super) fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String], ord
     vars
 }
 
-/// What [`Tree::check`] evaluates: the tree's local quantities and gravity's forces on a
-/// graph of their own (work by the number of bodies), and from them, at a state, the mass
-/// matrix in `f64` by the same algebra the generated code is built with
-/// ([`MassAndGravity::at`]: work by the bodies times their depth in arithmetic, where the
-/// mass matrix's own graph would cost a node per operation).
+/// What [`Tree::check`] evaluates: the tree's local quantities on a graph of their own (work
+/// by the number of bodies), and from them, at a state, the mass matrix and gravity's forces
+/// in `f64` by the same algebra the generated code is built with ([`MassAndGravity::at`]:
+/// work by the bodies times their depth in arithmetic, where their own graphs would cost a
+/// node per operation).
 pub(crate) fn mass_and_gravity(bodies: Bodies) -> Result<MassAndGravity> {
     let mut graph = Graph::new();
     let vars = declare(&mut graph, &bodies, &[], None);
     let local = local(&mut graph, &bodies, &vars.q, &vars.parameters)?;
     let n = vars.u.len();
-    let zero = vec![graph.int(0); n];
-    let gravity = rnea(&mut graph, &bodies, &local, &zero, &zero)?;
     let parents = parents(&bodies);
-    Ok(MassAndGravity { graph, bodies, local, gravity, n, speeds: vars.speeds, parents })
+    Ok(MassAndGravity { graph, bodies, local, n, speeds: vars.speeds, parents })
 }
 
 /// The tree's quantities for [`Tree::check`] ([`mass_and_gravity`]).
@@ -291,7 +289,6 @@ pub(crate) struct MassAndGravity {
     graph: Graph,
     bodies: Bodies,
     local: Local,
-    gravity: Vec<NodeId>,
     /// The number of speeds.
     pub(crate) n: usize,
     /// The speeds' names, in order.
@@ -303,18 +300,18 @@ pub(crate) struct MassAndGravity {
 impl MassAndGravity {
     /// `M` (row-major, `n × n`), then gravity's generalized forces, with the variables'
     /// values from `value`.
-    pub(crate) fn at(&self, value: &dyn Fn(Var) -> f64) -> Vec<f64> {
+    pub(crate) fn at(&self, value: &dyn Fn(Var) -> f64) -> Result<Vec<f64>> {
         let mut nodes = vec![];
         self.local.map(&mut |id| {
             nodes.push(id);
             0.0
         });
-        nodes.extend(&self.gravity);
         let values = self.graph.eval(&nodes, value);
         let mut it = values.into_iter();
         let local = self.local.map(&mut |_| it.next().expect("one value per node"));
         let mut out = mass_matrix(&mut Real, &self.bodies, &local);
-        out.extend(it);
-        out
+        let rest = vec![0.0; self.n];
+        out.extend(rnea(&mut Real, &self.bodies, &local, &rest, &rest)?);
+        Ok(out)
     }
 }

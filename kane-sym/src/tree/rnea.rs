@@ -5,20 +5,20 @@
 //! accelerations go down the tree (the forward pass), wrenches come up it (the backward pass).
 
 use super::bodies::Bodies;
-use super::local::{Local, base_sizes, vector};
-use super::spatial::{Spatial, SpatialInertia, add3, scale3};
+use super::local::{Local, base_sizes};
+use super::spatial::{Ring, Spatial, SpatialInertia, add3, scale3};
 use crate::error::Result;
-use kane_codegen::{Graph, NodeId};
 
 /// `S_k · W_k` per joint: the recursive Newton–Euler sums at speeds `u` and accelerations
-/// `u_dot` (gravity as the root's acceleration), plus each joint's damping `d u`.
-pub(crate) fn rnea(
-    g: &mut Graph,
+/// `u_dot` (gravity as the root's acceleration), plus each joint's damping `d u`: on the
+/// graph for generated code, in `f64` for the checks.
+pub(crate) fn rnea<R: Ring>(
+    g: &mut R,
     bodies: &Bodies,
-    local: &Local,
-    u: &[NodeId],
-    u_dot: &[NodeId],
-) -> Result<Vec<NodeId>> {
+    local: &Local<R::T>,
+    u: &[R::T],
+    u_dot: &[R::T],
+) -> Result<Vec<R::T>> {
     let (nb, nj) = (base_sizes(bodies).0, bodies.joints.len());
     let root = root_motion(g, bodies, local, u, u_dot)?;
     let ju = &u[nb..];
@@ -34,9 +34,9 @@ pub(crate) fn rnea(
     for (k, j) in bodies.joints.iter().enumerate().rev() {
         let mut tau = local.subspace[k].pair(g, &wrench[k + 1]);
         if let Some(d) = &j.damping {
-            let d = d.node(g)?;
-            let du = g.mul([d, ju[k]]);
-            tau = g.add([tau, du]);
+            let d = g.constant(d)?;
+            let du = g.product(d, ju[k]);
+            tau = g.sum(&[tau, du]);
         }
         out[nb + k] = tau;
         let up = wrench[k + 1].to_parent(g, &local.axes[k], &local.offset[k]);
@@ -51,7 +51,12 @@ pub(crate) fn rnea(
 }
 
 /// `f = I A + V ×* I V`: the rate of a body's momentum.
-fn momentum_rate(g: &mut Graph, inertia: &SpatialInertia, v: &Spatial, a: &Spatial) -> Spatial {
+fn momentum_rate<R: Ring>(
+    g: &mut R,
+    inertia: &SpatialInertia<R::T>,
+    v: &Spatial<R::T>,
+    a: &Spatial<R::T>,
+) -> Spatial<R::T> {
     let ia = inertia.times(g, a);
     let h = inertia.times(g, v);
     let vh = v.cross_force(g, &h);
@@ -61,15 +66,15 @@ fn momentum_rate(g: &mut Graph, inertia: &SpatialInertia, v: &Spatial, a: &Spati
 /// The root's twist and acceleration in its axes: at rest on a fixed base (gravity as the
 /// upward acceleration `-g`); the base speeds `(v, ω)` and their rates for a free one, with
 /// `-g` in its axes, `R^T (-g)` (each nonzero component of `-g` times its row of `R`).
-pub(crate) fn root_motion(
-    g: &mut Graph,
+pub(crate) fn root_motion<R: Ring>(
+    g: &mut R,
     bodies: &Bodies,
-    local: &Local,
-    u: &[NodeId],
-    u_dot: &[NodeId],
-) -> Result<(Spatial, Spatial)> {
+    local: &Local<R::T>,
+    u: &[R::T],
+    u_dot: &[R::T],
+) -> Result<(Spatial<R::T>, Spatial<R::T>)> {
     let zero = g.int(0);
-    let up = vector(g, &bodies.up)?;
+    let up = [g.constant(&bodies.up[0])?, g.constant(&bodies.up[1])?, g.constant(&bodies.up[2])?];
     let Some((r, _)) = &local.root else {
         return Ok((Spatial::zero(g), Spatial { angular: [zero; 3], linear: up }));
     };

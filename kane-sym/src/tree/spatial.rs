@@ -23,6 +23,8 @@ pub(super) trait Ring {
     fn negative(&mut self, a: Self::T) -> Self::T;
     fn double(&mut self, a: Self::T) -> Self::T;
     fn quotient(&mut self, a: Self::T, b: Self::T) -> Self::T;
+    /// The model's exact number `x`: a graph constant, or its `f64`.
+    fn constant(&mut self, x: &crate::exact::Exact) -> crate::error::Result<Self::T>;
 }
 
 /// Symbolic: each operation a node of the graph (constants fold, equal nodes are one).
@@ -45,6 +47,9 @@ impl Ring for Graph {
     }
     fn quotient(&mut self, a: NodeId, b: NodeId) -> NodeId {
         self.div(a, b)
+    }
+    fn constant(&mut self, x: &crate::exact::Exact) -> crate::error::Result<NodeId> {
+        x.node(self)
     }
 }
 
@@ -70,6 +75,9 @@ impl Ring for Real {
     }
     fn quotient(&mut self, a: f64, b: f64) -> f64 {
         a / b
+    }
+    fn constant(&mut self, x: &crate::exact::Exact) -> crate::error::Result<f64> {
+        Ok(x.to_f64())
     }
 }
 

@@ -133,7 +133,7 @@ impl Tree {
         let (n, speeds, parents) = (tree.n, &tree.speeds, &tree.parents);
         let mut first = None;
         for sample in 0..SAMPLES {
-            let values = tree.at(&|v: Var| self.sample(v, sample, floating));
+            let values = tree.at(&|v: Var| self.sample(v, sample, floating))?;
             if let Some(k) = values.iter().position(|v| !(v.abs() <= LARGEST)) {
                 let what = if k < n * n { "the mass matrix" } else { "gravity's generalized forces" };
                 return Err(self.overflow(what, values[k]));
