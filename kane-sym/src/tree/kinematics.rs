@@ -12,6 +12,12 @@ use super::spatial::{M3, Ring, Spatial, V3, add3, apply, cross, matmul};
 use crate::error::Result;
 use kane_codegen::{Graph, NodeId};
 
+/// A body's twist and acceleration, in its own axes.
+pub(crate) type Motion<T> = (Spatial<T>, Spatial<T>);
+
+/// Every body's twist and acceleration, in its own axes, root first.
+pub(crate) type Motions<T> = (Vec<Spatial<T>>, Vec<Spatial<T>>);
+
 /// Every body's twist and acceleration in its axes about its origin, from the root's
 /// (`root`: its twist and acceleration): `V_k = X_k V_parent + S_k u_k` and
 /// `A_k = X_k A_parent + S_k u'_k + V_k ×m S_k u_k`.
@@ -21,8 +27,8 @@ pub(crate) fn motion<R: Ring>(
     local: &Local<R::T>,
     u: &[R::T],
     u_dot: &[R::T],
-    root: (Spatial<R::T>, Spatial<R::T>),
-) -> (Vec<Spatial<R::T>>, Vec<Spatial<R::T>>) {
+    root: Motion<R::T>,
+) -> Motions<R::T> {
     let nb = base_sizes(bodies).0;
     let (mut velocity, mut acceleration) = (vec![root.0], vec![root.1]);
     for (k, j) in bodies.joints.iter().enumerate() {

@@ -5,6 +5,7 @@
 //! accelerations go down the tree (the forward pass), wrenches come up it (the backward pass).
 
 use super::bodies::Bodies;
+use super::kinematics::Motion;
 use super::local::{Local, base_sizes};
 use super::spatial::{Ring, Spatial, SpatialInertia, add3, scale3};
 use crate::error::Result;
@@ -72,7 +73,7 @@ pub(crate) fn root_motion<R: Ring>(
     local: &Local<R::T>,
     u: &[R::T],
     u_dot: &[R::T],
-) -> Result<(Spatial<R::T>, Spatial<R::T>)> {
+) -> Result<Motion<R::T>> {
     let zero = g.int(0);
     let up = [g.constant(&bodies.up[0])?, g.constant(&bodies.up[1])?, g.constant(&bodies.up[2])?];
     let Some((r, _)) = &local.root else {
