@@ -12,7 +12,7 @@
 use kane_robots::{panda, solo12_floating, ur5};
 use kane_runtime::EvalError;
 use kane_runtime::typed::{
-    Dynamics, ForwardKinematics, FrameJacobian, InverseDynamics, InverseDynamicsDerivatives, MassMatrix,
+    Dynamics, ForwardKinematics, FrameJacobian, InverseDynamics, InverseDynamicsDerivatives, Linearization, MassMatrix,
     MassMatrixInverse, Precision, UDotDerivatives,
 };
 use kane_tests::{Rng, condition_number, relative};
@@ -185,4 +185,43 @@ fn the_contact_and_constraint_traits_hand_out_the_functions_values() {
     let mut fc = [0.0; 3];
     bar::constraint_forces(0.0, &q.into(), &u.into(), &a.into(), &p.into(), &[], &mut fc).unwrap();
     assert_eq!(bar::Model.constraint_forces(0.0, &q, &u, &a, &p, &SVector::zeros()).unwrap(), SVector::from(fc));
+}
+
+/// `Linearization` on the pendulum on a cart (no constraints: the states are `[q; u]`),
+/// against central differences of `Dynamics` (an independent computation of the same
+/// Jacobians): step `h = 1e-6` per unit state, whose error is about `ε / h + h²` times the
+/// dynamics' scale, 1e-10 here, so 1e-7 of the largest entry leaves a thousandfold margin. The
+/// array form must then hand out the nalgebra form's entries exactly (one computation).
+#[test]
+fn the_linearization_is_the_dynamics_jacobian() {
+    use kane_runtime::models::pendulum_cart_1 as cart;
+    let (m, mut rng) = (cart::Model, Rng(0x11ea));
+    let p = SVector::<f64, 4>::from([1.5, 0.7, 0.9, 9.81]);
+    let (q, u) = state::<2, 2>(&mut rng);
+    let w = SVector::<f64, 1>::from([rng.range(-3.0, 3.0)]);
+    let (a, b) = Linearization::linearize(&m, 0.0, &q, &u, &p, &w).unwrap();
+    let rates = |q: &SVector<f64, 2>, u: &SVector<f64, 2>, w: &SVector<f64, 1>| {
+        let (qd, ud) = (Dynamics::q_dot(&m, 0.0, q, u, &p, w).unwrap(), Dynamics::u_dot(&m, 0.0, q, u, &p, w).unwrap());
+        SVector::<f64, 4>::from([qd[0], qd[1], ud[0], ud[1]])
+    };
+    let h = 1e-6;
+    let scale = a.amax().max(b.amax());
+    for k in 0..5 {
+        let (mut qp, mut up, mut wp) = (q, u, w);
+        let (mut qm, mut um, mut wm) = (q, u, w);
+        match k {
+            0 | 1 => (qp[k] += h, qm[k] -= h),
+            2 | 3 => (up[k - 2] += h, um[k - 2] -= h),
+            _ => (wp[0] += h, wm[0] -= h),
+        };
+        let column = (rates(&qp, &up, &wp) - rates(&qm, &um, &wm)) / (2.0 * h);
+        let got = if k < 4 { a.column(k).into_owned() } else { b.column(0).into_owned() };
+        let error = (got - column).amax();
+        assert!(error <= 1e-7 * scale, "column {k}: off by {error:e} of {scale}");
+    }
+    let (mut aa, mut ba) = ([[0.0; 4]; 4], [[0.0; 1]; 4]);
+    m.linearize_into(0.0, &q.into(), &u.into(), &p.into(), &w.into(), &mut aa, &mut ba).unwrap();
+    for i in 0..4 {
+        assert_eq!((aa[i], ba[i][0]), (std::array::from_fn(|j| a[(i, j)]), b[(i, 0)]), "row {i}");
+    }
 }

@@ -187,7 +187,7 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         if cfg.precision == Precision::F64 {
             items.extend(model_impl(eqs, rt, &fns[..n_builtin]));
         }
-        items.extend(typed_impls(rt, &ctx.ty, &fns));
+        items.extend(typed_impls(rt, &ctx.ty, &fns, eqs.linearization.is_some()));
     }
     let source = module_source(items, &splices, eqs, cfg, &counts)?;
     Ok(Emitted { source, counts })

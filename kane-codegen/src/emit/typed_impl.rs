@@ -77,6 +77,12 @@ fn backings(ty: &Ident, flat: &TokenStream, flat3: &TokenStream) -> Vec<Backing>
             },
         ),
         one(
+            "linearize",
+            quote! {
+                fn linearize_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], a_matrix: &mut [[#ty; N_STATES]; N_STATES], b_matrix: &mut [[#ty; NW]; N_STATES]) -> Result<(), EvalError> { linearize(t, q, u, p, w, a_matrix, b_matrix) }
+            },
+        ),
+        one(
             "forward_kinematics",
             quote! {
                 fn forward_kinematics_into(&self, t: #ty, q: &[#ty; NQ], p: &[#ty; NP], out: &mut [[#ty; 12]; NF]) -> Result<(), EvalError> { forward_kinematics(t, q, p, #flat(out, "out")?) }
@@ -129,7 +135,7 @@ fn backings(ty: &Ident, flat: &TokenStream, flat3: &TokenStream) -> Vec<Backing>
 
 /// Each trait, with the functions it needs (all of them, or it is not implemented) and the
 /// module constant its last size is, if it has one beyond `NQ, NU, NP, NW`.
-const TRAITS: [(&str, &[&str], Option<&str>); 14] = [
+const TRAITS: [(&str, &[&str], Option<&str>); 15] = [
     ("Dynamics", &["q_dot", "u_dot"], None),
     ("MassMatrix", &["mass_matrix"], None),
     ("MassMatrixInverse", &["mass_matrix_inverse"], None),
@@ -138,6 +144,7 @@ const TRAITS: [(&str, &[&str], Option<&str>); 14] = [
     ("InverseDynamics", &["inverse_dynamics"], None),
     ("InverseDynamicsDerivatives", &["inverse_dynamics_derivatives"], None),
     ("UDotDerivatives", &["u_dot_derivatives"], None),
+    ("Linearization", &["linearize"], Some("N_STATES")),
     ("ForwardKinematics", &["forward_kinematics"], Some("NF")),
     ("FrameJacobian", &["frame_jacobian", "frame_acceleration_bias"], Some("NF")),
     ("ConstraintForces", &["constraint_forces"], None),
@@ -146,12 +153,13 @@ const TRAITS: [(&str, &[&str], Option<&str>); 14] = [
     ("Impact", &["impact", "contact_impulses"], Some("N_CONTACT_FORCES")),
 ];
 
-/// `impl Precision` and the impl of every trait whose functions are all among `fns`, for the
-/// struct `Model`, in `ty` (`f64`, `f32`), the runtime at `rt`.
-pub(super) fn typed_impls(rt: &TokenStream, ty: &Ident, fns: &[EmittedFn]) -> TokenStream {
+/// `impl Precision` and the impl of every trait whose functions are all among `fns` (and
+/// `linearize` when the module is `linearized`), for the struct `Model`, in `ty` (`f64`,
+/// `f32`), the runtime at `rt`.
+pub(super) fn typed_impls(rt: &TokenStream, ty: &Ident, fns: &[EmittedFn], linearized: bool) -> TokenStream {
     let (flat, flat3) = (quote!(#rt::support::flat_mut), quote!(#rt::support::flat3_mut));
     let backings = backings(ty, &flat, &flat3);
-    let has = |name: &str| fns.iter().any(|f| f.name == name);
+    let has = |name: &str| fns.iter().any(|f| f.name == name) || (linearized && name == "linearize");
     let mut items = quote! {
         impl #rt::typed::Precision for Model { type Real = #ty; }
     };

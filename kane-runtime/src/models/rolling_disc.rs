@@ -1472,6 +1472,21 @@ impl crate::typed::Dynamics<NQ, NU, NP, NW> for Model {
     }
 }
 
+impl crate::typed::Linearization<NQ, NU, NP, NW, N_STATES> for Model {
+    fn linearize_into(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        p: &[f64; NP],
+        w: &[f64; NW],
+        a_matrix: &mut [[f64; N_STATES]; N_STATES],
+        b_matrix: &mut [[f64; NW]; N_STATES],
+    ) -> Result<(), EvalError> {
+        linearize(t, q, u, p, w, a_matrix, b_matrix)
+    }
+}
+
 impl crate::typed::ConstraintForces<NQ, NU, NP, NW> for Model {
     fn constraint_forces_into(
         &self,

@@ -88,3 +88,40 @@ pub trait UDotDerivatives<const NQ: usize, const NU: usize, const NP: usize, con
         Ok((matrix(dq), matrix(du), matrix(dw)))
     }
 }
+
+/// The linearization `x' = A x + B w` about a state, in the independent states `x = [q_I; u_I]`
+/// (the module's `STATES`, `N_STATES` of them): the plant an LQR or an MPC is designed on, on
+/// the constraint manifold for a model with constraints.
+pub trait Linearization<const NQ: usize, const NU: usize, const NP: usize, const NW: usize, const N_STATES: usize>:
+    Precision
+{
+    /// `A` into `a_matrix` (row `i`: the rate of state `i`), `B` into `b_matrix` (column `j`:
+    /// input `j`).
+    #[allow(clippy::too_many_arguments)]
+    fn linearize_into(
+        &self,
+        t: Self::Real,
+        q: &[Self::Real; NQ],
+        u: &[Self::Real; NU],
+        p: &[Self::Real; NP],
+        w: &[Self::Real; NW],
+        a_matrix: &mut [[Self::Real; N_STATES]; N_STATES],
+        b_matrix: &mut [[Self::Real; NW]; N_STATES],
+    ) -> Result<(), EvalError>;
+
+    /// `(A, B)` as matrices.
+    #[cfg(feature = "nalgebra")]
+    #[allow(clippy::type_complexity)]
+    fn linearize(
+        &self,
+        t: Self::Real,
+        q: &SVector<Self::Real, NQ>,
+        u: &SVector<Self::Real, NU>,
+        p: &SVector<Self::Real, NP>,
+        w: &SVector<Self::Real, NW>,
+    ) -> Result<(SMatrix<Self::Real, N_STATES, N_STATES>, SMatrix<Self::Real, N_STATES, NW>), EvalError> {
+        let (mut a, mut b) = (rows(), rows());
+        self.linearize_into(t, array(q), array(u), array(p), array(w), &mut a, &mut b)?;
+        Ok((matrix(a), matrix(b)))
+    }
+}

@@ -13,7 +13,7 @@
 //!
 //! Every trait takes the module's sizes as its const parameters in one order,
 //! `<NQ, NU, NP, NW>` (coordinates, speeds, parameters, inputs; the frame traits add `NF`, a
-//! contact set's `N_CONTACT_FORCES` or `N_POINT_CONTACTS`), so
+//! contact set's `N_CONTACT_FORCES` or `N_POINT_CONTACTS`, [`Linearization`] `N_STATES`), so
 //! bounds read alike: `M: Dynamics<7, 7, 0, 7> + MassMatrix<7, 7, 0, 7>`.
 //!
 //! Each method comes in two forms:
@@ -27,7 +27,7 @@
 //! ([`EvalError::NonFinite`](crate::EvalError)); on an error the `_into` outputs keep what
 //! they held.
 //!
-//! The names `q_dot`, `u_dot` and `constraint_forces` are [`Model`](crate::Model)'s too: code
+//! The names `q_dot`, `u_dot`, `constraint_forces` and `linearize` are [`Model`](crate::Model)'s too: code
 //! that imports both `Model` and a typed trait calls `Dynamics::u_dot(&m, ..)` by its trait.
 //!
 //! ```
@@ -112,7 +112,7 @@ mod joint_space;
 mod nalgebra;
 
 pub use contacts::{ConstraintForces, ContactForces, FrictionConeRatios, Impact};
-pub use derivatives::{InverseDynamicsDerivatives, UDotDerivatives};
+pub use derivatives::{InverseDynamicsDerivatives, Linearization, UDotDerivatives};
 pub use frames::{ForwardKinematics, FrameJacobian};
 pub use joint_space::{Bias, Gravity, InverseDynamics, MassMatrix, MassMatrixInverse};
 
